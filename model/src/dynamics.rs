@@ -1,0 +1,53 @@
+//! The `Dynamics` trait every generated robot model implements.
+//!
+//! The controller is generic over this trait. Dimensions are const generics
+//! because stable Rust cannot size an `SMatrix` by an associated constant:
+//! NQ = 3 + n coordinates q = (x, y, theta, q_r), NV = 2 + n independent
+//! velocities nu = (v, omega, qdot_r), NU = 2 + n inputs
+//! tau = (tau_R, tau_L, tau_r), NC nonholonomic constraints.
+
+use nalgebra::{RealField, SMatrix, SVector};
+
+/// Constrained Lagrangian dynamics M qdd + C qd + G = B tau + A^T lambda, A qd = 0,
+/// and the reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau with qd = S nu.
+pub trait Dynamics<T: RealField + Copy, const NQ: usize, const NV: usize, const NU: usize, const NC: usize> {
+    /// Module name of the robot.
+    const NAME: &'static str;
+    /// Names of q: "x", "y", "theta", then the arm joint names.
+    const COORDINATES: [&'static str; NQ];
+    /// Names of nu: "v", "omega", then the arm joint names.
+    const VELOCITIES: [&'static str; NV];
+    /// Names of tau: right wheel joint, left wheel joint, then the arm joint names.
+    const INPUTS: [&'static str; NU];
+
+    /// Wheel radius r, m.
+    fn wheel_radius(&self) -> T;
+    /// Half the distance between the wheel centres l, m.
+    fn axle_half_length(&self) -> T;
+    /// Axle midpoint a = (a_x, a_y) in the base frame, m (the paper's d is -a_x).
+    fn axle_offset(&self) -> [T; 2];
+    /// Wheel spin signs (s_R, s_L): +1 when the joint axis points along +y of the
+    /// base frame, -1 along -y; phidot_R = s_R (v + l omega) / r, phidot_L = s_L (v - l omega) / r.
+    fn wheel_signs(&self) -> [T; 2];
+
+    /// M(q), NQ x NQ, symmetric positive definite.
+    fn mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NQ>;
+    /// C(q, qd), NQ x NQ, with Mdot - 2C skew.
+    fn coriolis_matrix(&self, q: &SVector<T, NQ>, qd: &SVector<T, NQ>) -> SMatrix<T, NQ, NQ>;
+    /// G(q), NQ.
+    fn gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NQ>;
+    /// A(q), NC x NQ.
+    fn constraint_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NC, NQ>;
+    /// S(q), NQ x NV, with A S = 0.
+    fn null_space(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NV>;
+    /// B(q), NQ x NU.
+    fn input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NU>;
+    /// Mbar(q) = S^T M S, NV x NV.
+    fn reduced_mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NV>;
+    /// Cbar(q, nu) = S^T (M Sdot + C S), NV x NV.
+    fn reduced_coriolis_matrix(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SMatrix<T, NV, NV>;
+    /// Gbar(q) = S^T G, NV.
+    fn reduced_gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NV>;
+    /// Bbar(q) = S^T B, NV x NU.
+    fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU>;
+}

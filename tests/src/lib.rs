@@ -1,0 +1,1 @@
+//! Test support: the independent numeric rigid-body oracle used only to check generated models.
