@@ -4,8 +4,10 @@
 //! symbolic model with the expression engine ([`expr`]), verified, and emitted
 //! as fixed-size, allocation-free Rust.
 
+pub mod derive;
 pub mod description;
 mod error;
 pub mod expr;
+pub mod generate;
 
 pub use error::Error;

@@ -1,2 +1,37 @@
 //! The paper's neural-network-compensated tracking controller (no_std, no heap).
+//!
+//! [`Controller`] runs one control period per [`Controller::step`]: odometry and velocity estimates from
+//! the encoders ([`odometry`]), the kinematic tracking law of the axle midpoint ([`kinematics`]), the
+//! dynamic law taubar = K E + W^T sigma(V^T x) with random-vector functional-link networks ([`nn`]),
+//! optionally a nominal computed-torque feedforward from the generated model, the wheel torques through
+//! the model's reduced input matrix, the motor model ([`hardware::MotorModel`]), actuator limits, fault
+//! detection ([`faults`]) and the Lyapunov monitor ([`monitor`]). Generic over the robot
+//! ([`model::Dynamics`]) and the scalar (f32, f64).
 #![cfg_attr(not(feature = "std"), no_std)]
+#![cfg_attr(not(test), deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+
+pub mod config;
+mod controller;
+mod error;
+pub mod faults;
+pub mod hardware;
+pub mod kinematics;
+pub mod monitor;
+pub mod nn;
+pub mod odometry;
+pub mod reference;
+#[cfg(feature = "sim")]
+pub mod sim;
+pub mod telemetry;
+
+pub use config::{Config, Mode};
+pub use controller::Controller;
+pub use error::Error;
+pub use faults::FaultCode;
+pub use hardware::{Commands, Hardware, MotorModel, Sensors};
+pub use telemetry::{StepOutput, Telemetry};
+
+/// Converts an f64 constant into the scalar type.
+pub(crate) fn lit<T: nalgebra::RealField + Copy>(x: f64) -> T {
+    nalgebra::convert::<f64, T>(x)
+}

@@ -1,10 +1,180 @@
-//! `cargo xtask bench` (being built; see the issue that owns it).
+//! `cargo xtask bench`: generation, compile and evaluation costs per robot, against a numeric baseline.
+//!
+//! The flow: write the bench family (differential base + 2..7-DoF arm) under `target/bench/robots/`;
+//! generate every robot (the family, and every robot under `model/robots/`) in a child process
+//! that reports its own times and peak memory; write all emitted modules into one harness
+//! workspace under `target/bench/harness/`, compile each robot's crate in release (timed), run
+//! the timing loops; print one table and the power-law fits over the family, and write them to
+//! BENCHMARKS.md. `--robot <name> --json` does the same for one robot and prints one JSON object.
+
+mod child;
+mod family;
+mod fit;
+mod harness;
+mod report;
+
+use anyhow::{Context, bail};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 /// Command-line arguments of `cargo xtask bench`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Benchmark only this robot: a name under model/robots/ or a family member `family<n>`, n = 2..7.
+    #[arg(long)]
+    robot: Option<String>,
+    /// With --robot: print one JSON object (medians in ns, generation costs) instead of the table.
+    #[arg(long, requires = "robot")]
+    json: bool,
+    /// Samples per timed function (the median is reported).
+    #[arg(long, default_value_t = 51)]
+    samples: usize,
+    /// Target duration of one sample, microseconds.
+    #[arg(long, default_value_t = 1000)]
+    sample_us: u64,
+    /// Do not rewrite the "Benchmarks and scaling" section of BENCHMARKS.md.
+    #[arg(long)]
+    no_write: bool,
+    /// Internal: generate this description in this process and print its costs as JSON.
+    #[arg(long, hide = true)]
+    child_generate: Option<PathBuf>,
+    /// Internal: where the generation child writes the module source.
+    #[arg(long, hide = true)]
+    child_out: Option<PathBuf>,
+}
+
+/// The project root (the workspace holding xtask).
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+}
+
+/// The Cargo target directory this binary was built in (`<target>/<profile>/xtask`).
+fn target_dir() -> anyhow::Result<PathBuf> {
+    if let Some(dir) = std::env::var_os("CARGO_TARGET_DIR") {
+        let dir = PathBuf::from(dir);
+        return Ok(if dir.is_absolute() { dir } else { root().join(dir) });
+    }
+    let exe = std::env::current_exe().context("cannot locate the running xtask binary")?;
+    exe.parent()
+        .and_then(Path::parent)
+        .map(Path::to_path_buf)
+        .context("the xtask binary is not inside a Cargo target directory")
+}
+
+/// An unoptimised xtask would measure an unoptimised generator: rebuild in release and re-execute.
+fn reexec_in_release() -> anyhow::Result<()> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let target = target_dir()?;
+    eprintln!("bench: building xtask in release (derivation is timed optimised)");
+    let status = std::process::Command::new(cargo)
+        .args(["build", "--release", "-j2", "--quiet", "-p", "xtask", "--manifest-path"])
+        .arg(root().join("Cargo.toml"))
+        .env("CARGO_TARGET_DIR", &target)
+        .status()
+        .context("cannot run cargo to build xtask in release")?;
+    if !status.success() {
+        bail!("cargo build --release -p xtask failed");
+    }
+    let exe = target.join("release/xtask");
+    let status = std::process::Command::new(&exe)
+        .args(std::env::args_os().skip(1))
+        .env("CARGO_TARGET_DIR", &target)
+        .status()
+        .with_context(|| format!("{}: cannot run", exe.display()))?;
+    if !status.success() {
+        std::process::exit(status.code().unwrap_or(1));
+    }
+    Ok(())
+}
+
+/// Every robot to measure: (name, yaml), family first by DoF, then model/robots/* sorted.
+fn robots(root: &Path, bench_dir: &Path, only: Option<&str>) -> anyhow::Result<Vec<report::Target>> {
+    let mut list = Vec::new();
+    for n in family::DOF_RANGE {
+        if only.is_none_or(|o| o == family::name(n)) {
+            list.push((family::name(n), family::write(&bench_dir.join("robots"), n)?, Some(n)));
+        }
+    }
+    let model_robots = root.join("model/robots");
+    let mut names: Vec<String> = match std::fs::read_dir(&model_robots) {
+        Ok(rd) => rd.filter_map(Result::ok).map(|e| e.file_name().to_string_lossy().into_owned()).collect(),
+        Err(_) => Vec::new(),
+    };
+    names.sort();
+    for name in names {
+        let yaml = model_robots.join(&name).join("robot.yaml");
+        if yaml.is_file() && only.is_none_or(|o| o == name) {
+            list.push((name, yaml, None));
+        }
+    }
+    if let Some(o) = only
+        && list.is_empty()
+    {
+        bail!("{}: no robot '{o}' (expected model/robots/{o}/robot.yaml or family2..family7)", model_robots.display());
+    }
+    Ok(list)
+}
 
 /// Runs `cargo xtask bench`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("cargo xtask bench is not built yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(yaml) = &args.child_generate {
+        let out = args.child_out.as_deref().context("--child-generate needs --child-out")?;
+        return child::run_child(yaml, out);
+    }
+    if cfg!(debug_assertions) && std::env::var_os("WMM_BENCH_NO_REEXEC").is_none() {
+        return reexec_in_release();
+    }
+    let start = Instant::now();
+    let root = root();
+    let bench_dir = root.join("target/bench");
+    // Progress goes to stderr so that `--json` keeps stdout to the one object.
+    let progress = |msg: &str| eprintln!("bench [{:>6.1} s] {msg}", start.elapsed().as_secs_f64());
+    let list = robots(&root, &bench_dir, args.robot.as_deref())?;
+    let exe = std::env::current_exe().context("cannot locate the running xtask binary")?;
+    let src_dir = bench_dir.join("generated");
+    std::fs::create_dir_all(&src_dir).with_context(|| format!("{}: cannot create", src_dir.display()))?;
+    let mut entries = Vec::new();
+    let mut costs = Vec::new();
+    for (name, yaml, _) in &list {
+        progress(&format!("generating {name}"));
+        let out = src_dir.join(format!("{name}.rs"));
+        let cost = child::spawn(&exe, yaml, &out)?;
+        let source = std::fs::read_to_string(&out).with_context(|| format!("{}: cannot read", out.display()))?;
+        entries.push(harness::Entry { name: cost.name.clone(), yaml: yaml.clone(), source });
+        costs.push(cost);
+    }
+    let h = harness::Harness { dir: bench_dir.join("harness"), root: root.clone(), target_dir: target_dir()? };
+    h.write(&entries)?;
+    let build_times = h.build(&entries, &progress)?;
+    progress("timing");
+    let evals = h.run(args.samples, args.sample_us)?;
+    let rows = report::rows(&list, costs, build_times, evals)?;
+    if args.json {
+        println!("{}", report::json(&rows[0]));
+        return Ok(());
+    }
+    let text = report::render(&rows, &args_line(&args), args.samples);
+    println!("{text}");
+    if args.robot.is_none() && !args.no_write {
+        let path = root.join("BENCHMARKS.md");
+        report::write_section(&path, &text)?;
+        progress(&format!("wrote {}", path.display()));
+    }
+    progress("done");
+    Ok(())
+}
+
+/// The command line that reproduces a run, for the report.
+fn args_line(args: &Args) -> String {
+    let mut s = String::from("cargo xtask bench");
+    if let Some(r) = &args.robot {
+        s.push_str(&format!(" --robot {r}"));
+    }
+    if args.samples != 51 {
+        s.push_str(&format!(" --samples {}", args.samples));
+    }
+    if args.sample_us != 1000 {
+        s.push_str(&format!(" --sample-us {}", args.sample_us));
+    }
+    s
 }

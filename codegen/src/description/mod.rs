@@ -3,8 +3,18 @@
 //! Both input routes (YAML pointing at a URDF, and YAML alone) produce this one
 //! [`Robot`]. Fixed joints are already lumped away: every [`Joint`] here moves.
 
+mod assemble;
+mod lump;
+mod raw;
+#[cfg(test)]
+mod tests;
+mod urdf;
+mod validate;
+mod yaml;
+
+use crate::Error;
 use nalgebra::{Matrix3, Vector3};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Whether inertial parameters and the wheel radius stay named symbols.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -101,4 +111,80 @@ pub struct Robot {
     pub arm_joints: Vec<usize>,
     /// Non-fatal findings (triangle inequality, non-axisymmetric wheels), with numbers.
     pub warnings: Vec<String>,
+}
+
+/// Gravitational acceleration when the YAML gives none, m/s^2.
+pub const DEFAULT_GRAVITY: f64 = 9.81;
+
+/// Loads and validates the description at `yaml_path` (YAML pointing at a URDF, or YAML alone).
+///
+/// Fixed joints are lumped into their parents by the parallel-axis theorem
+/// (m = sum m_i, c = sum m_i c_i / m, I = sum R_i I_i R_i^T + m_i (|d_i|^2 1 - d_i d_i^T)),
+/// the tree is re-rooted at `base.link`, and the wheels, wheel radius and arm
+/// coordinates are resolved. Every problem is an [`Error`] naming the file, the
+/// element and the problem; suspicious but usable inertias become [`Robot::warnings`].
+pub fn load(yaml_path: &Path) -> Result<Robot, Error> {
+    let (common, tree) = match yaml::parse(yaml_path)? {
+        yaml::Parsed::Urdf(common, urdf_path) => {
+            if !urdf_path.is_file() {
+                return Err(Error::Io {
+                    path: urdf_path,
+                    reason: format!("urdf file named by {} does not exist", yaml_path.display()),
+                });
+            }
+            (common, urdf::read(&urdf_path)?)
+        }
+        yaml::Parsed::Inline(common, tree) => (common, tree),
+    };
+    validate::module_name(yaml_path, &common.name)?;
+    // The only drive today; the match makes a new variant a compile error here.
+    match common.base.drive {
+        yaml::Drive::Differential => {}
+    }
+    let gravity = common.gravity.unwrap_or(DEFAULT_GRAVITY);
+    if !gravity.is_finite() {
+        return Err(Error::invalid(yaml_path, "gravity", format!("must be finite, found {gravity}")));
+    }
+    let mut warnings = validate::raw(&tree)?;
+    let base = assemble::find_link(yaml_path, &tree, "base.link", &common.base.link)?;
+    let lumped = lump::lump(&tree, base)?;
+    let resolved = assemble::resolve(yaml_path, &tree, &lumped, &common)?;
+    check_moving_mass(&tree, &lumped, [resolved.right_wheel, resolved.left_wheel])?;
+    warnings.extend(resolved.warnings);
+    Ok(Robot {
+        name: common.name,
+        source: yaml_path.to_path_buf(),
+        parameters: match common.parameters {
+            yaml::ParamKey::Symbolic => ParamMode::Symbolic,
+            yaml::ParamKey::Numeric => ParamMode::Numeric,
+        },
+        gravity,
+        links: lumped.links,
+        joints: lumped.joints,
+        base_link: 0,
+        right_wheel: resolved.right_wheel,
+        left_wheel: resolved.left_wheel,
+        wheel_radius: resolved.wheel_radius,
+        arm_joints: resolved.arm_joints,
+        warnings,
+    })
+}
+
+/// An arm joint whose whole subtree has neither mass nor inertia makes M singular: reject it.
+/// Wheels are exempt: their spin is folded away, so massless wheels are a valid model.
+fn check_moving_mass(tree: &raw::RawTree, lumped: &lump::Lumped, wheels: [usize; 2]) -> Result<(), Error> {
+    // Joints are topological, so a reverse sweep accumulates each subtree onto its parent.
+    let mut carried: Vec<f64> =
+        lumped.links.iter().map(|l| l.mass + l.inertia.trace()).collect();
+    for j in lumped.joints.iter().rev() {
+        carried[j.parent] += carried[j.child];
+    }
+    for (k, j) in lumped.joints.iter().enumerate() {
+        if carried[j.child] <= 0.0 && !wheels.contains(&k) {
+            let raw = &tree.joints[lumped.raw_joint[k]];
+            let problem = "moves no mass or inertia (the mass matrix would be singular)".to_owned();
+            return Err(Error::invalid(&tree.file, &raw.element, problem));
+        }
+    }
+    Ok(())
 }

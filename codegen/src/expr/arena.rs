@@ -62,6 +62,48 @@ pub struct Arena {
     table: HashTable<Id>,
     symbols: Vec<String>,
     symbol_ids: BTreeMap<String, Id>,
+    memo: Memo,
+}
+
+/// A reusable id-indexed scratch table with generation stamps.
+///
+/// Passes (differentiation, substitution, reachability) need a table indexed by
+/// node id. Allocating and clearing an arena-sized vector per call would cost
+/// O(arena) each time; with stamps, starting a pass is O(1) and the pass costs
+/// only the nodes it touches.
+#[derive(Debug, Default, Clone)]
+pub(crate) struct Memo {
+    stamp: Vec<u32>,
+    val: Vec<u32>,
+    generation: u32,
+}
+
+impl Memo {
+    /// Starts a new pass over ids below `n`, invalidating every entry.
+    pub(crate) fn begin(&mut self, n: usize) {
+        if self.stamp.len() < n {
+            self.stamp.resize(n, 0);
+            self.val.resize(n, 0);
+        }
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.stamp.iter_mut().for_each(|s| *s = 0);
+            self.generation = 1;
+        }
+    }
+
+    /// The value stored for `id` in this pass.
+    pub(crate) fn get(&self, id: Id) -> Option<u32> {
+        let i = id.index();
+        (i < self.stamp.len() && self.stamp[i] == self.generation).then(|| self.val[i])
+    }
+
+    /// Stores a value for `id` (which must be below the `n` given to `begin`).
+    pub(crate) fn set(&mut self, id: Id, v: u32) {
+        let i = id.index();
+        self.stamp[i] = self.generation;
+        self.val[i] = v;
+    }
 }
 
 fn hash_node(node: &Node, children: &[Id]) -> u64 {
@@ -143,6 +185,38 @@ impl Arena {
             + self.table.capacity() * (std::mem::size_of::<Id>() + 1)
     }
 
+    /// Every node reachable from `roots`, in increasing id order (children first).
+    ///
+    /// Iterative depth-first marking, so arbitrarily deep DAGs cannot overflow the
+    /// stack; cost is linear in the reachable part plus a sort.
+    pub fn reachable(&mut self, roots: &[Id]) -> Vec<Id> {
+        let mut memo = std::mem::take(&mut self.memo);
+        memo.begin(self.nodes.len());
+        let mut out = Vec::new();
+        let mut stack: Vec<Id> = roots.to_vec();
+        while let Some(id) = stack.pop() {
+            if memo.get(id).is_some() {
+                continue;
+            }
+            memo.set(id, 1);
+            out.push(id);
+            stack.extend_from_slice(self.operands(id));
+        }
+        self.memo = memo;
+        out.sort_unstable();
+        out
+    }
+
+    /// Takes the scratch table out of the arena for a pass that also builds nodes.
+    pub(crate) fn take_memo(&mut self) -> Memo {
+        std::mem::take(&mut self.memo)
+    }
+
+    /// Returns the scratch table taken with [`Arena::take_memo`].
+    pub(crate) fn put_memo(&mut self, memo: Memo) {
+        self.memo = memo;
+    }
+
     /// Interns a node whose children already exist and are canonical.
     pub(crate) fn intern_node(&mut self, node: Node, kids: &[Id]) -> Id {
         let Arena { nodes, children, table, .. } = self;
@@ -175,9 +249,12 @@ impl Arena {
         id
     }
 
-    /// A constant. Non-finite values are a programming error upstream; `-0.0` becomes `0.0`.
+    /// A constant; `-0.0` becomes `0.0`.
+    ///
+    /// A non-finite value (e.g. from `1 / 0` in a description) is stored as is so
+    /// that construction never panics; evaluation propagates it and emission
+    /// reports it as an error naming the function.
     pub fn num(&mut self, v: f64) -> Id {
-        debug_assert!(v.is_finite(), "non-finite constant {v}");
         let v = if v == 0.0 { 0.0 } else { v };
         self.intern_node(Node::Num(v.to_bits()), &[])
     }

@@ -2,11 +2,25 @@
 //!
 //! - [`arena`]: nodes, ids, interning;
 //! - [`simplify`]: canonicalising constructors (`add`, `mul`, `pow`, `sin`, `cos`);
-//! - [`matrix`]: dense symbolic matrices.
+//! - [`matrix`]: dense symbolic matrices;
+//! - `diff` / `subst`: `Arena::diff`, `diff_many`, `time_derivative`, `substitute`;
+//! - [`eval`]: the f64 interpreter; [`count`]: operation counts;
+//! - [`nf`]: the trig-polynomial normal form (exact zero tests);
+//! - [`cse`] and [`emit`]: temporaries and Rust emission.
 
 pub mod arena;
+pub mod count;
+pub mod cse;
+mod diff;
+pub mod emit;
+pub mod eval;
 pub mod matrix;
+pub mod nf;
 pub mod simplify;
+mod subst;
 
 pub use arena::{Arena, Id, Node};
+pub use count::{OpCount, dag_ops, tree_ops};
+pub use emit::{EmitStats, FnSpec, Output, emit_fn, render_file};
+pub use eval::Evaluator;
 pub use matrix::Matrix;

@@ -1,13 +1,15 @@
 //! Simplification on construction: the canonicalising `add`, `mul`, `pow`, `sin`, `cos`.
 //!
 //! Rules: constants fold; 0 and 1 identities; nested sums and products flatten;
-//! operands are sorted by id; like terms (same non-constant part) collect their
-//! coefficients; like factors (same base) collect their integer exponents;
-//! a power of a product distributes over its factors. Sums are never expanded,
-//! so construction cost stays linear in the operand count.
+//! operands are sorted constant first, then by id; like terms (same non-constant
+//! part) collect their coefficients; like factors (same base) collect their integer
+//! exponents; a power of a product distributes over its factors. Sums are never
+//! expanded, so construction cost stays linear (plus a sort) in the operand count.
 
-use super::arena::{Arena, Id, Node};
-use std::collections::BTreeMap;
+use super::arena::{Arena, Id, Node, Span};
+
+/// Placeholder span: `intern_node` replaces it with the real one.
+const NO_SPAN: Span = Span { start: 0, len: 0 };
 
 impl Arena {
     /// Splits a term into (coefficient, rest) where rest carries no constant factor.
@@ -17,9 +19,14 @@ impl Arena {
             Node::Num(b) => (f64::from_bits(b), None),
             Node::Mul(s) => {
                 let kids = self.span(s);
+                // Canonical products hold their constant first, so one look suffices.
                 if let Some(c) = self.as_num(kids[0]) {
-                    let rest: Vec<Id> = kids[1..].to_vec();
-                    let r = if rest.len() == 1 { rest[0] } else { self.intern_node(Node::Mul(s), &rest) };
+                    let r = if kids.len() == 2 {
+                        kids[1]
+                    } else {
+                        let rest: Vec<Id> = kids[1..].to_vec();
+                        self.intern_node(Node::Mul(s), &rest)
+                    };
                     (c, Some(r))
                 } else {
                     (1.0, Some(t))
@@ -29,28 +36,41 @@ impl Arena {
         }
     }
 
-    /// Canonical n-ary sum.
+    /// Sorts operands into canonical order: the constant (if any) first, then by id.
+    fn canonical_sort(&self, ops: &mut [Id]) {
+        ops.sort_unstable_by_key(|&id| (!matches!(self.node(id), Node::Num(_)), id));
+    }
+
+    /// Canonical n-ary sum `t_1 + ... + t_n` (0 for no terms).
     pub fn add(&mut self, terms: &[Id]) -> Id {
         let mut constant = 0.0;
-        // BTreeMap keyed by id keeps the result independent of hash order.
-        let mut coeffs: BTreeMap<Id, f64> = BTreeMap::new();
-        let mut stack: Vec<Id> = terms.to_vec();
+        let mut parts: Vec<(Id, f64)> = Vec::with_capacity(terms.len());
+        let mut stack: Vec<Id> = terms.iter().rev().copied().collect();
         while let Some(t) = stack.pop() {
             if let Node::Add(s) = self.node(t) {
-                stack.extend_from_slice(self.span(s));
+                stack.extend(self.span(s).iter().rev());
                 continue;
             }
             match self.split_coefficient(t) {
                 (c, None) => constant += c,
-                (c, Some(r)) => *coeffs.entry(r).or_insert(0.0) += c,
+                (c, Some(r)) => parts.push((r, c)),
             }
         }
-        let mut out: Vec<Id> = Vec::with_capacity(coeffs.len() + 1);
-        for (r, c) in coeffs {
-            if c == 0.0 {
-                continue;
+        // A stable sort keeps the summation order of like terms that of the input,
+        // so the folded coefficient is a deterministic function of the call.
+        parts.sort_by_key(|p| p.0);
+        let mut out: Vec<Id> = Vec::with_capacity(parts.len() + 1);
+        let mut i = 0;
+        while i < parts.len() {
+            let (r, mut c) = parts[i];
+            i += 1;
+            while i < parts.len() && parts[i].0 == r {
+                c += parts[i].1;
+                i += 1;
             }
-            out.push(if c == 1.0 { r } else { self.scale(c, r) });
+            if c != 0.0 {
+                out.push(self.mul_coef(c, r));
+            }
         }
         if constant != 0.0 {
             out.push(self.num(constant));
@@ -59,47 +79,61 @@ impl Arena {
             0 => self.num(0.0),
             1 => out[0],
             _ => {
-                out.sort_unstable();
-                self.intern_node(Node::Add(super::arena::Span { start: 0, len: 0 }), &out)
+                self.canonical_sort(&mut out);
+                self.intern_node(Node::Add(NO_SPAN), &out)
             }
         }
     }
 
     /// `c * r` where `r` carries no constant factor.
     fn scale(&mut self, c: f64, r: Id) -> Id {
+        if c == 0.0 {
+            return self.num(0.0);
+        }
         let cn = self.num(c);
         let mut kids: Vec<Id> = match self.node(r) {
             Node::Mul(s) => self.span(s).to_vec(),
             _ => vec![r],
         };
         kids.push(cn);
-        kids.sort_unstable();
-        self.intern_node(Node::Mul(super::arena::Span { start: 0, len: 0 }), &kids)
+        self.canonical_sort(&mut kids);
+        self.intern_node(Node::Mul(NO_SPAN), &kids)
     }
 
-    /// Canonical n-ary product.
+    /// Canonical n-ary product `f_1 * ... * f_n` (1 for no factors).
     pub fn mul(&mut self, factors: &[Id]) -> Id {
         let mut coef = 1.0;
-        let mut powers: BTreeMap<Id, i64> = BTreeMap::new();
-        let mut stack: Vec<(Id, i64)> = factors.iter().map(|&f| (f, 1)).collect();
-        while let Some((f, k)) = stack.pop() {
+        let mut powers: Vec<(Id, i64)> = Vec::with_capacity(factors.len());
+        let mut stack: Vec<Id> = factors.iter().rev().copied().collect();
+        while let Some(f) = stack.pop() {
             match self.node(f) {
-                Node::Num(b) => coef *= powi_exact(f64::from_bits(b), k),
-                Node::Mul(s) => stack.extend(self.span(s).iter().map(|&g| (g, k))),
-                Node::Pow(b, e) => *powers.entry(b).or_insert(0) += k * e as i64,
-                _ => *powers.entry(f).or_insert(0) += k,
+                Node::Num(b) => coef *= f64::from_bits(b),
+                Node::Mul(s) => stack.extend(self.span(s).iter().rev()),
+                Node::Pow(b, e) => powers.push((b, i64::from(e))),
+                _ => powers.push((f, 1)),
             }
         }
         if coef == 0.0 {
             return self.num(0.0);
         }
+        powers.sort_by_key(|p| p.0);
         let mut out: Vec<Id> = Vec::with_capacity(powers.len() + 1);
-        for (b, e) in powers {
-            if e == 0 {
-                continue;
+        let mut i = 0;
+        while i < powers.len() {
+            let (b, mut e) = powers[i];
+            i += 1;
+            while i < powers.len() && powers[i].0 == b {
+                e += powers[i].1;
+                i += 1;
             }
-            let e = i32::try_from(e).expect("exponent overflow");
-            out.push(if e == 1 { b } else { self.intern_node(Node::Pow(b, e), &[]) });
+            match e {
+                0 => {}
+                1 => out.push(b),
+                _ => {
+                    let e = i32::try_from(e).expect("exponent overflow");
+                    out.push(self.intern_node(Node::Pow(b, e), &[]));
+                }
+            }
         }
         if coef != 1.0 || out.is_empty() {
             let c = self.num(coef);
@@ -108,11 +142,11 @@ impl Arena {
         if out.len() == 1 {
             return out[0];
         }
-        out.sort_unstable();
-        self.intern_node(Node::Mul(super::arena::Span { start: 0, len: 0 }), &out)
+        self.canonical_sort(&mut out);
+        self.intern_node(Node::Mul(NO_SPAN), &out)
     }
 
-    /// Integer power; distributes over products and folds constants.
+    /// Integer power `base^exp`; distributes over products and folds constants.
     pub fn pow(&mut self, base: Id, exp: i32) -> Id {
         match exp {
             0 => return self.num(1.0),
@@ -121,11 +155,11 @@ impl Arena {
         }
         match self.node(base) {
             Node::Num(b) => {
-                let v = powi_exact(f64::from_bits(b), exp as i64);
+                let v = powi_exact(f64::from_bits(b), i64::from(exp));
                 self.num(v)
             }
             Node::Pow(b, e) => {
-                let e2 = (e as i64) * (exp as i64);
+                let e2 = i64::from(e) * i64::from(exp);
                 self.pow(b, i32::try_from(e2).expect("exponent overflow"))
             }
             Node::Mul(s) => {

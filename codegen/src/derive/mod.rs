@@ -1,0 +1,148 @@
+//! Symbolic derivation of the constrained dynamics M, C, G, A, S, B and the reduced model.
+//!
+//! Pipeline (one algorithm per file): [`params`] (symbols or numbers) ->
+//! [`kinematics`] (forward kinematics and Jacobians of the full tree
+//! q_f = (x, y, theta, phi_R, phi_L, q_r)) -> [`lagrange`] (M_f, G_f) ->
+//! [`christoffel`] (C_f) -> [`constraints`] (T, A, S from the wheel geometry) ->
+//! [`fold`] (M, C, G, B) -> [`reduce`] (Mbar, Cbar, Gbar, Bbar); [`verify`] checks
+//! the structural properties before anything is emitted.
+
+pub mod christoffel;
+pub mod constraints;
+pub mod fold;
+pub mod kinematics;
+pub mod lagrange;
+pub mod params;
+pub mod reduce;
+pub mod sample;
+pub mod verify;
+
+pub use verify::{Method, PropertyCheck, VerifyOptions, VerifyReport, verify, verify_with};
+
+use crate::Error;
+use crate::description::Robot;
+use crate::expr::{Arena, Id, Matrix};
+use std::collections::BTreeMap;
+
+/// A named inertial parameter (symbolic mode only).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    /// Rust field identifier, e.g. `m_base_link` or `r`.
+    pub field: String,
+    /// The symbol `p.<field>`.
+    pub symbol: Id,
+    /// The description's value.
+    pub default: f64,
+    /// One-line documentation with the unit.
+    pub doc: String,
+}
+
+/// The axle geometry in the base frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Geometry {
+    /// The symbol `p.r`, or a constant in numeric mode.
+    pub wheel_radius: Id,
+    /// l: half the distance between the wheel centres, m (positive when the right wheel is at smaller y).
+    pub axle_half_length: f64,
+    /// a = (a_x, a_y): the axle midpoint in the base frame, m (the paper's d is -a_x).
+    pub axle_offset: [f64; 2],
+    /// s_R, s_L: +1 when the wheel's joint axis points along +y of the base frame, -1 along -y.
+    pub wheel_signs: [f64; 2],
+}
+
+/// The derived symbolic model; every matrix lives in `arena`.
+#[derive(Clone, Debug)]
+pub struct Derived {
+    /// The expression arena.
+    pub arena: Arena,
+    /// The description it came from.
+    pub robot: Robot,
+    /// Symbols `q.x`, `q.y`, `q.theta`, `q.<arm joint>` (NQ = 3 + n).
+    pub q: Vec<Id>,
+    /// Symbols `qd.<same>` (NQ).
+    pub qd: Vec<Id>,
+    /// Symbols `nu.v`, `nu.omega`, `nu.<arm joint>` (NV = 2 + n).
+    pub nu: Vec<Id>,
+    /// Symbolic mode: every inertial parameter and the wheel radius; numeric mode: empty.
+    pub params: Vec<Param>,
+    /// M (NQ x NQ).
+    pub m: Matrix,
+    /// C (NQ x NQ), a function of (q, qd).
+    pub c: Matrix,
+    /// G (NQ x 1).
+    pub g: Matrix,
+    /// A (NC x NQ).
+    pub a: Matrix,
+    /// S (NQ x NV).
+    pub s: Matrix,
+    /// B (NQ x NU), NU = 2 + n.
+    pub b: Matrix,
+    /// Mbar (NV x NV).
+    pub mbar: Matrix,
+    /// Cbar (NV x NV), a function of (q, nu).
+    pub cbar: Matrix,
+    /// Gbar (NV x 1).
+    pub gbar: Matrix,
+    /// Bbar (NV x NU).
+    pub bbar: Matrix,
+    /// Axle geometry.
+    pub geometry: Geometry,
+}
+
+/// The coordinate names of q: `x`, `y`, `theta`, then the arm joints in order.
+pub fn coordinate_names(robot: &Robot) -> Vec<String> {
+    let mut names: Vec<String> = ["x", "y", "theta"].iter().map(|s| s.to_string()).collect();
+    names.extend(robot.arm_joints.iter().map(|&j| robot.joints[j].name.clone()));
+    names
+}
+
+/// The velocity names of nu: `v`, `omega`, then the arm joints in order.
+pub fn velocity_names(robot: &Robot) -> Vec<String> {
+    let mut names: Vec<String> = ["v", "omega"].iter().map(|s| s.to_string()).collect();
+    names.extend(robot.arm_joints.iter().map(|&j| robot.joints[j].name.clone()));
+    names
+}
+
+/// Derives the constrained and reduced dynamics of `robot` (see the module documentation).
+pub fn derive(robot: &Robot) -> Result<Derived, Error> {
+    let mut a = Arena::with_capacity(1 << 16);
+    let names = coordinate_names(robot);
+    let q: Vec<Id> = names.iter().map(|n| a.sym(&format!("q.{n}"))).collect();
+    let qd: Vec<Id> = names.iter().map(|n| a.sym(&format!("qd.{n}"))).collect();
+    let nu: Vec<Id> = velocity_names(robot).iter().map(|n| a.sym(&format!("nu.{n}"))).collect();
+    let n = robot.arm_joints.len();
+    let nf = 5 + n;
+    let p = params::build(&mut a, robot);
+    let kin = kinematics::tree(&mut a, robot, &p, &q[3..])?;
+    let (mf, gf) = lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
+    let cons = constraints::derive(&mut a, robot, &kin, q[2], p.wheel_radius)?;
+    // qd_f = T qd, so C_f is evaluated on the rolling manifold.
+    let qd_f = cons.t.mul(&mut a, &Matrix::column(qd.clone())).data;
+    let dep: Vec<(usize, Id)> =
+        std::iter::once((kinematics::THETA, q[2])).chain((0..n).map(|k| (5 + k, q[3 + k]))).collect();
+    let cf = christoffel::coriolis(&mut a, &mf, &dep, &qd_f);
+    let rates: BTreeMap<Id, Id> = q.iter().copied().zip(qd.iter().copied()).collect();
+    let folded = fold::fold(&mut a, &mf, &cf, &gf, &cons.t, &rates);
+    let qd_sub = reduce::qd_of_nu(&mut a, &cons.s, &qd, &nu);
+    let q_rates: BTreeMap<Id, Id> = q.iter().map(|&x| (x, qd_sub[&rates[&x]])).collect();
+    let red = reduce::reduce(&mut a, &folded, &cons.s, &q_rates, &qd_sub);
+    Ok(Derived {
+        arena: a,
+        robot: robot.clone(),
+        q,
+        qd,
+        nu,
+        params: p.params,
+        m: folded.m,
+        c: folded.c,
+        g: folded.g,
+        a: cons.a,
+        s: cons.s,
+        b: folded.b,
+        mbar: red.mbar,
+        cbar: red.cbar,
+        gbar: red.gbar,
+        bbar: red.bbar,
+        geometry: cons.geometry,
+    })
+}

@@ -1,0 +1,241 @@
+//! Property verification of a derived model before anything is emitted.
+//!
+//! Identities (M symmetric, Mdot - 2C skew, d/dt(Mbar) - 2Cbar skew, A S = 0) are first
+//! tried exactly with the trig normal form; when that exceeds its limits (or a
+//! floating coefficient leaves a rounding residue) they are checked numerically at
+//! seeded random states to a relative tolerance. Positive definiteness of M and Mbar
+//! (Cholesky) and full column rank of B and Bbar (SVD) are checked at the same states.
+
+use super::sample::Sampler;
+use super::{Derived, coordinate_names, reduce, velocity_names};
+use crate::Error;
+use crate::expr::count::tree_ops;
+use crate::expr::eval::Evaluator;
+use crate::expr::{Arena, Id, Matrix};
+use nalgebra::DMatrix;
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// Knobs of [`verify_with`].
+#[derive(Clone, Debug)]
+pub struct VerifyOptions {
+    /// Random states for the numeric checks.
+    pub states: usize,
+    /// Seed of the state generator.
+    pub seed: u64,
+    /// Relative tolerance of the numeric identity checks.
+    pub tolerance: f64,
+    /// Term limit of the normal form in the exact checks.
+    pub nf_max_terms: usize,
+    /// Residuals whose tree has more operations than this skip the exact attempt.
+    pub exact_max_ops: u64,
+}
+
+impl Default for VerifyOptions {
+    fn default() -> Self {
+        VerifyOptions {
+            states: 1000,
+            seed: 0x5eed_2023,
+            tolerance: 1e-10,
+            nf_max_terms: 20_000,
+            exact_max_ops: 4000,
+        }
+    }
+}
+
+/// How a property was established.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Method {
+    /// Every entry proven zero in the normal form.
+    Exact,
+    /// Checked at `states` random states; the worst relative error seen.
+    Numeric {
+        /// Number of states.
+        states: usize,
+        /// Worst relative residual (0 for the definiteness and rank checks).
+        max_rel_error: f64,
+    },
+}
+
+/// One verified property.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PropertyCheck {
+    /// Property name, e.g. `Mdot - 2C skew`.
+    pub property: String,
+    /// Exact or numeric.
+    pub method: Method,
+}
+
+/// The outcome of [`verify`]: every property held.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct VerifyReport {
+    /// One entry per property, in a fixed order.
+    pub checks: Vec<PropertyCheck>,
+}
+
+impl fmt::Display for VerifyReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for c in &self.checks {
+            match c.method {
+                Method::Exact => writeln!(f, "{}: proven exactly", c.property)?,
+                Method::Numeric { states, max_rel_error } => writeln!(
+                    f,
+                    "{}: checked at {states} random states (max relative error {max_rel_error:.1e})",
+                    c.property
+                )?,
+            }
+        }
+        Ok(())
+    }
+}
+
+/// [`verify_with`] with the default options (1000 states, 1e-10 relative).
+pub fn verify(d: &mut Derived) -> Result<VerifyReport, Error> {
+    verify_with(d, &VerifyOptions::default())
+}
+
+/// An identity residual R = 0 over a matrix: entries (i, j) and their residual expressions.
+struct Identity {
+    property: &'static str,
+    residuals: Vec<((usize, usize), Id)>,
+}
+
+fn sym_residuals(a: &mut Arena, m: &Matrix) -> Vec<((usize, usize), Id)> {
+    let mut out = Vec::new();
+    for i in 0..m.rows {
+        for j in i + 1..m.cols {
+            out.push(((i, j), a.sub(m.get(i, j), m.get(j, i))));
+        }
+    }
+    out
+}
+
+/// Entries of N + N^T with N = Mdot - 2C, upper triangle with the diagonal.
+fn skew_residuals(a: &mut Arena, mdot: &Matrix, c: &Matrix) -> Vec<((usize, usize), Id)> {
+    let m2 = a.num(-2.0);
+    let mut out = Vec::new();
+    for i in 0..c.rows {
+        for j in i..c.cols {
+            let t = [mdot.get(i, j), mdot.get(j, i), a.mul(&[m2, c.get(i, j)]), a.mul(&[m2, c.get(j, i)])];
+            out.push(((i, j), a.add(&t)));
+        }
+    }
+    out
+}
+
+/// True when every residual is proven zero in the normal form within the limits.
+fn proven(a: &Arena, id: &Identity, o: &VerifyOptions) -> bool {
+    id.residuals.iter().all(|&(_, r)| {
+        a.as_num(r) == Some(0.0)
+            || (tree_ops(a, &[r]).total <= o.exact_max_ops && exact_zero(a, r, o.nf_max_terms))
+    })
+}
+
+/// The normal form's verdict; anything but a proof of zero sends the property to the numeric check.
+fn exact_zero(_a: &Arena, _r: Id, _max_terms: usize) -> bool {
+    // NF-PENDING: the engine's nf::is_zero has not landed yet.
+    false
+}
+
+fn failed(d: &Derived, property: &str, entry: String, detail: String) -> Error {
+    Error::PropertyFailed { path: d.robot.source.clone(), property: property.to_owned(), entry, detail }
+}
+
+/// Verifies every property of DESIGN.md; the error names the property and the entry.
+pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, Error> {
+    let a = &mut d.arena;
+    let rates: BTreeMap<Id, Id> = d.q.iter().copied().zip(d.qd.iter().copied()).collect();
+    let mdot = Matrix { rows: d.m.rows, cols: d.m.cols, data: a.time_derivative(&d.m.data, &rates) };
+    let qd_sub = reduce::qd_of_nu(a, &d.s, &d.qd, &d.nu);
+    let q_rates: BTreeMap<Id, Id> = d.q.iter().map(|&x| (x, qd_sub[&rates[&x]])).collect();
+    let mbar_dot =
+        Matrix { rows: d.mbar.rows, cols: d.mbar.cols, data: a.time_derivative(&d.mbar.data, &q_rates) };
+    let a_s = d.a.mul(a, &d.s);
+    let identities = [
+        Identity { property: "M symmetric", residuals: sym_residuals(a, &d.m) },
+        Identity { property: "Mdot - 2C skew", residuals: skew_residuals(a, &mdot, &d.c) },
+        Identity { property: "d/dt(Mbar) - 2Cbar skew", residuals: skew_residuals(a, &mbar_dot, &d.cbar) },
+        Identity {
+            property: "A S = 0",
+            residuals: a_s.data.iter().enumerate().map(|(k, &r)| ((k / a_s.cols, k % a_s.cols), r)).collect(),
+        },
+    ];
+    let exact: Vec<bool> = identities.iter().map(|id| proven(&d.arena, id, o)).collect();
+
+    // One tape for every matrix the numeric checks need.
+    let mats = [&d.m, &mdot, &d.c, &d.mbar, &mbar_dot, &d.cbar, &d.a, &d.s, &d.b, &d.bbar];
+    let outputs: Vec<Id> = mats.iter().flat_map(|m| m.data.iter().copied()).collect();
+    let ev = Evaluator::new(&d.arena, &outputs);
+    let mut sampler = Sampler::new(d, o.seed);
+    let mut worst = [0.0f64; 4];
+    let (qn, vn) = (coordinate_names(&d.robot), velocity_names(&d.robot));
+    for _ in 0..o.states {
+        let env = sampler.next_state();
+        let vals = ev.eval_map(&env)?;
+        let mut off = 0;
+        let v: Vec<DMatrix<f64>> = mats
+            .iter()
+            .map(|m| {
+                let x = DMatrix::from_row_slice(m.rows, m.cols, &vals[off..off + m.data.len()]);
+                off += m.data.len();
+                x
+            })
+            .collect();
+        let (m, mdot, c, mbar, mbar_dot, cbar, am, sm, b, bbar) =
+            (&v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9]);
+        let n1 = mdot - c * 2.0;
+        let n2 = mbar_dot - cbar * 2.0;
+        let checks: [(DMatrix<f64>, f64, &Vec<String>, &Vec<String>); 4] = [
+            (m - m.transpose(), m.amax(), &qn, &qn),
+            (&n1 + n1.transpose(), mdot.amax().max(2.0 * c.amax()), &qn, &qn),
+            (&n2 + n2.transpose(), mbar_dot.amax().max(2.0 * cbar.amax()), &vn, &vn),
+            (am * sm, am.amax() * sm.amax() * sm.nrows() as f64, &vn, &vn),
+        ];
+        for (k, (res, scale, rn, cn)) in checks.iter().enumerate() {
+            let scale = scale.max(f64::MIN_POSITIVE);
+            let (idx, err) = res.iter().enumerate().fold((0, 0.0), |acc, (i, &x)| {
+                if x.abs() > acc.1 { (i, x.abs()) } else { acc }
+            });
+            let rel = err / scale;
+            worst[k] = worst[k].max(rel);
+            if rel > o.tolerance {
+                let (i, j) = (idx % res.nrows(), idx / res.nrows());
+                let row = if k == 3 { format!("row {i}") } else { rn[i].clone() };
+                return Err(failed(
+                    d,
+                    identities[k].property,
+                    format!("({row}, {})", cn[j]),
+                    format!("relative residual {rel:.3e} > {:.1e} at state {env:?}", o.tolerance),
+                ));
+            }
+        }
+        for (name, mat) in [("M positive definite", m), ("Mbar positive definite", mbar)] {
+            if mat.clone().cholesky().is_none() {
+                return Err(failed(d, name, "all".to_owned(), format!("cholesky fails at {mat:.6}")));
+            }
+        }
+        for (name, mat) in [("B full column rank", b), ("Bbar full column rank", bbar)] {
+            let sv = mat.singular_values();
+            let top = sv.max();
+            if sv.iter().filter(|&&x| x > 1e-9 * top).count() < mat.ncols() {
+                return Err(failed(d, name, "all".to_owned(), format!("singular values {sv:.3e}")));
+            }
+        }
+    }
+    let mut checks: Vec<PropertyCheck> = identities
+        .iter()
+        .zip(exact)
+        .zip(worst)
+        .map(|((id, ex), w)| PropertyCheck {
+            property: id.property.to_owned(),
+            method: if ex { Method::Exact } else { Method::Numeric { states: o.states, max_rel_error: w } },
+        })
+        .collect();
+    for name in ["M positive definite", "Mbar positive definite", "B full column rank", "Bbar full column rank"] {
+        checks.push(PropertyCheck {
+            property: name.to_owned(),
+            method: Method::Numeric { states: o.states, max_rel_error: 0.0 },
+        });
+    }
+    Ok(VerifyReport { checks })
+}

@@ -1,0 +1,192 @@
+//! Resolving the YAML's names against the lumped tree: base, wheels, radius and arm coordinates.
+
+use super::lump::Lumped;
+use super::raw::{RawKind, RawTree};
+use super::validate::{GEOMETRY_TOL, axis_in_base, wheel_asymmetry};
+use super::yaml::Common;
+use crate::Error;
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// The resolved wheel and arm indices (into the lumped joints) and the wheel radius.
+#[derive(Debug)]
+pub(crate) struct Resolved {
+    pub right_wheel: usize,
+    pub left_wheel: usize,
+    pub wheel_radius: f64,
+    pub arm_joints: Vec<usize>,
+    pub warnings: Vec<String>,
+}
+
+/// The raw index of the link named by `key` in the YAML.
+pub(crate) fn find_link(yaml: &Path, tree: &RawTree, key: &str, name: &str) -> Result<usize, Error> {
+    tree.links.iter().position(|l| l.name == name).ok_or_else(|| {
+        let problem = format!("unknown link '{name}' (not in {})", tree.file.display());
+        Error::invalid(yaml, key, problem)
+    })
+}
+
+fn find_joint(yaml: &Path, tree: &RawTree, key: &str, name: &str) -> Result<usize, Error> {
+    tree.joints.iter().position(|j| j.name == name).ok_or_else(|| {
+        let problem = format!("unknown joint '{name}' (not in {})", tree.file.display());
+        Error::invalid(yaml, key, problem)
+    })
+}
+
+/// Resolves one wheel joint: revolute or continuous, a child of the base, carrying no joints.
+fn wheel(yaml: &Path, tree: &RawTree, lumped: &Lumped, key: &str, name: &str) -> Result<usize, Error> {
+    let raw = find_joint(yaml, tree, key, name)?;
+    let j = &tree.joints[raw];
+    if !matches!(j.kind, RawKind::Revolute | RawKind::Continuous) {
+        let problem = format!("wheel joint '{name}' is {}, expected revolute or continuous", j.kind.as_str());
+        return Err(Error::invalid(yaml, key, problem));
+    }
+    let idx = lumped.raw_joint.iter().position(|&r| r == raw).expect("movable joints survive lumping");
+    let joint = &lumped.joints[idx];
+    if joint.parent != 0 {
+        let problem = format!(
+            "wheel joint '{name}' is not attached to the base link '{}' (its parent is '{}')",
+            lumped.links[0].name, lumped.links[joint.parent].name
+        );
+        return Err(Error::invalid(yaml, key, problem));
+    }
+    if let Some(sub) = lumped.joints.iter().find(|s| s.parent == joint.child) {
+        let problem = format!("wheel link '{}' carries the movable joint '{}'", lumped.links[joint.child].name, sub.name);
+        return Err(Error::invalid(yaml, key, problem));
+    }
+    Ok(idx)
+}
+
+/// Checks the axle: both spin axes horizontal, parallel, along the base y axis, wheel centres on that line,
+/// the right wheel on the -y side.
+fn axle(yaml: &Path, lumped: &Lumped, right: usize, left: usize) -> Result<(), Error> {
+    let bad = |problem: String| Error::invalid(yaml, "base", problem);
+    let (jr, jl) = (&lumped.joints[right], &lumped.joints[left]);
+    let (ar, al) = (axis_in_base(jr), axis_in_base(jl));
+    for (j, a) in [(jr, ar), (jl, al)] {
+        if a.z.abs() > GEOMETRY_TOL {
+            return Err(bad(format!(
+                "wheel axis of '{}' is not horizontal in the base frame (axis {:.6} {:.6} {:.6})",
+                j.name, a.x, a.y, a.z
+            )));
+        }
+    }
+    if ar.cross(&al).norm() > GEOMETRY_TOL {
+        return Err(bad(format!(
+            "wheel axes are not parallel in the base frame ('{}': {:.6} {:.6} {:.6}, '{}': {:.6} {:.6} {:.6})",
+            jr.name, ar.x, ar.y, ar.z, jl.name, al.x, al.y, al.z
+        )));
+    }
+    if ar.x.abs() > GEOMETRY_TOL {
+        return Err(bad(format!(
+            "wheel axes are not along the base y axis (axis {:.6} {:.6} {:.6}): base x must be the driving direction",
+            ar.x, ar.y, ar.z
+        )));
+    }
+    let span = jl.origin_translation - jr.origin_translation;
+    if span.norm() <= GEOMETRY_TOL {
+        return Err(bad("both wheel joints sit at the same point".into()));
+    }
+    if span.cross(&ar).norm() > GEOMETRY_TOL * (1.0 + span.norm()) {
+        return Err(bad(format!(
+            "wheel centres are not on one axle line (left minus right: {:.6} {:.6} {:.6})",
+            span.x, span.y, span.z
+        )));
+    }
+    if span.y < 0.0 {
+        return Err(bad(format!(
+            "right wheel '{}' is on the +y (left) side of left wheel '{}'; swap right_wheel and left_wheel",
+            jr.name, jl.name
+        )));
+    }
+    Ok(())
+}
+
+/// The wheel radius: YAML, else the right (then left) wheel link's collision cylinder.
+fn radius(yaml: &Path, tree: &RawTree, lumped: &Lumped, common: &Common, wheels: [usize; 2]) -> Result<f64, Error> {
+    if let Some(r) = common.base.wheel_radius {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(Error::invalid(yaml, "base.wheel_radius", format!("must be a positive finite number, found {r}")));
+        }
+        return Ok(r);
+    }
+    let of = |w: usize| {
+        let cluster = lumped.joints[w].child;
+        (0..tree.links.len()).filter(|&i| lumped.cluster_of[i] == cluster).find_map(|i| tree.links[i].collision_radius)
+    };
+    let names = wheels.map(|w| lumped.links[lumped.joints[w].child].name.clone());
+    match (of(wheels[0]), of(wheels[1])) {
+        (Some(a), Some(b)) if (a - b).abs() > GEOMETRY_TOL => Err(Error::invalid(
+            &tree.file,
+            format!("link '{}'", names[1]),
+            format!("collision radius {b} differs from right wheel link '{}' radius {a}; set base.wheel_radius", names[0]),
+        )),
+        (Some(r), _) | (None, Some(r)) if r > 0.0 => Ok(r),
+        (Some(r), _) | (None, Some(r)) => Err(Error::invalid(&tree.file, format!("link '{}'", names[0]), format!("collision radius {r} is not positive"))),
+        (None, None) => Err(Error::invalid(
+            yaml,
+            "base.wheel_radius",
+            format!("not given, and wheel links '{}' and '{}' have no collision cylinder", names[0], names[1]),
+        )),
+    }
+}
+
+/// Arm coordinates: the YAML order if given (every movable non-wheel joint exactly once), else file order.
+fn arm(yaml: &Path, tree: &RawTree, lumped: &Lumped, common: &Common, wheels: [usize; 2]) -> Result<Vec<usize>, Error> {
+    let wheel_raw = wheels.map(|w| lumped.raw_joint[w]);
+    let lumped_of = |raw: usize| lumped.raw_joint.iter().position(|&r| r == raw);
+    let movable: Vec<usize> = (0..tree.joints.len())
+        .filter(|&r| tree.joints[r].kind != RawKind::Fixed && !wheel_raw.contains(&r))
+        .collect();
+    let Some(order) = &common.order else {
+        return Ok(movable.iter().filter_map(|&r| lumped_of(r)).collect());
+    };
+    let mut listed = BTreeSet::new();
+    let mut arm = Vec::with_capacity(order.len());
+    for (k, name) in order.iter().enumerate() {
+        let key = format!("joints[{k}]");
+        let raw = find_joint(yaml, tree, &key, name)?;
+        if wheel_raw.contains(&raw) {
+            return Err(Error::invalid(yaml, &key, format!("'{name}' is a wheel joint, not an arm coordinate")));
+        }
+        if tree.joints[raw].kind == RawKind::Fixed {
+            return Err(Error::invalid(yaml, &key, format!("'{name}' is a fixed joint, not an arm coordinate")));
+        }
+        if !listed.insert(raw) {
+            return Err(Error::invalid(yaml, &key, format!("'{name}' is listed twice")));
+        }
+        arm.extend(lumped_of(raw));
+    }
+    if let Some(&missing) = movable.iter().find(|r| !listed.contains(r)) {
+        let problem = format!("movable joint '{}' is not listed (every movable non-wheel joint must be)", tree.joints[missing].name);
+        return Err(Error::invalid(yaml, "joints", problem));
+    }
+    Ok(arm)
+}
+
+/// Resolves wheels, radius and arm coordinates and collects the wheel warnings.
+pub(crate) fn resolve(yaml: &Path, tree: &RawTree, lumped: &Lumped, common: &Common) -> Result<Resolved, Error> {
+    let right = wheel(yaml, tree, lumped, "base.right_wheel", &common.base.right_wheel)?;
+    let left = wheel(yaml, tree, lumped, "base.left_wheel", &common.base.left_wheel)?;
+    if right == left {
+        return Err(Error::invalid(yaml, "base.left_wheel", "names the same joint as base.right_wheel".to_owned()));
+    }
+    axle(yaml, lumped, right, left)?;
+    let wheel_radius = radius(yaml, tree, lumped, common, [right, left])?;
+    let arm_joints = arm(yaml, tree, lumped, common, [right, left])?;
+    let mut warnings = Vec::new();
+    for w in [right, left] {
+        let j = &lumped.joints[w];
+        let link = &lumped.links[j.child];
+        let (offset, asym) = wheel_asymmetry(link, &j.axis);
+        let scale = 1.0 + link.inertia.trace();
+        if offset > GEOMETRY_TOL || asym > GEOMETRY_TOL * scale {
+            warnings.push(format!(
+                "wheel link '{}' is not axisymmetric about its spin axis (centre of mass {offset:e} m off the axis, \
+                 inertia asymmetry {asym:e} kg m^2): M would depend on the wheel angle, which the model ignores",
+                link.name
+            ));
+        }
+    }
+    Ok(Resolved { right_wheel: right, left_wheel: left, wheel_radius, arm_joints, warnings })
+}

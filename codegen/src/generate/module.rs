@@ -1,0 +1,382 @@
+//! Emits the Rust module of one derived robot: constants, `Params`, ten functions, `Model`.
+//!
+//! Each of the ten functions is one straight-line function from the expression
+//! engine's `emit_fn`; everything around them (names, parameter struct, geometry
+//! constants, the `Dynamics` impl, the module documentation) is built here with
+//! `quote` and rendered once by `render_file`, so the bytes are deterministic.
+
+use super::{HEADER, add_counts};
+use crate::Error;
+use crate::derive::Derived;
+use crate::expr::count::OpCount;
+use crate::expr::emit::{FnSpec, Output, emit_fn, render_file};
+use crate::expr::{Arena, Id, Matrix, Node};
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::{format_ident, quote};
+use std::collections::BTreeSet;
+
+/// The emitted module and its operation counts.
+#[derive(Debug, Clone)]
+pub struct EmittedModule {
+    /// Module source (prettyplease layout).
+    pub source: String,
+    /// Sum over the ten functions of the tree operation counts (before CSE).
+    pub ops_before: OpCount,
+    /// Sum over the ten functions of the emitted operation counts (after CSE).
+    pub ops_after: OpCount,
+}
+
+/// Which velocity-like argument a function takes besides `p` and `q`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+enum Extra {
+    None,
+    Qd,
+    Nu,
+}
+
+/// One of the ten functions of the generated API.
+struct FnDef<'a> {
+    name: &'static str,
+    doc: String,
+    matrix: &'a Matrix,
+    extra: Extra,
+}
+
+/// A float literal of type f64 that round-trips exactly (negative values as unary minus).
+pub(crate) fn f64_lit(v: f64) -> TokenStream {
+    let l = Literal::f64_suffixed(v.abs());
+    if v < 0.0 { quote!(-#l) } else { quote!(#l) }
+}
+
+/// Every symbol reachable from `outputs`, found by a marking pass from the highest
+/// id downward (children have smaller ids, so one descending sweep suffices).
+pub(crate) fn used_symbols(arena: &Arena, outputs: &[Id]) -> BTreeSet<Id> {
+    let mut marked = BTreeSet::new();
+    let mut pending: BTreeSet<Id> = outputs.iter().copied().collect();
+    let mut syms = BTreeSet::new();
+    while let Some(id) = pending.pop_last() {
+        if !marked.insert(id) {
+            continue;
+        }
+        if let Node::Sym(_) = arena.node(id) {
+            syms.insert(id);
+        }
+        pending.extend(arena.operands(id).iter().copied());
+    }
+    syms
+}
+
+/// The name after the `prefix.` of a contract symbol such as `q.theta`.
+fn short_name(arena: &Arena, id: Id, prefix: &str) -> String {
+    let full = arena.symbol_name(id).unwrap_or("?");
+    full.strip_prefix(prefix).and_then(|s| s.strip_prefix('.')).unwrap_or(full).to_owned()
+}
+
+fn gen_error(d: &Derived, element: &str, problem: String) -> Error {
+    Error::Generate { path: d.robot.source.clone(), element: element.to_owned(), problem }
+}
+
+/// Names of q, nu and tau as the generated constants list them.
+pub(crate) fn names(d: &Derived) -> (Vec<String>, Vec<String>, Vec<String>) {
+    let coords = d.q.iter().map(|&id| short_name(&d.arena, id, "q")).collect();
+    let vels = d.nu.iter().map(|&id| short_name(&d.arena, id, "nu")).collect();
+    let r = &d.robot;
+    let mut inputs = vec![r.joints[r.right_wheel].name.clone(), r.joints[r.left_wheel].name.clone()];
+    inputs.extend(r.arm_joints.iter().map(|&j| r.joints[j].name.clone()));
+    (coords, vels, inputs)
+}
+
+/// Emits the whole module of `d`. See the module documentation.
+///
+/// # Errors
+/// An emission error of the engine, or a function whose entries use a symbol
+/// that is not one of its arguments (naming the function and the symbol).
+pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
+    let nq = d.q.len();
+    let nv = d.nu.len();
+    let (coords, vels, inputs) = names(d);
+    let defs = [
+        FnDef { name: "mass_matrix", doc: format!("M(q), the {nq} x {nq} mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite."), matrix: &d.m, extra: Extra::None },
+        FnDef { name: "coriolis_matrix", doc: format!("C(q, qd), {nq} x {nq}: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew."), matrix: &d.c, extra: Extra::Qd },
+        FnDef { name: "gravity_vector", doc: format!("G(q), {nq}: G = T^T G_f, the gradient of the potential energy."), matrix: &d.g, extra: Extra::None },
+        FnDef { name: "constraint_matrix", doc: format!("A(q), {} x {nq}: the lateral no-slip constraint A(q) qd = 0.", d.a.rows), matrix: &d.a, extra: Extra::None },
+        FnDef { name: "null_space", doc: format!("S(q), {nq} x {nv}: qd = S(q) nu with nu = (v, omega, qdot_r), and A S = 0."), matrix: &d.s, extra: Extra::None },
+        FnDef { name: "input_matrix", doc: format!("B(q), {nq} x {}: B = T^T E maps tau = (tau_R, tau_L, tau_r) to generalised forces.", inputs.len()), matrix: &d.b, extra: Extra::None },
+        FnDef { name: "reduced_mass_matrix", doc: format!("Mbar(q) = S^T M S, {nv} x {nv}, symmetric positive definite."), matrix: &d.mbar, extra: Extra::None },
+        FnDef { name: "reduced_coriolis_matrix", doc: format!("Cbar(q, nu) = S^T (M Sdot + C S), {nv} x {nv}, with d/dt(Mbar) - 2 Cbar skew."), matrix: &d.cbar, extra: Extra::Nu },
+        FnDef { name: "reduced_gravity_vector", doc: format!("Gbar(q) = S^T G, {nv}."), matrix: &d.gbar, extra: Extra::None },
+        FnDef { name: "reduced_input_matrix", doc: format!("Bbar(q) = S^T B, {nv} x {}; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.", inputs.len()), matrix: &d.bbar, extra: Extra::None },
+    ];
+
+    let param_syms: BTreeSet<Id> = d.params.iter().map(|p| p.symbol).collect();
+    let q_syms: BTreeSet<Id> = d.q.iter().copied().collect();
+    let mut fns = Vec::new();
+    let (mut before, mut after) = (OpCount::default(), OpCount::default());
+    for def in &defs {
+        let used = used_symbols(&d.arena, &def.matrix.data);
+        let mut bindings: Vec<(Id, TokenStream)> = Vec::new();
+        for (i, &s) in d.q.iter().enumerate() {
+            let i = Literal::usize_unsuffixed(i);
+            bindings.push((s, quote!(q[#i])));
+        }
+        match def.extra {
+            Extra::Qd => bindings.extend(d.qd.iter().enumerate().map(|(i, &s)| {
+                let i = Literal::usize_unsuffixed(i);
+                (s, quote!(qd[#i]))
+            })),
+            Extra::Nu => bindings.extend(d.nu.iter().enumerate().map(|(i, &s)| {
+                let i = Literal::usize_unsuffixed(i);
+                (s, quote!(nu[#i]))
+            })),
+            Extra::None => {}
+        }
+        for p in &d.params {
+            let f = Ident::new(&p.field, Span::call_site());
+            bindings.push((p.symbol, quote!(p.#f)));
+        }
+        let bound: BTreeSet<Id> = bindings.iter().map(|(s, _)| *s).collect();
+        if let Some(&stray) = used.difference(&bound).next() {
+            let name = d.arena.symbol_name(stray).unwrap_or("?").to_owned();
+            return Err(gen_error(d, &format!("fn {}", def.name), format!("entries use symbol '{name}', which is not an argument")));
+        }
+        bindings.retain(|(s, _)| used.contains(s));
+        // An argument no entry reads gets a leading underscore, so the generated code stays warning-free.
+        let uses = |set: &BTreeSet<Id>| used.iter().any(|s| set.contains(s));
+        let p_arg = if uses(&param_syms) { format_ident!("p") } else { format_ident!("_p") };
+        let q_arg = if uses(&q_syms) { format_ident!("q") } else { format_ident!("_q") };
+        let args = match def.extra {
+            Extra::None => quote!(#p_arg: &Params<T>, #q_arg: &nalgebra::SVector<T, NQ>),
+            Extra::Qd => {
+                let s: BTreeSet<Id> = d.qd.iter().copied().collect();
+                let a = if uses(&s) { format_ident!("qd") } else { format_ident!("_qd") };
+                quote!(#p_arg: &Params<T>, #q_arg: &nalgebra::SVector<T, NQ>, #a: &nalgebra::SVector<T, NQ>)
+            }
+            Extra::Nu => {
+                let s: BTreeSet<Id> = d.nu.iter().copied().collect();
+                let a = if uses(&s) { format_ident!("nu") } else { format_ident!("_nu") };
+                quote!(#p_arg: &Params<T>, #q_arg: &nalgebra::SVector<T, NQ>, #a: &nalgebra::SVector<T, NV>)
+            }
+        };
+        let spec = FnSpec {
+            name: def.name.to_owned(),
+            doc: def.doc.clone(),
+            args,
+            bindings,
+            outputs: vec![Output { name: def.name.to_owned(), rows: def.matrix.rows, cols: def.matrix.cols, data: def.matrix.data.clone() }],
+        };
+        let (tokens, stats) = emit_fn(&d.arena, &spec)?;
+        before = add_counts(before, stats.ops_before);
+        after = add_counts(after, stats.ops_after);
+        fns.push(tokens);
+    }
+
+    let docs = super::summary::module_doc(d, &coords, &vels, &inputs);
+    let doc_attrs = docs.iter().map(|line| {
+        let line = if line.is_empty() { String::new() } else { format!(" {line}") };
+        quote!(#![doc = #line])
+    });
+    let header = HEADER.trim_start_matches("//!").to_owned();
+    let items = items(d, &coords, &vels, &inputs)?;
+    let file = quote! {
+        #![doc = #header]
+        #![doc = ""]
+        #(#doc_attrs)*
+        // Exact f64 literals of the description can look like rounded constants to clippy.
+        #![allow(clippy::approx_constant, clippy::excessive_precision)]
+
+        use crate::Dynamics;
+        use nalgebra::{RealField, SMatrix, SVector};
+
+        #items
+
+        #(#fns)*
+    };
+    let source = render_file(file)?;
+    Ok(EmittedModule { source, ops_before: before, ops_after: after })
+}
+
+/// The constants, `Params`, and `Model` with its `Dynamics` impl.
+fn items(d: &Derived, coords: &[String], vels: &[String], inputs: &[String]) -> Result<TokenStream, Error> {
+    let (nq, nv, nu, nc) = (d.q.len(), d.nu.len(), inputs.len(), d.a.rows);
+    let name = &d.robot.name;
+    let g = &d.geometry;
+    let (l, ax, ay, sr, sl) = (f64_lit(g.axle_half_length), f64_lit(g.axle_offset[0]), f64_lit(g.axle_offset[1]), f64_lit(g.wheel_signs[0]), f64_lit(g.wheel_signs[1]));
+    let gravity = f64_lit(d.robot.gravity);
+
+    let (params_struct, params_impls) = params(d);
+    let radius = match d.arena.node(g.wheel_radius) {
+        Node::Num(bits) => {
+            let v = f64_lit(f64::from_bits(bits));
+            quote!(nalgebra::convert::<f64, T>(#v))
+        }
+        Node::Sym(_) => {
+            let field = d.params.iter().find(|p| p.symbol == g.wheel_radius).map(|p| p.field.clone());
+            let Some(field) = field else {
+                return Err(gen_error(d, "wheel radius", "the radius symbol is not a parameter".to_owned()));
+            };
+            let f = Ident::new(&field, Span::call_site());
+            quote!(self.params.#f)
+        }
+        _ => return Err(gen_error(d, "wheel radius", "the radius is neither a parameter nor a constant".to_owned())),
+    };
+    let radius_doc = match d.arena.node(g.wheel_radius) {
+        Node::Num(_) => "Wheel radius r, m (a constant of this numeric model).".to_owned(),
+        _ => "Wheel radius r, m (the parameter of the same name).".to_owned(),
+    };
+    Ok(quote! {
+        /// Module name of the robot.
+        pub const NAME: &str = #name;
+        /// Number of coordinates q = (x, y, theta, q_r).
+        pub const NQ: usize = #nq;
+        /// Number of independent velocities nu = (v, omega, qdot_r).
+        pub const NV: usize = #nv;
+        /// Number of inputs tau = (tau_R, tau_L, tau_r).
+        pub const NU: usize = #nu;
+        /// Number of nonholonomic constraints (rows of A).
+        pub const NC: usize = #nc;
+        /// Names of q: "x", "y", "theta", then the arm joint names.
+        pub const COORDINATES: [&str; NQ] = [#(#coords),*];
+        /// Names of nu: "v", "omega", then the arm joint names.
+        pub const VELOCITIES: [&str; NV] = [#(#vels),*];
+        /// Names of tau: right wheel joint, left wheel joint, then the arm joint names.
+        pub const INPUTS: [&str; NU] = [#(#inputs),*];
+        /// Wheel spin signs (s_R, s_L): phidot_R = s_R (v + l omega) / r, phidot_L = s_L (v - l omega) / r.
+        pub const WHEEL_SIGNS: [f64; 2] = [#sr, #sl];
+        /// Half the distance between the wheel centres l, m.
+        pub const AXLE_HALF_LENGTH: f64 = #l;
+        /// Axle midpoint a = (a_x, a_y) in the base frame, m (the paper's d is -a_x).
+        pub const AXLE_OFFSET: [f64; 2] = [#ax, #ay];
+        /// Gravitational acceleration along -z, m/s^2.
+        pub const GRAVITY: f64 = #gravity;
+
+        #params_struct
+        #params_impls
+
+        /// The robot's model with its parameters; implements [`Dynamics`].
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Model<T> {
+            /// The parameters every function of the model reads.
+            pub params: Params<T>,
+        }
+
+        impl<T> Model<T> {
+            /// A model with the given parameters.
+            pub const fn new(params: Params<T>) -> Self {
+                Model { params }
+            }
+        }
+
+        impl Default for Model<f64> {
+            /// The model with the description's parameter values.
+            fn default() -> Self {
+                Model { params: Params::default() }
+            }
+        }
+
+        impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
+            const NAME: &'static str = NAME;
+            const COORDINATES: [&'static str; NQ] = COORDINATES;
+            const VELOCITIES: [&'static str; NV] = VELOCITIES;
+            const INPUTS: [&'static str; NU] = INPUTS;
+            #[doc = #radius_doc]
+            fn wheel_radius(&self) -> T {
+                #radius
+            }
+            fn axle_half_length(&self) -> T {
+                nalgebra::convert(AXLE_HALF_LENGTH)
+            }
+            fn axle_offset(&self) -> [T; 2] {
+                [nalgebra::convert(AXLE_OFFSET[0]), nalgebra::convert(AXLE_OFFSET[1])]
+            }
+            fn wheel_signs(&self) -> [T; 2] {
+                [nalgebra::convert(WHEEL_SIGNS[0]), nalgebra::convert(WHEEL_SIGNS[1])]
+            }
+            fn mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NQ> {
+                mass_matrix(&self.params, q)
+            }
+            fn coriolis_matrix(&self, q: &SVector<T, NQ>, qd: &SVector<T, NQ>) -> SMatrix<T, NQ, NQ> {
+                coriolis_matrix(&self.params, q, qd)
+            }
+            fn gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NQ> {
+                gravity_vector(&self.params, q)
+            }
+            fn constraint_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NC, NQ> {
+                constraint_matrix(&self.params, q)
+            }
+            fn null_space(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NV> {
+                null_space(&self.params, q)
+            }
+            fn input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NU> {
+                input_matrix(&self.params, q)
+            }
+            fn reduced_mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NV> {
+                reduced_mass_matrix(&self.params, q)
+            }
+            fn reduced_coriolis_matrix(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SMatrix<T, NV, NV> {
+                reduced_coriolis_matrix(&self.params, q, nu)
+            }
+            fn reduced_gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NV> {
+                reduced_gravity_vector(&self.params, q)
+            }
+            fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU> {
+                reduced_input_matrix(&self.params, q)
+            }
+        }
+    })
+}
+
+/// `Params<T>` with one documented field per parameter, `Default` and `cast`.
+/// A numeric model has no parameters; its `Params` then only carries the scalar type.
+fn params(d: &Derived) -> (TokenStream, TokenStream) {
+    if d.params.is_empty() {
+        let s = quote! {
+            /// Parameters of the model: none, every number is baked into this numeric model.
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub struct Params<T> {
+                _scalar: core::marker::PhantomData<T>,
+            }
+        };
+        let i = quote! {
+            impl Default for Params<f64> {
+                fn default() -> Self {
+                    Params { _scalar: core::marker::PhantomData }
+                }
+            }
+            impl Params<f64> {
+                /// The same parameters in another scalar type.
+                pub fn cast<U: RealField + Copy>(&self) -> Params<U> {
+                    Params { _scalar: core::marker::PhantomData }
+                }
+            }
+        };
+        return (s, i);
+    }
+    let fields: Vec<Ident> = d.params.iter().map(|p| Ident::new(&p.field, Span::call_site())).collect();
+    let docs: Vec<String> = d.params.iter().map(|p| format!("{} (default {}).", p.doc.trim_end_matches('.'), super::print::format_number(p.default))).collect();
+    let defaults: Vec<TokenStream> = d.params.iter().map(|p| f64_lit(p.default)).collect();
+    let s = quote! {
+        /// Physical parameters of the model; `Params::default()` holds the description's values.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Params<T> {
+            #(
+                #[doc = #docs]
+                pub #fields: T,
+            )*
+        }
+    };
+    let i = quote! {
+        impl Default for Params<f64> {
+            /// The description's values.
+            fn default() -> Self {
+                Params { #(#fields: #defaults),* }
+            }
+        }
+        impl Params<f64> {
+            /// The same parameters in another scalar type (e.g. f32 for a microcontroller).
+            pub fn cast<U: RealField + Copy>(&self) -> Params<U> {
+                Params { #(#fields: nalgebra::convert(self.#fields)),* }
+            }
+        }
+    };
+    (s, i)
+}

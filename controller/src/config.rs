@@ -1,0 +1,336 @@
+//! Controller configuration: gains, reference trajectory, networks, limits, fault thresholds, monitor bounds.
+//!
+//! [`Config::paper`] reproduces the paper's section 5 (gains, references, 18-18-2 networks); every field is
+//! public so a user can start from it and change what they need. [`Config::validate`] checks it.
+
+use crate::hardware::MotorModel;
+use crate::nn::NnConfig;
+use crate::{Error, lit};
+use nalgebra::RealField;
+
+/// Which control law runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// The paper's "feedback controller": taubar = K E, no network, no model.
+    Feedback,
+    /// The paper's law (62): taubar = K E + W^T sigma(V^T x).
+    Neural,
+    /// Computed torque: taubar = K E + Mbar nudot_d + Cbar nu_d + Gbar (nominal model), no network.
+    ComputedTorque,
+    /// Computed torque with the networks learning the residual of the nominal model.
+    ComputedTorqueNeural,
+}
+
+impl Mode {
+    /// Whether the networks contribute (and learn).
+    pub fn uses_nn(self) -> bool {
+        matches!(self, Mode::Neural | Mode::ComputedTorqueNeural)
+    }
+    /// Whether the nominal model is fed forward.
+    pub fn uses_model(self) -> bool {
+        matches!(self, Mode::ComputedTorque | Mode::ComputedTorqueNeural)
+    }
+}
+
+/// Control gains of the paper: kinematic k1..k3, dynamic k4 (vehicle), k5 (arm), e-modification k6, Lambda.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gains<T, const NA: usize> {
+    /// k1 > 0, 1/s: forward error gain in v_c.
+    pub k1: T,
+    /// k2 > 0, 1/m^2: lateral error gain in omega_c.
+    pub k2: T,
+    /// k3 > 0, 1/m: heading error gain in omega_c.
+    pub k3: T,
+    /// k4 = diag(k4), vehicle velocity-error gain (N s, N m s).
+    pub k4: [T; 2],
+    /// k5 = diag(k5), arm filtered-error gain.
+    pub k5: [T; NA],
+    /// k6 >= 0, e-modification gain of the tuning law.
+    pub k6: T,
+    /// Lambda = diag(lambda), arm error filter, 1/s.
+    pub lambda: [T; NA],
+}
+
+/// A sinusoid bias + amp sin(freq t + phase).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sinusoid<T> {
+    /// Constant part.
+    pub bias: T,
+    /// Amplitude.
+    pub amp: T,
+    /// Angular frequency, rad/s.
+    pub freq: T,
+    /// Phase, rad.
+    pub phase: T,
+}
+
+impl<T: RealField + Copy> Sinusoid<T> {
+    /// Value bias + amp sin(freq t + phase).
+    pub fn value(&self, t: T) -> T {
+        self.bias + self.amp * (self.freq * t + self.phase).sin()
+    }
+    /// First derivative amp freq cos(freq t + phase).
+    pub fn rate(&self, t: T) -> T {
+        self.amp * self.freq * (self.freq * t + self.phase).cos()
+    }
+    /// Second derivative -amp freq^2 sin(freq t + phase).
+    pub fn accel(&self, t: T) -> T {
+        -self.amp * self.freq * self.freq * (self.freq * t + self.phase).sin()
+    }
+}
+
+/// Reference trajectory: unicycle (24) driven by v_r(t), omega_r(t) from `start`, arm q_d(t) sinusoids.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReferenceConfig<T, const NA: usize> {
+    /// Start pose (x, y, theta) of the reference axle midpoint, m, m, rad.
+    pub start: [T; 3],
+    /// v_r(t), m/s (must stay > 0 for the kinematic law's guarantee).
+    pub v: Sinusoid<T>,
+    /// omega_r(t), rad/s.
+    pub omega: Sinusoid<T>,
+    /// q_rd(t) per arm joint.
+    pub arm: [Sinusoid<T>; NA],
+}
+
+/// Actuator and command limits; the final clamp of every output uses these.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits<T, const NA: usize> {
+    /// |wheel torque| limit, N m (defaults to the motor's stall torque at the wheel).
+    pub wheel_torque: T,
+    /// |arm effort| limit per joint, N m or N.
+    pub arm_effort: [T; NA],
+    /// |duty| limit in (0, 1].
+    pub duty: T,
+    /// |v_c| limit, m/s.
+    pub v_command: T,
+    /// |omega_c| limit, rad/s.
+    pub omega_command: T,
+    /// Arm joint position limits (min, max) per joint; outside them (plus `FaultConfig::arm_margin`) is a fault.
+    pub arm_position: [(T, T); NA],
+    /// Largest plausible arm joint speed, rad/s or m/s (larger jumps between samples are faults).
+    pub arm_speed: T,
+}
+
+/// What learning does while an actuator saturates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SaturationPolicy {
+    /// Freeze both networks' weights for the step (default).
+    Freeze,
+    /// Keep learning (the projection still bounds the weights).
+    Learn,
+}
+
+/// What the arm receives while a fault is active.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SafeArm {
+    /// Zero effort.
+    Zero,
+    /// Gravity holding effort Gbar_r(q) at the last sane configuration (zero if not finite), clamped.
+    Hold,
+}
+
+/// Fault detection thresholds and the recovery rule.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaultConfig<T> {
+    /// A period longer than `overrun * period` is an overrun.
+    pub overrun: T,
+    /// A period longer than `jump * period` is a clock jump.
+    pub jump: T,
+    /// A period shorter than `early * period` (but > 0) is treated as a stalled clock.
+    pub early: T,
+    /// Safety factor on the largest encoder increment the motors can produce in one period.
+    pub encoder_margin: T,
+    /// Allowed excursion beyond the arm position limits, rad or m.
+    pub arm_margin: T,
+    /// Consecutive sane samples needed after a fault before control resumes.
+    pub recovery_samples: u32,
+    /// Arm command during a fault.
+    pub safe_arm: SafeArm,
+}
+
+/// Bounds of the paper's stability proof, for the runtime ultimate bound (73).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MonitorBounds<T> {
+    /// W_M >= ||W||_F of the ideal weights.
+    pub w_ideal: T,
+    /// eps_N, bound of the NN approximation error.
+    pub eps: T,
+    /// tau_N, bound of the disturbance.
+    pub tau_d: T,
+    /// Evaluate V4 (one mass-matrix evaluation per step).
+    pub enabled: bool,
+}
+
+/// Encoder and state-estimation settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EstimatorConfig<T> {
+    /// Encoder counts per wheel turn (ppr * quadrature * gear), counting the wheel joint angle phi.
+    pub counts_per_turn: T,
+    /// Time constant of the first-order velocity filters (wheels and arm), s; 0 disables filtering.
+    pub velocity_filter: T,
+    /// Time constant of the filtered derivative of e_c, s.
+    pub derivative_filter: T,
+    /// Initial estimated pose (x, y, theta) of the axle midpoint.
+    pub initial_pose: [T; 3],
+}
+
+/// The whole configuration of a controller with NA arm joints.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config<T, const NA: usize> {
+    /// Nominal control period, s (100 Hz: 0.01).
+    pub period: T,
+    /// Control law.
+    pub mode: Mode,
+    /// Gains.
+    pub gains: Gains<T, NA>,
+    /// Reference trajectory.
+    pub reference: ReferenceConfig<T, NA>,
+    /// Vehicle network (outputs 2).
+    pub nn_vehicle: NnConfig<T>,
+    /// Arm network (outputs NA).
+    pub nn_arm: NnConfig<T>,
+    /// Learning while saturated.
+    pub saturation: SaturationPolicy,
+    /// Wheel motor.
+    pub motor: MotorModel<T>,
+    /// Limits.
+    pub limits: Limits<T, NA>,
+    /// Encoder and filters.
+    pub estimator: EstimatorConfig<T>,
+    /// Fault thresholds.
+    pub faults: FaultConfig<T>,
+    /// Monitor bounds.
+    pub monitor: MonitorBounds<T>,
+}
+
+impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
+    /// The paper's section 5: k1 = 10, k2 = 5, k3 = 5, k4 = diag(40, 40), k5 = diag(10, ..), k6 = 1,
+    /// Lambda = diag(5, ..), 100 Hz, v_r = 1 m/s, omega_r = (-1 + 6 sin(0.0139 t)) deg/s, arm joint j
+    /// q_d = sin(0.698 t + j pi/2) (sin, cos, ...), 18-18-2 networks, motor as [`MotorModel::paper`],
+    /// 600 ppr x 4 (quadrature) x gear encoders. The robot starts at the reference start (the origin).
+    pub fn paper() -> Self {
+        let deg = core::f64::consts::PI / 180.0;
+        let motor = MotorModel::<T>::paper();
+        let zero = T::zero();
+        let arm = core::array::from_fn(|j| Sinusoid {
+            bias: zero,
+            amp: T::one(),
+            freq: lit(0.698),
+            phase: lit(core::f64::consts::FRAC_PI_2 * j as f64),
+        });
+        Self {
+            period: lit(0.01),
+            mode: Mode::Neural,
+            gains: Gains {
+                k1: lit(10.0),
+                k2: lit(5.0),
+                k3: lit(5.0),
+                k4: [lit(40.0); 2],
+                k5: [lit(10.0); NA],
+                k6: T::one(),
+                lambda: [lit(5.0); NA],
+            },
+            reference: ReferenceConfig {
+                start: [zero; 3],
+                v: Sinusoid { bias: T::one(), amp: zero, freq: zero, phase: zero },
+                omega: Sinusoid { bias: lit(-deg), amp: lit(6.0 * deg), freq: lit(0.0139), phase: zero },
+                arm,
+            },
+            nn_vehicle: NnConfig::paper_vehicle(),
+            nn_arm: NnConfig::paper_arm(),
+            saturation: SaturationPolicy::Freeze,
+            motor,
+            limits: Limits {
+                wheel_torque: motor.gear_ratio * motor.stall_torque(),
+                arm_effort: [lit(20.0); NA],
+                duty: T::one(),
+                v_command: lit(2.0),
+                omega_command: lit(4.0),
+                arm_position: [(lit(-core::f64::consts::PI), lit(core::f64::consts::PI)); NA],
+                arm_speed: lit(20.0),
+            },
+            estimator: EstimatorConfig {
+                counts_per_turn: lit::<T>(600.0 * 4.0) * motor.gear_ratio,
+                velocity_filter: lit(0.02),
+                derivative_filter: lit(0.05),
+                initial_pose: [zero; 3],
+            },
+            faults: FaultConfig {
+                overrun: lit(1.5),
+                jump: lit(10.0),
+                early: lit(0.5),
+                encoder_margin: lit(1.5),
+                arm_margin: lit(0.1),
+                recovery_samples: 3,
+                safe_arm: SafeArm::Hold,
+            },
+            monitor: MonitorBounds { w_ideal: lit(10.0), eps: lit(0.5), tau_d: lit(0.5), enabled: true },
+        }
+    }
+
+    /// Checks every field: finite, positive where a gain or limit, ordered limits, valid network sizes.
+    pub fn validate(&self) -> Result<(), Error> {
+        let pos = |field: &'static str, x: T| {
+            if x.is_finite() && x > T::zero() { Ok(()) } else { Err(Error::Config { field, problem: "must be finite and positive" }) }
+        };
+        let nonneg = |field: &'static str, x: T| {
+            if x.is_finite() && x >= T::zero() { Ok(()) } else { Err(Error::Config { field, problem: "must be finite and non-negative" }) }
+        };
+        let finite = |field: &'static str, x: T| {
+            if x.is_finite() { Ok(()) } else { Err(Error::Config { field, problem: "must be finite" }) }
+        };
+        let g = &self.gains;
+        pos("period", self.period)?;
+        pos("gains.k1", g.k1)?;
+        pos("gains.k2", g.k2)?;
+        pos("gains.k3", g.k3)?;
+        g.k4.iter().try_for_each(|k| pos("gains.k4", *k))?;
+        g.k5.iter().try_for_each(|k| pos("gains.k5", *k))?;
+        nonneg("gains.k6", g.k6)?;
+        g.lambda.iter().try_for_each(|k| pos("gains.lambda", *k))?;
+        let r = &self.reference;
+        r.start.iter().try_for_each(|x| finite("reference.start", *x))?;
+        for s in core::iter::once(&r.v).chain(core::iter::once(&r.omega)).chain(r.arm.iter()) {
+            [s.bias, s.amp, s.freq, s.phase].iter().try_for_each(|x| finite("reference sinusoid", *x))?;
+        }
+        if !self.motor.is_valid() {
+            return Err(Error::Config { field: "motor", problem: "parameters must be finite, positive, no-load speed above rated speed" });
+        }
+        let l = &self.limits;
+        pos("limits.wheel_torque", l.wheel_torque)?;
+        l.arm_effort.iter().try_for_each(|x| pos("limits.arm_effort", *x))?;
+        pos("limits.duty", l.duty)?;
+        if l.duty > T::one() {
+            return Err(Error::Config { field: "limits.duty", problem: "must not exceed 1" });
+        }
+        pos("limits.v_command", l.v_command)?;
+        pos("limits.omega_command", l.omega_command)?;
+        pos("limits.arm_speed", l.arm_speed)?;
+        for (lo, hi) in &l.arm_position {
+            finite("limits.arm_position", *lo)?;
+            finite("limits.arm_position", *hi)?;
+            if lo >= hi {
+                return Err(Error::Config { field: "limits.arm_position", problem: "min must be below max" });
+            }
+        }
+        let e = &self.estimator;
+        pos("estimator.counts_per_turn", e.counts_per_turn)?;
+        nonneg("estimator.velocity_filter", e.velocity_filter)?;
+        nonneg("estimator.derivative_filter", e.derivative_filter)?;
+        e.initial_pose.iter().try_for_each(|x| finite("estimator.initial_pose", *x))?;
+        let f = &self.faults;
+        pos("faults.early", f.early)?;
+        if !(f.early < T::one() && f.overrun > T::one() && f.jump >= f.overrun && f.jump.is_finite()) {
+            return Err(Error::Config { field: "faults", problem: "need early < 1 < overrun <= jump" });
+        }
+        pos("faults.encoder_margin", f.encoder_margin)?;
+        nonneg("faults.arm_margin", f.arm_margin)?;
+        let m = &self.monitor;
+        nonneg("monitor.w_ideal", m.w_ideal)?;
+        nonneg("monitor.eps", m.eps)?;
+        nonneg("monitor.tau_d", m.tau_d)?;
+        self.nn_vehicle.validate("nn_vehicle", NA)?;
+        self.nn_arm.validate("nn_arm", NA)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,112 @@
+//! Fault codes and the per-sample plausibility checks.
+//!
+//! Each sample is checked in this order, the first failure wins: non-finite time, non-finite arm
+//! position, arm position outside its limits (plus margin), clock stalled (dt = 0), clock backwards
+//! (dt < 0), too early (dt < early * period), clock jump (dt > jump * period), overrun
+//! (dt > overrun * period), encoder increment beyond what the motors can turn in dt, arm position jump
+//! beyond `arm_speed * dt`. While any fault is active the controller writes the safe command: zero wheel
+//! duty and zero or gravity-holding arm effort ([`crate::config::SafeArm`]).
+
+use crate::config::{FaultConfig, Limits};
+use nalgebra::RealField;
+
+/// Status of a step; `None` means the control law ran.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[repr(u8)]
+pub enum FaultCode {
+    /// Normal operation.
+    None = 0,
+    /// First sample: it only seeds the estimator.
+    Starting = 1,
+    /// Inputs are sane again; waiting for `recovery_samples` consecutive sane samples.
+    Recovering = 2,
+    /// The time stamp is NaN or infinite.
+    NonFiniteTime = 3,
+    /// An arm position is NaN or infinite.
+    NonFiniteArm = 4,
+    /// An arm position is outside its limits.
+    ArmOutOfLimits = 5,
+    /// An arm position moved faster than `limits.arm_speed` allows.
+    ArmJump = 6,
+    /// An encoder moved more counts than the motor can at its no-load speed.
+    EncoderJump = 7,
+    /// The clock did not advance.
+    ClockStalled = 8,
+    /// The clock went backwards.
+    ClockBackwards = 9,
+    /// The period is much shorter than configured (the step was called too early).
+    ClockEarly = 10,
+    /// The clock jumped forward by more than `faults.jump` periods.
+    ClockJump = 11,
+    /// The period exceeded `faults.overrun` periods.
+    Overrun = 12,
+    /// The model's wheel input block Bbar_v is singular at the estimated configuration.
+    SingularInput = 13,
+    /// An internal value became non-finite (the networks are reset).
+    NonFiniteState = 14,
+}
+
+impl FaultCode {
+    /// True for the codes on which the safe command is written (all but `None`).
+    pub fn is_fault(self) -> bool {
+        self != FaultCode::None
+    }
+}
+
+/// What the checker remembers of the last accepted sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LastSample<T, const NA: usize> {
+    /// Time stamp, s.
+    pub time: T,
+    /// Encoder counters.
+    pub counts: [i32; 2],
+    /// Arm positions.
+    pub arm: [T; NA],
+}
+
+/// Checks the arm positions of one sample on their own (finite, within limits plus margin).
+pub fn check_arm<T: RealField + Copy, const NA: usize>(arm: &[T; NA], limits: &Limits<T, NA>, f: &FaultConfig<T>) -> FaultCode {
+    if !arm.iter().all(|q| q.is_finite()) {
+        return FaultCode::NonFiniteArm;
+    }
+    let inside = arm.iter().zip(limits.arm_position.iter()).all(|(q, (lo, hi))| *q >= *lo - f.arm_margin && *q <= *hi + f.arm_margin);
+    if inside { FaultCode::None } else { FaultCode::ArmOutOfLimits }
+}
+
+/// Checks the clock: dt = now - before against the configured period.
+pub fn check_clock<T: RealField + Copy>(dt: T, period: T, f: &FaultConfig<T>) -> FaultCode {
+    if !dt.is_finite() {
+        FaultCode::NonFiniteTime
+    } else if dt == T::zero() {
+        FaultCode::ClockStalled
+    } else if dt < T::zero() {
+        FaultCode::ClockBackwards
+    } else if dt < f.early * period {
+        FaultCode::ClockEarly
+    } else if dt > f.jump * period {
+        FaultCode::ClockJump
+    } else if dt > f.overrun * period {
+        FaultCode::Overrun
+    } else {
+        FaultCode::None
+    }
+}
+
+/// Largest plausible count increment over dt: margin * max_wheel_speed * dt * counts_per_turn / (2 pi) + 2
+/// (two counts of quantisation slack).
+pub fn max_count_increment<T: RealField + Copy>(max_wheel_speed: T, dt: T, counts_per_turn: T, margin: T) -> T {
+    margin * max_wheel_speed * dt * counts_per_turn / T::two_pi() + nalgebra::convert(2.0)
+}
+
+/// Checks the encoder increments dn against [`max_count_increment`].
+pub fn check_encoders<T: RealField + Copy>(dn: [i32; 2], max_increment: T) -> FaultCode {
+    let ok = dn.iter().all(|d| nalgebra::convert::<f64, T>(f64::from(*d).abs()) <= max_increment);
+    if ok { FaultCode::None } else { FaultCode::EncoderJump }
+}
+
+/// Checks that no arm joint moved more than `arm_speed * dt * margin` plus 1e-3 (rad or m) of slack.
+pub fn check_arm_rate<T: RealField + Copy, const NA: usize>(before: &[T; NA], now: &[T; NA], dt: T, speed: T, margin: T) -> FaultCode {
+    let max = speed * dt * margin + nalgebra::convert(1e-3);
+    let ok = before.iter().zip(now.iter()).all(|(a, b)| (*b - *a).abs() <= max);
+    if ok { FaultCode::None } else { FaultCode::ArmJump }
+}

@@ -1,0 +1,59 @@
+//! Kinematic tracking law of the axle midpoint (paper eq. (24)-(26), corrected as in DESIGN.md).
+//!
+//! Poses are (x, y, theta) of the axle midpoint in the world frame. The body-frame error is
+//! e = Gamma(theta) (p_ref - p); the velocity command v_c = v_r cos e3 + k1 e1,
+//! omega_c = omega_r + k2 v_r e2 + k3 v_r sin e3 makes V1 = (e1^2 + e2^2)/2 + (1 - cos e3)/k2 decrease as
+//! V1dot = -k1 e1^2 - (k3/k2) v_r sin^2 e3 when the robot moves at v_c.
+
+use nalgebra::RealField;
+
+/// Wraps an angle to (-pi, pi] through atan2, so that heading errors never grow with turns.
+pub fn wrap_angle<T: RealField + Copy>(a: T) -> T {
+    a.sin().atan2(a.cos())
+}
+
+/// Body-frame tracking error e = Gamma(theta) (p_ref - p), eq. (26): e1 = c dx + s dy, e2 = -s dx + c dy,
+/// e3 = wrap(theta_ref - theta). Inputs and output are 3-vectors (m, m, rad).
+pub fn tracking_error<T: RealField + Copy>(pose: &[T; 3], reference: &[T; 3]) -> [T; 3] {
+    let [x, y, th] = *pose;
+    let [xr, yr, thr] = *reference;
+    let (s, c) = th.sin_cos();
+    let (dx, dy) = (xr - x, yr - y);
+    [c * dx + s * dy, -s * dx + c * dy, wrap_angle(thr - th)]
+}
+
+/// Velocity command (25): v_c = v_r cos e3 + k1 e1, omega_c = omega_r + k2 v_r e2 + k3 v_r sin e3.
+pub fn velocity_command<T: RealField + Copy>(e: &[T; 3], v_r: T, omega_r: T, k: [T; 3]) -> [T; 2] {
+    let [k1, k2, k3] = k;
+    [v_r * e[2].cos() + k1 * e[0], omega_r + k2 * v_r * e[1] + k3 * v_r * e[2].sin()]
+}
+
+/// Error kinematics edot for a robot moving at (v, omega) and a reference at (v_r, omega_r):
+/// e1dot = omega e2 - v + v_r cos e3, e2dot = -omega e1 + v_r sin e3, e3dot = omega_r - omega.
+pub fn error_rate<T: RealField + Copy>(e: &[T; 3], v: T, omega: T, v_r: T, omega_r: T) -> [T; 3] {
+    [omega * e[1] - v + v_r * e[2].cos(), -omega * e[0] + v_r * e[2].sin(), omega_r - omega]
+}
+
+/// Analytic derivative of the velocity command along the error kinematics:
+/// vdot_c = vdot_r cos e3 - v_r sin e3 e3dot + k1 e1dot,
+/// omegadot_c = omegadot_r + k2 (vdot_r e2 + v_r e2dot) + k3 (vdot_r sin e3 + v_r cos e3 e3dot).
+pub fn velocity_command_rate<T: RealField + Copy>(
+    e: &[T; 3],
+    edot: &[T; 3],
+    v_r: T,
+    vdot_r: T,
+    omegadot_r: T,
+    k: [T; 3],
+) -> [T; 2] {
+    let [k1, k2, k3] = k;
+    let (s3, c3) = e[2].sin_cos();
+    [
+        vdot_r * c3 - v_r * s3 * edot[2] + k1 * edot[0],
+        omegadot_r + k2 * (vdot_r * e[1] + v_r * edot[1]) + k3 * (vdot_r * s3 + v_r * c3 * edot[2]),
+    ]
+}
+
+/// V1 = (e1^2 + e2^2)/2 + (1 - cos e3)/k2.
+pub fn lyapunov_v1<T: RealField + Copy>(e: &[T; 3], k2: T) -> T {
+    (e[0] * e[0] + e[1] * e[1]) / (T::one() + T::one()) + (T::one() - e[2].cos()) / k2
+}

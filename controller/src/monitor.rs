@@ -1,0 +1,31 @@
+//! Runtime stability monitor: the paper's Lyapunov function V4 (46) and the ultimate bound (73).
+
+use crate::config::{Gains, MonitorBounds};
+use crate::kinematics::lyapunov_v1;
+use model::Dynamics;
+use nalgebra::{RealField, SVector};
+
+/// V4 = V1 + 1/2 (S E)^T M (S E), eq. (46), with E = (e_c, r) in R^NV, S = S(q) (NQ x NV) and M = M(q)
+/// (NQ x NQ) from the model; S E is the paper's [S_v e_c; r] because S = blockdiag(S_v, I).
+pub fn v4<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
+    model: &D,
+    q: &SVector<T, NQ>,
+    e: &[T; 3],
+    big_e: &SVector<T, NV>,
+    k2: T,
+) -> T
+where
+    T: RealField + Copy,
+    D: Dynamics<T, NQ, NV, NU, NC>,
+{
+    let z = model.null_space(q) * big_e;
+    let m = model.mass_matrix(q);
+    lyapunov_v1(e, k2) + (z.transpose() * m * z).x / (T::one() + T::one())
+}
+
+/// Ultimate bound of ||E||, eq. (73): (k6 W_M^2 / 4 + eps_N + tau_N) / kbar, kbar = min(diag k4, diag k5).
+pub fn ultimate_bound<T: RealField + Copy, const NA: usize>(g: &Gains<T, NA>, b: &MonitorBounds<T>) -> T {
+    let kbar = g.k4.iter().chain(g.k5.iter()).fold(T::max_value().unwrap_or_else(T::one), |a, k| a.min(*k));
+    let four = nalgebra::convert::<f64, T>(4.0);
+    (g.k6 * b.w_ideal * b.w_ideal / four + b.eps + b.tau_d) / kbar
+}

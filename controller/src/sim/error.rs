@@ -1,0 +1,53 @@
+//! The simulator's one error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong while loading a scenario, simulating it or writing its results.
+///
+/// Messages are lowercase without a trailing period and name the file, the element and the problem.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {reason}")]
+    Io {
+        /// The file or directory.
+        path: PathBuf,
+        /// What the operating system said.
+        reason: String,
+    },
+    /// A scenario file is invalid; `element` names the offending key.
+    #[error("{path}: {element}: {problem}")]
+    Scenario {
+        /// The scenario file.
+        path: PathBuf,
+        /// The key, e.g. `friction.a0` or `runs[1]`.
+        element: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// The plant cannot be integrated (singular mass matrix, non-finite state).
+    #[error("plant at t = {time} s: {problem}")]
+    Plant {
+        /// Simulation time of the failure, s.
+        time: f64,
+        /// What went wrong.
+        problem: String,
+    },
+    /// The model and the simulator disagree on dimensions.
+    #[error("model {model}: {problem}")]
+    Dimensions {
+        /// The model's name.
+        model: &'static str,
+        /// Which dimensions disagree.
+        problem: String,
+    },
+    /// A plot could not be drawn.
+    #[error("{path}: cannot draw plot: {reason}")]
+    Plot {
+        /// The PNG file.
+        path: PathBuf,
+        /// What plotters said.
+        reason: String,
+    },
+}

@@ -1,0 +1,121 @@
+//! Joint friction: the paper's Coulomb + exponential law plus viscous friction, with Karnopp stick-slip.
+//!
+//! The paper (section 5) applies f(w) = a0 sgn(w) + a1 exp(-a2 |w|) sgn(w) to each wheel spin rate and each
+//! arm joint rate. Taken literally, sgn(w) makes an explicit integrator chatter around w = 0: every step the
+//! friction flips sign and the body creeps. The plant therefore treats friction as a Karnopp model:
+//!
+//! - a coordinate whose rate is inside a dead band |w| < `dead_band` (or whose rate crossed zero during the
+//!   last step) is a *stick candidate*; the friction it needs to stay at rest is solved from the coupled
+//!   dynamics (see `plant.rs`), and it sticks while that force is within the breakaway level a0 + a1;
+//! - a sticking coordinate has its rate projected to exactly zero after every step by an impulse through
+//!   the reduced input matrix, so a body at rest does not drift;
+//! - a sliding coordinate uses the slip law with the sign held over the whole RK4 step, so the friction
+//!   output never changes sign while the body slides steadily.
+
+/// Friction parameters of one actuated coordinate (wheel spin or arm joint), in that joint's units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrictionParams {
+    /// Coulomb level a0, N m (or N for prismatic joints).
+    pub a0: f64,
+    /// Amplitude a1 of the exponential (Stribeck-like) term, N m.
+    pub a1: f64,
+    /// Decay rate a2 of the exponential term, s/rad.
+    pub a2: f64,
+    /// Viscous coefficient b, N m s/rad.
+    pub viscous: f64,
+}
+
+impl FrictionParams {
+    /// The paper's values a0 = 0.2, a1 = 0.02, a2 = 0.01, no viscous term.
+    pub const PAPER: Self = Self { a0: 0.2, a1: 0.02, a2: 0.01, viscous: 0.0 };
+
+    /// No friction at all.
+    pub const NONE: Self = Self { a0: 0.0, a1: 0.0, a2: 0.0, viscous: 0.0 };
+
+    /// Breakaway (static) level f_s = a0 + a1, the largest force sticking can supply.
+    pub fn breakaway(&self) -> f64 {
+        self.a0 + self.a1
+    }
+
+    /// Whether this coordinate has any friction.
+    pub fn is_active(&self) -> bool {
+        self.a0 != 0.0 || self.a1 != 0.0 || self.viscous != 0.0
+    }
+
+    /// Whether every parameter is finite and non-negative.
+    pub fn is_valid(&self) -> bool {
+        [self.a0, self.a1, self.a2, self.viscous].iter().all(|x| x.is_finite() && *x >= 0.0)
+    }
+
+    /// Sliding friction f = (a0 + a1 exp(-a2 |w|)) s + b w, with the slip direction s = +-1 given
+    /// separately so that it can be held constant over an integration step.
+    pub fn slip(&self, w: f64, direction: f64) -> f64 {
+        (self.a0 + self.a1 * (-self.a2 * w.abs()).exp()) * direction + self.viscous * w
+    }
+
+    /// The paper's literal law a0 sgn(w) + a1 exp(-a2 |w|) sgn(w) + b w (sgn(0) = 0), used for reference.
+    pub fn literal(&self, w: f64) -> f64 {
+        let s = if w > 0.0 {
+            1.0
+        } else if w < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        self.slip(w, s)
+    }
+}
+
+/// Stick-slip state of one friction coordinate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SlipMode {
+    /// Held at rest by static friction.
+    #[default]
+    Stick,
+    /// Sliding in the positive direction.
+    SlipPositive,
+    /// Sliding in the negative direction.
+    SlipNegative,
+}
+
+impl SlipMode {
+    /// The slip direction +-1, or 0 when sticking.
+    pub fn direction(self) -> f64 {
+        match self {
+            SlipMode::Stick => 0.0,
+            SlipMode::SlipPositive => 1.0,
+            SlipMode::SlipNegative => -1.0,
+        }
+    }
+
+    /// The sliding mode whose direction is the sign of `x` (positive for x = 0).
+    pub fn slip_towards(x: f64) -> Self {
+        if x < 0.0 { SlipMode::SlipNegative } else { SlipMode::SlipPositive }
+    }
+}
+
+/// Karnopp friction configuration for all NU actuated coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Friction<const NU: usize> {
+    /// Per-coordinate parameters, in input order (right wheel, left wheel, arm joints).
+    pub params: [FrictionParams; NU],
+    /// Velocity dead band, rad/s: below it a coordinate may stick.
+    pub dead_band: f64,
+}
+
+impl<const NU: usize> Friction<NU> {
+    /// The same parameters on every coordinate, with a dead band of 1e-4 rad/s.
+    pub fn uniform(p: FrictionParams) -> Self {
+        Self { params: [p; NU], dead_band: 1e-4 }
+    }
+
+    /// Friction switched off everywhere.
+    pub fn none() -> Self {
+        Self::uniform(FrictionParams::NONE)
+    }
+
+    /// Whether any coordinate has friction.
+    pub fn is_active(&self) -> bool {
+        self.params.iter().any(FrictionParams::is_active)
+    }
+}

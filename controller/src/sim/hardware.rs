@@ -1,0 +1,141 @@
+//! `SimHardware`: the plant behind the same [`Hardware`] interface the robot uses.
+//!
+//! `read` turns the plant state into what the robot's sensors would give: wrapping i32 encoder counters
+//! quantised to `counts_per_turn` (ppr x quadrature x gear), arm joint positions with seeded Gaussian
+//! noise, and the time stamp. `write` stores the commands; [`SimHardware::advance`] then integrates the
+//! plant over one control period with the commands held (zero-order hold). Wheel torques come from the
+//! PWM duty through [`MotorModel::torque_for_duty`] at the wheel's current speed, re-evaluated at every
+//! plant step because the back-EMF changes with speed within a period.
+
+use super::disturbance::standard_normal;
+use super::error::Error;
+use super::plant::Plant;
+use crate::hardware::{Commands, Hardware, MotorModel, Sensors};
+use model::Dynamics;
+use nalgebra::SVector;
+use rand_chacha::ChaCha8Rng;
+use rand_core::SeedableRng;
+
+/// Sensor configuration of the simulated robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorConfig {
+    /// Encoder counts per wheel turn (pulses per turn x quadrature x gear ratio).
+    pub counts_per_turn: f64,
+    /// Standard deviation of the arm position noise, rad (or m).
+    pub arm_noise_std: f64,
+    /// Seed of the noise generator.
+    pub seed: u64,
+}
+
+/// The simulated robot: plant, motors and sensors.
+#[derive(Debug)]
+pub struct SimHardware<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize> {
+    /// The plant.
+    pub plant: Plant<D, NQ, NV, NU, NC>,
+    /// The wheel motors (same model for both).
+    pub motor: MotorModel<f64>,
+    sensors: SensorConfig,
+    rng: ChaCha8Rng,
+    commands: Commands<f64, NA>,
+    plant_dt: f64,
+    torque: SVector<f64, NU>,
+}
+
+/// Encoder counter for a wheel angle phi: floor(phi / 2 pi * counts_per_turn), wrapped into i32 like
+/// a hardware counter.
+pub fn encoder_count(angle: f64, counts_per_turn: f64) -> i32 {
+    let c = (angle / core::f64::consts::TAU * counts_per_turn).floor();
+    // rem_euclid keeps the counter wrapping like a 32-bit register even far beyond i32 range.
+    let wrapped = c.rem_euclid(4_294_967_296.0);
+    let as_u32 = wrapped as u32;
+    as_u32 as i32
+}
+
+impl<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>
+    SimHardware<D, NQ, NV, NU, NC, NA>
+where
+    D: Dynamics<f64, NQ, NV, NU, NC>,
+{
+    /// Wraps a plant; `plant_dt` is the RK4 step, s. Fails when NA != NU - 2 or the rates are invalid.
+    pub fn new(
+        plant: Plant<D, NQ, NV, NU, NC>,
+        motor: MotorModel<f64>,
+        sensors: SensorConfig,
+        plant_dt: f64,
+    ) -> Result<Self, Error> {
+        if NA + 2 != NU {
+            return Err(Error::Dimensions {
+                model: D::NAME,
+                problem: format!("the hardware has {NA} arm joints but the model has NU = {NU} inputs"),
+            });
+        }
+        if !(plant_dt.is_finite() && plant_dt > 0.0) {
+            return Err(Error::Plant { time: 0.0, problem: format!("plant step {plant_dt} s is not positive") });
+        }
+        if !motor.is_valid() {
+            return Err(Error::Plant { time: 0.0, problem: "motor model has non-positive parameters".into() });
+        }
+        let commands = Commands { wheel_duty: [0.0; 2], arm_effort: [0.0; NA] };
+        let rng = ChaCha8Rng::seed_from_u64(sensors.seed);
+        Ok(Self { plant, motor, sensors, rng, commands, plant_dt, torque: SVector::zeros() })
+    }
+
+    /// The commands currently held.
+    pub fn commands(&self) -> &Commands<f64, NA> {
+        &self.commands
+    }
+
+    /// The joint torques tau (NU) applied during the last plant step: wheel torques from the motors,
+    /// then the arm efforts.
+    pub fn applied_torque(&self) -> SVector<f64, NU> {
+        self.torque
+    }
+
+    /// Integrates the plant for `duration` seconds (rounded to whole plant steps, at least one) with the
+    /// held commands.
+    pub fn advance(&mut self, duration: f64) -> Result<(), Error> {
+        let steps = ((duration / self.plant_dt).round() as usize).max(1);
+        for _ in 0..steps {
+            let w = self.plant.joint_rates();
+            let mut tau = SVector::<f64, NU>::zeros();
+            for i in 0..2 {
+                tau[i] = self.motor.torque_for_duty(self.commands.wheel_duty[i], w[i]);
+            }
+            for (k, e) in self.commands.arm_effort.iter().enumerate() {
+                tau[k + 2] = *e;
+            }
+            self.torque = tau;
+            self.plant.step(&tau, self.plant_dt)?;
+        }
+        Ok(())
+    }
+}
+
+impl<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize> Hardware<f64, NA>
+    for SimHardware<D, NQ, NV, NU, NC, NA>
+where
+    D: Dynamics<f64, NQ, NV, NU, NC>,
+{
+    fn read(&mut self) -> Sensors<f64, NA> {
+        let s = self.plant.state();
+        let cpt = self.sensors.counts_per_turn;
+        let wheel_counts = [encoder_count(s.wheel_angles[0], cpt), encoder_count(s.wheel_angles[1], cpt)];
+        let (time, q) = (s.time, s.q);
+        let mut arm_positions = [0.0; NA];
+        for (k, a) in arm_positions.iter_mut().enumerate() {
+            let noise =
+                if self.sensors.arm_noise_std > 0.0 { self.sensors.arm_noise_std * standard_normal(&mut self.rng) } else { 0.0 };
+            *a = q[3 + k] + noise;
+        }
+        Sensors { time, wheel_counts, arm_positions }
+    }
+
+    fn write(&mut self, commands: &Commands<f64, NA>) {
+        // Non-finite commands are treated as zero, as a motor driver would ignore a garbled frame.
+        let clean = |x: f64| if x.is_finite() { x } else { 0.0 };
+        self.commands = Commands {
+            wheel_duty: commands.wheel_duty.map(clean),
+            arm_effort: commands.arm_effort.map(clean),
+        };
+    }
+}

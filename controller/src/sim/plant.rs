@@ -1,0 +1,336 @@
+//! The plant: reduced constrained dynamics of a generated model, fixed-step RK4, Karnopp friction.
+//!
+//! State (q, phi, nu): q the NQ coordinates, phi = (phi_R, phi_L) the wheel spin angles (integrated only
+//! for the encoders; the dynamics do not depend on them), nu the NV independent velocities. The equations
+//! (issue 6, DESIGN.md "The constrained model"):
+//!
+//! - qdot = S(q) nu, so the nonholonomic constraint A(q) qdot = A S nu = 0 holds by construction;
+//! - phidot = (w_R, w_L), the first two rows of w = Bbar(q)^T nu: by virtual work the input-joint rates are
+//!   w = E^T T S nu = Bbar^T nu (right wheel, left wheel, arm joints);
+//! - Mbar(q) nudot = Bbar(q) (tau - f) - Cbar(q, nu) nu - Gbar(q) - taubar_d(t).
+//!
+//! Friction f (NU) acts on w. Sticking coordinates K get the force that keeps wdot_K = 0: with
+//! P = Mbar^-1 and A_w = Bbar^T P Bbar (the inverse inertia seen by the joints), row i of
+//! A_w f = Bbar^T P (Bbar tau - h) for i in K, f_i = slip law for i not in K (h = Cbar nu + Gbar + taubar_d).
+//! That NU x NU system is solved by LU with fixed sizes, so a step allocates nothing.
+
+use super::disturbance::Disturbance;
+use super::error::Error;
+use super::friction::{Friction, SlipMode};
+use model::Dynamics;
+use nalgebra::{SMatrix, SVector};
+
+/// The plant's state at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantState<const NQ: usize, const NV: usize> {
+    /// Simulation time, s.
+    pub time: f64,
+    /// Coordinates q = (x, y, theta, q_r), NQ.
+    pub q: SVector<f64, NQ>,
+    /// Wheel spin angles (phi_R, phi_L) about each wheel joint's own axis, rad.
+    pub wheel_angles: [f64; 2],
+    /// Independent velocities nu = (v, omega, qdot_r), NV.
+    pub nu: SVector<f64, NV>,
+}
+
+/// Time derivative of the state, and the friction used to compute it.
+#[derive(Clone, Copy, Debug)]
+struct Rate<const NQ: usize, const NV: usize, const NU: usize> {
+    qd: SVector<f64, NQ>,
+    phid: [f64; 2],
+    nud: SVector<f64, NV>,
+    friction: SVector<f64, NU>,
+}
+
+/// Integrates the reduced dynamics of `D` ("true" parameters) under joint torques tau.
+#[derive(Clone, Debug)]
+pub struct Plant<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize> {
+    /// The model with the plant's true parameters.
+    pub model: D,
+    state: PlantState<NQ, NV>,
+    friction: Friction<NU>,
+    modes: [SlipMode; NU],
+    disturbance: Disturbance<NV>,
+    last_friction: SVector<f64, NU>,
+}
+
+impl<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize> Plant<D, NQ, NV, NU, NC>
+where
+    D: Dynamics<f64, NQ, NV, NU, NC>,
+{
+    /// A plant at rest at q0 (wheel angles zero), without friction or disturbance.
+    ///
+    /// Fails when NU != NV (the stick-slip solve needs one friction coordinate per velocity) or
+    /// NQ != NV + 1 (one nonholonomic constraint, as DESIGN.md's S(q)).
+    pub fn new(model: D, q0: SVector<f64, NQ>) -> Result<Self, Error> {
+        if NU != NV || NQ != NV + 1 || NV < 2 {
+            return Err(Error::Dimensions {
+                model: D::NAME,
+                problem: format!("the plant needs NU = NV = NQ - 1 >= 2, got NQ = {NQ}, NV = {NV}, NU = {NU}"),
+            });
+        }
+        let state = PlantState { time: 0.0, q: q0, wheel_angles: [0.0; 2], nu: SVector::zeros() };
+        Ok(Self {
+            model,
+            state,
+            friction: Friction::none(),
+            modes: [SlipMode::Stick; NU],
+            disturbance: Disturbance::none(),
+            last_friction: SVector::zeros(),
+        })
+    }
+
+    /// Sets the friction model.
+    pub fn with_friction(mut self, friction: Friction<NU>) -> Self {
+        self.friction = friction;
+        self
+    }
+
+    /// Sets the disturbance taubar_d(t).
+    pub fn with_disturbance(mut self, disturbance: Disturbance<NV>) -> Self {
+        self.disturbance = disturbance;
+        self
+    }
+
+    /// Sets the independent velocities (e.g. an initial condition).
+    pub fn set_velocity(&mut self, nu: SVector<f64, NV>) {
+        self.state.nu = nu;
+    }
+
+    /// Replaces the whole state (time, q, wheel angles, nu).
+    pub fn set_state(&mut self, state: PlantState<NQ, NV>) {
+        self.state = state;
+    }
+
+    /// The current state.
+    pub fn state(&self) -> &PlantState<NQ, NV> {
+        &self.state
+    }
+
+    /// The friction (NU, joint units) applied at the start of the last step.
+    pub fn friction_output(&self) -> SVector<f64, NU> {
+        self.last_friction
+    }
+
+    /// The stick-slip mode of every friction coordinate.
+    pub fn modes(&self) -> [SlipMode; NU] {
+        self.modes
+    }
+
+    /// Joint rates w = Bbar(q)^T nu (NU): wheel spin rates about their joint axes, then arm joint rates.
+    pub fn joint_rates(&self) -> SVector<f64, NU> {
+        self.model.reduced_input_matrix(&self.state.q).transpose() * self.state.nu
+    }
+
+    /// Kinetic energy 1/2 nu^T Mbar(q) nu, J.
+    pub fn kinetic_energy(&self) -> f64 {
+        let m = self.model.reduced_mass_matrix(&self.state.q);
+        0.5 * (self.state.nu.transpose() * m * self.state.nu)[(0, 0)]
+    }
+
+    /// The constraint residual A(q) qdot with qdot = S(q) nu (NC), which must vanish to rounding.
+    pub fn constraint_residual(&self) -> SVector<f64, NC> {
+        let q = &self.state.q;
+        self.model.constraint_matrix(q) * (self.model.null_space(q) * self.state.nu)
+    }
+
+    /// Friction forces at the current modes: slip law on sliding coordinates, the holding force
+    /// clamped to +-breakaway on sticking ones.
+    fn friction_forces(
+        &self,
+        bbar: &SMatrix<f64, NV, NU>,
+        chol: &nalgebra::Cholesky<f64, nalgebra::Const<NV>>,
+        tau: &SVector<f64, NU>,
+        h: &SVector<f64, NV>,
+        w: &SVector<f64, NU>,
+    ) -> SVector<f64, NU> {
+        let mut f = self.holding_forces(bbar, chol, tau, h, w);
+        for i in 0..NU {
+            let p = &self.friction.params[i];
+            if p.is_active() && self.modes[i] == SlipMode::Stick {
+                f[i] = f[i].clamp(-p.breakaway(), p.breakaway());
+            }
+        }
+        f
+    }
+
+    /// The state derivative at (t, q, nu) under joint torques tau, with the friction modes held.
+    fn rate(
+        &self,
+        t: f64,
+        q: &SVector<f64, NQ>,
+        nu: &SVector<f64, NV>,
+        tau: &SVector<f64, NU>,
+    ) -> Result<Rate<NQ, NV, NU>, Error> {
+        let mbar = self.model.reduced_mass_matrix(q);
+        let chol = mbar
+            .cholesky()
+            .ok_or_else(|| Error::Plant { time: t, problem: "reduced mass matrix is not positive definite".into() })?;
+        let bbar = self.model.reduced_input_matrix(q);
+        let h = self.model.reduced_coriolis_matrix(q, nu) * nu
+            + self.model.reduced_gravity_vector(q)
+            + self.disturbance.at(t);
+        let w = bbar.transpose() * nu;
+        let friction = self.friction_forces(&bbar, &chol, tau, &h, &w);
+        let nud = chol.solve(&(bbar * (tau - friction) - h));
+        let qd = self.model.null_space(q) * nu;
+        Ok(Rate { qd, phid: [w[0], w[1]], nud, friction })
+    }
+
+    /// Decides the stick-slip modes at the start of a step (Karnopp): a coordinate inside the dead band,
+    /// or one whose rate crossed zero during the last step, sticks if its holding force is within the
+    /// breakaway level; otherwise it slips in the direction the holding force would have to resist.
+    fn update_modes(&mut self, tau: &SVector<f64, NU>) -> Result<(), Error> {
+        let (t, q, nu) = (self.state.time, self.state.q, self.state.nu);
+        let w = self.model.reduced_input_matrix(&q).transpose() * nu;
+        for i in 0..NU {
+            if !self.friction.params[i].is_active() {
+                continue;
+            }
+            let candidate = match self.modes[i] {
+                SlipMode::Stick => true,
+                m => w[i].abs() < self.friction.dead_band || w[i] * m.direction() <= 0.0,
+            };
+            self.modes[i] = if candidate { SlipMode::Stick } else { SlipMode::slip_towards(w[i]) };
+        }
+        let mbar = self.model.reduced_mass_matrix(&q);
+        let chol = mbar
+            .cholesky()
+            .ok_or_else(|| Error::Plant { time: t, problem: "reduced mass matrix is not positive definite".into() })?;
+        let bbar = self.model.reduced_input_matrix(&q);
+        let h = self.model.reduced_coriolis_matrix(&q, &nu) * nu
+            + self.model.reduced_gravity_vector(&q)
+            + self.disturbance.at(t);
+        // Release, one at a time, the stuck coordinate whose holding force most exceeds breakaway:
+        // releasing one changes the forces the others need.
+        for _ in 0..NU {
+            let raw = self.holding_forces(&bbar, &chol, tau, &h, &w);
+            let mut worst: Option<(usize, f64)> = None;
+            for i in 0..NU {
+                let p = &self.friction.params[i];
+                if p.is_active() && self.modes[i] == SlipMode::Stick {
+                    let ratio = raw[i].abs() / p.breakaway().max(f64::MIN_POSITIVE);
+                    if ratio > 1.0 && worst.is_none_or(|(_, r)| ratio > r) {
+                        worst = Some((i, ratio));
+                    }
+                }
+            }
+            match worst {
+                Some((i, _)) => self.modes[i] = SlipMode::slip_towards(raw[i]),
+                None => break,
+            }
+        }
+        Ok(())
+    }
+
+    /// Unclamped forces that hold the sticking coordinates at wdot = 0 (sliding ones: slip law).
+    fn holding_forces(
+        &self,
+        bbar: &SMatrix<f64, NV, NU>,
+        chol: &nalgebra::Cholesky<f64, nalgebra::Const<NV>>,
+        tau: &SVector<f64, NU>,
+        h: &SVector<f64, NV>,
+        w: &SVector<f64, NU>,
+    ) -> SVector<f64, NU> {
+        let mut rhs = SVector::<f64, NU>::zeros();
+        let mut stuck = [false; NU];
+        for i in 0..NU {
+            let p = &self.friction.params[i];
+            if p.is_active() {
+                match self.modes[i] {
+                    SlipMode::Stick => stuck[i] = true,
+                    m => rhs[i] = p.slip(w[i], m.direction()),
+                }
+            }
+        }
+        if !stuck.contains(&true) {
+            return rhs;
+        }
+        // Joint accelerations without friction g0 = J P (Bbar tau - h), and A_w = J P J^T.
+        let j = bbar.transpose();
+        let g0 = j * chol.solve(&(bbar * tau - h));
+        let aw = j * chol.solve(bbar);
+        solve_masked(&aw, &stuck, &g0, &rhs).unwrap_or(rhs)
+    }
+
+    /// Projects the rates of the sticking coordinates to exactly zero with the impulse
+    /// delta nu = P J_K^T lambda, J_K (nu + delta nu) = 0: the momentum-consistent velocity change
+    /// static friction applies, so a stuck body cannot drift.
+    fn project_stuck(&mut self) {
+        if !self.modes.iter().zip(self.friction.params.iter()).any(|(m, p)| *m == SlipMode::Stick && p.is_active()) {
+            return;
+        }
+        let q = self.state.q;
+        let Some(chol) = self.model.reduced_mass_matrix(&q).cholesky() else { return };
+        let bbar = self.model.reduced_input_matrix(&q);
+        let j = bbar.transpose();
+        let w = j * self.state.nu;
+        let aw = j * chol.solve(&bbar);
+        let stuck: [bool; NU] =
+            core::array::from_fn(|i| self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick);
+        if let Some(lambda) = solve_masked(&aw, &stuck, &(-w), &SVector::zeros()) {
+            self.state.nu += chol.solve(&(bbar * lambda));
+        }
+    }
+
+    /// Advances the plant by one RK4 step of length dt under constant joint torques tau (NU).
+    ///
+    /// Friction modes are decided once at the start of the step and held for its four stages; the
+    /// holding forces of sticking coordinates are re-solved at every stage.
+    pub fn step(&mut self, tau: &SVector<f64, NU>, dt: f64) -> Result<(), Error> {
+        if self.friction.is_active() {
+            self.update_modes(tau)?;
+            self.project_stuck();
+        }
+        let s = self.state;
+        let k1 = self.rate(s.time, &s.q, &s.nu, tau)?;
+        let h2 = 0.5 * dt;
+        let k2 = self.rate(s.time + h2, &(s.q + k1.qd * h2), &(s.nu + k1.nud * h2), tau)?;
+        let k3 = self.rate(s.time + h2, &(s.q + k2.qd * h2), &(s.nu + k2.nud * h2), tau)?;
+        let k4 = self.rate(s.time + dt, &(s.q + k3.qd * dt), &(s.nu + k3.nud * dt), tau)?;
+        let w6 = dt / 6.0;
+        self.state.q = s.q + (k1.qd + 2.0 * k2.qd + 2.0 * k3.qd + k4.qd) * w6;
+        self.state.nu = s.nu + (k1.nud + 2.0 * k2.nud + 2.0 * k3.nud + k4.nud) * w6;
+        for i in 0..2 {
+            self.state.wheel_angles[i] =
+                s.wheel_angles[i] + (k1.phid[i] + 2.0 * k2.phid[i] + 2.0 * k3.phid[i] + k4.phid[i]) * w6;
+        }
+        self.state.time = s.time + dt;
+        self.last_friction = k1.friction;
+        if self.friction.is_active() {
+            self.project_stuck();
+        }
+        let finite = self.state.q.iter().chain(self.state.nu.iter()).all(|x| x.is_finite());
+        if !finite {
+            return Err(Error::Plant { time: self.state.time, problem: "state became non-finite".into() });
+        }
+        Ok(())
+    }
+}
+
+/// Solves the partitioned system (A x)_i = r_i for the `stuck` rows and x_j = fixed_j for the others,
+/// i.e. A_KK x_K = r_K - A_KN fixed_N, as one symmetric positive definite NU x NU system (identity on
+/// the fixed block) so that a fixed-size Cholesky factorisation applies. A must be SPD.
+fn solve_masked<const N: usize>(
+    a: &SMatrix<f64, N, N>,
+    stuck: &[bool; N],
+    r: &SVector<f64, N>,
+    fixed: &SVector<f64, N>,
+) -> Option<SVector<f64, N>> {
+    let mut sys = SMatrix::<f64, N, N>::identity();
+    let mut rhs = *fixed;
+    for i in 0..N {
+        if !stuck[i] {
+            continue;
+        }
+        rhs[i] = r[i];
+        for j in 0..N {
+            if stuck[j] {
+                sys[(i, j)] = a[(i, j)];
+            } else {
+                rhs[i] -= a[(i, j)] * fixed[j];
+            }
+        }
+    }
+    sys.cholesky().map(|c| c.solve(&rhs))
+}

@@ -1,0 +1,102 @@
+//! Telemetry of one controller step and the step output (commands, telemetry, fault code).
+
+use crate::faults::FaultCode;
+use crate::hardware::Commands;
+use nalgebra::RealField;
+
+/// Everything the controller computed in one step; values not computed (during a fault) are zero.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Telemetry<T, const NA: usize> {
+    /// Sensor time stamp, s.
+    pub time: T,
+    /// Reference time (advances only while the law runs), s.
+    pub reference_time: T,
+    /// Reference pose (x_r, y_r, theta_r) of the axle midpoint.
+    pub reference_pose: [T; 3],
+    /// Estimated pose (x, y, theta) of the axle midpoint (odometry).
+    pub pose: [T; 3],
+    /// Estimated velocity (v, omega).
+    pub velocity: [T; 2],
+    /// Body-frame tracking error (e1, e2, e3).
+    pub e: [T; 3],
+    /// Commanded velocity (v_c, omega_c) after its limits.
+    pub v_c: [T; 2],
+    /// Its analytic derivative.
+    pub v_c_dot: [T; 2],
+    /// Velocity error e_c = v_c - (v, omega).
+    pub e_c: [T; 2],
+    /// Arm error e_r = q_rd - q_r.
+    pub e_r: [T; NA],
+    /// Arm filtered error r = edot_r + Lambda e_r.
+    pub r: [T; NA],
+    /// Vehicle network output W1^T sigma (reduced torque).
+    pub nn_vehicle: [T; 2],
+    /// Arm network output W2^T sigma.
+    pub nn_arm: [T; NA],
+    /// Model feedforward of the computed-torque modes (zero otherwise), vehicle part.
+    pub feedforward_vehicle: [T; 2],
+    /// Model feedforward, arm part.
+    pub feedforward_arm: [T; NA],
+    /// Reduced vehicle torque taubar_v (before saturation).
+    pub taubar_v: [T; 2],
+    /// Wheel torques (right, left) after saturation, N m.
+    pub wheel_torque: [T; 2],
+    /// Estimated wheel joint rates (right, left), rad/s.
+    pub wheel_speed: [T; 2],
+    /// ||W1||_F and ||W2||_F.
+    pub weight_norms: [T; 2],
+    /// ||E||, E = (e_c, r).
+    pub e_norm: T,
+    /// Lyapunov function V4 = V1 + 1/2 (S E)^T M (S E), eq. (46) (zero when the monitor is off).
+    pub v4: T,
+    /// Ultimate bound of ||E||, eq. (73).
+    pub e_bound: T,
+    /// Whether a torque or duty limit was active.
+    pub saturated: bool,
+    /// Whether the networks learned this step.
+    pub learning: bool,
+}
+
+impl<T: RealField + Copy, const NA: usize> Telemetry<T, NA> {
+    /// All zero.
+    pub fn zero() -> Self {
+        let z = T::zero();
+        Self {
+            time: z,
+            reference_time: z,
+            reference_pose: [z; 3],
+            pose: [z; 3],
+            velocity: [z; 2],
+            e: [z; 3],
+            v_c: [z; 2],
+            v_c_dot: [z; 2],
+            e_c: [z; 2],
+            e_r: [z; NA],
+            r: [z; NA],
+            nn_vehicle: [z; 2],
+            nn_arm: [z; NA],
+            feedforward_vehicle: [z; 2],
+            feedforward_arm: [z; NA],
+            taubar_v: [z; 2],
+            wheel_torque: [z; 2],
+            wheel_speed: [z; 2],
+            weight_norms: [z; 2],
+            e_norm: z,
+            v4: z,
+            e_bound: z,
+            saturated: false,
+            learning: false,
+        }
+    }
+}
+
+/// Result of one step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepOutput<T, const NA: usize> {
+    /// Commands to write: always finite and within the configured limits.
+    pub commands: Commands<T, NA>,
+    /// Telemetry.
+    pub telemetry: Telemetry<T, NA>,
+    /// Fault code; anything but `None` means `commands` is the safe command.
+    pub fault: FaultCode,
+}

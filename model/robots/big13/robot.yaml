@@ -1,0 +1,24 @@
+# big13: the large benchmark robot of issue 7 (13 coordinates), in the style of a service robot
+# such as TIAGo or Fetch: a differential base, a prismatic torso lift, a 7-DoF arm with the
+# kinematics of a Franka Panda, and a 2-DoF pan-tilt head, all on the lifting torso.
+# NQ = 3 (x, y, theta) + 1 + 7 + 2 = 13. Parameters are numeric (baked into the generated code).
+name: big13
+urdf: robot.urdf
+base:
+  link: base_link
+  drive: differential
+  right_wheel: wheel_right_joint
+  left_wheel: wheel_left_joint
+joints:
+  - torso_lift_joint
+  - arm_joint1
+  - arm_joint2
+  - arm_joint3
+  - arm_joint4
+  - arm_joint5
+  - arm_joint6
+  - arm_joint7
+  - head_pan_joint
+  - head_tilt_joint
+parameters: numeric
+gravity: 9.81

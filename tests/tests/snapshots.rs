@@ -1,0 +1,48 @@
+//! Snapshot tests: the generated source and the readable summary of every robot are reviewed.
+//!
+//! Snapshots live in tests/snapshots/ as `generated_<name>.snap` and
+//! `summary_<name>.snap`. A change in generated code fails this test until the
+//! new snapshot is reviewed: run `cargo insta review` (install with
+//! `cargo install cargo-insta`), or `INSTA_UPDATE=always cargo test -p tests --test snapshots`
+//! and read the diff. CI sets `INSTA_UPDATE=no` (and `CI=true`), so it never writes snapshots.
+
+use codegen::generate::generate;
+use std::path::{Path, PathBuf};
+
+fn robots() -> Vec<(String, PathBuf)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model/robots");
+    let mut v: Vec<(String, PathBuf)> = std::fs::read_dir(&dir)
+        .expect("model/robots exists")
+        .filter_map(|e| {
+            let e = e.ok()?;
+            let yaml = e.path().join("robot.yaml");
+            yaml.is_file().then(|| (e.file_name().to_string_lossy().into_owned(), yaml))
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn generated_source_and_summary_of_every_robot_match_their_snapshots() {
+    let robots = robots();
+    assert!(!robots.is_empty(), "no robot under model/robots");
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path(Path::new(env!("CARGO_MANIFEST_DIR")).join("snapshots"));
+    settings.set_prepend_module_to_snapshot(false);
+    settings.set_omit_expression(true);
+    let mut failures = Vec::new();
+    settings.bind(|| {
+        for (name, yaml) in &robots {
+            let g = generate(yaml).unwrap_or_else(|e| panic!("{name}: {e}"));
+            // Check every robot before failing, so one review shows every change.
+            for (snap, text) in [(format!("generated_{name}"), g.source), (format!("summary_{name}"), g.summary)] {
+                let r = std::panic::catch_unwind(|| insta::assert_snapshot!(snap.clone(), text));
+                if r.is_err() {
+                    failures.push(snap);
+                }
+            }
+        }
+    });
+    assert!(failures.is_empty(), "snapshots differ (review with `cargo insta review`): {failures:?}");
+}

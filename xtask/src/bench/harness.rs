@@ -1,0 +1,179 @@
+//! The bench harness: a generated Cargo workspace under `target/bench/harness/`, built and run.
+//!
+//! Layout: `kit/` (timing loop, seeded inputs), one crate `robots/<name>/` per robot holding its
+//! emitted module and a `run` function that instantiates every generated function in f64 and
+//! times it next to the oracle, and `runner/` that calls each robot and prints one JSON line per
+//! robot. Each robot is its own crate so that its release build time is measured on its own: the
+//! generated functions are generic, so their machine code is produced where they are instantiated,
+//! which is that crate. Dependencies come through the shared `CARGO_TARGET_DIR` with the
+//! workspace's `Cargo.lock` and release profile, so they are built once and reused.
+
+use anyhow::{Context, bail};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+/// The timing kit's source.
+const KIT_LIB: &str = include_str!("template/kit_lib.rs");
+/// A robot crate's source; `__ROBOT__` stands for the module name.
+const ROBOT_LIB: &str = include_str!("template/robot_lib.rs");
+
+/// One robot to put in the harness.
+#[derive(Clone, Debug)]
+pub struct Entry {
+    /// Module name.
+    pub name: String,
+    /// Its description (the oracle loads it at run time).
+    pub yaml: PathBuf,
+    /// The emitted module source.
+    pub source: String,
+}
+
+/// The harness workspace at `dir`, with the project root it depends on.
+#[derive(Debug)]
+pub struct Harness {
+    /// `target/bench/harness`.
+    pub dir: PathBuf,
+    /// The project's workspace root (path dependencies on `model`, `tests`, `codegen`).
+    pub root: PathBuf,
+    /// The Cargo target directory shared with the project.
+    pub target_dir: PathBuf,
+}
+
+fn write(path: &Path, text: &str) -> anyhow::Result<()> {
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).with_context(|| format!("{}: cannot create directory", parent.display()))?;
+    }
+    std::fs::write(path, text).with_context(|| format!("{}: cannot write", path.display()))
+}
+
+/// The package name of a robot's crate.
+fn package(name: &str) -> String {
+    format!("bench_{name}")
+}
+
+/// The manifest of a robot crate (and of the warm-up crate, which must match it).
+fn robot_manifest(pkg: &str, root: &str, kit: &str) -> String {
+    format!(
+        "[package]\nname = \"{pkg}\"\nversion = \"0.0.0\"\nedition = \"2024\"\npublish = false\n\n\
+         [dependencies]\nbench_kit = {{ path = \"{kit}\" }}\n\
+         model = {{ path = \"{root}/model\", features = [\"std\"] }}\n\
+         tests = {{ path = \"{root}/tests\" }}\ncodegen = {{ path = \"{root}/codegen\" }}\n\
+         nalgebra = {{ version = \"0.35\", features = [\"std\"] }}\nserde_json = \"1\"\n"
+    )
+}
+
+impl Harness {
+    /// Writes the whole workspace for `entries`, replacing any previous robots.
+    pub fn write(&self, entries: &[Entry]) -> anyhow::Result<()> {
+        let root = self.root.display();
+        let robots_dir = self.dir.join("robots");
+        if robots_dir.exists() {
+            std::fs::remove_dir_all(&robots_dir).with_context(|| format!("{}: cannot clear", robots_dir.display()))?;
+        }
+        // The workspace's release profile and lock file, so that dependency artifacts are shared.
+        write(
+            &self.dir.join("Cargo.toml"),
+            "# Written by cargo xtask bench; do not edit.\n[workspace]\nresolver = \"3\"\n\
+             members = [\"kit\", \"warm\", \"runner\", \"robots/*\"]\n\n[profile.release]\ndebug = 1\n",
+        )?;
+        let lock = self.root.join("Cargo.lock");
+        std::fs::copy(&lock, self.dir.join("Cargo.lock")).with_context(|| format!("{}: cannot copy", lock.display()))?;
+        write(
+            &self.dir.join("kit/Cargo.toml"),
+            "[package]\nname = \"bench_kit\"\nversion = \"0.0.0\"\nedition = \"2024\"\npublish = false\n\n\
+             [dependencies]\nrand_chacha = { version = \"0.10\", default-features = false }\n\
+             rand_core = { version = \"0.10\", default-features = false }\n",
+        )?;
+        write(&self.dir.join("kit/src/lib.rs"), KIT_LIB)?;
+        // A crate with exactly a robot crate's dependencies but no module: building it first
+        // keeps dependency compilation out of the first robot's measured time.
+        write(&self.dir.join("warm/Cargo.toml"), &robot_manifest("bench_warm", &root.to_string(), "../kit"))?;
+        write(&self.dir.join("warm/src/lib.rs"), "//! Dependency warm-up of the bench harness.\npub use model::Dynamics;\n")?;
+        let mut runner_deps = String::new();
+        let mut runner_calls = String::new();
+        for e in entries {
+            let dir = robots_dir.join(&e.name);
+            let pkg = package(&e.name);
+            write(&dir.join("Cargo.toml"), &robot_manifest(&pkg, &root.to_string(), "../../kit"))?;
+            write(&dir.join("src/lib.rs"), &ROBOT_LIB.replace("__ROBOT__", &e.name))?;
+            write(&dir.join(format!("src/{}.rs", e.name)), &e.source)?;
+            runner_deps.push_str(&format!("{pkg} = {{ path = \"../robots/{}\" }}\n", e.name));
+            let yaml = e.yaml.display().to_string();
+            runner_calls.push_str(&format!("        ({:?}, {:?}, {pkg}::run),\n", e.name, yaml));
+        }
+        write(
+            &self.dir.join("runner/Cargo.toml"),
+            &format!(
+                "[package]\nname = \"bench_runner\"\nversion = \"0.0.0\"\nedition = \"2024\"\npublish = false\n\n\
+                 [dependencies]\nbench_kit = {{ path = \"../kit\" }}\nserde_json = \"1\"\n{runner_deps}"
+            ),
+        )?;
+        write(
+            &self.dir.join("runner/src/main.rs"),
+            &format!(
+                "//! Runs every robot's timings and prints one JSON line each (written by cargo xtask bench).\n\n\
+                 type Run = fn(&str, &bench_kit::Config) -> Result<serde_json::Value, String>;\n\n\
+                 fn main() -> std::process::ExitCode {{\n    let cfg = bench_kit::Config::from_args();\n\
+                 \x20   let robots: &[(&str, &str, Run)] = &[\n{runner_calls}    ];\n\
+                 \x20   for (name, yaml, run) in robots {{\n        match run(yaml, &cfg) {{\n\
+                 \x20           Ok(v) => println!(\"{{v}}\"),\n            Err(e) => {{\n\
+                 \x20               eprintln!(\"error: {{name}}: {{e}}\");\n                return std::process::ExitCode::FAILURE;\n\
+                 \x20           }}\n        }}\n    }}\n    std::process::ExitCode::SUCCESS\n}}\n"
+            ),
+        )?;
+        Ok(())
+    }
+
+    /// `cargo build --release -j2 -p <package>` in the harness; returns the wall time.
+    fn cargo_build(&self, package: &str) -> anyhow::Result<Duration> {
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let t = Instant::now();
+        let out = Command::new(cargo)
+            .args(["build", "--release", "-j2", "--quiet", "-p", package, "--manifest-path"])
+            .arg(self.dir.join("Cargo.toml"))
+            .env("CARGO_TARGET_DIR", &self.target_dir)
+            .output()
+            .with_context(|| format!("cannot run cargo to build harness package {package}"))?;
+        let elapsed = t.elapsed();
+        if !out.status.success() {
+            let err = String::from_utf8_lossy(&out.stderr);
+            let tail: Vec<&str> = err.lines().rev().take(40).collect();
+            let tail: Vec<&str> = tail.into_iter().rev().collect();
+            bail!("{}: harness package {package} failed to build:\n{}", self.dir.display(), tail.join("\n"));
+        }
+        Ok(elapsed)
+    }
+
+    /// Builds the kit and its dependencies (untimed warm-up), then each robot crate on its own
+    /// (timed: the release compile time of its module), then the runner. Returns (name, time).
+    pub fn build(&self, entries: &[Entry], progress: &dyn Fn(&str)) -> anyhow::Result<Vec<(String, Duration)>> {
+        progress("building harness dependencies (release)");
+        self.cargo_build("bench_warm")?;
+        let mut times = Vec::new();
+        for e in entries {
+            progress(&format!("compiling {} in release", e.name));
+            let t = self.cargo_build(&package(&e.name))?;
+            times.push((e.name.clone(), t));
+        }
+        progress("linking runner");
+        self.cargo_build("bench_runner")?;
+        Ok(times)
+    }
+
+    /// Runs the runner; one JSON object per robot, in entry order.
+    pub fn run(&self, samples: usize, sample_us: u64) -> anyhow::Result<Vec<serde_json::Value>> {
+        let exe = self.target_dir.join("release/bench_runner");
+        let out = Command::new(&exe)
+            .args(["--samples", &samples.to_string(), "--sample-us", &sample_us.to_string()])
+            .output()
+            .with_context(|| format!("{}: cannot run", exe.display()))?;
+        if !out.status.success() {
+            bail!("{}: harness run failed: {}", exe.display(), String::from_utf8_lossy(&out.stderr).trim());
+        }
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .map(|l| serde_json::from_str(l).with_context(|| format!("harness printed a line that is not JSON: {l}")))
+            .collect()
+    }
+}
