@@ -70,6 +70,10 @@ impl Error {
         element: impl Into<String>,
         problem: impl Into<String>,
     ) -> Self {
-        Self::Invalid { path: path.into(), element: element.into(), problem: problem.into() }
+        Self::Invalid {
+            path: path.into(),
+            element: element.into(),
+            problem: problem.into(),
+        }
     }
 }

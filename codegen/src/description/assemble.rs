@@ -19,120 +19,199 @@ pub(crate) struct Resolved {
 }
 
 /// The raw index of the link named by `key` in the YAML.
-pub(crate) fn find_link(yaml: &Path, tree: &RawTree, key: &str, name: &str) -> Result<usize, Error> {
-    tree.links.iter().position(|l| l.name == name).ok_or_else(|| {
-        let problem = format!("unknown link '{name}' (not in {})", tree.file.display());
-        Error::invalid(yaml, key, problem)
-    })
+pub(crate) fn find_link(
+    yaml: &Path,
+    tree: &RawTree,
+    key: &str,
+    name: &str,
+) -> Result<usize, Error> {
+    tree.links
+        .iter()
+        .position(|l| l.name == name)
+        .ok_or_else(|| {
+            let problem = format!("unknown link '{name}' (not in {})", tree.file.display());
+            Error::invalid(yaml, key, problem)
+        })
 }
 
 fn find_joint(yaml: &Path, tree: &RawTree, key: &str, name: &str) -> Result<usize, Error> {
-    tree.joints.iter().position(|j| j.name == name).ok_or_else(|| {
-        let problem = format!("unknown joint '{name}' (not in {})", tree.file.display());
-        Error::invalid(yaml, key, problem)
-    })
+    tree.joints
+        .iter()
+        .position(|j| j.name == name)
+        .ok_or_else(|| {
+            let problem = format!("unknown joint '{name}' (not in {})", tree.file.display());
+            Error::invalid(yaml, key, problem)
+        })
 }
 
 /// Resolves one wheel joint: revolute or continuous, a child of the base, carrying no joints.
-fn wheel(yaml: &Path, tree: &RawTree, lumped: &Lumped, key: &str, name: &str) -> Result<usize, Error> {
+fn wheel(
+    yaml: &Path,
+    tree: &RawTree,
+    lumped: &Lumped,
+    key: &str,
+    name: &str,
+) -> Result<usize, Error> {
     let raw = find_joint(yaml, tree, key, name)?;
     let j = &tree.joints[raw];
+    let bad = |problem: String| {
+        Error::invalid(
+            &tree.file,
+            &j.element,
+            format!("{problem} (named by {key})"),
+        )
+    };
     if !matches!(j.kind, RawKind::Revolute | RawKind::Continuous) {
-        let problem = format!("wheel joint '{name}' is {}, expected revolute or continuous", j.kind.as_str());
-        return Err(Error::invalid(yaml, key, problem));
+        return Err(bad(format!(
+            "wheel joint is {}, expected revolute or continuous",
+            j.kind.as_str()
+        )));
     }
-    let idx = lumped.raw_joint.iter().position(|&r| r == raw).expect("movable joints survive lumping");
+    let idx = lumped
+        .raw_joint
+        .iter()
+        .position(|&r| r == raw)
+        .expect("movable joints survive lumping");
     let joint = &lumped.joints[idx];
     if joint.parent != 0 {
-        let problem = format!(
-            "wheel joint '{name}' is not attached to the base link '{}' (its parent is '{}')",
+        return Err(bad(format!(
+            "wheel joint is not attached to the base link '{}' (its parent is '{}')",
             lumped.links[0].name, lumped.links[joint.parent].name
-        );
-        return Err(Error::invalid(yaml, key, problem));
+        )));
     }
     if let Some(sub) = lumped.joints.iter().find(|s| s.parent == joint.child) {
-        let problem = format!("wheel link '{}' carries the movable joint '{}'", lumped.links[joint.child].name, sub.name);
-        return Err(Error::invalid(yaml, key, problem));
+        let link = &lumped.links[joint.child].name;
+        return Err(bad(format!(
+            "wheel link '{link}' carries the movable joint '{}'",
+            sub.name
+        )));
     }
     Ok(idx)
 }
 
 /// Checks the axle: both spin axes horizontal, parallel, along the base y axis, wheel centres on that line,
-/// the right wheel on the -y side.
-fn axle(yaml: &Path, lumped: &Lumped, right: usize, left: usize) -> Result<(), Error> {
-    let bad = |problem: String| Error::invalid(yaml, "base", problem);
+/// the right wheel on the -y side. Errors name the URDF (or inline) joint.
+fn axle(tree: &RawTree, lumped: &Lumped, right: usize, left: usize) -> Result<(), Error> {
+    let element = |w: usize| tree.joints[lumped.raw_joint[w]].element.as_str();
+    let bad = |w: usize, problem: String| Error::invalid(&tree.file, element(w), problem);
     let (jr, jl) = (&lumped.joints[right], &lumped.joints[left]);
     let (ar, al) = (axis_in_base(jr), axis_in_base(jl));
-    for (j, a) in [(jr, ar), (jl, al)] {
+    for (w, a) in [(right, ar), (left, al)] {
         if a.z.abs() > GEOMETRY_TOL {
-            return Err(bad(format!(
-                "wheel axis of '{}' is not horizontal in the base frame (axis {:.6} {:.6} {:.6})",
-                j.name, a.x, a.y, a.z
-            )));
+            return Err(bad(
+                w,
+                format!(
+                    "wheel axis is not horizontal in the base frame (axis {:.6} {:.6} {:.6})",
+                    a.x, a.y, a.z
+                ),
+            ));
         }
     }
     if ar.cross(&al).norm() > GEOMETRY_TOL {
-        return Err(bad(format!(
-            "wheel axes are not parallel in the base frame ('{}': {:.6} {:.6} {:.6}, '{}': {:.6} {:.6} {:.6})",
-            jr.name, ar.x, ar.y, ar.z, jl.name, al.x, al.y, al.z
-        )));
+        return Err(bad(
+            left,
+            format!(
+                "wheel axes are not parallel in the base frame (this wheel: {:.6} {:.6} {:.6}, '{}': {:.6} {:.6} {:.6})",
+                al.x, al.y, al.z, jr.name, ar.x, ar.y, ar.z
+            ),
+        ));
     }
     if ar.x.abs() > GEOMETRY_TOL {
-        return Err(bad(format!(
-            "wheel axes are not along the base y axis (axis {:.6} {:.6} {:.6}): base x must be the driving direction",
-            ar.x, ar.y, ar.z
-        )));
+        return Err(bad(
+            right,
+            format!(
+                "wheel axes are not along the base y axis (axis {:.6} {:.6} {:.6}): base x must be the driving direction",
+                ar.x, ar.y, ar.z
+            ),
+        ));
     }
     let span = jl.origin_translation - jr.origin_translation;
     if span.norm() <= GEOMETRY_TOL {
-        return Err(bad("both wheel joints sit at the same point".into()));
+        return Err(bad(
+            left,
+            format!("sits at the same point as wheel joint '{}'", jr.name),
+        ));
     }
     if span.cross(&ar).norm() > GEOMETRY_TOL * (1.0 + span.norm()) {
-        return Err(bad(format!(
-            "wheel centres are not on one axle line (left minus right: {:.6} {:.6} {:.6})",
-            span.x, span.y, span.z
-        )));
+        return Err(bad(
+            left,
+            format!(
+                "wheel centres are not on one axle line (this minus '{}': {:.6} {:.6} {:.6})",
+                jr.name, span.x, span.y, span.z
+            ),
+        ));
     }
     if span.y < 0.0 {
-        return Err(bad(format!(
-            "right wheel '{}' is on the +y (left) side of left wheel '{}'; swap right_wheel and left_wheel",
-            jr.name, jl.name
-        )));
+        return Err(bad(
+            right,
+            format!(
+                "right wheel is on the +y (left) side of left wheel '{}'; swap base.right_wheel and base.left_wheel",
+                jl.name
+            ),
+        ));
     }
     Ok(())
 }
 
 /// The wheel radius: YAML, else the right (then left) wheel link's collision cylinder.
-fn radius(yaml: &Path, tree: &RawTree, lumped: &Lumped, common: &Common, wheels: [usize; 2]) -> Result<f64, Error> {
+fn radius(
+    yaml: &Path,
+    tree: &RawTree,
+    lumped: &Lumped,
+    common: &Common,
+    wheels: [usize; 2],
+) -> Result<f64, Error> {
     if let Some(r) = common.base.wheel_radius {
         if !(r.is_finite() && r > 0.0) {
-            return Err(Error::invalid(yaml, "base.wheel_radius", format!("must be a positive finite number, found {r}")));
+            return Err(Error::invalid(
+                yaml,
+                "base.wheel_radius",
+                format!("must be a positive finite number, found {r}"),
+            ));
         }
         return Ok(r);
     }
     let of = |w: usize| {
         let cluster = lumped.joints[w].child;
-        (0..tree.links.len()).filter(|&i| lumped.cluster_of[i] == cluster).find_map(|i| tree.links[i].collision_radius)
+        (0..tree.links.len())
+            .filter(|&i| lumped.cluster_of[i] == cluster)
+            .find_map(|i| tree.links[i].collision_radius)
     };
     let names = wheels.map(|w| lumped.links[lumped.joints[w].child].name.clone());
     match (of(wheels[0]), of(wheels[1])) {
         (Some(a), Some(b)) if (a - b).abs() > GEOMETRY_TOL => Err(Error::invalid(
             &tree.file,
             format!("link '{}'", names[1]),
-            format!("collision radius {b} differs from right wheel link '{}' radius {a}; set base.wheel_radius", names[0]),
+            format!(
+                "collision radius {b} differs from right wheel link '{}' radius {a}; set base.wheel_radius",
+                names[0]
+            ),
         )),
         (Some(r), _) | (None, Some(r)) if r > 0.0 => Ok(r),
-        (Some(r), _) | (None, Some(r)) => Err(Error::invalid(&tree.file, format!("link '{}'", names[0]), format!("collision radius {r} is not positive"))),
+        (Some(r), _) | (None, Some(r)) => Err(Error::invalid(
+            &tree.file,
+            format!("link '{}'", names[0]),
+            format!("collision radius {r} is not positive"),
+        )),
         (None, None) => Err(Error::invalid(
             yaml,
             "base.wheel_radius",
-            format!("not given, and wheel links '{}' and '{}' have no collision cylinder", names[0], names[1]),
+            format!(
+                "not given, and wheel links '{}' and '{}' have no collision cylinder",
+                names[0], names[1]
+            ),
         )),
     }
 }
 
 /// Arm coordinates: the YAML order if given (every movable non-wheel joint exactly once), else file order.
-fn arm(yaml: &Path, tree: &RawTree, lumped: &Lumped, common: &Common, wheels: [usize; 2]) -> Result<Vec<usize>, Error> {
+fn arm(
+    yaml: &Path,
+    tree: &RawTree,
+    lumped: &Lumped,
+    common: &Common,
+    wheels: [usize; 2],
+) -> Result<Vec<usize>, Error> {
     let wheel_raw = wheels.map(|w| lumped.raw_joint[w]);
     let lumped_of = |raw: usize| lumped.raw_joint.iter().position(|&r| r == raw);
     let movable: Vec<usize> = (0..tree.joints.len())
@@ -147,31 +226,67 @@ fn arm(yaml: &Path, tree: &RawTree, lumped: &Lumped, common: &Common, wheels: [u
         let key = format!("joints[{k}]");
         let raw = find_joint(yaml, tree, &key, name)?;
         if wheel_raw.contains(&raw) {
-            return Err(Error::invalid(yaml, &key, format!("'{name}' is a wheel joint, not an arm coordinate")));
+            return Err(Error::invalid(
+                yaml,
+                &key,
+                format!("'{name}' is a wheel joint, not an arm coordinate"),
+            ));
         }
         if tree.joints[raw].kind == RawKind::Fixed {
-            return Err(Error::invalid(yaml, &key, format!("'{name}' is a fixed joint, not an arm coordinate")));
+            return Err(Error::invalid(
+                yaml,
+                &key,
+                format!("'{name}' is a fixed joint, not an arm coordinate"),
+            ));
         }
         if !listed.insert(raw) {
-            return Err(Error::invalid(yaml, &key, format!("'{name}' is listed twice")));
+            return Err(Error::invalid(
+                yaml,
+                &key,
+                format!("'{name}' is listed twice"),
+            ));
         }
         arm.extend(lumped_of(raw));
     }
     if let Some(&missing) = movable.iter().find(|r| !listed.contains(r)) {
-        let problem = format!("movable joint '{}' is not listed (every movable non-wheel joint must be)", tree.joints[missing].name);
+        let problem = format!(
+            "movable joint '{}' is not listed (every movable non-wheel joint must be)",
+            tree.joints[missing].name
+        );
         return Err(Error::invalid(yaml, "joints", problem));
     }
     Ok(arm)
 }
 
 /// Resolves wheels, radius and arm coordinates and collects the wheel warnings.
-pub(crate) fn resolve(yaml: &Path, tree: &RawTree, lumped: &Lumped, common: &Common) -> Result<Resolved, Error> {
-    let right = wheel(yaml, tree, lumped, "base.right_wheel", &common.base.right_wheel)?;
-    let left = wheel(yaml, tree, lumped, "base.left_wheel", &common.base.left_wheel)?;
+pub(crate) fn resolve(
+    yaml: &Path,
+    tree: &RawTree,
+    lumped: &Lumped,
+    common: &Common,
+) -> Result<Resolved, Error> {
+    let right = wheel(
+        yaml,
+        tree,
+        lumped,
+        "base.right_wheel",
+        &common.base.right_wheel,
+    )?;
+    let left = wheel(
+        yaml,
+        tree,
+        lumped,
+        "base.left_wheel",
+        &common.base.left_wheel,
+    )?;
     if right == left {
-        return Err(Error::invalid(yaml, "base.left_wheel", "names the same joint as base.right_wheel".to_owned()));
+        return Err(Error::invalid(
+            yaml,
+            "base.left_wheel",
+            "names the same joint as base.right_wheel".to_owned(),
+        ));
     }
-    axle(yaml, lumped, right, left)?;
+    axle(tree, lumped, right, left)?;
     let wheel_radius = radius(yaml, tree, lumped, common, [right, left])?;
     let arm_joints = arm(yaml, tree, lumped, common, [right, left])?;
     let mut warnings = Vec::new();
@@ -188,5 +303,11 @@ pub(crate) fn resolve(yaml: &Path, tree: &RawTree, lumped: &Lumped, common: &Com
             ));
         }
     }
-    Ok(Resolved { right_wheel: right, left_wheel: left, wheel_radius, arm_joints, warnings })
+    Ok(Resolved {
+        right_wheel: right,
+        left_wheel: left,
+        wheel_radius,
+        arm_joints,
+        warnings,
+    })
 }

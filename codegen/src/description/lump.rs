@@ -21,20 +21,32 @@ pub(crate) struct Pose {
 
 impl Pose {
     pub(crate) fn identity() -> Self {
-        Self { rot: Matrix3::identity(), trans: Vector3::zeros() }
+        Self {
+            rot: Matrix3::identity(),
+            trans: Vector3::zeros(),
+        }
     }
     /// URDF origin: translation `xyz`, rotation R = Rz(yaw) Ry(pitch) Rx(roll).
     pub(crate) fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Self {
-        Self { rot: rpy_matrix(rpy), trans: vec3(xyz) }
+        Self {
+            rot: rpy_matrix(rpy),
+            trans: vec3(xyz),
+        }
     }
     /// self * other: first `other`, then `self` (T_ac = T_ab T_bc).
     pub(crate) fn then(&self, other: &Pose) -> Pose {
-        Pose { rot: self.rot * other.rot, trans: self.rot * other.trans + self.trans }
+        Pose {
+            rot: self.rot * other.rot,
+            trans: self.rot * other.trans + self.trans,
+        }
     }
     /// T^-1 = (R^T, -R^T p).
     pub(crate) fn inverse(&self) -> Pose {
         let rt = self.rot.transpose();
-        Pose { rot: rt, trans: -(rt * self.trans) }
+        Pose {
+            rot: rt,
+            trans: -(rt * self.trans),
+        }
     }
 }
 
@@ -65,7 +77,10 @@ pub(crate) fn combine(bodies: &[Body]) -> Body {
     }
     let mass: f64 = bodies.iter().map(|b| b.mass).sum();
     let com = if mass > 0.0 {
-        bodies.iter().fold(Vector3::zeros(), |acc, b| acc + b.com * b.mass) / mass
+        bodies
+            .iter()
+            .fold(Vector3::zeros(), |acc, b| acc + b.com * b.mass)
+            / mass
     } else {
         Vector3::zeros()
     };
@@ -93,8 +108,12 @@ fn err(tree: &RawTree, element: &str, problem: String) -> Error {
 
 /// Builds the tree rooted at raw link `base`, lumps fixed joints and orders joints topologically.
 pub(crate) fn lump(tree: &RawTree, base: usize) -> Result<Lumped, Error> {
-    let link_index: BTreeMap<&str, usize> =
-        tree.links.iter().enumerate().map(|(i, l)| (l.name.as_str(), i)).collect();
+    let link_index: BTreeMap<&str, usize> = tree
+        .links
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.name.as_str(), i))
+        .collect();
     let n = tree.links.len();
     // parent_joint[child link] = joint index; the tree allows one parent per link.
     let mut parent_joint: Vec<Option<usize>> = vec![None; n];
@@ -102,12 +121,20 @@ pub(crate) fn lump(tree: &RawTree, base: usize) -> Result<Lumped, Error> {
     for (ji, j) in tree.joints.iter().enumerate() {
         let find = |name: &str, role: &str| {
             link_index.get(name).copied().ok_or_else(|| {
-                err(tree, &j.element, format!("{role} link '{name}' is not defined"))
+                err(
+                    tree,
+                    &j.element,
+                    format!("{role} link '{name}' is not defined"),
+                )
             })
         };
         let (p, c) = (find(&j.parent, "parent")?, find(&j.child, "child")?);
         if p == c {
-            return Err(err(tree, &j.element, format!("joins link '{}' to itself (a cycle)", j.parent)));
+            return Err(err(
+                tree,
+                &j.element,
+                format!("joins link '{}' to itself (a cycle)", j.parent),
+            ));
         }
         if let Some(other) = parent_joint[c] {
             let problem = format!(
@@ -122,10 +149,19 @@ pub(crate) fn lump(tree: &RawTree, base: usize) -> Result<Lumped, Error> {
     let roots: Vec<usize> = (0..n).filter(|&i| parent_joint[i].is_none()).collect();
     let root = match roots.as_slice() {
         [r] => *r,
-        [] => return Err(err(tree, "tree", "the joints form a cycle: no link is a root".into())),
+        [] => {
+            return Err(err(
+                tree,
+                "tree",
+                "the joints form a cycle: no link is a root".into(),
+            ));
+        }
         many => {
             let names: Vec<&str> = many.iter().map(|&i| tree.links[i].name.as_str()).collect();
-            let problem = format!("several root links ({}): the description must be one tree", names.join(", "));
+            let problem = format!(
+                "several root links ({}): the description must be one tree",
+                names.join(", ")
+            );
             return Err(err(tree, "tree", problem));
         }
     };
@@ -194,7 +230,12 @@ pub(crate) fn lump(tree: &RawTree, base: usize) -> Result<Lumped, Error> {
                 .map(|i| raw_body(tree, i).transformed(&pose[i]))
                 .collect();
             let b = combine(&members);
-            Link { name: tree.links[r].name.clone(), mass: b.mass, com: b.com, inertia: b.inertia }
+            Link {
+                name: tree.links[r].name.clone(),
+                mass: b.mass,
+                com: b.com,
+                inertia: b.inertia,
+            }
         })
         .collect();
     let joints = ordered
@@ -225,14 +266,23 @@ pub(crate) fn lump(tree: &RawTree, base: usize) -> Result<Lumped, Error> {
             }
         })
         .collect();
-    Ok(Lumped { links, joints, raw_joint: ordered, cluster_of })
+    Ok(Lumped {
+        links,
+        joints,
+        raw_joint: ordered,
+        cluster_of,
+    })
 }
 
 /// A raw link's body in its own frame: I_link = R_rpy I R_rpy^T about c = xyz.
 pub(crate) fn raw_body(tree: &RawTree, i: usize) -> Body {
     let l = &tree.links[i];
     let r = rpy_matrix(l.com_rpy);
-    Body { mass: l.mass, com: vec3(l.com_xyz), inertia: r * inertia_matrix(l.inertia) * r.transpose() }
+    Body {
+        mass: l.mass,
+        com: vec3(l.com_xyz),
+        inertia: r * inertia_matrix(l.inertia) * r.transpose(),
+    }
 }
 
 /// Movable joints ordered parent-before-child, ties broken by file order (deterministic).
@@ -247,7 +297,10 @@ fn topological(
     let mut reached = BTreeSet::from([base]);
     let mut pending: BTreeSet<usize> = (0..tree.joints.len()).filter(|&j| movable(j)).collect();
     let mut order = Vec::with_capacity(pending.len());
-    while let Some(&ji) = pending.iter().find(|&&ji| reached.contains(&rep(ends[ji].0))) {
+    while let Some(&ji) = pending
+        .iter()
+        .find(|&&ji| reached.contains(&rep(ends[ji].0)))
+    {
         pending.remove(&ji);
         reached.insert(ends[ji].1);
         order.push(ji);

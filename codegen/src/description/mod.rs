@@ -143,7 +143,11 @@ pub fn load(yaml_path: &Path) -> Result<Robot, Error> {
     }
     let gravity = common.gravity.unwrap_or(DEFAULT_GRAVITY);
     if !gravity.is_finite() {
-        return Err(Error::invalid(yaml_path, "gravity", format!("must be finite, found {gravity}")));
+        return Err(Error::invalid(
+            yaml_path,
+            "gravity",
+            format!("must be finite, found {gravity}"),
+        ));
     }
     let mut warnings = validate::raw(&tree)?;
     let base = assemble::find_link(yaml_path, &tree, "base.link", &common.base.link)?;
@@ -172,10 +176,17 @@ pub fn load(yaml_path: &Path) -> Result<Robot, Error> {
 
 /// An arm joint whose whole subtree has neither mass nor inertia makes M singular: reject it.
 /// Wheels are exempt: their spin is folded away, so massless wheels are a valid model.
-fn check_moving_mass(tree: &raw::RawTree, lumped: &lump::Lumped, wheels: [usize; 2]) -> Result<(), Error> {
+fn check_moving_mass(
+    tree: &raw::RawTree,
+    lumped: &lump::Lumped,
+    wheels: [usize; 2],
+) -> Result<(), Error> {
     // Joints are topological, so a reverse sweep accumulates each subtree onto its parent.
-    let mut carried: Vec<f64> =
-        lumped.links.iter().map(|l| l.mass + l.inertia.trace()).collect();
+    let mut carried: Vec<f64> = lumped
+        .links
+        .iter()
+        .map(|l| l.mass + l.inertia.trace())
+        .collect();
     for j in lumped.joints.iter().rev() {
         carried[j.parent] += carried[j.child];
     }

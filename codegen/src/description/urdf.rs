@@ -102,8 +102,15 @@ fn prepass(path: &Path, text: &str) -> Result<Index, Error> {
         .map_err(|e| Error::invalid(path, "xml", format!("malformed XML: {e}")))?;
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
-        let problem = format!("root element is <{}>, expected <robot>", root.tag_name().name());
-        return Err(Error::invalid(path, format!("line {}", line(&doc, root)), problem));
+        let problem = format!(
+            "root element is <{}>, expected <robot>",
+            root.tag_name().name()
+        );
+        return Err(Error::invalid(
+            path,
+            format!("line {}", line(&doc, root)),
+            problem,
+        ));
     }
     let mut index = Index::default();
     for n in root.children().filter(Node::is_element) {
@@ -115,7 +122,11 @@ fn prepass(path: &Path, text: &str) -> Result<Index, Error> {
         let ln = line(&doc, n);
         let Some(name) = n.attribute("name") else {
             let problem = "missing the name attribute";
-            return Err(Error::invalid(path, format!("<{tag}> (line {ln})"), problem));
+            return Err(Error::invalid(
+                path,
+                format!("<{tag}> (line {ln})"),
+                problem,
+            ));
         };
         let element = format!("{tag} '{name}' (line {ln})");
         let earlier = if tag == "link" {
@@ -127,12 +138,16 @@ fn prepass(path: &Path, text: &str) -> Result<Index, Error> {
                 .children()
                 .find(|c| c.has_tag_name("mimic"))
                 .map(|c| c.attribute("joint").unwrap_or("").to_owned());
-            index.joints.insert(name.to_owned(), (ln, limit, mimic)).map(|e| e.0)
+            index
+                .joints
+                .insert(name.to_owned(), (ln, limit, mimic))
+                .map(|e| e.0)
         };
         if let Some(first) = earlier {
             let problem = format!("duplicate {tag} name (first defined on line {first})");
             return Err(Error::invalid(path, element, problem));
         }
+        check_inertial(path, &doc, &element, n)?;
         check_numbers(path, &doc, &element, n)?;
     }
     Ok(index)
@@ -144,10 +159,26 @@ fn check_joint(path: &Path, element: &str, n: Node) -> Result<(), Error> {
         return Err(Error::invalid(path, element, "missing the type attribute"));
     }
     for tag in ["parent", "child"] {
-        let link = n.children().find(|c| c.has_tag_name(tag)).and_then(|c| c.attribute("link"));
+        let link = n
+            .children()
+            .find(|c| c.has_tag_name(tag))
+            .and_then(|c| c.attribute("link"));
         if link.is_none() {
             let problem = format!("missing <{tag} link=\"...\"/>");
             return Err(Error::invalid(path, element, problem));
+        }
+    }
+    Ok(())
+}
+
+/// An `<inertial>` needs `<mass value>` and `<inertia>` (urdf-rs would say so without a position).
+fn check_inertial(path: &Path, doc: &Document, element: &str, n: Node) -> Result<(), Error> {
+    for inertial in n.children().filter(|c| c.has_tag_name("inertial")) {
+        for tag in ["mass", "inertia"] {
+            if !inertial.children().any(|c| c.has_tag_name(tag)) {
+                let problem = format!("<inertial> on line {} has no <{tag}>", line(doc, inertial));
+                return Err(Error::invalid(path, element, problem));
+            }
         }
     }
     Ok(())
@@ -159,7 +190,14 @@ fn numeric_attributes(tag: &str) -> &'static [(&'static str, usize)] {
         "origin" => &[("xyz", 3), ("rpy", 3)],
         "axis" => &[("xyz", 3)],
         "mass" => &[("value", 1)],
-        "inertia" => &[("ixx", 1), ("ixy", 1), ("ixz", 1), ("iyy", 1), ("iyz", 1), ("izz", 1)],
+        "inertia" => &[
+            ("ixx", 1),
+            ("ixy", 1),
+            ("ixz", 1),
+            ("iyy", 1),
+            ("iyz", 1),
+            ("izz", 1),
+        ],
         "limit" => &[("lower", 1), ("upper", 1), ("effort", 1), ("velocity", 1)],
         "cylinder" => &[("radius", 1), ("length", 1)],
         "sphere" => &[("radius", 1)],
@@ -172,16 +210,23 @@ fn check_numbers(path: &Path, doc: &Document, element: &str, n: Node) -> Result<
     for d in n.descendants().filter(Node::is_element) {
         let tag = d.tag_name().name();
         for &(attr, count) in numeric_attributes(tag) {
-            let Some(value) = d.attribute(attr) else { continue };
-            let parsed: Vec<Option<f64>> =
-                value.split_whitespace().map(|t| t.parse::<f64>().ok()).collect();
+            let Some(value) = d.attribute(attr) else {
+                continue;
+            };
+            let parsed: Vec<Option<f64>> = value
+                .split_whitespace()
+                .map(|t| t.parse::<f64>().ok())
+                .collect();
             let ok = parsed.len() == count && parsed.iter().all(|p| p.is_some_and(f64::is_finite));
             // Unbounded limits are written as infinities by some exporters: allow them there only.
-            let inf_ok = tag == "limit"
-                && parsed.len() == 1
-                && parsed[0].is_some_and(|v| v.is_infinite());
+            let inf_ok =
+                tag == "limit" && parsed.len() == 1 && parsed[0].is_some_and(|v| v.is_infinite());
             if !ok && !inf_ok {
-                let what = if count == 1 { "one finite number".to_owned() } else { format!("{count} finite numbers") };
+                let what = if count == 1 {
+                    "one finite number".to_owned()
+                } else {
+                    format!("{count} finite numbers")
+                };
                 let problem = format!(
                     "<{tag} {attr}=\"{value}\"> on line {}: expected {what}",
                     line(doc, d)

@@ -14,11 +14,11 @@ use std::path::Path;
 pub(crate) const GEOMETRY_TOL: f64 = 1e-9;
 
 const KEYWORDS: &[&str] = &[
-    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum",
-    "extern", "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod",
-    "move", "mut", "pub", "ref", "return", "self", "static", "struct", "super", "trait", "true",
-    "try", "type", "unsafe", "use", "where", "while", "abstract", "become", "box", "do", "final",
-    "macro", "override", "priv", "typeof", "unsized", "virtual", "yield",
+    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern",
+    "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut",
+    "pub", "ref", "return", "self", "static", "struct", "super", "trait", "true", "try", "type",
+    "unsafe", "use", "where", "while", "abstract", "become", "box", "do", "final", "macro",
+    "override", "priv", "typeof", "unsized", "virtual", "yield",
 ];
 
 /// The model name becomes a module and a file name: lowercase snake_case, not a keyword.
@@ -31,7 +31,11 @@ pub(crate) fn module_name(yaml: &Path, name: &str) -> Result<(), Error> {
         return Err(Error::invalid(yaml, "name", problem));
     }
     if KEYWORDS.contains(&name) {
-        return Err(Error::invalid(yaml, "name", format!("'{name}' is a Rust keyword")));
+        return Err(Error::invalid(
+            yaml,
+            "name",
+            format!("'{name}' is a Rust keyword"),
+        ));
     }
     Ok(())
 }
@@ -50,13 +54,19 @@ pub(crate) fn raw(tree: &RawTree) -> Result<Vec<String>, Error> {
     let mut seen = BTreeMap::new();
     for l in &tree.links {
         if let Some(first) = seen.insert(l.name.as_str(), l.element.as_str()) {
-            return Err(bad(&l.element, format!("duplicate link name (also {first})")));
+            return Err(bad(
+                &l.element,
+                format!("duplicate link name (also {first})"),
+            ));
         }
     }
     let mut seen = BTreeMap::new();
     for j in &tree.joints {
         if let Some(first) = seen.insert(j.name.as_str(), j.element.as_str()) {
-            return Err(bad(&j.element, format!("duplicate joint name (also {first})")));
+            return Err(bad(
+                &j.element,
+                format!("duplicate joint name (also {first})"),
+            ));
         }
     }
     let mut warnings = Vec::new();
@@ -96,7 +106,9 @@ pub(crate) fn raw(tree: &RawTree) -> Result<Vec<String>, Error> {
         finite(tree, &j.element, "origin rpy", &j.rpy)?;
         finite(tree, &j.element, "axis", &j.axis)?;
         if let Some(l) = j.limit
-            && [l.lower, l.upper, l.effort, l.velocity].iter().any(|v| v.is_nan())
+            && [l.lower, l.upper, l.effort, l.velocity]
+                .iter()
+                .any(|v| v.is_nan())
         {
             return Err(bad(&j.element, "limit holds NaN".into()));
         }
@@ -127,7 +139,11 @@ pub(crate) fn raw(tree: &RawTree) -> Result<Vec<String>, Error> {
 
 /// Eigenvalues of a symmetric 3 x 3 matrix, ascending.
 pub(crate) fn principal_moments(i: &Matrix3<f64>) -> [f64; 3] {
-    let mut e: Vec<f64> = SymmetricEigen::new(*i).eigenvalues.iter().copied().collect();
+    let mut e: Vec<f64> = SymmetricEigen::new(*i)
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
     e.sort_by(f64::total_cmp);
     [e[0], e[1], e[2]]
 }
@@ -142,7 +158,11 @@ pub(crate) fn axis_in_base(j: &Joint) -> Vector3<f64> {
 /// (kg m^2) for an orthonormal (u, w) perpendicular to a.
 pub(crate) fn wheel_asymmetry(link: &Link, a: &Vector3<f64>) -> (f64, f64) {
     let offset = (link.com - a * link.com.dot(a)).norm();
-    let seed = if a.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let seed = if a.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
     let u = (seed - a * seed.dot(a)).normalize();
     let w = a.cross(&u);
     let i = &link.inertia;

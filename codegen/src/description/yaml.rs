@@ -1,8 +1,8 @@
 //! The YAML schema (both routes) and its translation into the raw tree.
 //!
-//! The file is parsed twice: a lenient probe decides the route from the
+//! The file is parsed twice: an untyped parse decides the route from the
 //! presence of `urdf:`, then the route's strict schema (`deny_unknown_fields`)
-//! parses it again so every error keeps yaml_serde's line and column.
+//! parses the text again so every error keeps yaml_serde's line and column.
 
 use super::raw::{RawJoint, RawKind, RawLimit, RawLink, RawTree};
 use crate::Error;
@@ -46,11 +46,6 @@ pub(crate) struct Common {
     pub gravity: Option<f64>,
     /// Arm coordinate order (URDF route only; the inline route uses definition order).
     pub order: Option<Vec<String>>,
-}
-
-#[derive(Deserialize)]
-struct Probe {
-    urdf: Option<yaml_serde::Value>,
 }
 
 #[derive(Deserialize)]
@@ -183,13 +178,13 @@ pub(crate) fn read_text(path: &Path) -> Result<String, Error> {
             path,
             "file",
             format!(
-                "not UTF-8 text (invalid byte at offset {})",
+                "is not UTF-8 text (invalid byte at offset {})",
                 e.utf8_error().valid_up_to()
             ),
         )
     })?;
     if text.trim().is_empty() {
-        return Err(Error::invalid(path, "file", "file is empty"));
+        return Err(Error::invalid(path, "file", "is empty"));
     }
     Ok(text)
 }
@@ -201,8 +196,13 @@ fn yaml_error(path: &Path, e: &yaml_serde::Error) -> Error {
 /// Parses the YAML description at `path` (equation-free: schema only).
 pub(crate) fn parse(path: &Path) -> Result<Parsed, Error> {
     let text = read_text(path)?;
-    let probe: Probe = yaml_serde::from_str(&text).map_err(|e| yaml_error(path, &e))?;
-    if probe.urdf.is_some() {
+    // The untyped parse reports syntax errors with positions and tells the two routes apart.
+    let value: yaml_serde::Value = yaml_serde::from_str(&text).map_err(|e| yaml_error(path, &e))?;
+    let Some(map) = value.as_mapping() else {
+        let problem = "the description must be a mapping of keys (name, base, urdf or links, ...)";
+        return Err(Error::invalid(path, "yaml", problem));
+    };
+    if map.contains_key("urdf") {
         let r: UrdfRoute = yaml_serde::from_str(&text).map_err(|e| yaml_error(path, &e))?;
         let dir = path.parent().unwrap_or_else(|| Path::new("."));
         let common = Common {
@@ -215,8 +215,18 @@ pub(crate) fn parse(path: &Path) -> Result<Parsed, Error> {
         return Ok(Parsed::Urdf(common, dir.join(r.urdf)));
     }
     let r: InlineRoute = yaml_serde::from_str(&text).map_err(|e| yaml_error(path, &e))?;
-    let links = r.links.into_iter().enumerate().map(|(i, l)| raw_link(i, l)).collect();
-    let joints = r.joints.into_iter().enumerate().map(|(i, j)| raw_joint(i, j)).collect();
+    let links = r
+        .links
+        .into_iter()
+        .enumerate()
+        .map(|(i, l)| raw_link(i, l))
+        .collect();
+    let joints = r
+        .joints
+        .into_iter()
+        .enumerate()
+        .map(|(i, j)| raw_joint(i, j))
+        .collect();
     let common = Common {
         name: r.name,
         base: r.base,

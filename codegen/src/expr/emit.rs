@@ -11,7 +11,7 @@ use super::arena::{Arena, Id, Node};
 use super::count::{OpCount, tree_ops};
 use super::cse::{is_unit_literal, plan};
 use crate::Error;
-use proc_macro2::{Span, TokenStream};
+use proc_macro2::{Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
 /// One named output matrix of a function.
@@ -158,7 +158,7 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
     let mut stmts: Vec<TokenStream> = Vec::new();
     let mut temporaries = 0usize;
     for (i, &id) in plan.order.iter().enumerate() {
-        let mut child = |k: Id| -> Form { take_form(arena, &plan, &mut forms, k).expect("child emitted before parent") };
+        let mut child = |k: Id| -> Form { take_form(arena, &plan, &mut forms, &mut ops, k).expect("child emitted before parent") };
         let form = match arena.node(id) {
             Node::Num(b) => literal(f64::from_bits(b), name)?,
             Node::Sym(_) => match bindings.binary_search_by_key(&id, |b| b.0) {
@@ -193,7 +193,8 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
                     .operands(id)
                     .iter()
                     .map(|&k| match arena.node(k) {
-                        Node::Pow(b, e) => (b, e),
+                        // A power named by a temporary is read as one factor.
+                        Node::Pow(b, e) if !plan.temp[plan.pos(k)] => (b, e),
                         _ => (k, 1),
                     })
                     .collect();
@@ -203,13 +204,15 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
                     if arena.as_num(k).is_some_and(is_unit_literal) {
                         plain.push((k, literal(arena.as_num(k).unwrap_or(1.0), name)?, e));
                     } else if e == 1 {
-                        plain.push((k, child(k), e));
+                        let f = child(k);
+                        plain.push((k, f, e));
                     } else {
                         // Powers are products of their (temporary) base; the Pow node
                         // itself is never read, so take nothing from it.
                         pows.push((k, e));
                     }
                 }
+                drop(child);
                 for (k, e) in pows {
                     let f = forms[plan.pos(k)].clone().expect("power base emitted");
                     plain.push((k, f, e));
@@ -217,8 +220,11 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
                 product_form(plain, &mut ops)
             }
             Node::Pow(b, e) => {
-                let p = plan.pos(b);
-                let f = forms[p].clone().expect("power base emitted");
+                if !plan.temp[i] {
+                    // Inlined powers are expanded where they are read (see `take_form`).
+                    continue;
+                }
+                let f = forms[plan.pos(b)].clone().expect("power base emitted");
                 product_form(vec![(b, f, e)], &mut ops)
             }
             Node::Sin(a) | Node::Cos(a) => {
@@ -239,11 +245,18 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
             form
         });
     }
-    let (ret_types, out_stmts, out_names) = outputs(arena, spec, &plan, &mut forms)?;
+    let (ret_types, out_stmts, out_names) = outputs(arena, spec, &plan, &mut forms, &mut ops)?;
     ops.total = ops.add + ops.mul + ops.trig;
     let fname = format_ident!("{}", spec.name);
     let args = &spec.args;
-    let docs: Vec<TokenStream> = spec.doc.lines().map(|l| quote!(#[doc = #l])).collect();
+    let docs: Vec<TokenStream> = spec
+        .doc
+        .lines()
+        .map(|l| {
+            let l = format!(" {l}");
+            quote!(#[doc = #l])
+        })
+        .collect();
     let ret = if ret_types.len() == 1 { ret_types[0].clone() } else { quote!((#(#ret_types),*)) };
     let ret_val = if out_names.len() == 1 { out_names[0].clone() } else { quote!((#(#out_names),*)) };
     let tokens = quote! {
@@ -271,9 +284,16 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
     Ok((tokens, EmitStats { ops_before, ops_after: ops, temporaries }))
 }
 
-/// A node's form: cloned when shared (temporary or leaf), moved out otherwise.
-fn take_form(arena: &Arena, plan: &super::cse::Plan, forms: &mut [Option<Form>], k: Id) -> Option<Form> {
+/// A node's form: cloned when shared (temporary or leaf), moved out otherwise;
+/// an inlined power is expanded here from its (shared) base.
+fn take_form(arena: &Arena, plan: &super::cse::Plan, forms: &mut [Option<Form>], ops: &mut OpCount, k: Id) -> Option<Form> {
     let p = plan.pos(k);
+    if let Node::Pow(b, e) = arena.node(k)
+        && !plan.temp[p]
+    {
+        let f = forms[plan.pos(b)].clone()?;
+        return Some(product_form(vec![(b, f, e)], ops));
+    }
     let shared = plan.temp[p] || matches!(arena.node(k), Node::Num(_) | Node::Sym(_));
     if shared { forms[p].clone() } else { forms[p].take() }
 }
@@ -309,21 +329,27 @@ fn product_form(factors: Vec<(Id, Form, i32)>, ops: &mut OpCount) -> Form {
 type OutputParts = (Vec<TokenStream>, Vec<TokenStream>, Vec<TokenStream>);
 
 /// Return types, assignment statements and variable names of the outputs.
-fn outputs(arena: &Arena, spec: &FnSpec, plan: &super::cse::Plan, forms: &mut [Option<Form>]) -> Result<OutputParts, Error> {
+fn outputs(
+    arena: &Arena,
+    spec: &FnSpec,
+    plan: &super::cse::Plan,
+    forms: &mut [Option<Form>],
+    ops: &mut OpCount,
+) -> Result<OutputParts, Error> {
     let (mut types, mut stmts, mut names) = (Vec::new(), Vec::new(), Vec::new());
     for (n, o) in spec.outputs.iter().enumerate() {
         let var = format_ident!("out{}", n);
-        let (r, c) = (o.rows, o.cols);
-        let ty = if c == 1 { quote!(nalgebra::SVector<T, #r>) } else { quote!(nalgebra::SMatrix<T, #r, #c>) };
-        let ctor = if c == 1 { quote!(nalgebra::SVector::<T, #r>) } else { quote!(nalgebra::SMatrix::<T, #r, #c>) };
+        let (c, r, cl) = (o.cols, Literal::usize_unsuffixed(o.rows), Literal::usize_unsuffixed(o.cols));
+        let ty = if c == 1 { quote!(nalgebra::SVector<T, #r>) } else { quote!(nalgebra::SMatrix<T, #r, #cl>) };
+        let ctor = if c == 1 { quote!(nalgebra::SVector::<T, #r>) } else { quote!(nalgebra::SMatrix::<T, #r, #cl>) };
         let mut assigns = Vec::new();
         for (k, &e) in o.data.iter().enumerate() {
             if arena.as_num(e) == Some(0.0) {
                 continue;
             }
-            let f = take_form(arena, plan, forms, e).ok_or_else(|| Error::Emit { reason: format!("function '{}': output '{}' entry {k} missing", spec.name, o.name) })?;
+            let f = take_form(arena, plan, forms, ops, e).ok_or_else(|| Error::Emit { reason: format!("function '{}': output '{}' entry {k} missing", spec.name, o.name) })?;
             let ts = materialize(f).ts;
-            let (i, j) = (k / c, k % c);
+            let (i, j) = (Literal::usize_unsuffixed(k / c), Literal::usize_unsuffixed(k % c));
             assigns.push(if c == 1 { quote!(#var[#i] = #ts;) } else { quote!(#var[(#i, #j)] = #ts;) });
         }
         if assigns.is_empty() {

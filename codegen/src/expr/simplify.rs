@@ -2,7 +2,8 @@
 //!
 //! Rules: constants fold; 0 and 1 identities; nested sums and products flatten;
 //! operands are sorted constant first, then by id; like terms (same non-constant
-//! part) collect their coefficients; like factors (same base) collect their integer
+//! part) collect their coefficients (a sum that cancels to rounding level of its
+//! parts is exactly 0, see `cancelled`); like factors (same base) collect their integer
 //! exponents; a power of a product distributes over its factors. Sums are never
 //! expanded, so construction cost stays linear (plus a sort) in the operand count.
 
@@ -43,7 +44,7 @@ impl Arena {
 
     /// Canonical n-ary sum `t_1 + ... + t_n` (0 for no terms).
     pub fn add(&mut self, terms: &[Id]) -> Id {
-        let mut constant = 0.0;
+        let (mut constant, mut constant_mag) = (0.0, 0.0);
         let mut parts: Vec<(Id, f64)> = Vec::with_capacity(terms.len());
         let mut stack: Vec<Id> = terms.iter().rev().copied().collect();
         while let Some(t) = stack.pop() {
@@ -52,7 +53,10 @@ impl Arena {
                 continue;
             }
             match self.split_coefficient(t) {
-                (c, None) => constant += c,
+                (c, None) => {
+                    constant += c;
+                    constant_mag += c.abs();
+                }
                 (c, Some(r)) => parts.push((r, c)),
             }
         }
@@ -63,16 +67,18 @@ impl Arena {
         let mut i = 0;
         while i < parts.len() {
             let (r, mut c) = parts[i];
+            let mut mag = c.abs();
             i += 1;
             while i < parts.len() && parts[i].0 == r {
                 c += parts[i].1;
+                mag += parts[i].1.abs();
                 i += 1;
             }
-            if c != 0.0 {
+            if !cancelled(c, mag) {
                 out.push(self.mul_coef(c, r));
             }
         }
-        if constant != 0.0 {
+        if !cancelled(constant, constant_mag) {
             out.push(self.num(constant));
         }
         match out.len() {
@@ -219,6 +225,17 @@ impl Arena {
     fn mul_coef(&mut self, c: f64, r: Id) -> Id {
         if c == 1.0 { r } else { self.scale(c, r) }
     }
+}
+
+/// True when a folded sum `c` of terms of total magnitude `mag` is zero up to the
+/// rounding of the summation (a few ulps of `mag`).
+///
+/// Constants reach a sum by different folding orders (`(a b) c` against
+/// `a (b c)`), so an exact cancellation can leave a residue of an ulp or so. That
+/// residue is below the rounding error of evaluating the terms separately, so
+/// snapping it to 0 loses nothing and keeps identities exact downstream.
+fn cancelled(c: f64, mag: f64) -> bool {
+    c == 0.0 || c.abs() <= 8.0 * f64::EPSILON * mag
 }
 
 /// `x^k` by repeated squaring; exact whenever the true result is representable.

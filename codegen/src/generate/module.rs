@@ -43,8 +43,13 @@ struct FnDef<'a> {
 }
 
 /// A float literal of type f64 that round-trips exactly (negative values as unary minus).
+/// Printed like the engine's literals: Rust's shortest round-trip form with an `_f64` suffix.
 pub(crate) fn f64_lit(v: f64) -> TokenStream {
-    let l = Literal::f64_suffixed(v.abs());
+    let mut s = format!("{:?}", v.abs());
+    if !s.contains(['.', 'e', 'E']) {
+        s.push_str(".0");
+    }
+    let l = syn::LitFloat::new(&format!("{s}_f64"), Span::call_site());
     if v < 0.0 { quote!(-#l) } else { quote!(#l) }
 }
 
@@ -159,7 +164,8 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
         };
         let spec = FnSpec {
             name: def.name.to_owned(),
-            doc: def.doc.clone(),
+            // A leading space makes prettyplease print `/// text` rather than `///text`.
+            doc: def.doc.lines().map(|l| format!(" {l}")).collect::<Vec<_>>().join("\n"),
             args,
             bindings,
             outputs: vec![Output { name: def.name.to_owned(), rows: def.matrix.rows, cols: def.matrix.cols, data: def.matrix.data.clone() }],
@@ -181,8 +187,11 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
         #![doc = #header]
         #![doc = ""]
         #(#doc_attrs)*
-        // Exact f64 literals of the description can look like rounded constants to clippy.
-        #![allow(clippy::approx_constant, clippy::excessive_precision)]
+        // Exact f64 literals of the description can look like rounded constants to clippy;
+        // the engine's CSE can leave redundant parentheses and `a - (a)` terms of entries
+        // that are identically zero but not recognised as such by construction-time
+        // simplification. Both are harmless in straight-line code.
+        #![allow(clippy::approx_constant, clippy::excessive_precision, clippy::eq_op, unused_parens)]
 
         use crate::Dynamics;
         use nalgebra::{RealField, SMatrix, SVector};
@@ -197,7 +206,7 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
 
 /// The constants, `Params`, and `Model` with its `Dynamics` impl.
 fn items(d: &Derived, coords: &[String], vels: &[String], inputs: &[String]) -> Result<TokenStream, Error> {
-    let (nq, nv, nu, nc) = (d.q.len(), d.nu.len(), inputs.len(), d.a.rows);
+    let [nq, nv, nu, nc] = [d.q.len(), d.nu.len(), inputs.len(), d.a.rows].map(Literal::usize_unsuffixed);
     let name = &d.robot.name;
     let g = &d.geometry;
     let (l, ax, ay, sr, sl) = (f64_lit(g.axle_half_length), f64_lit(g.axle_offset[0]), f64_lit(g.axle_offset[1]), f64_lit(g.wheel_signs[0]), f64_lit(g.wheel_signs[1]));
@@ -220,8 +229,8 @@ fn items(d: &Derived, coords: &[String], vels: &[String], inputs: &[String]) -> 
         _ => return Err(gen_error(d, "wheel radius", "the radius is neither a parameter nor a constant".to_owned())),
     };
     let radius_doc = match d.arena.node(g.wheel_radius) {
-        Node::Num(_) => "Wheel radius r, m (a constant of this numeric model).".to_owned(),
-        _ => "Wheel radius r, m (the parameter of the same name).".to_owned(),
+        Node::Num(_) => " Wheel radius r, m (a constant of this numeric model).".to_owned(),
+        _ => " Wheel radius r, m (the parameter of the same name).".to_owned(),
     };
     Ok(quote! {
         /// Module name of the robot.
@@ -352,7 +361,7 @@ fn params(d: &Derived) -> (TokenStream, TokenStream) {
         return (s, i);
     }
     let fields: Vec<Ident> = d.params.iter().map(|p| Ident::new(&p.field, Span::call_site())).collect();
-    let docs: Vec<String> = d.params.iter().map(|p| format!("{} (default {}).", p.doc.trim_end_matches('.'), super::print::format_number(p.default))).collect();
+    let docs: Vec<String> = d.params.iter().map(|p| format!(" {} (default {}).", p.doc.trim_end_matches('.'), super::print::format_number(p.default))).collect();
     let defaults: Vec<TokenStream> = d.params.iter().map(|p| f64_lit(p.default)).collect();
     let s = quote! {
         /// Physical parameters of the model; `Params::default()` holds the description's values.

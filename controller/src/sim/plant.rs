@@ -187,10 +187,9 @@ where
             if !self.friction.params[i].is_active() {
                 continue;
             }
-            let candidate = match self.modes[i] {
-                SlipMode::Stick => true,
-                m => w[i].abs() < self.friction.dead_band || w[i] * m.direction() <= 0.0,
-            };
+            // A sliding coordinate whose rate changed sign during the last step crossed zero inside it.
+            let crossed = w[i] * self.modes[i].direction() < 0.0;
+            let candidate = w[i].abs() < self.friction.dead_band || crossed;
             self.modes[i] = if candidate { SlipMode::Stick } else { SlipMode::slip_towards(w[i]) };
         }
         let mbar = self.model.reduced_mass_matrix(&q);
@@ -269,7 +268,19 @@ where
         let stuck: [bool; NU] =
             core::array::from_fn(|i| self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick);
         if let Some(lambda) = solve_masked(&aw, &stuck, &(-w), &SVector::zeros()) {
-            self.state.nu += chol.solve(&(bbar * lambda));
+            let nu = self.state.nu + chol.solve(&(bbar * lambda));
+            // Zero the stuck rates exactly and map back through nu = (J^T J)^-1 J^T w, so that a body at
+            // rest keeps nu = 0 bit for bit instead of accumulating rounding-level creep.
+            let mut w_new = j * nu;
+            for (wi, s) in w_new.iter_mut().zip(stuck.iter()) {
+                if *s {
+                    *wi = 0.0;
+                }
+            }
+            self.state.nu = match (bbar * j).cholesky() {
+                Some(c) => c.solve(&(bbar * w_new)),
+                None => nu,
+            };
         }
     }
 
@@ -283,6 +294,14 @@ where
             self.project_stuck();
         }
         let s = self.state;
+        let all_stuck = self.friction.params.iter().zip(self.modes.iter()).all(|(p, m)| p.is_active() && *m == SlipMode::Stick);
+        if all_stuck {
+            // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the robot stays
+            // exactly where it is; only the holding forces are recorded.
+            self.last_friction = self.rate(s.time, &s.q, &s.nu, tau)?.friction;
+            self.state.time = s.time + dt;
+            return Ok(());
+        }
         let k1 = self.rate(s.time, &s.q, &s.nu, tau)?;
         let h2 = 0.5 * dt;
         let k2 = self.rate(s.time + h2, &(s.q + k1.qd * h2), &(s.nu + k1.nud * h2), tau)?;
@@ -292,6 +311,9 @@ where
         self.state.q = s.q + (k1.qd + 2.0 * k2.qd + 2.0 * k3.qd + k4.qd) * w6;
         self.state.nu = s.nu + (k1.nud + 2.0 * k2.nud + 2.0 * k3.nud + k4.nud) * w6;
         for i in 0..2 {
+            if self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick {
+                continue; // a stuck wheel does not turn, whatever rounding says
+            }
             self.state.wheel_angles[i] =
                 s.wheel_angles[i] + (k1.phid[i] + 2.0 * k2.phid[i] + 2.0 * k3.phid[i] + k4.phid[i]) * w6;
         }

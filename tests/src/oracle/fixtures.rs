@@ -173,7 +173,7 @@ pub fn spatial_arm() -> Robot {
     }
     robot.joints.extend([
         joint("arm_joint1", JointKind::Revolute, 0, 3, [0.1, 0.02, 0.25], [0.0, 0.0, 0.3], [0.0, 0.0, 1.0]),
-        joint("arm_joint2", JointKind::Revolute, 3, 4, [0.0, 0.03, 0.15], [1.5707963267948966, 0.2, 0.0], [0.0, 0.0, 1.0]),
+        joint("arm_joint2", JointKind::Revolute, 3, 4, [0.0, 0.03, 0.15], [std::f64::consts::FRAC_PI_2, 0.2, 0.0], [0.0, 0.0, 1.0]),
         joint("arm_joint3", JointKind::Prismatic, 4, 5, [0.3, 0.0, 0.0], [0.0, -0.4, 0.1], [1.0, 0.0, 0.0]),
         joint("arm_joint4", JointKind::Continuous, 5, 6, [0.05, 0.0, 0.02], [-0.3, 0.5, 0.7], [0.2, 0.6, 0.77]),
     ]);

@@ -16,8 +16,6 @@ pub const HEADING: &str = "## Benchmarks and scaling";
 pub struct Row {
     /// Module name.
     pub name: String,
-    /// Its description.
-    pub yaml: PathBuf,
     /// Arm DoF for family members (the fits use these rows).
     pub family_dof: Option<usize>,
     /// NQ = 3 + arm coordinates.
@@ -61,7 +59,6 @@ pub fn rows(
         let eval = obj.iter().filter_map(|(k, v)| v.as_f64().map(|x| (k.clone(), x))).collect();
         out.push(Row {
             name: generation.name.clone(),
-            yaml: t.1.clone(),
             family_dof: t.2,
             nq: nq as usize,
             generation,
