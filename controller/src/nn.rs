@@ -6,9 +6,15 @@
 //! tanh is not saturated. W starts at zero and follows the paper's tuning law (65)-(66),
 //! Wdot = F sigma e^T - k6 ||E|| F W, with F = diag(f) > 0 (the paper takes F = I), discretised over
 //! the control period dt as W+ = (W + dt F sigma e^T) / (1 + dt f k6 ||E||) row by row: the leakage term is
-//! integrated implicitly, so it always contracts whatever dt. After each update W is projected onto the
-//! ball ||W||_F <= w_max, which is the hard guarantee that the weights stay bounded (the e-modification
-//! alone bounds them only in continuous time and for bounded excitation, eq. (74)).
+//! integrated implicitly, so it always contracts whatever dt.
+//!
+//! Bounds on the weights (W starts at 0), both hold for any excitation, step size and learning rate:
+//! - e-modification: since |sigma_k| <= 1 and ||e|| <= ||E|| (enforced: ||E|| is raised to ||e|| if needed),
+//!   row k obeys ||w_k+|| <= (||w_k|| + g ||E||) / (1 + g k6 ||E||), so ||w_k|| <= 1/k6 is invariant and
+//!   ||W||_F <= sqrt(L + 1) / k6 for k6 > 0 (the discrete counterpart of eq. (74));
+//! - projection: after each update W is scaled back onto ||W||_F <= w_max, a hard bound also for k6 = 0.
+//!
+//! Together: ||W||_F <= min(w_max, sqrt(L + 1) / k6) at every step ([`Rvfl::weight_bound`]).
 
 use crate::{Error, lit};
 use nalgebra::RealField;
@@ -209,6 +215,8 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
         if !(e.iter().all(|x| x.is_finite()) && e_norm.is_finite() && dt.is_finite() && dt > T::zero()) {
             return;
         }
+        let e_own = e.iter().fold(T::zero(), |a, x| a + *x * *x).sqrt();
+        let e_norm = e_norm.max(e_own);
         let mut norm2 = T::zero();
         for ((wrow, s), f) in self.w.iter_mut().zip(self.sigma.iter()).zip(self.f.iter()).take(self.n_hid + 1) {
             let gain = dt * *f;
@@ -225,6 +233,12 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
             let k = self.w_max / norm;
             self.w.iter_mut().flatten().for_each(|w| *w *= k);
         }
+    }
+
+    /// The guaranteed bound min(w_max, sqrt(L + 1) / k6) of ||W||_F (w_max when k6 = 0).
+    pub fn weight_bound(&self, k6: T) -> T {
+        let emod = nalgebra::convert::<f64, T>((self.n_hid + 1) as f64).sqrt() / k6;
+        if k6 > T::zero() && emod < self.w_max { emod } else { self.w_max }
     }
 
     /// ||W||_F.

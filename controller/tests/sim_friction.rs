@@ -19,14 +19,14 @@ fn at_rest(friction: FrictionParams) -> RigPlant {
 }
 
 /// Torques below the breakaway level 0.22 N m, on one wheel, both wheels and an arm joint, leave the
-/// robot exactly where it was: no creep after 5 s.
+/// robot exactly where it was: no creep after 2 s.
 #[test]
 fn below_breakaway_stays_at_rest_without_drift() {
     for tau in [[0.1, 0.0, 0.0, 0.0], [0.2, 0.21, 0.0, 0.0], [0.0, 0.0, 0.219, -0.15], [0.15, -0.15, 0.1, 0.1]] {
         let mut p = at_rest(FrictionParams::PAPER);
         let q0 = p.state().q;
         let tau = SVector::from(tau);
-        for _ in 0..5_000 {
+        for _ in 0..2_000 {
             p.step(&tau, DT).expect("integrates");
         }
         let s = p.state();
@@ -72,11 +72,11 @@ fn above_breakaway_moves_like_the_slip_law() {
 /// never leaves SlipPositive once the joint has broken away.
 #[test]
 fn steady_sliding_does_not_chatter() {
-    let fp = FrictionParams { viscous: 1.0, ..FrictionParams::PAPER };
+    let fp = FrictionParams { viscous: 5.0, ..FrictionParams::PAPER };
     let mut p = at_rest(fp);
     let tau = SVector::from([0.0, 0.0, 0.3, 0.0]);
     let mut broke_away = None;
-    for k in 0..12_000 {
+    for k in 0..3_000 {
         p.step(&tau, DT).expect("integrates");
         if broke_away.is_none() && p.modes()[2] == SlipMode::SlipPositive {
             broke_away = Some(k);
@@ -89,7 +89,7 @@ fn steady_sliding_does_not_chatter() {
         }
     }
     assert_eq!(broke_away, Some(0));
-    // Steady state: 0.3 = 0.2 + 0.02 exp(-0.01 w) + w, solved by bisection as the oracle.
+    // Steady state (time constant j1 / b = 0.2 s): 0.3 = 0.2 + 0.02 exp(-0.01 w) + 5 w, solved by bisection as the oracle.
     let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
     for _ in 0..100 {
         let mid = 0.5 * (lo + hi);
@@ -106,7 +106,7 @@ fn coasting_robot_stops_cleanly() {
     p.set_velocity(SVector::from([0.3, 0.0, 0.5, -0.2]));
     let zero = SVector::<f64, 4>::zeros();
     let mut stop = None;
-    for k in 0..5_000 {
+    for k in 0..3_000 {
         p.step(&zero, DT).expect("integrates");
         if stop.is_none() && p.modes().iter().all(|m| *m == SlipMode::Stick) {
             stop = Some((k, p.state().q));

@@ -11,6 +11,7 @@ use super::{Derived, coordinate_names, reduce, velocity_names};
 use crate::Error;
 use crate::expr::count::tree_ops;
 use crate::expr::eval::Evaluator;
+use crate::expr::nf::{self, NfLimits};
 use crate::expr::{Arena, Id, Matrix};
 use nalgebra::DMatrix;
 use std::collections::BTreeMap;
@@ -25,8 +26,8 @@ pub struct VerifyOptions {
     pub seed: u64,
     /// Relative tolerance of the numeric identity checks.
     pub tolerance: f64,
-    /// Term limit of the normal form in the exact checks.
-    pub nf_max_terms: usize,
+    /// Normal-form limits of the exact checks.
+    pub limits: NfLimits,
     /// Residuals whose tree has more operations than this skip the exact attempt.
     pub exact_max_ops: u64,
 }
@@ -37,7 +38,7 @@ impl Default for VerifyOptions {
             states: 1000,
             seed: 0x5eed_2023,
             tolerance: 1e-10,
-            nf_max_terms: 20_000,
+            limits: NfLimits::default(),
             exact_max_ops: 4000,
         }
     }
@@ -127,15 +128,10 @@ fn skew_residuals(a: &mut Arena, mdot: &Matrix, c: &Matrix) -> Vec<((usize, usiz
 fn proven(a: &Arena, id: &Identity, o: &VerifyOptions) -> bool {
     id.residuals.iter().all(|&(_, r)| {
         a.as_num(r) == Some(0.0)
-            || (tree_ops(a, &[r]).total <= o.exact_max_ops && exact_zero(a, r, o.nf_max_terms))
+            || (tree_ops(a, &[r]).total <= o.exact_max_ops && matches!(nf::is_zero(a, r, &o.limits), Ok(true)))
     })
 }
 
-/// The normal form's verdict; anything but a proof of zero sends the property to the numeric check.
-fn exact_zero(_a: &Arena, _r: Id, _max_terms: usize) -> bool {
-    // NF-PENDING: the engine's nf::is_zero has not landed yet.
-    false
-}
 
 fn failed(d: &Derived, property: &str, entry: String, detail: String) -> Error {
     Error::PropertyFailed { path: d.robot.source.clone(), property: property.to_owned(), entry, detail }
@@ -183,12 +179,16 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
             .collect();
         let (m, mdot, c, mbar, mbar_dot, cbar, am, sm, b, bbar) =
             (&v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9]);
+        // Velocity-dependent terms are sums of products of M-sized entries and rates, so
+        // their rounding scales with |M| |qd| even where they cancel to zero.
+        let qd_max = d.qd.iter().map(|s| env[s].abs()).fold(0.0, f64::max);
+        let nu_max = d.nu.iter().map(|s| env[s].abs()).fold(0.0, f64::max);
         let n1 = mdot - c * 2.0;
         let n2 = mbar_dot - cbar * 2.0;
         let checks: [(DMatrix<f64>, f64, &Vec<String>, &Vec<String>); 4] = [
             (m - m.transpose(), m.amax(), &qn, &qn),
-            (&n1 + n1.transpose(), mdot.amax().max(2.0 * c.amax()), &qn, &qn),
-            (&n2 + n2.transpose(), mbar_dot.amax().max(2.0 * cbar.amax()), &vn, &vn),
+            (&n1 + n1.transpose(), mdot.amax().max(2.0 * c.amax()).max(m.amax() * qd_max), &qn, &qn),
+            (&n2 + n2.transpose(), mbar_dot.amax().max(2.0 * cbar.amax()).max(mbar.amax() * nu_max), &vn, &vn),
             (am * sm, am.amax() * sm.amax() * sm.nrows() as f64, &vn, &vn),
         ];
         for (k, (res, scale, rn, cn)) in checks.iter().enumerate() {

@@ -1,0 +1,307 @@
+//! Runs a scenario: for each controller variant, the controller drives the plant through `SimHardware`.
+//!
+//! Timing: the controller runs at `controller_rate`; after each `Controller::run_once` (read sensors at
+//! t_k, compute, write commands) the plant integrates one control period at `plant_rate` with the commands
+//! held (zero-order hold). Metrics use every control step; the log keeps one row per `1 / log_rate`.
+
+use super::disturbance::Disturbance;
+use super::error::Error;
+use super::friction::{Friction, FrictionParams};
+use super::hardware::{SensorConfig, SimHardware};
+use super::metrics::{Accumulator, Metrics, wrap_angle};
+use super::plant::Plant;
+use super::scenario::{Scenario, SinusoidSpec, mode_name, parse_mode};
+use crate::config::Mode;
+use crate::hardware::MotorModel;
+use crate::{Config, Controller, FaultCode};
+use model::Dynamics;
+use nalgebra::SVector;
+
+/// One logged instant of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// Sensor time, s.
+    pub t: f64,
+    /// Reference pose of the axle midpoint (x, y, theta).
+    pub reference: [f64; 3],
+    /// True pose of the axle midpoint.
+    pub pose: [f64; 3],
+    /// Odometry estimate of the axle midpoint pose.
+    pub estimate: [f64; 3],
+    /// Position error, m, and heading error, rad.
+    pub errors: [f64; 2],
+    /// Desired arm positions q_rd, rad.
+    pub arm_reference: Vec<f64>,
+    /// True arm positions, rad.
+    pub arm: Vec<f64>,
+    /// Velocity error e_c = (v_c - v, omega_c - omega) from the controller.
+    pub e_c: [f64; 2],
+    /// Arm filtered error r.
+    pub r: Vec<f64>,
+    /// Joint torques applied to the plant (right wheel, left wheel, arm), N m.
+    pub torque: Vec<f64>,
+    /// Friction in reduced coordinates Bbar f (v: N, omega: N m, arm: N m).
+    pub friction: Vec<f64>,
+    /// Network outputs (vehicle 2, arm NA), reduced coordinates.
+    pub nn: Vec<f64>,
+    /// ||W1||_F, ||W2||_F.
+    pub weight_norms: [f64; 2],
+    /// V4, ||E|| and its ultimate bound.
+    pub lyapunov: [f64; 3],
+    /// Fault code.
+    pub fault: u8,
+}
+
+/// The result of one controller variant.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    /// Metrics.
+    pub metrics: Metrics,
+    /// Logged rows.
+    pub rows: Vec<Row>,
+}
+
+/// Wheel motor of a scenario: the paper's, or an ideal torque source.
+///
+/// The ideal motor is the same DC-motor model with a 2000 N m stall torque and a 10^6 rad/s no-load
+/// speed, so duty maps to torque linearly and the back-EMF term is negligible: the controller's torque
+/// reaches the wheels, as in the paper's simulation.
+pub fn motor(s: &Scenario) -> MotorModel<f64> {
+    if s.motor.kind == "ideal" {
+        MotorModel { rated_torque: 1000.0, rated_speed: 5e5, supply_voltage: 24.0, no_load_speed: 1e6, gear_ratio: 1.0 }
+    } else {
+        MotorModel::with_gear_ratio(s.motor.gear_ratio)
+    }
+}
+
+/// Encoder counts per wheel turn: pulses per turn x quadrature x gear (1 for the ideal motor).
+pub fn counts_per_turn(s: &Scenario) -> f64 {
+    let gear = if s.motor.kind == "ideal" { 1.0 } else { s.motor.gear_ratio };
+    s.sensors.encoder_ppr * s.sensors.quadrature * gear
+}
+
+fn arm_reference<const NA: usize>(s: &Scenario) -> [crate::config::Sinusoid<f64>; NA] {
+    let paper = Config::<f64, NA>::paper().reference.arm;
+    core::array::from_fn(|j| s.reference.arm.get(j).map_or(paper[j], |a: &SinusoidSpec| a.to_sinusoid(1.0)))
+}
+
+/// The controller configuration of a scenario for one variant: `Config::paper()` with the scenario's
+/// rates, reference, motor, encoders, start pose, seeds and controller overrides.
+pub fn config<const NA: usize>(s: &Scenario, mode: Mode) -> Result<Config<f64, NA>, Error> {
+    let deg = core::f64::consts::PI / 180.0;
+    let mut c = Config::<f64, NA>::paper();
+    c.mode = mode;
+    c.period = 1.0 / s.controller_rate;
+    let r = &s.reference;
+    c.reference.start = [r.start[0], r.start[1], r.start[2] * deg];
+    c.reference.v = r.v.to_sinusoid(1.0);
+    c.reference.omega = r.omega_deg.to_sinusoid(deg);
+    c.reference.arm = arm_reference::<NA>(s);
+    c.motor = motor(s);
+    c.limits.wheel_torque = c.motor.gear_ratio * c.motor.stall_torque();
+    c.estimator.counts_per_turn = counts_per_turn(s);
+    c.estimator.initial_pose = [s.start.x, s.start.y, s.start.theta_deg * deg];
+    c.nn_vehicle.seed = s.seed.wrapping_mul(2).wrapping_add(1);
+    c.nn_arm.seed = s.seed.wrapping_mul(2).wrapping_add(2);
+    let k = &s.controller;
+    let vec_into = |name: &str, v: &Option<Vec<f64>>, out: &mut [f64]| -> Result<(), Error> {
+        if let Some(v) = v {
+            if v.len() != out.len() {
+                return Err(Error::Scenario {
+                    path: "scenario".into(),
+                    element: format!("controller.{name}"),
+                    problem: format!("needs {} entries, got {}", out.len(), v.len()),
+                });
+            }
+            out.copy_from_slice(v);
+        }
+        Ok(())
+    };
+    if let Some(x) = k.k1 {
+        c.gains.k1 = x;
+    }
+    if let Some(x) = k.k2 {
+        c.gains.k2 = x;
+    }
+    if let Some(x) = k.k3 {
+        c.gains.k3 = x;
+    }
+    if let Some(x) = k.k6 {
+        c.gains.k6 = x;
+    }
+    vec_into("k4", &k.k4, &mut c.gains.k4)?;
+    vec_into("k5", &k.k5, &mut c.gains.k5)?;
+    vec_into("lambda", &k.lambda, &mut c.gains.lambda)?;
+    if let Some(f) = k.learning_rate {
+        c.nn_vehicle.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
+        c.nn_arm.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
+    }
+    if let Some(w) = k.w_max {
+        c.nn_vehicle.w_max = w;
+        c.nn_arm.w_max = w;
+    }
+    if let Some(x) = k.velocity_filter {
+        c.estimator.velocity_filter = x;
+    }
+    if let Some(x) = k.v_command {
+        c.limits.v_command = x;
+    }
+    if let Some(x) = k.omega_command {
+        c.limits.omega_command = x;
+    }
+    Ok(c)
+}
+
+/// Runs every variant of `s` (or `variants` when given) with the nominal model in the controller and
+/// `plant_model` in the plant. `progress` is called with the fraction done of the current run.
+pub fn run_scenario<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>(
+    s: &Scenario,
+    nominal: &D,
+    plant_model: &D,
+    variants: Option<&[String]>,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<Vec<RunResult>, Error>
+where
+    D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
+{
+    let names = variants.unwrap_or(&s.runs);
+    let mut out = Vec::with_capacity(names.len());
+    for name in names {
+        let mode = parse_mode(name).ok_or_else(|| Error::Scenario {
+            path: "command line".into(),
+            element: "--controller".into(),
+            problem: format!("unknown controller '{name}' (feedback, nn, computed_torque, computed_torque_nn)"),
+        })?;
+        out.push(run_one::<D, NQ, NV, NU, NC, NA>(s, mode, nominal, plant_model, progress)?);
+    }
+    Ok(out)
+}
+
+/// Builds the plant of a scenario: q0 places the axle midpoint at the start pose
+/// (base origin = p_axle - R(theta) a), with the scenario's friction and disturbance.
+pub fn plant<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
+    s: &Scenario,
+    model: D,
+) -> Result<Plant<D, NQ, NV, NU, NC>, Error>
+where
+    D: Dynamics<f64, NQ, NV, NU, NC>,
+{
+    let th = s.start.theta_deg.to_radians();
+    let a = model.axle_offset();
+    let (sn, cs) = th.sin_cos();
+    let mut q0 = SVector::<f64, NQ>::zeros();
+    q0[0] = s.start.x - (cs * a[0] - sn * a[1]);
+    q0[1] = s.start.y - (sn * a[0] + cs * a[1]);
+    q0[2] = th;
+    for (k, v) in s.start.arm.iter().enumerate().take(NQ.saturating_sub(3)) {
+        q0[3 + k] = *v;
+    }
+    let mut p = Plant::new(model, q0)?;
+    if let Some(f) = &s.friction {
+        let fp = FrictionParams { a0: f.a0, a1: f.a1, a2: f.a2, viscous: f.viscous };
+        p = p.with_friction(Friction { params: [fp; NU], dead_band: f.dead_band });
+    }
+    if let Some(d) = &s.disturbance {
+        let amp: [f64; NV] = d.amplitude.as_slice().try_into().map_err(|_| Error::Scenario {
+            path: "scenario".into(),
+            element: "disturbance.amplitude".into(),
+            problem: format!("needs NV = {NV} entries, got {}", d.amplitude.len()),
+        })?;
+        p = p.with_disturbance(Disturbance::seeded(amp, d.f_min, d.f_max, s.seed.wrapping_add(1000)));
+    }
+    Ok(p)
+}
+
+fn run_one<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>(
+    s: &Scenario,
+    mode: Mode,
+    nominal: &D,
+    plant_model: &D,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<RunResult, Error>
+where
+    D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
+{
+    let name = mode_name(mode);
+    let cfg = config::<NA>(s, mode)?;
+    let mut ctrl = Controller::new(nominal.clone(), cfg)
+        .map_err(|e| Error::Scenario { path: "scenario".into(), element: "controller".into(), problem: e.to_string() })?;
+    let sensors = SensorConfig {
+        counts_per_turn: counts_per_turn(s),
+        arm_noise_std: s.sensors.arm_noise_std,
+        seed: s.seed.wrapping_add(2000),
+    };
+    let mut hw: SimHardware<D, NQ, NV, NU, NC, NA> =
+        SimHardware::new(plant(s, plant_model.clone())?, motor(s), sensors, 1.0 / s.plant_rate)?;
+    let period = cfg.period;
+    let steps = (s.duration * s.controller_rate).round() as u64;
+    let log_every = ((s.controller_rate / s.log_rate).round() as u64).max(1);
+    let a = plant_model.axle_offset();
+    let mut acc = Accumulator::new(name, s.duration);
+    let mut rows = Vec::with_capacity((steps / log_every + 1) as usize);
+    for k in 0..steps {
+        let out = ctrl.run_once(&mut hw);
+        let tel = &out.telemetry;
+        let st = *hw.plant.state();
+        let (sn, cs) = st.q[2].sin_cos();
+        let pose = [st.q[0] + cs * a[0] - sn * a[1], st.q[1] + sn * a[0] + cs * a[1], st.q[2]];
+        let arm_ref: [f64; NA] = core::array::from_fn(|j| cfg.reference.arm[j].value(tel.reference_time));
+        let arm_err = (0..NA).map(|j| (arm_ref[j] - st.q[3 + j]).powi(2)).sum::<f64>().sqrt();
+        let ep = ((tel.reference_pose[0] - pose[0]).powi(2) + (tel.reference_pose[1] - pose[1]).powi(2)).sqrt();
+        let eh = wrap_angle(tel.reference_pose[2] - pose[2]);
+        acc.m.steps += 1;
+        if out.fault == FaultCode::None {
+            acc.add_errors(tel.time, ep, eh, arm_err);
+        } else {
+            acc.m.fault_steps += 1;
+        }
+        let m = &mut acc.m;
+        m.max_weight_norm_vehicle = m.max_weight_norm_vehicle.max(tel.weight_norms[0]);
+        m.max_weight_norm_arm = m.max_weight_norm_arm.max(tel.weight_norms[1]);
+        m.final_weight_norm_vehicle = tel.weight_norms[0];
+        m.final_weight_norm_arm = tel.weight_norms[1];
+        m.v4_final = tel.v4;
+        m.e_norm_final = tel.e_norm;
+        m.e_bound_final = tel.e_bound;
+        m.max_constraint_residual = m.max_constraint_residual.max(hw.plant.constraint_residual().amax());
+        if k % log_every == 0 {
+            let q = st.q;
+            let friction = hw.plant.model.reduced_input_matrix(&q) * hw.plant.friction_output();
+            rows.push(Row {
+                t: tel.time,
+                reference: tel.reference_pose,
+                pose,
+                estimate: tel.pose,
+                errors: [ep, eh],
+                arm_reference: arm_ref.to_vec(),
+                arm: (0..NA).map(|j| q[3 + j]).collect(),
+                e_c: tel.e_c,
+                r: tel.r.to_vec(),
+                torque: hw.applied_torque().iter().copied().collect(),
+                friction: friction.iter().copied().collect(),
+                nn: tel.nn_vehicle.iter().chain(tel.nn_arm.iter()).copied().collect(),
+                weight_norms: tel.weight_norms,
+                lyapunov: [tel.v4, tel.e_norm, tel.e_bound],
+                fault: out.fault as u8,
+            });
+        }
+        hw.advance(period)?;
+        let tau = hw.applied_torque();
+        m_peak(&mut acc.m, &tau);
+        if k % 1000 == 0 {
+            progress(name, k as f64 / steps as f64);
+        }
+    }
+    progress(name, 1.0);
+    Ok(RunResult { metrics: acc.finish(), rows })
+}
+
+fn m_peak<const NU: usize>(m: &mut Metrics, tau: &SVector<f64, NU>) {
+    for (i, t) in tau.iter().enumerate() {
+        if i < 2 {
+            m.peak_wheel_torque = m.peak_wheel_torque.max(t.abs());
+        } else {
+            m.peak_arm_effort = m.peak_arm_effort.max(t.abs());
+        }
+    }
+}

@@ -1,0 +1,431 @@
+//! Scenario files (YAML): the plant, its sensors and motors, the reference, and the controller runs.
+//!
+//! Every key has a default (the paper's section 5), unknown keys are rejected so that a typo cannot be
+//! silently ignored, and [`Scenario::load`] reports errors as `file: key: problem`. The schema is
+//! documented key by key in `docs/results.md` and in the scenarios under `scenarios/`.
+
+use super::error::Error;
+use crate::config::{Mode, Sinusoid};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// One scenario: a robot, a plant variant, sensors, a reference and the controller variants to run.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short description printed with the results.
+    #[serde(default)]
+    pub description: String,
+    /// Generated model module (only `paper` is compiled into the simulator binary).
+    #[serde(default = "default_robot")]
+    pub robot: String,
+    /// Simulated time, s.
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// Plant RK4 rate, Hz.
+    #[serde(default = "default_plant_rate")]
+    pub plant_rate: f64,
+    /// Controller rate, Hz (zero-order hold in between).
+    #[serde(default = "default_controller_rate")]
+    pub controller_rate: f64,
+    /// CSV logging rate, Hz (metrics use every control step).
+    #[serde(default = "default_log_rate")]
+    pub log_rate: f64,
+    /// Seed of every random source (network weights, noise, disturbance) of the scenario.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Controller variants to run: `feedback`, `nn`, `computed_torque`, `computed_torque_nn`.
+    #[serde(default = "default_runs")]
+    pub runs: Vec<String>,
+    /// Parameter overrides applied to both the nominal model and the plant (a robot variant).
+    #[serde(default)]
+    pub params: BTreeMap<String, f64>,
+    /// How the plant differs from the nominal model.
+    #[serde(default)]
+    pub plant: PlantSpec,
+    /// Initial pose of the robot's axle midpoint and arm.
+    #[serde(default)]
+    pub start: Start,
+    /// Friction on wheels and arm joints; absent means none.
+    #[serde(default)]
+    pub friction: Option<FrictionSpec>,
+    /// Disturbance taubar_d; absent means none.
+    #[serde(default)]
+    pub disturbance: Option<DisturbanceSpec>,
+    /// Sensors.
+    #[serde(default)]
+    pub sensors: SensorSpec,
+    /// Wheel motors.
+    #[serde(default)]
+    pub motor: MotorSpec,
+    /// Reference trajectory.
+    #[serde(default)]
+    pub reference: ReferenceSpec,
+    /// Controller settings that differ from the paper's.
+    #[serde(default)]
+    pub controller: ControllerSpec,
+}
+
+/// The "true" plant relative to the nominal model.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlantSpec {
+    /// Factor on every mass `m_<link>` of the plant (1 = nominal).
+    #[serde(default = "one")]
+    pub mass_scale: f64,
+    /// Factor on every inertia entry `i??_<link>` of the plant.
+    #[serde(default = "one")]
+    pub inertia_scale: f64,
+    /// Plant-only parameter overrides, applied after the scales.
+    #[serde(default)]
+    pub params: BTreeMap<String, f64>,
+}
+
+/// Initial pose: axle midpoint (x, y) in m, heading in degrees, arm joint positions.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Start {
+    /// Axle midpoint x, m.
+    pub x: f64,
+    /// Axle midpoint y, m.
+    pub y: f64,
+    /// Heading, degrees.
+    #[serde(default)]
+    pub theta_deg: f64,
+    /// Arm joint positions, rad (or m); missing entries are zero.
+    #[serde(default)]
+    pub arm: Vec<f64>,
+}
+
+/// The paper's friction law on each wheel spin rate and arm joint rate.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionSpec {
+    /// Coulomb level a0, N m.
+    #[serde(default = "a0")]
+    pub a0: f64,
+    /// Exponential amplitude a1, N m.
+    #[serde(default = "a1")]
+    pub a1: f64,
+    /// Exponential decay a2, s/rad.
+    #[serde(default = "a2")]
+    pub a2: f64,
+    /// Viscous coefficient, N m s/rad.
+    #[serde(default)]
+    pub viscous: f64,
+    /// Stick dead band, rad/s.
+    #[serde(default = "dead_band")]
+    pub dead_band: f64,
+}
+
+/// Seeded bounded disturbance on the reduced dynamics.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DisturbanceSpec {
+    /// Bound per reduced coordinate (v: N, omega: N m, arm: N m), NV entries.
+    pub amplitude: Vec<f64>,
+    /// Lowest frequency, Hz.
+    #[serde(default = "f_min")]
+    pub f_min: f64,
+    /// Highest frequency, Hz.
+    #[serde(default = "f_max")]
+    pub f_max: f64,
+}
+
+/// Encoders and arm position sensors.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorSpec {
+    /// Encoder counts per wheel turn: pulses per motor turn x quadrature x gear ratio of the motor.
+    /// The paper: 600 pulses/turn, x4 quadrature, behind the gear.
+    #[serde(default = "ppr")]
+    pub encoder_ppr: f64,
+    /// Quadrature factor.
+    #[serde(default = "quadrature")]
+    pub quadrature: f64,
+    /// Standard deviation of the arm position noise, rad.
+    #[serde(default)]
+    pub arm_noise_std: f64,
+}
+
+/// The wheel motor: the paper's, or an ideal torque source (very large stall torque, no back-EMF limit).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorSpec {
+    /// `paper` or `ideal`.
+    #[serde(default = "motor_kind")]
+    pub kind: String,
+    /// Gear ratio (paper motor).
+    #[serde(default = "gear")]
+    pub gear_ratio: f64,
+}
+
+/// Reference trajectory: v_r(t) in m/s, omega_r(t) in deg/s, arm sinusoids in rad.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSpec {
+    /// Reference start pose (x, y, theta in degrees).
+    #[serde(default)]
+    pub start: [f64; 3],
+    /// v_r(t) = bias + amp sin(freq t + phase), m/s.
+    #[serde(default = "v_ref")]
+    pub v: SinusoidSpec,
+    /// omega_r(t) in deg/s.
+    #[serde(default = "omega_ref")]
+    pub omega_deg: SinusoidSpec,
+    /// Arm q_d(t) per joint, rad; missing joints take the paper's sin / cos(0.698 t).
+    #[serde(default)]
+    pub arm: Vec<SinusoidSpec>,
+}
+
+/// bias + amp sin(freq t + phase).
+#[derive(Clone, Copy, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SinusoidSpec {
+    /// Constant part.
+    #[serde(default)]
+    pub bias: f64,
+    /// Amplitude.
+    #[serde(default)]
+    pub amp: f64,
+    /// Angular frequency, rad/s.
+    #[serde(default)]
+    pub freq: f64,
+    /// Phase, rad.
+    #[serde(default)]
+    pub phase: f64,
+}
+
+/// Controller settings; absent keys keep `Config::paper()`.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    /// Gains k1..k6 and Lambda (vectors per channel).
+    #[serde(default)]
+    pub k1: Option<f64>,
+    /// k2.
+    #[serde(default)]
+    pub k2: Option<f64>,
+    /// k3.
+    #[serde(default)]
+    pub k3: Option<f64>,
+    /// k4 (2 entries).
+    #[serde(default)]
+    pub k4: Option<Vec<f64>>,
+    /// k5 (NA entries).
+    #[serde(default)]
+    pub k5: Option<Vec<f64>>,
+    /// k6.
+    #[serde(default)]
+    pub k6: Option<f64>,
+    /// Lambda (NA entries).
+    #[serde(default)]
+    pub lambda: Option<Vec<f64>>,
+    /// Learning rate F = f I of both networks.
+    #[serde(default)]
+    pub learning_rate: Option<f64>,
+    /// Projection radius of ||W||_F.
+    #[serde(default)]
+    pub w_max: Option<f64>,
+    /// Velocity-estimate filter time constant, s.
+    #[serde(default)]
+    pub velocity_filter: Option<f64>,
+    /// |v_c| limit, m/s.
+    #[serde(default)]
+    pub v_command: Option<f64>,
+    /// |omega_c| limit, rad/s.
+    #[serde(default)]
+    pub omega_command: Option<f64>,
+}
+
+fn default_robot() -> String {
+    "paper".into()
+}
+fn default_duration() -> f64 {
+    100.0
+}
+fn default_plant_rate() -> f64 {
+    1000.0
+}
+fn default_controller_rate() -> f64 {
+    1000.0
+}
+fn default_log_rate() -> f64 {
+    20.0
+}
+fn default_seed() -> u64 {
+    1
+}
+fn default_runs() -> Vec<String> {
+    vec!["feedback".into(), "nn".into()]
+}
+fn one() -> f64 {
+    1.0
+}
+fn a0() -> f64 {
+    0.2
+}
+fn a1() -> f64 {
+    0.02
+}
+fn a2() -> f64 {
+    0.01
+}
+fn dead_band() -> f64 {
+    1e-4
+}
+fn f_min() -> f64 {
+    0.05
+}
+fn f_max() -> f64 {
+    1.0
+}
+fn ppr() -> f64 {
+    600.0
+}
+fn quadrature() -> f64 {
+    4.0
+}
+fn motor_kind() -> String {
+    "paper".into()
+}
+fn gear() -> f64 {
+    10.0
+}
+fn v_ref() -> SinusoidSpec {
+    SinusoidSpec { bias: 1.0, ..SinusoidSpec::default() }
+}
+fn omega_ref() -> SinusoidSpec {
+    SinusoidSpec { bias: -1.0, amp: 6.0, freq: 0.0139, phase: 0.0 }
+}
+
+impl Default for Start {
+    fn default() -> Self {
+        Self { x: -5.0, y: -5.0, theta_deg: 0.0, arm: Vec::new() }
+    }
+}
+impl Default for SensorSpec {
+    fn default() -> Self {
+        Self { encoder_ppr: ppr(), quadrature: quadrature(), arm_noise_std: 0.0 }
+    }
+}
+impl Default for MotorSpec {
+    fn default() -> Self {
+        Self { kind: motor_kind(), gear_ratio: gear() }
+    }
+}
+impl Default for ReferenceSpec {
+    fn default() -> Self {
+        Self { start: [0.0; 3], v: v_ref(), omega_deg: omega_ref(), arm: Vec::new() }
+    }
+}
+
+impl SinusoidSpec {
+    /// As the controller's sinusoid, with every value multiplied by `scale` (deg -> rad).
+    pub fn to_sinusoid(self, scale: f64) -> Sinusoid<f64> {
+        Sinusoid { bias: self.bias * scale, amp: self.amp * scale, freq: self.freq, phase: self.phase }
+    }
+}
+
+/// Parses a controller variant name.
+pub fn parse_mode(name: &str) -> Option<Mode> {
+    match name {
+        "feedback" => Some(Mode::Feedback),
+        "nn" => Some(Mode::Neural),
+        "computed_torque" => Some(Mode::ComputedTorque),
+        "computed_torque_nn" => Some(Mode::ComputedTorqueNeural),
+        _ => None,
+    }
+}
+
+/// The variant's name as used in files and tables.
+pub fn mode_name(mode: Mode) -> &'static str {
+    match mode {
+        Mode::Feedback => "feedback",
+        Mode::Neural => "nn",
+        Mode::ComputedTorque => "computed_torque",
+        Mode::ComputedTorqueNeural => "computed_torque_nn",
+    }
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn load(path: &Path) -> Result<Self, Error> {
+        let text =
+            std::fs::read_to_string(path).map_err(|e| Error::Io { path: path.to_path_buf(), reason: e.to_string() })?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses and validates scenario text; `path` names the file in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<Self, Error> {
+        let s: Scenario = yaml_serde::from_str(text).map_err(|e| Error::Scenario {
+            path: path.to_path_buf(),
+            element: "yaml".into(),
+            problem: e.to_string(),
+        })?;
+        s.validate(path)?;
+        Ok(s)
+    }
+
+    fn validate(&self, path: &Path) -> Result<(), Error> {
+        let bad = |element: &str, problem: String| Error::Scenario {
+            path: PathBuf::from(path),
+            element: element.into(),
+            problem,
+        };
+        let positive = |element: &str, x: f64| {
+            if x.is_finite() && x > 0.0 { Ok(()) } else { Err(bad(element, format!("must be finite and positive, got {x}"))) }
+        };
+        positive("duration", self.duration)?;
+        positive("plant_rate", self.plant_rate)?;
+        positive("controller_rate", self.controller_rate)?;
+        positive("log_rate", self.log_rate)?;
+        let ratio = self.plant_rate / self.controller_rate;
+        if ratio < 1.0 - 1e-9 || (ratio - ratio.round()).abs() > 1e-9 {
+            return Err(bad("controller_rate", format!("plant_rate {} must be a whole multiple of it", self.plant_rate)));
+        }
+        if self.runs.is_empty() {
+            return Err(bad("runs", "lists no controller variant".into()));
+        }
+        for (i, r) in self.runs.iter().enumerate() {
+            if parse_mode(r).is_none() {
+                return Err(bad(
+                    &format!("runs[{i}]"),
+                    format!("unknown controller '{r}' (feedback, nn, computed_torque, computed_torque_nn)"),
+                ));
+            }
+        }
+        positive("plant.mass_scale", self.plant.mass_scale)?;
+        positive("plant.inertia_scale", self.plant.inertia_scale)?;
+        if let Some(f) = &self.friction {
+            for (k, v) in [("a0", f.a0), ("a1", f.a1), ("a2", f.a2), ("viscous", f.viscous), ("dead_band", f.dead_band)] {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(bad(&format!("friction.{k}"), format!("must be finite and non-negative, got {v}")));
+                }
+            }
+        }
+        if let Some(d) = &self.disturbance {
+            if d.amplitude.iter().any(|a| !(a.is_finite() && *a >= 0.0)) {
+                return Err(bad("disturbance.amplitude", "entries must be finite and non-negative".into()));
+            }
+            if !(d.f_min.is_finite() && d.f_max.is_finite() && 0.0 <= d.f_min && d.f_min <= d.f_max) {
+                return Err(bad("disturbance", "need 0 <= f_min <= f_max".into()));
+            }
+        }
+        positive("sensors.encoder_ppr", self.sensors.encoder_ppr)?;
+        positive("sensors.quadrature", self.sensors.quadrature)?;
+        if !(self.sensors.arm_noise_std.is_finite() && self.sensors.arm_noise_std >= 0.0) {
+            return Err(bad("sensors.arm_noise_std", "must be finite and non-negative".into()));
+        }
+        if self.motor.kind != "paper" && self.motor.kind != "ideal" {
+            return Err(bad("motor.kind", format!("unknown motor '{}' (paper, ideal)", self.motor.kind)));
+        }
+        positive("motor.gear_ratio", self.motor.gear_ratio)?;
+        let all_finite = self.params.values().chain(self.plant.params.values()).all(|v| v.is_finite());
+        if !all_finite {
+            return Err(bad("params", "values must be finite".into()));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,149 @@
+//! Arbitrary sensor inputs (NaN, inf, random clocks and counters) never produce a non-finite or
+//! out-of-limit output, and the network weights stay within their documented bound.
+
+mod common;
+
+use common::fixture::{Ctl, Fixture};
+use controller::nn::{NnConfig, Rvfl};
+use controller::{Config, FaultCode, Mode, Sensors, StepOutput};
+use proptest::prelude::*;
+
+/// A float that is usually ordinary and sometimes NaN, +-inf, huge or tiny.
+fn wild() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        6 => -4.0..4.0f64,
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+        1 => Just(f64::NEG_INFINITY),
+        1 => prop::num::f64::ANY,
+    ]
+}
+
+/// A perturbation applied to an otherwise sane sample.
+#[derive(Clone, Debug)]
+enum Glitch {
+    None,
+    Time(f64),
+    Counts(i32, i32),
+    Arm(f64, f64),
+}
+
+fn glitch() -> impl Strategy<Value = Glitch> {
+    prop_oneof![
+        8 => Just(Glitch::None),
+        1 => wild().prop_map(Glitch::Time),
+        1 => (any::<i32>(), any::<i32>()).prop_map(|(a, b)| Glitch::Counts(a, b)),
+        1 => (wild(), wild()).prop_map(|(a, b)| Glitch::Arm(a, b)),
+    ]
+}
+
+fn check(out: &StepOutput<f64, 2>, cfg: &Config<f64, 2>) -> Result<(), TestCaseError> {
+    let c = &out.commands;
+    for d in c.wheel_duty {
+        prop_assert!(d.is_finite() && d.abs() <= cfg.limits.duty, "duty {d}");
+    }
+    for (a, l) in c.arm_effort.iter().zip(cfg.limits.arm_effort) {
+        prop_assert!(a.is_finite() && a.abs() <= l, "arm effort {a}");
+    }
+    let t = &out.telemetry;
+    let scalars = [t.time, t.reference_time, t.e_norm, t.v4, t.e_bound];
+    let arrays: [&[f64]; 20] = [
+        &t.reference_pose, &t.pose, &t.velocity, &t.e, &t.v_c, &t.v_c_dot, &t.e_c, &t.e_r, &t.r, &t.nn_vehicle,
+        &t.nn_arm, &t.feedforward_vehicle, &t.feedforward_arm, &t.taubar_v, &t.wheel_torque, &t.wheel_speed,
+        &t.weight_norms, &c.wheel_duty, &c.arm_effort, &scalars,
+    ];
+    for a in arrays {
+        prop_assert!(a.iter().all(|x| x.is_finite()), "non-finite telemetry {a:?}");
+    }
+    for w in t.wheel_torque {
+        prop_assert!(w.abs() <= cfg.limits.wheel_torque * (1.0 + 1e-12));
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn outputs_are_finite_and_limited(
+        mode in prop_oneof![Just(Mode::Feedback), Just(Mode::Neural), Just(Mode::ComputedTorque), Just(Mode::ComputedTorqueNeural)],
+        steps in prop::collection::vec((glitch(), -30i32..30, -30i32..30, -0.05..0.05f64, -0.05..0.05f64, 0.8..1.2f64), 1..120),
+    ) {
+        let mut cfg = Config::<f64, 2>::paper();
+        cfg.mode = mode;
+        cfg.faults.recovery_samples = 1;
+        let mut ctl = Ctl::new(Fixture::default(), cfg).unwrap();
+        let (mut t, mut counts, mut arm) = (0.0, [0i32; 2], [0.0f64; 2]);
+        for (g, dr, dl, a1, a2, jitter) in steps {
+            t += 0.01 * jitter;
+            counts = [counts[0].wrapping_add(dr), counts[1].wrapping_add(dl)];
+            arm = [(arm[0] + a1).clamp(-3.0, 3.0), (arm[1] + a2).clamp(-3.0, 3.0)];
+            let mut s = Sensors { time: t, wheel_counts: counts, arm_positions: arm };
+            match g {
+                Glitch::None => {}
+                Glitch::Time(x) => s.time = x,
+                Glitch::Counts(a, b) => s.wheel_counts = [a, b],
+                Glitch::Arm(a, b) => s.arm_positions = [a, b],
+            }
+            let out = ctl.step(&s);
+            check(&out, &cfg)?;
+            if out.fault != FaultCode::None {
+                prop_assert_eq!(out.commands.wheel_duty, [0.0, 0.0]);
+            }
+        }
+    }
+}
+
+/// Long random excitation with the projection alone (k6 = 0) and with the e-modification alone
+/// (w_max huge): the norms never exceed w_max, respectively sqrt(L + 1) / k6.
+#[test]
+fn weights_stay_bounded_under_long_random_excitation() {
+    use rand_chacha::ChaCha8Rng;
+    use rand_core::{Rng, SeedableRng};
+    let mut chacha = ChaCha8Rng::seed_from_u64(7);
+    let mut uniform = move |lo: f64, hi: f64| lo + (hi - lo) * ((chacha.next_u64() >> 11) as f64 / (1u64 << 53) as f64);
+    for (k6, w_max) in [(0.0, 3.0), (1.0, 1e9), (0.5, 1e9), (2.0, 1.0)] {
+        let mut cfg = NnConfig::<f64>::paper_vehicle();
+        cfg.w_max = w_max;
+        cfg.learning_rate = [100.0; 33];
+        let mut net = Rvfl::<f64, 2>::new(&cfg, 18);
+        let bound = net.weight_bound(k6);
+        let expected = if k6 > 0.0 { (19.0f64.sqrt() / k6).min(w_max) } else { w_max };
+        assert!((bound - expected).abs() < 1e-12);
+        let mut peak: f64 = 0.0;
+        for _ in 0..25_000 {
+            let x: [f64; 18] = std::array::from_fn(|_| uniform(-50.0, 50.0));
+            let e = [uniform(-20.0, 20.0), uniform(-20.0, 20.0)];
+            // ||E|| includes the arm error as well, so it is at least ||e||; sometimes pass less on purpose.
+            let big_e = (e[0] * e[0] + e[1] * e[1]).sqrt() * uniform(0.5, 3.0);
+            net.forward(&x);
+            net.update(&e, big_e, k6, 0.01);
+            let n = net.weight_norm();
+            assert!(n.is_finite());
+            peak = peak.max(n);
+            if k6 > 0.0 {
+                for row in net.weights() {
+                    assert!((row[0] * row[0] + row[1] * row[1]).sqrt() <= 1.0 / k6 * (1.0 + 1e-12));
+                }
+            }
+        }
+        assert!(peak <= bound * (1.0 + 1e-12), "k6 {k6}: peak {peak} > bound {bound}");
+        // The excitation is strong enough to reach a good part of the bound: the test can fail.
+        assert!(peak > 0.3 * bound, "k6 {k6}: peak {peak} far below bound {bound}");
+    }
+}
+
+#[test]
+fn invalid_configs_are_rejected() {
+    let mut cfg = Config::<f64, 2>::paper();
+    cfg.gains.k1 = f64::NAN;
+    assert!(matches!(Ctl::new(Fixture::default(), cfg), Err(controller::Error::Config { field: "gains.k1", .. })));
+    let mut cfg = Config::<f64, 2>::paper();
+    cfg.nn_arm.hidden = 0;
+    assert!(Ctl::new(Fixture::default(), cfg).is_err());
+    let mut cfg = Config::<f64, 2>::paper();
+    cfg.limits.arm_position[1] = (1.0, -1.0);
+    assert!(Ctl::new(Fixture::default(), cfg).is_err());
+    let bad = Fixture { r: 0.0, ..Fixture::default() };
+    assert!(Ctl::new(bad, Config::paper()).is_err());
+}
