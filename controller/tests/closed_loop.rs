@@ -40,12 +40,10 @@ struct Run {
     faults: usize,
 }
 
-fn run(cfg: Config<f64, 2>, friction: bool, start_mid: [f64; 3], seconds: f64, tail: f64, hook: impl Fn(usize, &mut controller::Sensors<f64, 2>)) -> Run {
-    let f = Fixture::default();
-    let mut ctl = Ctl::new(f, cfg).unwrap();
+fn run(f: Fixture<f64>, cfg: Config<f64, 2>, friction: bool, start_mid: [f64; 3], seconds: f64, tail: f64, hook: impl Fn(usize, &mut controller::Sensors<f64, 2>)) -> Run {
     let mut cfg_pose = cfg;
     cfg_pose.estimator.initial_pose = start_mid;
-    ctl = Ctl::new(f, cfg_pose).unwrap();
+    let mut ctl = Ctl::new(f, cfg_pose).unwrap();
     let mut plant = Plant::new(f, base_from_midpoint(&f, start_mid, [0.0, 0.0]), cfg.estimator.counts_per_turn);
     plant.motor = cfg.motor;
     plant.friction = friction;
@@ -80,7 +78,9 @@ fn run(cfg: Config<f64, 2>, friction: bool, start_mid: [f64; 3], seconds: f64, t
 
 #[test]
 fn feedback_tracks_without_friction_from_an_offset_start() {
-    let r = run(config(Mode::Feedback), false, [-0.3, 0.2, 0.3], 20.0, 5.0, |_, _| {});
+    // Without gravity on the arm, as in the paper's Fig. 5 (feedback alone leaves a gravity offset).
+    let flat = Fixture { g: 0.0, ..Fixture::default() };
+    let r = run(flat, config(Mode::Feedback), false, [-0.3, 0.2, 0.3], 20.0, 5.0, |_, _| {});
     assert!(r.pos_rms < 0.01, "{r:?}");
     assert!(r.arm_rms < 0.05, "{r:?}");
     // Only the start-up samples are not controlled.
@@ -89,12 +89,12 @@ fn feedback_tracks_without_friction_from_an_offset_start() {
 
 #[test]
 fn nn_compensation_reduces_the_friction_error() {
-    let fb = run(config(Mode::Feedback), true, [0.0, 0.0, 0.0], 40.0, 10.0, |_, _| {});
+    let fb = run(Fixture::default(), config(Mode::Feedback), true, [0.0, 0.0, 0.0], 40.0, 10.0, |_, _| {});
     let mut cfg = config(Mode::Neural);
     cfg.nn_vehicle.learning_rate = [20.0; 33];
     cfg.nn_arm.learning_rate = [20.0; 33];
     cfg.gains.k6 = 0.1;
-    let nn = run(cfg, true, [0.0, 0.0, 0.0], 40.0, 10.0, |_, _| {});
+    let nn = run(Fixture::default(), cfg, true, [0.0, 0.0, 0.0], 40.0, 10.0, |_, _| {});
     eprintln!("feedback {fb:?}\nneural {nn:?}");
     // With friction the feedback law leaves a steady velocity error and arm error (the paper's Fig. 6) ...
     assert!(fb.ec_rms > 0.003, "{fb:?}");
@@ -106,8 +106,8 @@ fn nn_compensation_reduces_the_friction_error() {
 
 #[test]
 fn computed_torque_with_the_exact_model_beats_feedback() {
-    let fb = run(config(Mode::Feedback), false, [0.0, 0.0, 0.0], 20.0, 10.0, |_, _| {});
-    let ct = run(config(Mode::ComputedTorque), false, [0.0, 0.0, 0.0], 20.0, 10.0, |_, _| {});
+    let fb = run(Fixture::default(), config(Mode::Feedback), false, [0.0, 0.0, 0.0], 20.0, 10.0, |_, _| {});
+    let ct = run(Fixture::default(), config(Mode::ComputedTorque), false, [0.0, 0.0, 0.0], 20.0, 10.0, |_, _| {});
     eprintln!("feedback {fb:?}\ncomputed torque {ct:?}");
     assert!(ct.arm_rms < 0.5 * fb.arm_rms, "feedback {fb:?}\ncomputed torque {ct:?}");
     assert!(ct.pos_rms < 0.01, "{ct:?}");
@@ -116,7 +116,8 @@ fn computed_torque_with_the_exact_model_beats_feedback() {
 #[test]
 fn recovers_after_a_sensor_dropout() {
     // Steps 500..520 deliver NaN arm positions: the controller writes the safe command, then resumes.
-    let r = run(config(Mode::Neural), false, [0.0, 0.0, 0.0], 20.0, 5.0, |i, s| {
+    let flat = Fixture { g: 0.0, ..Fixture::default() };
+    let r = run(flat, config(Mode::Neural), false, [0.0, 0.0, 0.0], 20.0, 5.0, |i, s| {
         if (500..520).contains(&i) {
             s.arm_positions[0] = f64::NAN;
         }
@@ -191,8 +192,10 @@ fn faults_write_the_safe_command_and_name_the_cause() {
     expect(controller::Sensors { time: t - 0.5 + 0.001, ..good }, FaultCode::ClockEarly);
     expect(controller::Sensors { time: t + 0.5, ..good }, FaultCode::ClockJump);
     expect(controller::Sensors { time: t + 0.52, ..good }, FaultCode::Overrun);
-    let c = good.wheel_counts;
-    expect(controller::Sensors { time: t + 0.53, wheel_counts: [c[0].wrapping_add(100_000), c[1]], ..good }, FaultCode::EncoderJump);
+    // The jumped counters become the new baseline: later samples are compared with them.
+    let c = [good.wheel_counts[0].wrapping_add(100_000), good.wheel_counts[1]];
+    expect(controller::Sensors { time: t + 0.53, wheel_counts: c, ..good }, FaultCode::EncoderJump);
+    let good = controller::Sensors { wheel_counts: c, ..good };
     expect(controller::Sensors { time: t + 0.54, arm_positions: [good.arm_positions[0] + 1.0, good.arm_positions[1]], ..good }, FaultCode::ArmJump);
     expect(controller::Sensors { time: t + 0.55, arm_positions: [9.0, 0.0], ..good }, FaultCode::ArmOutOfLimits);
     expect(controller::Sensors { time: t + 0.55, arm_positions: [f64::INFINITY, 0.0], ..good }, FaultCode::NonFiniteArm);

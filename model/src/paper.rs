@@ -530,7 +530,7 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(4, 1)] = t47;
     out0[(4, 2)] = t39;
     out0[(4, 3)] = t39;
-    out0[(4, 4)] = p.iyy_link2 + p.m_link2 * (t25 * t3 * t3 + t25 * t4 * t4 - t16 * t16);
+    out0[(4, 4)] = p.iyy_link2 + p.m_link2 * (t25 * t3 * t3 + t25 * t4 * t4 + t16 * t16);
     out0
 }
 ///  C(q, qd), 5 x 5: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -1043,7 +1043,7 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(3, 0)] = t71;
     out0[(3, 1)] = t75;
     out0[(3, 2)] = t42;
-    out0[(3, 3)] = p.iyy_link2 + p.m_link2 * (t27 * t3 * t3 + t27 * t4 * t4 - t17 * t17);
+    out0[(3, 3)] = p.iyy_link2 + p.m_link2 * (t27 * t3 * t3 + t27 * t4 * t4 + t17 * t17);
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 4 x 4, with d/dt(Mbar) - 2 Cbar skew.

@@ -9,6 +9,7 @@
 use codegen::generate::derive_only;
 use codegen::generate::report::{EvalReport, evaluate};
 use nalgebra::{DMatrix, DVector};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use tests::oracle::Oracle;
@@ -96,6 +97,8 @@ fn compiled_interpreted_and_oracle_agree_for_every_robot() {
     let robots = robots();
     assert!(!robots.is_empty(), "no robot under model/robots");
     let mut rng = Rng(0x5eed);
+    // Collect every disagreement before failing, naming which route is off.
+    let mut failures = Vec::new();
     for (name, yaml) in robots {
         let d = derive_only(&yaml).unwrap_or_else(|e| panic!("{name}: {e}"));
         let oracle = Oracle::new(&d.robot);
@@ -107,31 +110,36 @@ fn compiled_interpreted_and_oracle_agree_for_every_robot() {
             assert_eq!((&c.robot, &c.coordinates, &c.velocities, &c.inputs), (&i.robot, &i.coordinates, &i.velocities, &i.inputs));
             for ((what, x), (_, y)) in quantities(&c).into_iter().zip(quantities(&i)) {
                 let e = rel_diff(&x, &y);
-                assert!(e <= 1e-10, "{name} state {state}: {what} compiled vs interpreted differ by {e:e}");
-            }
-            let qd = &c.qd;
-            let exact = [
-                ("M", dm(&oracle.m(&q))),
-                ("G", dv(&oracle.g(&q))),
-                ("A", dm(&oracle.a(&q))),
-                ("S", dm(&oracle.s(&q))),
-                ("B", dm(&oracle.b(&q))),
-                ("Mbar", dm(&oracle.mbar(&q))),
-                ("Gbar", dv(&oracle.gbar(&q))),
-                ("Bbar", dm(&oracle.bbar(&q))),
-            ];
-            let by_name: std::collections::BTreeMap<_, _> = quantities(&c).into_iter().collect();
-            for (what, want) in exact {
-                let e = rel_diff(&by_name[what], &want);
-                assert!(e <= 1e-9, "{name} state {state}: {what} differs from the oracle by {e:e}");
+                if e > 1e-10 {
+                    failures.push(format!("{name} state {state}: {what} compiled vs interpreted differ by {e:e}"));
+                }
             }
             // The oracle's Coriolis terms come from finite differences of its mass matrix.
-            for (what, want) in [("C", dm(&oracle.c(&q, qd))), ("Cbar", dm(&oracle.cbar(&q, &nu)))] {
-                let e = rel_diff(&by_name[what], &want);
-                assert!(e <= 1e-6, "{name} state {state}: {what} differs from the oracle by {e:e}");
+            let oracle_values = [
+                ("M", dm(&oracle.m(&q)), 1e-9),
+                ("C", dm(&oracle.c(&q, &c.qd)), 1e-6),
+                ("G", dv(&oracle.g(&q)), 1e-9),
+                ("A", dm(&oracle.a(&q)), 1e-9),
+                ("S", dm(&oracle.s(&q)), 1e-9),
+                ("B", dm(&oracle.b(&q)), 1e-9),
+                ("Mbar", dm(&oracle.mbar(&q)), 1e-9),
+                ("Cbar", dm(&oracle.cbar(&q, &nu)), 1e-6),
+                ("Gbar", dv(&oracle.gbar(&q)), 1e-9),
+                ("Bbar", dm(&oracle.bbar(&q)), 1e-9),
+            ];
+            let compiled_values: BTreeMap<_, _> = quantities(&c).into_iter().collect();
+            let interpreted_values: BTreeMap<_, _> = quantities(&i).into_iter().collect();
+            for (what, want, tol) in oracle_values {
+                for (route, values) in [("compiled", &compiled_values), ("interpreted", &interpreted_values)] {
+                    let e = rel_diff(&values[what], &want);
+                    if e > tol {
+                        failures.push(format!("{name} state {state}: {what} {route} differs from the oracle by {e:e}"));
+                    }
+                }
             }
         }
     }
+    assert!(failures.is_empty(), "{} disagreements:\n{}", failures.len(), failures.join("\n"));
 }
 
 #[test]

@@ -20,7 +20,7 @@ use tests::oracle::Oracle;
 
 const TOL: f64 = 1e-9;
 
-/// Worst relative error max|x - y| / max(max|y|, floor).
+/// Worst relative error max|x - y| / max(max|y|, floor), `floor` the natural scale of the quantity.
 fn rel(got: &DMatrix<f64>, want: &DMatrix<f64>, floor: f64) -> f64 {
     assert_eq!(got.shape(), want.shape());
     (got - want).amax() / want.amax().max(floor)
@@ -28,7 +28,13 @@ fn rel(got: &DMatrix<f64>, want: &DMatrix<f64>, floor: f64) -> f64 {
 
 /// Deterministic parameter perturbation: masses and inertias (whole tensors, so they stay
 /// positive semidefinite) scaled by 0.8..1.2, centres of mass shifted by up to 1 cm, r by up to 10 %.
+/// Wheel centres of mass stay on the spin axis: the model assumes axisymmetric wheels.
 fn perturbed(d: &Derived) -> BTreeMap<String, f64> {
+    let r = &d.robot;
+    let wheels: Vec<String> = [r.right_wheel, r.left_wheel]
+        .iter()
+        .map(|&j| tests::oracle::params::sanitize(&r.links[r.joints[j].child].name))
+        .collect();
     d.params
         .iter()
         .enumerate()
@@ -39,6 +45,8 @@ fn perturbed(d: &Derived) -> BTreeMap<String, f64> {
             let w = (1.3 * link.len() as f64 + link.bytes().map(f64::from).sum::<f64>()).sin();
             let v = if f == "r" {
                 p.default * (1.0 + 0.1 * u)
+            } else if f.starts_with('c') && wheels.iter().any(|w| w == link) {
+                p.default
             } else if f.starts_with('c') {
                 p.default + 0.01 * u
             } else if f.starts_with('i') {
@@ -116,9 +124,18 @@ fn check(rel_path: &str, mode: ParamMode, states: usize) {
             col(gb.len(), 1, gb.as_slice()),
             oracle.bbar(&q),
         ];
+        let qd_max = qd.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let nu_max = nu.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         for (k, (x, y)) in got.iter().zip(&want).enumerate() {
-            // G vanishes for a planar arm at rest; compare against the mass scale then.
-            let floor = if names[k].starts_with('G') { want[0].amax() * 1e-3 } else { 1e-12 };
+            // C and Cbar are sums of M-sized entries times rates that may cancel, and the
+            // oracle differentiates M numerically: their error scale is |M| |qd| (|Mbar| |nu|).
+            // G vanishes for some arms at rest: compare against a fraction of the mass scale then.
+            let floor = match names[k] {
+                "C" => want[0].amax() * qd_max,
+                "Cbar" => want[6].amax() * nu_max,
+                n if n.starts_with('G') => want[0].amax() * 1e-3,
+                _ => 1e-12,
+            };
             let r = rel(x, y, floor);
             worst[k] = worst[k].max(r);
             assert!(r < TOL, "{rel_path} {mode:?}: {} differs from the oracle by {r:e} at q = {q:?}", names[k]);

@@ -274,3 +274,94 @@ fn parameter_overrides() {
     let err = Oracle::try_with_params(&robot, &BTreeMap::from([("r".to_owned(), f64::NAN)])).unwrap_err();
     assert_eq!(err.to_string(), "oracle: parameter 'r': value NaN is not finite");
 }
+
+/// Loads a description from the repository (paths relative to the workspace root).
+fn load(relative: &str) -> codegen::description::Robot {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(relative);
+    codegen::description::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// tests/robots/diffdrive (YAML only) against the classic closed form with the numbers its header states.
+#[test]
+fn loaded_diffdrive_reproduces_classic_model() {
+    let o = Oracle::new(&load("tests/robots/diffdrive/robot.yaml"));
+    let p = DiffDrive {
+        m_base: 4.0,
+        i_base: 0.3,
+        d: 0.1,
+        l: 0.15,
+        r: 0.05,
+        m_wheel: 0.3,
+        i_spin: 0.002,
+        i_transverse: 0.001,
+        ..DiffDrive::default()
+    };
+    let mut worst = 0.0f64;
+    for theta in [-2.5f64, -0.4, 0.0, 0.9, 2.2] {
+        let q = [0.7, -0.3, theta];
+        let (s, c) = theta.sin_cos();
+        worst = worst.max(rel(&o.m(&q), &classic_m(&p, theta)));
+        worst = worst.max(rel(&o.b(&q), &(mat(3, 2, &[c, c, s, s, p.l, -p.l]) / p.r)));
+        worst = worst.max(rel(&o.a(&q), &mat(1, 3, &[-s, c, -p.d])));
+    }
+    eprintln!("loaded diffdrive vs classic {worst:e}");
+    assert!(worst < 1e-13, "{worst:e}");
+}
+
+/// tests/robots/planar2 (URDF) against Spong's M and G with the numbers its header states.
+#[test]
+fn loaded_planar2_reproduces_spong() {
+    let o = Oracle::new(&load("tests/robots/planar2/robot.yaml"));
+    let (m1, m2, l1, lc1, lc2, i1, i2, g) = (2.0, 1.5, 0.5, 0.25, 0.2, 0.05, 0.03, 9.81);
+    let mut worst = 0.0f64;
+    for (q1, q2) in [(0.3, -1.2), (2.0, 0.4), (-0.7, 2.9)] {
+        let q_f = [0.1, 0.2, 0.3, 0.0, 0.0, q1, q2];
+        let c2 = f64::cos(q2);
+        let m11 = m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2.0 * l1 * lc2 * c2) + i1 + i2;
+        let m12 = m2 * (lc2 * lc2 + l1 * lc2 * c2) + i2;
+        let m_arm = o.mass_full(&q_f).view((5, 5), (2, 2)).into_owned();
+        worst = worst.max(rel(&m_arm, &mat(2, 2, &[m11, m12, m12, m2 * lc2 * lc2 + i2])));
+        let g1 = (m1 * lc1 + m2 * l1) * g * q1.cos() + m2 * lc2 * g * (q1 + q2).cos();
+        let g_arm = o.gravity_full(&q_f).rows(5, 2).into_owned();
+        worst = worst.max(relv(&g_arm, &DVector::from_column_slice(&[g1, m2 * lc2 * g * (q1 + q2).cos()])));
+    }
+    eprintln!("loaded planar2 vs spong {worst:e}");
+    assert!(worst < 1e-13, "{worst:e}");
+}
+
+/// Every robot in the repository: CRBA = Jacobian route, RNEA = Christoffel, reduced = Lagrange full tree.
+#[test]
+fn loaded_robots_are_consistent() {
+    let files = [
+        "tests/robots/diffdrive/robot.yaml",
+        "tests/robots/diffdrive_nowheel/robot.yaml",
+        "tests/robots/planar2/robot.yaml",
+        "model/robots/paper/robot.yaml",
+        "model/robots/offset_base/robot.yaml",
+        "model/robots/arm7/robot.yaml",
+    ];
+    for file in files {
+        let o = Oracle::new(&load(file));
+        let (nq, nv) = (o.nq(), o.nv());
+        let mut rng = Rng(11);
+        let mut worst = [0.0f64; 3];
+        for _ in 0..3 {
+            let (q_f, qd_f) = (rng.vec(nq + 2, 2.0), rng.vec(nq + 2, 1.0));
+            worst[0] = worst[0].max(rel(&o.mass_full(&q_f), &o.mass_full_by_jacobians(&q_f)));
+            let christoffel = o.coriolis_full(&q_f, &qd_f) * DVector::from_column_slice(&qd_f);
+            worst[1] = worst[1].max(relv(&(o.bias_full(&q_f, &qd_f) - o.gravity_full(&q_f)), &christoffel));
+            let (q, nu, tau) = (rng.vec(nq, 2.0), DVector::from_vec(rng.vec(nv, 1.0)), DVector::from_vec(rng.vec(nv, 2.0)));
+            let (s, t) = (o.s(&q), o.fold(&q));
+            let qd = &s * &nu;
+            let rhs = o.bbar(&q) * &tau - o.cbar(&q, nu.as_slice()) * &nu - o.gbar(&q);
+            let nudot = o.mbar(&q).lu().solve(&rhs).expect("Mbar invertible");
+            let qdd = &s * nudot + o.s_dot(&q, nu.as_slice()) * &nu;
+            let qdd_f = &t * &qdd + o.fold_dot(&q, qd.as_slice()) * &qd;
+            let qd_f = &t * &qd;
+            let lagrange = o.constrained_acceleration_full(&o.full_coords(&q), qd_f.as_slice(), tau.as_slice()).expect("KKT");
+            worst[2] = worst[2].max(relv(&qdd_f, &lagrange));
+        }
+        eprintln!("{file}: jacobian {:e} christoffel {:e} reduced {:e}", worst[0], worst[1], worst[2]);
+        assert!(worst[0] < 1e-12 && worst[1] < 1e-8 && worst[2] < 1e-8, "{file}: {worst:?}");
+    }
+}

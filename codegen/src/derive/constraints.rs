@@ -108,7 +108,7 @@ pub fn derive(
         ));
     }
     let (cos, sin) = (ar.cos(theta), ar.sin(theta));
-    let (zero, one) = (ar.num(0.0), ar.num(1.0));
+    let one = ar.num(1.0);
     // Rolling rows, solved for phidot_w: phidot_w = s_w (u_x - omega c_wy) / r,
     // u_x = cos(theta) xd + sin(theta) yd.
     let mut t = Matrix::zeros(ar, nf, nq);
@@ -161,7 +161,6 @@ pub fn derive(
     for j in 0..n {
         s.set(3 + j, 2 + j, one);
     }
-    let _ = zero;
     let geometry = Geometry {
         wheel_radius: r,
         axle_half_length: 0.5 * (c[1].y - c[0].y),

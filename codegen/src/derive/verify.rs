@@ -200,6 +200,8 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
             worst[k] = worst[k].max(rel);
             if rel > o.tolerance {
                 let (i, j) = (idx % res.nrows(), idx / res.nrows());
+                // The symmetric residuals are reported by their upper-triangle entry.
+                let (i, j) = if k < 3 { (i.min(j), i.max(j)) } else { (i, j) };
                 let row = if k == 3 { format!("row {i}") } else { rn[i].clone() };
                 return Err(failed(
                     d,

@@ -304,7 +304,7 @@ fn product_form(factors: Vec<(Id, Form, i32)>, ops: &mut OpCount) -> Form {
     let mut num: Vec<Form> = Vec::new();
     let mut den: Vec<Form> = Vec::new();
     for (_, f, e) in factors {
-        neg ^= f.neg;
+        neg ^= f.neg && e % 2 != 0; // A negative base changes the sign only under an odd power.
         let unit = f.ts.to_string() == "T :: one ()";
         let mag = Form { neg: false, ..f };
         if unit {

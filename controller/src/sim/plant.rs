@@ -42,6 +42,16 @@ struct Rate<const NQ: usize, const NV: usize, const NU: usize> {
     friction: SVector<f64, NU>,
 }
 
+/// The model terms at one state, shared by the friction logic and the derivative.
+#[derive(Clone, Copy, Debug)]
+struct Terms<const NQ: usize, const NV: usize, const NU: usize> {
+    chol: nalgebra::Cholesky<f64, nalgebra::Const<NV>>,
+    bbar: SMatrix<f64, NV, NU>,
+    /// h = Cbar nu + Gbar + taubar_d.
+    h: SVector<f64, NV>,
+    s: SMatrix<f64, NQ, NV>,
+}
+
 /// Integrates the reduced dynamics of `D` ("true" parameters) under joint torques tau.
 #[derive(Clone, Debug)]
 pub struct Plant<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize> {
@@ -154,6 +164,27 @@ where
         f
     }
 
+    /// Mbar (factored), Bbar, h = Cbar nu + Gbar + taubar_d and S at (t, q, nu).
+    fn terms(&self, t: f64, q: &SVector<f64, NQ>, nu: &SVector<f64, NV>) -> Result<Terms<NQ, NV, NU>, Error> {
+        let chol = self
+            .model
+            .reduced_mass_matrix(q)
+            .cholesky()
+            .ok_or_else(|| Error::Plant { time: t, problem: "reduced mass matrix is not positive definite".into() })?;
+        let h = self.model.reduced_coriolis_matrix(q, nu) * nu
+            + self.model.reduced_gravity_vector(q)
+            + self.disturbance.at(t);
+        Ok(Terms { chol, bbar: self.model.reduced_input_matrix(q), h, s: self.model.null_space(q) })
+    }
+
+    /// The state derivative at a state whose terms are `k`, under joint torques tau, modes held.
+    fn rate_from(&self, k: &Terms<NQ, NV, NU>, nu: &SVector<f64, NV>, tau: &SVector<f64, NU>) -> Rate<NQ, NV, NU> {
+        let w = k.bbar.transpose() * nu;
+        let friction = self.friction_forces(&k.bbar, &k.chol, tau, &k.h, &w);
+        let nud = k.chol.solve(&(k.bbar * (tau - friction) - k.h));
+        Rate { qd: k.s * nu, phid: [w[0], w[1]], nud, friction }
+    }
+
     /// The state derivative at (t, q, nu) under joint torques tau, with the friction modes held.
     fn rate(
         &self,
@@ -162,27 +193,15 @@ where
         nu: &SVector<f64, NV>,
         tau: &SVector<f64, NU>,
     ) -> Result<Rate<NQ, NV, NU>, Error> {
-        let mbar = self.model.reduced_mass_matrix(q);
-        let chol = mbar
-            .cholesky()
-            .ok_or_else(|| Error::Plant { time: t, problem: "reduced mass matrix is not positive definite".into() })?;
-        let bbar = self.model.reduced_input_matrix(q);
-        let h = self.model.reduced_coriolis_matrix(q, nu) * nu
-            + self.model.reduced_gravity_vector(q)
-            + self.disturbance.at(t);
-        let w = bbar.transpose() * nu;
-        let friction = self.friction_forces(&bbar, &chol, tau, &h, &w);
-        let nud = chol.solve(&(bbar * (tau - friction) - h));
-        let qd = self.model.null_space(q) * nu;
-        Ok(Rate { qd, phid: [w[0], w[1]], nud, friction })
+        Ok(self.rate_from(&self.terms(t, q, nu)?, nu, tau))
     }
 
     /// Decides the stick-slip modes at the start of a step (Karnopp): a coordinate inside the dead band,
     /// or one whose rate crossed zero during the last step, sticks if its holding force is within the
     /// breakaway level; otherwise it slips in the direction the holding force would have to resist.
-    fn update_modes(&mut self, tau: &SVector<f64, NU>) -> Result<(), Error> {
-        let (t, q, nu) = (self.state.time, self.state.q, self.state.nu);
-        let w = self.model.reduced_input_matrix(&q).transpose() * nu;
+    /// Returns whether a sticking coordinate still has a nonzero rate (it then needs projecting).
+    fn update_modes(&mut self, tau: &SVector<f64, NU>, k: &Terms<NQ, NV, NU>) -> bool {
+        let w = k.bbar.transpose() * self.state.nu;
         for i in 0..NU {
             if !self.friction.params[i].is_active() {
                 continue;
@@ -192,18 +211,10 @@ where
             let candidate = w[i].abs() < self.friction.dead_band || crossed;
             self.modes[i] = if candidate { SlipMode::Stick } else { SlipMode::slip_towards(w[i]) };
         }
-        let mbar = self.model.reduced_mass_matrix(&q);
-        let chol = mbar
-            .cholesky()
-            .ok_or_else(|| Error::Plant { time: t, problem: "reduced mass matrix is not positive definite".into() })?;
-        let bbar = self.model.reduced_input_matrix(&q);
-        let h = self.model.reduced_coriolis_matrix(&q, &nu) * nu
-            + self.model.reduced_gravity_vector(&q)
-            + self.disturbance.at(t);
         // Release, one at a time, the stuck coordinate whose holding force most exceeds breakaway:
         // releasing one changes the forces the others need.
         for _ in 0..NU {
-            let raw = self.holding_forces(&bbar, &chol, tau, &h, &w);
+            let raw = self.holding_forces(&k.bbar, &k.chol, tau, &k.h, &w);
             let mut worst: Option<(usize, f64)> = None;
             for i in 0..NU {
                 let p = &self.friction.params[i];
@@ -219,7 +230,7 @@ where
                 None => break,
             }
         }
-        Ok(())
+        (0..NU).any(|i| self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick && w[i] != 0.0)
     }
 
     /// Unclamped forces that hold the sticking coordinates at wdot = 0 (sliding ones: slip law).
@@ -289,20 +300,21 @@ where
     /// Friction modes are decided once at the start of the step and held for its four stages; the
     /// holding forces of sticking coordinates are re-solved at every stage.
     pub fn step(&mut self, tau: &SVector<f64, NU>, dt: f64) -> Result<(), Error> {
-        if self.friction.is_active() {
-            self.update_modes(tau)?;
+        let mut k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
+        if self.friction.is_active() && self.update_modes(tau, &k0) {
             self.project_stuck();
+            k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
         }
         let s = self.state;
         let all_stuck = self.friction.params.iter().zip(self.modes.iter()).all(|(p, m)| p.is_active() && *m == SlipMode::Stick);
         if all_stuck {
             // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the robot stays
             // exactly where it is; only the holding forces are recorded.
-            self.last_friction = self.rate(s.time, &s.q, &s.nu, tau)?.friction;
+            self.last_friction = self.rate_from(&k0, &s.nu, tau).friction;
             self.state.time = s.time + dt;
             return Ok(());
         }
-        let k1 = self.rate(s.time, &s.q, &s.nu, tau)?;
+        let k1 = self.rate_from(&k0, &s.nu, tau);
         let h2 = 0.5 * dt;
         let k2 = self.rate(s.time + h2, &(s.q + k1.qd * h2), &(s.nu + k1.nud * h2), tau)?;
         let k3 = self.rate(s.time + h2, &(s.q + k2.qd * h2), &(s.nu + k2.nud * h2), tau)?;

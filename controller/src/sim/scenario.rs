@@ -68,7 +68,7 @@ pub struct Scenario {
 }
 
 /// The "true" plant relative to the nominal model.
-#[derive(Clone, Debug, Default, Deserialize)]
+#[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlantSpec {
     /// Factor on every mass `m_<link>` of the plant (1 = nominal).
@@ -300,6 +300,11 @@ fn omega_ref() -> SinusoidSpec {
     SinusoidSpec { bias: -1.0, amp: 6.0, freq: 0.0139, phase: 0.0 }
 }
 
+impl Default for PlantSpec {
+    fn default() -> Self {
+        Self { mass_scale: 1.0, inertia_scale: 1.0, params: BTreeMap::new() }
+    }
+}
 impl Default for Start {
     fn default() -> Self {
         Self { x: -5.0, y: -5.0, theta_deg: 0.0, arm: Vec::new() }

@@ -50,8 +50,8 @@ impl<T: RealField + Copy> Default for Fixture<T> {
             l1: c(0.3),
             lc1: c(0.15),
             lc2: c(0.15),
-            i1: c(0.01),
-            i2: c(0.01),
+            i1: c(0.5),
+            i2: c(0.5),
             g: c(9.81),
         }
     }

@@ -44,7 +44,7 @@ impl<D: Dynamics<f64, 5, 4, 4, 1>> Plant<D> {
             count_offset: 0,
             friction: false,
             period: 0.01,
-            substeps: 10,
+            substeps: 2,
             last: Commands { wheel_duty: [0.0; 2], arm_effort: [0.0; 2] },
         }
     }
