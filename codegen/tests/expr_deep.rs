@@ -27,9 +27,13 @@ fn closed_form(n: i32, x: f64, y: f64, c: f64) -> (f64, f64) {
     (yn * x + c * y * (1.0 - yn) / (1.0 - y), yn)
 }
 
+/// A million in release; in debug builds (unoptimised, for fast `cargo test`)
+/// 200_000, which is still far past what any recursion fits in a 2 MiB test
+/// thread stack. `cargo test --release -p codegen --test expr_deep` runs the million.
+const N: usize = if cfg!(debug_assertions) { 200_000 } else { 1_000_000 };
+
 #[test]
-fn million_deep_chain() {
-    const N: usize = 1_000_000;
+fn deep_chain_without_recursion() {
     let mut a = Arena::with_capacity(8 * N);
     let (e, x, y, _) = chain(&mut a, N);
     let (xv, yv) = (0.75, 1.0 - 1e-6);
@@ -53,8 +57,8 @@ fn million_deep_chain() {
     assert_eq!((ops.add, ops.mul), (N as u64, N as u64));
     assert_eq!(tree_ops(&a, &[e]).total, 2 * N as u64);
 
-    // The normal form has n + 1 terms: with a limit of 1000 it stops early.
-    assert!(matches!(nf::is_zero(&a, e, &NfLimits { max_terms: 1000 }), Err(NfError::TooLarge { .. })));
+    // The normal form has n + 1 terms: with a limit of 50 it stops early.
+    assert!(matches!(nf::is_zero(&a, e, &NfLimits { max_terms: 50 }), Err(NfError::TooLarge { .. })));
 }
 
 #[test]
@@ -74,4 +78,35 @@ fn deep_chain_emits_shallow_code() {
     assert!(stats.temporaries >= N / 25 && stats.temporaries <= N / 5, "{} temporaries", stats.temporaries);
     let src = render_file(ts).unwrap();
     assert!(src.lines().count() > stats.temporaries);
+}
+
+#[test]
+fn emission_errors_name_the_problem() {
+    let mut a = Arena::default();
+    let (x, y) = (a.sym("q.x"), a.sym("q.y"));
+    let e = a.mul(&[x, y]);
+    let mut spec = FnSpec {
+        name: "f".into(),
+        doc: String::new(),
+        args: quote!(x: T),
+        bindings: vec![(x, quote!(x))],
+        outputs: vec![Output { name: "e".into(), rows: 1, cols: 1, data: vec![e] }],
+    };
+    let err = emit_fn(&a, &spec).unwrap_err().to_string();
+    assert!(err.contains("q.y") && err.contains("'f'"), "{err}");
+    spec.bindings.push((y, quote!(y)));
+    spec.name = "not an ident".into();
+    assert!(emit_fn(&a, &spec).unwrap_err().to_string().contains("not a Rust identifier"));
+    spec.name = "f".into();
+    spec.outputs[0].rows = 2;
+    assert!(emit_fn(&a, &spec).unwrap_err().to_string().contains("1 entries for 2x1"));
+    // Division by a zero constant yields an infinite literal: an error, not invalid code.
+    let z = a.num(0.0);
+    let inf = a.pow(z, -1);
+    spec.outputs[0] = Output { name: "e".into(), rows: 1, cols: 1, data: vec![a.mul(&[inf, x])] };
+    assert!(emit_fn(&a, &spec).unwrap_err().to_string().contains("non-finite"));
+    // The interpreter names an unbound symbol too.
+    let ev = Evaluator::new(&a, &[e]);
+    let env: BTreeMap<Id, f64> = [(x, 1.0)].into_iter().collect();
+    assert!(ev.eval_map(&env).unwrap_err().to_string().contains("q.y"));
 }

@@ -13,13 +13,15 @@ use nalgebra::{SVector, Vector4};
 type Paper<T> = Controller<T, Model<T>, 5, 4, 4, 1, 2>;
 
 /// The paper's 1 kg m^2 wheels on 5 cm radius make 2 I_w / r^2 = 800 kg of apparent mass, far beyond
-/// what the paper's 20 mN m motors move: these tests use a gear of 30 and a modest speed.
+/// what the paper's 20 mN m motors move: these tests use a gear of 30 and a modest speed. For the same
+/// reason k4 = 40 would give the velocity loop a time constant Mbar_vv / k4 = 20 s; k4_v = 800 makes it 1 s.
 fn config(mode: Mode) -> Config<f64, 2> {
     let mut cfg = Config::<f64, 2>::paper();
     cfg.mode = mode;
     cfg.motor = MotorModel::with_gear_ratio(30.0);
     cfg.limits.wheel_torque = cfg.motor.gear_ratio * cfg.motor.stall_torque();
     cfg.estimator.counts_per_turn = 2400.0 * 30.0;
+    cfg.gains.k4 = [800.0, 40.0];
     cfg.reference.v = Sinusoid { bias: 0.3, amp: 0.0, freq: 0.0, phase: 0.0 };
     cfg
 }

@@ -56,7 +56,9 @@ impl Rng {
 fn classic_m(p: &DiffDrive, theta: f64) -> DMatrix<f64> {
     let (s, c) = theta.sin_cos();
     let m = p.m_base + 2.0 * p.m_wheel;
-    let i = p.i_base + p.m_base * p.d.powi(2) + 2.0 * (p.i_transverse + p.m_wheel * (p.d.powi(2) + p.l.powi(2)));
+    let i = p.i_base
+        + p.m_base * p.d.powi(2)
+        + 2.0 * (p.i_transverse + p.m_wheel * (p.d.powi(2) + p.l.powi(2)));
     let w = 2.0 * p.i_spin / p.r.powi(2);
     let (md_s, md_c) = (m * p.d * s, m * p.d * c);
     mat(
@@ -182,6 +184,26 @@ proptest! {
     }
 }
 
+/// The exact yaw derivatives of T and S (premise: they depend on q only through theta, as a first harmonic)
+/// agree with generic extrapolated finite differences along directions that move every coordinate.
+#[test]
+fn yaw_derivatives_match_finite_differences() {
+    let o = Oracle::new(&spatial_arm());
+    let mut rng = Rng(3);
+    let mut worst = 0.0f64;
+    for _ in 0..32 {
+        let (q, qd, nu) = (
+            rng.vec(o.nq(), 3.0),
+            rng.vec(o.nq(), 2.0),
+            rng.vec(o.nv(), 2.0),
+        );
+        worst = worst.max(rel(&o.fold_dot(&q, &qd), &o.fold_dot_fd(&q, &qd)));
+        worst = worst.max(rel(&o.s_dot(&q, &nu), &o.s_dot_fd(&q, &nu)));
+    }
+    eprintln!("yaw derivative vs finite differences {worst:e}");
+    assert!(worst < 1e-11, "{worst:e}");
+}
+
 /// With neither input nor gravity the full tree conserves kinetic energy 1/2 qd^T M_f qd and the momenta of
 /// the cyclic coordinates x and y; RK4 with dt = 4e-3 over 2 s from random states.
 #[test]
@@ -196,21 +218,39 @@ fn free_full_tree_conserves_energy() {
     let mut accel = |q: &DVector<f64>, qd: &DVector<f64>| {
         o.mass_full_into(q.as_slice(), &mut ws, &mut mass);
         o.bias_full_into(q.as_slice(), qd.as_slice(), &mut ws, &mut bias);
-        mass.clone().cholesky().expect("M_f positive definite").solve(&(-&bias))
+        mass.clone()
+            .cholesky()
+            .expect("M_f positive definite")
+            .solve(&(-&bias))
     };
     let mut worst = (0.0f64, 0.0f64);
     for seed in 0..2 {
         let mut rng = Rng(seed);
-        let (mut q, mut qd) = (DVector::from_vec(rng.vec(n, 2.0)), DVector::from_vec(rng.vec(n, 1.0)));
-        let energy = |q: &DVector<f64>, qd: &DVector<f64>| 0.5 * qd.dot(&(o.mass_full(q.as_slice()) * qd));
-        let momentum = |q: &DVector<f64>, qd: &DVector<f64>| (o.mass_full(q.as_slice()) * qd).rows(0, 2).into_owned();
+        let (mut q, mut qd) = (
+            DVector::from_vec(rng.vec(n, 2.0)),
+            DVector::from_vec(rng.vec(n, 1.0)),
+        );
+        let energy =
+            |q: &DVector<f64>, qd: &DVector<f64>| 0.5 * qd.dot(&(o.mass_full(q.as_slice()) * qd));
+        let momentum = |q: &DVector<f64>, qd: &DVector<f64>| {
+            (o.mass_full(q.as_slice()) * qd).rows(0, 2).into_owned()
+        };
         let (e0, p0) = (energy(&q, &qd), momentum(&q, &qd));
         let dt = 4e-3;
         for _ in 0..500 {
             let k1 = (qd.clone(), accel(&q, &qd));
-            let k2 = (&qd + &k1.1 * (dt / 2.0), accel(&(&q + &k1.0 * (dt / 2.0)), &(&qd + &k1.1 * (dt / 2.0))));
-            let k3 = (&qd + &k2.1 * (dt / 2.0), accel(&(&q + &k2.0 * (dt / 2.0)), &(&qd + &k2.1 * (dt / 2.0))));
-            let k4 = (&qd + &k3.1 * dt, accel(&(&q + &k3.0 * dt), &(&qd + &k3.1 * dt)));
+            let k2 = (
+                &qd + &k1.1 * (dt / 2.0),
+                accel(&(&q + &k1.0 * (dt / 2.0)), &(&qd + &k1.1 * (dt / 2.0))),
+            );
+            let k3 = (
+                &qd + &k2.1 * (dt / 2.0),
+                accel(&(&q + &k2.0 * (dt / 2.0)), &(&qd + &k2.1 * (dt / 2.0))),
+            );
+            let k4 = (
+                &qd + &k3.1 * dt,
+                accel(&(&q + &k3.0 * dt), &(&qd + &k3.1 * dt)),
+            );
             q += (k1.0 + k2.0 * 2.0 + k3.0 * 2.0 + k4.0) * (dt / 6.0);
             qd += (k1.1 + k2.1 * 2.0 + k3.1 * 2.0 + k4.1) * (dt / 6.0);
             let drift = (energy(&q, &qd) - e0).abs() / e0;
@@ -219,42 +259,72 @@ fn free_full_tree_conserves_energy() {
         }
     }
     eprintln!("energy drift {:e}, momentum drift {:e}", worst.0, worst.1);
-    assert!(worst.0 < 1e-8 && worst.1 < 1e-8, "energy drift {:e}, momentum drift {:e}", worst.0, worst.1);
+    assert!(
+        worst.0 < 1e-8 && worst.1 < 1e-8,
+        "energy drift {:e}, momentum drift {:e}",
+        worst.0,
+        worst.1
+    );
 }
 
 /// The reduced model (nudot = Mbar^-1 (Bbar tau - Cbar nu - Gbar), qdd = S nudot + Sdot nu, wheel rates by T)
 /// reproduces the constrained full tree solved with Lagrange multipliers, and satisfies Properties 1 and 3.
 #[test]
 fn reduced_model_matches_lagrange_full_tree() {
-    let robots = [spatial_arm(), diff_drive(&DiffDrive { a_y: 0.05, left_axis_negative: true, m_wheel: 0.5, ..DiffDrive::default() })];
+    let robots = [
+        spatial_arm(),
+        diff_drive(&DiffDrive {
+            a_y: 0.05,
+            left_axis_negative: true,
+            m_wheel: 0.5,
+            ..DiffDrive::default()
+        }),
+    ];
     let mut worst = [0.0f64; 4];
     for robot in &robots {
         let o = Oracle::new(robot);
         let (nq, nv) = (o.nq(), o.nv());
         let mut rng = Rng(7);
         for _ in 0..16 {
-            let (q, nu, tau) = (rng.vec(nq, 3.0), DVector::from_vec(rng.vec(nv, 1.5)), DVector::from_vec(rng.vec(nv, 5.0)));
+            let (q, nu, tau) = (
+                rng.vec(nq, 3.0),
+                DVector::from_vec(rng.vec(nv, 1.5)),
+                DVector::from_vec(rng.vec(nv, 5.0)),
+            );
             let s = o.s(&q);
             let qd = &s * &nu;
             let t = o.fold(&q);
             let qd_f = &t * &qd;
             let rhs = o.bbar(&q) * &tau - o.cbar(&q, nu.as_slice()) * &nu - o.gbar(&q);
-            let nudot = o.mbar(&q).cholesky().expect("Mbar positive definite").solve(&rhs);
+            let nudot = o
+                .mbar(&q)
+                .cholesky()
+                .expect("Mbar positive definite")
+                .solve(&rhs);
             let qdd = &s * nudot + o.s_dot(&q, nu.as_slice()) * &nu;
             let qdd_f = &t * &qdd + o.fold_dot(&q, qd.as_slice()) * &qd;
             let q_f = o.full_coords(&q);
-            let lagrange = o.constrained_acceleration_full(&q_f, qd_f.as_slice(), tau.as_slice()).expect("KKT solvable");
+            let lagrange = o
+                .constrained_acceleration_full(&q_f, qd_f.as_slice(), tau.as_slice())
+                .expect("KKT solvable");
             worst[0] = worst[0].max(relv(&qdd_f, &lagrange));
             // Property 1 (Mdot - 2C skew) and Property 3 (d/dt Mbar - 2 Cbar skew), Mdot by finite differences.
             let n1 = directional(|q| o.m(q), &q, qd.as_slice()) - o.c(&q, qd.as_slice()) * 2.0;
             worst[1] = worst[1].max((&n1 + n1.transpose()).norm() / o.m(&q).norm());
-            let n3 = directional(|q| o.mbar(q), &q, qd.as_slice()) - o.cbar(&q, nu.as_slice()) * 2.0;
+            let n3 =
+                directional(|q| o.mbar(q), &q, qd.as_slice()) - o.cbar(&q, nu.as_slice()) * 2.0;
             worst[2] = worst[2].max((&n3 + n3.transpose()).norm() / o.mbar(&q).norm());
             worst[3] = worst[3].max((o.a(&q) * &s).norm());
         }
     }
-    eprintln!("reduced vs lagrange {:e}, skew(Mdot-2C) {:e}, skew(Mbardot-2Cbar) {:e}, |AS| {:e}", worst[0], worst[1], worst[2], worst[3]);
-    assert!(worst[0] < 1e-8 && worst[1] < 1e-9 && worst[2] < 1e-9 && worst[3] < 1e-13, "{worst:?}");
+    eprintln!(
+        "reduced vs lagrange {:e}, skew(Mdot-2C) {:e}, skew(Mbardot-2Cbar) {:e}, |AS| {:e}",
+        worst[0], worst[1], worst[2], worst[3]
+    );
+    assert!(
+        worst[0] < 1e-8 && worst[1] < 1e-9 && worst[2] < 1e-9 && worst[3] < 1e-13,
+        "{worst:?}"
+    );
 }
 
 /// Overrides by field name take effect (checked against the classic closed form) and bad names are errors.
@@ -262,22 +332,42 @@ fn reduced_model_matches_lagrange_full_tree() {
 fn parameter_overrides() {
     let p = DiffDrive::default();
     let robot = diff_drive(&p);
-    let overrides = BTreeMap::from([("m_base_link".to_owned(), 12.5), ("r".to_owned(), 0.08), ("iyy_wheel_r".to_owned(), 0.25), ("iyy_wheel_l".to_owned(), 0.25)]);
+    let overrides = BTreeMap::from([
+        ("m_base_link".to_owned(), 12.5),
+        ("r".to_owned(), 0.08),
+        ("iyy_wheel_r".to_owned(), 0.25),
+        ("iyy_wheel_l".to_owned(), 0.25),
+    ]);
     let o = Oracle::with_params(&robot, &overrides);
     let q = [0.0, 0.0, 0.6];
-    let changed = DiffDrive { m_base: 12.5, r: 0.08, i_spin: 0.25, ..p };
+    let changed = DiffDrive {
+        m_base: 12.5,
+        r: 0.08,
+        i_spin: 0.25,
+        ..p
+    };
     assert!(rel(&o.m(&q), &classic_m(&changed, 0.6)) < 1e-13);
     assert_eq!(o.parameters()["m_base_link"], 12.5);
     assert_eq!(o.parameters().len(), 1 + 10 * 3);
-    let err = Oracle::try_with_params(&robot, &BTreeMap::from([("m_nowhere".to_owned(), 1.0)])).unwrap_err();
-    assert_eq!(err.to_string(), "oracle: parameter 'm_nowhere': no such parameter (expected r or <m|cx|..|izz>_<link>)");
-    let err = Oracle::try_with_params(&robot, &BTreeMap::from([("r".to_owned(), f64::NAN)])).unwrap_err();
-    assert_eq!(err.to_string(), "oracle: parameter 'r': value NaN is not finite");
+    let err = Oracle::try_with_params(&robot, &BTreeMap::from([("m_nowhere".to_owned(), 1.0)]))
+        .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "oracle: parameter 'm_nowhere': no such parameter (expected r or <m|cx|..|izz>_<link>)"
+    );
+    let err =
+        Oracle::try_with_params(&robot, &BTreeMap::from([("r".to_owned(), f64::NAN)])).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "oracle: parameter 'r': value NaN is not finite"
+    );
 }
 
 /// Loads a description from the repository (paths relative to the workspace root).
 fn load(relative: &str) -> codegen::description::Robot {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(relative);
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(relative);
     codegen::description::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -320,10 +410,16 @@ fn loaded_planar2_reproduces_spong() {
         let m11 = m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2.0 * l1 * lc2 * c2) + i1 + i2;
         let m12 = m2 * (lc2 * lc2 + l1 * lc2 * c2) + i2;
         let m_arm = o.mass_full(&q_f).view((5, 5), (2, 2)).into_owned();
-        worst = worst.max(rel(&m_arm, &mat(2, 2, &[m11, m12, m12, m2 * lc2 * lc2 + i2])));
+        worst = worst.max(rel(
+            &m_arm,
+            &mat(2, 2, &[m11, m12, m12, m2 * lc2 * lc2 + i2]),
+        ));
         let g1 = (m1 * lc1 + m2 * l1) * g * q1.cos() + m2 * lc2 * g * (q1 + q2).cos();
         let g_arm = o.gravity_full(&q_f).rows(5, 2).into_owned();
-        worst = worst.max(relv(&g_arm, &DVector::from_column_slice(&[g1, m2 * lc2 * g * (q1 + q2).cos()])));
+        worst = worst.max(relv(
+            &g_arm,
+            &DVector::from_column_slice(&[g1, m2 * lc2 * g * (q1 + q2).cos()]),
+        ));
     }
     eprintln!("loaded planar2 vs spong {worst:e}");
     assert!(worst < 1e-13, "{worst:e}");
@@ -349,8 +445,15 @@ fn loaded_robots_are_consistent() {
             let (q_f, qd_f) = (rng.vec(nq + 2, 2.0), rng.vec(nq + 2, 1.0));
             worst[0] = worst[0].max(rel(&o.mass_full(&q_f), &o.mass_full_by_jacobians(&q_f)));
             let christoffel = o.coriolis_full(&q_f, &qd_f) * DVector::from_column_slice(&qd_f);
-            worst[1] = worst[1].max(relv(&(o.bias_full(&q_f, &qd_f) - o.gravity_full(&q_f)), &christoffel));
-            let (q, nu, tau) = (rng.vec(nq, 2.0), DVector::from_vec(rng.vec(nv, 1.0)), DVector::from_vec(rng.vec(nv, 2.0)));
+            worst[1] = worst[1].max(relv(
+                &(o.bias_full(&q_f, &qd_f) - o.gravity_full(&q_f)),
+                &christoffel,
+            ));
+            let (q, nu, tau) = (
+                rng.vec(nq, 2.0),
+                DVector::from_vec(rng.vec(nv, 1.0)),
+                DVector::from_vec(rng.vec(nv, 2.0)),
+            );
             let (s, t) = (o.s(&q), o.fold(&q));
             let qd = &s * &nu;
             let rhs = o.bbar(&q) * &tau - o.cbar(&q, nu.as_slice()) * &nu - o.gbar(&q);
@@ -358,10 +461,18 @@ fn loaded_robots_are_consistent() {
             let qdd = &s * nudot + o.s_dot(&q, nu.as_slice()) * &nu;
             let qdd_f = &t * &qdd + o.fold_dot(&q, qd.as_slice()) * &qd;
             let qd_f = &t * &qd;
-            let lagrange = o.constrained_acceleration_full(&o.full_coords(&q), qd_f.as_slice(), tau.as_slice()).expect("KKT");
+            let lagrange = o
+                .constrained_acceleration_full(&o.full_coords(&q), qd_f.as_slice(), tau.as_slice())
+                .expect("KKT");
             worst[2] = worst[2].max(relv(&qdd_f, &lagrange));
         }
-        eprintln!("{file}: jacobian {:e} christoffel {:e} reduced {:e}", worst[0], worst[1], worst[2]);
-        assert!(worst[0] < 1e-12 && worst[1] < 1e-8 && worst[2] < 1e-8, "{file}: {worst:?}");
+        eprintln!(
+            "{file}: jacobian {:e} christoffel {:e} reduced {:e}",
+            worst[0], worst[1], worst[2]
+        );
+        assert!(
+            worst[0] < 1e-12 && worst[1] < 1e-8 && worst[2] < 1e-8,
+            "{file}: {worst:?}"
+        );
     }
 }

@@ -183,6 +183,8 @@ impl Arena {
         self.nodes.capacity() * std::mem::size_of::<Node>()
             + self.children.capacity() * std::mem::size_of::<Id>()
             + self.table.capacity() * (std::mem::size_of::<Id>() + 1)
+            + self.memo.stamp.capacity() * 2 * std::mem::size_of::<u32>()
+            + self.symbols.iter().map(|s| s.capacity()).sum::<usize>()
     }
 
     /// Every node reachable from `roots`, in increasing id order (children first).

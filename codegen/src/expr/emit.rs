@@ -135,6 +135,9 @@ fn product(items: &[Form], ops: &mut OpCount) -> TokenStream {
 /// Emits the function described by `spec`; see the module documentation.
 pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats), Error> {
     let name = &spec.name;
+    if syn::parse_str::<syn::Ident>(name).is_err() {
+        return Err(Error::Emit { reason: format!("function name '{name}' is not a Rust identifier") });
+    }
     let roots: Vec<Id> = spec
         .outputs
         .iter()

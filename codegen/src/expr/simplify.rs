@@ -235,7 +235,7 @@ impl Arena {
 /// residue is below the rounding error of evaluating the terms separately, so
 /// snapping it to 0 loses nothing and keeps identities exact downstream.
 fn cancelled(c: f64, mag: f64) -> bool {
-    c == 0.0 || c.abs() <= 8.0 * f64::EPSILON * mag
+    c == 0.0 || (mag.is_finite() && c.abs() <= 8.0 * f64::EPSILON * mag)
 }
 
 /// `x^k` by repeated squaring; exact whenever the true result is representable.

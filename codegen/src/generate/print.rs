@@ -177,3 +177,51 @@ impl<'a> Printer<'a> {
         if *p < need { format!("({s})") } else { s.clone() }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn prints_signs_quotients_powers_and_parentheses() {
+        let mut a = Arena::default();
+        let (x, y, r) = (a.sym("q.x"), a.sym("q.y"), a.sym("p.r"));
+        let s = a.sin(x);
+        let c = a.cos(x);
+        let c2 = a.pow(c, 2);
+        let inv_r = a.pow(r, -1);
+        let two = a.num(2.0);
+        let t1 = a.mul(&[two, s, inv_r]);
+        let sum = a.add(&[x, y]);
+        let sq = a.pow(sum, 2);
+        let neg = a.neg(sq);
+        let e = a.add(&[t1, neg, c2]);
+        let mut p = Printer::new(&a, 1000);
+        let text = p.print(e).expect("short");
+        // Canonical order is by id; check the pieces rather than one ordering.
+        for piece in ["2*sin(q.x)/p.r", "cos(q.x)^2", "- (q.x + q.y)^2"] {
+            assert!(text.contains(piece), "{piece:?} missing in {text:?}");
+        }
+        let half = a.num(-0.5);
+        let m = a.mul(&[half, y]);
+        assert_eq!(Printer::new(&a, 1000).print(m).as_deref(), Some("-0.5*q.y"));
+        let inv = a.pow(sum, -1);
+        assert_eq!(Printer::new(&a, 1000).print(inv).as_deref(), Some("1/(q.x + q.y)"));
+    }
+
+    #[test]
+    fn length_cap_gives_none_and_numbers_read_naturally() {
+        let mut a = Arena::default();
+        let mut e = a.sym("q.x");
+        for k in 0..50 {
+            let s = a.sym(&format!("p.long_parameter_name_{k}"));
+            let prod = a.mul(&[e, s]);
+            e = a.add(&[prod, s]);
+        }
+        assert!(Printer::new(&a, 200).print(e).is_none());
+        assert!(Printer::new(&a, 1_000_000).print(e).is_some());
+        assert_eq!(format_number(3.0), "3");
+        assert_eq!(format_number(-0.001), "-0.001");
+        assert_eq!(format_number(1e-20), "1e-20");
+    }
+}

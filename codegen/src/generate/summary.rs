@@ -9,7 +9,8 @@ use super::module::names;
 use super::print::{Printer, format_number};
 use crate::derive::Derived;
 use crate::description::ParamMode;
-use crate::expr::Matrix;
+use crate::expr::{Id, Matrix};
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 /// Robots with at most this many coordinates get their entries printed.
@@ -111,22 +112,38 @@ pub fn summarize(d: &Derived) -> String {
             let _ = writeln!(s, "  {w}");
         }
     }
-    let mats: [(&str, &Matrix); 6] = [("M", &d.m), ("C", &d.c), ("G", &d.g), ("A", &d.a), ("S", &d.s), ("B", &d.b)];
     let small = d.q.len() <= SMALL_ROBOT_NQ;
-    for (name, m) in mats {
-        let nonzero: Vec<(usize, usize)> = (0..m.rows)
-            .flat_map(|i| (0..m.cols).map(move |j| (i, j)))
-            .filter(|&(i, j)| d.arena.as_num(m.get(i, j)) != Some(0.0))
-            .collect();
-        let _ = write!(s, "\n{name} ({} x {}): {} nonzero entries", m.rows, m.cols, nonzero.len());
+    if small {
+        s.push_str(
+            "\nentries below: parameters whose default is 0 (centre-of-mass offsets, products of inertia)\n\
+             are set to 0 for readability; the generated code keeps every parameter\n",
+        );
+    }
+    // A private copy of the arena takes the zero substitution without touching the model.
+    let mut arena = d.arena.clone();
+    let zero = arena.num(0.0);
+    let zeros: BTreeMap<Id, Id> = d.params.iter().filter(|p| p.default == 0.0).map(|p| (p.symbol, zero)).collect();
+    let mats: [(&str, &Matrix); 6] = [("M", &d.m), ("C", &d.c), ("G", &d.g), ("A", &d.a), ("S", &d.s), ("B", &d.b)];
+    let compact: Vec<(&str, usize, usize, Vec<Id>)> = mats
+        .iter()
+        .map(|(name, m)| {
+            let data = if small { arena.substitute(&m.data, &zeros) } else { m.data.clone() };
+            (*name, m.rows, m.cols, data)
+        })
+        .collect();
+    let mut printer = Printer::new(&arena, MAX_ENTRY_CHARS);
+    for (name, rows, cols, data) in &compact {
+        let nonzero: Vec<usize> = (0..data.len()).filter(|&k| arena.as_num(data[k]) != Some(0.0)).collect();
+        let _ = write!(s, "\n{name} ({rows} x {cols}): {} nonzero entries", nonzero.len());
         if !small {
-            s.push_str(" (entries printed for robots of at most 6 coordinates)\n");
+            let _ = writeln!(s, " (entries printed for robots of at most {SMALL_ROBOT_NQ} coordinates)");
             continue;
         }
         s.push('\n');
-        for (i, j) in nonzero {
-            let index = if m.cols == 1 { format!("{name}[{i}]") } else { format!("{name}[{i}][{j}]") };
-            match printer.print(m.get(i, j)) {
+        for k in nonzero {
+            let (i, j) = (k / cols, k % cols);
+            let index = if *cols == 1 { format!("{name}[{i}]") } else { format!("{name}[{i}][{j}]") };
+            match printer.print(data[k]) {
                 Some(text) => {
                     let _ = writeln!(s, "  {index} = {text}");
                 }

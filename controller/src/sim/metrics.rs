@@ -16,8 +16,10 @@ pub fn wrap_angle(a: f64) -> f64 {
 /// The metrics written to `metrics.json`, one object per controller run.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Metrics {
-    /// Controller variant.
+    /// Run label (the variant name unless the scenario labels the run).
     pub controller: String,
+    /// Controller variant: feedback, nn, computed_torque or computed_torque_nn.
+    pub variant: String,
     /// RMS position error of the axle midpoint over the second half of the run, m.
     pub rms_position_second_half: f64,
     /// RMS heading error over the second half, rad.

@@ -10,7 +10,7 @@ use super::friction::{Friction, FrictionParams};
 use super::hardware::{SensorConfig, SimHardware};
 use super::metrics::{Accumulator, Metrics, wrap_angle};
 use super::plant::Plant;
-use super::scenario::{Scenario, SinusoidSpec, mode_name, parse_mode};
+use super::scenario::{RunSpec, Scenario, SinusoidSpec, mode_name, parse_mode};
 use crate::config::Mode;
 use crate::hardware::MotorModel;
 use crate::{Config, Controller, FaultCode};
@@ -152,8 +152,8 @@ pub fn config<const NA: usize>(s: &Scenario, mode: Mode) -> Result<Config<f64, N
     Ok(c)
 }
 
-/// Runs every variant of `s` (or `variants` when given) with the nominal model in the controller and
-/// `plant_model` in the plant. `progress` is called with the fraction done of the current run.
+/// Runs every run of `s` (or the variants named in `variants` when given) with the nominal model in the
+/// controller and `plant_model` in the plant. `progress` gets the run label and its fraction done.
 pub fn run_scenario<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>(
     s: &Scenario,
     nominal: &D,
@@ -164,15 +164,24 @@ pub fn run_scenario<D, const NQ: usize, const NV: usize, const NU: usize, const 
 where
     D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
 {
-    let names = variants.unwrap_or(&s.runs);
-    let mut out = Vec::with_capacity(names.len());
-    for name in names {
-        let mode = parse_mode(name).ok_or_else(|| Error::Scenario {
+    let specs: Vec<RunSpec> = match variants {
+        Some(names) => names
+            .iter()
+            .map(|n| RunSpec { controller: n.clone(), label: None, k6: None, learning_rate: None })
+            .collect(),
+        None => s.runs.iter().map(|r| r.spec()).collect(),
+    };
+    let mut out = Vec::with_capacity(specs.len());
+    for spec in &specs {
+        let mode = parse_mode(&spec.controller).ok_or_else(|| Error::Scenario {
             path: "command line".into(),
             element: "--controller".into(),
-            problem: format!("unknown controller '{name}' (feedback, nn, computed_torque, computed_torque_nn)"),
+            problem: format!(
+                "unknown controller '{}' (feedback, nn, computed_torque, computed_torque_nn)",
+                spec.controller
+            ),
         })?;
-        out.push(run_one::<D, NQ, NV, NU, NC, NA>(s, mode, nominal, plant_model, progress)?);
+        out.push(run_one::<D, NQ, NV, NU, NC, NA>(s, mode, spec, nominal, plant_model, progress)?);
     }
     Ok(out)
 }
@@ -215,6 +224,7 @@ where
 fn run_one<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>(
     s: &Scenario,
     mode: Mode,
+    spec: &RunSpec,
     nominal: &D,
     plant_model: &D,
     progress: &mut dyn FnMut(&str, f64),
@@ -222,8 +232,15 @@ fn run_one<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize
 where
     D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
 {
-    let name = mode_name(mode);
-    let cfg = config::<NA>(s, mode)?;
+    let name = spec.label();
+    let mut cfg = config::<NA>(s, mode)?;
+    if let Some(k6) = spec.k6 {
+        cfg.gains.k6 = k6;
+    }
+    if let Some(f) = spec.learning_rate {
+        cfg.nn_vehicle.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
+        cfg.nn_arm.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
+    }
     let mut ctrl = Controller::new(nominal.clone(), cfg)
         .map_err(|e| Error::Scenario { path: "scenario".into(), element: "controller".into(), problem: e.to_string() })?;
     let sensors = SensorConfig {
@@ -238,6 +255,7 @@ where
     let log_every = ((s.controller_rate / s.log_rate).round() as u64).max(1);
     let a = plant_model.axle_offset();
     let mut acc = Accumulator::new(name, s.duration);
+    acc.m.variant = mode_name(mode).into();
     let mut rows = Vec::with_capacity((steps / log_every + 1) as usize);
     for k in 0..steps {
         let out = ctrl.run_once(&mut hw);

@@ -35,9 +35,10 @@ pub struct Scenario {
     /// Seed of every random source (network weights, noise, disturbance) of the scenario.
     #[serde(default = "default_seed")]
     pub seed: u64,
-    /// Controller variants to run: `feedback`, `nn`, `computed_torque`, `computed_torque_nn`.
+    /// Controller runs: a variant name (`feedback`, `nn`, `computed_torque`, `computed_torque_nn`) or
+    /// `{controller, label, k6, learning_rate}` to run a variant with other tuning under its own label.
     #[serde(default = "default_runs")]
-    pub runs: Vec<String>,
+    pub runs: Vec<RunEntry>,
     /// Parameter overrides applied to both the nominal model and the plant (a robot variant).
     #[serde(default)]
     pub params: BTreeMap<String, f64>,
@@ -65,6 +66,50 @@ pub struct Scenario {
     /// Controller settings that differ from the paper's.
     #[serde(default)]
     pub controller: ControllerSpec,
+}
+
+/// One entry of `runs`: a bare variant name or a labelled, retuned variant.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(untagged)]
+pub enum RunEntry {
+    /// A variant with the scenario's controller settings.
+    Name(String),
+    /// A variant with its own label and tuning.
+    Spec(RunSpec),
+}
+
+/// A labelled controller run with per-run tuning on top of the scenario's `controller` settings.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// Variant name.
+    pub controller: String,
+    /// Name of the run in tables, files and plots (default: the variant name).
+    #[serde(default)]
+    pub label: Option<String>,
+    /// e-modification gain k6 of this run.
+    #[serde(default)]
+    pub k6: Option<f64>,
+    /// Learning rate F = f I of this run.
+    #[serde(default)]
+    pub learning_rate: Option<f64>,
+}
+
+impl RunEntry {
+    /// The entry as a full spec.
+    pub fn spec(&self) -> RunSpec {
+        match self {
+            RunEntry::Name(n) => RunSpec { controller: n.clone(), label: None, k6: None, learning_rate: None },
+            RunEntry::Spec(s) => s.clone(),
+        }
+    }
+}
+
+impl RunSpec {
+    /// The run's label.
+    pub fn label(&self) -> &str {
+        self.label.as_deref().unwrap_or(&self.controller)
+    }
 }
 
 /// The "true" plant relative to the nominal model.
@@ -257,8 +302,8 @@ fn default_log_rate() -> f64 {
 fn default_seed() -> u64 {
     1
 }
-fn default_runs() -> Vec<String> {
-    vec!["feedback".into(), "nn".into()]
+fn default_runs() -> Vec<RunEntry> {
+    vec![RunEntry::Name("feedback".into()), RunEntry::Name("nn".into())]
 }
 fn one() -> f64 {
     1.0
@@ -393,12 +438,22 @@ impl Scenario {
         if self.runs.is_empty() {
             return Err(bad("runs", "lists no controller variant".into()));
         }
+        let mut labels = std::collections::BTreeSet::new();
         for (i, r) in self.runs.iter().enumerate() {
-            if parse_mode(r).is_none() {
+            let r = r.spec();
+            if parse_mode(&r.controller).is_none() {
                 return Err(bad(
                     &format!("runs[{i}]"),
-                    format!("unknown controller '{r}' (feedback, nn, computed_torque, computed_torque_nn)"),
+                    format!("unknown controller '{}' (feedback, nn, computed_torque, computed_torque_nn)", r.controller),
                 ));
+            }
+            if !labels.insert(r.label().to_string()) {
+                return Err(bad(&format!("runs[{i}]"), format!("label '{}' is used twice", r.label())));
+            }
+            for (k, v) in [("k6", r.k6), ("learning_rate", r.learning_rate)] {
+                if v.is_some_and(|v| !(v.is_finite() && v >= 0.0)) {
+                    return Err(bad(&format!("runs[{i}].{k}"), "must be finite and non-negative".into()));
+                }
             }
         }
         positive("plant.mass_scale", self.plant.mass_scale)?;

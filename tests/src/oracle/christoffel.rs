@@ -71,8 +71,14 @@ mod unit {
     #[test]
     fn richardson_is_accurate() {
         let f = |t: f64| (3.0 * t).sin() * (2.0 * t).cos();
-        let df = |t: f64| 3.0 * (3.0 * t).cos() * (2.0 * t).cos() - 2.0 * (3.0 * t).sin() * (2.0 * t).sin();
+        let df = |t: f64| {
+            3.0 * (3.0 * t).cos() * (2.0 * t).cos() - 2.0 * (3.0 * t).sin() * (2.0 * t).sin()
+        };
         let got = richardson(|t| DMatrix::from_element(1, 1, f(0.4 + t)), STEP)[(0, 0)];
-        assert!((got - df(0.4)).abs() < 1e-11, "error {}", (got - df(0.4)).abs());
+        assert!(
+            (got - df(0.4)).abs() < 1e-11,
+            "error {}",
+            (got - df(0.4)).abs()
+        );
     }
 }

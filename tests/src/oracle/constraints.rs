@@ -8,6 +8,27 @@
 use super::kinematics::Tree;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
+/// Exact derivative along a yaw rate of a quantity that depends on the configuration only through the base
+/// yaw theta, as a first harmonic a + b cos theta + c sin theta: f'(theta) = (f(theta + pi/2) - f(theta - pi/2)) / 2.
+///
+/// T, S, A and K are such quantities (base-frame constants turned by the yaw: the wheels hang on the base and
+/// the ground is flat), so this is exact to rounding, whereas a finite difference loses ~eps/h; with the
+/// paper robot's 800 kg of apparent wheel inertia that loss alone would be visible in Cbar. Returns
+/// thetadot * f'(theta); `index` is theta's position in `q`. The self-checks confirm the premise against
+/// extrapolated finite differences along arbitrary directions.
+pub fn yaw_derivative<F: Fn(&[f64]) -> DMatrix<f64>>(
+    f: F,
+    q: &[f64],
+    index: usize,
+    theta_rate: f64,
+) -> DMatrix<f64> {
+    let mut ahead = q.to_vec();
+    let mut behind = q.to_vec();
+    ahead[index] += std::f64::consts::FRAC_PI_2;
+    behind[index] -= std::f64::consts::FRAC_PI_2;
+    (f(&ahead) - f(&behind)) * (theta_rate / 2.0)
+}
+
 /// Relative singular-value threshold for numerical rank.
 pub const RANK_TOL: f64 = 1e-9;
 
@@ -131,7 +152,10 @@ pub fn null_space(tree: &Tree, q_f: &[f64], r: f64, geometry: &Geometry) -> DMat
     }
     n[(2, 2)] = 1.0;
     let rhs = nalgebra::Matrix3x2::new(0.0, 0.0, 1.0, 0.0, 0.0, 1.0);
-    let s_v = n.lu().solve(&rhs).expect("A, v and omega are independent for a differential drive");
+    let s_v = n
+        .lu()
+        .solve(&rhs)
+        .expect("A, v and omega are independent for a differential drive");
     let mut s = DMatrix::zeros(nq, nq - 1);
     for i in 0..3 {
         for j in 0..2 {

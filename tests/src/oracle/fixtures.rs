@@ -62,7 +62,15 @@ pub fn link(name: &str, m: f64, com: [f64; 3], inertia: Matrix3<f64>) -> Link {
 }
 
 /// A movable joint with a URDF-style origin (xyz, rpy with R = Rz(yaw) Ry(pitch) Rx(roll)) and axis.
-pub fn joint(name: &str, kind: JointKind, parent: usize, child: usize, xyz: [f64; 3], rpy: [f64; 3], axis: [f64; 3]) -> Joint {
+pub fn joint(
+    name: &str,
+    kind: JointKind,
+    parent: usize,
+    child: usize,
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+    axis: [f64; 3],
+) -> Joint {
     Joint {
         name: name.to_owned(),
         kind,
@@ -77,7 +85,8 @@ pub fn joint(name: &str, kind: JointKind, parent: usize, child: usize, xyz: [f64
 
 /// The base alone: links base_link (0), wheel_r (1), wheel_l (2); joints wheel_r_joint (0), wheel_l_joint (1).
 pub fn diff_drive(p: &DiffDrive) -> Robot {
-    let wheel_inertia = Matrix3::from_diagonal(&Vector3::new(p.i_transverse, p.i_spin, p.i_transverse));
+    let wheel_inertia =
+        Matrix3::from_diagonal(&Vector3::new(p.i_transverse, p.i_spin, p.i_transverse));
     let left_axis = if p.left_axis_negative { -1.0 } else { 1.0 };
     Robot {
         name: "diffdrive".to_owned(),
@@ -95,8 +104,24 @@ pub fn diff_drive(p: &DiffDrive) -> Robot {
             link("wheel_l", p.m_wheel, [0.0; 3], wheel_inertia),
         ],
         joints: vec![
-            joint("wheel_r_joint", JointKind::Continuous, 0, 1, [-p.d, p.a_y - p.l, p.r], [0.0; 3], [0.0, 1.0, 0.0]),
-            joint("wheel_l_joint", JointKind::Continuous, 0, 2, [-p.d, p.a_y + p.l, p.r], [0.0; 3], [0.0, left_axis, 0.0]),
+            joint(
+                "wheel_r_joint",
+                JointKind::Continuous,
+                0,
+                1,
+                [-p.d, p.a_y - p.l, p.r],
+                [0.0; 3],
+                [0.0, 1.0, 0.0],
+            ),
+            joint(
+                "wheel_l_joint",
+                JointKind::Continuous,
+                0,
+                2,
+                [-p.d, p.a_y + p.l, p.r],
+                [0.0; 3],
+                [0.0, left_axis, 0.0],
+            ),
         ],
         base_link: 0,
         right_wheel: 0,
@@ -132,11 +157,32 @@ pub fn two_link_on_base(base: &DiffDrive, arm: &TwoLink) -> Robot {
     for k in 0..2 {
         // Off-diagonal ixz and distinct ixx, izz do not enter motion about y: they test that nothing leaks.
         let inertia = Matrix3::new(0.03, 0.0, 0.004, 0.0, arm.i[k], 0.0, 0.004, 0.0, 0.02);
-        robot.links.push(link(&format!("link{}", k + 1), arm.m[k], [arm.lc[k], 0.0, 0.0], inertia));
+        robot.links.push(link(
+            &format!("link{}", k + 1),
+            arm.m[k],
+            [arm.lc[k], 0.0, 0.0],
+            inertia,
+        ));
     }
     let axis = [0.0, -1.0, 0.0];
-    robot.joints.push(joint("joint1", JointKind::Revolute, 0, 3, arm.mount, [0.0; 3], axis));
-    robot.joints.push(joint("joint2", JointKind::Revolute, 3, 4, [arm.l[0], 0.0, 0.0], [0.0; 3], axis));
+    robot.joints.push(joint(
+        "joint1",
+        JointKind::Revolute,
+        0,
+        3,
+        arm.mount,
+        [0.0; 3],
+        axis,
+    ));
+    robot.joints.push(joint(
+        "joint2",
+        JointKind::Revolute,
+        3,
+        4,
+        [arm.l[0], 0.0, 0.0],
+        [0.0; 3],
+        axis,
+    ));
     robot.arm_joints = vec![2, 3];
     robot
 }
@@ -161,21 +207,71 @@ pub fn spatial_arm() -> Robot {
     robot.links[0].com = Vector3::new(0.05, -0.02, 0.12);
     robot.links[0].inertia = Matrix3::new(0.8, 0.05, -0.03, 0.05, 1.1, 0.02, -0.03, 0.02, 1.4);
     let inertias = [
-        Matrix3::new(0.020, 0.001, -0.002, 0.001, 0.018, 0.0015, -0.002, 0.0015, 0.012),
-        Matrix3::new(0.015, -0.002, 0.001, -0.002, 0.030, 0.002, 0.001, 0.002, 0.025),
-        Matrix3::new(0.008, 0.0005, 0.0, 0.0005, 0.006, -0.001, 0.0, -0.001, 0.009),
-        Matrix3::new(0.004, 0.0, 0.0003, 0.0, 0.005, 0.0002, 0.0003, 0.0002, 0.003),
+        Matrix3::new(
+            0.020, 0.001, -0.002, 0.001, 0.018, 0.0015, -0.002, 0.0015, 0.012,
+        ),
+        Matrix3::new(
+            0.015, -0.002, 0.001, -0.002, 0.030, 0.002, 0.001, 0.002, 0.025,
+        ),
+        Matrix3::new(
+            0.008, 0.0005, 0.0, 0.0005, 0.006, -0.001, 0.0, -0.001, 0.009,
+        ),
+        Matrix3::new(
+            0.004, 0.0, 0.0003, 0.0, 0.005, 0.0002, 0.0003, 0.0002, 0.003,
+        ),
     ];
-    let coms = [[0.01, 0.02, 0.1], [0.15, -0.01, 0.02], [0.0, 0.01, 0.08], [0.03, 0.0, -0.02]];
+    let coms = [
+        [0.01, 0.02, 0.1],
+        [0.15, -0.01, 0.02],
+        [0.0, 0.01, 0.08],
+        [0.03, 0.0, -0.02],
+    ];
     let masses = [2.0, 1.5, 0.9, 0.4];
     for k in 0..4 {
-        robot.links.push(link(&format!("arm_link{}", k + 1), masses[k], coms[k], inertias[k]));
+        robot.links.push(link(
+            &format!("arm_link{}", k + 1),
+            masses[k],
+            coms[k],
+            inertias[k],
+        ));
     }
     robot.joints.extend([
-        joint("arm_joint1", JointKind::Revolute, 0, 3, [0.1, 0.02, 0.25], [0.0, 0.0, 0.3], [0.0, 0.0, 1.0]),
-        joint("arm_joint2", JointKind::Revolute, 3, 4, [0.0, 0.03, 0.15], [std::f64::consts::FRAC_PI_2, 0.2, 0.0], [0.0, 0.0, 1.0]),
-        joint("arm_joint3", JointKind::Prismatic, 4, 5, [0.3, 0.0, 0.0], [0.0, -0.4, 0.1], [1.0, 0.0, 0.0]),
-        joint("arm_joint4", JointKind::Continuous, 5, 6, [0.05, 0.0, 0.02], [-0.3, 0.5, 0.7], [0.2, 0.6, 0.77]),
+        joint(
+            "arm_joint1",
+            JointKind::Revolute,
+            0,
+            3,
+            [0.1, 0.02, 0.25],
+            [0.0, 0.0, 0.3],
+            [0.0, 0.0, 1.0],
+        ),
+        joint(
+            "arm_joint2",
+            JointKind::Revolute,
+            3,
+            4,
+            [0.0, 0.03, 0.15],
+            [std::f64::consts::FRAC_PI_2, 0.2, 0.0],
+            [0.0, 0.0, 1.0],
+        ),
+        joint(
+            "arm_joint3",
+            JointKind::Prismatic,
+            4,
+            5,
+            [0.3, 0.0, 0.0],
+            [0.0, -0.4, 0.1],
+            [1.0, 0.0, 0.0],
+        ),
+        joint(
+            "arm_joint4",
+            JointKind::Continuous,
+            5,
+            6,
+            [0.05, 0.0, 0.02],
+            [-0.3, 0.5, 0.7],
+            [0.2, 0.6, 0.77],
+        ),
     ]);
     robot.arm_joints = vec![2, 3, 4, 5];
     robot

@@ -86,7 +86,10 @@ impl Tree {
         if robot.base_link >= nlinks {
             return Err(bad("base_link".into(), "index out of range"));
         }
-        for (role, w) in [("right_wheel", robot.right_wheel), ("left_wheel", robot.left_wheel)] {
+        for (role, w) in [
+            ("right_wheel", robot.right_wheel),
+            ("left_wheel", robot.left_wheel),
+        ] {
             if w >= robot.joints.len() {
                 return Err(bad(role.into(), "joint index out of range"));
             }
@@ -168,7 +171,10 @@ impl Tree {
             bodies.push(body);
         }
         if let Some(l) = body_of_link.iter().position(Option::is_none) {
-            return Err(bad(format!("link '{}'", robot.links[l].name), "not connected to the base link"));
+            return Err(bad(
+                format!("link '{}'", robot.links[l].name),
+                "not connected to the base link",
+            ));
         }
         let mut coord_body = vec![usize::MAX; nqf];
         for (b, body) in bodies.iter().enumerate() {
@@ -221,7 +227,9 @@ impl Tree {
         for (b, body) in self.bodies.iter().enumerate() {
             let (r_parent, p_parent) = body
                 .parent
-                .map_or((Matrix3::identity(), Vector3::zeros()), |p| (out[p].rotation, out[p].origin));
+                .map_or((Matrix3::identity(), Vector3::zeros()), |p| {
+                    (out[p].rotation, out[p].origin)
+                });
             let r_joint = r_parent * body.origin_rotation;
             let p_joint = p_parent + r_parent * body.origin_translation;
             let qi = self.coordinate(b, q);
@@ -250,7 +258,12 @@ impl Tree {
     /// Geometric Jacobians of a point fixed on body `b` at world position `point` (3 x NQf each):
     /// returns (J_v, J_w) with v_point = J_v qd_f and omega_b = J_w qd_f. Column of joint k on the path:
     /// revolute J_v = a_k x (point - o_k), J_w = a_k; prismatic J_v = a_k, J_w = 0.
-    pub fn point_jacobian(&self, poses: &[Pose], b: usize, point: &Vector3<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
+    pub fn point_jacobian(
+        &self,
+        poses: &[Pose],
+        b: usize,
+        point: &Vector3<f64>,
+    ) -> (DMatrix<f64>, DMatrix<f64>) {
         let mut jv = DMatrix::zeros(3, self.nqf);
         let mut jw = DMatrix::zeros(3, self.nqf);
         let mut k = Some(b);

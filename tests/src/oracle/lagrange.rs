@@ -14,9 +14,15 @@ impl Oracle {
     /// qdd_f (NQ+2) of the full tree under input tau = (tau_R, tau_L, tau_r) and the rolling constraints,
     /// from the KKT system [M_f, (PK)^T; PK, 0] (qdd_f, -lambda) = (E tau - h_f, -P Kdot qd_f), solved by LU.
     /// Returns `None` if the KKT matrix is singular.
-    pub fn constrained_acceleration_full(&self, q_f: &[f64], qd_f: &[f64], tau: &[f64]) -> Option<DVector<f64>> {
+    pub fn constrained_acceleration_full(
+        &self,
+        q_f: &[f64],
+        qd_f: &[f64],
+        tau: &[f64],
+    ) -> Option<DVector<f64>> {
         let n = self.tree.nqf;
         let k = self.rolling_full(q_f);
+        // Generic finite differences here (not the yaw shortcut), to stay independent of the reduced model.
         let k_dot = directional(|q| self.rolling_full(q), q_f, qd_f);
         let svd = k.clone().svd(true, false);
         let u = svd.u?;

@@ -77,7 +77,10 @@ impl Oracle {
     }
 
     /// The oracle with parameters overridden by field name; unknown names and non-finite values are errors.
-    pub fn try_with_params(robot: &Robot, overrides: &BTreeMap<String, f64>) -> Result<Oracle, Error> {
+    pub fn try_with_params(
+        robot: &Robot,
+        overrides: &BTreeMap<String, f64>,
+    ) -> Result<Oracle, Error> {
         let mut params = Params::from_robot(robot);
         params.apply(overrides)?;
         let tree = Tree::new(robot, &params)?;
@@ -89,7 +92,11 @@ impl Oracle {
             geometry,
         };
         let q0 = vec![0.0; oracle.nq()];
-        let k = constraints::rolling(&oracle.tree, &oracle.full_coords(&q0), oracle.params.wheel_radius);
+        let k = constraints::rolling(
+            &oracle.tree,
+            &oracle.full_coords(&q0),
+            oracle.params.wheel_radius,
+        );
         let nc = oracle.a(&q0).nrows();
         if constraints::rank(&k) != 3 || nc != 1 {
             return Err(Error::Description {
@@ -149,7 +156,13 @@ impl Oracle {
     }
 
     /// C_f qd_f + G_f by RNEA with qdd = 0 into `out` (NQ+2), without allocating.
-    pub fn bias_full_into(&self, q_f: &[f64], qd_f: &[f64], ws: &mut Workspace, out: &mut DVector<f64>) {
+    pub fn bias_full_into(
+        &self,
+        q_f: &[f64],
+        qd_f: &[f64],
+        ws: &mut Workspace,
+        out: &mut DVector<f64>,
+    ) {
         rnea::rnea_into(&self.tree, q_f, qd_f, None, self.gravity, ws, out);
     }
 
@@ -163,7 +176,15 @@ impl Oracle {
     /// Inverse dynamics tau = M_f qdd_f + C_f qd_f + G_f (NQ+2) by RNEA.
     pub fn inverse_dynamics_full(&self, q_f: &[f64], qd_f: &[f64], qdd_f: &[f64]) -> DVector<f64> {
         let mut out = DVector::zeros(self.tree.nqf);
-        rnea::rnea_into(&self.tree, q_f, qd_f, Some(qdd_f), self.gravity, &mut self.workspace(), &mut out);
+        rnea::rnea_into(
+            &self.tree,
+            q_f,
+            qd_f,
+            Some(qdd_f),
+            self.gravity,
+            &mut self.workspace(),
+            &mut out,
+        );
         out
     }
 

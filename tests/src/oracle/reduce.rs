@@ -15,8 +15,14 @@ impl Oracle {
         constraints::fold(&self.tree, &self.full_coords(q), self.params.wheel_radius)
     }
 
-    /// Tdot(q, qd) = sum_k dT/dq_k qd_k ((NQ+2) x NQ), by extrapolated central differences.
+    /// Tdot(q, qd) = sum_k dT/dq_k qd_k = dT/dtheta thetadot ((NQ+2) x NQ), exactly (see
+    /// [`constraints::yaw_derivative`]); [`Oracle::fold_dot_fd`] is the finite-difference cross-check.
     pub fn fold_dot(&self, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
+        constraints::yaw_derivative(|q| self.fold(q), q, 2, qd[2])
+    }
+
+    /// Tdot by extrapolated central differences along qd (no assumption on how T depends on q).
+    pub fn fold_dot_fd(&self, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
         directional(|q| self.fold(q), q, qd)
     }
 
@@ -58,12 +64,22 @@ impl Oracle {
         let q_f = self.full_coords(q);
         let s = constraints::null_space(&self.tree, &q_f, self.params.wheel_radius, &self.geometry);
         let residual = (self.a(q) * &s).norm();
-        assert!(residual < 1e-12 * (1.0 + s.norm()), "oracle: A S = 0 violated by {residual:e}");
+        assert!(
+            residual < 1e-12 * (1.0 + s.norm()),
+            "oracle: A S = 0 violated by {residual:e}"
+        );
         s
     }
 
-    /// Sdot(q, nu) = sum_k dS/dq_k qd_k along qd = S nu (NQ x NV), by extrapolated central differences.
+    /// Sdot(q, nu) = sum_k dS/dq_k qd_k along qd = S nu, = dS/dtheta omega (NQ x NV), exactly (see
+    /// [`constraints::yaw_derivative`]); [`Oracle::s_dot_fd`] is the finite-difference cross-check.
     pub fn s_dot(&self, q: &[f64], nu: &[f64]) -> DMatrix<f64> {
+        let qd = self.s(q) * DVector::from_column_slice(nu);
+        constraints::yaw_derivative(|q| self.s(q), q, 2, qd[2])
+    }
+
+    /// Sdot by extrapolated central differences along qd = S nu (no assumption on how S depends on q).
+    pub fn s_dot_fd(&self, q: &[f64], nu: &[f64]) -> DMatrix<f64> {
         let qd = self.s(q) * DVector::from_column_slice(nu);
         directional(|q| self.s(q), q, qd.as_slice())
     }

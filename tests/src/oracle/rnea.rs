@@ -49,8 +49,12 @@ pub fn rnea_into(
     for (b, body) in tree.bodies.iter().enumerate() {
         let x = tree.parent_transform(b, q);
         let s = tree.subspace(b);
-        let (rate, acc) = body.coord.map_or((0.0, 0.0), |c| (qd[c], qdd.map_or(0.0, |a| a[c])));
-        let (v_parent, a_parent) = body.parent.map_or((Vector6::zeros(), world_acc), |p| (ws.v[p], ws.a[p]));
+        let (rate, acc) = body
+            .coord
+            .map_or((0.0, 0.0), |c| (qd[c], qdd.map_or(0.0, |a| a[c])));
+        let (v_parent, a_parent) = body
+            .parent
+            .map_or((Vector6::zeros(), world_acc), |p| (ws.v[p], ws.a[p]));
         let v = x * v_parent + s * rate;
         let a = x * a_parent + s * acc + crm(&v) * s * rate;
         ws.f[b] = body.spatial * a + crf(&v) * body.spatial * v;

@@ -55,8 +55,10 @@ pub fn spatial_inertia(m: f64, c: &Vector3<f64>, ic: &Matrix3<f64>) -> Matrix6<f
     let top_left = ic + cx * cx.transpose() * m;
     i.fixed_view_mut::<3, 3>(0, 0).copy_from(&top_left);
     i.fixed_view_mut::<3, 3>(0, 3).copy_from(&(cx * m));
-    i.fixed_view_mut::<3, 3>(3, 0).copy_from(&(cx.transpose() * m));
-    i.fixed_view_mut::<3, 3>(3, 3).copy_from(&(Matrix3::identity() * m));
+    i.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&(cx.transpose() * m));
+    i.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(Matrix3::identity() * m));
     i
 }
 

@@ -6,7 +6,8 @@
 //! robot. Each robot is its own crate so that its release build time is measured on its own: the
 //! generated functions are generic, so their machine code is produced where they are instantiated,
 //! which is that crate. Dependencies come through the shared `CARGO_TARGET_DIR` with the
-//! workspace's `Cargo.lock` and release profile, so they are built once and reused.
+//! workspace's `Cargo.lock` and profiles, so they are built once and reused; `codegen`, `model`
+//! and `tests` are copied in at write time, so the run is immune to edits made meanwhile.
 
 use anyhow::{Context, bail};
 use std::path::{Path, PathBuf};
@@ -52,31 +53,84 @@ fn package(name: &str) -> String {
     format!("bench_{name}")
 }
 
-/// The manifest of a robot crate (and of the warm-up crate, which must match it).
-fn robot_manifest(pkg: &str, root: &str, kit: &str) -> String {
+/// The manifest of a robot crate (and of the warm-up crate, which must match it); `up` leads
+/// from the crate to the harness root.
+fn robot_manifest(pkg: &str, up: &str) -> String {
     format!(
         "[package]\nname = \"{pkg}\"\nversion = \"0.0.0\"\nedition = \"2024\"\npublish = false\n\n\
-         [dependencies]\nbench_kit = {{ path = \"{kit}\" }}\n\
-         model = {{ path = \"{root}/model\", features = [\"std\"] }}\n\
-         tests = {{ path = \"{root}/tests\" }}\ncodegen = {{ path = \"{root}/codegen\" }}\n\
+         [dependencies]\nbench_kit = {{ path = \"{up}/kit\" }}\n\
+         model = {{ path = \"{up}/model\", features = [\"std\"] }}\n\
+         tests = {{ path = \"{up}/tests\" }}\ncodegen = {{ path = \"{up}/codegen\" }}\n\
          nalgebra = {{ version = \"0.35\", features = [\"std\"] }}\nserde_json = \"1\"\n"
     )
 }
 
+/// Copies `from` to `to` recursively, skipping `target` directories.
+fn copy_tree(from: &Path, to: &Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(to).with_context(|| format!("{}: cannot create directory", to.display()))?;
+    for entry in std::fs::read_dir(from).with_context(|| format!("{}: cannot list", from.display()))? {
+        let entry = entry.with_context(|| format!("{}: cannot list", from.display()))?;
+        let (src, dst) = (entry.path(), to.join(entry.file_name()));
+        if src.is_dir() {
+            if entry.file_name() != "target" {
+                copy_tree(&src, &dst)?;
+            }
+        } else {
+            std::fs::copy(&src, &dst).with_context(|| format!("{}: cannot copy", src.display()))?;
+        }
+    }
+    Ok(())
+}
+
+/// The project's root manifest without its `[workspace]` table: package defaults, lints,
+/// dependency versions and profiles, which the snapshot crates inherit unchanged.
+fn inherited_manifest(root_manifest: &str) -> String {
+    let mut out = String::new();
+    let mut in_workspace_table = false;
+    for line in root_manifest.lines() {
+        let t = line.trim();
+        if t.starts_with('[') {
+            in_workspace_table = t == "[workspace]";
+        }
+        if !in_workspace_table {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// The crates of the project the harness depends on; they are snapshotted into the harness so
+/// that edits made while the bench runs neither trigger rebuilds nor mix versions.
+const SNAPSHOT: [&str; 4] = ["codegen", "controller", "model", "tests"];
+
 impl Harness {
     /// Writes the whole workspace for `entries`, replacing any previous robots.
     pub fn write(&self, entries: &[Entry]) -> anyhow::Result<()> {
-        let root = self.root.display();
         let robots_dir = self.dir.join("robots");
         if robots_dir.exists() {
             std::fs::remove_dir_all(&robots_dir).with_context(|| format!("{}: cannot clear", robots_dir.display()))?;
         }
-        // The workspace's release profile and lock file, so that dependency artifacts are shared.
+        // The workspace's profiles, dependency versions and lock file, so that dependency
+        // artifacts are shared and the snapshot crates build as they do in the project.
+        let root_manifest = self.root.join("Cargo.toml");
+        let inherited = std::fs::read_to_string(&root_manifest)
+            .with_context(|| format!("{}: cannot read", root_manifest.display()))?;
         write(
             &self.dir.join("Cargo.toml"),
-            "# Written by cargo xtask bench; do not edit.\n[workspace]\nresolver = \"3\"\n\
-             members = [\"kit\", \"warm\", \"runner\", \"robots/*\"]\n\n[profile.release]\ndebug = 1\n",
+            &format!(
+                "# Written by cargo xtask bench; do not edit.\n[workspace]\nresolver = \"3\"\n\
+                 members = [\"kit\", \"warm\", \"runner\", \"robots/*\", \"codegen\", \"model\", \"tests\"]\n\n{}",
+                inherited_manifest(&inherited)
+            ),
         )?;
+        for krate in SNAPSHOT {
+            let dst = self.dir.join(krate);
+            if dst.exists() {
+                std::fs::remove_dir_all(&dst).with_context(|| format!("{}: cannot clear", dst.display()))?;
+            }
+            copy_tree(&self.root.join(krate), &dst)?;
+        }
         let lock = self.root.join("Cargo.lock");
         std::fs::copy(&lock, self.dir.join("Cargo.lock")).with_context(|| format!("{}: cannot copy", lock.display()))?;
         write(
@@ -88,14 +142,14 @@ impl Harness {
         write(&self.dir.join("kit/src/lib.rs"), KIT_LIB)?;
         // A crate with exactly a robot crate's dependencies but no module: building it first
         // keeps dependency compilation out of the first robot's measured time.
-        write(&self.dir.join("warm/Cargo.toml"), &robot_manifest("bench_warm", &root.to_string(), "../kit"))?;
+        write(&self.dir.join("warm/Cargo.toml"), &robot_manifest("bench_warm", ".."))?;
         write(&self.dir.join("warm/src/lib.rs"), "//! Dependency warm-up of the bench harness.\npub use model::Dynamics;\n")?;
         let mut runner_deps = String::new();
         let mut runner_calls = String::new();
         for e in entries {
             let dir = robots_dir.join(&e.name);
             let pkg = package(&e.name);
-            write(&dir.join("Cargo.toml"), &robot_manifest(&pkg, &root.to_string(), "../../kit"))?;
+            write(&dir.join("Cargo.toml"), &robot_manifest(&pkg, "../.."))?;
             write(&dir.join("src/lib.rs"), &ROBOT_LIB.replace("__ROBOT__", &e.name))?;
             write(&dir.join(format!("src/{}.rs", e.name)), &e.source)?;
             runner_deps.push_str(&format!("{pkg} = {{ path = \"../robots/{}\" }}\n", e.name));

@@ -1,0 +1,41 @@
+# Robustness: the plant's masses are 30 % above and its inertias 30 % below the controller's nominal
+# model, with seeded bounded disturbances, viscous friction on top of the paper's law and arm sensor
+# noise (consistent wheel inertia otherwise).
+description: "Robustness: masses +30 %, inertias -30 %, disturbances, friction, noise"
+runs: [feedback, nn]
+plant:
+  mass_scale: 1.3
+  inertia_scale: 0.7
+disturbance:
+  amplitude: [2.0, 0.5, 0.2, 0.2]   # bounds on taubar_d: v (N), omega (N m), arm joints (N m)
+  f_min: 0.05
+  f_max: 1.0
+friction: { a0: 0.2, a1: 0.02, a2: 0.01, viscous: 0.01 }
+duration: 100.0
+plant_rate: 1000.0
+controller_rate: 1000.0
+start: { x: -5.0, y: -5.0, theta_deg: 0.0 }
+# Ideal actuators and fine encoders at 1 kHz stand in for the paper's continuous-time simulation.
+sensors: { encoder_ppr: 250000, quadrature: 4, arm_noise_std: 0.0002 }
+motor: { kind: ideal }
+reference:
+  # Paper eq. (75): v_r = 1 m/s, omega_r = -1 + 6 sin(0.0139 t) deg/s; arm sin(0.698 t), cos(0.698 t).
+  v: { bias: 1.0 }
+  omega_deg: { bias: -1.0, amp: 6.0, freq: 0.0139 }
+  arm:
+    - { amp: 1.0, freq: 0.698 }
+    - { amp: 1.0, freq: 0.698, phase: 1.5707963267948966 }
+params:
+  # Physically consistent wheels: spin inertia 0.001 kg m^2 (a 0.5 kg, 6.3 cm disc), diameter moments
+  # half of it. The paper prints I_w = 1 kg m^2 (2 I_w / r^2 = 800 kg of forward inertia).
+  iyy_wheel_r: 0.001
+  iyy_wheel_l: 0.001
+  ixx_wheel_r: 0.0005
+  ixx_wheel_l: 0.0005
+  izz_wheel_r: 0.0005
+  izz_wheel_l: 0.0005
+controller:
+  # NN tuning (see docs/results.md): the paper's k6 = 1 with F = I caps the e-modification equilibrium
+  # output near ||sigma||^2 / k6 ~ 6 N, below the 8.8 N of wheel friction; k6 = 0.1, F = 10 I removes it.
+  k6: 0.1
+  learning_rate: 10.0
