@@ -77,6 +77,12 @@ impl<T: RealField + Copy> Sinusoid<T> {
     pub fn accel(&self, t: T) -> T {
         -self.amp * self.freq * self.freq * (self.freq * t + self.phase).sin()
     }
+    /// (value, rate, accel) with one sin_cos evaluation.
+    pub fn eval(&self, t: T) -> [T; 3] {
+        let (s, c) = (self.freq * t + self.phase).sin_cos();
+        let aw = self.amp * self.freq;
+        [self.bias + self.amp * s, aw * c, -aw * self.freq * s]
+    }
 }
 
 /// Reference trajectory: unicycle (24) driven by v_r(t), omega_r(t) from `start`, arm q_d(t) sinusoids.

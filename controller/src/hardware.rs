@@ -9,9 +9,13 @@ use nalgebra::RealField;
 /// One sensor sample, read at the start of a control period.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sensors<T, const NA: usize> {
-    /// Time stamp in s, from a monotonic clock.
+    /// Time stamp in s, from a monotonic clock. With T = f32 the stamp loses resolution as it grows
+    /// (1 ms at about 8000 s): a long-running f32 controller should be fed time since its start or a
+    /// periodically re-based clock (a re-base reads as a backwards clock: one safe period, then recovery).
     pub time: T,
     /// Raw encoder counters (right, left), wrapping; counts per wheel turn = ppr * quadrature * gear (configured).
+    /// They count the wheel joint angle phi about the joint's URDF axis (the model's convention), so
+    /// rolling forward increases the count of a wheel with spin sign +1 and decreases it for sign -1.
     pub wheel_counts: [i32; 2],
     /// Arm joint positions, rad or m.
     pub arm_positions: [T; NA],

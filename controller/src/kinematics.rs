@@ -57,3 +57,38 @@ pub fn velocity_command_rate<T: RealField + Copy>(
 pub fn lyapunov_v1<T: RealField + Copy>(e: &[T; 3], k2: T) -> T {
     (e[0] * e[0] + e[1] * e[1]) / (T::one() + T::one()) + (T::one() - e[2].cos()) / k2
 }
+
+/// Everything the kinematic law produces in one period.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KinematicLaw<T> {
+    /// Tracking error e.
+    pub e: [T; 3],
+    /// Error rate edot for the measured velocity.
+    pub e_dot: [T; 3],
+    /// Velocity command (v_c, omega_c).
+    pub v_c: [T; 2],
+    /// Its derivative along the error kinematics.
+    pub v_c_dot: [T; 2],
+}
+
+/// [`tracking_error`], [`velocity_command`], [`error_rate`] and [`velocity_command_rate`] fused, with
+/// each sine and cosine evaluated once: pose and reference (x, y, theta), measured (v, omega),
+/// reference (v_r, omega_r) and their rates (vdot_r, omegadot_r), gains (k1, k2, k3).
+pub fn kinematic_law<T: RealField + Copy>(pose: &[T; 3], reference: &[T; 3], nu: [T; 2], vel_r: [T; 2], acc_r: [T; 2], k: [T; 3]) -> KinematicLaw<T> {
+    let [k1, k2, k3] = k;
+    let [v, w] = nu;
+    let [v_r, w_r] = vel_r;
+    let [vdot_r, wdot_r] = acc_r;
+    let (s, c) = pose[2].sin_cos();
+    let (dx, dy) = (reference[0] - pose[0], reference[1] - pose[1]);
+    // sin and cos of the wrapped angle equal those of the raw difference.
+    let (s3, c3) = (reference[2] - pose[2]).sin_cos();
+    let e = [c * dx + s * dy, -s * dx + c * dy, s3.atan2(c3)];
+    let e_dot = [w * e[1] - v + v_r * c3, -w * e[0] + v_r * s3, w_r - w];
+    let v_c = [v_r * c3 + k1 * e[0], w_r + k2 * v_r * e[1] + k3 * v_r * s3];
+    let v_c_dot = [
+        vdot_r * c3 - v_r * s3 * e_dot[2] + k1 * e_dot[0],
+        wdot_r + k2 * (vdot_r * e[1] + v_r * e_dot[1]) + k3 * (vdot_r * s3 + v_r * c3 * e_dot[2]),
+    ];
+    KinematicLaw { e, e_dot, v_c, v_c_dot }
+}

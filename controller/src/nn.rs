@@ -1,5 +1,10 @@
 //! Random-vector functional-link networks: fixed random first layer, tanh hidden layer, tuned output layer.
 //!
+//! tanh is evaluated by [`fast_tanh`], a rational minimax approximation (the one of Eigen's
+//! `generic_fast_tanh_float`), within 1e-6 of the exact tanh and always in [-1, 1]: it is an order of
+//! magnitude cheaper than libm's tanh, which dominated the step time, and the network only needs a smooth,
+//! bounded, odd squashing function.
+//!
 //! y = W^T sigma(V^T x_a) with x_a = (1, x) (bias row of V) and sigma = (1, tanh(.)) (bias unit of W).
 //! V is drawn once from a seeded ChaCha8 generator, uniformly in [-a, a] with a = `v_scale / sqrt(n_in)`
 //! so that a pre-activation has a standard deviation of about 0.58 `v_scale` for unit-size inputs and
@@ -150,6 +155,29 @@ pub struct Rvfl<T, const NO: usize> {
     sigma: [T; MAX_HIDDEN + 1],
     f: [T; MAX_HIDDEN + 1],
     w_max: T,
+    /// ||W||_F after the last update.
+    norm: T,
+}
+
+/// tanh(x) as the odd rational function x p(x^2) / q(x^2) of degrees 13/6 on |x| <= 7.9053 (beyond it,
+/// tanh is 1 to within 1e-6), clamped to [-1, 1]; NaN stays NaN.
+pub fn fast_tanh<T: RealField + Copy>(x: T) -> T {
+    let bound = lit::<T>(7.905_311_107_635_498);
+    let x = x.clamp(-bound, bound);
+    let x2 = x * x;
+    let p = ((((((lit::<T>(-2.760_768_477_423_55e-16) * x2 + lit(2.000_187_904_824_77e-13)) * x2 + lit(-8.604_671_522_137_35e-11))
+        * x2
+        + lit(5.122_297_090_371_14e-8))
+        * x2
+        + lit(1.485_722_357_179_79e-5))
+        * x2
+        + lit(6.372_619_288_754_36e-4))
+        * x2
+        + lit(4.893_524_558_917_86e-3))
+        * x;
+    let q = ((lit::<T>(1.198_258_394_667_02e-6) * x2 + lit(1.185_347_056_866_54e-4)) * x2 + lit(2.268_434_632_439_e-3)) * x2
+        + lit(4.893_525_185_543_85e-3);
+    (p / q).clamp(-T::one(), T::one())
 }
 
 /// A uniform sample in [-1, 1) from the top 53 bits of a u64.
@@ -180,6 +208,7 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
             sigma: [T::zero(); MAX_HIDDEN + 1],
             f: cfg.learning_rate,
             w_max: cfg.w_max,
+            norm: T::zero(),
         }
     }
 
@@ -198,7 +227,7 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
             for (vk, xk) in row.iter().skip(1).zip(x.iter()).take(self.n_in) {
                 z += *vk * *xk;
             }
-            *s = z.tanh();
+            *s = fast_tanh(z);
         }
         let mut y = [T::zero(); NO];
         for (s, wrow) in self.sigma.iter().zip(self.w.iter()).take(self.n_hid + 1) {
@@ -227,11 +256,13 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
             }
         }
         let norm = norm2.sqrt();
+        self.norm = norm;
         if !norm.is_finite() {
             self.reset();
         } else if norm > self.w_max {
             let k = self.w_max / norm;
             self.w.iter_mut().flatten().for_each(|w| *w *= k);
+            self.norm = self.w_max;
         }
     }
 
@@ -241,14 +272,15 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
         if k6 > T::zero() && emod < self.w_max { emod } else { self.w_max }
     }
 
-    /// ||W||_F.
+    /// ||W||_F (kept from the last update, so reading it costs nothing).
     pub fn weight_norm(&self) -> T {
-        self.w.iter().take(self.n_hid + 1).flatten().fold(T::zero(), |a, w| a + *w * *w).sqrt()
+        self.norm
     }
 
     /// Sets W = 0.
     pub fn reset(&mut self) {
         self.w = [[T::zero(); NO]; MAX_HIDDEN + 1];
+        self.norm = T::zero();
     }
 
     /// W row by row (bias unit first), for inspection.

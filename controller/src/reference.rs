@@ -57,14 +57,17 @@ impl<T: RealField + Copy, const NA: usize> Reference<T, NA> {
     pub fn sample(&self) -> ReferenceSample<T, NA> {
         let t = self.time;
         let c = &self.cfg;
+        let [v, vd, _] = c.v.eval(t);
+        let [w, wd, _] = c.omega.eval(t);
+        let arm: [[T; 3]; NA] = core::array::from_fn(|j| c.arm.get(j).map_or([T::zero(); 3], |s| s.eval(t)));
         ReferenceSample {
             time: t,
             pose: self.pose,
-            velocity: [c.v.value(t), c.omega.value(t)],
-            acceleration: [c.v.rate(t), c.omega.rate(t)],
-            q: core::array::from_fn(|j| c.arm.get(j).map_or(T::zero(), |s| s.value(t))),
-            qd: core::array::from_fn(|j| c.arm.get(j).map_or(T::zero(), |s| s.rate(t))),
-            qdd: core::array::from_fn(|j| c.arm.get(j).map_or(T::zero(), |s| s.accel(t))),
+            velocity: [v, w],
+            acceleration: [vd, wd],
+            q: arm.map(|a| a[0]),
+            qd: arm.map(|a| a[1]),
+            qdd: arm.map(|a| a[2]),
         }
     }
 }

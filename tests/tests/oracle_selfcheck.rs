@@ -476,3 +476,20 @@ fn loaded_robots_are_consistent() {
         );
     }
 }
+
+/// Inconsistent robots are errors naming the element, not panics.
+#[test]
+fn inconsistent_robots_are_errors() {
+    let mut crossed = diff_drive(&DiffDrive::default());
+    crossed.joints[1].axis = nalgebra::Vector3::x();
+    let err = Oracle::try_new(&crossed).unwrap_err().to_string();
+    assert_eq!(
+        err,
+        "oracle: wheels: rolling constraints have rank 4 leaving 0 no-slip constraints, expected 3 \
+         and 1 (coaxial differential drive)"
+    );
+    let mut unordered = spatial_arm();
+    unordered.joints.swap(2, 3);
+    let err = Oracle::try_new(&unordered).unwrap_err().to_string();
+    assert_eq!(err, "oracle: joint 'arm_joint2': parent link not reached before this joint");
+}

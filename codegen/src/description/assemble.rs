@@ -5,6 +5,7 @@ use super::raw::{RawKind, RawTree};
 use super::validate::{GEOMETRY_TOL, axis_in_base, wheel_asymmetry};
 use super::yaml::Common;
 use crate::Error;
+use nalgebra::{Matrix3, Vector3};
 use std::collections::BTreeSet;
 use std::path::Path;
 
@@ -67,11 +68,10 @@ fn wheel(
             j.kind.as_str()
         )));
     }
-    let idx = lumped
-        .raw_joint
-        .iter()
-        .position(|&r| r == raw)
-        .expect("movable joints survive lumping");
+    // Every movable joint survives lumping; the error only guards that invariant.
+    let Some(idx) = lumped.raw_joint.iter().position(|&r| r == raw) else {
+        return Err(bad("wheel joint is not part of the tree".to_owned()));
+    };
     let joint = &lumped.joints[idx];
     if joint.parent != 0 {
         return Err(bad(format!(
@@ -89,66 +89,95 @@ fn wheel(
     Ok(idx)
 }
 
-/// Checks the axle: both spin axes horizontal, parallel, along the base y axis, wheel centres on that line,
-/// the right wheel on the -y side. Errors name the URDF (or inline) joint.
-fn axle(tree: &RawTree, lumped: &Lumped, right: usize, left: usize) -> Result<(), Error> {
-    let element = |w: usize| tree.joints[lumped.raw_joint[w]].element.as_str();
+/// Largest misalignment (sine of the angle) of a wheel axis from the base's +-y that is taken
+/// for rounding, e.g. `rpy="1.5708 0 0"` for pi/2 (3.7e-6), and snapped with a warning.
+const AXIS_SNAP_TOL: f64 = 1e-3;
+
+/// Checks the axle: both spin axes horizontal, parallel and along the base y axis (within
+/// [`AXIS_SNAP_TOL`], then snapped exactly onto +-y with a warning), the wheel centres on that
+/// line, the right wheel on the -y side. Errors name the URDF (or inline) joint.
+fn axle(
+    tree: &RawTree,
+    lumped: &mut Lumped,
+    right: usize,
+    left: usize,
+    warnings: &mut Vec<String>,
+) -> Result<(), Error> {
+    let element = |w: usize| tree.joints[lumped.raw_joint[w]].element.clone();
     let bad = |w: usize, problem: String| Error::invalid(&tree.file, element(w), problem);
-    let (jr, jl) = (&lumped.joints[right], &lumped.joints[left]);
-    let (ar, al) = (axis_in_base(jr), axis_in_base(jl));
+    let (ar, al) = (
+        axis_in_base(&lumped.joints[right]),
+        axis_in_base(&lumped.joints[left]),
+    );
+    let right_name = lumped.joints[right].name.clone();
     for (w, a) in [(right, ar), (left, al)] {
-        if a.z.abs() > GEOMETRY_TOL {
-            return Err(bad(
-                w,
-                format!(
-                    "wheel axis is not horizontal in the base frame (axis {:.6} {:.6} {:.6})",
-                    a.x, a.y, a.z
-                ),
+        if a.z.abs() > AXIS_SNAP_TOL {
+            let problem = format!(
+                "wheel axis is not horizontal in the base frame (axis {:.6} {:.6} {:.6})",
+                a.x, a.y, a.z
+            );
+            return Err(bad(w, problem));
+        }
+    }
+    if ar.cross(&al).norm() > AXIS_SNAP_TOL {
+        let problem = format!(
+            "wheel axes are not parallel in the base frame (this wheel: {:.6} {:.6} {:.6}, '{right_name}': {:.6} {:.6} {:.6})",
+            al.x, al.y, al.z, ar.x, ar.y, ar.z
+        );
+        return Err(bad(left, problem));
+    }
+    if ar.x.abs() > AXIS_SNAP_TOL {
+        let problem = format!(
+            "wheel axes are not along the base y axis (axis {:.6} {:.6} {:.6}): base x must be the driving direction",
+            ar.x, ar.y, ar.z
+        );
+        return Err(bad(right, problem));
+    }
+    for (w, a) in [(right, ar), (left, al)] {
+        let target = Vector3::new(0.0, a.y.signum(), 0.0);
+        let off = a.cross(&target).norm();
+        if off > GEOMETRY_TOL {
+            // The smallest rotation taking a onto t, by Rodrigues without trigonometry (accurate
+            // for tiny angles): R = 1 + [v]x + [v]x^2 / (1 + c), v = a x t, c = a . t.
+            let v = a.cross(&target);
+            let vx = v.cross_matrix();
+            let fix = Matrix3::identity() + vx + vx * vx / (1.0 + a.dot(&target));
+            let j = &mut lumped.joints[w];
+            j.origin_rotation = fix * j.origin_rotation;
+            warnings.push(format!(
+                "{}: wheel axis ({:.9} {:.9} {:.9}) is {off:e} rad off the base's {}y axis (rounded rpy?); snapped onto it",
+                element(w),
+                a.x,
+                a.y,
+                a.z,
+                if target.y > 0.0 { "+" } else { "-" },
             ));
         }
     }
-    if ar.cross(&al).norm() > GEOMETRY_TOL {
-        return Err(bad(
-            left,
-            format!(
-                "wheel axes are not parallel in the base frame (this wheel: {:.6} {:.6} {:.6}, '{}': {:.6} {:.6} {:.6})",
-                al.x, al.y, al.z, jr.name, ar.x, ar.y, ar.z
-            ),
-        ));
-    }
-    if ar.x.abs() > GEOMETRY_TOL {
-        return Err(bad(
-            right,
-            format!(
-                "wheel axes are not along the base y axis (axis {:.6} {:.6} {:.6}): base x must be the driving direction",
-                ar.x, ar.y, ar.z
-            ),
-        ));
-    }
-    let span = jl.origin_translation - jr.origin_translation;
+    let (tr, tl) = (
+        lumped.joints[right].origin_translation,
+        lumped.joints[left].origin_translation,
+    );
+    let span = tl - tr;
     if span.norm() <= GEOMETRY_TOL {
         return Err(bad(
             left,
-            format!("sits at the same point as wheel joint '{}'", jr.name),
+            format!("sits at the same point as wheel joint '{right_name}'"),
         ));
     }
-    if span.cross(&ar).norm() > GEOMETRY_TOL * (1.0 + span.norm()) {
-        return Err(bad(
-            left,
-            format!(
-                "wheel centres are not on one axle line (this minus '{}': {:.6} {:.6} {:.6})",
-                jr.name, span.x, span.y, span.z
-            ),
-        ));
+    if span.x.hypot(span.z) > GEOMETRY_TOL * (1.0 + span.norm()) {
+        let problem = format!(
+            "wheel centres are not on one axle line along base y (this minus '{right_name}': {:.6} {:.6} {:.6})",
+            span.x, span.y, span.z
+        );
+        return Err(bad(left, problem));
     }
     if span.y < 0.0 {
-        return Err(bad(
-            right,
-            format!(
-                "right wheel is on the +y (left) side of left wheel '{}'; swap base.right_wheel and base.left_wheel",
-                jl.name
-            ),
-        ));
+        let problem = format!(
+            "right wheel is on the +y (left) side of left wheel '{}'; swap base.right_wheel and base.left_wheel",
+            lumped.joints[left].name
+        );
+        return Err(bad(right, problem));
     }
     Ok(())
 }
@@ -262,7 +291,7 @@ fn arm(
 pub(crate) fn resolve(
     yaml: &Path,
     tree: &RawTree,
-    lumped: &Lumped,
+    lumped: &mut Lumped,
     common: &Common,
 ) -> Result<Resolved, Error> {
     let right = wheel(
@@ -286,10 +315,10 @@ pub(crate) fn resolve(
             "names the same joint as base.right_wheel".to_owned(),
         ));
     }
-    axle(tree, lumped, right, left)?;
+    let mut warnings = Vec::new();
+    axle(tree, lumped, right, left, &mut warnings)?;
     let wheel_radius = radius(yaml, tree, lumped, common, [right, left])?;
     let arm_joints = arm(yaml, tree, lumped, common, [right, left])?;
-    let mut warnings = Vec::new();
     for w in [right, left] {
         let j = &lumped.joints[w];
         let link = &lumped.links[j.child];

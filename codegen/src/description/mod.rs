@@ -129,7 +129,10 @@ pub fn load(yaml_path: &Path) -> Result<Robot, Error> {
             if !urdf_path.is_file() {
                 return Err(Error::Io {
                     path: urdf_path,
-                    reason: format!("urdf file named by {} does not exist", yaml_path.display()),
+                    reason: format!(
+                        "urdf file named by {} does not exist or is not a file",
+                        yaml_path.display()
+                    ),
                 });
             }
             (common, urdf::read(&urdf_path)?)
@@ -151,8 +154,8 @@ pub fn load(yaml_path: &Path) -> Result<Robot, Error> {
     }
     let mut warnings = validate::raw(&tree)?;
     let base = assemble::find_link(yaml_path, &tree, "base.link", &common.base.link)?;
-    let lumped = lump::lump(&tree, base)?;
-    let resolved = assemble::resolve(yaml_path, &tree, &lumped, &common)?;
+    let mut lumped = lump::lump(&tree, base)?;
+    let resolved = assemble::resolve(yaml_path, &tree, &mut lumped, &common)?;
     check_moving_mass(&tree, &lumped, [resolved.right_wheel, resolved.left_wheel])?;
     warnings.extend(resolved.warnings);
     Ok(Robot {

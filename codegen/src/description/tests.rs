@@ -377,6 +377,50 @@ fn urdf_defaults_and_extras() {
     assert_eq!(r.links[r.base_link].mass, 2.0);
     let arm = &r.links[a.child];
     // Rz(90) diag(0.1, 0.2, 0.25) Rz(90)^T = diag(0.2, 0.1, 0.25).
-    assert_mat(&arm.inertia, &Matrix3::from_diagonal(&Vector3::new(0.2, 0.1, 0.25)));
+    assert_mat(
+        &arm.inertia,
+        &Matrix3::from_diagonal(&Vector3::new(0.2, 0.1, 0.25)),
+    );
     assert_eq!(r.links.len(), 4, "ghost is lumped into the base");
+}
+
+/// A wheel turned by a rounded rpy ("1.5708" for pi/2) is snapped onto the base's y axis with a
+/// warning that prints the deviation, instead of being rejected.
+#[test]
+fn rounded_wheel_rpy_is_snapped_with_a_warning() {
+    let yaml = format!(
+        "{WARN_BASE}links:\n  - {{name: b, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1}}}}\n  - {{name: r, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1.5}}}}\n  - {{name: l, mass: 1, inertia: {{ixx: 1, iyy: 1.5, izz: 1}}}}\njoints:\n  - {{name: jr, type: continuous, parent: b, child: r, origin: {{xyz: [0, -0.2, 0], rpy: [-1.5708, 0, 0]}}, axis: [0, 0, 1]}}\n  - {{name: jl, type: continuous, parent: b, child: l, origin: {{xyz: [0, 0.2, 0]}}, axis: [0, 1, 0]}}\n"
+    );
+    let r = load(&write_temp("snap", &yaml)).unwrap();
+    assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
+    // cos(1.5708) = -3.67e-6: the deviation from +y.
+    assert!(
+        r.warnings[0].contains("3.67320510") && r.warnings[0].contains("snapped"),
+        "{}",
+        r.warnings[0]
+    );
+    let j = &r.joints[r.right_wheel];
+    let a = j.origin_rotation * j.axis;
+    assert!((a - Vector3::y()).norm() < 1e-15, "{a}");
+}
+
+/// Every checked-in description (model/robots/*, tests/robots/*) loads, with deterministic output.
+#[test]
+fn every_checked_in_robot_loads() {
+    let mut count = 0;
+    for dir in ["model/robots", "tests/robots"] {
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(repo().join(dir))
+            .unwrap()
+            .map(|e| e.unwrap().path().join("robot.yaml"))
+            .filter(|p| p.is_file())
+            .collect();
+        entries.sort();
+        for yaml in entries {
+            let a = load(&yaml).unwrap_or_else(|e| panic!("{e}"));
+            let b = load(&yaml).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(a, b, "{}", yaml.display());
+            count += 1;
+        }
+    }
+    assert!(count >= 6, "only {count} robots found");
 }

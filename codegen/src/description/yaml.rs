@@ -193,7 +193,7 @@ fn yaml_error(path: &Path, e: &yaml_serde::Error) -> Error {
     Error::invalid(path, "yaml", format!("malformed description: {e}"))
 }
 
-/// Parses the YAML description at `path` (equation-free: schema only).
+/// Parses the YAML description at `path` into the shared keys and its route's data.
 pub(crate) fn parse(path: &Path) -> Result<Parsed, Error> {
     let text = read_text(path)?;
     // The untyped parse reports syntax errors with positions and tells the two routes apart.
@@ -202,6 +202,10 @@ pub(crate) fn parse(path: &Path) -> Result<Parsed, Error> {
         let problem = "the description must be a mapping of keys (name, base, urdf or links, ...)";
         return Err(Error::invalid(path, "yaml", problem));
     };
+    if map.contains_key("urdf") && map.contains_key("links") {
+        let problem = "give either urdf (a URDF file) or links (inline links), not both";
+        return Err(Error::invalid(path, "yaml", problem));
+    }
     if map.contains_key("urdf") {
         let r: UrdfRoute = yaml_serde::from_str(&text).map_err(|e| yaml_error(path, &e))?;
         let dir = path.parent().unwrap_or_else(|| Path::new("."));

@@ -160,6 +160,7 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
     let mut forms: Vec<Option<Form>> = vec![None; plan.order.len()];
     let mut stmts: Vec<TokenStream> = Vec::new();
     let mut temporaries = 0usize;
+    let mut temp_names: Vec<proc_macro2::Ident> = Vec::new();
     for (i, &id) in plan.order.iter().enumerate() {
         let mut child = |k: Id| -> Form { take_form(arena, &plan, &mut forms, &mut ops, k).expect("child emitted before parent") };
         let form = match arena.node(id) {
@@ -243,11 +244,13 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
             temporaries += 1;
             let ts = &form.ts;
             stmts.push(quote!(let #t = #ts;));
+            temp_names.push(t.clone());
             Form { ts: quote!(#t), prec: Prec::Atom, neg: form.neg }
         } else {
             form
         });
     }
+    let stmts = chunk_lets(stmts, &temp_names);
     let (ret_types, out_stmts, out_names) = outputs(arena, spec, &plan, &mut forms, &mut ops)?;
     ops.total = ops.add + ops.mul + ops.trig;
     let fname = format_ident!("{}", spec.name);
@@ -285,6 +288,25 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
         }
     };
     Ok((tokens, EmitStats { ops_before, ops_after: ops, temporaries }))
+}
+
+/// Groups `let` statements into blocks returning tuples, about sqrt(n) per block.
+///
+/// Every `let` opens a debuginfo scope nested in the previous one; thousands of
+/// them in one block (a 7-DoF Coriolis matrix has ~4500) overflow LLVM's stack
+/// while it writes debug info. `let (t0, .., tk) = { let t0 = ..; ..; (t0, .., tk) };`
+/// keeps the nesting depth near 2 sqrt(n) without changing the generated values.
+fn chunk_lets(stmts: Vec<TokenStream>, names: &[proc_macro2::Ident]) -> Vec<TokenStream> {
+    let n = stmts.len();
+    if n <= 64 {
+        return stmts;
+    }
+    let size = (n as f64).sqrt().ceil() as usize;
+    stmts
+        .chunks(size)
+        .zip(names.chunks(size))
+        .map(|(body, ids)| quote!(let (#(#ids),*,) = { #(#body)* (#(#ids),*,) };))
+        .collect()
 }
 
 /// A node's form: cloned when shared (temporary or leaf), moved out otherwise;

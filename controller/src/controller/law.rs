@@ -5,7 +5,7 @@ use super::{Controller, SignalValues, clamp_abs, low_pass, sanitize, smooth_sign
 use crate::config::SaturationPolicy;
 use crate::faults::FaultCode;
 use crate::hardware::{Commands, Sensors};
-use crate::kinematics::{error_rate, tracking_error, velocity_command, velocity_command_rate};
+use crate::kinematics::kinematic_law;
 use crate::monitor;
 use crate::nn::MAX_INPUTS;
 use crate::telemetry::{StepOutput, Telemetry};
@@ -43,13 +43,12 @@ where
         let k = [g.k1, g.k2, g.k3];
 
         // Kinematic law, limited; a limited component has zero derivative.
-        let e = tracking_error(&pose, &rs.pose);
-        let raw = velocity_command(&e, v_r, w_r, k);
-        let (vc0, cl0) = clamp_abs(raw[0], lim.v_command);
-        let (vc1, cl1) = clamp_abs(raw[1], lim.omega_command);
+        let kin = kinematic_law(&pose, &rs.pose, self.velocity, [v_r, w_r], rs.acceleration, k);
+        let e = kin.e;
+        let (vc0, cl0) = clamp_abs(kin.v_c[0], lim.v_command);
+        let (vc1, cl1) = clamp_abs(kin.v_c[1], lim.omega_command);
         let v_c = [vc0, vc1];
-        let edot = error_rate(&e, self.velocity[0], self.velocity[1], v_r, w_r);
-        let mut v_c_dot = velocity_command_rate(&e, &edot, v_r, rs.acceleration[0], rs.acceleration[1], k);
+        let mut v_c_dot = kin.v_c_dot;
         for (d, clamped) in v_c_dot.iter_mut().zip([cl0, cl1]) {
             if clamped {
                 *d = T::zero();

@@ -6,7 +6,7 @@
   <link name="base_link">
     <inertial>
       <origin xyz="-0.001 0 0" rpy="0 0 0"/>
-      <mass value="11"/>
+      <mass value="10"/>
       <inertia ixx="2.6" ixy="0" ixz="0" iyy="2.6" iyz="0" izz="5"/>
     </inertial>
   </link>
