@@ -4,8 +4,8 @@
 //! big13, ...). Run with `cargo bench -p codegen --bench generate`; `cargo xtask bench` reports the
 //! same costs per robot in one table, together with peak memory and evaluation times.
 
-use codegen::description::load;
 use codegen::derive::derive;
+use codegen::description::load;
 use codegen::generate::{generate, module::emit_module};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -18,7 +18,12 @@ fn robots() -> Vec<(String, PathBuf)> {
     let mut out: Vec<(String, PathBuf)> = std::fs::read_dir(&dir)
         .map(|rd| {
             rd.filter_map(Result::ok)
-                .map(|e| (e.file_name().to_string_lossy().into_owned(), e.path().join("robot.yaml")))
+                .map(|e| {
+                    (
+                        e.file_name().to_string_lossy().into_owned(),
+                        e.path().join("robot.yaml"),
+                    )
+                })
                 .filter(|(_, p)| p.is_file())
                 .collect()
         })
@@ -39,10 +44,19 @@ fn bench_generation(c: &mut Criterion) {
         };
         let mut group = c.benchmark_group(name.as_str());
         // Derivations take from milliseconds to seconds: few samples, bounded time.
-        group.sample_size(10).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(3));
-        group.bench_function("load", |b| b.iter(|| load(black_box(&yaml)).map(|r| r.links.len())));
-        group.bench_function("derive", |b| b.iter(|| derive(black_box(&robot)).map(|d| d.m.data.len())));
-        group.bench_function("emit", |b| b.iter(|| emit_module(black_box(&derived)).map(|m| m.source.len())));
+        group
+            .sample_size(10)
+            .warm_up_time(Duration::from_millis(500))
+            .measurement_time(Duration::from_secs(3));
+        group.bench_function("load", |b| {
+            b.iter(|| load(black_box(&yaml)).map(|r| r.links.len()))
+        });
+        group.bench_function("derive", |b| {
+            b.iter(|| derive(black_box(&robot)).map(|d| d.m.data.len()))
+        });
+        group.bench_function("emit", |b| {
+            b.iter(|| emit_module(black_box(&derived)).map(|m| m.source.len()))
+        });
         group.bench_function("generate (load, derive, verify, emit)", |b| {
             b.iter(|| generate(black_box(&yaml)).map(|g| g.source.len()))
         });

@@ -1,8 +1,10 @@
 //! One full controller step on the generated paper model: estimator, kinematic law, both 18-18-2
 //! networks, tuning update, model-based torque mapping, limits and the V4 monitor; f64 and f32.
+//! Each case is timed twice: by this thread's CPU time (group `cpu`) and by the wall clock (group `wall`).
 
 use controller::{Config, Controller, Mode, Sensors};
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use model::paper::Model;
 use nalgebra::RealField;
 use std::hint::black_box;
@@ -18,15 +20,35 @@ fn sample<T: RealField + Copy>(k: u64) -> Sensors<T, 2> {
     Sensors { time: nalgebra::convert::<f64, T>(t), wheel_counts: counts, arm_positions: arm.map(nalgebra::convert::<f64, T>) }
 }
 
+/// CPU time of this thread (Linux: sum_exec_runtime in /proc/thread-self/schedstat, ns), so that the
+/// figures do not include time spent waiting for a core on a loaded machine; None elsewhere.
+fn thread_cpu_time() -> Option<Duration> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse::<u64>().ok().map(Duration::from_nanos)
+}
+
+/// Which clock times the loop.
+#[derive(Clone, Copy)]
+enum Clock {
+    Wall,
+    ThreadCpu,
+}
+
 /// Times `step` in chunks of at most 20 000 periods on a fresh controller (so f32 time stamps stay
 /// precise), and checks that no step of the timed loop was a fault (the law ran every time).
-fn bench_mode<T: RealField + Copy>(c: &mut Criterion, name: &str, model: Model<T>, mode: Mode) {
+/// The thread CPU clock only advances at scheduler ticks, so CPU-timed samples run at least 100 000
+/// steps and are scaled back to the requested iteration count.
+fn bench_mode<T: RealField + Copy>(g: &mut BenchmarkGroup<'_, WallTime>, name: &str, model: Model<T>, mode: Mode, clock: Clock) {
     let mut cfg = Config::<T, 2>::paper();
     cfg.mode = mode;
-    c.bench_function(name, |b| {
+    g.bench_function(name, |b| {
         b.iter_custom(|iters| {
+            let run = match clock {
+                Clock::Wall => iters,
+                Clock::ThreadCpu => iters.max(100_000),
+            };
             let mut total = Duration::ZERO;
-            let mut left = iters;
+            let mut left = run;
             while left > 0 {
                 let n = left.min(20_000);
                 left -= n;
@@ -36,16 +58,20 @@ fn bench_mode<T: RealField + Copy>(c: &mut Criterion, name: &str, model: Model<T
                 }
                 let samples: Vec<Sensors<T, 2>> = (10..10 + n).map(sample::<T>).collect();
                 let mut faults = 0u64;
-                let start = Instant::now();
+                let (start, cpu0) = (Instant::now(), thread_cpu_time());
                 for s in &samples {
                     let out = ctl.step(black_box(s));
                     faults += u64::from(out.fault.is_fault());
                     black_box(out);
                 }
-                total += start.elapsed();
+                let wall = start.elapsed();
+                total += match (clock, cpu0, thread_cpu_time()) {
+                    (Clock::ThreadCpu, Some(a), Some(b)) => b.saturating_sub(a),
+                    _ => wall,
+                };
                 assert_eq!(faults, 0, "{name}: the law did not run on every step");
             }
-            total
+            total.mul_f64(iters as f64 / run as f64)
         })
     });
 }
@@ -53,10 +79,17 @@ fn bench_mode<T: RealField + Copy>(c: &mut Criterion, name: &str, model: Model<T
 fn steps(c: &mut Criterion) {
     let m64 = Model::<f64>::default();
     let m32 = Model::<f32>::new(m64.params.cast::<f32>());
-    bench_mode(c, "step_f64_neural", m64, Mode::Neural);
-    bench_mode(c, "step_f32_neural", m32, Mode::Neural);
-    bench_mode(c, "step_f64_feedback", m64, Mode::Feedback);
-    bench_mode(c, "step_f64_computed_torque_neural", m64, Mode::ComputedTorqueNeural);
+    for (group, clock) in [("cpu", Clock::ThreadCpu), ("wall", Clock::Wall)] {
+        let mut g = c.benchmark_group(group);
+        if let Clock::ThreadCpu = clock {
+            g.sample_size(20);
+        }
+        bench_mode(&mut g, "step_f64_neural", m64, Mode::Neural, clock);
+        bench_mode(&mut g, "step_f32_neural", m32, Mode::Neural, clock);
+        bench_mode(&mut g, "step_f64_feedback", m64, Mode::Feedback, clock);
+        bench_mode(&mut g, "step_f64_computed_torque_neural", m64, Mode::ComputedTorqueNeural, clock);
+        g.finish();
+    }
 }
 
 criterion_group!(benches, steps);

@@ -222,11 +222,16 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
         if let Some(s0) = self.sigma.first_mut() {
             *s0 = T::one();
         }
-        for (s, row) in self.sigma.iter_mut().skip(1).zip(self.v.iter()).take(self.n_hid) {
-            let mut z = row.first().copied().unwrap_or_else(T::zero);
-            for (vk, xk) in row.iter().skip(1).zip(x.iter()).take(self.n_in) {
-                z += *vk * *xk;
-            }
+        let n = self.n_in;
+        // Exact-length slices let the compiler drop bounds checks and vectorise the dot products.
+        let xs = x.get(..n).unwrap_or(x);
+        let hidden = self.sigma.get_mut(1..=self.n_hid).unwrap_or(&mut []);
+        for (s, row) in hidden.iter_mut().zip(self.v.iter()) {
+            let (bias, weights) = match row.split_first() {
+                Some((b, w)) => (*b, w.get(..xs.len()).unwrap_or(w)),
+                None => (T::zero(), &[][..]),
+            };
+            let z = weights.iter().zip(xs).fold(bias, |acc, (vk, xk)| acc + *vk * *xk);
             *s = fast_tanh(z);
         }
         let mut y = [T::zero(); NO];

@@ -81,3 +81,23 @@ fn heading_error_wraps() {
     let e = tracking_error(&[0.0, 0.0, 3.0], &[0.0, 0.0, -3.0]);
     assert!((e[2] - (2.0 * std::f64::consts::PI - 6.0)).abs() < 1e-12);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    #[test]
+    fn fused_law_equals_the_separate_functions(
+        x in -5.0..5.0f64, y in -5.0..5.0f64, th in -9.0..9.0f64, xr in -5.0..5.0f64, yr in -5.0..5.0f64, thr in -9.0..9.0f64,
+        v in -1.0..1.0f64, w in -1.0..1.0f64, vr in 0.0..2.0f64, wr in -1.0..1.0f64, vrd in -1.0..1.0f64, wrd in -1.0..1.0f64,
+    ) {
+        let k = [10.0, 5.0, 5.0];
+        let (p, pr) = ([x, y, th], [xr, yr, thr]);
+        let fused = controller::kinematics::kinematic_law(&p, &pr, [v, w], [vr, wr], [vrd, wrd], k);
+        let e = tracking_error(&p, &pr);
+        let vc = velocity_command(&e, vr, wr, k);
+        let ed = error_rate(&e, v, w, vr, wr);
+        let vcd = velocity_command_rate(&e, &ed, vr, vrd, wrd, k);
+        let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(a, b)| (a - b).abs() < 1e-9 * (1.0 + b.abs()));
+        prop_assert!(close(&fused.e, &e) && close(&fused.v_c, &vc) && close(&fused.e_dot, &ed) && close(&fused.v_c_dot, &vcd));
+    }
+}

@@ -147,3 +147,29 @@ fn invalid_configs_are_rejected() {
     let bad = Fixture { r: 0.0, ..Fixture::default() };
     assert!(Ctl::new(bad, Config::paper()).is_err());
 }
+
+#[test]
+fn fast_tanh_is_close_to_tanh_and_bounded() {
+    use controller::nn::fast_tanh;
+    let mut worst: f64 = 0.0;
+    for i in -200_000..=200_000 {
+        let x = i as f64 * 1e-4;
+        let y = fast_tanh(x);
+        assert!(y.abs() <= 1.0);
+        worst = worst.max((y - x.tanh()).abs());
+        let y32 = fast_tanh(x as f32);
+        assert!(y32.abs() <= 1.0 && (f64::from(y32) - x.tanh()).abs() < 2e-6, "f32 at {x}");
+    }
+    assert!(worst < 1e-6, "max error {worst}");
+    for x in [1e300, -1e300, f64::INFINITY, f64::NEG_INFINITY] {
+        assert!((fast_tanh(x).abs() - 1.0).abs() < 1e-6);
+    }
+    // Odd and monotone on a grid.
+    let mut prev = -1.0;
+    for i in -1000..=1000 {
+        let x = i as f64 * 0.01;
+        assert_eq!(fast_tanh(-x), -fast_tanh(x));
+        assert!(fast_tanh(x) >= prev);
+        prev = fast_tanh(x);
+    }
+}

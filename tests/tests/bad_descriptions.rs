@@ -79,3 +79,67 @@ fn errors_are_deterministic() {
         assert_eq!(run(case), run(case), "{}", case.display());
     }
 }
+
+mod mutations {
+    //! Random damage to a valid description must give Ok or a clean error, never a panic.
+
+    use proptest::prelude::*;
+    use std::path::{Path, PathBuf};
+
+    fn planar2() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/planar2")
+    }
+
+    /// Writes the (possibly damaged) pair into a fresh temporary directory and loads it.
+    fn load_pair(tag: &str, yaml: &[u8], urdf: &[u8]) -> Result<(), String> {
+        let dir = std::env::temp_dir().join(format!("bad-desc-{}-{tag}", std::process::id()));
+        std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+        std::fs::write(dir.join("robot.yaml"), yaml).map_err(|e| e.to_string())?;
+        std::fs::write(dir.join("robot.urdf"), urdf).map_err(|e| e.to_string())?;
+        match codegen::description::load(&dir.join("robot.yaml")) {
+            Ok(_) => Ok(()),
+            // An error must still name a file of the case.
+            Err(e) if e.to_string().starts_with(&dir.display().to_string()) => Ok(()),
+            Err(e) => Err(format!("error does not name the file: {e}")),
+        }
+    }
+
+    /// Replaces the byte range at `at` (a fraction of the length) of `len` bytes with `with`.
+    fn damage(text: &[u8], at: f64, len: usize, with: &[u8]) -> Vec<u8> {
+        let start = ((text.len() as f64) * at) as usize;
+        let end = (start + len).min(text.len());
+        [&text[..start], with, &text[end..]].concat()
+    }
+
+    fn fragment() -> impl Strategy<Value = Vec<u8>> {
+        prop_oneof![
+            Just(Vec::new()),
+            Just(b"<".to_vec()),
+            Just(b"\"".to_vec()),
+            Just(b"nan".to_vec()),
+            Just(b"-1e400".to_vec()),
+            Just(b": [".to_vec()),
+            Just(vec![0xff, 0xfe]),
+            prop::collection::vec(any::<u8>(), 0..8),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(96))]
+        #[test]
+        fn damaged_urdf_never_panics(at in 0.0..1.0_f64, len in 0usize..12, with in fragment()) {
+            let yaml = std::fs::read(planar2().join("robot.yaml")).unwrap();
+            let urdf = std::fs::read(planar2().join("robot.urdf")).unwrap();
+            let result = load_pair("urdf", &yaml, &damage(&urdf, at, len, &with));
+            prop_assert!(result.is_ok(), "{}", result.unwrap_err());
+        }
+
+        #[test]
+        fn damaged_yaml_never_panics(at in 0.0..1.0_f64, len in 0usize..12, with in fragment()) {
+            let yaml = std::fs::read(planar2().join("robot.yaml")).unwrap();
+            let urdf = std::fs::read(planar2().join("robot.urdf")).unwrap();
+            let result = load_pair("yaml", &damage(&yaml, at, len, &with), &urdf);
+            prop_assert!(result.is_ok(), "{}", result.unwrap_err());
+        }
+    }
+}

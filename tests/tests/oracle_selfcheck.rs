@@ -491,5 +491,8 @@ fn inconsistent_robots_are_errors() {
     let mut unordered = spatial_arm();
     unordered.joints.swap(2, 3);
     let err = Oracle::try_new(&unordered).unwrap_err().to_string();
-    assert_eq!(err, "oracle: joint 'arm_joint2': parent link not reached before this joint");
+    assert_eq!(
+        err,
+        "oracle: joint 'arm_joint2': parent link not reached before this joint"
+    );
 }

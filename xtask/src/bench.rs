@@ -45,14 +45,20 @@ pub struct Args {
 
 /// The project root (the workspace holding xtask).
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
 }
 
 /// The Cargo target directory this binary was built in (`<target>/<profile>/xtask`).
 fn target_dir() -> anyhow::Result<PathBuf> {
     if let Some(dir) = std::env::var_os("CARGO_TARGET_DIR") {
         let dir = PathBuf::from(dir);
-        return Ok(if dir.is_absolute() { dir } else { root().join(dir) });
+        return Ok(if dir.is_absolute() {
+            dir
+        } else {
+            root().join(dir)
+        });
     }
     let exe = std::env::current_exe().context("cannot locate the running xtask binary")?;
     exe.parent()
@@ -67,7 +73,15 @@ fn reexec_in_release() -> anyhow::Result<()> {
     let target = target_dir()?;
     eprintln!("bench: building xtask in release (derivation is timed optimised)");
     let status = std::process::Command::new(cargo)
-        .args(["build", "--release", "-j2", "--quiet", "-p", "xtask", "--manifest-path"])
+        .args([
+            "build",
+            "--release",
+            "-j2",
+            "--quiet",
+            "-p",
+            "xtask",
+            "--manifest-path",
+        ])
         .arg(root().join("Cargo.toml"))
         .env("CARGO_TARGET_DIR", &target)
         .status()
@@ -88,16 +102,27 @@ fn reexec_in_release() -> anyhow::Result<()> {
 }
 
 /// Every robot to measure: (name, yaml), family first by DoF, then model/robots/* sorted.
-fn robots(root: &Path, bench_dir: &Path, only: Option<&str>) -> anyhow::Result<Vec<report::Target>> {
+fn robots(
+    root: &Path,
+    bench_dir: &Path,
+    only: Option<&str>,
+) -> anyhow::Result<Vec<report::Target>> {
     let mut list = Vec::new();
     for n in family::DOF_RANGE {
         if only.is_none_or(|o| o == family::name(n)) {
-            list.push((family::name(n), family::write(&bench_dir.join("robots"), n)?, Some(n)));
+            list.push((
+                family::name(n),
+                family::write(&bench_dir.join("robots"), n)?,
+                Some(n),
+            ));
         }
     }
     let model_robots = root.join("model/robots");
     let mut names: Vec<String> = match std::fs::read_dir(&model_robots) {
-        Ok(rd) => rd.filter_map(Result::ok).map(|e| e.file_name().to_string_lossy().into_owned()).collect(),
+        Ok(rd) => rd
+            .filter_map(Result::ok)
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect(),
         Err(_) => Vec::new(),
     };
     names.sort();
@@ -110,7 +135,10 @@ fn robots(root: &Path, bench_dir: &Path, only: Option<&str>) -> anyhow::Result<V
     if let Some(o) = only
         && list.is_empty()
     {
-        bail!("{}: no robot '{o}' (expected model/robots/{o}/robot.yaml or family2..family7)", model_robots.display());
+        bail!(
+            "{}: no robot '{o}' (expected model/robots/{o}/robot.yaml or family2..family7)",
+            model_robots.display()
+        );
     }
     Ok(list)
 }
@@ -118,7 +146,10 @@ fn robots(root: &Path, bench_dir: &Path, only: Option<&str>) -> anyhow::Result<V
 /// Runs `cargo xtask bench`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(yaml) = &args.child_generate {
-        let out = args.child_out.as_deref().context("--child-generate needs --child-out")?;
+        let out = args
+            .child_out
+            .as_deref()
+            .context("--child-generate needs --child-out")?;
         return child::run_child(yaml, out);
     }
     if cfg!(debug_assertions) && std::env::var_os("WMM_BENCH_NO_REEXEC").is_none() {
@@ -132,18 +163,28 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let list = robots(&root, &bench_dir, args.robot.as_deref())?;
     let exe = std::env::current_exe().context("cannot locate the running xtask binary")?;
     let src_dir = bench_dir.join("generated");
-    std::fs::create_dir_all(&src_dir).with_context(|| format!("{}: cannot create", src_dir.display()))?;
+    std::fs::create_dir_all(&src_dir)
+        .with_context(|| format!("{}: cannot create", src_dir.display()))?;
     let mut entries = Vec::new();
     let mut costs = Vec::new();
     for (name, yaml, _) in &list {
         progress(&format!("generating {name}"));
         let out = src_dir.join(format!("{name}.rs"));
         let cost = child::spawn(&exe, yaml, &out)?;
-        let source = std::fs::read_to_string(&out).with_context(|| format!("{}: cannot read", out.display()))?;
-        entries.push(harness::Entry { name: cost.name.clone(), yaml: yaml.clone(), source });
+        let source = std::fs::read_to_string(&out)
+            .with_context(|| format!("{}: cannot read", out.display()))?;
+        entries.push(harness::Entry {
+            name: cost.name.clone(),
+            yaml: yaml.clone(),
+            source,
+        });
         costs.push(cost);
     }
-    let h = harness::Harness { dir: bench_dir.join("harness"), root: root.clone(), target_dir: target_dir()? };
+    let h = harness::Harness {
+        dir: bench_dir.join("harness"),
+        root: root.clone(),
+        target_dir: target_dir()?,
+    };
     h.write(&entries)?;
     let build_times = h.build(&entries, &progress)?;
     progress("timing");

@@ -74,16 +74,16 @@ pub fn mass_and_gravity(
             mf.set(r, k, v);
             mf.set(k, r, v);
         }
-        for l in k..nf {
-            let v = a.add(&terms[k][l]);
+        for (l, t) in terms[k].iter().enumerate().skip(k) {
+            let v = a.add(t);
             mf.set(k, l, v);
             mf.set(l, k, v);
         }
     }
     let gv = a.num(gravity);
     let mut gf = Matrix::zeros(a, nf, 1);
-    for k in THETA..nf {
-        let sum = a.add(&g_terms[k]);
+    for (k, t) in g_terms.iter().enumerate().skip(THETA) {
+        let sum = a.add(t);
         let v = a.mul(&[gv, sum]);
         gf.set(k, 0, v);
     }

@@ -101,6 +101,9 @@ struct Identity {
     residuals: Vec<((usize, usize), Id)>,
 }
 
+/// A residual matrix at one state, its scale, and the names of its rows and columns.
+type Residual<'a> = (DMatrix<f64>, f64, &'a [String], &'a [String]);
+
 fn sym_residuals(a: &mut Arena, m: &Matrix) -> Vec<((usize, usize), Id)> {
     let mut out = Vec::new();
     for i in 0..m.rows {
@@ -185,11 +188,11 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
         let nu_max = d.nu.iter().map(|s| env[s].abs()).fold(0.0, f64::max);
         let n1 = mdot - c * 2.0;
         let n2 = mbar_dot - cbar * 2.0;
-        let checks: [(DMatrix<f64>, f64, &Vec<String>, &Vec<String>); 4] = [
-            (m - m.transpose(), m.amax(), &qn, &qn),
-            (&n1 + n1.transpose(), mdot.amax().max(2.0 * c.amax()).max(m.amax() * qd_max), &qn, &qn),
-            (&n2 + n2.transpose(), mbar_dot.amax().max(2.0 * cbar.amax()).max(mbar.amax() * nu_max), &vn, &vn),
-            (am * sm, am.amax() * sm.amax() * sm.nrows() as f64, &vn, &vn),
+        let checks: [Residual<'_>; 4] = [
+            (m - m.transpose(), m.amax(), &qn[..], &qn[..]),
+            (&n1 + n1.transpose(), mdot.amax().max(2.0 * c.amax()).max(m.amax() * qd_max), &qn[..], &qn[..]),
+            (&n2 + n2.transpose(), mbar_dot.amax().max(2.0 * cbar.amax()).max(mbar.amax() * nu_max), &vn[..], &vn[..]),
+            (am * sm, am.amax() * sm.amax() * sm.nrows() as f64, &vn[..], &vn[..]),
         ];
         for (k, (res, scale, rn, cn)) in checks.iter().enumerate() {
             let scale = scale.max(f64::MIN_POSITIVE);

@@ -3,6 +3,12 @@
 //! The plant integrates a generated model's reduced dynamics with "true" parameters ([`plant`]), with
 //! Karnopp stick-slip friction ([`friction`]) and seeded bounded disturbances ([`disturbance`]). The
 //! controller only ever sees it through the [`crate::hardware::Hardware`] trait ([`hardware`]).
+//!
+//! The crate denies `clippy::indexing_slicing` for the embedded controller. The simulator is host code
+//! whose loops run over const-generic dimensions that [`Plant::new`] and [`SimHardware::new`] check
+//! (NU = NV = NQ - 1, NA = NU - 2), so indexing cannot go out of bounds there; it is allowed here to
+//! keep the numerical code readable. Unwraps and panics stay denied.
+#![allow(clippy::indexing_slicing)]
 
 pub mod disturbance;
 pub mod error;

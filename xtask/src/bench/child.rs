@@ -40,19 +40,26 @@ impl GenCost {
 
 /// The peak resident set size of this process, KiB, from the `VmHWM:` line of `/proc/self/status`.
 pub fn vm_hwm_kib() -> anyhow::Result<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").context("/proc/self/status: cannot read")?;
+    let status =
+        std::fs::read_to_string("/proc/self/status").context("/proc/self/status: cannot read")?;
     parse_vm_hwm(&status).context("/proc/self/status: no VmHWM line")
 }
 
 /// Parses `VmHWM:   12345 kB` out of a `/proc/<pid>/status` text.
 fn parse_vm_hwm(status: &str) -> Option<u64> {
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    line.trim_start_matches("VmHWM:").trim().trim_end_matches("kB").trim().parse().ok()
+    line.trim_start_matches("VmHWM:")
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()
 }
 
 /// Runs in the child: generates `yaml`, writes the source to `out`, prints the JSON cost line.
 pub fn run_child(yaml: &Path, out: &Path) -> anyhow::Result<()> {
-    let g = codegen::generate::generate(yaml).with_context(|| format!("{}: generation failed", yaml.display()))?;
+    let g = codegen::generate::generate(yaml)
+        .with_context(|| format!("{}: generation failed", yaml.display()))?;
     std::fs::write(out, &g.source).with_context(|| format!("{}: cannot write", out.display()))?;
     let s = g.stats;
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
@@ -82,12 +89,23 @@ pub fn spawn(exe: &Path, yaml: &Path, out: &Path) -> anyhow::Result<GenCost> {
         .output()
         .with_context(|| format!("{}: cannot start generation child", exe.display()))?;
     if !output.status.success() {
-        bail!("{}: generation child failed: {}", yaml.display(), String::from_utf8_lossy(&output.stderr).trim());
+        bail!(
+            "{}: generation child failed: {}",
+            yaml.display(),
+            String::from_utf8_lossy(&output.stderr).trim()
+        );
     }
     let text = String::from_utf8_lossy(&output.stdout);
-    let v: serde_json::Value = serde_json::from_str(text.trim())
-        .with_context(|| format!("{}: generation child printed no JSON: {text}", yaml.display()))?;
-    let f = |k: &str| v[k].as_f64().with_context(|| format!("{}: child report lacks '{k}'", yaml.display()));
+    let v: serde_json::Value = serde_json::from_str(text.trim()).with_context(|| {
+        format!(
+            "{}: generation child printed no JSON: {text}",
+            yaml.display()
+        )
+    })?;
+    let f = |k: &str| {
+        v[k].as_f64()
+            .with_context(|| format!("{}: child report lacks '{k}'", yaml.display()))
+    };
     Ok(GenCost {
         name: v["name"].as_str().unwrap_or_default().to_owned(),
         load_ms: f("load_ms")?,

@@ -24,7 +24,14 @@ pub fn name(n: usize) -> String {
 /// diagonal entries satisfy the triangle inequality with margin, so the loader warns about nothing.
 fn arm_inertia(k: usize) -> [f64; 6] {
     let s = 1.0 / (1.0 + 0.15 * k as f64);
-    [0.021 * s, 0.0011 * s, -0.0008 * s, 0.019 * s, 0.0006 * s, 0.012 * s]
+    [
+        0.021 * s,
+        0.0011 * s,
+        -0.0008 * s,
+        0.019 * s,
+        0.0006 * s,
+        0.012 * s,
+    ]
 }
 
 /// Writes one `<link>` with an `<inertial>` block (mass kg, centre of mass m, inertia kg m^2).
@@ -81,34 +88,115 @@ pub const WHEEL_RADIUS: f64 = 0.1;
 pub fn urdf(n: usize) -> String {
     let mut out = String::new();
     let _ = writeln!(out, r#"<?xml version="1.0"?>"#);
-    let _ = writeln!(out, r#"<!-- Bench family member: differential base + {n}-DoF spatial arm (cargo xtask bench). -->"#);
+    let _ = writeln!(
+        out,
+        r#"<!-- Bench family member: differential base + {n}-DoF spatial arm (cargo xtask bench). -->"#
+    );
     let _ = writeln!(out, r#"<robot name="{}">"#, name(n));
-    push_link(&mut out, "base_link", 25.0, [0.02, -0.01, 0.12], [0.62, 0.012, -0.021, 0.81, 0.006, 1.12], "");
+    push_link(
+        &mut out,
+        "base_link",
+        25.0,
+        [0.02, -0.01, 0.12],
+        [0.62, 0.012, -0.021, 0.81, 0.006, 1.12],
+        "",
+    );
     let wheel_geom = format!(
         "    <collision>\n      <origin xyz=\"0 0 0\" rpy=\"1.5707963267948966 0 0\"/>\n      <geometry><cylinder radius=\"{WHEEL_RADIUS}\" length=\"0.04\"/></geometry>\n    </collision>\n"
     );
     let wheel_i = [0.0032, 0.0, 0.0, 0.006, 0.0, 0.0032];
     push_link(&mut out, "wheel_r", 1.2, [0.0; 3], wheel_i, &wheel_geom);
     push_link(&mut out, "wheel_l", 1.2, [0.0; 3], wheel_i, &wheel_geom);
-    push_link(&mut out, "caster", 0.3, [0.0; 3], [2e-4, 0.0, 0.0, 2e-4, 0.0, 2e-4], "");
+    push_link(
+        &mut out,
+        "caster",
+        0.3,
+        [0.0; 3],
+        [2e-4, 0.0, 0.0, 2e-4, 0.0, 2e-4],
+        "",
+    );
     let axis_y = "    <axis xyz=\"0 1 0\"/>\n";
     let axis_z = "    <axis xyz=\"0 0 1\"/>\n";
-    push_joint(&mut out, "wheel_r_joint", "continuous", "base_link", "wheel_r", [0.0, -0.22, 0.0], [0.0; 3], axis_y, "");
-    push_joint(&mut out, "wheel_l_joint", "continuous", "base_link", "wheel_l", [0.0, 0.22, 0.0], [0.0; 3], axis_y, "");
-    push_joint(&mut out, "caster_joint", "fixed", "base_link", "caster", [-0.35, 0.0, -0.07], [0.0; 3], "", "");
-    push_link(&mut out, "arm_link0", 2.0, [0.0, 0.0, 0.05], [0.006, 0.0002, 0.0001, 0.006, -0.0001, 0.004], "");
-    push_joint(&mut out, "arm_mount", "fixed", "base_link", "arm_link0", [0.1, 0.0, 0.25], [0.0; 3], "", "");
+    push_joint(
+        &mut out,
+        "wheel_r_joint",
+        "continuous",
+        "base_link",
+        "wheel_r",
+        [0.0, -0.22, 0.0],
+        [0.0; 3],
+        axis_y,
+        "",
+    );
+    push_joint(
+        &mut out,
+        "wheel_l_joint",
+        "continuous",
+        "base_link",
+        "wheel_l",
+        [0.0, 0.22, 0.0],
+        [0.0; 3],
+        axis_y,
+        "",
+    );
+    push_joint(
+        &mut out,
+        "caster_joint",
+        "fixed",
+        "base_link",
+        "caster",
+        [-0.35, 0.0, -0.07],
+        [0.0; 3],
+        "",
+        "",
+    );
+    push_link(
+        &mut out,
+        "arm_link0",
+        2.0,
+        [0.0, 0.0, 0.05],
+        [0.006, 0.0002, 0.0001, 0.006, -0.0001, 0.004],
+        "",
+    );
+    push_joint(
+        &mut out,
+        "arm_mount",
+        "fixed",
+        "base_link",
+        "arm_link0",
+        [0.1, 0.0, 0.25],
+        [0.0; 3],
+        "",
+        "",
+    );
     for k in 1..=n {
         let len = 0.32 - 0.02 * k as f64;
         let mass = (3.0 - 0.3 * k as f64).max(0.6);
         let child = format!("arm_link{k}");
-        push_link(&mut out, &child, mass, [0.01, -0.004 * k as f64, 0.4 * len], arm_inertia(k), "");
+        push_link(
+            &mut out,
+            &child,
+            mass,
+            [0.01, -0.004 * k as f64, 0.4 * len],
+            arm_inertia(k),
+            "",
+        );
         let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
         let rpy = [sign * std::f64::consts::FRAC_PI_2, 0.0, 0.1 * k as f64];
         let axis = if k % 2 == 1 { axis_z } else { axis_y };
         let limit = "    <limit lower=\"-2.8\" upper=\"2.8\" effort=\"80\" velocity=\"2.2\"/>\n";
         let parent = format!("arm_link{}", k - 1);
-        push_joint(&mut out, &format!("arm_joint{k}"), "revolute", &parent, &child, [0.0, 0.0, len], rpy, axis, limit);
+        push_joint(
+            &mut out,
+            &format!("arm_joint{k}"),
+            "revolute",
+            &parent,
+            &child,
+            [0.0, 0.0, len],
+            rpy,
+            axis,
+            limit,
+        );
     }
     out.push_str("</robot>\n");
     out
@@ -128,11 +216,14 @@ pub fn yaml(n: usize) -> String {
 /// Writes `<dir>/<name>/robot.urdf` and `robot.yaml` for the `n`-DoF member; returns the YAML path.
 pub fn write(dir: &Path, n: usize) -> anyhow::Result<PathBuf> {
     let robot_dir = dir.join(name(n));
-    std::fs::create_dir_all(&robot_dir).with_context(|| format!("{}: cannot create directory", robot_dir.display()))?;
+    std::fs::create_dir_all(&robot_dir)
+        .with_context(|| format!("{}: cannot create directory", robot_dir.display()))?;
     let urdf_path = robot_dir.join("robot.urdf");
-    std::fs::write(&urdf_path, urdf(n)).with_context(|| format!("{}: cannot write", urdf_path.display()))?;
+    std::fs::write(&urdf_path, urdf(n))
+        .with_context(|| format!("{}: cannot write", urdf_path.display()))?;
     let yaml_path = robot_dir.join("robot.yaml");
-    std::fs::write(&yaml_path, yaml(n)).with_context(|| format!("{}: cannot write", yaml_path.display()))?;
+    std::fs::write(&yaml_path, yaml(n))
+        .with_context(|| format!("{}: cannot write", yaml_path.display()))?;
     Ok(yaml_path)
 }
 
@@ -150,11 +241,18 @@ mod tests {
             let robot = codegen::description::load(&yaml).unwrap();
             assert_eq!(robot.name, name(n));
             assert_eq!(robot.arm_joints.len(), n, "family{n}: arm coordinates");
-            assert_eq!(robot.joints.len(), n + 2, "family{n}: wheels plus arm joints");
+            assert_eq!(
+                robot.joints.len(),
+                n + 2,
+                "family{n}: wheels plus arm joints"
+            );
             assert!(robot.warnings.is_empty(), "family{n}: {:?}", robot.warnings);
             assert!((robot.wheel_radius - WHEEL_RADIUS).abs() < 1e-15);
             let last = &robot.links[robot.joints[robot.arm_joints[n - 1]].child];
-            assert!(last.inertia[(0, 1)].abs() > 1e-5, "family{n}: off-diagonal inertia kept");
+            assert!(
+                last.inertia[(0, 1)].abs() > 1e-5,
+                "family{n}: off-diagonal inertia kept"
+            );
         }
         std::fs::remove_dir_all(&dir).unwrap();
     }

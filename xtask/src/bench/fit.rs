@@ -17,7 +17,10 @@ pub struct PowerLaw {
 /// ln c = ybar - k xbar, R^2 = 1 - SS_res / SS_tot (1 when every y is equal and fitted).
 /// Returns `None` for fewer than two distinct n or a non-positive or non-finite value.
 pub fn power_law(points: &[(f64, f64)]) -> Option<PowerLaw> {
-    if points.iter().any(|&(n, y)| !(n > 0.0 && y > 0.0 && n.is_finite() && y.is_finite())) {
+    if points
+        .iter()
+        .any(|&(n, y)| !(n > 0.0 && y > 0.0 && n.is_finite() && y.is_finite()))
+    {
         return None;
     }
     let logs: Vec<(f64, f64)> = points.iter().map(|&(n, y)| (n.ln(), y.ln())).collect();
@@ -33,8 +36,16 @@ pub fn power_law(points: &[(f64, f64)]) -> Option<PowerLaw> {
     let ln_c = ybar - k * xbar;
     let ss_res: f64 = logs.iter().map(|p| (p.1 - (ln_c + k * p.0)).powi(2)).sum();
     let ss_tot: f64 = logs.iter().map(|p| (p.1 - ybar).powi(2)).sum();
-    let r2 = if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 1.0 };
-    Some(PowerLaw { k, c: ln_c.exp(), r2 })
+    let r2 = if ss_tot > 0.0 {
+        1.0 - ss_res / ss_tot
+    } else {
+        1.0
+    };
+    Some(PowerLaw {
+        k,
+        c: ln_c.exp(),
+        r2,
+    })
 }
 
 #[cfg(test)]
@@ -46,7 +57,9 @@ mod tests {
     #[test]
     fn exact_power_laws_are_recovered() {
         for (c, k) in [(3.0, 2.0), (0.5, 3.7), (120.0, -1.0), (7.0, 0.0)] {
-            let pts: Vec<(f64, f64)> = (2..=7).map(|n| (n as f64, c * (n as f64).powf(k))).collect();
+            let pts: Vec<(f64, f64)> = (2..=7)
+                .map(|n| (n as f64, c * (n as f64).powf(k)))
+                .collect();
             let f = power_law(&pts).unwrap();
             assert!((f.k - k).abs() < 1e-12, "k {} vs {k}", f.k);
             assert!((f.c - c).abs() < 1e-10 * c, "c {} vs {c}", f.c);

@@ -43,7 +43,8 @@ pub struct Harness {
 
 fn write(path: &Path, text: &str) -> anyhow::Result<()> {
     if let Some(parent) = path.parent() {
-        std::fs::create_dir_all(parent).with_context(|| format!("{}: cannot create directory", parent.display()))?;
+        std::fs::create_dir_all(parent)
+            .with_context(|| format!("{}: cannot create directory", parent.display()))?;
     }
     std::fs::write(path, text).with_context(|| format!("{}: cannot write", path.display()))
 }
@@ -67,8 +68,11 @@ fn robot_manifest(pkg: &str, up: &str) -> String {
 
 /// Copies `from` to `to` recursively, skipping `target` directories.
 fn copy_tree(from: &Path, to: &Path) -> anyhow::Result<()> {
-    std::fs::create_dir_all(to).with_context(|| format!("{}: cannot create directory", to.display()))?;
-    for entry in std::fs::read_dir(from).with_context(|| format!("{}: cannot list", from.display()))? {
+    std::fs::create_dir_all(to)
+        .with_context(|| format!("{}: cannot create directory", to.display()))?;
+    for entry in
+        std::fs::read_dir(from).with_context(|| format!("{}: cannot list", from.display()))?
+    {
         let entry = entry.with_context(|| format!("{}: cannot list", from.display()))?;
         let (src, dst) = (entry.path(), to.join(entry.file_name()));
         if src.is_dir() {
@@ -109,7 +113,8 @@ impl Harness {
     pub fn write(&self, entries: &[Entry]) -> anyhow::Result<()> {
         let robots_dir = self.dir.join("robots");
         if robots_dir.exists() {
-            std::fs::remove_dir_all(&robots_dir).with_context(|| format!("{}: cannot clear", robots_dir.display()))?;
+            std::fs::remove_dir_all(&robots_dir)
+                .with_context(|| format!("{}: cannot clear", robots_dir.display()))?;
         }
         // The workspace's profiles, dependency versions and lock file, so that dependency
         // artifacts are shared and the snapshot crates build as they do in the project.
@@ -127,12 +132,14 @@ impl Harness {
         for krate in SNAPSHOT {
             let dst = self.dir.join(krate);
             if dst.exists() {
-                std::fs::remove_dir_all(&dst).with_context(|| format!("{}: cannot clear", dst.display()))?;
+                std::fs::remove_dir_all(&dst)
+                    .with_context(|| format!("{}: cannot clear", dst.display()))?;
             }
             copy_tree(&self.root.join(krate), &dst)?;
         }
         let lock = self.root.join("Cargo.lock");
-        std::fs::copy(&lock, self.dir.join("Cargo.lock")).with_context(|| format!("{}: cannot copy", lock.display()))?;
+        std::fs::copy(&lock, self.dir.join("Cargo.lock"))
+            .with_context(|| format!("{}: cannot copy", lock.display()))?;
         write(
             &self.dir.join("kit/Cargo.toml"),
             "[package]\nname = \"bench_kit\"\nversion = \"0.0.0\"\nedition = \"2024\"\npublish = false\n\n\
@@ -142,19 +149,31 @@ impl Harness {
         write(&self.dir.join("kit/src/lib.rs"), KIT_LIB)?;
         // A crate with exactly a robot crate's dependencies but no module: building it first
         // keeps dependency compilation out of the first robot's measured time.
-        write(&self.dir.join("warm/Cargo.toml"), &robot_manifest("bench_warm", ".."))?;
-        write(&self.dir.join("warm/src/lib.rs"), "//! Dependency warm-up of the bench harness.\npub use model::Dynamics;\n")?;
+        write(
+            &self.dir.join("warm/Cargo.toml"),
+            &robot_manifest("bench_warm", ".."),
+        )?;
+        write(
+            &self.dir.join("warm/src/lib.rs"),
+            "//! Dependency warm-up of the bench harness.\npub use model::Dynamics;\n",
+        )?;
         let mut runner_deps = String::new();
         let mut runner_calls = String::new();
         for e in entries {
             let dir = robots_dir.join(&e.name);
             let pkg = package(&e.name);
             write(&dir.join("Cargo.toml"), &robot_manifest(&pkg, "../.."))?;
-            write(&dir.join("src/lib.rs"), &ROBOT_LIB.replace("__ROBOT__", &e.name))?;
+            write(
+                &dir.join("src/lib.rs"),
+                &ROBOT_LIB.replace("__ROBOT__", &e.name),
+            )?;
             write(&dir.join(format!("src/{}.rs", e.name)), &e.source)?;
             runner_deps.push_str(&format!("{pkg} = {{ path = \"../robots/{}\" }}\n", e.name));
             let yaml = e.yaml.display().to_string();
-            runner_calls.push_str(&format!("        ({:?}, {:?}, {pkg}::run),\n", e.name, yaml));
+            runner_calls.push_str(&format!(
+                "        ({:?}, {:?}, {pkg}::run),\n",
+                e.name, yaml
+            ));
         }
         write(
             &self.dir.join("runner/Cargo.toml"),
@@ -184,7 +203,15 @@ impl Harness {
         let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
         let t = Instant::now();
         let out = Command::new(cargo)
-            .args(["build", "--release", "-j2", "--quiet", "-p", package, "--manifest-path"])
+            .args([
+                "build",
+                "--release",
+                "-j2",
+                "--quiet",
+                "-p",
+                package,
+                "--manifest-path",
+            ])
             .arg(self.dir.join("Cargo.toml"))
             .env("CARGO_TARGET_DIR", &self.target_dir)
             .output()
@@ -194,14 +221,22 @@ impl Harness {
             let err = String::from_utf8_lossy(&out.stderr);
             let tail: Vec<&str> = err.lines().rev().take(40).collect();
             let tail: Vec<&str> = tail.into_iter().rev().collect();
-            bail!("{}: harness package {package} failed to build:\n{}", self.dir.display(), tail.join("\n"));
+            bail!(
+                "{}: harness package {package} failed to build:\n{}",
+                self.dir.display(),
+                tail.join("\n")
+            );
         }
         Ok(elapsed)
     }
 
     /// Builds the kit and its dependencies (untimed warm-up), then each robot crate on its own
     /// (timed: the release compile time of its module), then the runner. Returns (name, time).
-    pub fn build(&self, entries: &[Entry], progress: &dyn Fn(&str)) -> anyhow::Result<Vec<(String, Duration)>> {
+    pub fn build(
+        &self,
+        entries: &[Entry],
+        progress: &dyn Fn(&str),
+    ) -> anyhow::Result<Vec<(String, Duration)>> {
         progress("building harness dependencies (release)");
         self.cargo_build("bench_warm")?;
         let mut times = Vec::new();
@@ -219,15 +254,27 @@ impl Harness {
     pub fn run(&self, samples: usize, sample_us: u64) -> anyhow::Result<Vec<serde_json::Value>> {
         let exe = self.target_dir.join("release/bench_runner");
         let out = Command::new(&exe)
-            .args(["--samples", &samples.to_string(), "--sample-us", &sample_us.to_string()])
+            .args([
+                "--samples",
+                &samples.to_string(),
+                "--sample-us",
+                &sample_us.to_string(),
+            ])
             .output()
             .with_context(|| format!("{}: cannot run", exe.display()))?;
         if !out.status.success() {
-            bail!("{}: harness run failed: {}", exe.display(), String::from_utf8_lossy(&out.stderr).trim());
+            bail!(
+                "{}: harness run failed: {}",
+                exe.display(),
+                String::from_utf8_lossy(&out.stderr).trim()
+            );
         }
         String::from_utf8_lossy(&out.stdout)
             .lines()
-            .map(|l| serde_json::from_str(l).with_context(|| format!("harness printed a line that is not JSON: {l}")))
+            .map(|l| {
+                serde_json::from_str(l)
+                    .with_context(|| format!("harness printed a line that is not JSON: {l}"))
+            })
             .collect()
     }
 }

@@ -35,7 +35,14 @@ impl Row {
 
     /// Largest relative difference between generated M, C qd, G and the oracle's at one state.
     fn worst_check(&self) -> f64 {
-        ["check_mass_rel", "check_gravity_rel", "check_coriolis_qd_rel"].iter().map(|k| self.ns(k)).fold(0.0, f64::max)
+        [
+            "check_mass_rel",
+            "check_gravity_rel",
+            "check_coriolis_qd_rel",
+        ]
+        .iter()
+        .map(|k| self.ns(k))
+        .fold(0.0, f64::max)
     }
 }
 
@@ -49,14 +56,30 @@ pub fn rows(
     builds: Vec<(String, Duration)>,
     evals: Vec<serde_json::Value>,
 ) -> anyhow::Result<Vec<Row>> {
-    if costs.len() != targets.len() || builds.len() != targets.len() || evals.len() != targets.len() {
-        bail!("bench: {} robots but {} generations, {} builds, {} timings", targets.len(), costs.len(), builds.len(), evals.len());
+    if costs.len() != targets.len() || builds.len() != targets.len() || evals.len() != targets.len()
+    {
+        bail!(
+            "bench: {} robots but {} generations, {} builds, {} timings",
+            targets.len(),
+            costs.len(),
+            builds.len(),
+            evals.len()
+        );
     }
     let mut out = Vec::new();
     for (((t, generation), (_, build)), eval) in targets.iter().zip(costs).zip(builds).zip(evals) {
-        let obj = eval.as_object().with_context(|| format!("{}: harness output is not an object", t.0))?;
-        let nq = obj.get("nq").and_then(serde_json::Value::as_u64).with_context(|| format!("{}: no nq", t.0))?;
-        let eval = obj.iter().filter_map(|(k, v)| v.as_f64().map(|x| (k.clone(), x))).collect();
+        let obj = eval
+            .as_object()
+            .with_context(|| format!("{}: harness output is not an object", t.0))?;
+        let nq = obj
+            .get("nq")
+            .and_then(serde_json::Value::as_u64)
+            .with_context(|| format!("{}: no nq", t.0))?;
+        let eval = obj
+            .iter()
+            .filter(|(k, _)| k.as_str() != "nq")
+            .filter_map(|(k, v)| v.as_f64().map(|x| (k.clone(), x)))
+            .collect();
         out.push(Row {
             name: generation.name.clone(),
             family_dof: t.2,
@@ -108,7 +131,13 @@ const EVALS: [(&str, &str); 8] = [
 ];
 
 fn fmt_ns(v: f64) -> String {
-    if v >= 10_000.0 { format!("{:.1} µs", v / 1e3) } else if v >= 100.0 { format!("{v:.0}") } else { format!("{v:.1}") }
+    if v >= 10_000.0 {
+        format!("{:.1} µs", v / 1e3)
+    } else if v >= 100.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.1}")
+    }
 }
 
 /// Text of a command's first output line, or "unknown".
@@ -126,33 +155,61 @@ fn command_line(cmd: &str, args: &[&str]) -> String {
 fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_owned()))
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_owned())
+        })
         .unwrap_or_else(|| "unknown CPU".to_owned());
     let nproc = std::thread::available_parallelism().map_or(0, std::num::NonZeroUsize::get);
-    format!("{cpu}, nproc {nproc}, {}", command_line("rustc", &["--version"]))
+    format!(
+        "{cpu}, nproc {nproc}, {}",
+        command_line("rustc", &["--version"])
+    )
 }
 
 /// The fits over the family rows: (cost, fit against arm DoF n, fit against NQ).
 fn fits(rows: &[Row]) -> Vec<(String, Option<PowerLaw>, Option<PowerLaw>)> {
     let fam: Vec<&Row> = rows.iter().filter(|r| r.family_dof.is_some()).collect();
     let mut costs: Vec<(String, Box<dyn Fn(&Row) -> f64>)> = vec![
-        ("derivation + emission time".into(), Box::new(|r: &Row| r.generation.derive_emit_ms())),
-        ("derivation time".into(), Box::new(|r: &Row| r.generation.derive_ms)),
-        ("peak memory".into(), Box::new(|r: &Row| r.generation.peak_kib as f64)),
-        ("emitted lines".into(), Box::new(|r: &Row| r.generation.lines as f64)),
-        ("ops after CSE".into(), Box::new(|r: &Row| r.generation.ops_after as f64)),
+        (
+            "derivation + emission time".into(),
+            Box::new(|r: &Row| r.generation.derive_emit_ms()),
+        ),
+        (
+            "derivation time".into(),
+            Box::new(|r: &Row| r.generation.derive_ms),
+        ),
+        (
+            "peak memory".into(),
+            Box::new(|r: &Row| r.generation.peak_kib as f64),
+        ),
+        (
+            "emitted lines".into(),
+            Box::new(|r: &Row| r.generation.lines as f64),
+        ),
+        (
+            "ops after CSE".into(),
+            Box::new(|r: &Row| r.generation.ops_after as f64),
+        ),
         ("release build time".into(), Box::new(|r: &Row| r.build_s)),
     ];
     for (key, head) in EVALS {
         costs.push((format!("eval {head}"), Box::new(move |r: &Row| r.ns(key))));
     }
-    for (key, head) in [("oracle_crba_ns", "CRBA M_f"), ("oracle_rnea_bias_ns", "RNEA C_f qd_f + G_f")] {
+    for (key, head) in [
+        ("oracle_crba_ns", "CRBA M_f"),
+        ("oracle_rnea_bias_ns", "RNEA C_f qd_f + G_f"),
+    ] {
         costs.push((format!("oracle {head}"), Box::new(move |r: &Row| r.ns(key))));
     }
     costs
         .into_iter()
         .map(|(name, f)| {
-            let by_n: Vec<(f64, f64)> = fam.iter().map(|r| (r.family_dof.unwrap_or(0) as f64, f(r))).collect();
+            let by_n: Vec<(f64, f64)> = fam
+                .iter()
+                .map(|r| (r.family_dof.unwrap_or(0) as f64, f(r)))
+                .collect();
             let by_nq: Vec<(f64, f64)> = fam.iter().map(|r| (r.nq as f64, f(r))).collect();
             (name, power_law(&by_n), power_law(&by_nq))
         })
@@ -163,19 +220,48 @@ fn fits(rows: &[Row]) -> Vec<(String, Option<PowerLaw>, Option<PowerLaw>)> {
 fn targets(rows: &[Row]) -> Vec<(String, String, String, bool)> {
     let mut out = Vec::new();
     if let Some(r) = rows.iter().find(|r| r.family_dof == Some(7)) {
-        for (key, head, limit) in [("mass_matrix_ns", "mass_matrix", 120.0), ("coriolis_matrix_ns", "coriolis_matrix", 500.0), ("gravity_vector_ns", "gravity_vector", 120.0)] {
+        for (key, head, limit) in [
+            ("mass_matrix_ns", "mass_matrix", 120.0),
+            ("coriolis_matrix_ns", "coriolis_matrix", 500.0),
+            ("gravity_vector_ns", "gravity_vector", 120.0),
+        ] {
             let v = r.ns(key);
-            out.push((format!("{}: {head}", r.name), format!("<= {limit} ns"), format!("{v:.1} ns"), v <= limit));
+            out.push((
+                format!("{}: {head}", r.name),
+                format!("<= {limit} ns"),
+                format!("{v:.1} ns"),
+                v <= limit,
+            ));
         }
         let d = r.generation.derive_emit_ms();
-        out.push((format!("{}: derivation + emission", r.name), "< 1000 ms".into(), format!("{d:.0} ms"), d < 1000.0));
+        out.push((
+            format!("{}: derivation + emission", r.name),
+            "< 1000 ms".into(),
+            format!("{d:.0} ms"),
+            d < 1000.0,
+        ));
     }
     if let Some(r) = rows.iter().find(|r| r.name == "big13") {
         let d = r.generation.derive_emit_ms();
-        out.push(("big13: derivation + emission".into(), "< 5000 ms".into(), format!("{d:.0} ms"), d < 5000.0));
+        out.push((
+            "big13: derivation + emission".into(),
+            "< 5000 ms".into(),
+            format!("{d:.0} ms"),
+            d < 5000.0,
+        ));
         let mib = r.generation.peak_kib as f64 / 1024.0;
-        out.push(("big13: peak memory of generation".into(), "< 1024 MiB".into(), format!("{mib:.0} MiB"), mib < 1024.0));
-        out.push(("big13: release build of its module".into(), "< 90 s".into(), format!("{:.1} s", r.build_s), r.build_s < 90.0));
+        out.push((
+            "big13: peak memory of generation".into(),
+            "< 1024 MiB".into(),
+            format!("{mib:.0} MiB"),
+            mib < 1024.0,
+        ));
+        out.push((
+            "big13: release build of its module".into(),
+            "< 90 s".into(),
+            format!("{:.1} s", r.build_s),
+            r.build_s < 90.0,
+        ));
     }
     out
 }
@@ -185,7 +271,11 @@ pub fn render(rows: &[Row], command: &str, samples: usize) -> String {
     let mut s = String::new();
     let date = command_line("date", &["-u", "+%Y-%m-%d %H:%M UTC"]);
     let _ = writeln!(s, "{HEADING}\n");
-    let _ = writeln!(s, "Produced by `{command}` (written by it; CI does not run it) on {date}; machine: {}.\n", machine());
+    let _ = writeln!(
+        s,
+        "Produced by `{command}` (written by it; CI does not run it) on {date}; machine: {}.\n",
+        machine()
+    );
     let _ = writeln!(
         s,
         "Method: each robot is generated in a child process (its own VmHWM is the peak memory; \
@@ -201,11 +291,17 @@ pub fn render(rows: &[Row], command: &str, samples: usize) -> String {
          = oracle / generated. \"oracle diff\" is the largest relative difference of generated M, C qd, G from \
          the oracle's folded model at one state: both sides compute the same thing.\n"
     );
-    let _ = write!(s, "| robot | NQ | derive+emit ms | verify ms | peak MiB | lines | ops after CSE | build s |");
+    let _ = write!(
+        s,
+        "| robot | NQ | derive+emit ms | verify ms | peak MiB | lines | ops after CSE | build s |"
+    );
     for (_, head) in EVALS {
         let _ = write!(s, " {head} |");
     }
-    let _ = writeln!(s, " CRBA M_f (x) | RNEA C qd + G (x) | RNEA G (x) | oracle diff |");
+    let _ = writeln!(
+        s,
+        " CRBA M_f (x) | RNEA C qd + G (x) | RNEA G (x) | oracle diff |"
+    );
     let _ = writeln!(s, "|{}", "---|".repeat(8 + EVALS.len() + 4));
     for r in rows {
         let g = &r.generation;
@@ -224,7 +320,11 @@ pub fn render(rows: &[Row], command: &str, samples: usize) -> String {
         for (key, _) in EVALS {
             let _ = write!(s, " {} |", fmt_ns(r.ns(key)));
         }
-        let (crba, bias, grav) = (r.ns("oracle_crba_ns"), r.ns("oracle_rnea_bias_ns"), r.ns("oracle_rnea_gravity_ns"));
+        let (crba, bias, grav) = (
+            r.ns("oracle_crba_ns"),
+            r.ns("oracle_rnea_bias_ns"),
+            r.ns("oracle_rnea_gravity_ns"),
+        );
         let cqd_g = r.ns("coriolis_times_qd_ns") + r.ns("gravity_vector_ns");
         let _ = writeln!(
             s,
@@ -238,7 +338,11 @@ pub fn render(rows: &[Row], command: &str, samples: usize) -> String {
             r.worst_check()
         );
     }
-    let fam: Vec<&str> = rows.iter().filter(|r| r.family_dof.is_some()).map(|r| r.name.as_str()).collect();
+    let fam: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.family_dof.is_some())
+        .map(|r| r.name.as_str())
+        .collect();
     if fam.len() >= 2 {
         let _ = writeln!(
             s,
@@ -246,17 +350,31 @@ pub fn render(rows: &[Row], command: &str, samples: usize) -> String {
              DoF and, alternatively, NQ = n + 3.\n",
             fam.join(", ")
         );
-        let _ = writeln!(s, "| cost | k (n = arm DoF) | R² | k (n = NQ) | R² |\n|---|---|---|---|---|");
+        let _ = writeln!(
+            s,
+            "| cost | k (n = arm DoF) | R² | k (n = NQ) | R² |\n|---|---|---|---|---|"
+        );
         for (name, a, b) in fits(rows) {
-            let cell = |f: Option<PowerLaw>| f.map_or("n/a | n/a".to_owned(), |f| format!("{:.2} | {:.3}", f.k, f.r2));
+            let cell = |f: Option<PowerLaw>| {
+                f.map_or("n/a | n/a".to_owned(), |f| {
+                    format!("{:.2} | {:.3}", f.k, f.r2)
+                })
+            };
             let _ = writeln!(s, "| {name} | {} | {} |", cell(a), cell(b));
         }
     }
     let t = targets(rows);
     if !t.is_empty() {
-        let _ = writeln!(s, "\nTargets (issue 7):\n\n| target | limit | measured | met |\n|---|---|---|---|");
+        let _ = writeln!(
+            s,
+            "\nTargets (issue 7):\n\n| target | limit | measured | met |\n|---|---|---|---|"
+        );
         for (what, limit, measured, met) in t {
-            let _ = writeln!(s, "| {what} | {limit} | {measured} | {} |", if met { "yes" } else { "**no**" });
+            let _ = writeln!(
+                s,
+                "| {what} | {limit} | {measured} | {} |",
+                if met { "yes" } else { "**no**" }
+            );
         }
     }
     s
@@ -280,7 +398,10 @@ fn replace_section(doc: &str, section: &str) -> String {
     let Some(start) = lines.iter().position(|l| l.trim_end() == HEADING) else {
         return format!("{}\n\n{section}", doc.trim_end());
     };
-    let end = lines[start + 1..].iter().position(|l| l.starts_with("## ")).map_or(lines.len(), |i| start + 1 + i);
+    let end = lines[start + 1..]
+        .iter()
+        .position(|l| l.starts_with("## "))
+        .map_or(lines.len(), |i| start + 1 + i);
     let mut out = lines[..start].join("\n");
     if !out.is_empty() {
         out.push('\n');
@@ -302,14 +423,26 @@ mod tests {
     fn section_is_replaced_between_headings_only() {
         let doc = "# Benchmarks\n\n## Engine\nfast\n\n## Benchmarks and scaling\nold\nold\n\n## Controller\nstep\n";
         let new = replace_section(doc, "## Benchmarks and scaling\nnew");
-        assert_eq!(new, "# Benchmarks\n\n## Engine\nfast\n\n## Benchmarks and scaling\nnew\n\n## Controller\nstep\n");
+        assert_eq!(
+            new,
+            "# Benchmarks\n\n## Engine\nfast\n\n## Benchmarks and scaling\nnew\n\n## Controller\nstep\n"
+        );
         // Replacing again is idempotent.
         assert_eq!(replace_section(&new, "## Benchmarks and scaling\nnew"), new);
     }
 
     #[test]
     fn section_is_appended_when_absent_or_last() {
-        assert_eq!(replace_section("# B\n\n## Engine\nx\n", "## Benchmarks and scaling\ny"), "# B\n\n## Engine\nx\n\n## Benchmarks and scaling\ny\n");
-        assert_eq!(replace_section("## Benchmarks and scaling\nold\n", "## Benchmarks and scaling\ny"), "## Benchmarks and scaling\ny\n");
+        assert_eq!(
+            replace_section("# B\n\n## Engine\nx\n", "## Benchmarks and scaling\ny"),
+            "# B\n\n## Engine\nx\n\n## Benchmarks and scaling\ny\n"
+        );
+        assert_eq!(
+            replace_section(
+                "## Benchmarks and scaling\nold\n",
+                "## Benchmarks and scaling\ny"
+            ),
+            "## Benchmarks and scaling\ny\n"
+        );
     }
 }

@@ -32,7 +32,11 @@ impl Config {
                 .and_then(|v| v.parse().ok())
                 .unwrap_or(default)
         };
-        Config { samples: get("--samples", 51) as usize, sample_ns: u128::from(get("--sample-us", 1000)) * 1000, seed: get("--seed", 7) }
+        Config {
+            samples: get("--samples", 51) as usize,
+            sample_ns: u128::from(get("--sample-us", 1000)) * 1000,
+            seed: get("--seed", 7),
+        }
     }
 }
 
@@ -88,5 +92,8 @@ pub fn rel_err(a: &[f64], b: &[f64]) -> f64 {
         return f64::INFINITY;
     }
     let scale = b.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
 }

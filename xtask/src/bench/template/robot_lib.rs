@@ -25,7 +25,8 @@ struct State {
 /// Times every generated function and the oracle's CRBA and RNEA on `samples` random states;
 /// returns one JSON object (medians in ns) or the reason it could not.
 pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
-    let robot = codegen::description::load(std::path::Path::new(yaml)).map_err(|e| e.to_string())?;
+    let robot =
+        codegen::description::load(std::path::Path::new(yaml)).map_err(|e| e.to_string())?;
     let oracle = tests::oracle::Oracle::try_new(&robot).map_err(|e| e.to_string())?;
     let p = m::Params::<f64>::default();
     let nqf = m::NQ + 2;
@@ -46,7 +47,13 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
             q_f[3] = rng.uniform(-3.1, 3.1);
             q_f[4] = rng.uniform(-3.1, 3.1);
             let qd_f = (0..nqf).map(|_| rng.uniform(-1.0, 1.0)).collect();
-            State { q, qd, nu, q_f, qd_f }
+            State {
+                q,
+                qd,
+                nu,
+                q_f,
+                qd_f,
+            }
         })
         .collect();
 
@@ -57,7 +64,8 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
     let g_gen = m::gravity_vector(&p, &s0.q);
     let g_ref = oracle.g(s0.q.as_slice());
     let cqd_gen = m::coriolis_matrix(&p, &s0.q, &s0.qd) * s0.qd;
-    let cqd_ref = oracle.c(s0.q.as_slice(), s0.qd.as_slice()) * DVector::from_column_slice(s0.qd.as_slice());
+    let cqd_ref =
+        oracle.c(s0.q.as_slice(), s0.qd.as_slice()) * DVector::from_column_slice(s0.qd.as_slice());
 
     let mut ws = oracle.workspace();
     let mut m_out = DMatrix::<f64>::zeros(nqf, nqf);
@@ -67,17 +75,52 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
     let mut put = |k: &str, v: f64| {
         t.insert(k.to_owned(), serde_json::json!(v));
     };
-    put("mass_matrix_ns", median_ns(cfg, &states, |s| m::mass_matrix(&p, &s.q)));
-    put("coriolis_matrix_ns", median_ns(cfg, &states, |s| m::coriolis_matrix(&p, &s.q, &s.qd)));
-    put("coriolis_times_qd_ns", median_ns(cfg, &states, |s| m::coriolis_matrix(&p, &s.q, &s.qd) * s.qd));
-    put("gravity_vector_ns", median_ns(cfg, &states, |s| m::gravity_vector(&p, &s.q)));
-    put("constraint_matrix_ns", median_ns(cfg, &states, |s| m::constraint_matrix(&p, &s.q)));
-    put("null_space_ns", median_ns(cfg, &states, |s| m::null_space(&p, &s.q)));
-    put("input_matrix_ns", median_ns(cfg, &states, |s| m::input_matrix(&p, &s.q)));
-    put("reduced_mass_matrix_ns", median_ns(cfg, &states, |s| m::reduced_mass_matrix(&p, &s.q)));
-    put("reduced_coriolis_matrix_ns", median_ns(cfg, &states, |s| m::reduced_coriolis_matrix(&p, &s.q, &s.nu)));
-    put("reduced_gravity_vector_ns", median_ns(cfg, &states, |s| m::reduced_gravity_vector(&p, &s.q)));
-    put("reduced_input_matrix_ns", median_ns(cfg, &states, |s| m::reduced_input_matrix(&p, &s.q)));
+    put(
+        "mass_matrix_ns",
+        median_ns(cfg, &states, |s| m::mass_matrix(&p, &s.q)),
+    );
+    put(
+        "coriolis_matrix_ns",
+        median_ns(cfg, &states, |s| m::coriolis_matrix(&p, &s.q, &s.qd)),
+    );
+    put(
+        "coriolis_times_qd_ns",
+        median_ns(cfg, &states, |s| m::coriolis_matrix(&p, &s.q, &s.qd) * s.qd),
+    );
+    put(
+        "gravity_vector_ns",
+        median_ns(cfg, &states, |s| m::gravity_vector(&p, &s.q)),
+    );
+    put(
+        "constraint_matrix_ns",
+        median_ns(cfg, &states, |s| m::constraint_matrix(&p, &s.q)),
+    );
+    put(
+        "null_space_ns",
+        median_ns(cfg, &states, |s| m::null_space(&p, &s.q)),
+    );
+    put(
+        "input_matrix_ns",
+        median_ns(cfg, &states, |s| m::input_matrix(&p, &s.q)),
+    );
+    put(
+        "reduced_mass_matrix_ns",
+        median_ns(cfg, &states, |s| m::reduced_mass_matrix(&p, &s.q)),
+    );
+    put(
+        "reduced_coriolis_matrix_ns",
+        median_ns(cfg, &states, |s| {
+            m::reduced_coriolis_matrix(&p, &s.q, &s.nu)
+        }),
+    );
+    put(
+        "reduced_gravity_vector_ns",
+        median_ns(cfg, &states, |s| m::reduced_gravity_vector(&p, &s.q)),
+    );
+    put(
+        "reduced_input_matrix_ns",
+        median_ns(cfg, &states, |s| m::reduced_input_matrix(&p, &s.q)),
+    );
     put(
         "oracle_crba_ns",
         median_ns(cfg, &states, |s| {
@@ -99,9 +142,18 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
             black_box(&b_out);
         }),
     );
-    put("check_mass_rel", rel_err(m_gen.as_slice(), m_ref.as_slice()));
-    put("check_gravity_rel", rel_err(g_gen.as_slice(), g_ref.as_slice()));
-    put("check_coriolis_qd_rel", rel_err(cqd_gen.as_slice(), cqd_ref.as_slice()));
+    put(
+        "check_mass_rel",
+        rel_err(m_gen.as_slice(), m_ref.as_slice()),
+    );
+    put(
+        "check_gravity_rel",
+        rel_err(g_gen.as_slice(), g_ref.as_slice()),
+    );
+    put(
+        "check_coriolis_qd_rel",
+        rel_err(cqd_gen.as_slice(), cqd_ref.as_slice()),
+    );
     t.insert("robot".to_owned(), serde_json::json!("__ROBOT__"));
     t.insert("nq".to_owned(), serde_json::json!(m::NQ));
     Ok(serde_json::Value::Object(t))
