@@ -19,7 +19,11 @@ fn rot(a: &mut Arena, axis: usize, t: Id) -> Matrix {
         1 => vec![c, z, s, z, o, z, ns, z, c],
         _ => vec![c, ns, z, s, c, z, z, z, o],
     };
-    Matrix { rows: 3, cols: 3, data }
+    Matrix {
+        rows: 3,
+        cols: 3,
+        data,
+    }
 }
 
 /// The expression sets: (arena, function specs).
@@ -31,7 +35,11 @@ fn rot(a: &mut Arena, axis: usize, t: Id) -> Matrix {
 pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
     let mut a = Arena::default();
     let q: Vec<Id> = ["a", "b", "c"].iter().map(|n| a.sym(n)).collect();
-    let (rz, ry, rx) = (rot(&mut a, 2, q[0]), rot(&mut a, 1, q[1]), rot(&mut a, 0, q[2]));
+    let (rz, ry, rx) = (
+        rot(&mut a, 2, q[0]),
+        rot(&mut a, 1, q[1]),
+        rot(&mut a, 0, q[2]),
+    );
     let rzy = rz.mul(&mut a, &ry);
     let r = rzy.mul(&mut a, &rx);
     let mut jac = Vec::with_capacity(27);
@@ -45,10 +53,24 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
         name: "rot_zyx".into(),
         doc: "Rz(a) Ry(b) Rx(c) and the Jacobian of its row-major entries by (a, b, c).".into(),
         args: quote!(q: &nalgebra::SVector<T, 3>),
-        bindings: q.iter().enumerate().map(|(i, &s)| (s, quote!(q[#i]))).collect(),
+        bindings: q
+            .iter()
+            .enumerate()
+            .map(|(i, &s)| (s, quote!(q[#i])))
+            .collect(),
         outputs: vec![
-            Output { name: "r".into(), rows: 3, cols: 3, data: r.data.clone() },
-            Output { name: "jacobian".into(), rows: 9, cols: 3, data: jac },
+            Output {
+                name: "r".into(),
+                rows: 3,
+                cols: 3,
+                data: r.data.clone(),
+            },
+            Output {
+                name: "jacobian".into(),
+                rows: 9,
+                cols: 3,
+                data: jac,
+            },
         ],
     };
 
@@ -77,7 +99,12 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
         doc: "Constants, negative powers and shared subexpressions.".into(),
         args: quote!(p: &Point<T>),
         bindings: vec![(x, quote!(p.x)), (y, quote!(p.y)), (rr, quote!(p.r))],
-        outputs: vec![Output { name: "v".into(), rows: 4, cols: 1, data: vec![e0, e1, e2, e3] }],
+        outputs: vec![Output {
+            name: "v".into(),
+            rows: 4,
+            cols: 1,
+            data: vec![e0, e1, e2, e3],
+        }],
     };
 
     let (z, o) = (a.num(0.0), a.num(1.0));
@@ -87,8 +114,18 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
         args: quote!(x: T),
         bindings: vec![(x, quote!(x))],
         outputs: vec![
-            Output { name: "zero".into(), rows: 2, cols: 2, data: vec![z; 4] },
-            Output { name: "unit".into(), rows: 1, cols: 3, data: vec![o, x, z] },
+            Output {
+                name: "zero".into(),
+                rows: 2,
+                cols: 2,
+                data: vec![z; 4],
+            },
+            Output {
+                name: "unit".into(),
+                rows: 1,
+                cols: 3,
+                data: vec![o, x, z],
+            },
         ],
     };
     (a, vec![rot_spec, mixed_spec, unit_spec])
@@ -109,5 +146,6 @@ fn main() {
     println!("cargo::rerun-if-changed=build.rs");
     let (a, specs) = expression_sets();
     let out = std::path::PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
-    std::fs::write(out.join("emitted_exprs.rs"), render(&a, &specs)).expect("write emitted_exprs.rs");
+    std::fs::write(out.join("emitted_exprs.rs"), render(&a, &specs))
+        .expect("write emitted_exprs.rs");
 }

@@ -14,8 +14,11 @@ use std::time::{Duration, Instant};
 const ROBOTS: [&str; 4] = ["paper", "offset_base", "arm7", "big13"];
 
 fn robot(name: &str, mode: ParamMode) -> Option<Robot> {
-    let yaml = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../model/robots/{name}/robot.yaml"));
-    let mut r = load(&yaml).map_err(|e| eprintln!("skipping {name}: {e}")).ok()?;
+    let yaml = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../model/robots/{name}/robot.yaml"));
+    let mut r = load(&yaml)
+        .map_err(|e| eprintln!("skipping {name}: {e}"))
+        .ok()?;
     r.parameters = mode;
     Some(r)
 }
@@ -36,7 +39,13 @@ fn report_memory() {
             let Some(r) = robot(name, mode) else { continue };
             let before = peak_kib(true);
             let t0 = Instant::now();
-            let d = derive(&r).expect("derivation");
+            let d = match derive(&r) {
+                Ok(d) => d,
+                Err(e) => {
+                    eprintln!("skipping {name} {mode:?}: {e}");
+                    continue;
+                }
+            };
             let dt = t0.elapsed();
             let after = peak_kib(false);
             eprintln!(
@@ -55,11 +64,17 @@ fn bench_derive(c: &mut Criterion) {
     report_memory();
     for name in ROBOTS {
         let mut group = c.benchmark_group(format!("derive/{name}"));
-        group.sample_size(10).measurement_time(Duration::from_secs(3));
+        group
+            .sample_size(10)
+            .measurement_time(Duration::from_secs(3));
         for mode in [ParamMode::Symbolic, ParamMode::Numeric] {
-            let Some(r) = robot(name, mode) else { continue };
+            let Some(r) = robot(name, mode).filter(|r| derive(r).is_ok()) else {
+                continue;
+            };
             let tag = format!("{mode:?}").to_lowercase();
-            group.bench_function(format!("derive_{tag}"), |b| b.iter(|| derive(black_box(&r)).expect("derivation")));
+            group.bench_function(format!("derive_{tag}"), |b| {
+                b.iter(|| derive(black_box(&r)).expect("derivation"))
+            });
             group.bench_function(format!("derive_verify_{tag}"), |b| {
                 b.iter(|| {
                     let mut d = derive(black_box(&r)).expect("derivation");

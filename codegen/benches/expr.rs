@@ -25,7 +25,11 @@ fn rot(a: &mut Arena, axis: usize, t: Id) -> Matrix {
         1 => vec![c, z, s, z, o, z, ns, z, c],
         _ => vec![c, ns, z, s, c, z, z, z, o],
     };
-    Matrix { rows: 3, cols: 3, data }
+    Matrix {
+        rows: 3,
+        cols: 3,
+        data,
+    }
 }
 
 /// Rotation and position of the end effector: 12 expressions.
@@ -35,7 +39,14 @@ fn kinematics(a: &mut Arena, q: &[Id]) -> Vec<Id> {
     for (i, &qi) in q.iter().enumerate() {
         let ri = rot(a, [2, 1, 0][i % 3], qi);
         r = r.mul(a, &ri);
-        let off: Vec<Id> = [0.05 + 0.01 * i as f64, -0.02 * i as f64, 0.3 - 0.013 * i as f64].iter().map(|&v| a.num(v)).collect();
+        let off: Vec<Id> = [
+            0.05 + 0.01 * i as f64,
+            -0.02 * i as f64,
+            0.3 - 0.013 * i as f64,
+        ]
+        .iter()
+        .map(|&v| a.num(v))
+        .collect();
         let d = r.mul(a, &Matrix::column(off));
         p = p.add(a, &d);
     }
@@ -47,7 +58,9 @@ fn kinematics(a: &mut Arena, q: &[Id]) -> Vec<Id> {
 /// The Jacobian (row-major, 12 x LINKS) of `f` by `q`.
 fn jacobian(a: &mut Arena, f: &[Id], q: &[Id]) -> Vec<Id> {
     let cols: Vec<Vec<Id>> = q.iter().map(|&x| a.diff_many(f, x)).collect();
-    (0..f.len()).flat_map(|i| cols.iter().map(move |c| c[i])).collect()
+    (0..f.len())
+        .flat_map(|i| cols.iter().map(move |c| c[i]))
+        .collect()
 }
 
 struct Set {
@@ -66,15 +79,39 @@ fn build_all() -> Set {
     let rates: BTreeMap<Id, Id> = q.iter().copied().zip(qd.iter().copied()).collect();
     let jd = a.time_derivative(&j, &rates);
     let outputs = vec![
-        Output { name: "fk".into(), rows: 12, cols: 1, data: fk },
-        Output { name: "jacobian".into(), rows: 12, cols: LINKS, data: j },
-        Output { name: "jacobian_dot".into(), rows: 12, cols: LINKS, data: jd },
+        Output {
+            name: "fk".into(),
+            rows: 12,
+            cols: 1,
+            data: fk,
+        },
+        Output {
+            name: "jacobian".into(),
+            rows: 12,
+            cols: LINKS,
+            data: j,
+        },
+        Output {
+            name: "jacobian_dot".into(),
+            rows: 12,
+            cols: LINKS,
+            data: jd,
+        },
     ];
-    Set { arena: a, q, qd, outputs }
+    Set {
+        arena: a,
+        q,
+        qd,
+        outputs,
+    }
 }
 
 fn spec(s: &Set) -> FnSpec {
-    let mut bindings: Vec<(Id, proc_macro2::TokenStream)> = s.q.iter().enumerate().map(|(i, &x)| (x, quote!(q[#i]))).collect();
+    let mut bindings: Vec<(Id, proc_macro2::TokenStream)> =
+        s.q.iter()
+            .enumerate()
+            .map(|(i, &x)| (x, quote!(q[#i])))
+            .collect();
     bindings.extend(s.qd.iter().enumerate().map(|(i, &x)| (x, quote!(qd[#i]))));
     FnSpec {
         name: "chain7".into(),
@@ -100,7 +137,11 @@ fn report() {
     let src = render_file(ts).expect("render");
     let em = t.elapsed().as_secs_f64();
     let n = s.arena.len();
-    let all: Vec<Id> = s.outputs.iter().flat_map(|o| o.data.iter().copied()).collect();
+    let all: Vec<Id> = s
+        .outputs
+        .iter()
+        .flat_map(|o| o.data.iter().copied())
+        .collect();
     eprintln!(
         "chain7: {n} nodes, {:.1} bytes/node (Node = {} bytes), build+diff {:.1} ms ({:.2} M nodes/s), emit+render {:.1} ms, \
          {} lines; ops tree {} / dag {} / emitted {}; {} temporaries",
@@ -126,9 +167,13 @@ fn bench(c: &mut Criterion) {
             black_box(kinematics(&mut a, &q));
         })
     });
-    c.bench_function("chain7/build_diff_all", |b| b.iter(|| black_box(build_all().arena.len())));
+    c.bench_function("chain7/build_diff_all", |b| {
+        b.iter(|| black_box(build_all().arena.len()))
+    });
     let s = build_all();
-    c.bench_function("chain7/emit_render", |b| b.iter(|| black_box(emit(&s).len())));
+    c.bench_function("chain7/emit_render", |b| {
+        b.iter(|| black_box(emit(&s).len()))
+    });
 }
 
 criterion_group! {

@@ -10,20 +10,29 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 fn derived(rel: &str) -> Derived {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(rel);
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(rel);
     let robot = load(&path).unwrap_or_else(|e| panic!("{e}"));
     derive(&robot).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn sym(a: &mut Arena, name: &str) -> Id {
-    assert!(a.symbols().contains_key(name), "derivation created no symbol {name}");
+    assert!(
+        a.symbols().contains_key(name),
+        "derivation created no symbol {name}"
+    );
     a.sym(name)
 }
 
 /// Binds the named parameter symbols to the given expressions in `m`.
 fn specialise(a: &mut Arena, m: &Matrix, binds: &[(&str, Id)]) -> Matrix {
     let map: BTreeMap<Id, Id> = binds.iter().map(|&(n, v)| (sym(a, n), v)).collect();
-    Matrix { rows: m.rows, cols: m.cols, data: a.substitute(&m.data, &map) }
+    Matrix {
+        rows: m.rows,
+        cols: m.cols,
+        data: a.substitute(&m.data, &map),
+    }
 }
 
 fn assert_equal(a: &Arena, what: &str, got: &Matrix, want: &[Vec<Id>]) {
@@ -31,7 +40,8 @@ fn assert_equal(a: &Arena, what: &str, got: &Matrix, want: &[Vec<Id>]) {
     for (i, row) in want.iter().enumerate() {
         assert_eq!(got.cols, row.len(), "{what}: cols");
         for (j, &w) in row.iter().enumerate() {
-            let ok = equal(a, got.get(i, j), w, &NfLimits::default()).expect("normal form within limits");
+            let ok = equal(a, got.get(i, j), w, &NfLimits::default())
+                .expect("normal form within limits");
             assert!(ok, "{what}[{i}][{j}] differs from the closed form");
         }
     }
@@ -40,7 +50,10 @@ fn assert_equal(a: &Arena, what: &str, got: &Matrix, want: &[Vec<Id>]) {
 /// Zero for every named parameter of `links` in `fields`.
 fn zeros(a: &mut Arena, links: &[&str], fields: &[&str]) -> Vec<(String, Id)> {
     let z = a.num(0.0);
-    links.iter().flat_map(|l| fields.iter().map(move |f| (format!("p.{f}_{l}"), z))).collect()
+    links
+        .iter()
+        .flat_map(|l| fields.iter().map(move |f| (format!("p.{f}_{l}"), z)))
+        .collect()
 }
 
 /// The classic model for d = 0.1, l = 0.15 (DESIGN.md "Reference models"), with the wheel
@@ -54,7 +67,11 @@ fn check_diffdrive(rel: &str, spin: bool) {
     let (c, s) = (a.cos(th), a.sin(th));
     let r = sym(a, "p.r");
     // The base's mass centre on the axle, d behind the reference point; products of inertia 0.
-    let mut binds = zeros(a, &["base_link", "wheel_r", "wheel_l"], &["cy", "cz", "ixy", "ixz", "iyz"]);
+    let mut binds = zeros(
+        a,
+        &["base_link", "wheel_r", "wheel_l"],
+        &["cy", "cz", "ixy", "ixz", "iyz"],
+    );
     binds.extend(zeros(a, &["wheel_r", "wheel_l"], &["cx"]));
     binds.push(("p.cx_base_link".into(), a.num(-d0)));
     if spin {
@@ -64,7 +81,11 @@ fn check_diffdrive(rel: &str, spin: bool) {
             binds.push((format!("p.{f}_wheel_l"), v));
         }
     } else {
-        binds.extend(zeros(a, &["wheel_r", "wheel_l"], &["m", "ixx", "iyy", "izz"]));
+        binds.extend(zeros(
+            a,
+            &["wheel_r", "wheel_l"],
+            &["m", "ixx", "iyy", "izz"],
+        ));
     }
     let binds_ref: Vec<(&str, Id)> = binds.iter().map(|(n, v)| (n.as_str(), *v)).collect();
     let m = specialise(a, &d.m, &binds_ref);
@@ -87,7 +108,11 @@ fn check_diffdrive(rel: &str, spin: bool) {
     let mdc0 = a.mul(&[mass, dn, c]);
     let mdc = a.neg(mdc0);
     let z = a.num(0.0);
-    let mut want = vec![vec![mass, z, mds], vec![z, mass, mdc], vec![mds, mdc, inertia]];
+    let mut want = vec![
+        vec![mass, z, mds],
+        vec![z, mass, mdc],
+        vec![mds, mdc, inertia],
+    ];
     if spin {
         // + 2 I_w / r^2 [[c^2, s c, 0], [s c, s^2, 0], [0, 0, l^2]].
         let iw = sym(a, "p.iyy_wheel_r");
@@ -147,20 +172,38 @@ fn planar_two_link_reproduces_spong() {
     let block = |m: &Matrix, cols: usize, c0: usize| Matrix {
         rows: 2,
         cols,
-        data: (0..2).flat_map(|i| (0..cols).map(move |j| m.get(3 + i, c0 + j))).collect(),
+        data: (0..2)
+            .flat_map(|i| (0..cols).map(move |j| m.get(3 + i, c0 + j)))
+            .collect(),
     };
     let m = specialise(a, &block(&d.m, 2, 3), &binds_ref);
     let c = specialise(a, &block(&d.c, 2, 3), &binds_ref);
     let gv = specialise(a, &block(&d.g, 1, 0), &binds_ref);
-    let [m1, m2, lc1, lc2, i1, i2] = ["p.m_link1", "p.m_link2", "p.cx_link1", "p.cx_link2", "p.iyy_link1", "p.iyy_link2"].map(|n| sym(a, n));
-    let [q1, q2, qd1, qd2] = ["q.shoulder", "q.elbow", "qd.shoulder", "qd.elbow"].map(|n| sym(a, n));
+    let [m1, m2, lc1, lc2, i1, i2] = [
+        "p.m_link1",
+        "p.m_link2",
+        "p.cx_link1",
+        "p.cx_link2",
+        "p.iyy_link1",
+        "p.iyy_link2",
+    ]
+    .map(|n| sym(a, n));
+    let [q1, q2, qd1, qd2] =
+        ["q.shoulder", "q.elbow", "qd.shoulder", "qd.elbow"].map(|n| sym(a, n));
     let (c2, s2) = (a.cos(q2), a.sin(q2));
     let l1n = a.num(l1);
     let m11 = {
-        let t = [a.mul(&[m1, lc1, lc1]), a.mul(&[m2, l1n, l1n]), a.mul(&[m2, lc2, lc2]), {
-            let two = a.num(2.0);
-            a.mul(&[two, m2, l1n, lc2, c2])
-        }, i1, i2];
+        let t = [
+            a.mul(&[m1, lc1, lc1]),
+            a.mul(&[m2, l1n, l1n]),
+            a.mul(&[m2, lc2, lc2]),
+            {
+                let two = a.num(2.0);
+                a.mul(&[two, m2, l1n, lc2, c2])
+            },
+            i1,
+            i2,
+        ];
         a.add(&t)
     };
     let m12 = {

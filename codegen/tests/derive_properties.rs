@@ -15,7 +15,10 @@ fn check(rel: &str, mode: ParamMode, states: usize) {
     let t0 = Instant::now();
     let mut d = derive(&robot).unwrap_or_else(|e| panic!("{e}"));
     let t_derive = t0.elapsed();
-    let opts = VerifyOptions { states, ..Default::default() };
+    let opts = VerifyOptions {
+        states,
+        ..Default::default()
+    };
     let report = verify_with(&mut d, &opts).unwrap_or_else(|e| panic!("{e}"));
     eprintln!(
         "{rel} {mode:?}: derive {t_derive:?}, {} nodes, verify {:?}\n{report}",
@@ -32,7 +35,11 @@ fn check(rel: &str, mode: ParamMode, states: usize) {
 
 #[test]
 fn small_robots_verify_in_both_modes() {
-    for rel in ["tests/robots/diffdrive/robot.yaml", "tests/robots/planar2/robot.yaml", "model/robots/paper/robot.yaml"] {
+    for rel in [
+        "tests/robots/diffdrive/robot.yaml",
+        "tests/robots/planar2/robot.yaml",
+        "model/robots/paper/robot.yaml",
+    ] {
         for mode in [ParamMode::Symbolic, ParamMode::Numeric] {
             check(rel, mode, 200);
         }
@@ -41,7 +48,10 @@ fn small_robots_verify_in_both_modes() {
 
 #[test]
 fn offset_base_and_arm7_verify() {
-    for rel in ["model/robots/offset_base/robot.yaml", "model/robots/arm7/robot.yaml"] {
+    for rel in [
+        "model/robots/offset_base/robot.yaml",
+        "model/robots/arm7/robot.yaml",
+    ] {
         for mode in [ParamMode::Symbolic, ParamMode::Numeric] {
             check(rel, mode, 20);
         }

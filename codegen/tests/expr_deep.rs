@@ -30,7 +30,11 @@ fn closed_form(n: i32, x: f64, y: f64, c: f64) -> (f64, f64) {
 /// A million in release; in debug builds (unoptimised, for fast `cargo test`)
 /// 200_000, which is still far past what any recursion fits in a 2 MiB test
 /// thread stack. `cargo test --release -p codegen --test expr_deep` runs the million.
-const N: usize = if cfg!(debug_assertions) { 200_000 } else { 1_000_000 };
+const N: usize = if cfg!(debug_assertions) {
+    200_000
+} else {
+    1_000_000
+};
 
 #[test]
 fn deep_chain_without_recursion() {
@@ -41,11 +45,17 @@ fn deep_chain_without_recursion() {
     let (want, want_d) = closed_form(N as i32, xv, yv, 0.5);
 
     let got = Evaluator::new(&a, &[e]).eval_map(&env).unwrap()[0];
-    assert!((got - want).abs() <= 1e-6 * want.abs(), "value {got} vs {want}");
+    assert!(
+        (got - want).abs() <= 1e-6 * want.abs(),
+        "value {got} vs {want}"
+    );
 
     let d = a.diff(e, x);
     let got_d = Evaluator::new(&a, &[d]).eval_map(&env).unwrap()[0];
-    assert!((got_d - want_d).abs() <= 1e-6 * want_d, "derivative {got_d} vs {want_d}");
+    assert!(
+        (got_d - want_d).abs() <= 1e-6 * want_d,
+        "derivative {got_d} vs {want_d}"
+    );
 
     // Substituting y -> 1 turns the chain into x + n c.
     let one = a.num(1.0);
@@ -58,7 +68,10 @@ fn deep_chain_without_recursion() {
     assert_eq!(tree_ops(&a, &[e]).total, 2 * N as u64);
 
     // The normal form has n + 1 terms: with a limit of 50 it stops early.
-    assert!(matches!(nf::is_zero(&a, e, &NfLimits { max_terms: 50 }), Err(NfError::TooLarge { .. })));
+    assert!(matches!(
+        nf::is_zero(&a, e, &NfLimits { max_terms: 50 }),
+        Err(NfError::TooLarge { .. })
+    ));
 }
 
 #[test]
@@ -71,11 +84,20 @@ fn deep_chain_emits_shallow_code() {
         doc: "A deep chain.".into(),
         args: quote!(x: T, y: T),
         bindings: vec![(x, quote!(x)), (y, quote!(y))],
-        outputs: vec![Output { name: "e".into(), rows: 1, cols: 1, data: vec![e] }],
+        outputs: vec![Output {
+            name: "e".into(),
+            rows: 1,
+            cols: 1,
+            data: vec![e],
+        }],
     };
     let (ts, stats) = emit_fn(&a, &spec).unwrap();
     // Inline depth is cut by temporaries: about N / MAX_INLINE_DEPTH of them.
-    assert!(stats.temporaries >= N / 25 && stats.temporaries <= N / 5, "{} temporaries", stats.temporaries);
+    assert!(
+        stats.temporaries >= N / 25 && stats.temporaries <= N / 5,
+        "{} temporaries",
+        stats.temporaries
+    );
     let src = render_file(ts).unwrap();
     assert!(src.lines().count() > stats.temporaries);
 }
@@ -90,21 +112,46 @@ fn emission_errors_name_the_problem() {
         doc: String::new(),
         args: quote!(x: T),
         bindings: vec![(x, quote!(x))],
-        outputs: vec![Output { name: "e".into(), rows: 1, cols: 1, data: vec![e] }],
+        outputs: vec![Output {
+            name: "e".into(),
+            rows: 1,
+            cols: 1,
+            data: vec![e],
+        }],
     };
     let err = emit_fn(&a, &spec).unwrap_err().to_string();
     assert!(err.contains("q.y") && err.contains("'f'"), "{err}");
     spec.bindings.push((y, quote!(y)));
     spec.name = "not an ident".into();
-    assert!(emit_fn(&a, &spec).unwrap_err().to_string().contains("not a Rust identifier"));
+    assert!(
+        emit_fn(&a, &spec)
+            .unwrap_err()
+            .to_string()
+            .contains("not a Rust identifier")
+    );
     spec.name = "f".into();
     spec.outputs[0].rows = 2;
-    assert!(emit_fn(&a, &spec).unwrap_err().to_string().contains("1 entries for 2x1"));
+    assert!(
+        emit_fn(&a, &spec)
+            .unwrap_err()
+            .to_string()
+            .contains("1 entries for 2x1")
+    );
     // Division by a zero constant yields an infinite literal: an error, not invalid code.
     let z = a.num(0.0);
     let inf = a.pow(z, -1);
-    spec.outputs[0] = Output { name: "e".into(), rows: 1, cols: 1, data: vec![a.mul(&[inf, x])] };
-    assert!(emit_fn(&a, &spec).unwrap_err().to_string().contains("non-finite"));
+    spec.outputs[0] = Output {
+        name: "e".into(),
+        rows: 1,
+        cols: 1,
+        data: vec![a.mul(&[inf, x])],
+    };
+    assert!(
+        emit_fn(&a, &spec)
+            .unwrap_err()
+            .to_string()
+            .contains("non-finite")
+    );
     // The interpreter names an unbound symbol too.
     let ev = Evaluator::new(&a, &[e]);
     let env: BTreeMap<Id, f64> = [(x, 1.0)].into_iter().collect();

@@ -14,11 +14,17 @@ fn rot(a: &mut Arena, axis: usize, t: Id) -> Matrix {
         1 => vec![c, z, s, z, o, z, ns, z, c],
         _ => vec![c, ns, z, s, c, z, z, z, o],
     };
-    Matrix { rows: 3, cols: 3, data }
+    Matrix {
+        rows: 3,
+        cols: 3,
+        data,
+    }
 }
 
 fn all_zero(a: &Arena, m: &Matrix) -> bool {
-    m.data.iter().all(|&e| nf::is_zero(a, e, &NfLimits::default()).unwrap())
+    m.data
+        .iter()
+        .all(|&e| nf::is_zero(a, e, &NfLimits::default()).unwrap())
 }
 
 #[test]
@@ -27,12 +33,20 @@ fn rotation_composition_is_exact() {
     let (x, y) = (a.sym("a"), a.sym("b"));
     let xy = a.add(&[x, y]);
     for axis in 0..3 {
-        let (ra, rb, rab) = (rot(&mut a, axis, x), rot(&mut a, axis, y), rot(&mut a, axis, xy));
+        let (ra, rb, rab) = (
+            rot(&mut a, axis, x),
+            rot(&mut a, axis, y),
+            rot(&mut a, axis, xy),
+        );
         let prod = ra.mul(&mut a, &rb);
         let d = prod.sub(&mut a, &rab);
         assert!(all_zero(&a, &d), "R(a)R(b) - R(a+b) about axis {axis}");
         // Exact, not merely within tolerance: the identity has only exact constants.
-        assert!(d.data.iter().all(|&e| nf::is_zero_exact(&a, e, &NfLimits::default()).unwrap()));
+        assert!(
+            d.data
+                .iter()
+                .all(|&e| nf::is_zero_exact(&a, e, &NfLimits::default()).unwrap())
+        );
     }
 }
 
@@ -112,16 +126,25 @@ fn laurent_monomials_and_errors() {
     // 1/(x + y) is not a polynomial.
     let s = a.add(&[x, y]);
     let inv = a.pow(s, -1);
-    assert!(matches!(nf::is_zero(&a, inv, &l), Err(NfError::Unsupported { .. })));
+    assert!(matches!(
+        nf::is_zero(&a, inv, &l),
+        Err(NfError::Unsupported { .. })
+    ));
     // sin(x y) has a non-linear argument.
     let xy = a.mul(&[x, y]);
     let sxy = a.sin(xy);
-    assert!(matches!(nf::is_zero(&a, sxy, &l), Err(NfError::Unsupported { .. })));
+    assert!(matches!(
+        nf::is_zero(&a, sxy, &l),
+        Err(NfError::Unsupported { .. })
+    ));
     // (x + y + 1)^40 has 861 terms: past a limit of 500 the caller learns so.
     let one = a.num(1.0);
     let s1 = a.add(&[x, y, one]);
     let big = a.pow(s1, 40);
-    assert!(matches!(nf::is_zero(&a, big, &NfLimits { max_terms: 500 }), Err(NfError::TooLarge { limit: 500 })));
+    assert!(matches!(
+        nf::is_zero(&a, big, &NfLimits { max_terms: 500 }),
+        Err(NfError::TooLarge { limit: 500 })
+    ));
     assert_eq!(nf::term_count(&a, big, &l).unwrap(), 861);
 }
 

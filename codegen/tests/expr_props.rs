@@ -33,12 +33,18 @@ fn eval(t: &Tree, x: &[f64]) -> (f64, f64) {
     match t {
         Tree::Num(c) => (*c, c.abs()),
         Tree::Var(i) => (x[*i], x[*i].abs()),
-        Tree::Add(ts) => ts.iter().map(|t| eval(t, x)).fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1)),
+        Tree::Add(ts) => ts
+            .iter()
+            .map(|t| eval(t, x))
+            .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1)),
         Tree::Sub(a, b) => {
             let (a, b) = (eval(a, x), eval(b, x));
             (a.0 - b.0, a.1 + b.1)
         }
-        Tree::Mul(ts) => ts.iter().map(|t| eval(t, x)).fold((1.0, 1.0), |a, b| (a.0 * b.0, a.1 * b.1)),
+        Tree::Mul(ts) => ts
+            .iter()
+            .map(|t| eval(t, x))
+            .fold((1.0, 1.0), |a, b| (a.0 * b.0, a.1 * b.1)),
         Tree::PowVar(i, k) => (x[*i].powi(*k), x[*i].abs().powi(*k)),
         Tree::Pow(b, k) => {
             let (v, m) = eval(b, x);

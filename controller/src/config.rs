@@ -67,6 +67,9 @@ pub struct Sinusoid<T> {
 impl<T: RealField + Copy> Sinusoid<T> {
     /// Value bias + amp sin(freq t + phase).
     pub fn value(&self, t: T) -> T {
+        if self.amp == T::zero() {
+            return self.bias;
+        }
         self.bias + self.amp * (self.freq * t + self.phase).sin()
     }
     /// First derivative amp freq cos(freq t + phase).
@@ -77,8 +80,11 @@ impl<T: RealField + Copy> Sinusoid<T> {
     pub fn accel(&self, t: T) -> T {
         -self.amp * self.freq * self.freq * (self.freq * t + self.phase).sin()
     }
-    /// (value, rate, accel) with one sin_cos evaluation.
+    /// (value, rate, accel) with one sin_cos evaluation (none for a constant).
     pub fn eval(&self, t: T) -> [T; 3] {
+        if self.amp == T::zero() {
+            return [self.bias, T::zero(), T::zero()];
+        }
         let (s, c) = (self.freq * t + self.phase).sin_cos();
         let aw = self.amp * self.freq;
         [self.bias + self.amp * s, aw * c, -aw * self.freq * s]

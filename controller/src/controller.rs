@@ -90,7 +90,7 @@ impl<T: RealField + Copy, const NA: usize> SignalValues<T, NA> {
 
 /// Smooth sign tanh(x / 0.1): the friction direction without chattering on quantised rates.
 fn smooth_sign<T: RealField + Copy>(x: T) -> T {
-    (x * lit(10.0)).tanh()
+    crate::nn::fast_tanh(x * lit(10.0))
 }
 
 /// First-order low-pass x += alpha (raw - x), alpha = dt / (tau + dt).

@@ -147,8 +147,10 @@ impl<T: RealField + Copy> NnConfig<T> {
 pub struct Rvfl<T, const NO: usize> {
     n_in: usize,
     n_hid: usize,
-    /// Row k: (bias, weights of the n_in inputs) of hidden unit k.
-    v: [[T; MAX_INPUTS + 1]; MAX_HIDDEN],
+    /// V transposed: row 0 holds the biases of the hidden units, row j + 1 the weights of input j. This
+    /// layout makes the forward pass a sequence of independent, vectorisable AXPYs over the hidden units
+    /// instead of latency-bound dot products; the unused lanes beyond L are zero.
+    vt: [[T; MAX_HIDDEN]; MAX_INPUTS + 1],
     /// Row 0: bias unit; row k + 1: hidden unit k.
     w: [[T; NO]; MAX_HIDDEN + 1],
     /// sigma of the last forward pass, (1, tanh(..)).
@@ -193,17 +195,19 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
         let n_hid = cfg.hidden.clamp(1, MAX_HIDDEN);
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
         let a = cfg.v_scale / nalgebra::convert::<f64, T>(n_in.max(1) as f64).sqrt();
-        let mut v = [[T::zero(); MAX_INPUTS + 1]; MAX_HIDDEN];
-        // Rows and entries are drawn in a fixed order so a seed always gives the same network.
-        for row in v.iter_mut().take(n_hid) {
-            for x in row.iter_mut().take(n_in + 1) {
-                *x = a * uniform::<T>(&mut rng);
+        let mut vt = [[T::zero(); MAX_HIDDEN]; MAX_INPUTS + 1];
+        // Drawn hidden unit by hidden unit (bias first, then the inputs) so a seed always gives the same network.
+        for k in 0..n_hid {
+            for row in vt.iter_mut().take(n_in + 1) {
+                if let Some(x) = row.get_mut(k) {
+                    *x = a * uniform::<T>(&mut rng);
+                }
             }
         }
         Self {
             n_in,
             n_hid,
-            v,
+            vt,
             w: [[T::zero(); NO]; MAX_HIDDEN + 1],
             sigma: [T::zero(); MAX_HIDDEN + 1],
             f: cfg.learning_rate,
@@ -222,17 +226,17 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
         if let Some(s0) = self.sigma.first_mut() {
             *s0 = T::one();
         }
-        let n = self.n_in;
-        // Exact-length slices let the compiler drop bounds checks and vectorise the dot products.
-        let xs = x.get(..n).unwrap_or(x);
-        let hidden = self.sigma.get_mut(1..=self.n_hid).unwrap_or(&mut []);
-        for (s, row) in hidden.iter_mut().zip(self.v.iter()) {
-            let (bias, weights) = match row.split_first() {
-                Some((b, w)) => (*b, w.get(..xs.len()).unwrap_or(w)),
-                None => (T::zero(), &[][..]),
-            };
-            let z = weights.iter().zip(xs).fold(bias, |acc, (vk, xk)| acc + *vk * *xk);
-            *s = fast_tanh(z);
+        // z = V^T (1, x) as AXPYs over the L hidden lanes: independent accumulators, vectorised.
+        let l = self.n_hid;
+        let mut rows = self.vt.iter();
+        let mut z = rows.next().copied().unwrap_or([T::zero(); MAX_HIDDEN]);
+        for (row, xj) in rows.zip(x.iter()).take(self.n_in) {
+            for (zk, vk) in z.iter_mut().zip(row.iter()).take(l) {
+                *zk += *vk * *xj;
+            }
+        }
+        for (s, zk) in self.sigma.iter_mut().skip(1).zip(z.iter()).take(self.n_hid) {
+            *s = fast_tanh(*zk);
         }
         let mut y = [T::zero(); NO];
         for (s, wrow) in self.sigma.iter().zip(self.w.iter()).take(self.n_hid + 1) {
@@ -293,8 +297,8 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
         self.w.get(..self.n_hid + 1).unwrap_or(&[])
     }
 
-    /// First-layer weights, row k = (bias, input weights) of hidden unit k.
-    pub fn first_layer(&self) -> impl Iterator<Item = &[T]> {
-        self.v.iter().take(self.n_hid).map(|r| r.get(..self.n_in + 1).unwrap_or(&[]))
+    /// First-layer weight of hidden unit k for input j (j = 0 is the bias), None outside the sizes.
+    pub fn first_layer(&self, k: usize, j: usize) -> Option<T> {
+        if k < self.n_hid && j <= self.n_in { self.vt.get(j).and_then(|r| r.get(k)).copied() } else { None }
     }
 }

@@ -63,10 +63,9 @@ impl<T: RealField + Copy> Odometry<T> {
         let d = self.geometry.displacement(self.geometry.rolling_angles(dn));
         let [ds, dth] = d;
         let h = dth / (T::one() + T::one());
-        let chord = if h.abs() > nalgebra::convert(1e-6) { h.sin() / h } else { T::one() - h * h / nalgebra::convert(6.0) };
-        let mid = self.pose[2] + h;
-        let step = ds * chord;
-        self.pose = [self.pose[0] + step * mid.cos(), self.pose[1] + step * mid.sin(), self.pose[2] + dth];
+        let (sm, cm) = (self.pose[2] + h).sin_cos();
+        let step = ds * crate::chord(h);
+        self.pose = [self.pose[0] + step * cm, self.pose[1] + step * sm, self.pose[2] + dth];
         d
     }
 }

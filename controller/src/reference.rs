@@ -46,10 +46,9 @@ impl<T: RealField + Copy, const NA: usize> Reference<T, NA> {
         let dth = w * dt;
         // Chord of an arc of length v dt and turn dth: 2 sin(dth/2)/dth, which tends to 1 for straight lines.
         let h = dth * half;
-        let chord = if h.abs() > lit(1e-6) { h.sin() / h } else { T::one() - h * h / lit(6.0) };
-        let ds = v * dt * chord;
-        let mid = self.pose[2] + h;
-        self.pose = [self.pose[0] + ds * mid.cos(), self.pose[1] + ds * mid.sin(), self.pose[2] + dth];
+        let ds = v * dt * crate::chord(h);
+        let (sm, cm) = (self.pose[2] + h).sin_cos();
+        self.pose = [self.pose[0] + ds * cm, self.pose[1] + ds * sm, self.pose[2] + dth];
         self.time += dt;
     }
 

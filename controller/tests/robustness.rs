@@ -173,3 +173,46 @@ fn fast_tanh_is_close_to_tanh_and_bounded() {
         prev = fast_tanh(x);
     }
 }
+
+/// The forward pass against a direct evaluation of W^T (1, tanh(V^T (1, x))) with the exact tanh, and the
+/// tuning step against the written-out update; V is reproducible from the seed.
+#[test]
+fn forward_and_update_match_direct_evaluation() {
+    let cfg = NnConfig::<f64>::paper_arm();
+    let mut net = Rvfl::<f64, 2>::new(&cfg, 18);
+    let again = Rvfl::<f64, 2>::new(&cfg, 18);
+    let other = Rvfl::<f64, 2>::new(&NnConfig { seed: 99, ..cfg }, 18);
+    assert_eq!(net.sizes(), (18, 18));
+    let bound = 1.0 / 18f64.sqrt();
+    let mut differs = false;
+    for k in 0..18 {
+        for j in 0..19 {
+            let v = net.first_layer(k, j).unwrap();
+            assert!(v.abs() <= bound && v == again.first_layer(k, j).unwrap());
+            differs |= v != other.first_layer(k, j).unwrap();
+        }
+    }
+    assert!(differs && net.first_layer(18, 0).is_none() && net.first_layer(0, 19).is_none());
+    let x: Vec<f64> = (0..18).map(|i| (i as f64 * 0.7).sin() * 2.0).collect();
+    let sigma: Vec<f64> = std::iter::once(1.0)
+        .chain((0..18).map(|k| {
+            let z = net.first_layer(k, 0).unwrap() + (0..18).map(|j| net.first_layer(k, j + 1).unwrap() * x[j]).sum::<f64>();
+            z.tanh()
+        }))
+        .collect();
+    assert_eq!(net.forward(&x), [0.0, 0.0]);
+    // One update from W = 0 with ||E|| = 2 and k6 = 0.5: W = dt f sigma e^T / (1 + dt f k6 ||E||).
+    let (e, dt, f) = ([0.3, -0.4], 0.01, 1.0);
+    net.update(&e, 2.0, 0.5, dt);
+    let leak = 1.0 / (1.0 + dt * f * 0.5 * 2.0);
+    for (k, row) in net.weights().iter().enumerate() {
+        for i in 0..2 {
+            assert!((row[i] - dt * f * sigma[k] * e[i] * leak).abs() < 1e-8);
+        }
+    }
+    let y = net.forward(&x);
+    for (i, yi) in y.iter().enumerate() {
+        let direct: f64 = (0..19).map(|k| net.weights()[k][i] * sigma[k]).sum();
+        assert!((yi - direct).abs() < 1e-8, "{yi} vs {direct}");
+    }
+}

@@ -18,7 +18,8 @@ fn checked_in_model_sources_are_fresh() {
         .filter_map(|e| {
             let e = e.ok()?;
             let yaml = e.path().join("robot.yaml");
-            yaml.is_file().then(|| (e.file_name().to_string_lossy().into_owned(), yaml))
+            yaml.is_file()
+                .then(|| (e.file_name().to_string_lossy().into_owned(), yaml))
         })
         .collect();
     robots.sort();
@@ -26,7 +27,12 @@ fn checked_in_model_sources_are_fresh() {
     let mut stale = Vec::new();
     for (name, yaml) in &robots {
         let g = generate(yaml).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert_eq!(&g.name, name, "{}: the robot's name must equal its directory", yaml.display());
+        assert_eq!(
+            &g.name,
+            name,
+            "{}: the robot's name must equal its directory",
+            yaml.display()
+        );
         let path = root().join(format!("model/src/{name}.rs"));
         if std::fs::read_to_string(&path).ok().as_deref() != Some(g.source.as_str()) {
             stale.push(format!("model/src/{name}.rs"));
@@ -37,5 +43,8 @@ fn checked_in_model_sources_are_fresh() {
     if lib != module_list(&names) {
         stale.push("model/src/lib.rs".to_owned());
     }
-    assert!(stale.is_empty(), "stale generated files (run `cargo xtask codegen`): {stale:?}");
+    assert!(
+        stale.is_empty(),
+        "stale generated files (run `cargo xtask codegen`): {stale:?}"
+    );
 }

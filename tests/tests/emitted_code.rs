@@ -31,12 +31,21 @@ mod emitted {
 fn interpret(name: &str, env: &[(&str, f64)]) -> Vec<f64> {
     let (a, specs) = build_script::expression_sets();
     let spec = specs.iter().find(|s| s.name == name).expect("spec");
-    let outs: Vec<Id> = spec.outputs.iter().flat_map(|o| o.data.iter().copied()).collect();
+    let outs: Vec<Id> = spec
+        .outputs
+        .iter()
+        .flat_map(|o| o.data.iter().copied())
+        .collect();
     let ev = Evaluator::new(&a, &outs);
     let values: Vec<f64> = ev
         .inputs()
         .iter()
-        .map(|&id| env.iter().find(|(n, _)| a.symbol_name(id) == Some(n)).expect("bound").1)
+        .map(|&id| {
+            env.iter()
+                .find(|(n, _)| a.symbol_name(id) == Some(n))
+                .expect("bound")
+                .1
+        })
         .collect();
     ev.eval(&values)
 }
@@ -44,13 +53,20 @@ fn interpret(name: &str, env: &[(&str, f64)]) -> Vec<f64> {
 fn close(got: &[f64], want: &[f64], rel: f64) -> Result<(), TestCaseError> {
     prop_assert_eq!(got.len(), want.len());
     for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        prop_assert!((g - w).abs() <= rel * w.abs().max(1.0), "entry {i}: emitted {g}, interpreter {w}");
+        prop_assert!(
+            (g - w).abs() <= rel * w.abs().max(1.0),
+            "entry {i}: emitted {g}, interpreter {w}"
+        );
     }
     Ok(())
 }
 
-fn row_major<const R: usize, const C: usize, T: nalgebra::RealField + Copy + Into<f64>>(m: &nalgebra::SMatrix<T, R, C>) -> Vec<f64> {
-    (0..R).flat_map(|i| (0..C).map(move |j| m[(i, j)].into())).collect()
+fn row_major<const R: usize, const C: usize, T: nalgebra::RealField + Copy + Into<f64>>(
+    m: &nalgebra::SMatrix<T, R, C>,
+) -> Vec<f64> {
+    (0..R)
+        .flat_map(|i| (0..C).map(move |j| m[(i, j)].into()))
+        .collect()
 }
 
 proptest! {
@@ -100,8 +116,12 @@ fn emission_is_byte_identical_across_runs_and_processes() {
     let second = build_script::render(&a, &specs);
     assert_eq!(first, second, "two emissions in one process differ");
     // build.rs ran in another process (and another build profile).
-    let from_build = std::fs::read_to_string(concat!(env!("OUT_DIR"), "/emitted_exprs.rs")).expect("build output");
-    assert_eq!(first, from_build, "emission differs from the build script's");
+    let from_build = std::fs::read_to_string(concat!(env!("OUT_DIR"), "/emitted_exprs.rs"))
+        .expect("build output");
+    assert_eq!(
+        first, from_build,
+        "emission differs from the build script's"
+    );
     // A fresh arena built in a different order still emits the same bytes for the same set.
     let (a2, specs2) = build_script::expression_sets();
     assert_eq!(build_script::render(&a2, &specs2), first);

@@ -21,7 +21,8 @@ fn robots() -> Vec<(String, PathBuf)> {
         .filter_map(|e| {
             let e = e.ok()?;
             let yaml = e.path().join("robot.yaml");
-            yaml.is_file().then(|| (e.file_name().to_string_lossy().into_owned(), yaml))
+            yaml.is_file()
+                .then(|| (e.file_name().to_string_lossy().into_owned(), yaml))
         })
         .collect();
     v.sort();
@@ -42,7 +43,10 @@ impl Rng {
 }
 
 fn join(v: &[f64]) -> String {
-    v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(",")
+    v.iter()
+        .map(|x| format!("{x:?}"))
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 fn compiled(name: &str, q: &[f64], nu: &[f64]) -> Result<EvalReport, String> {
@@ -60,7 +64,10 @@ fn compiled(name: &str, q: &[f64], nu: &[f64]) -> Result<EvalReport, String> {
 fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len(), "shape mismatch");
     let scale = a.iter().chain(b).fold(1.0_f64, |m, x| m.max(x.abs()));
-    a.iter().zip(b).fold(0.0_f64, |m, (x, y)| m.max((x - y).abs())) / scale
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
 }
 
 fn flat(m: &[Vec<f64>]) -> Vec<f64> {
@@ -68,7 +75,9 @@ fn flat(m: &[Vec<f64>]) -> Vec<f64> {
 }
 
 fn dm(m: &DMatrix<f64>) -> Vec<f64> {
-    (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect()
+    (0..m.nrows())
+        .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
+        .collect()
 }
 
 fn dv(v: &DVector<f64>) -> Vec<f64> {
@@ -105,13 +114,20 @@ fn compiled_interpreted_and_oracle_agree_for_every_robot() {
         for state in 0..3 {
             let q: Vec<f64> = (0..d.q.len()).map(|_| rng.uniform(-1.5, 1.5)).collect();
             let nu: Vec<f64> = (0..d.nu.len()).map(|_| rng.uniform(-1.0, 1.0)).collect();
-            let c = compiled(&name, &q, &nu).unwrap_or_else(|e| panic!("{name}: compiled eval failed: {e}"));
-            let i = evaluate(&d, &q, &nu).unwrap_or_else(|e| panic!("{name}: interpreted eval failed: {e}"));
-            assert_eq!((&c.robot, &c.coordinates, &c.velocities, &c.inputs), (&i.robot, &i.coordinates, &i.velocities, &i.inputs));
+            let c = compiled(&name, &q, &nu)
+                .unwrap_or_else(|e| panic!("{name}: compiled eval failed: {e}"));
+            let i = evaluate(&d, &q, &nu)
+                .unwrap_or_else(|e| panic!("{name}: interpreted eval failed: {e}"));
+            assert_eq!(
+                (&c.robot, &c.coordinates, &c.velocities, &c.inputs),
+                (&i.robot, &i.coordinates, &i.velocities, &i.inputs)
+            );
             for ((what, x), (_, y)) in quantities(&c).into_iter().zip(quantities(&i)) {
                 let e = rel_diff(&x, &y);
                 if e > 1e-10 {
-                    failures.push(format!("{name} state {state}: {what} compiled vs interpreted differ by {e:e}"));
+                    failures.push(format!(
+                        "{name} state {state}: {what} compiled vs interpreted differ by {e:e}"
+                    ));
                 }
             }
             // The oracle's Coriolis terms come from finite differences of its mass matrix.
@@ -130,16 +146,26 @@ fn compiled_interpreted_and_oracle_agree_for_every_robot() {
             let compiled_values: BTreeMap<_, _> = quantities(&c).into_iter().collect();
             let interpreted_values: BTreeMap<_, _> = quantities(&i).into_iter().collect();
             for (what, want, tol) in oracle_values {
-                for (route, values) in [("compiled", &compiled_values), ("interpreted", &interpreted_values)] {
+                for (route, values) in [
+                    ("compiled", &compiled_values),
+                    ("interpreted", &interpreted_values),
+                ] {
                     let e = rel_diff(&values[what], &want);
                     if e > tol {
-                        failures.push(format!("{name} state {state}: {what} {route} differs from the oracle by {e:e}"));
+                        failures.push(format!(
+                            "{name} state {state}: {what} {route} differs from the oracle by {e:e}"
+                        ));
                     }
                 }
             }
         }
     }
-    assert!(failures.is_empty(), "{} disagreements:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} disagreements:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }
 
 #[test]
@@ -149,14 +175,31 @@ fn compiled_eval_reports_bad_input_clearly() {
     let q = vec![0.0; d.q.len()];
     let nu = vec![0.0; d.nu.len()];
     let e = compiled("no_such_robot", &q, &nu).expect_err("unknown robot");
-    assert!(e.contains("unknown robot 'no_such_robot'; compiled robots:"), "{e}");
+    assert!(
+        e.contains("unknown robot 'no_such_robot'; compiled robots:"),
+        "{e}"
+    );
     let e = compiled(&name, &q[1..], &nu).expect_err("short q");
-    assert!(e.contains(&format!("--q: expected {} values (x, y, theta", d.q.len())), "{e}");
+    assert!(
+        e.contains(&format!("--q: expected {} values (x, y, theta", d.q.len())),
+        "{e}"
+    );
     let e = compiled(&name, &q, &[]).expect_err("empty nu");
-    assert!(e.contains(&format!("--nu: expected {} values (v, omega", d.nu.len())), "{e}");
-    let out = Command::new(env!("CARGO_BIN_EXE_eval")).args([name.as_str(), "--q", "1,x", "--nu", "0"]).output().expect("runs");
+    assert!(
+        e.contains(&format!("--nu: expected {} values (v, omega", d.nu.len())),
+        "{e}"
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_eval"))
+        .args([name.as_str(), "--q", "1,x", "--nu", "0"])
+        .output()
+        .expect("runs");
     let e = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && e.contains("--q: entry 2 'x' is not a finite number"), "{e}");
-    let i = evaluate(&d, &q[1..], &nu).expect_err("interpreted short q").to_string();
+    assert!(
+        !out.status.success() && e.contains("--q: entry 2 'x' is not a finite number"),
+        "{e}"
+    );
+    let i = evaluate(&d, &q[1..], &nu)
+        .expect_err("interpreted short q")
+        .to_string();
     assert!(i.contains("--q: expected") && i.contains("got"), "{i}");
 }

@@ -69,9 +69,15 @@ struct Eval<'a> {
 
 impl<'a> Eval<'a> {
     fn new(d: &'a Derived) -> Self {
-        let mats = vec![&d.m, &d.c, &d.g, &d.a, &d.s, &d.b, &d.mbar, &d.cbar, &d.gbar, &d.bbar];
+        let mats = vec![
+            &d.m, &d.c, &d.g, &d.a, &d.s, &d.b, &d.mbar, &d.cbar, &d.gbar, &d.bbar,
+        ];
         let outs: Vec<Id> = mats.iter().flat_map(|m| m.data.iter().copied()).collect();
-        Eval { d, ev: Evaluator::new(&d.arena, &outs), mats }
+        Eval {
+            d,
+            ev: Evaluator::new(&d.arena, &outs),
+            mats,
+        }
     }
 
     fn at(&self, env: &BTreeMap<Id, f64>) -> Vec<DMatrix<f64>> {
@@ -94,7 +100,9 @@ impl<'a> Eval<'a> {
 }
 
 fn check(rel_path: &str, mode: ParamMode, states: usize) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(rel_path);
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(rel_path);
     let mut robot = load(&path).unwrap_or_else(|e| panic!("{e}"));
     robot.parameters = mode;
     let d = derive(&robot).unwrap_or_else(|e| panic!("{e}"));
@@ -109,7 +117,11 @@ fn check(rel_path: &str, mode: ParamMode, states: usize) {
         for p in &d.params {
             env.insert(p.symbol, overrides[&p.field]);
         }
-        let (q, qd, nu) = (e.values(&env, &d.q), e.values(&env, &d.qd), e.values(&env, &d.nu));
+        let (q, qd, nu) = (
+            e.values(&env, &d.q),
+            e.values(&env, &d.qd),
+            e.values(&env, &d.nu),
+        );
         let got = e.at(&env);
         let col = DMatrix::from_column_slice;
         let g = oracle.g(&q);
@@ -140,7 +152,11 @@ fn check(rel_path: &str, mode: ParamMode, states: usize) {
             };
             let r = rel(x, y, floor);
             worst[k] = worst[k].max(r);
-            assert!(r < TOL, "{rel_path} {mode:?}: {} differs from the oracle by {r:e} at q = {q:?}", names[k]);
+            assert!(
+                r < TOL,
+                "{rel_path} {mode:?}: {} differs from the oracle by {r:e} at q = {q:?}",
+                names[k]
+            );
         }
         // The numeric projection of the full tree with S_f = T S.
         let (t, s) = (oracle.fold(&q), oracle.s(&q));
@@ -161,19 +177,32 @@ fn check(rel_path: &str, mode: ParamMode, states: usize) {
             (9, sf.transpose() * ef),
         ];
         for (i, (k, y)) in proj.iter().enumerate() {
-            let floor = if *k == 8 { want[0].amax() * 1e-3 } else { 1e-12 };
+            let floor = if *k == 8 {
+                want[0].amax() * 1e-3
+            } else {
+                1e-12
+            };
             let r = rel(&got[*k], y, floor);
             worst[10 + i] = worst[10 + i].max(r);
-            assert!(r < TOL, "{rel_path} {mode:?}: {} differs from S_f projection by {r:e}", names[*k]);
+            assert!(
+                r < TOL,
+                "{rel_path} {mode:?}: {} differs from S_f projection by {r:e}",
+                names[*k]
+            );
         }
         let lhs = &got[7] * &nuv + &got[8];
         let rhs = sf.transpose() * (&mf * &sf_dot * &nuv + bias);
         // Sdot_f comes from the oracle's finite differences; the natural scale of these
         // velocity-product forces is |Mbar| |nu|^2 (plus gravity).
-        let scale = rhs.amax().max(want[6].amax() * nu_max * nu_max + want[8].amax());
+        let scale = rhs
+            .amax()
+            .max(want[6].amax() * nu_max * nu_max + want[8].amax());
         let r = (&lhs - &rhs).amax() / scale;
         worst[13] = worst[13].max(r);
-        assert!(r < TOL, "{rel_path} {mode:?}: Cbar nu + Gbar differs from the RNEA projection by {r:e}");
+        assert!(
+            r < TOL,
+            "{rel_path} {mode:?}: Cbar nu + Gbar differs from the RNEA projection by {r:e}"
+        );
     }
     eprintln!("{rel_path} {mode:?}: worst relative error over {states} states:");
     for (k, w) in worst.iter().enumerate() {
@@ -202,6 +231,14 @@ fn arm7_matches_oracle() {
 
 #[test]
 fn offset_base_matches_oracle() {
-    check("model/robots/offset_base/robot.yaml", ParamMode::Symbolic, 100);
-    check("model/robots/offset_base/robot.yaml", ParamMode::Numeric, 25);
+    check(
+        "model/robots/offset_base/robot.yaml",
+        ParamMode::Symbolic,
+        100,
+    );
+    check(
+        "model/robots/offset_base/robot.yaml",
+        ParamMode::Numeric,
+        25,
+    );
 }

@@ -16,7 +16,8 @@ fn robots() -> Vec<(String, PathBuf)> {
         .filter_map(|e| {
             let e = e.ok()?;
             let yaml = e.path().join("robot.yaml");
-            yaml.is_file().then(|| (e.file_name().to_string_lossy().into_owned(), yaml))
+            yaml.is_file()
+                .then(|| (e.file_name().to_string_lossy().into_owned(), yaml))
         })
         .collect();
     v.sort();
@@ -36,7 +37,10 @@ fn generated_source_and_summary_of_every_robot_match_their_snapshots() {
         for (name, yaml) in &robots {
             let g = generate(yaml).unwrap_or_else(|e| panic!("{name}: {e}"));
             // Check every robot before failing, so one review shows every change.
-            for (snap, text) in [(format!("generated_{name}"), g.source), (format!("summary_{name}"), g.summary)] {
+            for (snap, text) in [
+                (format!("generated_{name}"), g.source),
+                (format!("summary_{name}"), g.summary),
+            ] {
                 let r = std::panic::catch_unwind(|| insta::assert_snapshot!(snap.clone(), text));
                 if r.is_err() {
                     failures.push(snap);
@@ -44,5 +48,8 @@ fn generated_source_and_summary_of_every_robot_match_their_snapshots() {
             }
         }
     });
-    assert!(failures.is_empty(), "snapshots differ (review with `cargo insta review`): {failures:?}");
+    assert!(
+        failures.is_empty(),
+        "snapshots differ (review with `cargo insta review`): {failures:?}"
+    );
 }

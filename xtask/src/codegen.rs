@@ -43,9 +43,11 @@ pub fn workspace_root() -> PathBuf {
 /// Every `<robots>/<name>/robot.yaml`, sorted by directory name.
 pub fn discover(robots: &Path) -> Result<Vec<(String, PathBuf)>> {
     let mut found = Vec::new();
-    let entries = std::fs::read_dir(robots).with_context(|| format!("{}: cannot list robot directories", robots.display()))?;
+    let entries = std::fs::read_dir(robots)
+        .with_context(|| format!("{}: cannot list robot directories", robots.display()))?;
     for entry in entries {
-        let entry = entry.with_context(|| format!("{}: cannot list robot directories", robots.display()))?;
+        let entry = entry
+            .with_context(|| format!("{}: cannot list robot directories", robots.display()))?;
         let yaml = entry.path().join("robot.yaml");
         if entry.path().is_dir() && yaml.is_file() {
             found.push((entry.file_name().to_string_lossy().into_owned(), yaml));
@@ -72,16 +74,23 @@ pub fn run(args: Args) -> Result<()> {
     let all = discover(&robots_dir)?;
     let targets: Vec<(Option<String>, PathBuf)> = match &args.robot {
         Some(p) => vec![(None, p.clone())],
-        None => all.iter().map(|(n, p)| (Some(n.clone()), p.clone())).collect(),
+        None => all
+            .iter()
+            .map(|(n, p)| (Some(n.clone()), p.clone()))
+            .collect(),
     };
     if targets.is_empty() {
-        bail!("{}: no robot found (expected <name>/robot.yaml directories)", robots_dir.display());
+        bail!(
+            "{}: no robot found (expected <name>/robot.yaml directories)",
+            robots_dir.display()
+        );
     }
     let generated = generate_all(&targets)?;
     let out = args.out.clone().unwrap_or_else(|| src.clone());
     let mut plan = Plan::default();
     for g in &generated {
-        plan.files.insert(out.join(format!("{}.rs", g.name)), g.source.clone());
+        plan.files
+            .insert(out.join(format!("{}.rs", g.name)), g.source.clone());
     }
     if args.out.is_none() {
         let mut names: Vec<String> = all.iter().map(|(n, _)| n.clone()).collect();
@@ -107,7 +116,11 @@ pub fn run(args: Args) -> Result<()> {
             println!("  warning: {}: {w}", g.name);
         }
     }
-    if args.check { check(&plan, &root) } else { write(&plan, &root) }
+    if args.check {
+        check(&plan, &root)
+    } else {
+        write(&plan, &root)
+    }
 }
 
 /// Generates every target in memory; on any failure reports all failures and writes nothing.
@@ -115,8 +128,10 @@ fn generate_all(targets: &[(Option<String>, PathBuf)]) -> Result<Vec<Generated>>
     let bar = std::io::stderr().is_terminal().then(|| {
         let b = indicatif::ProgressBar::new(targets.len() as u64);
         b.set_style(
-            indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} {msg}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            indicatif::ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} {msg}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         b.enable_steady_tick(std::time::Duration::from_millis(100));
         b
@@ -155,7 +170,11 @@ fn generate_all(targets: &[(Option<String>, PathBuf)]) -> Result<Vec<Generated>>
         for e in &errors {
             eprintln!("error: {e}");
         }
-        bail!("{} of {} robots failed; nothing was written", errors.len(), targets.len());
+        bail!(
+            "{} of {} robots failed; nothing was written",
+            errors.len(),
+            targets.len()
+        );
     }
     Ok(ok)
 }
@@ -163,7 +182,9 @@ fn generate_all(targets: &[(Option<String>, PathBuf)]) -> Result<Vec<Generated>>
 /// Generated files in `dir` (first line is the header) that the plan does not produce.
 fn orphans(dir: &Path, plan: &Plan) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
-    for entry in std::fs::read_dir(dir).with_context(|| format!("{}: cannot list", dir.display()))? {
+    for entry in
+        std::fs::read_dir(dir).with_context(|| format!("{}: cannot list", dir.display()))?
+    {
         let path = entry?.path();
         if path.extension().is_some_and(|e| e == "rs") && !plan.files.contains_key(&path) {
             let text = std::fs::read_to_string(&path).unwrap_or_default();
@@ -191,7 +212,10 @@ pub fn check(plan: &Plan, root: &Path) -> Result<()> {
         }
     }
     for o in &plan.orphans {
-        stale.push(format!("{} is generated but no robot produces it any more", rel(o, root)));
+        stale.push(format!(
+            "{} is generated but no robot produces it any more",
+            rel(o, root)
+        ));
     }
     if stale.is_empty() {
         println!("codegen --check: {} files fresh", plan.files.len());
@@ -200,7 +224,10 @@ pub fn check(plan: &Plan, root: &Path) -> Result<()> {
     for s in &stale {
         eprintln!("stale: {s}");
     }
-    bail!("{} generated files are stale; run `cargo xtask codegen`", stale.len())
+    bail!(
+        "{} generated files are stale; run `cargo xtask codegen`",
+        stale.len()
+    )
 }
 
 /// Writes every changed file atomically, then removes orphans.
@@ -215,7 +242,8 @@ pub fn write(plan: &Plan, root: &Path) -> Result<()> {
         changed += 1;
     }
     for o in &plan.orphans {
-        std::fs::remove_file(o).with_context(|| format!("{}: cannot remove orphaned generated file", o.display()))?;
+        std::fs::remove_file(o)
+            .with_context(|| format!("{}: cannot remove orphaned generated file", o.display()))?;
         println!("removed {}", rel(o, root));
         changed += 1;
     }
@@ -228,9 +256,16 @@ pub fn write(plan: &Plan, root: &Path) -> Result<()> {
 /// Writes `bytes` to a temporary file next to `path` and renames it over `path`,
 /// so a reader (or a crash) never sees a half-written file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create directory", dir.display()))?;
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("{}: cannot create directory", dir.display()))?;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
     std::fs::write(&tmp, bytes).with_context(|| format!("{}: cannot write", tmp.display()))?;
     std::fs::rename(&tmp, path).with_context(|| {
@@ -258,7 +293,11 @@ mod tests {
             std::fs::write(d.join(n).join("robot.yaml"), "name: x\n").expect("yaml");
         }
         std::fs::create_dir_all(d.join("empty")).expect("dir");
-        let names: Vec<String> = discover(&d).expect("discover").into_iter().map(|(n, _)| n).collect();
+        let names: Vec<String> = discover(&d)
+            .expect("discover")
+            .into_iter()
+            .map(|(n, _)| n)
+            .collect();
         assert_eq!(names, ["alpha", "mid", "zeta"]);
     }
 
@@ -288,14 +327,28 @@ mod tests {
         plan.files.insert(stale.clone(), "new".into());
         plan.files.insert(d.join("missing.rs"), "m".into());
         plan.orphans = orphans(&d, &plan).expect("orphans");
-        assert_eq!(plan.orphans, vec![orphan.clone()], "only files with the header are orphans");
+        assert_eq!(
+            plan.orphans,
+            vec![orphan.clone()],
+            "only files with the header are orphans"
+        );
         let err = check(&plan, &d).expect_err("stale files must fail the check");
-        assert!(err.to_string().contains("3 generated files are stale"), "{err}");
-        assert_eq!(std::fs::read_to_string(&stale).expect("r"), "old", "check must not write");
+        assert!(
+            err.to_string().contains("3 generated files are stale"),
+            "{err}"
+        );
+        assert_eq!(
+            std::fs::read_to_string(&stale).expect("r"),
+            "old",
+            "check must not write"
+        );
         write(&plan, &d).expect("write");
         plan.orphans.clear();
         check(&plan, &d).expect("fresh after write");
         assert!(!orphan.exists());
-        assert!(d.join("hand.rs").exists(), "hand-written files are never removed");
+        assert!(
+            d.join("hand.rs").exists(),
+            "hand-written files are never removed"
+        );
     }
 }

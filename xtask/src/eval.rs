@@ -87,7 +87,10 @@ pub fn run(args: Args) -> Result<()> {
         .status()
         .context("cannot run the compiled evaluator (cargo run -p tests --bin eval)")?;
     if !status.success() {
-        bail!("the compiled evaluator failed for robot '{}' (see its message above)", args.name);
+        bail!(
+            "the compiled evaluator failed for robot '{}' (see its message above)",
+            args.name
+        );
     }
     Ok(())
 }
@@ -98,19 +101,33 @@ mod tests {
 
     #[test]
     fn vectors_parse_and_bad_entries_are_named() {
-        assert_eq!(parse_vector("q", "1, -2.5,3e-1").expect("ok"), vec![1.0, -2.5, 0.3]);
+        assert_eq!(
+            parse_vector("q", "1, -2.5,3e-1").expect("ok"),
+            vec![1.0, -2.5, 0.3]
+        );
         assert_eq!(parse_vector("q", "").expect("ok"), Vec::<f64>::new());
-        let e = parse_vector("nu", "1,abc").expect_err("abc is no number").to_string();
+        let e = parse_vector("nu", "1,abc")
+            .expect_err("abc is no number")
+            .to_string();
         assert_eq!(e, "--nu: entry 2 'abc' is not a number");
-        let e = parse_vector("q", "1,inf").expect_err("inf rejected").to_string();
+        let e = parse_vector("q", "1,inf")
+            .expect_err("inf rejected")
+            .to_string();
         assert!(e.contains("not a finite number"), "{e}");
     }
 
     #[test]
     fn unknown_robot_lists_known_ones() {
-        let e = resolve("no_such_robot_xyz", false).expect_err("unknown").to_string();
-        assert!(e.starts_with("unknown robot 'no_such_robot_xyz'; known robots:"), "{e}");
-        let e = resolve("/nonexistent/robot.yaml", true).expect_err("missing file").to_string();
+        let e = resolve("no_such_robot_xyz", false)
+            .expect_err("unknown")
+            .to_string();
+        assert!(
+            e.starts_with("unknown robot 'no_such_robot_xyz'; known robots:"),
+            "{e}"
+        );
+        let e = resolve("/nonexistent/robot.yaml", true)
+            .expect_err("missing file")
+            .to_string();
         assert!(e.contains("no such robot description file"), "{e}");
     }
 }

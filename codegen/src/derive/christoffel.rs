@@ -13,7 +13,11 @@ pub fn coriolis(a: &mut Arena, mf: &Matrix, dep: &[(usize, Id)], qd_f: &[Id]) ->
     let mut d: Vec<Option<Matrix>> = vec![None; nf];
     for &(k, x) in dep {
         let data = a.diff_many(&mf.data, x);
-        d[k] = Some(Matrix { rows: nf, cols: nf, data });
+        d[k] = Some(Matrix {
+            rows: nf,
+            cols: nf,
+            data,
+        });
     }
     let half = a.num(0.5);
     let mut c = Matrix::zeros(a, nf, nf);

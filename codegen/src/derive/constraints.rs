@@ -77,7 +77,10 @@ pub fn derive(
         return Err(invalid(
             robot,
             wheels[1],
-            format!("wheel centres at different heights ({} m and {} m)", c[0].z, c[1].z),
+            format!(
+                "wheel centres at different heights ({} m and {} m)",
+                c[0].z, c[1].z
+            ),
         ));
     }
     // Stack the contact-velocity rows numerically (default radius) and find their rank.

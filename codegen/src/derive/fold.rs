@@ -30,7 +30,11 @@ pub fn fold(
     rates: &BTreeMap<Id, Id>,
 ) -> Folded {
     let (nf, nq) = (t.rows, t.cols);
-    let tdot = Matrix { rows: nf, cols: nq, data: a.time_derivative(&t.data, rates) };
+    let tdot = Matrix {
+        rows: nf,
+        cols: nq,
+        data: a.time_derivative(&t.data, rates),
+    };
     let tt = t.transpose();
     let ttm = tt.mul(a, mf);
     let m = ttm.mul(a, t);

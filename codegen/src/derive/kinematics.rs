@@ -94,7 +94,11 @@ pub fn sub(a: &mut Arena, u: &V3, v: &V3) -> V3 {
 
 /// `u + v`.
 pub fn add(a: &mut Arena, u: &V3, v: &V3) -> V3 {
-    [a.add(&[u[0], v[0]]), a.add(&[u[1], v[1]]), a.add(&[u[2], v[2]])]
+    [
+        a.add(&[u[0], v[0]]),
+        a.add(&[u[1], v[1]]),
+        a.add(&[u[2], v[2]]),
+    ]
 }
 
 /// The dot product `u . v`.
@@ -170,7 +174,12 @@ pub fn tree(a: &mut Arena, robot: &Robot, p: &ParamSet, q_arm: &[Id]) -> Result<
     let (zero, one) = (a.num(0.0), a.num(1.0));
     let b = robot.base_link;
     rot[b] = Some(Matrix::identity(a, 3));
-    joints.push(PathJoint { coord: THETA, revolute: true, axis: [zero, zero, one], origin: [zero; 3] });
+    joints.push(PathJoint {
+        coord: THETA,
+        revolute: true,
+        axis: [zero, zero, one],
+        origin: [zero; 3],
+    });
     path[b] = vec![0];
     waxes[b] = vec![(THETA, [zero, zero, one])];
     let mut order = vec![b];
@@ -210,13 +219,21 @@ pub fn tree(a: &mut Arena, robot: &Robot, p: &ParamSet, q_arm: &[Id]) -> Result<
             let zq: V3 = [0, 1, 2].map(|k| a.mul(&[z[k], q_arm[coord - ARM0]]));
             add(a, &o, &zq)
         };
-        let mut wa: Vec<(usize, V3)> =
-            waxes[pa].clone().into_iter().map(|(c, w)| (c, mat_t_vec(a, &rel, &w))).collect();
+        let mut wa: Vec<(usize, V3)> = waxes[pa]
+            .clone()
+            .into_iter()
+            .map(|(c, w)| (c, mat_t_vec(a, &rel, &w)))
+            .collect();
         if revolute {
             wa.push((coord, num_v3(a, &axis)));
         }
         waxes[ch] = wa;
-        joints.push(PathJoint { coord, revolute, axis: z, origin: o });
+        joints.push(PathJoint {
+            coord,
+            revolute,
+            axis: z,
+            origin: o,
+        });
         let mut pth = path[pa].clone();
         pth.push(joints.len() - 1);
         path[ch] = pth;
@@ -238,7 +255,15 @@ pub fn tree(a: &mut Arena, robot: &Robot, p: &ParamSet, q_arm: &[Id]) -> Result<
             };
             jv.push((j.coord, col));
         }
-        bodies.push(BodyKin { link: l, jv, jw: std::mem::take(&mut waxes[l]) });
+        bodies.push(BodyKin {
+            link: l,
+            jv,
+            jw: std::mem::take(&mut waxes[l]),
+        });
     }
-    Ok(TreeKin { bodies, wheel_centres, wheel_axes })
+    Ok(TreeKin {
+        bodies,
+        wheel_centres,
+        wheel_axes,
+    })
 }

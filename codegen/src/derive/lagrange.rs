@@ -48,8 +48,11 @@ pub fn mass_and_gravity(
             }
         }
         // Rotational part: I w_j once per column, then the dot products.
-        let iw: Vec<(usize, V3, V3)> =
-            body.jw.iter().map(|(c, w)| (*c, *w, mat_vec(a, &bp.inertia, w))).collect();
+        let iw: Vec<(usize, V3, V3)> = body
+            .jw
+            .iter()
+            .map(|(c, w)| (*c, *w, mat_vec(a, &bp.inertia, w)))
+            .collect();
         for (x, (ci, wi, _)) in iw.iter().enumerate() {
             for (cj, _, iwj) in &iw[x..] {
                 let (lo, hi) = if ci <= cj { (*ci, *cj) } else { (*cj, *ci) };
@@ -67,7 +70,12 @@ pub fn mass_and_gravity(
         let hx = a.add(&h[k][0]);
         let hy = a.add(&h[k][1]);
         // R_2(theta) h_k = (c hx - s hy, s hx + c hy).
-        let (chx, shy, shx, chy) = (a.mul(&[c, hx]), a.mul(&[s, hy]), a.mul(&[s, hx]), a.mul(&[c, hy]));
+        let (chx, shy, shx, chy) = (
+            a.mul(&[c, hx]),
+            a.mul(&[s, hy]),
+            a.mul(&[s, hx]),
+            a.mul(&[c, hy]),
+        );
         let m0 = a.sub(chx, shy);
         let m1 = a.add(&[shx, chy]);
         for (r, v) in [(0, m0), (1, m1)] {

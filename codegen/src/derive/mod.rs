@@ -92,24 +92,83 @@ pub struct Derived {
 /// The coordinate names of q: `x`, `y`, `theta`, then the arm joints in order.
 pub fn coordinate_names(robot: &Robot) -> Vec<String> {
     let mut names: Vec<String> = ["x", "y", "theta"].iter().map(|s| s.to_string()).collect();
-    names.extend(robot.arm_joints.iter().map(|&j| robot.joints[j].name.clone()));
+    names.extend(
+        robot
+            .arm_joints
+            .iter()
+            .map(|&j| robot.joints[j].name.clone()),
+    );
     names
 }
 
 /// The velocity names of nu: `v`, `omega`, then the arm joints in order.
 pub fn velocity_names(robot: &Robot) -> Vec<String> {
     let mut names: Vec<String> = ["v", "omega"].iter().map(|s| s.to_string()).collect();
-    names.extend(robot.arm_joints.iter().map(|&j| robot.joints[j].name.clone()));
+    names.extend(
+        robot
+            .arm_joints
+            .iter()
+            .map(|&j| robot.joints[j].name.clone()),
+    );
     names
 }
 
+/// Rejects numbers the expression arena cannot hold (the loader already refuses them;
+/// a `Robot` built in code might not have been through it).
+fn check_numbers(robot: &Robot) -> Result<(), Error> {
+    let bad = |element: String, problem: &str| Error::Invalid {
+        path: robot.source.clone(),
+        element,
+        problem: problem.to_owned(),
+    };
+    for l in &robot.links {
+        let finite =
+            l.mass.is_finite() && l.com.iter().chain(l.inertia.iter()).all(|x| x.is_finite());
+        if !finite {
+            return Err(bad(
+                format!("link '{}'", l.name),
+                "inertial values are not finite",
+            ));
+        }
+    }
+    for j in &robot.joints {
+        let finite = j
+            .origin_rotation
+            .iter()
+            .chain(j.origin_translation.iter())
+            .chain(j.axis.iter());
+        if !finite.into_iter().all(|x| x.is_finite()) {
+            return Err(bad(
+                format!("joint '{}'", j.name),
+                "origin or axis is not finite",
+            ));
+        }
+        if j.axis.norm() < 1e-12 {
+            return Err(bad(format!("joint '{}'", j.name), "joint axis is zero"));
+        }
+    }
+    if !(robot.wheel_radius.is_finite() && robot.wheel_radius > 0.0) || !robot.gravity.is_finite() {
+        return Err(bad(
+            "base.wheel_radius".to_owned(),
+            "wheel radius must be finite and positive, gravity finite",
+        ));
+    }
+    Ok(())
+}
+
 /// Derives the constrained and reduced dynamics of `robot` (see the module documentation).
+///
+/// Dimensions: NQ = 3 + n (q), NV = NU = 2 + n (nu, tau), NC = 1, NF = NQ + 2 (q_f).
 pub fn derive(robot: &Robot) -> Result<Derived, Error> {
+    check_numbers(robot)?;
     let mut a = Arena::with_capacity(1 << 16);
     let names = coordinate_names(robot);
     let q: Vec<Id> = names.iter().map(|n| a.sym(&format!("q.{n}"))).collect();
     let qd: Vec<Id> = names.iter().map(|n| a.sym(&format!("qd.{n}"))).collect();
-    let nu: Vec<Id> = velocity_names(robot).iter().map(|n| a.sym(&format!("nu.{n}"))).collect();
+    let nu: Vec<Id> = velocity_names(robot)
+        .iter()
+        .map(|n| a.sym(&format!("nu.{n}")))
+        .collect();
     let n = robot.arm_joints.len();
     let nf = 5 + n;
     let p = params::build(&mut a, robot);
@@ -118,8 +177,9 @@ pub fn derive(robot: &Robot) -> Result<Derived, Error> {
     let cons = constraints::derive(&mut a, robot, &kin, q[2], p.wheel_radius)?;
     // qd_f = T qd, so C_f is evaluated on the rolling manifold.
     let qd_f = cons.t.mul(&mut a, &Matrix::column(qd.clone())).data;
-    let dep: Vec<(usize, Id)> =
-        std::iter::once((kinematics::THETA, q[2])).chain((0..n).map(|k| (5 + k, q[3 + k]))).collect();
+    let dep: Vec<(usize, Id)> = std::iter::once((kinematics::THETA, q[2]))
+        .chain((0..n).map(|k| (5 + k, q[3 + k])))
+        .collect();
     let cf = christoffel::coriolis(&mut a, &mf, &dep, &qd_f);
     let rates: BTreeMap<Id, Id> = q.iter().copied().zip(qd.iter().copied()).collect();
     let folded = fold::fold(&mut a, &mf, &cf, &gf, &cons.t, &rates);

@@ -34,7 +34,13 @@ pub struct ParamSet {
 /// The Rust-identifier form of a link name: non-alphanumerics become `_`, lowercase.
 pub fn sanitize(name: &str) -> String {
     name.chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
         .collect()
 }
 
@@ -45,7 +51,12 @@ pub fn build(arena: &mut Arena, robot: &Robot) -> ParamSet {
     let mut value = |arena: &mut Arena, field: String, default: f64, doc: String| -> Id {
         if symbolic {
             let symbol = arena.sym(&format!("p.{field}"));
-            params.push(Param { field, symbol, default, doc });
+            params.push(Param {
+                field,
+                symbol,
+                default,
+                doc,
+            });
             symbol
         } else {
             arena.num(default)
@@ -54,15 +65,22 @@ pub fn build(arena: &mut Arena, robot: &Robot) -> ParamSet {
     let mut bodies = Vec::with_capacity(robot.links.len());
     for link in &robot.links {
         let s = sanitize(&link.name);
-        let mass =
-            value(arena, format!("m_{s}"), link.mass, format!("mass of link `{}`, kg", link.name));
+        let mass = value(
+            arena,
+            format!("m_{s}"),
+            link.mass,
+            format!("mass of link `{}`, kg", link.name),
+        );
         let mut com = [mass; 3];
         for (k, axis) in ["x", "y", "z"].iter().enumerate() {
             com[k] = value(
                 arena,
                 format!("c{axis}_{s}"),
                 link.com[k],
-                format!("centre of mass of link `{}` along its frame's {axis} axis, m", link.name),
+                format!(
+                    "centre of mass of link `{}` along its frame's {axis} axis, m",
+                    link.name
+                ),
             );
         }
         let mut inertia = Matrix::zeros(arena, 3, 3);
@@ -85,7 +103,15 @@ pub fn build(arena: &mut Arena, robot: &Robot) -> ParamSet {
         }
         bodies.push(BodyParams { mass, com, inertia });
     }
-    let wheel_radius =
-        value(arena, "r".to_owned(), robot.wheel_radius, "wheel radius, m".to_owned());
-    ParamSet { bodies, wheel_radius, params }
+    let wheel_radius = value(
+        arena,
+        "r".to_owned(),
+        robot.wheel_radius,
+        "wheel radius, m".to_owned(),
+    );
+    ParamSet {
+        bodies,
+        wheel_radius,
+        params,
+    }
 }

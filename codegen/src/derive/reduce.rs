@@ -34,16 +34,29 @@ pub fn reduce(
     q_rates: &BTreeMap<Id, Id>,
     qd_sub: &BTreeMap<Id, Id>,
 ) -> Reduced {
-    let sdot = Matrix { rows: s.rows, cols: s.cols, data: a.time_derivative(&s.data, q_rates) };
+    let sdot = Matrix {
+        rows: s.rows,
+        cols: s.cols,
+        data: a.time_derivative(&s.data, q_rates),
+    };
     let st = s.transpose();
     let stm = st.mul(a, &f.m);
     let mbar = stm.mul(a, s);
-    let c_nu = Matrix { rows: f.c.rows, cols: f.c.cols, data: a.substitute(&f.c.data, qd_sub) };
+    let c_nu = Matrix {
+        rows: f.c.rows,
+        cols: f.c.cols,
+        data: a.substitute(&f.c.data, qd_sub),
+    };
     let stc = st.mul(a, &c_nu);
     let c1 = stm.mul(a, &sdot);
     let c2 = stc.mul(a, s);
     let cbar = c1.add(a, &c2);
     let gbar = st.mul(a, &f.g);
     let bbar = st.mul(a, &f.b);
-    Reduced { mbar, cbar, gbar, bbar }
+    Reduced {
+        mbar,
+        cbar,
+        gbar,
+        bbar,
+    }
 }

@@ -38,7 +38,11 @@ impl Sampler {
         }
         ranges.extend(d.qd.iter().chain(&d.nu).map(|&s| (s, -2.0, 2.0)));
         let fixed = d.params.iter().map(|p| (p.symbol, p.default)).collect();
-        Sampler { rng: ChaCha8Rng::seed_from_u64(seed), ranges, fixed }
+        Sampler {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            ranges,
+            fixed,
+        }
     }
 
     /// The next state as a symbol -> value map.

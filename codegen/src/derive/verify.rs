@@ -9,7 +9,7 @@
 use super::sample::Sampler;
 use super::{Derived, coordinate_names, reduce, velocity_names};
 use crate::Error;
-use crate::expr::count::tree_ops;
+use crate::expr::count::dag_ops;
 use crate::expr::eval::Evaluator;
 use crate::expr::nf::{self, NfLimits};
 use crate::expr::{Arena, Id, Matrix};
@@ -28,7 +28,7 @@ pub struct VerifyOptions {
     pub tolerance: f64,
     /// Normal-form limits of the exact checks.
     pub limits: NfLimits,
-    /// Residuals whose tree has more operations than this skip the exact attempt.
+    /// Residuals whose DAG has more distinct operations than this skip the exact attempt.
     pub exact_max_ops: u64,
 }
 
@@ -39,7 +39,7 @@ impl Default for VerifyOptions {
             seed: 0x5eed_2023,
             tolerance: 1e-10,
             limits: NfLimits::default(),
-            exact_max_ops: 4000,
+            exact_max_ops: 3000,
         }
     }
 }
@@ -79,7 +79,10 @@ impl fmt::Display for VerifyReport {
         for c in &self.checks {
             match c.method {
                 Method::Exact => writeln!(f, "{}: proven exactly", c.property)?,
-                Method::Numeric { states, max_rel_error } => writeln!(
+                Method::Numeric {
+                    states,
+                    max_rel_error,
+                } => writeln!(
                     f,
                     "{}: checked at {states} random states (max relative error {max_rel_error:.1e})",
                     c.property
@@ -120,7 +123,12 @@ fn skew_residuals(a: &mut Arena, mdot: &Matrix, c: &Matrix) -> Vec<((usize, usiz
     let mut out = Vec::new();
     for i in 0..c.rows {
         for j in i..c.cols {
-            let t = [mdot.get(i, j), mdot.get(j, i), a.mul(&[m2, c.get(i, j)]), a.mul(&[m2, c.get(j, i)])];
+            let t = [
+                mdot.get(i, j),
+                mdot.get(j, i),
+                a.mul(&[m2, c.get(i, j)]),
+                a.mul(&[m2, c.get(j, i)]),
+            ];
             out.push(((i, j), a.add(&t)));
         }
     }
@@ -131,38 +139,69 @@ fn skew_residuals(a: &mut Arena, mdot: &Matrix, c: &Matrix) -> Vec<((usize, usiz
 fn proven(a: &Arena, id: &Identity, o: &VerifyOptions) -> bool {
     id.residuals.iter().all(|&(_, r)| {
         a.as_num(r) == Some(0.0)
-            || (tree_ops(a, &[r]).total <= o.exact_max_ops && matches!(nf::is_zero(a, r, &o.limits), Ok(true)))
+            || (dag_ops(a, &[r]).total <= o.exact_max_ops
+                && matches!(nf::is_zero(a, r, &o.limits), Ok(true)))
     })
 }
 
-
 fn failed(d: &Derived, property: &str, entry: String, detail: String) -> Error {
-    Error::PropertyFailed { path: d.robot.source.clone(), property: property.to_owned(), entry, detail }
+    Error::PropertyFailed {
+        path: d.robot.source.clone(),
+        property: property.to_owned(),
+        entry,
+        detail,
+    }
 }
 
 /// Verifies every property of DESIGN.md; the error names the property and the entry.
 pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, Error> {
     let a = &mut d.arena;
     let rates: BTreeMap<Id, Id> = d.q.iter().copied().zip(d.qd.iter().copied()).collect();
-    let mdot = Matrix { rows: d.m.rows, cols: d.m.cols, data: a.time_derivative(&d.m.data, &rates) };
+    let mdot = Matrix {
+        rows: d.m.rows,
+        cols: d.m.cols,
+        data: a.time_derivative(&d.m.data, &rates),
+    };
     let qd_sub = reduce::qd_of_nu(a, &d.s, &d.qd, &d.nu);
     let q_rates: BTreeMap<Id, Id> = d.q.iter().map(|&x| (x, qd_sub[&rates[&x]])).collect();
-    let mbar_dot =
-        Matrix { rows: d.mbar.rows, cols: d.mbar.cols, data: a.time_derivative(&d.mbar.data, &q_rates) };
+    let mbar_dot = Matrix {
+        rows: d.mbar.rows,
+        cols: d.mbar.cols,
+        data: a.time_derivative(&d.mbar.data, &q_rates),
+    };
     let a_s = d.a.mul(a, &d.s);
     let identities = [
-        Identity { property: "M symmetric", residuals: sym_residuals(a, &d.m) },
-        Identity { property: "Mdot - 2C skew", residuals: skew_residuals(a, &mdot, &d.c) },
-        Identity { property: "d/dt(Mbar) - 2Cbar skew", residuals: skew_residuals(a, &mbar_dot, &d.cbar) },
+        Identity {
+            property: "M symmetric",
+            residuals: sym_residuals(a, &d.m),
+        },
+        Identity {
+            property: "Mdot - 2C skew",
+            residuals: skew_residuals(a, &mdot, &d.c),
+        },
+        Identity {
+            property: "d/dt(Mbar) - 2Cbar skew",
+            residuals: skew_residuals(a, &mbar_dot, &d.cbar),
+        },
         Identity {
             property: "A S = 0",
-            residuals: a_s.data.iter().enumerate().map(|(k, &r)| ((k / a_s.cols, k % a_s.cols), r)).collect(),
+            residuals: a_s
+                .data
+                .iter()
+                .enumerate()
+                .map(|(k, &r)| ((k / a_s.cols, k % a_s.cols), r))
+                .collect(),
         },
     ];
-    let exact: Vec<bool> = identities.iter().map(|id| proven(&d.arena, id, o)).collect();
+    let exact: Vec<bool> = identities
+        .iter()
+        .map(|id| proven(&d.arena, id, o))
+        .collect();
 
     // One tape for every matrix the numeric checks need.
-    let mats = [&d.m, &mdot, &d.c, &d.mbar, &mbar_dot, &d.cbar, &d.a, &d.s, &d.b, &d.bbar];
+    let mats = [
+        &d.m, &mdot, &d.c, &d.mbar, &mbar_dot, &d.cbar, &d.a, &d.s, &d.b, &d.bbar,
+    ];
     let outputs: Vec<Id> = mats.iter().flat_map(|m| m.data.iter().copied()).collect();
     let ev = Evaluator::new(&d.arena, &outputs);
     let mut sampler = Sampler::new(d, o.seed);
@@ -180,8 +219,9 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
                 x
             })
             .collect();
-        let (m, mdot, c, mbar, mbar_dot, cbar, am, sm, b, bbar) =
-            (&v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9]);
+        let (m, mdot, c, mbar, mbar_dot, cbar, am, sm, b, bbar) = (
+            &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9],
+        );
         // Velocity-dependent terms are sums of products of M-sized entries and rates, so
         // their rounding scales with |M| |qd| even where they cancel to zero.
         let qd_max = d.qd.iter().map(|s| env[s].abs()).fold(0.0, f64::max);
@@ -190,9 +230,27 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
         let n2 = mbar_dot - cbar * 2.0;
         let checks: [Residual<'_>; 4] = [
             (m - m.transpose(), m.amax(), &qn[..], &qn[..]),
-            (&n1 + n1.transpose(), mdot.amax().max(2.0 * c.amax()).max(m.amax() * qd_max), &qn[..], &qn[..]),
-            (&n2 + n2.transpose(), mbar_dot.amax().max(2.0 * cbar.amax()).max(mbar.amax() * nu_max), &vn[..], &vn[..]),
-            (am * sm, am.amax() * sm.amax() * sm.nrows() as f64, &vn[..], &vn[..]),
+            (
+                &n1 + n1.transpose(),
+                mdot.amax().max(2.0 * c.amax()).max(m.amax() * qd_max),
+                &qn[..],
+                &qn[..],
+            ),
+            (
+                &n2 + n2.transpose(),
+                mbar_dot
+                    .amax()
+                    .max(2.0 * cbar.amax())
+                    .max(mbar.amax() * nu_max),
+                &vn[..],
+                &vn[..],
+            ),
+            (
+                am * sm,
+                am.amax() * sm.amax() * sm.nrows() as f64,
+                &vn[..],
+                &vn[..],
+            ),
         ];
         for (k, (res, scale, rn, cn)) in checks.iter().enumerate() {
             let scale = scale.max(f64::MIN_POSITIVE);
@@ -205,25 +263,42 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
                 let (i, j) = (idx % res.nrows(), idx / res.nrows());
                 // The symmetric residuals are reported by their upper-triangle entry.
                 let (i, j) = if k < 3 { (i.min(j), i.max(j)) } else { (i, j) };
-                let row = if k == 3 { format!("row {i}") } else { rn[i].clone() };
+                let row = if k == 3 {
+                    format!("row {i}")
+                } else {
+                    rn[i].clone()
+                };
                 return Err(failed(
                     d,
                     identities[k].property,
                     format!("({row}, {})", cn[j]),
-                    format!("relative residual {rel:.3e} > {:.1e} at state {env:?}", o.tolerance),
+                    format!(
+                        "relative residual {rel:.3e} > {:.1e} at state {env:?}",
+                        o.tolerance
+                    ),
                 ));
             }
         }
         for (name, mat) in [("M positive definite", m), ("Mbar positive definite", mbar)] {
             if mat.clone().cholesky().is_none() {
-                return Err(failed(d, name, "all".to_owned(), format!("cholesky fails at {mat:.6}")));
+                return Err(failed(
+                    d,
+                    name,
+                    "all".to_owned(),
+                    format!("cholesky fails at {mat:.6}"),
+                ));
             }
         }
         for (name, mat) in [("B full column rank", b), ("Bbar full column rank", bbar)] {
             let sv = mat.singular_values();
             let top = sv.max();
             if sv.iter().filter(|&&x| x > 1e-9 * top).count() < mat.ncols() {
-                return Err(failed(d, name, "all".to_owned(), format!("singular values {sv:.3e}")));
+                return Err(failed(
+                    d,
+                    name,
+                    "all".to_owned(),
+                    format!("singular values {sv:.3e}"),
+                ));
             }
         }
     }
@@ -233,13 +308,28 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
         .zip(worst)
         .map(|((id, ex), w)| PropertyCheck {
             property: id.property.to_owned(),
-            method: if ex { Method::Exact } else { Method::Numeric { states: o.states, max_rel_error: w } },
+            method: if ex {
+                Method::Exact
+            } else {
+                Method::Numeric {
+                    states: o.states,
+                    max_rel_error: w,
+                }
+            },
         })
         .collect();
-    for name in ["M positive definite", "Mbar positive definite", "B full column rank", "Bbar full column rank"] {
+    for name in [
+        "M positive definite",
+        "Mbar positive definite",
+        "B full column rank",
+        "Bbar full column rank",
+    ] {
         checks.push(PropertyCheck {
             property: name.to_owned(),
-            method: Method::Numeric { states: o.states, max_rel_error: 0.0 },
+            method: Method::Numeric {
+                states: o.states,
+                max_rel_error: 0.0,
+            },
         });
     }
     Ok(VerifyReport { checks })

@@ -106,8 +106,15 @@ fn err(tree: &RawTree, element: &str, problem: String) -> Error {
     Error::invalid(&tree.file, element, problem)
 }
 
-/// Builds the tree rooted at raw link `base`, lumps fixed joints and orders joints topologically.
-pub(crate) fn lump(tree: &RawTree, base: usize) -> Result<Lumped, Error> {
+/// The raw tree's edges: each link's parent joint, each joint's (parent, child) links, the root.
+struct Edges {
+    parent_joint: Vec<Option<usize>>,
+    ends: Vec<(usize, usize)>,
+    root: usize,
+}
+
+/// Resolves joint ends to links and checks the result is one tree (one parent per link, one root).
+fn edges(tree: &RawTree) -> Result<Edges, Error> {
     let link_index: BTreeMap<&str, usize> = tree
         .links
         .iter()
@@ -165,6 +172,21 @@ pub(crate) fn lump(tree: &RawTree, base: usize) -> Result<Lumped, Error> {
             return Err(err(tree, "tree", problem));
         }
     };
+    Ok(Edges {
+        parent_joint,
+        ends,
+        root,
+    })
+}
+
+/// Builds the tree rooted at raw link `base`, lumps fixed joints and orders joints topologically.
+pub(crate) fn lump(tree: &RawTree, base: usize) -> Result<Lumped, Error> {
+    let Edges {
+        parent_joint,
+        ends,
+        root,
+    } = edges(tree)?;
+    let n = tree.links.len();
     // Breadth-first from the root, children in joint order, giving each link its cluster top and pose.
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
     for (ji, &(p, _)) in ends.iter().enumerate() {

@@ -221,7 +221,12 @@ impl Arena {
 
     /// Interns a node whose children already exist and are canonical.
     pub(crate) fn intern_node(&mut self, node: Node, kids: &[Id]) -> Id {
-        let Arena { nodes, children, table, .. } = self;
+        let Arena {
+            nodes,
+            children,
+            table,
+            ..
+        } = self;
         let h = hash_node_with(&node, kids);
         let eq = |id: &Id| {
             let other = nodes[id.index()];
@@ -239,8 +244,15 @@ impl Arena {
             Node::Add(_) | Node::Mul(_) => {
                 let start = u32::try_from(children.len()).expect("arena child list exceeds u32");
                 children.extend_from_slice(kids);
-                let span = Span { start, len: kids.len() as u32 };
-                if matches!(node, Node::Add(_)) { Node::Add(span) } else { Node::Mul(span) }
+                let span = Span {
+                    start,
+                    len: kids.len() as u32,
+                };
+                if matches!(node, Node::Add(_)) {
+                    Node::Add(span)
+                } else {
+                    Node::Mul(span)
+                }
             }
             other => other,
         };

@@ -43,7 +43,11 @@ impl OpCount {
 
 impl fmt::Display for OpCount {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} ops ({} add, {} mul, {} pow, {} trig)", self.total, self.add, self.mul, self.pow, self.trig)
+        write!(
+            f,
+            "{} ops ({} add, {} mul, {} pow, {} trig)",
+            self.total, self.add, self.mul, self.pow, self.trig
+        )
     }
 }
 

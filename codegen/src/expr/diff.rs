@@ -41,7 +41,8 @@ impl Arena {
         // Seeds are looked up with a binary search: there are few of them.
         let mut seeds = seeds.to_vec();
         seeds.sort_unstable();
-        let d_of = |memo: &super::arena::Memo, id: Id| Id(memo.get(id).expect("child before parent"));
+        let d_of =
+            |memo: &super::arena::Memo, id: Id| Id(memo.get(id).expect("child before parent"));
         let mut buf: Vec<Id> = Vec::new();
         let mut terms: Vec<Id> = Vec::new();
         for &id in &order {
@@ -69,7 +70,13 @@ impl Arena {
                                 continue;
                             }
                             buf.clear();
-                            buf.extend(factors.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &g)| g));
+                            buf.extend(
+                                factors
+                                    .iter()
+                                    .enumerate()
+                                    .filter(|&(j, _)| j != i)
+                                    .map(|(_, &g)| g),
+                            );
                             buf.push(df);
                             terms.push(self.mul(&buf));
                         }

@@ -72,7 +72,11 @@ struct Form {
 
 fn paren_below(f: &Form, min: Prec) -> TokenStream {
     let ts = &f.ts;
-    if f.prec < min { quote!((#ts)) } else { ts.clone() }
+    if f.prec < min {
+        quote!((#ts))
+    } else {
+        ts.clone()
+    }
 }
 
 /// The expression with its sign applied.
@@ -81,12 +85,18 @@ fn materialize(f: Form) -> Form {
         return f;
     }
     let inner = paren_below(&f, Prec::Unary);
-    Form { ts: quote!(-#inner), prec: Prec::Unary, neg: false }
+    Form {
+        ts: quote!(-#inner),
+        prec: Prec::Unary,
+        neg: false,
+    }
 }
 
 fn literal(v: f64, fn_name: &str) -> Result<Form, Error> {
     if !v.is_finite() {
-        return Err(Error::Emit { reason: format!("function '{fn_name}': non-finite constant {v}") });
+        return Err(Error::Emit {
+            reason: format!("function '{fn_name}': non-finite constant {v}"),
+        });
     }
     let a = v.abs();
     let ts = if a == 1.0 {
@@ -101,7 +111,11 @@ fn literal(v: f64, fn_name: &str) -> Result<Form, Error> {
         let lit = syn::LitFloat::new(&format!("{s}_f64"), Span::call_site());
         quote!(nalgebra::convert::<f64, T>(#lit))
     };
-    Ok(Form { ts, prec: Prec::Atom, neg: v < 0.0 })
+    Ok(Form {
+        ts,
+        prec: Prec::Atom,
+        neg: v < 0.0,
+    })
 }
 
 /// Classifies a binding expression so that it is parenthesised where needed.
@@ -117,7 +131,11 @@ fn binding_form(ts: &TokenStream) -> Form {
             | syn::Expr::Lit(_))
     );
     let ts = if atomic { ts.clone() } else { quote!((#ts)) };
-    Form { ts, prec: Prec::Atom, neg: false }
+    Form {
+        ts,
+        prec: Prec::Atom,
+        neg: false,
+    }
 }
 
 /// Joins factors with `*` (at least one factor).
@@ -136,7 +154,9 @@ fn product(items: &[Form], ops: &mut OpCount) -> TokenStream {
 pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats), Error> {
     let name = &spec.name;
     if syn::parse_str::<syn::Ident>(name).is_err() {
-        return Err(Error::Emit { reason: format!("function name '{name}' is not a Rust identifier") });
+        return Err(Error::Emit {
+            reason: format!("function name '{name}' is not a Rust identifier"),
+        });
     }
     let roots: Vec<Id> = spec
         .outputs
@@ -147,14 +167,28 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
     for o in &spec.outputs {
         if o.data.len() != o.rows * o.cols || o.rows == 0 || o.cols == 0 {
             return Err(Error::Emit {
-                reason: format!("function '{name}': output '{}' has {} entries for {}x{}", o.name, o.data.len(), o.rows, o.cols),
+                reason: format!(
+                    "function '{name}': output '{}' has {} entries for {}x{}",
+                    o.name,
+                    o.data.len(),
+                    o.rows,
+                    o.cols
+                ),
             });
         }
     }
-    let all: Vec<Id> = spec.outputs.iter().flat_map(|o| o.data.iter().copied()).collect();
+    let all: Vec<Id> = spec
+        .outputs
+        .iter()
+        .flat_map(|o| o.data.iter().copied())
+        .collect();
     let ops_before = tree_ops(arena, &all);
     let plan = plan(arena, &roots);
-    let mut bindings: Vec<(Id, Form)> = spec.bindings.iter().map(|(id, ts)| (*id, binding_form(ts))).collect();
+    let mut bindings: Vec<(Id, Form)> = spec
+        .bindings
+        .iter()
+        .map(|(id, ts)| (*id, binding_form(ts)))
+        .collect();
     bindings.sort_by_key(|b| b.0);
     let mut ops = OpCount::default();
     let mut forms: Vec<Option<Form>> = vec![None; plan.order.len()];
@@ -162,14 +196,18 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
     let mut temporaries = 0usize;
     let mut temp_names: Vec<proc_macro2::Ident> = Vec::new();
     for (i, &id) in plan.order.iter().enumerate() {
-        let mut child = |k: Id| -> Form { take_form(arena, &plan, &mut forms, &mut ops, k).expect("child emitted before parent") };
+        let mut child = |k: Id| -> Form {
+            take_form(arena, &plan, &mut forms, &mut ops, k).expect("child emitted before parent")
+        };
         let form = match arena.node(id) {
             Node::Num(b) => literal(f64::from_bits(b), name)?,
             Node::Sym(_) => match bindings.binary_search_by_key(&id, |b| b.0) {
                 Ok(k) => bindings[k].1.clone(),
                 Err(_) => {
                     let sym = arena.symbol_name(id).unwrap_or("?").to_owned();
-                    return Err(Error::UnboundSymbol { name: format!("{sym} (in function '{name}')") });
+                    return Err(Error::UnboundSymbol {
+                        name: format!("{sym} (in function '{name}')"),
+                    });
                 }
             },
             Node::Add(_) => {
@@ -190,7 +228,11 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
                         ts = quote!(#ts - #x);
                     }
                 }
-                Form { ts, prec: Prec::Sum, neg: all_neg }
+                Form {
+                    ts,
+                    prec: Prec::Sum,
+                    neg: all_neg,
+                }
             }
             Node::Mul(_) => {
                 let factors: Vec<(Id, i32)> = arena
@@ -235,8 +277,16 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
                 let f = materialize(child(a));
                 let x = paren_below(&f, Prec::Atom);
                 ops.trig += 1;
-                let ts = if matches!(arena.node(id), Node::Sin(_)) { quote!(#x.sin()) } else { quote!(#x.cos()) };
-                Form { ts, prec: Prec::Atom, neg: false }
+                let ts = if matches!(arena.node(id), Node::Sin(_)) {
+                    quote!(#x.sin())
+                } else {
+                    quote!(#x.cos())
+                };
+                Form {
+                    ts,
+                    prec: Prec::Atom,
+                    neg: false,
+                }
             }
         };
         forms[i] = Some(if plan.temp[i] {
@@ -245,7 +295,11 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
             let ts = &form.ts;
             stmts.push(quote!(let #t = #ts;));
             temp_names.push(t.clone());
-            Form { ts: quote!(#t), prec: Prec::Atom, neg: form.neg }
+            Form {
+                ts: quote!(#t),
+                prec: Prec::Atom,
+                neg: form.neg,
+            }
         } else {
             form
         });
@@ -263,8 +317,16 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
             quote!(#[doc = #l])
         })
         .collect();
-    let ret = if ret_types.len() == 1 { ret_types[0].clone() } else { quote!((#(#ret_types),*)) };
-    let ret_val = if out_names.len() == 1 { out_names[0].clone() } else { quote!((#(#out_names),*)) };
+    let ret = if ret_types.len() == 1 {
+        ret_types[0].clone()
+    } else {
+        quote!((#(#ret_types),*))
+    };
+    let ret_val = if out_names.len() == 1 {
+        out_names[0].clone()
+    } else {
+        quote!((#(#out_names),*))
+    };
     let tokens = quote! {
         #(#docs)*
         #[allow(
@@ -287,7 +349,14 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
             #ret_val
         }
     };
-    Ok((tokens, EmitStats { ops_before, ops_after: ops, temporaries }))
+    Ok((
+        tokens,
+        EmitStats {
+            ops_before,
+            ops_after: ops,
+            temporaries,
+        },
+    ))
 }
 
 /// Groups `let` statements into blocks returning tuples, about sqrt(n) per block.
@@ -311,7 +380,13 @@ fn chunk_lets(stmts: Vec<TokenStream>, names: &[proc_macro2::Ident]) -> Vec<Toke
 
 /// A node's form: cloned when shared (temporary or leaf), moved out otherwise;
 /// an inlined power is expanded here from its (shared) base.
-fn take_form(arena: &Arena, plan: &super::cse::Plan, forms: &mut [Option<Form>], ops: &mut OpCount, k: Id) -> Option<Form> {
+fn take_form(
+    arena: &Arena,
+    plan: &super::cse::Plan,
+    forms: &mut [Option<Form>],
+    ops: &mut OpCount,
+    k: Id,
+) -> Option<Form> {
     let p = plan.pos(k);
     if let Node::Pow(b, e) = arena.node(k)
         && !plan.temp[p]
@@ -320,7 +395,11 @@ fn take_form(arena: &Arena, plan: &super::cse::Plan, forms: &mut [Option<Form>],
         return Some(product_form(vec![(b, f, e)], ops));
     }
     let shared = plan.temp[p] || matches!(arena.node(k), Node::Num(_) | Node::Sym(_));
-    if shared { forms[p].clone() } else { forms[p].take() }
+    if shared {
+        forms[p].clone()
+    } else {
+        forms[p].take()
+    }
 }
 
 /// A product of `(node, form, exponent)` factors; unit constants contribute a sign only.
@@ -340,15 +419,35 @@ fn product_form(factors: Vec<(Id, Form, i32)>, ops: &mut OpCount) -> Form {
             target.push(mag.clone());
         }
     }
-    let numer = if num.is_empty() { quote!(T::one()) } else { product(&num, ops) };
+    let numer = if num.is_empty() {
+        quote!(T::one())
+    } else {
+        product(&num, ops)
+    };
     if den.is_empty() {
-        let prec = if num.len() > 1 { Prec::Product } else { num.first().map_or(Prec::Atom, |f| f.prec) };
-        return Form { ts: numer, prec, neg };
+        let prec = if num.len() > 1 {
+            Prec::Product
+        } else {
+            num.first().map_or(Prec::Atom, |f| f.prec)
+        };
+        return Form {
+            ts: numer,
+            prec,
+            neg,
+        };
     }
     let d = product(&den, ops);
-    let d = if den.len() > 1 || den[0].prec < Prec::Unary { quote!((#d)) } else { d };
+    let d = if den.len() > 1 || den[0].prec < Prec::Unary {
+        quote!((#d))
+    } else {
+        d
+    };
     ops.mul += 1;
-    Form { ts: quote!(#numer / #d), prec: Prec::Product, neg }
+    Form {
+        ts: quote!(#numer / #d),
+        prec: Prec::Product,
+        neg,
+    }
 }
 
 type OutputParts = (Vec<TokenStream>, Vec<TokenStream>, Vec<TokenStream>);
@@ -364,18 +463,42 @@ fn outputs(
     let (mut types, mut stmts, mut names) = (Vec::new(), Vec::new(), Vec::new());
     for (n, o) in spec.outputs.iter().enumerate() {
         let var = format_ident!("out{}", n);
-        let (c, r, cl) = (o.cols, Literal::usize_unsuffixed(o.rows), Literal::usize_unsuffixed(o.cols));
-        let ty = if c == 1 { quote!(nalgebra::SVector<T, #r>) } else { quote!(nalgebra::SMatrix<T, #r, #cl>) };
-        let ctor = if c == 1 { quote!(nalgebra::SVector::<T, #r>) } else { quote!(nalgebra::SMatrix::<T, #r, #cl>) };
+        let (c, r, cl) = (
+            o.cols,
+            Literal::usize_unsuffixed(o.rows),
+            Literal::usize_unsuffixed(o.cols),
+        );
+        let ty = if c == 1 {
+            quote!(nalgebra::SVector<T, #r>)
+        } else {
+            quote!(nalgebra::SMatrix<T, #r, #cl>)
+        };
+        let ctor = if c == 1 {
+            quote!(nalgebra::SVector::<T, #r>)
+        } else {
+            quote!(nalgebra::SMatrix::<T, #r, #cl>)
+        };
         let mut assigns = Vec::new();
         for (k, &e) in o.data.iter().enumerate() {
             if arena.as_num(e) == Some(0.0) {
                 continue;
             }
-            let f = take_form(arena, plan, forms, ops, e).ok_or_else(|| Error::Emit { reason: format!("function '{}': output '{}' entry {k} missing", spec.name, o.name) })?;
+            let f = take_form(arena, plan, forms, ops, e).ok_or_else(|| Error::Emit {
+                reason: format!(
+                    "function '{}': output '{}' entry {k} missing",
+                    spec.name, o.name
+                ),
+            })?;
             let ts = materialize(f).ts;
-            let (i, j) = (Literal::usize_unsuffixed(k / c), Literal::usize_unsuffixed(k % c));
-            assigns.push(if c == 1 { quote!(#var[#i] = #ts;) } else { quote!(#var[(#i, #j)] = #ts;) });
+            let (i, j) = (
+                Literal::usize_unsuffixed(k / c),
+                Literal::usize_unsuffixed(k % c),
+            );
+            assigns.push(if c == 1 {
+                quote!(#var[#i] = #ts;)
+            } else {
+                quote!(#var[(#i, #j)] = #ts;)
+            });
         }
         if assigns.is_empty() {
             stmts.push(quote!(let #var = #ctor::zeros();));
@@ -391,6 +514,8 @@ fn outputs(
 
 /// Pretty-prints emitted items as a file (syn + prettyplease; byte-stable).
 pub fn render_file(tokens: TokenStream) -> Result<String, Error> {
-    let file: syn::File = syn::parse2(tokens).map_err(|e| Error::Emit { reason: format!("generated code does not parse: {e}") })?;
+    let file: syn::File = syn::parse2(tokens).map_err(|e| Error::Emit {
+        reason: format!("generated code does not parse: {e}"),
+    })?;
     Ok(prettyplease::unparse(&file))
 }

@@ -51,7 +51,11 @@ impl Evaluator {
                     let start = args.len() as u32;
                     args.extend(arena.operands(id).iter().map(|&k| slot(k)));
                     let len = args.len() as u32 - start;
-                    if matches!(n, Node::Add(_)) { Op::Add(start, len) } else { Op::Mul(start, len) }
+                    if matches!(n, Node::Add(_)) {
+                        Op::Add(start, len)
+                    } else {
+                        Op::Mul(start, len)
+                    }
                 }
                 Node::Pow(b, k) => Op::Pow(slot(b), k),
                 Node::Sin(a) => Op::Sin(slot(a)),
@@ -60,7 +64,13 @@ impl Evaluator {
             ops.push(op);
         }
         let outputs = outputs.iter().map(|&o| slot(o)).collect();
-        Evaluator { ops, args, outputs, inputs, names }
+        Evaluator {
+            ops,
+            args,
+            outputs,
+            inputs,
+            names,
+        }
     }
 
     /// The symbols the outputs depend on, sorted by id: the order of `eval`'s `values`.
@@ -72,14 +82,25 @@ impl Evaluator {
     ///
     /// Panics if `values` is shorter than `inputs()` (a caller bug).
     pub fn eval(&self, values: &[f64]) -> Vec<f64> {
-        assert!(values.len() >= self.inputs.len(), "evaluator: {} values for {} inputs", values.len(), self.inputs.len());
+        assert!(
+            values.len() >= self.inputs.len(),
+            "evaluator: {} values for {} inputs",
+            values.len(),
+            self.inputs.len()
+        );
         let mut v = vec![0.0; self.ops.len()];
         for (i, op) in self.ops.iter().enumerate() {
             v[i] = match *op {
                 Op::Const(c) => c,
                 Op::Input(k) => values[k as usize],
-                Op::Add(s, n) => self.args[s as usize..(s + n) as usize].iter().map(|&a| v[a as usize]).sum(),
-                Op::Mul(s, n) => self.args[s as usize..(s + n) as usize].iter().map(|&a| v[a as usize]).product(),
+                Op::Add(s, n) => self.args[s as usize..(s + n) as usize]
+                    .iter()
+                    .map(|&a| v[a as usize])
+                    .sum(),
+                Op::Mul(s, n) => self.args[s as usize..(s + n) as usize]
+                    .iter()
+                    .map(|&a| v[a as usize])
+                    .product(),
                 Op::Pow(a, k) => v[a as usize].powi(k),
                 Op::Sin(a) => v[a as usize].sin(),
                 Op::Cos(a) => v[a as usize].cos(),

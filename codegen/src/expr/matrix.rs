@@ -16,7 +16,11 @@ pub struct Matrix {
 impl Matrix {
     /// A `rows x cols` matrix filled with `fill`.
     pub fn filled(rows: usize, cols: usize, fill: Id) -> Self {
-        Matrix { rows, cols, data: vec![fill; rows * cols] }
+        Matrix {
+            rows,
+            cols,
+            data: vec![fill; rows * cols],
+        }
     }
 
     /// The zero matrix.
@@ -37,7 +41,11 @@ impl Matrix {
 
     /// A column vector.
     pub fn column(data: Vec<Id>) -> Self {
-        Matrix { rows: data.len(), cols: 1, data }
+        Matrix {
+            rows: data.len(),
+            cols: 1,
+            data,
+        }
     }
 
     /// Entry (i, j).
@@ -58,7 +66,11 @@ impl Matrix {
                 data.push(self.get(i, j));
             }
         }
-        Matrix { rows: self.cols, cols: self.rows, data }
+        Matrix {
+            rows: self.cols,
+            cols: self.rows,
+            data,
+        }
     }
 
     /// `self * rhs`; panics on a dimension mismatch (a bug in the caller).
@@ -79,32 +91,70 @@ impl Matrix {
                 data.push(a.add(&terms));
             }
         }
-        Matrix { rows: self.rows, cols: rhs.cols, data }
+        Matrix {
+            rows: self.rows,
+            cols: rhs.cols,
+            data,
+        }
     }
 
     /// `self + rhs`.
     pub fn add(&self, a: &mut Arena, rhs: &Matrix) -> Matrix {
-        assert_eq!((self.rows, self.cols), (rhs.rows, rhs.cols), "dimension mismatch");
-        let data = self.data.iter().zip(&rhs.data).map(|(&x, &y)| a.add(&[x, y])).collect();
-        Matrix { rows: self.rows, cols: self.cols, data }
+        assert_eq!(
+            (self.rows, self.cols),
+            (rhs.rows, rhs.cols),
+            "dimension mismatch"
+        );
+        let data = self
+            .data
+            .iter()
+            .zip(&rhs.data)
+            .map(|(&x, &y)| a.add(&[x, y]))
+            .collect();
+        Matrix {
+            rows: self.rows,
+            cols: self.cols,
+            data,
+        }
     }
 
     /// `self - rhs`.
     pub fn sub(&self, a: &mut Arena, rhs: &Matrix) -> Matrix {
-        assert_eq!((self.rows, self.cols), (rhs.rows, rhs.cols), "dimension mismatch");
-        let data = self.data.iter().zip(&rhs.data).map(|(&x, &y)| a.sub(x, y)).collect();
-        Matrix { rows: self.rows, cols: self.cols, data }
+        assert_eq!(
+            (self.rows, self.cols),
+            (rhs.rows, rhs.cols),
+            "dimension mismatch"
+        );
+        let data = self
+            .data
+            .iter()
+            .zip(&rhs.data)
+            .map(|(&x, &y)| a.sub(x, y))
+            .collect();
+        Matrix {
+            rows: self.rows,
+            cols: self.cols,
+            data,
+        }
     }
 
     /// `c * self` for an expression `c`.
     pub fn scale(&self, a: &mut Arena, c: Id) -> Matrix {
         let data = self.data.iter().map(|&x| a.mul(&[c, x])).collect();
-        Matrix { rows: self.rows, cols: self.cols, data }
+        Matrix {
+            rows: self.rows,
+            cols: self.cols,
+            data,
+        }
     }
 
     /// Applies `f` to every entry.
     pub fn map(&self, a: &mut Arena, mut f: impl FnMut(&mut Arena, Id) -> Id) -> Matrix {
         let data = self.data.iter().map(|&x| f(a, x)).collect();
-        Matrix { rows: self.rows, cols: self.cols, data }
+        Matrix {
+            rows: self.rows,
+            cols: self.cols,
+            data,
+        }
     }
 }

@@ -82,13 +82,19 @@ struct Dyadic {
 
 impl Dyadic {
     fn zero() -> Self {
-        Dyadic { m: BigInt::zero(), e: 0 }
+        Dyadic {
+            m: BigInt::zero(),
+            e: 0,
+        }
     }
 
     fn norm(m: BigInt, e: i64) -> Self {
         match m.trailing_zeros() {
             None => Self::zero(),
-            Some(tz) => Dyadic { m: m >> tz, e: e + tz as i64 },
+            Some(tz) => Dyadic {
+                m: m >> tz,
+                e: e + tz as i64,
+            },
         }
     }
 
@@ -97,7 +103,11 @@ impl Dyadic {
         let bits = v.to_bits();
         let exp = ((bits >> 52) & 0x7ff) as i64;
         let frac = bits & ((1u64 << 52) - 1);
-        let (mant, e) = if exp == 0 { (frac, -1074) } else { (frac | (1u64 << 52), exp - 1075) };
+        let (mant, e) = if exp == 0 {
+            (frac, -1074)
+        } else {
+            (frac | (1u64 << 52), exp - 1075)
+        };
         let m = BigInt::from(mant);
         Self::norm(if v < 0.0 { -m } else { m }, e)
     }
@@ -119,7 +129,10 @@ impl Dyadic {
         if self.m.is_zero() || o.m.is_zero() {
             return Self::zero();
         }
-        Dyadic { m: &self.m * &o.m, e: self.e + o.e }
+        Dyadic {
+            m: &self.m * &o.m,
+            e: self.e + o.e,
+        }
     }
 
     /// A close f64 approximation (for the tolerance test only).
@@ -140,14 +153,20 @@ struct Coef {
 
 impl Coef {
     fn of(v: f64) -> Coef {
-        Coef { exact: Dyadic::from_f64(v), scale: v.abs() }
+        Coef {
+            exact: Dyadic::from_f64(v),
+            scale: v.abs(),
+        }
     }
     fn mul(&self, o: &Coef, negate: bool) -> Coef {
         let mut exact = self.exact.mul(&o.exact);
         if negate {
             exact.m = -exact.m;
         }
-        Coef { exact, scale: self.scale * o.scale }
+        Coef {
+            exact,
+            scale: self.scale * o.scale,
+        }
     }
     fn add_assign(&mut self, o: &Coef) {
         self.exact = self.exact.add(&o.exact);
@@ -185,7 +204,20 @@ fn constant(v: f64) -> Poly {
 }
 
 fn neg(p: &Poly) -> Poly {
-    p.iter().map(|(m, c)| (m.clone(), Coef { exact: Dyadic { m: -c.exact.m.clone(), e: c.exact.e }, scale: c.scale })).collect()
+    p.iter()
+        .map(|(m, c)| {
+            (
+                m.clone(),
+                Coef {
+                    exact: Dyadic {
+                        m: -c.exact.m.clone(),
+                        e: c.exact.e,
+                    },
+                    scale: c.scale,
+                },
+            )
+        })
+        .collect()
 }
 
 fn add_into(acc: &mut Poly, p: &Poly) {
@@ -231,7 +263,13 @@ impl Nf<'_> {
     }
 
     fn check(&self, len: usize) -> Result<(), NfError> {
-        if len > self.limits.max_terms { Err(NfError::TooLarge { limit: self.limits.max_terms }) } else { Ok(()) }
+        if len > self.limits.max_terms {
+            Err(NfError::TooLarge {
+                limit: self.limits.max_terms,
+            })
+        } else {
+            Ok(())
+        }
     }
 
     /// Product of two monomials, reduced by sin^2 = 1 - cos^2: a list of (monomial, negated).
@@ -277,7 +315,9 @@ impl Nf<'_> {
     fn mul(&self, a: &Poly, b: &Poly) -> Result<Poly, NfError> {
         let work = a.len().saturating_mul(b.len());
         if work > self.limits.max_terms.saturating_mul(64) {
-            return Err(NfError::TooLarge { limit: self.limits.max_terms });
+            return Err(NfError::TooLarge {
+                limit: self.limits.max_terms,
+            });
         }
         let mut acc = Poly::default();
         let mut prods = Vec::new();
@@ -363,7 +403,9 @@ impl Nf<'_> {
         let (mut cp, mut sp) = (constant(1.0), Poly::default());
         for t in ops {
             if let Some(c) = self.arena.as_num(t) {
-                let exact = (-8i32..=8).find(|&k| (f64::from(k) * std::f64::consts::FRAC_PI_2).to_bits() == c.to_bits());
+                let exact = (-8i32..=8).find(|&k| {
+                    (f64::from(k) * std::f64::consts::FRAC_PI_2).to_bits() == c.to_bits()
+                });
                 match exact {
                     Some(k) => {
                         // Rotate (cos, sin) by k quarter turns exactly.
@@ -458,7 +500,13 @@ fn normal_forms(arena: &Arena, roots: &[Id], limits: &NfLimits) -> Result<Vec<Po
     for &r in roots {
         remaining[pos(r)] += 1;
     }
-    let mut nf = Nf { arena, limits: *limits, vars: Vec::new(), var_of: FxHashMap::default(), angle_memo: FxHashMap::default() };
+    let mut nf = Nf {
+        arena,
+        limits: *limits,
+        vars: Vec::new(),
+        var_of: FxHashMap::default(),
+        angle_memo: FxHashMap::default(),
+    };
     let mut polys: Vec<Option<Poly>> = vec![None; order.len()];
     for (i, &id) in order.iter().enumerate() {
         let p = {
@@ -475,17 +523,24 @@ fn normal_forms(arena: &Arena, roots: &[Id], limits: &NfLimits) -> Result<Vec<Po
         }
         polys[i] = Some(p);
     }
-    Ok(roots.iter().map(|&r| polys[pos(r)].clone().expect("root computed")).collect())
+    Ok(roots
+        .iter()
+        .map(|&r| polys[pos(r)].clone().expect("root computed"))
+        .collect())
 }
 
 fn cancelled(p: &Poly, tol: f64) -> bool {
-    p.values().all(|c| c.exact.m.is_zero() || c.exact.approx().abs() <= tol * c.scale)
+    p.values()
+        .all(|c| c.exact.m.is_zero() || c.exact.approx().abs() <= tol * c.scale)
 }
 
 /// True when `e` is identically zero (up to cancellation at rounding level of its
 /// own constants, `CANCEL_REL_TOL`; see the module docs).
 pub fn is_zero(arena: &Arena, e: Id, limits: &NfLimits) -> Result<bool, NfError> {
-    Ok(cancelled(&normal_forms(arena, &[e], limits)?[0], CANCEL_REL_TOL))
+    Ok(cancelled(
+        &normal_forms(arena, &[e], limits)?[0],
+        CANCEL_REL_TOL,
+    ))
 }
 
 /// True when the normal form of `e` has only exactly-zero coefficients.

@@ -14,7 +14,8 @@ impl Arena {
         let order = self.reachable(es);
         let mut memo = self.take_memo();
         memo.begin(self.len());
-        let new_of = |memo: &super::arena::Memo, id: Id| Id(memo.get(id).expect("child before parent"));
+        let new_of =
+            |memo: &super::arena::Memo, id: Id| Id(memo.get(id).expect("child before parent"));
         let mut kids: Vec<Id> = Vec::new();
         for &id in &order {
             let v = if let Some(&v) = map.get(&id) {

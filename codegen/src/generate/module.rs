@@ -74,19 +74,35 @@ pub(crate) fn used_symbols(arena: &Arena, outputs: &[Id]) -> BTreeSet<Id> {
 /// The name after the `prefix.` of a contract symbol such as `q.theta`.
 fn short_name(arena: &Arena, id: Id, prefix: &str) -> String {
     let full = arena.symbol_name(id).unwrap_or("?");
-    full.strip_prefix(prefix).and_then(|s| s.strip_prefix('.')).unwrap_or(full).to_owned()
+    full.strip_prefix(prefix)
+        .and_then(|s| s.strip_prefix('.'))
+        .unwrap_or(full)
+        .to_owned()
 }
 
 fn gen_error(d: &Derived, element: &str, problem: String) -> Error {
-    Error::Generate { path: d.robot.source.clone(), element: element.to_owned(), problem }
+    Error::Generate {
+        path: d.robot.source.clone(),
+        element: element.to_owned(),
+        problem,
+    }
 }
 
 /// Names of q, nu and tau as the generated constants list them.
 pub(crate) fn names(d: &Derived) -> (Vec<String>, Vec<String>, Vec<String>) {
-    let coords = d.q.iter().map(|&id| short_name(&d.arena, id, "q")).collect();
-    let vels = d.nu.iter().map(|&id| short_name(&d.arena, id, "nu")).collect();
+    let coords =
+        d.q.iter()
+            .map(|&id| short_name(&d.arena, id, "q"))
+            .collect();
+    let vels =
+        d.nu.iter()
+            .map(|&id| short_name(&d.arena, id, "nu"))
+            .collect();
     let r = &d.robot;
-    let mut inputs = vec![r.joints[r.right_wheel].name.clone(), r.joints[r.left_wheel].name.clone()];
+    let mut inputs = vec![
+        r.joints[r.right_wheel].name.clone(),
+        r.joints[r.left_wheel].name.clone(),
+    ];
     inputs.extend(r.arm_joints.iter().map(|&j| r.joints[j].name.clone()));
     (coords, vels, inputs)
 }
@@ -101,16 +117,83 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
     let nv = d.nu.len();
     let (coords, vels, inputs) = names(d);
     let defs = [
-        FnDef { name: "mass_matrix", doc: format!("M(q), the {nq} x {nq} mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite."), matrix: &d.m, extra: Extra::None },
-        FnDef { name: "coriolis_matrix", doc: format!("C(q, qd), {nq} x {nq}: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew."), matrix: &d.c, extra: Extra::Qd },
-        FnDef { name: "gravity_vector", doc: format!("G(q), {nq}: G = T^T G_f, the gradient of the potential energy."), matrix: &d.g, extra: Extra::None },
-        FnDef { name: "constraint_matrix", doc: format!("A(q), {} x {nq}: the lateral no-slip constraint A(q) qd = 0.", d.a.rows), matrix: &d.a, extra: Extra::None },
-        FnDef { name: "null_space", doc: format!("S(q), {nq} x {nv}: qd = S(q) nu with nu = (v, omega, qdot_r), and A S = 0."), matrix: &d.s, extra: Extra::None },
-        FnDef { name: "input_matrix", doc: format!("B(q), {nq} x {}: B = T^T E maps tau = (tau_R, tau_L, tau_r) to generalised forces.", inputs.len()), matrix: &d.b, extra: Extra::None },
-        FnDef { name: "reduced_mass_matrix", doc: format!("Mbar(q) = S^T M S, {nv} x {nv}, symmetric positive definite."), matrix: &d.mbar, extra: Extra::None },
-        FnDef { name: "reduced_coriolis_matrix", doc: format!("Cbar(q, nu) = S^T (M Sdot + C S), {nv} x {nv}, with d/dt(Mbar) - 2 Cbar skew."), matrix: &d.cbar, extra: Extra::Nu },
-        FnDef { name: "reduced_gravity_vector", doc: format!("Gbar(q) = S^T G, {nv}."), matrix: &d.gbar, extra: Extra::None },
-        FnDef { name: "reduced_input_matrix", doc: format!("Bbar(q) = S^T B, {nv} x {}; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.", inputs.len()), matrix: &d.bbar, extra: Extra::None },
+        FnDef {
+            name: "mass_matrix",
+            doc: format!(
+                "M(q), the {nq} x {nq} mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite."
+            ),
+            matrix: &d.m,
+            extra: Extra::None,
+        },
+        FnDef {
+            name: "coriolis_matrix",
+            doc: format!(
+                "C(q, qd), {nq} x {nq}: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew."
+            ),
+            matrix: &d.c,
+            extra: Extra::Qd,
+        },
+        FnDef {
+            name: "gravity_vector",
+            doc: format!("G(q), {nq}: G = T^T G_f, the gradient of the potential energy."),
+            matrix: &d.g,
+            extra: Extra::None,
+        },
+        FnDef {
+            name: "constraint_matrix",
+            doc: format!(
+                "A(q), {} x {nq}: the lateral no-slip constraint A(q) qd = 0.",
+                d.a.rows
+            ),
+            matrix: &d.a,
+            extra: Extra::None,
+        },
+        FnDef {
+            name: "null_space",
+            doc: format!(
+                "S(q), {nq} x {nv}: qd = S(q) nu with nu = (v, omega, qdot_r), and A S = 0."
+            ),
+            matrix: &d.s,
+            extra: Extra::None,
+        },
+        FnDef {
+            name: "input_matrix",
+            doc: format!(
+                "B(q), {nq} x {}: B = T^T E maps tau = (tau_R, tau_L, tau_r) to generalised forces.",
+                inputs.len()
+            ),
+            matrix: &d.b,
+            extra: Extra::None,
+        },
+        FnDef {
+            name: "reduced_mass_matrix",
+            doc: format!("Mbar(q) = S^T M S, {nv} x {nv}, symmetric positive definite."),
+            matrix: &d.mbar,
+            extra: Extra::None,
+        },
+        FnDef {
+            name: "reduced_coriolis_matrix",
+            doc: format!(
+                "Cbar(q, nu) = S^T (M Sdot + C S), {nv} x {nv}, with d/dt(Mbar) - 2 Cbar skew."
+            ),
+            matrix: &d.cbar,
+            extra: Extra::Nu,
+        },
+        FnDef {
+            name: "reduced_gravity_vector",
+            doc: format!("Gbar(q) = S^T G, {nv}."),
+            matrix: &d.gbar,
+            extra: Extra::None,
+        },
+        FnDef {
+            name: "reduced_input_matrix",
+            doc: format!(
+                "Bbar(q) = S^T B, {nv} x {}; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.",
+                inputs.len()
+            ),
+            matrix: &d.bbar,
+            extra: Extra::None,
+        },
     ];
 
     let param_syms: BTreeSet<Id> = d.params.iter().map(|p| p.symbol).collect();
@@ -142,33 +225,63 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
         let bound: BTreeSet<Id> = bindings.iter().map(|(s, _)| *s).collect();
         if let Some(&stray) = used.difference(&bound).next() {
             let name = d.arena.symbol_name(stray).unwrap_or("?").to_owned();
-            return Err(gen_error(d, &format!("fn {}", def.name), format!("entries use symbol '{name}', which is not an argument")));
+            return Err(gen_error(
+                d,
+                &format!("fn {}", def.name),
+                format!("entries use symbol '{name}', which is not an argument"),
+            ));
         }
         bindings.retain(|(s, _)| used.contains(s));
         // An argument no entry reads gets a leading underscore, so the generated code stays warning-free.
         let uses = |set: &BTreeSet<Id>| used.iter().any(|s| set.contains(s));
-        let p_arg = if uses(&param_syms) { format_ident!("p") } else { format_ident!("_p") };
-        let q_arg = if uses(&q_syms) { format_ident!("q") } else { format_ident!("_q") };
+        let p_arg = if uses(&param_syms) {
+            format_ident!("p")
+        } else {
+            format_ident!("_p")
+        };
+        let q_arg = if uses(&q_syms) {
+            format_ident!("q")
+        } else {
+            format_ident!("_q")
+        };
         let args = match def.extra {
             Extra::None => quote!(#p_arg: &Params<T>, #q_arg: &nalgebra::SVector<T, NQ>),
             Extra::Qd => {
                 let s: BTreeSet<Id> = d.qd.iter().copied().collect();
-                let a = if uses(&s) { format_ident!("qd") } else { format_ident!("_qd") };
+                let a = if uses(&s) {
+                    format_ident!("qd")
+                } else {
+                    format_ident!("_qd")
+                };
                 quote!(#p_arg: &Params<T>, #q_arg: &nalgebra::SVector<T, NQ>, #a: &nalgebra::SVector<T, NQ>)
             }
             Extra::Nu => {
                 let s: BTreeSet<Id> = d.nu.iter().copied().collect();
-                let a = if uses(&s) { format_ident!("nu") } else { format_ident!("_nu") };
+                let a = if uses(&s) {
+                    format_ident!("nu")
+                } else {
+                    format_ident!("_nu")
+                };
                 quote!(#p_arg: &Params<T>, #q_arg: &nalgebra::SVector<T, NQ>, #a: &nalgebra::SVector<T, NV>)
             }
         };
         let spec = FnSpec {
             name: def.name.to_owned(),
             // A leading space makes prettyplease print `/// text` rather than `///text`.
-            doc: def.doc.lines().map(|l| format!(" {l}")).collect::<Vec<_>>().join("\n"),
+            doc: def
+                .doc
+                .lines()
+                .map(|l| format!(" {l}"))
+                .collect::<Vec<_>>()
+                .join("\n"),
             args,
             bindings,
-            outputs: vec![Output { name: def.name.to_owned(), rows: def.matrix.rows, cols: def.matrix.cols, data: def.matrix.data.clone() }],
+            outputs: vec![Output {
+                name: def.name.to_owned(),
+                rows: def.matrix.rows,
+                cols: def.matrix.cols,
+                data: def.matrix.data.clone(),
+            }],
         };
         let (tokens, stats) = emit_fn(&d.arena, &spec)?;
         before = add_counts(before, stats.ops_before);
@@ -178,7 +291,11 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
 
     let docs = super::summary::module_doc(d, &coords, &vels, &inputs);
     let doc_attrs = docs.iter().map(|line| {
-        let line = if line.is_empty() { String::new() } else { format!(" {line}") };
+        let line = if line.is_empty() {
+            String::new()
+        } else {
+            format!(" {line}")
+        };
         quote!(#![doc = #line])
     });
     let header = HEADER.trim_start_matches("//!").to_owned();
@@ -201,15 +318,31 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
         #(#fns)*
     };
     let source = render_file(file)?;
-    Ok(EmittedModule { source, ops_before: before, ops_after: after })
+    Ok(EmittedModule {
+        source,
+        ops_before: before,
+        ops_after: after,
+    })
 }
 
 /// The constants, `Params`, and `Model` with its `Dynamics` impl.
-fn items(d: &Derived, coords: &[String], vels: &[String], inputs: &[String]) -> Result<TokenStream, Error> {
-    let [nq, nv, nu, nc] = [d.q.len(), d.nu.len(), inputs.len(), d.a.rows].map(Literal::usize_unsuffixed);
+fn items(
+    d: &Derived,
+    coords: &[String],
+    vels: &[String],
+    inputs: &[String],
+) -> Result<TokenStream, Error> {
+    let [nq, nv, nu, nc] =
+        [d.q.len(), d.nu.len(), inputs.len(), d.a.rows].map(Literal::usize_unsuffixed);
     let name = &d.robot.name;
     let g = &d.geometry;
-    let (l, ax, ay, sr, sl) = (f64_lit(g.axle_half_length), f64_lit(g.axle_offset[0]), f64_lit(g.axle_offset[1]), f64_lit(g.wheel_signs[0]), f64_lit(g.wheel_signs[1]));
+    let (l, ax, ay, sr, sl) = (
+        f64_lit(g.axle_half_length),
+        f64_lit(g.axle_offset[0]),
+        f64_lit(g.axle_offset[1]),
+        f64_lit(g.wheel_signs[0]),
+        f64_lit(g.wheel_signs[1]),
+    );
     let gravity = f64_lit(d.robot.gravity);
 
     let (params_struct, params_impls) = params(d);
@@ -219,14 +352,28 @@ fn items(d: &Derived, coords: &[String], vels: &[String], inputs: &[String]) -> 
             quote!(nalgebra::convert::<f64, T>(#v))
         }
         Node::Sym(_) => {
-            let field = d.params.iter().find(|p| p.symbol == g.wheel_radius).map(|p| p.field.clone());
+            let field = d
+                .params
+                .iter()
+                .find(|p| p.symbol == g.wheel_radius)
+                .map(|p| p.field.clone());
             let Some(field) = field else {
-                return Err(gen_error(d, "wheel radius", "the radius symbol is not a parameter".to_owned()));
+                return Err(gen_error(
+                    d,
+                    "wheel radius",
+                    "the radius symbol is not a parameter".to_owned(),
+                ));
             };
             let f = Ident::new(&field, Span::call_site());
             quote!(self.params.#f)
         }
-        _ => return Err(gen_error(d, "wheel radius", "the radius is neither a parameter nor a constant".to_owned())),
+        _ => {
+            return Err(gen_error(
+                d,
+                "wheel radius",
+                "the radius is neither a parameter nor a constant".to_owned(),
+            ));
+        }
     };
     let radius_doc = match d.arena.node(g.wheel_radius) {
         Node::Num(_) => " Wheel radius r, m (a constant of this numeric model).".to_owned(),
@@ -360,8 +507,22 @@ fn params(d: &Derived) -> (TokenStream, TokenStream) {
         };
         return (s, i);
     }
-    let fields: Vec<Ident> = d.params.iter().map(|p| Ident::new(&p.field, Span::call_site())).collect();
-    let docs: Vec<String> = d.params.iter().map(|p| format!(" {} (default {}).", p.doc.trim_end_matches('.'), super::print::format_number(p.default))).collect();
+    let fields: Vec<Ident> = d
+        .params
+        .iter()
+        .map(|p| Ident::new(&p.field, Span::call_site()))
+        .collect();
+    let docs: Vec<String> = d
+        .params
+        .iter()
+        .map(|p| {
+            format!(
+                " {} (default {}).",
+                p.doc.trim_end_matches('.'),
+                super::print::format_number(p.default)
+            )
+        })
+        .collect();
     let defaults: Vec<TokenStream> = d.params.iter().map(|p| f64_lit(p.default)).collect();
     let s = quote! {
         /// Physical parameters of the model; `Params::default()` holds the description's values.

@@ -40,7 +40,11 @@ pub fn format_number(v: f64) -> String {
 impl<'a> Printer<'a> {
     /// A printer that gives up on any expression whose text exceeds `max_len` bytes.
     pub fn new(arena: &'a Arena, max_len: usize) -> Self {
-        Printer { arena, max_len, memo: BTreeMap::new() }
+        Printer {
+            arena,
+            max_len,
+            memo: BTreeMap::new(),
+        }
     }
 
     /// The infix text of `e`, or `None` when it would exceed the length cap.
@@ -79,7 +83,9 @@ impl<'a> Printer<'a> {
             Node::Sym(_) => (a.symbol_name(id)?.to_owned(), Prec::Atom),
             Node::Sin(x) => (format!("sin({})", self.text(x)), Prec::Atom),
             Node::Cos(x) => (format!("cos({})", self.text(x)), Prec::Atom),
-            Node::Pow(b, e) if e > 0 => (format!("{}^{e}", self.wrapped(b, Prec::Atom)), Prec::Atom),
+            Node::Pow(b, e) if e > 0 => {
+                (format!("{}^{e}", self.wrapped(b, Prec::Atom)), Prec::Atom)
+            }
             Node::Pow(b, e) => {
                 let den = self.power_text(b, -e);
                 (format!("1/{den}"), Prec::Product)
@@ -87,7 +93,11 @@ impl<'a> Printer<'a> {
             Node::Mul(_) => {
                 let (coef, factors) = self.coefficient(id);
                 let body = self.product(coef.abs(), &factors);
-                if coef < 0.0 { (format!("-{body}"), Prec::Sum) } else { (body, Prec::Product) }
+                if coef < 0.0 {
+                    (format!("-{body}"), Prec::Sum)
+                } else {
+                    (body, Prec::Product)
+                }
             }
             Node::Add(_) => {
                 let mut out = String::new();
@@ -174,7 +184,11 @@ impl<'a> Printer<'a> {
     /// Memoised text, parenthesised when it binds less tightly than `need`.
     fn wrapped(&self, id: Id, need: Prec) -> String {
         let (s, p) = &self.memo[&id];
-        if *p < need { format!("({s})") } else { s.clone() }
+        if *p < need {
+            format!("({s})")
+        } else {
+            s.clone()
+        }
     }
 }
 
@@ -206,7 +220,10 @@ mod tests {
         let m = a.mul(&[half, y]);
         assert_eq!(Printer::new(&a, 1000).print(m).as_deref(), Some("-0.5*q.y"));
         let inv = a.pow(sum, -1);
-        assert_eq!(Printer::new(&a, 1000).print(inv).as_deref(), Some("1/(q.x + q.y)"));
+        assert_eq!(
+            Printer::new(&a, 1000).print(inv).as_deref(),
+            Some("1/(q.x + q.y)")
+        );
     }
 
     #[test]

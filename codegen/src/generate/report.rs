@@ -72,14 +72,24 @@ pub fn rows(data: &[f64], cols: usize) -> Vec<Vec<f64>> {
 ///
 /// # Errors
 /// [`Error::Generate`] naming the vector (`q` or `nu`) with expected and given lengths.
-pub fn check_length(d: &Derived, what: &str, values: &[f64], names: &[String]) -> Result<(), Error> {
+pub fn check_length(
+    d: &Derived,
+    what: &str,
+    values: &[f64],
+    names: &[String],
+) -> Result<(), Error> {
     if values.len() == names.len() {
         return Ok(());
     }
     Err(Error::Generate {
         path: d.robot.source.clone(),
         element: format!("--{what}"),
-        problem: format!("expected {} values ({}), got {}", names.len(), names.join(", "), values.len()),
+        problem: format!(
+            "expected {} values ({}), got {}",
+            names.len(),
+            names.join(", "),
+            values.len()
+        ),
     })
 }
 
@@ -98,9 +108,13 @@ pub fn evaluate(d: &Derived, q: &[f64], nu: &[f64]) -> Result<EvalReport, Error>
     env.extend(d.nu.iter().copied().zip(nu.iter().copied()));
     // qd = S(q) nu needs S first; S depends on q and parameters only.
     let s = eval_matrix(d, &d.s, &env)?;
-    let qd: Vec<f64> = (0..d.s.rows).map(|i| (0..d.s.cols).map(|j| s[i * d.s.cols + j] * nu[j]).sum()).collect();
+    let qd: Vec<f64> = (0..d.s.rows)
+        .map(|i| (0..d.s.cols).map(|j| s[i * d.s.cols + j] * nu[j]).sum())
+        .collect();
     env.extend(d.qd.iter().copied().zip(qd.iter().copied()));
-    let m = |mat: &Matrix| -> Result<Vec<Vec<f64>>, Error> { Ok(rows(&eval_matrix(d, mat, &env)?, mat.cols)) };
+    let m = |mat: &Matrix| -> Result<Vec<Vec<f64>>, Error> {
+        Ok(rows(&eval_matrix(d, mat, &env)?, mat.cols))
+    };
     Ok(EvalReport {
         robot: d.robot.name.clone(),
         coordinates: coords,

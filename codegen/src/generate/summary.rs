@@ -20,17 +20,32 @@ pub const SMALL_ROBOT_NQ: usize = 6;
 pub const MAX_ENTRY_CHARS: usize = 4000;
 
 /// The generated module's documentation, one line per element (without `//! `).
-pub fn module_doc(d: &Derived, coords: &[String], vels: &[String], inputs: &[String]) -> Vec<String> {
+pub fn module_doc(
+    d: &Derived,
+    coords: &[String],
+    vels: &[String],
+    inputs: &[String],
+) -> Vec<String> {
     let r = &d.robot;
     let g = &d.geometry;
-    let list = |v: &[String]| v.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ");
+    let list = |v: &[String]| {
+        v.iter()
+            .map(|s| format!("`{s}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let mut l = vec![
         format!("# Robot `{}`", r.name),
         String::new(),
-        "Constrained Lagrangian dynamics M(q) qdd + C(q, qd) qd + G(q) = B(q) tau + A(q)^T lambda".to_owned(),
+        "Constrained Lagrangian dynamics M(q) qdd + C(q, qd) qd + G(q) = B(q) tau + A(q)^T lambda"
+            .to_owned(),
         "with A(q) qd = 0, and with qd = S(q) nu the reduced dynamics".to_owned(),
-        "Mbar(q) nudot + Cbar(q, nu) nu + Gbar(q) = Bbar(q) tau, derived and verified symbolically".to_owned(),
-        format!("from `model/robots/{}/robot.yaml` (M symmetric positive definite, Mdot - 2C and", r.name),
+        "Mbar(q) nudot + Cbar(q, nu) nu + Gbar(q) = Bbar(q) tau, derived and verified symbolically"
+            .to_owned(),
+        format!(
+            "from `model/robots/{}/robot.yaml` (M symmetric positive definite, Mdot - 2C and",
+            r.name
+        ),
         "d/dt(Mbar) - 2 Cbar skew, A S = 0, B and Bbar of full column rank).".to_owned(),
         String::new(),
         "## Coordinates".to_owned(),
@@ -48,7 +63,12 @@ pub fn module_doc(d: &Derived, coords: &[String], vels: &[String], inputs: &[Str
         l.push("Fields of `Params` and their defaults (`Params::default()`):".to_owned());
         l.push(String::new());
         for p in &d.params {
-            l.push(format!("- `{}` = {}: {}", p.field, format_number(p.default), p.doc.trim_end_matches('.')));
+            l.push(format!(
+                "- `{}` = {}: {}",
+                p.field,
+                format_number(p.default),
+                p.doc.trim_end_matches('.')
+            ));
         }
     }
     l.extend([
@@ -85,12 +105,34 @@ pub fn summarize(d: &Derived) -> String {
         ParamMode::Numeric => "numeric",
     };
     let _ = writeln!(s, "robot {}", r.name);
-    let _ = writeln!(s, "parameters: {mode} ({} named), gravity {} m/s^2", d.params.len(), format_number(r.gravity));
-    let _ = writeln!(s, "coordinates q (NQ = {}): {}", coords.len(), coords.join(", "));
-    let _ = writeln!(s, "velocities nu (NV = {}): {}", vels.len(), vels.join(", "));
-    let _ = writeln!(s, "inputs tau (NU = {}): {}", inputs.len(), inputs.join(", "));
+    let _ = writeln!(
+        s,
+        "parameters: {mode} ({} named), gravity {} m/s^2",
+        d.params.len(),
+        format_number(r.gravity)
+    );
+    let _ = writeln!(
+        s,
+        "coordinates q (NQ = {}): {}",
+        coords.len(),
+        coords.join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "velocities nu (NV = {}): {}",
+        vels.len(),
+        vels.join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "inputs tau (NU = {}): {}",
+        inputs.len(),
+        inputs.join(", ")
+    );
     let mut printer = Printer::new(&d.arena, MAX_ENTRY_CHARS);
-    let radius = printer.print(g.wheel_radius).unwrap_or_else(|| "?".to_owned());
+    let radius = printer
+        .print(g.wheel_radius)
+        .unwrap_or_else(|| "?".to_owned());
     let _ = writeln!(
         s,
         "geometry: r = {radius}, l = {}, a = ({}, {}), wheel signs ({}, {})",
@@ -103,7 +145,13 @@ pub fn summarize(d: &Derived) -> String {
     if !d.params.is_empty() {
         s.push_str("\nparameters and defaults:\n");
         for p in &d.params {
-            let _ = writeln!(s, "  p.{} = {}  ({})", p.field, format_number(p.default), p.doc.trim_end_matches('.'));
+            let _ = writeln!(
+                s,
+                "  p.{} = {}  ({})",
+                p.field,
+                format_number(p.default),
+                p.doc.trim_end_matches('.')
+            );
         }
     }
     if !r.warnings.is_empty() {
@@ -122,27 +170,56 @@ pub fn summarize(d: &Derived) -> String {
     // A private copy of the arena takes the zero substitution without touching the model.
     let mut arena = d.arena.clone();
     let zero = arena.num(0.0);
-    let zeros: BTreeMap<Id, Id> = d.params.iter().filter(|p| p.default == 0.0).map(|p| (p.symbol, zero)).collect();
-    let mats: [(&str, &Matrix); 6] = [("M", &d.m), ("C", &d.c), ("G", &d.g), ("A", &d.a), ("S", &d.s), ("B", &d.b)];
+    let zeros: BTreeMap<Id, Id> = d
+        .params
+        .iter()
+        .filter(|p| p.default == 0.0)
+        .map(|p| (p.symbol, zero))
+        .collect();
+    let mats: [(&str, &Matrix); 6] = [
+        ("M", &d.m),
+        ("C", &d.c),
+        ("G", &d.g),
+        ("A", &d.a),
+        ("S", &d.s),
+        ("B", &d.b),
+    ];
     let compact: Vec<(&str, usize, usize, Vec<Id>)> = mats
         .iter()
         .map(|(name, m)| {
-            let data = if small { arena.substitute(&m.data, &zeros) } else { m.data.clone() };
+            let data = if small {
+                arena.substitute(&m.data, &zeros)
+            } else {
+                m.data.clone()
+            };
             (*name, m.rows, m.cols, data)
         })
         .collect();
     let mut printer = Printer::new(&arena, MAX_ENTRY_CHARS);
     for (name, rows, cols, data) in &compact {
-        let nonzero: Vec<usize> = (0..data.len()).filter(|&k| arena.as_num(data[k]) != Some(0.0)).collect();
-        let _ = write!(s, "\n{name} ({rows} x {cols}): {} nonzero entries", nonzero.len());
+        let nonzero: Vec<usize> = (0..data.len())
+            .filter(|&k| arena.as_num(data[k]) != Some(0.0))
+            .collect();
+        let _ = write!(
+            s,
+            "\n{name} ({rows} x {cols}): {} nonzero entries",
+            nonzero.len()
+        );
         if !small {
-            let _ = writeln!(s, " (entries printed for robots of at most {SMALL_ROBOT_NQ} coordinates)");
+            let _ = writeln!(
+                s,
+                " (entries printed for robots of at most {SMALL_ROBOT_NQ} coordinates)"
+            );
             continue;
         }
         s.push('\n');
         for k in nonzero {
             let (i, j) = (k / cols, k % cols);
-            let index = if *cols == 1 { format!("{name}[{i}]") } else { format!("{name}[{i}][{j}]") };
+            let index = if *cols == 1 {
+                format!("{name}[{i}]")
+            } else {
+                format!("{name}[{i}][{j}]")
+            };
             match printer.print(data[k]) {
                 Some(text) => {
                     let _ = writeln!(s, "  {index} = {text}");

@@ -19,28 +19,46 @@ fn parse_vector(what: &str, text: &str) -> Result<Vec<f64>, String> {
         .enumerate()
         .map(|(i, s)| match s.trim().parse::<f64>() {
             Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(format!("--{what}: entry {} '{}' is not a finite number", i + 1, s.trim())),
+            _ => Err(format!(
+                "--{what}: entry {} '{}' is not a finite number",
+                i + 1,
+                s.trim()
+            )),
         })
         .collect()
 }
 
 /// Row-major copy of a fixed-size matrix.
 fn flat<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
-    let data: Vec<f64> = (0..R).flat_map(|i| (0..C).map(move |j| m[(i, j)])).collect();
+    let data: Vec<f64> = (0..R)
+        .flat_map(|i| (0..C).map(move |j| m[(i, j)]))
+        .collect();
     rows(&data, C)
 }
 
 /// Evaluates every quantity of `d` at `q` with qd = S(q) nu.
-fn evaluate<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(d: &D, q: &[f64], nu: &[f64]) -> Result<EvalReport, String>
+fn evaluate<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
+    d: &D,
+    q: &[f64],
+    nu: &[f64],
+) -> Result<EvalReport, String>
 where
     D: Dynamics<f64, NQ, NV, NU, NC>,
 {
     let names = |v: &[&str]| v.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>();
     if q.len() != NQ {
-        return Err(format!("--q: expected {NQ} values ({}), got {}", D::COORDINATES.join(", "), q.len()));
+        return Err(format!(
+            "--q: expected {NQ} values ({}), got {}",
+            D::COORDINATES.join(", "),
+            q.len()
+        ));
     }
     if nu.len() != NV {
-        return Err(format!("--nu: expected {NV} values ({}), got {}", D::VELOCITIES.join(", "), nu.len()));
+        return Err(format!(
+            "--nu: expected {NV} values ({}), got {}",
+            D::VELOCITIES.join(", "),
+            nu.len()
+        ));
     }
     let qv = SVector::<f64, NQ>::from_column_slice(q);
     let nuv = SVector::<f64, NV>::from_column_slice(nu);
@@ -73,7 +91,9 @@ fn run(args: &[String]) -> Result<String, String> {
     let (mut q, mut nu) = (None, None);
     let mut rest = args[1..].iter();
     while let Some(flag) = rest.next() {
-        let value = rest.next().ok_or_else(|| format!("{flag}: missing value; {usage}"))?;
+        let value = rest
+            .next()
+            .ok_or_else(|| format!("{flag}: missing value; {usage}"))?;
         match flag.as_str() {
             "--q" => q = Some(parse_vector("q", value)?),
             "--nu" => nu = Some(parse_vector("nu", value)?),

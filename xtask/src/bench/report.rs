@@ -162,8 +162,12 @@ fn machine() -> String {
         })
         .unwrap_or_else(|| "unknown CPU".to_owned());
     let nproc = std::thread::available_parallelism().map_or(0, std::num::NonZeroUsize::get);
+    // The load average says how much other work shared the cores while this ran.
+    let load = std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "unknown".to_owned());
     format!(
-        "{cpu}, nproc {nproc}, {}",
+        "{cpu}, nproc {nproc}, {}, load average at the end {load}",
         command_line("rustc", &["--version"])
     )
 }
