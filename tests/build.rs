@@ -94,6 +94,11 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
     let e2 = a.mul(&[e2, r2]);
     let e3 = a.neg(s3);
     let e3 = a.sub(e3, t1);
+    // A sum of negative terms is emitted as a negated sum: its even power keeps its sign.
+    let (nx, ny) = (a.neg(x), a.neg(y));
+    let ns = a.add(&[nx, ny]);
+    let e4 = a.pow(ns, 2);
+    let e5 = a.pow(ns, -3);
     let mixed_spec = FnSpec {
         name: "mixed".into(),
         doc: "Constants, negative powers and shared subexpressions.".into(),
@@ -101,9 +106,9 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
         bindings: vec![(x, quote!(p.x)), (y, quote!(p.y)), (rr, quote!(p.r))],
         outputs: vec![Output {
             name: "v".into(),
-            rows: 4,
+            rows: 6,
             cols: 1,
-            data: vec![e0, e1, e2, e3],
+            data: vec![e0, e1, e2, e3, e4, e5],
         }],
     };
 

@@ -177,13 +177,16 @@ fn folding_residue_is_cancellation_not_a_term() {
 
 /// A random trig polynomial: sums of products of symbols and sin/cos of
 /// small integer combinations of three angles.
-fn trig_poly() -> impl Strategy<Value = Vec<(i32, Vec<(usize, i32, i32)>)>> {
+/// Terms of a random trig polynomial: (coefficient, factors (kind, angle multiple, power)).
+type PolySpec = Vec<(i32, Vec<(usize, i32, i32)>)>;
+
+fn trig_poly() -> impl Strategy<Value = PolySpec> {
     // Each term: integer coefficient, and factors (kind 0..5, angle combination, power).
     let factor = (0usize..5, -2i32..=2, 1i32..=2);
     prop::collection::vec((-3i32..=3, prop::collection::vec(factor, 1..4)), 1..5)
 }
 
-fn build_poly(a: &mut Arena, spec: &[(i32, Vec<(usize, i32, i32)>)], s: &[Id]) -> Id {
+fn build_poly(a: &mut Arena, spec: &PolySpec, s: &[Id]) -> Id {
     let mut terms = Vec::new();
     for (c, factors) in spec {
         let mut fs = vec![a.num(f64::from(*c))];

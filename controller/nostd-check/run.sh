@@ -8,7 +8,8 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 manifest="$here/Cargo.toml"
-target_dir="${CARGO_TARGET_DIR:-$here/target}/nostd-check"
+# Default: the workspace target directory (ignored by git), in its own sub-directory.
+target_dir="${CARGO_TARGET_DIR:-$here/../../target}/nostd-check"
 done_any=0
 
 echo "== host no_std build"
@@ -21,15 +22,17 @@ cargo rustc --manifest-path "$manifest" --release --target-dir "$target_dir/host
 bin="$target_dir/host/release/controller-nostd-check"
 test -f "$bin"
 if command -v nm >/dev/null; then
-    if nm -C "$bin" | grep -E ' std::' ; then
+    # Captured first: with pipefail, `nm | grep -q` fails when grep closes the pipe early.
+    symbols="$(nm -C "$bin")"
+    if grep -E ' std::' <<<"$symbols"; then
         echo "error: std symbols in the no_std binary" >&2
         exit 1
     fi
     # The controller step must be present (kept by the #[used] static), else the proof is empty.
-    nm -C "$bin" | grep -Eq 'controller::controller::Controller.*::(step|run_once)' || {
+    if ! grep -Eq 'controller::controller::Controller.*::(step|run_once)' <<<"$symbols"; then
         echo "error: controller code was not linked into the check binary" >&2
         exit 1
-    }
+    fi
 fi
 echo "host: ok ($(stat -c %s "$bin") bytes)"
 done_any=1

@@ -244,8 +244,18 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
             },
             reference: ReferenceConfig {
                 start: [zero; 3],
-                v: Sinusoid { bias: T::one(), amp: zero, freq: zero, phase: zero },
-                omega: Sinusoid { bias: lit(-deg), amp: lit(6.0 * deg), freq: lit(0.0139), phase: zero },
+                v: Sinusoid {
+                    bias: T::one(),
+                    amp: zero,
+                    freq: zero,
+                    phase: zero,
+                },
+                omega: Sinusoid {
+                    bias: lit(-deg),
+                    amp: lit(6.0 * deg),
+                    freq: lit(0.0139),
+                    phase: zero,
+                },
                 arm,
             },
             nn_vehicle: NnConfig::paper_vehicle(),
@@ -276,20 +286,46 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 recovery_samples: 3,
                 safe_arm: SafeArm::Hold,
             },
-            monitor: MonitorBounds { w_ideal: lit(10.0), eps: lit(0.5), tau_d: lit(0.5), enabled: true },
+            monitor: MonitorBounds {
+                w_ideal: lit(10.0),
+                eps: lit(0.5),
+                tau_d: lit(0.5),
+                enabled: true,
+            },
         }
     }
 
     /// Checks every field: finite, positive where a gain or limit, ordered limits, valid network sizes.
     pub fn validate(&self) -> Result<(), Error> {
         let pos = |field: &'static str, x: T| {
-            if x.is_finite() && x > T::zero() { Ok(()) } else { Err(Error::Config { field, problem: "must be finite and positive" }) }
+            if x.is_finite() && x > T::zero() {
+                Ok(())
+            } else {
+                Err(Error::Config {
+                    field,
+                    problem: "must be finite and positive",
+                })
+            }
         };
         let nonneg = |field: &'static str, x: T| {
-            if x.is_finite() && x >= T::zero() { Ok(()) } else { Err(Error::Config { field, problem: "must be finite and non-negative" }) }
+            if x.is_finite() && x >= T::zero() {
+                Ok(())
+            } else {
+                Err(Error::Config {
+                    field,
+                    problem: "must be finite and non-negative",
+                })
+            }
         };
         let finite = |field: &'static str, x: T| {
-            if x.is_finite() { Ok(()) } else { Err(Error::Config { field, problem: "must be finite" }) }
+            if x.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::Config {
+                    field,
+                    problem: "must be finite",
+                })
+            }
         };
         let g = &self.gains;
         pos("period", self.period)?;
@@ -301,19 +337,34 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
         nonneg("gains.k6", g.k6)?;
         g.lambda.iter().try_for_each(|k| pos("gains.lambda", *k))?;
         let r = &self.reference;
-        r.start.iter().try_for_each(|x| finite("reference.start", *x))?;
-        for s in core::iter::once(&r.v).chain(core::iter::once(&r.omega)).chain(r.arm.iter()) {
-            [s.bias, s.amp, s.freq, s.phase].iter().try_for_each(|x| finite("reference sinusoid", *x))?;
+        r.start
+            .iter()
+            .try_for_each(|x| finite("reference.start", *x))?;
+        for s in core::iter::once(&r.v)
+            .chain(core::iter::once(&r.omega))
+            .chain(r.arm.iter())
+        {
+            [s.bias, s.amp, s.freq, s.phase]
+                .iter()
+                .try_for_each(|x| finite("reference sinusoid", *x))?;
         }
         if !self.motor.is_valid() {
-            return Err(Error::Config { field: "motor", problem: "parameters must be finite, positive, no-load speed above rated speed" });
+            return Err(Error::Config {
+                field: "motor",
+                problem: "parameters must be finite, positive, no-load speed above rated speed",
+            });
         }
         let l = &self.limits;
         pos("limits.wheel_torque", l.wheel_torque)?;
-        l.arm_effort.iter().try_for_each(|x| pos("limits.arm_effort", *x))?;
+        l.arm_effort
+            .iter()
+            .try_for_each(|x| pos("limits.arm_effort", *x))?;
         pos("limits.duty", l.duty)?;
         if l.duty > T::one() {
-            return Err(Error::Config { field: "limits.duty", problem: "must not exceed 1" });
+            return Err(Error::Config {
+                field: "limits.duty",
+                problem: "must not exceed 1",
+            });
         }
         pos("limits.v_command", l.v_command)?;
         pos("limits.omega_command", l.omega_command)?;
@@ -322,18 +373,30 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
             finite("limits.arm_position", *lo)?;
             finite("limits.arm_position", *hi)?;
             if lo >= hi {
-                return Err(Error::Config { field: "limits.arm_position", problem: "min must be below max" });
+                return Err(Error::Config {
+                    field: "limits.arm_position",
+                    problem: "min must be below max",
+                });
             }
         }
         let e = &self.estimator;
         pos("estimator.counts_per_turn", e.counts_per_turn)?;
         nonneg("estimator.velocity_filter", e.velocity_filter)?;
         nonneg("estimator.derivative_filter", e.derivative_filter)?;
-        e.initial_pose.iter().try_for_each(|x| finite("estimator.initial_pose", *x))?;
+        e.initial_pose
+            .iter()
+            .try_for_each(|x| finite("estimator.initial_pose", *x))?;
         let f = &self.faults;
         pos("faults.early", f.early)?;
-        if !(f.early < T::one() && f.overrun > T::one() && f.jump >= f.overrun && f.jump.is_finite()) {
-            return Err(Error::Config { field: "faults", problem: "need early < 1 < overrun <= jump" });
+        if !(f.early < T::one()
+            && f.overrun > T::one()
+            && f.jump >= f.overrun
+            && f.jump.is_finite())
+        {
+            return Err(Error::Config {
+                field: "faults",
+                problem: "need early < 1 < overrun <= jump",
+            });
         }
         pos("faults.encoder_margin", f.encoder_margin)?;
         nonneg("faults.arm_margin", f.arm_margin)?;

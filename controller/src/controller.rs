@@ -19,7 +19,15 @@ mod law;
 ///
 /// Dimensions: NQ = 3 + NA, NV = NU = 2 + NA (checked by [`Controller::new`]).
 #[derive(Clone, Debug)]
-pub struct Controller<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize> {
+pub struct Controller<
+    T,
+    D,
+    const NQ: usize,
+    const NV: usize,
+    const NU: usize,
+    const NC: usize,
+    const NA: usize,
+> {
     model: D,
     cfg: Config<T, NA>,
     reference: Reference<T, NA>,
@@ -106,7 +114,8 @@ fn clamp_abs<T: RealField + Copy>(x: T, limit: T) -> (T, bool) {
     (y, y != x)
 }
 
-impl<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize> Controller<T, D, NQ, NV, NU, NC, NA>
+impl<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>
+    Controller<T, D, NQ, NV, NU, NC, NA>
 where
     T: RealField + Copy,
     D: Dynamics<T, NQ, NV, NU, NC>,
@@ -116,12 +125,23 @@ where
     /// block the identity) at a few configurations.
     pub fn new(model: D, config: Config<T, NA>) -> Result<Self, Error> {
         if NQ != NA + 3 || NV != NA + 2 || NU != NA + 2 {
-            return Err(Error::Dimensions { model: D::NAME, nq: NQ, nv: NV, nu: NU, na: NA });
+            return Err(Error::Dimensions {
+                model: D::NAME,
+                nq: NQ,
+                nv: NV,
+                nu: NU,
+                na: NA,
+            });
         }
         config.validate()?;
-        let geometry_ok = [model.wheel_radius(), model.axle_half_length()].iter().all(|x| x.is_finite() && *x > T::zero());
+        let geometry_ok = [model.wheel_radius(), model.axle_half_length()]
+            .iter()
+            .all(|x| x.is_finite() && *x > T::zero());
         if !geometry_ok {
-            return Err(Error::InputMatrix { model: D::NAME, problem: "needs a positive wheel radius and axle half length" });
+            return Err(Error::InputMatrix {
+                model: D::NAME,
+                problem: "needs a positive wheel radius and axle half length",
+            });
         }
         for k in 0..3 {
             let q = SVector::<T, NQ>::from_fn(|i, _| lit::<T>(0.37 * (k * (i + 1)) as f64));
@@ -130,14 +150,26 @@ where
             let tol = scale * lit(1e-6);
             for i in 0..NV {
                 for j in 0..NU {
-                    let want = if i >= 2 && j >= 2 { if i == j { T::one() } else { T::zero() } } else if (i < 2) != (j < 2) { T::zero() } else { continue };
+                    let want = if i >= 2 && j >= 2 {
+                        if i == j { T::one() } else { T::zero() }
+                    } else if (i < 2) != (j < 2) {
+                        T::zero()
+                    } else {
+                        continue;
+                    };
                     if b.get((i, j)).is_none_or(|x| (*x - want).abs() > tol) {
-                        return Err(Error::InputMatrix { model: D::NAME, problem: "is not blockdiag(Bbar_v, I)" });
+                        return Err(Error::InputMatrix {
+                            model: D::NAME,
+                            problem: "is not blockdiag(Bbar_v, I)",
+                        });
                     }
                 }
             }
             if wheel_block::<T, NV, NU>(&b).is_none() {
-                return Err(Error::InputMatrix { model: D::NAME, problem: "wheel block is singular" });
+                return Err(Error::InputMatrix {
+                    model: D::NAME,
+                    problem: "wheel block is singular",
+                });
             }
         }
         let signs = model.wheel_signs();
@@ -201,7 +233,11 @@ where
     /// frozen while the law does not run, so the robot resumes from where it stopped.
     pub fn step(&mut self, sensors: &Sensors<T, NA>) -> StepOutput<T, NA> {
         let mut tel = Telemetry::zero();
-        tel.time = if sensors.time.is_finite() { sensors.time } else { T::zero() };
+        tel.time = if sensors.time.is_finite() {
+            sensors.time
+        } else {
+            T::zero()
+        };
         let dt = match self.ingest(sensors) {
             Ok(dt) => dt,
             Err(code) => {
@@ -222,7 +258,9 @@ where
 }
 
 /// The 2 x 2 wheel block Bbar_v of Bbar, if it is well conditioned: |det| > 1e-9 max|entry|^2.
-fn wheel_block<T: RealField + Copy, const NV: usize, const NU: usize>(b: &SMatrix<T, NV, NU>) -> Option<Matrix2<T>> {
+fn wheel_block<T: RealField + Copy, const NV: usize, const NU: usize>(
+    b: &SMatrix<T, NV, NU>,
+) -> Option<Matrix2<T>> {
     let at = |i: usize, j: usize| b.get((i, j)).copied();
     let m = Matrix2::new(at(0, 0)?, at(0, 1)?, at(1, 0)?, at(1, 1)?);
     let det = m.determinant();
@@ -237,7 +275,8 @@ fn solve_wheels<T: RealField + Copy>(b: &Matrix2<T>, taubar: [T; 2]) -> Option<[
     out.iter().all(|v| v.is_finite()).then_some(out)
 }
 
-impl<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize> Controller<T, D, NQ, NV, NU, NC, NA>
+impl<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>
+    Controller<T, D, NQ, NV, NU, NC, NA>
 where
     T: RealField + Copy,
     D: Dynamics<T, NQ, NV, NU, NC>,
@@ -258,7 +297,11 @@ where
         if arm.is_fault() {
             return Err(arm);
         }
-        let sample = LastSample { time: s.time, counts: s.wheel_counts, arm: s.arm_positions };
+        let sample = LastSample {
+            time: s.time,
+            counts: s.wheel_counts,
+            arm: s.arm_positions,
+        };
         let Some(last) = self.last else {
             self.last = Some(sample);
             return Err(FaultCode::Starting);
@@ -274,28 +317,56 @@ where
             _ => {}
         }
         self.last = Some(sample);
-        let dn = [count_increment(last.counts[0], s.wheel_counts[0]), count_increment(last.counts[1], s.wheel_counts[1])];
-        let max = faults::max_count_increment(self.cfg.motor.max_wheel_speed(), dt, self.cfg.estimator.counts_per_turn, f.encoder_margin);
+        let dn = [
+            count_increment(last.counts[0], s.wheel_counts[0]),
+            count_increment(last.counts[1], s.wheel_counts[1]),
+        ];
+        let max = faults::max_count_increment(
+            self.cfg.motor.max_wheel_speed(),
+            dt,
+            self.cfg.estimator.counts_per_turn,
+            f.encoder_margin,
+        );
         let enc = faults::check_encoders(dn, max);
         if enc.is_fault() {
             return Err(enc);
         }
         let [ds, dth] = self.odometry.update(dn);
         // After a long gap the filtered rates are stale: restart them from the average over the gap.
-        let tau = if clock == FaultCode::ClockJump { T::zero() } else { self.cfg.estimator.velocity_filter };
+        let tau = if clock == FaultCode::ClockJump {
+            T::zero()
+        } else {
+            self.cfg.estimator.velocity_filter
+        };
         low_pass(&mut self.velocity[0], ds / dt, dt, tau);
         low_pass(&mut self.velocity[1], dth / dt, dt, tau);
         let k = T::two_pi() / self.cfg.estimator.counts_per_turn;
         for (w, d) in self.wheel_speed.iter_mut().zip(dn) {
-            low_pass(w, k * nalgebra::convert::<f64, T>(f64::from(d)) / dt, dt, tau);
+            low_pass(
+                w,
+                k * nalgebra::convert::<f64, T>(f64::from(d)) / dt,
+                dt,
+                tau,
+            );
         }
-        for ((w, a), b) in self.arm_rate.iter_mut().zip(last.arm.iter()).zip(s.arm_positions.iter()) {
+        for ((w, a), b) in self
+            .arm_rate
+            .iter_mut()
+            .zip(last.arm.iter())
+            .zip(s.arm_positions.iter())
+        {
             low_pass(w, (*b - *a) / dt, dt, tau);
         }
         if clock.is_fault() {
             return Err(clock);
         }
-        let arm_rate = faults::check_arm_rate(&last.arm, &s.arm_positions, dt, self.cfg.limits.arm_speed, f.encoder_margin);
+        let arm_rate = faults::check_arm_rate(
+            &last.arm,
+            &s.arm_positions,
+            dt,
+            self.cfg.limits.arm_speed,
+            f.encoder_margin,
+        );
         if arm_rate.is_fault() {
             return Err(arm_rate);
         }
@@ -308,7 +379,11 @@ where
         let mut arm_effort = [T::zero(); NA];
         if self.cfg.faults.safe_arm == SafeArm::Hold {
             let g = self.model.reduced_gravity_vector(&self.hold_q);
-            for ((out, lim), gi) in arm_effort.iter_mut().zip(self.cfg.limits.arm_effort.iter()).zip(g.iter().skip(2)) {
+            for ((out, lim), gi) in arm_effort
+                .iter_mut()
+                .zip(self.cfg.limits.arm_effort.iter())
+                .zip(g.iter().skip(2))
+            {
                 *out = clamp_abs(*gi, *lim).0;
             }
         }
@@ -320,7 +395,14 @@ where
         tel.weight_norms = [self.nn_vehicle.weight_norm(), self.nn_arm.weight_norm()];
         tel.e_bound = monitor::ultimate_bound(&self.cfg.gains, &self.cfg.monitor);
         sanitize(&mut tel);
-        StepOutput { commands: Commands { wheel_duty: [T::zero(); 2], arm_effort }, telemetry: tel, fault }
+        StepOutput {
+            commands: Commands {
+                wheel_duty: [T::zero(); 2],
+                arm_effort,
+            },
+            telemetry: tel,
+            fault,
+        }
     }
 }
 
@@ -331,10 +413,40 @@ fn sanitize<T: RealField + Copy, const NA: usize>(t: &mut Telemetry<T, NA>) {
             *x = T::zero();
         }
     };
-    [&mut t.time, &mut t.reference_time, &mut t.e_norm, &mut t.v4, &mut t.e_bound].into_iter().for_each(fix);
-    t.reference_pose.iter_mut().chain(t.pose.iter_mut()).chain(t.e.iter_mut()).for_each(fix);
-    t.velocity.iter_mut().chain(t.v_c.iter_mut()).chain(t.v_c_dot.iter_mut()).chain(t.e_c.iter_mut()).for_each(fix);
-    t.nn_vehicle.iter_mut().chain(t.feedforward_vehicle.iter_mut()).chain(t.taubar_v.iter_mut()).for_each(fix);
-    t.wheel_torque.iter_mut().chain(t.wheel_speed.iter_mut()).chain(t.weight_norms.iter_mut()).for_each(fix);
-    t.e_r.iter_mut().chain(t.r.iter_mut()).chain(t.nn_arm.iter_mut()).chain(t.feedforward_arm.iter_mut()).for_each(fix);
+    [
+        &mut t.time,
+        &mut t.reference_time,
+        &mut t.e_norm,
+        &mut t.v4,
+        &mut t.e_bound,
+    ]
+    .into_iter()
+    .for_each(fix);
+    t.reference_pose
+        .iter_mut()
+        .chain(t.pose.iter_mut())
+        .chain(t.e.iter_mut())
+        .for_each(fix);
+    t.velocity
+        .iter_mut()
+        .chain(t.v_c.iter_mut())
+        .chain(t.v_c_dot.iter_mut())
+        .chain(t.e_c.iter_mut())
+        .for_each(fix);
+    t.nn_vehicle
+        .iter_mut()
+        .chain(t.feedforward_vehicle.iter_mut())
+        .chain(t.taubar_v.iter_mut())
+        .for_each(fix);
+    t.wheel_torque
+        .iter_mut()
+        .chain(t.wheel_speed.iter_mut())
+        .chain(t.weight_norms.iter_mut())
+        .for_each(fix);
+    t.e_r
+        .iter_mut()
+        .chain(t.r.iter_mut())
+        .chain(t.nn_arm.iter_mut())
+        .chain(t.feedforward_arm.iter_mut())
+        .for_each(fix);
 }

@@ -6,11 +6,23 @@
 pub enum Error {
     /// The model's dimensions do not fit the controller (NQ = 3 + NA, NV = NU = 2 + NA).
     #[error("model {model}: dimensions NQ={nq}, NV={nv}, NU={nu} do not match NA={na} arm joints")]
-    Dimensions { model: &'static str, nq: usize, nv: usize, nu: usize, na: usize },
+    Dimensions {
+        model: &'static str,
+        nq: usize,
+        nv: usize,
+        nu: usize,
+        na: usize,
+    },
     /// A configuration field is not finite or out of its range.
     #[error("config field {field}: {problem}")]
-    Config { field: &'static str, problem: &'static str },
+    Config {
+        field: &'static str,
+        problem: &'static str,
+    },
     /// The model's reduced input matrix does not have the structure the torque mapping needs.
     #[error("model {model}: reduced input matrix {problem}")]
-    InputMatrix { model: &'static str, problem: &'static str },
+    InputMatrix {
+        model: &'static str,
+        problem: &'static str,
+    },
 }

@@ -65,12 +65,23 @@ pub struct LastSample<T, const NA: usize> {
 }
 
 /// Checks the arm positions of one sample on their own (finite, within limits plus margin).
-pub fn check_arm<T: RealField + Copy, const NA: usize>(arm: &[T; NA], limits: &Limits<T, NA>, f: &FaultConfig<T>) -> FaultCode {
+pub fn check_arm<T: RealField + Copy, const NA: usize>(
+    arm: &[T; NA],
+    limits: &Limits<T, NA>,
+    f: &FaultConfig<T>,
+) -> FaultCode {
     if !arm.iter().all(|q| q.is_finite()) {
         return FaultCode::NonFiniteArm;
     }
-    let inside = arm.iter().zip(limits.arm_position.iter()).all(|(q, (lo, hi))| *q >= *lo - f.arm_margin && *q <= *hi + f.arm_margin);
-    if inside { FaultCode::None } else { FaultCode::ArmOutOfLimits }
+    let inside = arm
+        .iter()
+        .zip(limits.arm_position.iter())
+        .all(|(q, (lo, hi))| *q >= *lo - f.arm_margin && *q <= *hi + f.arm_margin);
+    if inside {
+        FaultCode::None
+    } else {
+        FaultCode::ArmOutOfLimits
+    }
 }
 
 /// Checks the clock: dt = now - before against the configured period.
@@ -94,19 +105,43 @@ pub fn check_clock<T: RealField + Copy>(dt: T, period: T, f: &FaultConfig<T>) ->
 
 /// Largest plausible count increment over dt: margin * max_wheel_speed * dt * counts_per_turn / (2 pi) + 2
 /// (two counts of quantisation slack).
-pub fn max_count_increment<T: RealField + Copy>(max_wheel_speed: T, dt: T, counts_per_turn: T, margin: T) -> T {
+pub fn max_count_increment<T: RealField + Copy>(
+    max_wheel_speed: T,
+    dt: T,
+    counts_per_turn: T,
+    margin: T,
+) -> T {
     margin * max_wheel_speed * dt * counts_per_turn / T::two_pi() + nalgebra::convert(2.0)
 }
 
 /// Checks the encoder increments dn against [`max_count_increment`].
 pub fn check_encoders<T: RealField + Copy>(dn: [i32; 2], max_increment: T) -> FaultCode {
-    let ok = dn.iter().all(|d| nalgebra::convert::<f64, T>(f64::from(*d).abs()) <= max_increment);
-    if ok { FaultCode::None } else { FaultCode::EncoderJump }
+    let ok = dn
+        .iter()
+        .all(|d| nalgebra::convert::<f64, T>(f64::from(*d).abs()) <= max_increment);
+    if ok {
+        FaultCode::None
+    } else {
+        FaultCode::EncoderJump
+    }
 }
 
 /// Checks that no arm joint moved more than `arm_speed * dt * margin` plus 1e-3 (rad or m) of slack.
-pub fn check_arm_rate<T: RealField + Copy, const NA: usize>(before: &[T; NA], now: &[T; NA], dt: T, speed: T, margin: T) -> FaultCode {
+pub fn check_arm_rate<T: RealField + Copy, const NA: usize>(
+    before: &[T; NA],
+    now: &[T; NA],
+    dt: T,
+    speed: T,
+    margin: T,
+) -> FaultCode {
     let max = speed * dt * margin + nalgebra::convert(1e-3);
-    let ok = before.iter().zip(now.iter()).all(|(a, b)| (*b - *a).abs() <= max);
-    if ok { FaultCode::None } else { FaultCode::ArmJump }
+    let ok = before
+        .iter()
+        .zip(now.iter())
+        .all(|(a, b)| (*b - *a).abs() <= max);
+    if ok {
+        FaultCode::None
+    } else {
+        FaultCode::ArmJump
+    }
 }

@@ -84,12 +84,21 @@ impl<T: RealField + Copy> MotorModel<T> {
 
     /// The paper's motor with another gear ratio.
     pub fn with_gear_ratio(gear_ratio: T) -> Self {
-        Self { gear_ratio, ..Self::paper() }
+        Self {
+            gear_ratio,
+            ..Self::paper()
+        }
     }
 
     /// Checks that every parameter is finite and positive and w_nl > w_rated.
     pub fn is_valid(&self) -> bool {
-        let all = [self.rated_torque, self.rated_speed, self.supply_voltage, self.no_load_speed, self.gear_ratio];
+        let all = [
+            self.rated_torque,
+            self.rated_speed,
+            self.supply_voltage,
+            self.no_load_speed,
+            self.gear_ratio,
+        ];
         all.iter().all(|x| x.is_finite() && *x > T::zero()) && self.no_load_speed > self.rated_speed
     }
 
@@ -112,7 +121,9 @@ impl<T: RealField + Copy> MotorModel<T> {
     /// tau_wheel = gear tau_s (d - gear w / w_nl). The duty is clamped to [-1, 1] first.
     pub fn torque_for_duty(&self, duty: T, wheel_speed: T) -> T {
         let d = duty.clamp(-T::one(), T::one());
-        self.gear_ratio * self.stall_torque() * (d - self.gear_ratio * wheel_speed / self.no_load_speed)
+        self.gear_ratio
+            * self.stall_torque()
+            * (d - self.gear_ratio * wheel_speed / self.no_load_speed)
     }
 
     /// Duty giving the wheel torque tau at wheel speed w: d = tau / (gear tau_s) + gear w / w_nl,
@@ -120,7 +131,11 @@ impl<T: RealField + Copy> MotorModel<T> {
     pub fn duty_for_torque(&self, wheel_torque: T, wheel_speed: T) -> T {
         let d = wheel_torque / (self.gear_ratio * self.stall_torque())
             + self.gear_ratio * wheel_speed / self.no_load_speed;
-        if d.is_finite() { d.clamp(-T::one(), T::one()) } else { T::zero() }
+        if d.is_finite() {
+            d.clamp(-T::one(), T::one())
+        } else {
+            T::zero()
+        }
     }
 
     /// Largest wheel speed the motor can reach (no load, full duty), w_nl / gear, rad/s.

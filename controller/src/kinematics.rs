@@ -25,13 +25,20 @@ pub fn tracking_error<T: RealField + Copy>(pose: &[T; 3], reference: &[T; 3]) ->
 /// Velocity command (25): v_c = v_r cos e3 + k1 e1, omega_c = omega_r + k2 v_r e2 + k3 v_r sin e3.
 pub fn velocity_command<T: RealField + Copy>(e: &[T; 3], v_r: T, omega_r: T, k: [T; 3]) -> [T; 2] {
     let [k1, k2, k3] = k;
-    [v_r * e[2].cos() + k1 * e[0], omega_r + k2 * v_r * e[1] + k3 * v_r * e[2].sin()]
+    [
+        v_r * e[2].cos() + k1 * e[0],
+        omega_r + k2 * v_r * e[1] + k3 * v_r * e[2].sin(),
+    ]
 }
 
 /// Error kinematics edot for a robot moving at (v, omega) and a reference at (v_r, omega_r):
 /// e1dot = omega e2 - v + v_r cos e3, e2dot = -omega e1 + v_r sin e3, e3dot = omega_r - omega.
 pub fn error_rate<T: RealField + Copy>(e: &[T; 3], v: T, omega: T, v_r: T, omega_r: T) -> [T; 3] {
-    [omega * e[1] - v + v_r * e[2].cos(), -omega * e[0] + v_r * e[2].sin(), omega_r - omega]
+    [
+        omega * e[1] - v + v_r * e[2].cos(),
+        -omega * e[0] + v_r * e[2].sin(),
+        omega_r - omega,
+    ]
 }
 
 /// Analytic derivative of the velocity command along the error kinematics:
@@ -69,26 +76,47 @@ pub struct KinematicLaw<T> {
     pub v_c: [T; 2],
     /// Its derivative along the error kinematics.
     pub v_c_dot: [T; 2],
+    /// (sin, cos) of the robot heading, for callers that need them too.
+    pub heading: (T, T),
 }
 
 /// [`tracking_error`], [`velocity_command`], [`error_rate`] and [`velocity_command_rate`] fused, with
 /// each sine and cosine evaluated once: pose and reference (x, y, theta), measured (v, omega),
 /// reference (v_r, omega_r) and their rates (vdot_r, omegadot_r), gains (k1, k2, k3).
-pub fn kinematic_law<T: RealField + Copy>(pose: &[T; 3], reference: &[T; 3], nu: [T; 2], vel_r: [T; 2], acc_r: [T; 2], k: [T; 3]) -> KinematicLaw<T> {
+pub fn kinematic_law<T: RealField + Copy>(
+    pose: &[T; 3],
+    reference: &[T; 3],
+    nu: [T; 2],
+    vel_r: [T; 2],
+    acc_r: [T; 2],
+    k: [T; 3],
+) -> KinematicLaw<T> {
     let [k1, k2, k3] = k;
     let [v, w] = nu;
     let [v_r, w_r] = vel_r;
     let [vdot_r, wdot_r] = acc_r;
     let (s, c) = pose[2].sin_cos();
     let (dx, dy) = (reference[0] - pose[0], reference[1] - pose[1]);
-    // sin and cos of the wrapped angle equal those of the raw difference.
-    let (s3, c3) = (reference[2] - pose[2]).sin_cos();
-    let e = [c * dx + s * dy, -s * dx + c * dy, s3.atan2(c3)];
+    // sin and cos of the wrapped angle equal those of the raw difference; wrapping by whole turns gives
+    // the same angle as atan2(s3, c3) without another libm call.
+    let d3 = reference[2] - pose[2];
+    let (s3, c3) = d3.sin_cos();
+    let e = [
+        c * dx + s * dy,
+        -s * dx + c * dy,
+        d3 - T::two_pi() * (d3 / T::two_pi()).round(),
+    ];
     let e_dot = [w * e[1] - v + v_r * c3, -w * e[0] + v_r * s3, w_r - w];
     let v_c = [v_r * c3 + k1 * e[0], w_r + k2 * v_r * e[1] + k3 * v_r * s3];
     let v_c_dot = [
         vdot_r * c3 - v_r * s3 * e_dot[2] + k1 * e_dot[0],
         wdot_r + k2 * (vdot_r * e[1] + v_r * e_dot[1]) + k3 * (vdot_r * s3 + v_r * c3 * e_dot[2]),
     ];
-    KinematicLaw { e, e_dot, v_c, v_c_dot }
+    KinematicLaw {
+        e,
+        e_dot,
+        v_c,
+        v_c_dot,
+        heading: (s, c),
+    }
 }

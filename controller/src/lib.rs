@@ -7,8 +7,26 @@
 //! the model's reduced input matrix, the motor model ([`hardware::MotorModel`]), actuator limits, fault
 //! detection ([`faults`]) and the Lyapunov monitor ([`monitor`]). Generic over the robot
 //! ([`model::Dynamics`]) and the scalar (f32, f64).
+//!
+//! ```text
+//! let mut ctl = Controller::<f64, paper::Model<f64>, 5, 4, 4, 1, 2>::new(model, Config::paper())?;
+//! loop { let out = ctl.run_once(&mut robot); /* every 10 ms; out.fault, out.telemetry */ }
+//! ```
+//!
+//! No heap, no panics (clippy denies indexing, unwrap, expect and panic in this crate), no unsafe; every
+//! command is finite and within [`config::Limits`]. The no-std proof is `controller/nostd-check/run.sh`:
+//! a `#![no_std] #![no_main]` binary with its own panic handler, built for the host and for
+//! thumbv7em-none-eabihf.
 #![cfg_attr(not(feature = "std"), no_std)]
-#![cfg_attr(not(test), deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::indexing_slicing,
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic
+    )
+)]
 
 pub mod config;
 mod controller;

@@ -24,8 +24,14 @@ where
 }
 
 /// Ultimate bound of ||E||, eq. (73): (k6 W_M^2 / 4 + eps_N + tau_N) / kbar, kbar = min(diag k4, diag k5).
-pub fn ultimate_bound<T: RealField + Copy, const NA: usize>(g: &Gains<T, NA>, b: &MonitorBounds<T>) -> T {
-    let kbar = g.k4.iter().chain(g.k5.iter()).fold(T::max_value().unwrap_or_else(T::one), |a, k| a.min(*k));
+pub fn ultimate_bound<T: RealField + Copy, const NA: usize>(
+    g: &Gains<T, NA>,
+    b: &MonitorBounds<T>,
+) -> T {
+    let kbar =
+        g.k4.iter()
+            .chain(g.k5.iter())
+            .fold(T::max_value().unwrap_or_else(T::one), |a, k| a.min(*k));
     let four = nalgebra::convert::<f64, T>(4.0);
     (g.k6 * b.w_ideal * b.w_ideal / four + b.eps + b.tau_d) / kbar
 }

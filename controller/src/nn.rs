@@ -68,7 +68,12 @@ impl Signal {
     /// Number of entries for a robot with `na` arm joints.
     pub fn len(self, na: usize) -> usize {
         match self {
-            Signal::Vc | Signal::VcDot | Signal::Ec | Signal::EcDot | Signal::Nu | Signal::SgnWheel => 2,
+            Signal::Vc
+            | Signal::VcDot
+            | Signal::Ec
+            | Signal::EcDot
+            | Signal::Nu
+            | Signal::SgnWheel => 2,
             _ => na,
         }
     }
@@ -98,7 +103,14 @@ impl<T: RealField + Copy> NnConfig<T> {
         for (slot, s) in list.iter_mut().zip(inputs) {
             *slot = Some((*s, T::one()));
         }
-        Self { inputs: list, hidden: 18, seed, v_scale: T::one(), learning_rate: [T::one(); MAX_HIDDEN + 1], w_max: lit(50.0) }
+        Self {
+            inputs: list,
+            hidden: 18,
+            seed,
+            v_scale: T::one(),
+            learning_rate: [T::one(); MAX_HIDDEN + 1],
+            w_max: lit(50.0),
+        }
     }
 
     /// The paper's vehicle input x_vehicle, cleaned up (18 inputs for NA = 2): v_c, vdot_c, e_c, nu_v,
@@ -114,7 +126,10 @@ impl<T: RealField + Copy> NnConfig<T> {
     /// qdot_rd, qddot_rd, sgn(qdot_r). 18 hidden units, F = I.
     pub fn paper_arm() -> Self {
         use Signal::*;
-        Self::with(&[Vc, VcDot, Ec, EcDot, ErDot, QrDot, QrdDot, QrdDDot, SgnArm], 2)
+        Self::with(
+            &[Vc, VcDot, Ec, EcDot, ErDot, QrDot, QrdDot, QrdDDot, SgnArm],
+            2,
+        )
     }
 
     /// Number of inputs n for `na` arm joints.
@@ -126,17 +141,37 @@ impl<T: RealField + Copy> NnConfig<T> {
     pub fn validate(&self, field: &'static str, na: usize) -> Result<(), Error> {
         let n = self.input_len(na);
         if n == 0 || n > MAX_INPUTS {
-            return Err(Error::Config { field, problem: "input vector must have 1..=32 entries" });
+            return Err(Error::Config {
+                field,
+                problem: "input vector must have 1..=32 entries",
+            });
         }
         if self.hidden == 0 || self.hidden > MAX_HIDDEN {
-            return Err(Error::Config { field, problem: "hidden units must be 1..=32" });
+            return Err(Error::Config {
+                field,
+                problem: "hidden units must be 1..=32",
+            });
         }
         let ok = |x: T| x.is_finite() && x > T::zero();
-        if !self.inputs.iter().flatten().all(|(_, s)| s.is_finite()) || !ok(self.v_scale) || !ok(self.w_max) {
-            return Err(Error::Config { field, problem: "scales and w_max must be finite (w_max, v_scale positive)" });
+        if !self.inputs.iter().flatten().all(|(_, s)| s.is_finite())
+            || !ok(self.v_scale)
+            || !ok(self.w_max)
+        {
+            return Err(Error::Config {
+                field,
+                problem: "scales and w_max must be finite (w_max, v_scale positive)",
+            });
         }
-        if !self.learning_rate.iter().take(self.hidden + 1).all(|f| ok(*f)) {
-            return Err(Error::Config { field, problem: "learning rates must be finite and positive" });
+        if !self
+            .learning_rate
+            .iter()
+            .take(self.hidden + 1)
+            .all(|f| ok(*f))
+        {
+            return Err(Error::Config {
+                field,
+                problem: "learning rates must be finite and positive",
+            });
         }
         Ok(())
     }
@@ -165,9 +200,12 @@ pub struct Rvfl<T, const NO: usize> {
 /// tanh is 1 to within 1e-6), clamped to [-1, 1]; NaN stays NaN.
 pub fn fast_tanh<T: RealField + Copy>(x: T) -> T {
     let bound = lit::<T>(7.905_311_107_635_498);
-    let x = x.clamp(-bound, bound);
+    // max/min rather than clamp: branch-free on f32/f64, so the hidden-layer loop does not branch.
+    let x = x.max(-bound).min(bound);
     let x2 = x * x;
-    let p = ((((((lit::<T>(-2.760_768_477_423_55e-16) * x2 + lit(2.000_187_904_824_77e-13)) * x2 + lit(-8.604_671_522_137_35e-11))
+    let p = ((((((lit::<T>(-2.760_768_477_423_55e-16) * x2 + lit(2.000_187_904_824_77e-13))
+        * x2
+        + lit(-8.604_671_522_137_35e-11))
         * x2
         + lit(5.122_297_090_371_14e-8))
         * x2
@@ -177,9 +215,11 @@ pub fn fast_tanh<T: RealField + Copy>(x: T) -> T {
         * x2
         + lit(4.893_524_558_917_86e-3))
         * x;
-    let q = ((lit::<T>(1.198_258_394_667_02e-6) * x2 + lit(1.185_347_056_866_54e-4)) * x2 + lit(2.268_434_632_439_e-3)) * x2
+    let q = ((lit::<T>(1.198_258_394_667_02e-6) * x2 + lit(1.185_347_056_866_54e-4)) * x2
+        + lit(2.268_434_632_439_e-3))
+        * x2
         + lit(4.893_525_185_543_85e-3);
-    (p / q).clamp(-T::one(), T::one())
+    (p / q).max(-T::one()).min(T::one())
 }
 
 /// A uniform sample in [-1, 1) from the top 53 bits of a u64.
@@ -250,15 +290,30 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
     /// Tuning step over dt with error e (e_c or r) and ||E||: W+ = (W + dt F sigma e^T) / (1 + dt f k6 ||E||),
     /// then projection onto ||W||_F <= w_max. Uses sigma of the last forward pass. Non-finite inputs skip it.
     pub fn update(&mut self, e: &[T; NO], e_norm: T, k6: T, dt: T) {
-        if !(e.iter().all(|x| x.is_finite()) && e_norm.is_finite() && dt.is_finite() && dt > T::zero()) {
+        if !(e.iter().all(|x| x.is_finite())
+            && e_norm.is_finite()
+            && dt.is_finite()
+            && dt > T::zero())
+        {
             return;
         }
         let e_own = e.iter().fold(T::zero(), |a, x| a + *x * *x).sqrt();
         let e_norm = e_norm.max(e_own);
         let mut norm2 = T::zero();
-        for ((wrow, s), f) in self.w.iter_mut().zip(self.sigma.iter()).zip(self.f.iter()).take(self.n_hid + 1) {
+        // The leakage factor only changes with the learning rate: reuse it across equal rates (F = f I).
+        let (mut last_f, mut leak) = (None, T::one());
+        for ((wrow, s), f) in self
+            .w
+            .iter_mut()
+            .zip(self.sigma.iter())
+            .zip(self.f.iter())
+            .take(self.n_hid + 1)
+        {
             let gain = dt * *f;
-            let leak = T::one() / (T::one() + gain * k6 * e_norm);
+            if last_f != Some(*f) {
+                leak = T::one() / (T::one() + gain * k6 * e_norm);
+                last_f = Some(*f);
+            }
             for (wi, ei) in wrow.iter_mut().zip(e.iter()) {
                 *wi = (*wi + gain * *s * *ei) * leak;
                 norm2 += *wi * *wi;
@@ -278,7 +333,11 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
     /// The guaranteed bound min(w_max, sqrt(L + 1) / k6) of ||W||_F (w_max when k6 = 0).
     pub fn weight_bound(&self, k6: T) -> T {
         let emod = nalgebra::convert::<f64, T>((self.n_hid + 1) as f64).sqrt() / k6;
-        if k6 > T::zero() && emod < self.w_max { emod } else { self.w_max }
+        if k6 > T::zero() && emod < self.w_max {
+            emod
+        } else {
+            self.w_max
+        }
     }
 
     /// ||W||_F (kept from the last update, so reading it costs nothing).
@@ -299,6 +358,10 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
 
     /// First-layer weight of hidden unit k for input j (j = 0 is the bias), None outside the sizes.
     pub fn first_layer(&self, k: usize, j: usize) -> Option<T> {
-        if k < self.n_hid && j <= self.n_in { self.vt.get(j).and_then(|r| r.get(k)).copied() } else { None }
+        if k < self.n_hid && j <= self.n_in {
+            self.vt.get(j).and_then(|r| r.get(k)).copied()
+        } else {
+            None
+        }
     }
 }

@@ -33,13 +33,19 @@ impl<T: RealField + Copy> WheelGeometry<T> {
     /// Forward rolling angles (rho_R, rho_L) = s 2 pi dn / counts_per_turn, rad, of count increments dn.
     pub fn rolling_angles(&self, dn: [i32; 2]) -> [T; 2] {
         let k = T::two_pi() / self.counts_per_turn;
-        [self.signs[0] * k * nalgebra::convert::<f64, T>(f64::from(dn[0])), self.signs[1] * k * nalgebra::convert::<f64, T>(f64::from(dn[1]))]
+        [
+            self.signs[0] * k * nalgebra::convert::<f64, T>(f64::from(dn[0])),
+            self.signs[1] * k * nalgebra::convert::<f64, T>(f64::from(dn[1])),
+        ]
     }
 
     /// Body displacement (ds, dtheta) = ((r/2)(rho_R + rho_L), (r/2l)(rho_R - rho_L)).
     pub fn displacement(&self, rho: [T; 2]) -> [T; 2] {
         let half_r = self.radius / (T::one() + T::one());
-        [half_r * (rho[0] + rho[1]), half_r / self.half_axle * (rho[0] - rho[1])]
+        [
+            half_r * (rho[0] + rho[1]),
+            half_r / self.half_axle * (rho[0] - rho[1]),
+        ]
     }
 }
 
@@ -65,7 +71,11 @@ impl<T: RealField + Copy> Odometry<T> {
         let h = dth / (T::one() + T::one());
         let (sm, cm) = (self.pose[2] + h).sin_cos();
         let step = ds * crate::chord(h);
-        self.pose = [self.pose[0] + step * cm, self.pose[1] + step * sm, self.pose[2] + dth];
+        self.pose = [
+            self.pose[0] + step * cm,
+            self.pose[1] + step * sm,
+            self.pose[2] + dth,
+        ];
         d
     }
 }

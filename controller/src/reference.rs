@@ -34,7 +34,11 @@ pub struct Reference<T, const NA: usize> {
 impl<T: RealField + Copy, const NA: usize> Reference<T, NA> {
     /// Starts at time 0 from `cfg.start`.
     pub fn new(cfg: ReferenceConfig<T, NA>) -> Self {
-        Self { cfg, time: T::zero(), pose: cfg.start }
+        Self {
+            cfg,
+            time: T::zero(),
+            pose: cfg.start,
+        }
     }
 
     /// Advances by dt with the exact unicycle step for v and omega frozen at the midpoint time:
@@ -48,7 +52,11 @@ impl<T: RealField + Copy, const NA: usize> Reference<T, NA> {
         let h = dth * half;
         let ds = v * dt * crate::chord(h);
         let (sm, cm) = (self.pose[2] + h).sin_cos();
-        self.pose = [self.pose[0] + ds * cm, self.pose[1] + ds * sm, self.pose[2] + dth];
+        self.pose = [
+            self.pose[0] + ds * cm,
+            self.pose[1] + ds * sm,
+            self.pose[2] + dth,
+        ];
         self.time += dt;
     }
 
@@ -58,7 +66,8 @@ impl<T: RealField + Copy, const NA: usize> Reference<T, NA> {
         let c = &self.cfg;
         let [v, vd, _] = c.v.eval(t);
         let [w, wd, _] = c.omega.eval(t);
-        let arm: [[T; 3]; NA] = core::array::from_fn(|j| c.arm.get(j).map_or([T::zero(); 3], |s| s.eval(t)));
+        let arm: [[T; 3]; NA] =
+            core::array::from_fn(|j| c.arm.get(j).map_or([T::zero(); 3], |s| s.eval(t)));
         ReferenceSample {
             time: t,
             pose: self.pose,

@@ -1,16 +1,29 @@
 //! The kinematic law against the Lyapunov identity V1dot = -k1 e1^2 - (k3/k2) v_r sin^2 e3 (v = v_c),
 //! with V1dot computed independently from world-frame motion of the robot and the reference.
 
-use controller::kinematics::{error_rate, lyapunov_v1, tracking_error, velocity_command, velocity_command_rate};
+use controller::kinematics::{
+    error_rate, lyapunov_v1, tracking_error, velocity_command, velocity_command_rate,
+};
 use proptest::prelude::*;
 
 /// e = Gamma(theta) (p_r - p) and its time derivative from world-frame velocities, by the product rule.
-fn error_and_rate(p: [f64; 3], pr: [f64; 3], v: f64, w: f64, vr: f64, wr: f64) -> ([f64; 3], [f64; 3]) {
+fn error_and_rate(
+    p: [f64; 3],
+    pr: [f64; 3],
+    v: f64,
+    w: f64,
+    vr: f64,
+    wr: f64,
+) -> ([f64; 3], [f64; 3]) {
     let (s, c) = p[2].sin_cos();
     let (dx, dy) = (pr[0] - p[0], pr[1] - p[1]);
     let (dxd, dyd) = (vr * pr[2].cos() - v * c, vr * pr[2].sin() - v * s);
     let e = [c * dx + s * dy, -s * dx + c * dy, pr[2] - p[2]];
-    let ed = [-s * w * dx + c * w * dy + c * dxd + s * dyd, -c * w * dx - s * w * dy - s * dxd + c * dyd, wr - w];
+    let ed = [
+        -s * w * dx + c * w * dy + c * dxd + s * dyd,
+        -c * w * dx - s * w * dy - s * dxd + c * dyd,
+        wr - w,
+    ];
     (e, ed)
 }
 

@@ -12,7 +12,13 @@ fn motor(r: f64, k: f64, v: f64, gear: f64) -> MotorModel<f64> {
     let w_nl = v / k;
     let rated_speed = 0.8 * w_nl;
     let rated_torque = k * (v - k * rated_speed) / r;
-    MotorModel { rated_torque, rated_speed, supply_voltage: v, no_load_speed: w_nl, gear_ratio: gear }
+    MotorModel {
+        rated_torque,
+        rated_speed,
+        supply_voltage: v,
+        no_load_speed: w_nl,
+        gear_ratio: gear,
+    }
 }
 
 proptest! {
@@ -50,21 +56,39 @@ fn paper_motor_numbers() {
 }
 
 fn sin(bias: f64, amp: f64, freq: f64) -> Sinusoid<f64> {
-    Sinusoid { bias, amp, freq, phase: 0.0 }
+    Sinusoid {
+        bias,
+        amp,
+        freq,
+        phase: 0.0,
+    }
 }
 
 #[test]
 fn reference_follows_exact_arcs() {
-    let cfg = ReferenceConfig { start: [1.0, 2.0, 0.5], v: sin(0.7, 0.0, 0.0), omega: sin(0.3, 0.0, 0.0), arm: [sin(0.0, 1.0, 0.698)] };
+    let cfg = ReferenceConfig {
+        start: [1.0, 2.0, 0.5],
+        v: sin(0.7, 0.0, 0.0),
+        omega: sin(0.3, 0.0, 0.0),
+        arm: [sin(0.0, 1.0, 0.698)],
+    };
     let mut r = Reference::new(cfg);
     for _ in 0..1000 {
         r.advance(0.01);
     }
     let s = r.sample();
     let (rad, th): (f64, f64) = (0.7 / 0.3, 0.5 + 0.3 * 10.0);
-    let expected = [1.0 + rad * (th.sin() - 0.5f64.sin()), 2.0 - rad * (th.cos() - 0.5f64.cos()), th];
+    let expected = [
+        1.0 + rad * (th.sin() - 0.5f64.sin()),
+        2.0 - rad * (th.cos() - 0.5f64.cos()),
+        th,
+    ];
     for i in 0..3 {
-        assert!((s.pose[i] - expected[i]).abs() < 1e-9, "{:?} vs {expected:?}", s.pose);
+        assert!(
+            (s.pose[i] - expected[i]).abs() < 1e-9,
+            "{:?} vs {expected:?}",
+            s.pose
+        );
     }
     assert!((s.q[0] - (0.698f64 * 10.0).sin()).abs() < 1e-9);
     assert!((s.qd[0] - 0.698 * (0.698f64 * 10.0).cos()).abs() < 1e-9);
@@ -73,7 +97,12 @@ fn reference_follows_exact_arcs() {
 #[test]
 fn reference_matches_fine_integration_with_varying_rates() {
     // The paper's omega_r = (-1 + 6 sin(0.0139 t)) deg/s made faster, and a varying v_r.
-    let cfg = ReferenceConfig { start: [0.0; 3], v: sin(1.0, 0.3, 0.5), omega: sin(-0.1, 0.5, 0.3), arm: [] };
+    let cfg = ReferenceConfig {
+        start: [0.0; 3],
+        v: sin(1.0, 0.3, 0.5),
+        omega: sin(-0.1, 0.5, 0.3),
+        arm: [],
+    };
     let mut r = Reference::<f64, 0>::new(cfg);
     for _ in 0..2000 {
         r.advance(0.01);
@@ -89,5 +118,9 @@ fn reference_matches_fine_integration_with_varying_rates() {
         th += w * h;
     }
     let p = r.sample().pose;
-    assert!((p[0] - x).abs() < 1e-4 && (p[1] - y).abs() < 1e-4 && (p[2] - th).abs() < 1e-6, "{p:?} vs {:?}", [x, y, th]);
+    assert!(
+        (p[0] - x).abs() < 1e-4 && (p[1] - y).abs() < 1e-4 && (p[2] - th).abs() < 1e-6,
+        "{p:?} vs {:?}",
+        [x, y, th]
+    );
 }

@@ -5,7 +5,7 @@ mod common;
 
 use common::plant::Plant;
 use controller::config::Sinusoid;
-use controller::{Config, Controller, Hardware, MotorModel, Mode};
+use controller::{Config, Controller, Hardware, Mode, MotorModel};
 use model::Dynamics;
 use model::paper::Model;
 use nalgebra::{SVector, Vector4};
@@ -22,7 +22,12 @@ fn config(mode: Mode) -> Config<f64, 2> {
     cfg.limits.wheel_torque = cfg.motor.gear_ratio * cfg.motor.stall_torque();
     cfg.estimator.counts_per_turn = 2400.0 * 30.0;
     cfg.gains.k4 = [800.0, 40.0];
-    cfg.reference.v = Sinusoid { bias: 0.3, amp: 0.0, freq: 0.0, phase: 0.0 };
+    cfg.reference.v = Sinusoid {
+        bias: 0.3,
+        amp: 0.0,
+        freq: 0.0,
+        phase: 0.0,
+    };
     cfg
 }
 
@@ -39,7 +44,11 @@ fn computed_torque_tracks_the_paper_robot() {
     let cfg = config(Mode::ComputedTorque);
     let mut ctl = Paper::new(model, cfg).unwrap();
     let [ax, _] = model.axle_offset();
-    let mut plant = Plant::new(model, SVector::from([-ax, 0.0, 0.0, 0.0, 1.0]), cfg.estimator.counts_per_turn);
+    let mut plant = Plant::new(
+        model,
+        SVector::from([-ax, 0.0, 0.0, 0.0, 1.0]),
+        cfg.estimator.counts_per_turn,
+    );
     plant.motor = cfg.motor;
     let (mut pos2, mut arm2, mut n, mut checked_v4) = (0.0, 0.0, 0, 0);
     for i in 0..2000 {
@@ -51,17 +60,28 @@ fn computed_torque_tracks_the_paper_robot() {
             continue;
         }
         // V4 with Mbar = S^T M S from the generated reduced mass matrix (a separately generated function).
-        let q = SVector::from([plant.q[0], plant.q[1], t.pose[2], s.arm_positions[0], s.arm_positions[1]]);
+        let q = SVector::from([
+            plant.q[0],
+            plant.q[1],
+            t.pose[2],
+            s.arm_positions[0],
+            s.arm_positions[1],
+        ]);
         let big_e = Vector4::new(t.e_c[0], t.e_c[1], t.r[0], t.r[1]);
         let [e1, e2, e3] = t.e;
         let v1 = 0.5 * (e1 * e1 + e2 * e2) + (1.0 - e3.cos()) / cfg.gains.k2;
         let v4 = v1 + 0.5 * (big_e.transpose() * model.reduced_mass_matrix(&q) * big_e).x;
-        assert!((t.v4 - v4).abs() < 1e-9 * (1.0 + v4.abs()), "V4 {} vs {v4}", t.v4);
+        assert!(
+            (t.v4 - v4).abs() < 1e-9 * (1.0 + v4.abs()),
+            "V4 {} vs {v4}",
+            t.v4
+        );
         checked_v4 += 1;
         if i >= 1000 {
             let mid = plant.midpoint();
             pos2 += (mid[0] - t.reference_pose[0]).powi(2) + (mid[1] - t.reference_pose[1]).powi(2);
-            let qd: [f64; 2] = std::array::from_fn(|j| cfg.reference.arm[j].value(t.reference_time));
+            let qd: [f64; 2] =
+                std::array::from_fn(|j| cfg.reference.arm[j].value(t.reference_time));
             arm2 += (qd[0] - s.arm_positions[0]).powi(2) + (qd[1] - s.arm_positions[1]).powi(2);
             n += 1;
         }

@@ -48,12 +48,32 @@ fn check(out: &StepOutput<f64, 2>, cfg: &Config<f64, 2>) -> Result<(), TestCaseE
     let t = &out.telemetry;
     let scalars = [t.time, t.reference_time, t.e_norm, t.v4, t.e_bound];
     let arrays: [&[f64]; 20] = [
-        &t.reference_pose, &t.pose, &t.velocity, &t.e, &t.v_c, &t.v_c_dot, &t.e_c, &t.e_r, &t.r, &t.nn_vehicle,
-        &t.nn_arm, &t.feedforward_vehicle, &t.feedforward_arm, &t.taubar_v, &t.wheel_torque, &t.wheel_speed,
-        &t.weight_norms, &c.wheel_duty, &c.arm_effort, &scalars,
+        &t.reference_pose,
+        &t.pose,
+        &t.velocity,
+        &t.e,
+        &t.v_c,
+        &t.v_c_dot,
+        &t.e_c,
+        &t.e_r,
+        &t.r,
+        &t.nn_vehicle,
+        &t.nn_arm,
+        &t.feedforward_vehicle,
+        &t.feedforward_arm,
+        &t.taubar_v,
+        &t.wheel_torque,
+        &t.wheel_speed,
+        &t.weight_norms,
+        &c.wheel_duty,
+        &c.arm_effort,
+        &scalars,
     ];
     for a in arrays {
-        prop_assert!(a.iter().all(|x| x.is_finite()), "non-finite telemetry {a:?}");
+        prop_assert!(
+            a.iter().all(|x| x.is_finite()),
+            "non-finite telemetry {a:?}"
+        );
     }
     for w in t.wheel_torque {
         prop_assert!(w.abs() <= cfg.limits.wheel_torque * (1.0 + 1e-12));
@@ -101,14 +121,20 @@ fn weights_stay_bounded_under_long_random_excitation() {
     use rand_chacha::ChaCha8Rng;
     use rand_core::{Rng, SeedableRng};
     let mut chacha = ChaCha8Rng::seed_from_u64(7);
-    let mut uniform = move |lo: f64, hi: f64| lo + (hi - lo) * ((chacha.next_u64() >> 11) as f64 / (1u64 << 53) as f64);
+    let mut uniform = move |lo: f64, hi: f64| {
+        lo + (hi - lo) * ((chacha.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+    };
     for (k6, w_max) in [(0.0, 3.0), (1.0, 1e9), (0.5, 1e9), (2.0, 1.0)] {
         let mut cfg = NnConfig::<f64>::paper_vehicle();
         cfg.w_max = w_max;
         cfg.learning_rate = [100.0; 33];
         let mut net = Rvfl::<f64, 2>::new(&cfg, 18);
         let bound = net.weight_bound(k6);
-        let expected = if k6 > 0.0 { (19.0f64.sqrt() / k6).min(w_max) } else { w_max };
+        let expected = if k6 > 0.0 {
+            (19.0f64.sqrt() / k6).min(w_max)
+        } else {
+            w_max
+        };
         assert!((bound - expected).abs() < 1e-12);
         let mut peak: f64 = 0.0;
         for _ in 0..25_000 {
@@ -127,9 +153,15 @@ fn weights_stay_bounded_under_long_random_excitation() {
                 }
             }
         }
-        assert!(peak <= bound * (1.0 + 1e-12), "k6 {k6}: peak {peak} > bound {bound}");
+        assert!(
+            peak <= bound * (1.0 + 1e-12),
+            "k6 {k6}: peak {peak} > bound {bound}"
+        );
         // The excitation is strong enough to reach a good part of the bound: the test can fail.
-        assert!(peak > 0.3 * bound, "k6 {k6}: peak {peak} far below bound {bound}");
+        assert!(
+            peak > 0.3 * bound,
+            "k6 {k6}: peak {peak} far below bound {bound}"
+        );
     }
 }
 
@@ -137,14 +169,23 @@ fn weights_stay_bounded_under_long_random_excitation() {
 fn invalid_configs_are_rejected() {
     let mut cfg = Config::<f64, 2>::paper();
     cfg.gains.k1 = f64::NAN;
-    assert!(matches!(Ctl::new(Fixture::default(), cfg), Err(controller::Error::Config { field: "gains.k1", .. })));
+    assert!(matches!(
+        Ctl::new(Fixture::default(), cfg),
+        Err(controller::Error::Config {
+            field: "gains.k1",
+            ..
+        })
+    ));
     let mut cfg = Config::<f64, 2>::paper();
     cfg.nn_arm.hidden = 0;
     assert!(Ctl::new(Fixture::default(), cfg).is_err());
     let mut cfg = Config::<f64, 2>::paper();
     cfg.limits.arm_position[1] = (1.0, -1.0);
     assert!(Ctl::new(Fixture::default(), cfg).is_err());
-    let bad = Fixture { r: 0.0, ..Fixture::default() };
+    let bad = Fixture {
+        r: 0.0,
+        ..Fixture::default()
+    };
     assert!(Ctl::new(bad, Config::paper()).is_err());
 }
 
@@ -158,7 +199,10 @@ fn fast_tanh_is_close_to_tanh_and_bounded() {
         assert!(y.abs() <= 1.0);
         worst = worst.max((y - x.tanh()).abs());
         let y32 = fast_tanh(x as f32);
-        assert!(y32.abs() <= 1.0 && (f64::from(y32) - x.tanh()).abs() < 2e-6, "f32 at {x}");
+        assert!(
+            y32.abs() <= 1.0 && (f64::from(y32) - x.tanh()).abs() < 2e-6,
+            "f32 at {x}"
+        );
     }
     assert!(worst < 1e-6, "max error {worst}");
     for x in [1e300, -1e300, f64::INFINITY, f64::NEG_INFINITY] {
@@ -196,7 +240,10 @@ fn forward_and_update_match_direct_evaluation() {
     let x: Vec<f64> = (0..18).map(|i| (i as f64 * 0.7).sin() * 2.0).collect();
     let sigma: Vec<f64> = std::iter::once(1.0)
         .chain((0..18).map(|k| {
-            let z = net.first_layer(k, 0).unwrap() + (0..18).map(|j| net.first_layer(k, j + 1).unwrap() * x[j]).sum::<f64>();
+            let z = net.first_layer(k, 0).unwrap()
+                + (0..18)
+                    .map(|j| net.first_layer(k, j + 1).unwrap() * x[j])
+                    .sum::<f64>();
             z.tanh()
         }))
         .collect();

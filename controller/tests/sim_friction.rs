@@ -22,7 +22,12 @@ fn at_rest(friction: FrictionParams) -> RigPlant {
 /// robot exactly where it was: no creep after 2 s.
 #[test]
 fn below_breakaway_stays_at_rest_without_drift() {
-    for tau in [[0.1, 0.0, 0.0, 0.0], [0.2, 0.21, 0.0, 0.0], [0.0, 0.0, 0.219, -0.15], [0.15, -0.15, 0.1, 0.1]] {
+    for tau in [
+        [0.1, 0.0, 0.0, 0.0],
+        [0.2, 0.21, 0.0, 0.0],
+        [0.0, 0.0, 0.219, -0.15],
+        [0.15, -0.15, 0.1, 0.1],
+    ] {
         let mut p = at_rest(FrictionParams::PAPER);
         let q0 = p.state().q;
         let tau = SVector::from(tau);
@@ -63,7 +68,11 @@ fn above_breakaway_moves_like_the_slip_law() {
     let nu = p.state().nu;
     assert!((nu[0] - v).abs() < 1e-4 * v, "v = {} vs ODE {v}", nu[0]);
     assert!(nu[1].abs() < 1e-12, "omega = {}", nu[1]);
-    assert!((nu[2] - qd).abs() < 1e-4 * qd, "qdot1 = {} vs ODE {qd}", nu[2]);
+    assert!(
+        (nu[2] - qd).abs() < 1e-4 * qd,
+        "qdot1 = {} vs ODE {qd}",
+        nu[2]
+    );
     assert_eq!(p.modes()[0], SlipMode::SlipPositive);
     assert_eq!(p.modes()[3], SlipMode::Stick);
 }
@@ -72,7 +81,10 @@ fn above_breakaway_moves_like_the_slip_law() {
 /// never leaves SlipPositive once the joint has broken away.
 #[test]
 fn steady_sliding_does_not_chatter() {
-    let fp = FrictionParams { viscous: 5.0, ..FrictionParams::PAPER };
+    let fp = FrictionParams {
+        viscous: 5.0,
+        ..FrictionParams::PAPER
+    };
     let mut p = at_rest(fp);
     let tau = SVector::from([0.0, 0.0, 0.3, 0.0]);
     let mut broke_away = None;
@@ -85,7 +97,11 @@ fn steady_sliding_does_not_chatter() {
             && k > k0
         {
             assert_eq!(p.modes()[2], SlipMode::SlipPositive, "step {k}");
-            assert!(p.friction_output()[2] > 0.0, "step {k}: friction {}", p.friction_output()[2]);
+            assert!(
+                p.friction_output()[2] > 0.0,
+                "step {k}: friction {}",
+                p.friction_output()[2]
+            );
         }
     }
     assert_eq!(broke_away, Some(0));
@@ -93,9 +109,17 @@ fn steady_sliding_does_not_chatter() {
     let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
     for _ in 0..100 {
         let mid = 0.5 * (lo + hi);
-        if fp.slip(mid, 1.0) < 0.3 { lo = mid } else { hi = mid }
+        if fp.slip(mid, 1.0) < 0.3 {
+            lo = mid
+        } else {
+            hi = mid
+        }
     }
-    assert!((p.state().nu[2] - lo).abs() < 1e-6, "steady rate {} vs {lo}", p.state().nu[2]);
+    assert!(
+        (p.state().nu[2] - lo).abs() < 1e-6,
+        "steady rate {} vs {lo}",
+        p.state().nu[2]
+    );
 }
 
 /// A wheel rolling freely decelerates under friction, stops, and then stays stopped: no sign flips of

@@ -11,8 +11,13 @@ use nalgebra::SVector;
 use std::f64::consts::TAU;
 
 fn hw(noise: f64, seed: u64) -> SimHardware<Rig, 5, 4, 4, 1, 2> {
-    let plant = Plant::new(Rig::default(), SVector::from([0.0, 0.0, 0.0, 0.3, -0.4])).expect("plant");
-    let sensors = SensorConfig { counts_per_turn: 24_000.0, arm_noise_std: noise, seed };
+    let plant =
+        Plant::new(Rig::default(), SVector::from([0.0, 0.0, 0.0, 0.3, -0.4])).expect("plant");
+    let sensors = SensorConfig {
+        counts_per_turn: 24_000.0,
+        arm_noise_std: noise,
+        seed,
+    };
     SimHardware::new(plant, MotorModel::paper(), sensors, 1e-3).expect("hardware")
 }
 
@@ -24,8 +29,14 @@ fn encoder_counts_are_floored_and_wrap_like_a_32_bit_counter() {
     assert_eq!(encoder_count(-1e-9, 24_000.0), -1);
     // One count below and at 2^31: the counter wraps to i32::MIN.
     let per_count = TAU / 24_000.0;
-    assert_eq!(encoder_count((2f64.powi(31) - 0.5) * per_count, 24_000.0), i32::MAX);
-    assert_eq!(encoder_count((2f64.powi(31) + 0.5) * per_count, 24_000.0), i32::MIN);
+    assert_eq!(
+        encoder_count((2f64.powi(31) - 0.5) * per_count, 24_000.0),
+        i32::MAX
+    );
+    assert_eq!(
+        encoder_count((2f64.powi(31) + 0.5) * per_count, 24_000.0),
+        i32::MIN
+    );
 }
 
 #[test]
@@ -56,7 +67,10 @@ fn arm_noise_has_the_configured_deviation_and_is_seeded() {
 #[test]
 fn duty_becomes_wheel_torque_through_the_motor_model() {
     let mut h = hw(0.0, 1);
-    h.write(&Commands { wheel_duty: [0.5, -0.25], arm_effort: [0.7, f64::NAN] });
+    h.write(&Commands {
+        wheel_duty: [0.5, -0.25],
+        arm_effort: [0.7, f64::NAN],
+    });
     h.advance(1e-3).expect("advance");
     let tau = h.applied_torque();
     let stall_at_wheel = 10.0 * 0.02 * 3500.0 / 500.0;

@@ -20,7 +20,11 @@ fn plant(rig: Rig, q0: [f64; 5], nu0: [f64; 4]) -> RigPlant {
 /// motion (Property 3: nu^T (Mbar_dot - 2 Cbar) nu = 0); RK4 at 1 kHz must keep it to 1e-6 over 10 s.
 #[test]
 fn energy_is_conserved_without_torques_friction_or_gravity() {
-    let mut p = plant(Rig::default(), [0.3, -0.2, 0.4, 0.1, -0.5], [0.7, 0.9, 1.1, -0.6]);
+    let mut p = plant(
+        Rig::default(),
+        [0.3, -0.2, 0.4, 0.1, -0.5],
+        [0.7, 0.9, 1.1, -0.6],
+    );
     let e0 = p.kinetic_energy();
     let zero = SVector::<f64, 4>::zeros();
     let mut worst = 0.0_f64;
@@ -37,7 +41,11 @@ fn energy_is_conserved_without_torques_friction_or_gravity() {
 /// With gravity on the pendulum joint the total energy T + ml g (1 - cos q2) is conserved.
 #[test]
 fn total_energy_is_conserved_with_gravity() {
-    let rig = Rig { g: 9.81, ml: 0.5, ..Rig::default() };
+    let rig = Rig {
+        g: 9.81,
+        ml: 0.5,
+        ..Rig::default()
+    };
     let mut p = plant(rig, [0.0, 0.0, 0.0, 0.0, 1.0], [0.2, -0.3, 0.5, 0.0]);
     let energy = |p: &RigPlant| p.kinetic_energy() + rig.ml * rig.g * (1.0 - p.state().q[4].cos());
     let e0 = energy(&p);
@@ -72,7 +80,10 @@ fn constraint_holds_along_a_driven_run() {
 /// angles are v t / r.
 #[test]
 fn straight_line_matches_closed_form() {
-    let rig = Rig { d: 0.0, ..Rig::default() };
+    let rig = Rig {
+        d: 0.0,
+        ..Rig::default()
+    };
     let th = 0.7_f64;
     let v = 0.8;
     let mut p = plant(rig, [1.0, -1.0, th, 0.0, 0.0], [v, 0.0, 0.0, 0.0]);
@@ -92,7 +103,10 @@ fn straight_line_matches_closed_form() {
 /// (v +- l omega) t / r.
 #[test]
 fn circle_matches_closed_form() {
-    let rig = Rig { d: 0.0, ..Rig::default() };
+    let rig = Rig {
+        d: 0.0,
+        ..Rig::default()
+    };
     let (v, w) = (0.5, 0.4);
     let mut p = plant(rig, [0.0, 0.0, 0.0, 0.0, 0.0], [v, w, 0.0, 0.0]);
     let zero = SVector::<f64, 4>::zeros();
@@ -102,8 +116,16 @@ fn circle_matches_closed_form() {
     let t = 5.0;
     let s = p.state();
     let rho = v / w;
-    assert!((s.q[0] - rho * (w * t).sin()).abs() < 1e-9, "x = {}", s.q[0]);
-    assert!((s.q[1] - rho * (1.0 - (w * t).cos())).abs() < 1e-9, "y = {}", s.q[1]);
+    assert!(
+        (s.q[0] - rho * (w * t).sin()).abs() < 1e-9,
+        "x = {}",
+        s.q[0]
+    );
+    assert!(
+        (s.q[1] - rho * (1.0 - (w * t).cos())).abs() < 1e-9,
+        "y = {}",
+        s.q[1]
+    );
     assert!((s.q[2] - w * t).abs() < 1e-12);
     assert!((s.wheel_angles[0] - (v + rig.l * w) * t / rig.r).abs() < 1e-9);
     assert!((s.wheel_angles[1] - (v - rig.l * w) * t / rig.r).abs() < 1e-9);

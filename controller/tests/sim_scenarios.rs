@@ -19,8 +19,12 @@ fn load(name: &str) -> Scenario {
 
 fn run_csv(s: &Scenario) -> (String, Vec<controller::sim::metrics::Metrics>) {
     let (nominal, plant) = paper_params::models(s, Path::new("test")).expect("models");
-    let runs = run::run_scenario::<_, 5, 4, 4, 1, 2>(s, &nominal, &plant, None, &mut |_, _| {}).expect("runs");
-    (output::csv(&runs), runs.into_iter().map(|r| r.metrics).collect())
+    let runs = run::run_scenario::<_, 5, 4, 4, 1, 2>(s, &nominal, &plant, None, &mut |_, _| {})
+        .expect("runs");
+    (
+        output::csv(&runs),
+        runs.into_iter().map(|r| r.metrics).collect(),
+    )
 }
 
 #[test]
@@ -55,8 +59,13 @@ fn bad_scenarios_name_file_key_and_problem() {
         assert!(e.contains(want), "{text}: {e}");
     }
     let s = Scenario::parse("params: { iyy_wheel: 1.0 }", p).expect("parses");
-    let e = paper_params::models(&s, p).expect_err("unknown parameter").to_string();
-    assert!(e.contains("bad.yaml: params.iyy_wheel: robot 'paper' has no parameter 'iyy_wheel'"), "{e}");
+    let e = paper_params::models(&s, p)
+        .expect_err("unknown parameter")
+        .to_string();
+    assert!(
+        e.contains("bad.yaml: params.iyy_wheel: robot 'paper' has no parameter 'iyy_wheel'"),
+        "{e}"
+    );
 }
 
 /// A short noisy, disturbed, friction-laden run twice: identical CSV bytes; another seed: different.
@@ -87,13 +96,26 @@ fn nn_controller_is_robust_to_thirty_percent_model_error() {
     s.start.x = 0.0;
     s.start.y = -0.2;
     let (_, metrics) = run_csv(&s);
-    let nn = metrics.iter().find(|m| m.controller == "nn").expect("nn run");
+    let nn = metrics
+        .iter()
+        .find(|m| m.controller == "nn")
+        .expect("nn run");
     assert!(nn.max_position_error_second_half < 0.05, "{nn:?}");
     assert!(nn.max_arm_error_second_half < 0.05, "{nn:?}");
-    assert!(nn.max_weight_norm_vehicle <= 50.0 + 1e-9 && nn.max_weight_norm_arm <= 50.0 + 1e-9, "{nn:?}");
-    assert!(nn.max_weight_norm_vehicle > 0.0, "the network did not learn");
+    assert!(
+        nn.max_weight_norm_vehicle <= 50.0 + 1e-9 && nn.max_weight_norm_arm <= 50.0 + 1e-9,
+        "{nn:?}"
+    );
+    assert!(
+        nn.max_weight_norm_vehicle > 0.0,
+        "the network did not learn"
+    );
     // Start-up only: the first sample seeds the estimator, then `recovery_samples` sane samples pass.
-    let startup = u64::from(controller::Config::<f64, 2>::paper().faults.recovery_samples);
+    let startup = u64::from(
+        controller::Config::<f64, 2>::paper()
+            .faults
+            .recovery_samples,
+    );
     assert!(nn.fault_steps <= startup, "{nn:?}");
     for m in &metrics {
         assert!(m.max_constraint_residual < 1e-12, "{m:?}");

@@ -809,121 +809,158 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 3, 3> {
-    let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-    let t1 = nalgebra::convert::<f64, T>(0.25_f64);
-    let t2 = nalgebra::convert::<f64, T>(0.15_f64);
-    let t3 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
-    let t4 = t1 + p.cy_left_wheel;
-    let t5 = nalgebra::convert::<f64, T>(0.25_f64);
-    let t6 = q[2].cos();
-    let t7 = q[2].sin();
-    let t8 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t3 + p.m_left_wheel * t4
-        + p.m_carriage * (nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage);
-    let t9 = p.m_base_link * p.cx_base_link + p.m_right_wheel * (p.cx_right_wheel - t0)
-        + p.m_left_wheel * (p.cx_left_wheel - t0) + p.m_carriage * (t2 + p.cx_carriage);
-    let t10 = t6 * t8;
-    let t11 = t7 * t9;
-    let t12 = p.iyy_right_wheel
-        + p.m_right_wheel
-            * (p.cz_right_wheel * p.cz_right_wheel
-                + p.cx_right_wheel * p.cx_right_wheel);
-    let t13 = p.iyy_left_wheel
-        + p.m_left_wheel
-            * (p.cz_left_wheel * p.cz_left_wheel + p.cx_left_wheel * p.cx_left_wheel);
-    let t14 = T::one() / p.r;
-    let t15 = nalgebra::convert::<f64, T>(0.05_f64);
-    let t16 = t15 * t6 - t0 * t7;
-    let t17 = t15 * t7 + nalgebra::convert::<f64, T>(0.2_f64) * t6;
-    let t18 = t7 * t8;
-    let t19 = t6 * t9;
-    let t20 = nalgebra::convert::<f64, T>(0.5_f64);
-    let t21 = nalgebra::convert::<f64, T>(2.0_f64);
-    let t22 = nalgebra::convert::<f64, T>(0.5_f64);
-    let t23 = t18 - t19 - ((t18 - t19));
-    let t24 = (t10 + t11) - t10 - t11;
-    let t25 = t6 * t6;
-    let t26 = p.m_right_wheel * p.cz_right_wheel * t6 * t7 * t14;
-    let t27 = p.m_left_wheel * p.cz_left_wheel * t6 * t7 * t14;
-    let t28 = p.m_right_wheel * p.cz_right_wheel * t6 + t6 * t12 * t14;
-    let t29 = p.m_left_wheel * p.cz_left_wheel * t6 + t6 * t13 * t14;
-    let t30 = t7 * t7;
-    let t31 = p.m_right_wheel * p.cz_right_wheel * t7 + t7 * t12 * t14;
-    let t32 = p.m_left_wheel * p.cz_left_wheel * t7 + t7 * t13 * t14;
-    let t33 = p.iyz_right_wheel - p.m_right_wheel * p.cz_right_wheel * t3
-        + t2 * t12 * t14;
-    let t34 = p.m_left_wheel * p.cz_left_wheel * t4 - p.iyz_left_wheel + t1 * t13 * t14;
-    let t35 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-        + p.m_right_wheel * p.cz_right_wheel * t14 * t25
-        + p.m_left_wheel * p.cz_left_wheel * t14 * t25 + t6 * t14 * t28 + t6 * t14 * t29;
-    let t36 = t26 + t27 + t7 * t14 * t28 + t7 * t14 * t29;
-    let t37 = t26 + t27 + t6 * t14 * t31 + t6 * t14 * t32;
-    let t38 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-        + p.m_right_wheel * p.cz_right_wheel * t14 * t30
-        + p.m_left_wheel * p.cz_left_wheel * t14 * t30 + t7 * t14 * t31 + t7 * t14 * t32;
-    let t39 = nalgebra::convert::<f64, T>(0.125_f64);
-    let t40 = nalgebra::convert::<f64, T>(0.075_f64);
-    let t41 = nu[0] * t6 + nu[1] * t16;
-    let t42 = nu[0] * t7 + nu[1] * t17;
-    let t43 = nalgebra::convert::<f64, T>(0.05_f64) * nu[1] * t7 + t0 * nu[1] * t6;
-    let t44 = t15 * nu[1] * t6 - t0 * nu[1] * t7;
-    let t45 = t6 * t35 + t7 * t37;
-    let t46 = t6 * t36 + t7 * t38;
-    let t47 = t2 * p.m_right_wheel * p.cz_right_wheel * t6 * t14 - t10 - t11
-        - t5 * p.m_left_wheel * p.cz_left_wheel * t6 * t14 + t6 * t14 * t33
-        - t6 * t14 * t34 + t16 * t35 + t17 * t37;
-    let t48 = t6 * t9 - t7 * t8 + t2 * p.m_right_wheel * p.cz_right_wheel * t7 * t14
-        - t5 * p.m_left_wheel * p.cz_left_wheel * t7 * t14 + t7 * t14 * t33
-        - t7 * t14 * t34 + t16 * t36 + t17 * t38;
-    let t49 = t6 * t14 * t41 + t7 * t14 * t42 + t2 * nu[1] * t14;
-    let t50 = t1 * nu[1] * t14 - t6 * t14 * t41 - t7 * t14 * t42;
-    let t51 = p.m_right_wheel * p.cz_right_wheel * t7 * t41
-        - p.m_right_wheel * p.cz_right_wheel * t6 * t42;
-    let t52 = p.m_left_wheel * p.cz_left_wheel * t6 * t42
-        - p.m_left_wheel * p.cz_left_wheel * t7 * t41;
-    let t53 = p.m_right_wheel * p.cz_right_wheel * t6 * t42
-        - p.m_right_wheel * p.cz_right_wheel * t7 * t41;
-    let t54 = p.m_left_wheel * p.cz_left_wheel * t7 * t41
-        - p.m_left_wheel * p.cz_left_wheel * t6 * t42;
-    let t55 = t20 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t14 * t25;
-    let t56 = t20 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t14 * t25;
-    let t57 = t22 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t14 * t30;
-    let t58 = t22 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t14 * t30;
-    let t59 = nalgebra::convert::<f64, T>(0.075_f64) * nu[1] * p.m_right_wheel
-        * p.cz_right_wheel * t7 * t14;
-    let t60 = t39 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t7 * t14;
-    let t61 = t40 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t6 * t14;
-    let t62 = nalgebra::convert::<f64, T>(0.125_f64) * nu[1] * p.m_left_wheel
-        * p.cz_left_wheel * t6 * t14;
-    let t63 = t20
-        * (nu[1] * (t21 * t7 * t8 - t21 * t6 * t9)
-            - p.m_right_wheel * p.cz_right_wheel * t7 * t49
-            + p.m_left_wheel * p.cz_left_wheel * t7 * t50) + t20 * t6 * t14 * t53
-        - t22 * t6 * t14 * t54 - t59 + t60;
-    let t64 = t20
-        * (p.m_right_wheel * p.cz_right_wheel * t6 * t49
-            - nu[1] * (nalgebra::convert::<f64, T>(2.0_f64) * t6 * t8 + t21 * t7 * t9)
-            - p.m_left_wheel * p.cz_left_wheel * t6 * t50) + t20 * t7 * t14 * t53
-        - t22 * t7 * t14 * t54 + t61 - t62;
-    let t65 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t6 * t7 * t14
-        + nu[1] * p.m_left_wheel * p.cz_left_wheel * t6 * t7 * t14
-        + nu[1] * t7 * t14 * t28 + nu[1] * t7 * t14 * t29;
-    let t66 = t55 + t56 - t57 - t58 + nu[1] * t6 * t14 * t28 + nu[1] * t6 * t14 * t29;
-    let t67 = t55 + t56 - t57 - t58 - nu[1] * t7 * t14 * t31 - nu[1] * t7 * t14 * t32;
-    let t68 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t6 * t7 * t14
-        + nu[1] * p.m_left_wheel * p.cz_left_wheel * t6 * t7 * t14
-        + nu[1] * t6 * t14 * t31 + nu[1] * t6 * t14 * t32;
-    let t69 = t7 * t67 - t6 * t65;
-    let t70 = t6 * t66 + t7 * t68;
-    let t71 = t20
-        * (p.m_right_wheel * p.cz_right_wheel * t7 * t49 + nu[1] * t23
-            - p.m_left_wheel * p.cz_left_wheel * t7 * t50) - t59 + t60
-        + t20 * t6 * t14 * t51 - t22 * t6 * t14 * t52 - nu[1] * t7 * t14 * t33
-        + nu[1] * t7 * t14 * t34 - t16 * t65 + t17 * t67;
-    let t72 = t20
-        * (p.m_left_wheel * p.cz_left_wheel * t6 * t50 + nu[1] * t24
-            - p.m_right_wheel * p.cz_right_wheel * t6 * t49) + t61 - t62
-        + t20 * t7 * t14 * t51 - t22 * t7 * t14 * t52 + nu[1] * t6 * t14 * t33
-        - nu[1] * t6 * t14 * t34 + t16 * t66 + t17 * t68;
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
+        let t0 = nalgebra::convert::<f64, T>(0.2_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t3 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
+        let t4 = t1 + p.cy_left_wheel;
+        let t5 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t6 = q[2].cos();
+        let t7 = q[2].sin();
+        let t8 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t3
+            + p.m_left_wheel * t4
+            + p.m_carriage * (nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage);
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8)
+    };
+    let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
+        let t9 = p.m_base_link * p.cx_base_link
+            + p.m_right_wheel * (p.cx_right_wheel - t0)
+            + p.m_left_wheel * (p.cx_left_wheel - t0)
+            + p.m_carriage * (t2 + p.cx_carriage);
+        let t10 = t6 * t8;
+        let t11 = t7 * t9;
+        let t12 = p.iyy_right_wheel
+            + p.m_right_wheel
+                * (p.cz_right_wheel * p.cz_right_wheel
+                    + p.cx_right_wheel * p.cx_right_wheel);
+        let t13 = p.iyy_left_wheel
+            + p.m_left_wheel
+                * (p.cz_left_wheel * p.cz_left_wheel
+                    + p.cx_left_wheel * p.cx_left_wheel);
+        let t14 = T::one() / p.r;
+        let t15 = nalgebra::convert::<f64, T>(0.05_f64);
+        let t16 = t15 * t6 - t0 * t7;
+        let t17 = t15 * t7 + nalgebra::convert::<f64, T>(0.2_f64) * t6;
+        (t9, t10, t11, t12, t13, t14, t15, t16, t17)
+    };
+    let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
+        let t18 = t7 * t8;
+        let t19 = t6 * t9;
+        let t20 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t21 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t23 = t18 - t19 - ((t18 - t19));
+        let t24 = (t10 + t11) - t10 - t11;
+        let t25 = t6 * t6;
+        let t26 = p.m_right_wheel * p.cz_right_wheel * t6 * t7 * t14;
+        (t18, t19, t20, t21, t22, t23, t24, t25, t26)
+    };
+    let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
+        let t27 = p.m_left_wheel * p.cz_left_wheel * t6 * t7 * t14;
+        let t28 = p.m_right_wheel * p.cz_right_wheel * t6 + t6 * t12 * t14;
+        let t29 = p.m_left_wheel * p.cz_left_wheel * t6 + t6 * t13 * t14;
+        let t30 = t7 * t7;
+        let t31 = p.m_right_wheel * p.cz_right_wheel * t7 + t7 * t12 * t14;
+        let t32 = p.m_left_wheel * p.cz_left_wheel * t7 + t7 * t13 * t14;
+        let t33 = p.iyz_right_wheel - p.m_right_wheel * p.cz_right_wheel * t3
+            + t2 * t12 * t14;
+        let t34 = p.m_left_wheel * p.cz_left_wheel * t4 - p.iyz_left_wheel
+            + t1 * t13 * t14;
+        let t35 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+            + p.m_right_wheel * p.cz_right_wheel * t14 * t25
+            + p.m_left_wheel * p.cz_left_wheel * t14 * t25 + t6 * t14 * t28
+            + t6 * t14 * t29;
+        (t27, t28, t29, t30, t31, t32, t33, t34, t35)
+    };
+    let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
+        let t36 = t26 + t27 + t7 * t14 * t28 + t7 * t14 * t29;
+        let t37 = t26 + t27 + t6 * t14 * t31 + t6 * t14 * t32;
+        let t38 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+            + p.m_right_wheel * p.cz_right_wheel * t14 * t30
+            + p.m_left_wheel * p.cz_left_wheel * t14 * t30 + t7 * t14 * t31
+            + t7 * t14 * t32;
+        let t39 = nalgebra::convert::<f64, T>(0.125_f64);
+        let t40 = nalgebra::convert::<f64, T>(0.075_f64);
+        let t41 = nu[0] * t6 + nu[1] * t16;
+        let t42 = nu[0] * t7 + nu[1] * t17;
+        let t43 = nalgebra::convert::<f64, T>(0.05_f64) * nu[1] * t7 + t0 * nu[1] * t6;
+        let t44 = t15 * nu[1] * t6 - t0 * nu[1] * t7;
+        (t36, t37, t38, t39, t40, t41, t42, t43, t44)
+    };
+    let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
+        let t45 = t6 * t35 + t7 * t37;
+        let t46 = t6 * t36 + t7 * t38;
+        let t47 = t2 * p.m_right_wheel * p.cz_right_wheel * t6 * t14 - t10 - t11
+            - t5 * p.m_left_wheel * p.cz_left_wheel * t6 * t14 + t6 * t14 * t33
+            - t6 * t14 * t34 + t16 * t35 + t17 * t37;
+        let t48 = t6 * t9 - t7 * t8 + t2 * p.m_right_wheel * p.cz_right_wheel * t7 * t14
+            - t5 * p.m_left_wheel * p.cz_left_wheel * t7 * t14 + t7 * t14 * t33
+            - t7 * t14 * t34 + t16 * t36 + t17 * t38;
+        let t49 = t6 * t14 * t41 + t7 * t14 * t42 + t2 * nu[1] * t14;
+        let t50 = t1 * nu[1] * t14 - t6 * t14 * t41 - t7 * t14 * t42;
+        let t51 = p.m_right_wheel * p.cz_right_wheel * t7 * t41
+            - p.m_right_wheel * p.cz_right_wheel * t6 * t42;
+        let t52 = p.m_left_wheel * p.cz_left_wheel * t6 * t42
+            - p.m_left_wheel * p.cz_left_wheel * t7 * t41;
+        let t53 = p.m_right_wheel * p.cz_right_wheel * t6 * t42
+            - p.m_right_wheel * p.cz_right_wheel * t7 * t41;
+        (t45, t46, t47, t48, t49, t50, t51, t52, t53)
+    };
+    let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
+        let t54 = p.m_left_wheel * p.cz_left_wheel * t7 * t41
+            - p.m_left_wheel * p.cz_left_wheel * t6 * t42;
+        let t55 = t20 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t14 * t25;
+        let t56 = t20 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t14 * t25;
+        let t57 = t22 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t14 * t30;
+        let t58 = t22 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t14 * t30;
+        let t59 = nalgebra::convert::<f64, T>(0.075_f64) * nu[1] * p.m_right_wheel
+            * p.cz_right_wheel * t7 * t14;
+        let t60 = t39 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t7 * t14;
+        let t61 = t40 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t6 * t14;
+        let t62 = nalgebra::convert::<f64, T>(0.125_f64) * nu[1] * p.m_left_wheel
+            * p.cz_left_wheel * t6 * t14;
+        (t54, t55, t56, t57, t58, t59, t60, t61, t62)
+    };
+    let (t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
+        let t63 = t20
+            * (nu[1] * (t21 * t7 * t8 - t21 * t6 * t9)
+                - p.m_right_wheel * p.cz_right_wheel * t7 * t49
+                + p.m_left_wheel * p.cz_left_wheel * t7 * t50) + t20 * t6 * t14 * t53
+            - t22 * t6 * t14 * t54 - t59 + t60;
+        let t64 = t20
+            * (p.m_right_wheel * p.cz_right_wheel * t6 * t49
+                - nu[1]
+                    * (nalgebra::convert::<f64, T>(2.0_f64) * t6 * t8 + t21 * t7 * t9)
+                - p.m_left_wheel * p.cz_left_wheel * t6 * t50) + t20 * t7 * t14 * t53
+            - t22 * t7 * t14 * t54 + t61 - t62;
+        let t65 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t6 * t7 * t14
+            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t6 * t7 * t14
+            + nu[1] * t7 * t14 * t28 + nu[1] * t7 * t14 * t29;
+        let t66 = t55 + t56 - t57 - t58 + nu[1] * t6 * t14 * t28
+            + nu[1] * t6 * t14 * t29;
+        let t67 = t55 + t56 - t57 - t58 - nu[1] * t7 * t14 * t31
+            - nu[1] * t7 * t14 * t32;
+        let t68 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t6 * t7 * t14
+            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t6 * t7 * t14
+            + nu[1] * t6 * t14 * t31 + nu[1] * t6 * t14 * t32;
+        let t69 = t7 * t67 - t6 * t65;
+        let t70 = t6 * t66 + t7 * t68;
+        let t71 = t20
+            * (p.m_right_wheel * p.cz_right_wheel * t7 * t49 + nu[1] * t23
+                - p.m_left_wheel * p.cz_left_wheel * t7 * t50) - t59 + t60
+            + t20 * t6 * t14 * t51 - t22 * t6 * t14 * t52 - nu[1] * t7 * t14 * t33
+            + nu[1] * t7 * t14 * t34 - t16 * t65 + t17 * t67;
+        (t63, t64, t65, t66, t67, t68, t69, t70, t71)
+    };
+    let (t72,) = {
+        let t72 = t20
+            * (p.m_left_wheel * p.cz_left_wheel * t6 * t50 + nu[1] * t24
+                - p.m_right_wheel * p.cz_right_wheel * t6 * t49) + t61 - t62
+            + t20 * t7 * t14 * t51 - t22 * t7 * t14 * t52 + nu[1] * t6 * t14 * t33
+            - nu[1] * t6 * t14 * t34 + t16 * t66 + t17 * t68;
+        (t72,)
+    };
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = nu[1] * t6 * t46 - nu[1] * t7 * t45 + t6 * t69 + t7 * t70;
     out0[(0, 1)] = t6 * t63 + t7 * t64 - t43 * t45 + t44 * t46 + t16 * t69 + t17 * t70;

@@ -553,165 +553,201 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 5> {
-    let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-    let t1 = nalgebra::convert::<f64, T>(0.175_f64);
-    let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-    let t3 = q[3].cos();
-    let t4 = q[3].sin();
-    let t5 = q[4].cos();
-    let t6 = q[4].sin();
-    let t7 = p.cy_wheel_r - t1;
-    let t8 = t2 + p.cy_wheel_l;
-    let t9 = p.cx_link1 * t3 - p.cy_link1 * t4;
-    let t10 = p.cx_link1 * t4 + p.cy_link1 * t3;
-    let t11 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
-    let t12 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-    let t13 = p.cz_link2 * t5 - p.cx_link2 * t6;
-    let t14 = t4 * t12 + t3 * t11;
-    let t15 = p.m_link1 * t10;
-    let t16 = p.m_link1 * t9;
-    let t17 = p.m_link2 * t12;
-    let t18 = p.m_link2 * t11;
-    let t19 = p.ixz_link2 * t6;
-    let t20 = q[2].cos();
-    let t21 = q[2].sin();
-    let t22 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t8 + t15
-        + t17;
-    let t23 = p.m_base_link * p.cx_base_link + p.m_wheel_r * (p.cx_wheel_r - t0)
-        + p.m_wheel_l * (p.cx_wheel_l - t0) + t16 + t18;
-    let t24 = t20 * t22;
-    let t25 = t21 * t23;
-    let t26 = p.iyy_wheel_r
-        + p.m_wheel_r * (p.cz_wheel_r * p.cz_wheel_r + p.cx_wheel_r * p.cx_wheel_r);
-    let t27 = p.iyy_wheel_l
-        + p.m_wheel_l * (p.cz_wheel_l * p.cz_wheel_l + p.cx_wheel_l * p.cx_wheel_l);
-    let t28 = t15 + t17;
-    let t29 = t16 + t18;
-    let t30 = t20 * t28;
-    let t31 = t21 * t29;
-    let t32 = p.m_link2 * t3 * t13 * t20;
-    let t33 = p.m_link2 * t4 * t13 * t21;
-    let t34 = T::one() / p.r;
-    let t35 = qd[0] * t20 * t34;
-    let t36 = qd[1] * t21 * t34;
-    let t37 = t35 + t36 + t2 * qd[2] * t34;
-    let t38 = t35 + t36 - t1 * qd[2] * t34;
-    let t39 = t21 * t22;
-    let t40 = t20 * t23;
-    let t41 = t21 * t28;
-    let t42 = t20 * t29;
-    let t43 = p.m_link2 * t3 * t13 * t21;
-    let t44 = p.m_link2 * t4 * t13 * t20;
-    let t45 = p.cx_link1 * t4 + p.cy_link1 * t3;
-    let t46 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-    let t47 = t3 * t46 - t3 * t12;
-    let t48 = nalgebra::convert::<f64, T>(2.0_f64);
-    let t49 = t48 * t9 * t10 - t48 * t9 * t45;
-    let t50 = p.m_link1 * t49;
-    let t51 = t48 * t11 * t12 - t48 * t11 * t46;
-    let t52 = p.m_link2 * t51;
-    let t53 = t4 * t12 * t13 - t4 * t13 * t46;
-    let t54 = p.m_link2 * t53;
-    let t55 = nalgebra::convert::<f64, T>(2.0_f64);
-    let t56 = p.m_link1 * t9 + p.m_link2 * t11;
-    let t57 = p.m_link1 * t45 + p.m_link2 * t46;
-    let t58 = t20 * t56;
-    let t59 = t21 * t56;
-    let t60 = t20 * t57;
-    let t61 = t21 * t57;
-    let t62 = t50 + t52;
-    let t63 = p.cz_link2 * t3 * t5 - p.cx_link2 * t3 * t6;
-    let t64 = p.cz_link2 * t4 * t5 - p.cx_link2 * t4 * t6;
-    let t65 = p.cx_link2 * t5 + p.cz_link2 * t6;
-    let t66 = p.m_link2 * (t48 * t12 * t64 + t48 * t11 * t63);
-    let t67 = t3 * t12 * t65 - t3 * t13 * t64 + t4 * t13 * t63 - t4 * t11 * t65;
-    let t68 = p.m_link2 * t67;
-    let t69 = p.ixy_link2 * t5;
-    let t70 = p.iyz_link2 * t6;
-    let t71 = t5 * (p.ixz_link2 * t5 - p.ixx_link2 * t6);
-    let t72 = t6 * (t19 + p.ixx_link2 * t5);
-    let t73 = t6 * (p.izz_link2 * t5 - t19);
-    let t74 = t5 * (p.ixz_link2 * t5 + p.izz_link2 * t6);
-    let t75 = p.m_link2 * t20 * t64;
-    let t76 = p.m_link2 * t21 * t64;
-    let t77 = p.m_link2 * t20 * t63;
-    let t78 = p.m_link2 * t21 * t63;
-    let t79 = t66 - t71 + t72 - t73 - t74;
-    let t80 = p.m_link2 * t3 * t20 * t65;
-    let t81 = p.m_link2 * t3 * t21 * t65;
-    let t82 = p.m_link2 * t4 * t20 * t65;
-    let t83 = p.m_link2 * t4 * t21 * t65;
-    let t84 = nalgebra::convert::<f64, T>(0.5_f64);
-    let t85 = t41 - t42 - t58 + t61;
-    let t86 = t43 + t44 + t75 + t78;
-    let t87 = qd[4] * t86;
-    let t88 = nalgebra::convert::<f64, T>(0.5_f64);
-    let t89 = t30 + t31 + t59 + t60;
-    let t90 = t32 - t33 - t76 + t77;
-    let t91 = qd[4] * t90;
-    let t92 = t39 - t40 - ((t39 - t40));
-    let t93 = t61 - t58 - ((t41 - t42));
-    let t94 = (t43 + t44) - t75 - t78;
-    let t95 = qd[4] * t94;
-    let t96 = (t24 + t25) - t24 - t25;
-    let t97 = (t30 + t31) - t59 - t60;
-    let t98 = t77 - t76 - ((t32 - t33));
-    let t99 = qd[4] * t98;
-    let t100 = qd[4] * t79;
-    let t101 = qd[0] * p.m_wheel_r * p.cz_wheel_r * t21
-        - qd[1] * p.m_wheel_r * p.cz_wheel_r * t20;
-    let t102 = qd[0] * p.m_wheel_l * p.cz_wheel_l * t21
-        - qd[1] * p.m_wheel_l * p.cz_wheel_l * t20;
-    let t103 = t48 * p.m_link1 * t49;
-    let t104 = t48 * p.m_link2 * t51;
-    let t105 = t54 + t66 - t71 + t72 - t73 - t74;
-    let t106 = qd[0] * t94;
-    let t107 = qd[1] * t98;
-    let t108 = t48 * p.m_link2 * t67;
-    let t109 = t55 * p.ixy_link2 * t5;
-    let t110 = t55 * p.iyz_link2 * t6;
-    let t111 = qd[1] * p.m_wheel_r * p.cz_wheel_r * t20
-        - qd[0] * p.m_wheel_r * p.cz_wheel_r * t21;
-    let t112 = qd[1] * p.m_wheel_l * p.cz_wheel_l * t20
-        - qd[0] * p.m_wheel_l * p.cz_wheel_l * t21;
-    let t113 = (t61 - t58);
-    let t114 = t41 - t42 - t113;
-    let t115 = t61 - t58 - t113;
-    let t116 = (t59 + t60);
-    let t117 = t116 - t30 - t31;
-    let t118 = t116 - t59 - t60;
-    let t119 = t62;
-    let t120 = t50 + t52 - t119;
-    let t121 = t66 - t71 + t72 - t73 - t74 - p.m_link2 * t53;
-    let t122 = (t75 + t78) - t43 - t44;
-    let t123 = t83 - t80 - ((t83 - t80));
-    let t124 = t32 - t33 - ((t77 - t76));
-    let t125 = (t81 + t82) - t81 - t82;
-    let t126 = qd[0] * t122;
-    let t127 = qd[1] * t124;
-    let t128 = t79;
-    let t129 = t54 - t128;
-    let t130 = (t68 - t69 - t70);
-    let t131 = t68 - t69 - t70 - t130;
-    let t132 = t68 - t48 * p.m_link2 * t14 * t47 - t69 - t70 - t130;
-    let t133 = t20 * t20;
-    let t134 = p.m_wheel_r * p.cz_wheel_r * t20 + t20 * t26 * t34;
-    let t135 = p.m_wheel_l * p.cz_wheel_l * t20 + t20 * t27 * t34;
-    let t136 = t21 * t21;
-    let t137 = p.m_wheel_r * p.cz_wheel_r * t21 + t21 * t26 * t34;
-    let t138 = p.m_wheel_l * p.cz_wheel_l * t21 + t21 * t27 * t34;
-    let t139 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t7 + t2 * t26 * t34;
-    let t140 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t8 - t1 * t27 * t34;
-    let t141 = t84 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t34 * t133;
-    let t142 = t84 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t34 * t133;
-    let t143 = t88 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t34 * t136;
-    let t144 = t88 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t34 * t136;
-    let t145 = nalgebra::convert::<f64, T>(0.0875_f64);
-    let t146 = t145 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t21 * t34;
-    let t147 = nalgebra::convert::<f64, T>(0.0875_f64);
-    let t148 = t147 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t21 * t34;
-    let t149 = t147 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t20 * t34;
-    let t150 = t145 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t20 * t34;
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12) = {
+        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t3 = q[3].cos();
+        let t4 = q[3].sin();
+        let t5 = q[4].cos();
+        let t6 = q[4].sin();
+        let t7 = p.cy_wheel_r - t1;
+        let t8 = t2 + p.cy_wheel_l;
+        let t9 = p.cx_link1 * t3 - p.cy_link1 * t4;
+        let t10 = p.cx_link1 * t4 + p.cy_link1 * t3;
+        let t11 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
+        let t12 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12)
+    };
+    let (t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25) = {
+        let t13 = p.cz_link2 * t5 - p.cx_link2 * t6;
+        let t14 = t4 * t12 + t3 * t11;
+        let t15 = p.m_link1 * t10;
+        let t16 = p.m_link1 * t9;
+        let t17 = p.m_link2 * t12;
+        let t18 = p.m_link2 * t11;
+        let t19 = p.ixz_link2 * t6;
+        let t20 = q[2].cos();
+        let t21 = q[2].sin();
+        let t22 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t8
+            + t15 + t17;
+        let t23 = p.m_base_link * p.cx_base_link + p.m_wheel_r * (p.cx_wheel_r - t0)
+            + p.m_wheel_l * (p.cx_wheel_l - t0) + t16 + t18;
+        let t24 = t20 * t22;
+        let t25 = t21 * t23;
+        (t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25)
+    };
+    let (t26, t27, t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38) = {
+        let t26 = p.iyy_wheel_r
+            + p.m_wheel_r * (p.cz_wheel_r * p.cz_wheel_r + p.cx_wheel_r * p.cx_wheel_r);
+        let t27 = p.iyy_wheel_l
+            + p.m_wheel_l * (p.cz_wheel_l * p.cz_wheel_l + p.cx_wheel_l * p.cx_wheel_l);
+        let t28 = t15 + t17;
+        let t29 = t16 + t18;
+        let t30 = t20 * t28;
+        let t31 = t21 * t29;
+        let t32 = p.m_link2 * t3 * t13 * t20;
+        let t33 = p.m_link2 * t4 * t13 * t21;
+        let t34 = T::one() / p.r;
+        let t35 = qd[0] * t20 * t34;
+        let t36 = qd[1] * t21 * t34;
+        let t37 = t35 + t36 + t2 * qd[2] * t34;
+        let t38 = t35 + t36 - t1 * qd[2] * t34;
+        (t26, t27, t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38)
+    };
+    let (t39, t40, t41, t42, t43, t44, t45, t46, t47, t48, t49, t50, t51) = {
+        let t39 = t21 * t22;
+        let t40 = t20 * t23;
+        let t41 = t21 * t28;
+        let t42 = t20 * t29;
+        let t43 = p.m_link2 * t3 * t13 * t21;
+        let t44 = p.m_link2 * t4 * t13 * t20;
+        let t45 = p.cx_link1 * t4 + p.cy_link1 * t3;
+        let t46 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
+        let t47 = t3 * t46 - t3 * t12;
+        let t48 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t49 = t48 * t9 * t10 - t48 * t9 * t45;
+        let t50 = p.m_link1 * t49;
+        let t51 = t48 * t11 * t12 - t48 * t11 * t46;
+        (t39, t40, t41, t42, t43, t44, t45, t46, t47, t48, t49, t50, t51)
+    };
+    let (t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63, t64) = {
+        let t52 = p.m_link2 * t51;
+        let t53 = t4 * t12 * t13 - t4 * t13 * t46;
+        let t54 = p.m_link2 * t53;
+        let t55 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t56 = p.m_link1 * t9 + p.m_link2 * t11;
+        let t57 = p.m_link1 * t45 + p.m_link2 * t46;
+        let t58 = t20 * t56;
+        let t59 = t21 * t56;
+        let t60 = t20 * t57;
+        let t61 = t21 * t57;
+        let t62 = t50 + t52;
+        let t63 = p.cz_link2 * t3 * t5 - p.cx_link2 * t3 * t6;
+        let t64 = p.cz_link2 * t4 * t5 - p.cx_link2 * t4 * t6;
+        (t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63, t64)
+    };
+    let (t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77) = {
+        let t65 = p.cx_link2 * t5 + p.cz_link2 * t6;
+        let t66 = p.m_link2 * (t48 * t12 * t64 + t48 * t11 * t63);
+        let t67 = t3 * t12 * t65 - t3 * t13 * t64 + t4 * t13 * t63 - t4 * t11 * t65;
+        let t68 = p.m_link2 * t67;
+        let t69 = p.ixy_link2 * t5;
+        let t70 = p.iyz_link2 * t6;
+        let t71 = t5 * (p.ixz_link2 * t5 - p.ixx_link2 * t6);
+        let t72 = t6 * (t19 + p.ixx_link2 * t5);
+        let t73 = t6 * (p.izz_link2 * t5 - t19);
+        let t74 = t5 * (p.ixz_link2 * t5 + p.izz_link2 * t6);
+        let t75 = p.m_link2 * t20 * t64;
+        let t76 = p.m_link2 * t21 * t64;
+        let t77 = p.m_link2 * t20 * t63;
+        (t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77)
+    };
+    let (t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90) = {
+        let t78 = p.m_link2 * t21 * t63;
+        let t79 = t66 - t71 + t72 - t73 - t74;
+        let t80 = p.m_link2 * t3 * t20 * t65;
+        let t81 = p.m_link2 * t3 * t21 * t65;
+        let t82 = p.m_link2 * t4 * t20 * t65;
+        let t83 = p.m_link2 * t4 * t21 * t65;
+        let t84 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t85 = t41 - t42 - t58 + t61;
+        let t86 = t43 + t44 + t75 + t78;
+        let t87 = qd[4] * t86;
+        let t88 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t89 = t30 + t31 + t59 + t60;
+        let t90 = t32 - t33 - t76 + t77;
+        (t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90)
+    };
+    let (t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101, t102, t103) = {
+        let t91 = qd[4] * t90;
+        let t92 = t39 - t40 - ((t39 - t40));
+        let t93 = t61 - t58 - ((t41 - t42));
+        let t94 = (t43 + t44) - t75 - t78;
+        let t95 = qd[4] * t94;
+        let t96 = (t24 + t25) - t24 - t25;
+        let t97 = (t30 + t31) - t59 - t60;
+        let t98 = t77 - t76 - ((t32 - t33));
+        let t99 = qd[4] * t98;
+        let t100 = qd[4] * t79;
+        let t101 = qd[0] * p.m_wheel_r * p.cz_wheel_r * t21
+            - qd[1] * p.m_wheel_r * p.cz_wheel_r * t20;
+        let t102 = qd[0] * p.m_wheel_l * p.cz_wheel_l * t21
+            - qd[1] * p.m_wheel_l * p.cz_wheel_l * t20;
+        let t103 = t48 * p.m_link1 * t49;
+        (t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101, t102, t103)
+    };
+    let (t104, t105, t106, t107, t108, t109, t110, t111, t112, t113, t114, t115, t116) = {
+        let t104 = t48 * p.m_link2 * t51;
+        let t105 = t54 + t66 - t71 + t72 - t73 - t74;
+        let t106 = qd[0] * t94;
+        let t107 = qd[1] * t98;
+        let t108 = t48 * p.m_link2 * t67;
+        let t109 = t55 * p.ixy_link2 * t5;
+        let t110 = t55 * p.iyz_link2 * t6;
+        let t111 = qd[1] * p.m_wheel_r * p.cz_wheel_r * t20
+            - qd[0] * p.m_wheel_r * p.cz_wheel_r * t21;
+        let t112 = qd[1] * p.m_wheel_l * p.cz_wheel_l * t20
+            - qd[0] * p.m_wheel_l * p.cz_wheel_l * t21;
+        let t113 = (t61 - t58);
+        let t114 = t41 - t42 - t113;
+        let t115 = t61 - t58 - t113;
+        let t116 = (t59 + t60);
+        (t104, t105, t106, t107, t108, t109, t110, t111, t112, t113, t114, t115, t116)
+    };
+    let (t117, t118, t119, t120, t121, t122, t123, t124, t125, t126, t127, t128, t129) = {
+        let t117 = t116 - t30 - t31;
+        let t118 = t116 - t59 - t60;
+        let t119 = t62;
+        let t120 = t50 + t52 - t119;
+        let t121 = t66 - t71 + t72 - t73 - t74 - p.m_link2 * t53;
+        let t122 = (t75 + t78) - t43 - t44;
+        let t123 = t83 - t80 - ((t83 - t80));
+        let t124 = t32 - t33 - ((t77 - t76));
+        let t125 = (t81 + t82) - t81 - t82;
+        let t126 = qd[0] * t122;
+        let t127 = qd[1] * t124;
+        let t128 = t79;
+        let t129 = t54 - t128;
+        (t117, t118, t119, t120, t121, t122, t123, t124, t125, t126, t127, t128, t129)
+    };
+    let (t130, t131, t132, t133, t134, t135, t136, t137, t138, t139, t140, t141, t142) = {
+        let t130 = (t68 - t69 - t70);
+        let t131 = t68 - t69 - t70 - t130;
+        let t132 = t68 - t48 * p.m_link2 * t14 * t47 - t69 - t70 - t130;
+        let t133 = t20 * t20;
+        let t134 = p.m_wheel_r * p.cz_wheel_r * t20 + t20 * t26 * t34;
+        let t135 = p.m_wheel_l * p.cz_wheel_l * t20 + t20 * t27 * t34;
+        let t136 = t21 * t21;
+        let t137 = p.m_wheel_r * p.cz_wheel_r * t21 + t21 * t26 * t34;
+        let t138 = p.m_wheel_l * p.cz_wheel_l * t21 + t21 * t27 * t34;
+        let t139 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t7 + t2 * t26 * t34;
+        let t140 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t8 - t1 * t27 * t34;
+        let t141 = t84 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t34 * t133;
+        let t142 = t84 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t34 * t133;
+        (t130, t131, t132, t133, t134, t135, t136, t137, t138, t139, t140, t141, t142)
+    };
+    let (t143, t144, t145, t146, t147, t148, t149, t150) = {
+        let t143 = t88 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t34 * t136;
+        let t144 = t88 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t34 * t136;
+        let t145 = nalgebra::convert::<f64, T>(0.0875_f64);
+        let t146 = t145 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t21 * t34;
+        let t147 = nalgebra::convert::<f64, T>(0.0875_f64);
+        let t148 = t147 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t21 * t34;
+        let t149 = t147 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t20 * t34;
+        let t150 = t145 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t20 * t34;
+        (t143, t144, t145, t146, t147, t148, t149, t150)
+    };
     let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
     out0[(0, 0)] = -(qd[2] * p.m_wheel_r * p.cz_wheel_r * t20 * t21 * t34
         + qd[2] * p.m_wheel_l * p.cz_wheel_l * t20 * t21 * t34 + qd[2] * t21 * t34 * t134
@@ -931,96 +967,123 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-    let t1 = nalgebra::convert::<f64, T>(0.175_f64);
-    let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-    let t3 = q[3].cos();
-    let t4 = q[3].sin();
-    let t5 = q[4].cos();
-    let t6 = q[4].sin();
-    let t7 = p.cx_wheel_r - t0;
-    let t8 = p.cy_wheel_r - t1;
-    let t9 = nalgebra::convert::<f64, T>(0.001_f64);
-    let t10 = p.cx_wheel_l - t0;
-    let t11 = t2 + p.cy_wheel_l;
-    let t12 = p.cx_link1 * t3 - p.cy_link1 * t4;
-    let t13 = p.cx_link1 * t4 + p.cy_link1 * t3;
-    let t14 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
-    let t15 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-    let t16 = p.cz_link2 * t5 - p.cx_link2 * t6;
-    let t17 = t4 * t15 + t3 * t14;
-    let t18 = p.m_wheel_r * p.cz_wheel_r * t8;
-    let t19 = p.m_wheel_l * p.cz_wheel_l * t11;
-    let t20 = p.m_link1 * t13;
-    let t21 = p.m_link1 * t12;
-    let t22 = p.m_link1 * (t13 * t13 + t12 * t12);
-    let t23 = p.m_link2 * t15;
-    let t24 = p.m_link2 * t14;
-    let t25 = p.m_link2 * (t15 * t15 + t14 * t14);
-    let t26 = p.m_link2 * (t4 * t14 * t16 - t3 * t15 * t16);
-    let t27 = t16 * t16;
-    let t28 = p.ixy_link2 * t6;
-    let t29 = p.iyz_link2 * t5;
-    let t30 = t6 * (p.ixz_link2 * t5 - p.ixx_link2 * t6);
-    let t31 = t5 * (p.izz_link2 * t5 - p.ixz_link2 * t6);
-    let t32 = q[2].cos();
-    let t33 = q[2].sin();
-    let t34 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11 + t20
-        + t23;
-    let t35 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10 + t21
-        + t24;
-    let t36 = t32 * t34;
-    let t37 = t33 * t34;
-    let t38 = t32 * t35;
-    let t39 = t33 * t35;
-    let t40 = p.iyz_wheel_r - t18;
-    let t41 = p.iyz_wheel_l - t19;
-    let t42 = t26 - t28 + t29;
-    let t43 = p.iyy_wheel_r
-        + p.m_wheel_r * (p.cz_wheel_r * p.cz_wheel_r + p.cx_wheel_r * p.cx_wheel_r);
-    let t44 = p.iyy_wheel_l
-        + p.m_wheel_l * (p.cz_wheel_l * p.cz_wheel_l + p.cx_wheel_l * p.cx_wheel_l);
-    let t45 = t20 + t23;
-    let t46 = t21 + t24;
-    let t47 = t32 * t45 + t33 * t46;
-    let t48 = t32 * t46 - t33 * t45;
-    let t49 = p.m_link2 * t3 * t16 * t32 - p.m_link2 * t4 * t16 * t33;
-    let t50 = p.m_link2 * t3 * t16 * t33 + p.m_link2 * t4 * t16 * t32;
-    let t51 = T::one() / p.r;
-    let t52 = t32 * t32;
-    let t53 = p.m_wheel_r * p.cz_wheel_r * t32 * t33 * t51;
-    let t54 = p.m_wheel_l * p.cz_wheel_l * t32 * t33 * t51;
-    let t55 = p.m_wheel_r * p.cz_wheel_r * t32 + t32 * t43 * t51;
-    let t56 = p.m_wheel_l * p.cz_wheel_l * t32 + t32 * t44 * t51;
-    let t57 = t33 * t33;
-    let t58 = p.m_wheel_r * p.cz_wheel_r * t33 + t33 * t43 * t51;
-    let t59 = p.m_wheel_l * p.cz_wheel_l * t33 + t33 * t44 * t51;
-    let t60 = p.iyz_wheel_r - t18 + t2 * t43 * t51;
-    let t61 = p.iyz_wheel_l - t19 - t1 * t44 * t51;
-    let t62 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-        + p.m_wheel_r * p.cz_wheel_r * t51 * t52 + p.m_wheel_l * p.cz_wheel_l * t51 * t52
-        + t32 * t51 * t55 + t32 * t51 * t56;
-    let t63 = t53 + t54 + t33 * t51 * t55 + t33 * t51 * t56;
-    let t64 = t32 * t40 * t51 - t36 - t39 + t32 * t41 * t51 + t2 * t51 * t55
-        - t1 * t51 * t56;
-    let t65 = t53 + t54 + t32 * t51 * t58 + t32 * t51 * t59;
-    let t66 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-        + p.m_wheel_r * p.cz_wheel_r * t51 * t57 + p.m_wheel_l * p.cz_wheel_l * t51 * t57
-        + t33 * t51 * t58 + t33 * t51 * t59;
-    let t67 = t38 - t37 + t33 * t40 * t51 + t33 * t41 * t51 + t2 * t51 * t58
-        - t1 * t51 * t59;
-    let t68 = t32 * t62 + t33 * t65;
-    let t69 = t32 * t63 + t33 * t66;
-    let t70 = t33 * t48 - t32 * t47;
-    let t71 = t32 * t49 + t33 * t50;
-    let t72 = t2 * p.m_wheel_r * p.cz_wheel_r * t32 * t51 - t36 - t39
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t32 * t51 + t32 * t51 * t60 + t32 * t51 * t61
-        - t0 * t33 * t62 + t9 * t32 * t65;
-    let t73 = t38 - t37 + t2 * p.m_wheel_r * p.cz_wheel_r * t33 * t51
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t33 * t51 + t33 * t51 * t60 + t33 * t51 * t61
-        - t0 * t33 * t63 + t9 * t32 * t66;
-    let t74 = p.izz_link1 + t22 + t25 - t30 + t31 + t0 * t33 * t47 + t9 * t32 * t48;
-    let t75 = t26 - t28 + t29 - t0 * t33 * t49 + t9 * t32 * t50;
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
+        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t3 = q[3].cos();
+        let t4 = q[3].sin();
+        let t5 = q[4].cos();
+        let t6 = q[4].sin();
+        let t7 = p.cx_wheel_r - t0;
+        let t8 = p.cy_wheel_r - t1;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8)
+    };
+    let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
+        let t9 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t10 = p.cx_wheel_l - t0;
+        let t11 = t2 + p.cy_wheel_l;
+        let t12 = p.cx_link1 * t3 - p.cy_link1 * t4;
+        let t13 = p.cx_link1 * t4 + p.cy_link1 * t3;
+        let t14 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
+        let t15 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
+        let t16 = p.cz_link2 * t5 - p.cx_link2 * t6;
+        let t17 = t4 * t15 + t3 * t14;
+        (t9, t10, t11, t12, t13, t14, t15, t16, t17)
+    };
+    let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
+        let t18 = p.m_wheel_r * p.cz_wheel_r * t8;
+        let t19 = p.m_wheel_l * p.cz_wheel_l * t11;
+        let t20 = p.m_link1 * t13;
+        let t21 = p.m_link1 * t12;
+        let t22 = p.m_link1 * (t13 * t13 + t12 * t12);
+        let t23 = p.m_link2 * t15;
+        let t24 = p.m_link2 * t14;
+        let t25 = p.m_link2 * (t15 * t15 + t14 * t14);
+        let t26 = p.m_link2 * (t4 * t14 * t16 - t3 * t15 * t16);
+        (t18, t19, t20, t21, t22, t23, t24, t25, t26)
+    };
+    let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
+        let t27 = t16 * t16;
+        let t28 = p.ixy_link2 * t6;
+        let t29 = p.iyz_link2 * t5;
+        let t30 = t6 * (p.ixz_link2 * t5 - p.ixx_link2 * t6);
+        let t31 = t5 * (p.izz_link2 * t5 - p.ixz_link2 * t6);
+        let t32 = q[2].cos();
+        let t33 = q[2].sin();
+        let t34 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11
+            + t20 + t23;
+        let t35 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
+            + t21 + t24;
+        (t27, t28, t29, t30, t31, t32, t33, t34, t35)
+    };
+    let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
+        let t36 = t32 * t34;
+        let t37 = t33 * t34;
+        let t38 = t32 * t35;
+        let t39 = t33 * t35;
+        let t40 = p.iyz_wheel_r - t18;
+        let t41 = p.iyz_wheel_l - t19;
+        let t42 = t26 - t28 + t29;
+        let t43 = p.iyy_wheel_r
+            + p.m_wheel_r * (p.cz_wheel_r * p.cz_wheel_r + p.cx_wheel_r * p.cx_wheel_r);
+        let t44 = p.iyy_wheel_l
+            + p.m_wheel_l * (p.cz_wheel_l * p.cz_wheel_l + p.cx_wheel_l * p.cx_wheel_l);
+        (t36, t37, t38, t39, t40, t41, t42, t43, t44)
+    };
+    let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
+        let t45 = t20 + t23;
+        let t46 = t21 + t24;
+        let t47 = t32 * t45 + t33 * t46;
+        let t48 = t32 * t46 - t33 * t45;
+        let t49 = p.m_link2 * t3 * t16 * t32 - p.m_link2 * t4 * t16 * t33;
+        let t50 = p.m_link2 * t3 * t16 * t33 + p.m_link2 * t4 * t16 * t32;
+        let t51 = T::one() / p.r;
+        let t52 = t32 * t32;
+        let t53 = p.m_wheel_r * p.cz_wheel_r * t32 * t33 * t51;
+        (t45, t46, t47, t48, t49, t50, t51, t52, t53)
+    };
+    let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
+        let t54 = p.m_wheel_l * p.cz_wheel_l * t32 * t33 * t51;
+        let t55 = p.m_wheel_r * p.cz_wheel_r * t32 + t32 * t43 * t51;
+        let t56 = p.m_wheel_l * p.cz_wheel_l * t32 + t32 * t44 * t51;
+        let t57 = t33 * t33;
+        let t58 = p.m_wheel_r * p.cz_wheel_r * t33 + t33 * t43 * t51;
+        let t59 = p.m_wheel_l * p.cz_wheel_l * t33 + t33 * t44 * t51;
+        let t60 = p.iyz_wheel_r - t18 + t2 * t43 * t51;
+        let t61 = p.iyz_wheel_l - t19 - t1 * t44 * t51;
+        let t62 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t51 * t52
+            + p.m_wheel_l * p.cz_wheel_l * t51 * t52 + t32 * t51 * t55 + t32 * t51 * t56;
+        (t54, t55, t56, t57, t58, t59, t60, t61, t62)
+    };
+    let (t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
+        let t63 = t53 + t54 + t33 * t51 * t55 + t33 * t51 * t56;
+        let t64 = t32 * t40 * t51 - t36 - t39 + t32 * t41 * t51 + t2 * t51 * t55
+            - t1 * t51 * t56;
+        let t65 = t53 + t54 + t32 * t51 * t58 + t32 * t51 * t59;
+        let t66 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t51 * t57
+            + p.m_wheel_l * p.cz_wheel_l * t51 * t57 + t33 * t51 * t58 + t33 * t51 * t59;
+        let t67 = t38 - t37 + t33 * t40 * t51 + t33 * t41 * t51 + t2 * t51 * t58
+            - t1 * t51 * t59;
+        let t68 = t32 * t62 + t33 * t65;
+        let t69 = t32 * t63 + t33 * t66;
+        let t70 = t33 * t48 - t32 * t47;
+        let t71 = t32 * t49 + t33 * t50;
+        (t63, t64, t65, t66, t67, t68, t69, t70, t71)
+    };
+    let (t72, t73, t74, t75) = {
+        let t72 = t2 * p.m_wheel_r * p.cz_wheel_r * t32 * t51 - t36 - t39
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t32 * t51 + t32 * t51 * t60
+            + t32 * t51 * t61 - t0 * t33 * t62 + t9 * t32 * t65;
+        let t73 = t38 - t37 + t2 * p.m_wheel_r * p.cz_wheel_r * t33 * t51
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t33 * t51 + t33 * t51 * t60
+            + t33 * t51 * t61 - t0 * t33 * t63 + t9 * t32 * t66;
+        let t74 = p.izz_link1 + t22 + t25 - t30 + t31 + t0 * t33 * t47 + t9 * t32 * t48;
+        let t75 = t26 - t28 + t29 - t0 * t33 * t49 + t9 * t32 * t50;
+        (t72, t73, t74, t75)
+    };
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out0[(0, 0)] = t32 * t68 + t33 * t69;
     out0[(0, 1)] = t32 * t64 + t33 * t67 - t0 * t33 * t68 + t9 * t32 * t69;
@@ -1066,236 +1129,462 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-    let t1 = nalgebra::convert::<f64, T>(0.175_f64);
-    let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-    let t3 = q[3].cos();
-    let t4 = q[3].sin();
-    let t5 = q[4].cos();
-    let t6 = q[4].sin();
-    let t7 = p.cy_wheel_r - t1;
-    let t8 = nalgebra::convert::<f64, T>(0.001_f64);
-    let t9 = t2 + p.cy_wheel_l;
-    let t10 = p.cx_link1 * t3 - p.cy_link1 * t4;
-    let t11 = p.cx_link1 * t4 + p.cy_link1 * t3;
-    let t12 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
-    let t13 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-    let t14 = p.cz_link2 * t5 - p.cx_link2 * t6;
-    let t15 = t4 * t13 + t3 * t12;
-    let t16 = p.m_link1 * t11;
-    let t17 = p.m_link1 * t10;
-    let t18 = p.m_link2 * t13;
-    let t19 = p.m_link2 * t12;
-    let t20 = p.ixz_link2 * t6;
-    let t21 = q[2].cos();
-    let t22 = q[2].sin();
-    let t23 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t9 + t16
-        + t18;
-    let t24 = p.m_base_link * p.cx_base_link + p.m_wheel_r * (p.cx_wheel_r - t0)
-        + p.m_wheel_l * (p.cx_wheel_l - t0) + t17 + t19;
-    let t25 = t21 * t23;
-    let t26 = t22 * t24;
-    let t27 = p.iyy_wheel_r
-        + p.m_wheel_r * (p.cz_wheel_r * p.cz_wheel_r + p.cx_wheel_r * p.cx_wheel_r);
-    let t28 = p.iyy_wheel_l
-        + p.m_wheel_l * (p.cz_wheel_l * p.cz_wheel_l + p.cx_wheel_l * p.cx_wheel_l);
-    let t29 = t16 + t18;
-    let t30 = t17 + t19;
-    let t31 = t21 * t29;
-    let t32 = t22 * t30;
-    let t33 = t31 + t32;
-    let t34 = t21 * t30 - t22 * t29;
-    let t35 = p.m_link2 * t3 * t14 * t21;
-    let t36 = p.m_link2 * t4 * t14 * t22;
-    let t37 = t35 - t36;
-    let t38 = p.m_link2 * t3 * t14 * t22 + p.m_link2 * t4 * t14 * t21;
-    let t39 = T::one() / p.r;
-    let t40 = t22 * t23;
-    let t41 = t21 * t24;
-    let t42 = t22 * t29;
-    let t43 = t21 * t30;
-    let t44 = p.m_link2 * t3 * t14 * t22;
-    let t45 = p.m_link2 * t4 * t14 * t21;
-    let t46 = p.cx_link1 * t4 + p.cy_link1 * t3;
-    let t47 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-    let t48 = t3 * t47 - t3 * t13;
-    let t49 = nalgebra::convert::<f64, T>(2.0_f64);
-    let t50 = t49 * t10 * t11 - t49 * t10 * t46;
-    let t51 = p.m_link1 * t50;
-    let t52 = t49 * t12 * t13 - t49 * t12 * t47;
-    let t53 = p.m_link2 * t52;
-    let t54 = t4 * t13 * t14 - t4 * t14 * t47;
-    let t55 = p.m_link2 * t54;
-    let t56 = nalgebra::convert::<f64, T>(2.0_f64);
-    let t57 = p.m_link1 * t10 + p.m_link2 * t12;
-    let t58 = p.m_link1 * t46 + p.m_link2 * t47;
-    let t59 = t21 * t57;
-    let t60 = t22 * t57;
-    let t61 = t21 * t58;
-    let t62 = t22 * t58;
-    let t63 = t51 + t53;
-    let t64 = p.cz_link2 * t3 * t5 - p.cx_link2 * t3 * t6;
-    let t65 = p.cz_link2 * t4 * t5 - p.cx_link2 * t4 * t6;
-    let t66 = p.cx_link2 * t5 + p.cz_link2 * t6;
-    let t67 = p.m_link2 * (t49 * t13 * t65 + t49 * t12 * t64);
-    let t68 = t3 * t13 * t66 - t3 * t14 * t65 + t4 * t14 * t64 - t4 * t12 * t66;
-    let t69 = p.m_link2 * t68;
-    let t70 = p.ixy_link2 * t5;
-    let t71 = p.iyz_link2 * t6;
-    let t72 = t5 * (p.ixz_link2 * t5 - p.ixx_link2 * t6);
-    let t73 = t6 * (t20 + p.ixx_link2 * t5);
-    let t74 = t6 * (p.izz_link2 * t5 - t20);
-    let t75 = t5 * (p.ixz_link2 * t5 + p.izz_link2 * t6);
-    let t76 = p.m_link2 * t21 * t65;
-    let t77 = p.m_link2 * t22 * t65;
-    let t78 = p.m_link2 * t21 * t64;
-    let t79 = p.m_link2 * t22 * t64;
-    let t80 = t67 - t72 + t73 - t74 - t75;
-    let t81 = p.m_link2 * t3 * t21 * t66;
-    let t82 = p.m_link2 * t3 * t22 * t66;
-    let t83 = p.m_link2 * t4 * t21 * t66;
-    let t84 = p.m_link2 * t4 * t22 * t66;
-    let t85 = nalgebra::convert::<f64, T>(0.5_f64);
-    let t86 = t42 - t43 - t59 + t62;
-    let t87 = t44 + t45 + t76 + t79;
-    let t88 = nalgebra::convert::<f64, T>(0.5_f64);
-    let t89 = t31 + t32 + t60 + t61;
-    let t90 = t35 - t36 - t77 + t78;
-    let t91 = t40 - t41 - ((t40 - t41));
-    let t92 = t62 - t59 - ((t42 - t43));
-    let t93 = (t44 + t45) - t76 - t79;
-    let t94 = (t25 + t26) - t25 - t26;
-    let t95 = t33 - t60 - t61;
-    let t96 = t78 - t77 - t37;
-    let t97 = t49 * p.m_link1 * t50;
-    let t98 = t49 * p.m_link2 * t52;
-    let t99 = t55 + t67 - t72 + t73 - t74 - t75;
-    let t100 = t49 * p.m_link2 * t68;
-    let t101 = t56 * p.ixy_link2 * t5;
-    let t102 = t56 * p.iyz_link2 * t6;
-    let t103 = (t62 - t59);
-    let t104 = t42 - t43 - t103;
-    let t105 = t62 - t59 - t103;
-    let t106 = (t60 + t61);
-    let t107 = t106 - t31 - t32;
-    let t108 = t106 - t60 - t61;
-    let t109 = t63;
-    let t110 = t51 + t53 - t109;
-    let t111 = t67 - t72 + t73 - t74 - t75 - p.m_link2 * t54;
-    let t112 = (t76 + t79) - t44 - t45;
-    let t113 = t84 - t81 - ((t84 - t81));
-    let t114 = t35 - t36 - ((t78 - t77));
-    let t115 = (t82 + t83) - t82 - t83;
-    let t116 = t80;
-    let t117 = t55 - t116;
-    let t118 = (t69 - t70 - t71);
-    let t119 = t69 - t70 - t71 - t118;
-    let t120 = t69 - t49 * p.m_link2 * t15 * t48 - t70 - t71 - t118;
-    let t121 = t21 * t21;
-    let t122 = p.m_wheel_r * p.cz_wheel_r * t21 * t22 * t39;
-    let t123 = p.m_wheel_l * p.cz_wheel_l * t21 * t22 * t39;
-    let t124 = p.m_wheel_r * p.cz_wheel_r * t21 + t21 * t27 * t39;
-    let t125 = p.m_wheel_l * p.cz_wheel_l * t21 + t21 * t28 * t39;
-    let t126 = t22 * t22;
-    let t127 = p.m_wheel_r * p.cz_wheel_r * t22 + t22 * t27 * t39;
-    let t128 = p.m_wheel_l * p.cz_wheel_l * t22 + t22 * t28 * t39;
-    let t129 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t7 + t2 * t27 * t39;
-    let t130 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t9 - t1 * t28 * t39;
-    let t131 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-        + p.m_wheel_r * p.cz_wheel_r * t39 * t121
-        + p.m_wheel_l * p.cz_wheel_l * t39 * t121 + t21 * t39 * t124 + t21 * t39 * t125;
-    let t132 = t122 + t123 + t22 * t39 * t124 + t22 * t39 * t125;
-    let t133 = t122 + t123 + t21 * t39 * t127 + t21 * t39 * t128;
-    let t134 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-        + p.m_wheel_r * p.cz_wheel_r * t39 * t126
-        + p.m_wheel_l * p.cz_wheel_l * t39 * t126 + t22 * t39 * t127 + t22 * t39 * t128;
-    let t135 = nalgebra::convert::<f64, T>(0.0875_f64);
-    let t136 = nalgebra::convert::<f64, T>(0.0875_f64);
-    let t137 = nu[0] * t21 - t0 * nu[1] * t22;
-    let t138 = nu[0] * t22 + t8 * nu[1] * t21;
-    let t139 = t21 * t131 + t22 * t133;
-    let t140 = t21 * t132 + t22 * t134;
-    let t141 = t2 * p.m_wheel_r * p.cz_wheel_r * t21 * t39 - t25 - t26
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t21 * t39 + t21 * t39 * t129
-        + t21 * t39 * t130 - t0 * t22 * t131 + t8 * t21 * t133;
-    let t142 = t21 * t24 - t22 * t23 + t2 * p.m_wheel_r * p.cz_wheel_r * t22 * t39
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t22 * t39 + t22 * t39 * t129
-        + t22 * t39 * t130 - t0 * t22 * t132 + t8 * t21 * t134;
-    let t143 = t21 * t39 * t137;
-    let t144 = t22 * t39 * t138;
-    let t145 = t143 + t144 + t2 * nu[1] * t39;
-    let t146 = t143 + t144 - t1 * nu[1] * t39;
-    let t147 = nu[3] * t87;
-    let t148 = nu[1] * t86 - t147 + nu[2] * (t56 * t22 * t58 - t49 * t21 * t57);
-    let t149 = nu[3]
-        * (t56 * p.m_link2 * t4 * t22 * t66 - t49 * p.m_link2 * t3 * t21 * t66)
-        - nu[1] * t87 - nu[2] * t87;
-    let t150 = nu[3] * t90;
-    let t151 = t150 - nu[1] * t89 - nu[2] * (t49 * t22 * t57 + t49 * t21 * t58);
-    let t152 = nu[1] * t90 + nu[2] * t90
-        - nu[3] * (t49 * p.m_link2 * t3 * t22 * t66 + t49 * p.m_link2 * t4 * t21 * t66);
-    let t153 = nu[3] * t93;
-    let t154 = nu[3] * t96;
-    let t155 = nu[3] * t80;
-    let t156 = p.m_wheel_r * p.cz_wheel_r * t22 * t137
-        - p.m_wheel_r * p.cz_wheel_r * t21 * t138;
-    let t157 = p.m_wheel_l * p.cz_wheel_l * t22 * t137
-        - p.m_wheel_l * p.cz_wheel_l * t21 * t138;
-    let t158 = t93 * t137;
-    let t159 = t96 * t138;
-    let t160 = p.m_wheel_r * p.cz_wheel_r * t21 * t138
-        - p.m_wheel_r * p.cz_wheel_r * t22 * t137;
-    let t161 = p.m_wheel_l * p.cz_wheel_l * t21 * t138
-        - p.m_wheel_l * p.cz_wheel_l * t22 * t137;
-    let t162 = t153 + nu[1] * t104 + nu[2] * t105;
-    let t163 = t154 + nu[1] * t107 + nu[2] * t108;
-    let t164 = nu[1] * t112 + nu[2] * t112 + nu[3] * t113;
-    let t165 = nu[1] * t114 + nu[2] * t114 + nu[3] * t115;
-    let t166 = t112 * t137;
-    let t167 = t114 * t138;
-    let t168 = t85 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t39 * t121;
-    let t169 = t85 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t39 * t121;
-    let t170 = t88 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t39 * t126;
-    let t171 = t88 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t39 * t126;
-    let t172 = t135 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t22 * t39;
-    let t173 = t136 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t22 * t39;
-    let t174 = t136 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t21 * t39;
-    let t175 = t135 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t21 * t39;
-    let t176 = t85
-        * (nu[1] * (t56 * t22 * t23 - t56 * t21 * t24)
-            - p.m_wheel_r * p.cz_wheel_r * t22 * t145
-            - p.m_wheel_l * p.cz_wheel_l * t22 * t146 + nu[2] * t86 - t147)
-        + t85 * t21 * t39 * t160 + t85 * t21 * t39 * t161 - t172 + t173;
-    let t177 = t85
-        * (p.m_wheel_r * p.cz_wheel_r * t21 * t145
-            - nu[1] * (t49 * t21 * t23 + t56 * t22 * t24)
-            + p.m_wheel_l * p.cz_wheel_l * t21 * t146 - nu[2] * t89 + t150)
-        + t85 * t22 * t39 * t160 + t85 * t22 * t39 * t161 + t174 - t175;
-    let t178 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t21 * t22 * t39
-        + nu[1] * p.m_wheel_l * p.cz_wheel_l * t21 * t22 * t39 + nu[1] * t22 * t39 * t124
-        + nu[1] * t22 * t39 * t125;
-    let t179 = t168 + t169 - t170 - t171 + nu[1] * t21 * t39 * t124
-        + nu[1] * t21 * t39 * t125;
-    let t180 = t168 + t169 - t170 - t171 - nu[1] * t22 * t39 * t127
-        - nu[1] * t22 * t39 * t128;
-    let t181 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t21 * t22 * t39
-        + nu[1] * p.m_wheel_l * p.cz_wheel_l * t21 * t22 * t39 + nu[1] * t21 * t39 * t127
-        + nu[1] * t21 * t39 * t128;
-    let t182 = t22 * t180 - t21 * t178;
-    let t183 = t21 * t179 + t22 * t181;
-    let t184 = t85
-        * (p.m_wheel_r * p.cz_wheel_r * t22 * t145
-            + p.m_wheel_l * p.cz_wheel_l * t22 * t146 + nu[1] * t91 + nu[2] * t92 + t153)
-        - t172 + t173 + t85 * t21 * t39 * t156 + t85 * t21 * t39 * t157
-        - nu[1] * t22 * t39 * t129 - nu[1] * t22 * t39 * t130 + t0 * t22 * t178
-        + t8 * t21 * t180;
-    let t185 = t85
-        * (nu[1] * t94 - p.m_wheel_r * p.cz_wheel_r * t21 * t145
-            - p.m_wheel_l * p.cz_wheel_l * t21 * t146 + nu[2] * t95 + t154) + t174 - t175
-        + t85 * t22 * t39 * t156 + t85 * t22 * t39 * t157 + nu[1] * t21 * t39 * t129
-        + nu[1] * t21 * t39 * t130 - t0 * t22 * t179 + t8 * t21 * t181;
-    let t186 = nalgebra::convert::<f64, T>(0.0005_f64);
-    let t187 = nalgebra::convert::<f64, T>(0.0005_f64);
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13) = {
+        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t3 = q[3].cos();
+        let t4 = q[3].sin();
+        let t5 = q[4].cos();
+        let t6 = q[4].sin();
+        let t7 = p.cy_wheel_r - t1;
+        let t8 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t9 = t2 + p.cy_wheel_l;
+        let t10 = p.cx_link1 * t3 - p.cy_link1 * t4;
+        let t11 = p.cx_link1 * t4 + p.cy_link1 * t3;
+        let t12 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
+        let t13 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13)
+    };
+    let (t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27) = {
+        let t14 = p.cz_link2 * t5 - p.cx_link2 * t6;
+        let t15 = t4 * t13 + t3 * t12;
+        let t16 = p.m_link1 * t11;
+        let t17 = p.m_link1 * t10;
+        let t18 = p.m_link2 * t13;
+        let t19 = p.m_link2 * t12;
+        let t20 = p.ixz_link2 * t6;
+        let t21 = q[2].cos();
+        let t22 = q[2].sin();
+        let t23 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t9
+            + t16 + t18;
+        let t24 = p.m_base_link * p.cx_base_link + p.m_wheel_r * (p.cx_wheel_r - t0)
+            + p.m_wheel_l * (p.cx_wheel_l - t0) + t17 + t19;
+        let t25 = t21 * t23;
+        let t26 = t22 * t24;
+        let t27 = p.iyy_wheel_r
+            + p.m_wheel_r * (p.cz_wheel_r * p.cz_wheel_r + p.cx_wheel_r * p.cx_wheel_r);
+        (t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27)
+    };
+    let (t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41) = {
+        let t28 = p.iyy_wheel_l
+            + p.m_wheel_l * (p.cz_wheel_l * p.cz_wheel_l + p.cx_wheel_l * p.cx_wheel_l);
+        let t29 = t16 + t18;
+        let t30 = t17 + t19;
+        let t31 = t21 * t29;
+        let t32 = t22 * t30;
+        let t33 = t31 + t32;
+        let t34 = t21 * t30 - t22 * t29;
+        let t35 = p.m_link2 * t3 * t14 * t21;
+        let t36 = p.m_link2 * t4 * t14 * t22;
+        let t37 = t35 - t36;
+        let t38 = p.m_link2 * t3 * t14 * t22 + p.m_link2 * t4 * t14 * t21;
+        let t39 = T::one() / p.r;
+        let t40 = t22 * t23;
+        let t41 = t21 * t24;
+        (t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41)
+    };
+    let (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55) = {
+        let t42 = t22 * t29;
+        let t43 = t21 * t30;
+        let t44 = p.m_link2 * t3 * t14 * t22;
+        let t45 = p.m_link2 * t4 * t14 * t21;
+        let t46 = p.cx_link1 * t4 + p.cy_link1 * t3;
+        let t47 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
+        let t48 = t3 * t47 - t3 * t13;
+        let t49 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t50 = t49 * t10 * t11 - t49 * t10 * t46;
+        let t51 = p.m_link1 * t50;
+        let t52 = t49 * t12 * t13 - t49 * t12 * t47;
+        let t53 = p.m_link2 * t52;
+        let t54 = t4 * t13 * t14 - t4 * t14 * t47;
+        let t55 = p.m_link2 * t54;
+        (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55)
+    };
+    let (t56, t57, t58, t59, t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
+        let t56 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t57 = p.m_link1 * t10 + p.m_link2 * t12;
+        let t58 = p.m_link1 * t46 + p.m_link2 * t47;
+        let t59 = t21 * t57;
+        let t60 = t22 * t57;
+        let t61 = t21 * t58;
+        let t62 = t22 * t58;
+        let t63 = t51 + t53;
+        let t64 = p.cz_link2 * t3 * t5 - p.cx_link2 * t3 * t6;
+        let t65 = p.cz_link2 * t4 * t5 - p.cx_link2 * t4 * t6;
+        let t66 = p.cx_link2 * t5 + p.cz_link2 * t6;
+        let t67 = p.m_link2 * (t49 * t13 * t65 + t49 * t12 * t64);
+        let t68 = t3 * t13 * t66 - t3 * t14 * t65 + t4 * t14 * t64 - t4 * t12 * t66;
+        let t69 = p.m_link2 * t68;
+        (t56, t57, t58, t59, t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
+    };
+    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83) = {
+        let t70 = p.ixy_link2 * t5;
+        let t71 = p.iyz_link2 * t6;
+        let t72 = t5 * (p.ixz_link2 * t5 - p.ixx_link2 * t6);
+        let t73 = t6 * (t20 + p.ixx_link2 * t5);
+        let t74 = t6 * (p.izz_link2 * t5 - t20);
+        let t75 = t5 * (p.ixz_link2 * t5 + p.izz_link2 * t6);
+        let t76 = p.m_link2 * t21 * t65;
+        let t77 = p.m_link2 * t22 * t65;
+        let t78 = p.m_link2 * t21 * t64;
+        let t79 = p.m_link2 * t22 * t64;
+        let t80 = t67 - t72 + t73 - t74 - t75;
+        let t81 = p.m_link2 * t3 * t21 * t66;
+        let t82 = p.m_link2 * t3 * t22 * t66;
+        let t83 = p.m_link2 * t4 * t21 * t66;
+        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83)
+    };
+    let (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97) = {
+        let t84 = p.m_link2 * t4 * t22 * t66;
+        let t85 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t86 = t42 - t43 - t59 + t62;
+        let t87 = t44 + t45 + t76 + t79;
+        let t88 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t89 = t31 + t32 + t60 + t61;
+        let t90 = t35 - t36 - t77 + t78;
+        let t91 = t40 - t41 - ((t40 - t41));
+        let t92 = t62 - t59 - ((t42 - t43));
+        let t93 = (t44 + t45) - t76 - t79;
+        let t94 = (t25 + t26) - t25 - t26;
+        let t95 = t33 - t60 - t61;
+        let t96 = t78 - t77 - t37;
+        let t97 = t49 * p.m_link1 * t50;
+        (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97)
+    };
+    let (
+        t98,
+        t99,
+        t100,
+        t101,
+        t102,
+        t103,
+        t104,
+        t105,
+        t106,
+        t107,
+        t108,
+        t109,
+        t110,
+        t111,
+    ) = {
+        let t98 = t49 * p.m_link2 * t52;
+        let t99 = t55 + t67 - t72 + t73 - t74 - t75;
+        let t100 = t49 * p.m_link2 * t68;
+        let t101 = t56 * p.ixy_link2 * t5;
+        let t102 = t56 * p.iyz_link2 * t6;
+        let t103 = (t62 - t59);
+        let t104 = t42 - t43 - t103;
+        let t105 = t62 - t59 - t103;
+        let t106 = (t60 + t61);
+        let t107 = t106 - t31 - t32;
+        let t108 = t106 - t60 - t61;
+        let t109 = t63;
+        let t110 = t51 + t53 - t109;
+        let t111 = t67 - t72 + t73 - t74 - t75 - p.m_link2 * t54;
+        (
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+        )
+    };
+    let (
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
+        t125,
+    ) = {
+        let t112 = (t76 + t79) - t44 - t45;
+        let t113 = t84 - t81 - ((t84 - t81));
+        let t114 = t35 - t36 - ((t78 - t77));
+        let t115 = (t82 + t83) - t82 - t83;
+        let t116 = t80;
+        let t117 = t55 - t116;
+        let t118 = (t69 - t70 - t71);
+        let t119 = t69 - t70 - t71 - t118;
+        let t120 = t69 - t49 * p.m_link2 * t15 * t48 - t70 - t71 - t118;
+        let t121 = t21 * t21;
+        let t122 = p.m_wheel_r * p.cz_wheel_r * t21 * t22 * t39;
+        let t123 = p.m_wheel_l * p.cz_wheel_l * t21 * t22 * t39;
+        let t124 = p.m_wheel_r * p.cz_wheel_r * t21 + t21 * t27 * t39;
+        let t125 = p.m_wheel_l * p.cz_wheel_l * t21 + t21 * t28 * t39;
+        (
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
+            t125,
+        )
+    };
+    let (
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+    ) = {
+        let t126 = t22 * t22;
+        let t127 = p.m_wheel_r * p.cz_wheel_r * t22 + t22 * t27 * t39;
+        let t128 = p.m_wheel_l * p.cz_wheel_l * t22 + t22 * t28 * t39;
+        let t129 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t7 + t2 * t27 * t39;
+        let t130 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t9 - t1 * t28 * t39;
+        let t131 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t39 * t121
+            + p.m_wheel_l * p.cz_wheel_l * t39 * t121 + t21 * t39 * t124
+            + t21 * t39 * t125;
+        let t132 = t122 + t123 + t22 * t39 * t124 + t22 * t39 * t125;
+        let t133 = t122 + t123 + t21 * t39 * t127 + t21 * t39 * t128;
+        let t134 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t39 * t126
+            + p.m_wheel_l * p.cz_wheel_l * t39 * t126 + t22 * t39 * t127
+            + t22 * t39 * t128;
+        let t135 = nalgebra::convert::<f64, T>(0.0875_f64);
+        let t136 = nalgebra::convert::<f64, T>(0.0875_f64);
+        let t137 = nu[0] * t21 - t0 * nu[1] * t22;
+        let t138 = nu[0] * t22 + t8 * nu[1] * t21;
+        let t139 = t21 * t131 + t22 * t133;
+        (
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
+            t132,
+            t133,
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+        )
+    };
+    let (
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+    ) = {
+        let t140 = t21 * t132 + t22 * t134;
+        let t141 = t2 * p.m_wheel_r * p.cz_wheel_r * t21 * t39 - t25 - t26
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t21 * t39 + t21 * t39 * t129
+            + t21 * t39 * t130 - t0 * t22 * t131 + t8 * t21 * t133;
+        let t142 = t21 * t24 - t22 * t23 + t2 * p.m_wheel_r * p.cz_wheel_r * t22 * t39
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t22 * t39 + t22 * t39 * t129
+            + t22 * t39 * t130 - t0 * t22 * t132 + t8 * t21 * t134;
+        let t143 = t21 * t39 * t137;
+        let t144 = t22 * t39 * t138;
+        let t145 = t143 + t144 + t2 * nu[1] * t39;
+        let t146 = t143 + t144 - t1 * nu[1] * t39;
+        let t147 = nu[3] * t87;
+        let t148 = nu[1] * t86 - t147 + nu[2] * (t56 * t22 * t58 - t49 * t21 * t57);
+        let t149 = nu[3]
+            * (t56 * p.m_link2 * t4 * t22 * t66 - t49 * p.m_link2 * t3 * t21 * t66)
+            - nu[1] * t87 - nu[2] * t87;
+        let t150 = nu[3] * t90;
+        let t151 = t150 - nu[1] * t89 - nu[2] * (t49 * t22 * t57 + t49 * t21 * t58);
+        let t152 = nu[1] * t90 + nu[2] * t90
+            - nu[3]
+                * (t49 * p.m_link2 * t3 * t22 * t66 + t49 * p.m_link2 * t4 * t21 * t66);
+        let t153 = nu[3] * t93;
+        (
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+        )
+    };
+    let (
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
+    ) = {
+        let t154 = nu[3] * t96;
+        let t155 = nu[3] * t80;
+        let t156 = p.m_wheel_r * p.cz_wheel_r * t22 * t137
+            - p.m_wheel_r * p.cz_wheel_r * t21 * t138;
+        let t157 = p.m_wheel_l * p.cz_wheel_l * t22 * t137
+            - p.m_wheel_l * p.cz_wheel_l * t21 * t138;
+        let t158 = t93 * t137;
+        let t159 = t96 * t138;
+        let t160 = p.m_wheel_r * p.cz_wheel_r * t21 * t138
+            - p.m_wheel_r * p.cz_wheel_r * t22 * t137;
+        let t161 = p.m_wheel_l * p.cz_wheel_l * t21 * t138
+            - p.m_wheel_l * p.cz_wheel_l * t22 * t137;
+        let t162 = t153 + nu[1] * t104 + nu[2] * t105;
+        let t163 = t154 + nu[1] * t107 + nu[2] * t108;
+        let t164 = nu[1] * t112 + nu[2] * t112 + nu[3] * t113;
+        let t165 = nu[1] * t114 + nu[2] * t114 + nu[3] * t115;
+        let t166 = t112 * t137;
+        let t167 = t114 * t138;
+        (
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
+        )
+    };
+    let (
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+    ) = {
+        let t168 = t85 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t39 * t121;
+        let t169 = t85 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t39 * t121;
+        let t170 = t88 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t39 * t126;
+        let t171 = t88 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t39 * t126;
+        let t172 = t135 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t22 * t39;
+        let t173 = t136 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t22 * t39;
+        let t174 = t136 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t21 * t39;
+        let t175 = t135 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t21 * t39;
+        let t176 = t85
+            * (nu[1] * (t56 * t22 * t23 - t56 * t21 * t24)
+                - p.m_wheel_r * p.cz_wheel_r * t22 * t145
+                - p.m_wheel_l * p.cz_wheel_l * t22 * t146 + nu[2] * t86 - t147)
+            + t85 * t21 * t39 * t160 + t85 * t21 * t39 * t161 - t172 + t173;
+        let t177 = t85
+            * (p.m_wheel_r * p.cz_wheel_r * t21 * t145
+                - nu[1] * (t49 * t21 * t23 + t56 * t22 * t24)
+                + p.m_wheel_l * p.cz_wheel_l * t21 * t146 - nu[2] * t89 + t150)
+            + t85 * t22 * t39 * t160 + t85 * t22 * t39 * t161 + t174 - t175;
+        let t178 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t21 * t22 * t39
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t21 * t22 * t39
+            + nu[1] * t22 * t39 * t124 + nu[1] * t22 * t39 * t125;
+        let t179 = t168 + t169 - t170 - t171 + nu[1] * t21 * t39 * t124
+            + nu[1] * t21 * t39 * t125;
+        let t180 = t168 + t169 - t170 - t171 - nu[1] * t22 * t39 * t127
+            - nu[1] * t22 * t39 * t128;
+        let t181 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t21 * t22 * t39
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t21 * t22 * t39
+            + nu[1] * t21 * t39 * t127 + nu[1] * t21 * t39 * t128;
+        (
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+        )
+    };
+    let (t182, t183, t184, t185, t186, t187) = {
+        let t182 = t22 * t180 - t21 * t178;
+        let t183 = t21 * t179 + t22 * t181;
+        let t184 = t85
+            * (p.m_wheel_r * p.cz_wheel_r * t22 * t145
+                + p.m_wheel_l * p.cz_wheel_l * t22 * t146 + nu[1] * t91 + nu[2] * t92
+                + t153) - t172 + t173 + t85 * t21 * t39 * t156 + t85 * t21 * t39 * t157
+            - nu[1] * t22 * t39 * t129 - nu[1] * t22 * t39 * t130 + t0 * t22 * t178
+            + t8 * t21 * t180;
+        let t185 = t85
+            * (nu[1] * t94 - p.m_wheel_r * p.cz_wheel_r * t21 * t145
+                - p.m_wheel_l * p.cz_wheel_l * t21 * t146 + nu[2] * t95 + t154) + t174
+            - t175 + t85 * t22 * t39 * t156 + t85 * t22 * t39 * t157
+            + nu[1] * t21 * t39 * t129 + nu[1] * t21 * t39 * t130 - t0 * t22 * t179
+            + t8 * t21 * t181;
+        let t186 = nalgebra::convert::<f64, T>(0.0005_f64);
+        let t187 = nalgebra::convert::<f64, T>(0.0005_f64);
+        (t182, t183, t184, t185, t186, t187)
+    };
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out0[(0, 0)] = nu[1] * t21 * t140 - nu[1] * t22 * t139 + t21 * t182 + t22 * t183;
     out0[(0, 1)] = t21 * t176 + t22 * t177 - t0 * nu[1] * t21 * t139

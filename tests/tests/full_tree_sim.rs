@@ -15,15 +15,27 @@ use tests::oracle::Oracle;
 
 /// The consistent-wheel variant of the paper robot used by the simulator scenarios.
 fn overrides() -> BTreeMap<String, f64> {
-    [("iyy_wheel_r", 0.001), ("iyy_wheel_l", 0.001), ("ixx_wheel_r", 0.0005), ("ixx_wheel_l", 0.0005), ("izz_wheel_r", 0.0005), ("izz_wheel_l", 0.0005)]
-        .into_iter()
-        .map(|(k, v)| (k.to_string(), v))
-        .collect()
+    [
+        ("iyy_wheel_r", 0.001),
+        ("iyy_wheel_l", 0.001),
+        ("ixx_wheel_r", 0.0005),
+        ("ixx_wheel_l", 0.0005),
+        ("izz_wheel_r", 0.0005),
+        ("izz_wheel_l", 0.0005),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect()
 }
 
 fn full_rate(o: &Oracle, x: &DVector<f64>, tau: &[f64], n: usize) -> DVector<f64> {
-    let (q, qd) = (x.rows(0, n).iter().copied().collect::<Vec<_>>(), x.rows(n, n).iter().copied().collect::<Vec<_>>());
-    let qdd = o.constrained_acceleration_full(&q, &qd, tau).expect("KKT system is regular");
+    let (q, qd) = (
+        x.rows(0, n).iter().copied().collect::<Vec<_>>(),
+        x.rows(n, n).iter().copied().collect::<Vec<_>>(),
+    );
+    let qdd = o
+        .constrained_acceleration_full(&q, &qd, tau)
+        .expect("KKT system is regular");
     let mut out = DVector::zeros(2 * n);
     out.rows_mut(0, n).copy_from(&x.rows(n, n));
     out.rows_mut(n, n).copy_from(&qdd);
@@ -52,10 +64,13 @@ fn reduced_plant_matches_full_tree_with_rolling_constraints() {
     let q_f0 = oracle.full_coords(&q0);
     let qd_f0 = oracle.fold(&q0) * oracle.s(&q0) * DVector::from_column_slice(&nu0);
     let mut x = DVector::zeros(2 * n);
-    x.rows_mut(0, n).copy_from(&DVector::from_column_slice(&q_f0));
+    x.rows_mut(0, n)
+        .copy_from(&DVector::from_column_slice(&q_f0));
     x.rows_mut(n, n).copy_from(&qd_f0);
 
-    let mut plant = Plant::<_, 5, 4, 4, 1>::new(model::paper::Model::new(params), SVector::from(q0)).expect("dimensions");
+    let mut plant =
+        Plant::<_, 5, 4, 4, 1>::new(model::paper::Model::new(params), SVector::from(q0))
+            .expect("dimensions");
     plant.set_velocity(SVector::from(nu0));
     let tau_v = SVector::from(tau);
 
@@ -70,12 +85,26 @@ fn reduced_plant_matches_full_tree_with_rolling_constraints() {
         plant.step(&tau_v, dt).expect("plant integrates");
         let s = plant.state();
         // q_f = (x, y, theta, phi_R, phi_L, q_r) against the plant's (q, wheel angles).
-        let reduced = [s.q[0], s.q[1], s.q[2], s.wheel_angles[0], s.wheel_angles[1], s.q[3], s.q[4]];
+        let reduced = [
+            s.q[0],
+            s.q[1],
+            s.q[2],
+            s.wheel_angles[0],
+            s.wheel_angles[1],
+            s.q[3],
+            s.q[4],
+        ];
         for (i, r) in reduced.iter().enumerate() {
             worst = worst.max((x[i] - r).abs());
         }
     }
     // Both runs moved: the arm swung and the base turned.
-    assert!((x[2] - q0[2]).abs() > 0.05 && (x[5] - q0[3]).abs() > 0.1, "state barely moved: {x}");
-    assert!(worst < 1e-6, "full tree and reduced plant differ by {worst:e}");
+    assert!(
+        (x[2] - q0[2]).abs() > 0.05 && (x[5] - q0[3]).abs() > 0.1,
+        "state barely moved: {x}"
+    );
+    assert!(
+        worst < 1e-6,
+        "full tree and reduced plant differ by {worst:e}"
+    );
 }

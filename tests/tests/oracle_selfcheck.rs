@@ -485,7 +485,7 @@ fn inconsistent_robots_are_errors() {
     let err = Oracle::try_new(&crossed).unwrap_err().to_string();
     assert_eq!(
         err,
-        "oracle: wheels: rolling constraints have rank 4 leaving 0 no-slip constraints, expected 3 \
+        "oracle: wheels: rolling constraints have rank 4 leaving 2 no-slip constraints, expected 3 \
          and 1 (coaxial differential drive)"
     );
     let mut unordered = spatial_arm();

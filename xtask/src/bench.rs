@@ -190,6 +190,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     progress("timing");
     let evals = h.run(args.samples, args.sample_us)?;
     let rows = report::rows(&list, costs, build_times, evals)?;
+    // Every number of the run, machine-readable, for later comparison.
+    let all: Vec<serde_json::Value> = rows.iter().map(report::json).collect();
+    let results = bench_dir.join("results.json");
+    std::fs::write(&results, serde_json::Value::Array(all).to_string())
+        .with_context(|| format!("{}: cannot write", results.display()))?;
     if args.json {
         println!("{}", report::json(&rows[0]));
         return Ok(());

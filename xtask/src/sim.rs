@@ -26,7 +26,9 @@ pub struct Args {
 }
 
 fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
 }
 
 /// Runs `cargo xtask sim`.
@@ -34,12 +36,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let root = workspace_root();
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = Command::new(cargo);
-    cmd.current_dir(&root).args(["run", "--release", "-p", "controller", "--features", "sim", "--bin", "sim", "--"]);
+    cmd.current_dir(&root).args([
+        "run",
+        "--release",
+        "-p",
+        "controller",
+        "--features",
+        "sim",
+        "--bin",
+        "sim",
+        "--",
+    ]);
     for s in &args.scenarios {
         // Paths given relative to the caller's directory stay valid from the workspace root.
         let p = Path::new(s);
         if p.exists() {
-            let abs = std::fs::canonicalize(p).with_context(|| format!("{s}: cannot resolve scenario path"))?;
+            let abs = std::fs::canonicalize(p)
+                .with_context(|| format!("{s}: cannot resolve scenario path"))?;
             cmd.arg(abs);
         } else {
             cmd.arg(s);
@@ -49,13 +62,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         cmd.arg("--controller").arg(c);
     }
     if let Some(out) = &args.out {
-        let out = if out.is_absolute() { out.clone() } else { std::env::current_dir()?.join(out) };
+        let out = if out.is_absolute() {
+            out.clone()
+        } else {
+            std::env::current_dir()?.join(out)
+        };
         cmd.arg("--out").arg(out);
     }
     if args.no_plots {
         cmd.arg("--no-plots");
     }
-    let status = cmd.status().context("cannot start cargo run for the simulator")?;
+    let status = cmd
+        .status()
+        .context("cannot start cargo run for the simulator")?;
     if !status.success() {
         bail!("simulator failed ({status})");
     }

@@ -162,7 +162,7 @@ pub fn joint_coords(robot: &Robot) -> Result<Vec<usize>, Error> {
 }
 
 /// Forward kinematics of the tree with the wheel angles at zero (the wheels are
-/// axisymmetric, so nothing depends on them); `q` holds the symbols of q_f[5..].
+/// axisymmetric, so nothing depends on them); `q_arm` holds the symbols of q_f[5..].
 pub fn tree(a: &mut Arena, robot: &Robot, p: &ParamSet, q_arm: &[Id]) -> Result<TreeKin, Error> {
     let coords = joint_coords(robot)?;
     let nl = robot.links.len();

@@ -38,7 +38,8 @@ impl Default for VerifyOptions {
             states: 1000,
             seed: 0x5eed_2023,
             tolerance: 1e-10,
-            limits: NfLimits::default(),
+            // Small enough that a hopeless expansion gives up in milliseconds.
+            limits: NfLimits { max_terms: 2_000 },
             exact_max_ops: 3000,
         }
     }
@@ -151,6 +152,15 @@ fn failed(d: &Derived, property: &str, entry: String, detail: String) -> Error {
         entry,
         detail,
     }
+}
+
+/// The state's coordinates and rates by name, e.g. `q.x = 0.1, ..., nu.omega = -1.2`.
+fn state_text(d: &Derived, env: &BTreeMap<Id, f64>) -> String {
+    let names = d.q.iter().chain(&d.qd).chain(&d.nu);
+    let parts: Vec<String> = names
+        .map(|&s| format!("{} = {:.6}", d.arena.symbol_name(s).unwrap_or("?"), env[&s]))
+        .collect();
+    parts.join(", ")
 }
 
 /// Verifies every property of DESIGN.md; the error names the property and the entry.
@@ -273,8 +283,9 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
                     identities[k].property,
                     format!("({row}, {})", cn[j]),
                     format!(
-                        "relative residual {rel:.3e} > {:.1e} at state {env:?}",
-                        o.tolerance
+                        "relative residual {rel:.3e} > {:.1e} at {}",
+                        o.tolerance,
+                        state_text(d, &env)
                     ),
                 ));
             }

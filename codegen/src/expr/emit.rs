@@ -144,7 +144,7 @@ fn product(items: &[Form], ops: &mut OpCount) -> TokenStream {
     let mut ts = paren_below(it.next().expect("one factor"), Prec::Product);
     for f in it {
         let x = paren_below(f, Prec::Unary);
-        ts = quote!(#ts * #x);
+        ts.extend(quote!(* #x));
         ops.mul += 1;
     }
     ts
@@ -220,12 +220,13 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
                         continue;
                     }
                     ops.add += 1;
+                    // Extending in place keeps long sums linear (re-quoting copies).
                     if t.neg == all_neg {
                         let x = &t.ts;
-                        ts = quote!(#ts + #x);
+                        ts.extend(quote!(+ #x));
                     } else {
                         let x = paren_below(t, Prec::Product);
-                        ts = quote!(#ts - #x);
+                        ts.extend(quote!(- #x));
                     }
                 }
                 Form {
@@ -248,20 +249,19 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
                 let mut plain = Vec::new();
                 for (k, e) in factors {
                     if arena.as_num(k).is_some_and(is_unit_literal) {
-                        plain.push((k, literal(arena.as_num(k).unwrap_or(1.0), name)?, e));
+                        plain.push((true, literal(arena.as_num(k).unwrap_or(1.0), name)?, e));
                     } else if e == 1 {
                         let f = child(k);
-                        plain.push((k, f, e));
+                        plain.push((false, f, e));
                     } else {
                         // Powers are products of their (temporary) base; the Pow node
                         // itself is never read, so take nothing from it.
                         pows.push((k, e));
                     }
                 }
-                drop(child);
                 for (k, e) in pows {
                     let f = forms[plan.pos(k)].clone().expect("power base emitted");
-                    plain.push((k, f, e));
+                    plain.push((false, f, e));
                 }
                 product_form(plain, &mut ops)
             }
@@ -271,7 +271,7 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
                     continue;
                 }
                 let f = forms[plan.pos(b)].clone().expect("power base emitted");
-                product_form(vec![(b, f, e)], &mut ops)
+                product_form(vec![(false, f, e)], &mut ops)
             }
             Node::Sin(a) | Node::Cos(a) => {
                 let f = materialize(child(a));
@@ -392,7 +392,7 @@ fn take_form(
         && !plan.temp[p]
     {
         let f = forms[plan.pos(b)].clone()?;
-        return Some(product_form(vec![(b, f, e)], ops));
+        return Some(product_form(vec![(false, f, e)], ops));
     }
     let shared = plan.temp[p] || matches!(arena.node(k), Node::Num(_) | Node::Sym(_));
     if shared {
@@ -402,18 +402,18 @@ fn take_form(
     }
 }
 
-/// A product of `(node, form, exponent)` factors; unit constants contribute a sign only.
-fn product_form(factors: Vec<(Id, Form, i32)>, ops: &mut OpCount) -> Form {
+/// A product of `(is unit constant, form, exponent)` factors; unit constants contribute a sign only.
+fn product_form(factors: Vec<(bool, Form, i32)>, ops: &mut OpCount) -> Form {
     let mut neg = false;
     let mut num: Vec<Form> = Vec::new();
     let mut den: Vec<Form> = Vec::new();
-    for (_, f, e) in factors {
-        neg ^= f.neg && e % 2 != 0; // A negative base changes the sign only under an odd power.
-        let unit = f.ts.to_string() == "T :: one ()";
-        let mag = Form { neg: false, ..f };
+    for (unit, f, e) in factors {
+        // A negative base changes the sign only under an odd power.
+        neg ^= f.neg && e % 2 != 0;
         if unit {
             continue;
         }
+        let mag = Form { neg: false, ..f };
         let target = if e > 0 { &mut num } else { &mut den };
         for _ in 0..e.unsigned_abs() {
             target.push(mag.clone());

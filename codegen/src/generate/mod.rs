@@ -4,11 +4,12 @@
 //! property must pass before anything is emitted), and returns the module source
 //! together with a readable summary and statistics. The pieces:
 //!
-//! - [`module`]: the generated module (constants, `Params`, the ten functions, `Model`);
+//! - [`module`]: the generated module and its ten functions; `items` the constants, `Params` and `Model`;
 //! - [`summary`] and [`print`]: the text summary a reviewer reads;
 //! - [`modlist`]: the crate root `model/src/lib.rs` listing every robot module;
 //! - [`report`]: numeric evaluation of a model at one state (the `eval` JSON).
 
+mod items;
 pub mod modlist;
 pub mod module;
 pub mod print;

@@ -25,7 +25,11 @@ impl Hardware<f32, 2> for FakeRobot {
     fn read(&mut self) -> Sensors<f32, 2> {
         self.k = self.k.wrapping_add(1);
         let t = self.k as f32 * 0.01;
-        Sensors { time: t, wheel_counts: [self.k as i32 * 5, self.k as i32 * 4], arm_positions: [0.1 * t, -0.1 * t] }
+        Sensors {
+            time: t,
+            wheel_counts: [self.k as i32 * 5, self.k as i32 * 4],
+            arm_positions: [0.1 * t, -0.1 * t],
+        }
     }
     fn write(&mut self, commands: &Commands<f32, 2>) {
         self.last_duty = commands.wheel_duty;
@@ -35,10 +39,15 @@ impl Hardware<f32, 2> for FakeRobot {
 /// Builds a controller on the generated paper model and runs a few periods.
 fn exercise() -> f32 {
     let params = Params::<f64>::default().cast::<f32>();
-    let Ok(mut ctl) = Controller::<f32, Model<f32>, 5, 4, 4, 1, 2>::new(Model::new(params), Config::paper()) else {
+    let Ok(mut ctl) =
+        Controller::<f32, Model<f32>, 5, 4, 4, 1, 2>::new(Model::new(params), Config::paper())
+    else {
         return -1.0;
     };
-    let mut robot = FakeRobot { k: 0, last_duty: [0.0; 2] };
+    let mut robot = FakeRobot {
+        k: 0,
+        last_duty: [0.0; 2],
+    };
     let mut acc = 0.0;
     for _ in 0..10 {
         let out = ctl.run_once(&mut robot);

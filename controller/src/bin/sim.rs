@@ -12,7 +12,10 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 #[derive(Parser, Debug)]
-#[command(name = "sim", about = "Run the paper's scenarios in the closed-loop simulator")]
+#[command(
+    name = "sim",
+    about = "Run the paper's scenarios in the closed-loop simulator"
+)]
 struct Args {
     /// Scenario names (files in --scenarios) or paths; all scenarios when none is given.
     scenarios: Vec<String>,
@@ -32,18 +35,28 @@ struct Args {
 }
 
 fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
 }
 
 fn scenario_files(args: &Args) -> Result<Vec<PathBuf>, Error> {
     if args.scenarios.is_empty() {
         let dir = &args.scenarios_dir;
-        let entries = std::fs::read_dir(dir).map_err(|e| Error::Io { path: dir.clone(), reason: e.to_string() })?;
-        let mut files: Vec<PathBuf> =
-            entries.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "yaml")).collect();
+        let entries = std::fs::read_dir(dir).map_err(|e| Error::Io {
+            path: dir.clone(),
+            reason: e.to_string(),
+        })?;
+        let mut files: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+            .collect();
         files.sort();
         if files.is_empty() {
-            return Err(Error::Io { path: dir.clone(), reason: "holds no .yaml scenario".into() });
+            return Err(Error::Io {
+                path: dir.clone(),
+                reason: "holds no .yaml scenario".into(),
+            });
         }
         return Ok(files);
     }
@@ -72,12 +85,17 @@ fn progress_bar(label: &str) -> indicatif::ProgressBar {
 
 fn run_file(path: &Path, args: &Args) -> Result<Vec<String>, Error> {
     let scenario = Scenario::load(path)?;
-    let stem = path.file_stem().map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned());
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned());
     if scenario.robot != "paper" {
         return Err(Error::Scenario {
             path: path.to_path_buf(),
             element: "robot".into(),
-            problem: format!("the simulator binary is built for robot 'paper', not '{}'", scenario.robot),
+            problem: format!(
+                "the simulator binary is built for robot 'paper', not '{}'",
+                scenario.robot
+            ),
         });
     }
     let (nominal, plant) = paper_params::models(&scenario, path)?;
@@ -88,7 +106,13 @@ fn run_file(path: &Path, args: &Args) -> Result<Vec<String>, Error> {
         bar.set_message(name.to_string());
         bar.set_position((f * 1000.0) as u64);
     };
-    let runs = run::run_scenario::<_, 5, 4, 4, 1, 2>(&scenario, &nominal, &plant, variants, &mut on_progress)?;
+    let runs = run::run_scenario::<_, 5, 4, 4, 1, 2>(
+        &scenario,
+        &nominal,
+        &plant,
+        variants,
+        &mut on_progress,
+    )?;
     let wall_ms = start.elapsed().as_secs_f64() * 1e3 / runs.len().max(1) as f64;
     bar.finish_and_clear();
     let dir = args.out.join(&stem);
@@ -105,7 +129,10 @@ fn run_file(path: &Path, args: &Args) -> Result<Vec<String>, Error> {
     if !args.no_plots {
         plot::draw_all(&dir, &stem, &runs)?;
     }
-    Ok(runs.iter().map(|r| output::table_line(&stem, &r.metrics, wall_ms)).collect())
+    Ok(runs
+        .iter()
+        .map(|r| output::table_line(&stem, &r.metrics, wall_ms))
+        .collect())
 }
 
 fn main() -> ExitCode {
@@ -133,5 +160,9 @@ fn main() -> ExitCode {
         println!("{l}");
     }
     println!("results in {}", args.out.display());
-    if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS }
+    if failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
 }

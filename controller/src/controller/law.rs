@@ -1,7 +1,9 @@
 //! The control law of one healthy period: kinematic law, velocity and arm errors, networks, model
 //! feedforward, torque mapping through Bbar, actuator limits, learning and the monitor.
 
-use super::{Controller, SignalValues, clamp_abs, low_pass, sanitize, smooth_sign, solve_wheels, wheel_block};
+use super::{
+    Controller, SignalValues, clamp_abs, low_pass, sanitize, smooth_sign, solve_wheels, wheel_block,
+};
 use crate::config::SaturationPolicy;
 use crate::faults::FaultCode;
 use crate::hardware::{Commands, Sensors};
@@ -13,16 +15,29 @@ use model::Dynamics;
 use nalgebra::{RealField, SVector};
 
 /// Stacks a vehicle pair and an arm vector into an NV-vector (v part first).
-fn stack<T: RealField + Copy, const NV: usize, const NA: usize>(v: [T; 2], a: &[T; NA]) -> SVector<T, NV> {
-    SVector::from_fn(|i, _| if i < 2 { v.get(i).copied().unwrap_or_else(T::zero) } else { a.get(i - 2).copied().unwrap_or_else(T::zero) })
+fn stack<T: RealField + Copy, const NV: usize, const NA: usize>(
+    v: [T; 2],
+    a: &[T; NA],
+) -> SVector<T, NV> {
+    SVector::from_fn(|i, _| {
+        if i < 2 {
+            v.get(i).copied().unwrap_or_else(T::zero)
+        } else {
+            a.get(i - 2).copied().unwrap_or_else(T::zero)
+        }
+    })
 }
 
 /// The vehicle part (first two entries) of an NV-vector.
 fn head<T: RealField + Copy, const NV: usize>(v: &SVector<T, NV>) -> [T; 2] {
-    [v.get(0).copied().unwrap_or_else(T::zero), v.get(1).copied().unwrap_or_else(T::zero)]
+    [
+        v.get(0).copied().unwrap_or_else(T::zero),
+        v.get(1).copied().unwrap_or_else(T::zero),
+    ]
 }
 
-impl<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize> Controller<T, D, NQ, NV, NU, NC, NA>
+impl<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>
+    Controller<T, D, NQ, NV, NU, NC, NA>
 where
     T: RealField + Copy,
     D: Dynamics<T, NQ, NV, NU, NC>,
@@ -32,7 +47,12 @@ where
     /// taubar = K E + W^T sigma(V^T x) [+ Mbar(q) nudot_d + Cbar(q, nu_d) nu_d + Gbar(q)] with
     /// E = (e_c, r), K = blockdiag(k4, k5), nu_d = (v_c, qdot_rd + Lambda e_r) and
     /// nudot_d = (vdot_c, qddot_rd + Lambda edot_r); wheel torques solve Bbar_v tau_w = taubar_v (LU).
-    pub(super) fn law(&mut self, mut tel: Telemetry<T, NA>, s: &Sensors<T, NA>, dt: T) -> StepOutput<T, NA> {
+    pub(super) fn law(
+        &mut self,
+        mut tel: Telemetry<T, NA>,
+        s: &Sensors<T, NA>,
+        dt: T,
+    ) -> StepOutput<T, NA> {
         let cfg = self.cfg;
         let g = cfg.gains;
         let lim = cfg.limits;
@@ -43,7 +63,14 @@ where
         let k = [g.k1, g.k2, g.k3];
 
         // Kinematic law, limited; a limited component has zero derivative.
-        let kin = kinematic_law(&pose, &rs.pose, self.velocity, [v_r, w_r], rs.acceleration, k);
+        let kin = kinematic_law(
+            &pose,
+            &rs.pose,
+            self.velocity,
+            [v_r, w_r],
+            rs.acceleration,
+            k,
+        );
         let e = kin.e;
         let (vc0, cl0) = clamp_abs(kin.v_c[0], lim.v_command);
         let (vc1, cl1) = clamp_abs(kin.v_c[1], lim.omega_command);
@@ -64,14 +91,28 @@ where
 
         // Arm errors.
         let q_r = s.arm_positions;
-        let e_r: [T; NA] = core::array::from_fn(|j| rs.q.get(j).zip(q_r.get(j)).map_or(T::zero(), |(a, b)| *a - *b));
-        let e_r_dot: [T; NA] = core::array::from_fn(|j| rs.qd.get(j).zip(self.arm_rate.get(j)).map_or(T::zero(), |(a, b)| *a - *b));
+        let e_r: [T; NA] = core::array::from_fn(|j| {
+            rs.q.get(j)
+                .zip(q_r.get(j))
+                .map_or(T::zero(), |(a, b)| *a - *b)
+        });
+        let e_r_dot: [T; NA] = core::array::from_fn(|j| {
+            rs.qd
+                .get(j)
+                .zip(self.arm_rate.get(j))
+                .map_or(T::zero(), |(a, b)| *a - *b)
+        });
         let lam = |j: usize| g.lambda.get(j).copied().unwrap_or_else(T::zero);
-        let r: [T; NA] = core::array::from_fn(|j| e_r_dot.get(j).zip(e_r.get(j)).map_or(T::zero(), |(d, x)| *d + lam(j) * *x));
+        let r: [T; NA] = core::array::from_fn(|j| {
+            e_r_dot
+                .get(j)
+                .zip(e_r.get(j))
+                .map_or(T::zero(), |(d, x)| *d + lam(j) * *x)
+        });
 
         // Configuration of the base frame: the axle midpoint sits at a in the base frame.
         let [ax, ay] = self.model.axle_offset();
-        let (sn, cs) = pose[2].sin_cos();
+        let (sn, cs) = kin.heading;
         let q = SVector::<T, NQ>::from_fn(|i, _| match i {
             0 => pose[0] - (cs * ax - sn * ay),
             1 => pose[1] - (sn * ax + cs * ay),
@@ -106,15 +147,37 @@ where
         }
 
         // Reduced torque, feedback + networks + optional nominal model.
-        let mut taubar = stack::<T, NV, NA>([g.k4[0] * e_c[0] + nn_v[0], g.k4[1] * e_c[1] + nn_v[1]], &core::array::from_fn(|j| {
-            let k5 = g.k5.get(j).copied().unwrap_or_else(T::zero);
-            k5 * r.get(j).copied().unwrap_or_else(T::zero) + nn_a.get(j).copied().unwrap_or_else(T::zero)
-        }));
+        let mut taubar = stack::<T, NV, NA>(
+            [g.k4[0] * e_c[0] + nn_v[0], g.k4[1] * e_c[1] + nn_v[1]],
+            &core::array::from_fn(|j| {
+                let k5 = g.k5.get(j).copied().unwrap_or_else(T::zero);
+                k5 * r.get(j).copied().unwrap_or_else(T::zero)
+                    + nn_a.get(j).copied().unwrap_or_else(T::zero)
+            }),
+        );
         let mut ff = SVector::<T, NV>::zeros();
         if cfg.mode.uses_model() {
-            let nu_d = stack::<T, NV, NA>(v_c, &core::array::from_fn(|j| rs.qd.get(j).zip(e_r.get(j)).map_or(T::zero(), |(a, b)| *a + lam(j) * *b)));
-            let nudot_d = stack::<T, NV, NA>(v_c_dot, &core::array::from_fn(|j| rs.qdd.get(j).zip(e_r_dot.get(j)).map_or(T::zero(), |(a, b)| *a + lam(j) * *b)));
-            ff = self.model.reduced_mass_matrix(&q) * nudot_d + self.model.reduced_coriolis_matrix(&q, &nu_d) * nu_d + self.model.reduced_gravity_vector(&q);
+            let nu_d = stack::<T, NV, NA>(
+                v_c,
+                &core::array::from_fn(|j| {
+                    rs.qd
+                        .get(j)
+                        .zip(e_r.get(j))
+                        .map_or(T::zero(), |(a, b)| *a + lam(j) * *b)
+                }),
+            );
+            let nudot_d = stack::<T, NV, NA>(
+                v_c_dot,
+                &core::array::from_fn(|j| {
+                    rs.qdd
+                        .get(j)
+                        .zip(e_r_dot.get(j))
+                        .map_or(T::zero(), |(a, b)| *a + lam(j) * *b)
+                }),
+            );
+            ff = self.model.reduced_mass_matrix(&q) * nudot_d
+                + self.model.reduced_coriolis_matrix(&q, &nu_d) * nu_d
+                + self.model.reduced_gravity_vector(&q);
             if ff.iter().all(|x| x.is_finite()) {
                 taubar += ff;
             } else {
@@ -125,7 +188,8 @@ where
         // Torque mapping through Bbar = blockdiag(Bbar_v, I) (structure checked in new).
         let bbar = self.model.reduced_input_matrix(&q);
         let taubar_v = head(&taubar);
-        let Some(tau_w) = wheel_block::<T, NV, NU>(&bbar).and_then(|b| solve_wheels(&b, taubar_v)) else {
+        let Some(tau_w) = wheel_block::<T, NV, NU>(&bbar).and_then(|b| solve_wheels(&b, taubar_v))
+        else {
             self.fault = FaultCode::SingularInput;
             self.sane = 0;
             return self.safe_output(tel, FaultCode::SingularInput);
@@ -133,17 +197,30 @@ where
         let mut saturated = false;
         let mut wheel_torque = [T::zero(); 2];
         let mut wheel_duty = [T::zero(); 2];
-        for (((tq, duty), t), w) in wheel_torque.iter_mut().zip(wheel_duty.iter_mut()).zip(tau_w).zip(self.wheel_speed) {
+        for (((tq, duty), t), w) in wheel_torque
+            .iter_mut()
+            .zip(wheel_duty.iter_mut())
+            .zip(tau_w)
+            .zip(self.wheel_speed)
+        {
             let (tc, c1) = clamp_abs(t, lim.wheel_torque);
             let d = cfg.motor.duty_for_torque(tc, w);
             let (dc, c2) = clamp_abs(d, lim.duty);
             // The motor delivers less than asked when the duty clamps: report the torque it can give.
-            *tq = if c2 { cfg.motor.torque_for_duty(dc, w) } else { tc };
+            *tq = if c2 {
+                cfg.motor.torque_for_duty(dc, w)
+            } else {
+                tc
+            };
             *duty = dc;
             saturated |= c1 || c2 || (d.abs() >= T::one());
         }
         let mut arm_effort = [T::zero(); NA];
-        for ((out, tb), l) in arm_effort.iter_mut().zip(taubar.iter().skip(2)).zip(lim.arm_effort.iter()) {
+        for ((out, tb), l) in arm_effort
+            .iter_mut()
+            .zip(taubar.iter().skip(2))
+            .zip(lim.arm_effort.iter())
+        {
             let (v, c) = clamp_abs(*tb, *l);
             *out = v;
             saturated |= c;
@@ -152,13 +229,18 @@ where
         // Learning with the e-modification, frozen while saturated unless configured otherwise.
         let big_e = stack::<T, NV, NA>(e_c, &r);
         let e_norm = big_e.norm();
-        let learning = cfg.mode.uses_nn() && (!saturated || cfg.saturation == SaturationPolicy::Learn);
+        let learning =
+            cfg.mode.uses_nn() && (!saturated || cfg.saturation == SaturationPolicy::Learn);
         if learning {
             self.nn_vehicle.update(&e_c, e_norm, g.k6, dt);
             self.nn_arm.update(&r, e_norm, g.k6, dt);
         }
 
-        let v4 = if cfg.monitor.enabled { monitor::v4::<T, D, NQ, NV, NU, NC>(&self.model, &q, &e, &big_e, g.k2) } else { T::zero() };
+        let v4 = if cfg.monitor.enabled {
+            monitor::v4::<T, D, NQ, NV, NU, NC>(&self.model, &q, &e, &big_e, g.k2)
+        } else {
+            T::zero()
+        };
         tel.reference_time = rs.time;
         tel.reference_pose = rs.pose;
         tel.pose = pose;
@@ -172,7 +254,8 @@ where
         tel.nn_vehicle = nn_v;
         tel.nn_arm = nn_a;
         tel.feedforward_vehicle = head(&ff);
-        tel.feedforward_arm = core::array::from_fn(|j| ff.get(j + 2).copied().unwrap_or_else(T::zero));
+        tel.feedforward_arm =
+            core::array::from_fn(|j| ff.get(j + 2).copied().unwrap_or_else(T::zero));
         tel.taubar_v = taubar_v;
         tel.wheel_torque = wheel_torque;
         tel.wheel_speed = self.wheel_speed;
@@ -184,7 +267,11 @@ where
         tel.learning = learning;
 
         // Final guard: a non-finite internal value never reaches the actuators.
-        let finite = wheel_duty.iter().chain(arm_effort.iter()).all(|x| x.is_finite()) && e_norm.is_finite();
+        let finite = wheel_duty
+            .iter()
+            .chain(arm_effort.iter())
+            .all(|x| x.is_finite())
+            && e_norm.is_finite();
         if !finite {
             self.nn_vehicle.reset();
             self.nn_arm.reset();
@@ -194,6 +281,13 @@ where
         }
         self.hold_q = q;
         sanitize(&mut tel);
-        StepOutput { commands: Commands { wheel_duty, arm_effort }, telemetry: tel, fault: FaultCode::None }
+        StepOutput {
+            commands: Commands {
+                wheel_duty,
+                arm_effort,
+            },
+            telemetry: tel,
+            fault: FaultCode::None,
+        }
     }
 }

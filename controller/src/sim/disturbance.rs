@@ -37,7 +37,11 @@ pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
 impl<const NV: usize> Disturbance<NV> {
     /// No disturbance.
     pub fn none() -> Self {
-        Self { amplitude: [0.0; NV], omega: [[0.0; COMPONENTS]; NV], phase: [[0.0; COMPONENTS]; NV] }
+        Self {
+            amplitude: [0.0; NV],
+            omega: [[0.0; COMPONENTS]; NV],
+            phase: [[0.0; COMPONENTS]; NV],
+        }
     }
 
     /// A seeded disturbance with per-channel bound `amplitude` (N or N m) and frequencies drawn
@@ -52,7 +56,11 @@ impl<const NV: usize> Disturbance<NV> {
                 *p = core::f64::consts::TAU * uniform(&mut rng);
             }
         }
-        Self { amplitude, omega, phase }
+        Self {
+            amplitude,
+            omega,
+            phase,
+        }
     }
 
     /// The per-channel bound |taubar_d_i| <= amplitude_i.
@@ -68,7 +76,11 @@ impl<const NV: usize> Disturbance<NV> {
             if a == 0.0 {
                 continue;
             }
-            let s: f64 = self.omega[i].iter().zip(self.phase[i].iter()).map(|(o, p)| (o * t + p).sin()).sum();
+            let s: f64 = self.omega[i]
+                .iter()
+                .zip(self.phase[i].iter())
+                .map(|(o, p)| (o * t + p).sin())
+                .sum();
             *di = a * s / COMPONENTS as f64;
         }
         d

@@ -27,10 +27,20 @@ pub struct FrictionParams {
 
 impl FrictionParams {
     /// The paper's values a0 = 0.2, a1 = 0.02, a2 = 0.01, no viscous term.
-    pub const PAPER: Self = Self { a0: 0.2, a1: 0.02, a2: 0.01, viscous: 0.0 };
+    pub const PAPER: Self = Self {
+        a0: 0.2,
+        a1: 0.02,
+        a2: 0.01,
+        viscous: 0.0,
+    };
 
     /// No friction at all.
-    pub const NONE: Self = Self { a0: 0.0, a1: 0.0, a2: 0.0, viscous: 0.0 };
+    pub const NONE: Self = Self {
+        a0: 0.0,
+        a1: 0.0,
+        a2: 0.0,
+        viscous: 0.0,
+    };
 
     /// Breakaway (static) level f_s = a0 + a1, the largest force sticking can supply.
     pub fn breakaway(&self) -> f64 {
@@ -44,7 +54,9 @@ impl FrictionParams {
 
     /// Whether every parameter is finite and non-negative.
     pub fn is_valid(&self) -> bool {
-        [self.a0, self.a1, self.a2, self.viscous].iter().all(|x| x.is_finite() && *x >= 0.0)
+        [self.a0, self.a1, self.a2, self.viscous]
+            .iter()
+            .all(|x| x.is_finite() && *x >= 0.0)
     }
 
     /// Sliding friction f = (a0 + a1 exp(-a2 |w|)) s + b w, with the slip direction s = +-1 given
@@ -90,7 +102,11 @@ impl SlipMode {
 
     /// The sliding mode whose direction is the sign of `x` (positive for x = 0).
     pub fn slip_towards(x: f64) -> Self {
-        if x < 0.0 { SlipMode::SlipNegative } else { SlipMode::SlipPositive }
+        if x < 0.0 {
+            SlipMode::SlipNegative
+        } else {
+            SlipMode::SlipPositive
+        }
     }
 }
 
@@ -106,7 +122,10 @@ pub struct Friction<const NU: usize> {
 impl<const NU: usize> Friction<NU> {
     /// The same parameters on every coordinate, with a dead band of 1e-4 rad/s.
     pub fn uniform(p: FrictionParams) -> Self {
-        Self { params: [p; NU], dead_band: 1e-4 }
+        Self {
+            params: [p; NU],
+            dead_band: 1e-4,
+        }
     }
 
     /// Friction switched off everywhere.

@@ -29,7 +29,14 @@ pub struct SensorConfig {
 
 /// The simulated robot: plant, motors and sensors.
 #[derive(Debug)]
-pub struct SimHardware<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize> {
+pub struct SimHardware<
+    D,
+    const NQ: usize,
+    const NV: usize,
+    const NU: usize,
+    const NC: usize,
+    const NA: usize,
+> {
     /// The plant.
     pub plant: Plant<D, NQ, NV, NU, NC>,
     /// The wheel motors (same model for both).
@@ -66,18 +73,37 @@ where
         if NA + 2 != NU {
             return Err(Error::Dimensions {
                 model: D::NAME,
-                problem: format!("the hardware has {NA} arm joints but the model has NU = {NU} inputs"),
+                problem: format!(
+                    "the hardware has {NA} arm joints but the model has NU = {NU} inputs"
+                ),
             });
         }
         if !(plant_dt.is_finite() && plant_dt > 0.0) {
-            return Err(Error::Plant { time: 0.0, problem: format!("plant step {plant_dt} s is not positive") });
+            return Err(Error::Plant {
+                time: 0.0,
+                problem: format!("plant step {plant_dt} s is not positive"),
+            });
         }
         if !motor.is_valid() {
-            return Err(Error::Plant { time: 0.0, problem: "motor model has non-positive parameters".into() });
+            return Err(Error::Plant {
+                time: 0.0,
+                problem: "motor model has non-positive parameters".into(),
+            });
         }
-        let commands = Commands { wheel_duty: [0.0; 2], arm_effort: [0.0; NA] };
+        let commands = Commands {
+            wheel_duty: [0.0; 2],
+            arm_effort: [0.0; NA],
+        };
         let rng = ChaCha8Rng::seed_from_u64(sensors.seed);
-        Ok(Self { plant, motor, sensors, rng, commands, plant_dt, torque: SVector::zeros() })
+        Ok(Self {
+            plant,
+            motor,
+            sensors,
+            rng,
+            commands,
+            plant_dt,
+            torque: SVector::zeros(),
+        })
     }
 
     /// The commands currently held.
@@ -99,7 +125,9 @@ where
             let w = self.plant.joint_rates();
             let mut tau = SVector::<f64, NU>::zeros();
             for i in 0..2 {
-                tau[i] = self.motor.torque_for_duty(self.commands.wheel_duty[i], w[i]);
+                tau[i] = self
+                    .motor
+                    .torque_for_duty(self.commands.wheel_duty[i], w[i]);
             }
             for (k, e) in self.commands.arm_effort.iter().enumerate() {
                 tau[k + 2] = *e;
@@ -111,23 +139,33 @@ where
     }
 }
 
-impl<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize> Hardware<f64, NA>
-    for SimHardware<D, NQ, NV, NU, NC, NA>
+impl<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>
+    Hardware<f64, NA> for SimHardware<D, NQ, NV, NU, NC, NA>
 where
     D: Dynamics<f64, NQ, NV, NU, NC>,
 {
     fn read(&mut self) -> Sensors<f64, NA> {
         let s = self.plant.state();
         let cpt = self.sensors.counts_per_turn;
-        let wheel_counts = [encoder_count(s.wheel_angles[0], cpt), encoder_count(s.wheel_angles[1], cpt)];
+        let wheel_counts = [
+            encoder_count(s.wheel_angles[0], cpt),
+            encoder_count(s.wheel_angles[1], cpt),
+        ];
         let (time, q) = (s.time, s.q);
         let mut arm_positions = [0.0; NA];
         for (k, a) in arm_positions.iter_mut().enumerate() {
-            let noise =
-                if self.sensors.arm_noise_std > 0.0 { self.sensors.arm_noise_std * standard_normal(&mut self.rng) } else { 0.0 };
+            let noise = if self.sensors.arm_noise_std > 0.0 {
+                self.sensors.arm_noise_std * standard_normal(&mut self.rng)
+            } else {
+                0.0
+            };
             *a = q[3 + k] + noise;
         }
-        Sensors { time, wheel_counts, arm_positions }
+        Sensors {
+            time,
+            wheel_counts,
+            arm_positions,
+        }
     }
 
     fn write(&mut self, commands: &Commands<f64, NA>) {

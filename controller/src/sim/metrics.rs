@@ -10,7 +10,11 @@ use serde::Serialize;
 /// Wraps an angle into (-pi, pi].
 pub fn wrap_angle(a: f64) -> f64 {
     let w = a.rem_euclid(core::f64::consts::TAU);
-    if w > core::f64::consts::PI { w - core::f64::consts::TAU } else { w }
+    if w > core::f64::consts::PI {
+        w - core::f64::consts::TAU
+    } else {
+        w
+    }
 }
 
 /// The metrics written to `metrics.json`, one object per controller run.
@@ -81,7 +85,14 @@ pub struct Accumulator {
 impl Accumulator {
     /// Accumulator for a run of `duration` seconds with the given controller name.
     pub fn new(controller: &str, duration: f64) -> Self {
-        Self { half_time: 0.5 * duration, m: Metrics { controller: controller.into(), ..Metrics::default() }, ..Self::default() }
+        Self {
+            half_time: 0.5 * duration,
+            m: Metrics {
+                controller: controller.into(),
+                ..Metrics::default()
+            },
+            ..Self::default()
+        }
     }
 
     /// Adds one control step's errors (position m, heading rad, arm rad) at time t.
@@ -107,7 +118,13 @@ impl Accumulator {
 
     /// The finished metrics.
     pub fn finish(mut self) -> Metrics {
-        let rms = |s: f64, n: u64| if n > 0 { (s / n as f64).sqrt() } else { f64::NAN };
+        let rms = |s: f64, n: u64| {
+            if n > 0 {
+                (s / n as f64).sqrt()
+            } else {
+                f64::NAN
+            }
+        };
         let m = &mut self.m;
         m.rms_position = rms(self.sum_sq[0][0], self.n[0]);
         m.rms_heading = rms(self.sum_sq[0][1], self.n[0]);

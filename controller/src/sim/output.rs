@@ -58,7 +58,10 @@ fn push_row(out: &mut String, controller: &str, r: &Row) {
 
 /// The whole CSV log of a scenario: one block of rows per controller run.
 pub fn csv(runs: &[RunResult]) -> String {
-    let na = runs.first().and_then(|r| r.rows.first()).map_or(0, |r| r.arm.len());
+    let na = runs
+        .first()
+        .and_then(|r| r.rows.first())
+        .map_or(0, |r| r.arm.len());
     let mut out = csv_header(na);
     for run in runs {
         for row in &run.rows {
@@ -88,14 +91,21 @@ pub struct MetricsFile<'a> {
 /// Writes `text` to `path`, creating parent directories.
 pub fn write(path: &Path, text: &str) -> Result<(), Error> {
     if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| Error::Io { path: dir.to_path_buf(), reason: e.to_string() })?;
+        std::fs::create_dir_all(dir).map_err(|e| Error::Io {
+            path: dir.to_path_buf(),
+            reason: e.to_string(),
+        })?;
     }
-    std::fs::write(path, text).map_err(|e| Error::Io { path: path.to_path_buf(), reason: e.to_string() })
+    std::fs::write(path, text).map_err(|e| Error::Io {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    })
 }
 
 /// The metrics JSON text (pretty, stable key order).
 pub fn metrics_json(file: &MetricsFile<'_>) -> String {
-    let mut s = serde_json::to_string_pretty(file).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    let mut s =
+        serde_json::to_string_pretty(file).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     s.push('\n');
     s
 }
@@ -104,7 +114,15 @@ pub fn metrics_json(file: &MetricsFile<'_>) -> String {
 pub fn table_header() -> String {
     format!(
         "{:<28} {:<20} {:>11} {:>11} {:>11} {:>10} {:>9} {:>9} {:>8}",
-        "scenario", "controller", "rms pos 2h", "rms hdg 2h", "rms arm 2h", "max pos", "peak tau", "||W1||", "wall"
+        "scenario",
+        "controller",
+        "rms pos 2h",
+        "rms hdg 2h",
+        "rms arm 2h",
+        "max pos",
+        "peak tau",
+        "||W1||",
+        "wall"
     )
 }
 

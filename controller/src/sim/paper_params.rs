@@ -82,7 +82,9 @@ pub fn is_mass(name: &str) -> bool {
 
 /// Whether a field is an inertia-tensor entry (`ixx_<link>` ... `izz_<link>`), scaled by `inertia_scale`.
 pub fn is_inertia(name: &str) -> bool {
-    ["ixx_", "ixy_", "ixz_", "iyy_", "iyz_", "izz_"].iter().any(|p| name.starts_with(p))
+    ["ixx_", "ixy_", "ixz_", "iyy_", "iyz_", "izz_"]
+        .iter()
+        .any(|p| name.starts_with(p))
 }
 
 /// The nominal and the plant models of a scenario for the paper robot: `params` overrides go to both,
@@ -97,7 +99,10 @@ pub fn models(
             let slot = field_mut(p, name).ok_or_else(|| super::Error::Scenario {
                 path: path.to_path_buf(),
                 element: format!("{key}.{name}"),
-                problem: format!("robot 'paper' has no parameter '{name}' (known: {})", FIELDS.join(", ")),
+                problem: format!(
+                    "robot 'paper' has no parameter '{name}' (known: {})",
+                    FIELDS.join(", ")
+                ),
             })?;
             *slot = *value;
         }
@@ -119,5 +124,8 @@ pub fn models(
         }
     }
     apply(&mut plant, "plant.params", &s.plant.params)?;
-    Ok((model::paper::Model::new(nominal), model::paper::Model::new(plant)))
+    Ok((
+        model::paper::Model::new(nominal),
+        model::paper::Model::new(plant),
+    ))
 }

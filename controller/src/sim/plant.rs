@@ -76,10 +76,17 @@ where
         if NU != NV || NQ != NV + 1 || NV < 2 {
             return Err(Error::Dimensions {
                 model: D::NAME,
-                problem: format!("the plant needs NU = NV = NQ - 1 >= 2, got NQ = {NQ}, NV = {NV}, NU = {NU}"),
+                problem: format!(
+                    "the plant needs NU = NV = NQ - 1 >= 2, got NQ = {NQ}, NV = {NV}, NU = {NU}"
+                ),
             });
         }
-        let state = PlantState { time: 0.0, q: q0, wheel_angles: [0.0; 2], nu: SVector::zeros() };
+        let state = PlantState {
+            time: 0.0,
+            q: q0,
+            wheel_angles: [0.0; 2],
+            nu: SVector::zeros(),
+        };
         Ok(Self {
             model,
             state,
@@ -165,24 +172,47 @@ where
     }
 
     /// Mbar (factored), Bbar, h = Cbar nu + Gbar + taubar_d and S at (t, q, nu).
-    fn terms(&self, t: f64, q: &SVector<f64, NQ>, nu: &SVector<f64, NV>) -> Result<Terms<NQ, NV, NU>, Error> {
+    fn terms(
+        &self,
+        t: f64,
+        q: &SVector<f64, NQ>,
+        nu: &SVector<f64, NV>,
+    ) -> Result<Terms<NQ, NV, NU>, Error> {
         let chol = self
             .model
             .reduced_mass_matrix(q)
             .cholesky()
-            .ok_or_else(|| Error::Plant { time: t, problem: "reduced mass matrix is not positive definite".into() })?;
+            .ok_or_else(|| Error::Plant {
+                time: t,
+                problem: "reduced mass matrix is not positive definite".into(),
+            })?;
         let h = self.model.reduced_coriolis_matrix(q, nu) * nu
             + self.model.reduced_gravity_vector(q)
             + self.disturbance.at(t);
-        Ok(Terms { chol, bbar: self.model.reduced_input_matrix(q), h, s: self.model.null_space(q) })
+        Ok(Terms {
+            chol,
+            bbar: self.model.reduced_input_matrix(q),
+            h,
+            s: self.model.null_space(q),
+        })
     }
 
     /// The state derivative at a state whose terms are `k`, under joint torques tau, modes held.
-    fn rate_from(&self, k: &Terms<NQ, NV, NU>, nu: &SVector<f64, NV>, tau: &SVector<f64, NU>) -> Rate<NQ, NV, NU> {
+    fn rate_from(
+        &self,
+        k: &Terms<NQ, NV, NU>,
+        nu: &SVector<f64, NV>,
+        tau: &SVector<f64, NU>,
+    ) -> Rate<NQ, NV, NU> {
         let w = k.bbar.transpose() * nu;
         let friction = self.friction_forces(&k.bbar, &k.chol, tau, &k.h, &w);
         let nud = k.chol.solve(&(k.bbar * (tau - friction) - k.h));
-        Rate { qd: k.s * nu, phid: [w[0], w[1]], nud, friction }
+        Rate {
+            qd: k.s * nu,
+            phid: [w[0], w[1]],
+            nud,
+            friction,
+        }
     }
 
     /// The state derivative at (t, q, nu) under joint torques tau, with the friction modes held.
@@ -209,7 +239,11 @@ where
             // A sliding coordinate whose rate changed sign during the last step crossed zero inside it.
             let crossed = w[i] * self.modes[i].direction() < 0.0;
             let candidate = w[i].abs() < self.friction.dead_band || crossed;
-            self.modes[i] = if candidate { SlipMode::Stick } else { SlipMode::slip_towards(w[i]) };
+            self.modes[i] = if candidate {
+                SlipMode::Stick
+            } else {
+                SlipMode::slip_towards(w[i])
+            };
         }
         // Release, one at a time, the stuck coordinate whose holding force most exceeds breakaway:
         // releasing one changes the forces the others need.
@@ -230,7 +264,9 @@ where
                 None => break,
             }
         }
-        (0..NU).any(|i| self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick && w[i] != 0.0)
+        (0..NU).any(|i| {
+            self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick && w[i] != 0.0
+        })
     }
 
     /// Unclamped forces that hold the sticking coordinates at wdot = 0 (sliding ones: slip law).
@@ -267,17 +303,25 @@ where
     /// delta nu = P J_K^T lambda, J_K (nu + delta nu) = 0: the momentum-consistent velocity change
     /// static friction applies, so a stuck body cannot drift.
     fn project_stuck(&mut self) {
-        if !self.modes.iter().zip(self.friction.params.iter()).any(|(m, p)| *m == SlipMode::Stick && p.is_active()) {
+        if !self
+            .modes
+            .iter()
+            .zip(self.friction.params.iter())
+            .any(|(m, p)| *m == SlipMode::Stick && p.is_active())
+        {
             return;
         }
         let q = self.state.q;
-        let Some(chol) = self.model.reduced_mass_matrix(&q).cholesky() else { return };
+        let Some(chol) = self.model.reduced_mass_matrix(&q).cholesky() else {
+            return;
+        };
         let bbar = self.model.reduced_input_matrix(&q);
         let j = bbar.transpose();
         let w = j * self.state.nu;
         let aw = j * chol.solve(&bbar);
-        let stuck: [bool; NU] =
-            core::array::from_fn(|i| self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick);
+        let stuck: [bool; NU] = core::array::from_fn(|i| {
+            self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick
+        });
         if let Some(lambda) = solve_masked(&aw, &stuck, &(-w), &SVector::zeros()) {
             let nu = self.state.nu + chol.solve(&(bbar * lambda));
             // Zero the stuck rates exactly and map back through nu = (J^T J)^-1 J^T w, so that a body at
@@ -306,7 +350,12 @@ where
             k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
         }
         let s = self.state;
-        let all_stuck = self.friction.params.iter().zip(self.modes.iter()).all(|(p, m)| p.is_active() && *m == SlipMode::Stick);
+        let all_stuck = self
+            .friction
+            .params
+            .iter()
+            .zip(self.modes.iter())
+            .all(|(p, m)| p.is_active() && *m == SlipMode::Stick);
         if all_stuck {
             // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the robot stays
             // exactly where it is; only the holding forces are recorded.
@@ -326,17 +375,25 @@ where
             if self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick {
                 continue; // a stuck wheel does not turn, whatever rounding says
             }
-            self.state.wheel_angles[i] =
-                s.wheel_angles[i] + (k1.phid[i] + 2.0 * k2.phid[i] + 2.0 * k3.phid[i] + k4.phid[i]) * w6;
+            self.state.wheel_angles[i] = s.wheel_angles[i]
+                + (k1.phid[i] + 2.0 * k2.phid[i] + 2.0 * k3.phid[i] + k4.phid[i]) * w6;
         }
         self.state.time = s.time + dt;
         self.last_friction = k1.friction;
         if self.friction.is_active() {
             self.project_stuck();
         }
-        let finite = self.state.q.iter().chain(self.state.nu.iter()).all(|x| x.is_finite());
+        let finite = self
+            .state
+            .q
+            .iter()
+            .chain(self.state.nu.iter())
+            .all(|x| x.is_finite());
         if !finite {
-            return Err(Error::Plant { time: self.state.time, problem: "state became non-finite".into() });
+            return Err(Error::Plant {
+                time: self.state.time,
+                problem: "state became non-finite".into(),
+            });
         }
         Ok(())
     }

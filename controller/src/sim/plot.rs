@@ -11,7 +11,13 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
-const PALETTE: [RGBColor; 5] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189), RGBColor(255, 127, 14)];
+const PALETTE: [RGBColor; 5] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+];
 const FONT: &str = "sans-serif";
 
 /// A named polyline.
@@ -37,7 +43,13 @@ fn range(series: &[Series], pick: impl Fn(&(f64, f64)) -> f64) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn panel(area: &DrawingArea<BitMapBackend<'_>, Shift>, title: &str, x_desc: &str, y_desc: &str, series: &[Series]) -> Result<(), String> {
+fn panel(
+    area: &DrawingArea<BitMapBackend<'_>, Shift>,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    series: &[Series],
+) -> Result<(), String> {
     let (x0, x1) = range(series, |p| p.0);
     let (y0, y1) = range(series, |p| p.1);
     let mut chart = ChartBuilder::on(area)
@@ -47,14 +59,25 @@ fn panel(area: &DrawingArea<BitMapBackend<'_>, Shift>, title: &str, x_desc: &str
         .y_label_area_size(64)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| format!("{e:?}"))?;
-    chart.configure_mesh().x_desc(x_desc).y_desc(y_desc).label_style((FONT, 12)).draw().map_err(|e| format!("{e:?}"))?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style((FONT, 12))
+        .draw()
+        .map_err(|e| format!("{e:?}"))?;
     for s in series {
         let color = s.color;
         chart
-            .draw_series(LineSeries::new(s.points.iter().copied(), color.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                s.points.iter().copied(),
+                color.stroke_width(2),
+            ))
             .map_err(|e| format!("{e:?}"))?
             .label(s.name.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+            });
     }
     chart
         .configure_series_labels()
@@ -67,8 +90,16 @@ fn panel(area: &DrawingArea<BitMapBackend<'_>, Shift>, title: &str, x_desc: &str
     Ok(())
 }
 
-fn figure(path: &Path, size: (u32, u32), panels: usize, draw: impl Fn(usize, &DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>) -> Result<(), Error> {
-    let fail = |reason: String| Error::Plot { path: path.to_path_buf(), reason };
+fn figure(
+    path: &Path,
+    size: (u32, u32),
+    panels: usize,
+    draw: impl Fn(usize, &DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
+) -> Result<(), Error> {
+    let fail = |reason: String| Error::Plot {
+        path: path.to_path_buf(),
+        reason,
+    };
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(format!("{e:?}")))?;
     let areas = root.split_evenly((panels, 1));
@@ -79,54 +110,122 @@ fn figure(path: &Path, size: (u32, u32), panels: usize, draw: impl Fn(usize, &Dr
 }
 
 fn series(run: usize, name: &str, rows: &[Row], f: impl Fn(&Row) -> (f64, f64)) -> Series {
-    Series { name: name.into(), color: PALETTE[run % PALETTE.len()], points: rows.iter().map(f).collect() }
+    Series {
+        name: name.into(),
+        color: PALETTE[run % PALETTE.len()],
+        points: rows.iter().map(f).collect(),
+    }
 }
 
 fn black(name: &str, rows: &[Row], f: impl Fn(&Row) -> (f64, f64)) -> Series {
-    Series { name: name.into(), color: BLACK, points: rows.iter().map(f).collect() }
+    Series {
+        name: name.into(),
+        color: BLACK,
+        points: rows.iter().map(f).collect(),
+    }
 }
 
 /// Draws the four PNGs of a scenario into `dir`.
 pub fn draw_all(dir: &Path, scenario: &str, runs: &[RunResult]) -> Result<(), Error> {
-    let Some(first) = runs.first() else { return Ok(()) };
+    let Some(first) = runs.first() else {
+        return Ok(());
+    };
     let na = first.rows.first().map_or(0, |r| r.arm.len());
     let name = |r: &RunResult| r.metrics.controller.clone();
 
     figure(&dir.join("path.png"), (900, 800), 1, |_, a| {
-        let mut s = vec![black("reference", &first.rows, |r| (r.reference[0], r.reference[1]))];
-        s.extend(runs.iter().enumerate().map(|(i, run)| series(i, &name(run), &run.rows, |r| (r.pose[0], r.pose[1]))));
-        panel(a, &format!("{scenario}: axle midpoint path"), "x (m)", "y (m)", &s)
+        // The reference is drawn last so that it stays visible on top of paths that follow it closely.
+        let mut s: Vec<Series> = runs
+            .iter()
+            .enumerate()
+            .map(|(i, run)| series(i, &name(run), &run.rows, |r| (r.pose[0], r.pose[1])))
+            .collect();
+        s.push(black("reference", &first.rows, |r| {
+            (r.reference[0], r.reference[1])
+        }));
+        panel(
+            a,
+            &format!("{scenario}: axle midpoint path"),
+            "x (m)",
+            "y (m)",
+            &s,
+        )
     })?;
 
-    figure(&dir.join("arm.png"), (1000, 320 * na.max(1) as u32), na.max(1), |j, a| {
-        let mut s = vec![black("reference", &first.rows, |r| (r.t, r.arm_reference.get(j).copied().unwrap_or(0.0)))];
-        s.extend(runs.iter().enumerate().map(|(i, run)| series(i, &name(run), &run.rows, |r| (r.t, r.arm.get(j).copied().unwrap_or(0.0)))));
-        panel(a, &format!("{scenario}: arm joint {}", j + 1), "t (s)", "angle (rad)", &s)
-    })?;
+    figure(
+        &dir.join("arm.png"),
+        (1000, 320 * na.max(1) as u32),
+        na.max(1),
+        |j, a| {
+            let mut s = vec![black("reference", &first.rows, |r| {
+                (r.t, r.arm_reference.get(j).copied().unwrap_or(0.0))
+            })];
+            s.extend(runs.iter().enumerate().map(|(i, run)| {
+                series(i, &name(run), &run.rows, |r| {
+                    (r.t, r.arm.get(j).copied().unwrap_or(0.0))
+                })
+            }));
+            panel(
+                a,
+                &format!("{scenario}: arm joint {}", j + 1),
+                "t (s)",
+                "angle (rad)",
+                &s,
+            )
+        },
+    )?;
 
     figure(&dir.join("errors.png"), (1000, 900), 3, |k, a| {
-        let (title, unit) = [("position error |p_ref - p|", "m"), ("velocity error e_c (v)", "m/s"), ("velocity error e_c (omega)", "rad/s")][k];
+        let (title, unit) = [
+            ("position error |p_ref - p|", "m"),
+            ("velocity error e_c (v)", "m/s"),
+            ("velocity error e_c (omega)", "rad/s"),
+        ][k];
         let s: Vec<Series> = runs
             .iter()
             .enumerate()
-            .map(|(i, run)| series(i, &name(run), &run.rows, |r| (r.t, [r.errors[0], r.e_c[0], r.e_c[1]][k])))
+            .map(|(i, run)| {
+                series(i, &name(run), &run.rows, |r| {
+                    (r.t, [r.errors[0], r.e_c[0], r.e_c[1]][k])
+                })
+            })
             .collect();
         panel(a, &format!("{scenario}: {title}"), "t (s)", unit, &s)
     })?;
 
     let channels = 2 + na;
-    let nn_runs: Vec<(usize, &RunResult)> =
-        runs.iter().enumerate().filter(|(_, r)| r.rows.iter().any(|row| row.nn.iter().any(|x| *x != 0.0))).collect();
+    let nn_runs: Vec<(usize, &RunResult)> = runs
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.rows.iter().any(|row| row.nn.iter().any(|x| *x != 0.0)))
+        .collect();
     let friction_source = nn_runs.first().map_or(first, |(_, r)| *r);
-    figure(&dir.join("friction_nn.png"), (1000, 260 * channels as u32), channels, |c, a| {
-        let label = match c {
-            0 => "v (N)".to_string(),
-            1 => "omega (N m)".to_string(),
-            j => format!("arm joint {} (N m)", j - 1),
-        };
-        let mut s = vec![black("friction Bbar f", &friction_source.rows, |r| (r.t, r.friction.get(c).copied().unwrap_or(0.0)))];
-        s.extend(nn_runs.iter().map(|(i, run)| series(*i, &format!("{} output", name(run)), &run.rows, |r| (r.t, r.nn.get(c).copied().unwrap_or(0.0)))));
-        panel(a, &format!("{scenario}: friction vs NN output, {label}"), "t (s)", &label, &s)
-    })?;
+    figure(
+        &dir.join("friction_nn.png"),
+        (1000, 260 * channels as u32),
+        channels,
+        |c, a| {
+            let label = match c {
+                0 => "v (N)".to_string(),
+                1 => "omega (N m)".to_string(),
+                j => format!("arm joint {} (N m)", j - 1),
+            };
+            let mut s = vec![black("friction Bbar f", &friction_source.rows, |r| {
+                (r.t, r.friction.get(c).copied().unwrap_or(0.0))
+            })];
+            s.extend(nn_runs.iter().map(|(i, run)| {
+                series(*i, &format!("{} output", name(run)), &run.rows, |r| {
+                    (r.t, r.nn.get(c).copied().unwrap_or(0.0))
+                })
+            }));
+            panel(
+                a,
+                &format!("{scenario}: friction vs NN output, {label}"),
+                "t (s)",
+                &label,
+                &s,
+            )
+        },
+    )?;
     Ok(())
 }

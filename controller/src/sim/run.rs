@@ -68,7 +68,13 @@ pub struct RunResult {
 /// reaches the wheels, as in the paper's simulation.
 pub fn motor(s: &Scenario) -> MotorModel<f64> {
     if s.motor.kind == "ideal" {
-        MotorModel { rated_torque: 1000.0, rated_speed: 5e5, supply_voltage: 24.0, no_load_speed: 1e6, gear_ratio: 1.0 }
+        MotorModel {
+            rated_torque: 1000.0,
+            rated_speed: 5e5,
+            supply_voltage: 24.0,
+            no_load_speed: 1e6,
+            gear_ratio: 1.0,
+        }
     } else {
         MotorModel::with_gear_ratio(s.motor.gear_ratio)
     }
@@ -76,13 +82,22 @@ pub fn motor(s: &Scenario) -> MotorModel<f64> {
 
 /// Encoder counts per wheel turn: pulses per turn x quadrature x gear (1 for the ideal motor).
 pub fn counts_per_turn(s: &Scenario) -> f64 {
-    let gear = if s.motor.kind == "ideal" { 1.0 } else { s.motor.gear_ratio };
+    let gear = if s.motor.kind == "ideal" {
+        1.0
+    } else {
+        s.motor.gear_ratio
+    };
     s.sensors.encoder_ppr * s.sensors.quadrature * gear
 }
 
 fn arm_reference<const NA: usize>(s: &Scenario) -> [crate::config::Sinusoid<f64>; NA] {
     let paper = Config::<f64, NA>::paper().reference.arm;
-    core::array::from_fn(|j| s.reference.arm.get(j).map_or(paper[j], |a: &SinusoidSpec| a.to_sinusoid(1.0)))
+    core::array::from_fn(|j| {
+        s.reference
+            .arm
+            .get(j)
+            .map_or(paper[j], |a: &SinusoidSpec| a.to_sinusoid(1.0))
+    })
 }
 
 /// The controller configuration of a scenario for one variant: `Config::paper()` with the scenario's
@@ -154,7 +169,14 @@ pub fn config<const NA: usize>(s: &Scenario, mode: Mode) -> Result<Config<f64, N
 
 /// Runs every run of `s` (or the variants named in `variants` when given) with the nominal model in the
 /// controller and `plant_model` in the plant. `progress` gets the run label and its fraction done.
-pub fn run_scenario<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>(
+pub fn run_scenario<
+    D,
+    const NQ: usize,
+    const NV: usize,
+    const NU: usize,
+    const NC: usize,
+    const NA: usize,
+>(
     s: &Scenario,
     nominal: &D,
     plant_model: &D,
@@ -167,7 +189,12 @@ where
     let specs: Vec<RunSpec> = match variants {
         Some(names) => names
             .iter()
-            .map(|n| RunSpec { controller: n.clone(), label: None, k6: None, learning_rate: None })
+            .map(|n| RunSpec {
+                controller: n.clone(),
+                label: None,
+                k6: None,
+                learning_rate: None,
+            })
             .collect(),
         None => s.runs.iter().map(|r| r.spec()).collect(),
     };
@@ -181,7 +208,14 @@ where
                 spec.controller
             ),
         })?;
-        out.push(run_one::<D, NQ, NV, NU, NC, NA>(s, mode, spec, nominal, plant_model, progress)?);
+        out.push(run_one::<D, NQ, NV, NU, NC, NA>(
+            s,
+            mode,
+            spec,
+            nominal,
+            plant_model,
+            progress,
+        )?);
     }
     Ok(out)
 }
@@ -207,16 +241,33 @@ where
     }
     let mut p = Plant::new(model, q0)?;
     if let Some(f) = &s.friction {
-        let fp = FrictionParams { a0: f.a0, a1: f.a1, a2: f.a2, viscous: f.viscous };
-        p = p.with_friction(Friction { params: [fp; NU], dead_band: f.dead_band });
+        let fp = FrictionParams {
+            a0: f.a0,
+            a1: f.a1,
+            a2: f.a2,
+            viscous: f.viscous,
+        };
+        p = p.with_friction(Friction {
+            params: [fp; NU],
+            dead_band: f.dead_band,
+        });
     }
     if let Some(d) = &s.disturbance {
-        let amp: [f64; NV] = d.amplitude.as_slice().try_into().map_err(|_| Error::Scenario {
-            path: "scenario".into(),
-            element: "disturbance.amplitude".into(),
-            problem: format!("needs NV = {NV} entries, got {}", d.amplitude.len()),
-        })?;
-        p = p.with_disturbance(Disturbance::seeded(amp, d.f_min, d.f_max, s.seed.wrapping_add(1000)));
+        let amp: [f64; NV] = d
+            .amplitude
+            .as_slice()
+            .try_into()
+            .map_err(|_| Error::Scenario {
+                path: "scenario".into(),
+                element: "disturbance.amplitude".into(),
+                problem: format!("needs NV = {NV} entries, got {}", d.amplitude.len()),
+            })?;
+        p = p.with_disturbance(Disturbance::seeded(
+            amp,
+            d.f_min,
+            d.f_max,
+            s.seed.wrapping_add(1000),
+        ));
     }
     Ok(p)
 }
@@ -241,15 +292,22 @@ where
         cfg.nn_vehicle.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
         cfg.nn_arm.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
     }
-    let mut ctrl = Controller::new(nominal.clone(), cfg)
-        .map_err(|e| Error::Scenario { path: "scenario".into(), element: "controller".into(), problem: e.to_string() })?;
+    let mut ctrl = Controller::new(nominal.clone(), cfg).map_err(|e| Error::Scenario {
+        path: "scenario".into(),
+        element: "controller".into(),
+        problem: e.to_string(),
+    })?;
     let sensors = SensorConfig {
         counts_per_turn: counts_per_turn(s),
         arm_noise_std: s.sensors.arm_noise_std,
         seed: s.seed.wrapping_add(2000),
     };
-    let mut hw: SimHardware<D, NQ, NV, NU, NC, NA> =
-        SimHardware::new(plant(s, plant_model.clone())?, motor(s), sensors, 1.0 / s.plant_rate)?;
+    let mut hw: SimHardware<D, NQ, NV, NU, NC, NA> = SimHardware::new(
+        plant(s, plant_model.clone())?,
+        motor(s),
+        sensors,
+        1.0 / s.plant_rate,
+    )?;
     let period = cfg.period;
     let steps = (s.duration * s.controller_rate).round() as u64;
     let log_every = ((s.controller_rate / s.log_rate).round() as u64).max(1);
@@ -262,10 +320,20 @@ where
         let tel = &out.telemetry;
         let st = *hw.plant.state();
         let (sn, cs) = st.q[2].sin_cos();
-        let pose = [st.q[0] + cs * a[0] - sn * a[1], st.q[1] + sn * a[0] + cs * a[1], st.q[2]];
-        let arm_ref: [f64; NA] = core::array::from_fn(|j| cfg.reference.arm[j].value(tel.reference_time));
-        let arm_err = (0..NA).map(|j| (arm_ref[j] - st.q[3 + j]).powi(2)).sum::<f64>().sqrt();
-        let ep = ((tel.reference_pose[0] - pose[0]).powi(2) + (tel.reference_pose[1] - pose[1]).powi(2)).sqrt();
+        let pose = [
+            st.q[0] + cs * a[0] - sn * a[1],
+            st.q[1] + sn * a[0] + cs * a[1],
+            st.q[2],
+        ];
+        let arm_ref: [f64; NA] =
+            core::array::from_fn(|j| cfg.reference.arm[j].value(tel.reference_time));
+        let arm_err = (0..NA)
+            .map(|j| (arm_ref[j] - st.q[3 + j]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let ep = ((tel.reference_pose[0] - pose[0]).powi(2)
+            + (tel.reference_pose[1] - pose[1]).powi(2))
+        .sqrt();
         let eh = wrap_angle(tel.reference_pose[2] - pose[2]);
         acc.m.steps += 1;
         if out.fault == FaultCode::None {
@@ -281,7 +349,9 @@ where
         m.v4_final = tel.v4;
         m.e_norm_final = tel.e_norm;
         m.e_bound_final = tel.e_bound;
-        m.max_constraint_residual = m.max_constraint_residual.max(hw.plant.constraint_residual().amax());
+        m.max_constraint_residual = m
+            .max_constraint_residual
+            .max(hw.plant.constraint_residual().amax());
         if k % log_every == 0 {
             let q = st.q;
             let friction = hw.plant.model.reduced_input_matrix(&q) * hw.plant.friction_output();
@@ -297,7 +367,12 @@ where
                 r: tel.r.to_vec(),
                 torque: hw.applied_torque().iter().copied().collect(),
                 friction: friction.iter().copied().collect(),
-                nn: tel.nn_vehicle.iter().chain(tel.nn_arm.iter()).copied().collect(),
+                nn: tel
+                    .nn_vehicle
+                    .iter()
+                    .chain(tel.nn_arm.iter())
+                    .copied()
+                    .collect(),
                 weight_norms: tel.weight_norms,
                 lyapunov: [tel.v4, tel.e_norm, tel.e_bound],
                 fault: out.fault as u8,
@@ -311,7 +386,10 @@ where
         }
     }
     progress(name, 1.0);
-    Ok(RunResult { metrics: acc.finish(), rows })
+    Ok(RunResult {
+        metrics: acc.finish(),
+        rows,
+    })
 }
 
 fn m_peak<const NU: usize>(m: &mut Metrics, tau: &SVector<f64, NU>) {

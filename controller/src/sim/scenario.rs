@@ -99,7 +99,12 @@ impl RunEntry {
     /// The entry as a full spec.
     pub fn spec(&self) -> RunSpec {
         match self {
-            RunEntry::Name(n) => RunSpec { controller: n.clone(), label: None, k6: None, learning_rate: None },
+            RunEntry::Name(n) => RunSpec {
+                controller: n.clone(),
+                label: None,
+                k6: None,
+                learning_rate: None,
+            },
             RunEntry::Spec(s) => s.clone(),
         }
     }
@@ -303,7 +308,10 @@ fn default_seed() -> u64 {
     1
 }
 fn default_runs() -> Vec<RunEntry> {
-    vec![RunEntry::Name("feedback".into()), RunEntry::Name("nn".into())]
+    vec![
+        RunEntry::Name("feedback".into()),
+        RunEntry::Name("nn".into()),
+    ]
 }
 fn one() -> f64 {
     1.0
@@ -339,42 +347,76 @@ fn gear() -> f64 {
     10.0
 }
 fn v_ref() -> SinusoidSpec {
-    SinusoidSpec { bias: 1.0, ..SinusoidSpec::default() }
+    SinusoidSpec {
+        bias: 1.0,
+        ..SinusoidSpec::default()
+    }
 }
 fn omega_ref() -> SinusoidSpec {
-    SinusoidSpec { bias: -1.0, amp: 6.0, freq: 0.0139, phase: 0.0 }
+    SinusoidSpec {
+        bias: -1.0,
+        amp: 6.0,
+        freq: 0.0139,
+        phase: 0.0,
+    }
 }
 
 impl Default for PlantSpec {
     fn default() -> Self {
-        Self { mass_scale: 1.0, inertia_scale: 1.0, params: BTreeMap::new() }
+        Self {
+            mass_scale: 1.0,
+            inertia_scale: 1.0,
+            params: BTreeMap::new(),
+        }
     }
 }
 impl Default for Start {
     fn default() -> Self {
-        Self { x: -5.0, y: -5.0, theta_deg: 0.0, arm: Vec::new() }
+        Self {
+            x: -5.0,
+            y: -5.0,
+            theta_deg: 0.0,
+            arm: Vec::new(),
+        }
     }
 }
 impl Default for SensorSpec {
     fn default() -> Self {
-        Self { encoder_ppr: ppr(), quadrature: quadrature(), arm_noise_std: 0.0 }
+        Self {
+            encoder_ppr: ppr(),
+            quadrature: quadrature(),
+            arm_noise_std: 0.0,
+        }
     }
 }
 impl Default for MotorSpec {
     fn default() -> Self {
-        Self { kind: motor_kind(), gear_ratio: gear() }
+        Self {
+            kind: motor_kind(),
+            gear_ratio: gear(),
+        }
     }
 }
 impl Default for ReferenceSpec {
     fn default() -> Self {
-        Self { start: [0.0; 3], v: v_ref(), omega_deg: omega_ref(), arm: Vec::new() }
+        Self {
+            start: [0.0; 3],
+            v: v_ref(),
+            omega_deg: omega_ref(),
+            arm: Vec::new(),
+        }
     }
 }
 
 impl SinusoidSpec {
     /// As the controller's sinusoid, with every value multiplied by `scale` (deg -> rad).
     pub fn to_sinusoid(self, scale: f64) -> Sinusoid<f64> {
-        Sinusoid { bias: self.bias * scale, amp: self.amp * scale, freq: self.freq, phase: self.phase }
+        Sinusoid {
+            bias: self.bias * scale,
+            amp: self.amp * scale,
+            freq: self.freq,
+            phase: self.phase,
+        }
     }
 }
 
@@ -402,8 +444,10 @@ pub fn mode_name(mode: Mode) -> &'static str {
 impl Scenario {
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self, Error> {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| Error::Io { path: path.to_path_buf(), reason: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
         Self::parse(&text, path)
     }
 
@@ -425,7 +469,14 @@ impl Scenario {
             problem,
         };
         let positive = |element: &str, x: f64| {
-            if x.is_finite() && x > 0.0 { Ok(()) } else { Err(bad(element, format!("must be finite and positive, got {x}"))) }
+            if x.is_finite() && x > 0.0 {
+                Ok(())
+            } else {
+                Err(bad(
+                    element,
+                    format!("must be finite and positive, got {x}"),
+                ))
+            }
         };
         positive("duration", self.duration)?;
         positive("plant_rate", self.plant_rate)?;
@@ -433,7 +484,13 @@ impl Scenario {
         positive("log_rate", self.log_rate)?;
         let ratio = self.plant_rate / self.controller_rate;
         if ratio < 1.0 - 1e-9 || (ratio - ratio.round()).abs() > 1e-9 {
-            return Err(bad("controller_rate", format!("plant_rate {} must be a whole multiple of it", self.plant_rate)));
+            return Err(bad(
+                "controller_rate",
+                format!(
+                    "plant_rate {} must be a whole multiple of it",
+                    self.plant_rate
+                ),
+            ));
         }
         if self.runs.is_empty() {
             return Err(bad("runs", "lists no controller variant".into()));
@@ -444,45 +501,77 @@ impl Scenario {
             if parse_mode(&r.controller).is_none() {
                 return Err(bad(
                     &format!("runs[{i}]"),
-                    format!("unknown controller '{}' (feedback, nn, computed_torque, computed_torque_nn)", r.controller),
+                    format!(
+                        "unknown controller '{}' (feedback, nn, computed_torque, computed_torque_nn)",
+                        r.controller
+                    ),
                 ));
             }
             if !labels.insert(r.label().to_string()) {
-                return Err(bad(&format!("runs[{i}]"), format!("label '{}' is used twice", r.label())));
+                return Err(bad(
+                    &format!("runs[{i}]"),
+                    format!("label '{}' is used twice", r.label()),
+                ));
             }
             for (k, v) in [("k6", r.k6), ("learning_rate", r.learning_rate)] {
                 if v.is_some_and(|v| !(v.is_finite() && v >= 0.0)) {
-                    return Err(bad(&format!("runs[{i}].{k}"), "must be finite and non-negative".into()));
+                    return Err(bad(
+                        &format!("runs[{i}].{k}"),
+                        "must be finite and non-negative".into(),
+                    ));
                 }
             }
         }
         positive("plant.mass_scale", self.plant.mass_scale)?;
         positive("plant.inertia_scale", self.plant.inertia_scale)?;
         if let Some(f) = &self.friction {
-            for (k, v) in [("a0", f.a0), ("a1", f.a1), ("a2", f.a2), ("viscous", f.viscous), ("dead_band", f.dead_band)] {
+            for (k, v) in [
+                ("a0", f.a0),
+                ("a1", f.a1),
+                ("a2", f.a2),
+                ("viscous", f.viscous),
+                ("dead_band", f.dead_band),
+            ] {
                 if !(v.is_finite() && v >= 0.0) {
-                    return Err(bad(&format!("friction.{k}"), format!("must be finite and non-negative, got {v}")));
+                    return Err(bad(
+                        &format!("friction.{k}"),
+                        format!("must be finite and non-negative, got {v}"),
+                    ));
                 }
             }
         }
         if let Some(d) = &self.disturbance {
             if d.amplitude.iter().any(|a| !(a.is_finite() && *a >= 0.0)) {
-                return Err(bad("disturbance.amplitude", "entries must be finite and non-negative".into()));
+                return Err(bad(
+                    "disturbance.amplitude",
+                    "entries must be finite and non-negative".into(),
+                ));
             }
-            if !(d.f_min.is_finite() && d.f_max.is_finite() && 0.0 <= d.f_min && d.f_min <= d.f_max) {
+            if !(d.f_min.is_finite() && d.f_max.is_finite() && 0.0 <= d.f_min && d.f_min <= d.f_max)
+            {
                 return Err(bad("disturbance", "need 0 <= f_min <= f_max".into()));
             }
         }
         positive("sensors.encoder_ppr", self.sensors.encoder_ppr)?;
         positive("sensors.quadrature", self.sensors.quadrature)?;
         if !(self.sensors.arm_noise_std.is_finite() && self.sensors.arm_noise_std >= 0.0) {
-            return Err(bad("sensors.arm_noise_std", "must be finite and non-negative".into()));
+            return Err(bad(
+                "sensors.arm_noise_std",
+                "must be finite and non-negative".into(),
+            ));
         }
         if self.motor.kind != "paper" && self.motor.kind != "ideal" {
-            return Err(bad("motor.kind", format!("unknown motor '{}' (paper, ideal)", self.motor.kind)));
+            return Err(bad(
+                "motor.kind",
+                format!("unknown motor '{}' (paper, ideal)", self.motor.kind),
+            ));
         }
         positive("motor.gear_ratio", self.motor.gear_ratio)?;
-        let all_finite = self.params.values().chain(self.plant.params.values()).all(|v| v.is_finite());
+        let all_finite = self
+            .params
+            .values()
+            .chain(self.plant.params.values())
+            .all(|v| v.is_finite());
         if !all_finite {
             return Err(bad("params", "values must be finite".into()));
         }

@@ -146,7 +146,10 @@ impl<T: RealField + Copy> Dynamics<T, 5, 4, 4, 1> for Fixture<T> {
         m[(2, 2)] = self.i + kw * self.l * self.l;
         let c2 = q[4].cos();
         let (m2, l1, lc1, lc2) = (self.m2, self.l1, self.lc1, self.lc2);
-        m[(3, 3)] = self.m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + c::<T>(2.0) * l1 * lc2 * c2) + self.i1 + self.i2;
+        m[(3, 3)] = self.m1 * lc1 * lc1
+            + m2 * (l1 * l1 + lc2 * lc2 + c::<T>(2.0) * l1 * lc2 * c2)
+            + self.i1
+            + self.i2;
         m[(3, 4)] = m2 * (lc2 * lc2 + l1 * lc2 * c2) + self.i2;
         m[(4, 3)] = m[(3, 4)];
         m[(4, 4)] = m2 * lc2 * lc2 + self.i2;
@@ -157,7 +160,9 @@ impl<T: RealField + Copy> Dynamics<T, 5, 4, 4, 1> for Fixture<T> {
     fn coriolis_matrix(&self, q: &SVector<T, 5>, qd: &SVector<T, 5>) -> SMatrix<T, 5, 5> {
         let dms: [SMatrix<T, 5, 5>; 5] = core::array::from_fn(|k| self.dmass(q, k));
         SMatrix::from_fn(|i, j| {
-            (0..5).fold(T::zero(), |acc, k| acc + c::<T>(0.5) * (dms[k][(i, j)] + dms[j][(i, k)] - dms[i][(j, k)]) * qd[k])
+            (0..5).fold(T::zero(), |acc, k| {
+                acc + c::<T>(0.5) * (dms[k][(i, j)] + dms[j][(i, k)] - dms[i][(j, k)]) * qd[k]
+            })
         })
     }
 
@@ -165,7 +170,13 @@ impl<T: RealField + Copy> Dynamics<T, 5, 4, 4, 1> for Fixture<T> {
         let c1 = q[3].cos();
         let c12 = (q[3] + q[4]).cos();
         let g2 = self.m2 * self.lc2 * self.g * c12;
-        SVector::from([T::zero(), T::zero(), T::zero(), (self.m1 * self.lc1 + self.m2 * self.l1) * self.g * c1 + g2, g2])
+        SVector::from([
+            T::zero(),
+            T::zero(),
+            T::zero(),
+            (self.m1 * self.lc1 + self.m2 * self.l1) * self.g * c1 + g2,
+            g2,
+        ])
     }
 
     fn constraint_matrix(&self, q: &SVector<T, 5>) -> SMatrix<T, 1, 5> {

@@ -28,7 +28,11 @@ pub struct Plant<D> {
 
 /// The paper's friction law.
 pub fn friction(w: f64) -> f64 {
-    if w == 0.0 { 0.0 } else { (0.2 + 0.02 * (-0.01 * w.abs()).exp()) * w.signum() }
+    if w == 0.0 {
+        0.0
+    } else {
+        (0.2 + 0.02 * (-0.01 * w.abs()).exp()) * w.signum()
+    }
 }
 
 impl<D: Dynamics<f64, 5, 4, 4, 1>> Plant<D> {
@@ -45,24 +49,43 @@ impl<D: Dynamics<f64, 5, 4, 4, 1>> Plant<D> {
             friction: false,
             period: 0.01,
             substeps: 2,
-            last: Commands { wheel_duty: [0.0; 2], arm_effort: [0.0; 2] },
+            last: Commands {
+                wheel_duty: [0.0; 2],
+                arm_effort: [0.0; 2],
+            },
         }
     }
 
     /// Wheel joint rates phidot = s (v +- l omega) / r.
     pub fn wheel_rates(&self, nu: &SVector<f64, 4>) -> [f64; 2] {
-        let (r, l, s) = (self.model.wheel_radius(), self.model.axle_half_length(), self.model.wheel_signs());
-        [s[0] * (nu[0] + l * nu[1]) / r, s[1] * (nu[0] - l * nu[1]) / r]
+        let (r, l, s) = (
+            self.model.wheel_radius(),
+            self.model.axle_half_length(),
+            self.model.wheel_signs(),
+        );
+        [
+            s[0] * (nu[0] + l * nu[1]) / r,
+            s[1] * (nu[0] - l * nu[1]) / r,
+        ]
     }
 
     /// Axle-midpoint pose of the base configuration q.
     pub fn midpoint(&self) -> [f64; 3] {
         let [ax, ay] = self.model.axle_offset();
         let (s, c) = self.q[2].sin_cos();
-        [self.q[0] + c * ax - s * ay, self.q[1] + s * ax + c * ay, self.q[2]]
+        [
+            self.q[0] + c * ax - s * ay,
+            self.q[1] + s * ax + c * ay,
+            self.q[2],
+        ]
     }
 
-    fn deriv(&self, q: &SVector<f64, 5>, nu: &SVector<f64, 4>, cmd: &Commands<f64, 2>) -> (SVector<f64, 5>, SVector<f64, 4>) {
+    fn deriv(
+        &self,
+        q: &SVector<f64, 5>,
+        nu: &SVector<f64, 4>,
+        cmd: &Commands<f64, 2>,
+    ) -> (SVector<f64, 5>, SVector<f64, 4>) {
         let w = self.wheel_rates(nu);
         let mut tau = Vector4::new(
             self.motor.torque_for_duty(cmd.wheel_duty[0], w[0]),
@@ -71,11 +94,21 @@ impl<D: Dynamics<f64, 5, 4, 4, 1>> Plant<D> {
             cmd.arm_effort[1],
         );
         if self.friction {
-            tau -= Vector4::new(friction(w[0]), friction(w[1]), friction(nu[2]), friction(nu[3]));
+            tau -= Vector4::new(
+                friction(w[0]),
+                friction(w[1]),
+                friction(nu[2]),
+                friction(nu[3]),
+            );
         }
         let mbar = self.model.reduced_mass_matrix(q);
-        let rhs = self.model.reduced_input_matrix(q) * tau - self.model.reduced_coriolis_matrix(q, nu) * nu - self.model.reduced_gravity_vector(q);
-        let nudot = mbar.lu().solve(&rhs).expect("plant mass matrix is invertible");
+        let rhs = self.model.reduced_input_matrix(q) * tau
+            - self.model.reduced_coriolis_matrix(q, nu) * nu
+            - self.model.reduced_gravity_vector(q);
+        let nudot = mbar
+            .lu()
+            .solve(&rhs)
+            .expect("plant mass matrix is invertible");
         (self.model.null_space(q) * nu, nudot)
     }
 
@@ -101,13 +134,18 @@ impl<D: Dynamics<f64, 5, 4, 4, 1>> Plant<D> {
     }
 
     fn counts(&self, phi: f64) -> i32 {
-        ((phi * self.counts_per_turn / std::f64::consts::TAU).floor() as i64 + self.count_offset) as i32
+        ((phi * self.counts_per_turn / std::f64::consts::TAU).floor() as i64 + self.count_offset)
+            as i32
     }
 }
 
 impl<D: Dynamics<f64, 5, 4, 4, 1>> Hardware<f64, 2> for Plant<D> {
     fn read(&mut self) -> Sensors<f64, 2> {
-        Sensors { time: self.time, wheel_counts: [self.counts(self.phi[0]), self.counts(self.phi[1])], arm_positions: [self.q[3], self.q[4]] }
+        Sensors {
+            time: self.time,
+            wheel_counts: [self.counts(self.phi[0]), self.counts(self.phi[1])],
+            arm_positions: [self.q[3], self.q[4]],
+        }
     }
     fn write(&mut self, commands: &Commands<f64, 2>) {
         self.last = *commands;

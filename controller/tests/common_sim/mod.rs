@@ -27,13 +27,28 @@ pub struct Rig {
 
 impl Default for Rig {
     fn default() -> Self {
-        Self { m: 12.0, inertia: 5.0, iw: 0.001, r: 0.05, l: 0.175, d: 0.05, j1: 1.0, j2: 1.0, ml: 0.051, g: 0.0 }
+        Self {
+            m: 12.0,
+            inertia: 5.0,
+            iw: 0.001,
+            r: 0.05,
+            l: 0.175,
+            d: 0.05,
+            j1: 1.0,
+            j2: 1.0,
+            ml: 0.051,
+            g: 0.0,
+        }
     }
 }
 
 impl Rig {
     /// S(q) and Sdot(q, nu) of DESIGN.md with a = (-d, 0).
-    fn s_and_sdot(&self, q: &SVector<f64, 5>, nu: &SVector<f64, 4>) -> (SMatrix<f64, 5, 4>, SMatrix<f64, 5, 4>) {
+    fn s_and_sdot(
+        &self,
+        q: &SVector<f64, 5>,
+        nu: &SVector<f64, 4>,
+    ) -> (SMatrix<f64, 5, 4>, SMatrix<f64, 5, 4>) {
         let (s, c) = q[2].sin_cos();
         let d = self.d;
         let mut sm = SMatrix::<f64, 5, 4>::zeros();
@@ -125,7 +140,11 @@ impl Dynamics<f64, 5, 4, 4, 1> for Rig {
         let s = self.null_space(q);
         s.transpose() * self.mass_matrix(q) * s
     }
-    fn reduced_coriolis_matrix(&self, q: &SVector<f64, 5>, nu: &SVector<f64, 4>) -> SMatrix<f64, 4, 4> {
+    fn reduced_coriolis_matrix(
+        &self,
+        q: &SVector<f64, 5>,
+        nu: &SVector<f64, 4>,
+    ) -> SMatrix<f64, 4, 4> {
         let (s, sd) = self.s_and_sdot(q, nu);
         let qd = s * nu;
         s.transpose() * (self.mass_matrix(q) * sd + self.coriolis_matrix(q, &qd) * s)

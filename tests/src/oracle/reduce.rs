@@ -59,7 +59,8 @@ impl Oracle {
         constraints::no_slip(&self.tree, &self.full_coords(q), self.params.wheel_radius)
     }
 
-    /// S(q) (NQ x NV) with qd = S nu, nu = (v, omega, qd_r); A S = 0 is asserted (an internal invariant).
+    /// S(q) (NQ x NV) with qd = S nu, nu = (v, omega, qd_r). A S = 0 is asserted: an internal invariant,
+    /// violated only by a bug or by non-finite q.
     pub fn s(&self, q: &[f64]) -> DMatrix<f64> {
         let q_f = self.full_coords(q);
         let s = constraints::null_space(&self.tree, &q_f, self.params.wheel_radius, &self.geometry);

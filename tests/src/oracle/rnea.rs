@@ -8,7 +8,7 @@ use super::spatial::{crf, crm};
 use nalgebra::{DVector, Matrix6, Vector6};
 
 /// Per-body scratch space reused between calls, so a benchmark loop does not allocate.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Workspace {
     pub(crate) x: Vec<Matrix6<f64>>,
     pub(crate) v: Vec<Vector6<f64>>,

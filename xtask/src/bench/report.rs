@@ -245,6 +245,22 @@ fn targets(rows: &[Row]) -> Vec<(String, String, String, bool)> {
             d < 1000.0,
         ));
     }
+    // The "derivation" can be read as the symbolic derivation alone; report both readings.
+    for r in rows
+        .iter()
+        .filter(|r| r.family_dof == Some(7) || r.name == "big13")
+    {
+        let (d, limit) = (
+            r.generation.derive_ms,
+            if r.name == "big13" { 5000.0 } else { 1000.0 },
+        );
+        out.push((
+            format!("{}: symbolic derivation alone", r.name),
+            format!("< {limit} ms"),
+            format!("{d:.0} ms"),
+            d < limit,
+        ));
+    }
     if let Some(r) = rows.iter().find(|r| r.name == "big13") {
         let d = r.generation.derive_emit_ms();
         out.push((
