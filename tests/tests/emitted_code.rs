@@ -106,7 +106,9 @@ proptest! {
 fn zero_and_unit_outputs() {
     let (z, u) = emitted::zero_and_unit(0.25_f64);
     assert_eq!(z, nalgebra::Matrix2::zeros());
-    assert_eq!(row_major(&u), interpret("zero_and_unit", &[("p.x", 0.25)]));
+    let mut got = row_major(&z);
+    got.extend(row_major(&u));
+    assert_eq!(got, interpret("zero_and_unit", &[("p.x", 0.25)]));
 }
 
 #[test]

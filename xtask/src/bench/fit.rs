@@ -28,7 +28,7 @@ pub fn power_law(points: &[(f64, f64)]) -> Option<PowerLaw> {
     let xbar = logs.iter().map(|p| p.0).sum::<f64>() / len;
     let ybar = logs.iter().map(|p| p.1).sum::<f64>() / len;
     let sxx: f64 = logs.iter().map(|p| (p.0 - xbar).powi(2)).sum();
-    if !(sxx > 0.0) {
+    if sxx <= 0.0 || sxx.is_nan() {
         return None;
     }
     let sxy: f64 = logs.iter().map(|p| (p.0 - xbar) * (p.1 - ybar)).sum();

@@ -172,10 +172,13 @@ fn machine() -> String {
     )
 }
 
+/// A named cost read off a row.
+type Cost = (String, Box<dyn Fn(&Row) -> f64>);
+
 /// The fits over the family rows: (cost, fit against arm DoF n, fit against NQ).
 fn fits(rows: &[Row]) -> Vec<(String, Option<PowerLaw>, Option<PowerLaw>)> {
     let fam: Vec<&Row> = rows.iter().filter(|r| r.family_dof.is_some()).collect();
-    let mut costs: Vec<(String, Box<dyn Fn(&Row) -> f64>)> = vec![
+    let mut costs: Vec<Cost> = vec![
         (
             "derivation + emission time".into(),
             Box::new(|r: &Row| r.generation.derive_emit_ms()),
