@@ -10,7 +10,14 @@ use nalgebra::{RealField, SMatrix, SVector};
 
 /// Constrained Lagrangian dynamics M qdd + C qd + G = B tau + A^T lambda, A qd = 0,
 /// and the reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau with qd = S nu.
-pub trait Dynamics<T: RealField + Copy, const NQ: usize, const NV: usize, const NU: usize, const NC: usize> {
+pub trait Dynamics<
+    T: RealField + Copy,
+    const NQ: usize,
+    const NV: usize,
+    const NU: usize,
+    const NC: usize,
+>
+{
     /// Module name of the robot.
     const NAME: &'static str;
     /// Names of q: "x", "y", "theta", then the arm joint names.
@@ -45,7 +52,11 @@ pub trait Dynamics<T: RealField + Copy, const NQ: usize, const NV: usize, const 
     /// Mbar(q) = S^T M S, NV x NV.
     fn reduced_mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NV>;
     /// Cbar(q, nu) = S^T (M Sdot + C S), NV x NV.
-    fn reduced_coriolis_matrix(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SMatrix<T, NV, NV>;
+    fn reduced_coriolis_matrix(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> SMatrix<T, NV, NV>;
     /// Gbar(q) = S^T G, NV.
     fn reduced_gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NV>;
     /// Bbar(q) = S^T B, NV x NU.

@@ -8,7 +8,10 @@ mod sim;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser, Debug)]
-#[command(name = "cargo xtask", about = "Project automation for the wheeled-mobile-manipulator toolkit")]
+#[command(
+    name = "cargo xtask",
+    about = "Project automation for the wheeled-mobile-manipulator toolkit"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -147,7 +147,8 @@ fn check_numbers(robot: &Robot) -> Result<(), Error> {
             return Err(bad(format!("joint '{}'", j.name), "joint axis is zero"));
         }
     }
-    if !(robot.wheel_radius.is_finite() && robot.wheel_radius > 0.0 && robot.gravity.is_finite()) {
+    let radius_ok = robot.wheel_radius.is_finite() && robot.wheel_radius > 0.0;
+    if !radius_ok || !robot.gravity.is_finite() {
         return Err(bad(
             "base.wheel_radius".to_owned(),
             "wheel radius must be finite and positive, gravity finite",

@@ -84,8 +84,22 @@ pub(crate) struct RawTree {
 }
 
 /// URDF's fixed-axis roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll) (3 x 3).
+///
+/// Entries within 1e-12 of 0 or +-1 are snapped to those values: `rpy="1.5707963267948966 0 0"`
+/// means a quarter turn, and the 6e-17 that cos(pi/2) leaves in f64 would otherwise keep
+/// terms alive in the symbolic model (and in the emitted code) that are exactly zero.
 pub(crate) fn rpy_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
-    Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]).into_inner()
+    Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2])
+        .into_inner()
+        .map(|v| {
+            if v.abs() < 1e-12 {
+                0.0
+            } else if (v.abs() - 1.0).abs() < 1e-12 {
+                v.signum()
+            } else {
+                v
+            }
+        })
 }
 
 /// The symmetric inertia matrix from its six independent entries (3 x 3, kg m^2).
