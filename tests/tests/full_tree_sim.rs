@@ -47,13 +47,15 @@ fn reduced_plant_matches_full_tree_with_rolling_constraints() {
     let yaml = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model/robots/paper/robot.yaml");
     let robot = codegen::description::load(&yaml).expect("paper robot loads");
     let oracle = Oracle::with_params(&robot, &overrides());
-    let mut params = model::paper::Params::<f64>::default();
-    params.iyy_wheel_r = 0.001;
-    params.iyy_wheel_l = 0.001;
-    params.ixx_wheel_r = 0.0005;
-    params.ixx_wheel_l = 0.0005;
-    params.izz_wheel_r = 0.0005;
-    params.izz_wheel_l = 0.0005;
+    let params = model::paper::Params::<f64> {
+        iyy_wheel_r: 0.001,
+        iyy_wheel_l: 0.001,
+        ixx_wheel_r: 0.0005,
+        ixx_wheel_l: 0.0005,
+        izz_wheel_r: 0.0005,
+        izz_wheel_l: 0.0005,
+        ..Default::default()
+    };
 
     let q0 = [0.3, -0.2, 0.4, 0.5, -0.3];
     let nu0 = [0.5, 0.3, 0.8, -0.6];

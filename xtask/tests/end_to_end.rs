@@ -119,6 +119,8 @@ fn out_of_tree_robot_with_urdf_extras_generates_checks_and_evaluates() {
     );
     let m = json["M"].as_array().expect("M");
     assert_eq!(m.len(), 4);
+    // Symmetry compares (i, j) with (j, i), so the indices are the point here.
+    #[allow(clippy::needless_range_loop)]
     for i in 0..4 {
         for j in 0..4 {
             let (a, b) = (
