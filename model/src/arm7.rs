@@ -30,6 +30,7 @@
     clippy::approx_constant,
     clippy::excessive_precision,
     clippy::eq_op,
+    clippy::type_complexity,
     unused_parens
 )]
 use crate::Dynamics;
@@ -182,6 +183,20 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
     }
     fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU> {
         reduced_input_matrix(&self.params, q)
+    }
+    fn reduced_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> crate::ReducedTerms<T, NQ, NV, NU> {
+        let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, q, nu);
+        crate::ReducedTerms {
+            mbar,
+            cbar,
+            gbar,
+            bbar,
+            s,
+        }
     }
 }
 ///  M(q), the 10 x 10 mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite.
@@ -34144,4 +34159,15492 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     out0[(7, 7)] = T::one();
     out0[(8, 8)] = T::one();
     out0
+}
+///  (Mbar, Cbar, Gbar, Bbar, S) at (q, nu) in one call: the five reduced terms share their
+///  trigonometry and common subexpressions, which is what a simulator needs at every step.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> (
+    nalgebra::SMatrix<T, 9, 9>,
+    nalgebra::SMatrix<T, 9, 9>,
+    nalgebra::SVector<T, 9>,
+    nalgebra::SMatrix<T, 9, 9>,
+    nalgebra::SMatrix<T, 10, 9>,
+) {
+    let (
+        t0,
+        t1,
+        t2,
+        t3,
+        t4,
+        t5,
+        t6,
+        t7,
+        t8,
+        t9,
+        t10,
+        t11,
+        t12,
+        t13,
+        t14,
+        t15,
+        t16,
+        t17,
+        t18,
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
+        t36,
+        t37,
+        t38,
+        t39,
+        t40,
+        t41,
+        t42,
+        t43,
+        t44,
+        t45,
+        t46,
+        t47,
+        t48,
+        t49,
+        t50,
+        t51,
+        t52,
+        t53,
+        t54,
+        t55,
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+    ) = {
+        let t0 = nalgebra::convert::<f64, T>(3.9_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.035_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.07_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.0116523_f64);
+        let t4 = nalgebra::convert::<f64, T>(3.6_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.032_f64);
+        let t6 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.038_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.0143788_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.000162663_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.00205065_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.0159837_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.000205751_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.00833753_f64);
+        let t16 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t17 = nalgebra::convert::<f64, T>(0.039_f64);
+        let t18 = nalgebra::convert::<f64, T>(0.0140238_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.000117243_f64);
+        let t20 = nalgebra::convert::<f64, T>(0.000309553_f64);
+        let t21 = nalgebra::convert::<f64, T>(0.0145784_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.00152707_f64);
+        let t23 = nalgebra::convert::<f64, T>(0.00889786_f64);
+        let t24 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.038_f64);
+        let t26 = nalgebra::convert::<f64, T>(0.0341733_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.0295119_f64);
+        let t30 = nalgebra::convert::<f64, T>(0.00019629_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.00881481_f64);
+        let t32 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.051_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.0065_f64);
+        let t35 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t36 = nalgebra::convert::<f64, T>(0.00204617_f64);
+        let t37 = nalgebra::convert::<f64, T>(0.000261499_f64);
+        let t38 = nalgebra::convert::<f64, T>(0.000588702_f64);
+        let t39 = nalgebra::convert::<f64, T>(0.00423096_f64);
+        let t40 = nalgebra::convert::<f64, T>(0.000135591_f64);
+        let t41 = nalgebra::convert::<f64, T>(0.00472287_f64);
+        let t42 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t43 = nalgebra::convert::<f64, T>(0.005142561902167092_f64);
+        let t44 = nalgebra::convert::<f64, T>(0.0024799852150505274_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.013093174309363294_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.433_f64);
+        let t56 = q[3].cos();
+        let t57 = q[3].sin();
+        let t58 = t51 * t56 - t52 * t57;
+        let t59 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t60 = t59 * t57 + t52 * t56;
+        let t61 = t53 * t56 + t51 * t57;
+        let t62 = q[4].cos();
+        let t63 = q[4].sin();
+        let t64 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t65 = t64 * t58 * t63;
+        let t66 = t64 * t61 * t63;
+        (
+            t0,
+            t1,
+            t2,
+            t3,
+            t4,
+            t5,
+            t6,
+            t7,
+            t8,
+            t9,
+            t10,
+            t11,
+            t12,
+            t13,
+            t14,
+            t15,
+            t16,
+            t17,
+            t18,
+            t19,
+            t20,
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
+            t38,
+            t39,
+            t40,
+            t41,
+            t42,
+            t43,
+            t44,
+            t45,
+            t46,
+            t47,
+            t48,
+            t49,
+            t50,
+            t51,
+            t52,
+            t53,
+            t54,
+            t55,
+            t56,
+            t57,
+            t58,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+        )
+    };
+    let (
+        t67,
+        t68,
+        t69,
+        t70,
+        t71,
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
+        t93,
+        t94,
+        t95,
+        t96,
+        t97,
+        t98,
+        t99,
+        t100,
+        t101,
+        t102,
+        t103,
+        t104,
+        t105,
+        t106,
+        t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
+        t125,
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
+    ) = {
+        let t67 = t64 * t62;
+        let t68 = q[5].cos();
+        let t69 = q[5].sin();
+        let t70 = t58 * t62 * t68 - t60 * t69;
+        let t71 = t58 * t62 * t69 + t60 * t68;
+        let t72 = t61 * t62 * t68 + t58 * t69;
+        let t73 = t58 * t68 - t61 * t62 * t69;
+        let t74 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t75 = t74 * t70;
+        let t76 = t74 * t72;
+        let t77 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t78 = t77 * t63 * t68;
+        let t79 = q[6].cos();
+        let t80 = q[6].sin();
+        let t81 = t70 * t79 - t58 * t63 * t80;
+        let t82 = t70 * t80 + t58 * t63 * t79;
+        let t83 = t72 * t79 - t61 * t63 * t80;
+        let t84 = t72 * t80 + t61 * t63 * t79;
+        let t85 = t63 * t68 * t79 + t62 * t80;
+        let t86 = t62 * t79 - t63 * t68 * t80;
+        let t87 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t88 = t77 * t81;
+        let t89 = t87 * t82;
+        let t90 = t77 * t83;
+        let t91 = t87 * t84;
+        let t92 = t77 * t85;
+        let t93 = t87 * t86;
+        let t94 = q[7].cos();
+        let t95 = q[7].sin();
+        let t96 = t81 * t94 - t71 * t95;
+        let t97 = t81 * t95 + t71 * t94;
+        let t98 = t83 * t94 + t73 * t95;
+        let t99 = t73 * t94 - t83 * t95;
+        let t100 = t63 * t69 * t95 - t85 * t94;
+        let t101 = t85 * t95 + t63 * t69 * t94;
+        let t102 = t69 * t79 * t94 + t68 * t95;
+        let t103 = t68 * t94 - t69 * t79 * t95;
+        let t104 = q[8].cos();
+        let t105 = q[8].sin();
+        let t106 = t96 * t104 - t82 * t105;
+        let t107 = t96 * t105 + t82 * t104;
+        let t108 = t98 * t104 - t84 * t105;
+        let t109 = t98 * t105 + t84 * t104;
+        let t110 = t100 * t104 - t86 * t105;
+        let t111 = t100 * t105 + t86 * t104;
+        let t112 = t102 * t104 - t69 * t80 * t105;
+        let t113 = t102 * t105 + t69 * t80 * t104;
+        let t114 = t80 * t94 * t104 + t79 * t105;
+        let t115 = t79 * t104 - t80 * t94 * t105;
+        let t116 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t117 = t116 * t106;
+        let t118 = t116 * t108;
+        let t119 = t116 * t110;
+        let t120 = q[9].cos();
+        let t121 = q[9].sin();
+        let t122 = t97 * t120 - t106 * t121;
+        let t123 = t108 * t121 + t99 * t120;
+        let t124 = t110 * t120 - t101 * t121;
+        let t125 = t110 * t121 + t101 * t120;
+        let t126 = t112 * t120 - t103 * t121;
+        let t127 = t112 * t121 + t103 * t120;
+        let t128 = t114 * t120 + t80 * t95 * t121;
+        let t129 = t114 * t121 - t80 * t95 * t120;
+        let t130 = t95 * t104 * t120 - t94 * t121;
+        let t131 = t95 * t104 * t121 + t94 * t120;
+        let t132 = t54 + t1 * t60;
+        let t133 = nalgebra::convert::<f64, T>(0.07_f64);
+        (
+            t67,
+            t68,
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+            t92,
+            t93,
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
+            t125,
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
+            t132,
+            t133,
+        )
+    };
+    let (
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+    ) = {
+        let t134 = t133 * t58 * t63;
+        let t135 = t5 * t60;
+        let t136 = t134 - t135;
+        let t137 = t133 * t61 * t63 + t5 * t58;
+        let t138 = t54 + t134 - t135;
+        let t139 = t60 * t137 + t58 * t136;
+        let t140 = t7 * t70;
+        let t141 = t8 * t71;
+        let t142 = t7 * t72;
+        let t143 = t8 * t73;
+        let t144 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t145 = t144 * t63 * t68;
+        let t146 = t8 * t63 * t69;
+        let t147 = nalgebra::convert::<f64, T>(0.278_f64);
+        let t148 = t147 * t58 * t63;
+        let t149 = t54 + t140 - t141 + t148;
+        let t150 = t142 + t143 + t147 * t61 * t63;
+        let t151 = t147 * t62;
+        let t152 = t140 - t141 + t148;
+        let t153 = t146 - t145 + t151;
+        let t154 = t60 * t150 + t58 * t152;
+        let t155 = (t54 + t65);
+        let t156 = t54 + t140 - t141 + t148 - t155;
+        let t157 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
+        let t158 = t142 + t143 - t157 * t61 * t63;
+        let t159 = (t55 + t67);
+        let t160 = t55 - t145 + t146 + t151 - t159;
+        let t161 = t61 * t63 * t160 - t62 * t158;
+        let t162 = t62 * t156 - t58 * t63 * t160;
+        let t163 = t58 * t63 * t158 - t61 * t63 * t156;
+        let t164 = t9 * t81;
+        let t165 = t17 * t82;
+        let t166 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t167 = t166 * t71;
+        let t168 = t9 * t83;
+        let t169 = t17 * t84;
+        let t170 = t166 * t73;
+        let t171 = t9 * t85;
+        let t172 = t17 * t86;
+        let t173 = t166 * t63 * t69;
+        let t174 = t54 + t65 + t75 - t164 + t165 + t167;
+        let t175 = t66 + t76 - t168 + t169 - t170;
+        let t176 = t65 + t75 - t164 + t165 + t167;
+        let t177 = t67 - t78 + t171 + t172 - t173;
+        let t178 = t60 * t175 + t58 * t176;
+        let t179 = t54 + t65 + t75 - t155 - t164 + t165 + t167;
+        let t180 = t76 - t168 + t169 - t170;
+        let t181 = t55 + t67 - t78 - t159 + t171 + t172 - t173;
+        let t182 = t61 * t63 * t181 - t62 * t180;
+        let t183 = t62 * t179 - t58 * t63 * t181;
+        let t184 = t58 * t63 * t180 - t61 * t63 * t179;
+        let t185 = (t54 + t65 + t75);
+        let t186 = t54 + t65 + t75 - t164 + t165 + t167 - t185;
+        let t187 = (t66 + t76);
+        let t188 = t66 + t76 - t168 + t169 - t170 - t187;
+        let t189 = (t55 + t67 - t78);
+        let t190 = t55 + t67 - t78 + t171 + t172 - t173 - t189;
+        let t191 = t73 * t190 - t63 * t69 * t188;
+        let t192 = t63 * t69 * t186 + t71 * t190;
+        let t193 = t71 * t188 + t73 * t186;
+        let t194 = t25 * t97;
+        let t195 = t25 * t99;
+        let t196 = t25 * t101;
+        let t197 = nalgebra::convert::<f64, T>(0.274_f64);
+        let t198 = t197 * t82;
+        let t199 = t54 + t65 + t75 - t88 - t194 + t198;
+        let t200 = t197 * t84;
+        (
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
+            t200,
+        )
+    };
+    let (
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
+        t264,
+        t265,
+        t266,
+        t267,
+    ) = {
+        let t201 = t66 + t76 - t90 + t195 + t200;
+        let t202 = t197 * t86;
+        let t203 = t65 + t75 - t88 - t194 + t198;
+        let t204 = t67 - t78 + t92 + t196 + t202;
+        let t205 = t60 * t201 + t58 * t203;
+        let t206 = t54 + t65 + t75 - t88 - t155 - t194 + t198;
+        let t207 = t76 - t90 + t195 + t200;
+        let t208 = t55 + t67 - t78 + t92 - t159 + t196 + t202;
+        let t209 = t61 * t63 * t208 - t62 * t207;
+        let t210 = t62 * t206 - t58 * t63 * t208;
+        let t211 = t58 * t63 * t207 - t61 * t63 * t206;
+        let t212 = t54 + t65 + t75 - t88 - t185 - t194 + t198;
+        let t213 = t66 + t76 - t90 - t187 + t195 + t200;
+        let t214 = t55 + t67 - t78 + t92 - t189 + t196 + t202;
+        let t215 = t73 * t214 - t63 * t69 * t213;
+        let t216 = t63 * t69 * t212 + t71 * t214;
+        let t217 = t71 * t213 + t73 * t212;
+        let t218 = (t54 + t65 + t75 - t88 + t89);
+        let t219 = t54 + t65 + t75 - t88 - t194 + t198 - t218;
+        let t220 = (t66 + t76 - t90 + t91);
+        let t221 = t66 + t76 - t90 + t195 + t200 - t220;
+        let t222 = (t55 + t67 - t78 + t92 + t93);
+        let t223 = t55 + t67 - t78 + t92 + t196 + t202 - t222;
+        let t224 = t84 * t223 - t86 * t221;
+        let t225 = t86 * t219 - t82 * t223;
+        let t226 = t82 * t221 - t84 * t219;
+        let t227 = t33 * t106;
+        let t228 = t34 * t107;
+        let t229 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t230 = t229 * t97;
+        let t231 = t33 * t108;
+        let t232 = t34 * t109;
+        let t233 = t229 * t99;
+        let t234 = t33 * t110;
+        let t235 = t34 * t111;
+        let t236 = t229 * t101;
+        let t237 = t54 + t65 + t75 - t88 + t89 + t227 + t228 + t230;
+        let t238 = t66 + t76 - t90 + t91 + t231 + t232 - t233;
+        let t239 = t65 + t75 - t88 + t89 + t227 + t228 + t230;
+        let t240 = t67 - t78 + t92 + t93 + t234 + t235 - t236;
+        let t241 = t60 * t238 + t58 * t239;
+        let t242 = t54 + t65 + t75 - t88 + t89 - t155 + t227 + t228 + t230;
+        let t243 = t76 - t90 + t91 + t231 + t232 - t233;
+        let t244 = t55 + t67 - t78 + t92 + t93 - t159 + t234 + t235 - t236;
+        let t245 = t61 * t63 * t244 - t62 * t243;
+        let t246 = t62 * t242 - t58 * t63 * t244;
+        let t247 = t58 * t63 * t243 - t61 * t63 * t242;
+        let t248 = t54 + t65 + t75 - t88 + t89 - t185 + t227 + t228 + t230;
+        let t249 = t66 + t76 - t90 + t91 - t187 + t231 + t232 - t233;
+        let t250 = t55 + t67 - t78 + t92 + t93 - t189 + t234 + t235 - t236;
+        let t251 = t73 * t250 - t63 * t69 * t249;
+        let t252 = t63 * t69 * t248 + t71 * t250;
+        let t253 = t71 * t249 + t73 * t248;
+        let t254 = t54 + t65 + t75 - t88 + t89 - t218 + t227 + t228 + t230;
+        let t255 = t66 + t76 - t90 + t91 - t220 + t231 + t232 - t233;
+        let t256 = t55 + t67 - t78 + t92 + t93 - t222 + t234 + t235 - t236;
+        let t257 = t84 * t256 - t86 * t255;
+        let t258 = t86 * t254 - t82 * t256;
+        let t259 = t82 * t255 - t84 * t254;
+        let t260 = t99 * t256 - t101 * t255;
+        let t261 = t101 * t254 + t97 * t256;
+        let t262 = t97 * t255 + t99 * t254;
+        let t263 = t43 * (t106 * t120 + t97 * t121);
+        let t264 = t44 * t122;
+        let t265 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
+        let t266 = t265 * t107;
+        let t267 = t43 * (t108 * t120 - t99 * t121);
+        (
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
+            t264,
+            t265,
+            t266,
+            t267,
+        )
+    };
+    let (
+        t268,
+        t269,
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+        t297,
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
+        t305,
+        t306,
+        t307,
+        t308,
+        t309,
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+    ) = {
+        let t268 = t44 * t123;
+        let t269 = t265 * t109;
+        let t270 = t43 * t124;
+        let t271 = t44 * t125;
+        let t272 = t265 * t111;
+        let t273 = t54 + t65 + t75 - t88 + t89 + t117 + t263 + t264 - t266;
+        let t274 = t66 + t76 - t90 + t91 + t118 + t267 - t268 - t269;
+        let t275 = t65 + t75 - t88 + t89 + t117 + t263 + t264 - t266;
+        let t276 = t67 - t78 + t92 + t93 + t119 + t270 - t271 - t272;
+        let t277 = t60 * t274 + t58 * t275;
+        let t278 = t54 + t65 + t75 - t88 + t89 + t117 - t155 + t263 + t264 - t266;
+        let t279 = t76 - t90 + t91 + t118 + t267 - t268 - t269;
+        let t280 = t55 + t67 - t78 + t92 + t93 + t119 - t159 + t270 - t271 - t272;
+        let t281 = t61 * t63 * t280 - t62 * t279;
+        let t282 = t62 * t278 - t58 * t63 * t280;
+        let t283 = t58 * t63 * t279 - t61 * t63 * t278;
+        let t284 = t54 + t65 + t75 - t88 + t89 + t117 - t185 + t263 + t264 - t266;
+        let t285 = t66 + t76 - t90 + t91 + t118 - t187 + t267 - t268 - t269;
+        let t286 = t55 + t67 - t78 + t92 + t93 + t119 - t189 + t270 - t271 - t272;
+        let t287 = t73 * t286 - t63 * t69 * t285;
+        let t288 = t63 * t69 * t284 + t71 * t286;
+        let t289 = t71 * t285 + t73 * t284;
+        let t290 = t54 + t65 + t75 - t88 + t89 + t117 - t218 + t263 + t264 - t266;
+        let t291 = t66 + t76 - t90 + t91 + t118 - t220 + t267 - t268 - t269;
+        let t292 = t55 + t67 - t78 + t92 + t93 + t119 - t222 + t270 - t271 - t272;
+        let t293 = t84 * t292 - t86 * t291;
+        let t294 = t86 * t290 - t82 * t292;
+        let t295 = t82 * t291 - t84 * t290;
+        let t296 = t99 * t292 - t101 * t291;
+        let t297 = t101 * t290 + t97 * t292;
+        let t298 = t97 * t291 + t99 * t290;
+        let t299 = t54 + t65 + t75 - t88 + t89 + t117 + t263 + t264 - t266
+            - ((t54 + t65 + t75 - t88 + t89 + t117));
+        let t300 = t66 + t76 - t90 + t91 + t118 + t267 - t268 - t269
+            - ((t66 + t76 - t90 + t91 + t118));
+        let t301 = t55 + t67 - t78 + t92 + t93 + t119 + t270 - t271 - t272
+            - ((t55 + t67 - t78 + t92 + t93 + t119));
+        let t302 = t111 * t300 - t109 * t301;
+        let t303 = t107 * t301 - t111 * t299;
+        let t304 = t109 * t299 - t107 * t300;
+        let t305 = nalgebra::convert::<f64, T>(0.1365_f64);
+        let t306 = t305 * t58;
+        let t307 = t58 * t58;
+        let t308 = nalgebra::convert::<f64, T>(0.0012250000000000002_f64);
+        let t309 = t308 * t307;
+        let t310 = nalgebra::convert::<f64, T>(0.1365_f64);
+        let t311 = t60 * t60;
+        let t312 = nalgebra::convert::<f64, T>(3.6_f64);
+        let t313 = t312 * t137;
+        let t314 = t137 * t137;
+        let t315 = t2 * t58 * t62 * t137;
+        let t316 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t317 = t316 * t58 * t62;
+        let t318 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t319 = t62 * t62;
+        let t320 = nalgebra::convert::<f64, T>(0.004900000000000001_f64);
+        let t321 = nalgebra::convert::<f64, T>(0.0295488_f64);
+        let t322 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t323 = t322 * t62;
+        let t324 = t321 * t63 + t323;
+        let t325 = t322 * t63 + nalgebra::convert::<f64, T>(0.0102446_f64) * t62;
+        let t326 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t327 = t326 * t63;
+        let t328 = nalgebra::convert::<f64, T>(0.00190545_f64) * t62;
+        let t329 = t63 * t324;
+        let t330 = t62 * t325;
+        let t331 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t332 = t331 * t150;
+        let t333 = t150 * t150;
+        let t334 = t58 * t150 * t153;
+        (
+            t268,
+            t269,
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
+            t306,
+            t307,
+            t308,
+            t309,
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+            t330,
+            t331,
+            t332,
+            t333,
+            t334,
+        )
+    };
+    let (
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
+        t360,
+        t361,
+        t362,
+        t363,
+        t364,
+        t365,
+        t366,
+        t367,
+        t368,
+        t369,
+        t370,
+        t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
+        t384,
+        t385,
+        t386,
+        t387,
+        t388,
+        t389,
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+    ) = {
+        let t335 = t150 * t161;
+        let t336 = t153 * t153;
+        let t337 = nalgebra::convert::<f64, T>(0.0143788_f64);
+        let t338 = t11 * t63 * t69;
+        let t339 = t337 * t63 * t68 + t338 + t12 * t62;
+        let t340 = nalgebra::convert::<f64, T>(0.000162663_f64);
+        let t341 = t340 * t63 * t68 + t13 * t63 * t69 - t14 * t62;
+        let t342 = nalgebra::convert::<f64, T>(0.00205065_f64);
+        let t343 = t342 * t63 * t68;
+        let t344 = t14 * t63 * t69;
+        let t345 = t15 * t62;
+        let t346 = t343 - t344 + t345;
+        let t347 = t11 * t68;
+        let t348 = t10 * t69 - t347;
+        let t349 = t13 * t68 - t11 * t69;
+        let t350 = t12 * t69;
+        let t351 = t14 * t68;
+        let t352 = t350 + t351;
+        let t353 = t63 * t68 * t339;
+        let t354 = t63 * t69 * t341;
+        let t355 = t62 * t346;
+        let t356 = t63 * t68 * t348;
+        let t357 = t63 * t69 * t349;
+        let t358 = t62 * t352;
+        let t359 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t360 = t359 * t175;
+        let t361 = t175 * t175;
+        let t362 = t58 * t175 * t177;
+        let t363 = t175 * t182;
+        let t364 = t175 * t191;
+        let t365 = t177 * t177;
+        let t366 = nalgebra::convert::<f64, T>(0.000309553_f64);
+        let t367 = t366 * t63 * t69 - t18 * t85 - t19 * t86;
+        let t368 = t19 * t85;
+        let t369 = nalgebra::convert::<f64, T>(0.00152707_f64);
+        let t370 = t368 + t21 * t86 - t369 * t63 * t69;
+        let t371 = nalgebra::convert::<f64, T>(0.00889786_f64);
+        let t372 = t20 * t85 + t22 * t86 - t371 * t63 * t69;
+        let t373 = t18 * t69 * t79 - t19 * t69 * t80 + t366 * t68;
+        let t374 = t19 * t69 * t79;
+        let t375 = t21 * t69 * t80 - t374 - t369 * t68;
+        let t376 = t22 * t69 * t80 - t20 * t69 * t79 - t371 * t68;
+        let t377 = nalgebra::convert::<f64, T>(0.0140238_f64);
+        let t378 = t377 * t80 + t19 * t79;
+        let t379 = nalgebra::convert::<f64, T>(0.000117243_f64);
+        let t380 = t379 * t80;
+        let t381 = t380 + t21 * t79;
+        let t382 = t366 * t80 + t22 * t79;
+        let t383 = t85 * t367;
+        let t384 = t86 * t370;
+        let t385 = t63 * t69 * t372;
+        let t386 = t85 * t373;
+        let t387 = t86 * t375;
+        let t388 = t63 * t69 * t376;
+        let t389 = t85 * t378;
+        let t390 = t86 * t381;
+        let t391 = t63 * t69 * t382;
+        let t392 = t366 * t85;
+        let t393 = t369 * t86;
+        let t394 = t23 * t63 * t69;
+        let t395 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t396 = t395 * t201;
+        let t397 = t201 * t201;
+        let t398 = t58 * t201 * t204;
+        let t399 = t201 * t209;
+        let t400 = t201 * t215;
+        let t401 = t201 * t224;
+        (
+            t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
+            t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
+            t384,
+            t385,
+            t386,
+            t387,
+            t388,
+            t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+        )
+    };
+    let (
+        t402,
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+        t414,
+        t415,
+        t416,
+        t417,
+        t418,
+        t419,
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
+        t425,
+        t426,
+        t427,
+        t428,
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
+        t444,
+        t445,
+        t446,
+        t447,
+        t448,
+        t449,
+        t450,
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
+        t456,
+        t457,
+        t458,
+        t459,
+        t460,
+        t461,
+        t462,
+        t463,
+        t464,
+        t465,
+        t466,
+        t467,
+        t468,
+    ) = {
+        let t402 = t204 * t204;
+        let t403 = t27 * t101;
+        let t404 = t26 * t100 + t403 - t28 * t86;
+        let t405 = t27 * t100 + t29 * t101 + t30 * t86;
+        let t406 = t28 * t100;
+        let t407 = t30 * t101;
+        let t408 = t31 * t86;
+        let t409 = t407 - t406 + t408;
+        let t410 = t27 * t103;
+        let t411 = t26 * t102 + t410 - t28 * t69 * t80;
+        let t412 = t27 * t102 + t29 * t103 + t30 * t69 * t80;
+        let t413 = t28 * t102;
+        let t414 = t30 * t103;
+        let t415 = t31 * t69 * t80;
+        let t416 = t414 - t413 + t415;
+        let t417 = nalgebra::convert::<f64, T>(0.0341733_f64);
+        let t418 = t27 * t80 * t95;
+        let t419 = t418 - t417 * t80 * t94 - t28 * t79;
+        let t420 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t421 = t29 * t80 * t95 - t420 * t80 * t94 + t30 * t79;
+        let t422 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t423 = t422 * t80 * t94;
+        let t424 = t30 * t80 * t95;
+        let t425 = t31 * t79;
+        let t426 = t423 + t424 + t425;
+        let t427 = t27 * t94;
+        let t428 = t26 * t95 + t427;
+        let t429 = t27 * t95 + t29 * t94;
+        let t430 = t28 * t95;
+        let t431 = t30 * t94;
+        let t432 = t431 - t430;
+        let t433 = t100 * t404;
+        let t434 = t101 * t405;
+        let t435 = t86 * t409;
+        let t436 = t100 * t411;
+        let t437 = t101 * t412;
+        let t438 = t86 * t416;
+        let t439 = t100 * t419;
+        let t440 = t101 * t421;
+        let t441 = t86 * t426;
+        let t442 = t100 * t428;
+        let t443 = t101 * t429;
+        let t444 = t86 * t432;
+        let t445 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t446 = t445 * t238;
+        let t447 = t238 * t238;
+        let t448 = t58 * t238 * t240;
+        let t449 = t238 * t245;
+        let t450 = t238 * t251;
+        let t451 = t238 * t257;
+        let t452 = t238 * t260;
+        let t453 = t240 * t240;
+        let t454 = nalgebra::convert::<f64, T>(0.000588702_f64);
+        let t455 = t36 * t110 - t37 * t111 - t454 * t101;
+        let t456 = t37 * t110;
+        let t457 = nalgebra::convert::<f64, T>(0.000135591_f64);
+        let t458 = t39 * t111 - t456 + t457 * t101;
+        let t459 = nalgebra::convert::<f64, T>(0.00472287_f64);
+        let t460 = t38 * t110 - t40 * t111 - t459 * t101;
+        let t461 = t36 * t112 - t37 * t113 - t454 * t103;
+        let t462 = t37 * t112;
+        let t463 = t39 * t113 - t462 + t457 * t103;
+        let t464 = t38 * t112 - t40 * t113 - t459 * t103;
+        let t465 = t36 * t114 + t37 * t115 + t454 * t80 * t95;
+        let t466 = t37 * t114;
+        let t467 = t466 + t39 * t115 + t457 * t80 * t95;
+        let t468 = t38 * t114 + t40 * t115 + t459 * t80 * t95;
+        (
+            t402,
+            t403,
+            t404,
+            t405,
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
+            t414,
+            t415,
+            t416,
+            t417,
+            t418,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
+            t447,
+            t448,
+            t449,
+            t450,
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
+            t456,
+            t457,
+            t458,
+            t459,
+            t460,
+            t461,
+            t462,
+            t463,
+            t464,
+            t465,
+            t466,
+            t467,
+            t468,
+        )
+    };
+    let (
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
+        t480,
+        t481,
+        t482,
+        t483,
+        t484,
+        t485,
+        t486,
+        t487,
+        t488,
+        t489,
+        t490,
+        t491,
+        t492,
+        t493,
+        t494,
+        t495,
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
+        t504,
+        t505,
+        t506,
+        t507,
+        t508,
+        t509,
+        t510,
+        t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+        t535,
+    ) = {
+        let t469 = t36 * t95 * t104 - t37 * t95 * t105 - t454 * t94;
+        let t470 = t37 * t95 * t104;
+        let t471 = t39 * t95 * t105 - t470 + t457 * t94;
+        let t472 = t38 * t95 * t104 - t40 * t95 * t105 - t459 * t94;
+        let t473 = nalgebra::convert::<f64, T>(0.00204617_f64);
+        let t474 = t473 * t105 + t37 * t104;
+        let t475 = nalgebra::convert::<f64, T>(0.000261499_f64);
+        let t476 = t475 * t105;
+        let t477 = t476 + t39 * t104;
+        let t478 = t454 * t105 + t40 * t104;
+        let t479 = t110 * t455;
+        let t480 = t111 * t458;
+        let t481 = t101 * t460;
+        let t482 = t110 * t461;
+        let t483 = t111 * t463;
+        let t484 = t101 * t464;
+        let t485 = t110 * t465;
+        let t486 = t111 * t467;
+        let t487 = t101 * t468;
+        let t488 = t110 * t469;
+        let t489 = t111 * t471;
+        let t490 = t101 * t472;
+        let t491 = t110 * t474;
+        let t492 = t111 * t477;
+        let t493 = t101 * t478;
+        let t494 = t454 * t110;
+        let t495 = t457 * t111;
+        let t496 = t41 * t101;
+        let t497 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t498 = t497 * t274;
+        let t499 = t274 * t274;
+        let t500 = t58 * t274 * t276;
+        let t501 = t274 * t281;
+        let t502 = t274 * t287;
+        let t503 = t274 * t293;
+        let t504 = t274 * t296;
+        let t505 = t274 * t302;
+        let t506 = t276 * t276;
+        let t507 = t46 * t125;
+        let t508 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
+        let t509 = t45 * t124 + t507 + t508 * t111;
+        let t510 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
+        let t511 = t46 * t124 + t48 * t125 + t510 * t111;
+        let t512 = t47 * t124;
+        let t513 = t49 * t125;
+        let t514 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
+        let t515 = t514 * t111;
+        let t516 = t512 + t513 + t515;
+        let t517 = t46 * t127;
+        let t518 = t45 * t126 + t517 + t508 * t113;
+        let t519 = t46 * t126 + t48 * t127 + t510 * t113;
+        let t520 = t47 * t126;
+        let t521 = t49 * t127;
+        let t522 = t514 * t113;
+        let t523 = t520 + t521 + t522;
+        let t524 = t46 * t129;
+        let t525 = t508 * t115 - t45 * t128 - t524;
+        let t526 = t46 * t128 + t48 * t129 - t510 * t115;
+        let t527 = t47 * t128;
+        let t528 = t49 * t129;
+        let t529 = t514 * t115;
+        let t530 = t527 + t528 - t529;
+        let t531 = t46 * t131;
+        let t532 = t45 * t130 + t531 + t508 * t95 * t105;
+        let t533 = t46 * t130 + t48 * t131 + t510 * t95 * t105;
+        let t534 = t47 * t130;
+        let t535 = t49 * t131;
+        (
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
+            t495,
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
+            t504,
+            t505,
+            t506,
+            t507,
+            t508,
+            t509,
+            t510,
+            t511,
+            t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
+            t518,
+            t519,
+            t520,
+            t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
+            t527,
+            t528,
+            t529,
+            t530,
+            t531,
+            t532,
+            t533,
+            t534,
+            t535,
+        )
+    };
+    let (
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
+        t558,
+        t559,
+        t560,
+        t561,
+        t562,
+        t563,
+        t564,
+        t565,
+        t566,
+        t567,
+        t568,
+        t569,
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
+        t576,
+        t577,
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
+        t589,
+        t590,
+        t591,
+        t592,
+        t593,
+        t594,
+        t595,
+        t596,
+        t597,
+        t598,
+        t599,
+        t600,
+        t601,
+        t602,
+    ) = {
+        let t536 = t514 * t95 * t105;
+        let t537 = t534 + t535 + t536;
+        let t538 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
+        let t539 = t46 * t105 * t121;
+        let t540 = t508 * t104 - t538 * t105 * t120 - t539;
+        let t541 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
+        let t542 = t541 * t105 * t120 + t48 * t105 * t121 - t510 * t104;
+        let t543 = t508 * t105 * t120;
+        let t544 = t49 * t105 * t121;
+        let t545 = t514 * t104;
+        let t546 = t543 + t544 - t545;
+        let t547 = t541 * t120;
+        let t548 = t547 - t538 * t121;
+        let t549 = nalgebra::convert::<f64, T>(0.013093174309363294_f64);
+        let t550 = t541 * t121 - t549 * t120;
+        let t551 = t508 * t121;
+        let t552 = t510 * t120;
+        let t553 = t551 - t552;
+        let t554 = t124 * t509;
+        let t555 = t125 * t511;
+        let t556 = t111 * t516;
+        let t557 = t124 * t518;
+        let t558 = t125 * t519;
+        let t559 = t111 * t523;
+        let t560 = t124 * t525;
+        let t561 = t125 * t526;
+        let t562 = t111 * t530;
+        let t563 = t124 * t532;
+        let t564 = t125 * t533;
+        let t565 = t111 * t537;
+        let t566 = t124 * t540;
+        let t567 = t125 * t542;
+        let t568 = t111 * t546;
+        let t569 = t124 * t548;
+        let t570 = t125 * t550;
+        let t571 = t111 * t553;
+        let t572 = nalgebra::convert::<f64, T>(48.33_f64);
+        let t573 = q[2].cos();
+        let t574 = q[2].sin();
+        let t575 = nalgebra::convert::<f64, T>(0.0036234897721241777_f64) + t306 - t313
+            - t332 - t360 - t396 - t446 - t498;
+        let t576 = t0 * t132 - nalgebra::convert::<f64, T>(0.874409393878635_f64)
+            + t4 * t138 + t6 * t149 + t16 * t174 + t24 * t199 + t32 * t237 + t42 * t273;
+        let t577 = t573 * t575;
+        let t578 = t574 * t576;
+        let t579 = t577 - t578;
+        let t580 = t574 * t575 + t573 * t576;
+        let t581 = t3 + t0 * (t309 + t1 * t60 * t132) + t4 * (t314 + t136 * t138) + t329
+            + t330 + t6 * (t333 + t149 * t152) + t353 + t354 + t355
+            + t16 * (t361 + t174 * t176) - t383 + t384 - t385
+            + t24 * (t397 + t199 * t203) + t433 + t434 + t435
+            + t32 * (t447 + t237 * t239) + t479 + t480 - t481
+            + t42 * (t499 + t273 * t275) + t554 + t555 + t556;
+        let t582 = t4 * (t2 * t60 * t62 * t138 - t315) - t327 + t328
+            + t6 * (t60 * t149 * t153 - t334) - t356 + t357 - t358
+            + t16 * (t60 * t174 * t177 - t362) - t386 + t387 - t388
+            + t24 * (t60 * t199 * t204 - t398) + t436 + t437 + t438
+            + t32 * (t60 * t237 * t240 - t448) + t482 + t483 - t484
+            + t42 * (t60 * t273 * t276 - t500) + t557 + t558 + t559;
+        let t583 = t6 * (t149 * t162 - t335) + t343 - t344 + t345
+            + t16 * (t174 * t183 - t363) + t389 + t390 - t391
+            + t24 * (t199 * t210 - t399) + t439 + t440 + t441
+            + t32 * (t237 * t246 - t449) - t485 + t486 + t487
+            + t42 * (t273 * t282 - t501) + t560 - t561 - t562;
+        let t584 = t16 * (t174 * t192 - t364) - t392 - t393 + t394
+            + t24 * (t199 * t216 - t400) + t442 + t443 + t444
+            + t32 * (t237 * t252 - t450) + t488 + t489 - t490
+            + t42 * (t273 * t288 - t502) + t563 + t564 + t565;
+        let t585 = t24 * (t199 * t225 - t401) - t406 + t407 + t408
+            + t32 * (t237 * t258 - t451) - t491 + t492 + t493
+            + t42 * (t273 * t294 - t503) + t566 - t567 - t568;
+        let t586 = t32 * (t237 * t261 - t452) - t494 + t495 + t496
+            + t42 * (t273 * t297 - t504) + t569 - t570 - t571;
+        let t587 = t42 * (t273 * t303 - t505) - t512 - t513 - t515;
+        let t588 = t306 - t313 - t332 - t360 - t396 - t446 - t498;
+        let t589 = t310 * t60 + t4 * t136 + t6 * t152 + t16 * t176 + t24 * t203
+            + t32 * t239 + t42 * t275;
+        let t590 = t573 * t588;
+        let t591 = t574 * t589;
+        let t592 = t590 - t591;
+        let t593 = t574 * t588 + t573 * t589;
+        let t594 = t4 * (t2 * t60 * t62 * t136 - t315) - t327 + t328
+            + t6 * (t60 * t152 * t153 - t334) - t356 + t357 - t358
+            + t16 * (t60 * t176 * t177 - t362) - t386 + t387 - t388
+            + t24 * (t60 * t203 * t204 - t398) + t436 + t437 + t438
+            + t32 * (t60 * t239 * t240 - t448) + t482 + t483 - t484
+            + t42 * (t60 * t275 * t276 - t500) + t557 + t558 + t559;
+        let t595 = t6 * (t152 * t162 - t335) + t343 - t344 + t345
+            + t16 * (t176 * t183 - t363) + t389 + t390 - t391
+            + t24 * (t203 * t210 - t399) + t439 + t440 + t441
+            + t32 * (t239 * t246 - t449) - t485 + t486 + t487
+            + t42 * (t275 * t282 - t501) + t560 - t561 - t562;
+        let t596 = t16 * (t176 * t192 - t364) - t392 - t393 + t394
+            + t24 * (t203 * t216 - t400) + t442 + t443 + t444
+            + t32 * (t239 * t252 - t450) + t488 + t489 - t490
+            + t42 * (t275 * t288 - t502) + t563 + t564 + t565;
+        let t597 = t24 * (t203 * t225 - t401) - t406 + t407 + t408
+            + t32 * (t239 * t258 - t451) - t491 + t492 + t493
+            + t42 * (t275 * t294 - t503) + t566 - t567 - t568;
+        let t598 = t32 * (t239 * t261 - t452) - t494 + t495 + t496
+            + t42 * (t275 * t297 - t504) + t569 - t570 - t571;
+        let t599 = t42 * (t275 * t303 - t505) - t512 - t513 - t515;
+        let t600 = t317 + t6 * t58 * t153 + t16 * t58 * t177 + t24 * t58 * t204
+            + t32 * t58 * t240 + t42 * t58 * t276;
+        let t601 = t318 * t60 * t62 + t331 * t60 * t153 + t359 * t60 * t177
+            + t395 * t60 * t204 + t445 * t60 * t240 + t497 * t60 * t276;
+        let t602 = t573 * t600;
+        (
+            t536,
+            t537,
+            t538,
+            t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
+            t558,
+            t559,
+            t560,
+            t561,
+            t562,
+            t563,
+            t564,
+            t565,
+            t566,
+            t567,
+            t568,
+            t569,
+            t570,
+            t571,
+            t572,
+            t573,
+            t574,
+            t575,
+            t576,
+            t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
+            t589,
+            t590,
+            t591,
+            t592,
+            t593,
+            t594,
+            t595,
+            t596,
+            t597,
+            t598,
+            t599,
+            t600,
+            t601,
+            t602,
+        )
+    };
+    let (
+        t603,
+        t604,
+        t605,
+        t606,
+        t607,
+        t608,
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
+        t620,
+        t621,
+        t622,
+        t623,
+        t624,
+        t625,
+        t626,
+        t627,
+        t628,
+        t629,
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
+        t637,
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
+        t648,
+        t649,
+        t650,
+        t651,
+        t652,
+        t653,
+        t654,
+        t655,
+        t656,
+        t657,
+        t658,
+        t659,
+        t660,
+        t661,
+        t662,
+        t663,
+        t664,
+        t665,
+        t666,
+        t667,
+        t668,
+        t669,
+    ) = {
+        let t603 = t574 * t601;
+        let t604 = t602 - t603;
+        let t605 = t574 * t600 + t573 * t601;
+        let t606 = t6 * (t58 * t153 * t161 + t60 * t153 * t162 - t154 * t163) - t350
+            - t351 + t16 * (t58 * t177 * t182 + t60 * t177 * t183 - t178 * t184)
+            - t69 * t79 * t378 + t69 * t80 * t381 - t68 * t382
+            + t24 * (t58 * t204 * t209 + t60 * t204 * t210 - t205 * t211) + t102 * t419
+            + t103 * t421 + t69 * t80 * t426
+            + t32 * (t58 * t240 * t245 + t60 * t240 * t246 - t241 * t247) - t112 * t465
+            + t113 * t467 + t103 * t468
+            + t42 * (t58 * t276 * t281 + t60 * t276 * t282 - t277 * t283) + t126 * t525
+            - t127 * t526 - t113 * t530;
+        let t607 = t16 * (t58 * t177 * t191 + t60 * t177 * t192 + t178 * t193)
+            + t366 * t69 * t79 - t369 * t69 * t80 + t23 * t68
+            + t24 * (t58 * t204 * t215 + t60 * t204 * t216 + t205 * t217) + t102 * t428
+            + t103 * t429 + t69 * t80 * t432
+            + t32 * (t58 * t240 * t251 + t60 * t240 * t252 + t241 * t253) + t112 * t469
+            + t113 * t471 - t103 * t472
+            + t42 * (t58 * t276 * t287 + t60 * t276 * t288 + t277 * t289) + t126 * t532
+            + t127 * t533 + t113 * t537;
+        let t608 = t24 * (t58 * t204 * t224 + t60 * t204 * t225 - t205 * t226) - t413
+            + t414 + t415 + t32 * (t58 * t240 * t257 + t60 * t240 * t258 - t241 * t259)
+            - t112 * t474 + t113 * t477 + t103 * t478
+            + t42 * (t58 * t276 * t293 + t60 * t276 * t294 - t277 * t295) + t126 * t540
+            - t127 * t542 - t113 * t546;
+        let t609 = t32 * (t58 * t240 * t260 + t60 * t240 * t261 + t241 * t262)
+            - t454 * t112 + t457 * t113 + t41 * t103
+            + t42 * (t58 * t276 * t296 + t60 * t276 * t297 + t277 * t298) + t126 * t548
+            - t127 * t550 - t113 * t553;
+        let t610 = t42 * (t58 * t276 * t302 + t60 * t276 * t303 - t277 * t304) - t520
+            - t521 - t522;
+        let t611 = t6 * t161 + t16 * t182 + t24 * t209 + t32 * t245 + t42 * t281;
+        let t612 = t6 * t162 + t16 * t183 + t24 * t210 + t32 * t246 + t42 * t282;
+        let t613 = t573 * t611;
+        let t614 = t574 * t612;
+        let t615 = t613 - t614;
+        let t616 = t574 * t611 + t573 * t612;
+        let t617 = t16 * (t182 * t191 + t183 * t192 - t184 * t193) - t20 * t80
+            - t369 * t79 + t24 * (t209 * t215 + t210 * t216 - t211 * t217)
+            - t80 * t94 * t428 + t80 * t95 * t429 + t79 * t432
+            + t32 * (t245 * t251 + t246 * t252 - t247 * t253) - t114 * t469 + t115 * t471
+            - t80 * t95 * t472 + t42 * (t281 * t287 + t282 * t288 - t283 * t289)
+            - t128 * t532 - t129 * t533 + t115 * t537;
+        let t618 = t24 * (t209 * t224 + t210 * t225 + t211 * t226) + t423 + t424 + t425
+            + t32 * (t245 * t257 + t246 * t258 + t247 * t259) + t114 * t474 + t115 * t477
+            + t80 * t95 * t478 + t42 * (t281 * t293 + t282 * t294 + t283 * t295)
+            - t128 * t540 + t129 * t542 - t115 * t546;
+        let t619 = t32 * (t245 * t260 + t246 * t261 - t247 * t262) + t454 * t114
+            + t457 * t115 + t41 * t80 * t95
+            + t42 * (t281 * t296 + t282 * t297 - t283 * t298) - t128 * t548 + t129 * t550
+            - t115 * t553;
+        let t620 = t42 * (t281 * t302 + t282 * t303 + t283 * t304) + t527 + t528 - t529;
+        let t621 = t16 * t191 + t24 * t215 + t32 * t251 + t42 * t287;
+        let t622 = t16 * t192 + t24 * t216 + t32 * t252 + t42 * t288;
+        let t623 = t573 * t621;
+        let t624 = t574 * t622;
+        let t625 = t623 - t624;
+        let t626 = t574 * t621 + t573 * t622;
+        let t627 = t24 * (t215 * t224 + t216 * t225 - t217 * t226) - t430 + t431
+            + t32 * (t251 * t257 + t252 * t258 - t253 * t259) - t95 * t104 * t474
+            + t95 * t105 * t477 + t94 * t478
+            + t42 * (t287 * t293 + t288 * t294 - t289 * t295) + t130 * t540 - t131 * t542
+            - t95 * t105 * t546;
+        let t628 = t32 * (t251 * t260 + t252 * t261 + t253 * t262) - t454 * t95 * t104
+            + t457 * t95 * t105 + t41 * t94
+            + t42 * (t287 * t296 + t288 * t297 + t289 * t298) + t130 * t548 - t131 * t550
+            - t95 * t105 * t553;
+        let t629 = t42 * (t287 * t302 + t288 * t303 - t289 * t304) - t534 - t535 - t536;
+        let t630 = t24 * t224 + t32 * t257 + t42 * t293;
+        let t631 = t24 * t225 + t32 * t258 + t42 * t294;
+        let t632 = t573 * t630;
+        let t633 = t574 * t631;
+        let t634 = t632 - t633;
+        let t635 = t574 * t630 + t573 * t631;
+        let t636 = t32 * (t257 * t260 + t258 * t261 - t259 * t262) + t38 * t105
+            + t457 * t104 + t42 * (t293 * t296 + t294 * t297 - t295 * t298)
+            - t105 * t120 * t548 + t105 * t121 * t550 - t104 * t553;
+        let t637 = t42 * (t293 * t302 + t294 * t303 + t295 * t304) + t543 + t544 - t545;
+        let t638 = t32 * t260 + t42 * t296;
+        let t639 = t32 * t261 + t42 * t297;
+        let t640 = t573 * t638;
+        let t641 = t574 * t639;
+        let t642 = t640 - t641;
+        let t643 = t574 * t638 + t573 * t639;
+        let t644 = t42 * (t296 * t302 + t297 * t303 - t298 * t304) + t551 - t552;
+        let t645 = t42 * t302 * t573;
+        let t646 = t497 * t303 * t574;
+        let t647 = t645 - t646;
+        let t648 = t42 * t302 * t574 + t42 * t303 * t573;
+        let t649 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t650 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+        let t651 = t574 * t575;
+        let t652 = t573 * t576;
+        let t653 = t574 * t588;
+        let t654 = t573 * t589;
+        let t655 = t574 * t600;
+        let t656 = t573 * t601;
+        let t657 = t574 * t611;
+        let t658 = t573 * t612;
+        let t659 = t574 * t621;
+        let t660 = t573 * t622;
+        let t661 = t574 * t630;
+        let t662 = t573 * t631;
+        let t663 = t574 * t638;
+        let t664 = t573 * t639;
+        let t665 = t497 * t302 * t574;
+        let t666 = t497 * t303 * t573;
+        let t667 = t53 * t57 - t59 * t56;
+        let t668 = t64 * t60 * t63;
+        let t669 = t69 * t667 - t60 * t62 * t68;
+        (
+            t603,
+            t604,
+            t605,
+            t606,
+            t607,
+            t608,
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
+            t620,
+            t621,
+            t622,
+            t623,
+            t624,
+            t625,
+            t626,
+            t627,
+            t628,
+            t629,
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
+            t637,
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
+            t648,
+            t649,
+            t650,
+            t651,
+            t652,
+            t653,
+            t654,
+            t655,
+            t656,
+            t657,
+            t658,
+            t659,
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+        )
+    };
+    let (
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+        t712,
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
+        t725,
+        t726,
+        t727,
+        t728,
+        t729,
+        t730,
+        t731,
+        t732,
+        t733,
+        t734,
+        t735,
+        t736,
+    ) = {
+        let t670 = t60 * t62 * t69 + t68 * t667;
+        let t671 = t74 * t669;
+        let t672 = t79 * t669 + t60 * t63 * t80;
+        let t673 = t80 * t669 - t60 * t63 * t79;
+        let t674 = t77 * t672;
+        let t675 = t87 * t673;
+        let t676 = t94 * t672 + t95 * t670;
+        let t677 = t94 * t670 - t95 * t672;
+        let t678 = t104 * t676 - t105 * t673;
+        let t679 = t105 * t676 + t104 * t673;
+        let t680 = t116 * t678;
+        let t681 = t5 * t667 - t133 * t60 * t63;
+        let t682 = t7 * t669;
+        let t683 = t8 * t670;
+        let t684 = t682 + t683 - t147 * t60 * t63;
+        let t685 = t150 * t667 - t58 * t684;
+        let t686 = t682 + t683 + t157 * t60 * t63;
+        let t687 = t140 - t141 - t157 * t58 * t63;
+        let t688 = t58 * t63 * t160 - t62 * t687;
+        let t689 = t62 * t686 + t60 * t63 * t160;
+        let t690 = t58 * t63 * t687 - t60 * t63 * t158 - t58 * t63 * t156
+            - t61 * t63 * t686;
+        let t691 = t9 * t672;
+        let t692 = t17 * t673;
+        let t693 = t166 * t670;
+        let t694 = t671 - t668 - t691 + t692 - t693;
+        let t695 = t175 * t667 - t58 * t694;
+        let t696 = t671 - t691 + t692 - t693;
+        let t697 = t75 - t164 + t165 + t167;
+        let t698 = t58 * t63 * t181 - t62 * t697;
+        let t699 = t62 * t696 + t60 * t63 * t181;
+        let t700 = t58 * t63 * t697 - t60 * t63 * t180 - t58 * t63 * t179
+            - t61 * t63 * t696;
+        let t701 = (t671 - t668);
+        let t702 = t671 - t668 - t691 + t692 - t693 - t701;
+        let t703 = (t65 + t75);
+        let t704 = t65 + t75 - t164 + t165 + t167 - t703;
+        let t705 = t71 * t190 + t63 * t69 * t704;
+        let t706 = t63 * t69 * t702 - t190 * t670;
+        let t707 = t188 * t670 - t71 * t704 + t71 * t186 - t73 * t702;
+        let t708 = t25 * t677;
+        let t709 = t197 * t673;
+        let t710 = t671 - t668 - t674 + t708 + t709;
+        let t711 = t201 * t667 - t58 * t710;
+        let t712 = t671 - t674 + t708 + t709;
+        let t713 = t75 - t88 - t194 + t198;
+        let t714 = t58 * t63 * t208 - t62 * t713;
+        let t715 = t62 * t712 + t60 * t63 * t208;
+        let t716 = t58 * t63 * t713 - t60 * t63 * t207 - t58 * t63 * t206
+            - t61 * t63 * t712;
+        let t717 = t671 - t668 - t674 - t701 + t708 + t709;
+        let t718 = t65 + t75 - t88 - t194 + t198 - t703;
+        let t719 = t71 * t214 + t63 * t69 * t718;
+        let t720 = t63 * t69 * t717 - t214 * t670;
+        let t721 = t213 * t670 - t71 * t718 + t71 * t212 - t73 * t717;
+        let t722 = (t671 - t668 - t674 + t675);
+        let t723 = t671 - t668 - t674 + t708 + t709 - t722;
+        let t724 = (t65 + t75 - t88 + t89);
+        let t725 = t65 + t75 - t88 - t194 + t198 - t724;
+        let t726 = t82 * t223 - t86 * t725;
+        let t727 = t86 * t723 - t223 * t673;
+        let t728 = t221 * t673 + t82 * t725 - t82 * t219 - t84 * t723;
+        let t729 = t33 * t678;
+        let t730 = t34 * t679;
+        let t731 = t229 * t677;
+        let t732 = t671 - t668 - t674 + t675 + t729 + t730 - t731;
+        let t733 = t238 * t667 - t58 * t732;
+        let t734 = t671 - t674 + t675 + t729 + t730 - t731;
+        let t735 = t75 - t88 + t89 + t227 + t228 + t230;
+        let t736 = t58 * t63 * t244 - t62 * t735;
+        (
+            t670,
+            t671,
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+            t712,
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
+            t725,
+            t726,
+            t727,
+            t728,
+            t729,
+            t730,
+            t731,
+            t732,
+            t733,
+            t734,
+            t735,
+            t736,
+        )
+    };
+    let (
+        t737,
+        t738,
+        t739,
+        t740,
+        t741,
+        t742,
+        t743,
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
+        t754,
+        t755,
+        t756,
+        t757,
+        t758,
+        t759,
+        t760,
+        t761,
+        t762,
+        t763,
+        t764,
+        t765,
+        t766,
+        t767,
+        t768,
+        t769,
+        t770,
+        t771,
+        t772,
+        t773,
+        t774,
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
+        t800,
+        t801,
+        t802,
+        t803,
+    ) = {
+        let t737 = t62 * t734 + t60 * t63 * t244;
+        let t738 = t58 * t63 * t735 - t60 * t63 * t243 - t58 * t63 * t242
+            - t61 * t63 * t734;
+        let t739 = t671 - t668 - t674 + t675 - t701 + t729 + t730 - t731;
+        let t740 = t65 + t75 - t88 + t89 + t227 + t228 + t230 - t703;
+        let t741 = t71 * t250 + t63 * t69 * t740;
+        let t742 = t63 * t69 * t739 - t250 * t670;
+        let t743 = t249 * t670 - t71 * t740 + t71 * t248 - t73 * t739;
+        let t744 = t671 - t668 - t674 + t675 - t722 + t729 + t730 - t731;
+        let t745 = t65 + t75 - t88 + t89 + t227 + t228 + t230 - t724;
+        let t746 = t82 * t256 - t86 * t745;
+        let t747 = t86 * t744 - t256 * t673;
+        let t748 = t255 * t673 + t82 * t745 - t82 * t254 - t84 * t744;
+        let t749 = t97 * t256 + t101 * t745;
+        let t750 = t101 * t744 - t256 * t677;
+        let t751 = t255 * t677 - t97 * t745 + t97 * t254 - t99 * t744;
+        let t752 = t43 * (t120 * t678 - t121 * t677);
+        let t753 = t44 * (t121 * t678 + t120 * t677);
+        let t754 = t265 * t679;
+        let t755 = t671 - t668 - t674 + t675 + t680 + t752 - t753 - t754;
+        let t756 = t274 * t667 - t58 * t755;
+        let t757 = t671 - t674 + t675 + t680 + t752 - t753 - t754;
+        let t758 = t75 - t88 + t89 + t117 + t263 + t264 - t266;
+        let t759 = t58 * t63 * t280 - t62 * t758;
+        let t760 = t62 * t757 + t60 * t63 * t280;
+        let t761 = t58 * t63 * t758 - t60 * t63 * t279 - t58 * t63 * t278
+            - t61 * t63 * t757;
+        let t762 = t671 - t668 - t674 + t675 + t680 - t701 + t752 - t753 - t754;
+        let t763 = t65 + t75 - t88 + t89 + t117 + t263 + t264 - t266 - t703;
+        let t764 = t71 * t286 + t63 * t69 * t763;
+        let t765 = t63 * t69 * t762 - t286 * t670;
+        let t766 = t285 * t670 - t71 * t763 + t71 * t284 - t73 * t762;
+        let t767 = t671 - t668 - t674 + t675 + t680 - t722 + t752 - t753 - t754;
+        let t768 = t65 + t75 - t88 + t89 + t117 + t263 + t264 - t266 - t724;
+        let t769 = t82 * t292 - t86 * t768;
+        let t770 = t86 * t767 - t292 * t673;
+        let t771 = t291 * t673 + t82 * t768 - t82 * t290 - t84 * t767;
+        let t772 = t97 * t292 + t101 * t768;
+        let t773 = t101 * t767 - t292 * t677;
+        let t774 = t291 * t677 - t97 * t768 + t97 * t290 - t99 * t767;
+        let t775 = t671 - t668 - t674 + t675 + t680 + t752 - t753 - t754
+            - ((t671 - t668 - t674 + t675 + t680));
+        let t776 = t65 + t75 - t88 + t89 + t117 + t263 + t264 - t266
+            - ((t65 + t75 - t88 + t89 + t117));
+        let t777 = t111 * t776 - t107 * t301;
+        let t778 = t301 * t679 - t111 * t775;
+        let t779 = t107 * t299 - t300 * t679 - t107 * t776 + t109 * t775;
+        let t780 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t781 = nalgebra::convert::<f64, T>(0.0024500000000000004_f64);
+        let t782 = t781 * t58 * t60;
+        let t783 = t782 + t1 * t132 * t667 + t308 * t60 * t667;
+        let t784 = t0 * t783;
+        let t785 = t782 + t781 * t60 * t667;
+        let t786 = t780 * t136 * t137;
+        let t787 = t786 + t138 * t681 + t136 * t681;
+        let t788 = t4 * t787;
+        let t789 = t2 * t60 * t62 * t137;
+        let t790 = t2 * t58 * t62 * t136;
+        let t791 = t2 * t60 * t62 * t681;
+        let t792 = t4 * (t789 - t790 - t2 * t62 * t138 * t667 + t791);
+        let t793 = t786 + t780 * t136 * t681;
+        let t794 = t789 - t790 + t791 - t2 * t62 * t136 * t667;
+        let t795 = t4 * t794;
+        let t796 = nalgebra::convert::<f64, T>(0.009800000000000001_f64);
+        let t797 = t4
+            * (t796 * t58 * t60 * t319 + t796 * t60 * t319 * t667
+                + t780 * t139 * (t137 * t667 - t58 * t681));
+        let t798 = t780 * t150 * t152;
+        let t799 = t798 + t149 * t684 + t152 * t684;
+        let t800 = t6 * t799;
+        let t801 = t60 * t150 * t153;
+        let t802 = t58 * t152 * t153;
+        let t803 = t60 * t153 * t684;
+        (
+            t737,
+            t738,
+            t739,
+            t740,
+            t741,
+            t742,
+            t743,
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
+            t754,
+            t755,
+            t756,
+            t757,
+            t758,
+            t759,
+            t760,
+            t761,
+            t762,
+            t763,
+            t764,
+            t765,
+            t766,
+            t767,
+            t768,
+            t769,
+            t770,
+            t771,
+            t772,
+            t773,
+            t774,
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+            t780,
+            t781,
+            t782,
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
+            t792,
+            t793,
+            t794,
+            t795,
+            t796,
+            t797,
+            t798,
+            t799,
+            t800,
+            t801,
+            t802,
+            t803,
+        )
+    };
+    let (
+        t804,
+        t805,
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
+        t825,
+        t826,
+        t827,
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+        t837,
+        t838,
+        t839,
+        t840,
+        t841,
+        t842,
+        t843,
+        t844,
+        t845,
+        t846,
+        t847,
+        t848,
+        t849,
+        t850,
+        t851,
+        t852,
+        t853,
+        t854,
+        t855,
+        t856,
+        t857,
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
+        t868,
+        t869,
+        t870,
+    ) = {
+        let t804 = t6 * (t801 - t802 - t149 * t153 * t667 + t803);
+        let t805 = t152 * t161;
+        let t806 = t150 * t688;
+        let t807 = t162 * t684;
+        let t808 = t6 * (t807 - t805 - t806 + t149 * t689);
+        let t809 = t798 + t780 * t152 * t684;
+        let t810 = t801 - t802 + t803 - t152 * t153 * t667;
+        let t811 = t6 * t810;
+        let t812 = t807 - t805 - t806 + t152 * t689;
+        let t813 = t6 * t812;
+        let t814 = t6
+            * (t780 * t58 * t60 * t336 + t780 * t60 * t336 * t667 + t780 * t154 * t685);
+        let t815 = t6
+            * (t58 * t153 * t688 - t60 * t153 * t161 - t153 * t162 * t667
+                + t60 * t153 * t689 + t163 * t685 - t154 * t690);
+        let t816 = t6 * (t780 * t161 * t688 + t780 * t162 * t689 + t780 * t163 * t690);
+        let t817 = t780 * t175 * t176;
+        let t818 = t817 + t174 * t694 + t176 * t694;
+        let t819 = t16 * t818;
+        let t820 = t60 * t175 * t177;
+        let t821 = t58 * t176 * t177;
+        let t822 = t60 * t177 * t694;
+        let t823 = t16 * (t820 - t821 - t174 * t177 * t667 + t822);
+        let t824 = t176 * t182;
+        let t825 = t175 * t698;
+        let t826 = t183 * t694;
+        let t827 = t16 * (t826 - t824 - t825 + t174 * t699);
+        let t828 = t176 * t191;
+        let t829 = t175 * t705;
+        let t830 = t192 * t694;
+        let t831 = t16 * (t829 - t828 + t830 + t174 * t706);
+        let t832 = t817 + t780 * t176 * t694;
+        let t833 = t820 - t821 + t822 - t176 * t177 * t667;
+        let t834 = t16 * t833;
+        let t835 = t826 - t824 - t825 + t176 * t699;
+        let t836 = t16 * t835;
+        let t837 = t829 - t828 + t830 + t176 * t706;
+        let t838 = t16 * t837;
+        let t839 = t16
+            * (t780 * t58 * t60 * t365 + t780 * t60 * t365 * t667 + t780 * t178 * t695);
+        let t840 = t16
+            * (t58 * t177 * t698 - t60 * t177 * t182 - t177 * t183 * t667
+                + t60 * t177 * t699 + t184 * t695 - t178 * t700);
+        let t841 = t16
+            * (t60 * t177 * t706 - t60 * t177 * t191 - t58 * t177 * t705
+                - t177 * t192 * t667 - t193 * t695 - t178 * t707);
+        let t842 = t16 * (t780 * t182 * t698 + t780 * t183 * t699 + t780 * t184 * t700);
+        let t843 = t16
+            * (t191 * t698 - t182 * t705 + t192 * t699 + t183 * t706 - t193 * t700
+                + t184 * t707);
+        let t844 = t16 * (t780 * t192 * t706 - t780 * t191 * t705 - t780 * t193 * t707);
+        let t845 = t780 * t201 * t203;
+        let t846 = t845 + t199 * t710 + t203 * t710;
+        let t847 = t24 * t846;
+        let t848 = t60 * t201 * t204;
+        let t849 = t58 * t203 * t204;
+        let t850 = t60 * t204 * t710;
+        let t851 = t24 * (t848 - t849 - t199 * t204 * t667 + t850);
+        let t852 = t203 * t209;
+        let t853 = t201 * t714;
+        let t854 = t210 * t710;
+        let t855 = t24 * (t854 - t852 - t853 + t199 * t715);
+        let t856 = t203 * t215;
+        let t857 = t201 * t719;
+        let t858 = t216 * t710;
+        let t859 = t24 * (t857 - t856 + t858 + t199 * t720);
+        let t860 = t203 * t224;
+        let t861 = t201 * t726;
+        let t862 = t225 * t710;
+        let t863 = t24 * (t862 - t860 - t861 + t199 * t727);
+        let t864 = t845 + t780 * t203 * t710;
+        let t865 = t848 - t849 + t850 - t203 * t204 * t667;
+        let t866 = t24 * t865;
+        let t867 = t854 - t852 - t853 + t203 * t715;
+        let t868 = t24 * t867;
+        let t869 = t857 - t856 + t858 + t203 * t720;
+        let t870 = t24 * t869;
+        (
+            t804,
+            t805,
+            t806,
+            t807,
+            t808,
+            t809,
+            t810,
+            t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+            t825,
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
+            t837,
+            t838,
+            t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
+            t846,
+            t847,
+            t848,
+            t849,
+            t850,
+            t851,
+            t852,
+            t853,
+            t854,
+            t855,
+            t856,
+            t857,
+            t858,
+            t859,
+            t860,
+            t861,
+            t862,
+            t863,
+            t864,
+            t865,
+            t866,
+            t867,
+            t868,
+            t869,
+            t870,
+        )
+    };
+    let (
+        t871,
+        t872,
+        t873,
+        t874,
+        t875,
+        t876,
+        t877,
+        t878,
+        t879,
+        t880,
+        t881,
+        t882,
+        t883,
+        t884,
+        t885,
+        t886,
+        t887,
+        t888,
+        t889,
+        t890,
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
+        t897,
+        t898,
+        t899,
+        t900,
+        t901,
+        t902,
+        t903,
+        t904,
+        t905,
+        t906,
+        t907,
+        t908,
+        t909,
+        t910,
+        t911,
+        t912,
+        t913,
+        t914,
+        t915,
+        t916,
+        t917,
+        t918,
+        t919,
+        t920,
+        t921,
+        t922,
+        t923,
+        t924,
+        t925,
+        t926,
+        t927,
+        t928,
+        t929,
+        t930,
+        t931,
+        t932,
+        t933,
+        t934,
+        t935,
+        t936,
+        t937,
+    ) = {
+        let t871 = t862 - t860 - t861 + t203 * t727;
+        let t872 = t24 * t871;
+        let t873 = t24
+            * (t780 * t58 * t60 * t402 + t780 * t60 * t402 * t667 + t780 * t205 * t711);
+        let t874 = t24
+            * (t58 * t204 * t714 - t60 * t204 * t209 - t204 * t210 * t667
+                + t60 * t204 * t715 + t211 * t711 - t205 * t716);
+        let t875 = t24
+            * (t60 * t204 * t720 - t60 * t204 * t215 - t58 * t204 * t719
+                - t204 * t216 * t667 - t217 * t711 - t205 * t721);
+        let t876 = t24
+            * (t58 * t204 * t726 - t60 * t204 * t224 - t204 * t225 * t667
+                + t60 * t204 * t727 + t226 * t711 - t205 * t728);
+        let t877 = t24 * (t780 * t209 * t714 + t780 * t210 * t715 + t780 * t211 * t716);
+        let t878 = t24
+            * (t215 * t714 - t209 * t719 + t216 * t715 + t210 * t720 - t217 * t716
+                + t211 * t721);
+        let t879 = t24
+            * (t224 * t714 + t209 * t726 + t225 * t715 + t210 * t727 + t226 * t716
+                + t211 * t728);
+        let t880 = t24 * (t780 * t216 * t720 - t780 * t215 * t719 - t780 * t217 * t721);
+        let t881 = t24
+            * (t215 * t726 - t224 * t719 + t225 * t720 + t216 * t727 + t226 * t721
+                - t217 * t728);
+        let t882 = t24 * (t780 * t224 * t726 + t780 * t225 * t727 + t780 * t226 * t728);
+        let t883 = t780 * t238 * t239;
+        let t884 = t883 + t237 * t732 + t239 * t732;
+        let t885 = t32 * t884;
+        let t886 = t60 * t238 * t240;
+        let t887 = t58 * t239 * t240;
+        let t888 = t60 * t240 * t732;
+        let t889 = t32 * (t886 - t887 - t237 * t240 * t667 + t888);
+        let t890 = t239 * t245;
+        let t891 = t238 * t736;
+        let t892 = t246 * t732;
+        let t893 = t32 * (t892 - t890 - t891 + t237 * t737);
+        let t894 = t239 * t251;
+        let t895 = t238 * t741;
+        let t896 = t252 * t732;
+        let t897 = t32 * (t895 - t894 + t896 + t237 * t742);
+        let t898 = t239 * t257;
+        let t899 = t238 * t746;
+        let t900 = t258 * t732;
+        let t901 = t32 * (t900 - t898 - t899 + t237 * t747);
+        let t902 = t239 * t260;
+        let t903 = t238 * t749;
+        let t904 = t261 * t732;
+        let t905 = t32 * (t903 - t902 + t904 + t237 * t750);
+        let t906 = t883 + t780 * t239 * t732;
+        let t907 = t886 - t887 + t888 - t239 * t240 * t667;
+        let t908 = t32 * t907;
+        let t909 = t892 - t890 - t891 + t239 * t737;
+        let t910 = t32 * t909;
+        let t911 = t895 - t894 + t896 + t239 * t742;
+        let t912 = t32 * t911;
+        let t913 = t900 - t898 - t899 + t239 * t747;
+        let t914 = t32 * t913;
+        let t915 = t903 - t902 + t904 + t239 * t750;
+        let t916 = t32 * t915;
+        let t917 = t32
+            * (t780 * t58 * t60 * t453 + t780 * t60 * t453 * t667 + t780 * t241 * t733);
+        let t918 = t32
+            * (t58 * t240 * t736 - t60 * t240 * t245 - t240 * t246 * t667
+                + t60 * t240 * t737 + t247 * t733 - t241 * t738);
+        let t919 = t32
+            * (t60 * t240 * t742 - t60 * t240 * t251 - t58 * t240 * t741
+                - t240 * t252 * t667 - t253 * t733 - t241 * t743);
+        let t920 = t32
+            * (t58 * t240 * t746 - t60 * t240 * t257 - t240 * t258 * t667
+                + t60 * t240 * t747 + t259 * t733 - t241 * t748);
+        let t921 = t32
+            * (t60 * t240 * t750 - t60 * t240 * t260 - t58 * t240 * t749
+                - t240 * t261 * t667 - t262 * t733 - t241 * t751);
+        let t922 = t32 * (t780 * t245 * t736 + t780 * t246 * t737 + t780 * t247 * t738);
+        let t923 = t32
+            * (t251 * t736 - t245 * t741 + t252 * t737 + t246 * t742 - t253 * t738
+                + t247 * t743);
+        let t924 = t32
+            * (t257 * t736 + t245 * t746 + t258 * t737 + t246 * t747 + t259 * t738
+                + t247 * t748);
+        let t925 = t32
+            * (t260 * t736 - t245 * t749 + t261 * t737 + t246 * t750 - t262 * t738
+                + t247 * t751);
+        let t926 = t32 * (t780 * t252 * t742 - t780 * t251 * t741 - t780 * t253 * t743);
+        let t927 = t32
+            * (t251 * t746 - t257 * t741 + t258 * t742 + t252 * t747 + t259 * t743
+                - t253 * t748);
+        let t928 = t32
+            * (t261 * t742 - t260 * t741 - t251 * t749 + t252 * t750 - t262 * t743
+                - t253 * t751);
+        let t929 = t32 * (t780 * t257 * t746 + t780 * t258 * t747 + t780 * t259 * t748);
+        let t930 = t32
+            * (t260 * t746 - t257 * t749 + t261 * t747 + t258 * t750 - t262 * t748
+                + t259 * t751);
+        let t931 = t32 * (t780 * t261 * t750 - t780 * t260 * t749 - t780 * t262 * t751);
+        let t932 = t780 * t274 * t275;
+        let t933 = t932 + t273 * t755 + t275 * t755;
+        let t934 = t42 * t933;
+        let t935 = t60 * t274 * t276;
+        let t936 = t58 * t275 * t276;
+        let t937 = t60 * t276 * t755;
+        (
+            t871,
+            t872,
+            t873,
+            t874,
+            t875,
+            t876,
+            t877,
+            t878,
+            t879,
+            t880,
+            t881,
+            t882,
+            t883,
+            t884,
+            t885,
+            t886,
+            t887,
+            t888,
+            t889,
+            t890,
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
+            t897,
+            t898,
+            t899,
+            t900,
+            t901,
+            t902,
+            t903,
+            t904,
+            t905,
+            t906,
+            t907,
+            t908,
+            t909,
+            t910,
+            t911,
+            t912,
+            t913,
+            t914,
+            t915,
+            t916,
+            t917,
+            t918,
+            t919,
+            t920,
+            t921,
+            t922,
+            t923,
+            t924,
+            t925,
+            t926,
+            t927,
+            t928,
+            t929,
+            t930,
+            t931,
+            t932,
+            t933,
+            t934,
+            t935,
+            t936,
+            t937,
+        )
+    };
+    let (
+        t938,
+        t939,
+        t940,
+        t941,
+        t942,
+        t943,
+        t944,
+        t945,
+        t946,
+        t947,
+        t948,
+        t949,
+        t950,
+        t951,
+        t952,
+        t953,
+        t954,
+        t955,
+        t956,
+        t957,
+        t958,
+        t959,
+        t960,
+        t961,
+        t962,
+        t963,
+        t964,
+        t965,
+        t966,
+        t967,
+        t968,
+        t969,
+        t970,
+        t971,
+        t972,
+        t973,
+        t974,
+        t975,
+        t976,
+        t977,
+        t978,
+        t979,
+        t980,
+        t981,
+        t982,
+        t983,
+        t984,
+        t985,
+        t986,
+        t987,
+        t988,
+        t989,
+        t990,
+        t991,
+        t992,
+        t993,
+        t994,
+        t995,
+        t996,
+        t997,
+        t998,
+        t999,
+        t1000,
+        t1001,
+        t1002,
+        t1003,
+        t1004,
+    ) = {
+        let t938 = t42 * (t935 - t936 - t273 * t276 * t667 + t937);
+        let t939 = t275 * t281;
+        let t940 = t274 * t759;
+        let t941 = t282 * t755;
+        let t942 = t42 * (t941 - t939 - t940 + t273 * t760);
+        let t943 = t275 * t287;
+        let t944 = t274 * t764;
+        let t945 = t288 * t755;
+        let t946 = t42 * (t944 - t943 + t945 + t273 * t765);
+        let t947 = t275 * t293;
+        let t948 = t274 * t769;
+        let t949 = t294 * t755;
+        let t950 = t42 * (t949 - t947 - t948 + t273 * t770);
+        let t951 = t275 * t296;
+        let t952 = t274 * t772;
+        let t953 = t297 * t755;
+        let t954 = t42 * (t952 - t951 + t953 + t273 * t773);
+        let t955 = t275 * t302;
+        let t956 = t274 * t777;
+        let t957 = t303 * t755;
+        let t958 = t957 - t955 - t956 + t273 * t778;
+        let t959 = t42 * t958;
+        let t960 = t932 + t780 * t275 * t755;
+        let t961 = t935 - t936 + t937 - t275 * t276 * t667;
+        let t962 = t42 * t961;
+        let t963 = t941 - t939 - t940 + t275 * t760;
+        let t964 = t42 * t963;
+        let t965 = t944 - t943 + t945 + t275 * t765;
+        let t966 = t42 * t965;
+        let t967 = t949 - t947 - t948 + t275 * t770;
+        let t968 = t42 * t967;
+        let t969 = t952 - t951 + t953 + t275 * t773;
+        let t970 = t42 * t969;
+        let t971 = t42
+            * (t780 * t58 * t60 * t506 + t780 * t60 * t506 * t667 + t780 * t277 * t756);
+        let t972 = t42
+            * (t58 * t276 * t759 - t60 * t276 * t281 - t276 * t282 * t667
+                + t60 * t276 * t760 + t283 * t756 - t277 * t761);
+        let t973 = t42
+            * (t60 * t276 * t765 - t60 * t276 * t287 - t58 * t276 * t764
+                - t276 * t288 * t667 - t289 * t756 - t277 * t766);
+        let t974 = t42
+            * (t58 * t276 * t769 - t60 * t276 * t293 - t276 * t294 * t667
+                + t60 * t276 * t770 + t295 * t756 - t277 * t771);
+        let t975 = t42
+            * (t60 * t276 * t773 - t60 * t276 * t296 - t58 * t276 * t772
+                - t276 * t297 * t667 - t298 * t756 - t277 * t774);
+        let t976 = t58 * t276 * t777 - t60 * t276 * t302 - t276 * t303 * t667
+            + t60 * t276 * t778 + t304 * t756 - t277 * t779;
+        let t977 = t42 * t976;
+        let t978 = t42 * (t780 * t281 * t759 + t780 * t282 * t760 + t780 * t283 * t761);
+        let t979 = t42
+            * (t287 * t759 - t281 * t764 + t288 * t760 + t282 * t765 - t289 * t761
+                + t283 * t766);
+        let t980 = t42
+            * (t293 * t759 + t281 * t769 + t294 * t760 + t282 * t770 + t295 * t761
+                + t283 * t771);
+        let t981 = t42
+            * (t296 * t759 - t281 * t772 + t297 * t760 + t282 * t773 - t298 * t761
+                + t283 * t774);
+        let t982 = t302 * t759 + t281 * t777 + t303 * t760 + t282 * t778 + t304 * t761
+            + t283 * t779;
+        let t983 = t42 * t982;
+        let t984 = t42 * (t780 * t288 * t765 - t780 * t287 * t764 - t780 * t289 * t766);
+        let t985 = t42
+            * (t287 * t769 - t293 * t764 + t294 * t765 + t288 * t770 + t295 * t766
+                - t289 * t771);
+        let t986 = t42
+            * (t297 * t765 - t296 * t764 - t287 * t772 + t288 * t773 - t298 * t766
+                - t289 * t774);
+        let t987 = t287 * t777 - t302 * t764 + t303 * t765 + t288 * t778 + t304 * t766
+            - t289 * t779;
+        let t988 = t42 * t987;
+        let t989 = t42 * (t780 * t293 * t769 + t780 * t294 * t770 + t780 * t295 * t771);
+        let t990 = t42
+            * (t296 * t769 - t293 * t772 + t297 * t770 + t294 * t773 - t298 * t771
+                + t295 * t774);
+        let t991 = t302 * t769 + t293 * t777 + t303 * t770 + t294 * t778 + t304 * t771
+            + t295 * t779;
+        let t992 = t42 * t991;
+        let t993 = t42 * (t780 * t297 * t773 - t780 * t296 * t772 - t780 * t298 * t774);
+        let t994 = t296 * t777 - t302 * t772 + t303 * t773 + t297 * t778 + t304 * t774
+            - t298 * t779;
+        let t995 = t42 * t994;
+        let t996 = t780 * t302 * t777 + t780 * t303 * t778 + t780 * t304 * t779;
+        let t997 = t305 * t60 + t312 * t136 + t331 * t152 + t359 * t176 + t395 * t203
+            + t445 * t239 + t497 * t275;
+        let t998 = t4 * t681 - t310 * t667 + t6 * t684 + t16 * t694 + t24 * t710
+            + t32 * t732 + t42 * t755;
+        let t999 = t573 * t997;
+        let t1000 = t574 * t997;
+        let t1001 = t573 * t998;
+        let t1002 = t574 * t998;
+        let t1003 = t4 * (t786 + t780 * t138 * t681) - t0 * (t782 + t2 * t132 * t667)
+            + t6 * (t798 + t780 * t149 * t684) + t16 * (t817 + t780 * t174 * t694)
+            + t24 * (t845 + t780 * t199 * t710) + t32 * (t883 + t780 * t237 * t732)
+            + t42 * (t932 + t780 * t273 * t755);
+        let t1004 = t316 * t60 * t62 + t6 * t60 * t153 + t16 * t60 * t177
+            + t24 * t60 * t204 + t32 * t60 * t240 + t42 * t60 * t276;
+        (
+            t938,
+            t939,
+            t940,
+            t941,
+            t942,
+            t943,
+            t944,
+            t945,
+            t946,
+            t947,
+            t948,
+            t949,
+            t950,
+            t951,
+            t952,
+            t953,
+            t954,
+            t955,
+            t956,
+            t957,
+            t958,
+            t959,
+            t960,
+            t961,
+            t962,
+            t963,
+            t964,
+            t965,
+            t966,
+            t967,
+            t968,
+            t969,
+            t970,
+            t971,
+            t972,
+            t973,
+            t974,
+            t975,
+            t976,
+            t977,
+            t978,
+            t979,
+            t980,
+            t981,
+            t982,
+            t983,
+            t984,
+            t985,
+            t986,
+            t987,
+            t988,
+            t989,
+            t990,
+            t991,
+            t992,
+            t993,
+            t994,
+            t995,
+            t996,
+            t997,
+            t998,
+            t999,
+            t1000,
+            t1001,
+            t1002,
+            t1003,
+            t1004,
+        )
+    };
+    let (
+        t1005,
+        t1006,
+        t1007,
+        t1008,
+        t1009,
+        t1010,
+        t1011,
+        t1012,
+        t1013,
+        t1014,
+        t1015,
+        t1016,
+        t1017,
+        t1018,
+        t1019,
+        t1020,
+        t1021,
+        t1022,
+        t1023,
+        t1024,
+        t1025,
+        t1026,
+        t1027,
+        t1028,
+        t1029,
+        t1030,
+        t1031,
+        t1032,
+        t1033,
+        t1034,
+        t1035,
+        t1036,
+        t1037,
+        t1038,
+        t1039,
+        t1040,
+        t1041,
+        t1042,
+        t1043,
+        t1044,
+        t1045,
+        t1046,
+        t1047,
+        t1048,
+        t1049,
+        t1050,
+        t1051,
+        t1052,
+        t1053,
+        t1054,
+        t1055,
+        t1056,
+        t1057,
+        t1058,
+        t1059,
+        t1060,
+        t1061,
+        t1062,
+        t1063,
+        t1064,
+        t1065,
+        t1066,
+        t1067,
+        t1068,
+        t1069,
+        t1070,
+        t1071,
+    ) = {
+        let t1005 = t318 * t62 * t667 + t331 * t153 * t667 + t359 * t177 * t667
+            + t395 * t204 * t667 + t445 * t240 * t667 + t497 * t276 * t667;
+        let t1006 = t573 * t1004;
+        let t1007 = t574 * t1004;
+        let t1008 = t573 * t1005;
+        let t1009 = t574 * t1005;
+        let t1010 = t6 * t688 + t16 * t698 + t24 * t714 + t32 * t736 + t42 * t759;
+        let t1011 = t6 * t689 + t16 * t699 + t24 * t715 + t32 * t737 + t42 * t760;
+        let t1012 = t573 * t1010;
+        let t1013 = t574 * t1010;
+        let t1014 = t573 * t1011;
+        let t1015 = t574 * t1011;
+        let t1016 = t16 * t705 + t24 * t719 + t32 * t741 + t42 * t764;
+        let t1017 = t16 * t706 + t24 * t720 + t32 * t742 + t42 * t765;
+        let t1018 = t573 * t1016;
+        let t1019 = t574 * t1016;
+        let t1020 = t573 * t1017;
+        let t1021 = t574 * t1017;
+        let t1022 = t24 * t726 + t32 * t746 + t42 * t769;
+        let t1023 = t24 * t727 + t32 * t747 + t42 * t770;
+        let t1024 = t573 * t1022;
+        let t1025 = t574 * t1022;
+        let t1026 = t573 * t1023;
+        let t1027 = t574 * t1023;
+        let t1028 = t32 * t749 + t42 * t772;
+        let t1029 = t32 * t750 + t42 * t773;
+        let t1030 = t573 * t1028;
+        let t1031 = t574 * t1028;
+        let t1032 = t573 * t1029;
+        let t1033 = t574 * t1029;
+        let t1034 = t42 * t573 * t777;
+        let t1035 = t42 * t574 * t777;
+        let t1036 = t42 * t573 * t778;
+        let t1037 = t497 * t574 * t778;
+        let t1038 = t64 * t58 * t62;
+        let t1039 = t64 * t61 * t62;
+        let t1040 = nalgebra::convert::<f64, T>(0.316_f64) * t63;
+        let t1041 = t77 * t58 * t63 * t68;
+        let t1042 = t77 * t61 * t63 * t68;
+        let t1043 = t77 * t62 * t68;
+        let t1044 = t58 * t63 * t68 * t79 + t58 * t62 * t80;
+        let t1045 = t58 * t62 * t79 - t58 * t63 * t68 * t80;
+        let t1046 = t61 * t63 * t68 * t79 + t61 * t62 * t80;
+        let t1047 = t61 * t62 * t79 - t61 * t63 * t68 * t80;
+        let t1048 = t63 * t80 - t62 * t68 * t79;
+        let t1049 = t62 * t68 * t80 + t63 * t79;
+        let t1050 = t77 * t1044;
+        let t1051 = t87 * t1045;
+        let t1052 = t77 * t1046;
+        let t1053 = t87 * t1047;
+        let t1054 = t77 * t1048;
+        let t1055 = t87 * t1049;
+        let t1056 = t58 * t63 * t69 * t95 - t94 * t1044;
+        let t1057 = t95 * t1044 + t58 * t63 * t69 * t94;
+        let t1058 = t61 * t63 * t69 * t95 - t94 * t1046;
+        let t1059 = t95 * t1046 + t61 * t63 * t69 * t94;
+        let t1060 = t94 * t1048 + t62 * t69 * t95;
+        let t1061 = t62 * t69 * t94 - t95 * t1048;
+        let t1062 = t104 * t1056 - t105 * t1045;
+        let t1063 = t105 * t1056 + t104 * t1045;
+        let t1064 = t104 * t1058 - t105 * t1047;
+        let t1065 = t105 * t1058 + t104 * t1047;
+        let t1066 = t104 * t1060 + t105 * t1049;
+        let t1067 = t105 * t1060 - t104 * t1049;
+        let t1068 = t116 * t1062;
+        let t1069 = t116 * t1064;
+        let t1070 = t116 * t1066;
+        let t1071 = t120 * t1066 - t121 * t1061;
+        (
+            t1005,
+            t1006,
+            t1007,
+            t1008,
+            t1009,
+            t1010,
+            t1011,
+            t1012,
+            t1013,
+            t1014,
+            t1015,
+            t1016,
+            t1017,
+            t1018,
+            t1019,
+            t1020,
+            t1021,
+            t1022,
+            t1023,
+            t1024,
+            t1025,
+            t1026,
+            t1027,
+            t1028,
+            t1029,
+            t1030,
+            t1031,
+            t1032,
+            t1033,
+            t1034,
+            t1035,
+            t1036,
+            t1037,
+            t1038,
+            t1039,
+            t1040,
+            t1041,
+            t1042,
+            t1043,
+            t1044,
+            t1045,
+            t1046,
+            t1047,
+            t1048,
+            t1049,
+            t1050,
+            t1051,
+            t1052,
+            t1053,
+            t1054,
+            t1055,
+            t1056,
+            t1057,
+            t1058,
+            t1059,
+            t1060,
+            t1061,
+            t1062,
+            t1063,
+            t1064,
+            t1065,
+            t1066,
+            t1067,
+            t1068,
+            t1069,
+            t1070,
+            t1071,
+        )
+    };
+    let (
+        t1072,
+        t1073,
+        t1074,
+        t1075,
+        t1076,
+        t1077,
+        t1078,
+        t1079,
+        t1080,
+        t1081,
+        t1082,
+        t1083,
+        t1084,
+        t1085,
+        t1086,
+        t1087,
+        t1088,
+        t1089,
+        t1090,
+        t1091,
+        t1092,
+        t1093,
+        t1094,
+        t1095,
+        t1096,
+        t1097,
+        t1098,
+        t1099,
+        t1100,
+        t1101,
+        t1102,
+        t1103,
+        t1104,
+        t1105,
+        t1106,
+        t1107,
+        t1108,
+        t1109,
+        t1110,
+        t1111,
+        t1112,
+        t1113,
+        t1114,
+        t1115,
+        t1116,
+        t1117,
+        t1118,
+        t1119,
+        t1120,
+        t1121,
+        t1122,
+        t1123,
+        t1124,
+        t1125,
+        t1126,
+        t1127,
+        t1128,
+        t1129,
+        t1130,
+        t1131,
+        t1132,
+        t1133,
+        t1134,
+        t1135,
+        t1136,
+        t1137,
+        t1138,
+    ) = {
+        let t1072 = t121 * t1066 + t120 * t1061;
+        let t1073 = t144 * t58 * t63 * t68;
+        let t1074 = t8 * t58 * t63 * t69;
+        let t1075 = t144 * t61 * t63 * t68;
+        let t1076 = t8 * t61 * t63 * t69;
+        let t1077 = t144 * t62 * t68;
+        let t1078 = t8 * t62 * t69;
+        let t1079 = t1074 - t1073 + t147 * t58 * t62;
+        let t1080 = t1076 - t1075 + t147 * t61 * t62;
+        let t1081 = t1078 - t1077 - nalgebra::convert::<f64, T>(0.278_f64) * t63;
+        let t1082 = t60 * t1080 + t58 * t1079;
+        let t1083 = t1074 - t1073 - t157 * t58 * t62;
+        let t1084 = t1076 - t1075 - t157 * t61 * t62;
+        let t1085 = t1078 - t1077
+            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * t63;
+        let t1086 = t61 * t62 * t160 + t61 * t63 * t1085 + t63 * t158 - t62 * t1084;
+        let t1087 = t62 * t1083 - t63 * t156 - t58 * t62 * t160 - t58 * t63 * t1085;
+        let t1088 = t58 * t62 * t158 + t58 * t63 * t1084 - t61 * t62 * t156
+            - t61 * t63 * t1083;
+        let t1089 = t9 * t1044;
+        let t1090 = t17 * t1045;
+        let t1091 = t166 * t58 * t63 * t69;
+        let t1092 = t9 * t1046;
+        let t1093 = t17 * t1047;
+        let t1094 = t166 * t61 * t63 * t69;
+        let t1095 = t9 * t1048;
+        let t1096 = t17 * t1049;
+        let t1097 = t166 * t62 * t69;
+        let t1098 = t1038 - t1041 + t1089 + t1090 - t1091;
+        let t1099 = t1039 - t1042 + t1092 + t1093 - t1094;
+        let t1100 = t1040 + t1043 + t1095 + t1096 + t1097;
+        let t1101 = t60 * t1099 + t58 * t1098;
+        let t1102 = t1089 - t1041 + t1090 - t1091;
+        let t1103 = t1092 - t1042 + t1093 - t1094;
+        let t1104 = t1043 + t1095 + t1096 + t1097;
+        let t1105 = t61 * t62 * t181 - t61 * t63 * t1104 + t63 * t180 - t62 * t1103;
+        let t1106 = t62 * t1102 - t63 * t179 - t58 * t62 * t181 + t58 * t63 * t1104;
+        let t1107 = t58 * t62 * t180 + t58 * t63 * t1103 - t61 * t62 * t179
+            - t61 * t63 * t1102;
+        let t1108 = (t1038 - t1041);
+        let t1109 = t1038 - t1041 + t1089 + t1090 - t1091 - t1108;
+        let t1110 = (t1039 - t1042);
+        let t1111 = t1039 - t1042 + t1092 + t1093 - t1094 - t1110;
+        let t1112 = (t1040 + t1043);
+        let t1113 = t1112 - t1040 - t1043 - t1095 - t1096 - t1097;
+        let t1114 = t61 * t63 * t69 * t190 + t73 * t1113 - t62 * t69 * t188
+            - t63 * t69 * t1111;
+        let t1115 = t62 * t69 * t186 + t63 * t69 * t1109 - t58 * t63 * t69 * t190
+            + t71 * t1113;
+        let t1116 = t58 * t63 * t69 * t188 - t71 * t1111 - t61 * t63 * t69 * t186
+            - t73 * t1109;
+        let t1117 = t25 * t1057;
+        let t1118 = t25 * t1059;
+        let t1119 = t25 * t1061;
+        let t1120 = t197 * t1045;
+        let t1121 = t1038 - t1041 + t1050 + t1117 + t1120;
+        let t1122 = t197 * t1047;
+        let t1123 = t1039 - t1042 + t1052 + t1118 + t1122;
+        let t1124 = t197 * t1049;
+        let t1125 = t1119 - t1040 - t1043 - t1054 - t1124;
+        let t1126 = t60 * t1123 + t58 * t1121;
+        let t1127 = t1050 - t1041 + t1117 + t1120;
+        let t1128 = t1052 - t1042 + t1118 + t1122;
+        let t1129 = t1119 - t1043 - t1054 - t1124;
+        let t1130 = t61 * t62 * t208 + t61 * t63 * t1129 + t63 * t207 - t62 * t1128;
+        let t1131 = t62 * t1127 - t63 * t206 - t58 * t62 * t208 - t58 * t63 * t1129;
+        let t1132 = t58 * t62 * t207 + t58 * t63 * t1128 - t61 * t62 * t206
+            - t61 * t63 * t1127;
+        let t1133 = t1038 - t1041 + t1050 - t1108 + t1117 + t1120;
+        let t1134 = t1039 - t1042 + t1052 - t1110 + t1118 + t1122;
+        let t1135 = t1112 - t1040 - t1043 - t1054 + t1119 - t1124;
+        let t1136 = t61 * t63 * t69 * t214 + t73 * t1135 - t62 * t69 * t213
+            - t63 * t69 * t1134;
+        let t1137 = t62 * t69 * t212 + t63 * t69 * t1133 - t58 * t63 * t69 * t214
+            + t71 * t1135;
+        let t1138 = t58 * t63 * t69 * t213 - t71 * t1134 - t61 * t63 * t69 * t212
+            - t73 * t1133;
+        (
+            t1072,
+            t1073,
+            t1074,
+            t1075,
+            t1076,
+            t1077,
+            t1078,
+            t1079,
+            t1080,
+            t1081,
+            t1082,
+            t1083,
+            t1084,
+            t1085,
+            t1086,
+            t1087,
+            t1088,
+            t1089,
+            t1090,
+            t1091,
+            t1092,
+            t1093,
+            t1094,
+            t1095,
+            t1096,
+            t1097,
+            t1098,
+            t1099,
+            t1100,
+            t1101,
+            t1102,
+            t1103,
+            t1104,
+            t1105,
+            t1106,
+            t1107,
+            t1108,
+            t1109,
+            t1110,
+            t1111,
+            t1112,
+            t1113,
+            t1114,
+            t1115,
+            t1116,
+            t1117,
+            t1118,
+            t1119,
+            t1120,
+            t1121,
+            t1122,
+            t1123,
+            t1124,
+            t1125,
+            t1126,
+            t1127,
+            t1128,
+            t1129,
+            t1130,
+            t1131,
+            t1132,
+            t1133,
+            t1134,
+            t1135,
+            t1136,
+            t1137,
+            t1138,
+        )
+    };
+    let (
+        t1139,
+        t1140,
+        t1141,
+        t1142,
+        t1143,
+        t1144,
+        t1145,
+        t1146,
+        t1147,
+        t1148,
+        t1149,
+        t1150,
+        t1151,
+        t1152,
+        t1153,
+        t1154,
+        t1155,
+        t1156,
+        t1157,
+        t1158,
+        t1159,
+        t1160,
+        t1161,
+        t1162,
+        t1163,
+        t1164,
+        t1165,
+        t1166,
+        t1167,
+        t1168,
+        t1169,
+        t1170,
+        t1171,
+        t1172,
+        t1173,
+        t1174,
+        t1175,
+        t1176,
+        t1177,
+        t1178,
+        t1179,
+        t1180,
+        t1181,
+        t1182,
+        t1183,
+        t1184,
+        t1185,
+        t1186,
+        t1187,
+        t1188,
+        t1189,
+        t1190,
+        t1191,
+        t1192,
+        t1193,
+        t1194,
+        t1195,
+        t1196,
+        t1197,
+        t1198,
+        t1199,
+        t1200,
+        t1201,
+        t1202,
+        t1203,
+        t1204,
+        t1205,
+    ) = {
+        let t1139 = (t1038 - t1041 + t1050 + t1051);
+        let t1140 = t1038 - t1041 + t1050 + t1117 + t1120 - t1139;
+        let t1141 = (t1039 - t1042 + t1052 + t1053);
+        let t1142 = t1039 - t1042 + t1052 + t1118 + t1122 - t1141;
+        let t1143 = (t1040 + t1043 + t1054 + t1055);
+        let t1144 = t1119 - t1040 - t1043 - t1054 - t1124 + t1143;
+        let t1145 = t223 * t1047 + t84 * t1144 + t221 * t1049 - t86 * t1142;
+        let t1146 = t86 * t1140 - t219 * t1049 - t223 * t1045 - t82 * t1144;
+        let t1147 = t221 * t1045 + t82 * t1142 - t219 * t1047 - t84 * t1140;
+        let t1148 = t33 * t1062;
+        let t1149 = t34 * t1063;
+        let t1150 = t229 * t1057;
+        let t1151 = t33 * t1064;
+        let t1152 = t34 * t1065;
+        let t1153 = t229 * t1059;
+        let t1154 = t33 * t1066;
+        let t1155 = t34 * t1067;
+        let t1156 = t229 * t1061;
+        let t1157 = t1038 - t1041 + t1050 + t1051 + t1148 + t1149 - t1150;
+        let t1158 = t1039 - t1042 + t1052 + t1053 + t1151 + t1152 - t1153;
+        let t1159 = t1154 - t1040 - t1043 - t1054 - t1055 + t1155 - t1156;
+        let t1160 = t60 * t1158 + t58 * t1157;
+        let t1161 = t1050 - t1041 + t1051 + t1148 + t1149 - t1150;
+        let t1162 = t1052 - t1042 + t1053 + t1151 + t1152 - t1153;
+        let t1163 = t1154 - t1043 - t1054 - t1055 + t1155 - t1156;
+        let t1164 = t61 * t62 * t244 + t61 * t63 * t1163 + t63 * t243 - t62 * t1162;
+        let t1165 = t62 * t1161 - t63 * t242 - t58 * t62 * t244 - t58 * t63 * t1163;
+        let t1166 = t58 * t62 * t243 + t58 * t63 * t1162 - t61 * t62 * t242
+            - t61 * t63 * t1161;
+        let t1167 = t1038 - t1041 + t1050 + t1051 - t1108 + t1148 + t1149 - t1150;
+        let t1168 = t1039 - t1042 + t1052 + t1053 - t1110 + t1151 + t1152 - t1153;
+        let t1169 = t1112 - t1040 - t1043 - t1054 - t1055 + t1154 + t1155 - t1156;
+        let t1170 = t61 * t63 * t69 * t250 + t73 * t1169 - t62 * t69 * t249
+            - t63 * t69 * t1168;
+        let t1171 = t62 * t69 * t248 + t63 * t69 * t1167 - t58 * t63 * t69 * t250
+            + t71 * t1169;
+        let t1172 = t58 * t63 * t69 * t249 - t71 * t1168 - t61 * t63 * t69 * t248
+            - t73 * t1167;
+        let t1173 = t1038 - t1041 + t1050 + t1051 - t1139 + t1148 + t1149 - t1150;
+        let t1174 = t1039 - t1042 + t1052 + t1053 - t1141 + t1151 + t1152 - t1153;
+        let t1175 = t1143 - t1040 - t1043 - t1054 - t1055 + t1154 + t1155 - t1156;
+        let t1176 = t256 * t1047 + t84 * t1175 + t255 * t1049 - t86 * t1174;
+        let t1177 = t86 * t1173 - t254 * t1049 - t256 * t1045 - t82 * t1175;
+        let t1178 = t255 * t1045 + t82 * t1174 - t254 * t1047 - t84 * t1173;
+        let t1179 = t256 * t1059 + t99 * t1175 - t255 * t1061 - t101 * t1174;
+        let t1180 = t254 * t1061 + t101 * t1173 - t256 * t1057 + t97 * t1175;
+        let t1181 = t255 * t1057 - t97 * t1174 - t254 * t1059 - t99 * t1173;
+        let t1182 = t43 * (t120 * t1062 - t121 * t1057);
+        let t1183 = t44 * (t121 * t1062 + t120 * t1057);
+        let t1184 = t265 * t1063;
+        let t1185 = t43 * (t120 * t1064 - t121 * t1059);
+        let t1186 = t44 * (t121 * t1064 + t120 * t1059);
+        let t1187 = t265 * t1065;
+        let t1188 = t43 * t1071;
+        let t1189 = t44 * t1072;
+        let t1190 = t265 * t1067;
+        let t1191 = t1038 - t1041 + t1050 + t1051 + t1068 + t1182 - t1183 - t1184;
+        let t1192 = t1039 - t1042 + t1052 + t1053 + t1069 + t1185 - t1186 - t1187;
+        let t1193 = t1070 - t1040 - t1043 - t1054 - t1055 + t1188 - t1189 - t1190;
+        let t1194 = t60 * t1192 + t58 * t1191;
+        let t1195 = t1050 - t1041 + t1051 + t1068 + t1182 - t1183 - t1184;
+        let t1196 = t1052 - t1042 + t1053 + t1069 + t1185 - t1186 - t1187;
+        let t1197 = t1070 - t1043 - t1054 - t1055 + t1188 - t1189 - t1190;
+        let t1198 = t61 * t62 * t280 + t61 * t63 * t1197 + t63 * t279 - t62 * t1196;
+        let t1199 = t62 * t1195 - t63 * t278 - t58 * t62 * t280 - t58 * t63 * t1197;
+        let t1200 = t58 * t62 * t279 + t58 * t63 * t1196 - t61 * t62 * t278
+            - t61 * t63 * t1195;
+        let t1201 = t1038 - t1041 + t1050 + t1051 + t1068 - t1108 + t1182 - t1183
+            - t1184;
+        let t1202 = t1039 - t1042 + t1052 + t1053 + t1069 - t1110 + t1185 - t1186
+            - t1187;
+        let t1203 = t1070 - t1040 - t1043 - t1054 - t1055 + t1112 + t1188 - t1189
+            - t1190;
+        let t1204 = t61 * t63 * t69 * t286 + t73 * t1203 - t62 * t69 * t285
+            - t63 * t69 * t1202;
+        let t1205 = t62 * t69 * t284 + t63 * t69 * t1201 - t58 * t63 * t69 * t286
+            + t71 * t1203;
+        (
+            t1139,
+            t1140,
+            t1141,
+            t1142,
+            t1143,
+            t1144,
+            t1145,
+            t1146,
+            t1147,
+            t1148,
+            t1149,
+            t1150,
+            t1151,
+            t1152,
+            t1153,
+            t1154,
+            t1155,
+            t1156,
+            t1157,
+            t1158,
+            t1159,
+            t1160,
+            t1161,
+            t1162,
+            t1163,
+            t1164,
+            t1165,
+            t1166,
+            t1167,
+            t1168,
+            t1169,
+            t1170,
+            t1171,
+            t1172,
+            t1173,
+            t1174,
+            t1175,
+            t1176,
+            t1177,
+            t1178,
+            t1179,
+            t1180,
+            t1181,
+            t1182,
+            t1183,
+            t1184,
+            t1185,
+            t1186,
+            t1187,
+            t1188,
+            t1189,
+            t1190,
+            t1191,
+            t1192,
+            t1193,
+            t1194,
+            t1195,
+            t1196,
+            t1197,
+            t1198,
+            t1199,
+            t1200,
+            t1201,
+            t1202,
+            t1203,
+            t1204,
+            t1205,
+        )
+    };
+    let (
+        t1206,
+        t1207,
+        t1208,
+        t1209,
+        t1210,
+        t1211,
+        t1212,
+        t1213,
+        t1214,
+        t1215,
+        t1216,
+        t1217,
+        t1218,
+        t1219,
+        t1220,
+        t1221,
+        t1222,
+        t1223,
+        t1224,
+        t1225,
+        t1226,
+        t1227,
+        t1228,
+        t1229,
+        t1230,
+        t1231,
+        t1232,
+        t1233,
+        t1234,
+        t1235,
+        t1236,
+        t1237,
+        t1238,
+        t1239,
+        t1240,
+        t1241,
+        t1242,
+        t1243,
+        t1244,
+        t1245,
+        t1246,
+        t1247,
+        t1248,
+        t1249,
+        t1250,
+        t1251,
+        t1252,
+        t1253,
+        t1254,
+        t1255,
+        t1256,
+        t1257,
+        t1258,
+        t1259,
+        t1260,
+        t1261,
+        t1262,
+        t1263,
+        t1264,
+        t1265,
+        t1266,
+        t1267,
+        t1268,
+        t1269,
+        t1270,
+        t1271,
+        t1272,
+    ) = {
+        let t1206 = t58 * t63 * t69 * t285 - t71 * t1202 - t61 * t63 * t69 * t284
+            - t73 * t1201;
+        let t1207 = t1038 - t1041 + t1050 + t1051 + t1068 - t1139 + t1182 - t1183
+            - t1184;
+        let t1208 = t1039 - t1042 + t1052 + t1053 + t1069 - t1141 + t1185 - t1186
+            - t1187;
+        let t1209 = t1070 - t1040 - t1043 - t1054 - t1055 + t1143 + t1188 - t1189
+            - t1190;
+        let t1210 = t292 * t1047 + t84 * t1209 + t291 * t1049 - t86 * t1208;
+        let t1211 = t86 * t1207 - t290 * t1049 - t292 * t1045 - t82 * t1209;
+        let t1212 = t291 * t1045 + t82 * t1208 - t290 * t1047 - t84 * t1207;
+        let t1213 = t292 * t1059 + t99 * t1209 - t291 * t1061 - t101 * t1208;
+        let t1214 = t290 * t1061 + t101 * t1207 - t292 * t1057 + t97 * t1209;
+        let t1215 = t291 * t1057 - t97 * t1208 - t290 * t1059 - t99 * t1207;
+        let t1216 = t1038 - t1041 + t1050 + t1051 + t1068 + t1182 - t1183 - t1184
+            - ((t1038 - t1041 + t1050 + t1051 + t1068));
+        let t1217 = t1039 - t1042 + t1052 + t1053 + t1069 + t1185 - t1186 - t1187
+            - ((t1039 - t1042 + t1052 + t1053 + t1069));
+        let t1218 = t1070 - t1040 - t1043 - t1054 - t1055 + t1188 - t1189 - t1190
+            - ((t1070 - t1040 - t1043 - t1054 - t1055));
+        let t1219 = t300 * t1067 - t301 * t1065 - t109 * t1218 + t111 * t1217;
+        let t1220 = t301 * t1063 - t299 * t1067 - t111 * t1216 + t107 * t1218;
+        let t1221 = t299 * t1065 - t300 * t1063 - t107 * t1217 + t109 * t1216;
+        let t1222 = nalgebra::convert::<f64, T>(0.14_f64);
+        let t1223 = t1222 * t61 * t62 * t137;
+        let t1224 = t4 * (t1223 + t133 * t58 * t62 * t138 + t133 * t58 * t62 * t136);
+        let t1225 = t133 * t58 * t63 * t137;
+        let t1226 = nalgebra::convert::<f64, T>(0.004900000000000001_f64);
+        let t1227 = t1226 * t58 * t61 * t319;
+        let t1228 = t1226 * t58 * t60 * t319;
+        let t1229 = t1225 - t1227 - t133 * t60 * t63 * t138 + t1228;
+        let t1230 = t4 * t1229;
+        let t1231 = t4 * (t1223 + t1222 * t58 * t62 * t136);
+        let t1232 = t1225 - t1227 + t1228 - t133 * t60 * t63 * t136;
+        let t1233 = t4 * t1232;
+        let t1234 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t1235 = nalgebra::convert::<f64, T>(0.009800000000000001_f64);
+        let t1236 = t780 * t139 * (t133 * t60 * t61 * t62 + t2 * t62 * t307)
+            - t1235 * t62 * t63 * t307 - t1235 * t62 * t63 * t311;
+        let t1237 = t326 * t62;
+        let t1238 = nalgebra::convert::<f64, T>(0.00190545_f64) * t63;
+        let t1239 = t62 * t324;
+        let t1240 = t63
+            * (nalgebra::convert::<f64, T>(0.00298574_f64) * t63 - t321 * t62);
+        let t1241 = t63 * t325;
+        let t1242 = t62 * (nalgebra::convert::<f64, T>(0.0102446_f64) * t63 - t323);
+        let t1243 = t780 * t150 * t1080;
+        let t1244 = t6 * (t1243 + t149 * t1079 + t152 * t1079);
+        let t1245 = t58 * t153 * t1080;
+        let t1246 = t58 * t150 * t1081;
+        let t1247 = t60 * t153 * t1079;
+        let t1248 = t1247 - t1245 - t1246 + t60 * t149 * t1081;
+        let t1249 = t6 * t1248;
+        let t1250 = t161 * t1080;
+        let t1251 = t150 * t1086;
+        let t1252 = t162 * t1079;
+        let t1253 = t6 * (t1252 - t1250 - t1251 + t149 * t1087);
+        let t1254 = t6 * (t1243 + t780 * t152 * t1079);
+        let t1255 = t1247 - t1245 - t1246 + t60 * t152 * t1081;
+        let t1256 = t6 * t1255;
+        let t1257 = t6 * (t1252 - t1250 - t1251 + t152 * t1087);
+        let t1258 = t780 * t153 * t307 * t1081 + t780 * t153 * t311 * t1081
+            + t780 * t154 * t1082;
+        let t1259 = t58 * t161 * t1081 + t58 * t153 * t1086 + t60 * t162 * t1081
+            + t60 * t153 * t1087 - t163 * t1082 - t154 * t1088;
+        let t1260 = t6 * t1259;
+        let t1261 = t6
+            * (t780 * t161 * t1086 + t780 * t162 * t1087 + t780 * t163 * t1088);
+        let t1262 = nalgebra::convert::<f64, T>(0.000205751_f64);
+        let t1263 = t342 * t62 * t68;
+        let t1264 = t14 * t62 * t69;
+        let t1265 = nalgebra::convert::<f64, T>(0.00833753_f64) * t63;
+        let t1266 = t62 * t68 * t339;
+        let t1267 = t63 * t68 * (t342 * t63 - t337 * t62 * t68 - t11 * t62 * t69);
+        let t1268 = t62 * t69 * t341;
+        let t1269 = t63 * t69 * (t340 * t62 * t68 + t13 * t62 * t69 + t1262 * t63);
+        let t1270 = t63 * t346;
+        let t1271 = t62 * (t1263 - t1264 - t1265);
+        let t1272 = t62 * t68 * t348;
+        (
+            t1206,
+            t1207,
+            t1208,
+            t1209,
+            t1210,
+            t1211,
+            t1212,
+            t1213,
+            t1214,
+            t1215,
+            t1216,
+            t1217,
+            t1218,
+            t1219,
+            t1220,
+            t1221,
+            t1222,
+            t1223,
+            t1224,
+            t1225,
+            t1226,
+            t1227,
+            t1228,
+            t1229,
+            t1230,
+            t1231,
+            t1232,
+            t1233,
+            t1234,
+            t1235,
+            t1236,
+            t1237,
+            t1238,
+            t1239,
+            t1240,
+            t1241,
+            t1242,
+            t1243,
+            t1244,
+            t1245,
+            t1246,
+            t1247,
+            t1248,
+            t1249,
+            t1250,
+            t1251,
+            t1252,
+            t1253,
+            t1254,
+            t1255,
+            t1256,
+            t1257,
+            t1258,
+            t1259,
+            t1260,
+            t1261,
+            t1262,
+            t1263,
+            t1264,
+            t1265,
+            t1266,
+            t1267,
+            t1268,
+            t1269,
+            t1270,
+            t1271,
+            t1272,
+        )
+    };
+    let (
+        t1273,
+        t1274,
+        t1275,
+        t1276,
+        t1277,
+        t1278,
+        t1279,
+        t1280,
+        t1281,
+        t1282,
+        t1283,
+        t1284,
+        t1285,
+        t1286,
+        t1287,
+        t1288,
+        t1289,
+        t1290,
+        t1291,
+        t1292,
+        t1293,
+        t1294,
+        t1295,
+        t1296,
+        t1297,
+        t1298,
+        t1299,
+        t1300,
+        t1301,
+        t1302,
+        t1303,
+        t1304,
+        t1305,
+        t1306,
+        t1307,
+        t1308,
+        t1309,
+        t1310,
+        t1311,
+        t1312,
+        t1313,
+        t1314,
+        t1315,
+        t1316,
+        t1317,
+        t1318,
+        t1319,
+        t1320,
+        t1321,
+        t1322,
+        t1323,
+        t1324,
+        t1325,
+        t1326,
+        t1327,
+        t1328,
+        t1329,
+        t1330,
+        t1331,
+        t1332,
+        t1333,
+        t1334,
+        t1335,
+        t1336,
+        t1337,
+        t1338,
+        t1339,
+    ) = {
+        let t1273 = t62 * t69 * t349;
+        let t1274 = t63 * t352;
+        let t1275 = t780 * t175 * t1099;
+        let t1276 = t16 * (t1275 + t174 * t1098 + t176 * t1098);
+        let t1277 = t58 * t177 * t1099;
+        let t1278 = t58 * t175 * t1100;
+        let t1279 = t60 * t177 * t1098;
+        let t1280 = t1278 - t1277 + t1279 - t60 * t174 * t1100;
+        let t1281 = t16 * t1280;
+        let t1282 = t182 * t1099;
+        let t1283 = t175 * t1105;
+        let t1284 = t183 * t1098;
+        let t1285 = t16 * (t1284 - t1282 - t1283 + t174 * t1106);
+        let t1286 = t191 * t1099;
+        let t1287 = t175 * t1114;
+        let t1288 = t192 * t1098;
+        let t1289 = t16 * (t1288 - t1286 - t1287 + t174 * t1115);
+        let t1290 = t16 * (t1275 + t780 * t176 * t1098);
+        let t1291 = t1278 - t1277 + t1279 - t60 * t176 * t1100;
+        let t1292 = t16 * t1291;
+        let t1293 = t16 * (t1284 - t1282 - t1283 + t176 * t1106);
+        let t1294 = t16 * (t1288 - t1286 - t1287 + t176 * t1115);
+        let t1295 = t780 * t178 * t1101 - t780 * t177 * t307 * t1100
+            - t780 * t177 * t311 * t1100;
+        let t1296 = t58 * t177 * t1105 - t58 * t182 * t1100 - t60 * t183 * t1100
+            + t60 * t177 * t1106 - t184 * t1101 - t178 * t1107;
+        let t1297 = t16 * t1296;
+        let t1298 = t58 * t177 * t1114 - t58 * t191 * t1100 - t60 * t192 * t1100
+            + t60 * t177 * t1115 + t193 * t1101 - t178 * t1116;
+        let t1299 = t16 * t1298;
+        let t1300 = t16
+            * (t780 * t182 * t1105 + t780 * t183 * t1106 + t780 * t184 * t1107);
+        let t1301 = t16
+            * (t191 * t1105 + t182 * t1114 + t192 * t1106 + t183 * t1115 - t193 * t1107
+                + t184 * t1116);
+        let t1302 = t16
+            * (t780 * t191 * t1114 + t780 * t192 * t1115 - t780 * t193 * t1116);
+        let t1303 = t367 * t1048;
+        let t1304 = t85 * (t18 * t1048 + t19 * t1049 + t366 * t62 * t69);
+        let t1305 = t370 * t1049;
+        let t1306 = t86 * (t19 * t1048 + t21 * t1049 + t369 * t62 * t69);
+        let t1307 = t62 * t69 * t372;
+        let t1308 = t63 * t69 * (t20 * t1048 + t22 * t1049 + t371 * t62 * t69);
+        let t1309 = t373 * t1048;
+        let t1310 = t375 * t1049;
+        let t1311 = t62 * t69 * t376;
+        let t1312 = t378 * t1048;
+        let t1313 = t381 * t1049;
+        let t1314 = t62 * t69 * t382;
+        let t1315 = t366 * t1048;
+        let t1316 = t369 * t1049;
+        let t1317 = t23 * t62 * t69;
+        let t1318 = t780 * t201 * t1123;
+        let t1319 = t24 * (t1318 + t199 * t1121 + t203 * t1121);
+        let t1320 = t58 * t204 * t1123;
+        let t1321 = t58 * t201 * t1125;
+        let t1322 = t60 * t204 * t1121;
+        let t1323 = t1322 - t1320 - t1321 + t60 * t199 * t1125;
+        let t1324 = t24 * t1323;
+        let t1325 = t209 * t1123;
+        let t1326 = t201 * t1130;
+        let t1327 = t210 * t1121;
+        let t1328 = t24 * (t1327 - t1325 - t1326 + t199 * t1131);
+        let t1329 = t215 * t1123;
+        let t1330 = t201 * t1136;
+        let t1331 = t216 * t1121;
+        let t1332 = t24 * (t1331 - t1329 - t1330 + t199 * t1137);
+        let t1333 = t224 * t1123;
+        let t1334 = t201 * t1145;
+        let t1335 = t225 * t1121;
+        let t1336 = t24 * (t1335 - t1333 - t1334 + t199 * t1146);
+        let t1337 = t24 * (t1318 + t780 * t203 * t1121);
+        let t1338 = t1322 - t1320 - t1321 + t60 * t203 * t1125;
+        let t1339 = t24 * t1338;
+        (
+            t1273,
+            t1274,
+            t1275,
+            t1276,
+            t1277,
+            t1278,
+            t1279,
+            t1280,
+            t1281,
+            t1282,
+            t1283,
+            t1284,
+            t1285,
+            t1286,
+            t1287,
+            t1288,
+            t1289,
+            t1290,
+            t1291,
+            t1292,
+            t1293,
+            t1294,
+            t1295,
+            t1296,
+            t1297,
+            t1298,
+            t1299,
+            t1300,
+            t1301,
+            t1302,
+            t1303,
+            t1304,
+            t1305,
+            t1306,
+            t1307,
+            t1308,
+            t1309,
+            t1310,
+            t1311,
+            t1312,
+            t1313,
+            t1314,
+            t1315,
+            t1316,
+            t1317,
+            t1318,
+            t1319,
+            t1320,
+            t1321,
+            t1322,
+            t1323,
+            t1324,
+            t1325,
+            t1326,
+            t1327,
+            t1328,
+            t1329,
+            t1330,
+            t1331,
+            t1332,
+            t1333,
+            t1334,
+            t1335,
+            t1336,
+            t1337,
+            t1338,
+            t1339,
+        )
+    };
+    let (
+        t1340,
+        t1341,
+        t1342,
+        t1343,
+        t1344,
+        t1345,
+        t1346,
+        t1347,
+        t1348,
+        t1349,
+        t1350,
+        t1351,
+        t1352,
+        t1353,
+        t1354,
+        t1355,
+        t1356,
+        t1357,
+        t1358,
+        t1359,
+        t1360,
+        t1361,
+        t1362,
+        t1363,
+        t1364,
+        t1365,
+        t1366,
+        t1367,
+        t1368,
+        t1369,
+        t1370,
+        t1371,
+        t1372,
+        t1373,
+        t1374,
+        t1375,
+        t1376,
+        t1377,
+        t1378,
+        t1379,
+        t1380,
+        t1381,
+        t1382,
+        t1383,
+        t1384,
+        t1385,
+        t1386,
+        t1387,
+        t1388,
+        t1389,
+        t1390,
+        t1391,
+        t1392,
+        t1393,
+        t1394,
+        t1395,
+        t1396,
+        t1397,
+        t1398,
+        t1399,
+        t1400,
+        t1401,
+        t1402,
+        t1403,
+        t1404,
+        t1405,
+        t1406,
+    ) = {
+        let t1340 = t24 * (t1327 - t1325 - t1326 + t203 * t1131);
+        let t1341 = t24 * (t1331 - t1329 - t1330 + t203 * t1137);
+        let t1342 = t24 * (t1335 - t1333 - t1334 + t203 * t1146);
+        let t1343 = t780 * t204 * t307 * t1125 + t780 * t204 * t311 * t1125
+            + t780 * t205 * t1126;
+        let t1344 = t58 * t209 * t1125 + t58 * t204 * t1130 + t60 * t210 * t1125
+            + t60 * t204 * t1131 - t211 * t1126 - t205 * t1132;
+        let t1345 = t24 * t1344;
+        let t1346 = t58 * t215 * t1125 + t58 * t204 * t1136 + t60 * t216 * t1125
+            + t60 * t204 * t1137 + t217 * t1126 - t205 * t1138;
+        let t1347 = t24 * t1346;
+        let t1348 = t58 * t224 * t1125 + t58 * t204 * t1145 + t60 * t225 * t1125
+            + t60 * t204 * t1146 - t226 * t1126 - t205 * t1147;
+        let t1349 = t24 * t1348;
+        let t1350 = t24
+            * (t780 * t209 * t1130 + t780 * t210 * t1131 + t780 * t211 * t1132);
+        let t1351 = t24
+            * (t215 * t1130 + t209 * t1136 + t216 * t1131 + t210 * t1137 - t217 * t1132
+                + t211 * t1138);
+        let t1352 = t24
+            * (t224 * t1130 + t209 * t1145 + t225 * t1131 + t210 * t1146 + t226 * t1132
+                + t211 * t1147);
+        let t1353 = t24
+            * (t780 * t215 * t1136 + t780 * t216 * t1137 - t780 * t217 * t1138);
+        let t1354 = t24
+            * (t224 * t1136 + t215 * t1145 + t225 * t1137 + t216 * t1146 + t226 * t1138
+                - t217 * t1147);
+        let t1355 = t24
+            * (t780 * t224 * t1145 + t780 * t225 * t1146 + t780 * t226 * t1147);
+        let t1356 = t28 * t1060;
+        let t1357 = t30 * t1061;
+        let t1358 = t31 * t1049;
+        let t1359 = t404 * t1060;
+        let t1360 = t100 * (t26 * t1060 + t27 * t1061 + t28 * t1049);
+        let t1361 = t405 * t1061;
+        let t1362 = t101 * (t27 * t1060 + t29 * t1061 - t30 * t1049);
+        let t1363 = t409 * t1049;
+        let t1364 = t86 * (t1357 - t1356 - t1358);
+        let t1365 = t411 * t1060;
+        let t1366 = t412 * t1061;
+        let t1367 = t416 * t1049;
+        let t1368 = t419 * t1060;
+        let t1369 = t421 * t1061;
+        let t1370 = t426 * t1049;
+        let t1371 = t428 * t1060;
+        let t1372 = t429 * t1061;
+        let t1373 = t432 * t1049;
+        let t1374 = t780 * t238 * t1158;
+        let t1375 = t32 * (t1374 + t237 * t1157 + t239 * t1157);
+        let t1376 = t58 * t240 * t1158;
+        let t1377 = t58 * t238 * t1159;
+        let t1378 = t60 * t240 * t1157;
+        let t1379 = t1378 - t1376 - t1377 + t60 * t237 * t1159;
+        let t1380 = t32 * t1379;
+        let t1381 = t245 * t1158;
+        let t1382 = t238 * t1164;
+        let t1383 = t246 * t1157;
+        let t1384 = t32 * (t1383 - t1381 - t1382 + t237 * t1165);
+        let t1385 = t251 * t1158;
+        let t1386 = t238 * t1170;
+        let t1387 = t252 * t1157;
+        let t1388 = t32 * (t1387 - t1385 - t1386 + t237 * t1171);
+        let t1389 = t257 * t1158;
+        let t1390 = t238 * t1176;
+        let t1391 = t258 * t1157;
+        let t1392 = t32 * (t1391 - t1389 - t1390 + t237 * t1177);
+        let t1393 = t260 * t1158;
+        let t1394 = t238 * t1179;
+        let t1395 = t261 * t1157;
+        let t1396 = t32 * (t1395 - t1393 - t1394 + t237 * t1180);
+        let t1397 = t32 * (t1374 + t780 * t239 * t1157);
+        let t1398 = t1378 - t1376 - t1377 + t60 * t239 * t1159;
+        let t1399 = t32 * t1398;
+        let t1400 = t32 * (t1383 - t1381 - t1382 + t239 * t1165);
+        let t1401 = t32 * (t1387 - t1385 - t1386 + t239 * t1171);
+        let t1402 = t32 * (t1391 - t1389 - t1390 + t239 * t1177);
+        let t1403 = t32 * (t1395 - t1393 - t1394 + t239 * t1180);
+        let t1404 = t780 * t240 * t307 * t1159 + t780 * t240 * t311 * t1159
+            + t780 * t241 * t1160;
+        let t1405 = t58 * t245 * t1159 + t58 * t240 * t1164 + t60 * t246 * t1159
+            + t60 * t240 * t1165 - t247 * t1160 - t241 * t1166;
+        let t1406 = t32 * t1405;
+        (
+            t1340,
+            t1341,
+            t1342,
+            t1343,
+            t1344,
+            t1345,
+            t1346,
+            t1347,
+            t1348,
+            t1349,
+            t1350,
+            t1351,
+            t1352,
+            t1353,
+            t1354,
+            t1355,
+            t1356,
+            t1357,
+            t1358,
+            t1359,
+            t1360,
+            t1361,
+            t1362,
+            t1363,
+            t1364,
+            t1365,
+            t1366,
+            t1367,
+            t1368,
+            t1369,
+            t1370,
+            t1371,
+            t1372,
+            t1373,
+            t1374,
+            t1375,
+            t1376,
+            t1377,
+            t1378,
+            t1379,
+            t1380,
+            t1381,
+            t1382,
+            t1383,
+            t1384,
+            t1385,
+            t1386,
+            t1387,
+            t1388,
+            t1389,
+            t1390,
+            t1391,
+            t1392,
+            t1393,
+            t1394,
+            t1395,
+            t1396,
+            t1397,
+            t1398,
+            t1399,
+            t1400,
+            t1401,
+            t1402,
+            t1403,
+            t1404,
+            t1405,
+            t1406,
+        )
+    };
+    let (
+        t1407,
+        t1408,
+        t1409,
+        t1410,
+        t1411,
+        t1412,
+        t1413,
+        t1414,
+        t1415,
+        t1416,
+        t1417,
+        t1418,
+        t1419,
+        t1420,
+        t1421,
+        t1422,
+        t1423,
+        t1424,
+        t1425,
+        t1426,
+        t1427,
+        t1428,
+        t1429,
+        t1430,
+        t1431,
+        t1432,
+        t1433,
+        t1434,
+        t1435,
+        t1436,
+        t1437,
+        t1438,
+        t1439,
+        t1440,
+        t1441,
+        t1442,
+        t1443,
+        t1444,
+        t1445,
+        t1446,
+        t1447,
+        t1448,
+        t1449,
+        t1450,
+        t1451,
+        t1452,
+        t1453,
+        t1454,
+        t1455,
+        t1456,
+        t1457,
+        t1458,
+        t1459,
+        t1460,
+        t1461,
+        t1462,
+        t1463,
+        t1464,
+        t1465,
+        t1466,
+        t1467,
+        t1468,
+        t1469,
+        t1470,
+        t1471,
+        t1472,
+        t1473,
+    ) = {
+        let t1407 = t58 * t251 * t1159 + t58 * t240 * t1170 + t60 * t252 * t1159
+            + t60 * t240 * t1171 + t253 * t1160 - t241 * t1172;
+        let t1408 = t32 * t1407;
+        let t1409 = t58 * t257 * t1159 + t58 * t240 * t1176 + t60 * t258 * t1159
+            + t60 * t240 * t1177 - t259 * t1160 - t241 * t1178;
+        let t1410 = t32 * t1409;
+        let t1411 = t58 * t260 * t1159 + t58 * t240 * t1179 + t60 * t261 * t1159
+            + t60 * t240 * t1180 + t262 * t1160 - t241 * t1181;
+        let t1412 = t32 * t1411;
+        let t1413 = t32
+            * (t780 * t245 * t1164 + t780 * t246 * t1165 + t780 * t247 * t1166);
+        let t1414 = t32
+            * (t251 * t1164 + t245 * t1170 + t252 * t1165 + t246 * t1171 - t253 * t1166
+                + t247 * t1172);
+        let t1415 = t32
+            * (t257 * t1164 + t245 * t1176 + t258 * t1165 + t246 * t1177 + t259 * t1166
+                + t247 * t1178);
+        let t1416 = t32
+            * (t260 * t1164 + t245 * t1179 + t261 * t1165 + t246 * t1180 - t262 * t1166
+                + t247 * t1181);
+        let t1417 = t32
+            * (t780 * t251 * t1170 + t780 * t252 * t1171 - t780 * t253 * t1172);
+        let t1418 = t32
+            * (t257 * t1170 + t251 * t1176 + t258 * t1171 + t252 * t1177 + t259 * t1172
+                - t253 * t1178);
+        let t1419 = t32
+            * (t260 * t1170 + t251 * t1179 + t261 * t1171 + t252 * t1180 - t262 * t1172
+                - t253 * t1181);
+        let t1420 = t32
+            * (t780 * t257 * t1176 + t780 * t258 * t1177 + t780 * t259 * t1178);
+        let t1421 = t32
+            * (t260 * t1176 + t257 * t1179 + t261 * t1177 + t258 * t1180 - t262 * t1178
+                + t259 * t1181);
+        let t1422 = t32
+            * (t780 * t260 * t1179 + t780 * t261 * t1180 - t780 * t262 * t1181);
+        let t1423 = t455 * t1066;
+        let t1424 = t110 * (t36 * t1066 - t37 * t1067 - t454 * t1061);
+        let t1425 = t458 * t1067;
+        let t1426 = t111 * (t39 * t1067 - t37 * t1066 + t457 * t1061);
+        let t1427 = t460 * t1061;
+        let t1428 = t101 * (t38 * t1066 - t40 * t1067 - t459 * t1061);
+        let t1429 = t461 * t1066;
+        let t1430 = t463 * t1067;
+        let t1431 = t464 * t1061;
+        let t1432 = t465 * t1066;
+        let t1433 = t467 * t1067;
+        let t1434 = t468 * t1061;
+        let t1435 = t469 * t1066;
+        let t1436 = t471 * t1067;
+        let t1437 = t472 * t1061;
+        let t1438 = t474 * t1066;
+        let t1439 = t477 * t1067;
+        let t1440 = t478 * t1061;
+        let t1441 = t454 * t1066;
+        let t1442 = t457 * t1067;
+        let t1443 = t41 * t1061;
+        let t1444 = t780 * t274 * t1192;
+        let t1445 = t42 * (t1444 + t273 * t1191 + t275 * t1191);
+        let t1446 = t58 * t276 * t1192;
+        let t1447 = t58 * t274 * t1193;
+        let t1448 = t60 * t276 * t1191;
+        let t1449 = t1448 - t1446 - t1447 + t60 * t273 * t1193;
+        let t1450 = t42 * t1449;
+        let t1451 = t281 * t1192;
+        let t1452 = t274 * t1198;
+        let t1453 = t282 * t1191;
+        let t1454 = t42 * (t1453 - t1451 - t1452 + t273 * t1199);
+        let t1455 = t287 * t1192;
+        let t1456 = t274 * t1204;
+        let t1457 = t288 * t1191;
+        let t1458 = t42 * (t1457 - t1455 - t1456 + t273 * t1205);
+        let t1459 = t293 * t1192;
+        let t1460 = t274 * t1210;
+        let t1461 = t294 * t1191;
+        let t1462 = t42 * (t1461 - t1459 - t1460 + t273 * t1211);
+        let t1463 = t296 * t1192;
+        let t1464 = t274 * t1213;
+        let t1465 = t297 * t1191;
+        let t1466 = t42 * (t1465 - t1463 - t1464 + t273 * t1214);
+        let t1467 = t302 * t1192;
+        let t1468 = t274 * t1219;
+        let t1469 = t303 * t1191;
+        let t1470 = t42 * (t1469 - t1467 - t1468 + t273 * t1220);
+        let t1471 = t42 * (t1444 + t780 * t275 * t1191);
+        let t1472 = t1448 - t1446 - t1447 + t60 * t275 * t1193;
+        let t1473 = t42 * t1472;
+        (
+            t1407,
+            t1408,
+            t1409,
+            t1410,
+            t1411,
+            t1412,
+            t1413,
+            t1414,
+            t1415,
+            t1416,
+            t1417,
+            t1418,
+            t1419,
+            t1420,
+            t1421,
+            t1422,
+            t1423,
+            t1424,
+            t1425,
+            t1426,
+            t1427,
+            t1428,
+            t1429,
+            t1430,
+            t1431,
+            t1432,
+            t1433,
+            t1434,
+            t1435,
+            t1436,
+            t1437,
+            t1438,
+            t1439,
+            t1440,
+            t1441,
+            t1442,
+            t1443,
+            t1444,
+            t1445,
+            t1446,
+            t1447,
+            t1448,
+            t1449,
+            t1450,
+            t1451,
+            t1452,
+            t1453,
+            t1454,
+            t1455,
+            t1456,
+            t1457,
+            t1458,
+            t1459,
+            t1460,
+            t1461,
+            t1462,
+            t1463,
+            t1464,
+            t1465,
+            t1466,
+            t1467,
+            t1468,
+            t1469,
+            t1470,
+            t1471,
+            t1472,
+            t1473,
+        )
+    };
+    let (
+        t1474,
+        t1475,
+        t1476,
+        t1477,
+        t1478,
+        t1479,
+        t1480,
+        t1481,
+        t1482,
+        t1483,
+        t1484,
+        t1485,
+        t1486,
+        t1487,
+        t1488,
+        t1489,
+        t1490,
+        t1491,
+        t1492,
+        t1493,
+        t1494,
+        t1495,
+        t1496,
+        t1497,
+        t1498,
+        t1499,
+        t1500,
+        t1501,
+        t1502,
+        t1503,
+        t1504,
+        t1505,
+        t1506,
+        t1507,
+        t1508,
+        t1509,
+        t1510,
+        t1511,
+        t1512,
+        t1513,
+        t1514,
+        t1515,
+        t1516,
+        t1517,
+        t1518,
+        t1519,
+        t1520,
+        t1521,
+        t1522,
+        t1523,
+        t1524,
+        t1525,
+        t1526,
+        t1527,
+        t1528,
+        t1529,
+        t1530,
+        t1531,
+        t1532,
+        t1533,
+        t1534,
+        t1535,
+        t1536,
+        t1537,
+        t1538,
+        t1539,
+        t1540,
+    ) = {
+        let t1474 = t42 * (t1453 - t1451 - t1452 + t275 * t1199);
+        let t1475 = t42 * (t1457 - t1455 - t1456 + t275 * t1205);
+        let t1476 = t42 * (t1461 - t1459 - t1460 + t275 * t1211);
+        let t1477 = t42 * (t1465 - t1463 - t1464 + t275 * t1214);
+        let t1478 = t42 * (t1469 - t1467 - t1468 + t275 * t1220);
+        let t1479 = t780 * t276 * t307 * t1193 + t780 * t276 * t311 * t1193
+            + t780 * t277 * t1194;
+        let t1480 = t58 * t281 * t1193 + t58 * t276 * t1198 + t60 * t282 * t1193
+            + t60 * t276 * t1199 - t283 * t1194 - t277 * t1200;
+        let t1481 = t42 * t1480;
+        let t1482 = t58 * t287 * t1193 + t58 * t276 * t1204 + t60 * t288 * t1193
+            + t60 * t276 * t1205 + t289 * t1194 - t277 * t1206;
+        let t1483 = t42 * t1482;
+        let t1484 = t58 * t293 * t1193 + t58 * t276 * t1210 + t60 * t294 * t1193
+            + t60 * t276 * t1211 - t295 * t1194 - t277 * t1212;
+        let t1485 = t42 * t1484;
+        let t1486 = t58 * t296 * t1193 + t58 * t276 * t1213 + t60 * t297 * t1193
+            + t60 * t276 * t1214 + t298 * t1194 - t277 * t1215;
+        let t1487 = t42 * t1486;
+        let t1488 = t42
+            * (t780 * t281 * t1198 + t780 * t282 * t1199 + t780 * t283 * t1200);
+        let t1489 = t42
+            * (t287 * t1198 + t281 * t1204 + t288 * t1199 + t282 * t1205 - t289 * t1200
+                + t283 * t1206);
+        let t1490 = t42
+            * (t293 * t1198 + t281 * t1210 + t294 * t1199 + t282 * t1211 + t295 * t1200
+                + t283 * t1212);
+        let t1491 = t42
+            * (t296 * t1198 + t281 * t1213 + t297 * t1199 + t282 * t1214 - t298 * t1200
+                + t283 * t1215);
+        let t1492 = t302 * t1198 + t281 * t1219 + t303 * t1199 + t282 * t1220
+            + t304 * t1200 + t283 * t1221;
+        let t1493 = t42 * t1492;
+        let t1494 = t42
+            * (t780 * t287 * t1204 + t780 * t288 * t1205 - t780 * t289 * t1206);
+        let t1495 = t42
+            * (t293 * t1204 + t287 * t1210 + t294 * t1205 + t288 * t1211 + t295 * t1206
+                - t289 * t1212);
+        let t1496 = t42
+            * (t296 * t1204 + t287 * t1213 + t297 * t1205 + t288 * t1214 - t298 * t1206
+                - t289 * t1215);
+        let t1497 = t302 * t1204 + t287 * t1219 + t303 * t1205 + t288 * t1220
+            + t304 * t1206 - t289 * t1221;
+        let t1498 = t42 * t1497;
+        let t1499 = t42
+            * (t780 * t293 * t1210 + t780 * t294 * t1211 + t780 * t295 * t1212);
+        let t1500 = t42
+            * (t296 * t1210 + t293 * t1213 + t297 * t1211 + t294 * t1214 - t298 * t1212
+                + t295 * t1215);
+        let t1501 = t302 * t1210 + t293 * t1219 + t303 * t1211 + t294 * t1220
+            + t304 * t1212 + t295 * t1221;
+        let t1502 = t42 * t1501;
+        let t1503 = t42
+            * (t780 * t296 * t1213 + t780 * t297 * t1214 - t780 * t298 * t1215);
+        let t1504 = t302 * t1213 + t296 * t1219 + t303 * t1214 + t297 * t1220
+            + t304 * t1215 - t298 * t1221;
+        let t1505 = t42 * t1504;
+        let t1506 = t780 * t302 * t1219 + t780 * t303 * t1220 + t780 * t304 * t1221;
+        let t1507 = t47 * t1071;
+        let t1508 = t49 * t1072;
+        let t1509 = t514 * t1067;
+        let t1510 = t509 * t1071;
+        let t1511 = t124 * (t45 * t1071 + t46 * t1072 + t508 * t1067);
+        let t1512 = t511 * t1072;
+        let t1513 = t125 * (t46 * t1071 + t48 * t1072 + t510 * t1067);
+        let t1514 = t516 * t1067;
+        let t1515 = t111 * (t1507 + t1508 + t1509);
+        let t1516 = t518 * t1071;
+        let t1517 = t519 * t1072;
+        let t1518 = t523 * t1067;
+        let t1519 = t525 * t1071;
+        let t1520 = t526 * t1072;
+        let t1521 = t530 * t1067;
+        let t1522 = t532 * t1071;
+        let t1523 = t533 * t1072;
+        let t1524 = t537 * t1067;
+        let t1525 = t540 * t1071;
+        let t1526 = t542 * t1072;
+        let t1527 = t546 * t1067;
+        let t1528 = t548 * t1071;
+        let t1529 = t550 * t1072;
+        let t1530 = t553 * t1067;
+        let t1531 = t318 * t61 * t62 + t331 * t1080 + t359 * t1099 + t395 * t1123
+            + t445 * t1158 + t497 * t1192;
+        let t1532 = t317 + t6 * t1079 + t16 * t1098 + t24 * t1121 + t32 * t1157
+            + t42 * t1191;
+        let t1533 = t573 * t1531;
+        let t1534 = t574 * t1531;
+        let t1535 = t573 * t1532;
+        let t1536 = t574 * t1532;
+        let t1537 = t4 * (t1223 + t1222 * t58 * t62 * t138) + t1239 - t1240 - t1241
+            - t1242 + t6 * (t1243 + t780 * t149 * t1079) + t1266 - t1267 + t1268 + t1269
+            - t1270 + t1271 + t16 * (t1275 + t780 * t174 * t1098) + t1303 - t1304 - t1305
+            - t1306 - t1307 + t1308 + t24 * (t1318 + t780 * t199 * t1121) + t1359 + t1360
+            + t1361 + t1362 - t1363 + t1364 + t32 * (t1374 + t780 * t237 * t1157) + t1423
+            + t1424 + t1425 + t1426 - t1427 - t1428 + t42 * (t1444 + t780 * t273 * t1191)
+            + t1510 + t1511 + t1512 + t1513 + t1514 + t1515;
+        let t1538 = t6 * t58 * t1081 - t318 * t58 * t63 - t16 * t58 * t1100
+            + t24 * t58 * t1125 + t32 * t58 * t1159 + t42 * t58 * t1193;
+        let t1539 = t331 * t60 * t1081 - t316 * t60 * t63 - t359 * t60 * t1100
+            + t395 * t60 * t1125 + t445 * t60 * t1159 + t497 * t60 * t1193;
+        let t1540 = t573 * t1538;
+        (
+            t1474,
+            t1475,
+            t1476,
+            t1477,
+            t1478,
+            t1479,
+            t1480,
+            t1481,
+            t1482,
+            t1483,
+            t1484,
+            t1485,
+            t1486,
+            t1487,
+            t1488,
+            t1489,
+            t1490,
+            t1491,
+            t1492,
+            t1493,
+            t1494,
+            t1495,
+            t1496,
+            t1497,
+            t1498,
+            t1499,
+            t1500,
+            t1501,
+            t1502,
+            t1503,
+            t1504,
+            t1505,
+            t1506,
+            t1507,
+            t1508,
+            t1509,
+            t1510,
+            t1511,
+            t1512,
+            t1513,
+            t1514,
+            t1515,
+            t1516,
+            t1517,
+            t1518,
+            t1519,
+            t1520,
+            t1521,
+            t1522,
+            t1523,
+            t1524,
+            t1525,
+            t1526,
+            t1527,
+            t1528,
+            t1529,
+            t1530,
+            t1531,
+            t1532,
+            t1533,
+            t1534,
+            t1535,
+            t1536,
+            t1537,
+            t1538,
+            t1539,
+            t1540,
+        )
+    };
+    let (
+        t1541,
+        t1542,
+        t1543,
+        t1544,
+        t1545,
+        t1546,
+        t1547,
+        t1548,
+        t1549,
+        t1550,
+        t1551,
+        t1552,
+        t1553,
+        t1554,
+        t1555,
+        t1556,
+        t1557,
+        t1558,
+        t1559,
+        t1560,
+        t1561,
+        t1562,
+        t1563,
+        t1564,
+        t1565,
+        t1566,
+        t1567,
+        t1568,
+        t1569,
+        t1570,
+        t1571,
+        t1572,
+        t1573,
+        t1574,
+        t1575,
+        t1576,
+        t1577,
+        t1578,
+        t1579,
+        t1580,
+        t1581,
+        t1582,
+        t1583,
+        t1584,
+        t1585,
+        t1586,
+        t1587,
+        t1588,
+        t1589,
+        t1590,
+        t1591,
+        t1592,
+        t1593,
+        t1594,
+        t1595,
+        t1596,
+        t1597,
+        t1598,
+        t1599,
+        t1600,
+        t1601,
+        t1602,
+        t1603,
+        t1604,
+        t1605,
+        t1606,
+        t1607,
+    ) = {
+        let t1541 = t574 * t1538;
+        let t1542 = t573 * t1539;
+        let t1543 = t574 * t1539;
+        let t1544 = t6 * t1086 + t16 * t1105 + t24 * t1130 + t32 * t1164 + t42 * t1198;
+        let t1545 = t6 * t1087 + t16 * t1106 + t24 * t1131 + t32 * t1165 + t42 * t1199;
+        let t1546 = t573 * t1544;
+        let t1547 = t574 * t1544;
+        let t1548 = t573 * t1545;
+        let t1549 = t574 * t1545;
+        let t1550 = t16 * t1114 + t24 * t1136 + t32 * t1170 + t42 * t1204;
+        let t1551 = t16 * t1115 + t24 * t1137 + t32 * t1171 + t42 * t1205;
+        let t1552 = t573 * t1550;
+        let t1553 = t574 * t1550;
+        let t1554 = t573 * t1551;
+        let t1555 = t574 * t1551;
+        let t1556 = t24 * t1145 + t32 * t1176 + t42 * t1210;
+        let t1557 = t24 * t1146 + t32 * t1177 + t42 * t1211;
+        let t1558 = t573 * t1556;
+        let t1559 = t574 * t1556;
+        let t1560 = t573 * t1557;
+        let t1561 = t574 * t1557;
+        let t1562 = t32 * t1179 + t42 * t1213;
+        let t1563 = t32 * t1180 + t42 * t1214;
+        let t1564 = t573 * t1562;
+        let t1565 = t574 * t1562;
+        let t1566 = t573 * t1563;
+        let t1567 = t574 * t1563;
+        let t1568 = t42 * t573 * t1219;
+        let t1569 = t42 * t574 * t1219;
+        let t1570 = t42 * t573 * t1220;
+        let t1571 = t497 * t574 * t1220;
+        let t1572 = t60 * t69 - t58 * t62 * t68;
+        let t1573 = t61 * t62 * t68 + t58 * t69;
+        let t1574 = t74 * t71;
+        let t1575 = t74 * t73;
+        let t1576 = t74 * t63 * t69;
+        let t1577 = t77 * t71 * t79;
+        let t1578 = t87 * t71 * t80;
+        let t1579 = t77 * t73 * t79;
+        let t1580 = t87 * t73 * t80;
+        let t1581 = t77 * t63 * t69 * t79;
+        let t1582 = t87 * t63 * t69 * t80;
+        let t1583 = t95 * t1572 - t71 * t79 * t94;
+        let t1584 = t71 * t79 * t95 + t94 * t1572;
+        let t1585 = t73 * t79 * t94 - t95 * t1573;
+        let t1586 = t73 * t79 * t95 + t94 * t1573;
+        let t1587 = t63 * t69 * t79 * t94 + t63 * t68 * t95;
+        let t1588 = t63 * t68 * t94 - t63 * t69 * t79 * t95;
+        let t1589 = t68 * t79 * t94 - t69 * t95;
+        let t1590 = t68 * t79 * t95 + t69 * t94;
+        let t1591 = t104 * t1583 + t71 * t80 * t105;
+        let t1592 = t105 * t1583 - t71 * t80 * t104;
+        let t1593 = t104 * t1585 - t73 * t80 * t105;
+        let t1594 = t105 * t1585 + t73 * t80 * t104;
+        let t1595 = t104 * t1587 - t63 * t69 * t80 * t105;
+        let t1596 = t105 * t1587 + t63 * t69 * t80 * t104;
+        let t1597 = t104 * t1589 - t68 * t80 * t105;
+        let t1598 = t105 * t1589 + t68 * t80 * t104;
+        let t1599 = t116 * t1591;
+        let t1600 = t116 * t1593;
+        let t1601 = t116 * t1595;
+        let t1602 = t120 * t1595 - t121 * t1588;
+        let t1603 = t121 * t1595 + t120 * t1588;
+        let t1604 = t120 * t1597 + t121 * t1590;
+        let t1605 = t120 * t1590 - t121 * t1597;
+        let t1606 = t8 * t1572 - t7 * t71;
+        let t1607 = t7 * t73 - t8 * t1573;
+        (
+            t1541,
+            t1542,
+            t1543,
+            t1544,
+            t1545,
+            t1546,
+            t1547,
+            t1548,
+            t1549,
+            t1550,
+            t1551,
+            t1552,
+            t1553,
+            t1554,
+            t1555,
+            t1556,
+            t1557,
+            t1558,
+            t1559,
+            t1560,
+            t1561,
+            t1562,
+            t1563,
+            t1564,
+            t1565,
+            t1566,
+            t1567,
+            t1568,
+            t1569,
+            t1570,
+            t1571,
+            t1572,
+            t1573,
+            t1574,
+            t1575,
+            t1576,
+            t1577,
+            t1578,
+            t1579,
+            t1580,
+            t1581,
+            t1582,
+            t1583,
+            t1584,
+            t1585,
+            t1586,
+            t1587,
+            t1588,
+            t1589,
+            t1590,
+            t1591,
+            t1592,
+            t1593,
+            t1594,
+            t1595,
+            t1596,
+            t1597,
+            t1598,
+            t1599,
+            t1600,
+            t1601,
+            t1602,
+            t1603,
+            t1604,
+            t1605,
+            t1606,
+            t1607,
+        )
+    };
+    let (
+        t1608,
+        t1609,
+        t1610,
+        t1611,
+        t1612,
+        t1613,
+        t1614,
+        t1615,
+        t1616,
+        t1617,
+        t1618,
+        t1619,
+        t1620,
+        t1621,
+        t1622,
+        t1623,
+        t1624,
+        t1625,
+        t1626,
+        t1627,
+        t1628,
+        t1629,
+        t1630,
+        t1631,
+        t1632,
+        t1633,
+        t1634,
+        t1635,
+        t1636,
+        t1637,
+        t1638,
+        t1639,
+        t1640,
+        t1641,
+        t1642,
+        t1643,
+        t1644,
+        t1645,
+        t1646,
+        t1647,
+        t1648,
+        t1649,
+        t1650,
+        t1651,
+        t1652,
+        t1653,
+        t1654,
+        t1655,
+        t1656,
+        t1657,
+        t1658,
+        t1659,
+        t1660,
+        t1661,
+        t1662,
+        t1663,
+        t1664,
+        t1665,
+        t1666,
+        t1667,
+        t1668,
+        t1669,
+        t1670,
+        t1671,
+        t1672,
+        t1673,
+        t1674,
+    ) = {
+        let t1608 = t7 * t63 * t69 + t8 * t63 * t68;
+        let t1609 = t60 * t1607 + t58 * t1606;
+        let t1610 = t61 * t63 * t1608 - t62 * t1607;
+        let t1611 = t62 * t1606 - t58 * t63 * t1608;
+        let t1612 = t58 * t63 * t1607 - t61 * t63 * t1606;
+        let t1613 = t9 * t71 * t79;
+        let t1614 = t17 * t71 * t80;
+        let t1615 = t166 * t1572;
+        let t1616 = t9 * t73 * t79;
+        let t1617 = t17 * t73 * t80;
+        let t1618 = t166 * t1573;
+        let t1619 = t9 * t63 * t69 * t79;
+        let t1620 = t17 * t63 * t69 * t80;
+        let t1621 = t166 * t63 * t68;
+        let t1622 = t1613 - t1574 - t1614 - t1615;
+        let t1623 = t1575 - t1616 + t1617 + t1618;
+        let t1624 = t1576 - t1619 + t1620 - t1621;
+        let t1625 = t60 * t1623 + t58 * t1622;
+        let t1626 = t61 * t63 * t1624 - t62 * t1623;
+        let t1627 = t62 * t1622 - t58 * t63 * t1624;
+        let t1628 = t58 * t63 * t1623 - t61 * t63 * t1622;
+        let t1629 = t1613 - t1614 - t1615;
+        let t1630 = t1617 - t1616 + t1618;
+        let t1631 = t1620 - t1619 - t1621;
+        let t1632 = t73 * t1631 - t190 * t1573 - t63 * t68 * t188 - t63 * t69 * t1630;
+        let t1633 = t63 * t68 * t186 + t63 * t69 * t1629 - t190 * t1572 + t71 * t1631;
+        let t1634 = t188 * t1572 - t71 * t1630 + t186 * t1573 - t73 * t1629;
+        let t1635 = t25 * t1584;
+        let t1636 = t25 * t1586;
+        let t1637 = t25 * t1588;
+        let t1638 = t197 * t71 * t80;
+        let t1639 = t1577 - t1574 + t1635 - t1638;
+        let t1640 = t197 * t73 * t80;
+        let t1641 = t1575 - t1579 - t1636 + t1640;
+        let t1642 = t197 * t63 * t69 * t80;
+        let t1643 = t1576 - t1581 + t1637 + t1642;
+        let t1644 = t60 * t1641 + t58 * t1639;
+        let t1645 = t61 * t63 * t1643 - t62 * t1641;
+        let t1646 = t62 * t1639 - t58 * t63 * t1643;
+        let t1647 = t58 * t63 * t1641 - t61 * t63 * t1639;
+        let t1648 = t1577 + t1635 - t1638;
+        let t1649 = t1640 - t1579 - t1636;
+        let t1650 = t1637 - t1581 + t1642;
+        let t1651 = t73 * t1650 - t214 * t1573 - t63 * t68 * t213 - t63 * t69 * t1649;
+        let t1652 = t63 * t68 * t212 + t63 * t69 * t1648 - t214 * t1572 + t71 * t1650;
+        let t1653 = t213 * t1572 - t71 * t1649 + t212 * t1573 - t73 * t1648;
+        let t1654 = (t1577 - t1574 - t1578);
+        let t1655 = t1577 - t1574 + t1635 - t1638 - t1654;
+        let t1656 = (t1575 - t1579 + t1580);
+        let t1657 = t1575 - t1579 - t1636 + t1640 - t1656;
+        let t1658 = (t1576 - t1581 + t1582);
+        let t1659 = t1576 - t1581 + t1637 + t1642 - t1658;
+        let t1660 = t73 * t80 * t223 + t84 * t1659 - t63 * t69 * t80 * t221
+            - t86 * t1657;
+        let t1661 = t63 * t69 * t80 * t219 + t86 * t1655 + t71 * t80 * t223
+            - t82 * t1659;
+        let t1662 = t82 * t1657 - t71 * t80 * t221 - t73 * t80 * t219 - t84 * t1655;
+        let t1663 = t33 * t1591;
+        let t1664 = t34 * t1592;
+        let t1665 = t229 * t1584;
+        let t1666 = t33 * t1593;
+        let t1667 = t34 * t1594;
+        let t1668 = t229 * t1586;
+        let t1669 = t33 * t1595;
+        let t1670 = t34 * t1596;
+        let t1671 = t229 * t1588;
+        let t1672 = t1577 - t1574 - t1578 + t1663 + t1664 - t1665;
+        let t1673 = t1575 - t1579 + t1580 + t1666 + t1667 + t1668;
+        let t1674 = t1576 - t1581 + t1582 + t1669 + t1670 - t1671;
+        (
+            t1608,
+            t1609,
+            t1610,
+            t1611,
+            t1612,
+            t1613,
+            t1614,
+            t1615,
+            t1616,
+            t1617,
+            t1618,
+            t1619,
+            t1620,
+            t1621,
+            t1622,
+            t1623,
+            t1624,
+            t1625,
+            t1626,
+            t1627,
+            t1628,
+            t1629,
+            t1630,
+            t1631,
+            t1632,
+            t1633,
+            t1634,
+            t1635,
+            t1636,
+            t1637,
+            t1638,
+            t1639,
+            t1640,
+            t1641,
+            t1642,
+            t1643,
+            t1644,
+            t1645,
+            t1646,
+            t1647,
+            t1648,
+            t1649,
+            t1650,
+            t1651,
+            t1652,
+            t1653,
+            t1654,
+            t1655,
+            t1656,
+            t1657,
+            t1658,
+            t1659,
+            t1660,
+            t1661,
+            t1662,
+            t1663,
+            t1664,
+            t1665,
+            t1666,
+            t1667,
+            t1668,
+            t1669,
+            t1670,
+            t1671,
+            t1672,
+            t1673,
+            t1674,
+        )
+    };
+    let (
+        t1675,
+        t1676,
+        t1677,
+        t1678,
+        t1679,
+        t1680,
+        t1681,
+        t1682,
+        t1683,
+        t1684,
+        t1685,
+        t1686,
+        t1687,
+        t1688,
+        t1689,
+        t1690,
+        t1691,
+        t1692,
+        t1693,
+        t1694,
+        t1695,
+        t1696,
+        t1697,
+        t1698,
+        t1699,
+        t1700,
+        t1701,
+        t1702,
+        t1703,
+        t1704,
+        t1705,
+        t1706,
+        t1707,
+        t1708,
+        t1709,
+        t1710,
+        t1711,
+        t1712,
+        t1713,
+        t1714,
+        t1715,
+        t1716,
+        t1717,
+        t1718,
+        t1719,
+        t1720,
+        t1721,
+        t1722,
+        t1723,
+        t1724,
+        t1725,
+        t1726,
+        t1727,
+        t1728,
+        t1729,
+        t1730,
+        t1731,
+        t1732,
+        t1733,
+        t1734,
+        t1735,
+        t1736,
+        t1737,
+        t1738,
+        t1739,
+        t1740,
+        t1741,
+    ) = {
+        let t1675 = t60 * t1673 + t58 * t1672;
+        let t1676 = t61 * t63 * t1674 - t62 * t1673;
+        let t1677 = t62 * t1672 - t58 * t63 * t1674;
+        let t1678 = t58 * t63 * t1673 - t61 * t63 * t1672;
+        let t1679 = t1577 - t1578 + t1663 + t1664 - t1665;
+        let t1680 = t1580 - t1579 + t1666 + t1667 + t1668;
+        let t1681 = t1582 - t1581 + t1669 + t1670 - t1671;
+        let t1682 = t73 * t1681 - t250 * t1573 - t63 * t68 * t249 - t63 * t69 * t1680;
+        let t1683 = t63 * t68 * t248 + t63 * t69 * t1679 - t250 * t1572 + t71 * t1681;
+        let t1684 = t249 * t1572 - t71 * t1680 + t248 * t1573 - t73 * t1679;
+        let t1685 = t1577 - t1574 - t1578 - t1654 + t1663 + t1664 - t1665;
+        let t1686 = t1575 - t1579 + t1580 - t1656 + t1666 + t1667 + t1668;
+        let t1687 = t1576 - t1581 + t1582 - t1658 + t1669 + t1670 - t1671;
+        let t1688 = t73 * t80 * t256 + t84 * t1687 - t63 * t69 * t80 * t255
+            - t86 * t1686;
+        let t1689 = t63 * t69 * t80 * t254 + t86 * t1685 + t71 * t80 * t256
+            - t82 * t1687;
+        let t1690 = t82 * t1686 - t71 * t80 * t255 - t73 * t80 * t254 - t84 * t1685;
+        let t1691 = t99 * t1687 - t256 * t1586 - t255 * t1588 - t101 * t1686;
+        let t1692 = t254 * t1588 + t101 * t1685 - t256 * t1584 + t97 * t1687;
+        let t1693 = t255 * t1584 - t97 * t1686 + t254 * t1586 - t99 * t1685;
+        let t1694 = t43 * (t120 * t1591 - t121 * t1584);
+        let t1695 = t44 * (t121 * t1591 + t120 * t1584);
+        let t1696 = t265 * t1592;
+        let t1697 = t43 * (t120 * t1593 + t121 * t1586);
+        let t1698 = t44 * (t120 * t1586 - t121 * t1593);
+        let t1699 = t265 * t1594;
+        let t1700 = t43 * t1602;
+        let t1701 = t44 * t1603;
+        let t1702 = t265 * t1596;
+        let t1703 = t1577 - t1574 - t1578 + t1599 + t1694 - t1695 - t1696;
+        let t1704 = t1575 - t1579 + t1580 + t1600 + t1697 + t1698 - t1699;
+        let t1705 = t1576 - t1581 + t1582 + t1601 + t1700 - t1701 - t1702;
+        let t1706 = t60 * t1704 + t58 * t1703;
+        let t1707 = t61 * t63 * t1705 - t62 * t1704;
+        let t1708 = t62 * t1703 - t58 * t63 * t1705;
+        let t1709 = t58 * t63 * t1704 - t61 * t63 * t1703;
+        let t1710 = t1577 - t1578 + t1599 + t1694 - t1695 - t1696;
+        let t1711 = t1580 - t1579 + t1600 + t1697 + t1698 - t1699;
+        let t1712 = t1582 - t1581 + t1601 + t1700 - t1701 - t1702;
+        let t1713 = t73 * t1712 - t286 * t1573 - t63 * t68 * t285 - t63 * t69 * t1711;
+        let t1714 = t63 * t68 * t284 + t63 * t69 * t1710 - t286 * t1572 + t71 * t1712;
+        let t1715 = t285 * t1572 - t71 * t1711 + t284 * t1573 - t73 * t1710;
+        let t1716 = t1577 - t1574 - t1578 + t1599 - t1654 + t1694 - t1695 - t1696;
+        let t1717 = t1575 - t1579 + t1580 + t1600 - t1656 + t1697 + t1698 - t1699;
+        let t1718 = t1576 - t1581 + t1582 + t1601 - t1658 + t1700 - t1701 - t1702;
+        let t1719 = t73 * t80 * t292 + t84 * t1718 - t63 * t69 * t80 * t291
+            - t86 * t1717;
+        let t1720 = t63 * t69 * t80 * t290 + t86 * t1716 + t71 * t80 * t292
+            - t82 * t1718;
+        let t1721 = t82 * t1717 - t71 * t80 * t291 - t73 * t80 * t290 - t84 * t1716;
+        let t1722 = t99 * t1718 - t292 * t1586 - t291 * t1588 - t101 * t1717;
+        let t1723 = t290 * t1588 + t101 * t1716 - t292 * t1584 + t97 * t1718;
+        let t1724 = t291 * t1584 - t97 * t1717 + t290 * t1586 - t99 * t1716;
+        let t1725 = t1577 - t1574 - t1578 + t1599 + t1694 - t1695 - t1696
+            - ((t1577 - t1574 - t1578 + t1599));
+        let t1726 = t1575 - t1579 + t1580 + t1600 + t1697 + t1698 - t1699
+            - ((t1575 - t1579 + t1580 + t1600));
+        let t1727 = t1576 - t1581 + t1582 + t1601 + t1700 - t1701 - t1702
+            - ((t1576 - t1581 + t1582 + t1601));
+        let t1728 = t300 * t1596 - t301 * t1594 - t109 * t1727 + t111 * t1726;
+        let t1729 = t301 * t1592 - t299 * t1596 - t111 * t1725 + t107 * t1727;
+        let t1730 = t299 * t1594 - t300 * t1592 - t107 * t1726 + t109 * t1725;
+        let t1731 = t780 * t150 * t1607;
+        let t1732 = t6 * (t1731 + t149 * t1606 + t152 * t1606);
+        let t1733 = t58 * t153 * t1607;
+        let t1734 = t58 * t150 * t1608;
+        let t1735 = t60 * t153 * t1606;
+        let t1736 = t6 * (t1735 - t1733 - t1734 + t60 * t149 * t1608);
+        let t1737 = t161 * t1607;
+        let t1738 = t150 * t1610;
+        let t1739 = t162 * t1606;
+        let t1740 = t1739 - t1737 - t1738 + t149 * t1611;
+        let t1741 = t6 * t1740;
+        (
+            t1675,
+            t1676,
+            t1677,
+            t1678,
+            t1679,
+            t1680,
+            t1681,
+            t1682,
+            t1683,
+            t1684,
+            t1685,
+            t1686,
+            t1687,
+            t1688,
+            t1689,
+            t1690,
+            t1691,
+            t1692,
+            t1693,
+            t1694,
+            t1695,
+            t1696,
+            t1697,
+            t1698,
+            t1699,
+            t1700,
+            t1701,
+            t1702,
+            t1703,
+            t1704,
+            t1705,
+            t1706,
+            t1707,
+            t1708,
+            t1709,
+            t1710,
+            t1711,
+            t1712,
+            t1713,
+            t1714,
+            t1715,
+            t1716,
+            t1717,
+            t1718,
+            t1719,
+            t1720,
+            t1721,
+            t1722,
+            t1723,
+            t1724,
+            t1725,
+            t1726,
+            t1727,
+            t1728,
+            t1729,
+            t1730,
+            t1731,
+            t1732,
+            t1733,
+            t1734,
+            t1735,
+            t1736,
+            t1737,
+            t1738,
+            t1739,
+            t1740,
+            t1741,
+        )
+    };
+    let (
+        t1742,
+        t1743,
+        t1744,
+        t1745,
+        t1746,
+        t1747,
+        t1748,
+        t1749,
+        t1750,
+        t1751,
+        t1752,
+        t1753,
+        t1754,
+        t1755,
+        t1756,
+        t1757,
+        t1758,
+        t1759,
+        t1760,
+        t1761,
+        t1762,
+        t1763,
+        t1764,
+        t1765,
+        t1766,
+        t1767,
+        t1768,
+        t1769,
+        t1770,
+        t1771,
+        t1772,
+        t1773,
+        t1774,
+        t1775,
+        t1776,
+        t1777,
+        t1778,
+        t1779,
+        t1780,
+        t1781,
+        t1782,
+        t1783,
+        t1784,
+        t1785,
+        t1786,
+        t1787,
+        t1788,
+        t1789,
+        t1790,
+        t1791,
+        t1792,
+        t1793,
+        t1794,
+        t1795,
+        t1796,
+        t1797,
+        t1798,
+        t1799,
+        t1800,
+        t1801,
+        t1802,
+        t1803,
+        t1804,
+        t1805,
+        t1806,
+        t1807,
+        t1808,
+    ) = {
+        let t1742 = t6 * (t1731 + t780 * t152 * t1606);
+        let t1743 = t6 * (t1735 - t1733 - t1734 + t60 * t152 * t1608);
+        let t1744 = t1739 - t1737 - t1738 + t152 * t1611;
+        let t1745 = t6 * t1744;
+        let t1746 = t6
+            * (t780 * t153 * t307 * t1608 + t780 * t153 * t311 * t1608
+                + t780 * t154 * t1609);
+        let t1747 = t58 * t161 * t1608 + t58 * t153 * t1610 + t60 * t162 * t1608
+            + t60 * t153 * t1611 - t163 * t1609 - t154 * t1612;
+        let t1748 = t6 * t1747;
+        let t1749 = t780 * t161 * t1610 + t780 * t162 * t1611 + t780 * t163 * t1612;
+        let t1750 = t12 * t63 * t69;
+        let t1751 = t14 * t63 * t68;
+        let t1752 = t10 * t68 + t340 * t69;
+        let t1753 = t347 + nalgebra::convert::<f64, T>(0.0159837_f64) * t69;
+        let t1754 = t12 * t68;
+        let t1755 = t1262 * t69;
+        let t1756 = t63 * t69 * t339;
+        let t1757 = t63 * t68 * (t10 * t63 * t69 - t11 * t63 * t68);
+        let t1758 = t63 * t68 * t341;
+        let t1759 = t63 * t69 * (t13 * t63 * t68 - t338);
+        let t1760 = t62 * (t1750 + t1751);
+        let t1761 = t63 * t69 * t348;
+        let t1762 = t63 * t68 * t1752;
+        let t1763 = t63 * t68 * t349;
+        let t1764 = t63 * t69 * t1753;
+        let t1765 = t62 * (t1755 - t1754);
+        let t1766 = t68 * t348;
+        let t1767 = t69 * t1752;
+        let t1768 = t69 * t349;
+        let t1769 = t68 * t1753;
+        let t1770 = t780 * t175 * t1623;
+        let t1771 = t16 * (t1770 + t174 * t1622 + t176 * t1622);
+        let t1772 = t58 * t177 * t1623;
+        let t1773 = t58 * t175 * t1624;
+        let t1774 = t60 * t177 * t1622;
+        let t1775 = t16 * (t1774 - t1772 - t1773 + t60 * t174 * t1624);
+        let t1776 = t182 * t1623;
+        let t1777 = t175 * t1626;
+        let t1778 = t183 * t1622;
+        let t1779 = t1778 - t1776 - t1777 + t174 * t1627;
+        let t1780 = t16 * t1779;
+        let t1781 = t191 * t1623;
+        let t1782 = t175 * t1632;
+        let t1783 = t192 * t1622;
+        let t1784 = t16 * (t1783 - t1781 - t1782 + t174 * t1633);
+        let t1785 = t16 * (t1770 + t780 * t176 * t1622);
+        let t1786 = t16 * (t1774 - t1772 - t1773 + t60 * t176 * t1624);
+        let t1787 = t1778 - t1776 - t1777 + t176 * t1627;
+        let t1788 = t16 * t1787;
+        let t1789 = t16 * (t1783 - t1781 - t1782 + t176 * t1633);
+        let t1790 = t16
+            * (t780 * t177 * t307 * t1624 + t780 * t177 * t311 * t1624
+                + t780 * t178 * t1625);
+        let t1791 = t58 * t182 * t1624 + t58 * t177 * t1626 + t60 * t183 * t1624
+            + t60 * t177 * t1627 - t184 * t1625 - t178 * t1628;
+        let t1792 = t16 * t1791;
+        let t1793 = t16
+            * (t58 * t191 * t1624 + t58 * t177 * t1632 + t60 * t192 * t1624
+                + t60 * t177 * t1633 + t193 * t1625 - t178 * t1634);
+        let t1794 = t780 * t182 * t1626 + t780 * t183 * t1627 + t780 * t184 * t1628;
+        let t1795 = t191 * t1626 + t182 * t1632 + t192 * t1627 + t183 * t1633
+            - t193 * t1628 + t184 * t1634;
+        let t1796 = t16 * t1795;
+        let t1797 = t16
+            * (t780 * t191 * t1632 + t780 * t192 * t1633 - t780 * t193 * t1634);
+        let t1798 = t18 * t68 * t79 - t19 * t68 * t80 - t20 * t69;
+        let t1799 = t21 * t68 * t80 - t19 * t68 * t79 + t22 * t69;
+        let t1800 = t22 * t68 * t80 - t20 * t68 * t79 + t23 * t69;
+        let t1801 = t63 * t69 * t79 * t367;
+        let t1802 = t85
+            * (t18 * t63 * t69 * t79 - t19 * t63 * t69 * t80 + t366 * t63 * t68);
+        let t1803 = t63 * t69 * t80 * t370;
+        let t1804 = t86
+            * (t21 * t63 * t69 * t80 - t19 * t63 * t69 * t79 - t369 * t63 * t68);
+        let t1805 = t63 * t68 * t372;
+        let t1806 = t63 * t69
+            * (t22 * t63 * t69 * t80 - t20 * t63 * t69 * t79 - t371 * t63 * t68);
+        let t1807 = t63 * t69 * t79 * t373;
+        let t1808 = t85 * t1798;
+        (
+            t1742,
+            t1743,
+            t1744,
+            t1745,
+            t1746,
+            t1747,
+            t1748,
+            t1749,
+            t1750,
+            t1751,
+            t1752,
+            t1753,
+            t1754,
+            t1755,
+            t1756,
+            t1757,
+            t1758,
+            t1759,
+            t1760,
+            t1761,
+            t1762,
+            t1763,
+            t1764,
+            t1765,
+            t1766,
+            t1767,
+            t1768,
+            t1769,
+            t1770,
+            t1771,
+            t1772,
+            t1773,
+            t1774,
+            t1775,
+            t1776,
+            t1777,
+            t1778,
+            t1779,
+            t1780,
+            t1781,
+            t1782,
+            t1783,
+            t1784,
+            t1785,
+            t1786,
+            t1787,
+            t1788,
+            t1789,
+            t1790,
+            t1791,
+            t1792,
+            t1793,
+            t1794,
+            t1795,
+            t1796,
+            t1797,
+            t1798,
+            t1799,
+            t1800,
+            t1801,
+            t1802,
+            t1803,
+            t1804,
+            t1805,
+            t1806,
+            t1807,
+            t1808,
+        )
+    };
+    let (
+        t1809,
+        t1810,
+        t1811,
+        t1812,
+        t1813,
+        t1814,
+        t1815,
+        t1816,
+        t1817,
+        t1818,
+        t1819,
+        t1820,
+        t1821,
+        t1822,
+        t1823,
+        t1824,
+        t1825,
+        t1826,
+        t1827,
+        t1828,
+        t1829,
+        t1830,
+        t1831,
+        t1832,
+        t1833,
+        t1834,
+        t1835,
+        t1836,
+        t1837,
+        t1838,
+        t1839,
+        t1840,
+        t1841,
+        t1842,
+        t1843,
+        t1844,
+        t1845,
+        t1846,
+        t1847,
+        t1848,
+        t1849,
+        t1850,
+        t1851,
+        t1852,
+        t1853,
+        t1854,
+        t1855,
+        t1856,
+        t1857,
+        t1858,
+        t1859,
+        t1860,
+        t1861,
+        t1862,
+        t1863,
+        t1864,
+        t1865,
+        t1866,
+        t1867,
+        t1868,
+        t1869,
+        t1870,
+        t1871,
+        t1872,
+        t1873,
+        t1874,
+        t1875,
+    ) = {
+        let t1809 = t63 * t69 * t80 * t375;
+        let t1810 = t86 * t1799;
+        let t1811 = t63 * t68 * t376;
+        let t1812 = t63 * t69 * t1800;
+        let t1813 = t63 * t69 * t79 * t378;
+        let t1814 = t63 * t69 * t80 * t381;
+        let t1815 = t63 * t68 * t382;
+        let t1816 = t366 * t63 * t69 * t79;
+        let t1817 = t369 * t63 * t69 * t80;
+        let t1818 = t23 * t63 * t68;
+        let t1819 = t68 * t79 * t373;
+        let t1820 = t69 * t79 * t1798;
+        let t1821 = t68 * t80 * t375;
+        let t1822 = t69 * t80 * t1799;
+        let t1823 = t69 * t376;
+        let t1824 = t68 * t1800;
+        let t1825 = t68 * t79 * t378;
+        let t1826 = t68 * t80 * t381;
+        let t1827 = t69 * t382;
+        let t1828 = t366 * t68 * t79;
+        let t1829 = t369 * t68 * t80;
+        let t1830 = t371 * t69;
+        let t1831 = t780 * t201 * t1641;
+        let t1832 = t24 * (t1831 + t199 * t1639 + t203 * t1639);
+        let t1833 = t58 * t204 * t1641;
+        let t1834 = t58 * t201 * t1643;
+        let t1835 = t60 * t204 * t1639;
+        let t1836 = t24 * (t1835 - t1833 - t1834 + t60 * t199 * t1643);
+        let t1837 = t209 * t1641;
+        let t1838 = t201 * t1645;
+        let t1839 = t210 * t1639;
+        let t1840 = t1839 - t1837 - t1838 + t199 * t1646;
+        let t1841 = t24 * t1840;
+        let t1842 = t215 * t1641;
+        let t1843 = t201 * t1651;
+        let t1844 = t216 * t1639;
+        let t1845 = t24 * (t1844 - t1842 - t1843 + t199 * t1652);
+        let t1846 = t224 * t1641;
+        let t1847 = t201 * t1660;
+        let t1848 = t225 * t1639;
+        let t1849 = t24 * (t1848 - t1846 - t1847 + t199 * t1661);
+        let t1850 = t24 * (t1831 + t780 * t203 * t1639);
+        let t1851 = t24 * (t1835 - t1833 - t1834 + t60 * t203 * t1643);
+        let t1852 = t1839 - t1837 - t1838 + t203 * t1646;
+        let t1853 = t24 * t1852;
+        let t1854 = t24 * (t1844 - t1842 - t1843 + t203 * t1652);
+        let t1855 = t24 * (t1848 - t1846 - t1847 + t203 * t1661);
+        let t1856 = t24
+            * (t780 * t204 * t307 * t1643 + t780 * t204 * t311 * t1643
+                + t780 * t205 * t1644);
+        let t1857 = t58 * t209 * t1643 + t58 * t204 * t1645 + t60 * t210 * t1643
+            + t60 * t204 * t1646 - t211 * t1644 - t205 * t1647;
+        let t1858 = t24 * t1857;
+        let t1859 = t24
+            * (t58 * t215 * t1643 + t58 * t204 * t1651 + t60 * t216 * t1643
+                + t60 * t204 * t1652 + t217 * t1644 - t205 * t1653);
+        let t1860 = t24
+            * (t58 * t224 * t1643 + t58 * t204 * t1660 + t60 * t225 * t1643
+                + t60 * t204 * t1661 - t226 * t1644 - t205 * t1662);
+        let t1861 = t780 * t209 * t1645 + t780 * t210 * t1646 + t780 * t211 * t1647;
+        let t1862 = t215 * t1645 + t209 * t1651 + t216 * t1646 + t210 * t1652
+            - t217 * t1647 + t211 * t1653;
+        let t1863 = t24 * t1862;
+        let t1864 = t224 * t1645 + t209 * t1660 + t225 * t1646 + t210 * t1661
+            + t226 * t1647 + t211 * t1662;
+        let t1865 = t24 * t1864;
+        let t1866 = t24
+            * (t780 * t215 * t1651 + t780 * t216 * t1652 - t780 * t217 * t1653);
+        let t1867 = t24
+            * (t224 * t1651 + t215 * t1660 + t225 * t1652 + t216 * t1661 + t226 * t1653
+                - t217 * t1662);
+        let t1868 = t24
+            * (t780 * t224 * t1660 + t780 * t225 * t1661 + t780 * t226 * t1662);
+        let t1869 = t28 * t1587;
+        let t1870 = t30 * t1588;
+        let t1871 = t31 * t63 * t69 * t80;
+        let t1872 = t26 * t1589 - t27 * t1590 - t28 * t68 * t80;
+        let t1873 = t27 * t1589 - t29 * t1590 + t30 * t68 * t80;
+        let t1874 = t28 * t1589;
+        let t1875 = t30 * t1590;
+        (
+            t1809,
+            t1810,
+            t1811,
+            t1812,
+            t1813,
+            t1814,
+            t1815,
+            t1816,
+            t1817,
+            t1818,
+            t1819,
+            t1820,
+            t1821,
+            t1822,
+            t1823,
+            t1824,
+            t1825,
+            t1826,
+            t1827,
+            t1828,
+            t1829,
+            t1830,
+            t1831,
+            t1832,
+            t1833,
+            t1834,
+            t1835,
+            t1836,
+            t1837,
+            t1838,
+            t1839,
+            t1840,
+            t1841,
+            t1842,
+            t1843,
+            t1844,
+            t1845,
+            t1846,
+            t1847,
+            t1848,
+            t1849,
+            t1850,
+            t1851,
+            t1852,
+            t1853,
+            t1854,
+            t1855,
+            t1856,
+            t1857,
+            t1858,
+            t1859,
+            t1860,
+            t1861,
+            t1862,
+            t1863,
+            t1864,
+            t1865,
+            t1866,
+            t1867,
+            t1868,
+            t1869,
+            t1870,
+            t1871,
+            t1872,
+            t1873,
+            t1874,
+            t1875,
+        )
+    };
+    let (
+        t1876,
+        t1877,
+        t1878,
+        t1879,
+        t1880,
+        t1881,
+        t1882,
+        t1883,
+        t1884,
+        t1885,
+        t1886,
+        t1887,
+        t1888,
+        t1889,
+        t1890,
+        t1891,
+        t1892,
+        t1893,
+        t1894,
+        t1895,
+        t1896,
+        t1897,
+        t1898,
+        t1899,
+        t1900,
+        t1901,
+        t1902,
+        t1903,
+        t1904,
+        t1905,
+        t1906,
+        t1907,
+        t1908,
+        t1909,
+        t1910,
+        t1911,
+        t1912,
+        t1913,
+        t1914,
+        t1915,
+        t1916,
+        t1917,
+        t1918,
+        t1919,
+        t1920,
+        t1921,
+        t1922,
+        t1923,
+        t1924,
+        t1925,
+        t1926,
+        t1927,
+        t1928,
+        t1929,
+        t1930,
+        t1931,
+        t1932,
+        t1933,
+        t1934,
+        t1935,
+        t1936,
+        t1937,
+        t1938,
+        t1939,
+        t1940,
+        t1941,
+        t1942,
+    ) = {
+        let t1876 = t31 * t68 * t80;
+        let t1877 = t1876 - t1874 - t1875;
+        let t1878 = t404 * t1587;
+        let t1879 = t100 * (t26 * t1587 + t27 * t1588 - t28 * t63 * t69 * t80);
+        let t1880 = t405 * t1588;
+        let t1881 = t101 * (t27 * t1587 + t29 * t1588 + t30 * t63 * t69 * t80);
+        let t1882 = t63 * t69 * t80 * t409;
+        let t1883 = t86 * (t1870 - t1869 + t1871);
+        let t1884 = t411 * t1587;
+        let t1885 = t100 * t1872;
+        let t1886 = t412 * t1588;
+        let t1887 = t101 * t1873;
+        let t1888 = t63 * t69 * t80 * t416;
+        let t1889 = t86 * t1877;
+        let t1890 = t419 * t1587;
+        let t1891 = t421 * t1588;
+        let t1892 = t63 * t69 * t80 * t426;
+        let t1893 = t428 * t1587;
+        let t1894 = t429 * t1588;
+        let t1895 = t63 * t69 * t80 * t432;
+        let t1896 = t411 * t1589;
+        let t1897 = t102 * t1872;
+        let t1898 = t412 * t1590;
+        let t1899 = t103 * t1873;
+        let t1900 = t68 * t80 * t416;
+        let t1901 = t69 * t80 * t1877;
+        let t1902 = t419 * t1589;
+        let t1903 = t421 * t1590;
+        let t1904 = t68 * t80 * t426;
+        let t1905 = t428 * t1589;
+        let t1906 = t429 * t1590;
+        let t1907 = t68 * t80 * t432;
+        let t1908 = t780 * t238 * t1673;
+        let t1909 = t32 * (t1908 + t237 * t1672 + t239 * t1672);
+        let t1910 = t58 * t240 * t1673;
+        let t1911 = t58 * t238 * t1674;
+        let t1912 = t60 * t240 * t1672;
+        let t1913 = t32 * (t1912 - t1910 - t1911 + t60 * t237 * t1674);
+        let t1914 = t245 * t1673;
+        let t1915 = t238 * t1676;
+        let t1916 = t246 * t1672;
+        let t1917 = t1916 - t1914 - t1915 + t237 * t1677;
+        let t1918 = t32 * t1917;
+        let t1919 = t251 * t1673;
+        let t1920 = t238 * t1682;
+        let t1921 = t252 * t1672;
+        let t1922 = t32 * (t1921 - t1919 - t1920 + t237 * t1683);
+        let t1923 = t257 * t1673;
+        let t1924 = t238 * t1688;
+        let t1925 = t258 * t1672;
+        let t1926 = t32 * (t1925 - t1923 - t1924 + t237 * t1689);
+        let t1927 = t260 * t1673;
+        let t1928 = t238 * t1691;
+        let t1929 = t261 * t1672;
+        let t1930 = t32 * (t1929 - t1927 - t1928 + t237 * t1692);
+        let t1931 = t32 * (t1908 + t780 * t239 * t1672);
+        let t1932 = t32 * (t1912 - t1910 - t1911 + t60 * t239 * t1674);
+        let t1933 = t1916 - t1914 - t1915 + t239 * t1677;
+        let t1934 = t32 * t1933;
+        let t1935 = t32 * (t1921 - t1919 - t1920 + t239 * t1683);
+        let t1936 = t32 * (t1925 - t1923 - t1924 + t239 * t1689);
+        let t1937 = t32 * (t1929 - t1927 - t1928 + t239 * t1692);
+        let t1938 = t32
+            * (t780 * t240 * t307 * t1674 + t780 * t240 * t311 * t1674
+                + t780 * t241 * t1675);
+        let t1939 = t58 * t245 * t1674 + t58 * t240 * t1676 + t60 * t246 * t1674
+            + t60 * t240 * t1677 - t247 * t1675 - t241 * t1678;
+        let t1940 = t32 * t1939;
+        let t1941 = t32
+            * (t58 * t251 * t1674 + t58 * t240 * t1682 + t60 * t252 * t1674
+                + t60 * t240 * t1683 + t253 * t1675 - t241 * t1684);
+        let t1942 = t32
+            * (t58 * t257 * t1674 + t58 * t240 * t1688 + t60 * t258 * t1674
+                + t60 * t240 * t1689 - t259 * t1675 - t241 * t1690);
+        (
+            t1876,
+            t1877,
+            t1878,
+            t1879,
+            t1880,
+            t1881,
+            t1882,
+            t1883,
+            t1884,
+            t1885,
+            t1886,
+            t1887,
+            t1888,
+            t1889,
+            t1890,
+            t1891,
+            t1892,
+            t1893,
+            t1894,
+            t1895,
+            t1896,
+            t1897,
+            t1898,
+            t1899,
+            t1900,
+            t1901,
+            t1902,
+            t1903,
+            t1904,
+            t1905,
+            t1906,
+            t1907,
+            t1908,
+            t1909,
+            t1910,
+            t1911,
+            t1912,
+            t1913,
+            t1914,
+            t1915,
+            t1916,
+            t1917,
+            t1918,
+            t1919,
+            t1920,
+            t1921,
+            t1922,
+            t1923,
+            t1924,
+            t1925,
+            t1926,
+            t1927,
+            t1928,
+            t1929,
+            t1930,
+            t1931,
+            t1932,
+            t1933,
+            t1934,
+            t1935,
+            t1936,
+            t1937,
+            t1938,
+            t1939,
+            t1940,
+            t1941,
+            t1942,
+        )
+    };
+    let (
+        t1943,
+        t1944,
+        t1945,
+        t1946,
+        t1947,
+        t1948,
+        t1949,
+        t1950,
+        t1951,
+        t1952,
+        t1953,
+        t1954,
+        t1955,
+        t1956,
+        t1957,
+        t1958,
+        t1959,
+        t1960,
+        t1961,
+        t1962,
+        t1963,
+        t1964,
+        t1965,
+        t1966,
+        t1967,
+        t1968,
+        t1969,
+        t1970,
+        t1971,
+        t1972,
+        t1973,
+        t1974,
+        t1975,
+        t1976,
+        t1977,
+        t1978,
+        t1979,
+        t1980,
+        t1981,
+        t1982,
+        t1983,
+        t1984,
+        t1985,
+        t1986,
+        t1987,
+        t1988,
+        t1989,
+        t1990,
+        t1991,
+        t1992,
+        t1993,
+        t1994,
+        t1995,
+        t1996,
+        t1997,
+        t1998,
+        t1999,
+        t2000,
+        t2001,
+        t2002,
+        t2003,
+        t2004,
+        t2005,
+        t2006,
+        t2007,
+        t2008,
+        t2009,
+    ) = {
+        let t1943 = t32
+            * (t58 * t260 * t1674 + t58 * t240 * t1691 + t60 * t261 * t1674
+                + t60 * t240 * t1692 + t262 * t1675 - t241 * t1693);
+        let t1944 = t780 * t245 * t1676 + t780 * t246 * t1677 + t780 * t247 * t1678;
+        let t1945 = t251 * t1676 + t245 * t1682 + t252 * t1677 + t246 * t1683
+            - t253 * t1678 + t247 * t1684;
+        let t1946 = t32 * t1945;
+        let t1947 = t257 * t1676 + t245 * t1688 + t258 * t1677 + t246 * t1689
+            + t259 * t1678 + t247 * t1690;
+        let t1948 = t32 * t1947;
+        let t1949 = t260 * t1676 + t245 * t1691 + t261 * t1677 + t246 * t1692
+            - t262 * t1678 + t247 * t1693;
+        let t1950 = t32 * t1949;
+        let t1951 = t32
+            * (t780 * t251 * t1682 + t780 * t252 * t1683 - t780 * t253 * t1684);
+        let t1952 = t32
+            * (t257 * t1682 + t251 * t1688 + t258 * t1683 + t252 * t1689 + t259 * t1684
+                - t253 * t1690);
+        let t1953 = t32
+            * (t260 * t1682 + t251 * t1691 + t261 * t1683 + t252 * t1692 - t262 * t1684
+                - t253 * t1693);
+        let t1954 = t32
+            * (t780 * t257 * t1688 + t780 * t258 * t1689 + t780 * t259 * t1690);
+        let t1955 = t32
+            * (t260 * t1688 + t257 * t1691 + t261 * t1689 + t258 * t1692 - t262 * t1690
+                + t259 * t1693);
+        let t1956 = t32
+            * (t780 * t260 * t1691 + t780 * t261 * t1692 - t780 * t262 * t1693);
+        let t1957 = t36 * t1597 - t37 * t1598 + t454 * t1590;
+        let t1958 = t39 * t1598 - t37 * t1597 - t457 * t1590;
+        let t1959 = t38 * t1597 - t40 * t1598 + t459 * t1590;
+        let t1960 = t455 * t1595;
+        let t1961 = t110 * (t36 * t1595 - t37 * t1596 - t454 * t1588);
+        let t1962 = t458 * t1596;
+        let t1963 = t111 * (t39 * t1596 - t37 * t1595 + t457 * t1588);
+        let t1964 = t460 * t1588;
+        let t1965 = t101 * (t38 * t1595 - t40 * t1596 - t459 * t1588);
+        let t1966 = t461 * t1595;
+        let t1967 = t110 * t1957;
+        let t1968 = t463 * t1596;
+        let t1969 = t111 * t1958;
+        let t1970 = t464 * t1588;
+        let t1971 = t101 * t1959;
+        let t1972 = t465 * t1595;
+        let t1973 = t467 * t1596;
+        let t1974 = t468 * t1588;
+        let t1975 = t469 * t1595;
+        let t1976 = t471 * t1596;
+        let t1977 = t472 * t1588;
+        let t1978 = t474 * t1595;
+        let t1979 = t477 * t1596;
+        let t1980 = t478 * t1588;
+        let t1981 = t454 * t1595;
+        let t1982 = t457 * t1596;
+        let t1983 = t41 * t1588;
+        let t1984 = t461 * t1597;
+        let t1985 = t112 * t1957;
+        let t1986 = t463 * t1598;
+        let t1987 = t113 * t1958;
+        let t1988 = t464 * t1590;
+        let t1989 = t103 * t1959;
+        let t1990 = t465 * t1597;
+        let t1991 = t467 * t1598;
+        let t1992 = t468 * t1590;
+        let t1993 = t469 * t1597;
+        let t1994 = t471 * t1598;
+        let t1995 = t472 * t1590;
+        let t1996 = t474 * t1597;
+        let t1997 = t477 * t1598;
+        let t1998 = t478 * t1590;
+        let t1999 = t454 * t1597;
+        let t2000 = t457 * t1598;
+        let t2001 = t41 * t1590;
+        let t2002 = t780 * t274 * t1704;
+        let t2003 = t42 * (t2002 + t273 * t1703 + t275 * t1703);
+        let t2004 = t58 * t276 * t1704;
+        let t2005 = t58 * t274 * t1705;
+        let t2006 = t60 * t276 * t1703;
+        let t2007 = t42 * (t2006 - t2004 - t2005 + t60 * t273 * t1705);
+        let t2008 = t281 * t1704;
+        let t2009 = t274 * t1707;
+        (
+            t1943,
+            t1944,
+            t1945,
+            t1946,
+            t1947,
+            t1948,
+            t1949,
+            t1950,
+            t1951,
+            t1952,
+            t1953,
+            t1954,
+            t1955,
+            t1956,
+            t1957,
+            t1958,
+            t1959,
+            t1960,
+            t1961,
+            t1962,
+            t1963,
+            t1964,
+            t1965,
+            t1966,
+            t1967,
+            t1968,
+            t1969,
+            t1970,
+            t1971,
+            t1972,
+            t1973,
+            t1974,
+            t1975,
+            t1976,
+            t1977,
+            t1978,
+            t1979,
+            t1980,
+            t1981,
+            t1982,
+            t1983,
+            t1984,
+            t1985,
+            t1986,
+            t1987,
+            t1988,
+            t1989,
+            t1990,
+            t1991,
+            t1992,
+            t1993,
+            t1994,
+            t1995,
+            t1996,
+            t1997,
+            t1998,
+            t1999,
+            t2000,
+            t2001,
+            t2002,
+            t2003,
+            t2004,
+            t2005,
+            t2006,
+            t2007,
+            t2008,
+            t2009,
+        )
+    };
+    let (
+        t2010,
+        t2011,
+        t2012,
+        t2013,
+        t2014,
+        t2015,
+        t2016,
+        t2017,
+        t2018,
+        t2019,
+        t2020,
+        t2021,
+        t2022,
+        t2023,
+        t2024,
+        t2025,
+        t2026,
+        t2027,
+        t2028,
+        t2029,
+        t2030,
+        t2031,
+        t2032,
+        t2033,
+        t2034,
+        t2035,
+        t2036,
+        t2037,
+        t2038,
+        t2039,
+        t2040,
+        t2041,
+        t2042,
+        t2043,
+        t2044,
+        t2045,
+        t2046,
+        t2047,
+        t2048,
+        t2049,
+        t2050,
+        t2051,
+        t2052,
+        t2053,
+        t2054,
+        t2055,
+        t2056,
+        t2057,
+        t2058,
+        t2059,
+        t2060,
+        t2061,
+        t2062,
+        t2063,
+        t2064,
+        t2065,
+        t2066,
+        t2067,
+        t2068,
+        t2069,
+        t2070,
+        t2071,
+        t2072,
+        t2073,
+        t2074,
+        t2075,
+        t2076,
+    ) = {
+        let t2010 = t282 * t1703;
+        let t2011 = t2010 - t2008 - t2009 + t273 * t1708;
+        let t2012 = t42 * t2011;
+        let t2013 = t287 * t1704;
+        let t2014 = t274 * t1713;
+        let t2015 = t288 * t1703;
+        let t2016 = t42 * (t2015 - t2013 - t2014 + t273 * t1714);
+        let t2017 = t293 * t1704;
+        let t2018 = t274 * t1719;
+        let t2019 = t294 * t1703;
+        let t2020 = t42 * (t2019 - t2017 - t2018 + t273 * t1720);
+        let t2021 = t296 * t1704;
+        let t2022 = t274 * t1722;
+        let t2023 = t297 * t1703;
+        let t2024 = t42 * (t2023 - t2021 - t2022 + t273 * t1723);
+        let t2025 = t302 * t1704;
+        let t2026 = t274 * t1728;
+        let t2027 = t303 * t1703;
+        let t2028 = t42 * (t2027 - t2025 - t2026 + t273 * t1729);
+        let t2029 = t42 * (t2002 + t780 * t275 * t1703);
+        let t2030 = t42 * (t2006 - t2004 - t2005 + t60 * t275 * t1705);
+        let t2031 = t2010 - t2008 - t2009 + t275 * t1708;
+        let t2032 = t42 * t2031;
+        let t2033 = t42 * (t2015 - t2013 - t2014 + t275 * t1714);
+        let t2034 = t42 * (t2019 - t2017 - t2018 + t275 * t1720);
+        let t2035 = t42 * (t2023 - t2021 - t2022 + t275 * t1723);
+        let t2036 = t42 * (t2027 - t2025 - t2026 + t275 * t1729);
+        let t2037 = t42
+            * (t780 * t276 * t307 * t1705 + t780 * t276 * t311 * t1705
+                + t780 * t277 * t1706);
+        let t2038 = t58 * t281 * t1705 + t58 * t276 * t1707 + t60 * t282 * t1705
+            + t60 * t276 * t1708 - t283 * t1706 - t277 * t1709;
+        let t2039 = t42 * t2038;
+        let t2040 = t42
+            * (t58 * t287 * t1705 + t58 * t276 * t1713 + t60 * t288 * t1705
+                + t60 * t276 * t1714 + t289 * t1706 - t277 * t1715);
+        let t2041 = t42
+            * (t58 * t293 * t1705 + t58 * t276 * t1719 + t60 * t294 * t1705
+                + t60 * t276 * t1720 - t295 * t1706 - t277 * t1721);
+        let t2042 = t42
+            * (t58 * t296 * t1705 + t58 * t276 * t1722 + t60 * t297 * t1705
+                + t60 * t276 * t1723 + t298 * t1706 - t277 * t1724);
+        let t2043 = t42
+            * (t58 * t302 * t1705 + t58 * t276 * t1728 + t60 * t303 * t1705
+                + t60 * t276 * t1729 - t304 * t1706 - t277 * t1730);
+        let t2044 = t780 * t281 * t1707 + t780 * t282 * t1708 + t780 * t283 * t1709;
+        let t2045 = t287 * t1707 + t281 * t1713 + t288 * t1708 + t282 * t1714
+            - t289 * t1709 + t283 * t1715;
+        let t2046 = t42 * t2045;
+        let t2047 = t293 * t1707 + t281 * t1719 + t294 * t1708 + t282 * t1720
+            + t295 * t1709 + t283 * t1721;
+        let t2048 = t42 * t2047;
+        let t2049 = t296 * t1707 + t281 * t1722 + t297 * t1708 + t282 * t1723
+            - t298 * t1709 + t283 * t1724;
+        let t2050 = t42 * t2049;
+        let t2051 = t42
+            * (t780 * t287 * t1713 + t780 * t288 * t1714 - t780 * t289 * t1715);
+        let t2052 = t42
+            * (t293 * t1713 + t287 * t1719 + t294 * t1714 + t288 * t1720 + t295 * t1715
+                - t289 * t1721);
+        let t2053 = t42
+            * (t296 * t1713 + t287 * t1722 + t297 * t1714 + t288 * t1723 - t298 * t1715
+                - t289 * t1724);
+        let t2054 = t302 * t1713 + t287 * t1728 + t303 * t1714 + t288 * t1729
+            + t304 * t1715 - t289 * t1730;
+        let t2055 = t42 * t2054;
+        let t2056 = t42
+            * (t780 * t293 * t1719 + t780 * t294 * t1720 + t780 * t295 * t1721);
+        let t2057 = t42
+            * (t296 * t1719 + t293 * t1722 + t297 * t1720 + t294 * t1723 - t298 * t1721
+                + t295 * t1724);
+        let t2058 = t302 * t1719 + t293 * t1728 + t303 * t1720 + t294 * t1729
+            + t304 * t1721 + t295 * t1730;
+        let t2059 = t42 * t2058;
+        let t2060 = t42
+            * (t780 * t296 * t1722 + t780 * t297 * t1723 - t780 * t298 * t1724);
+        let t2061 = t302 * t1722 + t296 * t1728 + t303 * t1723 + t297 * t1729
+            + t304 * t1724 - t298 * t1730;
+        let t2062 = t42 * t2061;
+        let t2063 = t780 * t302 * t1728 + t780 * t303 * t1729 + t780 * t304 * t1730;
+        let t2064 = t47 * t1602;
+        let t2065 = t49 * t1603;
+        let t2066 = t514 * t1596;
+        let t2067 = t45 * t1604 - t46 * t1605 + t508 * t1598;
+        let t2068 = t48 * t1605 - t46 * t1604 - t510 * t1598;
+        let t2069 = t47 * t1604;
+        let t2070 = t49 * t1605;
+        let t2071 = t514 * t1598;
+        let t2072 = t2070 - t2069 - t2071;
+        let t2073 = t509 * t1602;
+        let t2074 = t124 * (t45 * t1602 + t46 * t1603 + t508 * t1596);
+        let t2075 = t511 * t1603;
+        let t2076 = t125 * (t46 * t1602 + t48 * t1603 + t510 * t1596);
+        (
+            t2010,
+            t2011,
+            t2012,
+            t2013,
+            t2014,
+            t2015,
+            t2016,
+            t2017,
+            t2018,
+            t2019,
+            t2020,
+            t2021,
+            t2022,
+            t2023,
+            t2024,
+            t2025,
+            t2026,
+            t2027,
+            t2028,
+            t2029,
+            t2030,
+            t2031,
+            t2032,
+            t2033,
+            t2034,
+            t2035,
+            t2036,
+            t2037,
+            t2038,
+            t2039,
+            t2040,
+            t2041,
+            t2042,
+            t2043,
+            t2044,
+            t2045,
+            t2046,
+            t2047,
+            t2048,
+            t2049,
+            t2050,
+            t2051,
+            t2052,
+            t2053,
+            t2054,
+            t2055,
+            t2056,
+            t2057,
+            t2058,
+            t2059,
+            t2060,
+            t2061,
+            t2062,
+            t2063,
+            t2064,
+            t2065,
+            t2066,
+            t2067,
+            t2068,
+            t2069,
+            t2070,
+            t2071,
+            t2072,
+            t2073,
+            t2074,
+            t2075,
+            t2076,
+        )
+    };
+    let (
+        t2077,
+        t2078,
+        t2079,
+        t2080,
+        t2081,
+        t2082,
+        t2083,
+        t2084,
+        t2085,
+        t2086,
+        t2087,
+        t2088,
+        t2089,
+        t2090,
+        t2091,
+        t2092,
+        t2093,
+        t2094,
+        t2095,
+        t2096,
+        t2097,
+        t2098,
+        t2099,
+        t2100,
+        t2101,
+        t2102,
+        t2103,
+        t2104,
+        t2105,
+        t2106,
+        t2107,
+        t2108,
+        t2109,
+        t2110,
+        t2111,
+        t2112,
+        t2113,
+        t2114,
+        t2115,
+        t2116,
+        t2117,
+        t2118,
+        t2119,
+        t2120,
+        t2121,
+        t2122,
+        t2123,
+        t2124,
+        t2125,
+        t2126,
+        t2127,
+        t2128,
+        t2129,
+        t2130,
+        t2131,
+        t2132,
+        t2133,
+        t2134,
+        t2135,
+        t2136,
+        t2137,
+        t2138,
+        t2139,
+        t2140,
+        t2141,
+        t2142,
+        t2143,
+    ) = {
+        let t2077 = t516 * t1596;
+        let t2078 = t111 * (t2064 + t2065 + t2066);
+        let t2079 = t518 * t1602;
+        let t2080 = t124 * t2067;
+        let t2081 = t519 * t1603;
+        let t2082 = t125 * t2068;
+        let t2083 = t523 * t1596;
+        let t2084 = t111 * t2072;
+        let t2085 = t525 * t1602;
+        let t2086 = t526 * t1603;
+        let t2087 = t530 * t1596;
+        let t2088 = t532 * t1602;
+        let t2089 = t533 * t1603;
+        let t2090 = t537 * t1596;
+        let t2091 = t540 * t1602;
+        let t2092 = t542 * t1603;
+        let t2093 = t546 * t1596;
+        let t2094 = t548 * t1602;
+        let t2095 = t550 * t1603;
+        let t2096 = t553 * t1596;
+        let t2097 = t518 * t1604;
+        let t2098 = t126 * t2067;
+        let t2099 = t519 * t1605;
+        let t2100 = t127 * t2068;
+        let t2101 = t523 * t1598;
+        let t2102 = t113 * t2072;
+        let t2103 = t525 * t1604;
+        let t2104 = t526 * t1605;
+        let t2105 = t530 * t1598;
+        let t2106 = t532 * t1604;
+        let t2107 = t533 * t1605;
+        let t2108 = t537 * t1598;
+        let t2109 = t540 * t1604;
+        let t2110 = t542 * t1605;
+        let t2111 = t546 * t1598;
+        let t2112 = t548 * t1604;
+        let t2113 = t550 * t1605;
+        let t2114 = t553 * t1598;
+        let t2115 = t331 * t1607 + t359 * t1623 + t395 * t1641 + t445 * t1673
+            + t497 * t1704;
+        let t2116 = t6 * t1606 + t16 * t1622 + t24 * t1639 + t32 * t1672 + t42 * t1703;
+        let t2117 = t573 * t2115;
+        let t2118 = t574 * t2115;
+        let t2119 = t573 * t2116;
+        let t2120 = t574 * t2116;
+        let t2121 = t6 * (t1731 + t780 * t149 * t1606) - t1756 - t1757 + t1758 + t1759
+            - t1760 + t16 * (t1770 + t780 * t174 * t1622) + t1801 - t1802 + t1803 + t1804
+            - t1805 - t1806 + t24 * (t1831 + t780 * t199 * t1639) + t1878 + t1879 + t1880
+            + t1881 + t1882 + t1883 + t32 * (t1908 + t780 * t237 * t1672) + t1960 + t1961
+            + t1962 + t1963 - t1964 - t1965 + t42 * (t2002 + t780 * t273 * t1703) + t2073
+            + t2074 + t2075 + t2076 + t2077 + t2078;
+        let t2122 = t6 * t58 * t1608 + t16 * t58 * t1624 + t24 * t58 * t1643
+            + t32 * t58 * t1674 + t42 * t58 * t1705;
+        let t2123 = t331 * t60 * t1608 + t359 * t60 * t1624 + t395 * t60 * t1643
+            + t445 * t60 * t1674 + t497 * t60 * t1705;
+        let t2124 = t573 * t2122;
+        let t2125 = t574 * t2122;
+        let t2126 = t573 * t2123;
+        let t2127 = t574 * t2123;
+        let t2128 = t6 * t1610 + t16 * t1626 + t24 * t1645 + t32 * t1676 + t42 * t1707;
+        let t2129 = t6 * t1611 + t16 * t1627 + t24 * t1646 + t32 * t1677 + t42 * t1708;
+        let t2130 = t573 * t2128;
+        let t2131 = t574 * t2128;
+        let t2132 = t573 * t2129;
+        let t2133 = t574 * t2129;
+        let t2134 = t16 * t1632 + t24 * t1651 + t32 * t1682 + t42 * t1713;
+        let t2135 = t16 * t1633 + t24 * t1652 + t32 * t1683 + t42 * t1714;
+        let t2136 = t573 * t2134;
+        let t2137 = t574 * t2134;
+        let t2138 = t573 * t2135;
+        let t2139 = t574 * t2135;
+        let t2140 = t24 * t1660 + t32 * t1688 + t42 * t1719;
+        let t2141 = t24 * t1661 + t32 * t1689 + t42 * t1720;
+        let t2142 = t573 * t2140;
+        let t2143 = t574 * t2140;
+        (
+            t2077,
+            t2078,
+            t2079,
+            t2080,
+            t2081,
+            t2082,
+            t2083,
+            t2084,
+            t2085,
+            t2086,
+            t2087,
+            t2088,
+            t2089,
+            t2090,
+            t2091,
+            t2092,
+            t2093,
+            t2094,
+            t2095,
+            t2096,
+            t2097,
+            t2098,
+            t2099,
+            t2100,
+            t2101,
+            t2102,
+            t2103,
+            t2104,
+            t2105,
+            t2106,
+            t2107,
+            t2108,
+            t2109,
+            t2110,
+            t2111,
+            t2112,
+            t2113,
+            t2114,
+            t2115,
+            t2116,
+            t2117,
+            t2118,
+            t2119,
+            t2120,
+            t2121,
+            t2122,
+            t2123,
+            t2124,
+            t2125,
+            t2126,
+            t2127,
+            t2128,
+            t2129,
+            t2130,
+            t2131,
+            t2132,
+            t2133,
+            t2134,
+            t2135,
+            t2136,
+            t2137,
+            t2138,
+            t2139,
+            t2140,
+            t2141,
+            t2142,
+            t2143,
+        )
+    };
+    let (
+        t2144,
+        t2145,
+        t2146,
+        t2147,
+        t2148,
+        t2149,
+        t2150,
+        t2151,
+        t2152,
+        t2153,
+        t2154,
+        t2155,
+        t2156,
+        t2157,
+        t2158,
+        t2159,
+        t2160,
+        t2161,
+        t2162,
+        t2163,
+        t2164,
+        t2165,
+        t2166,
+        t2167,
+        t2168,
+        t2169,
+        t2170,
+        t2171,
+        t2172,
+        t2173,
+        t2174,
+        t2175,
+        t2176,
+        t2177,
+        t2178,
+        t2179,
+        t2180,
+        t2181,
+        t2182,
+        t2183,
+        t2184,
+        t2185,
+        t2186,
+        t2187,
+        t2188,
+        t2189,
+        t2190,
+        t2191,
+        t2192,
+        t2193,
+        t2194,
+        t2195,
+        t2196,
+        t2197,
+        t2198,
+        t2199,
+        t2200,
+        t2201,
+        t2202,
+        t2203,
+        t2204,
+        t2205,
+        t2206,
+        t2207,
+        t2208,
+        t2209,
+        t2210,
+    ) = {
+        let t2144 = t573 * t2141;
+        let t2145 = t574 * t2141;
+        let t2146 = t32 * t1691 + t42 * t1722;
+        let t2147 = t32 * t1692 + t42 * t1723;
+        let t2148 = t573 * t2146;
+        let t2149 = t574 * t2146;
+        let t2150 = t573 * t2147;
+        let t2151 = t574 * t2147;
+        let t2152 = t42 * t573 * t1728;
+        let t2153 = t42 * t574 * t1728;
+        let t2154 = t42 * t573 * t1729;
+        let t2155 = t497 * t574 * t1729;
+        let t2156 = t70 * t80 + t58 * t63 * t79;
+        let t2157 = t72 * t80 + t61 * t63 * t79;
+        let t2158 = t63 * t68 * t80 - t62 * t79;
+        let t2159 = t77 * t2156;
+        let t2160 = t87 * t81;
+        let t2161 = t77 * t2157;
+        let t2162 = t87 * t83;
+        let t2163 = t77 * t2158;
+        let t2164 = t87 * t85;
+        let t2165 = t94 * t104 * t2156 + t81 * t105;
+        let t2166 = t81 * t104 - t94 * t105 * t2156;
+        let t2167 = t94 * t104 * t2157 + t83 * t105;
+        let t2168 = t83 * t104 - t94 * t105 * t2157;
+        let t2169 = t94 * t104 * t2158 + t85 * t105;
+        let t2170 = t94 * t105 * t2158 - t85 * t104;
+        let t2171 = t69 * t80 * t94 * t104 + t69 * t79 * t105;
+        let t2172 = t69 * t79 * t104 - t69 * t80 * t94 * t105;
+        let t2173 = t80 * t105 - t79 * t94 * t104;
+        let t2174 = t79 * t94 * t105 + t80 * t104;
+        let t2175 = t116 * t2165;
+        let t2176 = t116 * t2167;
+        let t2177 = t116 * t2169;
+        let t2178 = t120 * t2169 + t95 * t121 * t2158;
+        let t2179 = t95 * t120 * t2158 - t121 * t2169;
+        let t2180 = t120 * t2171 + t69 * t80 * t95 * t121;
+        let t2181 = t121 * t2171 - t69 * t80 * t95 * t120;
+        let t2182 = t120 * t2173 - t79 * t95 * t121;
+        let t2183 = t121 * t2173 + t79 * t95 * t120;
+        let t2184 = t9 * t2156 + t17 * t81;
+        let t2185 = t9 * t2157 + t17 * t83;
+        let t2186 = t9 * t2158 + t17 * t85;
+        let t2187 = t60 * t2185 + t58 * t2184;
+        let t2188 = t61 * t63 * t2186 + t62 * t2185;
+        let t2189 = t62 * t2184 + t58 * t63 * t2186;
+        let t2190 = t58 * t63 * t2185 - t61 * t63 * t2184;
+        let t2191 = t73 * t2186 + t63 * t69 * t2185;
+        let t2192 = t63 * t69 * t2184 - t71 * t2186;
+        let t2193 = t71 * t2185 + t73 * t2184;
+        let t2194 = t9 * t95 * t2156;
+        let t2195 = t9 * t95 * t2157;
+        let t2196 = t9 * t95 * t2158;
+        let t2197 = t197 * t81;
+        let t2198 = t2159 + t2194 + t2197;
+        let t2199 = t197 * t83;
+        let t2200 = t2161 + t2195 + t2199;
+        let t2201 = t197 * t85;
+        let t2202 = t2163 + t2196 + t2201;
+        let t2203 = t60 * t2200 + t58 * t2198;
+        let t2204 = t61 * t63 * t2202 + t62 * t2200;
+        let t2205 = t62 * t2198 + t58 * t63 * t2202;
+        let t2206 = t58 * t63 * t2200 - t61 * t63 * t2198;
+        let t2207 = t73 * t2202 + t63 * t69 * t2200;
+        let t2208 = t63 * t69 * t2198 - t71 * t2202;
+        let t2209 = t71 * t2200 + t73 * t2198;
+        let t2210 = (t2159 + t2160);
+        (
+            t2144,
+            t2145,
+            t2146,
+            t2147,
+            t2148,
+            t2149,
+            t2150,
+            t2151,
+            t2152,
+            t2153,
+            t2154,
+            t2155,
+            t2156,
+            t2157,
+            t2158,
+            t2159,
+            t2160,
+            t2161,
+            t2162,
+            t2163,
+            t2164,
+            t2165,
+            t2166,
+            t2167,
+            t2168,
+            t2169,
+            t2170,
+            t2171,
+            t2172,
+            t2173,
+            t2174,
+            t2175,
+            t2176,
+            t2177,
+            t2178,
+            t2179,
+            t2180,
+            t2181,
+            t2182,
+            t2183,
+            t2184,
+            t2185,
+            t2186,
+            t2187,
+            t2188,
+            t2189,
+            t2190,
+            t2191,
+            t2192,
+            t2193,
+            t2194,
+            t2195,
+            t2196,
+            t2197,
+            t2198,
+            t2199,
+            t2200,
+            t2201,
+            t2202,
+            t2203,
+            t2204,
+            t2205,
+            t2206,
+            t2207,
+            t2208,
+            t2209,
+            t2210,
+        )
+    };
+    let (
+        t2211,
+        t2212,
+        t2213,
+        t2214,
+        t2215,
+        t2216,
+        t2217,
+        t2218,
+        t2219,
+        t2220,
+        t2221,
+        t2222,
+        t2223,
+        t2224,
+        t2225,
+        t2226,
+        t2227,
+        t2228,
+        t2229,
+        t2230,
+        t2231,
+        t2232,
+        t2233,
+        t2234,
+        t2235,
+        t2236,
+        t2237,
+        t2238,
+        t2239,
+        t2240,
+        t2241,
+        t2242,
+        t2243,
+        t2244,
+        t2245,
+        t2246,
+        t2247,
+        t2248,
+        t2249,
+        t2250,
+        t2251,
+        t2252,
+        t2253,
+        t2254,
+        t2255,
+        t2256,
+        t2257,
+        t2258,
+        t2259,
+        t2260,
+        t2261,
+        t2262,
+        t2263,
+        t2264,
+        t2265,
+        t2266,
+        t2267,
+        t2268,
+        t2269,
+        t2270,
+        t2271,
+        t2272,
+        t2273,
+        t2274,
+        t2275,
+        t2276,
+        t2277,
+    ) = {
+        let t2211 = t2159 + t2194 + t2197 - t2210;
+        let t2212 = (t2161 + t2162);
+        let t2213 = t2161 + t2195 + t2199 - t2212;
+        let t2214 = (t2163 + t2164);
+        let t2215 = t2214 - t2163 - t2196 - t2201;
+        let t2216 = t83 * t223 + t84 * t2215 + t85 * t221 - t86 * t2213;
+        let t2217 = t86 * t2211 - t85 * t219 - t81 * t223 - t82 * t2215;
+        let t2218 = t81 * t221 + t82 * t2213 - t83 * t219 - t84 * t2211;
+        let t2219 = t33 * t2165;
+        let t2220 = t34 * t2166;
+        let t2221 = t35 * t95 * t2156;
+        let t2222 = t33 * t2167;
+        let t2223 = t34 * t2168;
+        let t2224 = t35 * t95 * t2157;
+        let t2225 = t33 * t2169;
+        let t2226 = t34 * t2170;
+        let t2227 = t35 * t95 * t2158;
+        let t2228 = t2159 + t2160 - t2219 + t2220 - t2221;
+        let t2229 = t2161 + t2162 - t2222 + t2223 - t2224;
+        let t2230 = t2225 - t2163 - t2164 + t2226 + t2227;
+        let t2231 = t60 * t2229 + t58 * t2228;
+        let t2232 = t61 * t63 * t2230 - t62 * t2229;
+        let t2233 = t62 * t2228 - t58 * t63 * t2230;
+        let t2234 = t58 * t63 * t2229 - t61 * t63 * t2228;
+        let t2235 = t73 * t2230 - t63 * t69 * t2229;
+        let t2236 = t63 * t69 * t2228 + t71 * t2230;
+        let t2237 = t71 * t2229 + t73 * t2228;
+        let t2238 = t2159 + t2160 - t2210 - t2219 + t2220 - t2221;
+        let t2239 = t2161 + t2162 - t2212 - t2222 + t2223 - t2224;
+        let t2240 = t2214 - t2163 - t2164 + t2225 + t2226 + t2227;
+        let t2241 = t83 * t256 + t84 * t2240 + t85 * t255 - t86 * t2239;
+        let t2242 = t86 * t2238 - t85 * t254 - t81 * t256 - t82 * t2240;
+        let t2243 = t81 * t255 + t82 * t2239 - t83 * t254 - t84 * t2238;
+        let t2244 = t95 * t256 * t2157 + t99 * t2240 + t95 * t255 * t2158 - t101 * t2239;
+        let t2245 = t101 * t2238 - t95 * t254 * t2158 - t95 * t256 * t2156 + t97 * t2240;
+        let t2246 = t95 * t255 * t2156 - t97 * t2239 - t95 * t254 * t2157 - t99 * t2238;
+        let t2247 = t43 * (t120 * t2165 + t95 * t121 * t2156);
+        let t2248 = t44 * (t121 * t2165 - t95 * t120 * t2156);
+        let t2249 = t265 * t2166;
+        let t2250 = t43 * (t120 * t2167 + t95 * t121 * t2157);
+        let t2251 = t44 * (t121 * t2167 - t95 * t120 * t2157);
+        let t2252 = t265 * t2168;
+        let t2253 = t43 * t2178;
+        let t2254 = t44 * t2179;
+        let t2255 = t265 * t2170;
+        let t2256 = t2159 + t2160 - t2175 - t2247 + t2248 - t2249;
+        let t2257 = t2161 + t2162 - t2176 - t2250 + t2251 - t2252;
+        let t2258 = t2177 - t2163 - t2164 + t2253 + t2254 - t2255;
+        let t2259 = t60 * t2257 + t58 * t2256;
+        let t2260 = t61 * t63 * t2258 - t62 * t2257;
+        let t2261 = t62 * t2256 - t58 * t63 * t2258;
+        let t2262 = t58 * t63 * t2257 - t61 * t63 * t2256;
+        let t2263 = t73 * t2258 - t63 * t69 * t2257;
+        let t2264 = t63 * t69 * t2256 + t71 * t2258;
+        let t2265 = t71 * t2257 + t73 * t2256;
+        let t2266 = t2159 + t2160 - t2175 - t2210 - t2247 + t2248 - t2249;
+        let t2267 = t2161 + t2162 - t2176 - t2212 - t2250 + t2251 - t2252;
+        let t2268 = t2177 - t2163 - t2164 + t2214 + t2253 + t2254 - t2255;
+        let t2269 = t83 * t292 + t84 * t2268 + t85 * t291 - t86 * t2267;
+        let t2270 = t86 * t2266 - t85 * t290 - t81 * t292 - t82 * t2268;
+        let t2271 = t81 * t291 + t82 * t2267 - t83 * t290 - t84 * t2266;
+        let t2272 = t95 * t292 * t2157 + t99 * t2268 + t95 * t291 * t2158 - t101 * t2267;
+        let t2273 = t101 * t2266 - t95 * t290 * t2158 - t95 * t292 * t2156 + t97 * t2268;
+        let t2274 = t95 * t291 * t2156 - t97 * t2267 - t95 * t290 * t2157 - t99 * t2266;
+        let t2275 = t2159 + t2160 - t2175 - t2247 + t2248 - t2249
+            - ((t2159 + t2160 - t2175));
+        let t2276 = t2161 + t2162 - t2176 - t2250 + t2251 - t2252
+            - ((t2161 + t2162 - t2176));
+        let t2277 = t2177 - t2163 - t2164 + t2253 + t2254 - t2255
+            - ((t2177 - t2163 - t2164));
+        (
+            t2211,
+            t2212,
+            t2213,
+            t2214,
+            t2215,
+            t2216,
+            t2217,
+            t2218,
+            t2219,
+            t2220,
+            t2221,
+            t2222,
+            t2223,
+            t2224,
+            t2225,
+            t2226,
+            t2227,
+            t2228,
+            t2229,
+            t2230,
+            t2231,
+            t2232,
+            t2233,
+            t2234,
+            t2235,
+            t2236,
+            t2237,
+            t2238,
+            t2239,
+            t2240,
+            t2241,
+            t2242,
+            t2243,
+            t2244,
+            t2245,
+            t2246,
+            t2247,
+            t2248,
+            t2249,
+            t2250,
+            t2251,
+            t2252,
+            t2253,
+            t2254,
+            t2255,
+            t2256,
+            t2257,
+            t2258,
+            t2259,
+            t2260,
+            t2261,
+            t2262,
+            t2263,
+            t2264,
+            t2265,
+            t2266,
+            t2267,
+            t2268,
+            t2269,
+            t2270,
+            t2271,
+            t2272,
+            t2273,
+            t2274,
+            t2275,
+            t2276,
+            t2277,
+        )
+    };
+    let (
+        t2278,
+        t2279,
+        t2280,
+        t2281,
+        t2282,
+        t2283,
+        t2284,
+        t2285,
+        t2286,
+        t2287,
+        t2288,
+        t2289,
+        t2290,
+        t2291,
+        t2292,
+        t2293,
+        t2294,
+        t2295,
+        t2296,
+        t2297,
+        t2298,
+        t2299,
+        t2300,
+        t2301,
+        t2302,
+        t2303,
+        t2304,
+        t2305,
+        t2306,
+        t2307,
+        t2308,
+        t2309,
+        t2310,
+        t2311,
+        t2312,
+        t2313,
+        t2314,
+        t2315,
+        t2316,
+        t2317,
+        t2318,
+        t2319,
+        t2320,
+        t2321,
+        t2322,
+        t2323,
+        t2324,
+        t2325,
+        t2326,
+        t2327,
+        t2328,
+        t2329,
+        t2330,
+        t2331,
+        t2332,
+        t2333,
+        t2334,
+        t2335,
+        t2336,
+        t2337,
+        t2338,
+        t2339,
+        t2340,
+        t2341,
+        t2342,
+        t2343,
+        t2344,
+    ) = {
+        let t2278 = t300 * t2170 - t301 * t2168 - t109 * t2277 + t111 * t2276;
+        let t2279 = t301 * t2166 - t299 * t2170 - t111 * t2275 + t107 * t2277;
+        let t2280 = t299 * t2168 - t300 * t2166 - t107 * t2276 + t109 * t2275;
+        let t2281 = t780 * t175 * t2185;
+        let t2282 = t16 * (t2281 + t174 * t2184 + t176 * t2184);
+        let t2283 = t58 * t177 * t2185;
+        let t2284 = t58 * t175 * t2186;
+        let t2285 = t60 * t177 * t2184;
+        let t2286 = t16 * (t2284 - t2283 + t2285 - t60 * t174 * t2186);
+        let t2287 = t182 * t2185;
+        let t2288 = t175 * t2188;
+        let t2289 = t183 * t2184;
+        let t2290 = t16 * (t2288 - t2287 + t2289 + t174 * t2189);
+        let t2291 = t191 * t2185;
+        let t2292 = t175 * t2191;
+        let t2293 = t192 * t2184;
+        let t2294 = t2292 - t2291 + t2293 + t174 * t2192;
+        let t2295 = t16 * t2294;
+        let t2296 = t16 * (t2281 + t780 * t176 * t2184);
+        let t2297 = t16 * (t2284 - t2283 + t2285 - t60 * t176 * t2186);
+        let t2298 = t16 * (t2288 - t2287 + t2289 + t176 * t2189);
+        let t2299 = t2292 - t2291 + t2293 + t176 * t2192;
+        let t2300 = t16 * t2299;
+        let t2301 = t16
+            * (t780 * t178 * t2187 - t780 * t177 * t307 * t2186
+                - t780 * t177 * t311 * t2186);
+        let t2302 = t16
+            * (t60 * t177 * t2189 - t58 * t182 * t2186 - t58 * t177 * t2188
+                - t60 * t183 * t2186 - t184 * t2187 - t178 * t2190);
+        let t2303 = t60 * t177 * t2192 - t58 * t191 * t2186 - t58 * t177 * t2191
+            - t60 * t192 * t2186 + t193 * t2187 + t178 * t2193;
+        let t2304 = t16 * t2303;
+        let t2305 = t16
+            * (t780 * t183 * t2189 - t780 * t182 * t2188 + t780 * t184 * t2190);
+        let t2306 = t192 * t2189 - t191 * t2188 - t182 * t2191 + t183 * t2192
+            - t193 * t2190 - t184 * t2193;
+        let t2307 = t16 * t2306;
+        let t2308 = t780 * t192 * t2192 - t780 * t191 * t2191 + t780 * t193 * t2193;
+        let t2309 = t374 + t377 * t69 * t80;
+        let t2310 = t379 * t69 * t80 + t21 * t69 * t79;
+        let t2311 = t366 * t69 * t80 + t22 * t69 * t79;
+        let t2312 = t380 - t377 * t79;
+        let t2313 = t379 * t79 - nalgebra::convert::<f64, T>(0.0145784_f64) * t80;
+        let t2314 = t366 * t79 - t369 * t80;
+        let t2315 = t367 * t2158;
+        let t2316 = t85 * (t368 + t18 * t2158);
+        let t2317 = t85 * t370;
+        let t2318 = t86 * (t19 * t2158 + t21 * t85);
+        let t2319 = t63 * t69 * (t20 * t2158 + t22 * t85);
+        let t2320 = t373 * t2158;
+        let t2321 = t85 * t2309;
+        let t2322 = t85 * t375;
+        let t2323 = t86 * t2310;
+        let t2324 = t63 * t69 * t2311;
+        let t2325 = t378 * t2158;
+        let t2326 = t85 * t2312;
+        let t2327 = t85 * t381;
+        let t2328 = t86 * t2313;
+        let t2329 = t63 * t69 * t2314;
+        let t2330 = t366 * t2158;
+        let t2331 = t369 * t85;
+        let t2332 = t69 * t80 * t373;
+        let t2333 = t69 * t79 * t2309;
+        let t2334 = t69 * t79 * t375;
+        let t2335 = t69 * t80 * t2310;
+        let t2336 = t68 * t2311;
+        let t2337 = t69 * t80 * t378;
+        let t2338 = t69 * t79 * t2312;
+        let t2339 = t69 * t79 * t381;
+        let t2340 = t69 * t80 * t2313;
+        let t2341 = t68 * t2314;
+        let t2342 = t20 * t69 * t80;
+        let t2343 = t369 * t69 * t79;
+        let t2344 = t79 * t378;
+        (
+            t2278,
+            t2279,
+            t2280,
+            t2281,
+            t2282,
+            t2283,
+            t2284,
+            t2285,
+            t2286,
+            t2287,
+            t2288,
+            t2289,
+            t2290,
+            t2291,
+            t2292,
+            t2293,
+            t2294,
+            t2295,
+            t2296,
+            t2297,
+            t2298,
+            t2299,
+            t2300,
+            t2301,
+            t2302,
+            t2303,
+            t2304,
+            t2305,
+            t2306,
+            t2307,
+            t2308,
+            t2309,
+            t2310,
+            t2311,
+            t2312,
+            t2313,
+            t2314,
+            t2315,
+            t2316,
+            t2317,
+            t2318,
+            t2319,
+            t2320,
+            t2321,
+            t2322,
+            t2323,
+            t2324,
+            t2325,
+            t2326,
+            t2327,
+            t2328,
+            t2329,
+            t2330,
+            t2331,
+            t2332,
+            t2333,
+            t2334,
+            t2335,
+            t2336,
+            t2337,
+            t2338,
+            t2339,
+            t2340,
+            t2341,
+            t2342,
+            t2343,
+            t2344,
+        )
+    };
+    let (
+        t2345,
+        t2346,
+        t2347,
+        t2348,
+        t2349,
+        t2350,
+        t2351,
+        t2352,
+        t2353,
+        t2354,
+        t2355,
+        t2356,
+        t2357,
+        t2358,
+        t2359,
+        t2360,
+        t2361,
+        t2362,
+        t2363,
+        t2364,
+        t2365,
+        t2366,
+        t2367,
+        t2368,
+        t2369,
+        t2370,
+        t2371,
+        t2372,
+        t2373,
+        t2374,
+        t2375,
+        t2376,
+        t2377,
+        t2378,
+        t2379,
+        t2380,
+        t2381,
+        t2382,
+        t2383,
+        t2384,
+        t2385,
+        t2386,
+        t2387,
+        t2388,
+        t2389,
+        t2390,
+        t2391,
+        t2392,
+        t2393,
+        t2394,
+        t2395,
+        t2396,
+        t2397,
+        t2398,
+        t2399,
+        t2400,
+        t2401,
+        t2402,
+        t2403,
+        t2404,
+        t2405,
+        t2406,
+        t2407,
+        t2408,
+        t2409,
+        t2410,
+        t2411,
+    ) = {
+        let t2345 = t80 * t2312;
+        let t2346 = t80 * t381;
+        let t2347 = t79 * t2313;
+        let t2348 = t20 * t79;
+        let t2349 = t22 * t80;
+        let t2350 = t780 * t201 * t2200;
+        let t2351 = t24 * (t2350 + t199 * t2198 + t203 * t2198);
+        let t2352 = t58 * t204 * t2200;
+        let t2353 = t58 * t201 * t2202;
+        let t2354 = t60 * t204 * t2198;
+        let t2355 = t24 * (t2353 - t2352 + t2354 - t60 * t199 * t2202);
+        let t2356 = t209 * t2200;
+        let t2357 = t201 * t2204;
+        let t2358 = t210 * t2198;
+        let t2359 = t24 * (t2357 - t2356 + t2358 + t199 * t2205);
+        let t2360 = t215 * t2200;
+        let t2361 = t201 * t2207;
+        let t2362 = t216 * t2198;
+        let t2363 = t2361 - t2360 + t2362 + t199 * t2208;
+        let t2364 = t24 * t2363;
+        let t2365 = t224 * t2200;
+        let t2366 = t201 * t2216;
+        let t2367 = t225 * t2198;
+        let t2368 = t24 * (t2367 - t2365 - t2366 + t199 * t2217);
+        let t2369 = t24 * (t2350 + t780 * t203 * t2198);
+        let t2370 = t24 * (t2353 - t2352 + t2354 - t60 * t203 * t2202);
+        let t2371 = t24 * (t2357 - t2356 + t2358 + t203 * t2205);
+        let t2372 = t2361 - t2360 + t2362 + t203 * t2208;
+        let t2373 = t24 * t2372;
+        let t2374 = t24 * (t2367 - t2365 - t2366 + t203 * t2217);
+        let t2375 = t24
+            * (t780 * t205 * t2203 - t780 * t204 * t307 * t2202
+                - t780 * t204 * t311 * t2202);
+        let t2376 = t24
+            * (t60 * t204 * t2205 - t58 * t209 * t2202 - t58 * t204 * t2204
+                - t60 * t210 * t2202 - t211 * t2203 - t205 * t2206);
+        let t2377 = t60 * t204 * t2208 - t58 * t215 * t2202 - t58 * t204 * t2207
+            - t60 * t216 * t2202 + t217 * t2203 + t205 * t2209;
+        let t2378 = t24 * t2377;
+        let t2379 = t24
+            * (t58 * t204 * t2216 - t58 * t224 * t2202 - t60 * t225 * t2202
+                + t60 * t204 * t2217 - t226 * t2203 - t205 * t2218);
+        let t2380 = t24
+            * (t780 * t210 * t2205 - t780 * t209 * t2204 + t780 * t211 * t2206);
+        let t2381 = t216 * t2205 - t215 * t2204 - t209 * t2207 + t210 * t2208
+            - t217 * t2206 - t211 * t2209;
+        let t2382 = t24 * t2381;
+        let t2383 = t24
+            * (t209 * t2216 - t224 * t2204 + t225 * t2205 + t210 * t2217 + t226 * t2206
+                + t211 * t2218);
+        let t2384 = t780 * t216 * t2208 - t780 * t215 * t2207 + t780 * t217 * t2209;
+        let t2385 = t215 * t2216 - t224 * t2207 + t225 * t2208 + t216 * t2217
+            - t226 * t2209 - t217 * t2218;
+        let t2386 = t24 * t2385;
+        let t2387 = t24
+            * (t780 * t224 * t2216 + t780 * t225 * t2217 + t780 * t226 * t2218);
+        let t2388 = nalgebra::convert::<f64, T>(0.0295119_f64);
+        let t2389 = t28 * t94 * t2158;
+        let t2390 = nalgebra::convert::<f64, T>(0.00019629_f64);
+        let t2391 = t2390 * t95 * t2158;
+        let t2392 = t31 * t85;
+        let t2393 = t27 * t69 * t80 * t95 - t417 * t69 * t80 * t94 - t28 * t69 * t79;
+        let t2394 = t29 * t69 * t80 * t95 - t420 * t69 * t80 * t94 + t30 * t69 * t79;
+        let t2395 = t422 * t69 * t80 * t94;
+        let t2396 = t30 * t69 * t80 * t95;
+        let t2397 = t31 * t69 * t79;
+        let t2398 = t2395 + t2396 + t2397;
+        let t2399 = t27 * t79 * t95 - t417 * t79 * t94 + t422 * t80;
+        let t2400 = t29 * t79 * t95 - t420 * t79 * t94 - t2390 * t80;
+        let t2401 = t422 * t79 * t94;
+        let t2402 = t30 * t79 * t95;
+        let t2403 = nalgebra::convert::<f64, T>(0.00881481_f64) * t80;
+        let t2404 = t2401 + t2402 - t2403;
+        let t2405 = t94 * t404 * t2158;
+        let t2406 = t100 * (t26 * t94 * t2158 - t420 * t95 * t2158 + t28 * t85);
+        let t2407 = t95 * t405 * t2158;
+        let t2408 = t101 * (t27 * t94 * t2158 - t2388 * t95 * t2158 - t30 * t85);
+        let t2409 = t85 * t409;
+        let t2410 = t86 * (t2389 + t2391 + t2392);
+        let t2411 = t94 * t411 * t2158;
+        (
+            t2345,
+            t2346,
+            t2347,
+            t2348,
+            t2349,
+            t2350,
+            t2351,
+            t2352,
+            t2353,
+            t2354,
+            t2355,
+            t2356,
+            t2357,
+            t2358,
+            t2359,
+            t2360,
+            t2361,
+            t2362,
+            t2363,
+            t2364,
+            t2365,
+            t2366,
+            t2367,
+            t2368,
+            t2369,
+            t2370,
+            t2371,
+            t2372,
+            t2373,
+            t2374,
+            t2375,
+            t2376,
+            t2377,
+            t2378,
+            t2379,
+            t2380,
+            t2381,
+            t2382,
+            t2383,
+            t2384,
+            t2385,
+            t2386,
+            t2387,
+            t2388,
+            t2389,
+            t2390,
+            t2391,
+            t2392,
+            t2393,
+            t2394,
+            t2395,
+            t2396,
+            t2397,
+            t2398,
+            t2399,
+            t2400,
+            t2401,
+            t2402,
+            t2403,
+            t2404,
+            t2405,
+            t2406,
+            t2407,
+            t2408,
+            t2409,
+            t2410,
+            t2411,
+        )
+    };
+    let (
+        t2412,
+        t2413,
+        t2414,
+        t2415,
+        t2416,
+        t2417,
+        t2418,
+        t2419,
+        t2420,
+        t2421,
+        t2422,
+        t2423,
+        t2424,
+        t2425,
+        t2426,
+        t2427,
+        t2428,
+        t2429,
+        t2430,
+        t2431,
+        t2432,
+        t2433,
+        t2434,
+        t2435,
+        t2436,
+        t2437,
+        t2438,
+        t2439,
+        t2440,
+        t2441,
+        t2442,
+        t2443,
+        t2444,
+        t2445,
+        t2446,
+        t2447,
+        t2448,
+        t2449,
+        t2450,
+        t2451,
+        t2452,
+        t2453,
+        t2454,
+        t2455,
+        t2456,
+        t2457,
+        t2458,
+        t2459,
+        t2460,
+        t2461,
+        t2462,
+        t2463,
+        t2464,
+        t2465,
+        t2466,
+        t2467,
+        t2468,
+        t2469,
+        t2470,
+        t2471,
+        t2472,
+        t2473,
+        t2474,
+        t2475,
+        t2476,
+        t2477,
+        t2478,
+    ) = {
+        let t2412 = t100 * t2393;
+        let t2413 = t95 * t412 * t2158;
+        let t2414 = t101 * t2394;
+        let t2415 = t85 * t416;
+        let t2416 = t86 * t2398;
+        let t2417 = t94 * t419 * t2158;
+        let t2418 = t100 * t2399;
+        let t2419 = t95 * t421 * t2158;
+        let t2420 = t101 * t2400;
+        let t2421 = t85 * t426;
+        let t2422 = t86 * t2404;
+        let t2423 = t94 * t428 * t2158;
+        let t2424 = t95 * t429 * t2158;
+        let t2425 = t85 * t432;
+        let t2426 = t69 * t80 * t94 * t411;
+        let t2427 = t102 * t2393;
+        let t2428 = t69 * t80 * t95 * t412;
+        let t2429 = t103 * t2394;
+        let t2430 = t69 * t79 * t416;
+        let t2431 = t69 * t80 * t2398;
+        let t2432 = t69 * t80 * t94 * t419;
+        let t2433 = t102 * t2399;
+        let t2434 = t69 * t80 * t95 * t421;
+        let t2435 = t103 * t2400;
+        let t2436 = t69 * t79 * t426;
+        let t2437 = t69 * t80 * t2404;
+        let t2438 = t69 * t80 * t94 * t428;
+        let t2439 = t69 * t80 * t95 * t429;
+        let t2440 = t69 * t79 * t432;
+        let t2441 = t79 * t94 * t419;
+        let t2442 = t80 * t94 * t2399;
+        let t2443 = t79 * t95 * t421;
+        let t2444 = t80 * t95 * t2400;
+        let t2445 = t80 * t426;
+        let t2446 = t79 * t2404;
+        let t2447 = t79 * t94 * t428;
+        let t2448 = t79 * t95 * t429;
+        let t2449 = t80 * t432;
+        let t2450 = t780 * t238 * t2229;
+        let t2451 = t32 * (t2450 + t237 * t2228 + t239 * t2228);
+        let t2452 = t58 * t240 * t2229;
+        let t2453 = t58 * t238 * t2230;
+        let t2454 = t60 * t240 * t2228;
+        let t2455 = t32 * (t2454 - t2452 - t2453 + t60 * t237 * t2230);
+        let t2456 = t245 * t2229;
+        let t2457 = t238 * t2232;
+        let t2458 = t246 * t2228;
+        let t2459 = t32 * (t2458 - t2456 - t2457 + t237 * t2233);
+        let t2460 = t251 * t2229;
+        let t2461 = t238 * t2235;
+        let t2462 = t252 * t2228;
+        let t2463 = t2462 - t2460 - t2461 + t237 * t2236;
+        let t2464 = t32 * t2463;
+        let t2465 = t257 * t2229;
+        let t2466 = t238 * t2241;
+        let t2467 = t258 * t2228;
+        let t2468 = t32 * (t2467 - t2465 - t2466 + t237 * t2242);
+        let t2469 = t260 * t2229;
+        let t2470 = t238 * t2244;
+        let t2471 = t261 * t2228;
+        let t2472 = t32 * (t2471 - t2469 - t2470 + t237 * t2245);
+        let t2473 = t32 * (t2450 + t780 * t239 * t2228);
+        let t2474 = t32 * (t2454 - t2452 - t2453 + t60 * t239 * t2230);
+        let t2475 = t32 * (t2458 - t2456 - t2457 + t239 * t2233);
+        let t2476 = t2462 - t2460 - t2461 + t239 * t2236;
+        let t2477 = t32 * t2476;
+        let t2478 = t32 * (t2467 - t2465 - t2466 + t239 * t2242);
+        (
+            t2412,
+            t2413,
+            t2414,
+            t2415,
+            t2416,
+            t2417,
+            t2418,
+            t2419,
+            t2420,
+            t2421,
+            t2422,
+            t2423,
+            t2424,
+            t2425,
+            t2426,
+            t2427,
+            t2428,
+            t2429,
+            t2430,
+            t2431,
+            t2432,
+            t2433,
+            t2434,
+            t2435,
+            t2436,
+            t2437,
+            t2438,
+            t2439,
+            t2440,
+            t2441,
+            t2442,
+            t2443,
+            t2444,
+            t2445,
+            t2446,
+            t2447,
+            t2448,
+            t2449,
+            t2450,
+            t2451,
+            t2452,
+            t2453,
+            t2454,
+            t2455,
+            t2456,
+            t2457,
+            t2458,
+            t2459,
+            t2460,
+            t2461,
+            t2462,
+            t2463,
+            t2464,
+            t2465,
+            t2466,
+            t2467,
+            t2468,
+            t2469,
+            t2470,
+            t2471,
+            t2472,
+            t2473,
+            t2474,
+            t2475,
+            t2476,
+            t2477,
+            t2478,
+        )
+    };
+    let (
+        t2479,
+        t2480,
+        t2481,
+        t2482,
+        t2483,
+        t2484,
+        t2485,
+        t2486,
+        t2487,
+        t2488,
+        t2489,
+        t2490,
+        t2491,
+        t2492,
+        t2493,
+        t2494,
+        t2495,
+        t2496,
+        t2497,
+        t2498,
+        t2499,
+        t2500,
+        t2501,
+        t2502,
+        t2503,
+        t2504,
+        t2505,
+        t2506,
+        t2507,
+        t2508,
+        t2509,
+        t2510,
+        t2511,
+        t2512,
+        t2513,
+        t2514,
+        t2515,
+        t2516,
+        t2517,
+        t2518,
+        t2519,
+        t2520,
+        t2521,
+        t2522,
+        t2523,
+        t2524,
+        t2525,
+        t2526,
+        t2527,
+        t2528,
+        t2529,
+        t2530,
+        t2531,
+        t2532,
+        t2533,
+        t2534,
+        t2535,
+        t2536,
+        t2537,
+        t2538,
+        t2539,
+        t2540,
+        t2541,
+        t2542,
+        t2543,
+        t2544,
+        t2545,
+    ) = {
+        let t2479 = t32 * (t2471 - t2469 - t2470 + t239 * t2245);
+        let t2480 = t32
+            * (t780 * t240 * t307 * t2230 + t780 * t240 * t311 * t2230
+                + t780 * t241 * t2231);
+        let t2481 = t32
+            * (t58 * t245 * t2230 + t58 * t240 * t2232 + t60 * t246 * t2230
+                + t60 * t240 * t2233 - t247 * t2231 - t241 * t2234);
+        let t2482 = t58 * t251 * t2230 + t58 * t240 * t2235 + t60 * t252 * t2230
+            + t60 * t240 * t2236 + t253 * t2231 + t241 * t2237;
+        let t2483 = t32 * t2482;
+        let t2484 = t32
+            * (t58 * t257 * t2230 + t58 * t240 * t2241 + t60 * t258 * t2230
+                + t60 * t240 * t2242 - t259 * t2231 - t241 * t2243);
+        let t2485 = t32
+            * (t58 * t260 * t2230 + t58 * t240 * t2244 + t60 * t261 * t2230
+                + t60 * t240 * t2245 + t262 * t2231 - t241 * t2246);
+        let t2486 = t32
+            * (t780 * t245 * t2232 + t780 * t246 * t2233 + t780 * t247 * t2234);
+        let t2487 = t251 * t2232 + t245 * t2235 + t252 * t2233 + t246 * t2236
+            - t253 * t2234 - t247 * t2237;
+        let t2488 = t32 * t2487;
+        let t2489 = t32
+            * (t257 * t2232 + t245 * t2241 + t258 * t2233 + t246 * t2242 + t259 * t2234
+                + t247 * t2243);
+        let t2490 = t32
+            * (t260 * t2232 + t245 * t2244 + t261 * t2233 + t246 * t2245 - t262 * t2234
+                + t247 * t2246);
+        let t2491 = t780 * t251 * t2235 + t780 * t252 * t2236 + t780 * t253 * t2237;
+        let t2492 = t257 * t2235 + t251 * t2241 + t258 * t2236 + t252 * t2242
+            - t259 * t2237 - t253 * t2243;
+        let t2493 = t32 * t2492;
+        let t2494 = t260 * t2235 + t251 * t2244 + t261 * t2236 + t252 * t2245
+            + t262 * t2237 - t253 * t2246;
+        let t2495 = t32 * t2494;
+        let t2496 = t32
+            * (t780 * t257 * t2241 + t780 * t258 * t2242 + t780 * t259 * t2243);
+        let t2497 = t32
+            * (t260 * t2241 + t257 * t2244 + t261 * t2242 + t258 * t2245 - t262 * t2243
+                + t259 * t2246);
+        let t2498 = t32
+            * (t780 * t260 * t2244 + t780 * t261 * t2245 - t780 * t262 * t2246);
+        let t2499 = t36 * t2171 + t37 * t2172 + t454 * t69 * t80 * t95;
+        let t2500 = t37 * t2171 + t39 * t2172 + t457 * t69 * t80 * t95;
+        let t2501 = t38 * t2171 + t40 * t2172 + t459 * t69 * t80 * t95;
+        let t2502 = t36 * t2173 + t37 * t2174 - t454 * t79 * t95;
+        let t2503 = t457 * t79 * t95 - t37 * t2173 - t39 * t2174;
+        let t2504 = t38 * t2173 + t40 * t2174 - t459 * t79 * t95;
+        let t2505 = t455 * t2169;
+        let t2506 = t110 * (t36 * t2169 - t37 * t2170 + t38 * t95 * t2158);
+        let t2507 = t458 * t2170;
+        let t2508 = t111 * (t39 * t2170 - t37 * t2169 - t40 * t95 * t2158);
+        let t2509 = t95 * t460 * t2158;
+        let t2510 = t101 * (t38 * t2169 - t40 * t2170 + t41 * t95 * t2158);
+        let t2511 = t461 * t2169;
+        let t2512 = t110 * t2499;
+        let t2513 = t463 * t2170;
+        let t2514 = t111 * t2500;
+        let t2515 = t95 * t464 * t2158;
+        let t2516 = t101 * t2501;
+        let t2517 = t465 * t2169;
+        let t2518 = t110 * t2502;
+        let t2519 = t467 * t2170;
+        let t2520 = t111 * t2503;
+        let t2521 = t95 * t468 * t2158;
+        let t2522 = t101 * t2504;
+        let t2523 = t469 * t2169;
+        let t2524 = t471 * t2170;
+        let t2525 = t95 * t472 * t2158;
+        let t2526 = t474 * t2169;
+        let t2527 = t477 * t2170;
+        let t2528 = t95 * t478 * t2158;
+        let t2529 = t454 * t2169;
+        let t2530 = t457 * t2170;
+        let t2531 = t459 * t95 * t2158;
+        let t2532 = t461 * t2171;
+        let t2533 = t112 * t2499;
+        let t2534 = t463 * t2172;
+        let t2535 = t113 * t2500;
+        let t2536 = t69 * t80 * t95 * t464;
+        let t2537 = t103 * t2501;
+        let t2538 = t465 * t2171;
+        let t2539 = t112 * t2502;
+        let t2540 = t467 * t2172;
+        let t2541 = t113 * t2503;
+        let t2542 = t69 * t80 * t95 * t468;
+        let t2543 = t103 * t2504;
+        let t2544 = t469 * t2171;
+        let t2545 = t471 * t2172;
+        (
+            t2479,
+            t2480,
+            t2481,
+            t2482,
+            t2483,
+            t2484,
+            t2485,
+            t2486,
+            t2487,
+            t2488,
+            t2489,
+            t2490,
+            t2491,
+            t2492,
+            t2493,
+            t2494,
+            t2495,
+            t2496,
+            t2497,
+            t2498,
+            t2499,
+            t2500,
+            t2501,
+            t2502,
+            t2503,
+            t2504,
+            t2505,
+            t2506,
+            t2507,
+            t2508,
+            t2509,
+            t2510,
+            t2511,
+            t2512,
+            t2513,
+            t2514,
+            t2515,
+            t2516,
+            t2517,
+            t2518,
+            t2519,
+            t2520,
+            t2521,
+            t2522,
+            t2523,
+            t2524,
+            t2525,
+            t2526,
+            t2527,
+            t2528,
+            t2529,
+            t2530,
+            t2531,
+            t2532,
+            t2533,
+            t2534,
+            t2535,
+            t2536,
+            t2537,
+            t2538,
+            t2539,
+            t2540,
+            t2541,
+            t2542,
+            t2543,
+            t2544,
+            t2545,
+        )
+    };
+    let (
+        t2546,
+        t2547,
+        t2548,
+        t2549,
+        t2550,
+        t2551,
+        t2552,
+        t2553,
+        t2554,
+        t2555,
+        t2556,
+        t2557,
+        t2558,
+        t2559,
+        t2560,
+        t2561,
+        t2562,
+        t2563,
+        t2564,
+        t2565,
+        t2566,
+        t2567,
+        t2568,
+        t2569,
+        t2570,
+        t2571,
+        t2572,
+        t2573,
+        t2574,
+        t2575,
+        t2576,
+        t2577,
+        t2578,
+        t2579,
+        t2580,
+        t2581,
+        t2582,
+        t2583,
+        t2584,
+        t2585,
+        t2586,
+        t2587,
+        t2588,
+        t2589,
+        t2590,
+        t2591,
+        t2592,
+        t2593,
+        t2594,
+        t2595,
+        t2596,
+        t2597,
+        t2598,
+        t2599,
+        t2600,
+        t2601,
+        t2602,
+        t2603,
+        t2604,
+        t2605,
+        t2606,
+        t2607,
+        t2608,
+        t2609,
+        t2610,
+        t2611,
+        t2612,
+    ) = {
+        let t2546 = t69 * t80 * t95 * t472;
+        let t2547 = t474 * t2171;
+        let t2548 = t477 * t2172;
+        let t2549 = t69 * t80 * t95 * t478;
+        let t2550 = t454 * t2171;
+        let t2551 = t457 * t2172;
+        let t2552 = t41 * t69 * t80 * t95;
+        let t2553 = t465 * t2173;
+        let t2554 = t114 * t2502;
+        let t2555 = t467 * t2174;
+        let t2556 = t115 * t2503;
+        let t2557 = t79 * t95 * t468;
+        let t2558 = t80 * t95 * t2504;
+        let t2559 = t469 * t2173;
+        let t2560 = t471 * t2174;
+        let t2561 = t79 * t95 * t472;
+        let t2562 = t474 * t2173;
+        let t2563 = t477 * t2174;
+        let t2564 = t79 * t95 * t478;
+        let t2565 = t454 * t2173;
+        let t2566 = t457 * t2174;
+        let t2567 = t41 * t79 * t95;
+        let t2568 = t780 * t274 * t2257;
+        let t2569 = t42 * (t2568 + t273 * t2256 + t275 * t2256);
+        let t2570 = t58 * t276 * t2257;
+        let t2571 = t58 * t274 * t2258;
+        let t2572 = t60 * t276 * t2256;
+        let t2573 = t42 * (t2572 - t2570 - t2571 + t60 * t273 * t2258);
+        let t2574 = t281 * t2257;
+        let t2575 = t274 * t2260;
+        let t2576 = t282 * t2256;
+        let t2577 = t42 * (t2576 - t2574 - t2575 + t273 * t2261);
+        let t2578 = t287 * t2257;
+        let t2579 = t274 * t2263;
+        let t2580 = t288 * t2256;
+        let t2581 = t2580 - t2578 - t2579 + t273 * t2264;
+        let t2582 = t42 * t2581;
+        let t2583 = t293 * t2257;
+        let t2584 = t274 * t2269;
+        let t2585 = t294 * t2256;
+        let t2586 = t42 * (t2585 - t2583 - t2584 + t273 * t2270);
+        let t2587 = t296 * t2257;
+        let t2588 = t274 * t2272;
+        let t2589 = t297 * t2256;
+        let t2590 = t42 * (t2589 - t2587 - t2588 + t273 * t2273);
+        let t2591 = t302 * t2257;
+        let t2592 = t274 * t2278;
+        let t2593 = t303 * t2256;
+        let t2594 = t42 * (t2593 - t2591 - t2592 + t273 * t2279);
+        let t2595 = t42 * (t2568 + t780 * t275 * t2256);
+        let t2596 = t42 * (t2572 - t2570 - t2571 + t60 * t275 * t2258);
+        let t2597 = t42 * (t2576 - t2574 - t2575 + t275 * t2261);
+        let t2598 = t2580 - t2578 - t2579 + t275 * t2264;
+        let t2599 = t42 * t2598;
+        let t2600 = t42 * (t2585 - t2583 - t2584 + t275 * t2270);
+        let t2601 = t42 * (t2589 - t2587 - t2588 + t275 * t2273);
+        let t2602 = t42 * (t2593 - t2591 - t2592 + t275 * t2279);
+        let t2603 = t42
+            * (t780 * t276 * t307 * t2258 + t780 * t276 * t311 * t2258
+                + t780 * t277 * t2259);
+        let t2604 = t42
+            * (t58 * t281 * t2258 + t58 * t276 * t2260 + t60 * t282 * t2258
+                + t60 * t276 * t2261 - t283 * t2259 - t277 * t2262);
+        let t2605 = t58 * t287 * t2258 + t58 * t276 * t2263 + t60 * t288 * t2258
+            + t60 * t276 * t2264 + t289 * t2259 + t277 * t2265;
+        let t2606 = t42 * t2605;
+        let t2607 = t42
+            * (t58 * t293 * t2258 + t58 * t276 * t2269 + t60 * t294 * t2258
+                + t60 * t276 * t2270 - t295 * t2259 - t277 * t2271);
+        let t2608 = t42
+            * (t58 * t296 * t2258 + t58 * t276 * t2272 + t60 * t297 * t2258
+                + t60 * t276 * t2273 + t298 * t2259 - t277 * t2274);
+        let t2609 = t42
+            * (t58 * t302 * t2258 + t58 * t276 * t2278 + t60 * t303 * t2258
+                + t60 * t276 * t2279 - t304 * t2259 - t277 * t2280);
+        let t2610 = t42
+            * (t780 * t281 * t2260 + t780 * t282 * t2261 + t780 * t283 * t2262);
+        let t2611 = t287 * t2260 + t281 * t2263 + t288 * t2261 + t282 * t2264
+            - t289 * t2262 - t283 * t2265;
+        let t2612 = t42 * t2611;
+        (
+            t2546,
+            t2547,
+            t2548,
+            t2549,
+            t2550,
+            t2551,
+            t2552,
+            t2553,
+            t2554,
+            t2555,
+            t2556,
+            t2557,
+            t2558,
+            t2559,
+            t2560,
+            t2561,
+            t2562,
+            t2563,
+            t2564,
+            t2565,
+            t2566,
+            t2567,
+            t2568,
+            t2569,
+            t2570,
+            t2571,
+            t2572,
+            t2573,
+            t2574,
+            t2575,
+            t2576,
+            t2577,
+            t2578,
+            t2579,
+            t2580,
+            t2581,
+            t2582,
+            t2583,
+            t2584,
+            t2585,
+            t2586,
+            t2587,
+            t2588,
+            t2589,
+            t2590,
+            t2591,
+            t2592,
+            t2593,
+            t2594,
+            t2595,
+            t2596,
+            t2597,
+            t2598,
+            t2599,
+            t2600,
+            t2601,
+            t2602,
+            t2603,
+            t2604,
+            t2605,
+            t2606,
+            t2607,
+            t2608,
+            t2609,
+            t2610,
+            t2611,
+            t2612,
+        )
+    };
+    let (
+        t2613,
+        t2614,
+        t2615,
+        t2616,
+        t2617,
+        t2618,
+        t2619,
+        t2620,
+        t2621,
+        t2622,
+        t2623,
+        t2624,
+        t2625,
+        t2626,
+        t2627,
+        t2628,
+        t2629,
+        t2630,
+        t2631,
+        t2632,
+        t2633,
+        t2634,
+        t2635,
+        t2636,
+        t2637,
+        t2638,
+        t2639,
+        t2640,
+        t2641,
+        t2642,
+        t2643,
+        t2644,
+        t2645,
+        t2646,
+        t2647,
+        t2648,
+        t2649,
+        t2650,
+        t2651,
+        t2652,
+        t2653,
+        t2654,
+        t2655,
+        t2656,
+        t2657,
+        t2658,
+        t2659,
+        t2660,
+        t2661,
+        t2662,
+        t2663,
+        t2664,
+        t2665,
+        t2666,
+        t2667,
+        t2668,
+        t2669,
+        t2670,
+        t2671,
+        t2672,
+        t2673,
+        t2674,
+        t2675,
+        t2676,
+        t2677,
+        t2678,
+        t2679,
+    ) = {
+        let t2613 = t42
+            * (t293 * t2260 + t281 * t2269 + t294 * t2261 + t282 * t2270 + t295 * t2262
+                + t283 * t2271);
+        let t2614 = t42
+            * (t296 * t2260 + t281 * t2272 + t297 * t2261 + t282 * t2273 - t298 * t2262
+                + t283 * t2274);
+        let t2615 = t42
+            * (t302 * t2260 + t281 * t2278 + t303 * t2261 + t282 * t2279 + t304 * t2262
+                + t283 * t2280);
+        let t2616 = t780 * t287 * t2263 + t780 * t288 * t2264 + t780 * t289 * t2265;
+        let t2617 = t293 * t2263 + t287 * t2269 + t294 * t2264 + t288 * t2270
+            - t295 * t2265 - t289 * t2271;
+        let t2618 = t42 * t2617;
+        let t2619 = t296 * t2263 + t287 * t2272 + t297 * t2264 + t288 * t2273
+            + t298 * t2265 - t289 * t2274;
+        let t2620 = t42 * t2619;
+        let t2621 = t42
+            * (t780 * t293 * t2269 + t780 * t294 * t2270 + t780 * t295 * t2271);
+        let t2622 = t42
+            * (t296 * t2269 + t293 * t2272 + t297 * t2270 + t294 * t2273 - t298 * t2271
+                + t295 * t2274);
+        let t2623 = t302 * t2269 + t293 * t2278 + t303 * t2270 + t294 * t2279
+            + t304 * t2271 + t295 * t2280;
+        let t2624 = t42 * t2623;
+        let t2625 = t42
+            * (t780 * t296 * t2272 + t780 * t297 * t2273 - t780 * t298 * t2274);
+        let t2626 = t302 * t2272 + t296 * t2278 + t303 * t2273 + t297 * t2279
+            + t304 * t2274 - t298 * t2280;
+        let t2627 = t42 * t2626;
+        let t2628 = t780 * t302 * t2278 + t780 * t303 * t2279 + t780 * t304 * t2280;
+        let t2629 = t47 * t2178;
+        let t2630 = t49 * t2179;
+        let t2631 = t514 * t2170;
+        let t2632 = t508 * t2172 - t45 * t2180 - t46 * t2181;
+        let t2633 = t46 * t2180 + t48 * t2181 - t510 * t2172;
+        let t2634 = t47 * t2180;
+        let t2635 = t49 * t2181;
+        let t2636 = t514 * t2172;
+        let t2637 = t2634 + t2635 - t2636;
+        let t2638 = t45 * t2182 + t46 * t2183 - t508 * t2174;
+        let t2639 = t510 * t2174 - t46 * t2182 - t48 * t2183;
+        let t2640 = t47 * t2182;
+        let t2641 = t49 * t2183;
+        let t2642 = t514 * t2174;
+        let t2643 = t2642 - t2640 - t2641;
+        let t2644 = t509 * t2178;
+        let t2645 = t124 * (t45 * t2178 - t46 * t2179 + t508 * t2170);
+        let t2646 = t511 * t2179;
+        let t2647 = t125 * (t48 * t2179 - t46 * t2178 - t510 * t2170);
+        let t2648 = t516 * t2170;
+        let t2649 = t111 * (t2630 - t2629 - t2631);
+        let t2650 = t518 * t2178;
+        let t2651 = t124 * t2632;
+        let t2652 = t519 * t2179;
+        let t2653 = t125 * t2633;
+        let t2654 = t523 * t2170;
+        let t2655 = t111 * t2637;
+        let t2656 = t525 * t2178;
+        let t2657 = t124 * t2638;
+        let t2658 = t526 * t2179;
+        let t2659 = t125 * t2639;
+        let t2660 = t530 * t2170;
+        let t2661 = t111 * t2643;
+        let t2662 = t532 * t2178;
+        let t2663 = t533 * t2179;
+        let t2664 = t537 * t2170;
+        let t2665 = t540 * t2178;
+        let t2666 = t542 * t2179;
+        let t2667 = t546 * t2170;
+        let t2668 = t548 * t2178;
+        let t2669 = t550 * t2179;
+        let t2670 = t553 * t2170;
+        let t2671 = t518 * t2180;
+        let t2672 = t126 * t2632;
+        let t2673 = t519 * t2181;
+        let t2674 = t127 * t2633;
+        let t2675 = t523 * t2172;
+        let t2676 = t113 * t2637;
+        let t2677 = t525 * t2180;
+        let t2678 = t126 * t2638;
+        let t2679 = t526 * t2181;
+        (
+            t2613,
+            t2614,
+            t2615,
+            t2616,
+            t2617,
+            t2618,
+            t2619,
+            t2620,
+            t2621,
+            t2622,
+            t2623,
+            t2624,
+            t2625,
+            t2626,
+            t2627,
+            t2628,
+            t2629,
+            t2630,
+            t2631,
+            t2632,
+            t2633,
+            t2634,
+            t2635,
+            t2636,
+            t2637,
+            t2638,
+            t2639,
+            t2640,
+            t2641,
+            t2642,
+            t2643,
+            t2644,
+            t2645,
+            t2646,
+            t2647,
+            t2648,
+            t2649,
+            t2650,
+            t2651,
+            t2652,
+            t2653,
+            t2654,
+            t2655,
+            t2656,
+            t2657,
+            t2658,
+            t2659,
+            t2660,
+            t2661,
+            t2662,
+            t2663,
+            t2664,
+            t2665,
+            t2666,
+            t2667,
+            t2668,
+            t2669,
+            t2670,
+            t2671,
+            t2672,
+            t2673,
+            t2674,
+            t2675,
+            t2676,
+            t2677,
+            t2678,
+            t2679,
+        )
+    };
+    let (
+        t2680,
+        t2681,
+        t2682,
+        t2683,
+        t2684,
+        t2685,
+        t2686,
+        t2687,
+        t2688,
+        t2689,
+        t2690,
+        t2691,
+        t2692,
+        t2693,
+        t2694,
+        t2695,
+        t2696,
+        t2697,
+        t2698,
+        t2699,
+        t2700,
+        t2701,
+        t2702,
+        t2703,
+        t2704,
+        t2705,
+        t2706,
+        t2707,
+        t2708,
+        t2709,
+        t2710,
+        t2711,
+        t2712,
+        t2713,
+        t2714,
+        t2715,
+        t2716,
+        t2717,
+        t2718,
+        t2719,
+        t2720,
+        t2721,
+        t2722,
+        t2723,
+        t2724,
+        t2725,
+        t2726,
+        t2727,
+        t2728,
+        t2729,
+        t2730,
+        t2731,
+        t2732,
+        t2733,
+        t2734,
+        t2735,
+        t2736,
+        t2737,
+        t2738,
+        t2739,
+        t2740,
+        t2741,
+        t2742,
+        t2743,
+        t2744,
+        t2745,
+        t2746,
+    ) = {
+        let t2680 = t127 * t2639;
+        let t2681 = t530 * t2172;
+        let t2682 = t113 * t2643;
+        let t2683 = t532 * t2180;
+        let t2684 = t533 * t2181;
+        let t2685 = t537 * t2172;
+        let t2686 = t540 * t2180;
+        let t2687 = t542 * t2181;
+        let t2688 = t546 * t2172;
+        let t2689 = t548 * t2180;
+        let t2690 = t550 * t2181;
+        let t2691 = t553 * t2172;
+        let t2692 = t525 * t2182;
+        let t2693 = t128 * t2638;
+        let t2694 = t526 * t2183;
+        let t2695 = t129 * t2639;
+        let t2696 = t530 * t2174;
+        let t2697 = t115 * t2643;
+        let t2698 = t532 * t2182;
+        let t2699 = t533 * t2183;
+        let t2700 = t537 * t2174;
+        let t2701 = t540 * t2182;
+        let t2702 = t542 * t2183;
+        let t2703 = t546 * t2174;
+        let t2704 = t548 * t2182;
+        let t2705 = t550 * t2183;
+        let t2706 = t553 * t2174;
+        let t2707 = t359 * t2185 + t395 * t2200 + t445 * t2229 + t497 * t2257;
+        let t2708 = t16 * t2184 + t24 * t2198 + t32 * t2228 + t42 * t2256;
+        let t2709 = t573 * t2707;
+        let t2710 = t574 * t2707;
+        let t2711 = t573 * t2708;
+        let t2712 = t574 * t2708;
+        let t2713 = t16 * (t2281 + t780 * t174 * t2184) + t2315 - t2316 - t2317 - t2318
+            + t2319 + t24 * (t2350 + t780 * t199 * t2198) + t2405 + t2406 - t2407 + t2408
+            - t2409 - t2410 + t32 * (t2450 + t780 * t237 * t2228) + t2505 + t2506 + t2507
+            + t2508 + t2509 - t2510 + t42 * (t2568 + t780 * t273 * t2256) + t2644 + t2645
+            - t2646 - t2647 + t2648 - t2649;
+        let t2714 = t32 * t58 * t2230 - t16 * t58 * t2186 - t24 * t58 * t2202
+            + t42 * t58 * t2258;
+        let t2715 = t445 * t60 * t2230 - t359 * t60 * t2186 - t395 * t60 * t2202
+            + t497 * t60 * t2258;
+        let t2716 = t573 * t2714;
+        let t2717 = t574 * t2714;
+        let t2718 = t573 * t2715;
+        let t2719 = t574 * t2715;
+        let t2720 = t32 * t2232 - t16 * t2188 - t24 * t2204 + t42 * t2260;
+        let t2721 = t16 * t2189 + t24 * t2205 + t32 * t2233 + t42 * t2261;
+        let t2722 = t573 * t2720;
+        let t2723 = t574 * t2720;
+        let t2724 = t573 * t2721;
+        let t2725 = t574 * t2721;
+        let t2726 = t32 * t2235 - t16 * t2191 - t24 * t2207 + t42 * t2263;
+        let t2727 = t16 * t2192 + t24 * t2208 + t32 * t2236 + t42 * t2264;
+        let t2728 = t573 * t2726;
+        let t2729 = t574 * t2726;
+        let t2730 = t573 * t2727;
+        let t2731 = t574 * t2727;
+        let t2732 = t24 * t2216 + t32 * t2241 + t42 * t2269;
+        let t2733 = t24 * t2217 + t32 * t2242 + t42 * t2270;
+        let t2734 = t573 * t2732;
+        let t2735 = t574 * t2732;
+        let t2736 = t573 * t2733;
+        let t2737 = t574 * t2733;
+        let t2738 = t32 * t2244 + t42 * t2272;
+        let t2739 = t32 * t2245 + t42 * t2273;
+        let t2740 = t573 * t2738;
+        let t2741 = t574 * t2738;
+        let t2742 = t573 * t2739;
+        let t2743 = t574 * t2739;
+        let t2744 = t42 * t573 * t2278;
+        let t2745 = t42 * t574 * t2278;
+        let t2746 = t42 * t573 * t2279;
+        (
+            t2680,
+            t2681,
+            t2682,
+            t2683,
+            t2684,
+            t2685,
+            t2686,
+            t2687,
+            t2688,
+            t2689,
+            t2690,
+            t2691,
+            t2692,
+            t2693,
+            t2694,
+            t2695,
+            t2696,
+            t2697,
+            t2698,
+            t2699,
+            t2700,
+            t2701,
+            t2702,
+            t2703,
+            t2704,
+            t2705,
+            t2706,
+            t2707,
+            t2708,
+            t2709,
+            t2710,
+            t2711,
+            t2712,
+            t2713,
+            t2714,
+            t2715,
+            t2716,
+            t2717,
+            t2718,
+            t2719,
+            t2720,
+            t2721,
+            t2722,
+            t2723,
+            t2724,
+            t2725,
+            t2726,
+            t2727,
+            t2728,
+            t2729,
+            t2730,
+            t2731,
+            t2732,
+            t2733,
+            t2734,
+            t2735,
+            t2736,
+            t2737,
+            t2738,
+            t2739,
+            t2740,
+            t2741,
+            t2742,
+            t2743,
+            t2744,
+            t2745,
+            t2746,
+        )
+    };
+    let (
+        t2747,
+        t2748,
+        t2749,
+        t2750,
+        t2751,
+        t2752,
+        t2753,
+        t2754,
+        t2755,
+        t2756,
+        t2757,
+        t2758,
+        t2759,
+        t2760,
+        t2761,
+        t2762,
+        t2763,
+        t2764,
+        t2765,
+        t2766,
+        t2767,
+        t2768,
+        t2769,
+        t2770,
+        t2771,
+        t2772,
+        t2773,
+        t2774,
+        t2775,
+        t2776,
+        t2777,
+        t2778,
+        t2779,
+        t2780,
+        t2781,
+        t2782,
+        t2783,
+        t2784,
+        t2785,
+        t2786,
+        t2787,
+        t2788,
+        t2789,
+        t2790,
+        t2791,
+        t2792,
+        t2793,
+        t2794,
+        t2795,
+        t2796,
+        t2797,
+        t2798,
+        t2799,
+        t2800,
+        t2801,
+        t2802,
+        t2803,
+        t2804,
+        t2805,
+        t2806,
+        t2807,
+        t2808,
+        t2809,
+        t2810,
+        t2811,
+        t2812,
+        t2813,
+    ) = {
+        let t2747 = t497 * t574 * t2279;
+        let t2748 = t71 * t95 - t81 * t94;
+        let t2749 = t83 * t94 + t73 * t95;
+        let t2750 = t85 * t94 - t63 * t69 * t95;
+        let t2751 = t69 * t79 * t94 + t68 * t95;
+        let t2752 = t101 * t104 * t120 - t121 * t2750;
+        let t2753 = t101 * t104 * t121 + t120 * t2750;
+        let t2754 = t103 * t104 * t120 + t121 * t2751;
+        let t2755 = t120 * t2751 - t103 * t104 * t121;
+        let t2756 = t80 * t95 * t104 * t120 - t80 * t94 * t121;
+        let t2757 = t80 * t95 * t104 * t121 + t80 * t94 * t120;
+        let t2758 = t94 * t104 * t120 + t95 * t121;
+        let t2759 = t95 * t120 - t94 * t104 * t121;
+        let t2760 = t25 * t60 * t2749 - t9 * t58 * t2748;
+        let t2761 = t25 * t61 * t63 * t2750 + t9 * t62 * t2749;
+        let t2762 = t25 * t62 * t2748 - t9 * t58 * t63 * t2750;
+        let t2763 = t25 * t58 * t63 * t2749 + t9 * t61 * t63 * t2748;
+        let t2764 = t25 * t73 * t2750 + t9 * t63 * t69 * t2749;
+        let t2765 = t25 * t63 * t69 * t2748 + t9 * t71 * t2750;
+        let t2766 = t25 * t71 * t2749 - t9 * t73 * t2748;
+        let t2767 = t25 * t84 * t2750 + t9 * t86 * t2749;
+        let t2768 = t25 * t86 * t2748 - t9 * t82 * t2750;
+        let t2769 = t25 * t82 * t2749 + t9 * t84 * t2748;
+        let t2770 = t33 * t97 * t104 + t34 * t97 * t105 + t229 * t2748;
+        let t2771 = t33 * t99 * t104 + t34 * t99 * t105 + t229 * t2749;
+        let t2772 = t33 * t101 * t104 + t34 * t101 * t105 - t229 * t2750;
+        let t2773 = t58 * t2770 - t60 * t2771;
+        let t2774 = t61 * t63 * t2772 - t62 * t2771;
+        let t2775 = t62 * t2770 + t58 * t63 * t2772;
+        let t2776 = t58 * t63 * t2771 + t61 * t63 * t2770;
+        let t2777 = t73 * t2772 - t63 * t69 * t2771;
+        let t2778 = t71 * t2772 - t63 * t69 * t2770;
+        let t2779 = t73 * t2770 - t71 * t2771;
+        let t2780 = t84 * t2772 - t86 * t2771;
+        let t2781 = t86 * t2770 + t82 * t2772;
+        let t2782 = t82 * t2771 + t84 * t2770;
+        let t2783 = t99 * t2772 - t256 * t2749 - t255 * t2750 - t101 * t2771;
+        let t2784 = t254 * t2750 - t101 * t2770 - t256 * t2748 + t97 * t2772;
+        let t2785 = t255 * t2748 - t97 * t2771 + t254 * t2749 + t99 * t2770;
+        let t2786 = t43 * (t97 * t104 * t120 + t121 * t2748);
+        let t2787 = t44 * (t97 * t104 * t121 - t120 * t2748);
+        let t2788 = t265 * t97 * t105;
+        let t2789 = t43 * (t99 * t104 * t120 + t121 * t2749);
+        let t2790 = t44 * (t120 * t2749 - t99 * t104 * t121);
+        let t2791 = t265 * t99 * t105;
+        let t2792 = t43 * t2752;
+        let t2793 = t44 * t2753;
+        let t2794 = t265 * t101 * t105;
+        let t2795 = t2787 - t116 * t97 * t104 - t2786 + t2788;
+        let t2796 = t116 * t99 * t104 + t2789 + t2790 - t2791;
+        let t2797 = t116 * t101 * t104 + t2792 - t2793 - t2794;
+        let t2798 = t60 * t2796 + t58 * t2795;
+        let t2799 = t61 * t63 * t2797 - t62 * t2796;
+        let t2800 = t62 * t2795 - t58 * t63 * t2797;
+        let t2801 = t58 * t63 * t2796 - t61 * t63 * t2795;
+        let t2802 = t73 * t2797 - t63 * t69 * t2796;
+        let t2803 = t63 * t69 * t2795 + t71 * t2797;
+        let t2804 = t71 * t2796 + t73 * t2795;
+        let t2805 = t84 * t2797 - t86 * t2796;
+        let t2806 = t86 * t2795 - t82 * t2797;
+        let t2807 = t82 * t2796 - t84 * t2795;
+        let t2808 = t99 * t2797 - t292 * t2749 - t291 * t2750 - t101 * t2796;
+        let t2809 = t290 * t2750 + t101 * t2795 - t292 * t2748 + t97 * t2797;
+        let t2810 = t291 * t2748 - t97 * t2796 + t290 * t2749 - t99 * t2795;
+        let t2811 = t2787 - t2786 + t2788;
+        let t2812 = t2789 + t2790 - t2791;
+        let t2813 = t2792 - t2793 - t2794;
+        (
+            t2747,
+            t2748,
+            t2749,
+            t2750,
+            t2751,
+            t2752,
+            t2753,
+            t2754,
+            t2755,
+            t2756,
+            t2757,
+            t2758,
+            t2759,
+            t2760,
+            t2761,
+            t2762,
+            t2763,
+            t2764,
+            t2765,
+            t2766,
+            t2767,
+            t2768,
+            t2769,
+            t2770,
+            t2771,
+            t2772,
+            t2773,
+            t2774,
+            t2775,
+            t2776,
+            t2777,
+            t2778,
+            t2779,
+            t2780,
+            t2781,
+            t2782,
+            t2783,
+            t2784,
+            t2785,
+            t2786,
+            t2787,
+            t2788,
+            t2789,
+            t2790,
+            t2791,
+            t2792,
+            t2793,
+            t2794,
+            t2795,
+            t2796,
+            t2797,
+            t2798,
+            t2799,
+            t2800,
+            t2801,
+            t2802,
+            t2803,
+            t2804,
+            t2805,
+            t2806,
+            t2807,
+            t2808,
+            t2809,
+            t2810,
+            t2811,
+            t2812,
+            t2813,
+        )
+    };
+    let (
+        t2814,
+        t2815,
+        t2816,
+        t2817,
+        t2818,
+        t2819,
+        t2820,
+        t2821,
+        t2822,
+        t2823,
+        t2824,
+        t2825,
+        t2826,
+        t2827,
+        t2828,
+        t2829,
+        t2830,
+        t2831,
+        t2832,
+        t2833,
+        t2834,
+        t2835,
+        t2836,
+        t2837,
+        t2838,
+        t2839,
+        t2840,
+        t2841,
+        t2842,
+        t2843,
+        t2844,
+        t2845,
+        t2846,
+        t2847,
+        t2848,
+        t2849,
+        t2850,
+        t2851,
+        t2852,
+        t2853,
+        t2854,
+        t2855,
+        t2856,
+        t2857,
+        t2858,
+        t2859,
+        t2860,
+        t2861,
+        t2862,
+        t2863,
+        t2864,
+        t2865,
+        t2866,
+        t2867,
+        t2868,
+        t2869,
+        t2870,
+        t2871,
+        t2872,
+        t2873,
+        t2874,
+        t2875,
+        t2876,
+        t2877,
+        t2878,
+        t2879,
+        t2880,
+    ) = {
+        let t2814 = t101 * t105 * t300 - t99 * t105 * t301 - t109 * t2813 + t111 * t2812;
+        let t2815 = t107 * t2813 - t101 * t105 * t299 - t111 * t2811 - t97 * t105 * t301;
+        let t2816 = t97 * t105 * t300 - t107 * t2812 + t99 * t105 * t299 + t109 * t2811;
+        let t2817 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t2818 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t2819 = nalgebra::convert::<f64, T>(0.076_f64);
+        let t2820 = t2819 * t201 * t2749;
+        let t2821 = t24 * (t25 * t203 * t2748 - t2820 + t25 * t199 * t2748);
+        let t2822 = t9 * t58 * t204 * t2749;
+        let t2823 = t9 * t58 * t201 * t2750;
+        let t2824 = t9 * t60 * t204 * t2748;
+        let t2825 = t24 * (t2822 - t2823 + t2824 + t9 * t60 * t199 * t2750);
+        let t2826 = t9 * t209 * t2749;
+        let t2827 = t201 * t2761;
+        let t2828 = t25 * t210 * t2748;
+        let t2829 = t24 * (t2826 - t2827 + t2828 + t199 * t2762);
+        let t2830 = t9 * t215 * t2749;
+        let t2831 = t201 * t2764;
+        let t2832 = t25 * t216 * t2748;
+        let t2833 = t24 * (t2830 - t2831 + t2832 + t199 * t2765);
+        let t2834 = t9 * t224 * t2749;
+        let t2835 = t201 * t2767;
+        let t2836 = t25 * t225 * t2748;
+        let t2837 = t2834 - t2835 + t2836 + t199 * t2768;
+        let t2838 = t24 * t2837;
+        let t2839 = t24 * (t2819 * t203 * t2748 - t2820);
+        let t2840 = t24 * (t2822 - t2823 + t2824 + t9 * t60 * t203 * t2750);
+        let t2841 = t24 * (t2826 - t2827 + t2828 + t203 * t2762);
+        let t2842 = t24 * (t2830 - t2831 + t2832 + t203 * t2765);
+        let t2843 = t2834 - t2835 + t2836 + t203 * t2768;
+        let t2844 = t24 * t2843;
+        let t2845 = t24
+            * (t2819 * t204 * t307 * t2750 + t2819 * t204 * t311 * t2750
+                - t780 * t205 * t2760);
+        let t2846 = t24
+            * (t25 * t58 * t209 * t2750 + t58 * t204 * t2761 + t9 * t60 * t210 * t2750
+                + t60 * t204 * t2762 + t211 * t2760 + t205 * t2763);
+        let t2847 = t24
+            * (t25 * t58 * t215 * t2750 + t58 * t204 * t2764 + t9 * t60 * t216 * t2750
+                + t60 * t204 * t2765 - t217 * t2760 - t205 * t2766);
+        let t2848 = t25 * t58 * t224 * t2750 + t58 * t204 * t2767
+            + t9 * t60 * t225 * t2750 + t60 * t204 * t2768 + t226 * t2760 + t205 * t2769;
+        let t2849 = t24 * t2848;
+        let t2850 = t24
+            * (t780 * t209 * t2761 + t780 * t210 * t2762 - t780 * t211 * t2763);
+        let t2851 = t24
+            * (t215 * t2761 + t209 * t2764 + t216 * t2762 + t210 * t2765 + t217 * t2763
+                + t211 * t2766);
+        let t2852 = t224 * t2761 + t209 * t2767 + t225 * t2762 + t210 * t2768
+            - t226 * t2763 - t211 * t2769;
+        let t2853 = t24 * t2852;
+        let t2854 = t24
+            * (t780 * t215 * t2764 + t780 * t216 * t2765 - t780 * t217 * t2766);
+        let t2855 = t224 * t2764 + t215 * t2767 + t225 * t2765 + t216 * t2768
+            + t226 * t2766 + t217 * t2769;
+        let t2856 = t24 * t2855;
+        let t2857 = t780 * t224 * t2767 + t780 * t225 * t2768 - t780 * t226 * t2769;
+        let t2858 = t28 * t101;
+        let t2859 = t30 * t2750;
+        let t2860 = t26 * t103 - t27 * t2751;
+        let t2861 = t410 - t29 * t2751;
+        let t2862 = t28 * t103;
+        let t2863 = t30 * t2751;
+        let t2864 = t2862 + t2863;
+        let t2865 = t26 * t80 * t95 + t27 * t80 * t94;
+        let t2866 = t418 + t29 * t80 * t94;
+        let t2867 = t28 * t80 * t95;
+        let t2868 = t30 * t80 * t94;
+        let t2869 = t2868 - t2867;
+        let t2870 = t26 * t94 - t420 * t95;
+        let t2871 = t427 - t2388 * t95;
+        let t2872 = t28 * t94;
+        let t2873 = t2390 * t95;
+        let t2874 = t2872 + t2873;
+        let t2875 = t101 * t404;
+        let t2876 = t100 * (t26 * t101 + t27 * t2750);
+        let t2877 = t405 * t2750;
+        let t2878 = t101 * (t403 + t29 * t2750);
+        let t2879 = t86 * (t2859 - t2858);
+        let t2880 = t101 * t411;
+        (
+            t2814,
+            t2815,
+            t2816,
+            t2817,
+            t2818,
+            t2819,
+            t2820,
+            t2821,
+            t2822,
+            t2823,
+            t2824,
+            t2825,
+            t2826,
+            t2827,
+            t2828,
+            t2829,
+            t2830,
+            t2831,
+            t2832,
+            t2833,
+            t2834,
+            t2835,
+            t2836,
+            t2837,
+            t2838,
+            t2839,
+            t2840,
+            t2841,
+            t2842,
+            t2843,
+            t2844,
+            t2845,
+            t2846,
+            t2847,
+            t2848,
+            t2849,
+            t2850,
+            t2851,
+            t2852,
+            t2853,
+            t2854,
+            t2855,
+            t2856,
+            t2857,
+            t2858,
+            t2859,
+            t2860,
+            t2861,
+            t2862,
+            t2863,
+            t2864,
+            t2865,
+            t2866,
+            t2867,
+            t2868,
+            t2869,
+            t2870,
+            t2871,
+            t2872,
+            t2873,
+            t2874,
+            t2875,
+            t2876,
+            t2877,
+            t2878,
+            t2879,
+            t2880,
+        )
+    };
+    let (
+        t2881,
+        t2882,
+        t2883,
+        t2884,
+        t2885,
+        t2886,
+        t2887,
+        t2888,
+        t2889,
+        t2890,
+        t2891,
+        t2892,
+        t2893,
+        t2894,
+        t2895,
+        t2896,
+        t2897,
+        t2898,
+        t2899,
+        t2900,
+        t2901,
+        t2902,
+        t2903,
+        t2904,
+        t2905,
+        t2906,
+        t2907,
+        t2908,
+        t2909,
+        t2910,
+        t2911,
+        t2912,
+        t2913,
+        t2914,
+        t2915,
+        t2916,
+        t2917,
+        t2918,
+        t2919,
+        t2920,
+        t2921,
+        t2922,
+        t2923,
+        t2924,
+        t2925,
+        t2926,
+        t2927,
+        t2928,
+        t2929,
+        t2930,
+        t2931,
+        t2932,
+        t2933,
+        t2934,
+        t2935,
+        t2936,
+        t2937,
+        t2938,
+        t2939,
+        t2940,
+        t2941,
+        t2942,
+        t2943,
+        t2944,
+        t2945,
+        t2946,
+        t2947,
+    ) = {
+        let t2881 = t100 * t2860;
+        let t2882 = t412 * t2750;
+        let t2883 = t101 * t2861;
+        let t2884 = t86 * t2864;
+        let t2885 = t101 * t419;
+        let t2886 = t100 * t2865;
+        let t2887 = t421 * t2750;
+        let t2888 = t101 * t2866;
+        let t2889 = t86 * t2869;
+        let t2890 = t101 * t428;
+        let t2891 = t100 * t2870;
+        let t2892 = t429 * t2750;
+        let t2893 = t101 * t2871;
+        let t2894 = t86 * t2874;
+        let t2895 = t103 * t411;
+        let t2896 = t102 * t2860;
+        let t2897 = t412 * t2751;
+        let t2898 = t103 * t2861;
+        let t2899 = t69 * t80 * t2864;
+        let t2900 = t103 * t419;
+        let t2901 = t102 * t2865;
+        let t2902 = t421 * t2751;
+        let t2903 = t103 * t2866;
+        let t2904 = t69 * t80 * t2869;
+        let t2905 = t103 * t428;
+        let t2906 = t102 * t2870;
+        let t2907 = t429 * t2751;
+        let t2908 = t103 * t2871;
+        let t2909 = t69 * t80 * t2874;
+        let t2910 = t80 * t95 * t419;
+        let t2911 = t80 * t94 * t2865;
+        let t2912 = t80 * t94 * t421;
+        let t2913 = t80 * t95 * t2866;
+        let t2914 = t79 * t2869;
+        let t2915 = t80 * t95 * t428;
+        let t2916 = t80 * t94 * t2870;
+        let t2917 = t80 * t94 * t429;
+        let t2918 = t80 * t95 * t2871;
+        let t2919 = t79 * t2874;
+        let t2920 = t94 * t428;
+        let t2921 = t95 * t2870;
+        let t2922 = t95 * t429;
+        let t2923 = t94 * t2871;
+        let t2924 = t780 * t238 * t2771;
+        let t2925 = t32 * (t2924 - t237 * t2770 - t239 * t2770);
+        let t2926 = t58 * t240 * t2771;
+        let t2927 = t58 * t238 * t2772;
+        let t2928 = t60 * t240 * t2770;
+        let t2929 = t32 * (t60 * t237 * t2772 - t2926 - t2927 - t2928);
+        let t2930 = t245 * t2771;
+        let t2931 = t238 * t2774;
+        let t2932 = t246 * t2770;
+        let t2933 = t32 * (t2930 + t2931 + t2932 + t237 * t2775);
+        let t2934 = t251 * t2771;
+        let t2935 = t238 * t2777;
+        let t2936 = t252 * t2770;
+        let t2937 = t32 * (t237 * t2778 - t2934 - t2935 - t2936);
+        let t2938 = t257 * t2771;
+        let t2939 = t238 * t2780;
+        let t2940 = t258 * t2770;
+        let t2941 = t2938 + t2939 + t2940 + t237 * t2781;
+        let t2942 = t32 * t2941;
+        let t2943 = t260 * t2771;
+        let t2944 = t238 * t2783;
+        let t2945 = t261 * t2770;
+        let t2946 = t32 * (t237 * t2784 - t2943 - t2944 - t2945);
+        let t2947 = t32 * (t2924 - t780 * t239 * t2770);
+        (
+            t2881,
+            t2882,
+            t2883,
+            t2884,
+            t2885,
+            t2886,
+            t2887,
+            t2888,
+            t2889,
+            t2890,
+            t2891,
+            t2892,
+            t2893,
+            t2894,
+            t2895,
+            t2896,
+            t2897,
+            t2898,
+            t2899,
+            t2900,
+            t2901,
+            t2902,
+            t2903,
+            t2904,
+            t2905,
+            t2906,
+            t2907,
+            t2908,
+            t2909,
+            t2910,
+            t2911,
+            t2912,
+            t2913,
+            t2914,
+            t2915,
+            t2916,
+            t2917,
+            t2918,
+            t2919,
+            t2920,
+            t2921,
+            t2922,
+            t2923,
+            t2924,
+            t2925,
+            t2926,
+            t2927,
+            t2928,
+            t2929,
+            t2930,
+            t2931,
+            t2932,
+            t2933,
+            t2934,
+            t2935,
+            t2936,
+            t2937,
+            t2938,
+            t2939,
+            t2940,
+            t2941,
+            t2942,
+            t2943,
+            t2944,
+            t2945,
+            t2946,
+            t2947,
+        )
+    };
+    let (
+        t2948,
+        t2949,
+        t2950,
+        t2951,
+        t2952,
+        t2953,
+        t2954,
+        t2955,
+        t2956,
+        t2957,
+        t2958,
+        t2959,
+        t2960,
+        t2961,
+        t2962,
+        t2963,
+        t2964,
+        t2965,
+        t2966,
+        t2967,
+        t2968,
+        t2969,
+        t2970,
+        t2971,
+        t2972,
+        t2973,
+        t2974,
+        t2975,
+        t2976,
+        t2977,
+        t2978,
+        t2979,
+        t2980,
+        t2981,
+        t2982,
+        t2983,
+        t2984,
+        t2985,
+        t2986,
+        t2987,
+        t2988,
+        t2989,
+        t2990,
+        t2991,
+        t2992,
+        t2993,
+        t2994,
+        t2995,
+        t2996,
+        t2997,
+        t2998,
+        t2999,
+        t3000,
+        t3001,
+        t3002,
+        t3003,
+        t3004,
+        t3005,
+        t3006,
+        t3007,
+        t3008,
+        t3009,
+        t3010,
+        t3011,
+        t3012,
+        t3013,
+        t3014,
+    ) = {
+        let t2948 = t32 * (t60 * t239 * t2772 - t2926 - t2927 - t2928);
+        let t2949 = t32 * (t2930 + t2931 + t2932 + t239 * t2775);
+        let t2950 = t32 * (t239 * t2778 - t2934 - t2935 - t2936);
+        let t2951 = t2938 + t2939 + t2940 + t239 * t2781;
+        let t2952 = t32 * t2951;
+        let t2953 = t32 * (t239 * t2784 - t2943 - t2944 - t2945);
+        let t2954 = t32
+            * (t780 * t240 * t307 * t2772 + t780 * t240 * t311 * t2772
+                - t780 * t241 * t2773);
+        let t2955 = t32
+            * (t58 * t245 * t2772 + t58 * t240 * t2774 + t60 * t246 * t2772
+                - t60 * t240 * t2775 + t247 * t2773 - t241 * t2776);
+        let t2956 = t32
+            * (t58 * t251 * t2772 + t58 * t240 * t2777 + t60 * t252 * t2772
+                + t60 * t240 * t2778 - t253 * t2773 - t241 * t2779);
+        let t2957 = t58 * t257 * t2772 + t58 * t240 * t2780 + t60 * t258 * t2772
+            - t60 * t240 * t2781 + t259 * t2773 - t241 * t2782;
+        let t2958 = t32 * t2957;
+        let t2959 = t32
+            * (t58 * t260 * t2772 + t58 * t240 * t2783 + t60 * t261 * t2772
+                + t60 * t240 * t2784 - t262 * t2773 - t241 * t2785);
+        let t2960 = t32
+            * (t780 * t245 * t2774 - t780 * t246 * t2775 + t780 * t247 * t2776);
+        let t2961 = t32
+            * (t251 * t2774 + t245 * t2777 - t252 * t2775 + t246 * t2778 - t253 * t2776
+                + t247 * t2779);
+        let t2962 = t257 * t2774 + t245 * t2780 - t258 * t2775 - t246 * t2781
+            + t259 * t2776 + t247 * t2782;
+        let t2963 = t32 * t2962;
+        let t2964 = t32
+            * (t260 * t2774 + t245 * t2783 - t261 * t2775 + t246 * t2784 - t262 * t2776
+                + t247 * t2785);
+        let t2965 = t32
+            * (t780 * t251 * t2777 + t780 * t252 * t2778 - t780 * t253 * t2779);
+        let t2966 = t257 * t2777 + t251 * t2780 + t258 * t2778 - t252 * t2781
+            + t259 * t2779 - t253 * t2782;
+        let t2967 = t32 * t2966;
+        let t2968 = t32
+            * (t260 * t2777 + t251 * t2783 + t261 * t2778 + t252 * t2784 - t262 * t2779
+                - t253 * t2785);
+        let t2969 = t780 * t257 * t2780 - t780 * t258 * t2781 + t780 * t259 * t2782;
+        let t2970 = t260 * t2780 + t257 * t2783 - t261 * t2781 + t258 * t2784
+            - t262 * t2782 + t259 * t2785;
+        let t2971 = t32 * t2970;
+        let t2972 = t32
+            * (t780 * t260 * t2783 + t780 * t261 * t2784 - t780 * t262 * t2785);
+        let t2973 = t36 * t103 * t104 - t37 * t103 * t105 + t454 * t2751;
+        let t2974 = t39 * t103 * t105 - t37 * t103 * t104 - t457 * t2751;
+        let t2975 = t38 * t103 * t104 - t40 * t103 * t105 + t459 * t2751;
+        let t2976 = t36 * t80 * t95 * t104 - t37 * t80 * t95 * t105 - t454 * t80 * t94;
+        let t2977 = t39 * t80 * t95 * t105 - t37 * t80 * t95 * t104 + t457 * t80 * t94;
+        let t2978 = t38 * t80 * t95 * t104 - t40 * t80 * t95 * t105 - t459 * t80 * t94;
+        let t2979 = t36 * t94 * t104 - t37 * t94 * t105 + t38 * t95;
+        let t2980 = t39 * t94 * t105 - t37 * t94 * t104 - t40 * t95;
+        let t2981 = t38 * t94 * t104 - t40 * t94 * t105 + t41 * t95;
+        let t2982 = t101 * t104 * t455;
+        let t2983 = t110 * (t36 * t101 * t104 - t37 * t101 * t105 - t454 * t2750);
+        let t2984 = t101 * t105 * t458;
+        let t2985 = t111 * (t39 * t101 * t105 - t37 * t101 * t104 + t457 * t2750);
+        let t2986 = t460 * t2750;
+        let t2987 = t101 * (t38 * t101 * t104 - t40 * t101 * t105 - t459 * t2750);
+        let t2988 = t101 * t104 * t461;
+        let t2989 = t110 * t2973;
+        let t2990 = t101 * t105 * t463;
+        let t2991 = t111 * t2974;
+        let t2992 = t464 * t2750;
+        let t2993 = t101 * t2975;
+        let t2994 = t101 * t104 * t465;
+        let t2995 = t110 * t2976;
+        let t2996 = t101 * t105 * t467;
+        let t2997 = t111 * t2977;
+        let t2998 = t468 * t2750;
+        let t2999 = t101 * t2978;
+        let t3000 = t101 * t104 * t469;
+        let t3001 = t110 * t2979;
+        let t3002 = t101 * t105 * t471;
+        let t3003 = t111 * t2980;
+        let t3004 = t472 * t2750;
+        let t3005 = t101 * t2981;
+        let t3006 = t101 * t104 * t474;
+        let t3007 = t101 * t105 * t477;
+        let t3008 = t478 * t2750;
+        let t3009 = t454 * t101 * t104;
+        let t3010 = t457 * t101 * t105;
+        let t3011 = t41 * t2750;
+        let t3012 = t103 * t104 * t461;
+        let t3013 = t112 * t2973;
+        let t3014 = t103 * t105 * t463;
+        (
+            t2948,
+            t2949,
+            t2950,
+            t2951,
+            t2952,
+            t2953,
+            t2954,
+            t2955,
+            t2956,
+            t2957,
+            t2958,
+            t2959,
+            t2960,
+            t2961,
+            t2962,
+            t2963,
+            t2964,
+            t2965,
+            t2966,
+            t2967,
+            t2968,
+            t2969,
+            t2970,
+            t2971,
+            t2972,
+            t2973,
+            t2974,
+            t2975,
+            t2976,
+            t2977,
+            t2978,
+            t2979,
+            t2980,
+            t2981,
+            t2982,
+            t2983,
+            t2984,
+            t2985,
+            t2986,
+            t2987,
+            t2988,
+            t2989,
+            t2990,
+            t2991,
+            t2992,
+            t2993,
+            t2994,
+            t2995,
+            t2996,
+            t2997,
+            t2998,
+            t2999,
+            t3000,
+            t3001,
+            t3002,
+            t3003,
+            t3004,
+            t3005,
+            t3006,
+            t3007,
+            t3008,
+            t3009,
+            t3010,
+            t3011,
+            t3012,
+            t3013,
+            t3014,
+        )
+    };
+    let (
+        t3015,
+        t3016,
+        t3017,
+        t3018,
+        t3019,
+        t3020,
+        t3021,
+        t3022,
+        t3023,
+        t3024,
+        t3025,
+        t3026,
+        t3027,
+        t3028,
+        t3029,
+        t3030,
+        t3031,
+        t3032,
+        t3033,
+        t3034,
+        t3035,
+        t3036,
+        t3037,
+        t3038,
+        t3039,
+        t3040,
+        t3041,
+        t3042,
+        t3043,
+        t3044,
+        t3045,
+        t3046,
+        t3047,
+        t3048,
+        t3049,
+        t3050,
+        t3051,
+        t3052,
+        t3053,
+        t3054,
+        t3055,
+        t3056,
+        t3057,
+        t3058,
+        t3059,
+        t3060,
+        t3061,
+        t3062,
+        t3063,
+        t3064,
+        t3065,
+        t3066,
+        t3067,
+        t3068,
+        t3069,
+        t3070,
+        t3071,
+        t3072,
+        t3073,
+        t3074,
+        t3075,
+        t3076,
+        t3077,
+        t3078,
+        t3079,
+        t3080,
+        t3081,
+    ) = {
+        let t3015 = t113 * t2974;
+        let t3016 = t464 * t2751;
+        let t3017 = t103 * t2975;
+        let t3018 = t103 * t104 * t465;
+        let t3019 = t112 * t2976;
+        let t3020 = t103 * t105 * t467;
+        let t3021 = t113 * t2977;
+        let t3022 = t468 * t2751;
+        let t3023 = t103 * t2978;
+        let t3024 = t103 * t104 * t469;
+        let t3025 = t112 * t2979;
+        let t3026 = t103 * t105 * t471;
+        let t3027 = t113 * t2980;
+        let t3028 = t472 * t2751;
+        let t3029 = t103 * t2981;
+        let t3030 = t103 * t104 * t474;
+        let t3031 = t103 * t105 * t477;
+        let t3032 = t478 * t2751;
+        let t3033 = t454 * t103 * t104;
+        let t3034 = t457 * t103 * t105;
+        let t3035 = t41 * t2751;
+        let t3036 = t80 * t95 * t104 * t465;
+        let t3037 = t114 * t2976;
+        let t3038 = t80 * t95 * t105 * t467;
+        let t3039 = t115 * t2977;
+        let t3040 = t80 * t94 * t468;
+        let t3041 = t80 * t95 * t2978;
+        let t3042 = t80 * t95 * t104 * t469;
+        let t3043 = t114 * t2979;
+        let t3044 = t80 * t95 * t105 * t471;
+        let t3045 = t115 * t2980;
+        let t3046 = t80 * t94 * t472;
+        let t3047 = t80 * t95 * t2981;
+        let t3048 = t80 * t95 * t104 * t474;
+        let t3049 = t80 * t95 * t105 * t477;
+        let t3050 = t80 * t94 * t478;
+        let t3051 = t454 * t80 * t95 * t104;
+        let t3052 = t457 * t80 * t95 * t105;
+        let t3053 = t41 * t80 * t94;
+        let t3054 = t94 * t104 * t469;
+        let t3055 = t95 * t104 * t2979;
+        let t3056 = t94 * t105 * t471;
+        let t3057 = t95 * t105 * t2980;
+        let t3058 = t95 * t472;
+        let t3059 = t94 * t2981;
+        let t3060 = t94 * t104 * t474;
+        let t3061 = t94 * t105 * t477;
+        let t3062 = t95 * t478;
+        let t3063 = t454 * t94 * t104;
+        let t3064 = t457 * t94 * t105;
+        let t3065 = t459 * t95;
+        let t3066 = t780 * t274 * t2796;
+        let t3067 = t42 * (t3066 + t273 * t2795 + t275 * t2795);
+        let t3068 = t58 * t276 * t2796;
+        let t3069 = t58 * t274 * t2797;
+        let t3070 = t60 * t276 * t2795;
+        let t3071 = t42 * (t3070 - t3068 - t3069 + t60 * t273 * t2797);
+        let t3072 = t281 * t2796;
+        let t3073 = t274 * t2799;
+        let t3074 = t282 * t2795;
+        let t3075 = t42 * (t3074 - t3072 - t3073 + t273 * t2800);
+        let t3076 = t287 * t2796;
+        let t3077 = t274 * t2802;
+        let t3078 = t288 * t2795;
+        let t3079 = t42 * (t3078 - t3076 - t3077 + t273 * t2803);
+        let t3080 = t293 * t2796;
+        let t3081 = t274 * t2805;
+        (
+            t3015,
+            t3016,
+            t3017,
+            t3018,
+            t3019,
+            t3020,
+            t3021,
+            t3022,
+            t3023,
+            t3024,
+            t3025,
+            t3026,
+            t3027,
+            t3028,
+            t3029,
+            t3030,
+            t3031,
+            t3032,
+            t3033,
+            t3034,
+            t3035,
+            t3036,
+            t3037,
+            t3038,
+            t3039,
+            t3040,
+            t3041,
+            t3042,
+            t3043,
+            t3044,
+            t3045,
+            t3046,
+            t3047,
+            t3048,
+            t3049,
+            t3050,
+            t3051,
+            t3052,
+            t3053,
+            t3054,
+            t3055,
+            t3056,
+            t3057,
+            t3058,
+            t3059,
+            t3060,
+            t3061,
+            t3062,
+            t3063,
+            t3064,
+            t3065,
+            t3066,
+            t3067,
+            t3068,
+            t3069,
+            t3070,
+            t3071,
+            t3072,
+            t3073,
+            t3074,
+            t3075,
+            t3076,
+            t3077,
+            t3078,
+            t3079,
+            t3080,
+            t3081,
+        )
+    };
+    let (
+        t3082,
+        t3083,
+        t3084,
+        t3085,
+        t3086,
+        t3087,
+        t3088,
+        t3089,
+        t3090,
+        t3091,
+        t3092,
+        t3093,
+        t3094,
+        t3095,
+        t3096,
+        t3097,
+        t3098,
+        t3099,
+        t3100,
+        t3101,
+        t3102,
+        t3103,
+        t3104,
+        t3105,
+        t3106,
+        t3107,
+        t3108,
+        t3109,
+        t3110,
+        t3111,
+        t3112,
+        t3113,
+        t3114,
+        t3115,
+        t3116,
+        t3117,
+        t3118,
+        t3119,
+        t3120,
+        t3121,
+        t3122,
+        t3123,
+        t3124,
+        t3125,
+        t3126,
+        t3127,
+        t3128,
+        t3129,
+        t3130,
+        t3131,
+        t3132,
+        t3133,
+        t3134,
+        t3135,
+        t3136,
+        t3137,
+        t3138,
+        t3139,
+        t3140,
+        t3141,
+        t3142,
+        t3143,
+        t3144,
+        t3145,
+        t3146,
+        t3147,
+        t3148,
+    ) = {
+        let t3082 = t294 * t2795;
+        let t3083 = t3082 - t3080 - t3081 + t273 * t2806;
+        let t3084 = t42 * t3083;
+        let t3085 = t296 * t2796;
+        let t3086 = t274 * t2808;
+        let t3087 = t297 * t2795;
+        let t3088 = t42 * (t3087 - t3085 - t3086 + t273 * t2809);
+        let t3089 = t302 * t2796;
+        let t3090 = t274 * t2814;
+        let t3091 = t303 * t2795;
+        let t3092 = t42 * (t3091 - t3089 - t3090 + t273 * t2815);
+        let t3093 = t42 * (t3066 + t780 * t275 * t2795);
+        let t3094 = t42 * (t3070 - t3068 - t3069 + t60 * t275 * t2797);
+        let t3095 = t42 * (t3074 - t3072 - t3073 + t275 * t2800);
+        let t3096 = t42 * (t3078 - t3076 - t3077 + t275 * t2803);
+        let t3097 = t3082 - t3080 - t3081 + t275 * t2806;
+        let t3098 = t42 * t3097;
+        let t3099 = t42 * (t3087 - t3085 - t3086 + t275 * t2809);
+        let t3100 = t42 * (t3091 - t3089 - t3090 + t275 * t2815);
+        let t3101 = t42
+            * (t780 * t276 * t307 * t2797 + t780 * t276 * t311 * t2797
+                + t780 * t277 * t2798);
+        let t3102 = t42
+            * (t58 * t281 * t2797 + t58 * t276 * t2799 + t60 * t282 * t2797
+                + t60 * t276 * t2800 - t283 * t2798 - t277 * t2801);
+        let t3103 = t42
+            * (t58 * t287 * t2797 + t58 * t276 * t2802 + t60 * t288 * t2797
+                + t60 * t276 * t2803 + t289 * t2798 + t277 * t2804);
+        let t3104 = t58 * t293 * t2797 + t58 * t276 * t2805 + t60 * t294 * t2797
+            + t60 * t276 * t2806 - t295 * t2798 - t277 * t2807;
+        let t3105 = t42 * t3104;
+        let t3106 = t42
+            * (t58 * t296 * t2797 + t58 * t276 * t2808 + t60 * t297 * t2797
+                + t60 * t276 * t2809 + t298 * t2798 - t277 * t2810);
+        let t3107 = t42
+            * (t58 * t302 * t2797 + t58 * t276 * t2814 + t60 * t303 * t2797
+                + t60 * t276 * t2815 - t304 * t2798 - t277 * t2816);
+        let t3108 = t42
+            * (t780 * t281 * t2799 + t780 * t282 * t2800 + t780 * t283 * t2801);
+        let t3109 = t42
+            * (t287 * t2799 + t281 * t2802 + t288 * t2800 + t282 * t2803 - t289 * t2801
+                - t283 * t2804);
+        let t3110 = t293 * t2799 + t281 * t2805 + t294 * t2800 + t282 * t2806
+            + t295 * t2801 + t283 * t2807;
+        let t3111 = t42 * t3110;
+        let t3112 = t42
+            * (t296 * t2799 + t281 * t2808 + t297 * t2800 + t282 * t2809 - t298 * t2801
+                + t283 * t2810);
+        let t3113 = t42
+            * (t302 * t2799 + t281 * t2814 + t303 * t2800 + t282 * t2815 + t304 * t2801
+                + t283 * t2816);
+        let t3114 = t42
+            * (t780 * t287 * t2802 + t780 * t288 * t2803 + t780 * t289 * t2804);
+        let t3115 = t293 * t2802 + t287 * t2805 + t294 * t2803 + t288 * t2806
+            - t295 * t2804 - t289 * t2807;
+        let t3116 = t42 * t3115;
+        let t3117 = t42
+            * (t296 * t2802 + t287 * t2808 + t297 * t2803 + t288 * t2809 + t298 * t2804
+                - t289 * t2810);
+        let t3118 = t42
+            * (t302 * t2802 + t287 * t2814 + t303 * t2803 + t288 * t2815 - t304 * t2804
+                - t289 * t2816);
+        let t3119 = t780 * t293 * t2805 + t780 * t294 * t2806 + t780 * t295 * t2807;
+        let t3120 = t296 * t2805 + t293 * t2808 + t297 * t2806 + t294 * t2809
+            - t298 * t2807 + t295 * t2810;
+        let t3121 = t42 * t3120;
+        let t3122 = t42
+            * (t780 * t296 * t2808 + t780 * t297 * t2809 - t780 * t298 * t2810);
+        let t3123 = t302 * t2808 + t296 * t2814 + t303 * t2809 + t297 * t2815
+            + t304 * t2810 - t298 * t2816;
+        let t3124 = t42 * t3123;
+        let t3125 = t780 * t302 * t2814 + t780 * t303 * t2815 + t780 * t304 * t2816;
+        let t3126 = t47 * t2752;
+        let t3127 = t49 * t2753;
+        let t3128 = t514 * t101 * t105;
+        let t3129 = t45 * t2754 - t46 * t2755 + t508 * t103 * t105;
+        let t3130 = t48 * t2755 - t46 * t2754 - t510 * t103 * t105;
+        let t3131 = t47 * t2754;
+        let t3132 = t49 * t2755;
+        let t3133 = t514 * t103 * t105;
+        let t3134 = t3132 - t3131 - t3133;
+        let t3135 = t45 * t2756 + t46 * t2757 + t508 * t80 * t95 * t105;
+        let t3136 = t46 * t2756 + t48 * t2757 + t510 * t80 * t95 * t105;
+        let t3137 = t47 * t2756;
+        let t3138 = t49 * t2757;
+        let t3139 = t514 * t80 * t95 * t105;
+        let t3140 = t3137 + t3138 + t3139;
+        let t3141 = t45 * t2758 - t46 * t2759 + t508 * t94 * t105;
+        let t3142 = t48 * t2759 - t46 * t2758 - t510 * t94 * t105;
+        let t3143 = t47 * t2758;
+        let t3144 = t49 * t2759;
+        let t3145 = t514 * t94 * t105;
+        let t3146 = t3144 - t3143 - t3145;
+        let t3147 = t509 * t2752;
+        let t3148 = t124 * (t45 * t2752 + t46 * t2753 + t508 * t101 * t105);
+        (
+            t3082,
+            t3083,
+            t3084,
+            t3085,
+            t3086,
+            t3087,
+            t3088,
+            t3089,
+            t3090,
+            t3091,
+            t3092,
+            t3093,
+            t3094,
+            t3095,
+            t3096,
+            t3097,
+            t3098,
+            t3099,
+            t3100,
+            t3101,
+            t3102,
+            t3103,
+            t3104,
+            t3105,
+            t3106,
+            t3107,
+            t3108,
+            t3109,
+            t3110,
+            t3111,
+            t3112,
+            t3113,
+            t3114,
+            t3115,
+            t3116,
+            t3117,
+            t3118,
+            t3119,
+            t3120,
+            t3121,
+            t3122,
+            t3123,
+            t3124,
+            t3125,
+            t3126,
+            t3127,
+            t3128,
+            t3129,
+            t3130,
+            t3131,
+            t3132,
+            t3133,
+            t3134,
+            t3135,
+            t3136,
+            t3137,
+            t3138,
+            t3139,
+            t3140,
+            t3141,
+            t3142,
+            t3143,
+            t3144,
+            t3145,
+            t3146,
+            t3147,
+            t3148,
+        )
+    };
+    let (
+        t3149,
+        t3150,
+        t3151,
+        t3152,
+        t3153,
+        t3154,
+        t3155,
+        t3156,
+        t3157,
+        t3158,
+        t3159,
+        t3160,
+        t3161,
+        t3162,
+        t3163,
+        t3164,
+        t3165,
+        t3166,
+        t3167,
+        t3168,
+        t3169,
+        t3170,
+        t3171,
+        t3172,
+        t3173,
+        t3174,
+        t3175,
+        t3176,
+        t3177,
+        t3178,
+        t3179,
+        t3180,
+        t3181,
+        t3182,
+        t3183,
+        t3184,
+        t3185,
+        t3186,
+        t3187,
+        t3188,
+        t3189,
+        t3190,
+        t3191,
+        t3192,
+        t3193,
+        t3194,
+        t3195,
+        t3196,
+        t3197,
+        t3198,
+        t3199,
+        t3200,
+        t3201,
+        t3202,
+        t3203,
+        t3204,
+        t3205,
+        t3206,
+        t3207,
+        t3208,
+        t3209,
+        t3210,
+        t3211,
+        t3212,
+        t3213,
+        t3214,
+        t3215,
+    ) = {
+        let t3149 = t511 * t2753;
+        let t3150 = t125 * (t46 * t2752 + t48 * t2753 + t510 * t101 * t105);
+        let t3151 = t101 * t105 * t516;
+        let t3152 = t111 * (t3126 + t3127 + t3128);
+        let t3153 = t518 * t2752;
+        let t3154 = t124 * t3129;
+        let t3155 = t519 * t2753;
+        let t3156 = t125 * t3130;
+        let t3157 = t101 * t105 * t523;
+        let t3158 = t111 * t3134;
+        let t3159 = t525 * t2752;
+        let t3160 = t124 * t3135;
+        let t3161 = t526 * t2753;
+        let t3162 = t125 * t3136;
+        let t3163 = t101 * t105 * t530;
+        let t3164 = t111 * t3140;
+        let t3165 = t532 * t2752;
+        let t3166 = t124 * t3141;
+        let t3167 = t533 * t2753;
+        let t3168 = t125 * t3142;
+        let t3169 = t101 * t105 * t537;
+        let t3170 = t111 * t3146;
+        let t3171 = t540 * t2752;
+        let t3172 = t542 * t2753;
+        let t3173 = t101 * t105 * t546;
+        let t3174 = t548 * t2752;
+        let t3175 = t550 * t2753;
+        let t3176 = t101 * t105 * t553;
+        let t3177 = t518 * t2754;
+        let t3178 = t126 * t3129;
+        let t3179 = t519 * t2755;
+        let t3180 = t127 * t3130;
+        let t3181 = t103 * t105 * t523;
+        let t3182 = t113 * t3134;
+        let t3183 = t525 * t2754;
+        let t3184 = t126 * t3135;
+        let t3185 = t526 * t2755;
+        let t3186 = t127 * t3136;
+        let t3187 = t103 * t105 * t530;
+        let t3188 = t113 * t3140;
+        let t3189 = t532 * t2754;
+        let t3190 = t126 * t3141;
+        let t3191 = t533 * t2755;
+        let t3192 = t127 * t3142;
+        let t3193 = t103 * t105 * t537;
+        let t3194 = t113 * t3146;
+        let t3195 = t540 * t2754;
+        let t3196 = t542 * t2755;
+        let t3197 = t103 * t105 * t546;
+        let t3198 = t548 * t2754;
+        let t3199 = t550 * t2755;
+        let t3200 = t103 * t105 * t553;
+        let t3201 = t525 * t2756;
+        let t3202 = t128 * t3135;
+        let t3203 = t526 * t2757;
+        let t3204 = t129 * t3136;
+        let t3205 = t80 * t95 * t105 * t530;
+        let t3206 = t115 * t3140;
+        let t3207 = t532 * t2756;
+        let t3208 = t128 * t3141;
+        let t3209 = t533 * t2757;
+        let t3210 = t129 * t3142;
+        let t3211 = t80 * t95 * t105 * t537;
+        let t3212 = t115 * t3146;
+        let t3213 = t540 * t2756;
+        let t3214 = t542 * t2757;
+        let t3215 = t80 * t95 * t105 * t546;
+        (
+            t3149,
+            t3150,
+            t3151,
+            t3152,
+            t3153,
+            t3154,
+            t3155,
+            t3156,
+            t3157,
+            t3158,
+            t3159,
+            t3160,
+            t3161,
+            t3162,
+            t3163,
+            t3164,
+            t3165,
+            t3166,
+            t3167,
+            t3168,
+            t3169,
+            t3170,
+            t3171,
+            t3172,
+            t3173,
+            t3174,
+            t3175,
+            t3176,
+            t3177,
+            t3178,
+            t3179,
+            t3180,
+            t3181,
+            t3182,
+            t3183,
+            t3184,
+            t3185,
+            t3186,
+            t3187,
+            t3188,
+            t3189,
+            t3190,
+            t3191,
+            t3192,
+            t3193,
+            t3194,
+            t3195,
+            t3196,
+            t3197,
+            t3198,
+            t3199,
+            t3200,
+            t3201,
+            t3202,
+            t3203,
+            t3204,
+            t3205,
+            t3206,
+            t3207,
+            t3208,
+            t3209,
+            t3210,
+            t3211,
+            t3212,
+            t3213,
+            t3214,
+            t3215,
+        )
+    };
+    let (
+        t3216,
+        t3217,
+        t3218,
+        t3219,
+        t3220,
+        t3221,
+        t3222,
+        t3223,
+        t3224,
+        t3225,
+        t3226,
+        t3227,
+        t3228,
+        t3229,
+        t3230,
+        t3231,
+        t3232,
+        t3233,
+        t3234,
+        t3235,
+        t3236,
+        t3237,
+        t3238,
+        t3239,
+        t3240,
+        t3241,
+        t3242,
+        t3243,
+        t3244,
+        t3245,
+        t3246,
+        t3247,
+        t3248,
+        t3249,
+        t3250,
+        t3251,
+        t3252,
+        t3253,
+        t3254,
+        t3255,
+        t3256,
+        t3257,
+        t3258,
+        t3259,
+        t3260,
+        t3261,
+        t3262,
+        t3263,
+        t3264,
+        t3265,
+        t3266,
+        t3267,
+        t3268,
+        t3269,
+        t3270,
+        t3271,
+        t3272,
+        t3273,
+        t3274,
+        t3275,
+        t3276,
+        t3277,
+        t3278,
+        t3279,
+        t3280,
+        t3281,
+        t3282,
+    ) = {
+        let t3216 = t548 * t2756;
+        let t3217 = t550 * t2757;
+        let t3218 = t80 * t95 * t105 * t553;
+        let t3219 = t532 * t2758;
+        let t3220 = t130 * t3141;
+        let t3221 = t533 * t2759;
+        let t3222 = t131 * t3142;
+        let t3223 = t94 * t105 * t537;
+        let t3224 = t95 * t105 * t3146;
+        let t3225 = t540 * t2758;
+        let t3226 = t542 * t2759;
+        let t3227 = t94 * t105 * t546;
+        let t3228 = t548 * t2758;
+        let t3229 = t550 * t2759;
+        let t3230 = t94 * t105 * t553;
+        let t3231 = t2817 * t2749 - t445 * t2771 - t497 * t2796;
+        let t3232 = t2818 * t2748 - t32 * t2770 + t42 * t2795;
+        let t3233 = t573 * t3231;
+        let t3234 = t574 * t3231;
+        let t3235 = t573 * t3232;
+        let t3236 = t574 * t3232;
+        let t3237 = t24 * (t2819 * t199 * t2748 - t2820) + t2875 + t2876 + t2877 + t2878
+            + t2879 + t32 * (t2924 - t780 * t237 * t2770) + t2982 + t2983 + t2984 + t2985
+            - t2986 - t2987 + t42 * (t3066 + t780 * t273 * t2795) + t3147 + t3148 + t3149
+            + t3150 + t3151 + t3152;
+        let t3238 = t2818 * t58 * t2750 + t32 * t58 * t2772 + t42 * t58 * t2797;
+        let t3239 = t2817 * t60 * t2750 + t445 * t60 * t2772 + t497 * t60 * t2797;
+        let t3240 = t573 * t3238;
+        let t3241 = t574 * t3238;
+        let t3242 = t573 * t3239;
+        let t3243 = t574 * t3239;
+        let t3244 = t24 * t2761 + t32 * t2774 + t42 * t2799;
+        let t3245 = t24 * t2762 - t32 * t2775 + t42 * t2800;
+        let t3246 = t573 * t3244;
+        let t3247 = t574 * t3244;
+        let t3248 = t573 * t3245;
+        let t3249 = t574 * t3245;
+        let t3250 = t24 * t2764 + t32 * t2777 + t42 * t2802;
+        let t3251 = t24 * t2765 + t32 * t2778 + t42 * t2803;
+        let t3252 = t573 * t3250;
+        let t3253 = t574 * t3250;
+        let t3254 = t573 * t3251;
+        let t3255 = t574 * t3251;
+        let t3256 = t24 * t2767 + t32 * t2780 + t42 * t2805;
+        let t3257 = t24 * t2768 - t32 * t2781 + t42 * t2806;
+        let t3258 = t573 * t3256;
+        let t3259 = t574 * t3256;
+        let t3260 = t573 * t3257;
+        let t3261 = t574 * t3257;
+        let t3262 = t32 * t2783 + t42 * t2808;
+        let t3263 = t32 * t2784 + t42 * t2809;
+        let t3264 = t573 * t3262;
+        let t3265 = t574 * t3262;
+        let t3266 = t573 * t3263;
+        let t3267 = t574 * t3263;
+        let t3268 = t42 * t573 * t2814;
+        let t3269 = t42 * t574 * t2814;
+        let t3270 = t42 * t573 * t2815;
+        let t3271 = t497 * t574 * t2815;
+        let t3272 = t96 * t105 + t82 * t104;
+        let t3273 = t98 * t105 + t84 * t104;
+        let t3274 = t100 * t105 + t86 * t104;
+        let t3275 = t102 * t105 + t69 * t80 * t104;
+        let t3276 = t80 * t94 * t105 - t79 * t104;
+        let t3277 = t34 * t106 - t33 * t3272;
+        let t3278 = t34 * t108 - t33 * t3273;
+        let t3279 = t34 * t110 - t33 * t3274;
+        let t3280 = t60 * t3278 + t58 * t3277;
+        let t3281 = t61 * t63 * t3279 - t62 * t3278;
+        let t3282 = t62 * t3277 - t58 * t63 * t3279;
+        (
+            t3216,
+            t3217,
+            t3218,
+            t3219,
+            t3220,
+            t3221,
+            t3222,
+            t3223,
+            t3224,
+            t3225,
+            t3226,
+            t3227,
+            t3228,
+            t3229,
+            t3230,
+            t3231,
+            t3232,
+            t3233,
+            t3234,
+            t3235,
+            t3236,
+            t3237,
+            t3238,
+            t3239,
+            t3240,
+            t3241,
+            t3242,
+            t3243,
+            t3244,
+            t3245,
+            t3246,
+            t3247,
+            t3248,
+            t3249,
+            t3250,
+            t3251,
+            t3252,
+            t3253,
+            t3254,
+            t3255,
+            t3256,
+            t3257,
+            t3258,
+            t3259,
+            t3260,
+            t3261,
+            t3262,
+            t3263,
+            t3264,
+            t3265,
+            t3266,
+            t3267,
+            t3268,
+            t3269,
+            t3270,
+            t3271,
+            t3272,
+            t3273,
+            t3274,
+            t3275,
+            t3276,
+            t3277,
+            t3278,
+            t3279,
+            t3280,
+            t3281,
+            t3282,
+        )
+    };
+    let (
+        t3283,
+        t3284,
+        t3285,
+        t3286,
+        t3287,
+        t3288,
+        t3289,
+        t3290,
+        t3291,
+        t3292,
+        t3293,
+        t3294,
+        t3295,
+        t3296,
+        t3297,
+        t3298,
+        t3299,
+        t3300,
+        t3301,
+        t3302,
+        t3303,
+        t3304,
+        t3305,
+        t3306,
+        t3307,
+        t3308,
+        t3309,
+        t3310,
+        t3311,
+        t3312,
+        t3313,
+        t3314,
+        t3315,
+        t3316,
+        t3317,
+        t3318,
+        t3319,
+        t3320,
+        t3321,
+        t3322,
+        t3323,
+        t3324,
+        t3325,
+        t3326,
+        t3327,
+        t3328,
+        t3329,
+        t3330,
+        t3331,
+        t3332,
+        t3333,
+        t3334,
+        t3335,
+        t3336,
+        t3337,
+        t3338,
+        t3339,
+        t3340,
+        t3341,
+        t3342,
+        t3343,
+        t3344,
+        t3345,
+        t3346,
+        t3347,
+        t3348,
+        t3349,
+    ) = {
+        let t3283 = t58 * t63 * t3278 - t61 * t63 * t3277;
+        let t3284 = t73 * t3279 - t63 * t69 * t3278;
+        let t3285 = t63 * t69 * t3277 + t71 * t3279;
+        let t3286 = t71 * t3278 + t73 * t3277;
+        let t3287 = t84 * t3279 - t86 * t3278;
+        let t3288 = t86 * t3277 - t82 * t3279;
+        let t3289 = t82 * t3278 - t84 * t3277;
+        let t3290 = t99 * t3279 - t101 * t3278;
+        let t3291 = t101 * t3277 + t97 * t3279;
+        let t3292 = t97 * t3278 + t99 * t3277;
+        let t3293 = t43 * t120 * t3272;
+        let t3294 = nalgebra::convert::<f64, T>(0.0024799852150505274_f64);
+        let t3295 = t3294 * t121 * t3272;
+        let t3296 = t265 * t106;
+        let t3297 = t43 * t120 * t3273;
+        let t3298 = t3294 * t121 * t3273;
+        let t3299 = t265 * t108;
+        let t3300 = t43 * t120 * t3274;
+        let t3301 = t3294 * t121 * t3274;
+        let t3302 = t265 * t110;
+        let t3303 = t3295 - t116 * t3272 - t3293 - t3296;
+        let t3304 = t3298 - t116 * t3273 - t3297 - t3299;
+        let t3305 = t3301 - t116 * t3274 - t3300 - t3302;
+        let t3306 = t60 * t3304 + t58 * t3303;
+        let t3307 = t61 * t63 * t3305 - t62 * t3304;
+        let t3308 = t62 * t3303 - t58 * t63 * t3305;
+        let t3309 = t58 * t63 * t3304 - t61 * t63 * t3303;
+        let t3310 = t73 * t3305 - t63 * t69 * t3304;
+        let t3311 = t63 * t69 * t3303 + t71 * t3305;
+        let t3312 = t71 * t3304 + t73 * t3303;
+        let t3313 = t84 * t3305 - t86 * t3304;
+        let t3314 = t86 * t3303 - t82 * t3305;
+        let t3315 = t82 * t3304 - t84 * t3303;
+        let t3316 = t99 * t3305 - t101 * t3304;
+        let t3317 = t101 * t3303 + t97 * t3305;
+        let t3318 = t97 * t3304 + t99 * t3303;
+        let t3319 = t3295 - t3293 - t3296;
+        let t3320 = t3298 - t3297 - t3299;
+        let t3321 = t3301 - t3300 - t3302;
+        let t3322 = t110 * t300 - t108 * t301 - t109 * t3321 + t111 * t3320;
+        let t3323 = t106 * t301 - t110 * t299 - t111 * t3319 + t107 * t3321;
+        let t3324 = t108 * t299 - t106 * t300 - t107 * t3320 + t109 * t3319;
+        let t3325 = t780 * t238 * t3278;
+        let t3326 = t32 * (t3325 + t237 * t3277 + t239 * t3277);
+        let t3327 = t58 * t240 * t3278;
+        let t3328 = t58 * t238 * t3279;
+        let t3329 = t60 * t240 * t3277;
+        let t3330 = t32 * (t3329 - t3327 - t3328 + t60 * t237 * t3279);
+        let t3331 = t245 * t3278;
+        let t3332 = t238 * t3281;
+        let t3333 = t246 * t3277;
+        let t3334 = t32 * (t3333 - t3331 - t3332 + t237 * t3282);
+        let t3335 = t251 * t3278;
+        let t3336 = t238 * t3284;
+        let t3337 = t252 * t3277;
+        let t3338 = t32 * (t3337 - t3335 - t3336 + t237 * t3285);
+        let t3339 = t257 * t3278;
+        let t3340 = t238 * t3287;
+        let t3341 = t258 * t3277;
+        let t3342 = t32 * (t3341 - t3339 - t3340 + t237 * t3288);
+        let t3343 = t260 * t3278;
+        let t3344 = t238 * t3290;
+        let t3345 = t261 * t3277;
+        let t3346 = t3345 - t3343 - t3344 + t237 * t3291;
+        let t3347 = t32 * t3346;
+        let t3348 = t32 * (t3325 + t780 * t239 * t3277);
+        let t3349 = t32 * (t3329 - t3327 - t3328 + t60 * t239 * t3279);
+        (
+            t3283,
+            t3284,
+            t3285,
+            t3286,
+            t3287,
+            t3288,
+            t3289,
+            t3290,
+            t3291,
+            t3292,
+            t3293,
+            t3294,
+            t3295,
+            t3296,
+            t3297,
+            t3298,
+            t3299,
+            t3300,
+            t3301,
+            t3302,
+            t3303,
+            t3304,
+            t3305,
+            t3306,
+            t3307,
+            t3308,
+            t3309,
+            t3310,
+            t3311,
+            t3312,
+            t3313,
+            t3314,
+            t3315,
+            t3316,
+            t3317,
+            t3318,
+            t3319,
+            t3320,
+            t3321,
+            t3322,
+            t3323,
+            t3324,
+            t3325,
+            t3326,
+            t3327,
+            t3328,
+            t3329,
+            t3330,
+            t3331,
+            t3332,
+            t3333,
+            t3334,
+            t3335,
+            t3336,
+            t3337,
+            t3338,
+            t3339,
+            t3340,
+            t3341,
+            t3342,
+            t3343,
+            t3344,
+            t3345,
+            t3346,
+            t3347,
+            t3348,
+            t3349,
+        )
+    };
+    let (
+        t3350,
+        t3351,
+        t3352,
+        t3353,
+        t3354,
+        t3355,
+        t3356,
+        t3357,
+        t3358,
+        t3359,
+        t3360,
+        t3361,
+        t3362,
+        t3363,
+        t3364,
+        t3365,
+        t3366,
+        t3367,
+        t3368,
+        t3369,
+        t3370,
+        t3371,
+        t3372,
+        t3373,
+        t3374,
+        t3375,
+        t3376,
+        t3377,
+        t3378,
+        t3379,
+        t3380,
+        t3381,
+        t3382,
+        t3383,
+        t3384,
+        t3385,
+        t3386,
+        t3387,
+        t3388,
+        t3389,
+        t3390,
+        t3391,
+        t3392,
+        t3393,
+        t3394,
+        t3395,
+        t3396,
+        t3397,
+        t3398,
+        t3399,
+        t3400,
+        t3401,
+        t3402,
+        t3403,
+        t3404,
+        t3405,
+        t3406,
+        t3407,
+        t3408,
+        t3409,
+        t3410,
+        t3411,
+        t3412,
+        t3413,
+        t3414,
+        t3415,
+        t3416,
+    ) = {
+        let t3350 = t32 * (t3333 - t3331 - t3332 + t239 * t3282);
+        let t3351 = t32 * (t3337 - t3335 - t3336 + t239 * t3285);
+        let t3352 = t32 * (t3341 - t3339 - t3340 + t239 * t3288);
+        let t3353 = t3345 - t3343 - t3344 + t239 * t3291;
+        let t3354 = t32 * t3353;
+        let t3355 = t32
+            * (t780 * t240 * t307 * t3279 + t780 * t240 * t311 * t3279
+                + t780 * t241 * t3280);
+        let t3356 = t32
+            * (t58 * t245 * t3279 + t58 * t240 * t3281 + t60 * t246 * t3279
+                + t60 * t240 * t3282 - t247 * t3280 - t241 * t3283);
+        let t3357 = t32
+            * (t58 * t251 * t3279 + t58 * t240 * t3284 + t60 * t252 * t3279
+                + t60 * t240 * t3285 + t253 * t3280 + t241 * t3286);
+        let t3358 = t32
+            * (t58 * t257 * t3279 + t58 * t240 * t3287 + t60 * t258 * t3279
+                + t60 * t240 * t3288 - t259 * t3280 - t241 * t3289);
+        let t3359 = t58 * t260 * t3279 + t58 * t240 * t3290 + t60 * t261 * t3279
+            + t60 * t240 * t3291 + t262 * t3280 + t241 * t3292;
+        let t3360 = t32 * t3359;
+        let t3361 = t32
+            * (t780 * t245 * t3281 + t780 * t246 * t3282 + t780 * t247 * t3283);
+        let t3362 = t32
+            * (t251 * t3281 + t245 * t3284 + t252 * t3282 + t246 * t3285 - t253 * t3283
+                - t247 * t3286);
+        let t3363 = t32
+            * (t257 * t3281 + t245 * t3287 + t258 * t3282 + t246 * t3288 + t259 * t3283
+                + t247 * t3289);
+        let t3364 = t260 * t3281 + t245 * t3290 + t261 * t3282 + t246 * t3291
+            - t262 * t3283 - t247 * t3292;
+        let t3365 = t32 * t3364;
+        let t3366 = t32
+            * (t780 * t251 * t3284 + t780 * t252 * t3285 + t780 * t253 * t3286);
+        let t3367 = t32
+            * (t257 * t3284 + t251 * t3287 + t258 * t3285 + t252 * t3288 - t259 * t3286
+                - t253 * t3289);
+        let t3368 = t260 * t3284 + t251 * t3290 + t261 * t3285 + t252 * t3291
+            + t262 * t3286 + t253 * t3292;
+        let t3369 = t32 * t3368;
+        let t3370 = t32
+            * (t780 * t257 * t3287 + t780 * t258 * t3288 + t780 * t259 * t3289);
+        let t3371 = t260 * t3287 + t257 * t3290 + t261 * t3288 + t258 * t3291
+            - t262 * t3289 - t259 * t3292;
+        let t3372 = t32 * t3371;
+        let t3373 = t780 * t260 * t3290 + t780 * t261 * t3291 + t780 * t262 * t3292;
+        let t3374 = t462 + t36 * t3275;
+        let t3375 = t37 * t3275 + t39 * t112;
+        let t3376 = t38 * t3275 + t40 * t112;
+        let t3377 = t466 + t36 * t3276;
+        let t3378 = t37 * t3276 + t39 * t114;
+        let t3379 = t38 * t3276 + t40 * t114;
+        let t3380 = t470 + t473 * t95 * t105;
+        let t3381 = t475 * t95 * t105 + t39 * t95 * t104;
+        let t3382 = t454 * t95 * t105 + t40 * t95 * t104;
+        let t3383 = t476 - t473 * t104;
+        let t3384 = t475 * t104 - nalgebra::convert::<f64, T>(0.00423096_f64) * t105;
+        let t3385 = t457 * t105 - t454 * t104;
+        let t3386 = t455 * t3274;
+        let t3387 = t110 * (t456 + t36 * t3274);
+        let t3388 = t110 * t458;
+        let t3389 = t111 * (t37 * t3274 + t39 * t110);
+        let t3390 = t101 * (t38 * t3274 + t40 * t110);
+        let t3391 = t461 * t3274;
+        let t3392 = t110 * t3374;
+        let t3393 = t110 * t463;
+        let t3394 = t111 * t3375;
+        let t3395 = t101 * t3376;
+        let t3396 = t465 * t3274;
+        let t3397 = t110 * t3377;
+        let t3398 = t110 * t467;
+        let t3399 = t111 * t3378;
+        let t3400 = t101 * t3379;
+        let t3401 = t469 * t3274;
+        let t3402 = t110 * t3380;
+        let t3403 = t110 * t471;
+        let t3404 = t111 * t3381;
+        let t3405 = t101 * t3382;
+        let t3406 = t474 * t3274;
+        let t3407 = t110 * t3383;
+        let t3408 = t110 * t477;
+        let t3409 = t111 * t3384;
+        let t3410 = t101 * t3385;
+        let t3411 = t454 * t3274;
+        let t3412 = t457 * t110;
+        let t3413 = t461 * t3275;
+        let t3414 = t112 * t3374;
+        let t3415 = t112 * t463;
+        let t3416 = t113 * t3375;
+        (
+            t3350,
+            t3351,
+            t3352,
+            t3353,
+            t3354,
+            t3355,
+            t3356,
+            t3357,
+            t3358,
+            t3359,
+            t3360,
+            t3361,
+            t3362,
+            t3363,
+            t3364,
+            t3365,
+            t3366,
+            t3367,
+            t3368,
+            t3369,
+            t3370,
+            t3371,
+            t3372,
+            t3373,
+            t3374,
+            t3375,
+            t3376,
+            t3377,
+            t3378,
+            t3379,
+            t3380,
+            t3381,
+            t3382,
+            t3383,
+            t3384,
+            t3385,
+            t3386,
+            t3387,
+            t3388,
+            t3389,
+            t3390,
+            t3391,
+            t3392,
+            t3393,
+            t3394,
+            t3395,
+            t3396,
+            t3397,
+            t3398,
+            t3399,
+            t3400,
+            t3401,
+            t3402,
+            t3403,
+            t3404,
+            t3405,
+            t3406,
+            t3407,
+            t3408,
+            t3409,
+            t3410,
+            t3411,
+            t3412,
+            t3413,
+            t3414,
+            t3415,
+            t3416,
+        )
+    };
+    let (
+        t3417,
+        t3418,
+        t3419,
+        t3420,
+        t3421,
+        t3422,
+        t3423,
+        t3424,
+        t3425,
+        t3426,
+        t3427,
+        t3428,
+        t3429,
+        t3430,
+        t3431,
+        t3432,
+        t3433,
+        t3434,
+        t3435,
+        t3436,
+        t3437,
+        t3438,
+        t3439,
+        t3440,
+        t3441,
+        t3442,
+        t3443,
+        t3444,
+        t3445,
+        t3446,
+        t3447,
+        t3448,
+        t3449,
+        t3450,
+        t3451,
+        t3452,
+        t3453,
+        t3454,
+        t3455,
+        t3456,
+        t3457,
+        t3458,
+        t3459,
+        t3460,
+        t3461,
+        t3462,
+        t3463,
+        t3464,
+        t3465,
+        t3466,
+        t3467,
+        t3468,
+        t3469,
+        t3470,
+        t3471,
+        t3472,
+        t3473,
+        t3474,
+        t3475,
+        t3476,
+        t3477,
+        t3478,
+        t3479,
+        t3480,
+        t3481,
+        t3482,
+        t3483,
+    ) = {
+        let t3417 = t103 * t3376;
+        let t3418 = t465 * t3275;
+        let t3419 = t112 * t3377;
+        let t3420 = t112 * t467;
+        let t3421 = t113 * t3378;
+        let t3422 = t103 * t3379;
+        let t3423 = t469 * t3275;
+        let t3424 = t112 * t3380;
+        let t3425 = t112 * t471;
+        let t3426 = t113 * t3381;
+        let t3427 = t103 * t3382;
+        let t3428 = t474 * t3275;
+        let t3429 = t112 * t3383;
+        let t3430 = t112 * t477;
+        let t3431 = t113 * t3384;
+        let t3432 = t103 * t3385;
+        let t3433 = t454 * t3275;
+        let t3434 = t457 * t112;
+        let t3435 = t465 * t3276;
+        let t3436 = t114 * t3377;
+        let t3437 = t114 * t467;
+        let t3438 = t115 * t3378;
+        let t3439 = t80 * t95 * t3379;
+        let t3440 = t469 * t3276;
+        let t3441 = t114 * t3380;
+        let t3442 = t114 * t471;
+        let t3443 = t115 * t3381;
+        let t3444 = t80 * t95 * t3382;
+        let t3445 = t474 * t3276;
+        let t3446 = t114 * t3383;
+        let t3447 = t114 * t477;
+        let t3448 = t115 * t3384;
+        let t3449 = t80 * t95 * t3385;
+        let t3450 = t454 * t3276;
+        let t3451 = t457 * t114;
+        let t3452 = t95 * t105 * t469;
+        let t3453 = t95 * t104 * t3380;
+        let t3454 = t95 * t104 * t471;
+        let t3455 = t95 * t105 * t3381;
+        let t3456 = t94 * t3382;
+        let t3457 = t95 * t105 * t474;
+        let t3458 = t95 * t104 * t3383;
+        let t3459 = t95 * t104 * t477;
+        let t3460 = t95 * t105 * t3384;
+        let t3461 = t94 * t3385;
+        let t3462 = t38 * t95 * t105;
+        let t3463 = t457 * t95 * t104;
+        let t3464 = t104 * t474;
+        let t3465 = t105 * t3383;
+        let t3466 = t105 * t477;
+        let t3467 = t104 * t3384;
+        let t3468 = t38 * t104;
+        let t3469 = t40 * t105;
+        let t3470 = t780 * t274 * t3304;
+        let t3471 = t42 * (t3470 + t273 * t3303 + t275 * t3303);
+        let t3472 = t58 * t276 * t3304;
+        let t3473 = t58 * t274 * t3305;
+        let t3474 = t60 * t276 * t3303;
+        let t3475 = t42 * (t3474 - t3472 - t3473 + t60 * t273 * t3305);
+        let t3476 = t281 * t3304;
+        let t3477 = t274 * t3307;
+        let t3478 = t282 * t3303;
+        let t3479 = t42 * (t3478 - t3476 - t3477 + t273 * t3308);
+        let t3480 = t287 * t3304;
+        let t3481 = t274 * t3310;
+        let t3482 = t288 * t3303;
+        let t3483 = t42 * (t3482 - t3480 - t3481 + t273 * t3311);
+        (
+            t3417,
+            t3418,
+            t3419,
+            t3420,
+            t3421,
+            t3422,
+            t3423,
+            t3424,
+            t3425,
+            t3426,
+            t3427,
+            t3428,
+            t3429,
+            t3430,
+            t3431,
+            t3432,
+            t3433,
+            t3434,
+            t3435,
+            t3436,
+            t3437,
+            t3438,
+            t3439,
+            t3440,
+            t3441,
+            t3442,
+            t3443,
+            t3444,
+            t3445,
+            t3446,
+            t3447,
+            t3448,
+            t3449,
+            t3450,
+            t3451,
+            t3452,
+            t3453,
+            t3454,
+            t3455,
+            t3456,
+            t3457,
+            t3458,
+            t3459,
+            t3460,
+            t3461,
+            t3462,
+            t3463,
+            t3464,
+            t3465,
+            t3466,
+            t3467,
+            t3468,
+            t3469,
+            t3470,
+            t3471,
+            t3472,
+            t3473,
+            t3474,
+            t3475,
+            t3476,
+            t3477,
+            t3478,
+            t3479,
+            t3480,
+            t3481,
+            t3482,
+            t3483,
+        )
+    };
+    let (
+        t3484,
+        t3485,
+        t3486,
+        t3487,
+        t3488,
+        t3489,
+        t3490,
+        t3491,
+        t3492,
+        t3493,
+        t3494,
+        t3495,
+        t3496,
+        t3497,
+        t3498,
+        t3499,
+        t3500,
+        t3501,
+        t3502,
+        t3503,
+        t3504,
+        t3505,
+        t3506,
+        t3507,
+        t3508,
+        t3509,
+        t3510,
+        t3511,
+        t3512,
+        t3513,
+        t3514,
+        t3515,
+        t3516,
+        t3517,
+        t3518,
+        t3519,
+        t3520,
+        t3521,
+        t3522,
+        t3523,
+        t3524,
+        t3525,
+        t3526,
+        t3527,
+        t3528,
+        t3529,
+        t3530,
+        t3531,
+        t3532,
+        t3533,
+        t3534,
+        t3535,
+        t3536,
+        t3537,
+        t3538,
+        t3539,
+        t3540,
+        t3541,
+        t3542,
+        t3543,
+        t3544,
+        t3545,
+        t3546,
+        t3547,
+        t3548,
+        t3549,
+        t3550,
+    ) = {
+        let t3484 = t293 * t3304;
+        let t3485 = t274 * t3313;
+        let t3486 = t294 * t3303;
+        let t3487 = t42 * (t3486 - t3484 - t3485 + t273 * t3314);
+        let t3488 = t296 * t3304;
+        let t3489 = t274 * t3316;
+        let t3490 = t297 * t3303;
+        let t3491 = t3490 - t3488 - t3489 + t273 * t3317;
+        let t3492 = t42 * t3491;
+        let t3493 = t302 * t3304;
+        let t3494 = t274 * t3322;
+        let t3495 = t303 * t3303;
+        let t3496 = t42 * (t3495 - t3493 - t3494 + t273 * t3323);
+        let t3497 = t42 * (t3470 + t780 * t275 * t3303);
+        let t3498 = t42 * (t3474 - t3472 - t3473 + t60 * t275 * t3305);
+        let t3499 = t42 * (t3478 - t3476 - t3477 + t275 * t3308);
+        let t3500 = t42 * (t3482 - t3480 - t3481 + t275 * t3311);
+        let t3501 = t42 * (t3486 - t3484 - t3485 + t275 * t3314);
+        let t3502 = t3490 - t3488 - t3489 + t275 * t3317;
+        let t3503 = t42 * t3502;
+        let t3504 = t42 * (t3495 - t3493 - t3494 + t275 * t3323);
+        let t3505 = t42
+            * (t780 * t276 * t307 * t3305 + t780 * t276 * t311 * t3305
+                + t780 * t277 * t3306);
+        let t3506 = t42
+            * (t58 * t281 * t3305 + t58 * t276 * t3307 + t60 * t282 * t3305
+                + t60 * t276 * t3308 - t283 * t3306 - t277 * t3309);
+        let t3507 = t42
+            * (t58 * t287 * t3305 + t58 * t276 * t3310 + t60 * t288 * t3305
+                + t60 * t276 * t3311 + t289 * t3306 + t277 * t3312);
+        let t3508 = t42
+            * (t58 * t293 * t3305 + t58 * t276 * t3313 + t60 * t294 * t3305
+                + t60 * t276 * t3314 - t295 * t3306 - t277 * t3315);
+        let t3509 = t58 * t296 * t3305 + t58 * t276 * t3316 + t60 * t297 * t3305
+            + t60 * t276 * t3317 + t298 * t3306 + t277 * t3318;
+        let t3510 = t42 * t3509;
+        let t3511 = t42
+            * (t58 * t302 * t3305 + t58 * t276 * t3322 + t60 * t303 * t3305
+                + t60 * t276 * t3323 - t304 * t3306 - t277 * t3324);
+        let t3512 = t42
+            * (t780 * t281 * t3307 + t780 * t282 * t3308 + t780 * t283 * t3309);
+        let t3513 = t42
+            * (t287 * t3307 + t281 * t3310 + t288 * t3308 + t282 * t3311 - t289 * t3309
+                - t283 * t3312);
+        let t3514 = t42
+            * (t293 * t3307 + t281 * t3313 + t294 * t3308 + t282 * t3314 + t295 * t3309
+                + t283 * t3315);
+        let t3515 = t296 * t3307 + t281 * t3316 + t297 * t3308 + t282 * t3317
+            - t298 * t3309 - t283 * t3318;
+        let t3516 = t42 * t3515;
+        let t3517 = t42
+            * (t302 * t3307 + t281 * t3322 + t303 * t3308 + t282 * t3323 + t304 * t3309
+                + t283 * t3324);
+        let t3518 = t42
+            * (t780 * t287 * t3310 + t780 * t288 * t3311 + t780 * t289 * t3312);
+        let t3519 = t42
+            * (t293 * t3310 + t287 * t3313 + t294 * t3311 + t288 * t3314 - t295 * t3312
+                - t289 * t3315);
+        let t3520 = t296 * t3310 + t287 * t3316 + t297 * t3311 + t288 * t3317
+            + t298 * t3312 + t289 * t3318;
+        let t3521 = t42 * t3520;
+        let t3522 = t42
+            * (t302 * t3310 + t287 * t3322 + t303 * t3311 + t288 * t3323 - t304 * t3312
+                - t289 * t3324);
+        let t3523 = t42
+            * (t780 * t293 * t3313 + t780 * t294 * t3314 + t780 * t295 * t3315);
+        let t3524 = t296 * t3313 + t293 * t3316 + t297 * t3314 + t294 * t3317
+            - t298 * t3315 - t295 * t3318;
+        let t3525 = t42 * t3524;
+        let t3526 = t42
+            * (t302 * t3313 + t293 * t3322 + t303 * t3314 + t294 * t3323 + t304 * t3315
+                + t295 * t3324);
+        let t3527 = t780 * t296 * t3316 + t780 * t297 * t3317 + t780 * t298 * t3318;
+        let t3528 = t780 * t302 * t3322 + t780 * t303 * t3323 + t780 * t304 * t3324;
+        let t3529 = t47 * t120 * t3274;
+        let t3530 = t510 * t121 * t3274;
+        let t3531 = t514 * t110;
+        let t3532 = t508 * t112 - t45 * t120 * t3275 - t541 * t121 * t3275;
+        let t3533 = t46 * t120 * t3275 + t549 * t121 * t3275 - t510 * t112;
+        let t3534 = t47 * t120 * t3275;
+        let t3535 = t510 * t121 * t3275;
+        let t3536 = t514 * t112;
+        let t3537 = t3534 + t3535 - t3536;
+        let t3538 = t45 * t120 * t3276 + t541 * t121 * t3276 - t508 * t114;
+        let t3539 = t510 * t114 - t46 * t120 * t3276 - t549 * t121 * t3276;
+        let t3540 = t47 * t120 * t3276;
+        let t3541 = t510 * t121 * t3276;
+        let t3542 = t514 * t114;
+        let t3543 = t3542 - t3540 - t3541;
+        let t3544 = t508 * t95 * t104 - t538 * t95 * t105 * t120
+            - t46 * t95 * t105 * t121;
+        let t3545 = t541 * t95 * t105 * t120 + t48 * t95 * t105 * t121
+            - t510 * t95 * t104;
+        let t3546 = t508 * t95 * t105 * t120;
+        let t3547 = t49 * t95 * t105 * t121;
+        let t3548 = t514 * t95 * t104;
+        let t3549 = t3546 + t3547 - t3548;
+        let t3550 = t538 * t104 * t120 + t46 * t104 * t121 + t47 * t105;
+        (
+            t3484,
+            t3485,
+            t3486,
+            t3487,
+            t3488,
+            t3489,
+            t3490,
+            t3491,
+            t3492,
+            t3493,
+            t3494,
+            t3495,
+            t3496,
+            t3497,
+            t3498,
+            t3499,
+            t3500,
+            t3501,
+            t3502,
+            t3503,
+            t3504,
+            t3505,
+            t3506,
+            t3507,
+            t3508,
+            t3509,
+            t3510,
+            t3511,
+            t3512,
+            t3513,
+            t3514,
+            t3515,
+            t3516,
+            t3517,
+            t3518,
+            t3519,
+            t3520,
+            t3521,
+            t3522,
+            t3523,
+            t3524,
+            t3525,
+            t3526,
+            t3527,
+            t3528,
+            t3529,
+            t3530,
+            t3531,
+            t3532,
+            t3533,
+            t3534,
+            t3535,
+            t3536,
+            t3537,
+            t3538,
+            t3539,
+            t3540,
+            t3541,
+            t3542,
+            t3543,
+            t3544,
+            t3545,
+            t3546,
+            t3547,
+            t3548,
+            t3549,
+            t3550,
+        )
+    };
+    let (
+        t3551,
+        t3552,
+        t3553,
+        t3554,
+        t3555,
+        t3556,
+        t3557,
+        t3558,
+        t3559,
+        t3560,
+        t3561,
+        t3562,
+        t3563,
+        t3564,
+        t3565,
+        t3566,
+        t3567,
+        t3568,
+        t3569,
+        t3570,
+        t3571,
+        t3572,
+        t3573,
+        t3574,
+        t3575,
+        t3576,
+        t3577,
+        t3578,
+        t3579,
+        t3580,
+        t3581,
+        t3582,
+        t3583,
+        t3584,
+        t3585,
+        t3586,
+        t3587,
+        t3588,
+        t3589,
+        t3590,
+        t3591,
+        t3592,
+        t3593,
+        t3594,
+        t3595,
+        t3596,
+        t3597,
+        t3598,
+        t3599,
+        t3600,
+        t3601,
+        t3602,
+        t3603,
+        t3604,
+        t3605,
+        t3606,
+        t3607,
+        t3608,
+        t3609,
+        t3610,
+        t3611,
+        t3612,
+        t3613,
+        t3614,
+        t3615,
+        t3616,
+        t3617,
+    ) = {
+        let t3551 = t541 * t104 * t120 + t48 * t104 * t121 + t49 * t105;
+        let t3552 = t508 * t104 * t120;
+        let t3553 = t49 * t104 * t121;
+        let t3554 = t50 * t105;
+        let t3555 = t3552 + t3553 + t3554;
+        let t3556 = t120 * t509 * t3274;
+        let t3557 = t124 * (t508 * t110 - t45 * t120 * t3274 - t541 * t121 * t3274);
+        let t3558 = t121 * t511 * t3274;
+        let t3559 = t125 * (t46 * t120 * t3274 + t549 * t121 * t3274 - t510 * t110);
+        let t3560 = t110 * t516;
+        let t3561 = t111 * (t3529 + t3530 - t3531);
+        let t3562 = t120 * t518 * t3274;
+        let t3563 = t124 * t3532;
+        let t3564 = t121 * t519 * t3274;
+        let t3565 = t125 * t3533;
+        let t3566 = t110 * t523;
+        let t3567 = t111 * t3537;
+        let t3568 = t120 * t525 * t3274;
+        let t3569 = t124 * t3538;
+        let t3570 = t121 * t526 * t3274;
+        let t3571 = t125 * t3539;
+        let t3572 = t110 * t530;
+        let t3573 = t111 * t3543;
+        let t3574 = t120 * t532 * t3274;
+        let t3575 = t124 * t3544;
+        let t3576 = t121 * t533 * t3274;
+        let t3577 = t125 * t3545;
+        let t3578 = t110 * t537;
+        let t3579 = t111 * t3549;
+        let t3580 = t120 * t540 * t3274;
+        let t3581 = t124 * t3550;
+        let t3582 = t121 * t542 * t3274;
+        let t3583 = t125 * t3551;
+        let t3584 = t110 * t546;
+        let t3585 = t111 * t3555;
+        let t3586 = t120 * t548 * t3274;
+        let t3587 = t121 * t550 * t3274;
+        let t3588 = t110 * t553;
+        let t3589 = t120 * t518 * t3275;
+        let t3590 = t126 * t3532;
+        let t3591 = t121 * t519 * t3275;
+        let t3592 = t127 * t3533;
+        let t3593 = t112 * t523;
+        let t3594 = t113 * t3537;
+        let t3595 = t120 * t525 * t3275;
+        let t3596 = t126 * t3538;
+        let t3597 = t121 * t526 * t3275;
+        let t3598 = t127 * t3539;
+        let t3599 = t112 * t530;
+        let t3600 = t113 * t3543;
+        let t3601 = t120 * t532 * t3275;
+        let t3602 = t126 * t3544;
+        let t3603 = t121 * t533 * t3275;
+        let t3604 = t127 * t3545;
+        let t3605 = t112 * t537;
+        let t3606 = t113 * t3549;
+        let t3607 = t120 * t540 * t3275;
+        let t3608 = t126 * t3550;
+        let t3609 = t121 * t542 * t3275;
+        let t3610 = t127 * t3551;
+        let t3611 = t112 * t546;
+        let t3612 = t113 * t3555;
+        let t3613 = t120 * t548 * t3275;
+        let t3614 = t121 * t550 * t3275;
+        let t3615 = t112 * t553;
+        let t3616 = t120 * t525 * t3276;
+        let t3617 = t128 * t3538;
+        (
+            t3551,
+            t3552,
+            t3553,
+            t3554,
+            t3555,
+            t3556,
+            t3557,
+            t3558,
+            t3559,
+            t3560,
+            t3561,
+            t3562,
+            t3563,
+            t3564,
+            t3565,
+            t3566,
+            t3567,
+            t3568,
+            t3569,
+            t3570,
+            t3571,
+            t3572,
+            t3573,
+            t3574,
+            t3575,
+            t3576,
+            t3577,
+            t3578,
+            t3579,
+            t3580,
+            t3581,
+            t3582,
+            t3583,
+            t3584,
+            t3585,
+            t3586,
+            t3587,
+            t3588,
+            t3589,
+            t3590,
+            t3591,
+            t3592,
+            t3593,
+            t3594,
+            t3595,
+            t3596,
+            t3597,
+            t3598,
+            t3599,
+            t3600,
+            t3601,
+            t3602,
+            t3603,
+            t3604,
+            t3605,
+            t3606,
+            t3607,
+            t3608,
+            t3609,
+            t3610,
+            t3611,
+            t3612,
+            t3613,
+            t3614,
+            t3615,
+            t3616,
+            t3617,
+        )
+    };
+    let (
+        t3618,
+        t3619,
+        t3620,
+        t3621,
+        t3622,
+        t3623,
+        t3624,
+        t3625,
+        t3626,
+        t3627,
+        t3628,
+        t3629,
+        t3630,
+        t3631,
+        t3632,
+        t3633,
+        t3634,
+        t3635,
+        t3636,
+        t3637,
+        t3638,
+        t3639,
+        t3640,
+        t3641,
+        t3642,
+        t3643,
+        t3644,
+        t3645,
+        t3646,
+        t3647,
+        t3648,
+        t3649,
+        t3650,
+        t3651,
+        t3652,
+        t3653,
+        t3654,
+        t3655,
+        t3656,
+        t3657,
+        t3658,
+        t3659,
+        t3660,
+        t3661,
+        t3662,
+        t3663,
+        t3664,
+        t3665,
+        t3666,
+        t3667,
+        t3668,
+        t3669,
+        t3670,
+        t3671,
+        t3672,
+        t3673,
+        t3674,
+        t3675,
+        t3676,
+        t3677,
+        t3678,
+        t3679,
+        t3680,
+        t3681,
+        t3682,
+        t3683,
+        t3684,
+    ) = {
+        let t3618 = t121 * t526 * t3276;
+        let t3619 = t129 * t3539;
+        let t3620 = t114 * t530;
+        let t3621 = t115 * t3543;
+        let t3622 = t120 * t532 * t3276;
+        let t3623 = t128 * t3544;
+        let t3624 = t121 * t533 * t3276;
+        let t3625 = t129 * t3545;
+        let t3626 = t114 * t537;
+        let t3627 = t115 * t3549;
+        let t3628 = t120 * t540 * t3276;
+        let t3629 = t128 * t3550;
+        let t3630 = t121 * t542 * t3276;
+        let t3631 = t129 * t3551;
+        let t3632 = t114 * t546;
+        let t3633 = t115 * t3555;
+        let t3634 = t120 * t548 * t3276;
+        let t3635 = t121 * t550 * t3276;
+        let t3636 = t114 * t553;
+        let t3637 = t95 * t105 * t120 * t532;
+        let t3638 = t130 * t3544;
+        let t3639 = t95 * t105 * t121 * t533;
+        let t3640 = t131 * t3545;
+        let t3641 = t95 * t104 * t537;
+        let t3642 = t95 * t105 * t3549;
+        let t3643 = t95 * t105 * t120 * t540;
+        let t3644 = t130 * t3550;
+        let t3645 = t95 * t105 * t121 * t542;
+        let t3646 = t131 * t3551;
+        let t3647 = t95 * t104 * t546;
+        let t3648 = t95 * t105 * t3555;
+        let t3649 = t95 * t105 * t120 * t548;
+        let t3650 = t95 * t105 * t121 * t550;
+        let t3651 = t95 * t104 * t553;
+        let t3652 = t104 * t120 * t540;
+        let t3653 = t105 * t120 * t3550;
+        let t3654 = t104 * t121 * t542;
+        let t3655 = t105 * t121 * t3551;
+        let t3656 = t105 * t546;
+        let t3657 = t104 * t3555;
+        let t3658 = t104 * t120 * t548;
+        let t3659 = t104 * t121 * t550;
+        let t3660 = t105 * t553;
+        let t3661 = t445 * t3278 + t497 * t3304;
+        let t3662 = t32 * t3277 + t42 * t3303;
+        let t3663 = t573 * t3661;
+        let t3664 = t574 * t3661;
+        let t3665 = t573 * t3662;
+        let t3666 = t574 * t3662;
+        let t3667 = t32 * (t3325 + t780 * t237 * t3277) - t3386 - t3387 + t3388 + t3389
+            + t3390 + t42 * (t3470 + t780 * t273 * t3303) - t3556 + t3557 - t3558 - t3559
+            + t3560 - t3561;
+        let t3668 = t32 * t58 * t3279 + t42 * t58 * t3305;
+        let t3669 = t445 * t60 * t3279 + t497 * t60 * t3305;
+        let t3670 = t573 * t3668;
+        let t3671 = t574 * t3668;
+        let t3672 = t573 * t3669;
+        let t3673 = t574 * t3669;
+        let t3674 = t32 * t3281 + t42 * t3307;
+        let t3675 = t32 * t3282 + t42 * t3308;
+        let t3676 = t573 * t3674;
+        let t3677 = t574 * t3674;
+        let t3678 = t573 * t3675;
+        let t3679 = t574 * t3675;
+        let t3680 = t32 * t3284 + t42 * t3310;
+        let t3681 = t32 * t3285 + t42 * t3311;
+        let t3682 = t573 * t3680;
+        let t3683 = t574 * t3680;
+        let t3684 = t573 * t3681;
+        (
+            t3618,
+            t3619,
+            t3620,
+            t3621,
+            t3622,
+            t3623,
+            t3624,
+            t3625,
+            t3626,
+            t3627,
+            t3628,
+            t3629,
+            t3630,
+            t3631,
+            t3632,
+            t3633,
+            t3634,
+            t3635,
+            t3636,
+            t3637,
+            t3638,
+            t3639,
+            t3640,
+            t3641,
+            t3642,
+            t3643,
+            t3644,
+            t3645,
+            t3646,
+            t3647,
+            t3648,
+            t3649,
+            t3650,
+            t3651,
+            t3652,
+            t3653,
+            t3654,
+            t3655,
+            t3656,
+            t3657,
+            t3658,
+            t3659,
+            t3660,
+            t3661,
+            t3662,
+            t3663,
+            t3664,
+            t3665,
+            t3666,
+            t3667,
+            t3668,
+            t3669,
+            t3670,
+            t3671,
+            t3672,
+            t3673,
+            t3674,
+            t3675,
+            t3676,
+            t3677,
+            t3678,
+            t3679,
+            t3680,
+            t3681,
+            t3682,
+            t3683,
+            t3684,
+        )
+    };
+    let (
+        t3685,
+        t3686,
+        t3687,
+        t3688,
+        t3689,
+        t3690,
+        t3691,
+        t3692,
+        t3693,
+        t3694,
+        t3695,
+        t3696,
+        t3697,
+        t3698,
+        t3699,
+        t3700,
+        t3701,
+        t3702,
+        t3703,
+        t3704,
+        t3705,
+        t3706,
+        t3707,
+        t3708,
+        t3709,
+        t3710,
+        t3711,
+        t3712,
+        t3713,
+        t3714,
+        t3715,
+        t3716,
+        t3717,
+        t3718,
+        t3719,
+        t3720,
+        t3721,
+        t3722,
+        t3723,
+        t3724,
+        t3725,
+        t3726,
+        t3727,
+        t3728,
+        t3729,
+        t3730,
+        t3731,
+        t3732,
+        t3733,
+        t3734,
+        t3735,
+        t3736,
+        t3737,
+        t3738,
+        t3739,
+        t3740,
+        t3741,
+        t3742,
+        t3743,
+        t3744,
+        t3745,
+        t3746,
+        t3747,
+        t3748,
+        t3749,
+        t3750,
+        t3751,
+    ) = {
+        let t3685 = t574 * t3681;
+        let t3686 = t32 * t3287 + t42 * t3313;
+        let t3687 = t32 * t3288 + t42 * t3314;
+        let t3688 = t573 * t3686;
+        let t3689 = t574 * t3686;
+        let t3690 = t573 * t3687;
+        let t3691 = t574 * t3687;
+        let t3692 = t32 * t3290 + t42 * t3316;
+        let t3693 = t32 * t3291 + t42 * t3317;
+        let t3694 = t573 * t3692;
+        let t3695 = t574 * t3692;
+        let t3696 = t573 * t3693;
+        let t3697 = t574 * t3693;
+        let t3698 = t42 * t573 * t3322;
+        let t3699 = t42 * t574 * t3322;
+        let t3700 = t42 * t573 * t3323;
+        let t3701 = t497 * t574 * t3323;
+        let t3702 = t101 * t121 - t110 * t120;
+        let t3703 = t103 * t121 - t112 * t120;
+        let t3704 = t80 * t95 * t121 + t114 * t120;
+        let t3705 = t94 * t121 - t95 * t104 * t120;
+        let t3706 = t43 * t122 - t44 * (t97 * t121 + t106 * t120);
+        let t3707 = t44 * (t99 * t121 - t108 * t120) - t43 * t123;
+        let t3708 = t44 * t3702 - t43 * t125;
+        let t3709 = t60 * t3707 + t58 * t3706;
+        let t3710 = t61 * t63 * t3708 - t62 * t3707;
+        let t3711 = t62 * t3706 - t58 * t63 * t3708;
+        let t3712 = t58 * t63 * t3707 - t61 * t63 * t3706;
+        let t3713 = t73 * t3708 - t63 * t69 * t3707;
+        let t3714 = t63 * t69 * t3706 + t71 * t3708;
+        let t3715 = t71 * t3707 + t73 * t3706;
+        let t3716 = t84 * t3708 - t86 * t3707;
+        let t3717 = t86 * t3706 - t82 * t3708;
+        let t3718 = t82 * t3707 - t84 * t3706;
+        let t3719 = t99 * t3708 - t101 * t3707;
+        let t3720 = t101 * t3706 + t97 * t3708;
+        let t3721 = t97 * t3707 + t99 * t3706;
+        let t3722 = t111 * t3707 - t109 * t3708;
+        let t3723 = t107 * t3708 - t111 * t3706;
+        let t3724 = t109 * t3706 - t107 * t3707;
+        let t3725 = t780 * t274 * t3707;
+        let t3726 = t42 * (t3725 + t273 * t3706 + t275 * t3706);
+        let t3727 = t58 * t276 * t3707;
+        let t3728 = t58 * t274 * t3708;
+        let t3729 = t60 * t276 * t3706;
+        let t3730 = t42 * (t3729 - t3727 - t3728 + t60 * t273 * t3708);
+        let t3731 = t281 * t3707;
+        let t3732 = t274 * t3710;
+        let t3733 = t282 * t3706;
+        let t3734 = t42 * (t3733 - t3731 - t3732 + t273 * t3711);
+        let t3735 = t287 * t3707;
+        let t3736 = t274 * t3713;
+        let t3737 = t288 * t3706;
+        let t3738 = t42 * (t3737 - t3735 - t3736 + t273 * t3714);
+        let t3739 = t293 * t3707;
+        let t3740 = t274 * t3716;
+        let t3741 = t294 * t3706;
+        let t3742 = t42 * (t3741 - t3739 - t3740 + t273 * t3717);
+        let t3743 = t296 * t3707;
+        let t3744 = t274 * t3719;
+        let t3745 = t297 * t3706;
+        let t3746 = t42 * (t3745 - t3743 - t3744 + t273 * t3720);
+        let t3747 = t302 * t3707;
+        let t3748 = t274 * t3722;
+        let t3749 = t303 * t3706;
+        let t3750 = t3749 - t3747 - t3748 + t273 * t3723;
+        let t3751 = t42 * t3750;
+        (
+            t3685,
+            t3686,
+            t3687,
+            t3688,
+            t3689,
+            t3690,
+            t3691,
+            t3692,
+            t3693,
+            t3694,
+            t3695,
+            t3696,
+            t3697,
+            t3698,
+            t3699,
+            t3700,
+            t3701,
+            t3702,
+            t3703,
+            t3704,
+            t3705,
+            t3706,
+            t3707,
+            t3708,
+            t3709,
+            t3710,
+            t3711,
+            t3712,
+            t3713,
+            t3714,
+            t3715,
+            t3716,
+            t3717,
+            t3718,
+            t3719,
+            t3720,
+            t3721,
+            t3722,
+            t3723,
+            t3724,
+            t3725,
+            t3726,
+            t3727,
+            t3728,
+            t3729,
+            t3730,
+            t3731,
+            t3732,
+            t3733,
+            t3734,
+            t3735,
+            t3736,
+            t3737,
+            t3738,
+            t3739,
+            t3740,
+            t3741,
+            t3742,
+            t3743,
+            t3744,
+            t3745,
+            t3746,
+            t3747,
+            t3748,
+            t3749,
+            t3750,
+            t3751,
+        )
+    };
+    let (
+        t3752,
+        t3753,
+        t3754,
+        t3755,
+        t3756,
+        t3757,
+        t3758,
+        t3759,
+        t3760,
+        t3761,
+        t3762,
+        t3763,
+        t3764,
+        t3765,
+        t3766,
+        t3767,
+        t3768,
+        t3769,
+        t3770,
+        t3771,
+        t3772,
+        t3773,
+        t3774,
+        t3775,
+        t3776,
+        t3777,
+        t3778,
+        t3779,
+        t3780,
+        t3781,
+        t3782,
+        t3783,
+        t3784,
+        t3785,
+        t3786,
+        t3787,
+        t3788,
+        t3789,
+        t3790,
+        t3791,
+        t3792,
+        t3793,
+        t3794,
+        t3795,
+        t3796,
+        t3797,
+        t3798,
+        t3799,
+        t3800,
+        t3801,
+        t3802,
+        t3803,
+        t3804,
+        t3805,
+        t3806,
+        t3807,
+        t3808,
+        t3809,
+        t3810,
+        t3811,
+        t3812,
+        t3813,
+        t3814,
+        t3815,
+        t3816,
+        t3817,
+        t3818,
+    ) = {
+        let t3752 = t42 * (t3729 - t3727 - t3728 + t60 * t275 * t3708);
+        let t3753 = t42 * (t3733 - t3731 - t3732 + t275 * t3711);
+        let t3754 = t42 * (t3737 - t3735 - t3736 + t275 * t3714);
+        let t3755 = t42 * (t3741 - t3739 - t3740 + t275 * t3717);
+        let t3756 = t42 * (t3745 - t3743 - t3744 + t275 * t3720);
+        let t3757 = t3749 - t3747 - t3748 + t275 * t3723;
+        let t3758 = t42 * t3757;
+        let t3759 = t42
+            * (t58 * t281 * t3708 + t58 * t276 * t3710 + t60 * t282 * t3708
+                + t60 * t276 * t3711 - t283 * t3709 - t277 * t3712);
+        let t3760 = t42
+            * (t58 * t287 * t3708 + t58 * t276 * t3713 + t60 * t288 * t3708
+                + t60 * t276 * t3714 + t289 * t3709 + t277 * t3715);
+        let t3761 = t42
+            * (t58 * t293 * t3708 + t58 * t276 * t3716 + t60 * t294 * t3708
+                + t60 * t276 * t3717 - t295 * t3709 - t277 * t3718);
+        let t3762 = t42
+            * (t58 * t296 * t3708 + t58 * t276 * t3719 + t60 * t297 * t3708
+                + t60 * t276 * t3720 + t298 * t3709 + t277 * t3721);
+        let t3763 = t58 * t302 * t3708 + t58 * t276 * t3722 + t60 * t303 * t3708
+            + t60 * t276 * t3723 - t304 * t3709 - t277 * t3724;
+        let t3764 = t42 * t3763;
+        let t3765 = t42
+            * (t287 * t3710 + t281 * t3713 + t288 * t3711 + t282 * t3714 - t289 * t3712
+                - t283 * t3715);
+        let t3766 = t42
+            * (t293 * t3710 + t281 * t3716 + t294 * t3711 + t282 * t3717 + t295 * t3712
+                + t283 * t3718);
+        let t3767 = t42
+            * (t296 * t3710 + t281 * t3719 + t297 * t3711 + t282 * t3720 - t298 * t3712
+                - t283 * t3721);
+        let t3768 = t302 * t3710 + t281 * t3722 + t303 * t3711 + t282 * t3723
+            + t304 * t3712 + t283 * t3724;
+        let t3769 = t42 * t3768;
+        let t3770 = t42
+            * (t293 * t3713 + t287 * t3716 + t294 * t3714 + t288 * t3717 - t295 * t3715
+                - t289 * t3718);
+        let t3771 = t42
+            * (t296 * t3713 + t287 * t3719 + t297 * t3714 + t288 * t3720 + t298 * t3715
+                + t289 * t3721);
+        let t3772 = t302 * t3713 + t287 * t3722 + t303 * t3714 + t288 * t3723
+            - t304 * t3715 - t289 * t3724;
+        let t3773 = t42 * t3772;
+        let t3774 = t42
+            * (t296 * t3716 + t293 * t3719 + t297 * t3717 + t294 * t3720 - t298 * t3718
+                - t295 * t3721);
+        let t3775 = t302 * t3716 + t293 * t3722 + t303 * t3717 + t294 * t3723
+            + t304 * t3718 + t295 * t3724;
+        let t3776 = t42 * t3775;
+        let t3777 = t302 * t3719 + t296 * t3722 + t303 * t3720 + t297 * t3723
+            - t304 * t3721 - t298 * t3724;
+        let t3778 = t42 * t3777;
+        let t3779 = t47 * t125;
+        let t3780 = t49 * t3702;
+        let t3781 = t45 * t127 + t46 * t3703;
+        let t3782 = t517 + t48 * t3703;
+        let t3783 = t47 * t127;
+        let t3784 = t49 * t3703;
+        let t3785 = t3783 + t3784;
+        let t3786 = t45 * t129 - t46 * t3704;
+        let t3787 = t48 * t3704 - t524;
+        let t3788 = t47 * t129;
+        let t3789 = t49 * t3704;
+        let t3790 = t3789 - t3788;
+        let t3791 = t45 * t131 + t46 * t3705;
+        let t3792 = t531 + t48 * t3705;
+        let t3793 = t47 * t131;
+        let t3794 = t49 * t3705;
+        let t3795 = t3793 + t3794;
+        let t3796 = t45 * t105 * t121 - t46 * t105 * t120;
+        let t3797 = t48 * t105 * t120 - t539;
+        let t3798 = t47 * t105 * t121;
+        let t3799 = t49 * t105 * t120;
+        let t3800 = t3799 - t3798;
+        let t3801 = t538 * t120 + t46 * t121;
+        let t3802 = t547 + t48 * t121;
+        let t3803 = t508 * t120;
+        let t3804 = t49 * t121;
+        let t3805 = t3803 + t3804;
+        let t3806 = t125 * t509;
+        let t3807 = t124 * (t45 * t125 + t46 * t3702);
+        let t3808 = t511 * t3702;
+        let t3809 = t125 * (t507 + t48 * t3702);
+        let t3810 = t111 * (t3779 + t3780);
+        let t3811 = t125 * t518;
+        let t3812 = t124 * t3781;
+        let t3813 = t519 * t3702;
+        let t3814 = t125 * t3782;
+        let t3815 = t111 * t3785;
+        let t3816 = t125 * t525;
+        let t3817 = t124 * t3786;
+        let t3818 = t526 * t3702;
+        (
+            t3752,
+            t3753,
+            t3754,
+            t3755,
+            t3756,
+            t3757,
+            t3758,
+            t3759,
+            t3760,
+            t3761,
+            t3762,
+            t3763,
+            t3764,
+            t3765,
+            t3766,
+            t3767,
+            t3768,
+            t3769,
+            t3770,
+            t3771,
+            t3772,
+            t3773,
+            t3774,
+            t3775,
+            t3776,
+            t3777,
+            t3778,
+            t3779,
+            t3780,
+            t3781,
+            t3782,
+            t3783,
+            t3784,
+            t3785,
+            t3786,
+            t3787,
+            t3788,
+            t3789,
+            t3790,
+            t3791,
+            t3792,
+            t3793,
+            t3794,
+            t3795,
+            t3796,
+            t3797,
+            t3798,
+            t3799,
+            t3800,
+            t3801,
+            t3802,
+            t3803,
+            t3804,
+            t3805,
+            t3806,
+            t3807,
+            t3808,
+            t3809,
+            t3810,
+            t3811,
+            t3812,
+            t3813,
+            t3814,
+            t3815,
+            t3816,
+            t3817,
+            t3818,
+        )
+    };
+    let (
+        t3819,
+        t3820,
+        t3821,
+        t3822,
+        t3823,
+        t3824,
+        t3825,
+        t3826,
+        t3827,
+        t3828,
+        t3829,
+        t3830,
+        t3831,
+        t3832,
+        t3833,
+        t3834,
+        t3835,
+        t3836,
+        t3837,
+        t3838,
+        t3839,
+        t3840,
+        t3841,
+        t3842,
+        t3843,
+        t3844,
+        t3845,
+        t3846,
+        t3847,
+        t3848,
+        t3849,
+        t3850,
+        t3851,
+        t3852,
+        t3853,
+        t3854,
+        t3855,
+        t3856,
+        t3857,
+        t3858,
+        t3859,
+        t3860,
+        t3861,
+        t3862,
+        t3863,
+        t3864,
+        t3865,
+        t3866,
+        t3867,
+        t3868,
+        t3869,
+        t3870,
+        t3871,
+        t3872,
+        t3873,
+        t3874,
+        t3875,
+        t3876,
+        t3877,
+        t3878,
+        t3879,
+        t3880,
+        t3881,
+        t3882,
+        t3883,
+        t3884,
+        t3885,
+    ) = {
+        let t3819 = t125 * t3787;
+        let t3820 = t111 * t3790;
+        let t3821 = t125 * t532;
+        let t3822 = t124 * t3791;
+        let t3823 = t533 * t3702;
+        let t3824 = t125 * t3792;
+        let t3825 = t111 * t3795;
+        let t3826 = t125 * t540;
+        let t3827 = t124 * t3796;
+        let t3828 = t542 * t3702;
+        let t3829 = t125 * t3797;
+        let t3830 = t111 * t3800;
+        let t3831 = t125 * t548;
+        let t3832 = t124 * t3801;
+        let t3833 = t550 * t3702;
+        let t3834 = t125 * t3802;
+        let t3835 = t111 * t3805;
+        let t3836 = t127 * t525;
+        let t3837 = t126 * t3786;
+        let t3838 = t526 * t3703;
+        let t3839 = t127 * t3787;
+        let t3840 = t113 * t3790;
+        let t3841 = t127 * t532;
+        let t3842 = t126 * t3791;
+        let t3843 = t533 * t3703;
+        let t3844 = t127 * t3792;
+        let t3845 = t113 * t3795;
+        let t3846 = t127 * t540;
+        let t3847 = t126 * t3796;
+        let t3848 = t542 * t3703;
+        let t3849 = t127 * t3797;
+        let t3850 = t113 * t3800;
+        let t3851 = t127 * t548;
+        let t3852 = t126 * t3801;
+        let t3853 = t550 * t3703;
+        let t3854 = t127 * t3802;
+        let t3855 = t113 * t3805;
+        let t3856 = t129 * t532;
+        let t3857 = t128 * t3791;
+        let t3858 = t533 * t3704;
+        let t3859 = t129 * t3792;
+        let t3860 = t115 * t3795;
+        let t3861 = t129 * t540;
+        let t3862 = t128 * t3796;
+        let t3863 = t542 * t3704;
+        let t3864 = t129 * t3797;
+        let t3865 = t115 * t3800;
+        let t3866 = t129 * t548;
+        let t3867 = t128 * t3801;
+        let t3868 = t550 * t3704;
+        let t3869 = t129 * t3802;
+        let t3870 = t115 * t3805;
+        let t3871 = t131 * t540;
+        let t3872 = t130 * t3796;
+        let t3873 = t542 * t3705;
+        let t3874 = t131 * t3797;
+        let t3875 = t95 * t105 * t3800;
+        let t3876 = t131 * t548;
+        let t3877 = t130 * t3801;
+        let t3878 = t550 * t3705;
+        let t3879 = t131 * t3802;
+        let t3880 = t95 * t105 * t3805;
+        let t3881 = t105 * t121 * t548;
+        let t3882 = t105 * t120 * t3801;
+        let t3883 = t105 * t120 * t550;
+        let t3884 = t105 * t121 * t3802;
+        let t3885 = t104 * t3805;
+        (
+            t3819,
+            t3820,
+            t3821,
+            t3822,
+            t3823,
+            t3824,
+            t3825,
+            t3826,
+            t3827,
+            t3828,
+            t3829,
+            t3830,
+            t3831,
+            t3832,
+            t3833,
+            t3834,
+            t3835,
+            t3836,
+            t3837,
+            t3838,
+            t3839,
+            t3840,
+            t3841,
+            t3842,
+            t3843,
+            t3844,
+            t3845,
+            t3846,
+            t3847,
+            t3848,
+            t3849,
+            t3850,
+            t3851,
+            t3852,
+            t3853,
+            t3854,
+            t3855,
+            t3856,
+            t3857,
+            t3858,
+            t3859,
+            t3860,
+            t3861,
+            t3862,
+            t3863,
+            t3864,
+            t3865,
+            t3866,
+            t3867,
+            t3868,
+            t3869,
+            t3870,
+            t3871,
+            t3872,
+            t3873,
+            t3874,
+            t3875,
+            t3876,
+            t3877,
+            t3878,
+            t3879,
+            t3880,
+            t3881,
+            t3882,
+            t3883,
+            t3884,
+            t3885,
+        )
+    };
+    let (
+        t3886,
+        t3887,
+        t3888,
+        t3889,
+        t3890,
+        t3891,
+        t3892,
+        t3893,
+        t3894,
+        t3895,
+        t3896,
+        t3897,
+        t3898,
+        t3899,
+        t3900,
+        t3901,
+        t3902,
+        t3903,
+        t3904,
+        t3905,
+        t3906,
+        t3907,
+        t3908,
+        t3909,
+        t3910,
+        t3911,
+        t3912,
+        t3913,
+        t3914,
+        t3915,
+        t3916,
+        t3917,
+        t3918,
+        t3919,
+        t3920,
+        t3921,
+        t3922,
+        t3923,
+        t3924,
+        t3925,
+        t3926,
+        t3927,
+        t3928,
+        t3929,
+        t3930,
+        t3931,
+        t3932,
+        t3933,
+        t3934,
+        t3935,
+        t3936,
+        t3937,
+        t3938,
+        t3939,
+        t3940,
+        t3941,
+        t3942,
+        t3943,
+        t3944,
+        t3945,
+        t3946,
+        t3947,
+        t3948,
+        t3949,
+        t3950,
+        t3951,
+        t3952,
+    ) = {
+        let t3886 = t497 * t573 * t3707;
+        let t3887 = t497 * t574 * t3707;
+        let t3888 = t42 * t573 * t3706;
+        let t3889 = t497 * t574 * t3706;
+        let t3890 = t42 * (t3725 + t780 * t273 * t3706) - t3806 - t3807 - t3808 - t3809
+            - t3810;
+        let t3891 = t42 * (t3725 + t780 * t275 * t3706) - t3806 - t3807 - t3808 - t3809
+            - t3810;
+        let t3892 = t42 * t58 * t573 * t3708;
+        let t3893 = t42 * t58 * t574 * t3708;
+        let t3894 = t497 * t60 * t573 * t3708;
+        let t3895 = t42 * t60 * t574 * t3708;
+        let t3896 = t42
+            * (t780 * t276 * t307 * t3708 + t780 * t276 * t311 * t3708
+                + t780 * t277 * t3709) - t127 * t518 - t126 * t3781 - t519 * t3703
+            - t127 * t3782 - t113 * t3785;
+        let t3897 = t42 * t573 * t3710;
+        let t3898 = t42 * t574 * t3710;
+        let t3899 = t42 * t573 * t3711;
+        let t3900 = t497 * t574 * t3711;
+        let t3901 = t42
+            * (t780 * t281 * t3710 + t780 * t282 * t3711 + t780 * t283 * t3712)
+            + t129 * t525 - t128 * t3786 + t526 * t3704 + t129 * t3787 - t115 * t3790;
+        let t3902 = t42 * t573 * t3713;
+        let t3903 = t42 * t574 * t3713;
+        let t3904 = t42 * t573 * t3714;
+        let t3905 = t497 * t574 * t3714;
+        let t3906 = t42
+            * (t780 * t287 * t3713 + t780 * t288 * t3714 + t780 * t289 * t3715)
+            - t131 * t532 - t130 * t3791 - t533 * t3705 - t131 * t3792
+            - t95 * t105 * t3795;
+        let t3907 = t42 * t573 * t3716;
+        let t3908 = t42 * t574 * t3716;
+        let t3909 = t42 * t573 * t3717;
+        let t3910 = t497 * t574 * t3717;
+        let t3911 = t42
+            * (t780 * t293 * t3716 + t780 * t294 * t3717 + t780 * t295 * t3718)
+            + t105 * t121 * t540 - t105 * t120 * t3796 + t105 * t120 * t542
+            + t105 * t121 * t3797 - t104 * t3800;
+        let t3912 = t42 * t573 * t3719;
+        let t3913 = t42 * t574 * t3719;
+        let t3914 = t42 * t573 * t3720;
+        let t3915 = t497 * t574 * t3720;
+        let t3916 = t42
+            * (t780 * t296 * t3719 + t780 * t297 * t3720 + t780 * t298 * t3721)
+            - t120 * t548 + t121 * t3801 + t121 * t550 - t120 * t3802;
+        let t3917 = t42 * t573 * t3722;
+        let t3918 = t42 * t574 * t3722;
+        let t3919 = t42 * t573 * t3723;
+        let t3920 = t497 * t574 * t3723;
+        let t3921 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t3922 = t653 + t654 + t999 + t1002;
+        let t3923 = t655 + t656 + t1533 + t1536;
+        let t3924 = t657 + t658 + t2117 + t2120;
+        let t3925 = t659 + t660 + t2709 + t2712;
+        let t3926 = t3233 - t661 - t662 - t3236;
+        let t3927 = t663 + t664 + t3663 + t3666;
+        let t3928 = t665 + t666 + t3886 + t3889;
+        let t3929 = t1009 - t1006 - t1533 - t1536;
+        let t3930 = t1012 - t1015 - t2117 - t2120;
+        let t3931 = t1018 + t1021 + t2709 + t2712;
+        let t3932 = t1024 - t1027 + t3233 - t3236;
+        let t3933 = t1030 + t1033 + t3663 + t3666;
+        let t3934 = t1034 - t1037 - t3886 - t3889;
+        let t3935 = t1546 - t1549 + t2124 - t2127;
+        let t3936 = t1552 - t1555 + t2716 - t2719;
+        let t3937 = t1558 - t1561 + t3240 - t3243;
+        let t3938 = t1564 - t1567 + t3670 - t3673;
+        let t3939 = t1568 - t1571 + t3892 - t3895;
+        let t3940 = t2136 - t2139 + t2722 - t2725;
+        let t3941 = t2142 - t2145 + t3246 - t3249;
+        let t3942 = t2148 - t2151 + t3676 - t3679;
+        let t3943 = t2152 - t2155 + t3897 - t3900;
+        let t3944 = t2734 - t2737 + t3252 - t3255;
+        let t3945 = t2740 - t2743 + t3682 - t3685;
+        let t3946 = t2744 - t2747 + t3902 - t3905;
+        let t3947 = t3264 - t3267 + t3688 - t3691;
+        let t3948 = t3268 - t3271 + t3907 - t3910;
+        let t3949 = t3698 - t3701 + t3912 - t3915;
+        let t3950 = nalgebra::convert::<f64, T>(3.26_f64);
+        let t3951 = t590 - t591 - t1000 + t1001;
+        let t3952 = t602 - t603 - t1534 + t1535;
+        (
+            t3886,
+            t3887,
+            t3888,
+            t3889,
+            t3890,
+            t3891,
+            t3892,
+            t3893,
+            t3894,
+            t3895,
+            t3896,
+            t3897,
+            t3898,
+            t3899,
+            t3900,
+            t3901,
+            t3902,
+            t3903,
+            t3904,
+            t3905,
+            t3906,
+            t3907,
+            t3908,
+            t3909,
+            t3910,
+            t3911,
+            t3912,
+            t3913,
+            t3914,
+            t3915,
+            t3916,
+            t3917,
+            t3918,
+            t3919,
+            t3920,
+            t3921,
+            t3922,
+            t3923,
+            t3924,
+            t3925,
+            t3926,
+            t3927,
+            t3928,
+            t3929,
+            t3930,
+            t3931,
+            t3932,
+            t3933,
+            t3934,
+            t3935,
+            t3936,
+            t3937,
+            t3938,
+            t3939,
+            t3940,
+            t3941,
+            t3942,
+            t3943,
+            t3944,
+            t3945,
+            t3946,
+            t3947,
+            t3948,
+            t3949,
+            t3950,
+            t3951,
+            t3952,
+        )
+    };
+    let (
+        t3953,
+        t3954,
+        t3955,
+        t3956,
+        t3957,
+        t3958,
+        t3959,
+        t3960,
+        t3961,
+        t3962,
+        t3963,
+        t3964,
+        t3965,
+        t3966,
+        t3967,
+        t3968,
+        t3969,
+        t3970,
+        t3971,
+        t3972,
+        t3973,
+        t3974,
+        t3975,
+        t3976,
+        t3977,
+        t3978,
+        t3979,
+        t3980,
+        t3981,
+        t3982,
+        t3983,
+        t3984,
+        t3985,
+        t3986,
+        t3987,
+        t3988,
+        t3989,
+        t3990,
+        t3991,
+        t3992,
+        t3993,
+        t3994,
+        t3995,
+        t3996,
+        t3997,
+        t3998,
+        t3999,
+        t4000,
+        t4001,
+        t4002,
+        t4003,
+        t4004,
+        t4005,
+        t4006,
+        t4007,
+        t4008,
+        t4009,
+        t4010,
+        t4011,
+        t4012,
+        t4013,
+        t4014,
+        t4015,
+        t4016,
+        t4017,
+        t4018,
+        t4019,
+    ) = {
+        let t3953 = t613 - t614 - t2118 + t2119;
+        let t3954 = t623 - t624 - t2710 + t2711;
+        let t3955 = t632 - t633 + t3234 + t3235;
+        let t3956 = t640 - t641 - t3664 + t3665;
+        let t3957 = t645 - t646 - t3887 + t3888;
+        let t3958 = t1535 - t1007 - t1008 - t1534;
+        let t3959 = t1013 + t1014 - t2118 + t2119;
+        let t3960 = t1020 - t1019 - t2710 + t2711;
+        let t3961 = t1025 + t1026 + t3234 + t3235;
+        let t3962 = t1032 - t1031 - t3664 + t3665;
+        let t3963 = t1035 + t1036 - t3887 + t3888;
+        let t3964 = t1547 + t1548 + t2125 + t2126;
+        let t3965 = t1553 + t1554 + t2717 + t2718;
+        let t3966 = t1559 + t1560 + t3241 + t3242;
+        let t3967 = t1565 + t1566 + t3671 + t3672;
+        let t3968 = t1569 + t1570 + t3893 + t3894;
+        let t3969 = t2137 + t2138 + t2723 + t2724;
+        let t3970 = t2143 + t2144 + t3247 + t3248;
+        let t3971 = t2149 + t2150 + t3677 + t3678;
+        let t3972 = t2153 + t2154 + t3898 + t3899;
+        let t3973 = t2735 + t2736 + t3253 + t3254;
+        let t3974 = t2741 + t2742 + t3683 + t3684;
+        let t3975 = t2745 + t2746 + t3903 + t3904;
+        let t3976 = t3265 + t3266 + t3689 + t3690;
+        let t3977 = t3269 + t3270 + t3908 + t3909;
+        let t3978 = t3699 + t3700 + t3913 + t3914;
+        let t3979 = (t651 + t652) - t651 - t652;
+        let t3980 = (t653 + t654) - t999 - t1002;
+        let t3981 = (t655 + t656) - t1533 - t1536;
+        let t3982 = (t657 + t658) - t2117 - t2120;
+        let t3983 = (t659 + t660) - t2709 - t2712;
+        let t3984 = t3233 - t3236 + (t661 + t662);
+        let t3985 = (t663 + t664) - t3663 - t3666;
+        let t3986 = (t665 + t666) - t3886 - t3889;
+        let t3987 = t577 - t578 - t579;
+        let t3988 = t1001 - t1000 - t592;
+        let t3989 = t1535 - t1534 - t604;
+        let t3990 = t2119 - t2118 - t615;
+        let t3991 = t2711 - t2710 - t625;
+        let t3992 = t3234 + t3235 - t634;
+        let t3993 = t3665 - t3664 - t642;
+        let t3994 = t3888 - t3887 - t647;
+        let t3995 = nalgebra::convert::<f64, T>(7.8_f64);
+        let t3996 = nalgebra::convert::<f64, T>(7.2_f64);
+        let t3997 = nalgebra::convert::<f64, T>(4.8_f64);
+        let t3998 = nalgebra::convert::<f64, T>(5.2_f64);
+        let t3999 = nalgebra::convert::<f64, T>(3.8_f64);
+        let t4000 = nalgebra::convert::<f64, T>(3.2_f64);
+        let t4001 = t792 + t804 + t823 + t851 + t889 + t938 + t1224 + t1239 - t1240
+            - t1241 - t1242 + t1244 + t1266 - t1267 + t1268 + t1269 - t1270 + t1271
+            + t1276 + t1303 - t1304 - t1305 - t1306 - t1307 + t1308 + t1319 + t1359
+            + t1360 + t1361 + t1362 - t1363 + t1364 + t1375 + t1423 + t1424 + t1425
+            + t1426 - t1427 - t1428 + t1445 + t1510 + t1511 + t1512 + t1513 + t1514
+            + t1515;
+        let t4002 = t808 + t827 + t855 + t893 + t942 + t1732 - t1756 - t1757 + t1758
+            + t1759 - t1760 + t1771 + t1801 - t1802 + t1803 + t1804 - t1805 - t1806
+            + t1832 + t1878 + t1879 + t1880 + t1881 + t1882 + t1883 + t1909 + t1960
+            + t1961 + t1962 + t1963 - t1964 - t1965 + t2003 + t2073 + t2074 + t2075
+            + t2076 + t2077 + t2078;
+        let t4003 = t831 + t859 + t897 + t946 + t2282 + t2315 - t2316 - t2317 - t2318
+            + t2319 + t2351 + t2405 + t2406 - t2407 + t2408 - t2409 - t2410 + t2451
+            + t2505 + t2506 + t2507 + t2508 + t2509 - t2510 + t2569 + t2644 + t2645
+            - t2646 - t2647 + t2648 - t2649;
+        let t4004 = t863 + t901 + t950 + t2821 + t2875 + t2876 + t2877 + t2878 + t2879
+            + t2925 + t2982 + t2983 + t2984 + t2985 - t2986 - t2987 + t3067 + t3147
+            + t3148 + t3149 + t3150 + t3151 + t3152;
+        let t4005 = t905 + t954 + t3326 - t3386 - t3387 + t3388 + t3389 + t3390 + t3471
+            - t3556 + t3557 - t3558 - t3559 + t3560 - t3561;
+        let t4006 = t959 + t3726 - t3806 - t3807 - t3808 - t3809 - t3810;
+        let t4007 = nalgebra::convert::<f64, T>(0.000575962_f64) * t62;
+        let t4008 = nalgebra::convert::<f64, T>(0.0038109_f64) * t63;
+        let t4009 = t1234 * t62 * t68 * t348;
+        let t4010 = t780 * t62 * t69 * t349;
+        let t4011 = t1234 * t63 * t352;
+        let t4012 = t780 * t373 * t1048;
+        let t4013 = t780 * t375 * t1049;
+        let t4014 = t1234 * t62 * t69 * t376;
+        let t4015 = t780 * t411 * t1060;
+        let t4016 = t780 * t412 * t1061;
+        let t4017 = t780 * t416 * t1049;
+        let t4018 = t780 * t461 * t1066;
+        let t4019 = t780 * t463 * t1067;
+        (
+            t3953,
+            t3954,
+            t3955,
+            t3956,
+            t3957,
+            t3958,
+            t3959,
+            t3960,
+            t3961,
+            t3962,
+            t3963,
+            t3964,
+            t3965,
+            t3966,
+            t3967,
+            t3968,
+            t3969,
+            t3970,
+            t3971,
+            t3972,
+            t3973,
+            t3974,
+            t3975,
+            t3976,
+            t3977,
+            t3978,
+            t3979,
+            t3980,
+            t3981,
+            t3982,
+            t3983,
+            t3984,
+            t3985,
+            t3986,
+            t3987,
+            t3988,
+            t3989,
+            t3990,
+            t3991,
+            t3992,
+            t3993,
+            t3994,
+            t3995,
+            t3996,
+            t3997,
+            t3998,
+            t3999,
+            t4000,
+            t4001,
+            t4002,
+            t4003,
+            t4004,
+            t4005,
+            t4006,
+            t4007,
+            t4008,
+            t4009,
+            t4010,
+            t4011,
+            t4012,
+            t4013,
+            t4014,
+            t4015,
+            t4016,
+            t4017,
+            t4018,
+            t4019,
+        )
+    };
+    let (
+        t4020,
+        t4021,
+        t4022,
+        t4023,
+        t4024,
+        t4025,
+        t4026,
+        t4027,
+        t4028,
+        t4029,
+        t4030,
+        t4031,
+        t4032,
+        t4033,
+        t4034,
+        t4035,
+        t4036,
+        t4037,
+        t4038,
+        t4039,
+        t4040,
+        t4041,
+        t4042,
+        t4043,
+        t4044,
+        t4045,
+        t4046,
+        t4047,
+        t4048,
+        t4049,
+        t4050,
+        t4051,
+        t4052,
+        t4053,
+        t4054,
+        t4055,
+        t4056,
+        t4057,
+        t4058,
+        t4059,
+        t4060,
+        t4061,
+        t4062,
+        t4063,
+        t4064,
+        t4065,
+        t4066,
+        t4067,
+        t4068,
+        t4069,
+        t4070,
+        t4071,
+        t4072,
+        t4073,
+        t4074,
+        t4075,
+        t4076,
+        t4077,
+        t4078,
+        t4079,
+        t4080,
+        t4081,
+        t4082,
+        t4083,
+        t4084,
+        t4085,
+        t4086,
+    ) = {
+        let t4020 = t1234 * t464 * t1061;
+        let t4021 = t780 * t518 * t1071;
+        let t4022 = t780 * t519 * t1072;
+        let t4023 = t1234 * t523 * t1067;
+        let t4024 = t1253 + t1263 - t1264 - t1265 + t1285 - t1312 - t1313 - t1314 + t1328
+            + t1368 + t1369 - t1370 + t1384 - t1432 + t1433 + t1434 + t1454 + t1519
+            - t1520 - t1521 + t1736 + t1761 - t1762 + t1763 - t1764 + t1765 + t1775
+            + t1807 - t1808 + t1809 + t1810 - t1811 - t1812 + t1836 + t1884 + t1885
+            + t1886 + t1887 + t1888 + t1889 + t1913 + t1966 + t1967 + t1968 + t1969
+            - t1970 - t1971 + t2007 + t2079 + t2080 + t2081 - t2082 + t2083 - t2084;
+        let t4025 = t1289 + t1315 + t1316 + t1317 + t1332 + t1371 + t1372 - t1373 + t1388
+            + t1435 + t1436 - t1437 + t1458 + t1522 + t1523 + t1524 + t2286 + t2320
+            + t2321 - t2322 + t2323 - t2324 + t2355 + t2411 + t2412 - t2413 + t2414
+            - t2415 + t2416 + t2455 + t2511 - t2512 + t2513 + t2514 + t2515 + t2516
+            + t2573 + t2650 + t2651 - t2652 - t2653 + t2654 - t2655;
+        let t4026 = t1336 - t1356 + t1357 - t1358 + t1392 - t1438 + t1439 + t1440 + t1462
+            + t1525 - t1526 - t1527 + t2825 + t2880 + t2881 + t2882 + t2883 - t2884
+            + t2929 + t2988 + t2989 + t2990 + t2991 - t2992 - t2993 + t3071 + t3153
+            + t3154 + t3155 - t3156 + t3157 - t3158;
+        let t4027 = t1396 - t1441 + t1442 + t1443 + t1466 + t1528 - t1529 - t1530 + t3330
+            - t3391 - t3392 + t3393 + t3394 + t3395 + t3475 - t3562 + t3563 - t3564
+            - t3565 + t3566 - t3567;
+        let t4028 = t1470 - t1507 - t1508 - t1509 + t3730 - t3811 - t3812 - t3813 - t3814
+            - t3815;
+        let t4029 = nalgebra::convert::<f64, T>(0.000411502_f64) * t63 * t68;
+        let t4030 = nalgebra::convert::<f64, T>(0.0041013_f64);
+        let t4031 = t4030 * t63 * t69;
+        let t4032 = t780 * t63 * t69 * t79 * t378;
+        let t4033 = t780 * t63 * t69 * t80 * t381;
+        let t4034 = t1234 * t63 * t68 * t382;
+        let t4035 = t780 * t419 * t1587;
+        let t4036 = t780 * t421 * t1588;
+        let t4037 = t780 * t63 * t69 * t80 * t426;
+        let t4038 = t780 * t465 * t1595;
+        let t4039 = t780 * t467 * t1596;
+        let t4040 = t1234 * t468 * t1588;
+        let t4041 = t780 * t525 * t1602;
+        let t4042 = t780 * t526 * t1603;
+        let t4043 = t1234 * t530 * t1596;
+        let t4044 = t1784 + t1816 - t1817 + t1818 + t1845 + t1893 + t1894 + t1895 + t1922
+            + t1975 + t1976 - t1977 + t2016 + t2088 + t2089 + t2090 + t2290 - t2325
+            - t2326 - t2327 + t2328 - t2329 + t2359 + t2417 + t2418 - t2419 + t2420
+            - t2421 + t2422 + t2459 - t2517 + t2518 + t2519 + t2520 - t2521 - t2522
+            + t2577 + t2656 + t2657 + t2658 - t2659 - t2660 - t2661;
+        let t4045 = t1849 - t1869 + t1870 + t1871 + t1926 - t1978 + t1979 + t1980 + t2020
+            + t2091 - t2092 - t2093 + t2829 + t2885 + t2886 + t2887 + t2888 + t2889
+            - t2933 - t2994 + t2995 + t2996 + t2997 + t2998 - t2999 + t3075 + t3159
+            + t3160 - t3161 + t3162 - t3163 + t3164;
+        let t4046 = t1930 - t1981 + t1982 + t1983 + t2024 + t2094 - t2095 - t2096 + t3334
+            + t3396 + t3397 + t3398 - t3399 - t3400 + t3479 - t3568 + t3569 + t3570
+            - t3571 - t3572 - t3573;
+        let t4047 = t2028 - t2064 - t2065 - t2066 + t3734 - t3816 + t3817 + t3818 - t3819
+            - t3820;
+        let t4048 = nalgebra::convert::<f64, T>(0.00305414_f64);
+        let t4049 = t4048 * t85;
+        let t4050 = nalgebra::convert::<f64, T>(0.000619106_f64) * t2158;
+        let t4051 = t780 * t94 * t428 * t2158;
+        let t4052 = t1234 * t95 * t429 * t2158;
+        let t4053 = t780 * t85 * t432;
+        let t4054 = t780 * t469 * t2169;
+        let t4055 = t780 * t471 * t2170;
+        let t4056 = t780 * t95 * t472 * t2158;
+        let t4057 = t780 * t532 * t2178;
+        let t4058 = t780 * t533 * t2179;
+        let t4059 = t1234 * t537 * t2170;
+        let t4060 = t2368 - t2389 - t2391 - t2392 + t2468 - t2526 + t2527 - t2528 + t2586
+            + t2665 + t2666 - t2667 + t2833 + t2890 + t2891 + t2892 + t2893 - t2894
+            + t2937 + t3000 + t3001 + t3002 + t3003 - t3004 - t3005 + t3079 + t3165
+            + t3166 + t3167 - t3168 + t3169 - t3170;
+        let t4061 = t2472 - t2529 + t2530 - t2531 + t2590 + t2668 + t2669 - t2670 + t3338
+            - t3401 - t3402 + t3403 + t3404 + t3405 + t3483 - t3574 + t3575 - t3576
+            - t3577 + t3578 - t3579;
+        let t4062 = t2594 - t2629 + t2630 - t2631 + t3738 - t3821 - t3822 - t3823 - t3824
+            - t3825;
+        let t4063 = nalgebra::convert::<f64, T>(0.00562166_f64);
+        let t4064 = t4063 * t101;
+        let t4065 = nalgebra::convert::<f64, T>(0.00039258_f64);
+        let t4066 = t4065 * t2750;
+        let t4067 = t780 * t101 * t104 * t474;
+        let t4068 = t780 * t101 * t105 * t477;
+        let t4069 = t1234 * t478 * t2750;
+        let t4070 = t780 * t540 * t2752;
+        let t4071 = t780 * t542 * t2753;
+        let t4072 = t1234 * t101 * t105 * t546;
+        let t4073 = t2946 - t3009 + t3010 + t3011 + t3088 + t3174 - t3175 - t3176 + t3342
+            + t3406 + t3407 + t3408 + t3409 - t3410 + t3487 - t3580 - t3581 + t3582
+            - t3583 - t3584 - t3585;
+        let t4074 = t3092 - t3126 - t3127 - t3128 + t3742 - t3826 + t3827 + t3828 - t3829
+            - t3830;
+        let t4075 = nalgebra::convert::<f64, T>(0.000271182_f64);
+        let t4076 = t4075 * t110;
+        let t4077 = nalgebra::convert::<f64, T>(0.001177404_f64);
+        let t4078 = t4077 * t3274;
+        let t4079 = t780 * t120 * t548 * t3274;
+        let t4080 = t1234 * t121 * t550 * t3274;
+        let t4081 = t1234 * t110 * t553;
+        let t4082 = t3496 + t3529 + t3530 - t3531 + t3746 - t3831 - t3832 + t3833 - t3834
+            - t3835;
+        let t4083 = nalgebra::convert::<f64, T>(0.0032251290816079146_f64);
+        let t4084 = t4083 * t125;
+        let t4085 = nalgebra::convert::<f64, T>(0.0015054176913982195_f64);
+        let t4086 = t4085 * t3702;
+        (
+            t4020,
+            t4021,
+            t4022,
+            t4023,
+            t4024,
+            t4025,
+            t4026,
+            t4027,
+            t4028,
+            t4029,
+            t4030,
+            t4031,
+            t4032,
+            t4033,
+            t4034,
+            t4035,
+            t4036,
+            t4037,
+            t4038,
+            t4039,
+            t4040,
+            t4041,
+            t4042,
+            t4043,
+            t4044,
+            t4045,
+            t4046,
+            t4047,
+            t4048,
+            t4049,
+            t4050,
+            t4051,
+            t4052,
+            t4053,
+            t4054,
+            t4055,
+            t4056,
+            t4057,
+            t4058,
+            t4059,
+            t4060,
+            t4061,
+            t4062,
+            t4063,
+            t4064,
+            t4065,
+            t4066,
+            t4067,
+            t4068,
+            t4069,
+            t4070,
+            t4071,
+            t4072,
+            t4073,
+            t4074,
+            t4075,
+            t4076,
+            t4077,
+            t4078,
+            t4079,
+            t4080,
+            t4081,
+            t4082,
+            t4083,
+            t4084,
+            t4085,
+            t4086,
+        )
+    };
+    let (
+        t4087,
+        t4088,
+        t4089,
+        t4090,
+        t4091,
+        t4092,
+        t4093,
+        t4094,
+        t4095,
+        t4096,
+        t4097,
+        t4098,
+        t4099,
+        t4100,
+        t4101,
+        t4102,
+        t4103,
+        t4104,
+        t4105,
+        t4106,
+        t4107,
+        t4108,
+        t4109,
+        t4110,
+        t4111,
+        t4112,
+        t4113,
+        t4114,
+        t4115,
+        t4116,
+        t4117,
+        t4118,
+        t4119,
+        t4120,
+        t4121,
+        t4122,
+        t4123,
+        t4124,
+        t4125,
+        t4126,
+        t4127,
+        t4128,
+        t4129,
+        t4130,
+        t4131,
+        t4132,
+        t4133,
+        t4134,
+        t4135,
+        t4136,
+        t4137,
+        t4138,
+        t4139,
+        t4140,
+        t4141,
+        t4142,
+        t4143,
+        t4144,
+        t4145,
+        t4146,
+        t4147,
+        t4148,
+        t4149,
+        t4150,
+        t4151,
+        t4152,
+        t4153,
+    ) = {
+        let t4087 = (t999 + t1002);
+        let t4088 = t4087 - t653 - t654;
+        let t4089 = t4087 - t999 - t1002;
+        let t4090 = t1533 + t1536 + (t1009 - t1006);
+        let t4091 = t2117 + t2120 + (t1012 - t1015);
+        let t4092 = (t1018 + t1021) - t2709 - t2712;
+        let t4093 = t3233 - t3236 - ((t1024 - t1027));
+        let t4094 = (t1030 + t1033) - t3663 - t3666;
+        let t4095 = t3886 + t3889 + (t1034 - t1037);
+        let t4096 = (t1001 - t1000);
+        let t4097 = t590 - t591 - t4096;
+        let t4098 = t1001 - t1000 - t4096;
+        let t4099 = t1535 - t1534 + (t1007 + t1008);
+        let t4100 = t2119 - t2118 - ((t1013 + t1014));
+        let t4101 = t2711 - t2710 - ((t1020 - t1019));
+        let t4102 = t3234 + t3235 - ((t1025 + t1026));
+        let t4103 = t3665 - t3664 - ((t1032 - t1031));
+        let t4104 = t3888 - t3887 - ((t1035 + t1036));
+        let t4105 = t788 - t784 + t800 + t819 + t847 + t885 + t934
+            - ((t788 - t784 + t800 + t819 + t847 + t885 + t934));
+        let t4106 = t1224 + t1239 - t1240 - t1241 - t1242 + t1244 + t1266 - t1267 + t1268
+            + t1269 - t1270 + t1271 + t1276 + t1303 - t1304 - t1305 - t1306 - t1307
+            + t1308 + t1319 + t1359 + t1360 + t1361 + t1362 - t1363 + t1364 + t1375
+            + t1423 + t1424 + t1425 + t1426 - t1427 - t1428 + t1445 + t1510 + t1511
+            + t1512 + t1513 + t1514 + t1515
+            - ((t792 + t804 + t823 + t851 + t889 + t938));
+        let t4107 = t1732 - t1756 - t1757 + t1758 + t1759 - t1760 + t1771 + t1801 - t1802
+            + t1803 + t1804 - t1805 - t1806 + t1832 + t1878 + t1879 + t1880 + t1881
+            + t1882 + t1883 + t1909 + t1960 + t1961 + t1962 + t1963 - t1964 - t1965
+            + t2003 + t2073 + t2074 + t2075 + t2076 + t2077 + t2078
+            - ((t808 + t827 + t855 + t893 + t942));
+        let t4108 = t2282 + t2315 - t2316 - t2317 - t2318 + t2319 + t2351 + t2405 + t2406
+            - t2407 + t2408 - t2409 - t2410 + t2451 + t2505 + t2506 + t2507 + t2508
+            + t2509 - t2510 + t2569 + t2644 + t2645 - t2646 - t2647 + t2648 - t2649
+            - ((t831 + t859 + t897 + t946));
+        let t4109 = t2821 + t2875 + t2876 + t2877 + t2878 + t2879 + t2925 + t2982 + t2983
+            + t2984 + t2985 - t2986 - t2987 + t3067 + t3147 + t3148 + t3149 + t3150
+            + t3151 + t3152 - ((t863 + t901 + t950));
+        let t4110 = t3326 - t3386 - t3387 + t3388 + t3389 + t3390 + t3471 - t3556 + t3557
+            - t3558 - t3559 + t3560 - t3561 - ((t905 + t954));
+        let t4111 = t3726 - t3806 - t3807 - t3808 - t3809 - t3810 - t497 * t958;
+        let t4112 = t795 + t811 + t834 + t866 + t908 + t962 + t1231 + t1239 - t1240
+            - t1241 - t1242 + t1254 + t1266 - t1267 + t1268 + t1269 - t1270 + t1271
+            + t1290 + t1303 - t1304 - t1305 - t1306 - t1307 + t1308 + t1337 + t1359
+            + t1360 + t1361 + t1362 - t1363 + t1364 + t1397 + t1423 + t1424 + t1425
+            + t1426 - t1427 - t1428 + t1471 + t1510 + t1511 + t1512 + t1513 + t1514
+            + t1515 - ((t795 + t811 + t834 + t866 + t908 + t962));
+        let t4113 = t813 + t836 + t868 + t910 + t964 + t1742 - t1756 - t1757 + t1758
+            + t1759 - t1760 + t1785 + t1801 - t1802 + t1803 + t1804 - t1805 - t1806
+            + t1850 + t1878 + t1879 + t1880 + t1881 + t1882 + t1883 + t1931 + t1960
+            + t1961 + t1962 + t1963 - t1964 - t1965 + t2029 + t2073 + t2074 + t2075
+            + t2076 + t2077 + t2078 - ((t813 + t836 + t868 + t910 + t964));
+        let t4114 = t838 + t870 + t912 + t966 + t2296 + t2315 - t2316 - t2317 - t2318
+            + t2319 + t2369 + t2405 + t2406 - t2407 + t2408 - t2409 - t2410 + t2473
+            + t2505 + t2506 + t2507 + t2508 + t2509 - t2510 + t2595 + t2644 + t2645
+            - t2646 - t2647 + t2648 - t2649 - ((t838 + t870 + t912 + t966));
+        let t4115 = t872 + t914 + t968 + t2839 + t2875 + t2876 + t2877 + t2878 + t2879
+            + t2947 + t2982 + t2983 + t2984 + t2985 - t2986 - t2987 + t3093 + t3147
+            + t3148 + t3149 + t3150 + t3151 + t3152 - ((t872 + t914 + t968));
+        let t4116 = t916 + t970 + t3348 - t3386 - t3387 + t3388 + t3389 + t3390 + t3497
+            - t3556 + t3557 - t3558 - t3559 + t3560 - t3561 - ((t916 + t970));
+        let t4117 = t1257 + t1263 - t1264 - t1265 + t1293 - t1312 - t1313 - t1314 + t1340
+            + t1368 + t1369 - t1370 + t1400 - t1432 + t1433 + t1434 + t1474 + t1519
+            - t1520 - t1521 + t1743 + t1761 - t1762 + t1763 - t1764 + t1765 + t1786
+            + t1807 - t1808 + t1809 + t1810 - t1811 - t1812 + t1851 + t1884 + t1885
+            + t1886 + t1887 + t1888 + t1889 + t1932 + t1966 + t1967 + t1968 + t1969
+            - t1970 - t1971 + t2030 + t2079 + t2080 + t2081 - t2082 + t2083 - t2084
+            - ((t815 + t840 + t874 + t918 + t972));
+        let t4118 = t1294 + t1315 + t1316 + t1317 + t1341 + t1371 + t1372 - t1373 + t1401
+            + t1435 + t1436 - t1437 + t1475 + t1522 + t1523 + t1524 + t2297 + t2320
+            + t2321 - t2322 + t2323 - t2324 + t2370 + t2411 + t2412 - t2413 + t2414
+            - t2415 + t2416 + t2474 + t2511 - t2512 + t2513 + t2514 + t2515 + t2516
+            + t2596 + t2650 + t2651 - t2652 - t2653 + t2654 - t2655
+            - ((t841 + t875 + t919 + t973));
+        let t4119 = t1342 - t1356 + t1357 - t1358 + t1402 - t1438 + t1439 + t1440 + t1476
+            + t1525 - t1526 - t1527 + t2840 + t2880 + t2881 + t2882 + t2883 - t2884
+            + t2948 + t2988 + t2989 + t2990 + t2991 - t2992 - t2993 + t3094 + t3153
+            + t3154 + t3155 - t3156 + t3157 - t3158 - ((t876 + t920 + t974));
+        let t4120 = t1403 - t1441 + t1442 + t1443 + t1477 + t1528 - t1529 - t1530 + t3349
+            - t3391 - t3392 + t3393 + t3394 + t3395 + t3498 - t3562 + t3563 - t3564
+            - t3565 + t3566 - t3567 - ((t921 + t975));
+        let t4121 = t1478 - t1507 - t1508 - t1509 + t3752 - t3811 - t3812 - t3813 - t3814
+            - t3815 - t497 * t976;
+        let t4122 = t1789 + t1816 - t1817 + t1818 + t1854 + t1893 + t1894 + t1895 + t1935
+            + t1975 + t1976 - t1977 + t2033 + t2088 + t2089 + t2090 + t2298 - t2325
+            - t2326 - t2327 + t2328 - t2329 + t2371 + t2417 + t2418 - t2419 + t2420
+            - t2421 + t2422 + t2475 - t2517 + t2518 + t2519 + t2520 - t2521 - t2522
+            + t2597 + t2656 + t2657 + t2658 - t2659 - t2660 - t2661
+            - ((t843 + t878 + t923 + t979));
+        let t4123 = t1855 - t1869 + t1870 + t1871 + t1936 - t1978 + t1979 + t1980 + t2034
+            + t2091 - t2092 - t2093 + t2841 + t2885 + t2886 + t2887 + t2888 + t2889
+            - t2949 - t2994 + t2995 + t2996 + t2997 + t2998 - t2999 + t3095 + t3159
+            + t3160 - t3161 + t3162 - t3163 + t3164 - ((t879 + t924 + t980));
+        let t4124 = t1937 - t1981 + t1982 + t1983 + t2035 + t2094 - t2095 - t2096 + t3350
+            + t3396 + t3397 + t3398 - t3399 - t3400 + t3499 - t3568 + t3569 + t3570
+            - t3571 - t3572 - t3573 - ((t925 + t981));
+        let t4125 = t2036 - t2064 - t2065 - t2066 + t3753 - t3816 + t3817 + t3818 - t3819
+            - t3820 - t497 * t982;
+        let t4126 = t2374 - t2389 - t2391 - t2392 + t2478 - t2526 + t2527 - t2528 + t2600
+            + t2665 + t2666 - t2667 + t2842 + t2890 + t2891 + t2892 + t2893 - t2894
+            + t2950 + t3000 + t3001 + t3002 + t3003 - t3004 - t3005 + t3096 + t3165
+            + t3166 + t3167 - t3168 + t3169 - t3170 - ((t881 + t927 + t985));
+        let t4127 = t2479 - t2529 + t2530 - t2531 + t2601 + t2668 + t2669 - t2670 + t3351
+            - t3401 - t3402 + t3403 + t3404 + t3405 + t3500 - t3574 + t3575 - t3576
+            - t3577 + t3578 - t3579 - ((t928 + t986));
+        let t4128 = t2602 - t2629 + t2630 - t2631 + t3754 - t3821 - t3822 - t3823 - t3824
+            - t3825 - t497 * t987;
+        let t4129 = t2953 - t3009 + t3010 + t3011 + t3099 + t3174 - t3175 - t3176 + t3352
+            + t3406 + t3407 + t3408 + t3409 - t3410 + t3501 - t3580 - t3581 + t3582
+            - t3583 - t3584 - t3585 - ((t930 + t990));
+        let t4130 = t3100 - t3126 - t3127 - t3128 + t3755 - t3826 + t3827 + t3828 - t3829
+            - t3830 - t497 * t991;
+        let t4131 = t3504 + t3529 + t3530 - t3531 + t3756 - t3831 - t3832 + t3833 - t3834
+            - t3835 - t497 * t994;
+        let t4132 = (t1533 + t1536);
+        let t4133 = t4132 - t655 - t656;
+        let t4134 = t1009 - t1006 + t4132;
+        let t4135 = t1540 - t1543 - ((t1540 - t1543));
+        let t4136 = t2124 - t2127 - ((t1546 - t1549));
+        let t4137 = t2716 - t2719 - ((t1552 - t1555));
+        let t4138 = t3240 - t3243 - ((t1558 - t1561));
+        let t4139 = t3670 - t3673 - ((t1564 - t1567));
+        let t4140 = t3892 - t3895 - ((t1568 - t1571));
+        let t4141 = (t1535 - t1534);
+        let t4142 = t602 - t603 - t4141;
+        let t4143 = t1007 + t1008 + t4141;
+        let t4144 = t1541 + t1542 - ((t1541 + t1542));
+        let t4145 = t2125 + t2126 - ((t1547 + t1548));
+        let t4146 = t2717 + t2718 - ((t1553 + t1554));
+        let t4147 = t3241 + t3242 - ((t1559 + t1560));
+        let t4148 = t3671 + t3672 - ((t1565 + t1566));
+        let t4149 = t3893 + t3894 - ((t1569 + t1570));
+        let t4150 = t792 + t804 + t823 + t851 + t889 + t938
+            - ((t1224 + t1239 - t1240 - t1241 - t1242 + t1244 + t1266 - t1267 + t1268
+                + t1269 - t1270 + t1271 + t1276 + t1303 - t1304 - t1305 - t1306 - t1307
+                + t1308 + t1319 + t1359 + t1360 + t1361 + t1362 - t1363 + t1364 + t1375
+                + t1423 + t1424 + t1425 + t1426 - t1427 - t1428 + t1445 + t1510 + t1511
+                + t1512 + t1513 + t1514 + t1515));
+        let t4151 = t1230 - t1237 - t1238 + t1249 - t1272 + t1273 + t1274 + t1281 + t1309
+            - t1310 - t1311 + t1324 + t1365 + t1366 - t1367 + t1380 + t1429 + t1430
+            - t1431 + t1450 + t1516 + t1517 + t1518
+            - ((t1230 - t1237 - t1238 + t1249 - t1272 + t1273 + t1274 + t1281 + t1309
+                - t1310 - t1311 + t1324 + t1365 + t1366 - t1367 + t1380 + t1429 + t1430
+                - t1431 + t1450 + t1516 + t1517 + t1518));
+        let t4152 = t1736 + t1761 - t1762 + t1763 - t1764 + t1765 + t1775 + t1807 - t1808
+            + t1809 + t1810 - t1811 - t1812 + t1836 + t1884 + t1885 + t1886 + t1887
+            + t1888 + t1889 + t1913 + t1966 + t1967 + t1968 + t1969 - t1970 - t1971
+            + t2007 + t2079 + t2080 + t2081 - t2082 + t2083 - t2084
+            - ((t1253 + t1263 - t1264 - t1265 + t1285 - t1312 - t1313 - t1314 + t1328
+                + t1368 + t1369 - t1370 + t1384 - t1432 + t1433 + t1434 + t1454 + t1519
+                - t1520 - t1521));
+        let t4153 = t2286 + t2320 + t2321 - t2322 + t2323 - t2324 + t2355 + t2411 + t2412
+            - t2413 + t2414 - t2415 + t2416 + t2455 + t2511 - t2512 + t2513 + t2514
+            + t2515 + t2516 + t2573 + t2650 + t2651 - t2652 - t2653 + t2654 - t2655
+            - ((t1289 + t1315 + t1316 + t1317 + t1332 + t1371 + t1372 - t1373 + t1388
+                + t1435 + t1436 - t1437 + t1458 + t1522 + t1523 + t1524));
+        (
+            t4087,
+            t4088,
+            t4089,
+            t4090,
+            t4091,
+            t4092,
+            t4093,
+            t4094,
+            t4095,
+            t4096,
+            t4097,
+            t4098,
+            t4099,
+            t4100,
+            t4101,
+            t4102,
+            t4103,
+            t4104,
+            t4105,
+            t4106,
+            t4107,
+            t4108,
+            t4109,
+            t4110,
+            t4111,
+            t4112,
+            t4113,
+            t4114,
+            t4115,
+            t4116,
+            t4117,
+            t4118,
+            t4119,
+            t4120,
+            t4121,
+            t4122,
+            t4123,
+            t4124,
+            t4125,
+            t4126,
+            t4127,
+            t4128,
+            t4129,
+            t4130,
+            t4131,
+            t4132,
+            t4133,
+            t4134,
+            t4135,
+            t4136,
+            t4137,
+            t4138,
+            t4139,
+            t4140,
+            t4141,
+            t4142,
+            t4143,
+            t4144,
+            t4145,
+            t4146,
+            t4147,
+            t4148,
+            t4149,
+            t4150,
+            t4151,
+            t4152,
+            t4153,
+        )
+    };
+    let (
+        t4154,
+        t4155,
+        t4156,
+        t4157,
+        t4158,
+        t4159,
+        t4160,
+        t4161,
+        t4162,
+        t4163,
+        t4164,
+        t4165,
+        t4166,
+        t4167,
+        t4168,
+        t4169,
+        t4170,
+        t4171,
+        t4172,
+        t4173,
+        t4174,
+        t4175,
+        t4176,
+        t4177,
+        t4178,
+        t4179,
+        t4180,
+        t4181,
+        t4182,
+        t4183,
+        t4184,
+        t4185,
+        t4186,
+        t4187,
+        t4188,
+        t4189,
+        t4190,
+        t4191,
+        t4192,
+        t4193,
+        t4194,
+        t4195,
+        t4196,
+        t4197,
+        t4198,
+        t4199,
+        t4200,
+        t4201,
+        t4202,
+        t4203,
+        t4204,
+        t4205,
+        t4206,
+        t4207,
+        t4208,
+        t4209,
+        t4210,
+        t4211,
+        t4212,
+        t4213,
+        t4214,
+        t4215,
+        t4216,
+        t4217,
+        t4218,
+        t4219,
+        t4220,
+    ) = {
+        let t4154 = t2825 + t2880 + t2881 + t2882 + t2883 - t2884 + t2929 + t2988 + t2989
+            + t2990 + t2991 - t2992 - t2993 + t3071 + t3153 + t3154 + t3155 - t3156
+            + t3157 - t3158
+            - ((t1336 - t1356 + t1357 - t1358 + t1392 - t1438 + t1439 + t1440 + t1462
+                + t1525 - t1526 - t1527));
+        let t4155 = t3330 - t3391 - t3392 + t3393 + t3394 + t3395 + t3475 - t3562 + t3563
+            - t3564 - t3565 + t3566 - t3567
+            - ((t1396 - t1441 + t1442 + t1443 + t1466 + t1528 - t1529 - t1530));
+        let t4156 = t3730 - t3811 - t3812 - t3813 - t3814 - t3815
+            - ((t1470 - t1507 - t1508 - t1509));
+        let t4157 = t1233 - t797 - t814 - t839 - t873 - t917 - t971 - t1237 - t1238
+            + t1256 - t1272 + t1273 + t1274 + t1292 + t1309 - t1310 - t1311 + t1339
+            + t1365 + t1366 - t1367 + t1399 + t1429 + t1430 - t1431 + t1473 + t1516
+            + t1517 + t1518
+            - ((t1233 - t1237 - t1238 + t1256 - t1272 + t1273 + t1274 + t1292 + t1309
+                - t1310 - t1311 + t1339 + t1365 + t1366 - t1367 + t1399 + t1429 + t1430
+                - t1431 + t1473 + t1516 + t1517 + t1518));
+        let t4158 = t815 + t840 + t874 + t918 + t972 + t1743 + t1761 - t1762 + t1763
+            - t1764 + t1765 + t1786 + t1807 - t1808 + t1809 + t1810 - t1811 - t1812
+            + t1851 + t1884 + t1885 + t1886 + t1887 + t1888 + t1889 + t1932 + t1966
+            + t1967 + t1968 + t1969 - t1970 - t1971 + t2030 + t2079 + t2080 + t2081
+            - t2082 + t2083 - t2084
+            - ((t1257 + t1263 - t1264 - t1265 + t1293 - t1312 - t1313 - t1314 + t1340
+                + t1368 + t1369 - t1370 + t1400 - t1432 + t1433 + t1434 + t1474 + t1519
+                - t1520 - t1521));
+        let t4159 = t841 + t875 + t919 + t973 + t2297 + t2320 + t2321 - t2322 + t2323
+            - t2324 + t2370 + t2411 + t2412 - t2413 + t2414 - t2415 + t2416 + t2474
+            + t2511 - t2512 + t2513 + t2514 + t2515 + t2516 + t2596 + t2650 + t2651
+            - t2652 - t2653 + t2654 - t2655
+            - ((t1294 + t1315 + t1316 + t1317 + t1341 + t1371 + t1372 - t1373 + t1401
+                + t1435 + t1436 - t1437 + t1475 + t1522 + t1523 + t1524));
+        let t4160 = t876 + t920 + t974 + t2840 + t2880 + t2881 + t2882 + t2883 - t2884
+            + t2948 + t2988 + t2989 + t2990 + t2991 - t2992 - t2993 + t3094 + t3153
+            + t3154 + t3155 - t3156 + t3157 - t3158
+            - ((t1342 - t1356 + t1357 - t1358 + t1402 - t1438 + t1439 + t1440 + t1476
+                + t1525 - t1526 - t1527));
+        let t4161 = t921 + t975 + t3349 - t3391 - t3392 + t3393 + t3394 + t3395 + t3498
+            - t3562 + t3563 - t3564 - t3565 + t3566 - t3567
+            - ((t1403 - t1441 + t1442 + t1443 + t1477 + t1528 - t1529 - t1530));
+        let t4162 = t977 + t3752 - t3811 - t3812 - t3813 - t3814 - t3815
+            - ((t1478 - t1507 - t1508 - t1509));
+        let t4163 = t1260 + t1297 + t1345 + t1406 + t1481 + t1746 + t1766 + t1767 - t1768
+            - t1769 + t1790 + t1819 + t1820 + t1821 + t1822 + t1823 - t1824 + t1856
+            + t1896 + t1897 - t1898 + t1899 + t1900 + t1901 + t1938 + t1984 + t1985
+            + t1986 + t1987 + t1988 - t1989 + t2037 + t2097 + t2098 - t2099 - t2100
+            + t2101 - t2102 - ((t1260 + t1297 + t1345 + t1406 + t1481));
+        let t4164 = t1299 + t1347 + t1408 + t1483 + t2301 - t2332 - t2333 + t2334 + t2335
+            - t2336 + t2375 - t2426 + t2427 + t2428 + t2429 + t2430 + t2431 + t2480
+            - t2532 - t2533 + t2534 + t2535 - t2536 + t2537 + t2603 - t2671 + t2672
+            - t2673 - t2674 + t2675 - t2676 - ((t1299 + t1347 + t1408 + t1483));
+        let t4165 = t1349 + t1410 + t1485 + t2845 + t2895 + t2896 - t2897 + t2898 - t2899
+            + t2954 + t3012 + t3013 + t3014 + t3015 + t3016 - t3017 + t3101 + t3177
+            + t3178 - t3179 - t3180 + t3181 - t3182 - ((t1349 + t1410 + t1485));
+        let t4166 = t1412 + t1487 + t3355 - t3413 - t3414 + t3415 + t3416 + t3417 + t3505
+            - t3589 + t3590 - t3591 - t3592 + t3593 - t3594 - ((t1412 + t1487));
+        let t4167 = t1793 + t1828 - t1829 - t1830 + t1859 + t1905 - t1906 + t1907 + t1941
+            + t1993 + t1994 + t1995 + t2040 + t2106 - t2107 + t2108 + t2302 + t2337
+            + t2338 + t2339 + t2340 - t2341 + t2376 - t2432 + t2433 + t2434 + t2435
+            + t2436 + t2437 + t2481 + t2538 + t2539 + t2540 + t2541 + t2542 - t2543
+            + t2604 - t2677 + t2678 + t2679 - t2680 - t2681 - t2682
+            - ((t1301 + t1351 + t1414 + t1489));
+        let t4168 = t1860 - t1874 - t1875 + t1876 + t1942 - t1996 + t1997 - t1998 + t2041
+            + t2109 + t2110 - t2111 + t2846 + t2900 + t2901 - t2902 + t2903 + t2904
+            + t2955 - t3018 + t3019 + t3020 + t3021 - t3022 - t3023 + t3102 + t3183
+            + t3184 + t3185 + t3186 - t3187 + t3188 - ((t1352 + t1415 + t1490));
+        let t4169 = t1943 - t1999 + t2000 - t2001 + t2042 + t2112 + t2113 - t2114 + t3356
+            + t3418 + t3419 + t3420 - t3421 - t3422 + t3506 - t3595 + t3596 + t3597
+            - t3598 - t3599 - t3600 - ((t1416 + t1491));
+        let t4170 = t2043 - t2069 + t2070 - t2071 + t3759 - t3836 + t3837 + t3838 - t3839
+            - t3840 - t497 * t1492;
+        let t4171 = nalgebra::convert::<f64, T>(0.000619106_f64);
+        let t4172 = t2379 + t2395 + t2396 + t2397 + t2484 + t2547 + t2548 + t2549 + t2607
+            - t2686 + t2687 - t2688 + t2847 + t2905 + t2906 - t2907 + t2908 - t2909
+            + t2956 + t3024 + t3025 + t3026 + t3027 + t3028 - t3029 + t3103 + t3189
+            + t3190 - t3191 - t3192 + t3193 - t3194 - ((t1354 + t1418 + t1495));
+        let t4173 = t2485 + t2550 + t2551 + t2552 + t2608 - t2689 + t2690 - t2691 + t3357
+            - t3423 - t3424 + t3425 + t3426 + t3427 + t3507 - t3601 + t3602 - t3603
+            - t3604 + t3605 - t3606 - ((t1419 + t1496));
+        let t4174 = t2609 + t2634 + t2635 - t2636 + t3760 - t3841 - t3842 - t3843 - t3844
+            - t3845 - t497 * t1497;
+        let t4175 = t2959 - t3033 + t3034 - t3035 + t3106 + t3198 + t3199 - t3200 + t3358
+            + t3428 + t3429 + t3430 + t3431 - t3432 + t3508 - t3607 - t3608 + t3609
+            - t3610 - t3611 - t3612 - ((t1421 + t1500));
+        let t4176 = t3107 - t3131 + t3132 - t3133 + t3761 - t3846 + t3847 + t3848 - t3849
+            - t3850 - t497 * t1501;
+        let t4177 = t3511 + t3534 + t3535 - t3536 + t3762 - t3851 - t3852 + t3853 - t3854
+            - t3855 - t497 * t1504;
+        let t4178 = (t2117 + t2120);
+        let t4179 = t4178 - t657 - t658;
+        let t4180 = t1012 - t1015 + t4178;
+        let t4181 = t1546 - t1549 - ((t2124 - t2127));
+        let t4182 = t2130 - t2133 - ((t2130 - t2133));
+        let t4183 = t2722 - t2725 - ((t2136 - t2139));
+        let t4184 = t3246 - t3249 - ((t2142 - t2145));
+        let t4185 = t3676 - t3679 - ((t2148 - t2151));
+        let t4186 = t3897 - t3900 - ((t2152 - t2155));
+        let t4187 = (t2119 - t2118);
+        let t4188 = t613 - t614 - t4187;
+        let t4189 = t1013 + t1014 - t4187;
+        let t4190 = t1547 + t1548 - ((t2125 + t2126));
+        let t4191 = t2131 + t2132 - ((t2131 + t2132));
+        let t4192 = t2723 + t2724 - ((t2137 + t2138));
+        let t4193 = t3247 + t3248 - ((t2143 + t2144));
+        let t4194 = t3677 + t3678 - ((t2149 + t2150));
+        let t4195 = t3898 + t3899 - ((t2153 + t2154));
+        let t4196 = t808 + t827 + t855 + t893 + t942
+            - ((t1732 - t1756 - t1757 + t1758 + t1759 - t1760 + t1771 + t1801 - t1802
+                + t1803 + t1804 - t1805 - t1806 + t1832 + t1878 + t1879 + t1880 + t1881
+                + t1882 + t1883 + t1909 + t1960 + t1961 + t1962 + t1963 - t1964 - t1965
+                + t2003 + t2073 + t2074 + t2075 + t2076 + t2077 + t2078));
+        let t4197 = t1253 + t1263 - t1264 - t1265 + t1285 - t1312 - t1313 - t1314 + t1328
+            + t1368 + t1369 - t1370 + t1384 - t1432 + t1433 + t1434 + t1454 + t1519
+            - t1520 - t1521
+            - ((t1736 + t1761 - t1762 + t1763 - t1764 + t1765 + t1775 + t1807 - t1808
+                + t1809 + t1810 - t1811 - t1812 + t1836 + t1884 + t1885 + t1886 + t1887
+                + t1888 + t1889 + t1913 + t1966 + t1967 + t1968 + t1969 - t1970 - t1971
+                + t2007 + t2079 + t2080 + t2081 - t2082 + t2083 - t2084));
+        let t4198 = t1741 - t1750 - t1751 + t1780 - t1813 + t1814 - t1815 + t1841 + t1890
+            + t1891 + t1892 + t1918 - t1972 + t1973 + t1974 + t2012 + t2085 - t2086
+            - t2087
+            - ((t1741 - t1750 - t1751 + t1780 - t1813 + t1814 - t1815 + t1841 + t1890
+                + t1891 + t1892 + t1918 - t1972 + t1973 + t1974 + t2012 + t2085 - t2086
+                - t2087));
+        let t4199 = t2290 - t2325 - t2326 - t2327 + t2328 - t2329 + t2359 + t2417 + t2418
+            - t2419 + t2420 - t2421 + t2422 + t2459 - t2517 + t2518 + t2519 + t2520
+            - t2521 - t2522 + t2577 + t2656 + t2657 + t2658 - t2659 - t2660 - t2661
+            - ((t1784 + t1816 - t1817 + t1818 + t1845 + t1893 + t1894 + t1895 + t1922
+                + t1975 + t1976 - t1977 + t2016 + t2088 + t2089 + t2090));
+        let t4200 = t2829 + t2885 + t2886 + t2887 + t2888 + t2889 - t2933 - t2994 + t2995
+            + t2996 + t2997 + t2998 - t2999 + t3075 + t3159 + t3160 - t3161 + t3162
+            - t3163 + t3164
+            - ((t1849 - t1869 + t1870 + t1871 + t1926 - t1978 + t1979 + t1980 + t2020
+                + t2091 - t2092 - t2093));
+        let t4201 = t3334 + t3396 + t3397 + t3398 - t3399 - t3400 + t3479 - t3568 + t3569
+            + t3570 - t3571 - t3572 - t3573
+            - ((t1930 - t1981 + t1982 + t1983 + t2024 + t2094 - t2095 - t2096));
+        let t4202 = t3734 - t3816 + t3817 + t3818 - t3819 - t3820
+            - ((t2028 - t2064 - t2065 - t2066));
+        let t4203 = t815 + t840 + t874 + t918 + t972 + t1257 + t1263 - t1264 - t1265
+            + t1293 - t1312 - t1313 - t1314 + t1340 + t1368 + t1369 - t1370 + t1400
+            - t1432 + t1433 + t1434 + t1474 + t1519 - t1520 - t1521
+            - ((t1743 + t1761 - t1762 + t1763 - t1764 + t1765 + t1786 + t1807 - t1808
+                + t1809 + t1810 - t1811 - t1812 + t1851 + t1884 + t1885 + t1886 + t1887
+                + t1888 + t1889 + t1932 + t1966 + t1967 + t1968 + t1969 - t1970 - t1971
+                + t2030 + t2079 + t2080 + t2081 - t2082 + t2083 - t2084));
+        let t4204 = t816 + t842 + t877 + t922 + t978 + t1745 - t1750 - t1751 + t1788
+            - t1813 + t1814 - t1815 + t1853 + t1890 + t1891 + t1892 + t1934 - t1972
+            + t1973 + t1974 + t2032 + t2085 - t2086 - t2087
+            - ((t1745 - t1750 - t1751 + t1788 - t1813 + t1814 - t1815 + t1853 + t1890
+                + t1891 + t1892 + t1934 - t1972 + t1973 + t1974 + t2032 + t2085 - t2086
+                - t2087));
+        let t4205 = t843 + t878 + t923 + t979 + t2298 - t2325 - t2326 - t2327 + t2328
+            - t2329 + t2371 + t2417 + t2418 - t2419 + t2420 - t2421 + t2422 + t2475
+            - t2517 + t2518 + t2519 + t2520 - t2521 - t2522 + t2597 + t2656 + t2657
+            + t2658 - t2659 - t2660 - t2661
+            - ((t1789 + t1816 - t1817 + t1818 + t1854 + t1893 + t1894 + t1895 + t1935
+                + t1975 + t1976 - t1977 + t2033 + t2088 + t2089 + t2090));
+        let t4206 = t879 + t924 + t980 + t2841 + t2885 + t2886 + t2887 + t2888 + t2889
+            - t2949 - t2994 + t2995 + t2996 + t2997 + t2998 - t2999 + t3095 + t3159
+            + t3160 - t3161 + t3162 - t3163 + t3164
+            - ((t1855 - t1869 + t1870 + t1871 + t1936 - t1978 + t1979 + t1980 + t2034
+                + t2091 - t2092 - t2093));
+        let t4207 = t925 + t981 + t3350 + t3396 + t3397 + t3398 - t3399 - t3400 + t3499
+            - t3568 + t3569 + t3570 - t3571 - t3572 - t3573
+            - ((t1937 - t1981 + t1982 + t1983 + t2035 + t2094 - t2095 - t2096));
+        let t4208 = t983 + t3753 - t3816 + t3817 + t3818 - t3819 - t3820
+            - ((t2036 - t2064 - t2065 - t2066));
+        let t4209 = t1261 + t1300 + t1350 + t1413 + t1488 + t1748 - t1754 + t1755 + t1792
+            - t1825 + t1826 + t1827 + t1858 + t1902 - t1903 + t1904 + t1940 - t1990
+            + t1991 - t1992 + t2039 + t2103 + t2104 - t2105
+            - ((t1748 - t1754 + t1755 + t1792 - t1825 + t1826 + t1827 + t1858 + t1902
+                - t1903 + t1904 + t1940 - t1990 + t1991 - t1992 + t2039 + t2103 + t2104
+                - t2105));
+        let t4210 = t1301 + t1351 + t1414 + t1489 + t2302 + t2337 + t2338 + t2339 + t2340
+            - t2341 + t2376 - t2432 + t2433 + t2434 + t2435 + t2436 + t2437 + t2481
+            + t2538 + t2539 + t2540 + t2541 + t2542 - t2543 + t2604 - t2677 + t2678
+            + t2679 - t2680 - t2681 - t2682
+            - ((t1793 + t1828 - t1829 - t1830 + t1859 + t1905 - t1906 + t1907 + t1941
+                + t1993 + t1994 + t1995 + t2040 + t2106 - t2107 + t2108));
+        let t4211 = t1352 + t1415 + t1490 + t2846 + t2900 + t2901 - t2902 + t2903 + t2904
+            + t2955 - t3018 + t3019 + t3020 + t3021 - t3022 - t3023 + t3102 + t3183
+            + t3184 + t3185 + t3186 - t3187 + t3188
+            - ((t1860 - t1874 - t1875 + t1876 + t1942 - t1996 + t1997 - t1998 + t2041
+                + t2109 + t2110 - t2111));
+        let t4212 = t1416 + t1491 + t3356 + t3418 + t3419 + t3420 - t3421 - t3422 + t3506
+            - t3595 + t3596 + t3597 - t3598 - t3599 - t3600
+            - ((t1943 - t1999 + t2000 - t2001 + t2042 + t2112 + t2113 - t2114));
+        let t4213 = t1493 + t3759 - t3836 + t3837 + t3838 - t3839 - t3840
+            - ((t2043 - t2069 + t2070 - t2071));
+        let t4214 = t1796 + t1863 + t1946 + t2046 + t2305 + t2344 - t2345 - t2346 + t2347
+            + t2380 - t2441 - t2442 + t2443 + t2444 - t2445 + t2446 + t2486 - t2553
+            - t2554 - t2555 + t2556 + t2557 - t2558 + t2610 + t2692 - t2693 - t2694
+            + t2695 + t2696 - t2697 - ((t1796 + t1863 + t1946 + t2046));
+        let t4215 = t1865 + t1948 + t2048 + t2850 + t2910 - t2911 + t2912 + t2913 + t2914
+            + t2960 - t3036 - t3037 + t3038 + t3039 + t3040 - t3041 + t3108 + t3201
+            - t3202 - t3203 - t3204 - t3205 + t3206 - ((t1865 + t1948 + t2048));
+        let t4216 = t1950 + t2050 + t3361 - t3435 - t3436 - t3437 - t3438 - t3439 + t3512
+            + t3616 - t3617 - t3618 + t3619 + t3620 - t3621 - ((t1950 + t2050));
+        let t4217 = t2383 + t2401 + t2402 - t2403 + t2489 - t2562 - t2563 + t2564 + t2613
+            + t2701 - t2702 + t2703 + t2851 + t2915 - t2916 + t2917 + t2918 - t2919
+            + t2961 + t3042 - t3043 + t3044 + t3045 - t3046 - t3047 + t3109 + t3207
+            - t3208 + t3209 + t3210 + t3211 - t3212 - ((t1867 + t1952 + t2052));
+        let t4218 = t2490 - t2565 - t2566 + t2567 + t2614 + t2704 - t2705 + t2706 + t3362
+            + t3440 + t3441 - t3442 + t3443 + t3444 + t3513 + t3622 - t3623 + t3624
+            + t3625 - t3626 - t3627 - ((t1953 + t2053));
+        let t4219 = t2615 - t2640 - t2641 + t2642 + t3765 + t3856 + t3857 - t3858 + t3859
+            - t3860 - t497 * t2054;
+        let t4220 = t2964 - t3051 + t3052 + t3053 + t3112 + t3216 - t3217 - t3218 + t3363
+            - t3445 - t3446 - t3447 + t3448 - t3449 + t3514 + t3628 + t3629 - t3630
+            + t3631 + t3632 - t3633 - ((t1955 + t2057));
+        (
+            t4154,
+            t4155,
+            t4156,
+            t4157,
+            t4158,
+            t4159,
+            t4160,
+            t4161,
+            t4162,
+            t4163,
+            t4164,
+            t4165,
+            t4166,
+            t4167,
+            t4168,
+            t4169,
+            t4170,
+            t4171,
+            t4172,
+            t4173,
+            t4174,
+            t4175,
+            t4176,
+            t4177,
+            t4178,
+            t4179,
+            t4180,
+            t4181,
+            t4182,
+            t4183,
+            t4184,
+            t4185,
+            t4186,
+            t4187,
+            t4188,
+            t4189,
+            t4190,
+            t4191,
+            t4192,
+            t4193,
+            t4194,
+            t4195,
+            t4196,
+            t4197,
+            t4198,
+            t4199,
+            t4200,
+            t4201,
+            t4202,
+            t4203,
+            t4204,
+            t4205,
+            t4206,
+            t4207,
+            t4208,
+            t4209,
+            t4210,
+            t4211,
+            t4212,
+            t4213,
+            t4214,
+            t4215,
+            t4216,
+            t4217,
+            t4218,
+            t4219,
+            t4220,
+        )
+    };
+    let (
+        t4221,
+        t4222,
+        t4223,
+        t4224,
+        t4225,
+        t4226,
+        t4227,
+        t4228,
+        t4229,
+        t4230,
+        t4231,
+        t4232,
+        t4233,
+        t4234,
+        t4235,
+        t4236,
+        t4237,
+        t4238,
+        t4239,
+        t4240,
+        t4241,
+        t4242,
+        t4243,
+        t4244,
+        t4245,
+        t4246,
+        t4247,
+        t4248,
+        t4249,
+        t4250,
+        t4251,
+        t4252,
+        t4253,
+        t4254,
+        t4255,
+        t4256,
+        t4257,
+        t4258,
+        t4259,
+        t4260,
+        t4261,
+        t4262,
+        t4263,
+        t4264,
+        t4265,
+        t4266,
+        t4267,
+        t4268,
+        t4269,
+        t4270,
+        t4271,
+        t4272,
+        t4273,
+        t4274,
+        t4275,
+        t4276,
+        t4277,
+        t4278,
+        t4279,
+        t4280,
+        t4281,
+        t4282,
+        t4283,
+        t4284,
+        t4285,
+        t4286,
+        t4287,
+    ) = {
+        let t4221 = t3113 - t3137 - t3138 - t3139 + t3766 + t3861 - t3862 + t3863 + t3864
+            - t3865 - t497 * t2058;
+        let t4222 = t3517 - t3540 - t3541 + t3542 + t3767 + t3866 + t3867 + t3868 + t3869
+            - t3870 - t497 * t2061;
+        let t4223 = (t2709 + t2712);
+        let t4224 = t4223 - t659 - t660;
+        let t4225 = t4223 - t1018 - t1021;
+        let t4226 = t1552 - t1555 - ((t2716 - t2719));
+        let t4227 = t2136 - t2139 - ((t2722 - t2725));
+        let t4228 = t2728 - t2731 - ((t2728 - t2731));
+        let t4229 = t3252 - t3255 - ((t2734 - t2737));
+        let t4230 = t3682 - t3685 - ((t2740 - t2743));
+        let t4231 = t3902 - t3905 - ((t2744 - t2747));
+        let t4232 = (t2711 - t2710);
+        let t4233 = t623 - t624 - t4232;
+        let t4234 = t1020 - t1019 - t4232;
+        let t4235 = t1553 + t1554 - ((t2717 + t2718));
+        let t4236 = t2137 + t2138 - ((t2723 + t2724));
+        let t4237 = t2729 + t2730 - ((t2729 + t2730));
+        let t4238 = t3253 + t3254 - ((t2735 + t2736));
+        let t4239 = t3683 + t3684 - ((t2741 + t2742));
+        let t4240 = t3903 + t3904 - ((t2745 + t2746));
+        let t4241 = t831 + t859 + t897 + t946
+            - ((t2282 + t2315 - t2316 - t2317 - t2318 + t2319 + t2351 + t2405 + t2406
+                - t2407 + t2408 - t2409 - t2410 + t2451 + t2505 + t2506 + t2507 + t2508
+                + t2509 - t2510 + t2569 + t2644 + t2645 - t2646 - t2647 + t2648
+                - t2649));
+        let t4242 = t1289 + t1315 + t1316 + t1317 + t1332 + t1371 + t1372 - t1373 + t1388
+            + t1435 + t1436 - t1437 + t1458 + t1522 + t1523 + t1524
+            - ((t2286 + t2320 + t2321 - t2322 + t2323 - t2324 + t2355 + t2411 + t2412
+                - t2413 + t2414 - t2415 + t2416 + t2455 + t2511 - t2512 + t2513 + t2514
+                + t2515 + t2516 + t2573 + t2650 + t2651 - t2652 - t2653 + t2654
+                - t2655));
+        let t4243 = t1784 + t1816 - t1817 + t1818 + t1845 + t1893 + t1894 + t1895 + t1922
+            + t1975 + t1976 - t1977 + t2016 + t2088 + t2089 + t2090
+            - ((t2290 - t2325 - t2326 - t2327 + t2328 - t2329 + t2359 + t2417 + t2418
+                - t2419 + t2420 - t2421 + t2422 + t2459 - t2517 + t2518 + t2519 + t2520
+                - t2521 - t2522 + t2577 + t2656 + t2657 + t2658 - t2659 - t2660
+                - t2661));
+        let t4244 = t2295 + t2330 + t2331 + t2364 + t2423 - t2424 - t2425 + t2464 + t2523
+            + t2524 + t2525 + t2582 + t2662 - t2663 + t2664
+            - ((t2295 + t2330 + t2331 + t2364 + t2423 - t2424 - t2425 + t2464 + t2523
+                + t2524 + t2525 + t2582 + t2662 - t2663 + t2664));
+        let t4245 = t2833 + t2890 + t2891 + t2892 + t2893 - t2894 + t2937 + t3000 + t3001
+            + t3002 + t3003 - t3004 - t3005 + t3079 + t3165 + t3166 + t3167 - t3168
+            + t3169 - t3170
+            - ((t2368 - t2389 - t2391 - t2392 + t2468 - t2526 + t2527 - t2528 + t2586
+                + t2665 + t2666 - t2667));
+        let t4246 = t3338 - t3401 - t3402 + t3403 + t3404 + t3405 + t3483 - t3574 + t3575
+            - t3576 - t3577 + t3578 - t3579
+            - ((t2472 - t2529 + t2530 - t2531 + t2590 + t2668 + t2669 - t2670));
+        let t4247 = t3738 - t3821 - t3822 - t3823 - t3824 - t3825
+            - ((t2594 - t2629 + t2630 - t2631));
+        let t4248 = t841 + t875 + t919 + t973 + t1294 + t1315 + t1316 + t1317 + t1341
+            + t1371 + t1372 - t1373 + t1401 + t1435 + t1436 - t1437 + t1475 + t1522
+            + t1523 + t1524
+            - ((t2297 + t2320 + t2321 - t2322 + t2323 - t2324 + t2370 + t2411 + t2412
+                - t2413 + t2414 - t2415 + t2416 + t2474 + t2511 - t2512 + t2513 + t2514
+                + t2515 + t2516 + t2596 + t2650 + t2651 - t2652 - t2653 + t2654
+                - t2655));
+        let t4249 = t843 + t878 + t923 + t979 + t1789 + t1816 - t1817 + t1818 + t1854
+            + t1893 + t1894 + t1895 + t1935 + t1975 + t1976 - t1977 + t2033 + t2088
+            + t2089 + t2090
+            - ((t2298 - t2325 - t2326 - t2327 + t2328 - t2329 + t2371 + t2417 + t2418
+                - t2419 + t2420 - t2421 + t2422 + t2475 - t2517 + t2518 + t2519 + t2520
+                - t2521 - t2522 + t2597 + t2656 + t2657 + t2658 - t2659 - t2660
+                - t2661));
+        let t4250 = t844 + t880 + t926 + t984 + t2300 + t2330 + t2331 + t2373 + t2423
+            - t2424 - t2425 + t2477 + t2523 + t2524 + t2525 + t2599 + t2662 - t2663
+            + t2664
+            - ((t2300 + t2330 + t2331 + t2373 + t2423 - t2424 - t2425 + t2477 + t2523
+                + t2524 + t2525 + t2599 + t2662 - t2663 + t2664));
+        let t4251 = t881 + t927 + t985 + t2842 + t2890 + t2891 + t2892 + t2893 - t2894
+            + t2950 + t3000 + t3001 + t3002 + t3003 - t3004 - t3005 + t3096 + t3165
+            + t3166 + t3167 - t3168 + t3169 - t3170
+            - ((t2374 - t2389 - t2391 - t2392 + t2478 - t2526 + t2527 - t2528 + t2600
+                + t2665 + t2666 - t2667));
+        let t4252 = t928 + t986 + t3351 - t3401 - t3402 + t3403 + t3404 + t3405 + t3500
+            - t3574 + t3575 - t3576 - t3577 + t3578 - t3579
+            - ((t2479 - t2529 + t2530 - t2531 + t2601 + t2668 + t2669 - t2670));
+        let t4253 = t988 + t3754 - t3821 - t3822 - t3823 - t3824 - t3825
+            - ((t2602 - t2629 + t2630 - t2631));
+        let t4254 = t1301 + t1351 + t1414 + t1489 + t1793 + t1828 - t1829 - t1830 + t1859
+            + t1905 - t1906 + t1907 + t1941 + t1993 + t1994 + t1995 + t2040 + t2106
+            - t2107 + t2108
+            - ((t2302 + t2337 + t2338 + t2339 + t2340 - t2341 + t2376 - t2432 + t2433
+                + t2434 + t2435 + t2436 + t2437 + t2481 + t2538 + t2539 + t2540 + t2541
+                + t2542 - t2543 + t2604 - t2677 + t2678 + t2679 - t2680 - t2681
+                - t2682));
+        let t4255 = t1302 + t1353 + t1417 + t1494 + t2304 - t2342 - t2343 + t2378 - t2438
+            + t2439 + t2440 + t2483 - t2544 + t2545 - t2546 + t2606 - t2683 - t2684
+            + t2685
+            - ((t2304 - t2342 - t2343 + t2378 - t2438 + t2439 + t2440 + t2483 - t2544
+                + t2545 - t2546 + t2606 - t2683 - t2684 + t2685));
+        let t4256 = t1354 + t1418 + t1495 + t2847 + t2905 + t2906 - t2907 + t2908 - t2909
+            + t2956 + t3024 + t3025 + t3026 + t3027 + t3028 - t3029 + t3103 + t3189
+            + t3190 - t3191 - t3192 + t3193 - t3194
+            - ((t2379 + t2395 + t2396 + t2397 + t2484 + t2547 + t2548 + t2549 + t2607
+                - t2686 + t2687 - t2688));
+        let t4257 = t1419 + t1496 + t3357 - t3423 - t3424 + t3425 + t3426 + t3427 + t3507
+            - t3601 + t3602 - t3603 - t3604 + t3605 - t3606
+            - ((t2485 + t2550 + t2551 + t2552 + t2608 - t2689 + t2690 - t2691));
+        let t4258 = t1498 + t3760 - t3841 - t3842 - t3843 - t3844 - t3845
+            - ((t2609 + t2634 + t2635 - t2636));
+        let t4259 = t1797 + t1866 + t1951 + t2051 + t2307 - t2348 + t2349 + t2382 - t2447
+            + t2448 - t2449 + t2488 + t2559 - t2560 - t2561 + t2612 + t2698 + t2699
+            - t2700
+            - ((t2307 - t2348 + t2349 + t2382 - t2447 + t2448 - t2449 + t2488 + t2559
+                - t2560 - t2561 + t2612 + t2698 + t2699 - t2700));
+        let t4260 = t1867 + t1952 + t2052 + t2851 + t2915 - t2916 + t2917 + t2918 - t2919
+            + t2961 + t3042 - t3043 + t3044 + t3045 - t3046 - t3047 + t3109 + t3207
+            - t3208 + t3209 + t3210 + t3211 - t3212
+            - ((t2383 + t2401 + t2402 - t2403 + t2489 - t2562 - t2563 + t2564 + t2613
+                + t2701 - t2702 + t2703));
+        let t4261 = t1953 + t2053 + t3362 + t3440 + t3441 - t3442 + t3443 + t3444 + t3513
+            + t3622 - t3623 + t3624 + t3625 - t3626 - t3627
+            - ((t2490 - t2565 - t2566 + t2567 + t2614 + t2704 - t2705 + t2706));
+        let t4262 = t2055 + t3765 + t3856 + t3857 - t3858 + t3859 - t3860
+            - ((t2615 - t2640 - t2641 + t2642));
+        let t4263 = t2386 + t2493 + t2618 + t2854 + t2920 + t2921 - t2922 + t2923 + t2965
+            + t3054 + t3055 + t3056 + t3057 + t3058 - t3059 + t3114 + t3219 + t3220
+            - t3221 - t3222 + t3223 - t3224 - ((t2386 + t2493 + t2618));
+        let t4264 = t2495 + t2620 + t3366 - t3452 - t3453 + t3454 + t3455 + t3456 + t3518
+            - t3637 + t3638 - t3639 - t3640 + t3641 - t3642 - ((t2495 + t2620));
+        let t4265 = t2968 - t3063 + t3064 - t3065 + t3117 + t3228 + t3229 - t3230 + t3367
+            + t3457 + t3458 + t3459 + t3460 - t3461 + t3519 - t3643 - t3644 + t3645
+            - t3646 - t3647 - t3648 - ((t2497 + t2622));
+        let t4266 = t3118 - t3143 + t3144 - t3145 + t3770 - t3871 + t3872 + t3873 - t3874
+            - t3875 - t497 * t2623;
+        let t4267 = nalgebra::convert::<f64, T>(0.001177404_f64);
+        let t4268 = t3522 + t3546 + t3547 - t3548 + t3771 - t3876 - t3877 + t3878 - t3879
+            - t3880 - t497 * t2626;
+        let t4269 = (t3233 - t3236);
+        let t4270 = t661 + t662 + t4269;
+        let t4271 = t1024 - t1027 - t4269;
+        let t4272 = t1558 - t1561 - ((t3240 - t3243));
+        let t4273 = t2142 - t2145 - ((t3246 - t3249));
+        let t4274 = t2734 - t2737 - ((t3252 - t3255));
+        let t4275 = t3258 - t3261 - ((t3258 - t3261));
+        let t4276 = t3688 - t3691 - ((t3264 - t3267));
+        let t4277 = t3907 - t3910 - ((t3268 - t3271));
+        let t4278 = (t3234 + t3235);
+        let t4279 = t632 - t633 - t4278;
+        let t4280 = t1025 + t1026 - t4278;
+        let t4281 = t1559 + t1560 - ((t3241 + t3242));
+        let t4282 = t2143 + t2144 - ((t3247 + t3248));
+        let t4283 = t2735 + t2736 - ((t3253 + t3254));
+        let t4284 = t3259 + t3260 - ((t3259 + t3260));
+        let t4285 = t3689 + t3690 - ((t3265 + t3266));
+        let t4286 = t3908 + t3909 - ((t3269 + t3270));
+        let t4287 = t863 + t901 + t950
+            - ((t2821 + t2875 + t2876 + t2877 + t2878 + t2879 + t2925 + t2982 + t2983
+                + t2984 + t2985 - t2986 - t2987 + t3067 + t3147 + t3148 + t3149 + t3150
+                + t3151 + t3152));
+        (
+            t4221,
+            t4222,
+            t4223,
+            t4224,
+            t4225,
+            t4226,
+            t4227,
+            t4228,
+            t4229,
+            t4230,
+            t4231,
+            t4232,
+            t4233,
+            t4234,
+            t4235,
+            t4236,
+            t4237,
+            t4238,
+            t4239,
+            t4240,
+            t4241,
+            t4242,
+            t4243,
+            t4244,
+            t4245,
+            t4246,
+            t4247,
+            t4248,
+            t4249,
+            t4250,
+            t4251,
+            t4252,
+            t4253,
+            t4254,
+            t4255,
+            t4256,
+            t4257,
+            t4258,
+            t4259,
+            t4260,
+            t4261,
+            t4262,
+            t4263,
+            t4264,
+            t4265,
+            t4266,
+            t4267,
+            t4268,
+            t4269,
+            t4270,
+            t4271,
+            t4272,
+            t4273,
+            t4274,
+            t4275,
+            t4276,
+            t4277,
+            t4278,
+            t4279,
+            t4280,
+            t4281,
+            t4282,
+            t4283,
+            t4284,
+            t4285,
+            t4286,
+            t4287,
+        )
+    };
+    let (
+        t4288,
+        t4289,
+        t4290,
+        t4291,
+        t4292,
+        t4293,
+        t4294,
+        t4295,
+        t4296,
+        t4297,
+        t4298,
+        t4299,
+        t4300,
+        t4301,
+        t4302,
+        t4303,
+        t4304,
+        t4305,
+        t4306,
+        t4307,
+        t4308,
+        t4309,
+        t4310,
+        t4311,
+        t4312,
+        t4313,
+        t4314,
+        t4315,
+        t4316,
+        t4317,
+        t4318,
+        t4319,
+        t4320,
+        t4321,
+        t4322,
+        t4323,
+        t4324,
+        t4325,
+        t4326,
+        t4327,
+        t4328,
+        t4329,
+        t4330,
+        t4331,
+        t4332,
+        t4333,
+        t4334,
+        t4335,
+        t4336,
+        t4337,
+        t4338,
+        t4339,
+        t4340,
+        t4341,
+        t4342,
+        t4343,
+        t4344,
+        t4345,
+        t4346,
+        t4347,
+        t4348,
+        t4349,
+        t4350,
+        t4351,
+        t4352,
+        t4353,
+        t4354,
+    ) = {
+        let t4288 = t1336 - t1356 + t1357 - t1358 + t1392 - t1438 + t1439 + t1440 + t1462
+            + t1525 - t1526 - t1527
+            - ((t2825 + t2880 + t2881 + t2882 + t2883 - t2884 + t2929 + t2988 + t2989
+                + t2990 + t2991 - t2992 - t2993 + t3071 + t3153 + t3154 + t3155 - t3156
+                + t3157 - t3158));
+        let t4289 = t1849 - t1869 + t1870 + t1871 + t1926 - t1978 + t1979 + t1980 + t2020
+            + t2091 - t2092 - t2093
+            - ((t2829 + t2885 + t2886 + t2887 + t2888 + t2889 - t2933 - t2994 + t2995
+                + t2996 + t2997 + t2998 - t2999 + t3075 + t3159 + t3160 - t3161 + t3162
+                - t3163 + t3164));
+        let t4290 = t2368 - t2389 - t2391 - t2392 + t2468 - t2526 + t2527 - t2528 + t2586
+            + t2665 + t2666 - t2667
+            - ((t2833 + t2890 + t2891 + t2892 + t2893 - t2894 + t2937 + t3000 + t3001
+                + t3002 + t3003 - t3004 - t3005 + t3079 + t3165 + t3166 + t3167 - t3168
+                + t3169 - t3170));
+        let t4291 = t2838 - t2858 + t2859 - t2942 - t3006 + t3007 + t3008 + t3084 + t3171
+            - t3172 - t3173
+            - ((t2838 - t2858 + t2859 - t2942 - t3006 + t3007 + t3008 + t3084 + t3171
+                - t3172 - t3173));
+        let t4292 = t3342 + t3406 + t3407 + t3408 + t3409 - t3410 + t3487 - t3580 - t3581
+            + t3582 - t3583 - t3584 - t3585
+            - ((t2946 - t3009 + t3010 + t3011 + t3088 + t3174 - t3175 - t3176));
+        let t4293 = t3742 - t3826 + t3827 + t3828 - t3829 - t3830
+            - ((t3092 - t3126 - t3127 - t3128));
+        let t4294 = t876 + t920 + t974 + t1342 - t1356 + t1357 - t1358 + t1402 - t1438
+            + t1439 + t1440 + t1476 + t1525 - t1526 - t1527
+            - ((t2840 + t2880 + t2881 + t2882 + t2883 - t2884 + t2948 + t2988 + t2989
+                + t2990 + t2991 - t2992 - t2993 + t3094 + t3153 + t3154 + t3155 - t3156
+                + t3157 - t3158));
+        let t4295 = t879 + t924 + t980 + t1855 - t1869 + t1870 + t1871 + t1936 - t1978
+            + t1979 + t1980 + t2034 + t2091 - t2092 - t2093
+            - ((t2841 + t2885 + t2886 + t2887 + t2888 + t2889 - t2949 - t2994 + t2995
+                + t2996 + t2997 + t2998 - t2999 + t3095 + t3159 + t3160 - t3161 + t3162
+                - t3163 + t3164));
+        let t4296 = t881 + t927 + t985 + t2374 - t2389 - t2391 - t2392 + t2478 - t2526
+            + t2527 - t2528 + t2600 + t2665 + t2666 - t2667
+            - ((t2842 + t2890 + t2891 + t2892 + t2893 - t2894 + t2950 + t3000 + t3001
+                + t3002 + t3003 - t3004 - t3005 + t3096 + t3165 + t3166 + t3167 - t3168
+                + t3169 - t3170));
+        let t4297 = t882 + t929 + t989 + t2844 - t2858 + t2859 - t2952 - t3006 + t3007
+            + t3008 + t3098 + t3171 - t3172 - t3173
+            - ((t2844 - t2858 + t2859 - t2952 - t3006 + t3007 + t3008 + t3098 + t3171
+                - t3172 - t3173));
+        let t4298 = t930 + t990 + t3352 + t3406 + t3407 + t3408 + t3409 - t3410 + t3501
+            - t3580 - t3581 + t3582 - t3583 - t3584 - t3585
+            - ((t2953 - t3009 + t3010 + t3011 + t3099 + t3174 - t3175 - t3176));
+        let t4299 = t992 + t3755 - t3826 + t3827 + t3828 - t3829 - t3830
+            - ((t3100 - t3126 - t3127 - t3128));
+        let t4300 = t1352 + t1415 + t1490 + t1860 - t1874 - t1875 + t1876 + t1942 - t1996
+            + t1997 - t1998 + t2041 + t2109 + t2110 - t2111
+            - ((t2846 + t2900 + t2901 - t2902 + t2903 + t2904 + t2955 - t3018 + t3019
+                + t3020 + t3021 - t3022 - t3023 + t3102 + t3183 + t3184 + t3185 + t3186
+                - t3187 + t3188));
+        let t4301 = t1354 + t1418 + t1495 + t2379 + t2395 + t2396 + t2397 + t2484 + t2547
+            + t2548 + t2549 + t2607 - t2686 + t2687 - t2688
+            - ((t2847 + t2905 + t2906 - t2907 + t2908 - t2909 + t2956 + t3024 + t3025
+                + t3026 + t3027 + t3028 - t3029 + t3103 + t3189 + t3190 - t3191 - t3192
+                + t3193 - t3194));
+        let t4302 = t1355 + t1420 + t1499 + t2849 - t2862 - t2863 + t2958 - t3030 + t3031
+            - t3032 + t3105 + t3195 + t3196 - t3197
+            - ((t2849 - t2862 - t2863 + t2958 - t3030 + t3031 - t3032 + t3105 + t3195
+                + t3196 - t3197));
+        let t4303 = t1421 + t1500 + t3358 + t3428 + t3429 + t3430 + t3431 - t3432 + t3508
+            - t3607 - t3608 + t3609 - t3610 - t3611 - t3612
+            - ((t2959 - t3033 + t3034 - t3035 + t3106 + t3198 + t3199 - t3200));
+        let t4304 = t1502 + t3761 - t3846 + t3847 + t3848 - t3849 - t3850
+            - ((t3107 - t3131 + t3132 - t3133));
+        let t4305 = t1867 + t1952 + t2052 + t2383 + t2401 + t2402 - t2403 + t2489 - t2562
+            - t2563 + t2564 + t2613 + t2701 - t2702 + t2703
+            - ((t2851 + t2915 - t2916 + t2917 + t2918 - t2919 + t2961 + t3042 - t3043
+                + t3044 + t3045 - t3046 - t3047 + t3109 + t3207 - t3208 + t3209 + t3210
+                + t3211 - t3212));
+        let t4306 = t1868 + t1954 + t2056 + t2853 - t2867 + t2868 + t2963 - t3048 + t3049
+            + t3050 + t3111 + t3213 - t3214 - t3215
+            - ((t2853 - t2867 + t2868 + t2963 - t3048 + t3049 + t3050 + t3111 + t3213
+                - t3214 - t3215));
+        let t4307 = t1955 + t2057 + t3363 - t3445 - t3446 - t3447 + t3448 - t3449 + t3514
+            + t3628 + t3629 - t3630 + t3631 + t3632 - t3633
+            - ((t2964 - t3051 + t3052 + t3053 + t3112 + t3216 - t3217 - t3218));
+        let t4308 = t2059 + t3766 + t3861 - t3862 + t3863 + t3864 - t3865
+            - ((t3113 - t3137 - t3138 - t3139));
+        let t4309 = t2387 + t2496 + t2621 + t2856 - t2872 - t2873 + t2967 - t3060 + t3061
+            - t3062 + t3116 + t3225 + t3226 - t3227
+            - ((t2856 - t2872 - t2873 + t2967 - t3060 + t3061 - t3062 + t3116 + t3225
+                + t3226 - t3227));
+        let t4310 = t2497 + t2622 + t3367 + t3457 + t3458 + t3459 + t3460 - t3461 + t3519
+            - t3643 - t3644 + t3645 - t3646 - t3647 - t3648
+            - ((t2968 - t3063 + t3064 - t3065 + t3117 + t3228 + t3229 - t3230));
+        let t4311 = t2624 + t3770 - t3871 + t3872 + t3873 - t3874 - t3875
+            - ((t3118 - t3143 + t3144 - t3145));
+        let t4312 = t2971 + t3121 + t3370 + t3464 - t3465 - t3466 + t3467 + t3523 - t3652
+            + t3653 + t3654 + t3655 + t3656 - t3657 - ((t2971 + t3121));
+        let t4313 = t3526 + t3552 + t3553 + t3554 + t3774 + t3881 + t3882 + t3883 + t3884
+            - t3885 - t497 * t3123;
+        let t4314 = (t3663 + t3666);
+        let t4315 = t4314 - t663 - t664;
+        let t4316 = t4314 - t1030 - t1033;
+        let t4317 = t1564 - t1567 - ((t3670 - t3673));
+        let t4318 = t2148 - t2151 - ((t3676 - t3679));
+        let t4319 = t2740 - t2743 - ((t3682 - t3685));
+        let t4320 = t3264 - t3267 - ((t3688 - t3691));
+        let t4321 = t3694 - t3697 - ((t3694 - t3697));
+        let t4322 = t3912 - t3915 - ((t3698 - t3701));
+        let t4323 = (t3665 - t3664);
+        let t4324 = t640 - t641 - t4323;
+        let t4325 = t1032 - t1031 - t4323;
+        let t4326 = t1565 + t1566 - ((t3671 + t3672));
+        let t4327 = t2149 + t2150 - ((t3677 + t3678));
+        let t4328 = t2741 + t2742 - ((t3683 + t3684));
+        let t4329 = t3265 + t3266 - ((t3689 + t3690));
+        let t4330 = t3695 + t3696 - ((t3695 + t3696));
+        let t4331 = t3913 + t3914 - ((t3699 + t3700));
+        let t4332 = t905 + t954
+            - ((t3326 - t3386 - t3387 + t3388 + t3389 + t3390 + t3471 - t3556 + t3557
+                - t3558 - t3559 + t3560 - t3561));
+        let t4333 = t1396 - t1441 + t1442 + t1443 + t1466 + t1528 - t1529 - t1530
+            - ((t3330 - t3391 - t3392 + t3393 + t3394 + t3395 + t3475 - t3562 + t3563
+                - t3564 - t3565 + t3566 - t3567));
+        let t4334 = t1930 - t1981 + t1982 + t1983 + t2024 + t2094 - t2095 - t2096
+            - ((t3334 + t3396 + t3397 + t3398 - t3399 - t3400 + t3479 - t3568 + t3569
+                + t3570 - t3571 - t3572 - t3573));
+        let t4335 = t2472 - t2529 + t2530 - t2531 + t2590 + t2668 + t2669 - t2670
+            - ((t3338 - t3401 - t3402 + t3403 + t3404 + t3405 + t3483 - t3574 + t3575
+                - t3576 - t3577 + t3578 - t3579));
+        let t4336 = t2946 - t3009 + t3010 + t3011 + t3088 + t3174 - t3175 - t3176
+            - ((t3342 + t3406 + t3407 + t3408 + t3409 - t3410 + t3487 - t3580 - t3581
+                + t3582 - t3583 - t3584 - t3585));
+        let t4337 = t3347 + t3411 + t3412 + t3492 - t3586 + t3587 - t3588
+            - ((t3347 + t3411 + t3412 + t3492 - t3586 + t3587 - t3588));
+        let t4338 = t3746 - t3831 - t3832 + t3833 - t3834 - t3835
+            - ((t3496 + t3529 + t3530 - t3531));
+        let t4339 = t921 + t975 + t1403 - t1441 + t1442 + t1443 + t1477 + t1528 - t1529
+            - t1530
+            - ((t3349 - t3391 - t3392 + t3393 + t3394 + t3395 + t3498 - t3562 + t3563
+                - t3564 - t3565 + t3566 - t3567));
+        let t4340 = t925 + t981 + t1937 - t1981 + t1982 + t1983 + t2035 + t2094 - t2095
+            - t2096
+            - ((t3350 + t3396 + t3397 + t3398 - t3399 - t3400 + t3499 - t3568 + t3569
+                + t3570 - t3571 - t3572 - t3573));
+        let t4341 = t928 + t986 + t2479 - t2529 + t2530 - t2531 + t2601 + t2668 + t2669
+            - t2670
+            - ((t3351 - t3401 - t3402 + t3403 + t3404 + t3405 + t3500 - t3574 + t3575
+                - t3576 - t3577 + t3578 - t3579));
+        let t4342 = t930 + t990 + t2953 - t3009 + t3010 + t3011 + t3099 + t3174 - t3175
+            - t3176
+            - ((t3352 + t3406 + t3407 + t3408 + t3409 - t3410 + t3501 - t3580 - t3581
+                + t3582 - t3583 - t3584 - t3585));
+        let t4343 = t931 + t993 + t3354 + t3411 + t3412 + t3503 - t3586 + t3587 - t3588
+            - ((t3354 + t3411 + t3412 + t3503 - t3586 + t3587 - t3588));
+        let t4344 = t995 + t3756 - t3831 - t3832 + t3833 - t3834 - t3835
+            - ((t3504 + t3529 + t3530 - t3531));
+        let t4345 = t1416 + t1491 + t1943 - t1999 + t2000 - t2001 + t2042 + t2112 + t2113
+            - t2114
+            - ((t3356 + t3418 + t3419 + t3420 - t3421 - t3422 + t3506 - t3595 + t3596
+                + t3597 - t3598 - t3599 - t3600));
+        let t4346 = t1419 + t1496 + t2485 + t2550 + t2551 + t2552 + t2608 - t2689 + t2690
+            - t2691
+            - ((t3357 - t3423 - t3424 + t3425 + t3426 + t3427 + t3507 - t3601 + t3602
+                - t3603 - t3604 + t3605 - t3606));
+        let t4347 = t1421 + t1500 + t2959 - t3033 + t3034 - t3035 + t3106 + t3198 + t3199
+            - t3200
+            - ((t3358 + t3428 + t3429 + t3430 + t3431 - t3432 + t3508 - t3607 - t3608
+                + t3609 - t3610 - t3611 - t3612));
+        let t4348 = t1422 + t1503 + t3360 + t3433 + t3434 + t3510 - t3613 + t3614 - t3615
+            - ((t3360 + t3433 + t3434 + t3510 - t3613 + t3614 - t3615));
+        let t4349 = t1505 + t3762 - t3851 - t3852 + t3853 - t3854 - t3855
+            - ((t3511 + t3534 + t3535 - t3536));
+        let t4350 = t1953 + t2053 + t2490 - t2565 - t2566 + t2567 + t2614 + t2704 - t2705
+            + t2706
+            - ((t3362 + t3440 + t3441 - t3442 + t3443 + t3444 + t3513 + t3622 - t3623
+                + t3624 + t3625 - t3626 - t3627));
+        let t4351 = t1955 + t2057 + t2964 - t3051 + t3052 + t3053 + t3112 + t3216 - t3217
+            - t3218
+            - ((t3363 - t3445 - t3446 - t3447 + t3448 - t3449 + t3514 + t3628 + t3629
+                - t3630 + t3631 + t3632 - t3633));
+        let t4352 = t1956 + t2060 + t3365 - t3450 - t3451 + t3516 + t3634 - t3635 + t3636
+            - ((t3365 - t3450 - t3451 + t3516 + t3634 - t3635 + t3636));
+        let t4353 = t2062 + t3767 + t3866 + t3867 + t3868 + t3869 - t3870
+            - ((t3517 - t3540 - t3541 + t3542));
+        let t4354 = t2497 + t2622 + t2968 - t3063 + t3064 - t3065 + t3117 + t3228 + t3229
+            - t3230
+            - ((t3367 + t3457 + t3458 + t3459 + t3460 - t3461 + t3519 - t3643 - t3644
+                + t3645 - t3646 - t3647 - t3648));
+        (
+            t4288,
+            t4289,
+            t4290,
+            t4291,
+            t4292,
+            t4293,
+            t4294,
+            t4295,
+            t4296,
+            t4297,
+            t4298,
+            t4299,
+            t4300,
+            t4301,
+            t4302,
+            t4303,
+            t4304,
+            t4305,
+            t4306,
+            t4307,
+            t4308,
+            t4309,
+            t4310,
+            t4311,
+            t4312,
+            t4313,
+            t4314,
+            t4315,
+            t4316,
+            t4317,
+            t4318,
+            t4319,
+            t4320,
+            t4321,
+            t4322,
+            t4323,
+            t4324,
+            t4325,
+            t4326,
+            t4327,
+            t4328,
+            t4329,
+            t4330,
+            t4331,
+            t4332,
+            t4333,
+            t4334,
+            t4335,
+            t4336,
+            t4337,
+            t4338,
+            t4339,
+            t4340,
+            t4341,
+            t4342,
+            t4343,
+            t4344,
+            t4345,
+            t4346,
+            t4347,
+            t4348,
+            t4349,
+            t4350,
+            t4351,
+            t4352,
+            t4353,
+            t4354,
+        )
+    };
+    let (
+        t4355,
+        t4356,
+        t4357,
+        t4358,
+        t4359,
+        t4360,
+        t4361,
+        t4362,
+        t4363,
+        t4364,
+        t4365,
+        t4366,
+        t4367,
+        t4368,
+        t4369,
+        t4370,
+        t4371,
+        t4372,
+        t4373,
+        t4374,
+        t4375,
+        t4376,
+        t4377,
+        t4378,
+        t4379,
+        t4380,
+        t4381,
+        t4382,
+        t4383,
+        t4384,
+        t4385,
+        t4386,
+        t4387,
+        t4388,
+        t4389,
+        t4390,
+        t4391,
+        t4392,
+        t4393,
+        t4394,
+        t4395,
+        t4396,
+        t4397,
+        t4398,
+        t4399,
+        t4400,
+        t4401,
+        t4402,
+        t4403,
+        t4404,
+        t4405,
+        t4406,
+        t4407,
+        t4408,
+        t4409,
+        t4410,
+        t4411,
+        t4412,
+        t4413,
+        t4414,
+        t4415,
+        t4416,
+        t4417,
+        t4418,
+        t4419,
+    ) = {
+        let t4355 = t2498 + t2625 + t3369 + t3462 + t3463 + t3521 - t3649 + t3650 - t3651
+            - ((t3369 + t3462 + t3463 + t3521 - t3649 + t3650 - t3651));
+        let t4356 = t2627 + t3771 - t3876 - t3877 + t3878 - t3879 - t3880
+            - ((t3522 + t3546 + t3547 - t3548));
+        let t4357 = t2972 + t3122 + t3372 + t3468 - t3469 + t3525 - t3658 + t3659 + t3660
+            - ((t3372 + t3468 - t3469 + t3525 - t3658 + t3659 + t3660));
+        let t4358 = t3124 + t3774 + t3881 + t3882 + t3883 + t3884 - t3885
+            - ((t3526 + t3552 + t3553 + t3554));
+        let t4359 = (t3886 + t3889);
+        let t4360 = t4359 - t665 - t666;
+        let t4361 = t1034 - t1037 + t4359;
+        let t4362 = t1568 - t1571 - ((t3892 - t3895));
+        let t4363 = t2152 - t2155 - ((t3897 - t3900));
+        let t4364 = t2744 - t2747 - ((t3902 - t3905));
+        let t4365 = t3268 - t3271 - ((t3907 - t3910));
+        let t4366 = t3698 - t3701 - ((t3912 - t3915));
+        let t4367 = t3917 - t3920 - ((t3917 - t3920));
+        let t4368 = (t3888 - t3887);
+        let t4369 = t645 - t646 - t4368;
+        let t4370 = t1035 + t1036 - t4368;
+        let t4371 = t1569 + t1570 - ((t3893 + t3894));
+        let t4372 = t2153 + t2154 - ((t3898 + t3899));
+        let t4373 = t2745 + t2746 - ((t3903 + t3904));
+        let t4374 = t3269 + t3270 - ((t3908 + t3909));
+        let t4375 = t3699 + t3700 - ((t3913 + t3914));
+        let t4376 = t3918 + t3919 - ((t3918 + t3919));
+        let t4377 = t959 - ((t3726 - t3806 - t3807 - t3808 - t3809 - t3810));
+        let t4378 = t1470 - t1507 - t1508 - t1509
+            - ((t3730 - t3811 - t3812 - t3813 - t3814 - t3815));
+        let t4379 = t2028 - t2064 - t2065 - t2066
+            - ((t3734 - t3816 + t3817 + t3818 - t3819 - t3820));
+        let t4380 = t2594 - t2629 + t2630 - t2631
+            - ((t3738 - t3821 - t3822 - t3823 - t3824 - t3825));
+        let t4381 = t3092 - t3126 - t3127 - t3128
+            - ((t3742 - t3826 + t3827 + t3828 - t3829 - t3830));
+        let t4382 = t3496 + t3529 + t3530 - t3531
+            - ((t3746 - t3831 - t3832 + t3833 - t3834 - t3835));
+        let t4383 = t3751 + t3779 + t3780 - ((t3751 + t3779 + t3780));
+        let t4384 = t977 + t1478 - t1507 - t1508 - t1509
+            - ((t3752 - t3811 - t3812 - t3813 - t3814 - t3815));
+        let t4385 = t983 + t2036 - t2064 - t2065 - t2066
+            - ((t3753 - t3816 + t3817 + t3818 - t3819 - t3820));
+        let t4386 = t988 + t2602 - t2629 + t2630 - t2631
+            - ((t3754 - t3821 - t3822 - t3823 - t3824 - t3825));
+        let t4387 = t992 + t3100 - t3126 - t3127 - t3128
+            - ((t3755 - t3826 + t3827 + t3828 - t3829 - t3830));
+        let t4388 = t995 + t3504 + t3529 + t3530 - t3531
+            - ((t3756 - t3831 - t3832 + t3833 - t3834 - t3835));
+        let t4389 = t42 * t996 + t3758 + t3779 + t3780 - ((t3758 + t3779 + t3780));
+        let t4390 = t1493 + t2043 - t2069 + t2070 - t2071
+            - ((t3759 - t3836 + t3837 + t3838 - t3839 - t3840));
+        let t4391 = t1498 + t2609 + t2634 + t2635 - t2636
+            - ((t3760 - t3841 - t3842 - t3843 - t3844 - t3845));
+        let t4392 = t1502 + t3107 - t3131 + t3132 - t3133
+            - ((t3761 - t3846 + t3847 + t3848 - t3849 - t3850));
+        let t4393 = t1505 + t3511 + t3534 + t3535 - t3536
+            - ((t3762 - t3851 - t3852 + t3853 - t3854 - t3855));
+        let t4394 = t42 * t1506 + t3764 + t3783 + t3784 - ((t3764 + t3783 + t3784));
+        let t4395 = t2055 + t2615 - t2640 - t2641 + t2642
+            - ((t3765 + t3856 + t3857 - t3858 + t3859 - t3860));
+        let t4396 = t2059 + t3113 - t3137 - t3138 - t3139
+            - ((t3766 + t3861 - t3862 + t3863 + t3864 - t3865));
+        let t4397 = t2062 + t3517 - t3540 - t3541 + t3542
+            - ((t3767 + t3866 + t3867 + t3868 + t3869 - t3870));
+        let t4398 = t42 * t2063 + t3769 - t3788 + t3789 - ((t3769 - t3788 + t3789));
+        let t4399 = t2624 + t3118 - t3143 + t3144 - t3145
+            - ((t3770 - t3871 + t3872 + t3873 - t3874 - t3875));
+        let t4400 = t2627 + t3522 + t3546 + t3547 - t3548
+            - ((t3771 - t3876 - t3877 + t3878 - t3879 - t3880));
+        let t4401 = t42 * t2628 + t3773 + t3793 + t3794 - ((t3773 + t3793 + t3794));
+        let t4402 = t3124 + t3526 + t3552 + t3553 + t3554
+            - ((t3774 + t3881 + t3882 + t3883 + t3884 - t3885));
+        let t4403 = t42 * t3125 + t3776 - t3798 + t3799 - ((t3776 - t3798 + t3799));
+        let t4404 = t42 * t3528 + t3778 + t3803 + t3804 - ((t3778 + t3803 + t3804));
+        let t4405 = t573 * t573;
+        let t4406 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
+        let t4407 = t574 * t574;
+        let t4408 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
+        let t4409 = t573 * (t572 + t4406 * t4405) + t4406 * t573 * t4407;
+        let t4410 = t4406 * t574 * t4405 + t574 * (t572 + t4406 * t4407);
+        let t4411 = t573 * t579 + t574 * t580;
+        let t4412 = t573 * t592 + t574 * t593;
+        let t4413 = t573 * t604 + t574 * t605;
+        let t4414 = t573 * t615 + t574 * t616;
+        let t4415 = t573 * t625 + t574 * t626;
+        let t4416 = t573 * t634 + t574 * t635;
+        let t4417 = t573 * t642 + t574 * t643;
+        let t4418 = t573 * t647 + t574 * t648;
+        let t4419 = t650 * t4405 + t650 * t4407;
+        (
+            t4355,
+            t4356,
+            t4357,
+            t4358,
+            t4359,
+            t4360,
+            t4361,
+            t4362,
+            t4363,
+            t4364,
+            t4365,
+            t4366,
+            t4367,
+            t4368,
+            t4369,
+            t4370,
+            t4371,
+            t4372,
+            t4373,
+            t4374,
+            t4375,
+            t4376,
+            t4377,
+            t4378,
+            t4379,
+            t4380,
+            t4381,
+            t4382,
+            t4383,
+            t4384,
+            t4385,
+            t4386,
+            t4387,
+            t4388,
+            t4389,
+            t4390,
+            t4391,
+            t4392,
+            t4393,
+            t4394,
+            t4395,
+            t4396,
+            t4397,
+            t4398,
+            t4399,
+            t4400,
+            t4401,
+            t4402,
+            t4403,
+            t4404,
+            t4405,
+            t4406,
+            t4407,
+            t4408,
+            t4409,
+            t4410,
+            t4411,
+            t4412,
+            t4413,
+            t4414,
+            t4415,
+            t4416,
+            t4417,
+            t4418,
+            t4419,
+        )
+    };
+    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    out0[(0, 0)] = t573 * t4409 + t574 * t4410;
+    out0[(0, 1)] = t4411;
+    out0[(0, 2)] = t4412;
+    out0[(0, 3)] = t4413;
+    out0[(0, 4)] = t4414;
+    out0[(0, 5)] = t4415;
+    out0[(0, 6)] = t4416;
+    out0[(0, 7)] = t4417;
+    out0[(0, 8)] = t4418;
+    out0[(1, 0)] = t4411;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.5544154343580168_f64)
+        + t0 * (t309 + t132 * t132) + t4 * (t314 + t138 * t138) + t329 + t330
+        + t6 * (t333 + t149 * t149) + t353 + t354 + t355 + t16 * (t361 + t174 * t174)
+        - t383 + t384 - t385 + t24 * (t397 + t199 * t199) + t433 + t434 + t435
+        + t32 * (t447 + t237 * t237) + t479 + t480 - t481 + t42 * (t499 + t273 * t273)
+        + t554 + t555 + t556;
+    out0[(1, 2)] = t581;
+    out0[(1, 3)] = t582;
+    out0[(1, 4)] = t583;
+    out0[(1, 5)] = t584;
+    out0[(1, 6)] = t585;
+    out0[(1, 7)] = t586;
+    out0[(1, 8)] = t587;
+    out0[(2, 0)] = t4412;
+    out0[(2, 1)] = t581;
+    out0[(2, 2)] = t3 + t0 * (t309 + t308 * t311) + t4 * (t314 + t136 * t136) + t329
+        + t330 + t6 * (t333 + t152 * t152) + t353 + t354 + t355
+        + t16 * (t361 + t176 * t176) - t383 + t384 - t385 + t24 * (t397 + t203 * t203)
+        + t433 + t434 + t435 + t32 * (t447 + t239 * t239) + t479 + t480 - t481
+        + t42 * (t499 + t275 * t275) + t554 + t555 + t556;
+    out0[(2, 3)] = t594;
+    out0[(2, 4)] = t595;
+    out0[(2, 5)] = t596;
+    out0[(2, 6)] = t597;
+    out0[(2, 7)] = t598;
+    out0[(2, 8)] = t599;
+    out0[(3, 0)] = t4413;
+    out0[(3, 1)] = t582;
+    out0[(3, 2)] = t594;
+    out0[(3, 3)] = nalgebra::convert::<f64, T>(0.0288066_f64)
+        + t4 * (t320 * t307 * t319 + t320 * t311 * t319 + t139 * t139)
+        + t6 * (t307 * t336 + t311 * t336 + t154 * t154) + t69 * t348 + t68 * t349
+        + t16 * (t307 * t365 + t311 * t365 + t178 * t178) + t69 * t79 * t373
+        + t69 * t80 * t375 - t68 * t376 + t24 * (t307 * t402 + t311 * t402 + t205 * t205)
+        + t102 * t411 + t103 * t412 + t69 * t80 * t416
+        + t32 * (t307 * t453 + t311 * t453 + t241 * t241) + t112 * t461 + t113 * t463
+        - t103 * t464 + t42 * (t307 * t506 + t311 * t506 + t277 * t277) + t126 * t518
+        + t127 * t519 + t113 * t523;
+    out0[(3, 4)] = t606;
+    out0[(3, 5)] = t607;
+    out0[(3, 6)] = t608;
+    out0[(3, 7)] = t609;
+    out0[(3, 8)] = t610;
+    out0[(4, 0)] = t4414;
+    out0[(4, 1)] = t583;
+    out0[(4, 2)] = t595;
+    out0[(4, 3)] = t606;
+    out0[(4, 4)] = t15 + t6 * (t161 * t161 + t162 * t162 + t163 * t163)
+        + t16 * (t182 * t182 + t183 * t183 + t184 * t184) + t80 * t378 + t79 * t381
+        + t24 * (t209 * t209 + t210 * t210 + t211 * t211) - t80 * t94 * t419
+        + t80 * t95 * t421 + t79 * t426 + t32 * (t245 * t245 + t246 * t246 + t247 * t247)
+        + t114 * t465 + t115 * t467 + t80 * t95 * t468
+        + t42 * (t281 * t281 + t282 * t282 + t283 * t283) - t128 * t525 + t129 * t526
+        - t115 * t530;
+    out0[(4, 5)] = t617;
+    out0[(4, 6)] = t618;
+    out0[(4, 7)] = t619;
+    out0[(4, 8)] = t620;
+    out0[(5, 0)] = t4415;
+    out0[(5, 1)] = t584;
+    out0[(5, 2)] = t596;
+    out0[(5, 3)] = t607;
+    out0[(5, 4)] = t617;
+    out0[(5, 5)] = t23 + t16 * (t191 * t191 + t192 * t192 + t193 * t193)
+        + t24 * (t215 * t215 + t216 * t216 + t217 * t217) + t95 * t428 + t94 * t429
+        + t32 * (t251 * t251 + t252 * t252 + t253 * t253) + t95 * t104 * t469
+        + t95 * t105 * t471 - t94 * t472
+        + t42 * (t287 * t287 + t288 * t288 + t289 * t289) + t130 * t532 + t131 * t533
+        + t95 * t105 * t537;
+    out0[(5, 6)] = t627;
+    out0[(5, 7)] = t628;
+    out0[(5, 8)] = t629;
+    out0[(6, 0)] = t4416;
+    out0[(6, 1)] = t585;
+    out0[(6, 2)] = t597;
+    out0[(6, 3)] = t608;
+    out0[(6, 4)] = t618;
+    out0[(6, 5)] = t627;
+    out0[(6, 6)] = t31 + t24 * (t224 * t224 + t225 * t225 + t226 * t226)
+        + t32 * (t257 * t257 + t258 * t258 + t259 * t259) + t105 * t474 + t104 * t477
+        + t42 * (t293 * t293 + t294 * t294 + t295 * t295) - t105 * t120 * t540
+        + t105 * t121 * t542 - t104 * t546;
+    out0[(6, 7)] = t636;
+    out0[(6, 8)] = t637;
+    out0[(7, 0)] = t4417;
+    out0[(7, 1)] = t586;
+    out0[(7, 2)] = t598;
+    out0[(7, 3)] = t609;
+    out0[(7, 4)] = t619;
+    out0[(7, 5)] = t628;
+    out0[(7, 6)] = t636;
+    out0[(7, 7)] = t41 + t32 * (t260 * t260 + t261 * t261 + t262 * t262)
+        + t42 * (t296 * t296 + t297 * t297 + t298 * t298) - t121 * t548 - t120 * t550;
+    out0[(7, 8)] = t644;
+    out0[(8, 0)] = t4418;
+    out0[(8, 1)] = t587;
+    out0[(8, 2)] = t599;
+    out0[(8, 3)] = t610;
+    out0[(8, 4)] = t620;
+    out0[(8, 5)] = t629;
+    out0[(8, 6)] = t637;
+    out0[(8, 7)] = t644;
+    out0[(8, 8)] = t50 + t42 * (t302 * t302 + t303 * t303 + t304 * t304);
+    let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    out1[(0, 0)] = nu[1] * t573 * t4410 - nu[1] * t574 * t4409
+        - t573 * (t4408 * nu[1] * t574 * t4405 + t4408 * nu[1] * t574 * t574 * t574)
+        + t574 * (t4406 * nu[1] * t573 * t573 * t573 + t4406 * nu[1] * t573 * t4407);
+    out1[(0, 1)] = t3921 * t573
+        * (nu[6] * t3926 - nu[1] * (t1234 * t574 * t575 + t1234 * t573 * t576)
+            - nu[2] * t3922 - nu[3] * t3923 - nu[4] * t3924 - nu[5] * t3925
+            - nu[7] * t3927 - nu[8] * t3928)
+        + t3921 * t574
+            * (nu[1] * (t780 * t573 * t575 - t1234 * t574 * t576) + nu[2] * t3951
+                + nu[3] * t3952 + nu[4] * t3953 + nu[5] * t3954 + nu[6] * t3955
+                + nu[7] * t3956 + nu[8] * t3957);
+    out1[(0, 2)] = t3921 * t573
+        * (nu[3] * t3929 - nu[1] * t3922
+            - nu[2] * (t780 * t573 * t997 + t1234 * t574 * t998) + nu[4] * t3930
+            - nu[5] * t3931 + nu[6] * t3932 - nu[7] * t3933 + nu[8] * t3934)
+        + t3921 * t574
+            * (nu[1] * t3951 + nu[2] * (t780 * t573 * t998 - t780 * t574 * t997)
+                + nu[3] * t3958 + nu[4] * t3959 + nu[5] * t3960 + nu[6] * t3961
+                + nu[7] * t3962 + nu[8] * t3963);
+    out1[(0, 3)] = t3921 * t573
+        * (nu[2] * t3929 - nu[1] * t3923
+            + nu[3] * (t780 * t573 * t1538 - t1234 * t574 * t1539) + nu[4] * t3935
+            + nu[5] * t3936 + nu[6] * t3937 + nu[7] * t3938 + nu[8] * t3939)
+        + t3921 * t574
+            * (nu[1] * t3952 + nu[2] * t3958
+                + nu[3] * (t780 * t574 * t1538 + t780 * t573 * t1539) + nu[4] * t3964
+                + nu[5] * t3965 + nu[6] * t3966 + nu[7] * t3967 + nu[8] * t3968);
+    out1[(0, 4)] = t3921 * t573
+        * (nu[2] * t3930 - nu[1] * t3924 + nu[3] * t3935
+            + nu[4] * (t780 * t573 * t2128 - t1234 * t574 * t2129) + nu[5] * t3940
+            + nu[6] * t3941 + nu[7] * t3942 + nu[8] * t3943)
+        + t3921 * t574
+            * (nu[1] * t3953 + nu[2] * t3959 + nu[3] * t3964
+                + nu[4] * (t780 * t574 * t2128 + t780 * t573 * t2129) + nu[5] * t3969
+                + nu[6] * t3970 + nu[7] * t3971 + nu[8] * t3972);
+    out1[(0, 5)] = t3921 * t573
+        * (nu[3] * t3936 - nu[1] * t3925 - nu[2] * t3931 + nu[4] * t3940
+            + nu[5] * (t780 * t573 * t2726 - t1234 * t574 * t2727) + nu[6] * t3944
+            + nu[7] * t3945 + nu[8] * t3946)
+        + t3921 * t574
+            * (nu[1] * t3954 + nu[2] * t3960 + nu[3] * t3965 + nu[4] * t3969
+                + nu[5] * (t780 * t574 * t2726 + t780 * t573 * t2727) + nu[6] * t3973
+                + nu[7] * t3974 + nu[8] * t3975);
+    out1[(0, 6)] = t3921 * t573
+        * (nu[1] * t3926 + nu[2] * t3932 + nu[3] * t3937 + nu[4] * t3941 + nu[5] * t3944
+            + nu[6] * (t780 * t573 * t3256 - t1234 * t574 * t3257) + nu[7] * t3947
+            + nu[8] * t3948)
+        + t3921 * t574
+            * (nu[1] * t3955 + nu[2] * t3961 + nu[3] * t3966 + nu[4] * t3970
+                + nu[5] * t3973 + nu[6] * (t780 * t574 * t3256 + t780 * t573 * t3257)
+                + nu[7] * t3976 + nu[8] * t3977);
+    out1[(0, 7)] = t3921 * t573
+        * (nu[3] * t3938 - nu[1] * t3927 - nu[2] * t3933 + nu[4] * t3942 + nu[5] * t3945
+            + nu[6] * t3947 + nu[7] * (t780 * t573 * t3692 - t1234 * t574 * t3693)
+            + nu[8] * t3949)
+        + t3921 * t574
+            * (nu[1] * t3956 + nu[2] * t3962 + nu[3] * t3967 + nu[4] * t3971
+                + nu[5] * t3974 + nu[6] * t3976
+                + nu[7] * (t780 * t574 * t3692 + t780 * t573 * t3693) + nu[8] * t3978);
+    out1[(0, 8)] = t3921 * t573
+        * (nu[2] * t3934 - nu[1] * t3928 + nu[3] * t3939 + nu[4] * t3943 + nu[5] * t3946
+            + nu[6] * t3948 + nu[7] * t3949
+            + nu[8]
+                * (t3950 * t573 * t3722
+                    - nalgebra::convert::<f64, T>(3.26_f64) * t574 * t3723))
+        + t3921 * t574
+            * (nu[1] * t3957 + nu[2] * t3963 + nu[3] * t3968 + nu[4] * t3972
+                + nu[5] * t3975 + nu[6] * t3977 + nu[7] * t3978
+                + nu[8] * (t3950 * t574 * t3722 + t3950 * t573 * t3723));
+    out1[(1, 0)] = nu[1] * t573 * t580 - nu[1] * t574 * t579
+        + t3921 * t573
+            * (nu[1] * t3979 + nu[2] * t3980 + nu[3] * t3981 + nu[4] * t3982
+                + nu[5] * t3983 + nu[6] * t3984 + nu[7] * t3985 + nu[8] * t3986)
+        + t3921 * t574
+            * (nu[1] * t3987 + nu[2] * t3988 + nu[3] * t3989 + nu[4] * t3990
+                + nu[5] * t3991 + nu[6] * t3992 + nu[7] * t3993 + nu[8] * t3994);
+    out1[(1, 1)] = t3921
+        * (nu[0] * t573 * t3979 + nu[0] * t574 * t3987 + nu[2] * t1003 + nu[3] * t1537
+            + nu[4] * t2121 + nu[5] * t2713 + nu[6] * t3237 + nu[7] * t3667
+            + nu[8] * t3890);
+    out1[(1, 2)] = t3921
+        * (nu[0] * t573 * t3980 + nu[0] * t574 * t3988 + nu[1] * t1003
+            + nu[2]
+                * (t3996 * t787 - t3995 * t783 + t3997 * t799 + t3998 * t818
+                    + t3999 * t846 + t4000 * t884 + t3950 * t933) + nu[3] * t4001
+            + nu[4] * t4002 + nu[5] * t4003 + nu[6] * t4004 + nu[7] * t4005
+            + nu[8] * t4006);
+    out1[(1, 3)] = t3921
+        * (nu[0] * t573 * t3981 + nu[0] * t574 * t3989 + nu[1] * t1537 + nu[2] * t4001
+            + nu[3]
+                * (t3996 * t1229 - t4007 - t4008 + t3997 * t1248 - t4009 + t4010 + t4011
+                    + t3998 * t1280 + t4012 - t4013 - t4014 + t3999 * t1323 + t4015
+                    + t4016 - t4017 + t4000 * t1379 + t4018 + t4019 - t4020
+                    + t3950 * t1449 + t4021 + t4022 + t4023) + nu[4] * t4024
+            + nu[5] * t4025 + nu[6] * t4026 + nu[7] * t4027 + nu[8] * t4028);
+    out1[(1, 4)] = t3921
+        * (nu[0] * t573 * t3982 + nu[0] * t574 * t3990 + nu[1] * t2121 + nu[2] * t4002
+            + nu[3] * t4024
+            + nu[4]
+                * (t3997 * t1740 - t4029 - t4031 + t3998 * t1779 - t4032 + t4033 - t4034
+                    + t3999 * t1840 + t4035 + t4036 + t4037 + t4000 * t1917 - t4038
+                    + t4039 + t4040 + t3950 * t2011 + t4041 - t4042 - t4043)
+            + nu[5] * t4044 + nu[6] * t4045 + nu[7] * t4046 + nu[8] * t4047);
+    out1[(1, 5)] = t3921
+        * (nu[0] * t573 * t3983 + nu[0] * t574 * t3991 + nu[1] * t2713 + nu[2] * t4003
+            + nu[3] * t4025 + nu[4] * t4044
+            + nu[5]
+                * (t4049 + t4050 + t3998 * t2294 + t3999 * t2363 + t4051 - t4052 - t4053
+                    + t4000 * t2463 + t4054 + t4055 + t4056 + t3950 * t2581 + t4057
+                    - t4058 + t4059) + nu[6] * t4060 + nu[7] * t4061 + nu[8] * t4062);
+    out1[(1, 6)] = t3921
+        * (nu[0] * t573 * t3984 + nu[0] * t574 * t3992 + nu[1] * t3237 + nu[2] * t4004
+            + nu[3] * t4026 + nu[4] * t4045 + nu[5] * t4060
+            + nu[6]
+                * (t4066 - t4064 + t3999 * t2837 - t4000 * t2941 - t4067 + t4068 + t4069
+                    + t3950 * t3083 + t4070 - t4071 - t4072) + nu[7] * t4073
+            + nu[8] * t4074);
+    out1[(1, 7)] = t3921
+        * (nu[0] * t573 * t3985 + nu[0] * t574 * t3993 + nu[1] * t3667 + nu[2] * t4005
+            + nu[3] * t4027 + nu[4] * t4046 + nu[5] * t4061 + nu[6] * t4073
+            + nu[7]
+                * (t4076 + t4078 + t4000 * t3346 + t3950 * t3491 - t4079 + t4080 - t4081)
+            + nu[8] * t4082);
+    out1[(1, 8)] = t3921
+        * (nu[0] * t573 * t3986 + nu[0] * t574 * t3994 + nu[1] * t3890 + nu[2] * t4006
+            + nu[3] * t4028 + nu[4] * t4047 + nu[5] * t4062 + nu[6] * t4074
+            + nu[7] * t4082 + nu[8] * (t4084 + t4086 + t3950 * t3750));
+    out1[(2, 0)] = nu[1] * t573 * t593 - nu[1] * t574 * t592
+        + t3921 * t573
+            * (nu[1] * t4088 + nu[2] * t4089 - nu[3] * t4090 - nu[4] * t4091
+                + nu[5] * t4092 + nu[6] * t4093 + nu[7] * t4094 - nu[8] * t4095)
+        + t3921 * t574
+            * (nu[1] * t4097 + nu[2] * t4098 + nu[3] * t4099 + nu[4] * t4100
+                + nu[5] * t4101 + nu[6] * t4102 + nu[7] * t4103 + nu[8] * t4104);
+    out1[(2, 1)] = t3921
+        * (nu[0] * t573 * t4088 + nu[0] * t574 * t4097 - nu[1] * t1003 + nu[2] * t4105
+            + nu[3] * t4106 + nu[4] * t4107 + nu[5] * t4108 + nu[6] * t4109
+            + nu[7] * t4110 + nu[8] * t4111);
+    out1[(2, 2)] = t3921
+        * (nu[0] * t573 * t4089 + nu[0] * t574 * t4098 + nu[1] * t4105
+            + nu[2]
+                * (t3996 * t793
+                    - ((t4 * t793 - t0 * t785 + t6 * t809 + t16 * t832 + t24 * t864
+                        + t32 * t906 + t42 * t960)) - t3995 * t785 + t3997 * t809
+                    + t3998 * t832 + t3999 * t864 + t4000 * t906 + t3950 * t960)
+            + nu[3] * t4112 + nu[4] * t4113 + nu[5] * t4114 + nu[6] * t4115
+            + nu[7] * t4116 + nu[8] * t3891);
+    out1[(2, 3)] = t3921
+        * (nu[0] * t574 * t4099 - nu[0] * t573 * t4090 + nu[1] * t4106 + nu[2] * t4112
+            + nu[3]
+                * (t4010 - t4007 - t4008 - t4009 + t4011 + t4012 - t4013 - t4014 + t4015
+                    + t4016 - t4017 + t4018 + t4019 - t4020 + t4021 + t4022 + t4023
+                    + (t797 + t814 + t839 + t873 + t917 + t971) + t3996 * t1232
+                    + t3997 * t1255 + t3998 * t1291 + t3999 * t1338 + t4000 * t1398
+                    + t3950 * t1472) + nu[4] * t4117 + nu[5] * t4118 + nu[6] * t4119
+            + nu[7] * t4120 + nu[8] * t4121);
+    out1[(2, 4)] = t3921
+        * (nu[0] * t574 * t4100 - nu[0] * t573 * t4091 + nu[1] * t4107 + nu[2] * t4113
+            + nu[3] * t4117
+            + nu[4]
+                * (t4033 - t4029 - t4031 - t4032 - t4034 + t4035 + t4036 + t4037 - t4038
+                    + t4039 + t4040 + t4041 - t4042 - t4043
+                    - ((t816 + t842 + t877 + t922 + t978)) + t3997 * t1744
+                    + t3998 * t1787 + t3999 * t1852 + t4000 * t1933 + t3950 * t2031)
+            + nu[5] * t4122 + nu[6] * t4123 + nu[7] * t4124 + nu[8] * t4125);
+    out1[(2, 5)] = t3921
+        * (nu[0] * t573 * t4092 + nu[0] * t574 * t4101 + nu[1] * t4108 + nu[2] * t4114
+            + nu[3] * t4118 + nu[4] * t4122
+            + nu[5]
+                * (t4049 + t4050 + t4051 - t4052 - t4053 + t4054 + t4055 + t4056 + t4057
+                    - t4058 + t4059 - ((t844 + t880 + t926 + t984)) + t3998 * t2299
+                    + t3999 * t2372 + t4000 * t2476 + t3950 * t2598) + nu[6] * t4126
+            + nu[7] * t4127 + nu[8] * t4128);
+    out1[(2, 6)] = t3921
+        * (nu[0] * t573 * t4093 + nu[0] * t574 * t4102 + nu[1] * t4109 + nu[2] * t4115
+            + nu[3] * t4119 + nu[4] * t4123 + nu[5] * t4126
+            + nu[6]
+                * (t4066 - t4064 - t4067 + t4068 + t4069 + t4070 - t4071 - t4072
+                    - ((t882 + t929 + t989)) + t3999 * t2843 - t4000 * t2951
+                    + t3950 * t3097) + nu[7] * t4129 + nu[8] * t4130);
+    out1[(2, 7)] = t3921
+        * (nu[0] * t573 * t4094 + nu[0] * t574 * t4103 + nu[1] * t4110 + nu[2] * t4116
+            + nu[3] * t4120 + nu[4] * t4124 + nu[5] * t4127 + nu[6] * t4129
+            + nu[7]
+                * (t4076 + t4078 - t4079 + t4080 - t4081 - ((t931 + t993))
+                    + t4000 * t3353 + t3950 * t3502) + nu[8] * t4131);
+    out1[(2, 8)] = t3921
+        * (nu[0] * t574 * t4104 - nu[0] * t573 * t4095 + nu[1] * t4111 + nu[2] * t3891
+            + nu[3] * t4121 + nu[4] * t4125 + nu[5] * t4128 + nu[6] * t4130
+            + nu[7] * t4131 + nu[8] * (t4084 + t4086 - t497 * t996 + t3950 * t3757));
+    out1[(3, 0)] = nu[1] * t573 * t605 - nu[1] * t574 * t604
+        + t3921 * t573
+            * (nu[1] * t4133 + nu[2] * t4134 + nu[3] * t4135 + nu[4] * t4136
+                + nu[5] * t4137 + nu[6] * t4138 + nu[7] * t4139 + nu[8] * t4140)
+        + t3921 * t574
+            * (nu[1] * t4142 - nu[2] * t4143 + nu[3] * t4144 + nu[4] * t4145
+                + nu[5] * t4146 + nu[6] * t4147 + nu[7] * t4148 + nu[8] * t4149);
+    out1[(3, 1)] = t3921
+        * (nu[0] * t573 * t4133 + nu[0] * t574 * t4142 - nu[1] * t1537 + nu[2] * t4150
+            + nu[3] * t4151 + nu[4] * t4152 + nu[5] * t4153 + nu[6] * t4154
+            + nu[7] * t4155 + nu[8] * t4156);
+    out1[(3, 2)] = t3921
+        * (nu[0] * t573 * t4134 - nu[0] * t574 * t4143 + nu[1] * t4150
+            + nu[2]
+                * (t3996 * t794
+                    - ((t1231 + t1239 - t1240 - t1241 - t1242 + t1254 + t1266 - t1267
+                        + t1268 + t1269 - t1270 + t1271 + t1290 + t1303 - t1304 - t1305
+                        - t1306 - t1307 + t1308 + t1337 + t1359 + t1360 + t1361 + t1362
+                        - t1363 + t1364 + t1397 + t1423 + t1424 + t1425 + t1426 - t1427
+                        - t1428 + t1471 + t1510 + t1511 + t1512 + t1513 + t1514 + t1515))
+                    + t3997 * t810 + t3998 * t833 + t3999 * t865 + t4000 * t907
+                    + t3950 * t961) + nu[3] * t4157 + nu[4] * t4158 + nu[5] * t4159
+            + nu[6] * t4160 + nu[7] * t4161 + nu[8] * t4162);
+    out1[(3, 3)] = t3921
+        * (nu[0] * t573 * t4135 + nu[0] * t574 * t4144 + nu[1] * t4151 + nu[2] * t4157
+            + nu[3]
+                * (t3996 * t1236
+                    - ((t4 * t1236 + t6 * t1258 + t16 * t1295 + t24 * t1343 + t32 * t1404
+                        + t42 * t1479)) + t3997 * t1258 + t3998 * t1295 + t3999 * t1343
+                    + t4000 * t1404 + t3950 * t1479) + nu[4] * t4163 + nu[5] * t4164
+            + nu[6] * t4165 + nu[7] * t4166 + nu[8] * t3896);
+    out1[(3, 4)] = t3921
+        * (nu[0] * t573 * t4136 + nu[0] * t574 * t4145 + nu[1] * t4152 + nu[2] * t4158
+            + nu[3] * t4163
+            + nu[4]
+                * (nalgebra::convert::<f64, T>(0.000411502_f64) * t69
+                    - ((t1261 + t1300 + t1350 + t1413 + t1488)) - t4030 * t68
+                    + t3997 * t1747 + t3998 * t1791 - t780 * t68 * t79 * t378
+                    + t780 * t68 * t80 * t381 + t780 * t69 * t382 + t3999 * t1857
+                    + t780 * t419 * t1589 - t780 * t421 * t1590 + t780 * t68 * t80 * t426
+                    + t4000 * t1939 - t780 * t465 * t1597 + t780 * t467 * t1598
+                    - t1234 * t468 * t1590 + t3950 * t2038 + t780 * t525 * t1604
+                    + t780 * t526 * t1605 - t1234 * t530 * t1598) + nu[5] * t4167
+            + nu[6] * t4168 + nu[7] * t4169 + nu[8] * t4170);
+    out1[(3, 5)] = t3921
+        * (nu[0] * t573 * t4137 + nu[0] * t574 * t4146 + nu[1] * t4153 + nu[2] * t4159
+            + nu[3] * t4164 + nu[4] * t4167
+            + nu[5]
+                * (t3998 * t2303 - ((t1302 + t1353 + t1417 + t1494)) - t4048 * t69 * t79
+                    - t4171 * t69 * t80 + t3999 * t2377 - t1234 * t69 * t80 * t94 * t428
+                    + t780 * t69 * t80 * t95 * t429 + t780 * t69 * t79 * t432
+                    + t4000 * t2482 - t780 * t469 * t2171 + t780 * t471 * t2172
+                    - t1234 * t69 * t80 * t95 * t472 + t3950 * t2605
+                    - t780 * t532 * t2180 - t780 * t533 * t2181 + t1234 * t537 * t2172)
+            + nu[6] * t4172 + nu[7] * t4173 + nu[8] * t4174);
+    out1[(3, 6)] = t3921
+        * (nu[0] * t573 * t4138 + nu[0] * t574 * t4147 + nu[1] * t4154 + nu[2] * t4160
+            + nu[3] * t4165 + nu[4] * t4168 + nu[5] * t4172
+            + nu[6]
+                * (t3999 * t2848 - ((t1355 + t1420 + t1499)) - t4063 * t103
+                    - t4065 * t2751 + t4000 * t2957 - t780 * t103 * t104 * t474
+                    + t780 * t103 * t105 * t477 - t1234 * t478 * t2751 + t3950 * t3104
+                    + t780 * t540 * t2754 + t780 * t542 * t2755
+                    - t1234 * t103 * t105 * t546) + nu[7] * t4175 + nu[8] * t4176);
+    out1[(3, 7)] = t3921
+        * (nu[0] * t573 * t4139 + nu[0] * t574 * t4148 + nu[1] * t4155 + nu[2] * t4161
+            + nu[3] * t4166 + nu[4] * t4169 + nu[5] * t4173 + nu[6] * t4175
+            + nu[7]
+                * (t4075 * t112 - ((t1422 + t1503)) + t4077 * t3275 + t4000 * t3359
+                    + t3950 * t3509 - t780 * t120 * t548 * t3275
+                    + t1234 * t121 * t550 * t3275 - t1234 * t112 * t553)
+            + nu[8] * t4177);
+    out1[(3, 8)] = t3921
+        * (nu[0] * t573 * t4140 + nu[0] * t574 * t4149 + nu[1] * t4156 + nu[2] * t4162
+            + nu[3] * t3896 + nu[4] * t4170 + nu[5] * t4174 + nu[6] * t4176
+            + nu[7] * t4177
+            + nu[8] * (t4083 * t127 - t497 * t1506 + t4085 * t3703 + t3950 * t3763));
+    out1[(4, 0)] = nu[1] * t573 * t616 - nu[1] * t574 * t615
+        + t3921 * t573
+            * (nu[1] * t4179 + nu[2] * t4180 + nu[3] * t4181 + nu[4] * t4182
+                + nu[5] * t4183 + nu[6] * t4184 + nu[7] * t4185 + nu[8] * t4186)
+        + t3921 * t574
+            * (nu[1] * t4188 + nu[2] * t4189 + nu[3] * t4190 + nu[4] * t4191
+                + nu[5] * t4192 + nu[6] * t4193 + nu[7] * t4194 + nu[8] * t4195);
+    out1[(4, 1)] = t3921
+        * (nu[0] * t573 * t4179 + nu[0] * t574 * t4188 - nu[1] * t2121 + nu[2] * t4196
+            + nu[3] * t4197 + nu[4] * t4198 + nu[5] * t4199 + nu[6] * t4200
+            + nu[7] * t4201 + nu[8] * t4202);
+    out1[(4, 2)] = t3921
+        * (nu[0] * t573 * t4180 + nu[0] * t574 * t4189 + nu[1] * t4196
+            + nu[2]
+                * (t3997 * t812
+                    - ((t1742 - t1756 - t1757 + t1758 + t1759 - t1760 + t1785 + t1801
+                        - t1802 + t1803 + t1804 - t1805 - t1806 + t1850 + t1878 + t1879
+                        + t1880 + t1881 + t1882 + t1883 + t1931 + t1960 + t1961 + t1962
+                        + t1963 - t1964 - t1965 + t2029 + t2073 + t2074 + t2075 + t2076
+                        + t2077 + t2078)) + t3998 * t835 + t3999 * t867 + t4000 * t909
+                    + t3950 * t963) + nu[3] * t4203 + nu[4] * t4204 + nu[5] * t4205
+            + nu[6] * t4206 + nu[7] * t4207 + nu[8] * t4208);
+    out1[(4, 3)] = t3921
+        * (nu[0] * t573 * t4181 + nu[0] * t574 * t4190 + nu[1] * t4197 + nu[2] * t4203
+            + nu[3]
+                * (t3997 * t1259
+                    - ((t1746 + t1766 + t1767 - t1768 - t1769 + t1790 + t1819 + t1820
+                        + t1821 + t1822 + t1823 - t1824 + t1856 + t1896 + t1897 - t1898
+                        + t1899 + t1900 + t1901 + t1938 + t1984 + t1985 + t1986 + t1987
+                        + t1988 - t1989 + t2037 + t2097 + t2098 - t2099 - t2100 + t2101
+                        - t2102)) + t3998 * t1296 + t3999 * t1344 + t4000 * t1405
+                    + t3950 * t1480) + nu[4] * t4209 + nu[5] * t4210 + nu[6] * t4211
+            + nu[7] * t4212 + nu[8] * t4213);
+    out1[(4, 4)] = t3921
+        * (nu[0] * t573 * t4182 + nu[0] * t574 * t4191 + nu[1] * t4198 + nu[2] * t4204
+            + nu[3] * t4209
+            + nu[4]
+                * (t3997 * t1749
+                    - ((t6 * t1749 + t16 * t1794 + t24 * t1861 + t32 * t1944
+                        + t42 * t2044)) + t3998 * t1794 + t3999 * t1861 + t4000 * t1944
+                    + t3950 * t2044) + nu[5] * t4214 + nu[6] * t4215 + nu[7] * t4216
+            + nu[8] * t3901);
+    out1[(4, 5)] = t3921
+        * (nu[0] * t573 * t4183 + nu[0] * t574 * t4192 + nu[1] * t4199 + nu[2] * t4205
+            + nu[3] * t4210 + nu[4] * t4214
+            + nu[5]
+                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t80
+                    - ((t1797 + t1866 + t1951 + t2051)) - t4171 * t79 + t3998 * t2306
+                    + t3999 * t2381 - t1234 * t79 * t94 * t428 + t780 * t79 * t95 * t429
+                    - t1234 * t80 * t432 + t4000 * t2487 + t780 * t469 * t2173
+                    - t780 * t471 * t2174 - t1234 * t79 * t95 * t472 + t3950 * t2611
+                    + t780 * t532 * t2182 + t780 * t533 * t2183 - t1234 * t537 * t2174)
+            + nu[6] * t4217 + nu[7] * t4218 + nu[8] * t4219);
+    out1[(4, 6)] = t3921
+        * (nu[0] * t573 * t4184 + nu[0] * t574 * t4193 + nu[1] * t4200 + nu[2] * t4206
+            + nu[3] * t4211 + nu[4] * t4215 + nu[5] * t4217
+            + nu[6]
+                * (t4065 * t80 * t94 - ((t1868 + t1954 + t2056)) - t4063 * t80 * t95
+                    + t3999 * t2852 + t4000 * t2962 - t780 * t80 * t95 * t104 * t474
+                    + t780 * t80 * t95 * t105 * t477 + t1234 * t80 * t94 * t478
+                    + t3950 * t3110 + t780 * t540 * t2756 - t780 * t542 * t2757
+                    - t1234 * t80 * t95 * t105 * t546) + nu[7] * t4220 + nu[8] * t4221);
+    out1[(4, 7)] = t3921
+        * (nu[0] * t573 * t4185 + nu[0] * t574 * t4194 + nu[1] * t4201 + nu[2] * t4207
+            + nu[3] * t4212 + nu[4] * t4216 + nu[5] * t4218 + nu[6] * t4220
+            + nu[7]
+                * (t4000 * t3364 - ((t1956 + t2060)) - t4075 * t114 - t4077 * t3276
+                    + t3950 * t3515 + t780 * t120 * t548 * t3276
+                    - t1234 * t121 * t550 * t3276 + t1234 * t114 * t553)
+            + nu[8] * t4222);
+    out1[(4, 8)] = t3921
+        * (nu[0] * t573 * t4186 + nu[0] * t574 * t4195 + nu[1] * t4202 + nu[2] * t4208
+            + nu[3] * t4213 + nu[4] * t3901 + nu[5] * t4219 + nu[6] * t4221
+            + nu[7] * t4222
+            + nu[8] * (t4085 * t3704 - t497 * t2063 - t4083 * t129 + t3950 * t3768));
+    out1[(5, 0)] = nu[1] * t573 * t626 - nu[1] * t574 * t625
+        + t3921 * t573
+            * (nu[1] * t4224 + nu[2] * t4225 + nu[3] * t4226 + nu[4] * t4227
+                + nu[5] * t4228 + nu[6] * t4229 + nu[7] * t4230 + nu[8] * t4231)
+        + t3921 * t574
+            * (nu[1] * t4233 + nu[2] * t4234 + nu[3] * t4235 + nu[4] * t4236
+                + nu[5] * t4237 + nu[6] * t4238 + nu[7] * t4239 + nu[8] * t4240);
+    out1[(5, 1)] = t3921
+        * (nu[0] * t573 * t4224 + nu[0] * t574 * t4233 - nu[1] * t2713 + nu[2] * t4241
+            + nu[3] * t4242 + nu[4] * t4243 + nu[5] * t4244 + nu[6] * t4245
+            + nu[7] * t4246 + nu[8] * t4247);
+    out1[(5, 2)] = t3921
+        * (nu[0] * t573 * t4225 + nu[0] * t574 * t4234 + nu[1] * t4241
+            + nu[2]
+                * (t3998 * t837
+                    - ((t2296 + t2315 - t2316 - t2317 - t2318 + t2319 + t2369 + t2405
+                        + t2406 - t2407 + t2408 - t2409 - t2410 + t2473 + t2505 + t2506
+                        + t2507 + t2508 + t2509 - t2510 + t2595 + t2644 + t2645 - t2646
+                        - t2647 + t2648 - t2649)) + t3999 * t869 + t4000 * t911
+                    + t3950 * t965) + nu[3] * t4248 + nu[4] * t4249 + nu[5] * t4250
+            + nu[6] * t4251 + nu[7] * t4252 + nu[8] * t4253);
+    out1[(5, 3)] = t3921
+        * (nu[0] * t573 * t4226 + nu[0] * t574 * t4235 + nu[1] * t4242 + nu[2] * t4248
+            + nu[3]
+                * (t3998 * t1298
+                    - ((t2301 - t2332 - t2333 + t2334 + t2335 - t2336 + t2375 - t2426
+                        + t2427 + t2428 + t2429 + t2430 + t2431 + t2480 - t2532 - t2533
+                        + t2534 + t2535 - t2536 + t2537 + t2603 - t2671 + t2672 - t2673
+                        - t2674 + t2675 - t2676)) + t3999 * t1346 + t4000 * t1407
+                    + t3950 * t1482) + nu[4] * t4254 + nu[5] * t4255 + nu[6] * t4256
+            + nu[7] * t4257 + nu[8] * t4258);
+    out1[(5, 4)] = t3921
+        * (nu[0] * t573 * t4227 + nu[0] * t574 * t4236 + nu[1] * t4243 + nu[2] * t4249
+            + nu[3] * t4254
+            + nu[4]
+                * (t3998 * t1795
+                    - ((t2305 + t2344 - t2345 - t2346 + t2347 + t2380 - t2441 - t2442
+                        + t2443 + t2444 - t2445 + t2446 + t2486 - t2553 - t2554 - t2555
+                        + t2556 + t2557 - t2558 + t2610 + t2692 - t2693 - t2694 + t2695
+                        + t2696 - t2697)) + t3999 * t1862 + t4000 * t1945
+                    + t3950 * t2045) + nu[5] * t4259 + nu[6] * t4260 + nu[7] * t4261
+            + nu[8] * t4262);
+    out1[(5, 5)] = t3921
+        * (nu[0] * t573 * t4228 + nu[0] * t574 * t4237 + nu[1] * t4244 + nu[2] * t4250
+            + nu[3] * t4255 + nu[4] * t4259
+            + nu[5]
+                * (t3998 * t2308
+                    - ((t16 * t2308 + t24 * t2384 + t32 * t2491 + t42 * t2616))
+                    + t3999 * t2384 + t4000 * t2491 + t3950 * t2616) + nu[6] * t4263
+            + nu[7] * t4264 + nu[8] * t3906);
+    out1[(5, 6)] = t3921
+        * (nu[0] * t573 * t4229 + nu[0] * t574 * t4238 + nu[1] * t4245 + nu[2] * t4251
+            + nu[3] * t4256 + nu[4] * t4260 + nu[5] * t4263
+            + nu[6]
+                * (t3999 * t2855 - ((t2387 + t2496 + t2621)) - t4063 * t94
+                    - nalgebra::convert::<f64, T>(0.00039258_f64) * t95 + t4000 * t2966
+                    - t780 * t94 * t104 * t474 + t780 * t94 * t105 * t477
+                    - t780 * t95 * t478 + t3950 * t3115 + t780 * t540 * t2758
+                    + t780 * t542 * t2759 - t1234 * t94 * t105 * t546) + nu[7] * t4265
+            + nu[8] * t4266);
+    out1[(5, 7)] = t3921
+        * (nu[0] * t573 * t4230 + nu[0] * t574 * t4239 + nu[1] * t4246 + nu[2] * t4252
+            + nu[3] * t4257 + nu[4] * t4261 + nu[5] * t4264 + nu[6] * t4265
+            + nu[7]
+                * (t4075 * t95 * t104 - ((t2498 + t2625)) + t4267 * t95 * t105
+                    + t4000 * t3368 + t3950 * t3520 - t1234 * t95 * t105 * t120 * t548
+                    + t780 * t95 * t105 * t121 * t550 - t1234 * t95 * t104 * t553)
+            + nu[8] * t4268);
+    out1[(5, 8)] = t3921
+        * (nu[0] * t573 * t4231 + nu[0] * t574 * t4240 + nu[1] * t4247 + nu[2] * t4253
+            + nu[3] * t4258 + nu[4] * t4262 + nu[5] * t3906 + nu[6] * t4266
+            + nu[7] * t4268
+            + nu[8] * (t4083 * t131 - t497 * t2628 + t4085 * t3705 + t3950 * t3772));
+    out1[(6, 0)] = nu[1] * t573 * t635 - nu[1] * t574 * t634
+        + t3921 * t573
+            * (nu[2] * t4271 - nu[1] * t4270 + nu[3] * t4272 + nu[4] * t4273
+                + nu[5] * t4274 + nu[6] * t4275 + nu[7] * t4276 + nu[8] * t4277)
+        + t3921 * t574
+            * (nu[1] * t4279 + nu[2] * t4280 + nu[3] * t4281 + nu[4] * t4282
+                + nu[5] * t4283 + nu[6] * t4284 + nu[7] * t4285 + nu[8] * t4286);
+    out1[(6, 1)] = t3921
+        * (nu[0] * t574 * t4279 - nu[0] * t573 * t4270 - nu[1] * t3237 + nu[2] * t4287
+            + nu[3] * t4288 + nu[4] * t4289 + nu[5] * t4290 + nu[6] * t4291
+            + nu[7] * t4292 + nu[8] * t4293);
+    out1[(6, 2)] = t3921
+        * (nu[0] * t573 * t4271 + nu[0] * t574 * t4280 + nu[1] * t4287
+            + nu[2]
+                * (t3999 * t871
+                    - ((t2839 + t2875 + t2876 + t2877 + t2878 + t2879 + t2947 + t2982
+                        + t2983 + t2984 + t2985 - t2986 - t2987 + t3093 + t3147 + t3148
+                        + t3149 + t3150 + t3151 + t3152)) + t4000 * t913 + t3950 * t967)
+            + nu[3] * t4294 + nu[4] * t4295 + nu[5] * t4296 + nu[6] * t4297
+            + nu[7] * t4298 + nu[8] * t4299);
+    out1[(6, 3)] = t3921
+        * (nu[0] * t573 * t4272 + nu[0] * t574 * t4281 + nu[1] * t4288 + nu[2] * t4294
+            + nu[3]
+                * (t3999 * t1348
+                    - ((t2845 + t2895 + t2896 - t2897 + t2898 - t2899 + t2954 + t3012
+                        + t3013 + t3014 + t3015 + t3016 - t3017 + t3101 + t3177 + t3178
+                        - t3179 - t3180 + t3181 - t3182)) + t4000 * t1409
+                    + t3950 * t1484) + nu[4] * t4300 + nu[5] * t4301 + nu[6] * t4302
+            + nu[7] * t4303 + nu[8] * t4304);
+    out1[(6, 4)] = t3921
+        * (nu[0] * t573 * t4273 + nu[0] * t574 * t4282 + nu[1] * t4289 + nu[2] * t4295
+            + nu[3] * t4300
+            + nu[4]
+                * (t3999 * t1864
+                    - ((t2850 + t2910 - t2911 + t2912 + t2913 + t2914 + t2960 - t3036
+                        - t3037 + t3038 + t3039 + t3040 - t3041 + t3108 + t3201 - t3202
+                        - t3203 - t3204 - t3205 + t3206)) + t4000 * t1947
+                    + t3950 * t2047) + nu[5] * t4305 + nu[6] * t4306 + nu[7] * t4307
+            + nu[8] * t4308);
+    out1[(6, 5)] = t3921
+        * (nu[0] * t573 * t4274 + nu[0] * t574 * t4283 + nu[1] * t4290 + nu[2] * t4296
+            + nu[3] * t4301 + nu[4] * t4305
+            + nu[5]
+                * (t3999 * t2385
+                    - ((t2854 + t2920 + t2921 - t2922 + t2923 + t2965 + t3054 + t3055
+                        + t3056 + t3057 + t3058 - t3059 + t3114 + t3219 + t3220 - t3221
+                        - t3222 + t3223 - t3224)) + t4000 * t2492 + t3950 * t2617)
+            + nu[6] * t4309 + nu[7] * t4310 + nu[8] * t4311);
+    out1[(6, 6)] = t3921
+        * (nu[0] * t573 * t4275 + nu[0] * t574 * t4284 + nu[1] * t4291 + nu[2] * t4297
+            + nu[3] * t4302 + nu[4] * t4306 + nu[5] * t4309
+            + nu[6]
+                * (t3999 * t2857 - ((t24 * t2857 + t32 * t2969 + t42 * t3119))
+                    + t4000 * t2969 + t3950 * t3119) + nu[7] * t4312 + nu[8] * t3911);
+    out1[(6, 7)] = t3921
+        * (nu[0] * t573 * t4276 + nu[0] * t574 * t4285 + nu[1] * t4292 + nu[2] * t4298
+            + nu[3] * t4303 + nu[4] * t4307 + nu[5] * t4310 + nu[6] * t4312
+            + nu[7]
+                * (t4267 * t104 - ((t2972 + t3122))
+                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t105 + t4000 * t3371
+                    + t3950 * t3524 - t1234 * t104 * t120 * t548
+                    + t780 * t104 * t121 * t550 + t780 * t105 * t553) + nu[8] * t4313);
+    out1[(6, 8)] = t3921
+        * (nu[0] * t573 * t4277 + nu[0] * t574 * t4286 + nu[1] * t4293 + nu[2] * t4299
+            + nu[3] * t4304 + nu[4] * t4308 + nu[5] * t4311 + nu[6] * t3911
+            + nu[7] * t4313
+            + nu[8]
+                * (t4085 * t105 * t120 - t497 * t3125 - t4083 * t105 * t121
+                    + t3950 * t3775));
+    out1[(7, 0)] = nu[1] * t573 * t643 - nu[1] * t574 * t642
+        + t3921 * t573
+            * (nu[1] * t4315 + nu[2] * t4316 + nu[3] * t4317 + nu[4] * t4318
+                + nu[5] * t4319 + nu[6] * t4320 + nu[7] * t4321 + nu[8] * t4322)
+        + t3921 * t574
+            * (nu[1] * t4324 + nu[2] * t4325 + nu[3] * t4326 + nu[4] * t4327
+                + nu[5] * t4328 + nu[6] * t4329 + nu[7] * t4330 + nu[8] * t4331);
+    out1[(7, 1)] = t3921
+        * (nu[0] * t573 * t4315 + nu[0] * t574 * t4324 - nu[1] * t3667 + nu[2] * t4332
+            + nu[3] * t4333 + nu[4] * t4334 + nu[5] * t4335 + nu[6] * t4336
+            + nu[7] * t4337 + nu[8] * t4338);
+    out1[(7, 2)] = t3921
+        * (nu[0] * t573 * t4316 + nu[0] * t574 * t4325 + nu[1] * t4332
+            + nu[2]
+                * (t4000 * t915
+                    - ((t3348 - t3386 - t3387 + t3388 + t3389 + t3390 + t3497 - t3556
+                        + t3557 - t3558 - t3559 + t3560 - t3561)) + t3950 * t969)
+            + nu[3] * t4339 + nu[4] * t4340 + nu[5] * t4341 + nu[6] * t4342
+            + nu[7] * t4343 + nu[8] * t4344);
+    out1[(7, 3)] = t3921
+        * (nu[0] * t573 * t4317 + nu[0] * t574 * t4326 + nu[1] * t4333 + nu[2] * t4339
+            + nu[3]
+                * (t4000 * t1411
+                    - ((t3355 - t3413 - t3414 + t3415 + t3416 + t3417 + t3505 - t3589
+                        + t3590 - t3591 - t3592 + t3593 - t3594)) + t3950 * t1486)
+            + nu[4] * t4345 + nu[5] * t4346 + nu[6] * t4347 + nu[7] * t4348
+            + nu[8] * t4349);
+    out1[(7, 4)] = t3921
+        * (nu[0] * t573 * t4318 + nu[0] * t574 * t4327 + nu[1] * t4334 + nu[2] * t4340
+            + nu[3] * t4345
+            + nu[4]
+                * (t4000 * t1949
+                    - ((t3361 - t3435 - t3436 - t3437 - t3438 - t3439 + t3512 + t3616
+                        - t3617 - t3618 + t3619 + t3620 - t3621)) + t3950 * t2049)
+            + nu[5] * t4350 + nu[6] * t4351 + nu[7] * t4352 + nu[8] * t4353);
+    out1[(7, 5)] = t3921
+        * (nu[0] * t573 * t4319 + nu[0] * t574 * t4328 + nu[1] * t4335 + nu[2] * t4341
+            + nu[3] * t4346 + nu[4] * t4350
+            + nu[5]
+                * (t4000 * t2494
+                    - ((t3366 - t3452 - t3453 + t3454 + t3455 + t3456 + t3518 - t3637
+                        + t3638 - t3639 - t3640 + t3641 - t3642)) + t3950 * t2619)
+            + nu[6] * t4354 + nu[7] * t4355 + nu[8] * t4356);
+    out1[(7, 6)] = t3921
+        * (nu[0] * t573 * t4320 + nu[0] * t574 * t4329 + nu[1] * t4336 + nu[2] * t4342
+            + nu[3] * t4347 + nu[4] * t4351 + nu[5] * t4354
+            + nu[6]
+                * (t4000 * t2970
+                    - ((t3370 + t3464 - t3465 - t3466 + t3467 + t3523 - t3652 + t3653
+                        + t3654 + t3655 + t3656 - t3657)) + t3950 * t3120)
+            + nu[7] * t4357 + nu[8] * t4358);
+    out1[(7, 7)] = t3921
+        * (nu[0] * t573 * t4321 + nu[0] * t574 * t4330 + nu[1] * t4337 + nu[2] * t4343
+            + nu[3] * t4348 + nu[4] * t4352 + nu[5] * t4355 + nu[6] * t4357
+            + nu[7] * (t4000 * t3373 - ((t32 * t3373 + t42 * t3527)) + t3950 * t3527)
+            + nu[8] * t3916);
+    out1[(7, 8)] = t3921
+        * (nu[0] * t573 * t4322 + nu[0] * t574 * t4331 + nu[1] * t4338 + nu[2] * t4344
+            + nu[3] * t4349 + nu[4] * t4353 + nu[5] * t4356 + nu[6] * t4358
+            + nu[7] * t3916
+            + nu[8]
+                * (nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t120
+                    - t497 * t3528 + t4085 * t121 + t3950 * t3777));
+    out1[(8, 0)] = nu[1] * t573 * t648 - nu[1] * t574 * t647
+        + t3921 * t573
+            * (nu[1] * t4360 + nu[2] * t4361 + nu[3] * t4362 + nu[4] * t4363
+                + nu[5] * t4364 + nu[6] * t4365 + nu[7] * t4366 + nu[8] * t4367)
+        + t3921 * t574
+            * (nu[1] * t4369 + nu[2] * t4370 + nu[3] * t4371 + nu[4] * t4372
+                + nu[5] * t4373 + nu[6] * t4374 + nu[7] * t4375 + nu[8] * t4376);
+    out1[(8, 1)] = t3921
+        * (nu[0] * t573 * t4360 + nu[0] * t574 * t4369 - nu[1] * t3890 + nu[2] * t4377
+            + nu[3] * t4378 + nu[4] * t4379 + nu[5] * t4380 + nu[6] * t4381
+            + nu[7] * t4382 + nu[8] * t4383);
+    out1[(8, 2)] = t3921
+        * (nu[0] * t573 * t4361 + nu[0] * t574 * t4370 + nu[1] * t4377
+            + nu[2] * (t3950 * (t957 - t955 - t956 + t275 * t778) - t3891)
+            + nu[3] * t4384 + nu[4] * t4385 + nu[5] * t4386 + nu[6] * t4387
+            + nu[7] * t4388 + nu[8] * t4389);
+    out1[(8, 3)] = t3921
+        * (nu[0] * t573 * t4362 + nu[0] * t574 * t4371 + nu[1] * t4378 + nu[2] * t4384
+            + nu[3]
+                * (t3950
+                    * (t58 * t302 * t1193 + t58 * t276 * t1219 + t60 * t303 * t1193
+                        + t60 * t276 * t1220 - t304 * t1194 - t277 * t1221) - t3896)
+            + nu[4] * t4390 + nu[5] * t4391 + nu[6] * t4392 + nu[7] * t4393
+            + nu[8] * t4394);
+    out1[(8, 4)] = t3921
+        * (nu[0] * t573 * t4363 + nu[0] * t574 * t4372 + nu[1] * t4379 + nu[2] * t4385
+            + nu[3] * t4390
+            + nu[4]
+                * (t3950
+                    * (t302 * t1707 + t281 * t1728 + t303 * t1708 + t282 * t1729
+                        + t304 * t1709 + t283 * t1730) - t3901) + nu[5] * t4395
+            + nu[6] * t4396 + nu[7] * t4397 + nu[8] * t4398);
+    out1[(8, 5)] = t3921
+        * (nu[0] * t573 * t4364 + nu[0] * t574 * t4373 + nu[1] * t4380 + nu[2] * t4386
+            + nu[3] * t4391 + nu[4] * t4395
+            + nu[5]
+                * (t3950
+                    * (t302 * t2263 + t287 * t2278 + t303 * t2264 + t288 * t2279
+                        - t304 * t2265 - t289 * t2280) - t3906) + nu[6] * t4399
+            + nu[7] * t4400 + nu[8] * t4401);
+    out1[(8, 6)] = t3921
+        * (nu[0] * t573 * t4365 + nu[0] * t574 * t4374 + nu[1] * t4381 + nu[2] * t4387
+            + nu[3] * t4392 + nu[4] * t4396 + nu[5] * t4399
+            + nu[6]
+                * (t3950
+                    * (t302 * t2805 + t293 * t2814 + t303 * t2806 + t294 * t2815
+                        + t304 * t2807 + t295 * t2816) - t3911) + nu[7] * t4402
+            + nu[8] * t4403);
+    out1[(8, 7)] = t3921
+        * (nu[0] * t573 * t4366 + nu[0] * t574 * t4375 + nu[1] * t4382 + nu[2] * t4388
+            + nu[3] * t4393 + nu[4] * t4397 + nu[5] * t4400 + nu[6] * t4402
+            + nu[7]
+                * (t3950
+                    * (t302 * t3316 + t296 * t3322 + t303 * t3317 + t297 * t3323
+                        - t304 * t3318 - t298 * t3324) - t3916) + nu[8] * t4404);
+    out1[(8, 8)] = t3921
+        * (nu[0] * t573 * t4367 + nu[0] * t574 * t4376 + nu[1] * t4383 + nu[2] * t4389
+            + nu[3] * t4394 + nu[4] * t4398 + nu[5] * t4401 + nu[6] * t4403
+            + nu[7] * t4404
+            + t42 * nu[8]
+                * (t780 * t302 * t3722 + t780 * t303 * t3723 + t780 * t304 * t3724));
+    let mut out2 = nalgebra::SVector::<T, 9>::zeros();
+    out2[3] = -(t649
+        * (t4 * t139 + t6 * t154 + t16 * t178 + t24 * t205 + t32 * t241 + t42 * t277));
+    out2[4] = t649 * (t6 * t163 + t16 * t184 + t24 * t211 + t32 * t247 + t42 * t283);
+    out2[5] = -(t649 * (t16 * t193 + t24 * t217 + t32 * t253 + t42 * t289));
+    out2[6] = t649 * (t24 * t226 + t32 * t259 + t42 * t295);
+    out2[7] = -(t649 * (t32 * t262 + t42 * t298));
+    out2[8] = nalgebra::convert::<f64, T>(15.9903_f64) * t304;
+    let mut out3 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    out3[(0, 0)] = t4419;
+    out3[(0, 1)] = t4419;
+    out3[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+    out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+    out3[(2, 2)] = T::one();
+    out3[(3, 3)] = T::one();
+    out3[(4, 4)] = T::one();
+    out3[(5, 5)] = T::one();
+    out3[(6, 6)] = T::one();
+    out3[(7, 7)] = T::one();
+    out3[(8, 8)] = T::one();
+    let mut out4 = nalgebra::SMatrix::<T, 10, 9>::zeros();
+    out4[(0, 0)] = t573;
+    out4[(1, 0)] = t574;
+    out4[(2, 1)] = T::one();
+    out4[(3, 2)] = T::one();
+    out4[(4, 3)] = T::one();
+    out4[(5, 4)] = T::one();
+    out4[(6, 5)] = T::one();
+    out4[(7, 6)] = T::one();
+    out4[(8, 7)] = T::one();
+    out4[(9, 8)] = T::one();
+    (out0, out1, out2, out3, out4)
 }

@@ -30,6 +30,7 @@
     clippy::approx_constant,
     clippy::excessive_precision,
     clippy::eq_op,
+    clippy::type_complexity,
     unused_parens
 )]
 use crate::Dynamics;
@@ -191,6 +192,20 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
     }
     fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU> {
         reduced_input_matrix(&self.params, q)
+    }
+    fn reduced_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> crate::ReducedTerms<T, NQ, NV, NU> {
+        let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, q, nu);
+        crate::ReducedTerms {
+            mbar,
+            cbar,
+            gbar,
+            bbar,
+            s,
+        }
     }
 }
 ///  M(q), the 13 x 13 mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite.
@@ -36712,4 +36727,16682 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     out0[(10, 10)] = T::one();
     out0[(11, 11)] = T::one();
     out0
+}
+///  (Mbar, Cbar, Gbar, Bbar, S) at (q, nu) in one call: the five reduced terms share their
+///  trigonometry and common subexpressions, which is what a simulator needs at every step.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> (
+    nalgebra::SMatrix<T, 12, 12>,
+    nalgebra::SMatrix<T, 12, 12>,
+    nalgebra::SVector<T, 12>,
+    nalgebra::SMatrix<T, 12, 12>,
+    nalgebra::SMatrix<T, 13, 12>,
+) {
+    let (
+        t0,
+        t1,
+        t2,
+        t3,
+        t4,
+        t5,
+        t6,
+        t7,
+        t8,
+        t9,
+        t10,
+        t11,
+        t12,
+        t13,
+        t14,
+        t15,
+        t16,
+        t17,
+        t18,
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
+        t36,
+        t37,
+        t38,
+        t39,
+        t40,
+        t41,
+        t42,
+        t43,
+        t44,
+        t45,
+        t46,
+        t47,
+        t48,
+        t49,
+        t50,
+        t51,
+        t52,
+        t53,
+        t54,
+        t55,
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+        t68,
+    ) = {
+        let t0 = nalgebra::convert::<f64, T>(0.0078_f64);
+        let t1 = nalgebra::convert::<f64, T>(4.97_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.0039_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.0021_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.0091_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.0031_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.0287_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.0001_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.0259_f64);
+        let t10 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.0275_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.0393_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.0372_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.0048_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.0114_f64);
+        let t16 = nalgebra::convert::<f64, T>(0.0361_f64);
+        let t17 = nalgebra::convert::<f64, T>(0.0128_f64);
+        let t18 = nalgebra::convert::<f64, T>(0.0108_f64);
+        let t19 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t20 = nalgebra::convert::<f64, T>(0.0532_f64);
+        let t21 = nalgebra::convert::<f64, T>(0.1045_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.0013_f64);
+        let t23 = nalgebra::convert::<f64, T>(0.0196_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.0086_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.0283_f64);
+        let t26 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.0119_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.0416_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.0355_f64);
+        let t30 = nalgebra::convert::<f64, T>(0.0021_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.004_f64);
+        let t32 = nalgebra::convert::<f64, T>(0.0294_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.0023_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t35 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t36 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t37 = nalgebra::convert::<f64, T>(0.0141_f64);
+        let t38 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t39 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t40 = nalgebra::convert::<f64, T>(0.0012_f64);
+        let t41 = nalgebra::convert::<f64, T>(0.004_f64);
+        let t42 = nalgebra::convert::<f64, T>(0.0003_f64);
+        let t43 = nalgebra::convert::<f64, T>(0.0049_f64);
+        let t44 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.005267918088737202_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.0021573378839590445_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.016099998100682595_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.01_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.0012_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.0009_f64);
+        let t58 = nalgebra::convert::<f64, T>(1.05_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
+        let t63 = q[4].cos();
+        let t64 = q[4].sin();
+        let t65 = q[5].cos();
+        let t66 = q[5].sin();
+        let t67 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.316_f64);
+        (
+            t0,
+            t1,
+            t2,
+            t3,
+            t4,
+            t5,
+            t6,
+            t7,
+            t8,
+            t9,
+            t10,
+            t11,
+            t12,
+            t13,
+            t14,
+            t15,
+            t16,
+            t17,
+            t18,
+            t19,
+            t20,
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
+            t38,
+            t39,
+            t40,
+            t41,
+            t42,
+            t43,
+            t44,
+            t45,
+            t46,
+            t47,
+            t48,
+            t49,
+            t50,
+            t51,
+            t52,
+            t53,
+            t54,
+            t55,
+            t56,
+            t57,
+            t58,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+            t68,
+        )
+    };
+    let (
+        t69,
+        t70,
+        t71,
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
+        t93,
+        t94,
+        t95,
+        t96,
+        t97,
+        t98,
+        t99,
+        t100,
+        t101,
+        t102,
+        t103,
+        t104,
+        t105,
+        t106,
+        t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
+        t125,
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+    ) = {
+        let t69 = t68 * t63 * t66;
+        let t70 = t68 * t64 * t66;
+        let t71 = t68 * t65;
+        let t72 = q[6].cos();
+        let t73 = q[6].sin();
+        let t74 = t63 * t65 * t72 - t64 * t73;
+        let t75 = t63 * t65 * t73 + t64 * t72;
+        let t76 = t64 * t65 * t72 + t63 * t73;
+        let t77 = t63 * t72 - t64 * t65 * t73;
+        let t78 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t79 = t78 * t74;
+        let t80 = t78 * t76;
+        let t81 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t82 = t81 * t66 * t72;
+        let t83 = q[7].cos();
+        let t84 = q[7].sin();
+        let t85 = t74 * t83 + t63 * t66 * t84;
+        let t86 = t63 * t66 * t83 - t74 * t84;
+        let t87 = t76 * t83 + t64 * t66 * t84;
+        let t88 = t64 * t66 * t83 - t76 * t84;
+        let t89 = t65 * t84 - t66 * t72 * t83;
+        let t90 = t66 * t72 * t84 + t65 * t83;
+        let t91 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t92 = t81 * t85;
+        let t93 = t91 * t86;
+        let t94 = t81 * t87;
+        let t95 = t91 * t88;
+        let t96 = t81 * t89;
+        let t97 = t91 * t90;
+        let t98 = q[8].cos();
+        let t99 = q[8].sin();
+        let t100 = t85 * t98 - t75 * t99;
+        let t101 = t85 * t99 + t75 * t98;
+        let t102 = t87 * t98 + t77 * t99;
+        let t103 = t77 * t98 - t87 * t99;
+        let t104 = t89 * t98 + t66 * t73 * t99;
+        let t105 = t66 * t73 * t98 - t89 * t99;
+        let t106 = t73 * t83 * t98 + t72 * t99;
+        let t107 = t72 * t98 - t73 * t83 * t99;
+        let t108 = q[9].cos();
+        let t109 = q[9].sin();
+        let t110 = t100 * t108 + t86 * t109;
+        let t111 = t86 * t108 - t100 * t109;
+        let t112 = t102 * t108 + t88 * t109;
+        let t113 = t88 * t108 - t102 * t109;
+        let t114 = t104 * t108 + t90 * t109;
+        let t115 = t90 * t108 - t104 * t109;
+        let t116 = t106 * t108 - t73 * t84 * t109;
+        let t117 = t106 * t109 + t73 * t84 * t108;
+        let t118 = t84 * t98 * t108 + t83 * t109;
+        let t119 = t83 * t108 - t84 * t98 * t109;
+        let t120 = t61 * t110;
+        let t121 = t61 * t112;
+        let t122 = t61 * t114;
+        let t123 = q[10].cos();
+        let t124 = q[10].sin();
+        let t125 = t101 * t123 - t110 * t124;
+        let t126 = t112 * t124 + t103 * t123;
+        let t127 = t114 * t123 - t105 * t124;
+        let t128 = t114 * t124 + t105 * t123;
+        let t129 = t116 * t123 - t107 * t124;
+        let t130 = t116 * t124 + t107 * t123;
+        let t131 = t118 * t123 + t84 * t99 * t124;
+        let t132 = t84 * t99 * t123 - t118 * t124;
+        let t133 = t98 * t124 - t99 * t108 * t123;
+        let t134 = t99 * t108 * t124 + t98 * t123;
+        let t135 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t136 = q[11].cos();
+        let t137 = q[11].sin();
+        (
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+            t92,
+            t93,
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
+            t125,
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
+            t132,
+            t133,
+            t134,
+            t135,
+            t136,
+            t137,
+        )
+    };
+    let (
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+    ) = {
+        let t138 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t139 = t138 * t136;
+        let t140 = nalgebra::convert::<f64, T>(0.87_f64);
+        let t141 = q[12].cos();
+        let t142 = q[12].sin();
+        let t143 = t2 * t63;
+        let t144 = t30 * t64;
+        let t145 = t143 - t144;
+        let t146 = t2 * t64 + t3 * t63;
+        let t147 = t61 + t143 - t144;
+        let t148 = (t62 + q[3]);
+        let t149 = t6 * t63 * t65;
+        let t150 = nalgebra::convert::<f64, T>(0.0287_f64);
+        let t151 = t150 * t63 * t66;
+        let t152 = nalgebra::convert::<f64, T>(0.0027_f64);
+        let t153 = t152 * t64;
+        let t154 = t151 - t149 - t153;
+        let t155 = t150 * t64 * t66 - t6 * t64 * t65
+            + nalgebra::convert::<f64, T>(0.0027_f64) * t63;
+        let t156 = nalgebra::convert::<f64, T>(0.0031_f64);
+        let t157 = t156 * t66;
+        let t158 = t61 - t149 + t151 - t153;
+        let t159 = t62 + q[3] - t148 + t157 + t150 * t65;
+        let t160 = t64 * t155 + t63 * t154;
+        let t161 = t11 * t74;
+        let t162 = t12 * t75;
+        let t163 = t11 * t76;
+        let t164 = t12 * t77;
+        let t165 = nalgebra::convert::<f64, T>(0.0275_f64);
+        let t166 = t165 * t66 * t72;
+        let t167 = t12 * t66 * t73;
+        let t168 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t169 = t168 * t63 * t66;
+        let t170 = t61 + t161 - t162 + t169;
+        let t171 = t163 + t164 + t168 * t64 * t66;
+        let t172 = t168 * t65;
+        let t173 = t161 - t162 + t169;
+        let t174 = t62 + q[3] - t148 - t166 + t167 + t172;
+        let t175 = t64 * t171 + t63 * t173;
+        let t176 = (t61 + t69);
+        let t177 = t61 + t161 - t162 + t169 - t176;
+        let t178 = t67 * t64 * t66;
+        let t179 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
+        let t180 = t163 + t164 - t179 * t64 * t66;
+        let t181 = (t62 + q[3] + t71);
+        let t182 = t62 + q[3] - t166 + t167 + t172 - t181;
+        let t183 = t64 * t66 * t182;
+        let t184 = t183 - t65 * t180;
+        let t185 = t65 * t177 - t63 * t66 * t182;
+        let t186 = t63 * t66 * t180 - t64 * t66 * t177;
+        let t187 = t20 * t85;
+        let t188 = t21 * t86;
+        let t189 = nalgebra::convert::<f64, T>(0.0274_f64);
+        let t190 = t189 * t75;
+        let t191 = t20 * t87;
+        let t192 = t21 * t88;
+        let t193 = t189 * t77;
+        let t194 = t20 * t89;
+        let t195 = t21 * t90;
+        let t196 = t189 * t66 * t73;
+        let t197 = t61 + t69 + t79 - t187 + t188 + t190;
+        let t198 = t70 + t80 - t191 + t192 - t193;
+        let t199 = t69 + t79 - t187 + t188 + t190;
+        let t200 = t62 + q[3] + t71 - t82 - t148 - t194 + t195 - t196;
+        let t201 = t64 * t198 + t63 * t199;
+        let t202 = t61 + t69 + t79 - t176 - t187 + t188 + t190;
+        let t203 = t80 - t191 + t192 - t193;
+        let t204 = t62 + q[3] + t71 - t82 - t181 - t194 + t195 - t196;
+        let t205 = t64 * t66 * t204;
+        let t206 = t205 - t65 * t203;
+        (
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+        )
+    };
+    let (
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
+        t264,
+        t265,
+        t266,
+        t267,
+        t268,
+        t269,
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
+        t275,
+    ) = {
+        let t207 = t65 * t202 - t63 * t66 * t204;
+        let t208 = t63 * t66 * t203 - t64 * t66 * t202;
+        let t209 = (t61 + t69 + t79);
+        let t210 = t61 + t69 + t79 - t187 + t188 + t190 - t209;
+        let t211 = (t70 + t80);
+        let t212 = t70 + t80 - t191 + t192 - t193 - t211;
+        let t213 = (t62 + q[3] + t71 - t82);
+        let t214 = t62 + q[3] + t71 - t82 - t194 + t195 - t196 - t213;
+        let t215 = t66 * t73 * t212 - t77 * t214;
+        let t216 = t66 * t73 * t210 + t75 * t214;
+        let t217 = t75 * t212 + t77 * t210;
+        let t218 = t27 * t100;
+        let t219 = t28 * t101;
+        let t220 = t27 * t102;
+        let t221 = t28 * t103;
+        let t222 = t27 * t104;
+        let t223 = t28 * t105;
+        let t224 = nalgebra::convert::<f64, T>(0.2818_f64);
+        let t225 = t224 * t86;
+        let t226 = t61 + t69 + t79 - t92 - t218 - t219 + t225;
+        let t227 = t224 * t88;
+        let t228 = t70 + t80 - t94 - t220 + t221 + t227;
+        let t229 = t224 * t90;
+        let t230 = t69 + t79 - t92 - t218 - t219 + t225;
+        let t231 = t62 + q[3] + t71 - t82 - t96 - t148 - t222 + t223 + t229;
+        let t232 = t64 * t228 + t63 * t230;
+        let t233 = t61 + t69 + t79 - t92 - t176 - t218 - t219 + t225;
+        let t234 = t80 - t94 - t220 + t221 + t227;
+        let t235 = t62 + q[3] + t71 - t82 - t96 - t181 - t222 + t223 + t229;
+        let t236 = t64 * t66 * t235;
+        let t237 = t236 - t65 * t234;
+        let t238 = t65 * t233 - t63 * t66 * t235;
+        let t239 = t63 * t66 * t234 - t64 * t66 * t233;
+        let t240 = t61 + t69 + t79 - t92 - t209 - t218 - t219 + t225;
+        let t241 = t70 + t80 - t94 - t211 - t220 + t221 + t227;
+        let t242 = t62 + q[3] + t71 - t82 - t96 - t213 - t222 + t223 + t229;
+        let t243 = t66 * t73 * t241 - t77 * t242;
+        let t244 = t66 * t73 * t240 + t75 * t242;
+        let t245 = t75 * t241 + t77 * t240;
+        let t246 = (t61 + t69 + t79 - t92 + t93);
+        let t247 = t61 + t69 + t79 - t92 - t218 - t219 + t225 - t246;
+        let t248 = (t70 + t80 - t94 + t95);
+        let t249 = t70 + t80 - t94 - t220 + t221 + t227 - t248;
+        let t250 = (t62 + q[3] + t71 - t82 - t96 + t97);
+        let t251 = t62 + q[3] + t71 - t82 - t96 - t222 + t223 + t229 - t250;
+        let t252 = t88 * t251 - t90 * t249;
+        let t253 = t90 * t247 - t86 * t251;
+        let t254 = t86 * t249 - t88 * t247;
+        let t255 = t36 * t110;
+        let t256 = t37 * t111;
+        let t257 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t258 = t257 * t101;
+        let t259 = t36 * t112;
+        let t260 = t37 * t113;
+        let t261 = t257 * t103;
+        let t262 = t36 * t114;
+        let t263 = t37 * t115;
+        let t264 = t257 * t105;
+        let t265 = t61 + t69 + t79 - t92 + t93 + t255 - t256 - t258;
+        let t266 = t70 + t80 - t94 + t95 + t259 - t260 + t261;
+        let t267 = t69 + t79 - t92 + t93 + t255 - t256 - t258;
+        let t268 = t62 + q[3] + t71 - t82 - t96 + t97 - t148 + t262 - t263 + t264;
+        let t269 = t64 * t266 + t63 * t267;
+        let t270 = t61 + t69 + t79 - t92 + t93 - t176 + t255 - t256 - t258;
+        let t271 = t80 - t94 + t95 + t259 - t260 + t261;
+        let t272 = t62 + q[3] + t71 - t82 - t96 + t97 - t181 + t262 - t263 + t264;
+        let t273 = t64 * t66 * t272;
+        let t274 = t273 - t65 * t271;
+        let t275 = t65 * t270 - t63 * t66 * t272;
+        (
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
+            t264,
+            t265,
+            t266,
+            t267,
+            t268,
+            t269,
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
+            t275,
+        )
+    };
+    let (
+        t276,
+        t277,
+        t278,
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+        t297,
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
+        t305,
+        t306,
+        t307,
+        t308,
+        t309,
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+    ) = {
+        let t276 = t63 * t66 * t271 - t64 * t66 * t270;
+        let t277 = t61 + t69 + t79 - t92 + t93 - t209 + t255 - t256 - t258;
+        let t278 = t70 + t80 - t94 + t95 - t211 + t259 - t260 + t261;
+        let t279 = t62 + q[3] + t71 - t82 - t96 + t97 - t213 + t262 - t263 + t264;
+        let t280 = t66 * t73 * t278 - t77 * t279;
+        let t281 = t66 * t73 * t277 + t75 * t279;
+        let t282 = t75 * t278 + t77 * t277;
+        let t283 = t61 + t69 + t79 - t92 + t93 - t246 + t255 - t256 - t258;
+        let t284 = t70 + t80 - t94 + t95 - t248 + t259 - t260 + t261;
+        let t285 = t62 + q[3] + t71 - t82 - t96 + t97 - t250 + t262 - t263 + t264;
+        let t286 = t88 * t285 - t90 * t284;
+        let t287 = t90 * t283 - t86 * t285;
+        let t288 = t86 * t284 - t88 * t283;
+        let t289 = t105 * t284 - t103 * t285;
+        let t290 = t105 * t283 + t101 * t285;
+        let t291 = t101 * t284 + t103 * t283;
+        let t292 = t45 * (t110 * t123 + t101 * t124);
+        let t293 = t46 * t125;
+        let t294 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
+        let t295 = t294 * t111;
+        let t296 = t45 * (t112 * t123 - t103 * t124);
+        let t297 = t46 * t126;
+        let t298 = t294 * t113;
+        let t299 = t45 * t127;
+        let t300 = t46 * t128;
+        let t301 = t294 * t115;
+        let t302 = t61 + t69 + t79 - t92 + t93 + t120 + t292 - t293 - t295;
+        let t303 = t70 + t80 - t94 + t95 + t121 + t296 + t297 - t298;
+        let t304 = t69 + t79 - t92 + t93 + t120 + t292 - t293 - t295;
+        let t305 = t62 + q[3] + t71 - t82 - t96 + t97 + t122 - t148 + t299 + t300 - t301;
+        let t306 = t64 * t303 + t63 * t304;
+        let t307 = t61 + t69 + t79 - t92 + t93 + t120 - t176 + t292 - t293 - t295;
+        let t308 = t80 - t94 + t95 + t121 + t296 + t297 - t298;
+        let t309 = t62 + q[3] + t71 - t82 - t96 + t97 + t122 - t181 + t299 + t300 - t301;
+        let t310 = t64 * t66 * t309;
+        let t311 = t310 - t65 * t308;
+        let t312 = t65 * t307 - t63 * t66 * t309;
+        let t313 = t63 * t66 * t308 - t64 * t66 * t307;
+        let t314 = t61 + t69 + t79 - t92 + t93 + t120 - t209 + t292 - t293 - t295;
+        let t315 = t70 + t80 - t94 + t95 + t121 - t211 + t296 + t297 - t298;
+        let t316 = t62 + q[3] + t71 - t82 - t96 + t97 + t122 - t213 + t299 + t300 - t301;
+        let t317 = t66 * t73 * t315 - t77 * t316;
+        let t318 = t66 * t73 * t314 + t75 * t316;
+        let t319 = t75 * t315 + t77 * t314;
+        let t320 = t61 + t69 + t79 - t92 + t93 + t120 - t246 + t292 - t293 - t295;
+        let t321 = t70 + t80 - t94 + t95 + t121 - t248 + t296 + t297 - t298;
+        let t322 = t62 + q[3] + t71 - t82 - t96 + t97 + t122 - t250 + t299 + t300 - t301;
+        let t323 = t88 * t322 - t90 * t321;
+        let t324 = t90 * t320 - t86 * t322;
+        let t325 = t86 * t321 - t88 * t320;
+        let t326 = t105 * t321 - t103 * t322;
+        let t327 = t105 * t320 + t101 * t322;
+        let t328 = t101 * t321 + t103 * t320;
+        let t329 = t61 + t69 + t79 - t92 + t93 + t120 + t292 - t293 - t295
+            - ((t61 + t69 + t79 - t92 + t93 + t120));
+        let t330 = t70 + t80 - t94 + t95 + t121 + t296 + t297 - t298
+            - ((t70 + t80 - t94 + t95 + t121));
+        let t331 = t62 + q[3] + t71 - t82 - t96 + t97 + t122 + t299 + t300 - t301
+            - ((t62 + q[3] + t71 - t82 - t96 + t97 + t122));
+        let t332 = t115 * t330 - t113 * t331;
+        let t333 = t111 * t331 - t115 * t329;
+        let t334 = t113 * t329 - t111 * t330;
+        let t335 = t55 * t136 - t135;
+        let t336 = t59 * t136 * t141;
+        let t337 = t60 * t136 * t142;
+        let t338 = t59 * t137 * t141;
+        let t339 = t60 * t137 * t142;
+        let t340 = t338 + t339;
+        let t341 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
+        let t342 = t139 - t135 + t336 + t337;
+        let t343 = t138 * t137 + t338 + t339;
+        let t344 = t139 + t336 + t337;
+        (
+            t276,
+            t277,
+            t278,
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
+            t306,
+            t307,
+            t308,
+            t309,
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+            t330,
+            t331,
+            t332,
+            t333,
+            t334,
+            t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+        )
+    };
+    let (
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
+        t360,
+        t361,
+        t362,
+        t363,
+        t364,
+        t365,
+        t366,
+        t367,
+        t368,
+        t369,
+        t370,
+        t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
+        t384,
+        t385,
+        t386,
+        t387,
+        t388,
+        t389,
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+    ) = {
+        let t345 = t139 - t135 + t336 + t337 - ((t139 - t135));
+        let t346 = t140 + q[3] - t341 * t142 + t60 * t141 - ((t140 + q[3]));
+        let t347 = t137 * t340 + t136 * t345;
+        let t348 = nalgebra::convert::<f64, T>(4.97_f64);
+        let t349 = t348 * t146;
+        let t350 = t146 * t146;
+        let t351 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t352 = t351 * t155;
+        let t353 = t155 * t155;
+        let t354 = t63 * t155 * t159;
+        let t355 = t63 * t63;
+        let t356 = t159 * t159;
+        let t357 = t64 * t64;
+        let t358 = nalgebra::convert::<f64, T>(0.0079_f64);
+        let t359 = t156 * t65;
+        let t360 = t359 - t358 * t66;
+        let t361 = t157 - nalgebra::convert::<f64, T>(0.0281_f64) * t65;
+        let t362 = nalgebra::convert::<f64, T>(0.0001_f64);
+        let t363 = t362 * t66;
+        let t364 = nalgebra::convert::<f64, T>(0.0007_f64) * t65;
+        let t365 = t66 * t360;
+        let t366 = t65 * t361;
+        let t367 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t368 = t367 * t171;
+        let t369 = t171 * t171;
+        let t370 = t63 * t171 * t174;
+        let t371 = t171 * t184;
+        let t372 = t174 * t174;
+        let t373 = nalgebra::convert::<f64, T>(0.0372_f64);
+        let t374 = t14 * t66 * t73;
+        let t375 = t373 * t66 * t72 + t374 + t15 * t65;
+        let t376 = nalgebra::convert::<f64, T>(0.0048_f64);
+        let t377 = t376 * t66 * t72 + t16 * t66 * t73 - t17 * t65;
+        let t378 = nalgebra::convert::<f64, T>(0.0114_f64);
+        let t379 = t378 * t66 * t72;
+        let t380 = t17 * t66 * t73;
+        let t381 = t18 * t65;
+        let t382 = t379 - t380 + t381;
+        let t383 = t14 * t72;
+        let t384 = t13 * t73 - t383;
+        let t385 = t16 * t72 - t14 * t73;
+        let t386 = t15 * t73;
+        let t387 = t17 * t72;
+        let t388 = t386 + t387;
+        let t389 = t66 * t72 * t375;
+        let t390 = t66 * t73 * t377;
+        let t391 = t65 * t382;
+        let t392 = t66 * t72 * t384;
+        let t393 = t66 * t73 * t385;
+        let t394 = t65 * t388;
+        let t395 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t396 = t395 * t198;
+        let t397 = t198 * t198;
+        let t398 = t63 * t198 * t200;
+        let t399 = t198 * t206;
+        let t400 = t198 * t215;
+        let t401 = t200 * t200;
+        let t402 = t0 * t90;
+        let t403 = nalgebra::convert::<f64, T>(0.0013_f64);
+        let t404 = t9 * t89 + t402 + t403 * t66 * t73;
+        let t405 = nalgebra::convert::<f64, T>(0.0086_f64);
+        let t406 = t0 * t89 + t23 * t90 - t405 * t66 * t73;
+        let t407 = t22 * t89;
+        let t408 = t24 * t90;
+        let t409 = nalgebra::convert::<f64, T>(0.0283_f64);
+        let t410 = t409 * t66 * t73;
+        let t411 = t408 - t407 - t410;
+        let t412 = nalgebra::convert::<f64, T>(0.0078_f64);
+        let t413 = t412 * t73 * t84;
+        (
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
+            t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
+            t384,
+            t385,
+            t386,
+            t387,
+            t388,
+            t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+            t402,
+            t403,
+            t404,
+            t405,
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
+        )
+    };
+    let (
+        t414,
+        t415,
+        t416,
+        t417,
+        t418,
+        t419,
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
+        t425,
+        t426,
+        t427,
+        t428,
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
+        t444,
+        t445,
+        t446,
+        t447,
+        t448,
+        t449,
+        t450,
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
+        t456,
+        t457,
+        t458,
+        t459,
+        t460,
+        t461,
+        t462,
+        t463,
+        t464,
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
+        t480,
+        t481,
+        t482,
+    ) = {
+        let t414 = t9 * t73 * t83 - t413 + t403 * t72;
+        let t415 = nalgebra::convert::<f64, T>(0.0196_f64);
+        let t416 = t0 * t73 * t83 - t415 * t73 * t84 - t405 * t72;
+        let t417 = t22 * t73 * t83;
+        let t418 = t405 * t73 * t84;
+        let t419 = t409 * t72;
+        let t420 = t417 + t418 + t419;
+        let t421 = t0 * t83;
+        let t422 = t9 * t84 + t421;
+        let t423 = t0 * t84 + t23 * t83;
+        let t424 = t22 * t84;
+        let t425 = t24 * t83;
+        let t426 = t425 - t424;
+        let t427 = t89 * t404;
+        let t428 = t90 * t406;
+        let t429 = t66 * t73 * t411;
+        let t430 = t89 * t414;
+        let t431 = t90 * t416;
+        let t432 = t66 * t73 * t420;
+        let t433 = t89 * t422;
+        let t434 = t90 * t423;
+        let t435 = t66 * t73 * t426;
+        let t436 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t437 = t436 * t228;
+        let t438 = t228 * t228;
+        let t439 = t63 * t228 * t231;
+        let t440 = t228 * t237;
+        let t441 = t228 * t243;
+        let t442 = t228 * t252;
+        let t443 = t231 * t231;
+        let t444 = t30 * t105;
+        let t445 = t29 * t104 - t444 - t31 * t90;
+        let t446 = t32 * t105 - t30 * t104 + t33 * t90;
+        let t447 = t31 * t104;
+        let t448 = t33 * t105;
+        let t449 = t34 * t90;
+        let t450 = t448 - t447 + t449;
+        let t451 = t30 * t107;
+        let t452 = t29 * t106 - t451 + t41 * t73 * t84;
+        let t453 = nalgebra::convert::<f64, T>(0.0023_f64);
+        let t454 = t32 * t107 - t30 * t106 - t453 * t73 * t84;
+        let t455 = t31 * t106;
+        let t456 = t33 * t107;
+        let t457 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t458 = t457 * t73 * t84;
+        let t459 = t456 - t455 - t458;
+        let t460 = t3 * t84 * t99;
+        let t461 = t29 * t84 * t98 + t460 - t31 * t83;
+        let t462 = nalgebra::convert::<f64, T>(0.0294_f64);
+        let t463 = t33 * t83 - t30 * t84 * t98 - t462 * t84 * t99;
+        let t464 = t31 * t84 * t98;
+        let t465 = t453 * t84 * t99;
+        let t466 = t34 * t83;
+        let t467 = t466 - t464 - t465;
+        let t468 = nalgebra::convert::<f64, T>(0.0355_f64);
+        let t469 = t3 * t98;
+        let t470 = t469 - t468 * t99;
+        let t471 = t3 * t99 - t462 * t98;
+        let t472 = t41 * t99;
+        let t473 = t453 * t98;
+        let t474 = t472 - t473;
+        let t475 = t104 * t445;
+        let t476 = t105 * t446;
+        let t477 = t90 * t450;
+        let t478 = t104 * t452;
+        let t479 = t105 * t454;
+        let t480 = t90 * t459;
+        let t481 = t104 * t461;
+        let t482 = t105 * t463;
+        (
+            t414,
+            t415,
+            t416,
+            t417,
+            t418,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
+            t447,
+            t448,
+            t449,
+            t450,
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
+            t456,
+            t457,
+            t458,
+            t459,
+            t460,
+            t461,
+            t462,
+            t463,
+            t464,
+            t465,
+            t466,
+            t467,
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
+            t480,
+            t481,
+            t482,
+        )
+    };
+    let (
+        t483,
+        t484,
+        t485,
+        t486,
+        t487,
+        t488,
+        t489,
+        t490,
+        t491,
+        t492,
+        t493,
+        t494,
+        t495,
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
+        t504,
+        t505,
+        t506,
+        t507,
+        t508,
+        t509,
+        t510,
+        t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+    ) = {
+        let t483 = t90 * t467;
+        let t484 = t104 * t470;
+        let t485 = t105 * t471;
+        let t486 = t90 * t474;
+        let t487 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t488 = t487 * t266;
+        let t489 = t266 * t266;
+        let t490 = t63 * t266 * t268;
+        let t491 = t266 * t274;
+        let t492 = t266 * t280;
+        let t493 = t266 * t286;
+        let t494 = t266 * t289;
+        let t495 = t268 * t268;
+        let t496 = t8 * t115;
+        let t497 = t39 * t114 + t496 + t56 * t105;
+        let t498 = nalgebra::convert::<f64, T>(0.0003_f64);
+        let t499 = t8 * t114 + t41 * t115 + t498 * t105;
+        let t500 = t40 * t114;
+        let t501 = t42 * t115;
+        let t502 = nalgebra::convert::<f64, T>(0.0049_f64);
+        let t503 = t502 * t105;
+        let t504 = t500 + t501 + t503;
+        let t505 = t8 * t117;
+        let t506 = t39 * t116 - t505 + t56 * t107;
+        let t507 = t8 * t116 - t41 * t117 + t498 * t107;
+        let t508 = t40 * t116;
+        let t509 = t42 * t117;
+        let t510 = t502 * t107;
+        let t511 = t509 - t508 - t510;
+        let t512 = t8 * t119;
+        let t513 = t39 * t118 + t512 - t40 * t84 * t99;
+        let t514 = t8 * t118 + t41 * t119 - t42 * t84 * t99;
+        let t515 = t40 * t118;
+        let t516 = t42 * t119;
+        let t517 = t43 * t84 * t99;
+        let t518 = t517 - t515 - t516;
+        let t519 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t520 = t8 * t99 * t109;
+        let t521 = t520 - t519 * t99 * t108 - t40 * t98;
+        let t522 = t41 * t99 * t109 - t362 * t99 * t108 - t42 * t98;
+        let t523 = t56 * t99 * t108;
+        let t524 = t42 * t99 * t109;
+        let t525 = t43 * t98;
+        let t526 = t523 - t524 + t525;
+        let t527 = t8 * t108;
+        let t528 = t39 * t109 + t527;
+        let t529 = t8 * t109 + t41 * t108;
+        let t530 = t40 * t109;
+        let t531 = t42 * t108;
+        let t532 = t530 + t531;
+        let t533 = t114 * t497;
+        let t534 = t115 * t499;
+        let t535 = t105 * t504;
+        let t536 = t114 * t506;
+        let t537 = t115 * t507;
+        let t538 = t105 * t511;
+        let t539 = t114 * t513;
+        let t540 = t115 * t514;
+        let t541 = t105 * t518;
+        let t542 = t114 * t521;
+        let t543 = t115 * t522;
+        let t544 = t105 * t526;
+        let t545 = t114 * t528;
+        let t546 = t115 * t529;
+        let t547 = t105 * t532;
+        let t548 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t549 = t548 * t303;
+        let t550 = t303 * t303;
+        let t551 = t63 * t303 * t305;
+        (
+            t483,
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
+            t495,
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
+            t504,
+            t505,
+            t506,
+            t507,
+            t508,
+            t509,
+            t510,
+            t511,
+            t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
+            t518,
+            t519,
+            t520,
+            t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
+            t527,
+            t528,
+            t529,
+            t530,
+            t531,
+            t532,
+            t533,
+            t534,
+            t535,
+            t536,
+            t537,
+            t538,
+            t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+        )
+    };
+    let (
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
+        t558,
+        t559,
+        t560,
+        t561,
+        t562,
+        t563,
+        t564,
+        t565,
+        t566,
+        t567,
+        t568,
+        t569,
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
+        t576,
+        t577,
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
+        t589,
+        t590,
+        t591,
+        t592,
+        t593,
+        t594,
+        t595,
+        t596,
+        t597,
+        t598,
+        t599,
+        t600,
+        t601,
+        t602,
+        t603,
+        t604,
+        t605,
+        t606,
+        t607,
+        t608,
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
+        t620,
+    ) = {
+        let t552 = t303 * t311;
+        let t553 = t303 * t317;
+        let t554 = t303 * t323;
+        let t555 = t303 * t326;
+        let t556 = t303 * t332;
+        let t557 = t44 * t334;
+        let t558 = t305 * t305;
+        let t559 = t49 * t128;
+        let t560 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
+        let t561 = t48 * t127 + t559 + t560 * t115;
+        let t562 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
+        let t563 = t562 * t115 - t49 * t127 - t51 * t128;
+        let t564 = t50 * t127;
+        let t565 = t52 * t128;
+        let t566 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
+        let t567 = t566 * t115;
+        let t568 = t565 - t564 - t567;
+        let t569 = t49 * t130;
+        let t570 = t48 * t129 + t569 - t560 * t117;
+        let t571 = t49 * t129 + t51 * t130 + t562 * t117;
+        let t572 = t50 * t129;
+        let t573 = t52 * t130;
+        let t574 = t566 * t117;
+        let t575 = t573 - t572 + t574;
+        let t576 = t49 * t132;
+        let t577 = t48 * t131 - t576 + t560 * t119;
+        let t578 = t51 * t132 - t49 * t131 + t562 * t119;
+        let t579 = t50 * t131;
+        let t580 = t52 * t132;
+        let t581 = t566 * t119;
+        let t582 = t579 + t580 + t581;
+        let t583 = t49 * t134;
+        let t584 = t48 * t133 - t583 + t560 * t99 * t109;
+        let t585 = t51 * t134 - t49 * t133 + t562 * t99 * t109;
+        let t586 = t50 * t133;
+        let t587 = t52 * t134;
+        let t588 = t566 * t99 * t109;
+        let t589 = t586 + t587 + t588;
+        let t590 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
+        let t591 = t590 * t109 * t124;
+        let t592 = t48 * t109 * t123 + t591 + t560 * t108;
+        let t593 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
+        let t594 = t562 * t108 - t49 * t109 * t123 - t593 * t109 * t124;
+        let t595 = t50 * t109 * t123;
+        let t596 = t562 * t109 * t124;
+        let t597 = t566 * t108;
+        let t598 = t596 - t595 - t597;
+        let t599 = t49 * t123;
+        let t600 = t48 * t124 - t599;
+        let t601 = t51 * t123 - t49 * t124;
+        let t602 = t50 * t124;
+        let t603 = t52 * t123;
+        let t604 = t602 + t603;
+        let t605 = t127 * t561;
+        let t606 = t128 * t563;
+        let t607 = t115 * t568;
+        let t608 = t127 * t570;
+        let t609 = t128 * t571;
+        let t610 = t115 * t575;
+        let t611 = t127 * t577;
+        let t612 = t128 * t578;
+        let t613 = t115 * t582;
+        let t614 = t127 * t584;
+        let t615 = t128 * t585;
+        let t616 = t115 * t589;
+        let t617 = t127 * t592;
+        let t618 = t128 * t594;
+        let t619 = t115 * t598;
+        let t620 = t127 * t600;
+        (
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
+            t558,
+            t559,
+            t560,
+            t561,
+            t562,
+            t563,
+            t564,
+            t565,
+            t566,
+            t567,
+            t568,
+            t569,
+            t570,
+            t571,
+            t572,
+            t573,
+            t574,
+            t575,
+            t576,
+            t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
+            t589,
+            t590,
+            t591,
+            t592,
+            t593,
+            t594,
+            t595,
+            t596,
+            t597,
+            t598,
+            t599,
+            t600,
+            t601,
+            t602,
+            t603,
+            t604,
+            t605,
+            t606,
+            t607,
+            t608,
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
+            t620,
+        )
+    };
+    let (
+        t621,
+        t622,
+        t623,
+        t624,
+        t625,
+        t626,
+        t627,
+        t628,
+        t629,
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
+        t637,
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
+        t648,
+        t649,
+        t650,
+        t651,
+        t652,
+        t653,
+        t654,
+        t655,
+        t656,
+        t657,
+        t658,
+        t659,
+        t660,
+        t661,
+        t662,
+        t663,
+        t664,
+        t665,
+        t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+    ) = {
+        let t621 = t128 * t601;
+        let t622 = t115 * t604;
+        let t623 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t624 = t623 * t137;
+        let t625 = t137 * t137;
+        let t626 = t8 * t625;
+        let t627 = t136 * t136;
+        let t628 = nalgebra::convert::<f64, T>(1.05_f64);
+        let t629 = t628 * t343;
+        let t630 = t343 * t343;
+        let t631 = t136 * t343 * t346;
+        let t632 = t58 * t347;
+        let t633 = t346 * t346;
+        let t634 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
+        let t635 = t634 * t142
+            + nalgebra::convert::<f64, T>(0.00021285714285714286_f64) * t141;
+        let t636 = t362 * t142;
+        let t637 = nalgebra::convert::<f64, T>(5e-5_f64) * t141;
+        let t638 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
+        let t639 = t638 * t142;
+        let t640 = t639 + nalgebra::convert::<f64, T>(0.002462857142857143_f64) * t141;
+        let t641 = t142 * t635;
+        let t642 = t141 * t640;
+        let t643 = nalgebra::convert::<f64, T>(70.45700000000001_f64);
+        let t644 = q[2].cos();
+        let t645 = q[2].sin();
+        let t646 = nalgebra::convert::<f64, T>(0.0855_f64) + t349 + t352 + t368 + t396
+            + t437 + t488 + t549 + t624 + t629;
+        let t647 = t1 * t147 - nalgebra::convert::<f64, T>(2.13031_f64) + t5 * t158
+            + t10 * t170 + t19 * t197 + t26 * t226 + t35 * t265 + t44 * t302 + t54 * t335
+            + t58 * t342;
+        let t648 = t644 * t646;
+        let t649 = t645 * t647;
+        let t650 = t648 + t649;
+        let t651 = t644 * t647 - t645 * t646;
+        let t652 = t4 + t1 * (t350 + t145 * t147) + t5 * (t353 + t154 * t158) - t365
+            - t366 + t10 * (t369 + t170 * t173) + t389 + t390 + t391
+            + t19 * (t397 + t197 * t199) + t427 + t428 - t429
+            + t26 * (t438 + t226 * t230) + t475 + t476 + t477
+            + t35 * (t489 + t265 * t267) + t533 + t534 + t535
+            + t44 * (t550 + t302 * t304) + t605 - t606 - t607;
+        let t653 = t5 * (t64 * t158 * t159 - t354) - t363 - t364
+            + t10 * (t64 * t170 * t174 - t370) - t392 + t393 - t394
+            + t19 * (t64 * t197 * t200 - t398) + t430 + t431 + t432
+            + t26 * (t64 * t226 * t231 - t439) + t478 + t479 + t480
+            + t35 * (t64 * t265 * t268 - t490) + t536 + t537 - t538
+            + t44 * (t64 * t302 * t305 - t551) + t608 + t609 - t610;
+        let t654 = t10 * (t170 * t185 - t371) + t379 - t380 + t381
+            + t19 * (t197 * t207 - t399) + t433 + t434 - t435
+            + t26 * (t226 * t238 - t440) + t481 + t482 + t483
+            + t35 * (t265 * t275 - t491) + t539 + t540 - t541
+            + t44 * (t302 * t312 - t552) + t611 - t612 + t613;
+        let t655 = t408 - t19 * (t400 + t197 * t216) - t407 - t410
+            - t26 * (t441 + t226 * t244) + t484 + t485 + t486
+            - t35 * (t492 + t265 * t281) + t542 + t543 - t544
+            - t44 * (t553 + t302 * t318) + t614 - t615 + t616;
+        let t656 = t26 * (t226 * t253 - t442) - t447 + t448 + t449
+            + t35 * (t265 * t287 - t493) + t545 + t546 + t547
+            + t44 * (t302 * t324 - t554) + t617 - t618 - t619;
+        let t657 = t620 - t35 * (t494 + t265 * t290) - t500 - t501 - t503
+            - t44 * (t555 + t302 * t327) - t621 + t622;
+        let t658 = t44 * (t302 * t333 - t556) - t564 + t565 - t567;
+        let t659 = t57 + t54 * (t626 + t55 * t136 * t335) + t58 * (t630 + t342 * t344)
+            + t641 + t642;
+        let t660 = t58 * (t137 * t342 * t346 - t631) - t636 + t637;
+        let t661 = t5 * t160 + t10 * t175 + t19 * t201 + t26 * t232 + t35 * t269
+            + t44 * t306;
+        let t662 = t10 * t186 + t19 * t208 + t26 * t239 + t35 * t276 + t44 * t313;
+        let t663 = t19 * t217 + t26 * t245 + t35 * t282 + t44 * t319;
+        let t664 = t26 * t254 + t35 * t288 + t44 * t325;
+        let t665 = t35 * t291 + t44 * t328;
+        let t666 = t349 + t352 + t368 + t396 + t437 + t488 + t549;
+        let t667 = t1 * t145 + t5 * t154 + t10 * t173 + t19 * t199 + t26 * t230
+            + t35 * t267 + t44 * t304;
+        let t668 = t644 * t666;
+        let t669 = t645 * t667;
+        let t670 = t668 + t669;
+        let t671 = t644 * t667 - t645 * t666;
+        let t672 = t5 * (t64 * t154 * t159 - t354) - t363 - t364
+            + t10 * (t64 * t173 * t174 - t370) - t392 + t393 - t394
+            + t19 * (t64 * t199 * t200 - t398) + t430 + t431 + t432
+            + t26 * (t64 * t230 * t231 - t439) + t478 + t479 + t480
+            + t35 * (t64 * t267 * t268 - t490) + t536 + t537 - t538
+            + t44 * (t64 * t304 * t305 - t551) + t608 + t609 - t610;
+        let t673 = t10 * (t173 * t185 - t371) + t379 - t380 + t381
+            + t19 * (t199 * t207 - t399) + t433 + t434 - t435
+            + t26 * (t230 * t238 - t440) + t481 + t482 + t483
+            + t35 * (t267 * t275 - t491) + t539 + t540 - t541
+            + t44 * (t304 * t312 - t552) + t611 - t612 + t613;
+        let t674 = t408 - t19 * (t400 + t199 * t216) - t407 - t410
+            - t26 * (t441 + t230 * t244) + t484 + t485 + t486
+            - t35 * (t492 + t267 * t281) + t542 + t543 - t544
+            - t44 * (t553 + t304 * t318) + t614 - t615 + t616;
+        let t675 = t26 * (t230 * t253 - t442) - t447 + t448 + t449
+            + t35 * (t267 * t287 - t493) + t545 + t546 + t547
+            + t44 * (t304 * t324 - t554) + t617 - t618 - t619;
+        let t676 = t620 - t35 * (t494 + t267 * t290) - t500 - t501 - t503
+            - t44 * (t555 + t304 * t327) - t621 + t622;
+        let t677 = t44 * (t304 * t333 - t556) - t564 + t565 - t567;
+        let t678 = t5 * t63 * t159 + t10 * t63 * t174 + t19 * t63 * t200
+            + t26 * t63 * t231 + t35 * t63 * t268 + t44 * t63 * t305;
+        let t679 = t5 * t64 * t159 + t10 * t64 * t174 + t19 * t64 * t200
+            + t26 * t64 * t231 + t35 * t64 * t268 + t44 * t64 * t305;
+        let t680 = t644 * t678;
+        let t681 = t645 * t679;
+        let t682 = t680 - t681;
+        let t683 = t645 * t678 + t644 * t679;
+        let t684 = t10 * (t63 * t174 * t184 + t64 * t174 * t185 - t175 * t186) - t386
+            - t387 + t19 * (t63 * t200 * t206 + t64 * t200 * t207 - t201 * t208)
+            + t73 * t83 * t422 - t73 * t84 * t423 - t72 * t426
+            + t26 * (t63 * t231 * t237 + t64 * t231 * t238 - t232 * t239) + t106 * t461
+            + t107 * t463 - t73 * t84 * t467
+            + t35 * (t63 * t268 * t274 + t64 * t268 * t275 - t269 * t276) + t116 * t513
+            - t117 * t514 - t107 * t518
+            + t44 * (t63 * t305 * t311 + t64 * t305 * t312 - t306 * t313) + t129 * t577
+            - t130 * t578 - t117 * t582;
+        let t685 = t19 * (t63 * t200 * t215 - t64 * t200 * t216 - t201 * t217) - t417
+            - t418 - t419 + t26 * (t63 * t231 * t243 - t64 * t231 * t244 - t232 * t245)
+            + t106 * t470 + t107 * t471 - t73 * t84 * t474
+            + t35 * (t63 * t268 * t280 - t64 * t268 * t281 - t269 * t282) + t116 * t521
+            - t117 * t522 - t107 * t526
+            + t44 * (t63 * t305 * t317 - t64 * t305 * t318 - t306 * t319) + t129 * t584
+            - t130 * t585 - t117 * t589;
+        let t686 = t26 * (t63 * t231 * t252 + t64 * t231 * t253 - t232 * t254) - t455
+            + t456 - t458 + t35 * (t63 * t268 * t286 + t64 * t268 * t287 - t269 * t288)
+            + t116 * t528 - t117 * t529 + t107 * t532
+            + t44 * (t63 * t305 * t323 + t64 * t305 * t324 - t306 * t325) + t129 * t592
+            - t130 * t594 + t117 * t598;
+        let t687 = t35 * (t63 * t268 * t289 - t64 * t268 * t290 - t269 * t291) - t508
+            + t509 - t510 + t44 * (t63 * t305 * t326 - t64 * t305 * t327 - t306 * t328)
+            + t129 * t600 - t130 * t601 - t117 * t604;
+        let t688 = t44 * (t63 * t305 * t332 + t64 * t305 * t333 - t306 * t334) - t572
+            + t573 + t574;
+        let t689 = t10 * t184 + t19 * t206 + t26 * t237 + t35 * t274 + t44 * t311;
+        (
+            t621,
+            t622,
+            t623,
+            t624,
+            t625,
+            t626,
+            t627,
+            t628,
+            t629,
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
+            t637,
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
+            t648,
+            t649,
+            t650,
+            t651,
+            t652,
+            t653,
+            t654,
+            t655,
+            t656,
+            t657,
+            t658,
+            t659,
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+        )
+    };
+    let (
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+        t712,
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
+        t725,
+        t726,
+        t727,
+        t728,
+        t729,
+        t730,
+        t731,
+        t732,
+        t733,
+        t734,
+        t735,
+        t736,
+        t737,
+        t738,
+        t739,
+        t740,
+        t741,
+        t742,
+        t743,
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
+        t754,
+        t755,
+        t756,
+        t757,
+        t758,
+    ) = {
+        let t690 = t10 * t185 + t19 * t207 + t26 * t238 + t35 * t275 + t44 * t312;
+        let t691 = t644 * t689;
+        let t692 = t645 * t690;
+        let t693 = t691 - t692;
+        let t694 = t645 * t689 + t644 * t690;
+        let t695 = t19 * (t206 * t215 - t207 * t216 + t208 * t217) - t424 + t425
+            + t26 * (t237 * t243 - t238 * t244 + t239 * t245) + t84 * t98 * t470
+            - t84 * t99 * t471 + t83 * t474
+            + t35 * (t274 * t280 - t275 * t281 + t276 * t282) + t118 * t521 + t119 * t522
+            + t84 * t99 * t526 + t44 * (t311 * t317 - t312 * t318 + t313 * t319)
+            + t131 * t584 + t132 * t585 + t119 * t589;
+        let t696 = t26 * (t237 * t252 + t238 * t253 + t239 * t254) - t464 - t465 + t466
+            + t35 * (t274 * t286 + t275 * t287 + t276 * t288) + t118 * t528 + t119 * t529
+            - t84 * t99 * t532 + t44 * (t311 * t323 + t312 * t324 + t313 * t325)
+            + t131 * t592 + t132 * t594 - t119 * t598;
+        let t697 = t35 * (t274 * t289 - t275 * t290 + t276 * t291) - t515 - t516 + t517
+            + t44 * (t311 * t326 - t312 * t327 + t313 * t328) + t131 * t600 + t132 * t601
+            + t119 * t604;
+        let t698 = t44 * (t311 * t332 + t312 * t333 + t313 * t334) - t579 - t580 - t581;
+        let t699 = t19 * t215 + t26 * t243 + t35 * t280 + t44 * t317;
+        let t700 = t19 * t216 + t26 * t244 + t35 * t281 + t44 * t318;
+        let t701 = t644 * t699;
+        let t702 = t645 * t700;
+        let t703 = t701 + t702;
+        let t704 = t645 * t699 - t644 * t700;
+        let t705 = t26 * (t243 * t252 - t244 * t253 + t245 * t254) + t472 - t473
+            + t35 * (t280 * t286 - t281 * t287 + t282 * t288) - t99 * t108 * t528
+            + t99 * t109 * t529 - t98 * t532
+            + t44 * (t317 * t323 - t318 * t324 + t319 * t325) + t133 * t592 + t134 * t594
+            - t99 * t109 * t598;
+        let t706 = t35 * (t280 * t289 + t281 * t290 + t282 * t291) + t523 - t524 + t525
+            + t44 * (t317 * t326 + t318 * t327 + t319 * t328) + t133 * t600 + t134 * t601
+            + t99 * t109 * t604;
+        let t707 = t44 * (t317 * t332 - t318 * t333 + t319 * t334) - t586 - t587 - t588;
+        let t708 = t26 * t252 + t35 * t286 + t44 * t323;
+        let t709 = t26 * t253 + t35 * t287 + t44 * t324;
+        let t710 = t644 * t708;
+        let t711 = t645 * t709;
+        let t712 = t710 - t711;
+        let t713 = t645 * t708 + t644 * t709;
+        let t714 = t35 * (t286 * t289 - t287 * t290 + t288 * t291) - t530 - t531
+            + t44 * (t323 * t326 - t324 * t327 + t325 * t328) + t109 * t123 * t600
+            - t109 * t124 * t601 + t108 * t604;
+        let t715 = t44 * (t323 * t332 + t324 * t333 + t325 * t334) - t595 + t596 - t597;
+        let t716 = t35 * t289 + t44 * t326;
+        let t717 = t35 * t290 + t44 * t327;
+        let t718 = t644 * t716;
+        let t719 = t645 * t717;
+        let t720 = t718 + t719;
+        let t721 = t645 * t716 - t644 * t717;
+        let t722 = t44 * (t326 * t332 - t327 * t333 + t328 * t334) - t602 - t603;
+        let t723 = t44 * t332 * t644;
+        let t724 = t548 * t333 * t645;
+        let t725 = t723 - t724;
+        let t726 = t44 * t332 * t645 + t44 * t333 * t644;
+        let t727 = t624 + t629;
+        let t728 = nalgebra::convert::<f64, T>(0.0062_f64) * t136 + t58 * t344;
+        let t729 = t644 * t727;
+        let t730 = t645 * t728;
+        let t731 = t729 + t730;
+        let t732 = t644 * t728 - t645 * t727;
+        let t733 = t58 * (t137 * t344 * t346 - t631) - t636 + t637;
+        let t734 = t58 * t136 * t346 * t644;
+        let t735 = t628 * t137 * t346 * t645;
+        let t736 = t734 - t735;
+        let t737 = t58 * t136 * t346 * t645 + t58 * t137 * t346 * t644;
+        let t738 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t739 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+        let t740 = t645 * t646;
+        let t741 = t644 * t647;
+        let t742 = t645 * t666;
+        let t743 = t644 * t667;
+        let t744 = t645 * t678;
+        let t745 = t644 * t679;
+        let t746 = t645 * t689;
+        let t747 = t644 * t690;
+        let t748 = t645 * t699;
+        let t749 = t644 * t700;
+        let t750 = t645 * t708;
+        let t751 = t644 * t709;
+        let t752 = t645 * t716;
+        let t753 = t644 * t717;
+        let t754 = t548 * t332 * t645;
+        let t755 = t548 * t333 * t644;
+        let t756 = t645 * t727;
+        let t757 = t644 * t728;
+        let t758 = t628 * t136 * t346 * t645;
+        (
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+            t712,
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
+            t725,
+            t726,
+            t727,
+            t728,
+            t729,
+            t730,
+            t731,
+            t732,
+            t733,
+            t734,
+            t735,
+            t736,
+            t737,
+            t738,
+            t739,
+            t740,
+            t741,
+            t742,
+            t743,
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
+            t754,
+            t755,
+            t756,
+            t757,
+            t758,
+        )
+    };
+    let (
+        t759,
+        t760,
+        t761,
+        t762,
+        t763,
+        t764,
+        t765,
+        t766,
+        t767,
+        t768,
+        t769,
+        t770,
+        t771,
+        t772,
+        t773,
+        t774,
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
+        t800,
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
+        t825,
+        t826,
+        t827,
+    ) = {
+        let t759 = t628 * t137 * t346 * t644;
+        let t760 = t64 * t65 * t72 + t63 * t73;
+        let t761 = t64 * t65 * t73 - t63 * t72;
+        let t762 = t78 * t760;
+        let t763 = t64 * t66 * t84;
+        let t764 = t83 * t760 + t763;
+        let t765 = t84 * t760 - t64 * t66 * t83;
+        let t766 = t81 * t764;
+        let t767 = t91 * t765;
+        let t768 = t99 * t761 - t98 * t764;
+        let t769 = t99 * t764 + t98 * t761;
+        let t770 = t108 * t768 + t109 * t765;
+        let t771 = t108 * t765 - t109 * t768;
+        let t772 = t61 * t770;
+        let t773 = nalgebra::convert::<f64, T>(0.0039_f64) * t64 + t30 * t63;
+        let t774 = t156 * t64 * t65 - t7 * t64 * t66 - t152 * t63;
+        let t775 = t63 * t155 + t63 * t774;
+        let t776 = t11 * t760;
+        let t777 = t12 * t761;
+        let t778 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t779 = t777 - t776 - t778 * t64 * t66;
+        let t780 = t63 * t171 + t63 * t779;
+        let t781 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
+        let t782 = t777 - t776 + t781 * t64 * t66;
+        let t783 = t161 - t162 - t179 * t63 * t66;
+        let t784 = t63 * t66 * t182 - t65 * t783;
+        let t785 = t183 + t65 * t782;
+        let t786 = t63 * t66 * t783 - t64 * t66 * t180 - t63 * t66 * t177
+            - t64 * t66 * t782;
+        let t787 = t20 * t764;
+        let t788 = t21 * t765;
+        let t789 = t189 * t761;
+        let t790 = t787 - t178 - t762 + t788 - t789;
+        let t791 = t63 * t198 + t63 * t790;
+        let t792 = t787 - t762 + t788 - t789;
+        let t793 = t79 - t187 + t188 + t190;
+        let t794 = t63 * t66 * t204 - t65 * t793;
+        let t795 = t205 + t65 * t792;
+        let t796 = t63 * t66 * t793 - t64 * t66 * t203 - t63 * t66 * t202
+            - t64 * t66 * t792;
+        let t797 = (t178 + t762);
+        let t798 = t787 - t178 - t762 + t788 - t789 + t797;
+        let t799 = (t69 + t79);
+        let t800 = t69 + t79 - t187 + t188 + t190 - t799;
+        let t801 = t75 * t214 + t66 * t73 * t800;
+        let t802 = t214 * t761 - t66 * t73 * t798;
+        let t803 = t75 * t800 - t212 * t761 - t75 * t210 + t77 * t798;
+        let t804 = t27 * t768;
+        let t805 = t28 * t769;
+        let t806 = t224 * t765;
+        let t807 = t766 - t178 - t762 - t804 + t805 + t806;
+        let t808 = t63 * t228 + t63 * t807;
+        let t809 = t766 - t762 - t804 + t805 + t806;
+        let t810 = t79 - t92 - t218 - t219 + t225;
+        let t811 = t63 * t66 * t235 - t65 * t810;
+        let t812 = t236 + t65 * t809;
+        let t813 = t63 * t66 * t810 - t64 * t66 * t234 - t63 * t66 * t233
+            - t64 * t66 * t809;
+        let t814 = t766 - t178 - t762 + t797 - t804 + t805 + t806;
+        let t815 = t69 + t79 - t92 - t218 - t219 + t225 - t799;
+        let t816 = t75 * t242 + t66 * t73 * t815;
+        let t817 = t242 * t761 - t66 * t73 * t814;
+        let t818 = t75 * t815 - t241 * t761 - t75 * t240 + t77 * t814;
+        let t819 = (t766 - t178 - t762 + t767);
+        let t820 = t766 - t178 - t762 - t804 + t805 + t806 - t819;
+        let t821 = (t69 + t79 - t92 + t93);
+        let t822 = t69 + t79 - t92 - t218 - t219 + t225 - t821;
+        let t823 = t86 * t251 - t90 * t822;
+        let t824 = t90 * t820 - t251 * t765;
+        let t825 = t249 * t765 + t86 * t822 - t86 * t247 - t88 * t820;
+        let t826 = t36 * t770;
+        let t827 = t37 * t771;
+        (
+            t759,
+            t760,
+            t761,
+            t762,
+            t763,
+            t764,
+            t765,
+            t766,
+            t767,
+            t768,
+            t769,
+            t770,
+            t771,
+            t772,
+            t773,
+            t774,
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+            t780,
+            t781,
+            t782,
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
+            t792,
+            t793,
+            t794,
+            t795,
+            t796,
+            t797,
+            t798,
+            t799,
+            t800,
+            t801,
+            t802,
+            t803,
+            t804,
+            t805,
+            t806,
+            t807,
+            t808,
+            t809,
+            t810,
+            t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+            t825,
+            t826,
+            t827,
+        )
+    };
+    let (
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+        t837,
+        t838,
+        t839,
+        t840,
+        t841,
+        t842,
+        t843,
+        t844,
+        t845,
+        t846,
+        t847,
+        t848,
+        t849,
+        t850,
+        t851,
+        t852,
+        t853,
+        t854,
+        t855,
+        t856,
+        t857,
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
+        t868,
+        t869,
+        t870,
+        t871,
+        t872,
+        t873,
+        t874,
+        t875,
+        t876,
+        t877,
+        t878,
+        t879,
+        t880,
+        t881,
+        t882,
+        t883,
+        t884,
+        t885,
+        t886,
+        t887,
+        t888,
+        t889,
+        t890,
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
+    ) = {
+        let t828 = t257 * t769;
+        let t829 = t766 - t178 - t762 + t767 + t826 - t827 + t828;
+        let t830 = t63 * t266 + t63 * t829;
+        let t831 = t766 - t762 + t767 + t826 - t827 + t828;
+        let t832 = t79 - t92 + t93 + t255 - t256 - t258;
+        let t833 = t63 * t66 * t272 - t65 * t832;
+        let t834 = t273 + t65 * t831;
+        let t835 = t63 * t66 * t832 - t64 * t66 * t271 - t63 * t66 * t270
+            - t64 * t66 * t831;
+        let t836 = t766 - t178 - t762 + t767 + t797 + t826 - t827 + t828;
+        let t837 = t69 + t79 - t92 + t93 + t255 - t256 - t258 - t799;
+        let t838 = t75 * t279 + t66 * t73 * t837;
+        let t839 = t279 * t761 - t66 * t73 * t836;
+        let t840 = t75 * t837 - t278 * t761 - t75 * t277 + t77 * t836;
+        let t841 = t766 - t178 - t762 + t767 - t819 + t826 - t827 + t828;
+        let t842 = t69 + t79 - t92 + t93 + t255 - t256 - t258 - t821;
+        let t843 = t86 * t285 - t90 * t842;
+        let t844 = t90 * t841 - t285 * t765;
+        let t845 = t284 * t765 + t86 * t842 - t86 * t283 - t88 * t841;
+        let t846 = t101 * t285 + t105 * t842;
+        let t847 = t285 * t769 - t105 * t841;
+        let t848 = t101 * t842 - t284 * t769 - t101 * t283 + t103 * t841;
+        let t849 = t45 * (t123 * t770 - t124 * t769);
+        let t850 = t46 * (t124 * t770 + t123 * t769);
+        let t851 = t294 * t771;
+        let t852 = t766 - t178 - t762 + t767 + t772 + t849 + t850 - t851;
+        let t853 = t63 * t303 + t63 * t852;
+        let t854 = t766 - t762 + t767 + t772 + t849 + t850 - t851;
+        let t855 = t79 - t92 + t93 + t120 + t292 - t293 - t295;
+        let t856 = t63 * t66 * t309 - t65 * t855;
+        let t857 = t310 + t65 * t854;
+        let t858 = t63 * t66 * t855 - t64 * t66 * t308 - t63 * t66 * t307
+            - t64 * t66 * t854;
+        let t859 = t766 - t178 - t762 + t767 + t772 + t797 + t849 + t850 - t851;
+        let t860 = t69 + t79 - t92 + t93 + t120 + t292 - t293 - t295 - t799;
+        let t861 = t75 * t316 + t66 * t73 * t860;
+        let t862 = t316 * t761 - t66 * t73 * t859;
+        let t863 = t75 * t860 - t315 * t761 - t75 * t314 + t77 * t859;
+        let t864 = t766 - t178 - t762 + t767 + t772 - t819 + t849 + t850 - t851;
+        let t865 = t69 + t79 - t92 + t93 + t120 + t292 - t293 - t295 - t821;
+        let t866 = t86 * t322 - t90 * t865;
+        let t867 = t90 * t864 - t322 * t765;
+        let t868 = t321 * t765 + t86 * t865 - t86 * t320 - t88 * t864;
+        let t869 = t101 * t322 + t105 * t865;
+        let t870 = t322 * t769 - t105 * t864;
+        let t871 = t101 * t865 - t321 * t769 - t101 * t320 + t103 * t864;
+        let t872 = t766 - t178 - t762 + t767 + t772 + t849 + t850 - t851
+            - ((t766 - t178 - t762 + t767 + t772));
+        let t873 = t69 + t79 - t92 + t93 + t120 + t292 - t293 - t295
+            - ((t69 + t79 - t92 + t93 + t120));
+        let t874 = t115 * t873 - t111 * t331;
+        let t875 = t331 * t771 - t115 * t872;
+        let t876 = t111 * t329 - t330 * t771 - t111 * t873 + t113 * t872;
+        let t877 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t878 = t877 * t145 * t146;
+        let t879 = t878 - t147 * t773 - t145 * t773;
+        let t880 = t1 * t879;
+        let t881 = t878 - t877 * t145 * t773;
+        let t882 = t877 * t154 * t155;
+        let t883 = t882 + t158 * t774 + t154 * t774;
+        let t884 = t5 * t883;
+        let t885 = t64 * t155 * t159;
+        let t886 = t64 * t159 * t774;
+        let t887 = t5 * (t885 - t63 * t154 * t159 + t63 * t158 * t159 + t886);
+        let t888 = t882 + t877 * t154 * t774;
+        let t889 = t885 + t886;
+        let t890 = t5 * t889;
+        let t891 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t892 = nalgebra::convert::<f64, T>(1.292_f64);
+        let t893 = t892 * t160 * t775;
+        let t894 = t877 * t171 * t173;
+        let t895 = t894 + t170 * t779 + t173 * t779;
+        let t896 = t10 * t895;
+        (
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
+            t837,
+            t838,
+            t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
+            t846,
+            t847,
+            t848,
+            t849,
+            t850,
+            t851,
+            t852,
+            t853,
+            t854,
+            t855,
+            t856,
+            t857,
+            t858,
+            t859,
+            t860,
+            t861,
+            t862,
+            t863,
+            t864,
+            t865,
+            t866,
+            t867,
+            t868,
+            t869,
+            t870,
+            t871,
+            t872,
+            t873,
+            t874,
+            t875,
+            t876,
+            t877,
+            t878,
+            t879,
+            t880,
+            t881,
+            t882,
+            t883,
+            t884,
+            t885,
+            t886,
+            t887,
+            t888,
+            t889,
+            t890,
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
+        )
+    };
+    let (
+        t897,
+        t898,
+        t899,
+        t900,
+        t901,
+        t902,
+        t903,
+        t904,
+        t905,
+        t906,
+        t907,
+        t908,
+        t909,
+        t910,
+        t911,
+        t912,
+        t913,
+        t914,
+        t915,
+        t916,
+        t917,
+        t918,
+        t919,
+        t920,
+        t921,
+        t922,
+        t923,
+        t924,
+        t925,
+        t926,
+        t927,
+        t928,
+        t929,
+        t930,
+        t931,
+        t932,
+        t933,
+        t934,
+        t935,
+        t936,
+        t937,
+        t938,
+        t939,
+        t940,
+        t941,
+        t942,
+        t943,
+        t944,
+        t945,
+        t946,
+        t947,
+        t948,
+        t949,
+        t950,
+        t951,
+        t952,
+        t953,
+        t954,
+        t955,
+        t956,
+        t957,
+        t958,
+        t959,
+        t960,
+        t961,
+        t962,
+        t963,
+        t964,
+        t965,
+    ) = {
+        let t897 = t64 * t171 * t174;
+        let t898 = t64 * t174 * t779;
+        let t899 = t10 * (t897 - t63 * t173 * t174 + t63 * t170 * t174 + t898);
+        let t900 = t173 * t184;
+        let t901 = t171 * t784;
+        let t902 = t185 * t779;
+        let t903 = t10 * (t902 - t900 - t901 + t170 * t785);
+        let t904 = t894 + t877 * t173 * t779;
+        let t905 = t897 + t898;
+        let t906 = t10 * t905;
+        let t907 = t902 - t900 - t901 + t173 * t785;
+        let t908 = t10 * t907;
+        let t909 = nalgebra::convert::<f64, T>(6.456_f64);
+        let t910 = t909 * t175 * t780;
+        let t911 = t10
+            * (t63 * t174 * t784 - t64 * t174 * t184 + t63 * t174 * t185
+                + t64 * t174 * t785 - t186 * t780 - t175 * t786);
+        let t912 = t10 * (t877 * t184 * t784 + t877 * t185 * t785 + t877 * t186 * t786);
+        let t913 = t877 * t198 * t199;
+        let t914 = t913 + t197 * t790 + t199 * t790;
+        let t915 = t19 * t914;
+        let t916 = t64 * t198 * t200;
+        let t917 = t64 * t200 * t790;
+        let t918 = t19 * (t916 - t63 * t199 * t200 + t63 * t197 * t200 + t917);
+        let t919 = t199 * t206;
+        let t920 = t198 * t794;
+        let t921 = t207 * t790;
+        let t922 = t19 * (t921 - t919 - t920 + t197 * t795);
+        let t923 = t199 * t215;
+        let t924 = t198 * t801;
+        let t925 = t216 * t790;
+        let t926 = t19 * (t197 * t802 - t923 - t924 - t925);
+        let t927 = t913 + t877 * t199 * t790;
+        let t928 = t916 + t917;
+        let t929 = t19 * t928;
+        let t930 = t921 - t919 - t920 + t199 * t795;
+        let t931 = t19 * t930;
+        let t932 = t199 * t802 - t923 - t924 - t925;
+        let t933 = t19 * t932;
+        let t934 = nalgebra::convert::<f64, T>(7.174_f64);
+        let t935 = t934 * t201 * t791;
+        let t936 = t19
+            * (t63 * t200 * t794 - t64 * t200 * t206 + t63 * t200 * t207
+                + t64 * t200 * t795 - t208 * t791 - t201 * t796);
+        let t937 = t19
+            * (t63 * t200 * t801 - t64 * t200 * t215 - t63 * t200 * t216
+                + t64 * t200 * t802 - t217 * t791 - t201 * t803);
+        let t938 = t19 * (t877 * t206 * t794 + t877 * t207 * t795 + t877 * t208 * t796);
+        let t939 = t19
+            * (t215 * t794 + t206 * t801 - t216 * t795 + t207 * t802 + t217 * t796
+                + t208 * t803);
+        let t940 = t19 * (t877 * t215 * t801 - t877 * t216 * t802 + t877 * t217 * t803);
+        let t941 = t877 * t228 * t230;
+        let t942 = t941 + t226 * t807 + t230 * t807;
+        let t943 = t26 * t942;
+        let t944 = t64 * t228 * t231;
+        let t945 = t64 * t231 * t807;
+        let t946 = t26 * (t944 - t63 * t230 * t231 + t63 * t226 * t231 + t945);
+        let t947 = t230 * t237;
+        let t948 = t228 * t811;
+        let t949 = t238 * t807;
+        let t950 = t26 * (t949 - t947 - t948 + t226 * t812);
+        let t951 = t230 * t243;
+        let t952 = t228 * t816;
+        let t953 = t244 * t807;
+        let t954 = t26 * (t226 * t817 - t951 - t952 - t953);
+        let t955 = t230 * t252;
+        let t956 = t228 * t823;
+        let t957 = t253 * t807;
+        let t958 = t26 * (t957 - t955 - t956 + t226 * t824);
+        let t959 = t941 + t877 * t230 * t807;
+        let t960 = t944 + t945;
+        let t961 = t26 * t960;
+        let t962 = t949 - t947 - t948 + t230 * t812;
+        let t963 = t26 * t962;
+        let t964 = t230 * t817 - t951 - t952 - t953;
+        let t965 = t26 * t964;
+        (
+            t897,
+            t898,
+            t899,
+            t900,
+            t901,
+            t902,
+            t903,
+            t904,
+            t905,
+            t906,
+            t907,
+            t908,
+            t909,
+            t910,
+            t911,
+            t912,
+            t913,
+            t914,
+            t915,
+            t916,
+            t917,
+            t918,
+            t919,
+            t920,
+            t921,
+            t922,
+            t923,
+            t924,
+            t925,
+            t926,
+            t927,
+            t928,
+            t929,
+            t930,
+            t931,
+            t932,
+            t933,
+            t934,
+            t935,
+            t936,
+            t937,
+            t938,
+            t939,
+            t940,
+            t941,
+            t942,
+            t943,
+            t944,
+            t945,
+            t946,
+            t947,
+            t948,
+            t949,
+            t950,
+            t951,
+            t952,
+            t953,
+            t954,
+            t955,
+            t956,
+            t957,
+            t958,
+            t959,
+            t960,
+            t961,
+            t962,
+            t963,
+            t964,
+            t965,
+        )
+    };
+    let (
+        t966,
+        t967,
+        t968,
+        t969,
+        t970,
+        t971,
+        t972,
+        t973,
+        t974,
+        t975,
+        t976,
+        t977,
+        t978,
+        t979,
+        t980,
+        t981,
+        t982,
+        t983,
+        t984,
+        t985,
+        t986,
+        t987,
+        t988,
+        t989,
+        t990,
+        t991,
+        t992,
+        t993,
+        t994,
+        t995,
+        t996,
+        t997,
+        t998,
+        t999,
+        t1000,
+        t1001,
+        t1002,
+        t1003,
+        t1004,
+        t1005,
+        t1006,
+        t1007,
+        t1008,
+        t1009,
+        t1010,
+        t1011,
+        t1012,
+        t1013,
+        t1014,
+        t1015,
+        t1016,
+        t1017,
+        t1018,
+        t1019,
+        t1020,
+        t1021,
+        t1022,
+        t1023,
+        t1024,
+        t1025,
+        t1026,
+        t1027,
+        t1028,
+        t1029,
+        t1030,
+        t1031,
+        t1032,
+        t1033,
+        t1034,
+    ) = {
+        let t966 = t957 - t955 - t956 + t230 * t824;
+        let t967 = t26 * t966;
+        let t968 = nalgebra::convert::<f64, T>(2.45_f64);
+        let t969 = t968 * t232 * t808;
+        let t970 = t26
+            * (t63 * t231 * t811 - t64 * t231 * t237 + t63 * t231 * t238
+                + t64 * t231 * t812 - t239 * t808 - t232 * t813);
+        let t971 = t26
+            * (t63 * t231 * t816 - t64 * t231 * t243 - t63 * t231 * t244
+                + t64 * t231 * t817 - t245 * t808 - t232 * t818);
+        let t972 = t26
+            * (t63 * t231 * t823 - t64 * t231 * t252 + t63 * t231 * t253
+                + t64 * t231 * t824 - t254 * t808 - t232 * t825);
+        let t973 = t26 * (t877 * t237 * t811 + t877 * t238 * t812 + t877 * t239 * t813);
+        let t974 = t26
+            * (t243 * t811 + t237 * t816 - t244 * t812 + t238 * t817 + t245 * t813
+                + t239 * t818);
+        let t975 = t26
+            * (t252 * t811 + t237 * t823 + t253 * t812 + t238 * t824 + t254 * t813
+                + t239 * t825);
+        let t976 = t26 * (t877 * t243 * t816 - t877 * t244 * t817 + t877 * t245 * t818);
+        let t977 = t26
+            * (t252 * t816 + t243 * t823 + t253 * t817 - t244 * t824 + t254 * t818
+                + t245 * t825);
+        let t978 = t26 * (t877 * t252 * t823 + t877 * t253 * t824 + t877 * t254 * t825);
+        let t979 = t877 * t266 * t267;
+        let t980 = t979 + t265 * t829 + t267 * t829;
+        let t981 = t35 * t980;
+        let t982 = t64 * t266 * t268;
+        let t983 = t64 * t268 * t829;
+        let t984 = t35 * (t982 - t63 * t267 * t268 + t63 * t265 * t268 + t983);
+        let t985 = t267 * t274;
+        let t986 = t266 * t833;
+        let t987 = t275 * t829;
+        let t988 = t35 * (t987 - t985 - t986 + t265 * t834);
+        let t989 = t267 * t280;
+        let t990 = t266 * t838;
+        let t991 = t281 * t829;
+        let t992 = t35 * (t265 * t839 - t989 - t990 - t991);
+        let t993 = t267 * t286;
+        let t994 = t266 * t843;
+        let t995 = t287 * t829;
+        let t996 = t35 * (t995 - t993 - t994 + t265 * t844);
+        let t997 = t267 * t289;
+        let t998 = t266 * t846;
+        let t999 = t290 * t829;
+        let t1000 = t35 * (t265 * t847 - t997 - t998 - t999);
+        let t1001 = t979 + t877 * t267 * t829;
+        let t1002 = t982 + t983;
+        let t1003 = t35 * t1002;
+        let t1004 = t987 - t985 - t986 + t267 * t834;
+        let t1005 = t35 * t1004;
+        let t1006 = t267 * t839 - t989 - t990 - t991;
+        let t1007 = t35 * t1006;
+        let t1008 = t995 - t993 - t994 + t267 * t844;
+        let t1009 = t35 * t1008;
+        let t1010 = t267 * t847 - t997 - t998 - t999;
+        let t1011 = t35 * t1010;
+        let t1012 = nalgebra::convert::<f64, T>(3.332_f64);
+        let t1013 = t1012 * t269 * t830;
+        let t1014 = t35
+            * (t63 * t268 * t833 - t64 * t268 * t274 + t63 * t268 * t275
+                + t64 * t268 * t834 - t276 * t830 - t269 * t835);
+        let t1015 = t35
+            * (t63 * t268 * t838 - t64 * t268 * t280 - t63 * t268 * t281
+                + t64 * t268 * t839 - t282 * t830 - t269 * t840);
+        let t1016 = t35
+            * (t63 * t268 * t843 - t64 * t268 * t286 + t63 * t268 * t287
+                + t64 * t268 * t844 - t288 * t830 - t269 * t845);
+        let t1017 = t35
+            * (t63 * t268 * t846 - t64 * t268 * t289 - t63 * t268 * t290
+                + t64 * t268 * t847 - t291 * t830 - t269 * t848);
+        let t1018 = t35 * (t877 * t274 * t833 + t877 * t275 * t834 + t877 * t276 * t835);
+        let t1019 = t35
+            * (t280 * t833 + t274 * t838 - t281 * t834 + t275 * t839 + t282 * t835
+                + t276 * t840);
+        let t1020 = t35
+            * (t286 * t833 + t274 * t843 + t287 * t834 + t275 * t844 + t288 * t835
+                + t276 * t845);
+        let t1021 = t35
+            * (t289 * t833 + t274 * t846 - t290 * t834 + t275 * t847 + t291 * t835
+                + t276 * t848);
+        let t1022 = t35 * (t877 * t280 * t838 - t877 * t281 * t839 + t877 * t282 * t840);
+        let t1023 = t35
+            * (t286 * t838 + t280 * t843 + t287 * t839 - t281 * t844 + t288 * t840
+                + t282 * t845);
+        let t1024 = t35
+            * (t289 * t838 + t280 * t846 - t290 * t839 - t281 * t847 + t291 * t840
+                + t282 * t848);
+        let t1025 = t35 * (t877 * t286 * t843 + t877 * t287 * t844 + t877 * t288 * t845);
+        let t1026 = t35
+            * (t289 * t843 + t286 * t846 - t290 * t844 + t287 * t847 + t291 * t845
+                + t288 * t848);
+        let t1027 = t35 * (t877 * t289 * t846 - t877 * t290 * t847 + t877 * t291 * t848);
+        let t1028 = t877 * t303 * t304;
+        let t1029 = t1028 + t302 * t852 + t304 * t852;
+        let t1030 = t44 * t1029;
+        let t1031 = t64 * t303 * t305;
+        let t1032 = t64 * t305 * t852;
+        let t1033 = t44 * (t1031 - t63 * t304 * t305 + t63 * t302 * t305 + t1032);
+        let t1034 = t304 * t311;
+        (
+            t966,
+            t967,
+            t968,
+            t969,
+            t970,
+            t971,
+            t972,
+            t973,
+            t974,
+            t975,
+            t976,
+            t977,
+            t978,
+            t979,
+            t980,
+            t981,
+            t982,
+            t983,
+            t984,
+            t985,
+            t986,
+            t987,
+            t988,
+            t989,
+            t990,
+            t991,
+            t992,
+            t993,
+            t994,
+            t995,
+            t996,
+            t997,
+            t998,
+            t999,
+            t1000,
+            t1001,
+            t1002,
+            t1003,
+            t1004,
+            t1005,
+            t1006,
+            t1007,
+            t1008,
+            t1009,
+            t1010,
+            t1011,
+            t1012,
+            t1013,
+            t1014,
+            t1015,
+            t1016,
+            t1017,
+            t1018,
+            t1019,
+            t1020,
+            t1021,
+            t1022,
+            t1023,
+            t1024,
+            t1025,
+            t1026,
+            t1027,
+            t1028,
+            t1029,
+            t1030,
+            t1031,
+            t1032,
+            t1033,
+            t1034,
+        )
+    };
+    let (
+        t1035,
+        t1036,
+        t1037,
+        t1038,
+        t1039,
+        t1040,
+        t1041,
+        t1042,
+        t1043,
+        t1044,
+        t1045,
+        t1046,
+        t1047,
+        t1048,
+        t1049,
+        t1050,
+        t1051,
+        t1052,
+        t1053,
+        t1054,
+        t1055,
+        t1056,
+        t1057,
+        t1058,
+        t1059,
+        t1060,
+        t1061,
+        t1062,
+        t1063,
+        t1064,
+        t1065,
+        t1066,
+        t1067,
+        t1068,
+        t1069,
+        t1070,
+        t1071,
+        t1072,
+        t1073,
+        t1074,
+        t1075,
+        t1076,
+        t1077,
+        t1078,
+        t1079,
+        t1080,
+        t1081,
+        t1082,
+        t1083,
+        t1084,
+        t1085,
+        t1086,
+        t1087,
+        t1088,
+        t1089,
+        t1090,
+        t1091,
+        t1092,
+        t1093,
+        t1094,
+        t1095,
+        t1096,
+        t1097,
+        t1098,
+        t1099,
+        t1100,
+        t1101,
+        t1102,
+        t1103,
+    ) = {
+        let t1035 = t303 * t856;
+        let t1036 = t312 * t852;
+        let t1037 = t44 * (t1036 - t1034 - t1035 + t302 * t857);
+        let t1038 = t304 * t317;
+        let t1039 = t303 * t861;
+        let t1040 = t318 * t852;
+        let t1041 = t44 * (t302 * t862 - t1038 - t1039 - t1040);
+        let t1042 = t304 * t323;
+        let t1043 = t303 * t866;
+        let t1044 = t324 * t852;
+        let t1045 = t44 * (t1044 - t1042 - t1043 + t302 * t867);
+        let t1046 = t304 * t326;
+        let t1047 = t303 * t869;
+        let t1048 = t327 * t852;
+        let t1049 = t44 * (t302 * t870 - t1046 - t1047 - t1048);
+        let t1050 = t304 * t332;
+        let t1051 = t303 * t874;
+        let t1052 = t333 * t852;
+        let t1053 = t1052 - t1050 - t1051 + t302 * t875;
+        let t1054 = t44 * t1053;
+        let t1055 = t1028 + t877 * t304 * t852;
+        let t1056 = t1031 + t1032;
+        let t1057 = t44 * t1056;
+        let t1058 = t1036 - t1034 - t1035 + t304 * t857;
+        let t1059 = t44 * t1058;
+        let t1060 = t304 * t862 - t1038 - t1039 - t1040;
+        let t1061 = t44 * t1060;
+        let t1062 = t1044 - t1042 - t1043 + t304 * t867;
+        let t1063 = t44 * t1062;
+        let t1064 = t304 * t870 - t1046 - t1047 - t1048;
+        let t1065 = t44 * t1064;
+        let t1066 = nalgebra::convert::<f64, T>(2.9299999999999997_f64);
+        let t1067 = t1066 * t306 * t853;
+        let t1068 = t44
+            * (t63 * t305 * t856 - t64 * t305 * t311 + t63 * t305 * t312
+                + t64 * t305 * t857 - t313 * t853 - t306 * t858);
+        let t1069 = t44
+            * (t63 * t305 * t861 - t64 * t305 * t317 - t63 * t305 * t318
+                + t64 * t305 * t862 - t319 * t853 - t306 * t863);
+        let t1070 = t44
+            * (t63 * t305 * t866 - t64 * t305 * t323 + t63 * t305 * t324
+                + t64 * t305 * t867 - t325 * t853 - t306 * t868);
+        let t1071 = t44
+            * (t63 * t305 * t869 - t64 * t305 * t326 - t63 * t305 * t327
+                + t64 * t305 * t870 - t328 * t853 - t306 * t871);
+        let t1072 = t63 * t305 * t874 - t64 * t305 * t332 + t63 * t305 * t333
+            + t64 * t305 * t875 - t334 * t853 - t306 * t876;
+        let t1073 = t44 * t1072;
+        let t1074 = t44 * (t877 * t311 * t856 + t877 * t312 * t857 + t877 * t313 * t858);
+        let t1075 = t44
+            * (t317 * t856 + t311 * t861 - t318 * t857 + t312 * t862 + t319 * t858
+                + t313 * t863);
+        let t1076 = t44
+            * (t323 * t856 + t311 * t866 + t324 * t857 + t312 * t867 + t325 * t858
+                + t313 * t868);
+        let t1077 = t44
+            * (t326 * t856 + t311 * t869 - t327 * t857 + t312 * t870 + t328 * t858
+                + t313 * t871);
+        let t1078 = t332 * t856 + t311 * t874 + t333 * t857 + t312 * t875 + t334 * t858
+            + t313 * t876;
+        let t1079 = t44 * t1078;
+        let t1080 = t44 * (t877 * t317 * t861 - t877 * t318 * t862 + t877 * t319 * t863);
+        let t1081 = t44
+            * (t323 * t861 + t317 * t866 + t324 * t862 - t318 * t867 + t325 * t863
+                + t319 * t868);
+        let t1082 = t44
+            * (t326 * t861 + t317 * t869 - t327 * t862 - t318 * t870 + t328 * t863
+                + t319 * t871);
+        let t1083 = t332 * t861 + t317 * t874 + t333 * t862 - t318 * t875 + t334 * t863
+            + t319 * t876;
+        let t1084 = t44 * t1083;
+        let t1085 = t44 * (t877 * t323 * t866 + t877 * t324 * t867 + t877 * t325 * t868);
+        let t1086 = t44
+            * (t326 * t866 + t323 * t869 - t327 * t867 + t324 * t870 + t328 * t868
+                + t325 * t871);
+        let t1087 = t332 * t866 + t323 * t874 + t333 * t867 + t324 * t875 + t334 * t868
+            + t325 * t876;
+        let t1088 = t44 * t1087;
+        let t1089 = t44 * (t877 * t326 * t869 - t877 * t327 * t870 + t877 * t328 * t871);
+        let t1090 = t332 * t869 + t326 * t874 + t333 * t870 - t327 * t875 + t334 * t871
+            + t328 * t876;
+        let t1091 = t44 * t1090;
+        let t1092 = t877 * t332 * t874 + t877 * t333 * t875 + t877 * t334 * t876;
+        let t1093 = t348 * t145 + t351 * t154 + t367 * t173 + t395 * t199 + t436 * t230
+            + t487 * t267 + t548 * t304;
+        let t1094 = t5 * t774 - t1 * t773 + t10 * t779 + t19 * t790 + t26 * t807
+            + t35 * t829 + t44 * t852;
+        let t1095 = t644 * t1093;
+        let t1096 = t645 * t1093;
+        let t1097 = t644 * t1094;
+        let t1098 = t645 * t1094;
+        let t1099 = t1 * (t878 - t877 * t147 * t773) + t5 * (t882 + t877 * t158 * t774)
+            + t10 * (t894 + t877 * t170 * t779) + t19 * (t913 + t877 * t197 * t790)
+            + t26 * (t941 + t877 * t226 * t807) + t35 * (t979 + t877 * t265 * t829)
+            + t44 * (t1028 + t877 * t302 * t852);
+        let t1100 = t5 * t775 + t10 * t780 + t19 * t791 + t26 * t808 + t35 * t830
+            + t44 * t853;
+        let t1101 = t10 * t786 + t19 * t796 + t26 * t813 + t35 * t835 + t44 * t858;
+        let t1102 = t19 * t803 + t26 * t818 + t35 * t840 + t44 * t863;
+        let t1103 = t26 * t825 + t35 * t845 + t44 * t868;
+        (
+            t1035,
+            t1036,
+            t1037,
+            t1038,
+            t1039,
+            t1040,
+            t1041,
+            t1042,
+            t1043,
+            t1044,
+            t1045,
+            t1046,
+            t1047,
+            t1048,
+            t1049,
+            t1050,
+            t1051,
+            t1052,
+            t1053,
+            t1054,
+            t1055,
+            t1056,
+            t1057,
+            t1058,
+            t1059,
+            t1060,
+            t1061,
+            t1062,
+            t1063,
+            t1064,
+            t1065,
+            t1066,
+            t1067,
+            t1068,
+            t1069,
+            t1070,
+            t1071,
+            t1072,
+            t1073,
+            t1074,
+            t1075,
+            t1076,
+            t1077,
+            t1078,
+            t1079,
+            t1080,
+            t1081,
+            t1082,
+            t1083,
+            t1084,
+            t1085,
+            t1086,
+            t1087,
+            t1088,
+            t1089,
+            t1090,
+            t1091,
+            t1092,
+            t1093,
+            t1094,
+            t1095,
+            t1096,
+            t1097,
+            t1098,
+            t1099,
+            t1100,
+            t1101,
+            t1102,
+            t1103,
+        )
+    };
+    let (
+        t1104,
+        t1105,
+        t1106,
+        t1107,
+        t1108,
+        t1109,
+        t1110,
+        t1111,
+        t1112,
+        t1113,
+        t1114,
+        t1115,
+        t1116,
+        t1117,
+        t1118,
+        t1119,
+        t1120,
+        t1121,
+        t1122,
+        t1123,
+        t1124,
+        t1125,
+        t1126,
+        t1127,
+        t1128,
+        t1129,
+        t1130,
+        t1131,
+        t1132,
+        t1133,
+        t1134,
+        t1135,
+        t1136,
+        t1137,
+        t1138,
+        t1139,
+        t1140,
+        t1141,
+        t1142,
+        t1143,
+        t1144,
+        t1145,
+        t1146,
+        t1147,
+        t1148,
+        t1149,
+        t1150,
+        t1151,
+        t1152,
+        t1153,
+        t1154,
+        t1155,
+        t1156,
+        t1157,
+        t1158,
+        t1159,
+        t1160,
+        t1161,
+        t1162,
+        t1163,
+        t1164,
+        t1165,
+        t1166,
+        t1167,
+        t1168,
+        t1169,
+        t1170,
+        t1171,
+        t1172,
+    ) = {
+        let t1104 = t35 * t848 + t44 * t871;
+        let t1105 = t351 * t64 * t159 + t367 * t64 * t174 + t395 * t64 * t200
+            + t436 * t64 * t231 + t487 * t64 * t268 + t548 * t64 * t305;
+        let t1106 = t644 * t1105;
+        let t1107 = t645 * t1105;
+        let t1108 = t10 * t784 + t19 * t794 + t26 * t811 + t35 * t833 + t44 * t856;
+        let t1109 = t10 * t785 + t19 * t795 + t26 * t812 + t35 * t834 + t44 * t857;
+        let t1110 = t644 * t1108;
+        let t1111 = t645 * t1108;
+        let t1112 = t644 * t1109;
+        let t1113 = t645 * t1109;
+        let t1114 = t19 * t801 + t26 * t816 + t35 * t838 + t44 * t861;
+        let t1115 = t19 * t802 + t26 * t817 + t35 * t839 + t44 * t862;
+        let t1116 = t644 * t1114;
+        let t1117 = t645 * t1114;
+        let t1118 = t644 * t1115;
+        let t1119 = t645 * t1115;
+        let t1120 = t26 * t823 + t35 * t843 + t44 * t866;
+        let t1121 = t26 * t824 + t35 * t844 + t44 * t867;
+        let t1122 = t644 * t1120;
+        let t1123 = t645 * t1120;
+        let t1124 = t644 * t1121;
+        let t1125 = t645 * t1121;
+        let t1126 = t35 * t846 + t44 * t869;
+        let t1127 = t35 * t847 + t44 * t870;
+        let t1128 = t644 * t1126;
+        let t1129 = t645 * t1126;
+        let t1130 = t644 * t1127;
+        let t1131 = t645 * t1127;
+        let t1132 = t44 * t644 * t874;
+        let t1133 = t44 * t645 * t874;
+        let t1134 = t44 * t644 * t875;
+        let t1135 = t548 * t645 * t875;
+        let t1136 = t68 * t63 * t65;
+        let t1137 = t68 * t64 * t65;
+        let t1138 = t67 * t66;
+        let t1139 = t81 * t63 * t66 * t72;
+        let t1140 = t81 * t64 * t66 * t72;
+        let t1141 = t81 * t65 * t72;
+        let t1142 = t63 * t65 * t84 - t63 * t66 * t72 * t83;
+        let t1143 = t63 * t66 * t72 * t84 + t63 * t65 * t83;
+        let t1144 = t64 * t65 * t84 - t64 * t66 * t72 * t83;
+        let t1145 = t64 * t66 * t72 * t84 + t64 * t65 * t83;
+        let t1146 = t65 * t72 * t83 + t66 * t84;
+        let t1147 = t65 * t72 * t84 - t66 * t83;
+        let t1148 = t81 * t1142;
+        let t1149 = t91 * t1143;
+        let t1150 = t81 * t1144;
+        let t1151 = t91 * t1145;
+        let t1152 = t81 * t1146;
+        let t1153 = t91 * t1147;
+        let t1154 = t98 * t1142 + t63 * t66 * t73 * t99;
+        let t1155 = t63 * t66 * t73 * t98 - t99 * t1142;
+        let t1156 = t98 * t1144 + t64 * t66 * t73 * t99;
+        let t1157 = t64 * t66 * t73 * t98 - t99 * t1144;
+        let t1158 = t65 * t73 * t99 - t98 * t1146;
+        let t1159 = t99 * t1146 + t65 * t73 * t98;
+        let t1160 = t108 * t1154 + t109 * t1143;
+        let t1161 = t108 * t1143 - t109 * t1154;
+        let t1162 = t108 * t1156 + t109 * t1145;
+        let t1163 = t108 * t1145 - t109 * t1156;
+        let t1164 = t108 * t1158 + t109 * t1147;
+        let t1165 = t108 * t1147 - t109 * t1158;
+        let t1166 = t61 * t1160;
+        let t1167 = t61 * t1162;
+        let t1168 = t61 * t1164;
+        let t1169 = t123 * t1164 - t124 * t1159;
+        let t1170 = t124 * t1164 + t123 * t1159;
+        let t1171 = t156 * t63 * t66 + t150 * t63 * t65;
+        let t1172 = t156 * t64 * t66 + t150 * t64 * t65;
+        (
+            t1104,
+            t1105,
+            t1106,
+            t1107,
+            t1108,
+            t1109,
+            t1110,
+            t1111,
+            t1112,
+            t1113,
+            t1114,
+            t1115,
+            t1116,
+            t1117,
+            t1118,
+            t1119,
+            t1120,
+            t1121,
+            t1122,
+            t1123,
+            t1124,
+            t1125,
+            t1126,
+            t1127,
+            t1128,
+            t1129,
+            t1130,
+            t1131,
+            t1132,
+            t1133,
+            t1134,
+            t1135,
+            t1136,
+            t1137,
+            t1138,
+            t1139,
+            t1140,
+            t1141,
+            t1142,
+            t1143,
+            t1144,
+            t1145,
+            t1146,
+            t1147,
+            t1148,
+            t1149,
+            t1150,
+            t1151,
+            t1152,
+            t1153,
+            t1154,
+            t1155,
+            t1156,
+            t1157,
+            t1158,
+            t1159,
+            t1160,
+            t1161,
+            t1162,
+            t1163,
+            t1164,
+            t1165,
+            t1166,
+            t1167,
+            t1168,
+            t1169,
+            t1170,
+            t1171,
+            t1172,
+        )
+    };
+    let (
+        t1173,
+        t1174,
+        t1175,
+        t1176,
+        t1177,
+        t1178,
+        t1179,
+        t1180,
+        t1181,
+        t1182,
+        t1183,
+        t1184,
+        t1185,
+        t1186,
+        t1187,
+        t1188,
+        t1189,
+        t1190,
+        t1191,
+        t1192,
+        t1193,
+        t1194,
+        t1195,
+        t1196,
+        t1197,
+        t1198,
+        t1199,
+        t1200,
+        t1201,
+        t1202,
+        t1203,
+        t1204,
+        t1205,
+        t1206,
+        t1207,
+        t1208,
+        t1209,
+        t1210,
+        t1211,
+        t1212,
+        t1213,
+        t1214,
+        t1215,
+        t1216,
+        t1217,
+        t1218,
+        t1219,
+        t1220,
+        t1221,
+        t1222,
+        t1223,
+        t1224,
+        t1225,
+        t1226,
+        t1227,
+        t1228,
+        t1229,
+        t1230,
+        t1231,
+        t1232,
+        t1233,
+        t1234,
+        t1235,
+        t1236,
+        t1237,
+        t1238,
+        t1239,
+        t1240,
+        t1241,
+    ) = {
+        let t1173 = t359 - t7 * t66;
+        let t1174 = t64 * t1172 + t63 * t1171;
+        let t1175 = t165 * t63 * t66 * t72;
+        let t1176 = t12 * t63 * t66 * t73;
+        let t1177 = t165 * t64 * t66 * t72;
+        let t1178 = t12 * t64 * t66 * t73;
+        let t1179 = t165 * t65 * t72;
+        let t1180 = t12 * t65 * t73;
+        let t1181 = t1176 - t1175 + t168 * t63 * t65;
+        let t1182 = t1178 - t1177 + t168 * t64 * t65;
+        let t1183 = t1180 - t1179 - t778 * t66;
+        let t1184 = t64 * t1182 + t63 * t1181;
+        let t1185 = t1176 - t1175 - t179 * t63 * t65;
+        let t1186 = t1178 - t1177 - t179 * t64 * t65;
+        let t1187 = t1180 - t1179 + t781 * t66;
+        let t1188 = t64 * t65 * t182 + t64 * t66 * t1187 + t66 * t180 - t65 * t1186;
+        let t1189 = t65 * t1185 - t66 * t177 - t63 * t65 * t182 - t63 * t66 * t1187;
+        let t1190 = t63 * t65 * t180 + t63 * t66 * t1186 - t64 * t65 * t177
+            - t64 * t66 * t1185;
+        let t1191 = t20 * t1142;
+        let t1192 = t21 * t1143;
+        let t1193 = t189 * t63 * t66 * t73;
+        let t1194 = t20 * t1144;
+        let t1195 = t21 * t1145;
+        let t1196 = t189 * t64 * t66 * t73;
+        let t1197 = t20 * t1146;
+        let t1198 = t21 * t1147;
+        let t1199 = t189 * t65 * t73;
+        let t1200 = t1136 - t1139 - t1191 + t1192 - t1193;
+        let t1201 = t1137 - t1140 - t1194 + t1195 - t1196;
+        let t1202 = t1197 - t1138 - t1141 + t1198 - t1199;
+        let t1203 = t64 * t1201 + t63 * t1200;
+        let t1204 = t1192 - t1139 - t1191 - t1193;
+        let t1205 = t1195 - t1140 - t1194 - t1196;
+        let t1206 = t1197 - t1141 + t1198 - t1199;
+        let t1207 = t64 * t65 * t204 + t64 * t66 * t1206 + t66 * t203 - t65 * t1205;
+        let t1208 = t65 * t1204 - t66 * t202 - t63 * t65 * t204 - t63 * t66 * t1206;
+        let t1209 = t63 * t65 * t203 + t63 * t66 * t1205 - t64 * t65 * t202
+            - t64 * t66 * t1204;
+        let t1210 = (t1136 - t1139);
+        let t1211 = t1136 - t1139 - t1191 + t1192 - t1193 - t1210;
+        let t1212 = (t1137 - t1140);
+        let t1213 = t1137 - t1140 - t1194 + t1195 - t1196 - t1212;
+        let t1214 = (t1138 + t1141);
+        let t1215 = t1197 - t1138 - t1141 + t1198 - t1199 + t1214;
+        let t1216 = t65 * t73 * t212 - t64 * t66 * t73 * t214 - t77 * t1215
+            + t66 * t73 * t1213;
+        let t1217 = t63 * t66 * t73 * t214 - t65 * t73 * t210 - t66 * t73 * t1211
+            - t75 * t1215;
+        let t1218 = t75 * t1213 - t63 * t66 * t73 * t212 + t64 * t66 * t73 * t210
+            + t77 * t1211;
+        let t1219 = t27 * t1154;
+        let t1220 = t28 * t1155;
+        let t1221 = t27 * t1156;
+        let t1222 = t28 * t1157;
+        let t1223 = t27 * t1158;
+        let t1224 = t28 * t1159;
+        let t1225 = t224 * t1143;
+        let t1226 = t1136 - t1139 - t1148 - t1219 + t1220 + t1225;
+        let t1227 = t224 * t1145;
+        let t1228 = t1137 - t1140 - t1150 - t1221 + t1222 + t1227;
+        let t1229 = t224 * t1147;
+        let t1230 = t1152 - t1138 - t1141 - t1223 + t1224 + t1229;
+        let t1231 = t64 * t1228 + t63 * t1226;
+        let t1232 = t1220 - t1139 - t1148 - t1219 + t1225;
+        let t1233 = t1222 - t1140 - t1150 - t1221 + t1227;
+        let t1234 = t1152 - t1141 - t1223 + t1224 + t1229;
+        let t1235 = t64 * t65 * t235 + t64 * t66 * t1234 + t66 * t234 - t65 * t1233;
+        let t1236 = t65 * t1232 - t66 * t233 - t63 * t65 * t235 - t63 * t66 * t1234;
+        let t1237 = t63 * t65 * t234 + t63 * t66 * t1233 - t64 * t65 * t233
+            - t64 * t66 * t1232;
+        let t1238 = t1136 - t1139 - t1148 - t1210 - t1219 + t1220 + t1225;
+        let t1239 = t1137 - t1140 - t1150 - t1212 - t1221 + t1222 + t1227;
+        let t1240 = t1152 - t1138 - t1141 + t1214 - t1223 + t1224 + t1229;
+        let t1241 = t65 * t73 * t241 - t64 * t66 * t73 * t242 - t77 * t1240
+            + t66 * t73 * t1239;
+        (
+            t1173,
+            t1174,
+            t1175,
+            t1176,
+            t1177,
+            t1178,
+            t1179,
+            t1180,
+            t1181,
+            t1182,
+            t1183,
+            t1184,
+            t1185,
+            t1186,
+            t1187,
+            t1188,
+            t1189,
+            t1190,
+            t1191,
+            t1192,
+            t1193,
+            t1194,
+            t1195,
+            t1196,
+            t1197,
+            t1198,
+            t1199,
+            t1200,
+            t1201,
+            t1202,
+            t1203,
+            t1204,
+            t1205,
+            t1206,
+            t1207,
+            t1208,
+            t1209,
+            t1210,
+            t1211,
+            t1212,
+            t1213,
+            t1214,
+            t1215,
+            t1216,
+            t1217,
+            t1218,
+            t1219,
+            t1220,
+            t1221,
+            t1222,
+            t1223,
+            t1224,
+            t1225,
+            t1226,
+            t1227,
+            t1228,
+            t1229,
+            t1230,
+            t1231,
+            t1232,
+            t1233,
+            t1234,
+            t1235,
+            t1236,
+            t1237,
+            t1238,
+            t1239,
+            t1240,
+            t1241,
+        )
+    };
+    let (
+        t1242,
+        t1243,
+        t1244,
+        t1245,
+        t1246,
+        t1247,
+        t1248,
+        t1249,
+        t1250,
+        t1251,
+        t1252,
+        t1253,
+        t1254,
+        t1255,
+        t1256,
+        t1257,
+        t1258,
+        t1259,
+        t1260,
+        t1261,
+        t1262,
+        t1263,
+        t1264,
+        t1265,
+        t1266,
+        t1267,
+        t1268,
+        t1269,
+        t1270,
+        t1271,
+        t1272,
+        t1273,
+        t1274,
+        t1275,
+        t1276,
+        t1277,
+        t1278,
+        t1279,
+        t1280,
+        t1281,
+        t1282,
+        t1283,
+        t1284,
+        t1285,
+        t1286,
+        t1287,
+        t1288,
+        t1289,
+        t1290,
+        t1291,
+        t1292,
+        t1293,
+        t1294,
+        t1295,
+        t1296,
+        t1297,
+        t1298,
+        t1299,
+        t1300,
+        t1301,
+        t1302,
+        t1303,
+        t1304,
+        t1305,
+        t1306,
+        t1307,
+        t1308,
+        t1309,
+        t1310,
+    ) = {
+        let t1242 = t63 * t66 * t73 * t242 - t65 * t73 * t240 - t66 * t73 * t1238
+            - t75 * t1240;
+        let t1243 = t75 * t1239 - t63 * t66 * t73 * t241 + t64 * t66 * t73 * t240
+            + t77 * t1238;
+        let t1244 = (t1136 - t1139 - t1148 + t1149);
+        let t1245 = t1136 - t1139 - t1148 - t1219 + t1220 + t1225 - t1244;
+        let t1246 = (t1137 - t1140 - t1150 + t1151);
+        let t1247 = t1137 - t1140 - t1150 - t1221 + t1222 + t1227 - t1246;
+        let t1248 = (t1152 - t1138 - t1141 + t1153);
+        let t1249 = t1152 - t1138 - t1141 - t1223 + t1224 + t1229 - t1248;
+        let t1250 = t251 * t1145 + t88 * t1249 - t249 * t1147 - t90 * t1247;
+        let t1251 = t247 * t1147 + t90 * t1245 - t251 * t1143 - t86 * t1249;
+        let t1252 = t249 * t1143 + t86 * t1247 - t247 * t1145 - t88 * t1245;
+        let t1253 = t36 * t1160;
+        let t1254 = t37 * t1161;
+        let t1255 = t257 * t1155;
+        let t1256 = t36 * t1162;
+        let t1257 = t37 * t1163;
+        let t1258 = t257 * t1157;
+        let t1259 = t36 * t1164;
+        let t1260 = t37 * t1165;
+        let t1261 = t257 * t1159;
+        let t1262 = t1136 - t1139 - t1148 + t1149 + t1253 - t1254 + t1255;
+        let t1263 = t1137 - t1140 - t1150 + t1151 + t1256 - t1257 + t1258;
+        let t1264 = t1152 - t1138 - t1141 + t1153 + t1259 - t1260 + t1261;
+        let t1265 = t64 * t1263 + t63 * t1262;
+        let t1266 = t1149 - t1139 - t1148 + t1253 - t1254 + t1255;
+        let t1267 = t1151 - t1140 - t1150 + t1256 - t1257 + t1258;
+        let t1268 = t1152 - t1141 + t1153 + t1259 - t1260 + t1261;
+        let t1269 = t64 * t65 * t272 + t64 * t66 * t1268 + t66 * t271 - t65 * t1267;
+        let t1270 = t65 * t1266 - t66 * t270 - t63 * t65 * t272 - t63 * t66 * t1268;
+        let t1271 = t63 * t65 * t271 + t63 * t66 * t1267 - t64 * t65 * t270
+            - t64 * t66 * t1266;
+        let t1272 = t1136 - t1139 - t1148 + t1149 - t1210 + t1253 - t1254 + t1255;
+        let t1273 = t1137 - t1140 - t1150 + t1151 - t1212 + t1256 - t1257 + t1258;
+        let t1274 = t1152 - t1138 - t1141 + t1153 + t1214 + t1259 - t1260 + t1261;
+        let t1275 = t65 * t73 * t278 - t64 * t66 * t73 * t279 - t77 * t1274
+            + t66 * t73 * t1273;
+        let t1276 = t63 * t66 * t73 * t279 - t65 * t73 * t277 - t66 * t73 * t1272
+            - t75 * t1274;
+        let t1277 = t75 * t1273 - t63 * t66 * t73 * t278 + t64 * t66 * t73 * t277
+            + t77 * t1272;
+        let t1278 = t1136 - t1139 - t1148 + t1149 - t1244 + t1253 - t1254 + t1255;
+        let t1279 = t1137 - t1140 - t1150 + t1151 - t1246 + t1256 - t1257 + t1258;
+        let t1280 = t1152 - t1138 - t1141 + t1153 - t1248 + t1259 - t1260 + t1261;
+        let t1281 = t285 * t1145 + t88 * t1280 - t284 * t1147 - t90 * t1279;
+        let t1282 = t283 * t1147 + t90 * t1278 - t285 * t1143 - t86 * t1280;
+        let t1283 = t284 * t1143 + t86 * t1279 - t283 * t1145 - t88 * t1278;
+        let t1284 = t284 * t1159 - t285 * t1157 - t103 * t1280 + t105 * t1279;
+        let t1285 = t285 * t1155 - t283 * t1159 - t105 * t1278 - t101 * t1280;
+        let t1286 = t101 * t1279 - t284 * t1155 + t283 * t1157 + t103 * t1278;
+        let t1287 = t45 * (t123 * t1160 - t124 * t1155);
+        let t1288 = t46 * (t124 * t1160 + t123 * t1155);
+        let t1289 = t294 * t1161;
+        let t1290 = t45 * (t123 * t1162 - t124 * t1157);
+        let t1291 = t46 * (t124 * t1162 + t123 * t1157);
+        let t1292 = t294 * t1163;
+        let t1293 = t45 * t1169;
+        let t1294 = t46 * t1170;
+        let t1295 = t294 * t1165;
+        let t1296 = t1136 - t1139 - t1148 + t1149 + t1166 + t1287 + t1288 - t1289;
+        let t1297 = t1137 - t1140 - t1150 + t1151 + t1167 + t1290 + t1291 - t1292;
+        let t1298 = t1152 - t1138 - t1141 + t1153 + t1168 + t1293 + t1294 - t1295;
+        let t1299 = t64 * t1297 + t63 * t1296;
+        let t1300 = t1149 - t1139 - t1148 + t1166 + t1287 + t1288 - t1289;
+        let t1301 = t1151 - t1140 - t1150 + t1167 + t1290 + t1291 - t1292;
+        let t1302 = t1152 - t1141 + t1153 + t1168 + t1293 + t1294 - t1295;
+        let t1303 = t64 * t65 * t309 + t64 * t66 * t1302 + t66 * t308 - t65 * t1301;
+        let t1304 = t65 * t1300 - t66 * t307 - t63 * t65 * t309 - t63 * t66 * t1302;
+        let t1305 = t63 * t65 * t308 + t63 * t66 * t1301 - t64 * t65 * t307
+            - t64 * t66 * t1300;
+        let t1306 = t1136 - t1139 - t1148 + t1149 + t1166 - t1210 + t1287 + t1288
+            - t1289;
+        let t1307 = t1137 - t1140 - t1150 + t1151 + t1167 - t1212 + t1290 + t1291
+            - t1292;
+        let t1308 = t1152 - t1138 - t1141 + t1153 + t1168 + t1214 + t1293 + t1294
+            - t1295;
+        let t1309 = t65 * t73 * t315 - t64 * t66 * t73 * t316 - t77 * t1308
+            + t66 * t73 * t1307;
+        let t1310 = t63 * t66 * t73 * t316 - t65 * t73 * t314 - t66 * t73 * t1306
+            - t75 * t1308;
+        (
+            t1242,
+            t1243,
+            t1244,
+            t1245,
+            t1246,
+            t1247,
+            t1248,
+            t1249,
+            t1250,
+            t1251,
+            t1252,
+            t1253,
+            t1254,
+            t1255,
+            t1256,
+            t1257,
+            t1258,
+            t1259,
+            t1260,
+            t1261,
+            t1262,
+            t1263,
+            t1264,
+            t1265,
+            t1266,
+            t1267,
+            t1268,
+            t1269,
+            t1270,
+            t1271,
+            t1272,
+            t1273,
+            t1274,
+            t1275,
+            t1276,
+            t1277,
+            t1278,
+            t1279,
+            t1280,
+            t1281,
+            t1282,
+            t1283,
+            t1284,
+            t1285,
+            t1286,
+            t1287,
+            t1288,
+            t1289,
+            t1290,
+            t1291,
+            t1292,
+            t1293,
+            t1294,
+            t1295,
+            t1296,
+            t1297,
+            t1298,
+            t1299,
+            t1300,
+            t1301,
+            t1302,
+            t1303,
+            t1304,
+            t1305,
+            t1306,
+            t1307,
+            t1308,
+            t1309,
+            t1310,
+        )
+    };
+    let (
+        t1311,
+        t1312,
+        t1313,
+        t1314,
+        t1315,
+        t1316,
+        t1317,
+        t1318,
+        t1319,
+        t1320,
+        t1321,
+        t1322,
+        t1323,
+        t1324,
+        t1325,
+        t1326,
+        t1327,
+        t1328,
+        t1329,
+        t1330,
+        t1331,
+        t1332,
+        t1333,
+        t1334,
+        t1335,
+        t1336,
+        t1337,
+        t1338,
+        t1339,
+        t1340,
+        t1341,
+        t1342,
+        t1343,
+        t1344,
+        t1345,
+        t1346,
+        t1347,
+        t1348,
+        t1349,
+        t1350,
+        t1351,
+        t1352,
+        t1353,
+        t1354,
+        t1355,
+        t1356,
+        t1357,
+        t1358,
+        t1359,
+        t1360,
+        t1361,
+        t1362,
+        t1363,
+        t1364,
+        t1365,
+        t1366,
+        t1367,
+        t1368,
+        t1369,
+        t1370,
+        t1371,
+        t1372,
+        t1373,
+        t1374,
+        t1375,
+        t1376,
+        t1377,
+        t1378,
+        t1379,
+    ) = {
+        let t1311 = t75 * t1307 - t63 * t66 * t73 * t315 + t64 * t66 * t73 * t314
+            + t77 * t1306;
+        let t1312 = t1136 - t1139 - t1148 + t1149 + t1166 - t1244 + t1287 + t1288
+            - t1289;
+        let t1313 = t1137 - t1140 - t1150 + t1151 + t1167 - t1246 + t1290 + t1291
+            - t1292;
+        let t1314 = t1152 - t1138 - t1141 + t1153 + t1168 - t1248 + t1293 + t1294
+            - t1295;
+        let t1315 = t322 * t1145 + t88 * t1314 - t321 * t1147 - t90 * t1313;
+        let t1316 = t320 * t1147 + t90 * t1312 - t322 * t1143 - t86 * t1314;
+        let t1317 = t321 * t1143 + t86 * t1313 - t320 * t1145 - t88 * t1312;
+        let t1318 = t321 * t1159 - t322 * t1157 - t103 * t1314 + t105 * t1313;
+        let t1319 = t322 * t1155 - t320 * t1159 - t105 * t1312 - t101 * t1314;
+        let t1320 = t101 * t1313 - t321 * t1155 + t320 * t1157 + t103 * t1312;
+        let t1321 = t1136 - t1139 - t1148 + t1149 + t1166 + t1287 + t1288 - t1289
+            - ((t1136 - t1139 - t1148 + t1149 + t1166));
+        let t1322 = t1137 - t1140 - t1150 + t1151 + t1167 + t1290 + t1291 - t1292
+            - ((t1137 - t1140 - t1150 + t1151 + t1167));
+        let t1323 = t1152 - t1138 - t1141 + t1153 + t1168 + t1293 + t1294 - t1295
+            - ((t1152 - t1138 - t1141 + t1153 + t1168));
+        let t1324 = t330 * t1165 - t331 * t1163 - t113 * t1323 + t115 * t1322;
+        let t1325 = t331 * t1161 - t329 * t1165 - t115 * t1321 + t111 * t1323;
+        let t1326 = t329 * t1163 - t330 * t1161 - t111 * t1322 + t113 * t1321;
+        let t1327 = t877 * t155 * t1172;
+        let t1328 = t5 * (t1327 + t158 * t1171 + t154 * t1171);
+        let t1329 = t63 * t159 * t1172;
+        let t1330 = t63 * t155 * t1173;
+        let t1331 = t64 * t159 * t1171;
+        let t1332 = t1331 - t1329 - t1330 + t64 * t158 * t1173;
+        let t1333 = t5 * t1332;
+        let t1334 = t5 * t1174;
+        let t1335 = t5 * (t1327 + t877 * t154 * t1171);
+        let t1336 = t1331 - t1329 - t1330 + t64 * t154 * t1173;
+        let t1337 = t5 * t1336;
+        let t1338 = t877 * t159 * t355 * t1173 + t877 * t159 * t357 * t1173
+            + t877 * t160 * t1174;
+        let t1339 = t362 * t65;
+        let t1340 = nalgebra::convert::<f64, T>(0.0007_f64) * t66;
+        let t1341 = t65 * t360;
+        let t1342 = t66 * (t358 * t65 + t6 * t66);
+        let t1343 = t66 * t361;
+        let t1344 = t65 * (t359 + nalgebra::convert::<f64, T>(0.0281_f64) * t66);
+        let t1345 = t877 * t171 * t1182;
+        let t1346 = t10 * (t1345 + t170 * t1181 + t173 * t1181);
+        let t1347 = t63 * t174 * t1182;
+        let t1348 = t63 * t171 * t1183;
+        let t1349 = t64 * t174 * t1181;
+        let t1350 = t1349 - t1347 - t1348 + t64 * t170 * t1183;
+        let t1351 = t10 * t1350;
+        let t1352 = t184 * t1182;
+        let t1353 = t171 * t1188;
+        let t1354 = t185 * t1181;
+        let t1355 = t10 * (t1354 - t1352 - t1353 + t170 * t1189);
+        let t1356 = t10 * t1184;
+        let t1357 = t10 * t1190;
+        let t1358 = t10 * (t1345 + t877 * t173 * t1181);
+        let t1359 = t1349 - t1347 - t1348 + t64 * t173 * t1183;
+        let t1360 = t10 * t1359;
+        let t1361 = t10 * (t1354 - t1352 - t1353 + t173 * t1189);
+        let t1362 = t877 * t174 * t355 * t1183 + t877 * t174 * t357 * t1183
+            + t877 * t175 * t1184;
+        let t1363 = t63 * t184 * t1183 + t63 * t174 * t1188 + t64 * t185 * t1183
+            + t64 * t174 * t1189 - t186 * t1184 - t175 * t1190;
+        let t1364 = t10 * t1363;
+        let t1365 = t10
+            * (t877 * t184 * t1188 + t877 * t185 * t1189 + t877 * t186 * t1190);
+        let t1366 = nalgebra::convert::<f64, T>(0.0128_f64);
+        let t1367 = t378 * t65 * t72;
+        let t1368 = t17 * t65 * t73;
+        let t1369 = nalgebra::convert::<f64, T>(0.0108_f64) * t66;
+        let t1370 = t65 * t72 * t375;
+        let t1371 = t66 * t72 * (t378 * t66 - t373 * t65 * t72 - t14 * t65 * t73);
+        let t1372 = t65 * t73 * t377;
+        let t1373 = t66 * t73 * (t376 * t65 * t72 + t16 * t65 * t73 + t1366 * t66);
+        let t1374 = t66 * t382;
+        let t1375 = t65 * (t1367 - t1368 - t1369);
+        let t1376 = t65 * t72 * t384;
+        let t1377 = t65 * t73 * t385;
+        let t1378 = t66 * t388;
+        let t1379 = t877 * t198 * t1201;
+        (
+            t1311,
+            t1312,
+            t1313,
+            t1314,
+            t1315,
+            t1316,
+            t1317,
+            t1318,
+            t1319,
+            t1320,
+            t1321,
+            t1322,
+            t1323,
+            t1324,
+            t1325,
+            t1326,
+            t1327,
+            t1328,
+            t1329,
+            t1330,
+            t1331,
+            t1332,
+            t1333,
+            t1334,
+            t1335,
+            t1336,
+            t1337,
+            t1338,
+            t1339,
+            t1340,
+            t1341,
+            t1342,
+            t1343,
+            t1344,
+            t1345,
+            t1346,
+            t1347,
+            t1348,
+            t1349,
+            t1350,
+            t1351,
+            t1352,
+            t1353,
+            t1354,
+            t1355,
+            t1356,
+            t1357,
+            t1358,
+            t1359,
+            t1360,
+            t1361,
+            t1362,
+            t1363,
+            t1364,
+            t1365,
+            t1366,
+            t1367,
+            t1368,
+            t1369,
+            t1370,
+            t1371,
+            t1372,
+            t1373,
+            t1374,
+            t1375,
+            t1376,
+            t1377,
+            t1378,
+            t1379,
+        )
+    };
+    let (
+        t1380,
+        t1381,
+        t1382,
+        t1383,
+        t1384,
+        t1385,
+        t1386,
+        t1387,
+        t1388,
+        t1389,
+        t1390,
+        t1391,
+        t1392,
+        t1393,
+        t1394,
+        t1395,
+        t1396,
+        t1397,
+        t1398,
+        t1399,
+        t1400,
+        t1401,
+        t1402,
+        t1403,
+        t1404,
+        t1405,
+        t1406,
+        t1407,
+        t1408,
+        t1409,
+        t1410,
+        t1411,
+        t1412,
+        t1413,
+        t1414,
+        t1415,
+        t1416,
+        t1417,
+        t1418,
+        t1419,
+        t1420,
+        t1421,
+        t1422,
+        t1423,
+        t1424,
+        t1425,
+        t1426,
+        t1427,
+        t1428,
+        t1429,
+        t1430,
+        t1431,
+        t1432,
+        t1433,
+        t1434,
+        t1435,
+        t1436,
+        t1437,
+        t1438,
+        t1439,
+        t1440,
+        t1441,
+        t1442,
+        t1443,
+        t1444,
+        t1445,
+        t1446,
+        t1447,
+        t1448,
+    ) = {
+        let t1380 = t19 * (t1379 + t197 * t1200 + t199 * t1200);
+        let t1381 = t63 * t200 * t1201;
+        let t1382 = t63 * t198 * t1202;
+        let t1383 = t64 * t200 * t1200;
+        let t1384 = t1383 - t1381 - t1382 + t64 * t197 * t1202;
+        let t1385 = t19 * t1384;
+        let t1386 = t206 * t1201;
+        let t1387 = t198 * t1207;
+        let t1388 = t207 * t1200;
+        let t1389 = t19 * (t1388 - t1386 - t1387 + t197 * t1208);
+        let t1390 = t215 * t1201;
+        let t1391 = t198 * t1216;
+        let t1392 = t216 * t1200;
+        let t1393 = t19 * (t197 * t1217 - t1390 - t1391 - t1392);
+        let t1394 = t19 * t1203;
+        let t1395 = t19 * t1209;
+        let t1396 = t19 * t1218;
+        let t1397 = t19 * (t1379 + t877 * t199 * t1200);
+        let t1398 = t1383 - t1381 - t1382 + t64 * t199 * t1202;
+        let t1399 = t19 * t1398;
+        let t1400 = t19 * (t1388 - t1386 - t1387 + t199 * t1208);
+        let t1401 = t19 * (t199 * t1217 - t1390 - t1391 - t1392);
+        let t1402 = t877 * t200 * t355 * t1202 + t877 * t200 * t357 * t1202
+            + t877 * t201 * t1203;
+        let t1403 = t63 * t206 * t1202 + t63 * t200 * t1207 + t64 * t207 * t1202
+            + t64 * t200 * t1208 - t208 * t1203 - t201 * t1209;
+        let t1404 = t19 * t1403;
+        let t1405 = t63 * t215 * t1202 + t63 * t200 * t1216 - t64 * t216 * t1202
+            + t64 * t200 * t1217 - t217 * t1203 - t201 * t1218;
+        let t1406 = t19 * t1405;
+        let t1407 = t19
+            * (t877 * t206 * t1207 + t877 * t207 * t1208 + t877 * t208 * t1209);
+        let t1408 = t19
+            * (t215 * t1207 + t206 * t1216 - t216 * t1208 + t207 * t1217 + t217 * t1209
+                + t208 * t1218);
+        let t1409 = t19
+            * (t877 * t215 * t1216 - t877 * t216 * t1217 + t877 * t217 * t1218);
+        let t1410 = t22 * t1146;
+        let t1411 = t24 * t1147;
+        let t1412 = t409 * t65 * t73;
+        let t1413 = t404 * t1146;
+        let t1414 = t89 * (t0 * t1147 - t9 * t1146 + t403 * t65 * t73);
+        let t1415 = t406 * t1147;
+        let t1416 = t90 * (t23 * t1147 - t0 * t1146 - t405 * t65 * t73);
+        let t1417 = t65 * t73 * t411;
+        let t1418 = t66 * t73 * (t1410 + t1411 - t1412);
+        let t1419 = t414 * t1146;
+        let t1420 = t416 * t1147;
+        let t1421 = t65 * t73 * t420;
+        let t1422 = t422 * t1146;
+        let t1423 = t423 * t1147;
+        let t1424 = t65 * t73 * t426;
+        let t1425 = t877 * t228 * t1228;
+        let t1426 = t26 * (t1425 + t226 * t1226 + t230 * t1226);
+        let t1427 = t63 * t231 * t1228;
+        let t1428 = t63 * t228 * t1230;
+        let t1429 = t64 * t231 * t1226;
+        let t1430 = t1429 - t1427 - t1428 + t64 * t226 * t1230;
+        let t1431 = t26 * t1430;
+        let t1432 = t237 * t1228;
+        let t1433 = t228 * t1235;
+        let t1434 = t238 * t1226;
+        let t1435 = t26 * (t1434 - t1432 - t1433 + t226 * t1236);
+        let t1436 = t243 * t1228;
+        let t1437 = t228 * t1241;
+        let t1438 = t244 * t1226;
+        let t1439 = t26 * (t226 * t1242 - t1436 - t1437 - t1438);
+        let t1440 = t252 * t1228;
+        let t1441 = t228 * t1250;
+        let t1442 = t253 * t1226;
+        let t1443 = t26 * (t1442 - t1440 - t1441 + t226 * t1251);
+        let t1444 = t26 * t1231;
+        let t1445 = t26 * t1237;
+        let t1446 = t26 * t1243;
+        let t1447 = t26 * t1252;
+        let t1448 = t26 * (t1425 + t877 * t230 * t1226);
+        (
+            t1380,
+            t1381,
+            t1382,
+            t1383,
+            t1384,
+            t1385,
+            t1386,
+            t1387,
+            t1388,
+            t1389,
+            t1390,
+            t1391,
+            t1392,
+            t1393,
+            t1394,
+            t1395,
+            t1396,
+            t1397,
+            t1398,
+            t1399,
+            t1400,
+            t1401,
+            t1402,
+            t1403,
+            t1404,
+            t1405,
+            t1406,
+            t1407,
+            t1408,
+            t1409,
+            t1410,
+            t1411,
+            t1412,
+            t1413,
+            t1414,
+            t1415,
+            t1416,
+            t1417,
+            t1418,
+            t1419,
+            t1420,
+            t1421,
+            t1422,
+            t1423,
+            t1424,
+            t1425,
+            t1426,
+            t1427,
+            t1428,
+            t1429,
+            t1430,
+            t1431,
+            t1432,
+            t1433,
+            t1434,
+            t1435,
+            t1436,
+            t1437,
+            t1438,
+            t1439,
+            t1440,
+            t1441,
+            t1442,
+            t1443,
+            t1444,
+            t1445,
+            t1446,
+            t1447,
+            t1448,
+        )
+    };
+    let (
+        t1449,
+        t1450,
+        t1451,
+        t1452,
+        t1453,
+        t1454,
+        t1455,
+        t1456,
+        t1457,
+        t1458,
+        t1459,
+        t1460,
+        t1461,
+        t1462,
+        t1463,
+        t1464,
+        t1465,
+        t1466,
+        t1467,
+        t1468,
+        t1469,
+        t1470,
+        t1471,
+        t1472,
+        t1473,
+        t1474,
+        t1475,
+        t1476,
+        t1477,
+        t1478,
+        t1479,
+        t1480,
+        t1481,
+        t1482,
+        t1483,
+        t1484,
+        t1485,
+        t1486,
+        t1487,
+        t1488,
+        t1489,
+        t1490,
+        t1491,
+        t1492,
+        t1493,
+        t1494,
+        t1495,
+        t1496,
+        t1497,
+        t1498,
+        t1499,
+        t1500,
+        t1501,
+        t1502,
+        t1503,
+        t1504,
+        t1505,
+        t1506,
+        t1507,
+        t1508,
+        t1509,
+        t1510,
+        t1511,
+        t1512,
+        t1513,
+        t1514,
+        t1515,
+        t1516,
+        t1517,
+    ) = {
+        let t1449 = t1429 - t1427 - t1428 + t64 * t230 * t1230;
+        let t1450 = t26 * t1449;
+        let t1451 = t26 * (t1434 - t1432 - t1433 + t230 * t1236);
+        let t1452 = t26 * (t230 * t1242 - t1436 - t1437 - t1438);
+        let t1453 = t26 * (t1442 - t1440 - t1441 + t230 * t1251);
+        let t1454 = t877 * t231 * t355 * t1230 + t877 * t231 * t357 * t1230
+            + t877 * t232 * t1231;
+        let t1455 = t63 * t237 * t1230 + t63 * t231 * t1235 + t64 * t238 * t1230
+            + t64 * t231 * t1236 - t239 * t1231 - t232 * t1237;
+        let t1456 = t26 * t1455;
+        let t1457 = t63 * t243 * t1230 + t63 * t231 * t1241 - t64 * t244 * t1230
+            + t64 * t231 * t1242 - t245 * t1231 - t232 * t1243;
+        let t1458 = t26 * t1457;
+        let t1459 = t63 * t252 * t1230 + t63 * t231 * t1250 + t64 * t253 * t1230
+            + t64 * t231 * t1251 - t254 * t1231 - t232 * t1252;
+        let t1460 = t26 * t1459;
+        let t1461 = t26
+            * (t877 * t237 * t1235 + t877 * t238 * t1236 + t877 * t239 * t1237);
+        let t1462 = t26
+            * (t243 * t1235 + t237 * t1241 - t244 * t1236 + t238 * t1242 + t245 * t1237
+                + t239 * t1243);
+        let t1463 = t26
+            * (t252 * t1235 + t237 * t1250 + t253 * t1236 + t238 * t1251 + t254 * t1237
+                + t239 * t1252);
+        let t1464 = t26
+            * (t877 * t243 * t1241 - t877 * t244 * t1242 + t877 * t245 * t1243);
+        let t1465 = t26
+            * (t252 * t1241 + t243 * t1250 + t253 * t1242 - t244 * t1251 + t254 * t1243
+                + t245 * t1252);
+        let t1466 = t26
+            * (t877 * t252 * t1250 + t877 * t253 * t1251 + t877 * t254 * t1252);
+        let t1467 = t31 * t1158;
+        let t1468 = t33 * t1159;
+        let t1469 = t34 * t1147;
+        let t1470 = t445 * t1158;
+        let t1471 = t104 * (t29 * t1158 - t30 * t1159 - t31 * t1147);
+        let t1472 = t446 * t1159;
+        let t1473 = t105 * (t32 * t1159 - t30 * t1158 + t33 * t1147);
+        let t1474 = t450 * t1147;
+        let t1475 = t90 * (t1468 - t1467 + t1469);
+        let t1476 = t452 * t1158;
+        let t1477 = t454 * t1159;
+        let t1478 = t459 * t1147;
+        let t1479 = t461 * t1158;
+        let t1480 = t463 * t1159;
+        let t1481 = t467 * t1147;
+        let t1482 = t470 * t1158;
+        let t1483 = t471 * t1159;
+        let t1484 = t474 * t1147;
+        let t1485 = t877 * t266 * t1263;
+        let t1486 = t35 * (t1485 + t265 * t1262 + t267 * t1262);
+        let t1487 = t63 * t268 * t1263;
+        let t1488 = t63 * t266 * t1264;
+        let t1489 = t64 * t268 * t1262;
+        let t1490 = t1489 - t1487 - t1488 + t64 * t265 * t1264;
+        let t1491 = t35 * t1490;
+        let t1492 = t274 * t1263;
+        let t1493 = t266 * t1269;
+        let t1494 = t275 * t1262;
+        let t1495 = t35 * (t1494 - t1492 - t1493 + t265 * t1270);
+        let t1496 = t280 * t1263;
+        let t1497 = t266 * t1275;
+        let t1498 = t281 * t1262;
+        let t1499 = t35 * (t265 * t1276 - t1496 - t1497 - t1498);
+        let t1500 = t286 * t1263;
+        let t1501 = t266 * t1281;
+        let t1502 = t287 * t1262;
+        let t1503 = t35 * (t1502 - t1500 - t1501 + t265 * t1282);
+        let t1504 = t289 * t1263;
+        let t1505 = t266 * t1284;
+        let t1506 = t290 * t1262;
+        let t1507 = t35 * (t265 * t1285 - t1504 - t1505 - t1506);
+        let t1508 = t35 * t1265;
+        let t1509 = t35 * t1271;
+        let t1510 = t35 * t1277;
+        let t1511 = t35 * t1283;
+        let t1512 = t35 * t1286;
+        let t1513 = t35 * (t1485 + t877 * t267 * t1262);
+        let t1514 = t1489 - t1487 - t1488 + t64 * t267 * t1264;
+        let t1515 = t35 * t1514;
+        let t1516 = t35 * (t1494 - t1492 - t1493 + t267 * t1270);
+        let t1517 = t35 * (t267 * t1276 - t1496 - t1497 - t1498);
+        (
+            t1449,
+            t1450,
+            t1451,
+            t1452,
+            t1453,
+            t1454,
+            t1455,
+            t1456,
+            t1457,
+            t1458,
+            t1459,
+            t1460,
+            t1461,
+            t1462,
+            t1463,
+            t1464,
+            t1465,
+            t1466,
+            t1467,
+            t1468,
+            t1469,
+            t1470,
+            t1471,
+            t1472,
+            t1473,
+            t1474,
+            t1475,
+            t1476,
+            t1477,
+            t1478,
+            t1479,
+            t1480,
+            t1481,
+            t1482,
+            t1483,
+            t1484,
+            t1485,
+            t1486,
+            t1487,
+            t1488,
+            t1489,
+            t1490,
+            t1491,
+            t1492,
+            t1493,
+            t1494,
+            t1495,
+            t1496,
+            t1497,
+            t1498,
+            t1499,
+            t1500,
+            t1501,
+            t1502,
+            t1503,
+            t1504,
+            t1505,
+            t1506,
+            t1507,
+            t1508,
+            t1509,
+            t1510,
+            t1511,
+            t1512,
+            t1513,
+            t1514,
+            t1515,
+            t1516,
+            t1517,
+        )
+    };
+    let (
+        t1518,
+        t1519,
+        t1520,
+        t1521,
+        t1522,
+        t1523,
+        t1524,
+        t1525,
+        t1526,
+        t1527,
+        t1528,
+        t1529,
+        t1530,
+        t1531,
+        t1532,
+        t1533,
+        t1534,
+        t1535,
+        t1536,
+        t1537,
+        t1538,
+        t1539,
+        t1540,
+        t1541,
+        t1542,
+        t1543,
+        t1544,
+        t1545,
+        t1546,
+        t1547,
+        t1548,
+        t1549,
+        t1550,
+        t1551,
+        t1552,
+        t1553,
+        t1554,
+        t1555,
+        t1556,
+        t1557,
+        t1558,
+        t1559,
+        t1560,
+        t1561,
+        t1562,
+        t1563,
+        t1564,
+        t1565,
+        t1566,
+        t1567,
+        t1568,
+        t1569,
+        t1570,
+        t1571,
+        t1572,
+        t1573,
+        t1574,
+        t1575,
+        t1576,
+        t1577,
+        t1578,
+        t1579,
+        t1580,
+        t1581,
+        t1582,
+        t1583,
+        t1584,
+        t1585,
+        t1586,
+    ) = {
+        let t1518 = t35 * (t1502 - t1500 - t1501 + t267 * t1282);
+        let t1519 = t35 * (t267 * t1285 - t1504 - t1505 - t1506);
+        let t1520 = t877 * t268 * t355 * t1264 + t877 * t268 * t357 * t1264
+            + t877 * t269 * t1265;
+        let t1521 = t63 * t274 * t1264 + t63 * t268 * t1269 + t64 * t275 * t1264
+            + t64 * t268 * t1270 - t276 * t1265 - t269 * t1271;
+        let t1522 = t35 * t1521;
+        let t1523 = t63 * t280 * t1264 + t63 * t268 * t1275 - t64 * t281 * t1264
+            + t64 * t268 * t1276 - t282 * t1265 - t269 * t1277;
+        let t1524 = t35 * t1523;
+        let t1525 = t63 * t286 * t1264 + t63 * t268 * t1281 + t64 * t287 * t1264
+            + t64 * t268 * t1282 - t288 * t1265 - t269 * t1283;
+        let t1526 = t35 * t1525;
+        let t1527 = t63 * t289 * t1264 + t63 * t268 * t1284 - t64 * t290 * t1264
+            + t64 * t268 * t1285 - t291 * t1265 - t269 * t1286;
+        let t1528 = t35 * t1527;
+        let t1529 = t35
+            * (t877 * t274 * t1269 + t877 * t275 * t1270 + t877 * t276 * t1271);
+        let t1530 = t35
+            * (t280 * t1269 + t274 * t1275 - t281 * t1270 + t275 * t1276 + t282 * t1271
+                + t276 * t1277);
+        let t1531 = t35
+            * (t286 * t1269 + t274 * t1281 + t287 * t1270 + t275 * t1282 + t288 * t1271
+                + t276 * t1283);
+        let t1532 = t35
+            * (t289 * t1269 + t274 * t1284 - t290 * t1270 + t275 * t1285 + t291 * t1271
+                + t276 * t1286);
+        let t1533 = t35
+            * (t877 * t280 * t1275 - t877 * t281 * t1276 + t877 * t282 * t1277);
+        let t1534 = t35
+            * (t286 * t1275 + t280 * t1281 + t287 * t1276 - t281 * t1282 + t288 * t1277
+                + t282 * t1283);
+        let t1535 = t35
+            * (t289 * t1275 + t280 * t1284 - t290 * t1276 - t281 * t1285 + t291 * t1277
+                + t282 * t1286);
+        let t1536 = t35
+            * (t877 * t286 * t1281 + t877 * t287 * t1282 + t877 * t288 * t1283);
+        let t1537 = t35
+            * (t289 * t1281 + t286 * t1284 - t290 * t1282 + t287 * t1285 + t291 * t1283
+                + t288 * t1286);
+        let t1538 = t35
+            * (t877 * t289 * t1284 - t877 * t290 * t1285 + t877 * t291 * t1286);
+        let t1539 = t40 * t1164;
+        let t1540 = t42 * t1165;
+        let t1541 = t502 * t1159;
+        let t1542 = t497 * t1164;
+        let t1543 = t114 * (t39 * t1164 + t8 * t1165 + t56 * t1159);
+        let t1544 = t499 * t1165;
+        let t1545 = t115 * (t8 * t1164 + t41 * t1165 + t498 * t1159);
+        let t1546 = t504 * t1159;
+        let t1547 = t105 * (t1539 + t1540 + t1541);
+        let t1548 = t506 * t1164;
+        let t1549 = t507 * t1165;
+        let t1550 = t511 * t1159;
+        let t1551 = t513 * t1164;
+        let t1552 = t514 * t1165;
+        let t1553 = t518 * t1159;
+        let t1554 = t521 * t1164;
+        let t1555 = t522 * t1165;
+        let t1556 = t526 * t1159;
+        let t1557 = t528 * t1164;
+        let t1558 = t529 * t1165;
+        let t1559 = t532 * t1159;
+        let t1560 = t877 * t303 * t1297;
+        let t1561 = t44 * (t1560 + t302 * t1296 + t304 * t1296);
+        let t1562 = t63 * t305 * t1297;
+        let t1563 = t63 * t303 * t1298;
+        let t1564 = t64 * t305 * t1296;
+        let t1565 = t1564 - t1562 - t1563 + t64 * t302 * t1298;
+        let t1566 = t44 * t1565;
+        let t1567 = t311 * t1297;
+        let t1568 = t303 * t1303;
+        let t1569 = t312 * t1296;
+        let t1570 = t44 * (t1569 - t1567 - t1568 + t302 * t1304);
+        let t1571 = t317 * t1297;
+        let t1572 = t303 * t1309;
+        let t1573 = t318 * t1296;
+        let t1574 = t44 * (t302 * t1310 - t1571 - t1572 - t1573);
+        let t1575 = t323 * t1297;
+        let t1576 = t303 * t1315;
+        let t1577 = t324 * t1296;
+        let t1578 = t44 * (t1577 - t1575 - t1576 + t302 * t1316);
+        let t1579 = t326 * t1297;
+        let t1580 = t303 * t1318;
+        let t1581 = t327 * t1296;
+        let t1582 = t44 * (t302 * t1319 - t1579 - t1580 - t1581);
+        let t1583 = t332 * t1297;
+        let t1584 = t303 * t1324;
+        let t1585 = t333 * t1296;
+        let t1586 = t44 * (t1585 - t1583 - t1584 + t302 * t1325);
+        (
+            t1518,
+            t1519,
+            t1520,
+            t1521,
+            t1522,
+            t1523,
+            t1524,
+            t1525,
+            t1526,
+            t1527,
+            t1528,
+            t1529,
+            t1530,
+            t1531,
+            t1532,
+            t1533,
+            t1534,
+            t1535,
+            t1536,
+            t1537,
+            t1538,
+            t1539,
+            t1540,
+            t1541,
+            t1542,
+            t1543,
+            t1544,
+            t1545,
+            t1546,
+            t1547,
+            t1548,
+            t1549,
+            t1550,
+            t1551,
+            t1552,
+            t1553,
+            t1554,
+            t1555,
+            t1556,
+            t1557,
+            t1558,
+            t1559,
+            t1560,
+            t1561,
+            t1562,
+            t1563,
+            t1564,
+            t1565,
+            t1566,
+            t1567,
+            t1568,
+            t1569,
+            t1570,
+            t1571,
+            t1572,
+            t1573,
+            t1574,
+            t1575,
+            t1576,
+            t1577,
+            t1578,
+            t1579,
+            t1580,
+            t1581,
+            t1582,
+            t1583,
+            t1584,
+            t1585,
+            t1586,
+        )
+    };
+    let (
+        t1587,
+        t1588,
+        t1589,
+        t1590,
+        t1591,
+        t1592,
+        t1593,
+        t1594,
+        t1595,
+        t1596,
+        t1597,
+        t1598,
+        t1599,
+        t1600,
+        t1601,
+        t1602,
+        t1603,
+        t1604,
+        t1605,
+        t1606,
+        t1607,
+        t1608,
+        t1609,
+        t1610,
+        t1611,
+        t1612,
+        t1613,
+        t1614,
+        t1615,
+        t1616,
+        t1617,
+        t1618,
+        t1619,
+        t1620,
+        t1621,
+        t1622,
+        t1623,
+        t1624,
+        t1625,
+        t1626,
+        t1627,
+        t1628,
+        t1629,
+        t1630,
+        t1631,
+        t1632,
+        t1633,
+        t1634,
+        t1635,
+        t1636,
+        t1637,
+        t1638,
+        t1639,
+        t1640,
+        t1641,
+        t1642,
+        t1643,
+        t1644,
+        t1645,
+        t1646,
+        t1647,
+        t1648,
+        t1649,
+        t1650,
+        t1651,
+        t1652,
+        t1653,
+        t1654,
+        t1655,
+    ) = {
+        let t1587 = t44 * t1299;
+        let t1588 = t44 * t1305;
+        let t1589 = t44 * t1311;
+        let t1590 = t44 * t1317;
+        let t1591 = t44 * t1320;
+        let t1592 = t44 * t1326;
+        let t1593 = t44 * (t1560 + t877 * t304 * t1296);
+        let t1594 = t1564 - t1562 - t1563 + t64 * t304 * t1298;
+        let t1595 = t44 * t1594;
+        let t1596 = t44 * (t1569 - t1567 - t1568 + t304 * t1304);
+        let t1597 = t44 * (t304 * t1310 - t1571 - t1572 - t1573);
+        let t1598 = t44 * (t1577 - t1575 - t1576 + t304 * t1316);
+        let t1599 = t44 * (t304 * t1319 - t1579 - t1580 - t1581);
+        let t1600 = t44 * (t1585 - t1583 - t1584 + t304 * t1325);
+        let t1601 = t877 * t305 * t355 * t1298 + t877 * t305 * t357 * t1298
+            + t877 * t306 * t1299;
+        let t1602 = t63 * t311 * t1298 + t63 * t305 * t1303 + t64 * t312 * t1298
+            + t64 * t305 * t1304 - t313 * t1299 - t306 * t1305;
+        let t1603 = t44 * t1602;
+        let t1604 = t63 * t317 * t1298 + t63 * t305 * t1309 - t64 * t318 * t1298
+            + t64 * t305 * t1310 - t319 * t1299 - t306 * t1311;
+        let t1605 = t44 * t1604;
+        let t1606 = t63 * t323 * t1298 + t63 * t305 * t1315 + t64 * t324 * t1298
+            + t64 * t305 * t1316 - t325 * t1299 - t306 * t1317;
+        let t1607 = t44 * t1606;
+        let t1608 = t63 * t326 * t1298 + t63 * t305 * t1318 - t64 * t327 * t1298
+            + t64 * t305 * t1319 - t328 * t1299 - t306 * t1320;
+        let t1609 = t44 * t1608;
+        let t1610 = t44
+            * (t877 * t311 * t1303 + t877 * t312 * t1304 + t877 * t313 * t1305);
+        let t1611 = t44
+            * (t317 * t1303 + t311 * t1309 - t318 * t1304 + t312 * t1310 + t319 * t1305
+                + t313 * t1311);
+        let t1612 = t44
+            * (t323 * t1303 + t311 * t1315 + t324 * t1304 + t312 * t1316 + t325 * t1305
+                + t313 * t1317);
+        let t1613 = t44
+            * (t326 * t1303 + t311 * t1318 - t327 * t1304 + t312 * t1319 + t328 * t1305
+                + t313 * t1320);
+        let t1614 = t332 * t1303 + t311 * t1324 + t333 * t1304 + t312 * t1325
+            + t334 * t1305 + t313 * t1326;
+        let t1615 = t44 * t1614;
+        let t1616 = t44
+            * (t877 * t317 * t1309 - t877 * t318 * t1310 + t877 * t319 * t1311);
+        let t1617 = t44
+            * (t323 * t1309 + t317 * t1315 + t324 * t1310 - t318 * t1316 + t325 * t1311
+                + t319 * t1317);
+        let t1618 = t44
+            * (t326 * t1309 + t317 * t1318 - t327 * t1310 - t318 * t1319 + t328 * t1311
+                + t319 * t1320);
+        let t1619 = t332 * t1309 + t317 * t1324 + t333 * t1310 - t318 * t1325
+            + t334 * t1311 + t319 * t1326;
+        let t1620 = t44 * t1619;
+        let t1621 = t44
+            * (t877 * t323 * t1315 + t877 * t324 * t1316 + t877 * t325 * t1317);
+        let t1622 = t44
+            * (t326 * t1315 + t323 * t1318 - t327 * t1316 + t324 * t1319 + t328 * t1317
+                + t325 * t1320);
+        let t1623 = t332 * t1315 + t323 * t1324 + t333 * t1316 + t324 * t1325
+            + t334 * t1317 + t325 * t1326;
+        let t1624 = t44 * t1623;
+        let t1625 = t44
+            * (t877 * t326 * t1318 - t877 * t327 * t1319 + t877 * t328 * t1320);
+        let t1626 = t332 * t1318 + t326 * t1324 + t333 * t1319 - t327 * t1325
+            + t334 * t1320 + t328 * t1326;
+        let t1627 = t44 * t1626;
+        let t1628 = t877 * t332 * t1324 + t877 * t333 * t1325 + t877 * t334 * t1326;
+        let t1629 = t50 * t1169;
+        let t1630 = t52 * t1170;
+        let t1631 = t566 * t1165;
+        let t1632 = t561 * t1169;
+        let t1633 = t127 * (t48 * t1169 + t49 * t1170 + t560 * t1165);
+        let t1634 = t563 * t1170;
+        let t1635 = t128 * (t562 * t1165 - t49 * t1169 - t51 * t1170);
+        let t1636 = t568 * t1165;
+        let t1637 = t115 * (t1630 - t1629 - t1631);
+        let t1638 = t570 * t1169;
+        let t1639 = t571 * t1170;
+        let t1640 = t575 * t1165;
+        let t1641 = t577 * t1169;
+        let t1642 = t578 * t1170;
+        let t1643 = t582 * t1165;
+        let t1644 = t584 * t1169;
+        let t1645 = t585 * t1170;
+        let t1646 = t589 * t1165;
+        let t1647 = t592 * t1169;
+        let t1648 = t594 * t1170;
+        let t1649 = t598 * t1165;
+        let t1650 = t600 * t1169;
+        let t1651 = t601 * t1170;
+        let t1652 = t604 * t1165;
+        let t1653 = t351 * t1172 + t367 * t1182 + t395 * t1201 + t436 * t1228
+            + t487 * t1263 + t548 * t1297;
+        let t1654 = t5 * t1171 + t10 * t1181 + t19 * t1200 + t26 * t1226 + t35 * t1262
+            + t44 * t1296;
+        let t1655 = t644 * t1653;
+        (
+            t1587,
+            t1588,
+            t1589,
+            t1590,
+            t1591,
+            t1592,
+            t1593,
+            t1594,
+            t1595,
+            t1596,
+            t1597,
+            t1598,
+            t1599,
+            t1600,
+            t1601,
+            t1602,
+            t1603,
+            t1604,
+            t1605,
+            t1606,
+            t1607,
+            t1608,
+            t1609,
+            t1610,
+            t1611,
+            t1612,
+            t1613,
+            t1614,
+            t1615,
+            t1616,
+            t1617,
+            t1618,
+            t1619,
+            t1620,
+            t1621,
+            t1622,
+            t1623,
+            t1624,
+            t1625,
+            t1626,
+            t1627,
+            t1628,
+            t1629,
+            t1630,
+            t1631,
+            t1632,
+            t1633,
+            t1634,
+            t1635,
+            t1636,
+            t1637,
+            t1638,
+            t1639,
+            t1640,
+            t1641,
+            t1642,
+            t1643,
+            t1644,
+            t1645,
+            t1646,
+            t1647,
+            t1648,
+            t1649,
+            t1650,
+            t1651,
+            t1652,
+            t1653,
+            t1654,
+            t1655,
+        )
+    };
+    let (
+        t1656,
+        t1657,
+        t1658,
+        t1659,
+        t1660,
+        t1661,
+        t1662,
+        t1663,
+        t1664,
+        t1665,
+        t1666,
+        t1667,
+        t1668,
+        t1669,
+        t1670,
+        t1671,
+        t1672,
+        t1673,
+        t1674,
+        t1675,
+        t1676,
+        t1677,
+        t1678,
+        t1679,
+        t1680,
+        t1681,
+        t1682,
+        t1683,
+        t1684,
+        t1685,
+        t1686,
+        t1687,
+        t1688,
+        t1689,
+        t1690,
+        t1691,
+        t1692,
+        t1693,
+        t1694,
+        t1695,
+        t1696,
+        t1697,
+        t1698,
+        t1699,
+        t1700,
+        t1701,
+        t1702,
+        t1703,
+        t1704,
+        t1705,
+        t1706,
+        t1707,
+        t1708,
+        t1709,
+        t1710,
+        t1711,
+        t1712,
+        t1713,
+        t1714,
+        t1715,
+        t1716,
+        t1717,
+        t1718,
+        t1719,
+        t1720,
+        t1721,
+        t1722,
+        t1723,
+        t1724,
+    ) = {
+        let t1656 = t645 * t1653;
+        let t1657 = t644 * t1654;
+        let t1658 = t645 * t1654;
+        let t1659 = t5 * (t1327 + t877 * t158 * t1171) - t1341 + t1342 + t1343 - t1344
+            + t10 * (t1345 + t877 * t170 * t1181) + t1370 - t1371 + t1372 + t1373 - t1374
+            + t1375 + t19 * (t1379 + t877 * t197 * t1200) - t1413 + t1414 + t1415 + t1416
+            - t1417 - t1418 + t26 * (t1425 + t877 * t226 * t1226) + t1470 + t1471 + t1472
+            + t1473 + t1474 + t1475 + t35 * (t1485 + t877 * t265 * t1262) + t1542 + t1543
+            + t1544 + t1545 + t1546 + t1547 + t44 * (t1560 + t877 * t302 * t1296) + t1632
+            + t1633 - t1634 - t1635 - t1636 - t1637;
+        let t1660 = t5 * t63 * t1173 + t10 * t63 * t1183 + t19 * t63 * t1202
+            + t26 * t63 * t1230 + t35 * t63 * t1264 + t44 * t63 * t1298;
+        let t1661 = t5 * t64 * t1173 + t10 * t64 * t1183 + t19 * t64 * t1202
+            + t26 * t64 * t1230 + t35 * t64 * t1264 + t44 * t64 * t1298;
+        let t1662 = t644 * t1660;
+        let t1663 = t645 * t1660;
+        let t1664 = t644 * t1661;
+        let t1665 = t645 * t1661;
+        let t1666 = t10 * t1188 + t19 * t1207 + t26 * t1235 + t35 * t1269 + t44 * t1303;
+        let t1667 = t10 * t1189 + t19 * t1208 + t26 * t1236 + t35 * t1270 + t44 * t1304;
+        let t1668 = t644 * t1666;
+        let t1669 = t645 * t1666;
+        let t1670 = t644 * t1667;
+        let t1671 = t645 * t1667;
+        let t1672 = t19 * t1216 + t26 * t1241 + t35 * t1275 + t44 * t1309;
+        let t1673 = t19 * t1217 + t26 * t1242 + t35 * t1276 + t44 * t1310;
+        let t1674 = t644 * t1672;
+        let t1675 = t645 * t1672;
+        let t1676 = t644 * t1673;
+        let t1677 = t645 * t1673;
+        let t1678 = t26 * t1250 + t35 * t1281 + t44 * t1315;
+        let t1679 = t26 * t1251 + t35 * t1282 + t44 * t1316;
+        let t1680 = t644 * t1678;
+        let t1681 = t645 * t1678;
+        let t1682 = t644 * t1679;
+        let t1683 = t645 * t1679;
+        let t1684 = t35 * t1284 + t44 * t1318;
+        let t1685 = t35 * t1285 + t44 * t1319;
+        let t1686 = t644 * t1684;
+        let t1687 = t645 * t1684;
+        let t1688 = t644 * t1685;
+        let t1689 = t645 * t1685;
+        let t1690 = t44 * t644 * t1324;
+        let t1691 = t44 * t645 * t1324;
+        let t1692 = t44 * t644 * t1325;
+        let t1693 = t548 * t645 * t1325;
+        let t1694 = t64 * t73 - t63 * t65 * t72;
+        let t1695 = t78 * t75;
+        let t1696 = t78 * t77;
+        let t1697 = t78 * t66 * t73;
+        let t1698 = t81 * t75 * t83;
+        let t1699 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t1700 = t1699 * t75 * t84;
+        let t1701 = t81 * t77 * t83;
+        let t1702 = t1699 * t77 * t84;
+        let t1703 = t81 * t66 * t73 * t83;
+        let t1704 = t1699 * t66 * t73 * t84;
+        let t1705 = t99 * t1694 - t75 * t83 * t98;
+        let t1706 = t75 * t83 * t99 + t98 * t1694;
+        let t1707 = t77 * t83 * t98 - t99 * t760;
+        let t1708 = t77 * t83 * t99 + t98 * t760;
+        let t1709 = t66 * t73 * t83 * t98 + t66 * t72 * t99;
+        let t1710 = t66 * t72 * t98 - t66 * t73 * t83 * t99;
+        let t1711 = t72 * t83 * t98 - t73 * t99;
+        let t1712 = t72 * t83 * t99 + t73 * t98;
+        let t1713 = t108 * t1705 + t75 * t84 * t109;
+        let t1714 = t75 * t84 * t108 - t109 * t1705;
+        let t1715 = t108 * t1707 - t77 * t84 * t109;
+        let t1716 = t109 * t1707 + t77 * t84 * t108;
+        let t1717 = t108 * t1709 - t66 * t73 * t84 * t109;
+        let t1718 = t109 * t1709 + t66 * t73 * t84 * t108;
+        let t1719 = t108 * t1711 - t72 * t84 * t109;
+        let t1720 = t109 * t1711 + t72 * t84 * t108;
+        let t1721 = t61 * t1713;
+        let t1722 = t61 * t1715;
+        let t1723 = t61 * t1717;
+        let t1724 = t123 * t1717 - t124 * t1710;
+        (
+            t1656,
+            t1657,
+            t1658,
+            t1659,
+            t1660,
+            t1661,
+            t1662,
+            t1663,
+            t1664,
+            t1665,
+            t1666,
+            t1667,
+            t1668,
+            t1669,
+            t1670,
+            t1671,
+            t1672,
+            t1673,
+            t1674,
+            t1675,
+            t1676,
+            t1677,
+            t1678,
+            t1679,
+            t1680,
+            t1681,
+            t1682,
+            t1683,
+            t1684,
+            t1685,
+            t1686,
+            t1687,
+            t1688,
+            t1689,
+            t1690,
+            t1691,
+            t1692,
+            t1693,
+            t1694,
+            t1695,
+            t1696,
+            t1697,
+            t1698,
+            t1699,
+            t1700,
+            t1701,
+            t1702,
+            t1703,
+            t1704,
+            t1705,
+            t1706,
+            t1707,
+            t1708,
+            t1709,
+            t1710,
+            t1711,
+            t1712,
+            t1713,
+            t1714,
+            t1715,
+            t1716,
+            t1717,
+            t1718,
+            t1719,
+            t1720,
+            t1721,
+            t1722,
+            t1723,
+            t1724,
+        )
+    };
+    let (
+        t1725,
+        t1726,
+        t1727,
+        t1728,
+        t1729,
+        t1730,
+        t1731,
+        t1732,
+        t1733,
+        t1734,
+        t1735,
+        t1736,
+        t1737,
+        t1738,
+        t1739,
+        t1740,
+        t1741,
+        t1742,
+        t1743,
+        t1744,
+        t1745,
+        t1746,
+        t1747,
+        t1748,
+        t1749,
+        t1750,
+        t1751,
+        t1752,
+        t1753,
+        t1754,
+        t1755,
+        t1756,
+        t1757,
+        t1758,
+        t1759,
+        t1760,
+        t1761,
+        t1762,
+        t1763,
+        t1764,
+        t1765,
+        t1766,
+        t1767,
+        t1768,
+        t1769,
+        t1770,
+        t1771,
+        t1772,
+        t1773,
+        t1774,
+        t1775,
+        t1776,
+        t1777,
+        t1778,
+        t1779,
+        t1780,
+        t1781,
+        t1782,
+        t1783,
+        t1784,
+        t1785,
+        t1786,
+        t1787,
+        t1788,
+        t1789,
+        t1790,
+        t1791,
+        t1792,
+        t1793,
+    ) = {
+        let t1725 = t124 * t1717 + t123 * t1710;
+        let t1726 = t123 * t1719 + t124 * t1712;
+        let t1727 = t123 * t1712 - t124 * t1719;
+        let t1728 = t12 * t1694 - t11 * t75;
+        let t1729 = t11 * t77 - t12 * t760;
+        let t1730 = t11 * t66 * t73 + t12 * t66 * t72;
+        let t1731 = t64 * t1729 + t63 * t1728;
+        let t1732 = t64 * t66 * t1730 - t65 * t1729;
+        let t1733 = t65 * t1728 - t63 * t66 * t1730;
+        let t1734 = t63 * t66 * t1729 - t64 * t66 * t1728;
+        let t1735 = t20 * t75 * t83;
+        let t1736 = nalgebra::convert::<f64, T>(0.1045_f64);
+        let t1737 = t1736 * t75 * t84;
+        let t1738 = t189 * t1694;
+        let t1739 = t20 * t77 * t83;
+        let t1740 = t1736 * t77 * t84;
+        let t1741 = t189 * t760;
+        let t1742 = t20 * t66 * t73 * t83;
+        let t1743 = t1736 * t66 * t73 * t84;
+        let t1744 = t189 * t66 * t72;
+        let t1745 = t1735 - t1695 + t1737 - t1738;
+        let t1746 = t1696 - t1739 - t1740 + t1741;
+        let t1747 = t1697 - t1742 - t1743 - t1744;
+        let t1748 = t64 * t1746 + t63 * t1745;
+        let t1749 = t64 * t66 * t1747 - t65 * t1746;
+        let t1750 = t65 * t1745 - t63 * t66 * t1747;
+        let t1751 = t63 * t66 * t1746 - t64 * t66 * t1745;
+        let t1752 = t1735 + t1737 - t1738;
+        let t1753 = t1741 - t1739 - t1740;
+        let t1754 = t1742 + t1743 + t1744;
+        let t1755 = t214 * t760 + t77 * t1754 + t66 * t72 * t212 + t66 * t73 * t1753;
+        let t1756 = t214 * t1694 - t66 * t72 * t210 - t66 * t73 * t1752 + t75 * t1754;
+        let t1757 = t75 * t1753 - t212 * t1694 - t210 * t760 + t77 * t1752;
+        let t1758 = t27 * t1705;
+        let t1759 = t28 * t1706;
+        let t1760 = t27 * t1707;
+        let t1761 = t28 * t1708;
+        let t1762 = t27 * t1709;
+        let t1763 = t28 * t1710;
+        let t1764 = nalgebra::convert::<f64, T>(0.2818_f64);
+        let t1765 = t1764 * t75 * t84;
+        let t1766 = t1698 - t1695 - t1758 + t1759 + t1765;
+        let t1767 = t1764 * t77 * t84;
+        let t1768 = t1696 - t1701 - t1760 - t1761 - t1767;
+        let t1769 = t1764 * t66 * t73 * t84;
+        let t1770 = t1697 - t1703 - t1762 + t1763 - t1769;
+        let t1771 = t64 * t1768 + t63 * t1766;
+        let t1772 = t64 * t66 * t1770 - t65 * t1768;
+        let t1773 = t65 * t1766 - t63 * t66 * t1770;
+        let t1774 = t63 * t66 * t1768 - t64 * t66 * t1766;
+        let t1775 = t1698 - t1758 + t1759 + t1765;
+        let t1776 = t1701 + t1760 + t1761 + t1767;
+        let t1777 = t1763 - t1703 - t1762 - t1769;
+        let t1778 = t242 * t760 - t77 * t1777 + t66 * t72 * t241 - t66 * t73 * t1776;
+        let t1779 = t242 * t1694 - t66 * t72 * t240 - t66 * t73 * t1775 - t75 * t1777;
+        let t1780 = t77 * t1775 - t241 * t1694 - t75 * t1776 - t240 * t760;
+        let t1781 = (t1698 - t1695 + t1700);
+        let t1782 = t1698 - t1695 - t1758 + t1759 + t1765 - t1781;
+        let t1783 = (t1696 - t1701 - t1702);
+        let t1784 = t1696 - t1701 - t1760 - t1761 - t1767 - t1783;
+        let t1785 = (t1697 - t1703 - t1704);
+        let t1786 = t1697 - t1703 - t1762 + t1763 - t1769 - t1785;
+        let t1787 = t88 * t1786 - t77 * t84 * t251 + t66 * t73 * t84 * t249
+            - t90 * t1784;
+        let t1788 = t90 * t1782 - t66 * t73 * t84 * t247 - t75 * t84 * t251
+            - t86 * t1786;
+        let t1789 = t75 * t84 * t249 + t86 * t1784 + t77 * t84 * t247 - t88 * t1782;
+        let t1790 = t36 * t1713;
+        let t1791 = t37 * t1714;
+        let t1792 = t257 * t1706;
+        let t1793 = t36 * t1715;
+        (
+            t1725,
+            t1726,
+            t1727,
+            t1728,
+            t1729,
+            t1730,
+            t1731,
+            t1732,
+            t1733,
+            t1734,
+            t1735,
+            t1736,
+            t1737,
+            t1738,
+            t1739,
+            t1740,
+            t1741,
+            t1742,
+            t1743,
+            t1744,
+            t1745,
+            t1746,
+            t1747,
+            t1748,
+            t1749,
+            t1750,
+            t1751,
+            t1752,
+            t1753,
+            t1754,
+            t1755,
+            t1756,
+            t1757,
+            t1758,
+            t1759,
+            t1760,
+            t1761,
+            t1762,
+            t1763,
+            t1764,
+            t1765,
+            t1766,
+            t1767,
+            t1768,
+            t1769,
+            t1770,
+            t1771,
+            t1772,
+            t1773,
+            t1774,
+            t1775,
+            t1776,
+            t1777,
+            t1778,
+            t1779,
+            t1780,
+            t1781,
+            t1782,
+            t1783,
+            t1784,
+            t1785,
+            t1786,
+            t1787,
+            t1788,
+            t1789,
+            t1790,
+            t1791,
+            t1792,
+            t1793,
+        )
+    };
+    let (
+        t1794,
+        t1795,
+        t1796,
+        t1797,
+        t1798,
+        t1799,
+        t1800,
+        t1801,
+        t1802,
+        t1803,
+        t1804,
+        t1805,
+        t1806,
+        t1807,
+        t1808,
+        t1809,
+        t1810,
+        t1811,
+        t1812,
+        t1813,
+        t1814,
+        t1815,
+        t1816,
+        t1817,
+        t1818,
+        t1819,
+        t1820,
+        t1821,
+        t1822,
+        t1823,
+        t1824,
+        t1825,
+        t1826,
+        t1827,
+        t1828,
+        t1829,
+        t1830,
+        t1831,
+        t1832,
+        t1833,
+        t1834,
+        t1835,
+        t1836,
+        t1837,
+        t1838,
+        t1839,
+        t1840,
+        t1841,
+        t1842,
+        t1843,
+        t1844,
+        t1845,
+        t1846,
+        t1847,
+        t1848,
+        t1849,
+        t1850,
+        t1851,
+        t1852,
+        t1853,
+        t1854,
+        t1855,
+        t1856,
+        t1857,
+        t1858,
+        t1859,
+        t1860,
+        t1861,
+        t1862,
+    ) = {
+        let t1794 = t37 * t1716;
+        let t1795 = t257 * t1708;
+        let t1796 = t36 * t1717;
+        let t1797 = t37 * t1718;
+        let t1798 = t257 * t1710;
+        let t1799 = t1698 - t1695 + t1700 + t1790 - t1791 + t1792;
+        let t1800 = t1696 - t1701 - t1702 + t1793 + t1794 - t1795;
+        let t1801 = t1697 - t1703 - t1704 + t1796 + t1797 + t1798;
+        let t1802 = t64 * t1800 + t63 * t1799;
+        let t1803 = t64 * t66 * t1801 - t65 * t1800;
+        let t1804 = t65 * t1799 - t63 * t66 * t1801;
+        let t1805 = t63 * t66 * t1800 - t64 * t66 * t1799;
+        let t1806 = t1698 + t1700 + t1790 - t1791 + t1792;
+        let t1807 = t1793 - t1701 - t1702 + t1794 - t1795;
+        let t1808 = t1796 - t1703 - t1704 + t1797 + t1798;
+        let t1809 = t279 * t760 - t77 * t1808 + t66 * t72 * t278 + t66 * t73 * t1807;
+        let t1810 = t279 * t1694 - t66 * t72 * t277 - t66 * t73 * t1806 - t75 * t1808;
+        let t1811 = t75 * t1807 - t278 * t1694 - t277 * t760 + t77 * t1806;
+        let t1812 = t1698 - t1695 + t1700 - t1781 + t1790 - t1791 + t1792;
+        let t1813 = t1696 - t1701 - t1702 - t1783 + t1793 + t1794 - t1795;
+        let t1814 = t1697 - t1703 - t1704 - t1785 + t1796 + t1797 + t1798;
+        let t1815 = t88 * t1814 - t77 * t84 * t285 + t66 * t73 * t84 * t284
+            - t90 * t1813;
+        let t1816 = t90 * t1812 - t66 * t73 * t84 * t283 - t75 * t84 * t285
+            - t86 * t1814;
+        let t1817 = t75 * t84 * t284 + t86 * t1813 + t77 * t84 * t283 - t88 * t1812;
+        let t1818 = t285 * t1708 - t103 * t1814 + t284 * t1710 + t105 * t1813;
+        let t1819 = t285 * t1706 - t283 * t1710 - t105 * t1812 - t101 * t1814;
+        let t1820 = t101 * t1813 - t284 * t1706 - t283 * t1708 + t103 * t1812;
+        let t1821 = t45 * (t123 * t1713 - t124 * t1706);
+        let t1822 = t46 * (t124 * t1713 + t123 * t1706);
+        let t1823 = t294 * t1714;
+        let t1824 = t45 * (t123 * t1715 + t124 * t1708);
+        let t1825 = t46 * (t123 * t1708 - t124 * t1715);
+        let t1826 = t294 * t1716;
+        let t1827 = t45 * t1724;
+        let t1828 = t46 * t1725;
+        let t1829 = t294 * t1718;
+        let t1830 = t1698 - t1695 + t1700 + t1721 + t1821 + t1822 - t1823;
+        let t1831 = t1696 - t1701 - t1702 + t1722 + t1824 - t1825 + t1826;
+        let t1832 = t1697 - t1703 - t1704 + t1723 + t1827 + t1828 + t1829;
+        let t1833 = t64 * t1831 + t63 * t1830;
+        let t1834 = t64 * t66 * t1832 - t65 * t1831;
+        let t1835 = t65 * t1830 - t63 * t66 * t1832;
+        let t1836 = t63 * t66 * t1831 - t64 * t66 * t1830;
+        let t1837 = t1698 + t1700 + t1721 + t1821 + t1822 - t1823;
+        let t1838 = t1722 - t1701 - t1702 + t1824 - t1825 + t1826;
+        let t1839 = t1723 - t1703 - t1704 + t1827 + t1828 + t1829;
+        let t1840 = t316 * t760 - t77 * t1839 + t66 * t72 * t315 + t66 * t73 * t1838;
+        let t1841 = t316 * t1694 - t66 * t72 * t314 - t66 * t73 * t1837 - t75 * t1839;
+        let t1842 = t75 * t1838 - t315 * t1694 - t314 * t760 + t77 * t1837;
+        let t1843 = t1698 - t1695 + t1700 + t1721 - t1781 + t1821 + t1822 - t1823;
+        let t1844 = t1696 - t1701 - t1702 + t1722 - t1783 + t1824 - t1825 + t1826;
+        let t1845 = t1697 - t1703 - t1704 + t1723 - t1785 + t1827 + t1828 + t1829;
+        let t1846 = t88 * t1845 - t77 * t84 * t322 + t66 * t73 * t84 * t321
+            - t90 * t1844;
+        let t1847 = t90 * t1843 - t66 * t73 * t84 * t320 - t75 * t84 * t322
+            - t86 * t1845;
+        let t1848 = t75 * t84 * t321 + t86 * t1844 + t77 * t84 * t320 - t88 * t1843;
+        let t1849 = t322 * t1708 - t103 * t1845 + t321 * t1710 + t105 * t1844;
+        let t1850 = t322 * t1706 - t320 * t1710 - t105 * t1843 - t101 * t1845;
+        let t1851 = t101 * t1844 - t321 * t1706 - t320 * t1708 + t103 * t1843;
+        let t1852 = t1698 - t1695 + t1700 + t1721 + t1821 + t1822 - t1823
+            - ((t1698 - t1695 + t1700 + t1721));
+        let t1853 = t1696 - t1701 - t1702 + t1722 + t1824 - t1825 + t1826
+            - ((t1696 - t1701 - t1702 + t1722));
+        let t1854 = t1697 - t1703 - t1704 + t1723 + t1827 + t1828 + t1829
+            - ((t1697 - t1703 - t1704 + t1723));
+        let t1855 = t331 * t1716 - t113 * t1854 - t330 * t1718 + t115 * t1853;
+        let t1856 = t329 * t1718 - t115 * t1852 + t331 * t1714 + t111 * t1854;
+        let t1857 = t113 * t1852 - t330 * t1714 - t111 * t1853 - t329 * t1716;
+        let t1858 = t877 * t171 * t1729;
+        let t1859 = t10 * (t1858 + t170 * t1728 + t173 * t1728);
+        let t1860 = t63 * t174 * t1729;
+        let t1861 = t63 * t171 * t1730;
+        let t1862 = t64 * t174 * t1728;
+        (
+            t1794,
+            t1795,
+            t1796,
+            t1797,
+            t1798,
+            t1799,
+            t1800,
+            t1801,
+            t1802,
+            t1803,
+            t1804,
+            t1805,
+            t1806,
+            t1807,
+            t1808,
+            t1809,
+            t1810,
+            t1811,
+            t1812,
+            t1813,
+            t1814,
+            t1815,
+            t1816,
+            t1817,
+            t1818,
+            t1819,
+            t1820,
+            t1821,
+            t1822,
+            t1823,
+            t1824,
+            t1825,
+            t1826,
+            t1827,
+            t1828,
+            t1829,
+            t1830,
+            t1831,
+            t1832,
+            t1833,
+            t1834,
+            t1835,
+            t1836,
+            t1837,
+            t1838,
+            t1839,
+            t1840,
+            t1841,
+            t1842,
+            t1843,
+            t1844,
+            t1845,
+            t1846,
+            t1847,
+            t1848,
+            t1849,
+            t1850,
+            t1851,
+            t1852,
+            t1853,
+            t1854,
+            t1855,
+            t1856,
+            t1857,
+            t1858,
+            t1859,
+            t1860,
+            t1861,
+            t1862,
+        )
+    };
+    let (
+        t1863,
+        t1864,
+        t1865,
+        t1866,
+        t1867,
+        t1868,
+        t1869,
+        t1870,
+        t1871,
+        t1872,
+        t1873,
+        t1874,
+        t1875,
+        t1876,
+        t1877,
+        t1878,
+        t1879,
+        t1880,
+        t1881,
+        t1882,
+        t1883,
+        t1884,
+        t1885,
+        t1886,
+        t1887,
+        t1888,
+        t1889,
+        t1890,
+        t1891,
+        t1892,
+        t1893,
+        t1894,
+        t1895,
+        t1896,
+        t1897,
+        t1898,
+        t1899,
+        t1900,
+        t1901,
+        t1902,
+        t1903,
+        t1904,
+        t1905,
+        t1906,
+        t1907,
+        t1908,
+        t1909,
+        t1910,
+        t1911,
+        t1912,
+        t1913,
+        t1914,
+        t1915,
+        t1916,
+        t1917,
+        t1918,
+        t1919,
+        t1920,
+        t1921,
+        t1922,
+        t1923,
+        t1924,
+        t1925,
+        t1926,
+        t1927,
+        t1928,
+        t1929,
+        t1930,
+        t1931,
+    ) = {
+        let t1863 = t10 * (t1862 - t1860 - t1861 + t64 * t170 * t1730);
+        let t1864 = t184 * t1729;
+        let t1865 = t171 * t1732;
+        let t1866 = t185 * t1728;
+        let t1867 = t1866 - t1864 - t1865 + t170 * t1733;
+        let t1868 = t10 * t1867;
+        let t1869 = t10 * t1731;
+        let t1870 = t10 * t1734;
+        let t1871 = t10 * (t1858 + t877 * t173 * t1728);
+        let t1872 = t10 * (t1862 - t1860 - t1861 + t64 * t173 * t1730);
+        let t1873 = t1866 - t1864 - t1865 + t173 * t1733;
+        let t1874 = t10 * t1873;
+        let t1875 = t10
+            * (t877 * t174 * t355 * t1730 + t877 * t174 * t357 * t1730
+                + t877 * t175 * t1731);
+        let t1876 = t63 * t184 * t1730 + t63 * t174 * t1732 + t64 * t185 * t1730
+            + t64 * t174 * t1733 - t186 * t1731 - t175 * t1734;
+        let t1877 = t10 * t1876;
+        let t1878 = t877 * t184 * t1732 + t877 * t185 * t1733 + t877 * t186 * t1734;
+        let t1879 = t15 * t66 * t73;
+        let t1880 = t17 * t66 * t72;
+        let t1881 = t13 * t72 + t376 * t73;
+        let t1882 = t383 + nalgebra::convert::<f64, T>(0.0361_f64) * t73;
+        let t1883 = t15 * t72;
+        let t1884 = t1366 * t73;
+        let t1885 = t66 * t73 * t375;
+        let t1886 = t66 * t72 * (t13 * t66 * t73 - t14 * t66 * t72);
+        let t1887 = t66 * t72 * t377;
+        let t1888 = t66 * t73 * (t16 * t66 * t72 - t374);
+        let t1889 = t65 * (t1879 + t1880);
+        let t1890 = t66 * t73 * t384;
+        let t1891 = t66 * t72 * t1881;
+        let t1892 = t66 * t72 * t385;
+        let t1893 = t66 * t73 * t1882;
+        let t1894 = t65 * (t1884 - t1883);
+        let t1895 = t72 * t384;
+        let t1896 = t73 * t1881;
+        let t1897 = t73 * t385;
+        let t1898 = t72 * t1882;
+        let t1899 = t877 * t198 * t1746;
+        let t1900 = t19 * (t1899 + t197 * t1745 + t199 * t1745);
+        let t1901 = t63 * t200 * t1746;
+        let t1902 = t63 * t198 * t1747;
+        let t1903 = t64 * t200 * t1745;
+        let t1904 = t19 * (t1903 - t1901 - t1902 + t64 * t197 * t1747);
+        let t1905 = t206 * t1746;
+        let t1906 = t198 * t1749;
+        let t1907 = t207 * t1745;
+        let t1908 = t1907 - t1905 - t1906 + t197 * t1750;
+        let t1909 = t19 * t1908;
+        let t1910 = t215 * t1746;
+        let t1911 = t198 * t1755;
+        let t1912 = t216 * t1745;
+        let t1913 = t19 * (t197 * t1756 - t1910 - t1911 - t1912);
+        let t1914 = t19 * t1748;
+        let t1915 = t19 * t1751;
+        let t1916 = t19 * t1757;
+        let t1917 = t19 * (t1899 + t877 * t199 * t1745);
+        let t1918 = t19 * (t1903 - t1901 - t1902 + t64 * t199 * t1747);
+        let t1919 = t1907 - t1905 - t1906 + t199 * t1750;
+        let t1920 = t19 * t1919;
+        let t1921 = t19 * (t199 * t1756 - t1910 - t1911 - t1912);
+        let t1922 = t19
+            * (t877 * t200 * t355 * t1747 + t877 * t200 * t357 * t1747
+                + t877 * t201 * t1748);
+        let t1923 = t63 * t206 * t1747 + t63 * t200 * t1749 + t64 * t207 * t1747
+            + t64 * t200 * t1750 - t208 * t1748 - t201 * t1751;
+        let t1924 = t19 * t1923;
+        let t1925 = t19
+            * (t63 * t215 * t1747 + t63 * t200 * t1755 - t64 * t216 * t1747
+                + t64 * t200 * t1756 - t217 * t1748 - t201 * t1757);
+        let t1926 = t877 * t206 * t1749 + t877 * t207 * t1750 + t877 * t208 * t1751;
+        let t1927 = t215 * t1749 + t206 * t1755 - t216 * t1750 + t207 * t1756
+            + t217 * t1751 + t208 * t1757;
+        let t1928 = t19 * t1927;
+        let t1929 = t19
+            * (t877 * t215 * t1755 - t877 * t216 * t1756 + t877 * t217 * t1757);
+        let t1930 = t22 * t66 * t73 * t83;
+        let t1931 = t405 * t66 * t73 * t84;
+        (
+            t1863,
+            t1864,
+            t1865,
+            t1866,
+            t1867,
+            t1868,
+            t1869,
+            t1870,
+            t1871,
+            t1872,
+            t1873,
+            t1874,
+            t1875,
+            t1876,
+            t1877,
+            t1878,
+            t1879,
+            t1880,
+            t1881,
+            t1882,
+            t1883,
+            t1884,
+            t1885,
+            t1886,
+            t1887,
+            t1888,
+            t1889,
+            t1890,
+            t1891,
+            t1892,
+            t1893,
+            t1894,
+            t1895,
+            t1896,
+            t1897,
+            t1898,
+            t1899,
+            t1900,
+            t1901,
+            t1902,
+            t1903,
+            t1904,
+            t1905,
+            t1906,
+            t1907,
+            t1908,
+            t1909,
+            t1910,
+            t1911,
+            t1912,
+            t1913,
+            t1914,
+            t1915,
+            t1916,
+            t1917,
+            t1918,
+            t1919,
+            t1920,
+            t1921,
+            t1922,
+            t1923,
+            t1924,
+            t1925,
+            t1926,
+            t1927,
+            t1928,
+            t1929,
+            t1930,
+            t1931,
+        )
+    };
+    let (
+        t1932,
+        t1933,
+        t1934,
+        t1935,
+        t1936,
+        t1937,
+        t1938,
+        t1939,
+        t1940,
+        t1941,
+        t1942,
+        t1943,
+        t1944,
+        t1945,
+        t1946,
+        t1947,
+        t1948,
+        t1949,
+        t1950,
+        t1951,
+        t1952,
+        t1953,
+        t1954,
+        t1955,
+        t1956,
+        t1957,
+        t1958,
+        t1959,
+        t1960,
+        t1961,
+        t1962,
+        t1963,
+        t1964,
+        t1965,
+        t1966,
+        t1967,
+        t1968,
+        t1969,
+        t1970,
+        t1971,
+        t1972,
+        t1973,
+        t1974,
+        t1975,
+        t1976,
+        t1977,
+        t1978,
+        t1979,
+        t1980,
+        t1981,
+        t1982,
+        t1983,
+        t1984,
+        t1985,
+        t1986,
+        t1987,
+        t1988,
+        t1989,
+        t1990,
+        t1991,
+        t1992,
+        t1993,
+        t1994,
+        t1995,
+        t1996,
+        t1997,
+        t1998,
+        t1999,
+        t2000,
+    ) = {
+        let t1932 = t409 * t66 * t72;
+        let t1933 = t9 * t72 * t83 - t412 * t72 * t84 - t22 * t73;
+        let t1934 = t0 * t72 * t83 - t415 * t72 * t84 + t24 * t73;
+        let t1935 = t22 * t72 * t83;
+        let t1936 = t405 * t72 * t84;
+        let t1937 = t25 * t73;
+        let t1938 = t1937 - t1935 - t1936;
+        let t1939 = t66 * t73 * t83 * t404;
+        let t1940 = t89
+            * (t9 * t66 * t73 * t83 - t412 * t66 * t73 * t84 + t403 * t66 * t72);
+        let t1941 = t66 * t73 * t84 * t406;
+        let t1942 = t90
+            * (t0 * t66 * t73 * t83 - t415 * t66 * t73 * t84 - t405 * t66 * t72);
+        let t1943 = t66 * t72 * t411;
+        let t1944 = t66 * t73 * (t1930 + t1931 + t1932);
+        let t1945 = t66 * t73 * t83 * t414;
+        let t1946 = t89 * t1933;
+        let t1947 = t66 * t73 * t84 * t416;
+        let t1948 = t90 * t1934;
+        let t1949 = t66 * t72 * t420;
+        let t1950 = t66 * t73 * t1938;
+        let t1951 = t66 * t73 * t83 * t422;
+        let t1952 = t66 * t73 * t84 * t423;
+        let t1953 = t66 * t72 * t426;
+        let t1954 = t72 * t83 * t414;
+        let t1955 = t73 * t83 * t1933;
+        let t1956 = t72 * t84 * t416;
+        let t1957 = t73 * t84 * t1934;
+        let t1958 = t73 * t420;
+        let t1959 = t72 * t1938;
+        let t1960 = t72 * t83 * t422;
+        let t1961 = t72 * t84 * t423;
+        let t1962 = t73 * t426;
+        let t1963 = t877 * t228 * t1768;
+        let t1964 = t26 * (t1963 + t226 * t1766 + t230 * t1766);
+        let t1965 = t63 * t231 * t1768;
+        let t1966 = t63 * t228 * t1770;
+        let t1967 = t64 * t231 * t1766;
+        let t1968 = t26 * (t1967 - t1965 - t1966 + t64 * t226 * t1770);
+        let t1969 = t237 * t1768;
+        let t1970 = t228 * t1772;
+        let t1971 = t238 * t1766;
+        let t1972 = t1971 - t1969 - t1970 + t226 * t1773;
+        let t1973 = t26 * t1972;
+        let t1974 = t243 * t1768;
+        let t1975 = t228 * t1778;
+        let t1976 = t244 * t1766;
+        let t1977 = t26 * (t226 * t1779 - t1974 - t1975 - t1976);
+        let t1978 = t252 * t1768;
+        let t1979 = t228 * t1787;
+        let t1980 = t253 * t1766;
+        let t1981 = t26 * (t1980 - t1978 - t1979 + t226 * t1788);
+        let t1982 = t26 * t1771;
+        let t1983 = t26 * t1774;
+        let t1984 = t26 * t1780;
+        let t1985 = t26 * t1789;
+        let t1986 = t26 * (t1963 + t877 * t230 * t1766);
+        let t1987 = t26 * (t1967 - t1965 - t1966 + t64 * t230 * t1770);
+        let t1988 = t1971 - t1969 - t1970 + t230 * t1773;
+        let t1989 = t26 * t1988;
+        let t1990 = t26 * (t230 * t1779 - t1974 - t1975 - t1976);
+        let t1991 = t26 * (t1980 - t1978 - t1979 + t230 * t1788);
+        let t1992 = t26
+            * (t877 * t231 * t355 * t1770 + t877 * t231 * t357 * t1770
+                + t877 * t232 * t1771);
+        let t1993 = t63 * t237 * t1770 + t63 * t231 * t1772 + t64 * t238 * t1770
+            + t64 * t231 * t1773 - t239 * t1771 - t232 * t1774;
+        let t1994 = t26 * t1993;
+        let t1995 = t26
+            * (t63 * t243 * t1770 + t63 * t231 * t1778 - t64 * t244 * t1770
+                + t64 * t231 * t1779 - t245 * t1771 - t232 * t1780);
+        let t1996 = t26
+            * (t63 * t252 * t1770 + t63 * t231 * t1787 + t64 * t253 * t1770
+                + t64 * t231 * t1788 - t254 * t1771 - t232 * t1789);
+        let t1997 = t877 * t237 * t1772 + t877 * t238 * t1773 + t877 * t239 * t1774;
+        let t1998 = t243 * t1772 + t237 * t1778 - t244 * t1773 + t238 * t1779
+            + t245 * t1774 + t239 * t1780;
+        let t1999 = t26 * t1998;
+        let t2000 = t252 * t1772 + t237 * t1787 + t253 * t1773 + t238 * t1788
+            + t254 * t1774 + t239 * t1789;
+        (
+            t1932,
+            t1933,
+            t1934,
+            t1935,
+            t1936,
+            t1937,
+            t1938,
+            t1939,
+            t1940,
+            t1941,
+            t1942,
+            t1943,
+            t1944,
+            t1945,
+            t1946,
+            t1947,
+            t1948,
+            t1949,
+            t1950,
+            t1951,
+            t1952,
+            t1953,
+            t1954,
+            t1955,
+            t1956,
+            t1957,
+            t1958,
+            t1959,
+            t1960,
+            t1961,
+            t1962,
+            t1963,
+            t1964,
+            t1965,
+            t1966,
+            t1967,
+            t1968,
+            t1969,
+            t1970,
+            t1971,
+            t1972,
+            t1973,
+            t1974,
+            t1975,
+            t1976,
+            t1977,
+            t1978,
+            t1979,
+            t1980,
+            t1981,
+            t1982,
+            t1983,
+            t1984,
+            t1985,
+            t1986,
+            t1987,
+            t1988,
+            t1989,
+            t1990,
+            t1991,
+            t1992,
+            t1993,
+            t1994,
+            t1995,
+            t1996,
+            t1997,
+            t1998,
+            t1999,
+            t2000,
+        )
+    };
+    let (
+        t2001,
+        t2002,
+        t2003,
+        t2004,
+        t2005,
+        t2006,
+        t2007,
+        t2008,
+        t2009,
+        t2010,
+        t2011,
+        t2012,
+        t2013,
+        t2014,
+        t2015,
+        t2016,
+        t2017,
+        t2018,
+        t2019,
+        t2020,
+        t2021,
+        t2022,
+        t2023,
+        t2024,
+        t2025,
+        t2026,
+        t2027,
+        t2028,
+        t2029,
+        t2030,
+        t2031,
+        t2032,
+        t2033,
+        t2034,
+        t2035,
+        t2036,
+        t2037,
+        t2038,
+        t2039,
+        t2040,
+        t2041,
+        t2042,
+        t2043,
+        t2044,
+        t2045,
+        t2046,
+        t2047,
+        t2048,
+        t2049,
+        t2050,
+        t2051,
+        t2052,
+        t2053,
+        t2054,
+        t2055,
+        t2056,
+        t2057,
+        t2058,
+        t2059,
+        t2060,
+        t2061,
+        t2062,
+        t2063,
+        t2064,
+        t2065,
+        t2066,
+        t2067,
+        t2068,
+        t2069,
+    ) = {
+        let t2001 = t26 * t2000;
+        let t2002 = t26
+            * (t877 * t243 * t1778 - t877 * t244 * t1779 + t877 * t245 * t1780);
+        let t2003 = t26
+            * (t252 * t1778 + t243 * t1787 + t253 * t1779 - t244 * t1788 + t254 * t1780
+                + t245 * t1789);
+        let t2004 = t26
+            * (t877 * t252 * t1787 + t877 * t253 * t1788 + t877 * t254 * t1789);
+        let t2005 = t31 * t1709;
+        let t2006 = t33 * t1710;
+        let t2007 = t457 * t66 * t73 * t84;
+        let t2008 = t29 * t1711 + t30 * t1712 + t41 * t72 * t84;
+        let t2009 = t30 * t1711 + t32 * t1712 + t453 * t72 * t84;
+        let t2010 = t31 * t1711;
+        let t2011 = t33 * t1712;
+        let t2012 = t457 * t72 * t84;
+        let t2013 = t2010 + t2011 + t2012;
+        let t2014 = t445 * t1709;
+        let t2015 = t104 * (t29 * t1709 - t30 * t1710 + t41 * t66 * t73 * t84);
+        let t2016 = t446 * t1710;
+        let t2017 = t105 * (t32 * t1710 - t30 * t1709 - t453 * t66 * t73 * t84);
+        let t2018 = t66 * t73 * t84 * t450;
+        let t2019 = t90 * (t2006 - t2005 - t2007);
+        let t2020 = t452 * t1709;
+        let t2021 = t104 * t2008;
+        let t2022 = t454 * t1710;
+        let t2023 = t105 * t2009;
+        let t2024 = t66 * t73 * t84 * t459;
+        let t2025 = t90 * t2013;
+        let t2026 = t461 * t1709;
+        let t2027 = t463 * t1710;
+        let t2028 = t66 * t73 * t84 * t467;
+        let t2029 = t470 * t1709;
+        let t2030 = t471 * t1710;
+        let t2031 = t66 * t73 * t84 * t474;
+        let t2032 = t452 * t1711;
+        let t2033 = t106 * t2008;
+        let t2034 = t454 * t1712;
+        let t2035 = t107 * t2009;
+        let t2036 = t72 * t84 * t459;
+        let t2037 = t73 * t84 * t2013;
+        let t2038 = t461 * t1711;
+        let t2039 = t463 * t1712;
+        let t2040 = t72 * t84 * t467;
+        let t2041 = t470 * t1711;
+        let t2042 = t471 * t1712;
+        let t2043 = t72 * t84 * t474;
+        let t2044 = t877 * t266 * t1800;
+        let t2045 = t35 * (t2044 + t265 * t1799 + t267 * t1799);
+        let t2046 = t63 * t268 * t1800;
+        let t2047 = t63 * t266 * t1801;
+        let t2048 = t64 * t268 * t1799;
+        let t2049 = t35 * (t2048 - t2046 - t2047 + t64 * t265 * t1801);
+        let t2050 = t274 * t1800;
+        let t2051 = t266 * t1803;
+        let t2052 = t275 * t1799;
+        let t2053 = t2052 - t2050 - t2051 + t265 * t1804;
+        let t2054 = t35 * t2053;
+        let t2055 = t280 * t1800;
+        let t2056 = t266 * t1809;
+        let t2057 = t281 * t1799;
+        let t2058 = t35 * (t265 * t1810 - t2055 - t2056 - t2057);
+        let t2059 = t286 * t1800;
+        let t2060 = t266 * t1815;
+        let t2061 = t287 * t1799;
+        let t2062 = t35 * (t2061 - t2059 - t2060 + t265 * t1816);
+        let t2063 = t289 * t1800;
+        let t2064 = t266 * t1818;
+        let t2065 = t290 * t1799;
+        let t2066 = t35 * (t265 * t1819 - t2063 - t2064 - t2065);
+        let t2067 = t35 * t1802;
+        let t2068 = t35 * t1805;
+        let t2069 = t35 * t1811;
+        (
+            t2001,
+            t2002,
+            t2003,
+            t2004,
+            t2005,
+            t2006,
+            t2007,
+            t2008,
+            t2009,
+            t2010,
+            t2011,
+            t2012,
+            t2013,
+            t2014,
+            t2015,
+            t2016,
+            t2017,
+            t2018,
+            t2019,
+            t2020,
+            t2021,
+            t2022,
+            t2023,
+            t2024,
+            t2025,
+            t2026,
+            t2027,
+            t2028,
+            t2029,
+            t2030,
+            t2031,
+            t2032,
+            t2033,
+            t2034,
+            t2035,
+            t2036,
+            t2037,
+            t2038,
+            t2039,
+            t2040,
+            t2041,
+            t2042,
+            t2043,
+            t2044,
+            t2045,
+            t2046,
+            t2047,
+            t2048,
+            t2049,
+            t2050,
+            t2051,
+            t2052,
+            t2053,
+            t2054,
+            t2055,
+            t2056,
+            t2057,
+            t2058,
+            t2059,
+            t2060,
+            t2061,
+            t2062,
+            t2063,
+            t2064,
+            t2065,
+            t2066,
+            t2067,
+            t2068,
+            t2069,
+        )
+    };
+    let (
+        t2070,
+        t2071,
+        t2072,
+        t2073,
+        t2074,
+        t2075,
+        t2076,
+        t2077,
+        t2078,
+        t2079,
+        t2080,
+        t2081,
+        t2082,
+        t2083,
+        t2084,
+        t2085,
+        t2086,
+        t2087,
+        t2088,
+        t2089,
+        t2090,
+        t2091,
+        t2092,
+        t2093,
+        t2094,
+        t2095,
+        t2096,
+        t2097,
+        t2098,
+        t2099,
+        t2100,
+        t2101,
+        t2102,
+        t2103,
+        t2104,
+        t2105,
+        t2106,
+        t2107,
+        t2108,
+        t2109,
+        t2110,
+        t2111,
+        t2112,
+        t2113,
+        t2114,
+        t2115,
+        t2116,
+        t2117,
+        t2118,
+        t2119,
+        t2120,
+        t2121,
+        t2122,
+        t2123,
+        t2124,
+        t2125,
+        t2126,
+        t2127,
+        t2128,
+        t2129,
+        t2130,
+        t2131,
+        t2132,
+        t2133,
+        t2134,
+        t2135,
+        t2136,
+        t2137,
+        t2138,
+    ) = {
+        let t2070 = t35 * t1817;
+        let t2071 = t35 * t1820;
+        let t2072 = t35 * (t2044 + t877 * t267 * t1799);
+        let t2073 = t35 * (t2048 - t2046 - t2047 + t64 * t267 * t1801);
+        let t2074 = t2052 - t2050 - t2051 + t267 * t1804;
+        let t2075 = t35 * t2074;
+        let t2076 = t35 * (t267 * t1810 - t2055 - t2056 - t2057);
+        let t2077 = t35 * (t2061 - t2059 - t2060 + t267 * t1816);
+        let t2078 = t35 * (t267 * t1819 - t2063 - t2064 - t2065);
+        let t2079 = t35
+            * (t877 * t268 * t355 * t1801 + t877 * t268 * t357 * t1801
+                + t877 * t269 * t1802);
+        let t2080 = t63 * t274 * t1801 + t63 * t268 * t1803 + t64 * t275 * t1801
+            + t64 * t268 * t1804 - t276 * t1802 - t269 * t1805;
+        let t2081 = t35 * t2080;
+        let t2082 = t35
+            * (t63 * t280 * t1801 + t63 * t268 * t1809 - t64 * t281 * t1801
+                + t64 * t268 * t1810 - t282 * t1802 - t269 * t1811);
+        let t2083 = t35
+            * (t63 * t286 * t1801 + t63 * t268 * t1815 + t64 * t287 * t1801
+                + t64 * t268 * t1816 - t288 * t1802 - t269 * t1817);
+        let t2084 = t35
+            * (t63 * t289 * t1801 + t63 * t268 * t1818 - t64 * t290 * t1801
+                + t64 * t268 * t1819 - t291 * t1802 - t269 * t1820);
+        let t2085 = t877 * t274 * t1803 + t877 * t275 * t1804 + t877 * t276 * t1805;
+        let t2086 = t280 * t1803 + t274 * t1809 - t281 * t1804 + t275 * t1810
+            + t282 * t1805 + t276 * t1811;
+        let t2087 = t35 * t2086;
+        let t2088 = t286 * t1803 + t274 * t1815 + t287 * t1804 + t275 * t1816
+            + t288 * t1805 + t276 * t1817;
+        let t2089 = t35 * t2088;
+        let t2090 = t289 * t1803 + t274 * t1818 - t290 * t1804 + t275 * t1819
+            + t291 * t1805 + t276 * t1820;
+        let t2091 = t35 * t2090;
+        let t2092 = t35
+            * (t877 * t280 * t1809 - t877 * t281 * t1810 + t877 * t282 * t1811);
+        let t2093 = t35
+            * (t286 * t1809 + t280 * t1815 + t287 * t1810 - t281 * t1816 + t288 * t1811
+                + t282 * t1817);
+        let t2094 = t35
+            * (t289 * t1809 + t280 * t1818 - t290 * t1810 - t281 * t1819 + t291 * t1811
+                + t282 * t1820);
+        let t2095 = t35
+            * (t877 * t286 * t1815 + t877 * t287 * t1816 + t877 * t288 * t1817);
+        let t2096 = t35
+            * (t289 * t1815 + t286 * t1818 - t290 * t1816 + t287 * t1819 + t291 * t1817
+                + t288 * t1820);
+        let t2097 = t35
+            * (t877 * t289 * t1818 - t877 * t290 * t1819 + t877 * t291 * t1820);
+        let t2098 = t40 * t1717;
+        let t2099 = t42 * t1718;
+        let t2100 = t502 * t1710;
+        let t2101 = t39 * t1719 - t8 * t1720 - t56 * t1712;
+        let t2102 = t8 * t1719 - t41 * t1720 - t498 * t1712;
+        let t2103 = t40 * t1719;
+        let t2104 = t42 * t1720;
+        let t2105 = t502 * t1712;
+        let t2106 = t2104 - t2103 + t2105;
+        let t2107 = t497 * t1717;
+        let t2108 = t114 * (t39 * t1717 - t8 * t1718 + t56 * t1710);
+        let t2109 = t499 * t1718;
+        let t2110 = t115 * (t8 * t1717 - t41 * t1718 + t498 * t1710);
+        let t2111 = t504 * t1710;
+        let t2112 = t105 * (t2099 - t2098 - t2100);
+        let t2113 = t506 * t1717;
+        let t2114 = t114 * t2101;
+        let t2115 = t507 * t1718;
+        let t2116 = t115 * t2102;
+        let t2117 = t511 * t1710;
+        let t2118 = t105 * t2106;
+        let t2119 = t513 * t1717;
+        let t2120 = t514 * t1718;
+        let t2121 = t518 * t1710;
+        let t2122 = t521 * t1717;
+        let t2123 = t522 * t1718;
+        let t2124 = t526 * t1710;
+        let t2125 = t528 * t1717;
+        let t2126 = t529 * t1718;
+        let t2127 = t532 * t1710;
+        let t2128 = t506 * t1719;
+        let t2129 = t116 * t2101;
+        let t2130 = t507 * t1720;
+        let t2131 = t117 * t2102;
+        let t2132 = t511 * t1712;
+        let t2133 = t107 * t2106;
+        let t2134 = t513 * t1719;
+        let t2135 = t514 * t1720;
+        let t2136 = t518 * t1712;
+        let t2137 = t521 * t1719;
+        let t2138 = t522 * t1720;
+        (
+            t2070,
+            t2071,
+            t2072,
+            t2073,
+            t2074,
+            t2075,
+            t2076,
+            t2077,
+            t2078,
+            t2079,
+            t2080,
+            t2081,
+            t2082,
+            t2083,
+            t2084,
+            t2085,
+            t2086,
+            t2087,
+            t2088,
+            t2089,
+            t2090,
+            t2091,
+            t2092,
+            t2093,
+            t2094,
+            t2095,
+            t2096,
+            t2097,
+            t2098,
+            t2099,
+            t2100,
+            t2101,
+            t2102,
+            t2103,
+            t2104,
+            t2105,
+            t2106,
+            t2107,
+            t2108,
+            t2109,
+            t2110,
+            t2111,
+            t2112,
+            t2113,
+            t2114,
+            t2115,
+            t2116,
+            t2117,
+            t2118,
+            t2119,
+            t2120,
+            t2121,
+            t2122,
+            t2123,
+            t2124,
+            t2125,
+            t2126,
+            t2127,
+            t2128,
+            t2129,
+            t2130,
+            t2131,
+            t2132,
+            t2133,
+            t2134,
+            t2135,
+            t2136,
+            t2137,
+            t2138,
+        )
+    };
+    let (
+        t2139,
+        t2140,
+        t2141,
+        t2142,
+        t2143,
+        t2144,
+        t2145,
+        t2146,
+        t2147,
+        t2148,
+        t2149,
+        t2150,
+        t2151,
+        t2152,
+        t2153,
+        t2154,
+        t2155,
+        t2156,
+        t2157,
+        t2158,
+        t2159,
+        t2160,
+        t2161,
+        t2162,
+        t2163,
+        t2164,
+        t2165,
+        t2166,
+        t2167,
+        t2168,
+        t2169,
+        t2170,
+        t2171,
+        t2172,
+        t2173,
+        t2174,
+        t2175,
+        t2176,
+        t2177,
+        t2178,
+        t2179,
+        t2180,
+        t2181,
+        t2182,
+        t2183,
+        t2184,
+        t2185,
+        t2186,
+        t2187,
+        t2188,
+        t2189,
+        t2190,
+        t2191,
+        t2192,
+        t2193,
+        t2194,
+        t2195,
+        t2196,
+        t2197,
+        t2198,
+        t2199,
+        t2200,
+        t2201,
+        t2202,
+        t2203,
+        t2204,
+        t2205,
+        t2206,
+        t2207,
+    ) = {
+        let t2139 = t526 * t1712;
+        let t2140 = t528 * t1719;
+        let t2141 = t529 * t1720;
+        let t2142 = t532 * t1712;
+        let t2143 = t877 * t303 * t1831;
+        let t2144 = t44 * (t2143 + t302 * t1830 + t304 * t1830);
+        let t2145 = t63 * t305 * t1831;
+        let t2146 = t63 * t303 * t1832;
+        let t2147 = t64 * t305 * t1830;
+        let t2148 = t44 * (t2147 - t2145 - t2146 + t64 * t302 * t1832);
+        let t2149 = t311 * t1831;
+        let t2150 = t303 * t1834;
+        let t2151 = t312 * t1830;
+        let t2152 = t2151 - t2149 - t2150 + t302 * t1835;
+        let t2153 = t44 * t2152;
+        let t2154 = t317 * t1831;
+        let t2155 = t303 * t1840;
+        let t2156 = t318 * t1830;
+        let t2157 = t44 * (t302 * t1841 - t2154 - t2155 - t2156);
+        let t2158 = t323 * t1831;
+        let t2159 = t303 * t1846;
+        let t2160 = t324 * t1830;
+        let t2161 = t44 * (t2160 - t2158 - t2159 + t302 * t1847);
+        let t2162 = t326 * t1831;
+        let t2163 = t303 * t1849;
+        let t2164 = t327 * t1830;
+        let t2165 = t44 * (t302 * t1850 - t2162 - t2163 - t2164);
+        let t2166 = t332 * t1831;
+        let t2167 = t303 * t1855;
+        let t2168 = t333 * t1830;
+        let t2169 = t44 * (t2168 - t2166 - t2167 + t302 * t1856);
+        let t2170 = t44 * t1833;
+        let t2171 = t44 * t1836;
+        let t2172 = t44 * t1842;
+        let t2173 = t44 * t1848;
+        let t2174 = t44 * t1851;
+        let t2175 = t44 * t1857;
+        let t2176 = t44 * (t2143 + t877 * t304 * t1830);
+        let t2177 = t44 * (t2147 - t2145 - t2146 + t64 * t304 * t1832);
+        let t2178 = t2151 - t2149 - t2150 + t304 * t1835;
+        let t2179 = t44 * t2178;
+        let t2180 = t44 * (t304 * t1841 - t2154 - t2155 - t2156);
+        let t2181 = t44 * (t2160 - t2158 - t2159 + t304 * t1847);
+        let t2182 = t44 * (t304 * t1850 - t2162 - t2163 - t2164);
+        let t2183 = t44 * (t2168 - t2166 - t2167 + t304 * t1856);
+        let t2184 = t44
+            * (t877 * t305 * t355 * t1832 + t877 * t305 * t357 * t1832
+                + t877 * t306 * t1833);
+        let t2185 = t63 * t311 * t1832 + t63 * t305 * t1834 + t64 * t312 * t1832
+            + t64 * t305 * t1835 - t313 * t1833 - t306 * t1836;
+        let t2186 = t44 * t2185;
+        let t2187 = t44
+            * (t63 * t317 * t1832 + t63 * t305 * t1840 - t64 * t318 * t1832
+                + t64 * t305 * t1841 - t319 * t1833 - t306 * t1842);
+        let t2188 = t44
+            * (t63 * t323 * t1832 + t63 * t305 * t1846 + t64 * t324 * t1832
+                + t64 * t305 * t1847 - t325 * t1833 - t306 * t1848);
+        let t2189 = t44
+            * (t63 * t326 * t1832 + t63 * t305 * t1849 - t64 * t327 * t1832
+                + t64 * t305 * t1850 - t328 * t1833 - t306 * t1851);
+        let t2190 = t44
+            * (t63 * t332 * t1832 + t63 * t305 * t1855 + t64 * t333 * t1832
+                + t64 * t305 * t1856 - t334 * t1833 - t306 * t1857);
+        let t2191 = t877 * t311 * t1834 + t877 * t312 * t1835 + t877 * t313 * t1836;
+        let t2192 = t317 * t1834 + t311 * t1840 - t318 * t1835 + t312 * t1841
+            + t319 * t1836 + t313 * t1842;
+        let t2193 = t44 * t2192;
+        let t2194 = t323 * t1834 + t311 * t1846 + t324 * t1835 + t312 * t1847
+            + t325 * t1836 + t313 * t1848;
+        let t2195 = t44 * t2194;
+        let t2196 = t326 * t1834 + t311 * t1849 - t327 * t1835 + t312 * t1850
+            + t328 * t1836 + t313 * t1851;
+        let t2197 = t44 * t2196;
+        let t2198 = t44
+            * (t877 * t317 * t1840 - t877 * t318 * t1841 + t877 * t319 * t1842);
+        let t2199 = t44
+            * (t323 * t1840 + t317 * t1846 + t324 * t1841 - t318 * t1847 + t325 * t1842
+                + t319 * t1848);
+        let t2200 = t44
+            * (t326 * t1840 + t317 * t1849 - t327 * t1841 - t318 * t1850 + t328 * t1842
+                + t319 * t1851);
+        let t2201 = t332 * t1840 + t317 * t1855 + t333 * t1841 - t318 * t1856
+            + t334 * t1842 + t319 * t1857;
+        let t2202 = t44 * t2201;
+        let t2203 = t44
+            * (t877 * t323 * t1846 + t877 * t324 * t1847 + t877 * t325 * t1848);
+        let t2204 = t44
+            * (t326 * t1846 + t323 * t1849 - t327 * t1847 + t324 * t1850 + t328 * t1848
+                + t325 * t1851);
+        let t2205 = t332 * t1846 + t323 * t1855 + t333 * t1847 + t324 * t1856
+            + t334 * t1848 + t325 * t1857;
+        let t2206 = t44 * t2205;
+        let t2207 = t44
+            * (t877 * t326 * t1849 - t877 * t327 * t1850 + t877 * t328 * t1851);
+        (
+            t2139,
+            t2140,
+            t2141,
+            t2142,
+            t2143,
+            t2144,
+            t2145,
+            t2146,
+            t2147,
+            t2148,
+            t2149,
+            t2150,
+            t2151,
+            t2152,
+            t2153,
+            t2154,
+            t2155,
+            t2156,
+            t2157,
+            t2158,
+            t2159,
+            t2160,
+            t2161,
+            t2162,
+            t2163,
+            t2164,
+            t2165,
+            t2166,
+            t2167,
+            t2168,
+            t2169,
+            t2170,
+            t2171,
+            t2172,
+            t2173,
+            t2174,
+            t2175,
+            t2176,
+            t2177,
+            t2178,
+            t2179,
+            t2180,
+            t2181,
+            t2182,
+            t2183,
+            t2184,
+            t2185,
+            t2186,
+            t2187,
+            t2188,
+            t2189,
+            t2190,
+            t2191,
+            t2192,
+            t2193,
+            t2194,
+            t2195,
+            t2196,
+            t2197,
+            t2198,
+            t2199,
+            t2200,
+            t2201,
+            t2202,
+            t2203,
+            t2204,
+            t2205,
+            t2206,
+            t2207,
+        )
+    };
+    let (
+        t2208,
+        t2209,
+        t2210,
+        t2211,
+        t2212,
+        t2213,
+        t2214,
+        t2215,
+        t2216,
+        t2217,
+        t2218,
+        t2219,
+        t2220,
+        t2221,
+        t2222,
+        t2223,
+        t2224,
+        t2225,
+        t2226,
+        t2227,
+        t2228,
+        t2229,
+        t2230,
+        t2231,
+        t2232,
+        t2233,
+        t2234,
+        t2235,
+        t2236,
+        t2237,
+        t2238,
+        t2239,
+        t2240,
+        t2241,
+        t2242,
+        t2243,
+        t2244,
+        t2245,
+        t2246,
+        t2247,
+        t2248,
+        t2249,
+        t2250,
+        t2251,
+        t2252,
+        t2253,
+        t2254,
+        t2255,
+        t2256,
+        t2257,
+        t2258,
+        t2259,
+        t2260,
+        t2261,
+        t2262,
+        t2263,
+        t2264,
+        t2265,
+        t2266,
+        t2267,
+        t2268,
+        t2269,
+        t2270,
+        t2271,
+        t2272,
+        t2273,
+        t2274,
+        t2275,
+        t2276,
+    ) = {
+        let t2208 = t332 * t1849 + t326 * t1855 + t333 * t1850 - t327 * t1856
+            + t334 * t1851 + t328 * t1857;
+        let t2209 = t44 * t2208;
+        let t2210 = t877 * t332 * t1855 + t877 * t333 * t1856 + t877 * t334 * t1857;
+        let t2211 = t50 * t1724;
+        let t2212 = t52 * t1725;
+        let t2213 = t566 * t1718;
+        let t2214 = t48 * t1726 - t49 * t1727 - t560 * t1720;
+        let t2215 = t51 * t1727 - t49 * t1726 - t562 * t1720;
+        let t2216 = t50 * t1726;
+        let t2217 = t52 * t1727;
+        let t2218 = t566 * t1720;
+        let t2219 = t2218 - t2216 - t2217;
+        let t2220 = t561 * t1724;
+        let t2221 = t127 * (t48 * t1724 + t49 * t1725 - t560 * t1718);
+        let t2222 = t563 * t1725;
+        let t2223 = t128 * (t49 * t1724 + t51 * t1725 + t562 * t1718);
+        let t2224 = t568 * t1718;
+        let t2225 = t115 * (t2212 - t2211 + t2213);
+        let t2226 = t570 * t1724;
+        let t2227 = t127 * t2214;
+        let t2228 = t571 * t1725;
+        let t2229 = t128 * t2215;
+        let t2230 = t575 * t1718;
+        let t2231 = t115 * t2219;
+        let t2232 = t577 * t1724;
+        let t2233 = t578 * t1725;
+        let t2234 = t582 * t1718;
+        let t2235 = t584 * t1724;
+        let t2236 = t585 * t1725;
+        let t2237 = t589 * t1718;
+        let t2238 = t592 * t1724;
+        let t2239 = t594 * t1725;
+        let t2240 = t598 * t1718;
+        let t2241 = t600 * t1724;
+        let t2242 = t601 * t1725;
+        let t2243 = t604 * t1718;
+        let t2244 = t570 * t1726;
+        let t2245 = t129 * t2214;
+        let t2246 = t571 * t1727;
+        let t2247 = t130 * t2215;
+        let t2248 = t575 * t1720;
+        let t2249 = t117 * t2219;
+        let t2250 = t577 * t1726;
+        let t2251 = t578 * t1727;
+        let t2252 = t582 * t1720;
+        let t2253 = t584 * t1726;
+        let t2254 = t585 * t1727;
+        let t2255 = t589 * t1720;
+        let t2256 = t592 * t1726;
+        let t2257 = t594 * t1727;
+        let t2258 = t598 * t1720;
+        let t2259 = t600 * t1726;
+        let t2260 = t601 * t1727;
+        let t2261 = t604 * t1720;
+        let t2262 = t367 * t1729 + t395 * t1746 + t436 * t1768 + t487 * t1800
+            + t548 * t1831;
+        let t2263 = t10 * t1728 + t19 * t1745 + t26 * t1766 + t35 * t1799 + t44 * t1830;
+        let t2264 = t644 * t2262;
+        let t2265 = t645 * t2262;
+        let t2266 = t644 * t2263;
+        let t2267 = t645 * t2263;
+        let t2268 = t10 * (t1858 + t877 * t170 * t1728) - t1885 - t1886 + t1887 + t1888
+            - t1889 + t19 * (t1899 + t877 * t197 * t1745) + t1939 + t1940 - t1941 + t1942
+            - t1943 + t1944 + t26 * (t1963 + t877 * t226 * t1766) + t2014 + t2015 + t2016
+            + t2017 - t2018 + t2019 + t35 * (t2044 + t877 * t265 * t1799) + t2107 + t2108
+            - t2109 + t2110 + t2111 - t2112 + t44 * (t2143 + t877 * t302 * t1830) + t2220
+            + t2221 - t2222 + t2223 + t2224 - t2225;
+        let t2269 = t10 * t63 * t1730 + t19 * t63 * t1747 + t26 * t63 * t1770
+            + t35 * t63 * t1801 + t44 * t63 * t1832;
+        let t2270 = t10 * t64 * t1730 + t19 * t64 * t1747 + t26 * t64 * t1770
+            + t35 * t64 * t1801 + t44 * t64 * t1832;
+        let t2271 = t644 * t2269;
+        let t2272 = t645 * t2269;
+        let t2273 = t644 * t2270;
+        let t2274 = t645 * t2270;
+        let t2275 = t10 * t1732 + t19 * t1749 + t26 * t1772 + t35 * t1803 + t44 * t1834;
+        let t2276 = t10 * t1733 + t19 * t1750 + t26 * t1773 + t35 * t1804 + t44 * t1835;
+        (
+            t2208,
+            t2209,
+            t2210,
+            t2211,
+            t2212,
+            t2213,
+            t2214,
+            t2215,
+            t2216,
+            t2217,
+            t2218,
+            t2219,
+            t2220,
+            t2221,
+            t2222,
+            t2223,
+            t2224,
+            t2225,
+            t2226,
+            t2227,
+            t2228,
+            t2229,
+            t2230,
+            t2231,
+            t2232,
+            t2233,
+            t2234,
+            t2235,
+            t2236,
+            t2237,
+            t2238,
+            t2239,
+            t2240,
+            t2241,
+            t2242,
+            t2243,
+            t2244,
+            t2245,
+            t2246,
+            t2247,
+            t2248,
+            t2249,
+            t2250,
+            t2251,
+            t2252,
+            t2253,
+            t2254,
+            t2255,
+            t2256,
+            t2257,
+            t2258,
+            t2259,
+            t2260,
+            t2261,
+            t2262,
+            t2263,
+            t2264,
+            t2265,
+            t2266,
+            t2267,
+            t2268,
+            t2269,
+            t2270,
+            t2271,
+            t2272,
+            t2273,
+            t2274,
+            t2275,
+            t2276,
+        )
+    };
+    let (
+        t2277,
+        t2278,
+        t2279,
+        t2280,
+        t2281,
+        t2282,
+        t2283,
+        t2284,
+        t2285,
+        t2286,
+        t2287,
+        t2288,
+        t2289,
+        t2290,
+        t2291,
+        t2292,
+        t2293,
+        t2294,
+        t2295,
+        t2296,
+        t2297,
+        t2298,
+        t2299,
+        t2300,
+        t2301,
+        t2302,
+        t2303,
+        t2304,
+        t2305,
+        t2306,
+        t2307,
+        t2308,
+        t2309,
+        t2310,
+        t2311,
+        t2312,
+        t2313,
+        t2314,
+        t2315,
+        t2316,
+        t2317,
+        t2318,
+        t2319,
+        t2320,
+        t2321,
+        t2322,
+        t2323,
+        t2324,
+        t2325,
+        t2326,
+        t2327,
+        t2328,
+        t2329,
+        t2330,
+        t2331,
+        t2332,
+        t2333,
+        t2334,
+        t2335,
+        t2336,
+        t2337,
+        t2338,
+        t2339,
+        t2340,
+        t2341,
+        t2342,
+        t2343,
+        t2344,
+        t2345,
+    ) = {
+        let t2277 = t644 * t2275;
+        let t2278 = t645 * t2275;
+        let t2279 = t644 * t2276;
+        let t2280 = t645 * t2276;
+        let t2281 = t19 * t1755 + t26 * t1778 + t35 * t1809 + t44 * t1840;
+        let t2282 = t19 * t1756 + t26 * t1779 + t35 * t1810 + t44 * t1841;
+        let t2283 = t644 * t2281;
+        let t2284 = t645 * t2281;
+        let t2285 = t644 * t2282;
+        let t2286 = t645 * t2282;
+        let t2287 = t26 * t1787 + t35 * t1815 + t44 * t1846;
+        let t2288 = t26 * t1788 + t35 * t1816 + t44 * t1847;
+        let t2289 = t644 * t2287;
+        let t2290 = t645 * t2287;
+        let t2291 = t644 * t2288;
+        let t2292 = t645 * t2288;
+        let t2293 = t35 * t1818 + t44 * t1849;
+        let t2294 = t35 * t1819 + t44 * t1850;
+        let t2295 = t644 * t2293;
+        let t2296 = t645 * t2293;
+        let t2297 = t644 * t2294;
+        let t2298 = t645 * t2294;
+        let t2299 = t44 * t644 * t1855;
+        let t2300 = t44 * t645 * t1855;
+        let t2301 = t44 * t644 * t1856;
+        let t2302 = t548 * t645 * t1856;
+        let t2303 = t74 * t83 + t63 * t66 * t84;
+        let t2304 = t763 + t76 * t83;
+        let t2305 = t66 * t72 * t83 - t65 * t84;
+        let t2306 = t81 * t86;
+        let t2307 = t91 * t2303;
+        let t2308 = t81 * t88;
+        let t2309 = t91 * t2304;
+        let t2310 = t81 * t90;
+        let t2311 = t91 * t2305;
+        let t2312 = t86 * t98 * t108 - t109 * t2303;
+        let t2313 = t86 * t98 * t109 + t108 * t2303;
+        let t2314 = t88 * t98 * t108 - t109 * t2304;
+        let t2315 = t88 * t98 * t109 + t108 * t2304;
+        let t2316 = t90 * t98 * t108 + t109 * t2305;
+        let t2317 = t108 * t2305 - t90 * t98 * t109;
+        let t2318 = t73 * t84 * t98 * t108 + t73 * t83 * t109;
+        let t2319 = t73 * t84 * t98 * t109 - t73 * t83 * t108;
+        let t2320 = t83 * t98 * t108 - t84 * t109;
+        let t2321 = t83 * t98 * t109 + t84 * t108;
+        let t2322 = t61 * t2312;
+        let t2323 = t61 * t2314;
+        let t2324 = t61 * t2316;
+        let t2325 = t123 * t2316 + t90 * t99 * t124;
+        let t2326 = t90 * t99 * t123 - t124 * t2316;
+        let t2327 = t123 * t2318 + t73 * t84 * t99 * t124;
+        let t2328 = t124 * t2318 - t73 * t84 * t99 * t123;
+        let t2329 = t123 * t2320 + t83 * t99 * t124;
+        let t2330 = t83 * t99 * t123 - t124 * t2320;
+        let t2331 = t20 * t86 + t21 * t2303;
+        let t2332 = t20 * t88 + t21 * t2304;
+        let t2333 = t21 * t2305 - t20 * t90;
+        let t2334 = t64 * t2332 + t63 * t2331;
+        let t2335 = t64 * t66 * t2333 + t65 * t2332;
+        let t2336 = t65 * t2331 + t63 * t66 * t2333;
+        let t2337 = t64 * t66 * t2331 - t63 * t66 * t2332;
+        let t2338 = t77 * t2333 + t66 * t73 * t2332;
+        let t2339 = t66 * t73 * t2331 - t75 * t2333;
+        let t2340 = t75 * t2332 + t77 * t2331;
+        let t2341 = t27 * t86 * t98;
+        let t2342 = nalgebra::convert::<f64, T>(0.0416_f64);
+        let t2343 = t2342 * t86 * t99;
+        let t2344 = t27 * t88 * t98;
+        let t2345 = t2342 * t88 * t99;
+        (
+            t2277,
+            t2278,
+            t2279,
+            t2280,
+            t2281,
+            t2282,
+            t2283,
+            t2284,
+            t2285,
+            t2286,
+            t2287,
+            t2288,
+            t2289,
+            t2290,
+            t2291,
+            t2292,
+            t2293,
+            t2294,
+            t2295,
+            t2296,
+            t2297,
+            t2298,
+            t2299,
+            t2300,
+            t2301,
+            t2302,
+            t2303,
+            t2304,
+            t2305,
+            t2306,
+            t2307,
+            t2308,
+            t2309,
+            t2310,
+            t2311,
+            t2312,
+            t2313,
+            t2314,
+            t2315,
+            t2316,
+            t2317,
+            t2318,
+            t2319,
+            t2320,
+            t2321,
+            t2322,
+            t2323,
+            t2324,
+            t2325,
+            t2326,
+            t2327,
+            t2328,
+            t2329,
+            t2330,
+            t2331,
+            t2332,
+            t2333,
+            t2334,
+            t2335,
+            t2336,
+            t2337,
+            t2338,
+            t2339,
+            t2340,
+            t2341,
+            t2342,
+            t2343,
+            t2344,
+            t2345,
+        )
+    };
+    let (
+        t2346,
+        t2347,
+        t2348,
+        t2349,
+        t2350,
+        t2351,
+        t2352,
+        t2353,
+        t2354,
+        t2355,
+        t2356,
+        t2357,
+        t2358,
+        t2359,
+        t2360,
+        t2361,
+        t2362,
+        t2363,
+        t2364,
+        t2365,
+        t2366,
+        t2367,
+        t2368,
+        t2369,
+        t2370,
+        t2371,
+        t2372,
+        t2373,
+        t2374,
+        t2375,
+        t2376,
+        t2377,
+        t2378,
+        t2379,
+        t2380,
+        t2381,
+        t2382,
+        t2383,
+        t2384,
+        t2385,
+        t2386,
+        t2387,
+        t2388,
+        t2389,
+        t2390,
+        t2391,
+        t2392,
+        t2393,
+        t2394,
+        t2395,
+        t2396,
+        t2397,
+        t2398,
+        t2399,
+        t2400,
+        t2401,
+        t2402,
+        t2403,
+        t2404,
+        t2405,
+        t2406,
+        t2407,
+        t2408,
+        t2409,
+        t2410,
+        t2411,
+        t2412,
+        t2413,
+        t2414,
+    ) = {
+        let t2346 = t27 * t90 * t98;
+        let t2347 = t2342 * t90 * t99;
+        let t2348 = t224 * t2303;
+        let t2349 = t2306 + t2341 + t2343 + t2348;
+        let t2350 = t224 * t2304;
+        let t2351 = t2308 + t2344 + t2345 + t2350;
+        let t2352 = t224 * t2305;
+        let t2353 = t2352 - t2310 - t2346 - t2347;
+        let t2354 = t64 * t2351 + t63 * t2349;
+        let t2355 = t64 * t66 * t2353 + t65 * t2351;
+        let t2356 = t65 * t2349 + t63 * t66 * t2353;
+        let t2357 = t64 * t66 * t2349 - t63 * t66 * t2351;
+        let t2358 = t77 * t2353 + t66 * t73 * t2351;
+        let t2359 = t66 * t73 * t2349 - t75 * t2353;
+        let t2360 = t75 * t2351 + t77 * t2349;
+        let t2361 = (t2306 + t2307);
+        let t2362 = t2361 - t2306 - t2341 - t2343 - t2348;
+        let t2363 = (t2308 + t2309);
+        let t2364 = t2363 - t2308 - t2344 - t2345 - t2350;
+        let t2365 = (t2311 - t2310);
+        let t2366 = t2352 - t2310 - t2346 - t2347 - t2365;
+        let t2367 = t88 * t2366 - t251 * t2304 - t249 * t2305 - t90 * t2364;
+        let t2368 = t247 * t2305 + t90 * t2362 + t251 * t2303 - t86 * t2366;
+        let t2369 = t86 * t2364 - t249 * t2303 + t247 * t2304 - t88 * t2362;
+        let t2370 = t36 * t2312;
+        let t2371 = t37 * t2313;
+        let t2372 = t38 * t86 * t99;
+        let t2373 = t36 * t2314;
+        let t2374 = t37 * t2315;
+        let t2375 = t38 * t88 * t99;
+        let t2376 = t36 * t2316;
+        let t2377 = t37 * t2317;
+        let t2378 = t38 * t90 * t99;
+        let t2379 = t2370 - t2306 - t2307 + t2371 - t2372;
+        let t2380 = t2373 - t2308 - t2309 + t2374 - t2375;
+        let t2381 = t2311 - t2310 + t2376 - t2377 - t2378;
+        let t2382 = t64 * t2380 + t63 * t2379;
+        let t2383 = t64 * t66 * t2381 - t65 * t2380;
+        let t2384 = t65 * t2379 - t63 * t66 * t2381;
+        let t2385 = t63 * t66 * t2380 - t64 * t66 * t2379;
+        let t2386 = t66 * t73 * t2380 - t77 * t2381;
+        let t2387 = t66 * t73 * t2379 + t75 * t2381;
+        let t2388 = t75 * t2380 + t77 * t2379;
+        let t2389 = t2361 - t2306 - t2307 + t2370 + t2371 - t2372;
+        let t2390 = t2363 - t2308 - t2309 + t2373 + t2374 - t2375;
+        let t2391 = t2311 - t2310 - t2365 + t2376 - t2377 - t2378;
+        let t2392 = t88 * t2391 - t285 * t2304 - t284 * t2305 - t90 * t2390;
+        let t2393 = t283 * t2305 + t90 * t2389 + t285 * t2303 - t86 * t2391;
+        let t2394 = t86 * t2390 - t284 * t2303 + t283 * t2304 - t88 * t2389;
+        let t2395 = t88 * t99 * t285 - t103 * t2391 - t90 * t99 * t284 + t105 * t2390;
+        let t2396 = t90 * t99 * t283 - t105 * t2389 - t86 * t99 * t285 - t101 * t2391;
+        let t2397 = t86 * t99 * t284 + t101 * t2390 - t88 * t99 * t283 + t103 * t2389;
+        let t2398 = t45 * (t123 * t2312 + t86 * t99 * t124);
+        let t2399 = t46 * (t86 * t99 * t123 - t124 * t2312);
+        let t2400 = t294 * t2313;
+        let t2401 = t45 * (t123 * t2314 + t88 * t99 * t124);
+        let t2402 = t46 * (t88 * t99 * t123 - t124 * t2314);
+        let t2403 = t294 * t2315;
+        let t2404 = t45 * t2325;
+        let t2405 = t46 * t2326;
+        let t2406 = t294 * t2317;
+        let t2407 = t2322 - t2306 - t2307 + t2398 - t2399 + t2400;
+        let t2408 = t2323 - t2308 - t2309 + t2401 - t2402 + t2403;
+        let t2409 = t2311 - t2310 + t2324 + t2404 - t2405 - t2406;
+        let t2410 = t64 * t2408 + t63 * t2407;
+        let t2411 = t64 * t66 * t2409 - t65 * t2408;
+        let t2412 = t65 * t2407 - t63 * t66 * t2409;
+        let t2413 = t63 * t66 * t2408 - t64 * t66 * t2407;
+        let t2414 = t66 * t73 * t2408 - t77 * t2409;
+        (
+            t2346,
+            t2347,
+            t2348,
+            t2349,
+            t2350,
+            t2351,
+            t2352,
+            t2353,
+            t2354,
+            t2355,
+            t2356,
+            t2357,
+            t2358,
+            t2359,
+            t2360,
+            t2361,
+            t2362,
+            t2363,
+            t2364,
+            t2365,
+            t2366,
+            t2367,
+            t2368,
+            t2369,
+            t2370,
+            t2371,
+            t2372,
+            t2373,
+            t2374,
+            t2375,
+            t2376,
+            t2377,
+            t2378,
+            t2379,
+            t2380,
+            t2381,
+            t2382,
+            t2383,
+            t2384,
+            t2385,
+            t2386,
+            t2387,
+            t2388,
+            t2389,
+            t2390,
+            t2391,
+            t2392,
+            t2393,
+            t2394,
+            t2395,
+            t2396,
+            t2397,
+            t2398,
+            t2399,
+            t2400,
+            t2401,
+            t2402,
+            t2403,
+            t2404,
+            t2405,
+            t2406,
+            t2407,
+            t2408,
+            t2409,
+            t2410,
+            t2411,
+            t2412,
+            t2413,
+            t2414,
+        )
+    };
+    let (
+        t2415,
+        t2416,
+        t2417,
+        t2418,
+        t2419,
+        t2420,
+        t2421,
+        t2422,
+        t2423,
+        t2424,
+        t2425,
+        t2426,
+        t2427,
+        t2428,
+        t2429,
+        t2430,
+        t2431,
+        t2432,
+        t2433,
+        t2434,
+        t2435,
+        t2436,
+        t2437,
+        t2438,
+        t2439,
+        t2440,
+        t2441,
+        t2442,
+        t2443,
+        t2444,
+        t2445,
+        t2446,
+        t2447,
+        t2448,
+        t2449,
+        t2450,
+        t2451,
+        t2452,
+        t2453,
+        t2454,
+        t2455,
+        t2456,
+        t2457,
+        t2458,
+        t2459,
+        t2460,
+        t2461,
+        t2462,
+        t2463,
+        t2464,
+        t2465,
+        t2466,
+        t2467,
+        t2468,
+        t2469,
+        t2470,
+        t2471,
+        t2472,
+        t2473,
+        t2474,
+        t2475,
+        t2476,
+        t2477,
+        t2478,
+        t2479,
+        t2480,
+        t2481,
+        t2482,
+        t2483,
+    ) = {
+        let t2415 = t66 * t73 * t2407 + t75 * t2409;
+        let t2416 = t75 * t2408 + t77 * t2407;
+        let t2417 = t2322 - t2306 - t2307 + t2361 + t2398 - t2399 + t2400;
+        let t2418 = t2323 - t2308 - t2309 + t2363 + t2401 - t2402 + t2403;
+        let t2419 = t2311 - t2310 + t2324 - t2365 + t2404 - t2405 - t2406;
+        let t2420 = t88 * t2419 - t322 * t2304 - t321 * t2305 - t90 * t2418;
+        let t2421 = t320 * t2305 + t90 * t2417 + t322 * t2303 - t86 * t2419;
+        let t2422 = t86 * t2418 - t321 * t2303 + t320 * t2304 - t88 * t2417;
+        let t2423 = t88 * t99 * t322 - t103 * t2419 - t90 * t99 * t321 + t105 * t2418;
+        let t2424 = t90 * t99 * t320 - t105 * t2417 - t86 * t99 * t322 - t101 * t2419;
+        let t2425 = t86 * t99 * t321 + t101 * t2418 - t88 * t99 * t320 + t103 * t2417;
+        let t2426 = t2322 - t2306 - t2307 + t2398 - t2399 + t2400
+            - ((t2322 - t2306 - t2307));
+        let t2427 = t2323 - t2308 - t2309 + t2401 - t2402 + t2403
+            - ((t2323 - t2308 - t2309));
+        let t2428 = t2311 - t2310 + t2324 + t2404 - t2405 - t2406
+            - ((t2311 - t2310 + t2324));
+        let t2429 = t331 * t2315 - t113 * t2428 + t330 * t2317 + t115 * t2427;
+        let t2430 = t111 * t2428 - t329 * t2317 - t115 * t2426 - t331 * t2313;
+        let t2431 = t330 * t2313 - t111 * t2427 - t329 * t2315 + t113 * t2426;
+        let t2432 = t877 * t198 * t2332;
+        let t2433 = t19 * (t2432 + t197 * t2331 + t199 * t2331);
+        let t2434 = t63 * t200 * t2332;
+        let t2435 = t63 * t198 * t2333;
+        let t2436 = t64 * t200 * t2331;
+        let t2437 = t19 * (t2434 - t2435 - t2436 + t64 * t197 * t2333);
+        let t2438 = t206 * t2332;
+        let t2439 = t198 * t2335;
+        let t2440 = t207 * t2331;
+        let t2441 = t19 * (t2438 - t2439 - t2440 - t197 * t2336);
+        let t2442 = t215 * t2332;
+        let t2443 = t198 * t2338;
+        let t2444 = t216 * t2331;
+        let t2445 = t2442 + t2443 + t2444 + t197 * t2339;
+        let t2446 = t19 * t2445;
+        let t2447 = t19 * t2334;
+        let t2448 = t19 * t2337;
+        let t2449 = t19 * t2340;
+        let t2450 = t19 * (t2432 + t877 * t199 * t2331);
+        let t2451 = t19 * (t2434 - t2435 - t2436 + t64 * t199 * t2333);
+        let t2452 = t19 * (t2438 - t2439 - t2440 - t199 * t2336);
+        let t2453 = t2442 + t2443 + t2444 + t199 * t2339;
+        let t2454 = t19 * t2453;
+        let t2455 = t19
+            * (t877 * t200 * t355 * t2333 + t877 * t200 * t357 * t2333
+                - t877 * t201 * t2334);
+        let t2456 = t19
+            * (t63 * t206 * t2333 + t63 * t200 * t2335 + t64 * t207 * t2333
+                - t64 * t200 * t2336 + t208 * t2334 - t201 * t2337);
+        let t2457 = t63 * t215 * t2333 - t63 * t200 * t2338 - t64 * t216 * t2333
+            + t64 * t200 * t2339 + t217 * t2334 + t201 * t2340;
+        let t2458 = t19 * t2457;
+        let t2459 = t19
+            * (t877 * t206 * t2335 - t877 * t207 * t2336 + t877 * t208 * t2337);
+        let t2460 = t215 * t2335 - t206 * t2338 + t216 * t2336 + t207 * t2339
+            + t217 * t2337 - t208 * t2340;
+        let t2461 = t19 * t2460;
+        let t2462 = t877 * t215 * t2338 + t877 * t216 * t2339 + t877 * t217 * t2340;
+        let t2463 = t22 * t90;
+        let t2464 = t24 * t2305;
+        let t2465 = nalgebra::convert::<f64, T>(0.0259_f64) * t73 * t84
+            + t412 * t73 * t83;
+        let t2466 = t413 + t415 * t73 * t83;
+        let t2467 = t403 * t73 * t84;
+        let t2468 = t405 * t73 * t83;
+        let t2469 = t2467 - t2468;
+        let t2470 = t9 * t83 - t412 * t84;
+        let t2471 = t421 - t415 * t84;
+        let t2472 = t22 * t83;
+        let t2473 = t405 * t84;
+        let t2474 = t2472 + t2473;
+        let t2475 = t90 * t404;
+        let t2476 = t89 * (t9 * t90 + t0 * t2305);
+        let t2477 = t406 * t2305;
+        let t2478 = t90 * (t402 + t23 * t2305);
+        let t2479 = t66 * t73 * (t2464 - t2463);
+        let t2480 = t90 * t414;
+        let t2481 = t89 * t2465;
+        let t2482 = t416 * t2305;
+        let t2483 = t90 * t2466;
+        (
+            t2415,
+            t2416,
+            t2417,
+            t2418,
+            t2419,
+            t2420,
+            t2421,
+            t2422,
+            t2423,
+            t2424,
+            t2425,
+            t2426,
+            t2427,
+            t2428,
+            t2429,
+            t2430,
+            t2431,
+            t2432,
+            t2433,
+            t2434,
+            t2435,
+            t2436,
+            t2437,
+            t2438,
+            t2439,
+            t2440,
+            t2441,
+            t2442,
+            t2443,
+            t2444,
+            t2445,
+            t2446,
+            t2447,
+            t2448,
+            t2449,
+            t2450,
+            t2451,
+            t2452,
+            t2453,
+            t2454,
+            t2455,
+            t2456,
+            t2457,
+            t2458,
+            t2459,
+            t2460,
+            t2461,
+            t2462,
+            t2463,
+            t2464,
+            t2465,
+            t2466,
+            t2467,
+            t2468,
+            t2469,
+            t2470,
+            t2471,
+            t2472,
+            t2473,
+            t2474,
+            t2475,
+            t2476,
+            t2477,
+            t2478,
+            t2479,
+            t2480,
+            t2481,
+            t2482,
+            t2483,
+        )
+    };
+    let (
+        t2484,
+        t2485,
+        t2486,
+        t2487,
+        t2488,
+        t2489,
+        t2490,
+        t2491,
+        t2492,
+        t2493,
+        t2494,
+        t2495,
+        t2496,
+        t2497,
+        t2498,
+        t2499,
+        t2500,
+        t2501,
+        t2502,
+        t2503,
+        t2504,
+        t2505,
+        t2506,
+        t2507,
+        t2508,
+        t2509,
+        t2510,
+        t2511,
+        t2512,
+        t2513,
+        t2514,
+        t2515,
+        t2516,
+        t2517,
+        t2518,
+        t2519,
+        t2520,
+        t2521,
+        t2522,
+        t2523,
+        t2524,
+        t2525,
+        t2526,
+        t2527,
+        t2528,
+        t2529,
+        t2530,
+        t2531,
+        t2532,
+        t2533,
+        t2534,
+        t2535,
+        t2536,
+        t2537,
+        t2538,
+        t2539,
+        t2540,
+        t2541,
+        t2542,
+        t2543,
+        t2544,
+        t2545,
+        t2546,
+        t2547,
+        t2548,
+        t2549,
+        t2550,
+        t2551,
+        t2552,
+    ) = {
+        let t2484 = t66 * t73 * t2469;
+        let t2485 = t90 * t422;
+        let t2486 = t89 * t2470;
+        let t2487 = t423 * t2305;
+        let t2488 = t90 * t2471;
+        let t2489 = t66 * t73 * t2474;
+        let t2490 = t73 * t84 * t414;
+        let t2491 = t73 * t83 * t2465;
+        let t2492 = t73 * t83 * t416;
+        let t2493 = t73 * t84 * t2466;
+        let t2494 = t72 * t2469;
+        let t2495 = t73 * t84 * t422;
+        let t2496 = t73 * t83 * t2470;
+        let t2497 = t73 * t83 * t423;
+        let t2498 = t73 * t84 * t2471;
+        let t2499 = t72 * t2474;
+        let t2500 = t83 * t422;
+        let t2501 = t84 * t2470;
+        let t2502 = t84 * t423;
+        let t2503 = t83 * t2471;
+        let t2504 = t877 * t228 * t2351;
+        let t2505 = t26 * (t2504 + t226 * t2349 + t230 * t2349);
+        let t2506 = t63 * t231 * t2351;
+        let t2507 = t63 * t228 * t2353;
+        let t2508 = t64 * t231 * t2349;
+        let t2509 = t26 * (t2506 - t2507 - t2508 + t64 * t226 * t2353);
+        let t2510 = t237 * t2351;
+        let t2511 = t228 * t2355;
+        let t2512 = t238 * t2349;
+        let t2513 = t26 * (t2510 - t2511 - t2512 - t226 * t2356);
+        let t2514 = t243 * t2351;
+        let t2515 = t228 * t2358;
+        let t2516 = t244 * t2349;
+        let t2517 = t2514 + t2515 + t2516 + t226 * t2359;
+        let t2518 = t26 * t2517;
+        let t2519 = t252 * t2351;
+        let t2520 = t228 * t2367;
+        let t2521 = t253 * t2349;
+        let t2522 = t26 * (t2519 - t2520 - t2521 + t226 * t2368);
+        let t2523 = t26 * t2354;
+        let t2524 = t26 * t2357;
+        let t2525 = t26 * t2360;
+        let t2526 = t26 * t2369;
+        let t2527 = t26 * (t2504 + t877 * t230 * t2349);
+        let t2528 = t26 * (t2506 - t2507 - t2508 + t64 * t230 * t2353);
+        let t2529 = t26 * (t2510 - t2511 - t2512 - t230 * t2356);
+        let t2530 = t2514 + t2515 + t2516 + t230 * t2359;
+        let t2531 = t26 * t2530;
+        let t2532 = t26 * (t2519 - t2520 - t2521 + t230 * t2368);
+        let t2533 = t26
+            * (t877 * t231 * t355 * t2353 + t877 * t231 * t357 * t2353
+                - t877 * t232 * t2354);
+        let t2534 = t26
+            * (t63 * t237 * t2353 + t63 * t231 * t2355 + t64 * t238 * t2353
+                - t64 * t231 * t2356 + t239 * t2354 - t232 * t2357);
+        let t2535 = t63 * t243 * t2353 - t63 * t231 * t2358 - t64 * t244 * t2353
+            + t64 * t231 * t2359 + t245 * t2354 + t232 * t2360;
+        let t2536 = t26 * t2535;
+        let t2537 = t26
+            * (t63 * t252 * t2353 + t63 * t231 * t2367 + t64 * t253 * t2353
+                + t64 * t231 * t2368 + t254 * t2354 - t232 * t2369);
+        let t2538 = t26
+            * (t877 * t237 * t2355 - t877 * t238 * t2356 + t877 * t239 * t2357);
+        let t2539 = t243 * t2355 - t237 * t2358 + t244 * t2356 + t238 * t2359
+            + t245 * t2357 - t239 * t2360;
+        let t2540 = t26 * t2539;
+        let t2541 = t26
+            * (t252 * t2355 + t237 * t2367 - t253 * t2356 + t238 * t2368 + t254 * t2357
+                + t239 * t2369);
+        let t2542 = t877 * t243 * t2358 + t877 * t244 * t2359 + t877 * t245 * t2360;
+        let t2543 = t243 * t2367 - t252 * t2358 + t253 * t2359 - t244 * t2368
+            - t254 * t2360 + t245 * t2369;
+        let t2544 = t26 * t2543;
+        let t2545 = t26
+            * (t877 * t252 * t2367 + t877 * t253 * t2368 + t877 * t254 * t2369);
+        let t2546 = t31 * t90 * t98;
+        let t2547 = t453 * t90 * t99;
+        let t2548 = t34 * t2305;
+        let t2549 = t41 * t73 * t83 - t468 * t73 * t84 * t98 - t30 * t73 * t84 * t99;
+        let t2550 = t3 * t73 * t84 * t98 + t32 * t73 * t84 * t99 - t453 * t73 * t83;
+        let t2551 = t41 * t73 * t84 * t98;
+        let t2552 = t33 * t73 * t84 * t99;
+        (
+            t2484,
+            t2485,
+            t2486,
+            t2487,
+            t2488,
+            t2489,
+            t2490,
+            t2491,
+            t2492,
+            t2493,
+            t2494,
+            t2495,
+            t2496,
+            t2497,
+            t2498,
+            t2499,
+            t2500,
+            t2501,
+            t2502,
+            t2503,
+            t2504,
+            t2505,
+            t2506,
+            t2507,
+            t2508,
+            t2509,
+            t2510,
+            t2511,
+            t2512,
+            t2513,
+            t2514,
+            t2515,
+            t2516,
+            t2517,
+            t2518,
+            t2519,
+            t2520,
+            t2521,
+            t2522,
+            t2523,
+            t2524,
+            t2525,
+            t2526,
+            t2527,
+            t2528,
+            t2529,
+            t2530,
+            t2531,
+            t2532,
+            t2533,
+            t2534,
+            t2535,
+            t2536,
+            t2537,
+            t2538,
+            t2539,
+            t2540,
+            t2541,
+            t2542,
+            t2543,
+            t2544,
+            t2545,
+            t2546,
+            t2547,
+            t2548,
+            t2549,
+            t2550,
+            t2551,
+            t2552,
+        )
+    };
+    let (
+        t2553,
+        t2554,
+        t2555,
+        t2556,
+        t2557,
+        t2558,
+        t2559,
+        t2560,
+        t2561,
+        t2562,
+        t2563,
+        t2564,
+        t2565,
+        t2566,
+        t2567,
+        t2568,
+        t2569,
+        t2570,
+        t2571,
+        t2572,
+        t2573,
+        t2574,
+        t2575,
+        t2576,
+        t2577,
+        t2578,
+        t2579,
+        t2580,
+        t2581,
+        t2582,
+        t2583,
+        t2584,
+        t2585,
+        t2586,
+        t2587,
+        t2588,
+        t2589,
+        t2590,
+        t2591,
+        t2592,
+        t2593,
+        t2594,
+        t2595,
+        t2596,
+        t2597,
+        t2598,
+        t2599,
+        t2600,
+        t2601,
+        t2602,
+        t2603,
+        t2604,
+        t2605,
+        t2606,
+        t2607,
+        t2608,
+        t2609,
+        t2610,
+        t2611,
+        t2612,
+        t2613,
+        t2614,
+        t2615,
+        t2616,
+        t2617,
+        t2618,
+        t2619,
+        t2620,
+        t2621,
+    ) = {
+        let t2553 = t457 * t73 * t83;
+        let t2554 = t2551 + t2552 - t2553;
+        let t2555 = t29 * t83 * t98 + t3 * t83 * t99 + t41 * t84;
+        let t2556 = t30 * t83 * t98 + t462 * t83 * t99 + t453 * t84;
+        let t2557 = t31 * t83 * t98;
+        let t2558 = t453 * t83 * t99;
+        let t2559 = t457 * t84;
+        let t2560 = t2557 + t2558 + t2559;
+        let t2561 = t90 * t98 * t445;
+        let t2562 = t104 * (t29 * t90 * t98 + t3 * t90 * t99 - t31 * t2305);
+        let t2563 = t90 * t99 * t446;
+        let t2564 = t105 * (t33 * t2305 - t30 * t90 * t98 - t462 * t90 * t99);
+        let t2565 = t450 * t2305;
+        let t2566 = t90 * (t2548 - t2546 - t2547);
+        let t2567 = t90 * t98 * t452;
+        let t2568 = t104 * t2549;
+        let t2569 = t90 * t99 * t454;
+        let t2570 = t105 * t2550;
+        let t2571 = t459 * t2305;
+        let t2572 = t90 * t2554;
+        let t2573 = t90 * t98 * t461;
+        let t2574 = t104 * t2555;
+        let t2575 = t90 * t99 * t463;
+        let t2576 = t105 * t2556;
+        let t2577 = t467 * t2305;
+        let t2578 = t90 * t2560;
+        let t2579 = t90 * t98 * t470;
+        let t2580 = t90 * t99 * t471;
+        let t2581 = t474 * t2305;
+        let t2582 = t73 * t84 * t98 * t452;
+        let t2583 = t106 * t2549;
+        let t2584 = t73 * t84 * t99 * t454;
+        let t2585 = t107 * t2550;
+        let t2586 = t73 * t83 * t459;
+        let t2587 = t73 * t84 * t2554;
+        let t2588 = t73 * t84 * t98 * t461;
+        let t2589 = t106 * t2555;
+        let t2590 = t73 * t84 * t99 * t463;
+        let t2591 = t107 * t2556;
+        let t2592 = t73 * t83 * t467;
+        let t2593 = t73 * t84 * t2560;
+        let t2594 = t73 * t84 * t98 * t470;
+        let t2595 = t73 * t84 * t99 * t471;
+        let t2596 = t73 * t83 * t474;
+        let t2597 = t83 * t98 * t461;
+        let t2598 = t84 * t98 * t2555;
+        let t2599 = t83 * t99 * t463;
+        let t2600 = t84 * t99 * t2556;
+        let t2601 = t84 * t467;
+        let t2602 = t83 * t2560;
+        let t2603 = t83 * t98 * t470;
+        let t2604 = t83 * t99 * t471;
+        let t2605 = t84 * t474;
+        let t2606 = t877 * t266 * t2380;
+        let t2607 = t35 * (t2606 + t265 * t2379 + t267 * t2379);
+        let t2608 = t63 * t268 * t2380;
+        let t2609 = t63 * t266 * t2381;
+        let t2610 = t64 * t268 * t2379;
+        let t2611 = t35 * (t2610 - t2608 - t2609 + t64 * t265 * t2381);
+        let t2612 = t274 * t2380;
+        let t2613 = t266 * t2383;
+        let t2614 = t275 * t2379;
+        let t2615 = t35 * (t2614 - t2612 - t2613 + t265 * t2384);
+        let t2616 = t280 * t2380;
+        let t2617 = t266 * t2386;
+        let t2618 = t281 * t2379;
+        let t2619 = t2616 + t2617 + t2618 + t265 * t2387;
+        let t2620 = t35 * t2619;
+        let t2621 = t286 * t2380;
+        (
+            t2553,
+            t2554,
+            t2555,
+            t2556,
+            t2557,
+            t2558,
+            t2559,
+            t2560,
+            t2561,
+            t2562,
+            t2563,
+            t2564,
+            t2565,
+            t2566,
+            t2567,
+            t2568,
+            t2569,
+            t2570,
+            t2571,
+            t2572,
+            t2573,
+            t2574,
+            t2575,
+            t2576,
+            t2577,
+            t2578,
+            t2579,
+            t2580,
+            t2581,
+            t2582,
+            t2583,
+            t2584,
+            t2585,
+            t2586,
+            t2587,
+            t2588,
+            t2589,
+            t2590,
+            t2591,
+            t2592,
+            t2593,
+            t2594,
+            t2595,
+            t2596,
+            t2597,
+            t2598,
+            t2599,
+            t2600,
+            t2601,
+            t2602,
+            t2603,
+            t2604,
+            t2605,
+            t2606,
+            t2607,
+            t2608,
+            t2609,
+            t2610,
+            t2611,
+            t2612,
+            t2613,
+            t2614,
+            t2615,
+            t2616,
+            t2617,
+            t2618,
+            t2619,
+            t2620,
+            t2621,
+        )
+    };
+    let (
+        t2622,
+        t2623,
+        t2624,
+        t2625,
+        t2626,
+        t2627,
+        t2628,
+        t2629,
+        t2630,
+        t2631,
+        t2632,
+        t2633,
+        t2634,
+        t2635,
+        t2636,
+        t2637,
+        t2638,
+        t2639,
+        t2640,
+        t2641,
+        t2642,
+        t2643,
+        t2644,
+        t2645,
+        t2646,
+        t2647,
+        t2648,
+        t2649,
+        t2650,
+        t2651,
+        t2652,
+        t2653,
+        t2654,
+        t2655,
+        t2656,
+        t2657,
+        t2658,
+        t2659,
+        t2660,
+        t2661,
+        t2662,
+        t2663,
+        t2664,
+        t2665,
+        t2666,
+        t2667,
+        t2668,
+        t2669,
+        t2670,
+        t2671,
+        t2672,
+        t2673,
+        t2674,
+        t2675,
+        t2676,
+        t2677,
+        t2678,
+        t2679,
+        t2680,
+        t2681,
+        t2682,
+        t2683,
+        t2684,
+        t2685,
+        t2686,
+        t2687,
+        t2688,
+        t2689,
+        t2690,
+    ) = {
+        let t2622 = t266 * t2392;
+        let t2623 = t287 * t2379;
+        let t2624 = t35 * (t2623 - t2621 - t2622 + t265 * t2393);
+        let t2625 = t289 * t2380;
+        let t2626 = t266 * t2395;
+        let t2627 = t290 * t2379;
+        let t2628 = t35 * (t265 * t2396 - t2625 - t2626 - t2627);
+        let t2629 = t35 * t2382;
+        let t2630 = t35 * t2385;
+        let t2631 = t35 * t2388;
+        let t2632 = t35 * t2394;
+        let t2633 = t35 * t2397;
+        let t2634 = t35 * (t2606 + t877 * t267 * t2379);
+        let t2635 = t35 * (t2610 - t2608 - t2609 + t64 * t267 * t2381);
+        let t2636 = t35 * (t2614 - t2612 - t2613 + t267 * t2384);
+        let t2637 = t2616 + t2617 + t2618 + t267 * t2387;
+        let t2638 = t35 * t2637;
+        let t2639 = t35 * (t2623 - t2621 - t2622 + t267 * t2393);
+        let t2640 = t35 * (t267 * t2396 - t2625 - t2626 - t2627);
+        let t2641 = t35
+            * (t877 * t268 * t355 * t2381 + t877 * t268 * t357 * t2381
+                + t877 * t269 * t2382);
+        let t2642 = t35
+            * (t63 * t274 * t2381 + t63 * t268 * t2383 + t64 * t275 * t2381
+                + t64 * t268 * t2384 - t276 * t2382 - t269 * t2385);
+        let t2643 = t63 * t280 * t2381 + t63 * t268 * t2386 - t64 * t281 * t2381
+            - t64 * t268 * t2387 - t282 * t2382 - t269 * t2388;
+        let t2644 = t35 * t2643;
+        let t2645 = t35
+            * (t63 * t286 * t2381 + t63 * t268 * t2392 + t64 * t287 * t2381
+                + t64 * t268 * t2393 - t288 * t2382 - t269 * t2394);
+        let t2646 = t35
+            * (t63 * t289 * t2381 + t63 * t268 * t2395 - t64 * t290 * t2381
+                + t64 * t268 * t2396 - t291 * t2382 - t269 * t2397);
+        let t2647 = t35
+            * (t877 * t274 * t2383 + t877 * t275 * t2384 + t877 * t276 * t2385);
+        let t2648 = t280 * t2383 + t274 * t2386 - t281 * t2384 - t275 * t2387
+            + t282 * t2385 + t276 * t2388;
+        let t2649 = t35 * t2648;
+        let t2650 = t35
+            * (t286 * t2383 + t274 * t2392 + t287 * t2384 + t275 * t2393 + t288 * t2385
+                + t276 * t2394);
+        let t2651 = t35
+            * (t289 * t2383 + t274 * t2395 - t290 * t2384 + t275 * t2396 + t291 * t2385
+                + t276 * t2397);
+        let t2652 = t877 * t280 * t2386 + t877 * t281 * t2387 + t877 * t282 * t2388;
+        let t2653 = t286 * t2386 + t280 * t2392 - t287 * t2387 - t281 * t2393
+            + t288 * t2388 + t282 * t2394;
+        let t2654 = t35 * t2653;
+        let t2655 = t289 * t2386 + t280 * t2395 + t290 * t2387 - t281 * t2396
+            + t291 * t2388 + t282 * t2397;
+        let t2656 = t35 * t2655;
+        let t2657 = t35
+            * (t877 * t286 * t2392 + t877 * t287 * t2393 + t877 * t288 * t2394);
+        let t2658 = t35
+            * (t289 * t2392 + t286 * t2395 - t290 * t2393 + t287 * t2396 + t291 * t2394
+                + t288 * t2397);
+        let t2659 = t35
+            * (t877 * t289 * t2395 - t877 * t290 * t2396 + t877 * t291 * t2397);
+        let t2660 = t40 * t2316;
+        let t2661 = t42 * t2317;
+        let t2662 = t43 * t90 * t99;
+        let t2663 = t8 * t2319 - t39 * t2318 + t56 * t73 * t84 * t99;
+        let t2664 = t41 * t2319 - t8 * t2318 + t498 * t73 * t84 * t99;
+        let t2665 = t40 * t2318;
+        let t2666 = t42 * t2319;
+        let t2667 = t502 * t73 * t84 * t99;
+        let t2668 = t2665 - t2666 - t2667;
+        let t2669 = t39 * t2320 - t8 * t2321 - t40 * t83 * t99;
+        let t2670 = t8 * t2320 - t41 * t2321 - t42 * t83 * t99;
+        let t2671 = t40 * t2320;
+        let t2672 = t42 * t2321;
+        let t2673 = t43 * t83 * t99;
+        let t2674 = t2672 - t2671 + t2673;
+        let t2675 = t497 * t2316;
+        let t2676 = t114 * (t39 * t2316 + t8 * t2317 - t40 * t90 * t99);
+        let t2677 = t499 * t2317;
+        let t2678 = t115 * (t8 * t2316 + t41 * t2317 - t42 * t90 * t99);
+        let t2679 = t90 * t99 * t504;
+        let t2680 = t105 * (t2662 - t2660 - t2661);
+        let t2681 = t506 * t2316;
+        let t2682 = t114 * t2663;
+        let t2683 = t507 * t2317;
+        let t2684 = t115 * t2664;
+        let t2685 = t90 * t99 * t511;
+        let t2686 = t105 * t2668;
+        let t2687 = t513 * t2316;
+        let t2688 = t114 * t2669;
+        let t2689 = t514 * t2317;
+        let t2690 = t115 * t2670;
+        (
+            t2622,
+            t2623,
+            t2624,
+            t2625,
+            t2626,
+            t2627,
+            t2628,
+            t2629,
+            t2630,
+            t2631,
+            t2632,
+            t2633,
+            t2634,
+            t2635,
+            t2636,
+            t2637,
+            t2638,
+            t2639,
+            t2640,
+            t2641,
+            t2642,
+            t2643,
+            t2644,
+            t2645,
+            t2646,
+            t2647,
+            t2648,
+            t2649,
+            t2650,
+            t2651,
+            t2652,
+            t2653,
+            t2654,
+            t2655,
+            t2656,
+            t2657,
+            t2658,
+            t2659,
+            t2660,
+            t2661,
+            t2662,
+            t2663,
+            t2664,
+            t2665,
+            t2666,
+            t2667,
+            t2668,
+            t2669,
+            t2670,
+            t2671,
+            t2672,
+            t2673,
+            t2674,
+            t2675,
+            t2676,
+            t2677,
+            t2678,
+            t2679,
+            t2680,
+            t2681,
+            t2682,
+            t2683,
+            t2684,
+            t2685,
+            t2686,
+            t2687,
+            t2688,
+            t2689,
+            t2690,
+        )
+    };
+    let (
+        t2691,
+        t2692,
+        t2693,
+        t2694,
+        t2695,
+        t2696,
+        t2697,
+        t2698,
+        t2699,
+        t2700,
+        t2701,
+        t2702,
+        t2703,
+        t2704,
+        t2705,
+        t2706,
+        t2707,
+        t2708,
+        t2709,
+        t2710,
+        t2711,
+        t2712,
+        t2713,
+        t2714,
+        t2715,
+        t2716,
+        t2717,
+        t2718,
+        t2719,
+        t2720,
+        t2721,
+        t2722,
+        t2723,
+        t2724,
+        t2725,
+        t2726,
+        t2727,
+        t2728,
+        t2729,
+        t2730,
+        t2731,
+        t2732,
+        t2733,
+        t2734,
+        t2735,
+        t2736,
+        t2737,
+        t2738,
+        t2739,
+        t2740,
+        t2741,
+        t2742,
+        t2743,
+        t2744,
+        t2745,
+        t2746,
+        t2747,
+        t2748,
+        t2749,
+        t2750,
+        t2751,
+        t2752,
+        t2753,
+        t2754,
+        t2755,
+        t2756,
+        t2757,
+        t2758,
+        t2759,
+    ) = {
+        let t2691 = t90 * t99 * t518;
+        let t2692 = t105 * t2674;
+        let t2693 = t521 * t2316;
+        let t2694 = t522 * t2317;
+        let t2695 = t90 * t99 * t526;
+        let t2696 = t528 * t2316;
+        let t2697 = t529 * t2317;
+        let t2698 = t90 * t99 * t532;
+        let t2699 = t506 * t2318;
+        let t2700 = t116 * t2663;
+        let t2701 = t507 * t2319;
+        let t2702 = t117 * t2664;
+        let t2703 = t73 * t84 * t99 * t511;
+        let t2704 = t107 * t2668;
+        let t2705 = t513 * t2318;
+        let t2706 = t116 * t2669;
+        let t2707 = t514 * t2319;
+        let t2708 = t117 * t2670;
+        let t2709 = t73 * t84 * t99 * t518;
+        let t2710 = t107 * t2674;
+        let t2711 = t521 * t2318;
+        let t2712 = t522 * t2319;
+        let t2713 = t73 * t84 * t99 * t526;
+        let t2714 = t528 * t2318;
+        let t2715 = t529 * t2319;
+        let t2716 = t73 * t84 * t99 * t532;
+        let t2717 = t513 * t2320;
+        let t2718 = t118 * t2669;
+        let t2719 = t514 * t2321;
+        let t2720 = t119 * t2670;
+        let t2721 = t83 * t99 * t518;
+        let t2722 = t84 * t99 * t2674;
+        let t2723 = t521 * t2320;
+        let t2724 = t522 * t2321;
+        let t2725 = t83 * t99 * t526;
+        let t2726 = t528 * t2320;
+        let t2727 = t529 * t2321;
+        let t2728 = t83 * t99 * t532;
+        let t2729 = t877 * t303 * t2408;
+        let t2730 = t44 * (t2729 + t302 * t2407 + t304 * t2407);
+        let t2731 = t63 * t305 * t2408;
+        let t2732 = t63 * t303 * t2409;
+        let t2733 = t64 * t305 * t2407;
+        let t2734 = t44 * (t2733 - t2731 - t2732 + t64 * t302 * t2409);
+        let t2735 = t311 * t2408;
+        let t2736 = t303 * t2411;
+        let t2737 = t312 * t2407;
+        let t2738 = t44 * (t2737 - t2735 - t2736 + t302 * t2412);
+        let t2739 = t317 * t2408;
+        let t2740 = t303 * t2414;
+        let t2741 = t318 * t2407;
+        let t2742 = t2739 + t2740 + t2741 + t302 * t2415;
+        let t2743 = t44 * t2742;
+        let t2744 = t323 * t2408;
+        let t2745 = t303 * t2420;
+        let t2746 = t324 * t2407;
+        let t2747 = t44 * (t2746 - t2744 - t2745 + t302 * t2421);
+        let t2748 = t326 * t2408;
+        let t2749 = t303 * t2423;
+        let t2750 = t327 * t2407;
+        let t2751 = t44 * (t302 * t2424 - t2748 - t2749 - t2750);
+        let t2752 = t332 * t2408;
+        let t2753 = t303 * t2429;
+        let t2754 = t333 * t2407;
+        let t2755 = t44 * (t2754 - t2752 - t2753 + t302 * t2430);
+        let t2756 = t44 * t2410;
+        let t2757 = t44 * t2413;
+        let t2758 = t44 * t2416;
+        let t2759 = t44 * t2422;
+        (
+            t2691,
+            t2692,
+            t2693,
+            t2694,
+            t2695,
+            t2696,
+            t2697,
+            t2698,
+            t2699,
+            t2700,
+            t2701,
+            t2702,
+            t2703,
+            t2704,
+            t2705,
+            t2706,
+            t2707,
+            t2708,
+            t2709,
+            t2710,
+            t2711,
+            t2712,
+            t2713,
+            t2714,
+            t2715,
+            t2716,
+            t2717,
+            t2718,
+            t2719,
+            t2720,
+            t2721,
+            t2722,
+            t2723,
+            t2724,
+            t2725,
+            t2726,
+            t2727,
+            t2728,
+            t2729,
+            t2730,
+            t2731,
+            t2732,
+            t2733,
+            t2734,
+            t2735,
+            t2736,
+            t2737,
+            t2738,
+            t2739,
+            t2740,
+            t2741,
+            t2742,
+            t2743,
+            t2744,
+            t2745,
+            t2746,
+            t2747,
+            t2748,
+            t2749,
+            t2750,
+            t2751,
+            t2752,
+            t2753,
+            t2754,
+            t2755,
+            t2756,
+            t2757,
+            t2758,
+            t2759,
+        )
+    };
+    let (
+        t2760,
+        t2761,
+        t2762,
+        t2763,
+        t2764,
+        t2765,
+        t2766,
+        t2767,
+        t2768,
+        t2769,
+        t2770,
+        t2771,
+        t2772,
+        t2773,
+        t2774,
+        t2775,
+        t2776,
+        t2777,
+        t2778,
+        t2779,
+        t2780,
+        t2781,
+        t2782,
+        t2783,
+        t2784,
+        t2785,
+        t2786,
+        t2787,
+        t2788,
+        t2789,
+        t2790,
+        t2791,
+        t2792,
+        t2793,
+        t2794,
+        t2795,
+        t2796,
+        t2797,
+        t2798,
+        t2799,
+        t2800,
+        t2801,
+        t2802,
+        t2803,
+        t2804,
+        t2805,
+        t2806,
+        t2807,
+        t2808,
+        t2809,
+        t2810,
+        t2811,
+        t2812,
+        t2813,
+        t2814,
+        t2815,
+        t2816,
+        t2817,
+        t2818,
+        t2819,
+        t2820,
+        t2821,
+        t2822,
+        t2823,
+        t2824,
+        t2825,
+        t2826,
+        t2827,
+        t2828,
+    ) = {
+        let t2760 = t44 * t2425;
+        let t2761 = t44 * t2431;
+        let t2762 = t44 * (t2729 + t877 * t304 * t2407);
+        let t2763 = t44 * (t2733 - t2731 - t2732 + t64 * t304 * t2409);
+        let t2764 = t44 * (t2737 - t2735 - t2736 + t304 * t2412);
+        let t2765 = t2739 + t2740 + t2741 + t304 * t2415;
+        let t2766 = t44 * t2765;
+        let t2767 = t44 * (t2746 - t2744 - t2745 + t304 * t2421);
+        let t2768 = t44 * (t304 * t2424 - t2748 - t2749 - t2750);
+        let t2769 = t44 * (t2754 - t2752 - t2753 + t304 * t2430);
+        let t2770 = t44
+            * (t877 * t305 * t355 * t2409 + t877 * t305 * t357 * t2409
+                + t877 * t306 * t2410);
+        let t2771 = t44
+            * (t63 * t311 * t2409 + t63 * t305 * t2411 + t64 * t312 * t2409
+                + t64 * t305 * t2412 - t313 * t2410 - t306 * t2413);
+        let t2772 = t63 * t317 * t2409 + t63 * t305 * t2414 - t64 * t318 * t2409
+            - t64 * t305 * t2415 - t319 * t2410 - t306 * t2416;
+        let t2773 = t44 * t2772;
+        let t2774 = t44
+            * (t63 * t323 * t2409 + t63 * t305 * t2420 + t64 * t324 * t2409
+                + t64 * t305 * t2421 - t325 * t2410 - t306 * t2422);
+        let t2775 = t44
+            * (t63 * t326 * t2409 + t63 * t305 * t2423 - t64 * t327 * t2409
+                + t64 * t305 * t2424 - t328 * t2410 - t306 * t2425);
+        let t2776 = t44
+            * (t63 * t332 * t2409 + t63 * t305 * t2429 + t64 * t333 * t2409
+                + t64 * t305 * t2430 - t334 * t2410 - t306 * t2431);
+        let t2777 = t44
+            * (t877 * t311 * t2411 + t877 * t312 * t2412 + t877 * t313 * t2413);
+        let t2778 = t317 * t2411 + t311 * t2414 - t318 * t2412 - t312 * t2415
+            + t319 * t2413 + t313 * t2416;
+        let t2779 = t44 * t2778;
+        let t2780 = t44
+            * (t323 * t2411 + t311 * t2420 + t324 * t2412 + t312 * t2421 + t325 * t2413
+                + t313 * t2422);
+        let t2781 = t44
+            * (t326 * t2411 + t311 * t2423 - t327 * t2412 + t312 * t2424 + t328 * t2413
+                + t313 * t2425);
+        let t2782 = t44
+            * (t332 * t2411 + t311 * t2429 + t333 * t2412 + t312 * t2430 + t334 * t2413
+                + t313 * t2431);
+        let t2783 = t877 * t317 * t2414 + t877 * t318 * t2415 + t877 * t319 * t2416;
+        let t2784 = t323 * t2414 + t317 * t2420 - t324 * t2415 - t318 * t2421
+            + t325 * t2416 + t319 * t2422;
+        let t2785 = t44 * t2784;
+        let t2786 = t326 * t2414 + t317 * t2423 + t327 * t2415 - t318 * t2424
+            + t328 * t2416 + t319 * t2425;
+        let t2787 = t44 * t2786;
+        let t2788 = t44
+            * (t877 * t323 * t2420 + t877 * t324 * t2421 + t877 * t325 * t2422);
+        let t2789 = t44
+            * (t326 * t2420 + t323 * t2423 - t327 * t2421 + t324 * t2424 + t328 * t2422
+                + t325 * t2425);
+        let t2790 = t332 * t2420 + t323 * t2429 + t333 * t2421 + t324 * t2430
+            + t334 * t2422 + t325 * t2431;
+        let t2791 = t44 * t2790;
+        let t2792 = t44
+            * (t877 * t326 * t2423 - t877 * t327 * t2424 + t877 * t328 * t2425);
+        let t2793 = t332 * t2423 + t326 * t2429 + t333 * t2424 - t327 * t2430
+            + t334 * t2425 + t328 * t2431;
+        let t2794 = t44 * t2793;
+        let t2795 = t877 * t332 * t2429 + t877 * t333 * t2430 + t877 * t334 * t2431;
+        let t2796 = t50 * t2325;
+        let t2797 = t52 * t2326;
+        let t2798 = t566 * t2317;
+        let t2799 = t560 * t2319 - t48 * t2327 - t49 * t2328;
+        let t2800 = t49 * t2327 + t51 * t2328 + t562 * t2319;
+        let t2801 = t50 * t2327;
+        let t2802 = t52 * t2328;
+        let t2803 = t566 * t2319;
+        let t2804 = t2801 - t2802 - t2803;
+        let t2805 = t48 * t2329 - t49 * t2330 - t560 * t2321;
+        let t2806 = t51 * t2330 - t49 * t2329 - t562 * t2321;
+        let t2807 = t50 * t2329;
+        let t2808 = t52 * t2330;
+        let t2809 = t566 * t2321;
+        let t2810 = t2809 - t2807 - t2808;
+        let t2811 = t561 * t2325;
+        let t2812 = t127 * (t48 * t2325 - t49 * t2326 + t560 * t2317);
+        let t2813 = t563 * t2326;
+        let t2814 = t128 * (t51 * t2326 - t49 * t2325 + t562 * t2317);
+        let t2815 = t568 * t2317;
+        let t2816 = t115 * (t2796 + t2797 + t2798);
+        let t2817 = t570 * t2325;
+        let t2818 = t127 * t2799;
+        let t2819 = t571 * t2326;
+        let t2820 = t128 * t2800;
+        let t2821 = t575 * t2317;
+        let t2822 = t115 * t2804;
+        let t2823 = t577 * t2325;
+        let t2824 = t127 * t2805;
+        let t2825 = t578 * t2326;
+        let t2826 = t128 * t2806;
+        let t2827 = t582 * t2317;
+        let t2828 = t115 * t2810;
+        (
+            t2760,
+            t2761,
+            t2762,
+            t2763,
+            t2764,
+            t2765,
+            t2766,
+            t2767,
+            t2768,
+            t2769,
+            t2770,
+            t2771,
+            t2772,
+            t2773,
+            t2774,
+            t2775,
+            t2776,
+            t2777,
+            t2778,
+            t2779,
+            t2780,
+            t2781,
+            t2782,
+            t2783,
+            t2784,
+            t2785,
+            t2786,
+            t2787,
+            t2788,
+            t2789,
+            t2790,
+            t2791,
+            t2792,
+            t2793,
+            t2794,
+            t2795,
+            t2796,
+            t2797,
+            t2798,
+            t2799,
+            t2800,
+            t2801,
+            t2802,
+            t2803,
+            t2804,
+            t2805,
+            t2806,
+            t2807,
+            t2808,
+            t2809,
+            t2810,
+            t2811,
+            t2812,
+            t2813,
+            t2814,
+            t2815,
+            t2816,
+            t2817,
+            t2818,
+            t2819,
+            t2820,
+            t2821,
+            t2822,
+            t2823,
+            t2824,
+            t2825,
+            t2826,
+            t2827,
+            t2828,
+        )
+    };
+    let (
+        t2829,
+        t2830,
+        t2831,
+        t2832,
+        t2833,
+        t2834,
+        t2835,
+        t2836,
+        t2837,
+        t2838,
+        t2839,
+        t2840,
+        t2841,
+        t2842,
+        t2843,
+        t2844,
+        t2845,
+        t2846,
+        t2847,
+        t2848,
+        t2849,
+        t2850,
+        t2851,
+        t2852,
+        t2853,
+        t2854,
+        t2855,
+        t2856,
+        t2857,
+        t2858,
+        t2859,
+        t2860,
+        t2861,
+        t2862,
+        t2863,
+        t2864,
+        t2865,
+        t2866,
+        t2867,
+        t2868,
+        t2869,
+        t2870,
+        t2871,
+        t2872,
+        t2873,
+        t2874,
+        t2875,
+        t2876,
+        t2877,
+        t2878,
+        t2879,
+        t2880,
+        t2881,
+        t2882,
+        t2883,
+        t2884,
+        t2885,
+        t2886,
+        t2887,
+        t2888,
+        t2889,
+        t2890,
+        t2891,
+        t2892,
+        t2893,
+        t2894,
+        t2895,
+        t2896,
+        t2897,
+    ) = {
+        let t2829 = t584 * t2325;
+        let t2830 = t585 * t2326;
+        let t2831 = t589 * t2317;
+        let t2832 = t592 * t2325;
+        let t2833 = t594 * t2326;
+        let t2834 = t598 * t2317;
+        let t2835 = t600 * t2325;
+        let t2836 = t601 * t2326;
+        let t2837 = t604 * t2317;
+        let t2838 = t570 * t2327;
+        let t2839 = t129 * t2799;
+        let t2840 = t571 * t2328;
+        let t2841 = t130 * t2800;
+        let t2842 = t575 * t2319;
+        let t2843 = t117 * t2804;
+        let t2844 = t577 * t2327;
+        let t2845 = t129 * t2805;
+        let t2846 = t578 * t2328;
+        let t2847 = t130 * t2806;
+        let t2848 = t582 * t2319;
+        let t2849 = t117 * t2810;
+        let t2850 = t584 * t2327;
+        let t2851 = t585 * t2328;
+        let t2852 = t589 * t2319;
+        let t2853 = t592 * t2327;
+        let t2854 = t594 * t2328;
+        let t2855 = t598 * t2319;
+        let t2856 = t600 * t2327;
+        let t2857 = t601 * t2328;
+        let t2858 = t604 * t2319;
+        let t2859 = t577 * t2329;
+        let t2860 = t131 * t2805;
+        let t2861 = t578 * t2330;
+        let t2862 = t132 * t2806;
+        let t2863 = t582 * t2321;
+        let t2864 = t119 * t2810;
+        let t2865 = t584 * t2329;
+        let t2866 = t585 * t2330;
+        let t2867 = t589 * t2321;
+        let t2868 = t592 * t2329;
+        let t2869 = t594 * t2330;
+        let t2870 = t598 * t2321;
+        let t2871 = t600 * t2329;
+        let t2872 = t601 * t2330;
+        let t2873 = t604 * t2321;
+        let t2874 = t395 * t2332 + t436 * t2351 - t487 * t2380 - t548 * t2408;
+        let t2875 = t35 * t2379 - t19 * t2331 - t26 * t2349 + t44 * t2407;
+        let t2876 = t644 * t2874;
+        let t2877 = t645 * t2874;
+        let t2878 = t644 * t2875;
+        let t2879 = t645 * t2875;
+        let t2880 = t2475 - t19 * (t2432 + t877 * t197 * t2331) + t2476 + t2477 + t2478
+            - t2479 - t26 * (t2504 + t877 * t226 * t2349) + t2561 + t2562 - t2563 + t2564
+            + t2565 + t2566 + t35 * (t2606 + t877 * t265 * t2379) + t2675 + t2676 + t2677
+            + t2678 - t2679 - t2680 + t44 * (t2729 + t877 * t302 * t2407) + t2811 + t2812
+            + t2813 - t2814 - t2815 + t2816;
+        let t2881 = t19 * t63 * t2333 + t26 * t63 * t2353 + t35 * t63 * t2381
+            + t44 * t63 * t2409;
+        let t2882 = t19 * t64 * t2333 + t26 * t64 * t2353 + t35 * t64 * t2381
+            + t44 * t64 * t2409;
+        let t2883 = t644 * t2881;
+        let t2884 = t645 * t2881;
+        let t2885 = t644 * t2882;
+        let t2886 = t645 * t2882;
+        let t2887 = t19 * t2335 + t26 * t2355 + t35 * t2383 + t44 * t2411;
+        let t2888 = t35 * t2384 - t19 * t2336 - t26 * t2356 + t44 * t2412;
+        let t2889 = t644 * t2887;
+        let t2890 = t645 * t2887;
+        let t2891 = t644 * t2888;
+        let t2892 = t645 * t2888;
+        let t2893 = t35 * t2386 - t19 * t2338 - t26 * t2358 + t44 * t2414;
+        let t2894 = t19 * t2339 + t26 * t2359 - t35 * t2387 - t44 * t2415;
+        let t2895 = t644 * t2893;
+        let t2896 = t645 * t2893;
+        let t2897 = t644 * t2894;
+        (
+            t2829,
+            t2830,
+            t2831,
+            t2832,
+            t2833,
+            t2834,
+            t2835,
+            t2836,
+            t2837,
+            t2838,
+            t2839,
+            t2840,
+            t2841,
+            t2842,
+            t2843,
+            t2844,
+            t2845,
+            t2846,
+            t2847,
+            t2848,
+            t2849,
+            t2850,
+            t2851,
+            t2852,
+            t2853,
+            t2854,
+            t2855,
+            t2856,
+            t2857,
+            t2858,
+            t2859,
+            t2860,
+            t2861,
+            t2862,
+            t2863,
+            t2864,
+            t2865,
+            t2866,
+            t2867,
+            t2868,
+            t2869,
+            t2870,
+            t2871,
+            t2872,
+            t2873,
+            t2874,
+            t2875,
+            t2876,
+            t2877,
+            t2878,
+            t2879,
+            t2880,
+            t2881,
+            t2882,
+            t2883,
+            t2884,
+            t2885,
+            t2886,
+            t2887,
+            t2888,
+            t2889,
+            t2890,
+            t2891,
+            t2892,
+            t2893,
+            t2894,
+            t2895,
+            t2896,
+            t2897,
+        )
+    };
+    let (
+        t2898,
+        t2899,
+        t2900,
+        t2901,
+        t2902,
+        t2903,
+        t2904,
+        t2905,
+        t2906,
+        t2907,
+        t2908,
+        t2909,
+        t2910,
+        t2911,
+        t2912,
+        t2913,
+        t2914,
+        t2915,
+        t2916,
+        t2917,
+        t2918,
+        t2919,
+        t2920,
+        t2921,
+        t2922,
+        t2923,
+        t2924,
+        t2925,
+        t2926,
+        t2927,
+        t2928,
+        t2929,
+        t2930,
+        t2931,
+        t2932,
+        t2933,
+        t2934,
+        t2935,
+        t2936,
+        t2937,
+        t2938,
+        t2939,
+        t2940,
+        t2941,
+        t2942,
+        t2943,
+        t2944,
+        t2945,
+        t2946,
+        t2947,
+        t2948,
+        t2949,
+        t2950,
+        t2951,
+        t2952,
+        t2953,
+        t2954,
+        t2955,
+        t2956,
+        t2957,
+        t2958,
+        t2959,
+        t2960,
+        t2961,
+        t2962,
+        t2963,
+        t2964,
+        t2965,
+        t2966,
+    ) = {
+        let t2898 = t645 * t2894;
+        let t2899 = t26 * t2367 + t35 * t2392 + t44 * t2420;
+        let t2900 = t26 * t2368 + t35 * t2393 + t44 * t2421;
+        let t2901 = t644 * t2899;
+        let t2902 = t645 * t2899;
+        let t2903 = t644 * t2900;
+        let t2904 = t645 * t2900;
+        let t2905 = t35 * t2395 + t44 * t2423;
+        let t2906 = t35 * t2396 + t44 * t2424;
+        let t2907 = t644 * t2905;
+        let t2908 = t645 * t2905;
+        let t2909 = t644 * t2906;
+        let t2910 = t645 * t2906;
+        let t2911 = t44 * t644 * t2429;
+        let t2912 = t44 * t645 * t2429;
+        let t2913 = t44 * t644 * t2430;
+        let t2914 = t548 * t645 * t2430;
+        let t2915 = t75 * t99 - t85 * t98;
+        let t2916 = t87 * t98 + t77 * t99;
+        let t2917 = t89 * t98 + t66 * t73 * t99;
+        let t2918 = t73 * t83 * t98 + t72 * t99;
+        let t2919 = t105 * t108 * t123 + t124 * t2917;
+        let t2920 = t123 * t2917 - t105 * t108 * t124;
+        let t2921 = t107 * t108 * t123 + t124 * t2918;
+        let t2922 = t123 * t2918 - t107 * t108 * t124;
+        let t2923 = t84 * t98 * t124 - t84 * t99 * t108 * t123;
+        let t2924 = t84 * t99 * t108 * t124 + t84 * t98 * t123;
+        let t2925 = t98 * t108 * t123 + t99 * t124;
+        let t2926 = t98 * t108 * t124 - t99 * t123;
+        let t2927 = t27 * t101 + t28 * t2915;
+        let t2928 = t27 * t103 + t28 * t2916;
+        let t2929 = t27 * t105 + t28 * t2917;
+        let t2930 = t64 * t2928 - t63 * t2927;
+        let t2931 = t65 * t2928 - t64 * t66 * t2929;
+        let t2932 = t65 * t2927 + t63 * t66 * t2929;
+        let t2933 = t63 * t66 * t2928 + t64 * t66 * t2927;
+        let t2934 = t77 * t2929 - t66 * t73 * t2928;
+        let t2935 = t75 * t2929 - t66 * t73 * t2927;
+        let t2936 = t77 * t2927 - t75 * t2928;
+        let t2937 = t90 * t2928 - t88 * t2929;
+        let t2938 = t90 * t2927 + t86 * t2929;
+        let t2939 = t86 * t2928 + t88 * t2927;
+        let t2940 = nalgebra::convert::<f64, T>(0.0141_f64);
+        let t2941 = t257 * t2915 - t36 * t101 * t108 - t2940 * t101 * t109;
+        let t2942 = t36 * t103 * t108 + t2940 * t103 * t109 - t257 * t2916;
+        let t2943 = t36 * t105 * t108 + t2940 * t105 * t109 - t257 * t2917;
+        let t2944 = t64 * t2942 + t63 * t2941;
+        let t2945 = t64 * t66 * t2943 - t65 * t2942;
+        let t2946 = t65 * t2941 - t63 * t66 * t2943;
+        let t2947 = t63 * t66 * t2942 - t64 * t66 * t2941;
+        let t2948 = t66 * t73 * t2942 - t77 * t2943;
+        let t2949 = t66 * t73 * t2941 + t75 * t2943;
+        let t2950 = t75 * t2942 + t77 * t2941;
+        let t2951 = t88 * t2943 - t90 * t2942;
+        let t2952 = t90 * t2941 - t86 * t2943;
+        let t2953 = t86 * t2942 - t88 * t2941;
+        let t2954 = t285 * t2916 - t103 * t2943 - t284 * t2917 + t105 * t2942;
+        let t2955 = t283 * t2917 - t105 * t2941 + t285 * t2915 - t101 * t2943;
+        let t2956 = t101 * t2942 - t284 * t2915 - t283 * t2916 + t103 * t2941;
+        let t2957 = t45 * (t101 * t108 * t123 + t124 * t2915);
+        let t2958 = t46 * (t101 * t108 * t124 - t123 * t2915);
+        let t2959 = t47 * t101 * t109;
+        let t2960 = t45 * (t103 * t108 * t123 + t124 * t2916);
+        let t2961 = t46 * (t123 * t2916 - t103 * t108 * t124);
+        let t2962 = t47 * t103 * t109;
+        let t2963 = t45 * t2919;
+        let t2964 = t46 * t2920;
+        let t2965 = t47 * t105 * t109;
+        let t2966 = t61 * t101 * t108 + t2957 + t2958 + t2959;
+        (
+            t2898,
+            t2899,
+            t2900,
+            t2901,
+            t2902,
+            t2903,
+            t2904,
+            t2905,
+            t2906,
+            t2907,
+            t2908,
+            t2909,
+            t2910,
+            t2911,
+            t2912,
+            t2913,
+            t2914,
+            t2915,
+            t2916,
+            t2917,
+            t2918,
+            t2919,
+            t2920,
+            t2921,
+            t2922,
+            t2923,
+            t2924,
+            t2925,
+            t2926,
+            t2927,
+            t2928,
+            t2929,
+            t2930,
+            t2931,
+            t2932,
+            t2933,
+            t2934,
+            t2935,
+            t2936,
+            t2937,
+            t2938,
+            t2939,
+            t2940,
+            t2941,
+            t2942,
+            t2943,
+            t2944,
+            t2945,
+            t2946,
+            t2947,
+            t2948,
+            t2949,
+            t2950,
+            t2951,
+            t2952,
+            t2953,
+            t2954,
+            t2955,
+            t2956,
+            t2957,
+            t2958,
+            t2959,
+            t2960,
+            t2961,
+            t2962,
+            t2963,
+            t2964,
+            t2965,
+            t2966,
+        )
+    };
+    let (
+        t2967,
+        t2968,
+        t2969,
+        t2970,
+        t2971,
+        t2972,
+        t2973,
+        t2974,
+        t2975,
+        t2976,
+        t2977,
+        t2978,
+        t2979,
+        t2980,
+        t2981,
+        t2982,
+        t2983,
+        t2984,
+        t2985,
+        t2986,
+        t2987,
+        t2988,
+        t2989,
+        t2990,
+        t2991,
+        t2992,
+        t2993,
+        t2994,
+        t2995,
+        t2996,
+        t2997,
+        t2998,
+        t2999,
+        t3000,
+        t3001,
+        t3002,
+        t3003,
+        t3004,
+        t3005,
+        t3006,
+        t3007,
+        t3008,
+        t3009,
+        t3010,
+        t3011,
+        t3012,
+        t3013,
+        t3014,
+        t3015,
+        t3016,
+        t3017,
+        t3018,
+        t3019,
+        t3020,
+        t3021,
+        t3022,
+        t3023,
+        t3024,
+        t3025,
+        t3026,
+        t3027,
+        t3028,
+        t3029,
+        t3030,
+        t3031,
+        t3032,
+        t3033,
+        t3034,
+        t3035,
+    ) = {
+        let t2967 = t61 * t103 * t108 + t2960 - t2961 + t2962;
+        let t2968 = t61 * t105 * t108 + t2963 - t2964 + t2965;
+        let t2969 = t63 * t2966 - t64 * t2967;
+        let t2970 = t64 * t66 * t2968 - t65 * t2967;
+        let t2971 = t65 * t2966 + t63 * t66 * t2968;
+        let t2972 = t63 * t66 * t2967 + t64 * t66 * t2966;
+        let t2973 = t66 * t73 * t2967 - t77 * t2968;
+        let t2974 = t66 * t73 * t2966 - t75 * t2968;
+        let t2975 = t75 * t2967 - t77 * t2966;
+        let t2976 = t88 * t2968 - t90 * t2967;
+        let t2977 = t90 * t2966 + t86 * t2968;
+        let t2978 = t86 * t2967 + t88 * t2966;
+        let t2979 = t322 * t2916 - t103 * t2968 - t321 * t2917 + t105 * t2967;
+        let t2980 = t320 * t2917 + t105 * t2966 + t322 * t2915 - t101 * t2968;
+        let t2981 = t101 * t2967 - t321 * t2915 - t320 * t2916 - t103 * t2966;
+        let t2982 = t2957 + t2958 + t2959;
+        let t2983 = t2960 - t2961 + t2962;
+        let t2984 = t2963 - t2964 + t2965;
+        let t2985 = t103 * t109 * t331 - t113 * t2984 - t105 * t109 * t330
+            + t115 * t2983;
+        let t2986 = t105 * t109 * t329 + t115 * t2982 + t101 * t109 * t331
+            + t111 * t2984;
+        let t2987 = t101 * t109 * t330 + t111 * t2983 + t103 * t109 * t329
+            + t113 * t2982;
+        let t2988 = t877 * t228 * t2928;
+        let t2989 = t26 * (t226 * t2927 - t2988 + t230 * t2927);
+        let t2990 = t63 * t231 * t2928;
+        let t2991 = t63 * t228 * t2929;
+        let t2992 = t64 * t231 * t2927;
+        let t2993 = t26 * (t2990 + t2991 + t2992 - t64 * t226 * t2929);
+        let t2994 = t237 * t2928;
+        let t2995 = t228 * t2931;
+        let t2996 = t238 * t2927;
+        let t2997 = t26 * (t2994 - t2995 + t2996 + t226 * t2932);
+        let t2998 = t243 * t2928;
+        let t2999 = t228 * t2934;
+        let t3000 = t244 * t2927;
+        let t3001 = t26 * (t2998 - t2999 - t3000 + t226 * t2935);
+        let t3002 = t252 * t2928;
+        let t3003 = t228 * t2937;
+        let t3004 = t253 * t2927;
+        let t3005 = t3002 - t3003 + t3004 + t226 * t2938;
+        let t3006 = t26 * t3005;
+        let t3007 = t26 * t2930;
+        let t3008 = t26 * t2933;
+        let t3009 = t26 * t2936;
+        let t3010 = t26 * t2939;
+        let t3011 = t26 * (t877 * t230 * t2927 - t2988);
+        let t3012 = t26 * (t2990 + t2991 + t2992 - t64 * t230 * t2929);
+        let t3013 = t26 * (t2994 - t2995 + t2996 + t230 * t2932);
+        let t3014 = t26 * (t2998 - t2999 - t3000 + t230 * t2935);
+        let t3015 = t3002 - t3003 + t3004 + t230 * t2938;
+        let t3016 = t26 * t3015;
+        let t3017 = t26
+            * (t877 * t231 * t355 * t2929 + t877 * t231 * t357 * t2929
+                + t877 * t232 * t2930);
+        let t3018 = t26
+            * (t63 * t231 * t2931 - t63 * t237 * t2929 - t64 * t238 * t2929
+                + t64 * t231 * t2932 + t239 * t2930 + t232 * t2933);
+        let t3019 = t26
+            * (t63 * t231 * t2934 - t63 * t243 * t2929 + t64 * t244 * t2929
+                + t64 * t231 * t2935 + t245 * t2930 - t232 * t2936);
+        let t3020 = t63 * t231 * t2937 - t63 * t252 * t2929 - t64 * t253 * t2929
+            + t64 * t231 * t2938 + t254 * t2930 + t232 * t2939;
+        let t3021 = t26 * t3020;
+        let t3022 = t26
+            * (t877 * t237 * t2931 + t877 * t238 * t2932 - t877 * t239 * t2933);
+        let t3023 = t26
+            * (t243 * t2931 + t237 * t2934 - t244 * t2932 + t238 * t2935 - t245 * t2933
+                + t239 * t2936);
+        let t3024 = t252 * t2931 + t237 * t2937 + t253 * t2932 + t238 * t2938
+            - t254 * t2933 - t239 * t2939;
+        let t3025 = t26 * t3024;
+        let t3026 = t26
+            * (t877 * t243 * t2934 - t877 * t244 * t2935 + t877 * t245 * t2936);
+        let t3027 = t252 * t2934 + t243 * t2937 + t253 * t2935 - t244 * t2938
+            + t254 * t2936 - t245 * t2939;
+        let t3028 = t26 * t3027;
+        let t3029 = t877 * t252 * t2937 + t877 * t253 * t2938 - t877 * t254 * t2939;
+        let t3030 = t31 * t105;
+        let t3031 = t33 * t2917;
+        let t3032 = t29 * t107 + t30 * t2918;
+        let t3033 = t451 + t32 * t2918;
+        let t3034 = t31 * t107;
+        let t3035 = t33 * t2918;
+        (
+            t2967,
+            t2968,
+            t2969,
+            t2970,
+            t2971,
+            t2972,
+            t2973,
+            t2974,
+            t2975,
+            t2976,
+            t2977,
+            t2978,
+            t2979,
+            t2980,
+            t2981,
+            t2982,
+            t2983,
+            t2984,
+            t2985,
+            t2986,
+            t2987,
+            t2988,
+            t2989,
+            t2990,
+            t2991,
+            t2992,
+            t2993,
+            t2994,
+            t2995,
+            t2996,
+            t2997,
+            t2998,
+            t2999,
+            t3000,
+            t3001,
+            t3002,
+            t3003,
+            t3004,
+            t3005,
+            t3006,
+            t3007,
+            t3008,
+            t3009,
+            t3010,
+            t3011,
+            t3012,
+            t3013,
+            t3014,
+            t3015,
+            t3016,
+            t3017,
+            t3018,
+            t3019,
+            t3020,
+            t3021,
+            t3022,
+            t3023,
+            t3024,
+            t3025,
+            t3026,
+            t3027,
+            t3028,
+            t3029,
+            t3030,
+            t3031,
+            t3032,
+            t3033,
+            t3034,
+            t3035,
+        )
+    };
+    let (
+        t3036,
+        t3037,
+        t3038,
+        t3039,
+        t3040,
+        t3041,
+        t3042,
+        t3043,
+        t3044,
+        t3045,
+        t3046,
+        t3047,
+        t3048,
+        t3049,
+        t3050,
+        t3051,
+        t3052,
+        t3053,
+        t3054,
+        t3055,
+        t3056,
+        t3057,
+        t3058,
+        t3059,
+        t3060,
+        t3061,
+        t3062,
+        t3063,
+        t3064,
+        t3065,
+        t3066,
+        t3067,
+        t3068,
+        t3069,
+        t3070,
+        t3071,
+        t3072,
+        t3073,
+        t3074,
+        t3075,
+        t3076,
+        t3077,
+        t3078,
+        t3079,
+        t3080,
+        t3081,
+        t3082,
+        t3083,
+        t3084,
+        t3085,
+        t3086,
+        t3087,
+        t3088,
+        t3089,
+        t3090,
+        t3091,
+        t3092,
+        t3093,
+        t3094,
+        t3095,
+        t3096,
+        t3097,
+        t3098,
+        t3099,
+        t3100,
+        t3101,
+        t3102,
+        t3103,
+        t3104,
+    ) = {
+        let t3036 = t3034 + t3035;
+        let t3037 = t3 * t84 * t98 - t468 * t84 * t99;
+        let t3038 = t460 - t462 * t84 * t98;
+        let t3039 = t41 * t84 * t99;
+        let t3040 = t453 * t84 * t98;
+        let t3041 = t3039 - t3040;
+        let t3042 = t468 * t98 + t30 * t99;
+        let t3043 = t469 + t32 * t99;
+        let t3044 = t41 * t98;
+        let t3045 = t33 * t99;
+        let t3046 = t3044 + t3045;
+        let t3047 = t105 * t445;
+        let t3048 = t104 * (t29 * t105 + t30 * t2917);
+        let t3049 = t446 * t2917;
+        let t3050 = t105 * (t444 + t32 * t2917);
+        let t3051 = t90 * (t3030 + t3031);
+        let t3052 = t105 * t452;
+        let t3053 = t104 * t3032;
+        let t3054 = t454 * t2917;
+        let t3055 = t105 * t3033;
+        let t3056 = t90 * t3036;
+        let t3057 = t105 * t461;
+        let t3058 = t104 * t3037;
+        let t3059 = t463 * t2917;
+        let t3060 = t105 * t3038;
+        let t3061 = t90 * t3041;
+        let t3062 = t105 * t470;
+        let t3063 = t104 * t3042;
+        let t3064 = t471 * t2917;
+        let t3065 = t105 * t3043;
+        let t3066 = t90 * t3046;
+        let t3067 = t107 * t452;
+        let t3068 = t106 * t3032;
+        let t3069 = t454 * t2918;
+        let t3070 = t107 * t3033;
+        let t3071 = t73 * t84 * t3036;
+        let t3072 = t107 * t461;
+        let t3073 = t106 * t3037;
+        let t3074 = t463 * t2918;
+        let t3075 = t107 * t3038;
+        let t3076 = t73 * t84 * t3041;
+        let t3077 = t107 * t470;
+        let t3078 = t106 * t3042;
+        let t3079 = t471 * t2918;
+        let t3080 = t107 * t3043;
+        let t3081 = t73 * t84 * t3046;
+        let t3082 = t84 * t99 * t461;
+        let t3083 = t84 * t98 * t3037;
+        let t3084 = t84 * t98 * t463;
+        let t3085 = t84 * t99 * t3038;
+        let t3086 = t83 * t3041;
+        let t3087 = t84 * t99 * t470;
+        let t3088 = t84 * t98 * t3042;
+        let t3089 = t84 * t98 * t471;
+        let t3090 = t84 * t99 * t3043;
+        let t3091 = t83 * t3046;
+        let t3092 = t98 * t470;
+        let t3093 = t99 * t3042;
+        let t3094 = t99 * t471;
+        let t3095 = t98 * t3043;
+        let t3096 = t877 * t266 * t2942;
+        let t3097 = t35 * (t3096 + t265 * t2941 + t267 * t2941);
+        let t3098 = t63 * t268 * t2942;
+        let t3099 = t63 * t266 * t2943;
+        let t3100 = t64 * t268 * t2941;
+        let t3101 = t35 * (t3100 - t3098 - t3099 + t64 * t265 * t2943);
+        let t3102 = t274 * t2942;
+        let t3103 = t266 * t2945;
+        let t3104 = t275 * t2941;
+        (
+            t3036,
+            t3037,
+            t3038,
+            t3039,
+            t3040,
+            t3041,
+            t3042,
+            t3043,
+            t3044,
+            t3045,
+            t3046,
+            t3047,
+            t3048,
+            t3049,
+            t3050,
+            t3051,
+            t3052,
+            t3053,
+            t3054,
+            t3055,
+            t3056,
+            t3057,
+            t3058,
+            t3059,
+            t3060,
+            t3061,
+            t3062,
+            t3063,
+            t3064,
+            t3065,
+            t3066,
+            t3067,
+            t3068,
+            t3069,
+            t3070,
+            t3071,
+            t3072,
+            t3073,
+            t3074,
+            t3075,
+            t3076,
+            t3077,
+            t3078,
+            t3079,
+            t3080,
+            t3081,
+            t3082,
+            t3083,
+            t3084,
+            t3085,
+            t3086,
+            t3087,
+            t3088,
+            t3089,
+            t3090,
+            t3091,
+            t3092,
+            t3093,
+            t3094,
+            t3095,
+            t3096,
+            t3097,
+            t3098,
+            t3099,
+            t3100,
+            t3101,
+            t3102,
+            t3103,
+            t3104,
+        )
+    };
+    let (
+        t3105,
+        t3106,
+        t3107,
+        t3108,
+        t3109,
+        t3110,
+        t3111,
+        t3112,
+        t3113,
+        t3114,
+        t3115,
+        t3116,
+        t3117,
+        t3118,
+        t3119,
+        t3120,
+        t3121,
+        t3122,
+        t3123,
+        t3124,
+        t3125,
+        t3126,
+        t3127,
+        t3128,
+        t3129,
+        t3130,
+        t3131,
+        t3132,
+        t3133,
+        t3134,
+        t3135,
+        t3136,
+        t3137,
+        t3138,
+        t3139,
+        t3140,
+        t3141,
+        t3142,
+        t3143,
+        t3144,
+        t3145,
+        t3146,
+        t3147,
+        t3148,
+        t3149,
+        t3150,
+        t3151,
+        t3152,
+        t3153,
+        t3154,
+        t3155,
+        t3156,
+        t3157,
+        t3158,
+        t3159,
+        t3160,
+        t3161,
+        t3162,
+        t3163,
+        t3164,
+        t3165,
+        t3166,
+        t3167,
+        t3168,
+        t3169,
+        t3170,
+        t3171,
+        t3172,
+        t3173,
+    ) = {
+        let t3105 = t35 * (t3104 - t3102 - t3103 + t265 * t2946);
+        let t3106 = t280 * t2942;
+        let t3107 = t266 * t2948;
+        let t3108 = t281 * t2941;
+        let t3109 = t35 * (t3106 + t3107 + t3108 + t265 * t2949);
+        let t3110 = t286 * t2942;
+        let t3111 = t266 * t2951;
+        let t3112 = t287 * t2941;
+        let t3113 = t3112 - t3110 - t3111 + t265 * t2952;
+        let t3114 = t35 * t3113;
+        let t3115 = t289 * t2942;
+        let t3116 = t266 * t2954;
+        let t3117 = t290 * t2941;
+        let t3118 = t35 * (t265 * t2955 - t3115 - t3116 - t3117);
+        let t3119 = t35 * t2944;
+        let t3120 = t35 * t2947;
+        let t3121 = t35 * t2950;
+        let t3122 = t35 * t2953;
+        let t3123 = t35 * t2956;
+        let t3124 = t35 * (t3096 + t877 * t267 * t2941);
+        let t3125 = t35 * (t3100 - t3098 - t3099 + t64 * t267 * t2943);
+        let t3126 = t35 * (t3104 - t3102 - t3103 + t267 * t2946);
+        let t3127 = t35 * (t3106 + t3107 + t3108 + t267 * t2949);
+        let t3128 = t3112 - t3110 - t3111 + t267 * t2952;
+        let t3129 = t35 * t3128;
+        let t3130 = t35 * (t267 * t2955 - t3115 - t3116 - t3117);
+        let t3131 = t35
+            * (t877 * t268 * t355 * t2943 + t877 * t268 * t357 * t2943
+                + t877 * t269 * t2944);
+        let t3132 = t35
+            * (t63 * t274 * t2943 + t63 * t268 * t2945 + t64 * t275 * t2943
+                + t64 * t268 * t2946 - t276 * t2944 - t269 * t2947);
+        let t3133 = t35
+            * (t63 * t280 * t2943 + t63 * t268 * t2948 - t64 * t281 * t2943
+                - t64 * t268 * t2949 - t282 * t2944 - t269 * t2950);
+        let t3134 = t63 * t286 * t2943 + t63 * t268 * t2951 + t64 * t287 * t2943
+            + t64 * t268 * t2952 - t288 * t2944 - t269 * t2953;
+        let t3135 = t35 * t3134;
+        let t3136 = t35
+            * (t63 * t289 * t2943 + t63 * t268 * t2954 - t64 * t290 * t2943
+                + t64 * t268 * t2955 - t291 * t2944 - t269 * t2956);
+        let t3137 = t35
+            * (t877 * t274 * t2945 + t877 * t275 * t2946 + t877 * t276 * t2947);
+        let t3138 = t35
+            * (t280 * t2945 + t274 * t2948 - t281 * t2946 - t275 * t2949 + t282 * t2947
+                + t276 * t2950);
+        let t3139 = t286 * t2945 + t274 * t2951 + t287 * t2946 + t275 * t2952
+            + t288 * t2947 + t276 * t2953;
+        let t3140 = t35 * t3139;
+        let t3141 = t35
+            * (t289 * t2945 + t274 * t2954 - t290 * t2946 + t275 * t2955 + t291 * t2947
+                + t276 * t2956);
+        let t3142 = t35
+            * (t877 * t280 * t2948 + t877 * t281 * t2949 + t877 * t282 * t2950);
+        let t3143 = t286 * t2948 + t280 * t2951 - t287 * t2949 - t281 * t2952
+            + t288 * t2950 + t282 * t2953;
+        let t3144 = t35 * t3143;
+        let t3145 = t35
+            * (t289 * t2948 + t280 * t2954 + t290 * t2949 - t281 * t2955 + t291 * t2950
+                + t282 * t2956);
+        let t3146 = t877 * t286 * t2951 + t877 * t287 * t2952 + t877 * t288 * t2953;
+        let t3147 = t289 * t2951 + t286 * t2954 - t290 * t2952 + t287 * t2955
+            + t291 * t2953 + t288 * t2956;
+        let t3148 = t35 * t3147;
+        let t3149 = t35
+            * (t877 * t289 * t2954 - t877 * t290 * t2955 + t877 * t291 * t2956);
+        let t3150 = t40 * t105 * t108;
+        let t3151 = t498 * t105 * t109;
+        let t3152 = t502 * t2917;
+        let t3153 = t39 * t107 * t108 - t362 * t107 * t109 - t56 * t2918;
+        let t3154 = t8 * t107 * t108 - t31 * t107 * t109 - t498 * t2918;
+        let t3155 = t40 * t107 * t108;
+        let t3156 = t498 * t107 * t109;
+        let t3157 = t502 * t2918;
+        let t3158 = t3156 - t3155 + t3157;
+        let t3159 = t8 * t84 * t99 * t109 - t519 * t84 * t99 * t108 - t40 * t84 * t98;
+        let t3160 = t41 * t84 * t99 * t109 - t362 * t84 * t99 * t108 - t42 * t84 * t98;
+        let t3161 = t56 * t84 * t99 * t108;
+        let t3162 = t42 * t84 * t99 * t109;
+        let t3163 = t43 * t84 * t98;
+        let t3164 = t3161 - t3162 + t3163;
+        let t3165 = t8 * t98 * t109 - t519 * t98 * t108 + t56 * t99;
+        let t3166 = t41 * t98 * t109 - t362 * t98 * t108 + t498 * t99;
+        let t3167 = t56 * t98 * t108;
+        let t3168 = t42 * t98 * t109;
+        let t3169 = t502 * t99;
+        let t3170 = t3167 - t3168 - t3169;
+        let t3171 = t105 * t108 * t497;
+        let t3172 = t114 * (t39 * t105 * t108 - t362 * t105 * t109 - t56 * t2917);
+        let t3173 = t105 * t109 * t499;
+        (
+            t3105,
+            t3106,
+            t3107,
+            t3108,
+            t3109,
+            t3110,
+            t3111,
+            t3112,
+            t3113,
+            t3114,
+            t3115,
+            t3116,
+            t3117,
+            t3118,
+            t3119,
+            t3120,
+            t3121,
+            t3122,
+            t3123,
+            t3124,
+            t3125,
+            t3126,
+            t3127,
+            t3128,
+            t3129,
+            t3130,
+            t3131,
+            t3132,
+            t3133,
+            t3134,
+            t3135,
+            t3136,
+            t3137,
+            t3138,
+            t3139,
+            t3140,
+            t3141,
+            t3142,
+            t3143,
+            t3144,
+            t3145,
+            t3146,
+            t3147,
+            t3148,
+            t3149,
+            t3150,
+            t3151,
+            t3152,
+            t3153,
+            t3154,
+            t3155,
+            t3156,
+            t3157,
+            t3158,
+            t3159,
+            t3160,
+            t3161,
+            t3162,
+            t3163,
+            t3164,
+            t3165,
+            t3166,
+            t3167,
+            t3168,
+            t3169,
+            t3170,
+            t3171,
+            t3172,
+            t3173,
+        )
+    };
+    let (
+        t3174,
+        t3175,
+        t3176,
+        t3177,
+        t3178,
+        t3179,
+        t3180,
+        t3181,
+        t3182,
+        t3183,
+        t3184,
+        t3185,
+        t3186,
+        t3187,
+        t3188,
+        t3189,
+        t3190,
+        t3191,
+        t3192,
+        t3193,
+        t3194,
+        t3195,
+        t3196,
+        t3197,
+        t3198,
+        t3199,
+        t3200,
+        t3201,
+        t3202,
+        t3203,
+        t3204,
+        t3205,
+        t3206,
+        t3207,
+        t3208,
+        t3209,
+        t3210,
+        t3211,
+        t3212,
+        t3213,
+        t3214,
+        t3215,
+        t3216,
+        t3217,
+        t3218,
+        t3219,
+        t3220,
+        t3221,
+        t3222,
+        t3223,
+        t3224,
+        t3225,
+        t3226,
+        t3227,
+        t3228,
+        t3229,
+        t3230,
+        t3231,
+        t3232,
+        t3233,
+        t3234,
+        t3235,
+        t3236,
+        t3237,
+        t3238,
+        t3239,
+        t3240,
+        t3241,
+        t3242,
+    ) = {
+        let t3174 = t115 * (t8 * t105 * t108 - t31 * t105 * t109 - t498 * t2917);
+        let t3175 = t504 * t2917;
+        let t3176 = t105 * (t3151 - t3150 + t3152);
+        let t3177 = t105 * t108 * t506;
+        let t3178 = t114 * t3153;
+        let t3179 = t105 * t109 * t507;
+        let t3180 = t115 * t3154;
+        let t3181 = t511 * t2917;
+        let t3182 = t105 * t3158;
+        let t3183 = t105 * t108 * t513;
+        let t3184 = t114 * t3159;
+        let t3185 = t105 * t109 * t514;
+        let t3186 = t115 * t3160;
+        let t3187 = t518 * t2917;
+        let t3188 = t105 * t3164;
+        let t3189 = t105 * t108 * t521;
+        let t3190 = t114 * t3165;
+        let t3191 = t105 * t109 * t522;
+        let t3192 = t115 * t3166;
+        let t3193 = t526 * t2917;
+        let t3194 = t105 * t3170;
+        let t3195 = t105 * t108 * t528;
+        let t3196 = t105 * t109 * t529;
+        let t3197 = t532 * t2917;
+        let t3198 = t107 * t108 * t506;
+        let t3199 = t116 * t3153;
+        let t3200 = t107 * t109 * t507;
+        let t3201 = t117 * t3154;
+        let t3202 = t511 * t2918;
+        let t3203 = t107 * t3158;
+        let t3204 = t107 * t108 * t513;
+        let t3205 = t116 * t3159;
+        let t3206 = t107 * t109 * t514;
+        let t3207 = t117 * t3160;
+        let t3208 = t518 * t2918;
+        let t3209 = t107 * t3164;
+        let t3210 = t107 * t108 * t521;
+        let t3211 = t116 * t3165;
+        let t3212 = t107 * t109 * t522;
+        let t3213 = t117 * t3166;
+        let t3214 = t526 * t2918;
+        let t3215 = t107 * t3170;
+        let t3216 = t107 * t108 * t528;
+        let t3217 = t107 * t109 * t529;
+        let t3218 = t532 * t2918;
+        let t3219 = t84 * t99 * t108 * t513;
+        let t3220 = t118 * t3159;
+        let t3221 = t84 * t99 * t109 * t514;
+        let t3222 = t119 * t3160;
+        let t3223 = t84 * t98 * t518;
+        let t3224 = t84 * t99 * t3164;
+        let t3225 = t84 * t99 * t108 * t521;
+        let t3226 = t118 * t3165;
+        let t3227 = t84 * t99 * t109 * t522;
+        let t3228 = t119 * t3166;
+        let t3229 = t84 * t98 * t526;
+        let t3230 = t84 * t99 * t3170;
+        let t3231 = t84 * t99 * t108 * t528;
+        let t3232 = t84 * t99 * t109 * t529;
+        let t3233 = t84 * t98 * t532;
+        let t3234 = t98 * t108 * t521;
+        let t3235 = t99 * t108 * t3165;
+        let t3236 = t98 * t109 * t522;
+        let t3237 = t99 * t109 * t3166;
+        let t3238 = t99 * t526;
+        let t3239 = t98 * t3170;
+        let t3240 = t98 * t108 * t528;
+        let t3241 = t98 * t109 * t529;
+        let t3242 = t99 * t532;
+        (
+            t3174,
+            t3175,
+            t3176,
+            t3177,
+            t3178,
+            t3179,
+            t3180,
+            t3181,
+            t3182,
+            t3183,
+            t3184,
+            t3185,
+            t3186,
+            t3187,
+            t3188,
+            t3189,
+            t3190,
+            t3191,
+            t3192,
+            t3193,
+            t3194,
+            t3195,
+            t3196,
+            t3197,
+            t3198,
+            t3199,
+            t3200,
+            t3201,
+            t3202,
+            t3203,
+            t3204,
+            t3205,
+            t3206,
+            t3207,
+            t3208,
+            t3209,
+            t3210,
+            t3211,
+            t3212,
+            t3213,
+            t3214,
+            t3215,
+            t3216,
+            t3217,
+            t3218,
+            t3219,
+            t3220,
+            t3221,
+            t3222,
+            t3223,
+            t3224,
+            t3225,
+            t3226,
+            t3227,
+            t3228,
+            t3229,
+            t3230,
+            t3231,
+            t3232,
+            t3233,
+            t3234,
+            t3235,
+            t3236,
+            t3237,
+            t3238,
+            t3239,
+            t3240,
+            t3241,
+            t3242,
+        )
+    };
+    let (
+        t3243,
+        t3244,
+        t3245,
+        t3246,
+        t3247,
+        t3248,
+        t3249,
+        t3250,
+        t3251,
+        t3252,
+        t3253,
+        t3254,
+        t3255,
+        t3256,
+        t3257,
+        t3258,
+        t3259,
+        t3260,
+        t3261,
+        t3262,
+        t3263,
+        t3264,
+        t3265,
+        t3266,
+        t3267,
+        t3268,
+        t3269,
+        t3270,
+        t3271,
+        t3272,
+        t3273,
+        t3274,
+        t3275,
+        t3276,
+        t3277,
+        t3278,
+        t3279,
+        t3280,
+        t3281,
+        t3282,
+        t3283,
+        t3284,
+        t3285,
+        t3286,
+        t3287,
+        t3288,
+        t3289,
+        t3290,
+        t3291,
+        t3292,
+        t3293,
+        t3294,
+        t3295,
+        t3296,
+        t3297,
+        t3298,
+        t3299,
+        t3300,
+        t3301,
+        t3302,
+        t3303,
+        t3304,
+        t3305,
+        t3306,
+        t3307,
+        t3308,
+        t3309,
+        t3310,
+        t3311,
+    ) = {
+        let t3243 = t877 * t303 * t2967;
+        let t3244 = t44 * (t3243 - t302 * t2966 - t304 * t2966);
+        let t3245 = t63 * t305 * t2967;
+        let t3246 = t63 * t303 * t2968;
+        let t3247 = t64 * t305 * t2966;
+        let t3248 = t44 * (t64 * t302 * t2968 - t3245 - t3246 - t3247);
+        let t3249 = t311 * t2967;
+        let t3250 = t303 * t2970;
+        let t3251 = t312 * t2966;
+        let t3252 = t44 * (t3249 + t3250 + t3251 + t302 * t2971);
+        let t3253 = t317 * t2967;
+        let t3254 = t303 * t2973;
+        let t3255 = t318 * t2966;
+        let t3256 = t44 * (t3255 - t3253 - t3254 + t302 * t2974);
+        let t3257 = t323 * t2967;
+        let t3258 = t303 * t2976;
+        let t3259 = t324 * t2966;
+        let t3260 = t3257 + t3258 + t3259 + t302 * t2977;
+        let t3261 = t44 * t3260;
+        let t3262 = t326 * t2967;
+        let t3263 = t303 * t2979;
+        let t3264 = t327 * t2966;
+        let t3265 = t44 * (t3264 - t3262 - t3263 + t302 * t2980);
+        let t3266 = t332 * t2967;
+        let t3267 = t303 * t2985;
+        let t3268 = t333 * t2966;
+        let t3269 = t44 * (t302 * t2986 - t3266 - t3267 - t3268);
+        let t3270 = t44 * t2969;
+        let t3271 = t44 * t2972;
+        let t3272 = t44 * t2975;
+        let t3273 = t44 * t2978;
+        let t3274 = t44 * t2981;
+        let t3275 = t44 * t2987;
+        let t3276 = t44 * (t3243 - t877 * t304 * t2966);
+        let t3277 = t44 * (t64 * t304 * t2968 - t3245 - t3246 - t3247);
+        let t3278 = t44 * (t3249 + t3250 + t3251 + t304 * t2971);
+        let t3279 = t44 * (t3255 - t3253 - t3254 + t304 * t2974);
+        let t3280 = t3257 + t3258 + t3259 + t304 * t2977;
+        let t3281 = t44 * t3280;
+        let t3282 = t44 * (t3264 - t3262 - t3263 + t304 * t2980);
+        let t3283 = t44 * (t304 * t2986 - t3266 - t3267 - t3268);
+        let t3284 = t44
+            * (t877 * t305 * t355 * t2968 + t877 * t305 * t357 * t2968
+                - t877 * t306 * t2969);
+        let t3285 = t44
+            * (t63 * t311 * t2968 + t63 * t305 * t2970 + t64 * t312 * t2968
+                - t64 * t305 * t2971 + t313 * t2969 - t306 * t2972);
+        let t3286 = t44
+            * (t63 * t317 * t2968 + t63 * t305 * t2973 - t64 * t318 * t2968
+                + t64 * t305 * t2974 + t319 * t2969 - t306 * t2975);
+        let t3287 = t63 * t323 * t2968 + t63 * t305 * t2976 + t64 * t324 * t2968
+            - t64 * t305 * t2977 + t325 * t2969 - t306 * t2978;
+        let t3288 = t44 * t3287;
+        let t3289 = t44
+            * (t63 * t326 * t2968 + t63 * t305 * t2979 - t64 * t327 * t2968
+                + t64 * t305 * t2980 + t328 * t2969 - t306 * t2981);
+        let t3290 = t44
+            * (t63 * t332 * t2968 + t63 * t305 * t2985 + t64 * t333 * t2968
+                + t64 * t305 * t2986 + t334 * t2969 + t306 * t2987);
+        let t3291 = t44
+            * (t877 * t311 * t2970 - t877 * t312 * t2971 + t877 * t313 * t2972);
+        let t3292 = t44
+            * (t317 * t2970 + t311 * t2973 + t318 * t2971 + t312 * t2974 + t319 * t2972
+                + t313 * t2975);
+        let t3293 = t323 * t2970 + t311 * t2976 - t324 * t2971 - t312 * t2977
+            + t325 * t2972 + t313 * t2978;
+        let t3294 = t44 * t3293;
+        let t3295 = t44
+            * (t326 * t2970 + t311 * t2979 + t327 * t2971 + t312 * t2980 + t328 * t2972
+                + t313 * t2981);
+        let t3296 = t44
+            * (t332 * t2970 + t311 * t2985 - t333 * t2971 + t312 * t2986 + t334 * t2972
+                - t313 * t2987);
+        let t3297 = t44
+            * (t877 * t317 * t2973 - t877 * t318 * t2974 + t877 * t319 * t2975);
+        let t3298 = t323 * t2973 + t317 * t2976 + t324 * t2974 + t318 * t2977
+            + t325 * t2975 + t319 * t2978;
+        let t3299 = t44 * t3298;
+        let t3300 = t44
+            * (t326 * t2973 + t317 * t2979 - t327 * t2974 - t318 * t2980 + t328 * t2975
+                + t319 * t2981);
+        let t3301 = t44
+            * (t332 * t2973 + t317 * t2985 + t333 * t2974 - t318 * t2986 + t334 * t2975
+                - t319 * t2987);
+        let t3302 = t877 * t323 * t2976 - t877 * t324 * t2977 + t877 * t325 * t2978;
+        let t3303 = t326 * t2976 + t323 * t2979 + t327 * t2977 + t324 * t2980
+            + t328 * t2978 + t325 * t2981;
+        let t3304 = t44 * t3303;
+        let t3305 = t44
+            * (t877 * t326 * t2979 - t877 * t327 * t2980 + t877 * t328 * t2981);
+        let t3306 = t332 * t2979 + t326 * t2985 + t333 * t2980 - t327 * t2986
+            + t334 * t2981 - t328 * t2987;
+        let t3307 = t44 * t3306;
+        let t3308 = t877 * t332 * t2985 + t877 * t333 * t2986 - t877 * t334 * t2987;
+        let t3309 = t50 * t2919;
+        let t3310 = t52 * t2920;
+        let t3311 = t53 * t105 * t109;
+        (
+            t3243,
+            t3244,
+            t3245,
+            t3246,
+            t3247,
+            t3248,
+            t3249,
+            t3250,
+            t3251,
+            t3252,
+            t3253,
+            t3254,
+            t3255,
+            t3256,
+            t3257,
+            t3258,
+            t3259,
+            t3260,
+            t3261,
+            t3262,
+            t3263,
+            t3264,
+            t3265,
+            t3266,
+            t3267,
+            t3268,
+            t3269,
+            t3270,
+            t3271,
+            t3272,
+            t3273,
+            t3274,
+            t3275,
+            t3276,
+            t3277,
+            t3278,
+            t3279,
+            t3280,
+            t3281,
+            t3282,
+            t3283,
+            t3284,
+            t3285,
+            t3286,
+            t3287,
+            t3288,
+            t3289,
+            t3290,
+            t3291,
+            t3292,
+            t3293,
+            t3294,
+            t3295,
+            t3296,
+            t3297,
+            t3298,
+            t3299,
+            t3300,
+            t3301,
+            t3302,
+            t3303,
+            t3304,
+            t3305,
+            t3306,
+            t3307,
+            t3308,
+            t3309,
+            t3310,
+            t3311,
+        )
+    };
+    let (
+        t3312,
+        t3313,
+        t3314,
+        t3315,
+        t3316,
+        t3317,
+        t3318,
+        t3319,
+        t3320,
+        t3321,
+        t3322,
+        t3323,
+        t3324,
+        t3325,
+        t3326,
+        t3327,
+        t3328,
+        t3329,
+        t3330,
+        t3331,
+        t3332,
+        t3333,
+        t3334,
+        t3335,
+        t3336,
+        t3337,
+        t3338,
+        t3339,
+        t3340,
+        t3341,
+        t3342,
+        t3343,
+        t3344,
+        t3345,
+        t3346,
+        t3347,
+        t3348,
+        t3349,
+        t3350,
+        t3351,
+        t3352,
+        t3353,
+        t3354,
+        t3355,
+        t3356,
+        t3357,
+        t3358,
+        t3359,
+        t3360,
+        t3361,
+        t3362,
+        t3363,
+        t3364,
+        t3365,
+        t3366,
+        t3367,
+        t3368,
+        t3369,
+        t3370,
+        t3371,
+        t3372,
+        t3373,
+        t3374,
+        t3375,
+        t3376,
+        t3377,
+        t3378,
+        t3379,
+        t3380,
+    ) = {
+        let t3312 = t48 * t2921 - t49 * t2922 - t50 * t107 * t109;
+        let t3313 = t51 * t2922 - t49 * t2921 - t52 * t107 * t109;
+        let t3314 = t50 * t2921;
+        let t3315 = t52 * t2922;
+        let t3316 = t53 * t107 * t109;
+        let t3317 = t3316 - t3314 - t3315;
+        let t3318 = t48 * t2923 - t49 * t2924 + t560 * t84 * t99 * t109;
+        let t3319 = t51 * t2924 - t49 * t2923 + t562 * t84 * t99 * t109;
+        let t3320 = t50 * t2923;
+        let t3321 = t52 * t2924;
+        let t3322 = t566 * t84 * t99 * t109;
+        let t3323 = t3320 + t3321 + t3322;
+        let t3324 = t560 * t98 * t109 - t48 * t2925 - t49 * t2926;
+        let t3325 = t49 * t2925 + t51 * t2926 + t562 * t98 * t109;
+        let t3326 = t50 * t2925;
+        let t3327 = t52 * t2926;
+        let t3328 = t566 * t98 * t109;
+        let t3329 = t3326 - t3327 - t3328;
+        let t3330 = t561 * t2919;
+        let t3331 = t127 * (t48 * t2919 - t49 * t2920 - t50 * t105 * t109);
+        let t3332 = t563 * t2920;
+        let t3333 = t128 * (t51 * t2920 - t49 * t2919 - t52 * t105 * t109);
+        let t3334 = t105 * t109 * t568;
+        let t3335 = t115 * (t3311 - t3309 - t3310);
+        let t3336 = t570 * t2919;
+        let t3337 = t127 * t3312;
+        let t3338 = t571 * t2920;
+        let t3339 = t128 * t3313;
+        let t3340 = t105 * t109 * t575;
+        let t3341 = t115 * t3317;
+        let t3342 = t577 * t2919;
+        let t3343 = t127 * t3318;
+        let t3344 = t578 * t2920;
+        let t3345 = t128 * t3319;
+        let t3346 = t105 * t109 * t582;
+        let t3347 = t115 * t3323;
+        let t3348 = t584 * t2919;
+        let t3349 = t127 * t3324;
+        let t3350 = t585 * t2920;
+        let t3351 = t128 * t3325;
+        let t3352 = t105 * t109 * t589;
+        let t3353 = t115 * t3329;
+        let t3354 = t592 * t2919;
+        let t3355 = t594 * t2920;
+        let t3356 = t105 * t109 * t598;
+        let t3357 = t600 * t2919;
+        let t3358 = t601 * t2920;
+        let t3359 = t105 * t109 * t604;
+        let t3360 = t570 * t2921;
+        let t3361 = t129 * t3312;
+        let t3362 = t571 * t2922;
+        let t3363 = t130 * t3313;
+        let t3364 = t107 * t109 * t575;
+        let t3365 = t117 * t3317;
+        let t3366 = t577 * t2921;
+        let t3367 = t129 * t3318;
+        let t3368 = t578 * t2922;
+        let t3369 = t130 * t3319;
+        let t3370 = t107 * t109 * t582;
+        let t3371 = t117 * t3323;
+        let t3372 = t584 * t2921;
+        let t3373 = t129 * t3324;
+        let t3374 = t585 * t2922;
+        let t3375 = t130 * t3325;
+        let t3376 = t107 * t109 * t589;
+        let t3377 = t117 * t3329;
+        let t3378 = t592 * t2921;
+        let t3379 = t594 * t2922;
+        let t3380 = t107 * t109 * t598;
+        (
+            t3312,
+            t3313,
+            t3314,
+            t3315,
+            t3316,
+            t3317,
+            t3318,
+            t3319,
+            t3320,
+            t3321,
+            t3322,
+            t3323,
+            t3324,
+            t3325,
+            t3326,
+            t3327,
+            t3328,
+            t3329,
+            t3330,
+            t3331,
+            t3332,
+            t3333,
+            t3334,
+            t3335,
+            t3336,
+            t3337,
+            t3338,
+            t3339,
+            t3340,
+            t3341,
+            t3342,
+            t3343,
+            t3344,
+            t3345,
+            t3346,
+            t3347,
+            t3348,
+            t3349,
+            t3350,
+            t3351,
+            t3352,
+            t3353,
+            t3354,
+            t3355,
+            t3356,
+            t3357,
+            t3358,
+            t3359,
+            t3360,
+            t3361,
+            t3362,
+            t3363,
+            t3364,
+            t3365,
+            t3366,
+            t3367,
+            t3368,
+            t3369,
+            t3370,
+            t3371,
+            t3372,
+            t3373,
+            t3374,
+            t3375,
+            t3376,
+            t3377,
+            t3378,
+            t3379,
+            t3380,
+        )
+    };
+    let (
+        t3381,
+        t3382,
+        t3383,
+        t3384,
+        t3385,
+        t3386,
+        t3387,
+        t3388,
+        t3389,
+        t3390,
+        t3391,
+        t3392,
+        t3393,
+        t3394,
+        t3395,
+        t3396,
+        t3397,
+        t3398,
+        t3399,
+        t3400,
+        t3401,
+        t3402,
+        t3403,
+        t3404,
+        t3405,
+        t3406,
+        t3407,
+        t3408,
+        t3409,
+        t3410,
+        t3411,
+        t3412,
+        t3413,
+        t3414,
+        t3415,
+        t3416,
+        t3417,
+        t3418,
+        t3419,
+        t3420,
+        t3421,
+        t3422,
+        t3423,
+        t3424,
+        t3425,
+        t3426,
+        t3427,
+        t3428,
+        t3429,
+        t3430,
+        t3431,
+        t3432,
+        t3433,
+        t3434,
+        t3435,
+        t3436,
+        t3437,
+        t3438,
+        t3439,
+        t3440,
+        t3441,
+        t3442,
+        t3443,
+        t3444,
+        t3445,
+        t3446,
+        t3447,
+        t3448,
+        t3449,
+    ) = {
+        let t3381 = t600 * t2921;
+        let t3382 = t601 * t2922;
+        let t3383 = t107 * t109 * t604;
+        let t3384 = t577 * t2923;
+        let t3385 = t131 * t3318;
+        let t3386 = t578 * t2924;
+        let t3387 = t132 * t3319;
+        let t3388 = t84 * t99 * t109 * t582;
+        let t3389 = t119 * t3323;
+        let t3390 = t584 * t2923;
+        let t3391 = t131 * t3324;
+        let t3392 = t585 * t2924;
+        let t3393 = t132 * t3325;
+        let t3394 = t84 * t99 * t109 * t589;
+        let t3395 = t119 * t3329;
+        let t3396 = t592 * t2923;
+        let t3397 = t594 * t2924;
+        let t3398 = t84 * t99 * t109 * t598;
+        let t3399 = t600 * t2923;
+        let t3400 = t601 * t2924;
+        let t3401 = t84 * t99 * t109 * t604;
+        let t3402 = t584 * t2925;
+        let t3403 = t133 * t3324;
+        let t3404 = t585 * t2926;
+        let t3405 = t134 * t3325;
+        let t3406 = t98 * t109 * t589;
+        let t3407 = t99 * t109 * t3329;
+        let t3408 = t592 * t2925;
+        let t3409 = t594 * t2926;
+        let t3410 = t98 * t109 * t598;
+        let t3411 = t600 * t2925;
+        let t3412 = t601 * t2926;
+        let t3413 = t98 * t109 * t604;
+        let t3414 = t436 * t2928 - t487 * t2942 - t548 * t2967;
+        let t3415 = t26 * t2927 + t35 * t2941 - t44 * t2966;
+        let t3416 = t644 * t3414;
+        let t3417 = t645 * t3414;
+        let t3418 = t644 * t3415;
+        let t3419 = t645 * t3415;
+        let t3420 = t26 * (t877 * t226 * t2927 - t2988) + t3047 + t3048 - t3049 - t3050
+            - t3051 + t35 * (t3096 + t877 * t265 * t2941) + t3171 + t3172 - t3173 + t3174
+            - t3175 - t3176 + t44 * (t3243 - t877 * t302 * t2966) + t3330 + t3331 + t3332
+            - t3333 + t3334 - t3335;
+        let t3421 = t35 * t63 * t2943 - t26 * t63 * t2929 + t44 * t63 * t2968;
+        let t3422 = t35 * t64 * t2943 - t26 * t64 * t2929 + t44 * t64 * t2968;
+        let t3423 = t644 * t3421;
+        let t3424 = t645 * t3421;
+        let t3425 = t644 * t3422;
+        let t3426 = t645 * t3422;
+        let t3427 = t26 * t2931 + t35 * t2945 + t44 * t2970;
+        let t3428 = t26 * t2932 + t35 * t2946 - t44 * t2971;
+        let t3429 = t644 * t3427;
+        let t3430 = t645 * t3427;
+        let t3431 = t644 * t3428;
+        let t3432 = t645 * t3428;
+        let t3433 = t26 * t2934 + t35 * t2948 + t44 * t2973;
+        let t3434 = t26 * t2935 - t35 * t2949 + t44 * t2974;
+        let t3435 = t644 * t3433;
+        let t3436 = t645 * t3433;
+        let t3437 = t644 * t3434;
+        let t3438 = t645 * t3434;
+        let t3439 = t26 * t2937 + t35 * t2951 + t44 * t2976;
+        let t3440 = t26 * t2938 + t35 * t2952 - t44 * t2977;
+        let t3441 = t644 * t3439;
+        let t3442 = t645 * t3439;
+        let t3443 = t644 * t3440;
+        let t3444 = t645 * t3440;
+        let t3445 = t35 * t2954 + t44 * t2979;
+        let t3446 = t35 * t2955 + t44 * t2980;
+        let t3447 = t644 * t3445;
+        let t3448 = t645 * t3445;
+        let t3449 = t644 * t3446;
+        (
+            t3381,
+            t3382,
+            t3383,
+            t3384,
+            t3385,
+            t3386,
+            t3387,
+            t3388,
+            t3389,
+            t3390,
+            t3391,
+            t3392,
+            t3393,
+            t3394,
+            t3395,
+            t3396,
+            t3397,
+            t3398,
+            t3399,
+            t3400,
+            t3401,
+            t3402,
+            t3403,
+            t3404,
+            t3405,
+            t3406,
+            t3407,
+            t3408,
+            t3409,
+            t3410,
+            t3411,
+            t3412,
+            t3413,
+            t3414,
+            t3415,
+            t3416,
+            t3417,
+            t3418,
+            t3419,
+            t3420,
+            t3421,
+            t3422,
+            t3423,
+            t3424,
+            t3425,
+            t3426,
+            t3427,
+            t3428,
+            t3429,
+            t3430,
+            t3431,
+            t3432,
+            t3433,
+            t3434,
+            t3435,
+            t3436,
+            t3437,
+            t3438,
+            t3439,
+            t3440,
+            t3441,
+            t3442,
+            t3443,
+            t3444,
+            t3445,
+            t3446,
+            t3447,
+            t3448,
+            t3449,
+        )
+    };
+    let (
+        t3450,
+        t3451,
+        t3452,
+        t3453,
+        t3454,
+        t3455,
+        t3456,
+        t3457,
+        t3458,
+        t3459,
+        t3460,
+        t3461,
+        t3462,
+        t3463,
+        t3464,
+        t3465,
+        t3466,
+        t3467,
+        t3468,
+        t3469,
+        t3470,
+        t3471,
+        t3472,
+        t3473,
+        t3474,
+        t3475,
+        t3476,
+        t3477,
+        t3478,
+        t3479,
+        t3480,
+        t3481,
+        t3482,
+        t3483,
+        t3484,
+        t3485,
+        t3486,
+        t3487,
+        t3488,
+        t3489,
+        t3490,
+        t3491,
+        t3492,
+        t3493,
+        t3494,
+        t3495,
+        t3496,
+        t3497,
+        t3498,
+        t3499,
+        t3500,
+        t3501,
+        t3502,
+        t3503,
+        t3504,
+        t3505,
+        t3506,
+        t3507,
+        t3508,
+        t3509,
+        t3510,
+        t3511,
+        t3512,
+        t3513,
+        t3514,
+        t3515,
+        t3516,
+        t3517,
+        t3518,
+    ) = {
+        let t3450 = t645 * t3446;
+        let t3451 = t44 * t644 * t2985;
+        let t3452 = t44 * t645 * t2985;
+        let t3453 = t44 * t644 * t2986;
+        let t3454 = t548 * t645 * t2986;
+        let t3455 = t100 * t108 + t86 * t109;
+        let t3456 = t102 * t108 + t88 * t109;
+        let t3457 = t104 * t108 + t90 * t109;
+        let t3458 = t73 * t84 * t109 - t106 * t108;
+        let t3459 = t84 * t98 * t108 + t83 * t109;
+        let t3460 = t36 * t111 + t37 * t3455;
+        let t3461 = t36 * t113 + t37 * t3456;
+        let t3462 = t36 * t115 + t37 * t3457;
+        let t3463 = t64 * t3461 + t63 * t3460;
+        let t3464 = t64 * t66 * t3462 - t65 * t3461;
+        let t3465 = t65 * t3460 - t63 * t66 * t3462;
+        let t3466 = t63 * t66 * t3461 - t64 * t66 * t3460;
+        let t3467 = t66 * t73 * t3461 - t77 * t3462;
+        let t3468 = t66 * t73 * t3460 + t75 * t3462;
+        let t3469 = t75 * t3461 + t77 * t3460;
+        let t3470 = t88 * t3462 - t90 * t3461;
+        let t3471 = t90 * t3460 - t86 * t3462;
+        let t3472 = t86 * t3461 - t88 * t3460;
+        let t3473 = t105 * t3461 - t103 * t3462;
+        let t3474 = t105 * t3460 + t101 * t3462;
+        let t3475 = t101 * t3461 + t103 * t3460;
+        let t3476 = t45 * t111 * t123;
+        let t3477 = nalgebra::convert::<f64, T>(0.0021573378839590445_f64);
+        let t3478 = t3477 * t111 * t124;
+        let t3479 = t294 * t3455;
+        let t3480 = t45 * t113 * t123;
+        let t3481 = t3477 * t113 * t124;
+        let t3482 = t294 * t3456;
+        let t3483 = t45 * t115 * t123;
+        let t3484 = t3477 * t115 * t124;
+        let t3485 = t294 * t3457;
+        let t3486 = t61 * t111 + t3476 + t3478 + t3479;
+        let t3487 = t61 * t113 + t3480 + t3481 + t3482;
+        let t3488 = t61 * t115 + t3483 + t3484 + t3485;
+        let t3489 = t64 * t3487 + t63 * t3486;
+        let t3490 = t64 * t66 * t3488 - t65 * t3487;
+        let t3491 = t65 * t3486 - t63 * t66 * t3488;
+        let t3492 = t63 * t66 * t3487 - t64 * t66 * t3486;
+        let t3493 = t66 * t73 * t3487 - t77 * t3488;
+        let t3494 = t66 * t73 * t3486 + t75 * t3488;
+        let t3495 = t75 * t3487 + t77 * t3486;
+        let t3496 = t88 * t3488 - t90 * t3487;
+        let t3497 = t90 * t3486 - t86 * t3488;
+        let t3498 = t86 * t3487 - t88 * t3486;
+        let t3499 = t105 * t3487 - t103 * t3488;
+        let t3500 = t105 * t3486 + t101 * t3488;
+        let t3501 = t101 * t3487 + t103 * t3486;
+        let t3502 = t3476 + t3478 + t3479;
+        let t3503 = t3480 + t3481 + t3482;
+        let t3504 = t3483 + t3484 + t3485;
+        let t3505 = t331 * t3456 - t113 * t3504 - t330 * t3457 + t115 * t3503;
+        let t3506 = t329 * t3457 - t115 * t3502 - t331 * t3455 + t111 * t3504;
+        let t3507 = t330 * t3455 - t111 * t3503 - t329 * t3456 + t113 * t3502;
+        let t3508 = t877 * t266 * t3461;
+        let t3509 = t35 * (t3508 + t265 * t3460 + t267 * t3460);
+        let t3510 = t63 * t268 * t3461;
+        let t3511 = t63 * t266 * t3462;
+        let t3512 = t64 * t268 * t3460;
+        let t3513 = t35 * (t3512 - t3510 - t3511 + t64 * t265 * t3462);
+        let t3514 = t274 * t3461;
+        let t3515 = t266 * t3464;
+        let t3516 = t275 * t3460;
+        let t3517 = t35 * (t3516 - t3514 - t3515 + t265 * t3465);
+        let t3518 = t280 * t3461;
+        (
+            t3450,
+            t3451,
+            t3452,
+            t3453,
+            t3454,
+            t3455,
+            t3456,
+            t3457,
+            t3458,
+            t3459,
+            t3460,
+            t3461,
+            t3462,
+            t3463,
+            t3464,
+            t3465,
+            t3466,
+            t3467,
+            t3468,
+            t3469,
+            t3470,
+            t3471,
+            t3472,
+            t3473,
+            t3474,
+            t3475,
+            t3476,
+            t3477,
+            t3478,
+            t3479,
+            t3480,
+            t3481,
+            t3482,
+            t3483,
+            t3484,
+            t3485,
+            t3486,
+            t3487,
+            t3488,
+            t3489,
+            t3490,
+            t3491,
+            t3492,
+            t3493,
+            t3494,
+            t3495,
+            t3496,
+            t3497,
+            t3498,
+            t3499,
+            t3500,
+            t3501,
+            t3502,
+            t3503,
+            t3504,
+            t3505,
+            t3506,
+            t3507,
+            t3508,
+            t3509,
+            t3510,
+            t3511,
+            t3512,
+            t3513,
+            t3514,
+            t3515,
+            t3516,
+            t3517,
+            t3518,
+        )
+    };
+    let (
+        t3519,
+        t3520,
+        t3521,
+        t3522,
+        t3523,
+        t3524,
+        t3525,
+        t3526,
+        t3527,
+        t3528,
+        t3529,
+        t3530,
+        t3531,
+        t3532,
+        t3533,
+        t3534,
+        t3535,
+        t3536,
+        t3537,
+        t3538,
+        t3539,
+        t3540,
+        t3541,
+        t3542,
+        t3543,
+        t3544,
+        t3545,
+        t3546,
+        t3547,
+        t3548,
+        t3549,
+        t3550,
+        t3551,
+        t3552,
+        t3553,
+        t3554,
+        t3555,
+        t3556,
+        t3557,
+        t3558,
+        t3559,
+        t3560,
+        t3561,
+        t3562,
+        t3563,
+        t3564,
+        t3565,
+        t3566,
+        t3567,
+        t3568,
+        t3569,
+        t3570,
+        t3571,
+        t3572,
+        t3573,
+        t3574,
+        t3575,
+        t3576,
+        t3577,
+        t3578,
+        t3579,
+        t3580,
+        t3581,
+        t3582,
+        t3583,
+        t3584,
+        t3585,
+        t3586,
+        t3587,
+    ) = {
+        let t3519 = t266 * t3467;
+        let t3520 = t281 * t3460;
+        let t3521 = t35 * (t3518 + t3519 + t3520 + t265 * t3468);
+        let t3522 = t286 * t3461;
+        let t3523 = t266 * t3470;
+        let t3524 = t287 * t3460;
+        let t3525 = t35 * (t3524 - t3522 - t3523 + t265 * t3471);
+        let t3526 = t289 * t3461;
+        let t3527 = t266 * t3473;
+        let t3528 = t290 * t3460;
+        let t3529 = t3526 + t3527 + t3528 + t265 * t3474;
+        let t3530 = t35 * t3529;
+        let t3531 = t35 * t3463;
+        let t3532 = t35 * t3466;
+        let t3533 = t35 * t3469;
+        let t3534 = t35 * t3472;
+        let t3535 = t35 * t3475;
+        let t3536 = t35 * (t3508 + t877 * t267 * t3460);
+        let t3537 = t35 * (t3512 - t3510 - t3511 + t64 * t267 * t3462);
+        let t3538 = t35 * (t3516 - t3514 - t3515 + t267 * t3465);
+        let t3539 = t35 * (t3518 + t3519 + t3520 + t267 * t3468);
+        let t3540 = t35 * (t3524 - t3522 - t3523 + t267 * t3471);
+        let t3541 = t3526 + t3527 + t3528 + t267 * t3474;
+        let t3542 = t35 * t3541;
+        let t3543 = t35
+            * (t877 * t268 * t355 * t3462 + t877 * t268 * t357 * t3462
+                + t877 * t269 * t3463);
+        let t3544 = t35
+            * (t63 * t274 * t3462 + t63 * t268 * t3464 + t64 * t275 * t3462
+                + t64 * t268 * t3465 - t276 * t3463 - t269 * t3466);
+        let t3545 = t35
+            * (t63 * t280 * t3462 + t63 * t268 * t3467 - t64 * t281 * t3462
+                - t64 * t268 * t3468 - t282 * t3463 - t269 * t3469);
+        let t3546 = t35
+            * (t63 * t286 * t3462 + t63 * t268 * t3470 + t64 * t287 * t3462
+                + t64 * t268 * t3471 - t288 * t3463 - t269 * t3472);
+        let t3547 = t63 * t289 * t3462 + t63 * t268 * t3473 - t64 * t290 * t3462
+            - t64 * t268 * t3474 - t291 * t3463 - t269 * t3475;
+        let t3548 = t35 * t3547;
+        let t3549 = t35
+            * (t877 * t274 * t3464 + t877 * t275 * t3465 + t877 * t276 * t3466);
+        let t3550 = t35
+            * (t280 * t3464 + t274 * t3467 - t281 * t3465 - t275 * t3468 + t282 * t3466
+                + t276 * t3469);
+        let t3551 = t35
+            * (t286 * t3464 + t274 * t3470 + t287 * t3465 + t275 * t3471 + t288 * t3466
+                + t276 * t3472);
+        let t3552 = t289 * t3464 + t274 * t3473 - t290 * t3465 - t275 * t3474
+            + t291 * t3466 + t276 * t3475;
+        let t3553 = t35 * t3552;
+        let t3554 = t35
+            * (t877 * t280 * t3467 + t877 * t281 * t3468 + t877 * t282 * t3469);
+        let t3555 = t35
+            * (t286 * t3467 + t280 * t3470 - t287 * t3468 - t281 * t3471 + t288 * t3469
+                + t282 * t3472);
+        let t3556 = t289 * t3467 + t280 * t3473 + t290 * t3468 + t281 * t3474
+            + t291 * t3469 + t282 * t3475;
+        let t3557 = t35 * t3556;
+        let t3558 = t35
+            * (t877 * t286 * t3470 + t877 * t287 * t3471 + t877 * t288 * t3472);
+        let t3559 = t289 * t3470 + t286 * t3473 - t290 * t3471 - t287 * t3474
+            + t291 * t3472 + t288 * t3475;
+        let t3560 = t35 * t3559;
+        let t3561 = t877 * t289 * t3473 + t877 * t290 * t3474 + t877 * t291 * t3475;
+        let t3562 = t40 * t115;
+        let t3563 = t42 * t3457;
+        let t3564 = t8 * t3458 - t39 * t117;
+        let t3565 = t41 * t3458 - t505;
+        let t3566 = t40 * t117;
+        let t3567 = t42 * t3458;
+        let t3568 = t3566 - t3567;
+        let t3569 = t39 * t119 - t8 * t3459;
+        let t3570 = t512 - t41 * t3459;
+        let t3571 = t40 * t119;
+        let t3572 = t42 * t3459;
+        let t3573 = t3572 - t3571;
+        let t3574 = t39 * t99 * t109 + t8 * t99 * t108;
+        let t3575 = t520 + t41 * t99 * t108;
+        let t3576 = t40 * t99 * t109;
+        let t3577 = t42 * t99 * t108;
+        let t3578 = t3576 + t3577;
+        let t3579 = t39 * t108 - t362 * t109;
+        let t3580 = t527 - t31 * t109;
+        let t3581 = t40 * t108;
+        let t3582 = t498 * t109;
+        let t3583 = t3582 - t3581;
+        let t3584 = t115 * t497;
+        let t3585 = t114 * (t39 * t115 - t8 * t3457);
+        let t3586 = t499 * t3457;
+        let t3587 = t115 * (t496 - t41 * t3457);
+        (
+            t3519,
+            t3520,
+            t3521,
+            t3522,
+            t3523,
+            t3524,
+            t3525,
+            t3526,
+            t3527,
+            t3528,
+            t3529,
+            t3530,
+            t3531,
+            t3532,
+            t3533,
+            t3534,
+            t3535,
+            t3536,
+            t3537,
+            t3538,
+            t3539,
+            t3540,
+            t3541,
+            t3542,
+            t3543,
+            t3544,
+            t3545,
+            t3546,
+            t3547,
+            t3548,
+            t3549,
+            t3550,
+            t3551,
+            t3552,
+            t3553,
+            t3554,
+            t3555,
+            t3556,
+            t3557,
+            t3558,
+            t3559,
+            t3560,
+            t3561,
+            t3562,
+            t3563,
+            t3564,
+            t3565,
+            t3566,
+            t3567,
+            t3568,
+            t3569,
+            t3570,
+            t3571,
+            t3572,
+            t3573,
+            t3574,
+            t3575,
+            t3576,
+            t3577,
+            t3578,
+            t3579,
+            t3580,
+            t3581,
+            t3582,
+            t3583,
+            t3584,
+            t3585,
+            t3586,
+            t3587,
+        )
+    };
+    let (
+        t3588,
+        t3589,
+        t3590,
+        t3591,
+        t3592,
+        t3593,
+        t3594,
+        t3595,
+        t3596,
+        t3597,
+        t3598,
+        t3599,
+        t3600,
+        t3601,
+        t3602,
+        t3603,
+        t3604,
+        t3605,
+        t3606,
+        t3607,
+        t3608,
+        t3609,
+        t3610,
+        t3611,
+        t3612,
+        t3613,
+        t3614,
+        t3615,
+        t3616,
+        t3617,
+        t3618,
+        t3619,
+        t3620,
+        t3621,
+        t3622,
+        t3623,
+        t3624,
+        t3625,
+        t3626,
+        t3627,
+        t3628,
+        t3629,
+        t3630,
+        t3631,
+        t3632,
+        t3633,
+        t3634,
+        t3635,
+        t3636,
+        t3637,
+        t3638,
+        t3639,
+        t3640,
+        t3641,
+        t3642,
+        t3643,
+        t3644,
+        t3645,
+        t3646,
+        t3647,
+        t3648,
+        t3649,
+        t3650,
+        t3651,
+        t3652,
+        t3653,
+        t3654,
+        t3655,
+        t3656,
+    ) = {
+        let t3588 = t105 * (t3563 - t3562);
+        let t3589 = t115 * t506;
+        let t3590 = t114 * t3564;
+        let t3591 = t507 * t3457;
+        let t3592 = t115 * t3565;
+        let t3593 = t105 * t3568;
+        let t3594 = t115 * t513;
+        let t3595 = t114 * t3569;
+        let t3596 = t514 * t3457;
+        let t3597 = t115 * t3570;
+        let t3598 = t105 * t3573;
+        let t3599 = t115 * t521;
+        let t3600 = t114 * t3574;
+        let t3601 = t522 * t3457;
+        let t3602 = t115 * t3575;
+        let t3603 = t105 * t3578;
+        let t3604 = t115 * t528;
+        let t3605 = t114 * t3579;
+        let t3606 = t529 * t3457;
+        let t3607 = t115 * t3580;
+        let t3608 = t105 * t3583;
+        let t3609 = t117 * t506;
+        let t3610 = t116 * t3564;
+        let t3611 = t507 * t3458;
+        let t3612 = t117 * t3565;
+        let t3613 = t107 * t3568;
+        let t3614 = t117 * t513;
+        let t3615 = t116 * t3569;
+        let t3616 = t514 * t3458;
+        let t3617 = t117 * t3570;
+        let t3618 = t107 * t3573;
+        let t3619 = t117 * t521;
+        let t3620 = t116 * t3574;
+        let t3621 = t522 * t3458;
+        let t3622 = t117 * t3575;
+        let t3623 = t107 * t3578;
+        let t3624 = t117 * t528;
+        let t3625 = t116 * t3579;
+        let t3626 = t529 * t3458;
+        let t3627 = t117 * t3580;
+        let t3628 = t107 * t3583;
+        let t3629 = t119 * t513;
+        let t3630 = t118 * t3569;
+        let t3631 = t514 * t3459;
+        let t3632 = t119 * t3570;
+        let t3633 = t84 * t99 * t3573;
+        let t3634 = t119 * t521;
+        let t3635 = t118 * t3574;
+        let t3636 = t522 * t3459;
+        let t3637 = t119 * t3575;
+        let t3638 = t84 * t99 * t3578;
+        let t3639 = t119 * t528;
+        let t3640 = t118 * t3579;
+        let t3641 = t529 * t3459;
+        let t3642 = t119 * t3580;
+        let t3643 = t84 * t99 * t3583;
+        let t3644 = t99 * t109 * t521;
+        let t3645 = t99 * t108 * t3574;
+        let t3646 = t99 * t108 * t522;
+        let t3647 = t99 * t109 * t3575;
+        let t3648 = t98 * t3578;
+        let t3649 = t99 * t109 * t528;
+        let t3650 = t99 * t108 * t3579;
+        let t3651 = t99 * t108 * t529;
+        let t3652 = t99 * t109 * t3580;
+        let t3653 = t98 * t3583;
+        let t3654 = t108 * t528;
+        let t3655 = t109 * t3579;
+        let t3656 = t109 * t529;
+        (
+            t3588,
+            t3589,
+            t3590,
+            t3591,
+            t3592,
+            t3593,
+            t3594,
+            t3595,
+            t3596,
+            t3597,
+            t3598,
+            t3599,
+            t3600,
+            t3601,
+            t3602,
+            t3603,
+            t3604,
+            t3605,
+            t3606,
+            t3607,
+            t3608,
+            t3609,
+            t3610,
+            t3611,
+            t3612,
+            t3613,
+            t3614,
+            t3615,
+            t3616,
+            t3617,
+            t3618,
+            t3619,
+            t3620,
+            t3621,
+            t3622,
+            t3623,
+            t3624,
+            t3625,
+            t3626,
+            t3627,
+            t3628,
+            t3629,
+            t3630,
+            t3631,
+            t3632,
+            t3633,
+            t3634,
+            t3635,
+            t3636,
+            t3637,
+            t3638,
+            t3639,
+            t3640,
+            t3641,
+            t3642,
+            t3643,
+            t3644,
+            t3645,
+            t3646,
+            t3647,
+            t3648,
+            t3649,
+            t3650,
+            t3651,
+            t3652,
+            t3653,
+            t3654,
+            t3655,
+            t3656,
+        )
+    };
+    let (
+        t3657,
+        t3658,
+        t3659,
+        t3660,
+        t3661,
+        t3662,
+        t3663,
+        t3664,
+        t3665,
+        t3666,
+        t3667,
+        t3668,
+        t3669,
+        t3670,
+        t3671,
+        t3672,
+        t3673,
+        t3674,
+        t3675,
+        t3676,
+        t3677,
+        t3678,
+        t3679,
+        t3680,
+        t3681,
+        t3682,
+        t3683,
+        t3684,
+        t3685,
+        t3686,
+        t3687,
+        t3688,
+        t3689,
+        t3690,
+        t3691,
+        t3692,
+        t3693,
+        t3694,
+        t3695,
+        t3696,
+        t3697,
+        t3698,
+        t3699,
+        t3700,
+        t3701,
+        t3702,
+        t3703,
+        t3704,
+        t3705,
+        t3706,
+        t3707,
+        t3708,
+        t3709,
+        t3710,
+        t3711,
+        t3712,
+        t3713,
+        t3714,
+        t3715,
+        t3716,
+        t3717,
+        t3718,
+        t3719,
+        t3720,
+        t3721,
+        t3722,
+        t3723,
+        t3724,
+        t3725,
+    ) = {
+        let t3657 = t108 * t3580;
+        let t3658 = t877 * t303 * t3487;
+        let t3659 = t44 * (t3658 + t302 * t3486 + t304 * t3486);
+        let t3660 = t63 * t305 * t3487;
+        let t3661 = t63 * t303 * t3488;
+        let t3662 = t64 * t305 * t3486;
+        let t3663 = t44 * (t3662 - t3660 - t3661 + t64 * t302 * t3488);
+        let t3664 = t311 * t3487;
+        let t3665 = t303 * t3490;
+        let t3666 = t312 * t3486;
+        let t3667 = t44 * (t3666 - t3664 - t3665 + t302 * t3491);
+        let t3668 = t317 * t3487;
+        let t3669 = t303 * t3493;
+        let t3670 = t318 * t3486;
+        let t3671 = t44 * (t3668 + t3669 + t3670 + t302 * t3494);
+        let t3672 = t323 * t3487;
+        let t3673 = t303 * t3496;
+        let t3674 = t324 * t3486;
+        let t3675 = t44 * (t3674 - t3672 - t3673 + t302 * t3497);
+        let t3676 = t326 * t3487;
+        let t3677 = t303 * t3499;
+        let t3678 = t327 * t3486;
+        let t3679 = t3676 + t3677 + t3678 + t302 * t3500;
+        let t3680 = t44 * t3679;
+        let t3681 = t332 * t3487;
+        let t3682 = t303 * t3505;
+        let t3683 = t333 * t3486;
+        let t3684 = t44 * (t3683 - t3681 - t3682 + t302 * t3506);
+        let t3685 = t44 * t3489;
+        let t3686 = t44 * t3492;
+        let t3687 = t44 * t3495;
+        let t3688 = t44 * t3498;
+        let t3689 = t44 * t3501;
+        let t3690 = t44 * t3507;
+        let t3691 = t44 * (t3658 + t877 * t304 * t3486);
+        let t3692 = t44 * (t3662 - t3660 - t3661 + t64 * t304 * t3488);
+        let t3693 = t44 * (t3666 - t3664 - t3665 + t304 * t3491);
+        let t3694 = t44 * (t3668 + t3669 + t3670 + t304 * t3494);
+        let t3695 = t44 * (t3674 - t3672 - t3673 + t304 * t3497);
+        let t3696 = t3676 + t3677 + t3678 + t304 * t3500;
+        let t3697 = t44 * t3696;
+        let t3698 = t44 * (t3683 - t3681 - t3682 + t304 * t3506);
+        let t3699 = t44
+            * (t877 * t305 * t355 * t3488 + t877 * t305 * t357 * t3488
+                + t877 * t306 * t3489);
+        let t3700 = t44
+            * (t63 * t311 * t3488 + t63 * t305 * t3490 + t64 * t312 * t3488
+                + t64 * t305 * t3491 - t313 * t3489 - t306 * t3492);
+        let t3701 = t44
+            * (t63 * t317 * t3488 + t63 * t305 * t3493 - t64 * t318 * t3488
+                - t64 * t305 * t3494 - t319 * t3489 - t306 * t3495);
+        let t3702 = t44
+            * (t63 * t323 * t3488 + t63 * t305 * t3496 + t64 * t324 * t3488
+                + t64 * t305 * t3497 - t325 * t3489 - t306 * t3498);
+        let t3703 = t63 * t326 * t3488 + t63 * t305 * t3499 - t64 * t327 * t3488
+            - t64 * t305 * t3500 - t328 * t3489 - t306 * t3501;
+        let t3704 = t44 * t3703;
+        let t3705 = t44
+            * (t63 * t332 * t3488 + t63 * t305 * t3505 + t64 * t333 * t3488
+                + t64 * t305 * t3506 - t334 * t3489 - t306 * t3507);
+        let t3706 = t44
+            * (t877 * t311 * t3490 + t877 * t312 * t3491 + t877 * t313 * t3492);
+        let t3707 = t44
+            * (t317 * t3490 + t311 * t3493 - t318 * t3491 - t312 * t3494 + t319 * t3492
+                + t313 * t3495);
+        let t3708 = t44
+            * (t323 * t3490 + t311 * t3496 + t324 * t3491 + t312 * t3497 + t325 * t3492
+                + t313 * t3498);
+        let t3709 = t326 * t3490 + t311 * t3499 - t327 * t3491 - t312 * t3500
+            + t328 * t3492 + t313 * t3501;
+        let t3710 = t44 * t3709;
+        let t3711 = t44
+            * (t332 * t3490 + t311 * t3505 + t333 * t3491 + t312 * t3506 + t334 * t3492
+                + t313 * t3507);
+        let t3712 = t44
+            * (t877 * t317 * t3493 + t877 * t318 * t3494 + t877 * t319 * t3495);
+        let t3713 = t44
+            * (t323 * t3493 + t317 * t3496 - t324 * t3494 - t318 * t3497 + t325 * t3495
+                + t319 * t3498);
+        let t3714 = t326 * t3493 + t317 * t3499 + t327 * t3494 + t318 * t3500
+            + t328 * t3495 + t319 * t3501;
+        let t3715 = t44 * t3714;
+        let t3716 = t44
+            * (t332 * t3493 + t317 * t3505 - t333 * t3494 - t318 * t3506 + t334 * t3495
+                + t319 * t3507);
+        let t3717 = t44
+            * (t877 * t323 * t3496 + t877 * t324 * t3497 + t877 * t325 * t3498);
+        let t3718 = t326 * t3496 + t323 * t3499 - t327 * t3497 - t324 * t3500
+            + t328 * t3498 + t325 * t3501;
+        let t3719 = t44 * t3718;
+        let t3720 = t44
+            * (t332 * t3496 + t323 * t3505 + t333 * t3497 + t324 * t3506 + t334 * t3498
+                + t325 * t3507);
+        let t3721 = t877 * t326 * t3499 + t877 * t327 * t3500 + t877 * t328 * t3501;
+        let t3722 = t877 * t332 * t3505 + t877 * t333 * t3506 + t877 * t334 * t3507;
+        let t3723 = t50 * t115 * t123;
+        let t3724 = t562 * t115 * t124;
+        let t3725 = t566 * t3457;
+        (
+            t3657,
+            t3658,
+            t3659,
+            t3660,
+            t3661,
+            t3662,
+            t3663,
+            t3664,
+            t3665,
+            t3666,
+            t3667,
+            t3668,
+            t3669,
+            t3670,
+            t3671,
+            t3672,
+            t3673,
+            t3674,
+            t3675,
+            t3676,
+            t3677,
+            t3678,
+            t3679,
+            t3680,
+            t3681,
+            t3682,
+            t3683,
+            t3684,
+            t3685,
+            t3686,
+            t3687,
+            t3688,
+            t3689,
+            t3690,
+            t3691,
+            t3692,
+            t3693,
+            t3694,
+            t3695,
+            t3696,
+            t3697,
+            t3698,
+            t3699,
+            t3700,
+            t3701,
+            t3702,
+            t3703,
+            t3704,
+            t3705,
+            t3706,
+            t3707,
+            t3708,
+            t3709,
+            t3710,
+            t3711,
+            t3712,
+            t3713,
+            t3714,
+            t3715,
+            t3716,
+            t3717,
+            t3718,
+            t3719,
+            t3720,
+            t3721,
+            t3722,
+            t3723,
+            t3724,
+            t3725,
+        )
+    };
+    let (
+        t3726,
+        t3727,
+        t3728,
+        t3729,
+        t3730,
+        t3731,
+        t3732,
+        t3733,
+        t3734,
+        t3735,
+        t3736,
+        t3737,
+        t3738,
+        t3739,
+        t3740,
+        t3741,
+        t3742,
+        t3743,
+        t3744,
+        t3745,
+        t3746,
+        t3747,
+        t3748,
+        t3749,
+        t3750,
+        t3751,
+        t3752,
+        t3753,
+        t3754,
+        t3755,
+        t3756,
+        t3757,
+        t3758,
+        t3759,
+        t3760,
+        t3761,
+        t3762,
+        t3763,
+        t3764,
+        t3765,
+        t3766,
+        t3767,
+        t3768,
+        t3769,
+        t3770,
+        t3771,
+        t3772,
+        t3773,
+        t3774,
+        t3775,
+        t3776,
+        t3777,
+        t3778,
+        t3779,
+        t3780,
+        t3781,
+        t3782,
+        t3783,
+        t3784,
+        t3785,
+        t3786,
+        t3787,
+        t3788,
+        t3789,
+        t3790,
+        t3791,
+        t3792,
+        t3793,
+        t3794,
+    ) = {
+        let t3726 = t560 * t3458 - t48 * t117 * t123 - t590 * t117 * t124;
+        let t3727 = t49 * t117 * t123 + t593 * t117 * t124 + t562 * t3458;
+        let t3728 = t50 * t117 * t123;
+        let t3729 = t562 * t117 * t124;
+        let t3730 = t566 * t3458;
+        let t3731 = t3728 - t3729 - t3730;
+        let t3732 = t48 * t119 * t123 + t590 * t119 * t124 - t560 * t3459;
+        let t3733 = t49 * t119 * t123 + t593 * t119 * t124 + t562 * t3459;
+        let t3734 = t50 * t119 * t123;
+        let t3735 = t562 * t119 * t124;
+        let t3736 = t566 * t3459;
+        let t3737 = t3735 - t3734 + t3736;
+        let t3738 = t48 * t99 * t109 * t123 + t590 * t99 * t109 * t124
+            + t560 * t99 * t108;
+        let t3739 = t562 * t99 * t108 - t49 * t99 * t109 * t123
+            - t593 * t99 * t109 * t124;
+        let t3740 = t50 * t99 * t109 * t123;
+        let t3741 = t562 * t99 * t109 * t124;
+        let t3742 = t566 * t99 * t108;
+        let t3743 = t3741 - t3740 - t3742;
+        let t3744 = t48 * t108 * t123 + t590 * t108 * t124 - t50 * t109;
+        let t3745 = t49 * t108 * t123 + t593 * t108 * t124 + t52 * t109;
+        let t3746 = t50 * t108 * t123;
+        let t3747 = t562 * t108 * t124;
+        let t3748 = t53 * t109;
+        let t3749 = t3747 - t3746 + t3748;
+        let t3750 = t115 * t123 * t561;
+        let t3751 = t127 * (t48 * t115 * t123 + t590 * t115 * t124 - t560 * t3457);
+        let t3752 = t115 * t124 * t563;
+        let t3753 = t128 * (t49 * t115 * t123 + t593 * t115 * t124 + t562 * t3457);
+        let t3754 = t568 * t3457;
+        let t3755 = t115 * (t3724 - t3723 + t3725);
+        let t3756 = t115 * t123 * t570;
+        let t3757 = t127 * t3726;
+        let t3758 = t115 * t124 * t571;
+        let t3759 = t128 * t3727;
+        let t3760 = t575 * t3457;
+        let t3761 = t115 * t3731;
+        let t3762 = t115 * t123 * t577;
+        let t3763 = t127 * t3732;
+        let t3764 = t115 * t124 * t578;
+        let t3765 = t128 * t3733;
+        let t3766 = t582 * t3457;
+        let t3767 = t115 * t3737;
+        let t3768 = t115 * t123 * t584;
+        let t3769 = t127 * t3738;
+        let t3770 = t115 * t124 * t585;
+        let t3771 = t128 * t3739;
+        let t3772 = t589 * t3457;
+        let t3773 = t115 * t3743;
+        let t3774 = t115 * t123 * t592;
+        let t3775 = t127 * t3744;
+        let t3776 = t115 * t124 * t594;
+        let t3777 = t128 * t3745;
+        let t3778 = t598 * t3457;
+        let t3779 = t115 * t3749;
+        let t3780 = t115 * t123 * t600;
+        let t3781 = t115 * t124 * t601;
+        let t3782 = t604 * t3457;
+        let t3783 = t117 * t123 * t570;
+        let t3784 = t129 * t3726;
+        let t3785 = t117 * t124 * t571;
+        let t3786 = t130 * t3727;
+        let t3787 = t575 * t3458;
+        let t3788 = t117 * t3731;
+        let t3789 = t117 * t123 * t577;
+        let t3790 = t129 * t3732;
+        let t3791 = t117 * t124 * t578;
+        let t3792 = t130 * t3733;
+        let t3793 = t582 * t3458;
+        let t3794 = t117 * t3737;
+        (
+            t3726,
+            t3727,
+            t3728,
+            t3729,
+            t3730,
+            t3731,
+            t3732,
+            t3733,
+            t3734,
+            t3735,
+            t3736,
+            t3737,
+            t3738,
+            t3739,
+            t3740,
+            t3741,
+            t3742,
+            t3743,
+            t3744,
+            t3745,
+            t3746,
+            t3747,
+            t3748,
+            t3749,
+            t3750,
+            t3751,
+            t3752,
+            t3753,
+            t3754,
+            t3755,
+            t3756,
+            t3757,
+            t3758,
+            t3759,
+            t3760,
+            t3761,
+            t3762,
+            t3763,
+            t3764,
+            t3765,
+            t3766,
+            t3767,
+            t3768,
+            t3769,
+            t3770,
+            t3771,
+            t3772,
+            t3773,
+            t3774,
+            t3775,
+            t3776,
+            t3777,
+            t3778,
+            t3779,
+            t3780,
+            t3781,
+            t3782,
+            t3783,
+            t3784,
+            t3785,
+            t3786,
+            t3787,
+            t3788,
+            t3789,
+            t3790,
+            t3791,
+            t3792,
+            t3793,
+            t3794,
+        )
+    };
+    let (
+        t3795,
+        t3796,
+        t3797,
+        t3798,
+        t3799,
+        t3800,
+        t3801,
+        t3802,
+        t3803,
+        t3804,
+        t3805,
+        t3806,
+        t3807,
+        t3808,
+        t3809,
+        t3810,
+        t3811,
+        t3812,
+        t3813,
+        t3814,
+        t3815,
+        t3816,
+        t3817,
+        t3818,
+        t3819,
+        t3820,
+        t3821,
+        t3822,
+        t3823,
+        t3824,
+        t3825,
+        t3826,
+        t3827,
+        t3828,
+        t3829,
+        t3830,
+        t3831,
+        t3832,
+        t3833,
+        t3834,
+        t3835,
+        t3836,
+        t3837,
+        t3838,
+        t3839,
+        t3840,
+        t3841,
+        t3842,
+        t3843,
+        t3844,
+        t3845,
+        t3846,
+        t3847,
+        t3848,
+        t3849,
+        t3850,
+        t3851,
+        t3852,
+        t3853,
+        t3854,
+        t3855,
+        t3856,
+        t3857,
+        t3858,
+        t3859,
+        t3860,
+        t3861,
+        t3862,
+        t3863,
+    ) = {
+        let t3795 = t117 * t123 * t584;
+        let t3796 = t129 * t3738;
+        let t3797 = t117 * t124 * t585;
+        let t3798 = t130 * t3739;
+        let t3799 = t589 * t3458;
+        let t3800 = t117 * t3743;
+        let t3801 = t117 * t123 * t592;
+        let t3802 = t129 * t3744;
+        let t3803 = t117 * t124 * t594;
+        let t3804 = t130 * t3745;
+        let t3805 = t598 * t3458;
+        let t3806 = t117 * t3749;
+        let t3807 = t117 * t123 * t600;
+        let t3808 = t117 * t124 * t601;
+        let t3809 = t604 * t3458;
+        let t3810 = t119 * t123 * t577;
+        let t3811 = t131 * t3732;
+        let t3812 = t119 * t124 * t578;
+        let t3813 = t132 * t3733;
+        let t3814 = t582 * t3459;
+        let t3815 = t119 * t3737;
+        let t3816 = t119 * t123 * t584;
+        let t3817 = t131 * t3738;
+        let t3818 = t119 * t124 * t585;
+        let t3819 = t132 * t3739;
+        let t3820 = t589 * t3459;
+        let t3821 = t119 * t3743;
+        let t3822 = t119 * t123 * t592;
+        let t3823 = t131 * t3744;
+        let t3824 = t119 * t124 * t594;
+        let t3825 = t132 * t3745;
+        let t3826 = t598 * t3459;
+        let t3827 = t119 * t3749;
+        let t3828 = t119 * t123 * t600;
+        let t3829 = t119 * t124 * t601;
+        let t3830 = t604 * t3459;
+        let t3831 = t99 * t109 * t123 * t584;
+        let t3832 = t133 * t3738;
+        let t3833 = t99 * t109 * t124 * t585;
+        let t3834 = t134 * t3739;
+        let t3835 = t99 * t108 * t589;
+        let t3836 = t99 * t109 * t3743;
+        let t3837 = t99 * t109 * t123 * t592;
+        let t3838 = t133 * t3744;
+        let t3839 = t99 * t109 * t124 * t594;
+        let t3840 = t134 * t3745;
+        let t3841 = t99 * t108 * t598;
+        let t3842 = t99 * t109 * t3749;
+        let t3843 = t99 * t109 * t123 * t600;
+        let t3844 = t99 * t109 * t124 * t601;
+        let t3845 = t99 * t108 * t604;
+        let t3846 = t108 * t123 * t592;
+        let t3847 = t109 * t123 * t3744;
+        let t3848 = t108 * t124 * t594;
+        let t3849 = t109 * t124 * t3745;
+        let t3850 = t109 * t598;
+        let t3851 = t108 * t3749;
+        let t3852 = t108 * t123 * t600;
+        let t3853 = t108 * t124 * t601;
+        let t3854 = t109 * t604;
+        let t3855 = t487 * t3461 + t548 * t3487;
+        let t3856 = t35 * t3460 + t44 * t3486;
+        let t3857 = t644 * t3855;
+        let t3858 = t645 * t3855;
+        let t3859 = t644 * t3856;
+        let t3860 = t645 * t3856;
+        let t3861 = t35 * (t3508 + t877 * t265 * t3460) + t3584 + t3585 - t3586 + t3587
+            - t3588 + t44 * (t3658 + t877 * t302 * t3486) + t3750 + t3751 - t3752 + t3753
+            + t3754 - t3755;
+        let t3862 = t35 * t63 * t3462 + t44 * t63 * t3488;
+        let t3863 = t35 * t64 * t3462 + t44 * t64 * t3488;
+        (
+            t3795,
+            t3796,
+            t3797,
+            t3798,
+            t3799,
+            t3800,
+            t3801,
+            t3802,
+            t3803,
+            t3804,
+            t3805,
+            t3806,
+            t3807,
+            t3808,
+            t3809,
+            t3810,
+            t3811,
+            t3812,
+            t3813,
+            t3814,
+            t3815,
+            t3816,
+            t3817,
+            t3818,
+            t3819,
+            t3820,
+            t3821,
+            t3822,
+            t3823,
+            t3824,
+            t3825,
+            t3826,
+            t3827,
+            t3828,
+            t3829,
+            t3830,
+            t3831,
+            t3832,
+            t3833,
+            t3834,
+            t3835,
+            t3836,
+            t3837,
+            t3838,
+            t3839,
+            t3840,
+            t3841,
+            t3842,
+            t3843,
+            t3844,
+            t3845,
+            t3846,
+            t3847,
+            t3848,
+            t3849,
+            t3850,
+            t3851,
+            t3852,
+            t3853,
+            t3854,
+            t3855,
+            t3856,
+            t3857,
+            t3858,
+            t3859,
+            t3860,
+            t3861,
+            t3862,
+            t3863,
+        )
+    };
+    let (
+        t3864,
+        t3865,
+        t3866,
+        t3867,
+        t3868,
+        t3869,
+        t3870,
+        t3871,
+        t3872,
+        t3873,
+        t3874,
+        t3875,
+        t3876,
+        t3877,
+        t3878,
+        t3879,
+        t3880,
+        t3881,
+        t3882,
+        t3883,
+        t3884,
+        t3885,
+        t3886,
+        t3887,
+        t3888,
+        t3889,
+        t3890,
+        t3891,
+        t3892,
+        t3893,
+        t3894,
+        t3895,
+        t3896,
+        t3897,
+        t3898,
+        t3899,
+        t3900,
+        t3901,
+        t3902,
+        t3903,
+        t3904,
+        t3905,
+        t3906,
+        t3907,
+        t3908,
+        t3909,
+        t3910,
+        t3911,
+        t3912,
+        t3913,
+        t3914,
+        t3915,
+        t3916,
+        t3917,
+        t3918,
+        t3919,
+        t3920,
+        t3921,
+        t3922,
+        t3923,
+        t3924,
+        t3925,
+        t3926,
+        t3927,
+        t3928,
+        t3929,
+        t3930,
+        t3931,
+        t3932,
+    ) = {
+        let t3864 = t644 * t3862;
+        let t3865 = t645 * t3862;
+        let t3866 = t644 * t3863;
+        let t3867 = t645 * t3863;
+        let t3868 = t35 * t3464 + t44 * t3490;
+        let t3869 = t35 * t3465 + t44 * t3491;
+        let t3870 = t644 * t3868;
+        let t3871 = t645 * t3868;
+        let t3872 = t644 * t3869;
+        let t3873 = t645 * t3869;
+        let t3874 = t35 * t3467 + t44 * t3493;
+        let t3875 = t35 * t3468 + t44 * t3494;
+        let t3876 = t644 * t3874;
+        let t3877 = t645 * t3874;
+        let t3878 = t644 * t3875;
+        let t3879 = t645 * t3875;
+        let t3880 = t35 * t3470 + t44 * t3496;
+        let t3881 = t35 * t3471 + t44 * t3497;
+        let t3882 = t644 * t3880;
+        let t3883 = t645 * t3880;
+        let t3884 = t644 * t3881;
+        let t3885 = t645 * t3881;
+        let t3886 = t35 * t3473 + t44 * t3499;
+        let t3887 = t35 * t3474 + t44 * t3500;
+        let t3888 = t644 * t3886;
+        let t3889 = t645 * t3886;
+        let t3890 = t644 * t3887;
+        let t3891 = t645 * t3887;
+        let t3892 = t44 * t644 * t3505;
+        let t3893 = t44 * t645 * t3505;
+        let t3894 = t44 * t644 * t3506;
+        let t3895 = t548 * t645 * t3506;
+        let t3896 = t105 * t124 - t114 * t123;
+        let t3897 = t107 * t124 - t116 * t123;
+        let t3898 = t118 * t123 + t84 * t99 * t124;
+        let t3899 = t99 * t108 * t123 - t98 * t124;
+        let t3900 = t45 * t125 + t46 * (t101 * t124 + t110 * t123);
+        let t3901 = t45 * t126 + t46 * (t103 * t124 - t112 * t123);
+        let t3902 = t45 * t128 + t46 * t3896;
+        let t3903 = t64 * t3901 - t63 * t3900;
+        let t3904 = t65 * t3901 - t64 * t66 * t3902;
+        let t3905 = t65 * t3900 + t63 * t66 * t3902;
+        let t3906 = t63 * t66 * t3901 + t64 * t66 * t3900;
+        let t3907 = t77 * t3902 - t66 * t73 * t3901;
+        let t3908 = t75 * t3902 - t66 * t73 * t3900;
+        let t3909 = t77 * t3900 - t75 * t3901;
+        let t3910 = t90 * t3901 - t88 * t3902;
+        let t3911 = t90 * t3900 + t86 * t3902;
+        let t3912 = t86 * t3901 + t88 * t3900;
+        let t3913 = t103 * t3902 - t105 * t3901;
+        let t3914 = t101 * t3902 - t105 * t3900;
+        let t3915 = t103 * t3900 - t101 * t3901;
+        let t3916 = t113 * t3902 - t115 * t3901;
+        let t3917 = t115 * t3900 + t111 * t3902;
+        let t3918 = t111 * t3901 + t113 * t3900;
+        let t3919 = t877 * t303 * t3901;
+        let t3920 = t44 * (t302 * t3900 - t3919 + t304 * t3900);
+        let t3921 = t63 * t305 * t3901;
+        let t3922 = t63 * t303 * t3902;
+        let t3923 = t64 * t305 * t3900;
+        let t3924 = t44 * (t3921 + t3922 + t3923 - t64 * t302 * t3902);
+        let t3925 = t311 * t3901;
+        let t3926 = t303 * t3904;
+        let t3927 = t312 * t3900;
+        let t3928 = t44 * (t3925 - t3926 + t3927 + t302 * t3905);
+        let t3929 = t317 * t3901;
+        let t3930 = t303 * t3907;
+        let t3931 = t318 * t3900;
+        let t3932 = t44 * (t3929 - t3930 - t3931 + t302 * t3908);
+        (
+            t3864,
+            t3865,
+            t3866,
+            t3867,
+            t3868,
+            t3869,
+            t3870,
+            t3871,
+            t3872,
+            t3873,
+            t3874,
+            t3875,
+            t3876,
+            t3877,
+            t3878,
+            t3879,
+            t3880,
+            t3881,
+            t3882,
+            t3883,
+            t3884,
+            t3885,
+            t3886,
+            t3887,
+            t3888,
+            t3889,
+            t3890,
+            t3891,
+            t3892,
+            t3893,
+            t3894,
+            t3895,
+            t3896,
+            t3897,
+            t3898,
+            t3899,
+            t3900,
+            t3901,
+            t3902,
+            t3903,
+            t3904,
+            t3905,
+            t3906,
+            t3907,
+            t3908,
+            t3909,
+            t3910,
+            t3911,
+            t3912,
+            t3913,
+            t3914,
+            t3915,
+            t3916,
+            t3917,
+            t3918,
+            t3919,
+            t3920,
+            t3921,
+            t3922,
+            t3923,
+            t3924,
+            t3925,
+            t3926,
+            t3927,
+            t3928,
+            t3929,
+            t3930,
+            t3931,
+            t3932,
+        )
+    };
+    let (
+        t3933,
+        t3934,
+        t3935,
+        t3936,
+        t3937,
+        t3938,
+        t3939,
+        t3940,
+        t3941,
+        t3942,
+        t3943,
+        t3944,
+        t3945,
+        t3946,
+        t3947,
+        t3948,
+        t3949,
+        t3950,
+        t3951,
+        t3952,
+        t3953,
+        t3954,
+        t3955,
+        t3956,
+        t3957,
+        t3958,
+        t3959,
+        t3960,
+        t3961,
+        t3962,
+        t3963,
+        t3964,
+        t3965,
+        t3966,
+        t3967,
+        t3968,
+        t3969,
+        t3970,
+        t3971,
+        t3972,
+        t3973,
+        t3974,
+        t3975,
+        t3976,
+        t3977,
+        t3978,
+        t3979,
+        t3980,
+        t3981,
+        t3982,
+        t3983,
+        t3984,
+        t3985,
+        t3986,
+        t3987,
+        t3988,
+        t3989,
+        t3990,
+        t3991,
+        t3992,
+        t3993,
+        t3994,
+        t3995,
+        t3996,
+        t3997,
+        t3998,
+        t3999,
+        t4000,
+        t4001,
+    ) = {
+        let t3933 = t323 * t3901;
+        let t3934 = t303 * t3910;
+        let t3935 = t324 * t3900;
+        let t3936 = t44 * (t3933 - t3934 + t3935 + t302 * t3911);
+        let t3937 = t326 * t3901;
+        let t3938 = t303 * t3913;
+        let t3939 = t327 * t3900;
+        let t3940 = t44 * (t3937 - t3938 - t3939 + t302 * t3914);
+        let t3941 = t332 * t3901;
+        let t3942 = t303 * t3916;
+        let t3943 = t333 * t3900;
+        let t3944 = t3941 - t3942 + t3943 - t302 * t3917;
+        let t3945 = t44 * t3944;
+        let t3946 = t44 * t3903;
+        let t3947 = t44 * t3906;
+        let t3948 = t44 * t3909;
+        let t3949 = t44 * t3912;
+        let t3950 = t44 * t3915;
+        let t3951 = t44 * (t3921 + t3922 + t3923 - t64 * t304 * t3902);
+        let t3952 = t44 * (t3925 - t3926 + t3927 + t304 * t3905);
+        let t3953 = t44 * (t3929 - t3930 - t3931 + t304 * t3908);
+        let t3954 = t44 * (t3933 - t3934 + t3935 + t304 * t3911);
+        let t3955 = t44 * (t3937 - t3938 - t3939 + t304 * t3914);
+        let t3956 = t3941 - t3942 + t3943 - t304 * t3917;
+        let t3957 = t44 * t3956;
+        let t3958 = t44
+            * (t63 * t305 * t3904 - t63 * t311 * t3902 - t64 * t312 * t3902
+                + t64 * t305 * t3905 + t313 * t3903 + t306 * t3906);
+        let t3959 = t44
+            * (t63 * t305 * t3907 - t63 * t317 * t3902 + t64 * t318 * t3902
+                + t64 * t305 * t3908 + t319 * t3903 - t306 * t3909);
+        let t3960 = t44
+            * (t63 * t305 * t3910 - t63 * t323 * t3902 - t64 * t324 * t3902
+                + t64 * t305 * t3911 + t325 * t3903 + t306 * t3912);
+        let t3961 = t44
+            * (t63 * t305 * t3913 - t63 * t326 * t3902 + t64 * t327 * t3902
+                + t64 * t305 * t3914 + t328 * t3903 - t306 * t3915);
+        let t3962 = t63 * t305 * t3916 - t63 * t332 * t3902 - t64 * t333 * t3902
+            - t64 * t305 * t3917 + t334 * t3903 - t306 * t3918;
+        let t3963 = t44 * t3962;
+        let t3964 = t44
+            * (t317 * t3904 + t311 * t3907 - t318 * t3905 + t312 * t3908 - t319 * t3906
+                + t313 * t3909);
+        let t3965 = t44
+            * (t323 * t3904 + t311 * t3910 + t324 * t3905 + t312 * t3911 - t325 * t3906
+                - t313 * t3912);
+        let t3966 = t44
+            * (t326 * t3904 + t311 * t3913 - t327 * t3905 + t312 * t3914 - t328 * t3906
+                + t313 * t3915);
+        let t3967 = t332 * t3904 + t311 * t3916 + t333 * t3905 - t312 * t3917
+            - t334 * t3906 + t313 * t3918;
+        let t3968 = t44 * t3967;
+        let t3969 = t44
+            * (t323 * t3907 + t317 * t3910 + t324 * t3908 - t318 * t3911 + t325 * t3909
+                - t319 * t3912);
+        let t3970 = t44
+            * (t326 * t3907 + t317 * t3913 - t327 * t3908 - t318 * t3914 + t328 * t3909
+                + t319 * t3915);
+        let t3971 = t332 * t3907 + t317 * t3916 + t333 * t3908 + t318 * t3917
+            + t334 * t3909 + t319 * t3918;
+        let t3972 = t44 * t3971;
+        let t3973 = t44
+            * (t326 * t3910 + t323 * t3913 - t327 * t3911 + t324 * t3914 - t328 * t3912
+                + t325 * t3915);
+        let t3974 = t332 * t3910 + t323 * t3916 + t333 * t3911 - t324 * t3917
+            - t334 * t3912 + t325 * t3918;
+        let t3975 = t44 * t3974;
+        let t3976 = t332 * t3913 + t326 * t3916 + t333 * t3914 + t327 * t3917
+            + t334 * t3915 + t328 * t3918;
+        let t3977 = t44 * t3976;
+        let t3978 = t50 * t128;
+        let t3979 = t52 * t3896;
+        let t3980 = t48 * t130 + t49 * t3897;
+        let t3981 = t569 + t51 * t3897;
+        let t3982 = t50 * t130;
+        let t3983 = t52 * t3897;
+        let t3984 = t3982 - t3983;
+        let t3985 = t48 * t132 + t49 * t3898;
+        let t3986 = t576 + t51 * t3898;
+        let t3987 = t50 * t132;
+        let t3988 = t52 * t3898;
+        let t3989 = t3988 - t3987;
+        let t3990 = t48 * t134 - t49 * t3899;
+        let t3991 = t51 * t3899 - t583;
+        let t3992 = t50 * t134;
+        let t3993 = t52 * t3899;
+        let t3994 = t3992 + t3993;
+        let t3995 = t590 * t109 * t123
+            - nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t109 * t124;
+        let t3996 = t591 - t593 * t109 * t123;
+        let t3997 = t560 * t109 * t124;
+        let t3998 = t562 * t109 * t123;
+        let t3999 = t3997 + t3998;
+        let t4000 = t48 * t123 + t590 * t124;
+        let t4001 = t599 + t593 * t124;
+        (
+            t3933,
+            t3934,
+            t3935,
+            t3936,
+            t3937,
+            t3938,
+            t3939,
+            t3940,
+            t3941,
+            t3942,
+            t3943,
+            t3944,
+            t3945,
+            t3946,
+            t3947,
+            t3948,
+            t3949,
+            t3950,
+            t3951,
+            t3952,
+            t3953,
+            t3954,
+            t3955,
+            t3956,
+            t3957,
+            t3958,
+            t3959,
+            t3960,
+            t3961,
+            t3962,
+            t3963,
+            t3964,
+            t3965,
+            t3966,
+            t3967,
+            t3968,
+            t3969,
+            t3970,
+            t3971,
+            t3972,
+            t3973,
+            t3974,
+            t3975,
+            t3976,
+            t3977,
+            t3978,
+            t3979,
+            t3980,
+            t3981,
+            t3982,
+            t3983,
+            t3984,
+            t3985,
+            t3986,
+            t3987,
+            t3988,
+            t3989,
+            t3990,
+            t3991,
+            t3992,
+            t3993,
+            t3994,
+            t3995,
+            t3996,
+            t3997,
+            t3998,
+            t3999,
+            t4000,
+            t4001,
+        )
+    };
+    let (
+        t4002,
+        t4003,
+        t4004,
+        t4005,
+        t4006,
+        t4007,
+        t4008,
+        t4009,
+        t4010,
+        t4011,
+        t4012,
+        t4013,
+        t4014,
+        t4015,
+        t4016,
+        t4017,
+        t4018,
+        t4019,
+        t4020,
+        t4021,
+        t4022,
+        t4023,
+        t4024,
+        t4025,
+        t4026,
+        t4027,
+        t4028,
+        t4029,
+        t4030,
+        t4031,
+        t4032,
+        t4033,
+        t4034,
+        t4035,
+        t4036,
+        t4037,
+        t4038,
+        t4039,
+        t4040,
+        t4041,
+        t4042,
+        t4043,
+        t4044,
+        t4045,
+        t4046,
+        t4047,
+        t4048,
+        t4049,
+        t4050,
+        t4051,
+        t4052,
+        t4053,
+        t4054,
+        t4055,
+        t4056,
+        t4057,
+        t4058,
+        t4059,
+        t4060,
+        t4061,
+        t4062,
+        t4063,
+        t4064,
+        t4065,
+        t4066,
+        t4067,
+        t4068,
+        t4069,
+        t4070,
+    ) = {
+        let t4002 = t50 * t123;
+        let t4003 = t562 * t124;
+        let t4004 = t4003 - t4002;
+        let t4005 = t128 * t561;
+        let t4006 = t127 * (t48 * t128 + t49 * t3896);
+        let t4007 = t563 * t3896;
+        let t4008 = t128 * (t559 + t51 * t3896);
+        let t4009 = t115 * (t3978 - t3979);
+        let t4010 = t128 * t570;
+        let t4011 = t127 * t3980;
+        let t4012 = t571 * t3896;
+        let t4013 = t128 * t3981;
+        let t4014 = t115 * t3984;
+        let t4015 = t128 * t577;
+        let t4016 = t127 * t3985;
+        let t4017 = t578 * t3896;
+        let t4018 = t128 * t3986;
+        let t4019 = t115 * t3989;
+        let t4020 = t128 * t584;
+        let t4021 = t127 * t3990;
+        let t4022 = t585 * t3896;
+        let t4023 = t128 * t3991;
+        let t4024 = t115 * t3994;
+        let t4025 = t128 * t592;
+        let t4026 = t127 * t3995;
+        let t4027 = t594 * t3896;
+        let t4028 = t128 * t3996;
+        let t4029 = t115 * t3999;
+        let t4030 = t128 * t600;
+        let t4031 = t127 * t4000;
+        let t4032 = t601 * t3896;
+        let t4033 = t128 * t4001;
+        let t4034 = t115 * t4004;
+        let t4035 = t130 * t577;
+        let t4036 = t129 * t3985;
+        let t4037 = t578 * t3897;
+        let t4038 = t130 * t3986;
+        let t4039 = t117 * t3989;
+        let t4040 = t130 * t584;
+        let t4041 = t129 * t3990;
+        let t4042 = t585 * t3897;
+        let t4043 = t130 * t3991;
+        let t4044 = t117 * t3994;
+        let t4045 = t130 * t592;
+        let t4046 = t129 * t3995;
+        let t4047 = t594 * t3897;
+        let t4048 = t130 * t3996;
+        let t4049 = t117 * t3999;
+        let t4050 = t130 * t600;
+        let t4051 = t129 * t4000;
+        let t4052 = t601 * t3897;
+        let t4053 = t130 * t4001;
+        let t4054 = t117 * t4004;
+        let t4055 = t132 * t584;
+        let t4056 = t131 * t3990;
+        let t4057 = t585 * t3898;
+        let t4058 = t132 * t3991;
+        let t4059 = t119 * t3994;
+        let t4060 = t132 * t592;
+        let t4061 = t131 * t3995;
+        let t4062 = t594 * t3898;
+        let t4063 = t132 * t3996;
+        let t4064 = t119 * t3999;
+        let t4065 = t132 * t600;
+        let t4066 = t131 * t4000;
+        let t4067 = t601 * t3898;
+        let t4068 = t132 * t4001;
+        let t4069 = t119 * t4004;
+        let t4070 = t134 * t592;
+        (
+            t4002,
+            t4003,
+            t4004,
+            t4005,
+            t4006,
+            t4007,
+            t4008,
+            t4009,
+            t4010,
+            t4011,
+            t4012,
+            t4013,
+            t4014,
+            t4015,
+            t4016,
+            t4017,
+            t4018,
+            t4019,
+            t4020,
+            t4021,
+            t4022,
+            t4023,
+            t4024,
+            t4025,
+            t4026,
+            t4027,
+            t4028,
+            t4029,
+            t4030,
+            t4031,
+            t4032,
+            t4033,
+            t4034,
+            t4035,
+            t4036,
+            t4037,
+            t4038,
+            t4039,
+            t4040,
+            t4041,
+            t4042,
+            t4043,
+            t4044,
+            t4045,
+            t4046,
+            t4047,
+            t4048,
+            t4049,
+            t4050,
+            t4051,
+            t4052,
+            t4053,
+            t4054,
+            t4055,
+            t4056,
+            t4057,
+            t4058,
+            t4059,
+            t4060,
+            t4061,
+            t4062,
+            t4063,
+            t4064,
+            t4065,
+            t4066,
+            t4067,
+            t4068,
+            t4069,
+            t4070,
+        )
+    };
+    let (
+        t4071,
+        t4072,
+        t4073,
+        t4074,
+        t4075,
+        t4076,
+        t4077,
+        t4078,
+        t4079,
+        t4080,
+        t4081,
+        t4082,
+        t4083,
+        t4084,
+        t4085,
+        t4086,
+        t4087,
+        t4088,
+        t4089,
+        t4090,
+        t4091,
+        t4092,
+        t4093,
+        t4094,
+        t4095,
+        t4096,
+        t4097,
+        t4098,
+        t4099,
+        t4100,
+        t4101,
+        t4102,
+        t4103,
+        t4104,
+        t4105,
+        t4106,
+        t4107,
+        t4108,
+        t4109,
+        t4110,
+        t4111,
+        t4112,
+        t4113,
+        t4114,
+        t4115,
+        t4116,
+        t4117,
+        t4118,
+        t4119,
+        t4120,
+        t4121,
+        t4122,
+        t4123,
+        t4124,
+        t4125,
+        t4126,
+        t4127,
+        t4128,
+        t4129,
+        t4130,
+        t4131,
+        t4132,
+        t4133,
+        t4134,
+        t4135,
+        t4136,
+        t4137,
+        t4138,
+        t4139,
+    ) = {
+        let t4071 = t133 * t3995;
+        let t4072 = t594 * t3899;
+        let t4073 = t134 * t3996;
+        let t4074 = t99 * t109 * t3999;
+        let t4075 = t134 * t600;
+        let t4076 = t133 * t4000;
+        let t4077 = t601 * t3899;
+        let t4078 = t134 * t4001;
+        let t4079 = t99 * t109 * t4004;
+        let t4080 = t109 * t124 * t600;
+        let t4081 = t109 * t123 * t4000;
+        let t4082 = t109 * t123 * t601;
+        let t4083 = t109 * t124 * t4001;
+        let t4084 = t108 * t4004;
+        let t4085 = t548 * t644 * t3901;
+        let t4086 = t548 * t645 * t3901;
+        let t4087 = t44 * t644 * t3900;
+        let t4088 = t548 * t645 * t3900;
+        let t4089 = t44 * (t877 * t302 * t3900 - t3919) - t4005 - t4006 + t4007 - t4008
+            - t4009;
+        let t4090 = t44 * (t877 * t304 * t3900 - t3919) - t4005 - t4006 + t4007 - t4008
+            - t4009;
+        let t4091 = t44 * t63 * t644 * t3902;
+        let t4092 = t44 * t63 * t645 * t3902;
+        let t4093 = t44 * t64 * t644 * t3902;
+        let t4094 = t548 * t64 * t645 * t3902;
+        let t4095 = t117 * t3984
+            - t44
+                * (t877 * t305 * t355 * t3902 + t877 * t305 * t357 * t3902
+                    + t877 * t306 * t3903) - t130 * t570 - t129 * t3980 - t571 * t3897
+            - t130 * t3981;
+        let t4096 = t44 * t644 * t3904;
+        let t4097 = t44 * t645 * t3904;
+        let t4098 = t44 * t644 * t3905;
+        let t4099 = t548 * t645 * t3905;
+        let t4100 = t44
+            * (t877 * t311 * t3904 + t877 * t312 * t3905 - t877 * t313 * t3906)
+            + t132 * t577 + t131 * t3985 - t578 * t3898 - t132 * t3986 - t119 * t3989;
+        let t4101 = t44 * t644 * t3907;
+        let t4102 = t44 * t645 * t3907;
+        let t4103 = t44 * t644 * t3908;
+        let t4104 = t548 * t645 * t3908;
+        let t4105 = t44
+            * (t877 * t317 * t3907 - t877 * t318 * t3908 + t877 * t319 * t3909)
+            + t134 * t584 + t133 * t3990 + t585 * t3899 + t134 * t3991
+            + t99 * t109 * t3994;
+        let t4106 = t44 * t644 * t3910;
+        let t4107 = t44 * t645 * t3910;
+        let t4108 = t44 * t644 * t3911;
+        let t4109 = t548 * t645 * t3911;
+        let t4110 = t44
+            * (t877 * t323 * t3910 + t877 * t324 * t3911 - t877 * t325 * t3912)
+            - t109 * t124 * t592 + t109 * t123 * t3995 - t109 * t123 * t594
+            - t109 * t124 * t3996 - t108 * t3999;
+        let t4111 = t44 * t644 * t3913;
+        let t4112 = t44 * t645 * t3913;
+        let t4113 = t44 * t644 * t3914;
+        let t4114 = t548 * t645 * t3914;
+        let t4115 = t44
+            * (t877 * t326 * t3913 - t877 * t327 * t3914 + t877 * t328 * t3915)
+            + t123 * t600 + t124 * t4000 - t124 * t601 - t123 * t4001;
+        let t4116 = t44 * t644 * t3916;
+        let t4117 = t44 * t645 * t3916;
+        let t4118 = t44 * t644 * t3917;
+        let t4119 = t548 * t645 * t3917;
+        let t4120 = t341 * t137 * t141;
+        let t4121 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
+        let t4122 = t4121 * t137 * t142;
+        let t4123 = nalgebra::convert::<f64, T>(0.08_f64) * t137 + t4120 + t4122;
+        let t4124 = t137 * t345 - t136 * t340 - t137 * (t336 + t337)
+            + t136 * (t4120 + t4122);
+        let t4125 = t8 * t136 * t137
+            - nalgebra::convert::<f64, T>(0.01_f64) * t137 * t335;
+        let t4126 = t54 * t4125;
+        let t4127 = nalgebra::convert::<f64, T>(0.0002_f64);
+        let t4128 = t877 * t343 * t344;
+        let t4129 = t4128 - t342 * t4123 - t344 * t4123;
+        let t4130 = t58 * t4129;
+        let t4131 = t137 * t343 * t346;
+        let t4132 = t137 * t346 * t4123;
+        let t4133 = t4131 - t136 * t344 * t346 + t136 * t342 * t346 - t4132;
+        let t4134 = t58 * t4133;
+        let t4135 = nalgebra::convert::<f64, T>(2.1_f64);
+        let t4136 = t623 * t136 + t628 * t344;
+        let t4137 = t624 + t58 * t4123;
+        let t4138 = t644 * t4136;
+        let t4139 = t645 * t4136;
+        (
+            t4071,
+            t4072,
+            t4073,
+            t4074,
+            t4075,
+            t4076,
+            t4077,
+            t4078,
+            t4079,
+            t4080,
+            t4081,
+            t4082,
+            t4083,
+            t4084,
+            t4085,
+            t4086,
+            t4087,
+            t4088,
+            t4089,
+            t4090,
+            t4091,
+            t4092,
+            t4093,
+            t4094,
+            t4095,
+            t4096,
+            t4097,
+            t4098,
+            t4099,
+            t4100,
+            t4101,
+            t4102,
+            t4103,
+            t4104,
+            t4105,
+            t4106,
+            t4107,
+            t4108,
+            t4109,
+            t4110,
+            t4111,
+            t4112,
+            t4113,
+            t4114,
+            t4115,
+            t4116,
+            t4117,
+            t4118,
+            t4119,
+            t4120,
+            t4121,
+            t4122,
+            t4123,
+            t4124,
+            t4125,
+            t4126,
+            t4127,
+            t4128,
+            t4129,
+            t4130,
+            t4131,
+            t4132,
+            t4133,
+            t4134,
+            t4135,
+            t4136,
+            t4137,
+            t4138,
+            t4139,
+        )
+    };
+    let (
+        t4140,
+        t4141,
+        t4142,
+        t4143,
+        t4144,
+        t4145,
+        t4146,
+        t4147,
+        t4148,
+        t4149,
+        t4150,
+        t4151,
+        t4152,
+        t4153,
+        t4154,
+        t4155,
+        t4156,
+        t4157,
+        t4158,
+        t4159,
+        t4160,
+        t4161,
+        t4162,
+        t4163,
+        t4164,
+        t4165,
+        t4166,
+        t4167,
+        t4168,
+        t4169,
+        t4170,
+        t4171,
+        t4172,
+        t4173,
+        t4174,
+        t4175,
+        t4176,
+        t4177,
+        t4178,
+        t4179,
+        t4180,
+        t4181,
+        t4182,
+        t4183,
+        t4184,
+        t4185,
+        t4186,
+        t4187,
+        t4188,
+        t4189,
+        t4190,
+        t4191,
+        t4192,
+        t4193,
+        t4194,
+        t4195,
+        t4196,
+        t4197,
+        t4198,
+        t4199,
+        t4200,
+        t4201,
+        t4202,
+        t4203,
+        t4204,
+        t4205,
+        t4206,
+        t4207,
+        t4208,
+    ) = {
+        let t4140 = t644 * t4137;
+        let t4141 = t645 * t4137;
+        let t4142 = t54
+            * (nalgebra::convert::<f64, T>(0.0002_f64) * t136 * t137
+                - nalgebra::convert::<f64, T>(0.02_f64) * t137 * t335)
+            + t58 * (t4128 - t877 * t342 * t4123);
+        let t4143 = t60 * t137 * t141 - t341 * t137 * t142;
+        let t4144 = t60 * t136 * t141 - t341 * t136 * t142;
+        let t4145 = t341 * t141 + t4121 * t142;
+        let t4146 = t137 * t4143 + t136 * t4144;
+        let t4147 = t877 * t343 * t4143;
+        let t4148 = t58 * (t4147 + t342 * t4144 + t344 * t4144);
+        let t4149 = t136 * t346 * t4143;
+        let t4150 = t136 * t343 * t4145;
+        let t4151 = t137 * t346 * t4144;
+        let t4152 = t4150 - t4149 + t4151 - t137 * t342 * t4145;
+        let t4153 = t58 * t4152;
+        let t4154 = t4150 - t4149 + t4151 - t137 * t344 * t4145;
+        let t4155 = t58 * t4154;
+        let t4156 = t362 * t141;
+        let t4157 = nalgebra::convert::<f64, T>(5e-5_f64) * t142;
+        let t4158 = t141 * t635;
+        let t4159 = t142 * (t639 - t634 * t141);
+        let t4160 = t142 * t640;
+        let t4161 = t141
+            * (t638 * t141
+                - nalgebra::convert::<f64, T>(0.002462857142857143_f64) * t142);
+        let t4162 = t628 * t644 * t4143;
+        let t4163 = t628 * t645 * t4143;
+        let t4164 = t58 * t644 * t4144;
+        let t4165 = t628 * t645 * t4144;
+        let t4166 = t58 * (t4147 + t877 * t342 * t4144) + t4158 - t4159 - t4160 + t4161;
+        let t4167 = t58 * (t4147 + t877 * t344 * t4144) + t4158 - t4159 - t4160 + t4161;
+        let t4168 = t58 * t136 * t644 * t4145;
+        let t4169 = t58 * t136 * t645 * t4145;
+        let t4170 = t58 * t137 * t644 * t4145;
+        let t4171 = t628 * t137 * t645 * t4145;
+        let t4172 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t4173 = t742 - t743 - t1095 - t1098;
+        let t4174 = t744 + t745 + t1655 + t1658;
+        let t4175 = t746 + t747 + t2264 + t2267;
+        let t4176 = t749 - t748 + t2876 - t2879;
+        let t4177 = t3416 - t750 - t751 - t3419;
+        let t4178 = t753 - t752 - t3857 - t3860;
+        let t4179 = t4085 - t754 - t755 - t4088;
+        let t4180 = t756 - t757 - t4138 + t4141;
+        let t4181 = t758 + t759 + t4162 + t4165;
+        let t4182 = t744 + t1106 + t1655 + t1658;
+        let t4183 = t1110 - t1113 - t2264 - t2267;
+        let t4184 = t1116 - t1119 + t2876 - t2879;
+        let t4185 = t1122 - t1125 + t3416 - t3419;
+        let t4186 = t1128 - t1131 - t3857 - t3860;
+        let t4187 = t1132 - t1135 + t4085 - t4088;
+        let t4188 = t1668 - t1671 + t2271 - t2274;
+        let t4189 = t1674 - t1677 + t2883 - t2886;
+        let t4190 = t1680 - t1683 + t3423 - t3426;
+        let t4191 = t1686 - t1689 + t3864 - t3867;
+        let t4192 = t1690 - t1693 - t4091 + t4094;
+        let t4193 = t2283 - t2286 + t2889 - t2892;
+        let t4194 = t2289 - t2292 + t3429 - t3432;
+        let t4195 = t2295 - t2298 + t3870 - t3873;
+        let t4196 = t2299 - t2302 + t4096 - t4099;
+        let t4197 = t2901 - t2904 + t3435 - t3438;
+        let t4198 = t2907 - t2910 + t3876 + t3879;
+        let t4199 = t2911 - t2914 + t4101 - t4104;
+        let t4200 = t3447 - t3450 + t3882 - t3885;
+        let t4201 = t3451 - t3454 + t4106 - t4109;
+        let t4202 = t3892 - t3895 + t4111 - t4114;
+        let t4203 = nalgebra::convert::<f64, T>(2.1_f64);
+        let t4204 = t1097 - t668 - t669 - t1096;
+        let t4205 = t680 - t681 - t1656 + t1657;
+        let t4206 = t691 - t692 - t2265 + t2266;
+        let t4207 = t701 + t702 + t2877 + t2878;
+        let t4208 = t710 - t711 + t3417 + t3418;
+        (
+            t4140,
+            t4141,
+            t4142,
+            t4143,
+            t4144,
+            t4145,
+            t4146,
+            t4147,
+            t4148,
+            t4149,
+            t4150,
+            t4151,
+            t4152,
+            t4153,
+            t4154,
+            t4155,
+            t4156,
+            t4157,
+            t4158,
+            t4159,
+            t4160,
+            t4161,
+            t4162,
+            t4163,
+            t4164,
+            t4165,
+            t4166,
+            t4167,
+            t4168,
+            t4169,
+            t4170,
+            t4171,
+            t4172,
+            t4173,
+            t4174,
+            t4175,
+            t4176,
+            t4177,
+            t4178,
+            t4179,
+            t4180,
+            t4181,
+            t4182,
+            t4183,
+            t4184,
+            t4185,
+            t4186,
+            t4187,
+            t4188,
+            t4189,
+            t4190,
+            t4191,
+            t4192,
+            t4193,
+            t4194,
+            t4195,
+            t4196,
+            t4197,
+            t4198,
+            t4199,
+            t4200,
+            t4201,
+            t4202,
+            t4203,
+            t4204,
+            t4205,
+            t4206,
+            t4207,
+            t4208,
+        )
+    };
+    let (
+        t4209,
+        t4210,
+        t4211,
+        t4212,
+        t4213,
+        t4214,
+        t4215,
+        t4216,
+        t4217,
+        t4218,
+        t4219,
+        t4220,
+        t4221,
+        t4222,
+        t4223,
+        t4224,
+        t4225,
+        t4226,
+        t4227,
+        t4228,
+        t4229,
+        t4230,
+        t4231,
+        t4232,
+        t4233,
+        t4234,
+        t4235,
+        t4236,
+        t4237,
+        t4238,
+        t4239,
+        t4240,
+        t4241,
+        t4242,
+        t4243,
+        t4244,
+        t4245,
+        t4246,
+        t4247,
+        t4248,
+        t4249,
+        t4250,
+        t4251,
+        t4252,
+        t4253,
+        t4254,
+        t4255,
+        t4256,
+        t4257,
+        t4258,
+        t4259,
+        t4260,
+        t4261,
+        t4262,
+        t4263,
+        t4264,
+        t4265,
+        t4266,
+        t4267,
+        t4268,
+        t4269,
+        t4270,
+        t4271,
+        t4272,
+        t4273,
+        t4274,
+        t4275,
+        t4276,
+        t4277,
+    ) = {
+        let t4209 = t718 + t719 - t3858 + t3859;
+        let t4210 = t723 - t724 + t4086 + t4087;
+        let t4211 = t729 + t730 + t4139 + t4140;
+        let t4212 = t734 - t735 - t4163 + t4164;
+        let t4213 = t680 - t1107 - t1656 + t1657;
+        let t4214 = t1111 + t1112 - t2265 + t2266;
+        let t4215 = t1117 + t1118 + t2877 + t2878;
+        let t4216 = t1123 + t1124 + t3417 + t3418;
+        let t4217 = t1129 + t1130 - t3858 + t3859;
+        let t4218 = t1133 + t1134 + t4086 + t4087;
+        let t4219 = t1669 + t1670 + t2272 + t2273;
+        let t4220 = t1675 + t1676 + t2884 + t2885;
+        let t4221 = t1681 + t1682 + t3424 + t3425;
+        let t4222 = t1687 + t1688 + t3865 + t3866;
+        let t4223 = t1691 + t1692 - t4092 - t4093;
+        let t4224 = t2284 + t2285 + t2890 + t2891;
+        let t4225 = t2290 + t2291 + t3430 + t3431;
+        let t4226 = t2296 + t2297 + t3871 + t3872;
+        let t4227 = t2300 + t2301 + t4097 + t4098;
+        let t4228 = t2902 + t2903 + t3436 + t3437;
+        let t4229 = t2908 + t2909 + t3877 - t3878;
+        let t4230 = t2912 + t2913 + t4102 + t4103;
+        let t4231 = t3448 + t3449 + t3883 + t3884;
+        let t4232 = t3452 + t3453 + t4107 + t4108;
+        let t4233 = t3893 + t3894 + t4112 + t4113;
+        let t4234 = t740 - t741 - ((t740 - t741));
+        let t4235 = t1095 + t1098 + (t742 - t743);
+        let t4236 = (t744 + t745) - t1655 - t1658;
+        let t4237 = (t746 + t747) - t2264 - t2267;
+        let t4238 = t2876 - t2879 - ((t749 - t748));
+        let t4239 = t3416 - t3419 + (t750 + t751);
+        let t4240 = t3857 + t3860 + (t753 - t752);
+        let t4241 = t4085 - t4088 + (t754 + t755);
+        let t4242 = t4141 - t4138 - ((t756 - t757));
+        let t4243 = (t758 + t759) - t4162 - t4165;
+        let t4244 = t650 - t648 - t649;
+        let t4245 = t1097 - t1096 + t670;
+        let t4246 = t1657 - t1656 - t682;
+        let t4247 = t2266 - t2265 - t693;
+        let t4248 = t2877 + t2878 - t703;
+        let t4249 = t3417 + t3418 - t712;
+        let t4250 = t3859 - t3858 - t720;
+        let t4251 = t4086 + t4087 - t725;
+        let t4252 = t731 - t4139 - t4140;
+        let t4253 = t4164 - t4163 - t736;
+        let t4254 = nalgebra::convert::<f64, T>(9.94_f64);
+        let t4255 = t887 + t899 + t918 + t946 + t984 + t1033 + t1328 - t1341 + t1342
+            + t1343 - t1344 + t1346 + t1370 - t1371 + t1372 + t1373 - t1374 + t1375
+            + t1380 - t1413 + t1414 + t1415 + t1416 - t1417 - t1418 + t1426 + t1470
+            + t1471 + t1472 + t1473 + t1474 + t1475 + t1486 + t1542 + t1543 + t1544
+            + t1545 + t1546 + t1547 + t1561 + t1632 + t1633 - t1634 - t1635 - t1636
+            - t1637;
+        let t4256 = t903 + t922 + t950 + t988 + t1037 + t1859 - t1885 - t1886 + t1887
+            + t1888 - t1889 + t1900 + t1939 + t1940 - t1941 + t1942 - t1943 + t1944
+            + t1964 + t2014 + t2015 + t2016 + t2017 - t2018 + t2019 + t2045 + t2107
+            + t2108 - t2109 + t2110 + t2111 - t2112 + t2144 + t2220 + t2221 - t2222
+            + t2223 + t2224 - t2225;
+        let t4257 = t926 + t954 + t992 + t1041 - t2433 + t2475 + t2476 + t2477 + t2478
+            - t2479 - t2505 + t2561 + t2562 - t2563 + t2564 + t2565 + t2566 + t2607
+            + t2675 + t2676 + t2677 + t2678 - t2679 - t2680 + t2730 + t2811 + t2812
+            + t2813 - t2814 - t2815 + t2816;
+        let t4258 = t958 + t996 + t1045 + t2989 + t3047 + t3048 - t3049 - t3050 - t3051
+            + t3097 + t3171 + t3172 - t3173 + t3174 - t3175 - t3176 + t3244 + t3330
+            + t3331 + t3332 - t3333 + t3334 - t3335;
+        let t4259 = t1000 + t1049 + t3509 + t3584 + t3585 - t3586 + t3587 - t3588 + t3659
+            + t3750 + t3751 - t3752 + t3753 + t3754 - t3755;
+        let t4260 = t1054 + t3920 - t4005 - t4006 + t4007 - t4008 - t4009;
+        let t4261 = t4127 * t65;
+        let t4262 = nalgebra::convert::<f64, T>(0.0014_f64) * t66;
+        let t4263 = t891 * t65 * t72 * t384;
+        let t4264 = t877 * t65 * t73 * t385;
+        let t4265 = t891 * t66 * t388;
+        let t4266 = t877 * t414 * t1146;
+        let t4267 = t877 * t416 * t1147;
+        let t4268 = t891 * t65 * t73 * t420;
+        let t4269 = t877 * t452 * t1158;
+        let t4270 = t877 * t454 * t1159;
+        let t4271 = t877 * t459 * t1147;
+        let t4272 = t877 * t506 * t1164;
+        let t4273 = t877 * t507 * t1165;
+        let t4274 = t891 * t511 * t1159;
+        let t4275 = t877 * t570 * t1169;
+        let t4276 = t877 * t571 * t1170;
+        let t4277 = t891 * t575 * t1165;
+        (
+            t4209,
+            t4210,
+            t4211,
+            t4212,
+            t4213,
+            t4214,
+            t4215,
+            t4216,
+            t4217,
+            t4218,
+            t4219,
+            t4220,
+            t4221,
+            t4222,
+            t4223,
+            t4224,
+            t4225,
+            t4226,
+            t4227,
+            t4228,
+            t4229,
+            t4230,
+            t4231,
+            t4232,
+            t4233,
+            t4234,
+            t4235,
+            t4236,
+            t4237,
+            t4238,
+            t4239,
+            t4240,
+            t4241,
+            t4242,
+            t4243,
+            t4244,
+            t4245,
+            t4246,
+            t4247,
+            t4248,
+            t4249,
+            t4250,
+            t4251,
+            t4252,
+            t4253,
+            t4254,
+            t4255,
+            t4256,
+            t4257,
+            t4258,
+            t4259,
+            t4260,
+            t4261,
+            t4262,
+            t4263,
+            t4264,
+            t4265,
+            t4266,
+            t4267,
+            t4268,
+            t4269,
+            t4270,
+            t4271,
+            t4272,
+            t4273,
+            t4274,
+            t4275,
+            t4276,
+            t4277,
+        )
+    };
+    let (
+        t4278,
+        t4279,
+        t4280,
+        t4281,
+        t4282,
+        t4283,
+        t4284,
+        t4285,
+        t4286,
+        t4287,
+        t4288,
+        t4289,
+        t4290,
+        t4291,
+        t4292,
+        t4293,
+        t4294,
+        t4295,
+        t4296,
+        t4297,
+        t4298,
+        t4299,
+        t4300,
+        t4301,
+        t4302,
+        t4303,
+        t4304,
+        t4305,
+        t4306,
+        t4307,
+        t4308,
+        t4309,
+        t4310,
+        t4311,
+        t4312,
+        t4313,
+        t4314,
+        t4315,
+        t4316,
+        t4317,
+        t4318,
+        t4319,
+        t4320,
+        t4321,
+        t4322,
+        t4323,
+        t4324,
+        t4325,
+        t4326,
+        t4327,
+        t4328,
+        t4329,
+        t4330,
+        t4331,
+        t4332,
+        t4333,
+        t4334,
+        t4335,
+        t4336,
+        t4337,
+        t4338,
+        t4339,
+        t4340,
+        t4341,
+        t4342,
+        t4343,
+        t4344,
+        t4345,
+        t4346,
+    ) = {
+        let t4278 = t1355 + t1367 - t1368 - t1369 + t1389 - t1422 + t1423 - t1424 + t1435
+            + t1479 + t1480 + t1481 + t1495 + t1551 + t1552 - t1553 + t1570 + t1641
+            - t1642 + t1643 + t1863 + t1890 - t1891 + t1892 - t1893 + t1894 + t1904
+            + t1945 + t1946 - t1947 + t1948 + t1949 - t1950 + t1968 + t2020 + t2021
+            + t2022 - t2023 - t2024 - t2025 + t2049 + t2113 + t2114 - t2115 + t2116
+            - t2117 - t2118 + t2148 + t2226 + t2227 + t2228 - t2229 + t2230 - t2231;
+        let t4279 = t1393 + t1410 + t1411 - t1412 + t1439 + t1482 + t1483 + t1484 + t1499
+            + t1554 + t1555 - t1556 + t1574 + t1644 - t1645 + t1646 + t2437 + t2480
+            - t2481 + t2482 - t2483 - t2484 + t2509 + t2567 + t2568 - t2569 + t2570
+            + t2571 + t2572 + t2611 + t2681 + t2682 + t2683 + t2684 + t2685 - t2686
+            + t2734 + t2817 + t2818 - t2819 - t2820 - t2821 - t2822;
+        let t4280 = t1443 - t1467 + t1468 + t1469 + t1503 + t1557 + t1558 + t1559 + t1578
+            + t1647 - t1648 - t1649 + t2993 + t3052 + t3053 - t3054 - t3055 - t3056
+            + t3101 + t3177 + t3178 - t3179 + t3180 + t3181 - t3182 + t3248 + t3336
+            + t3337 - t3338 - t3339 + t3340 - t3341;
+        let t4281 = t1507 - t1539 - t1540 - t1541 + t1582 + t1650 - t1651 + t1652 + t3513
+            + t3589 + t3590 - t3591 + t3592 - t3593 + t3663 + t3756 + t3757 + t3758
+            - t3759 + t3760 - t3761;
+        let t4282 = t1586 - t1629 + t1630 - t1631 + t3924 - t4010 - t4011 - t4012 - t4013
+            - t4014;
+        let t4283 = nalgebra::convert::<f64, T>(0.0256_f64) * t66 * t72;
+        let t4284 = nalgebra::convert::<f64, T>(0.0228_f64);
+        let t4285 = t4284 * t66 * t73;
+        let t4286 = t877 * t66 * t73 * t83 * t422;
+        let t4287 = t891 * t66 * t73 * t84 * t423;
+        let t4288 = t891 * t66 * t72 * t426;
+        let t4289 = t877 * t461 * t1709;
+        let t4290 = t877 * t463 * t1710;
+        let t4291 = t891 * t66 * t73 * t84 * t467;
+        let t4292 = t877 * t513 * t1717;
+        let t4293 = t877 * t514 * t1718;
+        let t4294 = t891 * t518 * t1710;
+        let t4295 = t877 * t577 * t1724;
+        let t4296 = t877 * t578 * t1725;
+        let t4297 = t891 * t582 * t1718;
+        let t4298 = t1913 - t1930 - t1931 - t1932 + t1977 + t2029 + t2030 - t2031 + t2058
+            + t2122 - t2123 - t2124 + t2157 + t2235 - t2236 - t2237 + t2441 + t2485
+            + t2486 + t2487 + t2488 + t2489 + t2513 + t2573 + t2574 - t2575 - t2576
+            + t2577 - t2578 + t2615 + t2687 + t2688 + t2689 + t2690 + t2691 - t2692
+            + t2738 + t2823 + t2824 + t2825 - t2826 + t2827 - t2828;
+        let t4299 = t1981 - t2005 + t2006 - t2007 + t2062 + t2125 - t2126 + t2127 + t2161
+            + t2238 - t2239 + t2240 + t2997 + t3057 + t3058 - t3059 + t3060 + t3061
+            + t3105 + t3183 + t3184 - t3185 + t3186 + t3187 - t3188 - t3252 + t3342
+            + t3343 + t3344 - t3345 - t3346 + t3347;
+        let t4300 = t2066 - t2098 + t2099 - t2100 + t2165 + t2241 - t2242 - t2243 + t3517
+            + t3594 + t3595 - t3596 + t3597 - t3598 + t3667 + t3762 + t3763 - t3764
+            + t3765 - t3766 - t3767;
+        let t4301 = t2169 - t2211 + t2212 + t2213 + t3928 - t4015 + t4016 + t4017 + t4018
+            - t4019;
+        let t4302 = nalgebra::convert::<f64, T>(0.0026_f64);
+        let t4303 = t4302 * t90;
+        let t4304 = nalgebra::convert::<f64, T>(0.0172_f64) * t2305;
+        let t4305 = t877 * t90 * t98 * t470;
+        let t4306 = t891 * t90 * t99 * t471;
+        let t4307 = t877 * t474 * t2305;
+        let t4308 = t877 * t521 * t2316;
+        let t4309 = t877 * t522 * t2317;
+        let t4310 = t877 * t90 * t99 * t526;
+        let t4311 = t877 * t584 * t2325;
+        let t4312 = t877 * t585 * t2326;
+        let t4313 = t891 * t589 * t2317;
+        let t4314 = t2522 - t2546 - t2547 + t2548 + t2624 + t2696 + t2697 - t2698 + t2747
+            + t2832 + t2833 - t2834 + t3001 + t3062 - t3063 - t3064 + t3065 + t3066
+            - t3109 + t3189 + t3190 - t3191 + t3192 + t3193 - t3194 + t3256 + t3348
+            + t3349 + t3350 - t3351 - t3352 - t3353;
+        let t4315 = t2628 - t2660 - t2661 + t2662 + t2751 + t2835 + t2836 + t2837 - t3521
+            + t3599 + t3600 - t3601 + t3602 + t3603 - t3671 + t3768 + t3769 - t3770
+            - t3771 - t3772 - t3773;
+        let t4316 = t2755 - t2796 - t2797 - t2798 + t3932 - t4020 + t4021 + t4022 - t4023
+            + t4024;
+        let t4317 = nalgebra::convert::<f64, T>(0.008_f64);
+        let t4318 = t4317 * t105;
+        let t4319 = nalgebra::convert::<f64, T>(0.0046_f64);
+        let t4320 = t4319 * t2917;
+        let t4321 = t877 * t105 * t108 * t528;
+        let t4322 = t891 * t105 * t109 * t529;
+        let t4323 = t891 * t532 * t2917;
+        let t4324 = t877 * t592 * t2919;
+        let t4325 = t877 * t594 * t2920;
+        let t4326 = t877 * t105 * t109 * t598;
+        let t4327 = t3118 - t3150 + t3151 + t3152 + t3265 + t3357 + t3358 - t3359 + t3525
+            + t3604 + t3605 - t3606 + t3607 - t3608 + t3675 + t3774 + t3775 - t3776
+            + t3777 + t3778 - t3779;
+        let t4328 = t3269 - t3309 - t3310 + t3311 + t3936 - t4025 + t4026 + t4027 - t4028
+            - t4029;
+        let t4329 = nalgebra::convert::<f64, T>(0.0024_f64);
+        let t4330 = t4329 * t115;
+        let t4331 = nalgebra::convert::<f64, T>(0.0006_f64);
+        let t4332 = t4331 * t3457;
+        let t4333 = t877 * t115 * t123 * t600;
+        let t4334 = t891 * t115 * t124 * t601;
+        let t4335 = t891 * t604 * t3457;
+        let t4336 = t3684 - t3723 + t3724 + t3725 + t3940 - t4030 + t4031 + t4032 + t4033
+            - t4034;
+        let t4337 = nalgebra::convert::<f64, T>(0.0016185482730375427_f64);
+        let t4338 = t4337 * t128;
+        let t4339 = nalgebra::convert::<f64, T>(0.0016381183262798634_f64);
+        let t4340 = t4339 * t3896;
+        let t4341 = t4134 + t4148 + t4158 - t4159 - t4160 + t4161;
+        let t4342 = t4127 * t141;
+        let t4343 = t1357 + t1395 + t1445 + t1509 + t1588 - t1869 - t1914 - t1982 - t2067
+            - t2170;
+        let t4344 = t1396 + t1446 + t1510 + t1589 + t2447 + t2523 - t2629 - t2756;
+        let t4345 = t1447 + t1511 + t1590 + t3007 - t3119 + t3270;
+        let t4346 = t1512 + t1591 - t3531 - t3685;
+        (
+            t4278,
+            t4279,
+            t4280,
+            t4281,
+            t4282,
+            t4283,
+            t4284,
+            t4285,
+            t4286,
+            t4287,
+            t4288,
+            t4289,
+            t4290,
+            t4291,
+            t4292,
+            t4293,
+            t4294,
+            t4295,
+            t4296,
+            t4297,
+            t4298,
+            t4299,
+            t4300,
+            t4301,
+            t4302,
+            t4303,
+            t4304,
+            t4305,
+            t4306,
+            t4307,
+            t4308,
+            t4309,
+            t4310,
+            t4311,
+            t4312,
+            t4313,
+            t4314,
+            t4315,
+            t4316,
+            t4317,
+            t4318,
+            t4319,
+            t4320,
+            t4321,
+            t4322,
+            t4323,
+            t4324,
+            t4325,
+            t4326,
+            t4327,
+            t4328,
+            t4329,
+            t4330,
+            t4331,
+            t4332,
+            t4333,
+            t4334,
+            t4335,
+            t4336,
+            t4337,
+            t4338,
+            t4339,
+            t4340,
+            t4341,
+            t4342,
+            t4343,
+            t4344,
+            t4345,
+            t4346,
+        )
+    };
+    let (
+        t4347,
+        t4348,
+        t4349,
+        t4350,
+        t4351,
+        t4352,
+        t4353,
+        t4354,
+        t4355,
+        t4356,
+        t4357,
+        t4358,
+        t4359,
+        t4360,
+        t4361,
+        t4362,
+        t4363,
+        t4364,
+        t4365,
+        t4366,
+        t4367,
+        t4368,
+        t4369,
+        t4370,
+        t4371,
+        t4372,
+        t4373,
+        t4374,
+        t4375,
+        t4376,
+        t4377,
+        t4378,
+        t4379,
+        t4380,
+        t4381,
+        t4382,
+        t4383,
+        t4384,
+        t4385,
+        t4386,
+        t4387,
+        t4388,
+        t4389,
+        t4390,
+        t4391,
+        t4392,
+        t4393,
+        t4394,
+        t4395,
+        t4396,
+        t4397,
+        t4398,
+        t4399,
+        t4400,
+        t4401,
+        t4402,
+        t4403,
+        t4404,
+        t4405,
+        t4406,
+        t4407,
+        t4408,
+        t4409,
+        t4410,
+        t4411,
+        t4412,
+        t4413,
+        t4414,
+        t4415,
+    ) = {
+        let t4347 = t1592 + t3946;
+        let t4348 = t1916 + t1984 + t2069 + t2172 + t2448 + t2524 + t2630 + t2757;
+        let t4349 = t1985 + t2070 + t2173 - t3008 + t3120 + t3271;
+        let t4350 = t2071 + t2174 + t3532 + t3686;
+        let t4351 = t2175 - t3947;
+        let t4352 = t2526 + t2632 + t2759 + t3009 + t3121 + t3272;
+        let t4353 = t2633 + t2760 + t3533 + t3687;
+        let t4354 = t2761 + t3948;
+        let t4355 = t3123 + t3274 + t3534 + t3688;
+        let t4356 = t3275 + t3949;
+        let t4357 = t3690 + t3950;
+        let t4358 = nalgebra::convert::<f64, T>(0.525_f64);
+        let t4359 = (t1095 + t1098);
+        let t4360 = t742 - t743 + t4359;
+        let t4361 = t4359 - t1095 - t1098;
+        let t4362 = (t744 + t1106) - t1655 - t1658;
+        let t4363 = t2264 + t2267 + (t1110 - t1113);
+        let t4364 = t2876 - t2879 - ((t1116 - t1119));
+        let t4365 = t3416 - t3419 - ((t1122 - t1125));
+        let t4366 = t3857 + t3860 + (t1128 - t1131);
+        let t4367 = t4085 - t4088 - ((t1132 - t1135));
+        let t4368 = (t1097 - t1096);
+        let t4369 = t668 + t669 + t4368;
+        let t4370 = t1097 - t1096 - t4368;
+        let t4371 = t1657 - t1656 - ((t680 - t1107));
+        let t4372 = t2266 - t2265 - ((t1111 + t1112));
+        let t4373 = t2877 + t2878 - ((t1117 + t1118));
+        let t4374 = t3417 + t3418 - ((t1123 + t1124));
+        let t4375 = t3859 - t3858 - ((t1129 + t1130));
+        let t4376 = t4086 + t4087 - ((t1133 + t1134));
+        let t4377 = t880 + t884 + t896 + t915 + t943 + t981 + t1030
+            - ((t880 + t884 + t896 + t915 + t943 + t981 + t1030));
+        let t4378 = t1328 - t1341 + t1342 + t1343 - t1344 + t1346 + t1370 - t1371 + t1372
+            + t1373 - t1374 + t1375 + t1380 - t1413 + t1414 + t1415 + t1416 - t1417
+            - t1418 + t1426 + t1470 + t1471 + t1472 + t1473 + t1474 + t1475 + t1486
+            + t1542 + t1543 + t1544 + t1545 + t1546 + t1547 + t1561 + t1632 + t1633
+            - t1634 - t1635 - t1636 - t1637
+            - ((t887 + t899 + t918 + t946 + t984 + t1033));
+        let t4379 = t1859 - t1885 - t1886 + t1887 + t1888 - t1889 + t1900 + t1939 + t1940
+            - t1941 + t1942 - t1943 + t1944 + t1964 + t2014 + t2015 + t2016 + t2017
+            - t2018 + t2019 + t2045 + t2107 + t2108 - t2109 + t2110 + t2111 - t2112
+            + t2144 + t2220 + t2221 - t2222 + t2223 + t2224 - t2225
+            - ((t903 + t922 + t950 + t988 + t1037));
+        let t4380 = t2475 - t2433 + t2476 + t2477 + t2478 - t2479 - t2505 + t2561 + t2562
+            - t2563 + t2564 + t2565 + t2566 + t2607 + t2675 + t2676 + t2677 + t2678
+            - t2679 - t2680 + t2730 + t2811 + t2812 + t2813 - t2814 - t2815 + t2816
+            - ((t926 + t954 + t992 + t1041));
+        let t4381 = t2989 + t3047 + t3048 - t3049 - t3050 - t3051 + t3097 + t3171 + t3172
+            - t3173 + t3174 - t3175 - t3176 + t3244 + t3330 + t3331 + t3332 - t3333
+            + t3334 - t3335 - ((t958 + t996 + t1045));
+        let t4382 = t3509 + t3584 + t3585 - t3586 + t3587 - t3588 + t3659 + t3750 + t3751
+            - t3752 + t3753 + t3754 - t3755 - ((t1000 + t1049));
+        let t4383 = t3920 - t4005 - t4006 + t4007 - t4008 - t4009 - t548 * t1053;
+        let t4384 = t890 + t906 + t929 + t961 + t1003 + t1057 + t1335 - t1341 + t1342
+            + t1343 - t1344 + t1358 + t1370 - t1371 + t1372 + t1373 - t1374 + t1375
+            + t1397 - t1413 + t1414 + t1415 + t1416 - t1417 - t1418 + t1448 + t1470
+            + t1471 + t1472 + t1473 + t1474 + t1475 + t1513 + t1542 + t1543 + t1544
+            + t1545 + t1546 + t1547 + t1593 + t1632 + t1633 - t1634 - t1635 - t1636
+            - t1637 - ((t890 + t906 + t929 + t961 + t1003 + t1057));
+        let t4385 = t908 + t931 + t963 + t1005 + t1059 + t1871 - t1885 - t1886 + t1887
+            + t1888 - t1889 + t1917 + t1939 + t1940 - t1941 + t1942 - t1943 + t1944
+            + t1986 + t2014 + t2015 + t2016 + t2017 - t2018 + t2019 + t2072 + t2107
+            + t2108 - t2109 + t2110 + t2111 - t2112 + t2176 + t2220 + t2221 - t2222
+            + t2223 + t2224 - t2225 - ((t908 + t931 + t963 + t1005 + t1059));
+        let t4386 = t933 + t965 + t1007 + t1061 - t2450 + t2475 + t2476 + t2477 + t2478
+            - t2479 - t2527 + t2561 + t2562 - t2563 + t2564 + t2565 + t2566 + t2634
+            + t2675 + t2676 + t2677 + t2678 - t2679 - t2680 + t2762 + t2811 + t2812
+            + t2813 - t2814 - t2815 + t2816 - ((t933 + t965 + t1007 + t1061));
+        let t4387 = t967 + t1009 + t1063 + t3011 + t3047 + t3048 - t3049 - t3050 - t3051
+            + t3124 + t3171 + t3172 - t3173 + t3174 - t3175 - t3176 + t3276 + t3330
+            + t3331 + t3332 - t3333 + t3334 - t3335 - ((t967 + t1009 + t1063));
+        let t4388 = t1011 + t1065 + t3536 + t3584 + t3585 - t3586 + t3587 - t3588 + t3691
+            + t3750 + t3751 - t3752 + t3753 + t3754 - t3755 - ((t1011 + t1065));
+        let t4389 = t1361 + t1367 - t1368 - t1369 + t1400 - t1422 + t1423 - t1424 + t1451
+            + t1479 + t1480 + t1481 + t1516 + t1551 + t1552 - t1553 + t1596 + t1641
+            - t1642 + t1643 + t1872 + t1890 - t1891 + t1892 - t1893 + t1894 + t1918
+            + t1945 + t1946 - t1947 + t1948 + t1949 - t1950 + t1987 + t2020 + t2021
+            + t2022 - t2023 - t2024 - t2025 + t2073 + t2113 + t2114 - t2115 + t2116
+            - t2117 - t2118 + t2177 + t2226 + t2227 + t2228 - t2229 + t2230 - t2231
+            - ((t911 + t936 + t970 + t1014 + t1068));
+        let t4390 = t1401 + t1410 + t1411 - t1412 + t1452 + t1482 + t1483 + t1484 + t1517
+            + t1554 + t1555 - t1556 + t1597 + t1644 - t1645 + t1646 + t2451 + t2480
+            - t2481 + t2482 - t2483 - t2484 + t2528 + t2567 + t2568 - t2569 + t2570
+            + t2571 + t2572 + t2635 + t2681 + t2682 + t2683 + t2684 + t2685 - t2686
+            + t2763 + t2817 + t2818 - t2819 - t2820 - t2821 - t2822
+            - ((t937 + t971 + t1015 + t1069));
+        let t4391 = t1453 - t1467 + t1468 + t1469 + t1518 + t1557 + t1558 + t1559 + t1598
+            + t1647 - t1648 - t1649 + t3012 + t3052 + t3053 - t3054 - t3055 - t3056
+            + t3125 + t3177 + t3178 - t3179 + t3180 + t3181 - t3182 + t3277 + t3336
+            + t3337 - t3338 - t3339 + t3340 - t3341 - ((t972 + t1016 + t1070));
+        let t4392 = t1519 - t1539 - t1540 - t1541 + t1599 + t1650 - t1651 + t1652 + t3537
+            + t3589 + t3590 - t3591 + t3592 - t3593 + t3692 + t3756 + t3757 + t3758
+            - t3759 + t3760 - t3761 - ((t1017 + t1071));
+        let t4393 = t1600 - t1629 + t1630 - t1631 + t3951 - t4010 - t4011 - t4012 - t4013
+            - t4014 - t548 * t1072;
+        let t4394 = t1921 - t1930 - t1931 - t1932 + t1990 + t2029 + t2030 - t2031 + t2076
+            + t2122 - t2123 - t2124 + t2180 + t2235 - t2236 - t2237 + t2452 + t2485
+            + t2486 + t2487 + t2488 + t2489 + t2529 + t2573 + t2574 - t2575 - t2576
+            + t2577 - t2578 + t2636 + t2687 + t2688 + t2689 + t2690 + t2691 - t2692
+            + t2764 + t2823 + t2824 + t2825 - t2826 + t2827 - t2828
+            - ((t939 + t974 + t1019 + t1075));
+        let t4395 = t1991 - t2005 + t2006 - t2007 + t2077 + t2125 - t2126 + t2127 + t2181
+            + t2238 - t2239 + t2240 + t3013 + t3057 + t3058 - t3059 + t3060 + t3061
+            + t3126 + t3183 + t3184 - t3185 + t3186 + t3187 - t3188 - t3278 + t3342
+            + t3343 + t3344 - t3345 - t3346 + t3347 - ((t975 + t1020 + t1076));
+        let t4396 = t2078 - t2098 + t2099 - t2100 + t2182 + t2241 - t2242 - t2243 + t3538
+            + t3594 + t3595 - t3596 + t3597 - t3598 + t3693 + t3762 + t3763 - t3764
+            + t3765 - t3766 - t3767 - ((t1021 + t1077));
+        let t4397 = t2183 - t2211 + t2212 + t2213 + t3952 - t4015 + t4016 + t4017 + t4018
+            - t4019 - t548 * t1078;
+        let t4398 = t2532 - t2546 - t2547 + t2548 + t2639 + t2696 + t2697 - t2698 + t2767
+            + t2832 + t2833 - t2834 + t3014 + t3062 - t3063 - t3064 + t3065 + t3066
+            - t3127 + t3189 + t3190 - t3191 + t3192 + t3193 - t3194 + t3279 + t3348
+            + t3349 + t3350 - t3351 - t3352 - t3353 - ((t977 + t1023 + t1081));
+        let t4399 = t2640 - t2660 - t2661 + t2662 + t2768 + t2835 + t2836 + t2837 - t3539
+            + t3599 + t3600 - t3601 + t3602 + t3603 - t3694 + t3768 + t3769 - t3770
+            - t3771 - t3772 - t3773 - ((t1024 + t1082));
+        let t4400 = t2769 - t2796 - t2797 - t2798 + t3953 - t4020 + t4021 + t4022 - t4023
+            + t4024 - t548 * t1083;
+        let t4401 = t3130 - t3150 + t3151 + t3152 + t3282 + t3357 + t3358 - t3359 + t3540
+            + t3604 + t3605 - t3606 + t3607 - t3608 + t3695 + t3774 + t3775 - t3776
+            + t3777 + t3778 - t3779 - ((t1026 + t1086));
+        let t4402 = t3283 - t3309 - t3310 + t3311 + t3954 - t4025 + t4026 + t4027 - t4028
+            - t4029 - t548 * t1087;
+        let t4403 = t3698 - t3723 + t3724 + t3725 + t3955 - t4030 + t4031 + t4032 + t4033
+            - t4034 - t548 * t1090;
+        let t4404 = (t1655 + t1658);
+        let t4405 = t4404 - t744 - t745;
+        let t4406 = t4404 - t744 - t1106;
+        let t4407 = t1662 - t1665 - ((t1662 - t1665));
+        let t4408 = t2271 - t2274 - ((t1668 - t1671));
+        let t4409 = t2883 - t2886 - ((t1674 - t1677));
+        let t4410 = t3423 - t3426 - ((t1680 - t1683));
+        let t4411 = t3864 - t3867 - ((t1686 - t1689));
+        let t4412 = t4094 - t4091 - ((t1690 - t1693));
+        let t4413 = (t1657 - t1656);
+        let t4414 = t680 - t681 - t4413;
+        let t4415 = t680 - t1107 - t4413;
+        (
+            t4347,
+            t4348,
+            t4349,
+            t4350,
+            t4351,
+            t4352,
+            t4353,
+            t4354,
+            t4355,
+            t4356,
+            t4357,
+            t4358,
+            t4359,
+            t4360,
+            t4361,
+            t4362,
+            t4363,
+            t4364,
+            t4365,
+            t4366,
+            t4367,
+            t4368,
+            t4369,
+            t4370,
+            t4371,
+            t4372,
+            t4373,
+            t4374,
+            t4375,
+            t4376,
+            t4377,
+            t4378,
+            t4379,
+            t4380,
+            t4381,
+            t4382,
+            t4383,
+            t4384,
+            t4385,
+            t4386,
+            t4387,
+            t4388,
+            t4389,
+            t4390,
+            t4391,
+            t4392,
+            t4393,
+            t4394,
+            t4395,
+            t4396,
+            t4397,
+            t4398,
+            t4399,
+            t4400,
+            t4401,
+            t4402,
+            t4403,
+            t4404,
+            t4405,
+            t4406,
+            t4407,
+            t4408,
+            t4409,
+            t4410,
+            t4411,
+            t4412,
+            t4413,
+            t4414,
+            t4415,
+        )
+    };
+    let (
+        t4416,
+        t4417,
+        t4418,
+        t4419,
+        t4420,
+        t4421,
+        t4422,
+        t4423,
+        t4424,
+        t4425,
+        t4426,
+        t4427,
+        t4428,
+        t4429,
+        t4430,
+        t4431,
+        t4432,
+        t4433,
+        t4434,
+        t4435,
+        t4436,
+        t4437,
+        t4438,
+        t4439,
+        t4440,
+        t4441,
+        t4442,
+        t4443,
+        t4444,
+        t4445,
+        t4446,
+        t4447,
+        t4448,
+        t4449,
+        t4450,
+        t4451,
+        t4452,
+        t4453,
+        t4454,
+        t4455,
+        t4456,
+        t4457,
+        t4458,
+        t4459,
+        t4460,
+        t4461,
+        t4462,
+        t4463,
+        t4464,
+        t4465,
+        t4466,
+        t4467,
+        t4468,
+        t4469,
+        t4470,
+        t4471,
+        t4472,
+        t4473,
+        t4474,
+        t4475,
+        t4476,
+        t4477,
+        t4478,
+        t4479,
+        t4480,
+        t4481,
+        t4482,
+        t4483,
+        t4484,
+    ) = {
+        let t4416 = t1663 + t1664 - ((t1663 + t1664));
+        let t4417 = t2272 + t2273 - ((t1669 + t1670));
+        let t4418 = t2884 + t2885 - ((t1675 + t1676));
+        let t4419 = t3424 + t3425 - ((t1681 + t1682));
+        let t4420 = t3865 + t3866 - ((t1687 + t1688));
+        let t4421 = t4092 + t4093 + (t1691 + t1692);
+        let t4422 = t887 + t899 + t918 + t946 + t984 + t1033
+            - ((t1328 - t1341 + t1342 + t1343 - t1344 + t1346 + t1370 - t1371 + t1372
+                + t1373 - t1374 + t1375 + t1380 - t1413 + t1414 + t1415 + t1416 - t1417
+                - t1418 + t1426 + t1470 + t1471 + t1472 + t1473 + t1474 + t1475 + t1486
+                + t1542 + t1543 + t1544 + t1545 + t1546 + t1547 + t1561 + t1632 + t1633
+                - t1634 - t1635 - t1636 - t1637));
+        let t4423 = t1333 - t1339 + t1340 + t1351 - t1376 + t1377 + t1378 + t1385 - t1419
+            + t1420 + t1421 + t1431 + t1476 + t1477 + t1478 + t1491 + t1548 + t1549
+            - t1550 + t1566 + t1638 + t1639 - t1640
+            - ((t1333 - t1339 + t1340 + t1351 - t1376 + t1377 + t1378 + t1385 - t1419
+                + t1420 + t1421 + t1431 + t1476 + t1477 + t1478 + t1491 + t1548 + t1549
+                - t1550 + t1566 + t1638 + t1639 - t1640));
+        let t4424 = t1863 + t1890 - t1891 + t1892 - t1893 + t1894 + t1904 + t1945 + t1946
+            - t1947 + t1948 + t1949 - t1950 + t1968 + t2020 + t2021 + t2022 - t2023
+            - t2024 - t2025 + t2049 + t2113 + t2114 - t2115 + t2116 - t2117 - t2118
+            + t2148 + t2226 + t2227 + t2228 - t2229 + t2230 - t2231
+            - ((t1355 + t1367 - t1368 - t1369 + t1389 - t1422 + t1423 - t1424 + t1435
+                + t1479 + t1480 + t1481 + t1495 + t1551 + t1552 - t1553 + t1570 + t1641
+                - t1642 + t1643));
+        let t4425 = t2437 + t2480 - t2481 + t2482 - t2483 - t2484 + t2509 + t2567 + t2568
+            - t2569 + t2570 + t2571 + t2572 + t2611 + t2681 + t2682 + t2683 + t2684
+            + t2685 - t2686 + t2734 + t2817 + t2818 - t2819 - t2820 - t2821 - t2822
+            - ((t1393 + t1410 + t1411 - t1412 + t1439 + t1482 + t1483 + t1484 + t1499
+                + t1554 + t1555 - t1556 + t1574 + t1644 - t1645 + t1646));
+        let t4426 = t2993 + t3052 + t3053 - t3054 - t3055 - t3056 + t3101 + t3177 + t3178
+            - t3179 + t3180 + t3181 - t3182 + t3248 + t3336 + t3337 - t3338 - t3339
+            + t3340 - t3341
+            - ((t1443 - t1467 + t1468 + t1469 + t1503 + t1557 + t1558 + t1559 + t1578
+                + t1647 - t1648 - t1649));
+        let t4427 = t3513 + t3589 + t3590 - t3591 + t3592 - t3593 + t3663 + t3756 + t3757
+            + t3758 - t3759 + t3760 - t3761
+            - ((t1507 - t1539 - t1540 - t1541 + t1582 + t1650 - t1651 + t1652));
+        let t4428 = t3924 - t4010 - t4011 - t4012 - t4013 - t4014
+            - ((t1586 - t1629 + t1630 - t1631));
+        let t4429 = (t1334 + t1356 + t1394 + t1444 + t1508 + t1587) - t1334 - t1356
+            - t1394 - t1444 - t1508 - t1587;
+        let t4430 = t1869 + t1914 + t1982 + t2067 + t2170
+            + (t1357 + t1395 + t1445 + t1509 + t1588);
+        let t4431 = t2447 + t2523 - t2629 - t2756 - ((t1396 + t1446 + t1510 + t1589));
+        let t4432 = t3007 - t3119 + t3270 - ((t1447 + t1511 + t1590));
+        let t4433 = t3531 + t3685 + (t1512 + t1591);
+        let t4434 = t3946 - t548 * t1326;
+        let t4435 = t893 + t910 + t935 + t969 + t1013 + t1067 + t1337 - t1339 + t1340
+            + t1360 - t1376 + t1377 + t1378 + t1399 - t1419 + t1420 + t1421 + t1450
+            + t1476 + t1477 + t1478 + t1515 + t1548 + t1549 - t1550 + t1595 + t1638
+            + t1639 - t1640
+            - ((t1337 - t1339 + t1340 + t1360 - t1376 + t1377 + t1378 + t1399 - t1419
+                + t1420 + t1421 + t1450 + t1476 + t1477 + t1478 + t1515 + t1548 + t1549
+                - t1550 + t1595 + t1638 + t1639 - t1640));
+        let t4436 = t911 + t936 + t970 + t1014 + t1068 + t1872 + t1890 - t1891 + t1892
+            - t1893 + t1894 + t1918 + t1945 + t1946 - t1947 + t1948 + t1949 - t1950
+            + t1987 + t2020 + t2021 + t2022 - t2023 - t2024 - t2025 + t2073 + t2113
+            + t2114 - t2115 + t2116 - t2117 - t2118 + t2177 + t2226 + t2227 + t2228
+            - t2229 + t2230 - t2231
+            - ((t1361 + t1367 - t1368 - t1369 + t1400 - t1422 + t1423 - t1424 + t1451
+                + t1479 + t1480 + t1481 + t1516 + t1551 + t1552 - t1553 + t1596 + t1641
+                - t1642 + t1643));
+        let t4437 = t937 + t971 + t1015 + t1069 + t2451 + t2480 - t2481 + t2482 - t2483
+            - t2484 + t2528 + t2567 + t2568 - t2569 + t2570 + t2571 + t2572 + t2635
+            + t2681 + t2682 + t2683 + t2684 + t2685 - t2686 + t2763 + t2817 + t2818
+            - t2819 - t2820 - t2821 - t2822
+            - ((t1401 + t1410 + t1411 - t1412 + t1452 + t1482 + t1483 + t1484 + t1517
+                + t1554 + t1555 - t1556 + t1597 + t1644 - t1645 + t1646));
+        let t4438 = t972 + t1016 + t1070 + t3012 + t3052 + t3053 - t3054 - t3055 - t3056
+            + t3125 + t3177 + t3178 - t3179 + t3180 + t3181 - t3182 + t3277 + t3336
+            + t3337 - t3338 - t3339 + t3340 - t3341
+            - ((t1453 - t1467 + t1468 + t1469 + t1518 + t1557 + t1558 + t1559 + t1598
+                + t1647 - t1648 - t1649));
+        let t4439 = t1017 + t1071 + t3537 + t3589 + t3590 - t3591 + t3592 - t3593 + t3692
+            + t3756 + t3757 + t3758 - t3759 + t3760 - t3761
+            - ((t1519 - t1539 - t1540 - t1541 + t1599 + t1650 - t1651 + t1652));
+        let t4440 = t1073 + t3951 - t4010 - t4011 - t4012 - t4013 - t4014
+            - ((t1600 - t1629 + t1630 - t1631));
+        let t4441 = t1364 + t1404 + t1456 + t1522 + t1603 + t1875 + t1895 + t1896 - t1897
+            - t1898 + t1922 + t1954 + t1955 - t1956 - t1957 - t1958 - t1959 + t1992
+            + t2032 + t2033 - t2034 - t2035 - t2036 + t2037 + t2079 + t2128 + t2129
+            - t2130 - t2131 + t2132 - t2133 + t2184 + t2244 + t2245 - t2246 - t2247
+            + t2248 + t2249 - ((t1364 + t1404 + t1456 + t1522 + t1603));
+        let t4442 = t1406 + t1458 + t1524 + t1605 + t2455 - t2490 - t2491 - t2492 + t2493
+            - t2494 + t2533 - t2582 + t2583 + t2584 + t2585 - t2586 - t2587 + t2641
+            - t2699 + t2700 + t2701 - t2702 - t2703 - t2704 + t2770 - t2838 + t2839
+            - t2840 - t2841 - t2842 + t2843 - ((t1406 + t1458 + t1524 + t1605));
+        let t4443 = t1460 + t1526 + t1607 - t3017 + t3067 + t3068 - t3069 - t3070 + t3071
+            + t3131 + t3198 + t3199 - t3200 - t3201 + t3202 - t3203 + t3284 + t3360
+            + t3361 - t3362 - t3363 + t3364 + t3365 - ((t1460 + t1526 + t1607));
+        let t4444 = t1528 + t1609 + t3543 - t3609 + t3610 + t3611 - t3612 - t3613 + t3699
+            - t3783 + t3784 - t3785 - t3786 - t3787 + t3788 - ((t1528 + t1609));
+        let t4445 = t1925 - t1935 - t1936 + t1937 + t1995 + t2041 - t2042 - t2043 + t2082
+            + t2137 - t2138 + t2139 + t2187 + t2253 + t2254 - t2255 + t2456 - t2495
+            + t2496 - t2497 - t2498 + t2499 + t2534 - t2588 + t2589 + t2590 - t2591
+            - t2592 + t2593 + t2642 - t2705 + t2706 + t2707 - t2708 - t2709 - t2710
+            + t2771 - t2844 + t2845 + t2846 - t2847 + t2848 + t2849
+            - ((t1408 + t1462 + t1530 + t1611));
+        let t4446 = t1996 - t2010 - t2011 - t2012 + t2083 + t2140 - t2141 - t2142 + t2188
+            + t2256 + t2257 + t2258 + t3018 + t3072 + t3073 - t3074 + t3075 - t3076
+            + t3132 + t3204 + t3205 - t3206 - t3207 + t3208 - t3209 + t3285 + t3366
+            + t3367 + t3368 - t3369 - t3370 - t3371 - ((t1463 + t1531 + t1612));
+        let t4447 = t2084 - t2103 + t2104 + t2105 + t2189 + t2259 + t2260 - t2261 + t3544
+            - t3614 + t3615 + t3616 - t3617 - t3618 + t3700 - t3789 + t3790 + t3791
+            + t3792 + t3793 + t3794 - ((t1532 + t1613));
+        let t4448 = t2190 - t2216 - t2217 + t2218 + t3958 - t4035 + t4036 + t4037 + t4038
+            + t4039 - t548 * t1614;
+        let t4449 = nalgebra::convert::<f64, T>(0.0172_f64);
+        let t4450 = t2537 + t2551 + t2552 - t2553 + t2645 - t2714 + t2715 + t2716 + t2774
+            - t2853 + t2854 - t2855 + t3019 + t3077 - t3078 - t3079 + t3080 - t3081
+            + t3133 + t3210 + t3211 - t3212 - t3213 + t3214 - t3215 + t3286 + t3372
+            + t3373 + t3374 - t3375 - t3376 + t3377 - ((t1465 + t1534 + t1617));
+        let t4451 = t2646 + t2665 - t2666 - t2667 + t2775 - t2856 + t2857 + t2858 + t3545
+            - t3619 + t3620 + t3621 - t3622 + t3623 + t3701 - t3795 + t3796 + t3797
+            - t3798 + t3799 + t3800 - ((t1535 + t1618));
+        let t4452 = t2776 + t2801 - t2802 - t2803 + t3959 - t4040 + t4041 + t4042 - t4043
+            - t4044 - t548 * t1619;
+        let t4453 = t3136 - t3155 + t3156 + t3157 + t3289 + t3381 + t3382 - t3383 + t3546
+            - t3624 + t3625 + t3626 - t3627 - t3628 + t3702 - t3801 + t3802 + t3803
+            + t3804 - t3805 + t3806 - ((t1537 + t1622));
+        let t4454 = t3290 - t3314 - t3315 + t3316 + t3960 - t4045 + t4046 + t4047 - t4048
+            + t4049 - t548 * t1623;
+        let t4455 = t3705 + t3728 - t3729 - t3730 + t3961 - t4050 + t4051 + t4052 + t4053
+            + t4054 - t548 * t1626;
+        let t4456 = (t2264 + t2267);
+        let t4457 = t4456 - t746 - t747;
+        let t4458 = t1110 - t1113 + t4456;
+        let t4459 = t1668 - t1671 - ((t2271 - t2274));
+        let t4460 = t2277 - t2280 - ((t2277 - t2280));
+        let t4461 = t2889 - t2892 - ((t2283 - t2286));
+        let t4462 = t3429 - t3432 - ((t2289 - t2292));
+        let t4463 = t3870 - t3873 - ((t2295 - t2298));
+        let t4464 = t4096 - t4099 - ((t2299 - t2302));
+        let t4465 = (t2266 - t2265);
+        let t4466 = t691 - t692 - t4465;
+        let t4467 = t1111 + t1112 - t4465;
+        let t4468 = t1669 + t1670 - ((t2272 + t2273));
+        let t4469 = t2278 + t2279 - ((t2278 + t2279));
+        let t4470 = t2890 + t2891 - ((t2284 + t2285));
+        let t4471 = t3430 + t3431 - ((t2290 + t2291));
+        let t4472 = t3871 + t3872 - ((t2296 + t2297));
+        let t4473 = t4097 + t4098 - ((t2300 + t2301));
+        let t4474 = t903 + t922 + t950 + t988 + t1037
+            - ((t1859 - t1885 - t1886 + t1887 + t1888 - t1889 + t1900 + t1939 + t1940
+                - t1941 + t1942 - t1943 + t1944 + t1964 + t2014 + t2015 + t2016 + t2017
+                - t2018 + t2019 + t2045 + t2107 + t2108 - t2109 + t2110 + t2111 - t2112
+                + t2144 + t2220 + t2221 - t2222 + t2223 + t2224 - t2225));
+        let t4475 = t1355 + t1367 - t1368 - t1369 + t1389 - t1422 + t1423 - t1424 + t1435
+            + t1479 + t1480 + t1481 + t1495 + t1551 + t1552 - t1553 + t1570 + t1641
+            - t1642 + t1643
+            - ((t1863 + t1890 - t1891 + t1892 - t1893 + t1894 + t1904 + t1945 + t1946
+                - t1947 + t1948 + t1949 - t1950 + t1968 + t2020 + t2021 + t2022 - t2023
+                - t2024 - t2025 + t2049 + t2113 + t2114 - t2115 + t2116 - t2117 - t2118
+                + t2148 + t2226 + t2227 + t2228 - t2229 + t2230 - t2231));
+        let t4476 = t1868 - t1879 - t1880 + t1909 + t1951 - t1952 - t1953 + t1973 + t2026
+            + t2027 - t2028 + t2054 + t2119 - t2120 - t2121 + t2153 + t2232 - t2233
+            - t2234
+            - ((t1868 - t1879 - t1880 + t1909 + t1951 - t1952 - t1953 + t1973 + t2026
+                + t2027 - t2028 + t2054 + t2119 - t2120 - t2121 + t2153 + t2232 - t2233
+                - t2234));
+        let t4477 = t2441 + t2485 + t2486 + t2487 + t2488 + t2489 + t2513 + t2573 + t2574
+            - t2575 - t2576 + t2577 - t2578 + t2615 + t2687 + t2688 + t2689 + t2690
+            + t2691 - t2692 + t2738 + t2823 + t2824 + t2825 - t2826 + t2827 - t2828
+            - ((t1913 - t1930 - t1931 - t1932 + t1977 + t2029 + t2030 - t2031 + t2058
+                + t2122 - t2123 - t2124 + t2157 + t2235 - t2236 - t2237));
+        let t4478 = t2997 + t3057 + t3058 - t3059 + t3060 + t3061 + t3105 + t3183 + t3184
+            - t3185 + t3186 + t3187 - t3188 - t3252 + t3342 + t3343 + t3344 - t3345
+            - t3346 + t3347
+            - ((t1981 - t2005 + t2006 - t2007 + t2062 + t2125 - t2126 + t2127 + t2161
+                + t2238 - t2239 + t2240));
+        let t4479 = t3517 + t3594 + t3595 - t3596 + t3597 - t3598 + t3667 + t3762 + t3763
+            - t3764 + t3765 - t3766 - t3767
+            - ((t2066 - t2098 + t2099 - t2100 + t2165 + t2241 - t2242 - t2243));
+        let t4480 = t3928 - t4015 + t4016 + t4017 + t4018 - t4019
+            - ((t2169 - t2211 + t2212 + t2213));
+        let t4481 = t1357 + t1395 + t1445 + t1509 + t1588
+            + (t1869 + t1914 + t1982 + t2067 + t2170);
+        let t4482 = t1870 + t1915 + t1983 + t2068 + t2171
+            - ((t1870 + t1915 + t1983 + t2068 + t2171));
+        let t4483 = t2448 + t2524 + t2630 + t2757 - ((t1916 + t1984 + t2069 + t2172));
+        let t4484 = t3120 - t3008 + t3271 - ((t1985 + t2070 + t2173));
+        (
+            t4416,
+            t4417,
+            t4418,
+            t4419,
+            t4420,
+            t4421,
+            t4422,
+            t4423,
+            t4424,
+            t4425,
+            t4426,
+            t4427,
+            t4428,
+            t4429,
+            t4430,
+            t4431,
+            t4432,
+            t4433,
+            t4434,
+            t4435,
+            t4436,
+            t4437,
+            t4438,
+            t4439,
+            t4440,
+            t4441,
+            t4442,
+            t4443,
+            t4444,
+            t4445,
+            t4446,
+            t4447,
+            t4448,
+            t4449,
+            t4450,
+            t4451,
+            t4452,
+            t4453,
+            t4454,
+            t4455,
+            t4456,
+            t4457,
+            t4458,
+            t4459,
+            t4460,
+            t4461,
+            t4462,
+            t4463,
+            t4464,
+            t4465,
+            t4466,
+            t4467,
+            t4468,
+            t4469,
+            t4470,
+            t4471,
+            t4472,
+            t4473,
+            t4474,
+            t4475,
+            t4476,
+            t4477,
+            t4478,
+            t4479,
+            t4480,
+            t4481,
+            t4482,
+            t4483,
+            t4484,
+        )
+    };
+    let (
+        t4485,
+        t4486,
+        t4487,
+        t4488,
+        t4489,
+        t4490,
+        t4491,
+        t4492,
+        t4493,
+        t4494,
+        t4495,
+        t4496,
+        t4497,
+        t4498,
+        t4499,
+        t4500,
+        t4501,
+        t4502,
+        t4503,
+        t4504,
+        t4505,
+        t4506,
+        t4507,
+        t4508,
+        t4509,
+        t4510,
+        t4511,
+        t4512,
+        t4513,
+        t4514,
+        t4515,
+        t4516,
+        t4517,
+        t4518,
+        t4519,
+        t4520,
+        t4521,
+        t4522,
+        t4523,
+        t4524,
+        t4525,
+        t4526,
+        t4527,
+        t4528,
+        t4529,
+        t4530,
+        t4531,
+        t4532,
+        t4533,
+        t4534,
+        t4535,
+        t4536,
+        t4537,
+        t4538,
+        t4539,
+        t4540,
+        t4541,
+        t4542,
+        t4543,
+        t4544,
+        t4545,
+        t4546,
+        t4547,
+        t4548,
+        t4549,
+        t4550,
+        t4551,
+        t4552,
+        t4553,
+    ) = {
+        let t4485 = t3532 + t3686 - ((t2071 + t2174));
+        let t4486 = t3947 + t548 * t1857;
+        let t4487 = t911 + t936 + t970 + t1014 + t1068 + t1361 + t1367 - t1368 - t1369
+            + t1400 - t1422 + t1423 - t1424 + t1451 + t1479 + t1480 + t1481 + t1516
+            + t1551 + t1552 - t1553 + t1596 + t1641 - t1642 + t1643
+            - ((t1872 + t1890 - t1891 + t1892 - t1893 + t1894 + t1918 + t1945 + t1946
+                - t1947 + t1948 + t1949 - t1950 + t1987 + t2020 + t2021 + t2022 - t2023
+                - t2024 - t2025 + t2073 + t2113 + t2114 - t2115 + t2116 - t2117 - t2118
+                + t2177 + t2226 + t2227 + t2228 - t2229 + t2230 - t2231));
+        let t4488 = t912 + t938 + t973 + t1018 + t1074 + t1874 - t1879 - t1880 + t1920
+            + t1951 - t1952 - t1953 + t1989 + t2026 + t2027 - t2028 + t2075 + t2119
+            - t2120 - t2121 + t2179 + t2232 - t2233 - t2234
+            - ((t1874 - t1879 - t1880 + t1920 + t1951 - t1952 - t1953 + t1989 + t2026
+                + t2027 - t2028 + t2075 + t2119 - t2120 - t2121 + t2179 + t2232 - t2233
+                - t2234));
+        let t4489 = t939 + t974 + t1019 + t1075 + t2452 + t2485 + t2486 + t2487 + t2488
+            + t2489 + t2529 + t2573 + t2574 - t2575 - t2576 + t2577 - t2578 + t2636
+            + t2687 + t2688 + t2689 + t2690 + t2691 - t2692 + t2764 + t2823 + t2824
+            + t2825 - t2826 + t2827 - t2828
+            - ((t1921 - t1930 - t1931 - t1932 + t1990 + t2029 + t2030 - t2031 + t2076
+                + t2122 - t2123 - t2124 + t2180 + t2235 - t2236 - t2237));
+        let t4490 = t975 + t1020 + t1076 + t3013 + t3057 + t3058 - t3059 + t3060 + t3061
+            + t3126 + t3183 + t3184 - t3185 + t3186 + t3187 - t3188 - t3278 + t3342
+            + t3343 + t3344 - t3345 - t3346 + t3347
+            - ((t1991 - t2005 + t2006 - t2007 + t2077 + t2125 - t2126 + t2127 + t2181
+                + t2238 - t2239 + t2240));
+        let t4491 = t1021 + t1077 + t3538 + t3594 + t3595 - t3596 + t3597 - t3598 + t3693
+            + t3762 + t3763 - t3764 + t3765 - t3766 - t3767
+            - ((t2078 - t2098 + t2099 - t2100 + t2182 + t2241 - t2242 - t2243));
+        let t4492 = t1079 + t3952 - t4015 + t4016 + t4017 + t4018 - t4019
+            - ((t2183 - t2211 + t2212 + t2213));
+        let t4493 = t1365 + t1407 + t1461 + t1529 + t1610 + t1877 - t1883 + t1884 + t1924
+            + t1960 - t1961 + t1962 + t1994 + t2038 - t2039 - t2040 + t2081 + t2134
+            - t2135 + t2136 + t2186 + t2250 + t2251 - t2252
+            - ((t1877 - t1883 + t1884 + t1924 + t1960 - t1961 + t1962 + t1994 + t2038
+                - t2039 - t2040 + t2081 + t2134 - t2135 + t2136 + t2186 + t2250 + t2251
+                - t2252));
+        let t4494 = t1408 + t1462 + t1530 + t1611 + t2456 - t2495 + t2496 - t2497 - t2498
+            + t2499 + t2534 - t2588 + t2589 + t2590 - t2591 - t2592 + t2593 + t2642
+            - t2705 + t2706 + t2707 - t2708 - t2709 - t2710 + t2771 - t2844 + t2845
+            + t2846 - t2847 + t2848 + t2849
+            - ((t1925 - t1935 - t1936 + t1937 + t1995 + t2041 - t2042 - t2043 + t2082
+                + t2137 - t2138 + t2139 + t2187 + t2253 + t2254 - t2255));
+        let t4495 = t1463 + t1531 + t1612 + t3018 + t3072 + t3073 - t3074 + t3075 - t3076
+            + t3132 + t3204 + t3205 - t3206 - t3207 + t3208 - t3209 + t3285 + t3366
+            + t3367 + t3368 - t3369 - t3370 - t3371
+            - ((t1996 - t2010 - t2011 - t2012 + t2083 + t2140 - t2141 - t2142 + t2188
+                + t2256 + t2257 + t2258));
+        let t4496 = t1532 + t1613 + t3544 - t3614 + t3615 + t3616 - t3617 - t3618 + t3700
+            - t3789 + t3790 + t3791 + t3792 + t3793 + t3794
+            - ((t2084 - t2103 + t2104 + t2105 + t2189 + t2259 + t2260 - t2261));
+        let t4497 = t1615 + t3958 - t4035 + t4036 + t4037 + t4038 + t4039
+            - ((t2190 - t2216 - t2217 + t2218));
+        let t4498 = t1928 + t1999 + t2087 + t2193 + t2459 + t2500 + t2501 - t2502 + t2503
+            + t2538 + t2597 + t2598 - t2599 + t2600 - t2601 - t2602 + t2647 + t2717
+            + t2718 - t2719 + t2720 + t2721 + t2722 + t2777 + t2859 + t2860 + t2861
+            + t2862 - t2863 - t2864 - ((t1928 + t1999 + t2087 + t2193));
+        let t4499 = t2001 + t2089 + t2195 + t3022 - t3082 + t3083 - t3084 - t3085 + t3086
+            + t3137 - t3219 + t3220 + t3221 + t3222 + t3223 + t3224 + t3291 + t3384
+            + t3385 + t3386 + t3387 + t3388 + t3389 - ((t2001 + t2089 + t2195));
+        let t4500 = t2091 + t2197 + t3549 + t3629 + t3630 - t3631 + t3632 + t3633 + t3706
+            + t3810 + t3811 - t3812 - t3813 - t3814 - t3815 - ((t2091 + t2197));
+        let t4501 = t2541 - t2557 - t2558 - t2559 + t2650 + t2726 - t2727 - t2728 + t2780
+            + t2868 + t2869 + t2870 + t3023 - t3087 - t3088 - t3089 - t3090 + t3091
+            + t3138 - t3225 + t3226 + t3227 + t3228 + t3229 + t3230 + t3292 + t3390
+            + t3391 + t3392 + t3393 + t3394 - t3395 - ((t2003 + t2093 + t2199));
+        let t4502 = t2651 - t2671 + t2672 + t2673 + t2781 + t2871 + t2872 - t2873 + t3550
+            + t3634 + t3635 - t3636 + t3637 - t3638 + t3707 + t3816 + t3817 - t3818
+            + t3819 - t3820 - t3821 - ((t2094 + t2200));
+        let t4503 = t2782 - t2807 - t2808 + t2809 + t3964 + t4055 + t4056 - t4057 + t4058
+            + t4059 - t548 * t2201;
+        let t4504 = nalgebra::convert::<f64, T>(0.008_f64);
+        let t4505 = t3141 + t3161 - t3162 + t3163 + t3295 + t3399 + t3400 + t3401 + t3551
+            + t3639 + t3640 - t3641 + t3642 + t3643 + t3708 + t3822 + t3823 - t3824
+            - t3825 + t3826 - t3827 - ((t2096 + t2204));
+        let t4506 = t3296 - t3320 - t3321 - t3322 + t3965 + t4060 + t4061 - t4062 + t4063
+            - t4064 - t548 * t2205;
+        let t4507 = t3711 - t3734 + t3735 + t3736 + t3966 + t4065 + t4066 - t4067 - t4068
+            - t4069 - t548 * t2208;
+        let t4508 = (t2876 - t2879);
+        let t4509 = t749 - t748 - t4508;
+        let t4510 = t1116 - t1119 - t4508;
+        let t4511 = t1674 - t1677 - ((t2883 - t2886));
+        let t4512 = t2283 - t2286 - ((t2889 - t2892));
+        let t4513 = t2895 - t2898 - ((t2895 - t2898));
+        let t4514 = t3435 - t3438 - ((t2901 - t2904));
+        let t4515 = t3876 + t3879 - ((t2907 - t2910));
+        let t4516 = t4101 - t4104 - ((t2911 - t2914));
+        let t4517 = (t2877 + t2878);
+        let t4518 = t701 + t702 - t4517;
+        let t4519 = t1117 + t1118 - t4517;
+        let t4520 = t1675 + t1676 - ((t2884 + t2885));
+        let t4521 = t2284 + t2285 - ((t2890 + t2891));
+        let t4522 = t2896 + t2897 - ((t2896 + t2897));
+        let t4523 = t3436 + t3437 - ((t2902 + t2903));
+        let t4524 = t3877 - t3878 - ((t2908 + t2909));
+        let t4525 = t4102 + t4103 - ((t2912 + t2913));
+        let t4526 = t926 + t954 + t992 + t1041
+            - ((t2475 - t2433 + t2476 + t2477 + t2478 - t2479 - t2505 + t2561 + t2562
+                - t2563 + t2564 + t2565 + t2566 + t2607 + t2675 + t2676 + t2677 + t2678
+                - t2679 - t2680 + t2730 + t2811 + t2812 + t2813 - t2814 - t2815
+                + t2816));
+        let t4527 = t1393 + t1410 + t1411 - t1412 + t1439 + t1482 + t1483 + t1484 + t1499
+            + t1554 + t1555 - t1556 + t1574 + t1644 - t1645 + t1646
+            - ((t2437 + t2480 - t2481 + t2482 - t2483 - t2484 + t2509 + t2567 + t2568
+                - t2569 + t2570 + t2571 + t2572 + t2611 + t2681 + t2682 + t2683 + t2684
+                + t2685 - t2686 + t2734 + t2817 + t2818 - t2819 - t2820 - t2821
+                - t2822));
+        let t4528 = t1913 - t1930 - t1931 - t1932 + t1977 + t2029 + t2030 - t2031 + t2058
+            + t2122 - t2123 - t2124 + t2157 + t2235 - t2236 - t2237
+            - ((t2441 + t2485 + t2486 + t2487 + t2488 + t2489 + t2513 + t2573 + t2574
+                - t2575 - t2576 + t2577 - t2578 + t2615 + t2687 + t2688 + t2689 + t2690
+                + t2691 - t2692 + t2738 + t2823 + t2824 + t2825 - t2826 + t2827
+                - t2828));
+        let t4529 = t2446 - t2463 + t2464 + t2518 + t2579 - t2580 + t2581 - t2620 + t2693
+            + t2694 + t2695 - t2743 + t2829 + t2830 + t2831
+            - ((t2446 - t2463 + t2464 + t2518 + t2579 - t2580 + t2581 - t2620 + t2693
+                + t2694 + t2695 - t2743 + t2829 + t2830 + t2831));
+        let t4530 = t3001 + t3062 - t3063 - t3064 + t3065 + t3066 - t3109 + t3189 + t3190
+            - t3191 + t3192 + t3193 - t3194 + t3256 + t3348 + t3349 + t3350 - t3351
+            - t3352 - t3353
+            - ((t2522 - t2546 - t2547 + t2548 + t2624 + t2696 + t2697 - t2698 + t2747
+                + t2832 + t2833 - t2834));
+        let t4531 = t3599 - t3521 + t3600 - t3601 + t3602 + t3603 - t3671 + t3768 + t3769
+            - t3770 - t3771 - t3772 - t3773
+            - ((t2628 - t2660 - t2661 + t2662 + t2751 + t2835 + t2836 + t2837));
+        let t4532 = t3932 - t4020 + t4021 + t4022 - t4023 + t4024
+            - ((t2755 - t2796 - t2797 - t2798));
+        let t4533 = t1396 + t1446 + t1510 + t1589 - ((t2447 + t2523 - t2629 - t2756));
+        let t4534 = t1916 + t1984 + t2069 + t2172 - ((t2448 + t2524 + t2630 + t2757));
+        let t4535 = t2631 - t2449 - t2525 + t2758 - ((t2631 - t2449 - t2525 + t2758));
+        let t4536 = t3009 + t3121 + t3272 - ((t2526 + t2632 + t2759));
+        let t4537 = t3533 + t3687 - ((t2633 + t2760));
+        let t4538 = t3948 - t548 * t2431;
+        let t4539 = t937 + t971 + t1015 + t1069 + t1401 + t1410 + t1411 - t1412 + t1452
+            + t1482 + t1483 + t1484 + t1517 + t1554 + t1555 - t1556 + t1597 + t1644
+            - t1645 + t1646
+            - ((t2451 + t2480 - t2481 + t2482 - t2483 - t2484 + t2528 + t2567 + t2568
+                - t2569 + t2570 + t2571 + t2572 + t2635 + t2681 + t2682 + t2683 + t2684
+                + t2685 - t2686 + t2763 + t2817 + t2818 - t2819 - t2820 - t2821
+                - t2822));
+        let t4540 = t939 + t974 + t1019 + t1075 + t1921 - t1930 - t1931 - t1932 + t1990
+            + t2029 + t2030 - t2031 + t2076 + t2122 - t2123 - t2124 + t2180 + t2235
+            - t2236 - t2237
+            - ((t2452 + t2485 + t2486 + t2487 + t2488 + t2489 + t2529 + t2573 + t2574
+                - t2575 - t2576 + t2577 - t2578 + t2636 + t2687 + t2688 + t2689 + t2690
+                + t2691 - t2692 + t2764 + t2823 + t2824 + t2825 - t2826 + t2827
+                - t2828));
+        let t4541 = t940 + t976 + t1022 + t1080 + t2454 - t2463 + t2464 + t2531 + t2579
+            - t2580 + t2581 - t2638 + t2693 + t2694 + t2695 - t2766 + t2829 + t2830
+            + t2831
+            - ((t2454 - t2463 + t2464 + t2531 + t2579 - t2580 + t2581 - t2638 + t2693
+                + t2694 + t2695 - t2766 + t2829 + t2830 + t2831));
+        let t4542 = t977 + t1023 + t1081 + t3014 + t3062 - t3063 - t3064 + t3065 + t3066
+            - t3127 + t3189 + t3190 - t3191 + t3192 + t3193 - t3194 + t3279 + t3348
+            + t3349 + t3350 - t3351 - t3352 - t3353
+            - ((t2532 - t2546 - t2547 + t2548 + t2639 + t2696 + t2697 - t2698 + t2767
+                + t2832 + t2833 - t2834));
+        let t4543 = t1024 + t1082 - t3539 + t3599 + t3600 - t3601 + t3602 + t3603 - t3694
+            + t3768 + t3769 - t3770 - t3771 - t3772 - t3773
+            - ((t2640 - t2660 - t2661 + t2662 + t2768 + t2835 + t2836 + t2837));
+        let t4544 = t1084 + t3953 - t4020 + t4021 + t4022 - t4023 + t4024
+            - ((t2769 - t2796 - t2797 - t2798));
+        let t4545 = t1408 + t1462 + t1530 + t1611 + t1925 - t1935 - t1936 + t1937 + t1995
+            + t2041 - t2042 - t2043 + t2082 + t2137 - t2138 + t2139 + t2187 + t2253
+            + t2254 - t2255
+            - ((t2456 - t2495 + t2496 - t2497 - t2498 + t2499 + t2534 - t2588 + t2589
+                + t2590 - t2591 - t2592 + t2593 + t2642 - t2705 + t2706 + t2707 - t2708
+                - t2709 - t2710 + t2771 - t2844 + t2845 + t2846 - t2847 + t2848
+                + t2849));
+        let t4546 = t1409 + t1464 + t1533 + t1616 + t2458 + t2467 - t2468 + t2536 - t2594
+            + t2595 - t2596 + t2644 - t2711 + t2712 - t2713 + t2773 - t2850 + t2851
+            + t2852
+            - ((t2458 + t2467 - t2468 + t2536 - t2594 + t2595 - t2596 + t2644 - t2711
+                + t2712 - t2713 + t2773 - t2850 + t2851 + t2852));
+        let t4547 = t1465 + t1534 + t1617 + t3019 + t3077 - t3078 - t3079 + t3080 - t3081
+            + t3133 + t3210 + t3211 - t3212 - t3213 + t3214 - t3215 + t3286 + t3372
+            + t3373 + t3374 - t3375 - t3376 + t3377
+            - ((t2537 + t2551 + t2552 - t2553 + t2645 - t2714 + t2715 + t2716 + t2774
+                - t2853 + t2854 - t2855));
+        let t4548 = t1535 + t1618 + t3545 - t3619 + t3620 + t3621 - t3622 + t3623 + t3701
+            - t3795 + t3796 + t3797 - t3798 + t3799 + t3800
+            - ((t2646 + t2665 - t2666 - t2667 + t2775 - t2856 + t2857 + t2858));
+        let t4549 = t1620 + t3959 - t4040 + t4041 + t4042 - t4043 - t4044
+            - ((t2776 + t2801 - t2802 - t2803));
+        let t4550 = t1929 + t2002 + t2092 + t2198 + t2461 - t2472 - t2473 + t2540 + t2603
+            - t2604 - t2605 + t2649 + t2723 - t2724 + t2725 + t2779 + t2865 + t2866
+            - t2867
+            - ((t2461 - t2472 - t2473 + t2540 + t2603 - t2604 - t2605 + t2649 + t2723
+                - t2724 + t2725 + t2779 + t2865 + t2866 - t2867));
+        let t4551 = t2003 + t2093 + t2199 + t3023 - t3087 - t3088 - t3089 - t3090 + t3091
+            + t3138 - t3225 + t3226 + t3227 + t3228 + t3229 + t3230 + t3292 + t3390
+            + t3391 + t3392 + t3393 + t3394 - t3395
+            - ((t2541 - t2557 - t2558 - t2559 + t2650 + t2726 - t2727 - t2728 + t2780
+                + t2868 + t2869 + t2870));
+        let t4552 = t2094 + t2200 + t3550 + t3634 + t3635 - t3636 + t3637 - t3638 + t3707
+            + t3816 + t3817 - t3818 + t3819 - t3820 - t3821
+            - ((t2651 - t2671 + t2672 + t2673 + t2781 + t2871 + t2872 - t2873));
+        let t4553 = t2202 + t3964 + t4055 + t4056 - t4057 + t4058 + t4059
+            - ((t2782 - t2807 - t2808 + t2809));
+        (
+            t4485,
+            t4486,
+            t4487,
+            t4488,
+            t4489,
+            t4490,
+            t4491,
+            t4492,
+            t4493,
+            t4494,
+            t4495,
+            t4496,
+            t4497,
+            t4498,
+            t4499,
+            t4500,
+            t4501,
+            t4502,
+            t4503,
+            t4504,
+            t4505,
+            t4506,
+            t4507,
+            t4508,
+            t4509,
+            t4510,
+            t4511,
+            t4512,
+            t4513,
+            t4514,
+            t4515,
+            t4516,
+            t4517,
+            t4518,
+            t4519,
+            t4520,
+            t4521,
+            t4522,
+            t4523,
+            t4524,
+            t4525,
+            t4526,
+            t4527,
+            t4528,
+            t4529,
+            t4530,
+            t4531,
+            t4532,
+            t4533,
+            t4534,
+            t4535,
+            t4536,
+            t4537,
+            t4538,
+            t4539,
+            t4540,
+            t4541,
+            t4542,
+            t4543,
+            t4544,
+            t4545,
+            t4546,
+            t4547,
+            t4548,
+            t4549,
+            t4550,
+            t4551,
+            t4552,
+            t4553,
+        )
+    };
+    let (
+        t4554,
+        t4555,
+        t4556,
+        t4557,
+        t4558,
+        t4559,
+        t4560,
+        t4561,
+        t4562,
+        t4563,
+        t4564,
+        t4565,
+        t4566,
+        t4567,
+        t4568,
+        t4569,
+        t4570,
+        t4571,
+        t4572,
+        t4573,
+        t4574,
+        t4575,
+        t4576,
+        t4577,
+        t4578,
+        t4579,
+        t4580,
+        t4581,
+        t4582,
+        t4583,
+        t4584,
+        t4585,
+        t4586,
+        t4587,
+        t4588,
+        t4589,
+        t4590,
+        t4591,
+        t4592,
+        t4593,
+        t4594,
+        t4595,
+        t4596,
+        t4597,
+        t4598,
+        t4599,
+        t4600,
+        t4601,
+        t4602,
+        t4603,
+        t4604,
+        t4605,
+        t4606,
+        t4607,
+        t4608,
+        t4609,
+        t4610,
+        t4611,
+        t4612,
+        t4613,
+        t4614,
+        t4615,
+        t4616,
+        t4617,
+        t4618,
+        t4619,
+        t4620,
+        t4621,
+        t4622,
+    ) = {
+        let t4554 = t2544 + t2654 + t2785 + t3026 - t3092 + t3093 + t3094 - t3095 + t3142
+            - t3234 - t3235 + t3236 + t3237 - t3238 + t3239 + t3297 - t3402 + t3403
+            + t3404 + t3405 + t3406 - t3407 - ((t2544 + t2654 + t2785));
+        let t4555 = t2656 + t2787 + t3554 + t3644 - t3645 + t3646 + t3647 - t3648 + t3712
+            + t3831 + t3832 - t3833 + t3834 + t3835 - t3836 - ((t2656 + t2787));
+        let t4556 = t3145 + t3167 - t3168 - t3169 + t3300 - t3411 + t3412 + t3413 + t3555
+            + t3649 - t3650 + t3651 + t3652 + t3653 + t3713 + t3837 + t3838 - t3839
+            - t3840 - t3841 - t3842 - ((t2658 + t2789));
+        let t4557 = t3301 + t3326 - t3327 - t3328 + t3969 + t4070 + t4071 + t4072 + t4073
+            - t4074 - t548 * t2790;
+        let t4558 = t3716 - t3740 + t3741 - t3742 + t3970 + t4075 + t4076 + t4077 - t4078
+            - t4079 - t548 * t2793;
+        let t4559 = (t3416 - t3419);
+        let t4560 = t750 + t751 + t4559;
+        let t4561 = t1122 - t1125 - t4559;
+        let t4562 = t1680 - t1683 - ((t3423 - t3426));
+        let t4563 = t2289 - t2292 - ((t3429 - t3432));
+        let t4564 = t2901 - t2904 - ((t3435 - t3438));
+        let t4565 = t3441 - t3444 - ((t3441 - t3444));
+        let t4566 = t3882 - t3885 - ((t3447 - t3450));
+        let t4567 = t4106 - t4109 - ((t3451 - t3454));
+        let t4568 = (t3417 + t3418);
+        let t4569 = t710 - t711 - t4568;
+        let t4570 = t1123 + t1124 - t4568;
+        let t4571 = t1681 + t1682 - ((t3424 + t3425));
+        let t4572 = t2290 + t2291 - ((t3430 + t3431));
+        let t4573 = t2902 + t2903 - ((t3436 + t3437));
+        let t4574 = t3442 + t3443 - ((t3442 + t3443));
+        let t4575 = t3883 + t3884 - ((t3448 + t3449));
+        let t4576 = t4107 + t4108 - ((t3452 + t3453));
+        let t4577 = t958 + t996 + t1045
+            - ((t2989 + t3047 + t3048 - t3049 - t3050 - t3051 + t3097 + t3171 + t3172
+                - t3173 + t3174 - t3175 - t3176 + t3244 + t3330 + t3331 + t3332 - t3333
+                + t3334 - t3335));
+        let t4578 = t1443 - t1467 + t1468 + t1469 + t1503 + t1557 + t1558 + t1559 + t1578
+            + t1647 - t1648 - t1649
+            - ((t2993 + t3052 + t3053 - t3054 - t3055 - t3056 + t3101 + t3177 + t3178
+                - t3179 + t3180 + t3181 - t3182 + t3248 + t3336 + t3337 - t3338 - t3339
+                + t3340 - t3341));
+        let t4579 = t1981 - t2005 + t2006 - t2007 + t2062 + t2125 - t2126 + t2127 + t2161
+            + t2238 - t2239 + t2240
+            - ((t2997 + t3057 + t3058 - t3059 + t3060 + t3061 + t3105 + t3183 + t3184
+                - t3185 + t3186 + t3187 - t3188 - t3252 + t3342 + t3343 + t3344 - t3345
+                - t3346 + t3347));
+        let t4580 = t2522 - t2546 - t2547 + t2548 + t2624 + t2696 + t2697 - t2698 + t2747
+            + t2832 + t2833 - t2834
+            - ((t3001 + t3062 - t3063 - t3064 + t3065 + t3066 - t3109 + t3189 + t3190
+                - t3191 + t3192 + t3193 - t3194 + t3256 + t3348 + t3349 + t3350 - t3351
+                - t3352 - t3353));
+        let t4581 = t3006 - t3030 - t3031 + t3114 + t3195 - t3196 - t3197 - t3261 + t3354
+            + t3355 + t3356
+            - ((t3006 - t3030 - t3031 + t3114 + t3195 - t3196 - t3197 - t3261 + t3354
+                + t3355 + t3356));
+        let t4582 = t3525 + t3604 + t3605 - t3606 + t3607 - t3608 + t3675 + t3774 + t3775
+            - t3776 + t3777 + t3778 - t3779
+            - ((t3118 - t3150 + t3151 + t3152 + t3265 + t3357 + t3358 - t3359));
+        let t4583 = t3936 - t4025 + t4026 + t4027 - t4028 - t4029
+            - ((t3269 - t3309 - t3310 + t3311));
+        let t4584 = t1447 + t1511 + t1590 - ((t3007 - t3119 + t3270));
+        let t4585 = t1985 + t2070 + t2173 - ((t3120 - t3008 + t3271));
+        let t4586 = t2526 + t2632 + t2759 - ((t3009 + t3121 + t3272));
+        let t4587 = t3122 - t3010 + t3273 - ((t3122 - t3010 + t3273));
+        let t4588 = t3534 + t3688 - ((t3123 + t3274));
+        let t4589 = t548 * t2987 - t3949;
+        let t4590 = t972 + t1016 + t1070 + t1453 - t1467 + t1468 + t1469 + t1518 + t1557
+            + t1558 + t1559 + t1598 + t1647 - t1648 - t1649
+            - ((t3012 + t3052 + t3053 - t3054 - t3055 - t3056 + t3125 + t3177 + t3178
+                - t3179 + t3180 + t3181 - t3182 + t3277 + t3336 + t3337 - t3338 - t3339
+                + t3340 - t3341));
+        let t4591 = t975 + t1020 + t1076 + t1991 - t2005 + t2006 - t2007 + t2077 + t2125
+            - t2126 + t2127 + t2181 + t2238 - t2239 + t2240
+            - ((t3013 + t3057 + t3058 - t3059 + t3060 + t3061 + t3126 + t3183 + t3184
+                - t3185 + t3186 + t3187 - t3188 - t3278 + t3342 + t3343 + t3344 - t3345
+                - t3346 + t3347));
+        let t4592 = t977 + t1023 + t1081 + t2532 - t2546 - t2547 + t2548 + t2639 + t2696
+            + t2697 - t2698 + t2767 + t2832 + t2833 - t2834
+            - ((t3014 + t3062 - t3063 - t3064 + t3065 + t3066 - t3127 + t3189 + t3190
+                - t3191 + t3192 + t3193 - t3194 + t3279 + t3348 + t3349 + t3350 - t3351
+                - t3352 - t3353));
+        let t4593 = t978 + t1025 + t1085 + t3016 - t3030 - t3031 + t3129 + t3195 - t3196
+            - t3197 - t3281 + t3354 + t3355 + t3356
+            - ((t3016 - t3030 - t3031 + t3129 + t3195 - t3196 - t3197 - t3281 + t3354
+                + t3355 + t3356));
+        let t4594 = t1026 + t1086 + t3540 + t3604 + t3605 - t3606 + t3607 - t3608 + t3695
+            + t3774 + t3775 - t3776 + t3777 + t3778 - t3779
+            - ((t3130 - t3150 + t3151 + t3152 + t3282 + t3357 + t3358 - t3359));
+        let t4595 = t1088 + t3954 - t4025 + t4026 + t4027 - t4028 - t4029
+            - ((t3283 - t3309 - t3310 + t3311));
+        let t4596 = t1463 + t1531 + t1612 + t1996 - t2010 - t2011 - t2012 + t2083 + t2140
+            - t2141 - t2142 + t2188 + t2256 + t2257 + t2258
+            - ((t3018 + t3072 + t3073 - t3074 + t3075 - t3076 + t3132 + t3204 + t3205
+                - t3206 - t3207 + t3208 - t3209 + t3285 + t3366 + t3367 + t3368 - t3369
+                - t3370 - t3371));
+        let t4597 = t1465 + t1534 + t1617 + t2537 + t2551 + t2552 - t2553 + t2645 - t2714
+            + t2715 + t2716 + t2774 - t2853 + t2854 - t2855
+            - ((t3019 + t3077 - t3078 - t3079 + t3080 - t3081 + t3133 + t3210 + t3211
+                - t3212 - t3213 + t3214 - t3215 + t3286 + t3372 + t3373 + t3374 - t3375
+                - t3376 + t3377));
+        let t4598 = t1466 + t1536 + t1621 + t3021 - t3034 - t3035 + t3135 + t3216 - t3217
+            - t3218 + t3288 + t3378 + t3379 + t3380
+            - ((t3021 - t3034 - t3035 + t3135 + t3216 - t3217 - t3218 + t3288 + t3378
+                + t3379 + t3380));
+        let t4599 = t1537 + t1622 + t3546 - t3624 + t3625 + t3626 - t3627 - t3628 + t3702
+            - t3801 + t3802 + t3803 + t3804 - t3805 + t3806
+            - ((t3136 - t3155 + t3156 + t3157 + t3289 + t3381 + t3382 - t3383));
+        let t4600 = t1624 + t3960 - t4045 + t4046 + t4047 - t4048 + t4049
+            - ((t3290 - t3314 - t3315 + t3316));
+        let t4601 = t2003 + t2093 + t2199 + t2541 - t2557 - t2558 - t2559 + t2650 + t2726
+            - t2727 - t2728 + t2780 + t2868 + t2869 + t2870
+            - ((t3023 - t3087 - t3088 - t3089 - t3090 + t3091 + t3138 - t3225 + t3226
+                + t3227 + t3228 + t3229 + t3230 + t3292 + t3390 + t3391 + t3392 + t3393
+                + t3394 - t3395));
+        let t4602 = t2004 + t2095 + t2203 + t3025 + t3039 - t3040 + t3140 - t3231 + t3232
+            - t3233 + t3294 + t3396 + t3397 - t3398
+            - ((t3025 + t3039 - t3040 + t3140 - t3231 + t3232 - t3233 + t3294 + t3396
+                + t3397 - t3398));
+        let t4603 = t2096 + t2204 + t3551 + t3639 + t3640 - t3641 + t3642 + t3643 + t3708
+            + t3822 + t3823 - t3824 - t3825 + t3826 - t3827
+            - ((t3141 + t3161 - t3162 + t3163 + t3295 + t3399 + t3400 + t3401));
+        let t4604 = t2206 + t3965 + t4060 + t4061 - t4062 + t4063 - t4064
+            - ((t3296 - t3320 - t3321 - t3322));
+        let t4605 = t2545 + t2657 + t2788 + t3028 + t3044 + t3045 + t3144 - t3240 + t3241
+            + t3242 + t3299 - t3408 + t3409 - t3410
+            - ((t3028 + t3044 + t3045 + t3144 - t3240 + t3241 + t3242 + t3299 - t3408
+                + t3409 - t3410));
+        let t4606 = t2658 + t2789 + t3555 + t3649 - t3650 + t3651 + t3652 + t3653 + t3713
+            + t3837 + t3838 - t3839 - t3840 - t3841 - t3842
+            - ((t3145 + t3167 - t3168 - t3169 + t3300 - t3411 + t3412 + t3413));
+        let t4607 = t2791 + t3969 + t4070 + t4071 + t4072 + t4073 - t4074
+            - ((t3301 + t3326 - t3327 - t3328));
+        let t4608 = t3148 + t3304 + t3558 + t3654 + t3655 - t3656 + t3657 + t3717 + t3846
+            + t3847 - t3848 + t3849 + t3850 - t3851 - ((t3148 + t3304));
+        let t4609 = t3720 - t3746 + t3747 + t3748 + t3973 - t4080 + t4081 - t4082 + t4083
+            - t4084 - t548 * t3306;
+        let t4610 = nalgebra::convert::<f64, T>(0.0016381183262798634_f64);
+        let t4611 = (t3857 + t3860);
+        let t4612 = t753 - t752 + t4611;
+        let t4613 = t1128 - t1131 + t4611;
+        let t4614 = t1686 - t1689 - ((t3864 - t3867));
+        let t4615 = t2295 - t2298 - ((t3870 - t3873));
+        let t4616 = t2907 - t2910 - ((t3876 + t3879));
+        let t4617 = t3447 - t3450 - ((t3882 - t3885));
+        let t4618 = t3888 + t3891 - ((t3888 + t3891));
+        let t4619 = t4111 - t4114 - ((t3892 - t3895));
+        let t4620 = (t3859 - t3858);
+        let t4621 = t718 + t719 - t4620;
+        let t4622 = t1129 + t1130 - t4620;
+        (
+            t4554,
+            t4555,
+            t4556,
+            t4557,
+            t4558,
+            t4559,
+            t4560,
+            t4561,
+            t4562,
+            t4563,
+            t4564,
+            t4565,
+            t4566,
+            t4567,
+            t4568,
+            t4569,
+            t4570,
+            t4571,
+            t4572,
+            t4573,
+            t4574,
+            t4575,
+            t4576,
+            t4577,
+            t4578,
+            t4579,
+            t4580,
+            t4581,
+            t4582,
+            t4583,
+            t4584,
+            t4585,
+            t4586,
+            t4587,
+            t4588,
+            t4589,
+            t4590,
+            t4591,
+            t4592,
+            t4593,
+            t4594,
+            t4595,
+            t4596,
+            t4597,
+            t4598,
+            t4599,
+            t4600,
+            t4601,
+            t4602,
+            t4603,
+            t4604,
+            t4605,
+            t4606,
+            t4607,
+            t4608,
+            t4609,
+            t4610,
+            t4611,
+            t4612,
+            t4613,
+            t4614,
+            t4615,
+            t4616,
+            t4617,
+            t4618,
+            t4619,
+            t4620,
+            t4621,
+            t4622,
+        )
+    };
+    let (
+        t4623,
+        t4624,
+        t4625,
+        t4626,
+        t4627,
+        t4628,
+        t4629,
+        t4630,
+        t4631,
+        t4632,
+        t4633,
+        t4634,
+        t4635,
+        t4636,
+        t4637,
+        t4638,
+        t4639,
+        t4640,
+        t4641,
+        t4642,
+        t4643,
+        t4644,
+        t4645,
+        t4646,
+        t4647,
+        t4648,
+        t4649,
+        t4650,
+        t4651,
+        t4652,
+        t4653,
+        t4654,
+        t4655,
+        t4656,
+        t4657,
+        t4658,
+        t4659,
+        t4660,
+        t4661,
+        t4662,
+        t4663,
+        t4664,
+        t4665,
+        t4666,
+        t4667,
+        t4668,
+        t4669,
+        t4670,
+        t4671,
+        t4672,
+        t4673,
+        t4674,
+        t4675,
+        t4676,
+        t4677,
+        t4678,
+        t4679,
+        t4680,
+        t4681,
+        t4682,
+        t4683,
+        t4684,
+        t4685,
+        t4686,
+        t4687,
+        t4688,
+        t4689,
+        t4690,
+        t4691,
+    ) = {
+        let t4623 = t1687 + t1688 - ((t3865 + t3866));
+        let t4624 = t2296 + t2297 - ((t3871 + t3872));
+        let t4625 = t2908 + t2909 - ((t3877 - t3878));
+        let t4626 = t3448 + t3449 - ((t3883 + t3884));
+        let t4627 = t3889 - t3890 - ((t3889 - t3890));
+        let t4628 = t4112 + t4113 - ((t3893 + t3894));
+        let t4629 = t1000 + t1049
+            - ((t3509 + t3584 + t3585 - t3586 + t3587 - t3588 + t3659 + t3750 + t3751
+                - t3752 + t3753 + t3754 - t3755));
+        let t4630 = t1507 - t1539 - t1540 - t1541 + t1582 + t1650 - t1651 + t1652
+            - ((t3513 + t3589 + t3590 - t3591 + t3592 - t3593 + t3663 + t3756 + t3757
+                + t3758 - t3759 + t3760 - t3761));
+        let t4631 = t2066 - t2098 + t2099 - t2100 + t2165 + t2241 - t2242 - t2243
+            - ((t3517 + t3594 + t3595 - t3596 + t3597 - t3598 + t3667 + t3762 + t3763
+                - t3764 + t3765 - t3766 - t3767));
+        let t4632 = t2628 - t2660 - t2661 + t2662 + t2751 + t2835 + t2836 + t2837
+            - ((t3599 - t3521 + t3600 - t3601 + t3602 + t3603 - t3671 + t3768 + t3769
+                - t3770 - t3771 - t3772 - t3773));
+        let t4633 = t3118 - t3150 + t3151 + t3152 + t3265 + t3357 + t3358 - t3359
+            - ((t3525 + t3604 + t3605 - t3606 + t3607 - t3608 + t3675 + t3774 + t3775
+                - t3776 + t3777 + t3778 - t3779));
+        let t4634 = t3563 - t3530 - t3562 - t3680 + t3780 - t3781 - t3782
+            - ((t3563 - t3530 - t3562 - t3680 + t3780 - t3781 - t3782));
+        let t4635 = t3940 - t4030 + t4031 + t4032 + t4033 - t4034
+            - ((t3684 - t3723 + t3724 + t3725));
+        let t4636 = t1512 + t1591 + (t3531 + t3685);
+        let t4637 = t2071 + t2174 - ((t3532 + t3686));
+        let t4638 = t2633 + t2760 - ((t3533 + t3687));
+        let t4639 = t3123 + t3274 - ((t3534 + t3688));
+        let t4640 = t3535 + t3689 - ((t3535 + t3689));
+        let t4641 = t3950 - t548 * t3507;
+        let t4642 = t1017 + t1071 + t1519 - t1539 - t1540 - t1541 + t1599 + t1650 - t1651
+            + t1652
+            - ((t3537 + t3589 + t3590 - t3591 + t3592 - t3593 + t3692 + t3756 + t3757
+                + t3758 - t3759 + t3760 - t3761));
+        let t4643 = t1021 + t1077 + t2078 - t2098 + t2099 - t2100 + t2182 + t2241 - t2242
+            - t2243
+            - ((t3538 + t3594 + t3595 - t3596 + t3597 - t3598 + t3693 + t3762 + t3763
+                - t3764 + t3765 - t3766 - t3767));
+        let t4644 = t1024 + t1082 + t2640 - t2660 - t2661 + t2662 + t2768 + t2835 + t2836
+            + t2837
+            - ((t3599 - t3539 + t3600 - t3601 + t3602 + t3603 - t3694 + t3768 + t3769
+                - t3770 - t3771 - t3772 - t3773));
+        let t4645 = t1026 + t1086 + t3130 - t3150 + t3151 + t3152 + t3282 + t3357 + t3358
+            - t3359
+            - ((t3540 + t3604 + t3605 - t3606 + t3607 - t3608 + t3695 + t3774 + t3775
+                - t3776 + t3777 + t3778 - t3779));
+        let t4646 = t1027 + t1089 - t3542 - t3562 + t3563 - t3697 + t3780 - t3781 - t3782
+            - ((t3563 - t3542 - t3562 - t3697 + t3780 - t3781 - t3782));
+        let t4647 = t1091 + t3955 - t4030 + t4031 + t4032 + t4033 - t4034
+            - ((t3698 - t3723 + t3724 + t3725));
+        let t4648 = t1532 + t1613 + t2084 - t2103 + t2104 + t2105 + t2189 + t2259 + t2260
+            - t2261
+            - ((t3544 - t3614 + t3615 + t3616 - t3617 - t3618 + t3700 - t3789 + t3790
+                + t3791 + t3792 + t3793 + t3794));
+        let t4649 = t1535 + t1618 + t2646 + t2665 - t2666 - t2667 + t2775 - t2856 + t2857
+            + t2858
+            - ((t3545 - t3619 + t3620 + t3621 - t3622 + t3623 + t3701 - t3795 + t3796
+                + t3797 - t3798 + t3799 + t3800));
+        let t4650 = t1537 + t1622 + t3136 - t3155 + t3156 + t3157 + t3289 + t3381 + t3382
+            - t3383
+            - ((t3546 - t3624 + t3625 + t3626 - t3627 - t3628 + t3702 - t3801 + t3802
+                + t3803 + t3804 - t3805 + t3806));
+        let t4651 = t1538 + t1625 + t3548 + t3566 - t3567 + t3704 - t3807 + t3808 + t3809
+            - ((t3548 + t3566 - t3567 + t3704 - t3807 + t3808 + t3809));
+        let t4652 = t1627 + t3961 - t4050 + t4051 + t4052 + t4053 + t4054
+            - ((t3705 + t3728 - t3729 - t3730));
+        let t4653 = t2094 + t2200 + t2651 - t2671 + t2672 + t2673 + t2781 + t2871 + t2872
+            - t2873
+            - ((t3550 + t3634 + t3635 - t3636 + t3637 - t3638 + t3707 + t3816 + t3817
+                - t3818 + t3819 - t3820 - t3821));
+        let t4654 = t2096 + t2204 + t3141 + t3161 - t3162 + t3163 + t3295 + t3399 + t3400
+            + t3401
+            - ((t3551 + t3639 + t3640 - t3641 + t3642 + t3643 + t3708 + t3822 + t3823
+                - t3824 - t3825 + t3826 - t3827));
+        let t4655 = t2097 + t2207 + t3553 - t3571 + t3572 + t3710 + t3828 - t3829 - t3830
+            - ((t3553 - t3571 + t3572 + t3710 + t3828 - t3829 - t3830));
+        let t4656 = t2209 + t3966 + t4065 + t4066 - t4067 - t4068 - t4069
+            - ((t3711 - t3734 + t3735 + t3736));
+        let t4657 = t2658 + t2789 + t3145 + t3167 - t3168 - t3169 + t3300 - t3411 + t3412
+            + t3413
+            - ((t3555 + t3649 - t3650 + t3651 + t3652 + t3653 + t3713 + t3837 + t3838
+                - t3839 - t3840 - t3841 - t3842));
+        let t4658 = t2659 + t2792 + t3557 - t3576 - t3577 + t3715 + t3843 - t3844 + t3845
+            - ((t3557 - t3576 - t3577 + t3715 + t3843 - t3844 + t3845));
+        let t4659 = t2794 + t3970 + t4075 + t4076 + t4077 - t4078 - t4079
+            - ((t3716 - t3740 + t3741 - t3742));
+        let t4660 = t3149 + t3305 + t3560 - t3581 + t3582 + t3719 + t3852 - t3853 - t3854
+            - ((t3560 - t3581 + t3582 + t3719 + t3852 - t3853 - t3854));
+        let t4661 = t3307 + t3973 - t4080 + t4081 - t4082 + t4083 - t4084
+            - ((t3720 - t3746 + t3747 + t3748));
+        let t4662 = (t4085 - t4088);
+        let t4663 = t754 + t755 + t4662;
+        let t4664 = t1132 - t1135 - t4662;
+        let t4665 = t1690 - t1693 - ((t4094 - t4091));
+        let t4666 = t2299 - t2302 - ((t4096 - t4099));
+        let t4667 = t2911 - t2914 - ((t4101 - t4104));
+        let t4668 = t3451 - t3454 - ((t4106 - t4109));
+        let t4669 = t3892 - t3895 - ((t4111 - t4114));
+        let t4670 = t4116 + t4119 - ((t4116 + t4119));
+        let t4671 = (t4086 + t4087);
+        let t4672 = t723 - t724 - t4671;
+        let t4673 = t1133 + t1134 - t4671;
+        let t4674 = t1691 + t1692 + (t4092 + t4093);
+        let t4675 = t2300 + t2301 - ((t4097 + t4098));
+        let t4676 = t2912 + t2913 - ((t4102 + t4103));
+        let t4677 = t3452 + t3453 - ((t4107 + t4108));
+        let t4678 = t3893 + t3894 - ((t4112 + t4113));
+        let t4679 = t4117 - t4118 - ((t4117 - t4118));
+        let t4680 = t1054 - ((t3920 - t4005 - t4006 + t4007 - t4008 - t4009));
+        let t4681 = t1586 - t1629 + t1630 - t1631
+            - ((t3924 - t4010 - t4011 - t4012 - t4013 - t4014));
+        let t4682 = t2169 - t2211 + t2212 + t2213
+            - ((t3928 - t4015 + t4016 + t4017 + t4018 - t4019));
+        let t4683 = t2755 - t2796 - t2797 - t2798
+            - ((t3932 - t4020 + t4021 + t4022 - t4023 + t4024));
+        let t4684 = t3269 - t3309 - t3310 + t3311
+            - ((t3936 - t4025 + t4026 + t4027 - t4028 - t4029));
+        let t4685 = t3684 - t3723 + t3724 + t3725
+            - ((t3940 - t4030 + t4031 + t4032 + t4033 - t4034));
+        let t4686 = t3945 + t3978 - t3979 - ((t3945 + t3978 - t3979));
+        let t4687 = t1592 - t548 * t3903;
+        let t4688 = t2175 + t548 * t3906;
+        let t4689 = t2761 - t548 * t3909;
+        let t4690 = t548 * t3912 - t3275;
+        let t4691 = t3690 - t548 * t3915;
+        (
+            t4623,
+            t4624,
+            t4625,
+            t4626,
+            t4627,
+            t4628,
+            t4629,
+            t4630,
+            t4631,
+            t4632,
+            t4633,
+            t4634,
+            t4635,
+            t4636,
+            t4637,
+            t4638,
+            t4639,
+            t4640,
+            t4641,
+            t4642,
+            t4643,
+            t4644,
+            t4645,
+            t4646,
+            t4647,
+            t4648,
+            t4649,
+            t4650,
+            t4651,
+            t4652,
+            t4653,
+            t4654,
+            t4655,
+            t4656,
+            t4657,
+            t4658,
+            t4659,
+            t4660,
+            t4661,
+            t4662,
+            t4663,
+            t4664,
+            t4665,
+            t4666,
+            t4667,
+            t4668,
+            t4669,
+            t4670,
+            t4671,
+            t4672,
+            t4673,
+            t4674,
+            t4675,
+            t4676,
+            t4677,
+            t4678,
+            t4679,
+            t4680,
+            t4681,
+            t4682,
+            t4683,
+            t4684,
+            t4685,
+            t4686,
+            t4687,
+            t4688,
+            t4689,
+            t4690,
+            t4691,
+        )
+    };
+    let (
+        t4692,
+        t4693,
+        t4694,
+        t4695,
+        t4696,
+        t4697,
+        t4698,
+        t4699,
+        t4700,
+        t4701,
+        t4702,
+        t4703,
+        t4704,
+        t4705,
+        t4706,
+        t4707,
+        t4708,
+        t4709,
+        t4710,
+        t4711,
+        t4712,
+        t4713,
+        t4714,
+        t4715,
+        t4716,
+        t4717,
+        t4718,
+        t4719,
+        t4720,
+        t4721,
+        t4722,
+        t4723,
+        t4724,
+        t4725,
+        t4726,
+        t4727,
+        t4728,
+        t4729,
+        t4730,
+        t4731,
+        t4732,
+        t4733,
+        t4734,
+        t4735,
+        t4736,
+        t4737,
+        t4738,
+        t4739,
+        t4740,
+        t4741,
+        t4742,
+        t4743,
+        t4744,
+        t4745,
+        t4746,
+        t4747,
+        t4748,
+        t4749,
+        t4750,
+        t4751,
+        t4752,
+        t4753,
+        t4754,
+        t4755,
+        t4756,
+        t4757,
+        t4758,
+    ) = {
+        let t4692 = t1073 + t1600 - t1629 + t1630 - t1631
+            - ((t3951 - t4010 - t4011 - t4012 - t4013 - t4014));
+        let t4693 = t1079 + t2183 - t2211 + t2212 + t2213
+            - ((t3952 - t4015 + t4016 + t4017 + t4018 - t4019));
+        let t4694 = t1084 + t2769 - t2796 - t2797 - t2798
+            - ((t3953 - t4020 + t4021 + t4022 - t4023 + t4024));
+        let t4695 = t1088 + t3283 - t3309 - t3310 + t3311
+            - ((t3954 - t4025 + t4026 + t4027 - t4028 - t4029));
+        let t4696 = t1091 + t3698 - t3723 + t3724 + t3725
+            - ((t3955 - t4030 + t4031 + t4032 + t4033 - t4034));
+        let t4697 = t44 * t1092 + t3957 + t3978 - t3979 - ((t3957 + t3978 - t3979));
+        let t4698 = t1615 + t2190 - t2216 - t2217 + t2218
+            - ((t3958 - t4035 + t4036 + t4037 + t4038 + t4039));
+        let t4699 = t1620 + t2776 + t2801 - t2802 - t2803
+            - ((t3959 - t4040 + t4041 + t4042 - t4043 - t4044));
+        let t4700 = t1624 + t3290 - t3314 - t3315 + t3316
+            - ((t3960 - t4045 + t4046 + t4047 - t4048 + t4049));
+        let t4701 = t1627 + t3705 + t3728 - t3729 - t3730
+            - ((t3961 - t4050 + t4051 + t4052 + t4053 + t4054));
+        let t4702 = t44 * t1628 + t3963 + t3982 - t3983 - ((t3963 + t3982 - t3983));
+        let t4703 = t2202 + t2782 - t2807 - t2808 + t2809
+            - ((t3964 + t4055 + t4056 - t4057 + t4058 + t4059));
+        let t4704 = t2206 + t3296 - t3320 - t3321 - t3322
+            - ((t3965 + t4060 + t4061 - t4062 + t4063 - t4064));
+        let t4705 = t2209 + t3711 - t3734 + t3735 + t3736
+            - ((t3966 + t4065 + t4066 - t4067 - t4068 - t4069));
+        let t4706 = t44 * t2210 + t3968 - t3987 + t3988 - ((t3968 - t3987 + t3988));
+        let t4707 = t2791 + t3301 + t3326 - t3327 - t3328
+            - ((t3969 + t4070 + t4071 + t4072 + t4073 - t4074));
+        let t4708 = t2794 + t3716 - t3740 + t3741 - t3742
+            - ((t3970 + t4075 + t4076 + t4077 - t4078 - t4079));
+        let t4709 = t44 * t2795 + t3972 - t3992 - t3993 - ((t3972 - t3992 - t3993));
+        let t4710 = t3307 + t3720 - t3746 + t3747 + t3748
+            - ((t3973 - t4080 + t4081 - t4082 + t4083 - t4084));
+        let t4711 = t44 * t3308 + t3975 + t3997 + t3998 - ((t3975 + t3997 + t3998));
+        let t4712 = t44 * t3722 + t3977 - t4002 + t4003 - ((t3977 - t4002 + t4003));
+        let t4713 = (t4141 - t4138);
+        let t4714 = t756 - t757 - t4713;
+        let t4715 = t4141 - t4138 - t4713;
+        let t4716 = (t4139 + t4140);
+        let t4717 = t4716 - t729 - t730;
+        let t4718 = t4716 - t4139 - t4140;
+        let t4719 = t4126 + t4130 - ((t4126 + t4130));
+        let t4720 = t4148 + t4158 - t4159 - t4160 + t4161 - t628 * t4133;
+        let t4721 = (t4162 + t4165) - t758 - t759;
+        let t4722 = t4171 - t4168 - ((t4171 - t4168));
+        let t4723 = t734 - t735 - ((t4164 - t4163));
+        let t4724 = (t4169 + t4170) - t4169 - t4170;
+        let t4725 = t4134 - ((t4148 + t4158 - t4159 - t4160 + t4161));
+        let t4726 = t4153 - t4156 - t4157 - ((t4153 - t4156 - t4157));
+        let t4727 = t4155 - t4135 * t347 * t4124 - t4156 - t4157
+            - ((t4155 - t4156 - t4157));
+        let t4728 = t644 * t644;
+        let t4729 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t4730 = t645 * t645;
+        let t4731 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t4732 = t644 * (t643 + t4729 * t4728) + t4729 * t644 * t4730;
+        let t4733 = t4729 * t645 * t4728 + t645 * (t643 + t4729 * t4730);
+        let t4734 = t645 * t651 - t644 * t650;
+        let t4735 = t645 * t671 - t644 * t670;
+        let t4736 = t644 * t682 + t645 * t683;
+        let t4737 = t644 * t693 + t645 * t694;
+        let t4738 = t644 * t703 + t645 * t704;
+        let t4739 = t644 * t712 + t645 * t713;
+        let t4740 = t644 * t720 + t645 * t721;
+        let t4741 = t644 * t725 + t645 * t726;
+        let t4742 = t645 * t732 - t644 * t731;
+        let t4743 = t644 * t736 + t645 * t737;
+        let t4744 = nu[11] * t4181;
+        let t4745 = nu[11] * t4212;
+        let t4746 = nu[11] * t4243;
+        let t4747 = nu[11] * t4253;
+        let t4748 = nu[0] * t644 * t4243;
+        let t4749 = nu[0] * t645 * t4253;
+        let t4750 = nu[3] * t1100;
+        let t4751 = nu[3] * t1101;
+        let t4752 = nu[3] * t1102;
+        let t4753 = nu[3] * t1103;
+        let t4754 = nu[3] * t1104;
+        let t4755 = t44 * nu[3] * t876;
+        let t4756 = nu[0] * t644 * t4721;
+        let t4757 = nu[0] * t645 * t4723;
+        let t4758 = t739 * t4728 + t739 * t4730;
+        (
+            t4692,
+            t4693,
+            t4694,
+            t4695,
+            t4696,
+            t4697,
+            t4698,
+            t4699,
+            t4700,
+            t4701,
+            t4702,
+            t4703,
+            t4704,
+            t4705,
+            t4706,
+            t4707,
+            t4708,
+            t4709,
+            t4710,
+            t4711,
+            t4712,
+            t4713,
+            t4714,
+            t4715,
+            t4716,
+            t4717,
+            t4718,
+            t4719,
+            t4720,
+            t4721,
+            t4722,
+            t4723,
+            t4724,
+            t4725,
+            t4726,
+            t4727,
+            t4728,
+            t4729,
+            t4730,
+            t4731,
+            t4732,
+            t4733,
+            t4734,
+            t4735,
+            t4736,
+            t4737,
+            t4738,
+            t4739,
+            t4740,
+            t4741,
+            t4742,
+            t4743,
+            t4744,
+            t4745,
+            t4746,
+            t4747,
+            t4748,
+            t4749,
+            t4750,
+            t4751,
+            t4752,
+            t4753,
+            t4754,
+            t4755,
+            t4756,
+            t4757,
+            t4758,
+        )
+    };
+    let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    out0[(0, 0)] = t644 * t4732 + t645 * t4733;
+    out0[(0, 1)] = t4734;
+    out0[(0, 3)] = t4735;
+    out0[(0, 4)] = t4736;
+    out0[(0, 5)] = t4737;
+    out0[(0, 6)] = t4738;
+    out0[(0, 7)] = t4739;
+    out0[(0, 8)] = t4740;
+    out0[(0, 9)] = t4741;
+    out0[(0, 10)] = t4742;
+    out0[(0, 11)] = t4743;
+    out0[(1, 0)] = t4734;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.3531191481234255_f64)
+        + t1 * (t350 + t147 * t147) + t5 * (t353 + t158 * t158) - t365 - t366
+        + t10 * (t369 + t170 * t170) + t389 + t390 + t391 + t19 * (t397 + t197 * t197)
+        + t427 + t428 - t429 + t26 * (t438 + t226 * t226) + t475 + t476 + t477
+        + t35 * (t489 + t265 * t265) + t533 + t534 + t535 + t44 * (t550 + t302 * t302)
+        + t605 - t606 - t607 + t54 * (t626 + t335 * t335) + t58 * (t630 + t342 * t342)
+        + t641 + t642;
+    out0[(1, 3)] = t652;
+    out0[(1, 4)] = t653;
+    out0[(1, 5)] = t654;
+    out0[(1, 6)] = t655;
+    out0[(1, 7)] = t656;
+    out0[(1, 8)] = t657;
+    out0[(1, 9)] = t658;
+    out0[(1, 10)] = t659;
+    out0[(1, 11)] = t660;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587000000000007_f64);
+    out0[(2, 4)] = -t661;
+    out0[(2, 5)] = t662;
+    out0[(2, 6)] = t663;
+    out0[(2, 7)] = t664;
+    out0[(2, 8)] = t665;
+    out0[(2, 9)] = t557;
+    out0[(2, 11)] = -t632;
+    out0[(3, 0)] = t4735;
+    out0[(3, 1)] = t652;
+    out0[(3, 3)] = t4 + t1 * (t350 + t145 * t145) + t5 * (t353 + t154 * t154) - t365
+        - t366 + t10 * (t369 + t173 * t173) + t389 + t390 + t391
+        + t19 * (t397 + t199 * t199) + t427 + t428 - t429 + t26 * (t438 + t230 * t230)
+        + t475 + t476 + t477 + t35 * (t489 + t267 * t267) + t533 + t534 + t535
+        + t44 * (t550 + t304 * t304) + t605 - t606 - t607;
+    out0[(3, 4)] = t672;
+    out0[(3, 5)] = t673;
+    out0[(3, 6)] = t674;
+    out0[(3, 7)] = t675;
+    out0[(3, 8)] = t676;
+    out0[(3, 9)] = t677;
+    out0[(4, 0)] = t4736;
+    out0[(4, 1)] = t653;
+    out0[(4, 2)] = -t661;
+    out0[(4, 3)] = t672;
+    out0[(4, 4)] = t9 + t5 * (t355 * t356 + t356 * t357 + t160 * t160)
+        + t10 * (t355 * t372 + t357 * t372 + t175 * t175) + t73 * t384 + t72 * t385
+        + t19 * (t355 * t401 + t357 * t401 + t201 * t201) + t73 * t83 * t414
+        - t73 * t84 * t416 + t72 * t420 + t26 * (t355 * t443 + t357 * t443 + t232 * t232)
+        + t106 * t452 + t107 * t454 - t73 * t84 * t459
+        + t35 * (t355 * t495 + t357 * t495 + t269 * t269) + t116 * t506 - t117 * t507
+        - t107 * t511 + t44 * (t355 * t558 + t357 * t558 + t306 * t306) + t129 * t570
+        + t130 * t571 + t117 * t575;
+    out0[(4, 5)] = t684;
+    out0[(4, 6)] = t685;
+    out0[(4, 7)] = t686;
+    out0[(4, 8)] = t687;
+    out0[(4, 9)] = t688;
+    out0[(5, 0)] = t4737;
+    out0[(5, 1)] = t654;
+    out0[(5, 2)] = t662;
+    out0[(5, 3)] = t673;
+    out0[(5, 4)] = t684;
+    out0[(5, 5)] = t18 + t10 * (t184 * t184 + t185 * t185 + t186 * t186)
+        + t19 * (t206 * t206 + t207 * t207 + t208 * t208) + t84 * t422 + t83 * t423
+        + t26 * (t237 * t237 + t238 * t238 + t239 * t239) + t84 * t98 * t461
+        - t84 * t99 * t463 + t83 * t467 + t35 * (t274 * t274 + t275 * t275 + t276 * t276)
+        + t118 * t513 + t119 * t514 + t84 * t99 * t518
+        + t44 * (t311 * t311 + t312 * t312 + t313 * t313) + t131 * t577 + t132 * t578
+        + t119 * t582;
+    out0[(5, 6)] = t695;
+    out0[(5, 7)] = t696;
+    out0[(5, 8)] = t697;
+    out0[(5, 9)] = t698;
+    out0[(6, 0)] = t4738;
+    out0[(6, 1)] = t655;
+    out0[(6, 2)] = t663;
+    out0[(6, 3)] = t674;
+    out0[(6, 4)] = t685;
+    out0[(6, 5)] = t695;
+    out0[(6, 6)] = t25 + t19 * (t215 * t215 + t216 * t216 + t217 * t217)
+        + t26 * (t243 * t243 + t244 * t244 + t245 * t245) - t99 * t470 - t98 * t471
+        + t35 * (t280 * t280 + t281 * t281 + t282 * t282) - t99 * t108 * t521
+        + t99 * t109 * t522 + t98 * t526
+        + t44 * (t317 * t317 + t318 * t318 + t319 * t319) + t133 * t584 + t134 * t585
+        + t99 * t109 * t589;
+    out0[(6, 7)] = t705;
+    out0[(6, 8)] = t706;
+    out0[(6, 9)] = t707;
+    out0[(7, 0)] = t4739;
+    out0[(7, 1)] = t656;
+    out0[(7, 2)] = t664;
+    out0[(7, 3)] = t675;
+    out0[(7, 4)] = t686;
+    out0[(7, 5)] = t696;
+    out0[(7, 6)] = t705;
+    out0[(7, 7)] = t34 + t26 * (t252 * t252 + t253 * t253 + t254 * t254)
+        + t35 * (t286 * t286 + t287 * t287 + t288 * t288) + t109 * t528 + t108 * t529
+        + t44 * (t323 * t323 + t324 * t324 + t325 * t325) + t109 * t123 * t592
+        - t109 * t124 * t594 - t108 * t598;
+    out0[(7, 8)] = t714;
+    out0[(7, 9)] = t715;
+    out0[(8, 0)] = t4740;
+    out0[(8, 1)] = t657;
+    out0[(8, 2)] = t665;
+    out0[(8, 3)] = t676;
+    out0[(8, 4)] = t687;
+    out0[(8, 5)] = t697;
+    out0[(8, 6)] = t706;
+    out0[(8, 7)] = t714;
+    out0[(8, 8)] = t43 + t35 * (t289 * t289 + t290 * t290 + t291 * t291)
+        + t44 * (t326 * t326 + t327 * t327 + t328 * t328) + t124 * t600 + t123 * t601;
+    out0[(8, 9)] = t722;
+    out0[(9, 0)] = t4741;
+    out0[(9, 1)] = t658;
+    out0[(9, 2)] = t557;
+    out0[(9, 3)] = t677;
+    out0[(9, 4)] = t688;
+    out0[(9, 5)] = t698;
+    out0[(9, 6)] = t707;
+    out0[(9, 7)] = t715;
+    out0[(9, 8)] = t722;
+    out0[(9, 9)] = t53 + t44 * (t332 * t332 + t333 * t333 + t334 * t334);
+    out0[(10, 0)] = t4742;
+    out0[(10, 1)] = t659;
+    out0[(10, 10)] = t57 + t54 * (t626 + t8 * t627) + t58 * (t630 + t344 * t344) + t641
+        + t642;
+    out0[(10, 11)] = t733;
+    out0[(11, 0)] = t4743;
+    out0[(11, 1)] = t660;
+    out0[(11, 2)] = -t632;
+    out0[(11, 10)] = t733;
+    out0[(11, 11)] = nalgebra::convert::<f64, T>(0.0018757142857142855_f64)
+        + t58 * (t627 * t633 + t625 * t633 + t347 * t347);
+    let mut out1 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    out1[(0, 0)] = nu[1] * t644 * t4733 - nu[1] * t645 * t4732
+        - t644 * (t4731 * nu[1] * t645 * t4728 + t4731 * nu[1] * t645 * t645 * t645)
+        + t645 * (t4729 * nu[1] * t644 * t644 * t644 + t4729 * nu[1] * t644 * t4730);
+    out1[(0, 1)] = t4172 * t644
+        * (nu[1] * (t891 * t645 * t646 - t891 * t644 * t647) + nu[3] * t4173
+            - nu[4] * t4174 - nu[5] * t4175 + nu[6] * t4176 + nu[7] * t4177
+            + nu[8] * t4178 + nu[9] * t4179 + nu[10] * t4180 - t4744)
+        + t4172 * t645
+            * (nu[3] * t4204 - nu[1] * (t877 * t644 * t646 + t891 * t645 * t647)
+                + nu[4] * t4205 + nu[5] * t4206 + nu[6] * t4207 + nu[7] * t4208
+                + nu[8] * t4209 + nu[9] * t4210 - nu[10] * t4211 + t4745);
+    out1[(0, 3)] = t4172 * t644
+        * (nu[1] * t4173 - nu[3] * (t877 * t644 * t1093 + t891 * t645 * t1094)
+            - nu[4] * t4182 + nu[5] * t4183 + nu[6] * t4184 + nu[7] * t4185
+            + nu[8] * t4186 + nu[9] * t4187)
+        + t4172 * t645
+            * (nu[1] * t4204 + nu[3] * (t877 * t644 * t1094 - t877 * t645 * t1093)
+                + nu[4] * t4213 + nu[5] * t4214 + nu[6] * t4215 + nu[7] * t4216
+                + nu[8] * t4217 + nu[9] * t4218);
+    out1[(0, 4)] = t4172 * t644
+        * (nu[4] * (t877 * t644 * t1660 - t891 * t645 * t1661) - nu[1] * t4174
+            - nu[3] * t4182 + nu[5] * t4188 + nu[6] * t4189 + nu[7] * t4190
+            + nu[8] * t4191 + nu[9] * t4192)
+        + t4172 * t645
+            * (nu[1] * t4205 + nu[3] * t4213
+                + nu[4] * (t877 * t645 * t1660 + t877 * t644 * t1661) + nu[5] * t4219
+                + nu[6] * t4220 + nu[7] * t4221 + nu[8] * t4222 + nu[9] * t4223);
+    out1[(0, 5)] = t4172 * t644
+        * (nu[3] * t4183 - nu[1] * t4175 + nu[4] * t4188
+            + nu[5] * (t877 * t644 * t2275 - t891 * t645 * t2276) + nu[6] * t4193
+            + nu[7] * t4194 + nu[8] * t4195 + nu[9] * t4196)
+        + t4172 * t645
+            * (nu[1] * t4206 + nu[3] * t4214 + nu[4] * t4219
+                + nu[5] * (t877 * t645 * t2275 + t877 * t644 * t2276) + nu[6] * t4224
+                + nu[7] * t4225 + nu[8] * t4226 + nu[9] * t4227);
+    out1[(0, 6)] = t4172 * t644
+        * (nu[1] * t4176 + nu[3] * t4184 + nu[4] * t4189 + nu[5] * t4193
+            + nu[6] * (t877 * t644 * t2893 - t891 * t645 * t2894) + nu[7] * t4197
+            + nu[8] * t4198 + nu[9] * t4199)
+        + t4172 * t645
+            * (nu[1] * t4207 + nu[3] * t4215 + nu[4] * t4220 + nu[5] * t4224
+                + nu[6] * (t877 * t645 * t2893 + t877 * t644 * t2894) + nu[7] * t4228
+                + nu[8] * t4229 + nu[9] * t4230);
+    out1[(0, 7)] = t4172 * t644
+        * (nu[1] * t4177 + nu[3] * t4185 + nu[4] * t4190 + nu[5] * t4194 + nu[6] * t4197
+            + nu[7] * (t877 * t644 * t3439 - t891 * t645 * t3440) + nu[8] * t4200
+            + nu[9] * t4201)
+        + t4172 * t645
+            * (nu[1] * t4208 + nu[3] * t4216 + nu[4] * t4221 + nu[5] * t4225
+                + nu[6] * t4228 + nu[7] * (t877 * t645 * t3439 + t877 * t644 * t3440)
+                + nu[8] * t4231 + nu[9] * t4232);
+    out1[(0, 8)] = t4172 * t644
+        * (nu[1] * t4178 + nu[3] * t4186 + nu[4] * t4191 + nu[5] * t4195 + nu[6] * t4198
+            + nu[7] * t4200 + nu[8] * (t877 * t644 * t3886 + t891 * t645 * t3887)
+            + nu[9] * t4202)
+        + t4172 * t645
+            * (nu[1] * t4209 + nu[3] * t4217 + nu[4] * t4222 + nu[5] * t4226
+                + nu[6] * t4229 + nu[7] * t4231
+                + nu[8] * (t877 * t645 * t3886 - t877 * t644 * t3887) + nu[9] * t4233);
+    out1[(0, 9)] = t4172 * t644
+        * (nu[1] * t4179 + nu[3] * t4187 + nu[4] * t4192 + nu[5] * t4196 + nu[6] * t4199
+            + nu[7] * t4201 + nu[8] * t4202
+            + nu[9]
+                * (t1066 * t644 * t3916
+                    + nalgebra::convert::<f64, T>(2.9299999999999997_f64) * t645
+                        * t3917))
+        + t4172 * t645
+            * (nu[1] * t4210 + nu[3] * t4218 + nu[4] * t4223 + nu[5] * t4227
+                + nu[6] * t4230 + nu[7] * t4232 + nu[8] * t4233
+                + nu[9] * (t1066 * t645 * t3916 - t1066 * t644 * t3917));
+    out1[(0, 10)] = t4172 * t644
+        * (nu[1] * t4180 - t4744 + nu[10] * (t891 * t645 * t4137 - t877 * t644 * t4136))
+        + t4172 * t645
+            * (t4745 - nu[1] * t4211
+                - nu[10] * (t877 * t645 * t4136 + t877 * t644 * t4137));
+    out1[(0, 11)] = t4172 * t644
+        * (nu[11] * (t4203 * t137 * t645 * t4145 - t4135 * t136 * t644 * t4145)
+            - nu[1] * t4181 - nu[10] * t4181)
+        + t4172 * t645
+            * (nu[1] * t4212 + nu[10] * t4212
+                - nu[11] * (t4135 * t136 * t645 * t4145 + t4135 * t137 * t644 * t4145));
+    out1[(1, 0)] = nu[1] * t645 * t650 + nu[1] * t644 * t651
+        + t4172 * t644
+            * (nu[1] * t4234 - nu[3] * t4235 + nu[4] * t4236 + nu[5] * t4237
+                + nu[6] * t4238 + nu[7] * t4239 - nu[8] * t4240 + nu[9] * t4241
+                + nu[10] * t4242 + t4746)
+        + t4172 * t645
+            * (nu[1] * t4244 + nu[3] * t4245 + nu[4] * t4246 + nu[5] * t4247
+                + nu[6] * t4248 + nu[7] * t4249 + nu[8] * t4250 + nu[9] * t4251
+                + nu[10] * t4252 + t4747);
+    out1[(1, 1)] = t4172
+        * (nu[0] * t644 * t4234 + nu[0] * t645 * t4244 + nu[3] * t1099 + nu[4] * t1659
+            + nu[5] * t2268 + nu[6] * t2880 + nu[7] * t3420 + nu[8] * t3861
+            + nu[9] * t4089 + nu[10] * t4142 + nu[11] * t4166);
+    out1[(1, 3)] = t4172
+        * (nu[0] * t645 * t4245 - nu[0] * t644 * t4235 + nu[1] * t1099
+            + nu[3]
+                * (t4254 * t879 + t892 * t883 + t909 * t895 + t934 * t914 + t968 * t942
+                    + t1012 * t980 + t1066 * t1029) + nu[4] * t4255 + nu[5] * t4256
+            + nu[6] * t4257 + nu[7] * t4258 + nu[8] * t4259 + nu[9] * t4260);
+    out1[(1, 4)] = t4172
+        * (nu[0] * t644 * t4236 + nu[0] * t645 * t4246 + nu[1] * t1659 + nu[3] * t4255
+            + nu[4]
+                * (t4262 - t4261 + t892 * t1332 + t909 * t1350 - t4263 + t4264 + t4265
+                    + t934 * t1384 - t4266 + t4267 + t4268 + t968 * t1430 + t4269 + t4270
+                    + t4271 + t1012 * t1490 + t4272 + t4273 - t4274 + t1066 * t1565
+                    + t4275 + t4276 - t4277) + nu[5] * t4278 + nu[6] * t4279
+            + nu[7] * t4280 + nu[8] * t4281 + nu[9] * t4282);
+    out1[(1, 5)] = t4172
+        * (nu[0] * t644 * t4237 + nu[0] * t645 * t4247 + nu[1] * t2268 + nu[3] * t4256
+            + nu[4] * t4278
+            + nu[5]
+                * (t909 * t1867 - t4283 - t4285 + t934 * t1908 + t4286 - t4287 - t4288
+                    + t968 * t1972 + t4289 + t4290 - t4291 + t1012 * t2053 + t4292
+                    - t4293 - t4294 + t1066 * t2152 + t4295 - t4296 - t4297)
+            + nu[6] * t4298 + nu[7] * t4299 + nu[8] * t4300 + nu[9] * t4301);
+    out1[(1, 6)] = t4172
+        * (nu[0] * t644 * t4238 + nu[0] * t645 * t4248 + nu[1] * t2880 + nu[3] * t4257
+            + nu[4] * t4279 + nu[5] * t4298
+            + nu[6]
+                * (t4304 - t4303 + t934 * t2445 + t968 * t2517 + t4305 - t4306 + t4307
+                    - t1012 * t2619 + t4308 + t4309 + t4310 - t1066 * t2742 + t4311
+                    + t4312 + t4313) + nu[7] * t4314 + nu[8] * t4315 + nu[9] * t4316);
+    out1[(1, 7)] = t4172
+        * (nu[0] * t644 * t4239 + nu[0] * t645 * t4249 + nu[1] * t3420 + nu[3] * t4258
+            + nu[4] * t4280 + nu[5] * t4299 + nu[6] * t4314
+            + nu[7]
+                * (t968 * t3005 - t4318 - t4320 + t1012 * t3113 + t4321 - t4322 - t4323
+                    - t1066 * t3260 + t4324 + t4325 + t4326) + nu[8] * t4327
+            + nu[9] * t4328);
+    out1[(1, 8)] = t4172
+        * (nu[0] * t645 * t4250 - nu[0] * t644 * t4240 + nu[1] * t3861 + nu[3] * t4259
+            + nu[4] * t4281 + nu[5] * t4300 + nu[6] * t4315 + nu[7] * t4327
+            + nu[8]
+                * (t4332 - t4330 - t1012 * t3529 - t1066 * t3679 + t4333 - t4334 - t4335)
+            + nu[9] * t4336);
+    out1[(1, 9)] = t4172
+        * (nu[0] * t644 * t4241 + nu[0] * t645 * t4251 + nu[1] * t4089 + nu[3] * t4260
+            + nu[4] * t4282 + nu[5] * t4301 + nu[6] * t4316 + nu[7] * t4328
+            + nu[8] * t4336 + nu[9] * (t4338 - t4340 + t1066 * t3944));
+    out1[(1, 10)] = t4172
+        * (nu[0] * t644 * t4242 + nu[0] * t645 * t4252 + nu[1] * t4142
+            + nu[10] * (nalgebra::convert::<f64, T>(1.24_f64) * t4125 + t4135 * t4129)
+            + nu[11] * t4341);
+    out1[(1, 11)] = t4172
+        * (t4748 + t4749 + nu[1] * t4166 + nu[10] * t4341
+            + nu[11] * (t4135 * t4152 - t636 - t4342));
+    out1[(2, 3)] = t4172
+        * (nu[5] * t1101 - nu[4] * t1100 + nu[6] * t1102 + nu[7] * t1103 + nu[8] * t1104
+            + t44 * nu[9] * t876);
+    out1[(2, 4)] = t4172
+        * (nu[5] * t4343 - t4750
+            - nu[4]
+                * (t892 * t1174 + t909 * t1184 + t934 * t1203 + t968 * t1231
+                    + t1012 * t1265 + t1066 * t1299) + nu[6] * t4344 + nu[7] * t4345
+            + nu[8] * t4346 + nu[9] * t4347);
+    out1[(2, 5)] = t4172
+        * (t4751 + nu[4] * t4343
+            + nu[5]
+                * (t909 * t1734 + t934 * t1751 + t968 * t1774 + t1012 * t1805
+                    + t1066 * t1836) + nu[6] * t4348 + nu[7] * t4349 + nu[8] * t4350
+            + nu[9] * t4351);
+    out1[(2, 6)] = t4172
+        * (t4752 + nu[4] * t4344 + nu[5] * t4348
+            + nu[6] * (t1012 * t2388 - t934 * t2340 - t968 * t2360 + t1066 * t2416)
+            + nu[7] * t4352 + nu[8] * t4353 + nu[9] * t4354);
+    out1[(2, 7)] = t4172
+        * (t4753 + nu[4] * t4345 + nu[5] * t4349 + nu[6] * t4352
+            + nu[7] * (t1012 * t2953 - t968 * t2939 + t1066 * t2978) + nu[8] * t4355
+            - nu[9] * t4356);
+    out1[(2, 8)] = t4172
+        * (t4754 + nu[4] * t4346 + nu[5] * t4350 + nu[6] * t4353 + nu[7] * t4355
+            + nu[8] * (t1012 * t3475 + t1066 * t3501) + nu[9] * t4357);
+    out1[(2, 9)] = t4172
+        * (t4755 + nu[4] * t4347 + nu[5] * t4351 + nu[6] * t4354 - nu[7] * t4356
+            + nu[8] * t4357 + t1066 * nu[9] * t3918);
+    out1[(2, 10)] = t4358 * nu[11] * t4124;
+    out1[(2, 11)] = t4172 * (t58 * nu[10] * t4124 - t4135 * nu[11] * t4146);
+    out1[(3, 0)] = nu[1] * t645 * t670 + nu[1] * t644 * t671
+        + t4172 * t644
+            * (nu[1] * t4360 + nu[3] * t4361 + nu[4] * t4362 - nu[5] * t4363
+                + nu[6] * t4364 + nu[7] * t4365 - nu[8] * t4366 + nu[9] * t4367)
+        + t4172 * t645
+            * (nu[3] * t4370 - nu[1] * t4369 + nu[4] * t4371 + nu[5] * t4372
+                + nu[6] * t4373 + nu[7] * t4374 + nu[8] * t4375 + nu[9] * t4376);
+    out1[(3, 1)] = t4172
+        * (nu[0] * t644 * t4360 - nu[0] * t645 * t4369 - nu[1] * t1099 + nu[3] * t4377
+            + nu[4] * t4378 + nu[5] * t4379 + nu[6] * t4380 + nu[7] * t4381
+            + nu[8] * t4382 + nu[9] * t4383);
+    out1[(3, 2)] = t4172
+        * (nu[4] * t1100 - nu[5] * t1101 - nu[6] * t1102 - nu[7] * t1103 - nu[8] * t1104
+            - t548 * nu[9] * t876);
+    out1[(3, 3)] = t4172
+        * (nu[0] * t644 * t4361 + nu[0] * t645 * t4370 + nu[1] * t4377
+            + nu[3]
+                * (t4254 * t881
+                    - ((t1 * t881 + t5 * t888 + t10 * t904 + t19 * t927 + t26 * t959
+                        + t35 * t1001 + t44 * t1055)) + t892 * t888 + t909 * t904
+                    + t934 * t927 + t968 * t959 + t1012 * t1001 + t1066 * t1055)
+            + nu[4] * t4384 + nu[5] * t4385 + nu[6] * t4386 + nu[7] * t4387
+            + nu[8] * t4388 + nu[9] * t4090);
+    out1[(3, 4)] = t4172
+        * (nu[0] * t644 * t4362 + nu[0] * t645 * t4371 + nu[1] * t4378 + nu[2] * t1100
+            + nu[3] * t4384
+            + nu[4]
+                * (t4262 - t4261 - t4263 + t4264 + t4265 - t4266 + t4267 + t4268 + t4269
+                    + t4270 + t4271 + t4272 + t4273 - t4274 + t4275 + t4276 - t4277
+                    - ((t893 + t910 + t935 + t969 + t1013 + t1067)) + t892 * t1336
+                    + t909 * t1359 + t934 * t1398 + t968 * t1449 + t1012 * t1514
+                    + t1066 * t1594) + nu[5] * t4389 + nu[6] * t4390 + nu[7] * t4391
+            + nu[8] * t4392 + nu[9] * t4393);
+    out1[(3, 5)] = t4172
+        * (nu[0] * t645 * t4372 - nu[0] * t644 * t4363 + nu[1] * t4379 - nu[2] * t1101
+            + nu[3] * t4385 + nu[4] * t4389
+            + nu[5]
+                * (t4286 - t4283 - t4285 - t4287 - t4288 + t4289 + t4290 - t4291 + t4292
+                    - t4293 - t4294 + t4295 - t4296 - t4297
+                    - ((t912 + t938 + t973 + t1018 + t1074)) + t909 * t1873
+                    + t934 * t1919 + t968 * t1988 + t1012 * t2074 + t1066 * t2178)
+            + nu[6] * t4394 + nu[7] * t4395 + nu[8] * t4396 + nu[9] * t4397);
+    out1[(3, 6)] = t4172
+        * (nu[0] * t644 * t4364 + nu[0] * t645 * t4373 + nu[1] * t4380 - nu[2] * t1102
+            + nu[3] * t4386 + nu[4] * t4390 + nu[5] * t4394
+            + nu[6]
+                * (t4304 - t4303 + t4305 - t4306 + t4307 + t4308 + t4309 + t4310 + t4311
+                    + t4312 + t4313 - ((t940 + t976 + t1022 + t1080)) + t934 * t2453
+                    + t968 * t2530 - t1012 * t2637 - t1066 * t2765) + nu[7] * t4398
+            + nu[8] * t4399 + nu[9] * t4400);
+    out1[(3, 7)] = t4172
+        * (nu[0] * t644 * t4365 + nu[0] * t645 * t4374 + nu[1] * t4381 - nu[2] * t1103
+            + nu[3] * t4387 + nu[4] * t4391 + nu[5] * t4395 + nu[6] * t4398
+            + nu[7]
+                * (t4321 - t4318 - t4320 - t4322 - t4323 + t4324 + t4325 + t4326
+                    - ((t978 + t1025 + t1085)) + t968 * t3015 + t1012 * t3128
+                    - t1066 * t3280) + nu[8] * t4401 + nu[9] * t4402);
+    out1[(3, 8)] = t4172
+        * (nu[0] * t645 * t4375 - nu[0] * t644 * t4366 + nu[1] * t4382 - nu[2] * t1104
+            + nu[3] * t4388 + nu[4] * t4392 + nu[5] * t4396 + nu[6] * t4399
+            + nu[7] * t4401
+            + nu[8]
+                * (t4332 - t4330 + t4333 - t4334 - t4335 - ((t1027 + t1089))
+                    - t1012 * t3541 - t1066 * t3696) + nu[9] * t4403);
+    out1[(3, 9)] = t4172
+        * (nu[0] * t644 * t4367 + nu[0] * t645 * t4376 + nu[1] * t4383
+            - t548 * nu[2] * t876 + nu[3] * t4090 + nu[4] * t4393 + nu[5] * t4397
+            + nu[6] * t4400 + nu[7] * t4402 + nu[8] * t4403
+            + nu[9] * (t4338 - t4340 - t548 * t1092 + t1066 * t3956));
+    out1[(4, 0)] = nu[1] * t644 * t683 - nu[1] * t645 * t682
+        + t4172 * t644
+            * (nu[1] * t4405 + nu[3] * t4406 + nu[4] * t4407 + nu[5] * t4408
+                + nu[6] * t4409 + nu[7] * t4410 + nu[8] * t4411 + nu[9] * t4412)
+        + t4172 * t645
+            * (nu[1] * t4414 + nu[3] * t4415 + nu[4] * t4416 + nu[5] * t4417
+                + nu[6] * t4418 + nu[7] * t4419 + nu[8] * t4420 - nu[9] * t4421);
+    out1[(4, 1)] = t4172
+        * (nu[0] * t644 * t4405 + nu[0] * t645 * t4414 - nu[1] * t1659 + nu[3] * t4422
+            + nu[4] * t4423 + nu[5] * t4424 + nu[6] * t4425 + nu[7] * t4426
+            + nu[8] * t4427 + nu[9] * t4428);
+    out1[(4, 2)] = t4172
+        * (nu[4] * t4429 - t4750 - nu[5] * t4430 + nu[6] * t4431 + nu[7] * t4432
+            - nu[8] * t4433 + nu[9] * t4434);
+    out1[(4, 3)] = t4172
+        * (nu[0] * t644 * t4406 - nu[2] * t1100 + nu[0] * t645 * t4415 + nu[1] * t4422
+            + nu[3]
+                * (t892 * t889
+                    - ((t1335 - t1341 + t1342 + t1343 - t1344 + t1358 + t1370 - t1371
+                        + t1372 + t1373 - t1374 + t1375 + t1397 - t1413 + t1414 + t1415
+                        + t1416 - t1417 - t1418 + t1448 + t1470 + t1471 + t1472 + t1473
+                        + t1474 + t1475 + t1513 + t1542 + t1543 + t1544 + t1545 + t1546
+                        + t1547 + t1593 + t1632 + t1633 - t1634 - t1635 - t1636 - t1637))
+                    + t909 * t905 + t934 * t928 + t968 * t960 + t1012 * t1002
+                    + t1066 * t1056) + nu[4] * t4435 + nu[5] * t4436 + nu[6] * t4437
+            + nu[7] * t4438 + nu[8] * t4439 + nu[9] * t4440);
+    out1[(4, 4)] = t4172
+        * (nu[0] * t644 * t4407 + nu[0] * t645 * t4416 + nu[1] * t4423 + nu[2] * t4429
+            + nu[3] * t4435
+            + nu[4]
+                * (t892 * t1338
+                    - ((t5 * t1338 + t10 * t1362 + t19 * t1402 + t26 * t1454
+                        + t35 * t1520 + t44 * t1601)) + t909 * t1362 + t934 * t1402
+                    + t968 * t1454 + t1012 * t1520 + t1066 * t1601) + nu[5] * t4441
+            + nu[6] * t4442 + nu[7] * t4443 + nu[8] * t4444 + nu[9] * t4095);
+    out1[(4, 5)] = t4172
+        * (nu[0] * t644 * t4408 + nu[0] * t645 * t4417 + nu[1] * t4424 - nu[2] * t4430
+            + nu[3] * t4436 + nu[4] * t4441
+            + nu[5]
+                * (nalgebra::convert::<f64, T>(0.0256_f64) * t73
+                    - ((t1365 + t1407 + t1461 + t1529 + t1610)) - t4284 * t72
+                    + t909 * t1876 + t934 * t1923 + t877 * t72 * t83 * t422
+                    - t891 * t72 * t84 * t423 + t877 * t73 * t426 + t968 * t1993
+                    + t877 * t461 * t1711 - t877 * t463 * t1712 - t891 * t72 * t84 * t467
+                    + t1012 * t2080 + t877 * t513 * t1719 - t877 * t514 * t1720
+                    + t891 * t518 * t1712 + t1066 * t2185 + t877 * t577 * t1726
+                    + t877 * t578 * t1727 - t891 * t582 * t1720) + nu[6] * t4445
+            + nu[7] * t4446 + nu[8] * t4447 + nu[9] * t4448);
+    out1[(4, 6)] = t4172
+        * (nu[0] * t644 * t4409 + nu[0] * t645 * t4418 + nu[1] * t4425 + nu[2] * t4431
+            + nu[3] * t4437 + nu[4] * t4442 + nu[5] * t4445
+            + nu[6]
+                * (nalgebra::convert::<f64, T>(0.0026_f64) * t73 * t84
+                    - ((t1409 + t1464 + t1533 + t1616)) - t4449 * t73 * t83
+                    + t934 * t2457 + t968 * t2535 - t891 * t73 * t84 * t98 * t470
+                    + t877 * t73 * t84 * t99 * t471 - t891 * t73 * t83 * t474
+                    + t1012 * t2643 - t877 * t521 * t2318 + t877 * t522 * t2319
+                    - t891 * t73 * t84 * t99 * t526 + t1066 * t2772 - t877 * t584 * t2327
+                    + t877 * t585 * t2328 + t891 * t589 * t2319) + nu[7] * t4450
+            + nu[8] * t4451 + nu[9] * t4452);
+    out1[(4, 7)] = t4172
+        * (nu[0] * t644 * t4410 + nu[0] * t645 * t4419 + nu[1] * t4426 + nu[2] * t4432
+            + nu[3] * t4438 + nu[4] * t4443 + nu[5] * t4446 + nu[6] * t4450
+            + nu[7]
+                * (t968 * t3020 - ((t1466 + t1536 + t1621)) - t4317 * t107
+                    - t4319 * t2918 + t1012 * t3134 + t877 * t107 * t108 * t528
+                    - t891 * t107 * t109 * t529 - t891 * t532 * t2918 + t1066 * t3287
+                    + t877 * t592 * t2921 + t877 * t594 * t2922
+                    + t877 * t107 * t109 * t598) + nu[8] * t4453 + nu[9] * t4454);
+    out1[(4, 8)] = t4172
+        * (nu[0] * t644 * t4411 + nu[0] * t645 * t4420 + nu[1] * t4427 - nu[2] * t4433
+            + nu[3] * t4439 + nu[4] * t4444 + nu[5] * t4447 + nu[6] * t4451
+            + nu[7] * t4453
+            + nu[8]
+                * (t4329 * t117 - ((t1538 + t1625)) - t4331 * t3458 + t1012 * t3547
+                    + t1066 * t3703 - t877 * t117 * t123 * t600
+                    + t891 * t117 * t124 * t601 + t891 * t604 * t3458) + nu[9] * t4455);
+    out1[(4, 9)] = t4172
+        * (nu[0] * t644 * t4412 - nu[0] * t645 * t4421 + nu[1] * t4428 + nu[2] * t4434
+            + nu[3] * t4440 + nu[4] * t4095 + nu[5] * t4448 + nu[6] * t4452
+            + nu[7] * t4454 + nu[8] * t4455
+            + nu[9] * (t4337 * t130 - t548 * t1628 - t4339 * t3897 + t1066 * t3962));
+    out1[(5, 0)] = nu[1] * t644 * t694 - nu[1] * t645 * t693
+        + t4172 * t644
+            * (nu[1] * t4457 + nu[3] * t4458 + nu[4] * t4459 + nu[5] * t4460
+                + nu[6] * t4461 + nu[7] * t4462 + nu[8] * t4463 + nu[9] * t4464)
+        + t4172 * t645
+            * (nu[1] * t4466 + nu[3] * t4467 + nu[4] * t4468 + nu[5] * t4469
+                + nu[6] * t4470 + nu[7] * t4471 + nu[8] * t4472 + nu[9] * t4473);
+    out1[(5, 1)] = t4172
+        * (nu[0] * t644 * t4457 + nu[0] * t645 * t4466 - nu[1] * t2268 + nu[3] * t4474
+            + nu[4] * t4475 + nu[5] * t4476 + nu[6] * t4477 + nu[7] * t4478
+            + nu[8] * t4479 + nu[9] * t4480);
+    out1[(5, 2)] = t4172
+        * (t4751 + nu[4] * t4481 + nu[5] * t4482 + nu[6] * t4483 + nu[7] * t4484
+            + nu[8] * t4485 - nu[9] * t4486);
+    out1[(5, 3)] = t4172
+        * (nu[2] * t1101 + nu[0] * t644 * t4458 + nu[0] * t645 * t4467 + nu[1] * t4474
+            + nu[3]
+                * (t909 * t907
+                    - ((t1871 - t1885 - t1886 + t1887 + t1888 - t1889 + t1917 + t1939
+                        + t1940 - t1941 + t1942 - t1943 + t1944 + t1986 + t2014 + t2015
+                        + t2016 + t2017 - t2018 + t2019 + t2072 + t2107 + t2108 - t2109
+                        + t2110 + t2111 - t2112 + t2176 + t2220 + t2221 - t2222 + t2223
+                        + t2224 - t2225)) + t934 * t930 + t968 * t962 + t1012 * t1004
+                    + t1066 * t1058) + nu[4] * t4487 + nu[5] * t4488 + nu[6] * t4489
+            + nu[7] * t4490 + nu[8] * t4491 + nu[9] * t4492);
+    out1[(5, 4)] = t4172
+        * (nu[0] * t644 * t4459 + nu[0] * t645 * t4468 + nu[1] * t4475 + nu[2] * t4481
+            + nu[3] * t4487
+            + nu[4]
+                * (t909 * t1363
+                    - ((t1875 + t1895 + t1896 - t1897 - t1898 + t1922 + t1954 + t1955
+                        - t1956 - t1957 - t1958 - t1959 + t1992 + t2032 + t2033 - t2034
+                        - t2035 - t2036 + t2037 + t2079 + t2128 + t2129 - t2130 - t2131
+                        + t2132 - t2133 + t2184 + t2244 + t2245 - t2246 - t2247 + t2248
+                        + t2249)) + t934 * t1403 + t968 * t1455 + t1012 * t1521
+                    + t1066 * t1602) + nu[5] * t4493 + nu[6] * t4494 + nu[7] * t4495
+            + nu[8] * t4496 + nu[9] * t4497);
+    out1[(5, 5)] = t4172
+        * (nu[0] * t644 * t4460 + nu[0] * t645 * t4469 + nu[1] * t4476 + nu[2] * t4482
+            + nu[3] * t4488 + nu[4] * t4493
+            + nu[5]
+                * (t909 * t1878
+                    - ((t10 * t1878 + t19 * t1926 + t26 * t1997 + t35 * t2085
+                        + t44 * t2191)) + t934 * t1926 + t968 * t1997 + t1012 * t2085
+                    + t1066 * t2191) + nu[6] * t4498 + nu[7] * t4499 + nu[8] * t4500
+            + nu[9] * t4100);
+    out1[(5, 6)] = t4172
+        * (nu[0] * t644 * t4461 + nu[0] * t645 * t4470 + nu[1] * t4477 + nu[2] * t4483
+            + nu[3] * t4489 + nu[4] * t4494 + nu[5] * t4498
+            + nu[6]
+                * (t934 * t2460 - ((t1929 + t2002 + t2092 + t2198)) - t4302 * t83
+                    - t4449 * t84 + t968 * t2539 + t877 * t83 * t98 * t470
+                    - t891 * t83 * t99 * t471 - t891 * t84 * t474 + t1012 * t2648
+                    + t877 * t521 * t2320 - t877 * t522 * t2321 + t877 * t83 * t99 * t526
+                    + t1066 * t2778 + t877 * t584 * t2329 + t877 * t585 * t2330
+                    - t891 * t589 * t2321) + nu[7] * t4501 + nu[8] * t4502
+            + nu[9] * t4503);
+    out1[(5, 7)] = t4172
+        * (nu[0] * t644 * t4462 + nu[0] * t645 * t4471 + nu[1] * t4478 + nu[2] * t4484
+            + nu[3] * t4490 + nu[4] * t4495 + nu[5] * t4499 + nu[6] * t4501
+            + nu[7]
+                * (t4504 * t84 * t99 - ((t2004 + t2095 + t2203))
+                    - nalgebra::convert::<f64, T>(0.0046_f64) * t84 * t98 + t968 * t3024
+                    + t1012 * t3139 - t891 * t84 * t99 * t108 * t528
+                    + t877 * t84 * t99 * t109 * t529 - t877 * t84 * t98 * t532
+                    + t1066 * t3293 + t877 * t592 * t2923 + t877 * t594 * t2924
+                    - t891 * t84 * t99 * t109 * t598) + nu[8] * t4505 + nu[9] * t4506);
+    out1[(5, 8)] = t4172
+        * (nu[0] * t644 * t4463 + nu[0] * t645 * t4472 + nu[1] * t4479 + nu[2] * t4485
+            + nu[3] * t4491 + nu[4] * t4496 + nu[5] * t4500 + nu[6] * t4502
+            + nu[7] * t4505
+            + nu[8]
+                * (t4331 * t3459 - ((t2097 + t2207)) - t4329 * t119 + t1012 * t3552
+                    + t1066 * t3709 + t877 * t119 * t123 * t600
+                    - t891 * t119 * t124 * t601 - t891 * t604 * t3459) + nu[9] * t4507);
+    out1[(5, 9)] = t4172
+        * (nu[0] * t644 * t4464 + nu[0] * t645 * t4473 + nu[1] * t4480 - nu[2] * t4486
+            + nu[3] * t4492 + nu[4] * t4497 + nu[5] * t4100 + nu[6] * t4503
+            + nu[7] * t4506 + nu[8] * t4507
+            + nu[9] * (t4339 * t3898 - t548 * t2210 - t4337 * t132 + t1066 * t3967));
+    out1[(6, 0)] = nu[1] * t644 * t704 - nu[1] * t645 * t703
+        + t4172 * t644
+            * (nu[1] * t4509 + nu[3] * t4510 + nu[4] * t4511 + nu[5] * t4512
+                + nu[6] * t4513 + nu[7] * t4514 + nu[8] * t4515 + nu[9] * t4516)
+        + t4172 * t645
+            * (nu[1] * t4518 + nu[3] * t4519 + nu[4] * t4520 + nu[5] * t4521
+                + nu[6] * t4522 + nu[7] * t4523 + nu[8] * t4524 + nu[9] * t4525);
+    out1[(6, 1)] = t4172
+        * (nu[0] * t644 * t4509 + nu[0] * t645 * t4518 - nu[1] * t2880 + nu[3] * t4526
+            + nu[4] * t4527 + nu[5] * t4528 + nu[6] * t4529 + nu[7] * t4530
+            + nu[8] * t4531 + nu[9] * t4532);
+    out1[(6, 2)] = t4172
+        * (t4752 + nu[4] * t4533 + nu[5] * t4534 + nu[6] * t4535 + nu[7] * t4536
+            + nu[8] * t4537 + nu[9] * t4538);
+    out1[(6, 3)] = t4172
+        * (nu[2] * t1102 + nu[0] * t644 * t4510 + nu[0] * t645 * t4519 + nu[1] * t4526
+            + nu[3]
+                * (t934 * t932
+                    - ((t2475 - t2450 + t2476 + t2477 + t2478 - t2479 - t2527 + t2561
+                        + t2562 - t2563 + t2564 + t2565 + t2566 + t2634 + t2675 + t2676
+                        + t2677 + t2678 - t2679 - t2680 + t2762 + t2811 + t2812 + t2813
+                        - t2814 - t2815 + t2816)) + t968 * t964 + t1012 * t1006
+                    + t1066 * t1060) + nu[4] * t4539 + nu[5] * t4540 + nu[6] * t4541
+            + nu[7] * t4542 + nu[8] * t4543 + nu[9] * t4544);
+    out1[(6, 4)] = t4172
+        * (nu[0] * t644 * t4511 + nu[0] * t645 * t4520 + nu[1] * t4527 + nu[2] * t4533
+            + nu[3] * t4539
+            + nu[4]
+                * (t934 * t1405
+                    - ((t2455 - t2490 - t2491 - t2492 + t2493 - t2494 + t2533 - t2582
+                        + t2583 + t2584 + t2585 - t2586 - t2587 + t2641 - t2699 + t2700
+                        + t2701 - t2702 - t2703 - t2704 + t2770 - t2838 + t2839 - t2840
+                        - t2841 - t2842 + t2843)) + t968 * t1457 + t1012 * t1523
+                    + t1066 * t1604) + nu[5] * t4545 + nu[6] * t4546 + nu[7] * t4547
+            + nu[8] * t4548 + nu[9] * t4549);
+    out1[(6, 5)] = t4172
+        * (nu[0] * t644 * t4512 + nu[0] * t645 * t4521 + nu[1] * t4528 + nu[2] * t4534
+            + nu[3] * t4540 + nu[4] * t4545
+            + nu[5]
+                * (t934 * t1927
+                    - ((t2459 + t2500 + t2501 - t2502 + t2503 + t2538 + t2597 + t2598
+                        - t2599 + t2600 - t2601 - t2602 + t2647 + t2717 + t2718 - t2719
+                        + t2720 + t2721 + t2722 + t2777 + t2859 + t2860 + t2861 + t2862
+                        - t2863 - t2864)) + t968 * t1998 + t1012 * t2086 + t1066 * t2192)
+            + nu[6] * t4550 + nu[7] * t4551 + nu[8] * t4552 + nu[9] * t4553);
+    out1[(6, 6)] = t4172
+        * (nu[0] * t644 * t4513 + nu[0] * t645 * t4522 + nu[1] * t4529 + nu[2] * t4535
+            + nu[3] * t4541 + nu[4] * t4546 + nu[5] * t4550
+            + nu[6]
+                * (t1012 * t2652
+                    - ((t35 * t2652 - t19 * t2462 - t26 * t2542 + t44 * t2783))
+                    - t934 * t2462 - t968 * t2542 + t1066 * t2783) + nu[7] * t4554
+            + nu[8] * t4555 + nu[9] * t4105);
+    out1[(6, 7)] = t4172
+        * (nu[0] * t644 * t4514 + nu[0] * t645 * t4523 + nu[1] * t4530 + nu[2] * t4536
+            + nu[3] * t4542 + nu[4] * t4547 + nu[5] * t4551 + nu[6] * t4554
+            + nu[7]
+                * (t4504 * t98 - ((t2545 + t2657 + t2788)) + t4319 * t99 + t968 * t3027
+                    + t1012 * t3143 - t891 * t98 * t108 * t528 + t877 * t98 * t109 * t529
+                    + t891 * t99 * t532 + t1066 * t3298 - t877 * t592 * t2925
+                    + t877 * t594 * t2926 - t891 * t98 * t109 * t598) + nu[8] * t4556
+            + nu[9] * t4557);
+    out1[(6, 8)] = t4172
+        * (nu[0] * t644 * t4515 + nu[0] * t645 * t4524 + nu[1] * t4531 + nu[2] * t4537
+            + nu[3] * t4543 + nu[4] * t4548 + nu[5] * t4552 + nu[6] * t4555
+            + nu[7] * t4556
+            + nu[8]
+                * (t1012 * t3556 - ((t2659 + t2792)) - t4331 * t99 * t108
+                    - t4329 * t99 * t109 + t1066 * t3714
+                    + t877 * t99 * t109 * t123 * t600 - t891 * t99 * t109 * t124 * t601
+                    + t891 * t99 * t108 * t604) + nu[9] * t4558);
+    out1[(6, 9)] = t4172
+        * (nu[0] * t644 * t4516 + nu[0] * t645 * t4525 + nu[1] * t4532 + nu[2] * t4538
+            + nu[3] * t4544 + nu[4] * t4549 + nu[5] * t4553 + nu[6] * t4105
+            + nu[7] * t4557 + nu[8] * t4558
+            + nu[9] * (t1066 * t3971 - t548 * t2795 - t4337 * t134 - t4339 * t3899));
+    out1[(7, 0)] = nu[1] * t644 * t713 - nu[1] * t645 * t712
+        + t4172 * t644
+            * (nu[3] * t4561 - nu[1] * t4560 + nu[4] * t4562 + nu[5] * t4563
+                + nu[6] * t4564 + nu[7] * t4565 + nu[8] * t4566 + nu[9] * t4567)
+        + t4172 * t645
+            * (nu[1] * t4569 + nu[3] * t4570 + nu[4] * t4571 + nu[5] * t4572
+                + nu[6] * t4573 + nu[7] * t4574 + nu[8] * t4575 + nu[9] * t4576);
+    out1[(7, 1)] = t4172
+        * (nu[0] * t645 * t4569 - nu[0] * t644 * t4560 - nu[1] * t3420 + nu[3] * t4577
+            + nu[4] * t4578 + nu[5] * t4579 + nu[6] * t4580 + nu[7] * t4581
+            + nu[8] * t4582 + nu[9] * t4583);
+    out1[(7, 2)] = t4172
+        * (t4753 + nu[4] * t4584 + nu[5] * t4585 + nu[6] * t4586 + nu[7] * t4587
+            + nu[8] * t4588 + nu[9] * t4589);
+    out1[(7, 3)] = t4172
+        * (nu[2] * t1103 + nu[0] * t644 * t4561 + nu[0] * t645 * t4570 + nu[1] * t4577
+            + nu[3]
+                * (t968 * t966
+                    - ((t3011 + t3047 + t3048 - t3049 - t3050 - t3051 + t3124 + t3171
+                        + t3172 - t3173 + t3174 - t3175 - t3176 + t3276 + t3330 + t3331
+                        + t3332 - t3333 + t3334 - t3335)) + t1012 * t1008
+                    + t1066 * t1062) + nu[4] * t4590 + nu[5] * t4591 + nu[6] * t4592
+            + nu[7] * t4593 + nu[8] * t4594 + nu[9] * t4595);
+    out1[(7, 4)] = t4172
+        * (nu[0] * t644 * t4562 + nu[0] * t645 * t4571 + nu[1] * t4578 + nu[2] * t4584
+            + nu[3] * t4590
+            + nu[4]
+                * (t968 * t1459
+                    - ((t3067 - t3017 + t3068 - t3069 - t3070 + t3071 + t3131 + t3198
+                        + t3199 - t3200 - t3201 + t3202 - t3203 + t3284 + t3360 + t3361
+                        - t3362 - t3363 + t3364 + t3365)) + t1012 * t1525
+                    + t1066 * t1606) + nu[5] * t4596 + nu[6] * t4597 + nu[7] * t4598
+            + nu[8] * t4599 + nu[9] * t4600);
+    out1[(7, 5)] = t4172
+        * (nu[0] * t644 * t4563 + nu[0] * t645 * t4572 + nu[1] * t4579 + nu[2] * t4585
+            + nu[3] * t4591 + nu[4] * t4596
+            + nu[5]
+                * (t968 * t2000
+                    - ((t3022 - t3082 + t3083 - t3084 - t3085 + t3086 + t3137 - t3219
+                        + t3220 + t3221 + t3222 + t3223 + t3224 + t3291 + t3384 + t3385
+                        + t3386 + t3387 + t3388 + t3389)) + t1012 * t2088
+                    + t1066 * t2194) + nu[6] * t4601 + nu[7] * t4602 + nu[8] * t4603
+            + nu[9] * t4604);
+    out1[(7, 6)] = t4172
+        * (nu[0] * t644 * t4564 + nu[0] * t645 * t4573 + nu[1] * t4580 + nu[2] * t4586
+            + nu[3] * t4592 + nu[4] * t4597 + nu[5] * t4601
+            + nu[6]
+                * (t968 * t2543
+                    - ((t3026 - t3092 + t3093 + t3094 - t3095 + t3142 - t3234 - t3235
+                        + t3236 + t3237 - t3238 + t3239 + t3297 - t3402 + t3403 + t3404
+                        + t3405 + t3406 - t3407)) + t1012 * t2653 + t1066 * t2784)
+            + nu[7] * t4605 + nu[8] * t4606 + nu[9] * t4607);
+    out1[(7, 7)] = t4172
+        * (nu[0] * t644 * t4565 + nu[0] * t645 * t4574 + nu[1] * t4581 + nu[2] * t4587
+            + nu[3] * t4593 + nu[4] * t4598 + nu[5] * t4602 + nu[6] * t4605
+            + nu[7]
+                * (t968 * t3029 - ((t26 * t3029 + t35 * t3146 + t44 * t3302))
+                    + t1012 * t3146 + t1066 * t3302) + nu[8] * t4608 + nu[9] * t4110);
+    out1[(7, 8)] = t4172
+        * (nu[0] * t644 * t4566 + nu[0] * t645 * t4575 + nu[1] * t4582 + nu[2] * t4588
+            + nu[3] * t4594 + nu[4] * t4599 + nu[5] * t4603 + nu[6] * t4606
+            + nu[7] * t4608
+            + nu[8]
+                * (nalgebra::convert::<f64, T>(0.0006_f64) * t109 - ((t3149 + t3305))
+                    - t4329 * t108 + t1012 * t3559 + t1066 * t3718
+                    + t877 * t108 * t123 * t600 - t891 * t108 * t124 * t601
+                    - t877 * t109 * t604) + nu[9] * t4609);
+    out1[(7, 9)] = t4172
+        * (nu[0] * t644 * t4567 + nu[0] * t645 * t4576 + nu[1] * t4583 + nu[2] * t4589
+            + nu[3] * t4595 + nu[4] * t4600 + nu[5] * t4604 + nu[6] * t4607
+            + nu[7] * t4110 + nu[8] * t4609
+            + nu[9]
+                * (t4610 * t109 * t123 - t548 * t3308
+                    + nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t109
+                        * t124 + t1066 * t3974));
+    out1[(8, 0)] = nu[1] * t644 * t721 - nu[1] * t645 * t720
+        + t4172 * t644
+            * (nu[1] * t4612 + nu[3] * t4613 + nu[4] * t4614 + nu[5] * t4615
+                + nu[6] * t4616 + nu[7] * t4617 + nu[8] * t4618 + nu[9] * t4619)
+        + t4172 * t645
+            * (nu[1] * t4621 + nu[3] * t4622 + nu[4] * t4623 + nu[5] * t4624
+                + nu[6] * t4625 + nu[7] * t4626 + nu[8] * t4627 + nu[9] * t4628);
+    out1[(8, 1)] = t4172
+        * (nu[0] * t644 * t4612 + nu[0] * t645 * t4621 - nu[1] * t3861 + nu[3] * t4629
+            + nu[4] * t4630 + nu[5] * t4631 + nu[6] * t4632 + nu[7] * t4633
+            + nu[8] * t4634 + nu[9] * t4635);
+    out1[(8, 2)] = t4172
+        * (t4754 + nu[4] * t4636 + nu[5] * t4637 + nu[6] * t4638 + nu[7] * t4639
+            + nu[8] * t4640 + nu[9] * t4641);
+    out1[(8, 3)] = t4172
+        * (nu[2] * t1104 + nu[0] * t644 * t4613 + nu[0] * t645 * t4622 + nu[1] * t4629
+            + nu[3]
+                * (t1012 * t1010
+                    - ((t3536 + t3584 + t3585 - t3586 + t3587 - t3588 + t3691 + t3750
+                        + t3751 - t3752 + t3753 + t3754 - t3755)) + t1066 * t1064)
+            + nu[4] * t4642 + nu[5] * t4643 + nu[6] * t4644 + nu[7] * t4645
+            + nu[8] * t4646 + nu[9] * t4647);
+    out1[(8, 4)] = t4172
+        * (nu[0] * t644 * t4614 + nu[0] * t645 * t4623 + nu[1] * t4630 + nu[2] * t4636
+            + nu[3] * t4642
+            + nu[4]
+                * (t1012 * t1527
+                    - ((t3543 - t3609 + t3610 + t3611 - t3612 - t3613 + t3699 - t3783
+                        + t3784 - t3785 - t3786 - t3787 + t3788)) + t1066 * t1608)
+            + nu[5] * t4648 + nu[6] * t4649 + nu[7] * t4650 + nu[8] * t4651
+            + nu[9] * t4652);
+    out1[(8, 5)] = t4172
+        * (nu[0] * t644 * t4615 + nu[0] * t645 * t4624 + nu[1] * t4631 + nu[2] * t4637
+            + nu[3] * t4643 + nu[4] * t4648
+            + nu[5]
+                * (t1012 * t2090
+                    - ((t3549 + t3629 + t3630 - t3631 + t3632 + t3633 + t3706 + t3810
+                        + t3811 - t3812 - t3813 - t3814 - t3815)) + t1066 * t2196)
+            + nu[6] * t4653 + nu[7] * t4654 + nu[8] * t4655 + nu[9] * t4656);
+    out1[(8, 6)] = t4172
+        * (nu[0] * t644 * t4616 + nu[0] * t645 * t4625 + nu[1] * t4632 + nu[2] * t4638
+            + nu[3] * t4644 + nu[4] * t4649 + nu[5] * t4653
+            + nu[6]
+                * (t1012 * t2655
+                    - ((t3554 + t3644 - t3645 + t3646 + t3647 - t3648 + t3712 + t3831
+                        + t3832 - t3833 + t3834 + t3835 - t3836)) + t1066 * t2786)
+            + nu[7] * t4657 + nu[8] * t4658 + nu[9] * t4659);
+    out1[(8, 7)] = t4172
+        * (nu[0] * t644 * t4617 + nu[0] * t645 * t4626 + nu[1] * t4633 + nu[2] * t4639
+            + nu[3] * t4645 + nu[4] * t4650 + nu[5] * t4654 + nu[6] * t4657
+            + nu[7]
+                * (t1012 * t3147
+                    - ((t3558 + t3654 + t3655 - t3656 + t3657 + t3717 + t3846 + t3847
+                        - t3848 + t3849 + t3850 - t3851)) + t1066 * t3303)
+            + nu[8] * t4660 + nu[9] * t4661);
+    out1[(8, 8)] = t4172
+        * (nu[0] * t644 * t4618 + nu[0] * t645 * t4627 + nu[1] * t4634 + nu[2] * t4640
+            + nu[3] * t4646 + nu[4] * t4651 + nu[5] * t4655 + nu[6] * t4658
+            + nu[7] * t4660
+            + nu[8] * (t1012 * t3561 - ((t35 * t3561 + t44 * t3721)) + t1066 * t3721)
+            + nu[9] * t4115);
+    out1[(8, 9)] = t4172
+        * (nu[0] * t644 * t4619 + nu[0] * t645 * t4628 + nu[1] * t4635 + nu[2] * t4641
+            + nu[3] * t4647 + nu[4] * t4652 + nu[5] * t4656 + nu[6] * t4659
+            + nu[7] * t4661 + nu[8] * t4115
+            + nu[9] * (t4610 * t124 - t548 * t3722 - t4337 * t123 + t1066 * t3976));
+    out1[(9, 0)] = nu[1] * t644 * t726 - nu[1] * t645 * t725
+        + t4172 * t644
+            * (nu[3] * t4664 - nu[1] * t4663 + nu[4] * t4665 + nu[5] * t4666
+                + nu[6] * t4667 + nu[7] * t4668 + nu[8] * t4669 + nu[9] * t4670)
+        + t4172 * t645
+            * (nu[1] * t4672 + nu[3] * t4673 + nu[4] * t4674 + nu[5] * t4675
+                + nu[6] * t4676 + nu[7] * t4677 + nu[8] * t4678 + nu[9] * t4679);
+    out1[(9, 1)] = t4172
+        * (nu[0] * t645 * t4672 - nu[0] * t644 * t4663 - nu[1] * t4089 + nu[3] * t4680
+            + nu[4] * t4681 + nu[5] * t4682 + nu[6] * t4683 + nu[7] * t4684
+            + nu[8] * t4685 + nu[9] * t4686);
+    out1[(9, 2)] = t4172
+        * (t4755 + nu[4] * t4687 + nu[5] * t4688 + nu[6] * t4689 + nu[7] * t4690
+            + nu[8] * t4691);
+    out1[(9, 3)] = t4172
+        * (nu[0] * t644 * t4664 + nu[0] * t645 * t4673 + nu[1] * t4680
+            + t44 * nu[2] * t876
+            + nu[3] * (t1066 * (t1052 - t1050 - t1051 + t304 * t875) - t4090)
+            + nu[4] * t4692 + nu[5] * t4693 + nu[6] * t4694 + nu[7] * t4695
+            + nu[8] * t4696 + nu[9] * t4697);
+    out1[(9, 4)] = t4172
+        * (nu[0] * t644 * t4665 + nu[0] * t645 * t4674 + nu[1] * t4681 + nu[2] * t4687
+            + nu[3] * t4692
+            + nu[4]
+                * (t1066
+                    * (t63 * t332 * t1298 + t63 * t305 * t1324 + t64 * t333 * t1298
+                        + t64 * t305 * t1325 - t334 * t1299 - t306 * t1326) - t4095)
+            + nu[5] * t4698 + nu[6] * t4699 + nu[7] * t4700 + nu[8] * t4701
+            + nu[9] * t4702);
+    out1[(9, 5)] = t4172
+        * (nu[0] * t644 * t4666 + nu[0] * t645 * t4675 + nu[1] * t4682 + nu[2] * t4688
+            + nu[3] * t4693 + nu[4] * t4698
+            + nu[5]
+                * (t1066
+                    * (t332 * t1834 + t311 * t1855 + t333 * t1835 + t312 * t1856
+                        + t334 * t1836 + t313 * t1857) - t4100) + nu[6] * t4703
+            + nu[7] * t4704 + nu[8] * t4705 + nu[9] * t4706);
+    out1[(9, 6)] = t4172
+        * (nu[0] * t644 * t4667 + nu[0] * t645 * t4676 + nu[1] * t4683 + nu[2] * t4689
+            + nu[3] * t4694 + nu[4] * t4699 + nu[5] * t4703
+            + nu[6]
+                * (t1066
+                    * (t332 * t2414 + t317 * t2429 - t333 * t2415 - t318 * t2430
+                        + t334 * t2416 + t319 * t2431) - t4105) + nu[7] * t4707
+            + nu[8] * t4708 + nu[9] * t4709);
+    out1[(9, 7)] = t4172
+        * (nu[0] * t644 * t4668 + nu[0] * t645 * t4677 + nu[1] * t4684 + nu[2] * t4690
+            + nu[3] * t4695 + nu[4] * t4700 + nu[5] * t4704 + nu[6] * t4707
+            + nu[7]
+                * (t1066
+                    * (t332 * t2976 + t323 * t2985 - t333 * t2977 + t324 * t2986
+                        + t334 * t2978 - t325 * t2987) - t4110) + nu[8] * t4710
+            + nu[9] * t4711);
+    out1[(9, 8)] = t4172
+        * (nu[0] * t644 * t4669 + nu[0] * t645 * t4678 + nu[1] * t4685 + nu[2] * t4691
+            + nu[3] * t4696 + nu[4] * t4701 + nu[5] * t4705 + nu[6] * t4708
+            + nu[7] * t4710
+            + nu[8]
+                * (t1066
+                    * (t332 * t3499 + t326 * t3505 - t333 * t3500 - t327 * t3506
+                        + t334 * t3501 + t328 * t3507) - t4115) + nu[9] * t4712);
+    out1[(9, 9)] = t4172
+        * (nu[0] * t644 * t4670 + nu[0] * t645 * t4679 + nu[1] * t4686 + nu[3] * t4697
+            + nu[4] * t4702 + nu[5] * t4706 + nu[6] * t4709 + nu[7] * t4711
+            + nu[8] * t4712
+            + t44 * nu[9]
+                * (t877 * t332 * t3916 - t877 * t333 * t3917 + t877 * t334 * t3918));
+    out1[(10, 0)] = nu[1] * t645 * t731 + nu[1] * t644 * t732
+        + t4172 * t644 * (t4746 + nu[1] * t4714 + nu[10] * t4715)
+        + t4172 * t645 * (t4747 + nu[1] * t4717 + nu[10] * t4718);
+    out1[(10, 1)] = t4172
+        * (nu[0] * t644 * t4714 + nu[0] * t645 * t4717 - nu[1] * t4142 + nu[10] * t4719
+            + nu[11] * t4720);
+    out1[(10, 2)] = -(nalgebra::convert::<f64, T>(0.525_f64) * nu[11] * t4124);
+    out1[(10, 10)] = t4172
+        * (nu[0] * t644 * t4715 + nu[0] * t645 * t4718 + nu[1] * t4719
+            + t58 * nu[10] * (t4128 - t877 * t344 * t4123) + nu[11] * t4167);
+    out1[(10, 11)] = t4172
+        * (t4748 + t4749 + nu[1] * t4720 - t628 * nu[2] * t4124 + nu[10] * t4167
+            + nu[11] * (t4203 * t347 * t4124 - t636 - t4342 + t4135 * t4154));
+    out1[(11, 0)] = nu[1] * t644 * t737 - nu[1] * t645 * t736
+        + t4172 * t644 * (nu[1] * t4721 + nu[10] * t4721 + nu[11] * t4722)
+        + t4172 * t645 * (nu[1] * t4723 + nu[10] * t4723 + nu[11] * t4724);
+    out1[(11, 1)] = t4172
+        * (t4756 + t4757 - nu[1] * t4166 + nu[10] * t4725 + nu[11] * t4726);
+    out1[(11, 2)] = t4358 * nu[10] * t4124;
+    out1[(11, 10)] = t4172
+        * (t4756 + t4757 + nu[1] * t4725 + t58 * nu[2] * t4124
+            + nu[10] * (t4135 * (t4131 - t4132) - t4167) + nu[11] * t4727);
+    out1[(11, 11)] = t4172
+        * (nu[0] * t644 * t4722 + nu[0] * t645 * t4724 + nu[1] * t4726 + nu[10] * t4727
+            + t58 * nu[11]
+                * (t877 * t347 * t4146 - t877 * t346 * t627 * t4145
+                    - t877 * t346 * t625 * t4145));
+    let mut out2 = nalgebra::SVector::<T, 12>::zeros();
+    out2[2] = nalgebra::convert::<f64, T>(280.4384700000001_f64);
+    out2[4] = -(t738 * t661);
+    out2[5] = t738 * t662;
+    out2[6] = t738 * t663;
+    out2[7] = t738 * t664;
+    out2[8] = t738 * t665;
+    out2[9] = nalgebra::convert::<f64, T>(14.371649999999999_f64) * t334;
+    out2[11] = -(nalgebra::convert::<f64, T>(10.300500000000001_f64) * t347);
+    let mut out3 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    out3[(0, 0)] = t4758;
+    out3[(0, 1)] = t4758;
+    out3[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
+    out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
+    out3[(2, 2)] = T::one();
+    out3[(3, 3)] = T::one();
+    out3[(4, 4)] = T::one();
+    out3[(5, 5)] = T::one();
+    out3[(6, 6)] = T::one();
+    out3[(7, 7)] = T::one();
+    out3[(8, 8)] = T::one();
+    out3[(9, 9)] = T::one();
+    out3[(10, 10)] = T::one();
+    out3[(11, 11)] = T::one();
+    let mut out4 = nalgebra::SMatrix::<T, 13, 12>::zeros();
+    out4[(0, 0)] = t644;
+    out4[(1, 0)] = t645;
+    out4[(2, 1)] = T::one();
+    out4[(3, 2)] = T::one();
+    out4[(4, 3)] = T::one();
+    out4[(5, 4)] = T::one();
+    out4[(6, 5)] = T::one();
+    out4[(7, 6)] = T::one();
+    out4[(8, 7)] = T::one();
+    out4[(9, 8)] = T::one();
+    out4[(10, 9)] = T::one();
+    out4[(11, 10)] = T::one();
+    out4[(12, 11)] = T::one();
+    (out0, out1, out2, out3, out4)
 }

@@ -8,6 +8,21 @@
 
 use nalgebra::{RealField, SMatrix, SVector};
 
+/// The five reduced terms at one state, as [`Dynamics::reduced_dynamics`] returns them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReducedTerms<T: RealField + Copy, const NQ: usize, const NV: usize, const NU: usize> {
+    /// Mbar(q) = S^T M S, NV x NV.
+    pub mbar: SMatrix<T, NV, NV>,
+    /// Cbar(q, nu) = S^T (M Sdot + C S), NV x NV.
+    pub cbar: SMatrix<T, NV, NV>,
+    /// Gbar(q) = S^T G, NV.
+    pub gbar: SVector<T, NV>,
+    /// Bbar(q) = S^T B, NV x NU.
+    pub bbar: SMatrix<T, NV, NU>,
+    /// S(q), NQ x NV.
+    pub s: SMatrix<T, NQ, NV>,
+}
+
 /// Constrained Lagrangian dynamics M qdd + C qd + G = B tau + A^T lambda, A qd = 0,
 /// and the reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau with qd = S nu.
 pub trait Dynamics<
@@ -61,4 +76,21 @@ pub trait Dynamics<
     fn reduced_gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NV>;
     /// Bbar(q) = S^T B, NV x NU.
     fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU>;
+
+    /// (Mbar, Cbar, Gbar, Bbar, S) at (q, nu) in one call. Generated models override this with
+    /// one fused function whose terms share their trigonometry; this default calls the five
+    /// functions separately.
+    fn reduced_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> ReducedTerms<T, NQ, NV, NU> {
+        ReducedTerms {
+            mbar: self.reduced_mass_matrix(q),
+            cbar: self.reduced_coriolis_matrix(q, nu),
+            gbar: self.reduced_gravity_vector(q),
+            bbar: self.reduced_input_matrix(q),
+            s: self.null_space(q),
+        }
+    }
 }

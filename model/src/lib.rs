@@ -6,7 +6,7 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 
 mod dynamics;
-pub use dynamics::Dynamics;
+pub use dynamics::{Dynamics, ReducedTerms};
 
 #[rustfmt::skip]
 pub mod arm7;

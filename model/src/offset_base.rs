@@ -72,6 +72,7 @@
     clippy::approx_constant,
     clippy::excessive_precision,
     clippy::eq_op,
+    clippy::type_complexity,
     unused_parens
 )]
 use crate::Dynamics;
@@ -355,6 +356,20 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
     }
     fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU> {
         reduced_input_matrix(&self.params, q)
+    }
+    fn reduced_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> crate::ReducedTerms<T, NQ, NV, NU> {
+        let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, q, nu);
+        crate::ReducedTerms {
+            mbar,
+            cbar,
+            gbar,
+            bbar,
+            s,
+        }
     }
 }
 ///  M(q), the 4 x 4 mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite.
@@ -1044,4 +1059,241 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
         - t1 * t2 * t5;
     out0[(2, 2)] = T::one();
     out0
+}
+///  (Mbar, Cbar, Gbar, Bbar, S) at (q, nu) in one call: the five reduced terms share their
+///  trigonometry and common subexpressions, which is what a simulator needs at every step.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> (
+    nalgebra::SMatrix<T, 3, 3>,
+    nalgebra::SMatrix<T, 3, 3>,
+    nalgebra::SVector<T, 3>,
+    nalgebra::SMatrix<T, 3, 3>,
+    nalgebra::SMatrix<T, 4, 3>,
+) {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
+        let t0 = nalgebra::convert::<f64, T>(0.2_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t3 = p.cx_right_wheel - t0;
+        let t4 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
+        let t5 = p.cx_left_wheel - t0;
+        let t6 = t1 + p.cy_left_wheel;
+        let t7 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t8 = t2 + p.cx_carriage;
+        let t9 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
+    };
+    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
+        let t10 = p.m_right_wheel * p.cz_right_wheel * t4;
+        let t11 = p.m_left_wheel * p.cz_left_wheel * t6;
+        let t12 = p.iyz_left_wheel;
+        let t13 = q[2].cos();
+        let t14 = q[2].sin();
+        let t15 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t4
+            + p.m_left_wheel * t6 + p.m_carriage * t9;
+        let t16 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t3
+            + p.m_left_wheel * t5 + p.m_carriage * t8;
+        let t17 = t13 * t15;
+        let t18 = t14 * t15;
+        let t19 = t13 * t16;
+        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
+    };
+    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
+        let t20 = t14 * t16;
+        let t21 = p.iyz_right_wheel - t10;
+        let t22 = t11 - t12;
+        let t23 = p.iyy_right_wheel
+            + p.m_right_wheel
+                * (p.cz_right_wheel * p.cz_right_wheel
+                    + p.cx_right_wheel * p.cx_right_wheel);
+        let t24 = p.iyy_left_wheel
+            + p.m_left_wheel
+                * (p.cz_left_wheel * p.cz_left_wheel
+                    + p.cx_left_wheel * p.cx_left_wheel);
+        let t25 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t26 = T::one() / p.r;
+        let t27 = nalgebra::convert::<f64, T>(0.05_f64);
+        let t28 = t27 * t13 - t0 * t14;
+        let t29 = t27 * t14 + nalgebra::convert::<f64, T>(0.2_f64) * t13;
+        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    };
+    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
+        let t30 = t14 * t15;
+        let t31 = t13 * t16;
+        let t32 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t33 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t35 = t30 - t31 - ((t30 - t31));
+        let t36 = (t17 + t20) - t17 - t20;
+        let t37 = t13 * t13;
+        let t38 = p.m_right_wheel * p.cz_right_wheel * t13 * t14 * t26;
+        let t39 = p.m_left_wheel * p.cz_left_wheel * t13 * t14 * t26;
+        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
+    };
+    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
+        let t40 = p.m_right_wheel * p.cz_right_wheel * t13 + t13 * t23 * t26;
+        let t41 = p.m_left_wheel * p.cz_left_wheel * t13 + t13 * t24 * t26;
+        let t42 = t14 * t14;
+        let t43 = p.m_right_wheel * p.cz_right_wheel * t14 + t14 * t23 * t26;
+        let t44 = p.m_left_wheel * p.cz_left_wheel * t14 + t14 * t24 * t26;
+        let t45 = p.iyz_right_wheel - t10 + t2 * t23 * t26;
+        let t46 = t11 - t12 + t1 * t24 * t26;
+        let t47 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+            + p.m_right_wheel * p.cz_right_wheel * t26 * t37
+            + p.m_left_wheel * p.cz_left_wheel * t26 * t37 + t13 * t26 * t40
+            + t13 * t26 * t41;
+        let t48 = t38 + t39 + t14 * t26 * t40 + t14 * t26 * t41;
+        let t49 = t13 * t21 * t26 - t17 - t20 - t13 * t22 * t26 + t2 * t26 * t40
+            - t1 * t26 * t41;
+        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
+    };
+    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
+        let t50 = t38 + t39 + t13 * t26 * t43 + t13 * t26 * t44;
+        let t51 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+            + p.m_right_wheel * p.cz_right_wheel * t26 * t42
+            + p.m_left_wheel * p.cz_left_wheel * t26 * t42 + t14 * t26 * t43
+            + t14 * t26 * t44;
+        let t52 = t19 - t18 + t14 * t21 * t26 - t14 * t22 * t26 + t2 * t26 * t43
+            - t1 * t26 * t44;
+        let t53 = nalgebra::convert::<f64, T>(0.125_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.075_f64);
+        let t55 = t25 * p.m_right_wheel * p.cx_right_wheel * t13 * t26
+            + t25 * p.m_left_wheel * p.cx_left_wheel * t13 * t26;
+        let t56 = t25 * p.m_right_wheel * p.cx_right_wheel * t14 * t26
+            + t25 * p.m_left_wheel * p.cx_left_wheel * t14 * t26;
+        let t57 = nu[0] * t13 + nu[1] * t28;
+        let t58 = nu[0] * t14 + nu[1] * t29;
+        let t59 = nalgebra::convert::<f64, T>(0.05_f64) * nu[1] * t14 + t0 * nu[1] * t13;
+        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    };
+    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
+        let t60 = t27 * nu[1] * t13 - t0 * nu[1] * t14;
+        let t61 = t13 * t47 + t14 * t50;
+        let t62 = t13 * t48 + t14 * t51;
+        let t63 = t2 * p.m_right_wheel * p.cz_right_wheel * t13 * t26 - t17 - t20
+            - t7 * p.m_left_wheel * p.cz_left_wheel * t13 * t26 + t13 * t26 * t45
+            - t13 * t26 * t46 + t28 * t47 + t29 * t50;
+        let t64 = t19 - t18 + t2 * p.m_right_wheel * p.cz_right_wheel * t14 * t26
+            - t7 * p.m_left_wheel * p.cz_left_wheel * t14 * t26 + t14 * t26 * t45
+            - t14 * t26 * t46 + t28 * t48 + t29 * t51;
+        let t65 = t13 * t26 * t57 + t14 * t26 * t58 + t2 * nu[1] * t26;
+        let t66 = t1 * nu[1] * t26 - t13 * t26 * t57 - t14 * t26 * t58;
+        let t67 = p.m_right_wheel * p.cz_right_wheel * t14 * t57
+            - p.m_right_wheel * p.cz_right_wheel * t13 * t58;
+        let t68 = p.m_left_wheel * p.cz_left_wheel * t13 * t58
+            - p.m_left_wheel * p.cz_left_wheel * t14 * t57;
+        let t69 = p.m_right_wheel * p.cz_right_wheel * t13 * t58
+            - p.m_right_wheel * p.cz_right_wheel * t14 * t57;
+        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
+    };
+    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
+        let t70 = p.m_left_wheel * p.cz_left_wheel * t14 * t57
+            - p.m_left_wheel * p.cz_left_wheel * t13 * t58;
+        let t71 = t32 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t26 * t37;
+        let t72 = t32 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t26 * t37;
+        let t73 = t34 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t26 * t42;
+        let t74 = t34 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t26 * t42;
+        let t75 = nalgebra::convert::<f64, T>(0.075_f64) * nu[1] * p.m_right_wheel
+            * p.cz_right_wheel * t14 * t26;
+        let t76 = t53 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t14 * t26;
+        let t77 = t54 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t13 * t26;
+        let t78 = nalgebra::convert::<f64, T>(0.125_f64) * nu[1] * p.m_left_wheel
+            * p.cz_left_wheel * t13 * t26;
+        let t79 = t32
+            * (nu[1] * (t33 * t14 * t15 - t33 * t13 * t16)
+                - p.m_right_wheel * p.cz_right_wheel * t14 * t65
+                + p.m_left_wheel * p.cz_left_wheel * t14 * t66) + t32 * t13 * t26 * t69
+            - t34 * t13 * t26 * t70 - t75 + t76;
+        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    };
+    let (t80, t81, t82, t83, t84, t85, t86, t87, t88) = {
+        let t80 = t32
+            * (p.m_right_wheel * p.cz_right_wheel * t13 * t65
+                - nu[1]
+                    * (nalgebra::convert::<f64, T>(2.0_f64) * t13 * t15
+                        + t33 * t14 * t16)
+                - p.m_left_wheel * p.cz_left_wheel * t13 * t66) + t32 * t14 * t26 * t69
+            - t34 * t14 * t26 * t70 + t77 - t78;
+        let t81 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t13 * t14 * t26
+            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t13 * t14 * t26
+            + nu[1] * t14 * t26 * t40 + nu[1] * t14 * t26 * t41;
+        let t82 = t71 + t72 - t73 - t74 + nu[1] * t13 * t26 * t40
+            + nu[1] * t13 * t26 * t41;
+        let t83 = t71 + t72 - t73 - t74 - nu[1] * t14 * t26 * t43
+            - nu[1] * t14 * t26 * t44;
+        let t84 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t13 * t14 * t26
+            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t13 * t14 * t26
+            + nu[1] * t13 * t26 * t43 + nu[1] * t13 * t26 * t44;
+        let t85 = t14 * t83 - t13 * t81;
+        let t86 = t13 * t82 + t14 * t84;
+        let t87 = t32
+            * (p.m_right_wheel * p.cz_right_wheel * t14 * t65 + nu[1] * t35
+                - p.m_left_wheel * p.cz_left_wheel * t14 * t66) - t75 + t76
+            + t32 * t13 * t26 * t67 - t34 * t13 * t26 * t68 - nu[1] * t14 * t26 * t45
+            + nu[1] * t14 * t26 * t46 - t28 * t81 + t29 * t83;
+        let t88 = t32
+            * (p.m_left_wheel * p.cz_left_wheel * t13 * t66 + nu[1] * t36
+                - p.m_right_wheel * p.cz_right_wheel * t13 * t65) + t77 - t78
+            + t32 * t14 * t26 * t67 - t34 * t14 * t26 * t68 + nu[1] * t13 * t26 * t45
+            - nu[1] * t13 * t26 * t46 + t28 * t82 + t29 * t84;
+        (t80, t81, t82, t83, t84, t85, t86, t87, t88)
+    };
+    let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    out0[(0, 0)] = t13 * t61 + t14 * t62;
+    out0[(0, 1)] = t13 * t49 + t14 * t52 + t28 * t61 + t29 * t62;
+    out0[(1, 0)] = t13 * t63 + t14 * t64;
+    out0[(1, 1)] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
+        + p.izz_carriage
+        + p.m_base_link
+            * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
+        + p.m_right_wheel * (t4 * t4 + t3 * t3) + p.m_left_wheel * (t6 * t6 + t5 * t5)
+        + p.m_carriage * (t9 * t9 + t8 * t8) + t2 * t21 * t26 + t1 * t22 * t26
+        + t2 * t26 * t45 + t1 * t26 * t46 + t28 * t49 + t29 * t52 + t28 * t63
+        + t29 * t64;
+    out0[(2, 2)] = p.m_carriage;
+    let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    out1[(0, 0)] = nu[1] * t13 * t62 - nu[1] * t14 * t61 + t13 * t85 + t14 * t86;
+    out1[(0, 1)] = t13 * t79 + t14 * t80 - t59 * t61 + t60 * t62 + t28 * t85 + t29 * t86;
+    out1[(1, 0)] = nu[1] * t13 * t64 - nu[1] * t14 * t63 + t13 * t87 + t14 * t88;
+    out1[(1, 1)] = t32 * (t35 * t57 + t36 * t58) + t54 * t26 * t69 + t53 * t26 * t70
+        + t54 * t26 * t67 + t53 * t26 * t68 + t28 * t79 + t29 * t80 - t59 * t63
+        + t60 * t64 + t28 * t87 + t29 * t88;
+    let mut out2 = nalgebra::SVector::<T, 3>::zeros();
+    out2[0] = -(t13 * t55 + t14 * t56);
+    out2[1] = nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
+        * t26
+        - nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel * p.cx_right_wheel
+            * t26 - t28 * t55 - t29 * t56;
+    out2[2] = nalgebra::convert::<f64, T>(9.81_f64) * p.m_carriage;
+    let mut out3 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    out3[(0, 0)] = t26 * t37 + t26 * t42;
+    out3[(0, 1)] = -(t26 * t37 + t26 * t42);
+    out3[(1, 0)] = t2 * t26 + t13 * t26 * t28 + t14 * t26 * t29;
+    out3[(1, 1)] = t1 * t26 - t13 * t26 * t28 - t14 * t26 * t29;
+    out3[(2, 2)] = T::one();
+    let mut out4 = nalgebra::SMatrix::<T, 4, 3>::zeros();
+    out4[(0, 0)] = t13;
+    out4[(0, 1)] = t28;
+    out4[(1, 0)] = t14;
+    out4[(1, 1)] = t29;
+    out4[(2, 1)] = T::one();
+    out4[(3, 2)] = T::one();
+    (out0, out1, out2, out3, out4)
 }

@@ -82,6 +82,7 @@
     clippy::approx_constant,
     clippy::excessive_precision,
     clippy::eq_op,
+    clippy::type_complexity,
     unused_parens
 )]
 use crate::Dynamics;
@@ -405,6 +406,20 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
     }
     fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU> {
         reduced_input_matrix(&self.params, q)
+    }
+    fn reduced_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> crate::ReducedTerms<T, NQ, NV, NU> {
+        let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, q, nu);
+        crate::ReducedTerms {
+            mbar,
+            cbar,
+            gbar,
+            bbar,
+            s,
+        }
     }
 }
 ///  M(q), the 5 x 5 mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite.
@@ -1701,4 +1716,673 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     out0[(2, 2)] = T::one();
     out0[(3, 3)] = T::one();
     out0
+}
+///  (Mbar, Cbar, Gbar, Bbar, S) at (q, nu) in one call: the five reduced terms share their
+///  trigonometry and common subexpressions, which is what a simulator needs at every step.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> (
+    nalgebra::SMatrix<T, 4, 4>,
+    nalgebra::SMatrix<T, 4, 4>,
+    nalgebra::SVector<T, 4>,
+    nalgebra::SMatrix<T, 4, 4>,
+    nalgebra::SMatrix<T, 5, 4>,
+) {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14) = {
+        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t3 = q[3].cos();
+        let t4 = q[3].sin();
+        let t5 = q[4].cos();
+        let t6 = q[4].sin();
+        let t7 = p.cx_wheel_r - t0;
+        let t8 = p.cy_wheel_r - t1;
+        let t9 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t10 = p.cx_wheel_l - t0;
+        let t11 = t2 + p.cy_wheel_l;
+        let t12 = p.cx_link1 * t3 - p.cy_link1 * t4;
+        let t13 = p.cx_link1 * t4 + p.cy_link1 * t3;
+        let t14 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14)
+    };
+    let (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
+        let t15 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
+        let t16 = p.cz_link2 * t5 - p.cx_link2 * t6;
+        let t17 = t4 * t15 + t3 * t14;
+        let t18 = p.m_wheel_r * p.cz_wheel_r * t8;
+        let t19 = p.m_wheel_l * p.cz_wheel_l * t11;
+        let t20 = p.m_link1 * t13;
+        let t21 = p.m_link1 * t12;
+        let t22 = p.m_link1 * (t13 * t13 + t12 * t12);
+        let t23 = p.m_link2 * t15;
+        let t24 = p.m_link2 * t14;
+        let t25 = p.m_link2 * (t15 * t15 + t14 * t14);
+        let t26 = p.m_link2 * (t4 * t14 * t16 - t3 * t15 * t16);
+        let t27 = t3 * t3;
+        let t28 = t16 * t16;
+        let t29 = t4 * t4;
+        (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    };
+    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
+        let t30 = p.ixz_link2 * t5 - p.ixx_link2 * t6;
+        let t31 = p.ixy_link2 * t6;
+        let t32 = p.iyz_link2 * t5;
+        let t33 = p.ixz_link2 * t6;
+        let t34 = p.izz_link2 * t5 - t33;
+        let t35 = t6 * t30;
+        let t36 = t5 * t34;
+        let t37 = q[2].cos();
+        let t38 = q[2].sin();
+        let t39 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11
+            + t20 + t23;
+        let t40 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
+            + t21 + t24;
+        let t41 = t37 * t39;
+        let t42 = t38 * t39;
+        let t43 = t37 * t40;
+        let t44 = t38 * t40;
+        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44)
+    };
+    let (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
+        let t45 = p.iyz_wheel_r - t18;
+        let t46 = p.iyz_wheel_l - t19;
+        let t47 = t26 - t31 + t32;
+        let t48 = p.iyy_wheel_r
+            + p.m_wheel_r * (p.cz_wheel_r * p.cz_wheel_r + p.cx_wheel_r * p.cx_wheel_r);
+        let t49 = p.iyy_wheel_l
+            + p.m_wheel_l * (p.cz_wheel_l * p.cz_wheel_l + p.cx_wheel_l * p.cx_wheel_l);
+        let t50 = t20 + t23;
+        let t51 = t21 + t24;
+        let t52 = t37 * t50;
+        let t53 = t38 * t51;
+        let t54 = t52 + t53;
+        let t55 = t37 * t51 - t38 * t50;
+        let t56 = p.m_link2 * t3 * t16 * t37;
+        let t57 = p.m_link2 * t4 * t16 * t38;
+        let t58 = t56 - t57;
+        let t59 = p.m_link2 * t3 * t16 * t38 + p.m_link2 * t4 * t16 * t37;
+        (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    };
+    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
+        let t60 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t61 = T::one() / p.r;
+        let t62 = t38 * t39;
+        let t63 = t37 * t40;
+        let t64 = t38 * t50;
+        let t65 = t37 * t51;
+        let t66 = p.m_link2 * t3 * t16 * t38;
+        let t67 = p.m_link2 * t4 * t16 * t37;
+        let t68 = p.cx_link1 * t4 + p.cy_link1 * t3;
+        let t69 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
+        let t70 = t3 * t69 - t3 * t15;
+        let t71 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t72 = t71 * t12 * t13 - t71 * t12 * t68;
+        let t73 = p.m_link1 * t72;
+        let t74 = t71 * t14 * t15 - t71 * t14 * t69;
+        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74)
+    };
+    let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
+        let t75 = p.m_link2 * t74;
+        let t76 = t4 * t15 * t16 - t4 * t16 * t69;
+        let t77 = p.m_link2 * t76;
+        let t78 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t79 = p.m_link1 * t12 + p.m_link2 * t14;
+        let t80 = p.m_link1 * t68 + p.m_link2 * t69;
+        let t81 = t37 * t79;
+        let t82 = t38 * t79;
+        let t83 = t37 * t80;
+        let t84 = t38 * t80;
+        let t85 = t73 + t75;
+        let t86 = p.cz_link2 * t3 * t5 - p.cx_link2 * t3 * t6;
+        let t87 = p.cz_link2 * t4 * t5 - p.cx_link2 * t4 * t6;
+        let t88 = p.cx_link2 * t5 + p.cz_link2 * t6;
+        let t89 = p.m_link2 * (t71 * t15 * t87 + t71 * t14 * t86);
+        (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
+    };
+    let (
+        t90,
+        t91,
+        t92,
+        t93,
+        t94,
+        t95,
+        t96,
+        t97,
+        t98,
+        t99,
+        t100,
+        t101,
+        t102,
+        t103,
+        t104,
+    ) = {
+        let t90 = t3 * t15 * t88 - t3 * t16 * t87 + t4 * t16 * t86 - t4 * t14 * t88;
+        let t91 = p.m_link2 * t90;
+        let t92 = p.ixy_link2 * t5;
+        let t93 = p.iyz_link2 * t6;
+        let t94 = t5 * t30;
+        let t95 = t6 * (t33 + p.ixx_link2 * t5);
+        let t96 = t6 * t34;
+        let t97 = t5 * (p.ixz_link2 * t5 + p.izz_link2 * t6);
+        let t98 = p.m_link2 * t37 * t87;
+        let t99 = p.m_link2 * t38 * t87;
+        let t100 = p.m_link2 * t37 * t86;
+        let t101 = p.m_link2 * t38 * t86;
+        let t102 = t89 - t94 + t95 - t96 - t97;
+        let t103 = p.m_link2 * t3 * t37 * t88;
+        let t104 = p.m_link2 * t3 * t38 * t88;
+        (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101, t102, t103, t104)
+    };
+    let (
+        t105,
+        t106,
+        t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
+    ) = {
+        let t105 = p.m_link2 * t4 * t37 * t88;
+        let t106 = p.m_link2 * t4 * t38 * t88;
+        let t107 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t108 = t64 - t65 - t81 + t84;
+        let t109 = t66 + t67 + t98 + t101;
+        let t110 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t111 = t52 + t53 + t82 + t83;
+        let t112 = t56 - t57 - t99 + t100;
+        let t113 = t62 - t63 - ((t62 - t63));
+        let t114 = t84 - t81 - ((t64 - t65));
+        let t115 = (t66 + t67) - t98 - t101;
+        let t116 = (t41 + t44) - t41 - t44;
+        let t117 = t54 - t82 - t83;
+        let t118 = t100 - t99 - t58;
+        let t119 = t71 * p.m_link1 * t72;
+        (
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
+        )
+    };
+    let (
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
+        t125,
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
+        t134,
+    ) = {
+        let t120 = t71 * p.m_link2 * t74;
+        let t121 = t77 + t89 - t94 + t95 - t96 - t97;
+        let t122 = t71 * p.m_link2 * t90;
+        let t123 = t78 * p.ixy_link2 * t5;
+        let t124 = t78 * p.iyz_link2 * t6;
+        let t125 = (t84 - t81);
+        let t126 = t64 - t65 - t125;
+        let t127 = t84 - t81 - t125;
+        let t128 = (t82 + t83);
+        let t129 = t128 - t52 - t53;
+        let t130 = t128 - t82 - t83;
+        let t131 = t85;
+        let t132 = t73 + t75 - t131;
+        let t133 = t89 - t94 + t95 - t96 - t97 - p.m_link2 * t76;
+        let t134 = (t98 + t101) - t66 - t67;
+        (
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
+            t125,
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
+            t132,
+            t133,
+            t134,
+        )
+    };
+    let (
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+    ) = {
+        let t135 = t106 - t103 - ((t106 - t103));
+        let t136 = t56 - t57 - ((t100 - t99));
+        let t137 = (t104 + t105) - t104 - t105;
+        let t138 = t102;
+        let t139 = t77 - t138;
+        let t140 = (t91 - t92 - t93);
+        let t141 = t91 - t92 - t93 - t140;
+        let t142 = t91 - t71 * p.m_link2 * t17 * t70 - t92 - t93 - t140;
+        let t143 = t37 * t37;
+        let t144 = p.m_wheel_r * p.cz_wheel_r * t37 * t38 * t61;
+        let t145 = p.m_wheel_l * p.cz_wheel_l * t37 * t38 * t61;
+        let t146 = p.m_wheel_r * p.cz_wheel_r * t37 + t37 * t48 * t61;
+        let t147 = p.m_wheel_l * p.cz_wheel_l * t37 + t37 * t49 * t61;
+        let t148 = t38 * t38;
+        let t149 = p.m_wheel_r * p.cz_wheel_r * t38 + t38 * t48 * t61;
+        (
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+        )
+    };
+    let (
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+    ) = {
+        let t150 = p.m_wheel_l * p.cz_wheel_l * t38 + t38 * t49 * t61;
+        let t151 = p.iyz_wheel_r - t18 + t2 * t48 * t61;
+        let t152 = p.iyz_wheel_l - t19 - t1 * t49 * t61;
+        let t153 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t61 * t143
+            + p.m_wheel_l * p.cz_wheel_l * t61 * t143 + t37 * t61 * t146
+            + t37 * t61 * t147;
+        let t154 = t144 + t145 + t38 * t61 * t146 + t38 * t61 * t147;
+        let t155 = t37 * t45 * t61 - t41 - t44 + t37 * t46 * t61 + t2 * t61 * t146
+            - t1 * t61 * t147;
+        let t156 = t144 + t145 + t37 * t61 * t149 + t37 * t61 * t150;
+        let t157 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t61 * t148
+            + p.m_wheel_l * p.cz_wheel_l * t61 * t148 + t38 * t61 * t149
+            + t38 * t61 * t150;
+        let t158 = t43 - t42 + t38 * t45 * t61 + t38 * t46 * t61 + t2 * t61 * t149
+            - t1 * t61 * t150;
+        let t159 = nalgebra::convert::<f64, T>(0.0875_f64);
+        let t160 = nalgebra::convert::<f64, T>(0.0875_f64);
+        let t161 = t60 * p.m_wheel_r * p.cx_wheel_r * t37 * t61
+            + t60 * p.m_wheel_l * p.cx_wheel_l * t37 * t61;
+        let t162 = t60 * p.m_wheel_r * p.cx_wheel_r * t38 * t61
+            + t60 * p.m_wheel_l * p.cx_wheel_l * t38 * t61;
+        let t163 = nu[0] * t37 - t0 * nu[1] * t38;
+        let t164 = nu[0] * t38 + t9 * nu[1] * t37;
+        (
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
+        )
+    };
+    let (
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+    ) = {
+        let t165 = t37 * t153 + t38 * t156;
+        let t166 = t37 * t154 + t38 * t157;
+        let t167 = t38 * t55 - t37 * t54;
+        let t168 = t37 * t58 + t38 * t59;
+        let t169 = t2 * p.m_wheel_r * p.cz_wheel_r * t37 * t61 - t41 - t44
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t37 * t61 + t37 * t61 * t151
+            + t37 * t61 * t152 - t0 * t38 * t153 + t9 * t37 * t156;
+        let t170 = t43 - t42 + t2 * p.m_wheel_r * p.cz_wheel_r * t38 * t61
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t38 * t61 + t38 * t61 * t151
+            + t38 * t61 * t152 - t0 * t38 * t154 + t9 * t37 * t157;
+        let t171 = p.izz_link1 + t22 + t25 - t35 + t36 + t0 * t38 * t54 + t9 * t37 * t55;
+        let t172 = t26 - t31 + t32 - t0 * t38 * t58 + t9 * t37 * t59;
+        let t173 = t37 * t61 * t163;
+        let t174 = t38 * t61 * t164;
+        let t175 = t173 + t174 + t2 * nu[1] * t61;
+        let t176 = t173 + t174 - t1 * nu[1] * t61;
+        let t177 = nu[3] * t109;
+        let t178 = nu[1] * t108 - t177 + nu[2] * (t78 * t38 * t80 - t71 * t37 * t79);
+        let t179 = nu[3]
+            * (t78 * p.m_link2 * t4 * t38 * t88 - t71 * p.m_link2 * t3 * t37 * t88)
+            - nu[1] * t109 - nu[2] * t109;
+        (
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+        )
+    };
+    let (
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+    ) = {
+        let t180 = nu[3] * t112;
+        let t181 = t180 - nu[1] * t111 - nu[2] * (t71 * t38 * t79 + t71 * t37 * t80);
+        let t182 = nu[1] * t112 + nu[2] * t112
+            - nu[3]
+                * (t71 * p.m_link2 * t3 * t38 * t88 + t71 * p.m_link2 * t4 * t37 * t88);
+        let t183 = nu[3] * t115;
+        let t184 = nu[3] * t118;
+        let t185 = nu[3] * t102;
+        let t186 = p.m_wheel_r * p.cz_wheel_r * t38 * t163
+            - p.m_wheel_r * p.cz_wheel_r * t37 * t164;
+        let t187 = p.m_wheel_l * p.cz_wheel_l * t38 * t163
+            - p.m_wheel_l * p.cz_wheel_l * t37 * t164;
+        let t188 = t115 * t163;
+        let t189 = t118 * t164;
+        let t190 = p.m_wheel_r * p.cz_wheel_r * t37 * t164
+            - p.m_wheel_r * p.cz_wheel_r * t38 * t163;
+        let t191 = p.m_wheel_l * p.cz_wheel_l * t37 * t164
+            - p.m_wheel_l * p.cz_wheel_l * t38 * t163;
+        let t192 = t183 + nu[1] * t126 + nu[2] * t127;
+        let t193 = t184 + nu[1] * t129 + nu[2] * t130;
+        let t194 = nu[1] * t134 + nu[2] * t134 + nu[3] * t135;
+        (
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+        )
+    };
+    let (
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+    ) = {
+        let t195 = nu[1] * t136 + nu[2] * t136 + nu[3] * t137;
+        let t196 = t134 * t163;
+        let t197 = t136 * t164;
+        let t198 = t107 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t61 * t143;
+        let t199 = t107 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t61 * t143;
+        let t200 = t110 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t61 * t148;
+        let t201 = t110 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t61 * t148;
+        let t202 = t159 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t38 * t61;
+        let t203 = t160 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t38 * t61;
+        let t204 = t160 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t37 * t61;
+        let t205 = t159 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t37 * t61;
+        let t206 = t107
+            * (nu[1] * (t78 * t38 * t39 - t78 * t37 * t40)
+                - p.m_wheel_r * p.cz_wheel_r * t38 * t175
+                - p.m_wheel_l * p.cz_wheel_l * t38 * t176 + nu[2] * t108 - t177)
+            + t107 * t37 * t61 * t190 + t107 * t37 * t61 * t191 - t202 + t203;
+        let t207 = t107
+            * (p.m_wheel_r * p.cz_wheel_r * t37 * t175
+                - nu[1] * (t71 * t37 * t39 + t78 * t38 * t40)
+                + p.m_wheel_l * p.cz_wheel_l * t37 * t176 - nu[2] * t111 + t180)
+            + t107 * t38 * t61 * t190 + t107 * t38 * t61 * t191 + t204 - t205;
+        let t208 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t37 * t38 * t61
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t37 * t38 * t61
+            + nu[1] * t38 * t61 * t146 + nu[1] * t38 * t61 * t147;
+        let t209 = t198 + t199 - t200 - t201 + nu[1] * t37 * t61 * t146
+            + nu[1] * t37 * t61 * t147;
+        (
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+        )
+    };
+    let (t210, t211, t212, t213, t214, t215, t216, t217, t218) = {
+        let t210 = t198 + t199 - t200 - t201 - nu[1] * t38 * t61 * t149
+            - nu[1] * t38 * t61 * t150;
+        let t211 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t37 * t38 * t61
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t37 * t38 * t61
+            + nu[1] * t37 * t61 * t149 + nu[1] * t37 * t61 * t150;
+        let t212 = t38 * t210 - t37 * t208;
+        let t213 = t37 * t209 + t38 * t211;
+        let t214 = t107
+            * (p.m_wheel_r * p.cz_wheel_r * t38 * t175
+                + p.m_wheel_l * p.cz_wheel_l * t38 * t176 + nu[1] * t113 + nu[2] * t114
+                + t183) - t202 + t203 + t107 * t37 * t61 * t186 + t107 * t37 * t61 * t187
+            - nu[1] * t38 * t61 * t151 - nu[1] * t38 * t61 * t152 + t0 * t38 * t208
+            + t9 * t37 * t210;
+        let t215 = t107
+            * (nu[1] * t116 - p.m_wheel_r * p.cz_wheel_r * t37 * t175
+                - p.m_wheel_l * p.cz_wheel_l * t37 * t176 + nu[2] * t117 + t184) + t204
+            - t205 + t107 * t38 * t61 * t186 + t107 * t38 * t61 * t187
+            + nu[1] * t37 * t61 * t151 + nu[1] * t37 * t61 * t152 - t0 * t38 * t209
+            + t9 * t37 * t211;
+        let t216 = nalgebra::convert::<f64, T>(0.0005_f64);
+        let t217 = nalgebra::convert::<f64, T>(0.0005_f64);
+        let t218 = t61 * t143 + t61 * t148;
+        (t210, t211, t212, t213, t214, t215, t216, t217, t218)
+    };
+    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    out0[(0, 0)] = t37 * t165 + t38 * t166;
+    out0[(0, 1)] = t37 * t155 + t38 * t158 - t0 * t38 * t165 + t9 * t37 * t166;
+    out0[(0, 2)] = t167;
+    out0[(0, 3)] = t168;
+    out0[(1, 0)] = t37 * t169 + t38 * t170;
+    out0[(1, 1)] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
+        + p.m_base_link
+            * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
+        + p.m_wheel_r * (t8 * t8 + t7 * t7) + p.m_wheel_l * (t11 * t11 + t10 * t10) + t22
+        + t25 - t35 + t36 + t2 * t45 * t61 - t1 * t46 * t61 + t2 * t61 * t151
+        - t1 * t61 * t152 - t0 * t38 * t155 + t9 * t37 * t158 - t0 * t38 * t169
+        + t9 * t37 * t170;
+    out0[(1, 2)] = t171;
+    out0[(1, 3)] = t172;
+    out0[(2, 0)] = t167;
+    out0[(2, 1)] = t171;
+    out0[(2, 2)] = p.izz_link1 + t22 + t25 - t35 + t36;
+    out0[(2, 3)] = t47;
+    out0[(3, 0)] = t168;
+    out0[(3, 1)] = t172;
+    out0[(3, 2)] = t47;
+    out0[(3, 3)] = p.iyy_link2 + p.m_link2 * (t27 * t28 + t28 * t29 + t17 * t17);
+    let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    out1[(0, 0)] = nu[1] * t37 * t166 - nu[1] * t38 * t165 + t37 * t212 + t38 * t213;
+    out1[(0, 1)] = t37 * t206 + t38 * t207 - t0 * nu[1] * t37 * t165
+        - t0 * nu[1] * t38 * t166 - t0 * t38 * t212 + t9 * t37 * t213;
+    out1[(0, 2)] = t107 * t37 * t178 + t107 * t38 * t181;
+    out1[(0, 3)] = t107 * t37 * t179 + t107 * t38 * t182;
+    out1[(1, 0)] = nu[1] * t37 * t170 - nu[1] * t38 * t169 + t37 * t214 + t38 * t215;
+    out1[(1, 1)] = t107 * (t113 * t163 + t116 * t164 + nu[2] * t85 + t185)
+        + t160 * t61 * t190 - t159 * t61 * t191 + t160 * t61 * t186 - t159 * t61 * t187
+        - t0 * t38 * t206 + t9 * t37 * t207 - t0 * nu[1] * t37 * t169
+        - t0 * nu[1] * t38 * t170 - t0 * t38 * t214 + t9 * t37 * t215;
+    out1[(1, 2)] = t107
+        * (t114 * t163 + t117 * t164 + nu[1] * t85 + nu[2] * (t119 + t120)
+            + nu[3] * t121) - t216 * t38 * t178 + t217 * t37 * t181;
+    out1[(1, 3)] = t107
+        * (t188 + t189 + nu[1] * t102 + nu[2] * t121 + nu[3] * (t122 - t123 - t124))
+        - t216 * t38 * t179 + t217 * t37 * t182;
+    out1[(2, 0)] = nu[1] * t38 * t54 + nu[1] * t37 * t55 + t107 * t37 * t192
+        + t107 * t38 * t193;
+    out1[(2, 1)] = t107
+        * (t126 * t163 + t129 * t164 - nu[1] * t85 + nu[2] * t132 + nu[3] * t133)
+        + t0 * nu[1] * t37 * t54 - t0 * nu[1] * t38 * t55 - t216 * t38 * t192
+        + t217 * t37 * t193;
+    out1[(2, 2)] = t107
+        * (t185 + t127 * t163 + t130 * t164 + nu[1] * t132
+            + nu[2] * (t119 + t120 - t131));
+    out1[(2, 3)] = t107
+        * (t188 + t189 + nu[1] * t133 + nu[2] * t102
+            + nu[3] * (t122 - t123 - t124 + t78 * p.m_link2 * t17 * t70));
+    out1[(3, 0)] = nu[1] * t37 * t59 - nu[1] * t38 * t58 + t107 * t37 * t194
+        + t107 * t38 * t195;
+    out1[(3, 1)] = t107 * (t196 + t197 - nu[1] * t102 + nu[2] * t139 + nu[3] * t141)
+        - t0 * nu[1] * t37 * t58 - t0 * nu[1] * t38 * t59 - t216 * t38 * t194
+        + t217 * t37 * t195;
+    out1[(3, 2)] = t107
+        * (t196 + t197 + nu[1] * t139 + nu[2] * (t71 * p.m_link2 * t76 - t138)
+            + nu[3] * t142);
+    out1[(3, 3)] = t107
+        * (t135 * t163 + t137 * t164 + nu[1] * t141 + nu[2] * t142
+            + nu[3] * p.m_link2
+                * (t71 * t17 * (t4 * t87 + t3 * t86) - t71 * t16 * t27 * t88
+                    - t71 * t16 * t29 * t88));
+    let mut out2 = nalgebra::SVector::<T, 4>::zeros();
+    out2[0] = -(t37 * t161 + t38 * t162);
+    out2[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t61
+        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t61
+        + t0 * t38 * t161 - t9 * t37 * t162;
+    out2[3] = -(nalgebra::convert::<f64, T>(9.81_f64) * p.m_link2 * t17);
+    let mut out3 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    out3[(0, 0)] = t218;
+    out3[(0, 1)] = t218;
+    out3[(1, 0)] = t2 * t61;
+    out3[(1, 1)] = -(t1 * t61);
+    out3[(2, 2)] = T::one();
+    out3[(3, 3)] = T::one();
+    let mut out4 = nalgebra::SMatrix::<T, 5, 4>::zeros();
+    out4[(0, 0)] = t37;
+    out4[(0, 1)] = -(t0 * t38);
+    out4[(1, 0)] = t38;
+    out4[(1, 1)] = t9 * t37;
+    out4[(2, 1)] = T::one();
+    out4[(3, 2)] = T::one();
+    out4[(4, 3)] = T::one();
+    (out0, out1, out2, out3, out4)
 }

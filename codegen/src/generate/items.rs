@@ -159,6 +159,14 @@ pub(crate) fn items(
             fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU> {
                 reduced_input_matrix(&self.params, q)
             }
+            fn reduced_dynamics(
+                &self,
+                q: &SVector<T, NQ>,
+                nu: &SVector<T, NV>,
+            ) -> crate::ReducedTerms<T, NQ, NV, NU> {
+                let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, q, nu);
+                crate::ReducedTerms { mbar, cbar, gbar, bbar, s }
+            }
         }
     })
 }

@@ -38,7 +38,8 @@ enum Extra {
 struct FnDef<'a> {
     name: &'static str,
     doc: String,
-    matrix: &'a Matrix,
+    /// The outputs, returned as a tuple when there are several.
+    outputs: Vec<(&'static str, &'a Matrix)>,
     extra: Extra,
 }
 
@@ -122,7 +123,7 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
             doc: format!(
                 "M(q), the {nq} x {nq} mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite."
             ),
-            matrix: &d.m,
+            outputs: vec![("mass_matrix", &d.m)],
             extra: Extra::None,
         },
         FnDef {
@@ -130,13 +131,13 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
             doc: format!(
                 "C(q, qd), {nq} x {nq}: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew."
             ),
-            matrix: &d.c,
+            outputs: vec![("coriolis_matrix", &d.c)],
             extra: Extra::Qd,
         },
         FnDef {
             name: "gravity_vector",
             doc: format!("G(q), {nq}: G = T^T G_f, the gradient of the potential energy."),
-            matrix: &d.g,
+            outputs: vec![("gravity_vector", &d.g)],
             extra: Extra::None,
         },
         FnDef {
@@ -145,7 +146,7 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
                 "A(q), {} x {nq}: the lateral no-slip constraint A(q) qd = 0.",
                 d.a.rows
             ),
-            matrix: &d.a,
+            outputs: vec![("constraint_matrix", &d.a)],
             extra: Extra::None,
         },
         FnDef {
@@ -153,7 +154,7 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
             doc: format!(
                 "S(q), {nq} x {nv}: qd = S(q) nu with nu = (v, omega, qdot_r), and A S = 0."
             ),
-            matrix: &d.s,
+            outputs: vec![("null_space", &d.s)],
             extra: Extra::None,
         },
         FnDef {
@@ -162,13 +163,13 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
                 "B(q), {nq} x {}: B = T^T E maps tau = (tau_R, tau_L, tau_r) to generalised forces.",
                 inputs.len()
             ),
-            matrix: &d.b,
+            outputs: vec![("input_matrix", &d.b)],
             extra: Extra::None,
         },
         FnDef {
             name: "reduced_mass_matrix",
             doc: format!("Mbar(q) = S^T M S, {nv} x {nv}, symmetric positive definite."),
-            matrix: &d.mbar,
+            outputs: vec![("reduced_mass_matrix", &d.mbar)],
             extra: Extra::None,
         },
         FnDef {
@@ -176,13 +177,13 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
             doc: format!(
                 "Cbar(q, nu) = S^T (M Sdot + C S), {nv} x {nv}, with d/dt(Mbar) - 2 Cbar skew."
             ),
-            matrix: &d.cbar,
+            outputs: vec![("reduced_coriolis_matrix", &d.cbar)],
             extra: Extra::Nu,
         },
         FnDef {
             name: "reduced_gravity_vector",
             doc: format!("Gbar(q) = S^T G, {nv}."),
-            matrix: &d.gbar,
+            outputs: vec![("reduced_gravity_vector", &d.gbar)],
             extra: Extra::None,
         },
         FnDef {
@@ -191,8 +192,20 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
                 "Bbar(q) = S^T B, {nv} x {}; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.",
                 inputs.len()
             ),
-            matrix: &d.bbar,
+            outputs: vec![("reduced_input_matrix", &d.bbar)],
             extra: Extra::None,
+        },
+        FnDef {
+            name: "reduced_dynamics",
+            doc: "(Mbar, Cbar, Gbar, Bbar, S) at (q, nu) in one call: the five reduced terms share their\ntrigonometry and common subexpressions, which is what a simulator needs at every step.".to_owned(),
+            outputs: vec![
+                ("mbar", &d.mbar),
+                ("cbar", &d.cbar),
+                ("gbar", &d.gbar),
+                ("bbar", &d.bbar),
+                ("s", &d.s),
+            ],
+            extra: Extra::Nu,
         },
     ];
 
@@ -201,7 +214,12 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
     let mut fns = Vec::new();
     let (mut before, mut after) = (OpCount::default(), OpCount::default());
     for def in &defs {
-        let used = used_symbols(&d.arena, &def.matrix.data);
+        let entries: Vec<Id> = def
+            .outputs
+            .iter()
+            .flat_map(|(_, m)| m.data.iter().copied())
+            .collect();
+        let used = used_symbols(&d.arena, &entries);
         let mut bindings: Vec<(Id, TokenStream)> = Vec::new();
         for (i, &s) in d.q.iter().enumerate() {
             let i = Literal::usize_unsuffixed(i);
@@ -276,12 +294,16 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
                 .join("\n"),
             args,
             bindings,
-            outputs: vec![Output {
-                name: def.name.to_owned(),
-                rows: def.matrix.rows,
-                cols: def.matrix.cols,
-                data: def.matrix.data.clone(),
-            }],
+            outputs: def
+                .outputs
+                .iter()
+                .map(|(name, m)| Output {
+                    name: (*name).to_owned(),
+                    rows: m.rows,
+                    cols: m.cols,
+                    data: m.data.clone(),
+                })
+                .collect(),
         };
         let (tokens, stats) = emit_fn(&d.arena, &spec)?;
         before = add_counts(before, stats.ops_before);
@@ -307,8 +329,9 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
         // Exact f64 literals of the description can look like rounded constants to clippy;
         // the engine's CSE can leave redundant parentheses and `a - (a)` terms of entries
         // that are identically zero but not recognised as such by construction-time
-        // simplification. Both are harmless in straight-line code.
-        #![allow(clippy::approx_constant, clippy::excessive_precision, clippy::eq_op, unused_parens)]
+        // simplification. Both are harmless in straight-line code. The fused
+        // `reduced_dynamics` returns a five-matrix tuple, which clippy calls complex.
+        #![allow(clippy::approx_constant, clippy::excessive_precision, clippy::eq_op, clippy::type_complexity, unused_parens)]
 
         use crate::Dynamics;
         use nalgebra::{RealField, SMatrix, SVector};

@@ -178,22 +178,18 @@ where
         q: &SVector<f64, NQ>,
         nu: &SVector<f64, NV>,
     ) -> Result<Terms<NQ, NV, NU>, Error> {
-        let chol = self
-            .model
-            .reduced_mass_matrix(q)
-            .cholesky()
-            .ok_or_else(|| Error::Plant {
-                time: t,
-                problem: "reduced mass matrix is not positive definite".into(),
-            })?;
-        let h = self.model.reduced_coriolis_matrix(q, nu) * nu
-            + self.model.reduced_gravity_vector(q)
-            + self.disturbance.at(t);
+        // One fused call: the five terms share their trigonometry (the plant's hot path).
+        let r = self.model.reduced_dynamics(q, nu);
+        let chol = r.mbar.cholesky().ok_or_else(|| Error::Plant {
+            time: t,
+            problem: "reduced mass matrix is not positive definite".into(),
+        })?;
+        let h = r.cbar * nu + r.gbar + self.disturbance.at(t);
         Ok(Terms {
             chol,
-            bbar: self.model.reduced_input_matrix(q),
+            bbar: r.bbar,
             h,
-            s: self.model.null_space(q),
+            s: r.s,
         })
     }
 
