@@ -1,9 +1,9 @@
 //! Bench harness crate of robot `__ROBOT__`: its generated module, instantiated in f64 and timed
 //! here next to the independent numeric oracle (written by `cargo xtask bench`; do not edit).
 //!
-//! The generated module refers to `crate::Dynamics`, hence the re-export.
+//! The generated module refers to `crate::Dynamics` and `crate::ReducedTerms`, hence the re-exports.
 
-pub use model::Dynamics;
+pub use model::{Dynamics, ReducedTerms};
 
 #[allow(clippy::all, unused)]
 pub mod __ROBOT__;
