@@ -12,17 +12,7 @@ fn root() -> PathBuf {
 
 #[test]
 fn checked_in_model_sources_are_fresh() {
-    let dir = root().join("model/robots");
-    let mut robots: Vec<(String, PathBuf)> = std::fs::read_dir(&dir)
-        .expect("model/robots exists")
-        .filter_map(|e| {
-            let e = e.ok()?;
-            let yaml = e.path().join("robot.yaml");
-            yaml.is_file()
-                .then(|| (e.file_name().to_string_lossy().into_owned(), yaml))
-        })
-        .collect();
-    robots.sort();
+    let robots = tests::robots();
     assert!(!robots.is_empty(), "no robot under model/robots");
     let mut stale = Vec::new();
     for (name, yaml) in &robots {

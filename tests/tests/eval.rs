@@ -10,24 +10,10 @@ use codegen::generate::derive_only;
 use codegen::generate::report::{EvalReport, evaluate};
 use nalgebra::{DMatrix, DVector};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
 use std::process::Command;
 use tests::oracle::Oracle;
 
-fn robots() -> Vec<(String, PathBuf)> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model/robots");
-    let mut v: Vec<(String, PathBuf)> = std::fs::read_dir(&dir)
-        .expect("model/robots exists")
-        .filter_map(|e| {
-            let e = e.ok()?;
-            let yaml = e.path().join("robot.yaml");
-            yaml.is_file()
-                .then(|| (e.file_name().to_string_lossy().into_owned(), yaml))
-        })
-        .collect();
-    v.sort();
-    v
-}
+use tests::robots;
 
 /// splitmix64: a tiny deterministic generator, so failures reproduce exactly.
 struct Rng(u64);

@@ -7,22 +7,9 @@
 //! and read the diff. CI sets `INSTA_UPDATE=no` (and `CI=true`), so it never writes snapshots.
 
 use codegen::generate::generate;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-fn robots() -> Vec<(String, PathBuf)> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model/robots");
-    let mut v: Vec<(String, PathBuf)> = std::fs::read_dir(&dir)
-        .expect("model/robots exists")
-        .filter_map(|e| {
-            let e = e.ok()?;
-            let yaml = e.path().join("robot.yaml");
-            yaml.is_file()
-                .then(|| (e.file_name().to_string_lossy().into_owned(), yaml))
-        })
-        .collect();
-    v.sort();
-    v
-}
+use tests::robots;
 
 #[test]
 fn generated_source_and_summary_of_every_robot_match_their_snapshots() {
