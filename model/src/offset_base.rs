@@ -396,72 +396,73 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     let t2 = nalgebra::convert::<f64, T>(0.15_f64);
     let t3 = p.cx_right_wheel - t0;
     let t4 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
-    let t5 = p.cx_left_wheel - t0;
-    let t6 = t1 + p.cy_left_wheel;
-    let t7 = nalgebra::convert::<f64, T>(0.25_f64);
-    let t8 = t2 + p.cx_carriage;
-    let t9 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
-    let t10 = p.m_right_wheel * p.cz_right_wheel * t4;
-    let t11 = p.m_left_wheel * p.cz_left_wheel * t6;
-    let t12 = p.iyz_left_wheel;
-    let t13 = q[2].cos();
-    let t14 = q[2].sin();
-    let t15 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t4 + p.m_left_wheel * t6
+    let t5 = nalgebra::convert::<f64, T>(0.2_f64);
+    let t6 = p.cx_left_wheel - t0;
+    let t7 = t1 + p.cy_left_wheel;
+    let t8 = nalgebra::convert::<f64, T>(0.25_f64);
+    let t9 = t2 + p.cx_carriage;
+    let t10 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
+    let t11 = t3 * t3;
+    let t12 = p.m_right_wheel * p.cz_right_wheel * t4;
+    let t13 = p.m_left_wheel * t6;
+    let t14 = t6 * t6;
+    let t15 = q[2].cos();
+    let t16 = q[2].sin();
+    let t17 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t3 + t13
         + p.m_carriage * t9;
-    let t16 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t3 + p.m_left_wheel * t5
-        + p.m_carriage * t8;
-    let t17 = t13 * t15;
-    let t18 = t14 * t15;
-    let t19 = t13 * t16;
-    let t20 = t14 * t16;
-    let t21 = p.iyz_right_wheel - t10;
-    let t22 = t11 - t12;
-    let t23 = p.iyy_right_wheel
-        + p.m_right_wheel
-            * (p.cz_right_wheel * p.cz_right_wheel
-                + p.cx_right_wheel * p.cx_right_wheel);
-    let t24 = p.iyy_left_wheel
-        + p.m_left_wheel
-            * (p.cz_left_wheel * p.cz_left_wheel + p.cx_left_wheel * p.cx_left_wheel);
-    let t25 = T::one() / p.r;
-    let t26 = t13 * t13;
-    let t27 = p.m_right_wheel * p.cz_right_wheel * t13 * t14 * t25;
-    let t28 = p.m_left_wheel * p.cz_left_wheel * t13 * t14 * t25;
-    let t29 = p.m_right_wheel * p.cz_right_wheel * t13 + t13 * t23 * t25;
-    let t30 = p.m_left_wheel * p.cz_left_wheel * t13 + t13 * t24 * t25;
-    let t31 = t14 * t14;
-    let t32 = p.m_right_wheel * p.cz_right_wheel * t14 + t14 * t23 * t25;
-    let t33 = p.m_left_wheel * p.cz_left_wheel * t14 + t14 * t24 * t25;
-    let t34 = p.iyz_right_wheel - t10 + t2 * t23 * t25;
-    let t35 = t11 - t12 + t1 * t24 * t25;
+    let t18 = t15 * t17;
+    let t19 = t16 * t17;
+    let t20 = p.iyz_right_wheel - t12;
+    let t21 = p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t7;
+    let t22 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t4 + p.m_left_wheel * t7
+        + p.m_carriage * t10;
+    let t23 = t15 * t22;
+    let t24 = t16 * t22;
+    let t25 = p.iyy_right_wheel
+        + p.m_right_wheel * (t11 + p.cz_right_wheel * p.cz_right_wheel)
+        + t5 * p.m_right_wheel * t3 + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t3);
+    let t26 = ((p.iyy_left_wheel
+        + p.m_left_wheel * (t14 + p.cz_left_wheel * p.cz_left_wheel))
+        + t0 * p.m_left_wheel * t6) + t5 * (t13 + t5 * p.m_left_wheel);
+    let t27 = T::one() / p.r;
+    let t28 = t15 * t15;
+    let t29 = p.m_right_wheel * p.cz_right_wheel * t15 * t16 * t27;
+    let t30 = p.m_left_wheel * p.cz_left_wheel * t15 * t16 * t27;
+    let t31 = p.m_right_wheel * p.cz_right_wheel * t15 + t15 * t25 * t27;
+    let t32 = p.m_left_wheel * p.cz_left_wheel * t15 + t15 * t26 * t27;
+    let t33 = t16 * t16;
+    let t34 = p.m_right_wheel * p.cz_right_wheel * t16 + t16 * t25 * t27;
+    let t35 = p.m_left_wheel * p.cz_left_wheel * t16 + t16 * t26 * t27;
+    let t36 = p.iyz_right_wheel - t12 + t2 * t25 * t27;
+    let t37 = t1 * t26 * t27 - t21;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out0[(0, 0)] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-        + p.m_right_wheel * p.cz_right_wheel * t25 * t26
-        + p.m_left_wheel * p.cz_left_wheel * t25 * t26 + t13 * t25 * t29
-        + t13 * t25 * t30;
-    out0[(0, 1)] = t27 + t28 + t14 * t25 * t29 + t14 * t25 * t30;
-    out0[(0, 2)] = t13 * t21 * t25 - t17 - t20 - t13 * t22 * t25 + t2 * t25 * t29
-        - t1 * t25 * t30;
-    out0[(1, 0)] = t27 + t28 + t13 * t25 * t32 + t13 * t25 * t33;
+        + p.m_right_wheel * p.cz_right_wheel * t27 * t28
+        + p.m_left_wheel * p.cz_left_wheel * t27 * t28 + t15 * t27 * t31
+        + t15 * t27 * t32;
+    out0[(0, 1)] = t29 + t30 + t16 * t27 * t31 + t16 * t27 * t32;
+    out0[(0, 2)] = t15 * t20 * t27 - t19 - t23 + t15 * t21 * t27 + t2 * t27 * t31
+        - t1 * t27 * t32;
+    out0[(1, 0)] = t29 + t30 + t15 * t27 * t34 + t15 * t27 * t35;
     out0[(1, 1)] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-        + p.m_right_wheel * p.cz_right_wheel * t25 * t31
-        + p.m_left_wheel * p.cz_left_wheel * t25 * t31 + t14 * t25 * t32
-        + t14 * t25 * t33;
-    out0[(1, 2)] = t19 - t18 + t14 * t21 * t25 - t14 * t22 * t25 + t2 * t25 * t32
-        - t1 * t25 * t33;
-    out0[(2, 0)] = t2 * p.m_right_wheel * p.cz_right_wheel * t13 * t25 - t17 - t20
-        - t7 * p.m_left_wheel * p.cz_left_wheel * t13 * t25 + t13 * t25 * t34
-        - t13 * t25 * t35;
-    out0[(2, 1)] = t19 - t18 + t2 * p.m_right_wheel * p.cz_right_wheel * t14 * t25
-        - t7 * p.m_left_wheel * p.cz_left_wheel * t14 * t25 + t14 * t25 * t34
-        - t14 * t25 * t35;
+        + p.m_right_wheel * p.cz_right_wheel * t27 * t33
+        + p.m_left_wheel * p.cz_left_wheel * t27 * t33 + t16 * t27 * t34
+        + t16 * t27 * t35;
+    out0[(1, 2)] = t18 - t24 + t16 * t20 * t27 + t16 * t21 * t27 + t2 * t27 * t34
+        - t1 * t27 * t35;
+    out0[(2, 0)] = t2 * p.m_right_wheel * p.cz_right_wheel * t15 * t27 - t19 - t23
+        - t8 * p.m_left_wheel * p.cz_left_wheel * t15 * t27 + t15 * t27 * t36
+        - t15 * t27 * t37;
+    out0[(2, 1)] = t18 - t24 + t2 * p.m_right_wheel * p.cz_right_wheel * t16 * t27
+        - t8 * p.m_left_wheel * p.cz_left_wheel * t16 * t27 + t16 * t27 * t36
+        - t16 * t27 * t37;
     out0[(2, 2)] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
         + p.izz_carriage
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_right_wheel * (t4 * t4 + t3 * t3) + p.m_left_wheel * (t6 * t6 + t5 * t5)
-        + p.m_carriage * (t9 * t9 + t8 * t8) + t2 * t21 * t25 + t1 * t22 * t25
-        + t2 * t25 * t34 + t1 * t25 * t35;
+        + p.m_right_wheel * (t4 * t4 + t11) + p.m_left_wheel * (t7 * t7 + t14)
+        + p.m_carriage * (t10 * t10 + t9 * t9) + t2 * t20 * t27 - t8 * t21 * t27
+        + t2 * t27 * t36 + t1 * t27 * t37;
     out0[(3, 3)] = p.m_carriage;
     out0
 }
@@ -486,97 +487,87 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
     let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-    let t1 = nalgebra::convert::<f64, T>(0.25_f64);
-    let t2 = nalgebra::convert::<f64, T>(0.15_f64);
-    let t3 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
-    let t4 = t1 + p.cy_left_wheel;
-    let t5 = q[2].cos();
-    let t6 = q[2].sin();
-    let t7 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t3 + p.m_left_wheel * t4
-        + p.m_carriage * (nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage);
-    let t8 = p.m_base_link * p.cx_base_link + p.m_right_wheel * (p.cx_right_wheel - t0)
-        + p.m_left_wheel * (p.cx_left_wheel - t0) + p.m_carriage * (t2 + p.cx_carriage);
-    let t9 = t5 * t7;
-    let t10 = t6 * t8;
+    let t1 = nalgebra::convert::<f64, T>(0.15_f64);
+    let t2 = nalgebra::convert::<f64, T>(0.25_f64);
+    let t3 = nalgebra::convert::<f64, T>(0.15_f64);
+    let t4 = p.cx_right_wheel - t0;
+    let t5 = p.cy_right_wheel - t1;
+    let t6 = nalgebra::convert::<f64, T>(0.2_f64);
+    let t7 = p.cx_left_wheel - t0;
+    let t8 = t2 + p.cy_left_wheel;
+    let t9 = q[2].cos();
+    let t10 = q[2].sin();
     let t11 = p.iyy_right_wheel
-        + p.m_right_wheel
-            * (p.cz_right_wheel * p.cz_right_wheel
-                + p.cx_right_wheel * p.cx_right_wheel);
-    let t12 = p.iyy_left_wheel
-        + p.m_left_wheel
-            * (p.cz_left_wheel * p.cz_left_wheel + p.cx_left_wheel * p.cx_left_wheel);
+        + p.m_right_wheel * (t4 * t4 + p.cz_right_wheel * p.cz_right_wheel)
+        + t6 * p.m_right_wheel * t4 + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t4);
+    let t12 = ((p.iyy_left_wheel
+        + p.m_left_wheel * (t7 * t7 + p.cz_left_wheel * p.cz_left_wheel))
+        + t0 * p.m_left_wheel * t7) + t6 * (p.m_left_wheel * t7 + t6 * p.m_left_wheel);
     let t13 = T::one() / p.r;
-    let t14 = qd[0] * t5 * t13 + qd[1] * t6 * t13 + t2 * qd[2] * t13;
-    let t15 = t1 * qd[2] * t13 - qd[0] * t5 * t13 - qd[1] * t6 * t13;
-    let t16 = t6 * t7;
-    let t17 = t5 * t8;
-    let t18 = nalgebra::convert::<f64, T>(0.5_f64);
-    let t19 = nalgebra::convert::<f64, T>(2.0_f64);
-    let t20 = nalgebra::convert::<f64, T>(0.5_f64);
-    let t21 = t16 - t17 - ((t16 - t17));
-    let t22 = (t9 + t10) - t9 - t10;
-    let t23 = qd[0] * p.m_right_wheel * p.cz_right_wheel * t6
-        - qd[1] * p.m_right_wheel * p.cz_right_wheel * t5;
-    let t24 = qd[1] * p.m_left_wheel * p.cz_left_wheel * t5
-        - qd[0] * p.m_left_wheel * p.cz_left_wheel * t6;
-    let t25 = qd[1] * p.m_right_wheel * p.cz_right_wheel * t5
-        - qd[0] * p.m_right_wheel * p.cz_right_wheel * t6;
-    let t26 = qd[0] * p.m_left_wheel * p.cz_left_wheel * t6
-        - qd[1] * p.m_left_wheel * p.cz_left_wheel * t5;
-    let t27 = t5 * t5;
-    let t28 = p.m_right_wheel * p.cz_right_wheel * t5 + t5 * t11 * t13;
-    let t29 = p.m_left_wheel * p.cz_left_wheel * t5 + t5 * t12 * t13;
-    let t30 = t6 * t6;
-    let t31 = p.m_right_wheel * p.cz_right_wheel * t6 + t6 * t11 * t13;
-    let t32 = p.m_left_wheel * p.cz_left_wheel * t6 + t6 * t12 * t13;
-    let t33 = p.iyz_right_wheel - p.m_right_wheel * p.cz_right_wheel * t3
-        + t2 * t11 * t13;
-    let t34 = p.m_left_wheel * p.cz_left_wheel * t4 - p.iyz_left_wheel + t1 * t12 * t13;
-    let t35 = t18 * qd[2] * p.m_right_wheel * p.cz_right_wheel * t13 * t27;
-    let t36 = t18 * qd[2] * p.m_left_wheel * p.cz_left_wheel * t13 * t27;
-    let t37 = t20 * qd[2] * p.m_right_wheel * p.cz_right_wheel * t13 * t30;
-    let t38 = t20 * qd[2] * p.m_left_wheel * p.cz_left_wheel * t13 * t30;
-    let t39 = nalgebra::convert::<f64, T>(0.075_f64) * qd[2] * p.m_right_wheel
-        * p.cz_right_wheel * t6 * t13;
-    let t40 = nalgebra::convert::<f64, T>(0.125_f64);
-    let t41 = t40 * qd[2] * p.m_left_wheel * p.cz_left_wheel * t6 * t13;
-    let t42 = nalgebra::convert::<f64, T>(0.075_f64);
-    let t43 = t42 * qd[2] * p.m_right_wheel * p.cz_right_wheel * t5 * t13;
-    let t44 = nalgebra::convert::<f64, T>(0.125_f64) * qd[2] * p.m_left_wheel
-        * p.cz_left_wheel * t5 * t13;
+    let t14 = qd[0] * t9 * t13;
+    let t15 = qd[1] * t10 * t13;
+    let t16 = t3 * qd[2] * t13;
+    let t17 = t14 + t15 + t16;
+    let t18 = qd[0] * t9 * t13;
+    let t19 = qd[1] * t10 * t13;
+    let t20 = t2 * qd[2] * t13;
+    let t21 = t20 - t18 - t19;
+    let t22 = nalgebra::convert::<f64, T>(0.5_f64);
+    let t23 = t14 + t15 + t16 - t17;
+    let t24 = qd[2] * p.ixz_right_wheel;
+    let t25 = t20 - t18 - t19 - t21;
+    let t26 = qd[2] * p.ixz_left_wheel;
+    let t27 = qd[2] * p.m_base_link * p.cx_base_link + qd[2] * p.m_right_wheel * t4
+        + qd[2] * p.m_left_wheel * t7 + qd[2] * p.m_carriage * (t3 + p.cx_carriage);
+    let t28 = qd[2] * p.m_base_link * p.cy_base_link + qd[2] * p.m_right_wheel * t5
+        + qd[2] * p.m_left_wheel * t8
+        + qd[2] * p.m_carriage * (nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage);
+    let t29 = t24 - qd[2] * p.m_right_wheel * p.cz_right_wheel * t4
+        + p.ixy_right_wheel * t23;
+    let t30 = qd[2] * p.m_left_wheel * p.cz_left_wheel * t7
+        - ((t26 + p.ixy_left_wheel * t25));
+    let t31 = qd[2] * p.m_right_wheel * p.cz_right_wheel * t4 - qd[2] * p.ixz_right_wheel
+        + t22 * (t24 - ((p.ixy_right_wheel * t17 + t24)) - p.ixy_right_wheel * t17);
+    let t32 = qd[2] * p.m_left_wheel * p.cz_left_wheel * t7
+        + (t22 * (t26 + p.ixy_left_wheel * t21 - ((t26 - p.ixy_left_wheel * t21)))
+            - qd[2] * p.ixz_left_wheel);
+    let t33 = t9 * t9;
+    let t34 = p.m_right_wheel * p.cz_right_wheel * t9 + t9 * t11 * t13;
+    let t35 = p.m_left_wheel * p.cz_left_wheel * t9 + t9 * t12 * t13;
+    let t36 = t10 * t10;
+    let t37 = p.m_right_wheel * p.cz_right_wheel * t10 + t10 * t11 * t13;
+    let t38 = p.m_left_wheel * p.cz_left_wheel * t10 + t10 * t12 * t13;
+    let t39 = p.iyz_right_wheel - p.m_right_wheel * p.cz_right_wheel * t5
+        + t3 * t11 * t13;
+    let t40 = t2 * t12 * t13
+        - ((p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t8));
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = -(qd[2] * p.m_right_wheel * p.cz_right_wheel * t5 * t6 * t13
-        + qd[2] * p.m_left_wheel * p.cz_left_wheel * t5 * t6 * t13
-        + qd[2] * t6 * t13 * t28 + qd[2] * t6 * t13 * t29);
-    out0[(0, 1)] = t35 + t36 - t37 - t38 + qd[2] * t5 * t13 * t28
-        + qd[2] * t5 * t13 * t29;
-    out0[(0, 2)] = t18
-        * (qd[2] * (t19 * t6 * t7 - t19 * t5 * t8)
-            - p.m_right_wheel * p.cz_right_wheel * t6 * t14
-            + p.m_left_wheel * p.cz_left_wheel * t6 * t15) + t18 * t5 * t13 * t25
-        - t20 * t5 * t13 * t26 - t39 + t41;
-    out0[(1, 0)] = t35 + t36 - t37 - t38 - qd[2] * t6 * t13 * t31
-        - qd[2] * t6 * t13 * t32;
-    out0[(1, 1)] = qd[2] * p.m_right_wheel * p.cz_right_wheel * t5 * t6 * t13
-        + qd[2] * p.m_left_wheel * p.cz_left_wheel * t5 * t6 * t13
-        + qd[2] * t5 * t13 * t31 + qd[2] * t5 * t13 * t32;
-    out0[(1, 2)] = t18
-        * (p.m_right_wheel * p.cz_right_wheel * t5 * t14
-            - qd[2] * (nalgebra::convert::<f64, T>(2.0_f64) * t5 * t7 + t19 * t6 * t8)
-            - p.m_left_wheel * p.cz_left_wheel * t5 * t15) + t18 * t6 * t13 * t25
-        - t20 * t6 * t13 * t26 + t43 - t44;
-    out0[(2, 0)] = t18
-        * (p.m_right_wheel * p.cz_right_wheel * t6 * t14 + qd[2] * t21
-            - p.m_left_wheel * p.cz_left_wheel * t6 * t15) - t39 + t41
-        + t18 * t5 * t13 * t23 - t20 * t5 * t13 * t24 - qd[2] * t6 * t13 * t33
-        + qd[2] * t6 * t13 * t34;
-    out0[(2, 1)] = t18
-        * (p.m_left_wheel * p.cz_left_wheel * t5 * t15 + qd[2] * t22
-            - p.m_right_wheel * p.cz_right_wheel * t5 * t14) + t43 - t44
-        + t18 * t6 * t13 * t23 - t20 * t6 * t13 * t24 + qd[2] * t5 * t13 * t33
-        - qd[2] * t5 * t13 * t34;
-    out0[(2, 2)] = t18 * (qd[0] * t21 + qd[1] * t22) + t42 * t13 * t25 + t40 * t13 * t26
-        + t42 * t13 * t23 + t40 * t13 * t24;
+    out0[(0, 0)] = -(qd[2] * p.m_right_wheel * p.cz_right_wheel * t9 * t10 * t13
+        + qd[2] * p.m_left_wheel * p.cz_left_wheel * t9 * t10 * t13
+        + qd[2] * t10 * t13 * t34 + qd[2] * t10 * t13 * t35);
+    out0[(0, 1)] = qd[2] * t9 * t13 * t34
+        - qd[2] * p.m_right_wheel * p.cz_right_wheel * t13 * t36
+        - qd[2] * p.m_left_wheel * p.cz_left_wheel * t13 * t36 + qd[2] * t9 * t13 * t35;
+    out0[(0, 2)] = t10 * t28 - t9 * t27 + t9 * t13 * t29 - t9 * t13 * t30
+        - t1 * qd[2] * p.m_right_wheel * p.cz_right_wheel * t10 * t13
+        + t2 * qd[2] * p.m_left_wheel * p.cz_left_wheel * t10 * t13;
+    out0[(1, 0)] = qd[2] * p.m_right_wheel * p.cz_right_wheel * t13 * t33
+        + qd[2] * p.m_left_wheel * p.cz_left_wheel * t13 * t33 - qd[2] * t10 * t13 * t37
+        - qd[2] * t10 * t13 * t38;
+    out0[(1, 1)] = qd[2] * p.m_right_wheel * p.cz_right_wheel * t9 * t10 * t13
+        + qd[2] * p.m_left_wheel * p.cz_left_wheel * t9 * t10 * t13
+        + qd[2] * t9 * t13 * t37 + qd[2] * t9 * t13 * t38;
+    out0[(1, 2)] = t10 * t13 * t29 - t10 * t27 - t9 * t28 - t10 * t13 * t30
+        + t3 * qd[2] * p.m_right_wheel * p.cz_right_wheel * t9 * t13
+        - nalgebra::convert::<f64, T>(0.25_f64) * qd[2] * p.m_left_wheel
+            * p.cz_left_wheel * t9 * t13;
+    out0[(2, 0)] = t9 * t13 * t31 + t9 * t13 * t32 - qd[2] * t10 * t13 * t39
+        + qd[2] * t10 * t13 * t40;
+    out0[(2, 1)] = t10 * t13 * t31 + t10 * t13 * t32 + qd[2] * t9 * t13 * t39
+        - qd[2] * t9 * t13 * t40;
+    out0[(2, 2)] = p.ixz_right_wheel * t23 - p.ixz_right_wheel * t17
+        + p.ixz_left_wheel * t21 + p.ixz_left_wheel * t25 + t3 * t13 * t29
+        + t2 * t13 * t30 + t3 * t13 * t31 - t2 * t13 * t32;
     out0
 }
 ///  G(q), 4: G = T^T G_f, the gradient of the potential energy.
@@ -726,81 +717,82 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     let t2 = nalgebra::convert::<f64, T>(0.15_f64);
     let t3 = p.cx_right_wheel - t0;
     let t4 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
-    let t5 = p.cx_left_wheel - t0;
-    let t6 = t1 + p.cy_left_wheel;
-    let t7 = nalgebra::convert::<f64, T>(0.25_f64);
-    let t8 = t2 + p.cx_carriage;
-    let t9 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
-    let t10 = p.m_right_wheel * p.cz_right_wheel * t4;
-    let t11 = p.m_left_wheel * p.cz_left_wheel * t6;
-    let t12 = p.iyz_left_wheel;
-    let t13 = q[2].cos();
-    let t14 = q[2].sin();
-    let t15 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t4 + p.m_left_wheel * t6
+    let t5 = nalgebra::convert::<f64, T>(0.2_f64);
+    let t6 = p.cx_left_wheel - t0;
+    let t7 = t1 + p.cy_left_wheel;
+    let t8 = nalgebra::convert::<f64, T>(0.25_f64);
+    let t9 = t2 + p.cx_carriage;
+    let t10 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
+    let t11 = t3 * t3;
+    let t12 = p.m_right_wheel * p.cz_right_wheel * t4;
+    let t13 = p.m_left_wheel * t6;
+    let t14 = t6 * t6;
+    let t15 = q[2].cos();
+    let t16 = q[2].sin();
+    let t17 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t3 + t13
         + p.m_carriage * t9;
-    let t16 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t3 + p.m_left_wheel * t5
-        + p.m_carriage * t8;
-    let t17 = t13 * t15;
-    let t18 = t14 * t15;
-    let t19 = t13 * t16;
-    let t20 = t14 * t16;
-    let t21 = p.iyz_right_wheel - t10;
-    let t22 = t11 - t12;
-    let t23 = p.iyy_right_wheel
-        + p.m_right_wheel
-            * (p.cz_right_wheel * p.cz_right_wheel
-                + p.cx_right_wheel * p.cx_right_wheel);
-    let t24 = p.iyy_left_wheel
-        + p.m_left_wheel
-            * (p.cz_left_wheel * p.cz_left_wheel + p.cx_left_wheel * p.cx_left_wheel);
-    let t25 = T::one() / p.r;
-    let t26 = nalgebra::convert::<f64, T>(0.05_f64);
-    let t27 = t26 * t13 - t0 * t14;
-    let t28 = t26 * t14 + nalgebra::convert::<f64, T>(0.2_f64) * t13;
-    let t29 = t13 * t13;
-    let t30 = p.m_right_wheel * p.cz_right_wheel * t13 * t14 * t25;
-    let t31 = p.m_left_wheel * p.cz_left_wheel * t13 * t14 * t25;
-    let t32 = p.m_right_wheel * p.cz_right_wheel * t13 + t13 * t23 * t25;
-    let t33 = p.m_left_wheel * p.cz_left_wheel * t13 + t13 * t24 * t25;
-    let t34 = t14 * t14;
-    let t35 = p.m_right_wheel * p.cz_right_wheel * t14 + t14 * t23 * t25;
-    let t36 = p.m_left_wheel * p.cz_left_wheel * t14 + t14 * t24 * t25;
-    let t37 = p.iyz_right_wheel - t10 + t2 * t23 * t25;
-    let t38 = t11 - t12 + t1 * t24 * t25;
-    let t39 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-        + p.m_right_wheel * p.cz_right_wheel * t25 * t29
-        + p.m_left_wheel * p.cz_left_wheel * t25 * t29 + t13 * t25 * t32
-        + t13 * t25 * t33;
-    let t40 = t30 + t31 + t14 * t25 * t32 + t14 * t25 * t33;
-    let t41 = t13 * t21 * t25 - t17 - t20 - t13 * t22 * t25 + t2 * t25 * t32
-        - t1 * t25 * t33;
-    let t42 = t30 + t31 + t13 * t25 * t35 + t13 * t25 * t36;
-    let t43 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-        + p.m_right_wheel * p.cz_right_wheel * t25 * t34
-        + p.m_left_wheel * p.cz_left_wheel * t25 * t34 + t14 * t25 * t35
-        + t14 * t25 * t36;
-    let t44 = t19 - t18 + t14 * t21 * t25 - t14 * t22 * t25 + t2 * t25 * t35
-        - t1 * t25 * t36;
-    let t45 = t13 * t39 + t14 * t42;
-    let t46 = t13 * t40 + t14 * t43;
-    let t47 = t2 * p.m_right_wheel * p.cz_right_wheel * t13 * t25 - t17 - t20
-        - t7 * p.m_left_wheel * p.cz_left_wheel * t13 * t25 + t13 * t25 * t37
-        - t13 * t25 * t38 + t27 * t39 + t28 * t42;
-    let t48 = t19 - t18 + t2 * p.m_right_wheel * p.cz_right_wheel * t14 * t25
-        - t7 * p.m_left_wheel * p.cz_left_wheel * t14 * t25 + t14 * t25 * t37
-        - t14 * t25 * t38 + t27 * t40 + t28 * t43;
+    let t18 = t15 * t17;
+    let t19 = t16 * t17;
+    let t20 = p.iyz_right_wheel - t12;
+    let t21 = p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t7;
+    let t22 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t4 + p.m_left_wheel * t7
+        + p.m_carriage * t10;
+    let t23 = t15 * t22;
+    let t24 = t16 * t22;
+    let t25 = p.iyy_right_wheel
+        + p.m_right_wheel * (t11 + p.cz_right_wheel * p.cz_right_wheel)
+        + t5 * p.m_right_wheel * t3 + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t3);
+    let t26 = ((p.iyy_left_wheel
+        + p.m_left_wheel * (t14 + p.cz_left_wheel * p.cz_left_wheel))
+        + t0 * p.m_left_wheel * t6) + t5 * (t13 + t5 * p.m_left_wheel);
+    let t27 = T::one() / p.r;
+    let t28 = nalgebra::convert::<f64, T>(0.05_f64);
+    let t29 = t28 * t15 - t0 * t16;
+    let t30 = t28 * t16 + t5 * t15;
+    let t31 = t15 * t15;
+    let t32 = p.m_right_wheel * p.cz_right_wheel * t15 * t16 * t27;
+    let t33 = p.m_left_wheel * p.cz_left_wheel * t15 * t16 * t27;
+    let t34 = p.m_right_wheel * p.cz_right_wheel * t15 + t15 * t25 * t27;
+    let t35 = p.m_left_wheel * p.cz_left_wheel * t15 + t15 * t26 * t27;
+    let t36 = t16 * t16;
+    let t37 = p.m_right_wheel * p.cz_right_wheel * t16 + t16 * t25 * t27;
+    let t38 = p.m_left_wheel * p.cz_left_wheel * t16 + t16 * t26 * t27;
+    let t39 = p.iyz_right_wheel - t12 + t2 * t25 * t27;
+    let t40 = t1 * t26 * t27 - t21;
+    let t41 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+        + p.m_right_wheel * p.cz_right_wheel * t27 * t31
+        + p.m_left_wheel * p.cz_left_wheel * t27 * t31 + t15 * t27 * t34
+        + t15 * t27 * t35;
+    let t42 = t32 + t33 + t16 * t27 * t34 + t16 * t27 * t35;
+    let t43 = t15 * t20 * t27 - t19 - t23 + t15 * t21 * t27 + t2 * t27 * t34
+        - t1 * t27 * t35;
+    let t44 = t32 + t33 + t15 * t27 * t37 + t15 * t27 * t38;
+    let t45 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+        + p.m_right_wheel * p.cz_right_wheel * t27 * t36
+        + p.m_left_wheel * p.cz_left_wheel * t27 * t36 + t16 * t27 * t37
+        + t16 * t27 * t38;
+    let t46 = t18 - t24 + t16 * t20 * t27 + t16 * t21 * t27 + t2 * t27 * t37
+        - t1 * t27 * t38;
+    let t47 = t15 * t41 + t16 * t44;
+    let t48 = t15 * t42 + t16 * t45;
+    let t49 = t2 * p.m_right_wheel * p.cz_right_wheel * t15 * t27 - t19 - t23
+        - t8 * p.m_left_wheel * p.cz_left_wheel * t15 * t27 + t15 * t27 * t39
+        - t15 * t27 * t40 + t29 * t41 + t30 * t44;
+    let t50 = t18 - t24 + t2 * p.m_right_wheel * p.cz_right_wheel * t16 * t27
+        - t8 * p.m_left_wheel * p.cz_left_wheel * t16 * t27 + t16 * t27 * t39
+        - t16 * t27 * t40 + t29 * t42 + t30 * t45;
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 0)] = t13 * t45 + t14 * t46;
-    out0[(0, 1)] = t13 * t41 + t14 * t44 + t27 * t45 + t28 * t46;
-    out0[(1, 0)] = t13 * t47 + t14 * t48;
+    out0[(0, 0)] = t15 * t47 + t16 * t48;
+    out0[(0, 1)] = t15 * t43 + t16 * t46 + t29 * t47 + t30 * t48;
+    out0[(1, 0)] = t15 * t49 + t16 * t50;
     out0[(1, 1)] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
         + p.izz_carriage
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_right_wheel * (t4 * t4 + t3 * t3) + p.m_left_wheel * (t6 * t6 + t5 * t5)
-        + p.m_carriage * (t9 * t9 + t8 * t8) + t2 * t21 * t25 + t1 * t22 * t25
-        + t2 * t25 * t37 + t1 * t25 * t38 + t27 * t41 + t28 * t44 + t27 * t47
-        + t28 * t48;
+        + p.m_right_wheel * (t4 * t4 + t11) + p.m_left_wheel * (t7 * t7 + t14)
+        + p.m_carriage * (t10 * t10 + t9 * t9) + t2 * t20 * t27 - t8 * t21 * t27
+        + t2 * t27 * t39 + t1 * t27 * t40 + t29 * t43 + t30 * t46 + t29 * t49
+        + t30 * t50;
     out0[(2, 2)] = p.m_carriage;
     out0
 }
@@ -826,163 +818,156 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SMatrix<T, 3, 3> {
     let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
         let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t3 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
-        let t4 = t1 + p.cy_left_wheel;
-        let t5 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t6 = q[2].cos();
-        let t7 = q[2].sin();
-        let t8 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t3
-            + p.m_left_wheel * t4
-            + p.m_carriage * (nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage);
+        let t1 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t4 = p.cx_right_wheel - t0;
+        let t5 = p.cy_right_wheel - t1;
+        let t6 = nalgebra::convert::<f64, T>(0.2_f64);
+        let t7 = p.cx_left_wheel - t0;
+        let t8 = t2 + p.cy_left_wheel;
         (t0, t1, t2, t3, t4, t5, t6, t7, t8)
     };
     let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
-        let t9 = p.m_base_link * p.cx_base_link
-            + p.m_right_wheel * (p.cx_right_wheel - t0)
-            + p.m_left_wheel * (p.cx_left_wheel - t0)
-            + p.m_carriage * (t2 + p.cx_carriage);
-        let t10 = t6 * t8;
-        let t11 = t7 * t9;
-        let t12 = p.iyy_right_wheel
-            + p.m_right_wheel
-                * (p.cz_right_wheel * p.cz_right_wheel
-                    + p.cx_right_wheel * p.cx_right_wheel);
-        let t13 = p.iyy_left_wheel
-            + p.m_left_wheel
-                * (p.cz_left_wheel * p.cz_left_wheel
-                    + p.cx_left_wheel * p.cx_left_wheel);
-        let t14 = T::one() / p.r;
-        let t15 = nalgebra::convert::<f64, T>(0.05_f64);
-        let t16 = t15 * t6 - t0 * t7;
-        let t17 = t15 * t7 + nalgebra::convert::<f64, T>(0.2_f64) * t6;
+        let t9 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t10 = t3 + p.cx_carriage;
+        let t11 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
+        let t12 = p.m_left_wheel * t7;
+        let t13 = q[2].cos();
+        let t14 = q[2].sin();
+        let t15 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t4 + t12
+            + p.m_carriage * t10;
+        let t16 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t5
+            + p.m_left_wheel * t8 + p.m_carriage * t11;
+        let t17 = p.iyy_right_wheel
+            + p.m_right_wheel * (t4 * t4 + p.cz_right_wheel * p.cz_right_wheel)
+            + t6 * p.m_right_wheel * t4
+            + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t4);
         (t9, t10, t11, t12, t13, t14, t15, t16, t17)
     };
     let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
-        let t18 = t7 * t8;
-        let t19 = t6 * t9;
-        let t20 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t21 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t23 = t18 - t19 - ((t18 - t19));
-        let t24 = (t10 + t11) - t10 - t11;
-        let t25 = t6 * t6;
-        let t26 = p.m_right_wheel * p.cz_right_wheel * t6 * t7 * t14;
+        let t18 = ((p.iyy_left_wheel
+            + p.m_left_wheel * (t7 * t7 + p.cz_left_wheel * p.cz_left_wheel))
+            + t0 * p.m_left_wheel * t7) + t6 * (t12 + t6 * p.m_left_wheel);
+        let t19 = T::one() / p.r;
+        let t20 = nalgebra::convert::<f64, T>(0.05_f64);
+        let t21 = t20 * t13 - t0 * t14;
+        let t22 = t20 * t14 + t6 * t13;
+        let t23 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t24 = t13 * t13;
+        let t25 = p.m_right_wheel * p.cz_right_wheel * t13 * t14 * t19;
+        let t26 = p.m_left_wheel * p.cz_left_wheel * t13 * t14 * t19;
         (t18, t19, t20, t21, t22, t23, t24, t25, t26)
     };
     let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
-        let t27 = p.m_left_wheel * p.cz_left_wheel * t6 * t7 * t14;
-        let t28 = p.m_right_wheel * p.cz_right_wheel * t6 + t6 * t12 * t14;
-        let t29 = p.m_left_wheel * p.cz_left_wheel * t6 + t6 * t13 * t14;
-        let t30 = t7 * t7;
-        let t31 = p.m_right_wheel * p.cz_right_wheel * t7 + t7 * t12 * t14;
-        let t32 = p.m_left_wheel * p.cz_left_wheel * t7 + t7 * t13 * t14;
-        let t33 = p.iyz_right_wheel - p.m_right_wheel * p.cz_right_wheel * t3
-            + t2 * t12 * t14;
-        let t34 = p.m_left_wheel * p.cz_left_wheel * t4 - p.iyz_left_wheel
-            + t1 * t13 * t14;
-        let t35 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-            + p.m_right_wheel * p.cz_right_wheel * t14 * t25
-            + p.m_left_wheel * p.cz_left_wheel * t14 * t25 + t6 * t14 * t28
-            + t6 * t14 * t29;
+        let t27 = p.m_right_wheel * p.cz_right_wheel * t13 + t13 * t17 * t19;
+        let t28 = p.m_left_wheel * p.cz_left_wheel * t13 + t13 * t18 * t19;
+        let t29 = t14 * t14;
+        let t30 = p.m_right_wheel * p.cz_right_wheel * t14 + t14 * t17 * t19;
+        let t31 = p.m_left_wheel * p.cz_left_wheel * t14 + t14 * t18 * t19;
+        let t32 = p.iyz_right_wheel - p.m_right_wheel * p.cz_right_wheel * t5
+            + t3 * t17 * t19;
+        let t33 = t2 * t18 * t19
+            - ((p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t8));
+        let t34 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+            + p.m_right_wheel * p.cz_right_wheel * t19 * t24
+            + p.m_left_wheel * p.cz_left_wheel * t19 * t24 + t13 * t19 * t27
+            + t13 * t19 * t28;
+        let t35 = t25 + t26 + t14 * t19 * t27 + t14 * t19 * t28;
         (t27, t28, t29, t30, t31, t32, t33, t34, t35)
     };
     let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
-        let t36 = t26 + t27 + t7 * t14 * t28 + t7 * t14 * t29;
-        let t37 = t26 + t27 + t6 * t14 * t31 + t6 * t14 * t32;
-        let t38 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-            + p.m_right_wheel * p.cz_right_wheel * t14 * t30
-            + p.m_left_wheel * p.cz_left_wheel * t14 * t30 + t7 * t14 * t31
-            + t7 * t14 * t32;
-        let t39 = nalgebra::convert::<f64, T>(0.125_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.075_f64);
-        let t41 = nu[0] * t6 + nu[1] * t16;
-        let t42 = nu[0] * t7 + nu[1] * t17;
-        let t43 = nalgebra::convert::<f64, T>(0.05_f64) * nu[1] * t7 + t0 * nu[1] * t6;
-        let t44 = t15 * nu[1] * t6 - t0 * nu[1] * t7;
+        let t36 = t25 + t26 + t13 * t19 * t30 + t13 * t19 * t31;
+        let t37 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+            + p.m_right_wheel * p.cz_right_wheel * t19 * t29
+            + p.m_left_wheel * p.cz_left_wheel * t19 * t29 + t14 * t19 * t30
+            + t14 * t19 * t31;
+        let t38 = nu[0] * t13 + nu[1] * t21;
+        let t39 = nu[0] * t14 + nu[1] * t22;
+        let t40 = nalgebra::convert::<f64, T>(0.05_f64) * nu[1] * t14 + t0 * nu[1] * t13;
+        let t41 = t20 * nu[1] * t13 - t0 * nu[1] * t14;
+        let t42 = t13 * t34 + t14 * t36;
+        let t43 = t13 * t35 + t14 * t37;
+        let t44 = t3 * p.m_right_wheel * p.cz_right_wheel * t13 * t19 - t14 * t15
+            - t13 * t16 - t9 * p.m_left_wheel * p.cz_left_wheel * t13 * t19
+            + t13 * t19 * t32 - t13 * t19 * t33 + t21 * t34 + t22 * t36;
         (t36, t37, t38, t39, t40, t41, t42, t43, t44)
     };
     let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
-        let t45 = t6 * t35 + t7 * t37;
-        let t46 = t6 * t36 + t7 * t38;
-        let t47 = t2 * p.m_right_wheel * p.cz_right_wheel * t6 * t14 - t10 - t11
-            - t5 * p.m_left_wheel * p.cz_left_wheel * t6 * t14 + t6 * t14 * t33
-            - t6 * t14 * t34 + t16 * t35 + t17 * t37;
-        let t48 = t6 * t9 - t7 * t8 + t2 * p.m_right_wheel * p.cz_right_wheel * t7 * t14
-            - t5 * p.m_left_wheel * p.cz_left_wheel * t7 * t14 + t7 * t14 * t33
-            - t7 * t14 * t34 + t16 * t36 + t17 * t38;
-        let t49 = t6 * t14 * t41 + t7 * t14 * t42 + t2 * nu[1] * t14;
-        let t50 = t1 * nu[1] * t14 - t6 * t14 * t41 - t7 * t14 * t42;
-        let t51 = p.m_right_wheel * p.cz_right_wheel * t7 * t41
-            - p.m_right_wheel * p.cz_right_wheel * t6 * t42;
-        let t52 = p.m_left_wheel * p.cz_left_wheel * t6 * t42
-            - p.m_left_wheel * p.cz_left_wheel * t7 * t41;
-        let t53 = p.m_right_wheel * p.cz_right_wheel * t6 * t42
-            - p.m_right_wheel * p.cz_right_wheel * t7 * t41;
+        let t45 = t13 * t15 - t14 * t16
+            + t3 * p.m_right_wheel * p.cz_right_wheel * t14 * t19
+            - t9 * p.m_left_wheel * p.cz_left_wheel * t14 * t19 + t14 * t19 * t32
+            - t14 * t19 * t33 + t21 * t35 + t22 * t37;
+        let t46 = t13 * t19 * t38;
+        let t47 = t14 * t19 * t39;
+        let t48 = t3 * nu[1] * t19;
+        let t49 = t46 + t47 + t48;
+        let t50 = t13 * t19 * t38;
+        let t51 = t14 * t19 * t39;
+        let t52 = t2 * nu[1] * t19;
+        let t53 = t52 - t50 - t51;
         (t45, t46, t47, t48, t49, t50, t51, t52, t53)
     };
     let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
-        let t54 = p.m_left_wheel * p.cz_left_wheel * t7 * t41
-            - p.m_left_wheel * p.cz_left_wheel * t6 * t42;
-        let t55 = t20 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t14 * t25;
-        let t56 = t20 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t14 * t25;
-        let t57 = t22 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t14 * t30;
-        let t58 = t22 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t14 * t30;
-        let t59 = nalgebra::convert::<f64, T>(0.075_f64) * nu[1] * p.m_right_wheel
-            * p.cz_right_wheel * t7 * t14;
-        let t60 = t39 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t7 * t14;
-        let t61 = t40 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t6 * t14;
-        let t62 = nalgebra::convert::<f64, T>(0.125_f64) * nu[1] * p.m_left_wheel
-            * p.cz_left_wheel * t6 * t14;
+        let t54 = t46 + t47 + t48 - t49;
+        let t55 = nu[1] * p.ixz_right_wheel;
+        let t56 = t52 - t50 - t51 - t53;
+        let t57 = nu[1] * p.ixz_left_wheel;
+        let t58 = nu[1] * p.m_base_link * p.cx_base_link + nu[1] * p.m_right_wheel * t4
+            + nu[1] * p.m_left_wheel * t7 + nu[1] * p.m_carriage * t10;
+        let t59 = nu[1] * p.m_base_link * p.cy_base_link + nu[1] * p.m_right_wheel * t5
+            + nu[1] * p.m_left_wheel * t8 + nu[1] * p.m_carriage * t11;
+        let t60 = t55 - nu[1] * p.m_right_wheel * p.cz_right_wheel * t4
+            + p.ixy_right_wheel * t54;
+        let t61 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t7
+            - ((t57 + p.ixy_left_wheel * t56));
+        let t62 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t4
+            - nu[1] * p.ixz_right_wheel
+            + t23 * (t55 - ((p.ixy_right_wheel * t49 + t55)) - p.ixy_right_wheel * t49);
         (t54, t55, t56, t57, t58, t59, t60, t61, t62)
     };
     let (t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
-        let t63 = t20
-            * (nu[1] * (t21 * t7 * t8 - t21 * t6 * t9)
-                - p.m_right_wheel * p.cz_right_wheel * t7 * t49
-                + p.m_left_wheel * p.cz_left_wheel * t7 * t50) + t20 * t6 * t14 * t53
-            - t22 * t6 * t14 * t54 - t59 + t60;
-        let t64 = t20
-            * (p.m_right_wheel * p.cz_right_wheel * t6 * t49
-                - nu[1]
-                    * (nalgebra::convert::<f64, T>(2.0_f64) * t6 * t8 + t21 * t7 * t9)
-                - p.m_left_wheel * p.cz_left_wheel * t6 * t50) + t20 * t7 * t14 * t53
-            - t22 * t7 * t14 * t54 + t61 - t62;
-        let t65 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t6 * t7 * t14
-            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t6 * t7 * t14
-            + nu[1] * t7 * t14 * t28 + nu[1] * t7 * t14 * t29;
-        let t66 = t55 + t56 - t57 - t58 + nu[1] * t6 * t14 * t28
-            + nu[1] * t6 * t14 * t29;
-        let t67 = t55 + t56 - t57 - t58 - nu[1] * t7 * t14 * t31
-            - nu[1] * t7 * t14 * t32;
-        let t68 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t6 * t7 * t14
-            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t6 * t7 * t14
-            + nu[1] * t6 * t14 * t31 + nu[1] * t6 * t14 * t32;
-        let t69 = t7 * t67 - t6 * t65;
-        let t70 = t6 * t66 + t7 * t68;
-        let t71 = t20
-            * (p.m_right_wheel * p.cz_right_wheel * t7 * t49 + nu[1] * t23
-                - p.m_left_wheel * p.cz_left_wheel * t7 * t50) - t59 + t60
-            + t20 * t6 * t14 * t51 - t22 * t6 * t14 * t52 - nu[1] * t7 * t14 * t33
-            + nu[1] * t7 * t14 * t34 - t16 * t65 + t17 * t67;
+        let t63 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t7
+            + (t23 * (t57 + p.ixy_left_wheel * t53 - ((t57 - p.ixy_left_wheel * t53)))
+                - nu[1] * p.ixz_left_wheel);
+        let t64 = t14 * t59 - t13 * t58 + t13 * t19 * t60 - t13 * t19 * t61
+            - t1 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t14 * t19
+            + t2 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t14 * t19;
+        let t65 = t14 * t19 * t60 - t14 * t58 - t13 * t59 - t14 * t19 * t61
+            + t3 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t13 * t19
+            - t9 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t13 * t19;
+        let t66 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t13 * t14 * t19
+            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t13 * t14 * t19
+            + nu[1] * t14 * t19 * t27 + nu[1] * t14 * t19 * t28;
+        let t67 = nu[1] * t13 * t19 * t27
+            - nu[1] * p.m_right_wheel * p.cz_right_wheel * t19 * t29
+            - nu[1] * p.m_left_wheel * p.cz_left_wheel * t19 * t29
+            + nu[1] * t13 * t19 * t28;
+        let t68 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t19 * t24
+            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t19 * t24
+            - nu[1] * t14 * t19 * t30 - nu[1] * t14 * t19 * t31;
+        let t69 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t13 * t14 * t19
+            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t13 * t14 * t19
+            + nu[1] * t13 * t19 * t30 + nu[1] * t13 * t19 * t31;
+        let t70 = t14 * t68 - t13 * t66;
+        let t71 = t13 * t67 + t14 * t69;
         (t63, t64, t65, t66, t67, t68, t69, t70, t71)
     };
-    let (t72,) = {
-        let t72 = t20
-            * (p.m_left_wheel * p.cz_left_wheel * t6 * t50 + nu[1] * t24
-                - p.m_right_wheel * p.cz_right_wheel * t6 * t49) + t61 - t62
-            + t20 * t7 * t14 * t51 - t22 * t7 * t14 * t52 + nu[1] * t6 * t14 * t33
-            - nu[1] * t6 * t14 * t34 + t16 * t66 + t17 * t68;
-        (t72,)
+    let (t72, t73) = {
+        let t72 = t13 * t19 * t62 + t13 * t19 * t63 - nu[1] * t14 * t19 * t32
+            + nu[1] * t14 * t19 * t33 - t21 * t66 + t22 * t68;
+        let t73 = t14 * t19 * t62 + t14 * t19 * t63 + nu[1] * t13 * t19 * t32
+            - nu[1] * t13 * t19 * t33 + t21 * t67 + t22 * t69;
+        (t72, t73)
     };
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 0)] = nu[1] * t6 * t46 - nu[1] * t7 * t45 + t6 * t69 + t7 * t70;
-    out0[(0, 1)] = t6 * t63 + t7 * t64 - t43 * t45 + t44 * t46 + t16 * t69 + t17 * t70;
-    out0[(1, 0)] = nu[1] * t6 * t48 - nu[1] * t7 * t47 + t6 * t71 + t7 * t72;
-    out0[(1, 1)] = t20 * (t23 * t41 + t24 * t42) + t40 * t14 * t53 + t39 * t14 * t54
-        + t40 * t14 * t51 + t39 * t14 * t52 + t16 * t63 + t17 * t64 - t43 * t47
-        + t44 * t48 + t16 * t71 + t17 * t72;
+    out0[(0, 0)] = nu[1] * t13 * t43 - nu[1] * t14 * t42 + t13 * t70 + t14 * t71;
+    out0[(0, 1)] = t13 * t64 + t14 * t65 - t40 * t42 + t41 * t43 + t21 * t70 + t22 * t71;
+    out0[(1, 0)] = nu[1] * t13 * t45 - nu[1] * t14 * t44 + t13 * t72 + t14 * t73;
+    out0[(1, 1)] = p.ixz_right_wheel * t54 - p.ixz_right_wheel * t49
+        + p.ixz_left_wheel * t53 + p.ixz_left_wheel * t56 + t3 * t19 * t60
+        + t2 * t19 * t61 + t3 * t19 * t62 - t2 * t19 * t63 + t21 * t64 + t22 * t65
+        - t40 * t44 + t41 * t45 + t21 * t72 + t22 * t73;
     out0
 }
 ///  Gbar(q) = S^T G, 3.
@@ -1089,210 +1074,202 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
 ) {
     let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
         let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t3 = p.cx_right_wheel - t0;
-        let t4 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
-        let t5 = p.cx_left_wheel - t0;
-        let t6 = t1 + p.cy_left_wheel;
-        let t7 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t8 = t2 + p.cx_carriage;
-        let t9 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
+        let t1 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t4 = p.cx_right_wheel - t0;
+        let t5 = p.cy_right_wheel - t1;
+        let t6 = nalgebra::convert::<f64, T>(0.2_f64);
+        let t7 = p.cx_left_wheel - t0;
+        let t8 = t2 + p.cy_left_wheel;
+        let t9 = nalgebra::convert::<f64, T>(0.25_f64);
         (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
     };
     let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
-        let t10 = p.m_right_wheel * p.cz_right_wheel * t4;
-        let t11 = p.m_left_wheel * p.cz_left_wheel * t6;
-        let t12 = p.iyz_left_wheel;
-        let t13 = q[2].cos();
-        let t14 = q[2].sin();
-        let t15 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t4
-            + p.m_left_wheel * t6 + p.m_carriage * t9;
-        let t16 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t3
-            + p.m_left_wheel * t5 + p.m_carriage * t8;
-        let t17 = t13 * t15;
-        let t18 = t14 * t15;
-        let t19 = t13 * t16;
+        let t10 = t3 + p.cx_carriage;
+        let t11 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
+        let t12 = t4 * t4;
+        let t13 = p.m_right_wheel * p.cz_right_wheel * t5;
+        let t14 = p.m_left_wheel * t7;
+        let t15 = t7 * t7;
+        let t16 = q[2].cos();
+        let t17 = q[2].sin();
+        let t18 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t4 + t14
+            + p.m_carriage * t10;
+        let t19 = t16 * t18;
         (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
     };
     let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t20 = t14 * t16;
-        let t21 = p.iyz_right_wheel - t10;
-        let t22 = t11 - t12;
-        let t23 = p.iyy_right_wheel
-            + p.m_right_wheel
-                * (p.cz_right_wheel * p.cz_right_wheel
-                    + p.cx_right_wheel * p.cx_right_wheel);
-        let t24 = p.iyy_left_wheel
-            + p.m_left_wheel
-                * (p.cz_left_wheel * p.cz_left_wheel
-                    + p.cx_left_wheel * p.cx_left_wheel);
-        let t25 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t26 = T::one() / p.r;
-        let t27 = nalgebra::convert::<f64, T>(0.05_f64);
-        let t28 = t27 * t13 - t0 * t14;
-        let t29 = t27 * t14 + nalgebra::convert::<f64, T>(0.2_f64) * t13;
+        let t20 = t17 * t18;
+        let t21 = p.iyz_right_wheel - t13;
+        let t22 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t23 = p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t8;
+        let t24 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t5
+            + p.m_left_wheel * t8 + p.m_carriage * t11;
+        let t25 = t16 * t24;
+        let t26 = t17 * t24;
+        let t27 = p.iyy_right_wheel
+            + p.m_right_wheel * (t12 + p.cz_right_wheel * p.cz_right_wheel)
+            + t6 * p.m_right_wheel * t4
+            + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t4);
+        let t28 = ((p.iyy_left_wheel
+            + p.m_left_wheel * (t15 + p.cz_left_wheel * p.cz_left_wheel))
+            + t0 * p.m_left_wheel * t7) + t6 * (t14 + t6 * p.m_left_wheel);
+        let t29 = T::one() / p.r;
         (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
     };
     let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
-        let t30 = t14 * t15;
-        let t31 = t13 * t16;
-        let t32 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t33 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t35 = t30 - t31 - ((t30 - t31));
-        let t36 = (t17 + t20) - t17 - t20;
-        let t37 = t13 * t13;
-        let t38 = p.m_right_wheel * p.cz_right_wheel * t13 * t14 * t26;
-        let t39 = p.m_left_wheel * p.cz_left_wheel * t13 * t14 * t26;
+        let t30 = nalgebra::convert::<f64, T>(0.05_f64);
+        let t31 = t30 * t16 - t0 * t17;
+        let t32 = t30 * t17 + t6 * t16;
+        let t33 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t34 = t16 * t16;
+        let t35 = p.m_right_wheel * p.cz_right_wheel * t16 * t17 * t29;
+        let t36 = p.m_left_wheel * p.cz_left_wheel * t16 * t17 * t29;
+        let t37 = p.m_right_wheel * p.cz_right_wheel * t16 + t16 * t27 * t29;
+        let t38 = p.m_left_wheel * p.cz_left_wheel * t16 + t16 * t28 * t29;
+        let t39 = t17 * t17;
         (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
     };
     let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = p.m_right_wheel * p.cz_right_wheel * t13 + t13 * t23 * t26;
-        let t41 = p.m_left_wheel * p.cz_left_wheel * t13 + t13 * t24 * t26;
-        let t42 = t14 * t14;
-        let t43 = p.m_right_wheel * p.cz_right_wheel * t14 + t14 * t23 * t26;
-        let t44 = p.m_left_wheel * p.cz_left_wheel * t14 + t14 * t24 * t26;
-        let t45 = p.iyz_right_wheel - t10 + t2 * t23 * t26;
-        let t46 = t11 - t12 + t1 * t24 * t26;
-        let t47 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-            + p.m_right_wheel * p.cz_right_wheel * t26 * t37
-            + p.m_left_wheel * p.cz_left_wheel * t26 * t37 + t13 * t26 * t40
-            + t13 * t26 * t41;
-        let t48 = t38 + t39 + t14 * t26 * t40 + t14 * t26 * t41;
-        let t49 = t13 * t21 * t26 - t17 - t20 - t13 * t22 * t26 + t2 * t26 * t40
-            - t1 * t26 * t41;
+        let t40 = p.m_right_wheel * p.cz_right_wheel * t17 + t17 * t27 * t29;
+        let t41 = p.m_left_wheel * p.cz_left_wheel * t17 + t17 * t28 * t29;
+        let t42 = p.iyz_right_wheel - t13 + t3 * t27 * t29;
+        let t43 = t2 * t28 * t29 - t23;
+        let t44 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+            + p.m_right_wheel * p.cz_right_wheel * t29 * t34
+            + p.m_left_wheel * p.cz_left_wheel * t29 * t34 + t16 * t29 * t37
+            + t16 * t29 * t38;
+        let t45 = t35 + t36 + t17 * t29 * t37 + t17 * t29 * t38;
+        let t46 = t16 * t21 * t29 - t20 - t25 + t16 * t23 * t29 + t3 * t29 * t37
+            - t2 * t29 * t38;
+        let t47 = t35 + t36 + t16 * t29 * t40 + t16 * t29 * t41;
+        let t48 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+            + p.m_right_wheel * p.cz_right_wheel * t29 * t39
+            + p.m_left_wheel * p.cz_left_wheel * t29 * t39 + t17 * t29 * t40
+            + t17 * t29 * t41;
+        let t49 = t19 - t26 + t17 * t21 * t29 + t17 * t23 * t29 + t3 * t29 * t40
+            - t2 * t29 * t41;
         (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
     };
     let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = t38 + t39 + t13 * t26 * t43 + t13 * t26 * t44;
-        let t51 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-            + p.m_right_wheel * p.cz_right_wheel * t26 * t42
-            + p.m_left_wheel * p.cz_left_wheel * t26 * t42 + t14 * t26 * t43
-            + t14 * t26 * t44;
-        let t52 = t19 - t18 + t14 * t21 * t26 - t14 * t22 * t26 + t2 * t26 * t43
-            - t1 * t26 * t44;
-        let t53 = nalgebra::convert::<f64, T>(0.125_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.075_f64);
-        let t55 = t25 * p.m_right_wheel * p.cx_right_wheel * t13 * t26
-            + t25 * p.m_left_wheel * p.cx_left_wheel * t13 * t26;
-        let t56 = t25 * p.m_right_wheel * p.cx_right_wheel * t14 * t26
-            + t25 * p.m_left_wheel * p.cx_left_wheel * t14 * t26;
-        let t57 = nu[0] * t13 + nu[1] * t28;
-        let t58 = nu[0] * t14 + nu[1] * t29;
-        let t59 = nalgebra::convert::<f64, T>(0.05_f64) * nu[1] * t14 + t0 * nu[1] * t13;
+        let t50 = t22 * p.m_right_wheel * p.cx_right_wheel * t16 * t29
+            + t22 * p.m_left_wheel * p.cx_left_wheel * t16 * t29;
+        let t51 = t22 * p.m_right_wheel * p.cx_right_wheel * t17 * t29
+            + t22 * p.m_left_wheel * p.cx_left_wheel * t17 * t29;
+        let t52 = nu[0] * t16 + nu[1] * t31;
+        let t53 = nu[0] * t17 + nu[1] * t32;
+        let t54 = nalgebra::convert::<f64, T>(0.05_f64) * nu[1] * t17 + t0 * nu[1] * t16;
+        let t55 = t30 * nu[1] * t16 - t0 * nu[1] * t17;
+        let t56 = t16 * t44 + t17 * t47;
+        let t57 = t16 * t45 + t17 * t48;
+        let t58 = t3 * p.m_right_wheel * p.cz_right_wheel * t16 * t29 - t20 - t25
+            - t9 * p.m_left_wheel * p.cz_left_wheel * t16 * t29 + t16 * t29 * t42
+            - t16 * t29 * t43 + t31 * t44 + t32 * t47;
+        let t59 = t19 - t26 + t3 * p.m_right_wheel * p.cz_right_wheel * t17 * t29
+            - t9 * p.m_left_wheel * p.cz_left_wheel * t17 * t29 + t17 * t29 * t42
+            - t17 * t29 * t43 + t31 * t45 + t32 * t48;
         (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
     let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = t27 * nu[1] * t13 - t0 * nu[1] * t14;
-        let t61 = t13 * t47 + t14 * t50;
-        let t62 = t13 * t48 + t14 * t51;
-        let t63 = t2 * p.m_right_wheel * p.cz_right_wheel * t13 * t26 - t17 - t20
-            - t7 * p.m_left_wheel * p.cz_left_wheel * t13 * t26 + t13 * t26 * t45
-            - t13 * t26 * t46 + t28 * t47 + t29 * t50;
-        let t64 = t19 - t18 + t2 * p.m_right_wheel * p.cz_right_wheel * t14 * t26
-            - t7 * p.m_left_wheel * p.cz_left_wheel * t14 * t26 + t14 * t26 * t45
-            - t14 * t26 * t46 + t28 * t48 + t29 * t51;
-        let t65 = t13 * t26 * t57 + t14 * t26 * t58 + t2 * nu[1] * t26;
-        let t66 = t1 * nu[1] * t26 - t13 * t26 * t57 - t14 * t26 * t58;
-        let t67 = p.m_right_wheel * p.cz_right_wheel * t14 * t57
-            - p.m_right_wheel * p.cz_right_wheel * t13 * t58;
-        let t68 = p.m_left_wheel * p.cz_left_wheel * t13 * t58
-            - p.m_left_wheel * p.cz_left_wheel * t14 * t57;
-        let t69 = p.m_right_wheel * p.cz_right_wheel * t13 * t58
-            - p.m_right_wheel * p.cz_right_wheel * t14 * t57;
+        let t60 = t16 * t29 * t52;
+        let t61 = t17 * t29 * t53;
+        let t62 = t3 * nu[1] * t29;
+        let t63 = t60 + t61 + t62;
+        let t64 = t16 * t29 * t52;
+        let t65 = t17 * t29 * t53;
+        let t66 = t2 * nu[1] * t29;
+        let t67 = t66 - t64 - t65;
+        let t68 = t60 + t61 + t62 - t63;
+        let t69 = nu[1] * p.ixz_right_wheel;
         (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
     let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = p.m_left_wheel * p.cz_left_wheel * t14 * t57
-            - p.m_left_wheel * p.cz_left_wheel * t13 * t58;
-        let t71 = t32 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t26 * t37;
-        let t72 = t32 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t26 * t37;
-        let t73 = t34 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t26 * t42;
-        let t74 = t34 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t26 * t42;
-        let t75 = nalgebra::convert::<f64, T>(0.075_f64) * nu[1] * p.m_right_wheel
-            * p.cz_right_wheel * t14 * t26;
-        let t76 = t53 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t14 * t26;
-        let t77 = t54 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t13 * t26;
-        let t78 = nalgebra::convert::<f64, T>(0.125_f64) * nu[1] * p.m_left_wheel
-            * p.cz_left_wheel * t13 * t26;
-        let t79 = t32
-            * (nu[1] * (t33 * t14 * t15 - t33 * t13 * t16)
-                - p.m_right_wheel * p.cz_right_wheel * t14 * t65
-                + p.m_left_wheel * p.cz_left_wheel * t14 * t66) + t32 * t13 * t26 * t69
-            - t34 * t13 * t26 * t70 - t75 + t76;
+        let t70 = t66 - t64 - t65 - t67;
+        let t71 = nu[1] * p.ixz_left_wheel;
+        let t72 = nu[1] * p.m_base_link * p.cx_base_link + nu[1] * p.m_right_wheel * t4
+            + nu[1] * p.m_left_wheel * t7 + nu[1] * p.m_carriage * t10;
+        let t73 = nu[1] * p.m_base_link * p.cy_base_link + nu[1] * p.m_right_wheel * t5
+            + nu[1] * p.m_left_wheel * t8 + nu[1] * p.m_carriage * t11;
+        let t74 = t69 - nu[1] * p.m_right_wheel * p.cz_right_wheel * t4
+            + p.ixy_right_wheel * t68;
+        let t75 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t7
+            - ((t71 + p.ixy_left_wheel * t70));
+        let t76 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t4
+            - nu[1] * p.ixz_right_wheel
+            + t33 * (t69 - ((p.ixy_right_wheel * t63 + t69)) - p.ixy_right_wheel * t63);
+        let t77 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t7
+            + (t33 * (t71 + p.ixy_left_wheel * t67 - ((t71 - p.ixy_left_wheel * t67)))
+                - nu[1] * p.ixz_left_wheel);
+        let t78 = t17 * t73 - t16 * t72 + t16 * t29 * t74 - t16 * t29 * t75
+            - t1 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t17 * t29
+            + t2 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t17 * t29;
+        let t79 = t17 * t29 * t74 - t17 * t72 - t16 * t73 - t17 * t29 * t75
+            + t3 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t16 * t29
+            - t9 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t16 * t29;
         (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
-    let (t80, t81, t82, t83, t84, t85, t86, t87, t88) = {
-        let t80 = t32
-            * (p.m_right_wheel * p.cz_right_wheel * t13 * t65
-                - nu[1]
-                    * (nalgebra::convert::<f64, T>(2.0_f64) * t13 * t15
-                        + t33 * t14 * t16)
-                - p.m_left_wheel * p.cz_left_wheel * t13 * t66) + t32 * t14 * t26 * t69
-            - t34 * t14 * t26 * t70 + t77 - t78;
-        let t81 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t13 * t14 * t26
-            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t13 * t14 * t26
-            + nu[1] * t14 * t26 * t40 + nu[1] * t14 * t26 * t41;
-        let t82 = t71 + t72 - t73 - t74 + nu[1] * t13 * t26 * t40
-            + nu[1] * t13 * t26 * t41;
-        let t83 = t71 + t72 - t73 - t74 - nu[1] * t14 * t26 * t43
-            - nu[1] * t14 * t26 * t44;
-        let t84 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t13 * t14 * t26
-            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t13 * t14 * t26
-            + nu[1] * t13 * t26 * t43 + nu[1] * t13 * t26 * t44;
-        let t85 = t14 * t83 - t13 * t81;
-        let t86 = t13 * t82 + t14 * t84;
-        let t87 = t32
-            * (p.m_right_wheel * p.cz_right_wheel * t14 * t65 + nu[1] * t35
-                - p.m_left_wheel * p.cz_left_wheel * t14 * t66) - t75 + t76
-            + t32 * t13 * t26 * t67 - t34 * t13 * t26 * t68 - nu[1] * t14 * t26 * t45
-            + nu[1] * t14 * t26 * t46 - t28 * t81 + t29 * t83;
-        let t88 = t32
-            * (p.m_left_wheel * p.cz_left_wheel * t13 * t66 + nu[1] * t36
-                - p.m_right_wheel * p.cz_right_wheel * t13 * t65) + t77 - t78
-            + t32 * t14 * t26 * t67 - t34 * t14 * t26 * t68 + nu[1] * t13 * t26 * t45
-            - nu[1] * t13 * t26 * t46 + t28 * t82 + t29 * t84;
-        (t80, t81, t82, t83, t84, t85, t86, t87, t88)
+    let (t80, t81, t82, t83, t84, t85, t86, t87) = {
+        let t80 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t16 * t17 * t29
+            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t16 * t17 * t29
+            + nu[1] * t17 * t29 * t37 + nu[1] * t17 * t29 * t38;
+        let t81 = nu[1] * t16 * t29 * t37
+            - nu[1] * p.m_right_wheel * p.cz_right_wheel * t29 * t39
+            - nu[1] * p.m_left_wheel * p.cz_left_wheel * t29 * t39
+            + nu[1] * t16 * t29 * t38;
+        let t82 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t29 * t34
+            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t29 * t34
+            - nu[1] * t17 * t29 * t40 - nu[1] * t17 * t29 * t41;
+        let t83 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t16 * t17 * t29
+            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t16 * t17 * t29
+            + nu[1] * t16 * t29 * t40 + nu[1] * t16 * t29 * t41;
+        let t84 = t17 * t82 - t16 * t80;
+        let t85 = t16 * t81 + t17 * t83;
+        let t86 = t16 * t29 * t76 + t16 * t29 * t77 - nu[1] * t17 * t29 * t42
+            + nu[1] * t17 * t29 * t43 - t31 * t80 + t32 * t82;
+        let t87 = t17 * t29 * t76 + t17 * t29 * t77 + nu[1] * t16 * t29 * t42
+            - nu[1] * t16 * t29 * t43 + t31 * t81 + t32 * t83;
+        (t80, t81, t82, t83, t84, t85, t86, t87)
     };
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 0)] = t13 * t61 + t14 * t62;
-    out0[(0, 1)] = t13 * t49 + t14 * t52 + t28 * t61 + t29 * t62;
-    out0[(1, 0)] = t13 * t63 + t14 * t64;
+    out0[(0, 0)] = t16 * t56 + t17 * t57;
+    out0[(0, 1)] = t16 * t46 + t17 * t49 + t31 * t56 + t32 * t57;
+    out0[(1, 0)] = t16 * t58 + t17 * t59;
     out0[(1, 1)] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
         + p.izz_carriage
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_right_wheel * (t4 * t4 + t3 * t3) + p.m_left_wheel * (t6 * t6 + t5 * t5)
-        + p.m_carriage * (t9 * t9 + t8 * t8) + t2 * t21 * t26 + t1 * t22 * t26
-        + t2 * t26 * t45 + t1 * t26 * t46 + t28 * t49 + t29 * t52 + t28 * t63
-        + t29 * t64;
+        + p.m_right_wheel * (t5 * t5 + t12) + p.m_left_wheel * (t8 * t8 + t15)
+        + p.m_carriage * (t11 * t11 + t10 * t10) + t3 * t21 * t29 - t9 * t23 * t29
+        + t3 * t29 * t42 + t2 * t29 * t43 + t31 * t46 + t32 * t49 + t31 * t58
+        + t32 * t59;
     out0[(2, 2)] = p.m_carriage;
     let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out1[(0, 0)] = nu[1] * t13 * t62 - nu[1] * t14 * t61 + t13 * t85 + t14 * t86;
-    out1[(0, 1)] = t13 * t79 + t14 * t80 - t59 * t61 + t60 * t62 + t28 * t85 + t29 * t86;
-    out1[(1, 0)] = nu[1] * t13 * t64 - nu[1] * t14 * t63 + t13 * t87 + t14 * t88;
-    out1[(1, 1)] = t32 * (t35 * t57 + t36 * t58) + t54 * t26 * t69 + t53 * t26 * t70
-        + t54 * t26 * t67 + t53 * t26 * t68 + t28 * t79 + t29 * t80 - t59 * t63
-        + t60 * t64 + t28 * t87 + t29 * t88;
+    out1[(0, 0)] = nu[1] * t16 * t57 - nu[1] * t17 * t56 + t16 * t84 + t17 * t85;
+    out1[(0, 1)] = t16 * t78 + t17 * t79 - t54 * t56 + t55 * t57 + t31 * t84 + t32 * t85;
+    out1[(1, 0)] = nu[1] * t16 * t59 - nu[1] * t17 * t58 + t16 * t86 + t17 * t87;
+    out1[(1, 1)] = p.ixz_right_wheel * t68 - p.ixz_right_wheel * t63
+        + p.ixz_left_wheel * t67 + p.ixz_left_wheel * t70 + t3 * t29 * t74
+        + t2 * t29 * t75 + t3 * t29 * t76 - t2 * t29 * t77 + t31 * t78 + t32 * t79
+        - t54 * t58 + t55 * t59 + t31 * t86 + t32 * t87;
     let mut out2 = nalgebra::SVector::<T, 3>::zeros();
-    out2[0] = -(t13 * t55 + t14 * t56);
+    out2[0] = -(t16 * t50 + t17 * t51);
     out2[1] = nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
-        * t26
+        * t29
         - nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t26 - t28 * t55 - t29 * t56;
+            * t29 - t31 * t50 - t32 * t51;
     out2[2] = nalgebra::convert::<f64, T>(9.81_f64) * p.m_carriage;
     let mut out3 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out3[(0, 0)] = t26 * t37 + t26 * t42;
-    out3[(0, 1)] = -(t26 * t37 + t26 * t42);
-    out3[(1, 0)] = t2 * t26 + t13 * t26 * t28 + t14 * t26 * t29;
-    out3[(1, 1)] = t1 * t26 - t13 * t26 * t28 - t14 * t26 * t29;
+    out3[(0, 0)] = t29 * t34 + t29 * t39;
+    out3[(0, 1)] = -(t29 * t34 + t29 * t39);
+    out3[(1, 0)] = t3 * t29 + t16 * t29 * t31 + t17 * t29 * t32;
+    out3[(1, 1)] = t2 * t29 - t16 * t29 * t31 - t17 * t29 * t32;
     out3[(2, 2)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 4, 3>::zeros();
-    out4[(0, 0)] = t13;
-    out4[(0, 1)] = t28;
-    out4[(1, 0)] = t14;
-    out4[(1, 1)] = t29;
+    out4[(0, 0)] = t16;
+    out4[(0, 1)] = t31;
+    out4[(1, 0)] = t17;
+    out4[(1, 1)] = t32;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     (out0, out1, out2, out3, out4)

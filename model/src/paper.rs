@@ -441,111 +441,163 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 5> {
-    let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-    let t1 = nalgebra::convert::<f64, T>(0.175_f64);
-    let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-    let t3 = q[3].cos();
-    let t4 = q[3].sin();
-    let t5 = q[4].cos();
-    let t6 = q[4].sin();
-    let t7 = p.cx_wheel_r - t0;
-    let t8 = p.cy_wheel_r - t1;
-    let t9 = p.cx_wheel_l - t0;
-    let t10 = t2 + p.cy_wheel_l;
-    let t11 = p.cx_link1 * t3 - p.cy_link1 * t4;
-    let t12 = p.cx_link1 * t4 + p.cy_link1 * t3;
-    let t13 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
-    let t14 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-    let t15 = p.cz_link2 * t5 - p.cx_link2 * t6;
-    let t16 = t4 * t14 + t3 * t13;
-    let t17 = p.m_wheel_r * p.cz_wheel_r * t8;
-    let t18 = p.m_wheel_l * p.cz_wheel_l * t10;
-    let t19 = p.m_link1 * t12;
-    let t20 = p.m_link1 * t11;
-    let t21 = p.m_link1 * (t12 * t12 + t11 * t11);
-    let t22 = p.m_link2 * t14;
-    let t23 = p.m_link2 * t13;
-    let t24 = p.m_link2 * (t14 * t14 + t13 * t13);
-    let t25 = t15 * t15;
-    let t26 = t6 * (p.ixz_link2 * t5 - p.ixx_link2 * t6);
-    let t27 = t5 * (p.izz_link2 * t5 - p.ixz_link2 * t6);
-    let t28 = q[2].cos();
-    let t29 = q[2].sin();
-    let t30 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t10 + t19
-        + t22;
-    let t31 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t9 + t20
-        + t23;
-    let t32 = t28 * t30;
-    let t33 = t29 * t30;
-    let t34 = t28 * t31;
-    let t35 = t29 * t31;
-    let t36 = p.iyz_wheel_r - t17;
-    let t37 = p.iyz_wheel_l - t18;
-    let t38 = p.izz_link1 + t21 + t24 - t26 + t27;
-    let t39 = p.m_link2 * (t4 * t13 * t15 - t3 * t14 * t15) - p.ixy_link2 * t6
-        + p.iyz_link2 * t5;
-    let t40 = p.iyy_wheel_r
-        + p.m_wheel_r * (p.cz_wheel_r * p.cz_wheel_r + p.cx_wheel_r * p.cx_wheel_r);
-    let t41 = p.iyy_wheel_l
-        + p.m_wheel_l * (p.cz_wheel_l * p.cz_wheel_l + p.cx_wheel_l * p.cx_wheel_l);
-    let t42 = t19 + t22;
-    let t43 = t20 + t23;
-    let t44 = t28 * t42 + t29 * t43;
-    let t45 = t28 * t43 - t29 * t42;
-    let t46 = p.m_link2 * t3 * t15 * t28 - p.m_link2 * t4 * t15 * t29;
-    let t47 = p.m_link2 * t3 * t15 * t29 + p.m_link2 * t4 * t15 * t28;
-    let t48 = T::one() / p.r;
-    let t49 = t28 * t28;
-    let t50 = p.m_wheel_r * p.cz_wheel_r * t28 * t29 * t48;
-    let t51 = p.m_wheel_l * p.cz_wheel_l * t28 * t29 * t48;
-    let t52 = p.m_wheel_r * p.cz_wheel_r * t28 + t28 * t40 * t48;
-    let t53 = p.m_wheel_l * p.cz_wheel_l * t28 + t28 * t41 * t48;
-    let t54 = t29 * t29;
-    let t55 = p.m_wheel_r * p.cz_wheel_r * t29 + t29 * t40 * t48;
-    let t56 = p.m_wheel_l * p.cz_wheel_l * t29 + t29 * t41 * t48;
-    let t57 = p.iyz_wheel_r - t17 + t2 * t40 * t48;
-    let t58 = p.iyz_wheel_l - t18 - t1 * t41 * t48;
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
+        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t3 = q[3].cos();
+        let t4 = q[3].sin();
+        let t5 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t6 = q[4].cos();
+        let t7 = q[4].sin();
+        let t8 = p.cx_wheel_r - t0;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8)
+    };
+    let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
+        let t9 = p.cy_wheel_r - t1;
+        let t10 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t11 = p.cx_wheel_l - t0;
+        let t12 = t2 + p.cy_wheel_l;
+        let t13 = p.cx_link1 * t3 - p.cy_link1 * t4;
+        let t14 = p.cx_link1 * t4 + p.cy_link1 * t3;
+        let t15 = p.cx_link2 * t3 * t6 - p.cy_link2 * t4 + p.cz_link2 * t3 * t7;
+        let t16 = p.cx_link2 * t4 * t6 + p.cy_link2 * t3 + p.cz_link2 * t4 * t7;
+        let t17 = t5 - p.cx_link2 * t7 + p.cz_link2 * t6;
+        (t9, t10, t11, t12, t13, t14, t15, t16, t17)
+    };
+    let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
+        let t18 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t19 = t8 * t8;
+        let t20 = p.m_wheel_r * p.cz_wheel_r * t9;
+        let t21 = t11 * t11;
+        let t22 = p.m_wheel_l * p.cz_wheel_l * t12;
+        let t23 = p.m_link1 * t13;
+        let t24 = p.m_link1 * (t14 * t14 + t13 * t13);
+        let t25 = p.m_link2 * t15;
+        let t26 = t16 * t16;
+        (t18, t19, t20, t21, t22, t23, t24, t25, t26)
+    };
+    let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
+        let t27 = t15 * t15;
+        let t28 = p.m_link2 * (t26 + t27);
+        let t29 = t7 * (p.ixz_link2 * t6 - p.ixx_link2 * t7);
+        let t30 = t6 * (p.izz_link2 * t6 - p.ixz_link2 * t7);
+        let t31 = q[2].cos();
+        let t32 = q[2].sin();
+        let t33 = p.m_link1 * t14;
+        let t34 = p.m_link2 * t16;
+        let t35 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11
+            + t23 + t25;
+        (t27, t28, t29, t30, t31, t32, t33, t34, t35)
+    };
+    let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
+        let t36 = t31 * t35;
+        let t37 = t32 * t35;
+        let t38 = p.iyz_wheel_r - t20;
+        let t39 = p.iyz_wheel_l - t22;
+        let t40 = p.izz_link1 + t24 + t28 - t29 + t30;
+        let t41 = t23 + t25;
+        let t42 = p.ixx_link2 * t3 * t6 - p.ixy_link2 * t4 + p.ixz_link2 * t3 * t7;
+        let t43 = p.ixy_link2 * t3 * t6 - p.iyy_link2 * t4 + p.iyz_link2 * t3 * t7;
+        let t44 = p.ixz_link2 * t3 * t6 - p.iyz_link2 * t4 + p.izz_link2 * t3 * t7;
+        (t36, t37, t38, t39, t40, t41, t42, t43, t44)
+    };
+    let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
+        let t45 = p.ixx_link2 * t4 * t6 + p.ixy_link2 * t3 + p.ixz_link2 * t4 * t7;
+        let t46 = p.ixz_link2 * t4 * t6 + p.iyz_link2 * t3 + p.izz_link2 * t4 * t7;
+        let t47 = t17 * t17;
+        let t48 = t4 * t6 * t42 + t3 * t43 + t4 * t7 * t44 - p.m_link2 * t15 * t16;
+        let t49 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t9 + p.m_wheel_l * t12
+            + t33 + t34;
+        let t50 = t33 + t34;
+        let t51 = t3 * (t6 * t46 - t7 * t45 - p.m_link2 * t16 * t17)
+            - t4 * (t6 * t44 - t7 * t42 - p.m_link2 * t15 * t17)
+            - t18 * p.m_link2 * t4 * t15 + t5 * p.m_link2 * t3 * t16;
+        let t52 = p.m_link2 * t3 * t17 - t18 * p.m_link2 * t3;
+        let t53 = p.m_link2 * t4 * t17 - t18 * p.m_link2 * t4;
+        (t45, t46, t47, t48, t49, t50, t51, t52, t53)
+    };
+    let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
+        let t54 = t31 * t49;
+        let t55 = t32 * t49;
+        let t56 = p.iyy_wheel_r + p.m_wheel_r * (t19 + p.cz_wheel_r * p.cz_wheel_r)
+            + t10 * p.m_wheel_r * t8 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t8);
+        let t57 = p.iyy_wheel_l + p.m_wheel_l * (t21 + p.cz_wheel_l * p.cz_wheel_l)
+            + t10 * p.m_wheel_l * t11 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t11);
+        let t58 = t32 * t41 + t31 * t50;
+        let t59 = t31 * t41 - t32 * t50;
+        let t60 = t31 * t52 - t32 * t53;
+        let t61 = t32 * t52 + t31 * t53;
+        let t62 = T::one() / p.r;
+        (t54, t55, t56, t57, t58, t59, t60, t61, t62)
+    };
+    let (t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
+        let t63 = t31 * t31;
+        let t64 = p.m_wheel_r * p.cz_wheel_r * t31 * t32 * t62;
+        let t65 = p.m_wheel_l * p.cz_wheel_l * t31 * t32 * t62;
+        let t66 = p.m_wheel_r * p.cz_wheel_r * t31 + t31 * t56 * t62;
+        let t67 = p.m_wheel_l * p.cz_wheel_l * t31 + t31 * t57 * t62;
+        let t68 = t32 * t32;
+        let t69 = p.m_wheel_r * p.cz_wheel_r * t32 + t32 * t56 * t62;
+        let t70 = p.m_wheel_l * p.cz_wheel_l * t32 + t32 * t57 * t62;
+        let t71 = p.iyz_wheel_r - t20 + t2 * t56 * t62;
+        (t63, t64, t65, t66, t67, t68, t69, t70, t71)
+    };
+    let (t72,) = {
+        let t72 = p.iyz_wheel_l - t22 - t1 * t57 * t62;
+        (t72,)
+    };
     let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
     out0[(0, 0)] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-        + p.m_wheel_r * p.cz_wheel_r * t48 * t49 + p.m_wheel_l * p.cz_wheel_l * t48 * t49
-        + t28 * t48 * t52 + t28 * t48 * t53;
-    out0[(0, 1)] = t50 + t51 + t29 * t48 * t52 + t29 * t48 * t53;
-    out0[(0, 2)] = t28 * t36 * t48 - t32 - t35 + t28 * t37 * t48 + t2 * t48 * t52
-        - t1 * t48 * t53;
-    out0[(0, 3)] = -t44;
-    out0[(0, 4)] = t46;
-    out0[(1, 0)] = t50 + t51 + t28 * t48 * t55 + t28 * t48 * t56;
+        + p.m_wheel_r * p.cz_wheel_r * t62 * t63 + p.m_wheel_l * p.cz_wheel_l * t62 * t63
+        + t31 * t62 * t66 + t31 * t62 * t67;
+    out0[(0, 1)] = t64 + t65 + t32 * t62 * t66 + t32 * t62 * t67;
+    out0[(0, 2)] = t31 * t38 * t62 - t37 - t54 + t31 * t39 * t62 + t2 * t62 * t66
+        - t1 * t62 * t67;
+    out0[(0, 3)] = -t58;
+    out0[(0, 4)] = t60;
+    out0[(1, 0)] = t64 + t65 + t31 * t62 * t69 + t31 * t62 * t70;
     out0[(1, 1)] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-        + p.m_wheel_r * p.cz_wheel_r * t48 * t54 + p.m_wheel_l * p.cz_wheel_l * t48 * t54
-        + t29 * t48 * t55 + t29 * t48 * t56;
-    out0[(1, 2)] = t34 - t33 + t29 * t36 * t48 + t29 * t37 * t48 + t2 * t48 * t55
-        - t1 * t48 * t56;
-    out0[(1, 3)] = t45;
-    out0[(1, 4)] = t47;
-    out0[(2, 0)] = t2 * p.m_wheel_r * p.cz_wheel_r * t28 * t48 - t32 - t35
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t28 * t48 + t28 * t48 * t57
-        + t28 * t48 * t58;
-    out0[(2, 1)] = t34 - t33 + t2 * p.m_wheel_r * p.cz_wheel_r * t29 * t48
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t29 * t48 + t29 * t48 * t57
-        + t29 * t48 * t58;
+        + p.m_wheel_r * p.cz_wheel_r * t62 * t68 + p.m_wheel_l * p.cz_wheel_l * t62 * t68
+        + t32 * t62 * t69 + t32 * t62 * t70;
+    out0[(1, 2)] = t36 - t55 + t32 * t38 * t62 + t32 * t39 * t62 + t2 * t62 * t69
+        - t1 * t62 * t70;
+    out0[(1, 3)] = t59;
+    out0[(1, 4)] = t61;
+    out0[(2, 0)] = t2 * p.m_wheel_r * p.cz_wheel_r * t31 * t62 - t37 - t54
+        - t1 * p.m_wheel_l * p.cz_wheel_l * t31 * t62 + t31 * t62 * t71
+        + t31 * t62 * t72;
+    out0[(2, 1)] = t36 - t55 + t2 * p.m_wheel_r * p.cz_wheel_r * t32 * t62
+        - t1 * p.m_wheel_l * p.cz_wheel_l * t32 * t62 + t32 * t62 * t71
+        + t32 * t62 * t72;
     out0[(2, 2)] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_wheel_r * (t8 * t8 + t7 * t7) + p.m_wheel_l * (t10 * t10 + t9 * t9) + t21
-        + t24 - t26 + t27 + t2 * t36 * t48 - t1 * t37 * t48 + t2 * t48 * t57
-        - t1 * t48 * t58;
-    out0[(2, 3)] = t38;
-    out0[(2, 4)] = t39;
-    out0[(3, 0)] = -t44;
-    out0[(3, 1)] = t45;
-    out0[(3, 2)] = t38;
-    out0[(3, 3)] = t38;
-    out0[(3, 4)] = t39;
-    out0[(4, 0)] = t46;
-    out0[(4, 1)] = t47;
-    out0[(4, 2)] = t39;
-    out0[(4, 3)] = t39;
-    out0[(4, 4)] = p.iyy_link2 + p.m_link2 * (t25 * t3 * t3 + t25 * t4 * t4 + t16 * t16);
+        + p.m_wheel_r * (t9 * t9 + t19) + p.m_wheel_l * (t12 * t12 + t21) + t24 + t28
+        - t29 + t30 + t2 * t38 * t62 - t1 * t39 * t62 + t2 * t62 * t71 - t1 * t62 * t72;
+    out0[(2, 3)] = t40;
+    out0[(2, 4)] = t51;
+    out0[(3, 0)] = -t58;
+    out0[(3, 1)] = t59;
+    out0[(3, 2)] = t40;
+    out0[(3, 3)] = t40;
+    out0[(3, 4)] = t51;
+    out0[(4, 0)] = t60;
+    out0[(4, 1)] = t61;
+    out0[(4, 2)] = t51;
+    out0[(4, 3)] = t51;
+    out0[(4, 4)] = t3
+        * (t3
+            * (t4 * t6 * t45
+                + t3 * (p.ixy_link2 * t4 * t6 + p.iyy_link2 * t3 + p.iyz_link2 * t4 * t7)
+                + t4 * t7 * t46 + p.m_link2 * (t27 + t47)) - t4 * t48
+            - t18 * p.m_link2 * t3 * t17)
+        - t4
+            * (t3 * t48
+                - t4
+                    * (t3 * t6 * t42 - t4 * t43 + t3 * t7 * t44
+                        + p.m_link2 * (t26 + t47)) + t5 * p.m_link2 * t4 * t17)
+        - t18 * t3 * t52 - t18 * t4 * t53;
     out0
 }
 ///  C(q, qd), 5 x 5: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -568,7 +620,7 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 5> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12) = {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
@@ -576,263 +628,209 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t4 = q[3].sin();
         let t5 = q[4].cos();
         let t6 = q[4].sin();
-        let t7 = p.cy_wheel_r - t1;
-        let t8 = t2 + p.cy_wheel_l;
-        let t9 = p.cx_link1 * t3 - p.cy_link1 * t4;
-        let t10 = p.cx_link1 * t4 + p.cy_link1 * t3;
-        let t11 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
-        let t12 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12)
+        let t7 = p.cx_wheel_r - t0;
+        let t8 = p.cy_wheel_r - t1;
+        let t9 = nalgebra::convert::<f64, T>(0.001_f64);
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
     };
-    let (t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25) = {
-        let t13 = p.cz_link2 * t5 - p.cx_link2 * t6;
-        let t14 = t4 * t12 + t3 * t11;
-        let t15 = p.m_link1 * t10;
-        let t16 = p.m_link1 * t9;
-        let t17 = p.m_link2 * t12;
-        let t18 = p.m_link2 * t11;
-        let t19 = p.ixz_link2 * t6;
-        let t20 = q[2].cos();
-        let t21 = q[2].sin();
-        let t22 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t8
-            + t15 + t17;
-        let t23 = p.m_base_link * p.cx_base_link + p.m_wheel_r * (p.cx_wheel_r - t0)
-            + p.m_wheel_l * (p.cx_wheel_l - t0) + t16 + t18;
-        let t24 = t20 * t22;
-        let t25 = t21 * t23;
-        (t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25)
+    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
+        let t10 = p.cx_wheel_l - t0;
+        let t11 = t2 + p.cy_wheel_l;
+        let t12 = p.cx_link1 * t3 - p.cy_link1 * t4;
+        let t13 = p.cx_link1 * t4 + p.cy_link1 * t3;
+        let t14 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
+        let t15 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
+        let t16 = p.cz_link2 * t5 - p.cx_link2 * t6;
+        let t17 = q[2].cos();
+        let t18 = q[2].sin();
+        let t19 = p.iyy_wheel_r + p.m_wheel_r * (t7 * t7 + p.cz_wheel_r * p.cz_wheel_r)
+            + t9 * p.m_wheel_r * t7 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t7);
+        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
     };
-    let (t26, t27, t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38) = {
-        let t26 = p.iyy_wheel_r
-            + p.m_wheel_r * (p.cz_wheel_r * p.cz_wheel_r + p.cx_wheel_r * p.cx_wheel_r);
-        let t27 = p.iyy_wheel_l
-            + p.m_wheel_l * (p.cz_wheel_l * p.cz_wheel_l + p.cx_wheel_l * p.cx_wheel_l);
-        let t28 = t15 + t17;
-        let t29 = t16 + t18;
-        let t30 = t20 * t28;
-        let t31 = t21 * t29;
-        let t32 = p.m_link2 * t3 * t13 * t20;
-        let t33 = p.m_link2 * t4 * t13 * t21;
-        let t34 = T::one() / p.r;
-        let t35 = qd[0] * t20 * t34;
-        let t36 = qd[1] * t21 * t34;
-        let t37 = t35 + t36 + t2 * qd[2] * t34;
-        let t38 = t35 + t36 - t1 * qd[2] * t34;
-        (t26, t27, t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38)
+    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
+        let t20 = p.iyy_wheel_l + p.m_wheel_l * (t10 * t10 + p.cz_wheel_l * p.cz_wheel_l)
+            + t9 * p.m_wheel_l * t10 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t10);
+        let t21 = T::one() / p.r;
+        let t22 = qd[0] * t17 * t21;
+        let t23 = qd[1] * t18 * t21;
+        let t24 = t2 * qd[2] * t21;
+        let t25 = t22 + t23 + t24;
+        let t26 = t1 * qd[2] * t21;
+        let t27 = t22 + t23 - t26;
+        let t28 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t29 = nalgebra::convert::<f64, T>(2.0_f64);
+        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
     };
-    let (t39, t40, t41, t42, t43, t44, t45, t46, t47, t48, t49, t50, t51) = {
-        let t39 = t21 * t22;
-        let t40 = t20 * t23;
-        let t41 = t21 * t28;
-        let t42 = t20 * t29;
-        let t43 = p.m_link2 * t3 * t13 * t21;
-        let t44 = p.m_link2 * t4 * t13 * t20;
-        let t45 = p.cx_link1 * t4 + p.cy_link1 * t3;
-        let t46 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-        let t47 = t3 * t46 - t3 * t12;
-        let t48 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t49 = t48 * t9 * t10 - t48 * t9 * t45;
-        let t50 = p.m_link1 * t49;
-        let t51 = t48 * t11 * t12 - t48 * t11 * t46;
-        (t39, t40, t41, t42, t43, t44, t45, t46, t47, t48, t49, t50, t51)
+    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
+        let t30 = t22 + t23 + t24 - t25;
+        let t31 = qd[2] * p.ixz_wheel_r;
+        let t32 = t22 + t23 - t26 - t27;
+        let t33 = qd[2] * p.ixz_wheel_l;
+        let t34 = (qd[3] * p.cx_link1 * t3 - qd[3] * p.cy_link1 * t4) + qd[2] * t12;
+        let t35 = qd[3] * p.cx_link1 * t4 + qd[3] * p.cy_link1 * t3 + qd[2] * t13;
+        let t36 = p.m_link1 * t34;
+        let t37 = p.m_link1 * t35;
+        let t38 = p.m_link1 * (t13 * t34 - t12 * t35);
+        let t39 = qd[3] * p.cx_link2 * t4 * t5;
+        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
     };
-    let (t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63, t64) = {
-        let t52 = p.m_link2 * t51;
-        let t53 = t4 * t12 * t13 - t4 * t13 * t46;
-        let t54 = p.m_link2 * t53;
-        let t55 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t56 = p.m_link1 * t9 + p.m_link2 * t11;
-        let t57 = p.m_link1 * t45 + p.m_link2 * t46;
-        let t58 = t20 * t56;
-        let t59 = t21 * t56;
-        let t60 = t20 * t57;
-        let t61 = t21 * t57;
-        let t62 = t50 + t52;
-        let t63 = p.cz_link2 * t3 * t5 - p.cx_link2 * t3 * t6;
-        let t64 = p.cz_link2 * t4 * t5 - p.cx_link2 * t4 * t6;
-        (t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63, t64)
+    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
+        let t40 = qd[4] * p.cx_link2 * t3 * t6;
+        let t41 = qd[3] * p.cy_link2 * t3;
+        let t42 = qd[3] * p.cz_link2 * t4 * t6;
+        let t43 = qd[4] * p.cz_link2 * t3 * t5;
+        let t44 = qd[3] * p.cx_link2 * t3 * t5 - qd[4] * p.cx_link2 * t4 * t6
+            - qd[3] * p.cy_link2 * t4 + qd[3] * p.cz_link2 * t3 * t6
+            + qd[4] * p.cz_link2 * t4 * t5;
+        let t45 = t44 + qd[2] * t14;
+        let t46 = t43 - t39 - t40 - t41 - t42 - qd[2] * t15;
+        let t47 = qd[4] * p.cx_link2 * t5 + qd[4] * p.cz_link2 * t6;
+        let t48 = qd[3] * t4 * t16 + t3 * t47 + qd[2] * t4 * t16;
+        let t49 = qd[3] * t3 * t16 - t4 * t47 + qd[2] * t3 * t16;
+        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
     };
-    let (t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77) = {
-        let t65 = p.cx_link2 * t5 + p.cz_link2 * t6;
-        let t66 = p.m_link2 * (t48 * t12 * t64 + t48 * t11 * t63);
-        let t67 = t3 * t12 * t65 - t3 * t13 * t64 + t4 * t13 * t63 - t4 * t11 * t65;
-        let t68 = p.m_link2 * t67;
-        let t69 = p.ixy_link2 * t5;
-        let t70 = p.iyz_link2 * t6;
-        let t71 = t5 * (p.ixz_link2 * t5 - p.ixx_link2 * t6);
-        let t72 = t6 * (t19 + p.ixx_link2 * t5);
-        let t73 = t6 * (p.izz_link2 * t5 - t19);
-        let t74 = t5 * (p.ixz_link2 * t5 + p.izz_link2 * t6);
-        let t75 = p.m_link2 * t20 * t64;
-        let t76 = p.m_link2 * t21 * t64;
-        let t77 = p.m_link2 * t20 * t63;
-        (t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77)
+    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
+        let t50 = p.m_link2 * t45;
+        let t51 = p.m_link2 * t46;
+        let t52 = p.m_link2 * (t15 * t45 + t14 * t46);
+        let t53 = qd[2] * t6 + qd[3] * t6;
+        let t54 = qd[2] * t5 + qd[3] * t5;
+        let t55 = p.ixx_link2 * t53;
+        let t56 = qd[4] * p.ixy_link2;
+        let t57 = qd[4] * p.iyy_link2;
+        let t58 = p.iyz_link2 * t54;
+        let t59 = p.ixz_link2 * t53;
+        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
-    let (t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90) = {
-        let t78 = p.m_link2 * t21 * t63;
-        let t79 = t66 - t71 + t72 - t73 - t74;
-        let t80 = p.m_link2 * t3 * t20 * t65;
-        let t81 = p.m_link2 * t3 * t21 * t65;
-        let t82 = p.m_link2 * t4 * t20 * t65;
-        let t83 = p.m_link2 * t4 * t21 * t65;
-        let t84 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t85 = t41 - t42 - t58 + t61;
-        let t86 = t43 + t44 + t75 + t78;
-        let t87 = qd[4] * t86;
-        let t88 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t89 = t30 + t31 + t59 + t60;
-        let t90 = t32 - t33 - t76 + t77;
-        (t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90)
+    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
+        let t60 = p.izz_link2 * t54;
+        let t61 = p.ixy_link2 * t54;
+        let t62 = qd[4] * p.ixz_link2;
+        let t63 = p.ixy_link2 * t54;
+        let t64 = p.iyy_link2 * t54;
+        let t65 = p.iyz_link2 * t53;
+        let t66 = p.iyz_link2 * t53;
+        let t67 = p.izz_link2 * t53;
+        let t68 = qd[4] * p.ixx_link2;
+        let t69 = qd[4] * p.ixz_link2;
+        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
-    let (t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101, t102, t103) = {
-        let t91 = qd[4] * t90;
-        let t92 = t39 - t40 - ((t39 - t40));
-        let t93 = t61 - t58 - ((t41 - t42));
-        let t94 = (t43 + t44) - t75 - t78;
-        let t95 = qd[4] * t94;
-        let t96 = (t24 + t25) - t24 - t25;
-        let t97 = (t30 + t31) - t59 - t60;
-        let t98 = t77 - t76 - ((t32 - t33));
-        let t99 = qd[4] * t98;
-        let t100 = qd[4] * t79;
-        let t101 = qd[0] * p.m_wheel_r * p.cz_wheel_r * t21
-            - qd[1] * p.m_wheel_r * p.cz_wheel_r * t20;
-        let t102 = qd[0] * p.m_wheel_l * p.cz_wheel_l * t21
-            - qd[1] * p.m_wheel_l * p.cz_wheel_l * t20;
-        let t103 = t48 * p.m_link1 * t49;
-        (t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101, t102, t103)
+    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
+        let t70 = p.ixx_link2 * t54;
+        let t71 = p.ixy_link2 * t53;
+        let t72 = qd[4] * p.iyz_link2;
+        let t73 = p.iyy_link2 * t53;
+        let t74 = qd[4] * p.izz_link2;
+        let t75 = p.ixz_link2 * t54;
+        let t76 = t6
+            * (t5
+                * (t68 + t71
+                    + t28
+                        * (qd[4] * p.izz_link2 - ((t57 - p.ixy_link2 * t53 + t58))
+                            - p.iyz_link2 * t54 - ((t68 + t71))))
+                - qd[4] * p.ixx_link2 * t5 - qd[4] * p.ixz_link2 * t6
+                - t6 * (t63 - t69 + t28 * (t62 - t61 - ((t63 - t69)))));
+        let t77 = t5
+            * (t5 * (t62 + t65 - t28 * (t66 + t69 + (t62 + t65)))
+                - qd[4] * p.ixz_link2 * t5 - qd[4] * p.izz_link2 * t6
+                - t6
+                    * (t58 - t74
+                        + t28
+                            * (t57 + t58 - qd[4] * p.ixx_link2 - ((t58 - t74))
+                                - t29 * p.ixy_link2 * t53)));
+        let t78 = qd[2] * p.m_base_link * p.cx_base_link + qd[2] * p.m_wheel_r * t7
+            + qd[2] * p.m_wheel_l * t10 + t36 + t50;
+        let t79 = t51 - qd[2] * p.m_base_link * p.cy_base_link - qd[2] * p.m_wheel_r * t8
+            - qd[2] * p.m_wheel_l * t11 - t37;
+        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
-    let (t104, t105, t106, t107, t108, t109, t110, t111, t112, t113, t114, t115, t116) = {
-        let t104 = t48 * p.m_link2 * t51;
-        let t105 = t54 + t66 - t71 + t72 - t73 - t74;
-        let t106 = qd[0] * t94;
-        let t107 = qd[1] * t98;
-        let t108 = t48 * p.m_link2 * t67;
-        let t109 = t55 * p.ixy_link2 * t5;
-        let t110 = t55 * p.iyz_link2 * t6;
-        let t111 = qd[1] * p.m_wheel_r * p.cz_wheel_r * t20
-            - qd[0] * p.m_wheel_r * p.cz_wheel_r * t21;
-        let t112 = qd[1] * p.m_wheel_l * p.cz_wheel_l * t20
-            - qd[0] * p.m_wheel_l * p.cz_wheel_l * t21;
-        let t113 = (t61 - t58);
-        let t114 = t41 - t42 - t113;
-        let t115 = t61 - t58 - t113;
-        let t116 = (t59 + t60);
-        (t104, t105, t106, t107, t108, t109, t110, t111, t112, t113, t114, t115, t116)
+    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
+        let t80 = t31 - qd[2] * p.m_wheel_r * p.cz_wheel_r * t7 + p.ixy_wheel_r * t30;
+        let t81 = t33 - qd[2] * p.m_wheel_l * p.cz_wheel_l * t10 + p.ixy_wheel_l * t32;
+        let t82 = t38 + t52 - t76 + t77;
+        let t83 = p.m_link2 * (t4 * t16 * t46 - t3 * t16 * t45)
+            - qd[4] * p.ixy_link2 * t5 - qd[4] * p.iyz_link2 * t6
+            - t6
+                * (t64 - t72
+                    + t28
+                        * (p.ixx_link2 * t54 - ((qd[4] * p.iyz_link2 - t59 + t60))
+                            + p.ixz_link2 * t53 - ((t64 - t72))))
+            + t5
+                * (t56 + t73
+                    + t28
+                        * (t56 - t55 + p.izz_link2 * t53 - ((t56 + t73))
+                            + t29 * p.ixz_link2 * t54));
+        let t84 = qd[2] * p.m_wheel_r * p.cz_wheel_r * t7 - qd[2] * p.ixz_wheel_r
+            + t28 * (t31 - ((p.ixy_wheel_r * t25 + t31)) - p.ixy_wheel_r * t25);
+        let t85 = qd[2] * p.m_wheel_l * p.cz_wheel_l * t10 - qd[2] * p.ixz_wheel_l
+            + t28 * (t33 - ((p.ixy_wheel_l * t27 + t33)) - p.ixy_wheel_l * t27);
+        let t86 = t36 + t50;
+        let t87 = t51 - t37;
+        let t88 = p.m_link2 * (t15 * t48 + t14 * t49)
+            - t6
+                * (t28
+                    * (t60 - t59 - p.iyy_link2 * t54 + (t59 + t70)
+                        + t29 * qd[4] * p.iyz_link2) - t59 - t70)
+            + t5
+                * (t28
+                    * ((t67 + t75) - ((t56 - t55 + p.ixz_link2 * t54))
+                        - qd[4] * p.ixy_link2 - p.iyy_link2 * t53) - t67 - t75);
+        let t89 = t17 * t17;
+        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
     };
-    let (t117, t118, t119, t120, t121, t122, t123, t124, t125, t126, t127, t128, t129) = {
-        let t117 = t116 - t30 - t31;
-        let t118 = t116 - t59 - t60;
-        let t119 = t62;
-        let t120 = t50 + t52 - t119;
-        let t121 = t66 - t71 + t72 - t73 - t74 - p.m_link2 * t53;
-        let t122 = (t75 + t78) - t43 - t44;
-        let t123 = t83 - t80 - ((t83 - t80));
-        let t124 = t32 - t33 - ((t77 - t76));
-        let t125 = (t81 + t82) - t81 - t82;
-        let t126 = qd[0] * t122;
-        let t127 = qd[1] * t124;
-        let t128 = t79;
-        let t129 = t54 - t128;
-        (t117, t118, t119, t120, t121, t122, t123, t124, t125, t126, t127, t128, t129)
-    };
-    let (t130, t131, t132, t133, t134, t135, t136, t137, t138, t139, t140, t141, t142) = {
-        let t130 = (t68 - t69 - t70);
-        let t131 = t68 - t69 - t70 - t130;
-        let t132 = t68 - t48 * p.m_link2 * t14 * t47 - t69 - t70 - t130;
-        let t133 = t20 * t20;
-        let t134 = p.m_wheel_r * p.cz_wheel_r * t20 + t20 * t26 * t34;
-        let t135 = p.m_wheel_l * p.cz_wheel_l * t20 + t20 * t27 * t34;
-        let t136 = t21 * t21;
-        let t137 = p.m_wheel_r * p.cz_wheel_r * t21 + t21 * t26 * t34;
-        let t138 = p.m_wheel_l * p.cz_wheel_l * t21 + t21 * t27 * t34;
-        let t139 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t7 + t2 * t26 * t34;
-        let t140 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t8 - t1 * t27 * t34;
-        let t141 = t84 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t34 * t133;
-        let t142 = t84 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t34 * t133;
-        (t130, t131, t132, t133, t134, t135, t136, t137, t138, t139, t140, t141, t142)
-    };
-    let (t143, t144, t145, t146, t147, t148, t149, t150) = {
-        let t143 = t88 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t34 * t136;
-        let t144 = t88 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t34 * t136;
-        let t145 = nalgebra::convert::<f64, T>(0.0875_f64);
-        let t146 = t145 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t21 * t34;
-        let t147 = nalgebra::convert::<f64, T>(0.0875_f64);
-        let t148 = t147 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t21 * t34;
-        let t149 = t147 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t20 * t34;
-        let t150 = t145 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t20 * t34;
-        (t143, t144, t145, t146, t147, t148, t149, t150)
+    let (t90, t91, t92, t93, t94, t95, t96) = {
+        let t90 = p.m_wheel_r * p.cz_wheel_r * t17 + t17 * t19 * t21;
+        let t91 = p.m_wheel_l * p.cz_wheel_l * t17 + t17 * t20 * t21;
+        let t92 = t18 * t18;
+        let t93 = p.m_wheel_r * p.cz_wheel_r * t18 + t18 * t19 * t21;
+        let t94 = p.m_wheel_l * p.cz_wheel_l * t18 + t18 * t20 * t21;
+        let t95 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t8 + t2 * t19 * t21;
+        let t96 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t11 - t1 * t20 * t21;
+        (t90, t91, t92, t93, t94, t95, t96)
     };
     let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
-    out0[(0, 0)] = -(qd[2] * p.m_wheel_r * p.cz_wheel_r * t20 * t21 * t34
-        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t20 * t21 * t34 + qd[2] * t21 * t34 * t134
-        + qd[2] * t21 * t34 * t135);
-    out0[(0, 1)] = t141 + t142 - t143 - t144 + qd[2] * t20 * t34 * t134
-        + qd[2] * t20 * t34 * t135;
-    out0[(0, 2)] = t84
-        * (qd[2] * (t55 * t21 * t22 - t55 * t20 * t23)
-            - p.m_wheel_r * p.cz_wheel_r * t21 * t37
-            - p.m_wheel_l * p.cz_wheel_l * t21 * t38 + qd[3] * t85 - t87)
-        + t84 * t20 * t34 * t111 + t84 * t20 * t34 * t112 - t146 + t148;
-    out0[(0, 3)] = t84
-        * (qd[2] * t85 - t87 + qd[3] * (t55 * t21 * t57 - t48 * t20 * t56));
-    out0[(0, 4)] = t84
-        * (qd[4] * (t55 * p.m_link2 * t4 * t21 * t65 - t48 * p.m_link2 * t3 * t20 * t65)
-            - qd[2] * t86 - qd[3] * t86);
-    out0[(1, 0)] = t141 + t142 - t143 - t144 - qd[2] * t21 * t34 * t137
-        - qd[2] * t21 * t34 * t138;
-    out0[(1, 1)] = qd[2] * p.m_wheel_r * p.cz_wheel_r * t20 * t21 * t34
-        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t20 * t21 * t34 + qd[2] * t20 * t34 * t137
-        + qd[2] * t20 * t34 * t138;
-    out0[(1, 2)] = t84
-        * (p.m_wheel_r * p.cz_wheel_r * t20 * t37
-            - qd[2] * (t48 * t20 * t22 + t55 * t21 * t23)
-            + p.m_wheel_l * p.cz_wheel_l * t20 * t38 - qd[3] * t89 + t91)
-        + t84 * t21 * t34 * t111 + t84 * t21 * t34 * t112 + t149 - t150;
-    out0[(1, 3)] = t84
-        * (t91 - qd[2] * t89 - qd[3] * (t48 * t21 * t56 + t48 * t20 * t57));
-    out0[(1, 4)] = t84
-        * (qd[2] * t90 + qd[3] * t90
-            - qd[4]
-                * (t48 * p.m_link2 * t3 * t21 * t65 + t48 * p.m_link2 * t4 * t20 * t65));
-    out0[(2, 0)] = t84
-        * (p.m_wheel_r * p.cz_wheel_r * t21 * t37
-            + p.m_wheel_l * p.cz_wheel_l * t21 * t38 + qd[2] * t92 + qd[3] * t93 + t95)
-        - t146 + t148 + t84 * t20 * t34 * t101 + t84 * t20 * t34 * t102
-        - qd[2] * t21 * t34 * t139 - qd[2] * t21 * t34 * t140;
-    out0[(2, 1)] = t84
-        * (qd[2] * t96 - p.m_wheel_r * p.cz_wheel_r * t20 * t37
-            - p.m_wheel_l * p.cz_wheel_l * t20 * t38 + qd[3] * t97 + t99) + t149 - t150
-        + t84 * t21 * t34 * t101 + t84 * t21 * t34 * t102 + qd[2] * t20 * t34 * t139
-        + qd[2] * t20 * t34 * t140;
-    out0[(2, 2)] = t84 * (qd[0] * t92 + qd[1] * t96 + qd[3] * t62 + t100)
-        + t147 * t34 * t111 - t145 * t34 * t112 + t147 * t34 * t101 - t145 * t34 * t102;
-    out0[(2, 3)] = t84
-        * (qd[0] * t93 + qd[1] * t97 + qd[2] * t62 + qd[3] * (t103 + t104)
-            + qd[4] * t105);
-    out0[(2, 4)] = t84
-        * (t106 + t107 + qd[2] * t79 + qd[3] * t105 + qd[4] * (t108 - t109 - t110));
-    out0[(3, 0)] = t84 * (t95 + qd[2] * t114 + qd[3] * t115);
-    out0[(3, 1)] = t84 * (t99 + qd[2] * t117 + qd[3] * t118);
-    out0[(3, 2)] = t84
-        * (qd[0] * t114 + qd[1] * t117 - qd[2] * t62 + qd[3] * t120 + qd[4] * t121);
-    out0[(3, 3)] = t84
-        * (t100 + qd[0] * t115 + qd[1] * t118 + qd[2] * t120
-            + qd[3] * (t103 + t104 - t119));
-    out0[(3, 4)] = t84
-        * (t106 + t107 + qd[2] * t121 + qd[3] * t79
-            + qd[4] * (t108 - t109 - t110 + t55 * p.m_link2 * t14 * t47));
-    out0[(4, 0)] = t84 * (qd[2] * t122 + qd[3] * t122 + qd[4] * t123);
-    out0[(4, 1)] = t84 * (qd[2] * t124 + qd[3] * t124 + qd[4] * t125);
-    out0[(4, 2)] = t84 * (t126 + t127 - qd[2] * t79 + qd[3] * t129 + qd[4] * t131);
-    out0[(4, 3)] = t84
-        * (t126 + t127 + qd[2] * t129 + qd[3] * (t48 * p.m_link2 * t53 - t128)
-            + qd[4] * t132);
-    out0[(4, 4)] = t84
-        * (qd[0] * t123 + qd[1] * t125 + qd[2] * t131 + qd[3] * t132
-            + qd[4] * p.m_link2
-                * (t48 * t14 * (t4 * t64 + t3 * t63) - t48 * t13 * t65 * t3 * t3
-                    - t48 * t13 * t65 * t4 * t4));
+    out0[(0, 0)] = -(qd[2] * p.m_wheel_r * p.cz_wheel_r * t17 * t18 * t21
+        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t17 * t18 * t21 + qd[2] * t18 * t21 * t90
+        + qd[2] * t18 * t21 * t91);
+    out0[(0, 1)] = qd[2] * t17 * t21 * t90
+        - qd[2] * p.m_wheel_r * p.cz_wheel_r * t21 * t92
+        - qd[2] * p.m_wheel_l * p.cz_wheel_l * t21 * t92 + qd[2] * t17 * t21 * t91;
+    out0[(0, 2)] = t17 * t21 * t80 - t17 * t78 - t18 * t79 + t17 * t21 * t81
+        - t1 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t18 * t21
+        + t2 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t18 * t21;
+    out0[(0, 3)] = -(t17 * t86 + t18 * t87);
+    out0[(0, 4)] = -(p.m_link2 * t17 * t48 + p.m_link2 * t18 * t49);
+    out0[(1, 0)] = qd[2] * p.m_wheel_r * p.cz_wheel_r * t21 * t89
+        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t21 * t89 - qd[2] * t18 * t21 * t93
+        - qd[2] * t18 * t21 * t94;
+    out0[(1, 1)] = qd[2] * p.m_wheel_r * p.cz_wheel_r * t17 * t18 * t21
+        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t17 * t18 * t21 + qd[2] * t17 * t21 * t93
+        + qd[2] * t17 * t21 * t94;
+    out0[(1, 2)] = t17 * t79 - t18 * t78 + t18 * t21 * t80 + t18 * t21 * t81
+        + t2 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t17 * t21
+        - t1 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t17 * t21;
+    out0[(1, 3)] = t17 * t87 - t18 * t86;
+    out0[(1, 4)] = p.m_link2 * t17 * t49 - p.m_link2 * t18 * t48;
+    out0[(2, 0)] = t17 * t21 * t84 + t17 * t21 * t85 - qd[2] * t18 * t21 * t95
+        - qd[2] * t18 * t21 * t96;
+    out0[(2, 1)] = t18 * t21 * t84 + t18 * t21 * t85 + qd[2] * t17 * t21 * t95
+        + qd[2] * t17 * t21 * t96;
+    out0[(2, 2)] = p.ixz_wheel_r * t30 - p.ixz_wheel_r * t25 - p.ixz_wheel_l * t27
+        + p.ixz_wheel_l * t32 + t38 + t52 - t76 + t77 + t2 * t21 * t80 - t1 * t21 * t81
+        + t2 * t21 * t84 - t1 * t21 * t85;
+    out0[(2, 3)] = t82;
+    out0[(2, 4)] = t88;
+    out0[(3, 2)] = t82;
+    out0[(3, 3)] = t82;
+    out0[(3, 4)] = t88;
+    out0[(4, 2)] = t83;
+    out0[(4, 3)] = t83;
+    out0[(4, 4)] = p.m_link2
+        * (t4 * t16 * t49 - t3 * t16 * t48
+            - (t4 * t15 + t3 * t14)
+                * (qd[3] * t4 * t14 - qd[3] * t3 * t15 - t4 * t44
+                    - t3 * (t43 - t39 - t40 - t41 - t42))) - t61 - t66
+        + t28 * (t63 + t65 + (t61 + t66));
     out0
 }
 ///  G(q), 5: G = T^T G_f, the gradient of the potential energy.
@@ -982,146 +980,170 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
         let t3 = q[3].cos();
         let t4 = q[3].sin();
-        let t5 = q[4].cos();
-        let t6 = q[4].sin();
-        let t7 = p.cx_wheel_r - t0;
-        let t8 = p.cy_wheel_r - t1;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8)
+        let t5 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t6 = q[4].cos();
+        let t7 = q[4].sin();
+        let t8 = p.cx_wheel_r - t0;
+        let t9 = p.cy_wheel_r - t1;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
     };
-    let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
-        let t9 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t10 = p.cx_wheel_l - t0;
-        let t11 = t2 + p.cy_wheel_l;
-        let t12 = p.cx_link1 * t3 - p.cy_link1 * t4;
-        let t13 = p.cx_link1 * t4 + p.cy_link1 * t3;
-        let t14 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
-        let t15 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-        let t16 = p.cz_link2 * t5 - p.cx_link2 * t6;
-        let t17 = t4 * t15 + t3 * t14;
-        (t9, t10, t11, t12, t13, t14, t15, t16, t17)
+    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
+        let t10 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t11 = p.cx_wheel_l - t0;
+        let t12 = t2 + p.cy_wheel_l;
+        let t13 = p.cx_link1 * t3 - p.cy_link1 * t4;
+        let t14 = p.cx_link1 * t4 + p.cy_link1 * t3;
+        let t15 = p.cx_link2 * t3 * t6 - p.cy_link2 * t4 + p.cz_link2 * t3 * t7;
+        let t16 = p.cx_link2 * t4 * t6 + p.cy_link2 * t3 + p.cz_link2 * t4 * t7;
+        let t17 = t5 - p.cx_link2 * t7 + p.cz_link2 * t6;
+        let t18 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t19 = t8 * t8;
+        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
     };
-    let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
-        let t18 = p.m_wheel_r * p.cz_wheel_r * t8;
-        let t19 = p.m_wheel_l * p.cz_wheel_l * t11;
-        let t20 = p.m_link1 * t13;
-        let t21 = p.m_link1 * t12;
-        let t22 = p.m_link1 * (t13 * t13 + t12 * t12);
-        let t23 = p.m_link2 * t15;
-        let t24 = p.m_link2 * t14;
-        let t25 = p.m_link2 * (t15 * t15 + t14 * t14);
-        let t26 = p.m_link2 * (t4 * t14 * t16 - t3 * t15 * t16);
-        (t18, t19, t20, t21, t22, t23, t24, t25, t26)
+    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
+        let t20 = p.m_wheel_r * p.cz_wheel_r * t9;
+        let t21 = t11 * t11;
+        let t22 = p.m_wheel_l * p.cz_wheel_l * t12;
+        let t23 = p.m_link1 * t13;
+        let t24 = p.m_link1 * (t14 * t14 + t13 * t13);
+        let t25 = p.m_link2 * t15;
+        let t26 = t16 * t16;
+        let t27 = t15 * t15;
+        let t28 = p.m_link2 * (t26 + t27);
+        let t29 = t7 * (p.ixz_link2 * t6 - p.ixx_link2 * t7);
+        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
     };
-    let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
-        let t27 = t16 * t16;
-        let t28 = p.ixy_link2 * t6;
-        let t29 = p.iyz_link2 * t5;
-        let t30 = t6 * (p.ixz_link2 * t5 - p.ixx_link2 * t6);
-        let t31 = t5 * (p.izz_link2 * t5 - p.ixz_link2 * t6);
-        let t32 = q[2].cos();
-        let t33 = q[2].sin();
-        let t34 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11
-            + t20 + t23;
-        let t35 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
-            + t21 + t24;
-        (t27, t28, t29, t30, t31, t32, t33, t34, t35)
+    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
+        let t30 = t6 * (p.izz_link2 * t6 - p.ixz_link2 * t7);
+        let t31 = q[2].cos();
+        let t32 = q[2].sin();
+        let t33 = p.m_link1 * t14;
+        let t34 = p.m_link2 * t16;
+        let t35 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11
+            + t23 + t25;
+        let t36 = t31 * t35;
+        let t37 = t32 * t35;
+        let t38 = p.iyz_wheel_r - t20;
+        let t39 = p.iyz_wheel_l - t22;
+        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
     };
-    let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
-        let t36 = t32 * t34;
-        let t37 = t33 * t34;
-        let t38 = t32 * t35;
-        let t39 = t33 * t35;
-        let t40 = p.iyz_wheel_r - t18;
-        let t41 = p.iyz_wheel_l - t19;
-        let t42 = t26 - t28 + t29;
-        let t43 = p.iyy_wheel_r
-            + p.m_wheel_r * (p.cz_wheel_r * p.cz_wheel_r + p.cx_wheel_r * p.cx_wheel_r);
-        let t44 = p.iyy_wheel_l
-            + p.m_wheel_l * (p.cz_wheel_l * p.cz_wheel_l + p.cx_wheel_l * p.cx_wheel_l);
-        (t36, t37, t38, t39, t40, t41, t42, t43, t44)
+    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
+        let t40 = t23 + t25;
+        let t41 = p.ixx_link2 * t3 * t6 - p.ixy_link2 * t4 + p.ixz_link2 * t3 * t7;
+        let t42 = p.ixy_link2 * t3 * t6 - p.iyy_link2 * t4 + p.iyz_link2 * t3 * t7;
+        let t43 = p.ixz_link2 * t3 * t6 - p.iyz_link2 * t4 + p.izz_link2 * t3 * t7;
+        let t44 = p.ixx_link2 * t4 * t6 + p.ixy_link2 * t3 + p.ixz_link2 * t4 * t7;
+        let t45 = p.ixz_link2 * t4 * t6 + p.iyz_link2 * t3 + p.izz_link2 * t4 * t7;
+        let t46 = t17 * t17;
+        let t47 = t4 * t6 * t41 + t3 * t42 + t4 * t7 * t43 - p.m_link2 * t15 * t16;
+        let t48 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t9 + p.m_wheel_l * t12
+            + t33 + t34;
+        let t49 = t33 + t34;
+        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
     };
-    let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
-        let t45 = t20 + t23;
-        let t46 = t21 + t24;
-        let t47 = t32 * t45 + t33 * t46;
-        let t48 = t32 * t46 - t33 * t45;
-        let t49 = p.m_link2 * t3 * t16 * t32 - p.m_link2 * t4 * t16 * t33;
-        let t50 = p.m_link2 * t3 * t16 * t33 + p.m_link2 * t4 * t16 * t32;
-        let t51 = T::one() / p.r;
-        let t52 = t32 * t32;
-        let t53 = p.m_wheel_r * p.cz_wheel_r * t32 * t33 * t51;
-        (t45, t46, t47, t48, t49, t50, t51, t52, t53)
+    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
+        let t50 = t4 * (t6 * t43 - t7 * t41 - p.m_link2 * t15 * t17);
+        let t51 = t3 * (t6 * t45 - t7 * t44 - p.m_link2 * t16 * t17);
+        let t52 = t18 * p.m_link2 * t4 * t15;
+        let t53 = t5 * p.m_link2 * t3 * t16;
+        let t54 = t51 - t50 - t52 + t53;
+        let t55 = p.m_link2 * t3 * t17 - t18 * p.m_link2 * t3;
+        let t56 = p.m_link2 * t4 * t17 - t18 * p.m_link2 * t4;
+        let t57 = t31 * t48;
+        let t58 = t32 * t48;
+        let t59 = p.iyy_wheel_r + p.m_wheel_r * (t19 + p.cz_wheel_r * p.cz_wheel_r)
+            + t10 * p.m_wheel_r * t8 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t8);
+        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
-    let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
-        let t54 = p.m_wheel_l * p.cz_wheel_l * t32 * t33 * t51;
-        let t55 = p.m_wheel_r * p.cz_wheel_r * t32 + t32 * t43 * t51;
-        let t56 = p.m_wheel_l * p.cz_wheel_l * t32 + t32 * t44 * t51;
-        let t57 = t33 * t33;
-        let t58 = p.m_wheel_r * p.cz_wheel_r * t33 + t33 * t43 * t51;
-        let t59 = p.m_wheel_l * p.cz_wheel_l * t33 + t33 * t44 * t51;
-        let t60 = p.iyz_wheel_r - t18 + t2 * t43 * t51;
-        let t61 = p.iyz_wheel_l - t19 - t1 * t44 * t51;
-        let t62 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t51 * t52
-            + p.m_wheel_l * p.cz_wheel_l * t51 * t52 + t32 * t51 * t55 + t32 * t51 * t56;
-        (t54, t55, t56, t57, t58, t59, t60, t61, t62)
+    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
+        let t60 = p.iyy_wheel_l + p.m_wheel_l * (t21 + p.cz_wheel_l * p.cz_wheel_l)
+            + t10 * p.m_wheel_l * t11 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t11);
+        let t61 = t32 * t40 + t31 * t49;
+        let t62 = t31 * t40 - t32 * t49;
+        let t63 = t31 * t55 - t32 * t56;
+        let t64 = t32 * t55 + t31 * t56;
+        let t65 = T::one() / p.r;
+        let t66 = t31 * t31;
+        let t67 = p.m_wheel_r * p.cz_wheel_r * t31 * t32 * t65;
+        let t68 = p.m_wheel_l * p.cz_wheel_l * t31 * t32 * t65;
+        let t69 = p.m_wheel_r * p.cz_wheel_r * t31 + t31 * t59 * t65;
+        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
-    let (t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
-        let t63 = t53 + t54 + t33 * t51 * t55 + t33 * t51 * t56;
-        let t64 = t32 * t40 * t51 - t36 - t39 + t32 * t41 * t51 + t2 * t51 * t55
-            - t1 * t51 * t56;
-        let t65 = t53 + t54 + t32 * t51 * t58 + t32 * t51 * t59;
-        let t66 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t51 * t57
-            + p.m_wheel_l * p.cz_wheel_l * t51 * t57 + t33 * t51 * t58 + t33 * t51 * t59;
-        let t67 = t38 - t37 + t33 * t40 * t51 + t33 * t41 * t51 + t2 * t51 * t58
-            - t1 * t51 * t59;
-        let t68 = t32 * t62 + t33 * t65;
-        let t69 = t32 * t63 + t33 * t66;
-        let t70 = t33 * t48 - t32 * t47;
-        let t71 = t32 * t49 + t33 * t50;
-        (t63, t64, t65, t66, t67, t68, t69, t70, t71)
+    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
+        let t70 = p.m_wheel_l * p.cz_wheel_l * t31 + t31 * t60 * t65;
+        let t71 = t32 * t32;
+        let t72 = p.m_wheel_r * p.cz_wheel_r * t32 + t32 * t59 * t65;
+        let t73 = p.m_wheel_l * p.cz_wheel_l * t32 + t32 * t60 * t65;
+        let t74 = p.iyz_wheel_r - t20 + t2 * t59 * t65;
+        let t75 = p.iyz_wheel_l - t22 - t1 * t60 * t65;
+        let t76 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t65 * t66
+            + p.m_wheel_l * p.cz_wheel_l * t65 * t66 + t31 * t65 * t69 + t31 * t65 * t70;
+        let t77 = t67 + t68 + t32 * t65 * t69 + t32 * t65 * t70;
+        let t78 = t31 * t38 * t65 - t37 - t57 + t31 * t39 * t65 + t2 * t65 * t69
+            - t1 * t65 * t70;
+        let t79 = t67 + t68 + t31 * t65 * t72 + t31 * t65 * t73;
+        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
-    let (t72, t73, t74, t75) = {
-        let t72 = t2 * p.m_wheel_r * p.cz_wheel_r * t32 * t51 - t36 - t39
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t32 * t51 + t32 * t51 * t60
-            + t32 * t51 * t61 - t0 * t33 * t62 + t9 * t32 * t65;
-        let t73 = t38 - t37 + t2 * p.m_wheel_r * p.cz_wheel_r * t33 * t51
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t33 * t51 + t33 * t51 * t60
-            + t33 * t51 * t61 - t0 * t33 * t63 + t9 * t32 * t66;
-        let t74 = p.izz_link1 + t22 + t25 - t30 + t31 + t0 * t33 * t47 + t9 * t32 * t48;
-        let t75 = t26 - t28 + t29 - t0 * t33 * t49 + t9 * t32 * t50;
-        (t72, t73, t74, t75)
+    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
+        let t80 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t65 * t71
+            + p.m_wheel_l * p.cz_wheel_l * t65 * t71 + t32 * t65 * t72 + t32 * t65 * t73;
+        let t81 = t36 - t58 + t32 * t38 * t65 + t32 * t39 * t65 + t2 * t65 * t72
+            - t1 * t65 * t73;
+        let t82 = t31 * t76 + t32 * t79;
+        let t83 = t31 * t77 + t32 * t80;
+        let t84 = t32 * t62 - t31 * t61;
+        let t85 = t31 * t63 + t32 * t64;
+        let t86 = t2 * p.m_wheel_r * p.cz_wheel_r * t31 * t65 - t37 - t57
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t31 * t65 + t31 * t65 * t74
+            + t31 * t65 * t75 - t0 * t32 * t76 + t10 * t31 * t79;
+        let t87 = t36 - t58 + t2 * p.m_wheel_r * p.cz_wheel_r * t32 * t65
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t32 * t65 + t32 * t65 * t74
+            + t32 * t65 * t75 - t0 * t32 * t77 + t10 * t31 * t80;
+        let t88 = p.izz_link1 + t24 + t28 - t29 + t30 + t0 * t32 * t61 + t10 * t31 * t62;
+        let t89 = t51 - t50 - t52 + t53 - t0 * t32 * t63 + t10 * t31 * t64;
+        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
     };
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = t32 * t68 + t33 * t69;
-    out0[(0, 1)] = t32 * t64 + t33 * t67 - t0 * t33 * t68 + t9 * t32 * t69;
-    out0[(0, 2)] = t70;
-    out0[(0, 3)] = t71;
-    out0[(1, 0)] = t32 * t72 + t33 * t73;
+    out0[(0, 0)] = t31 * t82 + t32 * t83;
+    out0[(0, 1)] = t31 * t78 + t32 * t81 - t0 * t32 * t82 + t10 * t31 * t83;
+    out0[(0, 2)] = t84;
+    out0[(0, 3)] = t85;
+    out0[(1, 0)] = t31 * t86 + t32 * t87;
     out0[(1, 1)] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_wheel_r * (t8 * t8 + t7 * t7) + p.m_wheel_l * (t11 * t11 + t10 * t10) + t22
-        + t25 - t30 + t31 + t2 * t40 * t51 - t1 * t41 * t51 + t2 * t51 * t60
-        - t1 * t51 * t61 - t0 * t33 * t64 + t9 * t32 * t67 - t0 * t33 * t72
-        + t9 * t32 * t73;
-    out0[(1, 2)] = t74;
-    out0[(1, 3)] = t75;
-    out0[(2, 0)] = t70;
-    out0[(2, 1)] = t74;
-    out0[(2, 2)] = p.izz_link1 + t22 + t25 - t30 + t31;
-    out0[(2, 3)] = t42;
-    out0[(3, 0)] = t71;
-    out0[(3, 1)] = t75;
-    out0[(3, 2)] = t42;
-    out0[(3, 3)] = p.iyy_link2 + p.m_link2 * (t27 * t3 * t3 + t27 * t4 * t4 + t17 * t17);
+        + p.m_wheel_r * (t9 * t9 + t19) + p.m_wheel_l * (t12 * t12 + t21) + t24 + t28
+        - t29 + t30 + t2 * t38 * t65 - t1 * t39 * t65 + t2 * t65 * t74 - t1 * t65 * t75
+        - t0 * t32 * t78 + t10 * t31 * t81 - t0 * t32 * t86 + t10 * t31 * t87;
+    out0[(1, 2)] = t88;
+    out0[(1, 3)] = t89;
+    out0[(2, 0)] = t84;
+    out0[(2, 1)] = t88;
+    out0[(2, 2)] = p.izz_link1 + t24 + t28 - t29 + t30;
+    out0[(2, 3)] = t54;
+    out0[(3, 0)] = t85;
+    out0[(3, 1)] = t89;
+    out0[(3, 2)] = t54;
+    out0[(3, 3)] = t3
+        * (t3
+            * (t4 * t6 * t44
+                + t3 * (p.ixy_link2 * t4 * t6 + p.iyy_link2 * t3 + p.iyz_link2 * t4 * t7)
+                + t4 * t7 * t45 + p.m_link2 * (t27 + t46)) - t4 * t47
+            - t18 * p.m_link2 * t3 * t17)
+        - t4
+            * (t3 * t47
+                - t4
+                    * (t3 * t6 * t41 - t4 * t42 + t3 * t7 * t43
+                        + p.m_link2 * (t26 + t46)) + t5 * p.m_link2 * t4 * t17)
+        - t18 * t3 * t55 - t18 * t4 * t56;
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 4 x 4, with d/dt(Mbar) - 2 Cbar skew.
@@ -1144,7 +1166,7 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13) = {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11) = {
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
@@ -1152,495 +1174,267 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t4 = q[3].sin();
         let t5 = q[4].cos();
         let t6 = q[4].sin();
-        let t7 = p.cy_wheel_r - t1;
-        let t8 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t9 = t2 + p.cy_wheel_l;
-        let t10 = p.cx_link1 * t3 - p.cy_link1 * t4;
-        let t11 = p.cx_link1 * t4 + p.cy_link1 * t3;
-        let t12 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
-        let t13 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13)
+        let t7 = p.cx_wheel_r - t0;
+        let t8 = p.cy_wheel_r - t1;
+        let t9 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t10 = p.cx_wheel_l - t0;
+        let t11 = t2 + p.cy_wheel_l;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11)
     };
-    let (t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27) = {
-        let t14 = p.cz_link2 * t5 - p.cx_link2 * t6;
-        let t15 = t4 * t13 + t3 * t12;
-        let t16 = p.m_link1 * t11;
-        let t17 = p.m_link1 * t10;
-        let t18 = p.m_link2 * t13;
-        let t19 = p.m_link2 * t12;
-        let t20 = p.ixz_link2 * t6;
-        let t21 = q[2].cos();
-        let t22 = q[2].sin();
-        let t23 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t9
-            + t16 + t18;
-        let t24 = p.m_base_link * p.cx_base_link + p.m_wheel_r * (p.cx_wheel_r - t0)
-            + p.m_wheel_l * (p.cx_wheel_l - t0) + t17 + t19;
-        let t25 = t21 * t23;
-        let t26 = t22 * t24;
-        let t27 = p.iyy_wheel_r
-            + p.m_wheel_r * (p.cz_wheel_r * p.cz_wheel_r + p.cx_wheel_r * p.cx_wheel_r);
-        (t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27)
+    let (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23) = {
+        let t12 = p.cx_link1 * t3 - p.cy_link1 * t4;
+        let t13 = p.cx_link1 * t4 + p.cy_link1 * t3;
+        let t14 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
+        let t15 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
+        let t16 = p.cx_link2 * t6;
+        let t17 = p.cz_link2 * t5;
+        let t18 = t17 - t16;
+        let t19 = nalgebra::convert::<f64, T>(0.151_f64) - t16 + t17;
+        let t20 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t21 = p.m_link1 * t12;
+        let t22 = p.m_link2 * t14;
+        let t23 = q[2].cos();
+        (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23)
     };
-    let (t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41) = {
-        let t28 = p.iyy_wheel_l
-            + p.m_wheel_l * (p.cz_wheel_l * p.cz_wheel_l + p.cx_wheel_l * p.cx_wheel_l);
-        let t29 = t16 + t18;
-        let t30 = t17 + t19;
-        let t31 = t21 * t29;
-        let t32 = t22 * t30;
-        let t33 = t31 + t32;
-        let t34 = t21 * t30 - t22 * t29;
-        let t35 = p.m_link2 * t3 * t14 * t21;
-        let t36 = p.m_link2 * t4 * t14 * t22;
-        let t37 = t35 - t36;
-        let t38 = p.m_link2 * t3 * t14 * t22 + p.m_link2 * t4 * t14 * t21;
+    let (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
+        let t24 = q[2].sin();
+        let t25 = p.m_link1 * t13;
+        let t26 = p.m_link2 * t15;
+        let t27 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
+            + t21 + t22;
+        let t28 = t21 + t22;
+        let t29 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11
+            + t25 + t26;
+        let t30 = t25 + t26;
+        let t31 = p.m_link2 * t3 * t19 - t20 * p.m_link2 * t3;
+        let t32 = p.m_link2 * t4 * t19 - t20 * p.m_link2 * t4;
+        let t33 = p.iyy_wheel_r + p.m_wheel_r * (t7 * t7 + p.cz_wheel_r * p.cz_wheel_r)
+            + t9 * p.m_wheel_r * t7 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t7);
+        let t34 = p.iyy_wheel_l + p.m_wheel_l * (t10 * t10 + p.cz_wheel_l * p.cz_wheel_l)
+            + t9 * p.m_wheel_l * t10 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t10);
+        let t35 = t24 * t28 + t23 * t30;
+        (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35)
+    };
+    let (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47) = {
+        let t36 = t23 * t28 - t24 * t30;
+        let t37 = t23 * t31 - t24 * t32;
+        let t38 = t24 * t31 + t23 * t32;
         let t39 = T::one() / p.r;
-        let t40 = t22 * t23;
-        let t41 = t21 * t24;
-        (t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41)
+        let t40 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t41 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t42 = t23 * t23;
+        let t43 = p.m_wheel_r * p.cz_wheel_r * t23 * t24 * t39;
+        let t44 = p.m_wheel_l * p.cz_wheel_l * t23 * t24 * t39;
+        let t45 = p.m_wheel_r * p.cz_wheel_r * t23 + t23 * t33 * t39;
+        let t46 = p.m_wheel_l * p.cz_wheel_l * t23 + t23 * t34 * t39;
+        let t47 = t24 * t24;
+        (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
     };
-    let (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55) = {
-        let t42 = t22 * t29;
-        let t43 = t21 * t30;
-        let t44 = p.m_link2 * t3 * t14 * t22;
-        let t45 = p.m_link2 * t4 * t14 * t21;
-        let t46 = p.cx_link1 * t4 + p.cy_link1 * t3;
-        let t47 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-        let t48 = t3 * t47 - t3 * t13;
-        let t49 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t50 = t49 * t10 * t11 - t49 * t10 * t46;
-        let t51 = p.m_link1 * t50;
-        let t52 = t49 * t12 * t13 - t49 * t12 * t47;
-        let t53 = p.m_link2 * t52;
-        let t54 = t4 * t13 * t14 - t4 * t14 * t47;
-        let t55 = p.m_link2 * t54;
-        (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55)
+    let (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
+        let t48 = p.m_wheel_r * p.cz_wheel_r * t24 + t24 * t33 * t39;
+        let t49 = p.m_wheel_l * p.cz_wheel_l * t24 + t24 * t34 * t39;
+        let t50 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t8 + t2 * t33 * t39;
+        let t51 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t11 - t1 * t34 * t39;
+        let t52 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t39 * t42
+            + p.m_wheel_l * p.cz_wheel_l * t39 * t42 + t23 * t39 * t45 + t23 * t39 * t46;
+        let t53 = t43 + t44 + t24 * t39 * t45 + t24 * t39 * t46;
+        let t54 = t43 + t44 + t23 * t39 * t48 + t23 * t39 * t49;
+        let t55 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t39 * t47
+            + p.m_wheel_l * p.cz_wheel_l * t39 * t47 + t24 * t39 * t48 + t24 * t39 * t49;
+        let t56 = t23 * t52 + t24 * t54;
+        let t57 = t23 * t53 + t24 * t55;
+        let t58 = t2 * p.m_wheel_r * p.cz_wheel_r * t23 * t39 - t24 * t27 - t23 * t29
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t23 * t39 + t23 * t39 * t50
+            + t23 * t39 * t51 - t0 * t24 * t52 + t9 * t23 * t54;
+        let t59 = t23 * t27 - t24 * t29 + t2 * p.m_wheel_r * p.cz_wheel_r * t24 * t39
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t24 * t39 + t24 * t39 * t50
+            + t24 * t39 * t51 - t0 * t24 * t53 + t9 * t23 * t55;
+        (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
-    let (t56, t57, t58, t59, t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t56 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t57 = p.m_link1 * t10 + p.m_link2 * t12;
-        let t58 = p.m_link1 * t46 + p.m_link2 * t47;
-        let t59 = t21 * t57;
-        let t60 = t22 * t57;
-        let t61 = t21 * t58;
-        let t62 = t22 * t58;
-        let t63 = t51 + t53;
-        let t64 = p.cz_link2 * t3 * t5 - p.cx_link2 * t3 * t6;
-        let t65 = p.cz_link2 * t4 * t5 - p.cx_link2 * t4 * t6;
-        let t66 = p.cx_link2 * t5 + p.cz_link2 * t6;
-        let t67 = p.m_link2 * (t49 * t13 * t65 + t49 * t12 * t64);
-        let t68 = t3 * t13 * t66 - t3 * t14 * t65 + t4 * t14 * t64 - t4 * t12 * t66;
-        let t69 = p.m_link2 * t68;
-        (t56, t57, t58, t59, t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
+    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
+        let t60 = t23 * t39 * (nu[0] * t23 - t0 * nu[1] * t24);
+        let t61 = t24 * t39 * (nu[0] * t24 + t9 * nu[1] * t23);
+        let t62 = t2 * nu[1] * t39;
+        let t63 = t60 + t61 + t62;
+        let t64 = t1 * nu[1] * t39;
+        let t65 = t60 + t61 - t64;
+        let t66 = t60 + t61 + t62 - t63;
+        let t67 = nu[1] * p.ixz_wheel_r;
+        let t68 = t60 + t61 - t64 - t65;
+        let t69 = nu[1] * p.ixz_wheel_l;
+        let t70 = (nu[2] * p.cx_link1 * t3 - nu[2] * p.cy_link1 * t4) + nu[1] * t12;
+        let t71 = nu[2] * p.cx_link1 * t4 + nu[2] * p.cy_link1 * t3 + nu[1] * t13;
+        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71)
     };
-    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83) = {
-        let t70 = p.ixy_link2 * t5;
-        let t71 = p.iyz_link2 * t6;
-        let t72 = t5 * (p.ixz_link2 * t5 - p.ixx_link2 * t6);
-        let t73 = t6 * (t20 + p.ixx_link2 * t5);
-        let t74 = t6 * (p.izz_link2 * t5 - t20);
-        let t75 = t5 * (p.ixz_link2 * t5 + p.izz_link2 * t6);
-        let t76 = p.m_link2 * t21 * t65;
-        let t77 = p.m_link2 * t22 * t65;
-        let t78 = p.m_link2 * t21 * t64;
-        let t79 = p.m_link2 * t22 * t64;
-        let t80 = t67 - t72 + t73 - t74 - t75;
-        let t81 = p.m_link2 * t3 * t21 * t66;
-        let t82 = p.m_link2 * t3 * t22 * t66;
-        let t83 = p.m_link2 * t4 * t21 * t66;
-        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83)
+    let (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83) = {
+        let t72 = p.m_link1 * t70;
+        let t73 = p.m_link1 * t71;
+        let t74 = p.m_link1 * (t13 * t70 - t12 * t71);
+        let t75 = nu[2] * p.cx_link2 * t4 * t5;
+        let t76 = nu[3] * p.cx_link2 * t3 * t6;
+        let t77 = nu[2] * p.cy_link2 * t3;
+        let t78 = nu[2] * p.cz_link2 * t4 * t6;
+        let t79 = nu[3] * p.cz_link2 * t3 * t5;
+        let t80 = nu[2] * p.cx_link2 * t3 * t5 - nu[3] * p.cx_link2 * t4 * t6
+            - nu[2] * p.cy_link2 * t4 + nu[2] * p.cz_link2 * t3 * t6
+            + nu[3] * p.cz_link2 * t4 * t5;
+        let t81 = t80 + nu[1] * t14;
+        let t82 = t79 - t75 - t76 - t77 - t78 - nu[1] * t15;
+        let t83 = nu[3] * p.cx_link2 * t5 + nu[3] * p.cz_link2 * t6;
+        (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83)
     };
-    let (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97) = {
-        let t84 = p.m_link2 * t4 * t22 * t66;
-        let t85 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t86 = t42 - t43 - t59 + t62;
-        let t87 = t44 + t45 + t76 + t79;
-        let t88 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t89 = t31 + t32 + t60 + t61;
-        let t90 = t35 - t36 - t77 + t78;
-        let t91 = t40 - t41 - ((t40 - t41));
-        let t92 = t62 - t59 - ((t42 - t43));
-        let t93 = (t44 + t45) - t76 - t79;
-        let t94 = (t25 + t26) - t25 - t26;
-        let t95 = t33 - t60 - t61;
-        let t96 = t78 - t77 - t37;
-        let t97 = t49 * p.m_link1 * t50;
-        (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97)
+    let (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95) = {
+        let t84 = nu[2] * t4 * t18 + t3 * t83 + nu[1] * t4 * t18;
+        let t85 = nu[2] * t3 * t18 - t4 * t83 + nu[1] * t3 * t18;
+        let t86 = p.m_link2 * t81;
+        let t87 = p.m_link2 * t82;
+        let t88 = p.m_link2 * (t15 * t81 + t14 * t82);
+        let t89 = p.m_link2 * (t4 * t18 * t82 - t3 * t18 * t81);
+        let t90 = p.m_link2 * (t15 * t84 + t14 * t85);
+        let t91 = nu[1] * t6 + nu[2] * t6;
+        let t92 = nu[1] * t5 + nu[2] * t5;
+        let t93 = p.ixx_link2 * t91;
+        let t94 = nu[3] * p.ixy_link2;
+        let t95 = nu[3] * p.iyy_link2;
+        (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
     };
-    let (
-        t98,
-        t99,
-        t100,
-        t101,
-        t102,
-        t103,
-        t104,
-        t105,
-        t106,
-        t107,
-        t108,
-        t109,
-        t110,
-        t111,
-    ) = {
-        let t98 = t49 * p.m_link2 * t52;
-        let t99 = t55 + t67 - t72 + t73 - t74 - t75;
-        let t100 = t49 * p.m_link2 * t68;
-        let t101 = t56 * p.ixy_link2 * t5;
-        let t102 = t56 * p.iyz_link2 * t6;
-        let t103 = (t62 - t59);
-        let t104 = t42 - t43 - t103;
-        let t105 = t62 - t59 - t103;
-        let t106 = (t60 + t61);
-        let t107 = t106 - t31 - t32;
-        let t108 = t106 - t60 - t61;
-        let t109 = t63;
-        let t110 = t51 + t53 - t109;
-        let t111 = t67 - t72 + t73 - t74 - t75 - p.m_link2 * t54;
-        (
-            t98,
-            t99,
-            t100,
-            t101,
-            t102,
-            t103,
-            t104,
-            t105,
-            t106,
-            t107,
-            t108,
-            t109,
-            t110,
-            t111,
-        )
+    let (t96, t97, t98, t99, t100, t101, t102, t103, t104, t105, t106, t107) = {
+        let t96 = p.iyz_link2 * t92;
+        let t97 = p.ixz_link2 * t91;
+        let t98 = p.izz_link2 * t92;
+        let t99 = p.ixy_link2 * t92;
+        let t100 = nu[3] * p.ixz_link2;
+        let t101 = p.ixy_link2 * t92;
+        let t102 = p.iyy_link2 * t92;
+        let t103 = p.iyz_link2 * t91;
+        let t104 = p.iyz_link2 * t91;
+        let t105 = p.izz_link2 * t91;
+        let t106 = nu[3] * p.ixx_link2;
+        let t107 = nu[3] * p.ixz_link2;
+        (t96, t97, t98, t99, t100, t101, t102, t103, t104, t105, t106, t107)
     };
-    let (
-        t112,
-        t113,
-        t114,
-        t115,
-        t116,
-        t117,
-        t118,
-        t119,
-        t120,
-        t121,
-        t122,
-        t123,
-        t124,
-        t125,
-    ) = {
-        let t112 = (t76 + t79) - t44 - t45;
-        let t113 = t84 - t81 - ((t84 - t81));
-        let t114 = t35 - t36 - ((t78 - t77));
-        let t115 = (t82 + t83) - t82 - t83;
-        let t116 = t80;
-        let t117 = t55 - t116;
-        let t118 = (t69 - t70 - t71);
-        let t119 = t69 - t70 - t71 - t118;
-        let t120 = t69 - t49 * p.m_link2 * t15 * t48 - t70 - t71 - t118;
-        let t121 = t21 * t21;
-        let t122 = p.m_wheel_r * p.cz_wheel_r * t21 * t22 * t39;
-        let t123 = p.m_wheel_l * p.cz_wheel_l * t21 * t22 * t39;
-        let t124 = p.m_wheel_r * p.cz_wheel_r * t21 + t21 * t27 * t39;
-        let t125 = p.m_wheel_l * p.cz_wheel_l * t21 + t21 * t28 * t39;
-        (
-            t112,
-            t113,
-            t114,
-            t115,
-            t116,
-            t117,
-            t118,
-            t119,
-            t120,
-            t121,
-            t122,
-            t123,
-            t124,
-            t125,
-        )
+    let (t108, t109, t110, t111, t112, t113, t114, t115, t116, t117, t118, t119) = {
+        let t108 = p.ixx_link2 * t92;
+        let t109 = p.ixy_link2 * t91;
+        let t110 = nu[3] * p.iyz_link2;
+        let t111 = p.iyy_link2 * t91;
+        let t112 = nu[3] * p.izz_link2;
+        let t113 = p.ixz_link2 * t92;
+        let t114 = nu[3] * p.ixy_link2 * t5;
+        let t115 = nu[3] * p.iyz_link2 * t6;
+        let t116 = t6
+            * (t102 - t110
+                + t40
+                    * (p.ixx_link2 * t92 - ((nu[3] * p.iyz_link2 - t97 + t98))
+                        + p.ixz_link2 * t91 - ((t102 - t110))));
+        let t117 = t5
+            * (t94 + t111
+                + t40
+                    * (t94 - t93 + p.izz_link2 * t91 - ((t94 + t111))
+                        + t41 * p.ixz_link2 * t92));
+        let t118 = t6
+            * (t5
+                * (t106 + t109
+                    + t40
+                        * (nu[3] * p.izz_link2 - ((t95 - p.ixy_link2 * t91 + t96))
+                            - p.iyz_link2 * t92 - ((t106 + t109))))
+                - nu[3] * p.ixx_link2 * t5 - nu[3] * p.ixz_link2 * t6
+                - t6 * (t101 - t107 + t40 * (t100 - t99 - ((t101 - t107)))));
+        let t119 = t5
+            * (t5 * (t100 + t103 - t40 * (t104 + t107 + (t100 + t103)))
+                - nu[3] * p.ixz_link2 * t5 - nu[3] * p.izz_link2 * t6
+                - t6
+                    * (t96 - t112
+                        + t40
+                            * (t95 + t96 - nu[3] * p.ixx_link2 - ((t96 - t112))
+                                - t41 * p.ixy_link2 * t91)));
+        (t108, t109, t110, t111, t112, t113, t114, t115, t116, t117, t118, t119)
     };
-    let (
-        t126,
-        t127,
-        t128,
-        t129,
-        t130,
-        t131,
-        t132,
-        t133,
-        t134,
-        t135,
-        t136,
-        t137,
-        t138,
-        t139,
-    ) = {
-        let t126 = t22 * t22;
-        let t127 = p.m_wheel_r * p.cz_wheel_r * t22 + t22 * t27 * t39;
-        let t128 = p.m_wheel_l * p.cz_wheel_l * t22 + t22 * t28 * t39;
-        let t129 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t7 + t2 * t27 * t39;
-        let t130 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t9 - t1 * t28 * t39;
-        let t131 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t39 * t121
-            + p.m_wheel_l * p.cz_wheel_l * t39 * t121 + t21 * t39 * t124
-            + t21 * t39 * t125;
-        let t132 = t122 + t123 + t22 * t39 * t124 + t22 * t39 * t125;
-        let t133 = t122 + t123 + t21 * t39 * t127 + t21 * t39 * t128;
-        let t134 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t39 * t126
-            + p.m_wheel_l * p.cz_wheel_l * t39 * t126 + t22 * t39 * t127
-            + t22 * t39 * t128;
-        let t135 = nalgebra::convert::<f64, T>(0.0875_f64);
-        let t136 = nalgebra::convert::<f64, T>(0.0875_f64);
-        let t137 = nu[0] * t21 - t0 * nu[1] * t22;
-        let t138 = nu[0] * t22 + t8 * nu[1] * t21;
-        let t139 = t21 * t131 + t22 * t133;
-        (
-            t126,
-            t127,
-            t128,
-            t129,
-            t130,
-            t131,
-            t132,
-            t133,
-            t134,
-            t135,
-            t136,
-            t137,
-            t138,
-            t139,
-        )
+    let (t120, t121, t122, t123, t124, t125, t126, t127, t128, t129, t130, t131) = {
+        let t120 = t6
+            * (t40
+                * (t98 - t97 - p.iyy_link2 * t92 + (t97 + t108)
+                    + t41 * nu[3] * p.iyz_link2) - t97 - t108);
+        let t121 = t5
+            * (t40
+                * ((t105 + t113) - ((t94 - t93 + p.ixz_link2 * t92))
+                    - nu[3] * p.ixy_link2 - p.iyy_link2 * t91) - t105 - t113);
+        let t122 = nu[1] * p.m_base_link * p.cx_base_link + nu[1] * p.m_wheel_r * t7
+            + nu[1] * p.m_wheel_l * t10 + t72 + t86;
+        let t123 = t87 - nu[1] * p.m_base_link * p.cy_base_link
+            - nu[1] * p.m_wheel_r * t8 - nu[1] * p.m_wheel_l * t11 - t73;
+        let t124 = t67 - nu[1] * p.m_wheel_r * p.cz_wheel_r * t7 + p.ixy_wheel_r * t66;
+        let t125 = t69 - nu[1] * p.m_wheel_l * p.cz_wheel_l * t10 + p.ixy_wheel_l * t68;
+        let t126 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t7 - nu[1] * p.ixz_wheel_r
+            + t40 * (t67 - ((p.ixy_wheel_r * t63 + t67)) - p.ixy_wheel_r * t63);
+        let t127 = nu[1] * p.m_wheel_l * p.cz_wheel_l * t10 - nu[1] * p.ixz_wheel_l
+            + t40 * (t69 - ((p.ixy_wheel_l * t65 + t69)) - p.ixy_wheel_l * t65);
+        let t128 = t72 + t86;
+        let t129 = t87 - t73;
+        let t130 = t23 * t128 + t24 * t129;
+        let t131 = t23 * t129 - t24 * t128;
+        (t120, t121, t122, t123, t124, t125, t126, t127, t128, t129, t130, t131)
     };
-    let (
-        t140,
-        t141,
-        t142,
-        t143,
-        t144,
-        t145,
-        t146,
-        t147,
-        t148,
-        t149,
-        t150,
-        t151,
-        t152,
-        t153,
-    ) = {
-        let t140 = t21 * t132 + t22 * t134;
-        let t141 = t2 * p.m_wheel_r * p.cz_wheel_r * t21 * t39 - t25 - t26
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t21 * t39 + t21 * t39 * t129
-            + t21 * t39 * t130 - t0 * t22 * t131 + t8 * t21 * t133;
-        let t142 = t21 * t24 - t22 * t23 + t2 * p.m_wheel_r * p.cz_wheel_r * t22 * t39
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t22 * t39 + t22 * t39 * t129
-            + t22 * t39 * t130 - t0 * t22 * t132 + t8 * t21 * t134;
-        let t143 = t21 * t39 * t137;
-        let t144 = t22 * t39 * t138;
-        let t145 = t143 + t144 + t2 * nu[1] * t39;
-        let t146 = t143 + t144 - t1 * nu[1] * t39;
-        let t147 = nu[3] * t87;
-        let t148 = nu[1] * t86 - t147 + nu[2] * (t56 * t22 * t58 - t49 * t21 * t57);
-        let t149 = nu[3]
-            * (t56 * p.m_link2 * t4 * t22 * t66 - t49 * p.m_link2 * t3 * t21 * t66)
-            - nu[1] * t87 - nu[2] * t87;
-        let t150 = nu[3] * t90;
-        let t151 = t150 - nu[1] * t89 - nu[2] * (t49 * t22 * t57 + t49 * t21 * t58);
-        let t152 = nu[1] * t90 + nu[2] * t90
-            - nu[3]
-                * (t49 * p.m_link2 * t3 * t22 * t66 + t49 * p.m_link2 * t4 * t21 * t66);
-        let t153 = nu[3] * t93;
-        (
-            t140,
-            t141,
-            t142,
-            t143,
-            t144,
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
-            t150,
-            t151,
-            t152,
-            t153,
-        )
-    };
-    let (
-        t154,
-        t155,
-        t156,
-        t157,
-        t158,
-        t159,
-        t160,
-        t161,
-        t162,
-        t163,
-        t164,
-        t165,
-        t166,
-        t167,
-    ) = {
-        let t154 = nu[3] * t96;
-        let t155 = nu[3] * t80;
-        let t156 = p.m_wheel_r * p.cz_wheel_r * t22 * t137
-            - p.m_wheel_r * p.cz_wheel_r * t21 * t138;
-        let t157 = p.m_wheel_l * p.cz_wheel_l * t22 * t137
-            - p.m_wheel_l * p.cz_wheel_l * t21 * t138;
-        let t158 = t93 * t137;
-        let t159 = t96 * t138;
-        let t160 = p.m_wheel_r * p.cz_wheel_r * t21 * t138
-            - p.m_wheel_r * p.cz_wheel_r * t22 * t137;
-        let t161 = p.m_wheel_l * p.cz_wheel_l * t21 * t138
-            - p.m_wheel_l * p.cz_wheel_l * t22 * t137;
-        let t162 = t153 + nu[1] * t104 + nu[2] * t105;
-        let t163 = t154 + nu[1] * t107 + nu[2] * t108;
-        let t164 = nu[1] * t112 + nu[2] * t112 + nu[3] * t113;
-        let t165 = nu[1] * t114 + nu[2] * t114 + nu[3] * t115;
-        let t166 = t112 * t137;
-        let t167 = t114 * t138;
-        (
-            t154,
-            t155,
-            t156,
-            t157,
-            t158,
-            t159,
-            t160,
-            t161,
-            t162,
-            t163,
-            t164,
-            t165,
-            t166,
-            t167,
-        )
-    };
-    let (
-        t168,
-        t169,
-        t170,
-        t171,
-        t172,
-        t173,
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
-        t180,
-        t181,
-    ) = {
-        let t168 = t85 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t39 * t121;
-        let t169 = t85 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t39 * t121;
-        let t170 = t88 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t39 * t126;
-        let t171 = t88 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t39 * t126;
-        let t172 = t135 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t22 * t39;
-        let t173 = t136 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t22 * t39;
-        let t174 = t136 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t21 * t39;
-        let t175 = t135 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t21 * t39;
-        let t176 = t85
-            * (nu[1] * (t56 * t22 * t23 - t56 * t21 * t24)
-                - p.m_wheel_r * p.cz_wheel_r * t22 * t145
-                - p.m_wheel_l * p.cz_wheel_l * t22 * t146 + nu[2] * t86 - t147)
-            + t85 * t21 * t39 * t160 + t85 * t21 * t39 * t161 - t172 + t173;
-        let t177 = t85
-            * (p.m_wheel_r * p.cz_wheel_r * t21 * t145
-                - nu[1] * (t49 * t21 * t23 + t56 * t22 * t24)
-                + p.m_wheel_l * p.cz_wheel_l * t21 * t146 - nu[2] * t89 + t150)
-            + t85 * t22 * t39 * t160 + t85 * t22 * t39 * t161 + t174 - t175;
-        let t178 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t21 * t22 * t39
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t21 * t22 * t39
-            + nu[1] * t22 * t39 * t124 + nu[1] * t22 * t39 * t125;
-        let t179 = t168 + t169 - t170 - t171 + nu[1] * t21 * t39 * t124
-            + nu[1] * t21 * t39 * t125;
-        let t180 = t168 + t169 - t170 - t171 - nu[1] * t22 * t39 * t127
-            - nu[1] * t22 * t39 * t128;
-        let t181 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t21 * t22 * t39
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t21 * t22 * t39
-            + nu[1] * t21 * t39 * t127 + nu[1] * t21 * t39 * t128;
-        (
-            t168,
-            t169,
-            t170,
-            t171,
-            t172,
-            t173,
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
-            t180,
-            t181,
-        )
-    };
-    let (t182, t183, t184, t185, t186, t187) = {
-        let t182 = t22 * t180 - t21 * t178;
-        let t183 = t21 * t179 + t22 * t181;
-        let t184 = t85
-            * (p.m_wheel_r * p.cz_wheel_r * t22 * t145
-                + p.m_wheel_l * p.cz_wheel_l * t22 * t146 + nu[1] * t91 + nu[2] * t92
-                + t153) - t172 + t173 + t85 * t21 * t39 * t156 + t85 * t21 * t39 * t157
-            - nu[1] * t22 * t39 * t129 - nu[1] * t22 * t39 * t130 + t0 * t22 * t178
-            + t8 * t21 * t180;
-        let t185 = t85
-            * (nu[1] * t94 - p.m_wheel_r * p.cz_wheel_r * t21 * t145
-                - p.m_wheel_l * p.cz_wheel_l * t21 * t146 + nu[2] * t95 + t154) + t174
-            - t175 + t85 * t22 * t39 * t156 + t85 * t22 * t39 * t157
-            + nu[1] * t21 * t39 * t129 + nu[1] * t21 * t39 * t130 - t0 * t22 * t179
-            + t8 * t21 * t181;
-        let t186 = nalgebra::convert::<f64, T>(0.0005_f64);
-        let t187 = nalgebra::convert::<f64, T>(0.0005_f64);
-        (t182, t183, t184, t185, t186, t187)
+    let (t132, t133, t134, t135, t136, t137, t138, t139, t140, t141, t142, t143) = {
+        let t132 = p.m_link2 * t23 * t84 + p.m_link2 * t24 * t85;
+        let t133 = p.m_link2 * t23 * t85 - p.m_link2 * t24 * t84;
+        let t134 = t23 * t39 * t124 - t23 * t122 - t24 * t123 + t23 * t39 * t125
+            - t1 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t24 * t39
+            + t2 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t24 * t39;
+        let t135 = t23 * t123 - t24 * t122 + t24 * t39 * t124 + t24 * t39 * t125
+            + t2 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t23 * t39
+            - t1 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t23 * t39;
+        let t136 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t23 * t24 * t39
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t23 * t24 * t39
+            + nu[1] * t24 * t39 * t45 + nu[1] * t24 * t39 * t46;
+        let t137 = nu[1] * t23 * t39 * t45
+            - nu[1] * p.m_wheel_r * p.cz_wheel_r * t39 * t47
+            - nu[1] * p.m_wheel_l * p.cz_wheel_l * t39 * t47 + nu[1] * t23 * t39 * t46;
+        let t138 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t39 * t42
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t39 * t42 - nu[1] * t24 * t39 * t48
+            - nu[1] * t24 * t39 * t49;
+        let t139 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t23 * t24 * t39
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t23 * t24 * t39
+            + nu[1] * t23 * t39 * t48 + nu[1] * t23 * t39 * t49;
+        let t140 = t24 * t138 - t23 * t136;
+        let t141 = t23 * t137 + t24 * t139;
+        let t142 = t23 * t39 * t126 + t23 * t39 * t127 - nu[1] * t24 * t39 * t50
+            - nu[1] * t24 * t39 * t51 + t0 * t24 * t136 + t9 * t23 * t138;
+        let t143 = t24 * t39 * t126 + t24 * t39 * t127 + nu[1] * t23 * t39 * t50
+            + nu[1] * t23 * t39 * t51 - t0 * t24 * t137 + t9 * t23 * t139;
+        (t132, t133, t134, t135, t136, t137, t138, t139, t140, t141, t142, t143)
     };
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = nu[1] * t21 * t140 - nu[1] * t22 * t139 + t21 * t182 + t22 * t183;
-    out0[(0, 1)] = t21 * t176 + t22 * t177 - t0 * nu[1] * t21 * t139
-        - t0 * nu[1] * t22 * t140 - t0 * t22 * t182 + t8 * t21 * t183;
-    out0[(0, 2)] = t85 * t21 * t148 + t85 * t22 * t151;
-    out0[(0, 3)] = t85 * t21 * t149 + t85 * t22 * t152;
-    out0[(1, 0)] = nu[1] * t21 * t142 - nu[1] * t22 * t141 + t21 * t184 + t22 * t185;
-    out0[(1, 1)] = t85 * (t91 * t137 + t94 * t138 + nu[2] * t63 + t155)
-        + t136 * t39 * t160 - t135 * t39 * t161 + t136 * t39 * t156 - t135 * t39 * t157
-        - t0 * t22 * t176 + t8 * t21 * t177 - t0 * nu[1] * t21 * t141
-        - t0 * nu[1] * t22 * t142 - t0 * t22 * t184 + t8 * t21 * t185;
-    out0[(1, 2)] = t85
-        * (t92 * t137 + t95 * t138 + nu[1] * t63 + nu[2] * (t97 + t98) + nu[3] * t99)
-        - t186 * t22 * t148 + t187 * t21 * t151;
-    out0[(1, 3)] = t85
-        * (t158 + t159 + nu[1] * t80 + nu[2] * t99 + nu[3] * (t100 - t101 - t102))
-        - t186 * t22 * t149 + t187 * t21 * t152;
-    out0[(2, 0)] = nu[1] * t22 * t33 + nu[1] * t21 * t34 + t85 * t21 * t162
-        + t85 * t22 * t163;
-    out0[(2, 1)] = t85
-        * (t104 * t137 + t107 * t138 - nu[1] * t63 + nu[2] * t110 + nu[3] * t111)
-        + t0 * nu[1] * t21 * t33 - t0 * nu[1] * t22 * t34 - t186 * t22 * t162
-        + t187 * t21 * t163;
-    out0[(2, 2)] = t85
-        * (t155 + t105 * t137 + t108 * t138 + nu[1] * t110 + nu[2] * (t97 + t98 - t109));
-    out0[(2, 3)] = t85
-        * (t158 + t159 + nu[1] * t111 + nu[2] * t80
-            + nu[3] * (t100 - t101 - t102 + t56 * p.m_link2 * t15 * t48));
-    out0[(3, 0)] = nu[1] * t21 * t38 - nu[1] * t22 * t37 + t85 * t21 * t164
-        + t85 * t22 * t165;
-    out0[(3, 1)] = t85 * (t166 + t167 - nu[1] * t80 + nu[2] * t117 + nu[3] * t119)
-        - t0 * nu[1] * t21 * t37 - t0 * nu[1] * t22 * t38 - t186 * t22 * t164
-        + t187 * t21 * t165;
-    out0[(3, 2)] = t85
-        * (t166 + t167 + nu[1] * t117 + nu[2] * (t49 * p.m_link2 * t54 - t116)
-            + nu[3] * t120);
-    out0[(3, 3)] = t85
-        * (t113 * t137 + t115 * t138 + nu[1] * t119 + nu[2] * t120
-            + nu[3] * p.m_link2
-                * (t49 * t15 * (t4 * t65 + t3 * t64) - t49 * t14 * t66 * t3 * t3
-                    - t49 * t14 * t66 * t4 * t4));
+    out0[(0, 0)] = nu[1] * t23 * t57 - nu[1] * t24 * t56 + t23 * t140 + t24 * t141;
+    out0[(0, 1)] = t23 * t134 + t24 * t135 - t0 * nu[1] * t23 * t56
+        - t0 * nu[1] * t24 * t57 - t0 * t24 * t140 + t9 * t23 * t141;
+    out0[(0, 2)] = t24 * t131 - t23 * t130;
+    out0[(0, 3)] = t24 * t133 - t23 * t132;
+    out0[(1, 0)] = nu[1] * t23 * t59 - nu[1] * t24 * t58 + t23 * t142 + t24 * t143;
+    out0[(1, 1)] = p.ixz_wheel_r * t66 - p.ixz_wheel_r * t63 - p.ixz_wheel_l * t65
+        + p.ixz_wheel_l * t68 + t74 + t88 - t118 + t119 + t2 * t39 * t124
+        - t1 * t39 * t125 + t2 * t39 * t126 - t1 * t39 * t127 - t0 * t24 * t134
+        + t9 * t23 * t135 - t0 * nu[1] * t23 * t58 - t0 * nu[1] * t24 * t59
+        - t0 * t24 * t142 + t9 * t23 * t143;
+    out0[(1, 2)] = t74 + t88 - t118 + t119 + t0 * t24 * t130 + t9 * t23 * t131;
+    out0[(1, 3)] = t90 - t120 + t121 + t0 * t24 * t132 + t9 * t23 * t133;
+    out0[(2, 0)] = nu[1] * t24 * t35 + nu[1] * t23 * t36;
+    out0[(2, 1)] = t74 + t88 - t118 + t119 + t0 * nu[1] * t23 * t35
+        - t0 * nu[1] * t24 * t36;
+    out0[(2, 2)] = t74 + t88 - t118 + t119;
+    out0[(2, 3)] = t90 - t120 + t121;
+    out0[(3, 0)] = nu[1] * t23 * t38 - nu[1] * t24 * t37;
+    out0[(3, 1)] = t89 - t114 - t115 - t116 + t117 - t0 * nu[1] * t23 * t37
+        - t0 * nu[1] * t24 * t38;
+    out0[(3, 2)] = t89 - t114 - t115 - t116 + t117;
+    out0[(3, 3)] = p.m_link2
+        * (t4 * t18 * t85 - t3 * t18 * t84
+            - (t4 * t15 + t3 * t14)
+                * (nu[2] * t4 * t14 - nu[2] * t3 * t15 - t4 * t80
+                    - t3 * (t79 - t75 - t76 - t77 - t78))) - t99 - t104
+        + t40 * (t101 + t103 + (t99 + t104));
     out0
 }
 ///  Gbar(q) = S^T G, 4.
@@ -1744,127 +1538,142 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 4>,
     nalgebra::SMatrix<T, 5, 4>,
 ) {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14) = {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13) = {
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
         let t3 = q[3].cos();
         let t4 = q[3].sin();
-        let t5 = q[4].cos();
-        let t6 = q[4].sin();
-        let t7 = p.cx_wheel_r - t0;
-        let t8 = p.cy_wheel_r - t1;
-        let t9 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t10 = p.cx_wheel_l - t0;
-        let t11 = t2 + p.cy_wheel_l;
-        let t12 = p.cx_link1 * t3 - p.cy_link1 * t4;
-        let t13 = p.cx_link1 * t4 + p.cy_link1 * t3;
-        let t14 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14)
+        let t5 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t6 = q[4].cos();
+        let t7 = q[4].sin();
+        let t8 = p.cx_wheel_r - t0;
+        let t9 = p.cy_wheel_r - t1;
+        let t10 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t11 = p.cx_wheel_l - t0;
+        let t12 = t2 + p.cy_wheel_l;
+        let t13 = p.cx_link1 * t3 - p.cy_link1 * t4;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13)
     };
-    let (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t15 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-        let t16 = p.cz_link2 * t5 - p.cx_link2 * t6;
-        let t17 = t4 * t15 + t3 * t14;
-        let t18 = p.m_wheel_r * p.cz_wheel_r * t8;
-        let t19 = p.m_wheel_l * p.cz_wheel_l * t11;
-        let t20 = p.m_link1 * t13;
-        let t21 = p.m_link1 * t12;
-        let t22 = p.m_link1 * (t13 * t13 + t12 * t12);
-        let t23 = p.m_link2 * t15;
-        let t24 = p.m_link2 * t14;
-        let t25 = p.m_link2 * (t15 * t15 + t14 * t14);
-        let t26 = p.m_link2 * (t4 * t14 * t16 - t3 * t15 * t16);
-        let t27 = t3 * t3;
-        let t28 = t16 * t16;
-        let t29 = t4 * t4;
-        (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    let (t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27) = {
+        let t14 = p.cx_link1 * t4 + p.cy_link1 * t3;
+        let t15 = p.cx_link2 * t3 * t6 - p.cy_link2 * t4 + p.cz_link2 * t3 * t7;
+        let t16 = p.cx_link2 * t4 * t6 + p.cy_link2 * t3 + p.cz_link2 * t4 * t7;
+        let t17 = p.cx_link2 * t7;
+        let t18 = p.cz_link2 * t6;
+        let t19 = t18 - t17;
+        let t20 = t5 - t17 + t18;
+        let t21 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t22 = t4 * t16 + t3 * t15;
+        let t23 = t8 * t8;
+        let t24 = p.m_wheel_r * p.cz_wheel_r * t9;
+        let t25 = t11 * t11;
+        let t26 = p.m_wheel_l * p.cz_wheel_l * t12;
+        let t27 = p.m_link1 * t13;
+        (t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27)
     };
-    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
-        let t30 = p.ixz_link2 * t5 - p.ixx_link2 * t6;
-        let t31 = p.ixy_link2 * t6;
-        let t32 = p.iyz_link2 * t5;
-        let t33 = p.ixz_link2 * t6;
-        let t34 = p.izz_link2 * t5 - t33;
-        let t35 = t6 * t30;
-        let t36 = t5 * t34;
-        let t37 = q[2].cos();
-        let t38 = q[2].sin();
-        let t39 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11
-            + t20 + t23;
-        let t40 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
-            + t21 + t24;
-        let t41 = t37 * t39;
-        let t42 = t38 * t39;
-        let t43 = t37 * t40;
-        let t44 = t38 * t40;
-        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44)
+    let (t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41) = {
+        let t28 = p.m_link1 * (t14 * t14 + t13 * t13);
+        let t29 = p.m_link2 * t15;
+        let t30 = t16 * t16;
+        let t31 = t15 * t15;
+        let t32 = p.m_link2 * (t30 + t31);
+        let t33 = t7 * (p.ixz_link2 * t6 - p.ixx_link2 * t7);
+        let t34 = t6 * (p.izz_link2 * t6 - p.ixz_link2 * t7);
+        let t35 = q[2].cos();
+        let t36 = q[2].sin();
+        let t37 = p.m_link1 * t14;
+        let t38 = p.m_link2 * t16;
+        let t39 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11
+            + t27 + t29;
+        let t40 = t35 * t39;
+        let t41 = t36 * t39;
+        (t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41)
     };
-    let (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t45 = p.iyz_wheel_r - t18;
-        let t46 = p.iyz_wheel_l - t19;
-        let t47 = t26 - t31 + t32;
-        let t48 = p.iyy_wheel_r
-            + p.m_wheel_r * (p.cz_wheel_r * p.cz_wheel_r + p.cx_wheel_r * p.cx_wheel_r);
-        let t49 = p.iyy_wheel_l
-            + p.m_wheel_l * (p.cz_wheel_l * p.cz_wheel_l + p.cx_wheel_l * p.cx_wheel_l);
-        let t50 = t20 + t23;
-        let t51 = t21 + t24;
-        let t52 = t37 * t50;
-        let t53 = t38 * t51;
-        let t54 = t52 + t53;
-        let t55 = t37 * t51 - t38 * t50;
-        let t56 = p.m_link2 * t3 * t16 * t37;
-        let t57 = p.m_link2 * t4 * t16 * t38;
-        let t58 = t56 - t57;
-        let t59 = p.m_link2 * t3 * t16 * t38 + p.m_link2 * t4 * t16 * t37;
-        (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    let (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55) = {
+        let t42 = p.iyz_wheel_r - t24;
+        let t43 = p.iyz_wheel_l - t26;
+        let t44 = t27 + t29;
+        let t45 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t46 = p.ixx_link2 * t3 * t6 - p.ixy_link2 * t4 + p.ixz_link2 * t3 * t7;
+        let t47 = p.ixy_link2 * t3 * t6 - p.iyy_link2 * t4 + p.iyz_link2 * t3 * t7;
+        let t48 = p.ixz_link2 * t3 * t6 - p.iyz_link2 * t4 + p.izz_link2 * t3 * t7;
+        let t49 = p.ixx_link2 * t4 * t6 + p.ixy_link2 * t3 + p.ixz_link2 * t4 * t7;
+        let t50 = p.ixz_link2 * t4 * t6 + p.iyz_link2 * t3 + p.izz_link2 * t4 * t7;
+        let t51 = t20 * t20;
+        let t52 = t4 * t6 * t46 + t3 * t47 + t4 * t7 * t48 - p.m_link2 * t15 * t16;
+        let t53 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t9 + p.m_wheel_l * t12
+            + t37 + t38;
+        let t54 = t37 + t38;
+        let t55 = t4 * (t6 * t48 - t7 * t46 - p.m_link2 * t15 * t20);
+        (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55)
     };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
-        let t60 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t61 = T::one() / p.r;
-        let t62 = t38 * t39;
-        let t63 = t37 * t40;
-        let t64 = t38 * t50;
-        let t65 = t37 * t51;
-        let t66 = p.m_link2 * t3 * t16 * t38;
-        let t67 = p.m_link2 * t4 * t16 * t37;
-        let t68 = p.cx_link1 * t4 + p.cy_link1 * t3;
-        let t69 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-        let t70 = t3 * t69 - t3 * t15;
-        let t71 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t72 = t71 * t12 * t13 - t71 * t12 * t68;
-        let t73 = p.m_link1 * t72;
-        let t74 = t71 * t14 * t15 - t71 * t14 * t69;
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74)
+    let (t56, t57, t58, t59, t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
+        let t56 = t3 * (t6 * t50 - t7 * t49 - p.m_link2 * t16 * t20);
+        let t57 = t21 * p.m_link2 * t4 * t15;
+        let t58 = t5 * p.m_link2 * t3 * t16;
+        let t59 = t56 - t55 - t57 + t58;
+        let t60 = p.m_link2 * t3 * t20 - t21 * p.m_link2 * t3;
+        let t61 = p.m_link2 * t4 * t20 - t21 * p.m_link2 * t4;
+        let t62 = t35 * t53;
+        let t63 = t36 * t53;
+        let t64 = p.iyy_wheel_r + p.m_wheel_r * (t23 + p.cz_wheel_r * p.cz_wheel_r)
+            + t10 * p.m_wheel_r * t8 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t8);
+        let t65 = p.iyy_wheel_l + p.m_wheel_l * (t25 + p.cz_wheel_l * p.cz_wheel_l)
+            + t10 * p.m_wheel_l * t11 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t11);
+        let t66 = t36 * t44 + t35 * t54;
+        let t67 = t35 * t44 - t36 * t54;
+        let t68 = t35 * t60 - t36 * t61;
+        let t69 = t36 * t60 + t35 * t61;
+        (t56, t57, t58, t59, t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
-    let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        let t75 = p.m_link2 * t74;
-        let t76 = t4 * t15 * t16 - t4 * t16 * t69;
-        let t77 = p.m_link2 * t76;
-        let t78 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t79 = p.m_link1 * t12 + p.m_link2 * t14;
-        let t80 = p.m_link1 * t68 + p.m_link2 * t69;
-        let t81 = t37 * t79;
-        let t82 = t38 * t79;
-        let t83 = t37 * t80;
-        let t84 = t38 * t80;
-        let t85 = t73 + t75;
-        let t86 = p.cz_link2 * t3 * t5 - p.cx_link2 * t3 * t6;
-        let t87 = p.cz_link2 * t4 * t5 - p.cx_link2 * t4 * t6;
-        let t88 = p.cx_link2 * t5 + p.cz_link2 * t6;
-        let t89 = p.m_link2 * (t71 * t15 * t87 + t71 * t14 * t86);
-        (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
+    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83) = {
+        let t70 = T::one() / p.r;
+        let t71 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t72 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t73 = t35 * t35;
+        let t74 = p.m_wheel_r * p.cz_wheel_r * t35 * t36 * t70;
+        let t75 = p.m_wheel_l * p.cz_wheel_l * t35 * t36 * t70;
+        let t76 = p.m_wheel_r * p.cz_wheel_r * t35 + t35 * t64 * t70;
+        let t77 = p.m_wheel_l * p.cz_wheel_l * t35 + t35 * t65 * t70;
+        let t78 = t36 * t36;
+        let t79 = p.m_wheel_r * p.cz_wheel_r * t36 + t36 * t64 * t70;
+        let t80 = p.m_wheel_l * p.cz_wheel_l * t36 + t36 * t65 * t70;
+        let t81 = p.iyz_wheel_r - t24 + t2 * t64 * t70;
+        let t82 = p.iyz_wheel_l - t26 - t1 * t65 * t70;
+        let t83 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t70 * t73
+            + p.m_wheel_l * p.cz_wheel_l * t70 * t73 + t35 * t70 * t76 + t35 * t70 * t77;
+        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83)
+    };
+    let (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97) = {
+        let t84 = t74 + t75 + t36 * t70 * t76 + t36 * t70 * t77;
+        let t85 = t35 * t42 * t70 - t41 - t62 + t35 * t43 * t70 + t2 * t70 * t76
+            - t1 * t70 * t77;
+        let t86 = t74 + t75 + t35 * t70 * t79 + t35 * t70 * t80;
+        let t87 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t70 * t78
+            + p.m_wheel_l * p.cz_wheel_l * t70 * t78 + t36 * t70 * t79 + t36 * t70 * t80;
+        let t88 = t40 - t63 + t36 * t42 * t70 + t36 * t43 * t70 + t2 * t70 * t79
+            - t1 * t70 * t80;
+        let t89 = t45 * p.m_wheel_r * p.cx_wheel_r * t35 * t70
+            + t45 * p.m_wheel_l * p.cx_wheel_l * t35 * t70;
+        let t90 = t45 * p.m_wheel_r * p.cx_wheel_r * t36 * t70
+            + t45 * p.m_wheel_l * p.cx_wheel_l * t36 * t70;
+        let t91 = t35 * t83 + t36 * t86;
+        let t92 = t35 * t84 + t36 * t87;
+        let t93 = t36 * t67 - t35 * t66;
+        let t94 = t35 * t68 + t36 * t69;
+        let t95 = t2 * p.m_wheel_r * p.cz_wheel_r * t35 * t70 - t41 - t62
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t35 * t70 + t35 * t70 * t81
+            + t35 * t70 * t82 - t0 * t36 * t83 + t10 * t35 * t86;
+        let t96 = t40 - t63 + t2 * p.m_wheel_r * p.cz_wheel_r * t36 * t70
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t36 * t70 + t36 * t70 * t81
+            + t36 * t70 * t82 - t0 * t36 * t84 + t10 * t35 * t87;
+        let t97 = p.izz_link1 + t28 + t32 - t33 + t34 + t0 * t36 * t66 + t10 * t35 * t67;
+        (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97)
     };
     let (
-        t90,
-        t91,
-        t92,
-        t93,
-        t94,
-        t95,
-        t96,
-        t97,
         t98,
         t99,
         t100,
@@ -1872,25 +1681,6 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t102,
         t103,
         t104,
-    ) = {
-        let t90 = t3 * t15 * t88 - t3 * t16 * t87 + t4 * t16 * t86 - t4 * t14 * t88;
-        let t91 = p.m_link2 * t90;
-        let t92 = p.ixy_link2 * t5;
-        let t93 = p.iyz_link2 * t6;
-        let t94 = t5 * t30;
-        let t95 = t6 * (t33 + p.ixx_link2 * t5);
-        let t96 = t6 * t34;
-        let t97 = t5 * (p.ixz_link2 * t5 + p.izz_link2 * t6);
-        let t98 = p.m_link2 * t37 * t87;
-        let t99 = p.m_link2 * t38 * t87;
-        let t100 = p.m_link2 * t37 * t86;
-        let t101 = p.m_link2 * t38 * t86;
-        let t102 = t89 - t94 + t95 - t96 - t97;
-        let t103 = p.m_link2 * t3 * t37 * t88;
-        let t104 = p.m_link2 * t3 * t38 * t88;
-        (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101, t102, t103, t104)
-    };
-    let (
         t105,
         t106,
         t107,
@@ -1898,6 +1688,39 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t109,
         t110,
         t111,
+    ) = {
+        let t98 = t56 - t55 - t57 + t58 - t0 * t36 * t68 + t10 * t35 * t69;
+        let t99 = t35 * t70 * (nu[0] * t35 - t0 * nu[1] * t36);
+        let t100 = t36 * t70 * (nu[0] * t36 + t10 * nu[1] * t35);
+        let t101 = t2 * nu[1] * t70;
+        let t102 = t99 + t100 + t101;
+        let t103 = t1 * nu[1] * t70;
+        let t104 = t99 + t100 - t103;
+        let t105 = t99 + t100 + t101 - t102;
+        let t106 = nu[1] * p.ixz_wheel_r;
+        let t107 = t99 + t100 - t103 - t104;
+        let t108 = nu[1] * p.ixz_wheel_l;
+        let t109 = (nu[2] * p.cx_link1 * t3 - nu[2] * p.cy_link1 * t4) + nu[1] * t13;
+        let t110 = nu[2] * p.cx_link1 * t4 + nu[2] * p.cy_link1 * t3 + nu[1] * t14;
+        let t111 = p.m_link1 * t109;
+        (
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+        )
+    };
+    let (
         t112,
         t113,
         t114,
@@ -1906,30 +1729,30 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t117,
         t118,
         t119,
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
+        t125,
     ) = {
-        let t105 = p.m_link2 * t4 * t37 * t88;
-        let t106 = p.m_link2 * t4 * t38 * t88;
-        let t107 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t108 = t64 - t65 - t81 + t84;
-        let t109 = t66 + t67 + t98 + t101;
-        let t110 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t111 = t52 + t53 + t82 + t83;
-        let t112 = t56 - t57 - t99 + t100;
-        let t113 = t62 - t63 - ((t62 - t63));
-        let t114 = t84 - t81 - ((t64 - t65));
-        let t115 = (t66 + t67) - t98 - t101;
-        let t116 = (t41 + t44) - t41 - t44;
-        let t117 = t54 - t82 - t83;
-        let t118 = t100 - t99 - t58;
-        let t119 = t71 * p.m_link1 * t72;
+        let t112 = p.m_link1 * t110;
+        let t113 = p.m_link1 * (t14 * t109 - t13 * t110);
+        let t114 = nu[2] * p.cx_link2 * t4 * t6;
+        let t115 = nu[3] * p.cx_link2 * t3 * t7;
+        let t116 = nu[2] * p.cy_link2 * t3;
+        let t117 = nu[2] * p.cz_link2 * t4 * t7;
+        let t118 = nu[3] * p.cz_link2 * t3 * t6;
+        let t119 = nu[2] * p.cx_link2 * t3 * t6 - nu[3] * p.cx_link2 * t4 * t7
+            - nu[2] * p.cy_link2 * t4 + nu[2] * p.cz_link2 * t3 * t7
+            + nu[3] * p.cz_link2 * t4 * t6;
+        let t120 = t119 + nu[1] * t15;
+        let t121 = t118 - t114 - t115 - t116 - t117 - nu[1] * t16;
+        let t122 = nu[3] * p.cx_link2 * t6 + nu[3] * p.cz_link2 * t7;
+        let t123 = nu[2] * t4 * t19 + t3 * t122 + nu[1] * t4 * t19;
+        let t124 = nu[2] * t3 * t19 - t4 * t122 + nu[1] * t3 * t19;
+        let t125 = p.m_link2 * t120;
         (
-            t105,
-            t106,
-            t107,
-            t108,
-            t109,
-            t110,
-            t111,
             t112,
             t113,
             t114,
@@ -1938,15 +1761,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t117,
             t118,
             t119,
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
+            t125,
         )
     };
     let (
-        t120,
-        t121,
-        t122,
-        t123,
-        t124,
-        t125,
         t126,
         t127,
         t128,
@@ -1956,29 +1779,27 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t132,
         t133,
         t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
     ) = {
-        let t120 = t71 * p.m_link2 * t74;
-        let t121 = t77 + t89 - t94 + t95 - t96 - t97;
-        let t122 = t71 * p.m_link2 * t90;
-        let t123 = t78 * p.ixy_link2 * t5;
-        let t124 = t78 * p.iyz_link2 * t6;
-        let t125 = (t84 - t81);
-        let t126 = t64 - t65 - t125;
-        let t127 = t84 - t81 - t125;
-        let t128 = (t82 + t83);
-        let t129 = t128 - t52 - t53;
-        let t130 = t128 - t82 - t83;
-        let t131 = t85;
-        let t132 = t73 + t75 - t131;
-        let t133 = t89 - t94 + t95 - t96 - t97 - p.m_link2 * t76;
-        let t134 = (t98 + t101) - t66 - t67;
+        let t126 = p.m_link2 * t121;
+        let t127 = p.m_link2 * (t16 * t120 + t15 * t121);
+        let t128 = p.m_link2 * (t4 * t19 * t121 - t3 * t19 * t120);
+        let t129 = p.m_link2 * (t16 * t123 + t15 * t124);
+        let t130 = nu[1] * t7 + nu[2] * t7;
+        let t131 = nu[1] * t6 + nu[2] * t6;
+        let t132 = p.ixx_link2 * t130;
+        let t133 = nu[3] * p.ixy_link2;
+        let t134 = nu[3] * p.iyy_link2;
+        let t135 = p.iyz_link2 * t131;
+        let t136 = p.ixz_link2 * t130;
+        let t137 = p.izz_link2 * t131;
+        let t138 = p.ixy_link2 * t131;
+        let t139 = nu[3] * p.ixz_link2;
         (
-            t120,
-            t121,
-            t122,
-            t123,
-            t124,
-            t125,
             t126,
             t127,
             t128,
@@ -1988,14 +1809,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t132,
             t133,
             t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
         )
     };
     let (
-        t135,
-        t136,
-        t137,
-        t138,
-        t139,
         t140,
         t141,
         t142,
@@ -2006,28 +1827,26 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t147,
         t148,
         t149,
+        t150,
+        t151,
+        t152,
+        t153,
     ) = {
-        let t135 = t106 - t103 - ((t106 - t103));
-        let t136 = t56 - t57 - ((t100 - t99));
-        let t137 = (t104 + t105) - t104 - t105;
-        let t138 = t102;
-        let t139 = t77 - t138;
-        let t140 = (t91 - t92 - t93);
-        let t141 = t91 - t92 - t93 - t140;
-        let t142 = t91 - t71 * p.m_link2 * t17 * t70 - t92 - t93 - t140;
-        let t143 = t37 * t37;
-        let t144 = p.m_wheel_r * p.cz_wheel_r * t37 * t38 * t61;
-        let t145 = p.m_wheel_l * p.cz_wheel_l * t37 * t38 * t61;
-        let t146 = p.m_wheel_r * p.cz_wheel_r * t37 + t37 * t48 * t61;
-        let t147 = p.m_wheel_l * p.cz_wheel_l * t37 + t37 * t49 * t61;
-        let t148 = t38 * t38;
-        let t149 = p.m_wheel_r * p.cz_wheel_r * t38 + t38 * t48 * t61;
+        let t140 = p.ixy_link2 * t131;
+        let t141 = p.iyy_link2 * t131;
+        let t142 = p.iyz_link2 * t130;
+        let t143 = p.iyz_link2 * t130;
+        let t144 = p.izz_link2 * t130;
+        let t145 = nu[3] * p.ixx_link2;
+        let t146 = nu[3] * p.ixz_link2;
+        let t147 = p.ixx_link2 * t131;
+        let t148 = p.ixy_link2 * t130;
+        let t149 = nu[3] * p.iyz_link2;
+        let t150 = p.iyy_link2 * t130;
+        let t151 = nu[3] * p.izz_link2;
+        let t152 = p.ixz_link2 * t131;
+        let t153 = nu[3] * p.ixy_link2 * t6;
         (
-            t135,
-            t136,
-            t137,
-            t138,
-            t139,
             t140,
             t141,
             t142,
@@ -2038,13 +1857,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t147,
             t148,
             t149,
+            t150,
+            t151,
+            t152,
+            t153,
         )
     };
     let (
-        t150,
-        t151,
-        t152,
-        t153,
         t154,
         t155,
         t156,
@@ -2056,37 +1875,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t162,
         t163,
         t164,
+        t165,
+        t166,
+        t167,
     ) = {
-        let t150 = p.m_wheel_l * p.cz_wheel_l * t38 + t38 * t49 * t61;
-        let t151 = p.iyz_wheel_r - t18 + t2 * t48 * t61;
-        let t152 = p.iyz_wheel_l - t19 - t1 * t49 * t61;
-        let t153 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t61 * t143
-            + p.m_wheel_l * p.cz_wheel_l * t61 * t143 + t37 * t61 * t146
-            + t37 * t61 * t147;
-        let t154 = t144 + t145 + t38 * t61 * t146 + t38 * t61 * t147;
-        let t155 = t37 * t45 * t61 - t41 - t44 + t37 * t46 * t61 + t2 * t61 * t146
-            - t1 * t61 * t147;
-        let t156 = t144 + t145 + t37 * t61 * t149 + t37 * t61 * t150;
-        let t157 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t61 * t148
-            + p.m_wheel_l * p.cz_wheel_l * t61 * t148 + t38 * t61 * t149
-            + t38 * t61 * t150;
-        let t158 = t43 - t42 + t38 * t45 * t61 + t38 * t46 * t61 + t2 * t61 * t149
-            - t1 * t61 * t150;
-        let t159 = nalgebra::convert::<f64, T>(0.0875_f64);
-        let t160 = nalgebra::convert::<f64, T>(0.0875_f64);
-        let t161 = t60 * p.m_wheel_r * p.cx_wheel_r * t37 * t61
-            + t60 * p.m_wheel_l * p.cx_wheel_l * t37 * t61;
-        let t162 = t60 * p.m_wheel_r * p.cx_wheel_r * t38 * t61
-            + t60 * p.m_wheel_l * p.cx_wheel_l * t38 * t61;
-        let t163 = nu[0] * t37 - t0 * nu[1] * t38;
-        let t164 = nu[0] * t38 + t9 * nu[1] * t37;
+        let t154 = nu[3] * p.iyz_link2 * t7;
+        let t155 = t7
+            * (t141 - t149
+                + t71
+                    * (p.ixx_link2 * t131 - ((nu[3] * p.iyz_link2 - t136 + t137))
+                        + p.ixz_link2 * t130 - ((t141 - t149))));
+        let t156 = t6
+            * (t133 + t150
+                + t71
+                    * (t133 - t132 + p.izz_link2 * t130 - ((t133 + t150))
+                        + t72 * p.ixz_link2 * t131));
+        let t157 = t7
+            * (t6
+                * (t145 + t148
+                    + t71
+                        * (nu[3] * p.izz_link2 - ((t134 - p.ixy_link2 * t130 + t135))
+                            - p.iyz_link2 * t131 - ((t145 + t148))))
+                - nu[3] * p.ixx_link2 * t6 - nu[3] * p.ixz_link2 * t7
+                - t7 * (t140 - t146 + t71 * (t139 - t138 - ((t140 - t146)))));
+        let t158 = t6
+            * (t6 * (t139 + t142 - t71 * (t143 + t146 + (t139 + t142)))
+                - nu[3] * p.ixz_link2 * t6 - nu[3] * p.izz_link2 * t7
+                - t7
+                    * (t135 - t151
+                        + t71
+                            * (t134 + t135 - nu[3] * p.ixx_link2 - ((t135 - t151))
+                                - t72 * p.ixy_link2 * t130)));
+        let t159 = t7
+            * (t71
+                * (t137 - t136 - p.iyy_link2 * t131 + (t136 + t147)
+                    + t72 * nu[3] * p.iyz_link2) - t136 - t147);
+        let t160 = t6
+            * (t71
+                * ((t144 + t152) - ((t133 - t132 + p.ixz_link2 * t131))
+                    - nu[3] * p.ixy_link2 - p.iyy_link2 * t130) - t144 - t152);
+        let t161 = nu[1] * p.m_base_link * p.cx_base_link + nu[1] * p.m_wheel_r * t8
+            + nu[1] * p.m_wheel_l * t11 + t111 + t125;
+        let t162 = t126 - nu[1] * p.m_base_link * p.cy_base_link
+            - nu[1] * p.m_wheel_r * t9 - nu[1] * p.m_wheel_l * t12 - t112;
+        let t163 = t106 - nu[1] * p.m_wheel_r * p.cz_wheel_r * t8 + p.ixy_wheel_r * t105;
+        let t164 = t108 - nu[1] * p.m_wheel_l * p.cz_wheel_l * t11
+            + p.ixy_wheel_l * t107;
+        let t165 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t8 - nu[1] * p.ixz_wheel_r
+            + t71 * (t106 - ((p.ixy_wheel_r * t102 + t106)) - p.ixy_wheel_r * t102);
+        let t166 = nu[1] * p.m_wheel_l * p.cz_wheel_l * t11 - nu[1] * p.ixz_wheel_l
+            + t71 * (t108 - ((p.ixy_wheel_l * t104 + t108)) - p.ixy_wheel_l * t104);
+        let t167 = t111 + t125;
         (
-            t150,
-            t151,
-            t152,
-            t153,
             t154,
             t155,
             t156,
@@ -2098,12 +1938,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t162,
             t163,
             t164,
+            t165,
+            t166,
+            t167,
         )
     };
     let (
-        t165,
-        t166,
-        t167,
         t168,
         t169,
         t170,
@@ -2116,32 +1956,37 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t177,
         t178,
         t179,
+        t180,
+        t181,
     ) = {
-        let t165 = t37 * t153 + t38 * t156;
-        let t166 = t37 * t154 + t38 * t157;
-        let t167 = t38 * t55 - t37 * t54;
-        let t168 = t37 * t58 + t38 * t59;
-        let t169 = t2 * p.m_wheel_r * p.cz_wheel_r * t37 * t61 - t41 - t44
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t37 * t61 + t37 * t61 * t151
-            + t37 * t61 * t152 - t0 * t38 * t153 + t9 * t37 * t156;
-        let t170 = t43 - t42 + t2 * p.m_wheel_r * p.cz_wheel_r * t38 * t61
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t38 * t61 + t38 * t61 * t151
-            + t38 * t61 * t152 - t0 * t38 * t154 + t9 * t37 * t157;
-        let t171 = p.izz_link1 + t22 + t25 - t35 + t36 + t0 * t38 * t54 + t9 * t37 * t55;
-        let t172 = t26 - t31 + t32 - t0 * t38 * t58 + t9 * t37 * t59;
-        let t173 = t37 * t61 * t163;
-        let t174 = t38 * t61 * t164;
-        let t175 = t173 + t174 + t2 * nu[1] * t61;
-        let t176 = t173 + t174 - t1 * nu[1] * t61;
-        let t177 = nu[3] * t109;
-        let t178 = nu[1] * t108 - t177 + nu[2] * (t78 * t38 * t80 - t71 * t37 * t79);
-        let t179 = nu[3]
-            * (t78 * p.m_link2 * t4 * t38 * t88 - t71 * p.m_link2 * t3 * t37 * t88)
-            - nu[1] * t109 - nu[2] * t109;
+        let t168 = t126 - t112;
+        let t169 = t35 * t167 + t36 * t168;
+        let t170 = t35 * t168 - t36 * t167;
+        let t171 = p.m_link2 * t35 * t123 + p.m_link2 * t36 * t124;
+        let t172 = p.m_link2 * t35 * t124 - p.m_link2 * t36 * t123;
+        let t173 = t35 * t70 * t163 - t35 * t161 - t36 * t162 + t35 * t70 * t164
+            - t1 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t36 * t70
+            + t2 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t36 * t70;
+        let t174 = t35 * t162 - t36 * t161 + t36 * t70 * t163 + t36 * t70 * t164
+            + t2 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t35 * t70
+            - t1 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t35 * t70;
+        let t175 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t35 * t36 * t70
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t35 * t36 * t70
+            + nu[1] * t36 * t70 * t76 + nu[1] * t36 * t70 * t77;
+        let t176 = nu[1] * t35 * t70 * t76
+            - nu[1] * p.m_wheel_r * p.cz_wheel_r * t70 * t78
+            - nu[1] * p.m_wheel_l * p.cz_wheel_l * t70 * t78 + nu[1] * t35 * t70 * t77;
+        let t177 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t70 * t73
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t70 * t73 - nu[1] * t36 * t70 * t79
+            - nu[1] * t36 * t70 * t80;
+        let t178 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t35 * t36 * t70
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t35 * t36 * t70
+            + nu[1] * t35 * t70 * t79 + nu[1] * t35 * t70 * t80;
+        let t179 = t36 * t177 - t35 * t175;
+        let t180 = t35 * t176 + t36 * t178;
+        let t181 = t35 * t70 * t165 + t35 * t70 * t166 - nu[1] * t36 * t70 * t81
+            - nu[1] * t36 * t70 * t82 + t0 * t36 * t175 + t10 * t35 * t177;
         (
-            t165,
-            t166,
-            t167,
             t168,
             t169,
             t170,
@@ -2154,233 +1999,96 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t177,
             t178,
             t179,
-        )
-    };
-    let (
-        t180,
-        t181,
-        t182,
-        t183,
-        t184,
-        t185,
-        t186,
-        t187,
-        t188,
-        t189,
-        t190,
-        t191,
-        t192,
-        t193,
-        t194,
-    ) = {
-        let t180 = nu[3] * t112;
-        let t181 = t180 - nu[1] * t111 - nu[2] * (t71 * t38 * t79 + t71 * t37 * t80);
-        let t182 = nu[1] * t112 + nu[2] * t112
-            - nu[3]
-                * (t71 * p.m_link2 * t3 * t38 * t88 + t71 * p.m_link2 * t4 * t37 * t88);
-        let t183 = nu[3] * t115;
-        let t184 = nu[3] * t118;
-        let t185 = nu[3] * t102;
-        let t186 = p.m_wheel_r * p.cz_wheel_r * t38 * t163
-            - p.m_wheel_r * p.cz_wheel_r * t37 * t164;
-        let t187 = p.m_wheel_l * p.cz_wheel_l * t38 * t163
-            - p.m_wheel_l * p.cz_wheel_l * t37 * t164;
-        let t188 = t115 * t163;
-        let t189 = t118 * t164;
-        let t190 = p.m_wheel_r * p.cz_wheel_r * t37 * t164
-            - p.m_wheel_r * p.cz_wheel_r * t38 * t163;
-        let t191 = p.m_wheel_l * p.cz_wheel_l * t37 * t164
-            - p.m_wheel_l * p.cz_wheel_l * t38 * t163;
-        let t192 = t183 + nu[1] * t126 + nu[2] * t127;
-        let t193 = t184 + nu[1] * t129 + nu[2] * t130;
-        let t194 = nu[1] * t134 + nu[2] * t134 + nu[3] * t135;
-        (
             t180,
             t181,
-            t182,
-            t183,
-            t184,
-            t185,
-            t186,
-            t187,
-            t188,
-            t189,
-            t190,
-            t191,
-            t192,
-            t193,
-            t194,
         )
     };
-    let (
-        t195,
-        t196,
-        t197,
-        t198,
-        t199,
-        t200,
-        t201,
-        t202,
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
-        t209,
-    ) = {
-        let t195 = nu[1] * t136 + nu[2] * t136 + nu[3] * t137;
-        let t196 = t134 * t163;
-        let t197 = t136 * t164;
-        let t198 = t107 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t61 * t143;
-        let t199 = t107 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t61 * t143;
-        let t200 = t110 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t61 * t148;
-        let t201 = t110 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t61 * t148;
-        let t202 = t159 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t38 * t61;
-        let t203 = t160 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t38 * t61;
-        let t204 = t160 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t37 * t61;
-        let t205 = t159 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t37 * t61;
-        let t206 = t107
-            * (nu[1] * (t78 * t38 * t39 - t78 * t37 * t40)
-                - p.m_wheel_r * p.cz_wheel_r * t38 * t175
-                - p.m_wheel_l * p.cz_wheel_l * t38 * t176 + nu[2] * t108 - t177)
-            + t107 * t37 * t61 * t190 + t107 * t37 * t61 * t191 - t202 + t203;
-        let t207 = t107
-            * (p.m_wheel_r * p.cz_wheel_r * t37 * t175
-                - nu[1] * (t71 * t37 * t39 + t78 * t38 * t40)
-                + p.m_wheel_l * p.cz_wheel_l * t37 * t176 - nu[2] * t111 + t180)
-            + t107 * t38 * t61 * t190 + t107 * t38 * t61 * t191 + t204 - t205;
-        let t208 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t37 * t38 * t61
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t37 * t38 * t61
-            + nu[1] * t38 * t61 * t146 + nu[1] * t38 * t61 * t147;
-        let t209 = t198 + t199 - t200 - t201 + nu[1] * t37 * t61 * t146
-            + nu[1] * t37 * t61 * t147;
-        (
-            t195,
-            t196,
-            t197,
-            t198,
-            t199,
-            t200,
-            t201,
-            t202,
-            t203,
-            t204,
-            t205,
-            t206,
-            t207,
-            t208,
-            t209,
-        )
-    };
-    let (t210, t211, t212, t213, t214, t215, t216, t217, t218) = {
-        let t210 = t198 + t199 - t200 - t201 - nu[1] * t38 * t61 * t149
-            - nu[1] * t38 * t61 * t150;
-        let t211 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t37 * t38 * t61
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t37 * t38 * t61
-            + nu[1] * t37 * t61 * t149 + nu[1] * t37 * t61 * t150;
-        let t212 = t38 * t210 - t37 * t208;
-        let t213 = t37 * t209 + t38 * t211;
-        let t214 = t107
-            * (p.m_wheel_r * p.cz_wheel_r * t38 * t175
-                + p.m_wheel_l * p.cz_wheel_l * t38 * t176 + nu[1] * t113 + nu[2] * t114
-                + t183) - t202 + t203 + t107 * t37 * t61 * t186 + t107 * t37 * t61 * t187
-            - nu[1] * t38 * t61 * t151 - nu[1] * t38 * t61 * t152 + t0 * t38 * t208
-            + t9 * t37 * t210;
-        let t215 = t107
-            * (nu[1] * t116 - p.m_wheel_r * p.cz_wheel_r * t37 * t175
-                - p.m_wheel_l * p.cz_wheel_l * t37 * t176 + nu[2] * t117 + t184) + t204
-            - t205 + t107 * t38 * t61 * t186 + t107 * t38 * t61 * t187
-            + nu[1] * t37 * t61 * t151 + nu[1] * t37 * t61 * t152 - t0 * t38 * t209
-            + t9 * t37 * t211;
-        let t216 = nalgebra::convert::<f64, T>(0.0005_f64);
-        let t217 = nalgebra::convert::<f64, T>(0.0005_f64);
-        let t218 = t61 * t143 + t61 * t148;
-        (t210, t211, t212, t213, t214, t215, t216, t217, t218)
+    let (t182, t183) = {
+        let t182 = t36 * t70 * t165 + t36 * t70 * t166 + nu[1] * t35 * t70 * t81
+            + nu[1] * t35 * t70 * t82 - t0 * t36 * t176 + t10 * t35 * t178;
+        let t183 = t70 * t73 + t70 * t78;
+        (t182, t183)
     };
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = t37 * t165 + t38 * t166;
-    out0[(0, 1)] = t37 * t155 + t38 * t158 - t0 * t38 * t165 + t9 * t37 * t166;
-    out0[(0, 2)] = t167;
-    out0[(0, 3)] = t168;
-    out0[(1, 0)] = t37 * t169 + t38 * t170;
+    out0[(0, 0)] = t35 * t91 + t36 * t92;
+    out0[(0, 1)] = t35 * t85 + t36 * t88 - t0 * t36 * t91 + t10 * t35 * t92;
+    out0[(0, 2)] = t93;
+    out0[(0, 3)] = t94;
+    out0[(1, 0)] = t35 * t95 + t36 * t96;
     out0[(1, 1)] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_wheel_r * (t8 * t8 + t7 * t7) + p.m_wheel_l * (t11 * t11 + t10 * t10) + t22
-        + t25 - t35 + t36 + t2 * t45 * t61 - t1 * t46 * t61 + t2 * t61 * t151
-        - t1 * t61 * t152 - t0 * t38 * t155 + t9 * t37 * t158 - t0 * t38 * t169
-        + t9 * t37 * t170;
-    out0[(1, 2)] = t171;
-    out0[(1, 3)] = t172;
-    out0[(2, 0)] = t167;
-    out0[(2, 1)] = t171;
-    out0[(2, 2)] = p.izz_link1 + t22 + t25 - t35 + t36;
-    out0[(2, 3)] = t47;
-    out0[(3, 0)] = t168;
-    out0[(3, 1)] = t172;
-    out0[(3, 2)] = t47;
-    out0[(3, 3)] = p.iyy_link2 + p.m_link2 * (t27 * t28 + t28 * t29 + t17 * t17);
+        + p.m_wheel_r * (t9 * t9 + t23) + p.m_wheel_l * (t12 * t12 + t25) + t28 + t32
+        - t33 + t34 + t2 * t42 * t70 - t1 * t43 * t70 + t2 * t70 * t81 - t1 * t70 * t82
+        - t0 * t36 * t85 + t10 * t35 * t88 - t0 * t36 * t95 + t10 * t35 * t96;
+    out0[(1, 2)] = t97;
+    out0[(1, 3)] = t98;
+    out0[(2, 0)] = t93;
+    out0[(2, 1)] = t97;
+    out0[(2, 2)] = p.izz_link1 + t28 + t32 - t33 + t34;
+    out0[(2, 3)] = t59;
+    out0[(3, 0)] = t94;
+    out0[(3, 1)] = t98;
+    out0[(3, 2)] = t59;
+    out0[(3, 3)] = t3
+        * (t3
+            * (t4 * t6 * t49
+                + t3 * (p.ixy_link2 * t4 * t6 + p.iyy_link2 * t3 + p.iyz_link2 * t4 * t7)
+                + t4 * t7 * t50 + p.m_link2 * (t31 + t51)) - t4 * t52
+            - t21 * p.m_link2 * t3 * t20)
+        - t4
+            * (t3 * t52
+                - t4
+                    * (t3 * t6 * t46 - t4 * t47 + t3 * t7 * t48
+                        + p.m_link2 * (t30 + t51)) + t5 * p.m_link2 * t4 * t20)
+        - t21 * t3 * t60 - t21 * t4 * t61;
     let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out1[(0, 0)] = nu[1] * t37 * t166 - nu[1] * t38 * t165 + t37 * t212 + t38 * t213;
-    out1[(0, 1)] = t37 * t206 + t38 * t207 - t0 * nu[1] * t37 * t165
-        - t0 * nu[1] * t38 * t166 - t0 * t38 * t212 + t9 * t37 * t213;
-    out1[(0, 2)] = t107 * t37 * t178 + t107 * t38 * t181;
-    out1[(0, 3)] = t107 * t37 * t179 + t107 * t38 * t182;
-    out1[(1, 0)] = nu[1] * t37 * t170 - nu[1] * t38 * t169 + t37 * t214 + t38 * t215;
-    out1[(1, 1)] = t107 * (t113 * t163 + t116 * t164 + nu[2] * t85 + t185)
-        + t160 * t61 * t190 - t159 * t61 * t191 + t160 * t61 * t186 - t159 * t61 * t187
-        - t0 * t38 * t206 + t9 * t37 * t207 - t0 * nu[1] * t37 * t169
-        - t0 * nu[1] * t38 * t170 - t0 * t38 * t214 + t9 * t37 * t215;
-    out1[(1, 2)] = t107
-        * (t114 * t163 + t117 * t164 + nu[1] * t85 + nu[2] * (t119 + t120)
-            + nu[3] * t121) - t216 * t38 * t178 + t217 * t37 * t181;
-    out1[(1, 3)] = t107
-        * (t188 + t189 + nu[1] * t102 + nu[2] * t121 + nu[3] * (t122 - t123 - t124))
-        - t216 * t38 * t179 + t217 * t37 * t182;
-    out1[(2, 0)] = nu[1] * t38 * t54 + nu[1] * t37 * t55 + t107 * t37 * t192
-        + t107 * t38 * t193;
-    out1[(2, 1)] = t107
-        * (t126 * t163 + t129 * t164 - nu[1] * t85 + nu[2] * t132 + nu[3] * t133)
-        + t0 * nu[1] * t37 * t54 - t0 * nu[1] * t38 * t55 - t216 * t38 * t192
-        + t217 * t37 * t193;
-    out1[(2, 2)] = t107
-        * (t185 + t127 * t163 + t130 * t164 + nu[1] * t132
-            + nu[2] * (t119 + t120 - t131));
-    out1[(2, 3)] = t107
-        * (t188 + t189 + nu[1] * t133 + nu[2] * t102
-            + nu[3] * (t122 - t123 - t124 + t78 * p.m_link2 * t17 * t70));
-    out1[(3, 0)] = nu[1] * t37 * t59 - nu[1] * t38 * t58 + t107 * t37 * t194
-        + t107 * t38 * t195;
-    out1[(3, 1)] = t107 * (t196 + t197 - nu[1] * t102 + nu[2] * t139 + nu[3] * t141)
-        - t0 * nu[1] * t37 * t58 - t0 * nu[1] * t38 * t59 - t216 * t38 * t194
-        + t217 * t37 * t195;
-    out1[(3, 2)] = t107
-        * (t196 + t197 + nu[1] * t139 + nu[2] * (t71 * p.m_link2 * t76 - t138)
-            + nu[3] * t142);
-    out1[(3, 3)] = t107
-        * (t135 * t163 + t137 * t164 + nu[1] * t141 + nu[2] * t142
-            + nu[3] * p.m_link2
-                * (t71 * t17 * (t4 * t87 + t3 * t86) - t71 * t16 * t27 * t88
-                    - t71 * t16 * t29 * t88));
+    out1[(0, 0)] = nu[1] * t35 * t92 - nu[1] * t36 * t91 + t35 * t179 + t36 * t180;
+    out1[(0, 1)] = t35 * t173 + t36 * t174 - t0 * nu[1] * t35 * t91
+        - t0 * nu[1] * t36 * t92 - t0 * t36 * t179 + t10 * t35 * t180;
+    out1[(0, 2)] = t36 * t170 - t35 * t169;
+    out1[(0, 3)] = t36 * t172 - t35 * t171;
+    out1[(1, 0)] = nu[1] * t35 * t96 - nu[1] * t36 * t95 + t35 * t181 + t36 * t182;
+    out1[(1, 1)] = p.ixz_wheel_r * t105 - p.ixz_wheel_r * t102 - p.ixz_wheel_l * t104
+        + p.ixz_wheel_l * t107 + t113 + t127 - t157 + t158 + t2 * t70 * t163
+        - t1 * t70 * t164 + t2 * t70 * t165 - t1 * t70 * t166 - t0 * t36 * t173
+        + t10 * t35 * t174 - t0 * nu[1] * t35 * t95 - t0 * nu[1] * t36 * t96
+        - t0 * t36 * t181 + t10 * t35 * t182;
+    out1[(1, 2)] = t113 + t127 - t157 + t158 + t0 * t36 * t169 + t10 * t35 * t170;
+    out1[(1, 3)] = t129 - t159 + t160 + t0 * t36 * t171 + t10 * t35 * t172;
+    out1[(2, 0)] = nu[1] * t36 * t66 + nu[1] * t35 * t67;
+    out1[(2, 1)] = t113 + t127 - t157 + t158 + t0 * nu[1] * t35 * t66
+        - t0 * nu[1] * t36 * t67;
+    out1[(2, 2)] = t113 + t127 - t157 + t158;
+    out1[(2, 3)] = t129 - t159 + t160;
+    out1[(3, 0)] = nu[1] * t35 * t69 - nu[1] * t36 * t68;
+    out1[(3, 1)] = t128 - t153 - t154 - t155 + t156 - t0 * nu[1] * t35 * t68
+        - t0 * nu[1] * t36 * t69;
+    out1[(3, 2)] = t128 - t153 - t154 - t155 + t156;
+    out1[(3, 3)] = p.m_link2
+        * (t4 * t19 * t124 - t3 * t19 * t123
+            - t22
+                * (nu[2] * t4 * t15 - nu[2] * t3 * t16 - t4 * t119
+                    - t3 * (t118 - t114 - t115 - t116 - t117))) - t138 - t143
+        + t71 * (t140 + t142 + (t138 + t143));
     let mut out2 = nalgebra::SVector::<T, 4>::zeros();
-    out2[0] = -(t37 * t161 + t38 * t162);
-    out2[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t61
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t61
-        + t0 * t38 * t161 - t9 * t37 * t162;
-    out2[3] = -(nalgebra::convert::<f64, T>(9.81_f64) * p.m_link2 * t17);
+    out2[0] = -(t35 * t89 + t36 * t90);
+    out2[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t70
+        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t70
+        + t0 * t36 * t89 - t10 * t35 * t90;
+    out2[3] = -(nalgebra::convert::<f64, T>(9.81_f64) * p.m_link2 * t22);
     let mut out3 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out3[(0, 0)] = t218;
-    out3[(0, 1)] = t218;
-    out3[(1, 0)] = t2 * t61;
-    out3[(1, 1)] = -(t1 * t61);
+    out3[(0, 0)] = t183;
+    out3[(0, 1)] = t183;
+    out3[(1, 0)] = t2 * t70;
+    out3[(1, 1)] = -(t1 * t70);
     out3[(2, 2)] = T::one();
     out3[(3, 3)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 5, 4>::zeros();
-    out4[(0, 0)] = t37;
-    out4[(0, 1)] = -(t0 * t38);
-    out4[(1, 0)] = t38;
-    out4[(1, 1)] = t9 * t37;
+    out4[(0, 0)] = t35;
+    out4[(0, 1)] = -(t0 * t36);
+    out4[(1, 0)] = t36;
+    out4[(1, 1)] = t10 * t35;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

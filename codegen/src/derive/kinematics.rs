@@ -43,6 +43,12 @@ pub struct BodyKin {
     pub jv: Vec<(usize, V3)>,
     /// Columns of the body-frame angular velocity Jacobian (coordinate, column).
     pub jw: Vec<(usize, V3)>,
+    /// Rotation of the link frame in the base frame (3 x 3).
+    pub rot: Matrix,
+    /// Centre of mass in the base frame.
+    pub com: V3,
+    /// Indices into [`TreeKin::joints`] of the joints from the base to this body (theta first).
+    pub path: Vec<usize>,
 }
 
 /// The full tree's kinematics: one entry per link reachable from the base.
@@ -50,6 +56,8 @@ pub struct BodyKin {
 pub struct TreeKin {
     /// Per body, in topological order (base first).
     pub bodies: Vec<BodyKin>,
+    /// Every movable joint in the base frame, theta (about base z through the origin) first.
+    pub joints: Vec<PathJoint>,
     /// Base-frame centre of each wheel joint (right, left).
     pub wheel_centres: [nalgebra::Vector3<f64>; 2],
     /// Base-frame unit spin axis of each wheel joint (right, left).
@@ -259,10 +267,14 @@ pub fn tree(a: &mut Arena, robot: &Robot, p: &ParamSet, q_arm: &[Id]) -> Result<
             link: l,
             jv,
             jw: std::mem::take(&mut waxes[l]),
+            rot: r,
+            com: rc,
+            path: path[l].clone(),
         });
     }
     Ok(TreeKin {
         bodies,
+        joints,
         wheel_centres,
         wheel_axes,
     })

@@ -2,13 +2,17 @@
 //!
 //! Pipeline (one algorithm per file): [`params`] (symbols or numbers) ->
 //! [`kinematics`] (forward kinematics and Jacobians of the full tree
-//! q_f = (x, y, theta, phi_R, phi_L, q_r)) -> [`lagrange`] (M_f, G_f) ->
-//! [`christoffel`] (C_f) -> [`constraints`] (T, A, S from the wheel geometry) ->
+//! q_f = (x, y, theta, phi_R, phi_L, q_r)) -> [`crba`] (M_f; [`lagrange`] gives G_f and, as a
+//! cross-check, M_f from the energy) ->
+//! [`coriolis`] (C_f from the body Jacobians; [`christoffel`] is the
+//! textbook definition, kept as a cross-check) -> [`constraints`] (T, A, S from the wheel geometry) ->
 //! [`fold`] (M, C, G, B) -> [`reduce`] (Mbar, Cbar, Gbar, Bbar); [`verify`] checks
 //! the structural properties before anything is emitted.
 
 pub mod christoffel;
 pub mod constraints;
+pub mod coriolis;
+pub mod crba;
 pub mod fold;
 pub mod kinematics;
 pub mod lagrange;
@@ -174,15 +178,17 @@ pub fn derive(robot: &Robot) -> Result<Derived, Error> {
     let nf = 5 + n;
     let p = params::build(&mut a, robot);
     let kin = kinematics::tree(&mut a, robot, &p, &q[3..])?;
-    let (mf, gf) = lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
+    let (_, gf) = lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
+    let mf = crba::mass_matrix(&mut a, &kin, &p, q[2], nf);
     let cons = constraints::derive(&mut a, robot, &kin, q[2], p.wheel_radius)?;
     // qd_f = T qd, so C_f is evaluated on the rolling manifold.
     let qd_f = cons.t.mul(&mut a, &Matrix::column(qd.clone())).data;
-    let dep: Vec<(usize, Id)> = std::iter::once((kinematics::THETA, q[2]))
-        .chain((0..n).map(|k| (5 + k, q[3 + k])))
-        .collect();
-    let cf = christoffel::coriolis(&mut a, &mf, &dep, &qd_f);
     let rates: BTreeMap<Id, Id> = q.iter().copied().zip(qd.iter().copied()).collect();
+    let wheels = [
+        (robot.joints[robot.right_wheel].child, 3),
+        (robot.joints[robot.left_wheel].child, 4),
+    ];
+    let cf = coriolis::coriolis(&mut a, &kin, &p, q[2], &qd_f, &rates, &wheels);
     let folded = fold::fold(&mut a, &mf, &cf, &gf, &cons.t, &rates);
     let qd_sub = reduce::qd_of_nu(&mut a, &cons.s, &qd, &nu);
     let q_rates: BTreeMap<Id, Id> = q.iter().map(|&x| (x, qd_sub[&rates[&x]])).collect();
@@ -205,5 +211,68 @@ pub fn derive(robot: &Robot) -> Result<Derived, Error> {
         gbar: red.gbar,
         bbar: red.bbar,
         geometry: cons.geometry,
+    })
+}
+
+/// Two independent routes to each of the full tree's M_f and C_f, for cross-checks: M_f by the
+/// composite-rigid-body algorithm ([`crba`], what [`derive`] uses) and from the kinetic energy
+/// through the body Jacobians ([`lagrange`]); C_f from the body Jacobians ([`coriolis`], what
+/// [`derive`] uses) and from the Christoffel symbols of M_f ([`christoffel`], the textbook
+/// definition). Each is NF x NF in the symbols `q` and `qd` (NQ each; the wheel rates are
+/// eliminated through qd_f = T qd).
+#[derive(Clone, Debug)]
+pub struct Routes {
+    /// The expression arena.
+    pub arena: Arena,
+    /// Symbols of q.
+    pub q: Vec<Id>,
+    /// Symbols of qd.
+    pub qd: Vec<Id>,
+    /// M_f by the composite-rigid-body algorithm.
+    pub mass_crba: Matrix,
+    /// M_f from the kinetic energy.
+    pub mass_lagrange: Matrix,
+    /// C_f from the body Jacobians.
+    pub coriolis_jacobian: Matrix,
+    /// C_f from the Christoffel symbols of M_f (the energy route's).
+    pub coriolis_christoffel: Matrix,
+    /// Symbolic mode: the parameters and their defaults; numeric mode: empty.
+    pub params: Vec<Param>,
+}
+
+/// Builds [`Routes`] for `robot`.
+pub fn routes(robot: &Robot) -> Result<Routes, Error> {
+    check_numbers(robot)?;
+    let mut a = Arena::with_capacity(1 << 16);
+    let names = coordinate_names(robot);
+    let q: Vec<Id> = names.iter().map(|n| a.sym(&format!("q.{n}"))).collect();
+    let qd: Vec<Id> = names.iter().map(|n| a.sym(&format!("qd.{n}"))).collect();
+    let n = robot.arm_joints.len();
+    let nf = 5 + n;
+    let p = params::build(&mut a, robot);
+    let kin = kinematics::tree(&mut a, robot, &p, &q[3..])?;
+    let (mass_lagrange, _) = lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
+    let mass_crba = crba::mass_matrix(&mut a, &kin, &p, q[2], nf);
+    let cons = constraints::derive(&mut a, robot, &kin, q[2], p.wheel_radius)?;
+    let qd_f = cons.t.mul(&mut a, &Matrix::column(qd.clone())).data;
+    let rates: BTreeMap<Id, Id> = q.iter().copied().zip(qd.iter().copied()).collect();
+    let wheels = [
+        (robot.joints[robot.right_wheel].child, 3),
+        (robot.joints[robot.left_wheel].child, 4),
+    ];
+    let coriolis_jacobian = coriolis::coriolis(&mut a, &kin, &p, q[2], &qd_f, &rates, &wheels);
+    let dep: Vec<(usize, Id)> = std::iter::once((kinematics::THETA, q[2]))
+        .chain((0..n).map(|k| (5 + k, q[3 + k])))
+        .collect();
+    let coriolis_christoffel = christoffel::coriolis(&mut a, &mass_lagrange, &dep, &qd_f);
+    Ok(Routes {
+        arena: a,
+        q,
+        qd,
+        mass_crba,
+        mass_lagrange,
+        coriolis_jacobian,
+        coriolis_christoffel,
+        params: p.params,
     })
 }
