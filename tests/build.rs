@@ -72,6 +72,8 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
                 data: jac,
             },
         ],
+        // sin and cos of each angle from one call: the paired emission is compiled and checked.
+        sin_cos: Some(quote!(::model::trig::sin_cos)),
     };
 
     let (x, y, rr) = (a.sym("p.x"), a.sym("p.y"), a.sym("p.r"));
@@ -110,6 +112,7 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
             cols: 1,
             data: vec![e0, e1, e2, e3, e4, e5],
         }],
+        sin_cos: Some(quote!(::model::trig::sin_cos)),
     };
 
     let (z, o) = (a.num(0.0), a.num(1.0));
@@ -132,6 +135,7 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
                 data: vec![o, x, z],
             },
         ],
+        sin_cos: None,
     };
     (a, vec![rot_spec, mixed_spec, unit_spec])
 }

@@ -119,6 +119,7 @@ fn spec(s: &Set) -> FnSpec {
         args: quote!(q: &nalgebra::SVector<T, 7>, qd: &nalgebra::SVector<T, 7>),
         bindings,
         outputs: s.outputs.clone(),
+        sin_cos: None,
     }
 }
 

@@ -90,6 +90,7 @@ fn deep_chain_emits_shallow_code() {
             cols: 1,
             data: vec![e],
         }],
+        sin_cos: None,
     };
     let (ts, stats) = emit_fn(&a, &spec).unwrap();
     // Inline depth is cut by temporaries: about N / MAX_INLINE_DEPTH of them.
@@ -118,6 +119,7 @@ fn emission_errors_name_the_problem() {
             cols: 1,
             data: vec![e],
         }],
+        sin_cos: None,
     };
     let err = emit_fn(&a, &spec).unwrap_err().to_string();
     assert!(err.contains("q.y") && err.contains("'f'"), "{err}");

@@ -242,7 +242,6 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t20,
         t21,
         t22,
-        t23,
     ) = {
         let t0 = nalgebra::convert::<f64, T>(3.9_f64);
         let t1 = nalgebra::convert::<f64, T>(0.0116523_f64);
@@ -267,7 +266,6 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         let t20 = nalgebra::convert::<f64, T>(0.039_f64);
         let t21 = nalgebra::convert::<f64, T>(0.0140238_f64);
         let t22 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.000309553_f64);
         (
             t0,
             t1,
@@ -292,10 +290,10 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t20,
             t21,
             t22,
-            t23,
         )
     };
     let (
+        t23,
         t24,
         t25,
         t26,
@@ -318,9 +316,8 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t43,
         t44,
         t45,
-        t46,
-        t47,
     ) = {
+        let t23 = nalgebra::convert::<f64, T>(0.000309553_f64);
         let t24 = nalgebra::convert::<f64, T>(0.0145784_f64);
         let t25 = nalgebra::convert::<f64, T>(0.00152707_f64);
         let t26 = nalgebra::convert::<f64, T>(1.9_f64);
@@ -343,9 +340,8 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         let t43 = nalgebra::convert::<f64, T>(0.005142561902167092_f64);
         let t44 = nalgebra::convert::<f64, T>(0.0024799852150505274_f64);
         let t45 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
         (
+            t23,
             t24,
             t25,
             t26,
@@ -368,11 +364,11 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t43,
             t44,
             t45,
-            t46,
-            t47,
         )
     };
     let (
+        t46,
+        t47,
         t48,
         t49,
         t50,
@@ -394,35 +390,35 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t66,
         t67,
         t68,
-        t69,
-        t70,
-        t71,
     ) = {
+        let t46 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
         let t48 = nalgebra::convert::<f64, T>(0.013093174309363294_f64);
         let t49 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
         let t50 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
         let t51 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
         let t52 = nalgebra::convert::<f64, T>(0.12_f64);
         let t53 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t54 = q[3].cos();
-        let t55 = q[3].sin();
-        let t56 = t50 * t54 - t51 * t55;
-        let t57 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * t55 + t51 * t54;
-        let t58 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t54 + t50 * t55;
-        let t59 = q[4].cos();
-        let t60 = q[4].sin();
-        let t61 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t62 = t61 * t56 * t60;
-        let t63 = t61 * t58 * t60;
-        let t64 = t61 * t59;
-        let t65 = t52 + t62;
-        let t66 = t53 + t64;
-        let t67 = q[5].cos();
-        let t68 = q[5].sin();
-        let t69 = t56 * t59 * t67 - t57 * t68;
-        let t70 = t56 * t59 * t68 + t57 * t67;
-        let t71 = t58 * t59 * t67 + t56 * t68;
+        let t54 = crate::trig::sin_cos(q[3]);
+        let t55 = t50 * t54.1 - t51 * t54.0;
+        let t56 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * t54.0
+            + t51 * t54.1;
+        let t57 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t54.1
+            + t50 * t54.0;
+        let t58 = crate::trig::sin_cos(q[4]);
+        let t59 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t60 = t59 * t55 * t58.0;
+        let t61 = t59 * t57 * t58.0;
+        let t62 = t59 * t58.1;
+        let t63 = t52 + t60;
+        let t64 = t53 + t62;
+        let t65 = crate::trig::sin_cos(q[5]);
+        let t66 = t55 * t58.1 * t65.1 - t56 * t65.0;
+        let t67 = t55 * t58.1 * t65.0 + t56 * t65.1;
+        let t68 = t57 * t58.1 * t65.1 + t55 * t65.0;
         (
+            t46,
+            t47,
             t48,
             t49,
             t50,
@@ -444,12 +440,12 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t66,
             t67,
             t68,
-            t69,
-            t70,
-            t71,
         )
     };
     let (
+        t69,
+        t70,
+        t71,
         t72,
         t73,
         t74,
@@ -470,36 +466,34 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t89,
         t90,
         t91,
-        t92,
-        t93,
-        t94,
-        t95,
     ) = {
-        let t72 = t56 * t67 - t58 * t59 * t68;
+        let t69 = t55 * t65.1 - t57 * t58.1 * t65.0;
+        let t70 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t71 = t70 * t66;
+        let t72 = t70 * t68;
         let t73 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t74 = t73 * t69;
-        let t75 = t73 * t71;
-        let t76 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t77 = t76 * t60 * t67;
-        let t78 = t52 + t62 + t74;
-        let t79 = t63 + t75;
-        let t80 = t53 + t64 - t77;
-        let t81 = q[6].cos();
-        let t82 = q[6].sin();
-        let t83 = t69 * t81 - t56 * t60 * t82;
-        let t84 = t69 * t82 + t56 * t60 * t81;
-        let t85 = t71 * t81 - t58 * t60 * t82;
-        let t86 = t71 * t82 + t58 * t60 * t81;
-        let t87 = t60 * t67 * t81 + t59 * t82;
-        let t88 = t59 * t81 - t60 * t67 * t82;
-        let t89 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t90 = t76 * t83;
-        let t91 = t89 * t84;
-        let t92 = t76 * t85;
-        let t93 = t89 * t86;
-        let t94 = t76 * t87;
-        let t95 = t89 * t88;
+        let t74 = t73 * t58.0 * t65.1;
+        let t75 = t52 + t60 + t71;
+        let t76 = t61 + t72;
+        let t77 = t53 + t62 - t74;
+        let t78 = crate::trig::sin_cos(q[6]);
+        let t79 = t66 * t78.1 - t55 * t58.0 * t78.0;
+        let t80 = t66 * t78.0 + t55 * t58.0 * t78.1;
+        let t81 = t68 * t78.1 - t57 * t58.0 * t78.0;
+        let t82 = t68 * t78.0 + t57 * t58.0 * t78.1;
+        let t83 = t58.0 * t65.1 * t78.1 + t58.1 * t78.0;
+        let t84 = t58.1 * t78.1 - t58.0 * t65.1 * t78.0;
+        let t85 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t86 = t73 * t79;
+        let t87 = t85 * t80;
+        let t88 = t73 * t81;
+        let t89 = t85 * t82;
+        let t90 = t73 * t83;
+        let t91 = t85 * t84;
         (
+            t69,
+            t70,
+            t71,
             t72,
             t73,
             t74,
@@ -520,13 +514,13 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t89,
             t90,
             t91,
-            t92,
-            t93,
-            t94,
-            t95,
         )
     };
     let (
+        t92,
+        t93,
+        t94,
+        t95,
         t96,
         t97,
         t98,
@@ -546,37 +540,35 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t112,
         t113,
         t114,
-        t115,
-        t116,
-        t117,
-        t118,
-        t119,
     ) = {
-        let t96 = t52 + t62 + t74 - t90 + t91;
-        let t97 = t63 + t75 - t92 + t93;
-        let t98 = t53 + t64 - t77 + t94 + t95;
-        let t99 = q[7].cos();
-        let t100 = q[7].sin();
-        let t101 = t83 * t99 - t70 * t100;
-        let t102 = t83 * t100 + t70 * t99;
-        let t103 = t85 * t99 + t72 * t100;
-        let t104 = t72 * t99 - t85 * t100;
-        let t105 = t60 * t68 * t100 - t87 * t99;
-        let t106 = t87 * t100 + t60 * t68 * t99;
-        let t107 = q[8].cos();
-        let t108 = q[8].sin();
-        let t109 = t101 * t107 - t84 * t108;
-        let t110 = t101 * t108 + t84 * t107;
-        let t111 = t103 * t107 - t86 * t108;
-        let t112 = t103 * t108 + t86 * t107;
-        let t113 = t105 * t107 - t88 * t108;
-        let t114 = t105 * t108 + t88 * t107;
-        let t115 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t116 = t115 * t109;
-        let t117 = t115 * t111;
-        let t118 = t115 * t113;
-        let t119 = t52 + t62 + t74 - t90 + t91 + t116;
+        let t92 = t52 + t60 + t71 - t86 + t87;
+        let t93 = t61 + t72 - t88 + t89;
+        let t94 = t53 + t62 - t74 + t90 + t91;
+        let t95 = crate::trig::sin_cos(q[7]);
+        let t96 = t79 * t95.1 - t67 * t95.0;
+        let t97 = t79 * t95.0 + t67 * t95.1;
+        let t98 = t81 * t95.1 + t69 * t95.0;
+        let t99 = t69 * t95.1 - t81 * t95.0;
+        let t100 = t58.0 * t65.0 * t95.0 - t83 * t95.1;
+        let t101 = t83 * t95.0 + t58.0 * t65.0 * t95.1;
+        let t102 = crate::trig::sin_cos(q[8]);
+        let t103 = t96 * t102.1 - t80 * t102.0;
+        let t104 = t96 * t102.0 + t80 * t102.1;
+        let t105 = t98 * t102.1 - t82 * t102.0;
+        let t106 = t98 * t102.0 + t82 * t102.1;
+        let t107 = t100 * t102.1 - t84 * t102.0;
+        let t108 = t100 * t102.0 + t84 * t102.1;
+        let t109 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t110 = t109 * t103;
+        let t111 = t109 * t105;
+        let t112 = t109 * t107;
+        let t113 = t52 + t60 + t71 - t86 + t87 + t110;
+        let t114 = t61 + t72 - t88 + t89 + t111;
         (
+            t92,
+            t93,
+            t94,
+            t95,
             t96,
             t97,
             t98,
@@ -596,14 +588,14 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t112,
             t113,
             t114,
-            t115,
-            t116,
-            t117,
-            t118,
-            t119,
         )
     };
     let (
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
         t120,
         t121,
         t122,
@@ -622,39 +614,37 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t135,
         t136,
         t137,
-        t138,
-        t139,
-        t140,
-        t141,
-        t142,
-        t143,
     ) = {
-        let t120 = t63 + t75 - t92 + t93 + t117;
-        let t121 = t53 + t64 - t77 + t94 + t95 + t118;
-        let t122 = q[9].cos();
-        let t123 = q[9].sin();
-        let t124 = t109 * t122 + t102 * t123;
-        let t125 = t102 * t122 - t109 * t123;
-        let t126 = t111 * t122 - t104 * t123;
-        let t127 = t111 * t123 + t104 * t122;
-        let t128 = t113 * t122 - t106 * t123;
-        let t129 = t113 * t123 + t106 * t122;
-        let t130 = t52 + nalgebra::convert::<f64, T>(0.035_f64) * t57;
-        let t131 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t132 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t133 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t134 = t133 * t58 * t60 + t3 * t56;
-        let t135 = t52 + t133 * t56 * t60 - t3 * t57;
-        let t136 = t53 + t133 * t59;
-        let t137 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t138 = t52 + t10 * t69 - t11 * t70 + t137 * t56 * t60;
-        let t139 = t10 * t71 + t11 * t72 + t137 * t58 * t60;
-        let t140 = t53 - nalgebra::convert::<f64, T>(0.044_f64) * t60 * t67
-            + t11 * t60 * t68 + t137 * t59;
-        let t141 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t142 = t52 + t62 + t74 - t12 * t83 + t20 * t84 + t141 * t70;
-        let t143 = t63 + t75 - t12 * t85 + t20 * t86 - t141 * t72;
+        let t115 = t53 + t62 - t74 + t90 + t91 + t112;
+        let t116 = crate::trig::sin_cos(q[9]);
+        let t117 = t103 * t116.1 + t97 * t116.0;
+        let t118 = t97 * t116.1 - t103 * t116.0;
+        let t119 = t105 * t116.1 - t99 * t116.0;
+        let t120 = t105 * t116.0 + t99 * t116.1;
+        let t121 = t107 * t116.1 - t101 * t116.0;
+        let t122 = t107 * t116.0 + t101 * t116.1;
+        let t123 = t52 + nalgebra::convert::<f64, T>(0.035_f64) * t56;
+        let t124 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t125 = nalgebra::convert::<f64, T>(0.433_f64);
+        let t126 = nalgebra::convert::<f64, T>(0.07_f64);
+        let t127 = t126 * t57 * t58.0 + t3 * t55;
+        let t128 = t52 + t126 * t55 * t58.0 - t3 * t56;
+        let t129 = t53 + t126 * t58.1;
+        let t130 = nalgebra::convert::<f64, T>(0.278_f64);
+        let t131 = t52 + t10 * t66 - t11 * t67 + t130 * t55 * t58.0;
+        let t132 = t10 * t68 + t11 * t69 + t130 * t57 * t58.0;
+        let t133 = t53 - nalgebra::convert::<f64, T>(0.044_f64) * t58.0 * t65.1
+            + t11 * t58.0 * t65.0 + t130 * t58.1;
+        let t134 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t135 = t52 + t60 + t71 - t12 * t79 + t20 * t80 + t134 * t67;
+        let t136 = t61 + t72 - t12 * t81 + t20 * t82 - t134 * t69;
+        let t137 = t53 + t62 - t74 + t12 * t83 + t20 * t84 - t134 * t58.0 * t65.0;
         (
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
             t120,
             t121,
             t122,
@@ -673,15 +663,15 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t135,
             t136,
             t137,
-            t138,
-            t139,
-            t140,
-            t141,
-            t142,
-            t143,
         )
     };
     let (
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
         t144,
         t145,
         t146,
@@ -699,43 +689,42 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t158,
         t159,
         t160,
-        t161,
-        t162,
-        t163,
-        t164,
-        t165,
-        t166,
-        t167,
     ) = {
-        let t144 = t53 + t64 - t77 + t12 * t87 + t20 * t88 - t141 * t60 * t68;
-        let t145 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t146 = t52 + t62 + t74 - t90 - t27 * t102 + t145 * t84;
-        let t147 = t63 + t75 - t92 + t27 * t104 + t145 * t86;
-        let t148 = t53 + t64 - t77 + t94 + t27 * t106 + t145 * t88;
-        let t149 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t150 = t52 + t62 + t74 - t90 + t91 + t35 * t109 + t36 * t110 + t149 * t102;
-        let t151 = t63 + t75 - t92 + t93 + t35 * t111 + t36 * t112 - t149 * t104;
-        let t152 = t53 + t64 - t77 + t94 + t95 + t35 * t113 + t36 * t114 - t149 * t106;
-        let t153 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t154 = t52 + t62 + t74 - t90 + t91 + t116 + t43 * t124 + t44 * t125
-            - t153 * t110;
-        let t155 = t63 + t75 - t92 + t93 + t117 + t43 * t126 - t44 * t127 - t153 * t112;
-        let t156 = t53 + t64 - t77 + t94 + t95 + t118 + t43 * t128 - t44 * t129
-            - t153 * t114;
-        let t157 = t0 * t130;
-        let t158 = t0
-            * (nalgebra::convert::<f64, T>(0.0012250000000000002_f64) * t56 * t56
-                + t130 * t130);
-        let t159 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t160 = t2 * t135;
-        let t161 = t134 * t134;
-        let t162 = t135 * t135;
-        let t163 = t2 * (t161 + t162);
-        let t164 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t165 = nalgebra::convert::<f64, T>(0.0102446_f64);
-        let t166 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t167 = t60 * (nalgebra::convert::<f64, T>(0.0295488_f64) * t60 + t164 * t59);
+        let t138 = nalgebra::convert::<f64, T>(0.274_f64);
+        let t139 = t52 + t60 + t71 - t86 - t27 * t97 + t138 * t80;
+        let t140 = t61 + t72 - t88 + t27 * t99 + t138 * t82;
+        let t141 = t53 + t62 - t74 + t90 + t27 * t101 + t138 * t84;
+        let t142 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t143 = t52 + t60 + t71 - t86 + t87 + t35 * t103 + t36 * t104 + t142 * t97;
+        let t144 = t61 + t72 - t88 + t89 + t35 * t105 + t36 * t106 - t142 * t99;
+        let t145 = t53 + t62 - t74 + t90 + t91 + t35 * t107 + t36 * t108 - t142 * t101;
+        let t146 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
+        let t147 = t52 + t60 + t71 - t86 + t87 + t110 + t43 * t117 + t44 * t118
+            - t146 * t104;
+        let t148 = t61 + t72 - t88 + t89 + t111 + t43 * t119 - t44 * t120 - t146 * t106;
+        let t149 = t53 + t62 - t74 + t90 + t91 + t112 + t43 * t121 - t44 * t122
+            - t146 * t108;
+        let t150 = t0 * t123;
+        let t151 = t0
+            * (nalgebra::convert::<f64, T>(0.0012250000000000002_f64) * t55 * t55
+                + t123 * t123);
+        let t152 = nalgebra::convert::<f64, T>(3.6_f64);
+        let t153 = t2 * t128;
+        let t154 = t127 * t127;
+        let t155 = t128 * t128;
+        let t156 = t2 * (t154 + t155);
+        let t157 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t158 = nalgebra::convert::<f64, T>(0.0102446_f64);
+        let t159 = nalgebra::convert::<f64, T>(0.00190545_f64);
+        let t160 = t58.0
+            * (nalgebra::convert::<f64, T>(0.0295488_f64) * t58.0 + t157 * t58.1);
         (
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
             t144,
             t145,
             t146,
@@ -753,16 +742,16 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t158,
             t159,
             t160,
-            t161,
-            t162,
-            t163,
-            t164,
-            t165,
-            t166,
-            t167,
         )
     };
     let (
+        t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
         t168,
         t169,
         t170,
@@ -779,46 +768,44 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t181,
         t182,
         t183,
-        t184,
-        t185,
-        t186,
-        t187,
-        t188,
-        t189,
-        t190,
-        t191,
     ) = {
-        let t168 = t59 * (t164 * t60 + t165 * t59);
-        let t169 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t170 = t9 * t138;
-        let t171 = t139 * t139;
-        let t172 = t138 * t138;
-        let t173 = t9 * (t171 + t172);
-        let t174 = t60 * t67
-            * (nalgebra::convert::<f64, T>(0.0143788_f64) * t60 * t67 + t14 * t60 * t68
-                + t15 * t59);
-        let t175 = t60 * t68
-            * (nalgebra::convert::<f64, T>(0.000162663_f64) * t60 * t67 + t16 * t60 * t68
-                - t17 * t59);
-        let t176 = t59
-            * (nalgebra::convert::<f64, T>(0.00205065_f64) * t60 * t67 - t17 * t60 * t68
-                + t18 * t59);
-        let t177 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t178 = t19 * t142;
-        let t179 = t143 * t143;
-        let t180 = t142 * t142;
-        let t181 = t19 * (t179 + t180);
-        let t182 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t183 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t184 = nalgebra::convert::<f64, T>(0.00889786_f64);
-        let t185 = t87 * (t182 * t60 * t68 - t21 * t87 - t22 * t88);
-        let t186 = t88 * (t22 * t87 + t24 * t88 - t183 * t60 * t68);
-        let t187 = t60 * t68 * (t23 * t87 + t25 * t88 - t184 * t60 * t68);
-        let t188 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t189 = t26 * t146;
-        let t190 = t147 * t147;
-        let t191 = t146 * t146;
+        let t161 = t58.1 * (t157 * t58.0 + t158 * t58.1);
+        let t162 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t163 = t9 * t131;
+        let t164 = t132 * t132;
+        let t165 = t131 * t131;
+        let t166 = t9 * (t164 + t165);
+        let t167 = t58.0 * t65.1
+            * (nalgebra::convert::<f64, T>(0.0143788_f64) * t58.0 * t65.1
+                + t14 * t58.0 * t65.0 + t15 * t58.1);
+        let t168 = t58.0 * t65.0
+            * (nalgebra::convert::<f64, T>(0.000162663_f64) * t58.0 * t65.1
+                + t16 * t58.0 * t65.0 - t17 * t58.1);
+        let t169 = t58.1
+            * (nalgebra::convert::<f64, T>(0.00205065_f64) * t58.0 * t65.1
+                - t17 * t58.0 * t65.0 + t18 * t58.1);
+        let t170 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t171 = t19 * t135;
+        let t172 = t136 * t136;
+        let t173 = t135 * t135;
+        let t174 = t19 * (t172 + t173);
+        let t175 = nalgebra::convert::<f64, T>(0.000309553_f64);
+        let t176 = nalgebra::convert::<f64, T>(0.00152707_f64);
+        let t177 = nalgebra::convert::<f64, T>(0.00889786_f64);
+        let t178 = t83 * (t175 * t58.0 * t65.0 - t21 * t83 - t22 * t84);
+        let t179 = t84 * (t22 * t83 + t24 * t84 - t176 * t58.0 * t65.0);
+        let t180 = t58.0 * t65.0 * (t23 * t83 + t25 * t84 - t177 * t58.0 * t65.0);
+        let t181 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t182 = t26 * t139;
+        let t183 = t140 * t140;
         (
+            t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
             t168,
             t169,
             t170,
@@ -835,17 +822,17 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t181,
             t182,
             t183,
-            t184,
-            t185,
-            t186,
-            t187,
-            t188,
-            t189,
-            t190,
-            t191,
         )
     };
     let (
+        t184,
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
         t192,
         t193,
         t194,
@@ -861,41 +848,39 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t204,
         t205,
         t206,
-        t207,
-        t208,
-        t209,
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
     ) = {
-        let t192 = t26 * (t190 + t191);
-        let t193 = t105 * (t28 * t105 + t29 * t106 - t30 * t88);
-        let t194 = t106 * (t29 * t105 + t31 * t106 + t32 * t88);
-        let t195 = t88 * (t32 * t106 - t30 * t105 + t33 * t88);
-        let t196 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t197 = t34 * t150;
-        let t198 = t151 * t151;
-        let t199 = t150 * t150;
-        let t200 = t34 * (t198 + t199);
-        let t201 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t202 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t203 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t204 = t113 * (t37 * t113 - t38 * t114 - t201 * t106);
-        let t205 = t114 * (t40 * t114 - t38 * t113 + t202 * t106);
-        let t206 = t106 * (t39 * t113 - t41 * t114 - t203 * t106);
-        let t207 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t208 = t42 * t154;
-        let t209 = t155 * t155;
-        let t210 = t154 * t154;
-        let t211 = t42 * (t209 + t210);
-        let t212 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t213 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t214 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t215 = t128 * (t45 * t128 + t46 * t129 + t212 * t114);
+        let t184 = t139 * t139;
+        let t185 = t26 * (t183 + t184);
+        let t186 = t100 * (t28 * t100 + t29 * t101 - t30 * t84);
+        let t187 = t101 * (t29 * t100 + t31 * t101 + t32 * t84);
+        let t188 = t84 * (t32 * t101 - t30 * t100 + t33 * t84);
+        let t189 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t190 = t34 * t143;
+        let t191 = t144 * t144;
+        let t192 = t143 * t143;
+        let t193 = t34 * (t191 + t192);
+        let t194 = nalgebra::convert::<f64, T>(0.000588702_f64);
+        let t195 = nalgebra::convert::<f64, T>(0.000135591_f64);
+        let t196 = nalgebra::convert::<f64, T>(0.00472287_f64);
+        let t197 = t107 * (t37 * t107 - t38 * t108 - t194 * t101);
+        let t198 = t108 * (t40 * t108 - t38 * t107 + t195 * t101);
+        let t199 = t101 * (t39 * t107 - t41 * t108 - t196 * t101);
+        let t200 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t201 = t42 * t147;
+        let t202 = t148 * t148;
+        let t203 = t147 * t147;
+        let t204 = t42 * (t202 + t203);
+        let t205 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
+        let t206 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
         (
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
             t192,
             t193,
             t194,
@@ -911,18 +896,18 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t204,
             t205,
             t206,
-            t207,
-            t208,
-            t209,
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
         )
     };
     let (
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
         t216,
         t217,
         t218,
@@ -937,43 +922,41 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t227,
         t228,
         t229,
-        t230,
-        t231,
-        t232,
-        t233,
-        t234,
-        t235,
-        t236,
-        t237,
-        t238,
-        t239,
     ) = {
-        let t216 = t129 * (t46 * t128 + t48 * t129 + t213 * t114);
-        let t217 = t114 * (t47 * t128 + t49 * t129 + t214 * t114);
-        let t218 = nalgebra::convert::<f64, T>(48.33_f64);
-        let t219 = q[2].cos();
-        let t220 = q[2].sin();
-        let t221 = t157 - nalgebra::convert::<f64, T>(0.874409393878635_f64) + t160
-            + t170 + t178 + t189 + t197 + t208;
-        let t222 = nalgebra::convert::<f64, T>(0.1365_f64) * t56;
-        let t223 = t2 * t134;
-        let t224 = t4 * t56 * t59 - t164 * t56 * t60 - t6 * t57;
-        let t225 = t5 * t56 * t59 - t165 * t56 * t60 + t7 * t57;
-        let t226 = t6 * t56 * t59 + t166 * t56 * t60 - t8 * t57;
-        let t227 = t4 * t58 * t59 - t164 * t58 * t60 + t6 * t56;
-        let t228 = t5 * t58 * t59 - t165 * t58 * t60 - t7 * t56;
-        let t229 = t136 * t136;
-        let t230 = t9 * t139;
-        let t231 = t9 * t140;
-        let t232 = t13 * t69 + t14 * t70 - t15 * t56 * t60;
-        let t233 = t14 * t69 + t16 * t70 + t17 * t56 * t60;
-        let t234 = t17 * t70 - t15 * t69 + t18 * t56 * t60;
-        let t235 = t13 * t71 - t14 * t72 - t15 * t58 * t60;
-        let t236 = t16 * t72 - t14 * t71 - t17 * t58 * t60;
-        let t237 = t18 * t58 * t60 - t15 * t71 - t17 * t72;
-        let t238 = t69 * t232;
-        let t239 = t70 * t233;
+        let t207 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
+        let t208 = t121 * (t45 * t121 + t46 * t122 + t205 * t108);
+        let t209 = t122 * (t46 * t121 + t48 * t122 + t206 * t108);
+        let t210 = t108 * (t47 * t121 + t49 * t122 + t207 * t108);
+        let t211 = nalgebra::convert::<f64, T>(48.33_f64);
+        let t212 = crate::trig::sin_cos(q[2]);
+        let t213 = t150 - nalgebra::convert::<f64, T>(0.874409393878635_f64) + t153
+            + t163 + t171 + t182 + t190 + t201;
+        let t214 = nalgebra::convert::<f64, T>(0.1365_f64) * t55;
+        let t215 = t2 * t127;
+        let t216 = t4 * t55 * t58.1 - t157 * t55 * t58.0 - t6 * t56;
+        let t217 = t5 * t55 * t58.1 - t158 * t55 * t58.0 + t7 * t56;
+        let t218 = t6 * t55 * t58.1 + t159 * t55 * t58.0 - t8 * t56;
+        let t219 = t4 * t57 * t58.1 - t157 * t57 * t58.0 + t6 * t55;
+        let t220 = t5 * t57 * t58.1 - t158 * t57 * t58.0 - t7 * t55;
+        let t221 = t129 * t129;
+        let t222 = t9 * t132;
+        let t223 = t9 * t133;
+        let t224 = t13 * t66 + t14 * t67 - t15 * t55 * t58.0;
+        let t225 = t14 * t66 + t16 * t67 + t17 * t55 * t58.0;
+        let t226 = t17 * t67 - t15 * t66 + t18 * t55 * t58.0;
+        let t227 = t13 * t68 - t14 * t69 - t15 * t57 * t58.0;
+        let t228 = t16 * t69 - t14 * t68 - t17 * t57 * t58.0;
+        let t229 = t18 * t57 * t58.0 - t15 * t68 - t17 * t69;
         (
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
             t216,
             t217,
             t218,
@@ -988,19 +971,19 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t227,
             t228,
             t229,
-            t230,
-            t231,
-            t232,
-            t233,
-            t234,
-            t235,
-            t236,
-            t237,
-            t238,
-            t239,
         )
     };
     let (
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
         t240,
         t241,
         t242,
@@ -1014,43 +997,41 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t250,
         t251,
         t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
-        t261,
-        t262,
-        t263,
     ) = {
-        let t240 = t56 * t60 * t234;
-        let t241 = t71 * t232;
-        let t242 = t72 * t233;
-        let t243 = t58 * t60 * t234;
-        let t244 = t60 * t67 * t232;
-        let t245 = t60 * t68 * t233;
-        let t246 = t59 * t234;
-        let t247 = t71 * t235;
-        let t248 = t72 * t236;
-        let t249 = t58 * t60 * t237;
-        let t250 = t60 * t67 * t235;
-        let t251 = t60 * t68 * t236;
-        let t252 = t59 * t237;
-        let t253 = t140 * t140;
-        let t254 = t9 * (t171 + t253);
-        let t255 = t169 * t138 * t139;
-        let t256 = t169 * t138 * t140;
-        let t257 = t9 * (t172 + t253);
-        let t258 = t169 * t139 * t140;
-        let t259 = t19 * t143;
-        let t260 = t19 * t144;
-        let t261 = t21 * t83 - t22 * t84 - t182 * t70;
-        let t262 = t24 * t84 - t22 * t83 + t183 * t70;
-        let t263 = t25 * t84 - t23 * t83 + t184 * t70;
+        let t230 = t66 * t224;
+        let t231 = t67 * t225;
+        let t232 = t55 * t58.0 * t226;
+        let t233 = t68 * t224;
+        let t234 = t69 * t225;
+        let t235 = t57 * t58.0 * t226;
+        let t236 = t58.0 * t65.1 * t224;
+        let t237 = t58.0 * t65.0 * t225;
+        let t238 = t58.1 * t226;
+        let t239 = t68 * t227;
+        let t240 = t69 * t228;
+        let t241 = t57 * t58.0 * t229;
+        let t242 = t58.0 * t65.1 * t227;
+        let t243 = t58.0 * t65.0 * t228;
+        let t244 = t58.1 * t229;
+        let t245 = t133 * t133;
+        let t246 = t9 * (t164 + t245);
+        let t247 = t162 * t131 * t132;
+        let t248 = t162 * t131 * t133;
+        let t249 = t9 * (t165 + t245);
+        let t250 = t162 * t132 * t133;
+        let t251 = t19 * t136;
+        let t252 = t19 * t137;
         (
+            t230,
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
             t240,
             t241,
             t242,
@@ -1064,20 +1045,20 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t250,
             t251,
             t252,
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
-            t261,
-            t262,
-            t263,
         )
     };
     let (
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
         t264,
         t265,
         t266,
@@ -1090,44 +1071,42 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t273,
         t274,
         t275,
-        t276,
-        t277,
-        t278,
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
     ) = {
-        let t264 = t21 * t85 - t22 * t86 + t182 * t72;
-        let t265 = t24 * t86 - t22 * t85 - t183 * t72;
-        let t266 = t25 * t86 - t23 * t85 - t184 * t72;
-        let t267 = t83 * t261;
-        let t268 = t84 * t262;
-        let t269 = t70 * t263;
-        let t270 = t85 * t261;
-        let t271 = t86 * t262;
-        let t272 = t72 * t263;
-        let t273 = t87 * t261;
-        let t274 = t88 * t262;
-        let t275 = t60 * t68 * t263;
-        let t276 = t85 * t264;
-        let t277 = t86 * t265;
-        let t278 = t72 * t266;
-        let t279 = t87 * t264;
-        let t280 = t88 * t265;
-        let t281 = t60 * t68 * t266;
-        let t282 = t144 * t144;
-        let t283 = t19 * (t179 + t282);
-        let t284 = t177 * t142 * t143;
-        let t285 = t177 * t142 * t144;
-        let t286 = t19 * (t180 + t282);
-        let t287 = t177 * t143 * t144;
+        let t253 = t21 * t79 - t22 * t80 - t175 * t67;
+        let t254 = t24 * t80 - t22 * t79 + t176 * t67;
+        let t255 = t25 * t80 - t23 * t79 + t177 * t67;
+        let t256 = t21 * t81 - t22 * t82 + t175 * t69;
+        let t257 = t24 * t82 - t22 * t81 - t176 * t69;
+        let t258 = t25 * t82 - t23 * t81 - t177 * t69;
+        let t259 = t79 * t253;
+        let t260 = t80 * t254;
+        let t261 = t67 * t255;
+        let t262 = t81 * t253;
+        let t263 = t82 * t254;
+        let t264 = t69 * t255;
+        let t265 = t83 * t253;
+        let t266 = t84 * t254;
+        let t267 = t58.0 * t65.0 * t255;
+        let t268 = t81 * t256;
+        let t269 = t82 * t257;
+        let t270 = t69 * t258;
+        let t271 = t83 * t256;
+        let t272 = t84 * t257;
+        let t273 = t58.0 * t65.0 * t258;
+        let t274 = t137 * t137;
+        let t275 = t19 * (t172 + t274);
         (
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
             t264,
             t265,
             t266,
@@ -1140,6 +1119,57 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t273,
             t274,
             t275,
+        )
+    };
+    let (
+        t276,
+        t277,
+        t278,
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+        t297,
+        t298,
+    ) = {
+        let t276 = t170 * t135 * t136;
+        let t277 = t170 * t135 * t137;
+        let t278 = t19 * (t173 + t274);
+        let t279 = t170 * t136 * t137;
+        let t280 = t26 * t140;
+        let t281 = t26 * t141;
+        let t282 = t28 * t96 - t29 * t97 - t30 * t80;
+        let t283 = t29 * t96 - t31 * t97 + t32 * t80;
+        let t284 = t33 * t80 - t30 * t96 - t32 * t97;
+        let t285 = t28 * t98 + t29 * t99 - t30 * t82;
+        let t286 = t29 * t98 + t31 * t99 + t32 * t82;
+        let t287 = t32 * t99 - t30 * t98 + t33 * t82;
+        let t288 = t96 * t282;
+        let t289 = t97 * t283;
+        let t290 = t80 * t284;
+        let t291 = t98 * t282;
+        let t292 = t99 * t283;
+        let t293 = t82 * t284;
+        let t294 = t100 * t282;
+        let t295 = t101 * t283;
+        let t296 = t84 * t284;
+        let t297 = t98 * t285;
+        let t298 = t99 * t286;
+        (
             t276,
             t277,
             t278,
@@ -1152,20 +1182,20 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t285,
             t286,
             t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
         )
     };
     let (
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
-        t297,
-        t298,
         t299,
         t300,
         t301,
@@ -1179,43 +1209,41 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t309,
         t310,
         t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
     ) = {
-        let t288 = t26 * t147;
-        let t289 = t26 * t148;
-        let t290 = t28 * t101 - t29 * t102 - t30 * t84;
-        let t291 = t29 * t101 - t31 * t102 + t32 * t84;
-        let t292 = t33 * t84 - t30 * t101 - t32 * t102;
-        let t293 = t28 * t103 + t29 * t104 - t30 * t86;
-        let t294 = t29 * t103 + t31 * t104 + t32 * t86;
-        let t295 = t32 * t104 - t30 * t103 + t33 * t86;
-        let t296 = t101 * t290;
-        let t297 = t102 * t291;
-        let t298 = t84 * t292;
-        let t299 = t103 * t290;
-        let t300 = t104 * t291;
-        let t301 = t86 * t292;
-        let t302 = t105 * t290;
-        let t303 = t106 * t291;
-        let t304 = t88 * t292;
-        let t305 = t103 * t293;
-        let t306 = t104 * t294;
-        let t307 = t86 * t295;
-        let t308 = t105 * t293;
-        let t309 = t106 * t294;
-        let t310 = t88 * t295;
-        let t311 = t148 * t148;
+        let t299 = t82 * t287;
+        let t300 = t100 * t285;
+        let t301 = t101 * t286;
+        let t302 = t84 * t287;
+        let t303 = t141 * t141;
+        let t304 = t26 * (t183 + t303);
+        let t305 = t181 * t139 * t140;
+        let t306 = t181 * t139 * t141;
+        let t307 = t26 * (t184 + t303);
+        let t308 = t181 * t140 * t141;
+        let t309 = t34 * t144;
+        let t310 = t34 * t145;
+        let t311 = t37 * t103 - t38 * t104 + t194 * t97;
+        let t312 = t40 * t104 - t38 * t103 - t195 * t97;
+        let t313 = t39 * t103 - t41 * t104 + t196 * t97;
+        let t314 = t37 * t105 - t38 * t106 - t194 * t99;
+        let t315 = t40 * t106 - t38 * t105 + t195 * t99;
+        let t316 = t39 * t105 - t41 * t106 - t196 * t99;
+        let t317 = t103 * t311;
+        let t318 = t104 * t312;
+        let t319 = t97 * t313;
+        let t320 = t105 * t311;
+        let t321 = t106 * t312;
         (
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
-            t298,
             t299,
             t300,
             t301,
@@ -1229,19 +1257,19 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t309,
             t310,
             t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t321,
         )
     };
     let (
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
-        t320,
-        t321,
         t322,
         t323,
         t324,
@@ -1256,42 +1284,40 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t333,
         t334,
         t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
     ) = {
-        let t312 = t26 * (t190 + t311);
-        let t313 = t188 * t146 * t147;
-        let t314 = t188 * t146 * t148;
-        let t315 = t26 * (t191 + t311);
-        let t316 = t188 * t147 * t148;
-        let t317 = t34 * t151;
-        let t318 = t34 * t152;
-        let t319 = t37 * t109 - t38 * t110 + t201 * t102;
-        let t320 = t40 * t110 - t38 * t109 - t202 * t102;
-        let t321 = t39 * t109 - t41 * t110 + t203 * t102;
-        let t322 = t37 * t111 - t38 * t112 - t201 * t104;
-        let t323 = t40 * t112 - t38 * t111 + t202 * t104;
-        let t324 = t39 * t111 - t41 * t112 - t203 * t104;
-        let t325 = t109 * t319;
-        let t326 = t110 * t320;
-        let t327 = t102 * t321;
-        let t328 = t111 * t319;
-        let t329 = t112 * t320;
-        let t330 = t104 * t321;
-        let t331 = t113 * t319;
-        let t332 = t114 * t320;
-        let t333 = t106 * t321;
-        let t334 = t111 * t322;
-        let t335 = t112 * t323;
+        let t322 = t99 * t313;
+        let t323 = t107 * t311;
+        let t324 = t108 * t312;
+        let t325 = t101 * t313;
+        let t326 = t105 * t314;
+        let t327 = t106 * t315;
+        let t328 = t99 * t316;
+        let t329 = t107 * t314;
+        let t330 = t108 * t315;
+        let t331 = t101 * t316;
+        let t332 = t145 * t145;
+        let t333 = t34 * (t191 + t332);
+        let t334 = t189 * t143 * t144;
+        let t335 = t189 * t143 * t145;
+        let t336 = t34 * (t192 + t332);
+        let t337 = t189 * t144 * t145;
+        let t338 = t42 * t148;
+        let t339 = t42 * t149;
+        let t340 = t45 * t117 - t46 * t118 + t205 * t104;
+        let t341 = t48 * t118 - t46 * t117 - t206 * t104;
+        let t342 = t49 * t118 - t47 * t117 - t207 * t104;
+        let t343 = t45 * t119 + t46 * t120 + t205 * t106;
+        let t344 = t46 * t119 + t48 * t120 + t206 * t106;
         (
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
-            t320,
-            t321,
             t322,
             t323,
             t324,
@@ -1306,18 +1332,18 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t333,
             t334,
             t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
         )
     };
     let (
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
         t345,
         t346,
         t347,
@@ -1333,41 +1359,39 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t357,
         t358,
         t359,
+        t360,
+        t361,
+        t362,
+        t363,
+        t364,
+        t365,
+        t366,
+        t367,
     ) = {
-        let t336 = t104 * t324;
-        let t337 = t113 * t322;
-        let t338 = t114 * t323;
-        let t339 = t106 * t324;
-        let t340 = t152 * t152;
-        let t341 = t34 * (t198 + t340);
-        let t342 = t196 * t150 * t151;
-        let t343 = t196 * t150 * t152;
-        let t344 = t34 * (t199 + t340);
-        let t345 = t196 * t151 * t152;
-        let t346 = t42 * t155;
-        let t347 = t42 * t156;
-        let t348 = t45 * t124 - t46 * t125 + t212 * t110;
-        let t349 = t48 * t125 - t46 * t124 - t213 * t110;
-        let t350 = t49 * t125 - t47 * t124 - t214 * t110;
-        let t351 = t45 * t126 + t46 * t127 + t212 * t112;
-        let t352 = t46 * t126 + t48 * t127 + t213 * t112;
-        let t353 = t47 * t126 + t49 * t127 + t214 * t112;
-        let t354 = t124 * t348;
-        let t355 = t125 * t349;
-        let t356 = t110 * t350;
-        let t357 = t126 * t348;
-        let t358 = t127 * t349;
-        let t359 = t112 * t350;
+        let t345 = t47 * t119 + t49 * t120 + t207 * t106;
+        let t346 = t117 * t340;
+        let t347 = t118 * t341;
+        let t348 = t104 * t342;
+        let t349 = t119 * t340;
+        let t350 = t120 * t341;
+        let t351 = t106 * t342;
+        let t352 = t121 * t340;
+        let t353 = t122 * t341;
+        let t354 = t108 * t342;
+        let t355 = t119 * t343;
+        let t356 = t120 * t344;
+        let t357 = t106 * t345;
+        let t358 = t121 * t343;
+        let t359 = t122 * t344;
+        let t360 = t108 * t345;
+        let t361 = t149 * t149;
+        let t362 = t42 * (t202 + t361);
+        let t363 = t200 * t147 * t148;
+        let t364 = t349 - t350 - t351 - t363;
+        let t365 = t200 * t147 * t149;
+        let t366 = t352 - t353 - t354 - t365;
+        let t367 = t42 * (t203 + t361);
         (
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
             t345,
             t346,
             t347,
@@ -1383,17 +1407,17 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t357,
             t358,
             t359,
+            t360,
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
         )
     };
     let (
-        t360,
-        t361,
-        t362,
-        t363,
-        t364,
-        t365,
-        t366,
-        t367,
         t368,
         t369,
         t370,
@@ -1410,44 +1434,52 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t381,
         t382,
         t383,
+        t384,
+        t385,
+        t386,
+        t387,
+        t388,
+        t389,
+        t390,
     ) = {
-        let t360 = t128 * t348;
-        let t361 = t129 * t349;
-        let t362 = t114 * t350;
-        let t363 = t126 * t351;
-        let t364 = t127 * t352;
-        let t365 = t112 * t353;
-        let t366 = t128 * t351;
-        let t367 = t129 * t352;
-        let t368 = t114 * t353;
-        let t369 = t156 * t156;
-        let t370 = t42 * (t209 + t369);
-        let t371 = t207 * t154 * t155;
-        let t372 = t357 - t358 - t359 - t371;
-        let t373 = t207 * t154 * t156;
-        let t374 = t360 - t361 - t362 - t373;
-        let t375 = t42 * (t210 + t369);
-        let t376 = t207 * t155 * t156;
-        let t377 = t366 + t367 + t368 - t376;
-        let t378 = t223 - nalgebra::convert::<f64, T>(0.0036234897721241777_f64) - t222
-            + t230 + t259 + t288 + t317 + t346;
-        let t379 = t223 - t222 + t230 + t259 + t288 + t317 + t346;
-        let t380 = t131 * (t157 + t160 + t170 + t178 + t189 + t197 + t208);
-        let t381 = t1 + t158 + t163 + t167 + t168 + t173 + t174 + t175 + t176 + t181
-            - t185 + t186 - t187 + t192 + t193 + t194 + t195 + t200 + t204 + t205 - t206
-            + t211 + t215 + t216 + t217 - t380;
-        let t382 = t157 - nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t160
-            + t170 + t178 + t189 + t197 + t208;
-        let t383 = t160 + t170 + t178 + t189 + t197 + t208;
+        let t368 = t200 * t148 * t149;
+        let t369 = t358 + t359 + t360 - t368;
+        let t370 = t215 - nalgebra::convert::<f64, T>(0.0036234897721241777_f64) - t214
+            + t222 + t251 + t280 + t309 + t338;
+        let t371 = t215 - t214 + t222 + t251 + t280 + t309 + t338;
+        let t372 = t124 * (t150 + t153 + t163 + t171 + t182 + t190 + t201);
+        let t373 = t1 + t151 + t156 + t160 + t161 + t166 + t167 + t168 + t169 + t174
+            - t178 + t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199
+            + t204 + t208 + t209 + t210 - t372;
+        let t374 = t150 - nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t153
+            + t163 + t171 + t182 + t190 + t201;
+        let t375 = t153 + t163 + t171 + t182 + t190 + t201;
+        let t376 = t215 + t222 + t251 + t280 + t309 + t338;
+        let t377 = t2 * t129 + t223 + t252 + t281 + t310 + t339;
+        let t378 = t57 * t58.1 * t216 - t57 * t58.0 * t217 + t55 * t218
+            - t152 * t127 * t128 + t233 - t234 + t235 - t247 + t262 + t263 - t264 - t276
+            + t291 + t292 + t293 - t305 + t320 + t321 - t322 - t334 + t349 - t350 - t351
+            - t363;
+        let t379 = t56
+            * (t238 - t58.0 * t216 - t58.1 * t217 - t152 * t128 * t129 - t236 - t237
+                - t248 - t265 + t266 - t267 - t277 + t294 + t295 + t296 - t306 + t323
+                + t324 - t325 - t335 + t352 - t353 - t354 - t365);
+        let t380 = t55
+            * (t243 - t58.0 * t219 - t58.1 * t220 - t152 * t127 * t129 - t242 + t244
+                - t250 - t271 + t272 - t273 - t279 + t300 + t301 + t302 - t308 + t329
+                + t330 - t331 - t337 + t358 + t359 + t360 - t368);
+        let t381 = t53 * t56 * t375;
+        let t382 = t53 * t55 * t376;
+        let t383 = t380 - t379 - t381 + t382;
+        let t384 = t55 * t377 - nalgebra::convert::<f64, T>(5.94509_f64) * t55;
+        let t385 = t56 * t377 - nalgebra::convert::<f64, T>(5.94509_f64) * t56;
+        let t386 = t59 * t57 * t58.1 * t58.0 - t57 * t58.0 * t64;
+        let t387 = t55 * t58.0 * t64 - t58.1 * t63;
+        let t388 = t57 * t58.0 * t63
+            - nalgebra::convert::<f64, T>(0.316_f64) * t55 * t57 * t58.0 * t58.0;
+        let t389 = nalgebra::convert::<f64, T>(10.129999999999999_f64);
+        let t390 = t163 + t171 + t182 + t190 + t201;
         (
-            t360,
-            t361,
-            t362,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
             t368,
             t369,
             t370,
@@ -1464,16 +1496,16 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t381,
             t382,
             t383,
+            t384,
+            t385,
+            t386,
+            t387,
+            t388,
+            t389,
+            t390,
         )
     };
     let (
-        t384,
-        t385,
-        t386,
-        t387,
-        t388,
-        t389,
-        t390,
         t391,
         t392,
         t393,
@@ -1491,53 +1523,49 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t405,
         t406,
         t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
     ) = {
-        let t384 = t223 + t230 + t259 + t288 + t317 + t346;
-        let t385 = t2 * t136 + t231 + t260 + t289 + t318 + t347;
-        let t386 = t58 * t59 * t224 - t58 * t60 * t225 + t56 * t226 - t159 * t134 * t135
-            + t241 - t242 + t243 - t255 + t270 + t271 - t272 - t284 + t299 + t300 + t301
-            - t313 + t328 + t329 - t330 - t342 + t357 - t358 - t359 - t371;
-        let t387 = t57
-            * (t246 - t60 * t224 - t59 * t225 - t159 * t135 * t136 - t244 - t245 - t256
-                - t273 + t274 - t275 - t285 + t302 + t303 + t304 - t314 + t331 + t332
-                - t333 - t343 + t360 - t361 - t362 - t373);
-        let t388 = t56
-            * (t251 - t60 * t227 - t59 * t228 - t159 * t134 * t136 - t250 + t252 - t258
-                - t279 + t280 - t281 - t287 + t308 + t309 + t310 - t316 + t337 + t338
-                - t339 - t345 + t366 + t367 + t368 - t376);
-        let t389 = t53 * t57 * t383;
-        let t390 = t53 * t56 * t384;
-        let t391 = t388 - t387 - t389 + t390;
-        let t392 = t56 * t385 - nalgebra::convert::<f64, T>(5.94509_f64) * t56;
-        let t393 = t57 * t385 - nalgebra::convert::<f64, T>(5.94509_f64) * t57;
-        let t394 = t61 * t58 * t59 * t60 - t58 * t60 * t66;
-        let t395 = t56 * t60 * t66 - t59 * t65;
-        let t396 = t58 * t60 * t65
-            - nalgebra::convert::<f64, T>(0.316_f64) * t56 * t58 * t60 * t60;
-        let t397 = nalgebra::convert::<f64, T>(10.129999999999999_f64);
-        let t398 = t170 + t178 + t189 + t197 + t208;
-        let t399 = t230 + t259 + t288 + t317 + t346;
-        let t400 = t231 + t260 + t289 + t318 + t347;
-        let t401 = t241 - t242 + t243 - t255 + t270 + t271 - t272 - t284 + t299 + t300
-            + t301 - t313 + t328 + t329 - t330 - t342 + t357 - t358 - t359 - t371;
-        let t402 = t246 - t244 - t245 - t256 - t273 + t274 - t275 - t285 + t302 + t303
-            + t304 - t314 + t331 + t332 - t333 - t343 + t360 - t361 - t362 - t373;
-        let t403 = t251 - t250 + t252 - t258 - t279 + t280 - t281 - t287 + t308 + t309
-            + t310 - t316 + t337 + t338 - t339 - t345 + t366 + t367 + t368 - t376;
-        let t404 = t56 * t60 * t402;
-        let t405 = t58 * t60 * t403;
-        let t406 = t59
-            * (t173 + t174 + t175 + t176 + t181 - t185 + t186 - t187 + t192 + t193 + t194
-                + t195 + t200 + t204 + t205 - t206 + t211 + t215 + t216 + t217);
-        let t407 = t395 * t398;
+        let t391 = t222 + t251 + t280 + t309 + t338;
+        let t392 = t223 + t252 + t281 + t310 + t339;
+        let t393 = t233 - t234 + t235 - t247 + t262 + t263 - t264 - t276 + t291 + t292
+            + t293 - t305 + t320 + t321 - t322 - t334 + t349 - t350 - t351 - t363;
+        let t394 = t238 - t236 - t237 - t248 - t265 + t266 - t267 - t277 + t294 + t295
+            + t296 - t306 + t323 + t324 - t325 - t335 + t352 - t353 - t354 - t365;
+        let t395 = t243 - t242 + t244 - t250 - t271 + t272 - t273 - t279 + t300 + t301
+            + t302 - t308 + t329 + t330 - t331 - t337 + t358 + t359 + t360 - t368;
+        let t396 = t55 * t58.0 * t394;
+        let t397 = t57 * t58.0 * t395;
+        let t398 = t58.1
+            * (t166 + t167 + t168 + t169 + t174 - t178 + t179 - t180 + t185 + t186 + t187
+                + t188 + t193 + t197 + t198 - t199 + t204 + t208 + t209 + t210);
+        let t399 = t387 * t390;
+        let t400 = t386 * t391;
+        let t401 = t55 * t58.0
+            * (t230 + t231 + t232 + t246 + t259 + t260 + t261 + t275 + t288 - t289 + t290
+                + t304 + t317 + t318 + t319 + t333 + t346 + t347 - t348 + t362)
+            + t57 * t58.0 * t393 + t58.1 * t394 + t388 * t391 - t387 * t392;
+        let t402 = t55 * t58.0 * t393
+            + t57 * t58.0
+                * (t239 + t240 + t241 + t249 + t268 + t269 - t270 + t278 + t297 + t298
+                    + t299 + t307 + t326 + t327 - t328 + t336 + t355 + t356 + t357
+                    + t367) + t58.1 * t395 + t386 * t392 - t388 * t390;
+        let t403 = t396 + t397 + t398 + t399 - t400;
+        let t404 = t389 * t386 - ((t58.1 * t391 - t57 * t58.0 * t392));
+        let t405 = t389 * t387 - ((t55 * t58.0 * t392 - t58.1 * t390));
+        let t406 = t389 * t388 - ((t57 * t58.0 * t390 - t55 * t58.0 * t391));
+        let t407 = t58.0 * t65.0 * t76 - t69 * t77;
+        let t408 = t67 * t77 + t58.0 * t65.0 * t75;
+        let t409 = t69 * t75 + t67 * t76;
+        let t410 = nalgebra::convert::<f64, T>(7.7299999999999995_f64);
+        let t411 = t171 + t182 + t190 + t201;
+        let t412 = t251 + t280 + t309 + t338;
+        let t413 = t252 + t281 + t310 + t339;
         (
-            t384,
-            t385,
-            t386,
-            t387,
-            t388,
-            t389,
-            t390,
             t391,
             t392,
             t393,
@@ -1555,15 +1583,15 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t405,
             t406,
             t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
         )
     };
     let (
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
         t414,
         t415,
         t416,
@@ -1582,57 +1610,50 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t429,
         t430,
         t431,
+        t432,
+        t433,
+        t434,
+        t435,
+        t436,
     ) = {
-        let t408 = t394 * t399;
-        let t409 = t56 * t60
-            * (t238 + t239 + t240 + t254 + t267 + t268 + t269 + t283 + t296 - t297 + t298
-                + t312 + t325 + t326 + t327 + t341 + t354 + t355 - t356 + t370)
-            + t58 * t60 * t401 + t59 * t402 + t396 * t399 - t395 * t400;
-        let t410 = t56 * t60 * t401
-            + t58 * t60
-                * (t247 + t248 + t249 + t257 + t276 + t277 - t278 + t286 + t305 + t306
-                    + t307 + t315 + t334 + t335 - t336 + t344 + t363 + t364 + t365
-                    + t375) + t59 * t403 + t394 * t400 - t396 * t398;
-        let t411 = t404 + t405 + t406 + t407 - t408;
-        let t412 = t397 * t394 - ((t59 * t399 - t58 * t60 * t400));
-        let t413 = t397 * t395 - ((t56 * t60 * t400 - t59 * t398));
-        let t414 = t397 * t396 - ((t58 * t60 * t398 - t56 * t60 * t399));
-        let t415 = t60 * t68 * t79 - t72 * t80;
-        let t416 = t70 * t80 + t60 * t68 * t78;
-        let t417 = t72 * t78 + t70 * t79;
-        let t418 = nalgebra::convert::<f64, T>(7.7299999999999995_f64);
-        let t419 = t178 + t189 + t197 + t208;
-        let t420 = t259 + t288 + t317 + t346;
-        let t421 = t260 + t289 + t318 + t347;
-        let t422 = t270 + t271 - t272 - t284 + t299 + t300 + t301 - t313 + t328 + t329
-            - t330 - t342 + t357 - t358 - t359 - t371;
-        let t423 = t274 - t273 - t275 - t285 + t302 + t303 + t304 - t314 + t331 + t332
-            - t333 - t343 + t360 - t361 - t362 - t373;
-        let t424 = t280 - t279 - t281 - t287 + t308 + t309 + t310 - t316 + t337 + t338
-            - t339 - t345 + t366 + t367 + t368 - t376;
-        let t425 = t70 * t423;
-        let t426 = t72 * t424;
-        let t427 = t60 * t68
-            * (t181 - t185 + t186 - t187 + t192 + t193 + t194 + t195 + t200 + t204 + t205
-                - t206 + t211 + t215 + t216 + t217);
-        let t428 = t416 * t419;
-        let t429 = t415 * t420;
-        let t430 = t72 * t422
-            - t70
-                * (t267 + t268 + t269 + t283 + t296 - t297 + t298 + t312 + t325 + t326
-                    + t327 + t341 + t354 + t355 - t356 + t370) + t60 * t68 * t423
-            + t417 * t420 + t416 * t421;
-        let t431 = t72
-            * (t276 + t277 - t278 + t286 + t305 + t306 + t307 + t315 + t334 + t335 - t336
-                + t344 + t363 + t364 + t365 + t375) - t70 * t422 + t60 * t68 * t424
-            + t415 * t421 - t417 * t419;
+        let t414 = t262 + t263 - t264 - t276 + t291 + t292 + t293 - t305 + t320 + t321
+            - t322 - t334 + t349 - t350 - t351 - t363;
+        let t415 = t266 - t265 - t267 - t277 + t294 + t295 + t296 - t306 + t323 + t324
+            - t325 - t335 + t352 - t353 - t354 - t365;
+        let t416 = t272 - t271 - t273 - t279 + t300 + t301 + t302 - t308 + t329 + t330
+            - t331 - t337 + t358 + t359 + t360 - t368;
+        let t417 = t67 * t415;
+        let t418 = t69 * t416;
+        let t419 = t58.0 * t65.0
+            * (t174 - t178 + t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198
+                - t199 + t204 + t208 + t209 + t210);
+        let t420 = t408 * t411;
+        let t421 = t407 * t412;
+        let t422 = t69 * t414
+            - t67
+                * (t259 + t260 + t261 + t275 + t288 - t289 + t290 + t304 + t317 + t318
+                    + t319 + t333 + t346 + t347 - t348 + t362) + t58.0 * t65.0 * t415
+            + t409 * t412 + t408 * t413;
+        let t423 = t69
+            * (t268 + t269 - t270 + t278 + t297 + t298 + t299 + t307 + t326 + t327 - t328
+                + t336 + t355 + t356 + t357 + t367) - t67 * t414 + t58.0 * t65.0 * t416
+            + t407 * t413 - t409 * t411;
+        let t424 = t418 - t417 + t419 - t420 - t421;
+        let t425 = t410 * t407 - ((t58.0 * t65.0 * t412 - t69 * t413));
+        let t426 = (t67 * t413 + t58.0 * t65.0 * t411) - t410 * t408;
+        let t427 = t410 * t409 - ((t69 * t411 + t67 * t412));
+        let t428 = t84 * t93 - t82 * t94;
+        let t429 = t80 * t94 - t84 * t92;
+        let t430 = t82 * t92 - t80 * t93;
+        let t431 = nalgebra::convert::<f64, T>(5.13_f64);
+        let t432 = t182 + t190 + t201;
+        let t433 = t280 + t309 + t338;
+        let t434 = t281 + t310 + t339;
+        let t435 = t291 + t292 + t293 - t305 + t320 + t321 - t322 - t334 + t349 - t350
+            - t351 - t363;
+        let t436 = t294 + t295 + t296 - t306 + t323 + t324 - t325 - t335 + t352 - t353
+            - t354 - t365;
         (
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
             t414,
             t415,
             t416,
@@ -1651,14 +1672,14 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t429,
             t430,
             t431,
+            t432,
+            t433,
+            t434,
+            t435,
+            t436,
         )
     };
     let (
-        t432,
-        t433,
-        t434,
-        t435,
-        t436,
         t437,
         t438,
         t439,
@@ -1678,47 +1699,43 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t453,
         t454,
         t455,
+        t456,
+        t457,
+        t458,
+        t459,
     ) = {
-        let t432 = t426 - t425 + t427 - t428 - t429;
-        let t433 = t418 * t415 - ((t60 * t68 * t420 - t72 * t421));
-        let t434 = (t70 * t421 + t60 * t68 * t419) - t418 * t416;
-        let t435 = t418 * t417 - ((t72 * t419 + t70 * t420));
-        let t436 = t88 * t97 - t86 * t98;
-        let t437 = t84 * t98 - t88 * t96;
-        let t438 = t86 * t96 - t84 * t97;
-        let t439 = nalgebra::convert::<f64, T>(5.13_f64);
-        let t440 = t189 + t197 + t208;
-        let t441 = t288 + t317 + t346;
-        let t442 = t289 + t318 + t347;
-        let t443 = t299 + t300 + t301 - t313 + t328 + t329 - t330 - t342 + t357 - t358
-            - t359 - t371;
-        let t444 = t302 + t303 + t304 - t314 + t331 + t332 - t333 - t343 + t360 - t361
-            - t362 - t373;
-        let t445 = t308 + t309 + t310 - t316 + t337 + t338 - t339 - t345 + t366 + t367
-            + t368 - t376;
-        let t446 = t84 * t444;
-        let t447 = t86 * t445;
-        let t448 = t88
-            * (t192 + t193 + t194 + t195 + t200 + t204 + t205 - t206 + t211 + t215 + t216
-                + t217);
-        let t449 = t437 * t440;
-        let t450 = t436 * t441;
-        let t451 = t84
-            * (t296 - t297 + t298 + t312 + t325 + t326 + t327 + t341 + t354 + t355 - t356
-                + t370) + t86 * t443 + t88 * t444 + t438 * t441 - t437 * t442;
-        let t452 = t84 * t443
-            + t86
-                * (t305 + t306 + t307 + t315 + t334 + t335 - t336 + t344 + t363 + t364
-                    + t365 + t375) + t88 * t445 + t436 * t442 - t438 * t440;
-        let t453 = t446 + t447 + t448 + t449 - t450;
-        let t454 = t439 * t436 - ((t88 * t441 - t86 * t442));
-        let t455 = t439 * t437 - ((t84 * t442 - t88 * t440));
+        let t437 = t300 + t301 + t302 - t308 + t329 + t330 - t331 - t337 + t358 + t359
+            + t360 - t368;
+        let t438 = t80 * t436;
+        let t439 = t82 * t437;
+        let t440 = t84
+            * (t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204 + t208 + t209
+                + t210);
+        let t441 = t429 * t432;
+        let t442 = t428 * t433;
+        let t443 = t80
+            * (t288 - t289 + t290 + t304 + t317 + t318 + t319 + t333 + t346 + t347 - t348
+                + t362) + t82 * t435 + t84 * t436 + t430 * t433 - t429 * t434;
+        let t444 = t80 * t435
+            + t82
+                * (t297 + t298 + t299 + t307 + t326 + t327 - t328 + t336 + t355 + t356
+                    + t357 + t367) + t84 * t437 + t428 * t434 - t430 * t432;
+        let t445 = t438 + t439 + t440 + t441 - t442;
+        let t446 = t431 * t428 - ((t84 * t433 - t82 * t434));
+        let t447 = t431 * t429 - ((t80 * t434 - t84 * t432));
+        let t448 = t431 * t430 - ((t82 * t432 - t80 * t433));
+        let t449 = t93 * t101 - t94 * t99;
+        let t450 = t94 * t97 + t92 * t101;
+        let t451 = t92 * t99 + t93 * t97;
+        let t452 = nalgebra::convert::<f64, T>(3.23_f64);
+        let t453 = t190 + t201;
+        let t454 = t309 + t338;
+        let t455 = t310 + t339;
+        let t456 = t320 + t321 - t322 - t334 + t349 - t350 - t351 - t363;
+        let t457 = t323 + t324 - t325 - t335 + t352 - t353 - t354 - t365;
+        let t458 = t329 + t330 - t331 - t337 + t358 + t359 + t360 - t368;
+        let t459 = t97 * t457;
         (
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
             t437,
             t438,
             t439,
@@ -1738,13 +1755,13 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t453,
             t454,
             t455,
+            t456,
+            t457,
+            t458,
+            t459,
         )
     };
     let (
-        t456,
-        t457,
-        t458,
-        t459,
         t460,
         t461,
         t462,
@@ -1765,39 +1782,39 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t477,
         t478,
         t479,
+        t480,
+        t481,
+        t482,
     ) = {
-        let t456 = t439 * t438 - ((t86 * t440 - t84 * t441));
-        let t457 = t97 * t106 - t98 * t104;
-        let t458 = t98 * t102 + t96 * t106;
-        let t459 = t96 * t104 + t97 * t102;
-        let t460 = nalgebra::convert::<f64, T>(3.23_f64);
-        let t461 = t197 + t208;
-        let t462 = t317 + t346;
-        let t463 = t318 + t347;
-        let t464 = t328 + t329 - t330 - t342 + t357 - t358 - t359 - t371;
-        let t465 = t331 + t332 - t333 - t343 + t360 - t361 - t362 - t373;
-        let t466 = t337 + t338 - t339 - t345 + t366 + t367 + t368 - t376;
-        let t467 = t102 * t465;
-        let t468 = t104 * t466;
-        let t469 = t106 * (t200 + t204 + t205 - t206 + t211 + t215 + t216 + t217);
-        let t470 = t458 * t461;
-        let t471 = t457 * t462;
-        let t472 = t104 * t464
-            - t102 * (t325 + t326 + t327 + t341 + t354 + t355 - t356 + t370)
-            + t106 * t465 + t459 * t462 + t458 * t463;
-        let t473 = t104 * (t334 + t335 - t336 + t344 + t363 + t364 + t365 + t375)
-            - t102 * t464 + t106 * t466 + t457 * t463 - t459 * t461;
-        let t474 = t468 - t467 + t469 - t470 - t471;
-        let t475 = t460 * t457 - ((t106 * t462 - t104 * t463));
-        let t476 = (t102 * t463 + t106 * t461) - t460 * t458;
-        let t477 = t460 * t459 - ((t104 * t461 + t102 * t462));
-        let t478 = t112 * t121 - t114 * t120;
-        let t479 = t114 * t119 - t110 * t121;
+        let t460 = t99 * t458;
+        let t461 = t101 * (t193 + t197 + t198 - t199 + t204 + t208 + t209 + t210);
+        let t462 = t450 * t453;
+        let t463 = t449 * t454;
+        let t464 = t99 * t456
+            - t97 * (t317 + t318 + t319 + t333 + t346 + t347 - t348 + t362) + t101 * t457
+            + t451 * t454 + t450 * t455;
+        let t465 = t99 * (t326 + t327 - t328 + t336 + t355 + t356 + t357 + t367)
+            - t97 * t456 + t101 * t458 + t449 * t455 - t451 * t453;
+        let t466 = t460 - t459 + t461 - t462 - t463;
+        let t467 = t452 * t449 - ((t101 * t454 - t99 * t455));
+        let t468 = (t97 * t455 + t101 * t453) - t452 * t450;
+        let t469 = t452 * t451 - ((t99 * t453 + t97 * t454));
+        let t470 = t106 * t115 - t108 * t114;
+        let t471 = t108 * t113 - t104 * t115;
+        let t472 = t104 * t114 - t106 * t113;
+        let t473 = t104 * t366;
+        let t474 = t106 * t369;
+        let t475 = t108 * (t204 + t208 + t209 + t210);
+        let t476 = t42 * t147 * t471;
+        let t477 = t200 * t148 * t470;
+        let t478 = t42 * t148 * t472 - t104 * (t346 + t347 - t348 + t362) - t106 * t364
+            - t108 * t366 - t200 * t149 * t471;
+        let t479 = t42 * t149 * t470 - t104 * t364 - t106 * (t355 + t356 + t357 + t367)
+            - t108 * t369 - t200 * t147 * t472;
+        let t480 = t476 - t473 - t474 - t475 - t477;
+        let t481 = t42 * t470 - ((t42 * t106 * t149 - t200 * t108 * t148));
+        let t482 = t42 * t471 - ((t42 * t108 * t147 - t200 * t104 * t149));
         (
-            t456,
-            t457,
-            t458,
-            t459,
             t460,
             t461,
             t462,
@@ -1818,12 +1835,12 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t477,
             t478,
             t479,
+            t480,
+            t481,
+            t482,
         )
     };
     let (
-        t480,
-        t481,
-        t482,
         t483,
         t484,
         t485,
@@ -1845,38 +1862,39 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t501,
         t502,
         t503,
+        t504,
+        t505,
     ) = {
-        let t480 = t110 * t120 - t112 * t119;
-        let t481 = t110 * t374;
-        let t482 = t112 * t377;
-        let t483 = t114 * (t211 + t215 + t216 + t217);
-        let t484 = t42 * t154 * t479;
-        let t485 = t207 * t155 * t478;
-        let t486 = t42 * t155 * t480 - t110 * (t354 + t355 - t356 + t370) - t112 * t372
-            - t114 * t374 - t207 * t156 * t479;
-        let t487 = t42 * t156 * t478 - t110 * t372 - t112 * (t363 + t364 + t365 + t375)
-            - t114 * t377 - t207 * t154 * t480;
-        let t488 = t484 - t481 - t482 - t483 - t485;
-        let t489 = t42 * t478 - ((t42 * t112 * t156 - t207 * t114 * t155));
-        let t490 = t42 * t479 - ((t42 * t114 * t154 - t207 * t110 * t156));
-        let t491 = t42 * t480 - ((t42 * t110 * t155 - t207 * t112 * t154));
-        let t492 = t220 * t221 + t219 * t378;
-        let t493 = t219 * t221 - t220 * t378;
-        let t494 = t219 * t379 + t220 * t382;
-        let t495 = t219 * t382 - t220 * t379;
-        let t496 = t219 * t392 - t220 * t393;
-        let t497 = t220 * t392 + t219 * t393;
-        let t498 = t388 - t387 - t389 + t390 - t131 * t393;
-        let t499 = t219 * t412 - t220 * t413;
-        let t500 = t220 * t412 + t219 * t413;
-        let t501 = t404 + t405 + t406 + t407 - t408 - t131 * t413;
-        let t502 = t56 * t410 - t57 * t409 - t132 * t56 * t412 - t53 * t57 * t413
-            + t52 * t56 * t414;
-        let t503 = t219 * t433 - t220 * t434;
+        let t483 = t42 * t472 - ((t42 * t104 * t148 - t200 * t106 * t147));
+        let t484 = t212.0 * t213 + t212.1 * t370;
+        let t485 = t212.1 * t213 - t212.0 * t370;
+        let t486 = t212.1 * t371 + t212.0 * t374;
+        let t487 = t212.1 * t374 - t212.0 * t371;
+        let t488 = t212.1 * t384 - t212.0 * t385;
+        let t489 = t212.0 * t384 + t212.1 * t385;
+        let t490 = t380 - t379 - t381 + t382 - t124 * t385;
+        let t491 = t212.1 * t404 - t212.0 * t405;
+        let t492 = t212.0 * t404 + t212.1 * t405;
+        let t493 = t396 + t397 + t398 + t399 - t400 - t124 * t405;
+        let t494 = t55 * t402 - t56 * t401 - t125 * t55 * t404 - t53 * t56 * t405
+            + t52 * t55 * t406;
+        let t495 = t212.1 * t425 - t212.0 * t426;
+        let t496 = t212.0 * t425 + t212.1 * t426;
+        let t497 = t418 - t417 + t419 - t420 - t421 - t124 * t426;
+        let t498 = t55 * t423 - t56 * t422 - t125 * t55 * t425 - t53 * t56 * t426
+            + t52 * t55 * t427;
+        let t499 = t55 * t58.0 * t422 + t57 * t58.0 * t423 + t58.1 * t424 + t386 * t425
+            + t387 * t426 + t388 * t427;
+        let t500 = t212.1 * t446 - t212.0 * t447;
+        let t501 = t212.0 * t446 + t212.1 * t447;
+        let t502 = t438 + t439 + t440 + t441 - t442 - t124 * t447;
+        let t503 = t55 * t444 - t56 * t443 - t125 * t55 * t446 - t53 * t56 * t447
+            + t52 * t55 * t448;
+        let t504 = t55 * t58.0 * t443 + t57 * t58.0 * t444 + t58.1 * t445 + t386 * t446
+            + t387 * t447 + t388 * t448;
+        let t505 = t69 * t444 - t67 * t443 + t58.0 * t65.0 * t445 + t407 * t446
+            - t408 * t447 + t409 * t448;
         (
-            t480,
-            t481,
-            t482,
             t483,
             t484,
             t485,
@@ -1898,11 +1916,11 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t501,
             t502,
             t503,
+            t504,
+            t505,
         )
     };
     let (
-        t504,
-        t505,
         t506,
         t507,
         t508,
@@ -1920,52 +1938,34 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t520,
         t521,
         t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
     ) = {
-        let t504 = t220 * t433 + t219 * t434;
-        let t505 = t426 - t425 + t427 - t428 - t429 - t131 * t434;
-        let t506 = t56 * t431 - t57 * t430 - t132 * t56 * t433 - t53 * t57 * t434
-            + t52 * t56 * t435;
-        let t507 = t56 * t60 * t430 + t58 * t60 * t431 + t59 * t432 + t394 * t433
-            + t395 * t434 + t396 * t435;
-        let t508 = t219 * t454 - t220 * t455;
-        let t509 = t220 * t454 + t219 * t455;
-        let t510 = t446 + t447 + t448 + t449 - t450 - t131 * t455;
-        let t511 = t56 * t452 - t57 * t451 - t132 * t56 * t454 - t53 * t57 * t455
-            + t52 * t56 * t456;
-        let t512 = t56 * t60 * t451 + t58 * t60 * t452 + t59 * t453 + t394 * t454
-            + t395 * t455 + t396 * t456;
-        let t513 = t72 * t452 - t70 * t451 + t60 * t68 * t453 + t415 * t454 - t416 * t455
-            + t417 * t456;
-        let t514 = t219 * t475 - t220 * t476;
-        let t515 = t220 * t475 + t219 * t476;
-        let t516 = t468 - t467 + t469 - t470 - t471 - t131 * t476;
-        let t517 = t56 * t473 - t57 * t472 - t132 * t56 * t475 - t53 * t57 * t476
-            + t52 * t56 * t477;
-        let t518 = t56 * t60 * t472 + t58 * t60 * t473 + t59 * t474 + t394 * t475
-            + t395 * t476 + t396 * t477;
-        let t519 = t72 * t473 - t70 * t472 + t60 * t68 * t474 + t415 * t475 - t416 * t476
-            + t417 * t477;
-        let t520 = t84 * t472 + t86 * t473 + t88 * t474 + t436 * t475 + t437 * t476
-            + t438 * t477;
-        let t521 = t219 * t489 - t220 * t490;
-        let t522 = t220 * t489 + t219 * t490;
-        let t523 = t484 - t481 - t482 - t483 - t485 - t131 * t490;
-        let t524 = t56 * t487 - t57 * t486 - t132 * t56 * t489 - t53 * t57 * t490
-            + t52 * t56 * t491;
-        let t525 = t56 * t60 * t486 + t58 * t60 * t487 + t59 * t488 + t394 * t489
-            + t395 * t490 + t396 * t491;
-        let t526 = t72 * t487 - t70 * t486 + t60 * t68 * t488 + t415 * t489 - t416 * t490
-            + t417 * t491;
-        let t527 = t84 * t486 + t86 * t487 + t88 * t488 + t436 * t489 + t437 * t490
-            + t438 * t491;
+        let t506 = t212.1 * t467 - t212.0 * t468;
+        let t507 = t212.0 * t467 + t212.1 * t468;
+        let t508 = t460 - t459 + t461 - t462 - t463 - t124 * t468;
+        let t509 = t55 * t465 - t56 * t464 - t125 * t55 * t467 - t53 * t56 * t468
+            + t52 * t55 * t469;
+        let t510 = t55 * t58.0 * t464 + t57 * t58.0 * t465 + t58.1 * t466 + t386 * t467
+            + t387 * t468 + t388 * t469;
+        let t511 = t69 * t465 - t67 * t464 + t58.0 * t65.0 * t466 + t407 * t467
+            - t408 * t468 + t409 * t469;
+        let t512 = t80 * t464 + t82 * t465 + t84 * t466 + t428 * t467 + t429 * t468
+            + t430 * t469;
+        let t513 = t212.1 * t481 - t212.0 * t482;
+        let t514 = t212.0 * t481 + t212.1 * t482;
+        let t515 = t476 - t473 - t474 - t475 - t477 - t124 * t482;
+        let t516 = t55 * t479 - t56 * t478 - t125 * t55 * t481 - t53 * t56 * t482
+            + t52 * t55 * t483;
+        let t517 = t55 * t58.0 * t478 + t57 * t58.0 * t479 + t58.1 * t480 + t386 * t481
+            + t387 * t482 + t388 * t483;
+        let t518 = t69 * t479 - t67 * t478 + t58.0 * t65.0 * t480 + t407 * t481
+            - t408 * t482 + t409 * t483;
+        let t519 = t80 * t478 + t82 * t479 + t84 * t480 + t428 * t481 + t429 * t482
+            + t430 * t483;
+        let t520 = t99 * t479 - t97 * t478 + t101 * t480 + t449 * t481 - t450 * t482
+            + t451 * t483;
+        let t521 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
+        let t522 = t521 * t212.1 * t212.0;
         (
-            t504,
-            t505,
             t506,
             t507,
             t508,
@@ -1983,148 +1983,136 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t520,
             t521,
             t522,
-            t523,
-            t524,
-            t525,
-            t526,
-            t527,
         )
     };
-    let (t528, t529, t530) = {
-        let t528 = t104 * t487 - t102 * t486 + t106 * t488 + t457 * t489 - t458 * t490
-            + t459 * t491;
-        let t529 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
-        let t530 = t529 * t219 * t220;
-        (t528, t529, t530)
-    };
     let mut out0 = nalgebra::SMatrix::<T, 10, 10>::zeros();
-    out0[(0, 0)] = t218 + t529 * t219 * t219;
-    out0[(0, 1)] = t530;
-    out0[(0, 2)] = -t492;
-    out0[(0, 3)] = -t494;
-    out0[(0, 4)] = t496;
-    out0[(0, 5)] = t499;
-    out0[(0, 6)] = t503;
-    out0[(0, 7)] = t508;
-    out0[(0, 8)] = t514;
-    out0[(0, 9)] = t521;
-    out0[(1, 0)] = t530;
-    out0[(1, 1)] = t218 + t529 * t220 * t220;
-    out0[(1, 2)] = t493;
-    out0[(1, 3)] = t495;
-    out0[(1, 4)] = t497;
-    out0[(1, 5)] = t500;
-    out0[(1, 6)] = t504;
-    out0[(1, 7)] = t509;
-    out0[(1, 8)] = t515;
-    out0[(1, 9)] = t522;
-    out0[(2, 0)] = -t492;
-    out0[(2, 1)] = t493;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(1.5544154343580163_f64) + t158 + t163
-        + t167 + t168 + t173 + t174 + t175 + t176 + t181 - t185 + t186 - t187 + t192
-        + t193 + t194 + t195 + t200 + t204 + t205 - t206 + t211 + t215 + t216 + t217;
-    out0[(2, 3)] = t381;
-    out0[(2, 4)] = t391;
-    out0[(2, 5)] = t411;
-    out0[(2, 6)] = t432;
-    out0[(2, 7)] = t453;
-    out0[(2, 8)] = t474;
-    out0[(2, 9)] = t488;
-    out0[(3, 0)] = -t494;
-    out0[(3, 1)] = t495;
-    out0[(3, 2)] = t381;
-    out0[(3, 3)] = t1 + t158 + t163 + t167 + t168 + t173 + t174 + t175 + t176 + t181
-        - t185 + t186 - t187 + t192 + t193 + t194 + t195 + t200 + t204 + t205 - t206
-        + t211 + t215 + t216 + t217 - t380 - t131 * t382;
-    out0[(3, 4)] = t498;
-    out0[(3, 5)] = t501;
-    out0[(3, 6)] = t505;
-    out0[(3, 7)] = t510;
-    out0[(3, 8)] = t516;
-    out0[(3, 9)] = t523;
-    out0[(4, 0)] = t496;
-    out0[(4, 1)] = t497;
-    out0[(4, 2)] = t391;
-    out0[(4, 3)] = t498;
-    out0[(4, 4)] = t56
-        * (t56
-            * (t58 * t59 * t227 - t58 * t60 * t228
-                + t56 * (t6 * t58 * t59 + t166 * t58 * t60 + t8 * t56)
-                + t2 * (t162 + t229) + t247 + t248 + t249 + t257 + t276 + t277 - t278
-                + t286 + t305 + t306 + t307 + t315 + t334 + t335 - t336 + t344 + t363
-                + t364 + t365 + t375) - t57 * t386 - t132 * t56 * t385
-            - t131 * t56 * t383)
-        - t57
-            * (t56 * t386
-                - t57
-                    * (t56 * t59 * t224 - t56 * t60 * t225 - t57 * t226
-                        + t2 * (t161 + t229) + t238 + t239 + t240 + t254 + t267 + t268
-                        + t269 + t283 + t296 - t297 + t298 + t312 + t325 + t326 + t327
-                        + t341 + t354 + t355 - t356 + t370) + t52 * t56 * t384
-                + t132 * t57 * t385) - t132 * t56 * t392 - t53 * t57 * t393
-        + t52 * t56
-            * (nalgebra::convert::<f64, T>(1.6476_f64) * t56
-                - ((t56 * t383 + t57 * t384)));
-    out0[(4, 5)] = t502;
-    out0[(4, 6)] = t506;
-    out0[(4, 7)] = t511;
-    out0[(4, 8)] = t517;
-    out0[(4, 9)] = t524;
-    out0[(5, 0)] = t499;
-    out0[(5, 1)] = t500;
-    out0[(5, 2)] = t411;
-    out0[(5, 3)] = t501;
-    out0[(5, 4)] = t502;
-    out0[(5, 5)] = t56 * t60 * t409 + t58 * t60 * t410 + t59 * t411 + t394 * t412
-        + t395 * t413 + t396 * t414;
-    out0[(5, 6)] = t507;
-    out0[(5, 7)] = t512;
-    out0[(5, 8)] = t518;
-    out0[(5, 9)] = t525;
-    out0[(6, 0)] = t503;
-    out0[(6, 1)] = t504;
-    out0[(6, 2)] = t432;
-    out0[(6, 3)] = t505;
-    out0[(6, 4)] = t506;
-    out0[(6, 5)] = t507;
-    out0[(6, 6)] = t72 * t431 - t70 * t430 + t60 * t68 * t432 + t415 * t433 - t416 * t434
-        + t417 * t435;
-    out0[(6, 7)] = t513;
-    out0[(6, 8)] = t519;
-    out0[(6, 9)] = t526;
-    out0[(7, 0)] = t508;
-    out0[(7, 1)] = t509;
-    out0[(7, 2)] = t453;
-    out0[(7, 3)] = t510;
-    out0[(7, 4)] = t511;
-    out0[(7, 5)] = t512;
-    out0[(7, 6)] = t513;
-    out0[(7, 7)] = t84 * t451 + t86 * t452 + t88 * t453 + t436 * t454 + t437 * t455
-        + t438 * t456;
-    out0[(7, 8)] = t520;
-    out0[(7, 9)] = t527;
-    out0[(8, 0)] = t514;
-    out0[(8, 1)] = t515;
-    out0[(8, 2)] = t474;
-    out0[(8, 3)] = t516;
-    out0[(8, 4)] = t517;
-    out0[(8, 5)] = t518;
-    out0[(8, 6)] = t519;
-    out0[(8, 7)] = t520;
-    out0[(8, 8)] = t104 * t473 - t102 * t472 + t106 * t474 + t457 * t475 - t458 * t476
-        + t459 * t477;
-    out0[(8, 9)] = t528;
-    out0[(9, 0)] = t521;
-    out0[(9, 1)] = t522;
-    out0[(9, 2)] = t488;
-    out0[(9, 3)] = t523;
-    out0[(9, 4)] = t524;
-    out0[(9, 5)] = t525;
-    out0[(9, 6)] = t526;
-    out0[(9, 7)] = t527;
-    out0[(9, 8)] = t528;
-    out0[(9, 9)] = t478 * t489 - t110 * t486 - t112 * t487 - t114 * t488 + t479 * t490
-        + t480 * t491;
+    out0[(0, 0)] = t211 + t521 * t212.1 * t212.1;
+    out0[(0, 1)] = t522;
+    out0[(0, 2)] = -t484;
+    out0[(0, 3)] = -t486;
+    out0[(0, 4)] = t488;
+    out0[(0, 5)] = t491;
+    out0[(0, 6)] = t495;
+    out0[(0, 7)] = t500;
+    out0[(0, 8)] = t506;
+    out0[(0, 9)] = t513;
+    out0[(1, 0)] = t522;
+    out0[(1, 1)] = t211 + t521 * t212.0 * t212.0;
+    out0[(1, 2)] = t485;
+    out0[(1, 3)] = t487;
+    out0[(1, 4)] = t489;
+    out0[(1, 5)] = t492;
+    out0[(1, 6)] = t496;
+    out0[(1, 7)] = t501;
+    out0[(1, 8)] = t507;
+    out0[(1, 9)] = t514;
+    out0[(2, 0)] = -t484;
+    out0[(2, 1)] = t485;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(1.5544154343580163_f64) + t151 + t156
+        + t160 + t161 + t166 + t167 + t168 + t169 + t174 - t178 + t179 - t180 + t185
+        + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204 + t208 + t209 + t210;
+    out0[(2, 3)] = t373;
+    out0[(2, 4)] = t383;
+    out0[(2, 5)] = t403;
+    out0[(2, 6)] = t424;
+    out0[(2, 7)] = t445;
+    out0[(2, 8)] = t466;
+    out0[(2, 9)] = t480;
+    out0[(3, 0)] = -t486;
+    out0[(3, 1)] = t487;
+    out0[(3, 2)] = t373;
+    out0[(3, 3)] = t1 + t151 + t156 + t160 + t161 + t166 + t167 + t168 + t169 + t174
+        - t178 + t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199
+        + t204 + t208 + t209 + t210 - t372 - t124 * t374;
+    out0[(3, 4)] = t490;
+    out0[(3, 5)] = t493;
+    out0[(3, 6)] = t497;
+    out0[(3, 7)] = t502;
+    out0[(3, 8)] = t508;
+    out0[(3, 9)] = t515;
+    out0[(4, 0)] = t488;
+    out0[(4, 1)] = t489;
+    out0[(4, 2)] = t383;
+    out0[(4, 3)] = t490;
+    out0[(4, 4)] = t55
+        * (t55
+            * (t57 * t58.1 * t219 - t57 * t58.0 * t220
+                + t55 * (t6 * t57 * t58.1 + t159 * t57 * t58.0 + t8 * t55)
+                + t2 * (t155 + t221) + t239 + t240 + t241 + t249 + t268 + t269 - t270
+                + t278 + t297 + t298 + t299 + t307 + t326 + t327 - t328 + t336 + t355
+                + t356 + t357 + t367) - t56 * t378 - t125 * t55 * t377
+            - t124 * t55 * t375)
+        - t56
+            * (t55 * t378
+                - t56
+                    * (t55 * t58.1 * t216 - t55 * t58.0 * t217 - t56 * t218
+                        + t2 * (t154 + t221) + t230 + t231 + t232 + t246 + t259 + t260
+                        + t261 + t275 + t288 - t289 + t290 + t304 + t317 + t318 + t319
+                        + t333 + t346 + t347 - t348 + t362) + t52 * t55 * t376
+                + t125 * t56 * t377) - t125 * t55 * t384 - t53 * t56 * t385
+        + t52 * t55
+            * (nalgebra::convert::<f64, T>(1.6476_f64) * t55
+                - ((t55 * t375 + t56 * t376)));
+    out0[(4, 5)] = t494;
+    out0[(4, 6)] = t498;
+    out0[(4, 7)] = t503;
+    out0[(4, 8)] = t509;
+    out0[(4, 9)] = t516;
+    out0[(5, 0)] = t491;
+    out0[(5, 1)] = t492;
+    out0[(5, 2)] = t403;
+    out0[(5, 3)] = t493;
+    out0[(5, 4)] = t494;
+    out0[(5, 5)] = t55 * t58.0 * t401 + t57 * t58.0 * t402 + t58.1 * t403 + t386 * t404
+        + t387 * t405 + t388 * t406;
+    out0[(5, 6)] = t499;
+    out0[(5, 7)] = t504;
+    out0[(5, 8)] = t510;
+    out0[(5, 9)] = t517;
+    out0[(6, 0)] = t495;
+    out0[(6, 1)] = t496;
+    out0[(6, 2)] = t424;
+    out0[(6, 3)] = t497;
+    out0[(6, 4)] = t498;
+    out0[(6, 5)] = t499;
+    out0[(6, 6)] = t69 * t423 - t67 * t422 + t58.0 * t65.0 * t424 + t407 * t425
+        - t408 * t426 + t409 * t427;
+    out0[(6, 7)] = t505;
+    out0[(6, 8)] = t511;
+    out0[(6, 9)] = t518;
+    out0[(7, 0)] = t500;
+    out0[(7, 1)] = t501;
+    out0[(7, 2)] = t445;
+    out0[(7, 3)] = t502;
+    out0[(7, 4)] = t503;
+    out0[(7, 5)] = t504;
+    out0[(7, 6)] = t505;
+    out0[(7, 7)] = t80 * t443 + t82 * t444 + t84 * t445 + t428 * t446 + t429 * t447
+        + t430 * t448;
+    out0[(7, 8)] = t512;
+    out0[(7, 9)] = t519;
+    out0[(8, 0)] = t506;
+    out0[(8, 1)] = t507;
+    out0[(8, 2)] = t466;
+    out0[(8, 3)] = t508;
+    out0[(8, 4)] = t509;
+    out0[(8, 5)] = t510;
+    out0[(8, 6)] = t511;
+    out0[(8, 7)] = t512;
+    out0[(8, 8)] = t99 * t465 - t97 * t464 + t101 * t466 + t449 * t467 - t450 * t468
+        + t451 * t469;
+    out0[(8, 9)] = t520;
+    out0[(9, 0)] = t513;
+    out0[(9, 1)] = t514;
+    out0[(9, 2)] = t480;
+    out0[(9, 3)] = t515;
+    out0[(9, 4)] = t516;
+    out0[(9, 5)] = t517;
+    out0[(9, 6)] = t518;
+    out0[(9, 7)] = t519;
+    out0[(9, 8)] = t520;
+    out0[(9, 9)] = t470 * t481 - t104 * t478 - t106 * t479 - t108 * t480 + t471 * t482
+        + t472 * t483;
     out0
 }
 ///  C(q, qd), 10 x 10: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -2316,14 +2304,14 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t57 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
         let t58 = nalgebra::convert::<f64, T>(0.12_f64);
         let t59 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t60 = q[3].cos();
-        let t61 = q[3].sin();
-        let t62 = t55 * t60 - t56 * t61;
-        let t63 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t64 = t63 * t61 + t56 * t60;
-        let t65 = t57 * t60 + t55 * t61;
-        let t66 = q[4].cos();
-        let t67 = q[4].sin();
+        let t60 = crate::trig::sin_cos(q[3]);
+        let t61 = t55 * t60.1 - t56 * t60.0;
+        let t62 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t63 = t62 * t60.0 + t56 * t60.1;
+        let t64 = t57 * t60.1 + t55 * t60.0;
+        let t65 = crate::trig::sin_cos(q[4]);
+        let t66 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t67 = t66 * t61 * t65.0;
         (
             t34,
             t35,
@@ -2397,40 +2385,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t100,
         t101,
     ) = {
-        let t68 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t69 = t68 * t62 * t67;
-        let t70 = t68 * t65 * t67;
-        let t71 = t68 * t66;
-        let t72 = q[5].cos();
-        let t73 = q[5].sin();
-        let t74 = t62 * t66 * t72 - t64 * t73;
-        let t75 = t62 * t66 * t73 + t64 * t72;
-        let t76 = t65 * t66 * t72 + t62 * t73;
-        let t77 = t62 * t72 - t65 * t66 * t73;
+        let t68 = t66 * t64 * t65.0;
+        let t69 = t66 * t65.1;
+        let t70 = crate::trig::sin_cos(q[5]);
+        let t71 = t61 * t65.1 * t70.1 - t63 * t70.0;
+        let t72 = t61 * t65.1 * t70.0 + t63 * t70.1;
+        let t73 = t64 * t65.1 * t70.1 + t61 * t70.0;
+        let t74 = t61 * t70.1 - t64 * t65.1 * t70.0;
+        let t75 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t76 = t75 * t71;
+        let t77 = t75 * t73;
         let t78 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t79 = t78 * t74;
-        let t80 = t78 * t76;
-        let t81 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t82 = t81 * t67 * t72;
-        let t83 = q[6].cos();
-        let t84 = q[6].sin();
-        let t85 = t74 * t83 - t62 * t67 * t84;
-        let t86 = t74 * t84 + t62 * t67 * t83;
-        let t87 = t76 * t83 - t65 * t67 * t84;
-        let t88 = t76 * t84 + t65 * t67 * t83;
-        let t89 = t67 * t72 * t83 + t66 * t84;
-        let t90 = t66 * t83 - t67 * t72 * t84;
-        let t91 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t92 = t81 * t85;
-        let t93 = t91 * t86;
-        let t94 = t81 * t87;
-        let t95 = t91 * t88;
-        let t96 = t81 * t89;
-        let t97 = t91 * t90;
-        let t98 = q[7].cos();
-        let t99 = q[7].sin();
-        let t100 = t85 * t98 - t75 * t99;
-        let t101 = t85 * t99 + t75 * t98;
+        let t79 = t78 * t65.0 * t70.1;
+        let t80 = crate::trig::sin_cos(q[6]);
+        let t81 = t71 * t80.1 - t61 * t65.0 * t80.0;
+        let t82 = t71 * t80.0 + t61 * t65.0 * t80.1;
+        let t83 = t73 * t80.1 - t64 * t65.0 * t80.0;
+        let t84 = t73 * t80.0 + t64 * t65.0 * t80.1;
+        let t85 = t65.0 * t70.1 * t80.1 + t65.1 * t80.0;
+        let t86 = t65.1 * t80.1 - t65.0 * t70.1 * t80.0;
+        let t87 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t88 = t78 * t81;
+        let t89 = t87 * t82;
+        let t90 = t78 * t83;
+        let t91 = t87 * t84;
+        let t92 = t78 * t85;
+        let t93 = t87 * t86;
+        let t94 = crate::trig::sin_cos(q[7]);
+        let t95 = t81 * t94.1 - t72 * t94.0;
+        let t96 = t81 * t94.0 + t72 * t94.1;
+        let t97 = t83 * t94.1 + t74 * t94.0;
+        let t98 = t74 * t94.1 - t83 * t94.0;
+        let t99 = t65.0 * t70.0 * t94.0 - t85 * t94.1;
+        let t100 = t85 * t94.0 + t65.0 * t70.0 * t94.1;
+        let t101 = t70.0 * t80.1 * t94.1 + t70.1 * t94.0;
         (
             t68,
             t69,
@@ -2504,40 +2492,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t134,
         t135,
     ) = {
-        let t102 = t87 * t98 + t77 * t99;
-        let t103 = t77 * t98 - t87 * t99;
-        let t104 = t67 * t73 * t99 - t89 * t98;
-        let t105 = t89 * t99 + t67 * t73 * t98;
-        let t106 = t73 * t83 * t98 + t72 * t99;
-        let t107 = t72 * t98 - t73 * t83 * t99;
-        let t108 = q[8].cos();
-        let t109 = q[8].sin();
-        let t110 = t100 * t108 - t86 * t109;
-        let t111 = t100 * t109 + t86 * t108;
-        let t112 = t102 * t108 - t88 * t109;
-        let t113 = t102 * t109 + t88 * t108;
-        let t114 = t104 * t108 - t90 * t109;
-        let t115 = t104 * t109 + t90 * t108;
-        let t116 = t106 * t108 - t73 * t84 * t109;
-        let t117 = t106 * t109 + t73 * t84 * t108;
-        let t118 = t84 * t98 * t108 + t83 * t109;
-        let t119 = t83 * t108 - t84 * t98 * t109;
-        let t120 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t121 = t120 * t110;
-        let t122 = t120 * t112;
-        let t123 = t120 * t114;
-        let t124 = q[9].cos();
-        let t125 = q[9].sin();
-        let t126 = t114 * t124 - t105 * t125;
-        let t127 = t114 * t125 + t105 * t124;
-        let t128 = t116 * t124 - t107 * t125;
-        let t129 = t116 * t125 + t107 * t124;
-        let t130 = t118 * t124 + t84 * t99 * t125;
-        let t131 = t118 * t125 - t84 * t99 * t124;
-        let t132 = t99 * t108 * t124 - t98 * t125;
-        let t133 = t99 * t108 * t125 + t98 * t124;
-        let t134 = t58 + t1 * t64;
-        let t135 = nalgebra::convert::<f64, T>(0.035_f64);
+        let t102 = t70.1 * t94.1 - t70.0 * t80.1 * t94.0;
+        let t103 = crate::trig::sin_cos(q[8]);
+        let t104 = t95 * t103.1 - t82 * t103.0;
+        let t105 = t95 * t103.0 + t82 * t103.1;
+        let t106 = t97 * t103.1 - t84 * t103.0;
+        let t107 = t97 * t103.0 + t84 * t103.1;
+        let t108 = t99 * t103.1 - t86 * t103.0;
+        let t109 = t99 * t103.0 + t86 * t103.1;
+        let t110 = t101 * t103.1 - t70.0 * t80.0 * t103.0;
+        let t111 = t101 * t103.0 + t70.0 * t80.0 * t103.1;
+        let t112 = t80.0 * t94.1 * t103.1 + t80.1 * t103.0;
+        let t113 = t80.1 * t103.1 - t80.0 * t94.1 * t103.0;
+        let t114 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t115 = t114 * t104;
+        let t116 = t114 * t106;
+        let t117 = t114 * t108;
+        let t118 = crate::trig::sin_cos(q[9]);
+        let t119 = t108 * t118.1 - t100 * t118.0;
+        let t120 = t108 * t118.0 + t100 * t118.1;
+        let t121 = t110 * t118.1 - t102 * t118.0;
+        let t122 = t110 * t118.0 + t102 * t118.1;
+        let t123 = t112 * t118.1 + t80.0 * t94.0 * t118.0;
+        let t124 = t112 * t118.0 - t80.0 * t94.0 * t118.1;
+        let t125 = t94.0 * t103.1 * t118.1 - t94.1 * t118.0;
+        let t126 = t94.0 * t103.1 * t118.0 + t94.1 * t118.1;
+        let t127 = t58 + t1 * t63;
+        let t128 = nalgebra::convert::<f64, T>(0.035_f64);
+        let t129 = nalgebra::convert::<f64, T>(0.07_f64);
+        let t130 = t129 * t61 * t65.0;
+        let t131 = t4 * t63;
+        let t132 = t130 - t131;
+        let t133 = t129 * t64 * t65.0 + t4 * t61;
+        let t134 = t58 + t130 - t131;
+        let t135 = t12 * t71;
         (
             t102,
             t103,
@@ -2611,40 +2599,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t168,
         t169,
     ) = {
-        let t136 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t137 = t136 * t62 * t67;
-        let t138 = t4 * t64;
-        let t139 = t137 - t138;
-        let t140 = t136 * t65 * t67 + t4 * t62;
-        let t141 = t58 + t137 - t138;
-        let t142 = t12 * t74;
-        let t143 = t13 * t75;
-        let t144 = t12 * t76;
-        let t145 = t13 * t77;
-        let t146 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t147 = t146 * t67 * t72;
-        let t148 = t13 * t67 * t73;
-        let t149 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t150 = t149 * t62 * t67;
-        let t151 = t58 + t142 - t143 + t150;
-        let t152 = t144 + t145 + t149 * t65 * t67;
-        let t153 = t149 * t66;
-        let t154 = t142 - t143 + t150;
-        let t155 = t148 - t147 + t153;
-        let t156 = t64 * t152 + t62 * t154;
-        let t157 = (t58 + t69);
-        let t158 = t58 + t142 - t143 + t150 - t157;
-        let t159 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
-        let t160 = t144 + t145 - t159 * t65 * t67;
-        let t161 = (t59 + t71);
-        let t162 = t59 - t147 + t148 + t153 - t161;
-        let t163 = t65 * t67 * t162 - t66 * t160;
-        let t164 = t66 * t158 - t62 * t67 * t162;
-        let t165 = t62 * t67 * t160 - t65 * t67 * t158;
+        let t136 = t13 * t72;
+        let t137 = t12 * t73;
+        let t138 = t13 * t74;
+        let t139 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t140 = t139 * t65.0 * t70.1;
+        let t141 = t13 * t65.0 * t70.0;
+        let t142 = nalgebra::convert::<f64, T>(0.278_f64);
+        let t143 = t142 * t61 * t65.0;
+        let t144 = t58 + t135 - t136 + t143;
+        let t145 = t137 + t138 + t142 * t64 * t65.0;
+        let t146 = t142 * t65.1;
+        let t147 = t135 - t136 + t143;
+        let t148 = t141 - t140 + t146;
+        let t149 = t63 * t145 + t61 * t147;
+        let t150 = (t58 + t67);
+        let t151 = t58 + t135 - t136 + t143 - t150;
+        let t152 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
+        let t153 = t137 + t138 - t152 * t64 * t65.0;
+        let t154 = (t59 + t69);
+        let t155 = t59 - t140 + t141 + t146 - t154;
+        let t156 = t64 * t65.0 * t155 - t65.1 * t153;
+        let t157 = t65.1 * t151 - t61 * t65.0 * t155;
+        let t158 = t61 * t65.0 * t153 - t64 * t65.0 * t151;
+        let t159 = t14 * t81;
+        let t160 = t22 * t82;
+        let t161 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t162 = t161 * t72;
+        let t163 = t14 * t83;
+        let t164 = t22 * t84;
+        let t165 = t161 * t74;
         let t166 = t14 * t85;
         let t167 = t22 * t86;
-        let t168 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t169 = t168 * t75;
+        let t168 = t161 * t65.0 * t70.0;
+        let t169 = t58 + t67 + t76 - t159 + t160 + t162;
         (
             t136,
             t137,
@@ -2718,40 +2706,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t202,
         t203,
     ) = {
-        let t170 = t14 * t87;
-        let t171 = t22 * t88;
-        let t172 = t168 * t77;
-        let t173 = t14 * t89;
-        let t174 = t22 * t90;
-        let t175 = t168 * t67 * t73;
-        let t176 = t58 + t69 + t79 - t166 + t167 + t169;
-        let t177 = t70 + t80 - t170 + t171 - t172;
-        let t178 = t69 + t79 - t166 + t167 + t169;
-        let t179 = t71 - t82 + t173 + t174 - t175;
-        let t180 = t64 * t177 + t62 * t178;
-        let t181 = t58 + t69 + t79 - t157 - t166 + t167 + t169;
-        let t182 = t80 - t170 + t171 - t172;
-        let t183 = t59 + t71 - t82 - t161 + t173 + t174 - t175;
-        let t184 = t65 * t67 * t183 - t66 * t182;
-        let t185 = t66 * t181 - t62 * t67 * t183;
-        let t186 = t62 * t67 * t182 - t65 * t67 * t181;
-        let t187 = (t58 + t69 + t79);
-        let t188 = t58 + t69 + t79 - t166 + t167 + t169 - t187;
-        let t189 = (t70 + t80);
-        let t190 = t70 + t80 - t170 + t171 - t172 - t189;
-        let t191 = (t59 + t71 - t82);
-        let t192 = t59 + t71 - t82 + t173 + t174 - t175 - t191;
-        let t193 = t77 * t192 - t67 * t73 * t190;
-        let t194 = t67 * t73 * t188 + t75 * t192;
-        let t195 = t75 * t190 + t77 * t188;
-        let t196 = t30 * t101;
-        let t197 = t30 * t103;
-        let t198 = t30 * t105;
-        let t199 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t200 = t199 * t86;
-        let t201 = t58 + t69 + t79 - t92 - t196 + t200;
-        let t202 = t199 * t88;
-        let t203 = t70 + t80 - t94 + t197 + t202;
+        let t170 = t68 + t77 - t163 + t164 - t165;
+        let t171 = t67 + t76 - t159 + t160 + t162;
+        let t172 = t69 - t79 + t166 + t167 - t168;
+        let t173 = t63 * t170 + t61 * t171;
+        let t174 = t58 + t67 + t76 - t150 - t159 + t160 + t162;
+        let t175 = t77 - t163 + t164 - t165;
+        let t176 = t59 + t69 - t79 - t154 + t166 + t167 - t168;
+        let t177 = t64 * t65.0 * t176 - t65.1 * t175;
+        let t178 = t65.1 * t174 - t61 * t65.0 * t176;
+        let t179 = t61 * t65.0 * t175 - t64 * t65.0 * t174;
+        let t180 = (t58 + t67 + t76);
+        let t181 = t58 + t67 + t76 - t159 + t160 + t162 - t180;
+        let t182 = (t68 + t77);
+        let t183 = t68 + t77 - t163 + t164 - t165 - t182;
+        let t184 = (t59 + t69 - t79);
+        let t185 = t59 + t69 - t79 + t166 + t167 - t168 - t184;
+        let t186 = t74 * t185 - t65.0 * t70.0 * t183;
+        let t187 = t65.0 * t70.0 * t181 + t72 * t185;
+        let t188 = t72 * t183 + t74 * t181;
+        let t189 = t30 * t96;
+        let t190 = t30 * t98;
+        let t191 = t30 * t100;
+        let t192 = nalgebra::convert::<f64, T>(0.274_f64);
+        let t193 = t192 * t82;
+        let t194 = t58 + t67 + t76 - t88 - t189 + t193;
+        let t195 = t192 * t84;
+        let t196 = t68 + t77 - t90 + t190 + t195;
+        let t197 = t192 * t86;
+        let t198 = t67 + t76 - t88 - t189 + t193;
+        let t199 = t69 - t79 + t92 + t191 + t197;
+        let t200 = t63 * t196 + t61 * t198;
+        let t201 = t58 + t67 + t76 - t88 - t150 - t189 + t193;
+        let t202 = t77 - t90 + t190 + t195;
+        let t203 = t59 + t69 - t79 + t92 - t154 + t191 + t197;
         (
             t170,
             t171,
@@ -2825,40 +2813,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t236,
         t237,
     ) = {
-        let t204 = t199 * t90;
-        let t205 = t69 + t79 - t92 - t196 + t200;
-        let t206 = t71 - t82 + t96 + t198 + t204;
-        let t207 = t64 * t203 + t62 * t205;
-        let t208 = t58 + t69 + t79 - t92 - t157 - t196 + t200;
-        let t209 = t80 - t94 + t197 + t202;
-        let t210 = t59 + t71 - t82 + t96 - t161 + t198 + t204;
-        let t211 = t65 * t67 * t210 - t66 * t209;
-        let t212 = t66 * t208 - t62 * t67 * t210;
-        let t213 = t62 * t67 * t209 - t65 * t67 * t208;
-        let t214 = t58 + t69 + t79 - t92 - t187 - t196 + t200;
-        let t215 = t70 + t80 - t94 - t189 + t197 + t202;
-        let t216 = t59 + t71 - t82 + t96 - t191 + t198 + t204;
-        let t217 = t77 * t216 - t67 * t73 * t215;
-        let t218 = t67 * t73 * t214 + t75 * t216;
-        let t219 = t75 * t215 + t77 * t214;
-        let t220 = (t58 + t69 + t79 - t92 + t93);
-        let t221 = t58 + t69 + t79 - t92 - t196 + t200 - t220;
-        let t222 = (t70 + t80 - t94 + t95);
-        let t223 = t70 + t80 - t94 + t197 + t202 - t222;
-        let t224 = (t59 + t71 - t82 + t96 + t97);
-        let t225 = t59 + t71 - t82 + t96 + t198 + t204 - t224;
-        let t226 = t88 * t225 - t90 * t223;
-        let t227 = t90 * t221 - t86 * t225;
-        let t228 = t86 * t223 - t88 * t221;
-        let t229 = t38 * t110;
-        let t230 = t39 * t111;
-        let t231 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t232 = t231 * t101;
-        let t233 = t38 * t112;
-        let t234 = t39 * t113;
-        let t235 = t231 * t103;
-        let t236 = t38 * t114;
-        let t237 = t39 * t115;
+        let t204 = t64 * t65.0 * t203 - t65.1 * t202;
+        let t205 = t65.1 * t201 - t61 * t65.0 * t203;
+        let t206 = t61 * t65.0 * t202 - t64 * t65.0 * t201;
+        let t207 = t58 + t67 + t76 - t88 - t180 - t189 + t193;
+        let t208 = t68 + t77 - t90 - t182 + t190 + t195;
+        let t209 = t59 + t69 - t79 + t92 - t184 + t191 + t197;
+        let t210 = t74 * t209 - t65.0 * t70.0 * t208;
+        let t211 = t65.0 * t70.0 * t207 + t72 * t209;
+        let t212 = t72 * t208 + t74 * t207;
+        let t213 = (t58 + t67 + t76 - t88 + t89);
+        let t214 = t58 + t67 + t76 - t88 - t189 + t193 - t213;
+        let t215 = (t68 + t77 - t90 + t91);
+        let t216 = t68 + t77 - t90 + t190 + t195 - t215;
+        let t217 = (t59 + t69 - t79 + t92 + t93);
+        let t218 = t59 + t69 - t79 + t92 + t191 + t197 - t217;
+        let t219 = t84 * t218 - t86 * t216;
+        let t220 = t86 * t214 - t82 * t218;
+        let t221 = t82 * t216 - t84 * t214;
+        let t222 = t38 * t104;
+        let t223 = t39 * t105;
+        let t224 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t225 = t224 * t96;
+        let t226 = t38 * t106;
+        let t227 = t39 * t107;
+        let t228 = t224 * t98;
+        let t229 = t38 * t108;
+        let t230 = t39 * t109;
+        let t231 = t224 * t100;
+        let t232 = t58 + t67 + t76 - t88 + t89 + t222 + t223 + t225;
+        let t233 = t68 + t77 - t90 + t91 + t226 + t227 - t228;
+        let t234 = t67 + t76 - t88 + t89 + t222 + t223 + t225;
+        let t235 = t69 - t79 + t92 + t93 + t229 + t230 - t231;
+        let t236 = t63 * t233 + t61 * t234;
+        let t237 = t58 + t67 + t76 - t88 + t89 - t150 + t222 + t223 + t225;
         (
             t204,
             t205,
@@ -2932,40 +2920,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t270,
         t271,
     ) = {
-        let t238 = t231 * t105;
-        let t239 = t58 + t69 + t79 - t92 + t93 + t229 + t230 + t232;
-        let t240 = t70 + t80 - t94 + t95 + t233 + t234 - t235;
-        let t241 = t69 + t79 - t92 + t93 + t229 + t230 + t232;
-        let t242 = t71 - t82 + t96 + t97 + t236 + t237 - t238;
-        let t243 = t64 * t240 + t62 * t241;
-        let t244 = t58 + t69 + t79 - t92 + t93 - t157 + t229 + t230 + t232;
-        let t245 = t80 - t94 + t95 + t233 + t234 - t235;
-        let t246 = t59 + t71 - t82 + t96 + t97 - t161 + t236 + t237 - t238;
-        let t247 = t65 * t67 * t246 - t66 * t245;
-        let t248 = t66 * t244 - t62 * t67 * t246;
-        let t249 = t62 * t67 * t245 - t65 * t67 * t244;
-        let t250 = t58 + t69 + t79 - t92 + t93 - t187 + t229 + t230 + t232;
-        let t251 = t70 + t80 - t94 + t95 - t189 + t233 + t234 - t235;
-        let t252 = t59 + t71 - t82 + t96 + t97 - t191 + t236 + t237 - t238;
-        let t253 = t77 * t252 - t67 * t73 * t251;
-        let t254 = t67 * t73 * t250 + t75 * t252;
-        let t255 = t75 * t251 + t77 * t250;
-        let t256 = t58 + t69 + t79 - t92 + t93 - t220 + t229 + t230 + t232;
-        let t257 = t70 + t80 - t94 + t95 - t222 + t233 + t234 - t235;
-        let t258 = t59 + t71 - t82 + t96 + t97 - t224 + t236 + t237 - t238;
-        let t259 = t88 * t258 - t90 * t257;
-        let t260 = t90 * t256 - t86 * t258;
-        let t261 = t86 * t257 - t88 * t256;
-        let t262 = t103 * t258 - t105 * t257;
-        let t263 = t105 * t256 + t101 * t258;
-        let t264 = t101 * t257 + t103 * t256;
-        let t265 = t47 * (t110 * t124 + t101 * t125);
-        let t266 = t48 * (t101 * t124 - t110 * t125);
-        let t267 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t268 = t267 * t111;
-        let t269 = t47 * (t112 * t124 - t103 * t125);
-        let t270 = t48 * (t112 * t125 + t103 * t124);
-        let t271 = t267 * t113;
+        let t238 = t77 - t90 + t91 + t226 + t227 - t228;
+        let t239 = t59 + t69 - t79 + t92 + t93 - t154 + t229 + t230 - t231;
+        let t240 = t64 * t65.0 * t239 - t65.1 * t238;
+        let t241 = t65.1 * t237 - t61 * t65.0 * t239;
+        let t242 = t61 * t65.0 * t238 - t64 * t65.0 * t237;
+        let t243 = t58 + t67 + t76 - t88 + t89 - t180 + t222 + t223 + t225;
+        let t244 = t68 + t77 - t90 + t91 - t182 + t226 + t227 - t228;
+        let t245 = t59 + t69 - t79 + t92 + t93 - t184 + t229 + t230 - t231;
+        let t246 = t74 * t245 - t65.0 * t70.0 * t244;
+        let t247 = t65.0 * t70.0 * t243 + t72 * t245;
+        let t248 = t72 * t244 + t74 * t243;
+        let t249 = t58 + t67 + t76 - t88 + t89 - t213 + t222 + t223 + t225;
+        let t250 = t68 + t77 - t90 + t91 - t215 + t226 + t227 - t228;
+        let t251 = t59 + t69 - t79 + t92 + t93 - t217 + t229 + t230 - t231;
+        let t252 = t84 * t251 - t86 * t250;
+        let t253 = t86 * t249 - t82 * t251;
+        let t254 = t82 * t250 - t84 * t249;
+        let t255 = t98 * t251 - t100 * t250;
+        let t256 = t100 * t249 + t96 * t251;
+        let t257 = t96 * t250 + t98 * t249;
+        let t258 = t47 * (t104 * t118.1 + t96 * t118.0);
+        let t259 = t48 * (t96 * t118.1 - t104 * t118.0);
+        let t260 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
+        let t261 = t260 * t105;
+        let t262 = t47 * (t106 * t118.1 - t98 * t118.0);
+        let t263 = t48 * (t106 * t118.0 + t98 * t118.1);
+        let t264 = t260 * t107;
+        let t265 = t47 * t119;
+        let t266 = t48 * t120;
+        let t267 = t260 * t109;
+        let t268 = t58 + t67 + t76 - t88 + t89 + t115 + t258 + t259 - t261;
+        let t269 = t68 + t77 - t90 + t91 + t116 + t262 - t263 - t264;
+        let t270 = t67 + t76 - t88 + t89 + t115 + t258 + t259 - t261;
+        let t271 = t69 - t79 + t92 + t93 + t117 + t265 - t266 - t267;
         (
             t238,
             t239,
@@ -3039,43 +3027,43 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t304,
         t305,
     ) = {
-        let t272 = t47 * t126;
-        let t273 = t48 * t127;
-        let t274 = t267 * t115;
-        let t275 = t58 + t69 + t79 - t92 + t93 + t121 + t265 + t266 - t268;
-        let t276 = t70 + t80 - t94 + t95 + t122 + t269 - t270 - t271;
-        let t277 = t69 + t79 - t92 + t93 + t121 + t265 + t266 - t268;
-        let t278 = t71 - t82 + t96 + t97 + t123 + t272 - t273 - t274;
-        let t279 = t64 * t276 + t62 * t277;
-        let t280 = t58 + t69 + t79 - t92 + t93 + t121 - t157 + t265 + t266 - t268;
-        let t281 = t80 - t94 + t95 + t122 + t269 - t270 - t271;
-        let t282 = t59 + t71 - t82 + t96 + t97 + t123 - t161 + t272 - t273 - t274;
-        let t283 = t65 * t67 * t282 - t66 * t281;
-        let t284 = t66 * t280 - t62 * t67 * t282;
-        let t285 = t62 * t67 * t281 - t65 * t67 * t280;
-        let t286 = t58 + t69 + t79 - t92 + t93 + t121 - t187 + t265 + t266 - t268;
-        let t287 = t70 + t80 - t94 + t95 + t122 - t189 + t269 - t270 - t271;
-        let t288 = t59 + t71 - t82 + t96 + t97 + t123 - t191 + t272 - t273 - t274;
-        let t289 = t77 * t288 - t67 * t73 * t287;
-        let t290 = t67 * t73 * t286 + t75 * t288;
-        let t291 = t75 * t287 + t77 * t286;
-        let t292 = t58 + t69 + t79 - t92 + t93 + t121 - t220 + t265 + t266 - t268;
-        let t293 = t70 + t80 - t94 + t95 + t122 - t222 + t269 - t270 - t271;
-        let t294 = t59 + t71 - t82 + t96 + t97 + t123 - t224 + t272 - t273 - t274;
-        let t295 = t88 * t294 - t90 * t293;
-        let t296 = t90 * t292 - t86 * t294;
-        let t297 = t86 * t293 - t88 * t292;
-        let t298 = t103 * t294 - t105 * t293;
-        let t299 = t105 * t292 + t101 * t294;
-        let t300 = t101 * t293 + t103 * t292;
-        let t301 = t58 + t69 + t79 - t92 + t93 + t121 + t265 + t266 - t268
-            - ((t58 + t69 + t79 - t92 + t93 + t121));
-        let t302 = t70 + t80 - t94 + t95 + t122 + t269 - t270 - t271
-            - ((t70 + t80 - t94 + t95 + t122));
-        let t303 = t59 + t71 - t82 + t96 + t97 + t123 + t272 - t273 - t274
-            - ((t59 + t71 - t82 + t96 + t97 + t123));
-        let t304 = t115 * t302 - t113 * t303;
-        let t305 = t111 * t303 - t115 * t301;
+        let t272 = t63 * t269 + t61 * t270;
+        let t273 = t58 + t67 + t76 - t88 + t89 + t115 - t150 + t258 + t259 - t261;
+        let t274 = t77 - t90 + t91 + t116 + t262 - t263 - t264;
+        let t275 = t59 + t69 - t79 + t92 + t93 + t117 - t154 + t265 - t266 - t267;
+        let t276 = t64 * t65.0 * t275 - t65.1 * t274;
+        let t277 = t65.1 * t273 - t61 * t65.0 * t275;
+        let t278 = t61 * t65.0 * t274 - t64 * t65.0 * t273;
+        let t279 = t58 + t67 + t76 - t88 + t89 + t115 - t180 + t258 + t259 - t261;
+        let t280 = t68 + t77 - t90 + t91 + t116 - t182 + t262 - t263 - t264;
+        let t281 = t59 + t69 - t79 + t92 + t93 + t117 - t184 + t265 - t266 - t267;
+        let t282 = t74 * t281 - t65.0 * t70.0 * t280;
+        let t283 = t65.0 * t70.0 * t279 + t72 * t281;
+        let t284 = t72 * t280 + t74 * t279;
+        let t285 = t58 + t67 + t76 - t88 + t89 + t115 - t213 + t258 + t259 - t261;
+        let t286 = t68 + t77 - t90 + t91 + t116 - t215 + t262 - t263 - t264;
+        let t287 = t59 + t69 - t79 + t92 + t93 + t117 - t217 + t265 - t266 - t267;
+        let t288 = t84 * t287 - t86 * t286;
+        let t289 = t86 * t285 - t82 * t287;
+        let t290 = t82 * t286 - t84 * t285;
+        let t291 = t98 * t287 - t100 * t286;
+        let t292 = t100 * t285 + t96 * t287;
+        let t293 = t96 * t286 + t98 * t285;
+        let t294 = t58 + t67 + t76 - t88 + t89 + t115 + t258 + t259 - t261
+            - ((t58 + t67 + t76 - t88 + t89 + t115));
+        let t295 = t68 + t77 - t90 + t91 + t116 + t262 - t263 - t264
+            - ((t68 + t77 - t90 + t91 + t116));
+        let t296 = t59 + t69 - t79 + t92 + t93 + t117 + t265 - t266 - t267
+            - ((t59 + t69 - t79 + t92 + t93 + t117));
+        let t297 = t109 * t295 - t107 * t296;
+        let t298 = t105 * t296 - t109 * t294;
+        let t299 = t107 * t294 - t105 * t295;
+        let t300 = nalgebra::convert::<f64, T>(0.0295488_f64);
+        let t301 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t302 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t303 = nalgebra::convert::<f64, T>(0.00190545_f64);
+        let t304 = nalgebra::convert::<f64, T>(0.000162663_f64);
+        let t305 = nalgebra::convert::<f64, T>(0.00205065_f64);
         (
             t272,
             t273,
@@ -3149,40 +3137,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t338,
         t339,
     ) = {
-        let t306 = t113 * t301 - t111 * t302;
-        let t307 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t308 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t309 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t310 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t311 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t312 = nalgebra::convert::<f64, T>(0.00205065_f64);
-        let t313 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t314 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t315 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t316 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t317 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t318 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t319 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t320 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t321 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t322 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t323 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t324 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t325 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t326 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t327 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t328 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t329 = q[2].cos();
-        let t330 = q[2].sin();
-        let t331 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t332 = t63 * qd[3] * t61 + t56 * qd[3] * t60;
-        let t333 = t57 * qd[3] * t61 - t63 * qd[3] * t60;
-        let t334 = t135 * t332;
-        let t335 = t334 + qd[2] * t134;
-        let t336 = t135 * qd[2] * t62 - t1 * t333;
-        let t337 = t334 + t135 * qd[2] * t64;
-        let t338 = t0 * t336;
-        let t339 = t135 * t62 * t335;
+        let t306 = nalgebra::convert::<f64, T>(0.000309553_f64);
+        let t307 = nalgebra::convert::<f64, T>(0.00152707_f64);
+        let t308 = nalgebra::convert::<f64, T>(0.0140238_f64);
+        let t309 = nalgebra::convert::<f64, T>(0.000117243_f64);
+        let t310 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t311 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t312 = nalgebra::convert::<f64, T>(0.000588702_f64);
+        let t313 = nalgebra::convert::<f64, T>(0.000135591_f64);
+        let t314 = nalgebra::convert::<f64, T>(0.00472287_f64);
+        let t315 = nalgebra::convert::<f64, T>(0.00204617_f64);
+        let t316 = nalgebra::convert::<f64, T>(0.000261499_f64);
+        let t317 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
+        let t318 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
+        let t319 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
+        let t320 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
+        let t321 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
+        let t322 = crate::trig::sin_cos(q[2]);
+        let t323 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t324 = t62 * qd[3] * t60.0 + t56 * qd[3] * t60.1;
+        let t325 = t57 * qd[3] * t60.0 - t62 * qd[3] * t60.1;
+        let t326 = t128 * t324;
+        let t327 = t326 + qd[2] * t127;
+        let t328 = t128 * qd[2] * t61 - t1 * t325;
+        let t329 = t326 + t128 * qd[2] * t63;
+        let t330 = t0 * t328;
+        let t331 = t128 * t61 * t327;
+        let t332 = t127 * t328;
+        let t333 = t1 * t63 * t328;
+        let t334 = t128 * t61 * t329;
+        let t335 = t55 * qd[3] * t60.1 - t56 * qd[3] * t60.0;
+        let t336 = t129 * t65.0 * t324;
+        let t337 = t129 * qd[4] * t61 * t65.1;
+        let t338 = t4 * t325;
+        let t339 = t129 * t65.0 * t335 + t129 * qd[4] * t64 * t65.1 - t4 * t324;
         (
             t306,
             t307,
@@ -3256,40 +3244,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t372,
         t373,
     ) = {
-        let t340 = t134 * t336;
-        let t341 = t1 * t64 * t336;
-        let t342 = t135 * t62 * t337;
-        let t343 = t55 * qd[3] * t60 - t56 * qd[3] * t61;
-        let t344 = t136 * t67 * t332;
-        let t345 = t136 * qd[4] * t62 * t66;
-        let t346 = t4 * t333;
-        let t347 = t136 * t67 * t343 + t136 * qd[4] * t65 * t66 - t4 * t332;
-        let t348 = t347;
-        let t349 = t348 + qd[2] * t141;
-        let t350 = t345 - t344 + t346 - qd[2] * t140;
-        let t351 = t348 + qd[2] * t139;
-        let t352 = t136 * t66 * t332 + t2 * qd[4] * t62 * t67 + t136 * qd[2] * t64 * t66;
-        let t353 = t136 * qd[2] * t62 * t66 - t2 * t66 * t333 - t136 * qd[4] * t64 * t67;
-        let t354 = t3 * t350;
-        let t355 = t140 * t349;
-        let t356 = t141 * t350;
-        let t357 = t139 * t350;
-        let t358 = t2 * t64 * t66 * t350;
-        let t359 = t140 * t351;
-        let t360 = t140 * t352;
-        let t361 = qd[2] * t67 + qd[3] * t67;
-        let t362 = qd[2] * t66 + qd[3] * t66;
-        let t363 = t6 * t362;
-        let t364 = t9 * qd[4];
-        let t365 = t7 * t361;
-        let t366 = t308 * qd[4];
-        let t367 = t7 * t362;
-        let t368 = t6 * qd[4];
-        let t369 = t310 * t361;
-        let t370 = t309 * t362;
-        let t371 = t9 * t361;
-        let t372 = t307 * qd[4];
-        let t373 = t5 * t362;
+        let t340 = t339;
+        let t341 = t340 + qd[2] * t134;
+        let t342 = t337 - t336 + t338 - qd[2] * t133;
+        let t343 = t340 + qd[2] * t132;
+        let t344 = t129 * t65.1 * t324 + t2 * qd[4] * t61 * t65.0
+            + t129 * qd[2] * t63 * t65.1;
+        let t345 = t129 * qd[2] * t61 * t65.1 - t2 * t65.1 * t325
+            - t129 * qd[4] * t63 * t65.0;
+        let t346 = t3 * t342;
+        let t347 = t133 * t341;
+        let t348 = t134 * t342;
+        let t349 = t132 * t342;
+        let t350 = t2 * t63 * t65.1 * t342;
+        let t351 = t133 * t343;
+        let t352 = t133 * t344;
+        let t353 = qd[2] * t65.0 + qd[3] * t65.0;
+        let t354 = qd[2] * t65.1 + qd[3] * t65.1;
+        let t355 = t6 * t354;
+        let t356 = t9 * qd[4];
+        let t357 = t7 * t353;
+        let t358 = t301 * qd[4];
+        let t359 = t7 * t354;
+        let t360 = t6 * qd[4];
+        let t361 = t303 * t353;
+        let t362 = t302 * t354;
+        let t363 = t9 * t353;
+        let t364 = t300 * qd[4];
+        let t365 = t5 * t354;
+        let t366 = t301 * t353;
+        let t367 = t8 * qd[4];
+        let t368 = t303 * t354;
+        let t369 = nalgebra::convert::<f64, T>(0.0102446_f64) * t353;
+        let t370 = nalgebra::convert::<f64, T>(0.0288066_f64) * t354;
+        let t371 = t302 * qd[4];
+        let t372 = t10 * t353;
+        let t373 = t302 * qd[4] * t65.1;
         (
             t340,
             t341,
@@ -3363,77 +3353,79 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t406,
         t407,
     ) = {
-        let t374 = t308 * t361;
-        let t375 = t8 * qd[4];
-        let t376 = t310 * t362;
-        let t377 = nalgebra::convert::<f64, T>(0.0102446_f64) * t361;
-        let t378 = nalgebra::convert::<f64, T>(0.0288066_f64) * t362;
-        let t379 = t309 * qd[4];
-        let t380 = t10 * t361;
-        let t381 = t309 * qd[4] * t66;
-        let t382 = t9 * qd[4] * t67;
-        let t383 = t67
-            * (t378 - t364
-                + t331
-                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t362 - t364
-                        - ((t378 - t364))
-                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t361));
-        let t384 = t66
-            * (t331
-                * (t308 * t362 - ((t7 * qd[4] - t5 * t361 - t363)) - t8 * t361
-                    + (t379 + t380)) - t379 - t380);
-        let t385 = t67
-            * (t6 * qd[4] * t67 - t307 * qd[4] * t66
-                - t67 * (t368 + t370 - t331 * (t366 + t367 + (t368 + t370)))
-                - t66
-                    * (t331
-                        * ((t365 + t372) - t365
+        let t374 = t9 * qd[4] * t65.0;
+        let t375 = t65.0
+            * (t370 - t356
+                + t323
+                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t354 - t356
+                        - ((t370 - t356))
+                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t353));
+        let t376 = t65.1
+            * (t323
+                * (t301 * t354 - ((t7 * qd[4] - t5 * t353 - t355)) - t8 * t353
+                    + (t371 + t372)) - t371 - t372);
+        let t377 = t65.0
+            * (t6 * qd[4] * t65.0 - t300 * qd[4] * t65.1
+                - t65.0 * (t360 + t362 - t323 * (t358 + t359 + (t360 + t362)))
+                - t65.1
+                    * (t323
+                        * ((t357 + t364) - t357
                             + nalgebra::convert::<f64, T>(0.018562000000000002_f64)
-                                * qd[4] + nalgebra::convert::<f64, T>(0.0038109_f64) * t362)
-                        - t365 - t372));
-        let t386 = t66
-            * (t8 * qd[4] * t67 - t308 * qd[4] * t66
-                - t67
-                    * (t375 - t376
-                        + t331
-                            * (t5 * qd[4] - ((t9 * t362 - t365 + t10 * qd[4]))
-                                + t309 * t361 - ((t375 - t376))))
-                - t66 * (t371 - t366 + t331 * (t368 - t369 - ((t371 - t366)))));
-        let t387 = t67
-            * (t374 - t373
-                + t331
-                    * ((t6 * t361 + t8 * t362 + t364) + t310 * qd[4] - t10 * t362
-                        - ((t374 - t373))));
-        let t388 = t66
-            * (t377 - t363
-                + t331
-                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * qd[4] - t363
-                        - ((t377 - t363))
+                                * qd[4] + nalgebra::convert::<f64, T>(0.0038109_f64) * t354)
+                        - t357 - t364));
+        let t378 = t65.1
+            * (t8 * qd[4] * t65.0 - t301 * qd[4] * t65.1
+                - t65.0
+                    * (t367 - t368
+                        + t323
+                            * (t5 * qd[4] - ((t9 * t354 - t357 + t10 * qd[4]))
+                                + t302 * t353 - ((t367 - t368))))
+                - t65.1 * (t363 - t358 + t323 * (t360 - t361 - ((t363 - t358)))));
+        let t379 = t65.0
+            * (t366 - t365
+                + t323
+                    * ((t6 * t353 + t8 * t354 + t356) + t303 * qd[4] - t10 * t354
+                        - ((t366 - t365))));
+        let t380 = t65.1
+            * (t369 - t355
+                + t323
+                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * qd[4] - t355
+                        - ((t369 - t355))
                         - nalgebra::convert::<f64, T>(0.0007421999999999984_f64)
-                            * t361));
-        let t389 = t73 * t333 - t66 * t72 * t332 - qd[4] * t62 * t67 * t72
-            - qd[5] * t62 * t66 * t73 - qd[5] * t64 * t72;
-        let t390 = t66 * t73 * t332 + qd[4] * t62 * t67 * t73 - qd[5] * t62 * t66 * t72
-            + t72 * t333 + qd[5] * t64 * t73;
-        let t391 = t66 * t72 * t343 - qd[4] * t65 * t67 * t72 - qd[5] * t65 * t66 * t73
-            - t73 * t332 + qd[5] * t62 * t72;
-        let t392 = qd[4] * t65 * t67 * t73 - t66 * t73 * t343 - qd[5] * t65 * t66 * t72
-            - t72 * t332 - qd[5] * t62 * t73;
-        let t393 = t12 * t389;
-        let t394 = t13 * t390;
-        let t395 = t12 * t391;
-        let t396 = t13 * t392;
-        let t397 = t149 * t67 * t332;
-        let t398 = t149 * qd[4] * t62 * t66;
-        let t399 = t395 + t396 + t149 * t67 * t343 + t149 * qd[4] * t65 * t66;
-        let t400 = t399;
-        let t401 = t400 + qd[2] * t151;
-        let t402 = t393 + t394 - t397 + t398 - qd[2] * t152;
-        let t403 = t400 + qd[2] * t154;
-        let t404 = t146 * qd[4] * t66 * t72;
-        let t405 = t12 * qd[5] * t67 * t73;
-        let t406 = t13 * qd[4] * t66 * t73;
-        let t407 = t13 * qd[5] * t67 * t72;
+                            * t353));
+        let t381 = t70.0 * t325 - t65.1 * t70.1 * t324 - qd[4] * t61 * t65.0 * t70.1
+            - qd[5] * t61 * t65.1 * t70.0 - qd[5] * t63 * t70.1;
+        let t382 = t65.1 * t70.0 * t324 + qd[4] * t61 * t65.0 * t70.0
+            - qd[5] * t61 * t65.1 * t70.1 + t70.1 * t325 + qd[5] * t63 * t70.0;
+        let t383 = t65.1 * t70.1 * t335 - qd[4] * t64 * t65.0 * t70.1
+            - qd[5] * t64 * t65.1 * t70.0 - t70.0 * t324 + qd[5] * t61 * t70.1;
+        let t384 = qd[4] * t64 * t65.0 * t70.0 - t65.1 * t70.0 * t335
+            - qd[5] * t64 * t65.1 * t70.1 - t70.1 * t324 - qd[5] * t61 * t70.0;
+        let t385 = t12 * t381;
+        let t386 = t13 * t382;
+        let t387 = t12 * t383;
+        let t388 = t13 * t384;
+        let t389 = t142 * t65.0 * t324;
+        let t390 = t142 * qd[4] * t61 * t65.1;
+        let t391 = t387 + t388 + t142 * t65.0 * t335 + t142 * qd[4] * t64 * t65.1;
+        let t392 = t391;
+        let t393 = t392 + qd[2] * t144;
+        let t394 = t385 + t386 - t389 + t390 - qd[2] * t145;
+        let t395 = t392 + qd[2] * t147;
+        let t396 = t139 * qd[4] * t65.1 * t70.1;
+        let t397 = t12 * qd[5] * t65.0 * t70.0;
+        let t398 = t13 * qd[4] * t65.1 * t70.0;
+        let t399 = t13 * qd[5] * t65.0 * t70.1;
+        let t400 = t397 - t396 + t398 + t399
+            - nalgebra::convert::<f64, T>(0.278_f64) * qd[4] * t65.0;
+        let t401 = t145 * t325 - t63 * t391 + t147 * t324
+            - t61 * (t385 + t386 - t389 + t390);
+        let t402 = t61 * t400 - t148 * t324 - qd[2] * t63 * t148;
+        let t403 = t63 * t400 - t148 * t325 + qd[2] * t61 * t148;
+        let t404 = t66 * t65.0 * t324;
+        let t405 = t66 * qd[4] * t61 * t65.1;
+        let t406 = nalgebra::convert::<f64, T>(0.316_f64) * qd[4] * t65.0;
+        let t407 = (t405 - t404);
         (
             t374,
             t375,
@@ -3507,46 +3499,44 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t440,
         t441,
     ) = {
-        let t408 = t405 - t404 + t406 + t407
-            - nalgebra::convert::<f64, T>(0.278_f64) * qd[4] * t67;
-        let t409 = t152 * t333 - t64 * t399 + t154 * t332
-            - t62 * (t393 + t394 - t397 + t398);
-        let t410 = t62 * t408 - t155 * t332 - qd[2] * t64 * t155;
-        let t411 = t64 * t408 - t155 * t333 + qd[2] * t62 * t155;
-        let t412 = t68 * t67 * t332;
-        let t413 = t68 * qd[4] * t62 * t66;
-        let t414 = nalgebra::convert::<f64, T>(0.316_f64) * qd[4] * t67;
-        let t415 = (t413 - t412);
-        let t416 = t393 + t394 - t397 + t398 - t415;
-        let t417 = t395 + t396 - t159 * t67 * t343 - t159 * qd[4] * t65 * t66;
-        let t418 = t405 - t404 + t406 + t407
-            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * qd[4] * t67;
-        let t419 = qd[4] * t62 * t66 * t160 - t67 * t160 * t332 + t62 * t67 * t417
-            - t67 * t158 * t343 - qd[4] * t65 * t66 * t158 - t65 * t67 * t416;
-        let t420 = t67 * t162 * t343 + qd[4] * t65 * t66 * t162 + t65 * t67 * t418
-            + qd[4] * t67 * t160 - t66 * t417 - qd[2] * t164;
-        let t421 = t66 * t416 - qd[4] * t67 * t158 + t67 * t162 * t332
-            - qd[4] * t62 * t66 * t162 - t62 * t67 * t418 + qd[2] * t163;
-        let t422 = t11 * t402;
-        let t423 = t152 * t401;
-        let t424 = t151 * t402;
-        let t425 = t154 * t402;
-        let t426 = t64 * t155 * t402;
-        let t427 = t164 * t402;
-        let t428 = t152 * t403;
-        let t429 = t152 * t410;
-        let t430 = t152 * t420;
-        let t431 = qd[4] * t73 - qd[2] * t67 * t72 - qd[3] * t67 * t72;
-        let t432 = qd[2] * t67 * t73 + qd[3] * t67 * t73 + qd[4] * t72;
-        let t433 = qd[5] + qd[2] * t66 + qd[3] * t66;
-        let t434 = t16 * t432;
-        let t435 = t19 * t433;
-        let t436 = t17 * t431;
-        let t437 = t311 * t433;
-        let t438 = t17 * t432;
-        let t439 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t440 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t441 = t16 * t433;
+        let t408 = t385 + t386 - t389 + t390 - t407;
+        let t409 = t387 + t388 - t152 * t65.0 * t335 - t152 * qd[4] * t64 * t65.1;
+        let t410 = t397 - t396 + t398 + t399
+            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * qd[4] * t65.0;
+        let t411 = qd[4] * t61 * t65.1 * t153 - t65.0 * t153 * t324 + t61 * t65.0 * t409
+            - t65.0 * t151 * t335 - qd[4] * t64 * t65.1 * t151 - t64 * t65.0 * t408;
+        let t412 = t65.0 * t155 * t335 + qd[4] * t64 * t65.1 * t155 + t64 * t65.0 * t410
+            + qd[4] * t65.0 * t153 - t65.1 * t409 - qd[2] * t157;
+        let t413 = t65.1 * t408 - qd[4] * t65.0 * t151 + t65.0 * t155 * t324
+            - qd[4] * t61 * t65.1 * t155 - t61 * t65.0 * t410 + qd[2] * t156;
+        let t414 = t11 * t394;
+        let t415 = t145 * t393;
+        let t416 = t144 * t394;
+        let t417 = t147 * t394;
+        let t418 = t63 * t148 * t394;
+        let t419 = t157 * t394;
+        let t420 = t145 * t395;
+        let t421 = t145 * t402;
+        let t422 = t145 * t412;
+        let t423 = qd[4] * t70.0 - qd[2] * t65.0 * t70.1 - qd[3] * t65.0 * t70.1;
+        let t424 = qd[2] * t65.0 * t70.0 + qd[3] * t65.0 * t70.0 + qd[4] * t70.1;
+        let t425 = qd[5] + qd[2] * t65.1 + qd[3] * t65.1;
+        let t426 = t16 * t424;
+        let t427 = t19 * t425;
+        let t428 = t17 * t423;
+        let t429 = t304 * t425;
+        let t430 = t17 * t424;
+        let t431 = nalgebra::convert::<f64, T>(0.0159837_f64);
+        let t432 = nalgebra::convert::<f64, T>(0.000205751_f64);
+        let t433 = t16 * t425;
+        let t434 = t432 * t423;
+        let t435 = nalgebra::convert::<f64, T>(0.00833753_f64);
+        let t436 = t305 * t424;
+        let t437 = t19 * t423;
+        let t438 = nalgebra::convert::<f64, T>(0.0143788_f64) * t425;
+        let t439 = t15 * t424;
+        let t440 = t304 * t423;
+        let t441 = t18 * t425;
         (
             t408,
             t409,
@@ -3620,60 +3610,61 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t474,
         t475,
     ) = {
-        let t442 = t440 * t431;
-        let t443 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t444 = t312 * t432;
-        let t445 = t19 * t431;
-        let t446 = nalgebra::convert::<f64, T>(0.0143788_f64) * t433;
-        let t447 = t15 * t432;
-        let t448 = t311 * t431;
-        let t449 = t18 * t433;
-        let t450 = t440 * t432;
-        let t451 = t439 * t431;
-        let t452 = t443 * t432;
-        let t453 = t312 * t433;
-        let t454 = t20 * t431;
-        let t455 = t444 - t441 + t331 * (t437 - t438 - ((t444 - t441)));
-        let t456 = t331
-            * ((t436 + t446) - t436 - nalgebra::convert::<f64, T>(0.000411502_f64) * t432
-                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t433) - t436
-            - t446;
-        let t457 = t447 + t448
-            + t331
-                * (t440 * t433 - ((t18 * t432 - t16 * t431 - t435)) + t20 * t432
-                    - ((t447 + t448)));
-        let t458 = t449 + t450
-            + t331
-                * (t15 * t433 - ((t20 * t433 - t436 - t19 * t432)) + t312 * t431
-                    - ((t449 + t450)));
-        let t459 = t437 - t445 + t331 * (t442 - t441 - ((t437 - t445)));
-        let t460 = t331
-            * ((t434 + t451) - t434
-                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t431
-                - nalgebra::convert::<f64, T>(0.0041013_f64) * t433) - t434 - t451;
-        let t461 = t331
-            * ((t435 + t452) - t435 - nalgebra::convert::<f64, T>(0.000325326_f64) * t431
-                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t432) - t435
-            - t452;
-        let t462 = t453 + t454
-            + t331
-                * (t311 * t432 - ((t15 * t431 - t434 - t17 * t433)) + t18 * t431
-                    - ((t453 + t454)));
-        let t463 = t331 * (t444 - t445 - ((t442 - t438)));
-        let t464 = qd[5] * t67 * t73 - qd[4] * t66 * t72;
-        let t465 = qd[4] * t66 * t73 + qd[5] * t67 * t72;
-        let t466 = t17 * t464;
-        let t467 = t19 * t465;
-        let t468 = t443 * qd[4] * t67;
-        let t469 = t67 * t72 * t461;
-        let t470 = t67 * t73 * t462;
-        let t471 = t66 * (t442 - t438 + t463);
-        let t472 = t15 * t464 - t16 * t465 + t312 * qd[4] * t67 - t67 * t72 * t455
-            + t67 * t73 * t456 + t66 * t457;
-        let t473 = t18 * t465 - t16 * t464 + t440 * qd[4] * t67 - t67 * t72 * t458
-            + t67 * t73 * t459 + t66 * t460;
-        let t474 = t67 * t72 * t472;
-        let t475 = t67 * t73 * t473;
+        let t442 = t432 * t424;
+        let t443 = t431 * t423;
+        let t444 = t435 * t424;
+        let t445 = t305 * t425;
+        let t446 = t20 * t423;
+        let t447 = t436 - t433 + t323 * (t429 - t430 - ((t436 - t433)));
+        let t448 = t323
+            * ((t428 + t438) - t428 - nalgebra::convert::<f64, T>(0.000411502_f64) * t424
+                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t425) - t428
+            - t438;
+        let t449 = t439 + t440
+            + t323
+                * (t432 * t425 - ((t18 * t424 - t16 * t423 - t427)) + t20 * t424
+                    - ((t439 + t440)));
+        let t450 = t441 + t442
+            + t323
+                * (t15 * t425 - ((t20 * t425 - t428 - t19 * t424)) + t305 * t423
+                    - ((t441 + t442)));
+        let t451 = t429 - t437 + t323 * (t434 - t433 - ((t429 - t437)));
+        let t452 = t323
+            * ((t426 + t443) - t426
+                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t423
+                - nalgebra::convert::<f64, T>(0.0041013_f64) * t425) - t426 - t443;
+        let t453 = t323
+            * ((t427 + t444) - t427 - nalgebra::convert::<f64, T>(0.000325326_f64) * t423
+                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t424) - t427
+            - t444;
+        let t454 = t445 + t446
+            + t323
+                * (t304 * t424 - ((t15 * t423 - t426 - t17 * t425)) + t18 * t423
+                    - ((t445 + t446)));
+        let t455 = t323 * (t436 - t437 - ((t434 - t430)));
+        let t456 = qd[5] * t65.0 * t70.0 - qd[4] * t65.1 * t70.1;
+        let t457 = qd[4] * t65.1 * t70.0 + qd[5] * t65.0 * t70.1;
+        let t458 = t17 * t456;
+        let t459 = t19 * t457;
+        let t460 = t435 * qd[4] * t65.0;
+        let t461 = t65.0 * t70.1 * t453;
+        let t462 = t65.0 * t70.0 * t454;
+        let t463 = t65.1 * (t434 - t430 + t455);
+        let t464 = t15 * t456 - t16 * t457 + t305 * qd[4] * t65.0 - t65.0 * t70.1 * t447
+            + t65.0 * t70.0 * t448 + t65.1 * t449;
+        let t465 = t18 * t457 - t16 * t456 + t432 * qd[4] * t65.0 - t65.0 * t70.1 * t450
+            + t65.0 * t70.0 * t451 + t65.1 * t452;
+        let t466 = t65.0 * t70.1 * t464;
+        let t467 = t65.0 * t70.0 * t465;
+        let t468 = t65.1 * (t462 - t458 - t459 - t460 - t461 + t463);
+        let t469 = t70.0 * t464;
+        let t470 = t70.1 * t465;
+        let t471 = t17 * qd[5] * t70.1;
+        let t472 = t432 * qd[5] * t70.0;
+        let t473 = t70.0 * t453;
+        let t474 = t70.1 * t454;
+        let t475 = t15 * qd[5] * t70.1 + t304 * qd[5] * t70.0 + t70.0 * t447
+            + t70.1 * t448;
         (
             t442,
             t443,
@@ -3747,44 +3738,49 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t508,
         t509,
     ) = {
-        let t476 = t66 * (t470 - t466 - t467 - t468 - t469 + t471);
-        let t477 = t73 * t472;
-        let t478 = t72 * t473;
-        let t479 = t17 * qd[5] * t72;
-        let t480 = t440 * qd[5] * t73;
-        let t481 = t73 * t461;
-        let t482 = t72 * t462;
-        let t483 = t15 * qd[5] * t72 + t311 * qd[5] * t73 + t73 * t455 + t72 * t456;
-        let t484 = t73 * t458 - t16 * qd[5] * t72 - t439 * qd[5] * t73 + t72 * t459;
-        let t485 = t67 * t72 * t483;
-        let t486 = t67 * t73 * t484;
-        let t487 = t66 * (t480 - t479 + t481 + t482);
-        let t488 = t67 * t72 * t457;
-        let t489 = t67 * t73 * t460;
-        let t490 = t68 * t67 * t343;
-        let t491 = t68 * qd[4] * t65 * t66;
-        let t492 = t78 * t389;
-        let t493 = t78 * t391;
-        let t494 = t83 * t389 - qd[6] * t74 * t84 + t67 * t84 * t332
-            - qd[4] * t62 * t66 * t84 - qd[6] * t62 * t67 * t83;
-        let t495 = t84 * t389 + qd[6] * t74 * t83 - t67 * t83 * t332
-            + qd[4] * t62 * t66 * t83 - qd[6] * t62 * t67 * t84;
-        let t496 = t83 * t391 - qd[6] * t76 * t84 - t67 * t84 * t343
-            - qd[4] * t65 * t66 * t84 - qd[6] * t65 * t67 * t83;
-        let t497 = t84 * t391 + qd[6] * t76 * t83 + t67 * t83 * t343
-            + qd[4] * t65 * t66 * t83 - qd[6] * t65 * t67 * t84;
-        let t498 = t14 * t494;
-        let t499 = t22 * t495;
-        let t500 = t168 * t390;
-        let t501 = t14 * t496;
-        let t502 = t22 * t497;
-        let t503 = t168 * t392;
-        let t504 = t490 + t491 + t493 - t501 + t502 - t503;
-        let t505 = t504;
-        let t506 = t505 + qd[2] * t176;
-        let t507 = t413 - t412 + t492 - t498 + t499 - t500 - qd[2] * t177;
-        let t508 = t505 + qd[2] * t178;
-        let t509 = t81 * qd[4] * t66 * t72;
+        let t476 = t70.0 * t450 - t16 * qd[5] * t70.1 - t431 * qd[5] * t70.0
+            + t70.1 * t451;
+        let t477 = t65.0 * t70.1 * t475;
+        let t478 = t65.0 * t70.0 * t476;
+        let t479 = t65.1 * (t472 - t471 + t473 + t474);
+        let t480 = t65.0 * t70.1 * t449;
+        let t481 = t65.0 * t70.0 * t452;
+        let t482 = t66 * t65.0 * t335;
+        let t483 = t66 * qd[4] * t64 * t65.1;
+        let t484 = t75 * t381;
+        let t485 = t75 * t383;
+        let t486 = t80.1 * t381 - qd[6] * t71 * t80.0 + t65.0 * t80.0 * t324
+            - qd[4] * t61 * t65.1 * t80.0 - qd[6] * t61 * t65.0 * t80.1;
+        let t487 = t80.0 * t381 + qd[6] * t71 * t80.1 - t65.0 * t80.1 * t324
+            + qd[4] * t61 * t65.1 * t80.1 - qd[6] * t61 * t65.0 * t80.0;
+        let t488 = t80.1 * t383 - qd[6] * t73 * t80.0 - t65.0 * t80.0 * t335
+            - qd[4] * t64 * t65.1 * t80.0 - qd[6] * t64 * t65.0 * t80.1;
+        let t489 = t80.0 * t383 + qd[6] * t73 * t80.1 + t65.0 * t80.1 * t335
+            + qd[4] * t64 * t65.1 * t80.1 - qd[6] * t64 * t65.0 * t80.0;
+        let t490 = t14 * t486;
+        let t491 = t22 * t487;
+        let t492 = t161 * t382;
+        let t493 = t14 * t488;
+        let t494 = t22 * t489;
+        let t495 = t161 * t384;
+        let t496 = t482 + t483 + t485 - t493 + t494 - t495;
+        let t497 = t496;
+        let t498 = t497 + qd[2] * t169;
+        let t499 = t405 - t404 + t484 - t490 + t491 - t492 - qd[2] * t170;
+        let t500 = t497 + qd[2] * t171;
+        let t501 = t78 * qd[4] * t65.1 * t70.1;
+        let t502 = t75 * qd[5] * t65.0 * t70.0;
+        let t503 = qd[5] * t65.0 * t70.0 * t80.1 - qd[4] * t65.1 * t70.1 * t80.1
+            + qd[6] * t65.0 * t70.1 * t80.0 + qd[4] * t65.0 * t80.0
+            - qd[6] * t65.1 * t80.1;
+        let t504 = qd[5] * t65.0 * t70.0 * t80.0 - qd[4] * t65.1 * t70.1 * t80.0
+            - qd[6] * t65.0 * t70.1 * t80.1 - qd[4] * t65.0 * t80.1
+            - qd[6] * t65.1 * t80.0;
+        let t505 = t14 * t503;
+        let t506 = t22 * t504;
+        let t507 = t161 * qd[4] * t65.1 * t70.0;
+        let t508 = t161 * qd[5] * t65.0 * t70.1;
+        let t509 = t502 - t406 - t501 - t505 + t506 - t507 - t508;
         (
             t476,
             t477,
@@ -3858,48 +3854,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t542,
         t543,
     ) = {
-        let t510 = t78 * qd[5] * t67 * t73;
-        let t511 = qd[5] * t67 * t73 * t83 - qd[4] * t66 * t72 * t83
-            + qd[6] * t67 * t72 * t84 + qd[4] * t67 * t84 - qd[6] * t66 * t83;
-        let t512 = qd[5] * t67 * t73 * t84 - qd[4] * t66 * t72 * t84
-            - qd[6] * t67 * t72 * t83 - qd[4] * t67 * t83 - qd[6] * t66 * t84;
-        let t513 = t14 * t511;
-        let t514 = t22 * t512;
-        let t515 = t168 * qd[4] * t66 * t73;
-        let t516 = t168 * qd[5] * t67 * t72;
-        let t517 = t510 - t414 - t509 - t513 + t514 - t515 - t516;
-        let t518 = t177 * t333 - t64 * t504 + t178 * t332
-            - t62 * (t413 - t412 + t492 - t498 + t499 - t500);
-        let t519 = t62 * t517 - t179 * t332 - qd[2] * t64 * t179;
-        let t520 = t64 * t517 - t179 * t333 + qd[2] * t62 * t179;
-        let t521 = t413 - t412 - t415 + t492 - t498 + t499 - t500;
-        let t522 = t493 - t501 + t502 - t503;
-        let t523 = t510 - t509 - t513 + t514 - t515 - t516;
-        let t524 = qd[4] * t62 * t66 * t182 - t67 * t182 * t332 + t62 * t67 * t522
-            - t67 * t181 * t343 - qd[4] * t65 * t66 * t181 - t65 * t67 * t521;
-        let t525 = t67 * t183 * t343 + qd[4] * t65 * t66 * t183 + t65 * t67 * t523
-            + qd[4] * t67 * t182 - t66 * t522 - qd[2] * t185;
-        let t526 = t66 * t521 - qd[4] * t67 * t181 + t67 * t183 * t332
-            - qd[4] * t62 * t66 * t183 - t62 * t67 * t523 + qd[2] * t184;
-        let t527 = (t413 - t412 + t492);
-        let t528 = t413 - t412 + t492 - t498 + t499 - t500 - t527;
-        let t529 = (t490 + t491 + t493);
-        let t530 = t490 + t491 + t493 - t501 + t502 - t503 - t529;
-        let t531 = (t510 - t414 - t509);
-        let t532 = t510 - t414 - t509 - t513 + t514 - t515 - t516 - t531;
-        let t533 = t190 * t390 - t75 * t530 - t188 * t392 - t77 * t528;
-        let t534 = t192 * t392 + t77 * t532 - qd[4] * t66 * t73 * t190
-            - qd[5] * t67 * t72 * t190 - t67 * t73 * t530 - qd[2] * t194;
-        let t535 = qd[4] * t66 * t73 * t188 + qd[5] * t67 * t72 * t188 + t67 * t73 * t528
-            - t192 * t390 + t75 * t532 + qd[2] * t193;
-        let t536 = t21 * t507;
-        let t537 = t177 * t506;
-        let t538 = t176 * t507;
-        let t539 = t178 * t507;
-        let t540 = t64 * t179 * t507;
-        let t541 = t185 * t507;
-        let t542 = t194 * t507;
-        let t543 = t177 * t508;
+        let t510 = t170 * t325 - t63 * t496 + t171 * t324
+            - t61 * (t405 - t404 + t484 - t490 + t491 - t492);
+        let t511 = t61 * t509 - t172 * t324 - qd[2] * t63 * t172;
+        let t512 = t63 * t509 - t172 * t325 + qd[2] * t61 * t172;
+        let t513 = t405 - t404 - t407 + t484 - t490 + t491 - t492;
+        let t514 = t485 - t493 + t494 - t495;
+        let t515 = t502 - t501 - t505 + t506 - t507 - t508;
+        let t516 = qd[4] * t61 * t65.1 * t175 - t65.0 * t175 * t324 + t61 * t65.0 * t514
+            - t65.0 * t174 * t335 - qd[4] * t64 * t65.1 * t174 - t64 * t65.0 * t513;
+        let t517 = t65.0 * t176 * t335 + qd[4] * t64 * t65.1 * t176 + t64 * t65.0 * t515
+            + qd[4] * t65.0 * t175 - t65.1 * t514 - qd[2] * t178;
+        let t518 = t65.1 * t513 - qd[4] * t65.0 * t174 + t65.0 * t176 * t324
+            - qd[4] * t61 * t65.1 * t176 - t61 * t65.0 * t515 + qd[2] * t177;
+        let t519 = (t405 - t404 + t484);
+        let t520 = t405 - t404 + t484 - t490 + t491 - t492 - t519;
+        let t521 = (t482 + t483 + t485);
+        let t522 = t482 + t483 + t485 - t493 + t494 - t495 - t521;
+        let t523 = (t502 - t406 - t501);
+        let t524 = t502 - t406 - t501 - t505 + t506 - t507 - t508 - t523;
+        let t525 = t183 * t382 - t72 * t522 - t181 * t384 - t74 * t520;
+        let t526 = t185 * t384 + t74 * t524 - qd[4] * t65.1 * t70.0 * t183
+            - qd[5] * t65.0 * t70.1 * t183 - t65.0 * t70.0 * t522 - qd[2] * t187;
+        let t527 = qd[4] * t65.1 * t70.0 * t181 + qd[5] * t65.0 * t70.1 * t181
+            + t65.0 * t70.0 * t520 - t185 * t382 + t72 * t524 + qd[2] * t186;
+        let t528 = t21 * t499;
+        let t529 = t170 * t498;
+        let t530 = t169 * t499;
+        let t531 = t171 * t499;
+        let t532 = t63 * t172 * t499;
+        let t533 = t178 * t499;
+        let t534 = t187 * t499;
+        let t535 = t170 * t500;
+        let t536 = t170 * t511;
+        let t537 = t170 * t517;
+        let t538 = t170 * t526;
+        let t539 = qd[2] * t86;
+        let t540 = qd[3] * t86;
+        let t541 = qd[4] * t70.0 * t80.0;
+        let t542 = qd[4] * t70.0 * t80.1 - qd[2] * t85 - qd[3] * t85 - qd[5] * t80.0;
+        let t543 = qd[5] * t80.1;
         (
             t510,
             t511,
@@ -3973,49 +3967,59 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t576,
         t577,
     ) = {
-        let t544 = t177 * t519;
-        let t545 = t177 * t525;
-        let t546 = t177 * t534;
-        let t547 = qd[2] * t90;
-        let t548 = qd[3] * t90;
-        let t549 = qd[4] * t73 * t84;
-        let t550 = qd[4] * t73 * t83 - qd[2] * t89 - qd[3] * t89 - qd[5] * t84;
-        let t551 = qd[5] * t83;
-        let t552 = t547 + t548 + t549 + t551;
-        let t553 = qd[2] * t67 * t73 + qd[3] * t67 * t73 + qd[4] * t72 + qd[6];
-        let t554 = t24 * t552;
-        let t555 = t27 * t553;
-        let t556 = t25 * t550;
-        let t557 = t316 * t553;
-        let t558 = t25 * t552;
-        let t559 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t560 = t24 * t553;
-        let t561 = t314 * t550;
-        let t562 = t313 * t552;
-        let t563 = t27 * t550;
-        let t564 = t315 * t553;
-        let t565 = t23 * t552;
-        let t566 = t316 * t550;
-        let t567 = t26 * t553;
-        let t568 = t314 * t552;
-        let t569 = t559 * t550;
-        let t570 = nalgebra::convert::<f64, T>(0.00889786_f64) * t552;
-        let t571 = t313 * t553;
-        let t572 = t28 * t550;
-        let t573 = t560 + t562 - t331 * (t557 + t558 + (t560 + t562));
-        let t574 = t564 - t556
-            + t331
-                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t552 - t556
-                    - ((t564 - t556))
-                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t553);
-        let t575 = t565 + t566
-            + t331
-                * (t314 * t553 - ((t26 * t552 - t24 * t550 - t555)) + t28 * t552
-                    - ((t565 + t566)));
-        let t576 = t331
-            * (t313 * t550 - ((t27 * t552 - t556 - t28 * t553)) - t23 * t553
-                + (t567 + t568)) - t567 - t568;
-        let t577 = t563 - t557 + t331 * (t560 - t561 - ((t563 - t557)));
+        let t544 = t539 + t540 + t541 + t543;
+        let t545 = qd[2] * t65.0 * t70.0 + qd[3] * t65.0 * t70.0 + qd[4] * t70.1 + qd[6];
+        let t546 = t24 * t544;
+        let t547 = t27 * t545;
+        let t548 = t25 * t542;
+        let t549 = t309 * t545;
+        let t550 = t25 * t544;
+        let t551 = nalgebra::convert::<f64, T>(0.0145784_f64);
+        let t552 = t24 * t545;
+        let t553 = t307 * t542;
+        let t554 = t306 * t544;
+        let t555 = t27 * t542;
+        let t556 = t308 * t545;
+        let t557 = t23 * t544;
+        let t558 = t309 * t542;
+        let t559 = t26 * t545;
+        let t560 = t307 * t544;
+        let t561 = t551 * t542;
+        let t562 = nalgebra::convert::<f64, T>(0.00889786_f64) * t544;
+        let t563 = t306 * t545;
+        let t564 = t28 * t542;
+        let t565 = t552 + t554 - t323 * (t549 + t550 + (t552 + t554));
+        let t566 = t556 - t548
+            + t323
+                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t544 - t548
+                    - ((t556 - t548))
+                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t545);
+        let t567 = t557 + t558
+            + t323
+                * (t307 * t545 - ((t26 * t544 - t24 * t542 - t547)) + t28 * t544
+                    - ((t557 + t558)));
+        let t568 = t323
+            * (t306 * t542 - ((t27 * t544 - t548 - t28 * t545)) - t23 * t545
+                + (t559 + t560)) - t559 - t560;
+        let t569 = t555 - t549 + t323 * (t552 - t553 - ((t555 - t549)));
+        let t570 = t323
+            * ((t546 + t561) - t546
+                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t542
+                + nalgebra::convert::<f64, T>(0.000619106_f64) * t545) - t546 - t561;
+        let t571 = t323
+            * ((t547 + t562) - t547 - nalgebra::convert::<f64, T>(0.000234486_f64) * t542
+                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t544) - t547
+            - t562;
+        let t572 = t564 - t563
+            + t323
+                * (t309 * t544 - ((t23 * t542 - t546 + t25 * t545)) + t26 * t542
+                    - ((t564 - t563)));
+        let t573 = t323 * (t554 + t555 + (t550 + t553));
+        let t574 = t573 - t550 - t553;
+        let t575 = qd[4] * t65.1 * t70.0 + qd[5] * t65.0 * t70.1;
+        let t576 = t65.0 * t70.0 * t574;
+        let t577 = t23 * t503 - t24 * t504 + t25 * t575 - t85 * t565 + t86 * t566
+            - t65.0 * t70.0 * t567;
         (
             t544,
             t545,
@@ -4089,55 +4093,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t610,
         t611,
     ) = {
-        let t578 = t331
-            * ((t554 + t569) - t554
-                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t550
-                + nalgebra::convert::<f64, T>(0.000619106_f64) * t553) - t554 - t569;
-        let t579 = t331
-            * ((t555 + t570) - t555 - nalgebra::convert::<f64, T>(0.000234486_f64) * t550
-                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t552) - t555
-            - t570;
-        let t580 = t572 - t571
-            + t331
-                * (t316 * t552 - ((t23 * t550 - t554 + t25 * t553)) + t26 * t550
-                    - ((t572 - t571)));
-        let t581 = t331 * (t562 + t563 + (t558 + t561));
-        let t582 = t581 - t558 - t561;
-        let t583 = qd[4] * t66 * t73 + qd[5] * t67 * t72;
-        let t584 = t67 * t73 * t582;
-        let t585 = t23 * t511 - t24 * t512 + t25 * t583 - t89 * t573 + t90 * t574
-            - t67 * t73 * t575;
-        let t586 = t26 * t512 - t24 * t511 - t27 * t583 - t89 * t576 + t90 * t577
-            - t67 * t73 * t578;
-        let t587 = t27 * t512 - t25 * t511 - t28 * t583 - t89 * t579 + t90 * t580
-            - t67 * t73 * t582;
-        let t588 = t89 * t585;
-        let t589 = t90 * t586;
-        let t590 = t67 * t73 * t587;
-        let t591 = t73 * t83 * t585;
-        let t592 = t73 * t84 * t586;
-        let t593 = t72 * t587;
-        let t594 = t84 * t585;
-        let t595 = t83 * t586;
-        let t596 = t587;
-        let t597 = qd[5] * t72 * t83 - qd[6] * t73 * t84;
-        let t598 = qd[5] * t72 * t84 + qd[6] * t73 * t83;
-        let t599 = t23 * t597 - t24 * t598 - t25 * qd[5] * t73 + t73 * t83 * t573
-            + t73 * t84 * t574 - t72 * t575;
-        let t600 = t26 * t598 - t24 * t597 + t27 * qd[5] * t73 + t73 * t83 * t576
-            + t73 * t84 * t577 - t72 * t578;
-        let t601 = t27 * t598 - t25 * t597 + t28 * qd[5] * t73 + t73 * t83 * t579
-            + t73 * t84 * t580 - t72 * t582;
-        let t602 = t89 * t599;
-        let t603 = t90 * t600;
-        let t604 = t67 * t73 * t601;
-        let t605 = t316 * qd[6] * t84 - t315 * qd[6] * t83 - t84 * t573 + t83 * t574;
-        let t606 = t316 * qd[6] * t83 - t559 * qd[6] * t84 - t84 * t576 + t83 * t577;
-        let t607 = t313 * qd[6] * t83 - t314 * qd[6] * t84 - t84 * t579 + t83 * t580;
-        let t608 = t89 * t605;
-        let t609 = t90 * t606;
-        let t610 = t67 * t73 * t607;
-        let t611 = t89 * t575;
+        let t578 = t26 * t504 - t24 * t503 - t27 * t575 - t85 * t568 + t86 * t569
+            - t65.0 * t70.0 * t570;
+        let t579 = t27 * t504 - t25 * t503 - t28 * t575 - t85 * t571 + t86 * t572
+            - t65.0 * t70.0 * t574;
+        let t580 = t85 * t577;
+        let t581 = t86 * t578;
+        let t582 = t65.0 * t70.0 * t579;
+        let t583 = t70.0 * t80.1 * t577;
+        let t584 = t70.0 * t80.0 * t578;
+        let t585 = t70.1 * t579;
+        let t586 = t80.0 * t577;
+        let t587 = t80.1 * t578;
+        let t588 = t579;
+        let t589 = qd[5] * t70.1 * t80.1 - qd[6] * t70.0 * t80.0;
+        let t590 = qd[5] * t70.1 * t80.0 + qd[6] * t70.0 * t80.1;
+        let t591 = t23 * t589 - t24 * t590 - t25 * qd[5] * t70.0 + t70.0 * t80.1 * t565
+            + t70.0 * t80.0 * t566 - t70.1 * t567;
+        let t592 = t26 * t590 - t24 * t589 + t27 * qd[5] * t70.0 + t70.0 * t80.1 * t568
+            + t70.0 * t80.0 * t569 - t70.1 * t570;
+        let t593 = t27 * t590 - t25 * t589 + t28 * qd[5] * t70.0 + t70.0 * t80.1 * t571
+            + t70.0 * t80.0 * t572 - t70.1 * t574;
+        let t594 = t85 * t591;
+        let t595 = t86 * t592;
+        let t596 = t65.0 * t70.0 * t593;
+        let t597 = t309 * qd[6] * t80.0 - t308 * qd[6] * t80.1 - t80.0 * t565
+            + t80.1 * t566;
+        let t598 = t309 * qd[6] * t80.1 - t551 * qd[6] * t80.0 - t80.0 * t568
+            + t80.1 * t569;
+        let t599 = t306 * qd[6] * t80.1 - t307 * qd[6] * t80.0 - t80.0 * t571
+            + t80.1 * t572;
+        let t600 = t85 * t597;
+        let t601 = t86 * t598;
+        let t602 = t65.0 * t70.0 * t599;
+        let t603 = t85 * t567;
+        let t604 = t86 * t570;
+        let t605 = t78 * t486;
+        let t606 = t78 * t488;
+        let t607 = t94.1 * t382 - t94.0 * t486 - qd[7] * t81 * t94.1
+            + qd[7] * t72 * t94.0;
+        let t608 = t94.1 * t384 - t94.0 * t488 - qd[7] * t83 * t94.1
+            - qd[7] * t74 * t94.0;
+        let t609 = t30 * t607;
+        let t610 = t30 * t608;
+        let t611 = t192 * t487;
         (
             t578,
             t579,
@@ -4211,47 +4210,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t644,
         t645,
     ) = {
-        let t612 = t90 * t578;
-        let t613 = t81 * t494;
-        let t614 = t81 * t496;
-        let t615 = t98 * t390 - t99 * t494 - qd[7] * t85 * t98 + qd[7] * t75 * t99;
-        let t616 = t98 * t392 - t99 * t496 - qd[7] * t87 * t98 - qd[7] * t77 * t99;
-        let t617 = t30 * t615;
-        let t618 = t30 * t616;
-        let t619 = t199 * t495;
-        let t620 = t199 * t497;
-        let t621 = t490 + t491 + t493 - t614 + t618 + t620;
-        let t622 = t621;
-        let t623 = t622 + qd[2] * t201;
-        let t624 = t413 - t412 + t492 - t613 + t617 + t619 - qd[2] * t203;
-        let t625 = t622 + qd[2] * t205;
-        let t626 = t81 * t511;
-        let t627 = qd[7] * t89 * t98 - t99 * t511 + qd[4] * t66 * t73 * t98
-            + qd[5] * t67 * t72 * t98 - qd[7] * t67 * t73 * t99;
-        let t628 = t30 * t627;
-        let t629 = t199 * t512;
-        let t630 = t510 - t414 - t509 - t626 + t628 + t629;
-        let t631 = t203 * t333 - t64 * t621 + t205 * t332
-            - t62 * (t413 - t412 + t492 - t613 + t617 + t619);
-        let t632 = t62 * t630 - t206 * t332 - qd[2] * t64 * t206;
-        let t633 = t64 * t630 - t206 * t333 + qd[2] * t62 * t206;
-        let t634 = t413 - t412 - t415 + t492 - t613 + t617 + t619;
-        let t635 = t493 - t614 + t618 + t620;
-        let t636 = t510 - t509 - t626 + t628 + t629;
-        let t637 = qd[4] * t62 * t66 * t209 - t67 * t209 * t332 + t62 * t67 * t635
-            - t67 * t208 * t343 - qd[4] * t65 * t66 * t208 - t65 * t67 * t634;
-        let t638 = t67 * t210 * t343 + qd[4] * t65 * t66 * t210 + t65 * t67 * t636
-            + qd[4] * t67 * t209 - t66 * t635 - qd[2] * t212;
-        let t639 = t66 * t634 - qd[4] * t67 * t208 + t67 * t210 * t332
-            - qd[4] * t62 * t66 * t210 - t62 * t67 * t636 + qd[2] * t211;
-        let t640 = t413 - t412 + t492 - t527 - t613 + t617 + t619;
-        let t641 = t490 + t491 + t493 - t529 - t614 + t618 + t620;
-        let t642 = t510 - t414 - t509 - t531 - t626 + t628 + t629;
-        let t643 = t215 * t390 - t75 * t641 - t214 * t392 - t77 * t640;
-        let t644 = t216 * t392 + t77 * t642 - qd[4] * t66 * t73 * t215
-            - qd[5] * t67 * t72 * t215 - t67 * t73 * t641 - qd[2] * t218;
-        let t645 = qd[4] * t66 * t73 * t214 + qd[5] * t67 * t72 * t214 + t67 * t73 * t640
-            - t216 * t390 + t75 * t642 + qd[2] * t217;
+        let t612 = t192 * t489;
+        let t613 = t482 + t483 + t485 - t606 + t610 + t612;
+        let t614 = t613;
+        let t615 = t614 + qd[2] * t194;
+        let t616 = t405 - t404 + t484 - t605 + t609 + t611 - qd[2] * t196;
+        let t617 = t614 + qd[2] * t198;
+        let t618 = t78 * t503;
+        let t619 = qd[7] * t85 * t94.1 - t94.0 * t503 + qd[4] * t65.1 * t70.0 * t94.1
+            + qd[5] * t65.0 * t70.1 * t94.1 - qd[7] * t65.0 * t70.0 * t94.0;
+        let t620 = t30 * t619;
+        let t621 = t192 * t504;
+        let t622 = t502 - t406 - t501 - t618 + t620 + t621;
+        let t623 = t196 * t325 - t63 * t613 + t198 * t324
+            - t61 * (t405 - t404 + t484 - t605 + t609 + t611);
+        let t624 = t61 * t622 - t199 * t324 - qd[2] * t63 * t199;
+        let t625 = t63 * t622 - t199 * t325 + qd[2] * t61 * t199;
+        let t626 = t405 - t404 - t407 + t484 - t605 + t609 + t611;
+        let t627 = t485 - t606 + t610 + t612;
+        let t628 = t502 - t501 - t618 + t620 + t621;
+        let t629 = qd[4] * t61 * t65.1 * t202 - t65.0 * t202 * t324 + t61 * t65.0 * t627
+            - t65.0 * t201 * t335 - qd[4] * t64 * t65.1 * t201 - t64 * t65.0 * t626;
+        let t630 = t65.0 * t203 * t335 + qd[4] * t64 * t65.1 * t203 + t64 * t65.0 * t628
+            + qd[4] * t65.0 * t202 - t65.1 * t627 - qd[2] * t205;
+        let t631 = t65.1 * t626 - qd[4] * t65.0 * t201 + t65.0 * t203 * t324
+            - qd[4] * t61 * t65.1 * t203 - t61 * t65.0 * t628 + qd[2] * t204;
+        let t632 = t405 - t404 + t484 - t519 - t605 + t609 + t611;
+        let t633 = t482 + t483 + t485 - t521 - t606 + t610 + t612;
+        let t634 = t502 - t406 - t501 - t523 - t618 + t620 + t621;
+        let t635 = t208 * t382 - t72 * t633 - t207 * t384 - t74 * t632;
+        let t636 = t209 * t384 + t74 * t634 - qd[4] * t65.1 * t70.0 * t208
+            - qd[5] * t65.0 * t70.1 * t208 - t65.0 * t70.0 * t633 - qd[2] * t211;
+        let t637 = qd[4] * t65.1 * t70.0 * t207 + qd[5] * t65.0 * t70.1 * t207
+            + t65.0 * t70.0 * t632 - t209 * t382 + t72 * t634 + qd[2] * t210;
+        let t638 = t87 * t487;
+        let t639 = t87 * t489;
+        let t640 = t87 * t504;
+        let t641 = (t405 - t404 + t484 - t605 + t638);
+        let t642 = t405 - t404 + t484 - t605 + t609 + t611 - t641;
+        let t643 = (t482 + t483 + t485 - t606 + t639);
+        let t644 = t482 + t483 + t485 - t606 + t610 + t612 - t643;
+        let t645 = (t502 - t406 - t501 - t618 + t640);
         (
             t612,
             t613,
@@ -4325,42 +4324,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t678,
         t679,
     ) = {
-        let t646 = t91 * t495;
-        let t647 = t91 * t497;
-        let t648 = t91 * t512;
-        let t649 = (t413 - t412 + t492 - t613 + t646);
-        let t650 = t413 - t412 + t492 - t613 + t617 + t619 - t649;
-        let t651 = (t490 + t491 + t493 - t614 + t647);
-        let t652 = t490 + t491 + t493 - t614 + t618 + t620 - t651;
-        let t653 = (t510 - t414 - t509 - t626 + t648);
-        let t654 = t510 - t414 - t509 - t626 + t628 + t629 - t653;
-        let t655 = t223 * t495 + t86 * t652 - t221 * t497 - t88 * t650;
-        let t656 = t225 * t497 + t88 * t654 - t223 * t512 - t90 * t652 - qd[2] * t227;
-        let t657 = t221 * t512 + t90 * t650 - t225 * t495 - t86 * t654 + qd[2] * t226;
-        let t658 = t29 * t624;
-        let t659 = t203 * t623;
-        let t660 = t201 * t624;
-        let t661 = t205 * t624;
-        let t662 = t64 * t206 * t624;
-        let t663 = t212 * t624;
-        let t664 = t218 * t624;
-        let t665 = t227 * t624;
-        let t666 = t203 * t625;
-        let t667 = t203 * t632;
-        let t668 = t203 * t638;
-        let t669 = t203 * t644;
-        let t670 = t203 * t656;
-        let t671 = qd[2] * t104 + qd[3] * t104 + qd[4] * t106 - qd[5] * t84 * t98
-            + qd[6] * t99;
-        let t672 = qd[2] * t105 + qd[3] * t105 + qd[4] * t107 + qd[5] * t84 * t99
-            + qd[6] * t98;
-        let t673 = qd[7] + t547 + t548 + t549 + t551;
-        let t674 = t32 * t672;
-        let t675 = t35 * t673;
-        let t676 = t33 * t671;
-        let t677 = t317 * t673;
-        let t678 = t33 * t672;
-        let t679 = nalgebra::convert::<f64, T>(0.0295119_f64);
+        let t646 = t502 - t406 - t501 - t618 + t620 + t621 - t645;
+        let t647 = t216 * t487 + t82 * t644 - t214 * t489 - t84 * t642;
+        let t648 = t218 * t489 + t84 * t646 - t216 * t504 - t86 * t644 - qd[2] * t220;
+        let t649 = t214 * t504 + t86 * t642 - t218 * t487 - t82 * t646 + qd[2] * t219;
+        let t650 = t29 * t616;
+        let t651 = t196 * t615;
+        let t652 = t194 * t616;
+        let t653 = t198 * t616;
+        let t654 = t63 * t199 * t616;
+        let t655 = t205 * t616;
+        let t656 = t211 * t616;
+        let t657 = t220 * t616;
+        let t658 = t196 * t617;
+        let t659 = t196 * t624;
+        let t660 = t196 * t630;
+        let t661 = t196 * t636;
+        let t662 = t196 * t648;
+        let t663 = qd[2] * t99 + qd[3] * t99 + qd[4] * t101 - qd[5] * t80.0 * t94.1
+            + qd[6] * t94.0;
+        let t664 = qd[2] * t100 + qd[3] * t100 + qd[4] * t102 + qd[5] * t80.0 * t94.0
+            + qd[6] * t94.1;
+        let t665 = qd[7] + t539 + t540 + t541 + t543;
+        let t666 = t32 * t664;
+        let t667 = t35 * t665;
+        let t668 = t33 * t663;
+        let t669 = t310 * t665;
+        let t670 = t33 * t664;
+        let t671 = nalgebra::convert::<f64, T>(0.0295119_f64);
+        let t672 = nalgebra::convert::<f64, T>(0.00019629_f64);
+        let t673 = t32 * t665;
+        let t674 = t672 * t663;
+        let t675 = nalgebra::convert::<f64, T>(0.00881481_f64);
+        let t676 = t311 * t664;
+        let t677 = t35 * t663;
+        let t678 = nalgebra::convert::<f64, T>(0.0341733_f64) * t665;
+        let t679 = t31 * t664;
         (
             t646,
             t647,
@@ -4434,62 +4433,62 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t712,
         t713,
     ) = {
-        let t680 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t681 = t32 * t673;
-        let t682 = t680 * t671;
-        let t683 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t684 = t318 * t672;
-        let t685 = t35 * t671;
-        let t686 = nalgebra::convert::<f64, T>(0.0341733_f64) * t673;
-        let t687 = t31 * t672;
-        let t688 = t317 * t671;
-        let t689 = t34 * t673;
-        let t690 = t680 * t672;
-        let t691 = t679 * t671;
-        let t692 = t683 * t672;
-        let t693 = t318 * t673;
-        let t694 = t36 * t671;
-        let t695 = t681 + t684 - t331 * (t677 + t678 + (t681 + t684));
-        let t696 = t331
-            * ((t676 + t686) - t676 + nalgebra::convert::<f64, T>(0.00039258_f64) * t672
-                - nalgebra::convert::<f64, T>(0.02069709_f64) * t673) - t676 - t686;
-        let t697 = t687 - t688
-            + t331
-                * (t36 * t672 - ((t32 * t671 + t34 * t672 + t675)) - t680 * t673
-                    - ((t687 - t688)));
-        let t698 = t689 - t690
-            + t331
-                * (t31 * t673 - ((t35 * t672 - t676 + t36 * t673)) + t318 * t671
-                    - ((t689 - t690)));
-        let t699 = t685 - t677 + t331 * (t681 - t682 - ((t685 - t677)));
-        let t700 = t674 - t691
-            + t331
-                * (t674 - ((t674 - t691))
-                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t671
-                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t673);
-        let t701 = t675 - t692
-            + t331
-                * (t675 - ((t675 - t692))
-                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t671
-                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t672);
-        let t702 = t693 + t694
-            + t331
-                * (t34 * t671 - ((t31 * t671 + t674 - t33 * t673)) - t317 * t672
-                    - ((t693 + t694)));
-        let t703 = t331 * (t684 + t685 + (t678 + t682));
-        let t704 = t703 - t678 - t682;
-        let t705 = t98 * t511 + qd[7] * t89 * t99 + qd[4] * t66 * t73 * t99
-            + qd[5] * t67 * t72 * t99 + qd[7] * t67 * t73 * t98;
-        let t706 = t33 * t705;
-        let t707 = t35 * t627;
-        let t708 = t36 * t512;
-        let t709 = t104 * t701;
-        let t710 = t105 * t702;
-        let t711 = t90 * t704;
-        let t712 = t31 * t705 + t32 * t627 - t33 * t512 + t104 * t695 + t105 * t696
-            + t90 * t697;
-        let t713 = t32 * t705 + t34 * t627 + t35 * t512 + t104 * t698 + t105 * t699
-            + t90 * t700;
+        let t680 = t310 * t663;
+        let t681 = t34 * t665;
+        let t682 = t672 * t664;
+        let t683 = t671 * t663;
+        let t684 = t675 * t664;
+        let t685 = t311 * t665;
+        let t686 = t36 * t663;
+        let t687 = t673 + t676 - t323 * (t669 + t670 + (t673 + t676));
+        let t688 = t323
+            * ((t668 + t678) - t668 + nalgebra::convert::<f64, T>(0.00039258_f64) * t664
+                - nalgebra::convert::<f64, T>(0.02069709_f64) * t665) - t668 - t678;
+        let t689 = t679 - t680
+            + t323
+                * (t36 * t664 - ((t32 * t663 + t34 * t664 + t667)) - t672 * t665
+                    - ((t679 - t680)));
+        let t690 = t681 - t682
+            + t323
+                * (t31 * t665 - ((t35 * t664 - t668 + t36 * t665)) + t311 * t663
+                    - ((t681 - t682)));
+        let t691 = t677 - t669 + t323 * (t673 - t674 - ((t677 - t669)));
+        let t692 = t666 - t683
+            + t323
+                * (t666 - ((t666 - t683))
+                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t663
+                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t665);
+        let t693 = t667 - t684
+            + t323
+                * (t667 - ((t667 - t684))
+                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t663
+                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t664);
+        let t694 = t685 + t686
+            + t323
+                * (t34 * t663 - ((t31 * t663 + t666 - t33 * t665)) - t310 * t664
+                    - ((t685 + t686)));
+        let t695 = t323 * (t676 + t677 + (t670 + t674));
+        let t696 = t695 - t670 - t674;
+        let t697 = t94.1 * t503 + qd[7] * t85 * t94.0 + qd[4] * t65.1 * t70.0 * t94.0
+            + qd[5] * t65.0 * t70.1 * t94.0 + qd[7] * t65.0 * t70.0 * t94.1;
+        let t698 = t33 * t697;
+        let t699 = t35 * t619;
+        let t700 = t36 * t504;
+        let t701 = t99 * t693;
+        let t702 = t100 * t694;
+        let t703 = t86 * t696;
+        let t704 = t31 * t697 + t32 * t619 - t33 * t504 + t99 * t687 + t100 * t688
+            + t86 * t689;
+        let t705 = t32 * t697 + t34 * t619 + t35 * t504 + t99 * t690 + t100 * t691
+            + t86 * t692;
+        let t706 = t699 - t698 + t700 + t701 + t702 + t703;
+        let t707 = t99 * t704;
+        let t708 = t100 * t705;
+        let t709 = t86 * t706;
+        let t710 = t101 * t704;
+        let t711 = t102 * t705;
+        let t712 = t70.0 * t80.0 * t706;
+        let t713 = t80.0 * t94.1 * t704;
         (
             t680,
             t681,
@@ -4563,44 +4562,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t746,
         t747,
     ) = {
-        let t714 = t707 - t706 + t708 + t709 + t710 + t711;
-        let t715 = t104 * t712;
-        let t716 = t105 * t713;
-        let t717 = t90 * t714;
-        let t718 = t106 * t712;
-        let t719 = t107 * t713;
-        let t720 = t73 * t84 * t714;
-        let t721 = t84 * t98 * t712;
-        let t722 = t84 * t99 * t713;
-        let t723 = t83 * t714;
-        let t724 = t99 * t712;
-        let t725 = t98 * t713;
-        let t726 = qd[5] * t72 * t83 * t98 - qd[6] * t73 * t84 * t98
-            - qd[7] * t73 * t83 * t99 - qd[5] * t73 * t99 + qd[7] * t72 * t98;
-        let t727 = qd[6] * t73 * t84 * t99 - qd[5] * t72 * t83 * t99
-            - qd[7] * t73 * t83 * t98 - qd[5] * t73 * t98 - qd[7] * t72 * t99;
-        let t728 = t33 * t726;
-        let t729 = t35 * t727;
-        let t730 = t36 * t598;
-        let t731 = t106 * t701;
-        let t732 = t107 * t702;
-        let t733 = t73 * t84 * t704;
-        let t734 = t31 * t726 + t32 * t727 - t33 * t598 + t106 * t695 + t107 * t696
-            + t73 * t84 * t697;
-        let t735 = t32 * t726 + t34 * t727 + t35 * t598 + t106 * t698 + t107 * t699
-            + t73 * t84 * t700;
-        let t736 = t729 - t728 + t730 + t731 + t732 + t733;
-        let t737 = t104 * t734;
-        let t738 = t105 * t735;
-        let t739 = t90 * t736;
-        let t740 = qd[7] * t84 * t99 - qd[6] * t83 * t98;
-        let t741 = qd[6] * t83 * t99 + qd[7] * t84 * t98;
-        let t742 = t33 * t740;
-        let t743 = t35 * t741;
-        let t744 = t683 * qd[6] * t84;
-        let t745 = t84 * t98 * t701;
-        let t746 = t84 * t99 * t702;
-        let t747 = t83 * t704;
+        let t714 = t80.0 * t94.0 * t705;
+        let t715 = t80.1 * t706;
+        let t716 = t94.0 * t704;
+        let t717 = t94.1 * t705;
+        let t718 = qd[5] * t70.1 * t80.1 * t94.1 - qd[6] * t70.0 * t80.0 * t94.1
+            - qd[7] * t70.0 * t80.1 * t94.0 - qd[5] * t70.0 * t94.0
+            + qd[7] * t70.1 * t94.1;
+        let t719 = qd[6] * t70.0 * t80.0 * t94.0 - qd[5] * t70.1 * t80.1 * t94.0
+            - qd[7] * t70.0 * t80.1 * t94.1 - qd[5] * t70.0 * t94.1
+            - qd[7] * t70.1 * t94.0;
+        let t720 = t33 * t718;
+        let t721 = t35 * t719;
+        let t722 = t36 * t590;
+        let t723 = t101 * t693;
+        let t724 = t102 * t694;
+        let t725 = t70.0 * t80.0 * t696;
+        let t726 = t31 * t718 + t32 * t719 - t33 * t590 + t101 * t687 + t102 * t688
+            + t70.0 * t80.0 * t689;
+        let t727 = t32 * t718 + t34 * t719 + t35 * t590 + t101 * t690 + t102 * t691
+            + t70.0 * t80.0 * t692;
+        let t728 = t721 - t720 + t722 + t723 + t724 + t725;
+        let t729 = t99 * t726;
+        let t730 = t100 * t727;
+        let t731 = t86 * t728;
+        let t732 = qd[7] * t80.0 * t94.0 - qd[6] * t80.1 * t94.1;
+        let t733 = qd[6] * t80.1 * t94.0 + qd[7] * t80.0 * t94.1;
+        let t734 = t33 * t732;
+        let t735 = t35 * t733;
+        let t736 = t675 * qd[6] * t80.0;
+        let t737 = t80.0 * t94.1 * t693;
+        let t738 = t80.0 * t94.0 * t694;
+        let t739 = t80.1 * t696;
+        let t740 = t31 * t732 + t32 * t733 + t311 * qd[6] * t80.0 - t80.0 * t94.1 * t687
+            + t80.0 * t94.0 * t688 + t80.1 * t689;
+        let t741 = t32 * t732 + t34 * t733 - t672 * qd[6] * t80.0 - t80.0 * t94.1 * t690
+            + t80.0 * t94.0 * t691 + t80.1 * t692;
+        let t742 = t735 - t734 - t736 - t737 + t738 + t739;
+        let t743 = t99 * t740;
+        let t744 = t100 * t741;
+        let t745 = t86 * t742;
+        let t746 = t33 * qd[7] * t94.1;
+        let t747 = t672 * qd[7] * t94.0;
         (
             t714,
             t715,
@@ -4674,42 +4677,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t780,
         t781,
     ) = {
-        let t748 = t31 * t740 + t32 * t741 + t318 * qd[6] * t84 - t84 * t98 * t695
-            + t84 * t99 * t696 + t83 * t697;
-        let t749 = t32 * t740 + t34 * t741 - t680 * qd[6] * t84 - t84 * t98 * t698
-            + t84 * t99 * t699 + t83 * t700;
-        let t750 = t743 - t742 - t744 - t745 + t746 + t747;
-        let t751 = t104 * t748;
-        let t752 = t105 * t749;
-        let t753 = t90 * t750;
-        let t754 = t33 * qd[7] * t98;
-        let t755 = t680 * qd[7] * t99;
-        let t756 = t99 * t701;
-        let t757 = t98 * t702;
-        let t758 = t31 * qd[7] * t98 - t317 * qd[7] * t99 + t99 * t695 + t98 * t696;
-        let t759 = t32 * qd[7] * t98 - t679 * qd[7] * t99 + t99 * t698 + t98 * t699;
-        let t760 = t756 - t754 - t755 + t757;
-        let t761 = t104 * t758;
-        let t762 = t105 * t759;
-        let t763 = t90 * t760;
-        let t764 = t104 * t697;
-        let t765 = t105 * t700;
-        let t766 = t98 * t494 - qd[7] * t85 * t99 + t99 * t390 - qd[7] * t75 * t98;
-        let t767 = t98 * t496 - qd[7] * t87 * t99 + t99 * t392 + qd[7] * t77 * t98;
-        let t768 = t108 * t766 - qd[8] * t100 * t109 - t109 * t495 - qd[8] * t86 * t108;
-        let t769 = t109 * t766 + qd[8] * t100 * t108 + t108 * t495 - qd[8] * t86 * t109;
-        let t770 = t108 * t767 - qd[8] * t102 * t109 - t109 * t497 - qd[8] * t88 * t108;
-        let t771 = t109 * t767 + qd[8] * t102 * t108 + t108 * t497 - qd[8] * t88 * t109;
-        let t772 = t38 * t768;
-        let t773 = t39 * t769;
-        let t774 = t231 * t615;
-        let t775 = t38 * t770;
-        let t776 = t39 * t771;
-        let t777 = t231 * t616;
-        let t778 = t490 + t491 + t493 - t614 + t647 + t775 + t776 - t777;
-        let t779 = t778;
-        let t780 = t779 + qd[2] * t239;
-        let t781 = t413 - t412 + t492 - t613 + t646 + t772 + t773 - t774 - qd[2] * t240;
+        let t748 = t94.0 * t693;
+        let t749 = t94.1 * t694;
+        let t750 = t31 * qd[7] * t94.1 - t310 * qd[7] * t94.0 + t94.0 * t687
+            + t94.1 * t688;
+        let t751 = t32 * qd[7] * t94.1 - t671 * qd[7] * t94.0 + t94.0 * t690
+            + t94.1 * t691;
+        let t752 = t748 - t746 - t747 + t749;
+        let t753 = t99 * t750;
+        let t754 = t100 * t751;
+        let t755 = t86 * t752;
+        let t756 = t99 * t689;
+        let t757 = t100 * t692;
+        let t758 = t94.1 * t486 - qd[7] * t81 * t94.0 + t94.0 * t382
+            - qd[7] * t72 * t94.1;
+        let t759 = t94.1 * t488 - qd[7] * t83 * t94.0 + t94.0 * t384
+            + qd[7] * t74 * t94.1;
+        let t760 = t103.1 * t758 - qd[8] * t95 * t103.0 - t103.0 * t487
+            - qd[8] * t82 * t103.1;
+        let t761 = t103.0 * t758 + qd[8] * t95 * t103.1 + t103.1 * t487
+            - qd[8] * t82 * t103.0;
+        let t762 = t103.1 * t759 - qd[8] * t97 * t103.0 - t103.0 * t489
+            - qd[8] * t84 * t103.1;
+        let t763 = t103.0 * t759 + qd[8] * t97 * t103.1 + t103.1 * t489
+            - qd[8] * t84 * t103.0;
+        let t764 = t38 * t760;
+        let t765 = t39 * t761;
+        let t766 = t224 * t607;
+        let t767 = t38 * t762;
+        let t768 = t39 * t763;
+        let t769 = t224 * t608;
+        let t770 = t482 + t483 + t485 - t606 + t639 + t767 + t768 - t769;
+        let t771 = t770;
+        let t772 = t771 + qd[2] * t232;
+        let t773 = t405 - t404 + t484 - t605 + t638 + t764 + t765 - t766 - qd[2] * t233;
+        let t774 = t771 + qd[2] * t234;
+        let t775 = t103.1 * t697 - qd[8] * t99 * t103.0 - t103.0 * t504
+            - qd[8] * t86 * t103.1;
+        let t776 = t103.0 * t697 + qd[8] * t99 * t103.1 + t103.1 * t504
+            - qd[8] * t86 * t103.0;
+        let t777 = t38 * t775;
+        let t778 = t39 * t776;
+        let t779 = t224 * t619;
+        let t780 = t502 - t406 - t501 - t618 + t640 + t777 + t778 - t779;
+        let t781 = t233 * t325 - t63 * t770 + t234 * t324
+            - t61 * (t405 - t404 + t484 - t605 + t638 + t764 + t765 - t766);
         (
             t748,
             t749,
@@ -4783,46 +4795,45 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t814,
         t815,
     ) = {
-        let t782 = t779 + qd[2] * t241;
-        let t783 = t108 * t705 - qd[8] * t104 * t109 - t109 * t512 - qd[8] * t90 * t108;
-        let t784 = t109 * t705 + qd[8] * t104 * t108 + t108 * t512 - qd[8] * t90 * t109;
-        let t785 = t38 * t783;
-        let t786 = t39 * t784;
-        let t787 = t231 * t627;
-        let t788 = t510 - t414 - t509 - t626 + t648 + t785 + t786 - t787;
-        let t789 = t240 * t333 - t64 * t778 + t241 * t332
-            - t62 * (t413 - t412 + t492 - t613 + t646 + t772 + t773 - t774);
-        let t790 = t62 * t788 - t242 * t332 - qd[2] * t64 * t242;
-        let t791 = t64 * t788 - t242 * t333 + qd[2] * t62 * t242;
-        let t792 = t413 - t412 - t415 + t492 - t613 + t646 + t772 + t773 - t774;
-        let t793 = t493 - t614 + t647 + t775 + t776 - t777;
-        let t794 = t510 - t509 - t626 + t648 + t785 + t786 - t787;
-        let t795 = qd[4] * t62 * t66 * t245 - t67 * t245 * t332 + t62 * t67 * t793
-            - t67 * t244 * t343 - qd[4] * t65 * t66 * t244 - t65 * t67 * t792;
-        let t796 = t67 * t246 * t343 + qd[4] * t65 * t66 * t246 + t65 * t67 * t794
-            + qd[4] * t67 * t245 - t66 * t793 - qd[2] * t248;
-        let t797 = t66 * t792 - qd[4] * t67 * t244 + t67 * t246 * t332
-            - qd[4] * t62 * t66 * t246 - t62 * t67 * t794 + qd[2] * t247;
-        let t798 = t413 - t412 + t492 - t527 - t613 + t646 + t772 + t773 - t774;
-        let t799 = t490 + t491 + t493 - t529 - t614 + t647 + t775 + t776 - t777;
-        let t800 = t510 - t414 - t509 - t531 - t626 + t648 + t785 + t786 - t787;
-        let t801 = t251 * t390 - t75 * t799 - t250 * t392 - t77 * t798;
-        let t802 = t252 * t392 + t77 * t800 - qd[4] * t66 * t73 * t251
-            - qd[5] * t67 * t72 * t251 - t67 * t73 * t799 - qd[2] * t254;
-        let t803 = qd[4] * t66 * t73 * t250 + qd[5] * t67 * t72 * t250 + t67 * t73 * t798
-            - t252 * t390 + t75 * t800 + qd[2] * t253;
-        let t804 = t413 - t412 + t492 - t613 + t646 - t649 + t772 + t773 - t774;
-        let t805 = t490 + t491 + t493 - t614 + t647 - t651 + t775 + t776 - t777;
-        let t806 = t510 - t414 - t509 - t626 + t648 - t653 + t785 + t786 - t787;
-        let t807 = t257 * t495 + t86 * t805 - t256 * t497 - t88 * t804;
-        let t808 = t258 * t497 + t88 * t806 - t257 * t512 - t90 * t805 - qd[2] * t260;
-        let t809 = t256 * t512 + t90 * t804 - t258 * t495 - t86 * t806 + qd[2] * t259;
-        let t810 = t257 * t615 - t101 * t805 - t256 * t616 - t103 * t804;
-        let t811 = t258 * t616 + t103 * t806 - t257 * t627 - t105 * t805 - qd[2] * t263;
-        let t812 = t256 * t627 + t105 * t804 - t258 * t615 + t101 * t806 + qd[2] * t262;
-        let t813 = t37 * t781;
-        let t814 = t240 * t780;
-        let t815 = t239 * t781;
+        let t782 = t61 * t780 - t235 * t324 - qd[2] * t63 * t235;
+        let t783 = t63 * t780 - t235 * t325 + qd[2] * t61 * t235;
+        let t784 = t405 - t404 - t407 + t484 - t605 + t638 + t764 + t765 - t766;
+        let t785 = t485 - t606 + t639 + t767 + t768 - t769;
+        let t786 = t502 - t501 - t618 + t640 + t777 + t778 - t779;
+        let t787 = qd[4] * t61 * t65.1 * t238 - t65.0 * t238 * t324 + t61 * t65.0 * t785
+            - t65.0 * t237 * t335 - qd[4] * t64 * t65.1 * t237 - t64 * t65.0 * t784;
+        let t788 = t65.0 * t239 * t335 + qd[4] * t64 * t65.1 * t239 + t64 * t65.0 * t786
+            + qd[4] * t65.0 * t238 - t65.1 * t785 - qd[2] * t241;
+        let t789 = t65.1 * t784 - qd[4] * t65.0 * t237 + t65.0 * t239 * t324
+            - qd[4] * t61 * t65.1 * t239 - t61 * t65.0 * t786 + qd[2] * t240;
+        let t790 = t405 - t404 + t484 - t519 - t605 + t638 + t764 + t765 - t766;
+        let t791 = t482 + t483 + t485 - t521 - t606 + t639 + t767 + t768 - t769;
+        let t792 = t502 - t406 - t501 - t523 - t618 + t640 + t777 + t778 - t779;
+        let t793 = t244 * t382 - t72 * t791 - t243 * t384 - t74 * t790;
+        let t794 = t245 * t384 + t74 * t792 - qd[4] * t65.1 * t70.0 * t244
+            - qd[5] * t65.0 * t70.1 * t244 - t65.0 * t70.0 * t791 - qd[2] * t247;
+        let t795 = qd[4] * t65.1 * t70.0 * t243 + qd[5] * t65.0 * t70.1 * t243
+            + t65.0 * t70.0 * t790 - t245 * t382 + t72 * t792 + qd[2] * t246;
+        let t796 = t405 - t404 + t484 - t605 + t638 - t641 + t764 + t765 - t766;
+        let t797 = t482 + t483 + t485 - t606 + t639 - t643 + t767 + t768 - t769;
+        let t798 = t502 - t406 - t501 - t618 + t640 - t645 + t777 + t778 - t779;
+        let t799 = t250 * t487 + t82 * t797 - t249 * t489 - t84 * t796;
+        let t800 = t251 * t489 + t84 * t798 - t250 * t504 - t86 * t797 - qd[2] * t253;
+        let t801 = t249 * t504 + t86 * t796 - t251 * t487 - t82 * t798 + qd[2] * t252;
+        let t802 = t250 * t607 - t96 * t797 - t249 * t608 - t98 * t796;
+        let t803 = t251 * t608 + t98 * t798 - t250 * t619 - t100 * t797 - qd[2] * t256;
+        let t804 = t249 * t619 + t100 * t796 - t251 * t607 + t96 * t798 + qd[2] * t255;
+        let t805 = t37 * t773;
+        let t806 = t233 * t772;
+        let t807 = t232 * t773;
+        let t808 = t234 * t773;
+        let t809 = t63 * t235 * t773;
+        let t810 = t241 * t773;
+        let t811 = t247 * t773;
+        let t812 = t253 * t773;
+        let t813 = t256 * t773;
+        let t814 = t233 * t774;
+        let t815 = t233 * t782;
         (
             t782,
             t783,
@@ -4896,43 +4907,63 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t848,
         t849,
     ) = {
-        let t816 = t241 * t781;
-        let t817 = t64 * t242 * t781;
-        let t818 = t248 * t781;
-        let t819 = t254 * t781;
-        let t820 = t260 * t781;
-        let t821 = t263 * t781;
-        let t822 = t240 * t782;
-        let t823 = t240 * t790;
-        let t824 = t240 * t796;
-        let t825 = t240 * t802;
-        let t826 = t240 * t808;
-        let t827 = t240 * t811;
-        let t828 = qd[2] * t114 + qd[3] * t114 + qd[4] * t116 - qd[5] * t118
-            + qd[6] * t99 * t108 - qd[7] * t109;
-        let t829 = qd[2] * t115 + qd[3] * t115 + qd[4] * t117 + qd[5] * t119
-            + qd[6] * t99 * t109 + qd[7] * t108;
-        let t830 = qd[2] * t105 + qd[3] * t105 + qd[4] * t107 + qd[5] * t84 * t99
-            + qd[6] * t98 + qd[8];
-        let t831 = t41 * t829;
-        let t832 = t44 * t830;
-        let t833 = t42 * t828;
-        let t834 = t323 * t830;
-        let t835 = t42 * t829;
-        let t836 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t837 = t41 * t830;
-        let t838 = t320 * t828;
-        let t839 = t319 * t829;
-        let t840 = t44 * t828;
-        let t841 = t322 * t830;
-        let t842 = t40 * t829;
-        let t843 = t323 * t828;
-        let t844 = t43 * t830;
-        let t845 = t320 * t829;
-        let t846 = t836 * t828;
-        let t847 = t321 * t829;
-        let t848 = t319 * t830;
-        let t849 = t45 * t828;
+        let t816 = t233 * t788;
+        let t817 = t233 * t794;
+        let t818 = t233 * t800;
+        let t819 = t233 * t803;
+        let t820 = qd[2] * t108 + qd[3] * t108 + qd[4] * t110 - qd[5] * t112
+            + qd[6] * t94.0 * t103.1 - qd[7] * t103.0;
+        let t821 = qd[2] * t109 + qd[3] * t109 + qd[4] * t111 + qd[5] * t113
+            + qd[6] * t94.0 * t103.0 + qd[7] * t103.1;
+        let t822 = qd[2] * t100 + qd[3] * t100 + qd[4] * t102 + qd[5] * t80.0 * t94.0
+            + qd[6] * t94.1 + qd[8];
+        let t823 = t41 * t821;
+        let t824 = t44 * t822;
+        let t825 = t42 * t820;
+        let t826 = t316 * t822;
+        let t827 = t42 * t821;
+        let t828 = nalgebra::convert::<f64, T>(0.00423096_f64);
+        let t829 = t41 * t822;
+        let t830 = t313 * t820;
+        let t831 = t312 * t821;
+        let t832 = t44 * t820;
+        let t833 = t315 * t822;
+        let t834 = t40 * t821;
+        let t835 = t316 * t820;
+        let t836 = t43 * t822;
+        let t837 = t313 * t821;
+        let t838 = t828 * t820;
+        let t839 = t314 * t821;
+        let t840 = t312 * t822;
+        let t841 = t45 * t820;
+        let t842 = t829 - t831 + t323 * (t827 - t826 - ((t829 - t831)));
+        let t843 = t825 + t833
+            + t323
+                * (t825 - ((t825 + t833))
+                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t821
+                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t822);
+        let t844 = t834 + t835
+            + t323
+                * (t45 * t821 - ((t43 * t821 - t41 * t820 + t824)) - t313 * t822
+                    - ((t834 + t835)));
+        let t845 = t837 - t836
+            - t323
+                * ((t825 - t44 * t821 - t45 * t822) + t40 * t822 + t312 * t820
+                    + (t837 - t836));
+        let t846 = t323 * (t829 + t830 + (t826 + t832)) - t826 - t832;
+        let t847 = t323
+            * ((t823 + t838) - t823
+                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t820
+                - nalgebra::convert::<f64, T>(0.001177404_f64) * t822) - t823 - t838;
+        let t848 = t824 - t839
+            + t323
+                * (t824 - ((t824 - t839))
+                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t820
+                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t821);
+        let t849 = t840 + t841
+            + t323
+                * (t316 * t821 - ((t40 * t820 - t823 - t42 * t822)) + t43 * t820
+                    - ((t840 + t841)));
         (
             t816,
             t817,
@@ -5006,68 +5037,54 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t882,
         t883,
     ) = {
-        let t850 = t837 - t839 + t331 * (t835 - t834 - ((t837 - t839)));
-        let t851 = t833 + t841
-            + t331
-                * (t833 - ((t833 + t841))
-                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t829
-                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t830);
-        let t852 = t842 + t843
-            + t331
-                * (t45 * t829 - ((t43 * t829 - t41 * t828 + t832)) - t320 * t830
-                    - ((t842 + t843)));
-        let t853 = t845 - t844
-            - t331
-                * ((t833 - t44 * t829 - t45 * t830) + t40 * t830 + t319 * t828
-                    + (t845 - t844));
-        let t854 = t331 * (t837 + t838 + (t834 + t840)) - t834 - t840;
-        let t855 = t331
-            * ((t831 + t846) - t831
-                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t828
-                - nalgebra::convert::<f64, T>(0.001177404_f64) * t830) - t831 - t846;
-        let t856 = t832 - t847
-            + t331
-                * (t832 - ((t832 - t847))
-                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t828
-                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t829);
-        let t857 = t848 + t849
-            + t331
-                * (t323 * t829 - ((t40 * t828 - t831 - t42 * t830)) + t43 * t828
-                    - ((t848 + t849)));
-        let t858 = t331 * (t839 + t840 + (t835 + t838));
-        let t859 = t835 + t838 - t858;
-        let t860 = t105 * t859;
-        let t861 = t40 * t783 - t41 * t784 - t319 * t627 + t114 * t850 + t115 * t851
-            - t105 * t852;
-        let t862 = t43 * t784 - t41 * t783 + t320 * t627 + t114 * t853 + t115 * t854
-            - t105 * t855;
-        let t863 = t42 * t783 - t44 * t784 - t321 * t627 + t114 * t856 + t115 * t857
-            - t105 * t859;
-        let t864 = t114 * t861;
-        let t865 = t115 * t862;
-        let t866 = t105 * t863;
-        let t867 = t116 * t861;
-        let t868 = t117 * t862;
-        let t869 = t107 * t863;
-        let t870 = t118 * t861;
-        let t871 = t119 * t862;
-        let t872 = t84 * t99 * t863;
-        let t873 = t99 * t108 * t861;
-        let t874 = t99 * t109 * t862;
-        let t875 = t98 * t863;
-        let t876 = t109 * t861;
-        let t877 = t108 * t862;
-        let t878 = t863;
-        let t879 = t108 * t726 - qd[8] * t106 * t109 - qd[5] * t72 * t84 * t109
-            - qd[6] * t73 * t83 * t109 - qd[8] * t73 * t84 * t108;
-        let t880 = t109 * t726 + qd[8] * t106 * t108 + qd[5] * t72 * t84 * t108
-            + qd[6] * t73 * t83 * t108 - qd[8] * t73 * t84 * t109;
-        let t881 = t40 * t879 - t41 * t880 - t319 * t727 + t116 * t850 + t117 * t851
-            - t107 * t852;
-        let t882 = t43 * t880 - t41 * t879 + t320 * t727 + t116 * t853 + t117 * t854
-            - t107 * t855;
-        let t883 = t42 * t879 - t44 * t880 - t321 * t727 + t116 * t856 + t117 * t857
-            - t107 * t859;
+        let t850 = t323 * (t831 + t832 + (t827 + t830));
+        let t851 = t827 + t830 - t850;
+        let t852 = t100 * t851;
+        let t853 = t40 * t775 - t41 * t776 - t312 * t619 + t108 * t842 + t109 * t843
+            - t100 * t844;
+        let t854 = t43 * t776 - t41 * t775 + t313 * t619 + t108 * t845 + t109 * t846
+            - t100 * t847;
+        let t855 = t42 * t775 - t44 * t776 - t314 * t619 + t108 * t848 + t109 * t849
+            - t100 * t851;
+        let t856 = t108 * t853;
+        let t857 = t109 * t854;
+        let t858 = t100 * t855;
+        let t859 = t110 * t853;
+        let t860 = t111 * t854;
+        let t861 = t102 * t855;
+        let t862 = t112 * t853;
+        let t863 = t113 * t854;
+        let t864 = t80.0 * t94.0 * t855;
+        let t865 = t94.0 * t103.1 * t853;
+        let t866 = t94.0 * t103.0 * t854;
+        let t867 = t94.1 * t855;
+        let t868 = t103.0 * t853;
+        let t869 = t103.1 * t854;
+        let t870 = t855;
+        let t871 = t103.1 * t718 - qd[8] * t101 * t103.0 - qd[5] * t70.1 * t80.0 * t103.0
+            - qd[6] * t70.0 * t80.1 * t103.0 - qd[8] * t70.0 * t80.0 * t103.1;
+        let t872 = t103.0 * t718 + qd[8] * t101 * t103.1 + qd[5] * t70.1 * t80.0 * t103.1
+            + qd[6] * t70.0 * t80.1 * t103.1 - qd[8] * t70.0 * t80.0 * t103.0;
+        let t873 = t40 * t871 - t41 * t872 - t312 * t719 + t110 * t842 + t111 * t843
+            - t102 * t844;
+        let t874 = t43 * t872 - t41 * t871 + t313 * t719 + t110 * t845 + t111 * t846
+            - t102 * t847;
+        let t875 = t42 * t871 - t44 * t872 - t314 * t719 + t110 * t848 + t111 * t849
+            - t102 * t851;
+        let t876 = t108 * t873;
+        let t877 = t109 * t874;
+        let t878 = t100 * t875;
+        let t879 = qd[7] * t80.0 * t94.0 * t103.1 - qd[6] * t80.1 * t94.1 * t103.1
+            + qd[8] * t80.0 * t94.1 * t103.0 + qd[6] * t80.0 * t103.0
+            - qd[8] * t80.1 * t103.1;
+        let t880 = qd[7] * t80.0 * t94.0 * t103.0 - qd[6] * t80.1 * t94.1 * t103.0
+            - qd[8] * t80.0 * t94.1 * t103.1 - qd[6] * t80.0 * t103.1
+            - qd[8] * t80.1 * t103.0;
+        let t881 = qd[6] * t80.1 * t94.0 + qd[7] * t80.0 * t94.1;
+        let t882 = t40 * t879 - t41 * t880 - t42 * t881 - t112 * t842 + t113 * t843
+            - t80.0 * t94.0 * t844;
+        let t883 = t43 * t880 - t41 * t879 + t44 * t881 - t112 * t845 + t113 * t846
+            - t80.0 * t94.0 * t847;
         (
             t850,
             t851,
@@ -5141,51 +5158,56 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t916,
         t917,
     ) = {
-        let t884 = t114 * t881;
-        let t885 = t115 * t882;
-        let t886 = t105 * t883;
-        let t887 = qd[7] * t84 * t99 * t108 - qd[6] * t83 * t98 * t108
-            + qd[8] * t84 * t98 * t109 + qd[6] * t84 * t109 - qd[8] * t83 * t108;
-        let t888 = qd[7] * t84 * t99 * t109 - qd[6] * t83 * t98 * t109
-            - qd[8] * t84 * t98 * t108 - qd[6] * t84 * t108 - qd[8] * t83 * t109;
-        let t889 = qd[6] * t83 * t99 + qd[7] * t84 * t98;
-        let t890 = t40 * t887 - t41 * t888 - t42 * t889 - t118 * t850 + t119 * t851
-            - t84 * t99 * t852;
-        let t891 = t43 * t888 - t41 * t887 + t44 * t889 - t118 * t853 + t119 * t854
-            - t84 * t99 * t855;
-        let t892 = t42 * t887 - t44 * t888 - t45 * t889 - t118 * t856 + t119 * t857
-            - t84 * t99 * t859;
-        let t893 = t114 * t890;
-        let t894 = t115 * t891;
-        let t895 = t105 * t892;
-        let t896 = qd[7] * t98 * t108 - qd[8] * t99 * t109;
-        let t897 = qd[7] * t98 * t109 + qd[8] * t99 * t108;
-        let t898 = t40 * t896 - t41 * t897 + t42 * qd[7] * t99 + t99 * t108 * t850
-            + t99 * t109 * t851 - t98 * t852;
-        let t899 = t43 * t897 - t41 * t896 - t44 * qd[7] * t99 + t99 * t108 * t853
-            + t99 * t109 * t854 - t98 * t855;
-        let t900 = t42 * t896 - t44 * t897 + t45 * qd[7] * t99 + t99 * t108 * t856
-            + t99 * t109 * t857 - t98 * t859;
-        let t901 = t114 * t898;
-        let t902 = t115 * t899;
-        let t903 = t105 * t900;
-        let t904 = t323 * qd[8] * t109 - t322 * qd[8] * t108 - t109 * t850 + t108 * t851;
-        let t905 = t323 * qd[8] * t108 - t836 * qd[8] * t109 - t109 * t853 + t108 * t854;
-        let t906 = t320 * qd[8] * t109 - t319 * qd[8] * t108 - t109 * t856 + t108 * t857;
-        let t907 = t114 * t904;
-        let t908 = t115 * t905;
-        let t909 = t105 * t906;
-        let t910 = t114 * t852;
-        let t911 = t115 * t855;
-        let t912 = t120 * t768;
-        let t913 = t120 * t770;
-        let t914 = t47
-            * (t124 * t768 - qd[9] * t110 * t125 - t125 * t615 + qd[9] * t101 * t124);
-        let t915 = t48
-            * (t125 * t768 + qd[9] * t110 * t124 + t124 * t615 + qd[9] * t101 * t125);
-        let t916 = t267 * t769;
-        let t917 = t47
-            * (t124 * t770 - qd[9] * t112 * t125 - t125 * t616 - qd[9] * t103 * t124);
+        let t884 = t42 * t879 - t44 * t880 - t45 * t881 - t112 * t848 + t113 * t849
+            - t80.0 * t94.0 * t851;
+        let t885 = t108 * t882;
+        let t886 = t109 * t883;
+        let t887 = t100 * t884;
+        let t888 = qd[7] * t94.1 * t103.1 - qd[8] * t94.0 * t103.0;
+        let t889 = qd[7] * t94.1 * t103.0 + qd[8] * t94.0 * t103.1;
+        let t890 = t40 * t888 - t41 * t889 + t42 * qd[7] * t94.0 + t94.0 * t103.1 * t842
+            + t94.0 * t103.0 * t843 - t94.1 * t844;
+        let t891 = t43 * t889 - t41 * t888 - t44 * qd[7] * t94.0 + t94.0 * t103.1 * t845
+            + t94.0 * t103.0 * t846 - t94.1 * t847;
+        let t892 = t42 * t888 - t44 * t889 + t45 * qd[7] * t94.0 + t94.0 * t103.1 * t848
+            + t94.0 * t103.0 * t849 - t94.1 * t851;
+        let t893 = t108 * t890;
+        let t894 = t109 * t891;
+        let t895 = t100 * t892;
+        let t896 = t316 * qd[8] * t103.0 - t315 * qd[8] * t103.1 - t103.0 * t842
+            + t103.1 * t843;
+        let t897 = t316 * qd[8] * t103.1 - t828 * qd[8] * t103.0 - t103.0 * t845
+            + t103.1 * t846;
+        let t898 = t313 * qd[8] * t103.0 - t312 * qd[8] * t103.1 - t103.0 * t848
+            + t103.1 * t849;
+        let t899 = t108 * t896;
+        let t900 = t109 * t897;
+        let t901 = t100 * t898;
+        let t902 = t108 * t844;
+        let t903 = t109 * t847;
+        let t904 = t114 * t760;
+        let t905 = t114 * t762;
+        let t906 = t47
+            * (t118.1 * t760 - qd[9] * t104 * t118.0 - t118.0 * t607
+                + qd[9] * t96 * t118.1);
+        let t907 = t48
+            * (t118.0 * t760 + qd[9] * t104 * t118.1 + t118.1 * t607
+                + qd[9] * t96 * t118.0);
+        let t908 = t260 * t761;
+        let t909 = t47
+            * (t118.1 * t762 - qd[9] * t106 * t118.0 - t118.0 * t608
+                - qd[9] * t98 * t118.1);
+        let t910 = t48
+            * (qd[9] * t98 * t118.0 - t118.0 * t762 - qd[9] * t106 * t118.1
+                - t118.1 * t608);
+        let t911 = t260 * t763;
+        let t912 = t482 + t483 + t485 - t606 + t639 + t905 + t909 + t910 - t911;
+        let t913 = t912;
+        let t914 = t913 + qd[2] * t268;
+        let t915 = t405 - t404 + t484 - t605 + t638 + t904 + t906 - t907 - t908
+            - qd[2] * t269;
+        let t916 = t913 + qd[2] * t270;
+        let t917 = t114 * t775;
         (
             t884,
             t885,
@@ -5259,48 +5281,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t950,
         t951,
     ) = {
-        let t918 = t48
-            * (qd[9] * t103 * t125 - t125 * t770 - qd[9] * t112 * t124 - t124 * t616);
-        let t919 = t267 * t771;
-        let t920 = t490 + t491 + t493 - t614 + t647 + t913 + t917 + t918 - t919;
-        let t921 = t920;
-        let t922 = t921 + qd[2] * t275;
-        let t923 = t413 - t412 + t492 - t613 + t646 + t912 + t914 - t915 - t916
-            - qd[2] * t276;
-        let t924 = t921 + qd[2] * t277;
-        let t925 = t120 * t783;
-        let t926 = t124 * t783 - qd[9] * t114 * t125 - t125 * t627 - qd[9] * t105 * t124;
-        let t927 = qd[9] * t105 * t125 - t125 * t783 - qd[9] * t114 * t124 - t124 * t627;
-        let t928 = t47 * t926;
-        let t929 = t48 * t927;
-        let t930 = t267 * t784;
-        let t931 = t510 - t414 - t509 - t626 + t648 + t925 + t928 + t929 - t930;
-        let t932 = t276 * t333 - t64 * t920 + t277 * t332
-            - t62 * (t413 - t412 + t492 - t613 + t646 + t912 + t914 - t915 - t916);
-        let t933 = t62 * t931 - t278 * t332 - qd[2] * t64 * t278;
-        let t934 = t64 * t931 - t278 * t333 + qd[2] * t62 * t278;
-        let t935 = t413 - t412 - t415 + t492 - t613 + t646 + t912 + t914 - t915 - t916;
-        let t936 = t493 - t614 + t647 + t913 + t917 + t918 - t919;
-        let t937 = t510 - t509 - t626 + t648 + t925 + t928 + t929 - t930;
-        let t938 = qd[4] * t62 * t66 * t281 - t67 * t281 * t332 + t62 * t67 * t936
-            - t67 * t280 * t343 - qd[4] * t65 * t66 * t280 - t65 * t67 * t935;
-        let t939 = t67 * t282 * t343 + qd[4] * t65 * t66 * t282 + t65 * t67 * t937
-            + qd[4] * t67 * t281 - t66 * t936 - qd[2] * t284;
-        let t940 = t66 * t935 - qd[4] * t67 * t280 + t67 * t282 * t332
-            - qd[4] * t62 * t66 * t282 - t62 * t67 * t937 + qd[2] * t283;
-        let t941 = t413 - t412 + t492 - t527 - t613 + t646 + t912 + t914 - t915 - t916;
-        let t942 = t490 + t491 + t493 - t529 - t614 + t647 + t913 + t917 + t918 - t919;
-        let t943 = t510 - t414 - t509 - t531 - t626 + t648 + t925 + t928 + t929 - t930;
-        let t944 = t287 * t390 - t75 * t942 - t286 * t392 - t77 * t941;
-        let t945 = t288 * t392 + t77 * t943 - qd[4] * t66 * t73 * t287
-            - qd[5] * t67 * t72 * t287 - t67 * t73 * t942 - qd[2] * t290;
-        let t946 = qd[4] * t66 * t73 * t286 + qd[5] * t67 * t72 * t286 + t67 * t73 * t941
-            - t288 * t390 + t75 * t943 + qd[2] * t289;
-        let t947 = t413 - t412 + t492 - t613 + t646 - t649 + t912 + t914 - t915 - t916;
-        let t948 = t490 + t491 + t493 - t614 + t647 - t651 + t913 + t917 + t918 - t919;
-        let t949 = t510 - t414 - t509 - t626 + t648 - t653 + t925 + t928 + t929 - t930;
-        let t950 = t293 * t495 + t86 * t948 - t292 * t497 - t88 * t947;
-        let t951 = t294 * t497 + t88 * t949 - t293 * t512 - t90 * t948 - qd[2] * t296;
+        let t918 = t118.1 * t775 - qd[9] * t108 * t118.0 - t118.0 * t619
+            - qd[9] * t100 * t118.1;
+        let t919 = qd[9] * t100 * t118.0 - t118.0 * t775 - qd[9] * t108 * t118.1
+            - t118.1 * t619;
+        let t920 = t47 * t918;
+        let t921 = t48 * t919;
+        let t922 = t260 * t776;
+        let t923 = t502 - t406 - t501 - t618 + t640 + t917 + t920 + t921 - t922;
+        let t924 = t269 * t325 - t63 * t912 + t270 * t324
+            - t61 * (t405 - t404 + t484 - t605 + t638 + t904 + t906 - t907 - t908);
+        let t925 = t61 * t923 - t271 * t324 - qd[2] * t63 * t271;
+        let t926 = t63 * t923 - t271 * t325 + qd[2] * t61 * t271;
+        let t927 = t405 - t404 - t407 + t484 - t605 + t638 + t904 + t906 - t907 - t908;
+        let t928 = t485 - t606 + t639 + t905 + t909 + t910 - t911;
+        let t929 = t502 - t501 - t618 + t640 + t917 + t920 + t921 - t922;
+        let t930 = qd[4] * t61 * t65.1 * t274 - t65.0 * t274 * t324 + t61 * t65.0 * t928
+            - t65.0 * t273 * t335 - qd[4] * t64 * t65.1 * t273 - t64 * t65.0 * t927;
+        let t931 = t65.0 * t275 * t335 + qd[4] * t64 * t65.1 * t275 + t64 * t65.0 * t929
+            + qd[4] * t65.0 * t274 - t65.1 * t928 - qd[2] * t277;
+        let t932 = t65.1 * t927 - qd[4] * t65.0 * t273 + t65.0 * t275 * t324
+            - qd[4] * t61 * t65.1 * t275 - t61 * t65.0 * t929 + qd[2] * t276;
+        let t933 = t405 - t404 + t484 - t519 - t605 + t638 + t904 + t906 - t907 - t908;
+        let t934 = t482 + t483 + t485 - t521 - t606 + t639 + t905 + t909 + t910 - t911;
+        let t935 = t502 - t406 - t501 - t523 - t618 + t640 + t917 + t920 + t921 - t922;
+        let t936 = t280 * t382 - t72 * t934 - t279 * t384 - t74 * t933;
+        let t937 = t281 * t384 + t74 * t935 - qd[4] * t65.1 * t70.0 * t280
+            - qd[5] * t65.0 * t70.1 * t280 - t65.0 * t70.0 * t934 - qd[2] * t283;
+        let t938 = qd[4] * t65.1 * t70.0 * t279 + qd[5] * t65.0 * t70.1 * t279
+            + t65.0 * t70.0 * t933 - t281 * t382 + t72 * t935 + qd[2] * t282;
+        let t939 = t405 - t404 + t484 - t605 + t638 - t641 + t904 + t906 - t907 - t908;
+        let t940 = t482 + t483 + t485 - t606 + t639 - t643 + t905 + t909 + t910 - t911;
+        let t941 = t502 - t406 - t501 - t618 + t640 - t645 + t917 + t920 + t921 - t922;
+        let t942 = t286 * t487 + t82 * t940 - t285 * t489 - t84 * t939;
+        let t943 = t287 * t489 + t84 * t941 - t286 * t504 - t86 * t940 - qd[2] * t289;
+        let t944 = t285 * t504 + t86 * t939 - t287 * t487 - t82 * t941 + qd[2] * t288;
+        let t945 = t286 * t607 - t96 * t940 - t285 * t608 - t98 * t939;
+        let t946 = t287 * t608 + t98 * t941 - t286 * t619 - t100 * t940 - qd[2] * t292;
+        let t947 = t285 * t619 + t100 * t939 - t287 * t607 + t96 * t941 + qd[2] * t291;
+        let t948 = t405 - t404 + t484 - t605 + t638 + t904 + t906 - t907 - t908
+            - ((t405 - t404 + t484 - t605 + t638 + t904));
+        let t949 = t482 + t483 + t485 - t606 + t639 + t905 + t909 + t910 - t911
+            - ((t482 + t483 + t485 - t606 + t639 + t905));
+        let t950 = t502 - t406 - t501 - t618 + t640 + t917 + t920 + t921 - t922
+            - ((t502 - t406 - t501 - t618 + t640 + t917));
+        let t951 = t294 * t763 - t295 * t761 - t105 * t949 + t107 * t948;
         (
             t918,
             t919,
@@ -5374,46 +5399,43 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t984,
         t985,
     ) = {
-        let t952 = t292 * t512 + t90 * t947 - t294 * t495 - t86 * t949 + qd[2] * t295;
-        let t953 = t293 * t615 - t101 * t948 - t292 * t616 - t103 * t947;
-        let t954 = t294 * t616 + t103 * t949 - t293 * t627 - t105 * t948 - qd[2] * t299;
-        let t955 = t292 * t627 + t105 * t947 - t294 * t615 + t101 * t949 + qd[2] * t298;
-        let t956 = t413 - t412 + t492 - t613 + t646 + t912 + t914 - t915 - t916
-            - ((t413 - t412 + t492 - t613 + t646 + t912));
-        let t957 = t490 + t491 + t493 - t614 + t647 + t913 + t917 + t918 - t919
-            - ((t490 + t491 + t493 - t614 + t647 + t913));
-        let t958 = t510 - t414 - t509 - t626 + t648 + t925 + t928 + t929 - t930
-            - ((t510 - t414 - t509 - t626 + t648 + t925));
-        let t959 = t301 * t771 - t302 * t769 - t111 * t957 + t113 * t956;
-        let t960 = t302 * t784 - t303 * t771 - t113 * t958 + t115 * t957 - qd[2] * t305;
-        let t961 = t303 * t769 - t301 * t784 - t115 * t956 + t111 * t958 + qd[2] * t304;
-        let t962 = t46 * t923;
-        let t963 = t276 * t922;
-        let t964 = t275 * t923;
-        let t965 = t277 * t923;
-        let t966 = t64 * t278 * t923;
-        let t967 = t284 * t923;
-        let t968 = t290 * t923;
-        let t969 = t296 * t923;
-        let t970 = t299 * t923;
-        let t971 = t305 * t923;
-        let t972 = t276 * t924;
-        let t973 = t276 * t933;
-        let t974 = t276 * t939;
-        let t975 = t276 * t945;
-        let t976 = t276 * t951;
-        let t977 = t276 * t954;
-        let t978 = t276 * t960;
-        let t979 = qd[2] * t126 + qd[3] * t126 + qd[4] * t128 - qd[5] * t130
-            + qd[6] * t132 - qd[7] * t109 * t124 - qd[8] * t125;
-        let t980 = qd[5] * t131 - qd[2] * t127 - qd[3] * t127 - qd[4] * t129
-            - qd[6] * t133 + qd[7] * t109 * t125 - qd[8] * t124;
-        let t981 = qd[9] - qd[2] * t115 - qd[3] * t115 - qd[4] * t117 - qd[5] * t119
-            - qd[6] * t99 * t109 - qd[7] * t108;
-        let t982 = t50 * t980;
-        let t983 = t53 * t981;
-        let t984 = t51 * t979;
-        let t985 = t328 * t981;
+        let t952 = t295 * t776 - t296 * t763 - t107 * t950 + t109 * t949 - qd[2] * t298;
+        let t953 = t296 * t761 - t294 * t776 - t109 * t948 + t105 * t950 + qd[2] * t297;
+        let t954 = t46 * t915;
+        let t955 = t269 * t914;
+        let t956 = t268 * t915;
+        let t957 = t270 * t915;
+        let t958 = t63 * t271 * t915;
+        let t959 = t277 * t915;
+        let t960 = t283 * t915;
+        let t961 = t289 * t915;
+        let t962 = t292 * t915;
+        let t963 = t298 * t915;
+        let t964 = t269 * t916;
+        let t965 = t269 * t925;
+        let t966 = t269 * t931;
+        let t967 = t269 * t937;
+        let t968 = t269 * t943;
+        let t969 = t269 * t946;
+        let t970 = t269 * t952;
+        let t971 = qd[2] * t119 + qd[3] * t119 + qd[4] * t121 - qd[5] * t123
+            + qd[6] * t125 - qd[7] * t103.0 * t118.1 - qd[8] * t118.0;
+        let t972 = qd[5] * t124 - qd[2] * t120 - qd[3] * t120 - qd[4] * t122
+            - qd[6] * t126 + qd[7] * t103.0 * t118.0 - qd[8] * t118.1;
+        let t973 = qd[9] - qd[2] * t109 - qd[3] * t109 - qd[4] * t111 - qd[5] * t113
+            - qd[6] * t94.0 * t103.0 - qd[7] * t103.1;
+        let t974 = t50 * t972;
+        let t975 = t53 * t973;
+        let t976 = t51 * t971;
+        let t977 = t321 * t973;
+        let t978 = t51 * t972;
+        let t979 = t50 * t973;
+        let t980 = t318 * t971;
+        let t981 = t317 * t972;
+        let t982 = t53 * t971;
+        let t983 = t320 * t973;
+        let t984 = t49 * t972;
+        let t985 = t321 * t971;
         (
             t952,
             t953,
@@ -5487,63 +5509,63 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1018,
         t1019,
     ) = {
-        let t986 = t51 * t980;
-        let t987 = t50 * t981;
-        let t988 = t325 * t979;
-        let t989 = t324 * t980;
-        let t990 = t53 * t979;
-        let t991 = t327 * t981;
-        let t992 = t49 * t980;
-        let t993 = t328 * t979;
-        let t994 = t52 * t981;
-        let t995 = t325 * t980;
-        let t996 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t979;
-        let t997 = t326 * t980;
-        let t998 = t324 * t981;
-        let t999 = t54 * t979;
-        let t1000 = t989 - t987 + t331 * (t985 - t986 - ((t989 - t987)));
-        let t1001 = t331
-            * ((t984 + t991) - t984
-                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t980
-                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t981) - t984
-            - t991;
-        let t1002 = t992 + t993
-            + t331
-                * (t54 * t980 - ((t52 * t980 - t50 * t979 + t983)) - t325 * t981
-                    - ((t992 + t993)));
-        let t1003 = t994 - t995
-            + t331
-                * (t49 * t981 - ((t53 * t980 - t984 + t54 * t981)) + t324 * t979
-                    - ((t994 - t995)));
-        let t1004 = t985 + t990 - t331 * (t987 + t988 + (t985 + t990));
-        let t1005 = t331
-            * ((t982 + t996) - t982
-                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t979
-                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t981) - t982
-            - t996;
-        let t1006 = t983 - t997
-            + t331
-                * (t983 - ((t983 - t997))
-                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t979
-                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t980);
-        let t1007 = t998 + t999
-            + t331
-                * (t328 * t980 - ((t49 * t979 - t982 - t51 * t981)) + t52 * t979
-                    - ((t998 + t999)));
-        let t1008 = t331 * (t989 + t990 + (t986 + t988));
-        let t1009 = t1008 - t986 - t988;
-        let t1010 = t51 * t926;
-        let t1011 = t53 * t927;
-        let t1012 = t326 * t784;
-        let t1013 = t126 * t1006;
-        let t1014 = t127 * t1007;
-        let t1015 = t115 * t1009;
-        let t1016 = t49 * t926 - t50 * t927 + t324 * t784 + t126 * t1000 - t127 * t1001
-            - t115 * t1002;
-        let t1017 = t52 * t927 - t50 * t926 - t325 * t784 + t126 * t1003 - t127 * t1004
-            - t115 * t1005;
-        let t1018 = t1011 - t1010 - t1012 + t1013 - t1014 - t1015;
-        let t1019 = t126 * t1016;
+        let t986 = t52 * t973;
+        let t987 = t318 * t972;
+        let t988 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t971;
+        let t989 = t319 * t972;
+        let t990 = t317 * t973;
+        let t991 = t54 * t971;
+        let t992 = t981 - t979 + t323 * (t977 - t978 - ((t981 - t979)));
+        let t993 = t323
+            * ((t976 + t983) - t976
+                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t972
+                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t973) - t976
+            - t983;
+        let t994 = t984 + t985
+            + t323
+                * (t54 * t972 - ((t52 * t972 - t50 * t971 + t975)) - t318 * t973
+                    - ((t984 + t985)));
+        let t995 = t986 - t987
+            + t323
+                * (t49 * t973 - ((t53 * t972 - t976 + t54 * t973)) + t317 * t971
+                    - ((t986 - t987)));
+        let t996 = t977 + t982 - t323 * (t979 + t980 + (t977 + t982));
+        let t997 = t323
+            * ((t974 + t988) - t974
+                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t971
+                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t973) - t974
+            - t988;
+        let t998 = t975 - t989
+            + t323
+                * (t975 - ((t975 - t989))
+                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t971
+                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t972);
+        let t999 = t990 + t991
+            + t323
+                * (t321 * t972 - ((t49 * t971 - t974 - t51 * t973)) + t52 * t971
+                    - ((t990 + t991)));
+        let t1000 = t323 * (t981 + t982 + (t978 + t980));
+        let t1001 = t1000 - t978 - t980;
+        let t1002 = t51 * t918;
+        let t1003 = t53 * t919;
+        let t1004 = t319 * t776;
+        let t1005 = t119 * t998;
+        let t1006 = t120 * t999;
+        let t1007 = t109 * t1001;
+        let t1008 = t49 * t918 - t50 * t919 + t317 * t776 + t119 * t992 - t120 * t993
+            - t109 * t994;
+        let t1009 = t52 * t919 - t50 * t918 - t318 * t776 + t119 * t995 - t120 * t996
+            - t109 * t997;
+        let t1010 = t1003 - t1002 - t1004 + t1005 - t1006 - t1007;
+        let t1011 = t119 * t1008;
+        let t1012 = t120 * t1009;
+        let t1013 = t109 * t1010;
+        let t1014 = t121 * t1008;
+        let t1015 = t122 * t1009;
+        let t1016 = t111 * t1010;
+        let t1017 = t123 * t1008;
+        let t1018 = t124 * t1009;
+        let t1019 = t113 * t1010;
         (
             t986,
             t987,
@@ -5617,46 +5639,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1052,
         t1053,
     ) = {
-        let t1020 = t127 * t1017;
-        let t1021 = t115 * t1018;
-        let t1022 = t128 * t1016;
-        let t1023 = t129 * t1017;
-        let t1024 = t117 * t1018;
-        let t1025 = t130 * t1016;
-        let t1026 = t131 * t1017;
-        let t1027 = t119 * t1018;
-        let t1028 = t132 * t1016;
-        let t1029 = t133 * t1017;
-        let t1030 = t99 * t109 * t1018;
-        let t1031 = t109 * t124 * t1016;
-        let t1032 = t109 * t125 * t1017;
-        let t1033 = t108 * t1018;
-        let t1034 = t125 * t1016;
-        let t1035 = t124 * t1017;
-        let t1036 = t124 * t879 - qd[9] * t116 * t125 - t125 * t727
-            - qd[9] * t107 * t124;
-        let t1037 = qd[9] * t107 * t125 - t125 * t879 - qd[9] * t116 * t124
-            - t124 * t727;
-        let t1038 = t51 * t1036;
-        let t1039 = t53 * t1037;
-        let t1040 = t326 * t880;
-        let t1041 = t128 * t1006;
-        let t1042 = t129 * t1007;
-        let t1043 = t117 * t1009;
-        let t1044 = t49 * t1036 - t50 * t1037 + t324 * t880 + t128 * t1000 - t129 * t1001
-            - t117 * t1002;
-        let t1045 = t52 * t1037 - t50 * t1036 - t325 * t880 + t128 * t1003 - t129 * t1004
-            - t117 * t1005;
-        let t1046 = t1039 - t1038 - t1040 + t1041 - t1042 - t1043;
-        let t1047 = t126 * t1044;
-        let t1048 = t127 * t1045;
-        let t1049 = t115 * t1046;
-        let t1050 = t124 * t887 + qd[9] * t118 * t125 - qd[6] * t83 * t99 * t125
-            - qd[7] * t84 * t98 * t125 - qd[9] * t84 * t99 * t124;
-        let t1051 = qd[9] * t118 * t124 - t125 * t887 - qd[6] * t83 * t99 * t124
-            - qd[7] * t84 * t98 * t124 + qd[9] * t84 * t99 * t125;
-        let t1052 = t51 * t1050;
-        let t1053 = t53 * t1051;
+        let t1020 = t125 * t1008;
+        let t1021 = t126 * t1009;
+        let t1022 = t94.0 * t103.0 * t1010;
+        let t1023 = t103.0 * t118.1 * t1008;
+        let t1024 = t103.0 * t118.0 * t1009;
+        let t1025 = t103.1 * t1010;
+        let t1026 = t118.0 * t1008;
+        let t1027 = t118.1 * t1009;
+        let t1028 = t118.1 * t871 - qd[9] * t110 * t118.0 - t118.0 * t719
+            - qd[9] * t102 * t118.1;
+        let t1029 = qd[9] * t102 * t118.0 - t118.0 * t871 - qd[9] * t110 * t118.1
+            - t118.1 * t719;
+        let t1030 = t51 * t1028;
+        let t1031 = t53 * t1029;
+        let t1032 = t319 * t872;
+        let t1033 = t121 * t998;
+        let t1034 = t122 * t999;
+        let t1035 = t111 * t1001;
+        let t1036 = t49 * t1028 - t50 * t1029 + t317 * t872 + t121 * t992 - t122 * t993
+            - t111 * t994;
+        let t1037 = t52 * t1029 - t50 * t1028 - t318 * t872 + t121 * t995 - t122 * t996
+            - t111 * t997;
+        let t1038 = t1031 - t1030 - t1032 + t1033 - t1034 - t1035;
+        let t1039 = t119 * t1036;
+        let t1040 = t120 * t1037;
+        let t1041 = t109 * t1038;
+        let t1042 = t118.1 * t879 + qd[9] * t112 * t118.0
+            - qd[6] * t80.1 * t94.0 * t118.0 - qd[7] * t80.0 * t94.1 * t118.0
+            - qd[9] * t80.0 * t94.0 * t118.1;
+        let t1043 = qd[9] * t112 * t118.1 - t118.0 * t879
+            - qd[6] * t80.1 * t94.0 * t118.1 - qd[7] * t80.0 * t94.1 * t118.1
+            + qd[9] * t80.0 * t94.0 * t118.0;
+        let t1044 = t51 * t1042;
+        let t1045 = t53 * t1043;
+        let t1046 = t319 * t880;
+        let t1047 = t123 * t998;
+        let t1048 = t124 * t999;
+        let t1049 = t113 * t1001;
+        let t1050 = t49 * t1042 - t50 * t1043 + t317 * t880 - t123 * t992 + t124 * t993
+            - t113 * t994;
+        let t1051 = t52 * t1043 - t50 * t1042 - t318 * t880 - t123 * t995 + t124 * t996
+            - t113 * t997;
+        let t1052 = t1045 - t1044 - t1046 - t1047 + t1048 - t1049;
+        let t1053 = t119 * t1050;
         (
             t1020,
             t1021,
@@ -5730,47 +5756,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1086,
         t1087,
     ) = {
-        let t1054 = t326 * t888;
-        let t1055 = t130 * t1006;
-        let t1056 = t131 * t1007;
-        let t1057 = t119 * t1009;
-        let t1058 = t49 * t1050 - t50 * t1051 + t324 * t888 - t130 * t1000 + t131 * t1001
-            - t119 * t1002;
-        let t1059 = t52 * t1051 - t50 * t1050 - t325 * t888 - t130 * t1003 + t131 * t1004
-            - t119 * t1005;
-        let t1060 = t1053 - t1052 - t1054 - t1055 + t1056 - t1057;
-        let t1061 = t126 * t1058;
-        let t1062 = t127 * t1059;
-        let t1063 = t115 * t1060;
-        let t1064 = qd[7] * t98 * t108 * t124 - qd[8] * t99 * t109 * t124
-            - qd[9] * t99 * t108 * t125 + qd[7] * t99 * t125 - qd[9] * t98 * t124;
-        let t1065 = qd[8] * t99 * t109 * t125 - qd[7] * t98 * t108 * t125
-            - qd[9] * t99 * t108 * t124 + qd[7] * t99 * t124 + qd[9] * t98 * t125;
-        let t1066 = qd[7] * t98 * t109 + qd[8] * t99 * t108;
-        let t1067 = t51 * t1064;
-        let t1068 = t53 * t1065;
-        let t1069 = t54 * t1066;
-        let t1070 = t132 * t1006;
-        let t1071 = t133 * t1007;
-        let t1072 = t99 * t109 * t1009;
-        let t1073 = t49 * t1064 - t50 * t1065 + t51 * t1066 + t132 * t1000 - t133 * t1001
-            - t99 * t109 * t1002;
-        let t1074 = t52 * t1065 - t50 * t1064 - t53 * t1066 + t132 * t1003 - t133 * t1004
-            - t99 * t109 * t1005;
-        let t1075 = t1068 - t1067 - t1069 + t1070 - t1071 - t1072;
-        let t1076 = t126 * t1073;
-        let t1077 = t127 * t1074;
-        let t1078 = t115 * t1075;
-        let t1079 = qd[9] * t109 * t125 - qd[8] * t108 * t124;
-        let t1080 = qd[8] * t108 * t125 + qd[9] * t109 * t124;
-        let t1081 = t51 * t1079;
-        let t1082 = t53 * t1080;
-        let t1083 = t54 * qd[8] * t109;
-        let t1084 = t109 * t124 * t1006;
-        let t1085 = t109 * t125 * t1007;
-        let t1086 = t108 * t1009;
-        let t1087 = t49 * t1079 - t50 * t1080 - t51 * qd[8] * t109 - t109 * t124 * t1000
-            + t109 * t125 * t1001 - t108 * t1002;
+        let t1054 = t120 * t1051;
+        let t1055 = t109 * t1052;
+        let t1056 = qd[7] * t94.1 * t103.1 * t118.1 - qd[8] * t94.0 * t103.0 * t118.1
+            - qd[9] * t94.0 * t103.1 * t118.0 + qd[7] * t94.0 * t118.0
+            - qd[9] * t94.1 * t118.1;
+        let t1057 = qd[8] * t94.0 * t103.0 * t118.0 - qd[7] * t94.1 * t103.1 * t118.0
+            - qd[9] * t94.0 * t103.1 * t118.1 + qd[7] * t94.0 * t118.1
+            + qd[9] * t94.1 * t118.0;
+        let t1058 = qd[7] * t94.1 * t103.0 + qd[8] * t94.0 * t103.1;
+        let t1059 = t51 * t1056;
+        let t1060 = t53 * t1057;
+        let t1061 = t54 * t1058;
+        let t1062 = t125 * t998;
+        let t1063 = t126 * t999;
+        let t1064 = t94.0 * t103.0 * t1001;
+        let t1065 = t49 * t1056 - t50 * t1057 + t51 * t1058 + t125 * t992 - t126 * t993
+            - t94.0 * t103.0 * t994;
+        let t1066 = t52 * t1057 - t50 * t1056 - t53 * t1058 + t125 * t995 - t126 * t996
+            - t94.0 * t103.0 * t997;
+        let t1067 = t1060 - t1059 - t1061 + t1062 - t1063 - t1064;
+        let t1068 = t119 * t1065;
+        let t1069 = t120 * t1066;
+        let t1070 = t109 * t1067;
+        let t1071 = qd[9] * t103.0 * t118.0 - qd[8] * t103.1 * t118.1;
+        let t1072 = qd[8] * t103.1 * t118.0 + qd[9] * t103.0 * t118.1;
+        let t1073 = t51 * t1071;
+        let t1074 = t53 * t1072;
+        let t1075 = t54 * qd[8] * t103.0;
+        let t1076 = t103.0 * t118.1 * t998;
+        let t1077 = t103.0 * t118.0 * t999;
+        let t1078 = t103.1 * t1001;
+        let t1079 = t49 * t1071 - t50 * t1072 - t51 * qd[8] * t103.0
+            - t103.0 * t118.1 * t992 + t103.0 * t118.0 * t993 - t103.1 * t994;
+        let t1080 = t52 * t1072 - t50 * t1071 + t53 * qd[8] * t103.0
+            - t103.0 * t118.1 * t995 + t103.0 * t118.0 * t996 - t103.1 * t997;
+        let t1081 = t1074 - t1073 + t1075 - t1076 + t1077 - t1078;
+        let t1082 = t119 * t1079;
+        let t1083 = t120 * t1080;
+        let t1084 = t109 * t1081;
+        let t1085 = t317 * qd[9] * t118.1;
+        let t1086 = t53 * qd[9] * t118.0;
+        let t1087 = t118.0 * t998;
         (
             t1054,
             t1055,
@@ -5834,57 +5861,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1110,
         t1111,
         t1112,
-        t1113,
-        t1114,
-        t1115,
-        t1116,
-        t1117,
-        t1118,
-        t1119,
-        t1120,
     ) = {
-        let t1088 = t52 * t1080 - t50 * t1079 + t53 * qd[8] * t109 - t109 * t124 * t1003
-            + t109 * t125 * t1004 - t108 * t1005;
-        let t1089 = t1082 - t1081 + t1083 - t1084 + t1085 - t1086;
-        let t1090 = t126 * t1087;
-        let t1091 = t127 * t1088;
-        let t1092 = t115 * t1089;
-        let t1093 = t324 * qd[9] * t124;
-        let t1094 = t53 * qd[9] * t125;
-        let t1095 = t125 * t1006;
-        let t1096 = t124 * t1007;
-        let t1097 = t327 * qd[9] * t124 + t50 * qd[9] * t125 + t125 * t1000
-            + t124 * t1001;
-        let t1098 = t328 * qd[9] * t124 + t52 * qd[9] * t125 - t125 * t1003
-            - t124 * t1004;
-        let t1099 = t1093 + t1094 - t1095 - t1096;
-        let t1100 = t126 * t1097;
-        let t1101 = t127 * t1098;
-        let t1102 = t115 * t1099;
-        let t1103 = t126 * t1002;
-        let t1104 = t127 * t1005;
-        let t1105 = nalgebra::convert::<f64, T>(0.874409393878635_f64) * qd[2]
-            - t0 * t335 - t3 * t349 - t11 * t401 - t21 * t506 - t29 * t623 - t37 * t780
-            - t46 * t922;
-        let t1106 = t338 + t354 + t422 + t536 + t658 + t813 + t962
+        let t1088 = t118.1 * t999;
+        let t1089 = t320 * qd[9] * t118.1 + t50 * qd[9] * t118.0 + t118.0 * t992
+            + t118.1 * t993;
+        let t1090 = t321 * qd[9] * t118.1 + t52 * qd[9] * t118.0 - t118.0 * t995
+            - t118.1 * t996;
+        let t1091 = t1085 + t1086 - t1087 - t1088;
+        let t1092 = t119 * t1089;
+        let t1093 = t120 * t1090;
+        let t1094 = t109 * t1091;
+        let t1095 = t119 * t994;
+        let t1096 = t120 * t997;
+        let t1097 = nalgebra::convert::<f64, T>(0.874409393878635_f64) * qd[2]
+            - t0 * t327 - t3 * t341 - t11 * t393 - t21 * t498 - t29 * t615 - t37 * t772
+            - t46 * t914;
+        let t1098 = t330 + t346 + t414 + t528 + t650 + t805 + t954
             + nalgebra::convert::<f64, T>(0.0036234897721241777_f64) * qd[2];
-        let t1107 = t0 * t337 + t3 * t351 + t11 * t403 + t21 * t508 + t29 * t625
-            + t37 * t782 + t46 * t924;
-        let t1108 = t338 + t354 + t422 + t536 + t658 + t813 + t962;
-        let t1109 = t11 * t410 - t3 * t352 + t21 * t519 + t29 * t632 + t37 * t790
-            + t46 * t933;
-        let t1110 = t3 * t353 + t11 * t411 + t21 * t520 + t29 * t633 + t37 * t791
-            + t46 * t934;
-        let t1111 = t11 * t420 + t21 * t525 + t29 * t638 + t37 * t796 + t46 * t939;
-        let t1112 = t11 * t421 + t21 * t526 + t29 * t639 + t37 * t797 + t46 * t940;
-        let t1113 = t21 * t534 + t29 * t644 + t37 * t802 + t46 * t945;
-        let t1114 = t21 * t535 + t29 * t645 + t37 * t803 + t46 * t946;
-        let t1115 = t29 * t656 + t37 * t808 + t46 * t951;
-        let t1116 = t29 * t657 + t37 * t809 + t46 * t952;
-        let t1117 = t37 * t811 + t46 * t954;
-        let t1118 = t37 * t812 + t46 * t955;
-        let t1119 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
-        let t1120 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
+        let t1099 = t0 * t329 + t3 * t343 + t11 * t395 + t21 * t500 + t29 * t617
+            + t37 * t774 + t46 * t916;
+        let t1100 = t330 + t346 + t414 + t528 + t650 + t805 + t954;
+        let t1101 = t11 * t402 - t3 * t344 + t21 * t511 + t29 * t624 + t37 * t782
+            + t46 * t925;
+        let t1102 = t3 * t345 + t11 * t403 + t21 * t512 + t29 * t625 + t37 * t783
+            + t46 * t926;
+        let t1103 = t11 * t412 + t21 * t517 + t29 * t630 + t37 * t788 + t46 * t931;
+        let t1104 = t11 * t413 + t21 * t518 + t29 * t631 + t37 * t789 + t46 * t932;
+        let t1105 = t21 * t526 + t29 * t636 + t37 * t794 + t46 * t937;
+        let t1106 = t21 * t527 + t29 * t637 + t37 * t795 + t46 * t938;
+        let t1107 = t29 * t648 + t37 * t800 + t46 * t943;
+        let t1108 = t29 * t649 + t37 * t801 + t46 * t944;
+        let t1109 = t37 * t803 + t46 * t946;
+        let t1110 = t37 * t804 + t46 * t947;
+        let t1111 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
+        let t1112 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
         (
             t1088,
             t1089,
@@ -5911,275 +5921,272 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t1110,
             t1111,
             t1112,
-            t1113,
-            t1114,
-            t1115,
-            t1116,
-            t1117,
-            t1118,
-            t1119,
-            t1120,
         )
     };
     let mut out0 = nalgebra::SMatrix::<T, 10, 10>::zeros();
-    out0[(0, 0)] = -(t1120 * qd[2] * t329 * t330);
-    out0[(0, 1)] = t1119 * qd[2] * t329 * t329;
-    out0[(0, 2)] = t329 * t1105 - t330 * t1106;
-    out0[(0, 3)] = -(t329 * t1107 + t330 * t1108);
-    out0[(0, 4)] = t329 * t1109 - t330 * t1110;
-    out0[(0, 5)] = t329 * t1111 - t330 * t1112;
-    out0[(0, 6)] = t329 * t1113 - t330 * t1114;
-    out0[(0, 7)] = t329 * t1115 - t330 * t1116;
-    out0[(0, 8)] = t329 * t1117 - t330 * t1118;
-    out0[(0, 9)] = t46 * t329 * t960
-        - nalgebra::convert::<f64, T>(1.63_f64) * t330 * t961;
-    out0[(1, 0)] = -(t1120 * qd[2] * t330 * t330);
-    out0[(1, 1)] = t1119 * qd[2] * t329 * t330;
-    out0[(1, 2)] = t330 * t1105 + t329 * t1106;
-    out0[(1, 3)] = t329 * t1108 - t330 * t1107;
-    out0[(1, 4)] = t330 * t1109 + t329 * t1110;
-    out0[(1, 5)] = t330 * t1111 + t329 * t1112;
-    out0[(1, 6)] = t330 * t1113 + t329 * t1114;
-    out0[(1, 7)] = t330 * t1115 + t329 * t1116;
-    out0[(1, 8)] = t330 * t1117 + t329 * t1118;
-    out0[(1, 9)] = t46 * t330 * t960 + t46 * t329 * t961;
-    out0[(2, 2)] = t0 * (t340 - t339) + t3 * (t355 + t356) - t385 - t386
-        + t11 * (t423 + t424) - t474 + t475 + t476 + t21 * (t537 + t538) - t588 + t589
-        - t590 + t29 * (t659 + t660) + t715 + t716 + t717 + t37 * (t814 + t815) + t864
-        + t865 - t866 + t46 * (t963 + t964) + t1019 - t1020 - t1021;
-    out0[(2, 3)] = t0 * (t340 - t342) + t3 * (t356 + t359) - t385 - t386
-        + t11 * (t424 + t428) - t474 + t475 + t476 + t21 * (t538 + t543) - t588 + t589
-        - t590 + t29 * (t660 + t666) + t715 + t716 + t717 + t37 * (t815 + t822) + t864
-        + t865 - t866 + t46 * (t964 + t972) + t1019 - t1020 - t1021;
-    out0[(2, 4)] = t3 * (t360 + t141 * t353) - t387 - t388 + t11 * (t151 * t411 - t429)
-        - t485 + t486 + t487 + t21 * (t176 * t520 - t544) - t602 + t603 - t604
-        + t29 * (t201 * t633 - t667) + t737 + t738 + t739 + t37 * (t239 * t791 - t823)
-        + t884 + t885 - t886 + t46 * (t275 * t934 - t973) + t1047 - t1048 - t1049;
-    out0[(2, 5)] = t11 * (t151 * t421 - t430) + t471 - t488 + t489
-        + t21 * (t176 * t526 - t545) - t608 + t609 - t610 + t29 * (t201 * t639 - t668)
-        + t751 + t752 + t753 + t37 * (t239 * t797 - t824) + t893 + t894 - t895
-        + t46 * (t275 * t940 - t974) + t1061 - t1062 - t1063;
-    out0[(2, 6)] = t21 * (t176 * t535 - t546) + t584 + t611 - t612
-        + t29 * (t201 * t645 - t669) + t761 + t762 + t763 + t37 * (t239 * t803 - t825)
-        + t901 + t902 - t903 + t46 * (t275 * t946 - t975) + t1076 - t1077 - t1078;
-    out0[(2, 7)] = t29 * (t201 * t657 - t670) + t711 + t764 + t765
-        + t37 * (t239 * t809 - t826) + t907 + t908 - t909 + t46 * (t275 * t952 - t976)
-        + t1090 - t1091 - t1092;
-    out0[(2, 8)] = t37 * (t239 * t812 - t827) + t860 - t910 - t911
-        + t46 * (t275 * t955 - t977) - t1100 - t1101 - t1102;
-    out0[(2, 9)] = t46 * (t275 * t961 - t978) - t1015 + t1103 - t1104;
-    out0[(3, 2)] = t0 * (t341 - t339) + t3 * (t355 + t357) - t385 - t386
-        + t11 * (t423 + t425) - t474 + t475 + t476 + t21 * (t537 + t539) - t588 + t589
-        - t590 + t29 * (t659 + t661) + t715 + t716 + t717 + t37 * (t814 + t816) + t864
-        + t865 - t866 + t46 * (t963 + t965) + t1019 - t1020 - t1021;
-    out0[(3, 3)] = t0 * (t341 - t342) + t3 * (t357 + t359) - t385 - t386
-        + t11 * (t425 + t428) - t474 + t475 + t476 + t21 * (t539 + t543) - t588 + t589
-        - t590 + t29 * (t661 + t666) + t715 + t716 + t717 + t37 * (t816 + t822) + t864
-        + t865 - t866 + t46 * (t965 + t972) + t1019 - t1020 - t1021;
-    out0[(3, 4)] = t3 * (t360 + t139 * t353) - t387 - t388 + t11 * (t154 * t411 - t429)
-        - t485 + t486 + t487 + t21 * (t178 * t520 - t544) - t602 + t603 - t604
-        + t29 * (t205 * t633 - t667) + t737 + t738 + t739 + t37 * (t241 * t791 - t823)
-        + t884 + t885 - t886 + t46 * (t277 * t934 - t973) + t1047 - t1048 - t1049;
-    out0[(3, 5)] = t11 * (t154 * t421 - t430) + t471 - t488 + t489
-        + t21 * (t178 * t526 - t545) - t608 + t609 - t610 + t29 * (t205 * t639 - t668)
-        + t751 + t752 + t753 + t37 * (t241 * t797 - t824) + t893 + t894 - t895
-        + t46 * (t277 * t940 - t974) + t1061 - t1062 - t1063;
-    out0[(3, 6)] = t21 * (t178 * t535 - t546) + t584 + t611 - t612
-        + t29 * (t205 * t645 - t669) + t761 + t762 + t763 + t37 * (t241 * t803 - t825)
-        + t901 + t902 - t903 + t46 * (t277 * t946 - t975) + t1076 - t1077 - t1078;
-    out0[(3, 7)] = t29 * (t205 * t657 - t670) + t711 + t764 + t765
-        + t37 * (t241 * t809 - t826) + t907 + t908 - t909 + t46 * (t277 * t952 - t976)
-        + t1090 - t1091 - t1092;
-    out0[(3, 8)] = t37 * (t241 * t812 - t827) + t860 - t910 - t911
-        + t46 * (t277 * t955 - t977) - t1100 - t1101 - t1102;
-    out0[(3, 9)] = t46 * (t277 * t961 - t978) - t1015 + t1103 - t1104;
-    out0[(4, 2)] = t3 * (t358 - t136 * t62 * t66 * t349) - t381 - t382 - t383 - t384
-        + t11 * (t426 - t62 * t155 * t401) + t477 + t478
-        + t21 * (t540 - t62 * t179 * t506) + t591 + t592 - t593
-        + t29 * (t662 - t62 * t206 * t623) + t718 + t719 + t720
-        + t37 * (t817 - t62 * t242 * t780) + t867 + t868 - t869
-        + t46 * (t966 - t62 * t278 * t922) + t1022 - t1023 - t1024;
-    out0[(4, 3)] = t3 * (t358 - t136 * t62 * t66 * t351) - t381 - t382 - t383 - t384
-        + t11 * (t426 - t62 * t155 * t403) + t477 + t478
-        + t21 * (t540 - t62 * t179 * t508) + t591 + t592 - t593
-        + t29 * (t662 - t62 * t206 * t625) + t718 + t719 + t720
-        + t37 * (t817 - t62 * t242 * t782) + t867 + t868 - t869
-        + t46 * (t966 - t62 * t278 * t924) + t1022 - t1023 - t1024;
+    out0[(0, 0)] = -(t1112 * qd[2] * t322.1 * t322.0);
+    out0[(0, 1)] = t1111 * qd[2] * t322.1 * t322.1;
+    out0[(0, 2)] = t322.1 * t1097 - t322.0 * t1098;
+    out0[(0, 3)] = -(t322.1 * t1099 + t322.0 * t1100);
+    out0[(0, 4)] = t322.1 * t1101 - t322.0 * t1102;
+    out0[(0, 5)] = t322.1 * t1103 - t322.0 * t1104;
+    out0[(0, 6)] = t322.1 * t1105 - t322.0 * t1106;
+    out0[(0, 7)] = t322.1 * t1107 - t322.0 * t1108;
+    out0[(0, 8)] = t322.1 * t1109 - t322.0 * t1110;
+    out0[(0, 9)] = t46 * t322.1 * t952
+        - nalgebra::convert::<f64, T>(1.63_f64) * t322.0 * t953;
+    out0[(1, 0)] = -(t1112 * qd[2] * t322.0 * t322.0);
+    out0[(1, 1)] = t1111 * qd[2] * t322.1 * t322.0;
+    out0[(1, 2)] = t322.0 * t1097 + t322.1 * t1098;
+    out0[(1, 3)] = t322.1 * t1100 - t322.0 * t1099;
+    out0[(1, 4)] = t322.0 * t1101 + t322.1 * t1102;
+    out0[(1, 5)] = t322.0 * t1103 + t322.1 * t1104;
+    out0[(1, 6)] = t322.0 * t1105 + t322.1 * t1106;
+    out0[(1, 7)] = t322.0 * t1107 + t322.1 * t1108;
+    out0[(1, 8)] = t322.0 * t1109 + t322.1 * t1110;
+    out0[(1, 9)] = t46 * t322.0 * t952 + t46 * t322.1 * t953;
+    out0[(2, 2)] = t0 * (t332 - t331) + t3 * (t347 + t348) - t377 - t378
+        + t11 * (t415 + t416) - t466 + t467 + t468 + t21 * (t529 + t530) - t580 + t581
+        - t582 + t29 * (t651 + t652) + t707 + t708 + t709 + t37 * (t806 + t807) + t856
+        + t857 - t858 + t46 * (t955 + t956) + t1011 - t1012 - t1013;
+    out0[(2, 3)] = t0 * (t332 - t334) + t3 * (t348 + t351) - t377 - t378
+        + t11 * (t416 + t420) - t466 + t467 + t468 + t21 * (t530 + t535) - t580 + t581
+        - t582 + t29 * (t652 + t658) + t707 + t708 + t709 + t37 * (t807 + t814) + t856
+        + t857 - t858 + t46 * (t956 + t964) + t1011 - t1012 - t1013;
+    out0[(2, 4)] = t3 * (t352 + t134 * t345) - t379 - t380 + t11 * (t144 * t403 - t421)
+        - t477 + t478 + t479 + t21 * (t169 * t512 - t536) - t594 + t595 - t596
+        + t29 * (t194 * t625 - t659) + t729 + t730 + t731 + t37 * (t232 * t783 - t815)
+        + t876 + t877 - t878 + t46 * (t268 * t926 - t965) + t1039 - t1040 - t1041;
+    out0[(2, 5)] = t11 * (t144 * t413 - t422) + t463 - t480 + t481
+        + t21 * (t169 * t518 - t537) - t600 + t601 - t602 + t29 * (t194 * t631 - t660)
+        + t743 + t744 + t745 + t37 * (t232 * t789 - t816) + t885 + t886 - t887
+        + t46 * (t268 * t932 - t966) + t1053 - t1054 - t1055;
+    out0[(2, 6)] = t21 * (t169 * t527 - t538) + t576 + t603 - t604
+        + t29 * (t194 * t637 - t661) + t753 + t754 + t755 + t37 * (t232 * t795 - t817)
+        + t893 + t894 - t895 + t46 * (t268 * t938 - t967) + t1068 - t1069 - t1070;
+    out0[(2, 7)] = t29 * (t194 * t649 - t662) + t703 + t756 + t757
+        + t37 * (t232 * t801 - t818) + t899 + t900 - t901 + t46 * (t268 * t944 - t968)
+        + t1082 - t1083 - t1084;
+    out0[(2, 8)] = t37 * (t232 * t804 - t819) + t852 - t902 - t903
+        + t46 * (t268 * t947 - t969) - t1092 - t1093 - t1094;
+    out0[(2, 9)] = t46 * (t268 * t953 - t970) - t1007 + t1095 - t1096;
+    out0[(3, 2)] = t0 * (t333 - t331) + t3 * (t347 + t349) - t377 - t378
+        + t11 * (t415 + t417) - t466 + t467 + t468 + t21 * (t529 + t531) - t580 + t581
+        - t582 + t29 * (t651 + t653) + t707 + t708 + t709 + t37 * (t806 + t808) + t856
+        + t857 - t858 + t46 * (t955 + t957) + t1011 - t1012 - t1013;
+    out0[(3, 3)] = t0 * (t333 - t334) + t3 * (t349 + t351) - t377 - t378
+        + t11 * (t417 + t420) - t466 + t467 + t468 + t21 * (t531 + t535) - t580 + t581
+        - t582 + t29 * (t653 + t658) + t707 + t708 + t709 + t37 * (t808 + t814) + t856
+        + t857 - t858 + t46 * (t957 + t964) + t1011 - t1012 - t1013;
+    out0[(3, 4)] = t3 * (t352 + t132 * t345) - t379 - t380 + t11 * (t147 * t403 - t421)
+        - t477 + t478 + t479 + t21 * (t171 * t512 - t536) - t594 + t595 - t596
+        + t29 * (t198 * t625 - t659) + t729 + t730 + t731 + t37 * (t234 * t783 - t815)
+        + t876 + t877 - t878 + t46 * (t270 * t926 - t965) + t1039 - t1040 - t1041;
+    out0[(3, 5)] = t11 * (t147 * t413 - t422) + t463 - t480 + t481
+        + t21 * (t171 * t518 - t537) - t600 + t601 - t602 + t29 * (t198 * t631 - t660)
+        + t743 + t744 + t745 + t37 * (t234 * t789 - t816) + t885 + t886 - t887
+        + t46 * (t270 * t932 - t966) + t1053 - t1054 - t1055;
+    out0[(3, 6)] = t21 * (t171 * t527 - t538) + t576 + t603 - t604
+        + t29 * (t198 * t637 - t661) + t753 + t754 + t755 + t37 * (t234 * t795 - t817)
+        + t893 + t894 - t895 + t46 * (t270 * t938 - t967) + t1068 - t1069 - t1070;
+    out0[(3, 7)] = t29 * (t198 * t649 - t662) + t703 + t756 + t757
+        + t37 * (t234 * t801 - t818) + t899 + t900 - t901 + t46 * (t270 * t944 - t968)
+        + t1082 - t1083 - t1084;
+    out0[(3, 8)] = t37 * (t234 * t804 - t819) + t852 - t902 - t903
+        + t46 * (t270 * t947 - t969) - t1092 - t1093 - t1094;
+    out0[(3, 9)] = t46 * (t270 * t953 - t970) - t1007 + t1095 - t1096;
+    out0[(4, 2)] = t3 * (t350 - t129 * t61 * t65.1 * t341) - t373 - t374 - t375 - t376
+        + t11 * (t418 - t61 * t148 * t393) + t469 + t470
+        + t21 * (t532 - t61 * t172 * t498) + t583 + t584 - t585
+        + t29 * (t654 - t61 * t199 * t615) + t710 + t711 + t712
+        + t37 * (t809 - t61 * t235 * t772) + t859 + t860 - t861
+        + t46 * (t958 - t61 * t271 * t914) + t1014 - t1015 - t1016;
+    out0[(4, 3)] = t3 * (t350 - t129 * t61 * t65.1 * t343) - t373 - t374 - t375 - t376
+        + t11 * (t418 - t61 * t148 * t395) + t469 + t470
+        + t21 * (t532 - t61 * t172 * t500) + t583 + t584 - t585
+        + t29 * (t654 - t61 * t199 * t617) + t710 + t711 + t712
+        + t37 * (t809 - t61 * t235 * t774) + t859 + t860 - t861
+        + t46 * (t958 - t61 * t271 * t916) + t1014 - t1015 - t1016;
     out0[(4, 4)] = t3
-        * (t2 * t64 * t66 * t353 - t136 * t62 * t66 * t352
-            - (t64 * t140 + t62 * t139)
-                * (t140 * t333 - t64 * t347 + t139 * t332 - t62 * (t345 - t344 + t346)))
-        - t367 - t369 + t331 * (t370 + t371 + (t367 + t369))
-        + t11 * (t62 * t155 * t410 + t64 * t155 * t411 - t156 * t409) + t73 * t483
-        + t72 * t484 + t21 * (t62 * t179 * t519 + t64 * t179 * t520 - t180 * t518)
-        + t73 * t83 * t599 + t73 * t84 * t600 - t72 * t601
-        + t29 * (t62 * t206 * t632 + t64 * t206 * t633 - t207 * t631) + t106 * t734
-        + t107 * t735 + t73 * t84 * t736
-        + t37 * (t62 * t242 * t790 + t64 * t242 * t791 - t243 * t789) + t116 * t881
-        + t117 * t882 - t107 * t883
-        + t46 * (t62 * t278 * t933 + t64 * t278 * t934 - t279 * t932) + t128 * t1044
-        - t129 * t1045 - t117 * t1046;
-    out0[(4, 5)] = t11 * (t62 * t155 * t420 + t64 * t155 * t421 - t156 * t419)
-        + t73 * t457 + t72 * t460
-        + t21 * (t62 * t179 * t525 + t64 * t179 * t526 - t180 * t524) + t73 * t83 * t605
-        + t73 * t84 * t606 - t72 * t607
-        + t29 * (t62 * t206 * t638 + t64 * t206 * t639 - t207 * t637) + t106 * t748
-        + t107 * t749 + t73 * t84 * t750
-        + t37 * (t62 * t242 * t796 + t64 * t242 * t797 - t243 * t795) + t116 * t890
-        + t117 * t891 - t107 * t892
-        + t46 * (t62 * t278 * t939 + t64 * t278 * t940 - t279 * t938) + t128 * t1058
-        - t129 * t1059 - t117 * t1060;
-    out0[(4, 6)] = t21 * (t62 * t179 * t534 + t64 * t179 * t535 - t180 * t533)
-        + t72 * t582 - t73 * t83 * t575 - t73 * t84 * t578
-        + t29 * (t62 * t206 * t644 + t64 * t206 * t645 - t207 * t643) + t106 * t758
-        + t107 * t759 + t73 * t84 * t760
-        + t37 * (t62 * t242 * t802 + t64 * t242 * t803 - t243 * t801) + t116 * t898
-        + t117 * t899 - t107 * t900
-        + t46 * (t62 * t278 * t945 + t64 * t278 * t946 - t279 * t944) + t128 * t1073
-        - t129 * t1074 - t117 * t1075;
-    out0[(4, 7)] = t29 * (t62 * t206 * t656 + t64 * t206 * t657 - t207 * t655) + t733
-        + t106 * t697 + t107 * t700
-        + t37 * (t62 * t242 * t808 + t64 * t242 * t809 - t243 * t807) + t116 * t904
-        + t117 * t905 - t107 * t906
-        + t46 * (t62 * t278 * t951 + t64 * t278 * t952 - t279 * t950) + t128 * t1087
-        - t129 * t1088 - t117 * t1089;
-    out0[(4, 8)] = t37 * (t62 * t242 * t811 + t64 * t242 * t812 - t243 * t810)
-        + t107 * t859 - t116 * t852 - t117 * t855
-        + t46 * (t62 * t278 * t954 + t64 * t278 * t955 - t279 * t953) - t128 * t1097
-        - t129 * t1098 - t117 * t1099;
-    out0[(4, 9)] = t46 * (t62 * t278 * t960 + t64 * t278 * t961 - t279 * t959) - t1043
-        + t128 * t1002 - t129 * t1005;
-    out0[(5, 2)] = t11 * (t427 - t163 * t401) - t466 - t467 - t468 - t469 + t470 + t471
-        + t21 * (t541 - t184 * t506) - t594 + t595 + t29 * (t663 - t211 * t623) - t721
-        + t722 + t723 + t37 * (t818 - t247 * t780) - t870 + t871 - t872
-        + t46 * (t967 - t283 * t922) - t1025 + t1026 - t1027;
-    out0[(5, 3)] = t11 * (t427 - t163 * t403) - t466 - t467 - t468 - t469 + t470 + t471
-        + t21 * (t541 - t184 * t508) - t594 + t595 + t29 * (t663 - t211 * t625) - t721
-        + t722 + t723 + t37 * (t818 - t247 * t782) - t870 + t871 - t872
-        + t46 * (t967 - t283 * t924) - t1025 + t1026 - t1027;
-    out0[(5, 4)] = t11 * (t163 * t410 + t164 * t411 + t165 * t409) - t479 + t480 + t481
-        + t482 + t21 * (t184 * t519 + t185 * t520 + t186 * t518) - t84 * t599
-        + t83 * t600 + t29 * (t211 * t632 + t212 * t633 + t213 * t631) - t84 * t98 * t734
-        + t84 * t99 * t735 + t83 * t736 + t37 * (t247 * t790 + t248 * t791 + t249 * t789)
-        - t118 * t881 + t119 * t882 - t84 * t99 * t883
-        + t46 * (t283 * t933 + t284 * t934 + t285 * t932) - t130 * t1044 + t131 * t1045
-        - t119 * t1046;
-    out0[(5, 5)] = t11 * (t163 * t420 + t164 * t421 + t165 * t419) - t438 + t442 + t463
-        + t21 * (t184 * t525 + t185 * t526 + t186 * t524) - t84 * t605 + t83 * t606
-        + t29 * (t211 * t638 + t212 * t639 + t213 * t637) - t84 * t98 * t748
-        + t84 * t99 * t749 + t83 * t750 + t37 * (t247 * t796 + t248 * t797 + t249 * t795)
-        - t118 * t890 + t119 * t891 - t84 * t99 * t892
-        + t46 * (t283 * t939 + t284 * t940 + t285 * t938) - t130 * t1058 + t131 * t1059
-        - t119 * t1060;
-    out0[(5, 6)] = t21 * (t184 * t534 + t185 * t535 + t186 * t533) + t84 * t575
-        - t83 * t578 + t29 * (t211 * t644 + t212 * t645 + t213 * t643) - t84 * t98 * t758
-        + t84 * t99 * t759 + t83 * t760 + t37 * (t247 * t802 + t248 * t803 + t249 * t801)
-        - t118 * t898 + t119 * t899 - t84 * t99 * t900
-        + t46 * (t283 * t945 + t284 * t946 + t285 * t944) - t130 * t1073 + t131 * t1074
-        - t119 * t1075;
-    out0[(5, 7)] = t29 * (t211 * t656 + t212 * t657 + t213 * t655) + t747
-        - t84 * t98 * t697 + t84 * t99 * t700
-        + t37 * (t247 * t808 + t248 * t809 + t249 * t807) - t118 * t904 + t119 * t905
-        - t84 * t99 * t906 + t46 * (t283 * t951 + t284 * t952 + t285 * t950)
-        - t130 * t1087 + t131 * t1088 - t119 * t1089;
-    out0[(5, 8)] = t37 * (t247 * t811 + t248 * t812 + t249 * t810) + t84 * t99 * t859
-        + t118 * t852 - t119 * t855 + t46 * (t283 * t954 + t284 * t955 + t285 * t953)
-        + t130 * t1097 + t131 * t1098 - t119 * t1099;
-    out0[(5, 9)] = t46 * (t283 * t960 + t284 * t961 + t285 * t959) - t1057 - t130 * t1002
-        + t131 * t1005;
-    out0[(6, 2)] = t21 * (t542 - t193 * t506) - t596 + t29 * (t664 - t217 * t623) + t724
-        + t725 + t37 * (t819 - t253 * t780) + t873 + t874 - t875
-        + t46 * (t968 - t289 * t922) + t1028 - t1029 - t1030;
-    out0[(6, 3)] = t21 * (t542 - t193 * t508) - t596 + t29 * (t664 - t217 * t625) + t724
-        + t725 + t37 * (t819 - t253 * t782) + t873 + t874 - t875
-        + t46 * (t968 - t289 * t924) + t1028 - t1029 - t1030;
-    out0[(6, 4)] = t21 * (t193 * t519 + t194 * t520 - t195 * t518) - t601
-        + t29 * (t217 * t632 + t218 * t633 - t219 * t631) + t99 * t734 + t98 * t735
-        + t37 * (t253 * t790 + t254 * t791 - t255 * t789) + t99 * t108 * t881
-        + t99 * t109 * t882 - t98 * t883
-        + t46 * (t289 * t933 + t290 * t934 - t291 * t932) + t132 * t1044 - t133 * t1045
-        - t99 * t109 * t1046;
-    out0[(6, 5)] = t21 * (t193 * t525 + t194 * t526 - t195 * t524) - t607
-        + t29 * (t217 * t638 + t218 * t639 - t219 * t637) + t99 * t748 + t98 * t749
-        + t37 * (t253 * t796 + t254 * t797 - t255 * t795) + t99 * t108 * t890
-        + t99 * t109 * t891 - t98 * t892
-        + t46 * (t289 * t939 + t290 * t940 - t291 * t938) + t132 * t1058 - t133 * t1059
-        - t99 * t109 * t1060;
-    out0[(6, 6)] = t21 * (t193 * t534 + t194 * t535 - t195 * t533) - t558 - t561 + t581
-        + t29 * (t217 * t644 + t218 * t645 - t219 * t643) + t99 * t758 + t98 * t759
-        + t37 * (t253 * t802 + t254 * t803 - t255 * t801) + t99 * t108 * t898
-        + t99 * t109 * t899 - t98 * t900
-        + t46 * (t289 * t945 + t290 * t946 - t291 * t944) + t132 * t1073 - t133 * t1074
-        - t99 * t109 * t1075;
-    out0[(6, 7)] = t29 * (t217 * t656 + t218 * t657 - t219 * t655) + t99 * t697
-        + t98 * t700 + t37 * (t253 * t808 + t254 * t809 - t255 * t807)
-        + t99 * t108 * t904 + t99 * t109 * t905 - t98 * t906
-        + t46 * (t289 * t951 + t290 * t952 - t291 * t950) + t132 * t1087 - t133 * t1088
-        - t99 * t109 * t1089;
-    out0[(6, 8)] = t37 * (t253 * t811 + t254 * t812 - t255 * t810) + t98 * t859
-        - t99 * t108 * t852 - t99 * t109 * t855
-        + t46 * (t289 * t954 + t290 * t955 - t291 * t953) - t132 * t1097 - t133 * t1098
-        - t99 * t109 * t1099;
-    out0[(6, 9)] = t46 * (t289 * t960 + t290 * t961 - t291 * t959) - t1072 + t132 * t1002
-        - t133 * t1005;
-    out0[(7, 2)] = t29 * (t665 - t226 * t623) - t706 + t707 + t708 + t709 + t710 + t711
-        + t37 * (t820 - t259 * t780) - t876 + t877 + t46 * (t969 - t295 * t922) - t1031
-        + t1032 - t1033;
-    out0[(7, 3)] = t29 * (t665 - t226 * t625) - t706 + t707 + t708 + t709 + t710 + t711
-        + t37 * (t820 - t259 * t782) - t876 + t877 + t46 * (t969 - t295 * t924) - t1031
-        + t1032 - t1033;
-    out0[(7, 4)] = t29 * (t226 * t632 + t227 * t633 + t228 * t631) - t728 + t729 + t730
-        + t731 + t732 + t733 + t37 * (t259 * t790 + t260 * t791 + t261 * t789)
-        - t109 * t881 + t108 * t882 + t46 * (t295 * t933 + t296 * t934 + t297 * t932)
-        - t109 * t124 * t1044 + t109 * t125 * t1045 - t108 * t1046;
-    out0[(7, 5)] = t29 * (t226 * t638 + t227 * t639 + t228 * t637) - t742 + t743 - t744
-        - t745 + t746 + t747 + t37 * (t259 * t796 + t260 * t797 + t261 * t795)
-        - t109 * t890 + t108 * t891 + t46 * (t295 * t939 + t296 * t940 + t297 * t938)
-        - t109 * t124 * t1058 + t109 * t125 * t1059 - t108 * t1060;
-    out0[(7, 6)] = t29 * (t226 * t644 + t227 * t645 + t228 * t643) - t754 - t755 + t756
-        + t757 + t37 * (t259 * t802 + t260 * t803 + t261 * t801) - t109 * t898
-        + t108 * t899 + t46 * (t295 * t945 + t296 * t946 + t297 * t944)
-        - t109 * t124 * t1073 + t109 * t125 * t1074 - t108 * t1075;
-    out0[(7, 7)] = t29 * (t226 * t656 + t227 * t657 + t228 * t655) - t678 - t682 + t703
-        + t37 * (t259 * t808 + t260 * t809 + t261 * t807) - t109 * t904 + t108 * t905
-        + t46 * (t295 * t951 + t296 * t952 + t297 * t950) - t109 * t124 * t1087
-        + t109 * t125 * t1088 - t108 * t1089;
-    out0[(7, 8)] = t37 * (t259 * t811 + t260 * t812 + t261 * t810) + t109 * t852
-        - t108 * t855 + t46 * (t295 * t954 + t296 * t955 + t297 * t953)
-        + t109 * t124 * t1097 + t109 * t125 * t1098 - t108 * t1099;
-    out0[(7, 9)] = t46 * (t295 * t960 + t296 * t961 + t297 * t959) - t1086
-        - t109 * t124 * t1002 + t109 * t125 * t1005;
-    out0[(8, 2)] = t37 * (t821 - t262 * t780) - t878 + t46 * (t970 - t298 * t922) - t1034
-        - t1035;
-    out0[(8, 3)] = t37 * (t821 - t262 * t782) - t878 + t46 * (t970 - t298 * t924) - t1034
-        - t1035;
-    out0[(8, 4)] = t37 * (t262 * t790 + t263 * t791 - t264 * t789) - t883
-        + t46 * (t298 * t933 + t299 * t934 - t300 * t932) - t125 * t1044 - t124 * t1045;
-    out0[(8, 5)] = t37 * (t262 * t796 + t263 * t797 - t264 * t795) - t892
-        + t46 * (t298 * t939 + t299 * t940 - t300 * t938) - t125 * t1058 - t124 * t1059;
-    out0[(8, 6)] = t37 * (t262 * t802 + t263 * t803 - t264 * t801) - t900
-        + t46 * (t298 * t945 + t299 * t946 - t300 * t944) - t125 * t1073 - t124 * t1074;
-    out0[(8, 7)] = t37 * (t262 * t808 + t263 * t809 - t264 * t807) - t906
-        + t46 * (t298 * t951 + t299 * t952 - t300 * t950) - t125 * t1087 - t124 * t1088;
-    out0[(8, 8)] = t37 * (t262 * t811 + t263 * t812 - t264 * t810) + t835 + t838 - t858
-        + t46 * (t298 * t954 + t299 * t955 - t300 * t953) + t125 * t1097 - t124 * t1098;
-    out0[(8, 9)] = t46 * (t298 * t960 + t299 * t961 - t300 * t959) - t125 * t1002
-        - t124 * t1005;
-    out0[(9, 2)] = t46 * (t971 - t304 * t922) - t1010 + t1011 - t1012 + t1013 - t1014
-        - t1015;
-    out0[(9, 3)] = t46 * (t971 - t304 * t924) - t1010 + t1011 - t1012 + t1013 - t1014
-        - t1015;
-    out0[(9, 4)] = t46 * (t304 * t933 + t305 * t934 + t306 * t932) - t1038 + t1039
-        - t1040 + t1041 - t1042 - t1043;
-    out0[(9, 5)] = t46 * (t304 * t939 + t305 * t940 + t306 * t938) - t1052 + t1053
-        - t1054 - t1055 + t1056 - t1057;
-    out0[(9, 6)] = t46 * (t304 * t945 + t305 * t946 + t306 * t944) - t1067 + t1068
-        - t1069 + t1070 - t1071 - t1072;
-    out0[(9, 7)] = t46 * (t304 * t951 + t305 * t952 + t306 * t950) - t1081 + t1082
-        + t1083 - t1084 + t1085 - t1086;
-    out0[(9, 8)] = t46 * (t304 * t954 + t305 * t955 + t306 * t953) + t1093 + t1094
-        - t1095 - t1096;
-    out0[(9, 9)] = t46 * (t304 * t960 + t305 * t961 + t306 * t959) - t986 - t988 + t1008;
+        * (t2 * t63 * t65.1 * t345 - t129 * t61 * t65.1 * t344
+            - (t63 * t133 + t61 * t132)
+                * (t133 * t325 - t63 * t339 + t132 * t324 - t61 * (t337 - t336 + t338)))
+        - t359 - t361 + t323 * (t362 + t363 + (t359 + t361))
+        + t11 * (t61 * t148 * t402 + t63 * t148 * t403 - t149 * t401) + t70.0 * t475
+        + t70.1 * t476 + t21 * (t61 * t172 * t511 + t63 * t172 * t512 - t173 * t510)
+        + t70.0 * t80.1 * t591 + t70.0 * t80.0 * t592 - t70.1 * t593
+        + t29 * (t61 * t199 * t624 + t63 * t199 * t625 - t200 * t623) + t101 * t726
+        + t102 * t727 + t70.0 * t80.0 * t728
+        + t37 * (t61 * t235 * t782 + t63 * t235 * t783 - t236 * t781) + t110 * t873
+        + t111 * t874 - t102 * t875
+        + t46 * (t61 * t271 * t925 + t63 * t271 * t926 - t272 * t924) + t121 * t1036
+        - t122 * t1037 - t111 * t1038;
+    out0[(4, 5)] = t11 * (t61 * t148 * t412 + t63 * t148 * t413 - t149 * t411)
+        + t70.0 * t449 + t70.1 * t452
+        + t21 * (t61 * t172 * t517 + t63 * t172 * t518 - t173 * t516)
+        + t70.0 * t80.1 * t597 + t70.0 * t80.0 * t598 - t70.1 * t599
+        + t29 * (t61 * t199 * t630 + t63 * t199 * t631 - t200 * t629) + t101 * t740
+        + t102 * t741 + t70.0 * t80.0 * t742
+        + t37 * (t61 * t235 * t788 + t63 * t235 * t789 - t236 * t787) + t110 * t882
+        + t111 * t883 - t102 * t884
+        + t46 * (t61 * t271 * t931 + t63 * t271 * t932 - t272 * t930) + t121 * t1050
+        - t122 * t1051 - t111 * t1052;
+    out0[(4, 6)] = t21 * (t61 * t172 * t526 + t63 * t172 * t527 - t173 * t525)
+        + t70.1 * t574 - t70.0 * t80.1 * t567 - t70.0 * t80.0 * t570
+        + t29 * (t61 * t199 * t636 + t63 * t199 * t637 - t200 * t635) + t101 * t750
+        + t102 * t751 + t70.0 * t80.0 * t752
+        + t37 * (t61 * t235 * t794 + t63 * t235 * t795 - t236 * t793) + t110 * t890
+        + t111 * t891 - t102 * t892
+        + t46 * (t61 * t271 * t937 + t63 * t271 * t938 - t272 * t936) + t121 * t1065
+        - t122 * t1066 - t111 * t1067;
+    out0[(4, 7)] = t29 * (t61 * t199 * t648 + t63 * t199 * t649 - t200 * t647) + t725
+        + t101 * t689 + t102 * t692
+        + t37 * (t61 * t235 * t800 + t63 * t235 * t801 - t236 * t799) + t110 * t896
+        + t111 * t897 - t102 * t898
+        + t46 * (t61 * t271 * t943 + t63 * t271 * t944 - t272 * t942) + t121 * t1079
+        - t122 * t1080 - t111 * t1081;
+    out0[(4, 8)] = t37 * (t61 * t235 * t803 + t63 * t235 * t804 - t236 * t802)
+        + t102 * t851 - t110 * t844 - t111 * t847
+        + t46 * (t61 * t271 * t946 + t63 * t271 * t947 - t272 * t945) - t121 * t1089
+        - t122 * t1090 - t111 * t1091;
+    out0[(4, 9)] = t46 * (t61 * t271 * t952 + t63 * t271 * t953 - t272 * t951) - t1035
+        + t121 * t994 - t122 * t997;
+    out0[(5, 2)] = t11 * (t419 - t156 * t393) - t458 - t459 - t460 - t461 + t462 + t463
+        + t21 * (t533 - t177 * t498) - t586 + t587 + t29 * (t655 - t204 * t615) - t713
+        + t714 + t715 + t37 * (t810 - t240 * t772) - t862 + t863 - t864
+        + t46 * (t959 - t276 * t914) - t1017 + t1018 - t1019;
+    out0[(5, 3)] = t11 * (t419 - t156 * t395) - t458 - t459 - t460 - t461 + t462 + t463
+        + t21 * (t533 - t177 * t500) - t586 + t587 + t29 * (t655 - t204 * t617) - t713
+        + t714 + t715 + t37 * (t810 - t240 * t774) - t862 + t863 - t864
+        + t46 * (t959 - t276 * t916) - t1017 + t1018 - t1019;
+    out0[(5, 4)] = t11 * (t156 * t402 + t157 * t403 + t158 * t401) - t471 + t472 + t473
+        + t474 + t21 * (t177 * t511 + t178 * t512 + t179 * t510) - t80.0 * t591
+        + t80.1 * t592 + t29 * (t204 * t624 + t205 * t625 + t206 * t623)
+        - t80.0 * t94.1 * t726 + t80.0 * t94.0 * t727 + t80.1 * t728
+        + t37 * (t240 * t782 + t241 * t783 + t242 * t781) - t112 * t873 + t113 * t874
+        - t80.0 * t94.0 * t875 + t46 * (t276 * t925 + t277 * t926 + t278 * t924)
+        - t123 * t1036 + t124 * t1037 - t113 * t1038;
+    out0[(5, 5)] = t11 * (t156 * t412 + t157 * t413 + t158 * t411) - t430 + t434 + t455
+        + t21 * (t177 * t517 + t178 * t518 + t179 * t516) - t80.0 * t597 + t80.1 * t598
+        + t29 * (t204 * t630 + t205 * t631 + t206 * t629) - t80.0 * t94.1 * t740
+        + t80.0 * t94.0 * t741 + t80.1 * t742
+        + t37 * (t240 * t788 + t241 * t789 + t242 * t787) - t112 * t882 + t113 * t883
+        - t80.0 * t94.0 * t884 + t46 * (t276 * t931 + t277 * t932 + t278 * t930)
+        - t123 * t1050 + t124 * t1051 - t113 * t1052;
+    out0[(5, 6)] = t21 * (t177 * t526 + t178 * t527 + t179 * t525) + t80.0 * t567
+        - t80.1 * t570 + t29 * (t204 * t636 + t205 * t637 + t206 * t635)
+        - t80.0 * t94.1 * t750 + t80.0 * t94.0 * t751 + t80.1 * t752
+        + t37 * (t240 * t794 + t241 * t795 + t242 * t793) - t112 * t890 + t113 * t891
+        - t80.0 * t94.0 * t892 + t46 * (t276 * t937 + t277 * t938 + t278 * t936)
+        - t123 * t1065 + t124 * t1066 - t113 * t1067;
+    out0[(5, 7)] = t29 * (t204 * t648 + t205 * t649 + t206 * t647) + t739
+        - t80.0 * t94.1 * t689 + t80.0 * t94.0 * t692
+        + t37 * (t240 * t800 + t241 * t801 + t242 * t799) - t112 * t896 + t113 * t897
+        - t80.0 * t94.0 * t898 + t46 * (t276 * t943 + t277 * t944 + t278 * t942)
+        - t123 * t1079 + t124 * t1080 - t113 * t1081;
+    out0[(5, 8)] = t37 * (t240 * t803 + t241 * t804 + t242 * t802) + t80.0 * t94.0 * t851
+        + t112 * t844 - t113 * t847 + t46 * (t276 * t946 + t277 * t947 + t278 * t945)
+        + t123 * t1089 + t124 * t1090 - t113 * t1091;
+    out0[(5, 9)] = t46 * (t276 * t952 + t277 * t953 + t278 * t951) - t1049 - t123 * t994
+        + t124 * t997;
+    out0[(6, 2)] = t21 * (t534 - t186 * t498) - t588 + t29 * (t656 - t210 * t615) + t716
+        + t717 + t37 * (t811 - t246 * t772) + t865 + t866 - t867
+        + t46 * (t960 - t282 * t914) + t1020 - t1021 - t1022;
+    out0[(6, 3)] = t21 * (t534 - t186 * t500) - t588 + t29 * (t656 - t210 * t617) + t716
+        + t717 + t37 * (t811 - t246 * t774) + t865 + t866 - t867
+        + t46 * (t960 - t282 * t916) + t1020 - t1021 - t1022;
+    out0[(6, 4)] = t21 * (t186 * t511 + t187 * t512 - t188 * t510) - t593
+        + t29 * (t210 * t624 + t211 * t625 - t212 * t623) + t94.0 * t726 + t94.1 * t727
+        + t37 * (t246 * t782 + t247 * t783 - t248 * t781) + t94.0 * t103.1 * t873
+        + t94.0 * t103.0 * t874 - t94.1 * t875
+        + t46 * (t282 * t925 + t283 * t926 - t284 * t924) + t125 * t1036 - t126 * t1037
+        - t94.0 * t103.0 * t1038;
+    out0[(6, 5)] = t21 * (t186 * t517 + t187 * t518 - t188 * t516) - t599
+        + t29 * (t210 * t630 + t211 * t631 - t212 * t629) + t94.0 * t740 + t94.1 * t741
+        + t37 * (t246 * t788 + t247 * t789 - t248 * t787) + t94.0 * t103.1 * t882
+        + t94.0 * t103.0 * t883 - t94.1 * t884
+        + t46 * (t282 * t931 + t283 * t932 - t284 * t930) + t125 * t1050 - t126 * t1051
+        - t94.0 * t103.0 * t1052;
+    out0[(6, 6)] = t21 * (t186 * t526 + t187 * t527 - t188 * t525) - t550 - t553 + t573
+        + t29 * (t210 * t636 + t211 * t637 - t212 * t635) + t94.0 * t750 + t94.1 * t751
+        + t37 * (t246 * t794 + t247 * t795 - t248 * t793) + t94.0 * t103.1 * t890
+        + t94.0 * t103.0 * t891 - t94.1 * t892
+        + t46 * (t282 * t937 + t283 * t938 - t284 * t936) + t125 * t1065 - t126 * t1066
+        - t94.0 * t103.0 * t1067;
+    out0[(6, 7)] = t29 * (t210 * t648 + t211 * t649 - t212 * t647) + t94.0 * t689
+        + t94.1 * t692 + t37 * (t246 * t800 + t247 * t801 - t248 * t799)
+        + t94.0 * t103.1 * t896 + t94.0 * t103.0 * t897 - t94.1 * t898
+        + t46 * (t282 * t943 + t283 * t944 - t284 * t942) + t125 * t1079 - t126 * t1080
+        - t94.0 * t103.0 * t1081;
+    out0[(6, 8)] = t37 * (t246 * t803 + t247 * t804 - t248 * t802) + t94.1 * t851
+        - t94.0 * t103.1 * t844 - t94.0 * t103.0 * t847
+        + t46 * (t282 * t946 + t283 * t947 - t284 * t945) - t125 * t1089 - t126 * t1090
+        - t94.0 * t103.0 * t1091;
+    out0[(6, 9)] = t46 * (t282 * t952 + t283 * t953 - t284 * t951) - t1064 + t125 * t994
+        - t126 * t997;
+    out0[(7, 2)] = t29 * (t657 - t219 * t615) - t698 + t699 + t700 + t701 + t702 + t703
+        + t37 * (t812 - t252 * t772) - t868 + t869 + t46 * (t961 - t288 * t914) - t1023
+        + t1024 - t1025;
+    out0[(7, 3)] = t29 * (t657 - t219 * t617) - t698 + t699 + t700 + t701 + t702 + t703
+        + t37 * (t812 - t252 * t774) - t868 + t869 + t46 * (t961 - t288 * t916) - t1023
+        + t1024 - t1025;
+    out0[(7, 4)] = t29 * (t219 * t624 + t220 * t625 + t221 * t623) - t720 + t721 + t722
+        + t723 + t724 + t725 + t37 * (t252 * t782 + t253 * t783 + t254 * t781)
+        - t103.0 * t873 + t103.1 * t874 + t46 * (t288 * t925 + t289 * t926 + t290 * t924)
+        - t103.0 * t118.1 * t1036 + t103.0 * t118.0 * t1037 - t103.1 * t1038;
+    out0[(7, 5)] = t29 * (t219 * t630 + t220 * t631 + t221 * t629) - t734 + t735 - t736
+        - t737 + t738 + t739 + t37 * (t252 * t788 + t253 * t789 + t254 * t787)
+        - t103.0 * t882 + t103.1 * t883 + t46 * (t288 * t931 + t289 * t932 + t290 * t930)
+        - t103.0 * t118.1 * t1050 + t103.0 * t118.0 * t1051 - t103.1 * t1052;
+    out0[(7, 6)] = t29 * (t219 * t636 + t220 * t637 + t221 * t635) - t746 - t747 + t748
+        + t749 + t37 * (t252 * t794 + t253 * t795 + t254 * t793) - t103.0 * t890
+        + t103.1 * t891 + t46 * (t288 * t937 + t289 * t938 + t290 * t936)
+        - t103.0 * t118.1 * t1065 + t103.0 * t118.0 * t1066 - t103.1 * t1067;
+    out0[(7, 7)] = t29 * (t219 * t648 + t220 * t649 + t221 * t647) - t670 - t674 + t695
+        + t37 * (t252 * t800 + t253 * t801 + t254 * t799) - t103.0 * t896 + t103.1 * t897
+        + t46 * (t288 * t943 + t289 * t944 + t290 * t942) - t103.0 * t118.1 * t1079
+        + t103.0 * t118.0 * t1080 - t103.1 * t1081;
+    out0[(7, 8)] = t37 * (t252 * t803 + t253 * t804 + t254 * t802) + t103.0 * t844
+        - t103.1 * t847 + t46 * (t288 * t946 + t289 * t947 + t290 * t945)
+        + t103.0 * t118.1 * t1089 + t103.0 * t118.0 * t1090 - t103.1 * t1091;
+    out0[(7, 9)] = t46 * (t288 * t952 + t289 * t953 + t290 * t951) - t1078
+        - t103.0 * t118.1 * t994 + t103.0 * t118.0 * t997;
+    out0[(8, 2)] = t37 * (t813 - t255 * t772) - t870 + t46 * (t962 - t291 * t914) - t1026
+        - t1027;
+    out0[(8, 3)] = t37 * (t813 - t255 * t774) - t870 + t46 * (t962 - t291 * t916) - t1026
+        - t1027;
+    out0[(8, 4)] = t37 * (t255 * t782 + t256 * t783 - t257 * t781) - t875
+        + t46 * (t291 * t925 + t292 * t926 - t293 * t924) - t118.0 * t1036
+        - t118.1 * t1037;
+    out0[(8, 5)] = t37 * (t255 * t788 + t256 * t789 - t257 * t787) - t884
+        + t46 * (t291 * t931 + t292 * t932 - t293 * t930) - t118.0 * t1050
+        - t118.1 * t1051;
+    out0[(8, 6)] = t37 * (t255 * t794 + t256 * t795 - t257 * t793) - t892
+        + t46 * (t291 * t937 + t292 * t938 - t293 * t936) - t118.0 * t1065
+        - t118.1 * t1066;
+    out0[(8, 7)] = t37 * (t255 * t800 + t256 * t801 - t257 * t799) - t898
+        + t46 * (t291 * t943 + t292 * t944 - t293 * t942) - t118.0 * t1079
+        - t118.1 * t1080;
+    out0[(8, 8)] = t37 * (t255 * t803 + t256 * t804 - t257 * t802) + t827 + t830 - t850
+        + t46 * (t291 * t946 + t292 * t947 - t293 * t945) + t118.0 * t1089
+        - t118.1 * t1090;
+    out0[(8, 9)] = t46 * (t291 * t952 + t292 * t953 - t293 * t951) - t118.0 * t994
+        - t118.1 * t997;
+    out0[(9, 2)] = t46 * (t963 - t297 * t914) - t1002 + t1003 - t1004 + t1005 - t1006
+        - t1007;
+    out0[(9, 3)] = t46 * (t963 - t297 * t916) - t1002 + t1003 - t1004 + t1005 - t1006
+        - t1007;
+    out0[(9, 4)] = t46 * (t297 * t925 + t298 * t926 + t299 * t924) - t1030 + t1031
+        - t1032 + t1033 - t1034 - t1035;
+    out0[(9, 5)] = t46 * (t297 * t931 + t298 * t932 + t299 * t930) - t1044 + t1045
+        - t1046 - t1047 + t1048 - t1049;
+    out0[(9, 6)] = t46 * (t297 * t937 + t298 * t938 + t299 * t936) - t1059 + t1060
+        - t1061 + t1062 - t1063 - t1064;
+    out0[(9, 7)] = t46 * (t297 * t943 + t298 * t944 + t299 * t942) - t1073 + t1074
+        + t1075 - t1076 + t1077 - t1078;
+    out0[(9, 8)] = t46 * (t297 * t946 + t298 * t947 + t299 * t945) + t1085 + t1086
+        - t1087 - t1088;
+    out0[(9, 9)] = t46 * (t297 * t952 + t298 * t953 + t299 * t951) - t978 - t980 + t1000;
     out0
 }
 ///  G(q), 10: G = T^T G_f, the gradient of the potential energy.
@@ -6223,188 +6230,183 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
         let t15 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
         let t16 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
         let t17 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t18 = q[3].cos();
-        let t19 = q[3].sin();
-        let t20 = t15 * t18 - t16 * t19;
-        let t21 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * t19 + t16 * t18;
+        let t18 = crate::trig::sin_cos(q[3]);
+        let t19 = t15 * t18.1 - t16 * t18.0;
+        let t20 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * t18.0
+            + t16 * t18.1;
+        let t21 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t18.1
+            + t15 * t18.0;
         (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21)
     };
     let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32) = {
-        let t22 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t18 + t15 * t19;
-        let t23 = q[4].cos();
-        let t24 = q[4].sin();
-        let t25 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t26 = t25 * t20 * t24;
-        let t27 = t25 * t22 * t24;
-        let t28 = q[5].cos();
-        let t29 = q[5].sin();
-        let t30 = t20 * t23 * t28 - t21 * t29;
-        let t31 = t20 * t23 * t29 + t21 * t28;
-        let t32 = t22 * t23 * t28 + t20 * t29;
+        let t22 = crate::trig::sin_cos(q[4]);
+        let t23 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t24 = t23 * t19 * t22.0;
+        let t25 = t23 * t21 * t22.0;
+        let t26 = crate::trig::sin_cos(q[5]);
+        let t27 = t19 * t22.1 * t26.1 - t20 * t26.0;
+        let t28 = t19 * t22.1 * t26.0 + t20 * t26.1;
+        let t29 = t21 * t22.1 * t26.1 + t19 * t26.0;
+        let t30 = t19 * t26.1 - t21 * t22.1 * t26.0;
+        let t31 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t32 = t31 * t27;
         (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32)
     };
     let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43) = {
-        let t33 = t20 * t28 - t22 * t23 * t29;
+        let t33 = t31 * t29;
         let t34 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t35 = t34 * t30;
-        let t36 = t34 * t32;
-        let t37 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t38 = q[6].cos();
-        let t39 = q[6].sin();
-        let t40 = t30 * t38 - t20 * t24 * t39;
-        let t41 = t30 * t39 + t20 * t24 * t38;
-        let t42 = t32 * t38 - t22 * t24 * t39;
-        let t43 = t32 * t39 + t22 * t24 * t38;
+        let t35 = crate::trig::sin_cos(q[6]);
+        let t36 = t27 * t35.1 - t19 * t22.0 * t35.0;
+        let t37 = t27 * t35.0 + t19 * t22.0 * t35.1;
+        let t38 = t29 * t35.1 - t21 * t22.0 * t35.0;
+        let t39 = t29 * t35.0 + t21 * t22.0 * t35.1;
+        let t40 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t41 = t34 * t36;
+        let t42 = t40 * t37;
+        let t43 = t34 * t38;
         (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43)
     };
     let (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54) = {
-        let t44 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t45 = t37 * t40;
-        let t46 = t44 * t41;
-        let t47 = t37 * t42;
-        let t48 = t44 * t43;
-        let t49 = q[7].cos();
-        let t50 = q[7].sin();
-        let t51 = t40 * t49 - t31 * t50;
-        let t52 = t40 * t50 + t31 * t49;
-        let t53 = t42 * t49 + t33 * t50;
-        let t54 = t33 * t49 - t42 * t50;
+        let t44 = t40 * t39;
+        let t45 = crate::trig::sin_cos(q[7]);
+        let t46 = t36 * t45.1 - t28 * t45.0;
+        let t47 = t36 * t45.0 + t28 * t45.1;
+        let t48 = t38 * t45.1 + t30 * t45.0;
+        let t49 = t30 * t45.1 - t38 * t45.0;
+        let t50 = crate::trig::sin_cos(q[8]);
+        let t51 = t46 * t50.1 - t37 * t50.0;
+        let t52 = t46 * t50.0 + t37 * t50.1;
+        let t53 = t48 * t50.1 - t39 * t50.0;
+        let t54 = t48 * t50.0 + t39 * t50.1;
         (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54)
     };
     let (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65) = {
-        let t55 = q[8].cos();
-        let t56 = q[8].sin();
-        let t57 = t51 * t55 - t41 * t56;
-        let t58 = t51 * t56 + t41 * t55;
-        let t59 = t53 * t55 - t43 * t56;
-        let t60 = t53 * t56 + t43 * t55;
-        let t61 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t62 = t61 * t57;
-        let t63 = t61 * t59;
-        let t64 = q[9].cos();
-        let t65 = q[9].sin();
+        let t55 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t56 = t55 * t51;
+        let t57 = t55 * t53;
+        let t58 = crate::trig::sin_cos(q[9]);
+        let t59 = nalgebra::convert::<f64, T>(0.07_f64);
+        let t60 = t2 * t27;
+        let t61 = t3 * t28;
+        let t62 = t2 * t29;
+        let t63 = t3 * t30;
+        let t64 = nalgebra::convert::<f64, T>(0.278_f64);
+        let t65 = t64 * t19 * t22.0;
         (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65)
     };
     let (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
-        let t66 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t67 = t2 * t30;
-        let t68 = t3 * t31;
-        let t69 = t2 * t32;
-        let t70 = t3 * t33;
-        let t71 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t72 = t71 * t20 * t24;
-        let t73 = (t17 + t26);
-        let t74 = t4 * t40;
-        let t75 = t6 * t41;
-        let t76 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t66 = (t17 + t24);
+        let t67 = t4 * t36;
+        let t68 = t6 * t37;
+        let t69 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t70 = t69 * t28;
+        let t71 = t4 * t38;
+        let t72 = t6 * t39;
+        let t73 = t69 * t30;
+        let t74 = (t17 + t24 + t32);
+        let t75 = (t25 + t33);
+        let t76 = t8 * t47;
         (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76)
     };
     let (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87) = {
-        let t77 = t76 * t31;
-        let t78 = t4 * t42;
-        let t79 = t6 * t43;
-        let t80 = t76 * t33;
-        let t81 = (t17 + t26 + t35);
-        let t82 = (t27 + t36);
-        let t83 = t8 * t52;
-        let t84 = t8 * t54;
-        let t85 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t86 = t85 * t41;
-        let t87 = t85 * t43;
+        let t77 = t8 * t49;
+        let t78 = nalgebra::convert::<f64, T>(0.274_f64);
+        let t79 = t78 * t37;
+        let t80 = t78 * t39;
+        let t81 = (t17 + t24 + t32 - t41 + t42);
+        let t82 = (t25 + t33 - t43 + t44);
+        let t83 = t10 * t51;
+        let t84 = t11 * t52;
+        let t85 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t86 = t85 * t47;
+        let t87 = t10 * t53;
         (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87)
     };
     let (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98) = {
-        let t88 = (t17 + t26 + t35 - t45 + t46);
-        let t89 = (t27 + t36 - t47 + t48);
-        let t90 = t10 * t57;
-        let t91 = t11 * t58;
-        let t92 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t93 = t92 * t52;
-        let t94 = t10 * t59;
-        let t95 = t11 * t60;
-        let t96 = t92 * t54;
-        let t97 = t17 + t26 + t35 - t45 + t46 - t88 + t90 + t91 + t93;
-        let t98 = t27 + t36 - t47 + t48 - t89 + t94 + t95 - t96;
+        let t88 = t11 * t54;
+        let t89 = t85 * t49;
+        let t90 = t17 + t24 + t32 - t41 + t42 - t81 + t83 + t84 + t86;
+        let t91 = t25 + t33 - t43 + t44 - t82 + t87 + t88 - t89;
+        let t92 = t13 * (t51 * t58.1 + t47 * t58.0);
+        let t93 = t14 * (t47 * t58.1 - t51 * t58.0);
+        let t94 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
+        let t95 = t94 * t52;
+        let t96 = t13 * (t53 * t58.1 - t49 * t58.0);
+        let t97 = t14 * (t53 * t58.0 + t49 * t58.1);
+        let t98 = t94 * t54;
         (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
     };
-    let (t99, t100, t101, t102, t103, t104, t105, t106, t107, t108) = {
-        let t99 = t13 * (t57 * t64 + t52 * t65);
-        let t100 = t14 * (t52 * t64 - t57 * t65);
-        let t101 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t102 = t101 * t58;
-        let t103 = t13 * (t59 * t64 - t54 * t65);
-        let t104 = t14 * (t59 * t65 + t54 * t64);
-        let t105 = t101 * t60;
-        let t106 = t17 + t26 + t35 - t45 + t46 + t62 - t88 + t99 + t100 - t102;
-        let t107 = t27 + t36 - t47 + t48 + t63 - t89 + t103 - t104 - t105;
-        let t108 = nalgebra::convert::<f64, T>(9.81_f64);
-        (t99, t100, t101, t102, t103, t104, t105, t106, t107, t108)
+    let (t99, t100, t101) = {
+        let t99 = t17 + t24 + t32 - t41 + t42 + t56 - t81 + t92 + t93 - t95;
+        let t100 = t25 + t33 - t43 + t44 + t57 - t82 + t96 - t97 - t98;
+        let t101 = nalgebra::convert::<f64, T>(9.81_f64);
+        (t99, t100, t101)
     };
     let mut out0 = nalgebra::SVector::<T, 10>::zeros();
-    out0[4] = -(t108
+    out0[4] = -(t101
         * (nalgebra::convert::<f64, T>(3.6_f64)
-            * (t21 * (t66 * t22 * t24 + t0 * t20) + t20 * (t66 * t20 * t24 - t0 * t21))
-            + t1 * (t21 * (t69 + t70 + t71 * t22 * t24) + t20 * (t67 - t68 + t72))
+            * (t20 * (t59 * t21 * t22.0 + t0 * t19)
+                + t19 * (t59 * t19 * t22.0 - t0 * t20))
+            + t1 * (t20 * (t62 + t63 + t64 * t21 * t22.0) + t19 * (t60 - t61 + t65))
             + t5
-                * (t21 * (t27 + t36 - t78 + t79 - t80)
-                    + t20 * (t26 + t35 - t74 + t75 + t77))
+                * (t20 * (t25 + t33 - t71 + t72 - t73)
+                    + t19 * (t24 + t32 - t67 + t68 + t70))
             + t7
-                * (t21 * (t27 + t36 - t47 + t84 + t87)
-                    + t20 * (t26 + t35 - t45 - t83 + t86))
+                * (t20 * (t25 + t33 - t43 + t77 + t80)
+                    + t19 * (t24 + t32 - t41 - t76 + t79))
             + t9
-                * (t21 * (t27 + t36 - t47 + t48 + t94 + t95 - t96)
-                    + t20 * (t26 + t35 - t45 + t46 + t90 + t91 + t93))
+                * (t20 * (t25 + t33 - t43 + t44 + t87 + t88 - t89)
+                    + t19 * (t24 + t32 - t41 + t42 + t83 + t84 + t86))
             + t12
-                * (t21 * (t27 + t36 - t47 + t48 + t63 + t103 - t104 - t105)
-                    + t20 * (t26 + t35 - t45 + t46 + t62 + t99 + t100 - t102))));
-    out0[5] = t108
+                * (t20 * (t25 + t33 - t43 + t44 + t57 + t96 - t97 - t98)
+                    + t19 * (t24 + t32 - t41 + t42 + t56 + t92 + t93 - t95))));
+    out0[5] = t101
         * (t1
-            * (t20 * t24
-                * (t69 + t70
-                    - nalgebra::convert::<f64, T>(0.03799999999999998_f64) * t22 * t24)
-                - t22 * t24 * (t17 + t67 - t68 + t72 - t73))
+            * (t19 * t22.0
+                * (t62 + t63
+                    - nalgebra::convert::<f64, T>(0.03799999999999998_f64) * t21 * t22.0)
+                - t21 * t22.0 * (t17 + t60 - t61 + t65 - t66))
             + t5
-                * (t20 * t24 * (t36 - t78 + t79 - t80)
-                    - t22 * t24 * (t17 + t26 + t35 - t73 - t74 + t75 + t77))
+                * (t19 * t22.0 * (t33 - t71 + t72 - t73)
+                    - t21 * t22.0 * (t17 + t24 + t32 - t66 - t67 + t68 + t70))
             + t7
-                * (t20 * t24 * (t36 - t47 + t84 + t87)
-                    - t22 * t24 * (t17 + t26 + t35 - t45 - t73 - t83 + t86))
+                * (t19 * t22.0 * (t33 - t43 + t77 + t80)
+                    - t21 * t22.0 * (t17 + t24 + t32 - t41 - t66 - t76 + t79))
             + t9
-                * (t20 * t24 * (t36 - t47 + t48 + t94 + t95 - t96)
-                    - t22 * t24 * (t17 + t26 + t35 - t45 + t46 - t73 + t90 + t91 + t93))
+                * (t19 * t22.0 * (t33 - t43 + t44 + t87 + t88 - t89)
+                    - t21 * t22.0
+                        * (t17 + t24 + t32 - t41 + t42 - t66 + t83 + t84 + t86))
             + t12
-                * (t20 * t24 * (t36 - t47 + t48 + t63 + t103 - t104 - t105)
-                    - t22 * t24
-                        * (t17 + t26 + t35 - t45 + t46 + t62 - t73 + t99 + t100
-                            - t102)));
-    out0[6] = -(t108
+                * (t19 * t22.0 * (t33 - t43 + t44 + t57 + t96 - t97 - t98)
+                    - t21 * t22.0
+                        * (t17 + t24 + t32 - t41 + t42 + t56 - t66 + t92 + t93 - t95)));
+    out0[6] = -(t101
         * (t5
-            * (t31 * (t27 + t36 - t78 + t79 - t80 - t82)
-                + t33 * (t17 + t26 + t35 - t74 + t75 + t77 - t81))
+            * (t28 * (t25 + t33 - t71 + t72 - t73 - t75)
+                + t30 * (t17 + t24 + t32 - t67 + t68 + t70 - t74))
             + t7
-                * (t31 * (t27 + t36 - t47 - t82 + t84 + t87)
-                    + t33 * (t17 + t26 + t35 - t45 - t81 - t83 + t86))
+                * (t28 * (t25 + t33 - t43 - t75 + t77 + t80)
+                    + t30 * (t17 + t24 + t32 - t41 - t74 - t76 + t79))
             + t9
-                * (t31 * (t27 + t36 - t47 + t48 - t82 + t94 + t95 - t96)
-                    + t33 * (t17 + t26 + t35 - t45 + t46 - t81 + t90 + t91 + t93))
+                * (t28 * (t25 + t33 - t43 + t44 - t75 + t87 + t88 - t89)
+                    + t30 * (t17 + t24 + t32 - t41 + t42 - t74 + t83 + t84 + t86))
             + t12
-                * (t31 * (t27 + t36 - t47 + t48 + t63 - t82 + t103 - t104 - t105)
-                    + t33
-                        * (t17 + t26 + t35 - t45 + t46 + t62 - t81 + t99 + t100
-                            - t102))));
-    out0[7] = t108
+                * (t28 * (t25 + t33 - t43 + t44 + t57 - t75 + t96 - t97 - t98)
+                    + t30
+                        * (t17 + t24 + t32 - t41 + t42 + t56 - t74 + t92 + t93 - t95))));
+    out0[7] = t101
         * (t7
-            * (t41 * (t27 + t36 - t47 + t84 + t87 - t89)
-                - t43 * (t17 + t26 + t35 - t45 - t83 + t86 - t88))
-            + t9 * (t41 * t98 - t43 * t97) + t12 * (t41 * t107 - t43 * t106));
-    out0[8] = -(t108 * (t9 * (t52 * t98 + t54 * t97) + t12 * (t52 * t107 + t54 * t106)));
+            * (t37 * (t25 + t33 - t43 + t77 + t80 - t82)
+                - t39 * (t17 + t24 + t32 - t41 - t76 + t79 - t81))
+            + t9 * (t37 * t91 - t39 * t90) + t12 * (t37 * t100 - t39 * t99));
+    out0[8] = -(t101 * (t9 * (t47 * t91 + t49 * t90) + t12 * (t47 * t100 + t49 * t99)));
     out0[9] = nalgebra::convert::<f64, T>(15.9903_f64)
-        * (t60
-            * (t17 + t26 + t35 - t45 + t46 + t62 + t99 + t100 - t102
-                - ((t17 + t26 + t35 - t45 + t46 + t62)))
-            - t58
-                * (t27 + t36 - t47 + t48 + t63 + t103 - t104 - t105
-                    - ((t27 + t36 - t47 + t48 + t63))));
+        * (t54
+            * (t17 + t24 + t32 - t41 + t42 + t56 + t92 + t93 - t95
+                - ((t17 + t24 + t32 - t41 + t42 + t56)))
+            - t52
+                * (t25 + t33 - t43 + t44 + t57 + t96 - t97 - t98
+                    - ((t25 + t33 - t43 + t44 + t57))));
     out0
 }
 ///  A(q), 1 x 10: the lateral no-slip constraint A(q) qd = 0.
@@ -6426,9 +6428,10 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 10> {
+    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 1, 10>::zeros();
-    out0[(0, 0)] = -q[2].sin();
-    out0[(0, 1)] = q[2].cos();
+    out0[(0, 0)] = -t0.0;
+    out0[(0, 1)] = t0.1;
     out0
 }
 ///  S(q), 10 x 9: qd = S(q) nu with nu = (v, omega, qdot_r), and A S = 0.
@@ -6450,9 +6453,10 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 10, 9> {
+    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 10, 9>::zeros();
-    out0[(0, 0)] = q[2].cos();
-    out0[(1, 0)] = q[2].sin();
+    out0[(0, 0)] = t0.1;
+    out0[(1, 0)] = t0.0;
     out0[(2, 1)] = T::one();
     out0[(3, 2)] = T::one();
     out0[(4, 3)] = T::one();
@@ -6482,14 +6486,15 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 10, 9> {
-    let t0 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
-    let t1 = t0 * q[2].cos();
-    let t2 = t0 * q[2].sin();
+    let t0 = crate::trig::sin_cos(q[2]);
+    let t1 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+    let t2 = t1 * t0.1;
+    let t3 = t1 * t0.0;
     let mut out0 = nalgebra::SMatrix::<T, 10, 9>::zeros();
-    out0[(0, 0)] = t1;
-    out0[(0, 1)] = t1;
-    out0[(1, 0)] = t2;
-    out0[(1, 1)] = t2;
+    out0[(0, 0)] = t2;
+    out0[(0, 1)] = t2;
+    out0[(1, 0)] = t3;
+    out0[(1, 1)] = t3;
     out0[(2, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out0[(2, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out0[(3, 2)] = T::one();
@@ -6701,21 +6706,23 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         let t51 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
         let t52 = nalgebra::convert::<f64, T>(0.12_f64);
         let t53 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t54 = q[3].cos();
-        let t55 = q[3].sin();
-        let t56 = t50 * t54 - t51 * t55;
-        let t57 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * t55 + t51 * t54;
-        let t58 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t54 + t50 * t55;
-        let t59 = q[4].cos();
-        let t60 = q[4].sin();
-        let t61 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t62 = t61 * t56 * t60;
-        let t63 = t61 * t58 * t60;
-        let t64 = t61 * t59;
-        let t65 = t52 + t62;
-        let t66 = t53 + t64;
-        let t67 = q[5].cos();
-        let t68 = q[5].sin();
+        let t54 = crate::trig::sin_cos(q[3]);
+        let t55 = t50 * t54.1 - t51 * t54.0;
+        let t56 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * t54.0
+            + t51 * t54.1;
+        let t57 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t54.1
+            + t50 * t54.0;
+        let t58 = crate::trig::sin_cos(q[4]);
+        let t59 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t60 = t59 * t55 * t58.0;
+        let t61 = t59 * t57 * t58.0;
+        let t62 = t59 * t58.1;
+        let t63 = t52 + t60;
+        let t64 = t53 + t62;
+        let t65 = crate::trig::sin_cos(q[5]);
+        let t66 = t55 * t58.1 * t65.1 - t56 * t65.0;
+        let t67 = t55 * t58.1 * t65.0 + t56 * t65.1;
+        let t68 = t57 * t58.1 * t65.1 + t55 * t65.0;
         (
             t46,
             t47,
@@ -6767,29 +6774,29 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t90,
         t91,
     ) = {
-        let t69 = t56 * t59 * t67 - t57 * t68;
-        let t70 = t56 * t59 * t68 + t57 * t67;
-        let t71 = t58 * t59 * t67 + t56 * t68;
-        let t72 = t56 * t67 - t58 * t59 * t68;
+        let t69 = t55 * t65.1 - t57 * t58.1 * t65.0;
+        let t70 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t71 = t70 * t66;
+        let t72 = t70 * t68;
         let t73 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t74 = t73 * t69;
-        let t75 = t73 * t71;
-        let t76 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t77 = t76 * t60 * t67;
-        let t78 = t52 + t62 + t74;
-        let t79 = t63 + t75;
-        let t80 = t53 + t64 - t77;
-        let t81 = q[6].cos();
-        let t82 = q[6].sin();
-        let t83 = t69 * t81 - t56 * t60 * t82;
-        let t84 = t69 * t82 + t56 * t60 * t81;
-        let t85 = t71 * t81 - t58 * t60 * t82;
-        let t86 = t71 * t82 + t58 * t60 * t81;
-        let t87 = t60 * t67 * t81 + t59 * t82;
-        let t88 = t59 * t81 - t60 * t67 * t82;
-        let t89 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t90 = t76 * t83;
-        let t91 = t89 * t84;
+        let t74 = t73 * t58.0 * t65.1;
+        let t75 = t52 + t60 + t71;
+        let t76 = t61 + t72;
+        let t77 = t53 + t62 - t74;
+        let t78 = crate::trig::sin_cos(q[6]);
+        let t79 = t66 * t78.1 - t55 * t58.0 * t78.0;
+        let t80 = t66 * t78.0 + t55 * t58.0 * t78.1;
+        let t81 = t68 * t78.1 - t57 * t58.0 * t78.0;
+        let t82 = t68 * t78.0 + t57 * t58.0 * t78.1;
+        let t83 = t58.0 * t65.1 * t78.1 + t58.1 * t78.0;
+        let t84 = t58.1 * t78.1 - t58.0 * t65.1 * t78.0;
+        let t85 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t86 = t73 * t79;
+        let t87 = t85 * t80;
+        let t88 = t73 * t81;
+        let t89 = t85 * t82;
+        let t90 = t73 * t83;
+        let t91 = t85 * t84;
         (
             t69,
             t70,
@@ -6841,29 +6848,29 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t113,
         t114,
     ) = {
-        let t92 = t76 * t85;
-        let t93 = t89 * t86;
-        let t94 = t76 * t87;
-        let t95 = t89 * t88;
-        let t96 = t52 + t62 + t74 - t90 + t91;
-        let t97 = t63 + t75 - t92 + t93;
-        let t98 = t53 + t64 - t77 + t94 + t95;
-        let t99 = q[7].cos();
-        let t100 = q[7].sin();
-        let t101 = t83 * t99 - t70 * t100;
-        let t102 = t83 * t100 + t70 * t99;
-        let t103 = t85 * t99 + t72 * t100;
-        let t104 = t72 * t99 - t85 * t100;
-        let t105 = t60 * t68 * t100 - t87 * t99;
-        let t106 = t87 * t100 + t60 * t68 * t99;
-        let t107 = q[8].cos();
-        let t108 = q[8].sin();
-        let t109 = t101 * t107 - t84 * t108;
-        let t110 = t101 * t108 + t84 * t107;
-        let t111 = t103 * t107 - t86 * t108;
-        let t112 = t103 * t108 + t86 * t107;
-        let t113 = t105 * t107 - t88 * t108;
-        let t114 = t105 * t108 + t88 * t107;
+        let t92 = t52 + t60 + t71 - t86 + t87;
+        let t93 = t61 + t72 - t88 + t89;
+        let t94 = t53 + t62 - t74 + t90 + t91;
+        let t95 = crate::trig::sin_cos(q[7]);
+        let t96 = t79 * t95.1 - t67 * t95.0;
+        let t97 = t79 * t95.0 + t67 * t95.1;
+        let t98 = t81 * t95.1 + t69 * t95.0;
+        let t99 = t69 * t95.1 - t81 * t95.0;
+        let t100 = t58.0 * t65.0 * t95.0 - t83 * t95.1;
+        let t101 = t83 * t95.0 + t58.0 * t65.0 * t95.1;
+        let t102 = crate::trig::sin_cos(q[8]);
+        let t103 = t96 * t102.1 - t80 * t102.0;
+        let t104 = t96 * t102.0 + t80 * t102.1;
+        let t105 = t98 * t102.1 - t82 * t102.0;
+        let t106 = t98 * t102.0 + t82 * t102.1;
+        let t107 = t100 * t102.1 - t84 * t102.0;
+        let t108 = t100 * t102.0 + t84 * t102.1;
+        let t109 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t110 = t109 * t103;
+        let t111 = t109 * t105;
+        let t112 = t109 * t107;
+        let t113 = t52 + t60 + t71 - t86 + t87 + t110;
+        let t114 = t61 + t72 - t88 + t89 + t111;
         (
             t92,
             t93,
@@ -6915,29 +6922,30 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t136,
         t137,
     ) = {
-        let t115 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t116 = t115 * t109;
-        let t117 = t115 * t111;
-        let t118 = t115 * t113;
-        let t119 = t52 + t62 + t74 - t90 + t91 + t116;
-        let t120 = t63 + t75 - t92 + t93 + t117;
-        let t121 = t53 + t64 - t77 + t94 + t95 + t118;
-        let t122 = q[9].cos();
-        let t123 = q[9].sin();
-        let t124 = t109 * t122 + t102 * t123;
-        let t125 = t102 * t122 - t109 * t123;
-        let t126 = t111 * t122 - t104 * t123;
-        let t127 = t111 * t123 + t104 * t122;
-        let t128 = t113 * t122 - t106 * t123;
-        let t129 = t113 * t123 + t106 * t122;
-        let t130 = t52 + nalgebra::convert::<f64, T>(0.035_f64) * t57;
-        let t131 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t132 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t133 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t134 = t133 * t58 * t60 + t3 * t56;
-        let t135 = t52 + t133 * t56 * t60 - t3 * t57;
-        let t136 = t53 + t133 * t59;
-        let t137 = nalgebra::convert::<f64, T>(0.278_f64);
+        let t115 = t53 + t62 - t74 + t90 + t91 + t112;
+        let t116 = crate::trig::sin_cos(q[9]);
+        let t117 = t103 * t116.1 + t97 * t116.0;
+        let t118 = t97 * t116.1 - t103 * t116.0;
+        let t119 = t105 * t116.1 - t99 * t116.0;
+        let t120 = t105 * t116.0 + t99 * t116.1;
+        let t121 = t107 * t116.1 - t101 * t116.0;
+        let t122 = t107 * t116.0 + t101 * t116.1;
+        let t123 = t52 + nalgebra::convert::<f64, T>(0.035_f64) * t56;
+        let t124 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t125 = nalgebra::convert::<f64, T>(0.433_f64);
+        let t126 = nalgebra::convert::<f64, T>(0.07_f64);
+        let t127 = t126 * t57 * t58.0 + t3 * t55;
+        let t128 = t52 + t126 * t55 * t58.0 - t3 * t56;
+        let t129 = t53 + t126 * t58.1;
+        let t130 = nalgebra::convert::<f64, T>(0.278_f64);
+        let t131 = t52 + t10 * t66 - t11 * t67 + t130 * t55 * t58.0;
+        let t132 = t10 * t68 + t11 * t69 + t130 * t57 * t58.0;
+        let t133 = t53 - nalgebra::convert::<f64, T>(0.044_f64) * t58.0 * t65.1
+            + t11 * t58.0 * t65.0 + t130 * t58.1;
+        let t134 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t135 = t52 + t60 + t71 - t12 * t79 + t20 * t80 + t134 * t67;
+        let t136 = t61 + t72 - t12 * t81 + t20 * t82 - t134 * t69;
+        let t137 = t53 + t62 - t74 + t12 * t83 + t20 * t84 - t134 * t58.0 * t65.0;
         (
             t115,
             t116,
@@ -6989,34 +6997,34 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t159,
         t160,
     ) = {
-        let t138 = t52 + t10 * t69 - t11 * t70 + t137 * t56 * t60;
-        let t139 = t10 * t71 + t11 * t72 + t137 * t58 * t60;
-        let t140 = t53 - nalgebra::convert::<f64, T>(0.044_f64) * t60 * t67
-            + t11 * t60 * t68 + t137 * t59;
-        let t141 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t142 = t52 + t62 + t74 - t12 * t83 + t20 * t84 + t141 * t70;
-        let t143 = t63 + t75 - t12 * t85 + t20 * t86 - t141 * t72;
-        let t144 = t53 + t64 - t77 + t12 * t87 + t20 * t88 - t141 * t60 * t68;
-        let t145 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t146 = t52 + t62 + t74 - t90 - t27 * t102 + t145 * t84;
-        let t147 = t63 + t75 - t92 + t27 * t104 + t145 * t86;
-        let t148 = t53 + t64 - t77 + t94 + t27 * t106 + t145 * t88;
-        let t149 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t150 = t52 + t62 + t74 - t90 + t91 + t35 * t109 + t36 * t110 + t149 * t102;
-        let t151 = t63 + t75 - t92 + t93 + t35 * t111 + t36 * t112 - t149 * t104;
-        let t152 = t53 + t64 - t77 + t94 + t95 + t35 * t113 + t36 * t114 - t149 * t106;
-        let t153 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t154 = t52 + t62 + t74 - t90 + t91 + t116 + t43 * t124 + t44 * t125
-            - t153 * t110;
-        let t155 = t63 + t75 - t92 + t93 + t117 + t43 * t126 - t44 * t127 - t153 * t112;
-        let t156 = t53 + t64 - t77 + t94 + t95 + t118 + t43 * t128 - t44 * t129
-            - t153 * t114;
-        let t157 = t0 * t130;
-        let t158 = t0
-            * (nalgebra::convert::<f64, T>(0.0012250000000000002_f64) * t56 * t56
-                + t130 * t130);
-        let t159 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t160 = t2 * t135;
+        let t138 = nalgebra::convert::<f64, T>(0.274_f64);
+        let t139 = t52 + t60 + t71 - t86 - t27 * t97 + t138 * t80;
+        let t140 = t61 + t72 - t88 + t27 * t99 + t138 * t82;
+        let t141 = t53 + t62 - t74 + t90 + t27 * t101 + t138 * t84;
+        let t142 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t143 = t52 + t60 + t71 - t86 + t87 + t35 * t103 + t36 * t104 + t142 * t97;
+        let t144 = t61 + t72 - t88 + t89 + t35 * t105 + t36 * t106 - t142 * t99;
+        let t145 = t53 + t62 - t74 + t90 + t91 + t35 * t107 + t36 * t108 - t142 * t101;
+        let t146 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
+        let t147 = t52 + t60 + t71 - t86 + t87 + t110 + t43 * t117 + t44 * t118
+            - t146 * t104;
+        let t148 = t61 + t72 - t88 + t89 + t111 + t43 * t119 - t44 * t120 - t146 * t106;
+        let t149 = t53 + t62 - t74 + t90 + t91 + t112 + t43 * t121 - t44 * t122
+            - t146 * t108;
+        let t150 = t0 * t123;
+        let t151 = t0
+            * (nalgebra::convert::<f64, T>(0.0012250000000000002_f64) * t55 * t55
+                + t123 * t123);
+        let t152 = nalgebra::convert::<f64, T>(3.6_f64);
+        let t153 = t2 * t128;
+        let t154 = t127 * t127;
+        let t155 = t128 * t128;
+        let t156 = t2 * (t154 + t155);
+        let t157 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t158 = nalgebra::convert::<f64, T>(0.0102446_f64);
+        let t159 = nalgebra::convert::<f64, T>(0.00190545_f64);
+        let t160 = t58.0
+            * (nalgebra::convert::<f64, T>(0.0295488_f64) * t58.0 + t157 * t58.1);
         (
             t138,
             t139,
@@ -7068,35 +7076,35 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t182,
         t183,
     ) = {
-        let t161 = t134 * t134;
-        let t162 = t135 * t135;
-        let t163 = t2 * (t161 + t162);
-        let t164 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t165 = nalgebra::convert::<f64, T>(0.0102446_f64);
-        let t166 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t167 = t60 * (nalgebra::convert::<f64, T>(0.0295488_f64) * t60 + t164 * t59);
-        let t168 = t59 * (t164 * t60 + t165 * t59);
-        let t169 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t170 = t9 * t138;
-        let t171 = t139 * t139;
-        let t172 = t138 * t138;
-        let t173 = t9 * (t171 + t172);
-        let t174 = t60 * t67
-            * (nalgebra::convert::<f64, T>(0.0143788_f64) * t60 * t67 + t14 * t60 * t68
-                + t15 * t59);
-        let t175 = t60 * t68
-            * (nalgebra::convert::<f64, T>(0.000162663_f64) * t60 * t67 + t16 * t60 * t68
-                - t17 * t59);
-        let t176 = t59
-            * (nalgebra::convert::<f64, T>(0.00205065_f64) * t60 * t67 - t17 * t60 * t68
-                + t18 * t59);
-        let t177 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t178 = t19 * t142;
-        let t179 = t143 * t143;
-        let t180 = t142 * t142;
-        let t181 = t19 * (t179 + t180);
-        let t182 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t183 = nalgebra::convert::<f64, T>(0.00152707_f64);
+        let t161 = t58.1 * (t157 * t58.0 + t158 * t58.1);
+        let t162 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t163 = t9 * t131;
+        let t164 = t132 * t132;
+        let t165 = t131 * t131;
+        let t166 = t9 * (t164 + t165);
+        let t167 = t58.0 * t65.1
+            * (nalgebra::convert::<f64, T>(0.0143788_f64) * t58.0 * t65.1
+                + t14 * t58.0 * t65.0 + t15 * t58.1);
+        let t168 = t58.0 * t65.0
+            * (nalgebra::convert::<f64, T>(0.000162663_f64) * t58.0 * t65.1
+                + t16 * t58.0 * t65.0 - t17 * t58.1);
+        let t169 = t58.1
+            * (nalgebra::convert::<f64, T>(0.00205065_f64) * t58.0 * t65.1
+                - t17 * t58.0 * t65.0 + t18 * t58.1);
+        let t170 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t171 = t19 * t135;
+        let t172 = t136 * t136;
+        let t173 = t135 * t135;
+        let t174 = t19 * (t172 + t173);
+        let t175 = nalgebra::convert::<f64, T>(0.000309553_f64);
+        let t176 = nalgebra::convert::<f64, T>(0.00152707_f64);
+        let t177 = nalgebra::convert::<f64, T>(0.00889786_f64);
+        let t178 = t83 * (t175 * t58.0 * t65.0 - t21 * t83 - t22 * t84);
+        let t179 = t84 * (t22 * t83 + t24 * t84 - t176 * t58.0 * t65.0);
+        let t180 = t58.0 * t65.0 * (t23 * t83 + t25 * t84 - t177 * t58.0 * t65.0);
+        let t181 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t182 = t26 * t139;
+        let t183 = t140 * t140;
         (
             t161,
             t162,
@@ -7148,29 +7156,29 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t205,
         t206,
     ) = {
-        let t184 = nalgebra::convert::<f64, T>(0.00889786_f64);
-        let t185 = t87 * (t182 * t60 * t68 - t21 * t87 - t22 * t88);
-        let t186 = t88 * (t22 * t87 + t24 * t88 - t183 * t60 * t68);
-        let t187 = t60 * t68 * (t23 * t87 + t25 * t88 - t184 * t60 * t68);
-        let t188 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t189 = t26 * t146;
-        let t190 = t147 * t147;
-        let t191 = t146 * t146;
-        let t192 = t26 * (t190 + t191);
-        let t193 = t105 * (t28 * t105 + t29 * t106 - t30 * t88);
-        let t194 = t106 * (t29 * t105 + t31 * t106 + t32 * t88);
-        let t195 = t88 * (t32 * t106 - t30 * t105 + t33 * t88);
-        let t196 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t197 = t34 * t150;
-        let t198 = t151 * t151;
-        let t199 = t150 * t150;
-        let t200 = t34 * (t198 + t199);
-        let t201 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t202 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t203 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t204 = t113 * (t37 * t113 - t38 * t114 - t201 * t106);
-        let t205 = t114 * (t40 * t114 - t38 * t113 + t202 * t106);
-        let t206 = t106 * (t39 * t113 - t41 * t114 - t203 * t106);
+        let t184 = t139 * t139;
+        let t185 = t26 * (t183 + t184);
+        let t186 = t100 * (t28 * t100 + t29 * t101 - t30 * t84);
+        let t187 = t101 * (t29 * t100 + t31 * t101 + t32 * t84);
+        let t188 = t84 * (t32 * t101 - t30 * t100 + t33 * t84);
+        let t189 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t190 = t34 * t143;
+        let t191 = t144 * t144;
+        let t192 = t143 * t143;
+        let t193 = t34 * (t191 + t192);
+        let t194 = nalgebra::convert::<f64, T>(0.000588702_f64);
+        let t195 = nalgebra::convert::<f64, T>(0.000135591_f64);
+        let t196 = nalgebra::convert::<f64, T>(0.00472287_f64);
+        let t197 = t107 * (t37 * t107 - t38 * t108 - t194 * t101);
+        let t198 = t108 * (t40 * t108 - t38 * t107 + t195 * t101);
+        let t199 = t101 * (t39 * t107 - t41 * t108 - t196 * t101);
+        let t200 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t201 = t42 * t147;
+        let t202 = t148 * t148;
+        let t203 = t147 * t147;
+        let t204 = t42 * (t202 + t203);
+        let t205 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
+        let t206 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
         (
             t184,
             t185,
@@ -7222,30 +7230,30 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t228,
         t229,
     ) = {
-        let t207 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t208 = t42 * t154;
-        let t209 = t155 * t155;
-        let t210 = t154 * t154;
-        let t211 = t42 * (t209 + t210);
-        let t212 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t213 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t214 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t215 = t128 * (t45 * t128 + t46 * t129 + t212 * t114);
-        let t216 = t129 * (t46 * t128 + t48 * t129 + t213 * t114);
-        let t217 = t114 * (t47 * t128 + t49 * t129 + t214 * t114);
-        let t218 = nalgebra::convert::<f64, T>(48.33_f64);
-        let t219 = q[2].cos();
-        let t220 = q[2].sin();
-        let t221 = t157 - nalgebra::convert::<f64, T>(0.874409393878635_f64) + t160
-            + t170 + t178 + t189 + t197 + t208;
-        let t222 = nalgebra::convert::<f64, T>(0.1365_f64) * t56;
-        let t223 = t2 * t134;
-        let t224 = t4 * t56 * t59 - t164 * t56 * t60 - t6 * t57;
-        let t225 = t5 * t56 * t59 - t165 * t56 * t60 + t7 * t57;
-        let t226 = t6 * t56 * t59 + t166 * t56 * t60 - t8 * t57;
-        let t227 = t4 * t58 * t59 - t164 * t58 * t60 + t6 * t56;
-        let t228 = t5 * t58 * t59 - t165 * t58 * t60 - t7 * t56;
-        let t229 = t136 * t136;
+        let t207 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
+        let t208 = t121 * (t45 * t121 + t46 * t122 + t205 * t108);
+        let t209 = t122 * (t46 * t121 + t48 * t122 + t206 * t108);
+        let t210 = t108 * (t47 * t121 + t49 * t122 + t207 * t108);
+        let t211 = nalgebra::convert::<f64, T>(48.33_f64);
+        let t212 = crate::trig::sin_cos(q[2]);
+        let t213 = t150 - nalgebra::convert::<f64, T>(0.874409393878635_f64) + t153
+            + t163 + t171 + t182 + t190 + t201;
+        let t214 = nalgebra::convert::<f64, T>(0.1365_f64) * t55;
+        let t215 = t2 * t127;
+        let t216 = t4 * t55 * t58.1 - t157 * t55 * t58.0 - t6 * t56;
+        let t217 = t5 * t55 * t58.1 - t158 * t55 * t58.0 + t7 * t56;
+        let t218 = t6 * t55 * t58.1 + t159 * t55 * t58.0 - t8 * t56;
+        let t219 = t4 * t57 * t58.1 - t157 * t57 * t58.0 + t6 * t55;
+        let t220 = t5 * t57 * t58.1 - t158 * t57 * t58.0 - t7 * t55;
+        let t221 = t129 * t129;
+        let t222 = t9 * t132;
+        let t223 = t9 * t133;
+        let t224 = t13 * t66 + t14 * t67 - t15 * t55 * t58.0;
+        let t225 = t14 * t66 + t16 * t67 + t17 * t55 * t58.0;
+        let t226 = t17 * t67 - t15 * t66 + t18 * t55 * t58.0;
+        let t227 = t13 * t68 - t14 * t69 - t15 * t57 * t58.0;
+        let t228 = t16 * t69 - t14 * t68 - t17 * t57 * t58.0;
+        let t229 = t18 * t57 * t58.0 - t15 * t68 - t17 * t69;
         (
             t207,
             t208,
@@ -7297,29 +7305,29 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t251,
         t252,
     ) = {
-        let t230 = t9 * t139;
-        let t231 = t9 * t140;
-        let t232 = t13 * t69 + t14 * t70 - t15 * t56 * t60;
-        let t233 = t14 * t69 + t16 * t70 + t17 * t56 * t60;
-        let t234 = t17 * t70 - t15 * t69 + t18 * t56 * t60;
-        let t235 = t13 * t71 - t14 * t72 - t15 * t58 * t60;
-        let t236 = t16 * t72 - t14 * t71 - t17 * t58 * t60;
-        let t237 = t18 * t58 * t60 - t15 * t71 - t17 * t72;
-        let t238 = t69 * t232;
-        let t239 = t70 * t233;
-        let t240 = t56 * t60 * t234;
-        let t241 = t71 * t232;
-        let t242 = t72 * t233;
-        let t243 = t58 * t60 * t234;
-        let t244 = t60 * t67 * t232;
-        let t245 = t60 * t68 * t233;
-        let t246 = t59 * t234;
-        let t247 = t71 * t235;
-        let t248 = t72 * t236;
-        let t249 = t58 * t60 * t237;
-        let t250 = t60 * t67 * t235;
-        let t251 = t60 * t68 * t236;
-        let t252 = t59 * t237;
+        let t230 = t66 * t224;
+        let t231 = t67 * t225;
+        let t232 = t55 * t58.0 * t226;
+        let t233 = t68 * t224;
+        let t234 = t69 * t225;
+        let t235 = t57 * t58.0 * t226;
+        let t236 = t58.0 * t65.1 * t224;
+        let t237 = t58.0 * t65.0 * t225;
+        let t238 = t58.1 * t226;
+        let t239 = t68 * t227;
+        let t240 = t69 * t228;
+        let t241 = t57 * t58.0 * t229;
+        let t242 = t58.0 * t65.1 * t227;
+        let t243 = t58.0 * t65.0 * t228;
+        let t244 = t58.1 * t229;
+        let t245 = t133 * t133;
+        let t246 = t9 * (t164 + t245);
+        let t247 = t162 * t131 * t132;
+        let t248 = t162 * t131 * t133;
+        let t249 = t9 * (t165 + t245);
+        let t250 = t162 * t132 * t133;
+        let t251 = t19 * t136;
+        let t252 = t19 * t137;
         (
             t230,
             t231,
@@ -7371,29 +7379,29 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t274,
         t275,
     ) = {
-        let t253 = t140 * t140;
-        let t254 = t9 * (t171 + t253);
-        let t255 = t169 * t138 * t139;
-        let t256 = t169 * t138 * t140;
-        let t257 = t9 * (t172 + t253);
-        let t258 = t169 * t139 * t140;
-        let t259 = t19 * t143;
-        let t260 = t19 * t144;
-        let t261 = t21 * t83 - t22 * t84 - t182 * t70;
-        let t262 = t24 * t84 - t22 * t83 + t183 * t70;
-        let t263 = t25 * t84 - t23 * t83 + t184 * t70;
-        let t264 = t21 * t85 - t22 * t86 + t182 * t72;
-        let t265 = t24 * t86 - t22 * t85 - t183 * t72;
-        let t266 = t25 * t86 - t23 * t85 - t184 * t72;
-        let t267 = t83 * t261;
-        let t268 = t84 * t262;
-        let t269 = t70 * t263;
-        let t270 = t85 * t261;
-        let t271 = t86 * t262;
-        let t272 = t72 * t263;
-        let t273 = t87 * t261;
-        let t274 = t88 * t262;
-        let t275 = t60 * t68 * t263;
+        let t253 = t21 * t79 - t22 * t80 - t175 * t67;
+        let t254 = t24 * t80 - t22 * t79 + t176 * t67;
+        let t255 = t25 * t80 - t23 * t79 + t177 * t67;
+        let t256 = t21 * t81 - t22 * t82 + t175 * t69;
+        let t257 = t24 * t82 - t22 * t81 - t176 * t69;
+        let t258 = t25 * t82 - t23 * t81 - t177 * t69;
+        let t259 = t79 * t253;
+        let t260 = t80 * t254;
+        let t261 = t67 * t255;
+        let t262 = t81 * t253;
+        let t263 = t82 * t254;
+        let t264 = t69 * t255;
+        let t265 = t83 * t253;
+        let t266 = t84 * t254;
+        let t267 = t58.0 * t65.0 * t255;
+        let t268 = t81 * t256;
+        let t269 = t82 * t257;
+        let t270 = t69 * t258;
+        let t271 = t83 * t256;
+        let t272 = t84 * t257;
+        let t273 = t58.0 * t65.0 * t258;
+        let t274 = t137 * t137;
+        let t275 = t19 * (t172 + t274);
         (
             t253,
             t254,
@@ -7445,29 +7453,29 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t297,
         t298,
     ) = {
-        let t276 = t85 * t264;
-        let t277 = t86 * t265;
-        let t278 = t72 * t266;
-        let t279 = t87 * t264;
-        let t280 = t88 * t265;
-        let t281 = t60 * t68 * t266;
-        let t282 = t144 * t144;
-        let t283 = t19 * (t179 + t282);
-        let t284 = t177 * t142 * t143;
-        let t285 = t177 * t142 * t144;
-        let t286 = t19 * (t180 + t282);
-        let t287 = t177 * t143 * t144;
-        let t288 = t26 * t147;
-        let t289 = t26 * t148;
-        let t290 = t28 * t101 - t29 * t102 - t30 * t84;
-        let t291 = t29 * t101 - t31 * t102 + t32 * t84;
-        let t292 = t33 * t84 - t30 * t101 - t32 * t102;
-        let t293 = t28 * t103 + t29 * t104 - t30 * t86;
-        let t294 = t29 * t103 + t31 * t104 + t32 * t86;
-        let t295 = t32 * t104 - t30 * t103 + t33 * t86;
-        let t296 = t101 * t290;
-        let t297 = t102 * t291;
-        let t298 = t84 * t292;
+        let t276 = t170 * t135 * t136;
+        let t277 = t170 * t135 * t137;
+        let t278 = t19 * (t173 + t274);
+        let t279 = t170 * t136 * t137;
+        let t280 = t26 * t140;
+        let t281 = t26 * t141;
+        let t282 = t28 * t96 - t29 * t97 - t30 * t80;
+        let t283 = t29 * t96 - t31 * t97 + t32 * t80;
+        let t284 = t33 * t80 - t30 * t96 - t32 * t97;
+        let t285 = t28 * t98 + t29 * t99 - t30 * t82;
+        let t286 = t29 * t98 + t31 * t99 + t32 * t82;
+        let t287 = t32 * t99 - t30 * t98 + t33 * t82;
+        let t288 = t96 * t282;
+        let t289 = t97 * t283;
+        let t290 = t80 * t284;
+        let t291 = t98 * t282;
+        let t292 = t99 * t283;
+        let t293 = t82 * t284;
+        let t294 = t100 * t282;
+        let t295 = t101 * t283;
+        let t296 = t84 * t284;
+        let t297 = t98 * t285;
+        let t298 = t99 * t286;
         (
             t276,
             t277,
@@ -7519,29 +7527,29 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t320,
         t321,
     ) = {
-        let t299 = t103 * t290;
-        let t300 = t104 * t291;
-        let t301 = t86 * t292;
-        let t302 = t105 * t290;
-        let t303 = t106 * t291;
-        let t304 = t88 * t292;
-        let t305 = t103 * t293;
-        let t306 = t104 * t294;
-        let t307 = t86 * t295;
-        let t308 = t105 * t293;
-        let t309 = t106 * t294;
-        let t310 = t88 * t295;
-        let t311 = t148 * t148;
-        let t312 = t26 * (t190 + t311);
-        let t313 = t188 * t146 * t147;
-        let t314 = t188 * t146 * t148;
-        let t315 = t26 * (t191 + t311);
-        let t316 = t188 * t147 * t148;
-        let t317 = t34 * t151;
-        let t318 = t34 * t152;
-        let t319 = t37 * t109 - t38 * t110 + t201 * t102;
-        let t320 = t40 * t110 - t38 * t109 - t202 * t102;
-        let t321 = t39 * t109 - t41 * t110 + t203 * t102;
+        let t299 = t82 * t287;
+        let t300 = t100 * t285;
+        let t301 = t101 * t286;
+        let t302 = t84 * t287;
+        let t303 = t141 * t141;
+        let t304 = t26 * (t183 + t303);
+        let t305 = t181 * t139 * t140;
+        let t306 = t181 * t139 * t141;
+        let t307 = t26 * (t184 + t303);
+        let t308 = t181 * t140 * t141;
+        let t309 = t34 * t144;
+        let t310 = t34 * t145;
+        let t311 = t37 * t103 - t38 * t104 + t194 * t97;
+        let t312 = t40 * t104 - t38 * t103 - t195 * t97;
+        let t313 = t39 * t103 - t41 * t104 + t196 * t97;
+        let t314 = t37 * t105 - t38 * t106 - t194 * t99;
+        let t315 = t40 * t106 - t38 * t105 + t195 * t99;
+        let t316 = t39 * t105 - t41 * t106 - t196 * t99;
+        let t317 = t103 * t311;
+        let t318 = t104 * t312;
+        let t319 = t97 * t313;
+        let t320 = t105 * t311;
+        let t321 = t106 * t312;
         (
             t299,
             t300,
@@ -7593,29 +7601,29 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t343,
         t344,
     ) = {
-        let t322 = t37 * t111 - t38 * t112 - t201 * t104;
-        let t323 = t40 * t112 - t38 * t111 + t202 * t104;
-        let t324 = t39 * t111 - t41 * t112 - t203 * t104;
-        let t325 = t109 * t319;
-        let t326 = t110 * t320;
-        let t327 = t102 * t321;
-        let t328 = t111 * t319;
-        let t329 = t112 * t320;
-        let t330 = t104 * t321;
-        let t331 = t113 * t319;
-        let t332 = t114 * t320;
-        let t333 = t106 * t321;
-        let t334 = t111 * t322;
-        let t335 = t112 * t323;
-        let t336 = t104 * t324;
-        let t337 = t113 * t322;
-        let t338 = t114 * t323;
-        let t339 = t106 * t324;
-        let t340 = t152 * t152;
-        let t341 = t34 * (t198 + t340);
-        let t342 = t196 * t150 * t151;
-        let t343 = t196 * t150 * t152;
-        let t344 = t34 * (t199 + t340);
+        let t322 = t99 * t313;
+        let t323 = t107 * t311;
+        let t324 = t108 * t312;
+        let t325 = t101 * t313;
+        let t326 = t105 * t314;
+        let t327 = t106 * t315;
+        let t328 = t99 * t316;
+        let t329 = t107 * t314;
+        let t330 = t108 * t315;
+        let t331 = t101 * t316;
+        let t332 = t145 * t145;
+        let t333 = t34 * (t191 + t332);
+        let t334 = t189 * t143 * t144;
+        let t335 = t189 * t143 * t145;
+        let t336 = t34 * (t192 + t332);
+        let t337 = t189 * t144 * t145;
+        let t338 = t42 * t148;
+        let t339 = t42 * t149;
+        let t340 = t45 * t117 - t46 * t118 + t205 * t104;
+        let t341 = t48 * t118 - t46 * t117 - t206 * t104;
+        let t342 = t49 * t118 - t47 * t117 - t207 * t104;
+        let t343 = t45 * t119 + t46 * t120 + t205 * t106;
+        let t344 = t46 * t119 + t48 * t120 + t206 * t106;
         (
             t322,
             t323,
@@ -7667,29 +7675,29 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t366,
         t367,
     ) = {
-        let t345 = t196 * t151 * t152;
-        let t346 = t42 * t155;
-        let t347 = t42 * t156;
-        let t348 = t45 * t124 - t46 * t125 + t212 * t110;
-        let t349 = t48 * t125 - t46 * t124 - t213 * t110;
-        let t350 = t49 * t125 - t47 * t124 - t214 * t110;
-        let t351 = t45 * t126 + t46 * t127 + t212 * t112;
-        let t352 = t46 * t126 + t48 * t127 + t213 * t112;
-        let t353 = t47 * t126 + t49 * t127 + t214 * t112;
-        let t354 = t124 * t348;
-        let t355 = t125 * t349;
-        let t356 = t110 * t350;
-        let t357 = t126 * t348;
-        let t358 = t127 * t349;
-        let t359 = t112 * t350;
-        let t360 = t128 * t348;
-        let t361 = t129 * t349;
-        let t362 = t114 * t350;
-        let t363 = t126 * t351;
-        let t364 = t127 * t352;
-        let t365 = t112 * t353;
-        let t366 = t128 * t351;
-        let t367 = t129 * t352;
+        let t345 = t47 * t119 + t49 * t120 + t207 * t106;
+        let t346 = t117 * t340;
+        let t347 = t118 * t341;
+        let t348 = t104 * t342;
+        let t349 = t119 * t340;
+        let t350 = t120 * t341;
+        let t351 = t106 * t342;
+        let t352 = t121 * t340;
+        let t353 = t122 * t341;
+        let t354 = t108 * t342;
+        let t355 = t119 * t343;
+        let t356 = t120 * t344;
+        let t357 = t106 * t345;
+        let t358 = t121 * t343;
+        let t359 = t122 * t344;
+        let t360 = t108 * t345;
+        let t361 = t149 * t149;
+        let t362 = t42 * (t202 + t361);
+        let t363 = t200 * t147 * t148;
+        let t364 = t349 - t350 - t351 - t363;
+        let t365 = t200 * t147 * t149;
+        let t366 = t352 - t353 - t354 - t365;
+        let t367 = t42 * (t203 + t361);
         (
             t345,
             t346,
@@ -7741,41 +7749,43 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t389,
         t390,
     ) = {
-        let t368 = t114 * t353;
-        let t369 = t156 * t156;
-        let t370 = t42 * (t209 + t369);
-        let t371 = t207 * t154 * t155;
-        let t372 = t357 - t358 - t359 - t371;
-        let t373 = t207 * t154 * t156;
-        let t374 = t360 - t361 - t362 - t373;
-        let t375 = t42 * (t210 + t369);
-        let t376 = t207 * t155 * t156;
-        let t377 = t366 + t367 + t368 - t376;
-        let t378 = t223 - nalgebra::convert::<f64, T>(0.0036234897721241777_f64) - t222
-            + t230 + t259 + t288 + t317 + t346;
-        let t379 = t223 - t222 + t230 + t259 + t288 + t317 + t346;
-        let t380 = t131 * (t157 + t160 + t170 + t178 + t189 + t197 + t208);
-        let t381 = t1 + t158 + t163 + t167 + t168 + t173 + t174 + t175 + t176 + t181
-            - t185 + t186 - t187 + t192 + t193 + t194 + t195 + t200 + t204 + t205 - t206
-            + t211 + t215 + t216 + t217 - t380;
-        let t382 = t157 - nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t160
-            + t170 + t178 + t189 + t197 + t208;
-        let t383 = t160 + t170 + t178 + t189 + t197 + t208;
-        let t384 = t223 + t230 + t259 + t288 + t317 + t346;
-        let t385 = t2 * t136 + t231 + t260 + t289 + t318 + t347;
-        let t386 = t58 * t59 * t224 - t58 * t60 * t225 + t56 * t226 - t159 * t134 * t135
-            + t241 - t242 + t243 - t255 + t270 + t271 - t272 - t284 + t299 + t300 + t301
-            - t313 + t328 + t329 - t330 - t342 + t357 - t358 - t359 - t371;
-        let t387 = t57
-            * (t246 - t60 * t224 - t59 * t225 - t159 * t135 * t136 - t244 - t245 - t256
-                - t273 + t274 - t275 - t285 + t302 + t303 + t304 - t314 + t331 + t332
-                - t333 - t343 + t360 - t361 - t362 - t373);
-        let t388 = t56
-            * (t251 - t60 * t227 - t59 * t228 - t159 * t134 * t136 - t250 + t252 - t258
-                - t279 + t280 - t281 - t287 + t308 + t309 + t310 - t316 + t337 + t338
-                - t339 - t345 + t366 + t367 + t368 - t376);
-        let t389 = t53 * t57 * t383;
-        let t390 = t53 * t56 * t384;
+        let t368 = t200 * t148 * t149;
+        let t369 = t358 + t359 + t360 - t368;
+        let t370 = t215 - nalgebra::convert::<f64, T>(0.0036234897721241777_f64) - t214
+            + t222 + t251 + t280 + t309 + t338;
+        let t371 = t215 - t214 + t222 + t251 + t280 + t309 + t338;
+        let t372 = t124 * (t150 + t153 + t163 + t171 + t182 + t190 + t201);
+        let t373 = t1 + t151 + t156 + t160 + t161 + t166 + t167 + t168 + t169 + t174
+            - t178 + t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199
+            + t204 + t208 + t209 + t210 - t372;
+        let t374 = t150 - nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t153
+            + t163 + t171 + t182 + t190 + t201;
+        let t375 = t153 + t163 + t171 + t182 + t190 + t201;
+        let t376 = t215 + t222 + t251 + t280 + t309 + t338;
+        let t377 = t2 * t129 + t223 + t252 + t281 + t310 + t339;
+        let t378 = t57 * t58.1 * t216 - t57 * t58.0 * t217 + t55 * t218
+            - t152 * t127 * t128 + t233 - t234 + t235 - t247 + t262 + t263 - t264 - t276
+            + t291 + t292 + t293 - t305 + t320 + t321 - t322 - t334 + t349 - t350 - t351
+            - t363;
+        let t379 = t56
+            * (t238 - t58.0 * t216 - t58.1 * t217 - t152 * t128 * t129 - t236 - t237
+                - t248 - t265 + t266 - t267 - t277 + t294 + t295 + t296 - t306 + t323
+                + t324 - t325 - t335 + t352 - t353 - t354 - t365);
+        let t380 = t55
+            * (t243 - t58.0 * t219 - t58.1 * t220 - t152 * t127 * t129 - t242 + t244
+                - t250 - t271 + t272 - t273 - t279 + t300 + t301 + t302 - t308 + t329
+                + t330 - t331 - t337 + t358 + t359 + t360 - t368);
+        let t381 = t53 * t56 * t375;
+        let t382 = t53 * t55 * t376;
+        let t383 = t380 - t379 - t381 + t382;
+        let t384 = t55 * t377 - nalgebra::convert::<f64, T>(5.94509_f64) * t55;
+        let t385 = t56 * t377 - nalgebra::convert::<f64, T>(5.94509_f64) * t56;
+        let t386 = t59 * t57 * t58.1 * t58.0 - t57 * t58.0 * t64;
+        let t387 = t55 * t58.0 * t64 - t58.1 * t63;
+        let t388 = t57 * t58.0 * t63
+            - nalgebra::convert::<f64, T>(0.316_f64) * t55 * t57 * t58.0 * t58.0;
+        let t389 = nalgebra::convert::<f64, T>(10.129999999999999_f64);
+        let t390 = t163 + t171 + t182 + t190 + t201;
         (
             t368,
             t369,
@@ -7827,42 +7837,41 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t412,
         t413,
     ) = {
-        let t391 = t388 - t387 - t389 + t390;
-        let t392 = t56 * t385 - nalgebra::convert::<f64, T>(5.94509_f64) * t56;
-        let t393 = t57 * t385 - nalgebra::convert::<f64, T>(5.94509_f64) * t57;
-        let t394 = t61 * t58 * t59 * t60 - t58 * t60 * t66;
-        let t395 = t56 * t60 * t66 - t59 * t65;
-        let t396 = t58 * t60 * t65
-            - nalgebra::convert::<f64, T>(0.316_f64) * t56 * t58 * t60 * t60;
-        let t397 = nalgebra::convert::<f64, T>(10.129999999999999_f64);
-        let t398 = t170 + t178 + t189 + t197 + t208;
-        let t399 = t230 + t259 + t288 + t317 + t346;
-        let t400 = t231 + t260 + t289 + t318 + t347;
-        let t401 = t241 - t242 + t243 - t255 + t270 + t271 - t272 - t284 + t299 + t300
-            + t301 - t313 + t328 + t329 - t330 - t342 + t357 - t358 - t359 - t371;
-        let t402 = t246 - t244 - t245 - t256 - t273 + t274 - t275 - t285 + t302 + t303
-            + t304 - t314 + t331 + t332 - t333 - t343 + t360 - t361 - t362 - t373;
-        let t403 = t251 - t250 + t252 - t258 - t279 + t280 - t281 - t287 + t308 + t309
-            + t310 - t316 + t337 + t338 - t339 - t345 + t366 + t367 + t368 - t376;
-        let t404 = t56 * t60 * t402;
-        let t405 = t58 * t60 * t403;
-        let t406 = t59
-            * (t173 + t174 + t175 + t176 + t181 - t185 + t186 - t187 + t192 + t193 + t194
-                + t195 + t200 + t204 + t205 - t206 + t211 + t215 + t216 + t217);
-        let t407 = t395 * t398;
-        let t408 = t394 * t399;
-        let t409 = t56 * t60
-            * (t238 + t239 + t240 + t254 + t267 + t268 + t269 + t283 + t296 - t297 + t298
-                + t312 + t325 + t326 + t327 + t341 + t354 + t355 - t356 + t370)
-            + t58 * t60 * t401 + t59 * t402 + t396 * t399 - t395 * t400;
-        let t410 = t56 * t60 * t401
-            + t58 * t60
-                * (t247 + t248 + t249 + t257 + t276 + t277 - t278 + t286 + t305 + t306
-                    + t307 + t315 + t334 + t335 - t336 + t344 + t363 + t364 + t365
-                    + t375) + t59 * t403 + t394 * t400 - t396 * t398;
-        let t411 = t404 + t405 + t406 + t407 - t408;
-        let t412 = t397 * t394 - ((t59 * t399 - t58 * t60 * t400));
-        let t413 = t397 * t395 - ((t56 * t60 * t400 - t59 * t398));
+        let t391 = t222 + t251 + t280 + t309 + t338;
+        let t392 = t223 + t252 + t281 + t310 + t339;
+        let t393 = t233 - t234 + t235 - t247 + t262 + t263 - t264 - t276 + t291 + t292
+            + t293 - t305 + t320 + t321 - t322 - t334 + t349 - t350 - t351 - t363;
+        let t394 = t238 - t236 - t237 - t248 - t265 + t266 - t267 - t277 + t294 + t295
+            + t296 - t306 + t323 + t324 - t325 - t335 + t352 - t353 - t354 - t365;
+        let t395 = t243 - t242 + t244 - t250 - t271 + t272 - t273 - t279 + t300 + t301
+            + t302 - t308 + t329 + t330 - t331 - t337 + t358 + t359 + t360 - t368;
+        let t396 = t55 * t58.0 * t394;
+        let t397 = t57 * t58.0 * t395;
+        let t398 = t58.1
+            * (t166 + t167 + t168 + t169 + t174 - t178 + t179 - t180 + t185 + t186 + t187
+                + t188 + t193 + t197 + t198 - t199 + t204 + t208 + t209 + t210);
+        let t399 = t387 * t390;
+        let t400 = t386 * t391;
+        let t401 = t55 * t58.0
+            * (t230 + t231 + t232 + t246 + t259 + t260 + t261 + t275 + t288 - t289 + t290
+                + t304 + t317 + t318 + t319 + t333 + t346 + t347 - t348 + t362)
+            + t57 * t58.0 * t393 + t58.1 * t394 + t388 * t391 - t387 * t392;
+        let t402 = t55 * t58.0 * t393
+            + t57 * t58.0
+                * (t239 + t240 + t241 + t249 + t268 + t269 - t270 + t278 + t297 + t298
+                    + t299 + t307 + t326 + t327 - t328 + t336 + t355 + t356 + t357
+                    + t367) + t58.1 * t395 + t386 * t392 - t388 * t390;
+        let t403 = t396 + t397 + t398 + t399 - t400;
+        let t404 = t389 * t386 - ((t58.1 * t391 - t57 * t58.0 * t392));
+        let t405 = t389 * t387 - ((t55 * t58.0 * t392 - t58.1 * t390));
+        let t406 = t389 * t388 - ((t57 * t58.0 * t390 - t55 * t58.0 * t391));
+        let t407 = t58.0 * t65.0 * t76 - t69 * t77;
+        let t408 = t67 * t77 + t58.0 * t65.0 * t75;
+        let t409 = t69 * t75 + t67 * t76;
+        let t410 = nalgebra::convert::<f64, T>(7.7299999999999995_f64);
+        let t411 = t171 + t182 + t190 + t201;
+        let t412 = t251 + t280 + t309 + t338;
+        let t413 = t252 + t281 + t310 + t339;
         (
             t391,
             t392,
@@ -7914,41 +7923,43 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t435,
         t436,
     ) = {
-        let t414 = t397 * t396 - ((t58 * t60 * t398 - t56 * t60 * t399));
-        let t415 = t60 * t68 * t79 - t72 * t80;
-        let t416 = t70 * t80 + t60 * t68 * t78;
-        let t417 = t72 * t78 + t70 * t79;
-        let t418 = nalgebra::convert::<f64, T>(7.7299999999999995_f64);
-        let t419 = t178 + t189 + t197 + t208;
-        let t420 = t259 + t288 + t317 + t346;
-        let t421 = t260 + t289 + t318 + t347;
-        let t422 = t270 + t271 - t272 - t284 + t299 + t300 + t301 - t313 + t328 + t329
-            - t330 - t342 + t357 - t358 - t359 - t371;
-        let t423 = t274 - t273 - t275 - t285 + t302 + t303 + t304 - t314 + t331 + t332
-            - t333 - t343 + t360 - t361 - t362 - t373;
-        let t424 = t280 - t279 - t281 - t287 + t308 + t309 + t310 - t316 + t337 + t338
-            - t339 - t345 + t366 + t367 + t368 - t376;
-        let t425 = t70 * t423;
-        let t426 = t72 * t424;
-        let t427 = t60 * t68
-            * (t181 - t185 + t186 - t187 + t192 + t193 + t194 + t195 + t200 + t204 + t205
-                - t206 + t211 + t215 + t216 + t217);
-        let t428 = t416 * t419;
-        let t429 = t415 * t420;
-        let t430 = t72 * t422
-            - t70
-                * (t267 + t268 + t269 + t283 + t296 - t297 + t298 + t312 + t325 + t326
-                    + t327 + t341 + t354 + t355 - t356 + t370) + t60 * t68 * t423
-            + t417 * t420 + t416 * t421;
-        let t431 = t72
-            * (t276 + t277 - t278 + t286 + t305 + t306 + t307 + t315 + t334 + t335 - t336
-                + t344 + t363 + t364 + t365 + t375) - t70 * t422 + t60 * t68 * t424
-            + t415 * t421 - t417 * t419;
-        let t432 = t426 - t425 + t427 - t428 - t429;
-        let t433 = t418 * t415 - ((t60 * t68 * t420 - t72 * t421));
-        let t434 = (t70 * t421 + t60 * t68 * t419) - t418 * t416;
-        let t435 = t418 * t417 - ((t72 * t419 + t70 * t420));
-        let t436 = t88 * t97 - t86 * t98;
+        let t414 = t262 + t263 - t264 - t276 + t291 + t292 + t293 - t305 + t320 + t321
+            - t322 - t334 + t349 - t350 - t351 - t363;
+        let t415 = t266 - t265 - t267 - t277 + t294 + t295 + t296 - t306 + t323 + t324
+            - t325 - t335 + t352 - t353 - t354 - t365;
+        let t416 = t272 - t271 - t273 - t279 + t300 + t301 + t302 - t308 + t329 + t330
+            - t331 - t337 + t358 + t359 + t360 - t368;
+        let t417 = t67 * t415;
+        let t418 = t69 * t416;
+        let t419 = t58.0 * t65.0
+            * (t174 - t178 + t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198
+                - t199 + t204 + t208 + t209 + t210);
+        let t420 = t408 * t411;
+        let t421 = t407 * t412;
+        let t422 = t69 * t414
+            - t67
+                * (t259 + t260 + t261 + t275 + t288 - t289 + t290 + t304 + t317 + t318
+                    + t319 + t333 + t346 + t347 - t348 + t362) + t58.0 * t65.0 * t415
+            + t409 * t412 + t408 * t413;
+        let t423 = t69
+            * (t268 + t269 - t270 + t278 + t297 + t298 + t299 + t307 + t326 + t327 - t328
+                + t336 + t355 + t356 + t357 + t367) - t67 * t414 + t58.0 * t65.0 * t416
+            + t407 * t413 - t409 * t411;
+        let t424 = t418 - t417 + t419 - t420 - t421;
+        let t425 = t410 * t407 - ((t58.0 * t65.0 * t412 - t69 * t413));
+        let t426 = (t67 * t413 + t58.0 * t65.0 * t411) - t410 * t408;
+        let t427 = t410 * t409 - ((t69 * t411 + t67 * t412));
+        let t428 = t84 * t93 - t82 * t94;
+        let t429 = t80 * t94 - t84 * t92;
+        let t430 = t82 * t92 - t80 * t93;
+        let t431 = nalgebra::convert::<f64, T>(5.13_f64);
+        let t432 = t182 + t190 + t201;
+        let t433 = t280 + t309 + t338;
+        let t434 = t281 + t310 + t339;
+        let t435 = t291 + t292 + t293 - t305 + t320 + t321 - t322 - t334 + t349 - t350
+            - t351 - t363;
+        let t436 = t294 + t295 + t296 - t306 + t323 + t324 - t325 - t335 + t352 - t353
+            - t354 - t365;
         (
             t414,
             t415,
@@ -8000,39 +8011,37 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t458,
         t459,
     ) = {
-        let t437 = t84 * t98 - t88 * t96;
-        let t438 = t86 * t96 - t84 * t97;
-        let t439 = nalgebra::convert::<f64, T>(5.13_f64);
-        let t440 = t189 + t197 + t208;
-        let t441 = t288 + t317 + t346;
-        let t442 = t289 + t318 + t347;
-        let t443 = t299 + t300 + t301 - t313 + t328 + t329 - t330 - t342 + t357 - t358
-            - t359 - t371;
-        let t444 = t302 + t303 + t304 - t314 + t331 + t332 - t333 - t343 + t360 - t361
-            - t362 - t373;
-        let t445 = t308 + t309 + t310 - t316 + t337 + t338 - t339 - t345 + t366 + t367
-            + t368 - t376;
-        let t446 = t84 * t444;
-        let t447 = t86 * t445;
-        let t448 = t88
-            * (t192 + t193 + t194 + t195 + t200 + t204 + t205 - t206 + t211 + t215 + t216
-                + t217);
-        let t449 = t437 * t440;
-        let t450 = t436 * t441;
-        let t451 = t84
-            * (t296 - t297 + t298 + t312 + t325 + t326 + t327 + t341 + t354 + t355 - t356
-                + t370) + t86 * t443 + t88 * t444 + t438 * t441 - t437 * t442;
-        let t452 = t84 * t443
-            + t86
-                * (t305 + t306 + t307 + t315 + t334 + t335 - t336 + t344 + t363 + t364
-                    + t365 + t375) + t88 * t445 + t436 * t442 - t438 * t440;
-        let t453 = t446 + t447 + t448 + t449 - t450;
-        let t454 = t439 * t436 - ((t88 * t441 - t86 * t442));
-        let t455 = t439 * t437 - ((t84 * t442 - t88 * t440));
-        let t456 = t439 * t438 - ((t86 * t440 - t84 * t441));
-        let t457 = t97 * t106 - t98 * t104;
-        let t458 = t98 * t102 + t96 * t106;
-        let t459 = t96 * t104 + t97 * t102;
+        let t437 = t300 + t301 + t302 - t308 + t329 + t330 - t331 - t337 + t358 + t359
+            + t360 - t368;
+        let t438 = t80 * t436;
+        let t439 = t82 * t437;
+        let t440 = t84
+            * (t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204 + t208 + t209
+                + t210);
+        let t441 = t429 * t432;
+        let t442 = t428 * t433;
+        let t443 = t80
+            * (t288 - t289 + t290 + t304 + t317 + t318 + t319 + t333 + t346 + t347 - t348
+                + t362) + t82 * t435 + t84 * t436 + t430 * t433 - t429 * t434;
+        let t444 = t80 * t435
+            + t82
+                * (t297 + t298 + t299 + t307 + t326 + t327 - t328 + t336 + t355 + t356
+                    + t357 + t367) + t84 * t437 + t428 * t434 - t430 * t432;
+        let t445 = t438 + t439 + t440 + t441 - t442;
+        let t446 = t431 * t428 - ((t84 * t433 - t82 * t434));
+        let t447 = t431 * t429 - ((t80 * t434 - t84 * t432));
+        let t448 = t431 * t430 - ((t82 * t432 - t80 * t433));
+        let t449 = t93 * t101 - t94 * t99;
+        let t450 = t94 * t97 + t92 * t101;
+        let t451 = t92 * t99 + t93 * t97;
+        let t452 = nalgebra::convert::<f64, T>(3.23_f64);
+        let t453 = t190 + t201;
+        let t454 = t309 + t338;
+        let t455 = t310 + t339;
+        let t456 = t320 + t321 - t322 - t334 + t349 - t350 - t351 - t363;
+        let t457 = t323 + t324 - t325 - t335 + t352 - t353 - t354 - t365;
+        let t458 = t329 + t330 - t331 - t337 + t358 + t359 + t360 - t368;
+        let t459 = t97 * t457;
         (
             t437,
             t438,
@@ -8084,32 +8093,34 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t481,
         t482,
     ) = {
-        let t460 = nalgebra::convert::<f64, T>(3.23_f64);
-        let t461 = t197 + t208;
-        let t462 = t317 + t346;
-        let t463 = t318 + t347;
-        let t464 = t328 + t329 - t330 - t342 + t357 - t358 - t359 - t371;
-        let t465 = t331 + t332 - t333 - t343 + t360 - t361 - t362 - t373;
-        let t466 = t337 + t338 - t339 - t345 + t366 + t367 + t368 - t376;
-        let t467 = t102 * t465;
-        let t468 = t104 * t466;
-        let t469 = t106 * (t200 + t204 + t205 - t206 + t211 + t215 + t216 + t217);
-        let t470 = t458 * t461;
-        let t471 = t457 * t462;
-        let t472 = t104 * t464
-            - t102 * (t325 + t326 + t327 + t341 + t354 + t355 - t356 + t370)
-            + t106 * t465 + t459 * t462 + t458 * t463;
-        let t473 = t104 * (t334 + t335 - t336 + t344 + t363 + t364 + t365 + t375)
-            - t102 * t464 + t106 * t466 + t457 * t463 - t459 * t461;
-        let t474 = t468 - t467 + t469 - t470 - t471;
-        let t475 = t460 * t457 - ((t106 * t462 - t104 * t463));
-        let t476 = (t102 * t463 + t106 * t461) - t460 * t458;
-        let t477 = t460 * t459 - ((t104 * t461 + t102 * t462));
-        let t478 = t112 * t121 - t114 * t120;
-        let t479 = t114 * t119 - t110 * t121;
-        let t480 = t110 * t120 - t112 * t119;
-        let t481 = t110 * t374;
-        let t482 = t112 * t377;
+        let t460 = t99 * t458;
+        let t461 = t101 * (t193 + t197 + t198 - t199 + t204 + t208 + t209 + t210);
+        let t462 = t450 * t453;
+        let t463 = t449 * t454;
+        let t464 = t99 * t456
+            - t97 * (t317 + t318 + t319 + t333 + t346 + t347 - t348 + t362) + t101 * t457
+            + t451 * t454 + t450 * t455;
+        let t465 = t99 * (t326 + t327 - t328 + t336 + t355 + t356 + t357 + t367)
+            - t97 * t456 + t101 * t458 + t449 * t455 - t451 * t453;
+        let t466 = t460 - t459 + t461 - t462 - t463;
+        let t467 = t452 * t449 - ((t101 * t454 - t99 * t455));
+        let t468 = (t97 * t455 + t101 * t453) - t452 * t450;
+        let t469 = t452 * t451 - ((t99 * t453 + t97 * t454));
+        let t470 = t106 * t115 - t108 * t114;
+        let t471 = t108 * t113 - t104 * t115;
+        let t472 = t104 * t114 - t106 * t113;
+        let t473 = t104 * t366;
+        let t474 = t106 * t369;
+        let t475 = t108 * (t204 + t208 + t209 + t210);
+        let t476 = t42 * t147 * t471;
+        let t477 = t200 * t148 * t470;
+        let t478 = t42 * t148 * t472 - t104 * (t346 + t347 - t348 + t362) - t106 * t364
+            - t108 * t366 - t200 * t149 * t471;
+        let t479 = t42 * t149 * t470 - t104 * t364 - t106 * (t355 + t356 + t357 + t367)
+            - t108 * t369 - t200 * t147 * t472;
+        let t480 = t476 - t473 - t474 - t475 - t477;
+        let t481 = t42 * t470 - ((t42 * t106 * t149 - t200 * t108 * t148));
+        let t482 = t42 * t471 - ((t42 * t108 * t147 - t200 * t104 * t149));
         (
             t460,
             t461,
@@ -8161,40 +8172,44 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t504,
         t505,
     ) = {
-        let t483 = t114 * (t211 + t215 + t216 + t217);
-        let t484 = t42 * t154 * t479;
-        let t485 = t207 * t155 * t478;
-        let t486 = t42 * t155 * t480 - t110 * (t354 + t355 - t356 + t370) - t112 * t372
-            - t114 * t374 - t207 * t156 * t479;
-        let t487 = t42 * t156 * t478 - t110 * t372 - t112 * (t363 + t364 + t365 + t375)
-            - t114 * t377 - t207 * t154 * t480;
-        let t488 = t484 - t481 - t482 - t483 - t485;
-        let t489 = t42 * t478 - ((t42 * t112 * t156 - t207 * t114 * t155));
-        let t490 = t42 * t479 - ((t42 * t114 * t154 - t207 * t110 * t156));
-        let t491 = t42 * t480 - ((t42 * t110 * t155 - t207 * t112 * t154));
-        let t492 = t388 - t387 - t389 + t390 - t131 * t393;
-        let t493 = t404 + t405 + t406 + t407 - t408 - t131 * t413;
-        let t494 = t56 * t410 - t57 * t409 - t132 * t56 * t412 - t53 * t57 * t413
-            + t52 * t56 * t414;
-        let t495 = t426 - t425 + t427 - t428 - t429 - t131 * t434;
-        let t496 = t56 * t431 - t57 * t430 - t132 * t56 * t433 - t53 * t57 * t434
-            + t52 * t56 * t435;
-        let t497 = t56 * t60 * t430 + t58 * t60 * t431 + t59 * t432 + t394 * t433
-            + t395 * t434 + t396 * t435;
-        let t498 = t446 + t447 + t448 + t449 - t450 - t131 * t455;
-        let t499 = t56 * t452 - t57 * t451 - t132 * t56 * t454 - t53 * t57 * t455
-            + t52 * t56 * t456;
-        let t500 = t56 * t60 * t451 + t58 * t60 * t452 + t59 * t453 + t394 * t454
-            + t395 * t455 + t396 * t456;
-        let t501 = t72 * t452 - t70 * t451 + t60 * t68 * t453 + t415 * t454 - t416 * t455
-            + t417 * t456;
-        let t502 = t468 - t467 + t469 - t470 - t471 - t131 * t476;
-        let t503 = t56 * t473 - t57 * t472 - t132 * t56 * t475 - t53 * t57 * t476
-            + t52 * t56 * t477;
-        let t504 = t56 * t60 * t472 + t58 * t60 * t473 + t59 * t474 + t394 * t475
-            + t395 * t476 + t396 * t477;
-        let t505 = t72 * t473 - t70 * t472 + t60 * t68 * t474 + t415 * t475 - t416 * t476
-            + t417 * t477;
+        let t483 = t42 * t472 - ((t42 * t104 * t148 - t200 * t106 * t147));
+        let t484 = t380 - t379 - t381 + t382 - t124 * t385;
+        let t485 = t396 + t397 + t398 + t399 - t400 - t124 * t405;
+        let t486 = t55 * t402 - t56 * t401 - t125 * t55 * t404 - t53 * t56 * t405
+            + t52 * t55 * t406;
+        let t487 = t418 - t417 + t419 - t420 - t421 - t124 * t426;
+        let t488 = t55 * t423 - t56 * t422 - t125 * t55 * t425 - t53 * t56 * t426
+            + t52 * t55 * t427;
+        let t489 = t55 * t58.0 * t422 + t57 * t58.0 * t423 + t58.1 * t424 + t386 * t425
+            + t387 * t426 + t388 * t427;
+        let t490 = t438 + t439 + t440 + t441 - t442 - t124 * t447;
+        let t491 = t55 * t444 - t56 * t443 - t125 * t55 * t446 - t53 * t56 * t447
+            + t52 * t55 * t448;
+        let t492 = t55 * t58.0 * t443 + t57 * t58.0 * t444 + t58.1 * t445 + t386 * t446
+            + t387 * t447 + t388 * t448;
+        let t493 = t69 * t444 - t67 * t443 + t58.0 * t65.0 * t445 + t407 * t446
+            - t408 * t447 + t409 * t448;
+        let t494 = t460 - t459 + t461 - t462 - t463 - t124 * t468;
+        let t495 = t55 * t465 - t56 * t464 - t125 * t55 * t467 - t53 * t56 * t468
+            + t52 * t55 * t469;
+        let t496 = t55 * t58.0 * t464 + t57 * t58.0 * t465 + t58.1 * t466 + t386 * t467
+            + t387 * t468 + t388 * t469;
+        let t497 = t69 * t465 - t67 * t464 + t58.0 * t65.0 * t466 + t407 * t467
+            - t408 * t468 + t409 * t469;
+        let t498 = t80 * t464 + t82 * t465 + t84 * t466 + t428 * t467 + t429 * t468
+            + t430 * t469;
+        let t499 = t476 - t473 - t474 - t475 - t477 - t124 * t482;
+        let t500 = t55 * t479 - t56 * t478 - t125 * t55 * t481 - t53 * t56 * t482
+            + t52 * t55 * t483;
+        let t501 = t55 * t58.0 * t478 + t57 * t58.0 * t479 + t58.1 * t480 + t386 * t481
+            + t387 * t482 + t388 * t483;
+        let t502 = t69 * t479 - t67 * t478 + t58.0 * t65.0 * t480 + t407 * t481
+            - t408 * t482 + t409 * t483;
+        let t503 = t80 * t478 + t82 * t479 + t84 * t480 + t428 * t481 + t429 * t482
+            + t430 * t483;
+        let t504 = t99 * t479 - t97 * t478 + t101 * t480 + t449 * t481 - t450 * t482
+            + t451 * t483;
+        let t505 = t212.1 * t212.1;
         (
             t483,
             t484,
@@ -8221,189 +8236,137 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t505,
         )
     };
-    let (
-        t506,
-        t507,
-        t508,
-        t509,
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-        t523,
-    ) = {
-        let t506 = t84 * t472 + t86 * t473 + t88 * t474 + t436 * t475 + t437 * t476
-            + t438 * t477;
-        let t507 = t484 - t481 - t482 - t483 - t485 - t131 * t490;
-        let t508 = t56 * t487 - t57 * t486 - t132 * t56 * t489 - t53 * t57 * t490
-            + t52 * t56 * t491;
-        let t509 = t56 * t60 * t486 + t58 * t60 * t487 + t59 * t488 + t394 * t489
-            + t395 * t490 + t396 * t491;
-        let t510 = t72 * t487 - t70 * t486 + t60 * t68 * t488 + t415 * t489 - t416 * t490
-            + t417 * t491;
-        let t511 = t84 * t486 + t86 * t487 + t88 * t488 + t436 * t489 + t437 * t490
-            + t438 * t491;
-        let t512 = t104 * t487 - t102 * t486 + t106 * t488 + t457 * t489 - t458 * t490
-            + t459 * t491;
-        let t513 = t219 * t219;
-        let t514 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
-        let t515 = t220 * t220;
-        let t516 = t220 * (t219 * t221 - t220 * t378)
-            - t219 * (t220 * t221 + t219 * t378);
-        let t517 = t220 * (t219 * t382 - t220 * t379)
-            - t219 * (t219 * t379 + t220 * t382);
-        let t518 = t219 * (t219 * t392 - t220 * t393)
-            + t220 * (t220 * t392 + t219 * t393);
-        let t519 = t219 * (t219 * t412 - t220 * t413)
-            + t220 * (t220 * t412 + t219 * t413);
-        let t520 = t219 * (t219 * t433 - t220 * t434)
-            + t220 * (t220 * t433 + t219 * t434);
-        let t521 = t219 * (t219 * t454 - t220 * t455)
-            + t220 * (t220 * t454 + t219 * t455);
-        let t522 = t219 * (t219 * t475 - t220 * t476)
-            + t220 * (t220 * t475 + t219 * t476);
-        let t523 = t219 * (t219 * t489 - t220 * t490)
-            + t220 * (t220 * t489 + t219 * t490);
-        (
-            t506,
-            t507,
-            t508,
-            t509,
-            t510,
-            t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
-            t523,
-        )
+    let (t506, t507, t508, t509, t510, t511, t512, t513, t514, t515) = {
+        let t506 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
+        let t507 = t212.0 * t212.0;
+        let t508 = t212.0 * (t212.1 * t213 - t212.0 * t370)
+            - t212.1 * (t212.0 * t213 + t212.1 * t370);
+        let t509 = t212.0 * (t212.1 * t374 - t212.0 * t371)
+            - t212.1 * (t212.1 * t371 + t212.0 * t374);
+        let t510 = t212.1 * (t212.1 * t384 - t212.0 * t385)
+            + t212.0 * (t212.0 * t384 + t212.1 * t385);
+        let t511 = t212.1 * (t212.1 * t404 - t212.0 * t405)
+            + t212.0 * (t212.0 * t404 + t212.1 * t405);
+        let t512 = t212.1 * (t212.1 * t425 - t212.0 * t426)
+            + t212.0 * (t212.0 * t425 + t212.1 * t426);
+        let t513 = t212.1 * (t212.1 * t446 - t212.0 * t447)
+            + t212.0 * (t212.0 * t446 + t212.1 * t447);
+        let t514 = t212.1 * (t212.1 * t467 - t212.0 * t468)
+            + t212.0 * (t212.0 * t467 + t212.1 * t468);
+        let t515 = t212.1 * (t212.1 * t481 - t212.0 * t482)
+            + t212.0 * (t212.0 * t481 + t212.1 * t482);
+        (t506, t507, t508, t509, t510, t511, t512, t513, t514, t515)
     };
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 0)] = t219 * (t219 * (t218 + t514 * t513) + t514 * t219 * t515)
-        + t220 * (t514 * t220 * t513 + t220 * (t218 + t514 * t515));
-    out0[(0, 1)] = t516;
-    out0[(0, 2)] = t517;
-    out0[(0, 3)] = t518;
-    out0[(0, 4)] = t519;
-    out0[(0, 5)] = t520;
-    out0[(0, 6)] = t521;
-    out0[(0, 7)] = t522;
-    out0[(0, 8)] = t523;
-    out0[(1, 0)] = t516;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.5544154343580163_f64) + t158 + t163
-        + t167 + t168 + t173 + t174 + t175 + t176 + t181 - t185 + t186 - t187 + t192
-        + t193 + t194 + t195 + t200 + t204 + t205 - t206 + t211 + t215 + t216 + t217;
-    out0[(1, 2)] = t381;
-    out0[(1, 3)] = t391;
-    out0[(1, 4)] = t411;
-    out0[(1, 5)] = t432;
-    out0[(1, 6)] = t453;
-    out0[(1, 7)] = t474;
-    out0[(1, 8)] = t488;
-    out0[(2, 0)] = t517;
-    out0[(2, 1)] = t381;
-    out0[(2, 2)] = t1 + t158 + t163 + t167 + t168 + t173 + t174 + t175 + t176 + t181
-        - t185 + t186 - t187 + t192 + t193 + t194 + t195 + t200 + t204 + t205 - t206
-        + t211 + t215 + t216 + t217 - t380 - t131 * t382;
-    out0[(2, 3)] = t492;
-    out0[(2, 4)] = t493;
-    out0[(2, 5)] = t495;
-    out0[(2, 6)] = t498;
-    out0[(2, 7)] = t502;
-    out0[(2, 8)] = t507;
-    out0[(3, 0)] = t518;
-    out0[(3, 1)] = t391;
-    out0[(3, 2)] = t492;
-    out0[(3, 3)] = t56
-        * (t56
-            * (t58 * t59 * t227 - t58 * t60 * t228
-                + t56 * (t6 * t58 * t59 + t166 * t58 * t60 + t8 * t56)
-                + t2 * (t162 + t229) + t247 + t248 + t249 + t257 + t276 + t277 - t278
-                + t286 + t305 + t306 + t307 + t315 + t334 + t335 - t336 + t344 + t363
-                + t364 + t365 + t375) - t57 * t386 - t132 * t56 * t385
-            - t131 * t56 * t383)
-        - t57
-            * (t56 * t386
-                - t57
-                    * (t56 * t59 * t224 - t56 * t60 * t225 - t57 * t226
-                        + t2 * (t161 + t229) + t238 + t239 + t240 + t254 + t267 + t268
-                        + t269 + t283 + t296 - t297 + t298 + t312 + t325 + t326 + t327
-                        + t341 + t354 + t355 - t356 + t370) + t52 * t56 * t384
-                + t132 * t57 * t385) - t132 * t56 * t392 - t53 * t57 * t393
-        + t52 * t56
-            * (nalgebra::convert::<f64, T>(1.6476_f64) * t56
-                - ((t56 * t383 + t57 * t384)));
-    out0[(3, 4)] = t494;
-    out0[(3, 5)] = t496;
-    out0[(3, 6)] = t499;
-    out0[(3, 7)] = t503;
-    out0[(3, 8)] = t508;
-    out0[(4, 0)] = t519;
-    out0[(4, 1)] = t411;
-    out0[(4, 2)] = t493;
-    out0[(4, 3)] = t494;
-    out0[(4, 4)] = t56 * t60 * t409 + t58 * t60 * t410 + t59 * t411 + t394 * t412
-        + t395 * t413 + t396 * t414;
-    out0[(4, 5)] = t497;
-    out0[(4, 6)] = t500;
-    out0[(4, 7)] = t504;
-    out0[(4, 8)] = t509;
-    out0[(5, 0)] = t520;
-    out0[(5, 1)] = t432;
-    out0[(5, 2)] = t495;
-    out0[(5, 3)] = t496;
-    out0[(5, 4)] = t497;
-    out0[(5, 5)] = t72 * t431 - t70 * t430 + t60 * t68 * t432 + t415 * t433 - t416 * t434
-        + t417 * t435;
-    out0[(5, 6)] = t501;
-    out0[(5, 7)] = t505;
-    out0[(5, 8)] = t510;
-    out0[(6, 0)] = t521;
-    out0[(6, 1)] = t453;
-    out0[(6, 2)] = t498;
-    out0[(6, 3)] = t499;
-    out0[(6, 4)] = t500;
-    out0[(6, 5)] = t501;
-    out0[(6, 6)] = t84 * t451 + t86 * t452 + t88 * t453 + t436 * t454 + t437 * t455
-        + t438 * t456;
-    out0[(6, 7)] = t506;
-    out0[(6, 8)] = t511;
-    out0[(7, 0)] = t522;
-    out0[(7, 1)] = t474;
-    out0[(7, 2)] = t502;
-    out0[(7, 3)] = t503;
-    out0[(7, 4)] = t504;
-    out0[(7, 5)] = t505;
-    out0[(7, 6)] = t506;
-    out0[(7, 7)] = t104 * t473 - t102 * t472 + t106 * t474 + t457 * t475 - t458 * t476
-        + t459 * t477;
-    out0[(7, 8)] = t512;
-    out0[(8, 0)] = t523;
-    out0[(8, 1)] = t488;
-    out0[(8, 2)] = t507;
-    out0[(8, 3)] = t508;
-    out0[(8, 4)] = t509;
-    out0[(8, 5)] = t510;
-    out0[(8, 6)] = t511;
-    out0[(8, 7)] = t512;
-    out0[(8, 8)] = t478 * t489 - t110 * t486 - t112 * t487 - t114 * t488 + t479 * t490
-        + t480 * t491;
+    out0[(0, 0)] = t212.1 * (t212.1 * (t211 + t506 * t505) + t506 * t212.1 * t507)
+        + t212.0 * (t506 * t212.0 * t505 + t212.0 * (t211 + t506 * t507));
+    out0[(0, 1)] = t508;
+    out0[(0, 2)] = t509;
+    out0[(0, 3)] = t510;
+    out0[(0, 4)] = t511;
+    out0[(0, 5)] = t512;
+    out0[(0, 6)] = t513;
+    out0[(0, 7)] = t514;
+    out0[(0, 8)] = t515;
+    out0[(1, 0)] = t508;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.5544154343580163_f64) + t151 + t156
+        + t160 + t161 + t166 + t167 + t168 + t169 + t174 - t178 + t179 - t180 + t185
+        + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204 + t208 + t209 + t210;
+    out0[(1, 2)] = t373;
+    out0[(1, 3)] = t383;
+    out0[(1, 4)] = t403;
+    out0[(1, 5)] = t424;
+    out0[(1, 6)] = t445;
+    out0[(1, 7)] = t466;
+    out0[(1, 8)] = t480;
+    out0[(2, 0)] = t509;
+    out0[(2, 1)] = t373;
+    out0[(2, 2)] = t1 + t151 + t156 + t160 + t161 + t166 + t167 + t168 + t169 + t174
+        - t178 + t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199
+        + t204 + t208 + t209 + t210 - t372 - t124 * t374;
+    out0[(2, 3)] = t484;
+    out0[(2, 4)] = t485;
+    out0[(2, 5)] = t487;
+    out0[(2, 6)] = t490;
+    out0[(2, 7)] = t494;
+    out0[(2, 8)] = t499;
+    out0[(3, 0)] = t510;
+    out0[(3, 1)] = t383;
+    out0[(3, 2)] = t484;
+    out0[(3, 3)] = t55
+        * (t55
+            * (t57 * t58.1 * t219 - t57 * t58.0 * t220
+                + t55 * (t6 * t57 * t58.1 + t159 * t57 * t58.0 + t8 * t55)
+                + t2 * (t155 + t221) + t239 + t240 + t241 + t249 + t268 + t269 - t270
+                + t278 + t297 + t298 + t299 + t307 + t326 + t327 - t328 + t336 + t355
+                + t356 + t357 + t367) - t56 * t378 - t125 * t55 * t377
+            - t124 * t55 * t375)
+        - t56
+            * (t55 * t378
+                - t56
+                    * (t55 * t58.1 * t216 - t55 * t58.0 * t217 - t56 * t218
+                        + t2 * (t154 + t221) + t230 + t231 + t232 + t246 + t259 + t260
+                        + t261 + t275 + t288 - t289 + t290 + t304 + t317 + t318 + t319
+                        + t333 + t346 + t347 - t348 + t362) + t52 * t55 * t376
+                + t125 * t56 * t377) - t125 * t55 * t384 - t53 * t56 * t385
+        + t52 * t55
+            * (nalgebra::convert::<f64, T>(1.6476_f64) * t55
+                - ((t55 * t375 + t56 * t376)));
+    out0[(3, 4)] = t486;
+    out0[(3, 5)] = t488;
+    out0[(3, 6)] = t491;
+    out0[(3, 7)] = t495;
+    out0[(3, 8)] = t500;
+    out0[(4, 0)] = t511;
+    out0[(4, 1)] = t403;
+    out0[(4, 2)] = t485;
+    out0[(4, 3)] = t486;
+    out0[(4, 4)] = t55 * t58.0 * t401 + t57 * t58.0 * t402 + t58.1 * t403 + t386 * t404
+        + t387 * t405 + t388 * t406;
+    out0[(4, 5)] = t489;
+    out0[(4, 6)] = t492;
+    out0[(4, 7)] = t496;
+    out0[(4, 8)] = t501;
+    out0[(5, 0)] = t512;
+    out0[(5, 1)] = t424;
+    out0[(5, 2)] = t487;
+    out0[(5, 3)] = t488;
+    out0[(5, 4)] = t489;
+    out0[(5, 5)] = t69 * t423 - t67 * t422 + t58.0 * t65.0 * t424 + t407 * t425
+        - t408 * t426 + t409 * t427;
+    out0[(5, 6)] = t493;
+    out0[(5, 7)] = t497;
+    out0[(5, 8)] = t502;
+    out0[(6, 0)] = t513;
+    out0[(6, 1)] = t445;
+    out0[(6, 2)] = t490;
+    out0[(6, 3)] = t491;
+    out0[(6, 4)] = t492;
+    out0[(6, 5)] = t493;
+    out0[(6, 6)] = t80 * t443 + t82 * t444 + t84 * t445 + t428 * t446 + t429 * t447
+        + t430 * t448;
+    out0[(6, 7)] = t498;
+    out0[(6, 8)] = t503;
+    out0[(7, 0)] = t514;
+    out0[(7, 1)] = t466;
+    out0[(7, 2)] = t494;
+    out0[(7, 3)] = t495;
+    out0[(7, 4)] = t496;
+    out0[(7, 5)] = t497;
+    out0[(7, 6)] = t498;
+    out0[(7, 7)] = t99 * t465 - t97 * t464 + t101 * t466 + t449 * t467 - t450 * t468
+        + t451 * t469;
+    out0[(7, 8)] = t504;
+    out0[(8, 0)] = t515;
+    out0[(8, 1)] = t480;
+    out0[(8, 2)] = t499;
+    out0[(8, 3)] = t500;
+    out0[(8, 4)] = t501;
+    out0[(8, 5)] = t502;
+    out0[(8, 6)] = t503;
+    out0[(8, 7)] = t504;
+    out0[(8, 8)] = t470 * t481 - t104 * t478 - t106 * t479 - t108 * t480 + t471 * t482
+        + t472 * t483;
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 9 x 9, with d/dt(Mbar) - 2 Cbar skew.
@@ -8598,16 +8561,16 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t57 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
         let t58 = nalgebra::convert::<f64, T>(0.12_f64);
         let t59 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t60 = q[3].cos();
-        let t61 = q[3].sin();
-        let t62 = t55 * t60 - t56 * t61;
-        let t63 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t64 = t63 * t61 + t56 * t60;
-        let t65 = t57 * t60 + t55 * t61;
-        let t66 = q[4].cos();
-        let t67 = q[4].sin();
-        let t68 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t69 = t68 * t62 * t67;
+        let t60 = crate::trig::sin_cos(q[3]);
+        let t61 = t55 * t60.1 - t56 * t60.0;
+        let t62 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t63 = t62 * t60.0 + t56 * t60.1;
+        let t64 = t57 * t60.1 + t55 * t60.0;
+        let t65 = crate::trig::sin_cos(q[4]);
+        let t66 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t67 = t66 * t61 * t65.0;
+        let t68 = t66 * t64 * t65.0;
+        let t69 = t66 * t65.1;
         (
             t35,
             t36,
@@ -8683,41 +8646,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t103,
         t104,
     ) = {
-        let t70 = t68 * t65 * t67;
-        let t71 = t68 * t66;
-        let t72 = t58 + t69;
-        let t73 = t59 + t71;
-        let t74 = q[5].cos();
-        let t75 = q[5].sin();
-        let t76 = t62 * t66 * t74 - t64 * t75;
-        let t77 = t62 * t66 * t75 + t64 * t74;
-        let t78 = t65 * t66 * t74 + t62 * t75;
-        let t79 = t62 * t74 - t65 * t66 * t75;
+        let t70 = t58 + t67;
+        let t71 = t59 + t69;
+        let t72 = crate::trig::sin_cos(q[5]);
+        let t73 = t61 * t65.1 * t72.1 - t63 * t72.0;
+        let t74 = t61 * t65.1 * t72.0 + t63 * t72.1;
+        let t75 = t64 * t65.1 * t72.1 + t61 * t72.0;
+        let t76 = t61 * t72.1 - t64 * t65.1 * t72.0;
+        let t77 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t78 = t77 * t73;
+        let t79 = t77 * t75;
         let t80 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t81 = t80 * t76;
-        let t82 = t80 * t78;
-        let t83 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t84 = t83 * t67 * t74;
-        let t85 = t58 + t69 + t81;
-        let t86 = t70 + t82;
-        let t87 = t59 + t71 - t84;
-        let t88 = q[6].cos();
-        let t89 = q[6].sin();
-        let t90 = t76 * t88 - t62 * t67 * t89;
-        let t91 = t76 * t89 + t62 * t67 * t88;
-        let t92 = t78 * t88 - t65 * t67 * t89;
-        let t93 = t78 * t89 + t65 * t67 * t88;
-        let t94 = t67 * t74 * t88 + t66 * t89;
-        let t95 = t66 * t88 - t67 * t74 * t89;
-        let t96 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t97 = t83 * t90;
-        let t98 = t96 * t91;
-        let t99 = t83 * t92;
-        let t100 = t96 * t93;
-        let t101 = t83 * t94;
-        let t102 = t96 * t95;
-        let t103 = t58 + t69 + t81 - t97 + t98;
-        let t104 = t70 + t82 - t99 + t100;
+        let t81 = t80 * t65.0 * t72.1;
+        let t82 = t58 + t67 + t78;
+        let t83 = t68 + t79;
+        let t84 = t59 + t69 - t81;
+        let t85 = crate::trig::sin_cos(q[6]);
+        let t86 = t73 * t85.1 - t61 * t65.0 * t85.0;
+        let t87 = t73 * t85.0 + t61 * t65.0 * t85.1;
+        let t88 = t75 * t85.1 - t64 * t65.0 * t85.0;
+        let t89 = t75 * t85.0 + t64 * t65.0 * t85.1;
+        let t90 = t65.0 * t72.1 * t85.1 + t65.1 * t85.0;
+        let t91 = t65.1 * t85.1 - t65.0 * t72.1 * t85.0;
+        let t92 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t93 = t80 * t86;
+        let t94 = t92 * t87;
+        let t95 = t80 * t88;
+        let t96 = t92 * t89;
+        let t97 = t80 * t90;
+        let t98 = t92 * t91;
+        let t99 = t58 + t67 + t78 - t93 + t94;
+        let t100 = t68 + t79 - t95 + t96;
+        let t101 = t59 + t69 - t81 + t97 + t98;
+        let t102 = crate::trig::sin_cos(q[7]);
+        let t103 = t86 * t102.1 - t74 * t102.0;
+        let t104 = t86 * t102.0 + t74 * t102.1;
         (
             t70,
             t71,
@@ -8793,41 +8756,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t138,
         t139,
     ) = {
-        let t105 = t59 + t71 - t84 + t101 + t102;
-        let t106 = q[7].cos();
-        let t107 = q[7].sin();
-        let t108 = t90 * t106 - t77 * t107;
-        let t109 = t90 * t107 + t77 * t106;
-        let t110 = t92 * t106 + t79 * t107;
-        let t111 = t79 * t106 - t92 * t107;
-        let t112 = t67 * t75 * t107 - t94 * t106;
-        let t113 = t94 * t107 + t67 * t75 * t106;
-        let t114 = t75 * t88 * t106 + t74 * t107;
-        let t115 = t74 * t106 - t75 * t88 * t107;
-        let t116 = q[8].cos();
-        let t117 = q[8].sin();
-        let t118 = t108 * t116 - t91 * t117;
-        let t119 = t108 * t117 + t91 * t116;
-        let t120 = t110 * t116 - t93 * t117;
-        let t121 = t110 * t117 + t93 * t116;
-        let t122 = t112 * t116 - t95 * t117;
-        let t123 = t112 * t117 + t95 * t116;
-        let t124 = t114 * t116 - t75 * t89 * t117;
-        let t125 = t114 * t117 + t75 * t89 * t116;
-        let t126 = t89 * t106 * t116 + t88 * t117;
-        let t127 = t88 * t116 - t89 * t106 * t117;
-        let t128 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t129 = t128 * t118;
-        let t130 = t128 * t120;
-        let t131 = t128 * t122;
-        let t132 = t58 + t69 + t81 - t97 + t98 + t129;
-        let t133 = t70 + t82 - t99 + t100 + t130;
-        let t134 = t59 + t71 - t84 + t101 + t102 + t131;
-        let t135 = q[9].cos();
-        let t136 = q[9].sin();
-        let t137 = t122 * t135 - t113 * t136;
-        let t138 = t122 * t136 + t113 * t135;
-        let t139 = t124 * t135 - t115 * t136;
+        let t105 = t88 * t102.1 + t76 * t102.0;
+        let t106 = t76 * t102.1 - t88 * t102.0;
+        let t107 = t65.0 * t72.0 * t102.0 - t90 * t102.1;
+        let t108 = t90 * t102.0 + t65.0 * t72.0 * t102.1;
+        let t109 = t72.0 * t85.1 * t102.1 + t72.1 * t102.0;
+        let t110 = t72.1 * t102.1 - t72.0 * t85.1 * t102.0;
+        let t111 = crate::trig::sin_cos(q[8]);
+        let t112 = t103 * t111.1 - t87 * t111.0;
+        let t113 = t103 * t111.0 + t87 * t111.1;
+        let t114 = t105 * t111.1 - t89 * t111.0;
+        let t115 = t105 * t111.0 + t89 * t111.1;
+        let t116 = t107 * t111.1 - t91 * t111.0;
+        let t117 = t107 * t111.0 + t91 * t111.1;
+        let t118 = t109 * t111.1 - t72.0 * t85.0 * t111.0;
+        let t119 = t109 * t111.0 + t72.0 * t85.0 * t111.1;
+        let t120 = t85.0 * t102.1 * t111.1 + t85.1 * t111.0;
+        let t121 = t85.1 * t111.1 - t85.0 * t102.1 * t111.0;
+        let t122 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t123 = t122 * t112;
+        let t124 = t122 * t114;
+        let t125 = t122 * t116;
+        let t126 = t58 + t67 + t78 - t93 + t94 + t123;
+        let t127 = t68 + t79 - t95 + t96 + t124;
+        let t128 = t59 + t69 - t81 + t97 + t98 + t125;
+        let t129 = crate::trig::sin_cos(q[9]);
+        let t130 = t116 * t129.1 - t108 * t129.0;
+        let t131 = t116 * t129.0 + t108 * t129.1;
+        let t132 = t118 * t129.1 - t110 * t129.0;
+        let t133 = t118 * t129.0 + t110 * t129.1;
+        let t134 = t120 * t129.1 + t85.0 * t102.0 * t129.0;
+        let t135 = t120 * t129.0 - t85.0 * t102.0 * t129.1;
+        let t136 = t102.0 * t111.1 * t129.1 - t102.1 * t129.0;
+        let t137 = t102.0 * t111.1 * t129.0 + t102.1 * t129.1;
+        let t138 = t58 + t1 * t63;
+        let t139 = nalgebra::convert::<f64, T>(0.035_f64);
         (
             t105,
             t106,
@@ -8903,41 +8866,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t173,
         t174,
     ) = {
-        let t140 = t124 * t136 + t115 * t135;
-        let t141 = t126 * t135 + t89 * t107 * t136;
-        let t142 = t126 * t136 - t89 * t107 * t135;
-        let t143 = t107 * t116 * t135 - t106 * t136;
-        let t144 = t107 * t116 * t136 + t106 * t135;
-        let t145 = t58 + t1 * t64;
-        let t146 = nalgebra::convert::<f64, T>(0.035_f64);
-        let t147 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t148 = t147 * t62 * t67;
-        let t149 = t4 * t64;
-        let t150 = t148 - t149;
-        let t151 = t147 * t65 * t67 + t4 * t62;
-        let t152 = t58 + t148 - t149;
-        let t153 = t12 * t76;
-        let t154 = t13 * t77;
-        let t155 = t12 * t78;
-        let t156 = t13 * t79;
-        let t157 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t158 = t157 * t67 * t74;
-        let t159 = t13 * t67 * t75;
-        let t160 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t161 = t160 * t62 * t67;
-        let t162 = t58 + t153 - t154 + t161;
-        let t163 = t155 + t156 + t160 * t65 * t67;
-        let t164 = t160 * t66;
-        let t165 = t153 - t154 + t161;
-        let t166 = t159 - t158 + t164;
-        let t167 = t64 * t163 + t62 * t165;
-        let t168 = t72;
-        let t169 = t58 + t153 - t154 + t161 - t168;
-        let t170 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
-        let t171 = t155 + t156 - t170 * t65 * t67;
-        let t172 = t73;
-        let t173 = t59 - t158 + t159 + t164 - t172;
-        let t174 = t65 * t67 * t173 - t66 * t171;
+        let t140 = nalgebra::convert::<f64, T>(0.07_f64);
+        let t141 = t140 * t61 * t65.0;
+        let t142 = t4 * t63;
+        let t143 = t141 - t142;
+        let t144 = t140 * t64 * t65.0 + t4 * t61;
+        let t145 = t58 + t141 - t142;
+        let t146 = t12 * t73;
+        let t147 = t13 * t74;
+        let t148 = t12 * t75;
+        let t149 = t13 * t76;
+        let t150 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t151 = t150 * t65.0 * t72.1;
+        let t152 = t13 * t65.0 * t72.0;
+        let t153 = nalgebra::convert::<f64, T>(0.278_f64);
+        let t154 = t153 * t61 * t65.0;
+        let t155 = t58 + t146 - t147 + t154;
+        let t156 = t148 + t149 + t153 * t64 * t65.0;
+        let t157 = t153 * t65.1;
+        let t158 = t146 - t147 + t154;
+        let t159 = t152 - t151 + t157;
+        let t160 = t63 * t156 + t61 * t158;
+        let t161 = t70;
+        let t162 = t58 + t146 - t147 + t154 - t161;
+        let t163 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
+        let t164 = t148 + t149 - t163 * t64 * t65.0;
+        let t165 = t71;
+        let t166 = t59 - t151 + t152 + t157 - t165;
+        let t167 = t64 * t65.0 * t166 - t65.1 * t164;
+        let t168 = t65.1 * t162 - t61 * t65.0 * t166;
+        let t169 = t61 * t65.0 * t164 - t64 * t65.0 * t162;
+        let t170 = t14 * t86;
+        let t171 = t22 * t87;
+        let t172 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t173 = t172 * t74;
+        let t174 = t14 * t88;
         (
             t140,
             t141,
@@ -9013,41 +8976,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t208,
         t209,
     ) = {
-        let t175 = t66 * t169 - t62 * t67 * t173;
-        let t176 = t62 * t67 * t171 - t65 * t67 * t169;
+        let t175 = t22 * t89;
+        let t176 = t172 * t76;
         let t177 = t14 * t90;
         let t178 = t22 * t91;
-        let t179 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t180 = t179 * t77;
-        let t181 = t14 * t92;
-        let t182 = t22 * t93;
-        let t183 = t179 * t79;
-        let t184 = t14 * t94;
-        let t185 = t22 * t95;
-        let t186 = t179 * t67 * t75;
-        let t187 = t58 + t69 + t81 - t177 + t178 + t180;
-        let t188 = t70 + t82 - t181 + t182 - t183;
-        let t189 = t69 + t81 - t177 + t178 + t180;
-        let t190 = t71 - t84 + t184 + t185 - t186;
-        let t191 = t64 * t188 + t62 * t189;
-        let t192 = t58 + t69 + t81 - t168 - t177 + t178 + t180;
-        let t193 = t82 - t181 + t182 - t183;
-        let t194 = t59 + t71 - t84 - t172 + t184 + t185 - t186;
-        let t195 = t65 * t67 * t194 - t66 * t193;
-        let t196 = t66 * t192 - t62 * t67 * t194;
-        let t197 = t62 * t67 * t193 - t65 * t67 * t192;
-        let t198 = t85;
-        let t199 = t58 + t69 + t81 - t177 + t178 + t180 - t198;
-        let t200 = t86;
-        let t201 = t70 + t82 - t181 + t182 - t183 - t200;
-        let t202 = t87;
-        let t203 = t59 + t71 - t84 + t184 + t185 - t186 - t202;
-        let t204 = t79 * t203 - t67 * t75 * t201;
-        let t205 = t67 * t75 * t199 + t77 * t203;
-        let t206 = t77 * t201 + t79 * t199;
-        let t207 = t30 * t109;
-        let t208 = t30 * t111;
-        let t209 = t30 * t113;
+        let t179 = t172 * t65.0 * t72.0;
+        let t180 = t58 + t67 + t78 - t170 + t171 + t173;
+        let t181 = t68 + t79 - t174 + t175 - t176;
+        let t182 = t67 + t78 - t170 + t171 + t173;
+        let t183 = t69 - t81 + t177 + t178 - t179;
+        let t184 = t63 * t181 + t61 * t182;
+        let t185 = t58 + t67 + t78 - t161 - t170 + t171 + t173;
+        let t186 = t79 - t174 + t175 - t176;
+        let t187 = t59 + t69 - t81 - t165 + t177 + t178 - t179;
+        let t188 = t64 * t65.0 * t187 - t65.1 * t186;
+        let t189 = t65.1 * t185 - t61 * t65.0 * t187;
+        let t190 = t61 * t65.0 * t186 - t64 * t65.0 * t185;
+        let t191 = t82;
+        let t192 = t58 + t67 + t78 - t170 + t171 + t173 - t191;
+        let t193 = t83;
+        let t194 = t68 + t79 - t174 + t175 - t176 - t193;
+        let t195 = t84;
+        let t196 = t59 + t69 - t81 + t177 + t178 - t179 - t195;
+        let t197 = t76 * t196 - t65.0 * t72.0 * t194;
+        let t198 = t65.0 * t72.0 * t192 + t74 * t196;
+        let t199 = t74 * t194 + t76 * t192;
+        let t200 = t30 * t104;
+        let t201 = t30 * t106;
+        let t202 = t30 * t108;
+        let t203 = nalgebra::convert::<f64, T>(0.274_f64);
+        let t204 = t203 * t87;
+        let t205 = t58 + t67 + t78 - t93 - t200 + t204;
+        let t206 = t203 * t89;
+        let t207 = t68 + t79 - t95 + t201 + t206;
+        let t208 = t203 * t91;
+        let t209 = t67 + t78 - t93 - t200 + t204;
         (
             t175,
             t176,
@@ -9123,41 +9086,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t243,
         t244,
     ) = {
-        let t210 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t211 = t210 * t91;
-        let t212 = t58 + t69 + t81 - t97 - t207 + t211;
-        let t213 = t210 * t93;
-        let t214 = t70 + t82 - t99 + t208 + t213;
-        let t215 = t210 * t95;
-        let t216 = t69 + t81 - t97 - t207 + t211;
-        let t217 = t71 - t84 + t101 + t209 + t215;
-        let t218 = t64 * t214 + t62 * t216;
-        let t219 = t58 + t69 + t81 - t97 - t168 - t207 + t211;
-        let t220 = t82 - t99 + t208 + t213;
-        let t221 = t59 + t71 - t84 + t101 - t172 + t209 + t215;
-        let t222 = t65 * t67 * t221 - t66 * t220;
-        let t223 = t66 * t219 - t62 * t67 * t221;
-        let t224 = t62 * t67 * t220 - t65 * t67 * t219;
-        let t225 = t58 + t69 + t81 - t97 - t198 - t207 + t211;
-        let t226 = t70 + t82 - t99 - t200 + t208 + t213;
-        let t227 = t59 + t71 - t84 + t101 - t202 + t209 + t215;
-        let t228 = t79 * t227 - t67 * t75 * t226;
-        let t229 = t67 * t75 * t225 + t77 * t227;
-        let t230 = t77 * t226 + t79 * t225;
-        let t231 = t103;
-        let t232 = t58 + t69 + t81 - t97 - t207 + t211 - t231;
-        let t233 = t104;
-        let t234 = t70 + t82 - t99 + t208 + t213 - t233;
-        let t235 = t105;
-        let t236 = t59 + t71 - t84 + t101 + t209 + t215 - t235;
-        let t237 = t93 * t236 - t95 * t234;
-        let t238 = t95 * t232 - t91 * t236;
-        let t239 = t91 * t234 - t93 * t232;
-        let t240 = t38 * t118;
-        let t241 = t39 * t119;
-        let t242 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t243 = t242 * t109;
-        let t244 = t38 * t120;
+        let t210 = t69 - t81 + t97 + t202 + t208;
+        let t211 = t63 * t207 + t61 * t209;
+        let t212 = t58 + t67 + t78 - t93 - t161 - t200 + t204;
+        let t213 = t79 - t95 + t201 + t206;
+        let t214 = t59 + t69 - t81 + t97 - t165 + t202 + t208;
+        let t215 = t64 * t65.0 * t214 - t65.1 * t213;
+        let t216 = t65.1 * t212 - t61 * t65.0 * t214;
+        let t217 = t61 * t65.0 * t213 - t64 * t65.0 * t212;
+        let t218 = t58 + t67 + t78 - t93 - t191 - t200 + t204;
+        let t219 = t68 + t79 - t95 - t193 + t201 + t206;
+        let t220 = t59 + t69 - t81 + t97 - t195 + t202 + t208;
+        let t221 = t76 * t220 - t65.0 * t72.0 * t219;
+        let t222 = t65.0 * t72.0 * t218 + t74 * t220;
+        let t223 = t74 * t219 + t76 * t218;
+        let t224 = t99;
+        let t225 = t58 + t67 + t78 - t93 - t200 + t204 - t224;
+        let t226 = t100;
+        let t227 = t68 + t79 - t95 + t201 + t206 - t226;
+        let t228 = t101;
+        let t229 = t59 + t69 - t81 + t97 + t202 + t208 - t228;
+        let t230 = t89 * t229 - t91 * t227;
+        let t231 = t91 * t225 - t87 * t229;
+        let t232 = t87 * t227 - t89 * t225;
+        let t233 = t38 * t112;
+        let t234 = t39 * t113;
+        let t235 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t236 = t235 * t104;
+        let t237 = t38 * t114;
+        let t238 = t39 * t115;
+        let t239 = t235 * t106;
+        let t240 = t38 * t116;
+        let t241 = t39 * t117;
+        let t242 = t235 * t108;
+        let t243 = t58 + t67 + t78 - t93 + t94 + t233 + t234 + t236;
+        let t244 = t68 + t79 - t95 + t96 + t237 + t238 - t239;
         (
             t210,
             t211,
@@ -9233,41 +9196,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t278,
         t279,
     ) = {
-        let t245 = t39 * t121;
-        let t246 = t242 * t111;
-        let t247 = t38 * t122;
-        let t248 = t39 * t123;
-        let t249 = t242 * t113;
-        let t250 = t58 + t69 + t81 - t97 + t98 + t240 + t241 + t243;
-        let t251 = t70 + t82 - t99 + t100 + t244 + t245 - t246;
-        let t252 = t69 + t81 - t97 + t98 + t240 + t241 + t243;
-        let t253 = t71 - t84 + t101 + t102 + t247 + t248 - t249;
-        let t254 = t64 * t251 + t62 * t252;
-        let t255 = t58 + t69 + t81 - t97 + t98 - t168 + t240 + t241 + t243;
-        let t256 = t82 - t99 + t100 + t244 + t245 - t246;
-        let t257 = t59 + t71 - t84 + t101 + t102 - t172 + t247 + t248 - t249;
-        let t258 = t65 * t67 * t257 - t66 * t256;
-        let t259 = t66 * t255 - t62 * t67 * t257;
-        let t260 = t62 * t67 * t256 - t65 * t67 * t255;
-        let t261 = t58 + t69 + t81 - t97 + t98 - t198 + t240 + t241 + t243;
-        let t262 = t70 + t82 - t99 + t100 - t200 + t244 + t245 - t246;
-        let t263 = t59 + t71 - t84 + t101 + t102 - t202 + t247 + t248 - t249;
-        let t264 = t79 * t263 - t67 * t75 * t262;
-        let t265 = t67 * t75 * t261 + t77 * t263;
-        let t266 = t77 * t262 + t79 * t261;
-        let t267 = t58 + t69 + t81 - t97 + t98 - t231 + t240 + t241 + t243;
-        let t268 = t70 + t82 - t99 + t100 - t233 + t244 + t245 - t246;
-        let t269 = t59 + t71 - t84 + t101 + t102 - t235 + t247 + t248 - t249;
-        let t270 = t93 * t269 - t95 * t268;
-        let t271 = t95 * t267 - t91 * t269;
-        let t272 = t91 * t268 - t93 * t267;
-        let t273 = t111 * t269 - t113 * t268;
-        let t274 = t113 * t267 + t109 * t269;
-        let t275 = t109 * t268 + t111 * t267;
-        let t276 = t47 * (t118 * t135 + t109 * t136);
-        let t277 = t48 * (t109 * t135 - t118 * t136);
-        let t278 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t279 = t278 * t119;
+        let t245 = t67 + t78 - t93 + t94 + t233 + t234 + t236;
+        let t246 = t69 - t81 + t97 + t98 + t240 + t241 - t242;
+        let t247 = t63 * t244 + t61 * t245;
+        let t248 = t58 + t67 + t78 - t93 + t94 - t161 + t233 + t234 + t236;
+        let t249 = t79 - t95 + t96 + t237 + t238 - t239;
+        let t250 = t59 + t69 - t81 + t97 + t98 - t165 + t240 + t241 - t242;
+        let t251 = t64 * t65.0 * t250 - t65.1 * t249;
+        let t252 = t65.1 * t248 - t61 * t65.0 * t250;
+        let t253 = t61 * t65.0 * t249 - t64 * t65.0 * t248;
+        let t254 = t58 + t67 + t78 - t93 + t94 - t191 + t233 + t234 + t236;
+        let t255 = t68 + t79 - t95 + t96 - t193 + t237 + t238 - t239;
+        let t256 = t59 + t69 - t81 + t97 + t98 - t195 + t240 + t241 - t242;
+        let t257 = t76 * t256 - t65.0 * t72.0 * t255;
+        let t258 = t65.0 * t72.0 * t254 + t74 * t256;
+        let t259 = t74 * t255 + t76 * t254;
+        let t260 = t58 + t67 + t78 - t93 + t94 - t224 + t233 + t234 + t236;
+        let t261 = t68 + t79 - t95 + t96 - t226 + t237 + t238 - t239;
+        let t262 = t59 + t69 - t81 + t97 + t98 - t228 + t240 + t241 - t242;
+        let t263 = t89 * t262 - t91 * t261;
+        let t264 = t91 * t260 - t87 * t262;
+        let t265 = t87 * t261 - t89 * t260;
+        let t266 = t106 * t262 - t108 * t261;
+        let t267 = t108 * t260 + t104 * t262;
+        let t268 = t104 * t261 + t106 * t260;
+        let t269 = t47 * (t112 * t129.1 + t104 * t129.0);
+        let t270 = t48 * (t104 * t129.1 - t112 * t129.0);
+        let t271 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
+        let t272 = t271 * t113;
+        let t273 = t47 * (t114 * t129.1 - t106 * t129.0);
+        let t274 = t48 * (t114 * t129.0 + t106 * t129.1);
+        let t275 = t271 * t115;
+        let t276 = t47 * t130;
+        let t277 = t48 * t131;
+        let t278 = t271 * t117;
+        let t279 = t58 + t67 + t78 - t93 + t94 + t123 + t269 + t270 - t272;
         (
             t245,
             t246,
@@ -9343,41 +9306,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t313,
         t314,
     ) = {
-        let t280 = t47 * (t120 * t135 - t111 * t136);
-        let t281 = t48 * (t120 * t136 + t111 * t135);
-        let t282 = t278 * t121;
-        let t283 = t47 * t137;
-        let t284 = t48 * t138;
-        let t285 = t278 * t123;
-        let t286 = t58 + t69 + t81 - t97 + t98 + t129 + t276 + t277 - t279;
-        let t287 = t70 + t82 - t99 + t100 + t130 + t280 - t281 - t282;
-        let t288 = t59 + t71 - t84 + t101 + t102 + t131 + t283 - t284 - t285;
-        let t289 = t69 + t81 - t97 + t98 + t129 + t276 + t277 - t279;
-        let t290 = t71 - t84 + t101 + t102 + t131 + t283 - t284 - t285;
-        let t291 = t64 * t287 + t62 * t289;
-        let t292 = t58 + t69 + t81 - t97 + t98 + t129 - t168 + t276 + t277 - t279;
-        let t293 = t82 - t99 + t100 + t130 + t280 - t281 - t282;
-        let t294 = t59 + t71 - t84 + t101 + t102 + t131 - t172 + t283 - t284 - t285;
-        let t295 = t65 * t67 * t294 - t66 * t293;
-        let t296 = t66 * t292 - t62 * t67 * t294;
-        let t297 = t62 * t67 * t293 - t65 * t67 * t292;
-        let t298 = t58 + t69 + t81 - t97 + t98 + t129 - t198 + t276 + t277 - t279;
-        let t299 = t70 + t82 - t99 + t100 + t130 - t200 + t280 - t281 - t282;
-        let t300 = t59 + t71 - t84 + t101 + t102 + t131 - t202 + t283 - t284 - t285;
-        let t301 = t79 * t300 - t67 * t75 * t299;
-        let t302 = t67 * t75 * t298 + t77 * t300;
-        let t303 = t77 * t299 + t79 * t298;
-        let t304 = t58 + t69 + t81 - t97 + t98 + t129 - t231 + t276 + t277 - t279;
-        let t305 = t70 + t82 - t99 + t100 + t130 - t233 + t280 - t281 - t282;
-        let t306 = t59 + t71 - t84 + t101 + t102 + t131 - t235 + t283 - t284 - t285;
-        let t307 = t93 * t306 - t95 * t305;
-        let t308 = t95 * t304 - t91 * t306;
-        let t309 = t91 * t305 - t93 * t304;
-        let t310 = t111 * t306 - t113 * t305;
-        let t311 = t113 * t304 + t109 * t306;
-        let t312 = t109 * t305 + t111 * t304;
-        let t313 = t58 + t69 + t81 - t97 + t98 + t129 + t276 + t277 - t279 - t132;
-        let t314 = t70 + t82 - t99 + t100 + t130 + t280 - t281 - t282 - t133;
+        let t280 = t68 + t79 - t95 + t96 + t124 + t273 - t274 - t275;
+        let t281 = t59 + t69 - t81 + t97 + t98 + t125 + t276 - t277 - t278;
+        let t282 = t67 + t78 - t93 + t94 + t123 + t269 + t270 - t272;
+        let t283 = t69 - t81 + t97 + t98 + t125 + t276 - t277 - t278;
+        let t284 = t63 * t280 + t61 * t282;
+        let t285 = t58 + t67 + t78 - t93 + t94 + t123 - t161 + t269 + t270 - t272;
+        let t286 = t79 - t95 + t96 + t124 + t273 - t274 - t275;
+        let t287 = t59 + t69 - t81 + t97 + t98 + t125 - t165 + t276 - t277 - t278;
+        let t288 = t64 * t65.0 * t287 - t65.1 * t286;
+        let t289 = t65.1 * t285 - t61 * t65.0 * t287;
+        let t290 = t61 * t65.0 * t286 - t64 * t65.0 * t285;
+        let t291 = t58 + t67 + t78 - t93 + t94 + t123 - t191 + t269 + t270 - t272;
+        let t292 = t68 + t79 - t95 + t96 + t124 - t193 + t273 - t274 - t275;
+        let t293 = t59 + t69 - t81 + t97 + t98 + t125 - t195 + t276 - t277 - t278;
+        let t294 = t76 * t293 - t65.0 * t72.0 * t292;
+        let t295 = t65.0 * t72.0 * t291 + t74 * t293;
+        let t296 = t74 * t292 + t76 * t291;
+        let t297 = t58 + t67 + t78 - t93 + t94 + t123 - t224 + t269 + t270 - t272;
+        let t298 = t68 + t79 - t95 + t96 + t124 - t226 + t273 - t274 - t275;
+        let t299 = t59 + t69 - t81 + t97 + t98 + t125 - t228 + t276 - t277 - t278;
+        let t300 = t89 * t299 - t91 * t298;
+        let t301 = t91 * t297 - t87 * t299;
+        let t302 = t87 * t298 - t89 * t297;
+        let t303 = t106 * t299 - t108 * t298;
+        let t304 = t108 * t297 + t104 * t299;
+        let t305 = t104 * t298 + t106 * t297;
+        let t306 = t58 + t67 + t78 - t93 + t94 + t123 + t269 + t270 - t272 - t126;
+        let t307 = t68 + t79 - t95 + t96 + t124 + t273 - t274 - t275 - t127;
+        let t308 = t59 + t69 - t81 + t97 + t98 + t125 + t276 - t277 - t278 - t128;
+        let t309 = t117 * t307 - t115 * t308;
+        let t310 = t113 * t308 - t117 * t306;
+        let t311 = t115 * t306 - t113 * t307;
+        let t312 = t0 * t138;
+        let t313 = t3 * t145;
+        let t314 = nalgebra::convert::<f64, T>(0.0295488_f64);
         (
             t280,
             t281,
@@ -9453,41 +9416,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t348,
         t349,
     ) = {
-        let t315 = t59 + t71 - t84 + t101 + t102 + t131 + t283 - t284 - t285 - t134;
-        let t316 = t123 * t314 - t121 * t315;
-        let t317 = t119 * t315 - t123 * t313;
-        let t318 = t121 * t313 - t119 * t314;
-        let t319 = t0 * t145;
-        let t320 = t3 * t152;
-        let t321 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t322 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t323 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t324 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t325 = t11 * t162;
-        let t326 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t327 = nalgebra::convert::<f64, T>(0.00205065_f64);
-        let t328 = t21 * t187;
-        let t329 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t330 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t331 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t332 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t333 = t29 * t212;
-        let t334 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t335 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t336 = t37 * t250;
-        let t337 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t338 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t339 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t340 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t341 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t342 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t343 = t46 * t286;
-        let t344 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t345 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t346 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t347 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t348 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t349 = nalgebra::convert::<f64, T>(48.33_f64);
+        let t315 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t316 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t317 = nalgebra::convert::<f64, T>(0.00190545_f64);
+        let t318 = t11 * t155;
+        let t319 = nalgebra::convert::<f64, T>(0.000162663_f64);
+        let t320 = nalgebra::convert::<f64, T>(0.00205065_f64);
+        let t321 = t21 * t180;
+        let t322 = nalgebra::convert::<f64, T>(0.000309553_f64);
+        let t323 = nalgebra::convert::<f64, T>(0.00152707_f64);
+        let t324 = nalgebra::convert::<f64, T>(0.0140238_f64);
+        let t325 = nalgebra::convert::<f64, T>(0.000117243_f64);
+        let t326 = t29 * t205;
+        let t327 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t328 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t329 = t37 * t243;
+        let t330 = nalgebra::convert::<f64, T>(0.000588702_f64);
+        let t331 = nalgebra::convert::<f64, T>(0.000135591_f64);
+        let t332 = nalgebra::convert::<f64, T>(0.00472287_f64);
+        let t333 = nalgebra::convert::<f64, T>(0.00204617_f64);
+        let t334 = nalgebra::convert::<f64, T>(0.000261499_f64);
+        let t335 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t336 = t46 * t279;
+        let t337 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
+        let t338 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
+        let t339 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
+        let t340 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
+        let t341 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
+        let t342 = nalgebra::convert::<f64, T>(48.33_f64);
+        let t343 = crate::trig::sin_cos(q[2]);
+        let t344 = t312 - nalgebra::convert::<f64, T>(0.874409393878635_f64) + t313
+            + t318 + t321 + t326 + t329 + t336;
+        let t345 = nalgebra::convert::<f64, T>(0.1365_f64) * t61;
+        let t346 = t3 * t144;
+        let t347 = t11 * t156;
+        let t348 = t11 * (t59 - t151 + t152 + t157);
+        let t349 = t21 * t181;
         (
             t315,
             t316,
@@ -9563,50 +9527,53 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t383,
         t384,
     ) = {
-        let t350 = q[2].cos();
-        let t351 = q[2].sin();
-        let t352 = t319 - nalgebra::convert::<f64, T>(0.874409393878635_f64) + t320
-            + t325 + t328 + t333 + t336 + t343;
-        let t353 = nalgebra::convert::<f64, T>(0.1365_f64) * t62;
-        let t354 = t3 * t151;
-        let t355 = t11 * t163;
-        let t356 = t11 * (t59 - t158 + t159 + t164);
-        let t357 = t21 * t188;
-        let t358 = t21 * (t59 + t71 - t84 + t184 + t185 - t186);
-        let t359 = t29 * t214;
-        let t360 = t29 * (t59 + t71 - t84 + t101 + t209 + t215);
-        let t361 = t37 * t251;
-        let t362 = t37 * (t59 + t71 - t84 + t101 + t102 + t247 + t248 - t249);
-        let t363 = t46 * t287;
-        let t364 = t46 * t288;
-        let t365 = t354 - nalgebra::convert::<f64, T>(0.0036234897721241777_f64) - t353
-            + t355 + t357 + t359 + t361 + t363;
-        let t366 = t354 - t353 + t355 + t357 + t359 + t361 + t363;
-        let t367 = t319 - nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t320
-            + t325 + t328 + t333 + t336 + t343;
-        let t368 = t3 * (t59 + t147 * t66) + t356 + t358 + t360 + t362 + t364;
-        let t369 = t62 * t368 - nalgebra::convert::<f64, T>(5.94509_f64) * t62;
-        let t370 = t64 * t368 - nalgebra::convert::<f64, T>(5.94509_f64) * t64;
-        let t371 = nalgebra::convert::<f64, T>(10.129999999999999_f64);
-        let t372 = t356 + t358 + t360 + t362 + t364;
-        let t373 = t371 * (t68 * t65 * t66 * t67 - t65 * t67 * t73)
-            - ((t66 * (t355 + t357 + t359 + t361 + t363) - t65 * t67 * t372));
-        let t374 = t371 * (t62 * t67 * t73 - t66 * t72)
-            - ((t62 * t67 * t372 - t66 * (t325 + t328 + t333 + t336 + t343)));
-        let t375 = nalgebra::convert::<f64, T>(7.7299999999999995_f64);
-        let t376 = t358 + t360 + t362 + t364;
-        let t377 = t375 * (t67 * t75 * t86 - t79 * t87)
-            - ((t67 * t75 * (t357 + t359 + t361 + t363) - t79 * t376));
-        let t378 = (t77 * t376 + t67 * t75 * (t328 + t333 + t336 + t343))
-            - t375 * (t77 * t87 + t67 * t75 * t85);
-        let t379 = nalgebra::convert::<f64, T>(5.13_f64);
-        let t380 = t360 + t362 + t364;
-        let t381 = t379 * (t95 * t104 - t93 * t105)
-            - ((t95 * (t359 + t361 + t363) - t93 * t380));
-        let t382 = t379 * (t91 * t105 - t95 * t103)
-            - ((t91 * t380 - t95 * (t333 + t336 + t343)));
-        let t383 = nalgebra::convert::<f64, T>(3.23_f64);
-        let t384 = t362 + t364;
+        let t350 = t21 * (t59 + t69 - t81 + t177 + t178 - t179);
+        let t351 = t29 * t207;
+        let t352 = t29 * (t59 + t69 - t81 + t97 + t202 + t208);
+        let t353 = t37 * t244;
+        let t354 = t37 * (t59 + t69 - t81 + t97 + t98 + t240 + t241 - t242);
+        let t355 = t46 * t280;
+        let t356 = t46 * t281;
+        let t357 = t346 - nalgebra::convert::<f64, T>(0.0036234897721241777_f64) - t345
+            + t347 + t349 + t351 + t353 + t355;
+        let t358 = t346 - t345 + t347 + t349 + t351 + t353 + t355;
+        let t359 = t312 - nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t313
+            + t318 + t321 + t326 + t329 + t336;
+        let t360 = t3 * (t59 + t140 * t65.1) + t348 + t350 + t352 + t354 + t356;
+        let t361 = t61 * t360 - nalgebra::convert::<f64, T>(5.94509_f64) * t61;
+        let t362 = t63 * t360 - nalgebra::convert::<f64, T>(5.94509_f64) * t63;
+        let t363 = nalgebra::convert::<f64, T>(10.129999999999999_f64);
+        let t364 = t348 + t350 + t352 + t354 + t356;
+        let t365 = t363 * (t66 * t64 * t65.1 * t65.0 - t64 * t65.0 * t71)
+            - ((t65.1 * (t347 + t349 + t351 + t353 + t355) - t64 * t65.0 * t364));
+        let t366 = t363 * (t61 * t65.0 * t71 - t65.1 * t70)
+            - ((t61 * t65.0 * t364 - t65.1 * (t318 + t321 + t326 + t329 + t336)));
+        let t367 = nalgebra::convert::<f64, T>(7.7299999999999995_f64);
+        let t368 = t350 + t352 + t354 + t356;
+        let t369 = t367 * (t65.0 * t72.0 * t83 - t76 * t84)
+            - ((t65.0 * t72.0 * (t349 + t351 + t353 + t355) - t76 * t368));
+        let t370 = (t74 * t368 + t65.0 * t72.0 * (t321 + t326 + t329 + t336))
+            - t367 * (t74 * t84 + t65.0 * t72.0 * t82);
+        let t371 = nalgebra::convert::<f64, T>(5.13_f64);
+        let t372 = t352 + t354 + t356;
+        let t373 = t371 * (t91 * t100 - t89 * t101)
+            - ((t91 * (t351 + t353 + t355) - t89 * t372));
+        let t374 = t371 * (t87 * t101 - t91 * t99)
+            - ((t87 * t372 - t91 * (t326 + t329 + t336)));
+        let t375 = nalgebra::convert::<f64, T>(3.23_f64);
+        let t376 = t354 + t356;
+        let t377 = t375 * (t100 * t108 - t101 * t106)
+            - ((t108 * (t353 + t355) - t106 * t376));
+        let t378 = (t104 * t376 + t108 * (t329 + t336))
+            - t375 * (t101 * t104 + t99 * t108);
+        let t379 = t46 * (t115 * t128 - t117 * t127)
+            - ((t46 * t115 * t281 - t335 * t117 * t280));
+        let t380 = t46 * (t117 * t126 - t113 * t128)
+            - ((t46 * t117 * t279 - t335 * t113 * t281));
+        let t381 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t382 = nalgebra::convert::<f64, T>(0.0159837_f64);
+        let t383 = nalgebra::convert::<f64, T>(0.000205751_f64);
+        let t384 = nalgebra::convert::<f64, T>(0.00833753_f64);
         (
             t350,
             t351,
@@ -9682,45 +9649,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t418,
         t419,
     ) = {
-        let t385 = t383 * (t104 * t113 - t105 * t111)
-            - ((t113 * (t361 + t363) - t111 * t384));
-        let t386 = (t109 * t384 + t113 * (t336 + t343))
-            - t383 * (t105 * t109 + t103 * t113);
-        let t387 = t46 * (t121 * t134 - t123 * t133)
-            - ((t46 * t121 * t288 - t342 * t123 * t287));
-        let t388 = t46 * (t123 * t132 - t119 * t134)
-            - ((t46 * t123 * t286 - t342 * t119 * t288));
-        let t389 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t390 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t391 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t392 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t393 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t394 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t395 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t396 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t397 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t398 = t350 * t350;
-        let t399 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
-        let t400 = t351 * t351;
-        let t401 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
-        let t402 = t63 * nu[2] * t61 + t56 * nu[2] * t60;
-        let t403 = t57 * nu[2] * t61 - t63 * nu[2] * t60;
-        let t404 = t146 * t402;
-        let t405 = t404 + nu[1] * t145;
-        let t406 = t146 * nu[1] * t62 - t1 * t403;
-        let t407 = t404 + t146 * nu[1] * t64;
-        let t408 = t0 * t406;
-        let t409 = t146 * t62 * t405;
-        let t410 = t145 * t406;
-        let t411 = t1 * t64 * t406;
-        let t412 = t146 * t62 * t407;
-        let t413 = t55 * nu[2] * t60 - t56 * nu[2] * t61;
-        let t414 = t147 * t67 * t402;
-        let t415 = t147 * nu[3] * t62 * t66;
-        let t416 = t4 * t403;
-        let t417 = t147 * t67 * t413 + t147 * nu[3] * t65 * t66 - t4 * t402;
-        let t418 = t417;
-        let t419 = t418 + nu[1] * t152;
+        let t385 = nalgebra::convert::<f64, T>(0.0145784_f64);
+        let t386 = nalgebra::convert::<f64, T>(0.0295119_f64);
+        let t387 = nalgebra::convert::<f64, T>(0.00019629_f64);
+        let t388 = nalgebra::convert::<f64, T>(0.00881481_f64);
+        let t389 = nalgebra::convert::<f64, T>(0.00423096_f64);
+        let t390 = t343.1 * t343.1;
+        let t391 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
+        let t392 = t343.0 * t343.0;
+        let t393 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
+        let t394 = t62 * nu[2] * t60.0 + t56 * nu[2] * t60.1;
+        let t395 = t57 * nu[2] * t60.0 - t62 * nu[2] * t60.1;
+        let t396 = t139 * t394;
+        let t397 = t396 + nu[1] * t138;
+        let t398 = t139 * nu[1] * t61 - t1 * t395;
+        let t399 = t396 + t139 * nu[1] * t63;
+        let t400 = t0 * t398;
+        let t401 = t139 * t61 * t397;
+        let t402 = t138 * t398;
+        let t403 = t1 * t63 * t398;
+        let t404 = t139 * t61 * t399;
+        let t405 = t55 * nu[2] * t60.1 - t56 * nu[2] * t60.0;
+        let t406 = t140 * t65.0 * t394;
+        let t407 = t140 * nu[3] * t61 * t65.1;
+        let t408 = t4 * t395;
+        let t409 = t140 * t65.0 * t405 + t140 * nu[3] * t64 * t65.1 - t4 * t394;
+        let t410 = t409;
+        let t411 = t410 + nu[1] * t145;
+        let t412 = t407 - t406 + t408 - nu[1] * t144;
+        let t413 = t410 + nu[1] * t143;
+        let t414 = t140 * t65.1 * t394 + t2 * nu[3] * t61 * t65.0
+            + t140 * nu[1] * t63 * t65.1;
+        let t415 = t140 * nu[1] * t61 * t65.1 - t2 * t65.1 * t395
+            - t140 * nu[3] * t63 * t65.0;
+        let t416 = t3 * t412;
+        let t417 = t144 * t411;
+        let t418 = t145 * t412;
+        let t419 = t143 * t412;
         (
             t385,
             t386,
@@ -9796,49 +9761,78 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t453,
         t454,
     ) = {
-        let t420 = t415 - t414 + t416 - nu[1] * t151;
-        let t421 = t418 + nu[1] * t150;
-        let t422 = t147 * t66 * t402 + t2 * nu[3] * t62 * t67 + t147 * nu[1] * t64 * t66;
-        let t423 = t147 * nu[1] * t62 * t66 - t2 * t66 * t403 - t147 * nu[3] * t64 * t67;
-        let t424 = t3 * t420;
-        let t425 = t151 * t419;
-        let t426 = t152 * t420;
-        let t427 = t150 * t420;
-        let t428 = t2 * t64 * t66 * t420;
-        let t429 = t151 * t421;
-        let t430 = t151 * t422;
-        let t431 = nu[1] * t67 + nu[2] * t67;
-        let t432 = nu[1] * t66 + nu[2] * t66;
-        let t433 = t6 * t432;
-        let t434 = t9 * nu[3];
-        let t435 = t7 * t431;
-        let t436 = t322 * nu[3];
-        let t437 = t7 * t432;
-        let t438 = t6 * nu[3];
-        let t439 = t324 * t431;
-        let t440 = t323 * t432;
-        let t441 = t9 * t431;
-        let t442 = t321 * nu[3];
-        let t443 = t5 * t432;
-        let t444 = t322 * t431;
-        let t445 = t8 * nu[3];
-        let t446 = t324 * t432;
-        let t447 = nalgebra::convert::<f64, T>(0.0102446_f64) * t431;
-        let t448 = nalgebra::convert::<f64, T>(0.0288066_f64) * t432;
-        let t449 = t323 * nu[3];
-        let t450 = t10 * t431;
-        let t451 = t323 * nu[3] * t66;
-        let t452 = t9 * nu[3] * t67;
-        let t453 = t67
-            * (t448 - t434
-                + t389
-                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t432 - t434
-                        - ((t448 - t434))
-                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t431));
-        let t454 = t66
-            * (t389
-                * (t322 * t432 - ((t7 * nu[3] - t5 * t431 - t433)) - t8 * t431
-                    + (t449 + t450)) - t449 - t450);
+        let t420 = t2 * t63 * t65.1 * t412;
+        let t421 = t144 * t413;
+        let t422 = t144 * t414;
+        let t423 = nu[1] * t65.0 + nu[2] * t65.0;
+        let t424 = nu[1] * t65.1 + nu[2] * t65.1;
+        let t425 = t6 * t424;
+        let t426 = t9 * nu[3];
+        let t427 = t7 * t423;
+        let t428 = t315 * nu[3];
+        let t429 = t7 * t424;
+        let t430 = t6 * nu[3];
+        let t431 = t317 * t423;
+        let t432 = t316 * t424;
+        let t433 = t9 * t423;
+        let t434 = t314 * nu[3];
+        let t435 = t5 * t424;
+        let t436 = t315 * t423;
+        let t437 = t8 * nu[3];
+        let t438 = t317 * t424;
+        let t439 = nalgebra::convert::<f64, T>(0.0102446_f64) * t423;
+        let t440 = nalgebra::convert::<f64, T>(0.0288066_f64) * t424;
+        let t441 = t316 * nu[3];
+        let t442 = t10 * t423;
+        let t443 = t316 * nu[3] * t65.1;
+        let t444 = t9 * nu[3] * t65.0;
+        let t445 = t65.0
+            * (t440 - t426
+                + t381
+                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t424 - t426
+                        - ((t440 - t426))
+                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t423));
+        let t446 = t65.1
+            * (t381
+                * (t315 * t424 - ((t7 * nu[3] - t5 * t423 - t425)) - t8 * t423
+                    + (t441 + t442)) - t441 - t442);
+        let t447 = t65.0
+            * (t6 * nu[3] * t65.0 - t314 * nu[3] * t65.1
+                - t65.0 * (t430 + t432 - t381 * (t428 + t429 + (t430 + t432)))
+                - t65.1
+                    * (t381
+                        * ((t427 + t434) - t427
+                            + nalgebra::convert::<f64, T>(0.018562000000000002_f64)
+                                * nu[3] + nalgebra::convert::<f64, T>(0.0038109_f64) * t424)
+                        - t427 - t434));
+        let t448 = t65.1
+            * (t8 * nu[3] * t65.0 - t315 * nu[3] * t65.1
+                - t65.0
+                    * (t437 - t438
+                        + t381
+                            * (t5 * nu[3] - ((t9 * t424 - t427 + t10 * nu[3]))
+                                + t316 * t423 - ((t437 - t438))))
+                - t65.1 * (t433 - t428 + t381 * (t430 - t431 - ((t433 - t428)))));
+        let t449 = t65.0
+            * (t436 - t435
+                + t381
+                    * ((t6 * t423 + t8 * t424 + t426) + t317 * nu[3] - t10 * t424
+                        - ((t436 - t435))));
+        let t450 = t65.1
+            * (t439 - t425
+                + t381
+                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * nu[3] - t425
+                        - ((t439 - t425))
+                        - nalgebra::convert::<f64, T>(0.0007421999999999984_f64)
+                            * t423));
+        let t451 = t72.0 * t395 - t65.1 * t72.1 * t394 - nu[3] * t61 * t65.0 * t72.1
+            - nu[4] * t61 * t65.1 * t72.0 - nu[4] * t63 * t72.1;
+        let t452 = t65.1 * t72.0 * t394 + nu[3] * t61 * t65.0 * t72.0
+            - nu[4] * t61 * t65.1 * t72.1 + t72.1 * t395 + nu[4] * t63 * t72.0;
+        let t453 = t65.1 * t72.1 * t405 - nu[3] * t64 * t65.0 * t72.1
+            - nu[4] * t64 * t65.1 * t72.0 - t72.0 * t394 + nu[4] * t61 * t72.1;
+        let t454 = nu[3] * t64 * t65.0 * t72.0 - t65.1 * t72.0 * t405
+            - nu[4] * t64 * t65.1 * t72.1 - t72.1 * t394 - nu[4] * t61 * t72.0;
         (
             t420,
             t421,
@@ -9914,74 +9908,47 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t488,
         t489,
     ) = {
-        let t455 = t67
-            * (t6 * nu[3] * t67 - t321 * nu[3] * t66
-                - t67 * (t438 + t440 - t389 * (t436 + t437 + (t438 + t440)))
-                - t66
-                    * (t389
-                        * ((t435 + t442) - t435
-                            + nalgebra::convert::<f64, T>(0.018562000000000002_f64)
-                                * nu[3] + nalgebra::convert::<f64, T>(0.0038109_f64) * t432)
-                        - t435 - t442));
-        let t456 = t66
-            * (t8 * nu[3] * t67 - t322 * nu[3] * t66
-                - t67
-                    * (t445 - t446
-                        + t389
-                            * (t5 * nu[3] - ((t9 * t432 - t435 + t10 * nu[3]))
-                                + t323 * t431 - ((t445 - t446))))
-                - t66 * (t441 - t436 + t389 * (t438 - t439 - ((t441 - t436)))));
-        let t457 = t67
-            * (t444 - t443
-                + t389
-                    * ((t6 * t431 + t8 * t432 + t434) + t324 * nu[3] - t10 * t432
-                        - ((t444 - t443))));
-        let t458 = t66
-            * (t447 - t433
-                + t389
-                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * nu[3] - t433
-                        - ((t447 - t433))
-                        - nalgebra::convert::<f64, T>(0.0007421999999999984_f64)
-                            * t431));
-        let t459 = t75 * t403 - t66 * t74 * t402 - nu[3] * t62 * t67 * t74
-            - nu[4] * t62 * t66 * t75 - nu[4] * t64 * t74;
-        let t460 = t66 * t75 * t402 + nu[3] * t62 * t67 * t75 - nu[4] * t62 * t66 * t74
-            + t74 * t403 + nu[4] * t64 * t75;
-        let t461 = t66 * t74 * t413 - nu[3] * t65 * t67 * t74 - nu[4] * t65 * t66 * t75
-            - t75 * t402 + nu[4] * t62 * t74;
-        let t462 = nu[3] * t65 * t67 * t75 - t66 * t75 * t413 - nu[4] * t65 * t66 * t74
-            - t74 * t402 - nu[4] * t62 * t75;
-        let t463 = t12 * t459;
-        let t464 = t13 * t460;
-        let t465 = t12 * t461;
-        let t466 = t13 * t462;
-        let t467 = t160 * t67 * t402;
-        let t468 = t160 * nu[3] * t62 * t66;
-        let t469 = t465 + t466 + t160 * t67 * t413 + t160 * nu[3] * t65 * t66;
-        let t470 = t469;
-        let t471 = t470 + nu[1] * t162;
-        let t472 = t463 + t464 - t467 + t468 - nu[1] * t163;
-        let t473 = t470 + nu[1] * t165;
-        let t474 = t157 * nu[3] * t66 * t74;
-        let t475 = t12 * nu[4] * t67 * t75;
-        let t476 = t13 * nu[3] * t66 * t75;
-        let t477 = t13 * nu[4] * t67 * t74;
-        let t478 = t475 - t474 + t476 + t477
-            - nalgebra::convert::<f64, T>(0.278_f64) * nu[3] * t67;
-        let t479 = t163 * t403 - t64 * t469 + t165 * t402
-            - t62 * (t463 + t464 - t467 + t468);
-        let t480 = t62 * t478 - t166 * t402 - nu[1] * t64 * t166;
-        let t481 = t64 * t478 - t166 * t403 + nu[1] * t62 * t166;
-        let t482 = t68 * t67 * t402;
-        let t483 = t68 * nu[3] * t62 * t66;
-        let t484 = nalgebra::convert::<f64, T>(0.316_f64) * nu[3] * t67;
-        let t485 = (t483 - t482);
-        let t486 = t463 + t464 - t467 + t468 - t485;
-        let t487 = t465 + t466 - t170 * t67 * t413 - t170 * nu[3] * t65 * t66;
-        let t488 = t475 - t474 + t476 + t477
-            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * nu[3] * t67;
-        let t489 = nu[3] * t62 * t66 * t171 - t67 * t171 * t402 + t62 * t67 * t487
-            - t67 * t169 * t413 - nu[3] * t65 * t66 * t169 - t65 * t67 * t486;
+        let t455 = t12 * t451;
+        let t456 = t13 * t452;
+        let t457 = t12 * t453;
+        let t458 = t13 * t454;
+        let t459 = t153 * t65.0 * t394;
+        let t460 = t153 * nu[3] * t61 * t65.1;
+        let t461 = t457 + t458 + t153 * t65.0 * t405 + t153 * nu[3] * t64 * t65.1;
+        let t462 = t461;
+        let t463 = t462 + nu[1] * t155;
+        let t464 = t455 + t456 - t459 + t460 - nu[1] * t156;
+        let t465 = t462 + nu[1] * t158;
+        let t466 = t150 * nu[3] * t65.1 * t72.1;
+        let t467 = t12 * nu[4] * t65.0 * t72.0;
+        let t468 = t13 * nu[3] * t65.1 * t72.0;
+        let t469 = t13 * nu[4] * t65.0 * t72.1;
+        let t470 = t467 - t466 + t468 + t469
+            - nalgebra::convert::<f64, T>(0.278_f64) * nu[3] * t65.0;
+        let t471 = t156 * t395 - t63 * t461 + t158 * t394
+            - t61 * (t455 + t456 - t459 + t460);
+        let t472 = t61 * t470 - t159 * t394 - nu[1] * t63 * t159;
+        let t473 = t63 * t470 - t159 * t395 + nu[1] * t61 * t159;
+        let t474 = t66 * t65.0 * t394;
+        let t475 = t66 * nu[3] * t61 * t65.1;
+        let t476 = nalgebra::convert::<f64, T>(0.316_f64) * nu[3] * t65.0;
+        let t477 = (t475 - t474);
+        let t478 = t455 + t456 - t459 + t460 - t477;
+        let t479 = t457 + t458 - t163 * t65.0 * t405 - t163 * nu[3] * t64 * t65.1;
+        let t480 = t467 - t466 + t468 + t469
+            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * nu[3] * t65.0;
+        let t481 = nu[3] * t61 * t65.1 * t164 - t65.0 * t164 * t394 + t61 * t65.0 * t479
+            - t65.0 * t162 * t405 - nu[3] * t64 * t65.1 * t162 - t64 * t65.0 * t478;
+        let t482 = t65.0 * t166 * t405 + nu[3] * t64 * t65.1 * t166 + t64 * t65.0 * t480
+            + nu[3] * t65.0 * t164 - t65.1 * t479 - nu[1] * t168;
+        let t483 = t65.1 * t478 - nu[3] * t65.0 * t162 + t65.0 * t166 * t394
+            - nu[3] * t61 * t65.1 * t166 - t61 * t65.0 * t480 + nu[1] * t167;
+        let t484 = t11 * t464;
+        let t485 = t156 * t463;
+        let t486 = t155 * t464;
+        let t487 = t158 * t464;
+        let t488 = t63 * t159 * t464;
+        let t489 = t168 * t464;
         (
             t455,
             t456,
@@ -10057,49 +10024,59 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t523,
         t524,
     ) = {
-        let t490 = t67 * t173 * t413 + nu[3] * t65 * t66 * t173 + t65 * t67 * t488
-            + nu[3] * t67 * t171 - t66 * t487 - nu[1] * t175;
-        let t491 = t66 * t486 - nu[3] * t67 * t169 + t67 * t173 * t402
-            - nu[3] * t62 * t66 * t173 - t62 * t67 * t488 + nu[1] * t174;
-        let t492 = t11 * t472;
-        let t493 = t163 * t471;
-        let t494 = t162 * t472;
-        let t495 = t165 * t472;
-        let t496 = t64 * t166 * t472;
-        let t497 = t175 * t472;
-        let t498 = t163 * t473;
-        let t499 = t163 * t480;
-        let t500 = t163 * t490;
-        let t501 = nu[3] * t75 - nu[1] * t67 * t74 - nu[2] * t67 * t74;
-        let t502 = nu[1] * t67 * t75 + nu[2] * t67 * t75 + nu[3] * t74;
-        let t503 = nu[4] + nu[1] * t66 + nu[2] * t66;
-        let t504 = t16 * t502;
-        let t505 = t19 * t503;
-        let t506 = t17 * t501;
-        let t507 = t326 * t503;
-        let t508 = t17 * t502;
-        let t509 = t16 * t503;
-        let t510 = t391 * t501;
-        let t511 = t327 * t502;
-        let t512 = t19 * t501;
-        let t513 = nalgebra::convert::<f64, T>(0.0143788_f64) * t503;
-        let t514 = t15 * t502;
-        let t515 = t326 * t501;
-        let t516 = t18 * t503;
-        let t517 = t391 * t502;
-        let t518 = t390 * t501;
-        let t519 = t392 * t502;
-        let t520 = t327 * t503;
-        let t521 = t20 * t501;
-        let t522 = t511 - t509 + t389 * (t507 - t508 - ((t511 - t509)));
-        let t523 = t389
-            * ((t506 + t513) - t506 - nalgebra::convert::<f64, T>(0.000411502_f64) * t502
-                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t503) - t506
-            - t513;
-        let t524 = t514 + t515
-            + t389
-                * (t391 * t503 - ((t18 * t502 - t16 * t501 - t505)) + t20 * t502
-                    - ((t514 + t515)));
+        let t490 = t156 * t465;
+        let t491 = t156 * t472;
+        let t492 = t156 * t482;
+        let t493 = nu[3] * t72.0 - nu[1] * t65.0 * t72.1 - nu[2] * t65.0 * t72.1;
+        let t494 = nu[1] * t65.0 * t72.0 + nu[2] * t65.0 * t72.0 + nu[3] * t72.1;
+        let t495 = nu[4] + nu[1] * t65.1 + nu[2] * t65.1;
+        let t496 = t16 * t494;
+        let t497 = t19 * t495;
+        let t498 = t17 * t493;
+        let t499 = t319 * t495;
+        let t500 = t17 * t494;
+        let t501 = t16 * t495;
+        let t502 = t383 * t493;
+        let t503 = t320 * t494;
+        let t504 = t19 * t493;
+        let t505 = nalgebra::convert::<f64, T>(0.0143788_f64) * t495;
+        let t506 = t15 * t494;
+        let t507 = t319 * t493;
+        let t508 = t18 * t495;
+        let t509 = t383 * t494;
+        let t510 = t382 * t493;
+        let t511 = t384 * t494;
+        let t512 = t320 * t495;
+        let t513 = t20 * t493;
+        let t514 = t503 - t501 + t381 * (t499 - t500 - ((t503 - t501)));
+        let t515 = t381
+            * ((t498 + t505) - t498 - nalgebra::convert::<f64, T>(0.000411502_f64) * t494
+                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t495) - t498
+            - t505;
+        let t516 = t506 + t507
+            + t381
+                * (t383 * t495 - ((t18 * t494 - t16 * t493 - t497)) + t20 * t494
+                    - ((t506 + t507)));
+        let t517 = t508 + t509
+            + t381
+                * (t15 * t495 - ((t20 * t495 - t498 - t19 * t494)) + t320 * t493
+                    - ((t508 + t509)));
+        let t518 = t499 - t504 + t381 * (t502 - t501 - ((t499 - t504)));
+        let t519 = t381
+            * ((t496 + t510) - t496
+                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t493
+                - nalgebra::convert::<f64, T>(0.0041013_f64) * t495) - t496 - t510;
+        let t520 = t381
+            * ((t497 + t511) - t497 - nalgebra::convert::<f64, T>(0.000325326_f64) * t493
+                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t494) - t497
+            - t511;
+        let t521 = t512 + t513
+            + t381
+                * (t319 * t494 - ((t15 * t493 - t496 - t17 * t495)) + t18 * t493
+                    - ((t512 + t513)));
+        let t522 = t381 * (t503 - t504 - ((t502 - t500)));
+        let t523 = nu[4] * t65.0 * t72.0 - nu[3] * t65.1 * t72.1;
+        let t524 = nu[3] * t65.1 * t72.0 + nu[4] * t65.0 * t72.1;
         (
             t490,
             t491,
@@ -10175,55 +10152,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t558,
         t559,
     ) = {
-        let t525 = t516 + t517
-            + t389
-                * (t15 * t503 - ((t20 * t503 - t506 - t19 * t502)) + t327 * t501
-                    - ((t516 + t517)));
-        let t526 = t507 - t512 + t389 * (t510 - t509 - ((t507 - t512)));
-        let t527 = t389
-            * ((t504 + t518) - t504
-                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t501
-                - nalgebra::convert::<f64, T>(0.0041013_f64) * t503) - t504 - t518;
-        let t528 = t389
-            * ((t505 + t519) - t505 - nalgebra::convert::<f64, T>(0.000325326_f64) * t501
-                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t502) - t505
-            - t519;
-        let t529 = t520 + t521
-            + t389
-                * (t326 * t502 - ((t15 * t501 - t504 - t17 * t503)) + t18 * t501
-                    - ((t520 + t521)));
-        let t530 = t389 * (t511 - t512 - ((t510 - t508)));
-        let t531 = nu[4] * t67 * t75 - nu[3] * t66 * t74;
-        let t532 = nu[3] * t66 * t75 + nu[4] * t67 * t74;
-        let t533 = t17 * t531;
-        let t534 = t19 * t532;
-        let t535 = t392 * nu[3] * t67;
-        let t536 = t67 * t74 * t528;
-        let t537 = t67 * t75 * t529;
-        let t538 = t66 * (t510 - t508 + t530);
-        let t539 = t15 * t531 - t16 * t532 + t327 * nu[3] * t67 - t67 * t74 * t522
-            + t67 * t75 * t523 + t66 * t524;
-        let t540 = t18 * t532 - t16 * t531 + t391 * nu[3] * t67 - t67 * t74 * t525
-            + t67 * t75 * t526 + t66 * t527;
-        let t541 = t67 * t74 * t539;
-        let t542 = t67 * t75 * t540;
-        let t543 = t66 * (t537 - t533 - t534 - t535 - t536 + t538);
-        let t544 = t75 * t539;
-        let t545 = t74 * t540;
-        let t546 = t17 * nu[4] * t74;
-        let t547 = t391 * nu[4] * t75;
-        let t548 = t75 * t528;
-        let t549 = t74 * t529;
-        let t550 = t15 * nu[4] * t74 + t326 * nu[4] * t75 + t75 * t522 + t74 * t523;
-        let t551 = t75 * t525 - t16 * nu[4] * t74 - t390 * nu[4] * t75 + t74 * t526;
-        let t552 = t67 * t74 * t550;
-        let t553 = t67 * t75 * t551;
-        let t554 = t66 * (t547 - t546 + t548 + t549);
-        let t555 = t67 * t74 * t524;
-        let t556 = t67 * t75 * t527;
-        let t557 = t68 * t67 * t413;
-        let t558 = t68 * nu[3] * t65 * t66;
-        let t559 = t80 * t459;
+        let t525 = t17 * t523;
+        let t526 = t19 * t524;
+        let t527 = t384 * nu[3] * t65.0;
+        let t528 = t65.0 * t72.1 * t520;
+        let t529 = t65.0 * t72.0 * t521;
+        let t530 = t65.1 * (t502 - t500 + t522);
+        let t531 = t15 * t523 - t16 * t524 + t320 * nu[3] * t65.0 - t65.0 * t72.1 * t514
+            + t65.0 * t72.0 * t515 + t65.1 * t516;
+        let t532 = t18 * t524 - t16 * t523 + t383 * nu[3] * t65.0 - t65.0 * t72.1 * t517
+            + t65.0 * t72.0 * t518 + t65.1 * t519;
+        let t533 = t65.0 * t72.1 * t531;
+        let t534 = t65.0 * t72.0 * t532;
+        let t535 = t65.1 * (t529 - t525 - t526 - t527 - t528 + t530);
+        let t536 = t72.0 * t531;
+        let t537 = t72.1 * t532;
+        let t538 = t17 * nu[4] * t72.1;
+        let t539 = t383 * nu[4] * t72.0;
+        let t540 = t72.0 * t520;
+        let t541 = t72.1 * t521;
+        let t542 = t15 * nu[4] * t72.1 + t319 * nu[4] * t72.0 + t72.0 * t514
+            + t72.1 * t515;
+        let t543 = t72.0 * t517 - t16 * nu[4] * t72.1 - t382 * nu[4] * t72.0
+            + t72.1 * t518;
+        let t544 = t65.0 * t72.1 * t542;
+        let t545 = t65.0 * t72.0 * t543;
+        let t546 = t65.1 * (t539 - t538 + t540 + t541);
+        let t547 = t65.0 * t72.1 * t516;
+        let t548 = t65.0 * t72.0 * t519;
+        let t549 = t66 * t65.0 * t405;
+        let t550 = t66 * nu[3] * t64 * t65.1;
+        let t551 = t77 * t451;
+        let t552 = t77 * t453;
+        let t553 = t85.1 * t451 - nu[5] * t73 * t85.0 + t65.0 * t85.0 * t394
+            - nu[3] * t61 * t65.1 * t85.0 - nu[5] * t61 * t65.0 * t85.1;
+        let t554 = t85.0 * t451 + nu[5] * t73 * t85.1 - t65.0 * t85.1 * t394
+            + nu[3] * t61 * t65.1 * t85.1 - nu[5] * t61 * t65.0 * t85.0;
+        let t555 = t85.1 * t453 - nu[5] * t75 * t85.0 - t65.0 * t85.0 * t405
+            - nu[3] * t64 * t65.1 * t85.0 - nu[5] * t64 * t65.0 * t85.1;
+        let t556 = t85.0 * t453 + nu[5] * t75 * t85.1 + t65.0 * t85.1 * t405
+            + nu[3] * t64 * t65.1 * t85.1 - nu[5] * t64 * t65.0 * t85.0;
+        let t557 = t14 * t553;
+        let t558 = t22 * t554;
+        let t559 = t172 * t452;
         (
             t525,
             t526,
@@ -10299,51 +10270,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t593,
         t594,
     ) = {
-        let t560 = t80 * t461;
-        let t561 = t88 * t459 - nu[5] * t76 * t89 + t67 * t89 * t402
-            - nu[3] * t62 * t66 * t89 - nu[5] * t62 * t67 * t88;
-        let t562 = t89 * t459 + nu[5] * t76 * t88 - t67 * t88 * t402
-            + nu[3] * t62 * t66 * t88 - nu[5] * t62 * t67 * t89;
-        let t563 = t88 * t461 - nu[5] * t78 * t89 - t67 * t89 * t413
-            - nu[3] * t65 * t66 * t89 - nu[5] * t65 * t67 * t88;
-        let t564 = t89 * t461 + nu[5] * t78 * t88 + t67 * t88 * t413
-            + nu[3] * t65 * t66 * t88 - nu[5] * t65 * t67 * t89;
-        let t565 = t14 * t561;
-        let t566 = t22 * t562;
-        let t567 = t179 * t460;
-        let t568 = t14 * t563;
-        let t569 = t22 * t564;
-        let t570 = t179 * t462;
-        let t571 = t557 + t558 + t560 - t568 + t569 - t570;
-        let t572 = t571;
-        let t573 = t572 + nu[1] * t187;
-        let t574 = t483 - t482 + t559 - t565 + t566 - t567 - nu[1] * t188;
-        let t575 = t572 + nu[1] * t189;
-        let t576 = t83 * nu[3] * t66 * t74;
-        let t577 = t80 * nu[4] * t67 * t75;
-        let t578 = nu[4] * t67 * t75 * t88 - nu[3] * t66 * t74 * t88
-            + nu[5] * t67 * t74 * t89 + nu[3] * t67 * t89 - nu[5] * t66 * t88;
-        let t579 = nu[4] * t67 * t75 * t89 - nu[3] * t66 * t74 * t89
-            - nu[5] * t67 * t74 * t88 - nu[3] * t67 * t88 - nu[5] * t66 * t89;
-        let t580 = t14 * t578;
-        let t581 = t22 * t579;
-        let t582 = t179 * nu[3] * t66 * t75;
-        let t583 = t179 * nu[4] * t67 * t74;
-        let t584 = t577 - t484 - t576 - t580 + t581 - t582 - t583;
-        let t585 = t188 * t403 - t64 * t571 + t189 * t402
-            - t62 * (t483 - t482 + t559 - t565 + t566 - t567);
-        let t586 = t62 * t584 - t190 * t402 - nu[1] * t64 * t190;
-        let t587 = t64 * t584 - t190 * t403 + nu[1] * t62 * t190;
-        let t588 = t483 - t482 - t485 + t559 - t565 + t566 - t567;
-        let t589 = t560 - t568 + t569 - t570;
-        let t590 = t577 - t576 - t580 + t581 - t582 - t583;
-        let t591 = nu[3] * t62 * t66 * t193 - t67 * t193 * t402 + t62 * t67 * t589
-            - t67 * t192 * t413 - nu[3] * t65 * t66 * t192 - t65 * t67 * t588;
-        let t592 = t67 * t194 * t413 + nu[3] * t65 * t66 * t194 + t65 * t67 * t590
-            + nu[3] * t67 * t193 - t66 * t589 - nu[1] * t196;
-        let t593 = t66 * t588 - nu[3] * t67 * t192 + t67 * t194 * t402
-            - nu[3] * t62 * t66 * t194 - t62 * t67 * t590 + nu[1] * t195;
-        let t594 = (t483 - t482 + t559);
+        let t560 = t14 * t555;
+        let t561 = t22 * t556;
+        let t562 = t172 * t454;
+        let t563 = t549 + t550 + t552 - t560 + t561 - t562;
+        let t564 = t563;
+        let t565 = t564 + nu[1] * t180;
+        let t566 = t475 - t474 + t551 - t557 + t558 - t559 - nu[1] * t181;
+        let t567 = t564 + nu[1] * t182;
+        let t568 = t80 * nu[3] * t65.1 * t72.1;
+        let t569 = t77 * nu[4] * t65.0 * t72.0;
+        let t570 = nu[4] * t65.0 * t72.0 * t85.1 - nu[3] * t65.1 * t72.1 * t85.1
+            + nu[5] * t65.0 * t72.1 * t85.0 + nu[3] * t65.0 * t85.0
+            - nu[5] * t65.1 * t85.1;
+        let t571 = nu[4] * t65.0 * t72.0 * t85.0 - nu[3] * t65.1 * t72.1 * t85.0
+            - nu[5] * t65.0 * t72.1 * t85.1 - nu[3] * t65.0 * t85.1
+            - nu[5] * t65.1 * t85.0;
+        let t572 = t14 * t570;
+        let t573 = t22 * t571;
+        let t574 = t172 * nu[3] * t65.1 * t72.0;
+        let t575 = t172 * nu[4] * t65.0 * t72.1;
+        let t576 = t569 - t476 - t568 - t572 + t573 - t574 - t575;
+        let t577 = t181 * t395 - t63 * t563 + t182 * t394
+            - t61 * (t475 - t474 + t551 - t557 + t558 - t559);
+        let t578 = t61 * t576 - t183 * t394 - nu[1] * t63 * t183;
+        let t579 = t63 * t576 - t183 * t395 + nu[1] * t61 * t183;
+        let t580 = t475 - t474 - t477 + t551 - t557 + t558 - t559;
+        let t581 = t552 - t560 + t561 - t562;
+        let t582 = t569 - t568 - t572 + t573 - t574 - t575;
+        let t583 = nu[3] * t61 * t65.1 * t186 - t65.0 * t186 * t394 + t61 * t65.0 * t581
+            - t65.0 * t185 * t405 - nu[3] * t64 * t65.1 * t185 - t64 * t65.0 * t580;
+        let t584 = t65.0 * t187 * t405 + nu[3] * t64 * t65.1 * t187 + t64 * t65.0 * t582
+            + nu[3] * t65.0 * t186 - t65.1 * t581 - nu[1] * t189;
+        let t585 = t65.1 * t580 - nu[3] * t65.0 * t185 + t65.0 * t187 * t394
+            - nu[3] * t61 * t65.1 * t187 - t61 * t65.0 * t582 + nu[1] * t188;
+        let t586 = (t475 - t474 + t551);
+        let t587 = t475 - t474 + t551 - t557 + t558 - t559 - t586;
+        let t588 = (t549 + t550 + t552);
+        let t589 = t549 + t550 + t552 - t560 + t561 - t562 - t588;
+        let t590 = (t569 - t476 - t568);
+        let t591 = t569 - t476 - t568 - t572 + t573 - t574 - t575 - t590;
+        let t592 = t194 * t452 - t74 * t589 - t192 * t454 - t76 * t587;
+        let t593 = t196 * t454 + t76 * t591 - nu[3] * t65.1 * t72.0 * t194
+            - nu[4] * t65.0 * t72.1 * t194 - t65.0 * t72.0 * t589 - nu[1] * t198;
+        let t594 = nu[3] * t65.1 * t72.0 * t192 + nu[4] * t65.0 * t72.1 * t192
+            + t65.0 * t72.0 * t587 - t196 * t452 + t74 * t591 + nu[1] * t197;
         (
             t560,
             t561,
@@ -10419,43 +10390,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t628,
         t629,
     ) = {
-        let t595 = t483 - t482 + t559 - t565 + t566 - t567 - t594;
-        let t596 = (t557 + t558 + t560);
-        let t597 = t557 + t558 + t560 - t568 + t569 - t570 - t596;
-        let t598 = (t577 - t484 - t576);
-        let t599 = t577 - t484 - t576 - t580 + t581 - t582 - t583 - t598;
-        let t600 = t201 * t460 - t77 * t597 - t199 * t462 - t79 * t595;
-        let t601 = t203 * t462 + t79 * t599 - nu[3] * t66 * t75 * t201
-            - nu[4] * t67 * t74 * t201 - t67 * t75 * t597 - nu[1] * t205;
-        let t602 = nu[3] * t66 * t75 * t199 + nu[4] * t67 * t74 * t199 + t67 * t75 * t595
-            - t203 * t460 + t77 * t599 + nu[1] * t204;
-        let t603 = t21 * t574;
-        let t604 = t188 * t573;
-        let t605 = t187 * t574;
-        let t606 = t189 * t574;
-        let t607 = t64 * t190 * t574;
-        let t608 = t196 * t574;
-        let t609 = t205 * t574;
-        let t610 = t188 * t575;
-        let t611 = t188 * t586;
-        let t612 = t188 * t592;
-        let t613 = t188 * t601;
-        let t614 = nu[1] * t95;
-        let t615 = nu[2] * t95;
-        let t616 = nu[3] * t75 * t89;
-        let t617 = nu[3] * t75 * t88 - nu[1] * t94 - nu[2] * t94 - nu[4] * t89;
-        let t618 = nu[4] * t88;
-        let t619 = t614 + t615 + t616 + t618;
-        let t620 = nu[1] * t67 * t75 + nu[2] * t67 * t75 + nu[3] * t74 + nu[5];
-        let t621 = t24 * t619;
-        let t622 = t27 * t620;
-        let t623 = t25 * t617;
-        let t624 = t332 * t620;
-        let t625 = t25 * t619;
-        let t626 = t24 * t620;
-        let t627 = t330 * t617;
-        let t628 = t329 * t619;
-        let t629 = t27 * t617;
+        let t595 = t21 * t566;
+        let t596 = t181 * t565;
+        let t597 = t180 * t566;
+        let t598 = t182 * t566;
+        let t599 = t63 * t183 * t566;
+        let t600 = t189 * t566;
+        let t601 = t198 * t566;
+        let t602 = t181 * t567;
+        let t603 = t181 * t578;
+        let t604 = t181 * t584;
+        let t605 = t181 * t593;
+        let t606 = nu[1] * t91;
+        let t607 = nu[2] * t91;
+        let t608 = nu[3] * t72.0 * t85.0;
+        let t609 = nu[3] * t72.0 * t85.1 - nu[1] * t90 - nu[2] * t90 - nu[4] * t85.0;
+        let t610 = nu[4] * t85.1;
+        let t611 = t606 + t607 + t608 + t610;
+        let t612 = nu[1] * t65.0 * t72.0 + nu[2] * t65.0 * t72.0 + nu[3] * t72.1 + nu[5];
+        let t613 = t24 * t611;
+        let t614 = t27 * t612;
+        let t615 = t25 * t609;
+        let t616 = t325 * t612;
+        let t617 = t25 * t611;
+        let t618 = t24 * t612;
+        let t619 = t323 * t609;
+        let t620 = t322 * t611;
+        let t621 = t27 * t609;
+        let t622 = t324 * t612;
+        let t623 = t23 * t611;
+        let t624 = t325 * t609;
+        let t625 = t26 * t612;
+        let t626 = t323 * t611;
+        let t627 = t385 * t609;
+        let t628 = nalgebra::convert::<f64, T>(0.00889786_f64) * t611;
+        let t629 = t322 * t612;
         (
             t595,
             t596,
@@ -10531,62 +10500,67 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t663,
         t664,
     ) = {
-        let t630 = t331 * t620;
-        let t631 = t23 * t619;
-        let t632 = t332 * t617;
-        let t633 = t26 * t620;
-        let t634 = t330 * t619;
-        let t635 = t393 * t617;
-        let t636 = nalgebra::convert::<f64, T>(0.00889786_f64) * t619;
-        let t637 = t329 * t620;
-        let t638 = t28 * t617;
-        let t639 = t626 + t628 - t389 * (t624 + t625 + (t626 + t628));
-        let t640 = t630 - t623
-            + t389
-                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t619 - t623
-                    - ((t630 - t623))
-                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t620);
-        let t641 = t631 + t632
-            + t389
-                * (t330 * t620 - ((t26 * t619 - t24 * t617 - t622)) + t28 * t619
-                    - ((t631 + t632)));
-        let t642 = t389
-            * (t329 * t617 - ((t27 * t619 - t623 - t28 * t620)) - t23 * t620
-                + (t633 + t634)) - t633 - t634;
-        let t643 = t629 - t624 + t389 * (t626 - t627 - ((t629 - t624)));
-        let t644 = t389
-            * ((t621 + t635) - t621
-                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t617
-                + nalgebra::convert::<f64, T>(0.000619106_f64) * t620) - t621 - t635;
-        let t645 = t389
-            * ((t622 + t636) - t622 - nalgebra::convert::<f64, T>(0.000234486_f64) * t617
-                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t619) - t622
-            - t636;
-        let t646 = t638 - t637
-            + t389
-                * (t332 * t619 - ((t23 * t617 - t621 + t25 * t620)) + t26 * t617
-                    - ((t638 - t637)));
-        let t647 = t389 * (t628 + t629 + (t625 + t627));
-        let t648 = t647 - t625 - t627;
-        let t649 = nu[3] * t66 * t75 + nu[4] * t67 * t74;
-        let t650 = t67 * t75 * t648;
-        let t651 = t23 * t578 - t24 * t579 + t25 * t649 - t94 * t639 + t95 * t640
-            - t67 * t75 * t641;
-        let t652 = t26 * t579 - t24 * t578 - t27 * t649 - t94 * t642 + t95 * t643
-            - t67 * t75 * t644;
-        let t653 = t27 * t579 - t25 * t578 - t28 * t649 - t94 * t645 + t95 * t646
-            - t67 * t75 * t648;
-        let t654 = t94 * t651;
-        let t655 = t95 * t652;
-        let t656 = t67 * t75 * t653;
-        let t657 = t75 * t88 * t651;
-        let t658 = t75 * t89 * t652;
-        let t659 = t74 * t653;
-        let t660 = t89 * t651;
-        let t661 = t88 * t652;
-        let t662 = t653;
-        let t663 = nu[4] * t74 * t88 - nu[5] * t75 * t89;
-        let t664 = nu[4] * t74 * t89 + nu[5] * t75 * t88;
+        let t630 = t28 * t609;
+        let t631 = t618 + t620 - t381 * (t616 + t617 + (t618 + t620));
+        let t632 = t622 - t615
+            + t381
+                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t611 - t615
+                    - ((t622 - t615))
+                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t612);
+        let t633 = t623 + t624
+            + t381
+                * (t323 * t612 - ((t26 * t611 - t24 * t609 - t614)) + t28 * t611
+                    - ((t623 + t624)));
+        let t634 = t381
+            * (t322 * t609 - ((t27 * t611 - t615 - t28 * t612)) - t23 * t612
+                + (t625 + t626)) - t625 - t626;
+        let t635 = t621 - t616 + t381 * (t618 - t619 - ((t621 - t616)));
+        let t636 = t381
+            * ((t613 + t627) - t613
+                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t609
+                + nalgebra::convert::<f64, T>(0.000619106_f64) * t612) - t613 - t627;
+        let t637 = t381
+            * ((t614 + t628) - t614 - nalgebra::convert::<f64, T>(0.000234486_f64) * t609
+                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t611) - t614
+            - t628;
+        let t638 = t630 - t629
+            + t381
+                * (t325 * t611 - ((t23 * t609 - t613 + t25 * t612)) + t26 * t609
+                    - ((t630 - t629)));
+        let t639 = t381 * (t620 + t621 + (t617 + t619));
+        let t640 = t639 - t617 - t619;
+        let t641 = nu[3] * t65.1 * t72.0 + nu[4] * t65.0 * t72.1;
+        let t642 = t65.0 * t72.0 * t640;
+        let t643 = t23 * t570 - t24 * t571 + t25 * t641 - t90 * t631 + t91 * t632
+            - t65.0 * t72.0 * t633;
+        let t644 = t26 * t571 - t24 * t570 - t27 * t641 - t90 * t634 + t91 * t635
+            - t65.0 * t72.0 * t636;
+        let t645 = t27 * t571 - t25 * t570 - t28 * t641 - t90 * t637 + t91 * t638
+            - t65.0 * t72.0 * t640;
+        let t646 = t90 * t643;
+        let t647 = t91 * t644;
+        let t648 = t65.0 * t72.0 * t645;
+        let t649 = t72.0 * t85.1 * t643;
+        let t650 = t72.0 * t85.0 * t644;
+        let t651 = t72.1 * t645;
+        let t652 = t85.0 * t643;
+        let t653 = t85.1 * t644;
+        let t654 = t645;
+        let t655 = nu[4] * t72.1 * t85.1 - nu[5] * t72.0 * t85.0;
+        let t656 = nu[4] * t72.1 * t85.0 + nu[5] * t72.0 * t85.1;
+        let t657 = t23 * t655 - t24 * t656 - t25 * nu[4] * t72.0 + t72.0 * t85.1 * t631
+            + t72.0 * t85.0 * t632 - t72.1 * t633;
+        let t658 = t26 * t656 - t24 * t655 + t27 * nu[4] * t72.0 + t72.0 * t85.1 * t634
+            + t72.0 * t85.0 * t635 - t72.1 * t636;
+        let t659 = t27 * t656 - t25 * t655 + t28 * nu[4] * t72.0 + t72.0 * t85.1 * t637
+            + t72.0 * t85.0 * t638 - t72.1 * t640;
+        let t660 = t90 * t657;
+        let t661 = t91 * t658;
+        let t662 = t65.0 * t72.0 * t659;
+        let t663 = t325 * nu[5] * t85.0 - t324 * nu[5] * t85.1 - t85.0 * t631
+            + t85.1 * t632;
+        let t664 = t325 * nu[5] * t85.1 - t385 * nu[5] * t85.0 - t85.0 * t634
+            + t85.1 * t635;
         (
             t630,
             t631,
@@ -10662,46 +10636,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t698,
         t699,
     ) = {
-        let t665 = t23 * t663 - t24 * t664 - t25 * nu[4] * t75 + t75 * t88 * t639
-            + t75 * t89 * t640 - t74 * t641;
-        let t666 = t26 * t664 - t24 * t663 + t27 * nu[4] * t75 + t75 * t88 * t642
-            + t75 * t89 * t643 - t74 * t644;
-        let t667 = t27 * t664 - t25 * t663 + t28 * nu[4] * t75 + t75 * t88 * t645
-            + t75 * t89 * t646 - t74 * t648;
-        let t668 = t94 * t665;
-        let t669 = t95 * t666;
-        let t670 = t67 * t75 * t667;
-        let t671 = t332 * nu[5] * t89 - t331 * nu[5] * t88 - t89 * t639 + t88 * t640;
-        let t672 = t332 * nu[5] * t88 - t393 * nu[5] * t89 - t89 * t642 + t88 * t643;
-        let t673 = t329 * nu[5] * t88 - t330 * nu[5] * t89 - t89 * t645 + t88 * t646;
-        let t674 = t94 * t671;
-        let t675 = t95 * t672;
-        let t676 = t67 * t75 * t673;
-        let t677 = t94 * t641;
-        let t678 = t95 * t644;
-        let t679 = t83 * t561;
-        let t680 = t83 * t563;
-        let t681 = t106 * t460 - t107 * t561 - nu[6] * t90 * t106 + nu[6] * t77 * t107;
-        let t682 = t106 * t462 - t107 * t563 - nu[6] * t92 * t106 - nu[6] * t79 * t107;
-        let t683 = t30 * t681;
-        let t684 = t30 * t682;
-        let t685 = t210 * t562;
-        let t686 = t210 * t564;
-        let t687 = t557 + t558 + t560 - t680 + t684 + t686;
-        let t688 = t687;
-        let t689 = t688 + nu[1] * t212;
-        let t690 = t483 - t482 + t559 - t679 + t683 + t685 - nu[1] * t214;
-        let t691 = t688 + nu[1] * t216;
-        let t692 = t83 * t578;
-        let t693 = nu[6] * t94 * t106 - t107 * t578 + nu[3] * t66 * t75 * t106
-            + nu[4] * t67 * t74 * t106 - nu[6] * t67 * t75 * t107;
-        let t694 = t30 * t693;
-        let t695 = t210 * t579;
-        let t696 = t577 - t484 - t576 - t692 + t694 + t695;
-        let t697 = t214 * t403 - t64 * t687 + t216 * t402
-            - t62 * (t483 - t482 + t559 - t679 + t683 + t685);
-        let t698 = t62 * t696 - t217 * t402 - nu[1] * t64 * t217;
-        let t699 = t64 * t696 - t217 * t403 + nu[1] * t62 * t217;
+        let t665 = t322 * nu[5] * t85.1 - t323 * nu[5] * t85.0 - t85.0 * t637
+            + t85.1 * t638;
+        let t666 = t90 * t663;
+        let t667 = t91 * t664;
+        let t668 = t65.0 * t72.0 * t665;
+        let t669 = t90 * t633;
+        let t670 = t91 * t636;
+        let t671 = t80 * t553;
+        let t672 = t80 * t555;
+        let t673 = t102.1 * t452 - t102.0 * t553 - nu[6] * t86 * t102.1
+            + nu[6] * t74 * t102.0;
+        let t674 = t102.1 * t454 - t102.0 * t555 - nu[6] * t88 * t102.1
+            - nu[6] * t76 * t102.0;
+        let t675 = t30 * t673;
+        let t676 = t30 * t674;
+        let t677 = t203 * t554;
+        let t678 = t203 * t556;
+        let t679 = t549 + t550 + t552 - t672 + t676 + t678;
+        let t680 = t679;
+        let t681 = t680 + nu[1] * t205;
+        let t682 = t475 - t474 + t551 - t671 + t675 + t677 - nu[1] * t207;
+        let t683 = t680 + nu[1] * t209;
+        let t684 = t80 * t570;
+        let t685 = nu[6] * t90 * t102.1 - t102.0 * t570 + nu[3] * t65.1 * t72.0 * t102.1
+            + nu[4] * t65.0 * t72.1 * t102.1 - nu[6] * t65.0 * t72.0 * t102.0;
+        let t686 = t30 * t685;
+        let t687 = t203 * t571;
+        let t688 = t569 - t476 - t568 - t684 + t686 + t687;
+        let t689 = t207 * t395 - t63 * t679 + t209 * t394
+            - t61 * (t475 - t474 + t551 - t671 + t675 + t677);
+        let t690 = t61 * t688 - t210 * t394 - nu[1] * t63 * t210;
+        let t691 = t63 * t688 - t210 * t395 + nu[1] * t61 * t210;
+        let t692 = t475 - t474 - t477 + t551 - t671 + t675 + t677;
+        let t693 = t552 - t672 + t676 + t678;
+        let t694 = t569 - t568 - t684 + t686 + t687;
+        let t695 = nu[3] * t61 * t65.1 * t213 - t65.0 * t213 * t394 + t61 * t65.0 * t693
+            - t65.0 * t212 * t405 - nu[3] * t64 * t65.1 * t212 - t64 * t65.0 * t692;
+        let t696 = t65.0 * t214 * t405 + nu[3] * t64 * t65.1 * t214 + t64 * t65.0 * t694
+            + nu[3] * t65.0 * t213 - t65.1 * t693 - nu[1] * t216;
+        let t697 = t65.1 * t692 - nu[3] * t65.0 * t212 + t65.0 * t214 * t394
+            - nu[3] * t61 * t65.1 * t214 - t61 * t65.0 * t694 + nu[1] * t215;
+        let t698 = t475 - t474 + t551 - t586 - t671 + t675 + t677;
+        let t699 = t549 + t550 + t552 - t588 - t672 + t676 + t678;
         (
             t665,
             t666,
@@ -10777,46 +10754,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t733,
         t734,
     ) = {
-        let t700 = t483 - t482 - t485 + t559 - t679 + t683 + t685;
-        let t701 = t560 - t680 + t684 + t686;
-        let t702 = t577 - t576 - t692 + t694 + t695;
-        let t703 = nu[3] * t62 * t66 * t220 - t67 * t220 * t402 + t62 * t67 * t701
-            - t67 * t219 * t413 - nu[3] * t65 * t66 * t219 - t65 * t67 * t700;
-        let t704 = t67 * t221 * t413 + nu[3] * t65 * t66 * t221 + t65 * t67 * t702
-            + nu[3] * t67 * t220 - t66 * t701 - nu[1] * t223;
-        let t705 = t66 * t700 - nu[3] * t67 * t219 + t67 * t221 * t402
-            - nu[3] * t62 * t66 * t221 - t62 * t67 * t702 + nu[1] * t222;
-        let t706 = t483 - t482 + t559 - t594 - t679 + t683 + t685;
-        let t707 = t557 + t558 + t560 - t596 - t680 + t684 + t686;
-        let t708 = t577 - t484 - t576 - t598 - t692 + t694 + t695;
-        let t709 = t226 * t460 - t77 * t707 - t225 * t462 - t79 * t706;
-        let t710 = t227 * t462 + t79 * t708 - nu[3] * t66 * t75 * t226
-            - nu[4] * t67 * t74 * t226 - t67 * t75 * t707 - nu[1] * t229;
-        let t711 = nu[3] * t66 * t75 * t225 + nu[4] * t67 * t74 * t225 + t67 * t75 * t706
-            - t227 * t460 + t77 * t708 + nu[1] * t228;
-        let t712 = t96 * t562;
-        let t713 = t96 * t564;
-        let t714 = t96 * t579;
-        let t715 = (t483 - t482 + t559 - t679 + t712);
-        let t716 = t483 - t482 + t559 - t679 + t683 + t685 - t715;
-        let t717 = (t557 + t558 + t560 - t680 + t713);
-        let t718 = t557 + t558 + t560 - t680 + t684 + t686 - t717;
-        let t719 = (t577 - t484 - t576 - t692 + t714);
-        let t720 = t577 - t484 - t576 - t692 + t694 + t695 - t719;
-        let t721 = t234 * t562 + t91 * t718 - t232 * t564 - t93 * t716;
-        let t722 = t236 * t564 + t93 * t720 - t234 * t579 - t95 * t718 - nu[1] * t238;
-        let t723 = t232 * t579 + t95 * t716 - t236 * t562 - t91 * t720 + nu[1] * t237;
-        let t724 = t29 * t690;
-        let t725 = t214 * t689;
-        let t726 = t212 * t690;
-        let t727 = t216 * t690;
-        let t728 = t64 * t217 * t690;
-        let t729 = t223 * t690;
-        let t730 = t229 * t690;
-        let t731 = t238 * t690;
-        let t732 = t214 * t691;
-        let t733 = t214 * t698;
-        let t734 = t214 * t704;
+        let t700 = t569 - t476 - t568 - t590 - t684 + t686 + t687;
+        let t701 = t219 * t452 - t74 * t699 - t218 * t454 - t76 * t698;
+        let t702 = t220 * t454 + t76 * t700 - nu[3] * t65.1 * t72.0 * t219
+            - nu[4] * t65.0 * t72.1 * t219 - t65.0 * t72.0 * t699 - nu[1] * t222;
+        let t703 = nu[3] * t65.1 * t72.0 * t218 + nu[4] * t65.0 * t72.1 * t218
+            + t65.0 * t72.0 * t698 - t220 * t452 + t74 * t700 + nu[1] * t221;
+        let t704 = t92 * t554;
+        let t705 = t92 * t556;
+        let t706 = t92 * t571;
+        let t707 = (t475 - t474 + t551 - t671 + t704);
+        let t708 = t475 - t474 + t551 - t671 + t675 + t677 - t707;
+        let t709 = (t549 + t550 + t552 - t672 + t705);
+        let t710 = t549 + t550 + t552 - t672 + t676 + t678 - t709;
+        let t711 = (t569 - t476 - t568 - t684 + t706);
+        let t712 = t569 - t476 - t568 - t684 + t686 + t687 - t711;
+        let t713 = t227 * t554 + t87 * t710 - t225 * t556 - t89 * t708;
+        let t714 = t229 * t556 + t89 * t712 - t227 * t571 - t91 * t710 - nu[1] * t231;
+        let t715 = t225 * t571 + t91 * t708 - t229 * t554 - t87 * t712 + nu[1] * t230;
+        let t716 = t29 * t682;
+        let t717 = t207 * t681;
+        let t718 = t205 * t682;
+        let t719 = t209 * t682;
+        let t720 = t63 * t210 * t682;
+        let t721 = t216 * t682;
+        let t722 = t222 * t682;
+        let t723 = t231 * t682;
+        let t724 = t207 * t683;
+        let t725 = t207 * t690;
+        let t726 = t207 * t696;
+        let t727 = t207 * t702;
+        let t728 = t207 * t714;
+        let t729 = nu[1] * t107 + nu[2] * t107 + nu[3] * t109 - nu[4] * t85.0 * t102.1
+            + nu[5] * t102.0;
+        let t730 = nu[1] * t108 + nu[2] * t108 + nu[3] * t110 + nu[4] * t85.0 * t102.0
+            + nu[5] * t102.1;
+        let t731 = nu[6] + t606 + t607 + t608 + t610;
+        let t732 = t32 * t730;
+        let t733 = t35 * t731;
+        let t734 = t33 * t729;
         (
             t700,
             t701,
@@ -10892,63 +10868,63 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t768,
         t769,
     ) = {
-        let t735 = t214 * t710;
-        let t736 = t214 * t722;
-        let t737 = nu[1] * t112 + nu[2] * t112 + nu[3] * t114 - nu[4] * t89 * t106
-            + nu[5] * t107;
-        let t738 = nu[1] * t113 + nu[2] * t113 + nu[3] * t115 + nu[4] * t89 * t107
-            + nu[5] * t106;
-        let t739 = nu[6] + t614 + t615 + t616 + t618;
-        let t740 = t32 * t738;
-        let t741 = t35 * t739;
-        let t742 = t33 * t737;
-        let t743 = t334 * t739;
-        let t744 = t33 * t738;
-        let t745 = t32 * t739;
-        let t746 = t395 * t737;
-        let t747 = t335 * t738;
-        let t748 = t35 * t737;
-        let t749 = nalgebra::convert::<f64, T>(0.0341733_f64) * t739;
-        let t750 = t31 * t738;
-        let t751 = t334 * t737;
-        let t752 = t34 * t739;
-        let t753 = t395 * t738;
-        let t754 = t394 * t737;
-        let t755 = t396 * t738;
-        let t756 = t335 * t739;
-        let t757 = t36 * t737;
-        let t758 = t745 + t747 - t389 * (t743 + t744 + (t745 + t747));
-        let t759 = t389
-            * ((t742 + t749) - t742 + nalgebra::convert::<f64, T>(0.00039258_f64) * t738
-                - nalgebra::convert::<f64, T>(0.02069709_f64) * t739) - t742 - t749;
-        let t760 = t750 - t751
-            + t389
-                * (t36 * t738 - ((t32 * t737 + t34 * t738 + t741)) - t395 * t739
-                    - ((t750 - t751)));
-        let t761 = t752 - t753
-            + t389
-                * (t31 * t739 - ((t35 * t738 - t742 + t36 * t739)) + t335 * t737
-                    - ((t752 - t753)));
-        let t762 = t748 - t743 + t389 * (t745 - t746 - ((t748 - t743)));
-        let t763 = t740 - t754
-            + t389
-                * (t740 - ((t740 - t754))
-                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t737
-                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t739);
-        let t764 = t741 - t755
-            + t389
-                * (t741 - ((t741 - t755))
-                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t737
-                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t738);
-        let t765 = t756 + t757
-            + t389
-                * (t34 * t737 - ((t31 * t737 + t740 - t33 * t739)) - t334 * t738
-                    - ((t756 + t757)));
-        let t766 = t389 * (t747 + t748 + (t744 + t746));
-        let t767 = t766 - t744 - t746;
-        let t768 = t106 * t578 + nu[6] * t94 * t107 + nu[3] * t66 * t75 * t107
-            + nu[4] * t67 * t74 * t107 + nu[6] * t67 * t75 * t106;
-        let t769 = t33 * t768;
+        let t735 = t327 * t731;
+        let t736 = t33 * t730;
+        let t737 = t32 * t731;
+        let t738 = t387 * t729;
+        let t739 = t328 * t730;
+        let t740 = t35 * t729;
+        let t741 = nalgebra::convert::<f64, T>(0.0341733_f64) * t731;
+        let t742 = t31 * t730;
+        let t743 = t327 * t729;
+        let t744 = t34 * t731;
+        let t745 = t387 * t730;
+        let t746 = t386 * t729;
+        let t747 = t388 * t730;
+        let t748 = t328 * t731;
+        let t749 = t36 * t729;
+        let t750 = t737 + t739 - t381 * (t735 + t736 + (t737 + t739));
+        let t751 = t381
+            * ((t734 + t741) - t734 + nalgebra::convert::<f64, T>(0.00039258_f64) * t730
+                - nalgebra::convert::<f64, T>(0.02069709_f64) * t731) - t734 - t741;
+        let t752 = t742 - t743
+            + t381
+                * (t36 * t730 - ((t32 * t729 + t34 * t730 + t733)) - t387 * t731
+                    - ((t742 - t743)));
+        let t753 = t744 - t745
+            + t381
+                * (t31 * t731 - ((t35 * t730 - t734 + t36 * t731)) + t328 * t729
+                    - ((t744 - t745)));
+        let t754 = t740 - t735 + t381 * (t737 - t738 - ((t740 - t735)));
+        let t755 = t732 - t746
+            + t381
+                * (t732 - ((t732 - t746))
+                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t729
+                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t731);
+        let t756 = t733 - t747
+            + t381
+                * (t733 - ((t733 - t747))
+                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t729
+                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t730);
+        let t757 = t748 + t749
+            + t381
+                * (t34 * t729 - ((t31 * t729 + t732 - t33 * t731)) - t327 * t730
+                    - ((t748 + t749)));
+        let t758 = t381 * (t739 + t740 + (t736 + t738));
+        let t759 = t758 - t736 - t738;
+        let t760 = t102.1 * t570 + nu[6] * t90 * t102.0 + nu[3] * t65.1 * t72.0 * t102.0
+            + nu[4] * t65.0 * t72.1 * t102.0 + nu[6] * t65.0 * t72.0 * t102.1;
+        let t761 = t33 * t760;
+        let t762 = t35 * t685;
+        let t763 = t36 * t571;
+        let t764 = t107 * t756;
+        let t765 = t108 * t757;
+        let t766 = t91 * t759;
+        let t767 = t31 * t760 + t32 * t685 - t33 * t571 + t107 * t750 + t108 * t751
+            + t91 * t752;
+        let t768 = t32 * t760 + t34 * t685 + t35 * t571 + t107 * t753 + t108 * t754
+            + t91 * t755;
+        let t769 = t762 - t761 + t763 + t764 + t765 + t766;
         (
             t735,
             t736,
@@ -11024,47 +11000,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t803,
         t804,
     ) = {
-        let t770 = t35 * t693;
-        let t771 = t36 * t579;
-        let t772 = t112 * t764;
-        let t773 = t113 * t765;
-        let t774 = t95 * t767;
-        let t775 = t31 * t768 + t32 * t693 - t33 * t579 + t112 * t758 + t113 * t759
-            + t95 * t760;
-        let t776 = t32 * t768 + t34 * t693 + t35 * t579 + t112 * t761 + t113 * t762
-            + t95 * t763;
-        let t777 = t770 - t769 + t771 + t772 + t773 + t774;
-        let t778 = t112 * t775;
-        let t779 = t113 * t776;
-        let t780 = t95 * t777;
-        let t781 = t114 * t775;
-        let t782 = t115 * t776;
-        let t783 = t75 * t89 * t777;
-        let t784 = t89 * t106 * t775;
-        let t785 = t89 * t107 * t776;
-        let t786 = t88 * t777;
-        let t787 = t107 * t775;
-        let t788 = t106 * t776;
-        let t789 = nu[4] * t74 * t88 * t106 - nu[5] * t75 * t89 * t106
-            - nu[6] * t75 * t88 * t107 - nu[4] * t75 * t107 + nu[6] * t74 * t106;
-        let t790 = nu[5] * t75 * t89 * t107 - nu[4] * t74 * t88 * t107
-            - nu[6] * t75 * t88 * t106 - nu[4] * t75 * t106 - nu[6] * t74 * t107;
-        let t791 = t33 * t789;
-        let t792 = t35 * t790;
-        let t793 = t36 * t664;
-        let t794 = t114 * t764;
-        let t795 = t115 * t765;
-        let t796 = t75 * t89 * t767;
-        let t797 = t31 * t789 + t32 * t790 - t33 * t664 + t114 * t758 + t115 * t759
-            + t75 * t89 * t760;
-        let t798 = t32 * t789 + t34 * t790 + t35 * t664 + t114 * t761 + t115 * t762
-            + t75 * t89 * t763;
-        let t799 = t792 - t791 + t793 + t794 + t795 + t796;
-        let t800 = t112 * t797;
-        let t801 = t113 * t798;
-        let t802 = t95 * t799;
-        let t803 = nu[6] * t89 * t107 - nu[5] * t88 * t106;
-        let t804 = nu[5] * t88 * t107 + nu[6] * t89 * t106;
+        let t770 = t107 * t767;
+        let t771 = t108 * t768;
+        let t772 = t91 * t769;
+        let t773 = t109 * t767;
+        let t774 = t110 * t768;
+        let t775 = t72.0 * t85.0 * t769;
+        let t776 = t85.0 * t102.1 * t767;
+        let t777 = t85.0 * t102.0 * t768;
+        let t778 = t85.1 * t769;
+        let t779 = t102.0 * t767;
+        let t780 = t102.1 * t768;
+        let t781 = nu[4] * t72.1 * t85.1 * t102.1 - nu[5] * t72.0 * t85.0 * t102.1
+            - nu[6] * t72.0 * t85.1 * t102.0 - nu[4] * t72.0 * t102.0
+            + nu[6] * t72.1 * t102.1;
+        let t782 = nu[5] * t72.0 * t85.0 * t102.0 - nu[4] * t72.1 * t85.1 * t102.0
+            - nu[6] * t72.0 * t85.1 * t102.1 - nu[4] * t72.0 * t102.1
+            - nu[6] * t72.1 * t102.0;
+        let t783 = t33 * t781;
+        let t784 = t35 * t782;
+        let t785 = t36 * t656;
+        let t786 = t109 * t756;
+        let t787 = t110 * t757;
+        let t788 = t72.0 * t85.0 * t759;
+        let t789 = t31 * t781 + t32 * t782 - t33 * t656 + t109 * t750 + t110 * t751
+            + t72.0 * t85.0 * t752;
+        let t790 = t32 * t781 + t34 * t782 + t35 * t656 + t109 * t753 + t110 * t754
+            + t72.0 * t85.0 * t755;
+        let t791 = t784 - t783 + t785 + t786 + t787 + t788;
+        let t792 = t107 * t789;
+        let t793 = t108 * t790;
+        let t794 = t91 * t791;
+        let t795 = nu[6] * t85.0 * t102.0 - nu[5] * t85.1 * t102.1;
+        let t796 = nu[5] * t85.1 * t102.0 + nu[6] * t85.0 * t102.1;
+        let t797 = t33 * t795;
+        let t798 = t35 * t796;
+        let t799 = t388 * nu[5] * t85.0;
+        let t800 = t85.0 * t102.1 * t756;
+        let t801 = t85.0 * t102.0 * t757;
+        let t802 = t85.1 * t759;
+        let t803 = t31 * t795 + t32 * t796 + t328 * nu[5] * t85.0 - t85.0 * t102.1 * t750
+            + t85.0 * t102.0 * t751 + t85.1 * t752;
+        let t804 = t32 * t795 + t34 * t796 - t387 * nu[5] * t85.0 - t85.0 * t102.1 * t753
+            + t85.0 * t102.0 * t754 + t85.1 * t755;
         (
             t770,
             t771,
@@ -11140,43 +11118,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t838,
         t839,
     ) = {
-        let t805 = t33 * t803;
-        let t806 = t35 * t804;
-        let t807 = t396 * nu[5] * t89;
-        let t808 = t89 * t106 * t764;
-        let t809 = t89 * t107 * t765;
-        let t810 = t88 * t767;
-        let t811 = t31 * t803 + t32 * t804 + t335 * nu[5] * t89 - t89 * t106 * t758
-            + t89 * t107 * t759 + t88 * t760;
-        let t812 = t32 * t803 + t34 * t804 - t395 * nu[5] * t89 - t89 * t106 * t761
-            + t89 * t107 * t762 + t88 * t763;
-        let t813 = t806 - t805 - t807 - t808 + t809 + t810;
-        let t814 = t112 * t811;
-        let t815 = t113 * t812;
-        let t816 = t95 * t813;
-        let t817 = t33 * nu[6] * t106;
-        let t818 = t395 * nu[6] * t107;
-        let t819 = t107 * t764;
-        let t820 = t106 * t765;
-        let t821 = t31 * nu[6] * t106 - t334 * nu[6] * t107 + t107 * t758 + t106 * t759;
-        let t822 = t32 * nu[6] * t106 - t394 * nu[6] * t107 + t107 * t761 + t106 * t762;
-        let t823 = t819 - t817 - t818 + t820;
-        let t824 = t112 * t821;
-        let t825 = t113 * t822;
-        let t826 = t95 * t823;
-        let t827 = t112 * t760;
-        let t828 = t113 * t763;
-        let t829 = t106 * t561 - nu[6] * t90 * t107 + t107 * t460 - nu[6] * t77 * t106;
-        let t830 = t106 * t563 - nu[6] * t92 * t107 + t107 * t462 + nu[6] * t79 * t106;
-        let t831 = t116 * t829 - nu[7] * t108 * t117 - t117 * t562 - nu[7] * t91 * t116;
-        let t832 = t117 * t829 + nu[7] * t108 * t116 + t116 * t562 - nu[7] * t91 * t117;
-        let t833 = t116 * t830 - nu[7] * t110 * t117 - t117 * t564 - nu[7] * t93 * t116;
-        let t834 = t117 * t830 + nu[7] * t110 * t116 + t116 * t564 - nu[7] * t93 * t117;
-        let t835 = t38 * t831;
-        let t836 = t39 * t832;
-        let t837 = t242 * t681;
-        let t838 = t38 * t833;
-        let t839 = t39 * t834;
+        let t805 = t798 - t797 - t799 - t800 + t801 + t802;
+        let t806 = t107 * t803;
+        let t807 = t108 * t804;
+        let t808 = t91 * t805;
+        let t809 = t33 * nu[6] * t102.1;
+        let t810 = t387 * nu[6] * t102.0;
+        let t811 = t102.0 * t756;
+        let t812 = t102.1 * t757;
+        let t813 = t31 * nu[6] * t102.1 - t327 * nu[6] * t102.0 + t102.0 * t750
+            + t102.1 * t751;
+        let t814 = t32 * nu[6] * t102.1 - t386 * nu[6] * t102.0 + t102.0 * t753
+            + t102.1 * t754;
+        let t815 = t811 - t809 - t810 + t812;
+        let t816 = t107 * t813;
+        let t817 = t108 * t814;
+        let t818 = t91 * t815;
+        let t819 = t107 * t752;
+        let t820 = t108 * t755;
+        let t821 = t102.1 * t553 - nu[6] * t86 * t102.0 + t102.0 * t452
+            - nu[6] * t74 * t102.1;
+        let t822 = t102.1 * t555 - nu[6] * t88 * t102.0 + t102.0 * t454
+            + nu[6] * t76 * t102.1;
+        let t823 = t111.1 * t821 - nu[7] * t103 * t111.0 - t111.0 * t554
+            - nu[7] * t87 * t111.1;
+        let t824 = t111.0 * t821 + nu[7] * t103 * t111.1 + t111.1 * t554
+            - nu[7] * t87 * t111.0;
+        let t825 = t111.1 * t822 - nu[7] * t105 * t111.0 - t111.0 * t556
+            - nu[7] * t89 * t111.1;
+        let t826 = t111.0 * t822 + nu[7] * t105 * t111.1 + t111.1 * t556
+            - nu[7] * t89 * t111.0;
+        let t827 = t38 * t823;
+        let t828 = t39 * t824;
+        let t829 = t235 * t673;
+        let t830 = t38 * t825;
+        let t831 = t39 * t826;
+        let t832 = t235 * t674;
+        let t833 = t549 + t550 + t552 - t672 + t705 + t830 + t831 - t832;
+        let t834 = t833;
+        let t835 = t834 + nu[1] * t243;
+        let t836 = t475 - t474 + t551 - t671 + t704 + t827 + t828 - t829 - nu[1] * t244;
+        let t837 = t834 + nu[1] * t245;
+        let t838 = t111.1 * t760 - nu[7] * t107 * t111.0 - t111.0 * t571
+            - nu[7] * t91 * t111.1;
+        let t839 = t111.0 * t760 + nu[7] * t107 * t111.1 + t111.1 * t571
+            - nu[7] * t91 * t111.0;
         (
             t805,
             t806,
@@ -11252,47 +11238,47 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t873,
         t874,
     ) = {
-        let t840 = t242 * t682;
-        let t841 = t557 + t558 + t560 - t680 + t713 + t838 + t839 - t840;
-        let t842 = t841;
-        let t843 = t842 + nu[1] * t250;
-        let t844 = t483 - t482 + t559 - t679 + t712 + t835 + t836 - t837 - nu[1] * t251;
-        let t845 = t842 + nu[1] * t252;
-        let t846 = t116 * t768 - nu[7] * t112 * t117 - t117 * t579 - nu[7] * t95 * t116;
-        let t847 = t117 * t768 + nu[7] * t112 * t116 + t116 * t579 - nu[7] * t95 * t117;
-        let t848 = t38 * t846;
-        let t849 = t39 * t847;
-        let t850 = t242 * t693;
-        let t851 = t577 - t484 - t576 - t692 + t714 + t848 + t849 - t850;
-        let t852 = t251 * t403 - t64 * t841 + t252 * t402
-            - t62 * (t483 - t482 + t559 - t679 + t712 + t835 + t836 - t837);
-        let t853 = t62 * t851 - t253 * t402 - nu[1] * t64 * t253;
-        let t854 = t64 * t851 - t253 * t403 + nu[1] * t62 * t253;
-        let t855 = t483 - t482 - t485 + t559 - t679 + t712 + t835 + t836 - t837;
-        let t856 = t560 - t680 + t713 + t838 + t839 - t840;
-        let t857 = t577 - t576 - t692 + t714 + t848 + t849 - t850;
-        let t858 = nu[3] * t62 * t66 * t256 - t67 * t256 * t402 + t62 * t67 * t856
-            - t67 * t255 * t413 - nu[3] * t65 * t66 * t255 - t65 * t67 * t855;
-        let t859 = t67 * t257 * t413 + nu[3] * t65 * t66 * t257 + t65 * t67 * t857
-            + nu[3] * t67 * t256 - t66 * t856 - nu[1] * t259;
-        let t860 = t66 * t855 - nu[3] * t67 * t255 + t67 * t257 * t402
-            - nu[3] * t62 * t66 * t257 - t62 * t67 * t857 + nu[1] * t258;
-        let t861 = t483 - t482 + t559 - t594 - t679 + t712 + t835 + t836 - t837;
-        let t862 = t557 + t558 + t560 - t596 - t680 + t713 + t838 + t839 - t840;
-        let t863 = t577 - t484 - t576 - t598 - t692 + t714 + t848 + t849 - t850;
-        let t864 = t262 * t460 - t77 * t862 - t261 * t462 - t79 * t861;
-        let t865 = t263 * t462 + t79 * t863 - nu[3] * t66 * t75 * t262
-            - nu[4] * t67 * t74 * t262 - t67 * t75 * t862 - nu[1] * t265;
-        let t866 = nu[3] * t66 * t75 * t261 + nu[4] * t67 * t74 * t261 + t67 * t75 * t861
-            - t263 * t460 + t77 * t863 + nu[1] * t264;
-        let t867 = t483 - t482 + t559 - t679 + t712 - t715 + t835 + t836 - t837;
-        let t868 = t557 + t558 + t560 - t680 + t713 - t717 + t838 + t839 - t840;
-        let t869 = t577 - t484 - t576 - t692 + t714 - t719 + t848 + t849 - t850;
-        let t870 = t268 * t562 + t91 * t868 - t267 * t564 - t93 * t867;
-        let t871 = t269 * t564 + t93 * t869 - t268 * t579 - t95 * t868 - nu[1] * t271;
-        let t872 = t267 * t579 + t95 * t867 - t269 * t562 - t91 * t869 + nu[1] * t270;
-        let t873 = t268 * t681 - t109 * t868 - t267 * t682 - t111 * t867;
-        let t874 = t269 * t682 + t111 * t869 - t268 * t693 - t113 * t868 - nu[1] * t274;
+        let t840 = t38 * t838;
+        let t841 = t39 * t839;
+        let t842 = t235 * t685;
+        let t843 = t569 - t476 - t568 - t684 + t706 + t840 + t841 - t842;
+        let t844 = t244 * t395 - t63 * t833 + t245 * t394
+            - t61 * (t475 - t474 + t551 - t671 + t704 + t827 + t828 - t829);
+        let t845 = t61 * t843 - t246 * t394 - nu[1] * t63 * t246;
+        let t846 = t63 * t843 - t246 * t395 + nu[1] * t61 * t246;
+        let t847 = t475 - t474 - t477 + t551 - t671 + t704 + t827 + t828 - t829;
+        let t848 = t552 - t672 + t705 + t830 + t831 - t832;
+        let t849 = t569 - t568 - t684 + t706 + t840 + t841 - t842;
+        let t850 = nu[3] * t61 * t65.1 * t249 - t65.0 * t249 * t394 + t61 * t65.0 * t848
+            - t65.0 * t248 * t405 - nu[3] * t64 * t65.1 * t248 - t64 * t65.0 * t847;
+        let t851 = t65.0 * t250 * t405 + nu[3] * t64 * t65.1 * t250 + t64 * t65.0 * t849
+            + nu[3] * t65.0 * t249 - t65.1 * t848 - nu[1] * t252;
+        let t852 = t65.1 * t847 - nu[3] * t65.0 * t248 + t65.0 * t250 * t394
+            - nu[3] * t61 * t65.1 * t250 - t61 * t65.0 * t849 + nu[1] * t251;
+        let t853 = t475 - t474 + t551 - t586 - t671 + t704 + t827 + t828 - t829;
+        let t854 = t549 + t550 + t552 - t588 - t672 + t705 + t830 + t831 - t832;
+        let t855 = t569 - t476 - t568 - t590 - t684 + t706 + t840 + t841 - t842;
+        let t856 = t255 * t452 - t74 * t854 - t254 * t454 - t76 * t853;
+        let t857 = t256 * t454 + t76 * t855 - nu[3] * t65.1 * t72.0 * t255
+            - nu[4] * t65.0 * t72.1 * t255 - t65.0 * t72.0 * t854 - nu[1] * t258;
+        let t858 = nu[3] * t65.1 * t72.0 * t254 + nu[4] * t65.0 * t72.1 * t254
+            + t65.0 * t72.0 * t853 - t256 * t452 + t74 * t855 + nu[1] * t257;
+        let t859 = t475 - t474 + t551 - t671 + t704 - t707 + t827 + t828 - t829;
+        let t860 = t549 + t550 + t552 - t672 + t705 - t709 + t830 + t831 - t832;
+        let t861 = t569 - t476 - t568 - t684 + t706 - t711 + t840 + t841 - t842;
+        let t862 = t261 * t554 + t87 * t860 - t260 * t556 - t89 * t859;
+        let t863 = t262 * t556 + t89 * t861 - t261 * t571 - t91 * t860 - nu[1] * t264;
+        let t864 = t260 * t571 + t91 * t859 - t262 * t554 - t87 * t861 + nu[1] * t263;
+        let t865 = t261 * t673 - t104 * t860 - t260 * t674 - t106 * t859;
+        let t866 = t262 * t674 + t106 * t861 - t261 * t685 - t108 * t860 - nu[1] * t267;
+        let t867 = t260 * t685 + t108 * t859 - t262 * t673 + t104 * t861 + nu[1] * t266;
+        let t868 = t37 * t836;
+        let t869 = t244 * t835;
+        let t870 = t243 * t836;
+        let t871 = t245 * t836;
+        let t872 = t63 * t246 * t836;
+        let t873 = t252 * t836;
+        let t874 = t258 * t836;
         (
             t840,
             t841,
@@ -11368,44 +11354,57 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t908,
         t909,
     ) = {
-        let t875 = t267 * t693 + t113 * t867 - t269 * t681 + t109 * t869 + nu[1] * t273;
-        let t876 = t37 * t844;
-        let t877 = t251 * t843;
-        let t878 = t250 * t844;
-        let t879 = t252 * t844;
-        let t880 = t64 * t253 * t844;
-        let t881 = t259 * t844;
-        let t882 = t265 * t844;
-        let t883 = t271 * t844;
-        let t884 = t274 * t844;
-        let t885 = t251 * t845;
-        let t886 = t251 * t853;
-        let t887 = t251 * t859;
-        let t888 = t251 * t865;
-        let t889 = t251 * t871;
-        let t890 = t251 * t874;
-        let t891 = nu[1] * t122 + nu[2] * t122 + nu[3] * t124 - nu[4] * t126
-            + nu[5] * t107 * t116 - nu[6] * t117;
-        let t892 = nu[1] * t123 + nu[2] * t123 + nu[3] * t125 + nu[4] * t127
-            + nu[5] * t107 * t117 + nu[6] * t116;
-        let t893 = nu[1] * t113 + nu[2] * t113 + nu[3] * t115 + nu[4] * t89 * t107
-            + nu[5] * t106 + nu[7];
-        let t894 = t41 * t892;
-        let t895 = t44 * t893;
-        let t896 = t42 * t891;
-        let t897 = t341 * t893;
-        let t898 = t42 * t892;
-        let t899 = t41 * t893;
-        let t900 = t338 * t891;
-        let t901 = t337 * t892;
-        let t902 = t44 * t891;
-        let t903 = t340 * t893;
-        let t904 = t40 * t892;
-        let t905 = t341 * t891;
-        let t906 = t43 * t893;
-        let t907 = t338 * t892;
-        let t908 = t397 * t891;
-        let t909 = t339 * t892;
+        let t875 = t264 * t836;
+        let t876 = t267 * t836;
+        let t877 = t244 * t837;
+        let t878 = t244 * t845;
+        let t879 = t244 * t851;
+        let t880 = t244 * t857;
+        let t881 = t244 * t863;
+        let t882 = t244 * t866;
+        let t883 = nu[1] * t116 + nu[2] * t116 + nu[3] * t118 - nu[4] * t120
+            + nu[5] * t102.0 * t111.1 - nu[6] * t111.0;
+        let t884 = nu[1] * t117 + nu[2] * t117 + nu[3] * t119 + nu[4] * t121
+            + nu[5] * t102.0 * t111.0 + nu[6] * t111.1;
+        let t885 = nu[1] * t108 + nu[2] * t108 + nu[3] * t110 + nu[4] * t85.0 * t102.0
+            + nu[5] * t102.1 + nu[7];
+        let t886 = t41 * t884;
+        let t887 = t44 * t885;
+        let t888 = t42 * t883;
+        let t889 = t334 * t885;
+        let t890 = t42 * t884;
+        let t891 = t41 * t885;
+        let t892 = t331 * t883;
+        let t893 = t330 * t884;
+        let t894 = t44 * t883;
+        let t895 = t333 * t885;
+        let t896 = t40 * t884;
+        let t897 = t334 * t883;
+        let t898 = t43 * t885;
+        let t899 = t331 * t884;
+        let t900 = t389 * t883;
+        let t901 = t332 * t884;
+        let t902 = t330 * t885;
+        let t903 = t45 * t883;
+        let t904 = t891 - t893 + t381 * (t890 - t889 - ((t891 - t893)));
+        let t905 = t888 + t895
+            + t381
+                * (t888 - ((t888 + t895))
+                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t884
+                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t885);
+        let t906 = t896 + t897
+            + t381
+                * (t45 * t884 - ((t43 * t884 - t41 * t883 + t887)) - t331 * t885
+                    - ((t896 + t897)));
+        let t907 = t899 - t898
+            - t381
+                * ((t888 - t44 * t884 - t45 * t885) + t40 * t885 + t330 * t883
+                    + (t899 - t898));
+        let t908 = t381 * (t891 + t892 + (t889 + t894)) - t889 - t894;
+        let t909 = t381
+            * ((t886 + t900) - t886
+                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t883
+                - nalgebra::convert::<f64, T>(0.001177404_f64) * t885) - t886 - t900;
         (
             t875,
             t876,
@@ -11481,68 +11480,61 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t943,
         t944,
     ) = {
-        let t910 = t337 * t893;
-        let t911 = t45 * t891;
-        let t912 = t899 - t901 + t389 * (t898 - t897 - ((t899 - t901)));
-        let t913 = t896 + t903
-            + t389
-                * (t896 - ((t896 + t903))
-                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t892
-                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t893);
-        let t914 = t904 + t905
-            + t389
-                * (t45 * t892 - ((t43 * t892 - t41 * t891 + t895)) - t338 * t893
-                    - ((t904 + t905)));
-        let t915 = t907 - t906
-            - t389
-                * ((t896 - t44 * t892 - t45 * t893) + t40 * t893 + t337 * t891
-                    + (t907 - t906));
-        let t916 = t389 * (t899 + t900 + (t897 + t902)) - t897 - t902;
-        let t917 = t389
-            * ((t894 + t908) - t894
-                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t891
-                - nalgebra::convert::<f64, T>(0.001177404_f64) * t893) - t894 - t908;
-        let t918 = t895 - t909
-            + t389
-                * (t895 - ((t895 - t909))
-                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t891
-                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t892);
-        let t919 = t910 + t911
-            + t389
-                * (t341 * t892 - ((t40 * t891 - t894 - t42 * t893)) + t43 * t891
-                    - ((t910 + t911)));
-        let t920 = t389 * (t901 + t902 + (t898 + t900));
-        let t921 = t898 + t900 - t920;
-        let t922 = t113 * t921;
-        let t923 = t40 * t846 - t41 * t847 - t337 * t693 + t122 * t912 + t123 * t913
-            - t113 * t914;
-        let t924 = t43 * t847 - t41 * t846 + t338 * t693 + t122 * t915 + t123 * t916
-            - t113 * t917;
-        let t925 = t42 * t846 - t44 * t847 - t339 * t693 + t122 * t918 + t123 * t919
-            - t113 * t921;
-        let t926 = t122 * t923;
-        let t927 = t123 * t924;
-        let t928 = t113 * t925;
-        let t929 = t124 * t923;
-        let t930 = t125 * t924;
-        let t931 = t115 * t925;
-        let t932 = t126 * t923;
-        let t933 = t127 * t924;
-        let t934 = t89 * t107 * t925;
-        let t935 = t107 * t116 * t923;
-        let t936 = t107 * t117 * t924;
-        let t937 = t106 * t925;
-        let t938 = t117 * t923;
-        let t939 = t116 * t924;
-        let t940 = t925;
-        let t941 = t116 * t789 - nu[7] * t114 * t117 - nu[4] * t74 * t89 * t117
-            - nu[5] * t75 * t88 * t117 - nu[7] * t75 * t89 * t116;
-        let t942 = t117 * t789 + nu[7] * t114 * t116 + nu[4] * t74 * t89 * t116
-            + nu[5] * t75 * t88 * t116 - nu[7] * t75 * t89 * t117;
-        let t943 = t40 * t941 - t41 * t942 - t337 * t790 + t124 * t912 + t125 * t913
-            - t115 * t914;
-        let t944 = t43 * t942 - t41 * t941 + t338 * t790 + t124 * t915 + t125 * t916
-            - t115 * t917;
+        let t910 = t887 - t901
+            + t381
+                * (t887 - ((t887 - t901))
+                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t883
+                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t884);
+        let t911 = t902 + t903
+            + t381
+                * (t334 * t884 - ((t40 * t883 - t886 - t42 * t885)) + t43 * t883
+                    - ((t902 + t903)));
+        let t912 = t381 * (t893 + t894 + (t890 + t892));
+        let t913 = t890 + t892 - t912;
+        let t914 = t108 * t913;
+        let t915 = t40 * t838 - t41 * t839 - t330 * t685 + t116 * t904 + t117 * t905
+            - t108 * t906;
+        let t916 = t43 * t839 - t41 * t838 + t331 * t685 + t116 * t907 + t117 * t908
+            - t108 * t909;
+        let t917 = t42 * t838 - t44 * t839 - t332 * t685 + t116 * t910 + t117 * t911
+            - t108 * t913;
+        let t918 = t116 * t915;
+        let t919 = t117 * t916;
+        let t920 = t108 * t917;
+        let t921 = t118 * t915;
+        let t922 = t119 * t916;
+        let t923 = t110 * t917;
+        let t924 = t120 * t915;
+        let t925 = t121 * t916;
+        let t926 = t85.0 * t102.0 * t917;
+        let t927 = t102.0 * t111.1 * t915;
+        let t928 = t102.0 * t111.0 * t916;
+        let t929 = t102.1 * t917;
+        let t930 = t111.0 * t915;
+        let t931 = t111.1 * t916;
+        let t932 = t917;
+        let t933 = t111.1 * t781 - nu[7] * t109 * t111.0 - nu[4] * t72.1 * t85.0 * t111.0
+            - nu[5] * t72.0 * t85.1 * t111.0 - nu[7] * t72.0 * t85.0 * t111.1;
+        let t934 = t111.0 * t781 + nu[7] * t109 * t111.1 + nu[4] * t72.1 * t85.0 * t111.1
+            + nu[5] * t72.0 * t85.1 * t111.1 - nu[7] * t72.0 * t85.0 * t111.0;
+        let t935 = t40 * t933 - t41 * t934 - t330 * t782 + t118 * t904 + t119 * t905
+            - t110 * t906;
+        let t936 = t43 * t934 - t41 * t933 + t331 * t782 + t118 * t907 + t119 * t908
+            - t110 * t909;
+        let t937 = t42 * t933 - t44 * t934 - t332 * t782 + t118 * t910 + t119 * t911
+            - t110 * t913;
+        let t938 = t116 * t935;
+        let t939 = t117 * t936;
+        let t940 = t108 * t937;
+        let t941 = nu[6] * t85.0 * t102.0 * t111.1 - nu[5] * t85.1 * t102.1 * t111.1
+            + nu[7] * t85.0 * t102.1 * t111.0 + nu[5] * t85.0 * t111.0
+            - nu[7] * t85.1 * t111.1;
+        let t942 = nu[6] * t85.0 * t102.0 * t111.0 - nu[5] * t85.1 * t102.1 * t111.0
+            - nu[7] * t85.0 * t102.1 * t111.1 - nu[5] * t85.0 * t111.1
+            - nu[7] * t85.1 * t111.0;
+        let t943 = nu[5] * t85.1 * t102.0 + nu[6] * t85.0 * t102.1;
+        let t944 = t40 * t941 - t41 * t942 - t42 * t943 - t120 * t904 + t121 * t905
+            - t85.0 * t102.0 * t906;
         (
             t910,
             t911,
@@ -11618,53 +11610,58 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t978,
         t979,
     ) = {
-        let t945 = t42 * t941 - t44 * t942 - t339 * t790 + t124 * t918 + t125 * t919
-            - t115 * t921;
-        let t946 = t122 * t943;
-        let t947 = t123 * t944;
-        let t948 = t113 * t945;
-        let t949 = nu[6] * t89 * t107 * t116 - nu[5] * t88 * t106 * t116
-            + nu[7] * t89 * t106 * t117 + nu[5] * t89 * t117 - nu[7] * t88 * t116;
-        let t950 = nu[6] * t89 * t107 * t117 - nu[5] * t88 * t106 * t117
-            - nu[7] * t89 * t106 * t116 - nu[5] * t89 * t116 - nu[7] * t88 * t117;
-        let t951 = nu[5] * t88 * t107 + nu[6] * t89 * t106;
-        let t952 = t40 * t949 - t41 * t950 - t42 * t951 - t126 * t912 + t127 * t913
-            - t89 * t107 * t914;
-        let t953 = t43 * t950 - t41 * t949 + t44 * t951 - t126 * t915 + t127 * t916
-            - t89 * t107 * t917;
-        let t954 = t42 * t949 - t44 * t950 - t45 * t951 - t126 * t918 + t127 * t919
-            - t89 * t107 * t921;
-        let t955 = t122 * t952;
-        let t956 = t123 * t953;
-        let t957 = t113 * t954;
-        let t958 = nu[6] * t106 * t116 - nu[7] * t107 * t117;
-        let t959 = nu[6] * t106 * t117 + nu[7] * t107 * t116;
-        let t960 = t40 * t958 - t41 * t959 + t42 * nu[6] * t107 + t107 * t116 * t912
-            + t107 * t117 * t913 - t106 * t914;
-        let t961 = t43 * t959 - t41 * t958 - t44 * nu[6] * t107 + t107 * t116 * t915
-            + t107 * t117 * t916 - t106 * t917;
-        let t962 = t42 * t958 - t44 * t959 + t45 * nu[6] * t107 + t107 * t116 * t918
-            + t107 * t117 * t919 - t106 * t921;
-        let t963 = t122 * t960;
-        let t964 = t123 * t961;
-        let t965 = t113 * t962;
-        let t966 = t341 * nu[7] * t117 - t340 * nu[7] * t116 - t117 * t912 + t116 * t913;
-        let t967 = t341 * nu[7] * t116 - t397 * nu[7] * t117 - t117 * t915 + t116 * t916;
-        let t968 = t338 * nu[7] * t117 - t337 * nu[7] * t116 - t117 * t918 + t116 * t919;
-        let t969 = t122 * t966;
-        let t970 = t123 * t967;
-        let t971 = t113 * t968;
-        let t972 = t122 * t914;
-        let t973 = t123 * t917;
-        let t974 = t128 * t831;
-        let t975 = t128 * t833;
-        let t976 = t47
-            * (t135 * t831 - nu[8] * t118 * t136 - t136 * t681 + nu[8] * t109 * t135);
-        let t977 = t48
-            * (t136 * t831 + nu[8] * t118 * t135 + t135 * t681 + nu[8] * t109 * t136);
-        let t978 = t278 * t832;
-        let t979 = t47
-            * (t135 * t833 - nu[8] * t120 * t136 - t136 * t682 - nu[8] * t111 * t135);
+        let t945 = t43 * t942 - t41 * t941 + t44 * t943 - t120 * t907 + t121 * t908
+            - t85.0 * t102.0 * t909;
+        let t946 = t42 * t941 - t44 * t942 - t45 * t943 - t120 * t910 + t121 * t911
+            - t85.0 * t102.0 * t913;
+        let t947 = t116 * t944;
+        let t948 = t117 * t945;
+        let t949 = t108 * t946;
+        let t950 = nu[6] * t102.1 * t111.1 - nu[7] * t102.0 * t111.0;
+        let t951 = nu[6] * t102.1 * t111.0 + nu[7] * t102.0 * t111.1;
+        let t952 = t40 * t950 - t41 * t951 + t42 * nu[6] * t102.0
+            + t102.0 * t111.1 * t904 + t102.0 * t111.0 * t905 - t102.1 * t906;
+        let t953 = t43 * t951 - t41 * t950 - t44 * nu[6] * t102.0
+            + t102.0 * t111.1 * t907 + t102.0 * t111.0 * t908 - t102.1 * t909;
+        let t954 = t42 * t950 - t44 * t951 + t45 * nu[6] * t102.0
+            + t102.0 * t111.1 * t910 + t102.0 * t111.0 * t911 - t102.1 * t913;
+        let t955 = t116 * t952;
+        let t956 = t117 * t953;
+        let t957 = t108 * t954;
+        let t958 = t334 * nu[7] * t111.0 - t333 * nu[7] * t111.1 - t111.0 * t904
+            + t111.1 * t905;
+        let t959 = t334 * nu[7] * t111.1 - t389 * nu[7] * t111.0 - t111.0 * t907
+            + t111.1 * t908;
+        let t960 = t331 * nu[7] * t111.0 - t330 * nu[7] * t111.1 - t111.0 * t910
+            + t111.1 * t911;
+        let t961 = t116 * t958;
+        let t962 = t117 * t959;
+        let t963 = t108 * t960;
+        let t964 = t116 * t906;
+        let t965 = t117 * t909;
+        let t966 = t122 * t823;
+        let t967 = t122 * t825;
+        let t968 = t47
+            * (t129.1 * t823 - nu[8] * t112 * t129.0 - t129.0 * t673
+                + nu[8] * t104 * t129.1);
+        let t969 = t48
+            * (t129.0 * t823 + nu[8] * t112 * t129.1 + t129.1 * t673
+                + nu[8] * t104 * t129.0);
+        let t970 = t271 * t824;
+        let t971 = t47
+            * (t129.1 * t825 - nu[8] * t114 * t129.0 - t129.0 * t674
+                - nu[8] * t106 * t129.1);
+        let t972 = t48
+            * (nu[8] * t106 * t129.0 - t129.0 * t825 - nu[8] * t114 * t129.1
+                - t129.1 * t674);
+        let t973 = t271 * t826;
+        let t974 = t549 + t550 + t552 - t672 + t705 + t967 + t971 + t972 - t973;
+        let t975 = t974;
+        let t976 = t975 + nu[1] * t279;
+        let t977 = t475 - t474 + t551 - t671 + t704 + t966 + t968 - t969 - t970
+            - nu[1] * t280;
+        let t978 = t975 + nu[1] * t282;
+        let t979 = t122 * t838;
         (
             t945,
             t946,
@@ -11740,49 +11737,55 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1013,
         t1014,
     ) = {
-        let t980 = t48
-            * (nu[8] * t111 * t136 - t136 * t833 - nu[8] * t120 * t135 - t135 * t682);
-        let t981 = t278 * t834;
-        let t982 = t557 + t558 + t560 - t680 + t713 + t975 + t979 + t980 - t981;
-        let t983 = t982;
-        let t984 = t983 + nu[1] * t286;
-        let t985 = t483 - t482 + t559 - t679 + t712 + t974 + t976 - t977 - t978
-            - nu[1] * t287;
-        let t986 = t983 + nu[1] * t289;
-        let t987 = t128 * t846;
-        let t988 = t135 * t846 - nu[8] * t122 * t136 - t136 * t693 - nu[8] * t113 * t135;
-        let t989 = nu[8] * t113 * t136 - t136 * t846 - nu[8] * t122 * t135 - t135 * t693;
-        let t990 = t47 * t988;
-        let t991 = t48 * t989;
-        let t992 = t278 * t847;
-        let t993 = t577 - t484 - t576 - t692 + t714 + t987 + t990 + t991 - t992;
-        let t994 = t287 * t403 - t64 * t982 + t289 * t402
-            - t62 * (t483 - t482 + t559 - t679 + t712 + t974 + t976 - t977 - t978);
-        let t995 = t62 * t993 - t290 * t402 - nu[1] * t64 * t290;
-        let t996 = t64 * t993 - t290 * t403 + nu[1] * t62 * t290;
-        let t997 = t483 - t482 - t485 + t559 - t679 + t712 + t974 + t976 - t977 - t978;
-        let t998 = t560 - t680 + t713 + t975 + t979 + t980 - t981;
-        let t999 = t577 - t576 - t692 + t714 + t987 + t990 + t991 - t992;
-        let t1000 = nu[3] * t62 * t66 * t293 - t67 * t293 * t402 + t62 * t67 * t998
-            - t67 * t292 * t413 - nu[3] * t65 * t66 * t292 - t65 * t67 * t997;
-        let t1001 = t67 * t294 * t413 + nu[3] * t65 * t66 * t294 + t65 * t67 * t999
-            + nu[3] * t67 * t293 - t66 * t998 - nu[1] * t296;
-        let t1002 = t66 * t997 - nu[3] * t67 * t292 + t67 * t294 * t402
-            - nu[3] * t62 * t66 * t294 - t62 * t67 * t999 + nu[1] * t295;
-        let t1003 = t483 - t482 + t559 - t594 - t679 + t712 + t974 + t976 - t977 - t978;
-        let t1004 = t557 + t558 + t560 - t596 - t680 + t713 + t975 + t979 + t980 - t981;
-        let t1005 = t577 - t484 - t576 - t598 - t692 + t714 + t987 + t990 + t991 - t992;
-        let t1006 = t299 * t460 - t77 * t1004 - t298 * t462 - t79 * t1003;
-        let t1007 = t300 * t462 + t79 * t1005 - nu[3] * t66 * t75 * t299
-            - nu[4] * t67 * t74 * t299 - t67 * t75 * t1004 - nu[1] * t302;
-        let t1008 = nu[3] * t66 * t75 * t298 + nu[4] * t67 * t74 * t298
-            + t67 * t75 * t1003 - t300 * t460 + t77 * t1005 + nu[1] * t301;
-        let t1009 = t483 - t482 + t559 - t679 + t712 - t715 + t974 + t976 - t977 - t978;
-        let t1010 = t557 + t558 + t560 - t680 + t713 - t717 + t975 + t979 + t980 - t981;
-        let t1011 = t577 - t484 - t576 - t692 + t714 - t719 + t987 + t990 + t991 - t992;
-        let t1012 = t305 * t562 + t91 * t1010 - t304 * t564 - t93 * t1009;
-        let t1013 = t306 * t564 + t93 * t1011 - t305 * t579 - t95 * t1010 - nu[1] * t308;
-        let t1014 = t304 * t579 + t95 * t1009 - t306 * t562 - t91 * t1011 + nu[1] * t307;
+        let t980 = t129.1 * t838 - nu[8] * t116 * t129.0 - t129.0 * t685
+            - nu[8] * t108 * t129.1;
+        let t981 = nu[8] * t108 * t129.0 - t129.0 * t838 - nu[8] * t116 * t129.1
+            - t129.1 * t685;
+        let t982 = t47 * t980;
+        let t983 = t48 * t981;
+        let t984 = t271 * t839;
+        let t985 = t569 - t476 - t568 - t684 + t706 + t979 + t982 + t983 - t984;
+        let t986 = t280 * t395 - t63 * t974 + t282 * t394
+            - t61 * (t475 - t474 + t551 - t671 + t704 + t966 + t968 - t969 - t970);
+        let t987 = t61 * t985 - t283 * t394 - nu[1] * t63 * t283;
+        let t988 = t63 * t985 - t283 * t395 + nu[1] * t61 * t283;
+        let t989 = t475 - t474 - t477 + t551 - t671 + t704 + t966 + t968 - t969 - t970;
+        let t990 = t552 - t672 + t705 + t967 + t971 + t972 - t973;
+        let t991 = t569 - t568 - t684 + t706 + t979 + t982 + t983 - t984;
+        let t992 = nu[3] * t61 * t65.1 * t286 - t65.0 * t286 * t394 + t61 * t65.0 * t990
+            - t65.0 * t285 * t405 - nu[3] * t64 * t65.1 * t285 - t64 * t65.0 * t989;
+        let t993 = t65.0 * t287 * t405 + nu[3] * t64 * t65.1 * t287 + t64 * t65.0 * t991
+            + nu[3] * t65.0 * t286 - t65.1 * t990 - nu[1] * t289;
+        let t994 = t65.1 * t989 - nu[3] * t65.0 * t285 + t65.0 * t287 * t394
+            - nu[3] * t61 * t65.1 * t287 - t61 * t65.0 * t991 + nu[1] * t288;
+        let t995 = t475 - t474 + t551 - t586 - t671 + t704 + t966 + t968 - t969 - t970;
+        let t996 = t549 + t550 + t552 - t588 - t672 + t705 + t967 + t971 + t972 - t973;
+        let t997 = t569 - t476 - t568 - t590 - t684 + t706 + t979 + t982 + t983 - t984;
+        let t998 = t292 * t452 - t74 * t996 - t291 * t454 - t76 * t995;
+        let t999 = t293 * t454 + t76 * t997 - nu[3] * t65.1 * t72.0 * t292
+            - nu[4] * t65.0 * t72.1 * t292 - t65.0 * t72.0 * t996 - nu[1] * t295;
+        let t1000 = nu[3] * t65.1 * t72.0 * t291 + nu[4] * t65.0 * t72.1 * t291
+            + t65.0 * t72.0 * t995 - t293 * t452 + t74 * t997 + nu[1] * t294;
+        let t1001 = t475 - t474 + t551 - t671 + t704 - t707 + t966 + t968 - t969 - t970;
+        let t1002 = t549 + t550 + t552 - t672 + t705 - t709 + t967 + t971 + t972 - t973;
+        let t1003 = t569 - t476 - t568 - t684 + t706 - t711 + t979 + t982 + t983 - t984;
+        let t1004 = t298 * t554 + t87 * t1002 - t297 * t556 - t89 * t1001;
+        let t1005 = t299 * t556 + t89 * t1003 - t298 * t571 - t91 * t1002 - nu[1] * t301;
+        let t1006 = t297 * t571 + t91 * t1001 - t299 * t554 - t87 * t1003 + nu[1] * t300;
+        let t1007 = t298 * t673 - t104 * t1002 - t297 * t674 - t106 * t1001;
+        let t1008 = t299 * t674 + t106 * t1003 - t298 * t685 - t108 * t1002
+            - nu[1] * t304;
+        let t1009 = t297 * t685 + t108 * t1001 - t299 * t673 + t104 * t1003
+            + nu[1] * t303;
+        let t1010 = t475 - t474 + t551 - t671 + t704 + t966 + t968 - t969 - t970
+            - ((t475 - t474 + t551 - t671 + t704 + t966));
+        let t1011 = t549 + t550 + t552 - t672 + t705 + t967 + t971 + t972 - t973
+            - ((t549 + t550 + t552 - t672 + t705 + t967));
+        let t1012 = t569 - t476 - t568 - t684 + t706 + t979 + t982 + t983 - t984
+            - ((t569 - t476 - t568 - t684 + t706 + t979));
+        let t1013 = t306 * t826 - t307 * t824 - t113 * t1011 + t115 * t1010;
+        let t1014 = t307 * t839 - t308 * t826 - t115 * t1012 + t117 * t1011
+            - nu[1] * t310;
         (
             t980,
             t981,
@@ -11858,51 +11861,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1048,
         t1049,
     ) = {
-        let t1015 = t305 * t681 - t109 * t1010 - t304 * t682 - t111 * t1009;
-        let t1016 = t306 * t682 + t111 * t1011 - t305 * t693 - t113 * t1010
-            - nu[1] * t311;
-        let t1017 = t304 * t693 + t113 * t1009 - t306 * t681 + t109 * t1011
-            + nu[1] * t310;
-        let t1018 = t483 - t482 + t559 - t679 + t712 + t974 + t976 - t977 - t978
-            - ((t483 - t482 + t559 - t679 + t712 + t974));
-        let t1019 = t557 + t558 + t560 - t680 + t713 + t975 + t979 + t980 - t981
-            - ((t557 + t558 + t560 - t680 + t713 + t975));
-        let t1020 = t577 - t484 - t576 - t692 + t714 + t987 + t990 + t991 - t992
-            - ((t577 - t484 - t576 - t692 + t714 + t987));
-        let t1021 = t313 * t834 - t314 * t832 - t119 * t1019 + t121 * t1018;
-        let t1022 = t314 * t847 - t315 * t834 - t121 * t1020 + t123 * t1019
-            - nu[1] * t317;
-        let t1023 = t315 * t832 - t313 * t847 - t123 * t1018 + t119 * t1020
-            + nu[1] * t316;
-        let t1024 = t46 * t985;
-        let t1025 = t287 * t984;
-        let t1026 = t286 * t985;
-        let t1027 = t289 * t985;
-        let t1028 = t64 * t290 * t985;
-        let t1029 = t296 * t985;
-        let t1030 = t302 * t985;
-        let t1031 = t308 * t985;
-        let t1032 = t311 * t985;
-        let t1033 = t317 * t985;
-        let t1034 = t287 * t986;
-        let t1035 = t287 * t995;
-        let t1036 = t287 * t1001;
-        let t1037 = t287 * t1007;
-        let t1038 = t287 * t1013;
-        let t1039 = t287 * t1016;
-        let t1040 = t287 * t1022;
-        let t1041 = nu[1] * t137 + nu[2] * t137 + nu[3] * t139 - nu[4] * t141
-            + nu[5] * t143 - nu[6] * t117 * t135 - nu[7] * t136;
-        let t1042 = nu[4] * t142 - nu[1] * t138 - nu[2] * t138 - nu[3] * t140
-            - nu[5] * t144 + nu[6] * t117 * t136 - nu[7] * t135;
-        let t1043 = nu[8] - nu[1] * t123 - nu[2] * t123 - nu[3] * t125 - nu[4] * t127
-            - nu[5] * t107 * t117 - nu[6] * t116;
-        let t1044 = t50 * t1042;
-        let t1045 = t53 * t1043;
-        let t1046 = t51 * t1041;
-        let t1047 = t348 * t1043;
-        let t1048 = t51 * t1042;
-        let t1049 = t50 * t1043;
+        let t1015 = t308 * t824 - t306 * t839 - t117 * t1010 + t113 * t1012
+            + nu[1] * t309;
+        let t1016 = t46 * t977;
+        let t1017 = t280 * t976;
+        let t1018 = t279 * t977;
+        let t1019 = t282 * t977;
+        let t1020 = t63 * t283 * t977;
+        let t1021 = t289 * t977;
+        let t1022 = t295 * t977;
+        let t1023 = t301 * t977;
+        let t1024 = t304 * t977;
+        let t1025 = t310 * t977;
+        let t1026 = t280 * t978;
+        let t1027 = t280 * t987;
+        let t1028 = t280 * t993;
+        let t1029 = t280 * t999;
+        let t1030 = t280 * t1005;
+        let t1031 = t280 * t1008;
+        let t1032 = t280 * t1014;
+        let t1033 = nu[1] * t130 + nu[2] * t130 + nu[3] * t132 - nu[4] * t134
+            + nu[5] * t136 - nu[6] * t111.0 * t129.1 - nu[7] * t129.0;
+        let t1034 = nu[4] * t135 - nu[1] * t131 - nu[2] * t131 - nu[3] * t133
+            - nu[5] * t137 + nu[6] * t111.0 * t129.0 - nu[7] * t129.1;
+        let t1035 = nu[8] - nu[1] * t117 - nu[2] * t117 - nu[3] * t119 - nu[4] * t121
+            - nu[5] * t102.0 * t111.0 - nu[6] * t111.1;
+        let t1036 = t50 * t1034;
+        let t1037 = t53 * t1035;
+        let t1038 = t51 * t1033;
+        let t1039 = t341 * t1035;
+        let t1040 = t51 * t1034;
+        let t1041 = t50 * t1035;
+        let t1042 = t338 * t1033;
+        let t1043 = t337 * t1034;
+        let t1044 = t53 * t1033;
+        let t1045 = t340 * t1035;
+        let t1046 = t49 * t1034;
+        let t1047 = t341 * t1033;
+        let t1048 = t52 * t1035;
+        let t1049 = t338 * t1034;
         (
             t1015,
             t1016,
@@ -11978,64 +11975,64 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1083,
         t1084,
     ) = {
-        let t1050 = t345 * t1041;
-        let t1051 = t344 * t1042;
-        let t1052 = t53 * t1041;
-        let t1053 = t347 * t1043;
-        let t1054 = t49 * t1042;
-        let t1055 = t348 * t1041;
-        let t1056 = t52 * t1043;
-        let t1057 = t345 * t1042;
-        let t1058 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t1041;
-        let t1059 = t346 * t1042;
-        let t1060 = t344 * t1043;
-        let t1061 = t54 * t1041;
-        let t1062 = t1051 - t1049 + t389 * (t1047 - t1048 - ((t1051 - t1049)));
-        let t1063 = t389
-            * ((t1046 + t1053) - t1046
-                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t1042
-                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t1043) - t1046
-            - t1053;
-        let t1064 = t1054 + t1055
-            + t389
-                * (t54 * t1042 - ((t52 * t1042 - t50 * t1041 + t1045)) - t345 * t1043
-                    - ((t1054 + t1055)));
-        let t1065 = t1056 - t1057
-            + t389
-                * (t49 * t1043 - ((t53 * t1042 - t1046 + t54 * t1043)) + t344 * t1041
-                    - ((t1056 - t1057)));
-        let t1066 = t1047 + t1052 - t389 * (t1049 + t1050 + (t1047 + t1052));
-        let t1067 = t389
-            * ((t1044 + t1058) - t1044
-                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t1041
-                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t1043) - t1044
-            - t1058;
-        let t1068 = t1045 - t1059
-            + t389
-                * (t1045 - ((t1045 - t1059))
-                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t1041
-                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t1042);
-        let t1069 = t1060 + t1061
-            + t389
-                * (t348 * t1042 - ((t49 * t1041 - t1044 - t51 * t1043)) + t52 * t1041
-                    - ((t1060 + t1061)));
-        let t1070 = t389 * (t1051 + t1052 + (t1048 + t1050));
-        let t1071 = t1070 - t1048 - t1050;
-        let t1072 = t51 * t988;
-        let t1073 = t53 * t989;
-        let t1074 = t346 * t847;
-        let t1075 = t137 * t1068;
-        let t1076 = t138 * t1069;
-        let t1077 = t123 * t1071;
-        let t1078 = t49 * t988 - t50 * t989 + t344 * t847 + t137 * t1062 - t138 * t1063
-            - t123 * t1064;
-        let t1079 = t52 * t989 - t50 * t988 - t345 * t847 + t137 * t1065 - t138 * t1066
-            - t123 * t1067;
-        let t1080 = t1073 - t1072 - t1074 + t1075 - t1076 - t1077;
-        let t1081 = t137 * t1078;
-        let t1082 = t138 * t1079;
-        let t1083 = t123 * t1080;
-        let t1084 = t139 * t1078;
+        let t1050 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t1033;
+        let t1051 = t339 * t1034;
+        let t1052 = t337 * t1035;
+        let t1053 = t54 * t1033;
+        let t1054 = t1043 - t1041 + t381 * (t1039 - t1040 - ((t1043 - t1041)));
+        let t1055 = t381
+            * ((t1038 + t1045) - t1038
+                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t1034
+                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t1035) - t1038
+            - t1045;
+        let t1056 = t1046 + t1047
+            + t381
+                * (t54 * t1034 - ((t52 * t1034 - t50 * t1033 + t1037)) - t338 * t1035
+                    - ((t1046 + t1047)));
+        let t1057 = t1048 - t1049
+            + t381
+                * (t49 * t1035 - ((t53 * t1034 - t1038 + t54 * t1035)) + t337 * t1033
+                    - ((t1048 - t1049)));
+        let t1058 = t1039 + t1044 - t381 * (t1041 + t1042 + (t1039 + t1044));
+        let t1059 = t381
+            * ((t1036 + t1050) - t1036
+                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t1033
+                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t1035) - t1036
+            - t1050;
+        let t1060 = t1037 - t1051
+            + t381
+                * (t1037 - ((t1037 - t1051))
+                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t1033
+                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t1034);
+        let t1061 = t1052 + t1053
+            + t381
+                * (t341 * t1034 - ((t49 * t1033 - t1036 - t51 * t1035)) + t52 * t1033
+                    - ((t1052 + t1053)));
+        let t1062 = t381 * (t1043 + t1044 + (t1040 + t1042));
+        let t1063 = t1062 - t1040 - t1042;
+        let t1064 = t51 * t980;
+        let t1065 = t53 * t981;
+        let t1066 = t339 * t839;
+        let t1067 = t130 * t1060;
+        let t1068 = t131 * t1061;
+        let t1069 = t117 * t1063;
+        let t1070 = t49 * t980 - t50 * t981 + t337 * t839 + t130 * t1054 - t131 * t1055
+            - t117 * t1056;
+        let t1071 = t52 * t981 - t50 * t980 - t338 * t839 + t130 * t1057 - t131 * t1058
+            - t117 * t1059;
+        let t1072 = t1065 - t1064 - t1066 + t1067 - t1068 - t1069;
+        let t1073 = t130 * t1070;
+        let t1074 = t131 * t1071;
+        let t1075 = t117 * t1072;
+        let t1076 = t132 * t1070;
+        let t1077 = t133 * t1071;
+        let t1078 = t119 * t1072;
+        let t1079 = t134 * t1070;
+        let t1080 = t135 * t1071;
+        let t1081 = t121 * t1072;
+        let t1082 = t136 * t1070;
+        let t1083 = t137 * t1071;
+        let t1084 = t102.0 * t111.0 * t1072;
         (
             t1050,
             t1051,
@@ -12111,47 +12108,55 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1118,
         t1119,
     ) = {
-        let t1085 = t140 * t1079;
-        let t1086 = t125 * t1080;
-        let t1087 = t141 * t1078;
-        let t1088 = t142 * t1079;
-        let t1089 = t127 * t1080;
-        let t1090 = t143 * t1078;
-        let t1091 = t144 * t1079;
-        let t1092 = t107 * t117 * t1080;
-        let t1093 = t117 * t135 * t1078;
-        let t1094 = t117 * t136 * t1079;
-        let t1095 = t116 * t1080;
-        let t1096 = t136 * t1078;
-        let t1097 = t135 * t1079;
-        let t1098 = t135 * t941 - nu[8] * t124 * t136 - t136 * t790
-            - nu[8] * t115 * t135;
-        let t1099 = nu[8] * t115 * t136 - t136 * t941 - nu[8] * t124 * t135
-            - t135 * t790;
-        let t1100 = t51 * t1098;
-        let t1101 = t53 * t1099;
-        let t1102 = t346 * t942;
-        let t1103 = t139 * t1068;
-        let t1104 = t140 * t1069;
-        let t1105 = t125 * t1071;
-        let t1106 = t49 * t1098 - t50 * t1099 + t344 * t942 + t139 * t1062 - t140 * t1063
-            - t125 * t1064;
-        let t1107 = t52 * t1099 - t50 * t1098 - t345 * t942 + t139 * t1065 - t140 * t1066
-            - t125 * t1067;
-        let t1108 = t1101 - t1100 - t1102 + t1103 - t1104 - t1105;
-        let t1109 = t137 * t1106;
-        let t1110 = t138 * t1107;
-        let t1111 = t123 * t1108;
-        let t1112 = t135 * t949 + nu[8] * t126 * t136 - nu[5] * t88 * t107 * t136
-            - nu[6] * t89 * t106 * t136 - nu[8] * t89 * t107 * t135;
-        let t1113 = nu[8] * t126 * t135 - t136 * t949 - nu[5] * t88 * t107 * t135
-            - nu[6] * t89 * t106 * t135 + nu[8] * t89 * t107 * t136;
-        let t1114 = t51 * t1112;
-        let t1115 = t53 * t1113;
-        let t1116 = t346 * t950;
-        let t1117 = t141 * t1068;
-        let t1118 = t142 * t1069;
-        let t1119 = t127 * t1071;
+        let t1085 = t111.0 * t129.1 * t1070;
+        let t1086 = t111.0 * t129.0 * t1071;
+        let t1087 = t111.1 * t1072;
+        let t1088 = t129.0 * t1070;
+        let t1089 = t129.1 * t1071;
+        let t1090 = t129.1 * t933 - nu[8] * t118 * t129.0 - t129.0 * t782
+            - nu[8] * t110 * t129.1;
+        let t1091 = nu[8] * t110 * t129.0 - t129.0 * t933 - nu[8] * t118 * t129.1
+            - t129.1 * t782;
+        let t1092 = t51 * t1090;
+        let t1093 = t53 * t1091;
+        let t1094 = t339 * t934;
+        let t1095 = t132 * t1060;
+        let t1096 = t133 * t1061;
+        let t1097 = t119 * t1063;
+        let t1098 = t49 * t1090 - t50 * t1091 + t337 * t934 + t132 * t1054 - t133 * t1055
+            - t119 * t1056;
+        let t1099 = t52 * t1091 - t50 * t1090 - t338 * t934 + t132 * t1057 - t133 * t1058
+            - t119 * t1059;
+        let t1100 = t1093 - t1092 - t1094 + t1095 - t1096 - t1097;
+        let t1101 = t130 * t1098;
+        let t1102 = t131 * t1099;
+        let t1103 = t117 * t1100;
+        let t1104 = t129.1 * t941 + nu[8] * t120 * t129.0
+            - nu[5] * t85.1 * t102.0 * t129.0 - nu[6] * t85.0 * t102.1 * t129.0
+            - nu[8] * t85.0 * t102.0 * t129.1;
+        let t1105 = nu[8] * t120 * t129.1 - t129.0 * t941
+            - nu[5] * t85.1 * t102.0 * t129.1 - nu[6] * t85.0 * t102.1 * t129.1
+            + nu[8] * t85.0 * t102.0 * t129.0;
+        let t1106 = t51 * t1104;
+        let t1107 = t53 * t1105;
+        let t1108 = t339 * t942;
+        let t1109 = t134 * t1060;
+        let t1110 = t135 * t1061;
+        let t1111 = t121 * t1063;
+        let t1112 = t49 * t1104 - t50 * t1105 + t337 * t942 - t134 * t1054 + t135 * t1055
+            - t121 * t1056;
+        let t1113 = t52 * t1105 - t50 * t1104 - t338 * t942 - t134 * t1057 + t135 * t1058
+            - t121 * t1059;
+        let t1114 = t1107 - t1106 - t1108 - t1109 + t1110 - t1111;
+        let t1115 = t130 * t1112;
+        let t1116 = t131 * t1113;
+        let t1117 = t117 * t1114;
+        let t1118 = nu[6] * t102.1 * t111.1 * t129.1 - nu[7] * t102.0 * t111.0 * t129.1
+            - nu[8] * t102.0 * t111.1 * t129.0 + nu[6] * t102.0 * t129.0
+            - nu[8] * t102.1 * t129.1;
+        let t1119 = nu[7] * t102.0 * t111.0 * t129.0 - nu[6] * t102.1 * t111.1 * t129.0
+            - nu[8] * t102.0 * t111.1 * t129.1 + nu[6] * t102.0 * t129.1
+            + nu[8] * t102.1 * t129.0;
         (
             t1085,
             t1086,
@@ -12227,49 +12232,47 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1153,
         t1154,
     ) = {
-        let t1120 = t49 * t1112 - t50 * t1113 + t344 * t950 - t141 * t1062 + t142 * t1063
-            - t127 * t1064;
-        let t1121 = t52 * t1113 - t50 * t1112 - t345 * t950 - t141 * t1065 + t142 * t1066
-            - t127 * t1067;
-        let t1122 = t1115 - t1114 - t1116 - t1117 + t1118 - t1119;
-        let t1123 = t137 * t1120;
-        let t1124 = t138 * t1121;
-        let t1125 = t123 * t1122;
-        let t1126 = nu[6] * t106 * t116 * t135 - nu[7] * t107 * t117 * t135
-            - nu[8] * t107 * t116 * t136 + nu[6] * t107 * t136 - nu[8] * t106 * t135;
-        let t1127 = nu[7] * t107 * t117 * t136 - nu[6] * t106 * t116 * t136
-            - nu[8] * t107 * t116 * t135 + nu[6] * t107 * t135 + nu[8] * t106 * t136;
-        let t1128 = nu[6] * t106 * t117 + nu[7] * t107 * t116;
-        let t1129 = t51 * t1126;
-        let t1130 = t53 * t1127;
-        let t1131 = t54 * t1128;
-        let t1132 = t143 * t1068;
-        let t1133 = t144 * t1069;
-        let t1134 = t107 * t117 * t1071;
-        let t1135 = t49 * t1126 - t50 * t1127 + t51 * t1128 + t143 * t1062 - t144 * t1063
-            - t107 * t117 * t1064;
-        let t1136 = t52 * t1127 - t50 * t1126 - t53 * t1128 + t143 * t1065 - t144 * t1066
-            - t107 * t117 * t1067;
-        let t1137 = t1130 - t1129 - t1131 + t1132 - t1133 - t1134;
-        let t1138 = t137 * t1135;
-        let t1139 = t138 * t1136;
-        let t1140 = t123 * t1137;
-        let t1141 = nu[8] * t117 * t136 - nu[7] * t116 * t135;
-        let t1142 = nu[7] * t116 * t136 + nu[8] * t117 * t135;
-        let t1143 = t51 * t1141;
-        let t1144 = t53 * t1142;
-        let t1145 = t54 * nu[7] * t117;
-        let t1146 = t117 * t135 * t1068;
-        let t1147 = t117 * t136 * t1069;
-        let t1148 = t116 * t1071;
-        let t1149 = t49 * t1141 - t50 * t1142 - t51 * nu[7] * t117 - t117 * t135 * t1062
-            + t117 * t136 * t1063 - t116 * t1064;
-        let t1150 = t52 * t1142 - t50 * t1141 + t53 * nu[7] * t117 - t117 * t135 * t1065
-            + t117 * t136 * t1066 - t116 * t1067;
-        let t1151 = t1144 - t1143 + t1145 - t1146 + t1147 - t1148;
-        let t1152 = t137 * t1149;
-        let t1153 = t138 * t1150;
-        let t1154 = t123 * t1151;
+        let t1120 = nu[6] * t102.1 * t111.0 + nu[7] * t102.0 * t111.1;
+        let t1121 = t51 * t1118;
+        let t1122 = t53 * t1119;
+        let t1123 = t54 * t1120;
+        let t1124 = t136 * t1060;
+        let t1125 = t137 * t1061;
+        let t1126 = t102.0 * t111.0 * t1063;
+        let t1127 = t49 * t1118 - t50 * t1119 + t51 * t1120 + t136 * t1054 - t137 * t1055
+            - t102.0 * t111.0 * t1056;
+        let t1128 = t52 * t1119 - t50 * t1118 - t53 * t1120 + t136 * t1057 - t137 * t1058
+            - t102.0 * t111.0 * t1059;
+        let t1129 = t1122 - t1121 - t1123 + t1124 - t1125 - t1126;
+        let t1130 = t130 * t1127;
+        let t1131 = t131 * t1128;
+        let t1132 = t117 * t1129;
+        let t1133 = nu[8] * t111.0 * t129.0 - nu[7] * t111.1 * t129.1;
+        let t1134 = nu[7] * t111.1 * t129.0 + nu[8] * t111.0 * t129.1;
+        let t1135 = t51 * t1133;
+        let t1136 = t53 * t1134;
+        let t1137 = t54 * nu[7] * t111.0;
+        let t1138 = t111.0 * t129.1 * t1060;
+        let t1139 = t111.0 * t129.0 * t1061;
+        let t1140 = t111.1 * t1063;
+        let t1141 = t49 * t1133 - t50 * t1134 - t51 * nu[7] * t111.0
+            - t111.0 * t129.1 * t1054 + t111.0 * t129.0 * t1055 - t111.1 * t1056;
+        let t1142 = t52 * t1134 - t50 * t1133 + t53 * nu[7] * t111.0
+            - t111.0 * t129.1 * t1057 + t111.0 * t129.0 * t1058 - t111.1 * t1059;
+        let t1143 = t1136 - t1135 + t1137 - t1138 + t1139 - t1140;
+        let t1144 = t130 * t1141;
+        let t1145 = t131 * t1142;
+        let t1146 = t117 * t1143;
+        let t1147 = t337 * nu[8] * t129.1;
+        let t1148 = t53 * nu[8] * t129.0;
+        let t1149 = t129.0 * t1060;
+        let t1150 = t129.1 * t1061;
+        let t1151 = t340 * nu[8] * t129.1 + t50 * nu[8] * t129.0 + t129.0 * t1054
+            + t129.1 * t1055;
+        let t1152 = t341 * nu[8] * t129.1 + t52 * nu[8] * t129.0 - t129.0 * t1057
+            - t129.1 * t1058;
+        let t1153 = t1147 + t1148 - t1149 - t1150;
+        let t1154 = t130 * t1151;
         (
             t1120,
             t1121,
@@ -12327,49 +12330,31 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1170,
         t1171,
         t1172,
-        t1173,
-        t1174,
-        t1175,
-        t1176,
-        t1177,
-        t1178,
-        t1179,
-        t1180,
     ) = {
-        let t1155 = t344 * nu[8] * t135;
-        let t1156 = t53 * nu[8] * t136;
-        let t1157 = t136 * t1068;
-        let t1158 = t135 * t1069;
-        let t1159 = t347 * nu[8] * t135 + t50 * nu[8] * t136 + t136 * t1062
-            + t135 * t1063;
-        let t1160 = t348 * nu[8] * t135 + t52 * nu[8] * t136 - t136 * t1065
-            - t135 * t1066;
-        let t1161 = t1155 + t1156 - t1157 - t1158;
-        let t1162 = t137 * t1159;
-        let t1163 = t138 * t1160;
-        let t1164 = t123 * t1161;
-        let t1165 = t137 * t1064;
-        let t1166 = t138 * t1067;
-        let t1167 = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1]
-            - t0 * t405 - t3 * t419 - t11 * t471 - t21 * t573 - t29 * t689 - t37 * t843
-            - t46 * t984;
-        let t1168 = t408 + t424 + t492 + t603 + t724 + t876 + t1024
+        let t1155 = t131 * t1152;
+        let t1156 = t117 * t1153;
+        let t1157 = t130 * t1056;
+        let t1158 = t131 * t1059;
+        let t1159 = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1]
+            - t0 * t397 - t3 * t411 - t11 * t463 - t21 * t565 - t29 * t681 - t37 * t835
+            - t46 * t976;
+        let t1160 = t400 + t416 + t484 + t595 + t716 + t868 + t1016
             + nalgebra::convert::<f64, T>(0.0036234897721241777_f64) * nu[1];
-        let t1169 = t0 * t407 + t3 * t421 + t11 * t473 + t21 * t575 + t29 * t691
-            + t37 * t845 + t46 * t986;
-        let t1170 = t408 + t424 + t492 + t603 + t724 + t876 + t1024;
-        let t1171 = t11 * t480 - t3 * t422 + t21 * t586 + t29 * t698 + t37 * t853
-            + t46 * t995;
-        let t1172 = t3 * t423 + t11 * t481 + t21 * t587 + t29 * t699 + t37 * t854
-            + t46 * t996;
-        let t1173 = t11 * t490 + t21 * t592 + t29 * t704 + t37 * t859 + t46 * t1001;
-        let t1174 = t11 * t491 + t21 * t593 + t29 * t705 + t37 * t860 + t46 * t1002;
-        let t1175 = t21 * t601 + t29 * t710 + t37 * t865 + t46 * t1007;
-        let t1176 = t21 * t602 + t29 * t711 + t37 * t866 + t46 * t1008;
-        let t1177 = t29 * t722 + t37 * t871 + t46 * t1013;
-        let t1178 = t29 * t723 + t37 * t872 + t46 * t1014;
-        let t1179 = t37 * t874 + t46 * t1016;
-        let t1180 = t37 * t875 + t46 * t1017;
+        let t1161 = t0 * t399 + t3 * t413 + t11 * t465 + t21 * t567 + t29 * t683
+            + t37 * t837 + t46 * t978;
+        let t1162 = t400 + t416 + t484 + t595 + t716 + t868 + t1016;
+        let t1163 = t11 * t472 - t3 * t414 + t21 * t578 + t29 * t690 + t37 * t845
+            + t46 * t987;
+        let t1164 = t3 * t415 + t11 * t473 + t21 * t579 + t29 * t691 + t37 * t846
+            + t46 * t988;
+        let t1165 = t11 * t482 + t21 * t584 + t29 * t696 + t37 * t851 + t46 * t993;
+        let t1166 = t11 * t483 + t21 * t585 + t29 * t697 + t37 * t852 + t46 * t994;
+        let t1167 = t21 * t593 + t29 * t702 + t37 * t857 + t46 * t999;
+        let t1168 = t21 * t594 + t29 * t703 + t37 * t858 + t46 * t1000;
+        let t1169 = t29 * t714 + t37 * t863 + t46 * t1005;
+        let t1170 = t29 * t715 + t37 * t864 + t46 * t1006;
+        let t1171 = t37 * t866 + t46 * t1008;
+        let t1172 = t37 * t867 + t46 * t1009;
         (
             t1155,
             t1156,
@@ -12389,295 +12374,292 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t1170,
             t1171,
             t1172,
-            t1173,
-            t1174,
-            t1175,
-            t1176,
-            t1177,
-            t1178,
-            t1179,
-            t1180,
         )
     };
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 0)] = nu[1] * t350 * (t399 * t351 * t398 + t351 * (t349 + t399 * t400))
-        - nu[1] * t351 * (t350 * (t349 + t399 * t398) + t399 * t350 * t400)
-        - t350 * (t401 * nu[1] * t351 * t398 + t401 * nu[1] * t351 * t351 * t351)
-        + t351 * (t399 * nu[1] * t350 * t350 * t350 + t399 * nu[1] * t350 * t400);
-    out0[(0, 1)] = t350 * (t350 * t1167 - t351 * t1168)
-        + t351 * (t351 * t1167 + t350 * t1168);
-    out0[(0, 2)] = t351 * (t350 * t1170 - t351 * t1169)
-        - t350 * (t350 * t1169 + t351 * t1170);
-    out0[(0, 3)] = t350 * (t350 * t1171 - t351 * t1172)
-        + t351 * (t351 * t1171 + t350 * t1172);
-    out0[(0, 4)] = t350 * (t350 * t1173 - t351 * t1174)
-        + t351 * (t351 * t1173 + t350 * t1174);
-    out0[(0, 5)] = t350 * (t350 * t1175 - t351 * t1176)
-        + t351 * (t351 * t1175 + t350 * t1176);
-    out0[(0, 6)] = t350 * (t350 * t1177 - t351 * t1178)
-        + t351 * (t351 * t1177 + t350 * t1178);
-    out0[(0, 7)] = t350 * (t350 * t1179 - t351 * t1180)
-        + t351 * (t351 * t1179 + t350 * t1180);
-    out0[(0, 8)] = t350 * (t46 * t350 * t1022 - t342 * t351 * t1023)
-        + t351 * (t46 * t351 * t1022 + t46 * t350 * t1023);
-    out0[(1, 0)] = nu[1] * t351 * (t351 * t352 + t350 * t365)
-        + nu[1] * t350 * (t350 * t352 - t351 * t365);
-    out0[(1, 1)] = t0 * (t410 - t409) + t3 * (t425 + t426) - t455 - t456
-        + t11 * (t493 + t494) - t541 + t542 + t543 + t21 * (t604 + t605) - t654 + t655
-        - t656 + t29 * (t725 + t726) + t778 + t779 + t780 + t37 * (t877 + t878) + t926
-        + t927 - t928 + t46 * (t1025 + t1026) + t1081 - t1082 - t1083;
-    out0[(1, 2)] = t0 * (t410 - t412) + t3 * (t426 + t429) - t455 - t456
-        + t11 * (t494 + t498) - t541 + t542 + t543 + t21 * (t605 + t610) - t654 + t655
-        - t656 + t29 * (t726 + t732) + t778 + t779 + t780 + t37 * (t878 + t885) + t926
-        + t927 - t928 + t46 * (t1026 + t1034) + t1081 - t1082 - t1083;
-    out0[(1, 3)] = t3 * (t430 + t152 * t423) - t457 - t458 + t11 * (t162 * t481 - t499)
-        - t552 + t553 + t554 + t21 * (t187 * t587 - t611) - t668 + t669 - t670
-        + t29 * (t212 * t699 - t733) + t800 + t801 + t802 + t37 * (t250 * t854 - t886)
-        + t946 + t947 - t948 + t46 * (t286 * t996 - t1035) + t1109 - t1110 - t1111;
-    out0[(1, 4)] = t11 * (t162 * t491 - t500) + t538 - t555 + t556
-        + t21 * (t187 * t593 - t612) - t674 + t675 - t676 + t29 * (t212 * t705 - t734)
-        + t814 + t815 + t816 + t37 * (t250 * t860 - t887) + t955 + t956 - t957
-        + t46 * (t286 * t1002 - t1036) + t1123 - t1124 - t1125;
-    out0[(1, 5)] = t21 * (t187 * t602 - t613) + t650 + t677 - t678
-        + t29 * (t212 * t711 - t735) + t824 + t825 + t826 + t37 * (t250 * t866 - t888)
-        + t963 + t964 - t965 + t46 * (t286 * t1008 - t1037) + t1138 - t1139 - t1140;
-    out0[(1, 6)] = t29 * (t212 * t723 - t736) + t774 + t827 + t828
-        + t37 * (t250 * t872 - t889) + t969 + t970 - t971 + t46 * (t286 * t1014 - t1038)
-        + t1152 - t1153 - t1154;
-    out0[(1, 7)] = t37 * (t250 * t875 - t890) + t922 - t972 - t973
-        + t46 * (t286 * t1017 - t1039) - t1162 - t1163 - t1164;
-    out0[(1, 8)] = t46 * (t286 * t1023 - t1040) - t1077 + t1165 - t1166;
-    out0[(2, 0)] = nu[1] * t351 * (t350 * t366 + t351 * t367)
-        + nu[1] * t350 * (t350 * t367 - t351 * t366);
-    out0[(2, 1)] = t0 * (t411 - t409) + t3 * (t425 + t427) - t455 - t456
-        + t11 * (t493 + t495) - t541 + t542 + t543 + t21 * (t604 + t606) - t654 + t655
-        - t656 + t29 * (t725 + t727) + t778 + t779 + t780 + t37 * (t877 + t879) + t926
-        + t927 - t928 + t46 * (t1025 + t1027) + t1081 - t1082 - t1083;
-    out0[(2, 2)] = t0 * (t411 - t412) + t3 * (t427 + t429) - t455 - t456
-        + t11 * (t495 + t498) - t541 + t542 + t543 + t21 * (t606 + t610) - t654 + t655
-        - t656 + t29 * (t727 + t732) + t778 + t779 + t780 + t37 * (t879 + t885) + t926
-        + t927 - t928 + t46 * (t1027 + t1034) + t1081 - t1082 - t1083;
-    out0[(2, 3)] = t3 * (t430 + t150 * t423) - t457 - t458 + t11 * (t165 * t481 - t499)
-        - t552 + t553 + t554 + t21 * (t189 * t587 - t611) - t668 + t669 - t670
-        + t29 * (t216 * t699 - t733) + t800 + t801 + t802 + t37 * (t252 * t854 - t886)
-        + t946 + t947 - t948 + t46 * (t289 * t996 - t1035) + t1109 - t1110 - t1111;
-    out0[(2, 4)] = t11 * (t165 * t491 - t500) + t538 - t555 + t556
-        + t21 * (t189 * t593 - t612) - t674 + t675 - t676 + t29 * (t216 * t705 - t734)
-        + t814 + t815 + t816 + t37 * (t252 * t860 - t887) + t955 + t956 - t957
-        + t46 * (t289 * t1002 - t1036) + t1123 - t1124 - t1125;
-    out0[(2, 5)] = t21 * (t189 * t602 - t613) + t650 + t677 - t678
-        + t29 * (t216 * t711 - t735) + t824 + t825 + t826 + t37 * (t252 * t866 - t888)
-        + t963 + t964 - t965 + t46 * (t289 * t1008 - t1037) + t1138 - t1139 - t1140;
-    out0[(2, 6)] = t29 * (t216 * t723 - t736) + t774 + t827 + t828
-        + t37 * (t252 * t872 - t889) + t969 + t970 - t971 + t46 * (t289 * t1014 - t1038)
-        + t1152 - t1153 - t1154;
-    out0[(2, 7)] = t37 * (t252 * t875 - t890) + t922 - t972 - t973
-        + t46 * (t289 * t1017 - t1039) - t1162 - t1163 - t1164;
-    out0[(2, 8)] = t46 * (t289 * t1023 - t1040) - t1077 + t1165 - t1166;
-    out0[(3, 0)] = nu[1] * t350 * (t351 * t369 + t350 * t370)
-        - nu[1] * t351 * (t350 * t369 - t351 * t370);
-    out0[(3, 1)] = t3 * (t428 - t147 * t62 * t66 * t419) - t451 - t452 - t453 - t454
-        + t11 * (t496 - t62 * t166 * t471) + t544 + t545
-        + t21 * (t607 - t62 * t190 * t573) + t657 + t658 - t659
-        + t29 * (t728 - t62 * t217 * t689) + t781 + t782 + t783
-        + t37 * (t880 - t62 * t253 * t843) + t929 + t930 - t931
-        + t46 * (t1028 - t62 * t290 * t984) + t1084 - t1085 - t1086;
-    out0[(3, 2)] = t3 * (t428 - t147 * t62 * t66 * t421) - t451 - t452 - t453 - t454
-        + t11 * (t496 - t62 * t166 * t473) + t544 + t545
-        + t21 * (t607 - t62 * t190 * t575) + t657 + t658 - t659
-        + t29 * (t728 - t62 * t217 * t691) + t781 + t782 + t783
-        + t37 * (t880 - t62 * t253 * t845) + t929 + t930 - t931
-        + t46 * (t1028 - t62 * t290 * t986) + t1084 - t1085 - t1086;
+    out0[(0, 0)] = nu[1] * t343.1
+        * (t391 * t343.0 * t390 + t343.0 * (t342 + t391 * t392))
+        - nu[1] * t343.0 * (t343.1 * (t342 + t391 * t390) + t391 * t343.1 * t392)
+        - t343.1
+            * (t393 * nu[1] * t343.0 * t390 + t393 * nu[1] * t343.0 * t343.0 * t343.0)
+        + t343.0
+            * (t391 * nu[1] * t343.1 * t343.1 * t343.1 + t391 * nu[1] * t343.1 * t392);
+    out0[(0, 1)] = t343.1 * (t343.1 * t1159 - t343.0 * t1160)
+        + t343.0 * (t343.0 * t1159 + t343.1 * t1160);
+    out0[(0, 2)] = t343.0 * (t343.1 * t1162 - t343.0 * t1161)
+        - t343.1 * (t343.1 * t1161 + t343.0 * t1162);
+    out0[(0, 3)] = t343.1 * (t343.1 * t1163 - t343.0 * t1164)
+        + t343.0 * (t343.0 * t1163 + t343.1 * t1164);
+    out0[(0, 4)] = t343.1 * (t343.1 * t1165 - t343.0 * t1166)
+        + t343.0 * (t343.0 * t1165 + t343.1 * t1166);
+    out0[(0, 5)] = t343.1 * (t343.1 * t1167 - t343.0 * t1168)
+        + t343.0 * (t343.0 * t1167 + t343.1 * t1168);
+    out0[(0, 6)] = t343.1 * (t343.1 * t1169 - t343.0 * t1170)
+        + t343.0 * (t343.0 * t1169 + t343.1 * t1170);
+    out0[(0, 7)] = t343.1 * (t343.1 * t1171 - t343.0 * t1172)
+        + t343.0 * (t343.0 * t1171 + t343.1 * t1172);
+    out0[(0, 8)] = t343.1 * (t46 * t343.1 * t1014 - t335 * t343.0 * t1015)
+        + t343.0 * (t46 * t343.0 * t1014 + t46 * t343.1 * t1015);
+    out0[(1, 0)] = nu[1] * t343.0 * (t343.0 * t344 + t343.1 * t357)
+        + nu[1] * t343.1 * (t343.1 * t344 - t343.0 * t357);
+    out0[(1, 1)] = t0 * (t402 - t401) + t3 * (t417 + t418) - t447 - t448
+        + t11 * (t485 + t486) - t533 + t534 + t535 + t21 * (t596 + t597) - t646 + t647
+        - t648 + t29 * (t717 + t718) + t770 + t771 + t772 + t37 * (t869 + t870) + t918
+        + t919 - t920 + t46 * (t1017 + t1018) + t1073 - t1074 - t1075;
+    out0[(1, 2)] = t0 * (t402 - t404) + t3 * (t418 + t421) - t447 - t448
+        + t11 * (t486 + t490) - t533 + t534 + t535 + t21 * (t597 + t602) - t646 + t647
+        - t648 + t29 * (t718 + t724) + t770 + t771 + t772 + t37 * (t870 + t877) + t918
+        + t919 - t920 + t46 * (t1018 + t1026) + t1073 - t1074 - t1075;
+    out0[(1, 3)] = t3 * (t422 + t145 * t415) - t449 - t450 + t11 * (t155 * t473 - t491)
+        - t544 + t545 + t546 + t21 * (t180 * t579 - t603) - t660 + t661 - t662
+        + t29 * (t205 * t691 - t725) + t792 + t793 + t794 + t37 * (t243 * t846 - t878)
+        + t938 + t939 - t940 + t46 * (t279 * t988 - t1027) + t1101 - t1102 - t1103;
+    out0[(1, 4)] = t11 * (t155 * t483 - t492) + t530 - t547 + t548
+        + t21 * (t180 * t585 - t604) - t666 + t667 - t668 + t29 * (t205 * t697 - t726)
+        + t806 + t807 + t808 + t37 * (t243 * t852 - t879) + t947 + t948 - t949
+        + t46 * (t279 * t994 - t1028) + t1115 - t1116 - t1117;
+    out0[(1, 5)] = t21 * (t180 * t594 - t605) + t642 + t669 - t670
+        + t29 * (t205 * t703 - t727) + t816 + t817 + t818 + t37 * (t243 * t858 - t880)
+        + t955 + t956 - t957 + t46 * (t279 * t1000 - t1029) + t1130 - t1131 - t1132;
+    out0[(1, 6)] = t29 * (t205 * t715 - t728) + t766 + t819 + t820
+        + t37 * (t243 * t864 - t881) + t961 + t962 - t963 + t46 * (t279 * t1006 - t1030)
+        + t1144 - t1145 - t1146;
+    out0[(1, 7)] = t37 * (t243 * t867 - t882) + t914 - t964 - t965
+        + t46 * (t279 * t1009 - t1031) - t1154 - t1155 - t1156;
+    out0[(1, 8)] = t46 * (t279 * t1015 - t1032) - t1069 + t1157 - t1158;
+    out0[(2, 0)] = nu[1] * t343.0 * (t343.1 * t358 + t343.0 * t359)
+        + nu[1] * t343.1 * (t343.1 * t359 - t343.0 * t358);
+    out0[(2, 1)] = t0 * (t403 - t401) + t3 * (t417 + t419) - t447 - t448
+        + t11 * (t485 + t487) - t533 + t534 + t535 + t21 * (t596 + t598) - t646 + t647
+        - t648 + t29 * (t717 + t719) + t770 + t771 + t772 + t37 * (t869 + t871) + t918
+        + t919 - t920 + t46 * (t1017 + t1019) + t1073 - t1074 - t1075;
+    out0[(2, 2)] = t0 * (t403 - t404) + t3 * (t419 + t421) - t447 - t448
+        + t11 * (t487 + t490) - t533 + t534 + t535 + t21 * (t598 + t602) - t646 + t647
+        - t648 + t29 * (t719 + t724) + t770 + t771 + t772 + t37 * (t871 + t877) + t918
+        + t919 - t920 + t46 * (t1019 + t1026) + t1073 - t1074 - t1075;
+    out0[(2, 3)] = t3 * (t422 + t143 * t415) - t449 - t450 + t11 * (t158 * t473 - t491)
+        - t544 + t545 + t546 + t21 * (t182 * t579 - t603) - t660 + t661 - t662
+        + t29 * (t209 * t691 - t725) + t792 + t793 + t794 + t37 * (t245 * t846 - t878)
+        + t938 + t939 - t940 + t46 * (t282 * t988 - t1027) + t1101 - t1102 - t1103;
+    out0[(2, 4)] = t11 * (t158 * t483 - t492) + t530 - t547 + t548
+        + t21 * (t182 * t585 - t604) - t666 + t667 - t668 + t29 * (t209 * t697 - t726)
+        + t806 + t807 + t808 + t37 * (t245 * t852 - t879) + t947 + t948 - t949
+        + t46 * (t282 * t994 - t1028) + t1115 - t1116 - t1117;
+    out0[(2, 5)] = t21 * (t182 * t594 - t605) + t642 + t669 - t670
+        + t29 * (t209 * t703 - t727) + t816 + t817 + t818 + t37 * (t245 * t858 - t880)
+        + t955 + t956 - t957 + t46 * (t282 * t1000 - t1029) + t1130 - t1131 - t1132;
+    out0[(2, 6)] = t29 * (t209 * t715 - t728) + t766 + t819 + t820
+        + t37 * (t245 * t864 - t881) + t961 + t962 - t963 + t46 * (t282 * t1006 - t1030)
+        + t1144 - t1145 - t1146;
+    out0[(2, 7)] = t37 * (t245 * t867 - t882) + t914 - t964 - t965
+        + t46 * (t282 * t1009 - t1031) - t1154 - t1155 - t1156;
+    out0[(2, 8)] = t46 * (t282 * t1015 - t1032) - t1069 + t1157 - t1158;
+    out0[(3, 0)] = nu[1] * t343.1 * (t343.0 * t361 + t343.1 * t362)
+        - nu[1] * t343.0 * (t343.1 * t361 - t343.0 * t362);
+    out0[(3, 1)] = t3 * (t420 - t140 * t61 * t65.1 * t411) - t443 - t444 - t445 - t446
+        + t11 * (t488 - t61 * t159 * t463) + t536 + t537
+        + t21 * (t599 - t61 * t183 * t565) + t649 + t650 - t651
+        + t29 * (t720 - t61 * t210 * t681) + t773 + t774 + t775
+        + t37 * (t872 - t61 * t246 * t835) + t921 + t922 - t923
+        + t46 * (t1020 - t61 * t283 * t976) + t1076 - t1077 - t1078;
+    out0[(3, 2)] = t3 * (t420 - t140 * t61 * t65.1 * t413) - t443 - t444 - t445 - t446
+        + t11 * (t488 - t61 * t159 * t465) + t536 + t537
+        + t21 * (t599 - t61 * t183 * t567) + t649 + t650 - t651
+        + t29 * (t720 - t61 * t210 * t683) + t773 + t774 + t775
+        + t37 * (t872 - t61 * t246 * t837) + t921 + t922 - t923
+        + t46 * (t1020 - t61 * t283 * t978) + t1076 - t1077 - t1078;
     out0[(3, 3)] = t3
-        * (t2 * t64 * t66 * t423 - t147 * t62 * t66 * t422
-            - (t64 * t151 + t62 * t150)
-                * (t151 * t403 - t64 * t417 + t150 * t402 - t62 * (t415 - t414 + t416)))
-        - t437 - t439 + t389 * (t440 + t441 + (t437 + t439))
-        + t11 * (t62 * t166 * t480 + t64 * t166 * t481 - t167 * t479) + t75 * t550
-        + t74 * t551 + t21 * (t62 * t190 * t586 + t64 * t190 * t587 - t191 * t585)
-        + t75 * t88 * t665 + t75 * t89 * t666 - t74 * t667
-        + t29 * (t62 * t217 * t698 + t64 * t217 * t699 - t218 * t697) + t114 * t797
-        + t115 * t798 + t75 * t89 * t799
-        + t37 * (t62 * t253 * t853 + t64 * t253 * t854 - t254 * t852) + t124 * t943
-        + t125 * t944 - t115 * t945
-        + t46 * (t62 * t290 * t995 + t64 * t290 * t996 - t291 * t994) + t139 * t1106
-        - t140 * t1107 - t125 * t1108;
-    out0[(3, 4)] = t11 * (t62 * t166 * t490 + t64 * t166 * t491 - t167 * t489)
-        + t75 * t524 + t74 * t527
-        + t21 * (t62 * t190 * t592 + t64 * t190 * t593 - t191 * t591) + t75 * t88 * t671
-        + t75 * t89 * t672 - t74 * t673
-        + t29 * (t62 * t217 * t704 + t64 * t217 * t705 - t218 * t703) + t114 * t811
-        + t115 * t812 + t75 * t89 * t813
-        + t37 * (t62 * t253 * t859 + t64 * t253 * t860 - t254 * t858) + t124 * t952
-        + t125 * t953 - t115 * t954
-        + t46 * (t62 * t290 * t1001 + t64 * t290 * t1002 - t291 * t1000) + t139 * t1120
-        - t140 * t1121 - t125 * t1122;
-    out0[(3, 5)] = t21 * (t62 * t190 * t601 + t64 * t190 * t602 - t191 * t600)
-        + t74 * t648 - t75 * t88 * t641 - t75 * t89 * t644
-        + t29 * (t62 * t217 * t710 + t64 * t217 * t711 - t218 * t709) + t114 * t821
-        + t115 * t822 + t75 * t89 * t823
-        + t37 * (t62 * t253 * t865 + t64 * t253 * t866 - t254 * t864) + t124 * t960
-        + t125 * t961 - t115 * t962
-        + t46 * (t62 * t290 * t1007 + t64 * t290 * t1008 - t291 * t1006) + t139 * t1135
-        - t140 * t1136 - t125 * t1137;
-    out0[(3, 6)] = t29 * (t62 * t217 * t722 + t64 * t217 * t723 - t218 * t721) + t796
-        + t114 * t760 + t115 * t763
-        + t37 * (t62 * t253 * t871 + t64 * t253 * t872 - t254 * t870) + t124 * t966
-        + t125 * t967 - t115 * t968
-        + t46 * (t62 * t290 * t1013 + t64 * t290 * t1014 - t291 * t1012) + t139 * t1149
-        - t140 * t1150 - t125 * t1151;
-    out0[(3, 7)] = t37 * (t62 * t253 * t874 + t64 * t253 * t875 - t254 * t873)
-        + t115 * t921 - t124 * t914 - t125 * t917
-        + t46 * (t62 * t290 * t1016 + t64 * t290 * t1017 - t291 * t1015) - t139 * t1159
-        - t140 * t1160 - t125 * t1161;
-    out0[(3, 8)] = t46 * (t62 * t290 * t1022 + t64 * t290 * t1023 - t291 * t1021) - t1105
-        + t139 * t1064 - t140 * t1067;
-    out0[(4, 0)] = nu[1] * t350 * (t351 * t373 + t350 * t374)
-        - nu[1] * t351 * (t350 * t373 - t351 * t374);
-    out0[(4, 1)] = t11 * (t497 - t174 * t471) - t533 - t534 - t535 - t536 + t537 + t538
-        + t21 * (t608 - t195 * t573) - t660 + t661 + t29 * (t729 - t222 * t689) - t784
-        + t785 + t786 + t37 * (t881 - t258 * t843) - t932 + t933 - t934
-        + t46 * (t1029 - t295 * t984) - t1087 + t1088 - t1089;
-    out0[(4, 2)] = t11 * (t497 - t174 * t473) - t533 - t534 - t535 - t536 + t537 + t538
-        + t21 * (t608 - t195 * t575) - t660 + t661 + t29 * (t729 - t222 * t691) - t784
-        + t785 + t786 + t37 * (t881 - t258 * t845) - t932 + t933 - t934
-        + t46 * (t1029 - t295 * t986) - t1087 + t1088 - t1089;
-    out0[(4, 3)] = t11 * (t174 * t480 + t175 * t481 + t176 * t479) - t546 + t547 + t548
-        + t549 + t21 * (t195 * t586 + t196 * t587 + t197 * t585) - t89 * t665
-        + t88 * t666 + t29 * (t222 * t698 + t223 * t699 + t224 * t697)
-        - t89 * t106 * t797 + t89 * t107 * t798 + t88 * t799
-        + t37 * (t258 * t853 + t259 * t854 + t260 * t852) - t126 * t943 + t127 * t944
-        - t89 * t107 * t945 + t46 * (t295 * t995 + t296 * t996 + t297 * t994)
-        - t141 * t1106 + t142 * t1107 - t127 * t1108;
-    out0[(4, 4)] = t11 * (t174 * t490 + t175 * t491 + t176 * t489) - t508 + t510 + t530
-        + t21 * (t195 * t592 + t196 * t593 + t197 * t591) - t89 * t671 + t88 * t672
-        + t29 * (t222 * t704 + t223 * t705 + t224 * t703) - t89 * t106 * t811
-        + t89 * t107 * t812 + t88 * t813
-        + t37 * (t258 * t859 + t259 * t860 + t260 * t858) - t126 * t952 + t127 * t953
-        - t89 * t107 * t954 + t46 * (t295 * t1001 + t296 * t1002 + t297 * t1000)
-        - t141 * t1120 + t142 * t1121 - t127 * t1122;
-    out0[(4, 5)] = t21 * (t195 * t601 + t196 * t602 + t197 * t600) + t89 * t641
-        - t88 * t644 + t29 * (t222 * t710 + t223 * t711 + t224 * t709)
-        - t89 * t106 * t821 + t89 * t107 * t822 + t88 * t823
-        + t37 * (t258 * t865 + t259 * t866 + t260 * t864) - t126 * t960 + t127 * t961
-        - t89 * t107 * t962 + t46 * (t295 * t1007 + t296 * t1008 + t297 * t1006)
-        - t141 * t1135 + t142 * t1136 - t127 * t1137;
-    out0[(4, 6)] = t29 * (t222 * t722 + t223 * t723 + t224 * t721) + t810
-        - t89 * t106 * t760 + t89 * t107 * t763
-        + t37 * (t258 * t871 + t259 * t872 + t260 * t870) - t126 * t966 + t127 * t967
-        - t89 * t107 * t968 + t46 * (t295 * t1013 + t296 * t1014 + t297 * t1012)
-        - t141 * t1149 + t142 * t1150 - t127 * t1151;
-    out0[(4, 7)] = t37 * (t258 * t874 + t259 * t875 + t260 * t873) + t89 * t107 * t921
-        + t126 * t914 - t127 * t917 + t46 * (t295 * t1016 + t296 * t1017 + t297 * t1015)
-        + t141 * t1159 + t142 * t1160 - t127 * t1161;
-    out0[(4, 8)] = t46 * (t295 * t1022 + t296 * t1023 + t297 * t1021) - t1119
-        - t141 * t1064 + t142 * t1067;
-    out0[(5, 0)] = nu[1] * t350 * (t351 * t377 + t350 * t378)
-        - nu[1] * t351 * (t350 * t377 - t351 * t378);
-    out0[(5, 1)] = t21 * (t609 - t204 * t573) - t662 + t29 * (t730 - t228 * t689) + t787
-        + t788 + t37 * (t882 - t264 * t843) + t935 + t936 - t937
-        + t46 * (t1030 - t301 * t984) + t1090 - t1091 - t1092;
-    out0[(5, 2)] = t21 * (t609 - t204 * t575) - t662 + t29 * (t730 - t228 * t691) + t787
-        + t788 + t37 * (t882 - t264 * t845) + t935 + t936 - t937
-        + t46 * (t1030 - t301 * t986) + t1090 - t1091 - t1092;
-    out0[(5, 3)] = t21 * (t204 * t586 + t205 * t587 - t206 * t585) - t667
-        + t29 * (t228 * t698 + t229 * t699 - t230 * t697) + t107 * t797 + t106 * t798
-        + t37 * (t264 * t853 + t265 * t854 - t266 * t852) + t107 * t116 * t943
-        + t107 * t117 * t944 - t106 * t945
-        + t46 * (t301 * t995 + t302 * t996 - t303 * t994) + t143 * t1106 - t144 * t1107
-        - t107 * t117 * t1108;
-    out0[(5, 4)] = t21 * (t204 * t592 + t205 * t593 - t206 * t591) - t673
-        + t29 * (t228 * t704 + t229 * t705 - t230 * t703) + t107 * t811 + t106 * t812
-        + t37 * (t264 * t859 + t265 * t860 - t266 * t858) + t107 * t116 * t952
-        + t107 * t117 * t953 - t106 * t954
-        + t46 * (t301 * t1001 + t302 * t1002 - t303 * t1000) + t143 * t1120
-        - t144 * t1121 - t107 * t117 * t1122;
-    out0[(5, 5)] = t21 * (t204 * t601 + t205 * t602 - t206 * t600) - t625 - t627 + t647
-        + t29 * (t228 * t710 + t229 * t711 - t230 * t709) + t107 * t821 + t106 * t822
-        + t37 * (t264 * t865 + t265 * t866 - t266 * t864) + t107 * t116 * t960
-        + t107 * t117 * t961 - t106 * t962
-        + t46 * (t301 * t1007 + t302 * t1008 - t303 * t1006) + t143 * t1135
-        - t144 * t1136 - t107 * t117 * t1137;
-    out0[(5, 6)] = t29 * (t228 * t722 + t229 * t723 - t230 * t721) + t107 * t760
-        + t106 * t763 + t37 * (t264 * t871 + t265 * t872 - t266 * t870)
-        + t107 * t116 * t966 + t107 * t117 * t967 - t106 * t968
-        + t46 * (t301 * t1013 + t302 * t1014 - t303 * t1012) + t143 * t1149
-        - t144 * t1150 - t107 * t117 * t1151;
-    out0[(5, 7)] = t37 * (t264 * t874 + t265 * t875 - t266 * t873) + t106 * t921
-        - t107 * t116 * t914 - t107 * t117 * t917
-        + t46 * (t301 * t1016 + t302 * t1017 - t303 * t1015) - t143 * t1159
-        - t144 * t1160 - t107 * t117 * t1161;
-    out0[(5, 8)] = t46 * (t301 * t1022 + t302 * t1023 - t303 * t1021) - t1134
-        + t143 * t1064 - t144 * t1067;
-    out0[(6, 0)] = nu[1] * t350 * (t351 * t381 + t350 * t382)
-        - nu[1] * t351 * (t350 * t381 - t351 * t382);
-    out0[(6, 1)] = t29 * (t731 - t237 * t689) - t769 + t770 + t771 + t772 + t773 + t774
-        + t37 * (t883 - t270 * t843) - t938 + t939 + t46 * (t1031 - t307 * t984) - t1093
-        + t1094 - t1095;
-    out0[(6, 2)] = t29 * (t731 - t237 * t691) - t769 + t770 + t771 + t772 + t773 + t774
-        + t37 * (t883 - t270 * t845) - t938 + t939 + t46 * (t1031 - t307 * t986) - t1093
-        + t1094 - t1095;
-    out0[(6, 3)] = t29 * (t237 * t698 + t238 * t699 + t239 * t697) - t791 + t792 + t793
-        + t794 + t795 + t796 + t37 * (t270 * t853 + t271 * t854 + t272 * t852)
-        - t117 * t943 + t116 * t944 + t46 * (t307 * t995 + t308 * t996 + t309 * t994)
-        - t117 * t135 * t1106 + t117 * t136 * t1107 - t116 * t1108;
-    out0[(6, 4)] = t29 * (t237 * t704 + t238 * t705 + t239 * t703) - t805 + t806 - t807
-        - t808 + t809 + t810 + t37 * (t270 * t859 + t271 * t860 + t272 * t858)
-        - t117 * t952 + t116 * t953 + t46 * (t307 * t1001 + t308 * t1002 + t309 * t1000)
-        - t117 * t135 * t1120 + t117 * t136 * t1121 - t116 * t1122;
-    out0[(6, 5)] = t29 * (t237 * t710 + t238 * t711 + t239 * t709) - t817 - t818 + t819
-        + t820 + t37 * (t270 * t865 + t271 * t866 + t272 * t864) - t117 * t960
-        + t116 * t961 + t46 * (t307 * t1007 + t308 * t1008 + t309 * t1006)
-        - t117 * t135 * t1135 + t117 * t136 * t1136 - t116 * t1137;
-    out0[(6, 6)] = t29 * (t237 * t722 + t238 * t723 + t239 * t721) - t744 - t746 + t766
-        + t37 * (t270 * t871 + t271 * t872 + t272 * t870) - t117 * t966 + t116 * t967
-        + t46 * (t307 * t1013 + t308 * t1014 + t309 * t1012) - t117 * t135 * t1149
-        + t117 * t136 * t1150 - t116 * t1151;
-    out0[(6, 7)] = t37 * (t270 * t874 + t271 * t875 + t272 * t873) + t117 * t914
-        - t116 * t917 + t46 * (t307 * t1016 + t308 * t1017 + t309 * t1015)
-        + t117 * t135 * t1159 + t117 * t136 * t1160 - t116 * t1161;
-    out0[(6, 8)] = t46 * (t307 * t1022 + t308 * t1023 + t309 * t1021) - t1148
-        - t117 * t135 * t1064 + t117 * t136 * t1067;
-    out0[(7, 0)] = nu[1] * t350 * (t351 * t385 + t350 * t386)
-        - nu[1] * t351 * (t350 * t385 - t351 * t386);
-    out0[(7, 1)] = t37 * (t884 - t273 * t843) - t940 + t46 * (t1032 - t310 * t984)
-        - t1096 - t1097;
-    out0[(7, 2)] = t37 * (t884 - t273 * t845) - t940 + t46 * (t1032 - t310 * t986)
-        - t1096 - t1097;
-    out0[(7, 3)] = t37 * (t273 * t853 + t274 * t854 - t275 * t852) - t945
-        + t46 * (t310 * t995 + t311 * t996 - t312 * t994) - t136 * t1106 - t135 * t1107;
-    out0[(7, 4)] = t37 * (t273 * t859 + t274 * t860 - t275 * t858) - t954
-        + t46 * (t310 * t1001 + t311 * t1002 - t312 * t1000) - t136 * t1120
-        - t135 * t1121;
-    out0[(7, 5)] = t37 * (t273 * t865 + t274 * t866 - t275 * t864) - t962
-        + t46 * (t310 * t1007 + t311 * t1008 - t312 * t1006) - t136 * t1135
-        - t135 * t1136;
-    out0[(7, 6)] = t37 * (t273 * t871 + t274 * t872 - t275 * t870) - t968
-        + t46 * (t310 * t1013 + t311 * t1014 - t312 * t1012) - t136 * t1149
-        - t135 * t1150;
-    out0[(7, 7)] = t37 * (t273 * t874 + t274 * t875 - t275 * t873) + t898 + t900 - t920
-        + t46 * (t310 * t1016 + t311 * t1017 - t312 * t1015) + t136 * t1159
-        - t135 * t1160;
-    out0[(7, 8)] = t46 * (t310 * t1022 + t311 * t1023 - t312 * t1021) - t136 * t1064
-        - t135 * t1067;
-    out0[(8, 0)] = nu[1] * t350 * (t351 * t387 + t350 * t388)
-        - nu[1] * t351 * (t350 * t387 - t351 * t388);
-    out0[(8, 1)] = t46 * (t1033 - t316 * t984) - t1072 + t1073 - t1074 + t1075 - t1076
-        - t1077;
-    out0[(8, 2)] = t46 * (t1033 - t316 * t986) - t1072 + t1073 - t1074 + t1075 - t1076
-        - t1077;
-    out0[(8, 3)] = t46 * (t316 * t995 + t317 * t996 + t318 * t994) - t1100 + t1101
-        - t1102 + t1103 - t1104 - t1105;
-    out0[(8, 4)] = t46 * (t316 * t1001 + t317 * t1002 + t318 * t1000) - t1114 + t1115
-        - t1116 - t1117 + t1118 - t1119;
-    out0[(8, 5)] = t46 * (t316 * t1007 + t317 * t1008 + t318 * t1006) - t1129 + t1130
-        - t1131 + t1132 - t1133 - t1134;
-    out0[(8, 6)] = t46 * (t316 * t1013 + t317 * t1014 + t318 * t1012) - t1143 + t1144
-        + t1145 - t1146 + t1147 - t1148;
-    out0[(8, 7)] = t46 * (t316 * t1016 + t317 * t1017 + t318 * t1015) + t1155 + t1156
-        - t1157 - t1158;
-    out0[(8, 8)] = t46 * (t316 * t1022 + t317 * t1023 + t318 * t1021) - t1048 - t1050
-        + t1070;
+        * (t2 * t63 * t65.1 * t415 - t140 * t61 * t65.1 * t414
+            - (t63 * t144 + t61 * t143)
+                * (t144 * t395 - t63 * t409 + t143 * t394 - t61 * (t407 - t406 + t408)))
+        - t429 - t431 + t381 * (t432 + t433 + (t429 + t431))
+        + t11 * (t61 * t159 * t472 + t63 * t159 * t473 - t160 * t471) + t72.0 * t542
+        + t72.1 * t543 + t21 * (t61 * t183 * t578 + t63 * t183 * t579 - t184 * t577)
+        + t72.0 * t85.1 * t657 + t72.0 * t85.0 * t658 - t72.1 * t659
+        + t29 * (t61 * t210 * t690 + t63 * t210 * t691 - t211 * t689) + t109 * t789
+        + t110 * t790 + t72.0 * t85.0 * t791
+        + t37 * (t61 * t246 * t845 + t63 * t246 * t846 - t247 * t844) + t118 * t935
+        + t119 * t936 - t110 * t937
+        + t46 * (t61 * t283 * t987 + t63 * t283 * t988 - t284 * t986) + t132 * t1098
+        - t133 * t1099 - t119 * t1100;
+    out0[(3, 4)] = t11 * (t61 * t159 * t482 + t63 * t159 * t483 - t160 * t481)
+        + t72.0 * t516 + t72.1 * t519
+        + t21 * (t61 * t183 * t584 + t63 * t183 * t585 - t184 * t583)
+        + t72.0 * t85.1 * t663 + t72.0 * t85.0 * t664 - t72.1 * t665
+        + t29 * (t61 * t210 * t696 + t63 * t210 * t697 - t211 * t695) + t109 * t803
+        + t110 * t804 + t72.0 * t85.0 * t805
+        + t37 * (t61 * t246 * t851 + t63 * t246 * t852 - t247 * t850) + t118 * t944
+        + t119 * t945 - t110 * t946
+        + t46 * (t61 * t283 * t993 + t63 * t283 * t994 - t284 * t992) + t132 * t1112
+        - t133 * t1113 - t119 * t1114;
+    out0[(3, 5)] = t21 * (t61 * t183 * t593 + t63 * t183 * t594 - t184 * t592)
+        + t72.1 * t640 - t72.0 * t85.1 * t633 - t72.0 * t85.0 * t636
+        + t29 * (t61 * t210 * t702 + t63 * t210 * t703 - t211 * t701) + t109 * t813
+        + t110 * t814 + t72.0 * t85.0 * t815
+        + t37 * (t61 * t246 * t857 + t63 * t246 * t858 - t247 * t856) + t118 * t952
+        + t119 * t953 - t110 * t954
+        + t46 * (t61 * t283 * t999 + t63 * t283 * t1000 - t284 * t998) + t132 * t1127
+        - t133 * t1128 - t119 * t1129;
+    out0[(3, 6)] = t29 * (t61 * t210 * t714 + t63 * t210 * t715 - t211 * t713) + t788
+        + t109 * t752 + t110 * t755
+        + t37 * (t61 * t246 * t863 + t63 * t246 * t864 - t247 * t862) + t118 * t958
+        + t119 * t959 - t110 * t960
+        + t46 * (t61 * t283 * t1005 + t63 * t283 * t1006 - t284 * t1004) + t132 * t1141
+        - t133 * t1142 - t119 * t1143;
+    out0[(3, 7)] = t37 * (t61 * t246 * t866 + t63 * t246 * t867 - t247 * t865)
+        + t110 * t913 - t118 * t906 - t119 * t909
+        + t46 * (t61 * t283 * t1008 + t63 * t283 * t1009 - t284 * t1007) - t132 * t1151
+        - t133 * t1152 - t119 * t1153;
+    out0[(3, 8)] = t46 * (t61 * t283 * t1014 + t63 * t283 * t1015 - t284 * t1013) - t1097
+        + t132 * t1056 - t133 * t1059;
+    out0[(4, 0)] = nu[1] * t343.1 * (t343.0 * t365 + t343.1 * t366)
+        - nu[1] * t343.0 * (t343.1 * t365 - t343.0 * t366);
+    out0[(4, 1)] = t11 * (t489 - t167 * t463) - t525 - t526 - t527 - t528 + t529 + t530
+        + t21 * (t600 - t188 * t565) - t652 + t653 + t29 * (t721 - t215 * t681) - t776
+        + t777 + t778 + t37 * (t873 - t251 * t835) - t924 + t925 - t926
+        + t46 * (t1021 - t288 * t976) - t1079 + t1080 - t1081;
+    out0[(4, 2)] = t11 * (t489 - t167 * t465) - t525 - t526 - t527 - t528 + t529 + t530
+        + t21 * (t600 - t188 * t567) - t652 + t653 + t29 * (t721 - t215 * t683) - t776
+        + t777 + t778 + t37 * (t873 - t251 * t837) - t924 + t925 - t926
+        + t46 * (t1021 - t288 * t978) - t1079 + t1080 - t1081;
+    out0[(4, 3)] = t11 * (t167 * t472 + t168 * t473 + t169 * t471) - t538 + t539 + t540
+        + t541 + t21 * (t188 * t578 + t189 * t579 + t190 * t577) - t85.0 * t657
+        + t85.1 * t658 + t29 * (t215 * t690 + t216 * t691 + t217 * t689)
+        - t85.0 * t102.1 * t789 + t85.0 * t102.0 * t790 + t85.1 * t791
+        + t37 * (t251 * t845 + t252 * t846 + t253 * t844) - t120 * t935 + t121 * t936
+        - t85.0 * t102.0 * t937 + t46 * (t288 * t987 + t289 * t988 + t290 * t986)
+        - t134 * t1098 + t135 * t1099 - t121 * t1100;
+    out0[(4, 4)] = t11 * (t167 * t482 + t168 * t483 + t169 * t481) - t500 + t502 + t522
+        + t21 * (t188 * t584 + t189 * t585 + t190 * t583) - t85.0 * t663 + t85.1 * t664
+        + t29 * (t215 * t696 + t216 * t697 + t217 * t695) - t85.0 * t102.1 * t803
+        + t85.0 * t102.0 * t804 + t85.1 * t805
+        + t37 * (t251 * t851 + t252 * t852 + t253 * t850) - t120 * t944 + t121 * t945
+        - t85.0 * t102.0 * t946 + t46 * (t288 * t993 + t289 * t994 + t290 * t992)
+        - t134 * t1112 + t135 * t1113 - t121 * t1114;
+    out0[(4, 5)] = t21 * (t188 * t593 + t189 * t594 + t190 * t592) + t85.0 * t633
+        - t85.1 * t636 + t29 * (t215 * t702 + t216 * t703 + t217 * t701)
+        - t85.0 * t102.1 * t813 + t85.0 * t102.0 * t814 + t85.1 * t815
+        + t37 * (t251 * t857 + t252 * t858 + t253 * t856) - t120 * t952 + t121 * t953
+        - t85.0 * t102.0 * t954 + t46 * (t288 * t999 + t289 * t1000 + t290 * t998)
+        - t134 * t1127 + t135 * t1128 - t121 * t1129;
+    out0[(4, 6)] = t29 * (t215 * t714 + t216 * t715 + t217 * t713) + t802
+        - t85.0 * t102.1 * t752 + t85.0 * t102.0 * t755
+        + t37 * (t251 * t863 + t252 * t864 + t253 * t862) - t120 * t958 + t121 * t959
+        - t85.0 * t102.0 * t960 + t46 * (t288 * t1005 + t289 * t1006 + t290 * t1004)
+        - t134 * t1141 + t135 * t1142 - t121 * t1143;
+    out0[(4, 7)] = t37 * (t251 * t866 + t252 * t867 + t253 * t865)
+        + t85.0 * t102.0 * t913 + t120 * t906 - t121 * t909
+        + t46 * (t288 * t1008 + t289 * t1009 + t290 * t1007) + t134 * t1151
+        + t135 * t1152 - t121 * t1153;
+    out0[(4, 8)] = t46 * (t288 * t1014 + t289 * t1015 + t290 * t1013) - t1111
+        - t134 * t1056 + t135 * t1059;
+    out0[(5, 0)] = nu[1] * t343.1 * (t343.0 * t369 + t343.1 * t370)
+        - nu[1] * t343.0 * (t343.1 * t369 - t343.0 * t370);
+    out0[(5, 1)] = t21 * (t601 - t197 * t565) - t654 + t29 * (t722 - t221 * t681) + t779
+        + t780 + t37 * (t874 - t257 * t835) + t927 + t928 - t929
+        + t46 * (t1022 - t294 * t976) + t1082 - t1083 - t1084;
+    out0[(5, 2)] = t21 * (t601 - t197 * t567) - t654 + t29 * (t722 - t221 * t683) + t779
+        + t780 + t37 * (t874 - t257 * t837) + t927 + t928 - t929
+        + t46 * (t1022 - t294 * t978) + t1082 - t1083 - t1084;
+    out0[(5, 3)] = t21 * (t197 * t578 + t198 * t579 - t199 * t577) - t659
+        + t29 * (t221 * t690 + t222 * t691 - t223 * t689) + t102.0 * t789 + t102.1 * t790
+        + t37 * (t257 * t845 + t258 * t846 - t259 * t844) + t102.0 * t111.1 * t935
+        + t102.0 * t111.0 * t936 - t102.1 * t937
+        + t46 * (t294 * t987 + t295 * t988 - t296 * t986) + t136 * t1098 - t137 * t1099
+        - t102.0 * t111.0 * t1100;
+    out0[(5, 4)] = t21 * (t197 * t584 + t198 * t585 - t199 * t583) - t665
+        + t29 * (t221 * t696 + t222 * t697 - t223 * t695) + t102.0 * t803 + t102.1 * t804
+        + t37 * (t257 * t851 + t258 * t852 - t259 * t850) + t102.0 * t111.1 * t944
+        + t102.0 * t111.0 * t945 - t102.1 * t946
+        + t46 * (t294 * t993 + t295 * t994 - t296 * t992) + t136 * t1112 - t137 * t1113
+        - t102.0 * t111.0 * t1114;
+    out0[(5, 5)] = t21 * (t197 * t593 + t198 * t594 - t199 * t592) - t617 - t619 + t639
+        + t29 * (t221 * t702 + t222 * t703 - t223 * t701) + t102.0 * t813 + t102.1 * t814
+        + t37 * (t257 * t857 + t258 * t858 - t259 * t856) + t102.0 * t111.1 * t952
+        + t102.0 * t111.0 * t953 - t102.1 * t954
+        + t46 * (t294 * t999 + t295 * t1000 - t296 * t998) + t136 * t1127 - t137 * t1128
+        - t102.0 * t111.0 * t1129;
+    out0[(5, 6)] = t29 * (t221 * t714 + t222 * t715 - t223 * t713) + t102.0 * t752
+        + t102.1 * t755 + t37 * (t257 * t863 + t258 * t864 - t259 * t862)
+        + t102.0 * t111.1 * t958 + t102.0 * t111.0 * t959 - t102.1 * t960
+        + t46 * (t294 * t1005 + t295 * t1006 - t296 * t1004) + t136 * t1141
+        - t137 * t1142 - t102.0 * t111.0 * t1143;
+    out0[(5, 7)] = t37 * (t257 * t866 + t258 * t867 - t259 * t865) + t102.1 * t913
+        - t102.0 * t111.1 * t906 - t102.0 * t111.0 * t909
+        + t46 * (t294 * t1008 + t295 * t1009 - t296 * t1007) - t136 * t1151
+        - t137 * t1152 - t102.0 * t111.0 * t1153;
+    out0[(5, 8)] = t46 * (t294 * t1014 + t295 * t1015 - t296 * t1013) - t1126
+        + t136 * t1056 - t137 * t1059;
+    out0[(6, 0)] = nu[1] * t343.1 * (t343.0 * t373 + t343.1 * t374)
+        - nu[1] * t343.0 * (t343.1 * t373 - t343.0 * t374);
+    out0[(6, 1)] = t29 * (t723 - t230 * t681) - t761 + t762 + t763 + t764 + t765 + t766
+        + t37 * (t875 - t263 * t835) - t930 + t931 + t46 * (t1023 - t300 * t976) - t1085
+        + t1086 - t1087;
+    out0[(6, 2)] = t29 * (t723 - t230 * t683) - t761 + t762 + t763 + t764 + t765 + t766
+        + t37 * (t875 - t263 * t837) - t930 + t931 + t46 * (t1023 - t300 * t978) - t1085
+        + t1086 - t1087;
+    out0[(6, 3)] = t29 * (t230 * t690 + t231 * t691 + t232 * t689) - t783 + t784 + t785
+        + t786 + t787 + t788 + t37 * (t263 * t845 + t264 * t846 + t265 * t844)
+        - t111.0 * t935 + t111.1 * t936 + t46 * (t300 * t987 + t301 * t988 + t302 * t986)
+        - t111.0 * t129.1 * t1098 + t111.0 * t129.0 * t1099 - t111.1 * t1100;
+    out0[(6, 4)] = t29 * (t230 * t696 + t231 * t697 + t232 * t695) - t797 + t798 - t799
+        - t800 + t801 + t802 + t37 * (t263 * t851 + t264 * t852 + t265 * t850)
+        - t111.0 * t944 + t111.1 * t945 + t46 * (t300 * t993 + t301 * t994 + t302 * t992)
+        - t111.0 * t129.1 * t1112 + t111.0 * t129.0 * t1113 - t111.1 * t1114;
+    out0[(6, 5)] = t29 * (t230 * t702 + t231 * t703 + t232 * t701) - t809 - t810 + t811
+        + t812 + t37 * (t263 * t857 + t264 * t858 + t265 * t856) - t111.0 * t952
+        + t111.1 * t953 + t46 * (t300 * t999 + t301 * t1000 + t302 * t998)
+        - t111.0 * t129.1 * t1127 + t111.0 * t129.0 * t1128 - t111.1 * t1129;
+    out0[(6, 6)] = t29 * (t230 * t714 + t231 * t715 + t232 * t713) - t736 - t738 + t758
+        + t37 * (t263 * t863 + t264 * t864 + t265 * t862) - t111.0 * t958 + t111.1 * t959
+        + t46 * (t300 * t1005 + t301 * t1006 + t302 * t1004) - t111.0 * t129.1 * t1141
+        + t111.0 * t129.0 * t1142 - t111.1 * t1143;
+    out0[(6, 7)] = t37 * (t263 * t866 + t264 * t867 + t265 * t865) + t111.0 * t906
+        - t111.1 * t909 + t46 * (t300 * t1008 + t301 * t1009 + t302 * t1007)
+        + t111.0 * t129.1 * t1151 + t111.0 * t129.0 * t1152 - t111.1 * t1153;
+    out0[(6, 8)] = t46 * (t300 * t1014 + t301 * t1015 + t302 * t1013) - t1140
+        - t111.0 * t129.1 * t1056 + t111.0 * t129.0 * t1059;
+    out0[(7, 0)] = nu[1] * t343.1 * (t343.0 * t377 + t343.1 * t378)
+        - nu[1] * t343.0 * (t343.1 * t377 - t343.0 * t378);
+    out0[(7, 1)] = t37 * (t876 - t266 * t835) - t932 + t46 * (t1024 - t303 * t976)
+        - t1088 - t1089;
+    out0[(7, 2)] = t37 * (t876 - t266 * t837) - t932 + t46 * (t1024 - t303 * t978)
+        - t1088 - t1089;
+    out0[(7, 3)] = t37 * (t266 * t845 + t267 * t846 - t268 * t844) - t937
+        + t46 * (t303 * t987 + t304 * t988 - t305 * t986) - t129.0 * t1098
+        - t129.1 * t1099;
+    out0[(7, 4)] = t37 * (t266 * t851 + t267 * t852 - t268 * t850) - t946
+        + t46 * (t303 * t993 + t304 * t994 - t305 * t992) - t129.0 * t1112
+        - t129.1 * t1113;
+    out0[(7, 5)] = t37 * (t266 * t857 + t267 * t858 - t268 * t856) - t954
+        + t46 * (t303 * t999 + t304 * t1000 - t305 * t998) - t129.0 * t1127
+        - t129.1 * t1128;
+    out0[(7, 6)] = t37 * (t266 * t863 + t267 * t864 - t268 * t862) - t960
+        + t46 * (t303 * t1005 + t304 * t1006 - t305 * t1004) - t129.0 * t1141
+        - t129.1 * t1142;
+    out0[(7, 7)] = t37 * (t266 * t866 + t267 * t867 - t268 * t865) + t890 + t892 - t912
+        + t46 * (t303 * t1008 + t304 * t1009 - t305 * t1007) + t129.0 * t1151
+        - t129.1 * t1152;
+    out0[(7, 8)] = t46 * (t303 * t1014 + t304 * t1015 - t305 * t1013) - t129.0 * t1056
+        - t129.1 * t1059;
+    out0[(8, 0)] = nu[1] * t343.1 * (t343.0 * t379 + t343.1 * t380)
+        - nu[1] * t343.0 * (t343.1 * t379 - t343.0 * t380);
+    out0[(8, 1)] = t46 * (t1025 - t309 * t976) - t1064 + t1065 - t1066 + t1067 - t1068
+        - t1069;
+    out0[(8, 2)] = t46 * (t1025 - t309 * t978) - t1064 + t1065 - t1066 + t1067 - t1068
+        - t1069;
+    out0[(8, 3)] = t46 * (t309 * t987 + t310 * t988 + t311 * t986) - t1092 + t1093
+        - t1094 + t1095 - t1096 - t1097;
+    out0[(8, 4)] = t46 * (t309 * t993 + t310 * t994 + t311 * t992) - t1106 + t1107
+        - t1108 - t1109 + t1110 - t1111;
+    out0[(8, 5)] = t46 * (t309 * t999 + t310 * t1000 + t311 * t998) - t1121 + t1122
+        - t1123 + t1124 - t1125 - t1126;
+    out0[(8, 6)] = t46 * (t309 * t1005 + t310 * t1006 + t311 * t1004) - t1135 + t1136
+        + t1137 - t1138 + t1139 - t1140;
+    out0[(8, 7)] = t46 * (t309 * t1008 + t310 * t1009 + t311 * t1007) + t1147 + t1148
+        - t1149 - t1150;
+    out0[(8, 8)] = t46 * (t309 * t1014 + t310 * t1015 + t311 * t1013) - t1040 - t1042
+        + t1062;
     out0
 }
 ///  Gbar(q) = S^T G, 9.
@@ -12721,188 +12703,183 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
         let t15 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
         let t16 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
         let t17 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t18 = q[3].cos();
-        let t19 = q[3].sin();
-        let t20 = t15 * t18 - t16 * t19;
-        let t21 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * t19 + t16 * t18;
+        let t18 = crate::trig::sin_cos(q[3]);
+        let t19 = t15 * t18.1 - t16 * t18.0;
+        let t20 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * t18.0
+            + t16 * t18.1;
+        let t21 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t18.1
+            + t15 * t18.0;
         (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21)
     };
     let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32) = {
-        let t22 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t18 + t15 * t19;
-        let t23 = q[4].cos();
-        let t24 = q[4].sin();
-        let t25 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t26 = t25 * t20 * t24;
-        let t27 = t25 * t22 * t24;
-        let t28 = q[5].cos();
-        let t29 = q[5].sin();
-        let t30 = t20 * t23 * t28 - t21 * t29;
-        let t31 = t20 * t23 * t29 + t21 * t28;
-        let t32 = t22 * t23 * t28 + t20 * t29;
+        let t22 = crate::trig::sin_cos(q[4]);
+        let t23 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t24 = t23 * t19 * t22.0;
+        let t25 = t23 * t21 * t22.0;
+        let t26 = crate::trig::sin_cos(q[5]);
+        let t27 = t19 * t22.1 * t26.1 - t20 * t26.0;
+        let t28 = t19 * t22.1 * t26.0 + t20 * t26.1;
+        let t29 = t21 * t22.1 * t26.1 + t19 * t26.0;
+        let t30 = t19 * t26.1 - t21 * t22.1 * t26.0;
+        let t31 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t32 = t31 * t27;
         (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32)
     };
     let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43) = {
-        let t33 = t20 * t28 - t22 * t23 * t29;
+        let t33 = t31 * t29;
         let t34 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t35 = t34 * t30;
-        let t36 = t34 * t32;
-        let t37 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t38 = q[6].cos();
-        let t39 = q[6].sin();
-        let t40 = t30 * t38 - t20 * t24 * t39;
-        let t41 = t30 * t39 + t20 * t24 * t38;
-        let t42 = t32 * t38 - t22 * t24 * t39;
-        let t43 = t32 * t39 + t22 * t24 * t38;
+        let t35 = crate::trig::sin_cos(q[6]);
+        let t36 = t27 * t35.1 - t19 * t22.0 * t35.0;
+        let t37 = t27 * t35.0 + t19 * t22.0 * t35.1;
+        let t38 = t29 * t35.1 - t21 * t22.0 * t35.0;
+        let t39 = t29 * t35.0 + t21 * t22.0 * t35.1;
+        let t40 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t41 = t34 * t36;
+        let t42 = t40 * t37;
+        let t43 = t34 * t38;
         (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43)
     };
     let (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54) = {
-        let t44 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t45 = t37 * t40;
-        let t46 = t44 * t41;
-        let t47 = t37 * t42;
-        let t48 = t44 * t43;
-        let t49 = q[7].cos();
-        let t50 = q[7].sin();
-        let t51 = t40 * t49 - t31 * t50;
-        let t52 = t40 * t50 + t31 * t49;
-        let t53 = t42 * t49 + t33 * t50;
-        let t54 = t33 * t49 - t42 * t50;
+        let t44 = t40 * t39;
+        let t45 = crate::trig::sin_cos(q[7]);
+        let t46 = t36 * t45.1 - t28 * t45.0;
+        let t47 = t36 * t45.0 + t28 * t45.1;
+        let t48 = t38 * t45.1 + t30 * t45.0;
+        let t49 = t30 * t45.1 - t38 * t45.0;
+        let t50 = crate::trig::sin_cos(q[8]);
+        let t51 = t46 * t50.1 - t37 * t50.0;
+        let t52 = t46 * t50.0 + t37 * t50.1;
+        let t53 = t48 * t50.1 - t39 * t50.0;
+        let t54 = t48 * t50.0 + t39 * t50.1;
         (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54)
     };
     let (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65) = {
-        let t55 = q[8].cos();
-        let t56 = q[8].sin();
-        let t57 = t51 * t55 - t41 * t56;
-        let t58 = t51 * t56 + t41 * t55;
-        let t59 = t53 * t55 - t43 * t56;
-        let t60 = t53 * t56 + t43 * t55;
-        let t61 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t62 = t61 * t57;
-        let t63 = t61 * t59;
-        let t64 = q[9].cos();
-        let t65 = q[9].sin();
+        let t55 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t56 = t55 * t51;
+        let t57 = t55 * t53;
+        let t58 = crate::trig::sin_cos(q[9]);
+        let t59 = nalgebra::convert::<f64, T>(0.07_f64);
+        let t60 = t2 * t27;
+        let t61 = t3 * t28;
+        let t62 = t2 * t29;
+        let t63 = t3 * t30;
+        let t64 = nalgebra::convert::<f64, T>(0.278_f64);
+        let t65 = t64 * t19 * t22.0;
         (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65)
     };
     let (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
-        let t66 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t67 = t2 * t30;
-        let t68 = t3 * t31;
-        let t69 = t2 * t32;
-        let t70 = t3 * t33;
-        let t71 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t72 = t71 * t20 * t24;
-        let t73 = (t17 + t26);
-        let t74 = t4 * t40;
-        let t75 = t6 * t41;
-        let t76 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t66 = (t17 + t24);
+        let t67 = t4 * t36;
+        let t68 = t6 * t37;
+        let t69 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t70 = t69 * t28;
+        let t71 = t4 * t38;
+        let t72 = t6 * t39;
+        let t73 = t69 * t30;
+        let t74 = (t17 + t24 + t32);
+        let t75 = (t25 + t33);
+        let t76 = t8 * t47;
         (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76)
     };
     let (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87) = {
-        let t77 = t76 * t31;
-        let t78 = t4 * t42;
-        let t79 = t6 * t43;
-        let t80 = t76 * t33;
-        let t81 = (t17 + t26 + t35);
-        let t82 = (t27 + t36);
-        let t83 = t8 * t52;
-        let t84 = t8 * t54;
-        let t85 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t86 = t85 * t41;
-        let t87 = t85 * t43;
+        let t77 = t8 * t49;
+        let t78 = nalgebra::convert::<f64, T>(0.274_f64);
+        let t79 = t78 * t37;
+        let t80 = t78 * t39;
+        let t81 = (t17 + t24 + t32 - t41 + t42);
+        let t82 = (t25 + t33 - t43 + t44);
+        let t83 = t10 * t51;
+        let t84 = t11 * t52;
+        let t85 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t86 = t85 * t47;
+        let t87 = t10 * t53;
         (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87)
     };
     let (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98) = {
-        let t88 = (t17 + t26 + t35 - t45 + t46);
-        let t89 = (t27 + t36 - t47 + t48);
-        let t90 = t10 * t57;
-        let t91 = t11 * t58;
-        let t92 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t93 = t92 * t52;
-        let t94 = t10 * t59;
-        let t95 = t11 * t60;
-        let t96 = t92 * t54;
-        let t97 = t17 + t26 + t35 - t45 + t46 - t88 + t90 + t91 + t93;
-        let t98 = t27 + t36 - t47 + t48 - t89 + t94 + t95 - t96;
+        let t88 = t11 * t54;
+        let t89 = t85 * t49;
+        let t90 = t17 + t24 + t32 - t41 + t42 - t81 + t83 + t84 + t86;
+        let t91 = t25 + t33 - t43 + t44 - t82 + t87 + t88 - t89;
+        let t92 = t13 * (t51 * t58.1 + t47 * t58.0);
+        let t93 = t14 * (t47 * t58.1 - t51 * t58.0);
+        let t94 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
+        let t95 = t94 * t52;
+        let t96 = t13 * (t53 * t58.1 - t49 * t58.0);
+        let t97 = t14 * (t53 * t58.0 + t49 * t58.1);
+        let t98 = t94 * t54;
         (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
     };
-    let (t99, t100, t101, t102, t103, t104, t105, t106, t107, t108) = {
-        let t99 = t13 * (t57 * t64 + t52 * t65);
-        let t100 = t14 * (t52 * t64 - t57 * t65);
-        let t101 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t102 = t101 * t58;
-        let t103 = t13 * (t59 * t64 - t54 * t65);
-        let t104 = t14 * (t59 * t65 + t54 * t64);
-        let t105 = t101 * t60;
-        let t106 = t17 + t26 + t35 - t45 + t46 + t62 - t88 + t99 + t100 - t102;
-        let t107 = t27 + t36 - t47 + t48 + t63 - t89 + t103 - t104 - t105;
-        let t108 = nalgebra::convert::<f64, T>(9.81_f64);
-        (t99, t100, t101, t102, t103, t104, t105, t106, t107, t108)
+    let (t99, t100, t101) = {
+        let t99 = t17 + t24 + t32 - t41 + t42 + t56 - t81 + t92 + t93 - t95;
+        let t100 = t25 + t33 - t43 + t44 + t57 - t82 + t96 - t97 - t98;
+        let t101 = nalgebra::convert::<f64, T>(9.81_f64);
+        (t99, t100, t101)
     };
     let mut out0 = nalgebra::SVector::<T, 9>::zeros();
-    out0[3] = -(t108
+    out0[3] = -(t101
         * (nalgebra::convert::<f64, T>(3.6_f64)
-            * (t21 * (t66 * t22 * t24 + t0 * t20) + t20 * (t66 * t20 * t24 - t0 * t21))
-            + t1 * (t21 * (t69 + t70 + t71 * t22 * t24) + t20 * (t67 - t68 + t72))
+            * (t20 * (t59 * t21 * t22.0 + t0 * t19)
+                + t19 * (t59 * t19 * t22.0 - t0 * t20))
+            + t1 * (t20 * (t62 + t63 + t64 * t21 * t22.0) + t19 * (t60 - t61 + t65))
             + t5
-                * (t21 * (t27 + t36 - t78 + t79 - t80)
-                    + t20 * (t26 + t35 - t74 + t75 + t77))
+                * (t20 * (t25 + t33 - t71 + t72 - t73)
+                    + t19 * (t24 + t32 - t67 + t68 + t70))
             + t7
-                * (t21 * (t27 + t36 - t47 + t84 + t87)
-                    + t20 * (t26 + t35 - t45 - t83 + t86))
+                * (t20 * (t25 + t33 - t43 + t77 + t80)
+                    + t19 * (t24 + t32 - t41 - t76 + t79))
             + t9
-                * (t21 * (t27 + t36 - t47 + t48 + t94 + t95 - t96)
-                    + t20 * (t26 + t35 - t45 + t46 + t90 + t91 + t93))
+                * (t20 * (t25 + t33 - t43 + t44 + t87 + t88 - t89)
+                    + t19 * (t24 + t32 - t41 + t42 + t83 + t84 + t86))
             + t12
-                * (t21 * (t27 + t36 - t47 + t48 + t63 + t103 - t104 - t105)
-                    + t20 * (t26 + t35 - t45 + t46 + t62 + t99 + t100 - t102))));
-    out0[4] = t108
+                * (t20 * (t25 + t33 - t43 + t44 + t57 + t96 - t97 - t98)
+                    + t19 * (t24 + t32 - t41 + t42 + t56 + t92 + t93 - t95))));
+    out0[4] = t101
         * (t1
-            * (t20 * t24
-                * (t69 + t70
-                    - nalgebra::convert::<f64, T>(0.03799999999999998_f64) * t22 * t24)
-                - t22 * t24 * (t17 + t67 - t68 + t72 - t73))
+            * (t19 * t22.0
+                * (t62 + t63
+                    - nalgebra::convert::<f64, T>(0.03799999999999998_f64) * t21 * t22.0)
+                - t21 * t22.0 * (t17 + t60 - t61 + t65 - t66))
             + t5
-                * (t20 * t24 * (t36 - t78 + t79 - t80)
-                    - t22 * t24 * (t17 + t26 + t35 - t73 - t74 + t75 + t77))
+                * (t19 * t22.0 * (t33 - t71 + t72 - t73)
+                    - t21 * t22.0 * (t17 + t24 + t32 - t66 - t67 + t68 + t70))
             + t7
-                * (t20 * t24 * (t36 - t47 + t84 + t87)
-                    - t22 * t24 * (t17 + t26 + t35 - t45 - t73 - t83 + t86))
+                * (t19 * t22.0 * (t33 - t43 + t77 + t80)
+                    - t21 * t22.0 * (t17 + t24 + t32 - t41 - t66 - t76 + t79))
             + t9
-                * (t20 * t24 * (t36 - t47 + t48 + t94 + t95 - t96)
-                    - t22 * t24 * (t17 + t26 + t35 - t45 + t46 - t73 + t90 + t91 + t93))
+                * (t19 * t22.0 * (t33 - t43 + t44 + t87 + t88 - t89)
+                    - t21 * t22.0
+                        * (t17 + t24 + t32 - t41 + t42 - t66 + t83 + t84 + t86))
             + t12
-                * (t20 * t24 * (t36 - t47 + t48 + t63 + t103 - t104 - t105)
-                    - t22 * t24
-                        * (t17 + t26 + t35 - t45 + t46 + t62 - t73 + t99 + t100
-                            - t102)));
-    out0[5] = -(t108
+                * (t19 * t22.0 * (t33 - t43 + t44 + t57 + t96 - t97 - t98)
+                    - t21 * t22.0
+                        * (t17 + t24 + t32 - t41 + t42 + t56 - t66 + t92 + t93 - t95)));
+    out0[5] = -(t101
         * (t5
-            * (t31 * (t27 + t36 - t78 + t79 - t80 - t82)
-                + t33 * (t17 + t26 + t35 - t74 + t75 + t77 - t81))
+            * (t28 * (t25 + t33 - t71 + t72 - t73 - t75)
+                + t30 * (t17 + t24 + t32 - t67 + t68 + t70 - t74))
             + t7
-                * (t31 * (t27 + t36 - t47 - t82 + t84 + t87)
-                    + t33 * (t17 + t26 + t35 - t45 - t81 - t83 + t86))
+                * (t28 * (t25 + t33 - t43 - t75 + t77 + t80)
+                    + t30 * (t17 + t24 + t32 - t41 - t74 - t76 + t79))
             + t9
-                * (t31 * (t27 + t36 - t47 + t48 - t82 + t94 + t95 - t96)
-                    + t33 * (t17 + t26 + t35 - t45 + t46 - t81 + t90 + t91 + t93))
+                * (t28 * (t25 + t33 - t43 + t44 - t75 + t87 + t88 - t89)
+                    + t30 * (t17 + t24 + t32 - t41 + t42 - t74 + t83 + t84 + t86))
             + t12
-                * (t31 * (t27 + t36 - t47 + t48 + t63 - t82 + t103 - t104 - t105)
-                    + t33
-                        * (t17 + t26 + t35 - t45 + t46 + t62 - t81 + t99 + t100
-                            - t102))));
-    out0[6] = t108
+                * (t28 * (t25 + t33 - t43 + t44 + t57 - t75 + t96 - t97 - t98)
+                    + t30
+                        * (t17 + t24 + t32 - t41 + t42 + t56 - t74 + t92 + t93 - t95))));
+    out0[6] = t101
         * (t7
-            * (t41 * (t27 + t36 - t47 + t84 + t87 - t89)
-                - t43 * (t17 + t26 + t35 - t45 - t83 + t86 - t88))
-            + t9 * (t41 * t98 - t43 * t97) + t12 * (t41 * t107 - t43 * t106));
-    out0[7] = -(t108 * (t9 * (t52 * t98 + t54 * t97) + t12 * (t52 * t107 + t54 * t106)));
+            * (t37 * (t25 + t33 - t43 + t77 + t80 - t82)
+                - t39 * (t17 + t24 + t32 - t41 - t76 + t79 - t81))
+            + t9 * (t37 * t91 - t39 * t90) + t12 * (t37 * t100 - t39 * t99));
+    out0[7] = -(t101 * (t9 * (t47 * t91 + t49 * t90) + t12 * (t47 * t100 + t49 * t99)));
     out0[8] = nalgebra::convert::<f64, T>(15.9903_f64)
-        * (t60
-            * (t17 + t26 + t35 - t45 + t46 + t62 + t99 + t100 - t102
-                - ((t17 + t26 + t35 - t45 + t46 + t62)))
-            - t58
-                * (t27 + t36 - t47 + t48 + t63 + t103 - t104 - t105
-                    - ((t27 + t36 - t47 + t48 + t63))));
+        * (t54
+            * (t17 + t24 + t32 - t41 + t42 + t56 + t92 + t93 - t95
+                - ((t17 + t24 + t32 - t41 + t42 + t56)))
+            - t52
+                * (t25 + t33 - t43 + t44 + t57 + t96 - t97 - t98
+                    - ((t25 + t33 - t43 + t44 + t57))));
     out0
 }
 ///  Bbar(q) = S^T B, 9 x 9; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -12924,13 +12901,12 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 9, 9> {
-    let t0 = q[2].cos();
-    let t1 = q[2].sin();
-    let t2 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
-    let t3 = t2 * t0 * t0 + t2 * t1 * t1;
+    let t0 = crate::trig::sin_cos(q[2]);
+    let t1 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+    let t2 = t1 * t0.1 * t0.1 + t1 * t0.0 * t0.0;
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 0)] = t3;
-    out0[(0, 1)] = t3;
+    out0[(0, 0)] = t2;
+    out0[(0, 1)] = t2;
     out0[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out0[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out0[(2, 2)] = T::one();
@@ -13009,7 +12985,6 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t36,
         t37,
         t38,
-        t39,
     ) = {
         let t0 = nalgebra::convert::<f64, T>(3.9_f64);
         let t1 = nalgebra::convert::<f64, T>(0.035_f64);
@@ -13050,7 +13025,6 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t36 = nalgebra::convert::<f64, T>(0.00019629_f64);
         let t37 = nalgebra::convert::<f64, T>(0.00881481_f64);
         let t38 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.051_f64);
         (
             t0,
             t1,
@@ -13091,10 +13065,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t36,
             t37,
             t38,
-            t39,
         )
     };
     let (
+        t39,
         t40,
         t41,
         t42,
@@ -13133,9 +13107,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t75,
         t76,
         t77,
-        t78,
-        t79,
     ) = {
+        let t39 = nalgebra::convert::<f64, T>(0.051_f64);
         let t40 = nalgebra::convert::<f64, T>(0.0065_f64);
         let t41 = nalgebra::convert::<f64, T>(0.00204617_f64);
         let t42 = nalgebra::convert::<f64, T>(0.000261499_f64);
@@ -13157,26 +13130,25 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t58 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
         let t59 = nalgebra::convert::<f64, T>(0.12_f64);
         let t60 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t61 = q[3].cos();
-        let t62 = q[3].sin();
-        let t63 = t56 * t61 - t57 * t62;
-        let t64 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t65 = t64 * t62 + t57 * t61;
-        let t66 = t58 * t61 + t56 * t62;
-        let t67 = q[4].cos();
-        let t68 = q[4].sin();
-        let t69 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t71 = t70 * t63 * t68;
-        let t72 = t70 * t66 * t68;
-        let t73 = t70 * t67;
-        let t74 = t59 + t71;
-        let t75 = t60 + t73;
-        let t76 = q[5].cos();
-        let t77 = q[5].sin();
-        let t78 = t63 * t67 * t76 - t65 * t77;
-        let t79 = t63 * t67 * t77 + t65 * t76;
+        let t61 = crate::trig::sin_cos(q[3]);
+        let t62 = t56 * t61.1 - t57 * t61.0;
+        let t63 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t64 = t63 * t61.0 + t57 * t61.1;
+        let t65 = t58 * t61.1 + t56 * t61.0;
+        let t66 = crate::trig::sin_cos(q[4]);
+        let t67 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t69 = t68 * t62 * t66.0;
+        let t70 = t68 * t65 * t66.0;
+        let t71 = t68 * t66.1;
+        let t72 = t59 + t69;
+        let t73 = t60 + t71;
+        let t74 = crate::trig::sin_cos(q[5]);
+        let t75 = t62 * t66.1 * t74.1 - t64 * t74.0;
+        let t76 = t62 * t66.1 * t74.0 + t64 * t74.1;
+        let t77 = t65 * t66.1 * t74.1 + t62 * t74.0;
         (
+            t39,
             t40,
             t41,
             t42,
@@ -13215,11 +13187,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t75,
             t76,
             t77,
-            t78,
-            t79,
         )
     };
     let (
+        t78,
+        t79,
         t80,
         t81,
         t82,
@@ -13257,51 +13229,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t114,
         t115,
         t116,
-        t117,
-        t118,
-        t119,
     ) = {
-        let t80 = t66 * t67 * t76 + t63 * t77;
-        let t81 = t63 * t76 - t66 * t67 * t77;
+        let t78 = t62 * t74.1 - t65 * t66.1 * t74.0;
+        let t79 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t80 = t79 * t75;
+        let t81 = t79 * t77;
         let t82 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t83 = t82 * t78;
-        let t84 = t82 * t80;
-        let t85 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t86 = t85 * t68 * t76;
-        let t87 = t59 + t71 + t83;
-        let t88 = t72 + t84;
-        let t89 = t60 + t73 - t86;
-        let t90 = q[6].cos();
-        let t91 = q[6].sin();
-        let t92 = t78 * t90 - t63 * t68 * t91;
-        let t93 = t78 * t91 + t63 * t68 * t90;
-        let t94 = t80 * t90 - t66 * t68 * t91;
-        let t95 = t80 * t91 + t66 * t68 * t90;
-        let t96 = t68 * t76 * t90 + t67 * t91;
-        let t97 = t67 * t90 - t68 * t76 * t91;
-        let t98 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t99 = t85 * t92;
-        let t100 = t98 * t93;
-        let t101 = t85 * t94;
-        let t102 = t98 * t95;
-        let t103 = t85 * t96;
-        let t104 = t98 * t97;
-        let t105 = t59 + t71 + t83 - t99 + t100;
-        let t106 = t72 + t84 - t101 + t102;
-        let t107 = t60 + t73 - t86 + t103 + t104;
-        let t108 = q[7].cos();
-        let t109 = q[7].sin();
-        let t110 = t92 * t108 - t79 * t109;
-        let t111 = t92 * t109 + t79 * t108;
-        let t112 = t94 * t108 + t81 * t109;
-        let t113 = t81 * t108 - t94 * t109;
-        let t114 = t68 * t77 * t109 - t96 * t108;
-        let t115 = t96 * t109 + t68 * t77 * t108;
-        let t116 = t77 * t90 * t108 + t76 * t109;
-        let t117 = t76 * t108 - t77 * t90 * t109;
-        let t118 = q[8].cos();
-        let t119 = q[8].sin();
+        let t83 = t82 * t66.0 * t74.1;
+        let t84 = t59 + t69 + t80;
+        let t85 = t70 + t81;
+        let t86 = t60 + t71 - t83;
+        let t87 = crate::trig::sin_cos(q[6]);
+        let t88 = t75 * t87.1 - t62 * t66.0 * t87.0;
+        let t89 = t75 * t87.0 + t62 * t66.0 * t87.1;
+        let t90 = t77 * t87.1 - t65 * t66.0 * t87.0;
+        let t91 = t77 * t87.0 + t65 * t66.0 * t87.1;
+        let t92 = t66.0 * t74.1 * t87.1 + t66.1 * t87.0;
+        let t93 = t66.1 * t87.1 - t66.0 * t74.1 * t87.0;
+        let t94 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t95 = t82 * t88;
+        let t96 = t94 * t89;
+        let t97 = t82 * t90;
+        let t98 = t94 * t91;
+        let t99 = t82 * t92;
+        let t100 = t94 * t93;
+        let t101 = t59 + t69 + t80 - t95 + t96;
+        let t102 = t70 + t81 - t97 + t98;
+        let t103 = t60 + t71 - t83 + t99 + t100;
+        let t104 = crate::trig::sin_cos(q[7]);
+        let t105 = t88 * t104.1 - t76 * t104.0;
+        let t106 = t88 * t104.0 + t76 * t104.1;
+        let t107 = t90 * t104.1 + t78 * t104.0;
+        let t108 = t78 * t104.1 - t90 * t104.0;
+        let t109 = t66.0 * t74.0 * t104.0 - t92 * t104.1;
+        let t110 = t92 * t104.0 + t66.0 * t74.0 * t104.1;
+        let t111 = t74.0 * t87.1 * t104.1 + t74.1 * t104.0;
+        let t112 = t74.1 * t104.1 - t74.0 * t87.1 * t104.0;
+        let t113 = crate::trig::sin_cos(q[8]);
+        let t114 = t105 * t113.1 - t89 * t113.0;
+        let t115 = t105 * t113.0 + t89 * t113.1;
+        let t116 = t107 * t113.1 - t91 * t113.0;
         (
+            t78,
+            t79,
             t80,
             t81,
             t82,
@@ -13339,12 +13309,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t114,
             t115,
             t116,
-            t117,
-            t118,
-            t119,
         )
     };
     let (
+        t117,
+        t118,
+        t119,
         t120,
         t121,
         t122,
@@ -13381,52 +13351,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t153,
         t154,
         t155,
-        t156,
-        t157,
-        t158,
-        t159,
     ) = {
-        let t120 = t110 * t118 - t93 * t119;
-        let t121 = t110 * t119 + t93 * t118;
-        let t122 = t112 * t118 - t95 * t119;
-        let t123 = t112 * t119 + t95 * t118;
-        let t124 = t114 * t118 - t97 * t119;
-        let t125 = t114 * t119 + t97 * t118;
-        let t126 = t116 * t118 - t77 * t91 * t119;
-        let t127 = t116 * t119 + t77 * t91 * t118;
-        let t128 = t91 * t108 * t118 + t90 * t119;
-        let t129 = t90 * t118 - t91 * t108 * t119;
-        let t130 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t131 = t130 * t120;
-        let t132 = t130 * t122;
-        let t133 = t130 * t124;
-        let t134 = t59 + t71 + t83 - t99 + t100 + t131;
-        let t135 = t72 + t84 - t101 + t102 + t132;
-        let t136 = t60 + t73 - t86 + t103 + t104 + t133;
-        let t137 = q[9].cos();
-        let t138 = q[9].sin();
-        let t139 = t120 * t137 + t111 * t138;
-        let t140 = t111 * t137 - t120 * t138;
-        let t141 = t122 * t137 - t113 * t138;
-        let t142 = t122 * t138 + t113 * t137;
-        let t143 = t124 * t137 - t115 * t138;
-        let t144 = t124 * t138 + t115 * t137;
-        let t145 = t126 * t137 - t117 * t138;
-        let t146 = t126 * t138 + t117 * t137;
-        let t147 = t128 * t137 + t91 * t109 * t138;
-        let t148 = t128 * t138 - t91 * t109 * t137;
-        let t149 = t109 * t118 * t137 - t108 * t138;
-        let t150 = t109 * t118 * t138 + t108 * t137;
-        let t151 = t59 + t1 * t65;
-        let t152 = nalgebra::convert::<f64, T>(0.035_f64);
-        let t153 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t154 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t155 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t156 = t155 * t63 * t68;
-        let t157 = t5 * t65;
-        let t158 = t156 - t157;
-        let t159 = t155 * t66 * t68 + t5 * t63;
+        let t117 = t107 * t113.0 + t91 * t113.1;
+        let t118 = t109 * t113.1 - t93 * t113.0;
+        let t119 = t109 * t113.0 + t93 * t113.1;
+        let t120 = t111 * t113.1 - t74.0 * t87.0 * t113.0;
+        let t121 = t111 * t113.0 + t74.0 * t87.0 * t113.1;
+        let t122 = t87.0 * t104.1 * t113.1 + t87.1 * t113.0;
+        let t123 = t87.1 * t113.1 - t87.0 * t104.1 * t113.0;
+        let t124 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t125 = t124 * t114;
+        let t126 = t124 * t116;
+        let t127 = t124 * t118;
+        let t128 = t59 + t69 + t80 - t95 + t96 + t125;
+        let t129 = t70 + t81 - t97 + t98 + t126;
+        let t130 = t60 + t71 - t83 + t99 + t100 + t127;
+        let t131 = crate::trig::sin_cos(q[9]);
+        let t132 = t114 * t131.1 + t106 * t131.0;
+        let t133 = t106 * t131.1 - t114 * t131.0;
+        let t134 = t116 * t131.1 - t108 * t131.0;
+        let t135 = t116 * t131.0 + t108 * t131.1;
+        let t136 = t118 * t131.1 - t110 * t131.0;
+        let t137 = t118 * t131.0 + t110 * t131.1;
+        let t138 = t120 * t131.1 - t112 * t131.0;
+        let t139 = t120 * t131.0 + t112 * t131.1;
+        let t140 = t122 * t131.1 + t87.0 * t104.0 * t131.0;
+        let t141 = t122 * t131.0 - t87.0 * t104.0 * t131.1;
+        let t142 = t104.0 * t113.1 * t131.1 - t104.1 * t131.0;
+        let t143 = t104.0 * t113.1 * t131.0 + t104.1 * t131.1;
+        let t144 = t59 + t1 * t64;
+        let t145 = nalgebra::convert::<f64, T>(0.035_f64);
+        let t146 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t147 = nalgebra::convert::<f64, T>(0.433_f64);
+        let t148 = nalgebra::convert::<f64, T>(0.07_f64);
+        let t149 = t148 * t62 * t66.0;
+        let t150 = t5 * t64;
+        let t151 = t149 - t150;
+        let t152 = t148 * t65 * t66.0 + t5 * t62;
+        let t153 = t59 + t149 - t150;
+        let t154 = t60 + t148 * t66.1;
+        let t155 = t64 * t152 + t62 * t151;
         (
+            t117,
+            t118,
+            t119,
             t120,
             t121,
             t122,
@@ -13463,13 +13431,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t153,
             t154,
             t155,
-            t156,
-            t157,
-            t158,
-            t159,
         )
     };
     let (
+        t156,
+        t157,
+        t158,
+        t159,
         t160,
         t161,
         t162,
@@ -13505,53 +13473,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t192,
         t193,
         t194,
-        t195,
-        t196,
-        t197,
-        t198,
-        t199,
     ) = {
-        let t160 = t59 + t156 - t157;
-        let t161 = t60 + t155 * t67;
-        let t162 = t65 * t159 + t63 * t158;
-        let t163 = t13 * t78;
-        let t164 = t14 * t79;
-        let t165 = t13 * t80;
-        let t166 = t14 * t81;
-        let t167 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t168 = t167 * t68 * t76;
-        let t169 = t14 * t68 * t77;
-        let t170 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t171 = t170 * t63 * t68;
-        let t172 = t59 + t163 - t164 + t171;
-        let t173 = t165 + t166 + t170 * t66 * t68;
-        let t174 = t170 * t67;
-        let t175 = t60 - t168 + t169 + t174;
-        let t176 = t163 - t164 + t171;
-        let t177 = t169 - t168 + t174;
-        let t178 = t65 * t173 + t63 * t176;
-        let t179 = t74;
-        let t180 = t59 + t163 - t164 + t171 - t179;
-        let t181 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
-        let t182 = t165 + t166 - t181 * t66 * t68;
-        let t183 = t75;
-        let t184 = t60 - t168 + t169 + t174 - t183;
-        let t185 = t66 * t68 * t184 - t67 * t182;
-        let t186 = t67 * t180 - t63 * t68 * t184;
-        let t187 = t63 * t68 * t182 - t66 * t68 * t180;
+        let t156 = t13 * t75;
+        let t157 = t14 * t76;
+        let t158 = t13 * t77;
+        let t159 = t14 * t78;
+        let t160 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t161 = t160 * t66.0 * t74.1;
+        let t162 = t14 * t66.0 * t74.0;
+        let t163 = nalgebra::convert::<f64, T>(0.278_f64);
+        let t164 = t163 * t62 * t66.0;
+        let t165 = t59 + t156 - t157 + t164;
+        let t166 = t158 + t159 + t163 * t65 * t66.0;
+        let t167 = t163 * t66.1;
+        let t168 = t60 - t161 + t162 + t167;
+        let t169 = t156 - t157 + t164;
+        let t170 = t162 - t161 + t167;
+        let t171 = t64 * t166 + t62 * t169;
+        let t172 = t72;
+        let t173 = t59 + t156 - t157 + t164 - t172;
+        let t174 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
+        let t175 = t158 + t159 - t174 * t65 * t66.0;
+        let t176 = t73;
+        let t177 = t60 - t161 + t162 + t167 - t176;
+        let t178 = t65 * t66.0 * t177 - t66.1 * t175;
+        let t179 = t66.1 * t173 - t62 * t66.0 * t177;
+        let t180 = t62 * t66.0 * t175 - t65 * t66.0 * t173;
+        let t181 = t15 * t88;
+        let t182 = t23 * t89;
+        let t183 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t184 = t183 * t76;
+        let t185 = t15 * t90;
+        let t186 = t23 * t91;
+        let t187 = t183 * t78;
         let t188 = t15 * t92;
         let t189 = t23 * t93;
-        let t190 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t191 = t190 * t79;
-        let t192 = t15 * t94;
-        let t193 = t23 * t95;
-        let t194 = t190 * t81;
-        let t195 = t15 * t96;
-        let t196 = t23 * t97;
-        let t197 = t190 * t68 * t77;
-        let t198 = t59 + t71 + t83 - t188 + t189 + t191;
-        let t199 = t72 + t84 - t192 + t193 - t194;
+        let t190 = t183 * t66.0 * t74.0;
+        let t191 = t59 + t69 + t80 - t181 + t182 + t184;
+        let t192 = t70 + t81 - t185 + t186 - t187;
+        let t193 = t60 + t71 - t83 + t188 + t189 - t190;
+        let t194 = t69 + t80 - t181 + t182 + t184;
         (
+            t156,
+            t157,
+            t158,
+            t159,
             t160,
             t161,
             t162,
@@ -13587,14 +13553,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t192,
             t193,
             t194,
-            t195,
-            t196,
-            t197,
-            t198,
-            t199,
         )
     };
     let (
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
         t200,
         t201,
         t202,
@@ -13629,54 +13595,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t231,
         t232,
         t233,
-        t234,
-        t235,
-        t236,
-        t237,
-        t238,
-        t239,
     ) = {
-        let t200 = t60 + t73 - t86 + t195 + t196 - t197;
-        let t201 = t71 + t83 - t188 + t189 + t191;
-        let t202 = t73 - t86 + t195 + t196 - t197;
-        let t203 = t65 * t199 + t63 * t201;
-        let t204 = t59 + t71 + t83 - t179 - t188 + t189 + t191;
-        let t205 = t84 - t192 + t193 - t194;
-        let t206 = t60 + t73 - t86 - t183 + t195 + t196 - t197;
-        let t207 = t66 * t68 * t206 - t67 * t205;
-        let t208 = t67 * t204 - t63 * t68 * t206;
-        let t209 = t63 * t68 * t205 - t66 * t68 * t204;
-        let t210 = t87;
-        let t211 = t59 + t71 + t83 - t188 + t189 + t191 - t210;
-        let t212 = t88;
-        let t213 = t72 + t84 - t192 + t193 - t194 - t212;
-        let t214 = t89;
-        let t215 = t60 + t73 - t86 + t195 + t196 - t197 - t214;
-        let t216 = t81 * t215 - t68 * t77 * t213;
-        let t217 = t68 * t77 * t211 + t79 * t215;
-        let t218 = t79 * t213 + t81 * t211;
-        let t219 = t31 * t111;
-        let t220 = t31 * t113;
-        let t221 = t31 * t115;
-        let t222 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t223 = t222 * t93;
-        let t224 = t59 + t71 + t83 - t99 - t219 + t223;
-        let t225 = t222 * t95;
-        let t226 = t72 + t84 - t101 + t220 + t225;
-        let t227 = t222 * t97;
-        let t228 = t60 + t73 - t86 + t103 + t221 + t227;
-        let t229 = t71 + t83 - t99 - t219 + t223;
-        let t230 = t73 - t86 + t103 + t221 + t227;
-        let t231 = t65 * t226 + t63 * t229;
-        let t232 = t59 + t71 + t83 - t99 - t179 - t219 + t223;
-        let t233 = t84 - t101 + t220 + t225;
-        let t234 = t60 + t73 - t86 + t103 - t183 + t221 + t227;
-        let t235 = t66 * t68 * t234 - t67 * t233;
-        let t236 = t67 * t232 - t63 * t68 * t234;
-        let t237 = t63 * t68 * t233 - t66 * t68 * t232;
-        let t238 = t59 + t71 + t83 - t99 - t210 - t219 + t223;
-        let t239 = t72 + t84 - t101 - t212 + t220 + t225;
+        let t195 = t71 - t83 + t188 + t189 - t190;
+        let t196 = t64 * t192 + t62 * t194;
+        let t197 = t59 + t69 + t80 - t172 - t181 + t182 + t184;
+        let t198 = t81 - t185 + t186 - t187;
+        let t199 = t60 + t71 - t83 - t176 + t188 + t189 - t190;
+        let t200 = t65 * t66.0 * t199 - t66.1 * t198;
+        let t201 = t66.1 * t197 - t62 * t66.0 * t199;
+        let t202 = t62 * t66.0 * t198 - t65 * t66.0 * t197;
+        let t203 = t84;
+        let t204 = t59 + t69 + t80 - t181 + t182 + t184 - t203;
+        let t205 = t85;
+        let t206 = t70 + t81 - t185 + t186 - t187 - t205;
+        let t207 = t86;
+        let t208 = t60 + t71 - t83 + t188 + t189 - t190 - t207;
+        let t209 = t78 * t208 - t66.0 * t74.0 * t206;
+        let t210 = t66.0 * t74.0 * t204 + t76 * t208;
+        let t211 = t76 * t206 + t78 * t204;
+        let t212 = t31 * t106;
+        let t213 = t31 * t108;
+        let t214 = t31 * t110;
+        let t215 = nalgebra::convert::<f64, T>(0.274_f64);
+        let t216 = t215 * t89;
+        let t217 = t59 + t69 + t80 - t95 - t212 + t216;
+        let t218 = t215 * t91;
+        let t219 = t70 + t81 - t97 + t213 + t218;
+        let t220 = t215 * t93;
+        let t221 = t60 + t71 - t83 + t99 + t214 + t220;
+        let t222 = t69 + t80 - t95 - t212 + t216;
+        let t223 = t71 - t83 + t99 + t214 + t220;
+        let t224 = t64 * t219 + t62 * t222;
+        let t225 = t59 + t69 + t80 - t95 - t172 - t212 + t216;
+        let t226 = t81 - t97 + t213 + t218;
+        let t227 = t60 + t71 - t83 + t99 - t176 + t214 + t220;
+        let t228 = t65 * t66.0 * t227 - t66.1 * t226;
+        let t229 = t66.1 * t225 - t62 * t66.0 * t227;
+        let t230 = t62 * t66.0 * t226 - t65 * t66.0 * t225;
+        let t231 = t59 + t69 + t80 - t95 - t203 - t212 + t216;
+        let t232 = t70 + t81 - t97 - t205 + t213 + t218;
+        let t233 = t60 + t71 - t83 + t99 - t207 + t214 + t220;
         (
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
             t200,
             t201,
             t202,
@@ -13711,15 +13675,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t231,
             t232,
             t233,
-            t234,
-            t235,
-            t236,
-            t237,
-            t238,
-            t239,
         )
     };
     let (
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
         t240,
         t241,
         t242,
@@ -13753,55 +13717,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t270,
         t271,
         t272,
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
     ) = {
-        let t240 = t60 + t73 - t86 + t103 - t214 + t221 + t227;
-        let t241 = t81 * t240 - t68 * t77 * t239;
-        let t242 = t68 * t77 * t238 + t79 * t240;
-        let t243 = t79 * t239 + t81 * t238;
-        let t244 = t105;
-        let t245 = t59 + t71 + t83 - t99 - t219 + t223 - t244;
-        let t246 = t106;
-        let t247 = t72 + t84 - t101 + t220 + t225 - t246;
-        let t248 = t107;
-        let t249 = t60 + t73 - t86 + t103 + t221 + t227 - t248;
-        let t250 = t95 * t249 - t97 * t247;
-        let t251 = t97 * t245 - t93 * t249;
-        let t252 = t93 * t247 - t95 * t245;
-        let t253 = t39 * t120;
-        let t254 = t40 * t121;
-        let t255 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t256 = t255 * t111;
-        let t257 = t39 * t122;
-        let t258 = t40 * t123;
-        let t259 = t255 * t113;
-        let t260 = t39 * t124;
-        let t261 = t40 * t125;
-        let t262 = t255 * t115;
-        let t263 = t59 + t71 + t83 - t99 + t100 + t253 + t254 + t256;
-        let t264 = t72 + t84 - t101 + t102 + t257 + t258 - t259;
-        let t265 = t60 + t73 - t86 + t103 + t104 + t260 + t261 - t262;
-        let t266 = t71 + t83 - t99 + t100 + t253 + t254 + t256;
-        let t267 = t73 - t86 + t103 + t104 + t260 + t261 - t262;
-        let t268 = t65 * t264 + t63 * t266;
-        let t269 = t59 + t71 + t83 - t99 + t100 - t179 + t253 + t254 + t256;
-        let t270 = t84 - t101 + t102 + t257 + t258 - t259;
-        let t271 = t60 + t73 - t86 + t103 + t104 - t183 + t260 + t261 - t262;
-        let t272 = t66 * t68 * t271 - t67 * t270;
-        let t273 = t67 * t269 - t63 * t68 * t271;
-        let t274 = t63 * t68 * t270 - t66 * t68 * t269;
-        let t275 = t59 + t71 + t83 - t99 + t100 - t210 + t253 + t254 + t256;
-        let t276 = t72 + t84 - t101 + t102 - t212 + t257 + t258 - t259;
-        let t277 = t60 + t73 - t86 + t103 + t104 - t214 + t260 + t261 - t262;
-        let t278 = t81 * t277 - t68 * t77 * t276;
-        let t279 = t68 * t77 * t275 + t79 * t277;
+        let t234 = t78 * t233 - t66.0 * t74.0 * t232;
+        let t235 = t66.0 * t74.0 * t231 + t76 * t233;
+        let t236 = t76 * t232 + t78 * t231;
+        let t237 = t101;
+        let t238 = t59 + t69 + t80 - t95 - t212 + t216 - t237;
+        let t239 = t102;
+        let t240 = t70 + t81 - t97 + t213 + t218 - t239;
+        let t241 = t103;
+        let t242 = t60 + t71 - t83 + t99 + t214 + t220 - t241;
+        let t243 = t91 * t242 - t93 * t240;
+        let t244 = t93 * t238 - t89 * t242;
+        let t245 = t89 * t240 - t91 * t238;
+        let t246 = t39 * t114;
+        let t247 = t40 * t115;
+        let t248 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t249 = t248 * t106;
+        let t250 = t39 * t116;
+        let t251 = t40 * t117;
+        let t252 = t248 * t108;
+        let t253 = t39 * t118;
+        let t254 = t40 * t119;
+        let t255 = t248 * t110;
+        let t256 = t59 + t69 + t80 - t95 + t96 + t246 + t247 + t249;
+        let t257 = t70 + t81 - t97 + t98 + t250 + t251 - t252;
+        let t258 = t60 + t71 - t83 + t99 + t100 + t253 + t254 - t255;
+        let t259 = t69 + t80 - t95 + t96 + t246 + t247 + t249;
+        let t260 = t71 - t83 + t99 + t100 + t253 + t254 - t255;
+        let t261 = t64 * t257 + t62 * t259;
+        let t262 = t59 + t69 + t80 - t95 + t96 - t172 + t246 + t247 + t249;
+        let t263 = t81 - t97 + t98 + t250 + t251 - t252;
+        let t264 = t60 + t71 - t83 + t99 + t100 - t176 + t253 + t254 - t255;
+        let t265 = t65 * t66.0 * t264 - t66.1 * t263;
+        let t266 = t66.1 * t262 - t62 * t66.0 * t264;
+        let t267 = t62 * t66.0 * t263 - t65 * t66.0 * t262;
+        let t268 = t59 + t69 + t80 - t95 + t96 - t203 + t246 + t247 + t249;
+        let t269 = t70 + t81 - t97 + t98 - t205 + t250 + t251 - t252;
+        let t270 = t60 + t71 - t83 + t99 + t100 - t207 + t253 + t254 - t255;
+        let t271 = t78 * t270 - t66.0 * t74.0 * t269;
+        let t272 = t66.0 * t74.0 * t268 + t76 * t270;
         (
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
             t240,
             t241,
             t242,
@@ -13835,16 +13797,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t270,
             t271,
             t272,
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
         )
     };
     let (
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
         t280,
         t281,
         t282,
@@ -13877,56 +13839,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t309,
         t310,
         t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
     ) = {
-        let t280 = t79 * t276 + t81 * t275;
-        let t281 = t59 + t71 + t83 - t99 + t100 - t244 + t253 + t254 + t256;
-        let t282 = t72 + t84 - t101 + t102 - t246 + t257 + t258 - t259;
-        let t283 = t60 + t73 - t86 + t103 + t104 - t248 + t260 + t261 - t262;
-        let t284 = t95 * t283 - t97 * t282;
-        let t285 = t97 * t281 - t93 * t283;
-        let t286 = t93 * t282 - t95 * t281;
-        let t287 = t113 * t283 - t115 * t282;
-        let t288 = t115 * t281 + t111 * t283;
-        let t289 = t111 * t282 + t113 * t281;
-        let t290 = t48 * t139;
-        let t291 = t49 * t140;
-        let t292 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t293 = t292 * t121;
-        let t294 = t48 * t141;
-        let t295 = t49 * t142;
-        let t296 = t292 * t123;
-        let t297 = t48 * t143;
-        let t298 = t49 * t144;
-        let t299 = t292 * t125;
-        let t300 = t59 + t71 + t83 - t99 + t100 + t131 + t290 + t291 - t293;
-        let t301 = t72 + t84 - t101 + t102 + t132 + t294 - t295 - t296;
-        let t302 = t60 + t73 - t86 + t103 + t104 + t133 + t297 - t298 - t299;
-        let t303 = t71 + t83 - t99 + t100 + t131 + t290 + t291 - t293;
-        let t304 = t73 - t86 + t103 + t104 + t133 + t297 - t298 - t299;
-        let t305 = t65 * t301 + t63 * t303;
-        let t306 = t59 + t71 + t83 - t99 + t100 + t131 - t179 + t290 + t291 - t293;
-        let t307 = t84 - t101 + t102 + t132 + t294 - t295 - t296;
-        let t308 = t60 + t73 - t86 + t103 + t104 + t133 - t183 + t297 - t298 - t299;
-        let t309 = t66 * t68 * t308 - t67 * t307;
-        let t310 = t67 * t306 - t63 * t68 * t308;
-        let t311 = t63 * t68 * t307 - t66 * t68 * t306;
-        let t312 = t59 + t71 + t83 - t99 + t100 + t131 - t210 + t290 + t291 - t293;
-        let t313 = t72 + t84 - t101 + t102 + t132 - t212 + t294 - t295 - t296;
-        let t314 = t60 + t73 - t86 + t103 + t104 + t133 - t214 + t297 - t298 - t299;
-        let t315 = t81 * t314 - t68 * t77 * t313;
-        let t316 = t68 * t77 * t312 + t79 * t314;
-        let t317 = t79 * t313 + t81 * t312;
-        let t318 = t59 + t71 + t83 - t99 + t100 + t131 - t244 + t290 + t291 - t293;
-        let t319 = t72 + t84 - t101 + t102 + t132 - t246 + t294 - t295 - t296;
+        let t273 = t76 * t269 + t78 * t268;
+        let t274 = t59 + t69 + t80 - t95 + t96 - t237 + t246 + t247 + t249;
+        let t275 = t70 + t81 - t97 + t98 - t239 + t250 + t251 - t252;
+        let t276 = t60 + t71 - t83 + t99 + t100 - t241 + t253 + t254 - t255;
+        let t277 = t91 * t276 - t93 * t275;
+        let t278 = t93 * t274 - t89 * t276;
+        let t279 = t89 * t275 - t91 * t274;
+        let t280 = t108 * t276 - t110 * t275;
+        let t281 = t110 * t274 + t106 * t276;
+        let t282 = t106 * t275 + t108 * t274;
+        let t283 = t48 * t132;
+        let t284 = t49 * t133;
+        let t285 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
+        let t286 = t285 * t115;
+        let t287 = t48 * t134;
+        let t288 = t49 * t135;
+        let t289 = t285 * t117;
+        let t290 = t48 * t136;
+        let t291 = t49 * t137;
+        let t292 = t285 * t119;
+        let t293 = t59 + t69 + t80 - t95 + t96 + t125 + t283 + t284 - t286;
+        let t294 = t70 + t81 - t97 + t98 + t126 + t287 - t288 - t289;
+        let t295 = t60 + t71 - t83 + t99 + t100 + t127 + t290 - t291 - t292;
+        let t296 = t69 + t80 - t95 + t96 + t125 + t283 + t284 - t286;
+        let t297 = t71 - t83 + t99 + t100 + t127 + t290 - t291 - t292;
+        let t298 = t64 * t294 + t62 * t296;
+        let t299 = t59 + t69 + t80 - t95 + t96 + t125 - t172 + t283 + t284 - t286;
+        let t300 = t81 - t97 + t98 + t126 + t287 - t288 - t289;
+        let t301 = t60 + t71 - t83 + t99 + t100 + t127 - t176 + t290 - t291 - t292;
+        let t302 = t65 * t66.0 * t301 - t66.1 * t300;
+        let t303 = t66.1 * t299 - t62 * t66.0 * t301;
+        let t304 = t62 * t66.0 * t300 - t65 * t66.0 * t299;
+        let t305 = t59 + t69 + t80 - t95 + t96 + t125 - t203 + t283 + t284 - t286;
+        let t306 = t70 + t81 - t97 + t98 + t126 - t205 + t287 - t288 - t289;
+        let t307 = t60 + t71 - t83 + t99 + t100 + t127 - t207 + t290 - t291 - t292;
+        let t308 = t78 * t307 - t66.0 * t74.0 * t306;
+        let t309 = t66.0 * t74.0 * t305 + t76 * t307;
+        let t310 = t76 * t306 + t78 * t305;
+        let t311 = t59 + t69 + t80 - t95 + t96 + t125 - t237 + t283 + t284 - t286;
         (
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
             t280,
             t281,
             t282,
@@ -13959,17 +13919,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t309,
             t310,
             t311,
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
         )
     };
     let (
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
         t320,
         t321,
         t322,
@@ -14001,59 +13961,59 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t348,
         t349,
         t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
     ) = {
-        let t320 = t60 + t73 - t86 + t103 + t104 + t133 - t248 + t297 - t298 - t299;
-        let t321 = t95 * t320 - t97 * t319;
-        let t322 = t97 * t318 - t93 * t320;
-        let t323 = t93 * t319 - t95 * t318;
-        let t324 = t113 * t320 - t115 * t319;
-        let t325 = t115 * t318 + t111 * t320;
-        let t326 = t111 * t319 + t113 * t318;
-        let t327 = t59 + t71 + t83 - t99 + t100 + t131 + t290 + t291 - t293 - t134;
-        let t328 = t72 + t84 - t101 + t102 + t132 + t294 - t295 - t296 - t135;
-        let t329 = t60 + t73 - t86 + t103 + t104 + t133 + t297 - t298 - t299 - t136;
-        let t330 = t125 * t328 - t123 * t329;
-        let t331 = t121 * t329 - t125 * t327;
-        let t332 = t123 * t327 - t121 * t328;
-        let t333 = t0 * t151;
-        let t334 = t0
-            * (nalgebra::convert::<f64, T>(0.0012250000000000002_f64) * t63 * t63
-                + t151 * t151);
-        let t335 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t336 = t4 * t160;
-        let t337 = t159 * t159;
-        let t338 = t160 * t160;
-        let t339 = t4 * (t337 + t338);
-        let t340 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t341 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t342 = nalgebra::convert::<f64, T>(0.0102446_f64);
-        let t343 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t344 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t345 = t68 * (t340 * t68 + t341 * t67);
-        let t346 = t67 * (t341 * t68 + t342 * t67);
-        let t347 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t348 = t12 * t172;
-        let t349 = t173 * t173;
-        let t350 = t172 * t172;
-        let t351 = t12 * (t349 + t350);
-        let t352 = nalgebra::convert::<f64, T>(0.0143788_f64);
-        let t353 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t354 = nalgebra::convert::<f64, T>(0.00205065_f64);
-        let t355 = t68 * t76 * (t352 * t68 * t76 + t17 * t68 * t77 + t18 * t67);
-        let t356 = t68 * t77 * (t353 * t68 * t76 + t19 * t68 * t77 - t20 * t67);
-        let t357 = t67 * (t354 * t68 * t76 - t20 * t68 * t77 + t21 * t67);
-        let t358 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t359 = t22 * t198;
+        let t312 = t70 + t81 - t97 + t98 + t126 - t239 + t287 - t288 - t289;
+        let t313 = t60 + t71 - t83 + t99 + t100 + t127 - t241 + t290 - t291 - t292;
+        let t314 = t91 * t313 - t93 * t312;
+        let t315 = t93 * t311 - t89 * t313;
+        let t316 = t89 * t312 - t91 * t311;
+        let t317 = t108 * t313 - t110 * t312;
+        let t318 = t110 * t311 + t106 * t313;
+        let t319 = t106 * t312 + t108 * t311;
+        let t320 = t59 + t69 + t80 - t95 + t96 + t125 + t283 + t284 - t286 - t128;
+        let t321 = t70 + t81 - t97 + t98 + t126 + t287 - t288 - t289 - t129;
+        let t322 = t60 + t71 - t83 + t99 + t100 + t127 + t290 - t291 - t292 - t130;
+        let t323 = t119 * t321 - t117 * t322;
+        let t324 = t115 * t322 - t119 * t320;
+        let t325 = t117 * t320 - t115 * t321;
+        let t326 = t0 * t144;
+        let t327 = t0
+            * (nalgebra::convert::<f64, T>(0.0012250000000000002_f64) * t62 * t62
+                + t144 * t144);
+        let t328 = nalgebra::convert::<f64, T>(3.6_f64);
+        let t329 = t4 * t153;
+        let t330 = t152 * t152;
+        let t331 = t153 * t153;
+        let t332 = t4 * (t330 + t331);
+        let t333 = nalgebra::convert::<f64, T>(0.0295488_f64);
+        let t334 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t335 = nalgebra::convert::<f64, T>(0.0102446_f64);
+        let t336 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t337 = nalgebra::convert::<f64, T>(0.00190545_f64);
+        let t338 = t66.0 * (t333 * t66.0 + t334 * t66.1);
+        let t339 = t66.1 * (t334 * t66.0 + t335 * t66.1);
+        let t340 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t341 = t12 * t165;
+        let t342 = t166 * t166;
+        let t343 = t165 * t165;
+        let t344 = t12 * (t342 + t343);
+        let t345 = nalgebra::convert::<f64, T>(0.0143788_f64);
+        let t346 = nalgebra::convert::<f64, T>(0.000162663_f64);
+        let t347 = nalgebra::convert::<f64, T>(0.00205065_f64);
+        let t348 = t66.0 * t74.1
+            * (t345 * t66.0 * t74.1 + t17 * t66.0 * t74.0 + t18 * t66.1);
+        let t349 = t66.0 * t74.0
+            * (t346 * t66.0 * t74.1 + t19 * t66.0 * t74.0 - t20 * t66.1);
+        let t350 = t66.1 * (t347 * t66.0 * t74.1 - t20 * t66.0 * t74.0 + t21 * t66.1);
         (
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
             t320,
             t321,
             t322,
@@ -14085,18 +14045,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t348,
             t349,
             t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
         )
     };
     let (
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
         t360,
         t361,
         t362,
@@ -14127,58 +14087,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t387,
         t388,
         t389,
-        t390,
-        t391,
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
     ) = {
-        let t360 = t199 * t199;
-        let t361 = t198 * t198;
-        let t362 = t22 * (t360 + t361);
-        let t363 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t364 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t365 = nalgebra::convert::<f64, T>(0.00889786_f64);
-        let t366 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t367 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t368 = t96 * (t363 * t68 * t77 - t24 * t96 - t25 * t97);
-        let t369 = t97 * (t25 * t96 + t27 * t97 - t364 * t68 * t77);
-        let t370 = t68 * t77 * (t26 * t96 + t28 * t97 - t365 * t68 * t77);
-        let t371 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t372 = t30 * t224;
-        let t373 = t226 * t226;
-        let t374 = t224 * t224;
-        let t375 = t30 * (t373 + t374);
-        let t376 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t377 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t378 = t114 * (t32 * t114 + t33 * t115 - t34 * t97);
-        let t379 = t115 * (t33 * t114 + t35 * t115 + t36 * t97);
-        let t380 = t97 * (t36 * t115 - t34 * t114 + t37 * t97);
-        let t381 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t382 = t38 * t263;
-        let t383 = t264 * t264;
-        let t384 = t263 * t263;
-        let t385 = t38 * (t383 + t384);
-        let t386 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t387 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t388 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t389 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t390 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t391 = t124 * (t41 * t124 - t42 * t125 - t386 * t115);
-        let t392 = t125 * (t44 * t125 - t42 * t124 + t387 * t115);
-        let t393 = t115 * (t43 * t124 - t45 * t125 - t388 * t115);
-        let t394 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t395 = t47 * t300;
-        let t396 = t301 * t301;
-        let t397 = t300 * t300;
-        let t398 = t47 * (t396 + t397);
-        let t399 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
+        let t351 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t352 = t22 * t191;
+        let t353 = t192 * t192;
+        let t354 = t191 * t191;
+        let t355 = t22 * (t353 + t354);
+        let t356 = nalgebra::convert::<f64, T>(0.000309553_f64);
+        let t357 = nalgebra::convert::<f64, T>(0.00152707_f64);
+        let t358 = nalgebra::convert::<f64, T>(0.00889786_f64);
+        let t359 = nalgebra::convert::<f64, T>(0.0140238_f64);
+        let t360 = nalgebra::convert::<f64, T>(0.000117243_f64);
+        let t361 = t92 * (t356 * t66.0 * t74.0 - t24 * t92 - t25 * t93);
+        let t362 = t93 * (t25 * t92 + t27 * t93 - t357 * t66.0 * t74.0);
+        let t363 = t66.0 * t74.0 * (t26 * t92 + t28 * t93 - t358 * t66.0 * t74.0);
+        let t364 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t365 = t30 * t217;
+        let t366 = t219 * t219;
+        let t367 = t217 * t217;
+        let t368 = t30 * (t366 + t367);
+        let t369 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t370 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t371 = t109 * (t32 * t109 + t33 * t110 - t34 * t93);
+        let t372 = t110 * (t33 * t109 + t35 * t110 + t36 * t93);
+        let t373 = t93 * (t36 * t110 - t34 * t109 + t37 * t93);
+        let t374 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t375 = t38 * t256;
+        let t376 = t257 * t257;
+        let t377 = t256 * t256;
+        let t378 = t38 * (t376 + t377);
+        let t379 = nalgebra::convert::<f64, T>(0.000588702_f64);
+        let t380 = nalgebra::convert::<f64, T>(0.000135591_f64);
+        let t381 = nalgebra::convert::<f64, T>(0.00472287_f64);
+        let t382 = nalgebra::convert::<f64, T>(0.00204617_f64);
+        let t383 = nalgebra::convert::<f64, T>(0.000261499_f64);
+        let t384 = t118 * (t41 * t118 - t42 * t119 - t379 * t110);
+        let t385 = t119 * (t44 * t119 - t42 * t118 + t380 * t110);
+        let t386 = t110 * (t43 * t118 - t45 * t119 - t381 * t110);
+        let t387 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t388 = t47 * t293;
+        let t389 = t294 * t294;
         (
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
             t360,
             t361,
             t362,
@@ -14209,19 +14167,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t387,
             t388,
             t389,
-            t390,
-            t391,
-            t392,
-            t393,
-            t394,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
         )
     };
     let (
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
         t400,
         t401,
         t402,
@@ -14251,60 +14209,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t426,
         t427,
         t428,
-        t429,
-        t430,
-        t431,
-        t432,
-        t433,
-        t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
     ) = {
-        let t400 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t401 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t402 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t403 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t404 = t143 * (t50 * t143 + t51 * t144 + t399 * t125);
-        let t405 = t144 * (t51 * t143 + t53 * t144 + t400 * t125);
-        let t406 = t125 * (t52 * t143 + t54 * t144 + t401 * t125);
-        let t407 = nalgebra::convert::<f64, T>(48.33_f64);
-        let t408 = q[2].cos();
-        let t409 = q[2].sin();
-        let t410 = t333 - nalgebra::convert::<f64, T>(0.874409393878635_f64) + t336
-            + t348 + t359 + t372 + t382 + t395;
-        let t411 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t412 = nalgebra::convert::<f64, T>(0.1365_f64) * t63;
-        let t413 = t4 * t159;
-        let t414 = t6 * t63 * t67 - t341 * t63 * t68 - t8 * t65;
-        let t415 = t7 * t63 * t67 - t342 * t63 * t68 + t10 * t65;
-        let t416 = t8 * t63 * t67 + t344 * t63 * t68 - t11 * t65;
-        let t417 = t6 * t66 * t67 - t341 * t66 * t68 + t8 * t63;
-        let t418 = t7 * t66 * t67 - t342 * t66 * t68 - t10 * t63;
-        let t419 = t161 * t161;
-        let t420 = t12 * t173;
-        let t421 = t12 * t175;
-        let t422 = t16 * t78 + t17 * t79 - t18 * t63 * t68;
-        let t423 = t17 * t78 + t19 * t79 + t20 * t63 * t68;
-        let t424 = t20 * t79 - t18 * t78 + t21 * t63 * t68;
-        let t425 = t16 * t80 - t17 * t81 - t18 * t66 * t68;
-        let t426 = t19 * t81 - t17 * t80 - t20 * t66 * t68;
-        let t427 = t21 * t66 * t68 - t18 * t80 - t20 * t81;
-        let t428 = t78 * t422;
-        let t429 = t79 * t423;
-        let t430 = t63 * t68 * t424;
-        let t431 = t80 * t422;
-        let t432 = t81 * t423;
-        let t433 = t66 * t68 * t424;
-        let t434 = t68 * t76 * t422;
-        let t435 = t68 * t77 * t423;
-        let t436 = t67 * t424;
-        let t437 = t80 * t425;
-        let t438 = t81 * t426;
-        let t439 = t66 * t68 * t427;
+        let t390 = t293 * t293;
+        let t391 = t47 * (t389 + t390);
+        let t392 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
+        let t393 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
+        let t394 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
+        let t395 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
+        let t396 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
+        let t397 = t136 * (t50 * t136 + t51 * t137 + t392 * t119);
+        let t398 = t137 * (t51 * t136 + t53 * t137 + t393 * t119);
+        let t399 = t119 * (t52 * t136 + t54 * t137 + t394 * t119);
+        let t400 = nalgebra::convert::<f64, T>(48.33_f64);
+        let t401 = crate::trig::sin_cos(q[2]);
+        let t402 = t326 - nalgebra::convert::<f64, T>(0.874409393878635_f64) + t329
+            + t341 + t352 + t365 + t375 + t388;
+        let t403 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t404 = nalgebra::convert::<f64, T>(0.1365_f64) * t62;
+        let t405 = t4 * t152;
+        let t406 = t6 * t62 * t66.1 - t334 * t62 * t66.0 - t8 * t64;
+        let t407 = t7 * t62 * t66.1 - t335 * t62 * t66.0 + t10 * t64;
+        let t408 = t8 * t62 * t66.1 + t337 * t62 * t66.0 - t11 * t64;
+        let t409 = t6 * t65 * t66.1 - t334 * t65 * t66.0 + t8 * t62;
+        let t410 = t7 * t65 * t66.1 - t335 * t65 * t66.0 - t10 * t62;
+        let t411 = t154 * t154;
+        let t412 = t12 * t166;
+        let t413 = t12 * t168;
+        let t414 = t16 * t75 + t17 * t76 - t18 * t62 * t66.0;
+        let t415 = t17 * t75 + t19 * t76 + t20 * t62 * t66.0;
+        let t416 = t20 * t76 - t18 * t75 + t21 * t62 * t66.0;
+        let t417 = t16 * t77 - t17 * t78 - t18 * t65 * t66.0;
+        let t418 = t19 * t78 - t17 * t77 - t20 * t65 * t66.0;
+        let t419 = t21 * t65 * t66.0 - t18 * t77 - t20 * t78;
+        let t420 = t75 * t414;
+        let t421 = t76 * t415;
+        let t422 = t62 * t66.0 * t416;
+        let t423 = t77 * t414;
+        let t424 = t78 * t415;
+        let t425 = t65 * t66.0 * t416;
+        let t426 = t66.0 * t74.1 * t414;
+        let t427 = t66.0 * t74.0 * t415;
+        let t428 = t66.1 * t416;
         (
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
+            t396,
+            t397,
+            t398,
+            t399,
             t400,
             t401,
             t402,
@@ -14334,20 +14290,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t426,
             t427,
             t428,
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
         )
     };
     let (
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
         t440,
         t441,
         t442,
@@ -14376,60 +14332,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t465,
         t466,
         t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
-        t476,
-        t477,
-        t478,
-        t479,
     ) = {
-        let t440 = t68 * t76 * t425;
-        let t441 = t68 * t77 * t426;
-        let t442 = t67 * t427;
-        let t443 = t175 * t175;
-        let t444 = t12 * (t349 + t443);
-        let t445 = t347 * t172 * t173;
-        let t446 = t347 * t172 * t175;
-        let t447 = t12 * (t350 + t443);
-        let t448 = t347 * t173 * t175;
-        let t449 = t22 * t199;
-        let t450 = t22 * t200;
-        let t451 = t24 * t92 - t25 * t93 - t363 * t79;
-        let t452 = t27 * t93 - t25 * t92 + t364 * t79;
-        let t453 = t28 * t93 - t26 * t92 + t365 * t79;
-        let t454 = t24 * t94 - t25 * t95 + t363 * t81;
-        let t455 = t27 * t95 - t25 * t94 - t364 * t81;
-        let t456 = t28 * t95 - t26 * t94 - t365 * t81;
-        let t457 = t92 * t451;
-        let t458 = t93 * t452;
-        let t459 = t79 * t453;
-        let t460 = t94 * t451;
-        let t461 = t95 * t452;
-        let t462 = t81 * t453;
-        let t463 = t96 * t451;
-        let t464 = t97 * t452;
-        let t465 = t68 * t77 * t453;
-        let t466 = t94 * t454;
-        let t467 = t95 * t455;
-        let t468 = t81 * t456;
-        let t469 = t96 * t454;
-        let t470 = t97 * t455;
-        let t471 = t68 * t77 * t456;
-        let t472 = t200 * t200;
-        let t473 = t22 * (t360 + t472);
-        let t474 = t358 * t198 * t199;
-        let t475 = t358 * t198 * t200;
-        let t476 = t22 * (t361 + t472);
-        let t477 = t358 * t199 * t200;
-        let t478 = t30 * t226;
-        let t479 = t30 * t228;
+        let t429 = t77 * t417;
+        let t430 = t78 * t418;
+        let t431 = t65 * t66.0 * t419;
+        let t432 = t66.0 * t74.1 * t417;
+        let t433 = t66.0 * t74.0 * t418;
+        let t434 = t66.1 * t419;
+        let t435 = t168 * t168;
+        let t436 = t12 * (t342 + t435);
+        let t437 = t340 * t165 * t166;
+        let t438 = t340 * t165 * t168;
+        let t439 = t12 * (t343 + t435);
+        let t440 = t340 * t166 * t168;
+        let t441 = t22 * t192;
+        let t442 = t22 * t193;
+        let t443 = t24 * t88 - t25 * t89 - t356 * t76;
+        let t444 = t27 * t89 - t25 * t88 + t357 * t76;
+        let t445 = t28 * t89 - t26 * t88 + t358 * t76;
+        let t446 = t24 * t90 - t25 * t91 + t356 * t78;
+        let t447 = t27 * t91 - t25 * t90 - t357 * t78;
+        let t448 = t28 * t91 - t26 * t90 - t358 * t78;
+        let t449 = t88 * t443;
+        let t450 = t89 * t444;
+        let t451 = t76 * t445;
+        let t452 = t90 * t443;
+        let t453 = t91 * t444;
+        let t454 = t78 * t445;
+        let t455 = t92 * t443;
+        let t456 = t93 * t444;
+        let t457 = t66.0 * t74.0 * t445;
+        let t458 = t90 * t446;
+        let t459 = t91 * t447;
+        let t460 = t78 * t448;
+        let t461 = t92 * t446;
+        let t462 = t93 * t447;
+        let t463 = t66.0 * t74.0 * t448;
+        let t464 = t193 * t193;
+        let t465 = t22 * (t353 + t464);
+        let t466 = t351 * t191 * t192;
+        let t467 = t351 * t191 * t193;
         (
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
             t440,
             t441,
             t442,
@@ -14458,21 +14412,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t465,
             t466,
             t467,
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
-            t476,
-            t477,
-            t478,
-            t479,
         )
     };
     let (
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
         t480,
         t481,
         t482,
@@ -14500,61 +14454,59 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t504,
         t505,
         t506,
-        t507,
-        t508,
-        t509,
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
     ) = {
-        let t480 = t32 * t110 - t33 * t111 - t34 * t93;
-        let t481 = t33 * t110 - t35 * t111 + t36 * t93;
-        let t482 = t37 * t93 - t34 * t110 - t36 * t111;
-        let t483 = t32 * t112 + t33 * t113 - t34 * t95;
-        let t484 = t33 * t112 + t35 * t113 + t36 * t95;
-        let t485 = t36 * t113 - t34 * t112 + t37 * t95;
-        let t486 = t110 * t480;
-        let t487 = t111 * t481;
-        let t488 = t93 * t482;
-        let t489 = t112 * t480;
-        let t490 = t113 * t481;
-        let t491 = t95 * t482;
-        let t492 = t114 * t480;
-        let t493 = t115 * t481;
-        let t494 = t97 * t482;
-        let t495 = t112 * t483;
-        let t496 = t113 * t484;
-        let t497 = t95 * t485;
-        let t498 = t114 * t483;
-        let t499 = t115 * t484;
-        let t500 = t97 * t485;
-        let t501 = t228 * t228;
-        let t502 = t30 * (t373 + t501);
-        let t503 = t371 * t224 * t226;
-        let t504 = t371 * t224 * t228;
-        let t505 = t30 * (t374 + t501);
-        let t506 = t371 * t226 * t228;
-        let t507 = t38 * t264;
-        let t508 = t38 * t265;
-        let t509 = t41 * t120 - t42 * t121 + t386 * t111;
-        let t510 = t44 * t121 - t42 * t120 - t387 * t111;
-        let t511 = t43 * t120 - t45 * t121 + t388 * t111;
-        let t512 = t41 * t122 - t42 * t123 - t386 * t113;
-        let t513 = t44 * t123 - t42 * t122 + t387 * t113;
-        let t514 = t43 * t122 - t45 * t123 - t388 * t113;
-        let t515 = t120 * t509;
-        let t516 = t121 * t510;
-        let t517 = t111 * t511;
-        let t518 = t122 * t509;
-        let t519 = t123 * t510;
+        let t468 = t22 * (t354 + t464);
+        let t469 = t351 * t192 * t193;
+        let t470 = t30 * t219;
+        let t471 = t30 * t221;
+        let t472 = t32 * t105 - t33 * t106 - t34 * t89;
+        let t473 = t33 * t105 - t35 * t106 + t36 * t89;
+        let t474 = t37 * t89 - t34 * t105 - t36 * t106;
+        let t475 = t32 * t107 + t33 * t108 - t34 * t91;
+        let t476 = t33 * t107 + t35 * t108 + t36 * t91;
+        let t477 = t36 * t108 - t34 * t107 + t37 * t91;
+        let t478 = t105 * t472;
+        let t479 = t106 * t473;
+        let t480 = t89 * t474;
+        let t481 = t107 * t472;
+        let t482 = t108 * t473;
+        let t483 = t91 * t474;
+        let t484 = t109 * t472;
+        let t485 = t110 * t473;
+        let t486 = t93 * t474;
+        let t487 = t107 * t475;
+        let t488 = t108 * t476;
+        let t489 = t91 * t477;
+        let t490 = t109 * t475;
+        let t491 = t110 * t476;
+        let t492 = t93 * t477;
+        let t493 = t221 * t221;
+        let t494 = t30 * (t366 + t493);
+        let t495 = t364 * t217 * t219;
+        let t496 = t364 * t217 * t221;
+        let t497 = t30 * (t367 + t493);
+        let t498 = t364 * t219 * t221;
+        let t499 = t38 * t257;
+        let t500 = t38 * t258;
+        let t501 = t41 * t114 - t42 * t115 + t379 * t106;
+        let t502 = t44 * t115 - t42 * t114 - t380 * t106;
+        let t503 = t43 * t114 - t45 * t115 + t381 * t106;
+        let t504 = t41 * t116 - t42 * t117 - t379 * t108;
+        let t505 = t44 * t117 - t42 * t116 + t380 * t108;
+        let t506 = t43 * t116 - t45 * t117 - t381 * t108;
         (
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
             t480,
             t481,
             t482,
@@ -14582,22 +14534,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t504,
             t505,
             t506,
-            t507,
-            t508,
-            t509,
-            t510,
-            t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
         )
     };
     let (
+        t507,
+        t508,
+        t509,
+        t510,
+        t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
         t520,
         t521,
         t522,
@@ -14624,62 +14576,60 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t543,
         t544,
         t545,
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
-        t558,
-        t559,
     ) = {
-        let t520 = t113 * t511;
-        let t521 = t124 * t509;
-        let t522 = t125 * t510;
-        let t523 = t115 * t511;
-        let t524 = t122 * t512;
-        let t525 = t123 * t513;
-        let t526 = t113 * t514;
-        let t527 = t124 * t512;
-        let t528 = t125 * t513;
-        let t529 = t115 * t514;
-        let t530 = t265 * t265;
-        let t531 = t38 * (t383 + t530);
-        let t532 = t381 * t263 * t264;
-        let t533 = t381 * t263 * t265;
-        let t534 = t38 * (t384 + t530);
-        let t535 = t381 * t264 * t265;
-        let t536 = t47 * t301;
-        let t537 = t47 * t302;
-        let t538 = t50 * t139 - t51 * t140 + t399 * t121;
-        let t539 = t53 * t140 - t51 * t139 - t400 * t121;
-        let t540 = t54 * t140 - t52 * t139 - t401 * t121;
-        let t541 = t50 * t141 + t51 * t142 + t399 * t123;
-        let t542 = t51 * t141 + t53 * t142 + t400 * t123;
-        let t543 = t52 * t141 + t54 * t142 + t401 * t123;
-        let t544 = t139 * t538;
-        let t545 = t140 * t539;
-        let t546 = t121 * t540;
-        let t547 = t141 * t538;
-        let t548 = t142 * t539;
-        let t549 = t123 * t540;
-        let t550 = t143 * t538;
-        let t551 = t144 * t539;
-        let t552 = t125 * t540;
-        let t553 = t141 * t541;
-        let t554 = t142 * t542;
-        let t555 = t123 * t543;
-        let t556 = t143 * t541;
-        let t557 = t144 * t542;
-        let t558 = t125 * t543;
-        let t559 = t302 * t302;
+        let t507 = t114 * t501;
+        let t508 = t115 * t502;
+        let t509 = t106 * t503;
+        let t510 = t116 * t501;
+        let t511 = t117 * t502;
+        let t512 = t108 * t503;
+        let t513 = t118 * t501;
+        let t514 = t119 * t502;
+        let t515 = t110 * t503;
+        let t516 = t116 * t504;
+        let t517 = t117 * t505;
+        let t518 = t108 * t506;
+        let t519 = t118 * t504;
+        let t520 = t119 * t505;
+        let t521 = t110 * t506;
+        let t522 = t258 * t258;
+        let t523 = t38 * (t376 + t522);
+        let t524 = t374 * t256 * t257;
+        let t525 = t374 * t256 * t258;
+        let t526 = t38 * (t377 + t522);
+        let t527 = t374 * t257 * t258;
+        let t528 = t47 * t294;
+        let t529 = t47 * t295;
+        let t530 = t50 * t132 - t51 * t133 + t392 * t115;
+        let t531 = t53 * t133 - t51 * t132 - t393 * t115;
+        let t532 = t54 * t133 - t52 * t132 - t394 * t115;
+        let t533 = t50 * t134 + t51 * t135 + t392 * t117;
+        let t534 = t51 * t134 + t53 * t135 + t393 * t117;
+        let t535 = t52 * t134 + t54 * t135 + t394 * t117;
+        let t536 = t132 * t530;
+        let t537 = t133 * t531;
+        let t538 = t115 * t532;
+        let t539 = t134 * t530;
+        let t540 = t135 * t531;
+        let t541 = t117 * t532;
+        let t542 = t136 * t530;
+        let t543 = t137 * t531;
+        let t544 = t119 * t532;
+        let t545 = t134 * t533;
         (
+            t507,
+            t508,
+            t509,
+            t510,
+            t511,
+            t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
+            t518,
+            t519,
             t520,
             t521,
             t522,
@@ -14706,23 +14656,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t543,
             t544,
             t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
-            t558,
-            t559,
         )
     };
     let (
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
+        t558,
+        t559,
         t560,
         t561,
         t562,
@@ -14748,83 +14698,76 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t582,
         t583,
         t584,
-        t585,
-        t586,
-        t587,
-        t588,
-        t589,
-        t590,
-        t591,
-        t592,
-        t593,
-        t594,
-        t595,
-        t596,
-        t597,
-        t598,
-        t599,
     ) = {
-        let t560 = t47 * (t396 + t559);
-        let t561 = t394 * t300 * t301;
-        let t562 = t547 - t548 - t549 - t561;
-        let t563 = t394 * t300 * t302;
-        let t564 = t550 - t551 - t552 - t563;
-        let t565 = t47 * (t397 + t559);
-        let t566 = t394 * t301 * t302;
-        let t567 = t556 + t557 + t558 - t566;
-        let t568 = t413 - nalgebra::convert::<f64, T>(0.0036234897721241777_f64) - t412
-            + t420 + t449 + t478 + t507 + t536;
-        let t569 = t413 - t412 + t420 + t449 + t478 + t507 + t536;
-        let t570 = t153 * (t333 + t336 + t348 + t359 + t372 + t382 + t395);
-        let t571 = t3 + t334 + t339 + t345 + t346 + t351 + t355 + t356 + t357 + t362
-            - t368 + t369 - t370 + t375 + t378 + t379 + t380 + t385 + t391 + t392 - t393
-            + t398 + t404 + t405 + t406 - t570;
-        let t572 = t333 - nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t336
-            + t348 + t359 + t372 + t382 + t395;
-        let t573 = t336 + t348 + t359 + t372 + t382 + t395;
-        let t574 = t413 + t420 + t449 + t478 + t507 + t536;
-        let t575 = t4 * t161 + t421 + t450 + t479 + t508 + t537;
-        let t576 = t66 * t67 * t414 - t66 * t68 * t415 + t63 * t416 - t335 * t159 * t160
-            + t431 - t432 + t433 - t445 + t460 + t461 - t462 - t474 + t489 + t490 + t491
-            - t503 + t518 + t519 - t520 - t532 + t547 - t548 - t549 - t561;
-        let t577 = t65
-            * (t436 - t68 * t414 - t67 * t415 - t335 * t160 * t161 - t434 - t435 - t446
-                - t463 + t464 - t465 - t475 + t492 + t493 + t494 - t504 + t521 + t522
-                - t523 - t533 + t550 - t551 - t552 - t563);
-        let t578 = t63
-            * (t441 - t68 * t417 - t67 * t418 - t335 * t159 * t161 - t440 + t442 - t448
-                - t469 + t470 - t471 - t477 + t498 + t499 + t500 - t506 + t527 + t528
-                - t529 - t535 + t556 + t557 + t558 - t566);
-        let t579 = t60 * t65 * t573;
-        let t580 = t60 * t63 * t574;
-        let t581 = t578 - t577 - t579 + t580;
-        let t582 = t63 * t575 - nalgebra::convert::<f64, T>(5.94509_f64) * t63;
-        let t583 = t65 * t575 - nalgebra::convert::<f64, T>(5.94509_f64) * t65;
-        let t584 = t70 * t66 * t67 * t68 - t66 * t68 * t75;
-        let t585 = t63 * t68 * t75 - t67 * t74;
-        let t586 = t66 * t68 * t74 - t69 * t63 * t66 * t68 * t68;
-        let t587 = nalgebra::convert::<f64, T>(10.129999999999999_f64);
-        let t588 = t348 + t359 + t372 + t382 + t395;
-        let t589 = t420 + t449 + t478 + t507 + t536;
-        let t590 = t421 + t450 + t479 + t508 + t537;
-        let t591 = t431 - t432 + t433 - t445 + t460 + t461 - t462 - t474 + t489 + t490
-            + t491 - t503 + t518 + t519 - t520 - t532 + t547 - t548 - t549 - t561;
-        let t592 = t436 - t434 - t435 - t446 - t463 + t464 - t465 - t475 + t492 + t493
-            + t494 - t504 + t521 + t522 - t523 - t533 + t550 - t551 - t552 - t563;
-        let t593 = t441 - t440 + t442 - t448 - t469 + t470 - t471 - t477 + t498 + t499
-            + t500 - t506 + t527 + t528 - t529 - t535 + t556 + t557 + t558 - t566;
-        let t594 = t63 * t68 * t592;
-        let t595 = t66 * t68 * t593;
-        let t596 = t67
-            * (t351 + t355 + t356 + t357 + t362 - t368 + t369 - t370 + t375 + t378 + t379
-                + t380 + t385 + t391 + t392 - t393 + t398 + t404 + t405 + t406);
-        let t597 = t585 * t588;
-        let t598 = t584 * t589;
-        let t599 = t63 * t68
-            * (t428 + t429 + t430 + t444 + t457 + t458 + t459 + t473 + t486 - t487 + t488
-                + t502 + t515 + t516 + t517 + t531 + t544 + t545 - t546 + t560)
-            + t66 * t68 * t591 + t67 * t592 + t586 * t589 - t585 * t590;
+        let t546 = t135 * t534;
+        let t547 = t117 * t535;
+        let t548 = t136 * t533;
+        let t549 = t137 * t534;
+        let t550 = t119 * t535;
+        let t551 = t295 * t295;
+        let t552 = t47 * (t389 + t551);
+        let t553 = t387 * t293 * t294;
+        let t554 = t539 - t540 - t541 - t553;
+        let t555 = t387 * t293 * t295;
+        let t556 = t542 - t543 - t544 - t555;
+        let t557 = t47 * (t390 + t551);
+        let t558 = t387 * t294 * t295;
+        let t559 = t548 + t549 + t550 - t558;
+        let t560 = t405 - nalgebra::convert::<f64, T>(0.0036234897721241777_f64) - t404
+            + t412 + t441 + t470 + t499 + t528;
+        let t561 = t405 - t404 + t412 + t441 + t470 + t499 + t528;
+        let t562 = t146 * (t326 + t329 + t341 + t352 + t365 + t375 + t388);
+        let t563 = t3 + t327 + t332 + t338 + t339 + t344 + t348 + t349 + t350 + t355
+            - t361 + t362 - t363 + t368 + t371 + t372 + t373 + t378 + t384 + t385 - t386
+            + t391 + t397 + t398 + t399 - t562;
+        let t564 = t326 - nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t329
+            + t341 + t352 + t365 + t375 + t388;
+        let t565 = t329 + t341 + t352 + t365 + t375 + t388;
+        let t566 = t405 + t412 + t441 + t470 + t499 + t528;
+        let t567 = t4 * t154 + t413 + t442 + t471 + t500 + t529;
+        let t568 = t65 * t66.1 * t406 - t65 * t66.0 * t407 + t62 * t408
+            - t328 * t152 * t153 + t423 - t424 + t425 - t437 + t452 + t453 - t454 - t466
+            + t481 + t482 + t483 - t495 + t510 + t511 - t512 - t524 + t539 - t540 - t541
+            - t553;
+        let t569 = t64
+            * (t428 - t66.0 * t406 - t66.1 * t407 - t328 * t153 * t154 - t426 - t427
+                - t438 - t455 + t456 - t457 - t467 + t484 + t485 + t486 - t496 + t513
+                + t514 - t515 - t525 + t542 - t543 - t544 - t555);
+        let t570 = t62
+            * (t433 - t66.0 * t409 - t66.1 * t410 - t328 * t152 * t154 - t432 + t434
+                - t440 - t461 + t462 - t463 - t469 + t490 + t491 + t492 - t498 + t519
+                + t520 - t521 - t527 + t548 + t549 + t550 - t558);
+        let t571 = t60 * t64 * t565;
+        let t572 = t60 * t62 * t566;
+        let t573 = t570 - t569 - t571 + t572;
+        let t574 = t62 * t567 - nalgebra::convert::<f64, T>(5.94509_f64) * t62;
+        let t575 = t64 * t567 - nalgebra::convert::<f64, T>(5.94509_f64) * t64;
+        let t576 = t68 * t65 * t66.1 * t66.0 - t65 * t66.0 * t73;
+        let t577 = t62 * t66.0 * t73 - t66.1 * t72;
+        let t578 = t65 * t66.0 * t72 - t67 * t62 * t65 * t66.0 * t66.0;
+        let t579 = nalgebra::convert::<f64, T>(10.129999999999999_f64);
+        let t580 = t341 + t352 + t365 + t375 + t388;
+        let t581 = t412 + t441 + t470 + t499 + t528;
+        let t582 = t413 + t442 + t471 + t500 + t529;
+        let t583 = t423 - t424 + t425 - t437 + t452 + t453 - t454 - t466 + t481 + t482
+            + t483 - t495 + t510 + t511 - t512 - t524 + t539 - t540 - t541 - t553;
+        let t584 = t428 - t426 - t427 - t438 - t455 + t456 - t457 - t467 + t484 + t485
+            + t486 - t496 + t513 + t514 - t515 - t525 + t542 - t543 - t544 - t555;
         (
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
+            t558,
+            t559,
             t560,
             t561,
             t562,
@@ -14850,24 +14793,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t582,
             t583,
             t584,
-            t585,
-            t586,
-            t587,
-            t588,
-            t589,
-            t590,
-            t591,
-            t592,
-            t593,
-            t594,
-            t595,
-            t596,
-            t597,
-            t598,
-            t599,
         )
     };
     let (
+        t585,
+        t586,
+        t587,
+        t588,
+        t589,
+        t590,
+        t591,
+        t592,
+        t593,
+        t594,
+        t595,
+        t596,
+        t597,
+        t598,
+        t599,
         t600,
         t601,
         t602,
@@ -14892,85 +14835,84 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t621,
         t622,
         t623,
-        t624,
-        t625,
-        t626,
-        t627,
-        t628,
-        t629,
-        t630,
-        t631,
-        t632,
-        t633,
-        t634,
-        t635,
-        t636,
-        t637,
-        t638,
-        t639,
     ) = {
-        let t600 = t63 * t68 * t591
-            + t66 * t68
-                * (t437 + t438 + t439 + t447 + t466 + t467 - t468 + t476 + t495 + t496
-                    + t497 + t505 + t524 + t525 - t526 + t534 + t553 + t554 + t555
-                    + t565) + t67 * t593 + t584 * t590 - t586 * t588;
-        let t601 = t594 + t595 + t596 + t597 - t598;
-        let t602 = t587 * t584 - ((t67 * t589 - t66 * t68 * t590));
-        let t603 = t587 * t585 - ((t63 * t68 * t590 - t67 * t588));
-        let t604 = t587 * t586 - ((t66 * t68 * t588 - t63 * t68 * t589));
-        let t605 = t68 * t77 * t88 - t81 * t89;
-        let t606 = t79 * t89 + t68 * t77 * t87;
-        let t607 = t81 * t87 + t79 * t88;
-        let t608 = nalgebra::convert::<f64, T>(7.7299999999999995_f64);
-        let t609 = t359 + t372 + t382 + t395;
-        let t610 = t449 + t478 + t507 + t536;
-        let t611 = t450 + t479 + t508 + t537;
-        let t612 = t460 + t461 - t462 - t474 + t489 + t490 + t491 - t503 + t518 + t519
-            - t520 - t532 + t547 - t548 - t549 - t561;
-        let t613 = t464 - t463 - t465 - t475 + t492 + t493 + t494 - t504 + t521 + t522
-            - t523 - t533 + t550 - t551 - t552 - t563;
-        let t614 = t470 - t469 - t471 - t477 + t498 + t499 + t500 - t506 + t527 + t528
-            - t529 - t535 + t556 + t557 + t558 - t566;
-        let t615 = t79 * t613;
-        let t616 = t81 * t614;
-        let t617 = t68 * t77
-            * (t362 - t368 + t369 - t370 + t375 + t378 + t379 + t380 + t385 + t391 + t392
-                - t393 + t398 + t404 + t405 + t406);
-        let t618 = t606 * t609;
-        let t619 = t605 * t610;
-        let t620 = t81 * t612
-            - t79
-                * (t457 + t458 + t459 + t473 + t486 - t487 + t488 + t502 + t515 + t516
-                    + t517 + t531 + t544 + t545 - t546 + t560) + t68 * t77 * t613
-            + t607 * t610 + t606 * t611;
-        let t621 = t81
-            * (t466 + t467 - t468 + t476 + t495 + t496 + t497 + t505 + t524 + t525 - t526
-                + t534 + t553 + t554 + t555 + t565) - t79 * t612 + t68 * t77 * t614
-            + t605 * t611 - t607 * t609;
-        let t622 = t616 - t615 + t617 - t618 - t619;
-        let t623 = t608 * t605 - ((t68 * t77 * t610 - t81 * t611));
-        let t624 = (t79 * t611 + t68 * t77 * t609) - t608 * t606;
-        let t625 = t608 * t607 - ((t81 * t609 + t79 * t610));
-        let t626 = t97 * t106 - t95 * t107;
-        let t627 = t93 * t107 - t97 * t105;
-        let t628 = t95 * t105 - t93 * t106;
-        let t629 = nalgebra::convert::<f64, T>(5.13_f64);
-        let t630 = t372 + t382 + t395;
-        let t631 = t478 + t507 + t536;
-        let t632 = t479 + t508 + t537;
-        let t633 = t489 + t490 + t491 - t503 + t518 + t519 - t520 - t532 + t547 - t548
-            - t549 - t561;
-        let t634 = t492 + t493 + t494 - t504 + t521 + t522 - t523 - t533 + t550 - t551
-            - t552 - t563;
-        let t635 = t498 + t499 + t500 - t506 + t527 + t528 - t529 - t535 + t556 + t557
-            + t558 - t566;
-        let t636 = t93 * t634;
-        let t637 = t95 * t635;
-        let t638 = t97
-            * (t375 + t378 + t379 + t380 + t385 + t391 + t392 - t393 + t398 + t404 + t405
-                + t406);
-        let t639 = t627 * t630;
+        let t585 = t433 - t432 + t434 - t440 - t461 + t462 - t463 - t469 + t490 + t491
+            + t492 - t498 + t519 + t520 - t521 - t527 + t548 + t549 + t550 - t558;
+        let t586 = t62 * t66.0 * t584;
+        let t587 = t65 * t66.0 * t585;
+        let t588 = t66.1
+            * (t344 + t348 + t349 + t350 + t355 - t361 + t362 - t363 + t368 + t371 + t372
+                + t373 + t378 + t384 + t385 - t386 + t391 + t397 + t398 + t399);
+        let t589 = t577 * t580;
+        let t590 = t576 * t581;
+        let t591 = t62 * t66.0
+            * (t420 + t421 + t422 + t436 + t449 + t450 + t451 + t465 + t478 - t479 + t480
+                + t494 + t507 + t508 + t509 + t523 + t536 + t537 - t538 + t552)
+            + t65 * t66.0 * t583 + t66.1 * t584 + t578 * t581 - t577 * t582;
+        let t592 = t62 * t66.0 * t583
+            + t65 * t66.0
+                * (t429 + t430 + t431 + t439 + t458 + t459 - t460 + t468 + t487 + t488
+                    + t489 + t497 + t516 + t517 - t518 + t526 + t545 + t546 + t547
+                    + t557) + t66.1 * t585 + t576 * t582 - t578 * t580;
+        let t593 = t586 + t587 + t588 + t589 - t590;
+        let t594 = t579 * t576 - ((t66.1 * t581 - t65 * t66.0 * t582));
+        let t595 = t579 * t577 - ((t62 * t66.0 * t582 - t66.1 * t580));
+        let t596 = t579 * t578 - ((t65 * t66.0 * t580 - t62 * t66.0 * t581));
+        let t597 = t66.0 * t74.0 * t85 - t78 * t86;
+        let t598 = t76 * t86 + t66.0 * t74.0 * t84;
+        let t599 = t78 * t84 + t76 * t85;
+        let t600 = nalgebra::convert::<f64, T>(7.7299999999999995_f64);
+        let t601 = t352 + t365 + t375 + t388;
+        let t602 = t441 + t470 + t499 + t528;
+        let t603 = t442 + t471 + t500 + t529;
+        let t604 = t452 + t453 - t454 - t466 + t481 + t482 + t483 - t495 + t510 + t511
+            - t512 - t524 + t539 - t540 - t541 - t553;
+        let t605 = t456 - t455 - t457 - t467 + t484 + t485 + t486 - t496 + t513 + t514
+            - t515 - t525 + t542 - t543 - t544 - t555;
+        let t606 = t462 - t461 - t463 - t469 + t490 + t491 + t492 - t498 + t519 + t520
+            - t521 - t527 + t548 + t549 + t550 - t558;
+        let t607 = t76 * t605;
+        let t608 = t78 * t606;
+        let t609 = t66.0 * t74.0
+            * (t355 - t361 + t362 - t363 + t368 + t371 + t372 + t373 + t378 + t384 + t385
+                - t386 + t391 + t397 + t398 + t399);
+        let t610 = t598 * t601;
+        let t611 = t597 * t602;
+        let t612 = t78 * t604
+            - t76
+                * (t449 + t450 + t451 + t465 + t478 - t479 + t480 + t494 + t507 + t508
+                    + t509 + t523 + t536 + t537 - t538 + t552) + t66.0 * t74.0 * t605
+            + t599 * t602 + t598 * t603;
+        let t613 = t78
+            * (t458 + t459 - t460 + t468 + t487 + t488 + t489 + t497 + t516 + t517 - t518
+                + t526 + t545 + t546 + t547 + t557) - t76 * t604 + t66.0 * t74.0 * t606
+            + t597 * t603 - t599 * t601;
+        let t614 = t608 - t607 + t609 - t610 - t611;
+        let t615 = t600 * t597 - ((t66.0 * t74.0 * t602 - t78 * t603));
+        let t616 = (t76 * t603 + t66.0 * t74.0 * t601) - t600 * t598;
+        let t617 = t600 * t599 - ((t78 * t601 + t76 * t602));
+        let t618 = t93 * t102 - t91 * t103;
+        let t619 = t89 * t103 - t93 * t101;
+        let t620 = t91 * t101 - t89 * t102;
+        let t621 = nalgebra::convert::<f64, T>(5.13_f64);
+        let t622 = t365 + t375 + t388;
+        let t623 = t470 + t499 + t528;
         (
+            t585,
+            t586,
+            t587,
+            t588,
+            t589,
+            t590,
+            t591,
+            t592,
+            t593,
+            t594,
+            t595,
+            t596,
+            t597,
+            t598,
+            t599,
             t600,
             t601,
             t602,
@@ -14995,25 +14937,25 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t621,
             t622,
             t623,
-            t624,
-            t625,
-            t626,
-            t627,
-            t628,
-            t629,
-            t630,
-            t631,
-            t632,
-            t633,
-            t634,
-            t635,
-            t636,
-            t637,
-            t638,
-            t639,
         )
     };
     let (
+        t624,
+        t625,
+        t626,
+        t627,
+        t628,
+        t629,
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
+        t637,
+        t638,
+        t639,
         t640,
         t641,
         t642,
@@ -15037,75 +14979,76 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t660,
         t661,
         t662,
-        t663,
-        t664,
-        t665,
-        t666,
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
     ) = {
-        let t640 = t626 * t631;
-        let t641 = t93
-            * (t486 - t487 + t488 + t502 + t515 + t516 + t517 + t531 + t544 + t545 - t546
-                + t560) + t95 * t633 + t97 * t634 + t628 * t631 - t627 * t632;
-        let t642 = t93 * t633
-            + t95
-                * (t495 + t496 + t497 + t505 + t524 + t525 - t526 + t534 + t553 + t554
-                    + t555 + t565) + t97 * t635 + t626 * t632 - t628 * t630;
-        let t643 = t636 + t637 + t638 + t639 - t640;
-        let t644 = t629 * t626 - ((t97 * t631 - t95 * t632));
-        let t645 = t629 * t627 - ((t93 * t632 - t97 * t630));
-        let t646 = t629 * t628 - ((t95 * t630 - t93 * t631));
-        let t647 = t106 * t115 - t107 * t113;
-        let t648 = t107 * t111 + t105 * t115;
-        let t649 = t105 * t113 + t106 * t111;
-        let t650 = nalgebra::convert::<f64, T>(3.23_f64);
-        let t651 = t382 + t395;
-        let t652 = t507 + t536;
-        let t653 = t508 + t537;
-        let t654 = t518 + t519 - t520 - t532 + t547 - t548 - t549 - t561;
-        let t655 = t521 + t522 - t523 - t533 + t550 - t551 - t552 - t563;
-        let t656 = t527 + t528 - t529 - t535 + t556 + t557 + t558 - t566;
-        let t657 = t111 * t655;
-        let t658 = t113 * t656;
-        let t659 = t115 * (t385 + t391 + t392 - t393 + t398 + t404 + t405 + t406);
-        let t660 = t648 * t651;
-        let t661 = t647 * t652;
-        let t662 = t113 * t654
-            - t111 * (t515 + t516 + t517 + t531 + t544 + t545 - t546 + t560)
-            + t115 * t655 + t649 * t652 + t648 * t653;
-        let t663 = t113 * (t524 + t525 - t526 + t534 + t553 + t554 + t555 + t565)
-            - t111 * t654 + t115 * t656 + t647 * t653 - t649 * t651;
-        let t664 = t658 - t657 + t659 - t660 - t661;
-        let t665 = t650 * t647 - ((t115 * t652 - t113 * t653));
-        let t666 = (t111 * t653 + t115 * t651) - t650 * t648;
-        let t667 = t650 * t649 - ((t113 * t651 + t111 * t652));
-        let t668 = t123 * t136 - t125 * t135;
-        let t669 = t125 * t134 - t121 * t136;
-        let t670 = t121 * t135 - t123 * t134;
-        let t671 = t121 * t564;
-        let t672 = t123 * t567;
-        let t673 = t125 * (t398 + t404 + t405 + t406);
-        let t674 = t47 * t300 * t669;
-        let t675 = t394 * t301 * t668;
-        let t676 = t47 * t301 * t670 - t121 * (t544 + t545 - t546 + t560) - t123 * t562
-            - t125 * t564 - t394 * t302 * t669;
-        let t677 = t47 * t302 * t668 - t121 * t562 - t123 * (t553 + t554 + t555 + t565)
-            - t125 * t567 - t394 * t300 * t670;
-        let t678 = t674 - t671 - t672 - t673 - t675;
-        let t679 = t47 * t668 - ((t47 * t123 * t302 - t394 * t125 * t301));
+        let t624 = t471 + t500 + t529;
+        let t625 = t481 + t482 + t483 - t495 + t510 + t511 - t512 - t524 + t539 - t540
+            - t541 - t553;
+        let t626 = t484 + t485 + t486 - t496 + t513 + t514 - t515 - t525 + t542 - t543
+            - t544 - t555;
+        let t627 = t490 + t491 + t492 - t498 + t519 + t520 - t521 - t527 + t548 + t549
+            + t550 - t558;
+        let t628 = t89 * t626;
+        let t629 = t91 * t627;
+        let t630 = t93
+            * (t368 + t371 + t372 + t373 + t378 + t384 + t385 - t386 + t391 + t397 + t398
+                + t399);
+        let t631 = t619 * t622;
+        let t632 = t618 * t623;
+        let t633 = t89
+            * (t478 - t479 + t480 + t494 + t507 + t508 + t509 + t523 + t536 + t537 - t538
+                + t552) + t91 * t625 + t93 * t626 + t620 * t623 - t619 * t624;
+        let t634 = t89 * t625
+            + t91
+                * (t487 + t488 + t489 + t497 + t516 + t517 - t518 + t526 + t545 + t546
+                    + t547 + t557) + t93 * t627 + t618 * t624 - t620 * t622;
+        let t635 = t628 + t629 + t630 + t631 - t632;
+        let t636 = t621 * t618 - ((t93 * t623 - t91 * t624));
+        let t637 = t621 * t619 - ((t89 * t624 - t93 * t622));
+        let t638 = t621 * t620 - ((t91 * t622 - t89 * t623));
+        let t639 = t102 * t110 - t103 * t108;
+        let t640 = t103 * t106 + t101 * t110;
+        let t641 = t101 * t108 + t102 * t106;
+        let t642 = nalgebra::convert::<f64, T>(3.23_f64);
+        let t643 = t375 + t388;
+        let t644 = t499 + t528;
+        let t645 = t500 + t529;
+        let t646 = t510 + t511 - t512 - t524 + t539 - t540 - t541 - t553;
+        let t647 = t513 + t514 - t515 - t525 + t542 - t543 - t544 - t555;
+        let t648 = t519 + t520 - t521 - t527 + t548 + t549 + t550 - t558;
+        let t649 = t106 * t647;
+        let t650 = t108 * t648;
+        let t651 = t110 * (t378 + t384 + t385 - t386 + t391 + t397 + t398 + t399);
+        let t652 = t640 * t643;
+        let t653 = t639 * t644;
+        let t654 = t108 * t646
+            - t106 * (t507 + t508 + t509 + t523 + t536 + t537 - t538 + t552)
+            + t110 * t647 + t641 * t644 + t640 * t645;
+        let t655 = t108 * (t516 + t517 - t518 + t526 + t545 + t546 + t547 + t557)
+            - t106 * t646 + t110 * t648 + t639 * t645 - t641 * t643;
+        let t656 = t650 - t649 + t651 - t652 - t653;
+        let t657 = t642 * t639 - ((t110 * t644 - t108 * t645));
+        let t658 = (t106 * t645 + t110 * t643) - t642 * t640;
+        let t659 = t642 * t641 - ((t108 * t643 + t106 * t644));
+        let t660 = t117 * t130 - t119 * t129;
+        let t661 = t119 * t128 - t115 * t130;
+        let t662 = t115 * t129 - t117 * t128;
         (
+            t624,
+            t625,
+            t626,
+            t627,
+            t628,
+            t629,
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
+            t637,
+            t638,
+            t639,
             t640,
             t641,
             t642,
@@ -15129,26 +15072,26 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t660,
             t661,
             t662,
-            t663,
-            t664,
-            t665,
-            t666,
-            t667,
-            t668,
-            t669,
-            t670,
-            t671,
-            t672,
-            t673,
-            t674,
-            t675,
-            t676,
-            t677,
-            t678,
-            t679,
         )
     };
     let (
+        t663,
+        t664,
+        t665,
+        t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
         t680,
         t681,
         t682,
@@ -15171,81 +15114,75 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t699,
         t700,
         t701,
-        t702,
-        t703,
-        t704,
-        t705,
-        t706,
-        t707,
-        t708,
-        t709,
-        t710,
-        t711,
-        t712,
-        t713,
-        t714,
-        t715,
-        t716,
-        t717,
-        t718,
-        t719,
     ) = {
-        let t680 = t47 * t669 - ((t47 * t125 * t300 - t394 * t121 * t302));
-        let t681 = t47 * t670 - ((t47 * t121 * t301 - t394 * t123 * t300));
-        let t682 = t409 * t410 + t408 * t568;
-        let t683 = t408 * t410 - t409 * t568;
-        let t684 = t408 * t569 + t409 * t572;
-        let t685 = t408 * t572 - t409 * t569;
-        let t686 = t408 * t582 - t409 * t583;
-        let t687 = t409 * t582 + t408 * t583;
-        let t688 = t578 - t577 - t579 + t580 - t153 * t583;
-        let t689 = t408 * t602 - t409 * t603;
-        let t690 = t409 * t602 + t408 * t603;
-        let t691 = t594 + t595 + t596 + t597 - t598 - t153 * t603;
-        let t692 = t63 * t600 - t65 * t599 - t154 * t63 * t602 - t60 * t65 * t603
-            + t59 * t63 * t604;
-        let t693 = t408 * t623 - t409 * t624;
-        let t694 = t409 * t623 + t408 * t624;
-        let t695 = t616 - t615 + t617 - t618 - t619 - t153 * t624;
-        let t696 = t63 * t621 - t65 * t620 - t154 * t63 * t623 - t60 * t65 * t624
-            + t59 * t63 * t625;
-        let t697 = t63 * t68 * t620 + t66 * t68 * t621 + t67 * t622 + t584 * t623
-            + t585 * t624 + t586 * t625;
-        let t698 = t408 * t644 - t409 * t645;
-        let t699 = t409 * t644 + t408 * t645;
-        let t700 = t636 + t637 + t638 + t639 - t640 - t153 * t645;
-        let t701 = t63 * t642 - t65 * t641 - t154 * t63 * t644 - t60 * t65 * t645
-            + t59 * t63 * t646;
-        let t702 = t63 * t68 * t641 + t66 * t68 * t642 + t67 * t643 + t584 * t644
-            + t585 * t645 + t586 * t646;
-        let t703 = t81 * t642 - t79 * t641 + t68 * t77 * t643 + t605 * t644 - t606 * t645
-            + t607 * t646;
-        let t704 = t408 * t665 - t409 * t666;
-        let t705 = t409 * t665 + t408 * t666;
-        let t706 = t658 - t657 + t659 - t660 - t661 - t153 * t666;
-        let t707 = t63 * t663 - t65 * t662 - t154 * t63 * t665 - t60 * t65 * t666
-            + t59 * t63 * t667;
-        let t708 = t63 * t68 * t662 + t66 * t68 * t663 + t67 * t664 + t584 * t665
-            + t585 * t666 + t586 * t667;
-        let t709 = t81 * t663 - t79 * t662 + t68 * t77 * t664 + t605 * t665 - t606 * t666
-            + t607 * t667;
-        let t710 = t93 * t662 + t95 * t663 + t97 * t664 + t626 * t665 + t627 * t666
-            + t628 * t667;
-        let t711 = t408 * t679 - t409 * t680;
-        let t712 = t409 * t679 + t408 * t680;
-        let t713 = t674 - t671 - t672 - t673 - t675 - t153 * t680;
-        let t714 = t63 * t677 - t65 * t676 - t154 * t63 * t679 - t60 * t65 * t680
-            + t59 * t63 * t681;
-        let t715 = t63 * t68 * t676 + t66 * t68 * t677 + t67 * t678 + t584 * t679
-            + t585 * t680 + t586 * t681;
-        let t716 = t81 * t677 - t79 * t676 + t68 * t77 * t678 + t605 * t679 - t606 * t680
-            + t607 * t681;
-        let t717 = t93 * t676 + t95 * t677 + t97 * t678 + t626 * t679 + t627 * t680
-            + t628 * t681;
-        let t718 = t113 * t677 - t111 * t676 + t115 * t678 + t647 * t679 - t648 * t680
-            + t649 * t681;
-        let t719 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+        let t663 = t115 * t556;
+        let t664 = t117 * t559;
+        let t665 = t119 * (t391 + t397 + t398 + t399);
+        let t666 = t47 * t293 * t661;
+        let t667 = t387 * t294 * t660;
+        let t668 = t47 * t294 * t662 - t115 * (t536 + t537 - t538 + t552) - t117 * t554
+            - t119 * t556 - t387 * t295 * t661;
+        let t669 = t47 * t295 * t660 - t115 * t554 - t117 * (t545 + t546 + t547 + t557)
+            - t119 * t559 - t387 * t293 * t662;
+        let t670 = t666 - t663 - t664 - t665 - t667;
+        let t671 = t47 * t660 - ((t47 * t117 * t295 - t387 * t119 * t294));
+        let t672 = t47 * t661 - ((t47 * t119 * t293 - t387 * t115 * t295));
+        let t673 = t47 * t662 - ((t47 * t115 * t294 - t387 * t117 * t293));
+        let t674 = t401.0 * t402 + t401.1 * t560;
+        let t675 = t401.1 * t402 - t401.0 * t560;
+        let t676 = t401.1 * t561 + t401.0 * t564;
+        let t677 = t401.1 * t564 - t401.0 * t561;
+        let t678 = t401.1 * t574 - t401.0 * t575;
+        let t679 = t401.0 * t574 + t401.1 * t575;
+        let t680 = t570 - t569 - t571 + t572 - t146 * t575;
+        let t681 = t401.1 * t594 - t401.0 * t595;
+        let t682 = t401.0 * t594 + t401.1 * t595;
+        let t683 = t586 + t587 + t588 + t589 - t590 - t146 * t595;
+        let t684 = t62 * t592 - t64 * t591 - t147 * t62 * t594 - t60 * t64 * t595
+            + t59 * t62 * t596;
+        let t685 = t401.1 * t615 - t401.0 * t616;
+        let t686 = t401.0 * t615 + t401.1 * t616;
+        let t687 = t608 - t607 + t609 - t610 - t611 - t146 * t616;
+        let t688 = t62 * t613 - t64 * t612 - t147 * t62 * t615 - t60 * t64 * t616
+            + t59 * t62 * t617;
+        let t689 = t62 * t66.0 * t612 + t65 * t66.0 * t613 + t66.1 * t614 + t576 * t615
+            + t577 * t616 + t578 * t617;
+        let t690 = t401.1 * t636 - t401.0 * t637;
+        let t691 = t401.0 * t636 + t401.1 * t637;
+        let t692 = t628 + t629 + t630 + t631 - t632 - t146 * t637;
+        let t693 = t62 * t634 - t64 * t633 - t147 * t62 * t636 - t60 * t64 * t637
+            + t59 * t62 * t638;
+        let t694 = t62 * t66.0 * t633 + t65 * t66.0 * t634 + t66.1 * t635 + t576 * t636
+            + t577 * t637 + t578 * t638;
+        let t695 = t78 * t634 - t76 * t633 + t66.0 * t74.0 * t635 + t597 * t636
+            - t598 * t637 + t599 * t638;
+        let t696 = t401.1 * t657 - t401.0 * t658;
+        let t697 = t401.0 * t657 + t401.1 * t658;
+        let t698 = t650 - t649 + t651 - t652 - t653 - t146 * t658;
+        let t699 = t62 * t655 - t64 * t654 - t147 * t62 * t657 - t60 * t64 * t658
+            + t59 * t62 * t659;
+        let t700 = t62 * t66.0 * t654 + t65 * t66.0 * t655 + t66.1 * t656 + t576 * t657
+            + t577 * t658 + t578 * t659;
+        let t701 = t78 * t655 - t76 * t654 + t66.0 * t74.0 * t656 + t597 * t657
+            - t598 * t658 + t599 * t659;
         (
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
             t680,
             t681,
             t682,
@@ -15268,27 +15205,27 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t699,
             t700,
             t701,
-            t702,
-            t703,
-            t704,
-            t705,
-            t706,
-            t707,
-            t708,
-            t709,
-            t710,
-            t711,
-            t712,
-            t713,
-            t714,
-            t715,
-            t716,
-            t717,
-            t718,
-            t719,
         )
     };
     let (
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+        t712,
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
         t720,
         t721,
         t722,
@@ -15310,67 +15247,71 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t738,
         t739,
         t740,
-        t741,
-        t742,
-        t743,
-        t744,
-        t745,
-        t746,
-        t747,
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
-        t754,
-        t755,
-        t756,
-        t757,
-        t758,
-        t759,
     ) = {
-        let t720 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t721 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t722 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t723 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t724 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t725 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t726 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t727 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t728 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t729 = t408 * t408;
-        let t730 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
-        let t731 = t409 * t409;
-        let t732 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
-        let t733 = t408 * (t407 + t730 * t729) + t730 * t408 * t731;
-        let t734 = t730 * t409 * t729 + t409 * (t407 + t730 * t731);
-        let t735 = t409 * t683 - t408 * t682;
-        let t736 = t409 * t685 - t408 * t684;
-        let t737 = t408 * t686 + t409 * t687;
-        let t738 = t408 * t689 + t409 * t690;
-        let t739 = t408 * t693 + t409 * t694;
-        let t740 = t408 * t698 + t409 * t699;
-        let t741 = t408 * t704 + t409 * t705;
-        let t742 = t408 * t711 + t409 * t712;
-        let t743 = t64 * nu[2] * t62 + t57 * nu[2] * t61;
-        let t744 = t58 * nu[2] * t62 - t64 * nu[2] * t61;
-        let t745 = t152 * t743;
-        let t746 = t745 + nu[1] * t151;
-        let t747 = t152 * nu[1] * t63 - t1 * t744;
-        let t748 = t745 + t152 * nu[1] * t65;
-        let t749 = t0 * t747;
-        let t750 = t152 * t63 * t746;
-        let t751 = t151 * t747;
-        let t752 = t1 * t65 * t747;
-        let t753 = t152 * t63 * t748;
-        let t754 = t56 * nu[2] * t61 - t57 * nu[2] * t62;
-        let t755 = t155 * t68 * t743;
-        let t756 = t155 * nu[3] * t63 * t67;
-        let t757 = t5 * t744;
-        let t758 = t155 * t68 * t754 + t155 * nu[3] * t66 * t67 - t5 * t743;
-        let t759 = t758;
+        let t702 = t89 * t654 + t91 * t655 + t93 * t656 + t618 * t657 + t619 * t658
+            + t620 * t659;
+        let t703 = t401.1 * t671 - t401.0 * t672;
+        let t704 = t401.0 * t671 + t401.1 * t672;
+        let t705 = t666 - t663 - t664 - t665 - t667 - t146 * t672;
+        let t706 = t62 * t669 - t64 * t668 - t147 * t62 * t671 - t60 * t64 * t672
+            + t59 * t62 * t673;
+        let t707 = t62 * t66.0 * t668 + t65 * t66.0 * t669 + t66.1 * t670 + t576 * t671
+            + t577 * t672 + t578 * t673;
+        let t708 = t78 * t669 - t76 * t668 + t66.0 * t74.0 * t670 + t597 * t671
+            - t598 * t672 + t599 * t673;
+        let t709 = t89 * t668 + t91 * t669 + t93 * t670 + t618 * t671 + t619 * t672
+            + t620 * t673;
+        let t710 = t108 * t669 - t106 * t668 + t110 * t670 + t639 * t671 - t640 * t672
+            + t641 * t673;
+        let t711 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+        let t712 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t713 = nalgebra::convert::<f64, T>(0.0159837_f64);
+        let t714 = nalgebra::convert::<f64, T>(0.000205751_f64);
+        let t715 = nalgebra::convert::<f64, T>(0.00833753_f64);
+        let t716 = nalgebra::convert::<f64, T>(0.0145784_f64);
+        let t717 = nalgebra::convert::<f64, T>(0.0295119_f64);
+        let t718 = nalgebra::convert::<f64, T>(0.00019629_f64);
+        let t719 = nalgebra::convert::<f64, T>(0.00881481_f64);
+        let t720 = nalgebra::convert::<f64, T>(0.00423096_f64);
+        let t721 = t401.1 * t401.1;
+        let t722 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
+        let t723 = t401.0 * t401.0;
+        let t724 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
+        let t725 = t401.1 * (t400 + t722 * t721) + t722 * t401.1 * t723;
+        let t726 = t722 * t401.0 * t721 + t401.0 * (t400 + t722 * t723);
+        let t727 = t401.0 * t675 - t401.1 * t674;
+        let t728 = t401.0 * t677 - t401.1 * t676;
+        let t729 = t401.1 * t678 + t401.0 * t679;
+        let t730 = t401.1 * t681 + t401.0 * t682;
+        let t731 = t401.1 * t685 + t401.0 * t686;
+        let t732 = t401.1 * t690 + t401.0 * t691;
+        let t733 = t401.1 * t696 + t401.0 * t697;
+        let t734 = t401.1 * t703 + t401.0 * t704;
+        let t735 = t63 * nu[2] * t61.0 + t57 * nu[2] * t61.1;
+        let t736 = t58 * nu[2] * t61.0 - t63 * nu[2] * t61.1;
+        let t737 = t145 * t735;
+        let t738 = t737 + nu[1] * t144;
+        let t739 = t145 * nu[1] * t62 - t1 * t736;
+        let t740 = t737 + t145 * nu[1] * t64;
         (
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+            t712,
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
             t720,
             t721,
             t722,
@@ -15392,28 +15333,28 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t738,
             t739,
             t740,
-            t741,
-            t742,
-            t743,
-            t744,
-            t745,
-            t746,
-            t747,
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
-            t754,
-            t755,
-            t756,
-            t757,
-            t758,
-            t759,
         )
     };
     let (
+        t741,
+        t742,
+        t743,
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
+        t754,
+        t755,
+        t756,
+        t757,
+        t758,
+        t759,
         t760,
         t761,
         t762,
@@ -15434,101 +15375,68 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t777,
         t778,
         t779,
-        t780,
-        t781,
-        t782,
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
-        t791,
-        t792,
-        t793,
-        t794,
-        t795,
-        t796,
-        t797,
-        t798,
-        t799,
     ) = {
-        let t760 = t759 + nu[1] * t160;
-        let t761 = t756 - t755 + t757 - nu[1] * t159;
-        let t762 = t759 + nu[1] * t158;
-        let t763 = t155 * t67 * t743 + t2 * nu[3] * t63 * t68 + t155 * nu[1] * t65 * t67;
-        let t764 = t155 * nu[1] * t63 * t67 - t2 * t67 * t744 - t155 * nu[3] * t65 * t68;
-        let t765 = t4 * t761;
-        let t766 = t159 * t760;
-        let t767 = t160 * t761;
-        let t768 = t158 * t761;
-        let t769 = t2 * t65 * t67 * t761;
-        let t770 = t159 * t762;
-        let t771 = t159 * t763;
-        let t772 = nu[1] * t68 + nu[2] * t68;
-        let t773 = nu[1] * t67 + nu[2] * t67;
-        let t774 = t7 * t773;
-        let t775 = t10 * nu[3];
-        let t776 = t8 * t772;
-        let t777 = t341 * nu[3];
-        let t778 = t8 * t773;
-        let t779 = t7 * nu[3];
-        let t780 = t344 * t772;
-        let t781 = t343 * t773;
-        let t782 = t10 * t772;
-        let t783 = t340 * nu[3];
-        let t784 = t6 * t773;
-        let t785 = t341 * t772;
-        let t786 = t9 * nu[3];
-        let t787 = t344 * t773;
-        let t788 = t342 * t772;
-        let t789 = nalgebra::convert::<f64, T>(0.0288066_f64) * t773;
-        let t790 = t343 * nu[3];
-        let t791 = t11 * t772;
-        let t792 = t343 * nu[3] * t67;
-        let t793 = t10 * nu[3] * t68;
-        let t794 = t68
-            * (t789 - t775
-                + t720
-                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t773 - t775
-                        - ((t789 - t775))
-                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t772));
-        let t795 = t67
-            * (t720
-                * (t341 * t773 - ((t8 * nu[3] - t6 * t772 - t774)) - t9 * t772
-                    + (t790 + t791)) - t790 - t791);
-        let t796 = t68
-            * (t7 * nu[3] * t68 - t340 * nu[3] * t67
-                - t68 * (t779 + t781 - t720 * (t777 + t778 + (t779 + t781)))
-                - t67
-                    * (t720
-                        * ((t776 + t783) - t776
-                            + nalgebra::convert::<f64, T>(0.018562000000000002_f64)
-                                * nu[3] + nalgebra::convert::<f64, T>(0.0038109_f64) * t773)
-                        - t776 - t783));
-        let t797 = t67
-            * (t9 * nu[3] * t68 - t341 * nu[3] * t67
-                - t68
-                    * (t786 - t787
-                        + t720
-                            * (t6 * nu[3] - ((t10 * t773 - t776 + t11 * nu[3]))
-                                + t343 * t772 - ((t786 - t787))))
-                - t67 * (t782 - t777 + t720 * (t779 - t780 - ((t782 - t777)))));
-        let t798 = t68
-            * (t785 - t784
-                + t720
-                    * ((t7 * t772 + t9 * t773 + t775) + t344 * nu[3] - t11 * t773
-                        - ((t785 - t784))));
-        let t799 = t67
-            * (t788 - t774
-                + t720
-                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * nu[3] - t774
-                        - ((t788 - t774))
-                        - nalgebra::convert::<f64, T>(0.0007421999999999984_f64)
-                            * t772));
+        let t741 = t0 * t739;
+        let t742 = t145 * t62 * t738;
+        let t743 = t144 * t739;
+        let t744 = t1 * t64 * t739;
+        let t745 = t145 * t62 * t740;
+        let t746 = t56 * nu[2] * t61.1 - t57 * nu[2] * t61.0;
+        let t747 = t148 * t66.0 * t735;
+        let t748 = t148 * nu[3] * t62 * t66.1;
+        let t749 = t5 * t736;
+        let t750 = t148 * t66.0 * t746 + t148 * nu[3] * t65 * t66.1 - t5 * t735;
+        let t751 = t750;
+        let t752 = t751 + nu[1] * t153;
+        let t753 = t748 - t747 + t749 - nu[1] * t152;
+        let t754 = t751 + nu[1] * t151;
+        let t755 = t148 * t66.1 * t735 + t2 * nu[3] * t62 * t66.0
+            + t148 * nu[1] * t64 * t66.1;
+        let t756 = t148 * nu[1] * t62 * t66.1 - t2 * t66.1 * t736
+            - t148 * nu[3] * t64 * t66.0;
+        let t757 = t4 * t753;
+        let t758 = t152 * t752;
+        let t759 = t153 * t753;
+        let t760 = t151 * t753;
+        let t761 = t2 * t64 * t66.1 * t753;
+        let t762 = t152 * t754;
+        let t763 = t152 * t755;
+        let t764 = nu[1] * t66.0 + nu[2] * t66.0;
+        let t765 = nu[1] * t66.1 + nu[2] * t66.1;
+        let t766 = t7 * t765;
+        let t767 = t10 * nu[3];
+        let t768 = t8 * t764;
+        let t769 = t334 * nu[3];
+        let t770 = t8 * t765;
+        let t771 = t7 * nu[3];
+        let t772 = t337 * t764;
+        let t773 = t336 * t765;
+        let t774 = t10 * t764;
+        let t775 = t333 * nu[3];
+        let t776 = t6 * t765;
+        let t777 = t334 * t764;
+        let t778 = t9 * nu[3];
+        let t779 = t337 * t765;
         (
+            t741,
+            t742,
+            t743,
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
+            t754,
+            t755,
+            t756,
+            t757,
+            t758,
+            t759,
             t760,
             t761,
             t762,
@@ -15549,6 +15457,128 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t777,
             t778,
             t779,
+        )
+    };
+    let (
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
+        t800,
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+    ) = {
+        let t780 = t335 * t764;
+        let t781 = nalgebra::convert::<f64, T>(0.0288066_f64) * t765;
+        let t782 = t336 * nu[3];
+        let t783 = t11 * t764;
+        let t784 = t336 * nu[3] * t66.1;
+        let t785 = t10 * nu[3] * t66.0;
+        let t786 = t66.0
+            * (t781 - t767
+                + t712
+                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t765 - t767
+                        - ((t781 - t767))
+                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t764));
+        let t787 = t66.1
+            * (t712
+                * (t334 * t765 - ((t8 * nu[3] - t6 * t764 - t766)) - t9 * t764
+                    + (t782 + t783)) - t782 - t783);
+        let t788 = t66.0
+            * (t7 * nu[3] * t66.0 - t333 * nu[3] * t66.1
+                - t66.0 * (t771 + t773 - t712 * (t769 + t770 + (t771 + t773)))
+                - t66.1
+                    * (t712
+                        * ((t768 + t775) - t768
+                            + nalgebra::convert::<f64, T>(0.018562000000000002_f64)
+                                * nu[3] + nalgebra::convert::<f64, T>(0.0038109_f64) * t765)
+                        - t768 - t775));
+        let t789 = t66.1
+            * (t9 * nu[3] * t66.0 - t334 * nu[3] * t66.1
+                - t66.0
+                    * (t778 - t779
+                        + t712
+                            * (t6 * nu[3] - ((t10 * t765 - t768 + t11 * nu[3]))
+                                + t336 * t764 - ((t778 - t779))))
+                - t66.1 * (t774 - t769 + t712 * (t771 - t772 - ((t774 - t769)))));
+        let t790 = t66.0
+            * (t777 - t776
+                + t712
+                    * ((t7 * t764 + t9 * t765 + t767) + t337 * nu[3] - t11 * t765
+                        - ((t777 - t776))));
+        let t791 = t66.1
+            * (t780 - t766
+                + t712
+                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * nu[3] - t766
+                        - ((t780 - t766))
+                        - nalgebra::convert::<f64, T>(0.0007421999999999984_f64)
+                            * t764));
+        let t792 = t74.0 * t736 - t66.1 * t74.1 * t735 - nu[3] * t62 * t66.0 * t74.1
+            - nu[4] * t62 * t66.1 * t74.0 - nu[4] * t64 * t74.1;
+        let t793 = t66.1 * t74.0 * t735 + nu[3] * t62 * t66.0 * t74.0
+            - nu[4] * t62 * t66.1 * t74.1 + t74.1 * t736 + nu[4] * t64 * t74.0;
+        let t794 = t66.1 * t74.1 * t746 - nu[3] * t65 * t66.0 * t74.1
+            - nu[4] * t65 * t66.1 * t74.0 - t74.0 * t735 + nu[4] * t62 * t74.1;
+        let t795 = nu[3] * t65 * t66.0 * t74.0 - t66.1 * t74.0 * t746
+            - nu[4] * t65 * t66.1 * t74.1 - t74.1 * t735 - nu[4] * t62 * t74.0;
+        let t796 = t13 * t792;
+        let t797 = t14 * t793;
+        let t798 = t13 * t794;
+        let t799 = t14 * t795;
+        let t800 = t163 * t66.0 * t735;
+        let t801 = t163 * nu[3] * t62 * t66.1;
+        let t802 = t798 + t799 + t163 * t66.0 * t746 + t163 * nu[3] * t65 * t66.1;
+        let t803 = t802;
+        let t804 = t803 + nu[1] * t165;
+        let t805 = t796 + t797 - t800 + t801 - nu[1] * t166;
+        let t806 = t803 + nu[1] * t169;
+        let t807 = t160 * nu[3] * t66.1 * t74.1;
+        let t808 = t13 * nu[4] * t66.0 * t74.0;
+        let t809 = t14 * nu[3] * t66.1 * t74.0;
+        let t810 = t14 * nu[4] * t66.0 * t74.1;
+        let t811 = t808 - t807 + t809 + t810
+            - nalgebra::convert::<f64, T>(0.278_f64) * nu[3] * t66.0;
+        let t812 = t166 * t736 - t64 * t802 + t169 * t735
+            - t62 * (t796 + t797 - t800 + t801);
+        let t813 = t62 * t811 - t170 * t735 - nu[1] * t64 * t170;
+        let t814 = t64 * t811 - t170 * t736 + nu[1] * t62 * t170;
+        let t815 = t68 * t66.0 * t735;
+        let t816 = t68 * nu[3] * t62 * t66.1;
+        let t817 = t67 * nu[3] * t66.0;
+        let t818 = (t816 - t815);
+        (
             t780,
             t781,
             t782,
@@ -15569,28 +15599,28 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t797,
             t798,
             t799,
+            t800,
+            t801,
+            t802,
+            t803,
+            t804,
+            t805,
+            t806,
+            t807,
+            t808,
+            t809,
+            t810,
+            t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
         )
     };
     let (
-        t800,
-        t801,
-        t802,
-        t803,
-        t804,
-        t805,
-        t806,
-        t807,
-        t808,
-        t809,
-        t810,
-        t811,
-        t812,
-        t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
         t819,
         t820,
         t821,
@@ -15612,77 +15642,75 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t837,
         t838,
         t839,
+        t840,
+        t841,
+        t842,
+        t843,
+        t844,
+        t845,
+        t846,
+        t847,
+        t848,
+        t849,
+        t850,
+        t851,
+        t852,
+        t853,
+        t854,
+        t855,
+        t856,
+        t857,
     ) = {
-        let t800 = t77 * t744 - t67 * t76 * t743 - nu[3] * t63 * t68 * t76
-            - nu[4] * t63 * t67 * t77 - nu[4] * t65 * t76;
-        let t801 = t67 * t77 * t743 + nu[3] * t63 * t68 * t77 - nu[4] * t63 * t67 * t76
-            + t76 * t744 + nu[4] * t65 * t77;
-        let t802 = t67 * t76 * t754 - nu[3] * t66 * t68 * t76 - nu[4] * t66 * t67 * t77
-            - t77 * t743 + nu[4] * t63 * t76;
-        let t803 = nu[3] * t66 * t68 * t77 - t67 * t77 * t754 - nu[4] * t66 * t67 * t76
-            - t76 * t743 - nu[4] * t63 * t77;
-        let t804 = t13 * t800;
-        let t805 = t14 * t801;
-        let t806 = t13 * t802;
-        let t807 = t14 * t803;
-        let t808 = t170 * t68 * t743;
-        let t809 = t170 * nu[3] * t63 * t67;
-        let t810 = t806 + t807 + t170 * t68 * t754 + t170 * nu[3] * t66 * t67;
-        let t811 = t810;
-        let t812 = t811 + nu[1] * t172;
-        let t813 = t804 + t805 - t808 + t809 - nu[1] * t173;
-        let t814 = t811 + nu[1] * t176;
-        let t815 = t167 * nu[3] * t67 * t76;
-        let t816 = t13 * nu[4] * t68 * t77;
-        let t817 = t14 * nu[3] * t67 * t77;
-        let t818 = t14 * nu[4] * t68 * t76;
-        let t819 = t816 - t815 + t817 + t818
-            - nalgebra::convert::<f64, T>(0.278_f64) * nu[3] * t68;
-        let t820 = t173 * t744 - t65 * t810 + t176 * t743
-            - t63 * (t804 + t805 - t808 + t809);
-        let t821 = t63 * t819 - t177 * t743 - nu[1] * t65 * t177;
-        let t822 = t65 * t819 - t177 * t744 + nu[1] * t63 * t177;
-        let t823 = t70 * t68 * t743;
-        let t824 = t70 * nu[3] * t63 * t67;
-        let t825 = t69 * nu[3] * t68;
-        let t826 = (t824 - t823);
-        let t827 = t804 + t805 - t808 + t809 - t826;
-        let t828 = t806 + t807 - t181 * t68 * t754 - t181 * nu[3] * t66 * t67;
-        let t829 = t816 - t815 + t817 + t818
-            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * nu[3] * t68;
-        let t830 = nu[3] * t63 * t67 * t182 - t68 * t182 * t743 + t63 * t68 * t828
-            - t68 * t180 * t754 - nu[3] * t66 * t67 * t180 - t66 * t68 * t827;
-        let t831 = t68 * t184 * t754 + nu[3] * t66 * t67 * t184 + t66 * t68 * t829
-            + nu[3] * t68 * t182 - t67 * t828 - nu[1] * t186;
-        let t832 = t67 * t827 - nu[3] * t68 * t180 + t68 * t184 * t743
-            - nu[3] * t63 * t67 * t184 - t63 * t68 * t829 + nu[1] * t185;
-        let t833 = t12 * t813;
-        let t834 = t173 * t812;
-        let t835 = t172 * t813;
-        let t836 = t176 * t813;
-        let t837 = t65 * t177 * t813;
-        let t838 = t186 * t813;
-        let t839 = t173 * t814;
+        let t819 = t796 + t797 - t800 + t801 - t818;
+        let t820 = t798 + t799 - t174 * t66.0 * t746 - t174 * nu[3] * t65 * t66.1;
+        let t821 = t808 - t807 + t809 + t810
+            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * nu[3] * t66.0;
+        let t822 = nu[3] * t62 * t66.1 * t175 - t66.0 * t175 * t735 + t62 * t66.0 * t820
+            - t66.0 * t173 * t746 - nu[3] * t65 * t66.1 * t173 - t65 * t66.0 * t819;
+        let t823 = t66.0 * t177 * t746 + nu[3] * t65 * t66.1 * t177 + t65 * t66.0 * t821
+            + nu[3] * t66.0 * t175 - t66.1 * t820 - nu[1] * t179;
+        let t824 = t66.1 * t819 - nu[3] * t66.0 * t173 + t66.0 * t177 * t735
+            - nu[3] * t62 * t66.1 * t177 - t62 * t66.0 * t821 + nu[1] * t178;
+        let t825 = t12 * t805;
+        let t826 = t166 * t804;
+        let t827 = t165 * t805;
+        let t828 = t169 * t805;
+        let t829 = t64 * t170 * t805;
+        let t830 = t179 * t805;
+        let t831 = t166 * t806;
+        let t832 = t166 * t813;
+        let t833 = t166 * t823;
+        let t834 = nu[3] * t74.0 - nu[1] * t66.0 * t74.1 - nu[2] * t66.0 * t74.1;
+        let t835 = nu[1] * t66.0 * t74.0 + nu[2] * t66.0 * t74.0 + nu[3] * t74.1;
+        let t836 = nu[4] + nu[1] * t66.1 + nu[2] * t66.1;
+        let t837 = t17 * t835;
+        let t838 = t20 * t836;
+        let t839 = t18 * t834;
+        let t840 = t346 * t836;
+        let t841 = t18 * t835;
+        let t842 = t17 * t836;
+        let t843 = t714 * t834;
+        let t844 = t347 * t835;
+        let t845 = t20 * t834;
+        let t846 = t345 * t836;
+        let t847 = t16 * t835;
+        let t848 = t346 * t834;
+        let t849 = t19 * t836;
+        let t850 = t714 * t835;
+        let t851 = t713 * t834;
+        let t852 = t715 * t835;
+        let t853 = t347 * t836;
+        let t854 = t21 * t834;
+        let t855 = t844 - t842 + t712 * (t840 - t841 - ((t844 - t842)));
+        let t856 = t712
+            * ((t839 + t846) - t839 - nalgebra::convert::<f64, T>(0.000411502_f64) * t835
+                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t836) - t839
+            - t846;
+        let t857 = t847 + t848
+            + t712
+                * (t714 * t836 - ((t19 * t835 - t17 * t834 - t838)) + t21 * t835
+                    - ((t847 + t848)));
         (
-            t800,
-            t801,
-            t802,
-            t803,
-            t804,
-            t805,
-            t806,
-            t807,
-            t808,
-            t809,
-            t810,
-            t811,
-            t812,
-            t813,
-            t814,
-            t815,
-            t816,
-            t817,
-            t818,
             t819,
             t820,
             t821,
@@ -15704,27 +15732,27 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t837,
             t838,
             t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
+            t846,
+            t847,
+            t848,
+            t849,
+            t850,
+            t851,
+            t852,
+            t853,
+            t854,
+            t855,
+            t856,
+            t857,
         )
     };
     let (
-        t840,
-        t841,
-        t842,
-        t843,
-        t844,
-        t845,
-        t846,
-        t847,
-        t848,
-        t849,
-        t850,
-        t851,
-        t852,
-        t853,
-        t854,
-        t855,
-        t856,
-        t857,
         t858,
         t859,
         t860,
@@ -15747,84 +15775,83 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t877,
         t878,
         t879,
+        t880,
+        t881,
+        t882,
+        t883,
+        t884,
+        t885,
+        t886,
+        t887,
+        t888,
+        t889,
+        t890,
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
     ) = {
-        let t840 = t173 * t821;
-        let t841 = t173 * t831;
-        let t842 = nu[3] * t77 - nu[1] * t68 * t76 - nu[2] * t68 * t76;
-        let t843 = nu[1] * t68 * t77 + nu[2] * t68 * t77 + nu[3] * t76;
-        let t844 = nu[4] + nu[1] * t67 + nu[2] * t67;
-        let t845 = t17 * t843;
-        let t846 = t20 * t844;
-        let t847 = t18 * t842;
-        let t848 = t353 * t844;
-        let t849 = t18 * t843;
-        let t850 = t17 * t844;
-        let t851 = t722 * t842;
-        let t852 = t354 * t843;
-        let t853 = t20 * t842;
-        let t854 = t352 * t844;
-        let t855 = t16 * t843;
-        let t856 = t353 * t842;
-        let t857 = t19 * t844;
-        let t858 = t722 * t843;
-        let t859 = t721 * t842;
-        let t860 = t723 * t843;
-        let t861 = t354 * t844;
-        let t862 = t21 * t842;
-        let t863 = t852 - t850 + t720 * (t848 - t849 - ((t852 - t850)));
-        let t864 = t720
-            * ((t847 + t854) - t847 - nalgebra::convert::<f64, T>(0.000411502_f64) * t843
-                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t844) - t847
-            - t854;
-        let t865 = t855 + t856
-            + t720
-                * (t722 * t844 - ((t19 * t843 - t17 * t842 - t846)) + t21 * t843
-                    - ((t855 + t856)));
-        let t866 = t857 + t858
-            + t720
-                * (t16 * t844 - ((t21 * t844 - t847 - t20 * t843)) + t354 * t842
-                    - ((t857 + t858)));
-        let t867 = t848 - t853 + t720 * (t851 - t850 - ((t848 - t853)));
-        let t868 = t720
-            * ((t845 + t859) - t845
-                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t842
-                - nalgebra::convert::<f64, T>(0.0041013_f64) * t844) - t845 - t859;
-        let t869 = t720
-            * ((t846 + t860) - t846 - nalgebra::convert::<f64, T>(0.000325326_f64) * t842
-                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t843) - t846
-            - t860;
-        let t870 = t861 + t862
-            + t720
-                * (t353 * t843 - ((t16 * t842 - t845 - t18 * t844)) + t19 * t842
-                    - ((t861 + t862)));
-        let t871 = t720 * (t852 - t853 - ((t851 - t849)));
-        let t872 = nu[4] * t68 * t77 - nu[3] * t67 * t76;
-        let t873 = nu[3] * t67 * t77 + nu[4] * t68 * t76;
-        let t874 = t18 * t872;
-        let t875 = t20 * t873;
-        let t876 = t723 * nu[3] * t68;
-        let t877 = t68 * t76 * t869;
-        let t878 = t68 * t77 * t870;
-        let t879 = t67 * (t851 - t849 + t871);
+        let t858 = t849 + t850
+            + t712
+                * (t16 * t836 - ((t21 * t836 - t839 - t20 * t835)) + t347 * t834
+                    - ((t849 + t850)));
+        let t859 = t840 - t845 + t712 * (t843 - t842 - ((t840 - t845)));
+        let t860 = t712
+            * ((t837 + t851) - t837
+                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t834
+                - nalgebra::convert::<f64, T>(0.0041013_f64) * t836) - t837 - t851;
+        let t861 = t712
+            * ((t838 + t852) - t838 - nalgebra::convert::<f64, T>(0.000325326_f64) * t834
+                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t835) - t838
+            - t852;
+        let t862 = t853 + t854
+            + t712
+                * (t346 * t835 - ((t16 * t834 - t837 - t18 * t836)) + t19 * t834
+                    - ((t853 + t854)));
+        let t863 = t712 * (t844 - t845 - ((t843 - t841)));
+        let t864 = nu[4] * t66.0 * t74.0 - nu[3] * t66.1 * t74.1;
+        let t865 = nu[3] * t66.1 * t74.0 + nu[4] * t66.0 * t74.1;
+        let t866 = t18 * t864;
+        let t867 = t20 * t865;
+        let t868 = t715 * nu[3] * t66.0;
+        let t869 = t66.0 * t74.1 * t861;
+        let t870 = t66.0 * t74.0 * t862;
+        let t871 = t66.1 * (t843 - t841 + t863);
+        let t872 = t16 * t864 - t17 * t865 + t347 * nu[3] * t66.0 - t66.0 * t74.1 * t855
+            + t66.0 * t74.0 * t856 + t66.1 * t857;
+        let t873 = t19 * t865 - t17 * t864 + t714 * nu[3] * t66.0 - t66.0 * t74.1 * t858
+            + t66.0 * t74.0 * t859 + t66.1 * t860;
+        let t874 = t66.0 * t74.1 * t872;
+        let t875 = t66.0 * t74.0 * t873;
+        let t876 = t66.1 * (t870 - t866 - t867 - t868 - t869 + t871);
+        let t877 = t74.0 * t872;
+        let t878 = t74.1 * t873;
+        let t879 = t18 * nu[4] * t74.1;
+        let t880 = t714 * nu[4] * t74.0;
+        let t881 = t74.0 * t861;
+        let t882 = t74.1 * t862;
+        let t883 = t16 * nu[4] * t74.1 + t346 * nu[4] * t74.0 + t74.0 * t855
+            + t74.1 * t856;
+        let t884 = t74.0 * t858 - t17 * nu[4] * t74.1 - t713 * nu[4] * t74.0
+            + t74.1 * t859;
+        let t885 = t66.0 * t74.1 * t883;
+        let t886 = t66.0 * t74.0 * t884;
+        let t887 = t66.1 * (t880 - t879 + t881 + t882);
+        let t888 = t66.0 * t74.1 * t857;
+        let t889 = t66.0 * t74.0 * t860;
+        let t890 = t68 * t66.0 * t746;
+        let t891 = t68 * nu[3] * t65 * t66.1;
+        let t892 = t79 * t792;
+        let t893 = t79 * t794;
+        let t894 = t87.1 * t792 - nu[5] * t75 * t87.0 + t66.0 * t87.0 * t735
+            - nu[3] * t62 * t66.1 * t87.0 - nu[5] * t62 * t66.0 * t87.1;
+        let t895 = t87.0 * t792 + nu[5] * t75 * t87.1 - t66.0 * t87.1 * t735
+            + nu[3] * t62 * t66.1 * t87.1 - nu[5] * t62 * t66.0 * t87.0;
+        let t896 = t87.1 * t794 - nu[5] * t77 * t87.0 - t66.0 * t87.0 * t746
+            - nu[3] * t65 * t66.1 * t87.0 - nu[5] * t65 * t66.0 * t87.1;
         (
-            t840,
-            t841,
-            t842,
-            t843,
-            t844,
-            t845,
-            t846,
-            t847,
-            t848,
-            t849,
-            t850,
-            t851,
-            t852,
-            t853,
-            t854,
-            t855,
-            t856,
-            t857,
             t858,
             t859,
             t860,
@@ -15847,26 +15874,26 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t877,
             t878,
             t879,
+            t880,
+            t881,
+            t882,
+            t883,
+            t884,
+            t885,
+            t886,
+            t887,
+            t888,
+            t889,
+            t890,
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
         )
     };
     let (
-        t880,
-        t881,
-        t882,
-        t883,
-        t884,
-        t885,
-        t886,
-        t887,
-        t888,
-        t889,
-        t890,
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
-        t896,
         t897,
         t898,
         t899,
@@ -15890,72 +15917,74 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t917,
         t918,
         t919,
+        t920,
+        t921,
+        t922,
+        t923,
+        t924,
+        t925,
+        t926,
+        t927,
+        t928,
+        t929,
+        t930,
+        t931,
+        t932,
+        t933,
+        t934,
+        t935,
     ) = {
-        let t880 = t16 * t872 - t17 * t873 + t354 * nu[3] * t68 - t68 * t76 * t863
-            + t68 * t77 * t864 + t67 * t865;
-        let t881 = t19 * t873 - t17 * t872 + t722 * nu[3] * t68 - t68 * t76 * t866
-            + t68 * t77 * t867 + t67 * t868;
-        let t882 = t68 * t76 * t880;
-        let t883 = t68 * t77 * t881;
-        let t884 = t67 * (t878 - t874 - t875 - t876 - t877 + t879);
-        let t885 = t77 * t880;
-        let t886 = t76 * t881;
-        let t887 = t18 * nu[4] * t76;
-        let t888 = t722 * nu[4] * t77;
-        let t889 = t77 * t869;
-        let t890 = t76 * t870;
-        let t891 = t16 * nu[4] * t76 + t353 * nu[4] * t77 + t77 * t863 + t76 * t864;
-        let t892 = t77 * t866 - t17 * nu[4] * t76 - t721 * nu[4] * t77 + t76 * t867;
-        let t893 = t68 * t76 * t891;
-        let t894 = t68 * t77 * t892;
-        let t895 = t67 * (t888 - t887 + t889 + t890);
-        let t896 = t68 * t76 * t865;
-        let t897 = t68 * t77 * t868;
-        let t898 = t70 * t68 * t754;
-        let t899 = t70 * nu[3] * t66 * t67;
-        let t900 = t82 * t800;
-        let t901 = t82 * t802;
-        let t902 = t90 * t800 - nu[5] * t78 * t91 + t68 * t91 * t743
-            - nu[3] * t63 * t67 * t91 - nu[5] * t63 * t68 * t90;
-        let t903 = t91 * t800 + nu[5] * t78 * t90 - t68 * t90 * t743
-            + nu[3] * t63 * t67 * t90 - nu[5] * t63 * t68 * t91;
-        let t904 = t90 * t802 - nu[5] * t80 * t91 - t68 * t91 * t754
-            - nu[3] * t66 * t67 * t91 - nu[5] * t66 * t68 * t90;
-        let t905 = t91 * t802 + nu[5] * t80 * t90 + t68 * t90 * t754
-            + nu[3] * t66 * t67 * t90 - nu[5] * t66 * t68 * t91;
-        let t906 = t15 * t902;
-        let t907 = t23 * t903;
-        let t908 = t190 * t801;
-        let t909 = t15 * t904;
-        let t910 = t23 * t905;
-        let t911 = t190 * t803;
-        let t912 = t898 + t899 + t901 - t909 + t910 - t911;
-        let t913 = t912;
-        let t914 = t913 + nu[1] * t198;
-        let t915 = t824 - t823 + t900 - t906 + t907 - t908 - nu[1] * t199;
-        let t916 = t913 + nu[1] * t201;
-        let t917 = t85 * nu[3] * t67 * t76;
-        let t918 = t82 * nu[4] * t68 * t77;
-        let t919 = nu[4] * t68 * t77 * t90 - nu[3] * t67 * t76 * t90
-            + nu[5] * t68 * t76 * t91 + nu[3] * t68 * t91 - nu[5] * t67 * t90;
+        let t897 = t87.0 * t794 + nu[5] * t77 * t87.1 + t66.0 * t87.1 * t746
+            + nu[3] * t65 * t66.1 * t87.1 - nu[5] * t65 * t66.0 * t87.0;
+        let t898 = t15 * t894;
+        let t899 = t23 * t895;
+        let t900 = t183 * t793;
+        let t901 = t15 * t896;
+        let t902 = t23 * t897;
+        let t903 = t183 * t795;
+        let t904 = t890 + t891 + t893 - t901 + t902 - t903;
+        let t905 = t904;
+        let t906 = t905 + nu[1] * t191;
+        let t907 = t816 - t815 + t892 - t898 + t899 - t900 - nu[1] * t192;
+        let t908 = t905 + nu[1] * t194;
+        let t909 = t82 * nu[3] * t66.1 * t74.1;
+        let t910 = t79 * nu[4] * t66.0 * t74.0;
+        let t911 = nu[4] * t66.0 * t74.0 * t87.1 - nu[3] * t66.1 * t74.1 * t87.1
+            + nu[5] * t66.0 * t74.1 * t87.0 + nu[3] * t66.0 * t87.0
+            - nu[5] * t66.1 * t87.1;
+        let t912 = nu[4] * t66.0 * t74.0 * t87.0 - nu[3] * t66.1 * t74.1 * t87.0
+            - nu[5] * t66.0 * t74.1 * t87.1 - nu[3] * t66.0 * t87.1
+            - nu[5] * t66.1 * t87.0;
+        let t913 = t15 * t911;
+        let t914 = t23 * t912;
+        let t915 = t183 * nu[3] * t66.1 * t74.0;
+        let t916 = t183 * nu[4] * t66.0 * t74.1;
+        let t917 = t910 - t817 - t909 - t913 + t914 - t915 - t916;
+        let t918 = t192 * t736 - t64 * t904 + t194 * t735
+            - t62 * (t816 - t815 + t892 - t898 + t899 - t900);
+        let t919 = t62 * t917 - t195 * t735 - nu[1] * t64 * t195;
+        let t920 = t64 * t917 - t195 * t736 + nu[1] * t62 * t195;
+        let t921 = t816 - t815 - t818 + t892 - t898 + t899 - t900;
+        let t922 = t893 - t901 + t902 - t903;
+        let t923 = t910 - t909 - t913 + t914 - t915 - t916;
+        let t924 = nu[3] * t62 * t66.1 * t198 - t66.0 * t198 * t735 + t62 * t66.0 * t922
+            - t66.0 * t197 * t746 - nu[3] * t65 * t66.1 * t197 - t65 * t66.0 * t921;
+        let t925 = t66.0 * t199 * t746 + nu[3] * t65 * t66.1 * t199 + t65 * t66.0 * t923
+            + nu[3] * t66.0 * t198 - t66.1 * t922 - nu[1] * t201;
+        let t926 = t66.1 * t921 - nu[3] * t66.0 * t197 + t66.0 * t199 * t735
+            - nu[3] * t62 * t66.1 * t199 - t62 * t66.0 * t923 + nu[1] * t200;
+        let t927 = (t816 - t815 + t892);
+        let t928 = t816 - t815 + t892 - t898 + t899 - t900 - t927;
+        let t929 = (t890 + t891 + t893);
+        let t930 = t890 + t891 + t893 - t901 + t902 - t903 - t929;
+        let t931 = (t910 - t817 - t909);
+        let t932 = t910 - t817 - t909 - t913 + t914 - t915 - t916 - t931;
+        let t933 = t206 * t793 - t76 * t930 - t204 * t795 - t78 * t928;
+        let t934 = t208 * t795 + t78 * t932 - nu[3] * t66.1 * t74.0 * t206
+            - nu[4] * t66.0 * t74.1 * t206 - t66.0 * t74.0 * t930 - nu[1] * t210;
+        let t935 = nu[3] * t66.1 * t74.0 * t204 + nu[4] * t66.0 * t74.1 * t204
+            + t66.0 * t74.0 * t928 - t208 * t793 + t76 * t932 + nu[1] * t209;
         (
-            t880,
-            t881,
-            t882,
-            t883,
-            t884,
-            t885,
-            t886,
-            t887,
-            t888,
-            t889,
-            t890,
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
-            t896,
             t897,
             t898,
             t899,
@@ -15979,25 +16008,25 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t917,
             t918,
             t919,
+            t920,
+            t921,
+            t922,
+            t923,
+            t924,
+            t925,
+            t926,
+            t927,
+            t928,
+            t929,
+            t930,
+            t931,
+            t932,
+            t933,
+            t934,
+            t935,
         )
     };
     let (
-        t920,
-        t921,
-        t922,
-        t923,
-        t924,
-        t925,
-        t926,
-        t927,
-        t928,
-        t929,
-        t930,
-        t931,
-        t932,
-        t933,
-        t934,
-        t935,
         t936,
         t937,
         t938,
@@ -16022,71 +16051,69 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t957,
         t958,
         t959,
+        t960,
+        t961,
+        t962,
+        t963,
+        t964,
+        t965,
+        t966,
+        t967,
+        t968,
+        t969,
+        t970,
+        t971,
+        t972,
+        t973,
+        t974,
     ) = {
-        let t920 = nu[4] * t68 * t77 * t91 - nu[3] * t67 * t76 * t91
-            - nu[5] * t68 * t76 * t90 - nu[3] * t68 * t90 - nu[5] * t67 * t91;
-        let t921 = t15 * t919;
-        let t922 = t23 * t920;
-        let t923 = t190 * nu[3] * t67 * t77;
-        let t924 = t190 * nu[4] * t68 * t76;
-        let t925 = t918 - t825 - t917 - t921 + t922 - t923 - t924;
-        let t926 = t199 * t744 - t65 * t912 + t201 * t743
-            - t63 * (t824 - t823 + t900 - t906 + t907 - t908);
-        let t927 = t63 * t925 - t202 * t743 - nu[1] * t65 * t202;
-        let t928 = t65 * t925 - t202 * t744 + nu[1] * t63 * t202;
-        let t929 = t824 - t823 - t826 + t900 - t906 + t907 - t908;
-        let t930 = t901 - t909 + t910 - t911;
-        let t931 = t918 - t917 - t921 + t922 - t923 - t924;
-        let t932 = nu[3] * t63 * t67 * t205 - t68 * t205 * t743 + t63 * t68 * t930
-            - t68 * t204 * t754 - nu[3] * t66 * t67 * t204 - t66 * t68 * t929;
-        let t933 = t68 * t206 * t754 + nu[3] * t66 * t67 * t206 + t66 * t68 * t931
-            + nu[3] * t68 * t205 - t67 * t930 - nu[1] * t208;
-        let t934 = t67 * t929 - nu[3] * t68 * t204 + t68 * t206 * t743
-            - nu[3] * t63 * t67 * t206 - t63 * t68 * t931 + nu[1] * t207;
-        let t935 = (t824 - t823 + t900);
-        let t936 = t824 - t823 + t900 - t906 + t907 - t908 - t935;
-        let t937 = (t898 + t899 + t901);
-        let t938 = t898 + t899 + t901 - t909 + t910 - t911 - t937;
-        let t939 = (t918 - t825 - t917);
-        let t940 = t918 - t825 - t917 - t921 + t922 - t923 - t924 - t939;
-        let t941 = t213 * t801 - t79 * t938 - t211 * t803 - t81 * t936;
-        let t942 = t215 * t803 + t81 * t940 - nu[3] * t67 * t77 * t213
-            - nu[4] * t68 * t76 * t213 - t68 * t77 * t938 - nu[1] * t217;
-        let t943 = nu[3] * t67 * t77 * t211 + nu[4] * t68 * t76 * t211 + t68 * t77 * t936
-            - t215 * t801 + t79 * t940 + nu[1] * t216;
-        let t944 = t22 * t915;
-        let t945 = t199 * t914;
-        let t946 = t198 * t915;
-        let t947 = t201 * t915;
-        let t948 = t65 * t202 * t915;
-        let t949 = t208 * t915;
-        let t950 = t217 * t915;
-        let t951 = t199 * t916;
-        let t952 = t199 * t927;
-        let t953 = t199 * t933;
-        let t954 = t199 * t942;
-        let t955 = nu[1] * t97;
-        let t956 = nu[2] * t97;
-        let t957 = nu[3] * t77 * t91;
-        let t958 = nu[3] * t77 * t90 - nu[1] * t96 - nu[2] * t96 - nu[4] * t91;
-        let t959 = nu[4] * t90;
+        let t936 = t22 * t907;
+        let t937 = t192 * t906;
+        let t938 = t191 * t907;
+        let t939 = t194 * t907;
+        let t940 = t64 * t195 * t907;
+        let t941 = t201 * t907;
+        let t942 = t210 * t907;
+        let t943 = t192 * t908;
+        let t944 = t192 * t919;
+        let t945 = t192 * t925;
+        let t946 = t192 * t934;
+        let t947 = nu[1] * t93;
+        let t948 = nu[2] * t93;
+        let t949 = nu[3] * t74.0 * t87.0;
+        let t950 = nu[3] * t74.0 * t87.1 - nu[1] * t92 - nu[2] * t92 - nu[4] * t87.0;
+        let t951 = nu[4] * t87.1;
+        let t952 = t947 + t948 + t949 + t951;
+        let t953 = nu[1] * t66.0 * t74.0 + nu[2] * t66.0 * t74.0 + nu[3] * t74.1 + nu[5];
+        let t954 = t25 * t952;
+        let t955 = t28 * t953;
+        let t956 = t26 * t950;
+        let t957 = t360 * t953;
+        let t958 = t26 * t952;
+        let t959 = t25 * t953;
+        let t960 = t357 * t950;
+        let t961 = t356 * t952;
+        let t962 = t28 * t950;
+        let t963 = t359 * t953;
+        let t964 = t24 * t952;
+        let t965 = t360 * t950;
+        let t966 = t27 * t953;
+        let t967 = t357 * t952;
+        let t968 = t716 * t950;
+        let t969 = t358 * t952;
+        let t970 = t356 * t953;
+        let t971 = t29 * t950;
+        let t972 = t959 + t961 - t712 * (t957 + t958 + (t959 + t961));
+        let t973 = t963 - t956
+            + t712
+                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t952 - t956
+                    - ((t963 - t956))
+                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t953);
+        let t974 = t964 + t965
+            + t712
+                * (t357 * t953 - ((t27 * t952 - t25 * t950 - t955)) + t29 * t952
+                    - ((t964 + t965)));
         (
-            t920,
-            t921,
-            t922,
-            t923,
-            t924,
-            t925,
-            t926,
-            t927,
-            t928,
-            t929,
-            t930,
-            t931,
-            t932,
-            t933,
-            t934,
-            t935,
             t936,
             t937,
             t938,
@@ -16111,24 +16138,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t957,
             t958,
             t959,
+            t960,
+            t961,
+            t962,
+            t963,
+            t964,
+            t965,
+            t966,
+            t967,
+            t968,
+            t969,
+            t970,
+            t971,
+            t972,
+            t973,
+            t974,
         )
     };
     let (
-        t960,
-        t961,
-        t962,
-        t963,
-        t964,
-        t965,
-        t966,
-        t967,
-        t968,
-        t969,
-        t970,
-        t971,
-        t972,
-        t973,
-        t974,
         t975,
         t976,
         t977,
@@ -16154,84 +16181,81 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t997,
         t998,
         t999,
+        t1000,
+        t1001,
+        t1002,
+        t1003,
+        t1004,
+        t1005,
+        t1006,
+        t1007,
+        t1008,
+        t1009,
+        t1010,
+        t1011,
+        t1012,
+        t1013,
     ) = {
-        let t960 = t955 + t956 + t957 + t959;
-        let t961 = nu[1] * t68 * t77 + nu[2] * t68 * t77 + nu[3] * t76 + nu[5];
-        let t962 = t25 * t960;
-        let t963 = t28 * t961;
-        let t964 = t26 * t958;
-        let t965 = t367 * t961;
-        let t966 = t26 * t960;
-        let t967 = t25 * t961;
-        let t968 = t364 * t958;
-        let t969 = t363 * t960;
-        let t970 = t28 * t958;
-        let t971 = t366 * t961;
-        let t972 = t24 * t960;
-        let t973 = t367 * t958;
-        let t974 = t27 * t961;
-        let t975 = t364 * t960;
-        let t976 = t724 * t958;
-        let t977 = t365 * t960;
-        let t978 = t363 * t961;
-        let t979 = t29 * t958;
-        let t980 = t967 + t969 - t720 * (t965 + t966 + (t967 + t969));
-        let t981 = t971 - t964
-            + t720
-                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t960 - t964
-                    - ((t971 - t964))
-                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t961);
-        let t982 = t972 + t973
-            + t720
-                * (t364 * t961 - ((t27 * t960 - t25 * t958 - t963)) + t29 * t960
-                    - ((t972 + t973)));
-        let t983 = t720
-            * (t363 * t958 - ((t28 * t960 - t964 - t29 * t961)) - t24 * t961
-                + (t974 + t975)) - t974 - t975;
-        let t984 = t970 - t965 + t720 * (t967 - t968 - ((t970 - t965)));
-        let t985 = t720
-            * ((t962 + t976) - t962
-                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t958
-                + nalgebra::convert::<f64, T>(0.000619106_f64) * t961) - t962 - t976;
-        let t986 = t720
-            * ((t963 + t977) - t963 - nalgebra::convert::<f64, T>(0.000234486_f64) * t958
-                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t960) - t963
-            - t977;
-        let t987 = t979 - t978
-            + t720
-                * (t367 * t960 - ((t24 * t958 - t962 + t26 * t961)) + t27 * t958
-                    - ((t979 - t978)));
-        let t988 = t720 * (t969 + t970 + (t966 + t968));
-        let t989 = t988 - t966 - t968;
-        let t990 = nu[3] * t67 * t77 + nu[4] * t68 * t76;
-        let t991 = t68 * t77 * t989;
-        let t992 = t24 * t919 - t25 * t920 + t26 * t990 - t96 * t980 + t97 * t981
-            - t68 * t77 * t982;
-        let t993 = t27 * t920 - t25 * t919 - t28 * t990 - t96 * t983 + t97 * t984
-            - t68 * t77 * t985;
-        let t994 = t28 * t920 - t26 * t919 - t29 * t990 - t96 * t986 + t97 * t987
-            - t68 * t77 * t989;
-        let t995 = t96 * t992;
-        let t996 = t97 * t993;
-        let t997 = t68 * t77 * t994;
-        let t998 = t77 * t90 * t992;
-        let t999 = t77 * t91 * t993;
+        let t975 = t712
+            * (t356 * t950 - ((t28 * t952 - t956 - t29 * t953)) - t24 * t953
+                + (t966 + t967)) - t966 - t967;
+        let t976 = t962 - t957 + t712 * (t959 - t960 - ((t962 - t957)));
+        let t977 = t712
+            * ((t954 + t968) - t954
+                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t950
+                + nalgebra::convert::<f64, T>(0.000619106_f64) * t953) - t954 - t968;
+        let t978 = t712
+            * ((t955 + t969) - t955 - nalgebra::convert::<f64, T>(0.000234486_f64) * t950
+                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t952) - t955
+            - t969;
+        let t979 = t971 - t970
+            + t712
+                * (t360 * t952 - ((t24 * t950 - t954 + t26 * t953)) + t27 * t950
+                    - ((t971 - t970)));
+        let t980 = t712 * (t961 + t962 + (t958 + t960));
+        let t981 = t980 - t958 - t960;
+        let t982 = nu[3] * t66.1 * t74.0 + nu[4] * t66.0 * t74.1;
+        let t983 = t66.0 * t74.0 * t981;
+        let t984 = t24 * t911 - t25 * t912 + t26 * t982 - t92 * t972 + t93 * t973
+            - t66.0 * t74.0 * t974;
+        let t985 = t27 * t912 - t25 * t911 - t28 * t982 - t92 * t975 + t93 * t976
+            - t66.0 * t74.0 * t977;
+        let t986 = t28 * t912 - t26 * t911 - t29 * t982 - t92 * t978 + t93 * t979
+            - t66.0 * t74.0 * t981;
+        let t987 = t92 * t984;
+        let t988 = t93 * t985;
+        let t989 = t66.0 * t74.0 * t986;
+        let t990 = t74.0 * t87.1 * t984;
+        let t991 = t74.0 * t87.0 * t985;
+        let t992 = t74.1 * t986;
+        let t993 = t87.0 * t984;
+        let t994 = t87.1 * t985;
+        let t995 = t986;
+        let t996 = nu[4] * t74.1 * t87.1 - nu[5] * t74.0 * t87.0;
+        let t997 = nu[4] * t74.1 * t87.0 + nu[5] * t74.0 * t87.1;
+        let t998 = t24 * t996 - t25 * t997 - t26 * nu[4] * t74.0 + t74.0 * t87.1 * t972
+            + t74.0 * t87.0 * t973 - t74.1 * t974;
+        let t999 = t27 * t997 - t25 * t996 + t28 * nu[4] * t74.0 + t74.0 * t87.1 * t975
+            + t74.0 * t87.0 * t976 - t74.1 * t977;
+        let t1000 = t28 * t997 - t26 * t996 + t29 * nu[4] * t74.0 + t74.0 * t87.1 * t978
+            + t74.0 * t87.0 * t979 - t74.1 * t981;
+        let t1001 = t92 * t998;
+        let t1002 = t93 * t999;
+        let t1003 = t66.0 * t74.0 * t1000;
+        let t1004 = t360 * nu[5] * t87.0 - t359 * nu[5] * t87.1 - t87.0 * t972
+            + t87.1 * t973;
+        let t1005 = t360 * nu[5] * t87.1 - t716 * nu[5] * t87.0 - t87.0 * t975
+            + t87.1 * t976;
+        let t1006 = t356 * nu[5] * t87.1 - t357 * nu[5] * t87.0 - t87.0 * t978
+            + t87.1 * t979;
+        let t1007 = t92 * t1004;
+        let t1008 = t93 * t1005;
+        let t1009 = t66.0 * t74.0 * t1006;
+        let t1010 = t92 * t974;
+        let t1011 = t93 * t977;
+        let t1012 = t82 * t894;
+        let t1013 = t82 * t896;
         (
-            t960,
-            t961,
-            t962,
-            t963,
-            t964,
-            t965,
-            t966,
-            t967,
-            t968,
-            t969,
-            t970,
-            t971,
-            t972,
-            t973,
-            t974,
             t975,
             t976,
             t977,
@@ -16257,23 +16281,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t997,
             t998,
             t999,
+            t1000,
+            t1001,
+            t1002,
+            t1003,
+            t1004,
+            t1005,
+            t1006,
+            t1007,
+            t1008,
+            t1009,
+            t1010,
+            t1011,
+            t1012,
+            t1013,
         )
     };
     let (
-        t1000,
-        t1001,
-        t1002,
-        t1003,
-        t1004,
-        t1005,
-        t1006,
-        t1007,
-        t1008,
-        t1009,
-        t1010,
-        t1011,
-        t1012,
-        t1013,
         t1014,
         t1015,
         t1016,
@@ -16300,67 +16324,70 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1037,
         t1038,
         t1039,
+        t1040,
+        t1041,
+        t1042,
+        t1043,
+        t1044,
+        t1045,
+        t1046,
+        t1047,
+        t1048,
+        t1049,
+        t1050,
+        t1051,
+        t1052,
     ) = {
-        let t1000 = t76 * t994;
-        let t1001 = t91 * t992;
-        let t1002 = t90 * t993;
-        let t1003 = t994;
-        let t1004 = nu[4] * t76 * t90 - nu[5] * t77 * t91;
-        let t1005 = nu[4] * t76 * t91 + nu[5] * t77 * t90;
-        let t1006 = t24 * t1004 - t25 * t1005 - t26 * nu[4] * t77 + t77 * t90 * t980
-            + t77 * t91 * t981 - t76 * t982;
-        let t1007 = t27 * t1005 - t25 * t1004 + t28 * nu[4] * t77 + t77 * t90 * t983
-            + t77 * t91 * t984 - t76 * t985;
-        let t1008 = t28 * t1005 - t26 * t1004 + t29 * nu[4] * t77 + t77 * t90 * t986
-            + t77 * t91 * t987 - t76 * t989;
-        let t1009 = t96 * t1006;
-        let t1010 = t97 * t1007;
-        let t1011 = t68 * t77 * t1008;
-        let t1012 = t367 * nu[5] * t91 - t366 * nu[5] * t90 - t91 * t980 + t90 * t981;
-        let t1013 = t367 * nu[5] * t90 - t724 * nu[5] * t91 - t91 * t983 + t90 * t984;
-        let t1014 = t363 * nu[5] * t90 - t364 * nu[5] * t91 - t91 * t986 + t90 * t987;
-        let t1015 = t96 * t1012;
-        let t1016 = t97 * t1013;
-        let t1017 = t68 * t77 * t1014;
-        let t1018 = t96 * t982;
-        let t1019 = t97 * t985;
-        let t1020 = t85 * t902;
-        let t1021 = t85 * t904;
-        let t1022 = t108 * t801 - t109 * t902 - nu[6] * t92 * t108 + nu[6] * t79 * t109;
-        let t1023 = t108 * t803 - t109 * t904 - nu[6] * t94 * t108 - nu[6] * t81 * t109;
-        let t1024 = t31 * t1022;
-        let t1025 = t31 * t1023;
-        let t1026 = t222 * t903;
-        let t1027 = t222 * t905;
-        let t1028 = t898 + t899 + t901 - t1021 + t1025 + t1027;
-        let t1029 = t1028;
-        let t1030 = t1029 + nu[1] * t224;
-        let t1031 = t824 - t823 + t900 - t1020 + t1024 + t1026 - nu[1] * t226;
-        let t1032 = t1029 + nu[1] * t229;
-        let t1033 = t85 * t919;
-        let t1034 = nu[6] * t96 * t108 - t109 * t919 + nu[3] * t67 * t77 * t108
-            + nu[4] * t68 * t76 * t108 - nu[6] * t68 * t77 * t109;
-        let t1035 = t31 * t1034;
-        let t1036 = t222 * t920;
-        let t1037 = t918 - t825 - t917 - t1033 + t1035 + t1036;
-        let t1038 = t226 * t744 - t65 * t1028 + t229 * t743
-            - t63 * (t824 - t823 + t900 - t1020 + t1024 + t1026);
-        let t1039 = t63 * t1037 - t230 * t743 - nu[1] * t65 * t230;
+        let t1014 = t104.1 * t793 - t104.0 * t894 - nu[6] * t88 * t104.1
+            + nu[6] * t76 * t104.0;
+        let t1015 = t104.1 * t795 - t104.0 * t896 - nu[6] * t90 * t104.1
+            - nu[6] * t78 * t104.0;
+        let t1016 = t31 * t1014;
+        let t1017 = t31 * t1015;
+        let t1018 = t215 * t895;
+        let t1019 = t215 * t897;
+        let t1020 = t890 + t891 + t893 - t1013 + t1017 + t1019;
+        let t1021 = t1020;
+        let t1022 = t1021 + nu[1] * t217;
+        let t1023 = t816 - t815 + t892 - t1012 + t1016 + t1018 - nu[1] * t219;
+        let t1024 = t1021 + nu[1] * t222;
+        let t1025 = t82 * t911;
+        let t1026 = nu[6] * t92 * t104.1 - t104.0 * t911 + nu[3] * t66.1 * t74.0 * t104.1
+            + nu[4] * t66.0 * t74.1 * t104.1 - nu[6] * t66.0 * t74.0 * t104.0;
+        let t1027 = t31 * t1026;
+        let t1028 = t215 * t912;
+        let t1029 = t910 - t817 - t909 - t1025 + t1027 + t1028;
+        let t1030 = t219 * t736 - t64 * t1020 + t222 * t735
+            - t62 * (t816 - t815 + t892 - t1012 + t1016 + t1018);
+        let t1031 = t62 * t1029 - t223 * t735 - nu[1] * t64 * t223;
+        let t1032 = t64 * t1029 - t223 * t736 + nu[1] * t62 * t223;
+        let t1033 = t816 - t815 - t818 + t892 - t1012 + t1016 + t1018;
+        let t1034 = t893 - t1013 + t1017 + t1019;
+        let t1035 = t910 - t909 - t1025 + t1027 + t1028;
+        let t1036 = nu[3] * t62 * t66.1 * t226 - t66.0 * t226 * t735
+            + t62 * t66.0 * t1034 - t66.0 * t225 * t746 - nu[3] * t65 * t66.1 * t225
+            - t65 * t66.0 * t1033;
+        let t1037 = t66.0 * t227 * t746 + nu[3] * t65 * t66.1 * t227
+            + t65 * t66.0 * t1035 + nu[3] * t66.0 * t226 - t66.1 * t1034 - nu[1] * t229;
+        let t1038 = t66.1 * t1033 - nu[3] * t66.0 * t225 + t66.0 * t227 * t735
+            - nu[3] * t62 * t66.1 * t227 - t62 * t66.0 * t1035 + nu[1] * t228;
+        let t1039 = t816 - t815 + t892 - t927 - t1012 + t1016 + t1018;
+        let t1040 = t890 + t891 + t893 - t929 - t1013 + t1017 + t1019;
+        let t1041 = t910 - t817 - t909 - t931 - t1025 + t1027 + t1028;
+        let t1042 = t232 * t793 - t76 * t1040 - t231 * t795 - t78 * t1039;
+        let t1043 = t233 * t795 + t78 * t1041 - nu[3] * t66.1 * t74.0 * t232
+            - nu[4] * t66.0 * t74.1 * t232 - t66.0 * t74.0 * t1040 - nu[1] * t235;
+        let t1044 = nu[3] * t66.1 * t74.0 * t231 + nu[4] * t66.0 * t74.1 * t231
+            + t66.0 * t74.0 * t1039 - t233 * t793 + t76 * t1041 + nu[1] * t234;
+        let t1045 = t94 * t895;
+        let t1046 = t94 * t897;
+        let t1047 = t94 * t912;
+        let t1048 = (t816 - t815 + t892 - t1012 + t1045);
+        let t1049 = t816 - t815 + t892 - t1012 + t1016 + t1018 - t1048;
+        let t1050 = (t890 + t891 + t893 - t1013 + t1046);
+        let t1051 = t890 + t891 + t893 - t1013 + t1017 + t1019 - t1050;
+        let t1052 = (t910 - t817 - t909 - t1025 + t1047);
         (
-            t1000,
-            t1001,
-            t1002,
-            t1003,
-            t1004,
-            t1005,
-            t1006,
-            t1007,
-            t1008,
-            t1009,
-            t1010,
-            t1011,
-            t1012,
-            t1013,
             t1014,
             t1015,
             t1016,
@@ -16387,22 +16414,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1037,
             t1038,
             t1039,
+            t1040,
+            t1041,
+            t1042,
+            t1043,
+            t1044,
+            t1045,
+            t1046,
+            t1047,
+            t1048,
+            t1049,
+            t1050,
+            t1051,
+            t1052,
         )
     };
     let (
-        t1040,
-        t1041,
-        t1042,
-        t1043,
-        t1044,
-        t1045,
-        t1046,
-        t1047,
-        t1048,
-        t1049,
-        t1050,
-        t1051,
-        t1052,
         t1053,
         t1054,
         t1055,
@@ -16430,68 +16457,61 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1077,
         t1078,
         t1079,
+        t1080,
+        t1081,
+        t1082,
+        t1083,
+        t1084,
+        t1085,
+        t1086,
+        t1087,
+        t1088,
+        t1089,
+        t1090,
+        t1091,
     ) = {
-        let t1040 = t65 * t1037 - t230 * t744 + nu[1] * t63 * t230;
-        let t1041 = t824 - t823 - t826 + t900 - t1020 + t1024 + t1026;
-        let t1042 = t901 - t1021 + t1025 + t1027;
-        let t1043 = t918 - t917 - t1033 + t1035 + t1036;
-        let t1044 = nu[3] * t63 * t67 * t233 - t68 * t233 * t743 + t63 * t68 * t1042
-            - t68 * t232 * t754 - nu[3] * t66 * t67 * t232 - t66 * t68 * t1041;
-        let t1045 = t68 * t234 * t754 + nu[3] * t66 * t67 * t234 + t66 * t68 * t1043
-            + nu[3] * t68 * t233 - t67 * t1042 - nu[1] * t236;
-        let t1046 = t67 * t1041 - nu[3] * t68 * t232 + t68 * t234 * t743
-            - nu[3] * t63 * t67 * t234 - t63 * t68 * t1043 + nu[1] * t235;
-        let t1047 = t824 - t823 + t900 - t935 - t1020 + t1024 + t1026;
-        let t1048 = t898 + t899 + t901 - t937 - t1021 + t1025 + t1027;
-        let t1049 = t918 - t825 - t917 - t939 - t1033 + t1035 + t1036;
-        let t1050 = t239 * t801 - t79 * t1048 - t238 * t803 - t81 * t1047;
-        let t1051 = t240 * t803 + t81 * t1049 - nu[3] * t67 * t77 * t239
-            - nu[4] * t68 * t76 * t239 - t68 * t77 * t1048 - nu[1] * t242;
-        let t1052 = nu[3] * t67 * t77 * t238 + nu[4] * t68 * t76 * t238
-            + t68 * t77 * t1047 - t240 * t801 + t79 * t1049 + nu[1] * t241;
-        let t1053 = t98 * t903;
-        let t1054 = t98 * t905;
-        let t1055 = t98 * t920;
-        let t1056 = (t824 - t823 + t900 - t1020 + t1053);
-        let t1057 = t824 - t823 + t900 - t1020 + t1024 + t1026 - t1056;
-        let t1058 = (t898 + t899 + t901 - t1021 + t1054);
-        let t1059 = t898 + t899 + t901 - t1021 + t1025 + t1027 - t1058;
-        let t1060 = (t918 - t825 - t917 - t1033 + t1055);
-        let t1061 = t918 - t825 - t917 - t1033 + t1035 + t1036 - t1060;
-        let t1062 = t247 * t903 + t93 * t1059 - t245 * t905 - t95 * t1057;
-        let t1063 = t249 * t905 + t95 * t1061 - t247 * t920 - t97 * t1059 - nu[1] * t251;
-        let t1064 = t245 * t920 + t97 * t1057 - t249 * t903 - t93 * t1061 + nu[1] * t250;
-        let t1065 = t30 * t1031;
-        let t1066 = t226 * t1030;
-        let t1067 = t224 * t1031;
-        let t1068 = t229 * t1031;
-        let t1069 = t65 * t230 * t1031;
-        let t1070 = t236 * t1031;
-        let t1071 = t242 * t1031;
-        let t1072 = t251 * t1031;
-        let t1073 = t226 * t1032;
-        let t1074 = t226 * t1039;
-        let t1075 = t226 * t1045;
-        let t1076 = t226 * t1051;
-        let t1077 = t226 * t1063;
-        let t1078 = nu[1] * t114 + nu[2] * t114 + nu[3] * t116 - nu[4] * t91 * t108
-            + nu[5] * t109;
-        let t1079 = nu[1] * t115 + nu[2] * t115 + nu[3] * t117 + nu[4] * t91 * t109
-            + nu[5] * t108;
+        let t1053 = t910 - t817 - t909 - t1025 + t1027 + t1028 - t1052;
+        let t1054 = t240 * t895 + t89 * t1051 - t238 * t897 - t91 * t1049;
+        let t1055 = t242 * t897 + t91 * t1053 - t240 * t912 - t93 * t1051 - nu[1] * t244;
+        let t1056 = t238 * t912 + t93 * t1049 - t242 * t895 - t89 * t1053 + nu[1] * t243;
+        let t1057 = t30 * t1023;
+        let t1058 = t219 * t1022;
+        let t1059 = t217 * t1023;
+        let t1060 = t222 * t1023;
+        let t1061 = t64 * t223 * t1023;
+        let t1062 = t229 * t1023;
+        let t1063 = t235 * t1023;
+        let t1064 = t244 * t1023;
+        let t1065 = t219 * t1024;
+        let t1066 = t219 * t1031;
+        let t1067 = t219 * t1037;
+        let t1068 = t219 * t1043;
+        let t1069 = t219 * t1055;
+        let t1070 = nu[1] * t109 + nu[2] * t109 + nu[3] * t111 - nu[4] * t87.0 * t104.1
+            + nu[5] * t104.0;
+        let t1071 = nu[1] * t110 + nu[2] * t110 + nu[3] * t112 + nu[4] * t87.0 * t104.0
+            + nu[5] * t104.1;
+        let t1072 = nu[6] + t947 + t948 + t949 + t951;
+        let t1073 = t33 * t1071;
+        let t1074 = t36 * t1072;
+        let t1075 = t34 * t1070;
+        let t1076 = t369 * t1072;
+        let t1077 = t34 * t1071;
+        let t1078 = t33 * t1072;
+        let t1079 = t718 * t1070;
+        let t1080 = t370 * t1071;
+        let t1081 = t36 * t1070;
+        let t1082 = nalgebra::convert::<f64, T>(0.0341733_f64) * t1072;
+        let t1083 = t32 * t1071;
+        let t1084 = t369 * t1070;
+        let t1085 = t35 * t1072;
+        let t1086 = t718 * t1071;
+        let t1087 = t717 * t1070;
+        let t1088 = t719 * t1071;
+        let t1089 = t370 * t1072;
+        let t1090 = t37 * t1070;
+        let t1091 = t1078 + t1080 - t712 * (t1076 + t1077 + (t1078 + t1080));
         (
-            t1040,
-            t1041,
-            t1042,
-            t1043,
-            t1044,
-            t1045,
-            t1046,
-            t1047,
-            t1048,
-            t1049,
-            t1050,
-            t1051,
-            t1052,
             t1053,
             t1054,
             t1055,
@@ -16519,21 +16539,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1077,
             t1078,
             t1079,
+            t1080,
+            t1081,
+            t1082,
+            t1083,
+            t1084,
+            t1085,
+            t1086,
+            t1087,
+            t1088,
+            t1089,
+            t1090,
+            t1091,
         )
     };
     let (
-        t1080,
-        t1081,
-        t1082,
-        t1083,
-        t1084,
-        t1085,
-        t1086,
-        t1087,
-        t1088,
-        t1089,
-        t1090,
-        t1091,
         t1092,
         t1093,
         t1094,
@@ -16562,83 +16582,86 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1117,
         t1118,
         t1119,
+        t1120,
+        t1121,
+        t1122,
+        t1123,
+        t1124,
+        t1125,
+        t1126,
+        t1127,
+        t1128,
+        t1129,
+        t1130,
     ) = {
-        let t1080 = nu[6] + t955 + t956 + t957 + t959;
-        let t1081 = t33 * t1079;
-        let t1082 = t36 * t1080;
-        let t1083 = t34 * t1078;
-        let t1084 = t376 * t1080;
-        let t1085 = t34 * t1079;
-        let t1086 = t33 * t1080;
-        let t1087 = t726 * t1078;
-        let t1088 = t377 * t1079;
-        let t1089 = t36 * t1078;
-        let t1090 = nalgebra::convert::<f64, T>(0.0341733_f64) * t1080;
-        let t1091 = t32 * t1079;
-        let t1092 = t376 * t1078;
-        let t1093 = t35 * t1080;
-        let t1094 = t726 * t1079;
-        let t1095 = t725 * t1078;
-        let t1096 = t727 * t1079;
-        let t1097 = t377 * t1080;
-        let t1098 = t37 * t1078;
-        let t1099 = t1086 + t1088 - t720 * (t1084 + t1085 + (t1086 + t1088));
-        let t1100 = t720
-            * ((t1083 + t1090) - t1083
-                + nalgebra::convert::<f64, T>(0.00039258_f64) * t1079
-                - nalgebra::convert::<f64, T>(0.02069709_f64) * t1080) - t1083 - t1090;
-        let t1101 = t1091 - t1092
-            + t720
-                * (t37 * t1079 - ((t33 * t1078 + t35 * t1079 + t1082)) - t726 * t1080
-                    - ((t1091 - t1092)));
-        let t1102 = t1093 - t1094
-            + t720
-                * (t32 * t1080 - ((t36 * t1079 - t1083 + t37 * t1080)) + t377 * t1078
-                    - ((t1093 - t1094)));
-        let t1103 = t1089 - t1084 + t720 * (t1086 - t1087 - ((t1089 - t1084)));
-        let t1104 = t1081 - t1095
-            + t720
-                * (t1081 - ((t1081 - t1095))
-                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t1078
-                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t1080);
-        let t1105 = t1082 - t1096
-            + t720
-                * (t1082 - ((t1082 - t1096))
-                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t1078
-                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t1079);
-        let t1106 = t1097 + t1098
-            + t720
-                * (t35 * t1078 - ((t32 * t1078 + t1081 - t34 * t1080)) - t376 * t1079
-                    - ((t1097 + t1098)));
-        let t1107 = t720 * (t1088 + t1089 + (t1085 + t1087));
-        let t1108 = t1107 - t1085 - t1087;
-        let t1109 = t108 * t919 + nu[6] * t96 * t109 + nu[3] * t67 * t77 * t109
-            + nu[4] * t68 * t76 * t109 + nu[6] * t68 * t77 * t108;
-        let t1110 = t34 * t1109;
-        let t1111 = t36 * t1034;
-        let t1112 = t37 * t920;
-        let t1113 = t114 * t1105;
-        let t1114 = t115 * t1106;
-        let t1115 = t97 * t1108;
-        let t1116 = t32 * t1109 + t33 * t1034 - t34 * t920 + t114 * t1099 + t115 * t1100
-            + t97 * t1101;
-        let t1117 = t33 * t1109 + t35 * t1034 + t36 * t920 + t114 * t1102 + t115 * t1103
-            + t97 * t1104;
-        let t1118 = t1111 - t1110 + t1112 + t1113 + t1114 + t1115;
-        let t1119 = t114 * t1116;
+        let t1092 = t712
+            * ((t1075 + t1082) - t1075
+                + nalgebra::convert::<f64, T>(0.00039258_f64) * t1071
+                - nalgebra::convert::<f64, T>(0.02069709_f64) * t1072) - t1075 - t1082;
+        let t1093 = t1083 - t1084
+            + t712
+                * (t37 * t1071 - ((t33 * t1070 + t35 * t1071 + t1074)) - t718 * t1072
+                    - ((t1083 - t1084)));
+        let t1094 = t1085 - t1086
+            + t712
+                * (t32 * t1072 - ((t36 * t1071 - t1075 + t37 * t1072)) + t370 * t1070
+                    - ((t1085 - t1086)));
+        let t1095 = t1081 - t1076 + t712 * (t1078 - t1079 - ((t1081 - t1076)));
+        let t1096 = t1073 - t1087
+            + t712
+                * (t1073 - ((t1073 - t1087))
+                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t1070
+                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t1072);
+        let t1097 = t1074 - t1088
+            + t712
+                * (t1074 - ((t1074 - t1088))
+                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t1070
+                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t1071);
+        let t1098 = t1089 + t1090
+            + t712
+                * (t35 * t1070 - ((t32 * t1070 + t1073 - t34 * t1072)) - t369 * t1071
+                    - ((t1089 + t1090)));
+        let t1099 = t712 * (t1080 + t1081 + (t1077 + t1079));
+        let t1100 = t1099 - t1077 - t1079;
+        let t1101 = t104.1 * t911 + nu[6] * t92 * t104.0 + nu[3] * t66.1 * t74.0 * t104.0
+            + nu[4] * t66.0 * t74.1 * t104.0 + nu[6] * t66.0 * t74.0 * t104.1;
+        let t1102 = t34 * t1101;
+        let t1103 = t36 * t1026;
+        let t1104 = t37 * t912;
+        let t1105 = t109 * t1097;
+        let t1106 = t110 * t1098;
+        let t1107 = t93 * t1100;
+        let t1108 = t32 * t1101 + t33 * t1026 - t34 * t912 + t109 * t1091 + t110 * t1092
+            + t93 * t1093;
+        let t1109 = t33 * t1101 + t35 * t1026 + t36 * t912 + t109 * t1094 + t110 * t1095
+            + t93 * t1096;
+        let t1110 = t1103 - t1102 + t1104 + t1105 + t1106 + t1107;
+        let t1111 = t109 * t1108;
+        let t1112 = t110 * t1109;
+        let t1113 = t93 * t1110;
+        let t1114 = t111 * t1108;
+        let t1115 = t112 * t1109;
+        let t1116 = t74.0 * t87.0 * t1110;
+        let t1117 = t87.0 * t104.1 * t1108;
+        let t1118 = t87.0 * t104.0 * t1109;
+        let t1119 = t87.1 * t1110;
+        let t1120 = t104.0 * t1108;
+        let t1121 = t104.1 * t1109;
+        let t1122 = nu[4] * t74.1 * t87.1 * t104.1 - nu[5] * t74.0 * t87.0 * t104.1
+            - nu[6] * t74.0 * t87.1 * t104.0 - nu[4] * t74.0 * t104.0
+            + nu[6] * t74.1 * t104.1;
+        let t1123 = nu[5] * t74.0 * t87.0 * t104.0 - nu[4] * t74.1 * t87.1 * t104.0
+            - nu[6] * t74.0 * t87.1 * t104.1 - nu[4] * t74.0 * t104.1
+            - nu[6] * t74.1 * t104.0;
+        let t1124 = t34 * t1122;
+        let t1125 = t36 * t1123;
+        let t1126 = t37 * t997;
+        let t1127 = t111 * t1097;
+        let t1128 = t112 * t1098;
+        let t1129 = t74.0 * t87.0 * t1100;
+        let t1130 = t32 * t1122 + t33 * t1123 - t34 * t997 + t111 * t1091 + t112 * t1092
+            + t74.0 * t87.0 * t1093;
         (
-            t1080,
-            t1081,
-            t1082,
-            t1083,
-            t1084,
-            t1085,
-            t1086,
-            t1087,
-            t1088,
-            t1089,
-            t1090,
-            t1091,
             t1092,
             t1093,
             t1094,
@@ -16667,20 +16690,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1117,
             t1118,
             t1119,
+            t1120,
+            t1121,
+            t1122,
+            t1123,
+            t1124,
+            t1125,
+            t1126,
+            t1127,
+            t1128,
+            t1129,
+            t1130,
         )
     };
     let (
-        t1120,
-        t1121,
-        t1122,
-        t1123,
-        t1124,
-        t1125,
-        t1126,
-        t1127,
-        t1128,
-        t1129,
-        t1130,
         t1131,
         t1132,
         t1133,
@@ -16710,65 +16733,68 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1157,
         t1158,
         t1159,
+        t1160,
+        t1161,
+        t1162,
+        t1163,
+        t1164,
+        t1165,
+        t1166,
+        t1167,
+        t1168,
+        t1169,
     ) = {
-        let t1120 = t115 * t1117;
-        let t1121 = t97 * t1118;
-        let t1122 = t116 * t1116;
-        let t1123 = t117 * t1117;
-        let t1124 = t77 * t91 * t1118;
-        let t1125 = t91 * t108 * t1116;
-        let t1126 = t91 * t109 * t1117;
-        let t1127 = t90 * t1118;
-        let t1128 = t109 * t1116;
-        let t1129 = t108 * t1117;
-        let t1130 = nu[4] * t76 * t90 * t108 - nu[5] * t77 * t91 * t108
-            - nu[6] * t77 * t90 * t109 - nu[4] * t77 * t109 + nu[6] * t76 * t108;
-        let t1131 = nu[5] * t77 * t91 * t109 - nu[4] * t76 * t90 * t109
-            - nu[6] * t77 * t90 * t108 - nu[4] * t77 * t108 - nu[6] * t76 * t109;
-        let t1132 = t34 * t1130;
-        let t1133 = t36 * t1131;
-        let t1134 = t37 * t1005;
-        let t1135 = t116 * t1105;
-        let t1136 = t117 * t1106;
-        let t1137 = t77 * t91 * t1108;
-        let t1138 = t32 * t1130 + t33 * t1131 - t34 * t1005 + t116 * t1099 + t117 * t1100
-            + t77 * t91 * t1101;
-        let t1139 = t33 * t1130 + t35 * t1131 + t36 * t1005 + t116 * t1102 + t117 * t1103
-            + t77 * t91 * t1104;
-        let t1140 = t1133 - t1132 + t1134 + t1135 + t1136 + t1137;
-        let t1141 = t114 * t1138;
-        let t1142 = t115 * t1139;
-        let t1143 = t97 * t1140;
-        let t1144 = nu[6] * t91 * t109 - nu[5] * t90 * t108;
-        let t1145 = nu[5] * t90 * t109 + nu[6] * t91 * t108;
-        let t1146 = t34 * t1144;
-        let t1147 = t36 * t1145;
-        let t1148 = t727 * nu[5] * t91;
-        let t1149 = t91 * t108 * t1105;
-        let t1150 = t91 * t109 * t1106;
-        let t1151 = t90 * t1108;
-        let t1152 = t32 * t1144 + t33 * t1145 + t377 * nu[5] * t91 - t91 * t108 * t1099
-            + t91 * t109 * t1100 + t90 * t1101;
-        let t1153 = t33 * t1144 + t35 * t1145 - t726 * nu[5] * t91 - t91 * t108 * t1102
-            + t91 * t109 * t1103 + t90 * t1104;
-        let t1154 = t1147 - t1146 - t1148 - t1149 + t1150 + t1151;
-        let t1155 = t114 * t1152;
-        let t1156 = t115 * t1153;
-        let t1157 = t97 * t1154;
-        let t1158 = t34 * nu[6] * t108;
-        let t1159 = t726 * nu[6] * t109;
+        let t1131 = t33 * t1122 + t35 * t1123 + t36 * t997 + t111 * t1094 + t112 * t1095
+            + t74.0 * t87.0 * t1096;
+        let t1132 = t1125 - t1124 + t1126 + t1127 + t1128 + t1129;
+        let t1133 = t109 * t1130;
+        let t1134 = t110 * t1131;
+        let t1135 = t93 * t1132;
+        let t1136 = nu[6] * t87.0 * t104.0 - nu[5] * t87.1 * t104.1;
+        let t1137 = nu[5] * t87.1 * t104.0 + nu[6] * t87.0 * t104.1;
+        let t1138 = t34 * t1136;
+        let t1139 = t36 * t1137;
+        let t1140 = t719 * nu[5] * t87.0;
+        let t1141 = t87.0 * t104.1 * t1097;
+        let t1142 = t87.0 * t104.0 * t1098;
+        let t1143 = t87.1 * t1100;
+        let t1144 = t32 * t1136 + t33 * t1137 + t370 * nu[5] * t87.0
+            - t87.0 * t104.1 * t1091 + t87.0 * t104.0 * t1092 + t87.1 * t1093;
+        let t1145 = t33 * t1136 + t35 * t1137 - t718 * nu[5] * t87.0
+            - t87.0 * t104.1 * t1094 + t87.0 * t104.0 * t1095 + t87.1 * t1096;
+        let t1146 = t1139 - t1138 - t1140 - t1141 + t1142 + t1143;
+        let t1147 = t109 * t1144;
+        let t1148 = t110 * t1145;
+        let t1149 = t93 * t1146;
+        let t1150 = t34 * nu[6] * t104.1;
+        let t1151 = t718 * nu[6] * t104.0;
+        let t1152 = t104.0 * t1097;
+        let t1153 = t104.1 * t1098;
+        let t1154 = t32 * nu[6] * t104.1 - t369 * nu[6] * t104.0 + t104.0 * t1091
+            + t104.1 * t1092;
+        let t1155 = t33 * nu[6] * t104.1 - t717 * nu[6] * t104.0 + t104.0 * t1094
+            + t104.1 * t1095;
+        let t1156 = t1152 - t1150 - t1151 + t1153;
+        let t1157 = t109 * t1154;
+        let t1158 = t110 * t1155;
+        let t1159 = t93 * t1156;
+        let t1160 = t109 * t1093;
+        let t1161 = t110 * t1096;
+        let t1162 = t104.1 * t894 - nu[6] * t88 * t104.0 + t104.0 * t793
+            - nu[6] * t76 * t104.1;
+        let t1163 = t104.1 * t896 - nu[6] * t90 * t104.0 + t104.0 * t795
+            + nu[6] * t78 * t104.1;
+        let t1164 = t113.1 * t1162 - nu[7] * t105 * t113.0 - t113.0 * t895
+            - nu[7] * t89 * t113.1;
+        let t1165 = t113.0 * t1162 + nu[7] * t105 * t113.1 + t113.1 * t895
+            - nu[7] * t89 * t113.0;
+        let t1166 = t113.1 * t1163 - nu[7] * t107 * t113.0 - t113.0 * t897
+            - nu[7] * t91 * t113.1;
+        let t1167 = t113.0 * t1163 + nu[7] * t107 * t113.1 + t113.1 * t897
+            - nu[7] * t91 * t113.0;
+        let t1168 = t39 * t1164;
+        let t1169 = t40 * t1165;
         (
-            t1120,
-            t1121,
-            t1122,
-            t1123,
-            t1124,
-            t1125,
-            t1126,
-            t1127,
-            t1128,
-            t1129,
-            t1130,
             t1131,
             t1132,
             t1133,
@@ -16798,19 +16824,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1157,
             t1158,
             t1159,
+            t1160,
+            t1161,
+            t1162,
+            t1163,
+            t1164,
+            t1165,
+            t1166,
+            t1167,
+            t1168,
+            t1169,
         )
     };
     let (
-        t1160,
-        t1161,
-        t1162,
-        t1163,
-        t1164,
-        t1165,
-        t1166,
-        t1167,
-        t1168,
-        t1169,
         t1170,
         t1171,
         t1172,
@@ -16841,69 +16867,68 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1197,
         t1198,
         t1199,
+        t1200,
+        t1201,
+        t1202,
+        t1203,
+        t1204,
+        t1205,
+        t1206,
+        t1207,
+        t1208,
     ) = {
-        let t1160 = t109 * t1105;
-        let t1161 = t108 * t1106;
-        let t1162 = t32 * nu[6] * t108 - t376 * nu[6] * t109 + t109 * t1099
-            + t108 * t1100;
-        let t1163 = t33 * nu[6] * t108 - t725 * nu[6] * t109 + t109 * t1102
-            + t108 * t1103;
-        let t1164 = t1160 - t1158 - t1159 + t1161;
-        let t1165 = t114 * t1162;
-        let t1166 = t115 * t1163;
-        let t1167 = t97 * t1164;
-        let t1168 = t114 * t1101;
-        let t1169 = t115 * t1104;
-        let t1170 = t108 * t902 - nu[6] * t92 * t109 + t109 * t801 - nu[6] * t79 * t108;
-        let t1171 = t108 * t904 - nu[6] * t94 * t109 + t109 * t803 + nu[6] * t81 * t108;
-        let t1172 = t118 * t1170 - nu[7] * t110 * t119 - t119 * t903
-            - nu[7] * t93 * t118;
-        let t1173 = t119 * t1170 + nu[7] * t110 * t118 + t118 * t903
-            - nu[7] * t93 * t119;
-        let t1174 = t118 * t1171 - nu[7] * t112 * t119 - t119 * t905
-            - nu[7] * t95 * t118;
-        let t1175 = t119 * t1171 + nu[7] * t112 * t118 + t118 * t905
-            - nu[7] * t95 * t119;
-        let t1176 = t39 * t1172;
-        let t1177 = t40 * t1173;
-        let t1178 = t255 * t1022;
-        let t1179 = t39 * t1174;
-        let t1180 = t40 * t1175;
-        let t1181 = t255 * t1023;
-        let t1182 = t898 + t899 + t901 - t1021 + t1054 + t1179 + t1180 - t1181;
-        let t1183 = t1182;
-        let t1184 = t1183 + nu[1] * t263;
-        let t1185 = t824 - t823 + t900 - t1020 + t1053 + t1176 + t1177 - t1178
-            - nu[1] * t264;
-        let t1186 = t1183 + nu[1] * t266;
-        let t1187 = t118 * t1109 - nu[7] * t114 * t119 - t119 * t920
-            - nu[7] * t97 * t118;
-        let t1188 = t119 * t1109 + nu[7] * t114 * t118 + t118 * t920
-            - nu[7] * t97 * t119;
-        let t1189 = t39 * t1187;
-        let t1190 = t40 * t1188;
-        let t1191 = t255 * t1034;
-        let t1192 = t918 - t825 - t917 - t1033 + t1055 + t1189 + t1190 - t1191;
-        let t1193 = t264 * t744 - t65 * t1182 + t266 * t743
-            - t63 * (t824 - t823 + t900 - t1020 + t1053 + t1176 + t1177 - t1178);
-        let t1194 = t63 * t1192 - t267 * t743 - nu[1] * t65 * t267;
-        let t1195 = t65 * t1192 - t267 * t744 + nu[1] * t63 * t267;
-        let t1196 = t824 - t823 - t826 + t900 - t1020 + t1053 + t1176 + t1177 - t1178;
-        let t1197 = t901 - t1021 + t1054 + t1179 + t1180 - t1181;
-        let t1198 = t918 - t917 - t1033 + t1055 + t1189 + t1190 - t1191;
-        let t1199 = nu[3] * t63 * t67 * t270 - t68 * t270 * t743 + t63 * t68 * t1197
-            - t68 * t269 * t754 - nu[3] * t66 * t67 * t269 - t66 * t68 * t1196;
+        let t1170 = t248 * t1014;
+        let t1171 = t39 * t1166;
+        let t1172 = t40 * t1167;
+        let t1173 = t248 * t1015;
+        let t1174 = t890 + t891 + t893 - t1013 + t1046 + t1171 + t1172 - t1173;
+        let t1175 = t1174;
+        let t1176 = t1175 + nu[1] * t256;
+        let t1177 = t816 - t815 + t892 - t1012 + t1045 + t1168 + t1169 - t1170
+            - nu[1] * t257;
+        let t1178 = t1175 + nu[1] * t259;
+        let t1179 = t113.1 * t1101 - nu[7] * t109 * t113.0 - t113.0 * t912
+            - nu[7] * t93 * t113.1;
+        let t1180 = t113.0 * t1101 + nu[7] * t109 * t113.1 + t113.1 * t912
+            - nu[7] * t93 * t113.0;
+        let t1181 = t39 * t1179;
+        let t1182 = t40 * t1180;
+        let t1183 = t248 * t1026;
+        let t1184 = t910 - t817 - t909 - t1025 + t1047 + t1181 + t1182 - t1183;
+        let t1185 = t257 * t736 - t64 * t1174 + t259 * t735
+            - t62 * (t816 - t815 + t892 - t1012 + t1045 + t1168 + t1169 - t1170);
+        let t1186 = t62 * t1184 - t260 * t735 - nu[1] * t64 * t260;
+        let t1187 = t64 * t1184 - t260 * t736 + nu[1] * t62 * t260;
+        let t1188 = t816 - t815 - t818 + t892 - t1012 + t1045 + t1168 + t1169 - t1170;
+        let t1189 = t893 - t1013 + t1046 + t1171 + t1172 - t1173;
+        let t1190 = t910 - t909 - t1025 + t1047 + t1181 + t1182 - t1183;
+        let t1191 = nu[3] * t62 * t66.1 * t263 - t66.0 * t263 * t735
+            + t62 * t66.0 * t1189 - t66.0 * t262 * t746 - nu[3] * t65 * t66.1 * t262
+            - t65 * t66.0 * t1188;
+        let t1192 = t66.0 * t264 * t746 + nu[3] * t65 * t66.1 * t264
+            + t65 * t66.0 * t1190 + nu[3] * t66.0 * t263 - t66.1 * t1189 - nu[1] * t266;
+        let t1193 = t66.1 * t1188 - nu[3] * t66.0 * t262 + t66.0 * t264 * t735
+            - nu[3] * t62 * t66.1 * t264 - t62 * t66.0 * t1190 + nu[1] * t265;
+        let t1194 = t816 - t815 + t892 - t927 - t1012 + t1045 + t1168 + t1169 - t1170;
+        let t1195 = t890 + t891 + t893 - t929 - t1013 + t1046 + t1171 + t1172 - t1173;
+        let t1196 = t910 - t817 - t909 - t931 - t1025 + t1047 + t1181 + t1182 - t1183;
+        let t1197 = t269 * t793 - t76 * t1195 - t268 * t795 - t78 * t1194;
+        let t1198 = t270 * t795 + t78 * t1196 - nu[3] * t66.1 * t74.0 * t269
+            - nu[4] * t66.0 * t74.1 * t269 - t66.0 * t74.0 * t1195 - nu[1] * t272;
+        let t1199 = nu[3] * t66.1 * t74.0 * t268 + nu[4] * t66.0 * t74.1 * t268
+            + t66.0 * t74.0 * t1194 - t270 * t793 + t76 * t1196 + nu[1] * t271;
+        let t1200 = t816 - t815 + t892 - t1012 + t1045 - t1048 + t1168 + t1169 - t1170;
+        let t1201 = t890 + t891 + t893 - t1013 + t1046 - t1050 + t1171 + t1172 - t1173;
+        let t1202 = t910 - t817 - t909 - t1025 + t1047 - t1052 + t1181 + t1182 - t1183;
+        let t1203 = t275 * t895 + t89 * t1201 - t274 * t897 - t91 * t1200;
+        let t1204 = t276 * t897 + t91 * t1202 - t275 * t912 - t93 * t1201 - nu[1] * t278;
+        let t1205 = t274 * t912 + t93 * t1200 - t276 * t895 - t89 * t1202 + nu[1] * t277;
+        let t1206 = t275 * t1014 - t106 * t1201 - t274 * t1015 - t108 * t1200;
+        let t1207 = t276 * t1015 + t108 * t1202 - t275 * t1026 - t110 * t1201
+            - nu[1] * t281;
+        let t1208 = t274 * t1026 + t110 * t1200 - t276 * t1014 + t106 * t1202
+            + nu[1] * t280;
         (
-            t1160,
-            t1161,
-            t1162,
-            t1163,
-            t1164,
-            t1165,
-            t1166,
-            t1167,
-            t1168,
-            t1169,
             t1170,
             t1171,
             t1172,
@@ -16934,18 +16959,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1197,
             t1198,
             t1199,
+            t1200,
+            t1201,
+            t1202,
+            t1203,
+            t1204,
+            t1205,
+            t1206,
+            t1207,
+            t1208,
         )
     };
     let (
-        t1200,
-        t1201,
-        t1202,
-        t1203,
-        t1204,
-        t1205,
-        t1206,
-        t1207,
-        t1208,
         t1209,
         t1210,
         t1211,
@@ -16977,66 +17002,65 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1237,
         t1238,
         t1239,
+        t1240,
+        t1241,
+        t1242,
+        t1243,
+        t1244,
+        t1245,
+        t1246,
+        t1247,
     ) = {
-        let t1200 = t68 * t271 * t754 + nu[3] * t66 * t67 * t271 + t66 * t68 * t1198
-            + nu[3] * t68 * t270 - t67 * t1197 - nu[1] * t273;
-        let t1201 = t67 * t1196 - nu[3] * t68 * t269 + t68 * t271 * t743
-            - nu[3] * t63 * t67 * t271 - t63 * t68 * t1198 + nu[1] * t272;
-        let t1202 = t824 - t823 + t900 - t935 - t1020 + t1053 + t1176 + t1177 - t1178;
-        let t1203 = t898 + t899 + t901 - t937 - t1021 + t1054 + t1179 + t1180 - t1181;
-        let t1204 = t918 - t825 - t917 - t939 - t1033 + t1055 + t1189 + t1190 - t1191;
-        let t1205 = t276 * t801 - t79 * t1203 - t275 * t803 - t81 * t1202;
-        let t1206 = t277 * t803 + t81 * t1204 - nu[3] * t67 * t77 * t276
-            - nu[4] * t68 * t76 * t276 - t68 * t77 * t1203 - nu[1] * t279;
-        let t1207 = nu[3] * t67 * t77 * t275 + nu[4] * t68 * t76 * t275
-            + t68 * t77 * t1202 - t277 * t801 + t79 * t1204 + nu[1] * t278;
-        let t1208 = t824 - t823 + t900 - t1020 + t1053 - t1056 + t1176 + t1177 - t1178;
-        let t1209 = t898 + t899 + t901 - t1021 + t1054 - t1058 + t1179 + t1180 - t1181;
-        let t1210 = t918 - t825 - t917 - t1033 + t1055 - t1060 + t1189 + t1190 - t1191;
-        let t1211 = t282 * t903 + t93 * t1209 - t281 * t905 - t95 * t1208;
-        let t1212 = t283 * t905 + t95 * t1210 - t282 * t920 - t97 * t1209 - nu[1] * t285;
-        let t1213 = t281 * t920 + t97 * t1208 - t283 * t903 - t93 * t1210 + nu[1] * t284;
-        let t1214 = t282 * t1022 - t111 * t1209 - t281 * t1023 - t113 * t1208;
-        let t1215 = t283 * t1023 + t113 * t1210 - t282 * t1034 - t115 * t1209
-            - nu[1] * t288;
-        let t1216 = t281 * t1034 + t115 * t1208 - t283 * t1022 + t111 * t1210
-            + nu[1] * t287;
-        let t1217 = t38 * t1185;
-        let t1218 = t264 * t1184;
-        let t1219 = t263 * t1185;
-        let t1220 = t266 * t1185;
-        let t1221 = t65 * t267 * t1185;
-        let t1222 = t273 * t1185;
-        let t1223 = t279 * t1185;
-        let t1224 = t285 * t1185;
-        let t1225 = t288 * t1185;
-        let t1226 = t264 * t1186;
-        let t1227 = t264 * t1194;
-        let t1228 = t264 * t1200;
-        let t1229 = t264 * t1206;
-        let t1230 = t264 * t1212;
-        let t1231 = t264 * t1215;
-        let t1232 = nu[1] * t124 + nu[2] * t124 + nu[3] * t126 - nu[4] * t128
-            + nu[5] * t109 * t118 - nu[6] * t119;
-        let t1233 = nu[1] * t125 + nu[2] * t125 + nu[3] * t127 + nu[4] * t129
-            + nu[5] * t109 * t119 + nu[6] * t118;
-        let t1234 = nu[1] * t115 + nu[2] * t115 + nu[3] * t117 + nu[4] * t91 * t109
-            + nu[5] * t108 + nu[7];
-        let t1235 = t42 * t1233;
-        let t1236 = t45 * t1234;
-        let t1237 = t43 * t1232;
-        let t1238 = t390 * t1234;
-        let t1239 = t43 * t1233;
+        let t1209 = t38 * t1177;
+        let t1210 = t257 * t1176;
+        let t1211 = t256 * t1177;
+        let t1212 = t259 * t1177;
+        let t1213 = t64 * t260 * t1177;
+        let t1214 = t266 * t1177;
+        let t1215 = t272 * t1177;
+        let t1216 = t278 * t1177;
+        let t1217 = t281 * t1177;
+        let t1218 = t257 * t1178;
+        let t1219 = t257 * t1186;
+        let t1220 = t257 * t1192;
+        let t1221 = t257 * t1198;
+        let t1222 = t257 * t1204;
+        let t1223 = t257 * t1207;
+        let t1224 = nu[1] * t118 + nu[2] * t118 + nu[3] * t120 - nu[4] * t122
+            + nu[5] * t104.0 * t113.1 - nu[6] * t113.0;
+        let t1225 = nu[1] * t119 + nu[2] * t119 + nu[3] * t121 + nu[4] * t123
+            + nu[5] * t104.0 * t113.0 + nu[6] * t113.1;
+        let t1226 = nu[1] * t110 + nu[2] * t110 + nu[3] * t112 + nu[4] * t87.0 * t104.0
+            + nu[5] * t104.1 + nu[7];
+        let t1227 = t42 * t1225;
+        let t1228 = t45 * t1226;
+        let t1229 = t43 * t1224;
+        let t1230 = t383 * t1226;
+        let t1231 = t43 * t1225;
+        let t1232 = t42 * t1226;
+        let t1233 = t380 * t1224;
+        let t1234 = t379 * t1225;
+        let t1235 = t45 * t1224;
+        let t1236 = t382 * t1226;
+        let t1237 = t41 * t1225;
+        let t1238 = t383 * t1224;
+        let t1239 = t44 * t1226;
+        let t1240 = t380 * t1225;
+        let t1241 = t720 * t1224;
+        let t1242 = t381 * t1225;
+        let t1243 = t379 * t1226;
+        let t1244 = t46 * t1224;
+        let t1245 = t1232 - t1234 + t712 * (t1231 - t1230 - ((t1232 - t1234)));
+        let t1246 = t1229 + t1236
+            + t712
+                * (t1229 - ((t1229 + t1236))
+                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t1225
+                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t1226);
+        let t1247 = t1237 + t1238
+            + t712
+                * (t46 * t1225 - ((t44 * t1225 - t42 * t1224 + t1228)) - t380 * t1226
+                    - ((t1237 + t1238)));
         (
-            t1200,
-            t1201,
-            t1202,
-            t1203,
-            t1204,
-            t1205,
-            t1206,
-            t1207,
-            t1208,
             t1209,
             t1210,
             t1211,
@@ -17068,17 +17092,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1237,
             t1238,
             t1239,
+            t1240,
+            t1241,
+            t1242,
+            t1243,
+            t1244,
+            t1245,
+            t1246,
+            t1247,
         )
     };
     let (
-        t1240,
-        t1241,
-        t1242,
-        t1243,
-        t1244,
-        t1245,
-        t1246,
-        t1247,
         t1248,
         t1249,
         t1250,
@@ -17111,79 +17135,83 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1277,
         t1278,
         t1279,
+        t1280,
+        t1281,
+        t1282,
+        t1283,
+        t1284,
+        t1285,
+        t1286,
     ) = {
-        let t1240 = t42 * t1234;
-        let t1241 = t387 * t1232;
-        let t1242 = t386 * t1233;
-        let t1243 = t45 * t1232;
-        let t1244 = t389 * t1234;
-        let t1245 = t41 * t1233;
-        let t1246 = t390 * t1232;
-        let t1247 = t44 * t1234;
-        let t1248 = t387 * t1233;
-        let t1249 = t728 * t1232;
-        let t1250 = t388 * t1233;
-        let t1251 = t386 * t1234;
-        let t1252 = t46 * t1232;
-        let t1253 = t1240 - t1242 + t720 * (t1239 - t1238 - ((t1240 - t1242)));
-        let t1254 = t1237 + t1244
-            + t720
-                * (t1237 - ((t1237 + t1244))
-                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t1233
-                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t1234);
-        let t1255 = t1245 + t1246
-            + t720
-                * (t46 * t1233 - ((t44 * t1233 - t42 * t1232 + t1236)) - t387 * t1234
-                    - ((t1245 + t1246)));
-        let t1256 = t1248 - t1247
-            - t720
-                * ((t1237 - t45 * t1233 - t46 * t1234) + t41 * t1234 + t386 * t1232
-                    + (t1248 - t1247));
-        let t1257 = t720 * (t1240 + t1241 + (t1238 + t1243)) - t1238 - t1243;
-        let t1258 = t720
-            * ((t1235 + t1249) - t1235
-                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t1232
-                - nalgebra::convert::<f64, T>(0.001177404_f64) * t1234) - t1235 - t1249;
-        let t1259 = t1236 - t1250
-            + t720
-                * (t1236 - ((t1236 - t1250))
-                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t1232
-                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t1233);
-        let t1260 = t1251 + t1252
-            + t720
-                * (t390 * t1233 - ((t41 * t1232 - t1235 - t43 * t1234)) + t44 * t1232
-                    - ((t1251 + t1252)));
-        let t1261 = t720 * (t1242 + t1243 + (t1239 + t1241));
-        let t1262 = t1239 + t1241 - t1261;
-        let t1263 = t115 * t1262;
-        let t1264 = t41 * t1187 - t42 * t1188 - t386 * t1034 + t124 * t1253
-            + t125 * t1254 - t115 * t1255;
-        let t1265 = t44 * t1188 - t42 * t1187 + t387 * t1034 + t124 * t1256
-            + t125 * t1257 - t115 * t1258;
-        let t1266 = t43 * t1187 - t45 * t1188 - t388 * t1034 + t124 * t1259
-            + t125 * t1260 - t115 * t1262;
-        let t1267 = t124 * t1264;
-        let t1268 = t125 * t1265;
-        let t1269 = t115 * t1266;
-        let t1270 = t126 * t1264;
-        let t1271 = t127 * t1265;
-        let t1272 = t117 * t1266;
-        let t1273 = t128 * t1264;
-        let t1274 = t129 * t1265;
-        let t1275 = t91 * t109 * t1266;
-        let t1276 = t109 * t118 * t1264;
-        let t1277 = t109 * t119 * t1265;
-        let t1278 = t108 * t1266;
-        let t1279 = t119 * t1264;
+        let t1248 = t1240 - t1239
+            - t712
+                * ((t1229 - t45 * t1225 - t46 * t1226) + t41 * t1226 + t379 * t1224
+                    + (t1240 - t1239));
+        let t1249 = t712 * (t1232 + t1233 + (t1230 + t1235)) - t1230 - t1235;
+        let t1250 = t712
+            * ((t1227 + t1241) - t1227
+                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t1224
+                - nalgebra::convert::<f64, T>(0.001177404_f64) * t1226) - t1227 - t1241;
+        let t1251 = t1228 - t1242
+            + t712
+                * (t1228 - ((t1228 - t1242))
+                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t1224
+                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t1225);
+        let t1252 = t1243 + t1244
+            + t712
+                * (t383 * t1225 - ((t41 * t1224 - t1227 - t43 * t1226)) + t44 * t1224
+                    - ((t1243 + t1244)));
+        let t1253 = t712 * (t1234 + t1235 + (t1231 + t1233));
+        let t1254 = t1231 + t1233 - t1253;
+        let t1255 = t110 * t1254;
+        let t1256 = t41 * t1179 - t42 * t1180 - t379 * t1026 + t118 * t1245
+            + t119 * t1246 - t110 * t1247;
+        let t1257 = t44 * t1180 - t42 * t1179 + t380 * t1026 + t118 * t1248
+            + t119 * t1249 - t110 * t1250;
+        let t1258 = t43 * t1179 - t45 * t1180 - t381 * t1026 + t118 * t1251
+            + t119 * t1252 - t110 * t1254;
+        let t1259 = t118 * t1256;
+        let t1260 = t119 * t1257;
+        let t1261 = t110 * t1258;
+        let t1262 = t120 * t1256;
+        let t1263 = t121 * t1257;
+        let t1264 = t112 * t1258;
+        let t1265 = t122 * t1256;
+        let t1266 = t123 * t1257;
+        let t1267 = t87.0 * t104.0 * t1258;
+        let t1268 = t104.0 * t113.1 * t1256;
+        let t1269 = t104.0 * t113.0 * t1257;
+        let t1270 = t104.1 * t1258;
+        let t1271 = t113.0 * t1256;
+        let t1272 = t113.1 * t1257;
+        let t1273 = t1258;
+        let t1274 = t113.1 * t1122 - nu[7] * t111 * t113.0
+            - nu[4] * t74.1 * t87.0 * t113.0 - nu[5] * t74.0 * t87.1 * t113.0
+            - nu[7] * t74.0 * t87.0 * t113.1;
+        let t1275 = t113.0 * t1122 + nu[7] * t111 * t113.1
+            + nu[4] * t74.1 * t87.0 * t113.1 + nu[5] * t74.0 * t87.1 * t113.1
+            - nu[7] * t74.0 * t87.0 * t113.0;
+        let t1276 = t41 * t1274 - t42 * t1275 - t379 * t1123 + t120 * t1245
+            + t121 * t1246 - t112 * t1247;
+        let t1277 = t44 * t1275 - t42 * t1274 + t380 * t1123 + t120 * t1248
+            + t121 * t1249 - t112 * t1250;
+        let t1278 = t43 * t1274 - t45 * t1275 - t381 * t1123 + t120 * t1251
+            + t121 * t1252 - t112 * t1254;
+        let t1279 = t118 * t1276;
+        let t1280 = t119 * t1277;
+        let t1281 = t110 * t1278;
+        let t1282 = nu[6] * t87.0 * t104.0 * t113.1 - nu[5] * t87.1 * t104.1 * t113.1
+            + nu[7] * t87.0 * t104.1 * t113.0 + nu[5] * t87.0 * t113.0
+            - nu[7] * t87.1 * t113.1;
+        let t1283 = nu[6] * t87.0 * t104.0 * t113.0 - nu[5] * t87.1 * t104.1 * t113.0
+            - nu[7] * t87.0 * t104.1 * t113.1 - nu[5] * t87.0 * t113.1
+            - nu[7] * t87.1 * t113.0;
+        let t1284 = nu[5] * t87.1 * t104.0 + nu[6] * t87.0 * t104.1;
+        let t1285 = t41 * t1282 - t42 * t1283 - t43 * t1284 - t122 * t1245 + t123 * t1246
+            - t87.0 * t104.0 * t1247;
+        let t1286 = t44 * t1283 - t42 * t1282 + t45 * t1284 - t122 * t1248 + t123 * t1249
+            - t87.0 * t104.0 * t1250;
         (
-            t1240,
-            t1241,
-            t1242,
-            t1243,
-            t1244,
-            t1245,
-            t1246,
-            t1247,
             t1248,
             t1249,
             t1250,
@@ -17216,16 +17244,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1277,
             t1278,
             t1279,
+            t1280,
+            t1281,
+            t1282,
+            t1283,
+            t1284,
+            t1285,
+            t1286,
         )
     };
     let (
-        t1280,
-        t1281,
-        t1282,
-        t1283,
-        t1284,
-        t1285,
-        t1286,
         t1287,
         t1288,
         t1289,
@@ -17259,73 +17287,71 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1317,
         t1318,
         t1319,
+        t1320,
+        t1321,
+        t1322,
+        t1323,
+        t1324,
+        t1325,
     ) = {
-        let t1280 = t118 * t1265;
-        let t1281 = t1266;
-        let t1282 = t118 * t1130 - nu[7] * t116 * t119 - nu[4] * t76 * t91 * t119
-            - nu[5] * t77 * t90 * t119 - nu[7] * t77 * t91 * t118;
-        let t1283 = t119 * t1130 + nu[7] * t116 * t118 + nu[4] * t76 * t91 * t118
-            + nu[5] * t77 * t90 * t118 - nu[7] * t77 * t91 * t119;
-        let t1284 = t41 * t1282 - t42 * t1283 - t386 * t1131 + t126 * t1253
-            + t127 * t1254 - t117 * t1255;
-        let t1285 = t44 * t1283 - t42 * t1282 + t387 * t1131 + t126 * t1256
-            + t127 * t1257 - t117 * t1258;
-        let t1286 = t43 * t1282 - t45 * t1283 - t388 * t1131 + t126 * t1259
-            + t127 * t1260 - t117 * t1262;
-        let t1287 = t124 * t1284;
-        let t1288 = t125 * t1285;
-        let t1289 = t115 * t1286;
-        let t1290 = nu[6] * t91 * t109 * t118 - nu[5] * t90 * t108 * t118
-            + nu[7] * t91 * t108 * t119 + nu[5] * t91 * t119 - nu[7] * t90 * t118;
-        let t1291 = nu[6] * t91 * t109 * t119 - nu[5] * t90 * t108 * t119
-            - nu[7] * t91 * t108 * t118 - nu[5] * t91 * t118 - nu[7] * t90 * t119;
-        let t1292 = nu[5] * t90 * t109 + nu[6] * t91 * t108;
-        let t1293 = t41 * t1290 - t42 * t1291 - t43 * t1292 - t128 * t1253 + t129 * t1254
-            - t91 * t109 * t1255;
-        let t1294 = t44 * t1291 - t42 * t1290 + t45 * t1292 - t128 * t1256 + t129 * t1257
-            - t91 * t109 * t1258;
-        let t1295 = t43 * t1290 - t45 * t1291 - t46 * t1292 - t128 * t1259 + t129 * t1260
-            - t91 * t109 * t1262;
-        let t1296 = t124 * t1293;
-        let t1297 = t125 * t1294;
-        let t1298 = t115 * t1295;
-        let t1299 = nu[6] * t108 * t118 - nu[7] * t109 * t119;
-        let t1300 = nu[6] * t108 * t119 + nu[7] * t109 * t118;
-        let t1301 = t41 * t1299 - t42 * t1300 + t43 * nu[6] * t109 + t109 * t118 * t1253
-            + t109 * t119 * t1254 - t108 * t1255;
-        let t1302 = t44 * t1300 - t42 * t1299 - t45 * nu[6] * t109 + t109 * t118 * t1256
-            + t109 * t119 * t1257 - t108 * t1258;
-        let t1303 = t43 * t1299 - t45 * t1300 + t46 * nu[6] * t109 + t109 * t118 * t1259
-            + t109 * t119 * t1260 - t108 * t1262;
-        let t1304 = t124 * t1301;
-        let t1305 = t125 * t1302;
-        let t1306 = t115 * t1303;
-        let t1307 = t390 * nu[7] * t119 - t389 * nu[7] * t118 - t119 * t1253
-            + t118 * t1254;
-        let t1308 = t390 * nu[7] * t118 - t728 * nu[7] * t119 - t119 * t1256
-            + t118 * t1257;
-        let t1309 = t387 * nu[7] * t119 - t386 * nu[7] * t118 - t119 * t1259
-            + t118 * t1260;
-        let t1310 = t124 * t1307;
-        let t1311 = t125 * t1308;
-        let t1312 = t115 * t1309;
-        let t1313 = t124 * t1255;
-        let t1314 = t125 * t1258;
-        let t1315 = t130 * t1172;
-        let t1316 = t130 * t1174;
-        let t1317 = t48
-            * (t137 * t1172 - nu[8] * t120 * t138 - t138 * t1022 + nu[8] * t111 * t137);
-        let t1318 = t49
-            * (t138 * t1172 + nu[8] * t120 * t137 + t137 * t1022 + nu[8] * t111 * t138);
-        let t1319 = t292 * t1173;
+        let t1287 = t43 * t1282 - t45 * t1283 - t46 * t1284 - t122 * t1251 + t123 * t1252
+            - t87.0 * t104.0 * t1254;
+        let t1288 = t118 * t1285;
+        let t1289 = t119 * t1286;
+        let t1290 = t110 * t1287;
+        let t1291 = nu[6] * t104.1 * t113.1 - nu[7] * t104.0 * t113.0;
+        let t1292 = nu[6] * t104.1 * t113.0 + nu[7] * t104.0 * t113.1;
+        let t1293 = t41 * t1291 - t42 * t1292 + t43 * nu[6] * t104.0
+            + t104.0 * t113.1 * t1245 + t104.0 * t113.0 * t1246 - t104.1 * t1247;
+        let t1294 = t44 * t1292 - t42 * t1291 - t45 * nu[6] * t104.0
+            + t104.0 * t113.1 * t1248 + t104.0 * t113.0 * t1249 - t104.1 * t1250;
+        let t1295 = t43 * t1291 - t45 * t1292 + t46 * nu[6] * t104.0
+            + t104.0 * t113.1 * t1251 + t104.0 * t113.0 * t1252 - t104.1 * t1254;
+        let t1296 = t118 * t1293;
+        let t1297 = t119 * t1294;
+        let t1298 = t110 * t1295;
+        let t1299 = t383 * nu[7] * t113.0 - t382 * nu[7] * t113.1 - t113.0 * t1245
+            + t113.1 * t1246;
+        let t1300 = t383 * nu[7] * t113.1 - t720 * nu[7] * t113.0 - t113.0 * t1248
+            + t113.1 * t1249;
+        let t1301 = t380 * nu[7] * t113.0 - t379 * nu[7] * t113.1 - t113.0 * t1251
+            + t113.1 * t1252;
+        let t1302 = t118 * t1299;
+        let t1303 = t119 * t1300;
+        let t1304 = t110 * t1301;
+        let t1305 = t118 * t1247;
+        let t1306 = t119 * t1250;
+        let t1307 = t124 * t1164;
+        let t1308 = t124 * t1166;
+        let t1309 = t48
+            * (t131.1 * t1164 - nu[8] * t114 * t131.0 - t131.0 * t1014
+                + nu[8] * t106 * t131.1);
+        let t1310 = t49
+            * (t131.0 * t1164 + nu[8] * t114 * t131.1 + t131.1 * t1014
+                + nu[8] * t106 * t131.0);
+        let t1311 = t285 * t1165;
+        let t1312 = t48
+            * (t131.1 * t1166 - nu[8] * t116 * t131.0 - t131.0 * t1015
+                - nu[8] * t108 * t131.1);
+        let t1313 = t49
+            * (nu[8] * t108 * t131.0 - t131.0 * t1166 - nu[8] * t116 * t131.1
+                - t131.1 * t1015);
+        let t1314 = t285 * t1167;
+        let t1315 = t890 + t891 + t893 - t1013 + t1046 + t1308 + t1312 + t1313 - t1314;
+        let t1316 = t1315;
+        let t1317 = t1316 + nu[1] * t293;
+        let t1318 = t816 - t815 + t892 - t1012 + t1045 + t1307 + t1309 - t1310 - t1311
+            - nu[1] * t294;
+        let t1319 = t1316 + nu[1] * t296;
+        let t1320 = t124 * t1179;
+        let t1321 = t131.1 * t1179 - nu[8] * t118 * t131.0 - t131.0 * t1026
+            - nu[8] * t110 * t131.1;
+        let t1322 = nu[8] * t110 * t131.0 - t131.0 * t1179 - nu[8] * t118 * t131.1
+            - t131.1 * t1026;
+        let t1323 = t48 * t1321;
+        let t1324 = t49 * t1322;
+        let t1325 = t285 * t1180;
         (
-            t1280,
-            t1281,
-            t1282,
-            t1283,
-            t1284,
-            t1285,
-            t1286,
             t1287,
             t1288,
             t1289,
@@ -17359,15 +17385,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1317,
             t1318,
             t1319,
+            t1320,
+            t1321,
+            t1322,
+            t1323,
+            t1324,
+            t1325,
         )
     };
     let (
-        t1320,
-        t1321,
-        t1322,
-        t1323,
-        t1324,
-        t1325,
         t1326,
         t1327,
         t1328,
@@ -17402,75 +17428,73 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1357,
         t1358,
         t1359,
+        t1360,
+        t1361,
+        t1362,
+        t1363,
+        t1364,
     ) = {
-        let t1320 = t48
-            * (t137 * t1174 - nu[8] * t122 * t138 - t138 * t1023 - nu[8] * t113 * t137);
-        let t1321 = t49
-            * (nu[8] * t113 * t138 - t138 * t1174 - nu[8] * t122 * t137 - t137 * t1023);
-        let t1322 = t292 * t1175;
-        let t1323 = t898 + t899 + t901 - t1021 + t1054 + t1316 + t1320 + t1321 - t1322;
-        let t1324 = t1323;
-        let t1325 = t1324 + nu[1] * t300;
-        let t1326 = t824 - t823 + t900 - t1020 + t1053 + t1315 + t1317 - t1318 - t1319
-            - nu[1] * t301;
-        let t1327 = t1324 + nu[1] * t303;
-        let t1328 = t130 * t1187;
-        let t1329 = t137 * t1187 - nu[8] * t124 * t138 - t138 * t1034
-            - nu[8] * t115 * t137;
-        let t1330 = nu[8] * t115 * t138 - t138 * t1187 - nu[8] * t124 * t137
-            - t137 * t1034;
-        let t1331 = t48 * t1329;
-        let t1332 = t49 * t1330;
-        let t1333 = t292 * t1188;
-        let t1334 = t918 - t825 - t917 - t1033 + t1055 + t1328 + t1331 + t1332 - t1333;
-        let t1335 = t301 * t744 - t65 * t1323 + t303 * t743
-            - t63 * (t824 - t823 + t900 - t1020 + t1053 + t1315 + t1317 - t1318 - t1319);
-        let t1336 = t63 * t1334 - t304 * t743 - nu[1] * t65 * t304;
-        let t1337 = t65 * t1334 - t304 * t744 + nu[1] * t63 * t304;
-        let t1338 = t824 - t823 - t826 + t900 - t1020 + t1053 + t1315 + t1317 - t1318
-            - t1319;
-        let t1339 = t901 - t1021 + t1054 + t1316 + t1320 + t1321 - t1322;
-        let t1340 = t918 - t917 - t1033 + t1055 + t1328 + t1331 + t1332 - t1333;
-        let t1341 = nu[3] * t63 * t67 * t307 - t68 * t307 * t743 + t63 * t68 * t1339
-            - t68 * t306 * t754 - nu[3] * t66 * t67 * t306 - t66 * t68 * t1338;
-        let t1342 = t68 * t308 * t754 + nu[3] * t66 * t67 * t308 + t66 * t68 * t1340
-            + nu[3] * t68 * t307 - t67 * t1339 - nu[1] * t310;
-        let t1343 = t67 * t1338 - nu[3] * t68 * t306 + t68 * t308 * t743
-            - nu[3] * t63 * t67 * t308 - t63 * t68 * t1340 + nu[1] * t309;
-        let t1344 = t824 - t823 + t900 - t935 - t1020 + t1053 + t1315 + t1317 - t1318
-            - t1319;
-        let t1345 = t898 + t899 + t901 - t937 - t1021 + t1054 + t1316 + t1320 + t1321
-            - t1322;
-        let t1346 = t918 - t825 - t917 - t939 - t1033 + t1055 + t1328 + t1331 + t1332
-            - t1333;
-        let t1347 = t313 * t801 - t79 * t1345 - t312 * t803 - t81 * t1344;
-        let t1348 = t314 * t803 + t81 * t1346 - nu[3] * t67 * t77 * t313
-            - nu[4] * t68 * t76 * t313 - t68 * t77 * t1345 - nu[1] * t316;
-        let t1349 = nu[3] * t67 * t77 * t312 + nu[4] * t68 * t76 * t312
-            + t68 * t77 * t1344 - t314 * t801 + t79 * t1346 + nu[1] * t315;
-        let t1350 = t824 - t823 + t900 - t1020 + t1053 - t1056 + t1315 + t1317 - t1318
-            - t1319;
-        let t1351 = t898 + t899 + t901 - t1021 + t1054 - t1058 + t1316 + t1320 + t1321
-            - t1322;
-        let t1352 = t918 - t825 - t917 - t1033 + t1055 - t1060 + t1328 + t1331 + t1332
-            - t1333;
-        let t1353 = t319 * t903 + t93 * t1351 - t318 * t905 - t95 * t1350;
-        let t1354 = t320 * t905 + t95 * t1352 - t319 * t920 - t97 * t1351 - nu[1] * t322;
-        let t1355 = t318 * t920 + t97 * t1350 - t320 * t903 - t93 * t1352 + nu[1] * t321;
-        let t1356 = t319 * t1022 - t111 * t1351 - t318 * t1023 - t113 * t1350;
-        let t1357 = t320 * t1023 + t113 * t1352 - t319 * t1034 - t115 * t1351
-            - nu[1] * t325;
-        let t1358 = t318 * t1034 + t115 * t1350 - t320 * t1022 + t111 * t1352
-            + nu[1] * t324;
-        let t1359 = t824 - t823 + t900 - t1020 + t1053 + t1315 + t1317 - t1318 - t1319
-            - ((t824 - t823 + t900 - t1020 + t1053 + t1315));
+        let t1326 = t910 - t817 - t909 - t1025 + t1047 + t1320 + t1323 + t1324 - t1325;
+        let t1327 = t294 * t736 - t64 * t1315 + t296 * t735
+            - t62 * (t816 - t815 + t892 - t1012 + t1045 + t1307 + t1309 - t1310 - t1311);
+        let t1328 = t62 * t1326 - t297 * t735 - nu[1] * t64 * t297;
+        let t1329 = t64 * t1326 - t297 * t736 + nu[1] * t62 * t297;
+        let t1330 = t816 - t815 - t818 + t892 - t1012 + t1045 + t1307 + t1309 - t1310
+            - t1311;
+        let t1331 = t893 - t1013 + t1046 + t1308 + t1312 + t1313 - t1314;
+        let t1332 = t910 - t909 - t1025 + t1047 + t1320 + t1323 + t1324 - t1325;
+        let t1333 = nu[3] * t62 * t66.1 * t300 - t66.0 * t300 * t735
+            + t62 * t66.0 * t1331 - t66.0 * t299 * t746 - nu[3] * t65 * t66.1 * t299
+            - t65 * t66.0 * t1330;
+        let t1334 = t66.0 * t301 * t746 + nu[3] * t65 * t66.1 * t301
+            + t65 * t66.0 * t1332 + nu[3] * t66.0 * t300 - t66.1 * t1331 - nu[1] * t303;
+        let t1335 = t66.1 * t1330 - nu[3] * t66.0 * t299 + t66.0 * t301 * t735
+            - nu[3] * t62 * t66.1 * t301 - t62 * t66.0 * t1332 + nu[1] * t302;
+        let t1336 = t816 - t815 + t892 - t927 - t1012 + t1045 + t1307 + t1309 - t1310
+            - t1311;
+        let t1337 = t890 + t891 + t893 - t929 - t1013 + t1046 + t1308 + t1312 + t1313
+            - t1314;
+        let t1338 = t910 - t817 - t909 - t931 - t1025 + t1047 + t1320 + t1323 + t1324
+            - t1325;
+        let t1339 = t306 * t793 - t76 * t1337 - t305 * t795 - t78 * t1336;
+        let t1340 = t307 * t795 + t78 * t1338 - nu[3] * t66.1 * t74.0 * t306
+            - nu[4] * t66.0 * t74.1 * t306 - t66.0 * t74.0 * t1337 - nu[1] * t309;
+        let t1341 = nu[3] * t66.1 * t74.0 * t305 + nu[4] * t66.0 * t74.1 * t305
+            + t66.0 * t74.0 * t1336 - t307 * t793 + t76 * t1338 + nu[1] * t308;
+        let t1342 = t816 - t815 + t892 - t1012 + t1045 - t1048 + t1307 + t1309 - t1310
+            - t1311;
+        let t1343 = t890 + t891 + t893 - t1013 + t1046 - t1050 + t1308 + t1312 + t1313
+            - t1314;
+        let t1344 = t910 - t817 - t909 - t1025 + t1047 - t1052 + t1320 + t1323 + t1324
+            - t1325;
+        let t1345 = t312 * t895 + t89 * t1343 - t311 * t897 - t91 * t1342;
+        let t1346 = t313 * t897 + t91 * t1344 - t312 * t912 - t93 * t1343 - nu[1] * t315;
+        let t1347 = t311 * t912 + t93 * t1342 - t313 * t895 - t89 * t1344 + nu[1] * t314;
+        let t1348 = t312 * t1014 - t106 * t1343 - t311 * t1015 - t108 * t1342;
+        let t1349 = t313 * t1015 + t108 * t1344 - t312 * t1026 - t110 * t1343
+            - nu[1] * t318;
+        let t1350 = t311 * t1026 + t110 * t1342 - t313 * t1014 + t106 * t1344
+            + nu[1] * t317;
+        let t1351 = t816 - t815 + t892 - t1012 + t1045 + t1307 + t1309 - t1310 - t1311
+            - ((t816 - t815 + t892 - t1012 + t1045 + t1307));
+        let t1352 = t890 + t891 + t893 - t1013 + t1046 + t1308 + t1312 + t1313 - t1314
+            - ((t890 + t891 + t893 - t1013 + t1046 + t1308));
+        let t1353 = t910 - t817 - t909 - t1025 + t1047 + t1320 + t1323 + t1324 - t1325
+            - ((t910 - t817 - t909 - t1025 + t1047 + t1320));
+        let t1354 = t320 * t1167 - t321 * t1165 - t115 * t1352 + t117 * t1351;
+        let t1355 = t321 * t1180 - t322 * t1167 - t117 * t1353 + t119 * t1352
+            - nu[1] * t324;
+        let t1356 = t322 * t1165 - t320 * t1180 - t119 * t1351 + t115 * t1353
+            + nu[1] * t323;
+        let t1357 = t47 * t1318;
+        let t1358 = t294 * t1317;
+        let t1359 = t293 * t1318;
+        let t1360 = t296 * t1318;
+        let t1361 = t64 * t297 * t1318;
+        let t1362 = t303 * t1318;
+        let t1363 = t309 * t1318;
+        let t1364 = t315 * t1318;
         (
-            t1320,
-            t1321,
-            t1322,
-            t1323,
-            t1324,
-            t1325,
             t1326,
             t1327,
             t1328,
@@ -17505,14 +17529,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1357,
             t1358,
             t1359,
+            t1360,
+            t1361,
+            t1362,
+            t1363,
+            t1364,
         )
     };
     let (
-        t1360,
-        t1361,
-        t1362,
-        t1363,
-        t1364,
         t1365,
         t1366,
         t1367,
@@ -17548,60 +17572,75 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1397,
         t1398,
         t1399,
+        t1400,
+        t1401,
+        t1402,
+        t1403,
     ) = {
-        let t1360 = t898 + t899 + t901 - t1021 + t1054 + t1316 + t1320 + t1321 - t1322
-            - ((t898 + t899 + t901 - t1021 + t1054 + t1316));
-        let t1361 = t918 - t825 - t917 - t1033 + t1055 + t1328 + t1331 + t1332 - t1333
-            - ((t918 - t825 - t917 - t1033 + t1055 + t1328));
-        let t1362 = t327 * t1175 - t328 * t1173 - t121 * t1360 + t123 * t1359;
-        let t1363 = t328 * t1188 - t329 * t1175 - t123 * t1361 + t125 * t1360
-            - nu[1] * t331;
-        let t1364 = t329 * t1173 - t327 * t1188 - t125 * t1359 + t121 * t1361
-            + nu[1] * t330;
-        let t1365 = t47 * t1326;
-        let t1366 = t301 * t1325;
-        let t1367 = t300 * t1326;
-        let t1368 = t303 * t1326;
-        let t1369 = t65 * t304 * t1326;
-        let t1370 = t310 * t1326;
-        let t1371 = t316 * t1326;
-        let t1372 = t322 * t1326;
-        let t1373 = t325 * t1326;
-        let t1374 = t331 * t1326;
-        let t1375 = t301 * t1327;
-        let t1376 = t301 * t1336;
-        let t1377 = t301 * t1342;
-        let t1378 = t301 * t1348;
-        let t1379 = t301 * t1354;
-        let t1380 = t301 * t1357;
-        let t1381 = t301 * t1363;
-        let t1382 = nu[1] * t143 + nu[2] * t143 + nu[3] * t145 - nu[4] * t147
-            + nu[5] * t149 - nu[6] * t119 * t137 - nu[7] * t138;
-        let t1383 = nu[4] * t148 - nu[1] * t144 - nu[2] * t144 - nu[3] * t146
-            - nu[5] * t150 + nu[6] * t119 * t138 - nu[7] * t137;
-        let t1384 = nu[8] - nu[1] * t125 - nu[2] * t125 - nu[3] * t127 - nu[4] * t129
-            - nu[5] * t109 * t119 - nu[6] * t118;
-        let t1385 = t51 * t1383;
-        let t1386 = t54 * t1384;
-        let t1387 = t52 * t1382;
-        let t1388 = t403 * t1384;
-        let t1389 = t52 * t1383;
-        let t1390 = t51 * t1384;
-        let t1391 = t400 * t1382;
-        let t1392 = t399 * t1383;
-        let t1393 = t54 * t1382;
-        let t1394 = t402 * t1384;
-        let t1395 = t50 * t1383;
-        let t1396 = t403 * t1382;
-        let t1397 = t53 * t1384;
-        let t1398 = t400 * t1383;
-        let t1399 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t1382;
+        let t1365 = t318 * t1318;
+        let t1366 = t324 * t1318;
+        let t1367 = t294 * t1319;
+        let t1368 = t294 * t1328;
+        let t1369 = t294 * t1334;
+        let t1370 = t294 * t1340;
+        let t1371 = t294 * t1346;
+        let t1372 = t294 * t1349;
+        let t1373 = t294 * t1355;
+        let t1374 = nu[1] * t136 + nu[2] * t136 + nu[3] * t138 - nu[4] * t140
+            + nu[5] * t142 - nu[6] * t113.0 * t131.1 - nu[7] * t131.0;
+        let t1375 = nu[4] * t141 - nu[1] * t137 - nu[2] * t137 - nu[3] * t139
+            - nu[5] * t143 + nu[6] * t113.0 * t131.0 - nu[7] * t131.1;
+        let t1376 = nu[8] - nu[1] * t119 - nu[2] * t119 - nu[3] * t121 - nu[4] * t123
+            - nu[5] * t104.0 * t113.0 - nu[6] * t113.1;
+        let t1377 = t51 * t1375;
+        let t1378 = t54 * t1376;
+        let t1379 = t52 * t1374;
+        let t1380 = t396 * t1376;
+        let t1381 = t52 * t1375;
+        let t1382 = t51 * t1376;
+        let t1383 = t393 * t1374;
+        let t1384 = t392 * t1375;
+        let t1385 = t54 * t1374;
+        let t1386 = t395 * t1376;
+        let t1387 = t50 * t1375;
+        let t1388 = t396 * t1374;
+        let t1389 = t53 * t1376;
+        let t1390 = t393 * t1375;
+        let t1391 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t1374;
+        let t1392 = t394 * t1375;
+        let t1393 = t392 * t1376;
+        let t1394 = t55 * t1374;
+        let t1395 = t1384 - t1382 + t712 * (t1380 - t1381 - ((t1384 - t1382)));
+        let t1396 = t712
+            * ((t1379 + t1386) - t1379
+                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t1375
+                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t1376) - t1379
+            - t1386;
+        let t1397 = t1387 + t1388
+            + t712
+                * (t55 * t1375 - ((t53 * t1375 - t51 * t1374 + t1378)) - t393 * t1376
+                    - ((t1387 + t1388)));
+        let t1398 = t1389 - t1390
+            + t712
+                * (t50 * t1376 - ((t54 * t1375 - t1379 + t55 * t1376)) + t392 * t1374
+                    - ((t1389 - t1390)));
+        let t1399 = t1380 + t1385 - t712 * (t1382 + t1383 + (t1380 + t1385));
+        let t1400 = t712
+            * ((t1377 + t1391) - t1377
+                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t1374
+                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t1376) - t1377
+            - t1391;
+        let t1401 = t1378 - t1392
+            + t712
+                * (t1378 - ((t1378 - t1392))
+                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t1374
+                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t1375);
+        let t1402 = t1393 + t1394
+            + t712
+                * (t396 * t1375 - ((t50 * t1374 - t1377 - t52 * t1376)) + t53 * t1374
+                    - ((t1393 + t1394)));
+        let t1403 = t712 * (t1384 + t1385 + (t1381 + t1383));
         (
-            t1360,
-            t1361,
-            t1362,
-            t1363,
-            t1364,
             t1365,
             t1366,
             t1367,
@@ -17637,13 +17676,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1397,
             t1398,
             t1399,
+            t1400,
+            t1401,
+            t1402,
+            t1403,
         )
     };
     let (
-        t1400,
-        t1401,
-        t1402,
-        t1403,
         t1404,
         t1405,
         t1406,
@@ -17680,76 +17719,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1437,
         t1438,
         t1439,
+        t1440,
+        t1441,
+        t1442,
     ) = {
-        let t1400 = t401 * t1383;
-        let t1401 = t399 * t1384;
-        let t1402 = t55 * t1382;
-        let t1403 = t1392 - t1390 + t720 * (t1388 - t1389 - ((t1392 - t1390)));
-        let t1404 = t720
-            * ((t1387 + t1394) - t1387
-                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t1383
-                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t1384) - t1387
-            - t1394;
-        let t1405 = t1395 + t1396
-            + t720
-                * (t55 * t1383 - ((t53 * t1383 - t51 * t1382 + t1386)) - t400 * t1384
-                    - ((t1395 + t1396)));
-        let t1406 = t1397 - t1398
-            + t720
-                * (t50 * t1384 - ((t54 * t1383 - t1387 + t55 * t1384)) + t399 * t1382
-                    - ((t1397 - t1398)));
-        let t1407 = t1388 + t1393 - t720 * (t1390 + t1391 + (t1388 + t1393));
-        let t1408 = t720
-            * ((t1385 + t1399) - t1385
-                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t1382
-                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t1384) - t1385
-            - t1399;
-        let t1409 = t1386 - t1400
-            + t720
-                * (t1386 - ((t1386 - t1400))
-                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t1382
-                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t1383);
-        let t1410 = t1401 + t1402
-            + t720
-                * (t403 * t1383 - ((t50 * t1382 - t1385 - t52 * t1384)) + t53 * t1382
-                    - ((t1401 + t1402)));
-        let t1411 = t720 * (t1392 + t1393 + (t1389 + t1391));
-        let t1412 = t1411 - t1389 - t1391;
-        let t1413 = t52 * t1329;
-        let t1414 = t54 * t1330;
-        let t1415 = t401 * t1188;
-        let t1416 = t143 * t1409;
-        let t1417 = t144 * t1410;
-        let t1418 = t125 * t1412;
-        let t1419 = t50 * t1329 - t51 * t1330 + t399 * t1188 + t143 * t1403
-            - t144 * t1404 - t125 * t1405;
-        let t1420 = t53 * t1330 - t51 * t1329 - t400 * t1188 + t143 * t1406
-            - t144 * t1407 - t125 * t1408;
-        let t1421 = t1414 - t1413 - t1415 + t1416 - t1417 - t1418;
-        let t1422 = t143 * t1419;
-        let t1423 = t144 * t1420;
-        let t1424 = t125 * t1421;
-        let t1425 = t145 * t1419;
-        let t1426 = t146 * t1420;
-        let t1427 = t127 * t1421;
-        let t1428 = t147 * t1419;
-        let t1429 = t148 * t1420;
-        let t1430 = t129 * t1421;
-        let t1431 = t149 * t1419;
-        let t1432 = t150 * t1420;
-        let t1433 = t109 * t119 * t1421;
-        let t1434 = t119 * t137 * t1419;
-        let t1435 = t119 * t138 * t1420;
-        let t1436 = t118 * t1421;
-        let t1437 = t138 * t1419;
-        let t1438 = t137 * t1420;
-        let t1439 = t137 * t1282 - nu[8] * t126 * t138 - t138 * t1131
-            - nu[8] * t117 * t137;
+        let t1404 = t1403 - t1381 - t1383;
+        let t1405 = t52 * t1321;
+        let t1406 = t54 * t1322;
+        let t1407 = t394 * t1180;
+        let t1408 = t136 * t1401;
+        let t1409 = t137 * t1402;
+        let t1410 = t119 * t1404;
+        let t1411 = t50 * t1321 - t51 * t1322 + t392 * t1180 + t136 * t1395
+            - t137 * t1396 - t119 * t1397;
+        let t1412 = t53 * t1322 - t51 * t1321 - t393 * t1180 + t136 * t1398
+            - t137 * t1399 - t119 * t1400;
+        let t1413 = t1406 - t1405 - t1407 + t1408 - t1409 - t1410;
+        let t1414 = t136 * t1411;
+        let t1415 = t137 * t1412;
+        let t1416 = t119 * t1413;
+        let t1417 = t138 * t1411;
+        let t1418 = t139 * t1412;
+        let t1419 = t121 * t1413;
+        let t1420 = t140 * t1411;
+        let t1421 = t141 * t1412;
+        let t1422 = t123 * t1413;
+        let t1423 = t142 * t1411;
+        let t1424 = t143 * t1412;
+        let t1425 = t104.0 * t113.0 * t1413;
+        let t1426 = t113.0 * t131.1 * t1411;
+        let t1427 = t113.0 * t131.0 * t1412;
+        let t1428 = t113.1 * t1413;
+        let t1429 = t131.0 * t1411;
+        let t1430 = t131.1 * t1412;
+        let t1431 = t131.1 * t1274 - nu[8] * t120 * t131.0 - t131.0 * t1123
+            - nu[8] * t112 * t131.1;
+        let t1432 = nu[8] * t112 * t131.0 - t131.0 * t1274 - nu[8] * t120 * t131.1
+            - t131.1 * t1123;
+        let t1433 = t52 * t1431;
+        let t1434 = t54 * t1432;
+        let t1435 = t394 * t1275;
+        let t1436 = t138 * t1401;
+        let t1437 = t139 * t1402;
+        let t1438 = t121 * t1404;
+        let t1439 = t50 * t1431 - t51 * t1432 + t392 * t1275 + t138 * t1395
+            - t139 * t1396 - t121 * t1397;
+        let t1440 = t53 * t1432 - t51 * t1431 - t393 * t1275 + t138 * t1398
+            - t139 * t1399 - t121 * t1400;
+        let t1441 = t1434 - t1433 - t1435 + t1436 - t1437 - t1438;
+        let t1442 = t136 * t1439;
         (
-            t1400,
-            t1401,
-            t1402,
-            t1403,
             t1404,
             t1405,
             t1406,
@@ -17786,12 +17805,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1437,
             t1438,
             t1439,
+            t1440,
+            t1441,
+            t1442,
         )
     };
     let (
-        t1440,
-        t1441,
-        t1442,
         t1443,
         t1444,
         t1445,
@@ -17829,62 +17848,61 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1477,
         t1478,
         t1479,
+        t1480,
+        t1481,
     ) = {
-        let t1440 = nu[8] * t117 * t138 - t138 * t1282 - nu[8] * t126 * t137
-            - t137 * t1131;
-        let t1441 = t52 * t1439;
-        let t1442 = t54 * t1440;
-        let t1443 = t401 * t1283;
-        let t1444 = t145 * t1409;
-        let t1445 = t146 * t1410;
-        let t1446 = t127 * t1412;
-        let t1447 = t50 * t1439 - t51 * t1440 + t399 * t1283 + t145 * t1403
-            - t146 * t1404 - t127 * t1405;
-        let t1448 = t53 * t1440 - t51 * t1439 - t400 * t1283 + t145 * t1406
-            - t146 * t1407 - t127 * t1408;
-        let t1449 = t1442 - t1441 - t1443 + t1444 - t1445 - t1446;
-        let t1450 = t143 * t1447;
-        let t1451 = t144 * t1448;
-        let t1452 = t125 * t1449;
-        let t1453 = t137 * t1290 + nu[8] * t128 * t138 - nu[5] * t90 * t109 * t138
-            - nu[6] * t91 * t108 * t138 - nu[8] * t91 * t109 * t137;
-        let t1454 = nu[8] * t128 * t137 - t138 * t1290 - nu[5] * t90 * t109 * t137
-            - nu[6] * t91 * t108 * t137 + nu[8] * t91 * t109 * t138;
-        let t1455 = t52 * t1453;
-        let t1456 = t54 * t1454;
-        let t1457 = t401 * t1291;
-        let t1458 = t147 * t1409;
-        let t1459 = t148 * t1410;
-        let t1460 = t129 * t1412;
-        let t1461 = t50 * t1453 - t51 * t1454 + t399 * t1291 - t147 * t1403
-            + t148 * t1404 - t129 * t1405;
-        let t1462 = t53 * t1454 - t51 * t1453 - t400 * t1291 - t147 * t1406
-            + t148 * t1407 - t129 * t1408;
-        let t1463 = t1456 - t1455 - t1457 - t1458 + t1459 - t1460;
-        let t1464 = t143 * t1461;
-        let t1465 = t144 * t1462;
-        let t1466 = t125 * t1463;
-        let t1467 = nu[6] * t108 * t118 * t137 - nu[7] * t109 * t119 * t137
-            - nu[8] * t109 * t118 * t138 + nu[6] * t109 * t138 - nu[8] * t108 * t137;
-        let t1468 = nu[7] * t109 * t119 * t138 - nu[6] * t108 * t118 * t138
-            - nu[8] * t109 * t118 * t137 + nu[6] * t109 * t137 + nu[8] * t108 * t138;
-        let t1469 = nu[6] * t108 * t119 + nu[7] * t109 * t118;
-        let t1470 = t52 * t1467;
-        let t1471 = t54 * t1468;
-        let t1472 = t55 * t1469;
-        let t1473 = t149 * t1409;
-        let t1474 = t150 * t1410;
-        let t1475 = t109 * t119 * t1412;
-        let t1476 = t50 * t1467 - t51 * t1468 + t52 * t1469 + t149 * t1403 - t150 * t1404
-            - t109 * t119 * t1405;
-        let t1477 = t53 * t1468 - t51 * t1467 - t54 * t1469 + t149 * t1406 - t150 * t1407
-            - t109 * t119 * t1408;
-        let t1478 = t1471 - t1470 - t1472 + t1473 - t1474 - t1475;
-        let t1479 = t143 * t1476;
+        let t1443 = t137 * t1440;
+        let t1444 = t119 * t1441;
+        let t1445 = t131.1 * t1282 + nu[8] * t122 * t131.0
+            - nu[5] * t87.1 * t104.0 * t131.0 - nu[6] * t87.0 * t104.1 * t131.0
+            - nu[8] * t87.0 * t104.0 * t131.1;
+        let t1446 = nu[8] * t122 * t131.1 - t131.0 * t1282
+            - nu[5] * t87.1 * t104.0 * t131.1 - nu[6] * t87.0 * t104.1 * t131.1
+            + nu[8] * t87.0 * t104.0 * t131.0;
+        let t1447 = t52 * t1445;
+        let t1448 = t54 * t1446;
+        let t1449 = t394 * t1283;
+        let t1450 = t140 * t1401;
+        let t1451 = t141 * t1402;
+        let t1452 = t123 * t1404;
+        let t1453 = t50 * t1445 - t51 * t1446 + t392 * t1283 - t140 * t1395
+            + t141 * t1396 - t123 * t1397;
+        let t1454 = t53 * t1446 - t51 * t1445 - t393 * t1283 - t140 * t1398
+            + t141 * t1399 - t123 * t1400;
+        let t1455 = t1448 - t1447 - t1449 - t1450 + t1451 - t1452;
+        let t1456 = t136 * t1453;
+        let t1457 = t137 * t1454;
+        let t1458 = t119 * t1455;
+        let t1459 = nu[6] * t104.1 * t113.1 * t131.1 - nu[7] * t104.0 * t113.0 * t131.1
+            - nu[8] * t104.0 * t113.1 * t131.0 + nu[6] * t104.0 * t131.0
+            - nu[8] * t104.1 * t131.1;
+        let t1460 = nu[7] * t104.0 * t113.0 * t131.0 - nu[6] * t104.1 * t113.1 * t131.0
+            - nu[8] * t104.0 * t113.1 * t131.1 + nu[6] * t104.0 * t131.1
+            + nu[8] * t104.1 * t131.0;
+        let t1461 = nu[6] * t104.1 * t113.0 + nu[7] * t104.0 * t113.1;
+        let t1462 = t52 * t1459;
+        let t1463 = t54 * t1460;
+        let t1464 = t55 * t1461;
+        let t1465 = t142 * t1401;
+        let t1466 = t143 * t1402;
+        let t1467 = t104.0 * t113.0 * t1404;
+        let t1468 = t50 * t1459 - t51 * t1460 + t52 * t1461 + t142 * t1395 - t143 * t1396
+            - t104.0 * t113.0 * t1397;
+        let t1469 = t53 * t1460 - t51 * t1459 - t54 * t1461 + t142 * t1398 - t143 * t1399
+            - t104.0 * t113.0 * t1400;
+        let t1470 = t1463 - t1462 - t1464 + t1465 - t1466 - t1467;
+        let t1471 = t136 * t1468;
+        let t1472 = t137 * t1469;
+        let t1473 = t119 * t1470;
+        let t1474 = nu[8] * t113.0 * t131.0 - nu[7] * t113.1 * t131.1;
+        let t1475 = nu[7] * t113.1 * t131.0 + nu[8] * t113.0 * t131.1;
+        let t1476 = t52 * t1474;
+        let t1477 = t54 * t1475;
+        let t1478 = t55 * nu[7] * t113.0;
+        let t1479 = t113.0 * t131.1 * t1401;
+        let t1480 = t113.0 * t131.0 * t1402;
+        let t1481 = t113.1 * t1404;
         (
-            t1440,
-            t1441,
-            t1442,
             t1443,
             t1444,
             t1445,
@@ -17922,11 +17940,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1477,
             t1478,
             t1479,
+            t1480,
+            t1481,
         )
     };
     let (
-        t1480,
-        t1481,
         t1482,
         t1483,
         t1484,
@@ -17960,65 +17978,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1512,
         t1513,
         t1514,
-        t1515,
-        t1516,
-        t1517,
-        t1518,
-        t1519,
     ) = {
-        let t1480 = t144 * t1477;
-        let t1481 = t125 * t1478;
-        let t1482 = nu[8] * t119 * t138 - nu[7] * t118 * t137;
-        let t1483 = nu[7] * t118 * t138 + nu[8] * t119 * t137;
-        let t1484 = t52 * t1482;
-        let t1485 = t54 * t1483;
-        let t1486 = t55 * nu[7] * t119;
-        let t1487 = t119 * t137 * t1409;
-        let t1488 = t119 * t138 * t1410;
-        let t1489 = t118 * t1412;
-        let t1490 = t50 * t1482 - t51 * t1483 - t52 * nu[7] * t119 - t119 * t137 * t1403
-            + t119 * t138 * t1404 - t118 * t1405;
-        let t1491 = t53 * t1483 - t51 * t1482 + t54 * nu[7] * t119 - t119 * t137 * t1406
-            + t119 * t138 * t1407 - t118 * t1408;
-        let t1492 = t1485 - t1484 + t1486 - t1487 + t1488 - t1489;
-        let t1493 = t143 * t1490;
-        let t1494 = t144 * t1491;
-        let t1495 = t125 * t1492;
-        let t1496 = t399 * nu[8] * t137;
-        let t1497 = t54 * nu[8] * t138;
-        let t1498 = t138 * t1409;
-        let t1499 = t137 * t1410;
-        let t1500 = t402 * nu[8] * t137 + t51 * nu[8] * t138 + t138 * t1403
-            + t137 * t1404;
-        let t1501 = t403 * nu[8] * t137 + t53 * nu[8] * t138 - t138 * t1406
-            - t137 * t1407;
-        let t1502 = t1496 + t1497 - t1498 - t1499;
-        let t1503 = t143 * t1500;
-        let t1504 = t144 * t1501;
-        let t1505 = t125 * t1502;
-        let t1506 = t143 * t1405;
-        let t1507 = t144 * t1408;
-        let t1508 = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1]
-            - t0 * t746 - t4 * t760 - t12 * t812 - t22 * t914 - t30 * t1030 - t38 * t1184
-            - t47 * t1325;
-        let t1509 = t749 + t765 + t833 + t944 + t1065 + t1217 + t1365
+        let t1482 = t50 * t1474 - t51 * t1475 - t52 * nu[7] * t113.0
+            - t113.0 * t131.1 * t1395 + t113.0 * t131.0 * t1396 - t113.1 * t1397;
+        let t1483 = t53 * t1475 - t51 * t1474 + t54 * nu[7] * t113.0
+            - t113.0 * t131.1 * t1398 + t113.0 * t131.0 * t1399 - t113.1 * t1400;
+        let t1484 = t1477 - t1476 + t1478 - t1479 + t1480 - t1481;
+        let t1485 = t136 * t1482;
+        let t1486 = t137 * t1483;
+        let t1487 = t119 * t1484;
+        let t1488 = t392 * nu[8] * t131.1;
+        let t1489 = t54 * nu[8] * t131.0;
+        let t1490 = t131.0 * t1401;
+        let t1491 = t131.1 * t1402;
+        let t1492 = t395 * nu[8] * t131.1 + t51 * nu[8] * t131.0 + t131.0 * t1395
+            + t131.1 * t1396;
+        let t1493 = t396 * nu[8] * t131.1 + t53 * nu[8] * t131.0 - t131.0 * t1398
+            - t131.1 * t1399;
+        let t1494 = t1488 + t1489 - t1490 - t1491;
+        let t1495 = t136 * t1492;
+        let t1496 = t137 * t1493;
+        let t1497 = t119 * t1494;
+        let t1498 = t136 * t1397;
+        let t1499 = t137 * t1400;
+        let t1500 = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1]
+            - t0 * t738 - t4 * t752 - t12 * t804 - t22 * t906 - t30 * t1022 - t38 * t1176
+            - t47 * t1317;
+        let t1501 = t741 + t757 + t825 + t936 + t1057 + t1209 + t1357
             + nalgebra::convert::<f64, T>(0.0036234897721241777_f64) * nu[1];
-        let t1510 = t0 * t748 + t4 * t762 + t12 * t814 + t22 * t916 + t30 * t1032
-            + t38 * t1186 + t47 * t1327;
-        let t1511 = t749 + t765 + t833 + t944 + t1065 + t1217 + t1365;
-        let t1512 = t12 * t821 - t4 * t763 + t22 * t927 + t30 * t1039 + t38 * t1194
-            + t47 * t1336;
-        let t1513 = t4 * t764 + t12 * t822 + t22 * t928 + t30 * t1040 + t38 * t1195
-            + t47 * t1337;
-        let t1514 = t12 * t831 + t22 * t933 + t30 * t1045 + t38 * t1200 + t47 * t1342;
-        let t1515 = t12 * t832 + t22 * t934 + t30 * t1046 + t38 * t1201 + t47 * t1343;
-        let t1516 = t22 * t942 + t30 * t1051 + t38 * t1206 + t47 * t1348;
-        let t1517 = t22 * t943 + t30 * t1052 + t38 * t1207 + t47 * t1349;
-        let t1518 = t30 * t1063 + t38 * t1212 + t47 * t1354;
-        let t1519 = t30 * t1064 + t38 * t1213 + t47 * t1355;
+        let t1502 = t0 * t740 + t4 * t754 + t12 * t806 + t22 * t908 + t30 * t1024
+            + t38 * t1178 + t47 * t1319;
+        let t1503 = t741 + t757 + t825 + t936 + t1057 + t1209 + t1357;
+        let t1504 = t12 * t813 - t4 * t755 + t22 * t919 + t30 * t1031 + t38 * t1186
+            + t47 * t1328;
+        let t1505 = t4 * t756 + t12 * t814 + t22 * t920 + t30 * t1032 + t38 * t1187
+            + t47 * t1329;
+        let t1506 = t12 * t823 + t22 * t925 + t30 * t1037 + t38 * t1192 + t47 * t1334;
+        let t1507 = t12 * t824 + t22 * t926 + t30 * t1038 + t38 * t1193 + t47 * t1335;
+        let t1508 = t22 * t934 + t30 * t1043 + t38 * t1198 + t47 * t1340;
+        let t1509 = t22 * t935 + t30 * t1044 + t38 * t1199 + t47 * t1341;
+        let t1510 = t30 * t1055 + t38 * t1204 + t47 * t1346;
+        let t1511 = t30 * t1056 + t38 * t1205 + t47 * t1347;
+        let t1512 = t38 * t1207 + t47 * t1349;
+        let t1513 = t38 * t1208 + t47 * t1350;
+        let t1514 = t711 * t721 + t711 * t723;
         (
-            t1480,
-            t1481,
             t1482,
             t1483,
             t1484,
@@ -18052,424 +18056,415 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1512,
             t1513,
             t1514,
-            t1515,
-            t1516,
-            t1517,
-            t1518,
-            t1519,
         )
     };
-    let (t1520, t1521, t1522) = {
-        let t1520 = t38 * t1215 + t47 * t1357;
-        let t1521 = t38 * t1216 + t47 * t1358;
-        let t1522 = t719 * t729 + t719 * t731;
-        (t1520, t1521, t1522)
-    };
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 0)] = t408 * t733 + t409 * t734;
-    out0[(0, 1)] = t735;
-    out0[(0, 2)] = t736;
-    out0[(0, 3)] = t737;
-    out0[(0, 4)] = t738;
-    out0[(0, 5)] = t739;
-    out0[(0, 6)] = t740;
-    out0[(0, 7)] = t741;
-    out0[(0, 8)] = t742;
-    out0[(1, 0)] = t735;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.5544154343580163_f64) + t334 + t339
-        + t345 + t346 + t351 + t355 + t356 + t357 + t362 - t368 + t369 - t370 + t375
-        + t378 + t379 + t380 + t385 + t391 + t392 - t393 + t398 + t404 + t405 + t406;
-    out0[(1, 2)] = t571;
-    out0[(1, 3)] = t581;
-    out0[(1, 4)] = t601;
-    out0[(1, 5)] = t622;
-    out0[(1, 6)] = t643;
-    out0[(1, 7)] = t664;
-    out0[(1, 8)] = t678;
-    out0[(2, 0)] = t736;
-    out0[(2, 1)] = t571;
-    out0[(2, 2)] = t3 + t334 + t339 + t345 + t346 + t351 + t355 + t356 + t357 + t362
-        - t368 + t369 - t370 + t375 + t378 + t379 + t380 + t385 + t391 + t392 - t393
-        + t398 + t404 + t405 + t406 - t570 - t153 * t572;
-    out0[(2, 3)] = t688;
-    out0[(2, 4)] = t691;
-    out0[(2, 5)] = t695;
-    out0[(2, 6)] = t700;
-    out0[(2, 7)] = t706;
-    out0[(2, 8)] = t713;
-    out0[(3, 0)] = t737;
-    out0[(3, 1)] = t581;
-    out0[(3, 2)] = t688;
-    out0[(3, 3)] = t63
-        * (t63
-            * (t66 * t67 * t417 - t66 * t68 * t418
-                + t63 * (t8 * t66 * t67 + t344 * t66 * t68 + t11 * t63)
-                + t4 * (t338 + t419) + t437 + t438 + t439 + t447 + t466 + t467 - t468
-                + t476 + t495 + t496 + t497 + t505 + t524 + t525 - t526 + t534 + t553
-                + t554 + t555 + t565) - t65 * t576 - t154 * t63 * t575
-            - t153 * t63 * t573)
-        - t65
-            * (t63 * t576
-                - t65
-                    * (t63 * t67 * t414 - t63 * t68 * t415 - t65 * t416
-                        + t4 * (t337 + t419) + t428 + t429 + t430 + t444 + t457 + t458
-                        + t459 + t473 + t486 - t487 + t488 + t502 + t515 + t516 + t517
-                        + t531 + t544 + t545 - t546 + t560) + t59 * t63 * t574
-                + t154 * t65 * t575) - t154 * t63 * t582 - t60 * t65 * t583
-        + t59 * t63
-            * (nalgebra::convert::<f64, T>(1.6476_f64) * t63
-                - ((t63 * t573 + t65 * t574)));
-    out0[(3, 4)] = t692;
-    out0[(3, 5)] = t696;
-    out0[(3, 6)] = t701;
-    out0[(3, 7)] = t707;
-    out0[(3, 8)] = t714;
-    out0[(4, 0)] = t738;
-    out0[(4, 1)] = t601;
-    out0[(4, 2)] = t691;
-    out0[(4, 3)] = t692;
-    out0[(4, 4)] = t63 * t68 * t599 + t66 * t68 * t600 + t67 * t601 + t584 * t602
-        + t585 * t603 + t586 * t604;
-    out0[(4, 5)] = t697;
-    out0[(4, 6)] = t702;
-    out0[(4, 7)] = t708;
-    out0[(4, 8)] = t715;
-    out0[(5, 0)] = t739;
-    out0[(5, 1)] = t622;
-    out0[(5, 2)] = t695;
-    out0[(5, 3)] = t696;
-    out0[(5, 4)] = t697;
-    out0[(5, 5)] = t81 * t621 - t79 * t620 + t68 * t77 * t622 + t605 * t623 - t606 * t624
-        + t607 * t625;
-    out0[(5, 6)] = t703;
-    out0[(5, 7)] = t709;
-    out0[(5, 8)] = t716;
-    out0[(6, 0)] = t740;
-    out0[(6, 1)] = t643;
-    out0[(6, 2)] = t700;
-    out0[(6, 3)] = t701;
-    out0[(6, 4)] = t702;
-    out0[(6, 5)] = t703;
-    out0[(6, 6)] = t93 * t641 + t95 * t642 + t97 * t643 + t626 * t644 + t627 * t645
-        + t628 * t646;
-    out0[(6, 7)] = t710;
-    out0[(6, 8)] = t717;
-    out0[(7, 0)] = t741;
-    out0[(7, 1)] = t664;
-    out0[(7, 2)] = t706;
-    out0[(7, 3)] = t707;
-    out0[(7, 4)] = t708;
-    out0[(7, 5)] = t709;
-    out0[(7, 6)] = t710;
-    out0[(7, 7)] = t113 * t663 - t111 * t662 + t115 * t664 + t647 * t665 - t648 * t666
-        + t649 * t667;
-    out0[(7, 8)] = t718;
-    out0[(8, 0)] = t742;
-    out0[(8, 1)] = t678;
-    out0[(8, 2)] = t713;
-    out0[(8, 3)] = t714;
-    out0[(8, 4)] = t715;
-    out0[(8, 5)] = t716;
-    out0[(8, 6)] = t717;
-    out0[(8, 7)] = t718;
-    out0[(8, 8)] = t668 * t679 - t121 * t676 - t123 * t677 - t125 * t678 + t669 * t680
-        + t670 * t681;
+    out0[(0, 0)] = t401.1 * t725 + t401.0 * t726;
+    out0[(0, 1)] = t727;
+    out0[(0, 2)] = t728;
+    out0[(0, 3)] = t729;
+    out0[(0, 4)] = t730;
+    out0[(0, 5)] = t731;
+    out0[(0, 6)] = t732;
+    out0[(0, 7)] = t733;
+    out0[(0, 8)] = t734;
+    out0[(1, 0)] = t727;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.5544154343580163_f64) + t327 + t332
+        + t338 + t339 + t344 + t348 + t349 + t350 + t355 - t361 + t362 - t363 + t368
+        + t371 + t372 + t373 + t378 + t384 + t385 - t386 + t391 + t397 + t398 + t399;
+    out0[(1, 2)] = t563;
+    out0[(1, 3)] = t573;
+    out0[(1, 4)] = t593;
+    out0[(1, 5)] = t614;
+    out0[(1, 6)] = t635;
+    out0[(1, 7)] = t656;
+    out0[(1, 8)] = t670;
+    out0[(2, 0)] = t728;
+    out0[(2, 1)] = t563;
+    out0[(2, 2)] = t3 + t327 + t332 + t338 + t339 + t344 + t348 + t349 + t350 + t355
+        - t361 + t362 - t363 + t368 + t371 + t372 + t373 + t378 + t384 + t385 - t386
+        + t391 + t397 + t398 + t399 - t562 - t146 * t564;
+    out0[(2, 3)] = t680;
+    out0[(2, 4)] = t683;
+    out0[(2, 5)] = t687;
+    out0[(2, 6)] = t692;
+    out0[(2, 7)] = t698;
+    out0[(2, 8)] = t705;
+    out0[(3, 0)] = t729;
+    out0[(3, 1)] = t573;
+    out0[(3, 2)] = t680;
+    out0[(3, 3)] = t62
+        * (t62
+            * (t65 * t66.1 * t409 - t65 * t66.0 * t410
+                + t62 * (t8 * t65 * t66.1 + t337 * t65 * t66.0 + t11 * t62)
+                + t4 * (t331 + t411) + t429 + t430 + t431 + t439 + t458 + t459 - t460
+                + t468 + t487 + t488 + t489 + t497 + t516 + t517 - t518 + t526 + t545
+                + t546 + t547 + t557) - t64 * t568 - t147 * t62 * t567
+            - t146 * t62 * t565)
+        - t64
+            * (t62 * t568
+                - t64
+                    * (t62 * t66.1 * t406 - t62 * t66.0 * t407 - t64 * t408
+                        + t4 * (t330 + t411) + t420 + t421 + t422 + t436 + t449 + t450
+                        + t451 + t465 + t478 - t479 + t480 + t494 + t507 + t508 + t509
+                        + t523 + t536 + t537 - t538 + t552) + t59 * t62 * t566
+                + t147 * t64 * t567) - t147 * t62 * t574 - t60 * t64 * t575
+        + t59 * t62
+            * (nalgebra::convert::<f64, T>(1.6476_f64) * t62
+                - ((t62 * t565 + t64 * t566)));
+    out0[(3, 4)] = t684;
+    out0[(3, 5)] = t688;
+    out0[(3, 6)] = t693;
+    out0[(3, 7)] = t699;
+    out0[(3, 8)] = t706;
+    out0[(4, 0)] = t730;
+    out0[(4, 1)] = t593;
+    out0[(4, 2)] = t683;
+    out0[(4, 3)] = t684;
+    out0[(4, 4)] = t62 * t66.0 * t591 + t65 * t66.0 * t592 + t66.1 * t593 + t576 * t594
+        + t577 * t595 + t578 * t596;
+    out0[(4, 5)] = t689;
+    out0[(4, 6)] = t694;
+    out0[(4, 7)] = t700;
+    out0[(4, 8)] = t707;
+    out0[(5, 0)] = t731;
+    out0[(5, 1)] = t614;
+    out0[(5, 2)] = t687;
+    out0[(5, 3)] = t688;
+    out0[(5, 4)] = t689;
+    out0[(5, 5)] = t78 * t613 - t76 * t612 + t66.0 * t74.0 * t614 + t597 * t615
+        - t598 * t616 + t599 * t617;
+    out0[(5, 6)] = t695;
+    out0[(5, 7)] = t701;
+    out0[(5, 8)] = t708;
+    out0[(6, 0)] = t732;
+    out0[(6, 1)] = t635;
+    out0[(6, 2)] = t692;
+    out0[(6, 3)] = t693;
+    out0[(6, 4)] = t694;
+    out0[(6, 5)] = t695;
+    out0[(6, 6)] = t89 * t633 + t91 * t634 + t93 * t635 + t618 * t636 + t619 * t637
+        + t620 * t638;
+    out0[(6, 7)] = t702;
+    out0[(6, 8)] = t709;
+    out0[(7, 0)] = t733;
+    out0[(7, 1)] = t656;
+    out0[(7, 2)] = t698;
+    out0[(7, 3)] = t699;
+    out0[(7, 4)] = t700;
+    out0[(7, 5)] = t701;
+    out0[(7, 6)] = t702;
+    out0[(7, 7)] = t108 * t655 - t106 * t654 + t110 * t656 + t639 * t657 - t640 * t658
+        + t641 * t659;
+    out0[(7, 8)] = t710;
+    out0[(8, 0)] = t734;
+    out0[(8, 1)] = t670;
+    out0[(8, 2)] = t705;
+    out0[(8, 3)] = t706;
+    out0[(8, 4)] = t707;
+    out0[(8, 5)] = t708;
+    out0[(8, 6)] = t709;
+    out0[(8, 7)] = t710;
+    out0[(8, 8)] = t660 * t671 - t115 * t668 - t117 * t669 - t119 * t670 + t661 * t672
+        + t662 * t673;
     let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out1[(0, 0)] = nu[1] * t408 * t734 - nu[1] * t409 * t733
-        - t408 * (t732 * nu[1] * t409 * t729 + t732 * nu[1] * t409 * t409 * t409)
-        + t409 * (t730 * nu[1] * t408 * t408 * t408 + t730 * nu[1] * t408 * t731);
-    out1[(0, 1)] = t408 * (t408 * t1508 - t409 * t1509)
-        + t409 * (t409 * t1508 + t408 * t1509);
-    out1[(0, 2)] = t409 * (t408 * t1511 - t409 * t1510)
-        - t408 * (t408 * t1510 + t409 * t1511);
-    out1[(0, 3)] = t408 * (t408 * t1512 - t409 * t1513)
-        + t409 * (t409 * t1512 + t408 * t1513);
-    out1[(0, 4)] = t408 * (t408 * t1514 - t409 * t1515)
-        + t409 * (t409 * t1514 + t408 * t1515);
-    out1[(0, 5)] = t408 * (t408 * t1516 - t409 * t1517)
-        + t409 * (t409 * t1516 + t408 * t1517);
-    out1[(0, 6)] = t408 * (t408 * t1518 - t409 * t1519)
-        + t409 * (t409 * t1518 + t408 * t1519);
-    out1[(0, 7)] = t408 * (t408 * t1520 - t409 * t1521)
-        + t409 * (t409 * t1520 + t408 * t1521);
-    out1[(0, 8)] = t408 * (t47 * t408 * t1363 - t394 * t409 * t1364)
-        + t409 * (t47 * t409 * t1363 + t47 * t408 * t1364);
-    out1[(1, 0)] = nu[1] * t409 * t682 + nu[1] * t408 * t683;
-    out1[(1, 1)] = t0 * (t751 - t750) + t4 * (t766 + t767) - t796 - t797
-        + t12 * (t834 + t835) - t882 + t883 + t884 + t22 * (t945 + t946) - t995 + t996
-        - t997 + t30 * (t1066 + t1067) + t1119 + t1120 + t1121 + t38 * (t1218 + t1219)
-        + t1267 + t1268 - t1269 + t47 * (t1366 + t1367) + t1422 - t1423 - t1424;
-    out1[(1, 2)] = t0 * (t751 - t753) + t4 * (t767 + t770) - t796 - t797
-        + t12 * (t835 + t839) - t882 + t883 + t884 + t22 * (t946 + t951) - t995 + t996
-        - t997 + t30 * (t1067 + t1073) + t1119 + t1120 + t1121 + t38 * (t1219 + t1226)
-        + t1267 + t1268 - t1269 + t47 * (t1367 + t1375) + t1422 - t1423 - t1424;
-    out1[(1, 3)] = t4 * (t771 + t160 * t764) - t798 - t799 + t12 * (t172 * t822 - t840)
-        - t893 + t894 + t895 + t22 * (t198 * t928 - t952) - t1009 + t1010 - t1011
-        + t30 * (t224 * t1040 - t1074) + t1141 + t1142 + t1143
-        + t38 * (t263 * t1195 - t1227) + t1287 + t1288 - t1289
-        + t47 * (t300 * t1337 - t1376) + t1450 - t1451 - t1452;
-    out1[(1, 4)] = t12 * (t172 * t832 - t841) + t879 - t896 + t897
-        + t22 * (t198 * t934 - t953) - t1015 + t1016 - t1017
-        + t30 * (t224 * t1046 - t1075) + t1155 + t1156 + t1157
-        + t38 * (t263 * t1201 - t1228) + t1296 + t1297 - t1298
-        + t47 * (t300 * t1343 - t1377) + t1464 - t1465 - t1466;
-    out1[(1, 5)] = t22 * (t198 * t943 - t954) + t991 + t1018 - t1019
-        + t30 * (t224 * t1052 - t1076) + t1165 + t1166 + t1167
-        + t38 * (t263 * t1207 - t1229) + t1304 + t1305 - t1306
-        + t47 * (t300 * t1349 - t1378) + t1479 - t1480 - t1481;
-    out1[(1, 6)] = t30 * (t224 * t1064 - t1077) + t1115 + t1168 + t1169
-        + t38 * (t263 * t1213 - t1230) + t1310 + t1311 - t1312
-        + t47 * (t300 * t1355 - t1379) + t1493 - t1494 - t1495;
-    out1[(1, 7)] = t38 * (t263 * t1216 - t1231) + t1263 - t1313 - t1314
-        + t47 * (t300 * t1358 - t1380) - t1503 - t1504 - t1505;
-    out1[(1, 8)] = t47 * (t300 * t1364 - t1381) - t1418 + t1506 - t1507;
-    out1[(2, 0)] = nu[1] * t409 * t684 + nu[1] * t408 * t685;
-    out1[(2, 1)] = t0 * (t752 - t750) + t4 * (t766 + t768) - t796 - t797
-        + t12 * (t834 + t836) - t882 + t883 + t884 + t22 * (t945 + t947) - t995 + t996
-        - t997 + t30 * (t1066 + t1068) + t1119 + t1120 + t1121 + t38 * (t1218 + t1220)
-        + t1267 + t1268 - t1269 + t47 * (t1366 + t1368) + t1422 - t1423 - t1424;
-    out1[(2, 2)] = t0 * (t752 - t753) + t4 * (t768 + t770) - t796 - t797
-        + t12 * (t836 + t839) - t882 + t883 + t884 + t22 * (t947 + t951) - t995 + t996
-        - t997 + t30 * (t1068 + t1073) + t1119 + t1120 + t1121 + t38 * (t1220 + t1226)
-        + t1267 + t1268 - t1269 + t47 * (t1368 + t1375) + t1422 - t1423 - t1424;
-    out1[(2, 3)] = t4 * (t771 + t158 * t764) - t798 - t799 + t12 * (t176 * t822 - t840)
-        - t893 + t894 + t895 + t22 * (t201 * t928 - t952) - t1009 + t1010 - t1011
-        + t30 * (t229 * t1040 - t1074) + t1141 + t1142 + t1143
-        + t38 * (t266 * t1195 - t1227) + t1287 + t1288 - t1289
-        + t47 * (t303 * t1337 - t1376) + t1450 - t1451 - t1452;
-    out1[(2, 4)] = t12 * (t176 * t832 - t841) + t879 - t896 + t897
-        + t22 * (t201 * t934 - t953) - t1015 + t1016 - t1017
-        + t30 * (t229 * t1046 - t1075) + t1155 + t1156 + t1157
-        + t38 * (t266 * t1201 - t1228) + t1296 + t1297 - t1298
-        + t47 * (t303 * t1343 - t1377) + t1464 - t1465 - t1466;
-    out1[(2, 5)] = t22 * (t201 * t943 - t954) + t991 + t1018 - t1019
-        + t30 * (t229 * t1052 - t1076) + t1165 + t1166 + t1167
-        + t38 * (t266 * t1207 - t1229) + t1304 + t1305 - t1306
-        + t47 * (t303 * t1349 - t1378) + t1479 - t1480 - t1481;
-    out1[(2, 6)] = t30 * (t229 * t1064 - t1077) + t1115 + t1168 + t1169
-        + t38 * (t266 * t1213 - t1230) + t1310 + t1311 - t1312
-        + t47 * (t303 * t1355 - t1379) + t1493 - t1494 - t1495;
-    out1[(2, 7)] = t38 * (t266 * t1216 - t1231) + t1263 - t1313 - t1314
-        + t47 * (t303 * t1358 - t1380) - t1503 - t1504 - t1505;
-    out1[(2, 8)] = t47 * (t303 * t1364 - t1381) - t1418 + t1506 - t1507;
-    out1[(3, 0)] = nu[1] * t408 * t687 - nu[1] * t409 * t686;
-    out1[(3, 1)] = t4 * (t769 - t155 * t63 * t67 * t760) - t792 - t793 - t794 - t795
-        + t12 * (t837 - t63 * t177 * t812) + t885 + t886
-        + t22 * (t948 - t63 * t202 * t914) + t998 + t999 - t1000
-        + t30 * (t1069 - t63 * t230 * t1030) + t1122 + t1123 + t1124
-        + t38 * (t1221 - t63 * t267 * t1184) + t1270 + t1271 - t1272
-        + t47 * (t1369 - t63 * t304 * t1325) + t1425 - t1426 - t1427;
-    out1[(3, 2)] = t4 * (t769 - t155 * t63 * t67 * t762) - t792 - t793 - t794 - t795
-        + t12 * (t837 - t63 * t177 * t814) + t885 + t886
-        + t22 * (t948 - t63 * t202 * t916) + t998 + t999 - t1000
-        + t30 * (t1069 - t63 * t230 * t1032) + t1122 + t1123 + t1124
-        + t38 * (t1221 - t63 * t267 * t1186) + t1270 + t1271 - t1272
-        + t47 * (t1369 - t63 * t304 * t1327) + t1425 - t1426 - t1427;
+    out1[(0, 0)] = nu[1] * t401.1 * t726 - nu[1] * t401.0 * t725
+        - t401.1
+            * (t724 * nu[1] * t401.0 * t721 + t724 * nu[1] * t401.0 * t401.0 * t401.0)
+        + t401.0
+            * (t722 * nu[1] * t401.1 * t401.1 * t401.1 + t722 * nu[1] * t401.1 * t723);
+    out1[(0, 1)] = t401.1 * (t401.1 * t1500 - t401.0 * t1501)
+        + t401.0 * (t401.0 * t1500 + t401.1 * t1501);
+    out1[(0, 2)] = t401.0 * (t401.1 * t1503 - t401.0 * t1502)
+        - t401.1 * (t401.1 * t1502 + t401.0 * t1503);
+    out1[(0, 3)] = t401.1 * (t401.1 * t1504 - t401.0 * t1505)
+        + t401.0 * (t401.0 * t1504 + t401.1 * t1505);
+    out1[(0, 4)] = t401.1 * (t401.1 * t1506 - t401.0 * t1507)
+        + t401.0 * (t401.0 * t1506 + t401.1 * t1507);
+    out1[(0, 5)] = t401.1 * (t401.1 * t1508 - t401.0 * t1509)
+        + t401.0 * (t401.0 * t1508 + t401.1 * t1509);
+    out1[(0, 6)] = t401.1 * (t401.1 * t1510 - t401.0 * t1511)
+        + t401.0 * (t401.0 * t1510 + t401.1 * t1511);
+    out1[(0, 7)] = t401.1 * (t401.1 * t1512 - t401.0 * t1513)
+        + t401.0 * (t401.0 * t1512 + t401.1 * t1513);
+    out1[(0, 8)] = t401.1 * (t47 * t401.1 * t1355 - t387 * t401.0 * t1356)
+        + t401.0 * (t47 * t401.0 * t1355 + t47 * t401.1 * t1356);
+    out1[(1, 0)] = nu[1] * t401.0 * t674 + nu[1] * t401.1 * t675;
+    out1[(1, 1)] = t0 * (t743 - t742) + t4 * (t758 + t759) - t788 - t789
+        + t12 * (t826 + t827) - t874 + t875 + t876 + t22 * (t937 + t938) - t987 + t988
+        - t989 + t30 * (t1058 + t1059) + t1111 + t1112 + t1113 + t38 * (t1210 + t1211)
+        + t1259 + t1260 - t1261 + t47 * (t1358 + t1359) + t1414 - t1415 - t1416;
+    out1[(1, 2)] = t0 * (t743 - t745) + t4 * (t759 + t762) - t788 - t789
+        + t12 * (t827 + t831) - t874 + t875 + t876 + t22 * (t938 + t943) - t987 + t988
+        - t989 + t30 * (t1059 + t1065) + t1111 + t1112 + t1113 + t38 * (t1211 + t1218)
+        + t1259 + t1260 - t1261 + t47 * (t1359 + t1367) + t1414 - t1415 - t1416;
+    out1[(1, 3)] = t4 * (t763 + t153 * t756) - t790 - t791 + t12 * (t165 * t814 - t832)
+        - t885 + t886 + t887 + t22 * (t191 * t920 - t944) - t1001 + t1002 - t1003
+        + t30 * (t217 * t1032 - t1066) + t1133 + t1134 + t1135
+        + t38 * (t256 * t1187 - t1219) + t1279 + t1280 - t1281
+        + t47 * (t293 * t1329 - t1368) + t1442 - t1443 - t1444;
+    out1[(1, 4)] = t12 * (t165 * t824 - t833) + t871 - t888 + t889
+        + t22 * (t191 * t926 - t945) - t1007 + t1008 - t1009
+        + t30 * (t217 * t1038 - t1067) + t1147 + t1148 + t1149
+        + t38 * (t256 * t1193 - t1220) + t1288 + t1289 - t1290
+        + t47 * (t293 * t1335 - t1369) + t1456 - t1457 - t1458;
+    out1[(1, 5)] = t22 * (t191 * t935 - t946) + t983 + t1010 - t1011
+        + t30 * (t217 * t1044 - t1068) + t1157 + t1158 + t1159
+        + t38 * (t256 * t1199 - t1221) + t1296 + t1297 - t1298
+        + t47 * (t293 * t1341 - t1370) + t1471 - t1472 - t1473;
+    out1[(1, 6)] = t30 * (t217 * t1056 - t1069) + t1107 + t1160 + t1161
+        + t38 * (t256 * t1205 - t1222) + t1302 + t1303 - t1304
+        + t47 * (t293 * t1347 - t1371) + t1485 - t1486 - t1487;
+    out1[(1, 7)] = t38 * (t256 * t1208 - t1223) + t1255 - t1305 - t1306
+        + t47 * (t293 * t1350 - t1372) - t1495 - t1496 - t1497;
+    out1[(1, 8)] = t47 * (t293 * t1356 - t1373) - t1410 + t1498 - t1499;
+    out1[(2, 0)] = nu[1] * t401.0 * t676 + nu[1] * t401.1 * t677;
+    out1[(2, 1)] = t0 * (t744 - t742) + t4 * (t758 + t760) - t788 - t789
+        + t12 * (t826 + t828) - t874 + t875 + t876 + t22 * (t937 + t939) - t987 + t988
+        - t989 + t30 * (t1058 + t1060) + t1111 + t1112 + t1113 + t38 * (t1210 + t1212)
+        + t1259 + t1260 - t1261 + t47 * (t1358 + t1360) + t1414 - t1415 - t1416;
+    out1[(2, 2)] = t0 * (t744 - t745) + t4 * (t760 + t762) - t788 - t789
+        + t12 * (t828 + t831) - t874 + t875 + t876 + t22 * (t939 + t943) - t987 + t988
+        - t989 + t30 * (t1060 + t1065) + t1111 + t1112 + t1113 + t38 * (t1212 + t1218)
+        + t1259 + t1260 - t1261 + t47 * (t1360 + t1367) + t1414 - t1415 - t1416;
+    out1[(2, 3)] = t4 * (t763 + t151 * t756) - t790 - t791 + t12 * (t169 * t814 - t832)
+        - t885 + t886 + t887 + t22 * (t194 * t920 - t944) - t1001 + t1002 - t1003
+        + t30 * (t222 * t1032 - t1066) + t1133 + t1134 + t1135
+        + t38 * (t259 * t1187 - t1219) + t1279 + t1280 - t1281
+        + t47 * (t296 * t1329 - t1368) + t1442 - t1443 - t1444;
+    out1[(2, 4)] = t12 * (t169 * t824 - t833) + t871 - t888 + t889
+        + t22 * (t194 * t926 - t945) - t1007 + t1008 - t1009
+        + t30 * (t222 * t1038 - t1067) + t1147 + t1148 + t1149
+        + t38 * (t259 * t1193 - t1220) + t1288 + t1289 - t1290
+        + t47 * (t296 * t1335 - t1369) + t1456 - t1457 - t1458;
+    out1[(2, 5)] = t22 * (t194 * t935 - t946) + t983 + t1010 - t1011
+        + t30 * (t222 * t1044 - t1068) + t1157 + t1158 + t1159
+        + t38 * (t259 * t1199 - t1221) + t1296 + t1297 - t1298
+        + t47 * (t296 * t1341 - t1370) + t1471 - t1472 - t1473;
+    out1[(2, 6)] = t30 * (t222 * t1056 - t1069) + t1107 + t1160 + t1161
+        + t38 * (t259 * t1205 - t1222) + t1302 + t1303 - t1304
+        + t47 * (t296 * t1347 - t1371) + t1485 - t1486 - t1487;
+    out1[(2, 7)] = t38 * (t259 * t1208 - t1223) + t1255 - t1305 - t1306
+        + t47 * (t296 * t1350 - t1372) - t1495 - t1496 - t1497;
+    out1[(2, 8)] = t47 * (t296 * t1356 - t1373) - t1410 + t1498 - t1499;
+    out1[(3, 0)] = nu[1] * t401.1 * t679 - nu[1] * t401.0 * t678;
+    out1[(3, 1)] = t4 * (t761 - t148 * t62 * t66.1 * t752) - t784 - t785 - t786 - t787
+        + t12 * (t829 - t62 * t170 * t804) + t877 + t878
+        + t22 * (t940 - t62 * t195 * t906) + t990 + t991 - t992
+        + t30 * (t1061 - t62 * t223 * t1022) + t1114 + t1115 + t1116
+        + t38 * (t1213 - t62 * t260 * t1176) + t1262 + t1263 - t1264
+        + t47 * (t1361 - t62 * t297 * t1317) + t1417 - t1418 - t1419;
+    out1[(3, 2)] = t4 * (t761 - t148 * t62 * t66.1 * t754) - t784 - t785 - t786 - t787
+        + t12 * (t829 - t62 * t170 * t806) + t877 + t878
+        + t22 * (t940 - t62 * t195 * t908) + t990 + t991 - t992
+        + t30 * (t1061 - t62 * t223 * t1024) + t1114 + t1115 + t1116
+        + t38 * (t1213 - t62 * t260 * t1178) + t1262 + t1263 - t1264
+        + t47 * (t1361 - t62 * t297 * t1319) + t1417 - t1418 - t1419;
     out1[(3, 3)] = t4
-        * (t2 * t65 * t67 * t764 - t155 * t63 * t67 * t763
-            - t162
-                * (t159 * t744 - t65 * t758 + t158 * t743 - t63 * (t756 - t755 + t757)))
-        - t778 - t780 + t720 * (t781 + t782 + (t778 + t780))
-        + t12 * (t63 * t177 * t821 + t65 * t177 * t822 - t178 * t820) + t77 * t891
-        + t76 * t892 + t22 * (t63 * t202 * t927 + t65 * t202 * t928 - t203 * t926)
-        + t77 * t90 * t1006 + t77 * t91 * t1007 - t76 * t1008
-        + t30 * (t63 * t230 * t1039 + t65 * t230 * t1040 - t231 * t1038) + t116 * t1138
-        + t117 * t1139 + t77 * t91 * t1140
-        + t38 * (t63 * t267 * t1194 + t65 * t267 * t1195 - t268 * t1193) + t126 * t1284
-        + t127 * t1285 - t117 * t1286
-        + t47 * (t63 * t304 * t1336 + t65 * t304 * t1337 - t305 * t1335) + t145 * t1447
-        - t146 * t1448 - t127 * t1449;
-    out1[(3, 4)] = t12 * (t63 * t177 * t831 + t65 * t177 * t832 - t178 * t830)
-        + t77 * t865 + t76 * t868
-        + t22 * (t63 * t202 * t933 + t65 * t202 * t934 - t203 * t932) + t77 * t90 * t1012
-        + t77 * t91 * t1013 - t76 * t1014
-        + t30 * (t63 * t230 * t1045 + t65 * t230 * t1046 - t231 * t1044) + t116 * t1152
-        + t117 * t1153 + t77 * t91 * t1154
-        + t38 * (t63 * t267 * t1200 + t65 * t267 * t1201 - t268 * t1199) + t126 * t1293
-        + t127 * t1294 - t117 * t1295
-        + t47 * (t63 * t304 * t1342 + t65 * t304 * t1343 - t305 * t1341) + t145 * t1461
-        - t146 * t1462 - t127 * t1463;
-    out1[(3, 5)] = t22 * (t63 * t202 * t942 + t65 * t202 * t943 - t203 * t941)
-        + t76 * t989 - t77 * t90 * t982 - t77 * t91 * t985
-        + t30 * (t63 * t230 * t1051 + t65 * t230 * t1052 - t231 * t1050) + t116 * t1162
-        + t117 * t1163 + t77 * t91 * t1164
-        + t38 * (t63 * t267 * t1206 + t65 * t267 * t1207 - t268 * t1205) + t126 * t1301
-        + t127 * t1302 - t117 * t1303
-        + t47 * (t63 * t304 * t1348 + t65 * t304 * t1349 - t305 * t1347) + t145 * t1476
-        - t146 * t1477 - t127 * t1478;
-    out1[(3, 6)] = t30 * (t63 * t230 * t1063 + t65 * t230 * t1064 - t231 * t1062) + t1137
-        + t116 * t1101 + t117 * t1104
-        + t38 * (t63 * t267 * t1212 + t65 * t267 * t1213 - t268 * t1211) + t126 * t1307
-        + t127 * t1308 - t117 * t1309
-        + t47 * (t63 * t304 * t1354 + t65 * t304 * t1355 - t305 * t1353) + t145 * t1490
-        - t146 * t1491 - t127 * t1492;
-    out1[(3, 7)] = t38 * (t63 * t267 * t1215 + t65 * t267 * t1216 - t268 * t1214)
-        + t117 * t1262 - t126 * t1255 - t127 * t1258
-        + t47 * (t63 * t304 * t1357 + t65 * t304 * t1358 - t305 * t1356) - t145 * t1500
-        - t146 * t1501 - t127 * t1502;
-    out1[(3, 8)] = t47 * (t63 * t304 * t1363 + t65 * t304 * t1364 - t305 * t1362) - t1446
-        + t145 * t1405 - t146 * t1408;
-    out1[(4, 0)] = nu[1] * t408 * t690 - nu[1] * t409 * t689;
-    out1[(4, 1)] = t12 * (t838 - t185 * t812) - t874 - t875 - t876 - t877 + t878 + t879
-        + t22 * (t949 - t207 * t914) - t1001 + t1002 + t30 * (t1070 - t235 * t1030)
-        - t1125 + t1126 + t1127 + t38 * (t1222 - t272 * t1184) - t1273 + t1274 - t1275
-        + t47 * (t1370 - t309 * t1325) - t1428 + t1429 - t1430;
-    out1[(4, 2)] = t12 * (t838 - t185 * t814) - t874 - t875 - t876 - t877 + t878 + t879
-        + t22 * (t949 - t207 * t916) - t1001 + t1002 + t30 * (t1070 - t235 * t1032)
-        - t1125 + t1126 + t1127 + t38 * (t1222 - t272 * t1186) - t1273 + t1274 - t1275
-        + t47 * (t1370 - t309 * t1327) - t1428 + t1429 - t1430;
-    out1[(4, 3)] = t12 * (t185 * t821 + t186 * t822 + t187 * t820) - t887 + t888 + t889
-        + t890 + t22 * (t207 * t927 + t208 * t928 + t209 * t926) - t91 * t1006
-        + t90 * t1007 + t30 * (t235 * t1039 + t236 * t1040 + t237 * t1038)
-        - t91 * t108 * t1138 + t91 * t109 * t1139 + t90 * t1140
-        + t38 * (t272 * t1194 + t273 * t1195 + t274 * t1193) - t128 * t1284
-        + t129 * t1285 - t91 * t109 * t1286
-        + t47 * (t309 * t1336 + t310 * t1337 + t311 * t1335) - t147 * t1447
-        + t148 * t1448 - t129 * t1449;
-    out1[(4, 4)] = t12 * (t185 * t831 + t186 * t832 + t187 * t830) - t849 + t851 + t871
-        + t22 * (t207 * t933 + t208 * t934 + t209 * t932) - t91 * t1012 + t90 * t1013
-        + t30 * (t235 * t1045 + t236 * t1046 + t237 * t1044) - t91 * t108 * t1152
-        + t91 * t109 * t1153 + t90 * t1154
-        + t38 * (t272 * t1200 + t273 * t1201 + t274 * t1199) - t128 * t1293
-        + t129 * t1294 - t91 * t109 * t1295
-        + t47 * (t309 * t1342 + t310 * t1343 + t311 * t1341) - t147 * t1461
-        + t148 * t1462 - t129 * t1463;
-    out1[(4, 5)] = t22 * (t207 * t942 + t208 * t943 + t209 * t941) + t91 * t982
-        - t90 * t985 + t30 * (t235 * t1051 + t236 * t1052 + t237 * t1050)
-        - t91 * t108 * t1162 + t91 * t109 * t1163 + t90 * t1164
-        + t38 * (t272 * t1206 + t273 * t1207 + t274 * t1205) - t128 * t1301
-        + t129 * t1302 - t91 * t109 * t1303
-        + t47 * (t309 * t1348 + t310 * t1349 + t311 * t1347) - t147 * t1476
-        + t148 * t1477 - t129 * t1478;
-    out1[(4, 6)] = t30 * (t235 * t1063 + t236 * t1064 + t237 * t1062) + t1151
-        - t91 * t108 * t1101 + t91 * t109 * t1104
-        + t38 * (t272 * t1212 + t273 * t1213 + t274 * t1211) - t128 * t1307
-        + t129 * t1308 - t91 * t109 * t1309
-        + t47 * (t309 * t1354 + t310 * t1355 + t311 * t1353) - t147 * t1490
-        + t148 * t1491 - t129 * t1492;
-    out1[(4, 7)] = t38 * (t272 * t1215 + t273 * t1216 + t274 * t1214)
-        + t91 * t109 * t1262 + t128 * t1255 - t129 * t1258
-        + t47 * (t309 * t1357 + t310 * t1358 + t311 * t1356) + t147 * t1500
-        + t148 * t1501 - t129 * t1502;
-    out1[(4, 8)] = t47 * (t309 * t1363 + t310 * t1364 + t311 * t1362) - t1460
-        - t147 * t1405 + t148 * t1408;
-    out1[(5, 0)] = nu[1] * t408 * t694 - nu[1] * t409 * t693;
-    out1[(5, 1)] = t22 * (t950 - t216 * t914) - t1003 + t30 * (t1071 - t241 * t1030)
-        + t1128 + t1129 + t38 * (t1223 - t278 * t1184) + t1276 + t1277 - t1278
-        + t47 * (t1371 - t315 * t1325) + t1431 - t1432 - t1433;
-    out1[(5, 2)] = t22 * (t950 - t216 * t916) - t1003 + t30 * (t1071 - t241 * t1032)
-        + t1128 + t1129 + t38 * (t1223 - t278 * t1186) + t1276 + t1277 - t1278
-        + t47 * (t1371 - t315 * t1327) + t1431 - t1432 - t1433;
-    out1[(5, 3)] = t22 * (t216 * t927 + t217 * t928 - t218 * t926) - t1008
-        + t30 * (t241 * t1039 + t242 * t1040 - t243 * t1038) + t109 * t1138
-        + t108 * t1139 + t38 * (t278 * t1194 + t279 * t1195 - t280 * t1193)
-        + t109 * t118 * t1284 + t109 * t119 * t1285 - t108 * t1286
-        + t47 * (t315 * t1336 + t316 * t1337 - t317 * t1335) + t149 * t1447
-        - t150 * t1448 - t109 * t119 * t1449;
-    out1[(5, 4)] = t22 * (t216 * t933 + t217 * t934 - t218 * t932) - t1014
-        + t30 * (t241 * t1045 + t242 * t1046 - t243 * t1044) + t109 * t1152
-        + t108 * t1153 + t38 * (t278 * t1200 + t279 * t1201 - t280 * t1199)
-        + t109 * t118 * t1293 + t109 * t119 * t1294 - t108 * t1295
-        + t47 * (t315 * t1342 + t316 * t1343 - t317 * t1341) + t149 * t1461
-        - t150 * t1462 - t109 * t119 * t1463;
-    out1[(5, 5)] = t22 * (t216 * t942 + t217 * t943 - t218 * t941) - t966 - t968 + t988
-        + t30 * (t241 * t1051 + t242 * t1052 - t243 * t1050) + t109 * t1162
-        + t108 * t1163 + t38 * (t278 * t1206 + t279 * t1207 - t280 * t1205)
-        + t109 * t118 * t1301 + t109 * t119 * t1302 - t108 * t1303
-        + t47 * (t315 * t1348 + t316 * t1349 - t317 * t1347) + t149 * t1476
-        - t150 * t1477 - t109 * t119 * t1478;
-    out1[(5, 6)] = t30 * (t241 * t1063 + t242 * t1064 - t243 * t1062) + t109 * t1101
-        + t108 * t1104 + t38 * (t278 * t1212 + t279 * t1213 - t280 * t1211)
-        + t109 * t118 * t1307 + t109 * t119 * t1308 - t108 * t1309
-        + t47 * (t315 * t1354 + t316 * t1355 - t317 * t1353) + t149 * t1490
-        - t150 * t1491 - t109 * t119 * t1492;
-    out1[(5, 7)] = t38 * (t278 * t1215 + t279 * t1216 - t280 * t1214) + t108 * t1262
-        - t109 * t118 * t1255 - t109 * t119 * t1258
-        + t47 * (t315 * t1357 + t316 * t1358 - t317 * t1356) - t149 * t1500
-        - t150 * t1501 - t109 * t119 * t1502;
-    out1[(5, 8)] = t47 * (t315 * t1363 + t316 * t1364 - t317 * t1362) - t1475
-        + t149 * t1405 - t150 * t1408;
-    out1[(6, 0)] = nu[1] * t408 * t699 - nu[1] * t409 * t698;
-    out1[(6, 1)] = t30 * (t1072 - t250 * t1030) - t1110 + t1111 + t1112 + t1113 + t1114
-        + t1115 + t38 * (t1224 - t284 * t1184) - t1279 + t1280
-        + t47 * (t1372 - t321 * t1325) - t1434 + t1435 - t1436;
-    out1[(6, 2)] = t30 * (t1072 - t250 * t1032) - t1110 + t1111 + t1112 + t1113 + t1114
-        + t1115 + t38 * (t1224 - t284 * t1186) - t1279 + t1280
-        + t47 * (t1372 - t321 * t1327) - t1434 + t1435 - t1436;
-    out1[(6, 3)] = t30 * (t250 * t1039 + t251 * t1040 + t252 * t1038) - t1132 + t1133
-        + t1134 + t1135 + t1136 + t1137
-        + t38 * (t284 * t1194 + t285 * t1195 + t286 * t1193) - t119 * t1284
-        + t118 * t1285 + t47 * (t321 * t1336 + t322 * t1337 + t323 * t1335)
-        - t119 * t137 * t1447 + t119 * t138 * t1448 - t118 * t1449;
-    out1[(6, 4)] = t30 * (t250 * t1045 + t251 * t1046 + t252 * t1044) - t1146 + t1147
-        - t1148 - t1149 + t1150 + t1151
-        + t38 * (t284 * t1200 + t285 * t1201 + t286 * t1199) - t119 * t1293
-        + t118 * t1294 + t47 * (t321 * t1342 + t322 * t1343 + t323 * t1341)
-        - t119 * t137 * t1461 + t119 * t138 * t1462 - t118 * t1463;
-    out1[(6, 5)] = t30 * (t250 * t1051 + t251 * t1052 + t252 * t1050) - t1158 - t1159
-        + t1160 + t1161 + t38 * (t284 * t1206 + t285 * t1207 + t286 * t1205)
-        - t119 * t1301 + t118 * t1302
-        + t47 * (t321 * t1348 + t322 * t1349 + t323 * t1347) - t119 * t137 * t1476
-        + t119 * t138 * t1477 - t118 * t1478;
-    out1[(6, 6)] = t30 * (t250 * t1063 + t251 * t1064 + t252 * t1062) - t1085 - t1087
-        + t1107 + t38 * (t284 * t1212 + t285 * t1213 + t286 * t1211) - t119 * t1307
-        + t118 * t1308 + t47 * (t321 * t1354 + t322 * t1355 + t323 * t1353)
-        - t119 * t137 * t1490 + t119 * t138 * t1491 - t118 * t1492;
-    out1[(6, 7)] = t38 * (t284 * t1215 + t285 * t1216 + t286 * t1214) + t119 * t1255
-        - t118 * t1258 + t47 * (t321 * t1357 + t322 * t1358 + t323 * t1356)
-        + t119 * t137 * t1500 + t119 * t138 * t1501 - t118 * t1502;
-    out1[(6, 8)] = t47 * (t321 * t1363 + t322 * t1364 + t323 * t1362) - t1489
-        - t119 * t137 * t1405 + t119 * t138 * t1408;
-    out1[(7, 0)] = nu[1] * t408 * t705 - nu[1] * t409 * t704;
-    out1[(7, 1)] = t38 * (t1225 - t287 * t1184) - t1281 + t47 * (t1373 - t324 * t1325)
-        - t1437 - t1438;
-    out1[(7, 2)] = t38 * (t1225 - t287 * t1186) - t1281 + t47 * (t1373 - t324 * t1327)
-        - t1437 - t1438;
-    out1[(7, 3)] = t38 * (t287 * t1194 + t288 * t1195 - t289 * t1193) - t1286
-        + t47 * (t324 * t1336 + t325 * t1337 - t326 * t1335) - t138 * t1447
-        - t137 * t1448;
-    out1[(7, 4)] = t38 * (t287 * t1200 + t288 * t1201 - t289 * t1199) - t1295
-        + t47 * (t324 * t1342 + t325 * t1343 - t326 * t1341) - t138 * t1461
-        - t137 * t1462;
-    out1[(7, 5)] = t38 * (t287 * t1206 + t288 * t1207 - t289 * t1205) - t1303
-        + t47 * (t324 * t1348 + t325 * t1349 - t326 * t1347) - t138 * t1476
-        - t137 * t1477;
-    out1[(7, 6)] = t38 * (t287 * t1212 + t288 * t1213 - t289 * t1211) - t1309
-        + t47 * (t324 * t1354 + t325 * t1355 - t326 * t1353) - t138 * t1490
-        - t137 * t1491;
-    out1[(7, 7)] = t38 * (t287 * t1215 + t288 * t1216 - t289 * t1214) + t1239 + t1241
-        - t1261 + t47 * (t324 * t1357 + t325 * t1358 - t326 * t1356) + t138 * t1500
-        - t137 * t1501;
-    out1[(7, 8)] = t47 * (t324 * t1363 + t325 * t1364 - t326 * t1362) - t138 * t1405
-        - t137 * t1408;
-    out1[(8, 0)] = nu[1] * t408 * t712 - nu[1] * t409 * t711;
-    out1[(8, 1)] = t47 * (t1374 - t330 * t1325) - t1413 + t1414 - t1415 + t1416 - t1417
-        - t1418;
-    out1[(8, 2)] = t47 * (t1374 - t330 * t1327) - t1413 + t1414 - t1415 + t1416 - t1417
-        - t1418;
-    out1[(8, 3)] = t47 * (t330 * t1336 + t331 * t1337 + t332 * t1335) - t1441 + t1442
-        - t1443 + t1444 - t1445 - t1446;
-    out1[(8, 4)] = t47 * (t330 * t1342 + t331 * t1343 + t332 * t1341) - t1455 + t1456
-        - t1457 - t1458 + t1459 - t1460;
-    out1[(8, 5)] = t47 * (t330 * t1348 + t331 * t1349 + t332 * t1347) - t1470 + t1471
-        - t1472 + t1473 - t1474 - t1475;
-    out1[(8, 6)] = t47 * (t330 * t1354 + t331 * t1355 + t332 * t1353) - t1484 + t1485
-        + t1486 - t1487 + t1488 - t1489;
-    out1[(8, 7)] = t47 * (t330 * t1357 + t331 * t1358 + t332 * t1356) + t1496 + t1497
-        - t1498 - t1499;
-    out1[(8, 8)] = t47 * (t330 * t1363 + t331 * t1364 + t332 * t1362) - t1389 - t1391
-        + t1411;
+        * (t2 * t64 * t66.1 * t756 - t148 * t62 * t66.1 * t755
+            - t155
+                * (t152 * t736 - t64 * t750 + t151 * t735 - t62 * (t748 - t747 + t749)))
+        - t770 - t772 + t712 * (t773 + t774 + (t770 + t772))
+        + t12 * (t62 * t170 * t813 + t64 * t170 * t814 - t171 * t812) + t74.0 * t883
+        + t74.1 * t884 + t22 * (t62 * t195 * t919 + t64 * t195 * t920 - t196 * t918)
+        + t74.0 * t87.1 * t998 + t74.0 * t87.0 * t999 - t74.1 * t1000
+        + t30 * (t62 * t223 * t1031 + t64 * t223 * t1032 - t224 * t1030) + t111 * t1130
+        + t112 * t1131 + t74.0 * t87.0 * t1132
+        + t38 * (t62 * t260 * t1186 + t64 * t260 * t1187 - t261 * t1185) + t120 * t1276
+        + t121 * t1277 - t112 * t1278
+        + t47 * (t62 * t297 * t1328 + t64 * t297 * t1329 - t298 * t1327) + t138 * t1439
+        - t139 * t1440 - t121 * t1441;
+    out1[(3, 4)] = t12 * (t62 * t170 * t823 + t64 * t170 * t824 - t171 * t822)
+        + t74.0 * t857 + t74.1 * t860
+        + t22 * (t62 * t195 * t925 + t64 * t195 * t926 - t196 * t924)
+        + t74.0 * t87.1 * t1004 + t74.0 * t87.0 * t1005 - t74.1 * t1006
+        + t30 * (t62 * t223 * t1037 + t64 * t223 * t1038 - t224 * t1036) + t111 * t1144
+        + t112 * t1145 + t74.0 * t87.0 * t1146
+        + t38 * (t62 * t260 * t1192 + t64 * t260 * t1193 - t261 * t1191) + t120 * t1285
+        + t121 * t1286 - t112 * t1287
+        + t47 * (t62 * t297 * t1334 + t64 * t297 * t1335 - t298 * t1333) + t138 * t1453
+        - t139 * t1454 - t121 * t1455;
+    out1[(3, 5)] = t22 * (t62 * t195 * t934 + t64 * t195 * t935 - t196 * t933)
+        + t74.1 * t981 - t74.0 * t87.1 * t974 - t74.0 * t87.0 * t977
+        + t30 * (t62 * t223 * t1043 + t64 * t223 * t1044 - t224 * t1042) + t111 * t1154
+        + t112 * t1155 + t74.0 * t87.0 * t1156
+        + t38 * (t62 * t260 * t1198 + t64 * t260 * t1199 - t261 * t1197) + t120 * t1293
+        + t121 * t1294 - t112 * t1295
+        + t47 * (t62 * t297 * t1340 + t64 * t297 * t1341 - t298 * t1339) + t138 * t1468
+        - t139 * t1469 - t121 * t1470;
+    out1[(3, 6)] = t30 * (t62 * t223 * t1055 + t64 * t223 * t1056 - t224 * t1054) + t1129
+        + t111 * t1093 + t112 * t1096
+        + t38 * (t62 * t260 * t1204 + t64 * t260 * t1205 - t261 * t1203) + t120 * t1299
+        + t121 * t1300 - t112 * t1301
+        + t47 * (t62 * t297 * t1346 + t64 * t297 * t1347 - t298 * t1345) + t138 * t1482
+        - t139 * t1483 - t121 * t1484;
+    out1[(3, 7)] = t38 * (t62 * t260 * t1207 + t64 * t260 * t1208 - t261 * t1206)
+        + t112 * t1254 - t120 * t1247 - t121 * t1250
+        + t47 * (t62 * t297 * t1349 + t64 * t297 * t1350 - t298 * t1348) - t138 * t1492
+        - t139 * t1493 - t121 * t1494;
+    out1[(3, 8)] = t47 * (t62 * t297 * t1355 + t64 * t297 * t1356 - t298 * t1354) - t1438
+        + t138 * t1397 - t139 * t1400;
+    out1[(4, 0)] = nu[1] * t401.1 * t682 - nu[1] * t401.0 * t681;
+    out1[(4, 1)] = t12 * (t830 - t178 * t804) - t866 - t867 - t868 - t869 + t870 + t871
+        + t22 * (t941 - t200 * t906) - t993 + t994 + t30 * (t1062 - t228 * t1022) - t1117
+        + t1118 + t1119 + t38 * (t1214 - t265 * t1176) - t1265 + t1266 - t1267
+        + t47 * (t1362 - t302 * t1317) - t1420 + t1421 - t1422;
+    out1[(4, 2)] = t12 * (t830 - t178 * t806) - t866 - t867 - t868 - t869 + t870 + t871
+        + t22 * (t941 - t200 * t908) - t993 + t994 + t30 * (t1062 - t228 * t1024) - t1117
+        + t1118 + t1119 + t38 * (t1214 - t265 * t1178) - t1265 + t1266 - t1267
+        + t47 * (t1362 - t302 * t1319) - t1420 + t1421 - t1422;
+    out1[(4, 3)] = t12 * (t178 * t813 + t179 * t814 + t180 * t812) - t879 + t880 + t881
+        + t882 + t22 * (t200 * t919 + t201 * t920 + t202 * t918) - t87.0 * t998
+        + t87.1 * t999 + t30 * (t228 * t1031 + t229 * t1032 + t230 * t1030)
+        - t87.0 * t104.1 * t1130 + t87.0 * t104.0 * t1131 + t87.1 * t1132
+        + t38 * (t265 * t1186 + t266 * t1187 + t267 * t1185) - t122 * t1276
+        + t123 * t1277 - t87.0 * t104.0 * t1278
+        + t47 * (t302 * t1328 + t303 * t1329 + t304 * t1327) - t140 * t1439
+        + t141 * t1440 - t123 * t1441;
+    out1[(4, 4)] = t12 * (t178 * t823 + t179 * t824 + t180 * t822) - t841 + t843 + t863
+        + t22 * (t200 * t925 + t201 * t926 + t202 * t924) - t87.0 * t1004 + t87.1 * t1005
+        + t30 * (t228 * t1037 + t229 * t1038 + t230 * t1036) - t87.0 * t104.1 * t1144
+        + t87.0 * t104.0 * t1145 + t87.1 * t1146
+        + t38 * (t265 * t1192 + t266 * t1193 + t267 * t1191) - t122 * t1285
+        + t123 * t1286 - t87.0 * t104.0 * t1287
+        + t47 * (t302 * t1334 + t303 * t1335 + t304 * t1333) - t140 * t1453
+        + t141 * t1454 - t123 * t1455;
+    out1[(4, 5)] = t22 * (t200 * t934 + t201 * t935 + t202 * t933) + t87.0 * t974
+        - t87.1 * t977 + t30 * (t228 * t1043 + t229 * t1044 + t230 * t1042)
+        - t87.0 * t104.1 * t1154 + t87.0 * t104.0 * t1155 + t87.1 * t1156
+        + t38 * (t265 * t1198 + t266 * t1199 + t267 * t1197) - t122 * t1293
+        + t123 * t1294 - t87.0 * t104.0 * t1295
+        + t47 * (t302 * t1340 + t303 * t1341 + t304 * t1339) - t140 * t1468
+        + t141 * t1469 - t123 * t1470;
+    out1[(4, 6)] = t30 * (t228 * t1055 + t229 * t1056 + t230 * t1054) + t1143
+        - t87.0 * t104.1 * t1093 + t87.0 * t104.0 * t1096
+        + t38 * (t265 * t1204 + t266 * t1205 + t267 * t1203) - t122 * t1299
+        + t123 * t1300 - t87.0 * t104.0 * t1301
+        + t47 * (t302 * t1346 + t303 * t1347 + t304 * t1345) - t140 * t1482
+        + t141 * t1483 - t123 * t1484;
+    out1[(4, 7)] = t38 * (t265 * t1207 + t266 * t1208 + t267 * t1206)
+        + t87.0 * t104.0 * t1254 + t122 * t1247 - t123 * t1250
+        + t47 * (t302 * t1349 + t303 * t1350 + t304 * t1348) + t140 * t1492
+        + t141 * t1493 - t123 * t1494;
+    out1[(4, 8)] = t47 * (t302 * t1355 + t303 * t1356 + t304 * t1354) - t1452
+        - t140 * t1397 + t141 * t1400;
+    out1[(5, 0)] = nu[1] * t401.1 * t686 - nu[1] * t401.0 * t685;
+    out1[(5, 1)] = t22 * (t942 - t209 * t906) - t995 + t30 * (t1063 - t234 * t1022)
+        + t1120 + t1121 + t38 * (t1215 - t271 * t1176) + t1268 + t1269 - t1270
+        + t47 * (t1363 - t308 * t1317) + t1423 - t1424 - t1425;
+    out1[(5, 2)] = t22 * (t942 - t209 * t908) - t995 + t30 * (t1063 - t234 * t1024)
+        + t1120 + t1121 + t38 * (t1215 - t271 * t1178) + t1268 + t1269 - t1270
+        + t47 * (t1363 - t308 * t1319) + t1423 - t1424 - t1425;
+    out1[(5, 3)] = t22 * (t209 * t919 + t210 * t920 - t211 * t918) - t1000
+        + t30 * (t234 * t1031 + t235 * t1032 - t236 * t1030) + t104.0 * t1130
+        + t104.1 * t1131 + t38 * (t271 * t1186 + t272 * t1187 - t273 * t1185)
+        + t104.0 * t113.1 * t1276 + t104.0 * t113.0 * t1277 - t104.1 * t1278
+        + t47 * (t308 * t1328 + t309 * t1329 - t310 * t1327) + t142 * t1439
+        - t143 * t1440 - t104.0 * t113.0 * t1441;
+    out1[(5, 4)] = t22 * (t209 * t925 + t210 * t926 - t211 * t924) - t1006
+        + t30 * (t234 * t1037 + t235 * t1038 - t236 * t1036) + t104.0 * t1144
+        + t104.1 * t1145 + t38 * (t271 * t1192 + t272 * t1193 - t273 * t1191)
+        + t104.0 * t113.1 * t1285 + t104.0 * t113.0 * t1286 - t104.1 * t1287
+        + t47 * (t308 * t1334 + t309 * t1335 - t310 * t1333) + t142 * t1453
+        - t143 * t1454 - t104.0 * t113.0 * t1455;
+    out1[(5, 5)] = t22 * (t209 * t934 + t210 * t935 - t211 * t933) - t958 - t960 + t980
+        + t30 * (t234 * t1043 + t235 * t1044 - t236 * t1042) + t104.0 * t1154
+        + t104.1 * t1155 + t38 * (t271 * t1198 + t272 * t1199 - t273 * t1197)
+        + t104.0 * t113.1 * t1293 + t104.0 * t113.0 * t1294 - t104.1 * t1295
+        + t47 * (t308 * t1340 + t309 * t1341 - t310 * t1339) + t142 * t1468
+        - t143 * t1469 - t104.0 * t113.0 * t1470;
+    out1[(5, 6)] = t30 * (t234 * t1055 + t235 * t1056 - t236 * t1054) + t104.0 * t1093
+        + t104.1 * t1096 + t38 * (t271 * t1204 + t272 * t1205 - t273 * t1203)
+        + t104.0 * t113.1 * t1299 + t104.0 * t113.0 * t1300 - t104.1 * t1301
+        + t47 * (t308 * t1346 + t309 * t1347 - t310 * t1345) + t142 * t1482
+        - t143 * t1483 - t104.0 * t113.0 * t1484;
+    out1[(5, 7)] = t38 * (t271 * t1207 + t272 * t1208 - t273 * t1206) + t104.1 * t1254
+        - t104.0 * t113.1 * t1247 - t104.0 * t113.0 * t1250
+        + t47 * (t308 * t1349 + t309 * t1350 - t310 * t1348) - t142 * t1492
+        - t143 * t1493 - t104.0 * t113.0 * t1494;
+    out1[(5, 8)] = t47 * (t308 * t1355 + t309 * t1356 - t310 * t1354) - t1467
+        + t142 * t1397 - t143 * t1400;
+    out1[(6, 0)] = nu[1] * t401.1 * t691 - nu[1] * t401.0 * t690;
+    out1[(6, 1)] = t30 * (t1064 - t243 * t1022) - t1102 + t1103 + t1104 + t1105 + t1106
+        + t1107 + t38 * (t1216 - t277 * t1176) - t1271 + t1272
+        + t47 * (t1364 - t314 * t1317) - t1426 + t1427 - t1428;
+    out1[(6, 2)] = t30 * (t1064 - t243 * t1024) - t1102 + t1103 + t1104 + t1105 + t1106
+        + t1107 + t38 * (t1216 - t277 * t1178) - t1271 + t1272
+        + t47 * (t1364 - t314 * t1319) - t1426 + t1427 - t1428;
+    out1[(6, 3)] = t30 * (t243 * t1031 + t244 * t1032 + t245 * t1030) - t1124 + t1125
+        + t1126 + t1127 + t1128 + t1129
+        + t38 * (t277 * t1186 + t278 * t1187 + t279 * t1185) - t113.0 * t1276
+        + t113.1 * t1277 + t47 * (t314 * t1328 + t315 * t1329 + t316 * t1327)
+        - t113.0 * t131.1 * t1439 + t113.0 * t131.0 * t1440 - t113.1 * t1441;
+    out1[(6, 4)] = t30 * (t243 * t1037 + t244 * t1038 + t245 * t1036) - t1138 + t1139
+        - t1140 - t1141 + t1142 + t1143
+        + t38 * (t277 * t1192 + t278 * t1193 + t279 * t1191) - t113.0 * t1285
+        + t113.1 * t1286 + t47 * (t314 * t1334 + t315 * t1335 + t316 * t1333)
+        - t113.0 * t131.1 * t1453 + t113.0 * t131.0 * t1454 - t113.1 * t1455;
+    out1[(6, 5)] = t30 * (t243 * t1043 + t244 * t1044 + t245 * t1042) - t1150 - t1151
+        + t1152 + t1153 + t38 * (t277 * t1198 + t278 * t1199 + t279 * t1197)
+        - t113.0 * t1293 + t113.1 * t1294
+        + t47 * (t314 * t1340 + t315 * t1341 + t316 * t1339) - t113.0 * t131.1 * t1468
+        + t113.0 * t131.0 * t1469 - t113.1 * t1470;
+    out1[(6, 6)] = t30 * (t243 * t1055 + t244 * t1056 + t245 * t1054) - t1077 - t1079
+        + t1099 + t38 * (t277 * t1204 + t278 * t1205 + t279 * t1203) - t113.0 * t1299
+        + t113.1 * t1300 + t47 * (t314 * t1346 + t315 * t1347 + t316 * t1345)
+        - t113.0 * t131.1 * t1482 + t113.0 * t131.0 * t1483 - t113.1 * t1484;
+    out1[(6, 7)] = t38 * (t277 * t1207 + t278 * t1208 + t279 * t1206) + t113.0 * t1247
+        - t113.1 * t1250 + t47 * (t314 * t1349 + t315 * t1350 + t316 * t1348)
+        + t113.0 * t131.1 * t1492 + t113.0 * t131.0 * t1493 - t113.1 * t1494;
+    out1[(6, 8)] = t47 * (t314 * t1355 + t315 * t1356 + t316 * t1354) - t1481
+        - t113.0 * t131.1 * t1397 + t113.0 * t131.0 * t1400;
+    out1[(7, 0)] = nu[1] * t401.1 * t697 - nu[1] * t401.0 * t696;
+    out1[(7, 1)] = t38 * (t1217 - t280 * t1176) - t1273 + t47 * (t1365 - t317 * t1317)
+        - t1429 - t1430;
+    out1[(7, 2)] = t38 * (t1217 - t280 * t1178) - t1273 + t47 * (t1365 - t317 * t1319)
+        - t1429 - t1430;
+    out1[(7, 3)] = t38 * (t280 * t1186 + t281 * t1187 - t282 * t1185) - t1278
+        + t47 * (t317 * t1328 + t318 * t1329 - t319 * t1327) - t131.0 * t1439
+        - t131.1 * t1440;
+    out1[(7, 4)] = t38 * (t280 * t1192 + t281 * t1193 - t282 * t1191) - t1287
+        + t47 * (t317 * t1334 + t318 * t1335 - t319 * t1333) - t131.0 * t1453
+        - t131.1 * t1454;
+    out1[(7, 5)] = t38 * (t280 * t1198 + t281 * t1199 - t282 * t1197) - t1295
+        + t47 * (t317 * t1340 + t318 * t1341 - t319 * t1339) - t131.0 * t1468
+        - t131.1 * t1469;
+    out1[(7, 6)] = t38 * (t280 * t1204 + t281 * t1205 - t282 * t1203) - t1301
+        + t47 * (t317 * t1346 + t318 * t1347 - t319 * t1345) - t131.0 * t1482
+        - t131.1 * t1483;
+    out1[(7, 7)] = t38 * (t280 * t1207 + t281 * t1208 - t282 * t1206) + t1231 + t1233
+        - t1253 + t47 * (t317 * t1349 + t318 * t1350 - t319 * t1348) + t131.0 * t1492
+        - t131.1 * t1493;
+    out1[(7, 8)] = t47 * (t317 * t1355 + t318 * t1356 - t319 * t1354) - t131.0 * t1397
+        - t131.1 * t1400;
+    out1[(8, 0)] = nu[1] * t401.1 * t704 - nu[1] * t401.0 * t703;
+    out1[(8, 1)] = t47 * (t1366 - t323 * t1317) - t1405 + t1406 - t1407 + t1408 - t1409
+        - t1410;
+    out1[(8, 2)] = t47 * (t1366 - t323 * t1319) - t1405 + t1406 - t1407 + t1408 - t1409
+        - t1410;
+    out1[(8, 3)] = t47 * (t323 * t1328 + t324 * t1329 + t325 * t1327) - t1433 + t1434
+        - t1435 + t1436 - t1437 - t1438;
+    out1[(8, 4)] = t47 * (t323 * t1334 + t324 * t1335 + t325 * t1333) - t1447 + t1448
+        - t1449 - t1450 + t1451 - t1452;
+    out1[(8, 5)] = t47 * (t323 * t1340 + t324 * t1341 + t325 * t1339) - t1462 + t1463
+        - t1464 + t1465 - t1466 - t1467;
+    out1[(8, 6)] = t47 * (t323 * t1346 + t324 * t1347 + t325 * t1345) - t1476 + t1477
+        + t1478 - t1479 + t1480 - t1481;
+    out1[(8, 7)] = t47 * (t323 * t1349 + t324 * t1350 + t325 * t1348) + t1488 + t1489
+        - t1490 - t1491;
+    out1[(8, 8)] = t47 * (t323 * t1355 + t324 * t1356 + t325 * t1354) - t1381 - t1383
+        + t1403;
     let mut out2 = nalgebra::SVector::<T, 9>::zeros();
-    out2[3] = -(t411
-        * (t4 * t162 + t12 * t178 + t22 * t203 + t30 * t231 + t38 * t268 + t47 * t305));
-    out2[4] = t411 * (t12 * t187 + t22 * t209 + t30 * t237 + t38 * t274 + t47 * t311);
-    out2[5] = -(t411 * (t22 * t218 + t30 * t243 + t38 * t280 + t47 * t317));
-    out2[6] = t411 * (t30 * t252 + t38 * t286 + t47 * t323);
-    out2[7] = -(t411 * (t38 * t289 + t47 * t326));
-    out2[8] = nalgebra::convert::<f64, T>(15.9903_f64) * t332;
+    out2[3] = -(t403
+        * (t4 * t155 + t12 * t171 + t22 * t196 + t30 * t224 + t38 * t261 + t47 * t298));
+    out2[4] = t403 * (t12 * t180 + t22 * t202 + t30 * t230 + t38 * t267 + t47 * t304);
+    out2[5] = -(t403 * (t22 * t211 + t30 * t236 + t38 * t273 + t47 * t310));
+    out2[6] = t403 * (t30 * t245 + t38 * t279 + t47 * t316);
+    out2[7] = -(t403 * (t38 * t282 + t47 * t319));
+    out2[8] = nalgebra::convert::<f64, T>(15.9903_f64) * t325;
     let mut out3 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out3[(0, 0)] = t1522;
-    out3[(0, 1)] = t1522;
+    out3[(0, 0)] = t1514;
+    out3[(0, 1)] = t1514;
     out3[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out3[(2, 2)] = T::one();
@@ -18480,8 +18475,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out3[(7, 7)] = T::one();
     out3[(8, 8)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 10, 9>::zeros();
-    out4[(0, 0)] = t408;
-    out4[(1, 0)] = t409;
+    out4[(0, 0)] = t401.1;
+    out4[(1, 0)] = t401.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

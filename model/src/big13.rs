@@ -425,20 +425,20 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         let t58 = nalgebra::convert::<f64, T>(0.088_f64);
         let t59 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
         let t60 = t59 + q[3];
-        let t61 = q[4].cos();
-        let t62 = q[4].sin();
-        let t63 = q[5].cos();
-        let t64 = q[5].sin();
-        let t65 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t66 = t65 * t61 * t64;
-        let t67 = t65 * t62 * t64;
-        let t68 = t65 * t63;
-        let t69 = t58 + t66;
-        let t70 = t59 + q[3] + t68;
-        let t71 = q[6].cos();
-        let t72 = q[6].sin();
-        let t73 = t61 * t63 * t71 - t62 * t72;
-        let t74 = t61 * t63 * t72 + t62 * t71;
+        let t61 = crate::trig::sin_cos(q[4]);
+        let t62 = crate::trig::sin_cos(q[5]);
+        let t63 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t64 = t63 * t61.1 * t62.0;
+        let t65 = t63 * t61.0 * t62.0;
+        let t66 = t63 * t62.1;
+        let t67 = t58 + t64;
+        let t68 = t59 + q[3] + t66;
+        let t69 = crate::trig::sin_cos(q[6]);
+        let t70 = t61.1 * t62.1 * t69.1 - t61.0 * t69.0;
+        let t71 = t61.1 * t62.1 * t69.0 + t61.0 * t69.1;
+        let t72 = t61.0 * t62.1 * t69.1 + t61.1 * t69.0;
+        let t73 = t61.1 * t69.1 - t61.0 * t62.1 * t69.0;
+        let t74 = nalgebra::convert::<f64, T>(0.0825_f64);
         (
             t50,
             t51,
@@ -494,31 +494,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t98,
         t99,
     ) = {
-        let t75 = t62 * t63 * t71 + t61 * t72;
-        let t76 = t61 * t71 - t62 * t63 * t72;
+        let t75 = t74 * t70;
+        let t76 = t74 * t72;
         let t77 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t78 = t77 * t73;
-        let t79 = t77 * t75;
-        let t80 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t81 = t80 * t64 * t71;
-        let t82 = t58 + t66 + t78;
-        let t83 = t67 + t79;
-        let t84 = t59 + q[3] + t68 - t81;
-        let t85 = q[7].cos();
-        let t86 = q[7].sin();
-        let t87 = t73 * t85 + t61 * t64 * t86;
-        let t88 = t61 * t64 * t85 - t73 * t86;
-        let t89 = t75 * t85 + t62 * t64 * t86;
-        let t90 = t62 * t64 * t85 - t75 * t86;
-        let t91 = t63 * t86 - t64 * t71 * t85;
-        let t92 = t64 * t71 * t86 + t63 * t85;
-        let t93 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t94 = t80 * t87;
-        let t95 = t93 * t88;
-        let t96 = t80 * t89;
-        let t97 = t93 * t90;
-        let t98 = t80 * t91;
-        let t99 = t93 * t92;
+        let t78 = t77 * t62.0 * t69.1;
+        let t79 = t58 + t64 + t75;
+        let t80 = t65 + t76;
+        let t81 = t59 + q[3] + t66 - t78;
+        let t82 = crate::trig::sin_cos(q[7]);
+        let t83 = t70 * t82.1 + t61.1 * t62.0 * t82.0;
+        let t84 = t61.1 * t62.0 * t82.1 - t70 * t82.0;
+        let t85 = t72 * t82.1 + t61.0 * t62.0 * t82.0;
+        let t86 = t61.0 * t62.0 * t82.1 - t72 * t82.0;
+        let t87 = t62.1 * t82.0 - t62.0 * t69.1 * t82.1;
+        let t88 = t62.0 * t69.1 * t82.0 + t62.1 * t82.1;
+        let t89 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t90 = t77 * t83;
+        let t91 = t89 * t84;
+        let t92 = t77 * t85;
+        let t93 = t89 * t86;
+        let t94 = t77 * t87;
+        let t95 = t89 * t88;
+        let t96 = t58 + t64 + t75 - t90 + t91;
+        let t97 = t65 + t76 - t92 + t93;
+        let t98 = t59 + q[3] + t66 - t78 - t94 + t95;
+        let t99 = crate::trig::sin_cos(q[8]);
         (
             t75,
             t76,
@@ -574,31 +574,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t123,
         t124,
     ) = {
-        let t100 = t58 + t66 + t78 - t94 + t95;
-        let t101 = t67 + t79 - t96 + t97;
-        let t102 = t59 + q[3] + t68 - t81 - t98 + t99;
-        let t103 = q[8].cos();
-        let t104 = q[8].sin();
-        let t105 = t87 * t103 - t74 * t104;
-        let t106 = t87 * t104 + t74 * t103;
-        let t107 = t89 * t103 + t76 * t104;
-        let t108 = t76 * t103 - t89 * t104;
-        let t109 = t91 * t103 + t64 * t72 * t104;
-        let t110 = t64 * t72 * t103 - t91 * t104;
-        let t111 = q[9].cos();
-        let t112 = q[9].sin();
-        let t113 = t105 * t111 + t88 * t112;
-        let t114 = t88 * t111 - t105 * t112;
-        let t115 = t107 * t111 + t90 * t112;
-        let t116 = t90 * t111 - t107 * t112;
-        let t117 = t109 * t111 + t92 * t112;
-        let t118 = t92 * t111 - t109 * t112;
-        let t119 = t58 * t113;
-        let t120 = t58 * t115;
-        let t121 = t58 * t117;
-        let t122 = t58 + t66 + t78 - t94 + t95 + t119;
-        let t123 = t67 + t79 - t96 + t97 + t120;
-        let t124 = t59 + q[3] + t68 - t81 - t98 + t99 + t121;
+        let t100 = t83 * t99.1 - t71 * t99.0;
+        let t101 = t83 * t99.0 + t71 * t99.1;
+        let t102 = t85 * t99.1 + t73 * t99.0;
+        let t103 = t73 * t99.1 - t85 * t99.0;
+        let t104 = t87 * t99.1 + t62.0 * t69.0 * t99.0;
+        let t105 = t62.0 * t69.0 * t99.1 - t87 * t99.0;
+        let t106 = crate::trig::sin_cos(q[9]);
+        let t107 = t100 * t106.1 + t84 * t106.0;
+        let t108 = t84 * t106.1 - t100 * t106.0;
+        let t109 = t102 * t106.1 + t86 * t106.0;
+        let t110 = t86 * t106.1 - t102 * t106.0;
+        let t111 = t104 * t106.1 + t88 * t106.0;
+        let t112 = t88 * t106.1 - t104 * t106.0;
+        let t113 = t58 * t107;
+        let t114 = t58 * t109;
+        let t115 = t58 * t111;
+        let t116 = t58 + t64 + t75 - t90 + t91 + t113;
+        let t117 = t65 + t76 - t92 + t93 + t114;
+        let t118 = t59 + q[3] + t66 - t78 - t94 + t95 + t115;
+        let t119 = crate::trig::sin_cos(q[10]);
+        let t120 = t107 * t119.1 + t101 * t119.0;
+        let t121 = t101 * t119.1 - t107 * t119.0;
+        let t122 = t109 * t119.1 - t103 * t119.0;
+        let t123 = t109 * t119.0 + t103 * t119.1;
+        let t124 = t111 * t119.1 - t105 * t119.0;
         (
             t100,
             t101,
@@ -654,32 +654,34 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t148,
         t149,
     ) = {
-        let t125 = q[10].cos();
-        let t126 = q[10].sin();
-        let t127 = t113 * t125 + t106 * t126;
-        let t128 = t106 * t125 - t113 * t126;
-        let t129 = t115 * t125 - t108 * t126;
-        let t130 = t115 * t126 + t108 * t125;
-        let t131 = t117 * t125 - t110 * t126;
-        let t132 = t117 * t126 + t110 * t125;
-        let t133 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t134 = q[11].cos();
-        let t135 = q[11].sin();
-        let t136 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t137 = t136 * t134;
-        let t138 = nalgebra::convert::<f64, T>(0.87_f64);
-        let t139 = t138 + q[3];
-        let t140 = q[12].cos();
-        let t141 = q[12].sin();
-        let t142 = t2 * t62 + nalgebra::convert::<f64, T>(0.0021_f64) * t61;
-        let t143 = t58 + t2 * t61 - t28 * t62;
-        let t144 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t145 = t5 * t61 * t63;
-        let t146 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t147 = t5 * t62 * t63;
-        let t148 = t146 * t62 * t64 - t147
-            + nalgebra::convert::<f64, T>(0.0027_f64) * t61;
-        let t149 = nalgebra::convert::<f64, T>(0.0031_f64);
+        let t125 = t111 * t119.0 + t105 * t119.1;
+        let t126 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t127 = crate::trig::sin_cos(q[11]);
+        let t128 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t129 = t128 * t127.1;
+        let t130 = nalgebra::convert::<f64, T>(0.87_f64);
+        let t131 = t130 + q[3];
+        let t132 = crate::trig::sin_cos(q[12]);
+        let t133 = t2 * t61.0 + nalgebra::convert::<f64, T>(0.0021_f64) * t61.1;
+        let t134 = t58 + t2 * t61.1 - t28 * t61.0;
+        let t135 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t136 = t5 * t61.1 * t62.1;
+        let t137 = nalgebra::convert::<f64, T>(0.0287_f64);
+        let t138 = t5 * t61.0 * t62.1;
+        let t139 = t137 * t61.0 * t62.0 - t138
+            + nalgebra::convert::<f64, T>(0.0027_f64) * t61.1;
+        let t140 = nalgebra::convert::<f64, T>(0.0031_f64);
+        let t141 = t140 * t62.0;
+        let t142 = t58 - t136 + t137 * t61.1 * t62.0
+            - nalgebra::convert::<f64, T>(0.0027_f64) * t61.0;
+        let t143 = t59 + q[3] + t141 + t137 * t62.1;
+        let t144 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t145 = t58 + t10 * t70 - t11 * t71 + t144 * t61.1 * t62.0;
+        let t146 = t10 * t72 + t11 * t73 + t144 * t61.0 * t62.0;
+        let t147 = t59 + q[3] - nalgebra::convert::<f64, T>(0.0275_f64) * t62.0 * t69.1
+            + t11 * t62.0 * t69.0 + t144 * t62.1;
+        let t148 = nalgebra::convert::<f64, T>(0.0274_f64);
+        let t149 = t58 + t64 + t75 - t19 * t83 + t20 * t84 + t148 * t71;
         (
             t125,
             t126,
@@ -735,36 +737,36 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t173,
         t174,
     ) = {
-        let t150 = t149 * t64;
-        let t151 = t58 - t145 + t146 * t61 * t64
-            - nalgebra::convert::<f64, T>(0.0027_f64) * t62;
-        let t152 = t59 + q[3] + t150 + t146 * t63;
-        let t153 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t154 = t58 + t10 * t73 - t11 * t74 + t153 * t61 * t64;
-        let t155 = t10 * t75 + t11 * t76 + t153 * t62 * t64;
-        let t156 = t59 + q[3] - nalgebra::convert::<f64, T>(0.0275_f64) * t64 * t71
-            + t11 * t64 * t72 + t153 * t63;
-        let t157 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t158 = t58 + t66 + t78 - t19 * t87 + t20 * t88 + t157 * t74;
-        let t159 = t67 + t79 - t19 * t89 + t20 * t90 - t157 * t76;
-        let t160 = t59 + q[3] + t68 - t81 - t19 * t91 + t20 * t92 - t157 * t64 * t72;
-        let t161 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t162 = t58 + t66 + t78 - t94 - t25 * t105 - t26 * t106 + t161 * t88;
-        let t163 = t67 + t79 - t96 - t25 * t107 + t26 * t108 + t161 * t90;
-        let t164 = t59 + q[3] + t68 - t81 - t98 - t25 * t109 + t26 * t110 + t161 * t92;
-        let t165 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t166 = t58 + t66 + t78 - t94 + t95 + t34 * t113 - t35 * t114 - t165 * t106;
-        let t167 = t67 + t79 - t96 + t97 + t34 * t115 - t35 * t116 + t165 * t108;
-        let t168 = t59 + q[3] + t68 - t81 - t98 + t99 + t34 * t117 - t35 * t118
-            + t165 * t110;
-        let t169 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t170 = t58 + t66 + t78 - t94 + t95 + t119 + t41 * t127 - t42 * t128
-            - t169 * t114;
-        let t171 = t67 + t79 - t96 + t97 + t120 + t41 * t129 + t42 * t130 - t169 * t116;
-        let t172 = t59 + q[3] + t68 - t81 - t98 + t99 + t121 + t41 * t131 + t42 * t132
-            - t169 * t118;
-        let t173 = nalgebra::convert::<f64, T>(0.01_f64) * t134 - t133;
-        let t174 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t150 = t65 + t76 - t19 * t85 + t20 * t86 - t148 * t73;
+        let t151 = t59 + q[3] + t66 - t78 - t19 * t87 + t20 * t88 - t148 * t62.0 * t69.0;
+        let t152 = nalgebra::convert::<f64, T>(0.2818_f64);
+        let t153 = t58 + t64 + t75 - t90 - t25 * t100 - t26 * t101 + t152 * t84;
+        let t154 = t65 + t76 - t92 - t25 * t102 + t26 * t103 + t152 * t86;
+        let t155 = t59 + q[3] + t66 - t78 - t94 - t25 * t104 + t26 * t105 + t152 * t88;
+        let t156 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t157 = t58 + t64 + t75 - t90 + t91 + t34 * t107 - t35 * t108 - t156 * t101;
+        let t158 = t65 + t76 - t92 + t93 + t34 * t109 - t35 * t110 + t156 * t103;
+        let t159 = t59 + q[3] + t66 - t78 - t94 + t95 + t34 * t111 - t35 * t112
+            + t156 * t105;
+        let t160 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
+        let t161 = t58 + t64 + t75 - t90 + t91 + t113 + t41 * t120 - t42 * t121
+            - t160 * t108;
+        let t162 = t65 + t76 - t92 + t93 + t114 + t41 * t122 + t42 * t123 - t160 * t110;
+        let t163 = t59 + q[3] + t66 - t78 - t94 + t95 + t115 + t41 * t124 + t42 * t125
+            - t160 * t112;
+        let t164 = nalgebra::convert::<f64, T>(0.01_f64) * t127.1 - t126;
+        let t165 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t166 = t129 - t126 + t52 * t127.1 * t132.1 + t53 * t127.1 * t132.0;
+        let t167 = t128 * t127.0 + t52 * t127.0 * t132.1 + t53 * t127.0 * t132.0;
+        let t168 = t130 + q[3]
+            - nalgebra::convert::<f64, T>(0.04142857142857143_f64) * t132.0
+            + t53 * t132.1;
+        let t169 = t1 * t134;
+        let t170 = t1 * (t133 * t133 + t134 * t134);
+        let t171 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t172 = t4 * t142;
+        let t173 = t139 * t139;
+        let t174 = t142 * t142;
         (
             t150,
             t151,
@@ -820,38 +822,38 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t198,
         t199,
     ) = {
-        let t175 = t137 - t133 + t52 * t134 * t140 + t53 * t134 * t141;
-        let t176 = t136 * t135 + t52 * t135 * t140 + t53 * t135 * t141;
-        let t177 = t138 + q[3]
-            - nalgebra::convert::<f64, T>(0.04142857142857143_f64) * t141 + t53 * t140;
-        let t178 = t1 * t143;
-        let t179 = t1 * (t142 * t142 + t143 * t143);
-        let t180 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t181 = t4 * t151;
-        let t182 = t148 * t148;
-        let t183 = t151 * t151;
-        let t184 = t4 * (t182 + t183);
-        let t185 = nalgebra::convert::<f64, T>(0.0281_f64);
-        let t186 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t187 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t188 = t64 * (t149 * t63 - nalgebra::convert::<f64, T>(0.0079_f64) * t64);
-        let t189 = t63 * (t150 - t185 * t63);
-        let t190 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t191 = t9 * t154;
-        let t192 = t155 * t155;
-        let t193 = t154 * t154;
-        let t194 = t9 * (t192 + t193);
-        let t195 = t64 * t71
-            * (nalgebra::convert::<f64, T>(0.0372_f64) * t64 * t71 + t13 * t64 * t72
-                + t14 * t63);
-        let t196 = t64 * t72
-            * (nalgebra::convert::<f64, T>(0.0048_f64) * t64 * t71 + t15 * t64 * t72
-                - t16 * t63);
-        let t197 = t63
-            * (nalgebra::convert::<f64, T>(0.0114_f64) * t64 * t71 - t16 * t64 * t72
-                + t17 * t63);
-        let t198 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t199 = t18 * t158;
+        let t175 = t4 * (t173 + t174);
+        let t176 = nalgebra::convert::<f64, T>(0.0281_f64);
+        let t177 = nalgebra::convert::<f64, T>(0.0001_f64);
+        let t178 = nalgebra::convert::<f64, T>(0.0007_f64);
+        let t179 = t62.0
+            * (t140 * t62.1 - nalgebra::convert::<f64, T>(0.0079_f64) * t62.0);
+        let t180 = t62.1 * (t141 - t176 * t62.1);
+        let t181 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t182 = t9 * t145;
+        let t183 = t146 * t146;
+        let t184 = t145 * t145;
+        let t185 = t9 * (t183 + t184);
+        let t186 = t62.0 * t69.1
+            * (nalgebra::convert::<f64, T>(0.0372_f64) * t62.0 * t69.1
+                + t13 * t62.0 * t69.0 + t14 * t62.1);
+        let t187 = t62.0 * t69.0
+            * (nalgebra::convert::<f64, T>(0.0048_f64) * t62.0 * t69.1
+                + t15 * t62.0 * t69.0 - t16 * t62.1);
+        let t188 = t62.1
+            * (nalgebra::convert::<f64, T>(0.0114_f64) * t62.0 * t69.1
+                - t16 * t62.0 * t69.0 + t17 * t62.1);
+        let t189 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t190 = t18 * t149;
+        let t191 = t150 * t150;
+        let t192 = t149 * t149;
+        let t193 = t18 * (t191 + t192);
+        let t194 = nalgebra::convert::<f64, T>(0.0013_f64);
+        let t195 = nalgebra::convert::<f64, T>(0.0086_f64);
+        let t196 = nalgebra::convert::<f64, T>(0.0283_f64);
+        let t197 = t87 * (t8 * t87 + t0 * t88 + t194 * t62.0 * t69.0);
+        let t198 = t88 * (t0 * t87 + t22 * t88 - t195 * t62.0 * t69.0);
+        let t199 = t62.0 * t69.0 * (t23 * t88 - t21 * t87 - t196 * t62.0 * t69.0);
         (
             t175,
             t176,
@@ -907,31 +909,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t223,
         t224,
     ) = {
-        let t200 = t159 * t159;
-        let t201 = t158 * t158;
-        let t202 = t18 * (t200 + t201);
-        let t203 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t204 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t205 = nalgebra::convert::<f64, T>(0.0283_f64);
-        let t206 = t91 * (t8 * t91 + t0 * t92 + t203 * t64 * t72);
-        let t207 = t92 * (t0 * t91 + t22 * t92 - t204 * t64 * t72);
-        let t208 = t64 * t72 * (t23 * t92 - t21 * t91 - t205 * t64 * t72);
-        let t209 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t210 = t24 * t162;
-        let t211 = t163 * t163;
-        let t212 = t162 * t162;
-        let t213 = t24 * (t211 + t212);
-        let t214 = t109 * (t27 * t109 - t28 * t110 - t29 * t92);
-        let t215 = t110 * (t30 * t110 - t28 * t109 + t31 * t92);
-        let t216 = t92 * (t31 * t110 - t29 * t109 + t32 * t92);
-        let t217 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t218 = t33 * t166;
-        let t219 = t167 * t167;
-        let t220 = t166 * t166;
-        let t221 = t33 * (t219 + t220);
-        let t222 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t223 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t224 = t117 * (t36 * t117 + t7 * t118 + t49 * t110);
+        let t200 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t201 = t24 * t153;
+        let t202 = t154 * t154;
+        let t203 = t153 * t153;
+        let t204 = t24 * (t202 + t203);
+        let t205 = t104 * (t27 * t104 - t28 * t105 - t29 * t88);
+        let t206 = t105 * (t30 * t105 - t28 * t104 + t31 * t88);
+        let t207 = t88 * (t31 * t105 - t29 * t104 + t32 * t88);
+        let t208 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t209 = t33 * t157;
+        let t210 = t158 * t158;
+        let t211 = t157 * t157;
+        let t212 = t33 * (t210 + t211);
+        let t213 = nalgebra::convert::<f64, T>(0.0003_f64);
+        let t214 = nalgebra::convert::<f64, T>(0.0049_f64);
+        let t215 = t111 * (t36 * t111 + t7 * t112 + t49 * t105);
+        let t216 = t112 * (t7 * t111 + t38 * t112 + t213 * t105);
+        let t217 = t105 * (t37 * t111 + t39 * t112 + t214 * t105);
+        let t218 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t219 = t40 * t161;
+        let t220 = t162 * t162;
+        let t221 = t161 * t161;
+        let t222 = t40 * (t220 + t221);
+        let t223 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
+        let t224 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
         (
             t200,
             t201,
@@ -987,35 +989,38 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t248,
         t249,
     ) = {
-        let t225 = t118 * (t7 * t117 + t38 * t118 + t222 * t110);
-        let t226 = t110 * (t37 * t117 + t39 * t118 + t223 * t110);
-        let t227 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t228 = t40 * t170;
-        let t229 = t171 * t171;
-        let t230 = t170 * t170;
-        let t231 = t40 * (t229 + t230);
-        let t232 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t233 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t234 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t235 = t131 * (t43 * t131 + t44 * t132 + t232 * t118);
-        let t236 = t132 * (t233 * t118 - t44 * t131 - t46 * t132);
-        let t237 = t118 * (t47 * t132 - t45 * t131 - t234 * t118);
-        let t238 = t48 * t173;
-        let t239 = t135 * t135;
-        let t240 = t48 * (t7 * t239 + t173 * t173);
-        let t241 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t242 = t51 * t175;
-        let t243 = t176 * t176;
-        let t244 = t175 * t175;
-        let t245 = t51 * (t243 + t244);
-        let t246 = t141
-            * (nalgebra::convert::<f64, T>(0.002162857142857143_f64) * t141
-                + t55 * t140);
-        let t247 = t140
-            * (nalgebra::convert::<f64, T>(0.00021285714285714286_f64) * t141
-                + t57 * t140);
-        let t248 = nalgebra::convert::<f64, T>(70.45700000000001_f64);
-        let t249 = q[2].cos();
+        let t225 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
+        let t226 = t124 * (t43 * t124 + t44 * t125 + t223 * t112);
+        let t227 = t125 * (t224 * t112 - t44 * t124 - t46 * t125);
+        let t228 = t112 * (t47 * t125 - t45 * t124 - t225 * t112);
+        let t229 = t48 * t164;
+        let t230 = t127.0 * t127.0;
+        let t231 = t48 * (t7 * t230 + t164 * t164);
+        let t232 = nalgebra::convert::<f64, T>(1.05_f64);
+        let t233 = t51 * t166;
+        let t234 = t167 * t167;
+        let t235 = t166 * t166;
+        let t236 = t51 * (t234 + t235);
+        let t237 = t132.0
+            * (nalgebra::convert::<f64, T>(0.002162857142857143_f64) * t132.0
+                + t55 * t132.1);
+        let t238 = t132.1
+            * (nalgebra::convert::<f64, T>(0.00021285714285714286_f64) * t132.0
+                + t57 * t132.1);
+        let t239 = nalgebra::convert::<f64, T>(70.45700000000001_f64);
+        let t240 = crate::trig::sin_cos(q[2]);
+        let t241 = t169 - nalgebra::convert::<f64, T>(2.13031_f64) + t172 + t182 + t190
+            + t201 + t209 + t219 + t229 + t233;
+        let t242 = t1 * t133;
+        let t243 = t4 * t139;
+        let t244 = t6 * t61.1 * t62.1 + t140 * t61.1 * t62.0 - t177 * t61.0;
+        let t245 = t136 + t176 * t61.1 * t62.0 + t178 * t61.0;
+        let t246 = t7 * t61.1 * t62.1 - t178 * t61.1 * t62.0
+            - nalgebra::convert::<f64, T>(0.0259_f64) * t61.0;
+        let t247 = t6 * t61.0 * t62.1 + t140 * t61.0 * t62.0 + t7 * t61.1;
+        let t248 = nalgebra::convert::<f64, T>(0.0007_f64) * t61.1 - t138
+            - t176 * t61.0 * t62.0;
+        let t249 = t143 * t143;
         (
             t225,
             t226,
@@ -1071,34 +1076,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t273,
         t274,
     ) = {
-        let t250 = q[2].sin();
-        let t251 = t178 - nalgebra::convert::<f64, T>(2.13031_f64) + t181 + t191 + t199
-            + t210 + t218 + t228 + t238 + t242;
-        let t252 = t1 * t142;
-        let t253 = t4 * t148;
-        let t254 = t6 * t61 * t63 + t149 * t61 * t64 - t186 * t62;
-        let t255 = t145 + t185 * t61 * t64 + t187 * t62;
-        let t256 = t7 * t61 * t63 - t187 * t61 * t64
-            - nalgebra::convert::<f64, T>(0.0259_f64) * t62;
-        let t257 = t6 * t62 * t63 + t149 * t62 * t64 + t7 * t61;
-        let t258 = nalgebra::convert::<f64, T>(0.0007_f64) * t61 - t147
-            - t185 * t62 * t64;
-        let t259 = t152 * t152;
-        let t260 = t9 * t155;
-        let t261 = t9 * t156;
-        let t262 = t12 * t73 + t13 * t74 - t14 * t61 * t64;
-        let t263 = t13 * t73 + t15 * t74 + t16 * t61 * t64;
-        let t264 = t16 * t74 - t14 * t73 + t17 * t61 * t64;
-        let t265 = t12 * t75 - t13 * t76 - t14 * t62 * t64;
-        let t266 = t15 * t76 - t13 * t75 - t16 * t62 * t64;
-        let t267 = t17 * t62 * t64 - t14 * t75 - t16 * t76;
-        let t268 = t73 * t262;
-        let t269 = t74 * t263;
-        let t270 = t61 * t64 * t264;
-        let t271 = t75 * t262;
-        let t272 = t76 * t263;
-        let t273 = t62 * t64 * t264;
-        let t274 = t64 * t71 * t262;
+        let t250 = t9 * t146;
+        let t251 = t9 * t147;
+        let t252 = t12 * t70 + t13 * t71 - t14 * t61.1 * t62.0;
+        let t253 = t13 * t70 + t15 * t71 + t16 * t61.1 * t62.0;
+        let t254 = t16 * t71 - t14 * t70 + t17 * t61.1 * t62.0;
+        let t255 = t12 * t72 - t13 * t73 - t14 * t61.0 * t62.0;
+        let t256 = t15 * t73 - t13 * t72 - t16 * t61.0 * t62.0;
+        let t257 = t17 * t61.0 * t62.0 - t14 * t72 - t16 * t73;
+        let t258 = t70 * t252;
+        let t259 = t71 * t253;
+        let t260 = t61.1 * t62.0 * t254;
+        let t261 = t72 * t252;
+        let t262 = t73 * t253;
+        let t263 = t61.0 * t62.0 * t254;
+        let t264 = t62.0 * t69.1 * t252;
+        let t265 = t62.0 * t69.0 * t253;
+        let t266 = t62.1 * t254;
+        let t267 = t72 * t255;
+        let t268 = t73 * t256;
+        let t269 = t61.0 * t62.0 * t257;
+        let t270 = t62.0 * t69.1 * t255;
+        let t271 = t62.0 * t69.0 * t256;
+        let t272 = t62.1 * t257;
+        let t273 = t147 * t147;
+        let t274 = t9 * (t183 + t273);
         (
             t250,
             t251,
@@ -1154,31 +1156,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t298,
         t299,
     ) = {
-        let t275 = t64 * t72 * t263;
-        let t276 = t63 * t264;
-        let t277 = t75 * t265;
-        let t278 = t76 * t266;
-        let t279 = t62 * t64 * t267;
-        let t280 = t64 * t71 * t265;
-        let t281 = t64 * t72 * t266;
-        let t282 = t63 * t267;
-        let t283 = t156 * t156;
-        let t284 = t9 * (t192 + t283);
-        let t285 = t190 * t154 * t155;
-        let t286 = t190 * t154 * t156;
-        let t287 = t9 * (t193 + t283);
-        let t288 = t190 * t155 * t156;
-        let t289 = t18 * t159;
-        let t290 = t18 * t160;
-        let t291 = t8 * t87 + t0 * t88 - t203 * t74;
-        let t292 = t0 * t87 + t22 * t88 + t204 * t74;
-        let t293 = t23 * t88 - t21 * t87 + t205 * t74;
-        let t294 = t8 * t89 + t0 * t90 + t203 * t76;
-        let t295 = t0 * t89 + t22 * t90 - t204 * t76;
-        let t296 = t23 * t90 - t21 * t89 - t205 * t76;
-        let t297 = t87 * t291;
-        let t298 = t88 * t292;
-        let t299 = t74 * t293;
+        let t275 = t181 * t145 * t146;
+        let t276 = t181 * t145 * t147;
+        let t277 = t9 * (t184 + t273);
+        let t278 = t181 * t146 * t147;
+        let t279 = t18 * t150;
+        let t280 = t18 * t151;
+        let t281 = t8 * t83 + t0 * t84 - t194 * t71;
+        let t282 = t0 * t83 + t22 * t84 + t195 * t71;
+        let t283 = t23 * t84 - t21 * t83 + t196 * t71;
+        let t284 = t8 * t85 + t0 * t86 + t194 * t73;
+        let t285 = t0 * t85 + t22 * t86 - t195 * t73;
+        let t286 = t23 * t86 - t21 * t85 - t196 * t73;
+        let t287 = t83 * t281;
+        let t288 = t84 * t282;
+        let t289 = t71 * t283;
+        let t290 = t85 * t281;
+        let t291 = t86 * t282;
+        let t292 = t73 * t283;
+        let t293 = t87 * t281;
+        let t294 = t88 * t282;
+        let t295 = t62.0 * t69.0 * t283;
+        let t296 = t85 * t284;
+        let t297 = t86 * t285;
+        let t298 = t73 * t286;
+        let t299 = t87 * t284;
         (
             t275,
             t276,
@@ -1234,31 +1236,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t323,
         t324,
     ) = {
-        let t300 = t89 * t291;
-        let t301 = t90 * t292;
-        let t302 = t76 * t293;
-        let t303 = t91 * t291;
-        let t304 = t92 * t292;
-        let t305 = t64 * t72 * t293;
-        let t306 = t89 * t294;
-        let t307 = t90 * t295;
-        let t308 = t76 * t296;
-        let t309 = t91 * t294;
-        let t310 = t92 * t295;
-        let t311 = t64 * t72 * t296;
-        let t312 = t160 * t160;
-        let t313 = t18 * (t200 + t312);
-        let t314 = t198 * t158 * t159;
-        let t315 = t198 * t158 * t160;
-        let t316 = t18 * (t201 + t312);
-        let t317 = t198 * t159 * t160;
-        let t318 = t24 * t163;
-        let t319 = t24 * t164;
-        let t320 = t27 * t105 + t28 * t106 - t29 * t88;
-        let t321 = t31 * t88 - t28 * t105 - t30 * t106;
-        let t322 = t32 * t88 - t29 * t105 - t31 * t106;
-        let t323 = t27 * t107 - t28 * t108 - t29 * t90;
-        let t324 = t30 * t108 - t28 * t107 + t31 * t90;
+        let t300 = t88 * t285;
+        let t301 = t62.0 * t69.0 * t286;
+        let t302 = t151 * t151;
+        let t303 = t18 * (t191 + t302);
+        let t304 = t189 * t149 * t150;
+        let t305 = t189 * t149 * t151;
+        let t306 = t18 * (t192 + t302);
+        let t307 = t189 * t150 * t151;
+        let t308 = t24 * t154;
+        let t309 = t24 * t155;
+        let t310 = t27 * t100 + t28 * t101 - t29 * t84;
+        let t311 = t31 * t84 - t28 * t100 - t30 * t101;
+        let t312 = t32 * t84 - t29 * t100 - t31 * t101;
+        let t313 = t27 * t102 - t28 * t103 - t29 * t86;
+        let t314 = t30 * t103 - t28 * t102 + t31 * t86;
+        let t315 = t31 * t103 - t29 * t102 + t32 * t86;
+        let t316 = t100 * t310;
+        let t317 = t101 * t311;
+        let t318 = t84 * t312;
+        let t319 = t102 * t310;
+        let t320 = t103 * t311;
+        let t321 = t86 * t312;
+        let t322 = t104 * t310;
+        let t323 = t105 * t311;
+        let t324 = t88 * t312;
         (
             t300,
             t301,
@@ -1314,31 +1316,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t348,
         t349,
     ) = {
-        let t325 = t31 * t108 - t29 * t107 + t32 * t90;
-        let t326 = t105 * t320;
-        let t327 = t106 * t321;
-        let t328 = t88 * t322;
-        let t329 = t107 * t320;
-        let t330 = t108 * t321;
-        let t331 = t90 * t322;
-        let t332 = t109 * t320;
-        let t333 = t110 * t321;
-        let t334 = t92 * t322;
-        let t335 = t107 * t323;
-        let t336 = t108 * t324;
-        let t337 = t90 * t325;
-        let t338 = t109 * t323;
-        let t339 = t110 * t324;
-        let t340 = t92 * t325;
-        let t341 = t164 * t164;
-        let t342 = t24 * (t211 + t341);
-        let t343 = t209 * t162 * t163;
-        let t344 = t209 * t162 * t164;
-        let t345 = t24 * (t212 + t341);
-        let t346 = t209 * t163 * t164;
-        let t347 = t33 * t167;
-        let t348 = t33 * t168;
-        let t349 = t36 * t113 + t7 * t114 - t49 * t106;
+        let t325 = t102 * t313;
+        let t326 = t103 * t314;
+        let t327 = t86 * t315;
+        let t328 = t104 * t313;
+        let t329 = t105 * t314;
+        let t330 = t88 * t315;
+        let t331 = t155 * t155;
+        let t332 = t24 * (t202 + t331);
+        let t333 = t200 * t153 * t154;
+        let t334 = t200 * t153 * t155;
+        let t335 = t24 * (t203 + t331);
+        let t336 = t200 * t154 * t155;
+        let t337 = t33 * t158;
+        let t338 = t33 * t159;
+        let t339 = t36 * t107 + t7 * t108 - t49 * t101;
+        let t340 = t7 * t107 + t38 * t108 - t213 * t101;
+        let t341 = t214 * t101 - t37 * t107 - t39 * t108;
+        let t342 = t36 * t109 + t7 * t110 + t49 * t103;
+        let t343 = t7 * t109 + t38 * t110 + t213 * t103;
+        let t344 = t37 * t109 + t39 * t110 + t214 * t103;
+        let t345 = t107 * t339;
+        let t346 = t108 * t340;
+        let t347 = t101 * t341;
+        let t348 = t109 * t339;
+        let t349 = t110 * t340;
         (
             t325,
             t326,
@@ -1394,31 +1396,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t373,
         t374,
     ) = {
-        let t350 = t7 * t113 + t38 * t114 - t222 * t106;
-        let t351 = t223 * t106 - t37 * t113 - t39 * t114;
-        let t352 = t36 * t115 + t7 * t116 + t49 * t108;
-        let t353 = t7 * t115 + t38 * t116 + t222 * t108;
-        let t354 = t37 * t115 + t39 * t116 + t223 * t108;
-        let t355 = t113 * t349;
-        let t356 = t114 * t350;
-        let t357 = t106 * t351;
-        let t358 = t115 * t349;
-        let t359 = t116 * t350;
-        let t360 = t108 * t351;
-        let t361 = t117 * t349;
-        let t362 = t118 * t350;
-        let t363 = t110 * t351;
-        let t364 = t115 * t352;
-        let t365 = t116 * t353;
-        let t366 = t108 * t354;
-        let t367 = t117 * t352;
-        let t368 = t118 * t353;
-        let t369 = t110 * t354;
-        let t370 = t168 * t168;
-        let t371 = t33 * (t219 + t370);
-        let t372 = t217 * t166 * t167;
-        let t373 = t217 * t166 * t168;
-        let t374 = t33 * (t220 + t370);
+        let t350 = t103 * t341;
+        let t351 = t111 * t339;
+        let t352 = t112 * t340;
+        let t353 = t105 * t341;
+        let t354 = t109 * t342;
+        let t355 = t110 * t343;
+        let t356 = t103 * t344;
+        let t357 = t111 * t342;
+        let t358 = t112 * t343;
+        let t359 = t105 * t344;
+        let t360 = t159 * t159;
+        let t361 = t33 * (t210 + t360);
+        let t362 = t208 * t157 * t158;
+        let t363 = t208 * t157 * t159;
+        let t364 = t33 * (t211 + t360);
+        let t365 = t208 * t158 * t159;
+        let t366 = t40 * t162;
+        let t367 = t40 * t163;
+        let t368 = t43 * t120 - t44 * t121 + t223 * t108;
+        let t369 = t46 * t121 - t44 * t120 + t224 * t108;
+        let t370 = t45 * t120 + t47 * t121 + t225 * t108;
+        let t371 = t43 * t122 + t44 * t123 + t223 * t110;
+        let t372 = t224 * t110 - t44 * t122 - t46 * t123;
+        let t373 = t47 * t123 - t45 * t122 - t225 * t110;
+        let t374 = t120 * t368;
         (
             t350,
             t351,
@@ -1474,31 +1476,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t398,
         t399,
     ) = {
-        let t375 = t217 * t167 * t168;
-        let t376 = t40 * t171;
-        let t377 = t40 * t172;
-        let t378 = t43 * t127 - t44 * t128 + t232 * t114;
-        let t379 = t46 * t128 - t44 * t127 + t233 * t114;
-        let t380 = t45 * t127 + t47 * t128 + t234 * t114;
-        let t381 = t43 * t129 + t44 * t130 + t232 * t116;
-        let t382 = t233 * t116 - t44 * t129 - t46 * t130;
-        let t383 = t47 * t130 - t45 * t129 - t234 * t116;
-        let t384 = t127 * t378;
-        let t385 = t128 * t379;
-        let t386 = t114 * t380;
-        let t387 = t129 * t378;
-        let t388 = t130 * t379;
-        let t389 = t116 * t380;
-        let t390 = t131 * t378;
-        let t391 = t132 * t379;
-        let t392 = t118 * t380;
-        let t393 = t129 * t381;
-        let t394 = t130 * t382;
-        let t395 = t116 * t383;
-        let t396 = t131 * t381;
-        let t397 = t132 * t382;
-        let t398 = t118 * t383;
-        let t399 = t172 * t172;
+        let t375 = t121 * t369;
+        let t376 = t108 * t370;
+        let t377 = t122 * t368;
+        let t378 = t123 * t369;
+        let t379 = t110 * t370;
+        let t380 = t124 * t368;
+        let t381 = t125 * t369;
+        let t382 = t112 * t370;
+        let t383 = t122 * t371;
+        let t384 = t123 * t372;
+        let t385 = t110 * t373;
+        let t386 = t124 * t371;
+        let t387 = t125 * t372;
+        let t388 = t112 * t373;
+        let t389 = t163 * t163;
+        let t390 = t40 * (t220 + t389);
+        let t391 = t218 * t161 * t162;
+        let t392 = t377 - t378 + t379 - t391;
+        let t393 = t218 * t161 * t163;
+        let t394 = t380 - t381 + t382 - t393;
+        let t395 = t40 * (t221 + t389);
+        let t396 = t218 * t162 * t163;
+        let t397 = t386 - t387 - t388 - t396;
+        let t398 = nalgebra::convert::<f64, T>(0.0062_f64) * t127.0;
+        let t399 = t51 * t167;
         (
             t375,
             t376,
@@ -1554,39 +1556,49 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t423,
         t424,
     ) = {
-        let t400 = t40 * (t229 + t399);
-        let t401 = t227 * t170 * t171;
-        let t402 = t387 - t388 + t389 - t401;
-        let t403 = t227 * t170 * t172;
-        let t404 = t390 - t391 + t392 - t403;
-        let t405 = t40 * (t230 + t399);
-        let t406 = t227 * t171 * t172;
-        let t407 = t396 - t397 - t398 - t406;
-        let t408 = nalgebra::convert::<f64, T>(0.0062_f64) * t135;
-        let t409 = t51 * t176;
-        let t410 = t54 * t134 * t140 - t186 * t135 - t55 * t134 * t141;
-        let t411 = t7 * t134 * t140
-            - nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t135
-            + t56 * t134 * t141;
-        let t412 = t57 * t134 * t141 - t55 * t134 * t140
-            - nalgebra::convert::<f64, T>(5e-5_f64) * t135;
-        let t413 = t7 * t134 + t54 * t135 * t140 - t55 * t135 * t141;
-        let t414 = t56 * t134 - t55 * t135 * t140 + t57 * t135 * t141;
-        let t415 = t177 * t177;
-        let t416 = t135 * t140 * t410 + t134 * t411 + t135 * t141 * t412
-            - t241 * t175 * t176;
-        let t417 = nalgebra::convert::<f64, T>(0.0855_f64) + t252 + t253 + t260 + t289
-            + t318 + t347 + t376 + t408 + t409;
-        let t418 = t252 + t253 + t260 + t289 + t318 + t347 + t376;
-        let t419 = t144 * (t178 + t181 + t191 + t199 + t210 + t218 + t228);
-        let t420 = t3 + t179 + t184 - t188 - t189 + t194 + t195 + t196 + t197 + t202
-            + t206 + t207 - t208 + t213 + t214 + t215 + t216 + t221 + t224 + t225 + t226
-            + t231 + t235 - t236 - t237 - t419;
-        let t421 = t178 - nalgebra::convert::<f64, T>(1.477256_f64) + t181 + t191 + t199
-            + t210 + t218 + t228;
-        let t422 = t181 + t191 + t199 + t210 + t218 + t228;
-        let t423 = t253 + t260 + t289 + t318 + t347 + t376;
-        let t424 = t4 * t152 + t261 + t290 + t319 + t348 + t377;
+        let t400 = t54 * t127.1 * t132.1 - t177 * t127.0 - t55 * t127.1 * t132.0;
+        let t401 = t7 * t127.1 * t132.1
+            - nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t127.0
+            + t56 * t127.1 * t132.0;
+        let t402 = t57 * t127.1 * t132.0 - t55 * t127.1 * t132.1
+            - nalgebra::convert::<f64, T>(5e-5_f64) * t127.0;
+        let t403 = t7 * t127.1 + t54 * t127.0 * t132.1 - t55 * t127.0 * t132.0;
+        let t404 = t56 * t127.1 - t55 * t127.0 * t132.1 + t57 * t127.0 * t132.0;
+        let t405 = t168 * t168;
+        let t406 = t127.0 * t132.1 * t400 + t127.1 * t401 + t127.0 * t132.0 * t402
+            - t232 * t166 * t167;
+        let t407 = nalgebra::convert::<f64, T>(0.0855_f64) + t242 + t243 + t250 + t279
+            + t308 + t337 + t366 + t398 + t399;
+        let t408 = t242 + t243 + t250 + t279 + t308 + t337 + t366;
+        let t409 = t135 * (t169 + t172 + t182 + t190 + t201 + t209 + t219);
+        let t410 = t3 + t170 + t175 - t179 - t180 + t185 + t186 + t187 + t188 + t193
+            + t197 + t198 - t199 + t204 + t205 + t206 + t207 + t212 + t215 + t216 + t217
+            + t222 + t226 - t227 - t228 - t409;
+        let t411 = t169 - nalgebra::convert::<f64, T>(1.477256_f64) + t172 + t182 + t190
+            + t201 + t209 + t219;
+        let t412 = t172 + t182 + t190 + t201 + t209 + t219;
+        let t413 = t243 + t250 + t279 + t308 + t337 + t366;
+        let t414 = t4 * t143 + t251 + t280 + t309 + t338 + t367;
+        let t415 = t61.0 * t62.1 * t244 + t61.0 * t62.0 * t245 + t61.1 * t246
+            - t171 * t139 * t142 + t261 - t262 + t263 - t275 + t290 + t291 - t292 - t304
+            + t319 + t320 + t321 - t333 + t348 + t349 - t350 - t362 + t377 - t378 + t379
+            - t391;
+        let t416 = t61.0
+            * (t62.1 * t245 - t62.0 * t244 - t171 * t142 * t143 - t264 - t265 + t266
+                - t276 + t293 + t294 - t295 - t305 + t322 + t323 + t324 - t334 + t351
+                + t352 - t353 - t363 + t380 - t381 + t382 - t393);
+        let t417 = t61.1
+            * (t271 - t62.0 * t247 - t62.1 * t248 - t171 * t139 * t143 - t270 + t272
+                - t278 + t299 + t300 - t301 - t307 + t328 + t329 + t330 - t336 + t357
+                + t358 + t359 - t365 + t386 - t387 - t388 - t396);
+        let t418 = t60 * t61.0 * t412;
+        let t419 = t60 * t61.1 * t413;
+        let t420 = t417 - t416 - t418 + t419;
+        let t421 = nalgebra::convert::<f64, T>(11.817_f64);
+        let t422 = t61.1 * t414 - t421 * t60 * t61.1;
+        let t423 = t61.0 * t414 - t421 * t60 * t61.0;
+        let t424 = nalgebra::convert::<f64, T>(1.039896_f64) * t61.1
+            - ((t61.1 * t412 + t61.0 * t413));
         (
             t400,
             t401,
@@ -1642,46 +1654,44 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t448,
         t449,
     ) = {
-        let t425 = t62 * t63 * t254 + t62 * t64 * t255 + t61 * t256 - t180 * t148 * t151
-            + t271 - t272 + t273 - t285 + t300 + t301 - t302 - t314 + t329 + t330 + t331
-            - t343 + t358 + t359 - t360 - t372 + t387 - t388 + t389 - t401;
-        let t426 = t62
-            * (t63 * t255 - t64 * t254 - t180 * t151 * t152 - t274 - t275 + t276 - t286
-                + t303 + t304 - t305 - t315 + t332 + t333 + t334 - t344 + t361 + t362
-                - t363 - t373 + t390 - t391 + t392 - t403);
-        let t427 = t61
-            * (t281 - t64 * t257 - t63 * t258 - t180 * t148 * t152 - t280 + t282 - t288
-                + t309 + t310 - t311 - t317 + t338 + t339 + t340 - t346 + t367 + t368
-                + t369 - t375 + t396 - t397 - t398 - t406);
-        let t428 = t60 * t62 * t422;
-        let t429 = t60 * t61 * t423;
-        let t430 = t427 - t426 - t428 + t429;
-        let t431 = nalgebra::convert::<f64, T>(11.817_f64);
-        let t432 = t61 * t424 - t431 * t60 * t61;
-        let t433 = t62 * t424 - t431 * t60 * t62;
-        let t434 = nalgebra::convert::<f64, T>(1.039896_f64) * t61
-            - ((t61 * t422 + t62 * t423));
-        let t435 = t65 * t62 * t63 * t64 - t62 * t64 * t70;
-        let t436 = t61 * t64 * t70 - t63 * t69;
-        let t437 = t62 * t64 * t69
-            - nalgebra::convert::<f64, T>(0.316_f64) * t61 * t62 * t64 * t64;
-        let t438 = nalgebra::convert::<f64, T>(11.171000000000001_f64);
-        let t439 = t191 + t199 + t210 + t218 + t228;
-        let t440 = t260 + t289 + t318 + t347 + t376;
-        let t441 = t261 + t290 + t319 + t348 + t377;
-        let t442 = t271 - t272 + t273 - t285 + t300 + t301 - t302 - t314 + t329 + t330
-            + t331 - t343 + t358 + t359 - t360 - t372 + t387 - t388 + t389 - t401;
-        let t443 = t276 - t274 - t275 - t286 + t303 + t304 - t305 - t315 + t332 + t333
-            + t334 - t344 + t361 + t362 - t363 - t373 + t390 - t391 + t392 - t403;
-        let t444 = t281 - t280 + t282 - t288 + t309 + t310 - t311 - t317 + t338 + t339
-            + t340 - t346 + t367 + t368 + t369 - t375 + t396 - t397 - t398 - t406;
-        let t445 = t61 * t64 * t443;
-        let t446 = t62 * t64 * t444;
-        let t447 = t63
-            * (t194 + t195 + t196 + t197 + t202 + t206 + t207 - t208 + t213 + t214 + t215
-                + t216 + t221 + t224 + t225 + t226 + t231 + t235 - t236 - t237);
-        let t448 = t436 * t439;
-        let t449 = t435 * t440;
+        let t425 = t63 * t61.0 * t62.1 * t62.0 - t61.0 * t62.0 * t68;
+        let t426 = t61.1 * t62.0 * t68 - t62.1 * t67;
+        let t427 = t61.0 * t62.0 * t67
+            - nalgebra::convert::<f64, T>(0.316_f64) * t61.1 * t61.0 * t62.0 * t62.0;
+        let t428 = nalgebra::convert::<f64, T>(11.171000000000001_f64);
+        let t429 = t182 + t190 + t201 + t209 + t219;
+        let t430 = t250 + t279 + t308 + t337 + t366;
+        let t431 = t251 + t280 + t309 + t338 + t367;
+        let t432 = t261 - t262 + t263 - t275 + t290 + t291 - t292 - t304 + t319 + t320
+            + t321 - t333 + t348 + t349 - t350 - t362 + t377 - t378 + t379 - t391;
+        let t433 = t266 - t264 - t265 - t276 + t293 + t294 - t295 - t305 + t322 + t323
+            + t324 - t334 + t351 + t352 - t353 - t363 + t380 - t381 + t382 - t393;
+        let t434 = t271 - t270 + t272 - t278 + t299 + t300 - t301 - t307 + t328 + t329
+            + t330 - t336 + t357 + t358 + t359 - t365 + t386 - t387 - t388 - t396;
+        let t435 = t61.1 * t62.0 * t433;
+        let t436 = t61.0 * t62.0 * t434;
+        let t437 = t62.1
+            * (t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204 + t205 + t206
+                + t207 + t212 + t215 + t216 + t217 + t222 + t226 - t227 - t228);
+        let t438 = t426 * t429;
+        let t439 = t425 * t430;
+        let t440 = t61.1 * t62.0
+            * (t258 + t259 + t260 + t274 + t287 + t288 + t289 + t303 + t316 - t317 + t318
+                + t332 + t345 + t346 + t347 + t361 + t374 + t375 + t376 + t390)
+            + t61.0 * t62.0 * t432 + t62.1 * t433 + t427 * t430 - t426 * t431;
+        let t441 = t61.1 * t62.0 * t432
+            + t61.0 * t62.0
+                * (t267 + t268 + t269 + t277 + t296 + t297 - t298 + t306 + t325 + t326
+                    + t327 + t335 + t354 + t355 + t356 + t364 + t383 - t384 - t385
+                    + t395) + t62.1 * t434 + t425 * t431 - t427 * t429;
+        let t442 = t435 + t436 + t437 + t438 - t439;
+        let t443 = t428 * t425 - ((t62.1 * t430 - t61.0 * t62.0 * t431));
+        let t444 = t428 * t426 - ((t61.1 * t62.0 * t431 - t62.1 * t429));
+        let t445 = t428 * t427 - ((t61.0 * t62.0 * t429 - t61.1 * t62.0 * t430));
+        let t446 = t73 * t81 - t62.0 * t69.0 * t80;
+        let t447 = t71 * t81 + t62.0 * t69.0 * t79;
+        let t448 = t73 * t79 + t71 * t80;
+        let t449 = nalgebra::convert::<f64, T>(7.943_f64);
         (
             t425,
             t426,
@@ -1737,50 +1747,44 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t473,
         t474,
     ) = {
-        let t450 = t61 * t64
-            * (t268 + t269 + t270 + t284 + t297 + t298 + t299 + t313 + t326 - t327 + t328
-                + t342 + t355 + t356 + t357 + t371 + t384 + t385 + t386 + t400)
-            + t62 * t64 * t442 + t63 * t443 + t437 * t440 - t436 * t441;
-        let t451 = t61 * t64 * t442
-            + t62 * t64
-                * (t277 + t278 + t279 + t287 + t306 + t307 - t308 + t316 + t335 + t336
-                    + t337 + t345 + t364 + t365 + t366 + t374 + t393 - t394 - t395
-                    + t405) + t63 * t444 + t435 * t441 - t437 * t439;
-        let t452 = t445 + t446 + t447 + t448 - t449;
-        let t453 = t438 * t435 - ((t63 * t440 - t62 * t64 * t441));
-        let t454 = t438 * t436 - ((t61 * t64 * t441 - t63 * t439));
-        let t455 = t438 * t437 - ((t62 * t64 * t439 - t61 * t64 * t440));
-        let t456 = t76 * t84 - t64 * t72 * t83;
-        let t457 = t74 * t84 + t64 * t72 * t82;
-        let t458 = t76 * t82 + t74 * t83;
-        let t459 = nalgebra::convert::<f64, T>(7.943_f64);
-        let t460 = t199 + t210 + t218 + t228;
-        let t461 = t289 + t318 + t347 + t376;
-        let t462 = t290 + t319 + t348 + t377;
-        let t463 = t300 + t301 - t302 - t314 + t329 + t330 + t331 - t343 + t358 + t359
-            - t360 - t372 + t387 - t388 + t389 - t401;
-        let t464 = t303 + t304 - t305 - t315 + t332 + t333 + t334 - t344 + t361 + t362
-            - t363 - t373 + t390 - t391 + t392 - t403;
-        let t465 = t309 + t310 - t311 - t317 + t338 + t339 + t340 - t346 + t367 + t368
-            + t369 - t375 + t396 - t397 - t398 - t406;
-        let t466 = t74 * t464;
-        let t467 = t76 * t465;
-        let t468 = t64 * t72
-            * (t202 + t206 + t207 - t208 + t213 + t214 + t215 + t216 + t221 + t224 + t225
-                + t226 + t231 + t235 - t236 - t237);
-        let t469 = t457 * t460;
-        let t470 = t456 * t461;
-        let t471 = t74
-            * (t297 + t298 + t299 + t313 + t326 - t327 + t328 + t342 + t355 + t356 + t357
-                + t371 + t384 + t385 + t386 + t400) - t76 * t463 - t64 * t72 * t464
-            - t458 * t461 - t457 * t462;
-        let t472 = t74 * t463
-            - t76
-                * (t306 + t307 - t308 + t316 + t335 + t336 + t337 + t345 + t364 + t365
-                    + t366 + t374 + t393 - t394 - t395 + t405) - t64 * t72 * t465
-            + t456 * t462 + t458 * t460;
-        let t473 = t466 - t467 - t468 + t469 - t470;
-        let t474 = t459 * t456 - ((t76 * t462 - t64 * t72 * t461));
+        let t450 = t190 + t201 + t209 + t219;
+        let t451 = t279 + t308 + t337 + t366;
+        let t452 = t280 + t309 + t338 + t367;
+        let t453 = t290 + t291 - t292 - t304 + t319 + t320 + t321 - t333 + t348 + t349
+            - t350 - t362 + t377 - t378 + t379 - t391;
+        let t454 = t293 + t294 - t295 - t305 + t322 + t323 + t324 - t334 + t351 + t352
+            - t353 - t363 + t380 - t381 + t382 - t393;
+        let t455 = t299 + t300 - t301 - t307 + t328 + t329 + t330 - t336 + t357 + t358
+            + t359 - t365 + t386 - t387 - t388 - t396;
+        let t456 = t71 * t454;
+        let t457 = t73 * t455;
+        let t458 = t62.0 * t69.0
+            * (t193 + t197 + t198 - t199 + t204 + t205 + t206 + t207 + t212 + t215 + t216
+                + t217 + t222 + t226 - t227 - t228);
+        let t459 = t447 * t450;
+        let t460 = t446 * t451;
+        let t461 = t71
+            * (t287 + t288 + t289 + t303 + t316 - t317 + t318 + t332 + t345 + t346 + t347
+                + t361 + t374 + t375 + t376 + t390) - t73 * t453 - t62.0 * t69.0 * t454
+            - t448 * t451 - t447 * t452;
+        let t462 = t71 * t453
+            - t73
+                * (t296 + t297 - t298 + t306 + t325 + t326 + t327 + t335 + t354 + t355
+                    + t356 + t364 + t383 - t384 - t385 + t395) - t62.0 * t69.0 * t455
+            + t446 * t452 + t448 * t450;
+        let t463 = t456 - t457 - t458 + t459 - t460;
+        let t464 = t449 * t446 - ((t73 * t452 - t62.0 * t69.0 * t451));
+        let t465 = t449 * t447 - ((t71 * t452 + t62.0 * t69.0 * t450));
+        let t466 = (t73 * t450 + t71 * t451) - t449 * t448;
+        let t467 = t88 * t97 - t86 * t98;
+        let t468 = t84 * t98 - t88 * t96;
+        let t469 = t86 * t96 - t84 * t97;
+        let t470 = nalgebra::convert::<f64, T>(4.356_f64);
+        let t471 = t201 + t209 + t219;
+        let t472 = t308 + t337 + t366;
+        let t473 = t309 + t338 + t367;
+        let t474 = t319 + t320 + t321 - t333 + t348 + t349 - t350 - t362 + t377 - t378
+            + t379 - t391;
         (
             t450,
             t451,
@@ -1836,41 +1840,40 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t498,
         t499,
     ) = {
-        let t475 = t459 * t457 - ((t74 * t462 + t64 * t72 * t460));
-        let t476 = (t76 * t460 + t74 * t461) - t459 * t458;
-        let t477 = t92 * t101 - t90 * t102;
-        let t478 = t88 * t102 - t92 * t100;
-        let t479 = t90 * t100 - t88 * t101;
-        let t480 = nalgebra::convert::<f64, T>(4.356_f64);
-        let t481 = t210 + t218 + t228;
-        let t482 = t318 + t347 + t376;
-        let t483 = t319 + t348 + t377;
-        let t484 = t329 + t330 + t331 - t343 + t358 + t359 - t360 - t372 + t387 - t388
-            + t389 - t401;
-        let t485 = t332 + t333 + t334 - t344 + t361 + t362 - t363 - t373 + t390 - t391
-            + t392 - t403;
-        let t486 = t338 + t339 + t340 - t346 + t367 + t368 + t369 - t375 + t396 - t397
-            - t398 - t406;
-        let t487 = t88 * t485;
-        let t488 = t90 * t486;
-        let t489 = t92
-            * (t213 + t214 + t215 + t216 + t221 + t224 + t225 + t226 + t231 + t235 - t236
-                - t237);
-        let t490 = t478 * t481;
-        let t491 = t477 * t482;
-        let t492 = t88
-            * (t326 - t327 + t328 + t342 + t355 + t356 + t357 + t371 + t384 + t385 + t386
-                + t400) + t90 * t484 + t92 * t485 + t479 * t482 - t478 * t483;
-        let t493 = t88 * t484
-            + t90
-                * (t335 + t336 + t337 + t345 + t364 + t365 + t366 + t374 + t393 - t394
-                    - t395 + t405) + t92 * t486 + t477 * t483 - t479 * t481;
-        let t494 = t487 + t488 + t489 + t490 - t491;
-        let t495 = t480 * t477 - ((t92 * t482 - t90 * t483));
-        let t496 = t480 * t478 - ((t88 * t483 - t92 * t481));
-        let t497 = t480 * t479 - ((t90 * t481 - t88 * t482));
-        let t498 = t102 * t108 - t101 * t110;
-        let t499 = t102 * t106 + t100 * t110;
+        let t475 = t322 + t323 + t324 - t334 + t351 + t352 - t353 - t363 + t380 - t381
+            + t382 - t393;
+        let t476 = t328 + t329 + t330 - t336 + t357 + t358 + t359 - t365 + t386 - t387
+            - t388 - t396;
+        let t477 = t84 * t475;
+        let t478 = t86 * t476;
+        let t479 = t88
+            * (t204 + t205 + t206 + t207 + t212 + t215 + t216 + t217 + t222 + t226 - t227
+                - t228);
+        let t480 = t468 * t471;
+        let t481 = t467 * t472;
+        let t482 = t84
+            * (t316 - t317 + t318 + t332 + t345 + t346 + t347 + t361 + t374 + t375 + t376
+                + t390) + t86 * t474 + t88 * t475 + t469 * t472 - t468 * t473;
+        let t483 = t84 * t474
+            + t86
+                * (t325 + t326 + t327 + t335 + t354 + t355 + t356 + t364 + t383 - t384
+                    - t385 + t395) + t88 * t476 + t467 * t473 - t469 * t471;
+        let t484 = t477 + t478 + t479 + t480 - t481;
+        let t485 = t470 * t467 - ((t88 * t472 - t86 * t473));
+        let t486 = t470 * t468 - ((t84 * t473 - t88 * t471));
+        let t487 = t470 * t469 - ((t86 * t471 - t84 * t472));
+        let t488 = t98 * t103 - t97 * t105;
+        let t489 = t98 * t101 + t96 * t105;
+        let t490 = t96 * t103 + t97 * t101;
+        let t491 = nalgebra::convert::<f64, T>(3.131_f64);
+        let t492 = t209 + t219;
+        let t493 = t337 + t366;
+        let t494 = t338 + t367;
+        let t495 = t348 + t349 - t350 - t362 + t377 - t378 + t379 - t391;
+        let t496 = t351 + t352 - t353 - t363 + t380 - t381 + t382 - t393;
+        let t497 = t357 + t358 + t359 - t365 + t386 - t387 - t388 - t396;
+        let t498 = t101 * t496;
+        let t499 = t103 * t497;
         (
             t475,
             t476,
@@ -1926,34 +1929,36 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t523,
         t524,
     ) = {
-        let t500 = t100 * t108 + t101 * t106;
-        let t501 = nalgebra::convert::<f64, T>(3.131_f64);
-        let t502 = t218 + t228;
-        let t503 = t347 + t376;
-        let t504 = t348 + t377;
-        let t505 = t358 + t359 - t360 - t372 + t387 - t388 + t389 - t401;
-        let t506 = t361 + t362 - t363 - t373 + t390 - t391 + t392 - t403;
-        let t507 = t367 + t368 + t369 - t375 + t396 - t397 - t398 - t406;
-        let t508 = t106 * t506;
-        let t509 = t108 * t507;
-        let t510 = t110 * (t221 + t224 + t225 + t226 + t231 + t235 - t236 - t237);
-        let t511 = t499 * t502;
-        let t512 = t498 * t503;
-        let t513 = t106 * (t355 + t356 + t357 + t371 + t384 + t385 + t386 + t400)
-            - t108 * t505 - t110 * t506 - t500 * t503 - t499 * t504;
-        let t514 = t106 * t505
-            - t108 * (t364 + t365 + t366 + t374 + t393 - t394 - t395 + t405)
-            - t110 * t507 + t498 * t504 + t500 * t502;
-        let t515 = t508 - t509 - t510 + t511 - t512;
-        let t516 = t501 * t498 - ((t108 * t504 - t110 * t503));
-        let t517 = t501 * t499 - ((t106 * t504 + t110 * t502));
-        let t518 = (t108 * t502 + t106 * t503) - t501 * t500;
-        let t519 = t116 * t124 - t118 * t123;
-        let t520 = t118 * t122 - t114 * t124;
-        let t521 = t114 * t123 - t116 * t122;
-        let t522 = t114 * t404;
-        let t523 = t116 * t407;
-        let t524 = t118 * (t231 + t235 - t236 - t237);
+        let t500 = t105 * (t212 + t215 + t216 + t217 + t222 + t226 - t227 - t228);
+        let t501 = t489 * t492;
+        let t502 = t488 * t493;
+        let t503 = t101 * (t345 + t346 + t347 + t361 + t374 + t375 + t376 + t390)
+            - t103 * t495 - t105 * t496 - t490 * t493 - t489 * t494;
+        let t504 = t101 * t495
+            - t103 * (t354 + t355 + t356 + t364 + t383 - t384 - t385 + t395)
+            - t105 * t497 + t488 * t494 + t490 * t492;
+        let t505 = t498 - t499 - t500 + t501 - t502;
+        let t506 = t491 * t488 - ((t103 * t494 - t105 * t493));
+        let t507 = t491 * t489 - ((t101 * t494 + t105 * t492));
+        let t508 = (t103 * t492 + t101 * t493) - t491 * t490;
+        let t509 = t110 * t118 - t112 * t117;
+        let t510 = t112 * t116 - t108 * t118;
+        let t511 = t108 * t117 - t110 * t116;
+        let t512 = t108 * t394;
+        let t513 = t110 * t397;
+        let t514 = t112 * (t222 + t226 - t227 - t228);
+        let t515 = t40 * t161 * t510;
+        let t516 = t218 * t162 * t509;
+        let t517 = t40 * t162 * t511 - t108 * (t374 + t375 + t376 + t390) - t110 * t392
+            - t112 * t394 - t218 * t163 * t510;
+        let t518 = t40 * t163 * t509 - t108 * t392 - t110 * (t383 - t384 - t385 + t395)
+            - t112 * t397 - t218 * t161 * t511;
+        let t519 = t515 - t512 - t513 - t514 - t516;
+        let t520 = t40 * t509 - ((t40 * t110 * t163 - t218 * t112 * t162));
+        let t521 = t40 * t510 - ((t40 * t112 * t161 - t218 * t108 * t163));
+        let t522 = t40 * t511 - ((t40 * t108 * t162 - t218 * t110 * t161));
+        let t523 = t398 + t399;
+        let t524 = t165 * (t229 + t233);
         (
             t500,
             t501,
@@ -2009,33 +2014,32 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t548,
         t549,
     ) = {
-        let t525 = t40 * t170 * t520;
-        let t526 = t227 * t171 * t519;
-        let t527 = t40 * t171 * t521 - t114 * (t384 + t385 + t386 + t400) - t116 * t402
-            - t118 * t404 - t227 * t172 * t520;
-        let t528 = t40 * t172 * t519 - t114 * t402 - t116 * (t393 - t394 - t395 + t405)
-            - t118 * t407 - t227 * t170 * t521;
-        let t529 = t525 - t522 - t523 - t524 - t526;
-        let t530 = t40 * t519 - ((t40 * t116 * t172 - t227 * t118 * t171));
-        let t531 = t40 * t520 - ((t40 * t118 * t170 - t227 * t114 * t172));
-        let t532 = t40 * t521 - ((t40 * t114 * t171 - t227 * t116 * t170));
-        let t533 = t408 + t409;
-        let t534 = t174 * (t238 + t242);
-        let t535 = t50 + t240 + t245 + t246 + t247 + t534;
-        let t536 = nalgebra::convert::<f64, T>(0.07014_f64) + t238 + t242;
-        let t537 = t134 * (t137 - t133) + t136 * t239;
-        let t538 = t135 * (t140 * t412 - t141 * t410 - t241 * t175 * t177);
-        let t539 = t134 * (t140 * t414 - t141 * t413 - t241 * t176 * t177);
-        let t540 = t241 * t135 * t139 * t175;
-        let t541 = t51 * t134 * t139 * t176;
-        let t542 = t539 - t538 - t540 + t541;
-        let t543 = t51 * t134 * t177 - t241 * t134 * t139;
-        let t544 = t51 * t135 * t177 - t241 * t135 * t139;
-        let t545 = t51 * t537 - ((t51 * t134 * t175 + t51 * t135 * t176));
-        let t546 = t250 * t251 + t249 * t417;
-        let t547 = t249 * t251 - t250 * t417;
-        let t548 = t249 * t418 + t250 * t421;
-        let t549 = t249 * t421 - t250 * t418;
+        let t525 = t50 + t231 + t236 + t237 + t238 + t524;
+        let t526 = nalgebra::convert::<f64, T>(0.07014_f64) + t229 + t233;
+        let t527 = t127.1 * (t129 - t126) + t128 * t230;
+        let t528 = t127.0 * (t132.1 * t402 - t132.0 * t400 - t232 * t166 * t168);
+        let t529 = t127.1 * (t132.1 * t404 - t132.0 * t403 - t232 * t167 * t168);
+        let t530 = t232 * t127.0 * t131 * t166;
+        let t531 = t51 * t127.1 * t131 * t167;
+        let t532 = t529 - t528 - t530 + t531;
+        let t533 = t51 * t127.1 * t168 - t232 * t127.1 * t131;
+        let t534 = t51 * t127.0 * t168 - t232 * t127.0 * t131;
+        let t535 = t51 * t527 - ((t51 * t127.1 * t166 + t51 * t127.0 * t167));
+        let t536 = t240.0 * t241 + t240.1 * t407;
+        let t537 = t240.1 * t241 - t240.0 * t407;
+        let t538 = t240.1 * t408 + t240.0 * t411;
+        let t539 = t240.1 * t411 - t240.0 * t408;
+        let t540 = t240.1 * t422 - t240.0 * t423;
+        let t541 = t240.0 * t422 + t240.1 * t423;
+        let t542 = t417 - t416 - t418 + t419 - t135 * t423;
+        let t543 = t240.1 * t443 - t240.0 * t444;
+        let t544 = t240.0 * t443 + t240.1 * t444;
+        let t545 = t435 + t436 + t437 + t438 - t439 - t135 * t444;
+        let t546 = t61.1 * t441 - t61.0 * t440 - t60 * t61.1 * t443 - t60 * t61.0 * t444
+            + t58 * t61.1 * t445;
+        let t547 = t240.1 * t464 - t240.0 * t465;
+        let t548 = t240.0 * t464 + t240.1 * t465;
+        let t549 = t456 - t457 - t458 + t459 - t460 - t135 * t465;
         (
             t525,
             t526,
@@ -2091,41 +2095,45 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t573,
         t574,
     ) = {
-        let t550 = t249 * t432 - t250 * t433;
-        let t551 = t250 * t432 + t249 * t433;
-        let t552 = t427 - t426 - t428 + t429 - t144 * t433;
-        let t553 = t249 * t453 - t250 * t454;
-        let t554 = t250 * t453 + t249 * t454;
-        let t555 = t445 + t446 + t447 + t448 - t449 - t144 * t454;
-        let t556 = t61 * t451 - t62 * t450 - t60 * t61 * t453 - t60 * t62 * t454
-            + t58 * t61 * t455;
-        let t557 = t249 * t474 - t250 * t475;
-        let t558 = t250 * t474 + t249 * t475;
-        let t559 = t466 - t467 - t468 + t469 - t470 - t144 * t475;
-        let t560 = t61 * t472 - t62 * t471 - t60 * t61 * t474 - t60 * t62 * t475
-            + t58 * t61 * t476;
-        let t561 = t61 * t64 * t471 + t62 * t64 * t472 + t63 * t473 + t435 * t474
-            + t436 * t475 + t437 * t476;
-        let t562 = t249 * t495 - t250 * t496;
-        let t563 = t250 * t495 + t249 * t496;
-        let t564 = t487 + t488 + t489 + t490 - t491 - t144 * t496;
-        let t565 = t61 * t493 - t62 * t492 - t60 * t61 * t495 - t60 * t62 * t496
-            + t58 * t61 * t497;
-        let t566 = t61 * t64 * t492 + t62 * t64 * t493 + t63 * t494 + t435 * t495
-            + t436 * t496 + t437 * t497;
-        let t567 = t74 * t492 - t76 * t493 - t64 * t72 * t494 + t456 * t495 + t457 * t496
-            - t458 * t497;
-        let t568 = t249 * t516 - t250 * t517;
-        let t569 = t250 * t516 + t249 * t517;
-        let t570 = t508 - t509 - t510 + t511 - t512 - t144 * t517;
-        let t571 = t61 * t514 - t62 * t513 - t60 * t61 * t516 - t60 * t62 * t517
-            + t58 * t61 * t518;
-        let t572 = t61 * t64 * t513 + t62 * t64 * t514 + t63 * t515 + t435 * t516
-            + t436 * t517 + t437 * t518;
-        let t573 = t74 * t513 - t76 * t514 - t64 * t72 * t515 + t456 * t516 + t457 * t517
-            - t458 * t518;
-        let t574 = t88 * t513 + t90 * t514 + t92 * t515 + t477 * t516 + t478 * t517
-            + t479 * t518;
+        let t550 = t61.1 * t462 - t61.0 * t461 - t60 * t61.1 * t464 - t60 * t61.0 * t465
+            + t58 * t61.1 * t466;
+        let t551 = t61.1 * t62.0 * t461 + t61.0 * t62.0 * t462 + t62.1 * t463
+            + t425 * t464 + t426 * t465 + t427 * t466;
+        let t552 = t240.1 * t485 - t240.0 * t486;
+        let t553 = t240.0 * t485 + t240.1 * t486;
+        let t554 = t477 + t478 + t479 + t480 - t481 - t135 * t486;
+        let t555 = t61.1 * t483 - t61.0 * t482 - t60 * t61.1 * t485 - t60 * t61.0 * t486
+            + t58 * t61.1 * t487;
+        let t556 = t61.1 * t62.0 * t482 + t61.0 * t62.0 * t483 + t62.1 * t484
+            + t425 * t485 + t426 * t486 + t427 * t487;
+        let t557 = t71 * t482 - t73 * t483 - t62.0 * t69.0 * t484 + t446 * t485
+            + t447 * t486 - t448 * t487;
+        let t558 = t240.1 * t506 - t240.0 * t507;
+        let t559 = t240.0 * t506 + t240.1 * t507;
+        let t560 = t498 - t499 - t500 + t501 - t502 - t135 * t507;
+        let t561 = t61.1 * t504 - t61.0 * t503 - t60 * t61.1 * t506 - t60 * t61.0 * t507
+            + t58 * t61.1 * t508;
+        let t562 = t61.1 * t62.0 * t503 + t61.0 * t62.0 * t504 + t62.1 * t505
+            + t425 * t506 + t426 * t507 + t427 * t508;
+        let t563 = t71 * t503 - t73 * t504 - t62.0 * t69.0 * t505 + t446 * t506
+            + t447 * t507 - t448 * t508;
+        let t564 = t84 * t503 + t86 * t504 + t88 * t505 + t467 * t506 + t468 * t507
+            + t469 * t508;
+        let t565 = t240.1 * t520 - t240.0 * t521;
+        let t566 = t240.0 * t520 + t240.1 * t521;
+        let t567 = t515 - t512 - t513 - t514 - t516 - t135 * t521;
+        let t568 = t61.1 * t518 - t61.0 * t517 - t60 * t61.1 * t520 - t60 * t61.0 * t521
+            + t58 * t61.1 * t522;
+        let t569 = t61.1 * t62.0 * t517 + t61.0 * t62.0 * t518 + t62.1 * t519
+            + t425 * t520 + t426 * t521 + t427 * t522;
+        let t570 = t71 * t517 - t73 * t518 - t62.0 * t69.0 * t519 + t446 * t520
+            + t447 * t521 - t448 * t522;
+        let t571 = t84 * t517 + t86 * t518 + t88 * t519 + t467 * t520 + t468 * t521
+            + t469 * t522;
+        let t572 = t101 * t517 - t103 * t518 - t105 * t519 + t488 * t520 + t489 * t521
+            - t490 * t522;
+        let t573 = t240.1 * t523 + t240.0 * t526;
+        let t574 = t240.1 * t526 - t240.0 * t523;
         (
             t550,
             t551,
@@ -2154,233 +2162,187 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t574,
         )
     };
-    let (
-        t575,
-        t576,
-        t577,
-        t578,
-        t579,
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
-        t588,
-        t589,
-    ) = {
-        let t575 = t249 * t530 - t250 * t531;
-        let t576 = t250 * t530 + t249 * t531;
-        let t577 = t525 - t522 - t523 - t524 - t526 - t144 * t531;
-        let t578 = t61 * t528 - t62 * t527 - t60 * t61 * t530 - t60 * t62 * t531
-            + t58 * t61 * t532;
-        let t579 = t61 * t64 * t527 + t62 * t64 * t528 + t63 * t529 + t435 * t530
-            + t436 * t531 + t437 * t532;
-        let t580 = t74 * t527 - t76 * t528 - t64 * t72 * t529 + t456 * t530 + t457 * t531
-            - t458 * t532;
-        let t581 = t88 * t527 + t90 * t528 + t92 * t529 + t477 * t530 + t478 * t531
-            + t479 * t532;
-        let t582 = t106 * t527 - t108 * t528 - t110 * t529 + t498 * t530 + t499 * t531
-            - t500 * t532;
-        let t583 = t249 * t533 + t250 * t536;
-        let t584 = t249 * t536 - t250 * t533;
-        let t585 = t249 * t543 - t250 * t544;
-        let t586 = t250 * t543 + t249 * t544;
-        let t587 = t539 - t538 - t540 + t541 + t174 * t544;
-        let t588 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t589 = t588 * t249 * t250;
-        (
-            t575,
-            t576,
-            t577,
-            t578,
-            t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-            t588,
-            t589,
-        )
+    let (t575, t576, t577, t578, t579) = {
+        let t575 = t240.1 * t533 - t240.0 * t534;
+        let t576 = t240.0 * t533 + t240.1 * t534;
+        let t577 = t529 - t528 - t530 + t531 + t165 * t534;
+        let t578 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t579 = t578 * t240.1 * t240.0;
+        (t575, t576, t577, t578, t579)
     };
     let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
-    out0[(0, 0)] = t248 + t588 * t249 * t249;
-    out0[(0, 1)] = t589;
-    out0[(0, 2)] = -t546;
-    out0[(0, 4)] = -t548;
-    out0[(0, 5)] = t550;
-    out0[(0, 6)] = t553;
-    out0[(0, 7)] = t557;
-    out0[(0, 8)] = t562;
-    out0[(0, 9)] = t568;
-    out0[(0, 10)] = t575;
-    out0[(0, 11)] = -t583;
-    out0[(0, 12)] = t585;
-    out0[(1, 0)] = t589;
-    out0[(1, 1)] = t248 + t588 * t250 * t250;
-    out0[(1, 2)] = t547;
-    out0[(1, 4)] = t549;
-    out0[(1, 5)] = t551;
-    out0[(1, 6)] = t554;
-    out0[(1, 7)] = t558;
-    out0[(1, 8)] = t563;
-    out0[(1, 9)] = t569;
-    out0[(1, 10)] = t576;
-    out0[(1, 11)] = t584;
-    out0[(1, 12)] = t586;
-    out0[(2, 0)] = -t546;
-    out0[(2, 1)] = t547;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(2.353119148123424_f64) + t179 + t184
-        - t188 - t189 + t194 + t195 + t196 + t197 + t202 + t206 + t207 - t208 + t213
-        + t214 + t215 + t216 + t221 + t224 + t225 + t226 + t231 + t235 - t236 - t237
-        + t240 + t245 + t246 + t247;
-    out0[(2, 4)] = t420;
-    out0[(2, 5)] = t430;
-    out0[(2, 6)] = t452;
-    out0[(2, 7)] = t473;
-    out0[(2, 8)] = t494;
-    out0[(2, 9)] = t515;
-    out0[(2, 10)] = t529;
-    out0[(2, 11)] = t535;
-    out0[(2, 12)] = t542;
+    out0[(0, 0)] = t239 + t578 * t240.1 * t240.1;
+    out0[(0, 1)] = t579;
+    out0[(0, 2)] = -t536;
+    out0[(0, 4)] = -t538;
+    out0[(0, 5)] = t540;
+    out0[(0, 6)] = t543;
+    out0[(0, 7)] = t547;
+    out0[(0, 8)] = t552;
+    out0[(0, 9)] = t558;
+    out0[(0, 10)] = t565;
+    out0[(0, 11)] = -t573;
+    out0[(0, 12)] = t575;
+    out0[(1, 0)] = t579;
+    out0[(1, 1)] = t239 + t578 * t240.0 * t240.0;
+    out0[(1, 2)] = t537;
+    out0[(1, 4)] = t539;
+    out0[(1, 5)] = t541;
+    out0[(1, 6)] = t544;
+    out0[(1, 7)] = t548;
+    out0[(1, 8)] = t553;
+    out0[(1, 9)] = t559;
+    out0[(1, 10)] = t566;
+    out0[(1, 11)] = t574;
+    out0[(1, 12)] = t576;
+    out0[(2, 0)] = -t536;
+    out0[(2, 1)] = t537;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(2.353119148123424_f64) + t170 + t175
+        - t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204
+        + t205 + t206 + t207 + t212 + t215 + t216 + t217 + t222 + t226 - t227 - t228
+        + t231 + t236 + t237 + t238;
+    out0[(2, 4)] = t410;
+    out0[(2, 5)] = t420;
+    out0[(2, 6)] = t442;
+    out0[(2, 7)] = t463;
+    out0[(2, 8)] = t484;
+    out0[(2, 9)] = t505;
+    out0[(2, 10)] = t519;
+    out0[(2, 11)] = t525;
+    out0[(2, 12)] = t532;
     out0[(3, 3)] = nalgebra::convert::<f64, T>(28.587000000000007_f64);
-    out0[(3, 5)] = t434;
-    out0[(3, 6)] = t455;
-    out0[(3, 7)] = t476;
-    out0[(3, 8)] = t497;
-    out0[(3, 9)] = t518;
-    out0[(3, 10)] = t532;
-    out0[(3, 12)] = t545;
-    out0[(4, 0)] = -t548;
-    out0[(4, 1)] = t549;
-    out0[(4, 2)] = t420;
-    out0[(4, 4)] = t3 + t179 + t184 - t188 - t189 + t194 + t195 + t196 + t197 + t202
-        + t206 + t207 - t208 + t213 + t214 + t215 + t216 + t221 + t224 + t225 + t226
-        + t231 + t235 - t236 - t237 - t419 - t144 * t421;
-    out0[(4, 5)] = t552;
-    out0[(4, 6)] = t555;
-    out0[(4, 7)] = t559;
-    out0[(4, 8)] = t564;
-    out0[(4, 9)] = t570;
-    out0[(4, 10)] = t577;
-    out0[(5, 0)] = t550;
-    out0[(5, 1)] = t551;
-    out0[(5, 2)] = t430;
-    out0[(5, 3)] = t434;
-    out0[(5, 4)] = t552;
-    out0[(5, 5)] = t61
-        * (t61
-            * (t62 * t63 * t257 - t62 * t64 * t258
-                + t61 * (t7 * t62 * t63 - t187 * t62 * t64 + t8 * t61)
-                + t4 * (t183 + t259) + t277 + t278 + t279 + t287 + t306 + t307 - t308
-                + t316 + t335 + t336 + t337 + t345 + t364 + t365 + t366 + t374 + t393
-                - t394 - t395 + t405) - t62 * t425 - t60 * t61 * t424
-            - t144 * t61 * t422)
-        - t62
-            * (t61 * t425
-                - t62
-                    * (t61 * t63 * t254 + t61 * t64 * t255 - t62 * t256
-                        + t4 * (t182 + t259) + t268 + t269 + t270 + t284 + t297 + t298
-                        + t299 + t313 + t326 - t327 + t328 + t342 + t355 + t356 + t357
-                        + t371 + t384 + t385 + t386 + t400) + t58 * t61 * t423
-                + t60 * t62 * t424) - t60 * t61 * t432 - t60 * t62 * t433
-        + t58 * t61 * t434;
-    out0[(5, 6)] = t556;
-    out0[(5, 7)] = t560;
-    out0[(5, 8)] = t565;
-    out0[(5, 9)] = t571;
-    out0[(5, 10)] = t578;
-    out0[(6, 0)] = t553;
-    out0[(6, 1)] = t554;
-    out0[(6, 2)] = t452;
-    out0[(6, 3)] = t455;
-    out0[(6, 4)] = t555;
-    out0[(6, 5)] = t556;
-    out0[(6, 6)] = t61 * t64 * t450 + t62 * t64 * t451 + t63 * t452 + t435 * t453
-        + t436 * t454 + t437 * t455;
-    out0[(6, 7)] = t561;
-    out0[(6, 8)] = t566;
-    out0[(6, 9)] = t572;
-    out0[(6, 10)] = t579;
-    out0[(7, 0)] = t557;
-    out0[(7, 1)] = t558;
-    out0[(7, 2)] = t473;
-    out0[(7, 3)] = t476;
-    out0[(7, 4)] = t559;
-    out0[(7, 5)] = t560;
-    out0[(7, 6)] = t561;
-    out0[(7, 7)] = t74 * t471 - t76 * t472 - t64 * t72 * t473 + t456 * t474 + t457 * t475
-        - t458 * t476;
-    out0[(7, 8)] = t567;
-    out0[(7, 9)] = t573;
-    out0[(7, 10)] = t580;
-    out0[(8, 0)] = t562;
-    out0[(8, 1)] = t563;
-    out0[(8, 2)] = t494;
-    out0[(8, 3)] = t497;
-    out0[(8, 4)] = t564;
-    out0[(8, 5)] = t565;
-    out0[(8, 6)] = t566;
-    out0[(8, 7)] = t567;
-    out0[(8, 8)] = t88 * t492 + t90 * t493 + t92 * t494 + t477 * t495 + t478 * t496
-        + t479 * t497;
-    out0[(8, 9)] = t574;
-    out0[(8, 10)] = t581;
-    out0[(9, 0)] = t568;
-    out0[(9, 1)] = t569;
-    out0[(9, 2)] = t515;
-    out0[(9, 3)] = t518;
-    out0[(9, 4)] = t570;
-    out0[(9, 5)] = t571;
-    out0[(9, 6)] = t572;
-    out0[(9, 7)] = t573;
-    out0[(9, 8)] = t574;
-    out0[(9, 9)] = t106 * t513 - t108 * t514 - t110 * t515 + t498 * t516 + t499 * t517
-        - t500 * t518;
-    out0[(9, 10)] = t582;
-    out0[(10, 0)] = t575;
-    out0[(10, 1)] = t576;
-    out0[(10, 2)] = t529;
-    out0[(10, 3)] = t532;
-    out0[(10, 4)] = t577;
-    out0[(10, 5)] = t578;
-    out0[(10, 6)] = t579;
-    out0[(10, 7)] = t580;
-    out0[(10, 8)] = t581;
-    out0[(10, 9)] = t582;
-    out0[(10, 10)] = t519 * t530 - t114 * t527 - t116 * t528 - t118 * t529 + t520 * t531
-        + t521 * t532;
-    out0[(11, 0)] = -t583;
-    out0[(11, 1)] = t584;
-    out0[(11, 2)] = t535;
-    out0[(11, 11)] = t50 + t240 + t245 + t246 + t247 + t534 + t174 * t536;
-    out0[(11, 12)] = t587;
-    out0[(12, 0)] = t585;
-    out0[(12, 1)] = t586;
-    out0[(12, 2)] = t542;
-    out0[(12, 3)] = t545;
-    out0[(12, 11)] = t587;
-    out0[(12, 12)] = t134
-        * (t134
-            * (t135 * t140 * t413
-                + t134
-                    * (t7 * t135 * t140
-                        + nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t134
-                        + t56 * t135 * t141) + t135 * t141 * t414 + t51 * (t244 + t415))
-            - t135 * t416 - t241 * t134 * t139 * t177 - t241 * t175 * t537)
-        - t135
-            * (t134 * t416
-                - t135
-                    * (t134 * t140 * t410 - t135 * t411 + t134 * t141 * t412
-                        + t51 * (t243 + t415)) + t51 * t176 * t537
-                + t51 * t135 * t139 * t177) - t134 * t139 * t543 - t135 * t139 * t544
-        + t537 * t545;
+    out0[(3, 5)] = t424;
+    out0[(3, 6)] = t445;
+    out0[(3, 7)] = t466;
+    out0[(3, 8)] = t487;
+    out0[(3, 9)] = t508;
+    out0[(3, 10)] = t522;
+    out0[(3, 12)] = t535;
+    out0[(4, 0)] = -t538;
+    out0[(4, 1)] = t539;
+    out0[(4, 2)] = t410;
+    out0[(4, 4)] = t3 + t170 + t175 - t179 - t180 + t185 + t186 + t187 + t188 + t193
+        + t197 + t198 - t199 + t204 + t205 + t206 + t207 + t212 + t215 + t216 + t217
+        + t222 + t226 - t227 - t228 - t409 - t135 * t411;
+    out0[(4, 5)] = t542;
+    out0[(4, 6)] = t545;
+    out0[(4, 7)] = t549;
+    out0[(4, 8)] = t554;
+    out0[(4, 9)] = t560;
+    out0[(4, 10)] = t567;
+    out0[(5, 0)] = t540;
+    out0[(5, 1)] = t541;
+    out0[(5, 2)] = t420;
+    out0[(5, 3)] = t424;
+    out0[(5, 4)] = t542;
+    out0[(5, 5)] = t61.1
+        * (t61.1
+            * (t61.0 * t62.1 * t247 - t61.0 * t62.0 * t248
+                + t61.1 * (t7 * t61.0 * t62.1 - t178 * t61.0 * t62.0 + t8 * t61.1)
+                + t4 * (t174 + t249) + t267 + t268 + t269 + t277 + t296 + t297 - t298
+                + t306 + t325 + t326 + t327 + t335 + t354 + t355 + t356 + t364 + t383
+                - t384 - t385 + t395) - t61.0 * t415 - t60 * t61.1 * t414
+            - t135 * t61.1 * t412)
+        - t61.0
+            * (t61.1 * t415
+                - t61.0
+                    * (t61.1 * t62.1 * t244 + t61.1 * t62.0 * t245 - t61.0 * t246
+                        + t4 * (t173 + t249) + t258 + t259 + t260 + t274 + t287 + t288
+                        + t289 + t303 + t316 - t317 + t318 + t332 + t345 + t346 + t347
+                        + t361 + t374 + t375 + t376 + t390) + t58 * t61.1 * t413
+                + t60 * t61.0 * t414) - t60 * t61.1 * t422 - t60 * t61.0 * t423
+        + t58 * t61.1 * t424;
+    out0[(5, 6)] = t546;
+    out0[(5, 7)] = t550;
+    out0[(5, 8)] = t555;
+    out0[(5, 9)] = t561;
+    out0[(5, 10)] = t568;
+    out0[(6, 0)] = t543;
+    out0[(6, 1)] = t544;
+    out0[(6, 2)] = t442;
+    out0[(6, 3)] = t445;
+    out0[(6, 4)] = t545;
+    out0[(6, 5)] = t546;
+    out0[(6, 6)] = t61.1 * t62.0 * t440 + t61.0 * t62.0 * t441 + t62.1 * t442
+        + t425 * t443 + t426 * t444 + t427 * t445;
+    out0[(6, 7)] = t551;
+    out0[(6, 8)] = t556;
+    out0[(6, 9)] = t562;
+    out0[(6, 10)] = t569;
+    out0[(7, 0)] = t547;
+    out0[(7, 1)] = t548;
+    out0[(7, 2)] = t463;
+    out0[(7, 3)] = t466;
+    out0[(7, 4)] = t549;
+    out0[(7, 5)] = t550;
+    out0[(7, 6)] = t551;
+    out0[(7, 7)] = t71 * t461 - t73 * t462 - t62.0 * t69.0 * t463 + t446 * t464
+        + t447 * t465 - t448 * t466;
+    out0[(7, 8)] = t557;
+    out0[(7, 9)] = t563;
+    out0[(7, 10)] = t570;
+    out0[(8, 0)] = t552;
+    out0[(8, 1)] = t553;
+    out0[(8, 2)] = t484;
+    out0[(8, 3)] = t487;
+    out0[(8, 4)] = t554;
+    out0[(8, 5)] = t555;
+    out0[(8, 6)] = t556;
+    out0[(8, 7)] = t557;
+    out0[(8, 8)] = t84 * t482 + t86 * t483 + t88 * t484 + t467 * t485 + t468 * t486
+        + t469 * t487;
+    out0[(8, 9)] = t564;
+    out0[(8, 10)] = t571;
+    out0[(9, 0)] = t558;
+    out0[(9, 1)] = t559;
+    out0[(9, 2)] = t505;
+    out0[(9, 3)] = t508;
+    out0[(9, 4)] = t560;
+    out0[(9, 5)] = t561;
+    out0[(9, 6)] = t562;
+    out0[(9, 7)] = t563;
+    out0[(9, 8)] = t564;
+    out0[(9, 9)] = t101 * t503 - t103 * t504 - t105 * t505 + t488 * t506 + t489 * t507
+        - t490 * t508;
+    out0[(9, 10)] = t572;
+    out0[(10, 0)] = t565;
+    out0[(10, 1)] = t566;
+    out0[(10, 2)] = t519;
+    out0[(10, 3)] = t522;
+    out0[(10, 4)] = t567;
+    out0[(10, 5)] = t568;
+    out0[(10, 6)] = t569;
+    out0[(10, 7)] = t570;
+    out0[(10, 8)] = t571;
+    out0[(10, 9)] = t572;
+    out0[(10, 10)] = t509 * t520 - t108 * t517 - t110 * t518 - t112 * t519 + t510 * t521
+        + t511 * t522;
+    out0[(11, 0)] = -t573;
+    out0[(11, 1)] = t574;
+    out0[(11, 2)] = t525;
+    out0[(11, 11)] = t50 + t231 + t236 + t237 + t238 + t524 + t165 * t526;
+    out0[(11, 12)] = t577;
+    out0[(12, 0)] = t575;
+    out0[(12, 1)] = t576;
+    out0[(12, 2)] = t532;
+    out0[(12, 3)] = t535;
+    out0[(12, 11)] = t577;
+    out0[(12, 12)] = t127.1
+        * (t127.1
+            * (t127.0 * t132.1 * t403
+                + t127.1
+                    * (t7 * t127.0 * t132.1
+                        + nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t127.1
+                        + t56 * t127.0 * t132.0) + t127.0 * t132.0 * t404
+                + t51 * (t235 + t405)) - t127.0 * t406 - t232 * t127.1 * t131 * t168
+            - t232 * t166 * t527)
+        - t127.0
+            * (t127.1 * t406
+                - t127.0
+                    * (t127.1 * t132.1 * t400 - t127.0 * t401 + t127.1 * t132.0 * t402
+                        + t51 * (t234 + t405)) + t51 * t167 * t527
+                + t51 * t127.0 * t131 * t168) - t127.1 * t131 * t533
+        - t127.0 * t131 * t534 + t527 * t535;
     out0
 }
 ///  C(q, qd), 13 x 13: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -2585,11 +2547,11 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t64 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
         let t65 = nalgebra::convert::<f64, T>(0.088_f64);
         let t66 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
-        let t67 = q[4].cos();
-        let t68 = q[4].sin();
-        let t69 = q[5].cos();
-        let t70 = q[5].sin();
-        let t71 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t67 = crate::trig::sin_cos(q[4]);
+        let t68 = crate::trig::sin_cos(q[5]);
+        let t69 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t71 = t70 * t67.1 * t68.0;
         (
             t36,
             t37,
@@ -2667,42 +2629,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t106,
         t107,
     ) = {
-        let t72 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t73 = t72 * t67 * t70;
-        let t74 = t72 * t68 * t70;
-        let t75 = t72 * t69;
-        let t76 = q[6].cos();
-        let t77 = q[6].sin();
-        let t78 = t67 * t69 * t76 - t68 * t77;
-        let t79 = t67 * t69 * t77 + t68 * t76;
-        let t80 = t68 * t69 * t76 + t67 * t77;
-        let t81 = t67 * t76 - t68 * t69 * t77;
+        let t72 = t70 * t67.0 * t68.0;
+        let t73 = t70 * t68.1;
+        let t74 = crate::trig::sin_cos(q[6]);
+        let t75 = t67.1 * t68.1 * t74.1 - t67.0 * t74.0;
+        let t76 = t67.1 * t68.1 * t74.0 + t67.0 * t74.1;
+        let t77 = t67.0 * t68.1 * t74.1 + t67.1 * t74.0;
+        let t78 = t67.1 * t74.1 - t67.0 * t68.1 * t74.0;
+        let t79 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t80 = t79 * t75;
+        let t81 = t79 * t77;
         let t82 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t83 = t82 * t78;
-        let t84 = t82 * t80;
-        let t85 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t86 = t85 * t70 * t76;
-        let t87 = q[7].cos();
-        let t88 = q[7].sin();
-        let t89 = t78 * t87 + t67 * t70 * t88;
-        let t90 = t67 * t70 * t87 - t78 * t88;
-        let t91 = t80 * t87 + t68 * t70 * t88;
-        let t92 = t68 * t70 * t87 - t80 * t88;
-        let t93 = t69 * t88 - t70 * t76 * t87;
-        let t94 = t70 * t76 * t88 + t69 * t87;
-        let t95 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t96 = t85 * t89;
-        let t97 = t95 * t90;
-        let t98 = t85 * t91;
-        let t99 = t95 * t92;
-        let t100 = t85 * t93;
-        let t101 = t95 * t94;
-        let t102 = q[8].cos();
-        let t103 = q[8].sin();
-        let t104 = t89 * t102 - t79 * t103;
-        let t105 = t89 * t103 + t79 * t102;
-        let t106 = t91 * t102 + t81 * t103;
-        let t107 = t81 * t102 - t91 * t103;
+        let t83 = t82 * t68.0 * t74.1;
+        let t84 = crate::trig::sin_cos(q[7]);
+        let t85 = t75 * t84.1 + t67.1 * t68.0 * t84.0;
+        let t86 = t67.1 * t68.0 * t84.1 - t75 * t84.0;
+        let t87 = t77 * t84.1 + t67.0 * t68.0 * t84.0;
+        let t88 = t67.0 * t68.0 * t84.1 - t77 * t84.0;
+        let t89 = t68.1 * t84.0 - t68.0 * t74.1 * t84.1;
+        let t90 = t68.0 * t74.1 * t84.0 + t68.1 * t84.1;
+        let t91 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t92 = t82 * t85;
+        let t93 = t91 * t86;
+        let t94 = t82 * t87;
+        let t95 = t91 * t88;
+        let t96 = t82 * t89;
+        let t97 = t91 * t90;
+        let t98 = crate::trig::sin_cos(q[8]);
+        let t99 = t85 * t98.1 - t76 * t98.0;
+        let t100 = t85 * t98.0 + t76 * t98.1;
+        let t101 = t87 * t98.1 + t78 * t98.0;
+        let t102 = t78 * t98.1 - t87 * t98.0;
+        let t103 = t89 * t98.1 + t68.0 * t74.0 * t98.0;
+        let t104 = t68.0 * t74.0 * t98.1 - t89 * t98.0;
+        let t105 = t74.0 * t84.1 * t98.1 + t74.1 * t98.0;
+        let t106 = t74.1 * t98.1 - t74.0 * t84.1 * t98.0;
+        let t107 = crate::trig::sin_cos(q[9]);
         (
             t72,
             t73,
@@ -2780,42 +2742,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t142,
         t143,
     ) = {
-        let t108 = t93 * t102 + t70 * t77 * t103;
-        let t109 = t70 * t77 * t102 - t93 * t103;
-        let t110 = t77 * t87 * t102 + t76 * t103;
-        let t111 = t76 * t102 - t77 * t87 * t103;
-        let t112 = q[9].cos();
-        let t113 = q[9].sin();
-        let t114 = t104 * t112 + t90 * t113;
-        let t115 = t90 * t112 - t104 * t113;
-        let t116 = t106 * t112 + t92 * t113;
-        let t117 = t92 * t112 - t106 * t113;
-        let t118 = t108 * t112 + t94 * t113;
-        let t119 = t94 * t112 - t108 * t113;
-        let t120 = t110 * t112 - t77 * t88 * t113;
-        let t121 = t110 * t113 + t77 * t88 * t112;
-        let t122 = t88 * t102 * t112 + t87 * t113;
-        let t123 = t87 * t112 - t88 * t102 * t113;
-        let t124 = t65 * t114;
-        let t125 = t65 * t116;
-        let t126 = t65 * t118;
-        let t127 = q[10].cos();
-        let t128 = q[10].sin();
-        let t129 = t118 * t127 - t109 * t128;
-        let t130 = t118 * t128 + t109 * t127;
-        let t131 = t120 * t127 - t111 * t128;
-        let t132 = t120 * t128 + t111 * t127;
-        let t133 = t122 * t127 + t88 * t103 * t128;
-        let t134 = t88 * t103 * t127 - t122 * t128;
-        let t135 = t102 * t128 - t103 * t112 * t127;
-        let t136 = t103 * t112 * t128 + t102 * t127;
-        let t137 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t138 = q[11].cos();
-        let t139 = q[11].sin();
-        let t140 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t141 = t140 * t138;
-        let t142 = nalgebra::convert::<f64, T>(0.87_f64);
-        let t143 = q[12].cos();
+        let t108 = t99 * t107.1 + t86 * t107.0;
+        let t109 = t86 * t107.1 - t99 * t107.0;
+        let t110 = t101 * t107.1 + t88 * t107.0;
+        let t111 = t88 * t107.1 - t101 * t107.0;
+        let t112 = t103 * t107.1 + t90 * t107.0;
+        let t113 = t90 * t107.1 - t103 * t107.0;
+        let t114 = t105 * t107.1 - t74.0 * t84.0 * t107.0;
+        let t115 = t105 * t107.0 + t74.0 * t84.0 * t107.1;
+        let t116 = t84.0 * t98.1 * t107.1 + t84.1 * t107.0;
+        let t117 = t84.1 * t107.1 - t84.0 * t98.1 * t107.0;
+        let t118 = t65 * t108;
+        let t119 = t65 * t110;
+        let t120 = t65 * t112;
+        let t121 = crate::trig::sin_cos(q[10]);
+        let t122 = t112 * t121.1 - t104 * t121.0;
+        let t123 = t112 * t121.0 + t104 * t121.1;
+        let t124 = t114 * t121.1 - t106 * t121.0;
+        let t125 = t114 * t121.0 + t106 * t121.1;
+        let t126 = t116 * t121.1 + t84.0 * t98.0 * t121.0;
+        let t127 = t84.0 * t98.0 * t121.1 - t116 * t121.0;
+        let t128 = t98.1 * t121.0 - t98.0 * t107.1 * t121.1;
+        let t129 = t98.0 * t107.1 * t121.0 + t98.1 * t121.1;
+        let t130 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t131 = crate::trig::sin_cos(q[11]);
+        let t132 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t133 = t132 * t131.1;
+        let t134 = nalgebra::convert::<f64, T>(0.87_f64);
+        let t135 = crate::trig::sin_cos(q[12]);
+        let t136 = t2 * t67.1;
+        let t137 = t32 * t67.0;
+        let t138 = t136 - t137;
+        let t139 = t2 * t67.0 + t3 * t67.1;
+        let t140 = t65 + t136 - t137;
+        let t141 = (t66 + q[3]);
+        let t142 = t5 * t67.1 * t68.1;
+        let t143 = nalgebra::convert::<f64, T>(0.0287_f64);
         (
             t108,
             t109,
@@ -2893,43 +2855,43 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t178,
         t179,
     ) = {
-        let t144 = q[12].sin();
-        let t145 = t2 * t67;
-        let t146 = t32 * t68;
-        let t147 = t145 - t146;
-        let t148 = t2 * t68 + t3 * t67;
-        let t149 = t65 + t145 - t146;
-        let t150 = (t66 + q[3]);
-        let t151 = t5 * t67 * t69;
-        let t152 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t153 = t152 * t67 * t70;
-        let t154 = nalgebra::convert::<f64, T>(0.0027_f64);
-        let t155 = t154 * t68;
-        let t156 = t153 - t151 - t155;
-        let t157 = t152 * t68 * t70 - t5 * t68 * t69
-            + nalgebra::convert::<f64, T>(0.0027_f64) * t67;
-        let t158 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t159 = t65 - t151 + t153 - t155;
-        let t160 = t66 + q[3] - t150 + t158 * t70 + t152 * t69;
-        let t161 = t13 * t78;
-        let t162 = t14 * t79;
-        let t163 = t13 * t80;
-        let t164 = t14 * t81;
-        let t165 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t166 = t165 * t70 * t76;
-        let t167 = t14 * t70 * t77;
-        let t168 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t169 = t168 * t67 * t70;
-        let t170 = t65 + t161 - t162 + t169;
-        let t171 = t163 + t164 + t168 * t68 * t70;
-        let t172 = t168 * t69;
-        let t173 = t161 - t162 + t169;
-        let t174 = t66 + q[3] - t150 - t166 + t167 + t172;
-        let t175 = t68 * t171 + t67 * t173;
-        let t176 = (t65 + t73);
-        let t177 = t65 + t161 - t162 + t169 - t176;
-        let t178 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
-        let t179 = t163 + t164 - t178 * t68 * t70;
+        let t144 = t143 * t67.1 * t68.0;
+        let t145 = nalgebra::convert::<f64, T>(0.0027_f64);
+        let t146 = t145 * t67.0;
+        let t147 = t144 - t142 - t146;
+        let t148 = t143 * t67.0 * t68.0 - t5 * t67.0 * t68.1
+            + nalgebra::convert::<f64, T>(0.0027_f64) * t67.1;
+        let t149 = nalgebra::convert::<f64, T>(0.0031_f64);
+        let t150 = t65 - t142 + t144 - t146;
+        let t151 = t66 + q[3] - t141 + t149 * t68.0 + t143 * t68.1;
+        let t152 = t13 * t75;
+        let t153 = t14 * t76;
+        let t154 = t13 * t77;
+        let t155 = t14 * t78;
+        let t156 = nalgebra::convert::<f64, T>(0.0275_f64);
+        let t157 = t156 * t68.0 * t74.1;
+        let t158 = t14 * t68.0 * t74.0;
+        let t159 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t160 = t159 * t67.1 * t68.0;
+        let t161 = t65 + t152 - t153 + t160;
+        let t162 = t154 + t155 + t159 * t67.0 * t68.0;
+        let t163 = t159 * t68.1;
+        let t164 = t152 - t153 + t160;
+        let t165 = t66 + q[3] - t141 - t157 + t158 + t163;
+        let t166 = t67.0 * t162 + t67.1 * t164;
+        let t167 = (t65 + t71);
+        let t168 = t65 + t152 - t153 + t160 - t167;
+        let t169 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
+        let t170 = t154 + t155 - t169 * t67.0 * t68.0;
+        let t171 = (t66 + q[3] + t73);
+        let t172 = t66 + q[3] - t157 + t158 + t163 - t171;
+        let t173 = t67.0 * t68.0 * t172 - t68.1 * t170;
+        let t174 = t68.1 * t168 - t67.1 * t68.0 * t172;
+        let t175 = t67.1 * t68.0 * t170 - t67.0 * t68.0 * t168;
+        let t176 = t22 * t85;
+        let t177 = t23 * t86;
+        let t178 = nalgebra::convert::<f64, T>(0.0274_f64);
+        let t179 = t178 * t76;
         (
             t144,
             t145,
@@ -3007,42 +2969,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t214,
         t215,
     ) = {
-        let t180 = (t66 + q[3] + t75);
-        let t181 = t66 + q[3] - t166 + t167 + t172 - t180;
-        let t182 = t68 * t70 * t181 - t69 * t179;
-        let t183 = t69 * t177 - t67 * t70 * t181;
-        let t184 = t67 * t70 * t179 - t68 * t70 * t177;
-        let t185 = t22 * t89;
-        let t186 = t23 * t90;
-        let t187 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t188 = t187 * t79;
-        let t189 = t22 * t91;
-        let t190 = t23 * t92;
-        let t191 = t187 * t81;
-        let t192 = t22 * t93;
-        let t193 = t23 * t94;
-        let t194 = t187 * t70 * t77;
-        let t195 = t65 + t73 + t83 - t185 + t186 + t188;
-        let t196 = t74 + t84 - t189 + t190 - t191;
-        let t197 = t73 + t83 - t185 + t186 + t188;
-        let t198 = t66 + q[3] + t75 - t86 - t150 - t192 + t193 - t194;
-        let t199 = t68 * t196 + t67 * t197;
-        let t200 = t65 + t73 + t83 - t176 - t185 + t186 + t188;
-        let t201 = t84 - t189 + t190 - t191;
-        let t202 = t66 + q[3] + t75 - t86 - t180 - t192 + t193 - t194;
-        let t203 = t68 * t70 * t202 - t69 * t201;
-        let t204 = t69 * t200 - t67 * t70 * t202;
-        let t205 = t67 * t70 * t201 - t68 * t70 * t200;
-        let t206 = (t65 + t73 + t83);
-        let t207 = t65 + t73 + t83 - t185 + t186 + t188 - t206;
-        let t208 = (t74 + t84);
-        let t209 = t74 + t84 - t189 + t190 - t191 - t208;
-        let t210 = (t66 + q[3] + t75 - t86);
-        let t211 = t66 + q[3] + t75 - t86 - t192 + t193 - t194 - t210;
-        let t212 = t70 * t77 * t209 - t81 * t211;
-        let t213 = t70 * t77 * t207 + t79 * t211;
-        let t214 = t79 * t209 + t81 * t207;
-        let t215 = t29 * t104;
+        let t180 = t22 * t87;
+        let t181 = t23 * t88;
+        let t182 = t178 * t78;
+        let t183 = t22 * t89;
+        let t184 = t23 * t90;
+        let t185 = t178 * t68.0 * t74.0;
+        let t186 = t65 + t71 + t80 - t176 + t177 + t179;
+        let t187 = t72 + t81 - t180 + t181 - t182;
+        let t188 = t71 + t80 - t176 + t177 + t179;
+        let t189 = t66 + q[3] + t73 - t83 - t141 - t183 + t184 - t185;
+        let t190 = t67.0 * t187 + t67.1 * t188;
+        let t191 = t65 + t71 + t80 - t167 - t176 + t177 + t179;
+        let t192 = t81 - t180 + t181 - t182;
+        let t193 = t66 + q[3] + t73 - t83 - t171 - t183 + t184 - t185;
+        let t194 = t67.0 * t68.0 * t193 - t68.1 * t192;
+        let t195 = t68.1 * t191 - t67.1 * t68.0 * t193;
+        let t196 = t67.1 * t68.0 * t192 - t67.0 * t68.0 * t191;
+        let t197 = (t65 + t71 + t80);
+        let t198 = t65 + t71 + t80 - t176 + t177 + t179 - t197;
+        let t199 = (t72 + t81);
+        let t200 = t72 + t81 - t180 + t181 - t182 - t199;
+        let t201 = (t66 + q[3] + t73 - t83);
+        let t202 = t66 + q[3] + t73 - t83 - t183 + t184 - t185 - t201;
+        let t203 = t68.0 * t74.0 * t200 - t78 * t202;
+        let t204 = t68.0 * t74.0 * t198 + t76 * t202;
+        let t205 = t76 * t200 + t78 * t198;
+        let t206 = t29 * t99;
+        let t207 = t30 * t100;
+        let t208 = t29 * t101;
+        let t209 = t30 * t102;
+        let t210 = t29 * t103;
+        let t211 = t30 * t104;
+        let t212 = nalgebra::convert::<f64, T>(0.2818_f64);
+        let t213 = t212 * t86;
+        let t214 = t65 + t71 + t80 - t92 - t206 - t207 + t213;
+        let t215 = t212 * t88;
         (
             t180,
             t181,
@@ -3120,42 +3082,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t250,
         t251,
     ) = {
-        let t216 = t30 * t105;
-        let t217 = t29 * t106;
-        let t218 = t30 * t107;
-        let t219 = t29 * t108;
-        let t220 = t30 * t109;
-        let t221 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t222 = t221 * t90;
-        let t223 = t65 + t73 + t83 - t96 - t215 - t216 + t222;
-        let t224 = t221 * t92;
-        let t225 = t74 + t84 - t98 - t217 + t218 + t224;
-        let t226 = t221 * t94;
-        let t227 = t73 + t83 - t96 - t215 - t216 + t222;
-        let t228 = t66 + q[3] + t75 - t86 - t100 - t150 - t219 + t220 + t226;
-        let t229 = t68 * t225 + t67 * t227;
-        let t230 = t65 + t73 + t83 - t96 - t176 - t215 - t216 + t222;
-        let t231 = t84 - t98 - t217 + t218 + t224;
-        let t232 = t66 + q[3] + t75 - t86 - t100 - t180 - t219 + t220 + t226;
-        let t233 = t68 * t70 * t232 - t69 * t231;
-        let t234 = t69 * t230 - t67 * t70 * t232;
-        let t235 = t67 * t70 * t231 - t68 * t70 * t230;
-        let t236 = t65 + t73 + t83 - t96 - t206 - t215 - t216 + t222;
-        let t237 = t74 + t84 - t98 - t208 - t217 + t218 + t224;
-        let t238 = t66 + q[3] + t75 - t86 - t100 - t210 - t219 + t220 + t226;
-        let t239 = t70 * t77 * t237 - t81 * t238;
-        let t240 = t70 * t77 * t236 + t79 * t238;
-        let t241 = t79 * t237 + t81 * t236;
-        let t242 = (t65 + t73 + t83 - t96 + t97);
-        let t243 = t65 + t73 + t83 - t96 - t215 - t216 + t222 - t242;
-        let t244 = (t74 + t84 - t98 + t99);
-        let t245 = t74 + t84 - t98 - t217 + t218 + t224 - t244;
-        let t246 = (t66 + q[3] + t75 - t86 - t100 + t101);
-        let t247 = t66 + q[3] + t75 - t86 - t100 - t219 + t220 + t226 - t246;
-        let t248 = t92 * t247 - t94 * t245;
-        let t249 = t94 * t243 - t90 * t247;
-        let t250 = t90 * t245 - t92 * t243;
-        let t251 = t38 * t114;
+        let t216 = t72 + t81 - t94 - t208 + t209 + t215;
+        let t217 = t212 * t90;
+        let t218 = t71 + t80 - t92 - t206 - t207 + t213;
+        let t219 = t66 + q[3] + t73 - t83 - t96 - t141 - t210 + t211 + t217;
+        let t220 = t67.0 * t216 + t67.1 * t218;
+        let t221 = t65 + t71 + t80 - t92 - t167 - t206 - t207 + t213;
+        let t222 = t81 - t94 - t208 + t209 + t215;
+        let t223 = t66 + q[3] + t73 - t83 - t96 - t171 - t210 + t211 + t217;
+        let t224 = t67.0 * t68.0 * t223 - t68.1 * t222;
+        let t225 = t68.1 * t221 - t67.1 * t68.0 * t223;
+        let t226 = t67.1 * t68.0 * t222 - t67.0 * t68.0 * t221;
+        let t227 = t65 + t71 + t80 - t92 - t197 - t206 - t207 + t213;
+        let t228 = t72 + t81 - t94 - t199 - t208 + t209 + t215;
+        let t229 = t66 + q[3] + t73 - t83 - t96 - t201 - t210 + t211 + t217;
+        let t230 = t68.0 * t74.0 * t228 - t78 * t229;
+        let t231 = t68.0 * t74.0 * t227 + t76 * t229;
+        let t232 = t76 * t228 + t78 * t227;
+        let t233 = (t65 + t71 + t80 - t92 + t93);
+        let t234 = t65 + t71 + t80 - t92 - t206 - t207 + t213 - t233;
+        let t235 = (t72 + t81 - t94 + t95);
+        let t236 = t72 + t81 - t94 - t208 + t209 + t215 - t235;
+        let t237 = (t66 + q[3] + t73 - t83 - t96 + t97);
+        let t238 = t66 + q[3] + t73 - t83 - t96 - t210 + t211 + t217 - t237;
+        let t239 = t88 * t238 - t90 * t236;
+        let t240 = t90 * t234 - t86 * t238;
+        let t241 = t86 * t236 - t88 * t234;
+        let t242 = t38 * t108;
+        let t243 = t39 * t109;
+        let t244 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t245 = t244 * t100;
+        let t246 = t38 * t110;
+        let t247 = t39 * t111;
+        let t248 = t244 * t102;
+        let t249 = t38 * t112;
+        let t250 = t39 * t113;
+        let t251 = t244 * t104;
         (
             t216,
             t217,
@@ -3233,42 +3195,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t286,
         t287,
     ) = {
-        let t252 = t39 * t115;
-        let t253 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t254 = t253 * t105;
-        let t255 = t38 * t116;
-        let t256 = t39 * t117;
-        let t257 = t253 * t107;
-        let t258 = t38 * t118;
-        let t259 = t39 * t119;
-        let t260 = t253 * t109;
-        let t261 = t65 + t73 + t83 - t96 + t97 + t251 - t252 - t254;
-        let t262 = t74 + t84 - t98 + t99 + t255 - t256 + t257;
-        let t263 = t73 + t83 - t96 + t97 + t251 - t252 - t254;
-        let t264 = t66 + q[3] + t75 - t86 - t100 + t101 - t150 + t258 - t259 + t260;
-        let t265 = t68 * t262 + t67 * t263;
-        let t266 = t65 + t73 + t83 - t96 + t97 - t176 + t251 - t252 - t254;
-        let t267 = t84 - t98 + t99 + t255 - t256 + t257;
-        let t268 = t66 + q[3] + t75 - t86 - t100 + t101 - t180 + t258 - t259 + t260;
-        let t269 = t68 * t70 * t268 - t69 * t267;
-        let t270 = t69 * t266 - t67 * t70 * t268;
-        let t271 = t67 * t70 * t267 - t68 * t70 * t266;
-        let t272 = t65 + t73 + t83 - t96 + t97 - t206 + t251 - t252 - t254;
-        let t273 = t74 + t84 - t98 + t99 - t208 + t255 - t256 + t257;
-        let t274 = t66 + q[3] + t75 - t86 - t100 + t101 - t210 + t258 - t259 + t260;
-        let t275 = t70 * t77 * t273 - t81 * t274;
-        let t276 = t70 * t77 * t272 + t79 * t274;
-        let t277 = t79 * t273 + t81 * t272;
-        let t278 = t65 + t73 + t83 - t96 + t97 - t242 + t251 - t252 - t254;
-        let t279 = t74 + t84 - t98 + t99 - t244 + t255 - t256 + t257;
-        let t280 = t66 + q[3] + t75 - t86 - t100 + t101 - t246 + t258 - t259 + t260;
-        let t281 = t92 * t280 - t94 * t279;
-        let t282 = t94 * t278 - t90 * t280;
-        let t283 = t90 * t279 - t92 * t278;
-        let t284 = t109 * t279 - t107 * t280;
-        let t285 = t109 * t278 + t105 * t280;
-        let t286 = t105 * t279 + t107 * t278;
-        let t287 = t46 * (t114 * t127 + t105 * t128);
+        let t252 = t65 + t71 + t80 - t92 + t93 + t242 - t243 - t245;
+        let t253 = t72 + t81 - t94 + t95 + t246 - t247 + t248;
+        let t254 = t71 + t80 - t92 + t93 + t242 - t243 - t245;
+        let t255 = t66 + q[3] + t73 - t83 - t96 + t97 - t141 + t249 - t250 + t251;
+        let t256 = t67.0 * t253 + t67.1 * t254;
+        let t257 = t65 + t71 + t80 - t92 + t93 - t167 + t242 - t243 - t245;
+        let t258 = t81 - t94 + t95 + t246 - t247 + t248;
+        let t259 = t66 + q[3] + t73 - t83 - t96 + t97 - t171 + t249 - t250 + t251;
+        let t260 = t67.0 * t68.0 * t259 - t68.1 * t258;
+        let t261 = t68.1 * t257 - t67.1 * t68.0 * t259;
+        let t262 = t67.1 * t68.0 * t258 - t67.0 * t68.0 * t257;
+        let t263 = t65 + t71 + t80 - t92 + t93 - t197 + t242 - t243 - t245;
+        let t264 = t72 + t81 - t94 + t95 - t199 + t246 - t247 + t248;
+        let t265 = t66 + q[3] + t73 - t83 - t96 + t97 - t201 + t249 - t250 + t251;
+        let t266 = t68.0 * t74.0 * t264 - t78 * t265;
+        let t267 = t68.0 * t74.0 * t263 + t76 * t265;
+        let t268 = t76 * t264 + t78 * t263;
+        let t269 = t65 + t71 + t80 - t92 + t93 - t233 + t242 - t243 - t245;
+        let t270 = t72 + t81 - t94 + t95 - t235 + t246 - t247 + t248;
+        let t271 = t66 + q[3] + t73 - t83 - t96 + t97 - t237 + t249 - t250 + t251;
+        let t272 = t88 * t271 - t90 * t270;
+        let t273 = t90 * t269 - t86 * t271;
+        let t274 = t86 * t270 - t88 * t269;
+        let t275 = t104 * t270 - t102 * t271;
+        let t276 = t104 * t269 + t100 * t271;
+        let t277 = t100 * t270 + t102 * t269;
+        let t278 = t46 * (t108 * t121.1 + t100 * t121.0);
+        let t279 = t47 * (t100 * t121.1 - t108 * t121.0);
+        let t280 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
+        let t281 = t280 * t109;
+        let t282 = t46 * (t110 * t121.1 - t102 * t121.0);
+        let t283 = t47 * (t110 * t121.0 + t102 * t121.1);
+        let t284 = t280 * t111;
+        let t285 = t46 * t122;
+        let t286 = t47 * t123;
+        let t287 = t280 * t113;
         (
             t252,
             t253,
@@ -3346,47 +3308,45 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t322,
         t323,
     ) = {
-        let t288 = t47 * (t105 * t127 - t114 * t128);
-        let t289 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t290 = t289 * t115;
-        let t291 = t46 * (t116 * t127 - t107 * t128);
-        let t292 = t47 * (t116 * t128 + t107 * t127);
-        let t293 = t289 * t117;
-        let t294 = t46 * t129;
-        let t295 = t47 * t130;
-        let t296 = t289 * t119;
-        let t297 = t65 + t73 + t83 - t96 + t97 + t124 + t287 - t288 - t290;
-        let t298 = t74 + t84 - t98 + t99 + t125 + t291 + t292 - t293;
-        let t299 = t73 + t83 - t96 + t97 + t124 + t287 - t288 - t290;
-        let t300 = t66 + q[3] + t75 - t86 - t100 + t101 + t126 - t150 + t294 + t295
-            - t296;
-        let t301 = t68 * t298 + t67 * t299;
-        let t302 = t65 + t73 + t83 - t96 + t97 + t124 - t176 + t287 - t288 - t290;
-        let t303 = t84 - t98 + t99 + t125 + t291 + t292 - t293;
-        let t304 = t66 + q[3] + t75 - t86 - t100 + t101 + t126 - t180 + t294 + t295
-            - t296;
-        let t305 = t68 * t70 * t304 - t69 * t303;
-        let t306 = t69 * t302 - t67 * t70 * t304;
-        let t307 = t67 * t70 * t303 - t68 * t70 * t302;
-        let t308 = t65 + t73 + t83 - t96 + t97 + t124 - t206 + t287 - t288 - t290;
-        let t309 = t74 + t84 - t98 + t99 + t125 - t208 + t291 + t292 - t293;
-        let t310 = t66 + q[3] + t75 - t86 - t100 + t101 + t126 - t210 + t294 + t295
-            - t296;
-        let t311 = t70 * t77 * t309 - t81 * t310;
-        let t312 = t70 * t77 * t308 + t79 * t310;
-        let t313 = t79 * t309 + t81 * t308;
-        let t314 = t65 + t73 + t83 - t96 + t97 + t124 - t242 + t287 - t288 - t290;
-        let t315 = t74 + t84 - t98 + t99 + t125 - t244 + t291 + t292 - t293;
-        let t316 = t66 + q[3] + t75 - t86 - t100 + t101 + t126 - t246 + t294 + t295
-            - t296;
-        let t317 = t92 * t316 - t94 * t315;
-        let t318 = t94 * t314 - t90 * t316;
-        let t319 = t90 * t315 - t92 * t314;
-        let t320 = t109 * t315 - t107 * t316;
-        let t321 = t109 * t314 + t105 * t316;
-        let t322 = t105 * t315 + t107 * t314;
-        let t323 = t65 + t73 + t83 - t96 + t97 + t124 + t287 - t288 - t290
-            - ((t65 + t73 + t83 - t96 + t97 + t124));
+        let t288 = t65 + t71 + t80 - t92 + t93 + t118 + t278 - t279 - t281;
+        let t289 = t72 + t81 - t94 + t95 + t119 + t282 + t283 - t284;
+        let t290 = t71 + t80 - t92 + t93 + t118 + t278 - t279 - t281;
+        let t291 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t141 + t285 + t286 - t287;
+        let t292 = t67.0 * t289 + t67.1 * t290;
+        let t293 = t65 + t71 + t80 - t92 + t93 + t118 - t167 + t278 - t279 - t281;
+        let t294 = t81 - t94 + t95 + t119 + t282 + t283 - t284;
+        let t295 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t171 + t285 + t286 - t287;
+        let t296 = t67.0 * t68.0 * t295 - t68.1 * t294;
+        let t297 = t68.1 * t293 - t67.1 * t68.0 * t295;
+        let t298 = t67.1 * t68.0 * t294 - t67.0 * t68.0 * t293;
+        let t299 = t65 + t71 + t80 - t92 + t93 + t118 - t197 + t278 - t279 - t281;
+        let t300 = t72 + t81 - t94 + t95 + t119 - t199 + t282 + t283 - t284;
+        let t301 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t201 + t285 + t286 - t287;
+        let t302 = t68.0 * t74.0 * t300 - t78 * t301;
+        let t303 = t68.0 * t74.0 * t299 + t76 * t301;
+        let t304 = t76 * t300 + t78 * t299;
+        let t305 = t65 + t71 + t80 - t92 + t93 + t118 - t233 + t278 - t279 - t281;
+        let t306 = t72 + t81 - t94 + t95 + t119 - t235 + t282 + t283 - t284;
+        let t307 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t237 + t285 + t286 - t287;
+        let t308 = t88 * t307 - t90 * t306;
+        let t309 = t90 * t305 - t86 * t307;
+        let t310 = t86 * t306 - t88 * t305;
+        let t311 = t104 * t306 - t102 * t307;
+        let t312 = t104 * t305 + t100 * t307;
+        let t313 = t100 * t306 + t102 * t305;
+        let t314 = t65 + t71 + t80 - t92 + t93 + t118 + t278 - t279 - t281
+            - ((t65 + t71 + t80 - t92 + t93 + t118));
+        let t315 = t72 + t81 - t94 + t95 + t119 + t282 + t283 - t284
+            - ((t72 + t81 - t94 + t95 + t119));
+        let t316 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 + t285 + t286 - t287
+            - ((t66 + q[3] + t73 - t83 - t96 + t97 + t120));
+        let t317 = t113 * t315 - t111 * t316;
+        let t318 = t109 * t316 - t113 * t314;
+        let t319 = t111 * t314 - t109 * t315;
+        let t320 = t55 * t131.1 - t130;
+        let t321 = nalgebra::convert::<f64, T>(0.01_f64);
+        let t322 = t58 * t131.1 * t135.1;
+        let t323 = t59 * t131.1 * t135.0;
         (
             t288,
             t289,
@@ -3464,44 +3424,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t358,
         t359,
     ) = {
-        let t324 = t74 + t84 - t98 + t99 + t125 + t291 + t292 - t293
-            - ((t74 + t84 - t98 + t99 + t125));
-        let t325 = t66 + q[3] + t75 - t86 - t100 + t101 + t126 + t294 + t295 - t296
-            - ((t66 + q[3] + t75 - t86 - t100 + t101 + t126));
-        let t326 = t119 * t324 - t117 * t325;
-        let t327 = t115 * t325 - t119 * t323;
-        let t328 = t117 * t323 - t115 * t324;
-        let t329 = t55 * t138 - t137;
-        let t330 = nalgebra::convert::<f64, T>(0.01_f64);
-        let t331 = t58 * t138 * t143;
-        let t332 = t59 * t138 * t144;
-        let t333 = t58 * t139 * t143;
-        let t334 = t59 * t139 * t144;
-        let t335 = t333 + t334;
-        let t336 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t337 = t141 - t137 + t331 + t332;
-        let t338 = t140 * t139 + t333 + t334;
-        let t339 = t141 + t331 + t332;
-        let t340 = t141 - t137 + t331 + t332 - ((t141 - t137));
-        let t341 = t142 + q[3] - t336 * t144 + t59 * t143 - ((t142 + q[3]));
-        let t342 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t343 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t344 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t345 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t346 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t347 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t348 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t349 = nalgebra::convert::<f64, T>(0.0078_f64);
-        let t350 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t351 = nalgebra::convert::<f64, T>(0.0023_f64);
-        let t352 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t353 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t354 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t355 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t356 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t357 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t358 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t359 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
+        let t324 = t58 * t131.0 * t135.1;
+        let t325 = t59 * t131.0 * t135.0;
+        let t326 = t324 + t325;
+        let t327 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
+        let t328 = t133 - t130 + t322 + t323;
+        let t329 = t132 * t131.0 + t324 + t325;
+        let t330 = t133 + t322 + t323;
+        let t331 = t133 - t130 + t322 + t323 - ((t133 - t130));
+        let t332 = t134 + q[3] - t327 * t135.0 + t59 * t135.1 - ((t134 + q[3]));
+        let t333 = nalgebra::convert::<f64, T>(0.0079_f64);
+        let t334 = nalgebra::convert::<f64, T>(0.0001_f64);
+        let t335 = nalgebra::convert::<f64, T>(0.0007_f64);
+        let t336 = nalgebra::convert::<f64, T>(0.0048_f64);
+        let t337 = nalgebra::convert::<f64, T>(0.0114_f64);
+        let t338 = nalgebra::convert::<f64, T>(0.0013_f64);
+        let t339 = nalgebra::convert::<f64, T>(0.0086_f64);
+        let t340 = nalgebra::convert::<f64, T>(0.0078_f64);
+        let t341 = nalgebra::convert::<f64, T>(0.0196_f64);
+        let t342 = nalgebra::convert::<f64, T>(0.0023_f64);
+        let t343 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t344 = nalgebra::convert::<f64, T>(0.0355_f64);
+        let t345 = nalgebra::convert::<f64, T>(0.0003_f64);
+        let t346 = nalgebra::convert::<f64, T>(0.0049_f64);
+        let t347 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
+        let t348 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
+        let t349 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
+        let t350 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
+        let t351 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
+        let t352 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
+        let t353 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
+        let t354 = crate::trig::sin_cos(q[2]);
+        let t355 = nalgebra::convert::<f64, T>(0.0259_f64);
+        let t356 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t357 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t358 = (t2 * qd[4] * t67.1 - t32 * qd[4] * t67.0);
+        let t359 = t358 + qd[2] * t140;
         (
             t324,
             t325,
@@ -3579,45 +3537,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t394,
         t395,
     ) = {
-        let t360 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t361 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t362 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t363 = q[2].cos();
-        let t364 = q[2].sin();
-        let t365 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t366 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t367 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t368 = (t2 * qd[4] * t67 - t32 * qd[4] * t68);
-        let t369 = t368 + qd[2] * t149;
-        let t370 = nalgebra::convert::<f64, T>(0.0039_f64) * qd[4] * t68
-            + t32 * qd[4] * t67 + qd[2] * t148;
-        let t371 = t368 + qd[2] * t147;
-        let t372 = t1 * t370;
-        let t373 = t148 * t369;
-        let t374 = t149 * t370;
-        let t375 = t147 * t370;
-        let t376 = t148 * t371;
-        let t377 = t158 * qd[4] * t68 * t69;
-        let t378 = t158 * qd[5] * t67 * t70;
-        let t379 = t6 * qd[4] * t68 * t70;
-        let t380 = t152 * qd[5] * t67 * t69;
-        let t381 = t154 * qd[4] * t67;
-        let t382 = t158 * qd[5] * t68 * t70 - t5 * qd[4] * t67 * t69
-            + t152 * qd[4] * t67 * t70 + t152 * qd[5] * t68 * t69 - t154 * qd[4] * t68;
-        let t383 = t382;
-        let t384 = t383 + qd[2] * t159;
-        let t385 = t377 + t378 - t379 + t380 - t381 - qd[2] * t157;
-        let t386 = t383 + qd[2] * t156;
-        let t387 = t158 * qd[5] * t69;
-        let t388 = t387 - t6 * qd[5] * t70;
-        let t389 = qd[4] * t68 * t156 - qd[4] * t67 * t157 - t68 * t382
-            - t67 * (t377 + t378 - t379 + t380 - t381);
-        let t390 = t67 * t388 - qd[4] * t68 * t160 - qd[2] * t68 * t160;
-        let t391 = qd[4] * t67 * t160 + t68 * t388 + qd[2] * t67 * t160;
-        let t392 = t4 * t385;
-        let t393 = t157 * t384;
-        let t394 = t159 * t385;
-        let t395 = t156 * t385;
+        let t360 = nalgebra::convert::<f64, T>(0.0039_f64) * qd[4] * t67.0
+            + t32 * qd[4] * t67.1 + qd[2] * t139;
+        let t361 = t358 + qd[2] * t138;
+        let t362 = t1 * t360;
+        let t363 = t139 * t359;
+        let t364 = t140 * t360;
+        let t365 = t138 * t360;
+        let t366 = t139 * t361;
+        let t367 = t149 * qd[4] * t67.0 * t68.1;
+        let t368 = t149 * qd[5] * t67.1 * t68.0;
+        let t369 = t6 * qd[4] * t67.0 * t68.0;
+        let t370 = t143 * qd[5] * t67.1 * t68.1;
+        let t371 = t145 * qd[4] * t67.1;
+        let t372 = t149 * qd[5] * t67.0 * t68.0 - t5 * qd[4] * t67.1 * t68.1
+            + t143 * qd[4] * t67.1 * t68.0 + t143 * qd[5] * t67.0 * t68.1
+            - t145 * qd[4] * t67.0;
+        let t373 = t372;
+        let t374 = t373 + qd[2] * t150;
+        let t375 = t367 + t368 - t369 + t370 - t371 - qd[2] * t148;
+        let t376 = t373 + qd[2] * t147;
+        let t377 = t149 * qd[5] * t68.1;
+        let t378 = t377 - t6 * qd[5] * t68.0;
+        let t379 = qd[4] * t67.0 * t147 - qd[4] * t67.1 * t148 - t67.0 * t372
+            - t67.1 * (t367 + t368 - t369 + t370 - t371);
+        let t380 = t67.1 * t378 - qd[4] * t67.0 * t151 - qd[2] * t67.0 * t151;
+        let t381 = qd[4] * t67.1 * t151 + t67.0 * t378 + qd[2] * t67.1 * t151;
+        let t382 = t4 * t375;
+        let t383 = t148 * t374;
+        let t384 = t150 * t375;
+        let t385 = t147 * t375;
+        let t386 = t67.0 * t151 * t375;
+        let t387 = t148 * t376;
+        let t388 = t148 * t380;
+        let t389 = qd[2] * t68.0 + qd[4] * t68.0;
+        let t390 = qd[2] * t68.1 + qd[4] * t68.1;
+        let t391 = t5 * t390;
+        let t392 = t10 * qd[5];
+        let t393 = t8 * t389;
+        let t394 = t149 * qd[5];
+        let t395 = t8 * t390;
         (
             t360,
             t361,
@@ -3695,76 +3654,81 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t430,
         t431,
     ) = {
-        let t396 = t68 * t160 * t385;
-        let t397 = t157 * t386;
-        let t398 = t157 * t390;
-        let t399 = qd[2] * t70 + qd[4] * t70;
-        let t400 = qd[2] * t69 + qd[4] * t69;
-        let t401 = t5 * t400;
-        let t402 = t10 * qd[5];
-        let t403 = t8 * t399;
-        let t404 = t158 * qd[5];
-        let t405 = t8 * t400;
-        let t406 = t5 * qd[5];
-        let t407 = t344 * t399;
-        let t408 = t343 * t400;
-        let t409 = t10 * t399;
-        let t410 = t342 * qd[5];
-        let t411 = t7 * t400;
-        let t412 = t158 * t399;
-        let t413 = t9 * qd[5];
-        let t414 = t344 * t400;
-        let t415 = nalgebra::convert::<f64, T>(0.0281_f64) * t399;
-        let t416 = t365 * t400;
-        let t417 = t343 * qd[5];
-        let t418 = t11 * t399;
-        let t419 = nalgebra::convert::<f64, T>(0.0002_f64);
-        let t420 = t343 * qd[5] * t69;
-        let t421 = t10 * qd[5] * t70;
-        let t422 = t70
-            * (t402 + t416
-                + t367
-                    * (t402 - ((t402 + t416))
-                        + nalgebra::convert::<f64, T>(0.0062_f64) * t399
-                        - nalgebra::convert::<f64, T>(0.0202_f64) * t400));
-        let t423 = t69
-            * (t367
-                * ((t417 + t418) - ((t401 - t7 * t399 + t8 * qd[5])) - t158 * t400
-                    - t9 * t399) - t417 - t418);
-        let t424 = t70
-            * (t342 * qd[5] * t69 + t5 * qd[5] * t70
-                + t70 * (t408 - t406 + t367 * (t404 - t405 - ((t408 - t406))))
-                + t69
-                    * (t367
-                        * ((t403 + t410) - t403
+        let t396 = t5 * qd[5];
+        let t397 = t335 * t389;
+        let t398 = t334 * t390;
+        let t399 = t10 * t389;
+        let t400 = t333 * qd[5];
+        let t401 = t7 * t390;
+        let t402 = t149 * t389;
+        let t403 = t9 * qd[5];
+        let t404 = t335 * t390;
+        let t405 = nalgebra::convert::<f64, T>(0.0281_f64) * t389;
+        let t406 = t355 * t390;
+        let t407 = t334 * qd[5];
+        let t408 = t11 * t389;
+        let t409 = nalgebra::convert::<f64, T>(0.0002_f64);
+        let t410 = t334 * qd[5] * t68.1;
+        let t411 = t10 * qd[5] * t68.0;
+        let t412 = t68.0
+            * (t392 + t406
+                + t357
+                    * (t392 - ((t392 + t406))
+                        + nalgebra::convert::<f64, T>(0.0062_f64) * t389
+                        - nalgebra::convert::<f64, T>(0.0202_f64) * t390));
+        let t413 = t68.1
+            * (t357
+                * ((t407 + t408) - ((t391 - t7 * t389 + t8 * qd[5])) - t149 * t390
+                    - t9 * t389) - t407 - t408);
+        let t414 = t68.0
+            * (t333 * qd[5] * t68.1 + t5 * qd[5] * t68.0
+                + t68.0 * (t398 - t396 + t357 * (t394 - t395 - ((t398 - t396))))
+                + t68.1
+                    * (t357
+                        * ((t393 + t400) - t393
                             - nalgebra::convert::<f64, T>(0.0022000000000000006_f64)
-                                * qd[5] - nalgebra::convert::<f64, T>(0.0014_f64) * t400)
-                        - t403 - t410));
-        let t425 = t69
-            * (t387 + t9 * qd[5] * t70
-                - t70
-                    * (t413 + t414
-                        + t367
-                            * (t7 * qd[5] - ((t11 * qd[5] - t403 - t10 * t400))
-                                + t343 * t399 - ((t413 + t414))))
-                - t69 * (t404 - t409 + t367 * (t407 - t406 - ((t404 - t409)))));
-        let t426 = t70
-            * (t367
-                * ((t411 + t412) - ((t5 * t399 - t9 * t400 + t402)) - t344 * qd[5]
-                    - t11 * t400) - t411 - t412);
-        let t427 = t69
-            * (t401 + t415
-                + t367
-                    * (t401 - ((t401 + t415)) + t419 * qd[5]
-                        + nalgebra::convert::<f64, T>(0.018_f64) * t399));
-        let t428 = qd[4] * t68 * t69 * t76 + qd[5] * t67 * t70 * t76
-            + qd[6] * t67 * t69 * t77 + qd[4] * t67 * t77 + qd[6] * t68 * t76;
-        let t429 = qd[4] * t68 * t69 * t77 + qd[5] * t67 * t70 * t77
-            - qd[6] * t67 * t69 * t76 - qd[4] * t67 * t76 + qd[6] * t68 * t77;
-        let t430 = qd[4] * t67 * t69 * t76 - qd[5] * t68 * t70 * t76
-            - qd[6] * t68 * t69 * t77 - qd[4] * t68 * t77 + qd[6] * t67 * t76;
-        let t431 = qd[5] * t68 * t70 * t77 - qd[4] * t67 * t69 * t77
-            - qd[6] * t68 * t69 * t76 - qd[4] * t68 * t76 - qd[6] * t67 * t77;
+                                * qd[5] - nalgebra::convert::<f64, T>(0.0014_f64) * t390)
+                        - t393 - t400));
+        let t415 = t68.1
+            * (t377 + t9 * qd[5] * t68.0
+                - t68.0
+                    * (t403 + t404
+                        + t357
+                            * (t7 * qd[5] - ((t11 * qd[5] - t393 - t10 * t390))
+                                + t334 * t389 - ((t403 + t404))))
+                - t68.1 * (t394 - t399 + t357 * (t397 - t396 - ((t394 - t399)))));
+        let t416 = t68.0
+            * (t357
+                * ((t401 + t402) - ((t5 * t389 - t9 * t390 + t392)) - t335 * qd[5]
+                    - t11 * t390) - t401 - t402);
+        let t417 = t68.1
+            * (t391 + t405
+                + t357
+                    * (t391 - ((t391 + t405)) + t409 * qd[5]
+                        + nalgebra::convert::<f64, T>(0.018_f64) * t389));
+        let t418 = qd[4] * t67.0 * t68.1 * t74.1 + qd[5] * t67.1 * t68.0 * t74.1
+            + qd[6] * t67.1 * t68.1 * t74.0 + qd[4] * t67.1 * t74.0
+            + qd[6] * t67.0 * t74.1;
+        let t419 = qd[4] * t67.0 * t68.1 * t74.0 + qd[5] * t67.1 * t68.0 * t74.0
+            - qd[6] * t67.1 * t68.1 * t74.1 - qd[4] * t67.1 * t74.1
+            + qd[6] * t67.0 * t74.0;
+        let t420 = qd[4] * t67.1 * t68.1 * t74.1 - qd[5] * t67.0 * t68.0 * t74.1
+            - qd[6] * t67.0 * t68.1 * t74.0 - qd[4] * t67.0 * t74.0
+            + qd[6] * t67.1 * t74.1;
+        let t421 = qd[5] * t67.0 * t68.0 * t74.0 - qd[4] * t67.1 * t68.1 * t74.0
+            - qd[6] * t67.0 * t68.1 * t74.1 - qd[4] * t67.0 * t74.1
+            - qd[6] * t67.1 * t74.0;
+        let t422 = t13 * t418;
+        let t423 = t14 * t419;
+        let t424 = t13 * t420;
+        let t425 = t14 * t421;
+        let t426 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t427 = t426 * qd[4] * t67.0 * t68.0;
+        let t428 = t159 * qd[5] * t67.1 * t68.1;
+        let t429 = t424 + t425 + t159 * qd[4] * t67.1 * t68.0
+            + t159 * qd[5] * t67.0 * t68.1;
+        let t430 = t429;
+        let t431 = t430 + qd[2] * t161;
         (
             t396,
             t397,
@@ -3842,46 +3806,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t466,
         t467,
     ) = {
-        let t432 = t13 * t428;
-        let t433 = t14 * t429;
-        let t434 = t13 * t430;
-        let t435 = t14 * t431;
-        let t436 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t437 = t436 * qd[4] * t68 * t70;
-        let t438 = t168 * qd[5] * t67 * t69;
-        let t439 = t434 + t435 + t168 * qd[4] * t67 * t70 + t168 * qd[5] * t68 * t69;
-        let t440 = t439;
-        let t441 = t440 + qd[2] * t170;
-        let t442 = t433 - t432 - t437 + t438 - qd[2] * t171;
-        let t443 = t440 + qd[2] * t173;
-        let t444 = t165 * qd[5] * t69 * t76;
-        let t445 = t13 * qd[6] * t70 * t77;
-        let t446 = t14 * qd[5] * t69 * t77;
-        let t447 = t14 * qd[6] * t70 * t76;
-        let t448 = t436 * qd[5] * t70;
-        let t449 = t445 - t444 + t446 + t447 - t448;
-        let t450 = qd[4] * t68 * t173 - qd[4] * t67 * t171 - t68 * t439
-            - t67 * (t433 - t432 - t437 + t438);
-        let t451 = t67 * t449 - qd[4] * t68 * t174 - qd[2] * t68 * t174;
-        let t452 = qd[4] * t67 * t174 + t68 * t449 + qd[2] * t67 * t174;
-        let t453 = t71 * qd[4] * t68 * t70;
-        let t454 = t72 * qd[5] * t67 * t69;
-        let t455 = t71 * qd[5] * t70;
-        let t456 = (t454 - t453);
-        let t457 = t433 - t432 - t437 + t438 - t456;
-        let t458 = t434 + t435 - t178 * qd[4] * t67 * t70 - t178 * qd[5] * t68 * t69;
-        let t459 = (qd[3] - t455);
-        let t460 = qd[3] - t444 + t445 + t446 + t447 - t448 - t459;
-        let t461 = qd[5] * t67 * t69 * t179 - qd[4] * t68 * t70 * t179 + t67 * t70 * t458
-            - qd[4] * t67 * t70 * t177 - qd[5] * t68 * t69 * t177 - t68 * t70 * t457;
-        let t462 = qd[4] * t67 * t70 * t181 + qd[5] * t68 * t69 * t181 + t68 * t70 * t460
-            + qd[5] * t70 * t179 - t69 * t458 - qd[2] * t183;
-        let t463 = t69 * t457 - qd[5] * t70 * t177 + qd[4] * t68 * t70 * t181
-            - qd[5] * t67 * t69 * t181 - t67 * t70 * t460 + qd[2] * t182;
-        let t464 = t12 * t442;
-        let t465 = t171 * t441;
-        let t466 = t170 * t442;
-        let t467 = t173 * t442;
+        let t432 = t423 - t422 - t427 + t428 - qd[2] * t162;
+        let t433 = t430 + qd[2] * t164;
+        let t434 = t156 * qd[5] * t68.1 * t74.1;
+        let t435 = t13 * qd[6] * t68.0 * t74.0;
+        let t436 = t14 * qd[5] * t68.1 * t74.0;
+        let t437 = t14 * qd[6] * t68.0 * t74.1;
+        let t438 = t426 * qd[5] * t68.0;
+        let t439 = t435 - t434 + t436 + t437 - t438;
+        let t440 = qd[4] * t67.0 * t164 - qd[4] * t67.1 * t162 - t67.0 * t429
+            - t67.1 * (t423 - t422 - t427 + t428);
+        let t441 = t67.1 * t439 - qd[4] * t67.0 * t165 - qd[2] * t67.0 * t165;
+        let t442 = qd[4] * t67.1 * t165 + t67.0 * t439 + qd[2] * t67.1 * t165;
+        let t443 = t69 * qd[4] * t67.0 * t68.0;
+        let t444 = t70 * qd[5] * t67.1 * t68.1;
+        let t445 = t69 * qd[5] * t68.0;
+        let t446 = (t444 - t443);
+        let t447 = t423 - t422 - t427 + t428 - t446;
+        let t448 = t424 + t425 - t169 * qd[4] * t67.1 * t68.0
+            - t169 * qd[5] * t67.0 * t68.1;
+        let t449 = (qd[3] - t445);
+        let t450 = qd[3] - t434 + t435 + t436 + t437 - t438 - t449;
+        let t451 = qd[5] * t67.1 * t68.1 * t170 - qd[4] * t67.0 * t68.0 * t170
+            + t67.1 * t68.0 * t448 - qd[4] * t67.1 * t68.0 * t168
+            - qd[5] * t67.0 * t68.1 * t168 - t67.0 * t68.0 * t447;
+        let t452 = qd[4] * t67.1 * t68.0 * t172 + qd[5] * t67.0 * t68.1 * t172
+            + t67.0 * t68.0 * t450 + qd[5] * t68.0 * t170 - t68.1 * t448 - qd[2] * t174;
+        let t453 = t68.1 * t447 - qd[5] * t68.0 * t168 + qd[4] * t67.0 * t68.0 * t172
+            - qd[5] * t67.1 * t68.1 * t172 - t67.1 * t68.0 * t450 + qd[2] * t173;
+        let t454 = t12 * t432;
+        let t455 = t162 * t431;
+        let t456 = t161 * t432;
+        let t457 = t164 * t432;
+        let t458 = t67.0 * t165 * t432;
+        let t459 = t174 * t432;
+        let t460 = t162 * t433;
+        let t461 = t162 * t441;
+        let t462 = t162 * t452;
+        let t463 = qd[5] * t74.0 - qd[2] * t68.0 * t74.1 - qd[4] * t68.0 * t74.1;
+        let t464 = qd[2] * t68.0 * t74.0 + qd[4] * t68.0 * t74.0 + qd[5] * t74.1;
+        let t465 = qd[6] + qd[2] * t68.1 + qd[4] * t68.1;
+        let t466 = t16 * t464;
+        let t467 = t19 * t465;
         (
             t432,
             t433,
@@ -3959,56 +3925,59 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t502,
         t503,
     ) = {
-        let t468 = t68 * t174 * t442;
-        let t469 = t183 * t442;
-        let t470 = t171 * t443;
-        let t471 = t171 * t451;
-        let t472 = t171 * t462;
-        let t473 = qd[5] * t77 - qd[2] * t70 * t76 - qd[4] * t70 * t76;
-        let t474 = qd[2] * t70 * t77 + qd[4] * t70 * t77 + qd[5] * t76;
-        let t475 = qd[6] + qd[2] * t69 + qd[4] * t69;
-        let t476 = t16 * t474;
-        let t477 = t19 * t475;
-        let t478 = t17 * t473;
-        let t479 = t345 * t475;
-        let t480 = t17 * t474;
-        let t481 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t482 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t483 = t16 * t475;
-        let t484 = t482 * t473;
-        let t485 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t486 = t346 * t474;
-        let t487 = t19 * t473;
-        let t488 = nalgebra::convert::<f64, T>(0.0372_f64) * t475;
-        let t489 = t15 * t474;
-        let t490 = t345 * t473;
-        let t491 = t18 * t475;
-        let t492 = t482 * t474;
-        let t493 = t481 * t473;
-        let t494 = t485 * t474;
-        let t495 = t346 * t475;
-        let t496 = t20 * t473;
-        let t497 = t486 - t483 + t367 * (t479 - t480 - ((t486 - t483)));
-        let t498 = t367
-            * ((t478 + t488) - t478 - nalgebra::convert::<f64, T>(0.0256_f64) * t474
-                - nalgebra::convert::<f64, T>(0.0253_f64) * t475) - t478 - t488;
-        let t499 = t489 + t490
-            + t367
-                * (t482 * t475 - ((t18 * t474 - t16 * t473 - t477)) + t20 * t474
-                    - ((t489 + t490)));
-        let t500 = t491 + t492
-            + t367
-                * (t15 * t475 - ((t20 * t475 - t478 - t19 * t474)) + t346 * t473
-                    - ((t491 + t492)));
-        let t501 = t479 - t487 + t367 * (t484 - t483 - ((t479 - t487)));
-        let t502 = t367
-            * ((t476 + t493) - t476
-                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t473
-                - nalgebra::convert::<f64, T>(0.0228_f64) * t475) - t476 - t493;
-        let t503 = t367
-            * ((t477 + t494) - t477 - nalgebra::convert::<f64, T>(0.0096_f64) * t473
-                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t474) - t477
-            - t494;
+        let t468 = t17 * t463;
+        let t469 = t336 * t465;
+        let t470 = t17 * t464;
+        let t471 = nalgebra::convert::<f64, T>(0.0361_f64);
+        let t472 = nalgebra::convert::<f64, T>(0.0128_f64);
+        let t473 = t16 * t465;
+        let t474 = t472 * t463;
+        let t475 = nalgebra::convert::<f64, T>(0.0108_f64);
+        let t476 = t337 * t464;
+        let t477 = t19 * t463;
+        let t478 = nalgebra::convert::<f64, T>(0.0372_f64) * t465;
+        let t479 = t15 * t464;
+        let t480 = t336 * t463;
+        let t481 = t18 * t465;
+        let t482 = t472 * t464;
+        let t483 = t471 * t463;
+        let t484 = t475 * t464;
+        let t485 = t337 * t465;
+        let t486 = t20 * t463;
+        let t487 = t476 - t473 + t357 * (t469 - t470 - ((t476 - t473)));
+        let t488 = t357
+            * ((t468 + t478) - t468 - nalgebra::convert::<f64, T>(0.0256_f64) * t464
+                - nalgebra::convert::<f64, T>(0.0253_f64) * t465) - t468 - t478;
+        let t489 = t479 + t480
+            + t357
+                * (t472 * t465 - ((t18 * t464 - t16 * t463 - t467)) + t20 * t464
+                    - ((t479 + t480)));
+        let t490 = t481 + t482
+            + t357
+                * (t15 * t465 - ((t20 * t465 - t468 - t19 * t464)) + t337 * t463
+                    - ((t481 + t482)));
+        let t491 = t469 - t477 + t357 * (t474 - t473 - ((t469 - t477)));
+        let t492 = t357
+            * ((t466 + t483) - t466
+                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t463
+                - nalgebra::convert::<f64, T>(0.0228_f64) * t465) - t466 - t483;
+        let t493 = t357
+            * ((t467 + t484) - t467 - nalgebra::convert::<f64, T>(0.0096_f64) * t463
+                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t464) - t467
+            - t484;
+        let t494 = t485 + t486
+            + t357
+                * (t336 * t464 - ((t15 * t463 - t466 - t17 * t465)) + t18 * t463
+                    - ((t485 + t486)));
+        let t495 = t357 * (t476 - t477 - ((t474 - t470)));
+        let t496 = qd[6] * t68.0 * t74.0 - qd[5] * t68.1 * t74.1;
+        let t497 = qd[5] * t68.1 * t74.0 + qd[6] * t68.0 * t74.1;
+        let t498 = t17 * t496;
+        let t499 = t19 * t497;
+        let t500 = t475 * qd[5] * t68.0;
+        let t501 = t68.0 * t74.1 * t493;
+        let t502 = t68.0 * t74.0 * t494;
+        let t503 = t68.1 * (t474 - t470 + t495);
         (
             t468,
             t469,
@@ -4086,51 +4055,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t538,
         t539,
     ) = {
-        let t504 = t495 + t496
-            + t367
-                * (t345 * t474 - ((t15 * t473 - t476 - t17 * t475)) + t18 * t473
-                    - ((t495 + t496)));
-        let t505 = t367 * (t486 - t487 - ((t484 - t480)));
-        let t506 = qd[6] * t70 * t77 - qd[5] * t69 * t76;
-        let t507 = qd[5] * t69 * t77 + qd[6] * t70 * t76;
-        let t508 = t17 * t506;
-        let t509 = t19 * t507;
-        let t510 = t485 * qd[5] * t70;
-        let t511 = t70 * t76 * t503;
-        let t512 = t70 * t77 * t504;
-        let t513 = t69 * (t484 - t480 + t505);
-        let t514 = t15 * t506 - t16 * t507 + t346 * qd[5] * t70 - t70 * t76 * t497
-            + t70 * t77 * t498 + t69 * t499;
-        let t515 = t18 * t507 - t16 * t506 + t482 * qd[5] * t70 - t70 * t76 * t500
-            + t70 * t77 * t501 + t69 * t502;
-        let t516 = t70 * t76 * t514;
-        let t517 = t70 * t77 * t515;
-        let t518 = t69 * (t512 - t508 - t509 - t510 - t511 + t513);
-        let t519 = t77 * t514;
-        let t520 = t76 * t515;
-        let t521 = t17 * qd[6] * t76;
-        let t522 = t482 * qd[6] * t77;
-        let t523 = t77 * t503;
-        let t524 = t76 * t504;
-        let t525 = t15 * qd[6] * t76 + t345 * qd[6] * t77 + t77 * t497 + t76 * t498;
-        let t526 = t77 * t500 - t16 * qd[6] * t76 - t481 * qd[6] * t77 + t76 * t501;
-        let t527 = t70 * t76 * t525;
-        let t528 = t70 * t77 * t526;
-        let t529 = t69 * (t522 - t521 + t523 + t524);
-        let t530 = t70 * t76 * t499;
-        let t531 = t70 * t77 * t502;
-        let t532 = t72 * qd[4] * t67 * t70;
-        let t533 = t72 * qd[5] * t68 * t69;
-        let t534 = t82 * t428;
-        let t535 = t82 * t430;
-        let t536 = qd[5] * t67 * t69 * t88 - t87 * t428 - qd[7] * t78 * t88
-            - qd[4] * t68 * t70 * t88 + qd[7] * t67 * t70 * t87;
-        let t537 = t88 * t428 - qd[7] * t78 * t87 - qd[4] * t68 * t70 * t87
-            + qd[5] * t67 * t69 * t87 - qd[7] * t67 * t70 * t88;
-        let t538 = t87 * t430 - qd[7] * t80 * t88 + qd[4] * t67 * t70 * t88
-            + qd[5] * t68 * t69 * t88 + qd[7] * t68 * t70 * t87;
-        let t539 = qd[4] * t67 * t70 * t87 - t88 * t430 - qd[7] * t80 * t87
-            + qd[5] * t68 * t69 * t87 - qd[7] * t68 * t70 * t88;
+        let t504 = t15 * t496 - t16 * t497 + t337 * qd[5] * t68.0 - t68.0 * t74.1 * t487
+            + t68.0 * t74.0 * t488 + t68.1 * t489;
+        let t505 = t18 * t497 - t16 * t496 + t472 * qd[5] * t68.0 - t68.0 * t74.1 * t490
+            + t68.0 * t74.0 * t491 + t68.1 * t492;
+        let t506 = t68.0 * t74.1 * t504;
+        let t507 = t68.0 * t74.0 * t505;
+        let t508 = t68.1 * (t502 - t498 - t499 - t500 - t501 + t503);
+        let t509 = t74.0 * t504;
+        let t510 = t74.1 * t505;
+        let t511 = t17 * qd[6] * t74.1;
+        let t512 = t472 * qd[6] * t74.0;
+        let t513 = t74.0 * t493;
+        let t514 = t74.1 * t494;
+        let t515 = t15 * qd[6] * t74.1 + t336 * qd[6] * t74.0 + t74.0 * t487
+            + t74.1 * t488;
+        let t516 = t74.0 * t490 - t16 * qd[6] * t74.1 - t471 * qd[6] * t74.0
+            + t74.1 * t491;
+        let t517 = t68.0 * t74.1 * t515;
+        let t518 = t68.0 * t74.0 * t516;
+        let t519 = t68.1 * (t512 - t511 + t513 + t514);
+        let t520 = t68.0 * t74.1 * t489;
+        let t521 = t68.0 * t74.0 * t492;
+        let t522 = t70 * qd[4] * t67.1 * t68.0;
+        let t523 = t70 * qd[5] * t67.0 * t68.1;
+        let t524 = t79 * t418;
+        let t525 = t79 * t420;
+        let t526 = qd[5] * t67.1 * t68.1 * t84.0 - t84.1 * t418 - qd[7] * t75 * t84.0
+            - qd[4] * t67.0 * t68.0 * t84.0 + qd[7] * t67.1 * t68.0 * t84.1;
+        let t527 = t84.0 * t418 - qd[7] * t75 * t84.1 - qd[4] * t67.0 * t68.0 * t84.1
+            + qd[5] * t67.1 * t68.1 * t84.1 - qd[7] * t67.1 * t68.0 * t84.0;
+        let t528 = t84.1 * t420 - qd[7] * t77 * t84.0 + qd[4] * t67.1 * t68.0 * t84.0
+            + qd[5] * t67.0 * t68.1 * t84.0 + qd[7] * t67.0 * t68.0 * t84.1;
+        let t529 = qd[4] * t67.1 * t68.0 * t84.1 - t84.0 * t420 - qd[7] * t77 * t84.1
+            + qd[5] * t67.0 * t68.1 * t84.1 - qd[7] * t67.0 * t68.0 * t84.0;
+        let t530 = t22 * t526;
+        let t531 = t23 * t527;
+        let t532 = t178 * t419;
+        let t533 = t22 * t528;
+        let t534 = t23 * t529;
+        let t535 = t178 * t421;
+        let t536 = t522 + t523 + t525 - t533 + t534 - t535;
+        let t537 = t536;
+        let t538 = t537 + qd[2] * t186;
+        let t539 = t444 - t443 - t524 - t530 + t531 - t532 - qd[2] * t187;
         (
             t504,
             t505,
@@ -4208,48 +4176,54 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t574,
         t575,
     ) = {
-        let t540 = t22 * t536;
-        let t541 = t23 * t537;
-        let t542 = t187 * t429;
-        let t543 = t22 * t538;
-        let t544 = t23 * t539;
-        let t545 = t187 * t431;
-        let t546 = t532 + t533 + t535 - t543 + t544 - t545;
-        let t547 = t546;
-        let t548 = t547 + qd[2] * t195;
-        let t549 = t454 - t453 - t534 - t540 + t541 - t542 - qd[2] * t196;
-        let t550 = t547 + qd[2] * t197;
-        let t551 = t85 * qd[5] * t69 * t76;
-        let t552 = t82 * qd[6] * t70 * t77;
-        let t553 = qd[6] * t70 * t77 * t87 - qd[5] * t69 * t76 * t87
-            + qd[7] * t70 * t76 * t88 - qd[5] * t70 * t88 + qd[7] * t69 * t87;
-        let t554 = qd[5] * t69 * t76 * t88 - qd[6] * t70 * t77 * t88
-            + qd[7] * t70 * t76 * t87 - qd[5] * t70 * t87 - qd[7] * t69 * t88;
-        let t555 = t22 * t553;
-        let t556 = t23 * t554;
-        let t557 = t187 * qd[5] * t69 * t77;
-        let t558 = t187 * qd[6] * t70 * t76;
-        let t559 = t552 - t455 - t551 - t555 + t556 - t557 - t558;
-        let t560 = qd[4] * t68 * t197 - qd[4] * t67 * t196 - t68 * t546
-            - t67 * (t454 - t453 - t534 - t540 + t541 - t542);
-        let t561 = t67 * t559 - qd[4] * t68 * t198 - qd[2] * t68 * t198;
-        let t562 = qd[4] * t67 * t198 + t68 * t559 + qd[2] * t67 * t198;
-        let t563 = t454 - t453 - t456 - t534 - t540 + t541 - t542;
-        let t564 = t535 - t543 + t544 - t545;
-        let t565 = qd[3] - t455 - t459 - t551 + t552 - t555 + t556 - t557 - t558;
-        let t566 = qd[5] * t67 * t69 * t201 - qd[4] * t68 * t70 * t201 + t67 * t70 * t564
-            - qd[4] * t67 * t70 * t200 - qd[5] * t68 * t69 * t200 - t68 * t70 * t563;
-        let t567 = qd[4] * t67 * t70 * t202 + qd[5] * t68 * t69 * t202 + t68 * t70 * t565
-            + qd[5] * t70 * t201 - t69 * t564 - qd[2] * t204;
-        let t568 = t69 * t563 - qd[5] * t70 * t200 + qd[4] * t68 * t70 * t202
-            - qd[5] * t67 * t69 * t202 - t67 * t70 * t565 + qd[2] * t203;
-        let t569 = (t454 - t453 - t534);
-        let t570 = t454 - t453 - t534 - t540 + t541 - t542 - t569;
-        let t571 = (t532 + t533 + t535);
-        let t572 = t532 + t533 + t535 - t543 + t544 - t545 - t571;
-        let t573 = (qd[3] - t455 - t551 + t552);
-        let t574 = qd[3] - t455 - t551 + t552 - t555 + t556 - t557 - t558 - t573;
-        let t575 = t79 * t572 - t209 * t429 + t207 * t431 + t81 * t570;
+        let t540 = t537 + qd[2] * t188;
+        let t541 = t82 * qd[5] * t68.1 * t74.1;
+        let t542 = t79 * qd[6] * t68.0 * t74.0;
+        let t543 = qd[6] * t68.0 * t74.0 * t84.1 - qd[5] * t68.1 * t74.1 * t84.1
+            + qd[7] * t68.0 * t74.1 * t84.0 - qd[5] * t68.0 * t84.0
+            + qd[7] * t68.1 * t84.1;
+        let t544 = qd[5] * t68.1 * t74.1 * t84.0 - qd[6] * t68.0 * t74.0 * t84.0
+            + qd[7] * t68.0 * t74.1 * t84.1 - qd[5] * t68.0 * t84.1
+            - qd[7] * t68.1 * t84.0;
+        let t545 = t22 * t543;
+        let t546 = t23 * t544;
+        let t547 = t178 * qd[5] * t68.1 * t74.0;
+        let t548 = t178 * qd[6] * t68.0 * t74.1;
+        let t549 = t542 - t445 - t541 - t545 + t546 - t547 - t548;
+        let t550 = qd[4] * t67.0 * t188 - qd[4] * t67.1 * t187 - t67.0 * t536
+            - t67.1 * (t444 - t443 - t524 - t530 + t531 - t532);
+        let t551 = t67.1 * t549 - qd[4] * t67.0 * t189 - qd[2] * t67.0 * t189;
+        let t552 = qd[4] * t67.1 * t189 + t67.0 * t549 + qd[2] * t67.1 * t189;
+        let t553 = t444 - t443 - t446 - t524 - t530 + t531 - t532;
+        let t554 = t525 - t533 + t534 - t535;
+        let t555 = qd[3] - t445 - t449 - t541 + t542 - t545 + t546 - t547 - t548;
+        let t556 = qd[5] * t67.1 * t68.1 * t192 - qd[4] * t67.0 * t68.0 * t192
+            + t67.1 * t68.0 * t554 - qd[4] * t67.1 * t68.0 * t191
+            - qd[5] * t67.0 * t68.1 * t191 - t67.0 * t68.0 * t553;
+        let t557 = qd[4] * t67.1 * t68.0 * t193 + qd[5] * t67.0 * t68.1 * t193
+            + t67.0 * t68.0 * t555 + qd[5] * t68.0 * t192 - t68.1 * t554 - qd[2] * t195;
+        let t558 = t68.1 * t553 - qd[5] * t68.0 * t191 + qd[4] * t67.0 * t68.0 * t193
+            - qd[5] * t67.1 * t68.1 * t193 - t67.1 * t68.0 * t555 + qd[2] * t194;
+        let t559 = (t444 - t443 - t524);
+        let t560 = t444 - t443 - t524 - t530 + t531 - t532 - t559;
+        let t561 = (t522 + t523 + t525);
+        let t562 = t522 + t523 + t525 - t533 + t534 - t535 - t561;
+        let t563 = (qd[3] - t445 - t541 + t542);
+        let t564 = qd[3] - t445 - t541 + t542 - t545 + t546 - t547 - t548 - t563;
+        let t565 = t76 * t562 - t200 * t419 + t198 * t421 + t78 * t560;
+        let t566 = qd[5] * t68.1 * t74.0 * t200 - t202 * t421 - t78 * t564
+            + qd[6] * t68.0 * t74.1 * t200 + t68.0 * t74.0 * t562 + qd[2] * t204;
+        let t567 = t202 * t419 - qd[5] * t68.1 * t74.0 * t198
+            - qd[6] * t68.0 * t74.1 * t198 - t68.0 * t74.0 * t560 - t76 * t564
+            + qd[2] * t203;
+        let t568 = t21 * t539;
+        let t569 = t187 * t538;
+        let t570 = t186 * t539;
+        let t571 = t188 * t539;
+        let t572 = t67.0 * t189 * t539;
+        let t573 = t195 * t539;
+        let t574 = t204 * t539;
+        let t575 = t187 * t540;
         (
             t540,
             t541,
@@ -4327,44 +4301,61 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t610,
         t611,
     ) = {
-        let t576 = qd[5] * t69 * t77 * t209 - t211 * t431 - t81 * t574
-            + qd[6] * t70 * t76 * t209 + t70 * t77 * t572 + qd[2] * t213;
-        let t577 = t211 * t429 - qd[5] * t69 * t77 * t207 - qd[6] * t70 * t76 * t207
-            - t70 * t77 * t570 - t79 * t574 + qd[2] * t212;
-        let t578 = t21 * t549;
-        let t579 = t196 * t548;
-        let t580 = t195 * t549;
-        let t581 = t197 * t549;
-        let t582 = t68 * t198 * t549;
-        let t583 = t204 * t549;
-        let t584 = t213 * t549;
-        let t585 = t196 * t550;
-        let t586 = t196 * t561;
-        let t587 = t196 * t567;
-        let t588 = t196 * t576;
-        let t589 = qd[2] * t94;
-        let t590 = qd[4] * t94;
-        let t591 = qd[5] * t77 * t88;
-        let t592 = qd[2] * t93 + qd[4] * t93 + qd[5] * t77 * t87 + qd[6] * t88;
-        let t593 = qd[6] * t87;
-        let t594 = t589 + t590 - t591 + t593;
-        let t595 = qd[7] - qd[2] * t70 * t77 - qd[4] * t70 * t77 - qd[5] * t76;
-        let t596 = t0 * t594;
-        let t597 = t26 * t595;
-        let t598 = t24 * t592;
-        let t599 = t349 * t595;
-        let t600 = t24 * t594;
-        let t601 = t0 * t595;
-        let t602 = t348 * t592;
-        let t603 = t347 * t594;
-        let t604 = t26 * t592;
-        let t605 = t365 * t595;
-        let t606 = t11 * t594;
-        let t607 = t349 * t592;
-        let t608 = t25 * t595;
-        let t609 = t348 * t594;
-        let t610 = t350 * t592;
-        let t611 = nalgebra::convert::<f64, T>(0.0283_f64) * t594;
+        let t576 = t187 * t551;
+        let t577 = t187 * t557;
+        let t578 = t187 * t566;
+        let t579 = qd[2] * t90;
+        let t580 = qd[4] * t90;
+        let t581 = qd[5] * t74.0 * t84.0;
+        let t582 = qd[2] * t89 + qd[4] * t89 + qd[5] * t74.0 * t84.1 + qd[6] * t84.0;
+        let t583 = qd[6] * t84.1;
+        let t584 = t579 + t580 - t581 + t583;
+        let t585 = qd[7] - qd[2] * t68.0 * t74.0 - qd[4] * t68.0 * t74.0 - qd[5] * t74.1;
+        let t586 = t0 * t584;
+        let t587 = t26 * t585;
+        let t588 = t24 * t582;
+        let t589 = t340 * t585;
+        let t590 = t24 * t584;
+        let t591 = t0 * t585;
+        let t592 = t339 * t582;
+        let t593 = t338 * t584;
+        let t594 = t26 * t582;
+        let t595 = t355 * t585;
+        let t596 = t11 * t584;
+        let t597 = t340 * t582;
+        let t598 = t25 * t585;
+        let t599 = t339 * t584;
+        let t600 = t341 * t582;
+        let t601 = nalgebra::convert::<f64, T>(0.0283_f64) * t584;
+        let t602 = t338 * t585;
+        let t603 = t27 * t582;
+        let t604 = t591 + t593 - t357 * (t589 + t590 + (t591 + t593));
+        let t605 = t357
+            * ((t588 + t595) - t588 + nalgebra::convert::<f64, T>(0.0172_f64) * t584
+                + t36 * t585) - t588 - t595;
+        let t606 = t596 - t597
+            + t357
+                * (t27 * t584 - ((t0 * t582 + t25 * t584 + t587)) - t339 * t585
+                    - ((t596 - t597)));
+        let t607 = t598 - t599
+            + t357
+                * (t11 * t585 - ((t26 * t584 - t588 + t27 * t585)) + t338 * t582
+                    - ((t598 - t599)));
+        let t608 = t594 - t589 + t357 * (t591 - t592 - ((t594 - t589)));
+        let t609 = t586 - t600
+            + t357
+                * (t586 - ((t586 - t600))
+                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t582
+                    - nalgebra::convert::<f64, T>(0.0026_f64) * t585);
+        let t610 = t587 - t601
+            + t357
+                * (t587 - ((t587 - t601))
+                    + nalgebra::convert::<f64, T>(0.0156_f64) * t582
+                    - nalgebra::convert::<f64, T>(0.0063_f64) * t584);
+        let t611 = t602 + t603
+            + t357
+                * (t25 * t582 - ((t11 * t582 + t586 - t24 * t585)) - t340 * t584
+                    - ((t602 + t603)));
         (
             t576,
             t577,
@@ -4442,63 +4433,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t646,
         t647,
     ) = {
-        let t612 = t347 * t595;
-        let t613 = t27 * t592;
-        let t614 = t601 + t603 - t367 * (t599 + t600 + (t601 + t603));
-        let t615 = t367
-            * ((t598 + t605) - t598 + nalgebra::convert::<f64, T>(0.0172_f64) * t594
-                + t36 * t595) - t598 - t605;
-        let t616 = t606 - t607
-            + t367
-                * (t27 * t594 - ((t0 * t592 + t25 * t594 + t597)) - t348 * t595
-                    - ((t606 - t607)));
-        let t617 = t608 - t609
-            + t367
-                * (t11 * t595 - ((t26 * t594 - t598 + t27 * t595)) + t347 * t592
-                    - ((t608 - t609)));
-        let t618 = t604 - t599 + t367 * (t601 - t602 - ((t604 - t599)));
-        let t619 = t596 - t610
-            + t367
-                * (t596 - ((t596 - t610))
-                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t592
-                    - nalgebra::convert::<f64, T>(0.0026_f64) * t595);
-        let t620 = t597 - t611
-            + t367
-                * (t597 - ((t597 - t611))
-                    + nalgebra::convert::<f64, T>(0.0156_f64) * t592
-                    - nalgebra::convert::<f64, T>(0.0063_f64) * t594);
-        let t621 = t612 + t613
-            + t367
-                * (t25 * t592 - ((t11 * t592 + t596 - t24 * t595)) - t349 * t594
-                    - ((t612 + t613)));
-        let t622 = t367 * (t603 + t604 + (t600 + t602));
-        let t623 = t622 - t600 - t602;
-        let t624 = qd[5] * t69 * t77 + qd[6] * t70 * t76;
-        let t625 = t24 * t553;
-        let t626 = t26 * t554;
-        let t627 = t27 * t624;
-        let t628 = t93 * t620;
-        let t629 = t94 * t621;
-        let t630 = t70 * t77 * t623;
-        let t631 = t11 * t553 + t0 * t554 + t24 * t624 + t93 * t614 + t94 * t615
-            - t70 * t77 * t616;
-        let t632 = t0 * t553 + t25 * t554 - t26 * t624 + t93 * t617 + t94 * t618
-            - t70 * t77 * t619;
-        let t633 = t626 - t625 - t627 + t628 + t629 - t630;
-        let t634 = t93 * t631;
-        let t635 = t94 * t632;
-        let t636 = t70 * t77 * t633;
-        let t637 = t77 * t87 * t631;
-        let t638 = t77 * t88 * t632;
-        let t639 = t76 * t633;
-        let t640 = t88 * t631;
-        let t641 = t87 * t632;
-        let t642 = qd[6] * t76 * t87 - qd[7] * t77 * t88;
-        let t643 = qd[6] * t76 * t88 + qd[7] * t77 * t87;
-        let t644 = t24 * t642;
-        let t645 = t26 * t643;
-        let t646 = t27 * qd[6] * t77;
-        let t647 = t77 * t87 * t620;
+        let t612 = t357 * (t593 + t594 + (t590 + t592));
+        let t613 = t612 - t590 - t592;
+        let t614 = qd[5] * t68.1 * t74.0 + qd[6] * t68.0 * t74.1;
+        let t615 = t24 * t543;
+        let t616 = t26 * t544;
+        let t617 = t27 * t614;
+        let t618 = t89 * t610;
+        let t619 = t90 * t611;
+        let t620 = t68.0 * t74.0 * t613;
+        let t621 = t11 * t543 + t0 * t544 + t24 * t614 + t89 * t604 + t90 * t605
+            - t68.0 * t74.0 * t606;
+        let t622 = t0 * t543 + t25 * t544 - t26 * t614 + t89 * t607 + t90 * t608
+            - t68.0 * t74.0 * t609;
+        let t623 = t616 - t615 - t617 + t618 + t619 - t620;
+        let t624 = t89 * t621;
+        let t625 = t90 * t622;
+        let t626 = t68.0 * t74.0 * t623;
+        let t627 = t74.0 * t84.1 * t621;
+        let t628 = t74.0 * t84.0 * t622;
+        let t629 = t74.1 * t623;
+        let t630 = t84.0 * t621;
+        let t631 = t84.1 * t622;
+        let t632 = qd[6] * t74.1 * t84.1 - qd[7] * t74.0 * t84.0;
+        let t633 = qd[6] * t74.1 * t84.0 + qd[7] * t74.0 * t84.1;
+        let t634 = t24 * t632;
+        let t635 = t26 * t633;
+        let t636 = t27 * qd[6] * t74.0;
+        let t637 = t74.0 * t84.1 * t610;
+        let t638 = t74.0 * t84.0 * t611;
+        let t639 = t74.1 * t613;
+        let t640 = t11 * t632 - t0 * t633 - t24 * qd[6] * t74.0 + t74.0 * t84.1 * t604
+            - t74.0 * t84.0 * t605 - t74.1 * t606;
+        let t641 = t0 * t632 - t25 * t633 + t26 * qd[6] * t74.0 + t74.0 * t84.1 * t607
+            - t74.0 * t84.0 * t608 - t74.1 * t609;
+        let t642 = t636 - t634 - t635 + t637 - t638 - t639;
+        let t643 = t89 * t640;
+        let t644 = t90 * t641;
+        let t645 = t68.0 * t74.0 * t642;
+        let t646 = t24 * qd[7] * t84.1;
+        let t647 = t339 * qd[7] * t84.0;
         (
             t612,
             t613,
@@ -4576,44 +4550,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t682,
         t683,
     ) = {
-        let t648 = t77 * t88 * t621;
-        let t649 = t76 * t623;
-        let t650 = t11 * t642 - t0 * t643 - t24 * qd[6] * t77 + t77 * t87 * t614
-            - t77 * t88 * t615 - t76 * t616;
-        let t651 = t0 * t642 - t25 * t643 + t26 * qd[6] * t77 + t77 * t87 * t617
-            - t77 * t88 * t618 - t76 * t619;
-        let t652 = t646 - t644 - t645 + t647 - t648 - t649;
-        let t653 = t93 * t650;
-        let t654 = t94 * t651;
-        let t655 = t70 * t77 * t652;
-        let t656 = t24 * qd[7] * t87;
-        let t657 = t348 * qd[7] * t88;
-        let t658 = t88 * t620;
-        let t659 = t87 * t621;
-        let t660 = t11 * qd[7] * t87 - t349 * qd[7] * t88 + t88 * t614 + t87 * t615;
-        let t661 = t0 * qd[7] * t87 - t350 * qd[7] * t88 + t88 * t617 + t87 * t618;
-        let t662 = t658 - t656 - t657 + t659;
-        let t663 = t93 * t660;
-        let t664 = t94 * t661;
-        let t665 = t70 * t77 * t662;
-        let t666 = t93 * t616;
-        let t667 = t94 * t619;
-        let t668 = t85 * t536;
-        let t669 = t85 * t538;
-        let t670 = t102 * t536 - qd[8] * t89 * t103 + t103 * t429 - qd[8] * t79 * t102;
-        let t671 = t102 * t429 - t103 * t536 - qd[8] * t89 * t102 + qd[8] * t79 * t103;
-        let t672 = t102 * t538 - qd[8] * t91 * t103 + t103 * t431 + qd[8] * t81 * t102;
-        let t673 = t102 * t431 - t103 * t538 - qd[8] * t91 * t102 - qd[8] * t81 * t103;
-        let t674 = t29 * t670;
-        let t675 = t30 * t671;
-        let t676 = t29 * t672;
-        let t677 = t30 * t673;
-        let t678 = t221 * t537;
-        let t679 = t221 * t539;
-        let t680 = t532 + t533 + t535 - t669 - t676 + t677 + t679;
-        let t681 = t680;
-        let t682 = t681 + qd[2] * t223;
-        let t683 = t454 - t453 - t534 - t668 - t674 + t675 + t678 - qd[2] * t225;
+        let t648 = t84.0 * t610;
+        let t649 = t84.1 * t611;
+        let t650 = t11 * qd[7] * t84.1 - t340 * qd[7] * t84.0 + t84.0 * t604
+            + t84.1 * t605;
+        let t651 = t0 * qd[7] * t84.1 - t341 * qd[7] * t84.0 + t84.0 * t607
+            + t84.1 * t608;
+        let t652 = t648 - t646 - t647 + t649;
+        let t653 = t89 * t650;
+        let t654 = t90 * t651;
+        let t655 = t68.0 * t74.0 * t652;
+        let t656 = t89 * t606;
+        let t657 = t90 * t609;
+        let t658 = t82 * t526;
+        let t659 = t82 * t528;
+        let t660 = t98.1 * t526 - qd[8] * t85 * t98.0 + t98.0 * t419
+            - qd[8] * t76 * t98.1;
+        let t661 = t98.1 * t419 - t98.0 * t526 - qd[8] * t85 * t98.1
+            + qd[8] * t76 * t98.0;
+        let t662 = t98.1 * t528 - qd[8] * t87 * t98.0 + t98.0 * t421
+            + qd[8] * t78 * t98.1;
+        let t663 = t98.1 * t421 - t98.0 * t528 - qd[8] * t87 * t98.1
+            - qd[8] * t78 * t98.0;
+        let t664 = t29 * t660;
+        let t665 = t30 * t661;
+        let t666 = t29 * t662;
+        let t667 = t30 * t663;
+        let t668 = t212 * t527;
+        let t669 = t212 * t529;
+        let t670 = t522 + t523 + t525 - t659 - t666 + t667 + t669;
+        let t671 = t670;
+        let t672 = t671 + qd[2] * t214;
+        let t673 = t444 - t443 - t524 - t658 - t664 + t665 + t668 - qd[2] * t216;
+        let t674 = t671 + qd[2] * t218;
+        let t675 = t82 * t543;
+        let t676 = t98.1 * t543 - qd[8] * t89 * t98.0 + qd[5] * t68.1 * t74.0 * t98.0
+            + qd[6] * t68.0 * t74.1 * t98.0 + qd[8] * t68.0 * t74.0 * t98.1;
+        let t677 = qd[5] * t68.1 * t74.0 * t98.1 - t98.0 * t543 - qd[8] * t89 * t98.1
+            + qd[6] * t68.0 * t74.1 * t98.1 - qd[8] * t68.0 * t74.0 * t98.0;
+        let t678 = t29 * t676;
+        let t679 = t30 * t677;
+        let t680 = t212 * t544;
+        let t681 = t542 - t445 - t541 - t675 - t678 + t679 + t680;
+        let t682 = qd[4] * t67.0 * t218 - qd[4] * t67.1 * t216 - t67.0 * t670
+            - t67.1 * (t444 - t443 - t524 - t658 - t664 + t665 + t668);
+        let t683 = t67.1 * t681 - qd[4] * t67.0 * t219 - qd[2] * t67.0 * t219;
         (
             t648,
             t649,
@@ -4691,50 +4672,49 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t718,
         t719,
     ) = {
-        let t684 = t681 + qd[2] * t227;
-        let t685 = t85 * t553;
-        let t686 = t102 * t553 - qd[8] * t93 * t103 + qd[5] * t69 * t77 * t103
-            + qd[6] * t70 * t76 * t103 + qd[8] * t70 * t77 * t102;
-        let t687 = qd[5] * t69 * t77 * t102 - t103 * t553 - qd[8] * t93 * t102
-            + qd[6] * t70 * t76 * t102 - qd[8] * t70 * t77 * t103;
-        let t688 = t29 * t686;
-        let t689 = t30 * t687;
-        let t690 = t221 * t554;
-        let t691 = t552 - t455 - t551 - t685 - t688 + t689 + t690;
-        let t692 = qd[4] * t68 * t227 - qd[4] * t67 * t225 - t68 * t680
-            - t67 * (t454 - t453 - t534 - t668 - t674 + t675 + t678);
-        let t693 = t67 * t691 - qd[4] * t68 * t228 - qd[2] * t68 * t228;
-        let t694 = qd[4] * t67 * t228 + t68 * t691 + qd[2] * t67 * t228;
-        let t695 = t454 - t453 - t456 - t534 - t668 - t674 + t675 + t678;
-        let t696 = t535 - t669 - t676 + t677 + t679;
-        let t697 = qd[3] - t455 - t459 - t551 + t552 - t685 - t688 + t689 + t690;
-        let t698 = qd[5] * t67 * t69 * t231 - qd[4] * t68 * t70 * t231 + t67 * t70 * t696
-            - qd[4] * t67 * t70 * t230 - qd[5] * t68 * t69 * t230 - t68 * t70 * t695;
-        let t699 = qd[4] * t67 * t70 * t232 + qd[5] * t68 * t69 * t232 + t68 * t70 * t697
-            + qd[5] * t70 * t231 - t69 * t696 - qd[2] * t234;
-        let t700 = t69 * t695 - qd[5] * t70 * t230 + qd[4] * t68 * t70 * t232
-            - qd[5] * t67 * t69 * t232 - t67 * t70 * t697 + qd[2] * t233;
-        let t701 = t454 - t453 - t534 - t569 - t668 - t674 + t675 + t678;
-        let t702 = t532 + t533 + t535 - t571 - t669 - t676 + t677 + t679;
-        let t703 = qd[3] - t455 - t551 + t552 - t573 - t685 - t688 + t689 + t690;
-        let t704 = t79 * t702 - t237 * t429 + t236 * t431 + t81 * t701;
-        let t705 = qd[5] * t69 * t77 * t237 - t238 * t431 - t81 * t703
-            + qd[6] * t70 * t76 * t237 + t70 * t77 * t702 + qd[2] * t240;
-        let t706 = t238 * t429 - qd[5] * t69 * t77 * t236 - qd[6] * t70 * t76 * t236
-            - t70 * t77 * t701 - t79 * t703 + qd[2] * t239;
-        let t707 = t95 * t537;
-        let t708 = t95 * t539;
-        let t709 = t95 * t554;
-        let t710 = (t454 - t453 - t534 - t668 + t707);
-        let t711 = t454 - t453 - t534 - t668 - t674 + t675 + t678 - t710;
-        let t712 = (t532 + t533 + t535 - t669 + t708);
-        let t713 = t532 + t533 + t535 - t669 - t676 + t677 + t679 - t712;
-        let t714 = (qd[3] - t455 - t551 + t552 - t685 + t709);
-        let t715 = qd[3] - t455 - t551 + t552 - t685 - t688 + t689 + t690 - t714;
-        let t716 = t245 * t537 + t90 * t713 - t243 * t539 - t92 * t711;
-        let t717 = t247 * t539 + t92 * t715 - t245 * t554 - t94 * t713 - qd[2] * t249;
-        let t718 = t243 * t554 + t94 * t711 - t247 * t537 - t90 * t715 + qd[2] * t248;
-        let t719 = t28 * t683;
+        let t684 = qd[4] * t67.1 * t219 + t67.0 * t681 + qd[2] * t67.1 * t219;
+        let t685 = t444 - t443 - t446 - t524 - t658 - t664 + t665 + t668;
+        let t686 = t525 - t659 - t666 + t667 + t669;
+        let t687 = qd[3] - t445 - t449 - t541 + t542 - t675 - t678 + t679 + t680;
+        let t688 = qd[5] * t67.1 * t68.1 * t222 - qd[4] * t67.0 * t68.0 * t222
+            + t67.1 * t68.0 * t686 - qd[4] * t67.1 * t68.0 * t221
+            - qd[5] * t67.0 * t68.1 * t221 - t67.0 * t68.0 * t685;
+        let t689 = qd[4] * t67.1 * t68.0 * t223 + qd[5] * t67.0 * t68.1 * t223
+            + t67.0 * t68.0 * t687 + qd[5] * t68.0 * t222 - t68.1 * t686 - qd[2] * t225;
+        let t690 = t68.1 * t685 - qd[5] * t68.0 * t221 + qd[4] * t67.0 * t68.0 * t223
+            - qd[5] * t67.1 * t68.1 * t223 - t67.1 * t68.0 * t687 + qd[2] * t224;
+        let t691 = t444 - t443 - t524 - t559 - t658 - t664 + t665 + t668;
+        let t692 = t522 + t523 + t525 - t561 - t659 - t666 + t667 + t669;
+        let t693 = qd[3] - t445 - t541 + t542 - t563 - t675 - t678 + t679 + t680;
+        let t694 = t76 * t692 - t228 * t419 + t227 * t421 + t78 * t691;
+        let t695 = qd[5] * t68.1 * t74.0 * t228 - t229 * t421 - t78 * t693
+            + qd[6] * t68.0 * t74.1 * t228 + t68.0 * t74.0 * t692 + qd[2] * t231;
+        let t696 = t229 * t419 - qd[5] * t68.1 * t74.0 * t227
+            - qd[6] * t68.0 * t74.1 * t227 - t68.0 * t74.0 * t691 - t76 * t693
+            + qd[2] * t230;
+        let t697 = t91 * t527;
+        let t698 = t91 * t529;
+        let t699 = t91 * t544;
+        let t700 = (t444 - t443 - t524 - t658 + t697);
+        let t701 = t444 - t443 - t524 - t658 - t664 + t665 + t668 - t700;
+        let t702 = (t522 + t523 + t525 - t659 + t698);
+        let t703 = t522 + t523 + t525 - t659 - t666 + t667 + t669 - t702;
+        let t704 = (qd[3] - t445 - t541 + t542 - t675 + t699);
+        let t705 = qd[3] - t445 - t541 + t542 - t675 - t678 + t679 + t680 - t704;
+        let t706 = t236 * t527 + t86 * t703 - t234 * t529 - t88 * t701;
+        let t707 = t238 * t529 + t88 * t705 - t236 * t544 - t90 * t703 - qd[2] * t240;
+        let t708 = t234 * t544 + t90 * t701 - t238 * t527 - t86 * t705 + qd[2] * t239;
+        let t709 = t28 * t673;
+        let t710 = t216 * t672;
+        let t711 = t214 * t673;
+        let t712 = t218 * t673;
+        let t713 = t67.0 * t219 * t673;
+        let t714 = t225 * t673;
+        let t715 = t231 * t673;
+        let t716 = t240 * t673;
+        let t717 = t216 * t674;
+        let t718 = t216 * t683;
+        let t719 = t216 * t689;
         (
             t684,
             t685,
@@ -4812,49 +4792,62 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t754,
         t755,
     ) = {
-        let t720 = t225 * t682;
-        let t721 = t223 * t683;
-        let t722 = t227 * t683;
-        let t723 = t68 * t228 * t683;
-        let t724 = t234 * t683;
-        let t725 = t240 * t683;
-        let t726 = t249 * t683;
-        let t727 = t225 * t684;
-        let t728 = t225 * t693;
-        let t729 = t225 * t699;
-        let t730 = t225 * t705;
-        let t731 = t225 * t717;
-        let t732 = qd[2] * t108 + qd[4] * t108 + qd[5] * t110 + qd[6] * t88 * t102
-            - qd[7] * t103;
-        let t733 = qd[2] * t109 + qd[4] * t109 + qd[5] * t111 - qd[6] * t88 * t103
-            - qd[7] * t102;
-        let t734 = qd[8] + t589 + t590 - t591 + t593;
-        let t735 = t32 * t733;
-        let t736 = t35 * t734;
-        let t737 = t33 * t732;
-        let t738 = t3 * t734;
-        let t739 = t33 * t733;
-        let t740 = t32 * t734;
-        let t741 = t351 * t732;
-        let t742 = t42 * t733;
-        let t743 = t35 * t732;
-        let t744 = t353 * t734;
-        let t745 = t31 * t733;
-        let t746 = t3 * t732;
-        let t747 = t34 * t734;
-        let t748 = t351 * t733;
-        let t749 = nalgebra::convert::<f64, T>(0.0294_f64) * t732;
-        let t750 = t352 * t733;
-        let t751 = t42 * t734;
-        let t752 = t36 * t732;
-        let t753 = t742 - t740 + t367 * (t738 - t739 - ((t742 - t740)));
-        let t754 = t367
-            * ((t737 + t744) - t737 + nalgebra::convert::<f64, T>(0.0046_f64) * t733
-                - nalgebra::convert::<f64, T>(0.0207_f64) * t734) - t737 - t744;
-        let t755 = t745 + t746
-            + t367
-                * (t36 * t733 - ((t34 * t733 - t32 * t732 + t736)) - t351 * t734
-                    - ((t745 + t746)));
+        let t720 = t216 * t695;
+        let t721 = t216 * t707;
+        let t722 = qd[2] * t103 + qd[4] * t103 + qd[5] * t105 + qd[6] * t84.0 * t98.1
+            - qd[7] * t98.0;
+        let t723 = qd[2] * t104 + qd[4] * t104 + qd[5] * t106 - qd[6] * t84.0 * t98.0
+            - qd[7] * t98.1;
+        let t724 = qd[8] + t579 + t580 - t581 + t583;
+        let t725 = t32 * t723;
+        let t726 = t35 * t724;
+        let t727 = t33 * t722;
+        let t728 = t3 * t724;
+        let t729 = t33 * t723;
+        let t730 = t32 * t724;
+        let t731 = t342 * t722;
+        let t732 = t42 * t723;
+        let t733 = t35 * t722;
+        let t734 = t344 * t724;
+        let t735 = t31 * t723;
+        let t736 = t3 * t722;
+        let t737 = t34 * t724;
+        let t738 = t342 * t723;
+        let t739 = nalgebra::convert::<f64, T>(0.0294_f64) * t722;
+        let t740 = t343 * t723;
+        let t741 = t42 * t724;
+        let t742 = t36 * t722;
+        let t743 = t732 - t730 + t357 * (t728 - t729 - ((t732 - t730)));
+        let t744 = t357
+            * ((t727 + t734) - t727 + nalgebra::convert::<f64, T>(0.0046_f64) * t723
+                - nalgebra::convert::<f64, T>(0.0207_f64) * t724) - t727 - t734;
+        let t745 = t735 + t736
+            + t357
+                * (t36 * t723 - ((t34 * t723 - t32 * t722 + t726)) - t342 * t724
+                    - ((t735 + t736)));
+        let t746 = t737 - t738
+            + t357
+                * (t31 * t724 - ((t35 * t723 - t727 + t36 * t724)) + t42 * t722
+                    - ((t737 - t738)));
+        let t747 = t728 + t733 - t357 * (t730 + t731 + (t728 + t733));
+        let t748 = t357
+            * ((t725 + t739) - t725
+                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t722
+                - nalgebra::convert::<f64, T>(0.008_f64) * t724) - t725 - t739;
+        let t749 = t726 - t740
+            + t357
+                * (t726 - ((t726 - t740))
+                    - nalgebra::convert::<f64, T>(0.0042_f64) * t722
+                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t723);
+        let t750 = t741 + t742
+            + t357
+                * (t3 * t723 - ((t31 * t722 - t725 - t33 * t724)) + t34 * t722
+                    - ((t741 + t742)));
+        let t751 = t357 * (t732 + t733 + (t729 + t731));
+        let t752 = t751 - t729 - t731;
+        let t753 = t33 * t676;
+        let t754 = t35 * t677;
+        let t755 = t36 * t544;
         (
             t720,
             t721,
@@ -4932,60 +4925,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t790,
         t791,
     ) = {
-        let t756 = t747 - t748
-            + t367
-                * (t31 * t734 - ((t35 * t733 - t737 + t36 * t734)) + t42 * t732
-                    - ((t747 - t748)));
-        let t757 = t738 + t743 - t367 * (t740 + t741 + (t738 + t743));
-        let t758 = t367
-            * ((t735 + t749) - t735
-                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t732
-                - nalgebra::convert::<f64, T>(0.008_f64) * t734) - t735 - t749;
-        let t759 = t736 - t750
-            + t367
-                * (t736 - ((t736 - t750))
-                    - nalgebra::convert::<f64, T>(0.0042_f64) * t732
-                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t733);
-        let t760 = t751 + t752
-            + t367
-                * (t3 * t733 - ((t31 * t732 - t735 - t33 * t734)) + t34 * t732
-                    - ((t751 + t752)));
-        let t761 = t367 * (t742 + t743 + (t739 + t741));
-        let t762 = t761 - t739 - t741;
-        let t763 = t33 * t686;
-        let t764 = t35 * t687;
-        let t765 = t36 * t554;
-        let t766 = t108 * t759;
-        let t767 = t109 * t760;
-        let t768 = t94 * t762;
-        let t769 = t31 * t686 - t32 * t687 - t33 * t554 + t108 * t753 + t109 * t754
-            + t94 * t755;
-        let t770 = t34 * t687 - t32 * t686 + t35 * t554 + t108 * t756 + t109 * t757
-            + t94 * t758;
-        let t771 = t764 - t763 + t765 + t766 + t767 + t768;
-        let t772 = t108 * t769;
-        let t773 = t109 * t770;
-        let t774 = t94 * t771;
-        let t775 = t110 * t769;
-        let t776 = t111 * t770;
-        let t777 = t77 * t88 * t771;
-        let t778 = t88 * t102 * t769;
-        let t779 = t88 * t103 * t770;
-        let t780 = t87 * t771;
-        let t781 = t103 * t769;
-        let t782 = t102 * t770;
-        let t783 = qd[6] * t76 * t87 * t102 - qd[7] * t77 * t88 * t102
-            - qd[8] * t77 * t87 * t103 - qd[6] * t77 * t103 + qd[8] * t76 * t102;
-        let t784 = qd[7] * t77 * t88 * t103 - qd[6] * t76 * t87 * t103
-            - qd[8] * t77 * t87 * t102 - qd[6] * t77 * t102 - qd[8] * t76 * t103;
-        let t785 = t33 * t783;
-        let t786 = t35 * t784;
-        let t787 = t36 * t643;
-        let t788 = t110 * t759;
-        let t789 = t111 * t760;
-        let t790 = t77 * t88 * t762;
-        let t791 = t31 * t783 - t32 * t784 + t33 * t643 + t110 * t753 + t111 * t754
-            - t77 * t88 * t755;
+        let t756 = t103 * t749;
+        let t757 = t104 * t750;
+        let t758 = t90 * t752;
+        let t759 = t31 * t676 - t32 * t677 - t33 * t544 + t103 * t743 + t104 * t744
+            + t90 * t745;
+        let t760 = t34 * t677 - t32 * t676 + t35 * t544 + t103 * t746 + t104 * t747
+            + t90 * t748;
+        let t761 = t754 - t753 + t755 + t756 + t757 + t758;
+        let t762 = t103 * t759;
+        let t763 = t104 * t760;
+        let t764 = t90 * t761;
+        let t765 = t105 * t759;
+        let t766 = t106 * t760;
+        let t767 = t74.0 * t84.0 * t761;
+        let t768 = t84.0 * t98.1 * t759;
+        let t769 = t84.0 * t98.0 * t760;
+        let t770 = t84.1 * t761;
+        let t771 = t98.0 * t759;
+        let t772 = t98.1 * t760;
+        let t773 = qd[6] * t74.1 * t84.1 * t98.1 - qd[7] * t74.0 * t84.0 * t98.1
+            - qd[8] * t74.0 * t84.1 * t98.0 - qd[6] * t74.0 * t98.0
+            + qd[8] * t74.1 * t98.1;
+        let t774 = qd[7] * t74.0 * t84.0 * t98.0 - qd[6] * t74.1 * t84.1 * t98.0
+            - qd[8] * t74.0 * t84.1 * t98.1 - qd[6] * t74.0 * t98.1
+            - qd[8] * t74.1 * t98.0;
+        let t775 = t33 * t773;
+        let t776 = t35 * t774;
+        let t777 = t36 * t633;
+        let t778 = t105 * t749;
+        let t779 = t106 * t750;
+        let t780 = t74.0 * t84.0 * t752;
+        let t781 = t31 * t773 - t32 * t774 + t33 * t633 + t105 * t743 + t106 * t744
+            - t74.0 * t84.0 * t745;
+        let t782 = t34 * t774 - t32 * t773 - t35 * t633 + t105 * t746 + t106 * t747
+            - t74.0 * t84.0 * t748;
+        let t783 = t776 - t775 - t777 + t778 + t779 - t780;
+        let t784 = t103 * t781;
+        let t785 = t104 * t782;
+        let t786 = t90 * t783;
+        let t787 = qd[7] * t84.1 * t98.1 - qd[8] * t84.0 * t98.0;
+        let t788 = qd[7] * t84.1 * t98.0 + qd[8] * t84.0 * t98.1;
+        let t789 = t33 * t787;
+        let t790 = t35 * t788;
+        let t791 = t343 * qd[7] * t84.0;
         (
             t756,
             t757,
@@ -5063,45 +5046,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t826,
         t827,
     ) = {
-        let t792 = t34 * t784 - t32 * t783 - t35 * t643 + t110 * t756 + t111 * t757
-            - t77 * t88 * t758;
-        let t793 = t786 - t785 - t787 + t788 + t789 - t790;
-        let t794 = t108 * t791;
-        let t795 = t109 * t792;
-        let t796 = t94 * t793;
-        let t797 = qd[7] * t87 * t102 - qd[8] * t88 * t103;
-        let t798 = qd[7] * t87 * t103 + qd[8] * t88 * t102;
-        let t799 = t33 * t797;
-        let t800 = t35 * t798;
-        let t801 = t352 * qd[7] * t88;
-        let t802 = t88 * t102 * t759;
-        let t803 = t88 * t103 * t760;
-        let t804 = t87 * t762;
-        let t805 = t31 * t797 + t32 * t798 + t42 * qd[7] * t88 + t88 * t102 * t753
-            - t88 * t103 * t754 + t87 * t755;
-        let t806 = t88 * t102 * t756 - t32 * t797 - t34 * t798 - t351 * qd[7] * t88
-            - t88 * t103 * t757 + t87 * t758;
-        let t807 = t802 - t799 - t800 - t801 - t803 + t804;
-        let t808 = t108 * t805;
-        let t809 = t109 * t806;
-        let t810 = t94 * t807;
-        let t811 = t42 * qd[8] * t102;
-        let t812 = t35 * qd[8] * t103;
-        let t813 = t103 * t759;
-        let t814 = t102 * t760;
-        let t815 = t353 * qd[8] * t102 + t32 * qd[8] * t103 + t103 * t753 + t102 * t754;
-        let t816 = t3 * qd[8] * t102 + t34 * qd[8] * t103 - t103 * t756 - t102 * t757;
-        let t817 = t811 + t812 - t813 - t814;
-        let t818 = t108 * t815;
-        let t819 = t109 * t816;
-        let t820 = t94 * t817;
-        let t821 = t108 * t755;
-        let t822 = t109 * t758;
-        let t823 = t112 * t670 - qd[9] * t104 * t113 + t113 * t537 + qd[9] * t90 * t112;
-        let t824 = t112 * t537 - t113 * t670 - qd[9] * t104 * t112 - qd[9] * t90 * t113;
-        let t825 = t112 * t672 - qd[9] * t106 * t113 + t113 * t539 + qd[9] * t92 * t112;
-        let t826 = t112 * t539 - t113 * t672 - qd[9] * t106 * t112 - qd[9] * t92 * t113;
-        let t827 = t38 * t823;
+        let t792 = t84.0 * t98.1 * t749;
+        let t793 = t84.0 * t98.0 * t750;
+        let t794 = t84.1 * t752;
+        let t795 = t31 * t787 + t32 * t788 + t42 * qd[7] * t84.0 + t84.0 * t98.1 * t743
+            - t84.0 * t98.0 * t744 + t84.1 * t745;
+        let t796 = t84.0 * t98.1 * t746 - t32 * t787 - t34 * t788 - t342 * qd[7] * t84.0
+            - t84.0 * t98.0 * t747 + t84.1 * t748;
+        let t797 = t792 - t789 - t790 - t791 - t793 + t794;
+        let t798 = t103 * t795;
+        let t799 = t104 * t796;
+        let t800 = t90 * t797;
+        let t801 = t42 * qd[8] * t98.1;
+        let t802 = t35 * qd[8] * t98.0;
+        let t803 = t98.0 * t749;
+        let t804 = t98.1 * t750;
+        let t805 = t344 * qd[8] * t98.1 + t32 * qd[8] * t98.0 + t98.0 * t743
+            + t98.1 * t744;
+        let t806 = t3 * qd[8] * t98.1 + t34 * qd[8] * t98.0 - t98.0 * t746
+            - t98.1 * t747;
+        let t807 = t801 + t802 - t803 - t804;
+        let t808 = t103 * t805;
+        let t809 = t104 * t806;
+        let t810 = t90 * t807;
+        let t811 = t103 * t745;
+        let t812 = t104 * t748;
+        let t813 = t107.1 * t660 - qd[9] * t99 * t107.0 + t107.0 * t527
+            + qd[9] * t86 * t107.1;
+        let t814 = t107.1 * t527 - t107.0 * t660 - qd[9] * t99 * t107.1
+            - qd[9] * t86 * t107.0;
+        let t815 = t107.1 * t662 - qd[9] * t101 * t107.0 + t107.0 * t529
+            + qd[9] * t88 * t107.1;
+        let t816 = t107.1 * t529 - t107.0 * t662 - qd[9] * t101 * t107.1
+            - qd[9] * t88 * t107.0;
+        let t817 = t38 * t813;
+        let t818 = t39 * t814;
+        let t819 = t244 * t661;
+        let t820 = t38 * t815;
+        let t821 = t39 * t816;
+        let t822 = t244 * t663;
+        let t823 = t522 + t523 + t525 - t659 + t698 + t820 - t821 + t822;
+        let t824 = t823;
+        let t825 = t824 + qd[2] * t252;
+        let t826 = t444 - t443 - t524 - t658 + t697 + t817 - t818 + t819 - qd[2] * t253;
+        let t827 = t824 + qd[2] * t254;
         (
             t792,
             t793,
@@ -5179,48 +5167,52 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t862,
         t863,
     ) = {
-        let t828 = t39 * t824;
-        let t829 = t253 * t671;
-        let t830 = t38 * t825;
-        let t831 = t39 * t826;
-        let t832 = t253 * t673;
-        let t833 = t532 + t533 + t535 - t669 + t708 + t830 - t831 + t832;
-        let t834 = t833;
-        let t835 = t834 + qd[2] * t261;
-        let t836 = t454 - t453 - t534 - t668 + t707 + t827 - t828 + t829 - qd[2] * t262;
-        let t837 = t834 + qd[2] * t263;
-        let t838 = t112 * t686 - qd[9] * t108 * t113 + t113 * t554 + qd[9] * t94 * t112;
-        let t839 = t112 * t554 - t113 * t686 - qd[9] * t108 * t112 - qd[9] * t94 * t113;
-        let t840 = t38 * t838;
-        let t841 = t39 * t839;
-        let t842 = t253 * t687;
-        let t843 = t552 - t455 - t551 - t685 + t709 + t840 - t841 + t842;
-        let t844 = qd[4] * t68 * t263 - qd[4] * t67 * t262 - t68 * t833
-            - t67 * (t454 - t453 - t534 - t668 + t707 + t827 - t828 + t829);
-        let t845 = t67 * t843 - qd[4] * t68 * t264 - qd[2] * t68 * t264;
-        let t846 = qd[4] * t67 * t264 + t68 * t843 + qd[2] * t67 * t264;
-        let t847 = t454 - t453 - t456 - t534 - t668 + t707 + t827 - t828 + t829;
-        let t848 = t535 - t669 + t708 + t830 - t831 + t832;
-        let t849 = qd[3] - t455 - t459 - t551 + t552 - t685 + t709 + t840 - t841 + t842;
-        let t850 = qd[5] * t67 * t69 * t267 - qd[4] * t68 * t70 * t267 + t67 * t70 * t848
-            - qd[4] * t67 * t70 * t266 - qd[5] * t68 * t69 * t266 - t68 * t70 * t847;
-        let t851 = qd[4] * t67 * t70 * t268 + qd[5] * t68 * t69 * t268 + t68 * t70 * t849
-            + qd[5] * t70 * t267 - t69 * t848 - qd[2] * t270;
-        let t852 = t69 * t847 - qd[5] * t70 * t266 + qd[4] * t68 * t70 * t268
-            - qd[5] * t67 * t69 * t268 - t67 * t70 * t849 + qd[2] * t269;
-        let t853 = t454 - t453 - t534 - t569 - t668 + t707 + t827 - t828 + t829;
-        let t854 = t532 + t533 + t535 - t571 - t669 + t708 + t830 - t831 + t832;
-        let t855 = qd[3] - t455 - t551 + t552 - t573 - t685 + t709 + t840 - t841 + t842;
-        let t856 = t79 * t854 - t273 * t429 + t272 * t431 + t81 * t853;
-        let t857 = qd[5] * t69 * t77 * t273 - t274 * t431 - t81 * t855
-            + qd[6] * t70 * t76 * t273 + t70 * t77 * t854 + qd[2] * t276;
-        let t858 = t274 * t429 - qd[5] * t69 * t77 * t272 - qd[6] * t70 * t76 * t272
-            - t70 * t77 * t853 - t79 * t855 + qd[2] * t275;
-        let t859 = t454 - t453 - t534 - t668 + t707 - t710 + t827 - t828 + t829;
-        let t860 = t532 + t533 + t535 - t669 + t708 - t712 + t830 - t831 + t832;
-        let t861 = qd[3] - t455 - t551 + t552 - t685 + t709 - t714 + t840 - t841 + t842;
-        let t862 = t279 * t537 + t90 * t860 - t278 * t539 - t92 * t859;
-        let t863 = t280 * t539 + t92 * t861 - t279 * t554 - t94 * t860 - qd[2] * t282;
+        let t828 = t107.1 * t676 - qd[9] * t103 * t107.0 + t107.0 * t544
+            + qd[9] * t90 * t107.1;
+        let t829 = t107.1 * t544 - t107.0 * t676 - qd[9] * t103 * t107.1
+            - qd[9] * t90 * t107.0;
+        let t830 = t38 * t828;
+        let t831 = t39 * t829;
+        let t832 = t244 * t677;
+        let t833 = t542 - t445 - t541 - t675 + t699 + t830 - t831 + t832;
+        let t834 = qd[4] * t67.0 * t254 - qd[4] * t67.1 * t253 - t67.0 * t823
+            - t67.1 * (t444 - t443 - t524 - t658 + t697 + t817 - t818 + t819);
+        let t835 = t67.1 * t833 - qd[4] * t67.0 * t255 - qd[2] * t67.0 * t255;
+        let t836 = qd[4] * t67.1 * t255 + t67.0 * t833 + qd[2] * t67.1 * t255;
+        let t837 = t444 - t443 - t446 - t524 - t658 + t697 + t817 - t818 + t819;
+        let t838 = t525 - t659 + t698 + t820 - t821 + t822;
+        let t839 = qd[3] - t445 - t449 - t541 + t542 - t675 + t699 + t830 - t831 + t832;
+        let t840 = qd[5] * t67.1 * t68.1 * t258 - qd[4] * t67.0 * t68.0 * t258
+            + t67.1 * t68.0 * t838 - qd[4] * t67.1 * t68.0 * t257
+            - qd[5] * t67.0 * t68.1 * t257 - t67.0 * t68.0 * t837;
+        let t841 = qd[4] * t67.1 * t68.0 * t259 + qd[5] * t67.0 * t68.1 * t259
+            + t67.0 * t68.0 * t839 + qd[5] * t68.0 * t258 - t68.1 * t838 - qd[2] * t261;
+        let t842 = t68.1 * t837 - qd[5] * t68.0 * t257 + qd[4] * t67.0 * t68.0 * t259
+            - qd[5] * t67.1 * t68.1 * t259 - t67.1 * t68.0 * t839 + qd[2] * t260;
+        let t843 = t444 - t443 - t524 - t559 - t658 + t697 + t817 - t818 + t819;
+        let t844 = t522 + t523 + t525 - t561 - t659 + t698 + t820 - t821 + t822;
+        let t845 = qd[3] - t445 - t541 + t542 - t563 - t675 + t699 + t830 - t831 + t832;
+        let t846 = t76 * t844 - t264 * t419 + t263 * t421 + t78 * t843;
+        let t847 = qd[5] * t68.1 * t74.0 * t264 - t265 * t421 - t78 * t845
+            + qd[6] * t68.0 * t74.1 * t264 + t68.0 * t74.0 * t844 + qd[2] * t267;
+        let t848 = t265 * t419 - qd[5] * t68.1 * t74.0 * t263
+            - qd[6] * t68.0 * t74.1 * t263 - t68.0 * t74.0 * t843 - t76 * t845
+            + qd[2] * t266;
+        let t849 = t444 - t443 - t524 - t658 + t697 - t700 + t817 - t818 + t819;
+        let t850 = t522 + t523 + t525 - t659 + t698 - t702 + t820 - t821 + t822;
+        let t851 = qd[3] - t445 - t541 + t542 - t675 + t699 - t704 + t830 - t831 + t832;
+        let t852 = t270 * t527 + t86 * t850 - t269 * t529 - t88 * t849;
+        let t853 = t271 * t529 + t88 * t851 - t270 * t544 - t90 * t850 - qd[2] * t273;
+        let t854 = t269 * t544 + t90 * t849 - t271 * t527 - t86 * t851 + qd[2] * t272;
+        let t855 = t100 * t850 - t270 * t661 + t269 * t663 + t102 * t849;
+        let t856 = t270 * t677 - t271 * t663 - t102 * t851 + t104 * t850 + qd[2] * t276;
+        let t857 = t271 * t661 - t269 * t677 - t104 * t849 - t100 * t851 + qd[2] * t275;
+        let t858 = t37 * t826;
+        let t859 = t253 * t825;
+        let t860 = t252 * t826;
+        let t861 = t254 * t826;
+        let t862 = t67.0 * t255 * t826;
+        let t863 = t261 * t826;
         (
             t828,
             t829,
@@ -5298,45 +5290,58 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t898,
         t899,
     ) = {
-        let t864 = t278 * t554 + t94 * t859 - t280 * t537 - t90 * t861 + qd[2] * t281;
-        let t865 = t105 * t860 - t279 * t671 + t278 * t673 + t107 * t859;
-        let t866 = t279 * t687 - t280 * t673 - t107 * t861 + t109 * t860 + qd[2] * t285;
-        let t867 = t280 * t671 - t278 * t687 - t109 * t859 - t105 * t861 + qd[2] * t284;
-        let t868 = t37 * t836;
-        let t869 = t262 * t835;
-        let t870 = t261 * t836;
-        let t871 = t263 * t836;
-        let t872 = t68 * t264 * t836;
-        let t873 = t270 * t836;
-        let t874 = t276 * t836;
-        let t875 = t282 * t836;
-        let t876 = t285 * t836;
-        let t877 = t262 * t837;
-        let t878 = t262 * t845;
-        let t879 = t262 * t851;
-        let t880 = t262 * t857;
-        let t881 = t262 * t863;
-        let t882 = t262 * t866;
-        let t883 = qd[2] * t118 + qd[4] * t118 + qd[5] * t120 + qd[6] * t122
-            - qd[7] * t103 * t112 + qd[8] * t113;
-        let t884 = qd[2] * t119 + qd[4] * t119 - qd[5] * t121 + qd[6] * t123
-            + qd[7] * t103 * t113 + qd[8] * t112;
-        let t885 = qd[9] + qd[6] * t88 * t103 + qd[7] * t102 - qd[2] * t109
-            - qd[4] * t109 - qd[5] * t111;
-        let t886 = t8 * t884;
-        let t887 = t43 * t885;
-        let t888 = t41 * t883;
-        let t889 = t343 * t885;
-        let t890 = t41 * t884;
-        let t891 = t8 * t885;
-        let t892 = t354 * t883;
-        let t893 = t56 * t884;
-        let t894 = t43 * t883;
-        let t895 = nalgebra::convert::<f64, T>(0.002_f64) * t885;
-        let t896 = t40 * t884;
-        let t897 = t343 * t883;
-        let t898 = t42 * t885;
-        let t899 = t354 * t884;
+        let t864 = t267 * t826;
+        let t865 = t273 * t826;
+        let t866 = t276 * t826;
+        let t867 = t253 * t827;
+        let t868 = t253 * t835;
+        let t869 = t253 * t841;
+        let t870 = t253 * t847;
+        let t871 = t253 * t853;
+        let t872 = t253 * t856;
+        let t873 = qd[2] * t112 + qd[4] * t112 + qd[5] * t114 + qd[6] * t116
+            - qd[7] * t98.0 * t107.1 + qd[8] * t107.0;
+        let t874 = qd[2] * t113 + qd[4] * t113 - qd[5] * t115 + qd[6] * t117
+            + qd[7] * t98.0 * t107.0 + qd[8] * t107.1;
+        let t875 = qd[9] + qd[6] * t84.0 * t98.0 + qd[7] * t98.1 - qd[2] * t104
+            - qd[4] * t104 - qd[5] * t106;
+        let t876 = t8 * t874;
+        let t877 = t43 * t875;
+        let t878 = t41 * t873;
+        let t879 = t334 * t875;
+        let t880 = t41 * t874;
+        let t881 = t8 * t875;
+        let t882 = t345 * t873;
+        let t883 = t56 * t874;
+        let t884 = t43 * t873;
+        let t885 = nalgebra::convert::<f64, T>(0.002_f64) * t875;
+        let t886 = t40 * t874;
+        let t887 = t334 * t873;
+        let t888 = t42 * t875;
+        let t889 = t345 * t874;
+        let t890 = t33 * t873;
+        let t891 = t346 * t874;
+        let t892 = t56 * t875;
+        let t893 = t44 * t873;
+        let t894 = t881 + t883 - t357 * (t879 + t880 + (t881 + t883));
+        let t895 = t357
+            * ((t878 + t885) - t878 - nalgebra::convert::<f64, T>(0.0006_f64) * t874
+                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t875) - t878
+            - t885;
+        let t896 = t886 - t887
+            + t357
+                * (t345 * t875 - ((t8 * t873 + t42 * t874 - t877)) + t44 * t874
+                    - ((t886 - t887)));
+        let t897 = t888 + t889
+            + t357
+                * (t40 * t875 - ((t44 * t875 - t878 - t43 * t874)) + t56 * t873
+                    - ((t888 + t889)));
+        let t898 = t357 * (t881 + t882 + (t879 + t884)) - t879 - t884;
+        let t899 = t876 - t890
+            + t357
+                * (t876 - ((t876 - t890))
+                    - nalgebra::convert::<f64, T>(0.0029_f64) * t873
+                    - nalgebra::convert::<f64, T>(0.0024_f64) * t875);
         (
             t864,
             t865,
@@ -5414,60 +5419,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t934,
         t935,
     ) = {
-        let t900 = t33 * t883;
-        let t901 = t355 * t884;
-        let t902 = t56 * t885;
-        let t903 = t44 * t883;
-        let t904 = t891 + t893 - t367 * (t889 + t890 + (t891 + t893));
-        let t905 = t367
-            * ((t888 + t895) - t888 - nalgebra::convert::<f64, T>(0.0006_f64) * t884
-                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t885) - t888
-            - t895;
-        let t906 = t896 - t897
-            + t367
-                * (t354 * t885 - ((t8 * t883 + t42 * t884 - t887)) + t44 * t884
-                    - ((t896 - t897)));
-        let t907 = t898 + t899
-            + t367
-                * (t40 * t885 - ((t44 * t885 - t888 - t43 * t884)) + t56 * t883
-                    - ((t898 + t899)));
-        let t908 = t367 * (t891 + t892 + (t889 + t894)) - t889 - t894;
-        let t909 = t886 - t900
-            + t367
-                * (t886 - ((t886 - t900))
-                    - nalgebra::convert::<f64, T>(0.0029_f64) * t883
-                    - nalgebra::convert::<f64, T>(0.0024_f64) * t885);
-        let t910 = t367 * (t896 - t887 + (t887 + t901) + t419 * t883) - t887 - t901;
-        let t911 = t902 + t903
-            + t367
-                * (t42 * t883 - ((t40 * t883 + t886 - t41 * t885)) - t343 * t884
-                    - ((t902 + t903)));
-        let t912 = t367 * (t893 - t894 - ((t892 - t890)));
-        let t913 = t892 - t890 + t912;
-        let t914 = t41 * t838;
-        let t915 = t43 * t839;
-        let t916 = t355 * t687;
-        let t917 = t118 * t910;
-        let t918 = t119 * t911;
-        let t919 = t109 * t913;
-        let t920 = t40 * t838 + t8 * t839 + t56 * t687 + t118 * t904 + t119 * t905
-            - t109 * t906;
-        let t921 = t8 * t838 + t42 * t839 + t354 * t687 + t118 * t907 + t119 * t908
-            - t109 * t909;
-        let t922 = t917 - t914 - t915 - t916 + t918 - t919;
-        let t923 = t118 * t920;
-        let t924 = t119 * t921;
-        let t925 = t109 * t922;
-        let t926 = t120 * t920;
-        let t927 = t121 * t921;
-        let t928 = t111 * t922;
-        let t929 = t122 * t920;
-        let t930 = t123 * t921;
-        let t931 = t88 * t103 * t922;
-        let t932 = t103 * t112 * t920;
-        let t933 = t103 * t113 * t921;
-        let t934 = t102 * t922;
-        let t935 = t113 * t920;
+        let t900 = t357 * (t886 - t877 + (t877 + t891) + t409 * t873) - t877 - t891;
+        let t901 = t892 + t893
+            + t357
+                * (t42 * t873 - ((t40 * t873 + t876 - t41 * t875)) - t334 * t874
+                    - ((t892 + t893)));
+        let t902 = t357 * (t883 - t884 - ((t882 - t880)));
+        let t903 = t882 - t880 + t902;
+        let t904 = t41 * t828;
+        let t905 = t43 * t829;
+        let t906 = t346 * t677;
+        let t907 = t112 * t900;
+        let t908 = t113 * t901;
+        let t909 = t104 * t903;
+        let t910 = t40 * t828 + t8 * t829 + t56 * t677 + t112 * t894 + t113 * t895
+            - t104 * t896;
+        let t911 = t8 * t828 + t42 * t829 + t345 * t677 + t112 * t897 + t113 * t898
+            - t104 * t899;
+        let t912 = t907 - t904 - t905 - t906 + t908 - t909;
+        let t913 = t112 * t910;
+        let t914 = t113 * t911;
+        let t915 = t104 * t912;
+        let t916 = t114 * t910;
+        let t917 = t115 * t911;
+        let t918 = t106 * t912;
+        let t919 = t116 * t910;
+        let t920 = t117 * t911;
+        let t921 = t84.0 * t98.0 * t912;
+        let t922 = t98.0 * t107.1 * t910;
+        let t923 = t98.0 * t107.0 * t911;
+        let t924 = t98.1 * t912;
+        let t925 = t107.0 * t910;
+        let t926 = t107.1 * t911;
+        let t927 = t107.1 * t773 - qd[9] * t105 * t107.0 - qd[6] * t74.1 * t84.0 * t107.0
+            - qd[7] * t74.0 * t84.1 * t107.0 - qd[9] * t74.0 * t84.0 * t107.1;
+        let t928 = qd[9] * t74.0 * t84.0 * t107.0 - t107.0 * t773 - qd[9] * t105 * t107.1
+            - qd[6] * t74.1 * t84.0 * t107.1 - qd[7] * t74.0 * t84.1 * t107.1;
+        let t929 = t41 * t927;
+        let t930 = t43 * t928;
+        let t931 = t346 * t774;
+        let t932 = t114 * t900;
+        let t933 = t115 * t901;
+        let t934 = t106 * t903;
+        let t935 = t40 * t927 + t8 * t928 + t56 * t774 + t114 * t894 - t115 * t895
+            - t106 * t896;
         (
             t900,
             t901,
@@ -5545,50 +5540,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t970,
         t971,
     ) = {
-        let t936 = t112 * t921;
-        let t937 = t112 * t783 - qd[9] * t110 * t113 - qd[6] * t76 * t88 * t113
-            - qd[7] * t77 * t87 * t113 - qd[9] * t77 * t88 * t112;
-        let t938 = qd[9] * t77 * t88 * t113 - t113 * t783 - qd[9] * t110 * t112
-            - qd[6] * t76 * t88 * t112 - qd[7] * t77 * t87 * t112;
-        let t939 = t41 * t937;
-        let t940 = t43 * t938;
-        let t941 = t355 * t784;
-        let t942 = t120 * t910;
-        let t943 = t121 * t911;
-        let t944 = t111 * t913;
-        let t945 = t40 * t937 + t8 * t938 + t56 * t784 + t120 * t904 - t121 * t905
-            - t111 * t906;
-        let t946 = t8 * t937 + t42 * t938 + t354 * t784 + t120 * t907 - t121 * t908
-            - t111 * t909;
-        let t947 = t942 - t939 - t940 - t941 - t943 - t944;
-        let t948 = t118 * t945;
-        let t949 = t119 * t946;
-        let t950 = t109 * t947;
-        let t951 = qd[7] * t87 * t103 + qd[8] * t88 * t102;
-        let t952 = qd[7] * t87 * t102 * t112 - qd[8] * t88 * t103 * t112
-            - qd[9] * t88 * t102 * t113 - qd[7] * t88 * t113 + qd[9] * t87 * t112;
-        let t953 = qd[8] * t88 * t103 * t113 - qd[7] * t87 * t102 * t113
-            - qd[9] * t88 * t102 * t112 - qd[7] * t88 * t112 - qd[9] * t87 * t113;
-        let t954 = t41 * t952;
-        let t955 = t43 * t953;
-        let t956 = t44 * t951;
-        let t957 = t122 * t910;
-        let t958 = t123 * t911;
-        let t959 = t88 * t103 * t913;
-        let t960 = t40 * t952 + t8 * t953 - t41 * t951 + t122 * t904 + t123 * t905
-            + t88 * t103 * t906;
-        let t961 = t8 * t952 + t42 * t953 - t43 * t951 + t122 * t907 + t123 * t908
-            + t88 * t103 * t909;
-        let t962 = t956 - t954 - t955 + t957 + t958 + t959;
-        let t963 = t118 * t960;
-        let t964 = t119 * t961;
-        let t965 = t109 * t962;
-        let t966 = qd[9] * t103 * t113 - qd[8] * t102 * t112;
-        let t967 = qd[8] * t102 * t113 + qd[9] * t103 * t112;
-        let t968 = t41 * t966;
-        let t969 = t43 * t967;
-        let t970 = t355 * qd[8] * t103;
-        let t971 = t103 * t112 * t910;
+        let t936 = t8 * t927 + t42 * t928 + t345 * t774 + t114 * t897 - t115 * t898
+            - t106 * t899;
+        let t937 = t932 - t929 - t930 - t931 - t933 - t934;
+        let t938 = t112 * t935;
+        let t939 = t113 * t936;
+        let t940 = t104 * t937;
+        let t941 = qd[7] * t84.1 * t98.0 + qd[8] * t84.0 * t98.1;
+        let t942 = qd[7] * t84.1 * t98.1 * t107.1 - qd[8] * t84.0 * t98.0 * t107.1
+            - qd[9] * t84.0 * t98.1 * t107.0 - qd[7] * t84.0 * t107.0
+            + qd[9] * t84.1 * t107.1;
+        let t943 = qd[8] * t84.0 * t98.0 * t107.0 - qd[7] * t84.1 * t98.1 * t107.0
+            - qd[9] * t84.0 * t98.1 * t107.1 - qd[7] * t84.0 * t107.1
+            - qd[9] * t84.1 * t107.0;
+        let t944 = t41 * t942;
+        let t945 = t43 * t943;
+        let t946 = t44 * t941;
+        let t947 = t116 * t900;
+        let t948 = t117 * t901;
+        let t949 = t84.0 * t98.0 * t903;
+        let t950 = t40 * t942 + t8 * t943 - t41 * t941 + t116 * t894 + t117 * t895
+            + t84.0 * t98.0 * t896;
+        let t951 = t8 * t942 + t42 * t943 - t43 * t941 + t116 * t897 + t117 * t898
+            + t84.0 * t98.0 * t899;
+        let t952 = t946 - t944 - t945 + t947 + t948 + t949;
+        let t953 = t112 * t950;
+        let t954 = t113 * t951;
+        let t955 = t104 * t952;
+        let t956 = qd[9] * t98.0 * t107.0 - qd[8] * t98.1 * t107.1;
+        let t957 = qd[8] * t98.1 * t107.0 + qd[9] * t98.0 * t107.1;
+        let t958 = t41 * t956;
+        let t959 = t43 * t957;
+        let t960 = t346 * qd[8] * t98.0;
+        let t961 = t98.0 * t107.1 * t900;
+        let t962 = t98.0 * t107.0 * t901;
+        let t963 = t98.1 * t903;
+        let t964 = t40 * t956 + t8 * t957 + t56 * qd[8] * t98.0 - t98.0 * t107.1 * t894
+            + t98.0 * t107.0 * t895 + t98.1 * t896;
+        let t965 = t8 * t956 + t42 * t957 + t345 * qd[8] * t98.0 - t98.0 * t107.1 * t897
+            + t98.0 * t107.0 * t898 + t98.1 * t899;
+        let t966 = t962 - t958 - t959 - t960 - t961 + t963;
+        let t967 = t112 * t964;
+        let t968 = t113 * t965;
+        let t969 = t104 * t966;
+        let t970 = t41 * qd[9] * t107.1;
+        let t971 = t345 * qd[9] * t107.0;
         (
             t936,
             t937,
@@ -5666,51 +5662,57 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1006,
         t1007,
     ) = {
-        let t972 = t103 * t113 * t911;
-        let t973 = t102 * t913;
-        let t974 = t40 * t966 + t8 * t967 + t56 * qd[8] * t103 - t103 * t112 * t904
-            + t103 * t113 * t905 + t102 * t906;
-        let t975 = t8 * t966 + t42 * t967 + t354 * qd[8] * t103 - t103 * t112 * t907
-            + t103 * t113 * t908 + t102 * t909;
-        let t976 = t972 - t968 - t969 - t970 - t971 + t973;
-        let t977 = t118 * t974;
-        let t978 = t119 * t975;
-        let t979 = t109 * t976;
-        let t980 = t41 * qd[9] * t112;
-        let t981 = t354 * qd[9] * t113;
-        let t982 = t113 * t910;
-        let t983 = t112 * t911;
-        let t984 = t40 * qd[9] * t112 - t343 * qd[9] * t113 + t113 * t904 + t112 * t905;
-        let t985 = t8 * qd[9] * t112 - t33 * qd[9] * t113 + t113 * t907 + t112 * t908;
-        let t986 = t981 - t980 + t982 + t983;
-        let t987 = t118 * t984;
-        let t988 = t119 * t985;
-        let t989 = t109 * t986;
-        let t990 = t118 * t906;
-        let t991 = t119 * t909;
-        let t992 = t65 * t823;
-        let t993 = t65 * t825;
-        let t994 = t46
-            * (t127 * t823 - qd[10] * t114 * t128 - t128 * t671 + qd[10] * t105 * t127);
-        let t995 = t47
-            * (t128 * t823 + qd[10] * t114 * t127 + t127 * t671 + qd[10] * t105 * t128);
-        let t996 = t289 * t824;
-        let t997 = t46
-            * (t127 * t825 - qd[10] * t116 * t128 - t128 * t673 - qd[10] * t107 * t127);
-        let t998 = t47
-            * (qd[10] * t107 * t128 - t128 * t825 - qd[10] * t116 * t127 - t127 * t673);
-        let t999 = t289 * t826;
-        let t1000 = t532 + t533 + t535 - t669 + t708 + t993 + t997 - t998 - t999;
-        let t1001 = t1000;
-        let t1002 = t1001 + qd[2] * t297;
-        let t1003 = t454 - t453 - t534 - t668 + t707 + t992 + t994 + t995 - t996
-            - qd[2] * t298;
-        let t1004 = t1001 + qd[2] * t299;
-        let t1005 = t65 * t838;
-        let t1006 = t127 * t838 - qd[10] * t118 * t128 - t128 * t687
-            - qd[10] * t109 * t127;
-        let t1007 = qd[10] * t109 * t128 - t128 * t838 - qd[10] * t118 * t127
-            - t127 * t687;
+        let t972 = t107.0 * t900;
+        let t973 = t107.1 * t901;
+        let t974 = t40 * qd[9] * t107.1 - t334 * qd[9] * t107.0 + t107.0 * t894
+            + t107.1 * t895;
+        let t975 = t8 * qd[9] * t107.1 - t33 * qd[9] * t107.0 + t107.0 * t897
+            + t107.1 * t898;
+        let t976 = t971 - t970 + t972 + t973;
+        let t977 = t112 * t974;
+        let t978 = t113 * t975;
+        let t979 = t104 * t976;
+        let t980 = t112 * t896;
+        let t981 = t113 * t899;
+        let t982 = t65 * t813;
+        let t983 = t65 * t815;
+        let t984 = t46
+            * (t121.1 * t813 - qd[10] * t108 * t121.0 - t121.0 * t661
+                + qd[10] * t100 * t121.1);
+        let t985 = t47
+            * (t121.0 * t813 + qd[10] * t108 * t121.1 + t121.1 * t661
+                + qd[10] * t100 * t121.0);
+        let t986 = t280 * t814;
+        let t987 = t46
+            * (t121.1 * t815 - qd[10] * t110 * t121.0 - t121.0 * t663
+                - qd[10] * t102 * t121.1);
+        let t988 = t47
+            * (qd[10] * t102 * t121.0 - t121.0 * t815 - qd[10] * t110 * t121.1
+                - t121.1 * t663);
+        let t989 = t280 * t816;
+        let t990 = t522 + t523 + t525 - t659 + t698 + t983 + t987 - t988 - t989;
+        let t991 = t990;
+        let t992 = t991 + qd[2] * t288;
+        let t993 = t444 - t443 - t524 - t658 + t697 + t982 + t984 + t985 - t986
+            - qd[2] * t289;
+        let t994 = t991 + qd[2] * t290;
+        let t995 = t65 * t828;
+        let t996 = t121.1 * t828 - qd[10] * t112 * t121.0 - t121.0 * t677
+            - qd[10] * t104 * t121.1;
+        let t997 = qd[10] * t104 * t121.0 - t121.0 * t828 - qd[10] * t112 * t121.1
+            - t121.1 * t677;
+        let t998 = t46 * t996;
+        let t999 = t47 * t997;
+        let t1000 = t280 * t829;
+        let t1001 = t542 - t445 - t541 - t675 + t699 + t995 + t998 - t999 - t1000;
+        let t1002 = qd[4] * t67.0 * t290 - qd[4] * t67.1 * t289 - t67.0 * t990
+            - t67.1 * (t444 - t443 - t524 - t658 + t697 + t982 + t984 + t985 - t986);
+        let t1003 = t67.1 * t1001 - qd[4] * t67.0 * t291 - qd[2] * t67.0 * t291;
+        let t1004 = qd[4] * t67.1 * t291 + t67.0 * t1001 + qd[2] * t67.1 * t291;
+        let t1005 = t444 - t443 - t446 - t524 - t658 + t697 + t982 + t984 + t985 - t986;
+        let t1006 = t525 - t659 + t698 + t983 + t987 - t988 - t989;
+        let t1007 = qd[3] - t445 - t449 - t541 + t542 - t675 + t699 + t995 + t998 - t999
+            - t1000;
         (
             t972,
             t973,
@@ -5788,59 +5790,59 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1042,
         t1043,
     ) = {
-        let t1008 = t46 * t1006;
-        let t1009 = t47 * t1007;
-        let t1010 = t289 * t839;
-        let t1011 = t552 - t455 - t551 - t685 + t709 + t1005 + t1008 - t1009 - t1010;
-        let t1012 = qd[4] * t68 * t299 - qd[4] * t67 * t298 - t68 * t1000
-            - t67 * (t454 - t453 - t534 - t668 + t707 + t992 + t994 + t995 - t996);
-        let t1013 = t67 * t1011 - qd[4] * t68 * t300 - qd[2] * t68 * t300;
-        let t1014 = qd[4] * t67 * t300 + t68 * t1011 + qd[2] * t67 * t300;
-        let t1015 = t454 - t453 - t456 - t534 - t668 + t707 + t992 + t994 + t995 - t996;
-        let t1016 = t535 - t669 + t708 + t993 + t997 - t998 - t999;
-        let t1017 = qd[3] - t455 - t459 - t551 + t552 - t685 + t709 + t1005 + t1008
-            - t1009 - t1010;
-        let t1018 = qd[5] * t67 * t69 * t303 - qd[4] * t68 * t70 * t303
-            + t67 * t70 * t1016 - qd[4] * t67 * t70 * t302 - qd[5] * t68 * t69 * t302
-            - t68 * t70 * t1015;
-        let t1019 = qd[4] * t67 * t70 * t304 + qd[5] * t68 * t69 * t304
-            + t68 * t70 * t1017 + qd[5] * t70 * t303 - t69 * t1016 - qd[2] * t306;
-        let t1020 = t69 * t1015 - qd[5] * t70 * t302 + qd[4] * t68 * t70 * t304
-            - qd[5] * t67 * t69 * t304 - t67 * t70 * t1017 + qd[2] * t305;
-        let t1021 = t454 - t453 - t534 - t569 - t668 + t707 + t992 + t994 + t995 - t996;
-        let t1022 = t532 + t533 + t535 - t571 - t669 + t708 + t993 + t997 - t998 - t999;
-        let t1023 = qd[3] - t455 - t551 + t552 - t573 - t685 + t709 + t1005 + t1008
-            - t1009 - t1010;
-        let t1024 = t79 * t1022 - t309 * t429 + t308 * t431 + t81 * t1021;
-        let t1025 = qd[5] * t69 * t77 * t309 - t310 * t431 - t81 * t1023
-            + qd[6] * t70 * t76 * t309 + t70 * t77 * t1022 + qd[2] * t312;
-        let t1026 = t310 * t429 - qd[5] * t69 * t77 * t308 - qd[6] * t70 * t76 * t308
-            - t70 * t77 * t1021 - t79 * t1023 + qd[2] * t311;
-        let t1027 = t454 - t453 - t534 - t668 + t707 - t710 + t992 + t994 + t995 - t996;
-        let t1028 = t532 + t533 + t535 - t669 + t708 - t712 + t993 + t997 - t998 - t999;
-        let t1029 = qd[3] - t455 - t551 + t552 - t685 + t709 - t714 + t1005 + t1008
-            - t1009 - t1010;
-        let t1030 = t315 * t537 + t90 * t1028 - t314 * t539 - t92 * t1027;
-        let t1031 = t316 * t539 + t92 * t1029 - t315 * t554 - t94 * t1028 - qd[2] * t318;
-        let t1032 = t314 * t554 + t94 * t1027 - t316 * t537 - t90 * t1029 + qd[2] * t317;
-        let t1033 = t105 * t1028 - t315 * t671 + t314 * t673 + t107 * t1027;
-        let t1034 = t315 * t687 - t316 * t673 - t107 * t1029 + t109 * t1028
-            + qd[2] * t321;
-        let t1035 = t316 * t671 - t314 * t687 - t109 * t1027 - t105 * t1029
-            + qd[2] * t320;
-        let t1036 = t454 - t453 - t534 - t668 + t707 + t992 + t994 + t995 - t996
-            - ((t454 - t453 - t534 - t668 + t707 + t992));
-        let t1037 = t532 + t533 + t535 - t669 + t708 + t993 + t997 - t998 - t999
-            - ((t532 + t533 + t535 - t669 + t708 + t993));
-        let t1038 = qd[3] - t455 - t551 + t552 - t685 + t709 + t1005 + t1008 - t1009
-            - t1010 - ((qd[3] - t455 - t551 + t552 - t685 + t709 + t1005));
-        let t1039 = t323 * t826 - t324 * t824 - t115 * t1037 + t117 * t1036;
-        let t1040 = t324 * t839 - t325 * t826 - t117 * t1038 + t119 * t1037
-            - qd[2] * t327;
-        let t1041 = t325 * t824 - t323 * t839 - t119 * t1036 + t115 * t1038
-            + qd[2] * t326;
-        let t1042 = t45 * t1003;
-        let t1043 = t298 * t1002;
+        let t1008 = qd[5] * t67.1 * t68.1 * t294 - qd[4] * t67.0 * t68.0 * t294
+            + t67.1 * t68.0 * t1006 - qd[4] * t67.1 * t68.0 * t293
+            - qd[5] * t67.0 * t68.1 * t293 - t67.0 * t68.0 * t1005;
+        let t1009 = qd[4] * t67.1 * t68.0 * t295 + qd[5] * t67.0 * t68.1 * t295
+            + t67.0 * t68.0 * t1007 + qd[5] * t68.0 * t294 - t68.1 * t1006
+            - qd[2] * t297;
+        let t1010 = t68.1 * t1005 - qd[5] * t68.0 * t293 + qd[4] * t67.0 * t68.0 * t295
+            - qd[5] * t67.1 * t68.1 * t295 - t67.1 * t68.0 * t1007 + qd[2] * t296;
+        let t1011 = t444 - t443 - t524 - t559 - t658 + t697 + t982 + t984 + t985 - t986;
+        let t1012 = t522 + t523 + t525 - t561 - t659 + t698 + t983 + t987 - t988 - t989;
+        let t1013 = qd[3] - t445 - t541 + t542 - t563 - t675 + t699 + t995 + t998 - t999
+            - t1000;
+        let t1014 = t76 * t1012 - t300 * t419 + t299 * t421 + t78 * t1011;
+        let t1015 = qd[5] * t68.1 * t74.0 * t300 - t301 * t421 - t78 * t1013
+            + qd[6] * t68.0 * t74.1 * t300 + t68.0 * t74.0 * t1012 + qd[2] * t303;
+        let t1016 = t301 * t419 - qd[5] * t68.1 * t74.0 * t299
+            - qd[6] * t68.0 * t74.1 * t299 - t68.0 * t74.0 * t1011 - t76 * t1013
+            + qd[2] * t302;
+        let t1017 = t444 - t443 - t524 - t658 + t697 - t700 + t982 + t984 + t985 - t986;
+        let t1018 = t522 + t523 + t525 - t659 + t698 - t702 + t983 + t987 - t988 - t989;
+        let t1019 = qd[3] - t445 - t541 + t542 - t675 + t699 - t704 + t995 + t998 - t999
+            - t1000;
+        let t1020 = t306 * t527 + t86 * t1018 - t305 * t529 - t88 * t1017;
+        let t1021 = t307 * t529 + t88 * t1019 - t306 * t544 - t90 * t1018 - qd[2] * t309;
+        let t1022 = t305 * t544 + t90 * t1017 - t307 * t527 - t86 * t1019 + qd[2] * t308;
+        let t1023 = t100 * t1018 - t306 * t661 + t305 * t663 + t102 * t1017;
+        let t1024 = t306 * t677 - t307 * t663 - t102 * t1019 + t104 * t1018
+            + qd[2] * t312;
+        let t1025 = t307 * t661 - t305 * t677 - t104 * t1017 - t100 * t1019
+            + qd[2] * t311;
+        let t1026 = t444 - t443 - t524 - t658 + t697 + t982 + t984 + t985 - t986
+            - ((t444 - t443 - t524 - t658 + t697 + t982));
+        let t1027 = t522 + t523 + t525 - t659 + t698 + t983 + t987 - t988 - t989
+            - ((t522 + t523 + t525 - t659 + t698 + t983));
+        let t1028 = qd[3] - t445 - t541 + t542 - t675 + t699 + t995 + t998 - t999 - t1000
+            - ((qd[3] - t445 - t541 + t542 - t675 + t699 + t995));
+        let t1029 = t314 * t816 - t315 * t814 - t109 * t1027 + t111 * t1026;
+        let t1030 = t315 * t829 - t316 * t816 - t111 * t1028 + t113 * t1027
+            - qd[2] * t318;
+        let t1031 = t316 * t814 - t314 * t829 - t113 * t1026 + t109 * t1028
+            + qd[2] * t317;
+        let t1032 = t45 * t993;
+        let t1033 = t289 * t992;
+        let t1034 = t288 * t993;
+        let t1035 = t290 * t993;
+        let t1036 = t67.0 * t291 * t993;
+        let t1037 = t297 * t993;
+        let t1038 = t303 * t993;
+        let t1039 = t309 * t993;
+        let t1040 = t312 * t993;
+        let t1041 = t318 * t993;
+        let t1042 = t289 * t994;
+        let t1043 = t289 * t1003;
         (
             t1008,
             t1009,
@@ -5918,45 +5920,66 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1078,
         t1079,
     ) = {
-        let t1044 = t297 * t1003;
-        let t1045 = t299 * t1003;
-        let t1046 = t68 * t300 * t1003;
-        let t1047 = t306 * t1003;
-        let t1048 = t312 * t1003;
-        let t1049 = t318 * t1003;
-        let t1050 = t321 * t1003;
-        let t1051 = t327 * t1003;
-        let t1052 = t298 * t1004;
-        let t1053 = t298 * t1013;
-        let t1054 = t298 * t1019;
-        let t1055 = t298 * t1025;
-        let t1056 = t298 * t1031;
-        let t1057 = t298 * t1034;
-        let t1058 = t298 * t1040;
-        let t1059 = qd[2] * t129 + qd[4] * t129 + qd[5] * t131 + qd[6] * t133
-            + qd[7] * t135 + qd[8] * t113 * t127 + qd[9] * t128;
-        let t1060 = qd[6] * t134 - qd[2] * t130 - qd[4] * t130 - qd[5] * t132
-            + qd[7] * t136 - qd[8] * t113 * t128 + qd[9] * t127;
-        let t1061 = qd[10] - qd[2] * t119 - qd[4] * t119 + qd[5] * t121 - qd[6] * t123
-            - qd[7] * t103 * t113 - qd[8] * t112;
-        let t1062 = t49 * t1060;
-        let t1063 = t52 * t1061;
-        let t1064 = t50 * t1059;
-        let t1065 = t359 * t1061;
-        let t1066 = t50 * t1060;
-        let t1067 = t49 * t1061;
-        let t1068 = t357 * t1059;
-        let t1069 = t356 * t1060;
-        let t1070 = t52 * t1059;
-        let t1071 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1061;
-        let t1072 = t48 * t1060;
-        let t1073 = t359 * t1059;
-        let t1074 = t51 * t1061;
-        let t1075 = t357 * t1060;
-        let t1076 = t360 * t1059;
-        let t1077 = t358 * t1060;
-        let t1078 = t356 * t1061;
-        let t1079 = t53 * t1059;
+        let t1044 = t289 * t1009;
+        let t1045 = t289 * t1015;
+        let t1046 = t289 * t1021;
+        let t1047 = t289 * t1024;
+        let t1048 = t289 * t1030;
+        let t1049 = qd[2] * t122 + qd[4] * t122 + qd[5] * t124 + qd[6] * t126
+            + qd[7] * t128 + qd[8] * t107.0 * t121.1 + qd[9] * t121.0;
+        let t1050 = qd[6] * t127 - qd[2] * t123 - qd[4] * t123 - qd[5] * t125
+            + qd[7] * t129 - qd[8] * t107.0 * t121.0 + qd[9] * t121.1;
+        let t1051 = qd[10] - qd[2] * t113 - qd[4] * t113 + qd[5] * t115 - qd[6] * t117
+            - qd[7] * t98.0 * t107.0 - qd[8] * t107.1;
+        let t1052 = t49 * t1050;
+        let t1053 = t52 * t1051;
+        let t1054 = t50 * t1049;
+        let t1055 = t350 * t1051;
+        let t1056 = t50 * t1050;
+        let t1057 = t49 * t1051;
+        let t1058 = t348 * t1049;
+        let t1059 = t347 * t1050;
+        let t1060 = t52 * t1049;
+        let t1061 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1051;
+        let t1062 = t48 * t1050;
+        let t1063 = t350 * t1049;
+        let t1064 = t51 * t1051;
+        let t1065 = t348 * t1050;
+        let t1066 = t351 * t1049;
+        let t1067 = t349 * t1050;
+        let t1068 = t347 * t1051;
+        let t1069 = t53 * t1049;
+        let t1070 = t1059 - t1057 + t357 * (t1055 - t1056 - ((t1059 - t1057)));
+        let t1071 = t357
+            * ((t1054 + t1061) - t1054
+                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1050
+                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1051) - t1054
+            - t1061;
+        let t1072 = t1062 + t1063
+            + t357
+                * (t348 * t1051 - ((t51 * t1050 - t49 * t1049 - t1053)) + t53 * t1050
+                    - ((t1062 + t1063)));
+        let t1073 = t1064 + t1065
+            + t357
+                * (t48 * t1051 - ((t53 * t1051 - t1054 - t52 * t1050)) + t347 * t1049
+                    - ((t1064 + t1065)));
+        let t1074 = t1055 - t1060 + t357 * (t1058 - t1057 - ((t1055 - t1060)));
+        let t1075 = t357
+            * ((t1052 + t1066) - t1052
+                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1049
+                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1051) - t1052
+            - t1066;
+        let t1076 = t357
+            * ((t1053 + t1067) - t1053
+                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1049
+                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1050) - t1053
+            - t1067;
+        let t1077 = t1068 + t1069
+            + t357
+                * (t350 * t1050 - ((t48 * t1049 - t1052 - t50 * t1051)) + t51 * t1049
+                    - ((t1068 + t1069)));
+        let t1078 = t357 * (t1059 - t1060 - ((t1058 - t1056)));
+        let t1079 = t1058 - t1056 + t1078;
         (
             t1044,
             t1045,
@@ -6034,65 +6057,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1114,
         t1115,
     ) = {
-        let t1080 = t1069 - t1067 + t367 * (t1065 - t1066 - ((t1069 - t1067)));
-        let t1081 = t367
-            * ((t1064 + t1071) - t1064
-                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1060
-                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1061) - t1064
-            - t1071;
-        let t1082 = t1072 + t1073
-            + t367
-                * (t357 * t1061 - ((t51 * t1060 - t49 * t1059 - t1063)) + t53 * t1060
-                    - ((t1072 + t1073)));
-        let t1083 = t1074 + t1075
-            + t367
-                * (t48 * t1061 - ((t53 * t1061 - t1064 - t52 * t1060)) + t356 * t1059
-                    - ((t1074 + t1075)));
-        let t1084 = t1065 - t1070 + t367 * (t1068 - t1067 - ((t1065 - t1070)));
-        let t1085 = t367
-            * ((t1062 + t1076) - t1062
-                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1059
-                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1061) - t1062
-            - t1076;
-        let t1086 = t367
-            * ((t1063 + t1077) - t1063
-                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1059
-                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1060) - t1063
-            - t1077;
-        let t1087 = t1078 + t1079
-            + t367
-                * (t359 * t1060 - ((t48 * t1059 - t1062 - t50 * t1061)) + t51 * t1059
-                    - ((t1078 + t1079)));
-        let t1088 = t367 * (t1069 - t1070 - ((t1068 - t1066)));
-        let t1089 = t1068 - t1066 + t1088;
-        let t1090 = t50 * t1006;
-        let t1091 = t52 * t1007;
-        let t1092 = t358 * t839;
-        let t1093 = t129 * t1086;
-        let t1094 = t130 * t1087;
-        let t1095 = t119 * t1089;
-        let t1096 = t48 * t1006 - t49 * t1007 + t356 * t839 + t129 * t1080 - t130 * t1081
-            - t119 * t1082;
-        let t1097 = t51 * t1007 - t49 * t1006 + t357 * t839 + t129 * t1083 - t130 * t1084
-            - t119 * t1085;
-        let t1098 = t1093 - t1090 - t1091 - t1092 - t1094 - t1095;
-        let t1099 = t129 * t1096;
-        let t1100 = t130 * t1097;
-        let t1101 = t119 * t1098;
-        let t1102 = t131 * t1096;
-        let t1103 = t132 * t1097;
-        let t1104 = t121 * t1098;
-        let t1105 = t133 * t1096;
-        let t1106 = t134 * t1097;
-        let t1107 = t123 * t1098;
-        let t1108 = t135 * t1096;
-        let t1109 = t136 * t1097;
-        let t1110 = t103 * t113 * t1098;
-        let t1111 = t113 * t127 * t1096;
-        let t1112 = t113 * t128 * t1097;
-        let t1113 = t112 * t1098;
-        let t1114 = t128 * t1096;
-        let t1115 = t127 * t1097;
+        let t1080 = t50 * t996;
+        let t1081 = t52 * t997;
+        let t1082 = t349 * t829;
+        let t1083 = t122 * t1076;
+        let t1084 = t123 * t1077;
+        let t1085 = t113 * t1079;
+        let t1086 = t48 * t996 - t49 * t997 + t347 * t829 + t122 * t1070 - t123 * t1071
+            - t113 * t1072;
+        let t1087 = t51 * t997 - t49 * t996 + t348 * t829 + t122 * t1073 - t123 * t1074
+            - t113 * t1075;
+        let t1088 = t1083 - t1080 - t1081 - t1082 - t1084 - t1085;
+        let t1089 = t122 * t1086;
+        let t1090 = t123 * t1087;
+        let t1091 = t113 * t1088;
+        let t1092 = t124 * t1086;
+        let t1093 = t125 * t1087;
+        let t1094 = t115 * t1088;
+        let t1095 = t126 * t1086;
+        let t1096 = t127 * t1087;
+        let t1097 = t117 * t1088;
+        let t1098 = t128 * t1086;
+        let t1099 = t129 * t1087;
+        let t1100 = t98.0 * t107.0 * t1088;
+        let t1101 = t107.0 * t121.1 * t1086;
+        let t1102 = t107.0 * t121.0 * t1087;
+        let t1103 = t107.1 * t1088;
+        let t1104 = t121.0 * t1086;
+        let t1105 = t121.1 * t1087;
+        let t1106 = t121.1 * t927 - qd[10] * t114 * t121.0 - t121.0 * t774
+            - qd[10] * t106 * t121.1;
+        let t1107 = qd[10] * t106 * t121.0 - t121.0 * t927 - qd[10] * t114 * t121.1
+            - t121.1 * t774;
+        let t1108 = t50 * t1106;
+        let t1109 = t52 * t1107;
+        let t1110 = t349 * t928;
+        let t1111 = t124 * t1076;
+        let t1112 = t125 * t1077;
+        let t1113 = t115 * t1079;
+        let t1114 = t48 * t1106 - t49 * t1107 + t347 * t928 + t124 * t1070 - t125 * t1071
+            + t115 * t1072;
+        let t1115 = t51 * t1107 - t49 * t1106 + t348 * t928 + t124 * t1073 - t125 * t1074
+            + t115 * t1075;
         (
             t1080,
             t1081,
@@ -6170,52 +6176,54 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1150,
         t1151,
     ) = {
-        let t1116 = t127 * t937 - qd[10] * t120 * t128 - t128 * t784
-            - qd[10] * t111 * t127;
-        let t1117 = qd[10] * t111 * t128 - t128 * t937 - qd[10] * t120 * t127
-            - t127 * t784;
-        let t1118 = t50 * t1116;
-        let t1119 = t52 * t1117;
-        let t1120 = t358 * t938;
-        let t1121 = t131 * t1086;
-        let t1122 = t132 * t1087;
-        let t1123 = t121 * t1089;
-        let t1124 = t48 * t1116 - t49 * t1117 + t356 * t938 + t131 * t1080 - t132 * t1081
-            + t121 * t1082;
-        let t1125 = t51 * t1117 - t49 * t1116 + t357 * t938 + t131 * t1083 - t132 * t1084
-            + t121 * t1085;
-        let t1126 = t1121 - t1118 - t1119 - t1120 - t1122 + t1123;
-        let t1127 = t129 * t1124;
-        let t1128 = t130 * t1125;
-        let t1129 = t119 * t1126;
-        let t1130 = t127 * t952 - qd[10] * t122 * t128 + qd[7] * t87 * t103 * t128
-            + qd[8] * t88 * t102 * t128 + qd[10] * t88 * t103 * t127;
-        let t1131 = qd[7] * t87 * t103 * t127 - t128 * t952 - qd[10] * t122 * t127
-            + qd[8] * t88 * t102 * t127 - qd[10] * t88 * t103 * t128;
-        let t1132 = t50 * t1130;
-        let t1133 = t52 * t1131;
-        let t1134 = t358 * t953;
-        let t1135 = t133 * t1086;
-        let t1136 = t134 * t1087;
-        let t1137 = t123 * t1089;
-        let t1138 = t48 * t1130 - t49 * t1131 + t356 * t953 + t133 * t1080 + t134 * t1081
-            - t123 * t1082;
-        let t1139 = t51 * t1131 - t49 * t1130 + t357 * t953 + t133 * t1083 + t134 * t1084
-            - t123 * t1085;
-        let t1140 = t1135 - t1132 - t1133 - t1134 + t1136 - t1137;
-        let t1141 = t129 * t1138;
-        let t1142 = t130 * t1139;
-        let t1143 = t119 * t1140;
-        let t1144 = qd[9] * t103 * t113 * t127 - qd[8] * t102 * t112 * t127
-            + qd[10] * t103 * t112 * t128 - qd[8] * t103 * t128 + qd[10] * t102 * t127;
-        let t1145 = qd[8] * t102 * t112 * t128 - qd[9] * t103 * t113 * t128
-            + qd[10] * t103 * t112 * t127 - qd[8] * t103 * t127 - qd[10] * t102 * t128;
-        let t1146 = qd[8] * t102 * t113 + qd[9] * t103 * t112;
-        let t1147 = t50 * t1144;
-        let t1148 = t52 * t1145;
-        let t1149 = t53 * t1146;
-        let t1150 = t135 * t1086;
-        let t1151 = t136 * t1087;
+        let t1116 = t1111 - t1108 - t1109 - t1110 - t1112 + t1113;
+        let t1117 = t122 * t1114;
+        let t1118 = t123 * t1115;
+        let t1119 = t113 * t1116;
+        let t1120 = t121.1 * t942 - qd[10] * t116 * t121.0
+            + qd[7] * t84.1 * t98.0 * t121.0 + qd[8] * t84.0 * t98.1 * t121.0
+            + qd[10] * t84.0 * t98.0 * t121.1;
+        let t1121 = qd[7] * t84.1 * t98.0 * t121.1 - t121.0 * t942
+            - qd[10] * t116 * t121.1 + qd[8] * t84.0 * t98.1 * t121.1
+            - qd[10] * t84.0 * t98.0 * t121.0;
+        let t1122 = t50 * t1120;
+        let t1123 = t52 * t1121;
+        let t1124 = t349 * t943;
+        let t1125 = t126 * t1076;
+        let t1126 = t127 * t1077;
+        let t1127 = t117 * t1079;
+        let t1128 = t48 * t1120 - t49 * t1121 + t347 * t943 + t126 * t1070 + t127 * t1071
+            - t117 * t1072;
+        let t1129 = t51 * t1121 - t49 * t1120 + t348 * t943 + t126 * t1073 + t127 * t1074
+            - t117 * t1075;
+        let t1130 = t1125 - t1122 - t1123 - t1124 + t1126 - t1127;
+        let t1131 = t122 * t1128;
+        let t1132 = t123 * t1129;
+        let t1133 = t113 * t1130;
+        let t1134 = qd[9] * t98.0 * t107.0 * t121.1 - qd[8] * t98.1 * t107.1 * t121.1
+            + qd[10] * t98.0 * t107.1 * t121.0 - qd[8] * t98.0 * t121.0
+            + qd[10] * t98.1 * t121.1;
+        let t1135 = qd[8] * t98.1 * t107.1 * t121.0 - qd[9] * t98.0 * t107.0 * t121.0
+            + qd[10] * t98.0 * t107.1 * t121.1 - qd[8] * t98.0 * t121.1
+            - qd[10] * t98.1 * t121.0;
+        let t1136 = qd[8] * t98.1 * t107.0 + qd[9] * t98.0 * t107.1;
+        let t1137 = t50 * t1134;
+        let t1138 = t52 * t1135;
+        let t1139 = t53 * t1136;
+        let t1140 = t128 * t1076;
+        let t1141 = t129 * t1077;
+        let t1142 = t98.0 * t107.0 * t1079;
+        let t1143 = t48 * t1134 - t49 * t1135 + t50 * t1136 + t128 * t1070 + t129 * t1071
+            - t98.0 * t107.0 * t1072;
+        let t1144 = t51 * t1135 - t49 * t1134 + t52 * t1136 + t128 * t1073 + t129 * t1074
+            - t98.0 * t107.0 * t1075;
+        let t1145 = t1140 - t1137 - t1138 - t1139 + t1141 - t1142;
+        let t1146 = t122 * t1143;
+        let t1147 = t123 * t1144;
+        let t1148 = t113 * t1145;
+        let t1149 = qd[9] * t107.1 * t121.1 - qd[10] * t107.0 * t121.0;
+        let t1150 = qd[9] * t107.1 * t121.0 + qd[10] * t107.0 * t121.1;
+        let t1151 = t50 * t1149;
         (
             t1116,
             t1117,
@@ -6293,48 +6301,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1186,
         t1187,
     ) = {
-        let t1152 = t103 * t113 * t1089;
-        let t1153 = t48 * t1144 - t49 * t1145 + t50 * t1146 + t135 * t1080 + t136 * t1081
-            - t103 * t113 * t1082;
-        let t1154 = t51 * t1145 - t49 * t1144 + t52 * t1146 + t135 * t1083 + t136 * t1084
-            - t103 * t113 * t1085;
-        let t1155 = t1150 - t1147 - t1148 - t1149 + t1151 - t1152;
-        let t1156 = t129 * t1153;
-        let t1157 = t130 * t1154;
-        let t1158 = t119 * t1155;
-        let t1159 = qd[9] * t112 * t127 - qd[10] * t113 * t128;
-        let t1160 = qd[9] * t112 * t128 + qd[10] * t113 * t127;
-        let t1161 = t50 * t1159;
-        let t1162 = t52 * t1160;
-        let t1163 = t53 * qd[9] * t113;
-        let t1164 = t113 * t127 * t1086;
-        let t1165 = t113 * t128 * t1087;
-        let t1166 = t112 * t1089;
-        let t1167 = t48 * t1159 + t49 * t1160 - t50 * qd[9] * t113 + t113 * t127 * t1080
-            - t113 * t128 * t1081 - t112 * t1082;
-        let t1168 = t113 * t127 * t1083 - t49 * t1159 - t51 * t1160 - t52 * qd[9] * t113
-            - t113 * t128 * t1084 - t112 * t1085;
-        let t1169 = t1162 - t1161 + t1163 + t1164 - t1165 - t1166;
-        let t1170 = t129 * t1167;
-        let t1171 = t130 * t1168;
-        let t1172 = t119 * t1169;
-        let t1173 = t50 * qd[10] * t127;
-        let t1174 = t357 * qd[10] * t128;
-        let t1175 = t128 * t1086;
-        let t1176 = t127 * t1087;
-        let t1177 = t48 * qd[10] * t127 + t359 * qd[10] * t128 + t128 * t1080
-            + t127 * t1081;
-        let t1178 = t128 * t1083 - t49 * qd[10] * t127 - t360 * qd[10] * t128
-            + t127 * t1084;
-        let t1179 = t1174 - t1173 + t1175 + t1176;
-        let t1180 = t129 * t1177;
-        let t1181 = t130 * t1178;
-        let t1182 = t119 * t1179;
-        let t1183 = t129 * t1082;
-        let t1184 = t130 * t1085;
-        let t1185 = t330 * qd[11] * t138;
-        let t1186 = t1185 + qd[2] * t329;
-        let t1187 = t330 * qd[11] * t139 + t330 * qd[2] * t139;
+        let t1152 = t52 * t1150;
+        let t1153 = t53 * qd[9] * t107.0;
+        let t1154 = t107.0 * t121.1 * t1076;
+        let t1155 = t107.0 * t121.0 * t1077;
+        let t1156 = t107.1 * t1079;
+        let t1157 = t48 * t1149 + t49 * t1150 - t50 * qd[9] * t107.0
+            + t107.0 * t121.1 * t1070 - t107.0 * t121.0 * t1071 - t107.1 * t1072;
+        let t1158 = t107.0 * t121.1 * t1073 - t49 * t1149 - t51 * t1150
+            - t52 * qd[9] * t107.0 - t107.0 * t121.0 * t1074 - t107.1 * t1075;
+        let t1159 = t1152 - t1151 + t1153 + t1154 - t1155 - t1156;
+        let t1160 = t122 * t1157;
+        let t1161 = t123 * t1158;
+        let t1162 = t113 * t1159;
+        let t1163 = t50 * qd[10] * t121.1;
+        let t1164 = t348 * qd[10] * t121.0;
+        let t1165 = t121.0 * t1076;
+        let t1166 = t121.1 * t1077;
+        let t1167 = t48 * qd[10] * t121.1 + t350 * qd[10] * t121.0 + t121.0 * t1070
+            + t121.1 * t1071;
+        let t1168 = t121.0 * t1073 - t49 * qd[10] * t121.1 - t351 * qd[10] * t121.0
+            + t121.1 * t1074;
+        let t1169 = t1164 - t1163 + t1165 + t1166;
+        let t1170 = t122 * t1167;
+        let t1171 = t123 * t1168;
+        let t1172 = t113 * t1169;
+        let t1173 = t122 * t1072;
+        let t1174 = t123 * t1075;
+        let t1175 = t321 * qd[11] * t131.1;
+        let t1176 = t1175 + qd[2] * t320;
+        let t1177 = t321 * qd[11] * t131.0 + t321 * qd[2] * t131.0;
+        let t1178 = t1175 + t321 * qd[2] * t131.1;
+        let t1179 = t54 * t1177;
+        let t1180 = t321 * t131.0 * t1176;
+        let t1181 = t320 * t1177;
+        let t1182 = t55 * t131.1 * t1177;
+        let t1183 = t321 * t131.0 * t1178;
+        let t1184 = t327 * qd[11] * t131.0 * t135.1;
+        let t1185 = t327 * qd[12] * t131.1 * t135.0;
+        let t1186 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
+        let t1187 = t1186 * qd[11] * t131.0 * t135.0;
         (
             t1152,
             t1153,
@@ -6412,45 +6418,45 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1222,
         t1223,
     ) = {
-        let t1188 = t1185 + t330 * qd[2] * t138;
-        let t1189 = t54 * t1187;
-        let t1190 = t330 * t139 * t1186;
-        let t1191 = t329 * t1187;
-        let t1192 = t55 * t138 * t1187;
-        let t1193 = t330 * t139 * t1188;
-        let t1194 = t336 * qd[11] * t139 * t143;
-        let t1195 = t336 * qd[12] * t138 * t144;
-        let t1196 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t1197 = t1196 * qd[11] * t139 * t144;
-        let t1198 = t59 * qd[12] * t138 * t143;
-        let t1199 = t58 * qd[11] * t138 * t143;
-        let t1200 = t336 * qd[12] * t139 * t144;
-        let t1201 = t59 * qd[11] * t138 * t144;
-        let t1202 = t59 * qd[12] * t139 * t143;
-        let t1203 = (t140 * qd[11] * t138 + t1199 - t1200 + t1201 + t1202);
-        let t1204 = t1203 + qd[2] * t337;
-        let t1205 = t1198 - nalgebra::convert::<f64, T>(0.08_f64) * qd[11] * t139 - t1194
-            - t1195 - t1197 - qd[2] * t338;
-        let t1206 = t1203 + qd[2] * t339;
-        let t1207 = t336 * qd[12] * t143 + t1196 * qd[12] * t144;
-        let t1208 = qd[11] * t139 * t340 - qd[11] * t138 * t335
-            - t139 * (t1199 - t1200 + t1201 + t1202)
-            - t138 * (t1198 - t1194 - t1195 - t1197);
-        let t1209 = qd[11] * t139 * t341 + t138 * t1207 + qd[2] * t139 * t341;
-        let t1210 = qd[11] * t138 * t341 - t139 * t1207 + qd[2] * t138 * t341;
-        let t1211 = t57 * t1205;
-        let t1212 = t338 * t1204;
-        let t1213 = t337 * t1205;
-        let t1214 = t339 * t1205;
-        let t1215 = t139 * t341 * t1205;
-        let t1216 = t338 * t1206;
-        let t1217 = t338 * t1209;
-        let t1218 = qd[2] * t144 + qd[11] * t144;
-        let t1219 = qd[2] * t143 + qd[11] * t143;
-        let t1220 = t8 * qd[12];
-        let t1221 = t63 * t1219;
-        let t1222 = t61 * t1218;
-        let t1223 = t343 * t1219;
+        let t1188 = t59 * qd[12] * t131.1 * t135.1;
+        let t1189 = t58 * qd[11] * t131.1 * t135.1;
+        let t1190 = t327 * qd[12] * t131.0 * t135.0;
+        let t1191 = t59 * qd[11] * t131.1 * t135.0;
+        let t1192 = t59 * qd[12] * t131.0 * t135.1;
+        let t1193 = (t132 * qd[11] * t131.1 + t1189 - t1190 + t1191 + t1192);
+        let t1194 = t1193 + qd[2] * t328;
+        let t1195 = t1188 - nalgebra::convert::<f64, T>(0.08_f64) * qd[11] * t131.0
+            - t1184 - t1185 - t1187 - qd[2] * t329;
+        let t1196 = t1193 + qd[2] * t330;
+        let t1197 = t327 * qd[12] * t135.1 + t1186 * qd[12] * t135.0;
+        let t1198 = qd[11] * t131.0 * t331 - qd[11] * t131.1 * t326
+            - t131.0 * (t1189 - t1190 + t1191 + t1192)
+            - t131.1 * (t1188 - t1184 - t1185 - t1187);
+        let t1199 = qd[11] * t131.0 * t332 + t131.1 * t1197 + qd[2] * t131.0 * t332;
+        let t1200 = qd[11] * t131.1 * t332 - t131.0 * t1197 + qd[2] * t131.1 * t332;
+        let t1201 = t57 * t1195;
+        let t1202 = t329 * t1194;
+        let t1203 = t328 * t1195;
+        let t1204 = t330 * t1195;
+        let t1205 = t131.0 * t332 * t1195;
+        let t1206 = t329 * t1196;
+        let t1207 = t329 * t1199;
+        let t1208 = qd[2] * t135.0 + qd[11] * t135.0;
+        let t1209 = qd[2] * t135.1 + qd[11] * t135.1;
+        let t1210 = t8 * qd[12];
+        let t1211 = t63 * t1209;
+        let t1212 = t61 * t1208;
+        let t1213 = t334 * t1209;
+        let t1214 = t61 * qd[12];
+        let t1215 = t8 * t1209;
+        let t1216 = t356 * t1208;
+        let t1217 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
+        let t1218 = t353 * qd[12];
+        let t1219 = t63 * t1208;
+        let t1220 = t352 * t1209;
+        let t1221 = t60 * qd[12];
+        let t1222 = t334 * t1208;
+        let t1223 = t62 * t1209;
         (
             t1188,
             t1189,
@@ -6522,88 +6528,78 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1252,
         t1253,
         t1254,
-        t1255,
-        t1256,
-        t1257,
-        t1258,
-        t1259,
     ) = {
-        let t1224 = t61 * qd[12];
-        let t1225 = t8 * t1219;
-        let t1226 = t366 * t1218;
-        let t1227 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t1228 = t362 * qd[12];
-        let t1229 = t63 * t1218;
-        let t1230 = t361 * t1219;
-        let t1231 = t60 * qd[12];
-        let t1232 = t343 * t1218;
-        let t1233 = t62 * t1219;
-        let t1234 = t366 * qd[12];
-        let t1235 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t1218;
-        let t1236 = t1227 * qd[12];
-        let t1237 = t362 * t1219;
-        let t1238 = t64 * t1218;
-        let t1239 = t343 * qd[12] * t143;
-        let t1240 = t366 * qd[12] * t144;
-        let t1241 = t144
-            * (t1233 - t1234
-                + t367
-                    * (t60 * t1219 - ((t1222 + t63 * qd[12] + t64 * t1219))
-                        - t362 * t1218 - ((t1233 - t1234))));
-        let t1242 = t143
-            * (t1220 + t1235
-                + t367
-                    * (t1220 - ((t1220 + t1235))
-                        + nalgebra::convert::<f64, T>(0.0002999999999999999_f64) * t1218
+        let t1224 = t356 * qd[12];
+        let t1225 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t1208;
+        let t1226 = t1217 * qd[12];
+        let t1227 = t353 * t1209;
+        let t1228 = t64 * t1208;
+        let t1229 = t334 * qd[12] * t135.1;
+        let t1230 = t356 * qd[12] * t135.0;
+        let t1231 = t135.0
+            * (t1223 - t1224
+                + t357
+                    * (t60 * t1209 - ((t1212 + t63 * qd[12] + t64 * t1209))
+                        - t353 * t1208 - ((t1223 - t1224))));
+        let t1232 = t135.1
+            * (t1210 + t1225
+                + t357
+                    * (t1210 - ((t1210 + t1225))
+                        + nalgebra::convert::<f64, T>(0.0002999999999999999_f64) * t1208
                         - nalgebra::convert::<f64, T>(0.0004257142857142857_f64)
-                            * t1219));
-        let t1243 = t144
-            * (t362 * qd[12] * t144 - t361 * qd[12] * t143
-                - t144 * (t1225 + t1228 - t367 * (t1223 + t1224 + (t1225 + t1228)))
-                + t143
-                    * (t1231 + t1232
-                        + t367
-                            * (t64 * qd[12] - ((t62 * qd[12] - t8 * t1218 + t1221))
-                                - t366 * t1219 - ((t1231 + t1232)))));
-        let t1244 = t143
-            * (t362 * qd[12] * t143 - t1227 * qd[12] * t144
-                - t144
-                    * (t1221 - t1236
-                        + t367
-                            * (t1221 - ((t1221 - t1236))
+                            * t1209));
+        let t1233 = t135.0
+            * (t353 * qd[12] * t135.0 - t352 * qd[12] * t135.1
+                - t135.0 * (t1215 + t1218 - t357 * (t1213 + t1214 + (t1215 + t1218)))
+                + t135.1
+                    * (t1221 + t1222
+                        + t357
+                            * (t64 * qd[12] - ((t62 * qd[12] - t8 * t1208 + t1211))
+                                - t356 * t1209 - ((t1221 + t1222)))));
+        let t1234 = t135.1
+            * (t353 * qd[12] * t135.1 - t1217 * qd[12] * t135.0
+                - t135.0
+                    * (t1211 - t1226
+                        + t357
+                            * (t1211 - ((t1211 - t1226))
                                 - nalgebra::convert::<f64, T>(0.00028714285714285756_f64)
-                                    * qd[12] - t419 * t1218))
-                + t143 * (t1226 - t1224 + t367 * (t1228 - t1229 - ((t1226 - t1224)))));
-        let t1245 = t144
-            * (t1222 - t1230
-                + t367
-                    * (t1220 + t1222 - ((t1222 - t1230))
+                                    * qd[12] - t409 * t1208))
+                + t135.1 * (t1216 - t1214 + t357 * (t1218 - t1219 - ((t1216 - t1214)))));
+        let t1235 = t135.0
+            * (t1212 - t1220
+                + t357
+                    * (t1210 + t1212 - ((t1212 - t1220))
                         + nalgebra::convert::<f64, T>(0.0005871428571428575_f64)
-                            * t1219));
-        let t1246 = t143
-            * (t1237 - t1238
-                - t367
-                    * ((t1220 - t60 * t1218 - t61 * t1219) + t343 * qd[12] + t62 * t1218
-                        + (t1237 - t1238)));
-        let t1247 = nalgebra::convert::<f64, T>(2.13031_f64) * qd[2] - t1 * t369
-            - t4 * t384 - t12 * t441 - t21 * t548 - t28 * t682 - t37 * t835 - t45 * t1002
-            - t54 * t1186 - t57 * t1204;
-        let t1248 = t392 - t372 + t464 + t578 + t719 + t868 + t1042 - t1189 + t1211
+                            * t1209));
+        let t1236 = t135.1
+            * (t1227 - t1228
+                - t357
+                    * ((t1210 - t60 * t1208 - t61 * t1209) + t334 * qd[12] + t62 * t1208
+                        + (t1227 - t1228)));
+        let t1237 = nalgebra::convert::<f64, T>(2.13031_f64) * qd[2] - t1 * t359
+            - t4 * t374 - t12 * t431 - t21 * t538 - t28 * t672 - t37 * t825 - t45 * t992
+            - t54 * t1176 - t57 * t1194;
+        let t1238 = t382 - t362 + t454 + t568 + t709 + t858 + t1032 - t1179 + t1201
             - nalgebra::convert::<f64, T>(0.0855_f64) * qd[2];
-        let t1249 = t1 * t371 + t4 * t386 + t12 * t443 + t21 * t550 + t28 * t684
-            + t37 * t837 + t45 * t1004;
-        let t1250 = t392 - t372 + t464 + t578 + t719 + t868 + t1042;
-        let t1251 = t4 * t390 + t12 * t451 + t21 * t561 + t28 * t693 + t37 * t845
-            + t45 * t1013;
-        let t1252 = t4 * t391 + t12 * t452 + t21 * t562 + t28 * t694 + t37 * t846
-            + t45 * t1014;
-        let t1253 = t12 * t462 + t21 * t567 + t28 * t699 + t37 * t851 + t45 * t1019;
-        let t1254 = t12 * t463 + t21 * t568 + t28 * t700 + t37 * t852 + t45 * t1020;
-        let t1255 = t21 * t576 + t28 * t705 + t37 * t857 + t45 * t1025;
-        let t1256 = t21 * t577 + t28 * t706 + t37 * t858 + t45 * t1026;
-        let t1257 = t28 * t717 + t37 * t863 + t45 * t1031;
-        let t1258 = t28 * t718 + t37 * t864 + t45 * t1032;
-        let t1259 = t37 * t866 + t45 * t1034;
+        let t1239 = t1 * t361 + t4 * t376 + t12 * t433 + t21 * t540 + t28 * t674
+            + t37 * t827 + t45 * t994;
+        let t1240 = t382 - t362 + t454 + t568 + t709 + t858 + t1032;
+        let t1241 = t4 * t380 + t12 * t441 + t21 * t551 + t28 * t683 + t37 * t835
+            + t45 * t1003;
+        let t1242 = t4 * t381 + t12 * t442 + t21 * t552 + t28 * t684 + t37 * t836
+            + t45 * t1004;
+        let t1243 = t12 * t452 + t21 * t557 + t28 * t689 + t37 * t841 + t45 * t1009;
+        let t1244 = t12 * t453 + t21 * t558 + t28 * t690 + t37 * t842 + t45 * t1010;
+        let t1245 = t21 * t566 + t28 * t695 + t37 * t847 + t45 * t1015;
+        let t1246 = t21 * t567 + t28 * t696 + t37 * t848 + t45 * t1016;
+        let t1247 = t28 * t707 + t37 * t853 + t45 * t1021;
+        let t1248 = t28 * t708 + t37 * t854 + t45 * t1022;
+        let t1249 = t37 * t856 + t45 * t1024;
+        let t1250 = t37 * t857 + t45 * t1025;
+        let t1251 = t54 * t1178 + t57 * t1196;
+        let t1252 = t1201 - t1179;
+        let t1253 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t1254 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
         (
             t1224,
             t1225,
@@ -6636,309 +6632,301 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t1252,
             t1253,
             t1254,
-            t1255,
-            t1256,
-            t1257,
-            t1258,
-            t1259,
         )
     };
-    let (t1260, t1261, t1262, t1263, t1264) = {
-        let t1260 = t37 * t867 + t45 * t1035;
-        let t1261 = t54 * t1188 + t57 * t1206;
-        let t1262 = t1211 - t1189;
-        let t1263 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t1264 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        (t1260, t1261, t1262, t1263, t1264)
-    };
     let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
-    out0[(0, 0)] = -(t1264 * qd[2] * t363 * t364);
-    out0[(0, 1)] = t1263 * qd[2] * t363 * t363;
-    out0[(0, 2)] = t363 * t1247 - t364 * t1248;
-    out0[(0, 4)] = -(t363 * t1249 + t364 * t1250);
-    out0[(0, 5)] = t363 * t1251 - t364 * t1252;
-    out0[(0, 6)] = t363 * t1253 - t364 * t1254;
-    out0[(0, 7)] = t363 * t1255 - t364 * t1256;
-    out0[(0, 8)] = t363 * t1257 - t364 * t1258;
-    out0[(0, 9)] = t363 * t1259 - t364 * t1260;
-    out0[(0, 10)] = t45 * t363 * t1040
-        - nalgebra::convert::<f64, T>(1.4649999999999999_f64) * t364 * t1041;
-    out0[(0, 11)] = -(t363 * t1261 + t364 * t1262);
-    out0[(0, 12)] = -(t57 * t363 * t1209
-        + nalgebra::convert::<f64, T>(1.05_f64) * t364 * t1210);
-    out0[(1, 0)] = -(t1264 * qd[2] * t364 * t364);
-    out0[(1, 1)] = t1263 * qd[2] * t363 * t364;
-    out0[(1, 2)] = t364 * t1247 + t363 * t1248;
-    out0[(1, 4)] = t363 * t1250 - t364 * t1249;
-    out0[(1, 5)] = t364 * t1251 + t363 * t1252;
-    out0[(1, 6)] = t364 * t1253 + t363 * t1254;
-    out0[(1, 7)] = t364 * t1255 + t363 * t1256;
-    out0[(1, 8)] = t364 * t1257 + t363 * t1258;
-    out0[(1, 9)] = t364 * t1259 + t363 * t1260;
-    out0[(1, 10)] = t45 * t364 * t1040 + t45 * t363 * t1041;
-    out0[(1, 11)] = t363 * t1262 - t364 * t1261;
-    out0[(1, 12)] = t57 * t363 * t1210 - t57 * t364 * t1209;
-    out0[(2, 2)] = t1 * (t373 - t374) + t4 * (t393 + t394) + t424 - t425
-        + t12 * (t465 + t466) - t516 + t517 + t518 + t21 * (t579 + t580) + t634 + t635
-        - t636 + t28 * (t720 + t721) + t772 + t773 + t774 + t37 * (t869 + t870) + t923
-        + t924 - t925 + t45 * (t1043 + t1044) + t1099 - t1100 - t1101
-        + t54 * (t1190 - t1191) + t57 * (t1212 + t1213) - t1243 + t1244;
-    out0[(2, 4)] = t1 * (t376 - t374) + t4 * (t394 + t397) + t424 - t425
-        + t12 * (t466 + t470) - t516 + t517 + t518 + t21 * (t580 + t585) + t634 + t635
-        - t636 + t28 * (t721 + t727) + t772 + t773 + t774 + t37 * (t870 + t877) + t923
-        + t924 - t925 + t45 * (t1044 + t1052) + t1099 - t1100 - t1101;
-    out0[(2, 5)] = t4 * (t159 * t391 - t398) - t426 - t427 + t12 * (t170 * t452 - t471)
-        - t527 + t528 + t529 + t21 * (t195 * t562 - t586) + t653 + t654 - t655
-        + t28 * (t223 * t694 - t728) + t794 + t795 + t796 + t37 * (t261 * t846 - t878)
-        + t948 + t949 - t950 + t45 * (t297 * t1014 - t1053) + t1127 - t1128 - t1129;
-    out0[(2, 6)] = t12 * (t170 * t463 - t472) + t513 - t530 + t531
-        + t21 * (t195 * t568 - t587) + t663 + t664 - t665 + t28 * (t223 * t700 - t729)
-        + t808 + t809 + t810 + t37 * (t261 * t852 - t879) + t963 + t964 - t965
-        + t45 * (t297 * t1020 - t1054) + t1141 - t1142 - t1143;
-    out0[(2, 7)] = t21 * (t195 * t577 - t588) - t630 + t666 + t667
-        + t28 * (t223 * t706 - t730) - t818 + t819 + t820 + t37 * (t261 * t858 - t880)
-        + t977 + t978 - t979 + t45 * (t297 * t1026 - t1055) + t1156 - t1157 - t1158;
-    out0[(2, 8)] = t28 * (t223 * t718 - t731) + t768 + t821 + t822
-        + t37 * (t261 * t864 - t881) + t987 + t988 - t989 + t45 * (t297 * t1032 - t1056)
-        + t1170 - t1171 - t1172;
-    out0[(2, 9)] = t37 * (t261 * t867 - t882) - t919 + t990 + t991
-        + t45 * (t297 * t1035 - t1057) + t1180 - t1181 - t1182;
-    out0[(2, 10)] = t45 * (t297 * t1041 - t1058) - t1095 + t1183 - t1184;
-    out0[(2, 11)] = t54 * (t1193 - t1191) + t57 * (t1213 + t1216) - t1243 + t1244;
-    out0[(2, 12)] = t57 * (t1217 + t337 * t1210) - t1245 + t1246;
-    out0[(3, 5)] = t4 * t389 + t12 * t450 + t21 * t560 + t28 * t692 + t37 * t844
-        + t45 * t1012;
-    out0[(3, 6)] = t12 * t461 + t21 * t566 + t28 * t698 + t37 * t850 + t45 * t1018;
-    out0[(3, 7)] = t21 * t575 + t28 * t704 + t37 * t856 + t45 * t1024;
-    out0[(3, 8)] = t28 * t716 + t37 * t862 + t45 * t1030;
-    out0[(3, 9)] = t37 * t865 + t45 * t1033;
-    out0[(3, 10)] = t45 * t1039;
-    out0[(3, 12)] = t57 * t1208;
-    out0[(4, 2)] = t1 * (t373 - t375) + t4 * (t393 + t395) + t424 - t425
-        + t12 * (t465 + t467) - t516 + t517 + t518 + t21 * (t579 + t581) + t634 + t635
-        - t636 + t28 * (t720 + t722) + t772 + t773 + t774 + t37 * (t869 + t871) + t923
-        + t924 - t925 + t45 * (t1043 + t1045) + t1099 - t1100 - t1101;
-    out0[(4, 4)] = t1 * (t376 - t375) + t4 * (t395 + t397) + t424 - t425
-        + t12 * (t467 + t470) - t516 + t517 + t518 + t21 * (t581 + t585) + t634 + t635
-        - t636 + t28 * (t722 + t727) + t772 + t773 + t774 + t37 * (t871 + t877) + t923
-        + t924 - t925 + t45 * (t1045 + t1052) + t1099 - t1100 - t1101;
-    out0[(4, 5)] = t4 * (t156 * t391 - t398) - t426 - t427 + t12 * (t173 * t452 - t471)
-        - t527 + t528 + t529 + t21 * (t197 * t562 - t586) + t653 + t654 - t655
-        + t28 * (t227 * t694 - t728) + t794 + t795 + t796 + t37 * (t263 * t846 - t878)
-        + t948 + t949 - t950 + t45 * (t299 * t1014 - t1053) + t1127 - t1128 - t1129;
-    out0[(4, 6)] = t12 * (t173 * t463 - t472) + t513 - t530 + t531
-        + t21 * (t197 * t568 - t587) + t663 + t664 - t665 + t28 * (t227 * t700 - t729)
-        + t808 + t809 + t810 + t37 * (t263 * t852 - t879) + t963 + t964 - t965
-        + t45 * (t299 * t1020 - t1054) + t1141 - t1142 - t1143;
-    out0[(4, 7)] = t21 * (t197 * t577 - t588) - t630 + t666 + t667
-        + t28 * (t227 * t706 - t730) - t818 + t819 + t820 + t37 * (t263 * t858 - t880)
-        + t977 + t978 - t979 + t45 * (t299 * t1026 - t1055) + t1156 - t1157 - t1158;
-    out0[(4, 8)] = t28 * (t227 * t718 - t731) + t768 + t821 + t822
-        + t37 * (t263 * t864 - t881) + t987 + t988 - t989 + t45 * (t299 * t1032 - t1056)
-        + t1170 - t1171 - t1172;
-    out0[(4, 9)] = t37 * (t263 * t867 - t882) - t919 + t990 + t991
-        + t45 * (t299 * t1035 - t1057) + t1180 - t1181 - t1182;
-    out0[(4, 10)] = t45 * (t299 * t1041 - t1058) - t1095 + t1183 - t1184;
-    out0[(5, 2)] = t4 * (t396 - t67 * t160 * t384) - t420 + t421 - t422 - t423
-        + t12 * (t468 - t67 * t174 * t441) + t519 + t520
-        + t21 * (t582 - t67 * t198 * t548) + t637 - t638 - t639
-        + t28 * (t723 - t67 * t228 * t682) + t775 + t776 - t777
-        + t37 * (t872 - t67 * t264 * t835) + t926 - t927 - t928
-        + t45 * (t1046 - t67 * t300 * t1002) + t1102 - t1103 + t1104;
-    out0[(5, 4)] = t4 * (t396 - t67 * t160 * t386) - t420 + t421 - t422 - t423
-        + t12 * (t468 - t67 * t174 * t443) + t519 + t520
-        + t21 * (t582 - t67 * t198 * t550) + t637 - t638 - t639
-        + t28 * (t723 - t67 * t228 * t684) + t775 + t776 - t777
-        + t37 * (t872 - t67 * t264 * t837) + t926 - t927 - t928
-        + t45 * (t1046 - t67 * t300 * t1004) + t1102 - t1103 + t1104;
+    out0[(0, 0)] = -(t1254 * qd[2] * t354.1 * t354.0);
+    out0[(0, 1)] = t1253 * qd[2] * t354.1 * t354.1;
+    out0[(0, 2)] = t354.1 * t1237 - t354.0 * t1238;
+    out0[(0, 4)] = -(t354.1 * t1239 + t354.0 * t1240);
+    out0[(0, 5)] = t354.1 * t1241 - t354.0 * t1242;
+    out0[(0, 6)] = t354.1 * t1243 - t354.0 * t1244;
+    out0[(0, 7)] = t354.1 * t1245 - t354.0 * t1246;
+    out0[(0, 8)] = t354.1 * t1247 - t354.0 * t1248;
+    out0[(0, 9)] = t354.1 * t1249 - t354.0 * t1250;
+    out0[(0, 10)] = t45 * t354.1 * t1030
+        - nalgebra::convert::<f64, T>(1.4649999999999999_f64) * t354.0 * t1031;
+    out0[(0, 11)] = -(t354.1 * t1251 + t354.0 * t1252);
+    out0[(0, 12)] = -(t57 * t354.1 * t1199
+        + nalgebra::convert::<f64, T>(1.05_f64) * t354.0 * t1200);
+    out0[(1, 0)] = -(t1254 * qd[2] * t354.0 * t354.0);
+    out0[(1, 1)] = t1253 * qd[2] * t354.1 * t354.0;
+    out0[(1, 2)] = t354.0 * t1237 + t354.1 * t1238;
+    out0[(1, 4)] = t354.1 * t1240 - t354.0 * t1239;
+    out0[(1, 5)] = t354.0 * t1241 + t354.1 * t1242;
+    out0[(1, 6)] = t354.0 * t1243 + t354.1 * t1244;
+    out0[(1, 7)] = t354.0 * t1245 + t354.1 * t1246;
+    out0[(1, 8)] = t354.0 * t1247 + t354.1 * t1248;
+    out0[(1, 9)] = t354.0 * t1249 + t354.1 * t1250;
+    out0[(1, 10)] = t45 * t354.0 * t1030 + t45 * t354.1 * t1031;
+    out0[(1, 11)] = t354.1 * t1252 - t354.0 * t1251;
+    out0[(1, 12)] = t57 * t354.1 * t1200 - t57 * t354.0 * t1199;
+    out0[(2, 2)] = t1 * (t363 - t364) + t4 * (t383 + t384) + t414 - t415
+        + t12 * (t455 + t456) - t506 + t507 + t508 + t21 * (t569 + t570) + t624 + t625
+        - t626 + t28 * (t710 + t711) + t762 + t763 + t764 + t37 * (t859 + t860) + t913
+        + t914 - t915 + t45 * (t1033 + t1034) + t1089 - t1090 - t1091
+        + t54 * (t1180 - t1181) + t57 * (t1202 + t1203) - t1233 + t1234;
+    out0[(2, 4)] = t1 * (t366 - t364) + t4 * (t384 + t387) + t414 - t415
+        + t12 * (t456 + t460) - t506 + t507 + t508 + t21 * (t570 + t575) + t624 + t625
+        - t626 + t28 * (t711 + t717) + t762 + t763 + t764 + t37 * (t860 + t867) + t913
+        + t914 - t915 + t45 * (t1034 + t1042) + t1089 - t1090 - t1091;
+    out0[(2, 5)] = t4 * (t150 * t381 - t388) - t416 - t417 + t12 * (t161 * t442 - t461)
+        - t517 + t518 + t519 + t21 * (t186 * t552 - t576) + t643 + t644 - t645
+        + t28 * (t214 * t684 - t718) + t784 + t785 + t786 + t37 * (t252 * t836 - t868)
+        + t938 + t939 - t940 + t45 * (t288 * t1004 - t1043) + t1117 - t1118 - t1119;
+    out0[(2, 6)] = t12 * (t161 * t453 - t462) + t503 - t520 + t521
+        + t21 * (t186 * t558 - t577) + t653 + t654 - t655 + t28 * (t214 * t690 - t719)
+        + t798 + t799 + t800 + t37 * (t252 * t842 - t869) + t953 + t954 - t955
+        + t45 * (t288 * t1010 - t1044) + t1131 - t1132 - t1133;
+    out0[(2, 7)] = t21 * (t186 * t567 - t578) - t620 + t656 + t657
+        + t28 * (t214 * t696 - t720) - t808 + t809 + t810 + t37 * (t252 * t848 - t870)
+        + t967 + t968 - t969 + t45 * (t288 * t1016 - t1045) + t1146 - t1147 - t1148;
+    out0[(2, 8)] = t28 * (t214 * t708 - t721) + t758 + t811 + t812
+        + t37 * (t252 * t854 - t871) + t977 + t978 - t979 + t45 * (t288 * t1022 - t1046)
+        + t1160 - t1161 - t1162;
+    out0[(2, 9)] = t37 * (t252 * t857 - t872) - t909 + t980 + t981
+        + t45 * (t288 * t1025 - t1047) + t1170 - t1171 - t1172;
+    out0[(2, 10)] = t45 * (t288 * t1031 - t1048) - t1085 + t1173 - t1174;
+    out0[(2, 11)] = t54 * (t1183 - t1181) + t57 * (t1203 + t1206) - t1233 + t1234;
+    out0[(2, 12)] = t57 * (t1207 + t328 * t1200) - t1235 + t1236;
+    out0[(3, 5)] = t4 * t379 + t12 * t440 + t21 * t550 + t28 * t682 + t37 * t834
+        + t45 * t1002;
+    out0[(3, 6)] = t12 * t451 + t21 * t556 + t28 * t688 + t37 * t840 + t45 * t1008;
+    out0[(3, 7)] = t21 * t565 + t28 * t694 + t37 * t846 + t45 * t1014;
+    out0[(3, 8)] = t28 * t706 + t37 * t852 + t45 * t1020;
+    out0[(3, 9)] = t37 * t855 + t45 * t1023;
+    out0[(3, 10)] = t45 * t1029;
+    out0[(3, 12)] = t57 * t1198;
+    out0[(4, 2)] = t1 * (t363 - t365) + t4 * (t383 + t385) + t414 - t415
+        + t12 * (t455 + t457) - t506 + t507 + t508 + t21 * (t569 + t571) + t624 + t625
+        - t626 + t28 * (t710 + t712) + t762 + t763 + t764 + t37 * (t859 + t861) + t913
+        + t914 - t915 + t45 * (t1033 + t1035) + t1089 - t1090 - t1091;
+    out0[(4, 4)] = t1 * (t366 - t365) + t4 * (t385 + t387) + t414 - t415
+        + t12 * (t457 + t460) - t506 + t507 + t508 + t21 * (t571 + t575) + t624 + t625
+        - t626 + t28 * (t712 + t717) + t762 + t763 + t764 + t37 * (t861 + t867) + t913
+        + t914 - t915 + t45 * (t1035 + t1042) + t1089 - t1090 - t1091;
+    out0[(4, 5)] = t4 * (t147 * t381 - t388) - t416 - t417 + t12 * (t164 * t442 - t461)
+        - t517 + t518 + t519 + t21 * (t188 * t552 - t576) + t643 + t644 - t645
+        + t28 * (t218 * t684 - t718) + t784 + t785 + t786 + t37 * (t254 * t836 - t868)
+        + t938 + t939 - t940 + t45 * (t290 * t1004 - t1043) + t1117 - t1118 - t1119;
+    out0[(4, 6)] = t12 * (t164 * t453 - t462) + t503 - t520 + t521
+        + t21 * (t188 * t558 - t577) + t653 + t654 - t655 + t28 * (t218 * t690 - t719)
+        + t798 + t799 + t800 + t37 * (t254 * t842 - t869) + t953 + t954 - t955
+        + t45 * (t290 * t1010 - t1044) + t1131 - t1132 - t1133;
+    out0[(4, 7)] = t21 * (t188 * t567 - t578) - t620 + t656 + t657
+        + t28 * (t218 * t696 - t720) - t808 + t809 + t810 + t37 * (t254 * t848 - t870)
+        + t967 + t968 - t969 + t45 * (t290 * t1016 - t1045) + t1146 - t1147 - t1148;
+    out0[(4, 8)] = t28 * (t218 * t708 - t721) + t758 + t811 + t812
+        + t37 * (t254 * t854 - t871) + t977 + t978 - t979 + t45 * (t290 * t1022 - t1046)
+        + t1160 - t1161 - t1162;
+    out0[(4, 9)] = t37 * (t254 * t857 - t872) - t909 + t980 + t981
+        + t45 * (t290 * t1025 - t1047) + t1170 - t1171 - t1172;
+    out0[(4, 10)] = t45 * (t290 * t1031 - t1048) - t1085 + t1173 - t1174;
+    out0[(5, 2)] = t4 * (t386 - t67.1 * t151 * t374) - t410 + t411 - t412 - t413
+        + t12 * (t458 - t67.1 * t165 * t431) + t509 + t510
+        + t21 * (t572 - t67.1 * t189 * t538) + t627 - t628 - t629
+        + t28 * (t713 - t67.1 * t219 * t672) + t765 + t766 - t767
+        + t37 * (t862 - t67.1 * t255 * t825) + t916 - t917 - t918
+        + t45 * (t1036 - t67.1 * t291 * t992) + t1092 - t1093 + t1094;
+    out0[(5, 4)] = t4 * (t386 - t67.1 * t151 * t376) - t410 + t411 - t412 - t413
+        + t12 * (t458 - t67.1 * t165 * t433) + t509 + t510
+        + t21 * (t572 - t67.1 * t189 * t540) + t627 - t628 - t629
+        + t28 * (t713 - t67.1 * t219 * t674) + t765 + t766 - t767
+        + t37 * (t862 - t67.1 * t255 * t827) + t916 - t917 - t918
+        + t45 * (t1036 - t67.1 * t291 * t994) + t1092 - t1093 + t1094;
     out0[(5, 5)] = t4
-        * (t67 * t160 * t390 + t68 * t160 * t391 - (t68 * t157 + t67 * t156) * t389)
-        - t405 + t407 + t367 * (t408 - t409 - ((t407 - t405)))
-        + t12 * (t67 * t174 * t451 + t68 * t174 * t452 - t175 * t450) + t77 * t525
-        + t76 * t526 + t21 * (t67 * t198 * t561 + t68 * t198 * t562 - t199 * t560)
-        + t77 * t87 * t650 - t77 * t88 * t651 - t76 * t652
-        + t28 * (t67 * t228 * t693 + t68 * t228 * t694 - t229 * t692) + t110 * t791
-        + t111 * t792 - t77 * t88 * t793
-        + t37 * (t67 * t264 * t845 + t68 * t264 * t846 - t265 * t844) + t120 * t945
-        - t121 * t946 - t111 * t947
-        + t45 * (t67 * t300 * t1013 + t68 * t300 * t1014 - t301 * t1012) + t131 * t1124
-        - t132 * t1125 + t121 * t1126;
-    out0[(5, 6)] = t12 * (t67 * t174 * t462 + t68 * t174 * t463 - t175 * t461)
-        + t77 * t499 + t76 * t502
-        + t21 * (t67 * t198 * t567 + t68 * t198 * t568 - t199 * t566) + t77 * t87 * t660
-        - t77 * t88 * t661 - t76 * t662
-        + t28 * (t67 * t228 * t699 + t68 * t228 * t700 - t229 * t698) + t110 * t805
-        + t111 * t806 - t77 * t88 * t807
-        + t37 * (t67 * t264 * t851 + t68 * t264 * t852 - t265 * t850) + t120 * t960
-        - t121 * t961 - t111 * t962
-        + t45 * (t67 * t300 * t1019 + t68 * t300 * t1020 - t301 * t1018) + t131 * t1138
-        - t132 * t1139 + t121 * t1140;
-    out0[(5, 7)] = t21 * (t67 * t198 * t576 + t68 * t198 * t577 - t199 * t575) - t649
-        + t77 * t87 * t616 - t77 * t88 * t619
-        + t28 * (t67 * t228 * t705 + t68 * t228 * t706 - t229 * t704) - t110 * t815
-        + t111 * t816 - t77 * t88 * t817
-        + t37 * (t67 * t264 * t857 + t68 * t264 * t858 - t265 * t856) + t120 * t974
-        - t121 * t975 - t111 * t976
-        + t45 * (t67 * t300 * t1025 + t68 * t300 * t1026 - t301 * t1024) + t131 * t1153
-        - t132 * t1154 + t121 * t1155;
-    out0[(5, 8)] = t28 * (t67 * t228 * t717 + t68 * t228 * t718 - t229 * t716) - t790
-        + t110 * t755 + t111 * t758
-        + t37 * (t67 * t264 * t863 + t68 * t264 * t864 - t265 * t862) + t120 * t984
-        - t121 * t985 - t111 * t986
-        + t45 * (t67 * t300 * t1031 + t68 * t300 * t1032 - t301 * t1030) + t131 * t1167
-        - t132 * t1168 + t121 * t1169;
-    out0[(5, 9)] = t37 * (t67 * t264 * t866 + t68 * t264 * t867 - t265 * t865) - t944
-        + t120 * t906 - t121 * t909
-        + t45 * (t67 * t300 * t1034 + t68 * t300 * t1035 - t301 * t1033) + t131 * t1177
-        - t132 * t1178 + t121 * t1179;
-    out0[(5, 10)] = t45 * (t67 * t300 * t1040 + t68 * t300 * t1041 - t301 * t1039)
-        + t1123 + t131 * t1082 - t132 * t1085;
-    out0[(6, 2)] = t12 * (t469 - t182 * t441) - t508 - t509 - t510 - t511 + t512 + t513
-        + t21 * (t583 - t203 * t548) + t640 + t641 + t28 * (t724 - t233 * t682) + t778
-        - t779 + t780 + t37 * (t873 - t269 * t835) + t929 + t930 + t931
-        + t45 * (t1047 - t305 * t1002) + t1105 + t1106 - t1107;
-    out0[(6, 4)] = t12 * (t469 - t182 * t443) - t508 - t509 - t510 - t511 + t512 + t513
-        + t21 * (t583 - t203 * t550) + t640 + t641 + t28 * (t724 - t233 * t684) + t778
-        - t779 + t780 + t37 * (t873 - t269 * t837) + t929 + t930 + t931
-        + t45 * (t1047 - t305 * t1004) + t1105 + t1106 - t1107;
-    out0[(6, 5)] = t12 * (t182 * t451 + t183 * t452 + t184 * t450) - t521 + t522 + t523
-        + t524 + t21 * (t203 * t561 + t204 * t562 + t205 * t560) + t88 * t650
-        + t87 * t651 + t28 * (t233 * t693 + t234 * t694 + t235 * t692)
-        + t88 * t102 * t791 - t88 * t103 * t792 + t87 * t793
-        + t37 * (t269 * t845 + t270 * t846 + t271 * t844) + t122 * t945 + t123 * t946
-        + t88 * t103 * t947 + t45 * (t305 * t1013 + t306 * t1014 + t307 * t1012)
-        + t133 * t1124 + t134 * t1125 - t123 * t1126;
-    out0[(6, 6)] = t12 * (t182 * t462 + t183 * t463 + t184 * t461) - t480 + t484 + t505
-        + t21 * (t203 * t567 + t204 * t568 + t205 * t566) + t88 * t660 + t87 * t661
-        + t28 * (t233 * t699 + t234 * t700 + t235 * t698) + t88 * t102 * t805
-        - t88 * t103 * t806 + t87 * t807
-        + t37 * (t269 * t851 + t270 * t852 + t271 * t850) + t122 * t960 + t123 * t961
-        + t88 * t103 * t962 + t45 * (t305 * t1019 + t306 * t1020 + t307 * t1018)
-        + t133 * t1138 + t134 * t1139 - t123 * t1140;
-    out0[(6, 7)] = t21 * (t203 * t576 + t204 * t577 + t205 * t575) + t88 * t616
-        + t87 * t619 + t28 * (t233 * t705 + t234 * t706 + t235 * t704)
-        - t88 * t102 * t815 - t88 * t103 * t816 + t87 * t817
-        + t37 * (t269 * t857 + t270 * t858 + t271 * t856) + t122 * t974 + t123 * t975
-        + t88 * t103 * t976 + t45 * (t305 * t1025 + t306 * t1026 + t307 * t1024)
-        + t133 * t1153 + t134 * t1154 - t123 * t1155;
-    out0[(6, 8)] = t28 * (t233 * t717 + t234 * t718 + t235 * t716) + t804
-        + t88 * t102 * t755 - t88 * t103 * t758
-        + t37 * (t269 * t863 + t270 * t864 + t271 * t862) + t122 * t984 + t123 * t985
-        + t88 * t103 * t986 + t45 * (t305 * t1031 + t306 * t1032 + t307 * t1030)
-        + t133 * t1167 + t134 * t1168 - t123 * t1169;
-    out0[(6, 9)] = t37 * (t269 * t866 + t270 * t867 + t271 * t865) + t959 + t122 * t906
-        + t123 * t909 + t45 * (t305 * t1034 + t306 * t1035 + t307 * t1033) + t133 * t1177
-        + t134 * t1178 - t123 * t1179;
-    out0[(6, 10)] = t45 * (t305 * t1040 + t306 * t1041 + t307 * t1039) - t1137
-        + t133 * t1082 + t134 * t1085;
-    out0[(7, 2)] = t626 - t21 * (t212 * t548 + t584) - t625 - t627 + t628 + t629 - t630
-        - t28 * (t239 * t682 + t725) - t781 - t782 - t37 * (t275 * t835 + t874) - t932
-        + t933 + t934 - t45 * (t311 * t1002 + t1048) + t1108 + t1109 - t1110;
-    out0[(7, 4)] = t626 - t21 * (t584 + t212 * t550) - t625 - t627 + t628 + t629 - t630
-        - t28 * (t725 + t239 * t684) - t781 - t782 - t37 * (t874 + t275 * t837) - t932
-        + t933 + t934 - t45 * (t1048 + t311 * t1004) + t1108 + t1109 - t1110;
-    out0[(7, 5)] = t21 * (t212 * t561 - t213 * t562 + t214 * t560) - t644 - t645 + t646
-        + t647 - t648 - t649 + t28 * (t239 * t693 - t240 * t694 + t241 * t692)
-        - t103 * t791 - t102 * t792 + t37 * (t275 * t845 - t276 * t846 + t277 * t844)
-        - t103 * t112 * t945 + t103 * t113 * t946 + t102 * t947
-        + t45 * (t311 * t1013 - t312 * t1014 + t313 * t1012) + t135 * t1124
-        + t136 * t1125 - t103 * t113 * t1126;
-    out0[(7, 6)] = t21 * (t212 * t567 - t213 * t568 + t214 * t566) - t656 - t657 + t658
-        + t659 + t28 * (t239 * t699 - t240 * t700 + t241 * t698) - t103 * t805
-        - t102 * t806 + t37 * (t275 * t851 - t276 * t852 + t277 * t850)
-        - t103 * t112 * t960 + t103 * t113 * t961 + t102 * t962
-        + t45 * (t311 * t1019 - t312 * t1020 + t313 * t1018) + t135 * t1138
-        + t136 * t1139 - t103 * t113 * t1140;
-    out0[(7, 7)] = t21 * (t212 * t576 - t213 * t577 + t214 * t575) - t600 - t602 + t622
-        + t28 * (t239 * t705 - t240 * t706 + t241 * t704) + t103 * t815 - t102 * t816
-        + t37 * (t275 * t857 - t276 * t858 + t277 * t856) - t103 * t112 * t974
-        + t103 * t113 * t975 + t102 * t976
-        + t45 * (t311 * t1025 - t312 * t1026 + t313 * t1024) + t135 * t1153
-        + t136 * t1154 - t103 * t113 * t1155;
-    out0[(7, 8)] = t28 * (t239 * t717 - t240 * t718 + t241 * t716) - t103 * t755
-        - t102 * t758 + t37 * (t275 * t863 - t276 * t864 + t277 * t862)
-        - t103 * t112 * t984 + t103 * t113 * t985 + t102 * t986
-        + t45 * (t311 * t1031 - t312 * t1032 + t313 * t1030) + t135 * t1167
-        + t136 * t1168 - t103 * t113 * t1169;
-    out0[(7, 9)] = t37 * (t275 * t866 - t276 * t867 + t277 * t865) + t973
-        - t103 * t112 * t906 + t103 * t113 * t909
-        + t45 * (t311 * t1034 - t312 * t1035 + t313 * t1033) + t135 * t1177
-        + t136 * t1178 - t103 * t113 * t1179;
-    out0[(7, 10)] = t45 * (t311 * t1040 - t312 * t1041 + t313 * t1039) - t1152
-        + t135 * t1082 + t136 * t1085;
-    out0[(8, 2)] = t28 * (t726 - t248 * t682) - t763 + t764 + t765 + t766 + t767 + t768
-        + t37 * (t875 - t281 * t835) + t935 + t936 + t45 * (t1049 - t317 * t1002) + t1111
-        - t1112 - t1113;
-    out0[(8, 4)] = t28 * (t726 - t248 * t684) - t763 + t764 + t765 + t766 + t767 + t768
-        + t37 * (t875 - t281 * t837) + t935 + t936 + t45 * (t1049 - t317 * t1004) + t1111
-        - t1112 - t1113;
-    out0[(8, 5)] = t28 * (t248 * t693 + t249 * t694 + t250 * t692) - t785 + t786 - t787
-        + t788 + t789 - t790 + t37 * (t281 * t845 + t282 * t846 + t283 * t844)
-        + t113 * t945 + t112 * t946 + t45 * (t317 * t1013 + t318 * t1014 + t319 * t1012)
-        + t113 * t127 * t1124 - t113 * t128 * t1125 - t112 * t1126;
-    out0[(8, 6)] = t28 * (t248 * t699 + t249 * t700 + t250 * t698) - t799 - t800 - t801
-        + t802 - t803 + t804 + t37 * (t281 * t851 + t282 * t852 + t283 * t850)
-        + t113 * t960 + t112 * t961 + t45 * (t317 * t1019 + t318 * t1020 + t319 * t1018)
-        + t113 * t127 * t1138 - t113 * t128 * t1139 - t112 * t1140;
-    out0[(8, 7)] = t28 * (t248 * t705 + t249 * t706 + t250 * t704) + t811 + t812 - t813
-        - t814 + t37 * (t281 * t857 + t282 * t858 + t283 * t856) + t113 * t974
-        + t112 * t975 + t45 * (t317 * t1025 + t318 * t1026 + t319 * t1024)
-        + t113 * t127 * t1153 - t113 * t128 * t1154 - t112 * t1155;
-    out0[(8, 8)] = t28 * (t248 * t717 + t249 * t718 + t250 * t716) - t739 - t741 + t761
-        + t37 * (t281 * t863 + t282 * t864 + t283 * t862) + t113 * t984 + t112 * t985
-        + t45 * (t317 * t1031 + t318 * t1032 + t319 * t1030) + t113 * t127 * t1167
-        - t113 * t128 * t1168 - t112 * t1169;
-    out0[(8, 9)] = t37 * (t281 * t866 + t282 * t867 + t283 * t865) + t113 * t906
-        + t112 * t909 + t45 * (t317 * t1034 + t318 * t1035 + t319 * t1033)
-        + t113 * t127 * t1177 - t113 * t128 * t1178 - t112 * t1179;
-    out0[(8, 10)] = t45 * (t317 * t1040 + t318 * t1041 + t319 * t1039) - t1166
-        + t113 * t127 * t1082 - t113 * t128 * t1085;
-    out0[(9, 2)] = t917 - t37 * (t284 * t835 + t876) - t914 - t915 - t916 + t918 - t919
-        - t45 * (t320 * t1002 + t1050) + t1114 + t1115;
-    out0[(9, 4)] = t917 - t37 * (t876 + t284 * t837) - t914 - t915 - t916 + t918 - t919
-        - t45 * (t1050 + t320 * t1004) + t1114 + t1115;
-    out0[(9, 5)] = t37 * (t284 * t845 - t285 * t846 + t286 * t844) - t939 - t940 - t941
-        + t942 - t943 - t944 + t45 * (t320 * t1013 - t321 * t1014 + t322 * t1012)
-        + t128 * t1124 + t127 * t1125;
-    out0[(9, 6)] = t37 * (t284 * t851 - t285 * t852 + t286 * t850) - t954 - t955 + t956
-        + t957 + t958 + t959 + t45 * (t320 * t1019 - t321 * t1020 + t322 * t1018)
-        + t128 * t1138 + t127 * t1139;
-    out0[(9, 7)] = t37 * (t284 * t857 - t285 * t858 + t286 * t856) - t968 - t969 - t970
-        - t971 + t972 + t973 + t45 * (t320 * t1025 - t321 * t1026 + t322 * t1024)
-        + t128 * t1153 + t127 * t1154;
-    out0[(9, 8)] = t37 * (t284 * t863 - t285 * t864 + t286 * t862) - t980 + t981 + t982
-        + t983 + t45 * (t320 * t1031 - t321 * t1032 + t322 * t1030) + t128 * t1167
-        + t127 * t1168;
-    out0[(9, 9)] = t37 * (t284 * t866 - t285 * t867 + t286 * t865) - t890 + t892 + t912
-        + t45 * (t320 * t1034 - t321 * t1035 + t322 * t1033) + t128 * t1177
-        + t127 * t1178;
-    out0[(9, 10)] = t45 * (t320 * t1040 - t321 * t1041 + t322 * t1039) + t128 * t1082
-        + t127 * t1085;
-    out0[(10, 2)] = t45 * (t1051 - t326 * t1002) - t1090 - t1091 - t1092 + t1093 - t1094
-        - t1095;
-    out0[(10, 4)] = t45 * (t1051 - t326 * t1004) - t1090 - t1091 - t1092 + t1093 - t1094
-        - t1095;
-    out0[(10, 5)] = t45 * (t326 * t1013 + t327 * t1014 + t328 * t1012) - t1118 - t1119
-        - t1120 + t1121 - t1122 + t1123;
-    out0[(10, 6)] = t45 * (t326 * t1019 + t327 * t1020 + t328 * t1018) - t1132 - t1133
-        - t1134 + t1135 + t1136 - t1137;
-    out0[(10, 7)] = t45 * (t326 * t1025 + t327 * t1026 + t328 * t1024) - t1147 - t1148
-        - t1149 + t1150 + t1151 - t1152;
-    out0[(10, 8)] = t45 * (t326 * t1031 + t327 * t1032 + t328 * t1030) - t1161 + t1162
-        + t1163 + t1164 - t1165 - t1166;
-    out0[(10, 9)] = t45 * (t326 * t1034 + t327 * t1035 + t328 * t1033) - t1173 + t1174
-        + t1175 + t1176;
-    out0[(10, 10)] = t45 * (t326 * t1040 + t327 * t1041 + t328 * t1039) - t1066 + t1068
-        + t1088;
-    out0[(11, 2)] = t54 * (t1190 - t1192) + t57 * (t1212 + t1214) - t1243 + t1244;
-    out0[(11, 11)] = t54 * (t1193 - t1192) + t57 * (t1214 + t1216) - t1243 + t1244;
-    out0[(11, 12)] = t57 * (t1217 + t339 * t1210) - t1245 + t1246;
-    out0[(12, 2)] = t57 * (t1215 - t138 * t341 * t1204) - t1239 - t1240 - t1241 + t1242;
-    out0[(12, 11)] = t57 * (t1215 - t138 * t341 * t1206) - t1239 - t1240 - t1241 + t1242;
+        * (t67.1 * t151 * t380 + t67.0 * t151 * t381
+            - (t67.0 * t148 + t67.1 * t147) * t379) - t395 + t397
+        + t357 * (t398 - t399 - ((t397 - t395)))
+        + t12 * (t67.1 * t165 * t441 + t67.0 * t165 * t442 - t166 * t440) + t74.0 * t515
+        + t74.1 * t516 + t21 * (t67.1 * t189 * t551 + t67.0 * t189 * t552 - t190 * t550)
+        + t74.0 * t84.1 * t640 - t74.0 * t84.0 * t641 - t74.1 * t642
+        + t28 * (t67.1 * t219 * t683 + t67.0 * t219 * t684 - t220 * t682) + t105 * t781
+        + t106 * t782 - t74.0 * t84.0 * t783
+        + t37 * (t67.1 * t255 * t835 + t67.0 * t255 * t836 - t256 * t834) + t114 * t935
+        - t115 * t936 - t106 * t937
+        + t45 * (t67.1 * t291 * t1003 + t67.0 * t291 * t1004 - t292 * t1002)
+        + t124 * t1114 - t125 * t1115 + t115 * t1116;
+    out0[(5, 6)] = t12 * (t67.1 * t165 * t452 + t67.0 * t165 * t453 - t166 * t451)
+        + t74.0 * t489 + t74.1 * t492
+        + t21 * (t67.1 * t189 * t557 + t67.0 * t189 * t558 - t190 * t556)
+        + t74.0 * t84.1 * t650 - t74.0 * t84.0 * t651 - t74.1 * t652
+        + t28 * (t67.1 * t219 * t689 + t67.0 * t219 * t690 - t220 * t688) + t105 * t795
+        + t106 * t796 - t74.0 * t84.0 * t797
+        + t37 * (t67.1 * t255 * t841 + t67.0 * t255 * t842 - t256 * t840) + t114 * t950
+        - t115 * t951 - t106 * t952
+        + t45 * (t67.1 * t291 * t1009 + t67.0 * t291 * t1010 - t292 * t1008)
+        + t124 * t1128 - t125 * t1129 + t115 * t1130;
+    out0[(5, 7)] = t21 * (t67.1 * t189 * t566 + t67.0 * t189 * t567 - t190 * t565) - t639
+        + t74.0 * t84.1 * t606 - t74.0 * t84.0 * t609
+        + t28 * (t67.1 * t219 * t695 + t67.0 * t219 * t696 - t220 * t694) - t105 * t805
+        + t106 * t806 - t74.0 * t84.0 * t807
+        + t37 * (t67.1 * t255 * t847 + t67.0 * t255 * t848 - t256 * t846) + t114 * t964
+        - t115 * t965 - t106 * t966
+        + t45 * (t67.1 * t291 * t1015 + t67.0 * t291 * t1016 - t292 * t1014)
+        + t124 * t1143 - t125 * t1144 + t115 * t1145;
+    out0[(5, 8)] = t28 * (t67.1 * t219 * t707 + t67.0 * t219 * t708 - t220 * t706) - t780
+        + t105 * t745 + t106 * t748
+        + t37 * (t67.1 * t255 * t853 + t67.0 * t255 * t854 - t256 * t852) + t114 * t974
+        - t115 * t975 - t106 * t976
+        + t45 * (t67.1 * t291 * t1021 + t67.0 * t291 * t1022 - t292 * t1020)
+        + t124 * t1157 - t125 * t1158 + t115 * t1159;
+    out0[(5, 9)] = t37 * (t67.1 * t255 * t856 + t67.0 * t255 * t857 - t256 * t855) - t934
+        + t114 * t896 - t115 * t899
+        + t45 * (t67.1 * t291 * t1024 + t67.0 * t291 * t1025 - t292 * t1023)
+        + t124 * t1167 - t125 * t1168 + t115 * t1169;
+    out0[(5, 10)] = t45 * (t67.1 * t291 * t1030 + t67.0 * t291 * t1031 - t292 * t1029)
+        + t1113 + t124 * t1072 - t125 * t1075;
+    out0[(6, 2)] = t12 * (t459 - t173 * t431) - t498 - t499 - t500 - t501 + t502 + t503
+        + t21 * (t573 - t194 * t538) + t630 + t631 + t28 * (t714 - t224 * t672) + t768
+        - t769 + t770 + t37 * (t863 - t260 * t825) + t919 + t920 + t921
+        + t45 * (t1037 - t296 * t992) + t1095 + t1096 - t1097;
+    out0[(6, 4)] = t12 * (t459 - t173 * t433) - t498 - t499 - t500 - t501 + t502 + t503
+        + t21 * (t573 - t194 * t540) + t630 + t631 + t28 * (t714 - t224 * t674) + t768
+        - t769 + t770 + t37 * (t863 - t260 * t827) + t919 + t920 + t921
+        + t45 * (t1037 - t296 * t994) + t1095 + t1096 - t1097;
+    out0[(6, 5)] = t12 * (t173 * t441 + t174 * t442 + t175 * t440) - t511 + t512 + t513
+        + t514 + t21 * (t194 * t551 + t195 * t552 + t196 * t550) + t84.0 * t640
+        + t84.1 * t641 + t28 * (t224 * t683 + t225 * t684 + t226 * t682)
+        + t84.0 * t98.1 * t781 - t84.0 * t98.0 * t782 + t84.1 * t783
+        + t37 * (t260 * t835 + t261 * t836 + t262 * t834) + t116 * t935 + t117 * t936
+        + t84.0 * t98.0 * t937 + t45 * (t296 * t1003 + t297 * t1004 + t298 * t1002)
+        + t126 * t1114 + t127 * t1115 - t117 * t1116;
+    out0[(6, 6)] = t12 * (t173 * t452 + t174 * t453 + t175 * t451) - t470 + t474 + t495
+        + t21 * (t194 * t557 + t195 * t558 + t196 * t556) + t84.0 * t650 + t84.1 * t651
+        + t28 * (t224 * t689 + t225 * t690 + t226 * t688) + t84.0 * t98.1 * t795
+        - t84.0 * t98.0 * t796 + t84.1 * t797
+        + t37 * (t260 * t841 + t261 * t842 + t262 * t840) + t116 * t950 + t117 * t951
+        + t84.0 * t98.0 * t952 + t45 * (t296 * t1009 + t297 * t1010 + t298 * t1008)
+        + t126 * t1128 + t127 * t1129 - t117 * t1130;
+    out0[(6, 7)] = t21 * (t194 * t566 + t195 * t567 + t196 * t565) + t84.0 * t606
+        + t84.1 * t609 + t28 * (t224 * t695 + t225 * t696 + t226 * t694)
+        - t84.0 * t98.1 * t805 - t84.0 * t98.0 * t806 + t84.1 * t807
+        + t37 * (t260 * t847 + t261 * t848 + t262 * t846) + t116 * t964 + t117 * t965
+        + t84.0 * t98.0 * t966 + t45 * (t296 * t1015 + t297 * t1016 + t298 * t1014)
+        + t126 * t1143 + t127 * t1144 - t117 * t1145;
+    out0[(6, 8)] = t28 * (t224 * t707 + t225 * t708 + t226 * t706) + t794
+        + t84.0 * t98.1 * t745 - t84.0 * t98.0 * t748
+        + t37 * (t260 * t853 + t261 * t854 + t262 * t852) + t116 * t974 + t117 * t975
+        + t84.0 * t98.0 * t976 + t45 * (t296 * t1021 + t297 * t1022 + t298 * t1020)
+        + t126 * t1157 + t127 * t1158 - t117 * t1159;
+    out0[(6, 9)] = t37 * (t260 * t856 + t261 * t857 + t262 * t855) + t949 + t116 * t896
+        + t117 * t899 + t45 * (t296 * t1024 + t297 * t1025 + t298 * t1023) + t126 * t1167
+        + t127 * t1168 - t117 * t1169;
+    out0[(6, 10)] = t45 * (t296 * t1030 + t297 * t1031 + t298 * t1029) - t1127
+        + t126 * t1072 + t127 * t1075;
+    out0[(7, 2)] = t616 - t21 * (t203 * t538 + t574) - t615 - t617 + t618 + t619 - t620
+        - t28 * (t230 * t672 + t715) - t771 - t772 - t37 * (t266 * t825 + t864) - t922
+        + t923 + t924 - t45 * (t302 * t992 + t1038) + t1098 + t1099 - t1100;
+    out0[(7, 4)] = t616 - t21 * (t574 + t203 * t540) - t615 - t617 + t618 + t619 - t620
+        - t28 * (t715 + t230 * t674) - t771 - t772 - t37 * (t864 + t266 * t827) - t922
+        + t923 + t924 - t45 * (t1038 + t302 * t994) + t1098 + t1099 - t1100;
+    out0[(7, 5)] = t21 * (t203 * t551 - t204 * t552 + t205 * t550) - t634 - t635 + t636
+        + t637 - t638 - t639 + t28 * (t230 * t683 - t231 * t684 + t232 * t682)
+        - t98.0 * t781 - t98.1 * t782 + t37 * (t266 * t835 - t267 * t836 + t268 * t834)
+        - t98.0 * t107.1 * t935 + t98.0 * t107.0 * t936 + t98.1 * t937
+        + t45 * (t302 * t1003 - t303 * t1004 + t304 * t1002) + t128 * t1114
+        + t129 * t1115 - t98.0 * t107.0 * t1116;
+    out0[(7, 6)] = t21 * (t203 * t557 - t204 * t558 + t205 * t556) - t646 - t647 + t648
+        + t649 + t28 * (t230 * t689 - t231 * t690 + t232 * t688) - t98.0 * t795
+        - t98.1 * t796 + t37 * (t266 * t841 - t267 * t842 + t268 * t840)
+        - t98.0 * t107.1 * t950 + t98.0 * t107.0 * t951 + t98.1 * t952
+        + t45 * (t302 * t1009 - t303 * t1010 + t304 * t1008) + t128 * t1128
+        + t129 * t1129 - t98.0 * t107.0 * t1130;
+    out0[(7, 7)] = t21 * (t203 * t566 - t204 * t567 + t205 * t565) - t590 - t592 + t612
+        + t28 * (t230 * t695 - t231 * t696 + t232 * t694) + t98.0 * t805 - t98.1 * t806
+        + t37 * (t266 * t847 - t267 * t848 + t268 * t846) - t98.0 * t107.1 * t964
+        + t98.0 * t107.0 * t965 + t98.1 * t966
+        + t45 * (t302 * t1015 - t303 * t1016 + t304 * t1014) + t128 * t1143
+        + t129 * t1144 - t98.0 * t107.0 * t1145;
+    out0[(7, 8)] = t28 * (t230 * t707 - t231 * t708 + t232 * t706) - t98.0 * t745
+        - t98.1 * t748 + t37 * (t266 * t853 - t267 * t854 + t268 * t852)
+        - t98.0 * t107.1 * t974 + t98.0 * t107.0 * t975 + t98.1 * t976
+        + t45 * (t302 * t1021 - t303 * t1022 + t304 * t1020) + t128 * t1157
+        + t129 * t1158 - t98.0 * t107.0 * t1159;
+    out0[(7, 9)] = t37 * (t266 * t856 - t267 * t857 + t268 * t855) + t963
+        - t98.0 * t107.1 * t896 + t98.0 * t107.0 * t899
+        + t45 * (t302 * t1024 - t303 * t1025 + t304 * t1023) + t128 * t1167
+        + t129 * t1168 - t98.0 * t107.0 * t1169;
+    out0[(7, 10)] = t45 * (t302 * t1030 - t303 * t1031 + t304 * t1029) - t1142
+        + t128 * t1072 + t129 * t1075;
+    out0[(8, 2)] = t28 * (t716 - t239 * t672) - t753 + t754 + t755 + t756 + t757 + t758
+        + t37 * (t865 - t272 * t825) + t925 + t926 + t45 * (t1039 - t308 * t992) + t1101
+        - t1102 - t1103;
+    out0[(8, 4)] = t28 * (t716 - t239 * t674) - t753 + t754 + t755 + t756 + t757 + t758
+        + t37 * (t865 - t272 * t827) + t925 + t926 + t45 * (t1039 - t308 * t994) + t1101
+        - t1102 - t1103;
+    out0[(8, 5)] = t28 * (t239 * t683 + t240 * t684 + t241 * t682) - t775 + t776 - t777
+        + t778 + t779 - t780 + t37 * (t272 * t835 + t273 * t836 + t274 * t834)
+        + t107.0 * t935 + t107.1 * t936
+        + t45 * (t308 * t1003 + t309 * t1004 + t310 * t1002) + t107.0 * t121.1 * t1114
+        - t107.0 * t121.0 * t1115 - t107.1 * t1116;
+    out0[(8, 6)] = t28 * (t239 * t689 + t240 * t690 + t241 * t688) - t789 - t790 - t791
+        + t792 - t793 + t794 + t37 * (t272 * t841 + t273 * t842 + t274 * t840)
+        + t107.0 * t950 + t107.1 * t951
+        + t45 * (t308 * t1009 + t309 * t1010 + t310 * t1008) + t107.0 * t121.1 * t1128
+        - t107.0 * t121.0 * t1129 - t107.1 * t1130;
+    out0[(8, 7)] = t28 * (t239 * t695 + t240 * t696 + t241 * t694) + t801 + t802 - t803
+        - t804 + t37 * (t272 * t847 + t273 * t848 + t274 * t846) + t107.0 * t964
+        + t107.1 * t965 + t45 * (t308 * t1015 + t309 * t1016 + t310 * t1014)
+        + t107.0 * t121.1 * t1143 - t107.0 * t121.0 * t1144 - t107.1 * t1145;
+    out0[(8, 8)] = t28 * (t239 * t707 + t240 * t708 + t241 * t706) - t729 - t731 + t751
+        + t37 * (t272 * t853 + t273 * t854 + t274 * t852) + t107.0 * t974 + t107.1 * t975
+        + t45 * (t308 * t1021 + t309 * t1022 + t310 * t1020) + t107.0 * t121.1 * t1157
+        - t107.0 * t121.0 * t1158 - t107.1 * t1159;
+    out0[(8, 9)] = t37 * (t272 * t856 + t273 * t857 + t274 * t855) + t107.0 * t896
+        + t107.1 * t899 + t45 * (t308 * t1024 + t309 * t1025 + t310 * t1023)
+        + t107.0 * t121.1 * t1167 - t107.0 * t121.0 * t1168 - t107.1 * t1169;
+    out0[(8, 10)] = t45 * (t308 * t1030 + t309 * t1031 + t310 * t1029) - t1156
+        + t107.0 * t121.1 * t1072 - t107.0 * t121.0 * t1075;
+    out0[(9, 2)] = t907 - t37 * (t275 * t825 + t866) - t904 - t905 - t906 + t908 - t909
+        - t45 * (t311 * t992 + t1040) + t1104 + t1105;
+    out0[(9, 4)] = t907 - t37 * (t866 + t275 * t827) - t904 - t905 - t906 + t908 - t909
+        - t45 * (t1040 + t311 * t994) + t1104 + t1105;
+    out0[(9, 5)] = t37 * (t275 * t835 - t276 * t836 + t277 * t834) - t929 - t930 - t931
+        + t932 - t933 - t934 + t45 * (t311 * t1003 - t312 * t1004 + t313 * t1002)
+        + t121.0 * t1114 + t121.1 * t1115;
+    out0[(9, 6)] = t37 * (t275 * t841 - t276 * t842 + t277 * t840) - t944 - t945 + t946
+        + t947 + t948 + t949 + t45 * (t311 * t1009 - t312 * t1010 + t313 * t1008)
+        + t121.0 * t1128 + t121.1 * t1129;
+    out0[(9, 7)] = t37 * (t275 * t847 - t276 * t848 + t277 * t846) - t958 - t959 - t960
+        - t961 + t962 + t963 + t45 * (t311 * t1015 - t312 * t1016 + t313 * t1014)
+        + t121.0 * t1143 + t121.1 * t1144;
+    out0[(9, 8)] = t37 * (t275 * t853 - t276 * t854 + t277 * t852) - t970 + t971 + t972
+        + t973 + t45 * (t311 * t1021 - t312 * t1022 + t313 * t1020) + t121.0 * t1157
+        + t121.1 * t1158;
+    out0[(9, 9)] = t37 * (t275 * t856 - t276 * t857 + t277 * t855) - t880 + t882 + t902
+        + t45 * (t311 * t1024 - t312 * t1025 + t313 * t1023) + t121.0 * t1167
+        + t121.1 * t1168;
+    out0[(9, 10)] = t45 * (t311 * t1030 - t312 * t1031 + t313 * t1029) + t121.0 * t1072
+        + t121.1 * t1075;
+    out0[(10, 2)] = t45 * (t1041 - t317 * t992) - t1080 - t1081 - t1082 + t1083 - t1084
+        - t1085;
+    out0[(10, 4)] = t45 * (t1041 - t317 * t994) - t1080 - t1081 - t1082 + t1083 - t1084
+        - t1085;
+    out0[(10, 5)] = t45 * (t317 * t1003 + t318 * t1004 + t319 * t1002) - t1108 - t1109
+        - t1110 + t1111 - t1112 + t1113;
+    out0[(10, 6)] = t45 * (t317 * t1009 + t318 * t1010 + t319 * t1008) - t1122 - t1123
+        - t1124 + t1125 + t1126 - t1127;
+    out0[(10, 7)] = t45 * (t317 * t1015 + t318 * t1016 + t319 * t1014) - t1137 - t1138
+        - t1139 + t1140 + t1141 - t1142;
+    out0[(10, 8)] = t45 * (t317 * t1021 + t318 * t1022 + t319 * t1020) - t1151 + t1152
+        + t1153 + t1154 - t1155 - t1156;
+    out0[(10, 9)] = t45 * (t317 * t1024 + t318 * t1025 + t319 * t1023) - t1163 + t1164
+        + t1165 + t1166;
+    out0[(10, 10)] = t45 * (t317 * t1030 + t318 * t1031 + t319 * t1029) - t1056 + t1058
+        + t1078;
+    out0[(11, 2)] = t54 * (t1180 - t1182) + t57 * (t1202 + t1204) - t1233 + t1234;
+    out0[(11, 11)] = t54 * (t1183 - t1182) + t57 * (t1204 + t1206) - t1233 + t1234;
+    out0[(11, 12)] = t57 * (t1207 + t330 * t1200) - t1235 + t1236;
+    out0[(12, 2)] = t57 * (t1205 - t131.1 * t332 * t1194) - t1229 - t1230 - t1231
+        + t1232;
+    out0[(12, 11)] = t57 * (t1205 - t131.1 * t332 * t1196) - t1229 - t1230 - t1231
+        + t1232;
     out0[(12, 12)] = t57
-        * (t139 * t341 * t1210 - t138 * t341 * t1209
-            - (t139 * t335 + t138 * t340) * t1208) - t1223 - t1229
-        + t367 * (t1225 + t1226 + (t1223 + t1229));
+        * (t131.0 * t332 * t1200 - t131.1 * t332 * t1199
+            - (t131.0 * t326 + t131.1 * t331) * t1198) - t1213 - t1219
+        + t357 * (t1215 + t1216 + (t1213 + t1219));
     out0
 }
 ///  G(q), 13: G = T^T G_f, the gradient of the potential energy.
@@ -6983,204 +6971,194 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
         let t16 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
         let t17 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
         let t18 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t19 = q[4].cos();
-        let t20 = q[4].sin();
-        let t21 = q[5].cos();
+        let t19 = crate::trig::sin_cos(q[4]);
+        let t20 = crate::trig::sin_cos(q[5]);
+        let t21 = nalgebra::convert::<f64, T>(0.316_f64);
         (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21)
     };
     let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32) = {
-        let t22 = q[5].sin();
-        let t23 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t24 = t23 * t19 * t22;
-        let t25 = t23 * t20 * t22;
-        let t26 = q[6].cos();
-        let t27 = q[6].sin();
-        let t28 = t19 * t21 * t26 - t20 * t27;
-        let t29 = t19 * t21 * t27 + t20 * t26;
-        let t30 = t20 * t21 * t26 + t19 * t27;
-        let t31 = t19 * t26 - t20 * t21 * t27;
+        let t22 = t21 * t19.1 * t20.0;
+        let t23 = t21 * t19.0 * t20.0;
+        let t24 = crate::trig::sin_cos(q[6]);
+        let t25 = t19.1 * t20.1 * t24.1 - t19.0 * t24.0;
+        let t26 = t19.1 * t20.1 * t24.0 + t19.0 * t24.1;
+        let t27 = t19.0 * t20.1 * t24.1 + t19.1 * t24.0;
+        let t28 = t19.1 * t24.1 - t19.0 * t20.1 * t24.0;
+        let t29 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t30 = t29 * t25;
+        let t31 = t29 * t27;
         let t32 = nalgebra::convert::<f64, T>(0.0825_f64);
         (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32)
     };
     let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43) = {
-        let t33 = t32 * t28;
-        let t34 = t32 * t30;
-        let t35 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t36 = q[7].cos();
-        let t37 = q[7].sin();
-        let t38 = t28 * t36 + t19 * t22 * t37;
-        let t39 = t19 * t22 * t36 - t28 * t37;
-        let t40 = t30 * t36 + t20 * t22 * t37;
-        let t41 = t20 * t22 * t36 - t30 * t37;
-        let t42 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t43 = t35 * t38;
+        let t33 = crate::trig::sin_cos(q[7]);
+        let t34 = t25 * t33.1 + t19.1 * t20.0 * t33.0;
+        let t35 = t19.1 * t20.0 * t33.1 - t25 * t33.0;
+        let t36 = t27 * t33.1 + t19.0 * t20.0 * t33.0;
+        let t37 = t19.0 * t20.0 * t33.1 - t27 * t33.0;
+        let t38 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t39 = t32 * t34;
+        let t40 = t38 * t35;
+        let t41 = t32 * t36;
+        let t42 = t38 * t37;
+        let t43 = crate::trig::sin_cos(q[8]);
         (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43)
     };
     let (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54) = {
-        let t44 = t42 * t39;
-        let t45 = t35 * t40;
-        let t46 = t42 * t41;
-        let t47 = q[8].cos();
-        let t48 = q[8].sin();
-        let t49 = t38 * t47 - t29 * t48;
-        let t50 = t38 * t48 + t29 * t47;
-        let t51 = t40 * t47 + t31 * t48;
-        let t52 = t31 * t47 - t40 * t48;
-        let t53 = q[9].cos();
-        let t54 = q[9].sin();
+        let t44 = t34 * t43.1 - t26 * t43.0;
+        let t45 = t34 * t43.0 + t26 * t43.1;
+        let t46 = t36 * t43.1 + t28 * t43.0;
+        let t47 = t28 * t43.1 - t36 * t43.0;
+        let t48 = crate::trig::sin_cos(q[9]);
+        let t49 = t44 * t48.1 + t35 * t48.0;
+        let t50 = t35 * t48.1 - t44 * t48.0;
+        let t51 = t46 * t48.1 + t37 * t48.0;
+        let t52 = t37 * t48.1 - t46 * t48.0;
+        let t53 = t18 * t49;
+        let t54 = t18 * t51;
         (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54)
     };
     let (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65) = {
-        let t55 = t49 * t53 + t39 * t54;
-        let t56 = t39 * t53 - t49 * t54;
-        let t57 = t51 * t53 + t41 * t54;
-        let t58 = t41 * t53 - t51 * t54;
-        let t59 = t18 * t55;
-        let t60 = t18 * t57;
-        let t61 = q[10].cos();
-        let t62 = q[10].sin();
-        let t63 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t64 = q[11].cos();
-        let t65 = q[11].sin();
+        let t55 = crate::trig::sin_cos(q[10]);
+        let t56 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t57 = crate::trig::sin_cos(q[11]);
+        let t58 = nalgebra::convert::<f64, T>(0.08_f64) * t57.1;
+        let t59 = crate::trig::sin_cos(q[12]);
+        let t60 = nalgebra::convert::<f64, T>(0.0287_f64);
+        let t61 = t2 * t25;
+        let t62 = t3 * t26;
+        let t63 = t2 * t27;
+        let t64 = t3 * t28;
+        let t65 = nalgebra::convert::<f64, T>(0.2494_f64);
         (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65)
     };
     let (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
-        let t66 = nalgebra::convert::<f64, T>(0.08_f64) * t64;
-        let t67 = q[12].cos();
-        let t68 = q[12].sin();
-        let t69 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t70 = t2 * t28;
-        let t71 = t3 * t29;
-        let t72 = t2 * t30;
-        let t73 = t3 * t31;
-        let t74 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t75 = t74 * t19 * t22;
-        let t76 = (t18 + t24);
+        let t66 = t65 * t19.1 * t20.0;
+        let t67 = (t18 + t22);
+        let t68 = t5 * t34;
+        let t69 = t6 * t35;
+        let t70 = nalgebra::convert::<f64, T>(0.0274_f64);
+        let t71 = t70 * t26;
+        let t72 = t5 * t36;
+        let t73 = t6 * t37;
+        let t74 = t70 * t28;
+        let t75 = (t18 + t22 + t30);
+        let t76 = (t23 + t31);
         (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76)
     };
     let (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87) = {
-        let t77 = t5 * t38;
-        let t78 = t6 * t39;
-        let t79 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t80 = t79 * t29;
-        let t81 = t5 * t40;
-        let t82 = t6 * t41;
-        let t83 = t79 * t31;
-        let t84 = (t18 + t24 + t33);
-        let t85 = (t25 + t34);
-        let t86 = t8 * t49;
-        let t87 = t9 * t50;
+        let t77 = t8 * t44;
+        let t78 = t9 * t45;
+        let t79 = t8 * t46;
+        let t80 = t9 * t47;
+        let t81 = nalgebra::convert::<f64, T>(0.2818_f64);
+        let t82 = t81 * t35;
+        let t83 = t81 * t37;
+        let t84 = (t18 + t22 + t30 - t39 + t40);
+        let t85 = (t23 + t31 - t41 + t42);
+        let t86 = t11 * t49;
+        let t87 = t12 * t50;
         (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87)
     };
     let (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98) = {
-        let t88 = t8 * t51;
-        let t89 = t9 * t52;
-        let t90 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t91 = t90 * t39;
-        let t92 = t90 * t41;
-        let t93 = (t18 + t24 + t33 - t43 + t44);
-        let t94 = (t25 + t34 - t45 + t46);
-        let t95 = t11 * t55;
-        let t96 = t12 * t56;
-        let t97 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t89 = t88 * t45;
+        let t90 = t11 * t51;
+        let t91 = t12 * t52;
+        let t92 = t88 * t47;
+        let t93 = t18 + t22 + t30 - t39 + t40 - t84 + t86 - t87 - t89;
+        let t94 = t23 + t31 - t41 + t42 - t85 + t90 - t91 + t92;
+        let t95 = t14 * (t49 * t55.1 + t45 * t55.0);
+        let t96 = t15 * (t45 * t55.1 - t49 * t55.0);
+        let t97 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
         let t98 = t97 * t50;
         (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
     };
-    let (t99, t100, t101, t102, t103, t104, t105, t106, t107, t108, t109) = {
-        let t99 = t11 * t57;
-        let t100 = t12 * t58;
+    let (t99, t100, t101, t102, t103, t104) = {
+        let t99 = t14 * (t51 * t55.1 - t47 * t55.0);
+        let t100 = t15 * (t51 * t55.0 + t47 * t55.1);
         let t101 = t97 * t52;
-        let t102 = t18 + t24 + t33 - t43 + t44 - t93 + t95 - t96 - t98;
-        let t103 = t25 + t34 - t45 + t46 - t94 + t99 - t100 + t101;
-        let t104 = t14 * (t55 * t61 + t50 * t62);
-        let t105 = t15 * (t50 * t61 - t55 * t62);
-        let t106 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t107 = t106 * t56;
-        let t108 = t14 * (t57 * t61 - t52 * t62);
-        let t109 = t15 * (t57 * t62 + t52 * t61);
-        (t99, t100, t101, t102, t103, t104, t105, t106, t107, t108, t109)
-    };
-    let (t110, t111, t112, t113) = {
-        let t110 = t106 * t58;
-        let t111 = t18 + t24 + t33 - t43 + t44 + t59 - t93 + t104 - t105 - t107;
-        let t112 = t25 + t34 - t45 + t46 + t60 - t94 + t108 + t109 - t110;
-        let t113 = nalgebra::convert::<f64, T>(9.81_f64);
-        (t110, t111, t112, t113)
+        let t102 = t18 + t22 + t30 - t39 + t40 + t53 - t84 + t95 - t96 - t98;
+        let t103 = t23 + t31 - t41 + t42 + t54 - t85 + t99 + t100 - t101;
+        let t104 = nalgebra::convert::<f64, T>(9.81_f64);
+        (t99, t100, t101, t102, t103, t104)
     };
     let mut out0 = nalgebra::SVector::<T, 13>::zeros();
     out0[3] = nalgebra::convert::<f64, T>(280.4384700000001_f64);
-    out0[5] = -(t113
+    out0[5] = -(t104
         * (nalgebra::convert::<f64, T>(0.646_f64)
-            * (t20
-                * (t69 * t20 * t22 - t0 * t20 * t21
-                    + nalgebra::convert::<f64, T>(0.0027_f64) * t19)
-                + t19
-                    * (t69 * t19 * t22 - t0 * t19 * t21
-                        - nalgebra::convert::<f64, T>(0.0027_f64) * t20))
-            + t1 * (t20 * (t72 + t73 + t74 * t20 * t22) + t19 * (t70 - t71 + t75))
+            * (t19.0
+                * (t60 * t19.0 * t20.0 - t0 * t19.0 * t20.1
+                    + nalgebra::convert::<f64, T>(0.0027_f64) * t19.1)
+                + t19.1
+                    * (t60 * t19.1 * t20.0 - t0 * t19.1 * t20.1
+                        - nalgebra::convert::<f64, T>(0.0027_f64) * t19.0))
+            + t1
+                * (t19.0 * (t63 + t64 + t65 * t19.0 * t20.0) + t19.1 * (t61 - t62 + t66))
             + t4
-                * (t20 * (t25 + t34 - t81 + t82 - t83)
-                    + t19 * (t24 + t33 - t77 + t78 + t80))
+                * (t19.0 * (t23 + t31 - t72 + t73 - t74)
+                    + t19.1 * (t22 + t30 - t68 + t69 + t71))
             + t7
-                * (t20 * (t25 + t34 - t45 - t88 + t89 + t92)
-                    + t19 * (t24 + t33 - t43 - t86 - t87 + t91))
+                * (t19.0 * (t23 + t31 - t41 - t79 + t80 + t83)
+                    + t19.1 * (t22 + t30 - t39 - t77 - t78 + t82))
             + t10
-                * (t20 * (t25 + t34 - t45 + t46 + t99 - t100 + t101)
-                    + t19 * (t24 + t33 - t43 + t44 + t95 - t96 - t98))
+                * (t19.0 * (t23 + t31 - t41 + t42 + t90 - t91 + t92)
+                    + t19.1 * (t22 + t30 - t39 + t40 + t86 - t87 - t89))
             + t13
-                * (t20 * (t25 + t34 - t45 + t46 + t60 + t108 + t109 - t110)
-                    + t19 * (t24 + t33 - t43 + t44 + t59 + t104 - t105 - t107))));
-    out0[6] = t113
+                * (t19.0 * (t23 + t31 - t41 + t42 + t54 + t99 + t100 - t101)
+                    + t19.1 * (t22 + t30 - t39 + t40 + t53 + t95 - t96 - t98))));
+    out0[6] = t104
         * (t1
-            * (t19 * t22
-                * (t72 + t73
-                    - nalgebra::convert::<f64, T>(0.06659999999999999_f64) * t20 * t22)
-                - t20 * t22 * (t18 + t70 - t71 + t75 - t76))
+            * (t19.1 * t20.0
+                * (t63 + t64
+                    - nalgebra::convert::<f64, T>(0.06659999999999999_f64) * t19.0
+                        * t20.0) - t19.0 * t20.0 * (t18 + t61 - t62 + t66 - t67))
             + t4
-                * (t19 * t22 * (t34 - t81 + t82 - t83)
-                    - t20 * t22 * (t18 + t24 + t33 - t76 - t77 + t78 + t80))
+                * (t19.1 * t20.0 * (t31 - t72 + t73 - t74)
+                    - t19.0 * t20.0 * (t18 + t22 + t30 - t67 - t68 + t69 + t71))
             + t7
-                * (t19 * t22 * (t34 - t45 - t88 + t89 + t92)
-                    - t20 * t22 * (t18 + t24 + t33 - t43 - t76 - t86 - t87 + t91))
+                * (t19.1 * t20.0 * (t31 - t41 - t79 + t80 + t83)
+                    - t19.0 * t20.0 * (t18 + t22 + t30 - t39 - t67 - t77 - t78 + t82))
             + t10
-                * (t19 * t22 * (t34 - t45 + t46 + t99 - t100 + t101)
-                    - t20 * t22 * (t18 + t24 + t33 - t43 + t44 - t76 + t95 - t96 - t98))
+                * (t19.1 * t20.0 * (t31 - t41 + t42 + t90 - t91 + t92)
+                    - t19.0 * t20.0
+                        * (t18 + t22 + t30 - t39 + t40 - t67 + t86 - t87 - t89))
             + t13
-                * (t19 * t22 * (t34 - t45 + t46 + t60 + t108 + t109 - t110)
-                    - t20 * t22
-                        * (t18 + t24 + t33 - t43 + t44 + t59 - t76 + t104 - t105
-                            - t107)));
-    out0[7] = t113
+                * (t19.1 * t20.0 * (t31 - t41 + t42 + t54 + t99 + t100 - t101)
+                    - t19.0 * t20.0
+                        * (t18 + t22 + t30 - t39 + t40 + t53 - t67 + t95 - t96 - t98)));
+    out0[7] = t104
         * (t4
-            * (t29 * (t25 + t34 - t81 + t82 - t83 - t85)
-                + t31 * (t18 + t24 + t33 - t77 + t78 + t80 - t84))
+            * (t26 * (t23 + t31 - t72 + t73 - t74 - t76)
+                + t28 * (t18 + t22 + t30 - t68 + t69 + t71 - t75))
             + t7
-                * (t29 * (t25 + t34 - t45 - t85 - t88 + t89 + t92)
-                    + t31 * (t18 + t24 + t33 - t43 - t84 - t86 - t87 + t91))
+                * (t26 * (t23 + t31 - t41 - t76 - t79 + t80 + t83)
+                    + t28 * (t18 + t22 + t30 - t39 - t75 - t77 - t78 + t82))
             + t10
-                * (t29 * (t25 + t34 - t45 + t46 - t85 + t99 - t100 + t101)
-                    + t31 * (t18 + t24 + t33 - t43 + t44 - t84 + t95 - t96 - t98))
+                * (t26 * (t23 + t31 - t41 + t42 - t76 + t90 - t91 + t92)
+                    + t28 * (t18 + t22 + t30 - t39 + t40 - t75 + t86 - t87 - t89))
             + t13
-                * (t29 * (t25 + t34 - t45 + t46 + t60 - t85 + t108 + t109 - t110)
-                    + t31
-                        * (t18 + t24 + t33 - t43 + t44 + t59 - t84 + t104 - t105
-                            - t107)));
-    out0[8] = t113
+                * (t26 * (t23 + t31 - t41 + t42 + t54 - t76 + t99 + t100 - t101)
+                    + t28
+                        * (t18 + t22 + t30 - t39 + t40 + t53 - t75 + t95 - t96 - t98)));
+    out0[8] = t104
         * (t7
-            * (t39 * (t25 + t34 - t45 - t88 + t89 + t92 - t94)
-                - t41 * (t18 + t24 + t33 - t43 - t86 - t87 + t91 - t93))
-            + t10 * (t39 * t103 - t41 * t102) + t13 * (t39 * t112 - t41 * t111));
-    out0[9] = t113 * (t10 * (t50 * t103 + t52 * t102) + t13 * (t50 * t112 + t52 * t111));
+            * (t35 * (t23 + t31 - t41 - t79 + t80 + t83 - t85)
+                - t37 * (t18 + t22 + t30 - t39 - t77 - t78 + t82 - t84))
+            + t10 * (t35 * t94 - t37 * t93) + t13 * (t35 * t103 - t37 * t102));
+    out0[9] = t104 * (t10 * (t45 * t94 + t47 * t93) + t13 * (t45 * t103 + t47 * t102));
     out0[10] = nalgebra::convert::<f64, T>(14.371649999999999_f64)
-        * (t58
-            * (t18 + t24 + t33 - t43 + t44 + t59 + t104 - t105 - t107
-                - ((t18 + t24 + t33 - t43 + t44 + t59)))
-            - t56
-                * (t25 + t34 - t45 + t46 + t60 + t108 + t109 - t110
-                    - ((t25 + t34 - t45 + t46 + t60))));
+        * (t52
+            * (t18 + t22 + t30 - t39 + t40 + t53 + t95 - t96 - t98
+                - ((t18 + t22 + t30 - t39 + t40 + t53)))
+            - t50
+                * (t23 + t31 - t41 + t42 + t54 + t99 + t100 - t101
+                    - ((t23 + t31 - t41 + t42 + t54))));
     out0[12] = -(nalgebra::convert::<f64, T>(10.300500000000001_f64)
-        * (t65 * (t16 * t65 * t67 + t17 * t65 * t68)
-            + t64 * (t66 - t63 + t16 * t64 * t67 + t17 * t64 * t68 - ((t66 - t63)))));
+        * (t57.0 * (t16 * t57.0 * t59.1 + t17 * t57.0 * t59.0)
+            + t57.1
+                * (t58 - t56 + t16 * t57.1 * t59.1 + t17 * t57.1 * t59.0
+                    - ((t58 - t56)))));
     out0
 }
 ///  A(q), 1 x 13: the lateral no-slip constraint A(q) qd = 0.
@@ -7202,9 +7180,10 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 13> {
+    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 1, 13>::zeros();
-    out0[(0, 0)] = -q[2].sin();
-    out0[(0, 1)] = q[2].cos();
+    out0[(0, 0)] = -t0.0;
+    out0[(0, 1)] = t0.1;
     out0
 }
 ///  S(q), 13 x 12: qd = S(q) nu with nu = (v, omega, qdot_r), and A S = 0.
@@ -7226,9 +7205,10 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 13, 12> {
+    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 13, 12>::zeros();
-    out0[(0, 0)] = q[2].cos();
-    out0[(1, 0)] = q[2].sin();
+    out0[(0, 0)] = t0.1;
+    out0[(1, 0)] = t0.0;
     out0[(2, 1)] = T::one();
     out0[(3, 2)] = T::one();
     out0[(4, 3)] = T::one();
@@ -7261,14 +7241,15 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 13, 12> {
-    let t0 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-    let t1 = t0 * q[2].cos();
-    let t2 = t0 * q[2].sin();
+    let t0 = crate::trig::sin_cos(q[2]);
+    let t1 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+    let t2 = t1 * t0.1;
+    let t3 = t1 * t0.0;
     let mut out0 = nalgebra::SMatrix::<T, 13, 12>::zeros();
-    out0[(0, 0)] = t1;
-    out0[(0, 1)] = t1;
-    out0[(1, 0)] = t2;
-    out0[(1, 1)] = t2;
+    out0[(0, 0)] = t2;
+    out0[(0, 1)] = t2;
+    out0[(1, 0)] = t3;
+    out0[(1, 1)] = t3;
     out0[(2, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out0[(2, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out0[(3, 2)] = T::one();
@@ -7327,7 +7308,6 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t21,
         t22,
         t23,
-        t24,
     ) = {
         let t0 = nalgebra::convert::<f64, T>(0.0078_f64);
         let t1 = nalgebra::convert::<f64, T>(4.97_f64);
@@ -7353,7 +7333,6 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         let t21 = nalgebra::convert::<f64, T>(0.0013_f64);
         let t22 = nalgebra::convert::<f64, T>(0.0196_f64);
         let t23 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t24 = nalgebra::convert::<f64, T>(1.225_f64);
         (
             t0,
             t1,
@@ -7379,10 +7358,10 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t21,
             t22,
             t23,
-            t24,
         )
     };
     let (
+        t24,
         t25,
         t26,
         t27,
@@ -7406,9 +7385,8 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t45,
         t46,
         t47,
-        t48,
-        t49,
     ) = {
+        let t24 = nalgebra::convert::<f64, T>(1.225_f64);
         let t25 = nalgebra::convert::<f64, T>(0.0119_f64);
         let t26 = nalgebra::convert::<f64, T>(0.0416_f64);
         let t27 = nalgebra::convert::<f64, T>(0.0355_f64);
@@ -7432,9 +7410,8 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         let t45 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
         let t46 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
         let t47 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.0012_f64);
         (
+            t24,
             t25,
             t26,
             t27,
@@ -7458,11 +7435,11 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t45,
             t46,
             t47,
-            t48,
-            t49,
         )
     };
     let (
+        t48,
+        t49,
         t50,
         t51,
         t52,
@@ -7485,10 +7462,9 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t69,
         t70,
         t71,
-        t72,
-        t73,
-        t74,
     ) = {
+        let t48 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.0012_f64);
         let t50 = nalgebra::convert::<f64, T>(0.0009_f64);
         let t51 = nalgebra::convert::<f64, T>(1.05_f64);
         let t52 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
@@ -7500,21 +7476,20 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         let t58 = nalgebra::convert::<f64, T>(0.088_f64);
         let t59 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
         let t60 = t59 + q[3];
-        let t61 = q[4].cos();
-        let t62 = q[4].sin();
-        let t63 = q[5].cos();
-        let t64 = q[5].sin();
-        let t65 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t66 = t65 * t61 * t64;
-        let t67 = t65 * t62 * t64;
-        let t68 = t65 * t63;
-        let t69 = t58 + t66;
-        let t70 = t59 + q[3] + t68;
-        let t71 = q[6].cos();
-        let t72 = q[6].sin();
-        let t73 = t61 * t63 * t71 - t62 * t72;
-        let t74 = t61 * t63 * t72 + t62 * t71;
+        let t61 = crate::trig::sin_cos(q[4]);
+        let t62 = crate::trig::sin_cos(q[5]);
+        let t63 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t64 = t63 * t61.1 * t62.0;
+        let t65 = t63 * t61.0 * t62.0;
+        let t66 = t63 * t62.1;
+        let t67 = t58 + t64;
+        let t68 = t59 + q[3] + t66;
+        let t69 = crate::trig::sin_cos(q[6]);
+        let t70 = t61.1 * t62.1 * t69.1 - t61.0 * t69.0;
+        let t71 = t61.1 * t62.1 * t69.0 + t61.0 * t69.1;
         (
+            t48,
+            t49,
             t50,
             t51,
             t52,
@@ -7537,12 +7512,12 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t69,
             t70,
             t71,
-            t72,
-            t73,
-            t74,
         )
     };
     let (
+        t72,
+        t73,
+        t74,
         t75,
         t76,
         t77,
@@ -7564,37 +7539,35 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t93,
         t94,
         t95,
-        t96,
-        t97,
-        t98,
-        t99,
     ) = {
-        let t75 = t62 * t63 * t71 + t61 * t72;
-        let t76 = t61 * t71 - t62 * t63 * t72;
+        let t72 = t61.0 * t62.1 * t69.1 + t61.1 * t69.0;
+        let t73 = t61.1 * t69.1 - t61.0 * t62.1 * t69.0;
+        let t74 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t75 = t74 * t70;
+        let t76 = t74 * t72;
         let t77 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t78 = t77 * t73;
-        let t79 = t77 * t75;
-        let t80 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t81 = t80 * t64 * t71;
-        let t82 = t58 + t66 + t78;
-        let t83 = t67 + t79;
-        let t84 = t59 + q[3] + t68 - t81;
-        let t85 = q[7].cos();
-        let t86 = q[7].sin();
-        let t87 = t73 * t85 + t61 * t64 * t86;
-        let t88 = t61 * t64 * t85 - t73 * t86;
-        let t89 = t75 * t85 + t62 * t64 * t86;
-        let t90 = t62 * t64 * t85 - t75 * t86;
-        let t91 = t63 * t86 - t64 * t71 * t85;
-        let t92 = t64 * t71 * t86 + t63 * t85;
-        let t93 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t94 = t80 * t87;
-        let t95 = t93 * t88;
-        let t96 = t80 * t89;
-        let t97 = t93 * t90;
-        let t98 = t80 * t91;
-        let t99 = t93 * t92;
+        let t78 = t77 * t62.0 * t69.1;
+        let t79 = t58 + t64 + t75;
+        let t80 = t65 + t76;
+        let t81 = t59 + q[3] + t66 - t78;
+        let t82 = crate::trig::sin_cos(q[7]);
+        let t83 = t70 * t82.1 + t61.1 * t62.0 * t82.0;
+        let t84 = t61.1 * t62.0 * t82.1 - t70 * t82.0;
+        let t85 = t72 * t82.1 + t61.0 * t62.0 * t82.0;
+        let t86 = t61.0 * t62.0 * t82.1 - t72 * t82.0;
+        let t87 = t62.1 * t82.0 - t62.0 * t69.1 * t82.1;
+        let t88 = t62.0 * t69.1 * t82.0 + t62.1 * t82.1;
+        let t89 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t90 = t77 * t83;
+        let t91 = t89 * t84;
+        let t92 = t77 * t85;
+        let t93 = t89 * t86;
+        let t94 = t77 * t87;
+        let t95 = t89 * t88;
         (
+            t72,
+            t73,
+            t74,
             t75,
             t76,
             t77,
@@ -7616,13 +7589,13 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t93,
             t94,
             t95,
-            t96,
-            t97,
-            t98,
-            t99,
         )
     };
     let (
+        t96,
+        t97,
+        t98,
+        t99,
         t100,
         t101,
         t102,
@@ -7643,38 +7616,36 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t117,
         t118,
         t119,
-        t120,
-        t121,
-        t122,
-        t123,
-        t124,
     ) = {
-        let t100 = t58 + t66 + t78 - t94 + t95;
-        let t101 = t67 + t79 - t96 + t97;
-        let t102 = t59 + q[3] + t68 - t81 - t98 + t99;
-        let t103 = q[8].cos();
-        let t104 = q[8].sin();
-        let t105 = t87 * t103 - t74 * t104;
-        let t106 = t87 * t104 + t74 * t103;
-        let t107 = t89 * t103 + t76 * t104;
-        let t108 = t76 * t103 - t89 * t104;
-        let t109 = t91 * t103 + t64 * t72 * t104;
-        let t110 = t64 * t72 * t103 - t91 * t104;
-        let t111 = q[9].cos();
-        let t112 = q[9].sin();
-        let t113 = t105 * t111 + t88 * t112;
-        let t114 = t88 * t111 - t105 * t112;
-        let t115 = t107 * t111 + t90 * t112;
-        let t116 = t90 * t111 - t107 * t112;
-        let t117 = t109 * t111 + t92 * t112;
-        let t118 = t92 * t111 - t109 * t112;
-        let t119 = t58 * t113;
-        let t120 = t58 * t115;
-        let t121 = t58 * t117;
-        let t122 = t58 + t66 + t78 - t94 + t95 + t119;
-        let t123 = t67 + t79 - t96 + t97 + t120;
-        let t124 = t59 + q[3] + t68 - t81 - t98 + t99 + t121;
+        let t96 = t58 + t64 + t75 - t90 + t91;
+        let t97 = t65 + t76 - t92 + t93;
+        let t98 = t59 + q[3] + t66 - t78 - t94 + t95;
+        let t99 = crate::trig::sin_cos(q[8]);
+        let t100 = t83 * t99.1 - t71 * t99.0;
+        let t101 = t83 * t99.0 + t71 * t99.1;
+        let t102 = t85 * t99.1 + t73 * t99.0;
+        let t103 = t73 * t99.1 - t85 * t99.0;
+        let t104 = t87 * t99.1 + t62.0 * t69.0 * t99.0;
+        let t105 = t62.0 * t69.0 * t99.1 - t87 * t99.0;
+        let t106 = crate::trig::sin_cos(q[9]);
+        let t107 = t100 * t106.1 + t84 * t106.0;
+        let t108 = t84 * t106.1 - t100 * t106.0;
+        let t109 = t102 * t106.1 + t86 * t106.0;
+        let t110 = t86 * t106.1 - t102 * t106.0;
+        let t111 = t104 * t106.1 + t88 * t106.0;
+        let t112 = t88 * t106.1 - t104 * t106.0;
+        let t113 = t58 * t107;
+        let t114 = t58 * t109;
+        let t115 = t58 * t111;
+        let t116 = t58 + t64 + t75 - t90 + t91 + t113;
+        let t117 = t65 + t76 - t92 + t93 + t114;
+        let t118 = t59 + q[3] + t66 - t78 - t94 + t95 + t115;
+        let t119 = crate::trig::sin_cos(q[10]);
         (
+            t96,
+            t97,
+            t98,
+            t99,
             t100,
             t101,
             t102,
@@ -7695,14 +7666,14 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t117,
             t118,
             t119,
-            t120,
-            t121,
-            t122,
-            t123,
-            t124,
         )
     };
     let (
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
         t125,
         t126,
         t127,
@@ -7722,40 +7693,39 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t141,
         t142,
         t143,
-        t144,
-        t145,
-        t146,
-        t147,
-        t148,
-        t149,
     ) = {
-        let t125 = q[10].cos();
-        let t126 = q[10].sin();
-        let t127 = t113 * t125 + t106 * t126;
-        let t128 = t106 * t125 - t113 * t126;
-        let t129 = t115 * t125 - t108 * t126;
-        let t130 = t115 * t126 + t108 * t125;
-        let t131 = t117 * t125 - t110 * t126;
-        let t132 = t117 * t126 + t110 * t125;
-        let t133 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t134 = q[11].cos();
-        let t135 = q[11].sin();
-        let t136 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t137 = t136 * t134;
-        let t138 = nalgebra::convert::<f64, T>(0.87_f64);
-        let t139 = t138 + q[3];
-        let t140 = q[12].cos();
-        let t141 = q[12].sin();
-        let t142 = t2 * t62 + nalgebra::convert::<f64, T>(0.0021_f64) * t61;
-        let t143 = t58 + t2 * t61 - t28 * t62;
-        let t144 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t145 = t5 * t61 * t63;
-        let t146 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t147 = t5 * t62 * t63;
-        let t148 = t146 * t62 * t64 - t147
-            + nalgebra::convert::<f64, T>(0.0027_f64) * t61;
-        let t149 = nalgebra::convert::<f64, T>(0.0031_f64);
+        let t120 = t107 * t119.1 + t101 * t119.0;
+        let t121 = t101 * t119.1 - t107 * t119.0;
+        let t122 = t109 * t119.1 - t103 * t119.0;
+        let t123 = t109 * t119.0 + t103 * t119.1;
+        let t124 = t111 * t119.1 - t105 * t119.0;
+        let t125 = t111 * t119.0 + t105 * t119.1;
+        let t126 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t127 = crate::trig::sin_cos(q[11]);
+        let t128 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t129 = t128 * t127.1;
+        let t130 = nalgebra::convert::<f64, T>(0.87_f64);
+        let t131 = t130 + q[3];
+        let t132 = crate::trig::sin_cos(q[12]);
+        let t133 = t2 * t61.0 + nalgebra::convert::<f64, T>(0.0021_f64) * t61.1;
+        let t134 = t58 + t2 * t61.1 - t28 * t61.0;
+        let t135 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t136 = t5 * t61.1 * t62.1;
+        let t137 = nalgebra::convert::<f64, T>(0.0287_f64);
+        let t138 = t5 * t61.0 * t62.1;
+        let t139 = t137 * t61.0 * t62.0 - t138
+            + nalgebra::convert::<f64, T>(0.0027_f64) * t61.1;
+        let t140 = nalgebra::convert::<f64, T>(0.0031_f64);
+        let t141 = t140 * t62.0;
+        let t142 = t58 - t136 + t137 * t61.1 * t62.0
+            - nalgebra::convert::<f64, T>(0.0027_f64) * t61.0;
+        let t143 = t59 + q[3] + t141 + t137 * t62.1;
         (
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
             t125,
             t126,
             t127,
@@ -7775,15 +7745,15 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t141,
             t142,
             t143,
-            t144,
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
         )
     };
     let (
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
         t150,
         t151,
         t152,
@@ -7802,45 +7772,42 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t165,
         t166,
         t167,
-        t168,
-        t169,
-        t170,
-        t171,
-        t172,
-        t173,
-        t174,
     ) = {
-        let t150 = t149 * t64;
-        let t151 = t58 - t145 + t146 * t61 * t64
-            - nalgebra::convert::<f64, T>(0.0027_f64) * t62;
-        let t152 = t59 + q[3] + t150 + t146 * t63;
-        let t153 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t154 = t58 + t10 * t73 - t11 * t74 + t153 * t61 * t64;
-        let t155 = t10 * t75 + t11 * t76 + t153 * t62 * t64;
-        let t156 = t59 + q[3] - nalgebra::convert::<f64, T>(0.0275_f64) * t64 * t71
-            + t11 * t64 * t72 + t153 * t63;
-        let t157 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t158 = t58 + t66 + t78 - t19 * t87 + t20 * t88 + t157 * t74;
-        let t159 = t67 + t79 - t19 * t89 + t20 * t90 - t157 * t76;
-        let t160 = t59 + q[3] + t68 - t81 - t19 * t91 + t20 * t92 - t157 * t64 * t72;
-        let t161 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t162 = t58 + t66 + t78 - t94 - t25 * t105 - t26 * t106 + t161 * t88;
-        let t163 = t67 + t79 - t96 - t25 * t107 + t26 * t108 + t161 * t90;
-        let t164 = t59 + q[3] + t68 - t81 - t98 - t25 * t109 + t26 * t110 + t161 * t92;
-        let t165 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t166 = t58 + t66 + t78 - t94 + t95 + t34 * t113 - t35 * t114 - t165 * t106;
-        let t167 = t67 + t79 - t96 + t97 + t34 * t115 - t35 * t116 + t165 * t108;
-        let t168 = t59 + q[3] + t68 - t81 - t98 + t99 + t34 * t117 - t35 * t118
-            + t165 * t110;
-        let t169 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t170 = t58 + t66 + t78 - t94 + t95 + t119 + t41 * t127 - t42 * t128
-            - t169 * t114;
-        let t171 = t67 + t79 - t96 + t97 + t120 + t41 * t129 + t42 * t130 - t169 * t116;
-        let t172 = t59 + q[3] + t68 - t81 - t98 + t99 + t121 + t41 * t131 + t42 * t132
-            - t169 * t118;
-        let t173 = nalgebra::convert::<f64, T>(0.01_f64) * t134 - t133;
-        let t174 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t144 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t145 = t58 + t10 * t70 - t11 * t71 + t144 * t61.1 * t62.0;
+        let t146 = t10 * t72 + t11 * t73 + t144 * t61.0 * t62.0;
+        let t147 = t59 + q[3] - nalgebra::convert::<f64, T>(0.0275_f64) * t62.0 * t69.1
+            + t11 * t62.0 * t69.0 + t144 * t62.1;
+        let t148 = nalgebra::convert::<f64, T>(0.0274_f64);
+        let t149 = t58 + t64 + t75 - t19 * t83 + t20 * t84 + t148 * t71;
+        let t150 = t65 + t76 - t19 * t85 + t20 * t86 - t148 * t73;
+        let t151 = t59 + q[3] + t66 - t78 - t19 * t87 + t20 * t88 - t148 * t62.0 * t69.0;
+        let t152 = nalgebra::convert::<f64, T>(0.2818_f64);
+        let t153 = t58 + t64 + t75 - t90 - t25 * t100 - t26 * t101 + t152 * t84;
+        let t154 = t65 + t76 - t92 - t25 * t102 + t26 * t103 + t152 * t86;
+        let t155 = t59 + q[3] + t66 - t78 - t94 - t25 * t104 + t26 * t105 + t152 * t88;
+        let t156 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t157 = t58 + t64 + t75 - t90 + t91 + t34 * t107 - t35 * t108 - t156 * t101;
+        let t158 = t65 + t76 - t92 + t93 + t34 * t109 - t35 * t110 + t156 * t103;
+        let t159 = t59 + q[3] + t66 - t78 - t94 + t95 + t34 * t111 - t35 * t112
+            + t156 * t105;
+        let t160 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
+        let t161 = t58 + t64 + t75 - t90 + t91 + t113 + t41 * t120 - t42 * t121
+            - t160 * t108;
+        let t162 = t65 + t76 - t92 + t93 + t114 + t41 * t122 + t42 * t123 - t160 * t110;
+        let t163 = t59 + q[3] + t66 - t78 - t94 + t95 + t115 + t41 * t124 + t42 * t125
+            - t160 * t112;
+        let t164 = nalgebra::convert::<f64, T>(0.01_f64) * t127.1 - t126;
+        let t165 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t166 = t129 - t126 + t52 * t127.1 * t132.1 + t53 * t127.1 * t132.0;
+        let t167 = t128 * t127.0 + t52 * t127.0 * t132.1 + t53 * t127.0 * t132.0;
         (
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
             t150,
             t151,
             t152,
@@ -7859,16 +7826,16 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t165,
             t166,
             t167,
-            t168,
-            t169,
-            t170,
-            t171,
-            t172,
-            t173,
-            t174,
         )
     };
     let (
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
         t175,
         t176,
         t177,
@@ -7886,48 +7853,48 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t189,
         t190,
         t191,
-        t192,
-        t193,
-        t194,
-        t195,
-        t196,
-        t197,
-        t198,
-        t199,
     ) = {
-        let t175 = t137 - t133 + t52 * t134 * t140 + t53 * t134 * t141;
-        let t176 = t136 * t135 + t52 * t135 * t140 + t53 * t135 * t141;
-        let t177 = t138 + q[3]
-            - nalgebra::convert::<f64, T>(0.04142857142857143_f64) * t141 + t53 * t140;
-        let t178 = t1 * t143;
-        let t179 = t1 * (t142 * t142 + t143 * t143);
-        let t180 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t181 = t4 * t151;
-        let t182 = t148 * t148;
-        let t183 = t151 * t151;
-        let t184 = t4 * (t182 + t183);
-        let t185 = nalgebra::convert::<f64, T>(0.0281_f64);
-        let t186 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t187 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t188 = t64 * (t149 * t63 - nalgebra::convert::<f64, T>(0.0079_f64) * t64);
-        let t189 = t63 * (t150 - t185 * t63);
-        let t190 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t191 = t9 * t154;
-        let t192 = t155 * t155;
-        let t193 = t154 * t154;
-        let t194 = t9 * (t192 + t193);
-        let t195 = t64 * t71
-            * (nalgebra::convert::<f64, T>(0.0372_f64) * t64 * t71 + t13 * t64 * t72
-                + t14 * t63);
-        let t196 = t64 * t72
-            * (nalgebra::convert::<f64, T>(0.0048_f64) * t64 * t71 + t15 * t64 * t72
-                - t16 * t63);
-        let t197 = t63
-            * (nalgebra::convert::<f64, T>(0.0114_f64) * t64 * t71 - t16 * t64 * t72
-                + t17 * t63);
-        let t198 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t199 = t18 * t158;
+        let t168 = t130 + q[3]
+            - nalgebra::convert::<f64, T>(0.04142857142857143_f64) * t132.0
+            + t53 * t132.1;
+        let t169 = t1 * t134;
+        let t170 = t1 * (t133 * t133 + t134 * t134);
+        let t171 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t172 = t4 * t142;
+        let t173 = t139 * t139;
+        let t174 = t142 * t142;
+        let t175 = t4 * (t173 + t174);
+        let t176 = nalgebra::convert::<f64, T>(0.0281_f64);
+        let t177 = nalgebra::convert::<f64, T>(0.0001_f64);
+        let t178 = nalgebra::convert::<f64, T>(0.0007_f64);
+        let t179 = t62.0
+            * (t140 * t62.1 - nalgebra::convert::<f64, T>(0.0079_f64) * t62.0);
+        let t180 = t62.1 * (t141 - t176 * t62.1);
+        let t181 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t182 = t9 * t145;
+        let t183 = t146 * t146;
+        let t184 = t145 * t145;
+        let t185 = t9 * (t183 + t184);
+        let t186 = t62.0 * t69.1
+            * (nalgebra::convert::<f64, T>(0.0372_f64) * t62.0 * t69.1
+                + t13 * t62.0 * t69.0 + t14 * t62.1);
+        let t187 = t62.0 * t69.0
+            * (nalgebra::convert::<f64, T>(0.0048_f64) * t62.0 * t69.1
+                + t15 * t62.0 * t69.0 - t16 * t62.1);
+        let t188 = t62.1
+            * (nalgebra::convert::<f64, T>(0.0114_f64) * t62.0 * t69.1
+                - t16 * t62.0 * t69.0 + t17 * t62.1);
+        let t189 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t190 = t18 * t149;
+        let t191 = t150 * t150;
         (
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
             t175,
             t176,
             t177,
@@ -7945,17 +7912,17 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t189,
             t190,
             t191,
-            t192,
-            t193,
-            t194,
-            t195,
-            t196,
-            t197,
-            t198,
-            t199,
         )
     };
     let (
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
         t200,
         t201,
         t202,
@@ -7972,42 +7939,40 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t213,
         t214,
         t215,
-        t216,
-        t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
-        t224,
     ) = {
-        let t200 = t159 * t159;
-        let t201 = t158 * t158;
-        let t202 = t18 * (t200 + t201);
-        let t203 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t204 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t205 = nalgebra::convert::<f64, T>(0.0283_f64);
-        let t206 = t91 * (t8 * t91 + t0 * t92 + t203 * t64 * t72);
-        let t207 = t92 * (t0 * t91 + t22 * t92 - t204 * t64 * t72);
-        let t208 = t64 * t72 * (t23 * t92 - t21 * t91 - t205 * t64 * t72);
-        let t209 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t210 = t24 * t162;
-        let t211 = t163 * t163;
-        let t212 = t162 * t162;
-        let t213 = t24 * (t211 + t212);
-        let t214 = t109 * (t27 * t109 - t28 * t110 - t29 * t92);
-        let t215 = t110 * (t30 * t110 - t28 * t109 + t31 * t92);
-        let t216 = t92 * (t31 * t110 - t29 * t109 + t32 * t92);
-        let t217 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t218 = t33 * t166;
-        let t219 = t167 * t167;
-        let t220 = t166 * t166;
-        let t221 = t33 * (t219 + t220);
-        let t222 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t223 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t224 = t117 * (t36 * t117 + t7 * t118 + t49 * t110);
+        let t192 = t149 * t149;
+        let t193 = t18 * (t191 + t192);
+        let t194 = nalgebra::convert::<f64, T>(0.0013_f64);
+        let t195 = nalgebra::convert::<f64, T>(0.0086_f64);
+        let t196 = nalgebra::convert::<f64, T>(0.0283_f64);
+        let t197 = t87 * (t8 * t87 + t0 * t88 + t194 * t62.0 * t69.0);
+        let t198 = t88 * (t0 * t87 + t22 * t88 - t195 * t62.0 * t69.0);
+        let t199 = t62.0 * t69.0 * (t23 * t88 - t21 * t87 - t196 * t62.0 * t69.0);
+        let t200 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t201 = t24 * t153;
+        let t202 = t154 * t154;
+        let t203 = t153 * t153;
+        let t204 = t24 * (t202 + t203);
+        let t205 = t104 * (t27 * t104 - t28 * t105 - t29 * t88);
+        let t206 = t105 * (t30 * t105 - t28 * t104 + t31 * t88);
+        let t207 = t88 * (t31 * t105 - t29 * t104 + t32 * t88);
+        let t208 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t209 = t33 * t157;
+        let t210 = t158 * t158;
+        let t211 = t157 * t157;
+        let t212 = t33 * (t210 + t211);
+        let t213 = nalgebra::convert::<f64, T>(0.0003_f64);
+        let t214 = nalgebra::convert::<f64, T>(0.0049_f64);
+        let t215 = t111 * (t36 * t111 + t7 * t112 + t49 * t105);
         (
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
             t200,
             t201,
             t202,
@@ -8024,18 +7989,18 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t213,
             t214,
             t215,
-            t216,
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
         )
     };
     let (
+        t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
         t225,
         t226,
         t227,
@@ -8051,47 +8016,45 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t237,
         t238,
         t239,
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
-        t245,
-        t246,
-        t247,
-        t248,
-        t249,
     ) = {
-        let t225 = t118 * (t7 * t117 + t38 * t118 + t222 * t110);
-        let t226 = t110 * (t37 * t117 + t39 * t118 + t223 * t110);
-        let t227 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t228 = t40 * t170;
-        let t229 = t171 * t171;
-        let t230 = t170 * t170;
-        let t231 = t40 * (t229 + t230);
-        let t232 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t233 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t234 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t235 = t131 * (t43 * t131 + t44 * t132 + t232 * t118);
-        let t236 = t132 * (t233 * t118 - t44 * t131 - t46 * t132);
-        let t237 = t118 * (t47 * t132 - t45 * t131 - t234 * t118);
-        let t238 = t48 * t173;
-        let t239 = t135 * t135;
-        let t240 = t48 * (t7 * t239 + t173 * t173);
-        let t241 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t242 = t51 * t175;
-        let t243 = t176 * t176;
-        let t244 = t175 * t175;
-        let t245 = t51 * (t243 + t244);
-        let t246 = t141
-            * (nalgebra::convert::<f64, T>(0.002162857142857143_f64) * t141
-                + t55 * t140);
-        let t247 = t140
-            * (nalgebra::convert::<f64, T>(0.00021285714285714286_f64) * t141
-                + t57 * t140);
-        let t248 = nalgebra::convert::<f64, T>(70.45700000000001_f64);
-        let t249 = q[2].cos();
+        let t216 = t112 * (t7 * t111 + t38 * t112 + t213 * t105);
+        let t217 = t105 * (t37 * t111 + t39 * t112 + t214 * t105);
+        let t218 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t219 = t40 * t161;
+        let t220 = t162 * t162;
+        let t221 = t161 * t161;
+        let t222 = t40 * (t220 + t221);
+        let t223 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
+        let t224 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
+        let t225 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
+        let t226 = t124 * (t43 * t124 + t44 * t125 + t223 * t112);
+        let t227 = t125 * (t224 * t112 - t44 * t124 - t46 * t125);
+        let t228 = t112 * (t47 * t125 - t45 * t124 - t225 * t112);
+        let t229 = t48 * t164;
+        let t230 = t127.0 * t127.0;
+        let t231 = t48 * (t7 * t230 + t164 * t164);
+        let t232 = nalgebra::convert::<f64, T>(1.05_f64);
+        let t233 = t51 * t166;
+        let t234 = t167 * t167;
+        let t235 = t166 * t166;
+        let t236 = t51 * (t234 + t235);
+        let t237 = t132.0
+            * (nalgebra::convert::<f64, T>(0.002162857142857143_f64) * t132.0
+                + t55 * t132.1);
+        let t238 = t132.1
+            * (nalgebra::convert::<f64, T>(0.00021285714285714286_f64) * t132.0
+                + t57 * t132.1);
+        let t239 = nalgebra::convert::<f64, T>(70.45700000000001_f64);
         (
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
             t225,
             t226,
             t227,
@@ -8107,19 +8070,19 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t237,
             t238,
             t239,
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
-            t246,
-            t247,
-            t248,
-            t249,
         )
     };
     let (
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+        t248,
+        t249,
         t250,
         t251,
         t252,
@@ -8134,47 +8097,45 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t261,
         t262,
         t263,
-        t264,
-        t265,
-        t266,
-        t267,
-        t268,
-        t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
     ) = {
-        let t250 = q[2].sin();
-        let t251 = t178 - nalgebra::convert::<f64, T>(2.13031_f64) + t181 + t191 + t199
-            + t210 + t218 + t228 + t238 + t242;
-        let t252 = t1 * t142;
-        let t253 = t4 * t148;
-        let t254 = t6 * t61 * t63 + t149 * t61 * t64 - t186 * t62;
-        let t255 = t145 + t185 * t61 * t64 + t187 * t62;
-        let t256 = t7 * t61 * t63 - t187 * t61 * t64
-            - nalgebra::convert::<f64, T>(0.0259_f64) * t62;
-        let t257 = t6 * t62 * t63 + t149 * t62 * t64 + t7 * t61;
-        let t258 = nalgebra::convert::<f64, T>(0.0007_f64) * t61 - t147
-            - t185 * t62 * t64;
-        let t259 = t152 * t152;
-        let t260 = t9 * t155;
-        let t261 = t9 * t156;
-        let t262 = t12 * t73 + t13 * t74 - t14 * t61 * t64;
-        let t263 = t13 * t73 + t15 * t74 + t16 * t61 * t64;
-        let t264 = t16 * t74 - t14 * t73 + t17 * t61 * t64;
-        let t265 = t12 * t75 - t13 * t76 - t14 * t62 * t64;
-        let t266 = t15 * t76 - t13 * t75 - t16 * t62 * t64;
-        let t267 = t17 * t62 * t64 - t14 * t75 - t16 * t76;
-        let t268 = t73 * t262;
-        let t269 = t74 * t263;
-        let t270 = t61 * t64 * t264;
-        let t271 = t75 * t262;
-        let t272 = t76 * t263;
-        let t273 = t62 * t64 * t264;
-        let t274 = t64 * t71 * t262;
+        let t240 = crate::trig::sin_cos(q[2]);
+        let t241 = t169 - nalgebra::convert::<f64, T>(2.13031_f64) + t172 + t182 + t190
+            + t201 + t209 + t219 + t229 + t233;
+        let t242 = t1 * t133;
+        let t243 = t4 * t139;
+        let t244 = t6 * t61.1 * t62.1 + t140 * t61.1 * t62.0 - t177 * t61.0;
+        let t245 = t136 + t176 * t61.1 * t62.0 + t178 * t61.0;
+        let t246 = t7 * t61.1 * t62.1 - t178 * t61.1 * t62.0
+            - nalgebra::convert::<f64, T>(0.0259_f64) * t61.0;
+        let t247 = t6 * t61.0 * t62.1 + t140 * t61.0 * t62.0 + t7 * t61.1;
+        let t248 = nalgebra::convert::<f64, T>(0.0007_f64) * t61.1 - t138
+            - t176 * t61.0 * t62.0;
+        let t249 = t143 * t143;
+        let t250 = t9 * t146;
+        let t251 = t9 * t147;
+        let t252 = t12 * t70 + t13 * t71 - t14 * t61.1 * t62.0;
+        let t253 = t13 * t70 + t15 * t71 + t16 * t61.1 * t62.0;
+        let t254 = t16 * t71 - t14 * t70 + t17 * t61.1 * t62.0;
+        let t255 = t12 * t72 - t13 * t73 - t14 * t61.0 * t62.0;
+        let t256 = t15 * t73 - t13 * t72 - t16 * t61.0 * t62.0;
+        let t257 = t17 * t61.0 * t62.0 - t14 * t72 - t16 * t73;
+        let t258 = t70 * t252;
+        let t259 = t71 * t253;
+        let t260 = t61.1 * t62.0 * t254;
+        let t261 = t72 * t252;
+        let t262 = t73 * t253;
+        let t263 = t61.0 * t62.0 * t254;
         (
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+            t248,
+            t249,
             t250,
             t251,
             t252,
@@ -8189,20 +8150,20 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t261,
             t262,
             t263,
-            t264,
-            t265,
-            t266,
-            t267,
-            t268,
-            t269,
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
         )
     };
     let (
+        t264,
+        t265,
+        t266,
+        t267,
+        t268,
+        t269,
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
         t275,
         t276,
         t277,
@@ -8216,45 +8177,43 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t285,
         t286,
         t287,
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
-        t297,
-        t298,
-        t299,
     ) = {
-        let t275 = t64 * t72 * t263;
-        let t276 = t63 * t264;
-        let t277 = t75 * t265;
-        let t278 = t76 * t266;
-        let t279 = t62 * t64 * t267;
-        let t280 = t64 * t71 * t265;
-        let t281 = t64 * t72 * t266;
-        let t282 = t63 * t267;
-        let t283 = t156 * t156;
-        let t284 = t9 * (t192 + t283);
-        let t285 = t190 * t154 * t155;
-        let t286 = t190 * t154 * t156;
-        let t287 = t9 * (t193 + t283);
-        let t288 = t190 * t155 * t156;
-        let t289 = t18 * t159;
-        let t290 = t18 * t160;
-        let t291 = t8 * t87 + t0 * t88 - t203 * t74;
-        let t292 = t0 * t87 + t22 * t88 + t204 * t74;
-        let t293 = t23 * t88 - t21 * t87 + t205 * t74;
-        let t294 = t8 * t89 + t0 * t90 + t203 * t76;
-        let t295 = t0 * t89 + t22 * t90 - t204 * t76;
-        let t296 = t23 * t90 - t21 * t89 - t205 * t76;
-        let t297 = t87 * t291;
-        let t298 = t88 * t292;
-        let t299 = t74 * t293;
+        let t264 = t62.0 * t69.1 * t252;
+        let t265 = t62.0 * t69.0 * t253;
+        let t266 = t62.1 * t254;
+        let t267 = t72 * t255;
+        let t268 = t73 * t256;
+        let t269 = t61.0 * t62.0 * t257;
+        let t270 = t62.0 * t69.1 * t255;
+        let t271 = t62.0 * t69.0 * t256;
+        let t272 = t62.1 * t257;
+        let t273 = t147 * t147;
+        let t274 = t9 * (t183 + t273);
+        let t275 = t181 * t145 * t146;
+        let t276 = t181 * t145 * t147;
+        let t277 = t9 * (t184 + t273);
+        let t278 = t181 * t146 * t147;
+        let t279 = t18 * t150;
+        let t280 = t18 * t151;
+        let t281 = t8 * t83 + t0 * t84 - t194 * t71;
+        let t282 = t0 * t83 + t22 * t84 + t195 * t71;
+        let t283 = t23 * t84 - t21 * t83 + t196 * t71;
+        let t284 = t8 * t85 + t0 * t86 + t194 * t73;
+        let t285 = t0 * t85 + t22 * t86 - t195 * t73;
+        let t286 = t23 * t86 - t21 * t85 - t196 * t73;
+        let t287 = t83 * t281;
         (
+            t264,
+            t265,
+            t266,
+            t267,
+            t268,
+            t269,
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
             t275,
             t276,
             t277,
@@ -8268,21 +8227,21 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t285,
             t286,
             t287,
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
-            t298,
-            t299,
         )
     };
     let (
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+        t297,
+        t298,
+        t299,
         t300,
         t301,
         t302,
@@ -8295,6 +8254,59 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t309,
         t310,
         t311,
+    ) = {
+        let t288 = t84 * t282;
+        let t289 = t71 * t283;
+        let t290 = t85 * t281;
+        let t291 = t86 * t282;
+        let t292 = t73 * t283;
+        let t293 = t87 * t281;
+        let t294 = t88 * t282;
+        let t295 = t62.0 * t69.0 * t283;
+        let t296 = t85 * t284;
+        let t297 = t86 * t285;
+        let t298 = t73 * t286;
+        let t299 = t87 * t284;
+        let t300 = t88 * t285;
+        let t301 = t62.0 * t69.0 * t286;
+        let t302 = t151 * t151;
+        let t303 = t18 * (t191 + t302);
+        let t304 = t189 * t149 * t150;
+        let t305 = t189 * t149 * t151;
+        let t306 = t18 * (t192 + t302);
+        let t307 = t189 * t150 * t151;
+        let t308 = t24 * t154;
+        let t309 = t24 * t155;
+        let t310 = t27 * t100 + t28 * t101 - t29 * t84;
+        let t311 = t31 * t84 - t28 * t100 - t30 * t101;
+        (
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
+            t306,
+            t307,
+            t308,
+            t309,
+            t310,
+            t311,
+        )
+    };
+    let (
         t312,
         t313,
         t314,
@@ -8308,45 +8320,43 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t322,
         t323,
         t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+        t335,
     ) = {
-        let t300 = t89 * t291;
-        let t301 = t90 * t292;
-        let t302 = t76 * t293;
-        let t303 = t91 * t291;
-        let t304 = t92 * t292;
-        let t305 = t64 * t72 * t293;
-        let t306 = t89 * t294;
-        let t307 = t90 * t295;
-        let t308 = t76 * t296;
-        let t309 = t91 * t294;
-        let t310 = t92 * t295;
-        let t311 = t64 * t72 * t296;
-        let t312 = t160 * t160;
-        let t313 = t18 * (t200 + t312);
-        let t314 = t198 * t158 * t159;
-        let t315 = t198 * t158 * t160;
-        let t316 = t18 * (t201 + t312);
-        let t317 = t198 * t159 * t160;
-        let t318 = t24 * t163;
-        let t319 = t24 * t164;
-        let t320 = t27 * t105 + t28 * t106 - t29 * t88;
-        let t321 = t31 * t88 - t28 * t105 - t30 * t106;
-        let t322 = t32 * t88 - t29 * t105 - t31 * t106;
-        let t323 = t27 * t107 - t28 * t108 - t29 * t90;
-        let t324 = t30 * t108 - t28 * t107 + t31 * t90;
+        let t312 = t32 * t84 - t29 * t100 - t31 * t101;
+        let t313 = t27 * t102 - t28 * t103 - t29 * t86;
+        let t314 = t30 * t103 - t28 * t102 + t31 * t86;
+        let t315 = t31 * t103 - t29 * t102 + t32 * t86;
+        let t316 = t100 * t310;
+        let t317 = t101 * t311;
+        let t318 = t84 * t312;
+        let t319 = t102 * t310;
+        let t320 = t103 * t311;
+        let t321 = t86 * t312;
+        let t322 = t104 * t310;
+        let t323 = t105 * t311;
+        let t324 = t88 * t312;
+        let t325 = t102 * t313;
+        let t326 = t103 * t314;
+        let t327 = t86 * t315;
+        let t328 = t104 * t313;
+        let t329 = t105 * t314;
+        let t330 = t88 * t315;
+        let t331 = t155 * t155;
+        let t332 = t24 * (t202 + t331);
+        let t333 = t200 * t153 * t154;
+        let t334 = t200 * t153 * t155;
+        let t335 = t24 * (t203 + t331);
         (
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
-            t305,
-            t306,
-            t307,
-            t308,
-            t309,
-            t310,
-            t311,
             t312,
             t313,
             t314,
@@ -8360,20 +8370,20 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t322,
             t323,
             t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+            t330,
+            t331,
+            t332,
+            t333,
+            t334,
+            t335,
         )
     };
     let (
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
-        t330,
-        t331,
-        t332,
-        t333,
-        t334,
-        t335,
         t336,
         t337,
         t338,
@@ -8388,44 +8398,42 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t347,
         t348,
         t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
     ) = {
-        let t325 = t31 * t108 - t29 * t107 + t32 * t90;
-        let t326 = t105 * t320;
-        let t327 = t106 * t321;
-        let t328 = t88 * t322;
-        let t329 = t107 * t320;
-        let t330 = t108 * t321;
-        let t331 = t90 * t322;
-        let t332 = t109 * t320;
-        let t333 = t110 * t321;
-        let t334 = t92 * t322;
-        let t335 = t107 * t323;
-        let t336 = t108 * t324;
-        let t337 = t90 * t325;
-        let t338 = t109 * t323;
-        let t339 = t110 * t324;
-        let t340 = t92 * t325;
-        let t341 = t164 * t164;
-        let t342 = t24 * (t211 + t341);
-        let t343 = t209 * t162 * t163;
-        let t344 = t209 * t162 * t164;
-        let t345 = t24 * (t212 + t341);
-        let t346 = t209 * t163 * t164;
-        let t347 = t33 * t167;
-        let t348 = t33 * t168;
-        let t349 = t36 * t113 + t7 * t114 - t49 * t106;
+        let t336 = t200 * t154 * t155;
+        let t337 = t33 * t158;
+        let t338 = t33 * t159;
+        let t339 = t36 * t107 + t7 * t108 - t49 * t101;
+        let t340 = t7 * t107 + t38 * t108 - t213 * t101;
+        let t341 = t214 * t101 - t37 * t107 - t39 * t108;
+        let t342 = t36 * t109 + t7 * t110 + t49 * t103;
+        let t343 = t7 * t109 + t38 * t110 + t213 * t103;
+        let t344 = t37 * t109 + t39 * t110 + t214 * t103;
+        let t345 = t107 * t339;
+        let t346 = t108 * t340;
+        let t347 = t101 * t341;
+        let t348 = t109 * t339;
+        let t349 = t110 * t340;
+        let t350 = t103 * t341;
+        let t351 = t111 * t339;
+        let t352 = t112 * t340;
+        let t353 = t105 * t341;
+        let t354 = t109 * t342;
+        let t355 = t110 * t343;
+        let t356 = t103 * t344;
+        let t357 = t111 * t342;
+        let t358 = t112 * t343;
+        let t359 = t105 * t344;
         (
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
-            t330,
-            t331,
-            t332,
-            t333,
-            t334,
-            t335,
             t336,
             t337,
             t338,
@@ -8440,19 +8448,19 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t347,
             t348,
             t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
         )
     };
     let (
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
         t360,
         t361,
         t362,
@@ -8468,43 +8476,41 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t372,
         t373,
         t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
     ) = {
-        let t350 = t7 * t113 + t38 * t114 - t222 * t106;
-        let t351 = t223 * t106 - t37 * t113 - t39 * t114;
-        let t352 = t36 * t115 + t7 * t116 + t49 * t108;
-        let t353 = t7 * t115 + t38 * t116 + t222 * t108;
-        let t354 = t37 * t115 + t39 * t116 + t223 * t108;
-        let t355 = t113 * t349;
-        let t356 = t114 * t350;
-        let t357 = t106 * t351;
-        let t358 = t115 * t349;
-        let t359 = t116 * t350;
-        let t360 = t108 * t351;
-        let t361 = t117 * t349;
-        let t362 = t118 * t350;
-        let t363 = t110 * t351;
-        let t364 = t115 * t352;
-        let t365 = t116 * t353;
-        let t366 = t108 * t354;
-        let t367 = t117 * t352;
-        let t368 = t118 * t353;
-        let t369 = t110 * t354;
-        let t370 = t168 * t168;
-        let t371 = t33 * (t219 + t370);
-        let t372 = t217 * t166 * t167;
-        let t373 = t217 * t166 * t168;
-        let t374 = t33 * (t220 + t370);
+        let t360 = t159 * t159;
+        let t361 = t33 * (t210 + t360);
+        let t362 = t208 * t157 * t158;
+        let t363 = t208 * t157 * t159;
+        let t364 = t33 * (t211 + t360);
+        let t365 = t208 * t158 * t159;
+        let t366 = t40 * t162;
+        let t367 = t40 * t163;
+        let t368 = t43 * t120 - t44 * t121 + t223 * t108;
+        let t369 = t46 * t121 - t44 * t120 + t224 * t108;
+        let t370 = t45 * t120 + t47 * t121 + t225 * t108;
+        let t371 = t43 * t122 + t44 * t123 + t223 * t110;
+        let t372 = t224 * t110 - t44 * t122 - t46 * t123;
+        let t373 = t47 * t123 - t45 * t122 - t225 * t110;
+        let t374 = t120 * t368;
+        let t375 = t121 * t369;
+        let t376 = t108 * t370;
+        let t377 = t122 * t368;
+        let t378 = t123 * t369;
+        let t379 = t110 * t370;
+        let t380 = t124 * t368;
+        let t381 = t125 * t369;
+        let t382 = t112 * t370;
+        let t383 = t122 * t371;
         (
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
             t360,
             t361,
             t362,
@@ -8520,18 +8526,18 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t372,
             t373,
             t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
         )
     };
     let (
-        t375,
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
         t384,
         t385,
         t386,
@@ -8548,42 +8554,45 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t397,
         t398,
         t399,
+        t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
     ) = {
-        let t375 = t217 * t167 * t168;
-        let t376 = t40 * t171;
-        let t377 = t40 * t172;
-        let t378 = t43 * t127 - t44 * t128 + t232 * t114;
-        let t379 = t46 * t128 - t44 * t127 + t233 * t114;
-        let t380 = t45 * t127 + t47 * t128 + t234 * t114;
-        let t381 = t43 * t129 + t44 * t130 + t232 * t116;
-        let t382 = t233 * t116 - t44 * t129 - t46 * t130;
-        let t383 = t47 * t130 - t45 * t129 - t234 * t116;
-        let t384 = t127 * t378;
-        let t385 = t128 * t379;
-        let t386 = t114 * t380;
-        let t387 = t129 * t378;
-        let t388 = t130 * t379;
-        let t389 = t116 * t380;
-        let t390 = t131 * t378;
-        let t391 = t132 * t379;
-        let t392 = t118 * t380;
-        let t393 = t129 * t381;
-        let t394 = t130 * t382;
-        let t395 = t116 * t383;
-        let t396 = t131 * t381;
-        let t397 = t132 * t382;
-        let t398 = t118 * t383;
-        let t399 = t172 * t172;
+        let t384 = t123 * t372;
+        let t385 = t110 * t373;
+        let t386 = t124 * t371;
+        let t387 = t125 * t372;
+        let t388 = t112 * t373;
+        let t389 = t163 * t163;
+        let t390 = t40 * (t220 + t389);
+        let t391 = t218 * t161 * t162;
+        let t392 = t377 - t378 + t379 - t391;
+        let t393 = t218 * t161 * t163;
+        let t394 = t380 - t381 + t382 - t393;
+        let t395 = t40 * (t221 + t389);
+        let t396 = t218 * t162 * t163;
+        let t397 = t386 - t387 - t388 - t396;
+        let t398 = nalgebra::convert::<f64, T>(0.0062_f64) * t127.0;
+        let t399 = t51 * t167;
+        let t400 = t54 * t127.1 * t132.1 - t177 * t127.0 - t55 * t127.1 * t132.0;
+        let t401 = t7 * t127.1 * t132.1
+            - nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t127.0
+            + t56 * t127.1 * t132.0;
+        let t402 = t57 * t127.1 * t132.0 - t55 * t127.1 * t132.1
+            - nalgebra::convert::<f64, T>(5e-5_f64) * t127.0;
+        let t403 = t7 * t127.1 + t54 * t127.0 * t132.1 - t55 * t127.0 * t132.0;
+        let t404 = t56 * t127.1 - t55 * t127.0 * t132.1 + t57 * t127.0 * t132.0;
+        let t405 = t168 * t168;
+        let t406 = t127.0 * t132.1 * t400 + t127.1 * t401 + t127.0 * t132.0 * t402
+            - t232 * t166 * t167;
+        let t407 = nalgebra::convert::<f64, T>(0.0855_f64) + t242 + t243 + t250 + t279
+            + t308 + t337 + t366 + t398 + t399;
         (
-            t375,
-            t376,
-            t377,
-            t378,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
             t384,
             t385,
             t386,
@@ -8600,17 +8609,17 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t397,
             t398,
             t399,
+            t400,
+            t401,
+            t402,
+            t403,
+            t404,
+            t405,
+            t406,
+            t407,
         )
     };
     let (
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
         t408,
         t409,
         t410,
@@ -8628,49 +8637,53 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t422,
         t423,
         t424,
+        t425,
+        t426,
+        t427,
+        t428,
+        t429,
+        t430,
+        t431,
     ) = {
-        let t400 = t40 * (t229 + t399);
-        let t401 = t227 * t170 * t171;
-        let t402 = t387 - t388 + t389 - t401;
-        let t403 = t227 * t170 * t172;
-        let t404 = t390 - t391 + t392 - t403;
-        let t405 = t40 * (t230 + t399);
-        let t406 = t227 * t171 * t172;
-        let t407 = t396 - t397 - t398 - t406;
-        let t408 = nalgebra::convert::<f64, T>(0.0062_f64) * t135;
-        let t409 = t51 * t176;
-        let t410 = t54 * t134 * t140 - t186 * t135 - t55 * t134 * t141;
-        let t411 = t7 * t134 * t140
-            - nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t135
-            + t56 * t134 * t141;
-        let t412 = t57 * t134 * t141 - t55 * t134 * t140
-            - nalgebra::convert::<f64, T>(5e-5_f64) * t135;
-        let t413 = t7 * t134 + t54 * t135 * t140 - t55 * t135 * t141;
-        let t414 = t56 * t134 - t55 * t135 * t140 + t57 * t135 * t141;
-        let t415 = t177 * t177;
-        let t416 = t135 * t140 * t410 + t134 * t411 + t135 * t141 * t412
-            - t241 * t175 * t176;
-        let t417 = nalgebra::convert::<f64, T>(0.0855_f64) + t252 + t253 + t260 + t289
-            + t318 + t347 + t376 + t408 + t409;
-        let t418 = t252 + t253 + t260 + t289 + t318 + t347 + t376;
-        let t419 = t144 * (t178 + t181 + t191 + t199 + t210 + t218 + t228);
-        let t420 = t3 + t179 + t184 - t188 - t189 + t194 + t195 + t196 + t197 + t202
-            + t206 + t207 - t208 + t213 + t214 + t215 + t216 + t221 + t224 + t225 + t226
-            + t231 + t235 - t236 - t237 - t419;
-        let t421 = t178 - nalgebra::convert::<f64, T>(1.477256_f64) + t181 + t191 + t199
-            + t210 + t218 + t228;
-        let t422 = t181 + t191 + t199 + t210 + t218 + t228;
-        let t423 = t253 + t260 + t289 + t318 + t347 + t376;
-        let t424 = t4 * t152 + t261 + t290 + t319 + t348 + t377;
+        let t408 = t242 + t243 + t250 + t279 + t308 + t337 + t366;
+        let t409 = t135 * (t169 + t172 + t182 + t190 + t201 + t209 + t219);
+        let t410 = t3 + t170 + t175 - t179 - t180 + t185 + t186 + t187 + t188 + t193
+            + t197 + t198 - t199 + t204 + t205 + t206 + t207 + t212 + t215 + t216 + t217
+            + t222 + t226 - t227 - t228 - t409;
+        let t411 = t169 - nalgebra::convert::<f64, T>(1.477256_f64) + t172 + t182 + t190
+            + t201 + t209 + t219;
+        let t412 = t172 + t182 + t190 + t201 + t209 + t219;
+        let t413 = t243 + t250 + t279 + t308 + t337 + t366;
+        let t414 = t4 * t143 + t251 + t280 + t309 + t338 + t367;
+        let t415 = t61.0 * t62.1 * t244 + t61.0 * t62.0 * t245 + t61.1 * t246
+            - t171 * t139 * t142 + t261 - t262 + t263 - t275 + t290 + t291 - t292 - t304
+            + t319 + t320 + t321 - t333 + t348 + t349 - t350 - t362 + t377 - t378 + t379
+            - t391;
+        let t416 = t61.0
+            * (t62.1 * t245 - t62.0 * t244 - t171 * t142 * t143 - t264 - t265 + t266
+                - t276 + t293 + t294 - t295 - t305 + t322 + t323 + t324 - t334 + t351
+                + t352 - t353 - t363 + t380 - t381 + t382 - t393);
+        let t417 = t61.1
+            * (t271 - t62.0 * t247 - t62.1 * t248 - t171 * t139 * t143 - t270 + t272
+                - t278 + t299 + t300 - t301 - t307 + t328 + t329 + t330 - t336 + t357
+                + t358 + t359 - t365 + t386 - t387 - t388 - t396);
+        let t418 = t60 * t61.0 * t412;
+        let t419 = t60 * t61.1 * t413;
+        let t420 = t417 - t416 - t418 + t419;
+        let t421 = nalgebra::convert::<f64, T>(11.817_f64);
+        let t422 = t61.1 * t414 - t421 * t60 * t61.1;
+        let t423 = t61.0 * t414 - t421 * t60 * t61.0;
+        let t424 = nalgebra::convert::<f64, T>(1.039896_f64) * t61.1
+            - ((t61.1 * t412 + t61.0 * t413));
+        let t425 = t63 * t61.0 * t62.1 * t62.0 - t61.0 * t62.0 * t68;
+        let t426 = t61.1 * t62.0 * t68 - t62.1 * t67;
+        let t427 = t61.0 * t62.0 * t67
+            - nalgebra::convert::<f64, T>(0.316_f64) * t61.1 * t61.0 * t62.0 * t62.0;
+        let t428 = nalgebra::convert::<f64, T>(11.171000000000001_f64);
+        let t429 = t182 + t190 + t201 + t209 + t219;
+        let t430 = t250 + t279 + t308 + t337 + t366;
+        let t431 = t251 + t280 + t309 + t338 + t367;
         (
-            t400,
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
-            t406,
-            t407,
             t408,
             t409,
             t410,
@@ -8688,16 +8701,16 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t422,
             t423,
             t424,
+            t425,
+            t426,
+            t427,
+            t428,
+            t429,
+            t430,
+            t431,
         )
     };
     let (
-        t425,
-        t426,
-        t427,
-        t428,
-        t429,
-        t430,
-        t431,
         t432,
         t433,
         t434,
@@ -8716,55 +8729,53 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t447,
         t448,
         t449,
+        t450,
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
     ) = {
-        let t425 = t62 * t63 * t254 + t62 * t64 * t255 + t61 * t256 - t180 * t148 * t151
-            + t271 - t272 + t273 - t285 + t300 + t301 - t302 - t314 + t329 + t330 + t331
-            - t343 + t358 + t359 - t360 - t372 + t387 - t388 + t389 - t401;
-        let t426 = t62
-            * (t63 * t255 - t64 * t254 - t180 * t151 * t152 - t274 - t275 + t276 - t286
-                + t303 + t304 - t305 - t315 + t332 + t333 + t334 - t344 + t361 + t362
-                - t363 - t373 + t390 - t391 + t392 - t403);
-        let t427 = t61
-            * (t281 - t64 * t257 - t63 * t258 - t180 * t148 * t152 - t280 + t282 - t288
-                + t309 + t310 - t311 - t317 + t338 + t339 + t340 - t346 + t367 + t368
-                + t369 - t375 + t396 - t397 - t398 - t406);
-        let t428 = t60 * t62 * t422;
-        let t429 = t60 * t61 * t423;
-        let t430 = t427 - t426 - t428 + t429;
-        let t431 = nalgebra::convert::<f64, T>(11.817_f64);
-        let t432 = t61 * t424 - t431 * t60 * t61;
-        let t433 = t62 * t424 - t431 * t60 * t62;
-        let t434 = nalgebra::convert::<f64, T>(1.039896_f64) * t61
-            - ((t61 * t422 + t62 * t423));
-        let t435 = t65 * t62 * t63 * t64 - t62 * t64 * t70;
-        let t436 = t61 * t64 * t70 - t63 * t69;
-        let t437 = t62 * t64 * t69
-            - nalgebra::convert::<f64, T>(0.316_f64) * t61 * t62 * t64 * t64;
-        let t438 = nalgebra::convert::<f64, T>(11.171000000000001_f64);
-        let t439 = t191 + t199 + t210 + t218 + t228;
-        let t440 = t260 + t289 + t318 + t347 + t376;
-        let t441 = t261 + t290 + t319 + t348 + t377;
-        let t442 = t271 - t272 + t273 - t285 + t300 + t301 - t302 - t314 + t329 + t330
-            + t331 - t343 + t358 + t359 - t360 - t372 + t387 - t388 + t389 - t401;
-        let t443 = t276 - t274 - t275 - t286 + t303 + t304 - t305 - t315 + t332 + t333
-            + t334 - t344 + t361 + t362 - t363 - t373 + t390 - t391 + t392 - t403;
-        let t444 = t281 - t280 + t282 - t288 + t309 + t310 - t311 - t317 + t338 + t339
-            + t340 - t346 + t367 + t368 + t369 - t375 + t396 - t397 - t398 - t406;
-        let t445 = t61 * t64 * t443;
-        let t446 = t62 * t64 * t444;
-        let t447 = t63
-            * (t194 + t195 + t196 + t197 + t202 + t206 + t207 - t208 + t213 + t214 + t215
-                + t216 + t221 + t224 + t225 + t226 + t231 + t235 - t236 - t237);
-        let t448 = t436 * t439;
-        let t449 = t435 * t440;
+        let t432 = t261 - t262 + t263 - t275 + t290 + t291 - t292 - t304 + t319 + t320
+            + t321 - t333 + t348 + t349 - t350 - t362 + t377 - t378 + t379 - t391;
+        let t433 = t266 - t264 - t265 - t276 + t293 + t294 - t295 - t305 + t322 + t323
+            + t324 - t334 + t351 + t352 - t353 - t363 + t380 - t381 + t382 - t393;
+        let t434 = t271 - t270 + t272 - t278 + t299 + t300 - t301 - t307 + t328 + t329
+            + t330 - t336 + t357 + t358 + t359 - t365 + t386 - t387 - t388 - t396;
+        let t435 = t61.1 * t62.0 * t433;
+        let t436 = t61.0 * t62.0 * t434;
+        let t437 = t62.1
+            * (t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204 + t205 + t206
+                + t207 + t212 + t215 + t216 + t217 + t222 + t226 - t227 - t228);
+        let t438 = t426 * t429;
+        let t439 = t425 * t430;
+        let t440 = t61.1 * t62.0
+            * (t258 + t259 + t260 + t274 + t287 + t288 + t289 + t303 + t316 - t317 + t318
+                + t332 + t345 + t346 + t347 + t361 + t374 + t375 + t376 + t390)
+            + t61.0 * t62.0 * t432 + t62.1 * t433 + t427 * t430 - t426 * t431;
+        let t441 = t61.1 * t62.0 * t432
+            + t61.0 * t62.0
+                * (t267 + t268 + t269 + t277 + t296 + t297 - t298 + t306 + t325 + t326
+                    + t327 + t335 + t354 + t355 + t356 + t364 + t383 - t384 - t385
+                    + t395) + t62.1 * t434 + t425 * t431 - t427 * t429;
+        let t442 = t435 + t436 + t437 + t438 - t439;
+        let t443 = t428 * t425 - ((t62.1 * t430 - t61.0 * t62.0 * t431));
+        let t444 = t428 * t426 - ((t61.1 * t62.0 * t431 - t62.1 * t429));
+        let t445 = t428 * t427 - ((t61.0 * t62.0 * t429 - t61.1 * t62.0 * t430));
+        let t446 = t73 * t81 - t62.0 * t69.0 * t80;
+        let t447 = t71 * t81 + t62.0 * t69.0 * t79;
+        let t448 = t73 * t79 + t71 * t80;
+        let t449 = nalgebra::convert::<f64, T>(7.943_f64);
+        let t450 = t190 + t201 + t209 + t219;
+        let t451 = t279 + t308 + t337 + t366;
+        let t452 = t280 + t309 + t338 + t367;
+        let t453 = t290 + t291 - t292 - t304 + t319 + t320 + t321 - t333 + t348 + t349
+            - t350 - t362 + t377 - t378 + t379 - t391;
+        let t454 = t293 + t294 - t295 - t305 + t322 + t323 + t324 - t334 + t351 + t352
+            - t353 - t363 + t380 - t381 + t382 - t393;
+        let t455 = t299 + t300 - t301 - t307 + t328 + t329 + t330 - t336 + t357 + t358
+            + t359 - t365 + t386 - t387 - t388 - t396;
         (
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            t430,
-            t431,
             t432,
             t433,
             t434,
@@ -8783,15 +8794,15 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t447,
             t448,
             t449,
+            t450,
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
         )
     };
     let (
-        t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
         t456,
         t457,
         t458,
@@ -8811,58 +8822,51 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t472,
         t473,
         t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
     ) = {
-        let t450 = t61 * t64
-            * (t268 + t269 + t270 + t284 + t297 + t298 + t299 + t313 + t326 - t327 + t328
-                + t342 + t355 + t356 + t357 + t371 + t384 + t385 + t386 + t400)
-            + t62 * t64 * t442 + t63 * t443 + t437 * t440 - t436 * t441;
-        let t451 = t61 * t64 * t442
-            + t62 * t64
-                * (t277 + t278 + t279 + t287 + t306 + t307 - t308 + t316 + t335 + t336
-                    + t337 + t345 + t364 + t365 + t366 + t374 + t393 - t394 - t395
-                    + t405) + t63 * t444 + t435 * t441 - t437 * t439;
-        let t452 = t445 + t446 + t447 + t448 - t449;
-        let t453 = t438 * t435 - ((t63 * t440 - t62 * t64 * t441));
-        let t454 = t438 * t436 - ((t61 * t64 * t441 - t63 * t439));
-        let t455 = t438 * t437 - ((t62 * t64 * t439 - t61 * t64 * t440));
-        let t456 = t76 * t84 - t64 * t72 * t83;
-        let t457 = t74 * t84 + t64 * t72 * t82;
-        let t458 = t76 * t82 + t74 * t83;
-        let t459 = nalgebra::convert::<f64, T>(7.943_f64);
-        let t460 = t199 + t210 + t218 + t228;
-        let t461 = t289 + t318 + t347 + t376;
-        let t462 = t290 + t319 + t348 + t377;
-        let t463 = t300 + t301 - t302 - t314 + t329 + t330 + t331 - t343 + t358 + t359
-            - t360 - t372 + t387 - t388 + t389 - t401;
-        let t464 = t303 + t304 - t305 - t315 + t332 + t333 + t334 - t344 + t361 + t362
-            - t363 - t373 + t390 - t391 + t392 - t403;
-        let t465 = t309 + t310 - t311 - t317 + t338 + t339 + t340 - t346 + t367 + t368
-            + t369 - t375 + t396 - t397 - t398 - t406;
-        let t466 = t74 * t464;
-        let t467 = t76 * t465;
-        let t468 = t64 * t72
-            * (t202 + t206 + t207 - t208 + t213 + t214 + t215 + t216 + t221 + t224 + t225
-                + t226 + t231 + t235 - t236 - t237);
-        let t469 = t457 * t460;
-        let t470 = t456 * t461;
-        let t471 = t74
-            * (t297 + t298 + t299 + t313 + t326 - t327 + t328 + t342 + t355 + t356 + t357
-                + t371 + t384 + t385 + t386 + t400) - t76 * t463 - t64 * t72 * t464
-            - t458 * t461 - t457 * t462;
-        let t472 = t74 * t463
-            - t76
-                * (t306 + t307 - t308 + t316 + t335 + t336 + t337 + t345 + t364 + t365
-                    + t366 + t374 + t393 - t394 - t395 + t405) - t64 * t72 * t465
-            + t456 * t462 + t458 * t460;
-        let t473 = t466 - t467 - t468 + t469 - t470;
-        let t474 = t459 * t456 - ((t76 * t462 - t64 * t72 * t461));
+        let t456 = t71 * t454;
+        let t457 = t73 * t455;
+        let t458 = t62.0 * t69.0
+            * (t193 + t197 + t198 - t199 + t204 + t205 + t206 + t207 + t212 + t215 + t216
+                + t217 + t222 + t226 - t227 - t228);
+        let t459 = t447 * t450;
+        let t460 = t446 * t451;
+        let t461 = t71
+            * (t287 + t288 + t289 + t303 + t316 - t317 + t318 + t332 + t345 + t346 + t347
+                + t361 + t374 + t375 + t376 + t390) - t73 * t453 - t62.0 * t69.0 * t454
+            - t448 * t451 - t447 * t452;
+        let t462 = t71 * t453
+            - t73
+                * (t296 + t297 - t298 + t306 + t325 + t326 + t327 + t335 + t354 + t355
+                    + t356 + t364 + t383 - t384 - t385 + t395) - t62.0 * t69.0 * t455
+            + t446 * t452 + t448 * t450;
+        let t463 = t456 - t457 - t458 + t459 - t460;
+        let t464 = t449 * t446 - ((t73 * t452 - t62.0 * t69.0 * t451));
+        let t465 = t449 * t447 - ((t71 * t452 + t62.0 * t69.0 * t450));
+        let t466 = (t73 * t450 + t71 * t451) - t449 * t448;
+        let t467 = t88 * t97 - t86 * t98;
+        let t468 = t84 * t98 - t88 * t96;
+        let t469 = t86 * t96 - t84 * t97;
+        let t470 = nalgebra::convert::<f64, T>(4.356_f64);
+        let t471 = t201 + t209 + t219;
+        let t472 = t308 + t337 + t366;
+        let t473 = t309 + t338 + t367;
+        let t474 = t319 + t320 + t321 - t333 + t348 + t349 - t350 - t362 + t377 - t378
+            + t379 - t391;
+        let t475 = t322 + t323 + t324 - t334 + t351 + t352 - t353 - t363 + t380 - t381
+            + t382 - t393;
+        let t476 = t328 + t329 + t330 - t336 + t357 + t358 + t359 - t365 + t386 - t387
+            - t388 - t396;
+        let t477 = t84 * t475;
+        let t478 = t86 * t476;
+        let t479 = t88
+            * (t204 + t205 + t206 + t207 + t212 + t215 + t216 + t217 + t222 + t226 - t227
+                - t228);
         (
-            t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
             t456,
             t457,
             t458,
@@ -8882,14 +8886,14 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t472,
             t473,
             t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
         )
     };
     let (
-        t475,
-        t476,
-        t477,
-        t478,
-        t479,
         t480,
         t481,
         t482,
@@ -8910,48 +8914,42 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t497,
         t498,
         t499,
+        t500,
+        t501,
+        t502,
+        t503,
     ) = {
-        let t475 = t459 * t457 - ((t74 * t462 + t64 * t72 * t460));
-        let t476 = (t76 * t460 + t74 * t461) - t459 * t458;
-        let t477 = t92 * t101 - t90 * t102;
-        let t478 = t88 * t102 - t92 * t100;
-        let t479 = t90 * t100 - t88 * t101;
-        let t480 = nalgebra::convert::<f64, T>(4.356_f64);
-        let t481 = t210 + t218 + t228;
-        let t482 = t318 + t347 + t376;
-        let t483 = t319 + t348 + t377;
-        let t484 = t329 + t330 + t331 - t343 + t358 + t359 - t360 - t372 + t387 - t388
-            + t389 - t401;
-        let t485 = t332 + t333 + t334 - t344 + t361 + t362 - t363 - t373 + t390 - t391
-            + t392 - t403;
-        let t486 = t338 + t339 + t340 - t346 + t367 + t368 + t369 - t375 + t396 - t397
-            - t398 - t406;
-        let t487 = t88 * t485;
-        let t488 = t90 * t486;
-        let t489 = t92
-            * (t213 + t214 + t215 + t216 + t221 + t224 + t225 + t226 + t231 + t235 - t236
-                - t237);
-        let t490 = t478 * t481;
-        let t491 = t477 * t482;
-        let t492 = t88
-            * (t326 - t327 + t328 + t342 + t355 + t356 + t357 + t371 + t384 + t385 + t386
-                + t400) + t90 * t484 + t92 * t485 + t479 * t482 - t478 * t483;
-        let t493 = t88 * t484
-            + t90
-                * (t335 + t336 + t337 + t345 + t364 + t365 + t366 + t374 + t393 - t394
-                    - t395 + t405) + t92 * t486 + t477 * t483 - t479 * t481;
-        let t494 = t487 + t488 + t489 + t490 - t491;
-        let t495 = t480 * t477 - ((t92 * t482 - t90 * t483));
-        let t496 = t480 * t478 - ((t88 * t483 - t92 * t481));
-        let t497 = t480 * t479 - ((t90 * t481 - t88 * t482));
-        let t498 = t102 * t108 - t101 * t110;
-        let t499 = t102 * t106 + t100 * t110;
+        let t480 = t468 * t471;
+        let t481 = t467 * t472;
+        let t482 = t84
+            * (t316 - t317 + t318 + t332 + t345 + t346 + t347 + t361 + t374 + t375 + t376
+                + t390) + t86 * t474 + t88 * t475 + t469 * t472 - t468 * t473;
+        let t483 = t84 * t474
+            + t86
+                * (t325 + t326 + t327 + t335 + t354 + t355 + t356 + t364 + t383 - t384
+                    - t385 + t395) + t88 * t476 + t467 * t473 - t469 * t471;
+        let t484 = t477 + t478 + t479 + t480 - t481;
+        let t485 = t470 * t467 - ((t88 * t472 - t86 * t473));
+        let t486 = t470 * t468 - ((t84 * t473 - t88 * t471));
+        let t487 = t470 * t469 - ((t86 * t471 - t84 * t472));
+        let t488 = t98 * t103 - t97 * t105;
+        let t489 = t98 * t101 + t96 * t105;
+        let t490 = t96 * t103 + t97 * t101;
+        let t491 = nalgebra::convert::<f64, T>(3.131_f64);
+        let t492 = t209 + t219;
+        let t493 = t337 + t366;
+        let t494 = t338 + t367;
+        let t495 = t348 + t349 - t350 - t362 + t377 - t378 + t379 - t391;
+        let t496 = t351 + t352 - t353 - t363 + t380 - t381 + t382 - t393;
+        let t497 = t357 + t358 + t359 - t365 + t386 - t387 - t388 - t396;
+        let t498 = t101 * t496;
+        let t499 = t103 * t497;
+        let t500 = t105 * (t212 + t215 + t216 + t217 + t222 + t226 - t227 - t228);
+        let t501 = t489 * t492;
+        let t502 = t488 * t493;
+        let t503 = t101 * (t345 + t346 + t347 + t361 + t374 + t375 + t376 + t390)
+            - t103 * t495 - t105 * t496 - t490 * t493 - t489 * t494;
         (
-            t475,
-            t476,
-            t477,
-            t478,
-            t479,
             t480,
             t481,
             t482,
@@ -8972,13 +8970,13 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t497,
             t498,
             t499,
+            t500,
+            t501,
+            t502,
+            t503,
         )
     };
     let (
-        t500,
-        t501,
-        t502,
-        t503,
         t504,
         t505,
         t506,
@@ -9000,40 +8998,39 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t522,
         t523,
         t524,
+        t525,
+        t526,
+        t527,
     ) = {
-        let t500 = t100 * t108 + t101 * t106;
-        let t501 = nalgebra::convert::<f64, T>(3.131_f64);
-        let t502 = t218 + t228;
-        let t503 = t347 + t376;
-        let t504 = t348 + t377;
-        let t505 = t358 + t359 - t360 - t372 + t387 - t388 + t389 - t401;
-        let t506 = t361 + t362 - t363 - t373 + t390 - t391 + t392 - t403;
-        let t507 = t367 + t368 + t369 - t375 + t396 - t397 - t398 - t406;
-        let t508 = t106 * t506;
-        let t509 = t108 * t507;
-        let t510 = t110 * (t221 + t224 + t225 + t226 + t231 + t235 - t236 - t237);
-        let t511 = t499 * t502;
-        let t512 = t498 * t503;
-        let t513 = t106 * (t355 + t356 + t357 + t371 + t384 + t385 + t386 + t400)
-            - t108 * t505 - t110 * t506 - t500 * t503 - t499 * t504;
-        let t514 = t106 * t505
-            - t108 * (t364 + t365 + t366 + t374 + t393 - t394 - t395 + t405)
-            - t110 * t507 + t498 * t504 + t500 * t502;
-        let t515 = t508 - t509 - t510 + t511 - t512;
-        let t516 = t501 * t498 - ((t108 * t504 - t110 * t503));
-        let t517 = t501 * t499 - ((t106 * t504 + t110 * t502));
-        let t518 = (t108 * t502 + t106 * t503) - t501 * t500;
-        let t519 = t116 * t124 - t118 * t123;
-        let t520 = t118 * t122 - t114 * t124;
-        let t521 = t114 * t123 - t116 * t122;
-        let t522 = t114 * t404;
-        let t523 = t116 * t407;
-        let t524 = t118 * (t231 + t235 - t236 - t237);
+        let t504 = t101 * t495
+            - t103 * (t354 + t355 + t356 + t364 + t383 - t384 - t385 + t395)
+            - t105 * t497 + t488 * t494 + t490 * t492;
+        let t505 = t498 - t499 - t500 + t501 - t502;
+        let t506 = t491 * t488 - ((t103 * t494 - t105 * t493));
+        let t507 = t491 * t489 - ((t101 * t494 + t105 * t492));
+        let t508 = (t103 * t492 + t101 * t493) - t491 * t490;
+        let t509 = t110 * t118 - t112 * t117;
+        let t510 = t112 * t116 - t108 * t118;
+        let t511 = t108 * t117 - t110 * t116;
+        let t512 = t108 * t394;
+        let t513 = t110 * t397;
+        let t514 = t112 * (t222 + t226 - t227 - t228);
+        let t515 = t40 * t161 * t510;
+        let t516 = t218 * t162 * t509;
+        let t517 = t40 * t162 * t511 - t108 * (t374 + t375 + t376 + t390) - t110 * t392
+            - t112 * t394 - t218 * t163 * t510;
+        let t518 = t40 * t163 * t509 - t108 * t392 - t110 * (t383 - t384 - t385 + t395)
+            - t112 * t397 - t218 * t161 * t511;
+        let t519 = t515 - t512 - t513 - t514 - t516;
+        let t520 = t40 * t509 - ((t40 * t110 * t163 - t218 * t112 * t162));
+        let t521 = t40 * t510 - ((t40 * t112 * t161 - t218 * t108 * t163));
+        let t522 = t40 * t511 - ((t40 * t108 * t162 - t218 * t110 * t161));
+        let t523 = t398 + t399;
+        let t524 = t165 * (t229 + t233);
+        let t525 = t50 + t231 + t236 + t237 + t238 + t524;
+        let t526 = nalgebra::convert::<f64, T>(0.07014_f64) + t229 + t233;
+        let t527 = t127.1 * (t129 - t126) + t128 * t230;
         (
-            t500,
-            t501,
-            t502,
-            t503,
             t504,
             t505,
             t506,
@@ -9055,12 +9052,12 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t522,
             t523,
             t524,
+            t525,
+            t526,
+            t527,
         )
     };
     let (
-        t525,
-        t526,
-        t527,
         t528,
         t529,
         t530,
@@ -9083,39 +9080,44 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t547,
         t548,
         t549,
+        t550,
+        t551,
     ) = {
-        let t525 = t40 * t170 * t520;
-        let t526 = t227 * t171 * t519;
-        let t527 = t40 * t171 * t521 - t114 * (t384 + t385 + t386 + t400) - t116 * t402
-            - t118 * t404 - t227 * t172 * t520;
-        let t528 = t40 * t172 * t519 - t114 * t402 - t116 * (t393 - t394 - t395 + t405)
-            - t118 * t407 - t227 * t170 * t521;
-        let t529 = t525 - t522 - t523 - t524 - t526;
-        let t530 = t40 * t519 - ((t40 * t116 * t172 - t227 * t118 * t171));
-        let t531 = t40 * t520 - ((t40 * t118 * t170 - t227 * t114 * t172));
-        let t532 = t40 * t521 - ((t40 * t114 * t171 - t227 * t116 * t170));
-        let t533 = t408 + t409;
-        let t534 = t174 * (t238 + t242);
-        let t535 = t50 + t240 + t245 + t246 + t247 + t534;
-        let t536 = nalgebra::convert::<f64, T>(0.07014_f64) + t238 + t242;
-        let t537 = t134 * (t137 - t133) + t136 * t239;
-        let t538 = t135 * (t140 * t412 - t141 * t410 - t241 * t175 * t177);
-        let t539 = t134 * (t140 * t414 - t141 * t413 - t241 * t176 * t177);
-        let t540 = t241 * t135 * t139 * t175;
-        let t541 = t51 * t134 * t139 * t176;
-        let t542 = t539 - t538 - t540 + t541;
-        let t543 = t51 * t134 * t177 - t241 * t134 * t139;
-        let t544 = t51 * t135 * t177 - t241 * t135 * t139;
-        let t545 = t51 * t537 - ((t51 * t134 * t175 + t51 * t135 * t176));
-        let t546 = t427 - t426 - t428 + t429 - t144 * t433;
-        let t547 = t445 + t446 + t447 + t448 - t449 - t144 * t454;
-        let t548 = t61 * t451 - t62 * t450 - t60 * t61 * t453 - t60 * t62 * t454
-            + t58 * t61 * t455;
-        let t549 = t466 - t467 - t468 + t469 - t470 - t144 * t475;
+        let t528 = t127.0 * (t132.1 * t402 - t132.0 * t400 - t232 * t166 * t168);
+        let t529 = t127.1 * (t132.1 * t404 - t132.0 * t403 - t232 * t167 * t168);
+        let t530 = t232 * t127.0 * t131 * t166;
+        let t531 = t51 * t127.1 * t131 * t167;
+        let t532 = t529 - t528 - t530 + t531;
+        let t533 = t51 * t127.1 * t168 - t232 * t127.1 * t131;
+        let t534 = t51 * t127.0 * t168 - t232 * t127.0 * t131;
+        let t535 = t51 * t527 - ((t51 * t127.1 * t166 + t51 * t127.0 * t167));
+        let t536 = t417 - t416 - t418 + t419 - t135 * t423;
+        let t537 = t435 + t436 + t437 + t438 - t439 - t135 * t444;
+        let t538 = t61.1 * t441 - t61.0 * t440 - t60 * t61.1 * t443 - t60 * t61.0 * t444
+            + t58 * t61.1 * t445;
+        let t539 = t456 - t457 - t458 + t459 - t460 - t135 * t465;
+        let t540 = t61.1 * t462 - t61.0 * t461 - t60 * t61.1 * t464 - t60 * t61.0 * t465
+            + t58 * t61.1 * t466;
+        let t541 = t61.1 * t62.0 * t461 + t61.0 * t62.0 * t462 + t62.1 * t463
+            + t425 * t464 + t426 * t465 + t427 * t466;
+        let t542 = t477 + t478 + t479 + t480 - t481 - t135 * t486;
+        let t543 = t61.1 * t483 - t61.0 * t482 - t60 * t61.1 * t485 - t60 * t61.0 * t486
+            + t58 * t61.1 * t487;
+        let t544 = t61.1 * t62.0 * t482 + t61.0 * t62.0 * t483 + t62.1 * t484
+            + t425 * t485 + t426 * t486 + t427 * t487;
+        let t545 = t71 * t482 - t73 * t483 - t62.0 * t69.0 * t484 + t446 * t485
+            + t447 * t486 - t448 * t487;
+        let t546 = t498 - t499 - t500 + t501 - t502 - t135 * t507;
+        let t547 = t61.1 * t504 - t61.0 * t503 - t60 * t61.1 * t506 - t60 * t61.0 * t507
+            + t58 * t61.1 * t508;
+        let t548 = t61.1 * t62.0 * t503 + t61.0 * t62.0 * t504 + t62.1 * t505
+            + t425 * t506 + t426 * t507 + t427 * t508;
+        let t549 = t71 * t503 - t73 * t504 - t62.0 * t69.0 * t505 + t446 * t506
+            + t447 * t507 - t448 * t508;
+        let t550 = t84 * t503 + t86 * t504 + t88 * t505 + t467 * t506 + t468 * t507
+            + t469 * t508;
+        let t551 = t515 - t512 - t513 - t514 - t516 - t135 * t521;
         (
-            t525,
-            t526,
-            t527,
             t528,
             t529,
             t530,
@@ -9138,11 +9140,11 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t547,
             t548,
             t549,
+            t550,
+            t551,
         )
     };
     let (
-        t550,
-        t551,
         t552,
         t553,
         t554,
@@ -9162,57 +9164,42 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t568,
         t569,
         t570,
-        t571,
-        t572,
-        t573,
-        t574,
     ) = {
-        let t550 = t61 * t472 - t62 * t471 - t60 * t61 * t474 - t60 * t62 * t475
-            + t58 * t61 * t476;
-        let t551 = t61 * t64 * t471 + t62 * t64 * t472 + t63 * t473 + t435 * t474
-            + t436 * t475 + t437 * t476;
-        let t552 = t487 + t488 + t489 + t490 - t491 - t144 * t496;
-        let t553 = t61 * t493 - t62 * t492 - t60 * t61 * t495 - t60 * t62 * t496
-            + t58 * t61 * t497;
-        let t554 = t61 * t64 * t492 + t62 * t64 * t493 + t63 * t494 + t435 * t495
-            + t436 * t496 + t437 * t497;
-        let t555 = t74 * t492 - t76 * t493 - t64 * t72 * t494 + t456 * t495 + t457 * t496
-            - t458 * t497;
-        let t556 = t508 - t509 - t510 + t511 - t512 - t144 * t517;
-        let t557 = t61 * t514 - t62 * t513 - t60 * t61 * t516 - t60 * t62 * t517
-            + t58 * t61 * t518;
-        let t558 = t61 * t64 * t513 + t62 * t64 * t514 + t63 * t515 + t435 * t516
-            + t436 * t517 + t437 * t518;
-        let t559 = t74 * t513 - t76 * t514 - t64 * t72 * t515 + t456 * t516 + t457 * t517
-            - t458 * t518;
-        let t560 = t88 * t513 + t90 * t514 + t92 * t515 + t477 * t516 + t478 * t517
-            + t479 * t518;
-        let t561 = t525 - t522 - t523 - t524 - t526 - t144 * t531;
-        let t562 = t61 * t528 - t62 * t527 - t60 * t61 * t530 - t60 * t62 * t531
-            + t58 * t61 * t532;
-        let t563 = t61 * t64 * t527 + t62 * t64 * t528 + t63 * t529 + t435 * t530
-            + t436 * t531 + t437 * t532;
-        let t564 = t74 * t527 - t76 * t528 - t64 * t72 * t529 + t456 * t530 + t457 * t531
-            - t458 * t532;
-        let t565 = t88 * t527 + t90 * t528 + t92 * t529 + t477 * t530 + t478 * t531
-            + t479 * t532;
-        let t566 = t106 * t527 - t108 * t528 - t110 * t529 + t498 * t530 + t499 * t531
-            - t500 * t532;
-        let t567 = t539 - t538 - t540 + t541 + t174 * t544;
-        let t568 = t249 * t249;
-        let t569 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t570 = t250 * t250;
-        let t571 = t250 * (t249 * t251 - t250 * t417)
-            - t249 * (t250 * t251 + t249 * t417);
-        let t572 = t250 * (t249 * t421 - t250 * t418)
-            - t249 * (t249 * t418 + t250 * t421);
-        let t573 = t249 * (t249 * t432 - t250 * t433)
-            + t250 * (t250 * t432 + t249 * t433);
-        let t574 = t249 * (t249 * t453 - t250 * t454)
-            + t250 * (t250 * t453 + t249 * t454);
+        let t552 = t61.1 * t518 - t61.0 * t517 - t60 * t61.1 * t520 - t60 * t61.0 * t521
+            + t58 * t61.1 * t522;
+        let t553 = t61.1 * t62.0 * t517 + t61.0 * t62.0 * t518 + t62.1 * t519
+            + t425 * t520 + t426 * t521 + t427 * t522;
+        let t554 = t71 * t517 - t73 * t518 - t62.0 * t69.0 * t519 + t446 * t520
+            + t447 * t521 - t448 * t522;
+        let t555 = t84 * t517 + t86 * t518 + t88 * t519 + t467 * t520 + t468 * t521
+            + t469 * t522;
+        let t556 = t101 * t517 - t103 * t518 - t105 * t519 + t488 * t520 + t489 * t521
+            - t490 * t522;
+        let t557 = t529 - t528 - t530 + t531 + t165 * t534;
+        let t558 = t240.1 * t240.1;
+        let t559 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t560 = t240.0 * t240.0;
+        let t561 = t240.0 * (t240.1 * t241 - t240.0 * t407)
+            - t240.1 * (t240.0 * t241 + t240.1 * t407);
+        let t562 = t240.0 * (t240.1 * t411 - t240.0 * t408)
+            - t240.1 * (t240.1 * t408 + t240.0 * t411);
+        let t563 = t240.1 * (t240.1 * t422 - t240.0 * t423)
+            + t240.0 * (t240.0 * t422 + t240.1 * t423);
+        let t564 = t240.1 * (t240.1 * t443 - t240.0 * t444)
+            + t240.0 * (t240.0 * t443 + t240.1 * t444);
+        let t565 = t240.1 * (t240.1 * t464 - t240.0 * t465)
+            + t240.0 * (t240.0 * t464 + t240.1 * t465);
+        let t566 = t240.1 * (t240.1 * t485 - t240.0 * t486)
+            + t240.0 * (t240.0 * t485 + t240.1 * t486);
+        let t567 = t240.1 * (t240.1 * t506 - t240.0 * t507)
+            + t240.0 * (t240.0 * t506 + t240.1 * t507);
+        let t568 = t240.1 * (t240.1 * t520 - t240.0 * t521)
+            + t240.0 * (t240.0 * t520 + t240.1 * t521);
+        let t569 = t240.0 * (t240.1 * t526 - t240.0 * t523)
+            - t240.1 * (t240.1 * t523 + t240.0 * t526);
+        let t570 = t240.1 * (t240.1 * t533 - t240.0 * t534)
+            + t240.0 * (t240.0 * t533 + t240.1 * t534);
         (
-            t550,
-            t551,
             t552,
             t553,
             t554,
@@ -9232,177 +9219,159 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t568,
             t569,
             t570,
-            t571,
-            t572,
-            t573,
-            t574,
         )
     };
-    let (t575, t576, t577, t578, t579, t580) = {
-        let t575 = t249 * (t249 * t474 - t250 * t475)
-            + t250 * (t250 * t474 + t249 * t475);
-        let t576 = t249 * (t249 * t495 - t250 * t496)
-            + t250 * (t250 * t495 + t249 * t496);
-        let t577 = t249 * (t249 * t516 - t250 * t517)
-            + t250 * (t250 * t516 + t249 * t517);
-        let t578 = t249 * (t249 * t530 - t250 * t531)
-            + t250 * (t250 * t530 + t249 * t531);
-        let t579 = t250 * (t249 * t536 - t250 * t533)
-            - t249 * (t249 * t533 + t250 * t536);
-        let t580 = t249 * (t249 * t543 - t250 * t544)
-            + t250 * (t250 * t543 + t249 * t544);
-        (t575, t576, t577, t578, t579, t580)
-    };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 0)] = t249 * (t249 * (t248 + t569 * t568) + t569 * t249 * t570)
-        + t250 * (t569 * t250 * t568 + t250 * (t248 + t569 * t570));
-    out0[(0, 1)] = t571;
-    out0[(0, 3)] = t572;
-    out0[(0, 4)] = t573;
-    out0[(0, 5)] = t574;
-    out0[(0, 6)] = t575;
-    out0[(0, 7)] = t576;
-    out0[(0, 8)] = t577;
-    out0[(0, 9)] = t578;
-    out0[(0, 10)] = t579;
-    out0[(0, 11)] = t580;
-    out0[(1, 0)] = t571;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.353119148123424_f64) + t179 + t184
-        - t188 - t189 + t194 + t195 + t196 + t197 + t202 + t206 + t207 - t208 + t213
-        + t214 + t215 + t216 + t221 + t224 + t225 + t226 + t231 + t235 - t236 - t237
-        + t240 + t245 + t246 + t247;
-    out0[(1, 3)] = t420;
-    out0[(1, 4)] = t430;
-    out0[(1, 5)] = t452;
-    out0[(1, 6)] = t473;
-    out0[(1, 7)] = t494;
-    out0[(1, 8)] = t515;
-    out0[(1, 9)] = t529;
-    out0[(1, 10)] = t535;
-    out0[(1, 11)] = t542;
+    out0[(0, 0)] = t240.1 * (t240.1 * (t239 + t559 * t558) + t559 * t240.1 * t560)
+        + t240.0 * (t559 * t240.0 * t558 + t240.0 * (t239 + t559 * t560));
+    out0[(0, 1)] = t561;
+    out0[(0, 3)] = t562;
+    out0[(0, 4)] = t563;
+    out0[(0, 5)] = t564;
+    out0[(0, 6)] = t565;
+    out0[(0, 7)] = t566;
+    out0[(0, 8)] = t567;
+    out0[(0, 9)] = t568;
+    out0[(0, 10)] = t569;
+    out0[(0, 11)] = t570;
+    out0[(1, 0)] = t561;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.353119148123424_f64) + t170 + t175
+        - t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204
+        + t205 + t206 + t207 + t212 + t215 + t216 + t217 + t222 + t226 - t227 - t228
+        + t231 + t236 + t237 + t238;
+    out0[(1, 3)] = t410;
+    out0[(1, 4)] = t420;
+    out0[(1, 5)] = t442;
+    out0[(1, 6)] = t463;
+    out0[(1, 7)] = t484;
+    out0[(1, 8)] = t505;
+    out0[(1, 9)] = t519;
+    out0[(1, 10)] = t525;
+    out0[(1, 11)] = t532;
     out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587000000000007_f64);
-    out0[(2, 4)] = t434;
-    out0[(2, 5)] = t455;
-    out0[(2, 6)] = t476;
-    out0[(2, 7)] = t497;
-    out0[(2, 8)] = t518;
-    out0[(2, 9)] = t532;
-    out0[(2, 11)] = t545;
-    out0[(3, 0)] = t572;
-    out0[(3, 1)] = t420;
-    out0[(3, 3)] = t3 + t179 + t184 - t188 - t189 + t194 + t195 + t196 + t197 + t202
-        + t206 + t207 - t208 + t213 + t214 + t215 + t216 + t221 + t224 + t225 + t226
-        + t231 + t235 - t236 - t237 - t419 - t144 * t421;
-    out0[(3, 4)] = t546;
-    out0[(3, 5)] = t547;
-    out0[(3, 6)] = t549;
-    out0[(3, 7)] = t552;
-    out0[(3, 8)] = t556;
-    out0[(3, 9)] = t561;
-    out0[(4, 0)] = t573;
-    out0[(4, 1)] = t430;
-    out0[(4, 2)] = t434;
-    out0[(4, 3)] = t546;
-    out0[(4, 4)] = t61
-        * (t61
-            * (t62 * t63 * t257 - t62 * t64 * t258
-                + t61 * (t7 * t62 * t63 - t187 * t62 * t64 + t8 * t61)
-                + t4 * (t183 + t259) + t277 + t278 + t279 + t287 + t306 + t307 - t308
-                + t316 + t335 + t336 + t337 + t345 + t364 + t365 + t366 + t374 + t393
-                - t394 - t395 + t405) - t62 * t425 - t60 * t61 * t424
-            - t144 * t61 * t422)
-        - t62
-            * (t61 * t425
-                - t62
-                    * (t61 * t63 * t254 + t61 * t64 * t255 - t62 * t256
-                        + t4 * (t182 + t259) + t268 + t269 + t270 + t284 + t297 + t298
-                        + t299 + t313 + t326 - t327 + t328 + t342 + t355 + t356 + t357
-                        + t371 + t384 + t385 + t386 + t400) + t58 * t61 * t423
-                + t60 * t62 * t424) - t60 * t61 * t432 - t60 * t62 * t433
-        + t58 * t61 * t434;
-    out0[(4, 5)] = t548;
-    out0[(4, 6)] = t550;
-    out0[(4, 7)] = t553;
-    out0[(4, 8)] = t557;
-    out0[(4, 9)] = t562;
-    out0[(5, 0)] = t574;
-    out0[(5, 1)] = t452;
-    out0[(5, 2)] = t455;
-    out0[(5, 3)] = t547;
-    out0[(5, 4)] = t548;
-    out0[(5, 5)] = t61 * t64 * t450 + t62 * t64 * t451 + t63 * t452 + t435 * t453
-        + t436 * t454 + t437 * t455;
-    out0[(5, 6)] = t551;
-    out0[(5, 7)] = t554;
-    out0[(5, 8)] = t558;
-    out0[(5, 9)] = t563;
-    out0[(6, 0)] = t575;
-    out0[(6, 1)] = t473;
-    out0[(6, 2)] = t476;
-    out0[(6, 3)] = t549;
-    out0[(6, 4)] = t550;
-    out0[(6, 5)] = t551;
-    out0[(6, 6)] = t74 * t471 - t76 * t472 - t64 * t72 * t473 + t456 * t474 + t457 * t475
-        - t458 * t476;
-    out0[(6, 7)] = t555;
-    out0[(6, 8)] = t559;
-    out0[(6, 9)] = t564;
-    out0[(7, 0)] = t576;
-    out0[(7, 1)] = t494;
-    out0[(7, 2)] = t497;
-    out0[(7, 3)] = t552;
-    out0[(7, 4)] = t553;
-    out0[(7, 5)] = t554;
-    out0[(7, 6)] = t555;
-    out0[(7, 7)] = t88 * t492 + t90 * t493 + t92 * t494 + t477 * t495 + t478 * t496
-        + t479 * t497;
-    out0[(7, 8)] = t560;
-    out0[(7, 9)] = t565;
-    out0[(8, 0)] = t577;
-    out0[(8, 1)] = t515;
-    out0[(8, 2)] = t518;
-    out0[(8, 3)] = t556;
-    out0[(8, 4)] = t557;
-    out0[(8, 5)] = t558;
-    out0[(8, 6)] = t559;
-    out0[(8, 7)] = t560;
-    out0[(8, 8)] = t106 * t513 - t108 * t514 - t110 * t515 + t498 * t516 + t499 * t517
-        - t500 * t518;
-    out0[(8, 9)] = t566;
-    out0[(9, 0)] = t578;
-    out0[(9, 1)] = t529;
-    out0[(9, 2)] = t532;
-    out0[(9, 3)] = t561;
-    out0[(9, 4)] = t562;
-    out0[(9, 5)] = t563;
-    out0[(9, 6)] = t564;
-    out0[(9, 7)] = t565;
-    out0[(9, 8)] = t566;
-    out0[(9, 9)] = t519 * t530 - t114 * t527 - t116 * t528 - t118 * t529 + t520 * t531
-        + t521 * t532;
-    out0[(10, 0)] = t579;
-    out0[(10, 1)] = t535;
-    out0[(10, 10)] = t50 + t240 + t245 + t246 + t247 + t534 + t174 * t536;
-    out0[(10, 11)] = t567;
-    out0[(11, 0)] = t580;
-    out0[(11, 1)] = t542;
-    out0[(11, 2)] = t545;
-    out0[(11, 10)] = t567;
-    out0[(11, 11)] = t134
-        * (t134
-            * (t135 * t140 * t413
-                + t134
-                    * (t7 * t135 * t140
-                        + nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t134
-                        + t56 * t135 * t141) + t135 * t141 * t414 + t51 * (t244 + t415))
-            - t135 * t416 - t241 * t134 * t139 * t177 - t241 * t175 * t537)
-        - t135
-            * (t134 * t416
-                - t135
-                    * (t134 * t140 * t410 - t135 * t411 + t134 * t141 * t412
-                        + t51 * (t243 + t415)) + t51 * t176 * t537
-                + t51 * t135 * t139 * t177) - t134 * t139 * t543 - t135 * t139 * t544
-        + t537 * t545;
+    out0[(2, 4)] = t424;
+    out0[(2, 5)] = t445;
+    out0[(2, 6)] = t466;
+    out0[(2, 7)] = t487;
+    out0[(2, 8)] = t508;
+    out0[(2, 9)] = t522;
+    out0[(2, 11)] = t535;
+    out0[(3, 0)] = t562;
+    out0[(3, 1)] = t410;
+    out0[(3, 3)] = t3 + t170 + t175 - t179 - t180 + t185 + t186 + t187 + t188 + t193
+        + t197 + t198 - t199 + t204 + t205 + t206 + t207 + t212 + t215 + t216 + t217
+        + t222 + t226 - t227 - t228 - t409 - t135 * t411;
+    out0[(3, 4)] = t536;
+    out0[(3, 5)] = t537;
+    out0[(3, 6)] = t539;
+    out0[(3, 7)] = t542;
+    out0[(3, 8)] = t546;
+    out0[(3, 9)] = t551;
+    out0[(4, 0)] = t563;
+    out0[(4, 1)] = t420;
+    out0[(4, 2)] = t424;
+    out0[(4, 3)] = t536;
+    out0[(4, 4)] = t61.1
+        * (t61.1
+            * (t61.0 * t62.1 * t247 - t61.0 * t62.0 * t248
+                + t61.1 * (t7 * t61.0 * t62.1 - t178 * t61.0 * t62.0 + t8 * t61.1)
+                + t4 * (t174 + t249) + t267 + t268 + t269 + t277 + t296 + t297 - t298
+                + t306 + t325 + t326 + t327 + t335 + t354 + t355 + t356 + t364 + t383
+                - t384 - t385 + t395) - t61.0 * t415 - t60 * t61.1 * t414
+            - t135 * t61.1 * t412)
+        - t61.0
+            * (t61.1 * t415
+                - t61.0
+                    * (t61.1 * t62.1 * t244 + t61.1 * t62.0 * t245 - t61.0 * t246
+                        + t4 * (t173 + t249) + t258 + t259 + t260 + t274 + t287 + t288
+                        + t289 + t303 + t316 - t317 + t318 + t332 + t345 + t346 + t347
+                        + t361 + t374 + t375 + t376 + t390) + t58 * t61.1 * t413
+                + t60 * t61.0 * t414) - t60 * t61.1 * t422 - t60 * t61.0 * t423
+        + t58 * t61.1 * t424;
+    out0[(4, 5)] = t538;
+    out0[(4, 6)] = t540;
+    out0[(4, 7)] = t543;
+    out0[(4, 8)] = t547;
+    out0[(4, 9)] = t552;
+    out0[(5, 0)] = t564;
+    out0[(5, 1)] = t442;
+    out0[(5, 2)] = t445;
+    out0[(5, 3)] = t537;
+    out0[(5, 4)] = t538;
+    out0[(5, 5)] = t61.1 * t62.0 * t440 + t61.0 * t62.0 * t441 + t62.1 * t442
+        + t425 * t443 + t426 * t444 + t427 * t445;
+    out0[(5, 6)] = t541;
+    out0[(5, 7)] = t544;
+    out0[(5, 8)] = t548;
+    out0[(5, 9)] = t553;
+    out0[(6, 0)] = t565;
+    out0[(6, 1)] = t463;
+    out0[(6, 2)] = t466;
+    out0[(6, 3)] = t539;
+    out0[(6, 4)] = t540;
+    out0[(6, 5)] = t541;
+    out0[(6, 6)] = t71 * t461 - t73 * t462 - t62.0 * t69.0 * t463 + t446 * t464
+        + t447 * t465 - t448 * t466;
+    out0[(6, 7)] = t545;
+    out0[(6, 8)] = t549;
+    out0[(6, 9)] = t554;
+    out0[(7, 0)] = t566;
+    out0[(7, 1)] = t484;
+    out0[(7, 2)] = t487;
+    out0[(7, 3)] = t542;
+    out0[(7, 4)] = t543;
+    out0[(7, 5)] = t544;
+    out0[(7, 6)] = t545;
+    out0[(7, 7)] = t84 * t482 + t86 * t483 + t88 * t484 + t467 * t485 + t468 * t486
+        + t469 * t487;
+    out0[(7, 8)] = t550;
+    out0[(7, 9)] = t555;
+    out0[(8, 0)] = t567;
+    out0[(8, 1)] = t505;
+    out0[(8, 2)] = t508;
+    out0[(8, 3)] = t546;
+    out0[(8, 4)] = t547;
+    out0[(8, 5)] = t548;
+    out0[(8, 6)] = t549;
+    out0[(8, 7)] = t550;
+    out0[(8, 8)] = t101 * t503 - t103 * t504 - t105 * t505 + t488 * t506 + t489 * t507
+        - t490 * t508;
+    out0[(8, 9)] = t556;
+    out0[(9, 0)] = t568;
+    out0[(9, 1)] = t519;
+    out0[(9, 2)] = t522;
+    out0[(9, 3)] = t551;
+    out0[(9, 4)] = t552;
+    out0[(9, 5)] = t553;
+    out0[(9, 6)] = t554;
+    out0[(9, 7)] = t555;
+    out0[(9, 8)] = t556;
+    out0[(9, 9)] = t509 * t520 - t108 * t517 - t110 * t518 - t112 * t519 + t510 * t521
+        + t511 * t522;
+    out0[(10, 0)] = t569;
+    out0[(10, 1)] = t525;
+    out0[(10, 10)] = t50 + t231 + t236 + t237 + t238 + t524 + t165 * t526;
+    out0[(10, 11)] = t557;
+    out0[(11, 0)] = t570;
+    out0[(11, 1)] = t532;
+    out0[(11, 2)] = t535;
+    out0[(11, 10)] = t557;
+    out0[(11, 11)] = t127.1
+        * (t127.1
+            * (t127.0 * t132.1 * t403
+                + t127.1
+                    * (t7 * t127.0 * t132.1
+                        + nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t127.1
+                        + t56 * t127.0 * t132.0) + t127.0 * t132.0 * t404
+                + t51 * (t235 + t405)) - t127.0 * t406 - t232 * t127.1 * t131 * t168
+            - t232 * t166 * t527)
+        - t127.0
+            * (t127.1 * t406
+                - t127.0
+                    * (t127.1 * t132.1 * t400 - t127.0 * t401 + t127.1 * t132.0 * t402
+                        + t51 * (t234 + t405)) + t51 * t167 * t527
+                + t51 * t127.0 * t131 * t168) - t127.1 * t131 * t533
+        - t127.0 * t131 * t534 + t527 * t535;
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 12 x 12, with d/dt(Mbar) - 2 Cbar skew.
@@ -9611,12 +9580,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t65 = nalgebra::convert::<f64, T>(0.088_f64);
         let t66 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
         let t67 = t66 + q[3];
-        let t68 = q[4].cos();
-        let t69 = q[4].sin();
-        let t70 = q[5].cos();
-        let t71 = q[5].sin();
-        let t72 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t68 = crate::trig::sin_cos(q[4]);
+        let t69 = crate::trig::sin_cos(q[5]);
+        let t70 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t72 = t71 * t68.1 * t69.0;
+        let t73 = t71 * t68.0 * t69.0;
         (
             t37,
             t38,
@@ -9696,43 +9665,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t109,
         t110,
     ) = {
-        let t74 = t73 * t68 * t71;
-        let t75 = t73 * t69 * t71;
-        let t76 = t73 * t70;
-        let t77 = t65 + t74;
-        let t78 = t66 + q[3] + t76;
-        let t79 = q[6].cos();
-        let t80 = q[6].sin();
-        let t81 = t68 * t70 * t79 - t69 * t80;
-        let t82 = t68 * t70 * t80 + t69 * t79;
-        let t83 = t69 * t70 * t79 + t68 * t80;
-        let t84 = t68 * t79 - t69 * t70 * t80;
+        let t74 = t71 * t69.1;
+        let t75 = t65 + t72;
+        let t76 = t66 + q[3] + t74;
+        let t77 = crate::trig::sin_cos(q[6]);
+        let t78 = t68.1 * t69.1 * t77.1 - t68.0 * t77.0;
+        let t79 = t68.1 * t69.1 * t77.0 + t68.0 * t77.1;
+        let t80 = t68.0 * t69.1 * t77.1 + t68.1 * t77.0;
+        let t81 = t68.1 * t77.1 - t68.0 * t69.1 * t77.0;
+        let t82 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t83 = t82 * t78;
+        let t84 = t82 * t80;
         let t85 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t86 = t85 * t81;
-        let t87 = t85 * t83;
-        let t88 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t89 = t88 * t71 * t79;
-        let t90 = t65 + t74 + t86;
-        let t91 = t75 + t87;
-        let t92 = t66 + q[3] + t76 - t89;
-        let t93 = q[7].cos();
-        let t94 = q[7].sin();
-        let t95 = t81 * t93 + t68 * t71 * t94;
-        let t96 = t68 * t71 * t93 - t81 * t94;
-        let t97 = t83 * t93 + t69 * t71 * t94;
-        let t98 = t69 * t71 * t93 - t83 * t94;
-        let t99 = t70 * t94 - t71 * t79 * t93;
-        let t100 = t71 * t79 * t94 + t70 * t93;
-        let t101 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t102 = t88 * t95;
-        let t103 = t101 * t96;
-        let t104 = t88 * t97;
-        let t105 = t101 * t98;
-        let t106 = t88 * t99;
-        let t107 = t101 * t100;
-        let t108 = t65 + t74 + t86 - t102 + t103;
-        let t109 = t75 + t87 - t104 + t105;
-        let t110 = t66 + q[3] + t76 - t89 - t106 + t107;
+        let t86 = t85 * t69.0 * t77.1;
+        let t87 = t65 + t72 + t83;
+        let t88 = t73 + t84;
+        let t89 = t66 + q[3] + t74 - t86;
+        let t90 = crate::trig::sin_cos(q[7]);
+        let t91 = t78 * t90.1 + t68.1 * t69.0 * t90.0;
+        let t92 = t68.1 * t69.0 * t90.1 - t78 * t90.0;
+        let t93 = t80 * t90.1 + t68.0 * t69.0 * t90.0;
+        let t94 = t68.0 * t69.0 * t90.1 - t80 * t90.0;
+        let t95 = t69.1 * t90.0 - t69.0 * t77.1 * t90.1;
+        let t96 = t69.0 * t77.1 * t90.0 + t69.1 * t90.1;
+        let t97 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t98 = t85 * t91;
+        let t99 = t97 * t92;
+        let t100 = t85 * t93;
+        let t101 = t97 * t94;
+        let t102 = t85 * t95;
+        let t103 = t97 * t96;
+        let t104 = t65 + t72 + t83 - t98 + t99;
+        let t105 = t73 + t84 - t100 + t101;
+        let t106 = t66 + q[3] + t74 - t86 - t102 + t103;
+        let t107 = crate::trig::sin_cos(q[8]);
+        let t108 = t91 * t107.1 - t79 * t107.0;
+        let t109 = t91 * t107.0 + t79 * t107.1;
+        let t110 = t93 * t107.1 + t81 * t107.0;
         (
             t74,
             t75,
@@ -9812,43 +9781,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t146,
         t147,
     ) = {
-        let t111 = q[8].cos();
-        let t112 = q[8].sin();
-        let t113 = t95 * t111 - t82 * t112;
-        let t114 = t95 * t112 + t82 * t111;
-        let t115 = t97 * t111 + t84 * t112;
-        let t116 = t84 * t111 - t97 * t112;
-        let t117 = t99 * t111 + t71 * t80 * t112;
-        let t118 = t71 * t80 * t111 - t99 * t112;
-        let t119 = t80 * t93 * t111 + t79 * t112;
-        let t120 = t79 * t111 - t80 * t93 * t112;
-        let t121 = q[9].cos();
-        let t122 = q[9].sin();
-        let t123 = t113 * t121 + t96 * t122;
-        let t124 = t96 * t121 - t113 * t122;
-        let t125 = t115 * t121 + t98 * t122;
-        let t126 = t98 * t121 - t115 * t122;
-        let t127 = t117 * t121 + t100 * t122;
-        let t128 = t100 * t121 - t117 * t122;
-        let t129 = t119 * t121 - t80 * t94 * t122;
-        let t130 = t119 * t122 + t80 * t94 * t121;
-        let t131 = t94 * t111 * t121 + t93 * t122;
-        let t132 = t93 * t121 - t94 * t111 * t122;
-        let t133 = t65 * t123;
-        let t134 = t65 * t125;
-        let t135 = t65 * t127;
-        let t136 = t65 + t74 + t86 - t102 + t103 + t133;
-        let t137 = t75 + t87 - t104 + t105 + t134;
-        let t138 = t66 + q[3] + t76 - t89 - t106 + t107 + t135;
-        let t139 = q[10].cos();
-        let t140 = q[10].sin();
-        let t141 = t127 * t139 - t118 * t140;
-        let t142 = t127 * t140 + t118 * t139;
-        let t143 = t129 * t139 - t120 * t140;
-        let t144 = t129 * t140 + t120 * t139;
-        let t145 = t131 * t139 + t94 * t112 * t140;
-        let t146 = t94 * t112 * t139 - t131 * t140;
-        let t147 = t111 * t140 - t112 * t121 * t139;
+        let t111 = t81 * t107.1 - t93 * t107.0;
+        let t112 = t95 * t107.1 + t69.0 * t77.0 * t107.0;
+        let t113 = t69.0 * t77.0 * t107.1 - t95 * t107.0;
+        let t114 = t77.0 * t90.1 * t107.1 + t77.1 * t107.0;
+        let t115 = t77.1 * t107.1 - t77.0 * t90.1 * t107.0;
+        let t116 = crate::trig::sin_cos(q[9]);
+        let t117 = t108 * t116.1 + t92 * t116.0;
+        let t118 = t92 * t116.1 - t108 * t116.0;
+        let t119 = t110 * t116.1 + t94 * t116.0;
+        let t120 = t94 * t116.1 - t110 * t116.0;
+        let t121 = t112 * t116.1 + t96 * t116.0;
+        let t122 = t96 * t116.1 - t112 * t116.0;
+        let t123 = t114 * t116.1 - t77.0 * t90.0 * t116.0;
+        let t124 = t114 * t116.0 + t77.0 * t90.0 * t116.1;
+        let t125 = t90.0 * t107.1 * t116.1 + t90.1 * t116.0;
+        let t126 = t90.1 * t116.1 - t90.0 * t107.1 * t116.0;
+        let t127 = t65 * t117;
+        let t128 = t65 * t119;
+        let t129 = t65 * t121;
+        let t130 = t65 + t72 + t83 - t98 + t99 + t127;
+        let t131 = t73 + t84 - t100 + t101 + t128;
+        let t132 = t66 + q[3] + t74 - t86 - t102 + t103 + t129;
+        let t133 = crate::trig::sin_cos(q[10]);
+        let t134 = t121 * t133.1 - t113 * t133.0;
+        let t135 = t121 * t133.0 + t113 * t133.1;
+        let t136 = t123 * t133.1 - t115 * t133.0;
+        let t137 = t123 * t133.0 + t115 * t133.1;
+        let t138 = t125 * t133.1 + t90.0 * t107.0 * t133.0;
+        let t139 = t90.0 * t107.0 * t133.1 - t125 * t133.0;
+        let t140 = t107.1 * t133.0 - t107.0 * t116.1 * t133.1;
+        let t141 = t107.0 * t116.1 * t133.0 + t107.1 * t133.1;
+        let t142 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t143 = crate::trig::sin_cos(q[11]);
+        let t144 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t145 = t144 * t143.1;
+        let t146 = nalgebra::convert::<f64, T>(0.87_f64);
+        let t147 = t146 + q[3];
         (
             t111,
             t112,
@@ -9928,44 +9897,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t183,
         t184,
     ) = {
-        let t148 = t112 * t121 * t140 + t111 * t139;
-        let t149 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t150 = q[11].cos();
-        let t151 = q[11].sin();
-        let t152 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t153 = t152 * t150;
-        let t154 = nalgebra::convert::<f64, T>(0.87_f64);
-        let t155 = t154 + q[3];
-        let t156 = q[12].cos();
-        let t157 = q[12].sin();
-        let t158 = t2 * t68;
-        let t159 = t32 * t69;
-        let t160 = t158 - t159;
-        let t161 = t2 * t69 + t3 * t68;
-        let t162 = t65 + t158 - t159;
-        let t163 = t67;
-        let t164 = t5 * t68 * t70;
-        let t165 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t166 = t165 * t68 * t71;
-        let t167 = nalgebra::convert::<f64, T>(0.0027_f64);
-        let t168 = t167 * t69;
-        let t169 = t166 - t164 - t168;
-        let t170 = t165 * t69 * t71 - t5 * t69 * t70
-            + nalgebra::convert::<f64, T>(0.0027_f64) * t68;
-        let t171 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t172 = t171 * t71;
-        let t173 = t165 * t70;
-        let t174 = t65 - t164 + t166 - t168;
-        let t175 = t66 + q[3] - t163 + t172 + t173;
-        let t176 = t13 * t81;
-        let t177 = t14 * t82;
-        let t178 = t13 * t83;
-        let t179 = t14 * t84;
-        let t180 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t181 = t180 * t71 * t79;
-        let t182 = t14 * t71 * t80;
-        let t183 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t184 = t183 * t68 * t71;
+        let t148 = crate::trig::sin_cos(q[12]);
+        let t149 = t2 * t68.1;
+        let t150 = t32 * t68.0;
+        let t151 = t149 - t150;
+        let t152 = t2 * t68.0 + t3 * t68.1;
+        let t153 = t65 + t149 - t150;
+        let t154 = t67;
+        let t155 = t5 * t68.1 * t69.1;
+        let t156 = nalgebra::convert::<f64, T>(0.0287_f64);
+        let t157 = t156 * t68.1 * t69.0;
+        let t158 = nalgebra::convert::<f64, T>(0.0027_f64);
+        let t159 = t158 * t68.0;
+        let t160 = t157 - t155 - t159;
+        let t161 = t156 * t68.0 * t69.0 - t5 * t68.0 * t69.1
+            + nalgebra::convert::<f64, T>(0.0027_f64) * t68.1;
+        let t162 = nalgebra::convert::<f64, T>(0.0031_f64);
+        let t163 = t162 * t69.0;
+        let t164 = t156 * t69.1;
+        let t165 = t65 - t155 + t157 - t159;
+        let t166 = t66 + q[3] - t154 + t163 + t164;
+        let t167 = t13 * t78;
+        let t168 = t14 * t79;
+        let t169 = t13 * t80;
+        let t170 = t14 * t81;
+        let t171 = nalgebra::convert::<f64, T>(0.0275_f64);
+        let t172 = t171 * t69.0 * t77.1;
+        let t173 = t14 * t69.0 * t77.0;
+        let t174 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t175 = t174 * t68.1 * t69.0;
+        let t176 = t65 + t167 - t168 + t175;
+        let t177 = t169 + t170 + t174 * t68.0 * t69.0;
+        let t178 = t174 * t69.1;
+        let t179 = t167 - t168 + t175;
+        let t180 = t66 + q[3] - t154 - t172 + t173 + t178;
+        let t181 = t68.0 * t177 + t68.1 * t179;
+        let t182 = t75;
+        let t183 = t65 + t167 - t168 + t175 - t182;
+        let t184 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
         (
             t148,
             t149,
@@ -10045,43 +10014,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t220,
         t221,
     ) = {
-        let t185 = t65 + t176 - t177 + t184;
-        let t186 = t178 + t179 + t183 * t69 * t71;
-        let t187 = t183 * t70;
-        let t188 = t176 - t177 + t184;
-        let t189 = t66 + q[3] - t163 - t181 + t182 + t187;
-        let t190 = t69 * t186 + t68 * t188;
-        let t191 = t77;
-        let t192 = t65 + t176 - t177 + t184 - t191;
-        let t193 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
-        let t194 = t178 + t179 - t193 * t69 * t71;
-        let t195 = t78;
-        let t196 = t66 + q[3] - t181 + t182 + t187 - t195;
-        let t197 = t69 * t71 * t196 - t70 * t194;
-        let t198 = t70 * t192 - t68 * t71 * t196;
-        let t199 = t68 * t71 * t194 - t69 * t71 * t192;
-        let t200 = t22 * t95;
-        let t201 = t23 * t96;
-        let t202 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t203 = t202 * t82;
-        let t204 = t22 * t97;
-        let t205 = t23 * t98;
-        let t206 = t202 * t84;
-        let t207 = t22 * t99;
-        let t208 = t23 * t100;
-        let t209 = t202 * t71 * t80;
-        let t210 = t65 + t74 + t86 - t200 + t201 + t203;
-        let t211 = t75 + t87 - t204 + t205 - t206;
-        let t212 = t74 + t86 - t200 + t201 + t203;
-        let t213 = t66 + q[3] + t76 - t89 - t163 - t207 + t208 - t209;
-        let t214 = t69 * t211 + t68 * t212;
-        let t215 = t65 + t74 + t86 - t191 - t200 + t201 + t203;
-        let t216 = t87 - t204 + t205 - t206;
-        let t217 = t66 + q[3] + t76 - t89 - t195 - t207 + t208 - t209;
-        let t218 = t69 * t71 * t217 - t70 * t216;
-        let t219 = t70 * t215 - t68 * t71 * t217;
-        let t220 = t68 * t71 * t216 - t69 * t71 * t215;
-        let t221 = t90;
+        let t185 = t169 + t170 - t184 * t68.0 * t69.0;
+        let t186 = t76;
+        let t187 = t66 + q[3] - t172 + t173 + t178 - t186;
+        let t188 = t68.0 * t69.0 * t187 - t69.1 * t185;
+        let t189 = t69.1 * t183 - t68.1 * t69.0 * t187;
+        let t190 = t68.1 * t69.0 * t185 - t68.0 * t69.0 * t183;
+        let t191 = t22 * t91;
+        let t192 = t23 * t92;
+        let t193 = nalgebra::convert::<f64, T>(0.0274_f64);
+        let t194 = t193 * t79;
+        let t195 = t22 * t93;
+        let t196 = t23 * t94;
+        let t197 = t193 * t81;
+        let t198 = t22 * t95;
+        let t199 = t23 * t96;
+        let t200 = t193 * t69.0 * t77.0;
+        let t201 = t65 + t72 + t83 - t191 + t192 + t194;
+        let t202 = t73 + t84 - t195 + t196 - t197;
+        let t203 = t72 + t83 - t191 + t192 + t194;
+        let t204 = t66 + q[3] + t74 - t86 - t154 - t198 + t199 - t200;
+        let t205 = t68.0 * t202 + t68.1 * t203;
+        let t206 = t65 + t72 + t83 - t182 - t191 + t192 + t194;
+        let t207 = t84 - t195 + t196 - t197;
+        let t208 = t66 + q[3] + t74 - t86 - t186 - t198 + t199 - t200;
+        let t209 = t68.0 * t69.0 * t208 - t69.1 * t207;
+        let t210 = t69.1 * t206 - t68.1 * t69.0 * t208;
+        let t211 = t68.1 * t69.0 * t207 - t68.0 * t69.0 * t206;
+        let t212 = t87;
+        let t213 = t65 + t72 + t83 - t191 + t192 + t194 - t212;
+        let t214 = t88;
+        let t215 = t73 + t84 - t195 + t196 - t197 - t214;
+        let t216 = t89;
+        let t217 = t66 + q[3] + t74 - t86 - t198 + t199 - t200 - t216;
+        let t218 = t69.0 * t77.0 * t215 - t81 * t217;
+        let t219 = t69.0 * t77.0 * t213 + t79 * t217;
+        let t220 = t79 * t215 + t81 * t213;
+        let t221 = t29 * t108;
         (
             t185,
             t186,
@@ -10161,43 +10130,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t257,
         t258,
     ) = {
-        let t222 = t65 + t74 + t86 - t200 + t201 + t203 - t221;
-        let t223 = t91;
-        let t224 = t75 + t87 - t204 + t205 - t206 - t223;
-        let t225 = t92;
-        let t226 = t66 + q[3] + t76 - t89 - t207 + t208 - t209 - t225;
-        let t227 = t71 * t80 * t224 - t84 * t226;
-        let t228 = t71 * t80 * t222 + t82 * t226;
-        let t229 = t82 * t224 + t84 * t222;
-        let t230 = t29 * t113;
-        let t231 = t30 * t114;
-        let t232 = t29 * t115;
-        let t233 = t30 * t116;
-        let t234 = t29 * t117;
-        let t235 = t30 * t118;
-        let t236 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t237 = t236 * t96;
-        let t238 = t65 + t74 + t86 - t102 - t230 - t231 + t237;
-        let t239 = t236 * t98;
-        let t240 = t75 + t87 - t104 - t232 + t233 + t239;
-        let t241 = t236 * t100;
-        let t242 = t74 + t86 - t102 - t230 - t231 + t237;
-        let t243 = t66 + q[3] + t76 - t89 - t106 - t163 - t234 + t235 + t241;
-        let t244 = t69 * t240 + t68 * t242;
-        let t245 = t65 + t74 + t86 - t102 - t191 - t230 - t231 + t237;
-        let t246 = t87 - t104 - t232 + t233 + t239;
-        let t247 = t66 + q[3] + t76 - t89 - t106 - t195 - t234 + t235 + t241;
-        let t248 = t69 * t71 * t247 - t70 * t246;
-        let t249 = t70 * t245 - t68 * t71 * t247;
-        let t250 = t68 * t71 * t246 - t69 * t71 * t245;
-        let t251 = t65 + t74 + t86 - t102 - t221 - t230 - t231 + t237;
-        let t252 = t75 + t87 - t104 - t223 - t232 + t233 + t239;
-        let t253 = t66 + q[3] + t76 - t89 - t106 - t225 - t234 + t235 + t241;
-        let t254 = t71 * t80 * t252 - t84 * t253;
-        let t255 = t71 * t80 * t251 + t82 * t253;
-        let t256 = t82 * t252 + t84 * t251;
-        let t257 = t108;
-        let t258 = t65 + t74 + t86 - t102 - t230 - t231 + t237 - t257;
+        let t222 = t30 * t109;
+        let t223 = t29 * t110;
+        let t224 = t30 * t111;
+        let t225 = t29 * t112;
+        let t226 = t30 * t113;
+        let t227 = nalgebra::convert::<f64, T>(0.2818_f64);
+        let t228 = t227 * t92;
+        let t229 = t65 + t72 + t83 - t98 - t221 - t222 + t228;
+        let t230 = t227 * t94;
+        let t231 = t73 + t84 - t100 - t223 + t224 + t230;
+        let t232 = t227 * t96;
+        let t233 = t72 + t83 - t98 - t221 - t222 + t228;
+        let t234 = t66 + q[3] + t74 - t86 - t102 - t154 - t225 + t226 + t232;
+        let t235 = t68.0 * t231 + t68.1 * t233;
+        let t236 = t65 + t72 + t83 - t98 - t182 - t221 - t222 + t228;
+        let t237 = t84 - t100 - t223 + t224 + t230;
+        let t238 = t66 + q[3] + t74 - t86 - t102 - t186 - t225 + t226 + t232;
+        let t239 = t68.0 * t69.0 * t238 - t69.1 * t237;
+        let t240 = t69.1 * t236 - t68.1 * t69.0 * t238;
+        let t241 = t68.1 * t69.0 * t237 - t68.0 * t69.0 * t236;
+        let t242 = t65 + t72 + t83 - t98 - t212 - t221 - t222 + t228;
+        let t243 = t73 + t84 - t100 - t214 - t223 + t224 + t230;
+        let t244 = t66 + q[3] + t74 - t86 - t102 - t216 - t225 + t226 + t232;
+        let t245 = t69.0 * t77.0 * t243 - t81 * t244;
+        let t246 = t69.0 * t77.0 * t242 + t79 * t244;
+        let t247 = t79 * t243 + t81 * t242;
+        let t248 = t104;
+        let t249 = t65 + t72 + t83 - t98 - t221 - t222 + t228 - t248;
+        let t250 = t105;
+        let t251 = t73 + t84 - t100 - t223 + t224 + t230 - t250;
+        let t252 = t106;
+        let t253 = t66 + q[3] + t74 - t86 - t102 - t225 + t226 + t232 - t252;
+        let t254 = t94 * t253 - t96 * t251;
+        let t255 = t96 * t249 - t92 * t253;
+        let t256 = t92 * t251 - t94 * t249;
+        let t257 = t38 * t117;
+        let t258 = t39 * t118;
         (
             t222,
             t223,
@@ -10277,43 +10246,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t294,
         t295,
     ) = {
-        let t259 = t109;
-        let t260 = t75 + t87 - t104 - t232 + t233 + t239 - t259;
-        let t261 = t110;
-        let t262 = t66 + q[3] + t76 - t89 - t106 - t234 + t235 + t241 - t261;
-        let t263 = t98 * t262 - t100 * t260;
-        let t264 = t100 * t258 - t96 * t262;
-        let t265 = t96 * t260 - t98 * t258;
-        let t266 = t38 * t123;
-        let t267 = t39 * t124;
-        let t268 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t269 = t268 * t114;
-        let t270 = t38 * t125;
-        let t271 = t39 * t126;
-        let t272 = t268 * t116;
-        let t273 = t38 * t127;
-        let t274 = t39 * t128;
-        let t275 = t268 * t118;
-        let t276 = t65 + t74 + t86 - t102 + t103 + t266 - t267 - t269;
-        let t277 = t75 + t87 - t104 + t105 + t270 - t271 + t272;
-        let t278 = t74 + t86 - t102 + t103 + t266 - t267 - t269;
-        let t279 = t66 + q[3] + t76 - t89 - t106 + t107 - t163 + t273 - t274 + t275;
-        let t280 = t69 * t277 + t68 * t278;
-        let t281 = t65 + t74 + t86 - t102 + t103 - t191 + t266 - t267 - t269;
-        let t282 = t87 - t104 + t105 + t270 - t271 + t272;
-        let t283 = t66 + q[3] + t76 - t89 - t106 + t107 - t195 + t273 - t274 + t275;
-        let t284 = t69 * t71 * t283 - t70 * t282;
-        let t285 = t70 * t281 - t68 * t71 * t283;
-        let t286 = t68 * t71 * t282 - t69 * t71 * t281;
-        let t287 = t65 + t74 + t86 - t102 + t103 - t221 + t266 - t267 - t269;
-        let t288 = t75 + t87 - t104 + t105 - t223 + t270 - t271 + t272;
-        let t289 = t66 + q[3] + t76 - t89 - t106 + t107 - t225 + t273 - t274 + t275;
-        let t290 = t71 * t80 * t288 - t84 * t289;
-        let t291 = t71 * t80 * t287 + t82 * t289;
-        let t292 = t82 * t288 + t84 * t287;
-        let t293 = t65 + t74 + t86 - t102 + t103 - t257 + t266 - t267 - t269;
-        let t294 = t75 + t87 - t104 + t105 - t259 + t270 - t271 + t272;
-        let t295 = t66 + q[3] + t76 - t89 - t106 + t107 - t261 + t273 - t274 + t275;
+        let t259 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t260 = t259 * t109;
+        let t261 = t38 * t119;
+        let t262 = t39 * t120;
+        let t263 = t259 * t111;
+        let t264 = t38 * t121;
+        let t265 = t39 * t122;
+        let t266 = t259 * t113;
+        let t267 = t65 + t72 + t83 - t98 + t99 + t257 - t258 - t260;
+        let t268 = t73 + t84 - t100 + t101 + t261 - t262 + t263;
+        let t269 = t72 + t83 - t98 + t99 + t257 - t258 - t260;
+        let t270 = t66 + q[3] + t74 - t86 - t102 + t103 - t154 + t264 - t265 + t266;
+        let t271 = t68.0 * t268 + t68.1 * t269;
+        let t272 = t65 + t72 + t83 - t98 + t99 - t182 + t257 - t258 - t260;
+        let t273 = t84 - t100 + t101 + t261 - t262 + t263;
+        let t274 = t66 + q[3] + t74 - t86 - t102 + t103 - t186 + t264 - t265 + t266;
+        let t275 = t68.0 * t69.0 * t274 - t69.1 * t273;
+        let t276 = t69.1 * t272 - t68.1 * t69.0 * t274;
+        let t277 = t68.1 * t69.0 * t273 - t68.0 * t69.0 * t272;
+        let t278 = t65 + t72 + t83 - t98 + t99 - t212 + t257 - t258 - t260;
+        let t279 = t73 + t84 - t100 + t101 - t214 + t261 - t262 + t263;
+        let t280 = t66 + q[3] + t74 - t86 - t102 + t103 - t216 + t264 - t265 + t266;
+        let t281 = t69.0 * t77.0 * t279 - t81 * t280;
+        let t282 = t69.0 * t77.0 * t278 + t79 * t280;
+        let t283 = t79 * t279 + t81 * t278;
+        let t284 = t65 + t72 + t83 - t98 + t99 - t248 + t257 - t258 - t260;
+        let t285 = t73 + t84 - t100 + t101 - t250 + t261 - t262 + t263;
+        let t286 = t66 + q[3] + t74 - t86 - t102 + t103 - t252 + t264 - t265 + t266;
+        let t287 = t94 * t286 - t96 * t285;
+        let t288 = t96 * t284 - t92 * t286;
+        let t289 = t92 * t285 - t94 * t284;
+        let t290 = t113 * t285 - t111 * t286;
+        let t291 = t113 * t284 + t109 * t286;
+        let t292 = t109 * t285 + t111 * t284;
+        let t293 = t46 * (t117 * t133.1 + t109 * t133.0);
+        let t294 = t47 * (t109 * t133.1 - t117 * t133.0);
+        let t295 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
         (
             t259,
             t260,
@@ -10393,47 +10362,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t331,
         t332,
     ) = {
-        let t296 = t98 * t295 - t100 * t294;
-        let t297 = t100 * t293 - t96 * t295;
-        let t298 = t96 * t294 - t98 * t293;
-        let t299 = t118 * t294 - t116 * t295;
-        let t300 = t118 * t293 + t114 * t295;
-        let t301 = t114 * t294 + t116 * t293;
-        let t302 = t46 * (t123 * t139 + t114 * t140);
-        let t303 = t47 * (t114 * t139 - t123 * t140);
-        let t304 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t305 = t304 * t124;
-        let t306 = t46 * (t125 * t139 - t116 * t140);
-        let t307 = t47 * (t125 * t140 + t116 * t139);
-        let t308 = t304 * t126;
-        let t309 = t46 * t141;
-        let t310 = t47 * t142;
-        let t311 = t304 * t128;
-        let t312 = t65 + t74 + t86 - t102 + t103 + t133 + t302 - t303 - t305;
-        let t313 = t75 + t87 - t104 + t105 + t134 + t306 + t307 - t308;
-        let t314 = t66 + q[3] + t76 - t89 - t106 + t107 + t135 + t309 + t310 - t311;
-        let t315 = t74 + t86 - t102 + t103 + t133 + t302 - t303 - t305;
-        let t316 = t66 + q[3] + t76 - t89 - t106 + t107 + t135 - t163 + t309 + t310
-            - t311;
-        let t317 = t69 * t313 + t68 * t315;
-        let t318 = t65 + t74 + t86 - t102 + t103 + t133 - t191 + t302 - t303 - t305;
-        let t319 = t87 - t104 + t105 + t134 + t306 + t307 - t308;
-        let t320 = t66 + q[3] + t76 - t89 - t106 + t107 + t135 - t195 + t309 + t310
-            - t311;
-        let t321 = t69 * t71 * t320 - t70 * t319;
-        let t322 = t70 * t318 - t68 * t71 * t320;
-        let t323 = t68 * t71 * t319 - t69 * t71 * t318;
-        let t324 = t65 + t74 + t86 - t102 + t103 + t133 - t221 + t302 - t303 - t305;
-        let t325 = t75 + t87 - t104 + t105 + t134 - t223 + t306 + t307 - t308;
-        let t326 = t66 + q[3] + t76 - t89 - t106 + t107 + t135 - t225 + t309 + t310
-            - t311;
-        let t327 = t71 * t80 * t325 - t84 * t326;
-        let t328 = t71 * t80 * t324 + t82 * t326;
-        let t329 = t82 * t325 + t84 * t324;
-        let t330 = t65 + t74 + t86 - t102 + t103 + t133 - t257 + t302 - t303 - t305;
-        let t331 = t75 + t87 - t104 + t105 + t134 - t259 + t306 + t307 - t308;
-        let t332 = t66 + q[3] + t76 - t89 - t106 + t107 + t135 - t261 + t309 + t310
-            - t311;
+        let t296 = t295 * t118;
+        let t297 = t46 * (t119 * t133.1 - t111 * t133.0);
+        let t298 = t47 * (t119 * t133.0 + t111 * t133.1);
+        let t299 = t295 * t120;
+        let t300 = t46 * t134;
+        let t301 = t47 * t135;
+        let t302 = t295 * t122;
+        let t303 = t65 + t72 + t83 - t98 + t99 + t127 + t293 - t294 - t296;
+        let t304 = t73 + t84 - t100 + t101 + t128 + t297 + t298 - t299;
+        let t305 = t66 + q[3] + t74 - t86 - t102 + t103 + t129 + t300 + t301 - t302;
+        let t306 = t72 + t83 - t98 + t99 + t127 + t293 - t294 - t296;
+        let t307 = t66 + q[3] + t74 - t86 - t102 + t103 + t129 - t154 + t300 + t301
+            - t302;
+        let t308 = t68.0 * t304 + t68.1 * t306;
+        let t309 = t65 + t72 + t83 - t98 + t99 + t127 - t182 + t293 - t294 - t296;
+        let t310 = t84 - t100 + t101 + t128 + t297 + t298 - t299;
+        let t311 = t66 + q[3] + t74 - t86 - t102 + t103 + t129 - t186 + t300 + t301
+            - t302;
+        let t312 = t68.0 * t69.0 * t311 - t69.1 * t310;
+        let t313 = t69.1 * t309 - t68.1 * t69.0 * t311;
+        let t314 = t68.1 * t69.0 * t310 - t68.0 * t69.0 * t309;
+        let t315 = t65 + t72 + t83 - t98 + t99 + t127 - t212 + t293 - t294 - t296;
+        let t316 = t73 + t84 - t100 + t101 + t128 - t214 + t297 + t298 - t299;
+        let t317 = t66 + q[3] + t74 - t86 - t102 + t103 + t129 - t216 + t300 + t301
+            - t302;
+        let t318 = t69.0 * t77.0 * t316 - t81 * t317;
+        let t319 = t69.0 * t77.0 * t315 + t79 * t317;
+        let t320 = t79 * t316 + t81 * t315;
+        let t321 = t65 + t72 + t83 - t98 + t99 + t127 - t248 + t293 - t294 - t296;
+        let t322 = t73 + t84 - t100 + t101 + t128 - t250 + t297 + t298 - t299;
+        let t323 = t66 + q[3] + t74 - t86 - t102 + t103 + t129 - t252 + t300 + t301
+            - t302;
+        let t324 = t94 * t323 - t96 * t322;
+        let t325 = t96 * t321 - t92 * t323;
+        let t326 = t92 * t322 - t94 * t321;
+        let t327 = t113 * t322 - t111 * t323;
+        let t328 = t113 * t321 + t109 * t323;
+        let t329 = t109 * t322 + t111 * t321;
+        let t330 = t65 + t72 + t83 - t98 + t99 + t127 + t293 - t294 - t296 - t130;
+        let t331 = t73 + t84 - t100 + t101 + t128 + t297 + t298 - t299 - t131;
+        let t332 = t66 + q[3] + t74 - t86 - t102 + t103 + t129 + t300 + t301 - t302
+            - t132;
         (
             t296,
             t297,
@@ -10513,44 +10483,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t368,
         t369,
     ) = {
-        let t333 = t98 * t332 - t100 * t331;
-        let t334 = t100 * t330 - t96 * t332;
-        let t335 = t96 * t331 - t98 * t330;
-        let t336 = t118 * t331 - t116 * t332;
-        let t337 = t118 * t330 + t114 * t332;
-        let t338 = t114 * t331 + t116 * t330;
-        let t339 = t65 + t74 + t86 - t102 + t103 + t133 + t302 - t303 - t305 - t136;
-        let t340 = t75 + t87 - t104 + t105 + t134 + t306 + t307 - t308 - t137;
-        let t341 = t66 + q[3] + t76 - t89 - t106 + t107 + t135 + t309 + t310 - t311
-            - t138;
-        let t342 = t128 * t340 - t126 * t341;
-        let t343 = t124 * t341 - t128 * t339;
-        let t344 = t126 * t339 - t124 * t340;
-        let t345 = t55 * t150 - t149;
-        let t346 = nalgebra::convert::<f64, T>(0.01_f64);
-        let t347 = t58 * t150 * t156;
-        let t348 = t59 * t150 * t157;
-        let t349 = t58 * t151 * t156;
-        let t350 = t59 * t151 * t157;
-        let t351 = t349 + t350;
-        let t352 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t353 = t352 * t157;
-        let t354 = t59 * t156;
-        let t355 = t153 - t149 + t347 + t348;
-        let t356 = t152 * t151 + t349 + t350;
-        let t357 = t154 + q[3] - t353 + t354;
-        let t358 = t153 + t347 + t348;
-        let t359 = t153 - t149 + t347 + t348 - ((t153 - t149));
-        let t360 = t154 + q[3] - t353 + t354 - t155;
-        let t361 = t1 * t162;
-        let t362 = t4 * t174;
-        let t363 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t364 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t365 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t366 = t12 * t185;
-        let t367 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t368 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t369 = t21 * t210;
+        let t333 = t122 * t331 - t120 * t332;
+        let t334 = t118 * t332 - t122 * t330;
+        let t335 = t120 * t330 - t118 * t331;
+        let t336 = t55 * t143.1 - t142;
+        let t337 = nalgebra::convert::<f64, T>(0.01_f64);
+        let t338 = t58 * t143.1 * t148.1;
+        let t339 = t59 * t143.1 * t148.0;
+        let t340 = t58 * t143.0 * t148.1;
+        let t341 = t59 * t143.0 * t148.0;
+        let t342 = t340 + t341;
+        let t343 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
+        let t344 = t343 * t148.0;
+        let t345 = t59 * t148.1;
+        let t346 = t145 - t142 + t338 + t339;
+        let t347 = t144 * t143.0 + t340 + t341;
+        let t348 = t146 + q[3] - t344 + t345;
+        let t349 = t145 + t338 + t339;
+        let t350 = t145 - t142 + t338 + t339 - ((t145 - t142));
+        let t351 = t146 + q[3] - t344 + t345 - t147;
+        let t352 = t1 * t153;
+        let t353 = t4 * t165;
+        let t354 = nalgebra::convert::<f64, T>(0.0079_f64);
+        let t355 = nalgebra::convert::<f64, T>(0.0001_f64);
+        let t356 = nalgebra::convert::<f64, T>(0.0007_f64);
+        let t357 = t12 * t176;
+        let t358 = nalgebra::convert::<f64, T>(0.0048_f64);
+        let t359 = nalgebra::convert::<f64, T>(0.0114_f64);
+        let t360 = t21 * t201;
+        let t361 = nalgebra::convert::<f64, T>(0.0013_f64);
+        let t362 = nalgebra::convert::<f64, T>(0.0086_f64);
+        let t363 = nalgebra::convert::<f64, T>(0.0078_f64);
+        let t364 = nalgebra::convert::<f64, T>(0.0196_f64);
+        let t365 = t28 * t229;
+        let t366 = nalgebra::convert::<f64, T>(0.0023_f64);
+        let t367 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t368 = nalgebra::convert::<f64, T>(0.0355_f64);
+        let t369 = t37 * t267;
         (
             t333,
             t334,
@@ -10630,44 +10599,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t405,
         t406,
     ) = {
-        let t370 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t371 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t372 = nalgebra::convert::<f64, T>(0.0078_f64);
-        let t373 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t374 = t28 * t238;
-        let t375 = nalgebra::convert::<f64, T>(0.0023_f64);
-        let t376 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t377 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t378 = t37 * t276;
-        let t379 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t380 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t381 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t382 = t45 * t312;
-        let t383 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t384 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t385 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t386 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t387 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t388 = t54 * t345;
-        let t389 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t390 = t57 * t355;
-        let t391 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t392 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t393 = nalgebra::convert::<f64, T>(70.45700000000001_f64);
-        let t394 = q[2].cos();
-        let t395 = q[2].sin();
-        let t396 = t361 - nalgebra::convert::<f64, T>(2.13031_f64) + t362 + t366 + t369
-            + t374 + t378 + t382 + t388 + t390;
-        let t397 = t1 * t161;
-        let t398 = t4 * t170;
-        let t399 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t400 = t12 * t186;
-        let t401 = t12 * (t66 + q[3] - t181 + t182 + t187);
-        let t402 = t21 * t211;
-        let t403 = t21 * (t66 + q[3] + t76 - t89 - t207 + t208 - t209);
-        let t404 = t28 * t240;
-        let t405 = t28 * (t66 + q[3] + t76 - t89 - t106 - t234 + t235 + t241);
-        let t406 = t37 * t277;
+        let t370 = nalgebra::convert::<f64, T>(0.0003_f64);
+        let t371 = nalgebra::convert::<f64, T>(0.0049_f64);
+        let t372 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t373 = t45 * t303;
+        let t374 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
+        let t375 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
+        let t376 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
+        let t377 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
+        let t378 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
+        let t379 = t54 * t336;
+        let t380 = nalgebra::convert::<f64, T>(1.05_f64);
+        let t381 = t57 * t346;
+        let t382 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
+        let t383 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
+        let t384 = nalgebra::convert::<f64, T>(70.45700000000001_f64);
+        let t385 = crate::trig::sin_cos(q[2]);
+        let t386 = t352 - nalgebra::convert::<f64, T>(2.13031_f64) + t353 + t357 + t360
+            + t365 + t369 + t373 + t379 + t381;
+        let t387 = t1 * t152;
+        let t388 = t4 * t161;
+        let t389 = nalgebra::convert::<f64, T>(0.0259_f64);
+        let t390 = t12 * t177;
+        let t391 = t12 * (t66 + q[3] - t172 + t173 + t178);
+        let t392 = t21 * t202;
+        let t393 = t21 * (t66 + q[3] + t74 - t86 - t198 + t199 - t200);
+        let t394 = t28 * t231;
+        let t395 = t28 * (t66 + q[3] + t74 - t86 - t102 - t225 + t226 + t232);
+        let t396 = t37 * t268;
+        let t397 = t37 * (t66 + q[3] + t74 - t86 - t102 + t103 + t264 - t265 + t266);
+        let t398 = t45 * t304;
+        let t399 = t45 * t305;
+        let t400 = nalgebra::convert::<f64, T>(0.0062_f64) * t143.0;
+        let t401 = t57 * t347;
+        let t402 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t403 = nalgebra::convert::<f64, T>(0.0855_f64) + t387 + t388 + t390 + t392
+            + t394 + t396 + t398 + t400 + t401;
+        let t404 = t387 + t388 + t390 + t392 + t394 + t396 + t398;
+        let t405 = t352 - nalgebra::convert::<f64, T>(1.477256_f64) + t353 + t357 + t360
+            + t365 + t369 + t373;
+        let t406 = t4 * (t66 + q[3] + t163 + t164) + t391 + t393 + t395 + t397 + t399;
         (
             t370,
             t371,
@@ -10747,55 +10718,53 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t442,
         t443,
     ) = {
-        let t407 = t37 * (t66 + q[3] + t76 - t89 - t106 + t107 + t273 - t274 + t275);
-        let t408 = t45 * t313;
-        let t409 = t45 * t314;
-        let t410 = nalgebra::convert::<f64, T>(0.0062_f64) * t151;
-        let t411 = t57 * t356;
-        let t412 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t413 = nalgebra::convert::<f64, T>(0.0855_f64) + t397 + t398 + t400 + t402
-            + t404 + t406 + t408 + t410 + t411;
-        let t414 = t397 + t398 + t400 + t402 + t404 + t406 + t408;
-        let t415 = t361 - nalgebra::convert::<f64, T>(1.477256_f64) + t362 + t366 + t369
-            + t374 + t378 + t382;
-        let t416 = t4 * (t66 + q[3] + t172 + t173) + t401 + t403 + t405 + t407 + t409;
-        let t417 = nalgebra::convert::<f64, T>(11.817_f64);
-        let t418 = t68 * t416 - t417 * t67 * t68;
-        let t419 = t69 * t416 - t417 * t67 * t69;
-        let t420 = nalgebra::convert::<f64, T>(11.171000000000001_f64);
-        let t421 = t401 + t403 + t405 + t407 + t409;
-        let t422 = t420 * (t73 * t69 * t70 * t71 - t69 * t71 * t78)
-            - ((t70 * (t400 + t402 + t404 + t406 + t408) - t69 * t71 * t421));
-        let t423 = t420 * (t68 * t71 * t78 - t70 * t77)
-            - ((t68 * t71 * t421 - t70 * (t366 + t369 + t374 + t378 + t382)));
-        let t424 = nalgebra::convert::<f64, T>(7.943_f64);
-        let t425 = t403 + t405 + t407 + t409;
-        let t426 = t424 * (t84 * t92 - t71 * t80 * t91)
-            - ((t84 * t425 - t71 * t80 * (t402 + t404 + t406 + t408)));
-        let t427 = t424 * (t82 * t92 + t71 * t80 * t90)
-            - ((t82 * t425 + t71 * t80 * (t369 + t374 + t378 + t382)));
-        let t428 = nalgebra::convert::<f64, T>(4.356_f64);
-        let t429 = t405 + t407 + t409;
-        let t430 = t428 * (t100 * t109 - t98 * t110)
-            - ((t100 * (t404 + t406 + t408) - t98 * t429));
-        let t431 = t428 * (t96 * t110 - t100 * t108)
-            - ((t96 * t429 - t100 * (t374 + t378 + t382)));
-        let t432 = nalgebra::convert::<f64, T>(3.131_f64);
-        let t433 = t407 + t409;
-        let t434 = t432 * (t110 * t116 - t109 * t118)
-            - ((t116 * t433 - t118 * (t406 + t408)));
-        let t435 = t432 * (t110 * t114 + t108 * t118)
-            - ((t114 * t433 + t118 * (t378 + t382)));
-        let t436 = t45 * (t126 * t138 - t128 * t137)
-            - ((t45 * t126 * t314 - t381 * t128 * t313));
-        let t437 = t45 * (t128 * t136 - t124 * t138)
-            - ((t45 * t128 * t312 - t381 * t124 * t314));
-        let t438 = t410 + t411;
-        let t439 = nalgebra::convert::<f64, T>(0.07014_f64) + t388 + t390;
-        let t440 = t57 * t150 * t357 - t389 * t150 * t155;
-        let t441 = t57 * t151 * t357 - t389 * t151 * t155;
-        let t442 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t443 = nalgebra::convert::<f64, T>(0.0002_f64);
+        let t407 = nalgebra::convert::<f64, T>(11.817_f64);
+        let t408 = t68.1 * t406 - t407 * t67 * t68.1;
+        let t409 = t68.0 * t406 - t407 * t67 * t68.0;
+        let t410 = nalgebra::convert::<f64, T>(11.171000000000001_f64);
+        let t411 = t391 + t393 + t395 + t397 + t399;
+        let t412 = t410 * (t71 * t68.0 * t69.1 * t69.0 - t68.0 * t69.0 * t76)
+            - ((t69.1 * (t390 + t392 + t394 + t396 + t398) - t68.0 * t69.0 * t411));
+        let t413 = t410 * (t68.1 * t69.0 * t76 - t69.1 * t75)
+            - ((t68.1 * t69.0 * t411 - t69.1 * (t357 + t360 + t365 + t369 + t373)));
+        let t414 = nalgebra::convert::<f64, T>(7.943_f64);
+        let t415 = t393 + t395 + t397 + t399;
+        let t416 = t414 * (t81 * t89 - t69.0 * t77.0 * t88)
+            - ((t81 * t415 - t69.0 * t77.0 * (t392 + t394 + t396 + t398)));
+        let t417 = t414 * (t79 * t89 + t69.0 * t77.0 * t87)
+            - ((t79 * t415 + t69.0 * t77.0 * (t360 + t365 + t369 + t373)));
+        let t418 = nalgebra::convert::<f64, T>(4.356_f64);
+        let t419 = t395 + t397 + t399;
+        let t420 = t418 * (t96 * t105 - t94 * t106)
+            - ((t96 * (t394 + t396 + t398) - t94 * t419));
+        let t421 = t418 * (t92 * t106 - t96 * t104)
+            - ((t92 * t419 - t96 * (t365 + t369 + t373)));
+        let t422 = nalgebra::convert::<f64, T>(3.131_f64);
+        let t423 = t397 + t399;
+        let t424 = t422 * (t106 * t111 - t105 * t113)
+            - ((t111 * t423 - t113 * (t396 + t398)));
+        let t425 = t422 * (t106 * t109 + t104 * t113)
+            - ((t109 * t423 + t113 * (t369 + t373)));
+        let t426 = t45 * (t120 * t132 - t122 * t131)
+            - ((t45 * t120 * t305 - t372 * t122 * t304));
+        let t427 = t45 * (t122 * t130 - t118 * t132)
+            - ((t45 * t122 * t303 - t372 * t118 * t305));
+        let t428 = t400 + t401;
+        let t429 = nalgebra::convert::<f64, T>(0.07014_f64) + t379 + t381;
+        let t430 = t57 * t143.1 * t348 - t380 * t143.1 * t147;
+        let t431 = t57 * t143.0 * t348 - t380 * t143.0 * t147;
+        let t432 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t433 = nalgebra::convert::<f64, T>(0.0002_f64);
+        let t434 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t435 = nalgebra::convert::<f64, T>(0.0361_f64);
+        let t436 = nalgebra::convert::<f64, T>(0.0128_f64);
+        let t437 = nalgebra::convert::<f64, T>(0.0108_f64);
+        let t438 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
+        let t439 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
+        let t440 = t385.1 * t385.1;
+        let t441 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t442 = t385.0 * t385.0;
+        let t443 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
         (
             t407,
             t408,
@@ -10875,46 +10844,47 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t479,
         t480,
     ) = {
-        let t444 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t445 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t446 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t447 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t448 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t449 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t450 = t394 * t394;
-        let t451 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t452 = t395 * t395;
-        let t453 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t454 = (t2 * nu[3] * t68 - t32 * nu[3] * t69);
-        let t455 = t454 + nu[1] * t162;
-        let t456 = nalgebra::convert::<f64, T>(0.0039_f64) * nu[3] * t69
-            + t32 * nu[3] * t68 + nu[1] * t161;
-        let t457 = t454 + nu[1] * t160;
-        let t458 = t1 * t456;
-        let t459 = t161 * t455;
-        let t460 = t162 * t456;
-        let t461 = t160 * t456;
-        let t462 = t161 * t457;
-        let t463 = t171 * nu[3] * t69 * t70;
-        let t464 = t171 * nu[4] * t68 * t71;
-        let t465 = t6 * nu[3] * t69 * t71;
-        let t466 = t165 * nu[4] * t68 * t70;
-        let t467 = t167 * nu[3] * t68;
-        let t468 = t171 * nu[4] * t69 * t71 - t5 * nu[3] * t68 * t70
-            + t165 * nu[3] * t68 * t71 + t165 * nu[4] * t69 * t70 - t167 * nu[3] * t69;
-        let t469 = t468;
-        let t470 = t469 + nu[1] * t174;
-        let t471 = t463 + t464 - t465 + t466 - t467 - nu[1] * t170;
-        let t472 = t469 + nu[1] * t169;
-        let t473 = t171 * nu[4] * t70;
-        let t474 = t473 - t6 * nu[4] * t71;
-        let t475 = nu[3] * t69 * t169 - nu[3] * t68 * t170 - t69 * t468
-            - t68 * (t463 + t464 - t465 + t466 - t467);
-        let t476 = t68 * t474 - nu[3] * t69 * t175 - nu[1] * t69 * t175;
-        let t477 = nu[3] * t68 * t175 + t69 * t474 + nu[1] * t68 * t175;
-        let t478 = t4 * t471;
-        let t479 = t170 * t470;
-        let t480 = t174 * t471;
+        let t444 = (t2 * nu[3] * t68.1 - t32 * nu[3] * t68.0);
+        let t445 = t444 + nu[1] * t153;
+        let t446 = nalgebra::convert::<f64, T>(0.0039_f64) * nu[3] * t68.0
+            + t32 * nu[3] * t68.1 + nu[1] * t152;
+        let t447 = t444 + nu[1] * t151;
+        let t448 = t1 * t446;
+        let t449 = t152 * t445;
+        let t450 = t153 * t446;
+        let t451 = t151 * t446;
+        let t452 = t152 * t447;
+        let t453 = t162 * nu[3] * t68.0 * t69.1;
+        let t454 = t162 * nu[4] * t68.1 * t69.0;
+        let t455 = t6 * nu[3] * t68.0 * t69.0;
+        let t456 = t156 * nu[4] * t68.1 * t69.1;
+        let t457 = t158 * nu[3] * t68.1;
+        let t458 = t162 * nu[4] * t68.0 * t69.0 - t5 * nu[3] * t68.1 * t69.1
+            + t156 * nu[3] * t68.1 * t69.0 + t156 * nu[4] * t68.0 * t69.1
+            - t158 * nu[3] * t68.0;
+        let t459 = t458;
+        let t460 = t459 + nu[1] * t165;
+        let t461 = t453 + t454 - t455 + t456 - t457 - nu[1] * t161;
+        let t462 = t459 + nu[1] * t160;
+        let t463 = t162 * nu[4] * t69.1;
+        let t464 = t463 - t6 * nu[4] * t69.0;
+        let t465 = nu[3] * t68.0 * t160 - nu[3] * t68.1 * t161 - t68.0 * t458
+            - t68.1 * (t453 + t454 - t455 + t456 - t457);
+        let t466 = t68.1 * t464 - nu[3] * t68.0 * t166 - nu[1] * t68.0 * t166;
+        let t467 = nu[3] * t68.1 * t166 + t68.0 * t464 + nu[1] * t68.1 * t166;
+        let t468 = t4 * t461;
+        let t469 = t161 * t460;
+        let t470 = t165 * t461;
+        let t471 = t160 * t461;
+        let t472 = t68.0 * t166 * t461;
+        let t473 = t161 * t462;
+        let t474 = t161 * t466;
+        let t475 = nu[1] * t69.0 + nu[3] * t69.0;
+        let t476 = nu[1] * t69.1 + nu[3] * t69.1;
+        let t477 = t5 * t476;
+        let t478 = t10 * nu[4];
+        let t479 = t8 * t475;
+        let t480 = t162 * nu[4];
         (
             t444,
             t445,
@@ -10994,77 +10964,82 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t516,
         t517,
     ) = {
-        let t481 = t169 * t471;
-        let t482 = t69 * t175 * t471;
-        let t483 = t170 * t472;
-        let t484 = t170 * t476;
-        let t485 = nu[1] * t71 + nu[3] * t71;
-        let t486 = nu[1] * t70 + nu[3] * t70;
-        let t487 = t5 * t486;
-        let t488 = t10 * nu[4];
-        let t489 = t8 * t485;
-        let t490 = t171 * nu[4];
-        let t491 = t8 * t486;
-        let t492 = t5 * nu[4];
-        let t493 = t365 * t485;
-        let t494 = t364 * t486;
-        let t495 = t10 * t485;
-        let t496 = t363 * nu[4];
-        let t497 = t7 * t486;
-        let t498 = t171 * t485;
-        let t499 = t9 * nu[4];
-        let t500 = t365 * t486;
-        let t501 = nalgebra::convert::<f64, T>(0.0281_f64) * t485;
-        let t502 = t399 * t486;
-        let t503 = t364 * nu[4];
-        let t504 = t11 * t485;
-        let t505 = t364 * nu[4] * t70;
-        let t506 = t10 * nu[4] * t71;
-        let t507 = t71
-            * (t488 + t502
-                + t442
-                    * (t488 - ((t488 + t502))
-                        + nalgebra::convert::<f64, T>(0.0062_f64) * t485
-                        - nalgebra::convert::<f64, T>(0.0202_f64) * t486));
-        let t508 = t70
-            * (t442
-                * ((t503 + t504) - ((t487 - t7 * t485 + t8 * nu[4])) - t171 * t486
-                    - t9 * t485) - t503 - t504);
-        let t509 = t71
-            * (t363 * nu[4] * t70 + t5 * nu[4] * t71
-                + t71 * (t494 - t492 + t442 * (t490 - t491 - ((t494 - t492))))
-                + t70
-                    * (t442
-                        * ((t489 + t496) - t489
+        let t481 = t8 * t476;
+        let t482 = t5 * nu[4];
+        let t483 = t356 * t475;
+        let t484 = t355 * t476;
+        let t485 = t10 * t475;
+        let t486 = t354 * nu[4];
+        let t487 = t7 * t476;
+        let t488 = t162 * t475;
+        let t489 = t9 * nu[4];
+        let t490 = t356 * t476;
+        let t491 = nalgebra::convert::<f64, T>(0.0281_f64) * t475;
+        let t492 = t389 * t476;
+        let t493 = t355 * nu[4];
+        let t494 = t11 * t475;
+        let t495 = t355 * nu[4] * t69.1;
+        let t496 = t10 * nu[4] * t69.0;
+        let t497 = t69.0
+            * (t478 + t492
+                + t432
+                    * (t478 - ((t478 + t492))
+                        + nalgebra::convert::<f64, T>(0.0062_f64) * t475
+                        - nalgebra::convert::<f64, T>(0.0202_f64) * t476));
+        let t498 = t69.1
+            * (t432
+                * ((t493 + t494) - ((t477 - t7 * t475 + t8 * nu[4])) - t162 * t476
+                    - t9 * t475) - t493 - t494);
+        let t499 = t69.0
+            * (t354 * nu[4] * t69.1 + t5 * nu[4] * t69.0
+                + t69.0 * (t484 - t482 + t432 * (t480 - t481 - ((t484 - t482))))
+                + t69.1
+                    * (t432
+                        * ((t479 + t486) - t479
                             - nalgebra::convert::<f64, T>(0.0022000000000000006_f64)
-                                * nu[4] - nalgebra::convert::<f64, T>(0.0014_f64) * t486)
-                        - t489 - t496));
-        let t510 = t70
-            * (t473 + t9 * nu[4] * t71
-                - t71
-                    * (t499 + t500
-                        + t442
-                            * (t7 * nu[4] - ((t11 * nu[4] - t489 - t10 * t486))
-                                + t364 * t485 - ((t499 + t500))))
-                - t70 * (t490 - t495 + t442 * (t493 - t492 - ((t490 - t495)))));
-        let t511 = t71
-            * (t442
-                * ((t497 + t498) - ((t5 * t485 - t9 * t486 + t488)) - t365 * nu[4]
-                    - t11 * t486) - t497 - t498);
-        let t512 = t70
-            * (t487 + t501
-                + t442
-                    * (t487 - ((t487 + t501)) + t443 * nu[4]
-                        + nalgebra::convert::<f64, T>(0.018_f64) * t485));
-        let t513 = nu[3] * t69 * t70 * t79 + nu[4] * t68 * t71 * t79
-            + nu[5] * t68 * t70 * t80 + nu[3] * t68 * t80 + nu[5] * t69 * t79;
-        let t514 = nu[3] * t69 * t70 * t80 + nu[4] * t68 * t71 * t80
-            - nu[5] * t68 * t70 * t79 - nu[3] * t68 * t79 + nu[5] * t69 * t80;
-        let t515 = nu[3] * t68 * t70 * t79 - nu[4] * t69 * t71 * t79
-            - nu[5] * t69 * t70 * t80 - nu[3] * t69 * t80 + nu[5] * t68 * t79;
-        let t516 = nu[4] * t69 * t71 * t80 - nu[3] * t68 * t70 * t80
-            - nu[5] * t69 * t70 * t79 - nu[3] * t69 * t79 - nu[5] * t68 * t80;
-        let t517 = t13 * t513;
+                                * nu[4] - nalgebra::convert::<f64, T>(0.0014_f64) * t476)
+                        - t479 - t486));
+        let t500 = t69.1
+            * (t463 + t9 * nu[4] * t69.0
+                - t69.0
+                    * (t489 + t490
+                        + t432
+                            * (t7 * nu[4] - ((t11 * nu[4] - t479 - t10 * t476))
+                                + t355 * t475 - ((t489 + t490))))
+                - t69.1 * (t480 - t485 + t432 * (t483 - t482 - ((t480 - t485)))));
+        let t501 = t69.0
+            * (t432
+                * ((t487 + t488) - ((t5 * t475 - t9 * t476 + t478)) - t356 * nu[4]
+                    - t11 * t476) - t487 - t488);
+        let t502 = t69.1
+            * (t477 + t491
+                + t432
+                    * (t477 - ((t477 + t491)) + t433 * nu[4]
+                        + nalgebra::convert::<f64, T>(0.018_f64) * t475));
+        let t503 = nu[3] * t68.0 * t69.1 * t77.1 + nu[4] * t68.1 * t69.0 * t77.1
+            + nu[5] * t68.1 * t69.1 * t77.0 + nu[3] * t68.1 * t77.0
+            + nu[5] * t68.0 * t77.1;
+        let t504 = nu[3] * t68.0 * t69.1 * t77.0 + nu[4] * t68.1 * t69.0 * t77.0
+            - nu[5] * t68.1 * t69.1 * t77.1 - nu[3] * t68.1 * t77.1
+            + nu[5] * t68.0 * t77.0;
+        let t505 = nu[3] * t68.1 * t69.1 * t77.1 - nu[4] * t68.0 * t69.0 * t77.1
+            - nu[5] * t68.0 * t69.1 * t77.0 - nu[3] * t68.0 * t77.0
+            + nu[5] * t68.1 * t77.1;
+        let t506 = nu[4] * t68.0 * t69.0 * t77.0 - nu[3] * t68.1 * t69.1 * t77.0
+            - nu[5] * t68.0 * t69.1 * t77.1 - nu[3] * t68.0 * t77.1
+            - nu[5] * t68.1 * t77.0;
+        let t507 = t13 * t503;
+        let t508 = t14 * t504;
+        let t509 = t13 * t505;
+        let t510 = t14 * t506;
+        let t511 = t434 * nu[3] * t68.0 * t69.0;
+        let t512 = t174 * nu[4] * t68.1 * t69.1;
+        let t513 = t509 + t510 + t174 * nu[3] * t68.1 * t69.0
+            + t174 * nu[4] * t68.0 * t69.1;
+        let t514 = t513;
+        let t515 = t514 + nu[1] * t176;
+        let t516 = t508 - t507 - t511 + t512 - nu[1] * t177;
+        let t517 = t514 + nu[1] * t179;
         (
             t481,
             t482,
@@ -11144,47 +11119,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t553,
         t554,
     ) = {
-        let t518 = t14 * t514;
-        let t519 = t13 * t515;
-        let t520 = t14 * t516;
-        let t521 = t444 * nu[3] * t69 * t71;
-        let t522 = t183 * nu[4] * t68 * t70;
-        let t523 = t519 + t520 + t183 * nu[3] * t68 * t71 + t183 * nu[4] * t69 * t70;
-        let t524 = t523;
-        let t525 = t524 + nu[1] * t185;
-        let t526 = t518 - t517 - t521 + t522 - nu[1] * t186;
-        let t527 = t524 + nu[1] * t188;
-        let t528 = t180 * nu[4] * t70 * t79;
-        let t529 = t13 * nu[5] * t71 * t80;
-        let t530 = t14 * nu[4] * t70 * t80;
-        let t531 = t14 * nu[5] * t71 * t79;
-        let t532 = t444 * nu[4] * t71;
-        let t533 = t529 - t528 + t530 + t531 - t532;
-        let t534 = nu[3] * t69 * t188 - nu[3] * t68 * t186 - t69 * t523
-            - t68 * (t518 - t517 - t521 + t522);
-        let t535 = t68 * t533 - nu[3] * t69 * t189 - nu[1] * t69 * t189;
-        let t536 = nu[3] * t68 * t189 + t69 * t533 + nu[1] * t68 * t189;
-        let t537 = t72 * nu[3] * t69 * t71;
-        let t538 = t73 * nu[4] * t68 * t70;
-        let t539 = t72 * nu[4] * t71;
-        let t540 = (t538 - t537);
-        let t541 = t518 - t517 - t521 + t522 - t540;
-        let t542 = t519 + t520 - t193 * nu[3] * t68 * t71 - t193 * nu[4] * t69 * t70;
-        let t543 = (nu[2] - t539);
-        let t544 = nu[2] - t528 + t529 + t530 + t531 - t532 - t543;
-        let t545 = nu[4] * t68 * t70 * t194 - nu[3] * t69 * t71 * t194 + t68 * t71 * t542
-            - nu[3] * t68 * t71 * t192 - nu[4] * t69 * t70 * t192 - t69 * t71 * t541;
-        let t546 = nu[3] * t68 * t71 * t196 + nu[4] * t69 * t70 * t196 + t69 * t71 * t544
-            + nu[4] * t71 * t194 - t70 * t542 - nu[1] * t198;
-        let t547 = t70 * t541 - nu[4] * t71 * t192 + nu[3] * t69 * t71 * t196
-            - nu[4] * t68 * t70 * t196 - t68 * t71 * t544 + nu[1] * t197;
-        let t548 = t12 * t526;
-        let t549 = t186 * t525;
-        let t550 = t185 * t526;
-        let t551 = t188 * t526;
-        let t552 = t69 * t189 * t526;
-        let t553 = t198 * t526;
-        let t554 = t186 * t527;
+        let t518 = t171 * nu[4] * t69.1 * t77.1;
+        let t519 = t13 * nu[5] * t69.0 * t77.0;
+        let t520 = t14 * nu[4] * t69.1 * t77.0;
+        let t521 = t14 * nu[5] * t69.0 * t77.1;
+        let t522 = t434 * nu[4] * t69.0;
+        let t523 = t519 - t518 + t520 + t521 - t522;
+        let t524 = nu[3] * t68.0 * t179 - nu[3] * t68.1 * t177 - t68.0 * t513
+            - t68.1 * (t508 - t507 - t511 + t512);
+        let t525 = t68.1 * t523 - nu[3] * t68.0 * t180 - nu[1] * t68.0 * t180;
+        let t526 = nu[3] * t68.1 * t180 + t68.0 * t523 + nu[1] * t68.1 * t180;
+        let t527 = t70 * nu[3] * t68.0 * t69.0;
+        let t528 = t71 * nu[4] * t68.1 * t69.1;
+        let t529 = t70 * nu[4] * t69.0;
+        let t530 = (t528 - t527);
+        let t531 = t508 - t507 - t511 + t512 - t530;
+        let t532 = t509 + t510 - t184 * nu[3] * t68.1 * t69.0
+            - t184 * nu[4] * t68.0 * t69.1;
+        let t533 = (nu[2] - t529);
+        let t534 = nu[2] - t518 + t519 + t520 + t521 - t522 - t533;
+        let t535 = nu[4] * t68.1 * t69.1 * t185 - nu[3] * t68.0 * t69.0 * t185
+            + t68.1 * t69.0 * t532 - nu[3] * t68.1 * t69.0 * t183
+            - nu[4] * t68.0 * t69.1 * t183 - t68.0 * t69.0 * t531;
+        let t536 = nu[3] * t68.1 * t69.0 * t187 + nu[4] * t68.0 * t69.1 * t187
+            + t68.0 * t69.0 * t534 + nu[4] * t69.0 * t185 - t69.1 * t532 - nu[1] * t189;
+        let t537 = t69.1 * t531 - nu[4] * t69.0 * t183 + nu[3] * t68.0 * t69.0 * t187
+            - nu[4] * t68.1 * t69.1 * t187 - t68.1 * t69.0 * t534 + nu[1] * t188;
+        let t538 = t12 * t516;
+        let t539 = t177 * t515;
+        let t540 = t176 * t516;
+        let t541 = t179 * t516;
+        let t542 = t68.0 * t180 * t516;
+        let t543 = t189 * t516;
+        let t544 = t177 * t517;
+        let t545 = t177 * t525;
+        let t546 = t177 * t536;
+        let t547 = nu[4] * t77.0 - nu[1] * t69.0 * t77.1 - nu[3] * t69.0 * t77.1;
+        let t548 = nu[1] * t69.0 * t77.0 + nu[3] * t69.0 * t77.0 + nu[4] * t77.1;
+        let t549 = nu[5] + nu[1] * t69.1 + nu[3] * t69.1;
+        let t550 = t16 * t548;
+        let t551 = t19 * t549;
+        let t552 = t17 * t547;
+        let t553 = t358 * t549;
+        let t554 = t17 * t548;
         (
             t518,
             t519,
@@ -11264,60 +11241,62 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t590,
         t591,
     ) = {
-        let t555 = t186 * t535;
-        let t556 = t186 * t546;
-        let t557 = nu[4] * t80 - nu[1] * t71 * t79 - nu[3] * t71 * t79;
-        let t558 = nu[1] * t71 * t80 + nu[3] * t71 * t80 + nu[4] * t79;
-        let t559 = nu[5] + nu[1] * t70 + nu[3] * t70;
-        let t560 = t16 * t558;
-        let t561 = t19 * t559;
-        let t562 = t17 * t557;
-        let t563 = t367 * t559;
-        let t564 = t17 * t558;
-        let t565 = t16 * t559;
-        let t566 = t446 * t557;
-        let t567 = t368 * t558;
-        let t568 = t19 * t557;
-        let t569 = nalgebra::convert::<f64, T>(0.0372_f64) * t559;
-        let t570 = t15 * t558;
-        let t571 = t367 * t557;
-        let t572 = t18 * t559;
-        let t573 = t446 * t558;
-        let t574 = t445 * t557;
-        let t575 = t447 * t558;
-        let t576 = t368 * t559;
-        let t577 = t20 * t557;
-        let t578 = t567 - t565 + t442 * (t563 - t564 - ((t567 - t565)));
-        let t579 = t442
-            * ((t562 + t569) - t562 - nalgebra::convert::<f64, T>(0.0256_f64) * t558
-                - nalgebra::convert::<f64, T>(0.0253_f64) * t559) - t562 - t569;
-        let t580 = t570 + t571
-            + t442
-                * (t446 * t559 - ((t18 * t558 - t16 * t557 - t561)) + t20 * t558
-                    - ((t570 + t571)));
-        let t581 = t572 + t573
-            + t442
-                * (t15 * t559 - ((t20 * t559 - t562 - t19 * t558)) + t368 * t557
-                    - ((t572 + t573)));
-        let t582 = t563 - t568 + t442 * (t566 - t565 - ((t563 - t568)));
-        let t583 = t442
-            * ((t560 + t574) - t560
-                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t557
-                - nalgebra::convert::<f64, T>(0.0228_f64) * t559) - t560 - t574;
-        let t584 = t442
-            * ((t561 + t575) - t561 - nalgebra::convert::<f64, T>(0.0096_f64) * t557
-                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t558) - t561
-            - t575;
-        let t585 = t576 + t577
-            + t442
-                * (t367 * t558 - ((t15 * t557 - t560 - t17 * t559)) + t18 * t557
-                    - ((t576 + t577)));
-        let t586 = t442 * (t567 - t568 - ((t566 - t564)));
-        let t587 = nu[5] * t71 * t80 - nu[4] * t70 * t79;
-        let t588 = nu[4] * t70 * t80 + nu[5] * t71 * t79;
-        let t589 = t17 * t587;
-        let t590 = t19 * t588;
-        let t591 = t447 * nu[4] * t71;
+        let t555 = t16 * t549;
+        let t556 = t436 * t547;
+        let t557 = t359 * t548;
+        let t558 = t19 * t547;
+        let t559 = nalgebra::convert::<f64, T>(0.0372_f64) * t549;
+        let t560 = t15 * t548;
+        let t561 = t358 * t547;
+        let t562 = t18 * t549;
+        let t563 = t436 * t548;
+        let t564 = t435 * t547;
+        let t565 = t437 * t548;
+        let t566 = t359 * t549;
+        let t567 = t20 * t547;
+        let t568 = t557 - t555 + t432 * (t553 - t554 - ((t557 - t555)));
+        let t569 = t432
+            * ((t552 + t559) - t552 - nalgebra::convert::<f64, T>(0.0256_f64) * t548
+                - nalgebra::convert::<f64, T>(0.0253_f64) * t549) - t552 - t559;
+        let t570 = t560 + t561
+            + t432
+                * (t436 * t549 - ((t18 * t548 - t16 * t547 - t551)) + t20 * t548
+                    - ((t560 + t561)));
+        let t571 = t562 + t563
+            + t432
+                * (t15 * t549 - ((t20 * t549 - t552 - t19 * t548)) + t359 * t547
+                    - ((t562 + t563)));
+        let t572 = t553 - t558 + t432 * (t556 - t555 - ((t553 - t558)));
+        let t573 = t432
+            * ((t550 + t564) - t550
+                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t547
+                - nalgebra::convert::<f64, T>(0.0228_f64) * t549) - t550 - t564;
+        let t574 = t432
+            * ((t551 + t565) - t551 - nalgebra::convert::<f64, T>(0.0096_f64) * t547
+                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t548) - t551
+            - t565;
+        let t575 = t566 + t567
+            + t432
+                * (t358 * t548 - ((t15 * t547 - t550 - t17 * t549)) + t18 * t547
+                    - ((t566 + t567)));
+        let t576 = t432 * (t557 - t558 - ((t556 - t554)));
+        let t577 = nu[5] * t69.0 * t77.0 - nu[4] * t69.1 * t77.1;
+        let t578 = nu[4] * t69.1 * t77.0 + nu[5] * t69.0 * t77.1;
+        let t579 = t17 * t577;
+        let t580 = t19 * t578;
+        let t581 = t437 * nu[4] * t69.0;
+        let t582 = t69.0 * t77.1 * t574;
+        let t583 = t69.0 * t77.0 * t575;
+        let t584 = t69.1 * (t556 - t554 + t576);
+        let t585 = t15 * t577 - t16 * t578 + t359 * nu[4] * t69.0 - t69.0 * t77.1 * t568
+            + t69.0 * t77.0 * t569 + t69.1 * t570;
+        let t586 = t18 * t578 - t16 * t577 + t436 * nu[4] * t69.0 - t69.0 * t77.1 * t571
+            + t69.0 * t77.0 * t572 + t69.1 * t573;
+        let t587 = t69.0 * t77.1 * t585;
+        let t588 = t69.0 * t77.0 * t586;
+        let t589 = t69.1 * (t583 - t579 - t580 - t581 - t582 + t584);
+        let t590 = t77.0 * t585;
+        let t591 = t77.1 * t586;
         (
             t555,
             t556,
@@ -11397,49 +11376,53 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t627,
         t628,
     ) = {
-        let t592 = t71 * t79 * t584;
-        let t593 = t71 * t80 * t585;
-        let t594 = t70 * (t566 - t564 + t586);
-        let t595 = t15 * t587 - t16 * t588 + t368 * nu[4] * t71 - t71 * t79 * t578
-            + t71 * t80 * t579 + t70 * t580;
-        let t596 = t18 * t588 - t16 * t587 + t446 * nu[4] * t71 - t71 * t79 * t581
-            + t71 * t80 * t582 + t70 * t583;
-        let t597 = t71 * t79 * t595;
-        let t598 = t71 * t80 * t596;
-        let t599 = t70 * (t593 - t589 - t590 - t591 - t592 + t594);
-        let t600 = t80 * t595;
-        let t601 = t79 * t596;
-        let t602 = t17 * nu[5] * t79;
-        let t603 = t446 * nu[5] * t80;
-        let t604 = t80 * t584;
-        let t605 = t79 * t585;
-        let t606 = t15 * nu[5] * t79 + t367 * nu[5] * t80 + t80 * t578 + t79 * t579;
-        let t607 = t80 * t581 - t16 * nu[5] * t79 - t445 * nu[5] * t80 + t79 * t582;
-        let t608 = t71 * t79 * t606;
-        let t609 = t71 * t80 * t607;
-        let t610 = t70 * (t603 - t602 + t604 + t605);
-        let t611 = t71 * t79 * t580;
-        let t612 = t71 * t80 * t583;
-        let t613 = t73 * nu[3] * t68 * t71;
-        let t614 = t73 * nu[4] * t69 * t70;
-        let t615 = t85 * t513;
-        let t616 = t85 * t515;
-        let t617 = nu[4] * t68 * t70 * t94 - t93 * t513 - nu[6] * t81 * t94
-            - nu[3] * t69 * t71 * t94 + nu[6] * t68 * t71 * t93;
-        let t618 = t94 * t513 - nu[6] * t81 * t93 - nu[3] * t69 * t71 * t93
-            + nu[4] * t68 * t70 * t93 - nu[6] * t68 * t71 * t94;
-        let t619 = t93 * t515 - nu[6] * t83 * t94 + nu[3] * t68 * t71 * t94
-            + nu[4] * t69 * t70 * t94 + nu[6] * t69 * t71 * t93;
-        let t620 = nu[3] * t68 * t71 * t93 - t94 * t515 - nu[6] * t83 * t93
-            + nu[4] * t69 * t70 * t93 - nu[6] * t69 * t71 * t94;
-        let t621 = t22 * t617;
-        let t622 = t23 * t618;
-        let t623 = t202 * t514;
-        let t624 = t22 * t619;
-        let t625 = t23 * t620;
-        let t626 = t202 * t516;
-        let t627 = t613 + t614 + t616 - t624 + t625 - t626;
-        let t628 = t627;
+        let t592 = t17 * nu[5] * t77.1;
+        let t593 = t436 * nu[5] * t77.0;
+        let t594 = t77.0 * t574;
+        let t595 = t77.1 * t575;
+        let t596 = t15 * nu[5] * t77.1 + t358 * nu[5] * t77.0 + t77.0 * t568
+            + t77.1 * t569;
+        let t597 = t77.0 * t571 - t16 * nu[5] * t77.1 - t435 * nu[5] * t77.0
+            + t77.1 * t572;
+        let t598 = t69.0 * t77.1 * t596;
+        let t599 = t69.0 * t77.0 * t597;
+        let t600 = t69.1 * (t593 - t592 + t594 + t595);
+        let t601 = t69.0 * t77.1 * t570;
+        let t602 = t69.0 * t77.0 * t573;
+        let t603 = t71 * nu[3] * t68.1 * t69.0;
+        let t604 = t71 * nu[4] * t68.0 * t69.1;
+        let t605 = t82 * t503;
+        let t606 = t82 * t505;
+        let t607 = nu[4] * t68.1 * t69.1 * t90.0 - t90.1 * t503 - nu[6] * t78 * t90.0
+            - nu[3] * t68.0 * t69.0 * t90.0 + nu[6] * t68.1 * t69.0 * t90.1;
+        let t608 = t90.0 * t503 - nu[6] * t78 * t90.1 - nu[3] * t68.0 * t69.0 * t90.1
+            + nu[4] * t68.1 * t69.1 * t90.1 - nu[6] * t68.1 * t69.0 * t90.0;
+        let t609 = t90.1 * t505 - nu[6] * t80 * t90.0 + nu[3] * t68.1 * t69.0 * t90.0
+            + nu[4] * t68.0 * t69.1 * t90.0 + nu[6] * t68.0 * t69.0 * t90.1;
+        let t610 = nu[3] * t68.1 * t69.0 * t90.1 - t90.0 * t505 - nu[6] * t80 * t90.1
+            + nu[4] * t68.0 * t69.1 * t90.1 - nu[6] * t68.0 * t69.0 * t90.0;
+        let t611 = t22 * t607;
+        let t612 = t23 * t608;
+        let t613 = t193 * t504;
+        let t614 = t22 * t609;
+        let t615 = t23 * t610;
+        let t616 = t193 * t506;
+        let t617 = t603 + t604 + t606 - t614 + t615 - t616;
+        let t618 = t617;
+        let t619 = t618 + nu[1] * t201;
+        let t620 = t528 - t527 - t605 - t611 + t612 - t613 - nu[1] * t202;
+        let t621 = t618 + nu[1] * t203;
+        let t622 = t85 * nu[4] * t69.1 * t77.1;
+        let t623 = t82 * nu[5] * t69.0 * t77.0;
+        let t624 = nu[5] * t69.0 * t77.0 * t90.1 - nu[4] * t69.1 * t77.1 * t90.1
+            + nu[6] * t69.0 * t77.1 * t90.0 - nu[4] * t69.0 * t90.0
+            + nu[6] * t69.1 * t90.1;
+        let t625 = nu[4] * t69.1 * t77.1 * t90.0 - nu[5] * t69.0 * t77.0 * t90.0
+            + nu[6] * t69.0 * t77.1 * t90.1 - nu[4] * t69.0 * t90.1
+            - nu[6] * t69.1 * t90.0;
+        let t626 = t22 * t624;
+        let t627 = t23 * t625;
+        let t628 = t193 * nu[4] * t69.1 * t77.0;
         (
             t592,
             t593,
@@ -11519,51 +11502,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t664,
         t665,
     ) = {
-        let t629 = t628 + nu[1] * t210;
-        let t630 = t538 - t537 - t615 - t621 + t622 - t623 - nu[1] * t211;
-        let t631 = t628 + nu[1] * t212;
-        let t632 = t88 * nu[4] * t70 * t79;
-        let t633 = t85 * nu[5] * t71 * t80;
-        let t634 = nu[5] * t71 * t80 * t93 - nu[4] * t70 * t79 * t93
-            + nu[6] * t71 * t79 * t94 - nu[4] * t71 * t94 + nu[6] * t70 * t93;
-        let t635 = nu[4] * t70 * t79 * t94 - nu[5] * t71 * t80 * t94
-            + nu[6] * t71 * t79 * t93 - nu[4] * t71 * t93 - nu[6] * t70 * t94;
-        let t636 = t22 * t634;
-        let t637 = t23 * t635;
-        let t638 = t202 * nu[4] * t70 * t80;
-        let t639 = t202 * nu[5] * t71 * t79;
-        let t640 = t633 - t539 - t632 - t636 + t637 - t638 - t639;
-        let t641 = nu[3] * t69 * t212 - nu[3] * t68 * t211 - t69 * t627
-            - t68 * (t538 - t537 - t615 - t621 + t622 - t623);
-        let t642 = t68 * t640 - nu[3] * t69 * t213 - nu[1] * t69 * t213;
-        let t643 = nu[3] * t68 * t213 + t69 * t640 + nu[1] * t68 * t213;
-        let t644 = t538 - t537 - t540 - t615 - t621 + t622 - t623;
-        let t645 = t616 - t624 + t625 - t626;
-        let t646 = nu[2] - t539 - t543 - t632 + t633 - t636 + t637 - t638 - t639;
-        let t647 = nu[4] * t68 * t70 * t216 - nu[3] * t69 * t71 * t216 + t68 * t71 * t645
-            - nu[3] * t68 * t71 * t215 - nu[4] * t69 * t70 * t215 - t69 * t71 * t644;
-        let t648 = nu[3] * t68 * t71 * t217 + nu[4] * t69 * t70 * t217 + t69 * t71 * t646
-            + nu[4] * t71 * t216 - t70 * t645 - nu[1] * t219;
-        let t649 = t70 * t644 - nu[4] * t71 * t215 + nu[3] * t69 * t71 * t217
-            - nu[4] * t68 * t70 * t217 - t68 * t71 * t646 + nu[1] * t218;
-        let t650 = (t538 - t537 - t615);
-        let t651 = t538 - t537 - t615 - t621 + t622 - t623 - t650;
-        let t652 = (t613 + t614 + t616);
-        let t653 = t613 + t614 + t616 - t624 + t625 - t626 - t652;
-        let t654 = (nu[2] - t539 - t632 + t633);
-        let t655 = nu[2] - t539 - t632 + t633 - t636 + t637 - t638 - t639 - t654;
-        let t656 = t82 * t653 - t224 * t514 + t222 * t516 + t84 * t651;
-        let t657 = nu[4] * t70 * t80 * t224 - t226 * t516 - t84 * t655
-            + nu[5] * t71 * t79 * t224 + t71 * t80 * t653 + nu[1] * t228;
-        let t658 = t226 * t514 - nu[4] * t70 * t80 * t222 - nu[5] * t71 * t79 * t222
-            - t71 * t80 * t651 - t82 * t655 + nu[1] * t227;
-        let t659 = t21 * t630;
-        let t660 = t211 * t629;
-        let t661 = t210 * t630;
-        let t662 = t212 * t630;
-        let t663 = t69 * t213 * t630;
-        let t664 = t219 * t630;
-        let t665 = t228 * t630;
+        let t629 = t193 * nu[5] * t69.0 * t77.1;
+        let t630 = t623 - t529 - t622 - t626 + t627 - t628 - t629;
+        let t631 = nu[3] * t68.0 * t203 - nu[3] * t68.1 * t202 - t68.0 * t617
+            - t68.1 * (t528 - t527 - t605 - t611 + t612 - t613);
+        let t632 = t68.1 * t630 - nu[3] * t68.0 * t204 - nu[1] * t68.0 * t204;
+        let t633 = nu[3] * t68.1 * t204 + t68.0 * t630 + nu[1] * t68.1 * t204;
+        let t634 = t528 - t527 - t530 - t605 - t611 + t612 - t613;
+        let t635 = t606 - t614 + t615 - t616;
+        let t636 = nu[2] - t529 - t533 - t622 + t623 - t626 + t627 - t628 - t629;
+        let t637 = nu[4] * t68.1 * t69.1 * t207 - nu[3] * t68.0 * t69.0 * t207
+            + t68.1 * t69.0 * t635 - nu[3] * t68.1 * t69.0 * t206
+            - nu[4] * t68.0 * t69.1 * t206 - t68.0 * t69.0 * t634;
+        let t638 = nu[3] * t68.1 * t69.0 * t208 + nu[4] * t68.0 * t69.1 * t208
+            + t68.0 * t69.0 * t636 + nu[4] * t69.0 * t207 - t69.1 * t635 - nu[1] * t210;
+        let t639 = t69.1 * t634 - nu[4] * t69.0 * t206 + nu[3] * t68.0 * t69.0 * t208
+            - nu[4] * t68.1 * t69.1 * t208 - t68.1 * t69.0 * t636 + nu[1] * t209;
+        let t640 = (t528 - t527 - t605);
+        let t641 = t528 - t527 - t605 - t611 + t612 - t613 - t640;
+        let t642 = (t603 + t604 + t606);
+        let t643 = t603 + t604 + t606 - t614 + t615 - t616 - t642;
+        let t644 = (nu[2] - t529 - t622 + t623);
+        let t645 = nu[2] - t529 - t622 + t623 - t626 + t627 - t628 - t629 - t644;
+        let t646 = t79 * t643 - t215 * t504 + t213 * t506 + t81 * t641;
+        let t647 = nu[4] * t69.1 * t77.0 * t215 - t217 * t506 - t81 * t645
+            + nu[5] * t69.0 * t77.1 * t215 + t69.0 * t77.0 * t643 + nu[1] * t219;
+        let t648 = t217 * t504 - nu[4] * t69.1 * t77.0 * t213
+            - nu[5] * t69.0 * t77.1 * t213 - t69.0 * t77.0 * t641 - t79 * t645
+            + nu[1] * t218;
+        let t649 = t21 * t620;
+        let t650 = t202 * t619;
+        let t651 = t201 * t620;
+        let t652 = t203 * t620;
+        let t653 = t68.0 * t204 * t620;
+        let t654 = t210 * t620;
+        let t655 = t219 * t620;
+        let t656 = t202 * t621;
+        let t657 = t202 * t632;
+        let t658 = t202 * t638;
+        let t659 = t202 * t647;
+        let t660 = nu[1] * t96;
+        let t661 = nu[3] * t96;
+        let t662 = nu[4] * t77.0 * t90.0;
+        let t663 = nu[1] * t95 + nu[3] * t95 + nu[4] * t77.0 * t90.1 + nu[5] * t90.0;
+        let t664 = nu[5] * t90.1;
+        let t665 = t660 + t661 - t662 + t664;
         (
             t629,
             t630,
@@ -11643,62 +11626,63 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t701,
         t702,
     ) = {
-        let t666 = t211 * t631;
-        let t667 = t211 * t642;
-        let t668 = t211 * t648;
-        let t669 = t211 * t657;
-        let t670 = nu[1] * t100;
-        let t671 = nu[3] * t100;
-        let t672 = nu[4] * t80 * t94;
-        let t673 = nu[1] * t99 + nu[3] * t99 + nu[4] * t80 * t93 + nu[5] * t94;
-        let t674 = nu[5] * t93;
-        let t675 = t670 + t671 - t672 + t674;
-        let t676 = nu[6] - nu[1] * t71 * t80 - nu[3] * t71 * t80 - nu[4] * t79;
-        let t677 = t0 * t675;
-        let t678 = t26 * t676;
-        let t679 = t24 * t673;
-        let t680 = t372 * t676;
-        let t681 = t24 * t675;
-        let t682 = t0 * t676;
-        let t683 = t371 * t673;
-        let t684 = t370 * t675;
-        let t685 = t26 * t673;
-        let t686 = t399 * t676;
-        let t687 = t11 * t675;
-        let t688 = t372 * t673;
-        let t689 = t25 * t676;
-        let t690 = t371 * t675;
-        let t691 = t373 * t673;
-        let t692 = nalgebra::convert::<f64, T>(0.0283_f64) * t675;
-        let t693 = t370 * t676;
-        let t694 = t27 * t673;
-        let t695 = t682 + t684 - t442 * (t680 + t681 + (t682 + t684));
-        let t696 = t442
-            * ((t679 + t686) - t679 + nalgebra::convert::<f64, T>(0.0172_f64) * t675
-                + t36 * t676) - t679 - t686;
-        let t697 = t687 - t688
-            + t442
-                * (t27 * t675 - ((t0 * t673 + t25 * t675 + t678)) - t371 * t676
-                    - ((t687 - t688)));
-        let t698 = t689 - t690
-            + t442
-                * (t11 * t676 - ((t26 * t675 - t679 + t27 * t676)) + t370 * t673
-                    - ((t689 - t690)));
-        let t699 = t685 - t680 + t442 * (t682 - t683 - ((t685 - t680)));
-        let t700 = t677 - t691
-            + t442
-                * (t677 - ((t677 - t691))
-                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t673
-                    - nalgebra::convert::<f64, T>(0.0026_f64) * t676);
-        let t701 = t678 - t692
-            + t442
-                * (t678 - ((t678 - t692))
-                    + nalgebra::convert::<f64, T>(0.0156_f64) * t673
-                    - nalgebra::convert::<f64, T>(0.0063_f64) * t675);
-        let t702 = t693 + t694
-            + t442
-                * (t25 * t673 - ((t11 * t673 + t677 - t24 * t676)) - t372 * t675
-                    - ((t693 + t694)));
+        let t666 = nu[6] - nu[1] * t69.0 * t77.0 - nu[3] * t69.0 * t77.0 - nu[4] * t77.1;
+        let t667 = t0 * t665;
+        let t668 = t26 * t666;
+        let t669 = t24 * t663;
+        let t670 = t363 * t666;
+        let t671 = t24 * t665;
+        let t672 = t0 * t666;
+        let t673 = t362 * t663;
+        let t674 = t361 * t665;
+        let t675 = t26 * t663;
+        let t676 = t389 * t666;
+        let t677 = t11 * t665;
+        let t678 = t363 * t663;
+        let t679 = t25 * t666;
+        let t680 = t362 * t665;
+        let t681 = t364 * t663;
+        let t682 = nalgebra::convert::<f64, T>(0.0283_f64) * t665;
+        let t683 = t361 * t666;
+        let t684 = t27 * t663;
+        let t685 = t672 + t674 - t432 * (t670 + t671 + (t672 + t674));
+        let t686 = t432
+            * ((t669 + t676) - t669 + nalgebra::convert::<f64, T>(0.0172_f64) * t665
+                + t36 * t666) - t669 - t676;
+        let t687 = t677 - t678
+            + t432
+                * (t27 * t665 - ((t0 * t663 + t25 * t665 + t668)) - t362 * t666
+                    - ((t677 - t678)));
+        let t688 = t679 - t680
+            + t432
+                * (t11 * t666 - ((t26 * t665 - t669 + t27 * t666)) + t361 * t663
+                    - ((t679 - t680)));
+        let t689 = t675 - t670 + t432 * (t672 - t673 - ((t675 - t670)));
+        let t690 = t667 - t681
+            + t432
+                * (t667 - ((t667 - t681))
+                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t663
+                    - nalgebra::convert::<f64, T>(0.0026_f64) * t666);
+        let t691 = t668 - t682
+            + t432
+                * (t668 - ((t668 - t682))
+                    + nalgebra::convert::<f64, T>(0.0156_f64) * t663
+                    - nalgebra::convert::<f64, T>(0.0063_f64) * t665);
+        let t692 = t683 + t684
+            + t432
+                * (t25 * t663 - ((t11 * t663 + t667 - t24 * t666)) - t363 * t665
+                    - ((t683 + t684)));
+        let t693 = t432 * (t674 + t675 + (t671 + t673));
+        let t694 = t693 - t671 - t673;
+        let t695 = nu[4] * t69.1 * t77.0 + nu[5] * t69.0 * t77.1;
+        let t696 = t24 * t624;
+        let t697 = t26 * t625;
+        let t698 = t27 * t695;
+        let t699 = t95 * t691;
+        let t700 = t96 * t692;
+        let t701 = t69.0 * t77.0 * t694;
+        let t702 = t11 * t624 + t0 * t625 + t24 * t695 + t95 * t685 + t96 * t686
+            - t69.0 * t77.0 * t687;
         (
             t666,
             t667,
@@ -11778,47 +11762,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t738,
         t739,
     ) = {
-        let t703 = t442 * (t684 + t685 + (t681 + t683));
-        let t704 = t703 - t681 - t683;
-        let t705 = nu[4] * t70 * t80 + nu[5] * t71 * t79;
-        let t706 = t24 * t634;
-        let t707 = t26 * t635;
-        let t708 = t27 * t705;
-        let t709 = t99 * t701;
-        let t710 = t100 * t702;
-        let t711 = t71 * t80 * t704;
-        let t712 = t11 * t634 + t0 * t635 + t24 * t705 + t99 * t695 + t100 * t696
-            - t71 * t80 * t697;
-        let t713 = t0 * t634 + t25 * t635 - t26 * t705 + t99 * t698 + t100 * t699
-            - t71 * t80 * t700;
-        let t714 = t707 - t706 - t708 + t709 + t710 - t711;
-        let t715 = t99 * t712;
-        let t716 = t100 * t713;
-        let t717 = t71 * t80 * t714;
-        let t718 = t80 * t93 * t712;
-        let t719 = t80 * t94 * t713;
-        let t720 = t79 * t714;
-        let t721 = t94 * t712;
-        let t722 = t93 * t713;
-        let t723 = nu[5] * t79 * t93 - nu[6] * t80 * t94;
-        let t724 = nu[5] * t79 * t94 + nu[6] * t80 * t93;
-        let t725 = t24 * t723;
-        let t726 = t26 * t724;
-        let t727 = t27 * nu[5] * t80;
-        let t728 = t80 * t93 * t701;
-        let t729 = t80 * t94 * t702;
-        let t730 = t79 * t704;
-        let t731 = t11 * t723 - t0 * t724 - t24 * nu[5] * t80 + t80 * t93 * t695
-            - t80 * t94 * t696 - t79 * t697;
-        let t732 = t0 * t723 - t25 * t724 + t26 * nu[5] * t80 + t80 * t93 * t698
-            - t80 * t94 * t699 - t79 * t700;
-        let t733 = t727 - t725 - t726 + t728 - t729 - t730;
-        let t734 = t99 * t731;
-        let t735 = t100 * t732;
-        let t736 = t71 * t80 * t733;
-        let t737 = t24 * nu[6] * t93;
-        let t738 = t371 * nu[6] * t94;
-        let t739 = t94 * t701;
+        let t703 = t0 * t624 + t25 * t625 - t26 * t695 + t95 * t688 + t96 * t689
+            - t69.0 * t77.0 * t690;
+        let t704 = t697 - t696 - t698 + t699 + t700 - t701;
+        let t705 = t95 * t702;
+        let t706 = t96 * t703;
+        let t707 = t69.0 * t77.0 * t704;
+        let t708 = t77.0 * t90.1 * t702;
+        let t709 = t77.0 * t90.0 * t703;
+        let t710 = t77.1 * t704;
+        let t711 = t90.0 * t702;
+        let t712 = t90.1 * t703;
+        let t713 = nu[5] * t77.1 * t90.1 - nu[6] * t77.0 * t90.0;
+        let t714 = nu[5] * t77.1 * t90.0 + nu[6] * t77.0 * t90.1;
+        let t715 = t24 * t713;
+        let t716 = t26 * t714;
+        let t717 = t27 * nu[5] * t77.0;
+        let t718 = t77.0 * t90.1 * t691;
+        let t719 = t77.0 * t90.0 * t692;
+        let t720 = t77.1 * t694;
+        let t721 = t11 * t713 - t0 * t714 - t24 * nu[5] * t77.0 + t77.0 * t90.1 * t685
+            - t77.0 * t90.0 * t686 - t77.1 * t687;
+        let t722 = t0 * t713 - t25 * t714 + t26 * nu[5] * t77.0 + t77.0 * t90.1 * t688
+            - t77.0 * t90.0 * t689 - t77.1 * t690;
+        let t723 = t717 - t715 - t716 + t718 - t719 - t720;
+        let t724 = t95 * t721;
+        let t725 = t96 * t722;
+        let t726 = t69.0 * t77.0 * t723;
+        let t727 = t24 * nu[6] * t90.1;
+        let t728 = t362 * nu[6] * t90.0;
+        let t729 = t90.0 * t691;
+        let t730 = t90.1 * t692;
+        let t731 = t11 * nu[6] * t90.1 - t363 * nu[6] * t90.0 + t90.0 * t685
+            + t90.1 * t686;
+        let t732 = t0 * nu[6] * t90.1 - t364 * nu[6] * t90.0 + t90.0 * t688
+            + t90.1 * t689;
+        let t733 = t729 - t727 - t728 + t730;
+        let t734 = t95 * t731;
+        let t735 = t96 * t732;
+        let t736 = t69.0 * t77.0 * t733;
+        let t737 = t95 * t687;
+        let t738 = t96 * t690;
+        let t739 = t85 * t607;
         (
             t703,
             t704,
@@ -11898,46 +11883,55 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t775,
         t776,
     ) = {
-        let t740 = t93 * t702;
-        let t741 = t11 * nu[6] * t93 - t372 * nu[6] * t94 + t94 * t695 + t93 * t696;
-        let t742 = t0 * nu[6] * t93 - t373 * nu[6] * t94 + t94 * t698 + t93 * t699;
-        let t743 = t739 - t737 - t738 + t740;
-        let t744 = t99 * t741;
-        let t745 = t100 * t742;
-        let t746 = t71 * t80 * t743;
-        let t747 = t99 * t697;
-        let t748 = t100 * t700;
-        let t749 = t88 * t617;
-        let t750 = t88 * t619;
-        let t751 = t111 * t617 - nu[7] * t95 * t112 + t112 * t514 - nu[7] * t82 * t111;
-        let t752 = t111 * t514 - t112 * t617 - nu[7] * t95 * t111 + nu[7] * t82 * t112;
-        let t753 = t111 * t619 - nu[7] * t97 * t112 + t112 * t516 + nu[7] * t84 * t111;
-        let t754 = t111 * t516 - t112 * t619 - nu[7] * t97 * t111 - nu[7] * t84 * t112;
-        let t755 = t29 * t751;
-        let t756 = t30 * t752;
-        let t757 = t29 * t753;
-        let t758 = t30 * t754;
-        let t759 = t236 * t618;
-        let t760 = t236 * t620;
-        let t761 = t613 + t614 + t616 - t750 - t757 + t758 + t760;
-        let t762 = t761;
-        let t763 = t762 + nu[1] * t238;
-        let t764 = t538 - t537 - t615 - t749 - t755 + t756 + t759 - nu[1] * t240;
-        let t765 = t762 + nu[1] * t242;
-        let t766 = t88 * t634;
-        let t767 = t111 * t634 - nu[7] * t99 * t112 + nu[4] * t70 * t80 * t112
-            + nu[5] * t71 * t79 * t112 + nu[7] * t71 * t80 * t111;
-        let t768 = nu[4] * t70 * t80 * t111 - t112 * t634 - nu[7] * t99 * t111
-            + nu[5] * t71 * t79 * t111 - nu[7] * t71 * t80 * t112;
-        let t769 = t29 * t767;
-        let t770 = t30 * t768;
-        let t771 = t236 * t635;
-        let t772 = t633 - t539 - t632 - t766 - t769 + t770 + t771;
-        let t773 = nu[3] * t69 * t242 - nu[3] * t68 * t240 - t69 * t761
-            - t68 * (t538 - t537 - t615 - t749 - t755 + t756 + t759);
-        let t774 = t68 * t772 - nu[3] * t69 * t243 - nu[1] * t69 * t243;
-        let t775 = nu[3] * t68 * t243 + t69 * t772 + nu[1] * t68 * t243;
-        let t776 = t538 - t537 - t540 - t615 - t749 - t755 + t756 + t759;
+        let t740 = t85 * t609;
+        let t741 = t107.1 * t607 - nu[7] * t91 * t107.0 + t107.0 * t504
+            - nu[7] * t79 * t107.1;
+        let t742 = t107.1 * t504 - t107.0 * t607 - nu[7] * t91 * t107.1
+            + nu[7] * t79 * t107.0;
+        let t743 = t107.1 * t609 - nu[7] * t93 * t107.0 + t107.0 * t506
+            + nu[7] * t81 * t107.1;
+        let t744 = t107.1 * t506 - t107.0 * t609 - nu[7] * t93 * t107.1
+            - nu[7] * t81 * t107.0;
+        let t745 = t29 * t741;
+        let t746 = t30 * t742;
+        let t747 = t29 * t743;
+        let t748 = t30 * t744;
+        let t749 = t227 * t608;
+        let t750 = t227 * t610;
+        let t751 = t603 + t604 + t606 - t740 - t747 + t748 + t750;
+        let t752 = t751;
+        let t753 = t752 + nu[1] * t229;
+        let t754 = t528 - t527 - t605 - t739 - t745 + t746 + t749 - nu[1] * t231;
+        let t755 = t752 + nu[1] * t233;
+        let t756 = t85 * t624;
+        let t757 = t107.1 * t624 - nu[7] * t95 * t107.0 + nu[4] * t69.1 * t77.0 * t107.0
+            + nu[5] * t69.0 * t77.1 * t107.0 + nu[7] * t69.0 * t77.0 * t107.1;
+        let t758 = nu[4] * t69.1 * t77.0 * t107.1 - t107.0 * t624 - nu[7] * t95 * t107.1
+            + nu[5] * t69.0 * t77.1 * t107.1 - nu[7] * t69.0 * t77.0 * t107.0;
+        let t759 = t29 * t757;
+        let t760 = t30 * t758;
+        let t761 = t227 * t625;
+        let t762 = t623 - t529 - t622 - t756 - t759 + t760 + t761;
+        let t763 = nu[3] * t68.0 * t233 - nu[3] * t68.1 * t231 - t68.0 * t751
+            - t68.1 * (t528 - t527 - t605 - t739 - t745 + t746 + t749);
+        let t764 = t68.1 * t762 - nu[3] * t68.0 * t234 - nu[1] * t68.0 * t234;
+        let t765 = nu[3] * t68.1 * t234 + t68.0 * t762 + nu[1] * t68.1 * t234;
+        let t766 = t528 - t527 - t530 - t605 - t739 - t745 + t746 + t749;
+        let t767 = t606 - t740 - t747 + t748 + t750;
+        let t768 = nu[2] - t529 - t533 - t622 + t623 - t756 - t759 + t760 + t761;
+        let t769 = nu[4] * t68.1 * t69.1 * t237 - nu[3] * t68.0 * t69.0 * t237
+            + t68.1 * t69.0 * t767 - nu[3] * t68.1 * t69.0 * t236
+            - nu[4] * t68.0 * t69.1 * t236 - t68.0 * t69.0 * t766;
+        let t770 = nu[3] * t68.1 * t69.0 * t238 + nu[4] * t68.0 * t69.1 * t238
+            + t68.0 * t69.0 * t768 + nu[4] * t69.0 * t237 - t69.1 * t767 - nu[1] * t240;
+        let t771 = t69.1 * t766 - nu[4] * t69.0 * t236 + nu[3] * t68.0 * t69.0 * t238
+            - nu[4] * t68.1 * t69.1 * t238 - t68.1 * t69.0 * t768 + nu[1] * t239;
+        let t772 = t528 - t527 - t605 - t640 - t739 - t745 + t746 + t749;
+        let t773 = t603 + t604 + t606 - t642 - t740 - t747 + t748 + t750;
+        let t774 = nu[2] - t529 - t622 + t623 - t644 - t756 - t759 + t760 + t761;
+        let t775 = t79 * t773 - t243 * t504 + t242 * t506 + t81 * t772;
+        let t776 = nu[4] * t69.1 * t77.0 * t243 - t244 * t506 - t81 * t774
+            + nu[5] * t69.0 * t77.1 * t243 + t69.0 * t77.0 * t773 + nu[1] * t246;
         (
             t740,
             t741,
@@ -12017,49 +12011,47 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t812,
         t813,
     ) = {
-        let t777 = t616 - t750 - t757 + t758 + t760;
-        let t778 = nu[2] - t539 - t543 - t632 + t633 - t766 - t769 + t770 + t771;
-        let t779 = nu[4] * t68 * t70 * t246 - nu[3] * t69 * t71 * t246 + t68 * t71 * t777
-            - nu[3] * t68 * t71 * t245 - nu[4] * t69 * t70 * t245 - t69 * t71 * t776;
-        let t780 = nu[3] * t68 * t71 * t247 + nu[4] * t69 * t70 * t247 + t69 * t71 * t778
-            + nu[4] * t71 * t246 - t70 * t777 - nu[1] * t249;
-        let t781 = t70 * t776 - nu[4] * t71 * t245 + nu[3] * t69 * t71 * t247
-            - nu[4] * t68 * t70 * t247 - t68 * t71 * t778 + nu[1] * t248;
-        let t782 = t538 - t537 - t615 - t650 - t749 - t755 + t756 + t759;
-        let t783 = t613 + t614 + t616 - t652 - t750 - t757 + t758 + t760;
-        let t784 = nu[2] - t539 - t632 + t633 - t654 - t766 - t769 + t770 + t771;
-        let t785 = t82 * t783 - t252 * t514 + t251 * t516 + t84 * t782;
-        let t786 = nu[4] * t70 * t80 * t252 - t253 * t516 - t84 * t784
-            + nu[5] * t71 * t79 * t252 + t71 * t80 * t783 + nu[1] * t255;
-        let t787 = t253 * t514 - nu[4] * t70 * t80 * t251 - nu[5] * t71 * t79 * t251
-            - t71 * t80 * t782 - t82 * t784 + nu[1] * t254;
-        let t788 = t101 * t618;
-        let t789 = t101 * t620;
-        let t790 = t101 * t635;
-        let t791 = (t538 - t537 - t615 - t749 + t788);
-        let t792 = t538 - t537 - t615 - t749 - t755 + t756 + t759 - t791;
-        let t793 = (t613 + t614 + t616 - t750 + t789);
-        let t794 = t613 + t614 + t616 - t750 - t757 + t758 + t760 - t793;
-        let t795 = (nu[2] - t539 - t632 + t633 - t766 + t790);
-        let t796 = nu[2] - t539 - t632 + t633 - t766 - t769 + t770 + t771 - t795;
-        let t797 = t260 * t618 + t96 * t794 - t258 * t620 - t98 * t792;
-        let t798 = t262 * t620 + t98 * t796 - t260 * t635 - t100 * t794 - nu[1] * t264;
-        let t799 = t258 * t635 + t100 * t792 - t262 * t618 - t96 * t796 + nu[1] * t263;
-        let t800 = t28 * t764;
-        let t801 = t240 * t763;
-        let t802 = t238 * t764;
-        let t803 = t242 * t764;
-        let t804 = t69 * t243 * t764;
-        let t805 = t249 * t764;
-        let t806 = t255 * t764;
-        let t807 = t264 * t764;
-        let t808 = t240 * t765;
-        let t809 = t240 * t774;
-        let t810 = t240 * t780;
-        let t811 = t240 * t786;
-        let t812 = t240 * t798;
-        let t813 = nu[1] * t117 + nu[3] * t117 + nu[4] * t119 + nu[5] * t94 * t111
-            - nu[6] * t112;
+        let t777 = t244 * t504 - nu[4] * t69.1 * t77.0 * t242
+            - nu[5] * t69.0 * t77.1 * t242 - t69.0 * t77.0 * t772 - t79 * t774
+            + nu[1] * t245;
+        let t778 = t97 * t608;
+        let t779 = t97 * t610;
+        let t780 = t97 * t625;
+        let t781 = (t528 - t527 - t605 - t739 + t778);
+        let t782 = t528 - t527 - t605 - t739 - t745 + t746 + t749 - t781;
+        let t783 = (t603 + t604 + t606 - t740 + t779);
+        let t784 = t603 + t604 + t606 - t740 - t747 + t748 + t750 - t783;
+        let t785 = (nu[2] - t529 - t622 + t623 - t756 + t780);
+        let t786 = nu[2] - t529 - t622 + t623 - t756 - t759 + t760 + t761 - t785;
+        let t787 = t251 * t608 + t92 * t784 - t249 * t610 - t94 * t782;
+        let t788 = t253 * t610 + t94 * t786 - t251 * t625 - t96 * t784 - nu[1] * t255;
+        let t789 = t249 * t625 + t96 * t782 - t253 * t608 - t92 * t786 + nu[1] * t254;
+        let t790 = t28 * t754;
+        let t791 = t231 * t753;
+        let t792 = t229 * t754;
+        let t793 = t233 * t754;
+        let t794 = t68.0 * t234 * t754;
+        let t795 = t240 * t754;
+        let t796 = t246 * t754;
+        let t797 = t255 * t754;
+        let t798 = t231 * t755;
+        let t799 = t231 * t764;
+        let t800 = t231 * t770;
+        let t801 = t231 * t776;
+        let t802 = t231 * t788;
+        let t803 = nu[1] * t112 + nu[3] * t112 + nu[4] * t114 + nu[5] * t90.0 * t107.1
+            - nu[6] * t107.0;
+        let t804 = nu[1] * t113 + nu[3] * t113 + nu[4] * t115 - nu[5] * t90.0 * t107.0
+            - nu[6] * t107.1;
+        let t805 = nu[7] + t660 + t661 - t662 + t664;
+        let t806 = t32 * t804;
+        let t807 = t35 * t805;
+        let t808 = t33 * t803;
+        let t809 = t3 * t805;
+        let t810 = t33 * t804;
+        let t811 = t32 * t805;
+        let t812 = t366 * t803;
+        let t813 = t42 * t804;
         (
             t777,
             t778,
@@ -12139,63 +12131,63 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t849,
         t850,
     ) = {
-        let t814 = nu[1] * t118 + nu[3] * t118 + nu[4] * t120 - nu[5] * t94 * t112
-            - nu[6] * t111;
-        let t815 = nu[7] + t670 + t671 - t672 + t674;
-        let t816 = t32 * t814;
-        let t817 = t35 * t815;
-        let t818 = t33 * t813;
-        let t819 = t3 * t815;
-        let t820 = t33 * t814;
-        let t821 = t32 * t815;
-        let t822 = t375 * t813;
-        let t823 = t42 * t814;
-        let t824 = t35 * t813;
-        let t825 = t377 * t815;
-        let t826 = t31 * t814;
-        let t827 = t3 * t813;
-        let t828 = t34 * t815;
-        let t829 = t375 * t814;
-        let t830 = nalgebra::convert::<f64, T>(0.0294_f64) * t813;
-        let t831 = t376 * t814;
-        let t832 = t42 * t815;
-        let t833 = t36 * t813;
-        let t834 = t823 - t821 + t442 * (t819 - t820 - ((t823 - t821)));
-        let t835 = t442
-            * ((t818 + t825) - t818 + nalgebra::convert::<f64, T>(0.0046_f64) * t814
-                - nalgebra::convert::<f64, T>(0.0207_f64) * t815) - t818 - t825;
-        let t836 = t826 + t827
-            + t442
-                * (t36 * t814 - ((t34 * t814 - t32 * t813 + t817)) - t375 * t815
-                    - ((t826 + t827)));
-        let t837 = t828 - t829
-            + t442
-                * (t31 * t815 - ((t35 * t814 - t818 + t36 * t815)) + t42 * t813
-                    - ((t828 - t829)));
-        let t838 = t819 + t824 - t442 * (t821 + t822 + (t819 + t824));
-        let t839 = t442
-            * ((t816 + t830) - t816
-                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t813
-                - nalgebra::convert::<f64, T>(0.008_f64) * t815) - t816 - t830;
-        let t840 = t817 - t831
-            + t442
-                * (t817 - ((t817 - t831))
-                    - nalgebra::convert::<f64, T>(0.0042_f64) * t813
-                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t814);
-        let t841 = t832 + t833
-            + t442
-                * (t3 * t814 - ((t31 * t813 - t816 - t33 * t815)) + t34 * t813
-                    - ((t832 + t833)));
-        let t842 = t442 * (t823 + t824 + (t820 + t822));
-        let t843 = t842 - t820 - t822;
-        let t844 = t33 * t767;
-        let t845 = t35 * t768;
-        let t846 = t36 * t635;
-        let t847 = t117 * t840;
-        let t848 = t118 * t841;
-        let t849 = t100 * t843;
-        let t850 = t31 * t767 - t32 * t768 - t33 * t635 + t117 * t834 + t118 * t835
-            + t100 * t836;
+        let t814 = t35 * t803;
+        let t815 = t368 * t805;
+        let t816 = t31 * t804;
+        let t817 = t3 * t803;
+        let t818 = t34 * t805;
+        let t819 = t366 * t804;
+        let t820 = nalgebra::convert::<f64, T>(0.0294_f64) * t803;
+        let t821 = t367 * t804;
+        let t822 = t42 * t805;
+        let t823 = t36 * t803;
+        let t824 = t813 - t811 + t432 * (t809 - t810 - ((t813 - t811)));
+        let t825 = t432
+            * ((t808 + t815) - t808 + nalgebra::convert::<f64, T>(0.0046_f64) * t804
+                - nalgebra::convert::<f64, T>(0.0207_f64) * t805) - t808 - t815;
+        let t826 = t816 + t817
+            + t432
+                * (t36 * t804 - ((t34 * t804 - t32 * t803 + t807)) - t366 * t805
+                    - ((t816 + t817)));
+        let t827 = t818 - t819
+            + t432
+                * (t31 * t805 - ((t35 * t804 - t808 + t36 * t805)) + t42 * t803
+                    - ((t818 - t819)));
+        let t828 = t809 + t814 - t432 * (t811 + t812 + (t809 + t814));
+        let t829 = t432
+            * ((t806 + t820) - t806
+                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t803
+                - nalgebra::convert::<f64, T>(0.008_f64) * t805) - t806 - t820;
+        let t830 = t807 - t821
+            + t432
+                * (t807 - ((t807 - t821))
+                    - nalgebra::convert::<f64, T>(0.0042_f64) * t803
+                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t804);
+        let t831 = t822 + t823
+            + t432
+                * (t3 * t804 - ((t31 * t803 - t806 - t33 * t805)) + t34 * t803
+                    - ((t822 + t823)));
+        let t832 = t432 * (t813 + t814 + (t810 + t812));
+        let t833 = t832 - t810 - t812;
+        let t834 = t33 * t757;
+        let t835 = t35 * t758;
+        let t836 = t36 * t625;
+        let t837 = t112 * t830;
+        let t838 = t113 * t831;
+        let t839 = t96 * t833;
+        let t840 = t31 * t757 - t32 * t758 - t33 * t625 + t112 * t824 + t113 * t825
+            + t96 * t826;
+        let t841 = t34 * t758 - t32 * t757 + t35 * t625 + t112 * t827 + t113 * t828
+            + t96 * t829;
+        let t842 = t835 - t834 + t836 + t837 + t838 + t839;
+        let t843 = t112 * t840;
+        let t844 = t113 * t841;
+        let t845 = t96 * t842;
+        let t846 = t114 * t840;
+        let t847 = t115 * t841;
+        let t848 = t77.0 * t90.0 * t842;
+        let t849 = t90.0 * t107.1 * t840;
+        let t850 = t90.0 * t107.0 * t841;
         (
             t814,
             t815,
@@ -12275,50 +12267,53 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t886,
         t887,
     ) = {
-        let t851 = t34 * t768 - t32 * t767 + t35 * t635 + t117 * t837 + t118 * t838
-            + t100 * t839;
-        let t852 = t845 - t844 + t846 + t847 + t848 + t849;
-        let t853 = t117 * t850;
-        let t854 = t118 * t851;
-        let t855 = t100 * t852;
-        let t856 = t119 * t850;
-        let t857 = t120 * t851;
-        let t858 = t80 * t94 * t852;
-        let t859 = t94 * t111 * t850;
-        let t860 = t94 * t112 * t851;
-        let t861 = t93 * t852;
-        let t862 = t112 * t850;
-        let t863 = t111 * t851;
-        let t864 = nu[5] * t79 * t93 * t111 - nu[6] * t80 * t94 * t111
-            - nu[7] * t80 * t93 * t112 - nu[5] * t80 * t112 + nu[7] * t79 * t111;
-        let t865 = nu[6] * t80 * t94 * t112 - nu[5] * t79 * t93 * t112
-            - nu[7] * t80 * t93 * t111 - nu[5] * t80 * t111 - nu[7] * t79 * t112;
-        let t866 = t33 * t864;
-        let t867 = t35 * t865;
-        let t868 = t36 * t724;
-        let t869 = t119 * t840;
-        let t870 = t120 * t841;
-        let t871 = t80 * t94 * t843;
-        let t872 = t31 * t864 - t32 * t865 + t33 * t724 + t119 * t834 + t120 * t835
-            - t80 * t94 * t836;
-        let t873 = t34 * t865 - t32 * t864 - t35 * t724 + t119 * t837 + t120 * t838
-            - t80 * t94 * t839;
-        let t874 = t867 - t866 - t868 + t869 + t870 - t871;
-        let t875 = t117 * t872;
-        let t876 = t118 * t873;
-        let t877 = t100 * t874;
-        let t878 = nu[6] * t93 * t111 - nu[7] * t94 * t112;
-        let t879 = nu[6] * t93 * t112 + nu[7] * t94 * t111;
-        let t880 = t33 * t878;
-        let t881 = t35 * t879;
-        let t882 = t376 * nu[6] * t94;
-        let t883 = t94 * t111 * t840;
-        let t884 = t94 * t112 * t841;
-        let t885 = t93 * t843;
-        let t886 = t31 * t878 + t32 * t879 + t42 * nu[6] * t94 + t94 * t111 * t834
-            - t94 * t112 * t835 + t93 * t836;
-        let t887 = t94 * t111 * t837 - t32 * t878 - t34 * t879 - t375 * nu[6] * t94
-            - t94 * t112 * t838 + t93 * t839;
+        let t851 = t90.1 * t842;
+        let t852 = t107.0 * t840;
+        let t853 = t107.1 * t841;
+        let t854 = nu[5] * t77.1 * t90.1 * t107.1 - nu[6] * t77.0 * t90.0 * t107.1
+            - nu[7] * t77.0 * t90.1 * t107.0 - nu[5] * t77.0 * t107.0
+            + nu[7] * t77.1 * t107.1;
+        let t855 = nu[6] * t77.0 * t90.0 * t107.0 - nu[5] * t77.1 * t90.1 * t107.0
+            - nu[7] * t77.0 * t90.1 * t107.1 - nu[5] * t77.0 * t107.1
+            - nu[7] * t77.1 * t107.0;
+        let t856 = t33 * t854;
+        let t857 = t35 * t855;
+        let t858 = t36 * t714;
+        let t859 = t114 * t830;
+        let t860 = t115 * t831;
+        let t861 = t77.0 * t90.0 * t833;
+        let t862 = t31 * t854 - t32 * t855 + t33 * t714 + t114 * t824 + t115 * t825
+            - t77.0 * t90.0 * t826;
+        let t863 = t34 * t855 - t32 * t854 - t35 * t714 + t114 * t827 + t115 * t828
+            - t77.0 * t90.0 * t829;
+        let t864 = t857 - t856 - t858 + t859 + t860 - t861;
+        let t865 = t112 * t862;
+        let t866 = t113 * t863;
+        let t867 = t96 * t864;
+        let t868 = nu[6] * t90.1 * t107.1 - nu[7] * t90.0 * t107.0;
+        let t869 = nu[6] * t90.1 * t107.0 + nu[7] * t90.0 * t107.1;
+        let t870 = t33 * t868;
+        let t871 = t35 * t869;
+        let t872 = t367 * nu[6] * t90.0;
+        let t873 = t90.0 * t107.1 * t830;
+        let t874 = t90.0 * t107.0 * t831;
+        let t875 = t90.1 * t833;
+        let t876 = t31 * t868 + t32 * t869 + t42 * nu[6] * t90.0 + t90.0 * t107.1 * t824
+            - t90.0 * t107.0 * t825 + t90.1 * t826;
+        let t877 = t90.0 * t107.1 * t827 - t32 * t868 - t34 * t869 - t366 * nu[6] * t90.0
+            - t90.0 * t107.0 * t828 + t90.1 * t829;
+        let t878 = t873 - t870 - t871 - t872 - t874 + t875;
+        let t879 = t112 * t876;
+        let t880 = t113 * t877;
+        let t881 = t96 * t878;
+        let t882 = t42 * nu[7] * t107.1;
+        let t883 = t35 * nu[7] * t107.0;
+        let t884 = t107.0 * t830;
+        let t885 = t107.1 * t831;
+        let t886 = t368 * nu[7] * t107.1 + t32 * nu[7] * t107.0 + t107.0 * t824
+            + t107.1 * t825;
+        let t887 = t3 * nu[7] * t107.1 + t34 * nu[7] * t107.0 - t107.0 * t827
+            - t107.1 * t828;
         (
             t851,
             t852,
@@ -12398,43 +12393,54 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t923,
         t924,
     ) = {
-        let t888 = t883 - t880 - t881 - t882 - t884 + t885;
-        let t889 = t117 * t886;
-        let t890 = t118 * t887;
-        let t891 = t100 * t888;
-        let t892 = t42 * nu[7] * t111;
-        let t893 = t35 * nu[7] * t112;
-        let t894 = t112 * t840;
-        let t895 = t111 * t841;
-        let t896 = t377 * nu[7] * t111 + t32 * nu[7] * t112 + t112 * t834 + t111 * t835;
-        let t897 = t3 * nu[7] * t111 + t34 * nu[7] * t112 - t112 * t837 - t111 * t838;
-        let t898 = t892 + t893 - t894 - t895;
-        let t899 = t117 * t896;
-        let t900 = t118 * t897;
-        let t901 = t100 * t898;
-        let t902 = t117 * t836;
-        let t903 = t118 * t839;
-        let t904 = t121 * t751 - nu[8] * t113 * t122 + t122 * t618 + nu[8] * t96 * t121;
-        let t905 = t121 * t618 - t122 * t751 - nu[8] * t113 * t121 - nu[8] * t96 * t122;
-        let t906 = t121 * t753 - nu[8] * t115 * t122 + t122 * t620 + nu[8] * t98 * t121;
-        let t907 = t121 * t620 - t122 * t753 - nu[8] * t115 * t121 - nu[8] * t98 * t122;
-        let t908 = t38 * t904;
-        let t909 = t39 * t905;
-        let t910 = t268 * t752;
-        let t911 = t38 * t906;
-        let t912 = t39 * t907;
-        let t913 = t268 * t754;
-        let t914 = t613 + t614 + t616 - t750 + t789 + t911 - t912 + t913;
-        let t915 = t914;
-        let t916 = t915 + nu[1] * t276;
-        let t917 = t538 - t537 - t615 - t749 + t788 + t908 - t909 + t910 - nu[1] * t277;
-        let t918 = t915 + nu[1] * t278;
-        let t919 = t121 * t767 - nu[8] * t117 * t122 + t122 * t635 + nu[8] * t100 * t121;
-        let t920 = t121 * t635 - t122 * t767 - nu[8] * t117 * t121 - nu[8] * t100 * t122;
-        let t921 = t38 * t919;
-        let t922 = t39 * t920;
-        let t923 = t268 * t768;
-        let t924 = t633 - t539 - t632 - t766 + t790 + t921 - t922 + t923;
+        let t888 = t882 + t883 - t884 - t885;
+        let t889 = t112 * t886;
+        let t890 = t113 * t887;
+        let t891 = t96 * t888;
+        let t892 = t112 * t826;
+        let t893 = t113 * t829;
+        let t894 = t116.1 * t741 - nu[8] * t108 * t116.0 + t116.0 * t608
+            + nu[8] * t92 * t116.1;
+        let t895 = t116.1 * t608 - t116.0 * t741 - nu[8] * t108 * t116.1
+            - nu[8] * t92 * t116.0;
+        let t896 = t116.1 * t743 - nu[8] * t110 * t116.0 + t116.0 * t610
+            + nu[8] * t94 * t116.1;
+        let t897 = t116.1 * t610 - t116.0 * t743 - nu[8] * t110 * t116.1
+            - nu[8] * t94 * t116.0;
+        let t898 = t38 * t894;
+        let t899 = t39 * t895;
+        let t900 = t259 * t742;
+        let t901 = t38 * t896;
+        let t902 = t39 * t897;
+        let t903 = t259 * t744;
+        let t904 = t603 + t604 + t606 - t740 + t779 + t901 - t902 + t903;
+        let t905 = t904;
+        let t906 = t905 + nu[1] * t267;
+        let t907 = t528 - t527 - t605 - t739 + t778 + t898 - t899 + t900 - nu[1] * t268;
+        let t908 = t905 + nu[1] * t269;
+        let t909 = t116.1 * t757 - nu[8] * t112 * t116.0 + t116.0 * t625
+            + nu[8] * t96 * t116.1;
+        let t910 = t116.1 * t625 - t116.0 * t757 - nu[8] * t112 * t116.1
+            - nu[8] * t96 * t116.0;
+        let t911 = t38 * t909;
+        let t912 = t39 * t910;
+        let t913 = t259 * t758;
+        let t914 = t623 - t529 - t622 - t756 + t780 + t911 - t912 + t913;
+        let t915 = nu[3] * t68.0 * t269 - nu[3] * t68.1 * t268 - t68.0 * t904
+            - t68.1 * (t528 - t527 - t605 - t739 + t778 + t898 - t899 + t900);
+        let t916 = t68.1 * t914 - nu[3] * t68.0 * t270 - nu[1] * t68.0 * t270;
+        let t917 = nu[3] * t68.1 * t270 + t68.0 * t914 + nu[1] * t68.1 * t270;
+        let t918 = t528 - t527 - t530 - t605 - t739 + t778 + t898 - t899 + t900;
+        let t919 = t606 - t740 + t779 + t901 - t902 + t903;
+        let t920 = nu[2] - t529 - t533 - t622 + t623 - t756 + t780 + t911 - t912 + t913;
+        let t921 = nu[4] * t68.1 * t69.1 * t273 - nu[3] * t68.0 * t69.0 * t273
+            + t68.1 * t69.0 * t919 - nu[3] * t68.1 * t69.0 * t272
+            - nu[4] * t68.0 * t69.1 * t272 - t68.0 * t69.0 * t918;
+        let t922 = nu[3] * t68.1 * t69.0 * t274 + nu[4] * t68.0 * t69.1 * t274
+            + t68.0 * t69.0 * t920 + nu[4] * t69.0 * t273 - t69.1 * t919 - nu[1] * t276;
+        let t923 = t69.1 * t918 - nu[4] * t69.0 * t272 + nu[3] * t68.0 * t69.0 * t274
+            - nu[4] * t68.1 * t69.1 * t274 - t68.1 * t69.0 * t920 + nu[1] * t275;
+        let t924 = t528 - t527 - t605 - t640 - t739 + t778 + t898 - t899 + t900;
         (
             t888,
             t889,
@@ -12514,49 +12520,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t960,
         t961,
     ) = {
-        let t925 = nu[3] * t69 * t278 - nu[3] * t68 * t277 - t69 * t914
-            - t68 * (t538 - t537 - t615 - t749 + t788 + t908 - t909 + t910);
-        let t926 = t68 * t924 - nu[3] * t69 * t279 - nu[1] * t69 * t279;
-        let t927 = nu[3] * t68 * t279 + t69 * t924 + nu[1] * t68 * t279;
-        let t928 = t538 - t537 - t540 - t615 - t749 + t788 + t908 - t909 + t910;
-        let t929 = t616 - t750 + t789 + t911 - t912 + t913;
-        let t930 = nu[2] - t539 - t543 - t632 + t633 - t766 + t790 + t921 - t922 + t923;
-        let t931 = nu[4] * t68 * t70 * t282 - nu[3] * t69 * t71 * t282 + t68 * t71 * t929
-            - nu[3] * t68 * t71 * t281 - nu[4] * t69 * t70 * t281 - t69 * t71 * t928;
-        let t932 = nu[3] * t68 * t71 * t283 + nu[4] * t69 * t70 * t283 + t69 * t71 * t930
-            + nu[4] * t71 * t282 - t70 * t929 - nu[1] * t285;
-        let t933 = t70 * t928 - nu[4] * t71 * t281 + nu[3] * t69 * t71 * t283
-            - nu[4] * t68 * t70 * t283 - t68 * t71 * t930 + nu[1] * t284;
-        let t934 = t538 - t537 - t615 - t650 - t749 + t788 + t908 - t909 + t910;
-        let t935 = t613 + t614 + t616 - t652 - t750 + t789 + t911 - t912 + t913;
-        let t936 = nu[2] - t539 - t632 + t633 - t654 - t766 + t790 + t921 - t922 + t923;
-        let t937 = t82 * t935 - t288 * t514 + t287 * t516 + t84 * t934;
-        let t938 = nu[4] * t70 * t80 * t288 - t289 * t516 - t84 * t936
-            + nu[5] * t71 * t79 * t288 + t71 * t80 * t935 + nu[1] * t291;
-        let t939 = t289 * t514 - nu[4] * t70 * t80 * t287 - nu[5] * t71 * t79 * t287
-            - t71 * t80 * t934 - t82 * t936 + nu[1] * t290;
-        let t940 = t538 - t537 - t615 - t749 + t788 - t791 + t908 - t909 + t910;
-        let t941 = t613 + t614 + t616 - t750 + t789 - t793 + t911 - t912 + t913;
-        let t942 = nu[2] - t539 - t632 + t633 - t766 + t790 - t795 + t921 - t922 + t923;
-        let t943 = t294 * t618 + t96 * t941 - t293 * t620 - t98 * t940;
-        let t944 = t295 * t620 + t98 * t942 - t294 * t635 - t100 * t941 - nu[1] * t297;
-        let t945 = t293 * t635 + t100 * t940 - t295 * t618 - t96 * t942 + nu[1] * t296;
-        let t946 = t114 * t941 - t294 * t752 + t293 * t754 + t116 * t940;
-        let t947 = t294 * t768 - t295 * t754 - t116 * t942 + t118 * t941 + nu[1] * t300;
-        let t948 = t295 * t752 - t293 * t768 - t118 * t940 - t114 * t942 + nu[1] * t299;
-        let t949 = t37 * t917;
-        let t950 = t277 * t916;
-        let t951 = t276 * t917;
-        let t952 = t278 * t917;
-        let t953 = t69 * t279 * t917;
-        let t954 = t285 * t917;
-        let t955 = t291 * t917;
-        let t956 = t297 * t917;
-        let t957 = t300 * t917;
-        let t958 = t277 * t918;
-        let t959 = t277 * t926;
-        let t960 = t277 * t932;
-        let t961 = t277 * t938;
+        let t925 = t603 + t604 + t606 - t642 - t740 + t779 + t901 - t902 + t903;
+        let t926 = nu[2] - t529 - t622 + t623 - t644 - t756 + t780 + t911 - t912 + t913;
+        let t927 = t79 * t925 - t279 * t504 + t278 * t506 + t81 * t924;
+        let t928 = nu[4] * t69.1 * t77.0 * t279 - t280 * t506 - t81 * t926
+            + nu[5] * t69.0 * t77.1 * t279 + t69.0 * t77.0 * t925 + nu[1] * t282;
+        let t929 = t280 * t504 - nu[4] * t69.1 * t77.0 * t278
+            - nu[5] * t69.0 * t77.1 * t278 - t69.0 * t77.0 * t924 - t79 * t926
+            + nu[1] * t281;
+        let t930 = t528 - t527 - t605 - t739 + t778 - t781 + t898 - t899 + t900;
+        let t931 = t603 + t604 + t606 - t740 + t779 - t783 + t901 - t902 + t903;
+        let t932 = nu[2] - t529 - t622 + t623 - t756 + t780 - t785 + t911 - t912 + t913;
+        let t933 = t285 * t608 + t92 * t931 - t284 * t610 - t94 * t930;
+        let t934 = t286 * t610 + t94 * t932 - t285 * t625 - t96 * t931 - nu[1] * t288;
+        let t935 = t284 * t625 + t96 * t930 - t286 * t608 - t92 * t932 + nu[1] * t287;
+        let t936 = t109 * t931 - t285 * t742 + t284 * t744 + t111 * t930;
+        let t937 = t285 * t758 - t286 * t744 - t111 * t932 + t113 * t931 + nu[1] * t291;
+        let t938 = t286 * t742 - t284 * t758 - t113 * t930 - t109 * t932 + nu[1] * t290;
+        let t939 = t37 * t907;
+        let t940 = t268 * t906;
+        let t941 = t267 * t907;
+        let t942 = t269 * t907;
+        let t943 = t68.0 * t270 * t907;
+        let t944 = t276 * t907;
+        let t945 = t282 * t907;
+        let t946 = t288 * t907;
+        let t947 = t291 * t907;
+        let t948 = t268 * t908;
+        let t949 = t268 * t916;
+        let t950 = t268 * t922;
+        let t951 = t268 * t928;
+        let t952 = t268 * t934;
+        let t953 = t268 * t937;
+        let t954 = nu[1] * t121 + nu[3] * t121 + nu[4] * t123 + nu[5] * t125
+            - nu[6] * t107.0 * t116.1 + nu[7] * t116.0;
+        let t955 = nu[1] * t122 + nu[3] * t122 - nu[4] * t124 + nu[5] * t126
+            + nu[6] * t107.0 * t116.0 + nu[7] * t116.1;
+        let t956 = nu[8] + nu[5] * t90.0 * t107.0 + nu[6] * t107.1 - nu[1] * t113
+            - nu[3] * t113 - nu[4] * t115;
+        let t957 = t8 * t955;
+        let t958 = t43 * t956;
+        let t959 = t41 * t954;
+        let t960 = t355 * t956;
+        let t961 = t41 * t955;
         (
             t925,
             t926,
@@ -12636,62 +12642,61 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t997,
         t998,
     ) = {
-        let t962 = t277 * t944;
-        let t963 = t277 * t947;
-        let t964 = nu[1] * t127 + nu[3] * t127 + nu[4] * t129 + nu[5] * t131
-            - nu[6] * t112 * t121 + nu[7] * t122;
-        let t965 = nu[1] * t128 + nu[3] * t128 - nu[4] * t130 + nu[5] * t132
-            + nu[6] * t112 * t122 + nu[7] * t121;
-        let t966 = nu[8] + nu[5] * t94 * t112 + nu[6] * t111 - nu[1] * t118
-            - nu[3] * t118 - nu[4] * t120;
-        let t967 = t8 * t965;
-        let t968 = t43 * t966;
-        let t969 = t41 * t964;
-        let t970 = t364 * t966;
-        let t971 = t41 * t965;
-        let t972 = t8 * t966;
-        let t973 = t379 * t964;
-        let t974 = t56 * t965;
-        let t975 = t43 * t964;
-        let t976 = nalgebra::convert::<f64, T>(0.002_f64) * t966;
-        let t977 = t40 * t965;
-        let t978 = t364 * t964;
-        let t979 = t42 * t966;
-        let t980 = t379 * t965;
-        let t981 = t33 * t964;
-        let t982 = t380 * t965;
-        let t983 = t56 * t966;
-        let t984 = t44 * t964;
-        let t985 = t972 + t974 - t442 * (t970 + t971 + (t972 + t974));
-        let t986 = t442
-            * ((t969 + t976) - t969 - nalgebra::convert::<f64, T>(0.0006_f64) * t965
-                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t966) - t969
-            - t976;
-        let t987 = t977 - t978
-            + t442
-                * (t379 * t966 - ((t8 * t964 + t42 * t965 - t968)) + t44 * t965
-                    - ((t977 - t978)));
-        let t988 = t979 + t980
-            + t442
-                * (t40 * t966 - ((t44 * t966 - t969 - t43 * t965)) + t56 * t964
-                    - ((t979 + t980)));
-        let t989 = t442 * (t972 + t973 + (t970 + t975)) - t970 - t975;
-        let t990 = t967 - t981
-            + t442
-                * (t967 - ((t967 - t981))
-                    - nalgebra::convert::<f64, T>(0.0029_f64) * t964
-                    - nalgebra::convert::<f64, T>(0.0024_f64) * t966);
-        let t991 = t442 * (t977 - t968 + (t968 + t982) + t443 * t964) - t968 - t982;
-        let t992 = t983 + t984
-            + t442
-                * (t42 * t964 - ((t40 * t964 + t967 - t41 * t966)) - t364 * t965
-                    - ((t983 + t984)));
-        let t993 = t442 * (t974 - t975 - ((t973 - t971)));
-        let t994 = t973 - t971 + t993;
-        let t995 = t41 * t919;
-        let t996 = t43 * t920;
-        let t997 = t380 * t768;
-        let t998 = t127 * t991;
+        let t962 = t8 * t956;
+        let t963 = t370 * t954;
+        let t964 = t56 * t955;
+        let t965 = t43 * t954;
+        let t966 = nalgebra::convert::<f64, T>(0.002_f64) * t956;
+        let t967 = t40 * t955;
+        let t968 = t355 * t954;
+        let t969 = t42 * t956;
+        let t970 = t370 * t955;
+        let t971 = t33 * t954;
+        let t972 = t371 * t955;
+        let t973 = t56 * t956;
+        let t974 = t44 * t954;
+        let t975 = t962 + t964 - t432 * (t960 + t961 + (t962 + t964));
+        let t976 = t432
+            * ((t959 + t966) - t959 - nalgebra::convert::<f64, T>(0.0006_f64) * t955
+                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t956) - t959
+            - t966;
+        let t977 = t967 - t968
+            + t432
+                * (t370 * t956 - ((t8 * t954 + t42 * t955 - t958)) + t44 * t955
+                    - ((t967 - t968)));
+        let t978 = t969 + t970
+            + t432
+                * (t40 * t956 - ((t44 * t956 - t959 - t43 * t955)) + t56 * t954
+                    - ((t969 + t970)));
+        let t979 = t432 * (t962 + t963 + (t960 + t965)) - t960 - t965;
+        let t980 = t957 - t971
+            + t432
+                * (t957 - ((t957 - t971))
+                    - nalgebra::convert::<f64, T>(0.0029_f64) * t954
+                    - nalgebra::convert::<f64, T>(0.0024_f64) * t956);
+        let t981 = t432 * (t967 - t958 + (t958 + t972) + t433 * t954) - t958 - t972;
+        let t982 = t973 + t974
+            + t432
+                * (t42 * t954 - ((t40 * t954 + t957 - t41 * t956)) - t355 * t955
+                    - ((t973 + t974)));
+        let t983 = t432 * (t964 - t965 - ((t963 - t961)));
+        let t984 = t963 - t961 + t983;
+        let t985 = t41 * t909;
+        let t986 = t43 * t910;
+        let t987 = t371 * t758;
+        let t988 = t121 * t981;
+        let t989 = t122 * t982;
+        let t990 = t113 * t984;
+        let t991 = t40 * t909 + t8 * t910 + t56 * t758 + t121 * t975 + t122 * t976
+            - t113 * t977;
+        let t992 = t8 * t909 + t42 * t910 + t370 * t758 + t121 * t978 + t122 * t979
+            - t113 * t980;
+        let t993 = t988 - t985 - t986 - t987 + t989 - t990;
+        let t994 = t121 * t991;
+        let t995 = t122 * t992;
+        let t996 = t113 * t993;
+        let t997 = t123 * t991;
+        let t998 = t124 * t992;
         (
             t962,
             t963,
@@ -12771,51 +12776,55 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1034,
         t1035,
     ) = {
-        let t999 = t128 * t992;
-        let t1000 = t118 * t994;
-        let t1001 = t40 * t919 + t8 * t920 + t56 * t768 + t127 * t985 + t128 * t986
-            - t118 * t987;
-        let t1002 = t8 * t919 + t42 * t920 + t379 * t768 + t127 * t988 + t128 * t989
-            - t118 * t990;
-        let t1003 = t998 - t995 - t996 - t997 + t999 - t1000;
-        let t1004 = t127 * t1001;
-        let t1005 = t128 * t1002;
-        let t1006 = t118 * t1003;
-        let t1007 = t129 * t1001;
-        let t1008 = t130 * t1002;
-        let t1009 = t120 * t1003;
-        let t1010 = t131 * t1001;
-        let t1011 = t132 * t1002;
-        let t1012 = t94 * t112 * t1003;
-        let t1013 = t112 * t121 * t1001;
-        let t1014 = t112 * t122 * t1002;
-        let t1015 = t111 * t1003;
-        let t1016 = t122 * t1001;
-        let t1017 = t121 * t1002;
-        let t1018 = t121 * t864 - nu[8] * t119 * t122 - nu[5] * t79 * t94 * t122
-            - nu[6] * t80 * t93 * t122 - nu[8] * t80 * t94 * t121;
-        let t1019 = nu[8] * t80 * t94 * t122 - t122 * t864 - nu[8] * t119 * t121
-            - nu[5] * t79 * t94 * t121 - nu[6] * t80 * t93 * t121;
-        let t1020 = t41 * t1018;
-        let t1021 = t43 * t1019;
-        let t1022 = t380 * t865;
-        let t1023 = t129 * t991;
-        let t1024 = t130 * t992;
-        let t1025 = t120 * t994;
-        let t1026 = t40 * t1018 + t8 * t1019 + t56 * t865 + t129 * t985 - t130 * t986
-            - t120 * t987;
-        let t1027 = t8 * t1018 + t42 * t1019 + t379 * t865 + t129 * t988 - t130 * t989
-            - t120 * t990;
-        let t1028 = t1023 - t1020 - t1021 - t1022 - t1024 - t1025;
-        let t1029 = t127 * t1026;
-        let t1030 = t128 * t1027;
-        let t1031 = t118 * t1028;
-        let t1032 = nu[6] * t93 * t112 + nu[7] * t94 * t111;
-        let t1033 = nu[6] * t93 * t111 * t121 - nu[7] * t94 * t112 * t121
-            - nu[8] * t94 * t111 * t122 - nu[6] * t94 * t122 + nu[8] * t93 * t121;
-        let t1034 = nu[7] * t94 * t112 * t122 - nu[6] * t93 * t111 * t122
-            - nu[8] * t94 * t111 * t121 - nu[6] * t94 * t121 - nu[8] * t93 * t122;
-        let t1035 = t41 * t1033;
+        let t999 = t115 * t993;
+        let t1000 = t125 * t991;
+        let t1001 = t126 * t992;
+        let t1002 = t90.0 * t107.0 * t993;
+        let t1003 = t107.0 * t116.1 * t991;
+        let t1004 = t107.0 * t116.0 * t992;
+        let t1005 = t107.1 * t993;
+        let t1006 = t116.0 * t991;
+        let t1007 = t116.1 * t992;
+        let t1008 = t116.1 * t854 - nu[8] * t114 * t116.0
+            - nu[5] * t77.1 * t90.0 * t116.0 - nu[6] * t77.0 * t90.1 * t116.0
+            - nu[8] * t77.0 * t90.0 * t116.1;
+        let t1009 = nu[8] * t77.0 * t90.0 * t116.0 - t116.0 * t854
+            - nu[8] * t114 * t116.1 - nu[5] * t77.1 * t90.0 * t116.1
+            - nu[6] * t77.0 * t90.1 * t116.1;
+        let t1010 = t41 * t1008;
+        let t1011 = t43 * t1009;
+        let t1012 = t371 * t855;
+        let t1013 = t123 * t981;
+        let t1014 = t124 * t982;
+        let t1015 = t115 * t984;
+        let t1016 = t40 * t1008 + t8 * t1009 + t56 * t855 + t123 * t975 - t124 * t976
+            - t115 * t977;
+        let t1017 = t8 * t1008 + t42 * t1009 + t370 * t855 + t123 * t978 - t124 * t979
+            - t115 * t980;
+        let t1018 = t1013 - t1010 - t1011 - t1012 - t1014 - t1015;
+        let t1019 = t121 * t1016;
+        let t1020 = t122 * t1017;
+        let t1021 = t113 * t1018;
+        let t1022 = nu[6] * t90.1 * t107.0 + nu[7] * t90.0 * t107.1;
+        let t1023 = nu[6] * t90.1 * t107.1 * t116.1 - nu[7] * t90.0 * t107.0 * t116.1
+            - nu[8] * t90.0 * t107.1 * t116.0 - nu[6] * t90.0 * t116.0
+            + nu[8] * t90.1 * t116.1;
+        let t1024 = nu[7] * t90.0 * t107.0 * t116.0 - nu[6] * t90.1 * t107.1 * t116.0
+            - nu[8] * t90.0 * t107.1 * t116.1 - nu[6] * t90.0 * t116.1
+            - nu[8] * t90.1 * t116.0;
+        let t1025 = t41 * t1023;
+        let t1026 = t43 * t1024;
+        let t1027 = t44 * t1022;
+        let t1028 = t125 * t981;
+        let t1029 = t126 * t982;
+        let t1030 = t90.0 * t107.0 * t984;
+        let t1031 = t40 * t1023 + t8 * t1024 - t41 * t1022 + t125 * t975 + t126 * t976
+            + t90.0 * t107.0 * t977;
+        let t1032 = t8 * t1023 + t42 * t1024 - t43 * t1022 + t125 * t978 + t126 * t979
+            + t90.0 * t107.0 * t980;
+        let t1033 = t1027 - t1025 - t1026 + t1028 + t1029 + t1030;
+        let t1034 = t121 * t1031;
+        let t1035 = t122 * t1032;
         (
             t999,
             t1000,
@@ -12895,47 +12904,55 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1071,
         t1072,
     ) = {
-        let t1036 = t43 * t1034;
-        let t1037 = t44 * t1032;
-        let t1038 = t131 * t991;
-        let t1039 = t132 * t992;
-        let t1040 = t94 * t112 * t994;
-        let t1041 = t40 * t1033 + t8 * t1034 - t41 * t1032 + t131 * t985 + t132 * t986
-            + t94 * t112 * t987;
-        let t1042 = t8 * t1033 + t42 * t1034 - t43 * t1032 + t131 * t988 + t132 * t989
-            + t94 * t112 * t990;
-        let t1043 = t1037 - t1035 - t1036 + t1038 + t1039 + t1040;
-        let t1044 = t127 * t1041;
-        let t1045 = t128 * t1042;
-        let t1046 = t118 * t1043;
-        let t1047 = nu[8] * t112 * t122 - nu[7] * t111 * t121;
-        let t1048 = nu[7] * t111 * t122 + nu[8] * t112 * t121;
-        let t1049 = t41 * t1047;
-        let t1050 = t43 * t1048;
-        let t1051 = t380 * nu[7] * t112;
-        let t1052 = t112 * t121 * t991;
-        let t1053 = t112 * t122 * t992;
-        let t1054 = t111 * t994;
-        let t1055 = t40 * t1047 + t8 * t1048 + t56 * nu[7] * t112 - t112 * t121 * t985
-            + t112 * t122 * t986 + t111 * t987;
-        let t1056 = t8 * t1047 + t42 * t1048 + t379 * nu[7] * t112 - t112 * t121 * t988
-            + t112 * t122 * t989 + t111 * t990;
-        let t1057 = t1053 - t1049 - t1050 - t1051 - t1052 + t1054;
-        let t1058 = t127 * t1055;
-        let t1059 = t128 * t1056;
-        let t1060 = t118 * t1057;
-        let t1061 = t41 * nu[8] * t121;
-        let t1062 = t379 * nu[8] * t122;
-        let t1063 = t122 * t991;
-        let t1064 = t121 * t992;
-        let t1065 = t40 * nu[8] * t121 - t364 * nu[8] * t122 + t122 * t985 + t121 * t986;
-        let t1066 = t8 * nu[8] * t121 - t33 * nu[8] * t122 + t122 * t988 + t121 * t989;
-        let t1067 = t1062 - t1061 + t1063 + t1064;
-        let t1068 = t127 * t1065;
-        let t1069 = t128 * t1066;
-        let t1070 = t118 * t1067;
-        let t1071 = t127 * t987;
-        let t1072 = t128 * t990;
+        let t1036 = t113 * t1033;
+        let t1037 = nu[8] * t107.0 * t116.0 - nu[7] * t107.1 * t116.1;
+        let t1038 = nu[7] * t107.1 * t116.0 + nu[8] * t107.0 * t116.1;
+        let t1039 = t41 * t1037;
+        let t1040 = t43 * t1038;
+        let t1041 = t371 * nu[7] * t107.0;
+        let t1042 = t107.0 * t116.1 * t981;
+        let t1043 = t107.0 * t116.0 * t982;
+        let t1044 = t107.1 * t984;
+        let t1045 = t40 * t1037 + t8 * t1038 + t56 * nu[7] * t107.0
+            - t107.0 * t116.1 * t975 + t107.0 * t116.0 * t976 + t107.1 * t977;
+        let t1046 = t8 * t1037 + t42 * t1038 + t370 * nu[7] * t107.0
+            - t107.0 * t116.1 * t978 + t107.0 * t116.0 * t979 + t107.1 * t980;
+        let t1047 = t1043 - t1039 - t1040 - t1041 - t1042 + t1044;
+        let t1048 = t121 * t1045;
+        let t1049 = t122 * t1046;
+        let t1050 = t113 * t1047;
+        let t1051 = t41 * nu[8] * t116.1;
+        let t1052 = t370 * nu[8] * t116.0;
+        let t1053 = t116.0 * t981;
+        let t1054 = t116.1 * t982;
+        let t1055 = t40 * nu[8] * t116.1 - t355 * nu[8] * t116.0 + t116.0 * t975
+            + t116.1 * t976;
+        let t1056 = t8 * nu[8] * t116.1 - t33 * nu[8] * t116.0 + t116.0 * t978
+            + t116.1 * t979;
+        let t1057 = t1052 - t1051 + t1053 + t1054;
+        let t1058 = t121 * t1055;
+        let t1059 = t122 * t1056;
+        let t1060 = t113 * t1057;
+        let t1061 = t121 * t977;
+        let t1062 = t122 * t980;
+        let t1063 = t65 * t894;
+        let t1064 = t65 * t896;
+        let t1065 = t46
+            * (t133.1 * t894 - nu[9] * t117 * t133.0 - t133.0 * t742
+                + nu[9] * t109 * t133.1);
+        let t1066 = t47
+            * (t133.0 * t894 + nu[9] * t117 * t133.1 + t133.1 * t742
+                + nu[9] * t109 * t133.0);
+        let t1067 = t295 * t895;
+        let t1068 = t46
+            * (t133.1 * t896 - nu[9] * t119 * t133.0 - t133.0 * t744
+                - nu[9] * t111 * t133.1);
+        let t1069 = t47
+            * (nu[9] * t111 * t133.0 - t133.0 * t896 - nu[9] * t119 * t133.1
+                - t133.1 * t744);
+        let t1070 = t295 * t897;
+        let t1071 = t603 + t604 + t606 - t740 + t779 + t1064 + t1068 - t1069 - t1070;
+        let t1072 = t1071;
         (
             t1036,
             t1037,
@@ -13015,64 +13032,68 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1108,
         t1109,
     ) = {
-        let t1073 = t65 * t904;
-        let t1074 = t65 * t906;
-        let t1075 = t46
-            * (t139 * t904 - nu[9] * t123 * t140 - t140 * t752 + nu[9] * t114 * t139);
-        let t1076 = t47
-            * (t140 * t904 + nu[9] * t123 * t139 + t139 * t752 + nu[9] * t114 * t140);
-        let t1077 = t304 * t905;
-        let t1078 = t46
-            * (t139 * t906 - nu[9] * t125 * t140 - t140 * t754 - nu[9] * t116 * t139);
-        let t1079 = t47
-            * (nu[9] * t116 * t140 - t140 * t906 - nu[9] * t125 * t139 - t139 * t754);
-        let t1080 = t304 * t907;
-        let t1081 = t613 + t614 + t616 - t750 + t789 + t1074 + t1078 - t1079 - t1080;
-        let t1082 = t1081;
-        let t1083 = t1082 + nu[1] * t312;
-        let t1084 = t538 - t537 - t615 - t749 + t788 + t1073 + t1075 + t1076 - t1077
+        let t1073 = t1072 + nu[1] * t303;
+        let t1074 = t528 - t527 - t605 - t739 + t778 + t1063 + t1065 + t1066 - t1067
+            - nu[1] * t304;
+        let t1075 = t1072 + nu[1] * t306;
+        let t1076 = t65 * t909;
+        let t1077 = t133.1 * t909 - nu[9] * t121 * t133.0 - t133.0 * t758
+            - nu[9] * t113 * t133.1;
+        let t1078 = nu[9] * t113 * t133.0 - t133.0 * t909 - nu[9] * t121 * t133.1
+            - t133.1 * t758;
+        let t1079 = t46 * t1077;
+        let t1080 = t47 * t1078;
+        let t1081 = t295 * t910;
+        let t1082 = t623 - t529 - t622 - t756 + t780 + t1076 + t1079 - t1080 - t1081;
+        let t1083 = nu[3] * t68.0 * t306 - nu[3] * t68.1 * t304 - t68.0 * t1071
+            - t68.1 * (t528 - t527 - t605 - t739 + t778 + t1063 + t1065 + t1066 - t1067);
+        let t1084 = t68.1 * t1082 - nu[3] * t68.0 * t307 - nu[1] * t68.0 * t307;
+        let t1085 = nu[3] * t68.1 * t307 + t68.0 * t1082 + nu[1] * t68.1 * t307;
+        let t1086 = t528 - t527 - t530 - t605 - t739 + t778 + t1063 + t1065 + t1066
+            - t1067;
+        let t1087 = t606 - t740 + t779 + t1064 + t1068 - t1069 - t1070;
+        let t1088 = nu[2] - t529 - t533 - t622 + t623 - t756 + t780 + t1076 + t1079
+            - t1080 - t1081;
+        let t1089 = nu[4] * t68.1 * t69.1 * t310 - nu[3] * t68.0 * t69.0 * t310
+            + t68.1 * t69.0 * t1087 - nu[3] * t68.1 * t69.0 * t309
+            - nu[4] * t68.0 * t69.1 * t309 - t68.0 * t69.0 * t1086;
+        let t1090 = nu[3] * t68.1 * t69.0 * t311 + nu[4] * t68.0 * t69.1 * t311
+            + t68.0 * t69.0 * t1088 + nu[4] * t69.0 * t310 - t69.1 * t1087
             - nu[1] * t313;
-        let t1085 = t1082 + nu[1] * t315;
-        let t1086 = t65 * t919;
-        let t1087 = t139 * t919 - nu[9] * t127 * t140 - t140 * t768
-            - nu[9] * t118 * t139;
-        let t1088 = nu[9] * t118 * t140 - t140 * t919 - nu[9] * t127 * t139
-            - t139 * t768;
-        let t1089 = t46 * t1087;
-        let t1090 = t47 * t1088;
-        let t1091 = t304 * t920;
-        let t1092 = t633 - t539 - t632 - t766 + t790 + t1086 + t1089 - t1090 - t1091;
-        let t1093 = nu[3] * t69 * t315 - nu[3] * t68 * t313 - t69 * t1081
-            - t68 * (t538 - t537 - t615 - t749 + t788 + t1073 + t1075 + t1076 - t1077);
-        let t1094 = t68 * t1092 - nu[3] * t69 * t316 - nu[1] * t69 * t316;
-        let t1095 = nu[3] * t68 * t316 + t69 * t1092 + nu[1] * t68 * t316;
-        let t1096 = t538 - t537 - t540 - t615 - t749 + t788 + t1073 + t1075 + t1076
-            - t1077;
-        let t1097 = t616 - t750 + t789 + t1074 + t1078 - t1079 - t1080;
-        let t1098 = nu[2] - t539 - t543 - t632 + t633 - t766 + t790 + t1086 + t1089
-            - t1090 - t1091;
-        let t1099 = nu[4] * t68 * t70 * t319 - nu[3] * t69 * t71 * t319
-            + t68 * t71 * t1097 - nu[3] * t68 * t71 * t318 - nu[4] * t69 * t70 * t318
-            - t69 * t71 * t1096;
-        let t1100 = nu[3] * t68 * t71 * t320 + nu[4] * t69 * t70 * t320
-            + t69 * t71 * t1098 + nu[4] * t71 * t319 - t70 * t1097 - nu[1] * t322;
-        let t1101 = t70 * t1096 - nu[4] * t71 * t318 + nu[3] * t69 * t71 * t320
-            - nu[4] * t68 * t70 * t320 - t68 * t71 * t1098 + nu[1] * t321;
-        let t1102 = t538 - t537 - t615 - t650 - t749 + t788 + t1073 + t1075 + t1076
-            - t1077;
-        let t1103 = t613 + t614 + t616 - t652 - t750 + t789 + t1074 + t1078 - t1079
-            - t1080;
-        let t1104 = nu[2] - t539 - t632 + t633 - t654 - t766 + t790 + t1086 + t1089
-            - t1090 - t1091;
-        let t1105 = t82 * t1103 - t325 * t514 + t324 * t516 + t84 * t1102;
-        let t1106 = nu[4] * t70 * t80 * t325 - t326 * t516 - t84 * t1104
-            + nu[5] * t71 * t79 * t325 + t71 * t80 * t1103 + nu[1] * t328;
-        let t1107 = t326 * t514 - nu[4] * t70 * t80 * t324 - nu[5] * t71 * t79 * t324
-            - t71 * t80 * t1102 - t82 * t1104 + nu[1] * t327;
-        let t1108 = t538 - t537 - t615 - t749 + t788 - t791 + t1073 + t1075 + t1076
-            - t1077;
-        let t1109 = t613 + t614 + t616 - t750 + t789 - t793 + t1074 + t1078 - t1079
-            - t1080;
+        let t1091 = t69.1 * t1086 - nu[4] * t69.0 * t309 + nu[3] * t68.0 * t69.0 * t311
+            - nu[4] * t68.1 * t69.1 * t311 - t68.1 * t69.0 * t1088 + nu[1] * t312;
+        let t1092 = t528 - t527 - t605 - t640 - t739 + t778 + t1063 + t1065 + t1066
+            - t1067;
+        let t1093 = t603 + t604 + t606 - t642 - t740 + t779 + t1064 + t1068 - t1069
+            - t1070;
+        let t1094 = nu[2] - t529 - t622 + t623 - t644 - t756 + t780 + t1076 + t1079
+            - t1080 - t1081;
+        let t1095 = t79 * t1093 - t316 * t504 + t315 * t506 + t81 * t1092;
+        let t1096 = nu[4] * t69.1 * t77.0 * t316 - t317 * t506 - t81 * t1094
+            + nu[5] * t69.0 * t77.1 * t316 + t69.0 * t77.0 * t1093 + nu[1] * t319;
+        let t1097 = t317 * t504 - nu[4] * t69.1 * t77.0 * t315
+            - nu[5] * t69.0 * t77.1 * t315 - t69.0 * t77.0 * t1092 - t79 * t1094
+            + nu[1] * t318;
+        let t1098 = t528 - t527 - t605 - t739 + t778 - t781 + t1063 + t1065 + t1066
+            - t1067;
+        let t1099 = t603 + t604 + t606 - t740 + t779 - t783 + t1064 + t1068 - t1069
+            - t1070;
+        let t1100 = nu[2] - t529 - t622 + t623 - t756 + t780 - t785 + t1076 + t1079
+            - t1080 - t1081;
+        let t1101 = t322 * t608 + t92 * t1099 - t321 * t610 - t94 * t1098;
+        let t1102 = t323 * t610 + t94 * t1100 - t322 * t625 - t96 * t1099 - nu[1] * t325;
+        let t1103 = t321 * t625 + t96 * t1098 - t323 * t608 - t92 * t1100 + nu[1] * t324;
+        let t1104 = t109 * t1099 - t322 * t742 + t321 * t744 + t111 * t1098;
+        let t1105 = t322 * t758 - t323 * t744 - t111 * t1100 + t113 * t1099
+            + nu[1] * t328;
+        let t1106 = t323 * t742 - t321 * t758 - t113 * t1098 - t109 * t1100
+            + nu[1] * t327;
+        let t1107 = t528 - t527 - t605 - t739 + t778 + t1063 + t1065 + t1066 - t1067
+            - ((t528 - t527 - t605 - t739 + t778 + t1063));
+        let t1108 = t603 + t604 + t606 - t740 + t779 + t1064 + t1068 - t1069 - t1070
+            - ((t603 + t604 + t606 - t740 + t779 + t1064));
+        let t1109 = nu[2] - t529 - t622 + t623 - t756 + t780 + t1076 + t1079 - t1080
+            - t1081 - ((nu[2] - t529 - t622 + t623 - t756 + t780 + t1076));
         (
             t1073,
             t1074,
@@ -13152,56 +13173,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1145,
         t1146,
     ) = {
-        let t1110 = nu[2] - t539 - t632 + t633 - t766 + t790 - t795 + t1086 + t1089
-            - t1090 - t1091;
-        let t1111 = t331 * t618 + t96 * t1109 - t330 * t620 - t98 * t1108;
-        let t1112 = t332 * t620 + t98 * t1110 - t331 * t635 - t100 * t1109
+        let t1110 = t330 * t897 - t331 * t895 - t118 * t1108 + t120 * t1107;
+        let t1111 = t331 * t910 - t332 * t897 - t120 * t1109 + t122 * t1108
             - nu[1] * t334;
-        let t1113 = t330 * t635 + t100 * t1108 - t332 * t618 - t96 * t1110
+        let t1112 = t332 * t895 - t330 * t910 - t122 * t1107 + t118 * t1109
             + nu[1] * t333;
-        let t1114 = t114 * t1109 - t331 * t752 + t330 * t754 + t116 * t1108;
-        let t1115 = t331 * t768 - t332 * t754 - t116 * t1110 + t118 * t1109
-            + nu[1] * t337;
-        let t1116 = t332 * t752 - t330 * t768 - t118 * t1108 - t114 * t1110
-            + nu[1] * t336;
-        let t1117 = t538 - t537 - t615 - t749 + t788 + t1073 + t1075 + t1076 - t1077
-            - ((t538 - t537 - t615 - t749 + t788 + t1073));
-        let t1118 = t613 + t614 + t616 - t750 + t789 + t1074 + t1078 - t1079 - t1080
-            - ((t613 + t614 + t616 - t750 + t789 + t1074));
-        let t1119 = nu[2] - t539 - t632 + t633 - t766 + t790 + t1086 + t1089 - t1090
-            - t1091 - ((nu[2] - t539 - t632 + t633 - t766 + t790 + t1086));
-        let t1120 = t339 * t907 - t340 * t905 - t124 * t1118 + t126 * t1117;
-        let t1121 = t340 * t920 - t341 * t907 - t126 * t1119 + t128 * t1118
-            - nu[1] * t343;
-        let t1122 = t341 * t905 - t339 * t920 - t128 * t1117 + t124 * t1119
-            + nu[1] * t342;
-        let t1123 = t45 * t1084;
-        let t1124 = t313 * t1083;
-        let t1125 = t312 * t1084;
-        let t1126 = t315 * t1084;
-        let t1127 = t69 * t316 * t1084;
-        let t1128 = t322 * t1084;
-        let t1129 = t328 * t1084;
-        let t1130 = t334 * t1084;
-        let t1131 = t337 * t1084;
-        let t1132 = t343 * t1084;
-        let t1133 = t313 * t1085;
-        let t1134 = t313 * t1094;
-        let t1135 = t313 * t1100;
-        let t1136 = t313 * t1106;
-        let t1137 = t313 * t1112;
-        let t1138 = t313 * t1115;
-        let t1139 = t313 * t1121;
-        let t1140 = nu[1] * t141 + nu[3] * t141 + nu[4] * t143 + nu[5] * t145
-            + nu[6] * t147 + nu[7] * t122 * t139 + nu[8] * t140;
-        let t1141 = nu[5] * t146 - nu[1] * t142 - nu[3] * t142 - nu[4] * t144
-            + nu[6] * t148 - nu[7] * t122 * t140 + nu[8] * t139;
-        let t1142 = nu[9] - nu[1] * t128 - nu[3] * t128 + nu[4] * t130 - nu[5] * t132
-            - nu[6] * t112 * t122 - nu[7] * t121;
-        let t1143 = t49 * t1141;
-        let t1144 = t52 * t1142;
-        let t1145 = t50 * t1140;
-        let t1146 = t386 * t1142;
+        let t1113 = t45 * t1074;
+        let t1114 = t304 * t1073;
+        let t1115 = t303 * t1074;
+        let t1116 = t306 * t1074;
+        let t1117 = t68.0 * t307 * t1074;
+        let t1118 = t313 * t1074;
+        let t1119 = t319 * t1074;
+        let t1120 = t325 * t1074;
+        let t1121 = t328 * t1074;
+        let t1122 = t334 * t1074;
+        let t1123 = t304 * t1075;
+        let t1124 = t304 * t1084;
+        let t1125 = t304 * t1090;
+        let t1126 = t304 * t1096;
+        let t1127 = t304 * t1102;
+        let t1128 = t304 * t1105;
+        let t1129 = t304 * t1111;
+        let t1130 = nu[1] * t134 + nu[3] * t134 + nu[4] * t136 + nu[5] * t138
+            + nu[6] * t140 + nu[7] * t116.0 * t133.1 + nu[8] * t133.0;
+        let t1131 = nu[5] * t139 - nu[1] * t135 - nu[3] * t135 - nu[4] * t137
+            + nu[6] * t141 - nu[7] * t116.0 * t133.0 + nu[8] * t133.1;
+        let t1132 = nu[9] - nu[1] * t122 - nu[3] * t122 + nu[4] * t124 - nu[5] * t126
+            - nu[6] * t107.0 * t116.0 - nu[7] * t116.1;
+        let t1133 = t49 * t1131;
+        let t1134 = t52 * t1132;
+        let t1135 = t50 * t1130;
+        let t1136 = t377 * t1132;
+        let t1137 = t50 * t1131;
+        let t1138 = t49 * t1132;
+        let t1139 = t375 * t1130;
+        let t1140 = t374 * t1131;
+        let t1141 = t52 * t1130;
+        let t1142 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1132;
+        let t1143 = t48 * t1131;
+        let t1144 = t377 * t1130;
+        let t1145 = t51 * t1132;
+        let t1146 = t375 * t1131;
         (
             t1110,
             t1111,
@@ -13281,66 +13294,66 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1182,
         t1183,
     ) = {
-        let t1147 = t50 * t1141;
-        let t1148 = t49 * t1142;
-        let t1149 = t384 * t1140;
-        let t1150 = t383 * t1141;
-        let t1151 = t52 * t1140;
-        let t1152 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1142;
-        let t1153 = t48 * t1141;
-        let t1154 = t386 * t1140;
-        let t1155 = t51 * t1142;
-        let t1156 = t384 * t1141;
-        let t1157 = t387 * t1140;
-        let t1158 = t385 * t1141;
-        let t1159 = t383 * t1142;
-        let t1160 = t53 * t1140;
-        let t1161 = t1150 - t1148 + t442 * (t1146 - t1147 - ((t1150 - t1148)));
-        let t1162 = t442
-            * ((t1145 + t1152) - t1145
-                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1141
-                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1142) - t1145
-            - t1152;
-        let t1163 = t1153 + t1154
-            + t442
-                * (t384 * t1142 - ((t51 * t1141 - t49 * t1140 - t1144)) + t53 * t1141
-                    - ((t1153 + t1154)));
-        let t1164 = t1155 + t1156
-            + t442
-                * (t48 * t1142 - ((t53 * t1142 - t1145 - t52 * t1141)) + t383 * t1140
-                    - ((t1155 + t1156)));
-        let t1165 = t1146 - t1151 + t442 * (t1149 - t1148 - ((t1146 - t1151)));
-        let t1166 = t442
-            * ((t1143 + t1157) - t1143
-                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1140
-                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1142) - t1143
-            - t1157;
-        let t1167 = t442
-            * ((t1144 + t1158) - t1144
-                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1140
-                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1141) - t1144
-            - t1158;
-        let t1168 = t1159 + t1160
-            + t442
-                * (t386 * t1141 - ((t48 * t1140 - t1143 - t50 * t1142)) + t51 * t1140
-                    - ((t1159 + t1160)));
-        let t1169 = t442 * (t1150 - t1151 - ((t1149 - t1147)));
-        let t1170 = t1149 - t1147 + t1169;
-        let t1171 = t50 * t1087;
-        let t1172 = t52 * t1088;
-        let t1173 = t385 * t920;
-        let t1174 = t141 * t1167;
-        let t1175 = t142 * t1168;
-        let t1176 = t128 * t1170;
-        let t1177 = t48 * t1087 - t49 * t1088 + t383 * t920 + t141 * t1161 - t142 * t1162
-            - t128 * t1163;
-        let t1178 = t51 * t1088 - t49 * t1087 + t384 * t920 + t141 * t1164 - t142 * t1165
-            - t128 * t1166;
-        let t1179 = t1174 - t1171 - t1172 - t1173 - t1175 - t1176;
-        let t1180 = t141 * t1177;
-        let t1181 = t142 * t1178;
-        let t1182 = t128 * t1179;
-        let t1183 = t143 * t1177;
+        let t1147 = t378 * t1130;
+        let t1148 = t376 * t1131;
+        let t1149 = t374 * t1132;
+        let t1150 = t53 * t1130;
+        let t1151 = t1140 - t1138 + t432 * (t1136 - t1137 - ((t1140 - t1138)));
+        let t1152 = t432
+            * ((t1135 + t1142) - t1135
+                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1131
+                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1132) - t1135
+            - t1142;
+        let t1153 = t1143 + t1144
+            + t432
+                * (t375 * t1132 - ((t51 * t1131 - t49 * t1130 - t1134)) + t53 * t1131
+                    - ((t1143 + t1144)));
+        let t1154 = t1145 + t1146
+            + t432
+                * (t48 * t1132 - ((t53 * t1132 - t1135 - t52 * t1131)) + t374 * t1130
+                    - ((t1145 + t1146)));
+        let t1155 = t1136 - t1141 + t432 * (t1139 - t1138 - ((t1136 - t1141)));
+        let t1156 = t432
+            * ((t1133 + t1147) - t1133
+                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1130
+                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1132) - t1133
+            - t1147;
+        let t1157 = t432
+            * ((t1134 + t1148) - t1134
+                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1130
+                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1131) - t1134
+            - t1148;
+        let t1158 = t1149 + t1150
+            + t432
+                * (t377 * t1131 - ((t48 * t1130 - t1133 - t50 * t1132)) + t51 * t1130
+                    - ((t1149 + t1150)));
+        let t1159 = t432 * (t1140 - t1141 - ((t1139 - t1137)));
+        let t1160 = t1139 - t1137 + t1159;
+        let t1161 = t50 * t1077;
+        let t1162 = t52 * t1078;
+        let t1163 = t376 * t910;
+        let t1164 = t134 * t1157;
+        let t1165 = t135 * t1158;
+        let t1166 = t122 * t1160;
+        let t1167 = t48 * t1077 - t49 * t1078 + t374 * t910 + t134 * t1151 - t135 * t1152
+            - t122 * t1153;
+        let t1168 = t51 * t1078 - t49 * t1077 + t375 * t910 + t134 * t1154 - t135 * t1155
+            - t122 * t1156;
+        let t1169 = t1164 - t1161 - t1162 - t1163 - t1165 - t1166;
+        let t1170 = t134 * t1167;
+        let t1171 = t135 * t1168;
+        let t1172 = t122 * t1169;
+        let t1173 = t136 * t1167;
+        let t1174 = t137 * t1168;
+        let t1175 = t124 * t1169;
+        let t1176 = t138 * t1167;
+        let t1177 = t139 * t1168;
+        let t1178 = t126 * t1169;
+        let t1179 = t140 * t1167;
+        let t1180 = t141 * t1168;
+        let t1181 = t107.0 * t116.0 * t1169;
+        let t1182 = t116.0 * t133.1 * t1167;
+        let t1183 = t116.0 * t133.0 * t1168;
         (
             t1147,
             t1148,
@@ -13420,51 +13433,57 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1219,
         t1220,
     ) = {
-        let t1184 = t144 * t1178;
-        let t1185 = t130 * t1179;
-        let t1186 = t145 * t1177;
-        let t1187 = t146 * t1178;
-        let t1188 = t132 * t1179;
-        let t1189 = t147 * t1177;
-        let t1190 = t148 * t1178;
-        let t1191 = t112 * t122 * t1179;
-        let t1192 = t122 * t139 * t1177;
-        let t1193 = t122 * t140 * t1178;
-        let t1194 = t121 * t1179;
-        let t1195 = t140 * t1177;
-        let t1196 = t139 * t1178;
-        let t1197 = t139 * t1018 - nu[9] * t129 * t140 - t140 * t865
-            - nu[9] * t120 * t139;
-        let t1198 = nu[9] * t120 * t140 - t140 * t1018 - nu[9] * t129 * t139
-            - t139 * t865;
-        let t1199 = t50 * t1197;
-        let t1200 = t52 * t1198;
-        let t1201 = t385 * t1019;
-        let t1202 = t143 * t1167;
-        let t1203 = t144 * t1168;
-        let t1204 = t130 * t1170;
-        let t1205 = t48 * t1197 - t49 * t1198 + t383 * t1019 + t143 * t1161
-            - t144 * t1162 + t130 * t1163;
-        let t1206 = t51 * t1198 - t49 * t1197 + t384 * t1019 + t143 * t1164
-            - t144 * t1165 + t130 * t1166;
-        let t1207 = t1202 - t1199 - t1200 - t1201 - t1203 + t1204;
-        let t1208 = t141 * t1205;
-        let t1209 = t142 * t1206;
-        let t1210 = t128 * t1207;
-        let t1211 = t139 * t1033 - nu[9] * t131 * t140 + nu[6] * t93 * t112 * t140
-            + nu[7] * t94 * t111 * t140 + nu[9] * t94 * t112 * t139;
-        let t1212 = nu[6] * t93 * t112 * t139 - t140 * t1033 - nu[9] * t131 * t139
-            + nu[7] * t94 * t111 * t139 - nu[9] * t94 * t112 * t140;
-        let t1213 = t50 * t1211;
-        let t1214 = t52 * t1212;
-        let t1215 = t385 * t1034;
-        let t1216 = t145 * t1167;
-        let t1217 = t146 * t1168;
-        let t1218 = t132 * t1170;
-        let t1219 = t48 * t1211 - t49 * t1212 + t383 * t1034 + t145 * t1161
-            + t146 * t1162 - t132 * t1163;
-        let t1220 = t51 * t1212 - t49 * t1211 + t384 * t1034 + t145 * t1164
-            + t146 * t1165 - t132 * t1166;
+        let t1184 = t116.1 * t1169;
+        let t1185 = t133.0 * t1167;
+        let t1186 = t133.1 * t1168;
+        let t1187 = t133.1 * t1008 - nu[9] * t123 * t133.0 - t133.0 * t855
+            - nu[9] * t115 * t133.1;
+        let t1188 = nu[9] * t115 * t133.0 - t133.0 * t1008 - nu[9] * t123 * t133.1
+            - t133.1 * t855;
+        let t1189 = t50 * t1187;
+        let t1190 = t52 * t1188;
+        let t1191 = t376 * t1009;
+        let t1192 = t136 * t1157;
+        let t1193 = t137 * t1158;
+        let t1194 = t124 * t1160;
+        let t1195 = t48 * t1187 - t49 * t1188 + t374 * t1009 + t136 * t1151
+            - t137 * t1152 + t124 * t1153;
+        let t1196 = t51 * t1188 - t49 * t1187 + t375 * t1009 + t136 * t1154
+            - t137 * t1155 + t124 * t1156;
+        let t1197 = t1192 - t1189 - t1190 - t1191 - t1193 + t1194;
+        let t1198 = t134 * t1195;
+        let t1199 = t135 * t1196;
+        let t1200 = t122 * t1197;
+        let t1201 = t133.1 * t1023 - nu[9] * t125 * t133.0
+            + nu[6] * t90.1 * t107.0 * t133.0 + nu[7] * t90.0 * t107.1 * t133.0
+            + nu[9] * t90.0 * t107.0 * t133.1;
+        let t1202 = nu[6] * t90.1 * t107.0 * t133.1 - t133.0 * t1023
+            - nu[9] * t125 * t133.1 + nu[7] * t90.0 * t107.1 * t133.1
+            - nu[9] * t90.0 * t107.0 * t133.0;
+        let t1203 = t50 * t1201;
+        let t1204 = t52 * t1202;
+        let t1205 = t376 * t1024;
+        let t1206 = t138 * t1157;
+        let t1207 = t139 * t1158;
+        let t1208 = t126 * t1160;
+        let t1209 = t48 * t1201 - t49 * t1202 + t374 * t1024 + t138 * t1151
+            + t139 * t1152 - t126 * t1153;
+        let t1210 = t51 * t1202 - t49 * t1201 + t375 * t1024 + t138 * t1154
+            + t139 * t1155 - t126 * t1156;
+        let t1211 = t1206 - t1203 - t1204 - t1205 + t1207 - t1208;
+        let t1212 = t134 * t1209;
+        let t1213 = t135 * t1210;
+        let t1214 = t122 * t1211;
+        let t1215 = nu[8] * t107.0 * t116.0 * t133.1 - nu[7] * t107.1 * t116.1 * t133.1
+            + nu[9] * t107.0 * t116.1 * t133.0 - nu[7] * t107.0 * t133.0
+            + nu[9] * t107.1 * t133.1;
+        let t1216 = nu[7] * t107.1 * t116.1 * t133.0 - nu[8] * t107.0 * t116.0 * t133.0
+            + nu[9] * t107.0 * t116.1 * t133.1 - nu[7] * t107.0 * t133.1
+            - nu[9] * t107.1 * t133.0;
+        let t1217 = nu[7] * t107.1 * t116.0 + nu[8] * t107.0 * t116.1;
+        let t1218 = t50 * t1215;
+        let t1219 = t52 * t1216;
+        let t1220 = t53 * t1217;
         (
             t1184,
             t1185,
@@ -13544,49 +13563,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1256,
         t1257,
     ) = {
-        let t1221 = t1216 - t1213 - t1214 - t1215 + t1217 - t1218;
-        let t1222 = t141 * t1219;
-        let t1223 = t142 * t1220;
-        let t1224 = t128 * t1221;
-        let t1225 = nu[8] * t112 * t122 * t139 - nu[7] * t111 * t121 * t139
-            + nu[9] * t112 * t121 * t140 - nu[7] * t112 * t140 + nu[9] * t111 * t139;
-        let t1226 = nu[7] * t111 * t121 * t140 - nu[8] * t112 * t122 * t140
-            + nu[9] * t112 * t121 * t139 - nu[7] * t112 * t139 - nu[9] * t111 * t140;
-        let t1227 = nu[7] * t111 * t122 + nu[8] * t112 * t121;
-        let t1228 = t50 * t1225;
-        let t1229 = t52 * t1226;
-        let t1230 = t53 * t1227;
-        let t1231 = t147 * t1167;
-        let t1232 = t148 * t1168;
-        let t1233 = t112 * t122 * t1170;
-        let t1234 = t48 * t1225 - t49 * t1226 + t50 * t1227 + t147 * t1161 + t148 * t1162
-            - t112 * t122 * t1163;
-        let t1235 = t51 * t1226 - t49 * t1225 + t52 * t1227 + t147 * t1164 + t148 * t1165
-            - t112 * t122 * t1166;
-        let t1236 = t1231 - t1228 - t1229 - t1230 + t1232 - t1233;
-        let t1237 = t141 * t1234;
-        let t1238 = t142 * t1235;
-        let t1239 = t128 * t1236;
-        let t1240 = nu[8] * t121 * t139 - nu[9] * t122 * t140;
-        let t1241 = nu[8] * t121 * t140 + nu[9] * t122 * t139;
-        let t1242 = t50 * t1240;
-        let t1243 = t52 * t1241;
-        let t1244 = t53 * nu[8] * t122;
-        let t1245 = t122 * t139 * t1167;
-        let t1246 = t122 * t140 * t1168;
-        let t1247 = t121 * t1170;
-        let t1248 = t48 * t1240 + t49 * t1241 - t50 * nu[8] * t122 + t122 * t139 * t1161
-            - t122 * t140 * t1162 - t121 * t1163;
-        let t1249 = t122 * t139 * t1164 - t49 * t1240 - t51 * t1241 - t52 * nu[8] * t122
-            - t122 * t140 * t1165 - t121 * t1166;
-        let t1250 = t1243 - t1242 + t1244 + t1245 - t1246 - t1247;
-        let t1251 = t141 * t1248;
-        let t1252 = t142 * t1249;
-        let t1253 = t128 * t1250;
-        let t1254 = t50 * nu[9] * t139;
-        let t1255 = t384 * nu[9] * t140;
-        let t1256 = t140 * t1167;
-        let t1257 = t139 * t1168;
+        let t1221 = t140 * t1157;
+        let t1222 = t141 * t1158;
+        let t1223 = t107.0 * t116.0 * t1160;
+        let t1224 = t48 * t1215 - t49 * t1216 + t50 * t1217 + t140 * t1151 + t141 * t1152
+            - t107.0 * t116.0 * t1153;
+        let t1225 = t51 * t1216 - t49 * t1215 + t52 * t1217 + t140 * t1154 + t141 * t1155
+            - t107.0 * t116.0 * t1156;
+        let t1226 = t1221 - t1218 - t1219 - t1220 + t1222 - t1223;
+        let t1227 = t134 * t1224;
+        let t1228 = t135 * t1225;
+        let t1229 = t122 * t1226;
+        let t1230 = nu[8] * t116.1 * t133.1 - nu[9] * t116.0 * t133.0;
+        let t1231 = nu[8] * t116.1 * t133.0 + nu[9] * t116.0 * t133.1;
+        let t1232 = t50 * t1230;
+        let t1233 = t52 * t1231;
+        let t1234 = t53 * nu[8] * t116.0;
+        let t1235 = t116.0 * t133.1 * t1157;
+        let t1236 = t116.0 * t133.0 * t1158;
+        let t1237 = t116.1 * t1160;
+        let t1238 = t48 * t1230 + t49 * t1231 - t50 * nu[8] * t116.0
+            + t116.0 * t133.1 * t1151 - t116.0 * t133.0 * t1152 - t116.1 * t1153;
+        let t1239 = t116.0 * t133.1 * t1154 - t49 * t1230 - t51 * t1231
+            - t52 * nu[8] * t116.0 - t116.0 * t133.0 * t1155 - t116.1 * t1156;
+        let t1240 = t1233 - t1232 + t1234 + t1235 - t1236 - t1237;
+        let t1241 = t134 * t1238;
+        let t1242 = t135 * t1239;
+        let t1243 = t122 * t1240;
+        let t1244 = t50 * nu[9] * t133.1;
+        let t1245 = t375 * nu[9] * t133.0;
+        let t1246 = t133.0 * t1157;
+        let t1247 = t133.1 * t1158;
+        let t1248 = t48 * nu[9] * t133.1 + t377 * nu[9] * t133.0 + t133.0 * t1151
+            + t133.1 * t1152;
+        let t1249 = t133.0 * t1154 - t49 * nu[9] * t133.1 - t378 * nu[9] * t133.0
+            + t133.1 * t1155;
+        let t1250 = t1245 - t1244 + t1246 + t1247;
+        let t1251 = t134 * t1248;
+        let t1252 = t135 * t1249;
+        let t1253 = t122 * t1250;
+        let t1254 = t134 * t1153;
+        let t1255 = t135 * t1156;
+        let t1256 = t337 * nu[10] * t143.1;
+        let t1257 = t1256 + nu[1] * t336;
         (
             t1221,
             t1222,
@@ -13666,48 +13685,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1293,
         t1294,
     ) = {
-        let t1258 = t48 * nu[9] * t139 + t386 * nu[9] * t140 + t140 * t1161
-            + t139 * t1162;
-        let t1259 = t140 * t1164 - t49 * nu[9] * t139 - t387 * nu[9] * t140
-            + t139 * t1165;
-        let t1260 = t1255 - t1254 + t1256 + t1257;
-        let t1261 = t141 * t1258;
-        let t1262 = t142 * t1259;
-        let t1263 = t128 * t1260;
-        let t1264 = t141 * t1163;
-        let t1265 = t142 * t1166;
-        let t1266 = t346 * nu[10] * t150;
-        let t1267 = t1266 + nu[1] * t345;
-        let t1268 = t346 * nu[10] * t151 + t346 * nu[1] * t151;
-        let t1269 = t1266 + t346 * nu[1] * t150;
-        let t1270 = t54 * t1268;
-        let t1271 = t346 * t151 * t1267;
-        let t1272 = t345 * t1268;
-        let t1273 = t55 * t150 * t1268;
-        let t1274 = t346 * t151 * t1269;
-        let t1275 = t352 * nu[10] * t151 * t156;
-        let t1276 = t352 * nu[11] * t150 * t157;
-        let t1277 = t448 * nu[10] * t151 * t157;
-        let t1278 = t59 * nu[11] * t150 * t156;
-        let t1279 = t58 * nu[10] * t150 * t156;
-        let t1280 = t352 * nu[11] * t151 * t157;
-        let t1281 = t59 * nu[10] * t150 * t157;
-        let t1282 = t59 * nu[11] * t151 * t156;
-        let t1283 = (t152 * nu[10] * t150 + t1279 - t1280 + t1281 + t1282);
-        let t1284 = t1283 + nu[1] * t355;
-        let t1285 = t1278 - nalgebra::convert::<f64, T>(0.08_f64) * nu[10] * t151 - t1275
-            - t1276 - t1277 - nu[1] * t356;
-        let t1286 = t1283 + nu[1] * t358;
-        let t1287 = t352 * nu[11] * t156 + t448 * nu[11] * t157;
-        let t1288 = nu[10] * t151 * t359 - nu[10] * t150 * t351
-            - t151 * (t1279 - t1280 + t1281 + t1282)
-            - t150 * (t1278 - t1275 - t1276 - t1277);
-        let t1289 = nu[10] * t151 * t360 + t150 * t1287 + nu[1] * t151 * t360;
-        let t1290 = nu[10] * t150 * t360 - t151 * t1287 + nu[1] * t150 * t360;
-        let t1291 = t57 * t1285;
-        let t1292 = t356 * t1284;
-        let t1293 = t355 * t1285;
-        let t1294 = t358 * t1285;
+        let t1258 = t337 * nu[10] * t143.0 + t337 * nu[1] * t143.0;
+        let t1259 = t1256 + t337 * nu[1] * t143.1;
+        let t1260 = t54 * t1258;
+        let t1261 = t337 * t143.0 * t1257;
+        let t1262 = t336 * t1258;
+        let t1263 = t55 * t143.1 * t1258;
+        let t1264 = t337 * t143.0 * t1259;
+        let t1265 = t343 * nu[10] * t143.0 * t148.1;
+        let t1266 = t343 * nu[11] * t143.1 * t148.0;
+        let t1267 = t438 * nu[10] * t143.0 * t148.0;
+        let t1268 = t59 * nu[11] * t143.1 * t148.1;
+        let t1269 = t58 * nu[10] * t143.1 * t148.1;
+        let t1270 = t343 * nu[11] * t143.0 * t148.0;
+        let t1271 = t59 * nu[10] * t143.1 * t148.0;
+        let t1272 = t59 * nu[11] * t143.0 * t148.1;
+        let t1273 = (t144 * nu[10] * t143.1 + t1269 - t1270 + t1271 + t1272);
+        let t1274 = t1273 + nu[1] * t346;
+        let t1275 = t1268 - nalgebra::convert::<f64, T>(0.08_f64) * nu[10] * t143.0
+            - t1265 - t1266 - t1267 - nu[1] * t347;
+        let t1276 = t1273 + nu[1] * t349;
+        let t1277 = t343 * nu[11] * t148.1 + t438 * nu[11] * t148.0;
+        let t1278 = nu[10] * t143.0 * t350 - nu[10] * t143.1 * t342
+            - t143.0 * (t1269 - t1270 + t1271 + t1272)
+            - t143.1 * (t1268 - t1265 - t1266 - t1267);
+        let t1279 = nu[10] * t143.0 * t351 + t143.1 * t1277 + nu[1] * t143.0 * t351;
+        let t1280 = nu[10] * t143.1 * t351 - t143.0 * t1277 + nu[1] * t143.1 * t351;
+        let t1281 = t57 * t1275;
+        let t1282 = t347 * t1274;
+        let t1283 = t346 * t1275;
+        let t1284 = t349 * t1275;
+        let t1285 = t143.0 * t351 * t1275;
+        let t1286 = t347 * t1276;
+        let t1287 = t347 * t1279;
+        let t1288 = nu[1] * t148.0 + nu[10] * t148.0;
+        let t1289 = nu[1] * t148.1 + nu[10] * t148.1;
+        let t1290 = t8 * nu[11];
+        let t1291 = t63 * t1289;
+        let t1292 = t61 * t1288;
+        let t1293 = t355 * t1289;
+        let t1294 = t61 * nu[11];
         (
             t1258,
             t1259,
@@ -13787,83 +13804,83 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1330,
         t1331,
     ) = {
-        let t1295 = t151 * t360 * t1285;
-        let t1296 = t356 * t1286;
-        let t1297 = t356 * t1289;
-        let t1298 = nu[1] * t157 + nu[10] * t157;
-        let t1299 = nu[1] * t156 + nu[10] * t156;
-        let t1300 = t8 * nu[11];
-        let t1301 = t63 * t1299;
-        let t1302 = t61 * t1298;
-        let t1303 = t364 * t1299;
-        let t1304 = t61 * nu[11];
-        let t1305 = t8 * t1299;
-        let t1306 = t412 * t1298;
-        let t1307 = t392 * nu[11];
-        let t1308 = t63 * t1298;
-        let t1309 = t391 * t1299;
-        let t1310 = t60 * nu[11];
-        let t1311 = t364 * t1298;
-        let t1312 = t62 * t1299;
-        let t1313 = t412 * nu[11];
-        let t1314 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t1298;
-        let t1315 = t449 * nu[11];
-        let t1316 = t392 * t1299;
-        let t1317 = t64 * t1298;
-        let t1318 = t364 * nu[11] * t156;
-        let t1319 = t412 * nu[11] * t157;
-        let t1320 = t157
-            * (t1312 - t1313
-                + t442
-                    * (t60 * t1299 - ((t1302 + t63 * nu[11] + t64 * t1299))
-                        - t392 * t1298 - ((t1312 - t1313))));
-        let t1321 = t156
-            * (t1300 + t1314
-                + t442
-                    * (t1300 - ((t1300 + t1314))
-                        + nalgebra::convert::<f64, T>(0.0002999999999999999_f64) * t1298
+        let t1295 = t8 * t1289;
+        let t1296 = t402 * t1288;
+        let t1297 = t383 * nu[11];
+        let t1298 = t63 * t1288;
+        let t1299 = t382 * t1289;
+        let t1300 = t60 * nu[11];
+        let t1301 = t355 * t1288;
+        let t1302 = t62 * t1289;
+        let t1303 = t402 * nu[11];
+        let t1304 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t1288;
+        let t1305 = t439 * nu[11];
+        let t1306 = t383 * t1289;
+        let t1307 = t64 * t1288;
+        let t1308 = t355 * nu[11] * t148.1;
+        let t1309 = t402 * nu[11] * t148.0;
+        let t1310 = t148.0
+            * (t1302 - t1303
+                + t432
+                    * (t60 * t1289 - ((t1292 + t63 * nu[11] + t64 * t1289))
+                        - t383 * t1288 - ((t1302 - t1303))));
+        let t1311 = t148.1
+            * (t1290 + t1304
+                + t432
+                    * (t1290 - ((t1290 + t1304))
+                        + nalgebra::convert::<f64, T>(0.0002999999999999999_f64) * t1288
                         - nalgebra::convert::<f64, T>(0.0004257142857142857_f64)
-                            * t1299));
-        let t1322 = t157
-            * (t392 * nu[11] * t157 - t391 * nu[11] * t156
-                - t157 * (t1305 + t1307 - t442 * (t1303 + t1304 + (t1305 + t1307)))
-                + t156
-                    * (t1310 + t1311
-                        + t442
-                            * (t64 * nu[11] - ((t62 * nu[11] - t8 * t1298 + t1301))
-                                - t412 * t1299 - ((t1310 + t1311)))));
-        let t1323 = t156
-            * (t392 * nu[11] * t156 - t449 * nu[11] * t157
-                - t157
-                    * (t1301 - t1315
-                        + t442
-                            * (t1301 - ((t1301 - t1315))
+                            * t1289));
+        let t1312 = t148.0
+            * (t383 * nu[11] * t148.0 - t382 * nu[11] * t148.1
+                - t148.0 * (t1295 + t1297 - t432 * (t1293 + t1294 + (t1295 + t1297)))
+                + t148.1
+                    * (t1300 + t1301
+                        + t432
+                            * (t64 * nu[11] - ((t62 * nu[11] - t8 * t1288 + t1291))
+                                - t402 * t1289 - ((t1300 + t1301)))));
+        let t1313 = t148.1
+            * (t383 * nu[11] * t148.1 - t439 * nu[11] * t148.0
+                - t148.0
+                    * (t1291 - t1305
+                        + t432
+                            * (t1291 - ((t1291 - t1305))
                                 - nalgebra::convert::<f64, T>(0.00028714285714285756_f64)
-                                    * nu[11] - t443 * t1298))
-                + t156 * (t1306 - t1304 + t442 * (t1307 - t1308 - ((t1306 - t1304)))));
-        let t1324 = t157
-            * (t1302 - t1309
-                + t442
-                    * (t1300 + t1302 - ((t1302 - t1309))
+                                    * nu[11] - t433 * t1288))
+                + t148.1 * (t1296 - t1294 + t432 * (t1297 - t1298 - ((t1296 - t1294)))));
+        let t1314 = t148.0
+            * (t1292 - t1299
+                + t432
+                    * (t1290 + t1292 - ((t1292 - t1299))
                         + nalgebra::convert::<f64, T>(0.0005871428571428575_f64)
-                            * t1299));
-        let t1325 = t156
-            * (t1316 - t1317
-                - t442
-                    * ((t1300 - t60 * t1298 - t61 * t1299) + t364 * nu[11] + t62 * t1298
-                        + (t1316 - t1317)));
-        let t1326 = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1] - t1 * t455
-            - t4 * t470 - t12 * t525 - t21 * t629 - t28 * t763 - t37 * t916 - t45 * t1083
-            - t54 * t1267 - t57 * t1284;
-        let t1327 = t478 - t458 + t548 + t659 + t800 + t949 + t1123 - t1270 + t1291
+                            * t1289));
+        let t1315 = t148.1
+            * (t1306 - t1307
+                - t432
+                    * ((t1290 - t60 * t1288 - t61 * t1289) + t355 * nu[11] + t62 * t1288
+                        + (t1306 - t1307)));
+        let t1316 = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1] - t1 * t445
+            - t4 * t460 - t12 * t515 - t21 * t619 - t28 * t753 - t37 * t906 - t45 * t1073
+            - t54 * t1257 - t57 * t1274;
+        let t1317 = t468 - t448 + t538 + t649 + t790 + t939 + t1113 - t1260 + t1281
             - nalgebra::convert::<f64, T>(0.0855_f64) * nu[1];
-        let t1328 = t1 * t457 + t4 * t472 + t12 * t527 + t21 * t631 + t28 * t765
-            + t37 * t918 + t45 * t1085;
-        let t1329 = t478 - t458 + t548 + t659 + t800 + t949 + t1123;
-        let t1330 = t4 * t476 + t12 * t535 + t21 * t642 + t28 * t774 + t37 * t926
-            + t45 * t1094;
-        let t1331 = t4 * t477 + t12 * t536 + t21 * t643 + t28 * t775 + t37 * t927
-            + t45 * t1095;
+        let t1318 = t1 * t447 + t4 * t462 + t12 * t517 + t21 * t621 + t28 * t755
+            + t37 * t908 + t45 * t1075;
+        let t1319 = t468 - t448 + t538 + t649 + t790 + t939 + t1113;
+        let t1320 = t4 * t466 + t12 * t525 + t21 * t632 + t28 * t764 + t37 * t916
+            + t45 * t1084;
+        let t1321 = t4 * t467 + t12 * t526 + t21 * t633 + t28 * t765 + t37 * t917
+            + t45 * t1085;
+        let t1322 = t12 * t536 + t21 * t638 + t28 * t770 + t37 * t922 + t45 * t1090;
+        let t1323 = t12 * t537 + t21 * t639 + t28 * t771 + t37 * t923 + t45 * t1091;
+        let t1324 = t21 * t647 + t28 * t776 + t37 * t928 + t45 * t1096;
+        let t1325 = t21 * t648 + t28 * t777 + t37 * t929 + t45 * t1097;
+        let t1326 = t28 * t788 + t37 * t934 + t45 * t1102;
+        let t1327 = t28 * t789 + t37 * t935 + t45 * t1103;
+        let t1328 = t37 * t937 + t45 * t1105;
+        let t1329 = t37 * t938 + t45 * t1106;
+        let t1330 = t54 * t1259 + t57 * t1276;
+        let t1331 = t1281 - t1260;
         (
             t1295,
             t1296,
@@ -13904,330 +13921,323 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t1331,
         )
     };
-    let (t1332, t1333, t1334, t1335, t1336, t1337, t1338, t1339, t1340, t1341) = {
-        let t1332 = t12 * t546 + t21 * t648 + t28 * t780 + t37 * t932 + t45 * t1100;
-        let t1333 = t12 * t547 + t21 * t649 + t28 * t781 + t37 * t933 + t45 * t1101;
-        let t1334 = t21 * t657 + t28 * t786 + t37 * t938 + t45 * t1106;
-        let t1335 = t21 * t658 + t28 * t787 + t37 * t939 + t45 * t1107;
-        let t1336 = t28 * t798 + t37 * t944 + t45 * t1112;
-        let t1337 = t28 * t799 + t37 * t945 + t45 * t1113;
-        let t1338 = t37 * t947 + t45 * t1115;
-        let t1339 = t37 * t948 + t45 * t1116;
-        let t1340 = t54 * t1269 + t57 * t1286;
-        let t1341 = t1291 - t1270;
-        (t1332, t1333, t1334, t1335, t1336, t1337, t1338, t1339, t1340, t1341)
-    };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 0)] = nu[1] * t394 * (t451 * t395 * t450 + t395 * (t393 + t451 * t452))
-        - nu[1] * t395 * (t394 * (t393 + t451 * t450) + t451 * t394 * t452)
-        - t394 * (t453 * nu[1] * t395 * t450 + t453 * nu[1] * t395 * t395 * t395)
-        + t395 * (t451 * nu[1] * t394 * t394 * t394 + t451 * nu[1] * t394 * t452);
-    out0[(0, 1)] = t394 * (t394 * t1326 - t395 * t1327)
-        + t395 * (t395 * t1326 + t394 * t1327);
-    out0[(0, 3)] = t395 * (t394 * t1329 - t395 * t1328)
-        - t394 * (t394 * t1328 + t395 * t1329);
-    out0[(0, 4)] = t394 * (t394 * t1330 - t395 * t1331)
-        + t395 * (t395 * t1330 + t394 * t1331);
-    out0[(0, 5)] = t394 * (t394 * t1332 - t395 * t1333)
-        + t395 * (t395 * t1332 + t394 * t1333);
-    out0[(0, 6)] = t394 * (t394 * t1334 - t395 * t1335)
-        + t395 * (t395 * t1334 + t394 * t1335);
-    out0[(0, 7)] = t394 * (t394 * t1336 - t395 * t1337)
-        + t395 * (t395 * t1336 + t394 * t1337);
-    out0[(0, 8)] = t394 * (t394 * t1338 - t395 * t1339)
-        + t395 * (t395 * t1338 + t394 * t1339);
-    out0[(0, 9)] = t394 * (t45 * t394 * t1121 - t381 * t395 * t1122)
-        + t395 * (t45 * t395 * t1121 + t45 * t394 * t1122);
-    out0[(0, 10)] = t395 * (t394 * t1341 - t395 * t1340)
-        - t394 * (t394 * t1340 + t395 * t1341);
-    out0[(0, 11)] = t395 * (t57 * t394 * t1290 - t57 * t395 * t1289)
-        - t394 * (t57 * t394 * t1289 + t389 * t395 * t1290);
-    out0[(1, 0)] = nu[1] * t395 * (t395 * t396 + t394 * t413)
-        + nu[1] * t394 * (t394 * t396 - t395 * t413);
-    out0[(1, 1)] = t1 * (t459 - t460) + t4 * (t479 + t480) + t509 - t510
-        + t12 * (t549 + t550) - t597 + t598 + t599 + t21 * (t660 + t661) + t715 + t716
-        - t717 + t28 * (t801 + t802) + t853 + t854 + t855 + t37 * (t950 + t951) + t1004
-        + t1005 - t1006 + t45 * (t1124 + t1125) + t1180 - t1181 - t1182
-        + t54 * (t1271 - t1272) + t57 * (t1292 + t1293) - t1322 + t1323;
-    out0[(1, 3)] = t1 * (t462 - t460) + t4 * (t480 + t483) + t509 - t510
-        + t12 * (t550 + t554) - t597 + t598 + t599 + t21 * (t661 + t666) + t715 + t716
-        - t717 + t28 * (t802 + t808) + t853 + t854 + t855 + t37 * (t951 + t958) + t1004
-        + t1005 - t1006 + t45 * (t1125 + t1133) + t1180 - t1181 - t1182;
-    out0[(1, 4)] = t4 * (t174 * t477 - t484) - t511 - t512 + t12 * (t185 * t536 - t555)
-        - t608 + t609 + t610 + t21 * (t210 * t643 - t667) + t734 + t735 - t736
-        + t28 * (t238 * t775 - t809) + t875 + t876 + t877 + t37 * (t276 * t927 - t959)
-        + t1029 + t1030 - t1031 + t45 * (t312 * t1095 - t1134) + t1208 - t1209 - t1210;
-    out0[(1, 5)] = t12 * (t185 * t547 - t556) + t594 - t611 + t612
-        + t21 * (t210 * t649 - t668) + t744 + t745 - t746 + t28 * (t238 * t781 - t810)
-        + t889 + t890 + t891 + t37 * (t276 * t933 - t960) + t1044 + t1045 - t1046
-        + t45 * (t312 * t1101 - t1135) + t1222 - t1223 - t1224;
-    out0[(1, 6)] = t21 * (t210 * t658 - t669) - t711 + t747 + t748
-        + t28 * (t238 * t787 - t811) - t899 + t900 + t901 + t37 * (t276 * t939 - t961)
-        + t1058 + t1059 - t1060 + t45 * (t312 * t1107 - t1136) + t1237 - t1238 - t1239;
-    out0[(1, 7)] = t28 * (t238 * t799 - t812) + t849 + t902 + t903
-        + t37 * (t276 * t945 - t962) + t1068 + t1069 - t1070
-        + t45 * (t312 * t1113 - t1137) + t1251 - t1252 - t1253;
-    out0[(1, 8)] = t37 * (t276 * t948 - t963) - t1000 + t1071 + t1072
-        + t45 * (t312 * t1116 - t1138) + t1261 - t1262 - t1263;
-    out0[(1, 9)] = t45 * (t312 * t1122 - t1139) - t1176 + t1264 - t1265;
-    out0[(1, 10)] = t54 * (t1274 - t1272) + t57 * (t1293 + t1296) - t1322 + t1323;
-    out0[(1, 11)] = t57 * (t1297 + t355 * t1290) - t1324 + t1325;
-    out0[(2, 4)] = t4 * t475 + t12 * t534 + t21 * t641 + t28 * t773 + t37 * t925
-        + t45 * t1093;
-    out0[(2, 5)] = t12 * t545 + t21 * t647 + t28 * t779 + t37 * t931 + t45 * t1099;
-    out0[(2, 6)] = t21 * t656 + t28 * t785 + t37 * t937 + t45 * t1105;
-    out0[(2, 7)] = t28 * t797 + t37 * t943 + t45 * t1111;
-    out0[(2, 8)] = t37 * t946 + t45 * t1114;
-    out0[(2, 9)] = t45 * t1120;
-    out0[(2, 11)] = t57 * t1288;
-    out0[(3, 0)] = nu[1] * t395 * (t394 * t414 + t395 * t415)
-        + nu[1] * t394 * (t394 * t415 - t395 * t414);
-    out0[(3, 1)] = t1 * (t459 - t461) + t4 * (t479 + t481) + t509 - t510
-        + t12 * (t549 + t551) - t597 + t598 + t599 + t21 * (t660 + t662) + t715 + t716
-        - t717 + t28 * (t801 + t803) + t853 + t854 + t855 + t37 * (t950 + t952) + t1004
-        + t1005 - t1006 + t45 * (t1124 + t1126) + t1180 - t1181 - t1182;
-    out0[(3, 3)] = t1 * (t462 - t461) + t4 * (t481 + t483) + t509 - t510
-        + t12 * (t551 + t554) - t597 + t598 + t599 + t21 * (t662 + t666) + t715 + t716
-        - t717 + t28 * (t803 + t808) + t853 + t854 + t855 + t37 * (t952 + t958) + t1004
-        + t1005 - t1006 + t45 * (t1126 + t1133) + t1180 - t1181 - t1182;
-    out0[(3, 4)] = t4 * (t169 * t477 - t484) - t511 - t512 + t12 * (t188 * t536 - t555)
-        - t608 + t609 + t610 + t21 * (t212 * t643 - t667) + t734 + t735 - t736
-        + t28 * (t242 * t775 - t809) + t875 + t876 + t877 + t37 * (t278 * t927 - t959)
-        + t1029 + t1030 - t1031 + t45 * (t315 * t1095 - t1134) + t1208 - t1209 - t1210;
-    out0[(3, 5)] = t12 * (t188 * t547 - t556) + t594 - t611 + t612
-        + t21 * (t212 * t649 - t668) + t744 + t745 - t746 + t28 * (t242 * t781 - t810)
-        + t889 + t890 + t891 + t37 * (t278 * t933 - t960) + t1044 + t1045 - t1046
-        + t45 * (t315 * t1101 - t1135) + t1222 - t1223 - t1224;
-    out0[(3, 6)] = t21 * (t212 * t658 - t669) - t711 + t747 + t748
-        + t28 * (t242 * t787 - t811) - t899 + t900 + t901 + t37 * (t278 * t939 - t961)
-        + t1058 + t1059 - t1060 + t45 * (t315 * t1107 - t1136) + t1237 - t1238 - t1239;
-    out0[(3, 7)] = t28 * (t242 * t799 - t812) + t849 + t902 + t903
-        + t37 * (t278 * t945 - t962) + t1068 + t1069 - t1070
-        + t45 * (t315 * t1113 - t1137) + t1251 - t1252 - t1253;
-    out0[(3, 8)] = t37 * (t278 * t948 - t963) - t1000 + t1071 + t1072
-        + t45 * (t315 * t1116 - t1138) + t1261 - t1262 - t1263;
-    out0[(3, 9)] = t45 * (t315 * t1122 - t1139) - t1176 + t1264 - t1265;
-    out0[(4, 0)] = nu[1] * t394 * (t395 * t418 + t394 * t419)
-        - nu[1] * t395 * (t394 * t418 - t395 * t419);
-    out0[(4, 1)] = t4 * (t482 - t68 * t175 * t470) - t505 + t506 - t507 - t508
-        + t12 * (t552 - t68 * t189 * t525) + t600 + t601
-        + t21 * (t663 - t68 * t213 * t629) + t718 - t719 - t720
-        + t28 * (t804 - t68 * t243 * t763) + t856 + t857 - t858
-        + t37 * (t953 - t68 * t279 * t916) + t1007 - t1008 - t1009
-        + t45 * (t1127 - t68 * t316 * t1083) + t1183 - t1184 + t1185;
-    out0[(4, 3)] = t4 * (t482 - t68 * t175 * t472) - t505 + t506 - t507 - t508
-        + t12 * (t552 - t68 * t189 * t527) + t600 + t601
-        + t21 * (t663 - t68 * t213 * t631) + t718 - t719 - t720
-        + t28 * (t804 - t68 * t243 * t765) + t856 + t857 - t858
-        + t37 * (t953 - t68 * t279 * t918) + t1007 - t1008 - t1009
-        + t45 * (t1127 - t68 * t316 * t1085) + t1183 - t1184 + t1185;
+    out0[(0, 0)] = nu[1] * t385.1
+        * (t441 * t385.0 * t440 + t385.0 * (t384 + t441 * t442))
+        - nu[1] * t385.0 * (t385.1 * (t384 + t441 * t440) + t441 * t385.1 * t442)
+        - t385.1
+            * (t443 * nu[1] * t385.0 * t440 + t443 * nu[1] * t385.0 * t385.0 * t385.0)
+        + t385.0
+            * (t441 * nu[1] * t385.1 * t385.1 * t385.1 + t441 * nu[1] * t385.1 * t442);
+    out0[(0, 1)] = t385.1 * (t385.1 * t1316 - t385.0 * t1317)
+        + t385.0 * (t385.0 * t1316 + t385.1 * t1317);
+    out0[(0, 3)] = t385.0 * (t385.1 * t1319 - t385.0 * t1318)
+        - t385.1 * (t385.1 * t1318 + t385.0 * t1319);
+    out0[(0, 4)] = t385.1 * (t385.1 * t1320 - t385.0 * t1321)
+        + t385.0 * (t385.0 * t1320 + t385.1 * t1321);
+    out0[(0, 5)] = t385.1 * (t385.1 * t1322 - t385.0 * t1323)
+        + t385.0 * (t385.0 * t1322 + t385.1 * t1323);
+    out0[(0, 6)] = t385.1 * (t385.1 * t1324 - t385.0 * t1325)
+        + t385.0 * (t385.0 * t1324 + t385.1 * t1325);
+    out0[(0, 7)] = t385.1 * (t385.1 * t1326 - t385.0 * t1327)
+        + t385.0 * (t385.0 * t1326 + t385.1 * t1327);
+    out0[(0, 8)] = t385.1 * (t385.1 * t1328 - t385.0 * t1329)
+        + t385.0 * (t385.0 * t1328 + t385.1 * t1329);
+    out0[(0, 9)] = t385.1 * (t45 * t385.1 * t1111 - t372 * t385.0 * t1112)
+        + t385.0 * (t45 * t385.0 * t1111 + t45 * t385.1 * t1112);
+    out0[(0, 10)] = t385.0 * (t385.1 * t1331 - t385.0 * t1330)
+        - t385.1 * (t385.1 * t1330 + t385.0 * t1331);
+    out0[(0, 11)] = t385.0 * (t57 * t385.1 * t1280 - t57 * t385.0 * t1279)
+        - t385.1 * (t57 * t385.1 * t1279 + t380 * t385.0 * t1280);
+    out0[(1, 0)] = nu[1] * t385.0 * (t385.0 * t386 + t385.1 * t403)
+        + nu[1] * t385.1 * (t385.1 * t386 - t385.0 * t403);
+    out0[(1, 1)] = t1 * (t449 - t450) + t4 * (t469 + t470) + t499 - t500
+        + t12 * (t539 + t540) - t587 + t588 + t589 + t21 * (t650 + t651) + t705 + t706
+        - t707 + t28 * (t791 + t792) + t843 + t844 + t845 + t37 * (t940 + t941) + t994
+        + t995 - t996 + t45 * (t1114 + t1115) + t1170 - t1171 - t1172
+        + t54 * (t1261 - t1262) + t57 * (t1282 + t1283) - t1312 + t1313;
+    out0[(1, 3)] = t1 * (t452 - t450) + t4 * (t470 + t473) + t499 - t500
+        + t12 * (t540 + t544) - t587 + t588 + t589 + t21 * (t651 + t656) + t705 + t706
+        - t707 + t28 * (t792 + t798) + t843 + t844 + t845 + t37 * (t941 + t948) + t994
+        + t995 - t996 + t45 * (t1115 + t1123) + t1170 - t1171 - t1172;
+    out0[(1, 4)] = t4 * (t165 * t467 - t474) - t501 - t502 + t12 * (t176 * t526 - t545)
+        - t598 + t599 + t600 + t21 * (t201 * t633 - t657) + t724 + t725 - t726
+        + t28 * (t229 * t765 - t799) + t865 + t866 + t867 + t37 * (t267 * t917 - t949)
+        + t1019 + t1020 - t1021 + t45 * (t303 * t1085 - t1124) + t1198 - t1199 - t1200;
+    out0[(1, 5)] = t12 * (t176 * t537 - t546) + t584 - t601 + t602
+        + t21 * (t201 * t639 - t658) + t734 + t735 - t736 + t28 * (t229 * t771 - t800)
+        + t879 + t880 + t881 + t37 * (t267 * t923 - t950) + t1034 + t1035 - t1036
+        + t45 * (t303 * t1091 - t1125) + t1212 - t1213 - t1214;
+    out0[(1, 6)] = t21 * (t201 * t648 - t659) - t701 + t737 + t738
+        + t28 * (t229 * t777 - t801) - t889 + t890 + t891 + t37 * (t267 * t929 - t951)
+        + t1048 + t1049 - t1050 + t45 * (t303 * t1097 - t1126) + t1227 - t1228 - t1229;
+    out0[(1, 7)] = t28 * (t229 * t789 - t802) + t839 + t892 + t893
+        + t37 * (t267 * t935 - t952) + t1058 + t1059 - t1060
+        + t45 * (t303 * t1103 - t1127) + t1241 - t1242 - t1243;
+    out0[(1, 8)] = t37 * (t267 * t938 - t953) - t990 + t1061 + t1062
+        + t45 * (t303 * t1106 - t1128) + t1251 - t1252 - t1253;
+    out0[(1, 9)] = t45 * (t303 * t1112 - t1129) - t1166 + t1254 - t1255;
+    out0[(1, 10)] = t54 * (t1264 - t1262) + t57 * (t1283 + t1286) - t1312 + t1313;
+    out0[(1, 11)] = t57 * (t1287 + t346 * t1280) - t1314 + t1315;
+    out0[(2, 4)] = t4 * t465 + t12 * t524 + t21 * t631 + t28 * t763 + t37 * t915
+        + t45 * t1083;
+    out0[(2, 5)] = t12 * t535 + t21 * t637 + t28 * t769 + t37 * t921 + t45 * t1089;
+    out0[(2, 6)] = t21 * t646 + t28 * t775 + t37 * t927 + t45 * t1095;
+    out0[(2, 7)] = t28 * t787 + t37 * t933 + t45 * t1101;
+    out0[(2, 8)] = t37 * t936 + t45 * t1104;
+    out0[(2, 9)] = t45 * t1110;
+    out0[(2, 11)] = t57 * t1278;
+    out0[(3, 0)] = nu[1] * t385.0 * (t385.1 * t404 + t385.0 * t405)
+        + nu[1] * t385.1 * (t385.1 * t405 - t385.0 * t404);
+    out0[(3, 1)] = t1 * (t449 - t451) + t4 * (t469 + t471) + t499 - t500
+        + t12 * (t539 + t541) - t587 + t588 + t589 + t21 * (t650 + t652) + t705 + t706
+        - t707 + t28 * (t791 + t793) + t843 + t844 + t845 + t37 * (t940 + t942) + t994
+        + t995 - t996 + t45 * (t1114 + t1116) + t1170 - t1171 - t1172;
+    out0[(3, 3)] = t1 * (t452 - t451) + t4 * (t471 + t473) + t499 - t500
+        + t12 * (t541 + t544) - t587 + t588 + t589 + t21 * (t652 + t656) + t705 + t706
+        - t707 + t28 * (t793 + t798) + t843 + t844 + t845 + t37 * (t942 + t948) + t994
+        + t995 - t996 + t45 * (t1116 + t1123) + t1170 - t1171 - t1172;
+    out0[(3, 4)] = t4 * (t160 * t467 - t474) - t501 - t502 + t12 * (t179 * t526 - t545)
+        - t598 + t599 + t600 + t21 * (t203 * t633 - t657) + t724 + t725 - t726
+        + t28 * (t233 * t765 - t799) + t865 + t866 + t867 + t37 * (t269 * t917 - t949)
+        + t1019 + t1020 - t1021 + t45 * (t306 * t1085 - t1124) + t1198 - t1199 - t1200;
+    out0[(3, 5)] = t12 * (t179 * t537 - t546) + t584 - t601 + t602
+        + t21 * (t203 * t639 - t658) + t734 + t735 - t736 + t28 * (t233 * t771 - t800)
+        + t879 + t880 + t881 + t37 * (t269 * t923 - t950) + t1034 + t1035 - t1036
+        + t45 * (t306 * t1091 - t1125) + t1212 - t1213 - t1214;
+    out0[(3, 6)] = t21 * (t203 * t648 - t659) - t701 + t737 + t738
+        + t28 * (t233 * t777 - t801) - t889 + t890 + t891 + t37 * (t269 * t929 - t951)
+        + t1048 + t1049 - t1050 + t45 * (t306 * t1097 - t1126) + t1227 - t1228 - t1229;
+    out0[(3, 7)] = t28 * (t233 * t789 - t802) + t839 + t892 + t893
+        + t37 * (t269 * t935 - t952) + t1058 + t1059 - t1060
+        + t45 * (t306 * t1103 - t1127) + t1241 - t1242 - t1243;
+    out0[(3, 8)] = t37 * (t269 * t938 - t953) - t990 + t1061 + t1062
+        + t45 * (t306 * t1106 - t1128) + t1251 - t1252 - t1253;
+    out0[(3, 9)] = t45 * (t306 * t1112 - t1129) - t1166 + t1254 - t1255;
+    out0[(4, 0)] = nu[1] * t385.1 * (t385.0 * t408 + t385.1 * t409)
+        - nu[1] * t385.0 * (t385.1 * t408 - t385.0 * t409);
+    out0[(4, 1)] = t4 * (t472 - t68.1 * t166 * t460) - t495 + t496 - t497 - t498
+        + t12 * (t542 - t68.1 * t180 * t515) + t590 + t591
+        + t21 * (t653 - t68.1 * t204 * t619) + t708 - t709 - t710
+        + t28 * (t794 - t68.1 * t234 * t753) + t846 + t847 - t848
+        + t37 * (t943 - t68.1 * t270 * t906) + t997 - t998 - t999
+        + t45 * (t1117 - t68.1 * t307 * t1073) + t1173 - t1174 + t1175;
+    out0[(4, 3)] = t4 * (t472 - t68.1 * t166 * t462) - t495 + t496 - t497 - t498
+        + t12 * (t542 - t68.1 * t180 * t517) + t590 + t591
+        + t21 * (t653 - t68.1 * t204 * t621) + t708 - t709 - t710
+        + t28 * (t794 - t68.1 * t234 * t755) + t846 + t847 - t848
+        + t37 * (t943 - t68.1 * t270 * t908) + t997 - t998 - t999
+        + t45 * (t1117 - t68.1 * t307 * t1075) + t1173 - t1174 + t1175;
     out0[(4, 4)] = t4
-        * (t68 * t175 * t476 + t69 * t175 * t477 - (t69 * t170 + t68 * t169) * t475)
-        - t491 + t493 + t442 * (t494 - t495 - ((t493 - t491)))
-        + t12 * (t68 * t189 * t535 + t69 * t189 * t536 - t190 * t534) + t80 * t606
-        + t79 * t607 + t21 * (t68 * t213 * t642 + t69 * t213 * t643 - t214 * t641)
-        + t80 * t93 * t731 - t80 * t94 * t732 - t79 * t733
-        + t28 * (t68 * t243 * t774 + t69 * t243 * t775 - t244 * t773) + t119 * t872
-        + t120 * t873 - t80 * t94 * t874
-        + t37 * (t68 * t279 * t926 + t69 * t279 * t927 - t280 * t925) + t129 * t1026
-        - t130 * t1027 - t120 * t1028
-        + t45 * (t68 * t316 * t1094 + t69 * t316 * t1095 - t317 * t1093) + t143 * t1205
-        - t144 * t1206 + t130 * t1207;
-    out0[(4, 5)] = t12 * (t68 * t189 * t546 + t69 * t189 * t547 - t190 * t545)
-        + t80 * t580 + t79 * t583
-        + t21 * (t68 * t213 * t648 + t69 * t213 * t649 - t214 * t647) + t80 * t93 * t741
-        - t80 * t94 * t742 - t79 * t743
-        + t28 * (t68 * t243 * t780 + t69 * t243 * t781 - t244 * t779) + t119 * t886
-        + t120 * t887 - t80 * t94 * t888
-        + t37 * (t68 * t279 * t932 + t69 * t279 * t933 - t280 * t931) + t129 * t1041
-        - t130 * t1042 - t120 * t1043
-        + t45 * (t68 * t316 * t1100 + t69 * t316 * t1101 - t317 * t1099) + t143 * t1219
-        - t144 * t1220 + t130 * t1221;
-    out0[(4, 6)] = t21 * (t68 * t213 * t657 + t69 * t213 * t658 - t214 * t656) - t730
-        + t80 * t93 * t697 - t80 * t94 * t700
-        + t28 * (t68 * t243 * t786 + t69 * t243 * t787 - t244 * t785) - t119 * t896
-        + t120 * t897 - t80 * t94 * t898
-        + t37 * (t68 * t279 * t938 + t69 * t279 * t939 - t280 * t937) + t129 * t1055
-        - t130 * t1056 - t120 * t1057
-        + t45 * (t68 * t316 * t1106 + t69 * t316 * t1107 - t317 * t1105) + t143 * t1234
-        - t144 * t1235 + t130 * t1236;
-    out0[(4, 7)] = t28 * (t68 * t243 * t798 + t69 * t243 * t799 - t244 * t797) - t871
-        + t119 * t836 + t120 * t839
-        + t37 * (t68 * t279 * t944 + t69 * t279 * t945 - t280 * t943) + t129 * t1065
-        - t130 * t1066 - t120 * t1067
-        + t45 * (t68 * t316 * t1112 + t69 * t316 * t1113 - t317 * t1111) + t143 * t1248
-        - t144 * t1249 + t130 * t1250;
-    out0[(4, 8)] = t37 * (t68 * t279 * t947 + t69 * t279 * t948 - t280 * t946) - t1025
-        + t129 * t987 - t130 * t990
-        + t45 * (t68 * t316 * t1115 + t69 * t316 * t1116 - t317 * t1114) + t143 * t1258
-        - t144 * t1259 + t130 * t1260;
-    out0[(4, 9)] = t45 * (t68 * t316 * t1121 + t69 * t316 * t1122 - t317 * t1120) + t1204
-        + t143 * t1163 - t144 * t1166;
-    out0[(5, 0)] = nu[1] * t394 * (t395 * t422 + t394 * t423)
-        - nu[1] * t395 * (t394 * t422 - t395 * t423);
-    out0[(5, 1)] = t12 * (t553 - t197 * t525) - t589 - t590 - t591 - t592 + t593 + t594
-        + t21 * (t664 - t218 * t629) + t721 + t722 + t28 * (t805 - t248 * t763) + t859
-        - t860 + t861 + t37 * (t954 - t284 * t916) + t1010 + t1011 + t1012
-        + t45 * (t1128 - t321 * t1083) + t1186 + t1187 - t1188;
-    out0[(5, 3)] = t12 * (t553 - t197 * t527) - t589 - t590 - t591 - t592 + t593 + t594
-        + t21 * (t664 - t218 * t631) + t721 + t722 + t28 * (t805 - t248 * t765) + t859
-        - t860 + t861 + t37 * (t954 - t284 * t918) + t1010 + t1011 + t1012
-        + t45 * (t1128 - t321 * t1085) + t1186 + t1187 - t1188;
-    out0[(5, 4)] = t12 * (t197 * t535 + t198 * t536 + t199 * t534) - t602 + t603 + t604
-        + t605 + t21 * (t218 * t642 + t219 * t643 + t220 * t641) + t94 * t731
-        + t93 * t732 + t28 * (t248 * t774 + t249 * t775 + t250 * t773)
-        + t94 * t111 * t872 - t94 * t112 * t873 + t93 * t874
-        + t37 * (t284 * t926 + t285 * t927 + t286 * t925) + t131 * t1026 + t132 * t1027
-        + t94 * t112 * t1028 + t45 * (t321 * t1094 + t322 * t1095 + t323 * t1093)
-        + t145 * t1205 + t146 * t1206 - t132 * t1207;
-    out0[(5, 5)] = t12 * (t197 * t546 + t198 * t547 + t199 * t545) - t564 + t566 + t586
-        + t21 * (t218 * t648 + t219 * t649 + t220 * t647) + t94 * t741 + t93 * t742
-        + t28 * (t248 * t780 + t249 * t781 + t250 * t779) + t94 * t111 * t886
-        - t94 * t112 * t887 + t93 * t888
-        + t37 * (t284 * t932 + t285 * t933 + t286 * t931) + t131 * t1041 + t132 * t1042
-        + t94 * t112 * t1043 + t45 * (t321 * t1100 + t322 * t1101 + t323 * t1099)
-        + t145 * t1219 + t146 * t1220 - t132 * t1221;
-    out0[(5, 6)] = t21 * (t218 * t657 + t219 * t658 + t220 * t656) + t94 * t697
-        + t93 * t700 + t28 * (t248 * t786 + t249 * t787 + t250 * t785)
-        - t94 * t111 * t896 - t94 * t112 * t897 + t93 * t898
-        + t37 * (t284 * t938 + t285 * t939 + t286 * t937) + t131 * t1055 + t132 * t1056
-        + t94 * t112 * t1057 + t45 * (t321 * t1106 + t322 * t1107 + t323 * t1105)
-        + t145 * t1234 + t146 * t1235 - t132 * t1236;
-    out0[(5, 7)] = t28 * (t248 * t798 + t249 * t799 + t250 * t797) + t885
-        + t94 * t111 * t836 - t94 * t112 * t839
-        + t37 * (t284 * t944 + t285 * t945 + t286 * t943) + t131 * t1065 + t132 * t1066
-        + t94 * t112 * t1067 + t45 * (t321 * t1112 + t322 * t1113 + t323 * t1111)
-        + t145 * t1248 + t146 * t1249 - t132 * t1250;
-    out0[(5, 8)] = t37 * (t284 * t947 + t285 * t948 + t286 * t946) + t1040 + t131 * t987
-        + t132 * t990 + t45 * (t321 * t1115 + t322 * t1116 + t323 * t1114) + t145 * t1258
-        + t146 * t1259 - t132 * t1260;
-    out0[(5, 9)] = t45 * (t321 * t1121 + t322 * t1122 + t323 * t1120) - t1218
-        + t145 * t1163 + t146 * t1166;
-    out0[(6, 0)] = nu[1] * t394 * (t395 * t426 + t394 * t427)
-        - nu[1] * t395 * (t394 * t426 - t395 * t427);
-    out0[(6, 1)] = t707 - t21 * (t227 * t629 + t665) - t706 - t708 + t709 + t710 - t711
-        - t28 * (t254 * t763 + t806) - t862 - t863 - t37 * (t290 * t916 + t955) - t1013
-        + t1014 + t1015 - t45 * (t327 * t1083 + t1129) + t1189 + t1190 - t1191;
-    out0[(6, 3)] = t707 - t21 * (t665 + t227 * t631) - t706 - t708 + t709 + t710 - t711
-        - t28 * (t806 + t254 * t765) - t862 - t863 - t37 * (t955 + t290 * t918) - t1013
-        + t1014 + t1015 - t45 * (t1129 + t327 * t1085) + t1189 + t1190 - t1191;
-    out0[(6, 4)] = t21 * (t227 * t642 - t228 * t643 + t229 * t641) - t725 - t726 + t727
-        + t728 - t729 - t730 + t28 * (t254 * t774 - t255 * t775 + t256 * t773)
-        - t112 * t872 - t111 * t873 + t37 * (t290 * t926 - t291 * t927 + t292 * t925)
-        - t112 * t121 * t1026 + t112 * t122 * t1027 + t111 * t1028
-        + t45 * (t327 * t1094 - t328 * t1095 + t329 * t1093) + t147 * t1205
-        + t148 * t1206 - t112 * t122 * t1207;
-    out0[(6, 5)] = t21 * (t227 * t648 - t228 * t649 + t229 * t647) - t737 - t738 + t739
-        + t740 + t28 * (t254 * t780 - t255 * t781 + t256 * t779) - t112 * t886
-        - t111 * t887 + t37 * (t290 * t932 - t291 * t933 + t292 * t931)
-        - t112 * t121 * t1041 + t112 * t122 * t1042 + t111 * t1043
-        + t45 * (t327 * t1100 - t328 * t1101 + t329 * t1099) + t147 * t1219
-        + t148 * t1220 - t112 * t122 * t1221;
-    out0[(6, 6)] = t21 * (t227 * t657 - t228 * t658 + t229 * t656) - t681 - t683 + t703
-        + t28 * (t254 * t786 - t255 * t787 + t256 * t785) + t112 * t896 - t111 * t897
-        + t37 * (t290 * t938 - t291 * t939 + t292 * t937) - t112 * t121 * t1055
-        + t112 * t122 * t1056 + t111 * t1057
-        + t45 * (t327 * t1106 - t328 * t1107 + t329 * t1105) + t147 * t1234
-        + t148 * t1235 - t112 * t122 * t1236;
-    out0[(6, 7)] = t28 * (t254 * t798 - t255 * t799 + t256 * t797) - t112 * t836
-        - t111 * t839 + t37 * (t290 * t944 - t291 * t945 + t292 * t943)
-        - t112 * t121 * t1065 + t112 * t122 * t1066 + t111 * t1067
-        + t45 * (t327 * t1112 - t328 * t1113 + t329 * t1111) + t147 * t1248
-        + t148 * t1249 - t112 * t122 * t1250;
-    out0[(6, 8)] = t37 * (t290 * t947 - t291 * t948 + t292 * t946) + t1054
-        - t112 * t121 * t987 + t112 * t122 * t990
-        + t45 * (t327 * t1115 - t328 * t1116 + t329 * t1114) + t147 * t1258
-        + t148 * t1259 - t112 * t122 * t1260;
-    out0[(6, 9)] = t45 * (t327 * t1121 - t328 * t1122 + t329 * t1120) - t1233
-        + t147 * t1163 + t148 * t1166;
-    out0[(7, 0)] = nu[1] * t394 * (t395 * t430 + t394 * t431)
-        - nu[1] * t395 * (t394 * t430 - t395 * t431);
-    out0[(7, 1)] = t28 * (t807 - t263 * t763) - t844 + t845 + t846 + t847 + t848 + t849
-        + t37 * (t956 - t296 * t916) + t1016 + t1017 + t45 * (t1130 - t333 * t1083)
-        + t1192 - t1193 - t1194;
-    out0[(7, 3)] = t28 * (t807 - t263 * t765) - t844 + t845 + t846 + t847 + t848 + t849
-        + t37 * (t956 - t296 * t918) + t1016 + t1017 + t45 * (t1130 - t333 * t1085)
-        + t1192 - t1193 - t1194;
-    out0[(7, 4)] = t28 * (t263 * t774 + t264 * t775 + t265 * t773) - t866 + t867 - t868
-        + t869 + t870 - t871 + t37 * (t296 * t926 + t297 * t927 + t298 * t925)
-        + t122 * t1026 + t121 * t1027
-        + t45 * (t333 * t1094 + t334 * t1095 + t335 * t1093) + t122 * t139 * t1205
-        - t122 * t140 * t1206 - t121 * t1207;
-    out0[(7, 5)] = t28 * (t263 * t780 + t264 * t781 + t265 * t779) - t880 - t881 - t882
-        + t883 - t884 + t885 + t37 * (t296 * t932 + t297 * t933 + t298 * t931)
-        + t122 * t1041 + t121 * t1042
-        + t45 * (t333 * t1100 + t334 * t1101 + t335 * t1099) + t122 * t139 * t1219
-        - t122 * t140 * t1220 - t121 * t1221;
-    out0[(7, 6)] = t28 * (t263 * t786 + t264 * t787 + t265 * t785) + t892 + t893 - t894
-        - t895 + t37 * (t296 * t938 + t297 * t939 + t298 * t937) + t122 * t1055
-        + t121 * t1056 + t45 * (t333 * t1106 + t334 * t1107 + t335 * t1105)
-        + t122 * t139 * t1234 - t122 * t140 * t1235 - t121 * t1236;
-    out0[(7, 7)] = t28 * (t263 * t798 + t264 * t799 + t265 * t797) - t820 - t822 + t842
-        + t37 * (t296 * t944 + t297 * t945 + t298 * t943) + t122 * t1065 + t121 * t1066
-        + t45 * (t333 * t1112 + t334 * t1113 + t335 * t1111) + t122 * t139 * t1248
-        - t122 * t140 * t1249 - t121 * t1250;
-    out0[(7, 8)] = t37 * (t296 * t947 + t297 * t948 + t298 * t946) + t122 * t987
-        + t121 * t990 + t45 * (t333 * t1115 + t334 * t1116 + t335 * t1114)
-        + t122 * t139 * t1258 - t122 * t140 * t1259 - t121 * t1260;
-    out0[(7, 9)] = t45 * (t333 * t1121 + t334 * t1122 + t335 * t1120) - t1247
-        + t122 * t139 * t1163 - t122 * t140 * t1166;
-    out0[(8, 0)] = nu[1] * t394 * (t395 * t434 + t394 * t435)
-        - nu[1] * t395 * (t394 * t434 - t395 * t435);
-    out0[(8, 1)] = t998 - t37 * (t299 * t916 + t957) - t995 - t996 - t997 + t999 - t1000
-        - t45 * (t336 * t1083 + t1131) + t1195 + t1196;
-    out0[(8, 3)] = t998 - t37 * (t957 + t299 * t918) - t995 - t996 - t997 + t999 - t1000
-        - t45 * (t1131 + t336 * t1085) + t1195 + t1196;
-    out0[(8, 4)] = t37 * (t299 * t926 - t300 * t927 + t301 * t925) - t1020 - t1021
-        - t1022 + t1023 - t1024 - t1025
-        + t45 * (t336 * t1094 - t337 * t1095 + t338 * t1093) + t140 * t1205
-        + t139 * t1206;
-    out0[(8, 5)] = t37 * (t299 * t932 - t300 * t933 + t301 * t931) - t1035 - t1036
-        + t1037 + t1038 + t1039 + t1040
-        + t45 * (t336 * t1100 - t337 * t1101 + t338 * t1099) + t140 * t1219
-        + t139 * t1220;
-    out0[(8, 6)] = t37 * (t299 * t938 - t300 * t939 + t301 * t937) - t1049 - t1050
-        - t1051 - t1052 + t1053 + t1054
-        + t45 * (t336 * t1106 - t337 * t1107 + t338 * t1105) + t140 * t1234
-        + t139 * t1235;
-    out0[(8, 7)] = t37 * (t299 * t944 - t300 * t945 + t301 * t943) - t1061 + t1062
-        + t1063 + t1064 + t45 * (t336 * t1112 - t337 * t1113 + t338 * t1111)
-        + t140 * t1248 + t139 * t1249;
-    out0[(8, 8)] = t37 * (t299 * t947 - t300 * t948 + t301 * t946) - t971 + t973 + t993
-        + t45 * (t336 * t1115 - t337 * t1116 + t338 * t1114) + t140 * t1258
-        + t139 * t1259;
-    out0[(8, 9)] = t45 * (t336 * t1121 - t337 * t1122 + t338 * t1120) + t140 * t1163
-        + t139 * t1166;
-    out0[(9, 0)] = nu[1] * t394 * (t395 * t436 + t394 * t437)
-        - nu[1] * t395 * (t394 * t436 - t395 * t437);
-    out0[(9, 1)] = t45 * (t1132 - t342 * t1083) - t1171 - t1172 - t1173 + t1174 - t1175
-        - t1176;
-    out0[(9, 3)] = t45 * (t1132 - t342 * t1085) - t1171 - t1172 - t1173 + t1174 - t1175
-        - t1176;
-    out0[(9, 4)] = t45 * (t342 * t1094 + t343 * t1095 + t344 * t1093) - t1199 - t1200
-        - t1201 + t1202 - t1203 + t1204;
-    out0[(9, 5)] = t45 * (t342 * t1100 + t343 * t1101 + t344 * t1099) - t1213 - t1214
-        - t1215 + t1216 + t1217 - t1218;
-    out0[(9, 6)] = t45 * (t342 * t1106 + t343 * t1107 + t344 * t1105) - t1228 - t1229
-        - t1230 + t1231 + t1232 - t1233;
-    out0[(9, 7)] = t45 * (t342 * t1112 + t343 * t1113 + t344 * t1111) - t1242 + t1243
-        + t1244 + t1245 - t1246 - t1247;
-    out0[(9, 8)] = t45 * (t342 * t1115 + t343 * t1116 + t344 * t1114) - t1254 + t1255
-        + t1256 + t1257;
-    out0[(9, 9)] = t45 * (t342 * t1121 + t343 * t1122 + t344 * t1120) - t1147 + t1149
-        + t1169;
-    out0[(10, 0)] = nu[1] * t395 * (t394 * t438 + t395 * t439)
-        + nu[1] * t394 * (t394 * t439 - t395 * t438);
-    out0[(10, 1)] = t54 * (t1271 - t1273) + t57 * (t1292 + t1294) - t1322 + t1323;
-    out0[(10, 10)] = t54 * (t1274 - t1273) + t57 * (t1294 + t1296) - t1322 + t1323;
-    out0[(10, 11)] = t57 * (t1297 + t358 * t1290) - t1324 + t1325;
-    out0[(11, 0)] = nu[1] * t394 * (t395 * t440 + t394 * t441)
-        - nu[1] * t395 * (t394 * t440 - t395 * t441);
-    out0[(11, 1)] = t57 * (t1295 - t150 * t360 * t1284) - t1318 - t1319 - t1320 + t1321;
-    out0[(11, 10)] = t57 * (t1295 - t150 * t360 * t1286) - t1318 - t1319 - t1320 + t1321;
+        * (t68.1 * t166 * t466 + t68.0 * t166 * t467
+            - (t68.0 * t161 + t68.1 * t160) * t465) - t481 + t483
+        + t432 * (t484 - t485 - ((t483 - t481)))
+        + t12 * (t68.1 * t180 * t525 + t68.0 * t180 * t526 - t181 * t524) + t77.0 * t596
+        + t77.1 * t597 + t21 * (t68.1 * t204 * t632 + t68.0 * t204 * t633 - t205 * t631)
+        + t77.0 * t90.1 * t721 - t77.0 * t90.0 * t722 - t77.1 * t723
+        + t28 * (t68.1 * t234 * t764 + t68.0 * t234 * t765 - t235 * t763) + t114 * t862
+        + t115 * t863 - t77.0 * t90.0 * t864
+        + t37 * (t68.1 * t270 * t916 + t68.0 * t270 * t917 - t271 * t915) + t123 * t1016
+        - t124 * t1017 - t115 * t1018
+        + t45 * (t68.1 * t307 * t1084 + t68.0 * t307 * t1085 - t308 * t1083)
+        + t136 * t1195 - t137 * t1196 + t124 * t1197;
+    out0[(4, 5)] = t12 * (t68.1 * t180 * t536 + t68.0 * t180 * t537 - t181 * t535)
+        + t77.0 * t570 + t77.1 * t573
+        + t21 * (t68.1 * t204 * t638 + t68.0 * t204 * t639 - t205 * t637)
+        + t77.0 * t90.1 * t731 - t77.0 * t90.0 * t732 - t77.1 * t733
+        + t28 * (t68.1 * t234 * t770 + t68.0 * t234 * t771 - t235 * t769) + t114 * t876
+        + t115 * t877 - t77.0 * t90.0 * t878
+        + t37 * (t68.1 * t270 * t922 + t68.0 * t270 * t923 - t271 * t921) + t123 * t1031
+        - t124 * t1032 - t115 * t1033
+        + t45 * (t68.1 * t307 * t1090 + t68.0 * t307 * t1091 - t308 * t1089)
+        + t136 * t1209 - t137 * t1210 + t124 * t1211;
+    out0[(4, 6)] = t21 * (t68.1 * t204 * t647 + t68.0 * t204 * t648 - t205 * t646) - t720
+        + t77.0 * t90.1 * t687 - t77.0 * t90.0 * t690
+        + t28 * (t68.1 * t234 * t776 + t68.0 * t234 * t777 - t235 * t775) - t114 * t886
+        + t115 * t887 - t77.0 * t90.0 * t888
+        + t37 * (t68.1 * t270 * t928 + t68.0 * t270 * t929 - t271 * t927) + t123 * t1045
+        - t124 * t1046 - t115 * t1047
+        + t45 * (t68.1 * t307 * t1096 + t68.0 * t307 * t1097 - t308 * t1095)
+        + t136 * t1224 - t137 * t1225 + t124 * t1226;
+    out0[(4, 7)] = t28 * (t68.1 * t234 * t788 + t68.0 * t234 * t789 - t235 * t787) - t861
+        + t114 * t826 + t115 * t829
+        + t37 * (t68.1 * t270 * t934 + t68.0 * t270 * t935 - t271 * t933) + t123 * t1055
+        - t124 * t1056 - t115 * t1057
+        + t45 * (t68.1 * t307 * t1102 + t68.0 * t307 * t1103 - t308 * t1101)
+        + t136 * t1238 - t137 * t1239 + t124 * t1240;
+    out0[(4, 8)] = t37 * (t68.1 * t270 * t937 + t68.0 * t270 * t938 - t271 * t936)
+        - t1015 + t123 * t977 - t124 * t980
+        + t45 * (t68.1 * t307 * t1105 + t68.0 * t307 * t1106 - t308 * t1104)
+        + t136 * t1248 - t137 * t1249 + t124 * t1250;
+    out0[(4, 9)] = t45 * (t68.1 * t307 * t1111 + t68.0 * t307 * t1112 - t308 * t1110)
+        + t1194 + t136 * t1153 - t137 * t1156;
+    out0[(5, 0)] = nu[1] * t385.1 * (t385.0 * t412 + t385.1 * t413)
+        - nu[1] * t385.0 * (t385.1 * t412 - t385.0 * t413);
+    out0[(5, 1)] = t12 * (t543 - t188 * t515) - t579 - t580 - t581 - t582 + t583 + t584
+        + t21 * (t654 - t209 * t619) + t711 + t712 + t28 * (t795 - t239 * t753) + t849
+        - t850 + t851 + t37 * (t944 - t275 * t906) + t1000 + t1001 + t1002
+        + t45 * (t1118 - t312 * t1073) + t1176 + t1177 - t1178;
+    out0[(5, 3)] = t12 * (t543 - t188 * t517) - t579 - t580 - t581 - t582 + t583 + t584
+        + t21 * (t654 - t209 * t621) + t711 + t712 + t28 * (t795 - t239 * t755) + t849
+        - t850 + t851 + t37 * (t944 - t275 * t908) + t1000 + t1001 + t1002
+        + t45 * (t1118 - t312 * t1075) + t1176 + t1177 - t1178;
+    out0[(5, 4)] = t12 * (t188 * t525 + t189 * t526 + t190 * t524) - t592 + t593 + t594
+        + t595 + t21 * (t209 * t632 + t210 * t633 + t211 * t631) + t90.0 * t721
+        + t90.1 * t722 + t28 * (t239 * t764 + t240 * t765 + t241 * t763)
+        + t90.0 * t107.1 * t862 - t90.0 * t107.0 * t863 + t90.1 * t864
+        + t37 * (t275 * t916 + t276 * t917 + t277 * t915) + t125 * t1016 + t126 * t1017
+        + t90.0 * t107.0 * t1018 + t45 * (t312 * t1084 + t313 * t1085 + t314 * t1083)
+        + t138 * t1195 + t139 * t1196 - t126 * t1197;
+    out0[(5, 5)] = t12 * (t188 * t536 + t189 * t537 + t190 * t535) - t554 + t556 + t576
+        + t21 * (t209 * t638 + t210 * t639 + t211 * t637) + t90.0 * t731 + t90.1 * t732
+        + t28 * (t239 * t770 + t240 * t771 + t241 * t769) + t90.0 * t107.1 * t876
+        - t90.0 * t107.0 * t877 + t90.1 * t878
+        + t37 * (t275 * t922 + t276 * t923 + t277 * t921) + t125 * t1031 + t126 * t1032
+        + t90.0 * t107.0 * t1033 + t45 * (t312 * t1090 + t313 * t1091 + t314 * t1089)
+        + t138 * t1209 + t139 * t1210 - t126 * t1211;
+    out0[(5, 6)] = t21 * (t209 * t647 + t210 * t648 + t211 * t646) + t90.0 * t687
+        + t90.1 * t690 + t28 * (t239 * t776 + t240 * t777 + t241 * t775)
+        - t90.0 * t107.1 * t886 - t90.0 * t107.0 * t887 + t90.1 * t888
+        + t37 * (t275 * t928 + t276 * t929 + t277 * t927) + t125 * t1045 + t126 * t1046
+        + t90.0 * t107.0 * t1047 + t45 * (t312 * t1096 + t313 * t1097 + t314 * t1095)
+        + t138 * t1224 + t139 * t1225 - t126 * t1226;
+    out0[(5, 7)] = t28 * (t239 * t788 + t240 * t789 + t241 * t787) + t875
+        + t90.0 * t107.1 * t826 - t90.0 * t107.0 * t829
+        + t37 * (t275 * t934 + t276 * t935 + t277 * t933) + t125 * t1055 + t126 * t1056
+        + t90.0 * t107.0 * t1057 + t45 * (t312 * t1102 + t313 * t1103 + t314 * t1101)
+        + t138 * t1238 + t139 * t1239 - t126 * t1240;
+    out0[(5, 8)] = t37 * (t275 * t937 + t276 * t938 + t277 * t936) + t1030 + t125 * t977
+        + t126 * t980 + t45 * (t312 * t1105 + t313 * t1106 + t314 * t1104) + t138 * t1248
+        + t139 * t1249 - t126 * t1250;
+    out0[(5, 9)] = t45 * (t312 * t1111 + t313 * t1112 + t314 * t1110) - t1208
+        + t138 * t1153 + t139 * t1156;
+    out0[(6, 0)] = nu[1] * t385.1 * (t385.0 * t416 + t385.1 * t417)
+        - nu[1] * t385.0 * (t385.1 * t416 - t385.0 * t417);
+    out0[(6, 1)] = t697 - t21 * (t218 * t619 + t655) - t696 - t698 + t699 + t700 - t701
+        - t28 * (t245 * t753 + t796) - t852 - t853 - t37 * (t281 * t906 + t945) - t1003
+        + t1004 + t1005 - t45 * (t318 * t1073 + t1119) + t1179 + t1180 - t1181;
+    out0[(6, 3)] = t697 - t21 * (t655 + t218 * t621) - t696 - t698 + t699 + t700 - t701
+        - t28 * (t796 + t245 * t755) - t852 - t853 - t37 * (t945 + t281 * t908) - t1003
+        + t1004 + t1005 - t45 * (t1119 + t318 * t1075) + t1179 + t1180 - t1181;
+    out0[(6, 4)] = t21 * (t218 * t632 - t219 * t633 + t220 * t631) - t715 - t716 + t717
+        + t718 - t719 - t720 + t28 * (t245 * t764 - t246 * t765 + t247 * t763)
+        - t107.0 * t862 - t107.1 * t863 + t37 * (t281 * t916 - t282 * t917 + t283 * t915)
+        - t107.0 * t116.1 * t1016 + t107.0 * t116.0 * t1017 + t107.1 * t1018
+        + t45 * (t318 * t1084 - t319 * t1085 + t320 * t1083) + t140 * t1195
+        + t141 * t1196 - t107.0 * t116.0 * t1197;
+    out0[(6, 5)] = t21 * (t218 * t638 - t219 * t639 + t220 * t637) - t727 - t728 + t729
+        + t730 + t28 * (t245 * t770 - t246 * t771 + t247 * t769) - t107.0 * t876
+        - t107.1 * t877 + t37 * (t281 * t922 - t282 * t923 + t283 * t921)
+        - t107.0 * t116.1 * t1031 + t107.0 * t116.0 * t1032 + t107.1 * t1033
+        + t45 * (t318 * t1090 - t319 * t1091 + t320 * t1089) + t140 * t1209
+        + t141 * t1210 - t107.0 * t116.0 * t1211;
+    out0[(6, 6)] = t21 * (t218 * t647 - t219 * t648 + t220 * t646) - t671 - t673 + t693
+        + t28 * (t245 * t776 - t246 * t777 + t247 * t775) + t107.0 * t886 - t107.1 * t887
+        + t37 * (t281 * t928 - t282 * t929 + t283 * t927) - t107.0 * t116.1 * t1045
+        + t107.0 * t116.0 * t1046 + t107.1 * t1047
+        + t45 * (t318 * t1096 - t319 * t1097 + t320 * t1095) + t140 * t1224
+        + t141 * t1225 - t107.0 * t116.0 * t1226;
+    out0[(6, 7)] = t28 * (t245 * t788 - t246 * t789 + t247 * t787) - t107.0 * t826
+        - t107.1 * t829 + t37 * (t281 * t934 - t282 * t935 + t283 * t933)
+        - t107.0 * t116.1 * t1055 + t107.0 * t116.0 * t1056 + t107.1 * t1057
+        + t45 * (t318 * t1102 - t319 * t1103 + t320 * t1101) + t140 * t1238
+        + t141 * t1239 - t107.0 * t116.0 * t1240;
+    out0[(6, 8)] = t37 * (t281 * t937 - t282 * t938 + t283 * t936) + t1044
+        - t107.0 * t116.1 * t977 + t107.0 * t116.0 * t980
+        + t45 * (t318 * t1105 - t319 * t1106 + t320 * t1104) + t140 * t1248
+        + t141 * t1249 - t107.0 * t116.0 * t1250;
+    out0[(6, 9)] = t45 * (t318 * t1111 - t319 * t1112 + t320 * t1110) - t1223
+        + t140 * t1153 + t141 * t1156;
+    out0[(7, 0)] = nu[1] * t385.1 * (t385.0 * t420 + t385.1 * t421)
+        - nu[1] * t385.0 * (t385.1 * t420 - t385.0 * t421);
+    out0[(7, 1)] = t28 * (t797 - t254 * t753) - t834 + t835 + t836 + t837 + t838 + t839
+        + t37 * (t946 - t287 * t906) + t1006 + t1007 + t45 * (t1120 - t324 * t1073)
+        + t1182 - t1183 - t1184;
+    out0[(7, 3)] = t28 * (t797 - t254 * t755) - t834 + t835 + t836 + t837 + t838 + t839
+        + t37 * (t946 - t287 * t908) + t1006 + t1007 + t45 * (t1120 - t324 * t1075)
+        + t1182 - t1183 - t1184;
+    out0[(7, 4)] = t28 * (t254 * t764 + t255 * t765 + t256 * t763) - t856 + t857 - t858
+        + t859 + t860 - t861 + t37 * (t287 * t916 + t288 * t917 + t289 * t915)
+        + t116.0 * t1016 + t116.1 * t1017
+        + t45 * (t324 * t1084 + t325 * t1085 + t326 * t1083) + t116.0 * t133.1 * t1195
+        - t116.0 * t133.0 * t1196 - t116.1 * t1197;
+    out0[(7, 5)] = t28 * (t254 * t770 + t255 * t771 + t256 * t769) - t870 - t871 - t872
+        + t873 - t874 + t875 + t37 * (t287 * t922 + t288 * t923 + t289 * t921)
+        + t116.0 * t1031 + t116.1 * t1032
+        + t45 * (t324 * t1090 + t325 * t1091 + t326 * t1089) + t116.0 * t133.1 * t1209
+        - t116.0 * t133.0 * t1210 - t116.1 * t1211;
+    out0[(7, 6)] = t28 * (t254 * t776 + t255 * t777 + t256 * t775) + t882 + t883 - t884
+        - t885 + t37 * (t287 * t928 + t288 * t929 + t289 * t927) + t116.0 * t1045
+        + t116.1 * t1046 + t45 * (t324 * t1096 + t325 * t1097 + t326 * t1095)
+        + t116.0 * t133.1 * t1224 - t116.0 * t133.0 * t1225 - t116.1 * t1226;
+    out0[(7, 7)] = t28 * (t254 * t788 + t255 * t789 + t256 * t787) - t810 - t812 + t832
+        + t37 * (t287 * t934 + t288 * t935 + t289 * t933) + t116.0 * t1055
+        + t116.1 * t1056 + t45 * (t324 * t1102 + t325 * t1103 + t326 * t1101)
+        + t116.0 * t133.1 * t1238 - t116.0 * t133.0 * t1239 - t116.1 * t1240;
+    out0[(7, 8)] = t37 * (t287 * t937 + t288 * t938 + t289 * t936) + t116.0 * t977
+        + t116.1 * t980 + t45 * (t324 * t1105 + t325 * t1106 + t326 * t1104)
+        + t116.0 * t133.1 * t1248 - t116.0 * t133.0 * t1249 - t116.1 * t1250;
+    out0[(7, 9)] = t45 * (t324 * t1111 + t325 * t1112 + t326 * t1110) - t1237
+        + t116.0 * t133.1 * t1153 - t116.0 * t133.0 * t1156;
+    out0[(8, 0)] = nu[1] * t385.1 * (t385.0 * t424 + t385.1 * t425)
+        - nu[1] * t385.0 * (t385.1 * t424 - t385.0 * t425);
+    out0[(8, 1)] = t988 - t37 * (t290 * t906 + t947) - t985 - t986 - t987 + t989 - t990
+        - t45 * (t327 * t1073 + t1121) + t1185 + t1186;
+    out0[(8, 3)] = t988 - t37 * (t947 + t290 * t908) - t985 - t986 - t987 + t989 - t990
+        - t45 * (t1121 + t327 * t1075) + t1185 + t1186;
+    out0[(8, 4)] = t37 * (t290 * t916 - t291 * t917 + t292 * t915) - t1010 - t1011
+        - t1012 + t1013 - t1014 - t1015
+        + t45 * (t327 * t1084 - t328 * t1085 + t329 * t1083) + t133.0 * t1195
+        + t133.1 * t1196;
+    out0[(8, 5)] = t37 * (t290 * t922 - t291 * t923 + t292 * t921) - t1025 - t1026
+        + t1027 + t1028 + t1029 + t1030
+        + t45 * (t327 * t1090 - t328 * t1091 + t329 * t1089) + t133.0 * t1209
+        + t133.1 * t1210;
+    out0[(8, 6)] = t37 * (t290 * t928 - t291 * t929 + t292 * t927) - t1039 - t1040
+        - t1041 - t1042 + t1043 + t1044
+        + t45 * (t327 * t1096 - t328 * t1097 + t329 * t1095) + t133.0 * t1224
+        + t133.1 * t1225;
+    out0[(8, 7)] = t37 * (t290 * t934 - t291 * t935 + t292 * t933) - t1051 + t1052
+        + t1053 + t1054 + t45 * (t327 * t1102 - t328 * t1103 + t329 * t1101)
+        + t133.0 * t1238 + t133.1 * t1239;
+    out0[(8, 8)] = t37 * (t290 * t937 - t291 * t938 + t292 * t936) - t961 + t963 + t983
+        + t45 * (t327 * t1105 - t328 * t1106 + t329 * t1104) + t133.0 * t1248
+        + t133.1 * t1249;
+    out0[(8, 9)] = t45 * (t327 * t1111 - t328 * t1112 + t329 * t1110) + t133.0 * t1153
+        + t133.1 * t1156;
+    out0[(9, 0)] = nu[1] * t385.1 * (t385.0 * t426 + t385.1 * t427)
+        - nu[1] * t385.0 * (t385.1 * t426 - t385.0 * t427);
+    out0[(9, 1)] = t45 * (t1122 - t333 * t1073) - t1161 - t1162 - t1163 + t1164 - t1165
+        - t1166;
+    out0[(9, 3)] = t45 * (t1122 - t333 * t1075) - t1161 - t1162 - t1163 + t1164 - t1165
+        - t1166;
+    out0[(9, 4)] = t45 * (t333 * t1084 + t334 * t1085 + t335 * t1083) - t1189 - t1190
+        - t1191 + t1192 - t1193 + t1194;
+    out0[(9, 5)] = t45 * (t333 * t1090 + t334 * t1091 + t335 * t1089) - t1203 - t1204
+        - t1205 + t1206 + t1207 - t1208;
+    out0[(9, 6)] = t45 * (t333 * t1096 + t334 * t1097 + t335 * t1095) - t1218 - t1219
+        - t1220 + t1221 + t1222 - t1223;
+    out0[(9, 7)] = t45 * (t333 * t1102 + t334 * t1103 + t335 * t1101) - t1232 + t1233
+        + t1234 + t1235 - t1236 - t1237;
+    out0[(9, 8)] = t45 * (t333 * t1105 + t334 * t1106 + t335 * t1104) - t1244 + t1245
+        + t1246 + t1247;
+    out0[(9, 9)] = t45 * (t333 * t1111 + t334 * t1112 + t335 * t1110) - t1137 + t1139
+        + t1159;
+    out0[(10, 0)] = nu[1] * t385.0 * (t385.1 * t428 + t385.0 * t429)
+        + nu[1] * t385.1 * (t385.1 * t429 - t385.0 * t428);
+    out0[(10, 1)] = t54 * (t1261 - t1263) + t57 * (t1282 + t1284) - t1312 + t1313;
+    out0[(10, 10)] = t54 * (t1264 - t1263) + t57 * (t1284 + t1286) - t1312 + t1313;
+    out0[(10, 11)] = t57 * (t1287 + t349 * t1280) - t1314 + t1315;
+    out0[(11, 0)] = nu[1] * t385.1 * (t385.0 * t430 + t385.1 * t431)
+        - nu[1] * t385.0 * (t385.1 * t430 - t385.0 * t431);
+    out0[(11, 1)] = t57 * (t1285 - t143.1 * t351 * t1274) - t1308 - t1309 - t1310
+        + t1311;
+    out0[(11, 10)] = t57 * (t1285 - t143.1 * t351 * t1276) - t1308 - t1309 - t1310
+        + t1311;
     out0[(11, 11)] = t57
-        * (t151 * t360 * t1290 - t150 * t360 * t1289
-            - (t151 * t351 + t150 * t359) * t1288) - t1303 - t1308
-        + t442 * (t1305 + t1306 + (t1303 + t1308));
+        * (t143.0 * t351 * t1280 - t143.1 * t351 * t1279
+            - (t143.0 * t342 + t143.1 * t350) * t1278) - t1293 - t1298
+        + t432 * (t1295 + t1296 + (t1293 + t1298));
     out0
 }
 ///  Gbar(q) = S^T G, 12.
@@ -14272,204 +14282,194 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
         let t16 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
         let t17 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
         let t18 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t19 = q[4].cos();
-        let t20 = q[4].sin();
-        let t21 = q[5].cos();
+        let t19 = crate::trig::sin_cos(q[4]);
+        let t20 = crate::trig::sin_cos(q[5]);
+        let t21 = nalgebra::convert::<f64, T>(0.316_f64);
         (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21)
     };
     let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32) = {
-        let t22 = q[5].sin();
-        let t23 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t24 = t23 * t19 * t22;
-        let t25 = t23 * t20 * t22;
-        let t26 = q[6].cos();
-        let t27 = q[6].sin();
-        let t28 = t19 * t21 * t26 - t20 * t27;
-        let t29 = t19 * t21 * t27 + t20 * t26;
-        let t30 = t20 * t21 * t26 + t19 * t27;
-        let t31 = t19 * t26 - t20 * t21 * t27;
+        let t22 = t21 * t19.1 * t20.0;
+        let t23 = t21 * t19.0 * t20.0;
+        let t24 = crate::trig::sin_cos(q[6]);
+        let t25 = t19.1 * t20.1 * t24.1 - t19.0 * t24.0;
+        let t26 = t19.1 * t20.1 * t24.0 + t19.0 * t24.1;
+        let t27 = t19.0 * t20.1 * t24.1 + t19.1 * t24.0;
+        let t28 = t19.1 * t24.1 - t19.0 * t20.1 * t24.0;
+        let t29 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t30 = t29 * t25;
+        let t31 = t29 * t27;
         let t32 = nalgebra::convert::<f64, T>(0.0825_f64);
         (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32)
     };
     let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43) = {
-        let t33 = t32 * t28;
-        let t34 = t32 * t30;
-        let t35 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t36 = q[7].cos();
-        let t37 = q[7].sin();
-        let t38 = t28 * t36 + t19 * t22 * t37;
-        let t39 = t19 * t22 * t36 - t28 * t37;
-        let t40 = t30 * t36 + t20 * t22 * t37;
-        let t41 = t20 * t22 * t36 - t30 * t37;
-        let t42 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t43 = t35 * t38;
+        let t33 = crate::trig::sin_cos(q[7]);
+        let t34 = t25 * t33.1 + t19.1 * t20.0 * t33.0;
+        let t35 = t19.1 * t20.0 * t33.1 - t25 * t33.0;
+        let t36 = t27 * t33.1 + t19.0 * t20.0 * t33.0;
+        let t37 = t19.0 * t20.0 * t33.1 - t27 * t33.0;
+        let t38 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t39 = t32 * t34;
+        let t40 = t38 * t35;
+        let t41 = t32 * t36;
+        let t42 = t38 * t37;
+        let t43 = crate::trig::sin_cos(q[8]);
         (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43)
     };
     let (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54) = {
-        let t44 = t42 * t39;
-        let t45 = t35 * t40;
-        let t46 = t42 * t41;
-        let t47 = q[8].cos();
-        let t48 = q[8].sin();
-        let t49 = t38 * t47 - t29 * t48;
-        let t50 = t38 * t48 + t29 * t47;
-        let t51 = t40 * t47 + t31 * t48;
-        let t52 = t31 * t47 - t40 * t48;
-        let t53 = q[9].cos();
-        let t54 = q[9].sin();
+        let t44 = t34 * t43.1 - t26 * t43.0;
+        let t45 = t34 * t43.0 + t26 * t43.1;
+        let t46 = t36 * t43.1 + t28 * t43.0;
+        let t47 = t28 * t43.1 - t36 * t43.0;
+        let t48 = crate::trig::sin_cos(q[9]);
+        let t49 = t44 * t48.1 + t35 * t48.0;
+        let t50 = t35 * t48.1 - t44 * t48.0;
+        let t51 = t46 * t48.1 + t37 * t48.0;
+        let t52 = t37 * t48.1 - t46 * t48.0;
+        let t53 = t18 * t49;
+        let t54 = t18 * t51;
         (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54)
     };
     let (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65) = {
-        let t55 = t49 * t53 + t39 * t54;
-        let t56 = t39 * t53 - t49 * t54;
-        let t57 = t51 * t53 + t41 * t54;
-        let t58 = t41 * t53 - t51 * t54;
-        let t59 = t18 * t55;
-        let t60 = t18 * t57;
-        let t61 = q[10].cos();
-        let t62 = q[10].sin();
-        let t63 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t64 = q[11].cos();
-        let t65 = q[11].sin();
+        let t55 = crate::trig::sin_cos(q[10]);
+        let t56 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t57 = crate::trig::sin_cos(q[11]);
+        let t58 = nalgebra::convert::<f64, T>(0.08_f64) * t57.1;
+        let t59 = crate::trig::sin_cos(q[12]);
+        let t60 = nalgebra::convert::<f64, T>(0.0287_f64);
+        let t61 = t2 * t25;
+        let t62 = t3 * t26;
+        let t63 = t2 * t27;
+        let t64 = t3 * t28;
+        let t65 = nalgebra::convert::<f64, T>(0.2494_f64);
         (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65)
     };
     let (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
-        let t66 = nalgebra::convert::<f64, T>(0.08_f64) * t64;
-        let t67 = q[12].cos();
-        let t68 = q[12].sin();
-        let t69 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t70 = t2 * t28;
-        let t71 = t3 * t29;
-        let t72 = t2 * t30;
-        let t73 = t3 * t31;
-        let t74 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t75 = t74 * t19 * t22;
-        let t76 = (t18 + t24);
+        let t66 = t65 * t19.1 * t20.0;
+        let t67 = (t18 + t22);
+        let t68 = t5 * t34;
+        let t69 = t6 * t35;
+        let t70 = nalgebra::convert::<f64, T>(0.0274_f64);
+        let t71 = t70 * t26;
+        let t72 = t5 * t36;
+        let t73 = t6 * t37;
+        let t74 = t70 * t28;
+        let t75 = (t18 + t22 + t30);
+        let t76 = (t23 + t31);
         (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76)
     };
     let (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87) = {
-        let t77 = t5 * t38;
-        let t78 = t6 * t39;
-        let t79 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t80 = t79 * t29;
-        let t81 = t5 * t40;
-        let t82 = t6 * t41;
-        let t83 = t79 * t31;
-        let t84 = (t18 + t24 + t33);
-        let t85 = (t25 + t34);
-        let t86 = t8 * t49;
-        let t87 = t9 * t50;
+        let t77 = t8 * t44;
+        let t78 = t9 * t45;
+        let t79 = t8 * t46;
+        let t80 = t9 * t47;
+        let t81 = nalgebra::convert::<f64, T>(0.2818_f64);
+        let t82 = t81 * t35;
+        let t83 = t81 * t37;
+        let t84 = (t18 + t22 + t30 - t39 + t40);
+        let t85 = (t23 + t31 - t41 + t42);
+        let t86 = t11 * t49;
+        let t87 = t12 * t50;
         (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87)
     };
     let (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98) = {
-        let t88 = t8 * t51;
-        let t89 = t9 * t52;
-        let t90 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t91 = t90 * t39;
-        let t92 = t90 * t41;
-        let t93 = (t18 + t24 + t33 - t43 + t44);
-        let t94 = (t25 + t34 - t45 + t46);
-        let t95 = t11 * t55;
-        let t96 = t12 * t56;
-        let t97 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t89 = t88 * t45;
+        let t90 = t11 * t51;
+        let t91 = t12 * t52;
+        let t92 = t88 * t47;
+        let t93 = t18 + t22 + t30 - t39 + t40 - t84 + t86 - t87 - t89;
+        let t94 = t23 + t31 - t41 + t42 - t85 + t90 - t91 + t92;
+        let t95 = t14 * (t49 * t55.1 + t45 * t55.0);
+        let t96 = t15 * (t45 * t55.1 - t49 * t55.0);
+        let t97 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
         let t98 = t97 * t50;
         (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
     };
-    let (t99, t100, t101, t102, t103, t104, t105, t106, t107, t108, t109) = {
-        let t99 = t11 * t57;
-        let t100 = t12 * t58;
+    let (t99, t100, t101, t102, t103, t104) = {
+        let t99 = t14 * (t51 * t55.1 - t47 * t55.0);
+        let t100 = t15 * (t51 * t55.0 + t47 * t55.1);
         let t101 = t97 * t52;
-        let t102 = t18 + t24 + t33 - t43 + t44 - t93 + t95 - t96 - t98;
-        let t103 = t25 + t34 - t45 + t46 - t94 + t99 - t100 + t101;
-        let t104 = t14 * (t55 * t61 + t50 * t62);
-        let t105 = t15 * (t50 * t61 - t55 * t62);
-        let t106 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t107 = t106 * t56;
-        let t108 = t14 * (t57 * t61 - t52 * t62);
-        let t109 = t15 * (t57 * t62 + t52 * t61);
-        (t99, t100, t101, t102, t103, t104, t105, t106, t107, t108, t109)
-    };
-    let (t110, t111, t112, t113) = {
-        let t110 = t106 * t58;
-        let t111 = t18 + t24 + t33 - t43 + t44 + t59 - t93 + t104 - t105 - t107;
-        let t112 = t25 + t34 - t45 + t46 + t60 - t94 + t108 + t109 - t110;
-        let t113 = nalgebra::convert::<f64, T>(9.81_f64);
-        (t110, t111, t112, t113)
+        let t102 = t18 + t22 + t30 - t39 + t40 + t53 - t84 + t95 - t96 - t98;
+        let t103 = t23 + t31 - t41 + t42 + t54 - t85 + t99 + t100 - t101;
+        let t104 = nalgebra::convert::<f64, T>(9.81_f64);
+        (t99, t100, t101, t102, t103, t104)
     };
     let mut out0 = nalgebra::SVector::<T, 12>::zeros();
     out0[2] = nalgebra::convert::<f64, T>(280.4384700000001_f64);
-    out0[4] = -(t113
+    out0[4] = -(t104
         * (nalgebra::convert::<f64, T>(0.646_f64)
-            * (t20
-                * (t69 * t20 * t22 - t0 * t20 * t21
-                    + nalgebra::convert::<f64, T>(0.0027_f64) * t19)
-                + t19
-                    * (t69 * t19 * t22 - t0 * t19 * t21
-                        - nalgebra::convert::<f64, T>(0.0027_f64) * t20))
-            + t1 * (t20 * (t72 + t73 + t74 * t20 * t22) + t19 * (t70 - t71 + t75))
+            * (t19.0
+                * (t60 * t19.0 * t20.0 - t0 * t19.0 * t20.1
+                    + nalgebra::convert::<f64, T>(0.0027_f64) * t19.1)
+                + t19.1
+                    * (t60 * t19.1 * t20.0 - t0 * t19.1 * t20.1
+                        - nalgebra::convert::<f64, T>(0.0027_f64) * t19.0))
+            + t1
+                * (t19.0 * (t63 + t64 + t65 * t19.0 * t20.0) + t19.1 * (t61 - t62 + t66))
             + t4
-                * (t20 * (t25 + t34 - t81 + t82 - t83)
-                    + t19 * (t24 + t33 - t77 + t78 + t80))
+                * (t19.0 * (t23 + t31 - t72 + t73 - t74)
+                    + t19.1 * (t22 + t30 - t68 + t69 + t71))
             + t7
-                * (t20 * (t25 + t34 - t45 - t88 + t89 + t92)
-                    + t19 * (t24 + t33 - t43 - t86 - t87 + t91))
+                * (t19.0 * (t23 + t31 - t41 - t79 + t80 + t83)
+                    + t19.1 * (t22 + t30 - t39 - t77 - t78 + t82))
             + t10
-                * (t20 * (t25 + t34 - t45 + t46 + t99 - t100 + t101)
-                    + t19 * (t24 + t33 - t43 + t44 + t95 - t96 - t98))
+                * (t19.0 * (t23 + t31 - t41 + t42 + t90 - t91 + t92)
+                    + t19.1 * (t22 + t30 - t39 + t40 + t86 - t87 - t89))
             + t13
-                * (t20 * (t25 + t34 - t45 + t46 + t60 + t108 + t109 - t110)
-                    + t19 * (t24 + t33 - t43 + t44 + t59 + t104 - t105 - t107))));
-    out0[5] = t113
+                * (t19.0 * (t23 + t31 - t41 + t42 + t54 + t99 + t100 - t101)
+                    + t19.1 * (t22 + t30 - t39 + t40 + t53 + t95 - t96 - t98))));
+    out0[5] = t104
         * (t1
-            * (t19 * t22
-                * (t72 + t73
-                    - nalgebra::convert::<f64, T>(0.06659999999999999_f64) * t20 * t22)
-                - t20 * t22 * (t18 + t70 - t71 + t75 - t76))
+            * (t19.1 * t20.0
+                * (t63 + t64
+                    - nalgebra::convert::<f64, T>(0.06659999999999999_f64) * t19.0
+                        * t20.0) - t19.0 * t20.0 * (t18 + t61 - t62 + t66 - t67))
             + t4
-                * (t19 * t22 * (t34 - t81 + t82 - t83)
-                    - t20 * t22 * (t18 + t24 + t33 - t76 - t77 + t78 + t80))
+                * (t19.1 * t20.0 * (t31 - t72 + t73 - t74)
+                    - t19.0 * t20.0 * (t18 + t22 + t30 - t67 - t68 + t69 + t71))
             + t7
-                * (t19 * t22 * (t34 - t45 - t88 + t89 + t92)
-                    - t20 * t22 * (t18 + t24 + t33 - t43 - t76 - t86 - t87 + t91))
+                * (t19.1 * t20.0 * (t31 - t41 - t79 + t80 + t83)
+                    - t19.0 * t20.0 * (t18 + t22 + t30 - t39 - t67 - t77 - t78 + t82))
             + t10
-                * (t19 * t22 * (t34 - t45 + t46 + t99 - t100 + t101)
-                    - t20 * t22 * (t18 + t24 + t33 - t43 + t44 - t76 + t95 - t96 - t98))
+                * (t19.1 * t20.0 * (t31 - t41 + t42 + t90 - t91 + t92)
+                    - t19.0 * t20.0
+                        * (t18 + t22 + t30 - t39 + t40 - t67 + t86 - t87 - t89))
             + t13
-                * (t19 * t22 * (t34 - t45 + t46 + t60 + t108 + t109 - t110)
-                    - t20 * t22
-                        * (t18 + t24 + t33 - t43 + t44 + t59 - t76 + t104 - t105
-                            - t107)));
-    out0[6] = t113
+                * (t19.1 * t20.0 * (t31 - t41 + t42 + t54 + t99 + t100 - t101)
+                    - t19.0 * t20.0
+                        * (t18 + t22 + t30 - t39 + t40 + t53 - t67 + t95 - t96 - t98)));
+    out0[6] = t104
         * (t4
-            * (t29 * (t25 + t34 - t81 + t82 - t83 - t85)
-                + t31 * (t18 + t24 + t33 - t77 + t78 + t80 - t84))
+            * (t26 * (t23 + t31 - t72 + t73 - t74 - t76)
+                + t28 * (t18 + t22 + t30 - t68 + t69 + t71 - t75))
             + t7
-                * (t29 * (t25 + t34 - t45 - t85 - t88 + t89 + t92)
-                    + t31 * (t18 + t24 + t33 - t43 - t84 - t86 - t87 + t91))
+                * (t26 * (t23 + t31 - t41 - t76 - t79 + t80 + t83)
+                    + t28 * (t18 + t22 + t30 - t39 - t75 - t77 - t78 + t82))
             + t10
-                * (t29 * (t25 + t34 - t45 + t46 - t85 + t99 - t100 + t101)
-                    + t31 * (t18 + t24 + t33 - t43 + t44 - t84 + t95 - t96 - t98))
+                * (t26 * (t23 + t31 - t41 + t42 - t76 + t90 - t91 + t92)
+                    + t28 * (t18 + t22 + t30 - t39 + t40 - t75 + t86 - t87 - t89))
             + t13
-                * (t29 * (t25 + t34 - t45 + t46 + t60 - t85 + t108 + t109 - t110)
-                    + t31
-                        * (t18 + t24 + t33 - t43 + t44 + t59 - t84 + t104 - t105
-                            - t107)));
-    out0[7] = t113
+                * (t26 * (t23 + t31 - t41 + t42 + t54 - t76 + t99 + t100 - t101)
+                    + t28
+                        * (t18 + t22 + t30 - t39 + t40 + t53 - t75 + t95 - t96 - t98)));
+    out0[7] = t104
         * (t7
-            * (t39 * (t25 + t34 - t45 - t88 + t89 + t92 - t94)
-                - t41 * (t18 + t24 + t33 - t43 - t86 - t87 + t91 - t93))
-            + t10 * (t39 * t103 - t41 * t102) + t13 * (t39 * t112 - t41 * t111));
-    out0[8] = t113 * (t10 * (t50 * t103 + t52 * t102) + t13 * (t50 * t112 + t52 * t111));
+            * (t35 * (t23 + t31 - t41 - t79 + t80 + t83 - t85)
+                - t37 * (t18 + t22 + t30 - t39 - t77 - t78 + t82 - t84))
+            + t10 * (t35 * t94 - t37 * t93) + t13 * (t35 * t103 - t37 * t102));
+    out0[8] = t104 * (t10 * (t45 * t94 + t47 * t93) + t13 * (t45 * t103 + t47 * t102));
     out0[9] = nalgebra::convert::<f64, T>(14.371649999999999_f64)
-        * (t58
-            * (t18 + t24 + t33 - t43 + t44 + t59 + t104 - t105 - t107
-                - ((t18 + t24 + t33 - t43 + t44 + t59)))
-            - t56
-                * (t25 + t34 - t45 + t46 + t60 + t108 + t109 - t110
-                    - ((t25 + t34 - t45 + t46 + t60))));
+        * (t52
+            * (t18 + t22 + t30 - t39 + t40 + t53 + t95 - t96 - t98
+                - ((t18 + t22 + t30 - t39 + t40 + t53)))
+            - t50
+                * (t23 + t31 - t41 + t42 + t54 + t99 + t100 - t101
+                    - ((t23 + t31 - t41 + t42 + t54))));
     out0[11] = -(nalgebra::convert::<f64, T>(10.300500000000001_f64)
-        * (t65 * (t16 * t65 * t67 + t17 * t65 * t68)
-            + t64 * (t66 - t63 + t16 * t64 * t67 + t17 * t64 * t68 - ((t66 - t63)))));
+        * (t57.0 * (t16 * t57.0 * t59.1 + t17 * t57.0 * t59.0)
+            + t57.1
+                * (t58 - t56 + t16 * t57.1 * t59.1 + t17 * t57.1 * t59.0
+                    - ((t58 - t56)))));
     out0
 }
 ///  Bbar(q) = S^T B, 12 x 12; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -14491,13 +14491,12 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 12, 12> {
-    let t0 = q[2].cos();
-    let t1 = q[2].sin();
-    let t2 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-    let t3 = t2 * t0 * t0 + t2 * t1 * t1;
+    let t0 = crate::trig::sin_cos(q[2]);
+    let t1 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+    let t2 = t1 * t0.1 * t0.1 + t1 * t0.0 * t0.0;
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 0)] = t3;
-    out0[(0, 1)] = t3;
+    out0[(0, 0)] = t2;
+    out0[(0, 1)] = t2;
     out0[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out0[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out0[(2, 2)] = T::one();
@@ -14742,20 +14741,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t67 = nalgebra::convert::<f64, T>(0.088_f64);
         let t68 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
         let t69 = t68 + q[3];
-        let t70 = q[4].cos();
-        let t71 = q[4].sin();
-        let t72 = q[5].cos();
-        let t73 = q[5].sin();
-        let t74 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t76 = t75 * t70 * t73;
-        let t77 = t75 * t71 * t73;
-        let t78 = t75 * t72;
-        let t79 = t67 + t76;
-        let t80 = t68 + q[3] + t78;
-        let t81 = q[6].cos();
-        let t82 = q[6].sin();
-        let t83 = t70 * t72 * t81 - t71 * t82;
+        let t70 = crate::trig::sin_cos(q[4]);
+        let t71 = crate::trig::sin_cos(q[5]);
+        let t72 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t74 = t73 * t70.1 * t71.0;
+        let t75 = t73 * t70.0 * t71.0;
+        let t76 = t73 * t71.1;
+        let t77 = t67 + t74;
+        let t78 = t68 + q[3] + t76;
+        let t79 = crate::trig::sin_cos(q[6]);
+        let t80 = t70.1 * t71.1 * t79.1 - t70.0 * t79.0;
+        let t81 = t70.1 * t71.1 * t79.0 + t70.0 * t79.1;
+        let t82 = t70.0 * t71.1 * t79.1 + t70.1 * t79.0;
+        let t83 = t70.1 * t79.1 - t70.0 * t71.1 * t79.0;
         (
             t42,
             t43,
@@ -14845,48 +14844,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t124,
         t125,
     ) = {
-        let t84 = t70 * t72 * t82 + t71 * t81;
-        let t85 = t71 * t72 * t81 + t70 * t82;
-        let t86 = t70 * t81 - t71 * t72 * t82;
+        let t84 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t85 = t84 * t80;
+        let t86 = t84 * t82;
         let t87 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t88 = t87 * t83;
-        let t89 = t87 * t85;
-        let t90 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t91 = t90 * t73 * t81;
-        let t92 = t67 + t76 + t88;
-        let t93 = t77 + t89;
-        let t94 = t68 + q[3] + t78 - t91;
-        let t95 = q[7].cos();
-        let t96 = q[7].sin();
-        let t97 = t83 * t95 + t70 * t73 * t96;
-        let t98 = t70 * t73 * t95 - t83 * t96;
-        let t99 = t85 * t95 + t71 * t73 * t96;
-        let t100 = t71 * t73 * t95 - t85 * t96;
-        let t101 = t72 * t96 - t73 * t81 * t95;
-        let t102 = t73 * t81 * t96 + t72 * t95;
-        let t103 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t104 = t90 * t97;
-        let t105 = t103 * t98;
-        let t106 = t90 * t99;
-        let t107 = t103 * t100;
-        let t108 = t90 * t101;
-        let t109 = t103 * t102;
-        let t110 = t67 + t76 + t88 - t104 + t105;
-        let t111 = t77 + t89 - t106 + t107;
-        let t112 = t68 + q[3] + t78 - t91 - t108 + t109;
-        let t113 = q[8].cos();
-        let t114 = q[8].sin();
-        let t115 = t97 * t113 - t84 * t114;
-        let t116 = t97 * t114 + t84 * t113;
-        let t117 = t99 * t113 + t86 * t114;
-        let t118 = t86 * t113 - t99 * t114;
-        let t119 = t101 * t113 + t73 * t82 * t114;
-        let t120 = t73 * t82 * t113 - t101 * t114;
-        let t121 = t82 * t95 * t113 + t81 * t114;
-        let t122 = t81 * t113 - t82 * t95 * t114;
-        let t123 = q[9].cos();
-        let t124 = q[9].sin();
-        let t125 = t115 * t123 + t98 * t124;
+        let t88 = t87 * t71.0 * t79.1;
+        let t89 = t67 + t74 + t85;
+        let t90 = t75 + t86;
+        let t91 = t68 + q[3] + t76 - t88;
+        let t92 = crate::trig::sin_cos(q[7]);
+        let t93 = t80 * t92.1 + t70.1 * t71.0 * t92.0;
+        let t94 = t70.1 * t71.0 * t92.1 - t80 * t92.0;
+        let t95 = t82 * t92.1 + t70.0 * t71.0 * t92.0;
+        let t96 = t70.0 * t71.0 * t92.1 - t82 * t92.0;
+        let t97 = t71.1 * t92.0 - t71.0 * t79.1 * t92.1;
+        let t98 = t71.0 * t79.1 * t92.0 + t71.1 * t92.1;
+        let t99 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t100 = t87 * t93;
+        let t101 = t99 * t94;
+        let t102 = t87 * t95;
+        let t103 = t99 * t96;
+        let t104 = t87 * t97;
+        let t105 = t99 * t98;
+        let t106 = t67 + t74 + t85 - t100 + t101;
+        let t107 = t75 + t86 - t102 + t103;
+        let t108 = t68 + q[3] + t76 - t88 - t104 + t105;
+        let t109 = crate::trig::sin_cos(q[8]);
+        let t110 = t93 * t109.1 - t81 * t109.0;
+        let t111 = t93 * t109.0 + t81 * t109.1;
+        let t112 = t95 * t109.1 + t83 * t109.0;
+        let t113 = t83 * t109.1 - t95 * t109.0;
+        let t114 = t97 * t109.1 + t71.0 * t79.0 * t109.0;
+        let t115 = t71.0 * t79.0 * t109.1 - t97 * t109.0;
+        let t116 = t79.0 * t92.1 * t109.1 + t79.1 * t109.0;
+        let t117 = t79.1 * t109.1 - t79.0 * t92.1 * t109.0;
+        let t118 = crate::trig::sin_cos(q[9]);
+        let t119 = t110 * t118.1 + t94 * t118.0;
+        let t120 = t94 * t118.1 - t110 * t118.0;
+        let t121 = t112 * t118.1 + t96 * t118.0;
+        let t122 = t96 * t118.1 - t112 * t118.0;
+        let t123 = t114 * t118.1 + t98 * t118.0;
+        let t124 = t98 * t118.1 - t114 * t118.0;
+        let t125 = t116 * t118.1 - t79.0 * t92.0 * t118.0;
         (
             t84,
             t85,
@@ -14976,48 +14975,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t166,
         t167,
     ) = {
-        let t126 = t98 * t123 - t115 * t124;
-        let t127 = t117 * t123 + t100 * t124;
-        let t128 = t100 * t123 - t117 * t124;
-        let t129 = t119 * t123 + t102 * t124;
-        let t130 = t102 * t123 - t119 * t124;
-        let t131 = t121 * t123 - t82 * t96 * t124;
-        let t132 = t121 * t124 + t82 * t96 * t123;
-        let t133 = t96 * t113 * t123 + t95 * t124;
-        let t134 = t95 * t123 - t96 * t113 * t124;
-        let t135 = t67 * t125;
-        let t136 = t67 * t127;
-        let t137 = t67 * t129;
-        let t138 = t67 + t76 + t88 - t104 + t105 + t135;
-        let t139 = t77 + t89 - t106 + t107 + t136;
-        let t140 = t68 + q[3] + t78 - t91 - t108 + t109 + t137;
-        let t141 = q[10].cos();
-        let t142 = q[10].sin();
-        let t143 = t125 * t141 + t116 * t142;
-        let t144 = t116 * t141 - t125 * t142;
-        let t145 = t127 * t141 - t118 * t142;
-        let t146 = t127 * t142 + t118 * t141;
-        let t147 = t129 * t141 - t120 * t142;
-        let t148 = t129 * t142 + t120 * t141;
-        let t149 = t131 * t141 - t122 * t142;
-        let t150 = t131 * t142 + t122 * t141;
-        let t151 = t133 * t141 + t96 * t114 * t142;
-        let t152 = t96 * t114 * t141 - t133 * t142;
-        let t153 = t113 * t142 - t114 * t123 * t141;
-        let t154 = t114 * t123 * t142 + t113 * t141;
-        let t155 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t156 = q[11].cos();
-        let t157 = q[11].sin();
-        let t158 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t159 = t158 * t156;
-        let t160 = t159 - t155;
-        let t161 = nalgebra::convert::<f64, T>(0.87_f64);
-        let t162 = t161 + q[3];
-        let t163 = q[12].cos();
-        let t164 = q[12].sin();
-        let t165 = t2 * t70;
-        let t166 = t33 * t71;
-        let t167 = t165 - t166;
+        let t126 = t116 * t118.0 + t79.0 * t92.0 * t118.1;
+        let t127 = t92.0 * t109.1 * t118.1 + t92.1 * t118.0;
+        let t128 = t92.1 * t118.1 - t92.0 * t109.1 * t118.0;
+        let t129 = t67 * t119;
+        let t130 = t67 * t121;
+        let t131 = t67 * t123;
+        let t132 = t67 + t74 + t85 - t100 + t101 + t129;
+        let t133 = t75 + t86 - t102 + t103 + t130;
+        let t134 = t68 + q[3] + t76 - t88 - t104 + t105 + t131;
+        let t135 = crate::trig::sin_cos(q[10]);
+        let t136 = t119 * t135.1 + t111 * t135.0;
+        let t137 = t111 * t135.1 - t119 * t135.0;
+        let t138 = t121 * t135.1 - t113 * t135.0;
+        let t139 = t121 * t135.0 + t113 * t135.1;
+        let t140 = t123 * t135.1 - t115 * t135.0;
+        let t141 = t123 * t135.0 + t115 * t135.1;
+        let t142 = t125 * t135.1 - t117 * t135.0;
+        let t143 = t125 * t135.0 + t117 * t135.1;
+        let t144 = t127 * t135.1 + t92.0 * t109.0 * t135.0;
+        let t145 = t92.0 * t109.0 * t135.1 - t127 * t135.0;
+        let t146 = t109.1 * t135.0 - t109.0 * t118.1 * t135.1;
+        let t147 = t109.0 * t118.1 * t135.0 + t109.1 * t135.1;
+        let t148 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t149 = crate::trig::sin_cos(q[11]);
+        let t150 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t151 = t150 * t149.1;
+        let t152 = t151 - t148;
+        let t153 = nalgebra::convert::<f64, T>(0.87_f64);
+        let t154 = t153 + q[3];
+        let t155 = crate::trig::sin_cos(q[12]);
+        let t156 = t2 * t70.1;
+        let t157 = t33 * t70.0;
+        let t158 = t156 - t157;
+        let t159 = t2 * t70.0 + t3 * t70.1;
+        let t160 = t67 + t156 - t157;
+        let t161 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t162 = t69;
+        let t163 = t6 * t70.1 * t71.1;
+        let t164 = nalgebra::convert::<f64, T>(0.0287_f64);
+        let t165 = t164 * t70.1 * t71.0;
+        let t166 = nalgebra::convert::<f64, T>(0.0027_f64);
+        let t167 = t166 * t70.0;
         (
             t126,
             t127,
@@ -15107,49 +15106,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t208,
         t209,
     ) = {
-        let t168 = t2 * t71 + t3 * t70;
-        let t169 = t67 + t165 - t166;
-        let t170 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t171 = t69;
-        let t172 = t6 * t70 * t72;
-        let t173 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t174 = t173 * t70 * t73;
-        let t175 = nalgebra::convert::<f64, T>(0.0027_f64);
-        let t176 = t175 * t71;
-        let t177 = t174 - t172 - t176;
-        let t178 = t6 * t71 * t72;
-        let t179 = t173 * t71 * t73 - t178
-            + nalgebra::convert::<f64, T>(0.0027_f64) * t70;
-        let t180 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t181 = t180 * t73;
-        let t182 = t173 * t72;
-        let t183 = t67 - t172 + t174 - t176;
-        let t184 = t68 + q[3] + t181 + t182;
-        let t185 = t68 + q[3] - t171 + t181 + t182;
-        let t186 = t71 * t179 + t70 * t177;
-        let t187 = t14 * t83;
-        let t188 = t15 * t84;
-        let t189 = t14 * t85;
-        let t190 = t15 * t86;
-        let t191 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t192 = t191 * t73 * t81;
-        let t193 = t15 * t73 * t82;
-        let t194 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t195 = t194 * t70 * t73;
-        let t196 = t67 + t187 - t188 + t195;
-        let t197 = t189 + t190 + t194 * t71 * t73;
-        let t198 = t194 * t72;
-        let t199 = t68 + q[3] - t192 + t193 + t198;
-        let t200 = t187 - t188 + t195;
-        let t201 = t68 + q[3] - t171 - t192 + t193 + t198;
-        let t202 = t71 * t197 + t70 * t200;
-        let t203 = t79;
-        let t204 = t67 + t187 - t188 + t195 - t203;
-        let t205 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
-        let t206 = t189 + t190 - t205 * t71 * t73;
-        let t207 = t80;
-        let t208 = t68 + q[3] - t192 + t193 + t198 - t207;
-        let t209 = t71 * t73 * t208 - t72 * t206;
+        let t168 = t165 - t163 - t167;
+        let t169 = t6 * t70.0 * t71.1;
+        let t170 = t164 * t70.0 * t71.0 - t169
+            + nalgebra::convert::<f64, T>(0.0027_f64) * t70.1;
+        let t171 = nalgebra::convert::<f64, T>(0.0031_f64);
+        let t172 = t171 * t71.0;
+        let t173 = t164 * t71.1;
+        let t174 = t67 - t163 + t165 - t167;
+        let t175 = t68 + q[3] + t172 + t173;
+        let t176 = t68 + q[3] - t162 + t172 + t173;
+        let t177 = t70.0 * t170 + t70.1 * t168;
+        let t178 = t14 * t80;
+        let t179 = t15 * t81;
+        let t180 = t14 * t82;
+        let t181 = t15 * t83;
+        let t182 = nalgebra::convert::<f64, T>(0.0275_f64);
+        let t183 = t182 * t71.0 * t79.1;
+        let t184 = t15 * t71.0 * t79.0;
+        let t185 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t186 = t185 * t70.1 * t71.0;
+        let t187 = t67 + t178 - t179 + t186;
+        let t188 = t180 + t181 + t185 * t70.0 * t71.0;
+        let t189 = t185 * t71.1;
+        let t190 = t68 + q[3] - t183 + t184 + t189;
+        let t191 = t178 - t179 + t186;
+        let t192 = t68 + q[3] - t162 - t183 + t184 + t189;
+        let t193 = t70.0 * t188 + t70.1 * t191;
+        let t194 = t77;
+        let t195 = t67 + t178 - t179 + t186 - t194;
+        let t196 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
+        let t197 = t180 + t181 - t196 * t70.0 * t71.0;
+        let t198 = t78;
+        let t199 = t68 + q[3] - t183 + t184 + t189 - t198;
+        let t200 = t70.0 * t71.0 * t199 - t71.1 * t197;
+        let t201 = t71.1 * t195 - t70.1 * t71.0 * t199;
+        let t202 = t70.1 * t71.0 * t197 - t70.0 * t71.0 * t195;
+        let t203 = t23 * t93;
+        let t204 = t24 * t94;
+        let t205 = nalgebra::convert::<f64, T>(0.0274_f64);
+        let t206 = t205 * t81;
+        let t207 = t23 * t95;
+        let t208 = t24 * t96;
+        let t209 = t205 * t83;
         (
             t168,
             t169,
@@ -15239,48 +15238,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t250,
         t251,
     ) = {
-        let t210 = t72 * t204 - t70 * t73 * t208;
-        let t211 = t70 * t73 * t206 - t71 * t73 * t204;
-        let t212 = t23 * t97;
-        let t213 = t24 * t98;
-        let t214 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t215 = t214 * t84;
-        let t216 = t23 * t99;
-        let t217 = t24 * t100;
-        let t218 = t214 * t86;
-        let t219 = t23 * t101;
-        let t220 = t24 * t102;
-        let t221 = t214 * t73 * t82;
-        let t222 = t67 + t76 + t88 - t212 + t213 + t215;
-        let t223 = t77 + t89 - t216 + t217 - t218;
-        let t224 = t68 + q[3] + t78 - t91 - t219 + t220 - t221;
-        let t225 = t76 + t88 - t212 + t213 + t215;
-        let t226 = t68 + q[3] + t78 - t91 - t171 - t219 + t220 - t221;
-        let t227 = t71 * t223 + t70 * t225;
-        let t228 = t67 + t76 + t88 - t203 - t212 + t213 + t215;
-        let t229 = t89 - t216 + t217 - t218;
-        let t230 = t68 + q[3] + t78 - t91 - t207 - t219 + t220 - t221;
-        let t231 = t71 * t73 * t230 - t72 * t229;
-        let t232 = t72 * t228 - t70 * t73 * t230;
-        let t233 = t70 * t73 * t229 - t71 * t73 * t228;
-        let t234 = t92;
-        let t235 = t67 + t76 + t88 - t212 + t213 + t215 - t234;
-        let t236 = t93;
-        let t237 = t77 + t89 - t216 + t217 - t218 - t236;
-        let t238 = t94;
-        let t239 = t68 + q[3] + t78 - t91 - t219 + t220 - t221 - t238;
-        let t240 = t73 * t82 * t237 - t86 * t239;
-        let t241 = t73 * t82 * t235 + t84 * t239;
-        let t242 = t84 * t237 + t86 * t235;
-        let t243 = t30 * t115;
-        let t244 = t31 * t116;
-        let t245 = t30 * t117;
-        let t246 = t31 * t118;
-        let t247 = t30 * t119;
-        let t248 = t31 * t120;
-        let t249 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t250 = t249 * t98;
-        let t251 = t67 + t76 + t88 - t104 - t243 - t244 + t250;
+        let t210 = t23 * t97;
+        let t211 = t24 * t98;
+        let t212 = t205 * t71.0 * t79.0;
+        let t213 = t67 + t74 + t85 - t203 + t204 + t206;
+        let t214 = t75 + t86 - t207 + t208 - t209;
+        let t215 = t68 + q[3] + t76 - t88 - t210 + t211 - t212;
+        let t216 = t74 + t85 - t203 + t204 + t206;
+        let t217 = t68 + q[3] + t76 - t88 - t162 - t210 + t211 - t212;
+        let t218 = t70.0 * t214 + t70.1 * t216;
+        let t219 = t67 + t74 + t85 - t194 - t203 + t204 + t206;
+        let t220 = t86 - t207 + t208 - t209;
+        let t221 = t68 + q[3] + t76 - t88 - t198 - t210 + t211 - t212;
+        let t222 = t70.0 * t71.0 * t221 - t71.1 * t220;
+        let t223 = t71.1 * t219 - t70.1 * t71.0 * t221;
+        let t224 = t70.1 * t71.0 * t220 - t70.0 * t71.0 * t219;
+        let t225 = t89;
+        let t226 = t67 + t74 + t85 - t203 + t204 + t206 - t225;
+        let t227 = t90;
+        let t228 = t75 + t86 - t207 + t208 - t209 - t227;
+        let t229 = t91;
+        let t230 = t68 + q[3] + t76 - t88 - t210 + t211 - t212 - t229;
+        let t231 = t71.0 * t79.0 * t228 - t83 * t230;
+        let t232 = t71.0 * t79.0 * t226 + t81 * t230;
+        let t233 = t81 * t228 + t83 * t226;
+        let t234 = t30 * t110;
+        let t235 = t31 * t111;
+        let t236 = t30 * t112;
+        let t237 = t31 * t113;
+        let t238 = t30 * t114;
+        let t239 = t31 * t115;
+        let t240 = nalgebra::convert::<f64, T>(0.2818_f64);
+        let t241 = t240 * t94;
+        let t242 = t67 + t74 + t85 - t100 - t234 - t235 + t241;
+        let t243 = t240 * t96;
+        let t244 = t75 + t86 - t102 - t236 + t237 + t243;
+        let t245 = t240 * t98;
+        let t246 = t68 + q[3] + t76 - t88 - t104 - t238 + t239 + t245;
+        let t247 = t74 + t85 - t100 - t234 - t235 + t241;
+        let t248 = t68 + q[3] + t76 - t88 - t104 - t162 - t238 + t239 + t245;
+        let t249 = t70.0 * t244 + t70.1 * t247;
+        let t250 = t67 + t74 + t85 - t100 - t194 - t234 - t235 + t241;
+        let t251 = t86 - t102 - t236 + t237 + t243;
         (
             t210,
             t211,
@@ -15370,48 +15369,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t292,
         t293,
     ) = {
-        let t252 = t249 * t100;
-        let t253 = t77 + t89 - t106 - t245 + t246 + t252;
-        let t254 = t249 * t102;
-        let t255 = t68 + q[3] + t78 - t91 - t108 - t247 + t248 + t254;
-        let t256 = t76 + t88 - t104 - t243 - t244 + t250;
-        let t257 = t68 + q[3] + t78 - t91 - t108 - t171 - t247 + t248 + t254;
-        let t258 = t71 * t253 + t70 * t256;
-        let t259 = t67 + t76 + t88 - t104 - t203 - t243 - t244 + t250;
-        let t260 = t89 - t106 - t245 + t246 + t252;
-        let t261 = t68 + q[3] + t78 - t91 - t108 - t207 - t247 + t248 + t254;
-        let t262 = t71 * t73 * t261 - t72 * t260;
-        let t263 = t72 * t259 - t70 * t73 * t261;
-        let t264 = t70 * t73 * t260 - t71 * t73 * t259;
-        let t265 = t67 + t76 + t88 - t104 - t234 - t243 - t244 + t250;
-        let t266 = t77 + t89 - t106 - t236 - t245 + t246 + t252;
-        let t267 = t68 + q[3] + t78 - t91 - t108 - t238 - t247 + t248 + t254;
-        let t268 = t73 * t82 * t266 - t86 * t267;
-        let t269 = t73 * t82 * t265 + t84 * t267;
-        let t270 = t84 * t266 + t86 * t265;
-        let t271 = t110;
-        let t272 = t67 + t76 + t88 - t104 - t243 - t244 + t250 - t271;
-        let t273 = t111;
-        let t274 = t77 + t89 - t106 - t245 + t246 + t252 - t273;
-        let t275 = t112;
-        let t276 = t68 + q[3] + t78 - t91 - t108 - t247 + t248 + t254 - t275;
-        let t277 = t100 * t276 - t102 * t274;
-        let t278 = t102 * t272 - t98 * t276;
-        let t279 = t98 * t274 - t100 * t272;
-        let t280 = t39 * t125;
-        let t281 = t40 * t126;
-        let t282 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t283 = t282 * t116;
-        let t284 = t39 * t127;
-        let t285 = t40 * t128;
-        let t286 = t282 * t118;
-        let t287 = t39 * t129;
-        let t288 = t40 * t130;
-        let t289 = t282 * t120;
-        let t290 = t67 + t76 + t88 - t104 + t105 + t280 - t281 - t283;
-        let t291 = t77 + t89 - t106 + t107 + t284 - t285 + t286;
-        let t292 = t68 + q[3] + t78 - t91 - t108 + t109 + t287 - t288 + t289;
-        let t293 = t76 + t88 - t104 + t105 + t280 - t281 - t283;
+        let t252 = t68 + q[3] + t76 - t88 - t104 - t198 - t238 + t239 + t245;
+        let t253 = t70.0 * t71.0 * t252 - t71.1 * t251;
+        let t254 = t71.1 * t250 - t70.1 * t71.0 * t252;
+        let t255 = t70.1 * t71.0 * t251 - t70.0 * t71.0 * t250;
+        let t256 = t67 + t74 + t85 - t100 - t225 - t234 - t235 + t241;
+        let t257 = t75 + t86 - t102 - t227 - t236 + t237 + t243;
+        let t258 = t68 + q[3] + t76 - t88 - t104 - t229 - t238 + t239 + t245;
+        let t259 = t71.0 * t79.0 * t257 - t83 * t258;
+        let t260 = t71.0 * t79.0 * t256 + t81 * t258;
+        let t261 = t81 * t257 + t83 * t256;
+        let t262 = t106;
+        let t263 = t67 + t74 + t85 - t100 - t234 - t235 + t241 - t262;
+        let t264 = t107;
+        let t265 = t75 + t86 - t102 - t236 + t237 + t243 - t264;
+        let t266 = t108;
+        let t267 = t68 + q[3] + t76 - t88 - t104 - t238 + t239 + t245 - t266;
+        let t268 = t96 * t267 - t98 * t265;
+        let t269 = t98 * t263 - t94 * t267;
+        let t270 = t94 * t265 - t96 * t263;
+        let t271 = t39 * t119;
+        let t272 = t40 * t120;
+        let t273 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t274 = t273 * t111;
+        let t275 = t39 * t121;
+        let t276 = t40 * t122;
+        let t277 = t273 * t113;
+        let t278 = t39 * t123;
+        let t279 = t40 * t124;
+        let t280 = t273 * t115;
+        let t281 = t67 + t74 + t85 - t100 + t101 + t271 - t272 - t274;
+        let t282 = t75 + t86 - t102 + t103 + t275 - t276 + t277;
+        let t283 = t68 + q[3] + t76 - t88 - t104 + t105 + t278 - t279 + t280;
+        let t284 = t74 + t85 - t100 + t101 + t271 - t272 - t274;
+        let t285 = t68 + q[3] + t76 - t88 - t104 + t105 - t162 + t278 - t279 + t280;
+        let t286 = t70.0 * t282 + t70.1 * t284;
+        let t287 = t67 + t74 + t85 - t100 + t101 - t194 + t271 - t272 - t274;
+        let t288 = t86 - t102 + t103 + t275 - t276 + t277;
+        let t289 = t68 + q[3] + t76 - t88 - t104 + t105 - t198 + t278 - t279 + t280;
+        let t290 = t70.0 * t71.0 * t289 - t71.1 * t288;
+        let t291 = t71.1 * t287 - t70.1 * t71.0 * t289;
+        let t292 = t70.1 * t71.0 * t288 - t70.0 * t71.0 * t287;
+        let t293 = t67 + t74 + t85 - t100 + t101 - t225 + t271 - t272 - t274;
         (
             t252,
             t253,
@@ -15501,50 +15500,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t334,
         t335,
     ) = {
-        let t294 = t68 + q[3] + t78 - t91 - t108 + t109 - t171 + t287 - t288 + t289;
-        let t295 = t71 * t291 + t70 * t293;
-        let t296 = t67 + t76 + t88 - t104 + t105 - t203 + t280 - t281 - t283;
-        let t297 = t89 - t106 + t107 + t284 - t285 + t286;
-        let t298 = t68 + q[3] + t78 - t91 - t108 + t109 - t207 + t287 - t288 + t289;
-        let t299 = t71 * t73 * t298 - t72 * t297;
-        let t300 = t72 * t296 - t70 * t73 * t298;
-        let t301 = t70 * t73 * t297 - t71 * t73 * t296;
-        let t302 = t67 + t76 + t88 - t104 + t105 - t234 + t280 - t281 - t283;
-        let t303 = t77 + t89 - t106 + t107 - t236 + t284 - t285 + t286;
-        let t304 = t68 + q[3] + t78 - t91 - t108 + t109 - t238 + t287 - t288 + t289;
-        let t305 = t73 * t82 * t303 - t86 * t304;
-        let t306 = t73 * t82 * t302 + t84 * t304;
-        let t307 = t84 * t303 + t86 * t302;
-        let t308 = t67 + t76 + t88 - t104 + t105 - t271 + t280 - t281 - t283;
-        let t309 = t77 + t89 - t106 + t107 - t273 + t284 - t285 + t286;
-        let t310 = t68 + q[3] + t78 - t91 - t108 + t109 - t275 + t287 - t288 + t289;
-        let t311 = t100 * t310 - t102 * t309;
-        let t312 = t102 * t308 - t98 * t310;
-        let t313 = t98 * t309 - t100 * t308;
-        let t314 = t120 * t309 - t118 * t310;
-        let t315 = t120 * t308 + t116 * t310;
-        let t316 = t116 * t309 + t118 * t308;
-        let t317 = t47 * t143;
-        let t318 = t48 * t144;
-        let t319 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t320 = t319 * t126;
-        let t321 = t47 * t145;
-        let t322 = t48 * t146;
-        let t323 = t319 * t128;
-        let t324 = t47 * t147;
-        let t325 = t48 * t148;
-        let t326 = t319 * t130;
-        let t327 = t67 + t76 + t88 - t104 + t105 + t135 + t317 - t318 - t320;
-        let t328 = t77 + t89 - t106 + t107 + t136 + t321 + t322 - t323;
-        let t329 = t68 + q[3] + t78 - t91 - t108 + t109 + t137 + t324 + t325 - t326;
-        let t330 = t76 + t88 - t104 + t105 + t135 + t317 - t318 - t320;
-        let t331 = t68 + q[3] + t78 - t91 - t108 + t109 + t137 - t171 + t324 + t325
-            - t326;
-        let t332 = t71 * t328 + t70 * t330;
-        let t333 = t67 + t76 + t88 - t104 + t105 + t135 - t203 + t317 - t318 - t320;
-        let t334 = t89 - t106 + t107 + t136 + t321 + t322 - t323;
-        let t335 = t68 + q[3] + t78 - t91 - t108 + t109 + t137 - t207 + t324 + t325
-            - t326;
+        let t294 = t75 + t86 - t102 + t103 - t227 + t275 - t276 + t277;
+        let t295 = t68 + q[3] + t76 - t88 - t104 + t105 - t229 + t278 - t279 + t280;
+        let t296 = t71.0 * t79.0 * t294 - t83 * t295;
+        let t297 = t71.0 * t79.0 * t293 + t81 * t295;
+        let t298 = t81 * t294 + t83 * t293;
+        let t299 = t67 + t74 + t85 - t100 + t101 - t262 + t271 - t272 - t274;
+        let t300 = t75 + t86 - t102 + t103 - t264 + t275 - t276 + t277;
+        let t301 = t68 + q[3] + t76 - t88 - t104 + t105 - t266 + t278 - t279 + t280;
+        let t302 = t96 * t301 - t98 * t300;
+        let t303 = t98 * t299 - t94 * t301;
+        let t304 = t94 * t300 - t96 * t299;
+        let t305 = t115 * t300 - t113 * t301;
+        let t306 = t115 * t299 + t111 * t301;
+        let t307 = t111 * t300 + t113 * t299;
+        let t308 = t47 * t136;
+        let t309 = t48 * t137;
+        let t310 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
+        let t311 = t310 * t120;
+        let t312 = t47 * t138;
+        let t313 = t48 * t139;
+        let t314 = t310 * t122;
+        let t315 = t47 * t140;
+        let t316 = t48 * t141;
+        let t317 = t310 * t124;
+        let t318 = t67 + t74 + t85 - t100 + t101 + t129 + t308 - t309 - t311;
+        let t319 = t75 + t86 - t102 + t103 + t130 + t312 + t313 - t314;
+        let t320 = t68 + q[3] + t76 - t88 - t104 + t105 + t131 + t315 + t316 - t317;
+        let t321 = t74 + t85 - t100 + t101 + t129 + t308 - t309 - t311;
+        let t322 = t68 + q[3] + t76 - t88 - t104 + t105 + t131 - t162 + t315 + t316
+            - t317;
+        let t323 = t70.0 * t319 + t70.1 * t321;
+        let t324 = t67 + t74 + t85 - t100 + t101 + t129 - t194 + t308 - t309 - t311;
+        let t325 = t86 - t102 + t103 + t130 + t312 + t313 - t314;
+        let t326 = t68 + q[3] + t76 - t88 - t104 + t105 + t131 - t198 + t315 + t316
+            - t317;
+        let t327 = t70.0 * t71.0 * t326 - t71.1 * t325;
+        let t328 = t71.1 * t324 - t70.1 * t71.0 * t326;
+        let t329 = t70.1 * t71.0 * t325 - t70.0 * t71.0 * t324;
+        let t330 = t67 + t74 + t85 - t100 + t101 + t129 - t225 + t308 - t309 - t311;
+        let t331 = t75 + t86 - t102 + t103 + t130 - t227 + t312 + t313 - t314;
+        let t332 = t68 + q[3] + t76 - t88 - t104 + t105 + t131 - t229 + t315 + t316
+            - t317;
+        let t333 = t71.0 * t79.0 * t331 - t83 * t332;
+        let t334 = t71.0 * t79.0 * t330 + t81 * t332;
+        let t335 = t81 * t331 + t83 * t330;
         (
             t294,
             t295,
@@ -15634,51 +15634,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t376,
         t377,
     ) = {
-        let t336 = t71 * t73 * t335 - t72 * t334;
-        let t337 = t72 * t333 - t70 * t73 * t335;
-        let t338 = t70 * t73 * t334 - t71 * t73 * t333;
-        let t339 = t67 + t76 + t88 - t104 + t105 + t135 - t234 + t317 - t318 - t320;
-        let t340 = t77 + t89 - t106 + t107 + t136 - t236 + t321 + t322 - t323;
-        let t341 = t68 + q[3] + t78 - t91 - t108 + t109 + t137 - t238 + t324 + t325
-            - t326;
-        let t342 = t73 * t82 * t340 - t86 * t341;
-        let t343 = t73 * t82 * t339 + t84 * t341;
-        let t344 = t84 * t340 + t86 * t339;
-        let t345 = t67 + t76 + t88 - t104 + t105 + t135 - t271 + t317 - t318 - t320;
-        let t346 = t77 + t89 - t106 + t107 + t136 - t273 + t321 + t322 - t323;
-        let t347 = t68 + q[3] + t78 - t91 - t108 + t109 + t137 - t275 + t324 + t325
-            - t326;
-        let t348 = t100 * t347 - t102 * t346;
-        let t349 = t102 * t345 - t98 * t347;
-        let t350 = t98 * t346 - t100 * t345;
-        let t351 = t120 * t346 - t118 * t347;
-        let t352 = t120 * t345 + t116 * t347;
-        let t353 = t116 * t346 + t118 * t345;
-        let t354 = t67 + t76 + t88 - t104 + t105 + t135 + t317 - t318 - t320 - t138;
-        let t355 = t77 + t89 - t106 + t107 + t136 + t321 + t322 - t323 - t139;
-        let t356 = t68 + q[3] + t78 - t91 - t108 + t109 + t137 + t324 + t325 - t326
-            - t140;
-        let t357 = t130 * t355 - t128 * t356;
-        let t358 = t126 * t356 - t130 * t354;
-        let t359 = t128 * t354 - t126 * t355;
-        let t360 = t56 * t156 - t155;
-        let t361 = nalgebra::convert::<f64, T>(0.01_f64);
-        let t362 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t363 = t60 * t156 * t163;
-        let t364 = t61 * t156 * t164;
-        let t365 = t60 * t157 * t163;
-        let t366 = t61 * t157 * t164;
-        let t367 = t365 + t366;
-        let t368 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t369 = t368 * t164;
-        let t370 = t61 * t163;
-        let t371 = t159 - t155 + t363 + t364;
-        let t372 = t158 * t157 + t365 + t366;
-        let t373 = t161 + q[3] - t369 + t370;
-        let t374 = t159 + t363 + t364;
-        let t375 = t159 - t155 + t363 + t364 - t160;
-        let t376 = t161 + q[3] - t369 + t370 - t162;
-        let t377 = t157 * t367 + t156 * t375;
+        let t336 = t67 + t74 + t85 - t100 + t101 + t129 - t262 + t308 - t309 - t311;
+        let t337 = t75 + t86 - t102 + t103 + t130 - t264 + t312 + t313 - t314;
+        let t338 = t68 + q[3] + t76 - t88 - t104 + t105 + t131 - t266 + t315 + t316
+            - t317;
+        let t339 = t96 * t338 - t98 * t337;
+        let t340 = t98 * t336 - t94 * t338;
+        let t341 = t94 * t337 - t96 * t336;
+        let t342 = t115 * t337 - t113 * t338;
+        let t343 = t115 * t336 + t111 * t338;
+        let t344 = t111 * t337 + t113 * t336;
+        let t345 = t67 + t74 + t85 - t100 + t101 + t129 + t308 - t309 - t311 - t132;
+        let t346 = t75 + t86 - t102 + t103 + t130 + t312 + t313 - t314 - t133;
+        let t347 = t68 + q[3] + t76 - t88 - t104 + t105 + t131 + t315 + t316 - t317
+            - t134;
+        let t348 = t124 * t346 - t122 * t347;
+        let t349 = t120 * t347 - t124 * t345;
+        let t350 = t122 * t345 - t120 * t346;
+        let t351 = t56 * t149.1 - t148;
+        let t352 = nalgebra::convert::<f64, T>(0.01_f64);
+        let t353 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t354 = t60 * t149.1 * t155.1;
+        let t355 = t61 * t149.1 * t155.0;
+        let t356 = t60 * t149.0 * t155.1;
+        let t357 = t61 * t149.0 * t155.0;
+        let t358 = t356 + t357;
+        let t359 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
+        let t360 = t359 * t155.0;
+        let t361 = t61 * t155.1;
+        let t362 = t151 - t148 + t354 + t355;
+        let t363 = t150 * t149.0 + t356 + t357;
+        let t364 = t153 + q[3] - t360 + t361;
+        let t365 = t151 + t354 + t355;
+        let t366 = t151 - t148 + t354 + t355 - t152;
+        let t367 = t153 + q[3] - t360 + t361 - t154;
+        let t368 = t149.0 * t358 + t149.1 * t366;
+        let t369 = t1 * t160;
+        let t370 = t1 * (t159 * t159 + t160 * t160);
+        let t371 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t372 = t5 * t174;
+        let t373 = t170 * t170;
+        let t374 = t174 * t174;
+        let t375 = t5 * (t373 + t374);
+        let t376 = nalgebra::convert::<f64, T>(0.0079_f64);
+        let t377 = nalgebra::convert::<f64, T>(0.0281_f64);
         (
             t336,
             t337,
@@ -15768,48 +15767,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t418,
         t419,
     ) = {
-        let t378 = t1 * t169;
-        let t379 = t1 * (t168 * t168 + t169 * t169);
-        let t380 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t381 = t5 * t183;
-        let t382 = t179 * t179;
-        let t383 = t183 * t183;
-        let t384 = t5 * (t382 + t383);
-        let t385 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t386 = nalgebra::convert::<f64, T>(0.0281_f64);
-        let t387 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t388 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t389 = t73 * (t180 * t72 - t385 * t73);
-        let t390 = t72 * (t181 - t386 * t72);
-        let t391 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t392 = t13 * t196;
-        let t393 = t197 * t197;
-        let t394 = t196 * t196;
-        let t395 = t13 * (t393 + t394);
-        let t396 = nalgebra::convert::<f64, T>(0.0372_f64);
-        let t397 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t398 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t399 = t73 * t81 * (t396 * t73 * t81 + t17 * t73 * t82 + t18 * t72);
-        let t400 = t73 * t82 * (t397 * t73 * t81 + t19 * t73 * t82 - t20 * t72);
-        let t401 = t72 * (t398 * t73 * t81 - t20 * t73 * t82 + t21 * t72);
-        let t402 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t403 = t22 * t222;
-        let t404 = t223 * t223;
-        let t405 = t222 * t222;
-        let t406 = t22 * (t404 + t405);
-        let t407 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t408 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t409 = nalgebra::convert::<f64, T>(0.0283_f64);
-        let t410 = nalgebra::convert::<f64, T>(0.0078_f64);
-        let t411 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t412 = t101 * (t12 * t101 + t0 * t102 + t407 * t73 * t82);
-        let t413 = t102 * (t0 * t101 + t26 * t102 - t408 * t73 * t82);
-        let t414 = t73 * t82 * (t27 * t102 - t25 * t101 - t409 * t73 * t82);
-        let t415 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t416 = t29 * t251;
-        let t417 = t253 * t253;
-        let t418 = t251 * t251;
-        let t419 = t29 * (t417 + t418);
+        let t378 = nalgebra::convert::<f64, T>(0.0001_f64);
+        let t379 = nalgebra::convert::<f64, T>(0.0007_f64);
+        let t380 = t71.0 * (t171 * t71.1 - t376 * t71.0);
+        let t381 = t71.1 * (t172 - t377 * t71.1);
+        let t382 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t383 = t13 * t187;
+        let t384 = t188 * t188;
+        let t385 = t187 * t187;
+        let t386 = t13 * (t384 + t385);
+        let t387 = nalgebra::convert::<f64, T>(0.0372_f64);
+        let t388 = nalgebra::convert::<f64, T>(0.0048_f64);
+        let t389 = nalgebra::convert::<f64, T>(0.0114_f64);
+        let t390 = t71.0 * t79.1
+            * (t387 * t71.0 * t79.1 + t17 * t71.0 * t79.0 + t18 * t71.1);
+        let t391 = t71.0 * t79.0
+            * (t388 * t71.0 * t79.1 + t19 * t71.0 * t79.0 - t20 * t71.1);
+        let t392 = t71.1 * (t389 * t71.0 * t79.1 - t20 * t71.0 * t79.0 + t21 * t71.1);
+        let t393 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t394 = t22 * t213;
+        let t395 = t214 * t214;
+        let t396 = t213 * t213;
+        let t397 = t22 * (t395 + t396);
+        let t398 = nalgebra::convert::<f64, T>(0.0013_f64);
+        let t399 = nalgebra::convert::<f64, T>(0.0086_f64);
+        let t400 = nalgebra::convert::<f64, T>(0.0283_f64);
+        let t401 = nalgebra::convert::<f64, T>(0.0078_f64);
+        let t402 = nalgebra::convert::<f64, T>(0.0196_f64);
+        let t403 = t97 * (t12 * t97 + t0 * t98 + t398 * t71.0 * t79.0);
+        let t404 = t98 * (t0 * t97 + t26 * t98 - t399 * t71.0 * t79.0);
+        let t405 = t71.0 * t79.0 * (t27 * t98 - t25 * t97 - t400 * t71.0 * t79.0);
+        let t406 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t407 = t29 * t242;
+        let t408 = t244 * t244;
+        let t409 = t242 * t242;
+        let t410 = t29 * (t408 + t409);
+        let t411 = nalgebra::convert::<f64, T>(0.0023_f64);
+        let t412 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t413 = nalgebra::convert::<f64, T>(0.0355_f64);
+        let t414 = t114 * (t32 * t114 - t33 * t115 - t34 * t98);
+        let t415 = t115 * (t35 * t115 - t33 * t114 + t36 * t98);
+        let t416 = t98 * (t36 * t115 - t34 * t114 + t37 * t98);
+        let t417 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t418 = t38 * t281;
+        let t419 = t282 * t282;
         (
             t378,
             t379,
@@ -15899,48 +15900,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t460,
         t461,
     ) = {
-        let t420 = nalgebra::convert::<f64, T>(0.0023_f64);
-        let t421 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t422 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t423 = t119 * (t32 * t119 - t33 * t120 - t34 * t102);
-        let t424 = t120 * (t35 * t120 - t33 * t119 + t36 * t102);
-        let t425 = t102 * (t36 * t120 - t34 * t119 + t37 * t102);
-        let t426 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t427 = t38 * t290;
-        let t428 = t291 * t291;
-        let t429 = t290 * t290;
-        let t430 = t38 * (t428 + t429);
-        let t431 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t432 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t433 = t129 * (t41 * t129 + t9 * t130 + t57 * t120);
-        let t434 = t130 * (t9 * t129 + t43 * t130 + t431 * t120);
-        let t435 = t120 * (t42 * t129 + t44 * t130 + t432 * t120);
-        let t436 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t437 = t46 * t327;
-        let t438 = t328 * t328;
-        let t439 = t327 * t327;
-        let t440 = t46 * (t438 + t439);
-        let t441 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t442 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t443 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t444 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t445 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t446 = t147 * (t49 * t147 + t50 * t148 + t441 * t130);
-        let t447 = t148 * (t442 * t130 - t50 * t147 - t52 * t148);
-        let t448 = t130 * (t53 * t148 - t51 * t147 - t443 * t130);
-        let t449 = t55 * t360;
-        let t450 = t157 * t157;
-        let t451 = t55 * (t9 * t450 + t360 * t360);
-        let t452 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t453 = t59 * t371;
-        let t454 = t372 * t372;
-        let t455 = t371 * t371;
-        let t456 = t59 * (t454 + t455);
-        let t457 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t458 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t459 = t164 * (t457 * t164 + t63 * t163);
-        let t460 = t163 * (t458 * t164 + t66 * t163);
-        let t461 = nalgebra::convert::<f64, T>(70.45700000000001_f64);
+        let t420 = t281 * t281;
+        let t421 = t38 * (t419 + t420);
+        let t422 = nalgebra::convert::<f64, T>(0.0003_f64);
+        let t423 = nalgebra::convert::<f64, T>(0.0049_f64);
+        let t424 = t123 * (t41 * t123 + t9 * t124 + t57 * t115);
+        let t425 = t124 * (t9 * t123 + t43 * t124 + t422 * t115);
+        let t426 = t115 * (t42 * t123 + t44 * t124 + t423 * t115);
+        let t427 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t428 = t46 * t318;
+        let t429 = t319 * t319;
+        let t430 = t318 * t318;
+        let t431 = t46 * (t429 + t430);
+        let t432 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
+        let t433 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
+        let t434 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
+        let t435 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
+        let t436 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
+        let t437 = t140 * (t49 * t140 + t50 * t141 + t432 * t124);
+        let t438 = t141 * (t433 * t124 - t50 * t140 - t52 * t141);
+        let t439 = t124 * (t53 * t141 - t51 * t140 - t434 * t124);
+        let t440 = t55 * t351;
+        let t441 = t149.0 * t149.0;
+        let t442 = t55 * (t9 * t441 + t351 * t351);
+        let t443 = nalgebra::convert::<f64, T>(1.05_f64);
+        let t444 = t59 * t362;
+        let t445 = t363 * t363;
+        let t446 = t362 * t362;
+        let t447 = t59 * (t445 + t446);
+        let t448 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
+        let t449 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
+        let t450 = t155.0 * (t448 * t155.0 + t63 * t155.1);
+        let t451 = t155.1 * (t449 * t155.0 + t66 * t155.1);
+        let t452 = nalgebra::convert::<f64, T>(70.45700000000001_f64);
+        let t453 = crate::trig::sin_cos(q[2]);
+        let t454 = t369 - nalgebra::convert::<f64, T>(2.13031_f64) + t372 + t383 + t394
+            + t407 + t418 + t428 + t440 + t444;
+        let t455 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t456 = t1 * t159;
+        let t457 = t5 * t170;
+        let t458 = t8 * t70.1 * t71.1 + t171 * t70.1 * t71.0 - t378 * t70.0;
+        let t459 = t163 + t377 * t70.1 * t71.0 + t379 * t70.0;
+        let t460 = nalgebra::convert::<f64, T>(0.0259_f64);
+        let t461 = t9 * t70.1 * t71.1 - t379 * t70.1 * t71.0 - t460 * t70.0;
         (
             t420,
             t421,
@@ -16030,49 +16032,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t502,
         t503,
     ) = {
-        let t462 = q[2].cos();
-        let t463 = q[2].sin();
-        let t464 = t378 - nalgebra::convert::<f64, T>(2.13031_f64) + t381 + t392 + t403
-            + t416 + t427 + t437 + t449 + t453;
-        let t465 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t466 = t1 * t168;
-        let t467 = t5 * t179;
-        let t468 = t8 * t70 * t72 + t180 * t70 * t73 - t387 * t71;
-        let t469 = t172 + t386 * t70 * t73 + t388 * t71;
-        let t470 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t471 = t9 * t70 * t72 - t388 * t70 * t73 - t470 * t71;
-        let t472 = t8 * t71 * t72 + t180 * t71 * t73 + t9 * t70;
-        let t473 = t11 * t70 - t178 - t386 * t71 * t73;
-        let t474 = t184 * t184;
-        let t475 = t13 * t197;
-        let t476 = t13 * t199;
-        let t477 = t16 * t83 + t17 * t84 - t18 * t70 * t73;
-        let t478 = t17 * t83 + t19 * t84 + t20 * t70 * t73;
-        let t479 = t20 * t84 - t18 * t83 + t21 * t70 * t73;
-        let t480 = t16 * t85 - t17 * t86 - t18 * t71 * t73;
-        let t481 = t19 * t86 - t17 * t85 - t20 * t71 * t73;
-        let t482 = t21 * t71 * t73 - t18 * t85 - t20 * t86;
-        let t483 = t83 * t477;
-        let t484 = t84 * t478;
-        let t485 = t70 * t73 * t479;
-        let t486 = t85 * t477;
-        let t487 = t86 * t478;
-        let t488 = t71 * t73 * t479;
-        let t489 = t73 * t81 * t477;
-        let t490 = t73 * t82 * t478;
-        let t491 = t72 * t479;
-        let t492 = t85 * t480;
-        let t493 = t86 * t481;
-        let t494 = t71 * t73 * t482;
-        let t495 = t73 * t81 * t480;
-        let t496 = t73 * t82 * t481;
-        let t497 = t72 * t482;
-        let t498 = t199 * t199;
-        let t499 = t13 * (t393 + t498);
-        let t500 = t391 * t196 * t197;
-        let t501 = t391 * t196 * t199;
-        let t502 = t13 * (t394 + t498);
-        let t503 = t391 * t197 * t199;
+        let t462 = t8 * t70.0 * t71.1 + t171 * t70.0 * t71.0 + t9 * t70.1;
+        let t463 = t11 * t70.1 - t169 - t377 * t70.0 * t71.0;
+        let t464 = t175 * t175;
+        let t465 = t13 * t188;
+        let t466 = t13 * t190;
+        let t467 = t16 * t80 + t17 * t81 - t18 * t70.1 * t71.0;
+        let t468 = t17 * t80 + t19 * t81 + t20 * t70.1 * t71.0;
+        let t469 = t20 * t81 - t18 * t80 + t21 * t70.1 * t71.0;
+        let t470 = t16 * t82 - t17 * t83 - t18 * t70.0 * t71.0;
+        let t471 = t19 * t83 - t17 * t82 - t20 * t70.0 * t71.0;
+        let t472 = t21 * t70.0 * t71.0 - t18 * t82 - t20 * t83;
+        let t473 = t80 * t467;
+        let t474 = t81 * t468;
+        let t475 = t70.1 * t71.0 * t469;
+        let t476 = t82 * t467;
+        let t477 = t83 * t468;
+        let t478 = t70.0 * t71.0 * t469;
+        let t479 = t71.0 * t79.1 * t467;
+        let t480 = t71.0 * t79.0 * t468;
+        let t481 = t71.1 * t469;
+        let t482 = t82 * t470;
+        let t483 = t83 * t471;
+        let t484 = t70.0 * t71.0 * t472;
+        let t485 = t71.0 * t79.1 * t470;
+        let t486 = t71.0 * t79.0 * t471;
+        let t487 = t71.1 * t472;
+        let t488 = t190 * t190;
+        let t489 = t13 * (t384 + t488);
+        let t490 = t382 * t187 * t188;
+        let t491 = t382 * t187 * t190;
+        let t492 = t13 * (t385 + t488);
+        let t493 = t382 * t188 * t190;
+        let t494 = t22 * t214;
+        let t495 = t22 * t215;
+        let t496 = t12 * t93 + t0 * t94 - t398 * t81;
+        let t497 = t0 * t93 + t26 * t94 + t399 * t81;
+        let t498 = t27 * t94 - t25 * t93 + t400 * t81;
+        let t499 = t12 * t95 + t0 * t96 + t398 * t83;
+        let t500 = t0 * t95 + t26 * t96 - t399 * t83;
+        let t501 = t27 * t96 - t25 * t95 - t400 * t83;
+        let t502 = t93 * t496;
+        let t503 = t94 * t497;
         (
             t462,
             t463,
@@ -16162,48 +16163,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t544,
         t545,
     ) = {
-        let t504 = t22 * t223;
-        let t505 = t22 * t224;
-        let t506 = t12 * t97 + t0 * t98 - t407 * t84;
-        let t507 = t0 * t97 + t26 * t98 + t408 * t84;
-        let t508 = t27 * t98 - t25 * t97 + t409 * t84;
-        let t509 = t12 * t99 + t0 * t100 + t407 * t86;
-        let t510 = t0 * t99 + t26 * t100 - t408 * t86;
-        let t511 = t27 * t100 - t25 * t99 - t409 * t86;
-        let t512 = t97 * t506;
-        let t513 = t98 * t507;
-        let t514 = t84 * t508;
-        let t515 = t99 * t506;
-        let t516 = t100 * t507;
-        let t517 = t86 * t508;
-        let t518 = t101 * t506;
-        let t519 = t102 * t507;
-        let t520 = t73 * t82 * t508;
-        let t521 = t99 * t509;
-        let t522 = t100 * t510;
-        let t523 = t86 * t511;
-        let t524 = t101 * t509;
-        let t525 = t102 * t510;
-        let t526 = t73 * t82 * t511;
-        let t527 = t224 * t224;
-        let t528 = t22 * (t404 + t527);
-        let t529 = t402 * t222 * t223;
-        let t530 = t402 * t222 * t224;
-        let t531 = t22 * (t405 + t527);
-        let t532 = t402 * t223 * t224;
-        let t533 = t29 * t253;
-        let t534 = t29 * t255;
-        let t535 = t32 * t115 + t33 * t116 - t34 * t98;
-        let t536 = t36 * t98 - t33 * t115 - t35 * t116;
-        let t537 = t37 * t98 - t34 * t115 - t36 * t116;
-        let t538 = t32 * t117 - t33 * t118 - t34 * t100;
-        let t539 = t35 * t118 - t33 * t117 + t36 * t100;
-        let t540 = t36 * t118 - t34 * t117 + t37 * t100;
-        let t541 = t115 * t535;
-        let t542 = t116 * t536;
-        let t543 = t98 * t537;
-        let t544 = t117 * t535;
-        let t545 = t118 * t536;
+        let t504 = t81 * t498;
+        let t505 = t95 * t496;
+        let t506 = t96 * t497;
+        let t507 = t83 * t498;
+        let t508 = t97 * t496;
+        let t509 = t98 * t497;
+        let t510 = t71.0 * t79.0 * t498;
+        let t511 = t95 * t499;
+        let t512 = t96 * t500;
+        let t513 = t83 * t501;
+        let t514 = t97 * t499;
+        let t515 = t98 * t500;
+        let t516 = t71.0 * t79.0 * t501;
+        let t517 = t215 * t215;
+        let t518 = t22 * (t395 + t517);
+        let t519 = t393 * t213 * t214;
+        let t520 = t393 * t213 * t215;
+        let t521 = t22 * (t396 + t517);
+        let t522 = t393 * t214 * t215;
+        let t523 = t29 * t244;
+        let t524 = t29 * t246;
+        let t525 = t32 * t110 + t33 * t111 - t34 * t94;
+        let t526 = t36 * t94 - t33 * t110 - t35 * t111;
+        let t527 = t37 * t94 - t34 * t110 - t36 * t111;
+        let t528 = t32 * t112 - t33 * t113 - t34 * t96;
+        let t529 = t35 * t113 - t33 * t112 + t36 * t96;
+        let t530 = t36 * t113 - t34 * t112 + t37 * t96;
+        let t531 = t110 * t525;
+        let t532 = t111 * t526;
+        let t533 = t94 * t527;
+        let t534 = t112 * t525;
+        let t535 = t113 * t526;
+        let t536 = t96 * t527;
+        let t537 = t114 * t525;
+        let t538 = t115 * t526;
+        let t539 = t98 * t527;
+        let t540 = t112 * t528;
+        let t541 = t113 * t529;
+        let t542 = t96 * t530;
+        let t543 = t114 * t528;
+        let t544 = t115 * t529;
+        let t545 = t98 * t530;
         (
             t504,
             t505,
@@ -16293,48 +16294,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t586,
         t587,
     ) = {
-        let t546 = t100 * t537;
-        let t547 = t119 * t535;
-        let t548 = t120 * t536;
-        let t549 = t102 * t537;
-        let t550 = t117 * t538;
-        let t551 = t118 * t539;
-        let t552 = t100 * t540;
-        let t553 = t119 * t538;
-        let t554 = t120 * t539;
-        let t555 = t102 * t540;
-        let t556 = t255 * t255;
-        let t557 = t29 * (t417 + t556);
-        let t558 = t415 * t251 * t253;
-        let t559 = t415 * t251 * t255;
-        let t560 = t29 * (t418 + t556);
-        let t561 = t415 * t253 * t255;
-        let t562 = t38 * t291;
-        let t563 = t38 * t292;
-        let t564 = t41 * t125 + t9 * t126 - t57 * t116;
-        let t565 = t9 * t125 + t43 * t126 - t431 * t116;
-        let t566 = t432 * t116 - t42 * t125 - t44 * t126;
-        let t567 = t41 * t127 + t9 * t128 + t57 * t118;
-        let t568 = t9 * t127 + t43 * t128 + t431 * t118;
-        let t569 = t42 * t127 + t44 * t128 + t432 * t118;
-        let t570 = t125 * t564;
-        let t571 = t126 * t565;
-        let t572 = t116 * t566;
-        let t573 = t127 * t564;
-        let t574 = t128 * t565;
-        let t575 = t118 * t566;
-        let t576 = t129 * t564;
-        let t577 = t130 * t565;
-        let t578 = t120 * t566;
-        let t579 = t127 * t567;
-        let t580 = t128 * t568;
-        let t581 = t118 * t569;
-        let t582 = t129 * t567;
-        let t583 = t130 * t568;
-        let t584 = t120 * t569;
-        let t585 = t292 * t292;
-        let t586 = t38 * (t428 + t585);
-        let t587 = t426 * t290 * t291;
+        let t546 = t246 * t246;
+        let t547 = t29 * (t408 + t546);
+        let t548 = t406 * t242 * t244;
+        let t549 = t406 * t242 * t246;
+        let t550 = t29 * (t409 + t546);
+        let t551 = t406 * t244 * t246;
+        let t552 = t38 * t282;
+        let t553 = t38 * t283;
+        let t554 = t41 * t119 + t9 * t120 - t57 * t111;
+        let t555 = t9 * t119 + t43 * t120 - t422 * t111;
+        let t556 = t423 * t111 - t42 * t119 - t44 * t120;
+        let t557 = t41 * t121 + t9 * t122 + t57 * t113;
+        let t558 = t9 * t121 + t43 * t122 + t422 * t113;
+        let t559 = t42 * t121 + t44 * t122 + t423 * t113;
+        let t560 = t119 * t554;
+        let t561 = t120 * t555;
+        let t562 = t111 * t556;
+        let t563 = t121 * t554;
+        let t564 = t122 * t555;
+        let t565 = t113 * t556;
+        let t566 = t123 * t554;
+        let t567 = t124 * t555;
+        let t568 = t115 * t556;
+        let t569 = t121 * t557;
+        let t570 = t122 * t558;
+        let t571 = t113 * t559;
+        let t572 = t123 * t557;
+        let t573 = t124 * t558;
+        let t574 = t115 * t559;
+        let t575 = t283 * t283;
+        let t576 = t38 * (t419 + t575);
+        let t577 = t417 * t281 * t282;
+        let t578 = t417 * t281 * t283;
+        let t579 = t38 * (t420 + t575);
+        let t580 = t417 * t282 * t283;
+        let t581 = t46 * t319;
+        let t582 = t46 * t320;
+        let t583 = t49 * t136 - t50 * t137 + t432 * t120;
+        let t584 = t52 * t137 - t50 * t136 + t433 * t120;
+        let t585 = t51 * t136 + t53 * t137 + t434 * t120;
+        let t586 = t49 * t138 + t50 * t139 + t432 * t122;
+        let t587 = t433 * t122 - t50 * t138 - t52 * t139;
         (
             t546,
             t547,
@@ -16424,48 +16425,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t628,
         t629,
     ) = {
-        let t588 = t426 * t290 * t292;
-        let t589 = t38 * (t429 + t585);
-        let t590 = t426 * t291 * t292;
-        let t591 = t46 * t328;
-        let t592 = t46 * t329;
-        let t593 = t49 * t143 - t50 * t144 + t441 * t126;
-        let t594 = t52 * t144 - t50 * t143 + t442 * t126;
-        let t595 = t51 * t143 + t53 * t144 + t443 * t126;
-        let t596 = t49 * t145 + t50 * t146 + t441 * t128;
-        let t597 = t442 * t128 - t50 * t145 - t52 * t146;
-        let t598 = t53 * t146 - t51 * t145 - t443 * t128;
-        let t599 = t143 * t593;
-        let t600 = t144 * t594;
-        let t601 = t126 * t595;
-        let t602 = t145 * t593;
-        let t603 = t146 * t594;
-        let t604 = t128 * t595;
-        let t605 = t147 * t593;
-        let t606 = t148 * t594;
-        let t607 = t130 * t595;
-        let t608 = t145 * t596;
-        let t609 = t146 * t597;
-        let t610 = t128 * t598;
-        let t611 = t147 * t596;
-        let t612 = t148 * t597;
-        let t613 = t130 * t598;
-        let t614 = t329 * t329;
-        let t615 = t46 * (t438 + t614);
-        let t616 = t436 * t327 * t328;
-        let t617 = t602 - t603 + t604 - t616;
-        let t618 = t436 * t327 * t329;
-        let t619 = t605 - t606 + t607 - t618;
-        let t620 = t46 * (t439 + t614);
-        let t621 = t436 * t328 * t329;
-        let t622 = t611 - t612 - t613 - t621;
-        let t623 = nalgebra::convert::<f64, T>(0.0062_f64) * t157;
-        let t624 = t59 * t372;
-        let t625 = t62 * t156 * t163 - t387 * t157 - t63 * t156 * t164;
-        let t626 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64);
-        let t627 = t9 * t156 * t163 - t626 * t157 + t65 * t156 * t164;
-        let t628 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t629 = t66 * t156 * t164 - t63 * t156 * t163 - t628 * t157;
+        let t588 = t53 * t139 - t51 * t138 - t434 * t122;
+        let t589 = t136 * t583;
+        let t590 = t137 * t584;
+        let t591 = t120 * t585;
+        let t592 = t138 * t583;
+        let t593 = t139 * t584;
+        let t594 = t122 * t585;
+        let t595 = t140 * t583;
+        let t596 = t141 * t584;
+        let t597 = t124 * t585;
+        let t598 = t138 * t586;
+        let t599 = t139 * t587;
+        let t600 = t122 * t588;
+        let t601 = t140 * t586;
+        let t602 = t141 * t587;
+        let t603 = t124 * t588;
+        let t604 = t320 * t320;
+        let t605 = t46 * (t429 + t604);
+        let t606 = t427 * t318 * t319;
+        let t607 = t592 - t593 + t594 - t606;
+        let t608 = t427 * t318 * t320;
+        let t609 = t595 - t596 + t597 - t608;
+        let t610 = t46 * (t430 + t604);
+        let t611 = t427 * t319 * t320;
+        let t612 = t601 - t602 - t603 - t611;
+        let t613 = nalgebra::convert::<f64, T>(0.0062_f64) * t149.0;
+        let t614 = t59 * t363;
+        let t615 = t62 * t149.1 * t155.1 - t378 * t149.0 - t63 * t149.1 * t155.0;
+        let t616 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64);
+        let t617 = t9 * t149.1 * t155.1 - t616 * t149.0 + t65 * t149.1 * t155.0;
+        let t618 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t619 = t66 * t149.1 * t155.0 - t63 * t149.1 * t155.1 - t618 * t149.0;
+        let t620 = t9 * t149.1 + t62 * t149.0 * t155.1 - t63 * t149.0 * t155.0;
+        let t621 = t65 * t149.1 - t63 * t149.0 * t155.1 + t66 * t149.0 * t155.0;
+        let t622 = t364 * t364;
+        let t623 = t149.0 * t155.1 * t615 + t149.1 * t617 + t149.0 * t155.0 * t619
+            - t443 * t362 * t363;
+        let t624 = nalgebra::convert::<f64, T>(0.0855_f64) + t456 + t457 + t465 + t494
+            + t523 + t552 + t581 + t613 + t614;
+        let t625 = t456 + t457 + t465 + t494 + t523 + t552 + t581;
+        let t626 = t161 * (t369 + t372 + t383 + t394 + t407 + t418 + t428);
+        let t627 = t4 + t370 + t375 - t380 - t381 + t386 + t390 + t391 + t392 + t397
+            + t403 + t404 - t405 + t410 + t414 + t415 + t416 + t421 + t424 + t425 + t426
+            + t431 + t437 - t438 - t439 - t626;
+        let t628 = t369 - nalgebra::convert::<f64, T>(1.477256_f64) + t372 + t383 + t394
+            + t407 + t418 + t428;
+        let t629 = t372 + t383 + t394 + t407 + t418 + t428;
         (
             t588,
             t589,
@@ -16555,74 +16561,72 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t670,
         t671,
     ) = {
-        let t630 = t9 * t156 + t62 * t157 * t163 - t63 * t157 * t164;
-        let t631 = t65 * t156 - t63 * t157 * t163 + t66 * t157 * t164;
-        let t632 = t373 * t373;
-        let t633 = t157 * t163 * t625 + t156 * t627 + t157 * t164 * t629
-            - t452 * t371 * t372;
-        let t634 = nalgebra::convert::<f64, T>(0.0855_f64) + t466 + t467 + t475 + t504
-            + t533 + t562 + t591 + t623 + t624;
-        let t635 = t466 + t467 + t475 + t504 + t533 + t562 + t591;
-        let t636 = t170 * (t378 + t381 + t392 + t403 + t416 + t427 + t437);
-        let t637 = t4 + t379 + t384 - t389 - t390 + t395 + t399 + t400 + t401 + t406
-            + t412 + t413 - t414 + t419 + t423 + t424 + t425 + t430 + t433 + t434 + t435
-            + t440 + t446 - t447 - t448 - t636;
-        let t638 = t378 - nalgebra::convert::<f64, T>(1.477256_f64) + t381 + t392 + t403
-            + t416 + t427 + t437;
-        let t639 = t381 + t392 + t403 + t416 + t427 + t437;
-        let t640 = t467 + t475 + t504 + t533 + t562 + t591;
-        let t641 = t5 * t184 + t476 + t505 + t534 + t563 + t592;
-        let t642 = t71 * t72 * t468 + t71 * t73 * t469 + t70 * t471 - t380 * t179 * t183
-            + t486 - t487 + t488 - t500 + t515 + t516 - t517 - t529 + t544 + t545 + t546
-            - t558 + t573 + t574 - t575 - t587 + t602 - t603 + t604 - t616;
-        let t643 = t71
-            * (t72 * t469 - t73 * t468 - t380 * t183 * t184 - t489 - t490 + t491 - t501
-                + t518 + t519 - t520 - t530 + t547 + t548 + t549 - t559 + t576 + t577
-                - t578 - t588 + t605 - t606 + t607 - t618);
-        let t644 = t70
-            * (t496 - t73 * t472 - t72 * t473 - t380 * t179 * t184 - t495 + t497 - t503
-                + t524 + t525 - t526 - t532 + t553 + t554 + t555 - t561 + t582 + t583
-                + t584 - t590 + t611 - t612 - t613 - t621);
-        let t645 = t69 * t71 * t639;
-        let t646 = t69 * t70 * t640;
-        let t647 = t644 - t643 - t645 + t646;
-        let t648 = nalgebra::convert::<f64, T>(11.817_f64);
-        let t649 = t70 * t641 - t648 * t69 * t70;
-        let t650 = t71 * t641 - t648 * t69 * t71;
-        let t651 = nalgebra::convert::<f64, T>(1.039896_f64) * t70
-            - ((t70 * t639 + t71 * t640));
-        let t652 = t75 * t71 * t72 * t73 - t71 * t73 * t80;
-        let t653 = t70 * t73 * t80 - t72 * t79;
-        let t654 = t71 * t73 * t79 - t74 * t70 * t71 * t73 * t73;
-        let t655 = nalgebra::convert::<f64, T>(11.171000000000001_f64);
-        let t656 = t392 + t403 + t416 + t427 + t437;
-        let t657 = t475 + t504 + t533 + t562 + t591;
-        let t658 = t476 + t505 + t534 + t563 + t592;
-        let t659 = t486 - t487 + t488 - t500 + t515 + t516 - t517 - t529 + t544 + t545
-            + t546 - t558 + t573 + t574 - t575 - t587 + t602 - t603 + t604 - t616;
-        let t660 = t491 - t489 - t490 - t501 + t518 + t519 - t520 - t530 + t547 + t548
-            + t549 - t559 + t576 + t577 - t578 - t588 + t605 - t606 + t607 - t618;
-        let t661 = t496 - t495 + t497 - t503 + t524 + t525 - t526 - t532 + t553 + t554
-            + t555 - t561 + t582 + t583 + t584 - t590 + t611 - t612 - t613 - t621;
-        let t662 = t70 * t73 * t660;
-        let t663 = t71 * t73 * t661;
-        let t664 = t72
-            * (t395 + t399 + t400 + t401 + t406 + t412 + t413 - t414 + t419 + t423 + t424
-                + t425 + t430 + t433 + t434 + t435 + t440 + t446 - t447 - t448);
-        let t665 = t653 * t656;
-        let t666 = t652 * t657;
-        let t667 = t70 * t73
-            * (t483 + t484 + t485 + t499 + t512 + t513 + t514 + t528 + t541 - t542 + t543
-                + t557 + t570 + t571 + t572 + t586 + t599 + t600 + t601 + t615)
-            + t71 * t73 * t659 + t72 * t660 + t654 * t657 - t653 * t658;
-        let t668 = t70 * t73 * t659
-            + t71 * t73
-                * (t492 + t493 + t494 + t502 + t521 + t522 - t523 + t531 + t550 + t551
-                    + t552 + t560 + t579 + t580 + t581 + t589 + t608 - t609 - t610
-                    + t620) + t72 * t661 + t652 * t658 - t654 * t656;
-        let t669 = t662 + t663 + t664 + t665 - t666;
-        let t670 = t655 * t652 - ((t72 * t657 - t71 * t73 * t658));
-        let t671 = t655 * t653 - ((t70 * t73 * t658 - t72 * t656));
+        let t630 = t457 + t465 + t494 + t523 + t552 + t581;
+        let t631 = t5 * t175 + t466 + t495 + t524 + t553 + t582;
+        let t632 = t70.0 * t71.1 * t458 + t70.0 * t71.0 * t459 + t70.1 * t461
+            - t371 * t170 * t174 + t476 - t477 + t478 - t490 + t505 + t506 - t507 - t519
+            + t534 + t535 + t536 - t548 + t563 + t564 - t565 - t577 + t592 - t593 + t594
+            - t606;
+        let t633 = t70.0
+            * (t71.1 * t459 - t71.0 * t458 - t371 * t174 * t175 - t479 - t480 + t481
+                - t491 + t508 + t509 - t510 - t520 + t537 + t538 + t539 - t549 + t566
+                + t567 - t568 - t578 + t595 - t596 + t597 - t608);
+        let t634 = t70.1
+            * (t486 - t71.0 * t462 - t71.1 * t463 - t371 * t170 * t175 - t485 + t487
+                - t493 + t514 + t515 - t516 - t522 + t543 + t544 + t545 - t551 + t572
+                + t573 + t574 - t580 + t601 - t602 - t603 - t611);
+        let t635 = t69 * t70.0 * t629;
+        let t636 = t69 * t70.1 * t630;
+        let t637 = t634 - t633 - t635 + t636;
+        let t638 = nalgebra::convert::<f64, T>(11.817_f64);
+        let t639 = t70.1 * t631 - t638 * t69 * t70.1;
+        let t640 = t70.0 * t631 - t638 * t69 * t70.0;
+        let t641 = nalgebra::convert::<f64, T>(1.039896_f64) * t70.1
+            - ((t70.1 * t629 + t70.0 * t630));
+        let t642 = t73 * t70.0 * t71.1 * t71.0 - t70.0 * t71.0 * t78;
+        let t643 = t70.1 * t71.0 * t78 - t71.1 * t77;
+        let t644 = t70.0 * t71.0 * t77 - t72 * t70.1 * t70.0 * t71.0 * t71.0;
+        let t645 = nalgebra::convert::<f64, T>(11.171000000000001_f64);
+        let t646 = t383 + t394 + t407 + t418 + t428;
+        let t647 = t465 + t494 + t523 + t552 + t581;
+        let t648 = t466 + t495 + t524 + t553 + t582;
+        let t649 = t476 - t477 + t478 - t490 + t505 + t506 - t507 - t519 + t534 + t535
+            + t536 - t548 + t563 + t564 - t565 - t577 + t592 - t593 + t594 - t606;
+        let t650 = t481 - t479 - t480 - t491 + t508 + t509 - t510 - t520 + t537 + t538
+            + t539 - t549 + t566 + t567 - t568 - t578 + t595 - t596 + t597 - t608;
+        let t651 = t486 - t485 + t487 - t493 + t514 + t515 - t516 - t522 + t543 + t544
+            + t545 - t551 + t572 + t573 + t574 - t580 + t601 - t602 - t603 - t611;
+        let t652 = t70.1 * t71.0 * t650;
+        let t653 = t70.0 * t71.0 * t651;
+        let t654 = t71.1
+            * (t386 + t390 + t391 + t392 + t397 + t403 + t404 - t405 + t410 + t414 + t415
+                + t416 + t421 + t424 + t425 + t426 + t431 + t437 - t438 - t439);
+        let t655 = t643 * t646;
+        let t656 = t642 * t647;
+        let t657 = t70.1 * t71.0
+            * (t473 + t474 + t475 + t489 + t502 + t503 + t504 + t518 + t531 - t532 + t533
+                + t547 + t560 + t561 + t562 + t576 + t589 + t590 + t591 + t605)
+            + t70.0 * t71.0 * t649 + t71.1 * t650 + t644 * t647 - t643 * t648;
+        let t658 = t70.1 * t71.0 * t649
+            + t70.0 * t71.0
+                * (t482 + t483 + t484 + t492 + t511 + t512 - t513 + t521 + t540 + t541
+                    + t542 + t550 + t569 + t570 + t571 + t579 + t598 - t599 - t600
+                    + t610) + t71.1 * t651 + t642 * t648 - t644 * t646;
+        let t659 = t652 + t653 + t654 + t655 - t656;
+        let t660 = t645 * t642 - ((t71.1 * t647 - t70.0 * t71.0 * t648));
+        let t661 = t645 * t643 - ((t70.1 * t71.0 * t648 - t71.1 * t646));
+        let t662 = t645 * t644 - ((t70.0 * t71.0 * t646 - t70.1 * t71.0 * t647));
+        let t663 = t83 * t91 - t71.0 * t79.0 * t90;
+        let t664 = t81 * t91 + t71.0 * t79.0 * t89;
+        let t665 = t83 * t89 + t81 * t90;
+        let t666 = nalgebra::convert::<f64, T>(7.943_f64);
+        let t667 = t394 + t407 + t418 + t428;
+        let t668 = t494 + t523 + t552 + t581;
+        let t669 = t495 + t524 + t553 + t582;
+        let t670 = t505 + t506 - t507 - t519 + t534 + t535 + t536 - t548 + t563 + t564
+            - t565 - t577 + t592 - t593 + t594 - t606;
+        let t671 = t508 + t509 - t510 - t520 + t537 + t538 + t539 - t549 + t566 + t567
+            - t568 - t578 + t595 - t596 + t597 - t608;
         (
             t630,
             t631,
@@ -16712,70 +16716,68 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t712,
         t713,
     ) = {
-        let t672 = t655 * t654 - ((t71 * t73 * t656 - t70 * t73 * t657));
-        let t673 = t86 * t94 - t73 * t82 * t93;
-        let t674 = t84 * t94 + t73 * t82 * t92;
-        let t675 = t86 * t92 + t84 * t93;
-        let t676 = nalgebra::convert::<f64, T>(7.943_f64);
-        let t677 = t403 + t416 + t427 + t437;
-        let t678 = t504 + t533 + t562 + t591;
-        let t679 = t505 + t534 + t563 + t592;
-        let t680 = t515 + t516 - t517 - t529 + t544 + t545 + t546 - t558 + t573 + t574
-            - t575 - t587 + t602 - t603 + t604 - t616;
-        let t681 = t518 + t519 - t520 - t530 + t547 + t548 + t549 - t559 + t576 + t577
-            - t578 - t588 + t605 - t606 + t607 - t618;
-        let t682 = t524 + t525 - t526 - t532 + t553 + t554 + t555 - t561 + t582 + t583
-            + t584 - t590 + t611 - t612 - t613 - t621;
-        let t683 = t84 * t681;
-        let t684 = t86 * t682;
-        let t685 = t73 * t82
-            * (t406 + t412 + t413 - t414 + t419 + t423 + t424 + t425 + t430 + t433 + t434
-                + t435 + t440 + t446 - t447 - t448);
-        let t686 = t674 * t677;
-        let t687 = t673 * t678;
-        let t688 = t84
-            * (t512 + t513 + t514 + t528 + t541 - t542 + t543 + t557 + t570 + t571 + t572
-                + t586 + t599 + t600 + t601 + t615) - t86 * t680 - t73 * t82 * t681
-            - t675 * t678 - t674 * t679;
-        let t689 = t84 * t680
-            - t86
-                * (t521 + t522 - t523 + t531 + t550 + t551 + t552 + t560 + t579 + t580
-                    + t581 + t589 + t608 - t609 - t610 + t620) - t73 * t82 * t682
-            + t673 * t679 + t675 * t677;
-        let t690 = t683 - t684 - t685 + t686 - t687;
-        let t691 = t676 * t673 - ((t86 * t679 - t73 * t82 * t678));
-        let t692 = t676 * t674 - ((t84 * t679 + t73 * t82 * t677));
-        let t693 = (t86 * t677 + t84 * t678) - t676 * t675;
-        let t694 = t102 * t111 - t100 * t112;
-        let t695 = t98 * t112 - t102 * t110;
-        let t696 = t100 * t110 - t98 * t111;
-        let t697 = nalgebra::convert::<f64, T>(4.356_f64);
-        let t698 = t416 + t427 + t437;
-        let t699 = t533 + t562 + t591;
-        let t700 = t534 + t563 + t592;
-        let t701 = t544 + t545 + t546 - t558 + t573 + t574 - t575 - t587 + t602 - t603
-            + t604 - t616;
-        let t702 = t547 + t548 + t549 - t559 + t576 + t577 - t578 - t588 + t605 - t606
-            + t607 - t618;
-        let t703 = t553 + t554 + t555 - t561 + t582 + t583 + t584 - t590 + t611 - t612
-            - t613 - t621;
-        let t704 = t98 * t702;
-        let t705 = t100 * t703;
-        let t706 = t102
-            * (t419 + t423 + t424 + t425 + t430 + t433 + t434 + t435 + t440 + t446 - t447
-                - t448);
-        let t707 = t695 * t698;
-        let t708 = t694 * t699;
-        let t709 = t98
-            * (t541 - t542 + t543 + t557 + t570 + t571 + t572 + t586 + t599 + t600 + t601
-                + t615) + t100 * t701 + t102 * t702 + t696 * t699 - t695 * t700;
-        let t710 = t98 * t701
-            + t100
-                * (t550 + t551 + t552 + t560 + t579 + t580 + t581 + t589 + t608 - t609
-                    - t610 + t620) + t102 * t703 + t694 * t700 - t696 * t698;
-        let t711 = t704 + t705 + t706 + t707 - t708;
-        let t712 = t697 * t694 - ((t102 * t699 - t100 * t700));
-        let t713 = t697 * t695 - ((t98 * t700 - t102 * t698));
+        let t672 = t514 + t515 - t516 - t522 + t543 + t544 + t545 - t551 + t572 + t573
+            + t574 - t580 + t601 - t602 - t603 - t611;
+        let t673 = t81 * t671;
+        let t674 = t83 * t672;
+        let t675 = t71.0 * t79.0
+            * (t397 + t403 + t404 - t405 + t410 + t414 + t415 + t416 + t421 + t424 + t425
+                + t426 + t431 + t437 - t438 - t439);
+        let t676 = t664 * t667;
+        let t677 = t663 * t668;
+        let t678 = t81
+            * (t502 + t503 + t504 + t518 + t531 - t532 + t533 + t547 + t560 + t561 + t562
+                + t576 + t589 + t590 + t591 + t605) - t83 * t670 - t71.0 * t79.0 * t671
+            - t665 * t668 - t664 * t669;
+        let t679 = t81 * t670
+            - t83
+                * (t511 + t512 - t513 + t521 + t540 + t541 + t542 + t550 + t569 + t570
+                    + t571 + t579 + t598 - t599 - t600 + t610) - t71.0 * t79.0 * t672
+            + t663 * t669 + t665 * t667;
+        let t680 = t673 - t674 - t675 + t676 - t677;
+        let t681 = t666 * t663 - ((t83 * t669 - t71.0 * t79.0 * t668));
+        let t682 = t666 * t664 - ((t81 * t669 + t71.0 * t79.0 * t667));
+        let t683 = (t83 * t667 + t81 * t668) - t666 * t665;
+        let t684 = t98 * t107 - t96 * t108;
+        let t685 = t94 * t108 - t98 * t106;
+        let t686 = t96 * t106 - t94 * t107;
+        let t687 = nalgebra::convert::<f64, T>(4.356_f64);
+        let t688 = t407 + t418 + t428;
+        let t689 = t523 + t552 + t581;
+        let t690 = t524 + t553 + t582;
+        let t691 = t534 + t535 + t536 - t548 + t563 + t564 - t565 - t577 + t592 - t593
+            + t594 - t606;
+        let t692 = t537 + t538 + t539 - t549 + t566 + t567 - t568 - t578 + t595 - t596
+            + t597 - t608;
+        let t693 = t543 + t544 + t545 - t551 + t572 + t573 + t574 - t580 + t601 - t602
+            - t603 - t611;
+        let t694 = t94 * t692;
+        let t695 = t96 * t693;
+        let t696 = t98
+            * (t410 + t414 + t415 + t416 + t421 + t424 + t425 + t426 + t431 + t437 - t438
+                - t439);
+        let t697 = t685 * t688;
+        let t698 = t684 * t689;
+        let t699 = t94
+            * (t531 - t532 + t533 + t547 + t560 + t561 + t562 + t576 + t589 + t590 + t591
+                + t605) + t96 * t691 + t98 * t692 + t686 * t689 - t685 * t690;
+        let t700 = t94 * t691
+            + t96
+                * (t540 + t541 + t542 + t550 + t569 + t570 + t571 + t579 + t598 - t599
+                    - t600 + t610) + t98 * t693 + t684 * t690 - t686 * t688;
+        let t701 = t694 + t695 + t696 + t697 - t698;
+        let t702 = t687 * t684 - ((t98 * t689 - t96 * t690));
+        let t703 = t687 * t685 - ((t94 * t690 - t98 * t688));
+        let t704 = t687 * t686 - ((t96 * t688 - t94 * t689));
+        let t705 = t108 * t113 - t107 * t115;
+        let t706 = t108 * t111 + t106 * t115;
+        let t707 = t106 * t113 + t107 * t111;
+        let t708 = nalgebra::convert::<f64, T>(3.131_f64);
+        let t709 = t418 + t428;
+        let t710 = t552 + t581;
+        let t711 = t553 + t582;
+        let t712 = t563 + t564 - t565 - t577 + t592 - t593 + t594 - t606;
+        let t713 = t566 + t567 - t568 - t578 + t595 - t596 + t597 - t608;
         (
             t672,
             t673,
@@ -16865,53 +16867,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t754,
         t755,
     ) = {
-        let t714 = t697 * t696 - ((t100 * t698 - t98 * t699));
-        let t715 = t112 * t118 - t111 * t120;
-        let t716 = t112 * t116 + t110 * t120;
-        let t717 = t110 * t118 + t111 * t116;
-        let t718 = nalgebra::convert::<f64, T>(3.131_f64);
-        let t719 = t427 + t437;
-        let t720 = t562 + t591;
-        let t721 = t563 + t592;
-        let t722 = t573 + t574 - t575 - t587 + t602 - t603 + t604 - t616;
-        let t723 = t576 + t577 - t578 - t588 + t605 - t606 + t607 - t618;
-        let t724 = t582 + t583 + t584 - t590 + t611 - t612 - t613 - t621;
-        let t725 = t116 * t723;
-        let t726 = t118 * t724;
-        let t727 = t120 * (t430 + t433 + t434 + t435 + t440 + t446 - t447 - t448);
-        let t728 = t716 * t719;
-        let t729 = t715 * t720;
-        let t730 = t116 * (t570 + t571 + t572 + t586 + t599 + t600 + t601 + t615)
-            - t118 * t722 - t120 * t723 - t717 * t720 - t716 * t721;
-        let t731 = t116 * t722
-            - t118 * (t579 + t580 + t581 + t589 + t608 - t609 - t610 + t620)
-            - t120 * t724 + t715 * t721 + t717 * t719;
-        let t732 = t725 - t726 - t727 + t728 - t729;
-        let t733 = t718 * t715 - ((t118 * t721 - t120 * t720));
-        let t734 = t718 * t716 - ((t116 * t721 + t120 * t719));
-        let t735 = (t118 * t719 + t116 * t720) - t718 * t717;
-        let t736 = t128 * t140 - t130 * t139;
-        let t737 = t130 * t138 - t126 * t140;
-        let t738 = t126 * t139 - t128 * t138;
-        let t739 = t126 * t619;
-        let t740 = t128 * t622;
-        let t741 = t130 * (t440 + t446 - t447 - t448);
-        let t742 = t46 * t327 * t737;
-        let t743 = t436 * t328 * t736;
-        let t744 = t46 * t328 * t738 - t126 * (t599 + t600 + t601 + t615) - t128 * t617
-            - t130 * t619 - t436 * t329 * t737;
-        let t745 = t46 * t329 * t736 - t126 * t617 - t128 * (t608 - t609 - t610 + t620)
-            - t130 * t622 - t436 * t327 * t738;
-        let t746 = t742 - t739 - t740 - t741 - t743;
-        let t747 = t46 * t736 - ((t46 * t128 * t329 - t436 * t130 * t328));
-        let t748 = t46 * t737 - ((t46 * t130 * t327 - t436 * t126 * t329));
-        let t749 = t46 * t738 - ((t46 * t126 * t328 - t436 * t128 * t327));
-        let t750 = t623 + t624;
-        let t751 = t362 * (t449 + t453);
-        let t752 = t58 + t451 + t456 + t459 + t460 + t751;
-        let t753 = nalgebra::convert::<f64, T>(0.07014_f64) + t449 + t453;
-        let t754 = t156 * t160 + t158 * t450;
-        let t755 = t157 * (t163 * t629 - t164 * t625 - t452 * t371 * t373);
+        let t714 = t572 + t573 + t574 - t580 + t601 - t602 - t603 - t611;
+        let t715 = t111 * t713;
+        let t716 = t113 * t714;
+        let t717 = t115 * (t421 + t424 + t425 + t426 + t431 + t437 - t438 - t439);
+        let t718 = t706 * t709;
+        let t719 = t705 * t710;
+        let t720 = t111 * (t560 + t561 + t562 + t576 + t589 + t590 + t591 + t605)
+            - t113 * t712 - t115 * t713 - t707 * t710 - t706 * t711;
+        let t721 = t111 * t712
+            - t113 * (t569 + t570 + t571 + t579 + t598 - t599 - t600 + t610)
+            - t115 * t714 + t705 * t711 + t707 * t709;
+        let t722 = t715 - t716 - t717 + t718 - t719;
+        let t723 = t708 * t705 - ((t113 * t711 - t115 * t710));
+        let t724 = t708 * t706 - ((t111 * t711 + t115 * t709));
+        let t725 = (t113 * t709 + t111 * t710) - t708 * t707;
+        let t726 = t122 * t134 - t124 * t133;
+        let t727 = t124 * t132 - t120 * t134;
+        let t728 = t120 * t133 - t122 * t132;
+        let t729 = t120 * t609;
+        let t730 = t122 * t612;
+        let t731 = t124 * (t431 + t437 - t438 - t439);
+        let t732 = t46 * t318 * t727;
+        let t733 = t427 * t319 * t726;
+        let t734 = t46 * t319 * t728 - t120 * (t589 + t590 + t591 + t605) - t122 * t607
+            - t124 * t609 - t427 * t320 * t727;
+        let t735 = t46 * t320 * t726 - t120 * t607 - t122 * (t598 - t599 - t600 + t610)
+            - t124 * t612 - t427 * t318 * t728;
+        let t736 = t732 - t729 - t730 - t731 - t733;
+        let t737 = t46 * t726 - ((t46 * t122 * t320 - t427 * t124 * t319));
+        let t738 = t46 * t727 - ((t46 * t124 * t318 - t427 * t120 * t320));
+        let t739 = t46 * t728 - ((t46 * t120 * t319 - t427 * t122 * t318));
+        let t740 = t613 + t614;
+        let t741 = t353 * (t440 + t444);
+        let t742 = t58 + t442 + t447 + t450 + t451 + t741;
+        let t743 = nalgebra::convert::<f64, T>(0.07014_f64) + t440 + t444;
+        let t744 = t149.1 * t152 + t150 * t441;
+        let t745 = t149.0 * (t155.1 * t619 - t155.0 * t615 - t443 * t362 * t364);
+        let t746 = t149.1 * (t155.1 * t621 - t155.0 * t620 - t443 * t363 * t364);
+        let t747 = t443 * t149.0 * t154 * t362;
+        let t748 = t59 * t149.1 * t154 * t363;
+        let t749 = t746 - t745 - t747 + t748;
+        let t750 = t59 * t149.1 * t364 - t443 * t149.1 * t154;
+        let t751 = t59 * t149.0 * t364 - t443 * t149.0 * t154;
+        let t752 = t59 * t744 - ((t59 * t149.1 * t362 + t59 * t149.0 * t363));
+        let t753 = t453.0 * t454 + t453.1 * t624;
+        let t754 = t453.1 * t454 - t453.0 * t624;
+        let t755 = t453.1 * t625 + t453.0 * t628;
         (
             t714,
             t715,
@@ -17001,61 +17003,63 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t796,
         t797,
     ) = {
-        let t756 = t156 * (t163 * t631 - t164 * t630 - t452 * t372 * t373);
-        let t757 = t452 * t157 * t162 * t371;
-        let t758 = t59 * t156 * t162 * t372;
-        let t759 = t756 - t755 - t757 + t758;
-        let t760 = t59 * t156 * t373 - t452 * t156 * t162;
-        let t761 = t59 * t157 * t373 - t452 * t157 * t162;
-        let t762 = t59 * t754 - ((t59 * t156 * t371 + t59 * t157 * t372));
-        let t763 = t463 * t464 + t462 * t634;
-        let t764 = t462 * t464 - t463 * t634;
-        let t765 = t462 * t635 + t463 * t638;
-        let t766 = t462 * t638 - t463 * t635;
-        let t767 = t462 * t649 - t463 * t650;
-        let t768 = t463 * t649 + t462 * t650;
-        let t769 = t644 - t643 - t645 + t646 - t170 * t650;
-        let t770 = t462 * t670 - t463 * t671;
-        let t771 = t463 * t670 + t462 * t671;
-        let t772 = t662 + t663 + t664 + t665 - t666 - t170 * t671;
-        let t773 = t70 * t668 - t71 * t667 - t69 * t70 * t670 - t69 * t71 * t671
-            + t67 * t70 * t672;
-        let t774 = t462 * t691 - t463 * t692;
-        let t775 = t463 * t691 + t462 * t692;
-        let t776 = t683 - t684 - t685 + t686 - t687 - t170 * t692;
-        let t777 = t70 * t689 - t71 * t688 - t69 * t70 * t691 - t69 * t71 * t692
-            + t67 * t70 * t693;
-        let t778 = t70 * t73 * t688 + t71 * t73 * t689 + t72 * t690 + t652 * t691
-            + t653 * t692 + t654 * t693;
-        let t779 = t462 * t712 - t463 * t713;
-        let t780 = t463 * t712 + t462 * t713;
-        let t781 = t704 + t705 + t706 + t707 - t708 - t170 * t713;
-        let t782 = t70 * t710 - t71 * t709 - t69 * t70 * t712 - t69 * t71 * t713
-            + t67 * t70 * t714;
-        let t783 = t70 * t73 * t709 + t71 * t73 * t710 + t72 * t711 + t652 * t712
-            + t653 * t713 + t654 * t714;
-        let t784 = t84 * t709 - t86 * t710 - t73 * t82 * t711 + t673 * t712 + t674 * t713
-            - t675 * t714;
-        let t785 = t462 * t733 - t463 * t734;
-        let t786 = t463 * t733 + t462 * t734;
-        let t787 = t725 - t726 - t727 + t728 - t729 - t170 * t734;
-        let t788 = t70 * t731 - t71 * t730 - t69 * t70 * t733 - t69 * t71 * t734
-            + t67 * t70 * t735;
-        let t789 = t70 * t73 * t730 + t71 * t73 * t731 + t72 * t732 + t652 * t733
-            + t653 * t734 + t654 * t735;
-        let t790 = t84 * t730 - t86 * t731 - t73 * t82 * t732 + t673 * t733 + t674 * t734
-            - t675 * t735;
-        let t791 = t98 * t730 + t100 * t731 + t102 * t732 + t694 * t733 + t695 * t734
-            + t696 * t735;
-        let t792 = t462 * t747 - t463 * t748;
-        let t793 = t463 * t747 + t462 * t748;
-        let t794 = t742 - t739 - t740 - t741 - t743 - t170 * t748;
-        let t795 = t70 * t745 - t71 * t744 - t69 * t70 * t747 - t69 * t71 * t748
-            + t67 * t70 * t749;
-        let t796 = t70 * t73 * t744 + t71 * t73 * t745 + t72 * t746 + t652 * t747
-            + t653 * t748 + t654 * t749;
-        let t797 = t84 * t744 - t86 * t745 - t73 * t82 * t746 + t673 * t747 + t674 * t748
-            - t675 * t749;
+        let t756 = t453.1 * t628 - t453.0 * t625;
+        let t757 = t453.1 * t639 - t453.0 * t640;
+        let t758 = t453.0 * t639 + t453.1 * t640;
+        let t759 = t634 - t633 - t635 + t636 - t161 * t640;
+        let t760 = t453.1 * t660 - t453.0 * t661;
+        let t761 = t453.0 * t660 + t453.1 * t661;
+        let t762 = t652 + t653 + t654 + t655 - t656 - t161 * t661;
+        let t763 = t70.1 * t658 - t70.0 * t657 - t69 * t70.1 * t660 - t69 * t70.0 * t661
+            + t67 * t70.1 * t662;
+        let t764 = t453.1 * t681 - t453.0 * t682;
+        let t765 = t453.0 * t681 + t453.1 * t682;
+        let t766 = t673 - t674 - t675 + t676 - t677 - t161 * t682;
+        let t767 = t70.1 * t679 - t70.0 * t678 - t69 * t70.1 * t681 - t69 * t70.0 * t682
+            + t67 * t70.1 * t683;
+        let t768 = t70.1 * t71.0 * t678 + t70.0 * t71.0 * t679 + t71.1 * t680
+            + t642 * t681 + t643 * t682 + t644 * t683;
+        let t769 = t453.1 * t702 - t453.0 * t703;
+        let t770 = t453.0 * t702 + t453.1 * t703;
+        let t771 = t694 + t695 + t696 + t697 - t698 - t161 * t703;
+        let t772 = t70.1 * t700 - t70.0 * t699 - t69 * t70.1 * t702 - t69 * t70.0 * t703
+            + t67 * t70.1 * t704;
+        let t773 = t70.1 * t71.0 * t699 + t70.0 * t71.0 * t700 + t71.1 * t701
+            + t642 * t702 + t643 * t703 + t644 * t704;
+        let t774 = t81 * t699 - t83 * t700 - t71.0 * t79.0 * t701 + t663 * t702
+            + t664 * t703 - t665 * t704;
+        let t775 = t453.1 * t723 - t453.0 * t724;
+        let t776 = t453.0 * t723 + t453.1 * t724;
+        let t777 = t715 - t716 - t717 + t718 - t719 - t161 * t724;
+        let t778 = t70.1 * t721 - t70.0 * t720 - t69 * t70.1 * t723 - t69 * t70.0 * t724
+            + t67 * t70.1 * t725;
+        let t779 = t70.1 * t71.0 * t720 + t70.0 * t71.0 * t721 + t71.1 * t722
+            + t642 * t723 + t643 * t724 + t644 * t725;
+        let t780 = t81 * t720 - t83 * t721 - t71.0 * t79.0 * t722 + t663 * t723
+            + t664 * t724 - t665 * t725;
+        let t781 = t94 * t720 + t96 * t721 + t98 * t722 + t684 * t723 + t685 * t724
+            + t686 * t725;
+        let t782 = t453.1 * t737 - t453.0 * t738;
+        let t783 = t453.0 * t737 + t453.1 * t738;
+        let t784 = t732 - t729 - t730 - t731 - t733 - t161 * t738;
+        let t785 = t70.1 * t735 - t70.0 * t734 - t69 * t70.1 * t737 - t69 * t70.0 * t738
+            + t67 * t70.1 * t739;
+        let t786 = t70.1 * t71.0 * t734 + t70.0 * t71.0 * t735 + t71.1 * t736
+            + t642 * t737 + t643 * t738 + t644 * t739;
+        let t787 = t81 * t734 - t83 * t735 - t71.0 * t79.0 * t736 + t663 * t737
+            + t664 * t738 - t665 * t739;
+        let t788 = t94 * t734 + t96 * t735 + t98 * t736 + t684 * t737 + t685 * t738
+            + t686 * t739;
+        let t789 = t111 * t734 - t113 * t735 - t115 * t736 + t705 * t737 + t706 * t738
+            - t707 * t739;
+        let t790 = t453.1 * t740 + t453.0 * t743;
+        let t791 = t453.1 * t743 - t453.0 * t740;
+        let t792 = t453.1 * t750 - t453.0 * t751;
+        let t793 = t453.0 * t750 + t453.1 * t751;
+        let t794 = t746 - t745 - t747 + t748 + t353 * t751;
+        let t795 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+        let t796 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t797 = nalgebra::convert::<f64, T>(0.0002_f64);
         (
             t756,
             t757,
@@ -17145,51 +17149,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t838,
         t839,
     ) = {
-        let t798 = t98 * t744 + t100 * t745 + t102 * t746 + t694 * t747 + t695 * t748
-            + t696 * t749;
-        let t799 = t116 * t744 - t118 * t745 - t120 * t746 + t715 * t747 + t716 * t748
-            - t717 * t749;
-        let t800 = t462 * t750 + t463 * t753;
-        let t801 = t462 * t753 - t463 * t750;
-        let t802 = t462 * t760 - t463 * t761;
-        let t803 = t463 * t760 + t462 * t761;
-        let t804 = t756 - t755 - t757 + t758 + t362 * t761;
-        let t805 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-        let t806 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t807 = nalgebra::convert::<f64, T>(0.0002_f64);
-        let t808 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t809 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t810 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t811 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t812 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t813 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t814 = t462 * t462;
-        let t815 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t816 = t463 * t463;
-        let t817 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t818 = t462 * (t461 + t815 * t814) + t815 * t462 * t816;
-        let t819 = t815 * t463 * t814 + t463 * (t461 + t815 * t816);
-        let t820 = t463 * t764 - t462 * t763;
-        let t821 = t463 * t766 - t462 * t765;
-        let t822 = t462 * t767 + t463 * t768;
-        let t823 = t462 * t770 + t463 * t771;
-        let t824 = t462 * t774 + t463 * t775;
-        let t825 = t462 * t779 + t463 * t780;
-        let t826 = t462 * t785 + t463 * t786;
-        let t827 = t462 * t792 + t463 * t793;
-        let t828 = t463 * t801 - t462 * t800;
-        let t829 = t462 * t802 + t463 * t803;
-        let t830 = (t2 * nu[3] * t70 - t33 * nu[3] * t71);
-        let t831 = t830 + nu[1] * t169;
-        let t832 = nalgebra::convert::<f64, T>(0.0039_f64) * nu[3] * t71
-            + t33 * nu[3] * t70 + nu[1] * t168;
-        let t833 = t830 + nu[1] * t167;
-        let t834 = t1 * t832;
-        let t835 = t168 * t831;
-        let t836 = t169 * t832;
-        let t837 = t167 * t832;
-        let t838 = t168 * t833;
-        let t839 = t180 * nu[3] * t71 * t72;
+        let t798 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t799 = nalgebra::convert::<f64, T>(0.0361_f64);
+        let t800 = nalgebra::convert::<f64, T>(0.0128_f64);
+        let t801 = nalgebra::convert::<f64, T>(0.0108_f64);
+        let t802 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
+        let t803 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
+        let t804 = t453.1 * t453.1;
+        let t805 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t806 = t453.0 * t453.0;
+        let t807 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t808 = t453.1 * (t452 + t805 * t804) + t805 * t453.1 * t806;
+        let t809 = t805 * t453.0 * t804 + t453.0 * (t452 + t805 * t806);
+        let t810 = t453.0 * t754 - t453.1 * t753;
+        let t811 = t453.0 * t756 - t453.1 * t755;
+        let t812 = t453.1 * t757 + t453.0 * t758;
+        let t813 = t453.1 * t760 + t453.0 * t761;
+        let t814 = t453.1 * t764 + t453.0 * t765;
+        let t815 = t453.1 * t769 + t453.0 * t770;
+        let t816 = t453.1 * t775 + t453.0 * t776;
+        let t817 = t453.1 * t782 + t453.0 * t783;
+        let t818 = t453.0 * t791 - t453.1 * t790;
+        let t819 = t453.1 * t792 + t453.0 * t793;
+        let t820 = (t2 * nu[3] * t70.1 - t33 * nu[3] * t70.0);
+        let t821 = t820 + nu[1] * t160;
+        let t822 = nalgebra::convert::<f64, T>(0.0039_f64) * nu[3] * t70.0
+            + t33 * nu[3] * t70.1 + nu[1] * t159;
+        let t823 = t820 + nu[1] * t158;
+        let t824 = t1 * t822;
+        let t825 = t159 * t821;
+        let t826 = t160 * t822;
+        let t827 = t158 * t822;
+        let t828 = t159 * t823;
+        let t829 = t171 * nu[3] * t70.0 * t71.1;
+        let t830 = t171 * nu[4] * t70.1 * t71.0;
+        let t831 = t7 * nu[3] * t70.0 * t71.0;
+        let t832 = t164 * nu[4] * t70.1 * t71.1;
+        let t833 = t166 * nu[3] * t70.1;
+        let t834 = t171 * nu[4] * t70.0 * t71.0 - t6 * nu[3] * t70.1 * t71.1
+            + t164 * nu[3] * t70.1 * t71.0 + t164 * nu[4] * t70.0 * t71.1
+            - t166 * nu[3] * t70.0;
+        let t835 = t834;
+        let t836 = t835 + nu[1] * t174;
+        let t837 = t829 + t830 - t831 + t832 - t833 - nu[1] * t170;
+        let t838 = t835 + nu[1] * t168;
+        let t839 = t171 * nu[4] * t71.1;
         (
             t798,
             t799,
@@ -17279,50 +17283,85 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t880,
         t881,
     ) = {
-        let t840 = t180 * nu[4] * t70 * t73;
-        let t841 = t7 * nu[3] * t71 * t73;
-        let t842 = t173 * nu[4] * t70 * t72;
-        let t843 = t175 * nu[3] * t70;
-        let t844 = t180 * nu[4] * t71 * t73 - t6 * nu[3] * t70 * t72
-            + t173 * nu[3] * t70 * t73 + t173 * nu[4] * t71 * t72 - t175 * nu[3] * t71;
-        let t845 = t844;
-        let t846 = t845 + nu[1] * t183;
-        let t847 = t839 + t840 - t841 + t842 - t843 - nu[1] * t179;
-        let t848 = t845 + nu[1] * t177;
-        let t849 = t180 * nu[4] * t72;
-        let t850 = t849 - t7 * nu[4] * t73;
-        let t851 = nu[3] * t71 * t177 - nu[3] * t70 * t179 - t71 * t844
-            - t70 * (t839 + t840 - t841 + t842 - t843);
-        let t852 = t70 * t850 - nu[3] * t71 * t185 - nu[1] * t71 * t185;
-        let t853 = nu[3] * t70 * t185 + t71 * t850 + nu[1] * t70 * t185;
-        let t854 = t5 * t847;
-        let t855 = t179 * t846;
-        let t856 = t183 * t847;
-        let t857 = t177 * t847;
-        let t858 = t71 * t185 * t847;
-        let t859 = t179 * t848;
-        let t860 = t179 * t852;
-        let t861 = nu[1] * t73 + nu[3] * t73;
-        let t862 = nu[1] * t72 + nu[3] * t72;
-        let t863 = t6 * t862;
-        let t864 = t11 * nu[4];
-        let t865 = t9 * t861;
-        let t866 = t180 * nu[4];
-        let t867 = t9 * t862;
-        let t868 = t6 * nu[4];
-        let t869 = t388 * t861;
-        let t870 = t387 * t862;
-        let t871 = t11 * t861;
-        let t872 = t385 * nu[4];
-        let t873 = t8 * t862;
-        let t874 = t180 * t861;
-        let t875 = t10 * nu[4];
-        let t876 = t388 * t862;
-        let t877 = t386 * t861;
-        let t878 = t470 * t862;
-        let t879 = t387 * nu[4];
-        let t880 = t12 * t861;
-        let t881 = t387 * nu[4] * t72;
+        let t840 = t839 - t7 * nu[4] * t71.0;
+        let t841 = nu[3] * t70.0 * t168 - nu[3] * t70.1 * t170 - t70.0 * t834
+            - t70.1 * (t829 + t830 - t831 + t832 - t833);
+        let t842 = t70.1 * t840 - nu[3] * t70.0 * t176 - nu[1] * t70.0 * t176;
+        let t843 = nu[3] * t70.1 * t176 + t70.0 * t840 + nu[1] * t70.1 * t176;
+        let t844 = t5 * t837;
+        let t845 = t170 * t836;
+        let t846 = t174 * t837;
+        let t847 = t168 * t837;
+        let t848 = t70.0 * t176 * t837;
+        let t849 = t170 * t838;
+        let t850 = t170 * t842;
+        let t851 = nu[1] * t71.0 + nu[3] * t71.0;
+        let t852 = nu[1] * t71.1 + nu[3] * t71.1;
+        let t853 = t6 * t852;
+        let t854 = t11 * nu[4];
+        let t855 = t9 * t851;
+        let t856 = t171 * nu[4];
+        let t857 = t9 * t852;
+        let t858 = t6 * nu[4];
+        let t859 = t379 * t851;
+        let t860 = t378 * t852;
+        let t861 = t11 * t851;
+        let t862 = t376 * nu[4];
+        let t863 = t8 * t852;
+        let t864 = t171 * t851;
+        let t865 = t10 * nu[4];
+        let t866 = t379 * t852;
+        let t867 = t377 * t851;
+        let t868 = t460 * t852;
+        let t869 = t378 * nu[4];
+        let t870 = t12 * t851;
+        let t871 = t378 * nu[4] * t71.1;
+        let t872 = t11 * nu[4] * t71.0;
+        let t873 = t71.0
+            * (t854 + t868
+                + t796
+                    * (t854 - ((t854 + t868))
+                        + nalgebra::convert::<f64, T>(0.0062_f64) * t851
+                        - nalgebra::convert::<f64, T>(0.0202_f64) * t852));
+        let t874 = t71.1
+            * (t796
+                * ((t869 + t870) - ((t853 - t8 * t851 + t9 * nu[4])) - t171 * t852
+                    - t10 * t851) - t869 - t870);
+        let t875 = t71.0
+            * (t376 * nu[4] * t71.1 + t6 * nu[4] * t71.0
+                + t71.0 * (t860 - t858 + t796 * (t856 - t857 - ((t860 - t858))))
+                + t71.1
+                    * (t796
+                        * ((t855 + t862) - t855
+                            - nalgebra::convert::<f64, T>(0.0022000000000000006_f64)
+                                * nu[4] - nalgebra::convert::<f64, T>(0.0014_f64) * t852)
+                        - t855 - t862));
+        let t876 = t71.1
+            * (t839 + t10 * nu[4] * t71.0
+                - t71.0
+                    * (t865 + t866
+                        + t796
+                            * (t8 * nu[4] - ((t12 * nu[4] - t855 - t11 * t852))
+                                + t378 * t851 - ((t865 + t866))))
+                - t71.1 * (t856 - t861 + t796 * (t859 - t858 - ((t856 - t861)))));
+        let t877 = t71.0
+            * (t796
+                * ((t863 + t864) - ((t6 * t851 - t10 * t852 + t854)) - t379 * nu[4]
+                    - t12 * t852) - t863 - t864);
+        let t878 = t71.1
+            * (t853 + t867
+                + t796
+                    * (t853 - ((t853 + t867)) + t797 * nu[4]
+                        + nalgebra::convert::<f64, T>(0.018_f64) * t851));
+        let t879 = nu[3] * t70.0 * t71.1 * t79.1 + nu[4] * t70.1 * t71.0 * t79.1
+            + nu[5] * t70.1 * t71.1 * t79.0 + nu[3] * t70.1 * t79.0
+            + nu[5] * t70.0 * t79.1;
+        let t880 = nu[3] * t70.0 * t71.1 * t79.0 + nu[4] * t70.1 * t71.0 * t79.0
+            - nu[5] * t70.1 * t71.1 * t79.1 - nu[3] * t70.1 * t79.1
+            + nu[5] * t70.0 * t79.0;
+        let t881 = nu[3] * t70.1 * t71.1 * t79.1 - nu[4] * t70.0 * t71.0 * t79.1
+            - nu[5] * t70.0 * t71.1 * t79.0 - nu[3] * t70.0 * t79.0
+            + nu[5] * t70.1 * t79.1;
         (
             t840,
             t841,
@@ -17412,86 +17451,57 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t922,
         t923,
     ) = {
-        let t882 = t11 * nu[4] * t73;
-        let t883 = t73
-            * (t864 + t878
-                + t806
-                    * (t864 - ((t864 + t878))
-                        + nalgebra::convert::<f64, T>(0.0062_f64) * t861
-                        - nalgebra::convert::<f64, T>(0.0202_f64) * t862));
-        let t884 = t72
-            * (t806
-                * ((t879 + t880) - ((t863 - t8 * t861 + t9 * nu[4])) - t180 * t862
-                    - t10 * t861) - t879 - t880);
-        let t885 = t73
-            * (t385 * nu[4] * t72 + t6 * nu[4] * t73
-                + t73 * (t870 - t868 + t806 * (t866 - t867 - ((t870 - t868))))
-                + t72
-                    * (t806
-                        * ((t865 + t872) - t865
-                            - nalgebra::convert::<f64, T>(0.0022000000000000006_f64)
-                                * nu[4] - nalgebra::convert::<f64, T>(0.0014_f64) * t862)
-                        - t865 - t872));
-        let t886 = t72
-            * (t849 + t10 * nu[4] * t73
-                - t73
-                    * (t875 + t876
-                        + t806
-                            * (t8 * nu[4] - ((t12 * nu[4] - t865 - t11 * t862))
-                                + t387 * t861 - ((t875 + t876))))
-                - t72 * (t866 - t871 + t806 * (t869 - t868 - ((t866 - t871)))));
-        let t887 = t73
-            * (t806
-                * ((t873 + t874) - ((t6 * t861 - t10 * t862 + t864)) - t388 * nu[4]
-                    - t12 * t862) - t873 - t874);
-        let t888 = t72
-            * (t863 + t877
-                + t806
-                    * (t863 - ((t863 + t877)) + t807 * nu[4]
-                        + nalgebra::convert::<f64, T>(0.018_f64) * t861));
-        let t889 = nu[3] * t71 * t72 * t81 + nu[4] * t70 * t73 * t81
-            + nu[5] * t70 * t72 * t82 + nu[3] * t70 * t82 + nu[5] * t71 * t81;
-        let t890 = nu[3] * t71 * t72 * t82 + nu[4] * t70 * t73 * t82
-            - nu[5] * t70 * t72 * t81 - nu[3] * t70 * t81 + nu[5] * t71 * t82;
-        let t891 = nu[3] * t70 * t72 * t81 - nu[4] * t71 * t73 * t81
-            - nu[5] * t71 * t72 * t82 - nu[3] * t71 * t82 + nu[5] * t70 * t81;
-        let t892 = nu[4] * t71 * t73 * t82 - nu[3] * t70 * t72 * t82
-            - nu[5] * t71 * t72 * t81 - nu[3] * t71 * t81 - nu[5] * t70 * t82;
-        let t893 = t14 * t889;
-        let t894 = t15 * t890;
-        let t895 = t14 * t891;
-        let t896 = t15 * t892;
-        let t897 = t808 * nu[3] * t71 * t73;
-        let t898 = t194 * nu[4] * t70 * t72;
-        let t899 = t895 + t896 + t194 * nu[3] * t70 * t73 + t194 * nu[4] * t71 * t72;
-        let t900 = t899;
-        let t901 = t900 + nu[1] * t196;
-        let t902 = t894 - t893 - t897 + t898 - nu[1] * t197;
-        let t903 = t900 + nu[1] * t200;
-        let t904 = t191 * nu[4] * t72 * t81;
-        let t905 = t14 * nu[5] * t73 * t82;
-        let t906 = t15 * nu[4] * t72 * t82;
-        let t907 = t15 * nu[5] * t73 * t81;
-        let t908 = t808 * nu[4] * t73;
-        let t909 = t905 - t904 + t906 + t907 - t908;
-        let t910 = nu[3] * t71 * t200 - nu[3] * t70 * t197 - t71 * t899
-            - t70 * (t894 - t893 - t897 + t898);
-        let t911 = t70 * t909 - nu[3] * t71 * t201 - nu[1] * t71 * t201;
-        let t912 = nu[3] * t70 * t201 + t71 * t909 + nu[1] * t70 * t201;
-        let t913 = t74 * nu[3] * t71 * t73;
-        let t914 = t75 * nu[4] * t70 * t72;
-        let t915 = t74 * nu[4] * t73;
-        let t916 = (t914 - t913);
-        let t917 = t894 - t893 - t897 + t898 - t916;
-        let t918 = t895 + t896 - t205 * nu[3] * t70 * t73 - t205 * nu[4] * t71 * t72;
-        let t919 = (nu[2] - t915);
-        let t920 = nu[2] - t904 + t905 + t906 + t907 - t908 - t919;
-        let t921 = nu[4] * t70 * t72 * t206 - nu[3] * t71 * t73 * t206 + t70 * t73 * t918
-            - nu[3] * t70 * t73 * t204 - nu[4] * t71 * t72 * t204 - t71 * t73 * t917;
-        let t922 = nu[3] * t70 * t73 * t208 + nu[4] * t71 * t72 * t208 + t71 * t73 * t920
-            + nu[4] * t73 * t206 - t72 * t918 - nu[1] * t210;
-        let t923 = t72 * t917 - nu[4] * t73 * t204 + nu[3] * t71 * t73 * t208
-            - nu[4] * t70 * t72 * t208 - t70 * t73 * t920 + nu[1] * t209;
+        let t882 = nu[4] * t70.0 * t71.0 * t79.0 - nu[3] * t70.1 * t71.1 * t79.0
+            - nu[5] * t70.0 * t71.1 * t79.1 - nu[3] * t70.0 * t79.1
+            - nu[5] * t70.1 * t79.0;
+        let t883 = t14 * t879;
+        let t884 = t15 * t880;
+        let t885 = t14 * t881;
+        let t886 = t15 * t882;
+        let t887 = t798 * nu[3] * t70.0 * t71.0;
+        let t888 = t185 * nu[4] * t70.1 * t71.1;
+        let t889 = t885 + t886 + t185 * nu[3] * t70.1 * t71.0
+            + t185 * nu[4] * t70.0 * t71.1;
+        let t890 = t889;
+        let t891 = t890 + nu[1] * t187;
+        let t892 = t884 - t883 - t887 + t888 - nu[1] * t188;
+        let t893 = t890 + nu[1] * t191;
+        let t894 = t182 * nu[4] * t71.1 * t79.1;
+        let t895 = t14 * nu[5] * t71.0 * t79.0;
+        let t896 = t15 * nu[4] * t71.1 * t79.0;
+        let t897 = t15 * nu[5] * t71.0 * t79.1;
+        let t898 = t798 * nu[4] * t71.0;
+        let t899 = t895 - t894 + t896 + t897 - t898;
+        let t900 = nu[3] * t70.0 * t191 - nu[3] * t70.1 * t188 - t70.0 * t889
+            - t70.1 * (t884 - t883 - t887 + t888);
+        let t901 = t70.1 * t899 - nu[3] * t70.0 * t192 - nu[1] * t70.0 * t192;
+        let t902 = nu[3] * t70.1 * t192 + t70.0 * t899 + nu[1] * t70.1 * t192;
+        let t903 = t72 * nu[3] * t70.0 * t71.0;
+        let t904 = t73 * nu[4] * t70.1 * t71.1;
+        let t905 = t72 * nu[4] * t71.0;
+        let t906 = (t904 - t903);
+        let t907 = t884 - t883 - t887 + t888 - t906;
+        let t908 = t885 + t886 - t196 * nu[3] * t70.1 * t71.0
+            - t196 * nu[4] * t70.0 * t71.1;
+        let t909 = (nu[2] - t905);
+        let t910 = nu[2] - t894 + t895 + t896 + t897 - t898 - t909;
+        let t911 = nu[4] * t70.1 * t71.1 * t197 - nu[3] * t70.0 * t71.0 * t197
+            + t70.1 * t71.0 * t908 - nu[3] * t70.1 * t71.0 * t195
+            - nu[4] * t70.0 * t71.1 * t195 - t70.0 * t71.0 * t907;
+        let t912 = nu[3] * t70.1 * t71.0 * t199 + nu[4] * t70.0 * t71.1 * t199
+            + t70.0 * t71.0 * t910 + nu[4] * t71.0 * t197 - t71.1 * t908 - nu[1] * t201;
+        let t913 = t71.1 * t907 - nu[4] * t71.0 * t195 + nu[3] * t70.0 * t71.0 * t199
+            - nu[4] * t70.1 * t71.1 * t199 - t70.1 * t71.0 * t910 + nu[1] * t200;
+        let t914 = t13 * t892;
+        let t915 = t188 * t891;
+        let t916 = t187 * t892;
+        let t917 = t191 * t892;
+        let t918 = t70.0 * t192 * t892;
+        let t919 = t201 * t892;
+        let t920 = t188 * t893;
+        let t921 = t188 * t901;
+        let t922 = t188 * t912;
+        let t923 = nu[4] * t79.0 - nu[1] * t71.0 * t79.1 - nu[3] * t71.0 * t79.1;
         (
             t882,
             t883,
@@ -17581,65 +17591,67 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t964,
         t965,
     ) = {
-        let t924 = t13 * t902;
-        let t925 = t197 * t901;
-        let t926 = t196 * t902;
-        let t927 = t200 * t902;
-        let t928 = t71 * t201 * t902;
-        let t929 = t210 * t902;
-        let t930 = t197 * t903;
-        let t931 = t197 * t911;
-        let t932 = t197 * t922;
-        let t933 = nu[4] * t82 - nu[1] * t73 * t81 - nu[3] * t73 * t81;
-        let t934 = nu[1] * t73 * t82 + nu[3] * t73 * t82 + nu[4] * t81;
-        let t935 = nu[5] + nu[1] * t72 + nu[3] * t72;
-        let t936 = t17 * t934;
-        let t937 = t20 * t935;
-        let t938 = t18 * t933;
-        let t939 = t397 * t935;
-        let t940 = t18 * t934;
-        let t941 = t17 * t935;
-        let t942 = t810 * t933;
-        let t943 = t398 * t934;
-        let t944 = t20 * t933;
-        let t945 = t396 * t935;
-        let t946 = t16 * t934;
-        let t947 = t397 * t933;
-        let t948 = t19 * t935;
-        let t949 = t810 * t934;
-        let t950 = t809 * t933;
-        let t951 = t811 * t934;
-        let t952 = t398 * t935;
-        let t953 = t21 * t933;
-        let t954 = t943 - t941 + t806 * (t939 - t940 - ((t943 - t941)));
-        let t955 = t806
-            * ((t938 + t945) - t938 - nalgebra::convert::<f64, T>(0.0256_f64) * t934
-                - nalgebra::convert::<f64, T>(0.0253_f64) * t935) - t938 - t945;
-        let t956 = t946 + t947
-            + t806
-                * (t810 * t935 - ((t19 * t934 - t17 * t933 - t937)) + t21 * t934
-                    - ((t946 + t947)));
-        let t957 = t948 + t949
-            + t806
-                * (t16 * t935 - ((t21 * t935 - t938 - t20 * t934)) + t398 * t933
-                    - ((t948 + t949)));
-        let t958 = t939 - t944 + t806 * (t942 - t941 - ((t939 - t944)));
-        let t959 = t806
-            * ((t936 + t950) - t936
-                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t933
-                - nalgebra::convert::<f64, T>(0.0228_f64) * t935) - t936 - t950;
-        let t960 = t806
-            * ((t937 + t951) - t937 - nalgebra::convert::<f64, T>(0.0096_f64) * t933
-                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t934) - t937
-            - t951;
-        let t961 = t952 + t953
-            + t806
-                * (t397 * t934 - ((t16 * t933 - t936 - t18 * t935)) + t19 * t933
-                    - ((t952 + t953)));
-        let t962 = t806 * (t943 - t944 - ((t942 - t940)));
-        let t963 = nu[5] * t73 * t82 - nu[4] * t72 * t81;
-        let t964 = nu[4] * t72 * t82 + nu[5] * t73 * t81;
-        let t965 = t18 * t963;
+        let t924 = nu[1] * t71.0 * t79.0 + nu[3] * t71.0 * t79.0 + nu[4] * t79.1;
+        let t925 = nu[5] + nu[1] * t71.1 + nu[3] * t71.1;
+        let t926 = t17 * t924;
+        let t927 = t20 * t925;
+        let t928 = t18 * t923;
+        let t929 = t388 * t925;
+        let t930 = t18 * t924;
+        let t931 = t17 * t925;
+        let t932 = t800 * t923;
+        let t933 = t389 * t924;
+        let t934 = t20 * t923;
+        let t935 = t387 * t925;
+        let t936 = t16 * t924;
+        let t937 = t388 * t923;
+        let t938 = t19 * t925;
+        let t939 = t800 * t924;
+        let t940 = t799 * t923;
+        let t941 = t801 * t924;
+        let t942 = t389 * t925;
+        let t943 = t21 * t923;
+        let t944 = t933 - t931 + t796 * (t929 - t930 - ((t933 - t931)));
+        let t945 = t796
+            * ((t928 + t935) - t928 - nalgebra::convert::<f64, T>(0.0256_f64) * t924
+                - nalgebra::convert::<f64, T>(0.0253_f64) * t925) - t928 - t935;
+        let t946 = t936 + t937
+            + t796
+                * (t800 * t925 - ((t19 * t924 - t17 * t923 - t927)) + t21 * t924
+                    - ((t936 + t937)));
+        let t947 = t938 + t939
+            + t796
+                * (t16 * t925 - ((t21 * t925 - t928 - t20 * t924)) + t389 * t923
+                    - ((t938 + t939)));
+        let t948 = t929 - t934 + t796 * (t932 - t931 - ((t929 - t934)));
+        let t949 = t796
+            * ((t926 + t940) - t926
+                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t923
+                - nalgebra::convert::<f64, T>(0.0228_f64) * t925) - t926 - t940;
+        let t950 = t796
+            * ((t927 + t941) - t927 - nalgebra::convert::<f64, T>(0.0096_f64) * t923
+                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t924) - t927
+            - t941;
+        let t951 = t942 + t943
+            + t796
+                * (t388 * t924 - ((t16 * t923 - t926 - t18 * t925)) + t19 * t923
+                    - ((t942 + t943)));
+        let t952 = t796 * (t933 - t934 - ((t932 - t930)));
+        let t953 = nu[5] * t71.0 * t79.0 - nu[4] * t71.1 * t79.1;
+        let t954 = nu[4] * t71.1 * t79.0 + nu[5] * t71.0 * t79.1;
+        let t955 = t18 * t953;
+        let t956 = t20 * t954;
+        let t957 = t801 * nu[4] * t71.0;
+        let t958 = t71.0 * t79.1 * t950;
+        let t959 = t71.0 * t79.0 * t951;
+        let t960 = t71.1 * (t932 - t930 + t952);
+        let t961 = t16 * t953 - t17 * t954 + t389 * nu[4] * t71.0 - t71.0 * t79.1 * t944
+            + t71.0 * t79.0 * t945 + t71.1 * t946;
+        let t962 = t19 * t954 - t17 * t953 + t800 * nu[4] * t71.0 - t71.0 * t79.1 * t947
+            + t71.0 * t79.0 * t948 + t71.1 * t949;
+        let t963 = t71.0 * t79.1 * t961;
+        let t964 = t71.0 * t79.0 * t962;
+        let t965 = t71.1 * (t959 - t955 - t956 - t957 - t958 + t960);
         (
             t924,
             t925,
@@ -17729,54 +17741,59 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1006,
         t1007,
     ) = {
-        let t966 = t20 * t964;
-        let t967 = t811 * nu[4] * t73;
-        let t968 = t73 * t81 * t960;
-        let t969 = t73 * t82 * t961;
-        let t970 = t72 * (t942 - t940 + t962);
-        let t971 = t16 * t963 - t17 * t964 + t398 * nu[4] * t73 - t73 * t81 * t954
-            + t73 * t82 * t955 + t72 * t956;
-        let t972 = t19 * t964 - t17 * t963 + t810 * nu[4] * t73 - t73 * t81 * t957
-            + t73 * t82 * t958 + t72 * t959;
-        let t973 = t73 * t81 * t971;
-        let t974 = t73 * t82 * t972;
-        let t975 = t72 * (t969 - t965 - t966 - t967 - t968 + t970);
-        let t976 = t82 * t971;
-        let t977 = t81 * t972;
-        let t978 = t18 * nu[5] * t81;
-        let t979 = t810 * nu[5] * t82;
-        let t980 = t82 * t960;
-        let t981 = t81 * t961;
-        let t982 = t16 * nu[5] * t81 + t397 * nu[5] * t82 + t82 * t954 + t81 * t955;
-        let t983 = t82 * t957 - t17 * nu[5] * t81 - t809 * nu[5] * t82 + t81 * t958;
-        let t984 = t73 * t81 * t982;
-        let t985 = t73 * t82 * t983;
-        let t986 = t72 * (t979 - t978 + t980 + t981);
-        let t987 = t73 * t81 * t956;
-        let t988 = t73 * t82 * t959;
-        let t989 = t75 * nu[3] * t70 * t73;
-        let t990 = t75 * nu[4] * t71 * t72;
-        let t991 = t87 * t889;
-        let t992 = t87 * t891;
-        let t993 = nu[4] * t70 * t72 * t96 - t95 * t889 - nu[6] * t83 * t96
-            - nu[3] * t71 * t73 * t96 + nu[6] * t70 * t73 * t95;
-        let t994 = t96 * t889 - nu[6] * t83 * t95 - nu[3] * t71 * t73 * t95
-            + nu[4] * t70 * t72 * t95 - nu[6] * t70 * t73 * t96;
-        let t995 = t95 * t891 - nu[6] * t85 * t96 + nu[3] * t70 * t73 * t96
-            + nu[4] * t71 * t72 * t96 + nu[6] * t71 * t73 * t95;
-        let t996 = nu[3] * t70 * t73 * t95 - t96 * t891 - nu[6] * t85 * t95
-            + nu[4] * t71 * t72 * t95 - nu[6] * t71 * t73 * t96;
-        let t997 = t23 * t993;
-        let t998 = t24 * t994;
-        let t999 = t214 * t890;
-        let t1000 = t23 * t995;
-        let t1001 = t24 * t996;
-        let t1002 = t214 * t892;
-        let t1003 = t989 + t990 + t992 - t1000 + t1001 - t1002;
-        let t1004 = t1003;
-        let t1005 = t1004 + nu[1] * t222;
-        let t1006 = t914 - t913 - t991 - t997 + t998 - t999 - nu[1] * t223;
-        let t1007 = t1004 + nu[1] * t225;
+        let t966 = t79.0 * t961;
+        let t967 = t79.1 * t962;
+        let t968 = t18 * nu[5] * t79.1;
+        let t969 = t800 * nu[5] * t79.0;
+        let t970 = t79.0 * t950;
+        let t971 = t79.1 * t951;
+        let t972 = t16 * nu[5] * t79.1 + t388 * nu[5] * t79.0 + t79.0 * t944
+            + t79.1 * t945;
+        let t973 = t79.0 * t947 - t17 * nu[5] * t79.1 - t799 * nu[5] * t79.0
+            + t79.1 * t948;
+        let t974 = t71.0 * t79.1 * t972;
+        let t975 = t71.0 * t79.0 * t973;
+        let t976 = t71.1 * (t969 - t968 + t970 + t971);
+        let t977 = t71.0 * t79.1 * t946;
+        let t978 = t71.0 * t79.0 * t949;
+        let t979 = t73 * nu[3] * t70.1 * t71.0;
+        let t980 = t73 * nu[4] * t70.0 * t71.1;
+        let t981 = t84 * t879;
+        let t982 = t84 * t881;
+        let t983 = nu[4] * t70.1 * t71.1 * t92.0 - t92.1 * t879 - nu[6] * t80 * t92.0
+            - nu[3] * t70.0 * t71.0 * t92.0 + nu[6] * t70.1 * t71.0 * t92.1;
+        let t984 = t92.0 * t879 - nu[6] * t80 * t92.1 - nu[3] * t70.0 * t71.0 * t92.1
+            + nu[4] * t70.1 * t71.1 * t92.1 - nu[6] * t70.1 * t71.0 * t92.0;
+        let t985 = t92.1 * t881 - nu[6] * t82 * t92.0 + nu[3] * t70.1 * t71.0 * t92.0
+            + nu[4] * t70.0 * t71.1 * t92.0 + nu[6] * t70.0 * t71.0 * t92.1;
+        let t986 = nu[3] * t70.1 * t71.0 * t92.1 - t92.0 * t881 - nu[6] * t82 * t92.1
+            + nu[4] * t70.0 * t71.1 * t92.1 - nu[6] * t70.0 * t71.0 * t92.0;
+        let t987 = t23 * t983;
+        let t988 = t24 * t984;
+        let t989 = t205 * t880;
+        let t990 = t23 * t985;
+        let t991 = t24 * t986;
+        let t992 = t205 * t882;
+        let t993 = t979 + t980 + t982 - t990 + t991 - t992;
+        let t994 = t993;
+        let t995 = t994 + nu[1] * t213;
+        let t996 = t904 - t903 - t981 - t987 + t988 - t989 - nu[1] * t214;
+        let t997 = t994 + nu[1] * t216;
+        let t998 = t87 * nu[4] * t71.1 * t79.1;
+        let t999 = t84 * nu[5] * t71.0 * t79.0;
+        let t1000 = nu[5] * t71.0 * t79.0 * t92.1 - nu[4] * t71.1 * t79.1 * t92.1
+            + nu[6] * t71.0 * t79.1 * t92.0 - nu[4] * t71.0 * t92.0
+            + nu[6] * t71.1 * t92.1;
+        let t1001 = nu[4] * t71.1 * t79.1 * t92.0 - nu[5] * t71.0 * t79.0 * t92.0
+            + nu[6] * t71.0 * t79.1 * t92.1 - nu[4] * t71.0 * t92.1
+            - nu[6] * t71.1 * t92.0;
+        let t1002 = t23 * t1000;
+        let t1003 = t24 * t1001;
+        let t1004 = t205 * nu[4] * t71.1 * t79.0;
+        let t1005 = t205 * nu[5] * t71.0 * t79.1;
+        let t1006 = t999 - t905 - t998 - t1002 + t1003 - t1004 - t1005;
+        let t1007 = nu[3] * t70.0 * t216 - nu[3] * t70.1 * t214 - t70.0 * t993
+            - t70.1 * (t904 - t903 - t981 - t987 + t988 - t989);
         (
             t966,
             t967,
@@ -17866,57 +17883,57 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1048,
         t1049,
     ) = {
-        let t1008 = t90 * nu[4] * t72 * t81;
-        let t1009 = t87 * nu[5] * t73 * t82;
-        let t1010 = nu[5] * t73 * t82 * t95 - nu[4] * t72 * t81 * t95
-            + nu[6] * t73 * t81 * t96 - nu[4] * t73 * t96 + nu[6] * t72 * t95;
-        let t1011 = nu[4] * t72 * t81 * t96 - nu[5] * t73 * t82 * t96
-            + nu[6] * t73 * t81 * t95 - nu[4] * t73 * t95 - nu[6] * t72 * t96;
-        let t1012 = t23 * t1010;
-        let t1013 = t24 * t1011;
-        let t1014 = t214 * nu[4] * t72 * t82;
-        let t1015 = t214 * nu[5] * t73 * t81;
-        let t1016 = t1009 - t915 - t1008 - t1012 + t1013 - t1014 - t1015;
-        let t1017 = nu[3] * t71 * t225 - nu[3] * t70 * t223 - t71 * t1003
-            - t70 * (t914 - t913 - t991 - t997 + t998 - t999);
-        let t1018 = t70 * t1016 - nu[3] * t71 * t226 - nu[1] * t71 * t226;
-        let t1019 = nu[3] * t70 * t226 + t71 * t1016 + nu[1] * t70 * t226;
-        let t1020 = t914 - t913 - t916 - t991 - t997 + t998 - t999;
-        let t1021 = t992 - t1000 + t1001 - t1002;
-        let t1022 = nu[2] - t915 - t919 - t1008 + t1009 - t1012 + t1013 - t1014 - t1015;
-        let t1023 = nu[4] * t70 * t72 * t229 - nu[3] * t71 * t73 * t229
-            + t70 * t73 * t1021 - nu[3] * t70 * t73 * t228 - nu[4] * t71 * t72 * t228
-            - t71 * t73 * t1020;
-        let t1024 = nu[3] * t70 * t73 * t230 + nu[4] * t71 * t72 * t230
-            + t71 * t73 * t1022 + nu[4] * t73 * t229 - t72 * t1021 - nu[1] * t232;
-        let t1025 = t72 * t1020 - nu[4] * t73 * t228 + nu[3] * t71 * t73 * t230
-            - nu[4] * t70 * t72 * t230 - t70 * t73 * t1022 + nu[1] * t231;
-        let t1026 = (t914 - t913 - t991);
-        let t1027 = t914 - t913 - t991 - t997 + t998 - t999 - t1026;
-        let t1028 = (t989 + t990 + t992);
-        let t1029 = t989 + t990 + t992 - t1000 + t1001 - t1002 - t1028;
-        let t1030 = (nu[2] - t915 - t1008 + t1009);
-        let t1031 = nu[2] - t915 - t1008 + t1009 - t1012 + t1013 - t1014 - t1015 - t1030;
-        let t1032 = t84 * t1029 - t237 * t890 + t235 * t892 + t86 * t1027;
-        let t1033 = nu[4] * t72 * t82 * t237 - t239 * t892 - t86 * t1031
-            + nu[5] * t73 * t81 * t237 + t73 * t82 * t1029 + nu[1] * t241;
-        let t1034 = t239 * t890 - nu[4] * t72 * t82 * t235 - nu[5] * t73 * t81 * t235
-            - t73 * t82 * t1027 - t84 * t1031 + nu[1] * t240;
-        let t1035 = t22 * t1006;
-        let t1036 = t223 * t1005;
-        let t1037 = t222 * t1006;
-        let t1038 = t225 * t1006;
-        let t1039 = t71 * t226 * t1006;
-        let t1040 = t232 * t1006;
-        let t1041 = t241 * t1006;
-        let t1042 = t223 * t1007;
-        let t1043 = t223 * t1018;
-        let t1044 = t223 * t1024;
-        let t1045 = t223 * t1033;
-        let t1046 = nu[1] * t102;
-        let t1047 = nu[3] * t102;
-        let t1048 = nu[4] * t82 * t96;
-        let t1049 = nu[1] * t101 + nu[3] * t101 + nu[4] * t82 * t95 + nu[5] * t96;
+        let t1008 = t70.1 * t1006 - nu[3] * t70.0 * t217 - nu[1] * t70.0 * t217;
+        let t1009 = nu[3] * t70.1 * t217 + t70.0 * t1006 + nu[1] * t70.1 * t217;
+        let t1010 = t904 - t903 - t906 - t981 - t987 + t988 - t989;
+        let t1011 = t982 - t990 + t991 - t992;
+        let t1012 = nu[2] - t905 - t909 - t998 + t999 - t1002 + t1003 - t1004 - t1005;
+        let t1013 = nu[4] * t70.1 * t71.1 * t220 - nu[3] * t70.0 * t71.0 * t220
+            + t70.1 * t71.0 * t1011 - nu[3] * t70.1 * t71.0 * t219
+            - nu[4] * t70.0 * t71.1 * t219 - t70.0 * t71.0 * t1010;
+        let t1014 = nu[3] * t70.1 * t71.0 * t221 + nu[4] * t70.0 * t71.1 * t221
+            + t70.0 * t71.0 * t1012 + nu[4] * t71.0 * t220 - t71.1 * t1011
+            - nu[1] * t223;
+        let t1015 = t71.1 * t1010 - nu[4] * t71.0 * t219 + nu[3] * t70.0 * t71.0 * t221
+            - nu[4] * t70.1 * t71.1 * t221 - t70.1 * t71.0 * t1012 + nu[1] * t222;
+        let t1016 = (t904 - t903 - t981);
+        let t1017 = t904 - t903 - t981 - t987 + t988 - t989 - t1016;
+        let t1018 = (t979 + t980 + t982);
+        let t1019 = t979 + t980 + t982 - t990 + t991 - t992 - t1018;
+        let t1020 = (nu[2] - t905 - t998 + t999);
+        let t1021 = nu[2] - t905 - t998 + t999 - t1002 + t1003 - t1004 - t1005 - t1020;
+        let t1022 = t81 * t1019 - t228 * t880 + t226 * t882 + t83 * t1017;
+        let t1023 = nu[4] * t71.1 * t79.0 * t228 - t230 * t882 - t83 * t1021
+            + nu[5] * t71.0 * t79.1 * t228 + t71.0 * t79.0 * t1019 + nu[1] * t232;
+        let t1024 = t230 * t880 - nu[4] * t71.1 * t79.0 * t226
+            - nu[5] * t71.0 * t79.1 * t226 - t71.0 * t79.0 * t1017 - t81 * t1021
+            + nu[1] * t231;
+        let t1025 = t22 * t996;
+        let t1026 = t214 * t995;
+        let t1027 = t213 * t996;
+        let t1028 = t216 * t996;
+        let t1029 = t70.0 * t217 * t996;
+        let t1030 = t223 * t996;
+        let t1031 = t232 * t996;
+        let t1032 = t214 * t997;
+        let t1033 = t214 * t1008;
+        let t1034 = t214 * t1014;
+        let t1035 = t214 * t1023;
+        let t1036 = nu[1] * t98;
+        let t1037 = nu[3] * t98;
+        let t1038 = nu[4] * t79.0 * t92.0;
+        let t1039 = nu[1] * t97 + nu[3] * t97 + nu[4] * t79.0 * t92.1 + nu[5] * t92.0;
+        let t1040 = nu[5] * t92.1;
+        let t1041 = t1036 + t1037 - t1038 + t1040;
+        let t1042 = nu[6] - nu[1] * t71.0 * t79.0 - nu[3] * t71.0 * t79.0
+            - nu[4] * t79.1;
+        let t1043 = t0 * t1041;
+        let t1044 = t27 * t1042;
+        let t1045 = t25 * t1039;
+        let t1046 = t401 * t1042;
+        let t1047 = t25 * t1041;
+        let t1048 = t0 * t1042;
+        let t1049 = t399 * t1039;
         (
             t1008,
             t1009,
@@ -18006,69 +18023,69 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1090,
         t1091,
     ) = {
-        let t1050 = nu[5] * t95;
-        let t1051 = t1046 + t1047 - t1048 + t1050;
-        let t1052 = nu[6] - nu[1] * t73 * t82 - nu[3] * t73 * t82 - nu[4] * t81;
-        let t1053 = t0 * t1051;
-        let t1054 = t27 * t1052;
-        let t1055 = t25 * t1049;
-        let t1056 = t410 * t1052;
-        let t1057 = t25 * t1051;
-        let t1058 = t0 * t1052;
-        let t1059 = t408 * t1049;
-        let t1060 = t407 * t1051;
-        let t1061 = t27 * t1049;
-        let t1062 = t470 * t1052;
-        let t1063 = t12 * t1051;
-        let t1064 = t410 * t1049;
-        let t1065 = t26 * t1052;
-        let t1066 = t408 * t1051;
-        let t1067 = t411 * t1049;
-        let t1068 = t409 * t1051;
-        let t1069 = t407 * t1052;
-        let t1070 = t28 * t1049;
-        let t1071 = t1058 + t1060 - t806 * (t1056 + t1057 + (t1058 + t1060));
-        let t1072 = t806
-            * ((t1055 + t1062) - t1055 + nalgebra::convert::<f64, T>(0.0172_f64) * t1051
-                + t37 * t1052) - t1055 - t1062;
-        let t1073 = t1063 - t1064
-            + t806
-                * (t28 * t1051 - ((t0 * t1049 + t26 * t1051 + t1054)) - t408 * t1052
-                    - ((t1063 - t1064)));
-        let t1074 = t1065 - t1066
-            + t806
-                * (t12 * t1052 - ((t27 * t1051 - t1055 + t28 * t1052)) + t407 * t1049
-                    - ((t1065 - t1066)));
-        let t1075 = t1061 - t1056 + t806 * (t1058 - t1059 - ((t1061 - t1056)));
-        let t1076 = t1053 - t1067
-            + t806
-                * (t1053 - ((t1053 - t1067))
-                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t1049
-                    - nalgebra::convert::<f64, T>(0.0026_f64) * t1052);
-        let t1077 = t1054 - t1068
-            + t806
-                * (t1054 - ((t1054 - t1068))
-                    + nalgebra::convert::<f64, T>(0.0156_f64) * t1049
-                    - nalgebra::convert::<f64, T>(0.0063_f64) * t1051);
-        let t1078 = t1069 + t1070
-            + t806
-                * (t26 * t1049 - ((t12 * t1049 + t1053 - t25 * t1052)) - t410 * t1051
-                    - ((t1069 + t1070)));
-        let t1079 = t806 * (t1060 + t1061 + (t1057 + t1059));
-        let t1080 = t1079 - t1057 - t1059;
-        let t1081 = nu[4] * t72 * t82 + nu[5] * t73 * t81;
-        let t1082 = t25 * t1010;
-        let t1083 = t27 * t1011;
-        let t1084 = t28 * t1081;
-        let t1085 = t101 * t1077;
-        let t1086 = t102 * t1078;
-        let t1087 = t73 * t82 * t1080;
-        let t1088 = t12 * t1010 + t0 * t1011 + t25 * t1081 + t101 * t1071 + t102 * t1072
-            - t73 * t82 * t1073;
-        let t1089 = t0 * t1010 + t26 * t1011 - t27 * t1081 + t101 * t1074 + t102 * t1075
-            - t73 * t82 * t1076;
-        let t1090 = t1083 - t1082 - t1084 + t1085 + t1086 - t1087;
-        let t1091 = t101 * t1088;
+        let t1050 = t398 * t1041;
+        let t1051 = t27 * t1039;
+        let t1052 = t460 * t1042;
+        let t1053 = t12 * t1041;
+        let t1054 = t401 * t1039;
+        let t1055 = t26 * t1042;
+        let t1056 = t399 * t1041;
+        let t1057 = t402 * t1039;
+        let t1058 = t400 * t1041;
+        let t1059 = t398 * t1042;
+        let t1060 = t28 * t1039;
+        let t1061 = t1048 + t1050 - t796 * (t1046 + t1047 + (t1048 + t1050));
+        let t1062 = t796
+            * ((t1045 + t1052) - t1045 + nalgebra::convert::<f64, T>(0.0172_f64) * t1041
+                + t37 * t1042) - t1045 - t1052;
+        let t1063 = t1053 - t1054
+            + t796
+                * (t28 * t1041 - ((t0 * t1039 + t26 * t1041 + t1044)) - t399 * t1042
+                    - ((t1053 - t1054)));
+        let t1064 = t1055 - t1056
+            + t796
+                * (t12 * t1042 - ((t27 * t1041 - t1045 + t28 * t1042)) + t398 * t1039
+                    - ((t1055 - t1056)));
+        let t1065 = t1051 - t1046 + t796 * (t1048 - t1049 - ((t1051 - t1046)));
+        let t1066 = t1043 - t1057
+            + t796
+                * (t1043 - ((t1043 - t1057))
+                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t1039
+                    - nalgebra::convert::<f64, T>(0.0026_f64) * t1042);
+        let t1067 = t1044 - t1058
+            + t796
+                * (t1044 - ((t1044 - t1058))
+                    + nalgebra::convert::<f64, T>(0.0156_f64) * t1039
+                    - nalgebra::convert::<f64, T>(0.0063_f64) * t1041);
+        let t1068 = t1059 + t1060
+            + t796
+                * (t26 * t1039 - ((t12 * t1039 + t1043 - t25 * t1042)) - t401 * t1041
+                    - ((t1059 + t1060)));
+        let t1069 = t796 * (t1050 + t1051 + (t1047 + t1049));
+        let t1070 = t1069 - t1047 - t1049;
+        let t1071 = nu[4] * t71.1 * t79.0 + nu[5] * t71.0 * t79.1;
+        let t1072 = t25 * t1000;
+        let t1073 = t27 * t1001;
+        let t1074 = t28 * t1071;
+        let t1075 = t97 * t1067;
+        let t1076 = t98 * t1068;
+        let t1077 = t71.0 * t79.0 * t1070;
+        let t1078 = t12 * t1000 + t0 * t1001 + t25 * t1071 + t97 * t1061 + t98 * t1062
+            - t71.0 * t79.0 * t1063;
+        let t1079 = t0 * t1000 + t26 * t1001 - t27 * t1071 + t97 * t1064 + t98 * t1065
+            - t71.0 * t79.0 * t1066;
+        let t1080 = t1073 - t1072 - t1074 + t1075 + t1076 - t1077;
+        let t1081 = t97 * t1078;
+        let t1082 = t98 * t1079;
+        let t1083 = t71.0 * t79.0 * t1080;
+        let t1084 = t79.0 * t92.1 * t1078;
+        let t1085 = t79.0 * t92.0 * t1079;
+        let t1086 = t79.1 * t1080;
+        let t1087 = t92.0 * t1078;
+        let t1088 = t92.1 * t1079;
+        let t1089 = nu[5] * t79.1 * t92.1 - nu[6] * t79.0 * t92.0;
+        let t1090 = nu[5] * t79.1 * t92.0 + nu[6] * t79.0 * t92.1;
+        let t1091 = t25 * t1089;
         (
             t1050,
             t1051,
@@ -18158,50 +18175,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1132,
         t1133,
     ) = {
-        let t1092 = t102 * t1089;
-        let t1093 = t73 * t82 * t1090;
-        let t1094 = t82 * t95 * t1088;
-        let t1095 = t82 * t96 * t1089;
-        let t1096 = t81 * t1090;
-        let t1097 = t96 * t1088;
-        let t1098 = t95 * t1089;
-        let t1099 = nu[5] * t81 * t95 - nu[6] * t82 * t96;
-        let t1100 = nu[5] * t81 * t96 + nu[6] * t82 * t95;
-        let t1101 = t25 * t1099;
-        let t1102 = t27 * t1100;
-        let t1103 = t28 * nu[5] * t82;
-        let t1104 = t82 * t95 * t1077;
-        let t1105 = t82 * t96 * t1078;
-        let t1106 = t81 * t1080;
-        let t1107 = t12 * t1099 - t0 * t1100 - t25 * nu[5] * t82 + t82 * t95 * t1071
-            - t82 * t96 * t1072 - t81 * t1073;
-        let t1108 = t0 * t1099 - t26 * t1100 + t27 * nu[5] * t82 + t82 * t95 * t1074
-            - t82 * t96 * t1075 - t81 * t1076;
-        let t1109 = t1103 - t1101 - t1102 + t1104 - t1105 - t1106;
-        let t1110 = t101 * t1107;
-        let t1111 = t102 * t1108;
-        let t1112 = t73 * t82 * t1109;
-        let t1113 = t25 * nu[6] * t95;
-        let t1114 = t408 * nu[6] * t96;
-        let t1115 = t96 * t1077;
-        let t1116 = t95 * t1078;
-        let t1117 = t12 * nu[6] * t95 - t410 * nu[6] * t96 + t96 * t1071 + t95 * t1072;
-        let t1118 = t0 * nu[6] * t95 - t411 * nu[6] * t96 + t96 * t1074 + t95 * t1075;
-        let t1119 = t1115 - t1113 - t1114 + t1116;
-        let t1120 = t101 * t1117;
-        let t1121 = t102 * t1118;
-        let t1122 = t73 * t82 * t1119;
-        let t1123 = t101 * t1073;
-        let t1124 = t102 * t1076;
-        let t1125 = t90 * t993;
-        let t1126 = t90 * t995;
-        let t1127 = t113 * t993 - nu[7] * t97 * t114 + t114 * t890 - nu[7] * t84 * t113;
-        let t1128 = t113 * t890 - t114 * t993 - nu[7] * t97 * t113 + nu[7] * t84 * t114;
-        let t1129 = t113 * t995 - nu[7] * t99 * t114 + t114 * t892 + nu[7] * t86 * t113;
-        let t1130 = t113 * t892 - t114 * t995 - nu[7] * t99 * t113 - nu[7] * t86 * t114;
-        let t1131 = t30 * t1127;
-        let t1132 = t31 * t1128;
-        let t1133 = t30 * t1129;
+        let t1092 = t27 * t1090;
+        let t1093 = t28 * nu[5] * t79.0;
+        let t1094 = t79.0 * t92.1 * t1067;
+        let t1095 = t79.0 * t92.0 * t1068;
+        let t1096 = t79.1 * t1070;
+        let t1097 = t12 * t1089 - t0 * t1090 - t25 * nu[5] * t79.0
+            + t79.0 * t92.1 * t1061 - t79.0 * t92.0 * t1062 - t79.1 * t1063;
+        let t1098 = t0 * t1089 - t26 * t1090 + t27 * nu[5] * t79.0
+            + t79.0 * t92.1 * t1064 - t79.0 * t92.0 * t1065 - t79.1 * t1066;
+        let t1099 = t1093 - t1091 - t1092 + t1094 - t1095 - t1096;
+        let t1100 = t97 * t1097;
+        let t1101 = t98 * t1098;
+        let t1102 = t71.0 * t79.0 * t1099;
+        let t1103 = t25 * nu[6] * t92.1;
+        let t1104 = t399 * nu[6] * t92.0;
+        let t1105 = t92.0 * t1067;
+        let t1106 = t92.1 * t1068;
+        let t1107 = t12 * nu[6] * t92.1 - t401 * nu[6] * t92.0 + t92.0 * t1061
+            + t92.1 * t1062;
+        let t1108 = t0 * nu[6] * t92.1 - t402 * nu[6] * t92.0 + t92.0 * t1064
+            + t92.1 * t1065;
+        let t1109 = t1105 - t1103 - t1104 + t1106;
+        let t1110 = t97 * t1107;
+        let t1111 = t98 * t1108;
+        let t1112 = t71.0 * t79.0 * t1109;
+        let t1113 = t97 * t1063;
+        let t1114 = t98 * t1066;
+        let t1115 = t87 * t983;
+        let t1116 = t87 * t985;
+        let t1117 = t109.1 * t983 - nu[7] * t93 * t109.0 + t109.0 * t880
+            - nu[7] * t81 * t109.1;
+        let t1118 = t109.1 * t880 - t109.0 * t983 - nu[7] * t93 * t109.1
+            + nu[7] * t81 * t109.0;
+        let t1119 = t109.1 * t985 - nu[7] * t95 * t109.0 + t109.0 * t882
+            + nu[7] * t83 * t109.1;
+        let t1120 = t109.1 * t882 - t109.0 * t985 - nu[7] * t95 * t109.1
+            - nu[7] * t83 * t109.0;
+        let t1121 = t30 * t1117;
+        let t1122 = t31 * t1118;
+        let t1123 = t30 * t1119;
+        let t1124 = t31 * t1120;
+        let t1125 = t240 * t984;
+        let t1126 = t240 * t986;
+        let t1127 = t979 + t980 + t982 - t1116 - t1123 + t1124 + t1126;
+        let t1128 = t1127;
+        let t1129 = t1128 + nu[1] * t242;
+        let t1130 = t904 - t903 - t981 - t1115 - t1121 + t1122 + t1125 - nu[1] * t244;
+        let t1131 = t1128 + nu[1] * t247;
+        let t1132 = t87 * t1000;
+        let t1133 = t109.1 * t1000 - nu[7] * t97 * t109.0
+            + nu[4] * t71.1 * t79.0 * t109.0 + nu[5] * t71.0 * t79.1 * t109.0
+            + nu[7] * t71.0 * t79.0 * t109.1;
         (
             t1092,
             t1093,
@@ -18291,59 +18316,61 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1174,
         t1175,
     ) = {
-        let t1134 = t31 * t1130;
-        let t1135 = t249 * t994;
-        let t1136 = t249 * t996;
-        let t1137 = t989 + t990 + t992 - t1126 - t1133 + t1134 + t1136;
-        let t1138 = t1137;
-        let t1139 = t1138 + nu[1] * t251;
-        let t1140 = t914 - t913 - t991 - t1125 - t1131 + t1132 + t1135 - nu[1] * t253;
-        let t1141 = t1138 + nu[1] * t256;
-        let t1142 = t90 * t1010;
-        let t1143 = t113 * t1010 - nu[7] * t101 * t114 + nu[4] * t72 * t82 * t114
-            + nu[5] * t73 * t81 * t114 + nu[7] * t73 * t82 * t113;
-        let t1144 = nu[4] * t72 * t82 * t113 - t114 * t1010 - nu[7] * t101 * t113
-            + nu[5] * t73 * t81 * t113 - nu[7] * t73 * t82 * t114;
-        let t1145 = t30 * t1143;
-        let t1146 = t31 * t1144;
-        let t1147 = t249 * t1011;
-        let t1148 = t1009 - t915 - t1008 - t1142 - t1145 + t1146 + t1147;
-        let t1149 = nu[3] * t71 * t256 - nu[3] * t70 * t253 - t71 * t1137
-            - t70 * (t914 - t913 - t991 - t1125 - t1131 + t1132 + t1135);
-        let t1150 = t70 * t1148 - nu[3] * t71 * t257 - nu[1] * t71 * t257;
-        let t1151 = nu[3] * t70 * t257 + t71 * t1148 + nu[1] * t70 * t257;
-        let t1152 = t914 - t913 - t916 - t991 - t1125 - t1131 + t1132 + t1135;
-        let t1153 = t992 - t1126 - t1133 + t1134 + t1136;
-        let t1154 = nu[2] - t915 - t919 - t1008 + t1009 - t1142 - t1145 + t1146 + t1147;
-        let t1155 = nu[4] * t70 * t72 * t260 - nu[3] * t71 * t73 * t260
-            + t70 * t73 * t1153 - nu[3] * t70 * t73 * t259 - nu[4] * t71 * t72 * t259
-            - t71 * t73 * t1152;
-        let t1156 = nu[3] * t70 * t73 * t261 + nu[4] * t71 * t72 * t261
-            + t71 * t73 * t1154 + nu[4] * t73 * t260 - t72 * t1153 - nu[1] * t263;
-        let t1157 = t72 * t1152 - nu[4] * t73 * t259 + nu[3] * t71 * t73 * t261
-            - nu[4] * t70 * t72 * t261 - t70 * t73 * t1154 + nu[1] * t262;
-        let t1158 = t914 - t913 - t991 - t1026 - t1125 - t1131 + t1132 + t1135;
-        let t1159 = t989 + t990 + t992 - t1028 - t1126 - t1133 + t1134 + t1136;
-        let t1160 = nu[2] - t915 - t1008 + t1009 - t1030 - t1142 - t1145 + t1146 + t1147;
-        let t1161 = t84 * t1159 - t266 * t890 + t265 * t892 + t86 * t1158;
-        let t1162 = nu[4] * t72 * t82 * t266 - t267 * t892 - t86 * t1160
-            + nu[5] * t73 * t81 * t266 + t73 * t82 * t1159 + nu[1] * t269;
-        let t1163 = t267 * t890 - nu[4] * t72 * t82 * t265 - nu[5] * t73 * t81 * t265
-            - t73 * t82 * t1158 - t84 * t1160 + nu[1] * t268;
-        let t1164 = t103 * t994;
-        let t1165 = t103 * t996;
-        let t1166 = t103 * t1011;
-        let t1167 = (t914 - t913 - t991 - t1125 + t1164);
-        let t1168 = t914 - t913 - t991 - t1125 - t1131 + t1132 + t1135 - t1167;
-        let t1169 = (t989 + t990 + t992 - t1126 + t1165);
-        let t1170 = t989 + t990 + t992 - t1126 - t1133 + t1134 + t1136 - t1169;
-        let t1171 = (nu[2] - t915 - t1008 + t1009 - t1142 + t1166);
-        let t1172 = nu[2] - t915 - t1008 + t1009 - t1142 - t1145 + t1146 + t1147 - t1171;
-        let t1173 = t274 * t994 + t98 * t1170 - t272 * t996 - t100 * t1168;
-        let t1174 = t276 * t996 + t100 * t1172 - t274 * t1011 - t102 * t1170
-            - nu[1] * t278;
-        let t1175 = t272 * t1011 + t102 * t1168 - t276 * t994 - t98 * t1172
-            + nu[1] * t277;
+        let t1134 = nu[4] * t71.1 * t79.0 * t109.1 - t109.0 * t1000
+            - nu[7] * t97 * t109.1 + nu[5] * t71.0 * t79.1 * t109.1
+            - nu[7] * t71.0 * t79.0 * t109.0;
+        let t1135 = t30 * t1133;
+        let t1136 = t31 * t1134;
+        let t1137 = t240 * t1001;
+        let t1138 = t999 - t905 - t998 - t1132 - t1135 + t1136 + t1137;
+        let t1139 = nu[3] * t70.0 * t247 - nu[3] * t70.1 * t244 - t70.0 * t1127
+            - t70.1 * (t904 - t903 - t981 - t1115 - t1121 + t1122 + t1125);
+        let t1140 = t70.1 * t1138 - nu[3] * t70.0 * t248 - nu[1] * t70.0 * t248;
+        let t1141 = nu[3] * t70.1 * t248 + t70.0 * t1138 + nu[1] * t70.1 * t248;
+        let t1142 = t904 - t903 - t906 - t981 - t1115 - t1121 + t1122 + t1125;
+        let t1143 = t982 - t1116 - t1123 + t1124 + t1126;
+        let t1144 = nu[2] - t905 - t909 - t998 + t999 - t1132 - t1135 + t1136 + t1137;
+        let t1145 = nu[4] * t70.1 * t71.1 * t251 - nu[3] * t70.0 * t71.0 * t251
+            + t70.1 * t71.0 * t1143 - nu[3] * t70.1 * t71.0 * t250
+            - nu[4] * t70.0 * t71.1 * t250 - t70.0 * t71.0 * t1142;
+        let t1146 = nu[3] * t70.1 * t71.0 * t252 + nu[4] * t70.0 * t71.1 * t252
+            + t70.0 * t71.0 * t1144 + nu[4] * t71.0 * t251 - t71.1 * t1143
+            - nu[1] * t254;
+        let t1147 = t71.1 * t1142 - nu[4] * t71.0 * t250 + nu[3] * t70.0 * t71.0 * t252
+            - nu[4] * t70.1 * t71.1 * t252 - t70.1 * t71.0 * t1144 + nu[1] * t253;
+        let t1148 = t904 - t903 - t981 - t1016 - t1115 - t1121 + t1122 + t1125;
+        let t1149 = t979 + t980 + t982 - t1018 - t1116 - t1123 + t1124 + t1126;
+        let t1150 = nu[2] - t905 - t998 + t999 - t1020 - t1132 - t1135 + t1136 + t1137;
+        let t1151 = t81 * t1149 - t257 * t880 + t256 * t882 + t83 * t1148;
+        let t1152 = nu[4] * t71.1 * t79.0 * t257 - t258 * t882 - t83 * t1150
+            + nu[5] * t71.0 * t79.1 * t257 + t71.0 * t79.0 * t1149 + nu[1] * t260;
+        let t1153 = t258 * t880 - nu[4] * t71.1 * t79.0 * t256
+            - nu[5] * t71.0 * t79.1 * t256 - t71.0 * t79.0 * t1148 - t81 * t1150
+            + nu[1] * t259;
+        let t1154 = t99 * t984;
+        let t1155 = t99 * t986;
+        let t1156 = t99 * t1001;
+        let t1157 = (t904 - t903 - t981 - t1115 + t1154);
+        let t1158 = t904 - t903 - t981 - t1115 - t1121 + t1122 + t1125 - t1157;
+        let t1159 = (t979 + t980 + t982 - t1116 + t1155);
+        let t1160 = t979 + t980 + t982 - t1116 - t1123 + t1124 + t1126 - t1159;
+        let t1161 = (nu[2] - t905 - t998 + t999 - t1132 + t1156);
+        let t1162 = nu[2] - t905 - t998 + t999 - t1132 - t1135 + t1136 + t1137 - t1161;
+        let t1163 = t265 * t984 + t94 * t1160 - t263 * t986 - t96 * t1158;
+        let t1164 = t267 * t986 + t96 * t1162 - t265 * t1001 - t98 * t1160
+            - nu[1] * t269;
+        let t1165 = t263 * t1001 + t98 * t1158 - t267 * t984 - t94 * t1162
+            + nu[1] * t268;
+        let t1166 = t29 * t1130;
+        let t1167 = t244 * t1129;
+        let t1168 = t242 * t1130;
+        let t1169 = t247 * t1130;
+        let t1170 = t70.0 * t248 * t1130;
+        let t1171 = t254 * t1130;
+        let t1172 = t260 * t1130;
+        let t1173 = t269 * t1130;
+        let t1174 = t244 * t1131;
+        let t1175 = t244 * t1140;
         (
             t1134,
             t1135,
@@ -18433,68 +18460,70 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1216,
         t1217,
     ) = {
-        let t1176 = t29 * t1140;
-        let t1177 = t253 * t1139;
-        let t1178 = t251 * t1140;
-        let t1179 = t256 * t1140;
-        let t1180 = t71 * t257 * t1140;
-        let t1181 = t263 * t1140;
-        let t1182 = t269 * t1140;
-        let t1183 = t278 * t1140;
-        let t1184 = t253 * t1141;
-        let t1185 = t253 * t1150;
-        let t1186 = t253 * t1156;
-        let t1187 = t253 * t1162;
-        let t1188 = t253 * t1174;
-        let t1189 = nu[1] * t119 + nu[3] * t119 + nu[4] * t121 + nu[5] * t96 * t113
-            - nu[6] * t114;
-        let t1190 = nu[1] * t120 + nu[3] * t120 + nu[4] * t122 - nu[5] * t96 * t114
-            - nu[6] * t113;
-        let t1191 = nu[7] + t1046 + t1047 - t1048 + t1050;
-        let t1192 = t33 * t1190;
-        let t1193 = t36 * t1191;
-        let t1194 = t34 * t1189;
-        let t1195 = t3 * t1191;
-        let t1196 = t34 * t1190;
-        let t1197 = t33 * t1191;
-        let t1198 = t420 * t1189;
-        let t1199 = t43 * t1190;
-        let t1200 = t36 * t1189;
-        let t1201 = t422 * t1191;
-        let t1202 = t32 * t1190;
-        let t1203 = t3 * t1189;
-        let t1204 = t35 * t1191;
-        let t1205 = t420 * t1190;
-        let t1206 = nalgebra::convert::<f64, T>(0.0294_f64) * t1189;
-        let t1207 = t421 * t1190;
-        let t1208 = t43 * t1191;
-        let t1209 = t37 * t1189;
-        let t1210 = t1199 - t1197 + t806 * (t1195 - t1196 - ((t1199 - t1197)));
-        let t1211 = t806
-            * ((t1194 + t1201) - t1194 + nalgebra::convert::<f64, T>(0.0046_f64) * t1190
-                - nalgebra::convert::<f64, T>(0.0207_f64) * t1191) - t1194 - t1201;
-        let t1212 = t1202 + t1203
-            + t806
-                * (t37 * t1190 - ((t35 * t1190 - t33 * t1189 + t1193)) - t420 * t1191
-                    - ((t1202 + t1203)));
-        let t1213 = t1204 - t1205
-            + t806
-                * (t32 * t1191 - ((t36 * t1190 - t1194 + t37 * t1191)) + t43 * t1189
-                    - ((t1204 - t1205)));
-        let t1214 = t1195 + t1200 - t806 * (t1197 + t1198 + (t1195 + t1200));
-        let t1215 = t806
-            * ((t1192 + t1206) - t1192
-                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t1189
-                - nalgebra::convert::<f64, T>(0.008_f64) * t1191) - t1192 - t1206;
-        let t1216 = t1193 - t1207
-            + t806
-                * (t1193 - ((t1193 - t1207))
-                    - nalgebra::convert::<f64, T>(0.0042_f64) * t1189
-                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t1190);
-        let t1217 = t1208 + t1209
-            + t806
-                * (t3 * t1190 - ((t32 * t1189 - t1192 - t34 * t1191)) + t35 * t1189
-                    - ((t1208 + t1209)));
+        let t1176 = t244 * t1146;
+        let t1177 = t244 * t1152;
+        let t1178 = t244 * t1164;
+        let t1179 = nu[1] * t114 + nu[3] * t114 + nu[4] * t116 + nu[5] * t92.0 * t109.1
+            - nu[6] * t109.0;
+        let t1180 = nu[1] * t115 + nu[3] * t115 + nu[4] * t117 - nu[5] * t92.0 * t109.0
+            - nu[6] * t109.1;
+        let t1181 = nu[7] + t1036 + t1037 - t1038 + t1040;
+        let t1182 = t33 * t1180;
+        let t1183 = t36 * t1181;
+        let t1184 = t34 * t1179;
+        let t1185 = t3 * t1181;
+        let t1186 = t34 * t1180;
+        let t1187 = t33 * t1181;
+        let t1188 = t411 * t1179;
+        let t1189 = t43 * t1180;
+        let t1190 = t36 * t1179;
+        let t1191 = t413 * t1181;
+        let t1192 = t32 * t1180;
+        let t1193 = t3 * t1179;
+        let t1194 = t35 * t1181;
+        let t1195 = t411 * t1180;
+        let t1196 = nalgebra::convert::<f64, T>(0.0294_f64) * t1179;
+        let t1197 = t412 * t1180;
+        let t1198 = t43 * t1181;
+        let t1199 = t37 * t1179;
+        let t1200 = t1189 - t1187 + t796 * (t1185 - t1186 - ((t1189 - t1187)));
+        let t1201 = t796
+            * ((t1184 + t1191) - t1184 + nalgebra::convert::<f64, T>(0.0046_f64) * t1180
+                - nalgebra::convert::<f64, T>(0.0207_f64) * t1181) - t1184 - t1191;
+        let t1202 = t1192 + t1193
+            + t796
+                * (t37 * t1180 - ((t35 * t1180 - t33 * t1179 + t1183)) - t411 * t1181
+                    - ((t1192 + t1193)));
+        let t1203 = t1194 - t1195
+            + t796
+                * (t32 * t1181 - ((t36 * t1180 - t1184 + t37 * t1181)) + t43 * t1179
+                    - ((t1194 - t1195)));
+        let t1204 = t1185 + t1190 - t796 * (t1187 + t1188 + (t1185 + t1190));
+        let t1205 = t796
+            * ((t1182 + t1196) - t1182
+                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t1179
+                - nalgebra::convert::<f64, T>(0.008_f64) * t1181) - t1182 - t1196;
+        let t1206 = t1183 - t1197
+            + t796
+                * (t1183 - ((t1183 - t1197))
+                    - nalgebra::convert::<f64, T>(0.0042_f64) * t1179
+                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t1180);
+        let t1207 = t1198 + t1199
+            + t796
+                * (t3 * t1180 - ((t32 * t1179 - t1182 - t34 * t1181)) + t35 * t1179
+                    - ((t1198 + t1199)));
+        let t1208 = t796 * (t1189 + t1190 + (t1186 + t1188));
+        let t1209 = t1208 - t1186 - t1188;
+        let t1210 = t34 * t1133;
+        let t1211 = t36 * t1134;
+        let t1212 = t37 * t1001;
+        let t1213 = t114 * t1206;
+        let t1214 = t115 * t1207;
+        let t1215 = t98 * t1209;
+        let t1216 = t32 * t1133 - t33 * t1134 - t34 * t1001 + t114 * t1200 + t115 * t1201
+            + t98 * t1202;
+        let t1217 = t35 * t1134 - t33 * t1133 + t36 * t1001 + t114 * t1203 + t115 * t1204
+            + t98 * t1205;
         (
             t1176,
             t1177,
@@ -18584,54 +18613,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1258,
         t1259,
     ) = {
-        let t1218 = t806 * (t1199 + t1200 + (t1196 + t1198));
-        let t1219 = t1218 - t1196 - t1198;
-        let t1220 = t34 * t1143;
-        let t1221 = t36 * t1144;
-        let t1222 = t37 * t1011;
-        let t1223 = t119 * t1216;
-        let t1224 = t120 * t1217;
-        let t1225 = t102 * t1219;
-        let t1226 = t32 * t1143 - t33 * t1144 - t34 * t1011 + t119 * t1210 + t120 * t1211
-            + t102 * t1212;
-        let t1227 = t35 * t1144 - t33 * t1143 + t36 * t1011 + t119 * t1213 + t120 * t1214
-            + t102 * t1215;
-        let t1228 = t1221 - t1220 + t1222 + t1223 + t1224 + t1225;
-        let t1229 = t119 * t1226;
-        let t1230 = t120 * t1227;
-        let t1231 = t102 * t1228;
-        let t1232 = t121 * t1226;
-        let t1233 = t122 * t1227;
-        let t1234 = t82 * t96 * t1228;
-        let t1235 = t96 * t113 * t1226;
-        let t1236 = t96 * t114 * t1227;
-        let t1237 = t95 * t1228;
-        let t1238 = t114 * t1226;
-        let t1239 = t113 * t1227;
-        let t1240 = nu[5] * t81 * t95 * t113 - nu[6] * t82 * t96 * t113
-            - nu[7] * t82 * t95 * t114 - nu[5] * t82 * t114 + nu[7] * t81 * t113;
-        let t1241 = nu[6] * t82 * t96 * t114 - nu[5] * t81 * t95 * t114
-            - nu[7] * t82 * t95 * t113 - nu[5] * t82 * t113 - nu[7] * t81 * t114;
-        let t1242 = t34 * t1240;
-        let t1243 = t36 * t1241;
-        let t1244 = t37 * t1100;
-        let t1245 = t121 * t1216;
-        let t1246 = t122 * t1217;
-        let t1247 = t82 * t96 * t1219;
-        let t1248 = t32 * t1240 - t33 * t1241 + t34 * t1100 + t121 * t1210 + t122 * t1211
-            - t82 * t96 * t1212;
-        let t1249 = t35 * t1241 - t33 * t1240 - t36 * t1100 + t121 * t1213 + t122 * t1214
-            - t82 * t96 * t1215;
-        let t1250 = t1243 - t1242 - t1244 + t1245 + t1246 - t1247;
-        let t1251 = t119 * t1248;
-        let t1252 = t120 * t1249;
-        let t1253 = t102 * t1250;
-        let t1254 = nu[6] * t95 * t113 - nu[7] * t96 * t114;
-        let t1255 = nu[6] * t95 * t114 + nu[7] * t96 * t113;
-        let t1256 = t34 * t1254;
-        let t1257 = t36 * t1255;
-        let t1258 = t421 * nu[6] * t96;
-        let t1259 = t96 * t113 * t1216;
+        let t1218 = t1211 - t1210 + t1212 + t1213 + t1214 + t1215;
+        let t1219 = t114 * t1216;
+        let t1220 = t115 * t1217;
+        let t1221 = t98 * t1218;
+        let t1222 = t116 * t1216;
+        let t1223 = t117 * t1217;
+        let t1224 = t79.0 * t92.0 * t1218;
+        let t1225 = t92.0 * t109.1 * t1216;
+        let t1226 = t92.0 * t109.0 * t1217;
+        let t1227 = t92.1 * t1218;
+        let t1228 = t109.0 * t1216;
+        let t1229 = t109.1 * t1217;
+        let t1230 = nu[5] * t79.1 * t92.1 * t109.1 - nu[6] * t79.0 * t92.0 * t109.1
+            - nu[7] * t79.0 * t92.1 * t109.0 - nu[5] * t79.0 * t109.0
+            + nu[7] * t79.1 * t109.1;
+        let t1231 = nu[6] * t79.0 * t92.0 * t109.0 - nu[5] * t79.1 * t92.1 * t109.0
+            - nu[7] * t79.0 * t92.1 * t109.1 - nu[5] * t79.0 * t109.1
+            - nu[7] * t79.1 * t109.0;
+        let t1232 = t34 * t1230;
+        let t1233 = t36 * t1231;
+        let t1234 = t37 * t1090;
+        let t1235 = t116 * t1206;
+        let t1236 = t117 * t1207;
+        let t1237 = t79.0 * t92.0 * t1209;
+        let t1238 = t32 * t1230 - t33 * t1231 + t34 * t1090 + t116 * t1200 + t117 * t1201
+            - t79.0 * t92.0 * t1202;
+        let t1239 = t35 * t1231 - t33 * t1230 - t36 * t1090 + t116 * t1203 + t117 * t1204
+            - t79.0 * t92.0 * t1205;
+        let t1240 = t1233 - t1232 - t1234 + t1235 + t1236 - t1237;
+        let t1241 = t114 * t1238;
+        let t1242 = t115 * t1239;
+        let t1243 = t98 * t1240;
+        let t1244 = nu[6] * t92.1 * t109.1 - nu[7] * t92.0 * t109.0;
+        let t1245 = nu[6] * t92.1 * t109.0 + nu[7] * t92.0 * t109.1;
+        let t1246 = t34 * t1244;
+        let t1247 = t36 * t1245;
+        let t1248 = t412 * nu[6] * t92.0;
+        let t1249 = t92.0 * t109.1 * t1206;
+        let t1250 = t92.0 * t109.0 * t1207;
+        let t1251 = t92.1 * t1209;
+        let t1252 = t32 * t1244 + t33 * t1245 + t43 * nu[6] * t92.0
+            + t92.0 * t109.1 * t1200 - t92.0 * t109.0 * t1201 + t92.1 * t1202;
+        let t1253 = t92.0 * t109.1 * t1203 - t33 * t1244 - t35 * t1245
+            - t411 * nu[6] * t92.0 - t92.0 * t109.0 * t1204 + t92.1 * t1205;
+        let t1254 = t1249 - t1246 - t1247 - t1248 - t1250 + t1251;
+        let t1255 = t114 * t1252;
+        let t1256 = t115 * t1253;
+        let t1257 = t98 * t1254;
+        let t1258 = t43 * nu[7] * t109.1;
+        let t1259 = t36 * nu[7] * t109.0;
         (
             t1218,
             t1219,
@@ -18721,59 +18752,64 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1300,
         t1301,
     ) = {
-        let t1260 = t96 * t114 * t1217;
-        let t1261 = t95 * t1219;
-        let t1262 = t32 * t1254 + t33 * t1255 + t43 * nu[6] * t96 + t96 * t113 * t1210
-            - t96 * t114 * t1211 + t95 * t1212;
-        let t1263 = t96 * t113 * t1213 - t33 * t1254 - t35 * t1255 - t420 * nu[6] * t96
-            - t96 * t114 * t1214 + t95 * t1215;
-        let t1264 = t1259 - t1256 - t1257 - t1258 - t1260 + t1261;
-        let t1265 = t119 * t1262;
-        let t1266 = t120 * t1263;
-        let t1267 = t102 * t1264;
-        let t1268 = t43 * nu[7] * t113;
-        let t1269 = t36 * nu[7] * t114;
-        let t1270 = t114 * t1216;
-        let t1271 = t113 * t1217;
-        let t1272 = t422 * nu[7] * t113 + t33 * nu[7] * t114 + t114 * t1210
-            + t113 * t1211;
-        let t1273 = t3 * nu[7] * t113 + t35 * nu[7] * t114 - t114 * t1213 - t113 * t1214;
-        let t1274 = t1268 + t1269 - t1270 - t1271;
-        let t1275 = t119 * t1272;
-        let t1276 = t120 * t1273;
-        let t1277 = t102 * t1274;
-        let t1278 = t119 * t1212;
-        let t1279 = t120 * t1215;
-        let t1280 = t123 * t1127 - nu[8] * t115 * t124 + t124 * t994
-            + nu[8] * t98 * t123;
-        let t1281 = t123 * t994 - t124 * t1127 - nu[8] * t115 * t123
-            - nu[8] * t98 * t124;
-        let t1282 = t123 * t1129 - nu[8] * t117 * t124 + t124 * t996
-            + nu[8] * t100 * t123;
-        let t1283 = t123 * t996 - t124 * t1129 - nu[8] * t117 * t123
-            - nu[8] * t100 * t124;
-        let t1284 = t39 * t1280;
-        let t1285 = t40 * t1281;
-        let t1286 = t282 * t1128;
-        let t1287 = t39 * t1282;
-        let t1288 = t40 * t1283;
-        let t1289 = t282 * t1130;
-        let t1290 = t989 + t990 + t992 - t1126 + t1165 + t1287 - t1288 + t1289;
-        let t1291 = t1290;
-        let t1292 = t1291 + nu[1] * t290;
-        let t1293 = t914 - t913 - t991 - t1125 + t1164 + t1284 - t1285 + t1286
+        let t1260 = t109.0 * t1206;
+        let t1261 = t109.1 * t1207;
+        let t1262 = t413 * nu[7] * t109.1 + t33 * nu[7] * t109.0 + t109.0 * t1200
+            + t109.1 * t1201;
+        let t1263 = t3 * nu[7] * t109.1 + t35 * nu[7] * t109.0 - t109.0 * t1203
+            - t109.1 * t1204;
+        let t1264 = t1258 + t1259 - t1260 - t1261;
+        let t1265 = t114 * t1262;
+        let t1266 = t115 * t1263;
+        let t1267 = t98 * t1264;
+        let t1268 = t114 * t1202;
+        let t1269 = t115 * t1205;
+        let t1270 = t118.1 * t1117 - nu[8] * t110 * t118.0 + t118.0 * t984
+            + nu[8] * t94 * t118.1;
+        let t1271 = t118.1 * t984 - t118.0 * t1117 - nu[8] * t110 * t118.1
+            - nu[8] * t94 * t118.0;
+        let t1272 = t118.1 * t1119 - nu[8] * t112 * t118.0 + t118.0 * t986
+            + nu[8] * t96 * t118.1;
+        let t1273 = t118.1 * t986 - t118.0 * t1119 - nu[8] * t112 * t118.1
+            - nu[8] * t96 * t118.0;
+        let t1274 = t39 * t1270;
+        let t1275 = t40 * t1271;
+        let t1276 = t273 * t1118;
+        let t1277 = t39 * t1272;
+        let t1278 = t40 * t1273;
+        let t1279 = t273 * t1120;
+        let t1280 = t979 + t980 + t982 - t1116 + t1155 + t1277 - t1278 + t1279;
+        let t1281 = t1280;
+        let t1282 = t1281 + nu[1] * t281;
+        let t1283 = t904 - t903 - t981 - t1115 + t1154 + t1274 - t1275 + t1276
+            - nu[1] * t282;
+        let t1284 = t1281 + nu[1] * t284;
+        let t1285 = t118.1 * t1133 - nu[8] * t114 * t118.0 + t118.0 * t1001
+            + nu[8] * t98 * t118.1;
+        let t1286 = t118.1 * t1001 - t118.0 * t1133 - nu[8] * t114 * t118.1
+            - nu[8] * t98 * t118.0;
+        let t1287 = t39 * t1285;
+        let t1288 = t40 * t1286;
+        let t1289 = t273 * t1134;
+        let t1290 = t999 - t905 - t998 - t1132 + t1156 + t1287 - t1288 + t1289;
+        let t1291 = nu[3] * t70.0 * t284 - nu[3] * t70.1 * t282 - t70.0 * t1280
+            - t70.1 * (t904 - t903 - t981 - t1115 + t1154 + t1274 - t1275 + t1276);
+        let t1292 = t70.1 * t1290 - nu[3] * t70.0 * t285 - nu[1] * t70.0 * t285;
+        let t1293 = nu[3] * t70.1 * t285 + t70.0 * t1290 + nu[1] * t70.1 * t285;
+        let t1294 = t904 - t903 - t906 - t981 - t1115 + t1154 + t1274 - t1275 + t1276;
+        let t1295 = t982 - t1116 + t1155 + t1277 - t1278 + t1279;
+        let t1296 = nu[2] - t905 - t909 - t998 + t999 - t1132 + t1156 + t1287 - t1288
+            + t1289;
+        let t1297 = nu[4] * t70.1 * t71.1 * t288 - nu[3] * t70.0 * t71.0 * t288
+            + t70.1 * t71.0 * t1295 - nu[3] * t70.1 * t71.0 * t287
+            - nu[4] * t70.0 * t71.1 * t287 - t70.0 * t71.0 * t1294;
+        let t1298 = nu[3] * t70.1 * t71.0 * t289 + nu[4] * t70.0 * t71.1 * t289
+            + t70.0 * t71.0 * t1296 + nu[4] * t71.0 * t288 - t71.1 * t1295
             - nu[1] * t291;
-        let t1294 = t1291 + nu[1] * t293;
-        let t1295 = t123 * t1143 - nu[8] * t119 * t124 + t124 * t1011
-            + nu[8] * t102 * t123;
-        let t1296 = t123 * t1011 - t124 * t1143 - nu[8] * t119 * t123
-            - nu[8] * t102 * t124;
-        let t1297 = t39 * t1295;
-        let t1298 = t40 * t1296;
-        let t1299 = t282 * t1144;
-        let t1300 = t1009 - t915 - t1008 - t1142 + t1166 + t1297 - t1298 + t1299;
-        let t1301 = nu[3] * t71 * t293 - nu[3] * t70 * t291 - t71 * t1290
-            - t70 * (t914 - t913 - t991 - t1125 + t1164 + t1284 - t1285 + t1286);
+        let t1299 = t71.1 * t1294 - nu[4] * t71.0 * t287 + nu[3] * t70.0 * t71.0 * t289
+            - nu[4] * t70.1 * t71.1 * t289 - t70.1 * t71.0 * t1296 + nu[1] * t290;
+        let t1300 = t904 - t903 - t981 - t1016 - t1115 + t1154 + t1274 - t1275 + t1276;
+        let t1301 = t979 + t980 + t982 - t1018 - t1116 + t1155 + t1277 - t1278 + t1279;
         (
             t1260,
             t1261,
@@ -18863,64 +18899,60 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1342,
         t1343,
     ) = {
-        let t1302 = t70 * t1300 - nu[3] * t71 * t294 - nu[1] * t71 * t294;
-        let t1303 = nu[3] * t70 * t294 + t71 * t1300 + nu[1] * t70 * t294;
-        let t1304 = t914 - t913 - t916 - t991 - t1125 + t1164 + t1284 - t1285 + t1286;
-        let t1305 = t992 - t1126 + t1165 + t1287 - t1288 + t1289;
-        let t1306 = nu[2] - t915 - t919 - t1008 + t1009 - t1142 + t1166 + t1297 - t1298
-            + t1299;
-        let t1307 = nu[4] * t70 * t72 * t297 - nu[3] * t71 * t73 * t297
-            + t70 * t73 * t1305 - nu[3] * t70 * t73 * t296 - nu[4] * t71 * t72 * t296
-            - t71 * t73 * t1304;
-        let t1308 = nu[3] * t70 * t73 * t298 + nu[4] * t71 * t72 * t298
-            + t71 * t73 * t1306 + nu[4] * t73 * t297 - t72 * t1305 - nu[1] * t300;
-        let t1309 = t72 * t1304 - nu[4] * t73 * t296 + nu[3] * t71 * t73 * t298
-            - nu[4] * t70 * t72 * t298 - t70 * t73 * t1306 + nu[1] * t299;
-        let t1310 = t914 - t913 - t991 - t1026 - t1125 + t1164 + t1284 - t1285 + t1286;
-        let t1311 = t989 + t990 + t992 - t1028 - t1126 + t1165 + t1287 - t1288 + t1289;
-        let t1312 = nu[2] - t915 - t1008 + t1009 - t1030 - t1142 + t1166 + t1297 - t1298
-            + t1299;
-        let t1313 = t84 * t1311 - t303 * t890 + t302 * t892 + t86 * t1310;
-        let t1314 = nu[4] * t72 * t82 * t303 - t304 * t892 - t86 * t1312
-            + nu[5] * t73 * t81 * t303 + t73 * t82 * t1311 + nu[1] * t306;
-        let t1315 = t304 * t890 - nu[4] * t72 * t82 * t302 - nu[5] * t73 * t81 * t302
-            - t73 * t82 * t1310 - t84 * t1312 + nu[1] * t305;
-        let t1316 = t914 - t913 - t991 - t1125 + t1164 - t1167 + t1284 - t1285 + t1286;
-        let t1317 = t989 + t990 + t992 - t1126 + t1165 - t1169 + t1287 - t1288 + t1289;
-        let t1318 = nu[2] - t915 - t1008 + t1009 - t1142 + t1166 - t1171 + t1297 - t1298
-            + t1299;
-        let t1319 = t309 * t994 + t98 * t1317 - t308 * t996 - t100 * t1316;
-        let t1320 = t310 * t996 + t100 * t1318 - t309 * t1011 - t102 * t1317
-            - nu[1] * t312;
-        let t1321 = t308 * t1011 + t102 * t1316 - t310 * t994 - t98 * t1318
-            + nu[1] * t311;
-        let t1322 = t116 * t1317 - t309 * t1128 + t308 * t1130 + t118 * t1316;
-        let t1323 = t309 * t1144 - t310 * t1130 - t118 * t1318 + t120 * t1317
-            + nu[1] * t315;
-        let t1324 = t310 * t1128 - t308 * t1144 - t120 * t1316 - t116 * t1318
-            + nu[1] * t314;
-        let t1325 = t38 * t1293;
-        let t1326 = t291 * t1292;
-        let t1327 = t290 * t1293;
-        let t1328 = t293 * t1293;
-        let t1329 = t71 * t294 * t1293;
-        let t1330 = t300 * t1293;
-        let t1331 = t306 * t1293;
-        let t1332 = t312 * t1293;
-        let t1333 = t315 * t1293;
-        let t1334 = t291 * t1294;
-        let t1335 = t291 * t1302;
-        let t1336 = t291 * t1308;
-        let t1337 = t291 * t1314;
-        let t1338 = t291 * t1320;
-        let t1339 = t291 * t1323;
-        let t1340 = nu[1] * t129 + nu[3] * t129 + nu[4] * t131 + nu[5] * t133
-            - nu[6] * t114 * t123 + nu[7] * t124;
-        let t1341 = nu[1] * t130 + nu[3] * t130 - nu[4] * t132 + nu[5] * t134
-            + nu[6] * t114 * t124 + nu[7] * t123;
-        let t1342 = nu[8] + nu[5] * t96 * t114 + nu[6] * t113 - nu[1] * t120
-            - nu[3] * t120 - nu[4] * t122;
-        let t1343 = t9 * t1341;
+        let t1302 = nu[2] - t905 - t998 + t999 - t1020 - t1132 + t1156 + t1287 - t1288
+            + t1289;
+        let t1303 = t81 * t1301 - t294 * t880 + t293 * t882 + t83 * t1300;
+        let t1304 = nu[4] * t71.1 * t79.0 * t294 - t295 * t882 - t83 * t1302
+            + nu[5] * t71.0 * t79.1 * t294 + t71.0 * t79.0 * t1301 + nu[1] * t297;
+        let t1305 = t295 * t880 - nu[4] * t71.1 * t79.0 * t293
+            - nu[5] * t71.0 * t79.1 * t293 - t71.0 * t79.0 * t1300 - t81 * t1302
+            + nu[1] * t296;
+        let t1306 = t904 - t903 - t981 - t1115 + t1154 - t1157 + t1274 - t1275 + t1276;
+        let t1307 = t979 + t980 + t982 - t1116 + t1155 - t1159 + t1277 - t1278 + t1279;
+        let t1308 = nu[2] - t905 - t998 + t999 - t1132 + t1156 - t1161 + t1287 - t1288
+            + t1289;
+        let t1309 = t300 * t984 + t94 * t1307 - t299 * t986 - t96 * t1306;
+        let t1310 = t301 * t986 + t96 * t1308 - t300 * t1001 - t98 * t1307
+            - nu[1] * t303;
+        let t1311 = t299 * t1001 + t98 * t1306 - t301 * t984 - t94 * t1308
+            + nu[1] * t302;
+        let t1312 = t111 * t1307 - t300 * t1118 + t299 * t1120 + t113 * t1306;
+        let t1313 = t300 * t1134 - t301 * t1120 - t113 * t1308 + t115 * t1307
+            + nu[1] * t306;
+        let t1314 = t301 * t1118 - t299 * t1134 - t115 * t1306 - t111 * t1308
+            + nu[1] * t305;
+        let t1315 = t38 * t1283;
+        let t1316 = t282 * t1282;
+        let t1317 = t281 * t1283;
+        let t1318 = t284 * t1283;
+        let t1319 = t70.0 * t285 * t1283;
+        let t1320 = t291 * t1283;
+        let t1321 = t297 * t1283;
+        let t1322 = t303 * t1283;
+        let t1323 = t306 * t1283;
+        let t1324 = t282 * t1284;
+        let t1325 = t282 * t1292;
+        let t1326 = t282 * t1298;
+        let t1327 = t282 * t1304;
+        let t1328 = t282 * t1310;
+        let t1329 = t282 * t1313;
+        let t1330 = nu[1] * t123 + nu[3] * t123 + nu[4] * t125 + nu[5] * t127
+            - nu[6] * t109.0 * t118.1 + nu[7] * t118.0;
+        let t1331 = nu[1] * t124 + nu[3] * t124 - nu[4] * t126 + nu[5] * t128
+            + nu[6] * t109.0 * t118.0 + nu[7] * t118.1;
+        let t1332 = nu[8] + nu[5] * t92.0 * t109.0 + nu[6] * t109.1 - nu[1] * t115
+            - nu[3] * t115 - nu[4] * t117;
+        let t1333 = t9 * t1331;
+        let t1334 = t44 * t1332;
+        let t1335 = t42 * t1330;
+        let t1336 = t378 * t1332;
+        let t1337 = t42 * t1331;
+        let t1338 = t9 * t1332;
+        let t1339 = t422 * t1330;
+        let t1340 = t57 * t1331;
+        let t1341 = t44 * t1330;
+        let t1342 = nalgebra::convert::<f64, T>(0.002_f64) * t1332;
+        let t1343 = t41 * t1331;
         (
             t1302,
             t1303,
@@ -19010,67 +19042,71 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1384,
         t1385,
     ) = {
-        let t1344 = t44 * t1342;
-        let t1345 = t42 * t1340;
-        let t1346 = t387 * t1342;
-        let t1347 = t42 * t1341;
-        let t1348 = t9 * t1342;
-        let t1349 = t431 * t1340;
-        let t1350 = t57 * t1341;
-        let t1351 = t44 * t1340;
-        let t1352 = nalgebra::convert::<f64, T>(0.002_f64) * t1342;
-        let t1353 = t41 * t1341;
-        let t1354 = t387 * t1340;
-        let t1355 = t43 * t1342;
-        let t1356 = t431 * t1341;
-        let t1357 = t34 * t1340;
-        let t1358 = t432 * t1341;
-        let t1359 = t57 * t1342;
-        let t1360 = t45 * t1340;
-        let t1361 = t1348 + t1350 - t806 * (t1346 + t1347 + (t1348 + t1350));
-        let t1362 = t806
-            * ((t1345 + t1352) - t1345 - nalgebra::convert::<f64, T>(0.0006_f64) * t1341
-                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t1342) - t1345
-            - t1352;
-        let t1363 = t1353 - t1354
-            + t806
-                * (t431 * t1342 - ((t9 * t1340 + t43 * t1341 - t1344)) + t45 * t1341
-                    - ((t1353 - t1354)));
-        let t1364 = t1355 + t1356
-            + t806
-                * (t41 * t1342 - ((t45 * t1342 - t1345 - t44 * t1341)) + t57 * t1340
-                    - ((t1355 + t1356)));
-        let t1365 = t806 * (t1348 + t1349 + (t1346 + t1351)) - t1346 - t1351;
-        let t1366 = t1343 - t1357
-            + t806
-                * (t1343 - ((t1343 - t1357))
-                    - nalgebra::convert::<f64, T>(0.0029_f64) * t1340
-                    - nalgebra::convert::<f64, T>(0.0024_f64) * t1342);
-        let t1367 = t806 * (t1353 - t1344 + (t1344 + t1358) + t807 * t1340) - t1344
-            - t1358;
-        let t1368 = t1359 + t1360
-            + t806
-                * (t43 * t1340 - ((t41 * t1340 + t1343 - t42 * t1342)) - t387 * t1341
-                    - ((t1359 + t1360)));
-        let t1369 = t806 * (t1350 - t1351 - ((t1349 - t1347)));
-        let t1370 = t1349 - t1347 + t1369;
-        let t1371 = t42 * t1295;
-        let t1372 = t44 * t1296;
-        let t1373 = t432 * t1144;
-        let t1374 = t129 * t1367;
-        let t1375 = t130 * t1368;
-        let t1376 = t120 * t1370;
-        let t1377 = t41 * t1295 + t9 * t1296 + t57 * t1144 + t129 * t1361 + t130 * t1362
-            - t120 * t1363;
-        let t1378 = t9 * t1295 + t43 * t1296 + t431 * t1144 + t129 * t1364 + t130 * t1365
-            - t120 * t1366;
-        let t1379 = t1374 - t1371 - t1372 - t1373 + t1375 - t1376;
-        let t1380 = t129 * t1377;
-        let t1381 = t130 * t1378;
-        let t1382 = t120 * t1379;
-        let t1383 = t131 * t1377;
-        let t1384 = t132 * t1378;
-        let t1385 = t122 * t1379;
+        let t1344 = t378 * t1330;
+        let t1345 = t43 * t1332;
+        let t1346 = t422 * t1331;
+        let t1347 = t34 * t1330;
+        let t1348 = t423 * t1331;
+        let t1349 = t57 * t1332;
+        let t1350 = t45 * t1330;
+        let t1351 = t1338 + t1340 - t796 * (t1336 + t1337 + (t1338 + t1340));
+        let t1352 = t796
+            * ((t1335 + t1342) - t1335 - nalgebra::convert::<f64, T>(0.0006_f64) * t1331
+                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t1332) - t1335
+            - t1342;
+        let t1353 = t1343 - t1344
+            + t796
+                * (t422 * t1332 - ((t9 * t1330 + t43 * t1331 - t1334)) + t45 * t1331
+                    - ((t1343 - t1344)));
+        let t1354 = t1345 + t1346
+            + t796
+                * (t41 * t1332 - ((t45 * t1332 - t1335 - t44 * t1331)) + t57 * t1330
+                    - ((t1345 + t1346)));
+        let t1355 = t796 * (t1338 + t1339 + (t1336 + t1341)) - t1336 - t1341;
+        let t1356 = t1333 - t1347
+            + t796
+                * (t1333 - ((t1333 - t1347))
+                    - nalgebra::convert::<f64, T>(0.0029_f64) * t1330
+                    - nalgebra::convert::<f64, T>(0.0024_f64) * t1332);
+        let t1357 = t796 * (t1343 - t1334 + (t1334 + t1348) + t797 * t1330) - t1334
+            - t1348;
+        let t1358 = t1349 + t1350
+            + t796
+                * (t43 * t1330 - ((t41 * t1330 + t1333 - t42 * t1332)) - t378 * t1331
+                    - ((t1349 + t1350)));
+        let t1359 = t796 * (t1340 - t1341 - ((t1339 - t1337)));
+        let t1360 = t1339 - t1337 + t1359;
+        let t1361 = t42 * t1285;
+        let t1362 = t44 * t1286;
+        let t1363 = t423 * t1134;
+        let t1364 = t123 * t1357;
+        let t1365 = t124 * t1358;
+        let t1366 = t115 * t1360;
+        let t1367 = t41 * t1285 + t9 * t1286 + t57 * t1134 + t123 * t1351 + t124 * t1352
+            - t115 * t1353;
+        let t1368 = t9 * t1285 + t43 * t1286 + t422 * t1134 + t123 * t1354 + t124 * t1355
+            - t115 * t1356;
+        let t1369 = t1364 - t1361 - t1362 - t1363 + t1365 - t1366;
+        let t1370 = t123 * t1367;
+        let t1371 = t124 * t1368;
+        let t1372 = t115 * t1369;
+        let t1373 = t125 * t1367;
+        let t1374 = t126 * t1368;
+        let t1375 = t117 * t1369;
+        let t1376 = t127 * t1367;
+        let t1377 = t128 * t1368;
+        let t1378 = t92.0 * t109.0 * t1369;
+        let t1379 = t109.0 * t118.1 * t1367;
+        let t1380 = t109.0 * t118.0 * t1368;
+        let t1381 = t109.1 * t1369;
+        let t1382 = t118.0 * t1367;
+        let t1383 = t118.1 * t1368;
+        let t1384 = t118.1 * t1230 - nu[8] * t116 * t118.0
+            - nu[5] * t79.1 * t92.0 * t118.0 - nu[6] * t79.0 * t92.1 * t118.0
+            - nu[8] * t79.0 * t92.0 * t118.1;
+        let t1385 = nu[8] * t79.0 * t92.0 * t118.0 - t118.0 * t1230
+            - nu[8] * t116 * t118.1 - nu[5] * t79.1 * t92.0 * t118.1
+            - nu[6] * t79.0 * t92.1 * t118.1;
         (
             t1344,
             t1345,
@@ -19160,56 +19196,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1426,
         t1427,
     ) = {
-        let t1386 = t133 * t1377;
-        let t1387 = t134 * t1378;
-        let t1388 = t96 * t114 * t1379;
-        let t1389 = t114 * t123 * t1377;
-        let t1390 = t114 * t124 * t1378;
-        let t1391 = t113 * t1379;
-        let t1392 = t124 * t1377;
-        let t1393 = t123 * t1378;
-        let t1394 = t123 * t1240 - nu[8] * t121 * t124 - nu[5] * t81 * t96 * t124
-            - nu[6] * t82 * t95 * t124 - nu[8] * t82 * t96 * t123;
-        let t1395 = nu[8] * t82 * t96 * t124 - t124 * t1240 - nu[8] * t121 * t123
-            - nu[5] * t81 * t96 * t123 - nu[6] * t82 * t95 * t123;
-        let t1396 = t42 * t1394;
-        let t1397 = t44 * t1395;
-        let t1398 = t432 * t1241;
-        let t1399 = t131 * t1367;
-        let t1400 = t132 * t1368;
-        let t1401 = t122 * t1370;
-        let t1402 = t41 * t1394 + t9 * t1395 + t57 * t1241 + t131 * t1361 - t132 * t1362
-            - t122 * t1363;
-        let t1403 = t9 * t1394 + t43 * t1395 + t431 * t1241 + t131 * t1364 - t132 * t1365
-            - t122 * t1366;
-        let t1404 = t1399 - t1396 - t1397 - t1398 - t1400 - t1401;
-        let t1405 = t129 * t1402;
-        let t1406 = t130 * t1403;
-        let t1407 = t120 * t1404;
-        let t1408 = nu[6] * t95 * t114 + nu[7] * t96 * t113;
-        let t1409 = nu[6] * t95 * t113 * t123 - nu[7] * t96 * t114 * t123
-            - nu[8] * t96 * t113 * t124 - nu[6] * t96 * t124 + nu[8] * t95 * t123;
-        let t1410 = nu[7] * t96 * t114 * t124 - nu[6] * t95 * t113 * t124
-            - nu[8] * t96 * t113 * t123 - nu[6] * t96 * t123 - nu[8] * t95 * t124;
-        let t1411 = t42 * t1409;
-        let t1412 = t44 * t1410;
-        let t1413 = t45 * t1408;
-        let t1414 = t133 * t1367;
-        let t1415 = t134 * t1368;
-        let t1416 = t96 * t114 * t1370;
-        let t1417 = t41 * t1409 + t9 * t1410 - t42 * t1408 + t133 * t1361 + t134 * t1362
-            + t96 * t114 * t1363;
-        let t1418 = t9 * t1409 + t43 * t1410 - t44 * t1408 + t133 * t1364 + t134 * t1365
-            + t96 * t114 * t1366;
-        let t1419 = t1413 - t1411 - t1412 + t1414 + t1415 + t1416;
-        let t1420 = t129 * t1417;
-        let t1421 = t130 * t1418;
-        let t1422 = t120 * t1419;
-        let t1423 = nu[8] * t114 * t124 - nu[7] * t113 * t123;
-        let t1424 = nu[7] * t113 * t124 + nu[8] * t114 * t123;
-        let t1425 = t42 * t1423;
-        let t1426 = t44 * t1424;
-        let t1427 = t432 * nu[7] * t114;
+        let t1386 = t42 * t1384;
+        let t1387 = t44 * t1385;
+        let t1388 = t423 * t1231;
+        let t1389 = t125 * t1357;
+        let t1390 = t126 * t1358;
+        let t1391 = t117 * t1360;
+        let t1392 = t41 * t1384 + t9 * t1385 + t57 * t1231 + t125 * t1351 - t126 * t1352
+            - t117 * t1353;
+        let t1393 = t9 * t1384 + t43 * t1385 + t422 * t1231 + t125 * t1354 - t126 * t1355
+            - t117 * t1356;
+        let t1394 = t1389 - t1386 - t1387 - t1388 - t1390 - t1391;
+        let t1395 = t123 * t1392;
+        let t1396 = t124 * t1393;
+        let t1397 = t115 * t1394;
+        let t1398 = nu[6] * t92.1 * t109.0 + nu[7] * t92.0 * t109.1;
+        let t1399 = nu[6] * t92.1 * t109.1 * t118.1 - nu[7] * t92.0 * t109.0 * t118.1
+            - nu[8] * t92.0 * t109.1 * t118.0 - nu[6] * t92.0 * t118.0
+            + nu[8] * t92.1 * t118.1;
+        let t1400 = nu[7] * t92.0 * t109.0 * t118.0 - nu[6] * t92.1 * t109.1 * t118.0
+            - nu[8] * t92.0 * t109.1 * t118.1 - nu[6] * t92.0 * t118.1
+            - nu[8] * t92.1 * t118.0;
+        let t1401 = t42 * t1399;
+        let t1402 = t44 * t1400;
+        let t1403 = t45 * t1398;
+        let t1404 = t127 * t1357;
+        let t1405 = t128 * t1358;
+        let t1406 = t92.0 * t109.0 * t1360;
+        let t1407 = t41 * t1399 + t9 * t1400 - t42 * t1398 + t127 * t1351 + t128 * t1352
+            + t92.0 * t109.0 * t1353;
+        let t1408 = t9 * t1399 + t43 * t1400 - t44 * t1398 + t127 * t1354 + t128 * t1355
+            + t92.0 * t109.0 * t1356;
+        let t1409 = t1403 - t1401 - t1402 + t1404 + t1405 + t1406;
+        let t1410 = t123 * t1407;
+        let t1411 = t124 * t1408;
+        let t1412 = t115 * t1409;
+        let t1413 = nu[8] * t109.0 * t118.0 - nu[7] * t109.1 * t118.1;
+        let t1414 = nu[7] * t109.1 * t118.0 + nu[8] * t109.0 * t118.1;
+        let t1415 = t42 * t1413;
+        let t1416 = t44 * t1414;
+        let t1417 = t423 * nu[7] * t109.0;
+        let t1418 = t109.0 * t118.1 * t1357;
+        let t1419 = t109.0 * t118.0 * t1358;
+        let t1420 = t109.1 * t1360;
+        let t1421 = t41 * t1413 + t9 * t1414 + t57 * nu[7] * t109.0
+            - t109.0 * t118.1 * t1351 + t109.0 * t118.0 * t1352 + t109.1 * t1353;
+        let t1422 = t9 * t1413 + t43 * t1414 + t422 * nu[7] * t109.0
+            - t109.0 * t118.1 * t1354 + t109.0 * t118.0 * t1355 + t109.1 * t1356;
+        let t1423 = t1419 - t1415 - t1416 - t1417 - t1418 + t1420;
+        let t1424 = t123 * t1421;
+        let t1425 = t124 * t1422;
+        let t1426 = t115 * t1423;
+        let t1427 = t42 * nu[8] * t118.1;
         (
             t1386,
             t1387,
@@ -19299,59 +19337,72 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1468,
         t1469,
     ) = {
-        let t1428 = t114 * t123 * t1367;
-        let t1429 = t114 * t124 * t1368;
-        let t1430 = t113 * t1370;
-        let t1431 = t41 * t1423 + t9 * t1424 + t57 * nu[7] * t114 - t114 * t123 * t1361
-            + t114 * t124 * t1362 + t113 * t1363;
-        let t1432 = t9 * t1423 + t43 * t1424 + t431 * nu[7] * t114 - t114 * t123 * t1364
-            + t114 * t124 * t1365 + t113 * t1366;
-        let t1433 = t1429 - t1425 - t1426 - t1427 - t1428 + t1430;
-        let t1434 = t129 * t1431;
-        let t1435 = t130 * t1432;
-        let t1436 = t120 * t1433;
-        let t1437 = t42 * nu[8] * t123;
-        let t1438 = t431 * nu[8] * t124;
-        let t1439 = t124 * t1367;
-        let t1440 = t123 * t1368;
-        let t1441 = t41 * nu[8] * t123 - t387 * nu[8] * t124 + t124 * t1361
-            + t123 * t1362;
-        let t1442 = t9 * nu[8] * t123 - t34 * nu[8] * t124 + t124 * t1364 + t123 * t1365;
-        let t1443 = t1438 - t1437 + t1439 + t1440;
-        let t1444 = t129 * t1441;
-        let t1445 = t130 * t1442;
-        let t1446 = t120 * t1443;
-        let t1447 = t129 * t1363;
-        let t1448 = t130 * t1366;
-        let t1449 = t67 * t1280;
-        let t1450 = t67 * t1282;
-        let t1451 = t47
-            * (t141 * t1280 - nu[9] * t125 * t142 - t142 * t1128 + nu[9] * t116 * t141);
-        let t1452 = t48
-            * (t142 * t1280 + nu[9] * t125 * t141 + t141 * t1128 + nu[9] * t116 * t142);
-        let t1453 = t319 * t1281;
-        let t1454 = t47
-            * (t141 * t1282 - nu[9] * t127 * t142 - t142 * t1130 - nu[9] * t118 * t141);
-        let t1455 = t48
-            * (nu[9] * t118 * t142 - t142 * t1282 - nu[9] * t127 * t141 - t141 * t1130);
-        let t1456 = t319 * t1283;
-        let t1457 = t989 + t990 + t992 - t1126 + t1165 + t1450 + t1454 - t1455 - t1456;
-        let t1458 = t1457;
-        let t1459 = t1458 + nu[1] * t327;
-        let t1460 = t914 - t913 - t991 - t1125 + t1164 + t1449 + t1451 + t1452 - t1453
+        let t1428 = t422 * nu[8] * t118.0;
+        let t1429 = t118.0 * t1357;
+        let t1430 = t118.1 * t1358;
+        let t1431 = t41 * nu[8] * t118.1 - t378 * nu[8] * t118.0 + t118.0 * t1351
+            + t118.1 * t1352;
+        let t1432 = t9 * nu[8] * t118.1 - t34 * nu[8] * t118.0 + t118.0 * t1354
+            + t118.1 * t1355;
+        let t1433 = t1428 - t1427 + t1429 + t1430;
+        let t1434 = t123 * t1431;
+        let t1435 = t124 * t1432;
+        let t1436 = t115 * t1433;
+        let t1437 = t123 * t1353;
+        let t1438 = t124 * t1356;
+        let t1439 = t67 * t1270;
+        let t1440 = t67 * t1272;
+        let t1441 = t47
+            * (t135.1 * t1270 - nu[9] * t119 * t135.0 - t135.0 * t1118
+                + nu[9] * t111 * t135.1);
+        let t1442 = t48
+            * (t135.0 * t1270 + nu[9] * t119 * t135.1 + t135.1 * t1118
+                + nu[9] * t111 * t135.0);
+        let t1443 = t310 * t1271;
+        let t1444 = t47
+            * (t135.1 * t1272 - nu[9] * t121 * t135.0 - t135.0 * t1120
+                - nu[9] * t113 * t135.1);
+        let t1445 = t48
+            * (nu[9] * t113 * t135.0 - t135.0 * t1272 - nu[9] * t121 * t135.1
+                - t135.1 * t1120);
+        let t1446 = t310 * t1273;
+        let t1447 = t979 + t980 + t982 - t1116 + t1155 + t1440 + t1444 - t1445 - t1446;
+        let t1448 = t1447;
+        let t1449 = t1448 + nu[1] * t318;
+        let t1450 = t904 - t903 - t981 - t1115 + t1154 + t1439 + t1441 + t1442 - t1443
+            - nu[1] * t319;
+        let t1451 = t1448 + nu[1] * t321;
+        let t1452 = t67 * t1285;
+        let t1453 = t135.1 * t1285 - nu[9] * t123 * t135.0 - t135.0 * t1134
+            - nu[9] * t115 * t135.1;
+        let t1454 = nu[9] * t115 * t135.0 - t135.0 * t1285 - nu[9] * t123 * t135.1
+            - t135.1 * t1134;
+        let t1455 = t47 * t1453;
+        let t1456 = t48 * t1454;
+        let t1457 = t310 * t1286;
+        let t1458 = t999 - t905 - t998 - t1132 + t1156 + t1452 + t1455 - t1456 - t1457;
+        let t1459 = nu[3] * t70.0 * t321 - nu[3] * t70.1 * t319 - t70.0 * t1447
+            - t70.1
+                * (t904 - t903 - t981 - t1115 + t1154 + t1439 + t1441 + t1442 - t1443);
+        let t1460 = t70.1 * t1458 - nu[3] * t70.0 * t322 - nu[1] * t70.0 * t322;
+        let t1461 = nu[3] * t70.1 * t322 + t70.0 * t1458 + nu[1] * t70.1 * t322;
+        let t1462 = t904 - t903 - t906 - t981 - t1115 + t1154 + t1439 + t1441 + t1442
+            - t1443;
+        let t1463 = t982 - t1116 + t1155 + t1440 + t1444 - t1445 - t1446;
+        let t1464 = nu[2] - t905 - t909 - t998 + t999 - t1132 + t1156 + t1452 + t1455
+            - t1456 - t1457;
+        let t1465 = nu[4] * t70.1 * t71.1 * t325 - nu[3] * t70.0 * t71.0 * t325
+            + t70.1 * t71.0 * t1463 - nu[3] * t70.1 * t71.0 * t324
+            - nu[4] * t70.0 * t71.1 * t324 - t70.0 * t71.0 * t1462;
+        let t1466 = nu[3] * t70.1 * t71.0 * t326 + nu[4] * t70.0 * t71.1 * t326
+            + t70.0 * t71.0 * t1464 + nu[4] * t71.0 * t325 - t71.1 * t1463
             - nu[1] * t328;
-        let t1461 = t1458 + nu[1] * t330;
-        let t1462 = t67 * t1295;
-        let t1463 = t141 * t1295 - nu[9] * t129 * t142 - t142 * t1144
-            - nu[9] * t120 * t141;
-        let t1464 = nu[9] * t120 * t142 - t142 * t1295 - nu[9] * t129 * t141
-            - t141 * t1144;
-        let t1465 = t47 * t1463;
-        let t1466 = t48 * t1464;
-        let t1467 = t319 * t1296;
-        let t1468 = t1009 - t915 - t1008 - t1142 + t1166 + t1462 + t1465 - t1466 - t1467;
-        let t1469 = nu[3] * t71 * t330 - nu[3] * t70 * t328 - t71 * t1457
-            - t70 * (t914 - t913 - t991 - t1125 + t1164 + t1449 + t1451 + t1452 - t1453);
+        let t1467 = t71.1 * t1462 - nu[4] * t71.0 * t324 + nu[3] * t70.0 * t71.0 * t326
+            - nu[4] * t70.1 * t71.1 * t326 - t70.1 * t71.0 * t1464 + nu[1] * t327;
+        let t1468 = t904 - t903 - t981 - t1016 - t1115 + t1154 + t1439 + t1441 + t1442
+            - t1443;
+        let t1469 = t979 + t980 + t982 - t1018 - t1116 + t1155 + t1440 + t1444 - t1445
+            - t1446;
         (
             t1428,
             t1429,
@@ -19441,71 +19492,67 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1510,
         t1511,
     ) = {
-        let t1470 = t70 * t1468 - nu[3] * t71 * t331 - nu[1] * t71 * t331;
-        let t1471 = nu[3] * t70 * t331 + t71 * t1468 + nu[1] * t70 * t331;
-        let t1472 = t914 - t913 - t916 - t991 - t1125 + t1164 + t1449 + t1451 + t1452
-            - t1453;
-        let t1473 = t992 - t1126 + t1165 + t1450 + t1454 - t1455 - t1456;
-        let t1474 = nu[2] - t915 - t919 - t1008 + t1009 - t1142 + t1166 + t1462 + t1465
-            - t1466 - t1467;
-        let t1475 = nu[4] * t70 * t72 * t334 - nu[3] * t71 * t73 * t334
-            + t70 * t73 * t1473 - nu[3] * t70 * t73 * t333 - nu[4] * t71 * t72 * t333
-            - t71 * t73 * t1472;
-        let t1476 = nu[3] * t70 * t73 * t335 + nu[4] * t71 * t72 * t335
-            + t71 * t73 * t1474 + nu[4] * t73 * t334 - t72 * t1473 - nu[1] * t337;
-        let t1477 = t72 * t1472 - nu[4] * t73 * t333 + nu[3] * t71 * t73 * t335
-            - nu[4] * t70 * t72 * t335 - t70 * t73 * t1474 + nu[1] * t336;
-        let t1478 = t914 - t913 - t991 - t1026 - t1125 + t1164 + t1449 + t1451 + t1452
-            - t1453;
-        let t1479 = t989 + t990 + t992 - t1028 - t1126 + t1165 + t1450 + t1454 - t1455
-            - t1456;
-        let t1480 = nu[2] - t915 - t1008 + t1009 - t1030 - t1142 + t1166 + t1462 + t1465
-            - t1466 - t1467;
-        let t1481 = t84 * t1479 - t340 * t890 + t339 * t892 + t86 * t1478;
-        let t1482 = nu[4] * t72 * t82 * t340 - t341 * t892 - t86 * t1480
-            + nu[5] * t73 * t81 * t340 + t73 * t82 * t1479 + nu[1] * t343;
-        let t1483 = t341 * t890 - nu[4] * t72 * t82 * t339 - nu[5] * t73 * t81 * t339
-            - t73 * t82 * t1478 - t84 * t1480 + nu[1] * t342;
-        let t1484 = t914 - t913 - t991 - t1125 + t1164 - t1167 + t1449 + t1451 + t1452
-            - t1453;
-        let t1485 = t989 + t990 + t992 - t1126 + t1165 - t1169 + t1450 + t1454 - t1455
-            - t1456;
-        let t1486 = nu[2] - t915 - t1008 + t1009 - t1142 + t1166 - t1171 + t1462 + t1465
-            - t1466 - t1467;
-        let t1487 = t346 * t994 + t98 * t1485 - t345 * t996 - t100 * t1484;
-        let t1488 = t347 * t996 + t100 * t1486 - t346 * t1011 - t102 * t1485
+        let t1470 = nu[2] - t905 - t998 + t999 - t1020 - t1132 + t1156 + t1452 + t1455
+            - t1456 - t1457;
+        let t1471 = t81 * t1469 - t331 * t880 + t330 * t882 + t83 * t1468;
+        let t1472 = nu[4] * t71.1 * t79.0 * t331 - t332 * t882 - t83 * t1470
+            + nu[5] * t71.0 * t79.1 * t331 + t71.0 * t79.0 * t1469 + nu[1] * t334;
+        let t1473 = t332 * t880 - nu[4] * t71.1 * t79.0 * t330
+            - nu[5] * t71.0 * t79.1 * t330 - t71.0 * t79.0 * t1468 - t81 * t1470
+            + nu[1] * t333;
+        let t1474 = t904 - t903 - t981 - t1115 + t1154 - t1157 + t1439 + t1441 + t1442
+            - t1443;
+        let t1475 = t979 + t980 + t982 - t1116 + t1155 - t1159 + t1440 + t1444 - t1445
+            - t1446;
+        let t1476 = nu[2] - t905 - t998 + t999 - t1132 + t1156 - t1161 + t1452 + t1455
+            - t1456 - t1457;
+        let t1477 = t337 * t984 + t94 * t1475 - t336 * t986 - t96 * t1474;
+        let t1478 = t338 * t986 + t96 * t1476 - t337 * t1001 - t98 * t1475
+            - nu[1] * t340;
+        let t1479 = t336 * t1001 + t98 * t1474 - t338 * t984 - t94 * t1476
+            + nu[1] * t339;
+        let t1480 = t111 * t1475 - t337 * t1118 + t336 * t1120 + t113 * t1474;
+        let t1481 = t337 * t1134 - t338 * t1120 - t113 * t1476 + t115 * t1475
+            + nu[1] * t343;
+        let t1482 = t338 * t1118 - t336 * t1134 - t115 * t1474 - t111 * t1476
+            + nu[1] * t342;
+        let t1483 = t904 - t903 - t981 - t1115 + t1154 + t1439 + t1441 + t1442 - t1443
+            - ((t904 - t903 - t981 - t1115 + t1154 + t1439));
+        let t1484 = t979 + t980 + t982 - t1116 + t1155 + t1440 + t1444 - t1445 - t1446
+            - ((t979 + t980 + t982 - t1116 + t1155 + t1440));
+        let t1485 = nu[2] - t905 - t998 + t999 - t1132 + t1156 + t1452 + t1455 - t1456
+            - t1457 - ((nu[2] - t905 - t998 + t999 - t1132 + t1156 + t1452));
+        let t1486 = t345 * t1273 - t346 * t1271 - t120 * t1484 + t122 * t1483;
+        let t1487 = t346 * t1286 - t347 * t1273 - t122 * t1485 + t124 * t1484
             - nu[1] * t349;
-        let t1489 = t345 * t1011 + t102 * t1484 - t347 * t994 - t98 * t1486
+        let t1488 = t347 * t1271 - t345 * t1286 - t124 * t1483 + t120 * t1485
             + nu[1] * t348;
-        let t1490 = t116 * t1485 - t346 * t1128 + t345 * t1130 + t118 * t1484;
-        let t1491 = t346 * t1144 - t347 * t1130 - t118 * t1486 + t120 * t1485
-            + nu[1] * t352;
-        let t1492 = t347 * t1128 - t345 * t1144 - t120 * t1484 - t116 * t1486
-            + nu[1] * t351;
-        let t1493 = t914 - t913 - t991 - t1125 + t1164 + t1449 + t1451 + t1452 - t1453
-            - ((t914 - t913 - t991 - t1125 + t1164 + t1449));
-        let t1494 = t989 + t990 + t992 - t1126 + t1165 + t1450 + t1454 - t1455 - t1456
-            - ((t989 + t990 + t992 - t1126 + t1165 + t1450));
-        let t1495 = nu[2] - t915 - t1008 + t1009 - t1142 + t1166 + t1462 + t1465 - t1466
-            - t1467 - ((nu[2] - t915 - t1008 + t1009 - t1142 + t1166 + t1462));
-        let t1496 = t354 * t1283 - t355 * t1281 - t126 * t1494 + t128 * t1493;
-        let t1497 = t355 * t1296 - t356 * t1283 - t128 * t1495 + t130 * t1494
-            - nu[1] * t358;
-        let t1498 = t356 * t1281 - t354 * t1296 - t130 * t1493 + t126 * t1495
-            + nu[1] * t357;
-        let t1499 = t46 * t1460;
-        let t1500 = t328 * t1459;
-        let t1501 = t327 * t1460;
-        let t1502 = t330 * t1460;
-        let t1503 = t71 * t331 * t1460;
-        let t1504 = t337 * t1460;
-        let t1505 = t343 * t1460;
-        let t1506 = t349 * t1460;
-        let t1507 = t352 * t1460;
-        let t1508 = t358 * t1460;
-        let t1509 = t328 * t1461;
-        let t1510 = t328 * t1470;
-        let t1511 = t328 * t1476;
+        let t1489 = t46 * t1450;
+        let t1490 = t319 * t1449;
+        let t1491 = t318 * t1450;
+        let t1492 = t321 * t1450;
+        let t1493 = t70.0 * t322 * t1450;
+        let t1494 = t328 * t1450;
+        let t1495 = t334 * t1450;
+        let t1496 = t340 * t1450;
+        let t1497 = t343 * t1450;
+        let t1498 = t349 * t1450;
+        let t1499 = t319 * t1451;
+        let t1500 = t319 * t1460;
+        let t1501 = t319 * t1466;
+        let t1502 = t319 * t1472;
+        let t1503 = t319 * t1478;
+        let t1504 = t319 * t1481;
+        let t1505 = t319 * t1487;
+        let t1506 = nu[1] * t140 + nu[3] * t140 + nu[4] * t142 + nu[5] * t144
+            + nu[6] * t146 + nu[7] * t118.0 * t135.1 + nu[8] * t135.0;
+        let t1507 = nu[5] * t145 - nu[1] * t141 - nu[3] * t141 - nu[4] * t143
+            + nu[6] * t147 - nu[7] * t118.0 * t135.0 + nu[8] * t135.1;
+        let t1508 = nu[9] - nu[1] * t124 - nu[3] * t124 + nu[4] * t126 - nu[5] * t128
+            - nu[6] * t109.0 * t118.0 - nu[7] * t118.1;
+        let t1509 = t50 * t1507;
+        let t1510 = t53 * t1508;
+        let t1511 = t51 * t1506;
         (
             t1470,
             t1471,
@@ -19595,73 +19642,71 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1552,
         t1553,
     ) = {
-        let t1512 = t328 * t1482;
-        let t1513 = t328 * t1488;
-        let t1514 = t328 * t1491;
-        let t1515 = t328 * t1497;
-        let t1516 = nu[1] * t147 + nu[3] * t147 + nu[4] * t149 + nu[5] * t151
-            + nu[6] * t153 + nu[7] * t124 * t141 + nu[8] * t142;
-        let t1517 = nu[5] * t152 - nu[1] * t148 - nu[3] * t148 - nu[4] * t150
-            + nu[6] * t154 - nu[7] * t124 * t142 + nu[8] * t141;
-        let t1518 = nu[9] - nu[1] * t130 - nu[3] * t130 + nu[4] * t132 - nu[5] * t134
-            - nu[6] * t114 * t124 - nu[7] * t123;
-        let t1519 = t50 * t1517;
-        let t1520 = t53 * t1518;
-        let t1521 = t51 * t1516;
-        let t1522 = t444 * t1518;
-        let t1523 = t51 * t1517;
-        let t1524 = t50 * t1518;
-        let t1525 = t442 * t1516;
-        let t1526 = t441 * t1517;
-        let t1527 = t53 * t1516;
-        let t1528 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1518;
-        let t1529 = t49 * t1517;
-        let t1530 = t444 * t1516;
-        let t1531 = t52 * t1518;
-        let t1532 = t442 * t1517;
-        let t1533 = t445 * t1516;
-        let t1534 = t443 * t1517;
-        let t1535 = t441 * t1518;
-        let t1536 = t54 * t1516;
-        let t1537 = t1526 - t1524 + t806 * (t1522 - t1523 - ((t1526 - t1524)));
-        let t1538 = t806
-            * ((t1521 + t1528) - t1521
-                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1517
-                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1518) - t1521
-            - t1528;
-        let t1539 = t1529 + t1530
-            + t806
-                * (t442 * t1518 - ((t52 * t1517 - t50 * t1516 - t1520)) + t54 * t1517
-                    - ((t1529 + t1530)));
-        let t1540 = t1531 + t1532
-            + t806
-                * (t49 * t1518 - ((t54 * t1518 - t1521 - t53 * t1517)) + t441 * t1516
-                    - ((t1531 + t1532)));
-        let t1541 = t1522 - t1527 + t806 * (t1525 - t1524 - ((t1522 - t1527)));
-        let t1542 = t806
-            * ((t1519 + t1533) - t1519
-                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1516
-                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1518) - t1519
-            - t1533;
-        let t1543 = t806
-            * ((t1520 + t1534) - t1520
-                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1516
-                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1517) - t1520
-            - t1534;
-        let t1544 = t1535 + t1536
-            + t806
-                * (t444 * t1517 - ((t49 * t1516 - t1519 - t51 * t1518)) + t52 * t1516
-                    - ((t1535 + t1536)));
-        let t1545 = t806 * (t1526 - t1527 - ((t1525 - t1523)));
-        let t1546 = t1525 - t1523 + t1545;
-        let t1547 = t51 * t1463;
-        let t1548 = t53 * t1464;
-        let t1549 = t443 * t1296;
-        let t1550 = t147 * t1543;
-        let t1551 = t148 * t1544;
-        let t1552 = t130 * t1546;
-        let t1553 = t49 * t1463 - t50 * t1464 + t441 * t1296 + t147 * t1537
-            - t148 * t1538 - t130 * t1539;
+        let t1512 = t435 * t1508;
+        let t1513 = t51 * t1507;
+        let t1514 = t50 * t1508;
+        let t1515 = t433 * t1506;
+        let t1516 = t432 * t1507;
+        let t1517 = t53 * t1506;
+        let t1518 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1508;
+        let t1519 = t49 * t1507;
+        let t1520 = t435 * t1506;
+        let t1521 = t52 * t1508;
+        let t1522 = t433 * t1507;
+        let t1523 = t436 * t1506;
+        let t1524 = t434 * t1507;
+        let t1525 = t432 * t1508;
+        let t1526 = t54 * t1506;
+        let t1527 = t1516 - t1514 + t796 * (t1512 - t1513 - ((t1516 - t1514)));
+        let t1528 = t796
+            * ((t1511 + t1518) - t1511
+                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1507
+                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1508) - t1511
+            - t1518;
+        let t1529 = t1519 + t1520
+            + t796
+                * (t433 * t1508 - ((t52 * t1507 - t50 * t1506 - t1510)) + t54 * t1507
+                    - ((t1519 + t1520)));
+        let t1530 = t1521 + t1522
+            + t796
+                * (t49 * t1508 - ((t54 * t1508 - t1511 - t53 * t1507)) + t432 * t1506
+                    - ((t1521 + t1522)));
+        let t1531 = t1512 - t1517 + t796 * (t1515 - t1514 - ((t1512 - t1517)));
+        let t1532 = t796
+            * ((t1509 + t1523) - t1509
+                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1506
+                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1508) - t1509
+            - t1523;
+        let t1533 = t796
+            * ((t1510 + t1524) - t1510
+                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1506
+                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1507) - t1510
+            - t1524;
+        let t1534 = t1525 + t1526
+            + t796
+                * (t435 * t1507 - ((t49 * t1506 - t1509 - t51 * t1508)) + t52 * t1506
+                    - ((t1525 + t1526)));
+        let t1535 = t796 * (t1516 - t1517 - ((t1515 - t1513)));
+        let t1536 = t1515 - t1513 + t1535;
+        let t1537 = t51 * t1453;
+        let t1538 = t53 * t1454;
+        let t1539 = t434 * t1286;
+        let t1540 = t140 * t1533;
+        let t1541 = t141 * t1534;
+        let t1542 = t124 * t1536;
+        let t1543 = t49 * t1453 - t50 * t1454 + t432 * t1286 + t140 * t1527
+            - t141 * t1528 - t124 * t1529;
+        let t1544 = t52 * t1454 - t50 * t1453 + t433 * t1286 + t140 * t1530
+            - t141 * t1531 - t124 * t1532;
+        let t1545 = t1540 - t1537 - t1538 - t1539 - t1541 - t1542;
+        let t1546 = t140 * t1543;
+        let t1547 = t141 * t1544;
+        let t1548 = t124 * t1545;
+        let t1549 = t142 * t1543;
+        let t1550 = t143 * t1544;
+        let t1551 = t126 * t1545;
+        let t1552 = t144 * t1543;
+        let t1553 = t145 * t1544;
         (
             t1512,
             t1513,
@@ -19751,56 +19796,62 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1594,
         t1595,
     ) = {
-        let t1554 = t52 * t1464 - t50 * t1463 + t442 * t1296 + t147 * t1540
-            - t148 * t1541 - t130 * t1542;
-        let t1555 = t1550 - t1547 - t1548 - t1549 - t1551 - t1552;
-        let t1556 = t147 * t1553;
-        let t1557 = t148 * t1554;
-        let t1558 = t130 * t1555;
-        let t1559 = t149 * t1553;
-        let t1560 = t150 * t1554;
-        let t1561 = t132 * t1555;
-        let t1562 = t151 * t1553;
-        let t1563 = t152 * t1554;
-        let t1564 = t134 * t1555;
-        let t1565 = t153 * t1553;
-        let t1566 = t154 * t1554;
-        let t1567 = t114 * t124 * t1555;
-        let t1568 = t124 * t141 * t1553;
-        let t1569 = t124 * t142 * t1554;
-        let t1570 = t123 * t1555;
-        let t1571 = t142 * t1553;
-        let t1572 = t141 * t1554;
-        let t1573 = t141 * t1394 - nu[9] * t131 * t142 - t142 * t1241
-            - nu[9] * t122 * t141;
-        let t1574 = nu[9] * t122 * t142 - t142 * t1394 - nu[9] * t131 * t141
-            - t141 * t1241;
-        let t1575 = t51 * t1573;
-        let t1576 = t53 * t1574;
-        let t1577 = t443 * t1395;
-        let t1578 = t149 * t1543;
-        let t1579 = t150 * t1544;
-        let t1580 = t132 * t1546;
-        let t1581 = t49 * t1573 - t50 * t1574 + t441 * t1395 + t149 * t1537
-            - t150 * t1538 + t132 * t1539;
-        let t1582 = t52 * t1574 - t50 * t1573 + t442 * t1395 + t149 * t1540
-            - t150 * t1541 + t132 * t1542;
-        let t1583 = t1578 - t1575 - t1576 - t1577 - t1579 + t1580;
-        let t1584 = t147 * t1581;
-        let t1585 = t148 * t1582;
-        let t1586 = t130 * t1583;
-        let t1587 = t141 * t1409 - nu[9] * t133 * t142 + nu[6] * t95 * t114 * t142
-            + nu[7] * t96 * t113 * t142 + nu[9] * t96 * t114 * t141;
-        let t1588 = nu[6] * t95 * t114 * t141 - t142 * t1409 - nu[9] * t133 * t141
-            + nu[7] * t96 * t113 * t141 - nu[9] * t96 * t114 * t142;
-        let t1589 = t51 * t1587;
-        let t1590 = t53 * t1588;
-        let t1591 = t443 * t1410;
-        let t1592 = t151 * t1543;
-        let t1593 = t152 * t1544;
-        let t1594 = t134 * t1546;
-        let t1595 = t49 * t1587 - t50 * t1588 + t441 * t1410 + t151 * t1537
-            + t152 * t1538 - t134 * t1539;
+        let t1554 = t128 * t1545;
+        let t1555 = t146 * t1543;
+        let t1556 = t147 * t1544;
+        let t1557 = t109.0 * t118.0 * t1545;
+        let t1558 = t118.0 * t135.1 * t1543;
+        let t1559 = t118.0 * t135.0 * t1544;
+        let t1560 = t118.1 * t1545;
+        let t1561 = t135.0 * t1543;
+        let t1562 = t135.1 * t1544;
+        let t1563 = t135.1 * t1384 - nu[9] * t125 * t135.0 - t135.0 * t1231
+            - nu[9] * t117 * t135.1;
+        let t1564 = nu[9] * t117 * t135.0 - t135.0 * t1384 - nu[9] * t125 * t135.1
+            - t135.1 * t1231;
+        let t1565 = t51 * t1563;
+        let t1566 = t53 * t1564;
+        let t1567 = t434 * t1385;
+        let t1568 = t142 * t1533;
+        let t1569 = t143 * t1534;
+        let t1570 = t126 * t1536;
+        let t1571 = t49 * t1563 - t50 * t1564 + t432 * t1385 + t142 * t1527
+            - t143 * t1528 + t126 * t1529;
+        let t1572 = t52 * t1564 - t50 * t1563 + t433 * t1385 + t142 * t1530
+            - t143 * t1531 + t126 * t1532;
+        let t1573 = t1568 - t1565 - t1566 - t1567 - t1569 + t1570;
+        let t1574 = t140 * t1571;
+        let t1575 = t141 * t1572;
+        let t1576 = t124 * t1573;
+        let t1577 = t135.1 * t1399 - nu[9] * t127 * t135.0
+            + nu[6] * t92.1 * t109.0 * t135.0 + nu[7] * t92.0 * t109.1 * t135.0
+            + nu[9] * t92.0 * t109.0 * t135.1;
+        let t1578 = nu[6] * t92.1 * t109.0 * t135.1 - t135.0 * t1399
+            - nu[9] * t127 * t135.1 + nu[7] * t92.0 * t109.1 * t135.1
+            - nu[9] * t92.0 * t109.0 * t135.0;
+        let t1579 = t51 * t1577;
+        let t1580 = t53 * t1578;
+        let t1581 = t434 * t1400;
+        let t1582 = t144 * t1533;
+        let t1583 = t145 * t1534;
+        let t1584 = t128 * t1536;
+        let t1585 = t49 * t1577 - t50 * t1578 + t432 * t1400 + t144 * t1527
+            + t145 * t1528 - t128 * t1529;
+        let t1586 = t52 * t1578 - t50 * t1577 + t433 * t1400 + t144 * t1530
+            + t145 * t1531 - t128 * t1532;
+        let t1587 = t1582 - t1579 - t1580 - t1581 + t1583 - t1584;
+        let t1588 = t140 * t1585;
+        let t1589 = t141 * t1586;
+        let t1590 = t124 * t1587;
+        let t1591 = nu[8] * t109.0 * t118.0 * t135.1 - nu[7] * t109.1 * t118.1 * t135.1
+            + nu[9] * t109.0 * t118.1 * t135.0 - nu[7] * t109.0 * t135.0
+            + nu[9] * t109.1 * t135.1;
+        let t1592 = nu[7] * t109.1 * t118.1 * t135.0 - nu[8] * t109.0 * t118.0 * t135.0
+            + nu[9] * t109.0 * t118.1 * t135.1 - nu[7] * t109.0 * t135.1
+            - nu[9] * t109.1 * t135.0;
+        let t1593 = nu[7] * t109.1 * t118.0 + nu[8] * t109.0 * t118.1;
+        let t1594 = t51 * t1591;
+        let t1595 = t53 * t1592;
         (
             t1554,
             t1555,
@@ -19890,57 +19941,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1636,
         t1637,
     ) = {
-        let t1596 = t52 * t1588 - t50 * t1587 + t442 * t1410 + t151 * t1540
-            + t152 * t1541 - t134 * t1542;
-        let t1597 = t1592 - t1589 - t1590 - t1591 + t1593 - t1594;
-        let t1598 = t147 * t1595;
-        let t1599 = t148 * t1596;
-        let t1600 = t130 * t1597;
-        let t1601 = nu[8] * t114 * t124 * t141 - nu[7] * t113 * t123 * t141
-            + nu[9] * t114 * t123 * t142 - nu[7] * t114 * t142 + nu[9] * t113 * t141;
-        let t1602 = nu[7] * t113 * t123 * t142 - nu[8] * t114 * t124 * t142
-            + nu[9] * t114 * t123 * t141 - nu[7] * t114 * t141 - nu[9] * t113 * t142;
-        let t1603 = nu[7] * t113 * t124 + nu[8] * t114 * t123;
-        let t1604 = t51 * t1601;
-        let t1605 = t53 * t1602;
-        let t1606 = t54 * t1603;
-        let t1607 = t153 * t1543;
-        let t1608 = t154 * t1544;
-        let t1609 = t114 * t124 * t1546;
-        let t1610 = t49 * t1601 - t50 * t1602 + t51 * t1603 + t153 * t1537 + t154 * t1538
-            - t114 * t124 * t1539;
-        let t1611 = t52 * t1602 - t50 * t1601 + t53 * t1603 + t153 * t1540 + t154 * t1541
-            - t114 * t124 * t1542;
-        let t1612 = t1607 - t1604 - t1605 - t1606 + t1608 - t1609;
-        let t1613 = t147 * t1610;
-        let t1614 = t148 * t1611;
-        let t1615 = t130 * t1612;
-        let t1616 = nu[8] * t123 * t141 - nu[9] * t124 * t142;
-        let t1617 = nu[8] * t123 * t142 + nu[9] * t124 * t141;
-        let t1618 = t51 * t1616;
-        let t1619 = t53 * t1617;
-        let t1620 = t54 * nu[8] * t124;
-        let t1621 = t124 * t141 * t1543;
-        let t1622 = t124 * t142 * t1544;
-        let t1623 = t123 * t1546;
-        let t1624 = t49 * t1616 + t50 * t1617 - t51 * nu[8] * t124 + t124 * t141 * t1537
-            - t124 * t142 * t1538 - t123 * t1539;
-        let t1625 = t124 * t141 * t1540 - t50 * t1616 - t52 * t1617 - t53 * nu[8] * t124
-            - t124 * t142 * t1541 - t123 * t1542;
-        let t1626 = t1619 - t1618 + t1620 + t1621 - t1622 - t1623;
-        let t1627 = t147 * t1624;
-        let t1628 = t148 * t1625;
-        let t1629 = t130 * t1626;
-        let t1630 = t51 * nu[9] * t141;
-        let t1631 = t442 * nu[9] * t142;
-        let t1632 = t142 * t1543;
-        let t1633 = t141 * t1544;
-        let t1634 = t49 * nu[9] * t141 + t444 * nu[9] * t142 + t142 * t1537
-            + t141 * t1538;
-        let t1635 = t142 * t1540 - t50 * nu[9] * t141 - t445 * nu[9] * t142
-            + t141 * t1541;
-        let t1636 = t1631 - t1630 + t1632 + t1633;
-        let t1637 = t147 * t1634;
+        let t1596 = t54 * t1593;
+        let t1597 = t146 * t1533;
+        let t1598 = t147 * t1534;
+        let t1599 = t109.0 * t118.0 * t1536;
+        let t1600 = t49 * t1591 - t50 * t1592 + t51 * t1593 + t146 * t1527 + t147 * t1528
+            - t109.0 * t118.0 * t1529;
+        let t1601 = t52 * t1592 - t50 * t1591 + t53 * t1593 + t146 * t1530 + t147 * t1531
+            - t109.0 * t118.0 * t1532;
+        let t1602 = t1597 - t1594 - t1595 - t1596 + t1598 - t1599;
+        let t1603 = t140 * t1600;
+        let t1604 = t141 * t1601;
+        let t1605 = t124 * t1602;
+        let t1606 = nu[8] * t118.1 * t135.1 - nu[9] * t118.0 * t135.0;
+        let t1607 = nu[8] * t118.1 * t135.0 + nu[9] * t118.0 * t135.1;
+        let t1608 = t51 * t1606;
+        let t1609 = t53 * t1607;
+        let t1610 = t54 * nu[8] * t118.0;
+        let t1611 = t118.0 * t135.1 * t1533;
+        let t1612 = t118.0 * t135.0 * t1534;
+        let t1613 = t118.1 * t1536;
+        let t1614 = t49 * t1606 + t50 * t1607 - t51 * nu[8] * t118.0
+            + t118.0 * t135.1 * t1527 - t118.0 * t135.0 * t1528 - t118.1 * t1529;
+        let t1615 = t118.0 * t135.1 * t1530 - t50 * t1606 - t52 * t1607
+            - t53 * nu[8] * t118.0 - t118.0 * t135.0 * t1531 - t118.1 * t1532;
+        let t1616 = t1609 - t1608 + t1610 + t1611 - t1612 - t1613;
+        let t1617 = t140 * t1614;
+        let t1618 = t141 * t1615;
+        let t1619 = t124 * t1616;
+        let t1620 = t51 * nu[9] * t135.1;
+        let t1621 = t433 * nu[9] * t135.0;
+        let t1622 = t135.0 * t1533;
+        let t1623 = t135.1 * t1534;
+        let t1624 = t49 * nu[9] * t135.1 + t435 * nu[9] * t135.0 + t135.0 * t1527
+            + t135.1 * t1528;
+        let t1625 = t135.0 * t1530 - t50 * nu[9] * t135.1 - t436 * nu[9] * t135.0
+            + t135.1 * t1531;
+        let t1626 = t1621 - t1620 + t1622 + t1623;
+        let t1627 = t140 * t1624;
+        let t1628 = t141 * t1625;
+        let t1629 = t124 * t1626;
+        let t1630 = t140 * t1529;
+        let t1631 = t141 * t1532;
+        let t1632 = t352 * nu[10] * t149.1;
+        let t1633 = t1632 + nu[1] * t351;
+        let t1634 = t352 * nu[10] * t149.0 + t352 * nu[1] * t149.0;
+        let t1635 = t1632 + t352 * nu[1] * t149.1;
+        let t1636 = t55 * t1634;
+        let t1637 = t352 * t149.0 * t1633;
         (
             t1596,
             t1597,
@@ -20030,51 +20078,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1678,
         t1679,
     ) = {
-        let t1638 = t148 * t1635;
-        let t1639 = t130 * t1636;
-        let t1640 = t147 * t1539;
-        let t1641 = t148 * t1542;
-        let t1642 = t361 * nu[10] * t156;
-        let t1643 = t1642 + nu[1] * t360;
-        let t1644 = t361 * nu[10] * t157 + t361 * nu[1] * t157;
-        let t1645 = t1642 + t361 * nu[1] * t156;
-        let t1646 = t55 * t1644;
-        let t1647 = t361 * t157 * t1643;
-        let t1648 = t360 * t1644;
-        let t1649 = t56 * t156 * t1644;
-        let t1650 = t361 * t157 * t1645;
-        let t1651 = t368 * nu[10] * t157 * t163;
-        let t1652 = t368 * nu[11] * t156 * t164;
-        let t1653 = t812 * nu[10] * t157 * t164;
-        let t1654 = t61 * nu[11] * t156 * t163;
-        let t1655 = t60 * nu[10] * t156 * t163;
-        let t1656 = t368 * nu[11] * t157 * t164;
-        let t1657 = t61 * nu[10] * t156 * t164;
-        let t1658 = t61 * nu[11] * t157 * t163;
-        let t1659 = (t158 * nu[10] * t156 + t1655 - t1656 + t1657 + t1658);
-        let t1660 = t1659 + nu[1] * t371;
-        let t1661 = t1654 - nalgebra::convert::<f64, T>(0.08_f64) * nu[10] * t157 - t1651
-            - t1652 - t1653 - nu[1] * t372;
-        let t1662 = t1659 + nu[1] * t374;
-        let t1663 = t368 * nu[11] * t163 + t812 * nu[11] * t164;
-        let t1664 = nu[10] * t157 * t375 - nu[10] * t156 * t367
-            - t157 * (t1655 - t1656 + t1657 + t1658)
-            - t156 * (t1654 - t1651 - t1652 - t1653);
-        let t1665 = nu[10] * t157 * t376 + t156 * t1663 + nu[1] * t157 * t376;
-        let t1666 = nu[10] * t156 * t376 - t157 * t1663 + nu[1] * t156 * t376;
-        let t1667 = t59 * t1661;
-        let t1668 = t372 * t1660;
-        let t1669 = t371 * t1661;
-        let t1670 = t374 * t1661;
-        let t1671 = t157 * t376 * t1661;
-        let t1672 = t372 * t1662;
-        let t1673 = t372 * t1665;
-        let t1674 = nu[1] * t164 + nu[10] * t164;
-        let t1675 = nu[1] * t163 + nu[10] * t163;
-        let t1676 = t9 * nu[11];
-        let t1677 = t65 * t1675;
-        let t1678 = t63 * t1674;
-        let t1679 = t387 * t1675;
+        let t1638 = t351 * t1634;
+        let t1639 = t56 * t149.1 * t1634;
+        let t1640 = t352 * t149.0 * t1635;
+        let t1641 = t359 * nu[10] * t149.0 * t155.1;
+        let t1642 = t359 * nu[11] * t149.1 * t155.0;
+        let t1643 = t802 * nu[10] * t149.0 * t155.0;
+        let t1644 = t61 * nu[11] * t149.1 * t155.1;
+        let t1645 = t60 * nu[10] * t149.1 * t155.1;
+        let t1646 = t359 * nu[11] * t149.0 * t155.0;
+        let t1647 = t61 * nu[10] * t149.1 * t155.0;
+        let t1648 = t61 * nu[11] * t149.0 * t155.1;
+        let t1649 = (t150 * nu[10] * t149.1 + t1645 - t1646 + t1647 + t1648);
+        let t1650 = t1649 + nu[1] * t362;
+        let t1651 = t1644 - nalgebra::convert::<f64, T>(0.08_f64) * nu[10] * t149.0
+            - t1641 - t1642 - t1643 - nu[1] * t363;
+        let t1652 = t1649 + nu[1] * t365;
+        let t1653 = t359 * nu[11] * t155.1 + t802 * nu[11] * t155.0;
+        let t1654 = nu[10] * t149.0 * t366 - nu[10] * t149.1 * t358
+            - t149.0 * (t1645 - t1646 + t1647 + t1648)
+            - t149.1 * (t1644 - t1641 - t1642 - t1643);
+        let t1655 = nu[10] * t149.0 * t367 + t149.1 * t1653 + nu[1] * t149.0 * t367;
+        let t1656 = nu[10] * t149.1 * t367 - t149.0 * t1653 + nu[1] * t149.1 * t367;
+        let t1657 = t59 * t1651;
+        let t1658 = t363 * t1650;
+        let t1659 = t362 * t1651;
+        let t1660 = t365 * t1651;
+        let t1661 = t149.0 * t367 * t1651;
+        let t1662 = t363 * t1652;
+        let t1663 = t363 * t1655;
+        let t1664 = nu[1] * t155.0 + nu[10] * t155.0;
+        let t1665 = nu[1] * t155.1 + nu[10] * t155.1;
+        let t1666 = t9 * nu[11];
+        let t1667 = t65 * t1665;
+        let t1668 = t63 * t1664;
+        let t1669 = t378 * t1665;
+        let t1670 = t63 * nu[11];
+        let t1671 = t9 * t1665;
+        let t1672 = t618 * t1664;
+        let t1673 = t449 * nu[11];
+        let t1674 = t65 * t1664;
+        let t1675 = t448 * t1665;
+        let t1676 = t62 * nu[11];
+        let t1677 = t378 * t1664;
+        let t1678 = t64 * t1665;
+        let t1679 = t618 * nu[11];
         (
             t1638,
             t1639,
@@ -20150,96 +20198,76 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1706,
         t1707,
         t1708,
-        t1709,
-        t1710,
-        t1711,
-        t1712,
-        t1713,
-        t1714,
-        t1715,
-        t1716,
-        t1717,
-        t1718,
     ) = {
-        let t1680 = t63 * nu[11];
-        let t1681 = t9 * t1675;
-        let t1682 = t628 * t1674;
-        let t1683 = t458 * nu[11];
-        let t1684 = t65 * t1674;
-        let t1685 = t457 * t1675;
-        let t1686 = t62 * nu[11];
-        let t1687 = t387 * t1674;
-        let t1688 = t64 * t1675;
-        let t1689 = t628 * nu[11];
-        let t1690 = t626 * t1674;
-        let t1691 = t813 * nu[11];
-        let t1692 = t458 * t1675;
-        let t1693 = t66 * t1674;
-        let t1694 = t387 * nu[11] * t163;
-        let t1695 = t628 * nu[11] * t164;
-        let t1696 = t164
-            * (t1688 - t1689
-                + t806
-                    * (t62 * t1675 - ((t1678 + t65 * nu[11] + t66 * t1675))
-                        - t458 * t1674 - ((t1688 - t1689))));
-        let t1697 = t163
-            * (t1676 + t1690
-                + t806
-                    * (t1676 - ((t1676 + t1690))
-                        + nalgebra::convert::<f64, T>(0.0002999999999999999_f64) * t1674
+        let t1680 = t616 * t1664;
+        let t1681 = t803 * nu[11];
+        let t1682 = t449 * t1665;
+        let t1683 = t66 * t1664;
+        let t1684 = t378 * nu[11] * t155.1;
+        let t1685 = t618 * nu[11] * t155.0;
+        let t1686 = t155.0
+            * (t1678 - t1679
+                + t796
+                    * (t62 * t1665 - ((t1668 + t65 * nu[11] + t66 * t1665))
+                        - t449 * t1664 - ((t1678 - t1679))));
+        let t1687 = t155.1
+            * (t1666 + t1680
+                + t796
+                    * (t1666 - ((t1666 + t1680))
+                        + nalgebra::convert::<f64, T>(0.0002999999999999999_f64) * t1664
                         - nalgebra::convert::<f64, T>(0.0004257142857142857_f64)
-                            * t1675));
-        let t1698 = t164
-            * (t458 * nu[11] * t164 - t457 * nu[11] * t163
-                - t164 * (t1681 + t1683 - t806 * (t1679 + t1680 + (t1681 + t1683)))
-                + t163
-                    * (t1686 + t1687
-                        + t806
-                            * (t66 * nu[11] - ((t64 * nu[11] - t9 * t1674 + t1677))
-                                - t628 * t1675 - ((t1686 + t1687)))));
-        let t1699 = t163
-            * (t458 * nu[11] * t163 - t813 * nu[11] * t164
-                - t164
-                    * (t1677 - t1691
-                        + t806
-                            * (t1677 - ((t1677 - t1691))
+                            * t1665));
+        let t1688 = t155.0
+            * (t449 * nu[11] * t155.0 - t448 * nu[11] * t155.1
+                - t155.0 * (t1671 + t1673 - t796 * (t1669 + t1670 + (t1671 + t1673)))
+                + t155.1
+                    * (t1676 + t1677
+                        + t796
+                            * (t66 * nu[11] - ((t64 * nu[11] - t9 * t1664 + t1667))
+                                - t618 * t1665 - ((t1676 + t1677)))));
+        let t1689 = t155.1
+            * (t449 * nu[11] * t155.1 - t803 * nu[11] * t155.0
+                - t155.0
+                    * (t1667 - t1681
+                        + t796
+                            * (t1667 - ((t1667 - t1681))
                                 - nalgebra::convert::<f64, T>(0.00028714285714285756_f64)
-                                    * nu[11] - t807 * t1674))
-                + t163 * (t1682 - t1680 + t806 * (t1683 - t1684 - ((t1682 - t1680)))));
-        let t1700 = t164
-            * (t1678 - t1685
-                + t806
-                    * (t1676 + t1678 - ((t1678 - t1685))
+                                    * nu[11] - t797 * t1664))
+                + t155.1 * (t1672 - t1670 + t796 * (t1673 - t1674 - ((t1672 - t1670)))));
+        let t1690 = t155.0
+            * (t1668 - t1675
+                + t796
+                    * (t1666 + t1668 - ((t1668 - t1675))
                         + nalgebra::convert::<f64, T>(0.0005871428571428575_f64)
-                            * t1675));
-        let t1701 = t163
-            * (t1692 - t1693
-                - t806
-                    * ((t1676 - t62 * t1674 - t63 * t1675) + t387 * nu[11] + t64 * t1674
-                        + (t1692 - t1693)));
-        let t1702 = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1] - t1 * t831
-            - t5 * t846 - t13 * t901 - t22 * t1005 - t29 * t1139 - t38 * t1292
-            - t46 * t1459 - t55 * t1643 - t59 * t1660;
-        let t1703 = t854 - t834 + t924 + t1035 + t1176 + t1325 + t1499 - t1646 + t1667
+                            * t1665));
+        let t1691 = t155.1
+            * (t1682 - t1683
+                - t796
+                    * ((t1666 - t62 * t1664 - t63 * t1665) + t378 * nu[11] + t64 * t1664
+                        + (t1682 - t1683)));
+        let t1692 = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1] - t1 * t821
+            - t5 * t836 - t13 * t891 - t22 * t995 - t29 * t1129 - t38 * t1282
+            - t46 * t1449 - t55 * t1633 - t59 * t1650;
+        let t1693 = t844 - t824 + t914 + t1025 + t1166 + t1315 + t1489 - t1636 + t1657
             - nalgebra::convert::<f64, T>(0.0855_f64) * nu[1];
-        let t1704 = t1 * t833 + t5 * t848 + t13 * t903 + t22 * t1007 + t29 * t1141
-            + t38 * t1294 + t46 * t1461;
-        let t1705 = t854 - t834 + t924 + t1035 + t1176 + t1325 + t1499;
-        let t1706 = t5 * t852 + t13 * t911 + t22 * t1018 + t29 * t1150 + t38 * t1302
-            + t46 * t1470;
-        let t1707 = t5 * t853 + t13 * t912 + t22 * t1019 + t29 * t1151 + t38 * t1303
-            + t46 * t1471;
-        let t1708 = t13 * t922 + t22 * t1024 + t29 * t1156 + t38 * t1308 + t46 * t1476;
-        let t1709 = t13 * t923 + t22 * t1025 + t29 * t1157 + t38 * t1309 + t46 * t1477;
-        let t1710 = t22 * t1033 + t29 * t1162 + t38 * t1314 + t46 * t1482;
-        let t1711 = t22 * t1034 + t29 * t1163 + t38 * t1315 + t46 * t1483;
-        let t1712 = t29 * t1174 + t38 * t1320 + t46 * t1488;
-        let t1713 = t29 * t1175 + t38 * t1321 + t46 * t1489;
-        let t1714 = t38 * t1323 + t46 * t1491;
-        let t1715 = t38 * t1324 + t46 * t1492;
-        let t1716 = t55 * t1645 + t59 * t1662;
-        let t1717 = t1667 - t1646;
-        let t1718 = t805 * t814 + t805 * t816;
+        let t1694 = t1 * t823 + t5 * t838 + t13 * t893 + t22 * t997 + t29 * t1131
+            + t38 * t1284 + t46 * t1451;
+        let t1695 = t844 - t824 + t914 + t1025 + t1166 + t1315 + t1489;
+        let t1696 = t5 * t842 + t13 * t901 + t22 * t1008 + t29 * t1140 + t38 * t1292
+            + t46 * t1460;
+        let t1697 = t5 * t843 + t13 * t902 + t22 * t1009 + t29 * t1141 + t38 * t1293
+            + t46 * t1461;
+        let t1698 = t13 * t912 + t22 * t1014 + t29 * t1146 + t38 * t1298 + t46 * t1466;
+        let t1699 = t13 * t913 + t22 * t1015 + t29 * t1147 + t38 * t1299 + t46 * t1467;
+        let t1700 = t22 * t1023 + t29 * t1152 + t38 * t1304 + t46 * t1472;
+        let t1701 = t22 * t1024 + t29 * t1153 + t38 * t1305 + t46 * t1473;
+        let t1702 = t29 * t1164 + t38 * t1310 + t46 * t1478;
+        let t1703 = t29 * t1165 + t38 * t1311 + t46 * t1479;
+        let t1704 = t38 * t1313 + t46 * t1481;
+        let t1705 = t38 * t1314 + t46 * t1482;
+        let t1706 = t55 * t1635 + t59 * t1652;
+        let t1707 = t1657 - t1636;
+        let t1708 = t795 * t804 + t795 * t806;
         (
             t1680,
             t1681,
@@ -20270,494 +20298,489 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1706,
             t1707,
             t1708,
-            t1709,
-            t1710,
-            t1711,
-            t1712,
-            t1713,
-            t1714,
-            t1715,
-            t1716,
-            t1717,
-            t1718,
         )
     };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 0)] = t462 * t818 + t463 * t819;
-    out0[(0, 1)] = t820;
-    out0[(0, 3)] = t821;
-    out0[(0, 4)] = t822;
-    out0[(0, 5)] = t823;
-    out0[(0, 6)] = t824;
-    out0[(0, 7)] = t825;
-    out0[(0, 8)] = t826;
-    out0[(0, 9)] = t827;
-    out0[(0, 10)] = t828;
-    out0[(0, 11)] = t829;
-    out0[(1, 0)] = t820;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.353119148123424_f64) + t379 + t384
-        - t389 - t390 + t395 + t399 + t400 + t401 + t406 + t412 + t413 - t414 + t419
-        + t423 + t424 + t425 + t430 + t433 + t434 + t435 + t440 + t446 - t447 - t448
-        + t451 + t456 + t459 + t460;
-    out0[(1, 3)] = t637;
-    out0[(1, 4)] = t647;
-    out0[(1, 5)] = t669;
-    out0[(1, 6)] = t690;
-    out0[(1, 7)] = t711;
-    out0[(1, 8)] = t732;
-    out0[(1, 9)] = t746;
-    out0[(1, 10)] = t752;
-    out0[(1, 11)] = t759;
+    out0[(0, 0)] = t453.1 * t808 + t453.0 * t809;
+    out0[(0, 1)] = t810;
+    out0[(0, 3)] = t811;
+    out0[(0, 4)] = t812;
+    out0[(0, 5)] = t813;
+    out0[(0, 6)] = t814;
+    out0[(0, 7)] = t815;
+    out0[(0, 8)] = t816;
+    out0[(0, 9)] = t817;
+    out0[(0, 10)] = t818;
+    out0[(0, 11)] = t819;
+    out0[(1, 0)] = t810;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.353119148123424_f64) + t370 + t375
+        - t380 - t381 + t386 + t390 + t391 + t392 + t397 + t403 + t404 - t405 + t410
+        + t414 + t415 + t416 + t421 + t424 + t425 + t426 + t431 + t437 - t438 - t439
+        + t442 + t447 + t450 + t451;
+    out0[(1, 3)] = t627;
+    out0[(1, 4)] = t637;
+    out0[(1, 5)] = t659;
+    out0[(1, 6)] = t680;
+    out0[(1, 7)] = t701;
+    out0[(1, 8)] = t722;
+    out0[(1, 9)] = t736;
+    out0[(1, 10)] = t742;
+    out0[(1, 11)] = t749;
     out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587000000000007_f64);
-    out0[(2, 4)] = t651;
-    out0[(2, 5)] = t672;
-    out0[(2, 6)] = t693;
-    out0[(2, 7)] = t714;
-    out0[(2, 8)] = t735;
-    out0[(2, 9)] = t749;
-    out0[(2, 11)] = t762;
-    out0[(3, 0)] = t821;
-    out0[(3, 1)] = t637;
-    out0[(3, 3)] = t4 + t379 + t384 - t389 - t390 + t395 + t399 + t400 + t401 + t406
-        + t412 + t413 - t414 + t419 + t423 + t424 + t425 + t430 + t433 + t434 + t435
-        + t440 + t446 - t447 - t448 - t636 - t170 * t638;
-    out0[(3, 4)] = t769;
-    out0[(3, 5)] = t772;
-    out0[(3, 6)] = t776;
-    out0[(3, 7)] = t781;
-    out0[(3, 8)] = t787;
-    out0[(3, 9)] = t794;
-    out0[(4, 0)] = t822;
-    out0[(4, 1)] = t647;
-    out0[(4, 2)] = t651;
-    out0[(4, 3)] = t769;
-    out0[(4, 4)] = t70
-        * (t70
-            * (t71 * t72 * t472 - t71 * t73 * t473
-                + t70 * (t9 * t71 * t72 - t388 * t71 * t73 + t12 * t70)
-                + t5 * (t383 + t474) + t492 + t493 + t494 + t502 + t521 + t522 - t523
-                + t531 + t550 + t551 + t552 + t560 + t579 + t580 + t581 + t589 + t608
-                - t609 - t610 + t620) - t71 * t642 - t69 * t70 * t641
-            - t170 * t70 * t639)
-        - t71
-            * (t70 * t642
-                - t71
-                    * (t70 * t72 * t468 + t70 * t73 * t469 - t71 * t471
-                        + t5 * (t382 + t474) + t483 + t484 + t485 + t499 + t512 + t513
-                        + t514 + t528 + t541 - t542 + t543 + t557 + t570 + t571 + t572
-                        + t586 + t599 + t600 + t601 + t615) + t67 * t70 * t640
-                + t69 * t71 * t641) - t69 * t70 * t649 - t69 * t71 * t650
-        + t67 * t70 * t651;
-    out0[(4, 5)] = t773;
-    out0[(4, 6)] = t777;
-    out0[(4, 7)] = t782;
-    out0[(4, 8)] = t788;
-    out0[(4, 9)] = t795;
-    out0[(5, 0)] = t823;
-    out0[(5, 1)] = t669;
-    out0[(5, 2)] = t672;
-    out0[(5, 3)] = t772;
-    out0[(5, 4)] = t773;
-    out0[(5, 5)] = t70 * t73 * t667 + t71 * t73 * t668 + t72 * t669 + t652 * t670
-        + t653 * t671 + t654 * t672;
-    out0[(5, 6)] = t778;
-    out0[(5, 7)] = t783;
-    out0[(5, 8)] = t789;
-    out0[(5, 9)] = t796;
-    out0[(6, 0)] = t824;
-    out0[(6, 1)] = t690;
-    out0[(6, 2)] = t693;
-    out0[(6, 3)] = t776;
-    out0[(6, 4)] = t777;
-    out0[(6, 5)] = t778;
-    out0[(6, 6)] = t84 * t688 - t86 * t689 - t73 * t82 * t690 + t673 * t691 + t674 * t692
-        - t675 * t693;
-    out0[(6, 7)] = t784;
-    out0[(6, 8)] = t790;
-    out0[(6, 9)] = t797;
-    out0[(7, 0)] = t825;
-    out0[(7, 1)] = t711;
-    out0[(7, 2)] = t714;
-    out0[(7, 3)] = t781;
-    out0[(7, 4)] = t782;
-    out0[(7, 5)] = t783;
-    out0[(7, 6)] = t784;
-    out0[(7, 7)] = t98 * t709 + t100 * t710 + t102 * t711 + t694 * t712 + t695 * t713
-        + t696 * t714;
-    out0[(7, 8)] = t791;
-    out0[(7, 9)] = t798;
-    out0[(8, 0)] = t826;
-    out0[(8, 1)] = t732;
-    out0[(8, 2)] = t735;
-    out0[(8, 3)] = t787;
-    out0[(8, 4)] = t788;
-    out0[(8, 5)] = t789;
-    out0[(8, 6)] = t790;
-    out0[(8, 7)] = t791;
-    out0[(8, 8)] = t116 * t730 - t118 * t731 - t120 * t732 + t715 * t733 + t716 * t734
-        - t717 * t735;
-    out0[(8, 9)] = t799;
-    out0[(9, 0)] = t827;
-    out0[(9, 1)] = t746;
-    out0[(9, 2)] = t749;
-    out0[(9, 3)] = t794;
-    out0[(9, 4)] = t795;
-    out0[(9, 5)] = t796;
-    out0[(9, 6)] = t797;
-    out0[(9, 7)] = t798;
-    out0[(9, 8)] = t799;
-    out0[(9, 9)] = t736 * t747 - t126 * t744 - t128 * t745 - t130 * t746 + t737 * t748
-        + t738 * t749;
-    out0[(10, 0)] = t828;
-    out0[(10, 1)] = t752;
-    out0[(10, 10)] = t58 + t451 + t456 + t459 + t460 + t751 + t362 * t753;
-    out0[(10, 11)] = t804;
-    out0[(11, 0)] = t829;
-    out0[(11, 1)] = t759;
-    out0[(11, 2)] = t762;
-    out0[(11, 10)] = t804;
-    out0[(11, 11)] = t156
-        * (t156
-            * (t157 * t163 * t630
-                + t156 * (t9 * t157 * t163 + t64 * t156 + t65 * t157 * t164)
-                + t157 * t164 * t631 + t59 * (t455 + t632)) - t157 * t633
-            - t452 * t156 * t162 * t373 - t452 * t371 * t754)
-        - t157
-            * (t156 * t633
-                - t157
-                    * (t156 * t163 * t625 - t157 * t627 + t156 * t164 * t629
-                        + t59 * (t454 + t632)) + t59 * t372 * t754
-                + t59 * t157 * t162 * t373) - t156 * t162 * t760 - t157 * t162 * t761
-        + t754 * t762;
+    out0[(2, 4)] = t641;
+    out0[(2, 5)] = t662;
+    out0[(2, 6)] = t683;
+    out0[(2, 7)] = t704;
+    out0[(2, 8)] = t725;
+    out0[(2, 9)] = t739;
+    out0[(2, 11)] = t752;
+    out0[(3, 0)] = t811;
+    out0[(3, 1)] = t627;
+    out0[(3, 3)] = t4 + t370 + t375 - t380 - t381 + t386 + t390 + t391 + t392 + t397
+        + t403 + t404 - t405 + t410 + t414 + t415 + t416 + t421 + t424 + t425 + t426
+        + t431 + t437 - t438 - t439 - t626 - t161 * t628;
+    out0[(3, 4)] = t759;
+    out0[(3, 5)] = t762;
+    out0[(3, 6)] = t766;
+    out0[(3, 7)] = t771;
+    out0[(3, 8)] = t777;
+    out0[(3, 9)] = t784;
+    out0[(4, 0)] = t812;
+    out0[(4, 1)] = t637;
+    out0[(4, 2)] = t641;
+    out0[(4, 3)] = t759;
+    out0[(4, 4)] = t70.1
+        * (t70.1
+            * (t70.0 * t71.1 * t462 - t70.0 * t71.0 * t463
+                + t70.1 * (t9 * t70.0 * t71.1 - t379 * t70.0 * t71.0 + t12 * t70.1)
+                + t5 * (t374 + t464) + t482 + t483 + t484 + t492 + t511 + t512 - t513
+                + t521 + t540 + t541 + t542 + t550 + t569 + t570 + t571 + t579 + t598
+                - t599 - t600 + t610) - t70.0 * t632 - t69 * t70.1 * t631
+            - t161 * t70.1 * t629)
+        - t70.0
+            * (t70.1 * t632
+                - t70.0
+                    * (t70.1 * t71.1 * t458 + t70.1 * t71.0 * t459 - t70.0 * t461
+                        + t5 * (t373 + t464) + t473 + t474 + t475 + t489 + t502 + t503
+                        + t504 + t518 + t531 - t532 + t533 + t547 + t560 + t561 + t562
+                        + t576 + t589 + t590 + t591 + t605) + t67 * t70.1 * t630
+                + t69 * t70.0 * t631) - t69 * t70.1 * t639 - t69 * t70.0 * t640
+        + t67 * t70.1 * t641;
+    out0[(4, 5)] = t763;
+    out0[(4, 6)] = t767;
+    out0[(4, 7)] = t772;
+    out0[(4, 8)] = t778;
+    out0[(4, 9)] = t785;
+    out0[(5, 0)] = t813;
+    out0[(5, 1)] = t659;
+    out0[(5, 2)] = t662;
+    out0[(5, 3)] = t762;
+    out0[(5, 4)] = t763;
+    out0[(5, 5)] = t70.1 * t71.0 * t657 + t70.0 * t71.0 * t658 + t71.1 * t659
+        + t642 * t660 + t643 * t661 + t644 * t662;
+    out0[(5, 6)] = t768;
+    out0[(5, 7)] = t773;
+    out0[(5, 8)] = t779;
+    out0[(5, 9)] = t786;
+    out0[(6, 0)] = t814;
+    out0[(6, 1)] = t680;
+    out0[(6, 2)] = t683;
+    out0[(6, 3)] = t766;
+    out0[(6, 4)] = t767;
+    out0[(6, 5)] = t768;
+    out0[(6, 6)] = t81 * t678 - t83 * t679 - t71.0 * t79.0 * t680 + t663 * t681
+        + t664 * t682 - t665 * t683;
+    out0[(6, 7)] = t774;
+    out0[(6, 8)] = t780;
+    out0[(6, 9)] = t787;
+    out0[(7, 0)] = t815;
+    out0[(7, 1)] = t701;
+    out0[(7, 2)] = t704;
+    out0[(7, 3)] = t771;
+    out0[(7, 4)] = t772;
+    out0[(7, 5)] = t773;
+    out0[(7, 6)] = t774;
+    out0[(7, 7)] = t94 * t699 + t96 * t700 + t98 * t701 + t684 * t702 + t685 * t703
+        + t686 * t704;
+    out0[(7, 8)] = t781;
+    out0[(7, 9)] = t788;
+    out0[(8, 0)] = t816;
+    out0[(8, 1)] = t722;
+    out0[(8, 2)] = t725;
+    out0[(8, 3)] = t777;
+    out0[(8, 4)] = t778;
+    out0[(8, 5)] = t779;
+    out0[(8, 6)] = t780;
+    out0[(8, 7)] = t781;
+    out0[(8, 8)] = t111 * t720 - t113 * t721 - t115 * t722 + t705 * t723 + t706 * t724
+        - t707 * t725;
+    out0[(8, 9)] = t789;
+    out0[(9, 0)] = t817;
+    out0[(9, 1)] = t736;
+    out0[(9, 2)] = t739;
+    out0[(9, 3)] = t784;
+    out0[(9, 4)] = t785;
+    out0[(9, 5)] = t786;
+    out0[(9, 6)] = t787;
+    out0[(9, 7)] = t788;
+    out0[(9, 8)] = t789;
+    out0[(9, 9)] = t726 * t737 - t120 * t734 - t122 * t735 - t124 * t736 + t727 * t738
+        + t728 * t739;
+    out0[(10, 0)] = t818;
+    out0[(10, 1)] = t742;
+    out0[(10, 10)] = t58 + t442 + t447 + t450 + t451 + t741 + t353 * t743;
+    out0[(10, 11)] = t794;
+    out0[(11, 0)] = t819;
+    out0[(11, 1)] = t749;
+    out0[(11, 2)] = t752;
+    out0[(11, 10)] = t794;
+    out0[(11, 11)] = t149.1
+        * (t149.1
+            * (t149.0 * t155.1 * t620
+                + t149.1 * (t9 * t149.0 * t155.1 + t64 * t149.1 + t65 * t149.0 * t155.0)
+                + t149.0 * t155.0 * t621 + t59 * (t446 + t622)) - t149.0 * t623
+            - t443 * t149.1 * t154 * t364 - t443 * t362 * t744)
+        - t149.0
+            * (t149.1 * t623
+                - t149.0
+                    * (t149.1 * t155.1 * t615 - t149.0 * t617 + t149.1 * t155.0 * t619
+                        + t59 * (t445 + t622)) + t59 * t363 * t744
+                + t59 * t149.0 * t154 * t364) - t149.1 * t154 * t750
+        - t149.0 * t154 * t751 + t744 * t752;
     let mut out1 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out1[(0, 0)] = nu[1] * t462 * t819 - nu[1] * t463 * t818
-        - t462 * (t817 * nu[1] * t463 * t814 + t817 * nu[1] * t463 * t463 * t463)
-        + t463 * (t815 * nu[1] * t462 * t462 * t462 + t815 * nu[1] * t462 * t816);
-    out1[(0, 1)] = t462 * (t462 * t1702 - t463 * t1703)
-        + t463 * (t463 * t1702 + t462 * t1703);
-    out1[(0, 3)] = t463 * (t462 * t1705 - t463 * t1704)
-        - t462 * (t462 * t1704 + t463 * t1705);
-    out1[(0, 4)] = t462 * (t462 * t1706 - t463 * t1707)
-        + t463 * (t463 * t1706 + t462 * t1707);
-    out1[(0, 5)] = t462 * (t462 * t1708 - t463 * t1709)
-        + t463 * (t463 * t1708 + t462 * t1709);
-    out1[(0, 6)] = t462 * (t462 * t1710 - t463 * t1711)
-        + t463 * (t463 * t1710 + t462 * t1711);
-    out1[(0, 7)] = t462 * (t462 * t1712 - t463 * t1713)
-        + t463 * (t463 * t1712 + t462 * t1713);
-    out1[(0, 8)] = t462 * (t462 * t1714 - t463 * t1715)
-        + t463 * (t463 * t1714 + t462 * t1715);
-    out1[(0, 9)] = t462 * (t46 * t462 * t1497 - t436 * t463 * t1498)
-        + t463 * (t46 * t463 * t1497 + t46 * t462 * t1498);
-    out1[(0, 10)] = t463 * (t462 * t1717 - t463 * t1716)
-        - t462 * (t462 * t1716 + t463 * t1717);
-    out1[(0, 11)] = t463 * (t59 * t462 * t1666 - t59 * t463 * t1665)
-        - t462 * (t59 * t462 * t1665 + t452 * t463 * t1666);
-    out1[(1, 0)] = nu[1] * t463 * t763 + nu[1] * t462 * t764;
-    out1[(1, 1)] = t1 * (t835 - t836) + t5 * (t855 + t856) + t885 - t886
-        + t13 * (t925 + t926) - t973 + t974 + t975 + t22 * (t1036 + t1037) + t1091
-        + t1092 - t1093 + t29 * (t1177 + t1178) + t1229 + t1230 + t1231
-        + t38 * (t1326 + t1327) + t1380 + t1381 - t1382 + t46 * (t1500 + t1501) + t1556
-        - t1557 - t1558 + t55 * (t1647 - t1648) + t59 * (t1668 + t1669) - t1698 + t1699;
-    out1[(1, 3)] = t1 * (t838 - t836) + t5 * (t856 + t859) + t885 - t886
-        + t13 * (t926 + t930) - t973 + t974 + t975 + t22 * (t1037 + t1042) + t1091
-        + t1092 - t1093 + t29 * (t1178 + t1184) + t1229 + t1230 + t1231
-        + t38 * (t1327 + t1334) + t1380 + t1381 - t1382 + t46 * (t1501 + t1509) + t1556
-        - t1557 - t1558;
-    out1[(1, 4)] = t5 * (t183 * t853 - t860) - t887 - t888 + t13 * (t196 * t912 - t931)
-        - t984 + t985 + t986 + t22 * (t222 * t1019 - t1043) + t1110 + t1111 - t1112
-        + t29 * (t251 * t1151 - t1185) + t1251 + t1252 + t1253
-        + t38 * (t290 * t1303 - t1335) + t1405 + t1406 - t1407
-        + t46 * (t327 * t1471 - t1510) + t1584 - t1585 - t1586;
-    out1[(1, 5)] = t13 * (t196 * t923 - t932) + t970 - t987 + t988
-        + t22 * (t222 * t1025 - t1044) + t1120 + t1121 - t1122
-        + t29 * (t251 * t1157 - t1186) + t1265 + t1266 + t1267
-        + t38 * (t290 * t1309 - t1336) + t1420 + t1421 - t1422
-        + t46 * (t327 * t1477 - t1511) + t1598 - t1599 - t1600;
-    out1[(1, 6)] = t22 * (t222 * t1034 - t1045) - t1087 + t1123 + t1124
-        + t29 * (t251 * t1163 - t1187) - t1275 + t1276 + t1277
-        + t38 * (t290 * t1315 - t1337) + t1434 + t1435 - t1436
-        + t46 * (t327 * t1483 - t1512) + t1613 - t1614 - t1615;
-    out1[(1, 7)] = t29 * (t251 * t1175 - t1188) + t1225 + t1278 + t1279
-        + t38 * (t290 * t1321 - t1338) + t1444 + t1445 - t1446
-        + t46 * (t327 * t1489 - t1513) + t1627 - t1628 - t1629;
-    out1[(1, 8)] = t38 * (t290 * t1324 - t1339) - t1376 + t1447 + t1448
-        + t46 * (t327 * t1492 - t1514) + t1637 - t1638 - t1639;
-    out1[(1, 9)] = t46 * (t327 * t1498 - t1515) - t1552 + t1640 - t1641;
-    out1[(1, 10)] = t55 * (t1650 - t1648) + t59 * (t1669 + t1672) - t1698 + t1699;
-    out1[(1, 11)] = t59 * (t1673 + t371 * t1666) - t1700 + t1701;
-    out1[(2, 4)] = t5 * t851 + t13 * t910 + t22 * t1017 + t29 * t1149 + t38 * t1301
-        + t46 * t1469;
-    out1[(2, 5)] = t13 * t921 + t22 * t1023 + t29 * t1155 + t38 * t1307 + t46 * t1475;
-    out1[(2, 6)] = t22 * t1032 + t29 * t1161 + t38 * t1313 + t46 * t1481;
-    out1[(2, 7)] = t29 * t1173 + t38 * t1319 + t46 * t1487;
-    out1[(2, 8)] = t38 * t1322 + t46 * t1490;
-    out1[(2, 9)] = t46 * t1496;
-    out1[(2, 11)] = t59 * t1664;
-    out1[(3, 0)] = nu[1] * t463 * t765 + nu[1] * t462 * t766;
-    out1[(3, 1)] = t1 * (t835 - t837) + t5 * (t855 + t857) + t885 - t886
-        + t13 * (t925 + t927) - t973 + t974 + t975 + t22 * (t1036 + t1038) + t1091
-        + t1092 - t1093 + t29 * (t1177 + t1179) + t1229 + t1230 + t1231
-        + t38 * (t1326 + t1328) + t1380 + t1381 - t1382 + t46 * (t1500 + t1502) + t1556
-        - t1557 - t1558;
-    out1[(3, 3)] = t1 * (t838 - t837) + t5 * (t857 + t859) + t885 - t886
-        + t13 * (t927 + t930) - t973 + t974 + t975 + t22 * (t1038 + t1042) + t1091
-        + t1092 - t1093 + t29 * (t1179 + t1184) + t1229 + t1230 + t1231
-        + t38 * (t1328 + t1334) + t1380 + t1381 - t1382 + t46 * (t1502 + t1509) + t1556
-        - t1557 - t1558;
-    out1[(3, 4)] = t5 * (t177 * t853 - t860) - t887 - t888 + t13 * (t200 * t912 - t931)
-        - t984 + t985 + t986 + t22 * (t225 * t1019 - t1043) + t1110 + t1111 - t1112
-        + t29 * (t256 * t1151 - t1185) + t1251 + t1252 + t1253
-        + t38 * (t293 * t1303 - t1335) + t1405 + t1406 - t1407
-        + t46 * (t330 * t1471 - t1510) + t1584 - t1585 - t1586;
-    out1[(3, 5)] = t13 * (t200 * t923 - t932) + t970 - t987 + t988
-        + t22 * (t225 * t1025 - t1044) + t1120 + t1121 - t1122
-        + t29 * (t256 * t1157 - t1186) + t1265 + t1266 + t1267
-        + t38 * (t293 * t1309 - t1336) + t1420 + t1421 - t1422
-        + t46 * (t330 * t1477 - t1511) + t1598 - t1599 - t1600;
-    out1[(3, 6)] = t22 * (t225 * t1034 - t1045) - t1087 + t1123 + t1124
-        + t29 * (t256 * t1163 - t1187) - t1275 + t1276 + t1277
-        + t38 * (t293 * t1315 - t1337) + t1434 + t1435 - t1436
-        + t46 * (t330 * t1483 - t1512) + t1613 - t1614 - t1615;
-    out1[(3, 7)] = t29 * (t256 * t1175 - t1188) + t1225 + t1278 + t1279
-        + t38 * (t293 * t1321 - t1338) + t1444 + t1445 - t1446
-        + t46 * (t330 * t1489 - t1513) + t1627 - t1628 - t1629;
-    out1[(3, 8)] = t38 * (t293 * t1324 - t1339) - t1376 + t1447 + t1448
-        + t46 * (t330 * t1492 - t1514) + t1637 - t1638 - t1639;
-    out1[(3, 9)] = t46 * (t330 * t1498 - t1515) - t1552 + t1640 - t1641;
-    out1[(4, 0)] = nu[1] * t462 * t768 - nu[1] * t463 * t767;
-    out1[(4, 1)] = t5 * (t858 - t70 * t185 * t846) - t881 + t882 - t883 - t884
-        + t13 * (t928 - t70 * t201 * t901) + t976 + t977
-        + t22 * (t1039 - t70 * t226 * t1005) + t1094 - t1095 - t1096
-        + t29 * (t1180 - t70 * t257 * t1139) + t1232 + t1233 - t1234
-        + t38 * (t1329 - t70 * t294 * t1292) + t1383 - t1384 - t1385
-        + t46 * (t1503 - t70 * t331 * t1459) + t1559 - t1560 + t1561;
-    out1[(4, 3)] = t5 * (t858 - t70 * t185 * t848) - t881 + t882 - t883 - t884
-        + t13 * (t928 - t70 * t201 * t903) + t976 + t977
-        + t22 * (t1039 - t70 * t226 * t1007) + t1094 - t1095 - t1096
-        + t29 * (t1180 - t70 * t257 * t1141) + t1232 + t1233 - t1234
-        + t38 * (t1329 - t70 * t294 * t1294) + t1383 - t1384 - t1385
-        + t46 * (t1503 - t70 * t331 * t1461) + t1559 - t1560 + t1561;
-    out1[(4, 4)] = t5 * (t70 * t185 * t852 + t71 * t185 * t853 - t186 * t851) - t867
-        + t869 + t806 * (t870 - t871 - ((t869 - t867)))
-        + t13 * (t70 * t201 * t911 + t71 * t201 * t912 - t202 * t910) + t82 * t982
-        + t81 * t983 + t22 * (t70 * t226 * t1018 + t71 * t226 * t1019 - t227 * t1017)
-        + t82 * t95 * t1107 - t82 * t96 * t1108 - t81 * t1109
-        + t29 * (t70 * t257 * t1150 + t71 * t257 * t1151 - t258 * t1149) + t121 * t1248
-        + t122 * t1249 - t82 * t96 * t1250
-        + t38 * (t70 * t294 * t1302 + t71 * t294 * t1303 - t295 * t1301) + t131 * t1402
-        - t132 * t1403 - t122 * t1404
-        + t46 * (t70 * t331 * t1470 + t71 * t331 * t1471 - t332 * t1469) + t149 * t1581
-        - t150 * t1582 + t132 * t1583;
-    out1[(4, 5)] = t13 * (t70 * t201 * t922 + t71 * t201 * t923 - t202 * t921)
-        + t82 * t956 + t81 * t959
-        + t22 * (t70 * t226 * t1024 + t71 * t226 * t1025 - t227 * t1023)
-        + t82 * t95 * t1117 - t82 * t96 * t1118 - t81 * t1119
-        + t29 * (t70 * t257 * t1156 + t71 * t257 * t1157 - t258 * t1155) + t121 * t1262
-        + t122 * t1263 - t82 * t96 * t1264
-        + t38 * (t70 * t294 * t1308 + t71 * t294 * t1309 - t295 * t1307) + t131 * t1417
-        - t132 * t1418 - t122 * t1419
-        + t46 * (t70 * t331 * t1476 + t71 * t331 * t1477 - t332 * t1475) + t149 * t1595
-        - t150 * t1596 + t132 * t1597;
-    out1[(4, 6)] = t22 * (t70 * t226 * t1033 + t71 * t226 * t1034 - t227 * t1032) - t1106
-        + t82 * t95 * t1073 - t82 * t96 * t1076
-        + t29 * (t70 * t257 * t1162 + t71 * t257 * t1163 - t258 * t1161) - t121 * t1272
-        + t122 * t1273 - t82 * t96 * t1274
-        + t38 * (t70 * t294 * t1314 + t71 * t294 * t1315 - t295 * t1313) + t131 * t1431
-        - t132 * t1432 - t122 * t1433
-        + t46 * (t70 * t331 * t1482 + t71 * t331 * t1483 - t332 * t1481) + t149 * t1610
-        - t150 * t1611 + t132 * t1612;
-    out1[(4, 7)] = t29 * (t70 * t257 * t1174 + t71 * t257 * t1175 - t258 * t1173) - t1247
-        + t121 * t1212 + t122 * t1215
-        + t38 * (t70 * t294 * t1320 + t71 * t294 * t1321 - t295 * t1319) + t131 * t1441
-        - t132 * t1442 - t122 * t1443
-        + t46 * (t70 * t331 * t1488 + t71 * t331 * t1489 - t332 * t1487) + t149 * t1624
-        - t150 * t1625 + t132 * t1626;
-    out1[(4, 8)] = t38 * (t70 * t294 * t1323 + t71 * t294 * t1324 - t295 * t1322) - t1401
-        + t131 * t1363 - t132 * t1366
-        + t46 * (t70 * t331 * t1491 + t71 * t331 * t1492 - t332 * t1490) + t149 * t1634
-        - t150 * t1635 + t132 * t1636;
-    out1[(4, 9)] = t46 * (t70 * t331 * t1497 + t71 * t331 * t1498 - t332 * t1496) + t1580
-        + t149 * t1539 - t150 * t1542;
-    out1[(5, 0)] = nu[1] * t462 * t771 - nu[1] * t463 * t770;
-    out1[(5, 1)] = t13 * (t929 - t209 * t901) - t965 - t966 - t967 - t968 + t969 + t970
-        + t22 * (t1040 - t231 * t1005) + t1097 + t1098 + t29 * (t1181 - t262 * t1139)
-        + t1235 - t1236 + t1237 + t38 * (t1330 - t299 * t1292) + t1386 + t1387 + t1388
-        + t46 * (t1504 - t336 * t1459) + t1562 + t1563 - t1564;
-    out1[(5, 3)] = t13 * (t929 - t209 * t903) - t965 - t966 - t967 - t968 + t969 + t970
-        + t22 * (t1040 - t231 * t1007) + t1097 + t1098 + t29 * (t1181 - t262 * t1141)
-        + t1235 - t1236 + t1237 + t38 * (t1330 - t299 * t1294) + t1386 + t1387 + t1388
-        + t46 * (t1504 - t336 * t1461) + t1562 + t1563 - t1564;
-    out1[(5, 4)] = t13 * (t209 * t911 + t210 * t912 + t211 * t910) - t978 + t979 + t980
-        + t981 + t22 * (t231 * t1018 + t232 * t1019 + t233 * t1017) + t96 * t1107
-        + t95 * t1108 + t29 * (t262 * t1150 + t263 * t1151 + t264 * t1149)
-        + t96 * t113 * t1248 - t96 * t114 * t1249 + t95 * t1250
-        + t38 * (t299 * t1302 + t300 * t1303 + t301 * t1301) + t133 * t1402
-        + t134 * t1403 + t96 * t114 * t1404
-        + t46 * (t336 * t1470 + t337 * t1471 + t338 * t1469) + t151 * t1581
-        + t152 * t1582 - t134 * t1583;
-    out1[(5, 5)] = t13 * (t209 * t922 + t210 * t923 + t211 * t921) - t940 + t942 + t962
-        + t22 * (t231 * t1024 + t232 * t1025 + t233 * t1023) + t96 * t1117 + t95 * t1118
-        + t29 * (t262 * t1156 + t263 * t1157 + t264 * t1155) + t96 * t113 * t1262
-        - t96 * t114 * t1263 + t95 * t1264
-        + t38 * (t299 * t1308 + t300 * t1309 + t301 * t1307) + t133 * t1417
-        + t134 * t1418 + t96 * t114 * t1419
-        + t46 * (t336 * t1476 + t337 * t1477 + t338 * t1475) + t151 * t1595
-        + t152 * t1596 - t134 * t1597;
-    out1[(5, 6)] = t22 * (t231 * t1033 + t232 * t1034 + t233 * t1032) + t96 * t1073
-        + t95 * t1076 + t29 * (t262 * t1162 + t263 * t1163 + t264 * t1161)
-        - t96 * t113 * t1272 - t96 * t114 * t1273 + t95 * t1274
-        + t38 * (t299 * t1314 + t300 * t1315 + t301 * t1313) + t133 * t1431
-        + t134 * t1432 + t96 * t114 * t1433
-        + t46 * (t336 * t1482 + t337 * t1483 + t338 * t1481) + t151 * t1610
-        + t152 * t1611 - t134 * t1612;
-    out1[(5, 7)] = t29 * (t262 * t1174 + t263 * t1175 + t264 * t1173) + t1261
-        + t96 * t113 * t1212 - t96 * t114 * t1215
-        + t38 * (t299 * t1320 + t300 * t1321 + t301 * t1319) + t133 * t1441
-        + t134 * t1442 + t96 * t114 * t1443
-        + t46 * (t336 * t1488 + t337 * t1489 + t338 * t1487) + t151 * t1624
-        + t152 * t1625 - t134 * t1626;
-    out1[(5, 8)] = t38 * (t299 * t1323 + t300 * t1324 + t301 * t1322) + t1416
-        + t133 * t1363 + t134 * t1366
-        + t46 * (t336 * t1491 + t337 * t1492 + t338 * t1490) + t151 * t1634
-        + t152 * t1635 - t134 * t1636;
-    out1[(5, 9)] = t46 * (t336 * t1497 + t337 * t1498 + t338 * t1496) - t1594
-        + t151 * t1539 + t152 * t1542;
-    out1[(6, 0)] = nu[1] * t462 * t775 - nu[1] * t463 * t774;
-    out1[(6, 1)] = t1083 - t22 * (t240 * t1005 + t1041) - t1082 - t1084 + t1085 + t1086
-        - t1087 - t29 * (t268 * t1139 + t1182) - t1238 - t1239
-        - t38 * (t305 * t1292 + t1331) - t1389 + t1390 + t1391
-        - t46 * (t342 * t1459 + t1505) + t1565 + t1566 - t1567;
-    out1[(6, 3)] = t1083 - t22 * (t1041 + t240 * t1007) - t1082 - t1084 + t1085 + t1086
-        - t1087 - t29 * (t1182 + t268 * t1141) - t1238 - t1239
-        - t38 * (t1331 + t305 * t1294) - t1389 + t1390 + t1391
-        - t46 * (t1505 + t342 * t1461) + t1565 + t1566 - t1567;
-    out1[(6, 4)] = t22 * (t240 * t1018 - t241 * t1019 + t242 * t1017) - t1101 - t1102
-        + t1103 + t1104 - t1105 - t1106
-        + t29 * (t268 * t1150 - t269 * t1151 + t270 * t1149) - t114 * t1248
-        - t113 * t1249 + t38 * (t305 * t1302 - t306 * t1303 + t307 * t1301)
-        - t114 * t123 * t1402 + t114 * t124 * t1403 + t113 * t1404
-        + t46 * (t342 * t1470 - t343 * t1471 + t344 * t1469) + t153 * t1581
-        + t154 * t1582 - t114 * t124 * t1583;
-    out1[(6, 5)] = t22 * (t240 * t1024 - t241 * t1025 + t242 * t1023) - t1113 - t1114
-        + t1115 + t1116 + t29 * (t268 * t1156 - t269 * t1157 + t270 * t1155)
-        - t114 * t1262 - t113 * t1263
-        + t38 * (t305 * t1308 - t306 * t1309 + t307 * t1307) - t114 * t123 * t1417
-        + t114 * t124 * t1418 + t113 * t1419
-        + t46 * (t342 * t1476 - t343 * t1477 + t344 * t1475) + t153 * t1595
-        + t154 * t1596 - t114 * t124 * t1597;
-    out1[(6, 6)] = t22 * (t240 * t1033 - t241 * t1034 + t242 * t1032) - t1057 - t1059
-        + t1079 + t29 * (t268 * t1162 - t269 * t1163 + t270 * t1161) + t114 * t1272
-        - t113 * t1273 + t38 * (t305 * t1314 - t306 * t1315 + t307 * t1313)
-        - t114 * t123 * t1431 + t114 * t124 * t1432 + t113 * t1433
-        + t46 * (t342 * t1482 - t343 * t1483 + t344 * t1481) + t153 * t1610
-        + t154 * t1611 - t114 * t124 * t1612;
-    out1[(6, 7)] = t29 * (t268 * t1174 - t269 * t1175 + t270 * t1173) - t114 * t1212
-        - t113 * t1215 + t38 * (t305 * t1320 - t306 * t1321 + t307 * t1319)
-        - t114 * t123 * t1441 + t114 * t124 * t1442 + t113 * t1443
-        + t46 * (t342 * t1488 - t343 * t1489 + t344 * t1487) + t153 * t1624
-        + t154 * t1625 - t114 * t124 * t1626;
-    out1[(6, 8)] = t38 * (t305 * t1323 - t306 * t1324 + t307 * t1322) + t1430
-        - t114 * t123 * t1363 + t114 * t124 * t1366
-        + t46 * (t342 * t1491 - t343 * t1492 + t344 * t1490) + t153 * t1634
-        + t154 * t1635 - t114 * t124 * t1636;
-    out1[(6, 9)] = t46 * (t342 * t1497 - t343 * t1498 + t344 * t1496) - t1609
-        + t153 * t1539 + t154 * t1542;
-    out1[(7, 0)] = nu[1] * t462 * t780 - nu[1] * t463 * t779;
-    out1[(7, 1)] = t29 * (t1183 - t277 * t1139) - t1220 + t1221 + t1222 + t1223 + t1224
-        + t1225 + t38 * (t1332 - t311 * t1292) + t1392 + t1393
-        + t46 * (t1506 - t348 * t1459) + t1568 - t1569 - t1570;
-    out1[(7, 3)] = t29 * (t1183 - t277 * t1141) - t1220 + t1221 + t1222 + t1223 + t1224
-        + t1225 + t38 * (t1332 - t311 * t1294) + t1392 + t1393
-        + t46 * (t1506 - t348 * t1461) + t1568 - t1569 - t1570;
-    out1[(7, 4)] = t29 * (t277 * t1150 + t278 * t1151 + t279 * t1149) - t1242 + t1243
-        - t1244 + t1245 + t1246 - t1247
-        + t38 * (t311 * t1302 + t312 * t1303 + t313 * t1301) + t124 * t1402
-        + t123 * t1403 + t46 * (t348 * t1470 + t349 * t1471 + t350 * t1469)
-        + t124 * t141 * t1581 - t124 * t142 * t1582 - t123 * t1583;
-    out1[(7, 5)] = t29 * (t277 * t1156 + t278 * t1157 + t279 * t1155) - t1256 - t1257
-        - t1258 + t1259 - t1260 + t1261
-        + t38 * (t311 * t1308 + t312 * t1309 + t313 * t1307) + t124 * t1417
-        + t123 * t1418 + t46 * (t348 * t1476 + t349 * t1477 + t350 * t1475)
-        + t124 * t141 * t1595 - t124 * t142 * t1596 - t123 * t1597;
-    out1[(7, 6)] = t29 * (t277 * t1162 + t278 * t1163 + t279 * t1161) + t1268 + t1269
-        - t1270 - t1271 + t38 * (t311 * t1314 + t312 * t1315 + t313 * t1313)
-        + t124 * t1431 + t123 * t1432
-        + t46 * (t348 * t1482 + t349 * t1483 + t350 * t1481) + t124 * t141 * t1610
-        - t124 * t142 * t1611 - t123 * t1612;
-    out1[(7, 7)] = t29 * (t277 * t1174 + t278 * t1175 + t279 * t1173) - t1196 - t1198
-        + t1218 + t38 * (t311 * t1320 + t312 * t1321 + t313 * t1319) + t124 * t1441
-        + t123 * t1442 + t46 * (t348 * t1488 + t349 * t1489 + t350 * t1487)
-        + t124 * t141 * t1624 - t124 * t142 * t1625 - t123 * t1626;
-    out1[(7, 8)] = t38 * (t311 * t1323 + t312 * t1324 + t313 * t1322) + t124 * t1363
-        + t123 * t1366 + t46 * (t348 * t1491 + t349 * t1492 + t350 * t1490)
-        + t124 * t141 * t1634 - t124 * t142 * t1635 - t123 * t1636;
-    out1[(7, 9)] = t46 * (t348 * t1497 + t349 * t1498 + t350 * t1496) - t1623
-        + t124 * t141 * t1539 - t124 * t142 * t1542;
-    out1[(8, 0)] = nu[1] * t462 * t786 - nu[1] * t463 * t785;
-    out1[(8, 1)] = t1374 - t38 * (t314 * t1292 + t1333) - t1371 - t1372 - t1373 + t1375
-        - t1376 - t46 * (t351 * t1459 + t1507) + t1571 + t1572;
-    out1[(8, 3)] = t1374 - t38 * (t1333 + t314 * t1294) - t1371 - t1372 - t1373 + t1375
-        - t1376 - t46 * (t1507 + t351 * t1461) + t1571 + t1572;
-    out1[(8, 4)] = t38 * (t314 * t1302 - t315 * t1303 + t316 * t1301) - t1396 - t1397
-        - t1398 + t1399 - t1400 - t1401
-        + t46 * (t351 * t1470 - t352 * t1471 + t353 * t1469) + t142 * t1581
-        + t141 * t1582;
-    out1[(8, 5)] = t38 * (t314 * t1308 - t315 * t1309 + t316 * t1307) - t1411 - t1412
-        + t1413 + t1414 + t1415 + t1416
-        + t46 * (t351 * t1476 - t352 * t1477 + t353 * t1475) + t142 * t1595
-        + t141 * t1596;
-    out1[(8, 6)] = t38 * (t314 * t1314 - t315 * t1315 + t316 * t1313) - t1425 - t1426
-        - t1427 - t1428 + t1429 + t1430
-        + t46 * (t351 * t1482 - t352 * t1483 + t353 * t1481) + t142 * t1610
-        + t141 * t1611;
-    out1[(8, 7)] = t38 * (t314 * t1320 - t315 * t1321 + t316 * t1319) - t1437 + t1438
-        + t1439 + t1440 + t46 * (t351 * t1488 - t352 * t1489 + t353 * t1487)
-        + t142 * t1624 + t141 * t1625;
-    out1[(8, 8)] = t38 * (t314 * t1323 - t315 * t1324 + t316 * t1322) - t1347 + t1349
-        + t1369 + t46 * (t351 * t1491 - t352 * t1492 + t353 * t1490) + t142 * t1634
-        + t141 * t1635;
-    out1[(8, 9)] = t46 * (t351 * t1497 - t352 * t1498 + t353 * t1496) + t142 * t1539
-        + t141 * t1542;
-    out1[(9, 0)] = nu[1] * t462 * t793 - nu[1] * t463 * t792;
-    out1[(9, 1)] = t46 * (t1508 - t357 * t1459) - t1547 - t1548 - t1549 + t1550 - t1551
-        - t1552;
-    out1[(9, 3)] = t46 * (t1508 - t357 * t1461) - t1547 - t1548 - t1549 + t1550 - t1551
-        - t1552;
-    out1[(9, 4)] = t46 * (t357 * t1470 + t358 * t1471 + t359 * t1469) - t1575 - t1576
-        - t1577 + t1578 - t1579 + t1580;
-    out1[(9, 5)] = t46 * (t357 * t1476 + t358 * t1477 + t359 * t1475) - t1589 - t1590
-        - t1591 + t1592 + t1593 - t1594;
-    out1[(9, 6)] = t46 * (t357 * t1482 + t358 * t1483 + t359 * t1481) - t1604 - t1605
-        - t1606 + t1607 + t1608 - t1609;
-    out1[(9, 7)] = t46 * (t357 * t1488 + t358 * t1489 + t359 * t1487) - t1618 + t1619
-        + t1620 + t1621 - t1622 - t1623;
-    out1[(9, 8)] = t46 * (t357 * t1491 + t358 * t1492 + t359 * t1490) - t1630 + t1631
-        + t1632 + t1633;
-    out1[(9, 9)] = t46 * (t357 * t1497 + t358 * t1498 + t359 * t1496) - t1523 + t1525
-        + t1545;
-    out1[(10, 0)] = nu[1] * t463 * t800 + nu[1] * t462 * t801;
-    out1[(10, 1)] = t55 * (t1647 - t1649) + t59 * (t1668 + t1670) - t1698 + t1699;
-    out1[(10, 10)] = t55 * (t1650 - t1649) + t59 * (t1670 + t1672) - t1698 + t1699;
-    out1[(10, 11)] = t59 * (t1673 + t374 * t1666) - t1700 + t1701;
-    out1[(11, 0)] = nu[1] * t462 * t803 - nu[1] * t463 * t802;
-    out1[(11, 1)] = t59 * (t1671 - t156 * t376 * t1660) - t1694 - t1695 - t1696 + t1697;
-    out1[(11, 10)] = t59 * (t1671 - t156 * t376 * t1662) - t1694 - t1695 - t1696 + t1697;
-    out1[(11, 11)] = t59 * (t157 * t376 * t1666 - t156 * t376 * t1665 - t377 * t1664)
-        - t1679 - t1684 + t806 * (t1681 + t1682 + (t1679 + t1684));
+    out1[(0, 0)] = nu[1] * t453.1 * t809 - nu[1] * t453.0 * t808
+        - t453.1
+            * (t807 * nu[1] * t453.0 * t804 + t807 * nu[1] * t453.0 * t453.0 * t453.0)
+        + t453.0
+            * (t805 * nu[1] * t453.1 * t453.1 * t453.1 + t805 * nu[1] * t453.1 * t806);
+    out1[(0, 1)] = t453.1 * (t453.1 * t1692 - t453.0 * t1693)
+        + t453.0 * (t453.0 * t1692 + t453.1 * t1693);
+    out1[(0, 3)] = t453.0 * (t453.1 * t1695 - t453.0 * t1694)
+        - t453.1 * (t453.1 * t1694 + t453.0 * t1695);
+    out1[(0, 4)] = t453.1 * (t453.1 * t1696 - t453.0 * t1697)
+        + t453.0 * (t453.0 * t1696 + t453.1 * t1697);
+    out1[(0, 5)] = t453.1 * (t453.1 * t1698 - t453.0 * t1699)
+        + t453.0 * (t453.0 * t1698 + t453.1 * t1699);
+    out1[(0, 6)] = t453.1 * (t453.1 * t1700 - t453.0 * t1701)
+        + t453.0 * (t453.0 * t1700 + t453.1 * t1701);
+    out1[(0, 7)] = t453.1 * (t453.1 * t1702 - t453.0 * t1703)
+        + t453.0 * (t453.0 * t1702 + t453.1 * t1703);
+    out1[(0, 8)] = t453.1 * (t453.1 * t1704 - t453.0 * t1705)
+        + t453.0 * (t453.0 * t1704 + t453.1 * t1705);
+    out1[(0, 9)] = t453.1 * (t46 * t453.1 * t1487 - t427 * t453.0 * t1488)
+        + t453.0 * (t46 * t453.0 * t1487 + t46 * t453.1 * t1488);
+    out1[(0, 10)] = t453.0 * (t453.1 * t1707 - t453.0 * t1706)
+        - t453.1 * (t453.1 * t1706 + t453.0 * t1707);
+    out1[(0, 11)] = t453.0 * (t59 * t453.1 * t1656 - t59 * t453.0 * t1655)
+        - t453.1 * (t59 * t453.1 * t1655 + t443 * t453.0 * t1656);
+    out1[(1, 0)] = nu[1] * t453.0 * t753 + nu[1] * t453.1 * t754;
+    out1[(1, 1)] = t1 * (t825 - t826) + t5 * (t845 + t846) + t875 - t876
+        + t13 * (t915 + t916) - t963 + t964 + t965 + t22 * (t1026 + t1027) + t1081
+        + t1082 - t1083 + t29 * (t1167 + t1168) + t1219 + t1220 + t1221
+        + t38 * (t1316 + t1317) + t1370 + t1371 - t1372 + t46 * (t1490 + t1491) + t1546
+        - t1547 - t1548 + t55 * (t1637 - t1638) + t59 * (t1658 + t1659) - t1688 + t1689;
+    out1[(1, 3)] = t1 * (t828 - t826) + t5 * (t846 + t849) + t875 - t876
+        + t13 * (t916 + t920) - t963 + t964 + t965 + t22 * (t1027 + t1032) + t1081
+        + t1082 - t1083 + t29 * (t1168 + t1174) + t1219 + t1220 + t1221
+        + t38 * (t1317 + t1324) + t1370 + t1371 - t1372 + t46 * (t1491 + t1499) + t1546
+        - t1547 - t1548;
+    out1[(1, 4)] = t5 * (t174 * t843 - t850) - t877 - t878 + t13 * (t187 * t902 - t921)
+        - t974 + t975 + t976 + t22 * (t213 * t1009 - t1033) + t1100 + t1101 - t1102
+        + t29 * (t242 * t1141 - t1175) + t1241 + t1242 + t1243
+        + t38 * (t281 * t1293 - t1325) + t1395 + t1396 - t1397
+        + t46 * (t318 * t1461 - t1500) + t1574 - t1575 - t1576;
+    out1[(1, 5)] = t13 * (t187 * t913 - t922) + t960 - t977 + t978
+        + t22 * (t213 * t1015 - t1034) + t1110 + t1111 - t1112
+        + t29 * (t242 * t1147 - t1176) + t1255 + t1256 + t1257
+        + t38 * (t281 * t1299 - t1326) + t1410 + t1411 - t1412
+        + t46 * (t318 * t1467 - t1501) + t1588 - t1589 - t1590;
+    out1[(1, 6)] = t22 * (t213 * t1024 - t1035) - t1077 + t1113 + t1114
+        + t29 * (t242 * t1153 - t1177) - t1265 + t1266 + t1267
+        + t38 * (t281 * t1305 - t1327) + t1424 + t1425 - t1426
+        + t46 * (t318 * t1473 - t1502) + t1603 - t1604 - t1605;
+    out1[(1, 7)] = t29 * (t242 * t1165 - t1178) + t1215 + t1268 + t1269
+        + t38 * (t281 * t1311 - t1328) + t1434 + t1435 - t1436
+        + t46 * (t318 * t1479 - t1503) + t1617 - t1618 - t1619;
+    out1[(1, 8)] = t38 * (t281 * t1314 - t1329) - t1366 + t1437 + t1438
+        + t46 * (t318 * t1482 - t1504) + t1627 - t1628 - t1629;
+    out1[(1, 9)] = t46 * (t318 * t1488 - t1505) - t1542 + t1630 - t1631;
+    out1[(1, 10)] = t55 * (t1640 - t1638) + t59 * (t1659 + t1662) - t1688 + t1689;
+    out1[(1, 11)] = t59 * (t1663 + t362 * t1656) - t1690 + t1691;
+    out1[(2, 4)] = t5 * t841 + t13 * t900 + t22 * t1007 + t29 * t1139 + t38 * t1291
+        + t46 * t1459;
+    out1[(2, 5)] = t13 * t911 + t22 * t1013 + t29 * t1145 + t38 * t1297 + t46 * t1465;
+    out1[(2, 6)] = t22 * t1022 + t29 * t1151 + t38 * t1303 + t46 * t1471;
+    out1[(2, 7)] = t29 * t1163 + t38 * t1309 + t46 * t1477;
+    out1[(2, 8)] = t38 * t1312 + t46 * t1480;
+    out1[(2, 9)] = t46 * t1486;
+    out1[(2, 11)] = t59 * t1654;
+    out1[(3, 0)] = nu[1] * t453.0 * t755 + nu[1] * t453.1 * t756;
+    out1[(3, 1)] = t1 * (t825 - t827) + t5 * (t845 + t847) + t875 - t876
+        + t13 * (t915 + t917) - t963 + t964 + t965 + t22 * (t1026 + t1028) + t1081
+        + t1082 - t1083 + t29 * (t1167 + t1169) + t1219 + t1220 + t1221
+        + t38 * (t1316 + t1318) + t1370 + t1371 - t1372 + t46 * (t1490 + t1492) + t1546
+        - t1547 - t1548;
+    out1[(3, 3)] = t1 * (t828 - t827) + t5 * (t847 + t849) + t875 - t876
+        + t13 * (t917 + t920) - t963 + t964 + t965 + t22 * (t1028 + t1032) + t1081
+        + t1082 - t1083 + t29 * (t1169 + t1174) + t1219 + t1220 + t1221
+        + t38 * (t1318 + t1324) + t1370 + t1371 - t1372 + t46 * (t1492 + t1499) + t1546
+        - t1547 - t1548;
+    out1[(3, 4)] = t5 * (t168 * t843 - t850) - t877 - t878 + t13 * (t191 * t902 - t921)
+        - t974 + t975 + t976 + t22 * (t216 * t1009 - t1033) + t1100 + t1101 - t1102
+        + t29 * (t247 * t1141 - t1175) + t1241 + t1242 + t1243
+        + t38 * (t284 * t1293 - t1325) + t1395 + t1396 - t1397
+        + t46 * (t321 * t1461 - t1500) + t1574 - t1575 - t1576;
+    out1[(3, 5)] = t13 * (t191 * t913 - t922) + t960 - t977 + t978
+        + t22 * (t216 * t1015 - t1034) + t1110 + t1111 - t1112
+        + t29 * (t247 * t1147 - t1176) + t1255 + t1256 + t1257
+        + t38 * (t284 * t1299 - t1326) + t1410 + t1411 - t1412
+        + t46 * (t321 * t1467 - t1501) + t1588 - t1589 - t1590;
+    out1[(3, 6)] = t22 * (t216 * t1024 - t1035) - t1077 + t1113 + t1114
+        + t29 * (t247 * t1153 - t1177) - t1265 + t1266 + t1267
+        + t38 * (t284 * t1305 - t1327) + t1424 + t1425 - t1426
+        + t46 * (t321 * t1473 - t1502) + t1603 - t1604 - t1605;
+    out1[(3, 7)] = t29 * (t247 * t1165 - t1178) + t1215 + t1268 + t1269
+        + t38 * (t284 * t1311 - t1328) + t1434 + t1435 - t1436
+        + t46 * (t321 * t1479 - t1503) + t1617 - t1618 - t1619;
+    out1[(3, 8)] = t38 * (t284 * t1314 - t1329) - t1366 + t1437 + t1438
+        + t46 * (t321 * t1482 - t1504) + t1627 - t1628 - t1629;
+    out1[(3, 9)] = t46 * (t321 * t1488 - t1505) - t1542 + t1630 - t1631;
+    out1[(4, 0)] = nu[1] * t453.1 * t758 - nu[1] * t453.0 * t757;
+    out1[(4, 1)] = t5 * (t848 - t70.1 * t176 * t836) - t871 + t872 - t873 - t874
+        + t13 * (t918 - t70.1 * t192 * t891) + t966 + t967
+        + t22 * (t1029 - t70.1 * t217 * t995) + t1084 - t1085 - t1086
+        + t29 * (t1170 - t70.1 * t248 * t1129) + t1222 + t1223 - t1224
+        + t38 * (t1319 - t70.1 * t285 * t1282) + t1373 - t1374 - t1375
+        + t46 * (t1493 - t70.1 * t322 * t1449) + t1549 - t1550 + t1551;
+    out1[(4, 3)] = t5 * (t848 - t70.1 * t176 * t838) - t871 + t872 - t873 - t874
+        + t13 * (t918 - t70.1 * t192 * t893) + t966 + t967
+        + t22 * (t1029 - t70.1 * t217 * t997) + t1084 - t1085 - t1086
+        + t29 * (t1170 - t70.1 * t248 * t1131) + t1222 + t1223 - t1224
+        + t38 * (t1319 - t70.1 * t285 * t1284) + t1373 - t1374 - t1375
+        + t46 * (t1493 - t70.1 * t322 * t1451) + t1549 - t1550 + t1551;
+    out1[(4, 4)] = t5 * (t70.1 * t176 * t842 + t70.0 * t176 * t843 - t177 * t841) - t857
+        + t859 + t796 * (t860 - t861 - ((t859 - t857)))
+        + t13 * (t70.1 * t192 * t901 + t70.0 * t192 * t902 - t193 * t900) + t79.0 * t972
+        + t79.1 * t973
+        + t22 * (t70.1 * t217 * t1008 + t70.0 * t217 * t1009 - t218 * t1007)
+        + t79.0 * t92.1 * t1097 - t79.0 * t92.0 * t1098 - t79.1 * t1099
+        + t29 * (t70.1 * t248 * t1140 + t70.0 * t248 * t1141 - t249 * t1139)
+        + t116 * t1238 + t117 * t1239 - t79.0 * t92.0 * t1240
+        + t38 * (t70.1 * t285 * t1292 + t70.0 * t285 * t1293 - t286 * t1291)
+        + t125 * t1392 - t126 * t1393 - t117 * t1394
+        + t46 * (t70.1 * t322 * t1460 + t70.0 * t322 * t1461 - t323 * t1459)
+        + t142 * t1571 - t143 * t1572 + t126 * t1573;
+    out1[(4, 5)] = t13 * (t70.1 * t192 * t912 + t70.0 * t192 * t913 - t193 * t911)
+        + t79.0 * t946 + t79.1 * t949
+        + t22 * (t70.1 * t217 * t1014 + t70.0 * t217 * t1015 - t218 * t1013)
+        + t79.0 * t92.1 * t1107 - t79.0 * t92.0 * t1108 - t79.1 * t1109
+        + t29 * (t70.1 * t248 * t1146 + t70.0 * t248 * t1147 - t249 * t1145)
+        + t116 * t1252 + t117 * t1253 - t79.0 * t92.0 * t1254
+        + t38 * (t70.1 * t285 * t1298 + t70.0 * t285 * t1299 - t286 * t1297)
+        + t125 * t1407 - t126 * t1408 - t117 * t1409
+        + t46 * (t70.1 * t322 * t1466 + t70.0 * t322 * t1467 - t323 * t1465)
+        + t142 * t1585 - t143 * t1586 + t126 * t1587;
+    out1[(4, 6)] = t22 * (t70.1 * t217 * t1023 + t70.0 * t217 * t1024 - t218 * t1022)
+        - t1096 + t79.0 * t92.1 * t1063 - t79.0 * t92.0 * t1066
+        + t29 * (t70.1 * t248 * t1152 + t70.0 * t248 * t1153 - t249 * t1151)
+        - t116 * t1262 + t117 * t1263 - t79.0 * t92.0 * t1264
+        + t38 * (t70.1 * t285 * t1304 + t70.0 * t285 * t1305 - t286 * t1303)
+        + t125 * t1421 - t126 * t1422 - t117 * t1423
+        + t46 * (t70.1 * t322 * t1472 + t70.0 * t322 * t1473 - t323 * t1471)
+        + t142 * t1600 - t143 * t1601 + t126 * t1602;
+    out1[(4, 7)] = t29 * (t70.1 * t248 * t1164 + t70.0 * t248 * t1165 - t249 * t1163)
+        - t1237 + t116 * t1202 + t117 * t1205
+        + t38 * (t70.1 * t285 * t1310 + t70.0 * t285 * t1311 - t286 * t1309)
+        + t125 * t1431 - t126 * t1432 - t117 * t1433
+        + t46 * (t70.1 * t322 * t1478 + t70.0 * t322 * t1479 - t323 * t1477)
+        + t142 * t1614 - t143 * t1615 + t126 * t1616;
+    out1[(4, 8)] = t38 * (t70.1 * t285 * t1313 + t70.0 * t285 * t1314 - t286 * t1312)
+        - t1391 + t125 * t1353 - t126 * t1356
+        + t46 * (t70.1 * t322 * t1481 + t70.0 * t322 * t1482 - t323 * t1480)
+        + t142 * t1624 - t143 * t1625 + t126 * t1626;
+    out1[(4, 9)] = t46 * (t70.1 * t322 * t1487 + t70.0 * t322 * t1488 - t323 * t1486)
+        + t1570 + t142 * t1529 - t143 * t1532;
+    out1[(5, 0)] = nu[1] * t453.1 * t761 - nu[1] * t453.0 * t760;
+    out1[(5, 1)] = t13 * (t919 - t200 * t891) - t955 - t956 - t957 - t958 + t959 + t960
+        + t22 * (t1030 - t222 * t995) + t1087 + t1088 + t29 * (t1171 - t253 * t1129)
+        + t1225 - t1226 + t1227 + t38 * (t1320 - t290 * t1282) + t1376 + t1377 + t1378
+        + t46 * (t1494 - t327 * t1449) + t1552 + t1553 - t1554;
+    out1[(5, 3)] = t13 * (t919 - t200 * t893) - t955 - t956 - t957 - t958 + t959 + t960
+        + t22 * (t1030 - t222 * t997) + t1087 + t1088 + t29 * (t1171 - t253 * t1131)
+        + t1225 - t1226 + t1227 + t38 * (t1320 - t290 * t1284) + t1376 + t1377 + t1378
+        + t46 * (t1494 - t327 * t1451) + t1552 + t1553 - t1554;
+    out1[(5, 4)] = t13 * (t200 * t901 + t201 * t902 + t202 * t900) - t968 + t969 + t970
+        + t971 + t22 * (t222 * t1008 + t223 * t1009 + t224 * t1007) + t92.0 * t1097
+        + t92.1 * t1098 + t29 * (t253 * t1140 + t254 * t1141 + t255 * t1139)
+        + t92.0 * t109.1 * t1238 - t92.0 * t109.0 * t1239 + t92.1 * t1240
+        + t38 * (t290 * t1292 + t291 * t1293 + t292 * t1291) + t127 * t1392
+        + t128 * t1393 + t92.0 * t109.0 * t1394
+        + t46 * (t327 * t1460 + t328 * t1461 + t329 * t1459) + t144 * t1571
+        + t145 * t1572 - t128 * t1573;
+    out1[(5, 5)] = t13 * (t200 * t912 + t201 * t913 + t202 * t911) - t930 + t932 + t952
+        + t22 * (t222 * t1014 + t223 * t1015 + t224 * t1013) + t92.0 * t1107
+        + t92.1 * t1108 + t29 * (t253 * t1146 + t254 * t1147 + t255 * t1145)
+        + t92.0 * t109.1 * t1252 - t92.0 * t109.0 * t1253 + t92.1 * t1254
+        + t38 * (t290 * t1298 + t291 * t1299 + t292 * t1297) + t127 * t1407
+        + t128 * t1408 + t92.0 * t109.0 * t1409
+        + t46 * (t327 * t1466 + t328 * t1467 + t329 * t1465) + t144 * t1585
+        + t145 * t1586 - t128 * t1587;
+    out1[(5, 6)] = t22 * (t222 * t1023 + t223 * t1024 + t224 * t1022) + t92.0 * t1063
+        + t92.1 * t1066 + t29 * (t253 * t1152 + t254 * t1153 + t255 * t1151)
+        - t92.0 * t109.1 * t1262 - t92.0 * t109.0 * t1263 + t92.1 * t1264
+        + t38 * (t290 * t1304 + t291 * t1305 + t292 * t1303) + t127 * t1421
+        + t128 * t1422 + t92.0 * t109.0 * t1423
+        + t46 * (t327 * t1472 + t328 * t1473 + t329 * t1471) + t144 * t1600
+        + t145 * t1601 - t128 * t1602;
+    out1[(5, 7)] = t29 * (t253 * t1164 + t254 * t1165 + t255 * t1163) + t1251
+        + t92.0 * t109.1 * t1202 - t92.0 * t109.0 * t1205
+        + t38 * (t290 * t1310 + t291 * t1311 + t292 * t1309) + t127 * t1431
+        + t128 * t1432 + t92.0 * t109.0 * t1433
+        + t46 * (t327 * t1478 + t328 * t1479 + t329 * t1477) + t144 * t1614
+        + t145 * t1615 - t128 * t1616;
+    out1[(5, 8)] = t38 * (t290 * t1313 + t291 * t1314 + t292 * t1312) + t1406
+        + t127 * t1353 + t128 * t1356
+        + t46 * (t327 * t1481 + t328 * t1482 + t329 * t1480) + t144 * t1624
+        + t145 * t1625 - t128 * t1626;
+    out1[(5, 9)] = t46 * (t327 * t1487 + t328 * t1488 + t329 * t1486) - t1584
+        + t144 * t1529 + t145 * t1532;
+    out1[(6, 0)] = nu[1] * t453.1 * t765 - nu[1] * t453.0 * t764;
+    out1[(6, 1)] = t1073 - t22 * (t231 * t995 + t1031) - t1072 - t1074 + t1075 + t1076
+        - t1077 - t29 * (t259 * t1129 + t1172) - t1228 - t1229
+        - t38 * (t296 * t1282 + t1321) - t1379 + t1380 + t1381
+        - t46 * (t333 * t1449 + t1495) + t1555 + t1556 - t1557;
+    out1[(6, 3)] = t1073 - t22 * (t1031 + t231 * t997) - t1072 - t1074 + t1075 + t1076
+        - t1077 - t29 * (t1172 + t259 * t1131) - t1228 - t1229
+        - t38 * (t1321 + t296 * t1284) - t1379 + t1380 + t1381
+        - t46 * (t1495 + t333 * t1451) + t1555 + t1556 - t1557;
+    out1[(6, 4)] = t22 * (t231 * t1008 - t232 * t1009 + t233 * t1007) - t1091 - t1092
+        + t1093 + t1094 - t1095 - t1096
+        + t29 * (t259 * t1140 - t260 * t1141 + t261 * t1139) - t109.0 * t1238
+        - t109.1 * t1239 + t38 * (t296 * t1292 - t297 * t1293 + t298 * t1291)
+        - t109.0 * t118.1 * t1392 + t109.0 * t118.0 * t1393 + t109.1 * t1394
+        + t46 * (t333 * t1460 - t334 * t1461 + t335 * t1459) + t146 * t1571
+        + t147 * t1572 - t109.0 * t118.0 * t1573;
+    out1[(6, 5)] = t22 * (t231 * t1014 - t232 * t1015 + t233 * t1013) - t1103 - t1104
+        + t1105 + t1106 + t29 * (t259 * t1146 - t260 * t1147 + t261 * t1145)
+        - t109.0 * t1252 - t109.1 * t1253
+        + t38 * (t296 * t1298 - t297 * t1299 + t298 * t1297) - t109.0 * t118.1 * t1407
+        + t109.0 * t118.0 * t1408 + t109.1 * t1409
+        + t46 * (t333 * t1466 - t334 * t1467 + t335 * t1465) + t146 * t1585
+        + t147 * t1586 - t109.0 * t118.0 * t1587;
+    out1[(6, 6)] = t22 * (t231 * t1023 - t232 * t1024 + t233 * t1022) - t1047 - t1049
+        + t1069 + t29 * (t259 * t1152 - t260 * t1153 + t261 * t1151) + t109.0 * t1262
+        - t109.1 * t1263 + t38 * (t296 * t1304 - t297 * t1305 + t298 * t1303)
+        - t109.0 * t118.1 * t1421 + t109.0 * t118.0 * t1422 + t109.1 * t1423
+        + t46 * (t333 * t1472 - t334 * t1473 + t335 * t1471) + t146 * t1600
+        + t147 * t1601 - t109.0 * t118.0 * t1602;
+    out1[(6, 7)] = t29 * (t259 * t1164 - t260 * t1165 + t261 * t1163) - t109.0 * t1202
+        - t109.1 * t1205 + t38 * (t296 * t1310 - t297 * t1311 + t298 * t1309)
+        - t109.0 * t118.1 * t1431 + t109.0 * t118.0 * t1432 + t109.1 * t1433
+        + t46 * (t333 * t1478 - t334 * t1479 + t335 * t1477) + t146 * t1614
+        + t147 * t1615 - t109.0 * t118.0 * t1616;
+    out1[(6, 8)] = t38 * (t296 * t1313 - t297 * t1314 + t298 * t1312) + t1420
+        - t109.0 * t118.1 * t1353 + t109.0 * t118.0 * t1356
+        + t46 * (t333 * t1481 - t334 * t1482 + t335 * t1480) + t146 * t1624
+        + t147 * t1625 - t109.0 * t118.0 * t1626;
+    out1[(6, 9)] = t46 * (t333 * t1487 - t334 * t1488 + t335 * t1486) - t1599
+        + t146 * t1529 + t147 * t1532;
+    out1[(7, 0)] = nu[1] * t453.1 * t770 - nu[1] * t453.0 * t769;
+    out1[(7, 1)] = t29 * (t1173 - t268 * t1129) - t1210 + t1211 + t1212 + t1213 + t1214
+        + t1215 + t38 * (t1322 - t302 * t1282) + t1382 + t1383
+        + t46 * (t1496 - t339 * t1449) + t1558 - t1559 - t1560;
+    out1[(7, 3)] = t29 * (t1173 - t268 * t1131) - t1210 + t1211 + t1212 + t1213 + t1214
+        + t1215 + t38 * (t1322 - t302 * t1284) + t1382 + t1383
+        + t46 * (t1496 - t339 * t1451) + t1558 - t1559 - t1560;
+    out1[(7, 4)] = t29 * (t268 * t1140 + t269 * t1141 + t270 * t1139) - t1232 + t1233
+        - t1234 + t1235 + t1236 - t1237
+        + t38 * (t302 * t1292 + t303 * t1293 + t304 * t1291) + t118.0 * t1392
+        + t118.1 * t1393 + t46 * (t339 * t1460 + t340 * t1461 + t341 * t1459)
+        + t118.0 * t135.1 * t1571 - t118.0 * t135.0 * t1572 - t118.1 * t1573;
+    out1[(7, 5)] = t29 * (t268 * t1146 + t269 * t1147 + t270 * t1145) - t1246 - t1247
+        - t1248 + t1249 - t1250 + t1251
+        + t38 * (t302 * t1298 + t303 * t1299 + t304 * t1297) + t118.0 * t1407
+        + t118.1 * t1408 + t46 * (t339 * t1466 + t340 * t1467 + t341 * t1465)
+        + t118.0 * t135.1 * t1585 - t118.0 * t135.0 * t1586 - t118.1 * t1587;
+    out1[(7, 6)] = t29 * (t268 * t1152 + t269 * t1153 + t270 * t1151) + t1258 + t1259
+        - t1260 - t1261 + t38 * (t302 * t1304 + t303 * t1305 + t304 * t1303)
+        + t118.0 * t1421 + t118.1 * t1422
+        + t46 * (t339 * t1472 + t340 * t1473 + t341 * t1471) + t118.0 * t135.1 * t1600
+        - t118.0 * t135.0 * t1601 - t118.1 * t1602;
+    out1[(7, 7)] = t29 * (t268 * t1164 + t269 * t1165 + t270 * t1163) - t1186 - t1188
+        + t1208 + t38 * (t302 * t1310 + t303 * t1311 + t304 * t1309) + t118.0 * t1431
+        + t118.1 * t1432 + t46 * (t339 * t1478 + t340 * t1479 + t341 * t1477)
+        + t118.0 * t135.1 * t1614 - t118.0 * t135.0 * t1615 - t118.1 * t1616;
+    out1[(7, 8)] = t38 * (t302 * t1313 + t303 * t1314 + t304 * t1312) + t118.0 * t1353
+        + t118.1 * t1356 + t46 * (t339 * t1481 + t340 * t1482 + t341 * t1480)
+        + t118.0 * t135.1 * t1624 - t118.0 * t135.0 * t1625 - t118.1 * t1626;
+    out1[(7, 9)] = t46 * (t339 * t1487 + t340 * t1488 + t341 * t1486) - t1613
+        + t118.0 * t135.1 * t1529 - t118.0 * t135.0 * t1532;
+    out1[(8, 0)] = nu[1] * t453.1 * t776 - nu[1] * t453.0 * t775;
+    out1[(8, 1)] = t1364 - t38 * (t305 * t1282 + t1323) - t1361 - t1362 - t1363 + t1365
+        - t1366 - t46 * (t342 * t1449 + t1497) + t1561 + t1562;
+    out1[(8, 3)] = t1364 - t38 * (t1323 + t305 * t1284) - t1361 - t1362 - t1363 + t1365
+        - t1366 - t46 * (t1497 + t342 * t1451) + t1561 + t1562;
+    out1[(8, 4)] = t38 * (t305 * t1292 - t306 * t1293 + t307 * t1291) - t1386 - t1387
+        - t1388 + t1389 - t1390 - t1391
+        + t46 * (t342 * t1460 - t343 * t1461 + t344 * t1459) + t135.0 * t1571
+        + t135.1 * t1572;
+    out1[(8, 5)] = t38 * (t305 * t1298 - t306 * t1299 + t307 * t1297) - t1401 - t1402
+        + t1403 + t1404 + t1405 + t1406
+        + t46 * (t342 * t1466 - t343 * t1467 + t344 * t1465) + t135.0 * t1585
+        + t135.1 * t1586;
+    out1[(8, 6)] = t38 * (t305 * t1304 - t306 * t1305 + t307 * t1303) - t1415 - t1416
+        - t1417 - t1418 + t1419 + t1420
+        + t46 * (t342 * t1472 - t343 * t1473 + t344 * t1471) + t135.0 * t1600
+        + t135.1 * t1601;
+    out1[(8, 7)] = t38 * (t305 * t1310 - t306 * t1311 + t307 * t1309) - t1427 + t1428
+        + t1429 + t1430 + t46 * (t342 * t1478 - t343 * t1479 + t344 * t1477)
+        + t135.0 * t1614 + t135.1 * t1615;
+    out1[(8, 8)] = t38 * (t305 * t1313 - t306 * t1314 + t307 * t1312) - t1337 + t1339
+        + t1359 + t46 * (t342 * t1481 - t343 * t1482 + t344 * t1480) + t135.0 * t1624
+        + t135.1 * t1625;
+    out1[(8, 9)] = t46 * (t342 * t1487 - t343 * t1488 + t344 * t1486) + t135.0 * t1529
+        + t135.1 * t1532;
+    out1[(9, 0)] = nu[1] * t453.1 * t783 - nu[1] * t453.0 * t782;
+    out1[(9, 1)] = t46 * (t1498 - t348 * t1449) - t1537 - t1538 - t1539 + t1540 - t1541
+        - t1542;
+    out1[(9, 3)] = t46 * (t1498 - t348 * t1451) - t1537 - t1538 - t1539 + t1540 - t1541
+        - t1542;
+    out1[(9, 4)] = t46 * (t348 * t1460 + t349 * t1461 + t350 * t1459) - t1565 - t1566
+        - t1567 + t1568 - t1569 + t1570;
+    out1[(9, 5)] = t46 * (t348 * t1466 + t349 * t1467 + t350 * t1465) - t1579 - t1580
+        - t1581 + t1582 + t1583 - t1584;
+    out1[(9, 6)] = t46 * (t348 * t1472 + t349 * t1473 + t350 * t1471) - t1594 - t1595
+        - t1596 + t1597 + t1598 - t1599;
+    out1[(9, 7)] = t46 * (t348 * t1478 + t349 * t1479 + t350 * t1477) - t1608 + t1609
+        + t1610 + t1611 - t1612 - t1613;
+    out1[(9, 8)] = t46 * (t348 * t1481 + t349 * t1482 + t350 * t1480) - t1620 + t1621
+        + t1622 + t1623;
+    out1[(9, 9)] = t46 * (t348 * t1487 + t349 * t1488 + t350 * t1486) - t1513 + t1515
+        + t1535;
+    out1[(10, 0)] = nu[1] * t453.0 * t790 + nu[1] * t453.1 * t791;
+    out1[(10, 1)] = t55 * (t1637 - t1639) + t59 * (t1658 + t1660) - t1688 + t1689;
+    out1[(10, 10)] = t55 * (t1640 - t1639) + t59 * (t1660 + t1662) - t1688 + t1689;
+    out1[(10, 11)] = t59 * (t1663 + t365 * t1656) - t1690 + t1691;
+    out1[(11, 0)] = nu[1] * t453.1 * t793 - nu[1] * t453.0 * t792;
+    out1[(11, 1)] = t59 * (t1661 - t149.1 * t367 * t1650) - t1684 - t1685 - t1686
+        + t1687;
+    out1[(11, 10)] = t59 * (t1661 - t149.1 * t367 * t1652) - t1684 - t1685 - t1686
+        + t1687;
+    out1[(11, 11)] = t59 * (t149.0 * t367 * t1656 - t149.1 * t367 * t1655 - t368 * t1654)
+        - t1669 - t1674 + t796 * (t1671 + t1672 + (t1669 + t1674));
     let mut out2 = nalgebra::SVector::<T, 12>::zeros();
     out2[2] = nalgebra::convert::<f64, T>(280.4384700000001_f64);
-    out2[4] = -(t465
-        * (t5 * t186 + t13 * t202 + t22 * t227 + t29 * t258 + t38 * t295 + t46 * t332));
-    out2[5] = t465 * (t13 * t211 + t22 * t233 + t29 * t264 + t38 * t301 + t46 * t338);
-    out2[6] = t465 * (t22 * t242 + t29 * t270 + t38 * t307 + t46 * t344);
-    out2[7] = t465 * (t29 * t279 + t38 * t313 + t46 * t350);
-    out2[8] = t465 * (t38 * t316 + t46 * t353);
-    out2[9] = nalgebra::convert::<f64, T>(14.371649999999999_f64) * t359;
-    out2[11] = -(nalgebra::convert::<f64, T>(10.300500000000001_f64) * t377);
+    out2[4] = -(t455
+        * (t5 * t177 + t13 * t193 + t22 * t218 + t29 * t249 + t38 * t286 + t46 * t323));
+    out2[5] = t455 * (t13 * t202 + t22 * t224 + t29 * t255 + t38 * t292 + t46 * t329);
+    out2[6] = t455 * (t22 * t233 + t29 * t261 + t38 * t298 + t46 * t335);
+    out2[7] = t455 * (t29 * t270 + t38 * t304 + t46 * t341);
+    out2[8] = t455 * (t38 * t307 + t46 * t344);
+    out2[9] = nalgebra::convert::<f64, T>(14.371649999999999_f64) * t350;
+    out2[11] = -(nalgebra::convert::<f64, T>(10.300500000000001_f64) * t368);
     let mut out3 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out3[(0, 0)] = t1718;
-    out3[(0, 1)] = t1718;
+    out3[(0, 0)] = t1708;
+    out3[(0, 1)] = t1708;
     out3[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out3[(2, 2)] = T::one();
@@ -20771,8 +20794,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out3[(10, 10)] = T::one();
     out3[(11, 11)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 13, 12>::zeros();
-    out4[(0, 0)] = t462;
-    out4[(1, 0)] = t463;
+    out4[(0, 0)] = t453.1;
+    out4[(1, 0)] = t453.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

@@ -6,6 +6,7 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 
 mod dynamics;
+pub mod trig;
 pub use dynamics::{Dynamics, ReducedTerms};
 
 #[rustfmt::skip]

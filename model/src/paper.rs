@@ -445,159 +445,162 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t3 = q[3].cos();
-        let t4 = q[3].sin();
-        let t5 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t6 = q[4].cos();
-        let t7 = q[4].sin();
-        let t8 = p.cx_wheel_r - t0;
+        let t3 = crate::trig::sin_cos(q[3]);
+        let t4 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t5 = crate::trig::sin_cos(q[4]);
+        let t6 = p.cx_wheel_r - t0;
+        let t7 = p.cy_wheel_r - t1;
+        let t8 = nalgebra::convert::<f64, T>(0.001_f64);
         (t0, t1, t2, t3, t4, t5, t6, t7, t8)
     };
     let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
-        let t9 = p.cy_wheel_r - t1;
-        let t10 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t11 = p.cx_wheel_l - t0;
-        let t12 = t2 + p.cy_wheel_l;
-        let t13 = p.cx_link1 * t3 - p.cy_link1 * t4;
-        let t14 = p.cx_link1 * t4 + p.cy_link1 * t3;
-        let t15 = p.cx_link2 * t3 * t6 - p.cy_link2 * t4 + p.cz_link2 * t3 * t7;
-        let t16 = p.cx_link2 * t4 * t6 + p.cy_link2 * t3 + p.cz_link2 * t4 * t7;
-        let t17 = t5 - p.cx_link2 * t7 + p.cz_link2 * t6;
+        let t9 = p.cx_wheel_l - t0;
+        let t10 = t2 + p.cy_wheel_l;
+        let t11 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
+        let t12 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
+        let t13 = p.cx_link2 * t3.1 * t5.1 - p.cy_link2 * t3.0
+            + p.cz_link2 * t3.1 * t5.0;
+        let t14 = p.cx_link2 * t3.0 * t5.1 + p.cy_link2 * t3.1
+            + p.cz_link2 * t3.0 * t5.0;
+        let t15 = t4 - p.cx_link2 * t5.0 + p.cz_link2 * t5.1;
+        let t16 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t17 = t6 * t6;
         (t9, t10, t11, t12, t13, t14, t15, t16, t17)
     };
     let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
-        let t18 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t19 = t8 * t8;
-        let t20 = p.m_wheel_r * p.cz_wheel_r * t9;
-        let t21 = t11 * t11;
-        let t22 = p.m_wheel_l * p.cz_wheel_l * t12;
-        let t23 = p.m_link1 * t13;
-        let t24 = p.m_link1 * (t14 * t14 + t13 * t13);
-        let t25 = p.m_link2 * t15;
-        let t26 = t16 * t16;
+        let t18 = p.m_wheel_r * p.cz_wheel_r * t7;
+        let t19 = t9 * t9;
+        let t20 = p.m_wheel_l * p.cz_wheel_l * t10;
+        let t21 = p.m_link1 * t11;
+        let t22 = p.m_link1 * (t12 * t12 + t11 * t11);
+        let t23 = p.m_link2 * t13;
+        let t24 = t14 * t14;
+        let t25 = t13 * t13;
+        let t26 = p.m_link2 * (t24 + t25);
         (t18, t19, t20, t21, t22, t23, t24, t25, t26)
     };
     let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
-        let t27 = t15 * t15;
-        let t28 = p.m_link2 * (t26 + t27);
-        let t29 = t7 * (p.ixz_link2 * t6 - p.ixx_link2 * t7);
-        let t30 = t6 * (p.izz_link2 * t6 - p.ixz_link2 * t7);
-        let t31 = q[2].cos();
-        let t32 = q[2].sin();
-        let t33 = p.m_link1 * t14;
-        let t34 = p.m_link2 * t16;
-        let t35 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11
-            + t23 + t25;
+        let t27 = t5.0 * (p.ixz_link2 * t5.1 - p.ixx_link2 * t5.0);
+        let t28 = t5.1 * (p.izz_link2 * t5.1 - p.ixz_link2 * t5.0);
+        let t29 = crate::trig::sin_cos(q[2]);
+        let t30 = p.m_link1 * t12;
+        let t31 = p.m_link2 * t14;
+        let t32 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t6 + p.m_wheel_l * t9
+            + t21 + t23;
+        let t33 = t29.1 * t32;
+        let t34 = t29.0 * t32;
+        let t35 = p.iyz_wheel_r - t18;
         (t27, t28, t29, t30, t31, t32, t33, t34, t35)
     };
     let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
-        let t36 = t31 * t35;
-        let t37 = t32 * t35;
-        let t38 = p.iyz_wheel_r - t20;
-        let t39 = p.iyz_wheel_l - t22;
-        let t40 = p.izz_link1 + t24 + t28 - t29 + t30;
-        let t41 = t23 + t25;
-        let t42 = p.ixx_link2 * t3 * t6 - p.ixy_link2 * t4 + p.ixz_link2 * t3 * t7;
-        let t43 = p.ixy_link2 * t3 * t6 - p.iyy_link2 * t4 + p.iyz_link2 * t3 * t7;
-        let t44 = p.ixz_link2 * t3 * t6 - p.iyz_link2 * t4 + p.izz_link2 * t3 * t7;
+        let t36 = p.iyz_wheel_l - t20;
+        let t37 = p.izz_link1 + t22 + t26 - t27 + t28;
+        let t38 = t21 + t23;
+        let t39 = p.ixx_link2 * t3.1 * t5.1 - p.ixy_link2 * t3.0
+            + p.ixz_link2 * t3.1 * t5.0;
+        let t40 = p.ixy_link2 * t3.1 * t5.1 - p.iyy_link2 * t3.0
+            + p.iyz_link2 * t3.1 * t5.0;
+        let t41 = p.ixz_link2 * t3.1 * t5.1 - p.iyz_link2 * t3.0
+            + p.izz_link2 * t3.1 * t5.0;
+        let t42 = p.ixx_link2 * t3.0 * t5.1 + p.ixy_link2 * t3.1
+            + p.ixz_link2 * t3.0 * t5.0;
+        let t43 = p.ixz_link2 * t3.0 * t5.1 + p.iyz_link2 * t3.1
+            + p.izz_link2 * t3.0 * t5.0;
+        let t44 = t15 * t15;
         (t36, t37, t38, t39, t40, t41, t42, t43, t44)
     };
     let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
-        let t45 = p.ixx_link2 * t4 * t6 + p.ixy_link2 * t3 + p.ixz_link2 * t4 * t7;
-        let t46 = p.ixz_link2 * t4 * t6 + p.iyz_link2 * t3 + p.izz_link2 * t4 * t7;
-        let t47 = t17 * t17;
-        let t48 = t4 * t6 * t42 + t3 * t43 + t4 * t7 * t44 - p.m_link2 * t15 * t16;
-        let t49 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t9 + p.m_wheel_l * t12
-            + t33 + t34;
-        let t50 = t33 + t34;
-        let t51 = t3 * (t6 * t46 - t7 * t45 - p.m_link2 * t16 * t17)
-            - t4 * (t6 * t44 - t7 * t42 - p.m_link2 * t15 * t17)
-            - t18 * p.m_link2 * t4 * t15 + t5 * p.m_link2 * t3 * t16;
-        let t52 = p.m_link2 * t3 * t17 - t18 * p.m_link2 * t3;
-        let t53 = p.m_link2 * t4 * t17 - t18 * p.m_link2 * t4;
+        let t45 = t3.0 * t5.1 * t39 + t3.1 * t40 + t3.0 * t5.0 * t41
+            - p.m_link2 * t13 * t14;
+        let t46 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
+            + t30 + t31;
+        let t47 = t30 + t31;
+        let t48 = t3.1 * (t5.1 * t43 - t5.0 * t42 - p.m_link2 * t14 * t15)
+            - t3.0 * (t5.1 * t41 - t5.0 * t39 - p.m_link2 * t13 * t15)
+            - t16 * p.m_link2 * t3.0 * t13 + t4 * p.m_link2 * t3.1 * t14;
+        let t49 = p.m_link2 * t3.1 * t15 - t16 * p.m_link2 * t3.1;
+        let t50 = p.m_link2 * t3.0 * t15 - t16 * p.m_link2 * t3.0;
+        let t51 = t29.1 * t46;
+        let t52 = t29.0 * t46;
+        let t53 = p.iyy_wheel_r + p.m_wheel_r * (t17 + p.cz_wheel_r * p.cz_wheel_r)
+            + t8 * p.m_wheel_r * t6 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t6);
         (t45, t46, t47, t48, t49, t50, t51, t52, t53)
     };
     let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
-        let t54 = t31 * t49;
-        let t55 = t32 * t49;
-        let t56 = p.iyy_wheel_r + p.m_wheel_r * (t19 + p.cz_wheel_r * p.cz_wheel_r)
-            + t10 * p.m_wheel_r * t8 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t8);
-        let t57 = p.iyy_wheel_l + p.m_wheel_l * (t21 + p.cz_wheel_l * p.cz_wheel_l)
-            + t10 * p.m_wheel_l * t11 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t11);
-        let t58 = t32 * t41 + t31 * t50;
-        let t59 = t31 * t41 - t32 * t50;
-        let t60 = t31 * t52 - t32 * t53;
-        let t61 = t32 * t52 + t31 * t53;
-        let t62 = T::one() / p.r;
+        let t54 = p.iyy_wheel_l + p.m_wheel_l * (t19 + p.cz_wheel_l * p.cz_wheel_l)
+            + t8 * p.m_wheel_l * t9 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t9);
+        let t55 = t29.0 * t38 + t29.1 * t47;
+        let t56 = t29.1 * t38 - t29.0 * t47;
+        let t57 = t29.1 * t49 - t29.0 * t50;
+        let t58 = t29.0 * t49 + t29.1 * t50;
+        let t59 = T::one() / p.r;
+        let t60 = t29.1 * t29.1;
+        let t61 = p.m_wheel_r * p.cz_wheel_r * t29.1 * t29.0 * t59;
+        let t62 = p.m_wheel_l * p.cz_wheel_l * t29.1 * t29.0 * t59;
         (t54, t55, t56, t57, t58, t59, t60, t61, t62)
     };
-    let (t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
-        let t63 = t31 * t31;
-        let t64 = p.m_wheel_r * p.cz_wheel_r * t31 * t32 * t62;
-        let t65 = p.m_wheel_l * p.cz_wheel_l * t31 * t32 * t62;
-        let t66 = p.m_wheel_r * p.cz_wheel_r * t31 + t31 * t56 * t62;
-        let t67 = p.m_wheel_l * p.cz_wheel_l * t31 + t31 * t57 * t62;
-        let t68 = t32 * t32;
-        let t69 = p.m_wheel_r * p.cz_wheel_r * t32 + t32 * t56 * t62;
-        let t70 = p.m_wheel_l * p.cz_wheel_l * t32 + t32 * t57 * t62;
-        let t71 = p.iyz_wheel_r - t20 + t2 * t56 * t62;
-        (t63, t64, t65, t66, t67, t68, t69, t70, t71)
-    };
-    let (t72,) = {
-        let t72 = p.iyz_wheel_l - t22 - t1 * t57 * t62;
-        (t72,)
+    let (t63, t64, t65, t66, t67, t68, t69) = {
+        let t63 = p.m_wheel_r * p.cz_wheel_r * t29.1 + t29.1 * t53 * t59;
+        let t64 = p.m_wheel_l * p.cz_wheel_l * t29.1 + t29.1 * t54 * t59;
+        let t65 = t29.0 * t29.0;
+        let t66 = p.m_wheel_r * p.cz_wheel_r * t29.0 + t29.0 * t53 * t59;
+        let t67 = p.m_wheel_l * p.cz_wheel_l * t29.0 + t29.0 * t54 * t59;
+        let t68 = p.iyz_wheel_r - t18 + t2 * t53 * t59;
+        let t69 = p.iyz_wheel_l - t20 - t1 * t54 * t59;
+        (t63, t64, t65, t66, t67, t68, t69)
     };
     let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
     out0[(0, 0)] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-        + p.m_wheel_r * p.cz_wheel_r * t62 * t63 + p.m_wheel_l * p.cz_wheel_l * t62 * t63
-        + t31 * t62 * t66 + t31 * t62 * t67;
-    out0[(0, 1)] = t64 + t65 + t32 * t62 * t66 + t32 * t62 * t67;
-    out0[(0, 2)] = t31 * t38 * t62 - t37 - t54 + t31 * t39 * t62 + t2 * t62 * t66
-        - t1 * t62 * t67;
-    out0[(0, 3)] = -t58;
-    out0[(0, 4)] = t60;
-    out0[(1, 0)] = t64 + t65 + t31 * t62 * t69 + t31 * t62 * t70;
+        + p.m_wheel_r * p.cz_wheel_r * t59 * t60 + p.m_wheel_l * p.cz_wheel_l * t59 * t60
+        + t29.1 * t59 * t63 + t29.1 * t59 * t64;
+    out0[(0, 1)] = t61 + t62 + t29.0 * t59 * t63 + t29.0 * t59 * t64;
+    out0[(0, 2)] = t29.1 * t35 * t59 - t34 - t51 + t29.1 * t36 * t59 + t2 * t59 * t63
+        - t1 * t59 * t64;
+    out0[(0, 3)] = -t55;
+    out0[(0, 4)] = t57;
+    out0[(1, 0)] = t61 + t62 + t29.1 * t59 * t66 + t29.1 * t59 * t67;
     out0[(1, 1)] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-        + p.m_wheel_r * p.cz_wheel_r * t62 * t68 + p.m_wheel_l * p.cz_wheel_l * t62 * t68
-        + t32 * t62 * t69 + t32 * t62 * t70;
-    out0[(1, 2)] = t36 - t55 + t32 * t38 * t62 + t32 * t39 * t62 + t2 * t62 * t69
-        - t1 * t62 * t70;
-    out0[(1, 3)] = t59;
-    out0[(1, 4)] = t61;
-    out0[(2, 0)] = t2 * p.m_wheel_r * p.cz_wheel_r * t31 * t62 - t37 - t54
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t31 * t62 + t31 * t62 * t71
-        + t31 * t62 * t72;
-    out0[(2, 1)] = t36 - t55 + t2 * p.m_wheel_r * p.cz_wheel_r * t32 * t62
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t32 * t62 + t32 * t62 * t71
-        + t32 * t62 * t72;
+        + p.m_wheel_r * p.cz_wheel_r * t59 * t65 + p.m_wheel_l * p.cz_wheel_l * t59 * t65
+        + t29.0 * t59 * t66 + t29.0 * t59 * t67;
+    out0[(1, 2)] = t33 - t52 + t29.0 * t35 * t59 + t29.0 * t36 * t59 + t2 * t59 * t66
+        - t1 * t59 * t67;
+    out0[(1, 3)] = t56;
+    out0[(1, 4)] = t58;
+    out0[(2, 0)] = t2 * p.m_wheel_r * p.cz_wheel_r * t29.1 * t59 - t34 - t51
+        - t1 * p.m_wheel_l * p.cz_wheel_l * t29.1 * t59 + t29.1 * t59 * t68
+        + t29.1 * t59 * t69;
+    out0[(2, 1)] = t33 - t52 + t2 * p.m_wheel_r * p.cz_wheel_r * t29.0 * t59
+        - t1 * p.m_wheel_l * p.cz_wheel_l * t29.0 * t59 + t29.0 * t59 * t68
+        + t29.0 * t59 * t69;
     out0[(2, 2)] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_wheel_r * (t9 * t9 + t19) + p.m_wheel_l * (t12 * t12 + t21) + t24 + t28
-        - t29 + t30 + t2 * t38 * t62 - t1 * t39 * t62 + t2 * t62 * t71 - t1 * t62 * t72;
-    out0[(2, 3)] = t40;
-    out0[(2, 4)] = t51;
-    out0[(3, 0)] = -t58;
-    out0[(3, 1)] = t59;
-    out0[(3, 2)] = t40;
-    out0[(3, 3)] = t40;
-    out0[(3, 4)] = t51;
-    out0[(4, 0)] = t60;
-    out0[(4, 1)] = t61;
-    out0[(4, 2)] = t51;
-    out0[(4, 3)] = t51;
-    out0[(4, 4)] = t3
-        * (t3
-            * (t4 * t6 * t45
-                + t3 * (p.ixy_link2 * t4 * t6 + p.iyy_link2 * t3 + p.iyz_link2 * t4 * t7)
-                + t4 * t7 * t46 + p.m_link2 * (t27 + t47)) - t4 * t48
-            - t18 * p.m_link2 * t3 * t17)
-        - t4
-            * (t3 * t48
-                - t4
-                    * (t3 * t6 * t42 - t4 * t43 + t3 * t7 * t44
-                        + p.m_link2 * (t26 + t47)) + t5 * p.m_link2 * t4 * t17)
-        - t18 * t3 * t52 - t18 * t4 * t53;
+        + p.m_wheel_r * (t7 * t7 + t17) + p.m_wheel_l * (t10 * t10 + t19) + t22 + t26
+        - t27 + t28 + t2 * t35 * t59 - t1 * t36 * t59 + t2 * t59 * t68 - t1 * t59 * t69;
+    out0[(2, 3)] = t37;
+    out0[(2, 4)] = t48;
+    out0[(3, 0)] = -t55;
+    out0[(3, 1)] = t56;
+    out0[(3, 2)] = t37;
+    out0[(3, 3)] = t37;
+    out0[(3, 4)] = t48;
+    out0[(4, 0)] = t57;
+    out0[(4, 1)] = t58;
+    out0[(4, 2)] = t48;
+    out0[(4, 3)] = t48;
+    out0[(4, 4)] = t3.1
+        * (t3.1
+            * (t3.0 * t5.1 * t42
+                + t3.1
+                    * (p.ixy_link2 * t3.0 * t5.1 + p.iyy_link2 * t3.1
+                        + p.iyz_link2 * t3.0 * t5.0) + t3.0 * t5.0 * t43
+                + p.m_link2 * (t25 + t44)) - t3.0 * t45 - t16 * p.m_link2 * t3.1 * t15)
+        - t3.0
+            * (t3.1 * t45
+                - t3.0
+                    * (t3.1 * t5.1 * t39 - t3.0 * t40 + t3.1 * t5.0 * t41
+                        + p.m_link2 * (t24 + t44)) + t4 * p.m_link2 * t3.0 * t15)
+        - t16 * t3.1 * t49 - t16 * t3.0 * t50;
     out0
 }
 ///  C(q, qd), 5 x 5: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -624,213 +627,212 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t3 = q[3].cos();
-        let t4 = q[3].sin();
-        let t5 = q[4].cos();
-        let t6 = q[4].sin();
-        let t7 = p.cx_wheel_r - t0;
-        let t8 = p.cy_wheel_r - t1;
-        let t9 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t3 = crate::trig::sin_cos(q[3]);
+        let t4 = crate::trig::sin_cos(q[4]);
+        let t5 = p.cx_wheel_r - t0;
+        let t6 = p.cy_wheel_r - t1;
+        let t7 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t8 = p.cx_wheel_l - t0;
+        let t9 = t2 + p.cy_wheel_l;
         (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
     };
     let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
-        let t10 = p.cx_wheel_l - t0;
-        let t11 = t2 + p.cy_wheel_l;
-        let t12 = p.cx_link1 * t3 - p.cy_link1 * t4;
-        let t13 = p.cx_link1 * t4 + p.cy_link1 * t3;
-        let t14 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
-        let t15 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-        let t16 = p.cz_link2 * t5 - p.cx_link2 * t6;
-        let t17 = q[2].cos();
-        let t18 = q[2].sin();
-        let t19 = p.iyy_wheel_r + p.m_wheel_r * (t7 * t7 + p.cz_wheel_r * p.cz_wheel_r)
-            + t9 * p.m_wheel_r * t7 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t7);
+        let t10 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
+        let t11 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
+        let t12 = p.cx_link2 * t3.1 * t4.1 - p.cy_link2 * t3.0
+            + p.cz_link2 * t3.1 * t4.0;
+        let t13 = p.cx_link2 * t3.0 * t4.1 + p.cy_link2 * t3.1
+            + p.cz_link2 * t3.0 * t4.0;
+        let t14 = p.cz_link2 * t4.1 - p.cx_link2 * t4.0;
+        let t15 = crate::trig::sin_cos(q[2]);
+        let t16 = p.iyy_wheel_r + p.m_wheel_r * (t5 * t5 + p.cz_wheel_r * p.cz_wheel_r)
+            + t7 * p.m_wheel_r * t5 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t5);
+        let t17 = p.iyy_wheel_l + p.m_wheel_l * (t8 * t8 + p.cz_wheel_l * p.cz_wheel_l)
+            + t7 * p.m_wheel_l * t8 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t8);
+        let t18 = T::one() / p.r;
+        let t19 = qd[0] * t15.1 * t18;
         (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
     };
     let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t20 = p.iyy_wheel_l + p.m_wheel_l * (t10 * t10 + p.cz_wheel_l * p.cz_wheel_l)
-            + t9 * p.m_wheel_l * t10 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t10);
-        let t21 = T::one() / p.r;
-        let t22 = qd[0] * t17 * t21;
-        let t23 = qd[1] * t18 * t21;
-        let t24 = t2 * qd[2] * t21;
-        let t25 = t22 + t23 + t24;
-        let t26 = t1 * qd[2] * t21;
-        let t27 = t22 + t23 - t26;
-        let t28 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t29 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t20 = qd[1] * t15.0 * t18;
+        let t21 = t2 * qd[2] * t18;
+        let t22 = t19 + t20 + t21;
+        let t23 = t1 * qd[2] * t18;
+        let t24 = t19 + t20 - t23;
+        let t25 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t27 = t19 + t20 + t21 - t22;
+        let t28 = qd[2] * p.ixz_wheel_r;
+        let t29 = t19 + t20 - t23 - t24;
         (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
     };
     let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
-        let t30 = t22 + t23 + t24 - t25;
-        let t31 = qd[2] * p.ixz_wheel_r;
-        let t32 = t22 + t23 - t26 - t27;
-        let t33 = qd[2] * p.ixz_wheel_l;
-        let t34 = (qd[3] * p.cx_link1 * t3 - qd[3] * p.cy_link1 * t4) + qd[2] * t12;
-        let t35 = qd[3] * p.cx_link1 * t4 + qd[3] * p.cy_link1 * t3 + qd[2] * t13;
-        let t36 = p.m_link1 * t34;
-        let t37 = p.m_link1 * t35;
-        let t38 = p.m_link1 * (t13 * t34 - t12 * t35);
-        let t39 = qd[3] * p.cx_link2 * t4 * t5;
+        let t30 = qd[2] * p.ixz_wheel_l;
+        let t31 = (qd[3] * p.cx_link1 * t3.1 - qd[3] * p.cy_link1 * t3.0) + qd[2] * t10;
+        let t32 = qd[3] * p.cx_link1 * t3.0 + qd[3] * p.cy_link1 * t3.1 + qd[2] * t11;
+        let t33 = p.m_link1 * t31;
+        let t34 = p.m_link1 * t32;
+        let t35 = p.m_link1 * (t11 * t31 - t10 * t32);
+        let t36 = qd[3] * p.cx_link2 * t3.0 * t4.1;
+        let t37 = qd[4] * p.cx_link2 * t3.1 * t4.0;
+        let t38 = qd[3] * p.cy_link2 * t3.1;
+        let t39 = qd[3] * p.cz_link2 * t3.0 * t4.0;
         (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
     };
     let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = qd[4] * p.cx_link2 * t3 * t6;
-        let t41 = qd[3] * p.cy_link2 * t3;
-        let t42 = qd[3] * p.cz_link2 * t4 * t6;
-        let t43 = qd[4] * p.cz_link2 * t3 * t5;
-        let t44 = qd[3] * p.cx_link2 * t3 * t5 - qd[4] * p.cx_link2 * t4 * t6
-            - qd[3] * p.cy_link2 * t4 + qd[3] * p.cz_link2 * t3 * t6
-            + qd[4] * p.cz_link2 * t4 * t5;
-        let t45 = t44 + qd[2] * t14;
-        let t46 = t43 - t39 - t40 - t41 - t42 - qd[2] * t15;
-        let t47 = qd[4] * p.cx_link2 * t5 + qd[4] * p.cz_link2 * t6;
-        let t48 = qd[3] * t4 * t16 + t3 * t47 + qd[2] * t4 * t16;
-        let t49 = qd[3] * t3 * t16 - t4 * t47 + qd[2] * t3 * t16;
+        let t40 = qd[4] * p.cz_link2 * t3.1 * t4.1;
+        let t41 = qd[3] * p.cx_link2 * t3.1 * t4.1 - qd[4] * p.cx_link2 * t3.0 * t4.0
+            - qd[3] * p.cy_link2 * t3.0 + qd[3] * p.cz_link2 * t3.1 * t4.0
+            + qd[4] * p.cz_link2 * t3.0 * t4.1;
+        let t42 = t41 + qd[2] * t12;
+        let t43 = t40 - t36 - t37 - t38 - t39 - qd[2] * t13;
+        let t44 = qd[4] * p.cx_link2 * t4.1 + qd[4] * p.cz_link2 * t4.0;
+        let t45 = qd[3] * t3.0 * t14 + t3.1 * t44 + qd[2] * t3.0 * t14;
+        let t46 = qd[3] * t3.1 * t14 - t3.0 * t44 + qd[2] * t3.1 * t14;
+        let t47 = p.m_link2 * t42;
+        let t48 = p.m_link2 * t43;
+        let t49 = p.m_link2 * (t13 * t42 + t12 * t43);
         (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
     };
     let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = p.m_link2 * t45;
-        let t51 = p.m_link2 * t46;
-        let t52 = p.m_link2 * (t15 * t45 + t14 * t46);
-        let t53 = qd[2] * t6 + qd[3] * t6;
-        let t54 = qd[2] * t5 + qd[3] * t5;
-        let t55 = p.ixx_link2 * t53;
-        let t56 = qd[4] * p.ixy_link2;
-        let t57 = qd[4] * p.iyy_link2;
-        let t58 = p.iyz_link2 * t54;
-        let t59 = p.ixz_link2 * t53;
+        let t50 = qd[2] * t4.0 + qd[3] * t4.0;
+        let t51 = qd[2] * t4.1 + qd[3] * t4.1;
+        let t52 = p.ixx_link2 * t50;
+        let t53 = qd[4] * p.ixy_link2;
+        let t54 = qd[4] * p.iyy_link2;
+        let t55 = p.iyz_link2 * t51;
+        let t56 = p.ixz_link2 * t50;
+        let t57 = p.izz_link2 * t51;
+        let t58 = p.ixy_link2 * t51;
+        let t59 = qd[4] * p.ixz_link2;
         (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
     let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = p.izz_link2 * t54;
-        let t61 = p.ixy_link2 * t54;
-        let t62 = qd[4] * p.ixz_link2;
-        let t63 = p.ixy_link2 * t54;
-        let t64 = p.iyy_link2 * t54;
-        let t65 = p.iyz_link2 * t53;
-        let t66 = p.iyz_link2 * t53;
-        let t67 = p.izz_link2 * t53;
-        let t68 = qd[4] * p.ixx_link2;
-        let t69 = qd[4] * p.ixz_link2;
+        let t60 = p.ixy_link2 * t51;
+        let t61 = p.iyy_link2 * t51;
+        let t62 = p.iyz_link2 * t50;
+        let t63 = p.iyz_link2 * t50;
+        let t64 = p.izz_link2 * t50;
+        let t65 = qd[4] * p.ixx_link2;
+        let t66 = qd[4] * p.ixz_link2;
+        let t67 = p.ixx_link2 * t51;
+        let t68 = p.ixy_link2 * t50;
+        let t69 = qd[4] * p.iyz_link2;
         (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
     let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = p.ixx_link2 * t54;
-        let t71 = p.ixy_link2 * t53;
-        let t72 = qd[4] * p.iyz_link2;
-        let t73 = p.iyy_link2 * t53;
-        let t74 = qd[4] * p.izz_link2;
-        let t75 = p.ixz_link2 * t54;
-        let t76 = t6
-            * (t5
-                * (t68 + t71
-                    + t28
-                        * (qd[4] * p.izz_link2 - ((t57 - p.ixy_link2 * t53 + t58))
-                            - p.iyz_link2 * t54 - ((t68 + t71))))
-                - qd[4] * p.ixx_link2 * t5 - qd[4] * p.ixz_link2 * t6
-                - t6 * (t63 - t69 + t28 * (t62 - t61 - ((t63 - t69)))));
-        let t77 = t5
-            * (t5 * (t62 + t65 - t28 * (t66 + t69 + (t62 + t65)))
-                - qd[4] * p.ixz_link2 * t5 - qd[4] * p.izz_link2 * t6
-                - t6
-                    * (t58 - t74
-                        + t28
-                            * (t57 + t58 - qd[4] * p.ixx_link2 - ((t58 - t74))
-                                - t29 * p.ixy_link2 * t53)));
-        let t78 = qd[2] * p.m_base_link * p.cx_base_link + qd[2] * p.m_wheel_r * t7
-            + qd[2] * p.m_wheel_l * t10 + t36 + t50;
-        let t79 = t51 - qd[2] * p.m_base_link * p.cy_base_link - qd[2] * p.m_wheel_r * t8
-            - qd[2] * p.m_wheel_l * t11 - t37;
+        let t70 = p.iyy_link2 * t50;
+        let t71 = qd[4] * p.izz_link2;
+        let t72 = p.ixz_link2 * t51;
+        let t73 = t4.0
+            * (t4.1
+                * (t65 + t68
+                    + t25
+                        * (qd[4] * p.izz_link2 - ((t54 - p.ixy_link2 * t50 + t55))
+                            - p.iyz_link2 * t51 - ((t65 + t68))))
+                - qd[4] * p.ixx_link2 * t4.1 - qd[4] * p.ixz_link2 * t4.0
+                - t4.0 * (t60 - t66 + t25 * (t59 - t58 - ((t60 - t66)))));
+        let t74 = t4.1
+            * (t4.1 * (t59 + t62 - t25 * (t63 + t66 + (t59 + t62)))
+                - qd[4] * p.ixz_link2 * t4.1 - qd[4] * p.izz_link2 * t4.0
+                - t4.0
+                    * (t55 - t71
+                        + t25
+                            * (t54 + t55 - qd[4] * p.ixx_link2 - ((t55 - t71))
+                                - t26 * p.ixy_link2 * t50)));
+        let t75 = qd[2] * p.m_base_link * p.cx_base_link + qd[2] * p.m_wheel_r * t5
+            + qd[2] * p.m_wheel_l * t8 + t33 + t47;
+        let t76 = t48 - qd[2] * p.m_base_link * p.cy_base_link - qd[2] * p.m_wheel_r * t6
+            - qd[2] * p.m_wheel_l * t9 - t34;
+        let t77 = t28 - qd[2] * p.m_wheel_r * p.cz_wheel_r * t5 + p.ixy_wheel_r * t27;
+        let t78 = t30 - qd[2] * p.m_wheel_l * p.cz_wheel_l * t8 + p.ixy_wheel_l * t29;
+        let t79 = t35 + t49 - t73 + t74;
         (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
     let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        let t80 = t31 - qd[2] * p.m_wheel_r * p.cz_wheel_r * t7 + p.ixy_wheel_r * t30;
-        let t81 = t33 - qd[2] * p.m_wheel_l * p.cz_wheel_l * t10 + p.ixy_wheel_l * t32;
-        let t82 = t38 + t52 - t76 + t77;
-        let t83 = p.m_link2 * (t4 * t16 * t46 - t3 * t16 * t45)
-            - qd[4] * p.ixy_link2 * t5 - qd[4] * p.iyz_link2 * t6
-            - t6
-                * (t64 - t72
-                    + t28
-                        * (p.ixx_link2 * t54 - ((qd[4] * p.iyz_link2 - t59 + t60))
-                            + p.ixz_link2 * t53 - ((t64 - t72))))
-            + t5
-                * (t56 + t73
-                    + t28
-                        * (t56 - t55 + p.izz_link2 * t53 - ((t56 + t73))
-                            + t29 * p.ixz_link2 * t54));
-        let t84 = qd[2] * p.m_wheel_r * p.cz_wheel_r * t7 - qd[2] * p.ixz_wheel_r
-            + t28 * (t31 - ((p.ixy_wheel_r * t25 + t31)) - p.ixy_wheel_r * t25);
-        let t85 = qd[2] * p.m_wheel_l * p.cz_wheel_l * t10 - qd[2] * p.ixz_wheel_l
-            + t28 * (t33 - ((p.ixy_wheel_l * t27 + t33)) - p.ixy_wheel_l * t27);
-        let t86 = t36 + t50;
-        let t87 = t51 - t37;
-        let t88 = p.m_link2 * (t15 * t48 + t14 * t49)
-            - t6
-                * (t28
-                    * (t60 - t59 - p.iyy_link2 * t54 + (t59 + t70)
-                        + t29 * qd[4] * p.iyz_link2) - t59 - t70)
-            + t5
-                * (t28
-                    * ((t67 + t75) - ((t56 - t55 + p.ixz_link2 * t54))
-                        - qd[4] * p.ixy_link2 - p.iyy_link2 * t53) - t67 - t75);
-        let t89 = t17 * t17;
+        let t80 = p.m_link2 * (t3.0 * t14 * t43 - t3.1 * t14 * t42)
+            - qd[4] * p.ixy_link2 * t4.1 - qd[4] * p.iyz_link2 * t4.0
+            - t4.0
+                * (t61 - t69
+                    + t25
+                        * (p.ixx_link2 * t51 - ((qd[4] * p.iyz_link2 - t56 + t57))
+                            + p.ixz_link2 * t50 - ((t61 - t69))))
+            + t4.1
+                * (t53 + t70
+                    + t25
+                        * (t53 - t52 + p.izz_link2 * t50 - ((t53 + t70))
+                            + t26 * p.ixz_link2 * t51));
+        let t81 = qd[2] * p.m_wheel_r * p.cz_wheel_r * t5 - qd[2] * p.ixz_wheel_r
+            + t25 * (t28 - ((p.ixy_wheel_r * t22 + t28)) - p.ixy_wheel_r * t22);
+        let t82 = qd[2] * p.m_wheel_l * p.cz_wheel_l * t8 - qd[2] * p.ixz_wheel_l
+            + t25 * (t30 - ((p.ixy_wheel_l * t24 + t30)) - p.ixy_wheel_l * t24);
+        let t83 = t33 + t47;
+        let t84 = t48 - t34;
+        let t85 = p.m_link2 * (t13 * t45 + t12 * t46)
+            - t4.0
+                * (t25
+                    * (t57 - t56 - p.iyy_link2 * t51 + (t56 + t67)
+                        + t26 * qd[4] * p.iyz_link2) - t56 - t67)
+            + t4.1
+                * (t25
+                    * ((t64 + t72) - ((t53 - t52 + p.ixz_link2 * t51))
+                        - qd[4] * p.ixy_link2 - p.iyy_link2 * t50) - t64 - t72);
+        let t86 = t15.1 * t15.1;
+        let t87 = p.m_wheel_r * p.cz_wheel_r * t15.1 + t15.1 * t16 * t18;
+        let t88 = p.m_wheel_l * p.cz_wheel_l * t15.1 + t15.1 * t17 * t18;
+        let t89 = t15.0 * t15.0;
         (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
     };
-    let (t90, t91, t92, t93, t94, t95, t96) = {
-        let t90 = p.m_wheel_r * p.cz_wheel_r * t17 + t17 * t19 * t21;
-        let t91 = p.m_wheel_l * p.cz_wheel_l * t17 + t17 * t20 * t21;
-        let t92 = t18 * t18;
-        let t93 = p.m_wheel_r * p.cz_wheel_r * t18 + t18 * t19 * t21;
-        let t94 = p.m_wheel_l * p.cz_wheel_l * t18 + t18 * t20 * t21;
-        let t95 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t8 + t2 * t19 * t21;
-        let t96 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t11 - t1 * t20 * t21;
-        (t90, t91, t92, t93, t94, t95, t96)
+    let (t90, t91, t92, t93) = {
+        let t90 = p.m_wheel_r * p.cz_wheel_r * t15.0 + t15.0 * t16 * t18;
+        let t91 = p.m_wheel_l * p.cz_wheel_l * t15.0 + t15.0 * t17 * t18;
+        let t92 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t6 + t2 * t16 * t18;
+        let t93 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t9 - t1 * t17 * t18;
+        (t90, t91, t92, t93)
     };
     let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
-    out0[(0, 0)] = -(qd[2] * p.m_wheel_r * p.cz_wheel_r * t17 * t18 * t21
-        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t17 * t18 * t21 + qd[2] * t18 * t21 * t90
-        + qd[2] * t18 * t21 * t91);
-    out0[(0, 1)] = qd[2] * t17 * t21 * t90
-        - qd[2] * p.m_wheel_r * p.cz_wheel_r * t21 * t92
-        - qd[2] * p.m_wheel_l * p.cz_wheel_l * t21 * t92 + qd[2] * t17 * t21 * t91;
-    out0[(0, 2)] = t17 * t21 * t80 - t17 * t78 - t18 * t79 + t17 * t21 * t81
-        - t1 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t18 * t21
-        + t2 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t18 * t21;
-    out0[(0, 3)] = -(t17 * t86 + t18 * t87);
-    out0[(0, 4)] = -(p.m_link2 * t17 * t48 + p.m_link2 * t18 * t49);
-    out0[(1, 0)] = qd[2] * p.m_wheel_r * p.cz_wheel_r * t21 * t89
-        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t21 * t89 - qd[2] * t18 * t21 * t93
-        - qd[2] * t18 * t21 * t94;
-    out0[(1, 1)] = qd[2] * p.m_wheel_r * p.cz_wheel_r * t17 * t18 * t21
-        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t17 * t18 * t21 + qd[2] * t17 * t21 * t93
-        + qd[2] * t17 * t21 * t94;
-    out0[(1, 2)] = t17 * t79 - t18 * t78 + t18 * t21 * t80 + t18 * t21 * t81
-        + t2 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t17 * t21
-        - t1 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t17 * t21;
-    out0[(1, 3)] = t17 * t87 - t18 * t86;
-    out0[(1, 4)] = p.m_link2 * t17 * t49 - p.m_link2 * t18 * t48;
-    out0[(2, 0)] = t17 * t21 * t84 + t17 * t21 * t85 - qd[2] * t18 * t21 * t95
-        - qd[2] * t18 * t21 * t96;
-    out0[(2, 1)] = t18 * t21 * t84 + t18 * t21 * t85 + qd[2] * t17 * t21 * t95
-        + qd[2] * t17 * t21 * t96;
-    out0[(2, 2)] = p.ixz_wheel_r * t30 - p.ixz_wheel_r * t25 - p.ixz_wheel_l * t27
-        + p.ixz_wheel_l * t32 + t38 + t52 - t76 + t77 + t2 * t21 * t80 - t1 * t21 * t81
-        + t2 * t21 * t84 - t1 * t21 * t85;
-    out0[(2, 3)] = t82;
-    out0[(2, 4)] = t88;
-    out0[(3, 2)] = t82;
-    out0[(3, 3)] = t82;
-    out0[(3, 4)] = t88;
-    out0[(4, 2)] = t83;
-    out0[(4, 3)] = t83;
+    out0[(0, 0)] = -(qd[2] * p.m_wheel_r * p.cz_wheel_r * t15.1 * t15.0 * t18
+        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t15.1 * t15.0 * t18
+        + qd[2] * t15.0 * t18 * t87 + qd[2] * t15.0 * t18 * t88);
+    out0[(0, 1)] = qd[2] * t15.1 * t18 * t87
+        - qd[2] * p.m_wheel_r * p.cz_wheel_r * t18 * t89
+        - qd[2] * p.m_wheel_l * p.cz_wheel_l * t18 * t89 + qd[2] * t15.1 * t18 * t88;
+    out0[(0, 2)] = t15.1 * t18 * t77 - t15.1 * t75 - t15.0 * t76 + t15.1 * t18 * t78
+        - t1 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t15.0 * t18
+        + t2 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t15.0 * t18;
+    out0[(0, 3)] = -(t15.1 * t83 + t15.0 * t84);
+    out0[(0, 4)] = -(p.m_link2 * t15.1 * t45 + p.m_link2 * t15.0 * t46);
+    out0[(1, 0)] = qd[2] * p.m_wheel_r * p.cz_wheel_r * t18 * t86
+        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t18 * t86 - qd[2] * t15.0 * t18 * t90
+        - qd[2] * t15.0 * t18 * t91;
+    out0[(1, 1)] = qd[2] * p.m_wheel_r * p.cz_wheel_r * t15.1 * t15.0 * t18
+        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t15.1 * t15.0 * t18
+        + qd[2] * t15.1 * t18 * t90 + qd[2] * t15.1 * t18 * t91;
+    out0[(1, 2)] = t15.1 * t76 - t15.0 * t75 + t15.0 * t18 * t77 + t15.0 * t18 * t78
+        + t2 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t15.1 * t18
+        - t1 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t15.1 * t18;
+    out0[(1, 3)] = t15.1 * t84 - t15.0 * t83;
+    out0[(1, 4)] = p.m_link2 * t15.1 * t46 - p.m_link2 * t15.0 * t45;
+    out0[(2, 0)] = t15.1 * t18 * t81 + t15.1 * t18 * t82 - qd[2] * t15.0 * t18 * t92
+        - qd[2] * t15.0 * t18 * t93;
+    out0[(2, 1)] = t15.0 * t18 * t81 + t15.0 * t18 * t82 + qd[2] * t15.1 * t18 * t92
+        + qd[2] * t15.1 * t18 * t93;
+    out0[(2, 2)] = p.ixz_wheel_r * t27 - p.ixz_wheel_r * t22 - p.ixz_wheel_l * t24
+        + p.ixz_wheel_l * t29 + t35 + t49 - t73 + t74 + t2 * t18 * t77 - t1 * t18 * t78
+        + t2 * t18 * t81 - t1 * t18 * t82;
+    out0[(2, 3)] = t79;
+    out0[(2, 4)] = t85;
+    out0[(3, 2)] = t79;
+    out0[(3, 3)] = t79;
+    out0[(3, 4)] = t85;
+    out0[(4, 2)] = t80;
+    out0[(4, 3)] = t80;
     out0[(4, 4)] = p.m_link2
-        * (t4 * t16 * t49 - t3 * t16 * t48
-            - (t4 * t15 + t3 * t14)
-                * (qd[3] * t4 * t14 - qd[3] * t3 * t15 - t4 * t44
-                    - t3 * (t43 - t39 - t40 - t41 - t42))) - t61 - t66
-        + t28 * (t63 + t65 + (t61 + t66));
+        * (t3.0 * t14 * t46 - t3.1 * t14 * t45
+            - (t3.0 * t13 + t3.1 * t12)
+                * (qd[3] * t3.0 * t12 - qd[3] * t3.1 * t13 - t3.0 * t41
+                    - t3.1 * (t40 - t36 - t37 - t38 - t39))) - t58 - t63
+        + t25 * (t60 + t62 + (t58 + t63));
     out0
 }
 ///  G(q), 5: G = T^T G_f, the gradient of the potential energy.
@@ -852,24 +854,24 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 5> {
-    let t0 = q[3].cos();
-    let t1 = q[3].sin();
-    let t2 = q[4].cos();
-    let t3 = q[4].sin();
-    let t4 = q[2].cos();
-    let t5 = q[2].sin();
-    let t6 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t7 = T::one() / p.r;
+    let t0 = crate::trig::sin_cos(q[3]);
+    let t1 = crate::trig::sin_cos(q[4]);
+    let t2 = crate::trig::sin_cos(q[2]);
+    let t3 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t4 = T::one() / p.r;
     let mut out0 = nalgebra::SVector::<T, 5>::zeros();
-    out0[0] = -(t6 * p.m_wheel_r * p.cx_wheel_r * t4 * t7
-        + t6 * p.m_wheel_l * p.cx_wheel_l * t4 * t7);
-    out0[1] = -(t6 * p.m_wheel_r * p.cx_wheel_r * t5 * t7
-        + t6 * p.m_wheel_l * p.cx_wheel_l * t5 * t7);
-    out0[2] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t7
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t7;
+    out0[0] = -(t3 * p.m_wheel_r * p.cx_wheel_r * t2.1 * t4
+        + t3 * p.m_wheel_l * p.cx_wheel_l * t2.1 * t4);
+    out0[1] = -(t3 * p.m_wheel_r * p.cx_wheel_r * t2.0 * t4
+        + t3 * p.m_wheel_l * p.cx_wheel_l * t2.0 * t4);
+    out0[2] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t4
+        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t4;
     out0[4] = -(nalgebra::convert::<f64, T>(9.81_f64) * p.m_link2
-        * (t1 * (p.cx_link2 * t1 * t2 + p.cy_link2 * t0 + p.cz_link2 * t1 * t3)
-            + t0 * (p.cx_link2 * t0 * t2 - p.cy_link2 * t1 + p.cz_link2 * t0 * t3)));
+        * (t0.0
+            * (p.cx_link2 * t0.0 * t1.1 + p.cy_link2 * t0.1 + p.cz_link2 * t0.0 * t1.0)
+            + t0.1
+                * (p.cx_link2 * t0.1 * t1.1 - p.cy_link2 * t0.0
+                    + p.cz_link2 * t0.1 * t1.0)));
     out0
 }
 ///  A(q), 1 x 5: the lateral no-slip constraint A(q) qd = 0.
@@ -891,9 +893,10 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 5> {
+    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 1, 5>::zeros();
-    out0[(0, 0)] = -q[2].sin();
-    out0[(0, 1)] = q[2].cos();
+    out0[(0, 0)] = -t0.0;
+    out0[(0, 1)] = t0.1;
     out0[(0, 2)] = -nalgebra::convert::<f64, T>(0.001_f64);
     out0
 }
@@ -916,13 +919,12 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 4> {
-    let t0 = q[2].cos();
-    let t1 = q[2].sin();
+    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 5, 4>::zeros();
-    out0[(0, 0)] = t0;
-    out0[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * t1);
-    out0[(1, 0)] = t1;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * t0;
+    out0[(0, 0)] = t0.1;
+    out0[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * t0.0);
+    out0[(1, 0)] = t0.0;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * t0.1;
     out0[(2, 1)] = T::one();
     out0[(3, 2)] = T::one();
     out0[(4, 3)] = T::one();
@@ -947,16 +949,17 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 4> {
-    let t0 = T::one() / p.r;
-    let t1 = q[2].cos() * t0;
-    let t2 = q[2].sin() * t0;
+    let t0 = crate::trig::sin_cos(q[2]);
+    let t1 = T::one() / p.r;
+    let t2 = t0.1 * t1;
+    let t3 = t0.0 * t1;
     let mut out0 = nalgebra::SMatrix::<T, 5, 4>::zeros();
-    out0[(0, 0)] = t1;
-    out0[(0, 1)] = t1;
-    out0[(1, 0)] = t2;
-    out0[(1, 1)] = t2;
-    out0[(2, 0)] = nalgebra::convert::<f64, T>(0.175_f64) * t0;
-    out0[(2, 1)] = -(nalgebra::convert::<f64, T>(0.175_f64) * t0);
+    out0[(0, 0)] = t2;
+    out0[(0, 1)] = t2;
+    out0[(1, 0)] = t3;
+    out0[(1, 1)] = t3;
+    out0[(2, 0)] = nalgebra::convert::<f64, T>(0.175_f64) * t1;
+    out0[(2, 1)] = -(nalgebra::convert::<f64, T>(0.175_f64) * t1);
     out0[(3, 2)] = T::one();
     out0[(4, 3)] = T::one();
     out0
@@ -984,166 +987,175 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t3 = q[3].cos();
-        let t4 = q[3].sin();
-        let t5 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t6 = q[4].cos();
-        let t7 = q[4].sin();
-        let t8 = p.cx_wheel_r - t0;
-        let t9 = p.cy_wheel_r - t1;
+        let t3 = crate::trig::sin_cos(q[3]);
+        let t4 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t5 = crate::trig::sin_cos(q[4]);
+        let t6 = p.cx_wheel_r - t0;
+        let t7 = p.cy_wheel_r - t1;
+        let t8 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t9 = p.cx_wheel_l - t0;
         (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
     };
     let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
-        let t10 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t11 = p.cx_wheel_l - t0;
-        let t12 = t2 + p.cy_wheel_l;
-        let t13 = p.cx_link1 * t3 - p.cy_link1 * t4;
-        let t14 = p.cx_link1 * t4 + p.cy_link1 * t3;
-        let t15 = p.cx_link2 * t3 * t6 - p.cy_link2 * t4 + p.cz_link2 * t3 * t7;
-        let t16 = p.cx_link2 * t4 * t6 + p.cy_link2 * t3 + p.cz_link2 * t4 * t7;
-        let t17 = t5 - p.cx_link2 * t7 + p.cz_link2 * t6;
-        let t18 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t19 = t8 * t8;
+        let t10 = t2 + p.cy_wheel_l;
+        let t11 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
+        let t12 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
+        let t13 = p.cx_link2 * t3.1 * t5.1 - p.cy_link2 * t3.0
+            + p.cz_link2 * t3.1 * t5.0;
+        let t14 = p.cx_link2 * t3.0 * t5.1 + p.cy_link2 * t3.1
+            + p.cz_link2 * t3.0 * t5.0;
+        let t15 = t4 - p.cx_link2 * t5.0 + p.cz_link2 * t5.1;
+        let t16 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t17 = t6 * t6;
+        let t18 = p.m_wheel_r * p.cz_wheel_r * t7;
+        let t19 = t9 * t9;
         (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
     };
     let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t20 = p.m_wheel_r * p.cz_wheel_r * t9;
-        let t21 = t11 * t11;
-        let t22 = p.m_wheel_l * p.cz_wheel_l * t12;
-        let t23 = p.m_link1 * t13;
-        let t24 = p.m_link1 * (t14 * t14 + t13 * t13);
-        let t25 = p.m_link2 * t15;
-        let t26 = t16 * t16;
-        let t27 = t15 * t15;
-        let t28 = p.m_link2 * (t26 + t27);
-        let t29 = t7 * (p.ixz_link2 * t6 - p.ixx_link2 * t7);
+        let t20 = p.m_wheel_l * p.cz_wheel_l * t10;
+        let t21 = p.m_link1 * t11;
+        let t22 = p.m_link1 * (t12 * t12 + t11 * t11);
+        let t23 = p.m_link2 * t13;
+        let t24 = t14 * t14;
+        let t25 = t13 * t13;
+        let t26 = p.m_link2 * (t24 + t25);
+        let t27 = t5.0 * (p.ixz_link2 * t5.1 - p.ixx_link2 * t5.0);
+        let t28 = t5.1 * (p.izz_link2 * t5.1 - p.ixz_link2 * t5.0);
+        let t29 = crate::trig::sin_cos(q[2]);
         (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
     };
     let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
-        let t30 = t6 * (p.izz_link2 * t6 - p.ixz_link2 * t7);
-        let t31 = q[2].cos();
-        let t32 = q[2].sin();
-        let t33 = p.m_link1 * t14;
-        let t34 = p.m_link2 * t16;
-        let t35 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11
-            + t23 + t25;
-        let t36 = t31 * t35;
-        let t37 = t32 * t35;
-        let t38 = p.iyz_wheel_r - t20;
-        let t39 = p.iyz_wheel_l - t22;
+        let t30 = p.m_link1 * t12;
+        let t31 = p.m_link2 * t14;
+        let t32 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t6 + p.m_wheel_l * t9
+            + t21 + t23;
+        let t33 = t29.1 * t32;
+        let t34 = t29.0 * t32;
+        let t35 = p.iyz_wheel_r - t18;
+        let t36 = p.iyz_wheel_l - t20;
+        let t37 = t21 + t23;
+        let t38 = p.ixx_link2 * t3.1 * t5.1 - p.ixy_link2 * t3.0
+            + p.ixz_link2 * t3.1 * t5.0;
+        let t39 = p.ixy_link2 * t3.1 * t5.1 - p.iyy_link2 * t3.0
+            + p.iyz_link2 * t3.1 * t5.0;
         (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
     };
     let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = t23 + t25;
-        let t41 = p.ixx_link2 * t3 * t6 - p.ixy_link2 * t4 + p.ixz_link2 * t3 * t7;
-        let t42 = p.ixy_link2 * t3 * t6 - p.iyy_link2 * t4 + p.iyz_link2 * t3 * t7;
-        let t43 = p.ixz_link2 * t3 * t6 - p.iyz_link2 * t4 + p.izz_link2 * t3 * t7;
-        let t44 = p.ixx_link2 * t4 * t6 + p.ixy_link2 * t3 + p.ixz_link2 * t4 * t7;
-        let t45 = p.ixz_link2 * t4 * t6 + p.iyz_link2 * t3 + p.izz_link2 * t4 * t7;
-        let t46 = t17 * t17;
-        let t47 = t4 * t6 * t41 + t3 * t42 + t4 * t7 * t43 - p.m_link2 * t15 * t16;
-        let t48 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t9 + p.m_wheel_l * t12
-            + t33 + t34;
-        let t49 = t33 + t34;
+        let t40 = p.ixz_link2 * t3.1 * t5.1 - p.iyz_link2 * t3.0
+            + p.izz_link2 * t3.1 * t5.0;
+        let t41 = p.ixx_link2 * t3.0 * t5.1 + p.ixy_link2 * t3.1
+            + p.ixz_link2 * t3.0 * t5.0;
+        let t42 = p.ixz_link2 * t3.0 * t5.1 + p.iyz_link2 * t3.1
+            + p.izz_link2 * t3.0 * t5.0;
+        let t43 = t15 * t15;
+        let t44 = t3.0 * t5.1 * t38 + t3.1 * t39 + t3.0 * t5.0 * t40
+            - p.m_link2 * t13 * t14;
+        let t45 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
+            + t30 + t31;
+        let t46 = t30 + t31;
+        let t47 = t3.0 * (t5.1 * t40 - t5.0 * t38 - p.m_link2 * t13 * t15);
+        let t48 = t3.1 * (t5.1 * t42 - t5.0 * t41 - p.m_link2 * t14 * t15);
+        let t49 = t16 * p.m_link2 * t3.0 * t13;
         (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
     };
     let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = t4 * (t6 * t43 - t7 * t41 - p.m_link2 * t15 * t17);
-        let t51 = t3 * (t6 * t45 - t7 * t44 - p.m_link2 * t16 * t17);
-        let t52 = t18 * p.m_link2 * t4 * t15;
-        let t53 = t5 * p.m_link2 * t3 * t16;
-        let t54 = t51 - t50 - t52 + t53;
-        let t55 = p.m_link2 * t3 * t17 - t18 * p.m_link2 * t3;
-        let t56 = p.m_link2 * t4 * t17 - t18 * p.m_link2 * t4;
-        let t57 = t31 * t48;
-        let t58 = t32 * t48;
-        let t59 = p.iyy_wheel_r + p.m_wheel_r * (t19 + p.cz_wheel_r * p.cz_wheel_r)
-            + t10 * p.m_wheel_r * t8 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t8);
+        let t50 = t4 * p.m_link2 * t3.1 * t14;
+        let t51 = t48 - t47 - t49 + t50;
+        let t52 = p.m_link2 * t3.1 * t15 - t16 * p.m_link2 * t3.1;
+        let t53 = p.m_link2 * t3.0 * t15 - t16 * p.m_link2 * t3.0;
+        let t54 = t29.1 * t45;
+        let t55 = t29.0 * t45;
+        let t56 = p.iyy_wheel_r + p.m_wheel_r * (t17 + p.cz_wheel_r * p.cz_wheel_r)
+            + t8 * p.m_wheel_r * t6 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t6);
+        let t57 = p.iyy_wheel_l + p.m_wheel_l * (t19 + p.cz_wheel_l * p.cz_wheel_l)
+            + t8 * p.m_wheel_l * t9 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t9);
+        let t58 = t29.0 * t37 + t29.1 * t46;
+        let t59 = t29.1 * t37 - t29.0 * t46;
         (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
     let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = p.iyy_wheel_l + p.m_wheel_l * (t21 + p.cz_wheel_l * p.cz_wheel_l)
-            + t10 * p.m_wheel_l * t11 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t11);
-        let t61 = t32 * t40 + t31 * t49;
-        let t62 = t31 * t40 - t32 * t49;
-        let t63 = t31 * t55 - t32 * t56;
-        let t64 = t32 * t55 + t31 * t56;
-        let t65 = T::one() / p.r;
-        let t66 = t31 * t31;
-        let t67 = p.m_wheel_r * p.cz_wheel_r * t31 * t32 * t65;
-        let t68 = p.m_wheel_l * p.cz_wheel_l * t31 * t32 * t65;
-        let t69 = p.m_wheel_r * p.cz_wheel_r * t31 + t31 * t59 * t65;
+        let t60 = t29.1 * t52 - t29.0 * t53;
+        let t61 = t29.0 * t52 + t29.1 * t53;
+        let t62 = T::one() / p.r;
+        let t63 = t29.1 * t29.1;
+        let t64 = p.m_wheel_r * p.cz_wheel_r * t29.1 * t29.0 * t62;
+        let t65 = p.m_wheel_l * p.cz_wheel_l * t29.1 * t29.0 * t62;
+        let t66 = p.m_wheel_r * p.cz_wheel_r * t29.1 + t29.1 * t56 * t62;
+        let t67 = p.m_wheel_l * p.cz_wheel_l * t29.1 + t29.1 * t57 * t62;
+        let t68 = t29.0 * t29.0;
+        let t69 = p.m_wheel_r * p.cz_wheel_r * t29.0 + t29.0 * t56 * t62;
         (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
     let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = p.m_wheel_l * p.cz_wheel_l * t31 + t31 * t60 * t65;
-        let t71 = t32 * t32;
-        let t72 = p.m_wheel_r * p.cz_wheel_r * t32 + t32 * t59 * t65;
-        let t73 = p.m_wheel_l * p.cz_wheel_l * t32 + t32 * t60 * t65;
-        let t74 = p.iyz_wheel_r - t20 + t2 * t59 * t65;
-        let t75 = p.iyz_wheel_l - t22 - t1 * t60 * t65;
-        let t76 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t65 * t66
-            + p.m_wheel_l * p.cz_wheel_l * t65 * t66 + t31 * t65 * t69 + t31 * t65 * t70;
-        let t77 = t67 + t68 + t32 * t65 * t69 + t32 * t65 * t70;
-        let t78 = t31 * t38 * t65 - t37 - t57 + t31 * t39 * t65 + t2 * t65 * t69
-            - t1 * t65 * t70;
-        let t79 = t67 + t68 + t31 * t65 * t72 + t31 * t65 * t73;
+        let t70 = p.m_wheel_l * p.cz_wheel_l * t29.0 + t29.0 * t57 * t62;
+        let t71 = p.iyz_wheel_r - t18 + t2 * t56 * t62;
+        let t72 = p.iyz_wheel_l - t20 - t1 * t57 * t62;
+        let t73 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t62 * t63
+            + p.m_wheel_l * p.cz_wheel_l * t62 * t63 + t29.1 * t62 * t66
+            + t29.1 * t62 * t67;
+        let t74 = t64 + t65 + t29.0 * t62 * t66 + t29.0 * t62 * t67;
+        let t75 = t29.1 * t35 * t62 - t34 - t54 + t29.1 * t36 * t62 + t2 * t62 * t66
+            - t1 * t62 * t67;
+        let t76 = t64 + t65 + t29.1 * t62 * t69 + t29.1 * t62 * t70;
+        let t77 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t62 * t68
+            + p.m_wheel_l * p.cz_wheel_l * t62 * t68 + t29.0 * t62 * t69
+            + t29.0 * t62 * t70;
+        let t78 = t33 - t55 + t29.0 * t35 * t62 + t29.0 * t36 * t62 + t2 * t62 * t69
+            - t1 * t62 * t70;
+        let t79 = t29.1 * t73 + t29.0 * t76;
         (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
-    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        let t80 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t65 * t71
-            + p.m_wheel_l * p.cz_wheel_l * t65 * t71 + t32 * t65 * t72 + t32 * t65 * t73;
-        let t81 = t36 - t58 + t32 * t38 * t65 + t32 * t39 * t65 + t2 * t65 * t72
-            - t1 * t65 * t73;
-        let t82 = t31 * t76 + t32 * t79;
-        let t83 = t31 * t77 + t32 * t80;
-        let t84 = t32 * t62 - t31 * t61;
-        let t85 = t31 * t63 + t32 * t64;
-        let t86 = t2 * p.m_wheel_r * p.cz_wheel_r * t31 * t65 - t37 - t57
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t31 * t65 + t31 * t65 * t74
-            + t31 * t65 * t75 - t0 * t32 * t76 + t10 * t31 * t79;
-        let t87 = t36 - t58 + t2 * p.m_wheel_r * p.cz_wheel_r * t32 * t65
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t32 * t65 + t32 * t65 * t74
-            + t32 * t65 * t75 - t0 * t32 * t77 + t10 * t31 * t80;
-        let t88 = p.izz_link1 + t24 + t28 - t29 + t30 + t0 * t32 * t61 + t10 * t31 * t62;
-        let t89 = t51 - t50 - t52 + t53 - t0 * t32 * t63 + t10 * t31 * t64;
-        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
+    let (t80, t81, t82, t83, t84, t85, t86) = {
+        let t80 = t29.1 * t74 + t29.0 * t77;
+        let t81 = t29.0 * t59 - t29.1 * t58;
+        let t82 = t29.1 * t60 + t29.0 * t61;
+        let t83 = t2 * p.m_wheel_r * p.cz_wheel_r * t29.1 * t62 - t34 - t54
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t29.1 * t62 + t29.1 * t62 * t71
+            + t29.1 * t62 * t72 - t0 * t29.0 * t73 + t8 * t29.1 * t76;
+        let t84 = t33 - t55 + t2 * p.m_wheel_r * p.cz_wheel_r * t29.0 * t62
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t29.0 * t62 + t29.0 * t62 * t71
+            + t29.0 * t62 * t72 - t0 * t29.0 * t74 + t8 * t29.1 * t77;
+        let t85 = p.izz_link1 + t22 + t26 - t27 + t28 + t0 * t29.0 * t58
+            + t8 * t29.1 * t59;
+        let t86 = t48 - t47 - t49 + t50 - t0 * t29.0 * t60 + t8 * t29.1 * t61;
+        (t80, t81, t82, t83, t84, t85, t86)
     };
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = t31 * t82 + t32 * t83;
-    out0[(0, 1)] = t31 * t78 + t32 * t81 - t0 * t32 * t82 + t10 * t31 * t83;
-    out0[(0, 2)] = t84;
-    out0[(0, 3)] = t85;
-    out0[(1, 0)] = t31 * t86 + t32 * t87;
+    out0[(0, 0)] = t29.1 * t79 + t29.0 * t80;
+    out0[(0, 1)] = t29.1 * t75 + t29.0 * t78 - t0 * t29.0 * t79 + t8 * t29.1 * t80;
+    out0[(0, 2)] = t81;
+    out0[(0, 3)] = t82;
+    out0[(1, 0)] = t29.1 * t83 + t29.0 * t84;
     out0[(1, 1)] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_wheel_r * (t9 * t9 + t19) + p.m_wheel_l * (t12 * t12 + t21) + t24 + t28
-        - t29 + t30 + t2 * t38 * t65 - t1 * t39 * t65 + t2 * t65 * t74 - t1 * t65 * t75
-        - t0 * t32 * t78 + t10 * t31 * t81 - t0 * t32 * t86 + t10 * t31 * t87;
-    out0[(1, 2)] = t88;
-    out0[(1, 3)] = t89;
-    out0[(2, 0)] = t84;
-    out0[(2, 1)] = t88;
-    out0[(2, 2)] = p.izz_link1 + t24 + t28 - t29 + t30;
-    out0[(2, 3)] = t54;
-    out0[(3, 0)] = t85;
-    out0[(3, 1)] = t89;
-    out0[(3, 2)] = t54;
-    out0[(3, 3)] = t3
-        * (t3
-            * (t4 * t6 * t44
-                + t3 * (p.ixy_link2 * t4 * t6 + p.iyy_link2 * t3 + p.iyz_link2 * t4 * t7)
-                + t4 * t7 * t45 + p.m_link2 * (t27 + t46)) - t4 * t47
-            - t18 * p.m_link2 * t3 * t17)
-        - t4
-            * (t3 * t47
-                - t4
-                    * (t3 * t6 * t41 - t4 * t42 + t3 * t7 * t43
-                        + p.m_link2 * (t26 + t46)) + t5 * p.m_link2 * t4 * t17)
-        - t18 * t3 * t55 - t18 * t4 * t56;
+        + p.m_wheel_r * (t7 * t7 + t17) + p.m_wheel_l * (t10 * t10 + t19) + t22 + t26
+        - t27 + t28 + t2 * t35 * t62 - t1 * t36 * t62 + t2 * t62 * t71 - t1 * t62 * t72
+        - t0 * t29.0 * t75 + t8 * t29.1 * t78 - t0 * t29.0 * t83 + t8 * t29.1 * t84;
+    out0[(1, 2)] = t85;
+    out0[(1, 3)] = t86;
+    out0[(2, 0)] = t81;
+    out0[(2, 1)] = t85;
+    out0[(2, 2)] = p.izz_link1 + t22 + t26 - t27 + t28;
+    out0[(2, 3)] = t51;
+    out0[(3, 0)] = t82;
+    out0[(3, 1)] = t86;
+    out0[(3, 2)] = t51;
+    out0[(3, 3)] = t3.1
+        * (t3.1
+            * (t3.0 * t5.1 * t41
+                + t3.1
+                    * (p.ixy_link2 * t3.0 * t5.1 + p.iyy_link2 * t3.1
+                        + p.iyz_link2 * t3.0 * t5.0) + t3.0 * t5.0 * t42
+                + p.m_link2 * (t25 + t43)) - t3.0 * t44 - t16 * p.m_link2 * t3.1 * t15)
+        - t3.0
+            * (t3.1 * t44
+                - t3.0
+                    * (t3.1 * t5.1 * t38 - t3.0 * t39 + t3.1 * t5.0 * t40
+                        + p.m_link2 * (t24 + t43)) + t4 * p.m_link2 * t3.0 * t15)
+        - t16 * t3.1 * t52 - t16 * t3.0 * t53;
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 4 x 4, with d/dt(Mbar) - 2 Cbar skew.
@@ -1170,271 +1182,276 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t3 = q[3].cos();
-        let t4 = q[3].sin();
-        let t5 = q[4].cos();
-        let t6 = q[4].sin();
-        let t7 = p.cx_wheel_r - t0;
-        let t8 = p.cy_wheel_r - t1;
-        let t9 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t10 = p.cx_wheel_l - t0;
-        let t11 = t2 + p.cy_wheel_l;
+        let t3 = crate::trig::sin_cos(q[3]);
+        let t4 = crate::trig::sin_cos(q[4]);
+        let t5 = p.cx_wheel_r - t0;
+        let t6 = p.cy_wheel_r - t1;
+        let t7 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t8 = p.cx_wheel_l - t0;
+        let t9 = t2 + p.cy_wheel_l;
+        let t10 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
+        let t11 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
         (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11)
     };
     let (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23) = {
-        let t12 = p.cx_link1 * t3 - p.cy_link1 * t4;
-        let t13 = p.cx_link1 * t4 + p.cy_link1 * t3;
-        let t14 = p.cx_link2 * t3 * t5 - p.cy_link2 * t4 + p.cz_link2 * t3 * t6;
-        let t15 = p.cx_link2 * t4 * t5 + p.cy_link2 * t3 + p.cz_link2 * t4 * t6;
-        let t16 = p.cx_link2 * t6;
-        let t17 = p.cz_link2 * t5;
-        let t18 = t17 - t16;
-        let t19 = nalgebra::convert::<f64, T>(0.151_f64) - t16 + t17;
-        let t20 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t21 = p.m_link1 * t12;
-        let t22 = p.m_link2 * t14;
-        let t23 = q[2].cos();
+        let t12 = p.cx_link2 * t3.1 * t4.1 - p.cy_link2 * t3.0
+            + p.cz_link2 * t3.1 * t4.0;
+        let t13 = p.cx_link2 * t3.0 * t4.1 + p.cy_link2 * t3.1
+            + p.cz_link2 * t3.0 * t4.0;
+        let t14 = p.cx_link2 * t4.0;
+        let t15 = p.cz_link2 * t4.1;
+        let t16 = t15 - t14;
+        let t17 = nalgebra::convert::<f64, T>(0.151_f64) - t14 + t15;
+        let t18 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t19 = p.m_link1 * t10;
+        let t20 = p.m_link2 * t12;
+        let t21 = crate::trig::sin_cos(q[2]);
+        let t22 = p.m_link1 * t11;
+        let t23 = p.m_link2 * t13;
         (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23)
     };
     let (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
-        let t24 = q[2].sin();
-        let t25 = p.m_link1 * t13;
-        let t26 = p.m_link2 * t15;
-        let t27 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
-            + t21 + t22;
-        let t28 = t21 + t22;
-        let t29 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11
-            + t25 + t26;
-        let t30 = t25 + t26;
-        let t31 = p.m_link2 * t3 * t19 - t20 * p.m_link2 * t3;
-        let t32 = p.m_link2 * t4 * t19 - t20 * p.m_link2 * t4;
-        let t33 = p.iyy_wheel_r + p.m_wheel_r * (t7 * t7 + p.cz_wheel_r * p.cz_wheel_r)
-            + t9 * p.m_wheel_r * t7 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t7);
-        let t34 = p.iyy_wheel_l + p.m_wheel_l * (t10 * t10 + p.cz_wheel_l * p.cz_wheel_l)
-            + t9 * p.m_wheel_l * t10 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t10);
-        let t35 = t24 * t28 + t23 * t30;
+        let t24 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t5 + p.m_wheel_l * t8
+            + t19 + t20;
+        let t25 = t19 + t20;
+        let t26 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t6 + p.m_wheel_l * t9
+            + t22 + t23;
+        let t27 = t22 + t23;
+        let t28 = p.m_link2 * t3.1 * t17 - t18 * p.m_link2 * t3.1;
+        let t29 = p.m_link2 * t3.0 * t17 - t18 * p.m_link2 * t3.0;
+        let t30 = p.iyy_wheel_r + p.m_wheel_r * (t5 * t5 + p.cz_wheel_r * p.cz_wheel_r)
+            + t7 * p.m_wheel_r * t5 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t5);
+        let t31 = p.iyy_wheel_l + p.m_wheel_l * (t8 * t8 + p.cz_wheel_l * p.cz_wheel_l)
+            + t7 * p.m_wheel_l * t8 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t8);
+        let t32 = t21.0 * t25 + t21.1 * t27;
+        let t33 = t21.1 * t25 - t21.0 * t27;
+        let t34 = t21.1 * t28 - t21.0 * t29;
+        let t35 = t21.0 * t28 + t21.1 * t29;
         (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35)
     };
     let (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47) = {
-        let t36 = t23 * t28 - t24 * t30;
-        let t37 = t23 * t31 - t24 * t32;
-        let t38 = t24 * t31 + t23 * t32;
-        let t39 = T::one() / p.r;
-        let t40 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t41 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t42 = t23 * t23;
-        let t43 = p.m_wheel_r * p.cz_wheel_r * t23 * t24 * t39;
-        let t44 = p.m_wheel_l * p.cz_wheel_l * t23 * t24 * t39;
-        let t45 = p.m_wheel_r * p.cz_wheel_r * t23 + t23 * t33 * t39;
-        let t46 = p.m_wheel_l * p.cz_wheel_l * t23 + t23 * t34 * t39;
-        let t47 = t24 * t24;
+        let t36 = T::one() / p.r;
+        let t37 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t38 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t39 = t21.1 * t21.1;
+        let t40 = p.m_wheel_r * p.cz_wheel_r * t21.1 * t21.0 * t36;
+        let t41 = p.m_wheel_l * p.cz_wheel_l * t21.1 * t21.0 * t36;
+        let t42 = p.m_wheel_r * p.cz_wheel_r * t21.1 + t21.1 * t30 * t36;
+        let t43 = p.m_wheel_l * p.cz_wheel_l * t21.1 + t21.1 * t31 * t36;
+        let t44 = t21.0 * t21.0;
+        let t45 = p.m_wheel_r * p.cz_wheel_r * t21.0 + t21.0 * t30 * t36;
+        let t46 = p.m_wheel_l * p.cz_wheel_l * t21.0 + t21.0 * t31 * t36;
+        let t47 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t6 + t2 * t30 * t36;
         (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
     };
     let (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t48 = p.m_wheel_r * p.cz_wheel_r * t24 + t24 * t33 * t39;
-        let t49 = p.m_wheel_l * p.cz_wheel_l * t24 + t24 * t34 * t39;
-        let t50 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t8 + t2 * t33 * t39;
-        let t51 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t11 - t1 * t34 * t39;
+        let t48 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t9 - t1 * t31 * t36;
+        let t49 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t36 * t39
+            + p.m_wheel_l * p.cz_wheel_l * t36 * t39 + t21.1 * t36 * t42
+            + t21.1 * t36 * t43;
+        let t50 = t40 + t41 + t21.0 * t36 * t42 + t21.0 * t36 * t43;
+        let t51 = t40 + t41 + t21.1 * t36 * t45 + t21.1 * t36 * t46;
         let t52 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t39 * t42
-            + p.m_wheel_l * p.cz_wheel_l * t39 * t42 + t23 * t39 * t45 + t23 * t39 * t46;
-        let t53 = t43 + t44 + t24 * t39 * t45 + t24 * t39 * t46;
-        let t54 = t43 + t44 + t23 * t39 * t48 + t23 * t39 * t49;
-        let t55 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t39 * t47
-            + p.m_wheel_l * p.cz_wheel_l * t39 * t47 + t24 * t39 * t48 + t24 * t39 * t49;
-        let t56 = t23 * t52 + t24 * t54;
-        let t57 = t23 * t53 + t24 * t55;
-        let t58 = t2 * p.m_wheel_r * p.cz_wheel_r * t23 * t39 - t24 * t27 - t23 * t29
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t23 * t39 + t23 * t39 * t50
-            + t23 * t39 * t51 - t0 * t24 * t52 + t9 * t23 * t54;
-        let t59 = t23 * t27 - t24 * t29 + t2 * p.m_wheel_r * p.cz_wheel_r * t24 * t39
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t24 * t39 + t24 * t39 * t50
-            + t24 * t39 * t51 - t0 * t24 * t53 + t9 * t23 * t55;
+            + p.m_wheel_r * p.cz_wheel_r * t36 * t44
+            + p.m_wheel_l * p.cz_wheel_l * t36 * t44 + t21.0 * t36 * t45
+            + t21.0 * t36 * t46;
+        let t53 = t21.1 * t49 + t21.0 * t51;
+        let t54 = t21.1 * t50 + t21.0 * t52;
+        let t55 = t2 * p.m_wheel_r * p.cz_wheel_r * t21.1 * t36 - t21.0 * t24
+            - t21.1 * t26 - t1 * p.m_wheel_l * p.cz_wheel_l * t21.1 * t36
+            + t21.1 * t36 * t47 + t21.1 * t36 * t48 - t0 * t21.0 * t49
+            + t7 * t21.1 * t51;
+        let t56 = t21.1 * t24 - t21.0 * t26
+            + t2 * p.m_wheel_r * p.cz_wheel_r * t21.0 * t36
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t21.0 * t36 + t21.0 * t36 * t47
+            + t21.0 * t36 * t48 - t0 * t21.0 * t50 + t7 * t21.1 * t52;
+        let t57 = t21.1 * t36 * (nu[0] * t21.1 - t0 * nu[1] * t21.0);
+        let t58 = t21.0 * t36 * (nu[0] * t21.0 + t7 * nu[1] * t21.1);
+        let t59 = t2 * nu[1] * t36;
         (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
     let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
-        let t60 = t23 * t39 * (nu[0] * t23 - t0 * nu[1] * t24);
-        let t61 = t24 * t39 * (nu[0] * t24 + t9 * nu[1] * t23);
-        let t62 = t2 * nu[1] * t39;
-        let t63 = t60 + t61 + t62;
-        let t64 = t1 * nu[1] * t39;
-        let t65 = t60 + t61 - t64;
-        let t66 = t60 + t61 + t62 - t63;
-        let t67 = nu[1] * p.ixz_wheel_r;
-        let t68 = t60 + t61 - t64 - t65;
-        let t69 = nu[1] * p.ixz_wheel_l;
-        let t70 = (nu[2] * p.cx_link1 * t3 - nu[2] * p.cy_link1 * t4) + nu[1] * t12;
-        let t71 = nu[2] * p.cx_link1 * t4 + nu[2] * p.cy_link1 * t3 + nu[1] * t13;
+        let t60 = t57 + t58 + t59;
+        let t61 = t1 * nu[1] * t36;
+        let t62 = t57 + t58 - t61;
+        let t63 = t57 + t58 + t59 - t60;
+        let t64 = nu[1] * p.ixz_wheel_r;
+        let t65 = t57 + t58 - t61 - t62;
+        let t66 = nu[1] * p.ixz_wheel_l;
+        let t67 = (nu[2] * p.cx_link1 * t3.1 - nu[2] * p.cy_link1 * t3.0) + nu[1] * t10;
+        let t68 = nu[2] * p.cx_link1 * t3.0 + nu[2] * p.cy_link1 * t3.1 + nu[1] * t11;
+        let t69 = p.m_link1 * t67;
+        let t70 = p.m_link1 * t68;
+        let t71 = p.m_link1 * (t11 * t67 - t10 * t68);
         (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71)
     };
     let (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83) = {
-        let t72 = p.m_link1 * t70;
-        let t73 = p.m_link1 * t71;
-        let t74 = p.m_link1 * (t13 * t70 - t12 * t71);
-        let t75 = nu[2] * p.cx_link2 * t4 * t5;
-        let t76 = nu[3] * p.cx_link2 * t3 * t6;
-        let t77 = nu[2] * p.cy_link2 * t3;
-        let t78 = nu[2] * p.cz_link2 * t4 * t6;
-        let t79 = nu[3] * p.cz_link2 * t3 * t5;
-        let t80 = nu[2] * p.cx_link2 * t3 * t5 - nu[3] * p.cx_link2 * t4 * t6
-            - nu[2] * p.cy_link2 * t4 + nu[2] * p.cz_link2 * t3 * t6
-            + nu[3] * p.cz_link2 * t4 * t5;
-        let t81 = t80 + nu[1] * t14;
-        let t82 = t79 - t75 - t76 - t77 - t78 - nu[1] * t15;
-        let t83 = nu[3] * p.cx_link2 * t5 + nu[3] * p.cz_link2 * t6;
+        let t72 = nu[2] * p.cx_link2 * t3.0 * t4.1;
+        let t73 = nu[3] * p.cx_link2 * t3.1 * t4.0;
+        let t74 = nu[2] * p.cy_link2 * t3.1;
+        let t75 = nu[2] * p.cz_link2 * t3.0 * t4.0;
+        let t76 = nu[3] * p.cz_link2 * t3.1 * t4.1;
+        let t77 = nu[2] * p.cx_link2 * t3.1 * t4.1 - nu[3] * p.cx_link2 * t3.0 * t4.0
+            - nu[2] * p.cy_link2 * t3.0 + nu[2] * p.cz_link2 * t3.1 * t4.0
+            + nu[3] * p.cz_link2 * t3.0 * t4.1;
+        let t78 = t77 + nu[1] * t12;
+        let t79 = t76 - t72 - t73 - t74 - t75 - nu[1] * t13;
+        let t80 = nu[3] * p.cx_link2 * t4.1 + nu[3] * p.cz_link2 * t4.0;
+        let t81 = nu[2] * t3.0 * t16 + t3.1 * t80 + nu[1] * t3.0 * t16;
+        let t82 = nu[2] * t3.1 * t16 - t3.0 * t80 + nu[1] * t3.1 * t16;
+        let t83 = p.m_link2 * t78;
         (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83)
     };
     let (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95) = {
-        let t84 = nu[2] * t4 * t18 + t3 * t83 + nu[1] * t4 * t18;
-        let t85 = nu[2] * t3 * t18 - t4 * t83 + nu[1] * t3 * t18;
-        let t86 = p.m_link2 * t81;
-        let t87 = p.m_link2 * t82;
-        let t88 = p.m_link2 * (t15 * t81 + t14 * t82);
-        let t89 = p.m_link2 * (t4 * t18 * t82 - t3 * t18 * t81);
-        let t90 = p.m_link2 * (t15 * t84 + t14 * t85);
-        let t91 = nu[1] * t6 + nu[2] * t6;
-        let t92 = nu[1] * t5 + nu[2] * t5;
-        let t93 = p.ixx_link2 * t91;
-        let t94 = nu[3] * p.ixy_link2;
-        let t95 = nu[3] * p.iyy_link2;
+        let t84 = p.m_link2 * t79;
+        let t85 = p.m_link2 * (t13 * t78 + t12 * t79);
+        let t86 = p.m_link2 * (t3.0 * t16 * t79 - t3.1 * t16 * t78);
+        let t87 = p.m_link2 * (t13 * t81 + t12 * t82);
+        let t88 = nu[1] * t4.0 + nu[2] * t4.0;
+        let t89 = nu[1] * t4.1 + nu[2] * t4.1;
+        let t90 = p.ixx_link2 * t88;
+        let t91 = nu[3] * p.ixy_link2;
+        let t92 = nu[3] * p.iyy_link2;
+        let t93 = p.iyz_link2 * t89;
+        let t94 = p.ixz_link2 * t88;
+        let t95 = p.izz_link2 * t89;
         (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
     };
     let (t96, t97, t98, t99, t100, t101, t102, t103, t104, t105, t106, t107) = {
-        let t96 = p.iyz_link2 * t92;
-        let t97 = p.ixz_link2 * t91;
-        let t98 = p.izz_link2 * t92;
-        let t99 = p.ixy_link2 * t92;
-        let t100 = nu[3] * p.ixz_link2;
-        let t101 = p.ixy_link2 * t92;
-        let t102 = p.iyy_link2 * t92;
-        let t103 = p.iyz_link2 * t91;
-        let t104 = p.iyz_link2 * t91;
-        let t105 = p.izz_link2 * t91;
-        let t106 = nu[3] * p.ixx_link2;
-        let t107 = nu[3] * p.ixz_link2;
+        let t96 = p.ixy_link2 * t89;
+        let t97 = nu[3] * p.ixz_link2;
+        let t98 = p.ixy_link2 * t89;
+        let t99 = p.iyy_link2 * t89;
+        let t100 = p.iyz_link2 * t88;
+        let t101 = p.iyz_link2 * t88;
+        let t102 = p.izz_link2 * t88;
+        let t103 = nu[3] * p.ixx_link2;
+        let t104 = nu[3] * p.ixz_link2;
+        let t105 = p.ixx_link2 * t89;
+        let t106 = p.ixy_link2 * t88;
+        let t107 = nu[3] * p.iyz_link2;
         (t96, t97, t98, t99, t100, t101, t102, t103, t104, t105, t106, t107)
     };
     let (t108, t109, t110, t111, t112, t113, t114, t115, t116, t117, t118, t119) = {
-        let t108 = p.ixx_link2 * t92;
-        let t109 = p.ixy_link2 * t91;
-        let t110 = nu[3] * p.iyz_link2;
-        let t111 = p.iyy_link2 * t91;
-        let t112 = nu[3] * p.izz_link2;
-        let t113 = p.ixz_link2 * t92;
-        let t114 = nu[3] * p.ixy_link2 * t5;
-        let t115 = nu[3] * p.iyz_link2 * t6;
-        let t116 = t6
-            * (t102 - t110
-                + t40
-                    * (p.ixx_link2 * t92 - ((nu[3] * p.iyz_link2 - t97 + t98))
-                        + p.ixz_link2 * t91 - ((t102 - t110))));
-        let t117 = t5
-            * (t94 + t111
-                + t40
-                    * (t94 - t93 + p.izz_link2 * t91 - ((t94 + t111))
-                        + t41 * p.ixz_link2 * t92));
-        let t118 = t6
-            * (t5
-                * (t106 + t109
-                    + t40
-                        * (nu[3] * p.izz_link2 - ((t95 - p.ixy_link2 * t91 + t96))
-                            - p.iyz_link2 * t92 - ((t106 + t109))))
-                - nu[3] * p.ixx_link2 * t5 - nu[3] * p.ixz_link2 * t6
-                - t6 * (t101 - t107 + t40 * (t100 - t99 - ((t101 - t107)))));
-        let t119 = t5
-            * (t5 * (t100 + t103 - t40 * (t104 + t107 + (t100 + t103)))
-                - nu[3] * p.ixz_link2 * t5 - nu[3] * p.izz_link2 * t6
-                - t6
-                    * (t96 - t112
-                        + t40
-                            * (t95 + t96 - nu[3] * p.ixx_link2 - ((t96 - t112))
-                                - t41 * p.ixy_link2 * t91)));
+        let t108 = p.iyy_link2 * t88;
+        let t109 = nu[3] * p.izz_link2;
+        let t110 = p.ixz_link2 * t89;
+        let t111 = nu[3] * p.ixy_link2 * t4.1;
+        let t112 = nu[3] * p.iyz_link2 * t4.0;
+        let t113 = t4.0
+            * (t99 - t107
+                + t37
+                    * (p.ixx_link2 * t89 - ((nu[3] * p.iyz_link2 - t94 + t95))
+                        + p.ixz_link2 * t88 - ((t99 - t107))));
+        let t114 = t4.1
+            * (t91 + t108
+                + t37
+                    * (t91 - t90 + p.izz_link2 * t88 - ((t91 + t108))
+                        + t38 * p.ixz_link2 * t89));
+        let t115 = t4.0
+            * (t4.1
+                * (t103 + t106
+                    + t37
+                        * (nu[3] * p.izz_link2 - ((t92 - p.ixy_link2 * t88 + t93))
+                            - p.iyz_link2 * t89 - ((t103 + t106))))
+                - nu[3] * p.ixx_link2 * t4.1 - nu[3] * p.ixz_link2 * t4.0
+                - t4.0 * (t98 - t104 + t37 * (t97 - t96 - ((t98 - t104)))));
+        let t116 = t4.1
+            * (t4.1 * (t97 + t100 - t37 * (t101 + t104 + (t97 + t100)))
+                - nu[3] * p.ixz_link2 * t4.1 - nu[3] * p.izz_link2 * t4.0
+                - t4.0
+                    * (t93 - t109
+                        + t37
+                            * (t92 + t93 - nu[3] * p.ixx_link2 - ((t93 - t109))
+                                - t38 * p.ixy_link2 * t88)));
+        let t117 = t4.0
+            * (t37
+                * (t95 - t94 - p.iyy_link2 * t89 + (t94 + t105)
+                    + t38 * nu[3] * p.iyz_link2) - t94 - t105);
+        let t118 = t4.1
+            * (t37
+                * ((t102 + t110) - ((t91 - t90 + p.ixz_link2 * t89))
+                    - nu[3] * p.ixy_link2 - p.iyy_link2 * t88) - t102 - t110);
+        let t119 = nu[1] * p.m_base_link * p.cx_base_link + nu[1] * p.m_wheel_r * t5
+            + nu[1] * p.m_wheel_l * t8 + t69 + t83;
         (t108, t109, t110, t111, t112, t113, t114, t115, t116, t117, t118, t119)
     };
     let (t120, t121, t122, t123, t124, t125, t126, t127, t128, t129, t130, t131) = {
-        let t120 = t6
-            * (t40
-                * (t98 - t97 - p.iyy_link2 * t92 + (t97 + t108)
-                    + t41 * nu[3] * p.iyz_link2) - t97 - t108);
-        let t121 = t5
-            * (t40
-                * ((t105 + t113) - ((t94 - t93 + p.ixz_link2 * t92))
-                    - nu[3] * p.ixy_link2 - p.iyy_link2 * t91) - t105 - t113);
-        let t122 = nu[1] * p.m_base_link * p.cx_base_link + nu[1] * p.m_wheel_r * t7
-            + nu[1] * p.m_wheel_l * t10 + t72 + t86;
-        let t123 = t87 - nu[1] * p.m_base_link * p.cy_base_link
-            - nu[1] * p.m_wheel_r * t8 - nu[1] * p.m_wheel_l * t11 - t73;
-        let t124 = t67 - nu[1] * p.m_wheel_r * p.cz_wheel_r * t7 + p.ixy_wheel_r * t66;
-        let t125 = t69 - nu[1] * p.m_wheel_l * p.cz_wheel_l * t10 + p.ixy_wheel_l * t68;
-        let t126 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t7 - nu[1] * p.ixz_wheel_r
-            + t40 * (t67 - ((p.ixy_wheel_r * t63 + t67)) - p.ixy_wheel_r * t63);
-        let t127 = nu[1] * p.m_wheel_l * p.cz_wheel_l * t10 - nu[1] * p.ixz_wheel_l
-            + t40 * (t69 - ((p.ixy_wheel_l * t65 + t69)) - p.ixy_wheel_l * t65);
-        let t128 = t72 + t86;
-        let t129 = t87 - t73;
-        let t130 = t23 * t128 + t24 * t129;
-        let t131 = t23 * t129 - t24 * t128;
+        let t120 = t84 - nu[1] * p.m_base_link * p.cy_base_link
+            - nu[1] * p.m_wheel_r * t6 - nu[1] * p.m_wheel_l * t9 - t70;
+        let t121 = t64 - nu[1] * p.m_wheel_r * p.cz_wheel_r * t5 + p.ixy_wheel_r * t63;
+        let t122 = t66 - nu[1] * p.m_wheel_l * p.cz_wheel_l * t8 + p.ixy_wheel_l * t65;
+        let t123 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t5 - nu[1] * p.ixz_wheel_r
+            + t37 * (t64 - ((p.ixy_wheel_r * t60 + t64)) - p.ixy_wheel_r * t60);
+        let t124 = nu[1] * p.m_wheel_l * p.cz_wheel_l * t8 - nu[1] * p.ixz_wheel_l
+            + t37 * (t66 - ((p.ixy_wheel_l * t62 + t66)) - p.ixy_wheel_l * t62);
+        let t125 = t69 + t83;
+        let t126 = t84 - t70;
+        let t127 = t21.1 * t125 + t21.0 * t126;
+        let t128 = t21.1 * t126 - t21.0 * t125;
+        let t129 = p.m_link2 * t21.1 * t81 + p.m_link2 * t21.0 * t82;
+        let t130 = p.m_link2 * t21.1 * t82 - p.m_link2 * t21.0 * t81;
+        let t131 = t21.1 * t36 * t121 - t21.1 * t119 - t21.0 * t120 + t21.1 * t36 * t122
+            - t1 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t21.0 * t36
+            + t2 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t21.0 * t36;
         (t120, t121, t122, t123, t124, t125, t126, t127, t128, t129, t130, t131)
     };
-    let (t132, t133, t134, t135, t136, t137, t138, t139, t140, t141, t142, t143) = {
-        let t132 = p.m_link2 * t23 * t84 + p.m_link2 * t24 * t85;
-        let t133 = p.m_link2 * t23 * t85 - p.m_link2 * t24 * t84;
-        let t134 = t23 * t39 * t124 - t23 * t122 - t24 * t123 + t23 * t39 * t125
-            - t1 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t24 * t39
-            + t2 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t24 * t39;
-        let t135 = t23 * t123 - t24 * t122 + t24 * t39 * t124 + t24 * t39 * t125
-            + t2 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t23 * t39
-            - t1 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t23 * t39;
-        let t136 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t23 * t24 * t39
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t23 * t24 * t39
-            + nu[1] * t24 * t39 * t45 + nu[1] * t24 * t39 * t46;
-        let t137 = nu[1] * t23 * t39 * t45
-            - nu[1] * p.m_wheel_r * p.cz_wheel_r * t39 * t47
-            - nu[1] * p.m_wheel_l * p.cz_wheel_l * t39 * t47 + nu[1] * t23 * t39 * t46;
-        let t138 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t39 * t42
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t39 * t42 - nu[1] * t24 * t39 * t48
-            - nu[1] * t24 * t39 * t49;
-        let t139 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t23 * t24 * t39
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t23 * t24 * t39
-            + nu[1] * t23 * t39 * t48 + nu[1] * t23 * t39 * t49;
-        let t140 = t24 * t138 - t23 * t136;
-        let t141 = t23 * t137 + t24 * t139;
-        let t142 = t23 * t39 * t126 + t23 * t39 * t127 - nu[1] * t24 * t39 * t50
-            - nu[1] * t24 * t39 * t51 + t0 * t24 * t136 + t9 * t23 * t138;
-        let t143 = t24 * t39 * t126 + t24 * t39 * t127 + nu[1] * t23 * t39 * t50
-            + nu[1] * t23 * t39 * t51 - t0 * t24 * t137 + t9 * t23 * t139;
-        (t132, t133, t134, t135, t136, t137, t138, t139, t140, t141, t142, t143)
+    let (t132, t133, t134, t135, t136, t137, t138, t139, t140) = {
+        let t132 = t21.1 * t120 - t21.0 * t119 + t21.0 * t36 * t121 + t21.0 * t36 * t122
+            + t2 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t21.1 * t36
+            - t1 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t21.1 * t36;
+        let t133 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t21.1 * t21.0 * t36
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t21.1 * t21.0 * t36
+            + nu[1] * t21.0 * t36 * t42 + nu[1] * t21.0 * t36 * t43;
+        let t134 = nu[1] * t21.1 * t36 * t42
+            - nu[1] * p.m_wheel_r * p.cz_wheel_r * t36 * t44
+            - nu[1] * p.m_wheel_l * p.cz_wheel_l * t36 * t44 + nu[1] * t21.1 * t36 * t43;
+        let t135 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t36 * t39
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t36 * t39 - nu[1] * t21.0 * t36 * t45
+            - nu[1] * t21.0 * t36 * t46;
+        let t136 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t21.1 * t21.0 * t36
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t21.1 * t21.0 * t36
+            + nu[1] * t21.1 * t36 * t45 + nu[1] * t21.1 * t36 * t46;
+        let t137 = t21.0 * t135 - t21.1 * t133;
+        let t138 = t21.1 * t134 + t21.0 * t136;
+        let t139 = t21.1 * t36 * t123 + t21.1 * t36 * t124 - nu[1] * t21.0 * t36 * t47
+            - nu[1] * t21.0 * t36 * t48 + t0 * t21.0 * t133 + t7 * t21.1 * t135;
+        let t140 = t21.0 * t36 * t123 + t21.0 * t36 * t124 + nu[1] * t21.1 * t36 * t47
+            + nu[1] * t21.1 * t36 * t48 - t0 * t21.0 * t134 + t7 * t21.1 * t136;
+        (t132, t133, t134, t135, t136, t137, t138, t139, t140)
     };
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = nu[1] * t23 * t57 - nu[1] * t24 * t56 + t23 * t140 + t24 * t141;
-    out0[(0, 1)] = t23 * t134 + t24 * t135 - t0 * nu[1] * t23 * t56
-        - t0 * nu[1] * t24 * t57 - t0 * t24 * t140 + t9 * t23 * t141;
-    out0[(0, 2)] = t24 * t131 - t23 * t130;
-    out0[(0, 3)] = t24 * t133 - t23 * t132;
-    out0[(1, 0)] = nu[1] * t23 * t59 - nu[1] * t24 * t58 + t23 * t142 + t24 * t143;
-    out0[(1, 1)] = p.ixz_wheel_r * t66 - p.ixz_wheel_r * t63 - p.ixz_wheel_l * t65
-        + p.ixz_wheel_l * t68 + t74 + t88 - t118 + t119 + t2 * t39 * t124
-        - t1 * t39 * t125 + t2 * t39 * t126 - t1 * t39 * t127 - t0 * t24 * t134
-        + t9 * t23 * t135 - t0 * nu[1] * t23 * t58 - t0 * nu[1] * t24 * t59
-        - t0 * t24 * t142 + t9 * t23 * t143;
-    out0[(1, 2)] = t74 + t88 - t118 + t119 + t0 * t24 * t130 + t9 * t23 * t131;
-    out0[(1, 3)] = t90 - t120 + t121 + t0 * t24 * t132 + t9 * t23 * t133;
-    out0[(2, 0)] = nu[1] * t24 * t35 + nu[1] * t23 * t36;
-    out0[(2, 1)] = t74 + t88 - t118 + t119 + t0 * nu[1] * t23 * t35
-        - t0 * nu[1] * t24 * t36;
-    out0[(2, 2)] = t74 + t88 - t118 + t119;
-    out0[(2, 3)] = t90 - t120 + t121;
-    out0[(3, 0)] = nu[1] * t23 * t38 - nu[1] * t24 * t37;
-    out0[(3, 1)] = t89 - t114 - t115 - t116 + t117 - t0 * nu[1] * t23 * t37
-        - t0 * nu[1] * t24 * t38;
-    out0[(3, 2)] = t89 - t114 - t115 - t116 + t117;
+    out0[(0, 0)] = nu[1] * t21.1 * t54 - nu[1] * t21.0 * t53 + t21.1 * t137
+        + t21.0 * t138;
+    out0[(0, 1)] = t21.1 * t131 + t21.0 * t132 - t0 * nu[1] * t21.1 * t53
+        - t0 * nu[1] * t21.0 * t54 - t0 * t21.0 * t137 + t7 * t21.1 * t138;
+    out0[(0, 2)] = t21.0 * t128 - t21.1 * t127;
+    out0[(0, 3)] = t21.0 * t130 - t21.1 * t129;
+    out0[(1, 0)] = nu[1] * t21.1 * t56 - nu[1] * t21.0 * t55 + t21.1 * t139
+        + t21.0 * t140;
+    out0[(1, 1)] = p.ixz_wheel_r * t63 - p.ixz_wheel_r * t60 - p.ixz_wheel_l * t62
+        + p.ixz_wheel_l * t65 + t71 + t85 - t115 + t116 + t2 * t36 * t121
+        - t1 * t36 * t122 + t2 * t36 * t123 - t1 * t36 * t124 - t0 * t21.0 * t131
+        + t7 * t21.1 * t132 - t0 * nu[1] * t21.1 * t55 - t0 * nu[1] * t21.0 * t56
+        - t0 * t21.0 * t139 + t7 * t21.1 * t140;
+    out0[(1, 2)] = t71 + t85 - t115 + t116 + t0 * t21.0 * t127 + t7 * t21.1 * t128;
+    out0[(1, 3)] = t87 - t117 + t118 + t0 * t21.0 * t129 + t7 * t21.1 * t130;
+    out0[(2, 0)] = nu[1] * t21.0 * t32 + nu[1] * t21.1 * t33;
+    out0[(2, 1)] = t71 + t85 - t115 + t116 + t0 * nu[1] * t21.1 * t32
+        - t0 * nu[1] * t21.0 * t33;
+    out0[(2, 2)] = t71 + t85 - t115 + t116;
+    out0[(2, 3)] = t87 - t117 + t118;
+    out0[(3, 0)] = nu[1] * t21.1 * t35 - nu[1] * t21.0 * t34;
+    out0[(3, 1)] = t86 - t111 - t112 - t113 + t114 - t0 * nu[1] * t21.1 * t34
+        - t0 * nu[1] * t21.0 * t35;
+    out0[(3, 2)] = t86 - t111 - t112 - t113 + t114;
     out0[(3, 3)] = p.m_link2
-        * (t4 * t18 * t85 - t3 * t18 * t84
-            - (t4 * t15 + t3 * t14)
-                * (nu[2] * t4 * t14 - nu[2] * t3 * t15 - t4 * t80
-                    - t3 * (t79 - t75 - t76 - t77 - t78))) - t99 - t104
-        + t40 * (t101 + t103 + (t99 + t104));
+        * (t3.0 * t16 * t82 - t3.1 * t16 * t81
+            - (t3.0 * t13 + t3.1 * t12)
+                * (nu[2] * t3.0 * t12 - nu[2] * t3.1 * t13 - t3.0 * t77
+                    - t3.1 * (t76 - t72 - t73 - t74 - t75))) - t96 - t101
+        + t37 * (t98 + t100 + (t96 + t101));
     out0
 }
 ///  Gbar(q) = S^T G, 4.
@@ -1456,27 +1473,27 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 4> {
-    let t0 = q[3].cos();
-    let t1 = q[3].sin();
-    let t2 = q[4].cos();
-    let t3 = q[4].sin();
-    let t4 = q[2].cos();
-    let t5 = q[2].sin();
-    let t6 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t7 = T::one() / p.r;
-    let t8 = t6 * p.m_wheel_r * p.cx_wheel_r * t4 * t7
-        + t6 * p.m_wheel_l * p.cx_wheel_l * t4 * t7;
-    let t9 = t6 * p.m_wheel_r * p.cx_wheel_r * t5 * t7
-        + t6 * p.m_wheel_l * p.cx_wheel_l * t5 * t7;
+    let t0 = crate::trig::sin_cos(q[3]);
+    let t1 = crate::trig::sin_cos(q[4]);
+    let t2 = crate::trig::sin_cos(q[2]);
+    let t3 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t4 = T::one() / p.r;
+    let t5 = t3 * p.m_wheel_r * p.cx_wheel_r * t2.1 * t4
+        + t3 * p.m_wheel_l * p.cx_wheel_l * t2.1 * t4;
+    let t6 = t3 * p.m_wheel_r * p.cx_wheel_r * t2.0 * t4
+        + t3 * p.m_wheel_l * p.cx_wheel_l * t2.0 * t4;
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    out0[0] = -(t4 * t8 + t5 * t9);
-    out0[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t7
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t7
-        + nalgebra::convert::<f64, T>(0.001_f64) * t5 * t8
-        - nalgebra::convert::<f64, T>(0.001_f64) * t4 * t9;
+    out0[0] = -(t2.1 * t5 + t2.0 * t6);
+    out0[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t4
+        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t4
+        + nalgebra::convert::<f64, T>(0.001_f64) * t2.0 * t5
+        - nalgebra::convert::<f64, T>(0.001_f64) * t2.1 * t6;
     out0[3] = -(nalgebra::convert::<f64, T>(9.81_f64) * p.m_link2
-        * (t1 * (p.cx_link2 * t1 * t2 + p.cy_link2 * t0 + p.cz_link2 * t1 * t3)
-            + t0 * (p.cx_link2 * t0 * t2 - p.cy_link2 * t1 + p.cz_link2 * t0 * t3)));
+        * (t0.0
+            * (p.cx_link2 * t0.0 * t1.1 + p.cy_link2 * t0.1 + p.cz_link2 * t0.0 * t1.0)
+            + t0.1
+                * (p.cx_link2 * t0.1 * t1.1 - p.cy_link2 * t0.0
+                    + p.cz_link2 * t0.1 * t1.0)));
     out0
 }
 ///  Bbar(q) = S^T B, 4 x 4; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -1498,15 +1515,14 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let t0 = q[2].cos();
-    let t1 = q[2].sin();
-    let t2 = T::one() / p.r;
-    let t3 = t2 * t0 * t0 + t2 * t1 * t1;
+    let t0 = crate::trig::sin_cos(q[2]);
+    let t1 = T::one() / p.r;
+    let t2 = t1 * t0.1 * t0.1 + t1 * t0.0 * t0.0;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = t3;
-    out0[(0, 1)] = t3;
-    out0[(1, 0)] = nalgebra::convert::<f64, T>(0.175_f64) * t2;
-    out0[(1, 1)] = -(nalgebra::convert::<f64, T>(0.175_f64) * t2);
+    out0[(0, 0)] = t2;
+    out0[(0, 1)] = t2;
+    out0[(1, 0)] = nalgebra::convert::<f64, T>(0.175_f64) * t1;
+    out0[(1, 1)] = -(nalgebra::convert::<f64, T>(0.175_f64) * t1);
     out0[(2, 2)] = T::one();
     out0[(3, 3)] = T::one();
     out0
@@ -1542,135 +1558,146 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t3 = q[3].cos();
-        let t4 = q[3].sin();
-        let t5 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t6 = q[4].cos();
-        let t7 = q[4].sin();
-        let t8 = p.cx_wheel_r - t0;
-        let t9 = p.cy_wheel_r - t1;
-        let t10 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t11 = p.cx_wheel_l - t0;
-        let t12 = t2 + p.cy_wheel_l;
-        let t13 = p.cx_link1 * t3 - p.cy_link1 * t4;
+        let t3 = crate::trig::sin_cos(q[3]);
+        let t4 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t5 = crate::trig::sin_cos(q[4]);
+        let t6 = p.cx_wheel_r - t0;
+        let t7 = p.cy_wheel_r - t1;
+        let t8 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t9 = p.cx_wheel_l - t0;
+        let t10 = t2 + p.cy_wheel_l;
+        let t11 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
+        let t12 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
+        let t13 = p.cx_link2 * t3.1 * t5.1 - p.cy_link2 * t3.0
+            + p.cz_link2 * t3.1 * t5.0;
         (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13)
     };
     let (t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27) = {
-        let t14 = p.cx_link1 * t4 + p.cy_link1 * t3;
-        let t15 = p.cx_link2 * t3 * t6 - p.cy_link2 * t4 + p.cz_link2 * t3 * t7;
-        let t16 = p.cx_link2 * t4 * t6 + p.cy_link2 * t3 + p.cz_link2 * t4 * t7;
-        let t17 = p.cx_link2 * t7;
-        let t18 = p.cz_link2 * t6;
-        let t19 = t18 - t17;
-        let t20 = t5 - t17 + t18;
-        let t21 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t22 = t4 * t16 + t3 * t15;
-        let t23 = t8 * t8;
-        let t24 = p.m_wheel_r * p.cz_wheel_r * t9;
-        let t25 = t11 * t11;
-        let t26 = p.m_wheel_l * p.cz_wheel_l * t12;
-        let t27 = p.m_link1 * t13;
+        let t14 = p.cx_link2 * t3.0 * t5.1 + p.cy_link2 * t3.1
+            + p.cz_link2 * t3.0 * t5.0;
+        let t15 = p.cx_link2 * t5.0;
+        let t16 = p.cz_link2 * t5.1;
+        let t17 = t16 - t15;
+        let t18 = t4 - t15 + t16;
+        let t19 = nalgebra::convert::<f64, T>(0.151_f64);
+        let t20 = t3.0 * t14 + t3.1 * t13;
+        let t21 = t6 * t6;
+        let t22 = p.m_wheel_r * p.cz_wheel_r * t7;
+        let t23 = t9 * t9;
+        let t24 = p.m_wheel_l * p.cz_wheel_l * t10;
+        let t25 = p.m_link1 * t11;
+        let t26 = p.m_link1 * (t12 * t12 + t11 * t11);
+        let t27 = p.m_link2 * t13;
         (t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27)
     };
     let (t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41) = {
-        let t28 = p.m_link1 * (t14 * t14 + t13 * t13);
-        let t29 = p.m_link2 * t15;
-        let t30 = t16 * t16;
-        let t31 = t15 * t15;
-        let t32 = p.m_link2 * (t30 + t31);
-        let t33 = t7 * (p.ixz_link2 * t6 - p.ixx_link2 * t7);
-        let t34 = t6 * (p.izz_link2 * t6 - p.ixz_link2 * t7);
-        let t35 = q[2].cos();
-        let t36 = q[2].sin();
-        let t37 = p.m_link1 * t14;
-        let t38 = p.m_link2 * t16;
-        let t39 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t8 + p.m_wheel_l * t11
-            + t27 + t29;
-        let t40 = t35 * t39;
-        let t41 = t36 * t39;
+        let t28 = t14 * t14;
+        let t29 = t13 * t13;
+        let t30 = p.m_link2 * (t28 + t29);
+        let t31 = t5.0 * (p.ixz_link2 * t5.1 - p.ixx_link2 * t5.0);
+        let t32 = t5.1 * (p.izz_link2 * t5.1 - p.ixz_link2 * t5.0);
+        let t33 = crate::trig::sin_cos(q[2]);
+        let t34 = p.m_link1 * t12;
+        let t35 = p.m_link2 * t14;
+        let t36 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t6 + p.m_wheel_l * t9
+            + t25 + t27;
+        let t37 = t33.1 * t36;
+        let t38 = t33.0 * t36;
+        let t39 = p.iyz_wheel_r - t22;
+        let t40 = p.iyz_wheel_l - t24;
+        let t41 = t25 + t27;
         (t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41)
     };
     let (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55) = {
-        let t42 = p.iyz_wheel_r - t24;
-        let t43 = p.iyz_wheel_l - t26;
-        let t44 = t27 + t29;
-        let t45 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t46 = p.ixx_link2 * t3 * t6 - p.ixy_link2 * t4 + p.ixz_link2 * t3 * t7;
-        let t47 = p.ixy_link2 * t3 * t6 - p.iyy_link2 * t4 + p.iyz_link2 * t3 * t7;
-        let t48 = p.ixz_link2 * t3 * t6 - p.iyz_link2 * t4 + p.izz_link2 * t3 * t7;
-        let t49 = p.ixx_link2 * t4 * t6 + p.ixy_link2 * t3 + p.ixz_link2 * t4 * t7;
-        let t50 = p.ixz_link2 * t4 * t6 + p.iyz_link2 * t3 + p.izz_link2 * t4 * t7;
-        let t51 = t20 * t20;
-        let t52 = t4 * t6 * t46 + t3 * t47 + t4 * t7 * t48 - p.m_link2 * t15 * t16;
-        let t53 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t9 + p.m_wheel_l * t12
-            + t37 + t38;
-        let t54 = t37 + t38;
-        let t55 = t4 * (t6 * t48 - t7 * t46 - p.m_link2 * t15 * t20);
+        let t42 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t43 = p.ixx_link2 * t3.1 * t5.1 - p.ixy_link2 * t3.0
+            + p.ixz_link2 * t3.1 * t5.0;
+        let t44 = p.ixy_link2 * t3.1 * t5.1 - p.iyy_link2 * t3.0
+            + p.iyz_link2 * t3.1 * t5.0;
+        let t45 = p.ixz_link2 * t3.1 * t5.1 - p.iyz_link2 * t3.0
+            + p.izz_link2 * t3.1 * t5.0;
+        let t46 = p.ixx_link2 * t3.0 * t5.1 + p.ixy_link2 * t3.1
+            + p.ixz_link2 * t3.0 * t5.0;
+        let t47 = p.ixz_link2 * t3.0 * t5.1 + p.iyz_link2 * t3.1
+            + p.izz_link2 * t3.0 * t5.0;
+        let t48 = t18 * t18;
+        let t49 = t3.0 * t5.1 * t43 + t3.1 * t44 + t3.0 * t5.0 * t45
+            - p.m_link2 * t13 * t14;
+        let t50 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
+            + t34 + t35;
+        let t51 = t34 + t35;
+        let t52 = t3.0 * (t5.1 * t45 - t5.0 * t43 - p.m_link2 * t13 * t18);
+        let t53 = t3.1 * (t5.1 * t47 - t5.0 * t46 - p.m_link2 * t14 * t18);
+        let t54 = t19 * p.m_link2 * t3.0 * t13;
+        let t55 = t4 * p.m_link2 * t3.1 * t14;
         (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55)
     };
     let (t56, t57, t58, t59, t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t56 = t3 * (t6 * t50 - t7 * t49 - p.m_link2 * t16 * t20);
-        let t57 = t21 * p.m_link2 * t4 * t15;
-        let t58 = t5 * p.m_link2 * t3 * t16;
-        let t59 = t56 - t55 - t57 + t58;
-        let t60 = p.m_link2 * t3 * t20 - t21 * p.m_link2 * t3;
-        let t61 = p.m_link2 * t4 * t20 - t21 * p.m_link2 * t4;
-        let t62 = t35 * t53;
-        let t63 = t36 * t53;
-        let t64 = p.iyy_wheel_r + p.m_wheel_r * (t23 + p.cz_wheel_r * p.cz_wheel_r)
-            + t10 * p.m_wheel_r * t8 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t8);
-        let t65 = p.iyy_wheel_l + p.m_wheel_l * (t25 + p.cz_wheel_l * p.cz_wheel_l)
-            + t10 * p.m_wheel_l * t11 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t11);
-        let t66 = t36 * t44 + t35 * t54;
-        let t67 = t35 * t44 - t36 * t54;
-        let t68 = t35 * t60 - t36 * t61;
-        let t69 = t36 * t60 + t35 * t61;
+        let t56 = t53 - t52 - t54 + t55;
+        let t57 = p.m_link2 * t3.1 * t18 - t19 * p.m_link2 * t3.1;
+        let t58 = p.m_link2 * t3.0 * t18 - t19 * p.m_link2 * t3.0;
+        let t59 = t33.1 * t50;
+        let t60 = t33.0 * t50;
+        let t61 = p.iyy_wheel_r + p.m_wheel_r * (t21 + p.cz_wheel_r * p.cz_wheel_r)
+            + t8 * p.m_wheel_r * t6 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t6);
+        let t62 = p.iyy_wheel_l + p.m_wheel_l * (t23 + p.cz_wheel_l * p.cz_wheel_l)
+            + t8 * p.m_wheel_l * t9 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t9);
+        let t63 = t33.0 * t41 + t33.1 * t51;
+        let t64 = t33.1 * t41 - t33.0 * t51;
+        let t65 = t33.1 * t57 - t33.0 * t58;
+        let t66 = t33.0 * t57 + t33.1 * t58;
+        let t67 = T::one() / p.r;
+        let t68 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t69 = nalgebra::convert::<f64, T>(2.0_f64);
         (t56, t57, t58, t59, t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
     let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83) = {
-        let t70 = T::one() / p.r;
-        let t71 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t72 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t73 = t35 * t35;
-        let t74 = p.m_wheel_r * p.cz_wheel_r * t35 * t36 * t70;
-        let t75 = p.m_wheel_l * p.cz_wheel_l * t35 * t36 * t70;
-        let t76 = p.m_wheel_r * p.cz_wheel_r * t35 + t35 * t64 * t70;
-        let t77 = p.m_wheel_l * p.cz_wheel_l * t35 + t35 * t65 * t70;
-        let t78 = t36 * t36;
-        let t79 = p.m_wheel_r * p.cz_wheel_r * t36 + t36 * t64 * t70;
-        let t80 = p.m_wheel_l * p.cz_wheel_l * t36 + t36 * t65 * t70;
-        let t81 = p.iyz_wheel_r - t24 + t2 * t64 * t70;
-        let t82 = p.iyz_wheel_l - t26 - t1 * t65 * t70;
-        let t83 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t70 * t73
-            + p.m_wheel_l * p.cz_wheel_l * t70 * t73 + t35 * t70 * t76 + t35 * t70 * t77;
+        let t70 = t33.1 * t33.1;
+        let t71 = p.m_wheel_r * p.cz_wheel_r * t33.1 * t33.0 * t67;
+        let t72 = p.m_wheel_l * p.cz_wheel_l * t33.1 * t33.0 * t67;
+        let t73 = p.m_wheel_r * p.cz_wheel_r * t33.1 + t33.1 * t61 * t67;
+        let t74 = p.m_wheel_l * p.cz_wheel_l * t33.1 + t33.1 * t62 * t67;
+        let t75 = t33.0 * t33.0;
+        let t76 = p.m_wheel_r * p.cz_wheel_r * t33.0 + t33.0 * t61 * t67;
+        let t77 = p.m_wheel_l * p.cz_wheel_l * t33.0 + t33.0 * t62 * t67;
+        let t78 = p.iyz_wheel_r - t22 + t2 * t61 * t67;
+        let t79 = p.iyz_wheel_l - t24 - t1 * t62 * t67;
+        let t80 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t67 * t70
+            + p.m_wheel_l * p.cz_wheel_l * t67 * t70 + t33.1 * t67 * t73
+            + t33.1 * t67 * t74;
+        let t81 = t71 + t72 + t33.0 * t67 * t73 + t33.0 * t67 * t74;
+        let t82 = t33.1 * t39 * t67 - t38 - t59 + t33.1 * t40 * t67 + t2 * t67 * t73
+            - t1 * t67 * t74;
+        let t83 = t71 + t72 + t33.1 * t67 * t76 + t33.1 * t67 * t77;
         (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83)
     };
     let (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97) = {
-        let t84 = t74 + t75 + t36 * t70 * t76 + t36 * t70 * t77;
-        let t85 = t35 * t42 * t70 - t41 - t62 + t35 * t43 * t70 + t2 * t70 * t76
-            - t1 * t70 * t77;
-        let t86 = t74 + t75 + t35 * t70 * t79 + t35 * t70 * t80;
-        let t87 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t70 * t78
-            + p.m_wheel_l * p.cz_wheel_l * t70 * t78 + t36 * t70 * t79 + t36 * t70 * t80;
-        let t88 = t40 - t63 + t36 * t42 * t70 + t36 * t43 * t70 + t2 * t70 * t79
-            - t1 * t70 * t80;
-        let t89 = t45 * p.m_wheel_r * p.cx_wheel_r * t35 * t70
-            + t45 * p.m_wheel_l * p.cx_wheel_l * t35 * t70;
-        let t90 = t45 * p.m_wheel_r * p.cx_wheel_r * t36 * t70
-            + t45 * p.m_wheel_l * p.cx_wheel_l * t36 * t70;
-        let t91 = t35 * t83 + t36 * t86;
-        let t92 = t35 * t84 + t36 * t87;
-        let t93 = t36 * t67 - t35 * t66;
-        let t94 = t35 * t68 + t36 * t69;
-        let t95 = t2 * p.m_wheel_r * p.cz_wheel_r * t35 * t70 - t41 - t62
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t35 * t70 + t35 * t70 * t81
-            + t35 * t70 * t82 - t0 * t36 * t83 + t10 * t35 * t86;
-        let t96 = t40 - t63 + t2 * p.m_wheel_r * p.cz_wheel_r * t36 * t70
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t36 * t70 + t36 * t70 * t81
-            + t36 * t70 * t82 - t0 * t36 * t84 + t10 * t35 * t87;
-        let t97 = p.izz_link1 + t28 + t32 - t33 + t34 + t0 * t36 * t66 + t10 * t35 * t67;
+        let t84 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t67 * t75
+            + p.m_wheel_l * p.cz_wheel_l * t67 * t75 + t33.0 * t67 * t76
+            + t33.0 * t67 * t77;
+        let t85 = t37 - t60 + t33.0 * t39 * t67 + t33.0 * t40 * t67 + t2 * t67 * t76
+            - t1 * t67 * t77;
+        let t86 = t42 * p.m_wheel_r * p.cx_wheel_r * t33.1 * t67
+            + t42 * p.m_wheel_l * p.cx_wheel_l * t33.1 * t67;
+        let t87 = t42 * p.m_wheel_r * p.cx_wheel_r * t33.0 * t67
+            + t42 * p.m_wheel_l * p.cx_wheel_l * t33.0 * t67;
+        let t88 = t33.1 * t80 + t33.0 * t83;
+        let t89 = t33.1 * t81 + t33.0 * t84;
+        let t90 = t33.0 * t64 - t33.1 * t63;
+        let t91 = t33.1 * t65 + t33.0 * t66;
+        let t92 = t2 * p.m_wheel_r * p.cz_wheel_r * t33.1 * t67 - t38 - t59
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t33.1 * t67 + t33.1 * t67 * t78
+            + t33.1 * t67 * t79 - t0 * t33.0 * t80 + t8 * t33.1 * t83;
+        let t93 = t37 - t60 + t2 * p.m_wheel_r * p.cz_wheel_r * t33.0 * t67
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t33.0 * t67 + t33.0 * t67 * t78
+            + t33.0 * t67 * t79 - t0 * t33.0 * t81 + t8 * t33.1 * t84;
+        let t94 = p.izz_link1 + t26 + t30 - t31 + t32 + t0 * t33.0 * t63
+            + t8 * t33.1 * t64;
+        let t95 = t53 - t52 - t54 + t55 - t0 * t33.0 * t65 + t8 * t33.1 * t66;
+        let t96 = t33.1 * t67 * (nu[0] * t33.1 - t0 * nu[1] * t33.0);
+        let t97 = t33.0 * t67 * (nu[0] * t33.0 + t8 * nu[1] * t33.1);
         (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97)
     };
     let (
@@ -1689,20 +1716,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t110,
         t111,
     ) = {
-        let t98 = t56 - t55 - t57 + t58 - t0 * t36 * t68 + t10 * t35 * t69;
-        let t99 = t35 * t70 * (nu[0] * t35 - t0 * nu[1] * t36);
-        let t100 = t36 * t70 * (nu[0] * t36 + t10 * nu[1] * t35);
-        let t101 = t2 * nu[1] * t70;
-        let t102 = t99 + t100 + t101;
-        let t103 = t1 * nu[1] * t70;
-        let t104 = t99 + t100 - t103;
-        let t105 = t99 + t100 + t101 - t102;
-        let t106 = nu[1] * p.ixz_wheel_r;
-        let t107 = t99 + t100 - t103 - t104;
-        let t108 = nu[1] * p.ixz_wheel_l;
-        let t109 = (nu[2] * p.cx_link1 * t3 - nu[2] * p.cy_link1 * t4) + nu[1] * t13;
-        let t110 = nu[2] * p.cx_link1 * t4 + nu[2] * p.cy_link1 * t3 + nu[1] * t14;
-        let t111 = p.m_link1 * t109;
+        let t98 = t2 * nu[1] * t67;
+        let t99 = t96 + t97 + t98;
+        let t100 = t1 * nu[1] * t67;
+        let t101 = t96 + t97 - t100;
+        let t102 = t96 + t97 + t98 - t99;
+        let t103 = nu[1] * p.ixz_wheel_r;
+        let t104 = t96 + t97 - t100 - t101;
+        let t105 = nu[1] * p.ixz_wheel_l;
+        let t106 = (nu[2] * p.cx_link1 * t3.1 - nu[2] * p.cy_link1 * t3.0) + nu[1] * t11;
+        let t107 = nu[2] * p.cx_link1 * t3.0 + nu[2] * p.cy_link1 * t3.1 + nu[1] * t12;
+        let t108 = p.m_link1 * t106;
+        let t109 = p.m_link1 * t107;
+        let t110 = p.m_link1 * (t12 * t106 - t11 * t107);
+        let t111 = nu[2] * p.cx_link2 * t3.0 * t5.1;
         (
             t98,
             t99,
@@ -1736,22 +1763,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t124,
         t125,
     ) = {
-        let t112 = p.m_link1 * t110;
-        let t113 = p.m_link1 * (t14 * t109 - t13 * t110);
-        let t114 = nu[2] * p.cx_link2 * t4 * t6;
-        let t115 = nu[3] * p.cx_link2 * t3 * t7;
-        let t116 = nu[2] * p.cy_link2 * t3;
-        let t117 = nu[2] * p.cz_link2 * t4 * t7;
-        let t118 = nu[3] * p.cz_link2 * t3 * t6;
-        let t119 = nu[2] * p.cx_link2 * t3 * t6 - nu[3] * p.cx_link2 * t4 * t7
-            - nu[2] * p.cy_link2 * t4 + nu[2] * p.cz_link2 * t3 * t7
-            + nu[3] * p.cz_link2 * t4 * t6;
-        let t120 = t119 + nu[1] * t15;
-        let t121 = t118 - t114 - t115 - t116 - t117 - nu[1] * t16;
-        let t122 = nu[3] * p.cx_link2 * t6 + nu[3] * p.cz_link2 * t7;
-        let t123 = nu[2] * t4 * t19 + t3 * t122 + nu[1] * t4 * t19;
-        let t124 = nu[2] * t3 * t19 - t4 * t122 + nu[1] * t3 * t19;
-        let t125 = p.m_link2 * t120;
+        let t112 = nu[3] * p.cx_link2 * t3.1 * t5.0;
+        let t113 = nu[2] * p.cy_link2 * t3.1;
+        let t114 = nu[2] * p.cz_link2 * t3.0 * t5.0;
+        let t115 = nu[3] * p.cz_link2 * t3.1 * t5.1;
+        let t116 = nu[2] * p.cx_link2 * t3.1 * t5.1 - nu[3] * p.cx_link2 * t3.0 * t5.0
+            - nu[2] * p.cy_link2 * t3.0 + nu[2] * p.cz_link2 * t3.1 * t5.0
+            + nu[3] * p.cz_link2 * t3.0 * t5.1;
+        let t117 = t116 + nu[1] * t13;
+        let t118 = t115 - t111 - t112 - t113 - t114 - nu[1] * t14;
+        let t119 = nu[3] * p.cx_link2 * t5.1 + nu[3] * p.cz_link2 * t5.0;
+        let t120 = nu[2] * t3.0 * t17 + t3.1 * t119 + nu[1] * t3.0 * t17;
+        let t121 = nu[2] * t3.1 * t17 - t3.0 * t119 + nu[1] * t3.1 * t17;
+        let t122 = p.m_link2 * t117;
+        let t123 = p.m_link2 * t118;
+        let t124 = p.m_link2 * (t14 * t117 + t13 * t118);
+        let t125 = p.m_link2 * (t3.0 * t17 * t118 - t3.1 * t17 * t117);
         (
             t112,
             t113,
@@ -1785,20 +1812,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t138,
         t139,
     ) = {
-        let t126 = p.m_link2 * t121;
-        let t127 = p.m_link2 * (t16 * t120 + t15 * t121);
-        let t128 = p.m_link2 * (t4 * t19 * t121 - t3 * t19 * t120);
-        let t129 = p.m_link2 * (t16 * t123 + t15 * t124);
-        let t130 = nu[1] * t7 + nu[2] * t7;
-        let t131 = nu[1] * t6 + nu[2] * t6;
-        let t132 = p.ixx_link2 * t130;
-        let t133 = nu[3] * p.ixy_link2;
-        let t134 = nu[3] * p.iyy_link2;
-        let t135 = p.iyz_link2 * t131;
-        let t136 = p.ixz_link2 * t130;
-        let t137 = p.izz_link2 * t131;
-        let t138 = p.ixy_link2 * t131;
-        let t139 = nu[3] * p.ixz_link2;
+        let t126 = p.m_link2 * (t14 * t120 + t13 * t121);
+        let t127 = nu[1] * t5.0 + nu[2] * t5.0;
+        let t128 = nu[1] * t5.1 + nu[2] * t5.1;
+        let t129 = p.ixx_link2 * t127;
+        let t130 = nu[3] * p.ixy_link2;
+        let t131 = nu[3] * p.iyy_link2;
+        let t132 = p.iyz_link2 * t128;
+        let t133 = p.ixz_link2 * t127;
+        let t134 = p.izz_link2 * t128;
+        let t135 = p.ixy_link2 * t128;
+        let t136 = nu[3] * p.ixz_link2;
+        let t137 = p.ixy_link2 * t128;
+        let t138 = p.iyy_link2 * t128;
+        let t139 = p.iyz_link2 * t127;
         (
             t126,
             t127,
@@ -1832,20 +1859,28 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t152,
         t153,
     ) = {
-        let t140 = p.ixy_link2 * t131;
-        let t141 = p.iyy_link2 * t131;
-        let t142 = p.iyz_link2 * t130;
-        let t143 = p.iyz_link2 * t130;
-        let t144 = p.izz_link2 * t130;
-        let t145 = nu[3] * p.ixx_link2;
-        let t146 = nu[3] * p.ixz_link2;
-        let t147 = p.ixx_link2 * t131;
-        let t148 = p.ixy_link2 * t130;
-        let t149 = nu[3] * p.iyz_link2;
-        let t150 = p.iyy_link2 * t130;
-        let t151 = nu[3] * p.izz_link2;
-        let t152 = p.ixz_link2 * t131;
-        let t153 = nu[3] * p.ixy_link2 * t6;
+        let t140 = p.iyz_link2 * t127;
+        let t141 = p.izz_link2 * t127;
+        let t142 = nu[3] * p.ixx_link2;
+        let t143 = nu[3] * p.ixz_link2;
+        let t144 = p.ixx_link2 * t128;
+        let t145 = p.ixy_link2 * t127;
+        let t146 = nu[3] * p.iyz_link2;
+        let t147 = p.iyy_link2 * t127;
+        let t148 = nu[3] * p.izz_link2;
+        let t149 = p.ixz_link2 * t128;
+        let t150 = nu[3] * p.ixy_link2 * t5.1;
+        let t151 = nu[3] * p.iyz_link2 * t5.0;
+        let t152 = t5.0
+            * (t138 - t146
+                + t68
+                    * (p.ixx_link2 * t128 - ((nu[3] * p.iyz_link2 - t133 + t134))
+                        + p.ixz_link2 * t127 - ((t138 - t146))));
+        let t153 = t5.1
+            * (t130 + t147
+                + t68
+                    * (t130 - t129 + p.izz_link2 * t127 - ((t130 + t147))
+                        + t69 * p.ixz_link2 * t128));
         (
             t140,
             t141,
@@ -1879,53 +1914,44 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t166,
         t167,
     ) = {
-        let t154 = nu[3] * p.iyz_link2 * t7;
-        let t155 = t7
-            * (t141 - t149
-                + t71
-                    * (p.ixx_link2 * t131 - ((nu[3] * p.iyz_link2 - t136 + t137))
-                        + p.ixz_link2 * t130 - ((t141 - t149))));
-        let t156 = t6
-            * (t133 + t150
-                + t71
-                    * (t133 - t132 + p.izz_link2 * t130 - ((t133 + t150))
-                        + t72 * p.ixz_link2 * t131));
-        let t157 = t7
-            * (t6
-                * (t145 + t148
-                    + t71
-                        * (nu[3] * p.izz_link2 - ((t134 - p.ixy_link2 * t130 + t135))
-                            - p.iyz_link2 * t131 - ((t145 + t148))))
-                - nu[3] * p.ixx_link2 * t6 - nu[3] * p.ixz_link2 * t7
-                - t7 * (t140 - t146 + t71 * (t139 - t138 - ((t140 - t146)))));
-        let t158 = t6
-            * (t6 * (t139 + t142 - t71 * (t143 + t146 + (t139 + t142)))
-                - nu[3] * p.ixz_link2 * t6 - nu[3] * p.izz_link2 * t7
-                - t7
-                    * (t135 - t151
-                        + t71
-                            * (t134 + t135 - nu[3] * p.ixx_link2 - ((t135 - t151))
-                                - t72 * p.ixy_link2 * t130)));
-        let t159 = t7
-            * (t71
-                * (t137 - t136 - p.iyy_link2 * t131 + (t136 + t147)
-                    + t72 * nu[3] * p.iyz_link2) - t136 - t147);
-        let t160 = t6
-            * (t71
-                * ((t144 + t152) - ((t133 - t132 + p.ixz_link2 * t131))
-                    - nu[3] * p.ixy_link2 - p.iyy_link2 * t130) - t144 - t152);
-        let t161 = nu[1] * p.m_base_link * p.cx_base_link + nu[1] * p.m_wheel_r * t8
-            + nu[1] * p.m_wheel_l * t11 + t111 + t125;
-        let t162 = t126 - nu[1] * p.m_base_link * p.cy_base_link
-            - nu[1] * p.m_wheel_r * t9 - nu[1] * p.m_wheel_l * t12 - t112;
-        let t163 = t106 - nu[1] * p.m_wheel_r * p.cz_wheel_r * t8 + p.ixy_wheel_r * t105;
-        let t164 = t108 - nu[1] * p.m_wheel_l * p.cz_wheel_l * t11
-            + p.ixy_wheel_l * t107;
-        let t165 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t8 - nu[1] * p.ixz_wheel_r
-            + t71 * (t106 - ((p.ixy_wheel_r * t102 + t106)) - p.ixy_wheel_r * t102);
-        let t166 = nu[1] * p.m_wheel_l * p.cz_wheel_l * t11 - nu[1] * p.ixz_wheel_l
-            + t71 * (t108 - ((p.ixy_wheel_l * t104 + t108)) - p.ixy_wheel_l * t104);
-        let t167 = t111 + t125;
+        let t154 = t5.0
+            * (t5.1
+                * (t142 + t145
+                    + t68
+                        * (nu[3] * p.izz_link2 - ((t131 - p.ixy_link2 * t127 + t132))
+                            - p.iyz_link2 * t128 - ((t142 + t145))))
+                - nu[3] * p.ixx_link2 * t5.1 - nu[3] * p.ixz_link2 * t5.0
+                - t5.0 * (t137 - t143 + t68 * (t136 - t135 - ((t137 - t143)))));
+        let t155 = t5.1
+            * (t5.1 * (t136 + t139 - t68 * (t140 + t143 + (t136 + t139)))
+                - nu[3] * p.ixz_link2 * t5.1 - nu[3] * p.izz_link2 * t5.0
+                - t5.0
+                    * (t132 - t148
+                        + t68
+                            * (t131 + t132 - nu[3] * p.ixx_link2 - ((t132 - t148))
+                                - t69 * p.ixy_link2 * t127)));
+        let t156 = t5.0
+            * (t68
+                * (t134 - t133 - p.iyy_link2 * t128 + (t133 + t144)
+                    + t69 * nu[3] * p.iyz_link2) - t133 - t144);
+        let t157 = t5.1
+            * (t68
+                * ((t141 + t149) - ((t130 - t129 + p.ixz_link2 * t128))
+                    - nu[3] * p.ixy_link2 - p.iyy_link2 * t127) - t141 - t149);
+        let t158 = nu[1] * p.m_base_link * p.cx_base_link + nu[1] * p.m_wheel_r * t6
+            + nu[1] * p.m_wheel_l * t9 + t108 + t122;
+        let t159 = t123 - nu[1] * p.m_base_link * p.cy_base_link
+            - nu[1] * p.m_wheel_r * t7 - nu[1] * p.m_wheel_l * t10 - t109;
+        let t160 = t103 - nu[1] * p.m_wheel_r * p.cz_wheel_r * t6 + p.ixy_wheel_r * t102;
+        let t161 = t105 - nu[1] * p.m_wheel_l * p.cz_wheel_l * t9 + p.ixy_wheel_l * t104;
+        let t162 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t6 - nu[1] * p.ixz_wheel_r
+            + t68 * (t103 - ((p.ixy_wheel_r * t99 + t103)) - p.ixy_wheel_r * t99);
+        let t163 = nu[1] * p.m_wheel_l * p.cz_wheel_l * t9 - nu[1] * p.ixz_wheel_l
+            + t68 * (t105 - ((p.ixy_wheel_l * t101 + t105)) - p.ixy_wheel_l * t101);
+        let t164 = t108 + t122;
+        let t165 = t123 - t109;
+        let t166 = t33.1 * t164 + t33.0 * t165;
+        let t167 = t33.1 * t165 - t33.0 * t164;
         (
             t154,
             t155,
@@ -1943,152 +1969,119 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t167,
         )
     };
-    let (
-        t168,
-        t169,
-        t170,
-        t171,
-        t172,
-        t173,
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
-        t180,
-        t181,
-    ) = {
-        let t168 = t126 - t112;
-        let t169 = t35 * t167 + t36 * t168;
-        let t170 = t35 * t168 - t36 * t167;
-        let t171 = p.m_link2 * t35 * t123 + p.m_link2 * t36 * t124;
-        let t172 = p.m_link2 * t35 * t124 - p.m_link2 * t36 * t123;
-        let t173 = t35 * t70 * t163 - t35 * t161 - t36 * t162 + t35 * t70 * t164
-            - t1 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t36 * t70
-            + t2 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t36 * t70;
-        let t174 = t35 * t162 - t36 * t161 + t36 * t70 * t163 + t36 * t70 * t164
-            + t2 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t35 * t70
-            - t1 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t35 * t70;
-        let t175 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t35 * t36 * t70
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t35 * t36 * t70
-            + nu[1] * t36 * t70 * t76 + nu[1] * t36 * t70 * t77;
-        let t176 = nu[1] * t35 * t70 * t76
-            - nu[1] * p.m_wheel_r * p.cz_wheel_r * t70 * t78
-            - nu[1] * p.m_wheel_l * p.cz_wheel_l * t70 * t78 + nu[1] * t35 * t70 * t77;
-        let t177 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t70 * t73
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t70 * t73 - nu[1] * t36 * t70 * t79
-            - nu[1] * t36 * t70 * t80;
-        let t178 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t35 * t36 * t70
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t35 * t36 * t70
-            + nu[1] * t35 * t70 * t79 + nu[1] * t35 * t70 * t80;
-        let t179 = t36 * t177 - t35 * t175;
-        let t180 = t35 * t176 + t36 * t178;
-        let t181 = t35 * t70 * t165 + t35 * t70 * t166 - nu[1] * t36 * t70 * t81
-            - nu[1] * t36 * t70 * t82 + t0 * t36 * t175 + t10 * t35 * t177;
-        (
-            t168,
-            t169,
-            t170,
-            t171,
-            t172,
-            t173,
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
-            t180,
-            t181,
-        )
-    };
-    let (t182, t183) = {
-        let t182 = t36 * t70 * t165 + t36 * t70 * t166 + nu[1] * t35 * t70 * t81
-            + nu[1] * t35 * t70 * t82 - t0 * t36 * t176 + t10 * t35 * t178;
-        let t183 = t70 * t73 + t70 * t78;
-        (t182, t183)
+    let (t168, t169, t170, t171, t172, t173, t174, t175, t176, t177, t178, t179, t180) = {
+        let t168 = p.m_link2 * t33.1 * t120 + p.m_link2 * t33.0 * t121;
+        let t169 = p.m_link2 * t33.1 * t121 - p.m_link2 * t33.0 * t120;
+        let t170 = t33.1 * t67 * t160 - t33.1 * t158 - t33.0 * t159 + t33.1 * t67 * t161
+            - t1 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t33.0 * t67
+            + t2 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t33.0 * t67;
+        let t171 = t33.1 * t159 - t33.0 * t158 + t33.0 * t67 * t160 + t33.0 * t67 * t161
+            + t2 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t33.1 * t67
+            - t1 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t33.1 * t67;
+        let t172 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t33.1 * t33.0 * t67
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t33.1 * t33.0 * t67
+            + nu[1] * t33.0 * t67 * t73 + nu[1] * t33.0 * t67 * t74;
+        let t173 = nu[1] * t33.1 * t67 * t73
+            - nu[1] * p.m_wheel_r * p.cz_wheel_r * t67 * t75
+            - nu[1] * p.m_wheel_l * p.cz_wheel_l * t67 * t75 + nu[1] * t33.1 * t67 * t74;
+        let t174 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t67 * t70
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t67 * t70 - nu[1] * t33.0 * t67 * t76
+            - nu[1] * t33.0 * t67 * t77;
+        let t175 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t33.1 * t33.0 * t67
+            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t33.1 * t33.0 * t67
+            + nu[1] * t33.1 * t67 * t76 + nu[1] * t33.1 * t67 * t77;
+        let t176 = t33.0 * t174 - t33.1 * t172;
+        let t177 = t33.1 * t173 + t33.0 * t175;
+        let t178 = t33.1 * t67 * t162 + t33.1 * t67 * t163 - nu[1] * t33.0 * t67 * t78
+            - nu[1] * t33.0 * t67 * t79 + t0 * t33.0 * t172 + t8 * t33.1 * t174;
+        let t179 = t33.0 * t67 * t162 + t33.0 * t67 * t163 + nu[1] * t33.1 * t67 * t78
+            + nu[1] * t33.1 * t67 * t79 - t0 * t33.0 * t173 + t8 * t33.1 * t175;
+        let t180 = t67 * t70 + t67 * t75;
+        (t168, t169, t170, t171, t172, t173, t174, t175, t176, t177, t178, t179, t180)
     };
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = t35 * t91 + t36 * t92;
-    out0[(0, 1)] = t35 * t85 + t36 * t88 - t0 * t36 * t91 + t10 * t35 * t92;
-    out0[(0, 2)] = t93;
-    out0[(0, 3)] = t94;
-    out0[(1, 0)] = t35 * t95 + t36 * t96;
+    out0[(0, 0)] = t33.1 * t88 + t33.0 * t89;
+    out0[(0, 1)] = t33.1 * t82 + t33.0 * t85 - t0 * t33.0 * t88 + t8 * t33.1 * t89;
+    out0[(0, 2)] = t90;
+    out0[(0, 3)] = t91;
+    out0[(1, 0)] = t33.1 * t92 + t33.0 * t93;
     out0[(1, 1)] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_wheel_r * (t9 * t9 + t23) + p.m_wheel_l * (t12 * t12 + t25) + t28 + t32
-        - t33 + t34 + t2 * t42 * t70 - t1 * t43 * t70 + t2 * t70 * t81 - t1 * t70 * t82
-        - t0 * t36 * t85 + t10 * t35 * t88 - t0 * t36 * t95 + t10 * t35 * t96;
-    out0[(1, 2)] = t97;
-    out0[(1, 3)] = t98;
-    out0[(2, 0)] = t93;
-    out0[(2, 1)] = t97;
-    out0[(2, 2)] = p.izz_link1 + t28 + t32 - t33 + t34;
-    out0[(2, 3)] = t59;
-    out0[(3, 0)] = t94;
-    out0[(3, 1)] = t98;
-    out0[(3, 2)] = t59;
-    out0[(3, 3)] = t3
-        * (t3
-            * (t4 * t6 * t49
-                + t3 * (p.ixy_link2 * t4 * t6 + p.iyy_link2 * t3 + p.iyz_link2 * t4 * t7)
-                + t4 * t7 * t50 + p.m_link2 * (t31 + t51)) - t4 * t52
-            - t21 * p.m_link2 * t3 * t20)
-        - t4
-            * (t3 * t52
-                - t4
-                    * (t3 * t6 * t46 - t4 * t47 + t3 * t7 * t48
-                        + p.m_link2 * (t30 + t51)) + t5 * p.m_link2 * t4 * t20)
-        - t21 * t3 * t60 - t21 * t4 * t61;
+        + p.m_wheel_r * (t7 * t7 + t21) + p.m_wheel_l * (t10 * t10 + t23) + t26 + t30
+        - t31 + t32 + t2 * t39 * t67 - t1 * t40 * t67 + t2 * t67 * t78 - t1 * t67 * t79
+        - t0 * t33.0 * t82 + t8 * t33.1 * t85 - t0 * t33.0 * t92 + t8 * t33.1 * t93;
+    out0[(1, 2)] = t94;
+    out0[(1, 3)] = t95;
+    out0[(2, 0)] = t90;
+    out0[(2, 1)] = t94;
+    out0[(2, 2)] = p.izz_link1 + t26 + t30 - t31 + t32;
+    out0[(2, 3)] = t56;
+    out0[(3, 0)] = t91;
+    out0[(3, 1)] = t95;
+    out0[(3, 2)] = t56;
+    out0[(3, 3)] = t3.1
+        * (t3.1
+            * (t3.0 * t5.1 * t46
+                + t3.1
+                    * (p.ixy_link2 * t3.0 * t5.1 + p.iyy_link2 * t3.1
+                        + p.iyz_link2 * t3.0 * t5.0) + t3.0 * t5.0 * t47
+                + p.m_link2 * (t29 + t48)) - t3.0 * t49 - t19 * p.m_link2 * t3.1 * t18)
+        - t3.0
+            * (t3.1 * t49
+                - t3.0
+                    * (t3.1 * t5.1 * t43 - t3.0 * t44 + t3.1 * t5.0 * t45
+                        + p.m_link2 * (t28 + t48)) + t4 * p.m_link2 * t3.0 * t18)
+        - t19 * t3.1 * t57 - t19 * t3.0 * t58;
     let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out1[(0, 0)] = nu[1] * t35 * t92 - nu[1] * t36 * t91 + t35 * t179 + t36 * t180;
-    out1[(0, 1)] = t35 * t173 + t36 * t174 - t0 * nu[1] * t35 * t91
-        - t0 * nu[1] * t36 * t92 - t0 * t36 * t179 + t10 * t35 * t180;
-    out1[(0, 2)] = t36 * t170 - t35 * t169;
-    out1[(0, 3)] = t36 * t172 - t35 * t171;
-    out1[(1, 0)] = nu[1] * t35 * t96 - nu[1] * t36 * t95 + t35 * t181 + t36 * t182;
-    out1[(1, 1)] = p.ixz_wheel_r * t105 - p.ixz_wheel_r * t102 - p.ixz_wheel_l * t104
-        + p.ixz_wheel_l * t107 + t113 + t127 - t157 + t158 + t2 * t70 * t163
-        - t1 * t70 * t164 + t2 * t70 * t165 - t1 * t70 * t166 - t0 * t36 * t173
-        + t10 * t35 * t174 - t0 * nu[1] * t35 * t95 - t0 * nu[1] * t36 * t96
-        - t0 * t36 * t181 + t10 * t35 * t182;
-    out1[(1, 2)] = t113 + t127 - t157 + t158 + t0 * t36 * t169 + t10 * t35 * t170;
-    out1[(1, 3)] = t129 - t159 + t160 + t0 * t36 * t171 + t10 * t35 * t172;
-    out1[(2, 0)] = nu[1] * t36 * t66 + nu[1] * t35 * t67;
-    out1[(2, 1)] = t113 + t127 - t157 + t158 + t0 * nu[1] * t35 * t66
-        - t0 * nu[1] * t36 * t67;
-    out1[(2, 2)] = t113 + t127 - t157 + t158;
-    out1[(2, 3)] = t129 - t159 + t160;
-    out1[(3, 0)] = nu[1] * t35 * t69 - nu[1] * t36 * t68;
-    out1[(3, 1)] = t128 - t153 - t154 - t155 + t156 - t0 * nu[1] * t35 * t68
-        - t0 * nu[1] * t36 * t69;
-    out1[(3, 2)] = t128 - t153 - t154 - t155 + t156;
+    out1[(0, 0)] = nu[1] * t33.1 * t89 - nu[1] * t33.0 * t88 + t33.1 * t176
+        + t33.0 * t177;
+    out1[(0, 1)] = t33.1 * t170 + t33.0 * t171 - t0 * nu[1] * t33.1 * t88
+        - t0 * nu[1] * t33.0 * t89 - t0 * t33.0 * t176 + t8 * t33.1 * t177;
+    out1[(0, 2)] = t33.0 * t167 - t33.1 * t166;
+    out1[(0, 3)] = t33.0 * t169 - t33.1 * t168;
+    out1[(1, 0)] = nu[1] * t33.1 * t93 - nu[1] * t33.0 * t92 + t33.1 * t178
+        + t33.0 * t179;
+    out1[(1, 1)] = p.ixz_wheel_r * t102 - p.ixz_wheel_r * t99 - p.ixz_wheel_l * t101
+        + p.ixz_wheel_l * t104 + t110 + t124 - t154 + t155 + t2 * t67 * t160
+        - t1 * t67 * t161 + t2 * t67 * t162 - t1 * t67 * t163 - t0 * t33.0 * t170
+        + t8 * t33.1 * t171 - t0 * nu[1] * t33.1 * t92 - t0 * nu[1] * t33.0 * t93
+        - t0 * t33.0 * t178 + t8 * t33.1 * t179;
+    out1[(1, 2)] = t110 + t124 - t154 + t155 + t0 * t33.0 * t166 + t8 * t33.1 * t167;
+    out1[(1, 3)] = t126 - t156 + t157 + t0 * t33.0 * t168 + t8 * t33.1 * t169;
+    out1[(2, 0)] = nu[1] * t33.0 * t63 + nu[1] * t33.1 * t64;
+    out1[(2, 1)] = t110 + t124 - t154 + t155 + t0 * nu[1] * t33.1 * t63
+        - t0 * nu[1] * t33.0 * t64;
+    out1[(2, 2)] = t110 + t124 - t154 + t155;
+    out1[(2, 3)] = t126 - t156 + t157;
+    out1[(3, 0)] = nu[1] * t33.1 * t66 - nu[1] * t33.0 * t65;
+    out1[(3, 1)] = t125 - t150 - t151 - t152 + t153 - t0 * nu[1] * t33.1 * t65
+        - t0 * nu[1] * t33.0 * t66;
+    out1[(3, 2)] = t125 - t150 - t151 - t152 + t153;
     out1[(3, 3)] = p.m_link2
-        * (t4 * t19 * t124 - t3 * t19 * t123
-            - t22
-                * (nu[2] * t4 * t15 - nu[2] * t3 * t16 - t4 * t119
-                    - t3 * (t118 - t114 - t115 - t116 - t117))) - t138 - t143
-        + t71 * (t140 + t142 + (t138 + t143));
+        * (t3.0 * t17 * t121 - t3.1 * t17 * t120
+            - t20
+                * (nu[2] * t3.0 * t13 - nu[2] * t3.1 * t14 - t3.0 * t116
+                    - t3.1 * (t115 - t111 - t112 - t113 - t114))) - t135 - t140
+        + t68 * (t137 + t139 + (t135 + t140));
     let mut out2 = nalgebra::SVector::<T, 4>::zeros();
-    out2[0] = -(t35 * t89 + t36 * t90);
-    out2[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t70
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t70
-        + t0 * t36 * t89 - t10 * t35 * t90;
-    out2[3] = -(nalgebra::convert::<f64, T>(9.81_f64) * p.m_link2 * t22);
+    out2[0] = -(t33.1 * t86 + t33.0 * t87);
+    out2[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t67
+        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t67
+        + t0 * t33.0 * t86 - t8 * t33.1 * t87;
+    out2[3] = -(nalgebra::convert::<f64, T>(9.81_f64) * p.m_link2 * t20);
     let mut out3 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out3[(0, 0)] = t183;
-    out3[(0, 1)] = t183;
-    out3[(1, 0)] = t2 * t70;
-    out3[(1, 1)] = -(t1 * t70);
+    out3[(0, 0)] = t180;
+    out3[(0, 1)] = t180;
+    out3[(1, 0)] = t2 * t67;
+    out3[(1, 1)] = -(t1 * t67);
     out3[(2, 2)] = T::one();
     out3[(3, 3)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 5, 4>::zeros();
-    out4[(0, 0)] = t35;
-    out4[(0, 1)] = -(t0 * t36);
-    out4[(1, 0)] = t36;
-    out4[(1, 1)] = t10 * t35;
+    out4[(0, 0)] = t33.1;
+    out4[(0, 1)] = -(t0 * t33.0);
+    out4[(1, 0)] = t33.0;
+    out4[(1, 1)] = t8 * t33.1;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

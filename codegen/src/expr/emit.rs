@@ -40,6 +40,10 @@ pub struct FnSpec {
     pub bindings: Vec<(Id, TokenStream)>,
     /// The outputs, returned in this order (a tuple when there are several).
     pub outputs: Vec<Output>,
+    /// The path of a `fn(T) -> (T, T)` returning (sin x, cos x) in one call, used wherever both
+    /// of one angle are needed (one argument reduction instead of two library calls); `None`
+    /// emits `x.sin()` and `x.cos()`.
+    pub sin_cos: Option<TokenStream>,
 }
 
 /// What emission did: operations before (tree) and after (emitted) CSE.
@@ -195,7 +199,28 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
     let mut stmts: Vec<TokenStream> = Vec::new();
     let mut temporaries = 0usize;
     let mut temp_names: Vec<proc_macro2::Ident> = Vec::new();
+    // With a sin_cos path, sin(a) and cos(a) both in the plan come from one call: the first of
+    // the two emits it and leaves the other's form in `paired`.
+    let mut partner: Vec<Option<usize>> = vec![None; plan.order.len()];
+    if spec.sin_cos.is_some() {
+        let mut seen: std::collections::BTreeMap<(Id, bool), usize> = Default::default();
+        for (i, &id) in plan.order.iter().enumerate() {
+            if let Node::Sin(a) | Node::Cos(a) = arena.node(id) {
+                let is_sin = matches!(arena.node(id), Node::Sin(_));
+                seen.insert((a, is_sin), i);
+                if let Some(&p) = seen.get(&(a, !is_sin)) {
+                    partner[i] = Some(p);
+                    partner[p] = Some(i);
+                }
+            }
+        }
+    }
+    let mut paired: Vec<Option<Form>> = vec![None; plan.order.len()];
     for (i, &id) in plan.order.iter().enumerate() {
+        if let Some(f) = paired[i].take() {
+            forms[i] = Some(f);
+            continue;
+        }
         let mut child = |k: Id| -> Form {
             take_form(arena, &plan, &mut forms, &mut ops, k).expect("child emitted before parent")
         };
@@ -272,6 +297,32 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
                 }
                 let f = forms[plan.pos(b)].clone().expect("power base emitted");
                 product_form(vec![(false, f, e)], &mut ops)
+            }
+            Node::Sin(a) | Node::Cos(a) if partner[i].is_some() => {
+                let f = materialize(child(a));
+                let x = paren_below(&f, Prec::Atom);
+                let path = spec.sin_cos.clone().unwrap_or_default();
+                ops.trig += 2;
+                let t = format_ident!("t{}", temporaries);
+                temporaries += 1;
+                stmts.push(quote!(let #t = #path(#x);));
+                temp_names.push(t.clone());
+                let atom = |ts: TokenStream| Form {
+                    ts,
+                    prec: Prec::Atom,
+                    neg: false,
+                };
+                let (sin, cos) = (atom(quote!(#t.0)), atom(quote!(#t.1)));
+                let (mine, theirs) = if matches!(arena.node(id), Node::Sin(_)) {
+                    (sin, cos)
+                } else {
+                    (cos, sin)
+                };
+                if let Some(p) = partner[i] {
+                    paired[p] = Some(theirs);
+                }
+                forms[i] = Some(mine);
+                continue;
             }
             Node::Sin(a) | Node::Cos(a) => {
                 let f = materialize(child(a));

@@ -23,7 +23,7 @@ pub fn module_list(names: &[String]) -> String {
         let links: Vec<String> = names.iter().map(|n| format!("[`{n}`]")).collect();
         let _ = writeln!(s, "//!\n//! Robot modules: {}.", links.join(", "));
     }
-    s.push_str("#![cfg_attr(not(feature = \"std\"), no_std)]\n\nmod dynamics;\npub use dynamics::{Dynamics, ReducedTerms};\n");
+    s.push_str("#![cfg_attr(not(feature = \"std\"), no_std)]\n\nmod dynamics;\npub mod trig;\npub use dynamics::{Dynamics, ReducedTerms};\n");
     for n in &names {
         let _ = write!(s, "\n#[rustfmt::skip]\npub mod {n};\n");
     }
@@ -67,7 +67,9 @@ mod tests {
         assert!(a.starts_with(HEADER));
         assert!(a.contains("pub const ROBOTS: [&str; 2] = [\"arm7\", \"paper\"];"));
         assert!(a.contains("#![cfg_attr(not(feature = \"std\"), no_std)]"));
-        assert!(a.contains("mod dynamics;\npub use dynamics::{Dynamics, ReducedTerms};"));
+        assert!(
+            a.contains("mod dynamics;\npub mod trig;\npub use dynamics::{Dynamics, ReducedTerms};")
+        );
     }
 
     #[test]
@@ -75,6 +77,8 @@ mod tests {
         let s = module_list(&[]);
         assert!(s.contains("pub const ROBOTS: [&str; 0] = [];"));
         assert!(s.contains("_ => $otherwise"));
-        assert!(!s.contains("pub mod"));
+        // No robot modules: the only module declared public is the hand-written `trig`.
+        assert_eq!(s.matches("pub mod").count(), 1);
+        assert!(s.contains("pub mod trig;"));
     }
 }

@@ -294,6 +294,8 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
                 .join("\n"),
             args,
             bindings,
+            // The model crate's (and an out-of-tree crate's re-export of) `model::trig`.
+            sin_cos: Some(quote!(crate::trig::sin_cos)),
             outputs: def
                 .outputs
                 .iter()

@@ -226,7 +226,11 @@ fn fits(rows: &[Row]) -> Vec<(String, Option<PowerLaw>, Option<PowerLaw>)> {
 /// One target line: (what, limit, measured, met).
 fn targets(rows: &[Row]) -> Vec<(String, String, String, bool)> {
     let mut out = Vec::new();
-    if let Some(r) = rows.iter().find(|r| r.family_dof == Some(7)) {
+    // Both 7-DoF arms on a base: the generated family member and the shipped arm7.
+    for r in rows
+        .iter()
+        .filter(|r| r.family_dof == Some(7) || r.name == "arm7")
+    {
         for (key, head, limit) in [
             ("mass_matrix_ns", "mass_matrix", 120.0),
             ("coriolis_matrix_ns", "coriolis_matrix", 500.0),
@@ -251,7 +255,7 @@ fn targets(rows: &[Row]) -> Vec<(String, String, String, bool)> {
     // The "derivation" can be read as the symbolic derivation alone; report both readings.
     for r in rows
         .iter()
-        .filter(|r| r.family_dof == Some(7) || r.name == "big13")
+        .filter(|r| r.family_dof == Some(7) || r.name == "arm7" || r.name == "big13")
     {
         let (d, limit) = (
             r.generation.derive_ms,

@@ -1,9 +1,10 @@
 //! Bench harness crate of robot `__ROBOT__`: its generated module, instantiated in f64 and timed
 //! here next to the independent numeric oracle (written by `cargo xtask bench`; do not edit).
 //!
-//! The generated module refers to `crate::Dynamics` and `crate::ReducedTerms`, hence the re-exports.
+//! The generated module refers to `crate::Dynamics`, `crate::ReducedTerms` and `crate::trig`, hence the
+//! re-exports.
 
-pub use model::{Dynamics, ReducedTerms};
+pub use model::{Dynamics, ReducedTerms, trig};
 
 #[allow(clippy::all, unused)]
 pub mod __ROBOT__;
