@@ -25,7 +25,7 @@ fn check(rel: &str, mode: ParamMode, states: usize) {
         d.arena.len(),
         t0.elapsed() - t_derive
     );
-    assert_eq!(report.checks.len(), 8);
+    assert_eq!(report.checks.len(), 9);
     for c in &report.checks {
         if let Method::Numeric { states: s, .. } = c.method {
             assert_eq!(s, states, "{}", c.property);

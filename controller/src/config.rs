@@ -70,22 +70,22 @@ impl<T: RealField + Copy> Sinusoid<T> {
         if self.amp == T::zero() {
             return self.bias;
         }
-        self.bias + self.amp * (self.freq * t + self.phase).sin()
+        self.bias + self.amp * model::trig::sin_cos(self.freq * t + self.phase).0
     }
     /// First derivative amp freq cos(freq t + phase).
     pub fn rate(&self, t: T) -> T {
-        self.amp * self.freq * (self.freq * t + self.phase).cos()
+        self.amp * self.freq * model::trig::sin_cos(self.freq * t + self.phase).1
     }
     /// Second derivative -amp freq^2 sin(freq t + phase).
     pub fn accel(&self, t: T) -> T {
-        -self.amp * self.freq * self.freq * (self.freq * t + self.phase).sin()
+        -self.amp * self.freq * self.freq * model::trig::sin_cos(self.freq * t + self.phase).0
     }
     /// (value, rate, accel) with one sin_cos evaluation (none for a constant).
     pub fn eval(&self, t: T) -> [T; 3] {
         if self.amp == T::zero() {
             return [self.bias, T::zero(), T::zero()];
         }
-        let (s, c) = (self.freq * t + self.phase).sin_cos();
+        let (s, c) = model::trig::sin_cos(self.freq * t + self.phase);
         let aw = self.amp * self.freq;
         [self.bias + self.amp * s, aw * c, -aw * self.freq * s]
     }

@@ -407,46 +407,55 @@ where
 }
 
 /// Replaces any non-finite telemetry value by zero, so that logs and plots never see NaN.
+///
+/// x * 0 is NaN exactly when x is infinite or NaN (and +-0 otherwise), so one pass of multiply-adds tells
+/// whether any value needs fixing; only then does the second pass test and replace values one by one.
 fn sanitize<T: RealField + Copy, const NA: usize>(t: &mut Telemetry<T, NA>) {
-    let fix = |x: &mut T| {
+    let zero = T::zero();
+    let mut probe = zero;
+    visit_values(t, |x| probe += *x * zero);
+    if probe.is_finite() {
+        return;
+    }
+    visit_values(t, |x| {
         if !x.is_finite() {
-            *x = T::zero();
+            *x = zero;
         }
-    };
-    [
+    });
+}
+
+/// Calls `f` on every scalar of the telemetry, field by field (fixed-size loops the compiler unrolls).
+fn visit_values<T: RealField + Copy, const NA: usize>(
+    t: &mut Telemetry<T, NA>,
+    mut f: impl FnMut(&mut T),
+) {
+    for x in [
         &mut t.time,
         &mut t.reference_time,
         &mut t.e_norm,
         &mut t.v4,
         &mut t.e_bound,
-    ]
-    .into_iter()
-    .for_each(fix);
-    t.reference_pose
-        .iter_mut()
-        .chain(t.pose.iter_mut())
-        .chain(t.e.iter_mut())
-        .for_each(fix);
-    t.velocity
-        .iter_mut()
-        .chain(t.v_c.iter_mut())
-        .chain(t.v_c_dot.iter_mut())
-        .chain(t.e_c.iter_mut())
-        .for_each(fix);
-    t.nn_vehicle
-        .iter_mut()
-        .chain(t.feedforward_vehicle.iter_mut())
-        .chain(t.taubar_v.iter_mut())
-        .for_each(fix);
-    t.wheel_torque
-        .iter_mut()
-        .chain(t.wheel_speed.iter_mut())
-        .chain(t.weight_norms.iter_mut())
-        .for_each(fix);
-    t.e_r
-        .iter_mut()
-        .chain(t.r.iter_mut())
-        .chain(t.nn_arm.iter_mut())
-        .chain(t.feedforward_arm.iter_mut())
-        .for_each(fix);
+    ] {
+        f(x);
+    }
+    for a in [&mut t.reference_pose, &mut t.pose, &mut t.e] {
+        a.iter_mut().for_each(&mut f);
+    }
+    for a in [
+        &mut t.velocity,
+        &mut t.v_c,
+        &mut t.v_c_dot,
+        &mut t.e_c,
+        &mut t.nn_vehicle,
+        &mut t.feedforward_vehicle,
+        &mut t.taubar_v,
+        &mut t.wheel_torque,
+        &mut t.wheel_speed,
+        &mut t.weight_norms,
+    ] {
+        a.iter_mut().for_each(&mut f);
+    }
+    for a in [&mut t.e_r, &mut t.r, &mut t.nn_arm, &mut t.feedforward_arm] {
+        a.iter_mut().for_each(&mut f);
+    }
 }

@@ -62,7 +62,12 @@ pub fn velocity_command_rate<T: RealField + Copy>(
 
 /// V1 = (e1^2 + e2^2)/2 + (1 - cos e3)/k2.
 pub fn lyapunov_v1<T: RealField + Copy>(e: &[T; 3], k2: T) -> T {
-    (e[0] * e[0] + e[1] * e[1]) / (T::one() + T::one()) + (T::one() - e[2].cos()) / k2
+    lyapunov_v1_with_cos(e, e[2].cos(), k2)
+}
+
+/// [`lyapunov_v1`] with cos e3 given, for callers that already have it (the kinematic law does).
+pub fn lyapunov_v1_with_cos<T: RealField + Copy>(e: &[T; 3], cos_e3: T, k2: T) -> T {
+    (e[0] * e[0] + e[1] * e[1]) / (T::one() + T::one()) + (T::one() - cos_e3) / k2
 }
 
 /// Everything the kinematic law produces in one period.
@@ -78,6 +83,8 @@ pub struct KinematicLaw<T> {
     pub v_c_dot: [T; 2],
     /// (sin, cos) of the robot heading, for callers that need them too.
     pub heading: (T, T),
+    /// (sin, cos) of the heading error e3, for callers that need them too (V1 uses the cosine).
+    pub heading_error: (T, T),
 }
 
 /// [`tracking_error`], [`velocity_command`], [`error_rate`] and [`velocity_command_rate`] fused, with
@@ -95,12 +102,12 @@ pub fn kinematic_law<T: RealField + Copy>(
     let [v, w] = nu;
     let [v_r, w_r] = vel_r;
     let [vdot_r, wdot_r] = acc_r;
-    let (s, c) = pose[2].sin_cos();
+    let (s, c) = model::trig::sin_cos(pose[2]);
     let (dx, dy) = (reference[0] - pose[0], reference[1] - pose[1]);
     // sin and cos of the wrapped angle equal those of the raw difference; wrapping by whole turns gives
     // the same angle as atan2(s3, c3) without another libm call.
     let d3 = reference[2] - pose[2];
-    let (s3, c3) = d3.sin_cos();
+    let (s3, c3) = model::trig::sin_cos(d3);
     let e = [
         c * dx + s * dy,
         -s * dx + c * dy,
@@ -118,5 +125,6 @@ pub fn kinematic_law<T: RealField + Copy>(
         v_c,
         v_c_dot,
         heading: (s, c),
+        heading_error: (s3, c3),
     }
 }

@@ -32,6 +32,11 @@ pub const MAX_INPUTS: usize = 32;
 pub const MAX_HIDDEN: usize = 32;
 /// Largest number of signals in an input vector.
 pub const MAX_SIGNALS: usize = 12;
+/// Hidden units per block of the first layer: six f64 lanes are three SSE2 registers, and the paper's 18
+/// hidden units fill exactly three blocks, so no lane is wasted on them.
+const LANES: usize = 6;
+/// Blocks of [`LANES`] hidden units that hold MAX_HIDDEN units.
+const BLOCKS: usize = MAX_HIDDEN.div_ceil(LANES);
 
 /// A signal that can be fed to a network; the vehicle signals have 2 entries, the arm signals NA.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -177,20 +182,31 @@ impl<T: RealField + Copy> NnConfig<T> {
     }
 }
 
+/// One row of the transposed first layer: the weights of one input (or the biases) for all hidden units,
+/// in blocks of [`LANES`]. 16-byte aligned so that every f64 block starts on an SSE2 register boundary and
+/// the loads fold into the multiplies.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+struct Row<T>([[T; LANES]; BLOCKS]);
+
 /// One RVFL network with NO outputs.
 #[derive(Clone, Debug)]
 pub struct Rvfl<T, const NO: usize> {
     n_in: usize,
     n_hid: usize,
-    /// V transposed: row 0 holds the biases of the hidden units, row j + 1 the weights of input j. This
-    /// layout makes the forward pass a sequence of independent, vectorisable AXPYs over the hidden units
-    /// instead of latency-bound dot products; the unused lanes beyond L are zero.
-    vt: [[T; MAX_HIDDEN]; MAX_INPUTS + 1],
+    /// V transposed: row 0 holds the biases of the hidden units, row j + 1 their weights for input j, each
+    /// row cut into blocks of [`LANES`] units. The forward pass keeps the pre-activations of all blocks in
+    /// use in registers (their number is a compile-time constant there), so that it is a sequence of
+    /// independent, vectorised AXPYs over the inputs with several accumulator chains in flight; the
+    /// unused lanes beyond L are zero.
+    vt: [Row<T>; MAX_INPUTS + 1],
     /// Row 0: bias unit; row k + 1: hidden unit k.
     w: [[T; NO]; MAX_HIDDEN + 1],
-    /// sigma of the last forward pass, (1, tanh(..)).
-    sigma: [T; MAX_HIDDEN + 1],
+    /// sigma of the last forward pass, (1, tanh(..)), with room for whole blocks of hidden units.
+    sigma: [T; 1 + BLOCKS * LANES],
     f: [T; MAX_HIDDEN + 1],
+    /// The common learning rate when all L + 1 rates are equal (F = f I), so that the update can hoist it.
+    uniform_rate: Option<T>,
     w_max: T,
     /// ||W||_F after the last update.
     norm: T,
@@ -202,23 +218,19 @@ pub fn fast_tanh<T: RealField + Copy>(x: T) -> T {
     let bound = lit::<T>(7.905_311_107_635_498);
     // max/min rather than clamp: branch-free on f32/f64, so the hidden-layer loop does not branch.
     let x = x.max(-bound).min(bound);
-    let x2 = x * x;
-    let p = ((((((lit::<T>(-2.760_768_477_423_55e-16) * x2 + lit(2.000_187_904_824_77e-13))
-        * x2
-        + lit(-8.604_671_522_137_35e-11))
-        * x2
-        + lit(5.122_297_090_371_14e-8))
-        * x2
-        + lit(1.485_722_357_179_79e-5))
-        * x2
-        + lit(6.372_619_288_754_36e-4))
-        * x2
-        + lit(4.893_524_558_917_86e-3))
+    let u = x * x;
+    // Estrin's scheme in u = x^2 rather than Horner's: the same polynomials with a dependency chain of
+    // three multiply-add levels instead of six, so the lanes of the hidden layer overlap.
+    let u2 = u * u;
+    let u4 = u2 * u2;
+    let p = ((lit::<T>(4.893_524_558_917_86e-3) + lit::<T>(6.372_619_288_754_36e-4) * u)
+        + (lit::<T>(1.485_722_357_179_79e-5) + lit::<T>(5.122_297_090_371_14e-8) * u) * u2
+        + ((lit::<T>(-8.604_671_522_137_35e-11) + lit::<T>(2.000_187_904_824_77e-13) * u)
+            + lit::<T>(-2.760_768_477_423_55e-16) * u2)
+            * u4)
         * x;
-    let q = ((lit::<T>(1.198_258_394_667_02e-6) * x2 + lit(1.185_347_056_866_54e-4)) * x2
-        + lit(2.268_434_632_439_e-3))
-        * x2
-        + lit(4.893_525_185_543_85e-3);
+    let q = (lit::<T>(4.893_525_185_543_85e-3) + lit::<T>(2.268_434_632_439_e-3) * u)
+        + (lit::<T>(1.185_347_056_866_54e-4) + lit::<T>(1.198_258_394_667_02e-6) * u) * u2;
     (p / q).max(-T::one()).min(T::one())
 }
 
@@ -235,11 +247,11 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
         let n_hid = cfg.hidden.clamp(1, MAX_HIDDEN);
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
         let a = cfg.v_scale / nalgebra::convert::<f64, T>(n_in.max(1) as f64).sqrt();
-        let mut vt = [[T::zero(); MAX_HIDDEN]; MAX_INPUTS + 1];
+        let mut vt = [Row([[T::zero(); LANES]; BLOCKS]); MAX_INPUTS + 1];
         // Drawn hidden unit by hidden unit (bias first, then the inputs) so a seed always gives the same network.
         for k in 0..n_hid {
-            for row in vt.iter_mut().take(n_in + 1) {
-                if let Some(x) = row.get_mut(k) {
+            for Row(row) in vt.iter_mut().take(n_in + 1) {
+                if let Some(x) = row.get_mut(k / LANES).and_then(|b| b.get_mut(k % LANES)) {
                     *x = a * uniform::<T>(&mut rng);
                 }
             }
@@ -249,8 +261,12 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
             n_hid,
             vt,
             w: [[T::zero(); NO]; MAX_HIDDEN + 1],
-            sigma: [T::zero(); MAX_HIDDEN + 1],
+            sigma: [T::zero(); 1 + BLOCKS * LANES],
             f: cfg.learning_rate,
+            uniform_rate: cfg
+                .learning_rate
+                .split_first()
+                .and_then(|(f0, rest)| rest.iter().take(n_hid).all(|f| f == f0).then_some(*f0)),
             w_max: cfg.w_max,
             norm: T::zero(),
         }
@@ -266,17 +282,32 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
         if let Some(s0) = self.sigma.first_mut() {
             *s0 = T::one();
         }
-        // z = V^T (1, x) as AXPYs over the L hidden lanes: independent accumulators, vectorised.
-        let l = self.n_hid;
-        let mut rows = self.vt.iter();
-        let mut z = rows.next().copied().unwrap_or([T::zero(); MAX_HIDDEN]);
-        for (row, xj) in rows.zip(x.iter()).take(self.n_in) {
-            for (zk, vk) in z.iter_mut().zip(row.iter()).take(l) {
-                *zk += *vk * *xj;
+        // Cut x to the inputs in use so that the loop over the inputs is a zip of two slices.
+        let x = x.get(..self.n_in).unwrap_or(x);
+        // The blocks in use, two at a time: the accumulators of a pair are a fixed-size array the compiler
+        // keeps in six SSE2 registers and vectorises cleanly (three blocks at once it does not), and the
+        // two blocks' add chains overlap.
+        match self.n_hid.div_ceil(LANES) {
+            0 | 1 => self.hidden::<0, 1>(x),
+            2 => self.hidden::<0, 2>(x),
+            3 => {
+                self.hidden::<0, 2>(x);
+                self.hidden::<2, 1>(x);
             }
-        }
-        for (s, zk) in self.sigma.iter_mut().skip(1).zip(z.iter()).take(self.n_hid) {
-            *s = fast_tanh(*zk);
+            4 => {
+                self.hidden::<0, 2>(x);
+                self.hidden::<2, 2>(x);
+            }
+            5 => {
+                self.hidden::<0, 2>(x);
+                self.hidden::<2, 2>(x);
+                self.hidden::<4, 1>(x);
+            }
+            _ => {
+                self.hidden::<0, 2>(x);
+                self.hidden::<2, 2>(x);
+                self.hidden::<4, 2>(x);
+            }
         }
         let mut y = [T::zero(); NO];
         for (s, wrow) in self.sigma.iter().zip(self.w.iter()).take(self.n_hid + 1) {
@@ -285,6 +316,41 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
             }
         }
         y
+    }
+
+    /// sigma_k = tanh(V^T (1, x))_k for the hidden units of blocks B0 .. B0 + NB.
+    ///
+    /// z is accumulated over the inputs in order, so every z_k is rounded exactly as a plain loop over the
+    /// inputs would round it; the NB LANES accumulators are independent chains, so the adds overlap. tanh
+    /// is branch-free and vectorises too. Lanes beyond L are computed and stored but never read.
+    fn hidden<const B0: usize, const NB: usize>(&mut self, x: &[T]) {
+        let mut rows = self.vt.iter();
+        let Some(Row(bias)) = rows.next() else {
+            return;
+        };
+        let mut z = [[T::zero(); LANES]; NB];
+        for (zb, bb) in z.iter_mut().zip(bias.iter().skip(B0)) {
+            *zb = *bb;
+        }
+        for (Row(row), xj) in rows.zip(x.iter()) {
+            for (zb, vb) in z.iter_mut().zip(row.iter().skip(B0)) {
+                for (zk, vk) in zb.iter_mut().zip(vb.iter()) {
+                    *zk += *vk * *xj;
+                }
+            }
+        }
+        // Block by block rather than through a flattening iterator, which the compiler does not vectorise.
+        let mut out = self.sigma.iter_mut().skip(1 + B0 * LANES);
+        for zb in z.iter_mut() {
+            for zk in zb.iter_mut() {
+                *zk = fast_tanh(*zk);
+            }
+            // The block first: zip polls its left side first, and a shared iterator on the left would lose
+            // one slot at the end of every block.
+            for (zk, s) in zb.iter().zip(&mut out) {
+                *s = *zk;
+            }
+        }
     }
 
     /// Tuning step over dt with error e (e_c or r) and ||E||: W+ = (W + dt F sigma e^T) / (1 + dt f k6 ||E||),
@@ -299,27 +365,39 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
         }
         let e_own = e.iter().fold(T::zero(), |a, x| a + *x * *x).sqrt();
         let e_norm = e_norm.max(e_own);
-        let mut norm2 = T::zero();
-        // The leakage factor only changes with the learning rate: reuse it across equal rates (F = f I).
-        let (mut last_f, mut leak) = (None, T::one());
-        for ((wrow, s), f) in self
-            .w
-            .iter_mut()
-            .zip(self.sigma.iter())
-            .zip(self.f.iter())
-            .take(self.n_hid + 1)
-        {
-            let gain = dt * *f;
-            if last_f != Some(*f) {
-                leak = T::one() / (T::one() + gain * k6 * e_norm);
-                last_f = Some(*f);
+        // One squared-norm accumulator per output: NO short dependency chains instead of one of length
+        // NO (L + 1), which dominated the latency of this loop.
+        let mut norm2 = [T::zero(); NO];
+        let rows = self.n_hid + 1;
+        if let Some(f) = self.uniform_rate {
+            // F = f I (the usual case): one gain and one leakage factor for all rows, hoisted out of the loop.
+            let gain = dt * f;
+            let leak = T::one() / (T::one() + gain * k6 * e_norm);
+            for (wrow, s) in self.w.iter_mut().zip(self.sigma.iter()).take(rows) {
+                let gs = gain * *s;
+                for ((wi, ei), n2) in wrow.iter_mut().zip(e.iter()).zip(norm2.iter_mut()) {
+                    *wi = (*wi + gs * *ei) * leak;
+                    *n2 += *wi * *wi;
+                }
             }
-            for (wi, ei) in wrow.iter_mut().zip(e.iter()) {
-                *wi = (*wi + gain * *s * *ei) * leak;
-                norm2 += *wi * *wi;
+        } else {
+            for ((wrow, s), f) in self
+                .w
+                .iter_mut()
+                .zip(self.sigma.iter())
+                .zip(self.f.iter())
+                .take(rows)
+            {
+                let gain = dt * *f;
+                let leak = T::one() / (T::one() + gain * k6 * e_norm);
+                let gs = gain * *s;
+                for ((wi, ei), n2) in wrow.iter_mut().zip(e.iter()).zip(norm2.iter_mut()) {
+                    *wi = (*wi + gs * *ei) * leak;
+                    *n2 += *wi * *wi;
+                }
             }
         }
-        let norm = norm2.sqrt();
+        let norm = norm2.iter().fold(T::zero(), |a, x| a + *x).sqrt();
         self.norm = norm;
         if !norm.is_finite() {
             self.reset();
@@ -359,9 +437,57 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
     /// First-layer weight of hidden unit k for input j (j = 0 is the bias), None outside the sizes.
     pub fn first_layer(&self, k: usize, j: usize) -> Option<T> {
         if k < self.n_hid && j <= self.n_in {
-            self.vt.get(j).and_then(|r| r.get(k)).copied()
+            self.vt
+                .get(j)
+                .and_then(|r| r.0.get(k / LANES))
+                .and_then(|b| b.get(k % LANES))
+                .copied()
         } else {
             None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The blocked forward pass gives bit for bit the plain evaluation (inputs summed in order, the same
+    /// tanh, outputs summed unit by unit) for every block count and partial last block.
+    #[test]
+    fn blocked_forward_equals_the_plain_loop() {
+        for hidden in [1, 5, 6, 7, 12, 13, 18, 19, 24, 25, 31, 32] {
+            for n_in in [1, 7, 18, 32] {
+                let mut cfg = NnConfig::<f64>::paper_vehicle();
+                cfg.hidden = hidden;
+                cfg.seed = (hidden * 100 + n_in) as u64;
+                let mut net = Rvfl::<f64, 2>::new(&cfg, n_in);
+                let x0: Vec<f64> = (0..n_in).map(|i| (i as f64 * 0.37).sin()).collect();
+                for k in 0..20 {
+                    net.forward(&x0);
+                    net.update(&[0.3 * (k as f64).cos(), -0.2], 0.5, 0.1, 0.01);
+                }
+                for t in 0..50 {
+                    let x: Vec<f64> = (0..n_in)
+                        .map(|i| ((i * 7 + t) as f64 * 0.731).sin() * 3.0)
+                        .collect();
+                    let y = net.forward(&x);
+                    let mut want = [0.0; 2];
+                    let sigma = (0..hidden).map(|k| {
+                        let mut z = net.first_layer(k, 0).unwrap();
+                        for (j, xj) in x.iter().enumerate() {
+                            z += net.first_layer(k, j + 1).unwrap() * xj;
+                        }
+                        fast_tanh(z)
+                    });
+                    for (s, w) in core::iter::once(1.0).chain(sigma).zip(net.weights()) {
+                        for (yi, wi) in want.iter_mut().zip(w) {
+                            *yi += wi * s;
+                        }
+                    }
+                    assert_eq!(y, want, "hidden {hidden}, inputs {n_in}, sample {t}");
+                }
+            }
         }
     }
 }

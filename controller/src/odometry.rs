@@ -69,7 +69,7 @@ impl<T: RealField + Copy> Odometry<T> {
         let d = self.geometry.displacement(self.geometry.rolling_angles(dn));
         let [ds, dth] = d;
         let h = dth / (T::one() + T::one());
-        let (sm, cm) = (self.pose[2] + h).sin_cos();
+        let (sm, cm) = model::trig::sin_cos(self.pose[2] + h);
         let step = ds * crate::chord(h);
         self.pose = [
             self.pose[0] + step * cm,

@@ -51,7 +51,7 @@ impl<T: RealField + Copy, const NA: usize> Reference<T, NA> {
         // Chord of an arc of length v dt and turn dth: 2 sin(dth/2)/dth, which tends to 1 for straight lines.
         let h = dth * half;
         let ds = v * dt * crate::chord(h);
-        let (sm, cm) = (self.pose[2] + h).sin_cos();
+        let (sm, cm) = model::trig::sin_cos(self.pose[2] + h);
         self.pose = [
             self.pose[0] + ds * cm,
             self.pose[1] + ds * sm,

@@ -707,7 +707,7 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-    q: &nalgebra::SVector<T, NQ>,
+    _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 3, 3> {
     let t0 = nalgebra::convert::<f64, T>(0.2_f64);
     let t1 = nalgebra::convert::<f64, T>(0.25_f64);
@@ -720,75 +720,55 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     let t8 = nalgebra::convert::<f64, T>(0.25_f64);
     let t9 = t2 + p.cx_carriage;
     let t10 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
-    let t11 = t3 * t3;
-    let t12 = p.m_right_wheel * p.cz_right_wheel * t4;
-    let t13 = p.m_left_wheel * t6;
-    let t14 = t6 * t6;
-    let t15 = crate::trig::sin_cos(q[2]);
-    let t16 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t3 + t13
-        + p.m_carriage * t9;
-    let t17 = t15.1 * t16;
-    let t18 = t15.0 * t16;
-    let t19 = p.iyz_right_wheel - t12;
-    let t20 = p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t7;
-    let t21 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t4 + p.m_left_wheel * t7
-        + p.m_carriage * t10;
-    let t22 = t15.1 * t21;
-    let t23 = t15.0 * t21;
-    let t24 = p.iyy_right_wheel
-        + p.m_right_wheel * (t11 + p.cz_right_wheel * p.cz_right_wheel)
+    let t11 = p.m_base_link * p.cx_base_link;
+    let t12 = p.m_right_wheel * t3;
+    let t13 = t3 * t3;
+    let t14 = p.m_right_wheel * p.cz_right_wheel * t4;
+    let t15 = p.m_left_wheel * t6;
+    let t16 = t6 * t6;
+    let t17 = p.m_carriage * t9;
+    let t18 = p.iyz_right_wheel - t14;
+    let t19 = p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t7;
+    let t20 = (p.m_base_link * p.cy_base_link + p.m_right_wheel * t4
+        + p.m_left_wheel * t7 + p.m_carriage * t10);
+    let t21 = p.iyy_right_wheel
+        + p.m_right_wheel * (t13 + p.cz_right_wheel * p.cz_right_wheel)
         + t5 * p.m_right_wheel * t3 + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t3);
-    let t25 = ((p.iyy_left_wheel
-        + p.m_left_wheel * (t14 + p.cz_left_wheel * p.cz_left_wheel))
-        + t0 * p.m_left_wheel * t6) + t5 * (t13 + t5 * p.m_left_wheel);
-    let t26 = T::one() / p.r;
-    let t27 = nalgebra::convert::<f64, T>(0.05_f64);
-    let t28 = t27 * t15.1 - t0 * t15.0;
-    let t29 = t27 * t15.0 + t5 * t15.1;
-    let t30 = t15.1 * t15.1;
-    let t31 = p.m_right_wheel * p.cz_right_wheel * t15.1 * t15.0 * t26;
-    let t32 = p.m_left_wheel * p.cz_left_wheel * t15.1 * t15.0 * t26;
-    let t33 = p.m_right_wheel * p.cz_right_wheel * t15.1 + t15.1 * t24 * t26;
-    let t34 = p.m_left_wheel * p.cz_left_wheel * t15.1 + t15.1 * t25 * t26;
-    let t35 = t15.0 * t15.0;
-    let t36 = p.m_right_wheel * p.cz_right_wheel * t15.0 + t15.0 * t24 * t26;
-    let t37 = p.m_left_wheel * p.cz_left_wheel * t15.0 + t15.0 * t25 * t26;
-    let t38 = p.iyz_right_wheel - t12 + t2 * t24 * t26;
-    let t39 = t1 * t25 * t26 - t20;
-    let t40 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-        + p.m_right_wheel * p.cz_right_wheel * t26 * t30
-        + p.m_left_wheel * p.cz_left_wheel * t26 * t30 + t15.1 * t26 * t33
-        + t15.1 * t26 * t34;
-    let t41 = t31 + t32 + t15.0 * t26 * t33 + t15.0 * t26 * t34;
-    let t42 = t15.1 * t19 * t26 - t18 - t22 + t15.1 * t20 * t26 + t2 * t26 * t33
-        - t1 * t26 * t34;
-    let t43 = t31 + t32 + t15.1 * t26 * t36 + t15.1 * t26 * t37;
-    let t44 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-        + p.m_right_wheel * p.cz_right_wheel * t26 * t35
-        + p.m_left_wheel * p.cz_left_wheel * t26 * t35 + t15.0 * t26 * t36
-        + t15.0 * t26 * t37;
-    let t45 = t17 - t23 + t15.0 * t19 * t26 + t15.0 * t20 * t26 + t2 * t26 * t36
-        - t1 * t26 * t37;
-    let t46 = t15.1 * t40 + t15.0 * t43;
-    let t47 = t15.1 * t41 + t15.0 * t44;
-    let t48 = t2 * p.m_right_wheel * p.cz_right_wheel * t15.1 * t26 - t18 - t22
-        - t8 * p.m_left_wheel * p.cz_left_wheel * t15.1 * t26 + t15.1 * t26 * t38
-        - t15.1 * t26 * t39 + t28 * t40 + t29 * t43;
-    let t49 = t17 - t23 + t2 * p.m_right_wheel * p.cz_right_wheel * t15.0 * t26
-        - t8 * p.m_left_wheel * p.cz_left_wheel * t15.0 * t26 + t15.0 * t26 * t38
-        - t15.0 * t26 * t39 + t28 * t41 + t29 * t44;
+    let t22 = ((p.iyy_left_wheel
+        + p.m_left_wheel * (t16 + p.cz_left_wheel * p.cz_left_wheel))
+        + t0 * p.m_left_wheel * t6) + t5 * (t15 + t5 * p.m_left_wheel);
+    let t23 = T::one() / p.r;
+    let t24 = nalgebra::convert::<f64, T>(0.05_f64);
+    let t25 = t18 * t23;
+    let t26 = t19 * t23;
+    let t27 = p.iyz_right_wheel - t14 + t2 * t21 * t23;
+    let t28 = t1 * t22 * t23 - t19;
+    let t29 = p.m_right_wheel * p.cz_right_wheel + t21 * t23;
+    let t30 = p.m_left_wheel * p.cz_left_wheel + t22 * t23;
+    let t31 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+        + p.m_right_wheel * p.cz_right_wheel * t23
+        + p.m_left_wheel * p.cz_left_wheel * t23 + t23 * t29 + t23 * t30;
+    let t32 = t2 * t23 * t29;
+    let t33 = t1 * t23 * t30;
+    let t34 = t24 * t31;
+    let t35 = t23 * t27 - t20 + t2 * p.m_right_wheel * p.cz_right_wheel * t23
+        - t8 * p.m_left_wheel * p.cz_left_wheel * t23 - t23 * t28 + t34;
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 0)] = t15.1 * t46 + t15.0 * t47;
-    out0[(0, 1)] = t15.1 * t42 + t15.0 * t45 + t28 * t46 + t29 * t47;
-    out0[(1, 0)] = t15.1 * t48 + t15.0 * t49;
+    out0[(0, 0)] = t31;
+    out0[(0, 1)] = t25 - t20 + t26 + t32 - t33 + t34;
+    out0[(1, 0)] = t35;
     out0[(1, 1)] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
         + p.izz_carriage
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_right_wheel * (t4 * t4 + t11) + p.m_left_wheel * (t7 * t7 + t14)
-        + p.m_carriage * (t10 * t10 + t9 * t9) + t2 * t19 * t26 - t8 * t20 * t26
-        + t2 * t26 * t38 + t1 * t26 * t39 + t28 * t42 + t29 * t45 + t28 * t48
-        + t29 * t49;
+        + p.m_right_wheel * (t4 * t4 + t13) + p.m_left_wheel * (t7 * t7 + t16)
+        + p.m_carriage * (t10 * t10 + t9 * t9) + t2 * t18 * t23 - t8 * t19 * t23
+        + t2 * t23 * t27 + t1 * t23 * t28 + t24 * (t25 - t20 + t26 + t32 - t33)
+        + t5 * (t11 + t12 + t15 + t17) + t24 * t35
+        + t5
+            * (t11 + t12 + t15 + t17
+                + t5
+                    * (p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage));
     out0[(2, 2)] = p.m_carriage;
     out0
 }
@@ -809,162 +789,94 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-    q: &nalgebra::SVector<T, NQ>,
+    _q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 3, 3> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
-        let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t4 = p.cx_right_wheel - t0;
-        let t5 = p.cy_right_wheel - t1;
-        let t6 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t7 = p.cx_left_wheel - t0;
-        let t8 = t2 + p.cy_left_wheel;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8)
-    };
-    let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
-        let t9 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t10 = t3 + p.cx_carriage;
-        let t11 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
-        let t12 = p.m_left_wheel * t7;
-        let t13 = crate::trig::sin_cos(q[2]);
-        let t14 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t4 + t12
-            + p.m_carriage * t10;
-        let t15 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t5
-            + p.m_left_wheel * t8 + p.m_carriage * t11;
-        let t16 = p.iyy_right_wheel
-            + p.m_right_wheel * (t4 * t4 + p.cz_right_wheel * p.cz_right_wheel)
-            + t6 * p.m_right_wheel * t4
-            + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t4);
-        let t17 = ((p.iyy_left_wheel
-            + p.m_left_wheel * (t7 * t7 + p.cz_left_wheel * p.cz_left_wheel))
-            + t0 * p.m_left_wheel * t7) + t6 * (t12 + t6 * p.m_left_wheel);
-        (t9, t10, t11, t12, t13, t14, t15, t16, t17)
-    };
-    let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
-        let t18 = T::one() / p.r;
-        let t19 = nalgebra::convert::<f64, T>(0.05_f64);
-        let t20 = t19 * t13.1 - t0 * t13.0;
-        let t21 = t19 * t13.0 + t6 * t13.1;
-        let t22 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t23 = t13.1 * t13.1;
-        let t24 = p.m_right_wheel * p.cz_right_wheel * t13.1 * t13.0 * t18;
-        let t25 = p.m_left_wheel * p.cz_left_wheel * t13.1 * t13.0 * t18;
-        let t26 = p.m_right_wheel * p.cz_right_wheel * t13.1 + t13.1 * t16 * t18;
-        (t18, t19, t20, t21, t22, t23, t24, t25, t26)
-    };
-    let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
-        let t27 = p.m_left_wheel * p.cz_left_wheel * t13.1 + t13.1 * t17 * t18;
-        let t28 = t13.0 * t13.0;
-        let t29 = p.m_right_wheel * p.cz_right_wheel * t13.0 + t13.0 * t16 * t18;
-        let t30 = p.m_left_wheel * p.cz_left_wheel * t13.0 + t13.0 * t17 * t18;
-        let t31 = p.iyz_right_wheel - p.m_right_wheel * p.cz_right_wheel * t5
-            + t3 * t16 * t18;
-        let t32 = t2 * t17 * t18
-            - ((p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t8));
-        let t33 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-            + p.m_right_wheel * p.cz_right_wheel * t18 * t23
-            + p.m_left_wheel * p.cz_left_wheel * t18 * t23 + t13.1 * t18 * t26
-            + t13.1 * t18 * t27;
-        let t34 = t24 + t25 + t13.0 * t18 * t26 + t13.0 * t18 * t27;
-        let t35 = t24 + t25 + t13.1 * t18 * t29 + t13.1 * t18 * t30;
-        (t27, t28, t29, t30, t31, t32, t33, t34, t35)
-    };
-    let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
-        let t36 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-            + p.m_right_wheel * p.cz_right_wheel * t18 * t28
-            + p.m_left_wheel * p.cz_left_wheel * t18 * t28 + t13.0 * t18 * t29
-            + t13.0 * t18 * t30;
-        let t37 = nu[0] * t13.1 + nu[1] * t20;
-        let t38 = nu[0] * t13.0 + nu[1] * t21;
-        let t39 = nalgebra::convert::<f64, T>(0.05_f64) * nu[1] * t13.0
-            + t0 * nu[1] * t13.1;
-        let t40 = t19 * nu[1] * t13.1 - t0 * nu[1] * t13.0;
-        let t41 = t13.1 * t33 + t13.0 * t35;
-        let t42 = t13.1 * t34 + t13.0 * t36;
-        let t43 = t3 * p.m_right_wheel * p.cz_right_wheel * t13.1 * t18 - t13.0 * t14
-            - t13.1 * t15 - t9 * p.m_left_wheel * p.cz_left_wheel * t13.1 * t18
-            + t13.1 * t18 * t31 - t13.1 * t18 * t32 + t20 * t33 + t21 * t35;
-        let t44 = t13.1 * t14 - t13.0 * t15
-            + t3 * p.m_right_wheel * p.cz_right_wheel * t13.0 * t18
-            - t9 * p.m_left_wheel * p.cz_left_wheel * t13.0 * t18 + t13.0 * t18 * t31
-            - t13.0 * t18 * t32 + t20 * t34 + t21 * t36;
-        (t36, t37, t38, t39, t40, t41, t42, t43, t44)
-    };
-    let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
-        let t45 = t13.1 * t18 * t37;
-        let t46 = t13.0 * t18 * t38;
-        let t47 = t3 * nu[1] * t18;
-        let t48 = t45 + t46 + t47;
-        let t49 = t13.1 * t18 * t37;
-        let t50 = t13.0 * t18 * t38;
-        let t51 = t2 * nu[1] * t18;
-        let t52 = t51 - t49 - t50;
-        let t53 = t45 + t46 + t47 - t48;
-        (t45, t46, t47, t48, t49, t50, t51, t52, t53)
-    };
-    let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
-        let t54 = nu[1] * p.ixz_right_wheel;
-        let t55 = t51 - t49 - t50 - t52;
-        let t56 = nu[1] * p.ixz_left_wheel;
-        let t57 = nu[1] * p.m_base_link * p.cx_base_link + nu[1] * p.m_right_wheel * t4
-            + nu[1] * p.m_left_wheel * t7 + nu[1] * p.m_carriage * t10;
-        let t58 = nu[1] * p.m_base_link * p.cy_base_link + nu[1] * p.m_right_wheel * t5
-            + nu[1] * p.m_left_wheel * t8 + nu[1] * p.m_carriage * t11;
-        let t59 = t54 - nu[1] * p.m_right_wheel * p.cz_right_wheel * t4
-            + p.ixy_right_wheel * t53;
-        let t60 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t7
-            - ((t56 + p.ixy_left_wheel * t55));
-        let t61 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t4
-            - nu[1] * p.ixz_right_wheel
-            + t22 * (t54 - ((p.ixy_right_wheel * t48 + t54)) - p.ixy_right_wheel * t48);
-        let t62 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t7
-            + (t22 * (t56 + p.ixy_left_wheel * t52 - ((t56 - p.ixy_left_wheel * t52)))
-                - nu[1] * p.ixz_left_wheel);
-        (t54, t55, t56, t57, t58, t59, t60, t61, t62)
-    };
-    let (t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
-        let t63 = t13.0 * t58 - t13.1 * t57 + t13.1 * t18 * t59 - t13.1 * t18 * t60
-            - t1 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t13.0 * t18
-            + t2 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t13.0 * t18;
-        let t64 = t13.0 * t18 * t59 - t13.0 * t57 - t13.1 * t58 - t13.0 * t18 * t60
-            + t3 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t13.1 * t18
-            - t9 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t13.1 * t18;
-        let t65 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t13.1 * t13.0 * t18
-            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t13.1 * t13.0 * t18
-            + nu[1] * t13.0 * t18 * t26 + nu[1] * t13.0 * t18 * t27;
-        let t66 = nu[1] * t13.1 * t18 * t26
-            - nu[1] * p.m_right_wheel * p.cz_right_wheel * t18 * t28
-            - nu[1] * p.m_left_wheel * p.cz_left_wheel * t18 * t28
-            + nu[1] * t13.1 * t18 * t27;
-        let t67 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t18 * t23
-            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t18 * t23
-            - nu[1] * t13.0 * t18 * t29 - nu[1] * t13.0 * t18 * t30;
-        let t68 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t13.1 * t13.0 * t18
-            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t13.1 * t13.0 * t18
-            + nu[1] * t13.1 * t18 * t29 + nu[1] * t13.1 * t18 * t30;
-        let t69 = t13.0 * t67 - t13.1 * t65;
-        let t70 = t13.1 * t66 + t13.0 * t68;
-        let t71 = t13.1 * t18 * t61 + t13.1 * t18 * t62 - nu[1] * t13.0 * t18 * t31
-            + nu[1] * t13.0 * t18 * t32 - t20 * t65 + t21 * t67;
-        (t63, t64, t65, t66, t67, t68, t69, t70, t71)
-    };
-    let (t72,) = {
-        let t72 = t13.0 * t18 * t61 + t13.0 * t18 * t62 + nu[1] * t13.1 * t18 * t31
-            - nu[1] * t13.1 * t18 * t32 + t20 * t66 + t21 * t68;
-        (t72,)
-    };
+    let t0 = nalgebra::convert::<f64, T>(0.2_f64);
+    let t1 = nalgebra::convert::<f64, T>(0.25_f64);
+    let t2 = nalgebra::convert::<f64, T>(0.15_f64);
+    let t3 = p.cx_right_wheel - t0;
+    let t4 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
+    let t5 = nalgebra::convert::<f64, T>(0.2_f64);
+    let t6 = p.cx_left_wheel - t0;
+    let t7 = t1 + p.cy_left_wheel;
+    let t8 = nalgebra::convert::<f64, T>(0.25_f64);
+    let t9 = t2 + p.cx_carriage;
+    let t10 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
+    let t11 = p.m_left_wheel * t6;
+    let t12 = p.iyy_right_wheel
+        + p.m_right_wheel * (t3 * t3 + p.cz_right_wheel * p.cz_right_wheel)
+        + t5 * p.m_right_wheel * t3 + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t3);
+    let t13 = ((p.iyy_left_wheel
+        + p.m_left_wheel * (t6 * t6 + p.cz_left_wheel * p.cz_left_wheel))
+        + t0 * p.m_left_wheel * t6) + t5 * (t11 + t5 * p.m_left_wheel);
+    let t14 = T::one() / p.r;
+    let t15 = nalgebra::convert::<f64, T>(0.05_f64);
+    let t16 = nalgebra::convert::<f64, T>(0.5_f64);
+    let t17 = p.iyz_right_wheel - p.m_right_wheel * p.cz_right_wheel * t4
+        + t2 * t12 * t14;
+    let t18 = t1 * t13 * t14
+        - ((p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t7));
+    let t19 = t2 * nu[1] * t14;
+    let t20 = t1 * nu[1] * t14;
+    let t21 = nu[1] * p.m_base_link * p.cx_base_link;
+    let t22 = nu[1] * p.m_right_wheel * t3;
+    let t23 = nu[1] * p.ixz_right_wheel;
+    let t24 = nu[1] * p.m_left_wheel * t6;
+    let t25 = nu[1] * p.ixz_left_wheel;
+    let t26 = nu[1] * p.m_carriage * t9;
+    let t27 = p.m_right_wheel * p.cz_right_wheel + t12 * t14;
+    let t28 = p.m_left_wheel * p.cz_left_wheel + t13 * t14;
+    let t29 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+        + p.m_right_wheel * p.cz_right_wheel * t14
+        + p.m_left_wheel * p.cz_left_wheel * t14 + t14 * t27 + t14 * t28;
+    let t30 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t3 + t11
+        + p.m_carriage * t9
+        + t5 * (p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage);
+    let t31 = nu[0] + t15 * nu[1];
+    let t32 = t14 * t31;
+    let t33 = t19 + t32;
+    let t34 = t14 * t31;
+    let t35 = t20 - t34;
+    let t36 = t19 + t32 - t33;
+    let t37 = t20 - t34 - t35;
+    let t38 = t23 - nu[1] * p.m_right_wheel * p.cz_right_wheel * t3
+        + p.ixy_right_wheel * t36;
+    let t39 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t6
+        - ((t25 + p.ixy_left_wheel * t37));
+    let t40 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t3 - nu[1] * p.ixz_right_wheel
+        + t16 * (t23 - ((t23 + p.ixy_right_wheel * t33)) - p.ixy_right_wheel * t33);
+    let t41 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t6
+        + (t16 * (t25 + p.ixy_left_wheel * t35 - ((t25 - p.ixy_left_wheel * t35)))
+            - nu[1] * p.ixz_left_wheel);
+    let t42 = t14 * t38;
+    let t43 = t14 * t39;
+    let t44 = t14 * t40;
+    let t45 = t14 * t41;
+    let t46 = nu[1] * t14 * t27 + nu[1] * t14 * t28;
+    let t47 = t5
+        * (nu[1] * p.m_right_wheel * p.cz_right_wheel * t14
+            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t14);
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 0)] = nu[1] * t13.1 * t42 - nu[1] * t13.0 * t41 + t13.1 * t69 + t13.0 * t70;
-    out0[(0, 1)] = t13.1 * t63 + t13.0 * t64 - t39 * t41 + t40 * t42 + t20 * t69
-        + t21 * t70;
-    out0[(1, 0)] = nu[1] * t13.1 * t44 - nu[1] * t13.0 * t43 + t13.1 * t71 + t13.0 * t72;
-    out0[(1, 1)] = p.ixz_right_wheel * t53 - p.ixz_right_wheel * t48
-        + p.ixz_left_wheel * t52 + p.ixz_left_wheel * t55 + t3 * t18 * t59
-        + t2 * t18 * t60 + t3 * t18 * t61 - t2 * t18 * t62 + t20 * t63 + t21 * t64
-        - t39 * t43 + t40 * t44 + t20 * t71 + t21 * t72;
+    out0[(0, 1)] = t42 - t21 - t22 - t24 - t26 - t43 - t0 * nu[1] * t29 + t5 * t46;
+    out0[(1, 0)] = t44 + t45 + t47 + nu[1] * t30;
+    out0[(1, 1)] = p.ixz_right_wheel * t36 - p.ixz_right_wheel * t33
+        + p.ixz_left_wheel * t35 + p.ixz_left_wheel * t37 + t2 * t14 * t38
+        + t1 * t14 * t39 + t2 * t14 * t40 - t1 * t14 * t41
+        + t15 * (t42 - t21 - t22 - t24 - t26 - t43)
+        + t5
+            * (t2 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t14
+                - nu[1] * p.m_base_link * p.cy_base_link - nu[1] * p.m_right_wheel * t4
+                - nu[1] * p.m_left_wheel * t7 - nu[1] * p.m_carriage * t10
+                - t8 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t14)
+        - t0 * nu[1]
+            * (t14 * t17
+                - ((p.m_base_link * p.cy_base_link + p.m_right_wheel * t4
+                    + p.m_left_wheel * t7 + p.m_carriage * t10))
+                + t2 * p.m_right_wheel * p.cz_right_wheel * t14
+                - t8 * p.m_left_wheel * p.cz_left_wheel * t14 - t14 * t18 + t15 * t29)
+        + t15 * nu[1] * t30 + t15 * (t44 + t45 + t47)
+        + t5 * (nu[1] * t14 * t17 - nu[1] * t14 * t18 + t15 * t46);
     out0
 }
 ///  Gbar(q) = S^T G, 3.
@@ -984,23 +896,18 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-    q: &nalgebra::SVector<T, NQ>,
+    _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 3> {
-    let t0 = crate::trig::sin_cos(q[2]);
-    let t1 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t2 = T::one() / p.r;
-    let t3 = nalgebra::convert::<f64, T>(0.05_f64);
-    let t4 = t1 * p.m_right_wheel * p.cx_right_wheel * t0.1 * t2
-        + t1 * p.m_left_wheel * p.cx_left_wheel * t0.1 * t2;
-    let t5 = t1 * p.m_right_wheel * p.cx_right_wheel * t0.0 * t2
-        + t1 * p.m_left_wheel * p.cx_left_wheel * t0.0 * t2;
+    let t0 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t1 = T::one() / p.r;
+    let t2 = t0 * p.m_right_wheel * p.cx_right_wheel * t1
+        + t0 * p.m_left_wheel * p.cx_left_wheel * t1;
     let mut out0 = nalgebra::SVector::<T, 3>::zeros();
-    out0[0] = -(t0.1 * t4 + t0.0 * t5);
+    out0[0] = -t2;
     out0[1] = nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
-        * t2
+        * t1
         - nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t2 - (t3 * t0.1 - nalgebra::convert::<f64, T>(0.2_f64) * t0.0) * t4
-        - (t3 * t0.0 + nalgebra::convert::<f64, T>(0.2_f64) * t0.1) * t5;
+            * t1 - nalgebra::convert::<f64, T>(0.05_f64) * t2;
     out0[2] = nalgebra::convert::<f64, T>(9.81_f64) * p.m_carriage;
     out0
 }
@@ -1021,22 +928,15 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-    q: &nalgebra::SVector<T, NQ>,
+    _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 3, 3> {
-    let t0 = crate::trig::sin_cos(q[2]);
-    let t1 = T::one() / p.r;
-    let t2 = nalgebra::convert::<f64, T>(0.05_f64);
-    let t3 = t2 * t0.1 - nalgebra::convert::<f64, T>(0.2_f64) * t0.0;
-    let t4 = t2 * t0.0 + nalgebra::convert::<f64, T>(0.2_f64) * t0.1;
-    let t5 = t0.1 * t0.1;
-    let t6 = t0.0 * t0.0;
+    let t0 = T::one() / p.r;
+    let t1 = nalgebra::convert::<f64, T>(0.2_f64) * t0;
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 0)] = t1 * t5 + t1 * t6;
-    out0[(0, 1)] = -(t1 * t5 + t1 * t6);
-    out0[(1, 0)] = nalgebra::convert::<f64, T>(0.15_f64) * t1 + t0.1 * t1 * t3
-        + t0.0 * t1 * t4;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(0.25_f64) * t1 - t0.1 * t1 * t3
-        - t0.0 * t1 * t4;
+    out0[(0, 0)] = t0;
+    out0[(0, 1)] = -t0;
+    out0[(1, 0)] = t1;
+    out0[(1, 1)] = t1;
     out0[(2, 2)] = T::one();
     out0
 }
@@ -1067,205 +967,161 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 3, 3>,
     nalgebra::SMatrix<T, 4, 3>,
 ) {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
         let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t4 = p.cx_right_wheel - t0;
-        let t5 = p.cy_right_wheel - t1;
-        let t6 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t7 = p.cx_left_wheel - t0;
-        let t8 = t2 + p.cy_left_wheel;
-        let t9 = nalgebra::convert::<f64, T>(0.25_f64);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
+        let t1 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t3 = p.cx_right_wheel - t0;
+        let t4 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.2_f64);
+        let t6 = p.cx_left_wheel - t0;
+        let t7 = t1 + p.cy_left_wheel;
+        let t8 = nalgebra::convert::<f64, T>(0.25_f64);
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8)
     };
-    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
-        let t10 = t3 + p.cx_carriage;
-        let t11 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
-        let t12 = t4 * t4;
-        let t13 = p.m_right_wheel * p.cz_right_wheel * t5;
-        let t14 = p.m_left_wheel * t7;
-        let t15 = t7 * t7;
-        let t16 = crate::trig::sin_cos(q[2]);
-        let t17 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t4 + t14
-            + p.m_carriage * t10;
-        let t18 = t16.1 * t17;
-        let t19 = t16.0 * t17;
-        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
+    let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
+        let t9 = t2 + p.cx_carriage;
+        let t10 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
+        let t11 = p.m_base_link * p.cx_base_link;
+        let t12 = p.m_right_wheel * t3;
+        let t13 = t3 * t3;
+        let t14 = p.m_right_wheel * p.cz_right_wheel * t4;
+        let t15 = p.m_left_wheel * t6;
+        let t16 = t6 * t6;
+        let t17 = p.m_carriage * t9;
+        (t9, t10, t11, t12, t13, t14, t15, t16, t17)
     };
-    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t20 = p.iyz_right_wheel - t13;
-        let t21 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t22 = p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t8;
-        let t23 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t5
-            + p.m_left_wheel * t8 + p.m_carriage * t11;
-        let t24 = t16.1 * t23;
-        let t25 = t16.0 * t23;
-        let t26 = p.iyy_right_wheel
-            + p.m_right_wheel * (t12 + p.cz_right_wheel * p.cz_right_wheel)
-            + t6 * p.m_right_wheel * t4
-            + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t4);
-        let t27 = ((p.iyy_left_wheel
-            + p.m_left_wheel * (t15 + p.cz_left_wheel * p.cz_left_wheel))
-            + t0 * p.m_left_wheel * t7) + t6 * (t14 + t6 * p.m_left_wheel);
-        let t28 = T::one() / p.r;
-        let t29 = nalgebra::convert::<f64, T>(0.05_f64);
-        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
+        let t18 = crate::trig::sin_cos(q[2]);
+        let t19 = p.iyz_right_wheel - t14;
+        let t20 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t21 = p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t7;
+        let t22 = (p.m_base_link * p.cy_base_link + p.m_right_wheel * t4
+            + p.m_left_wheel * t7 + p.m_carriage * t10);
+        let t23 = p.iyy_right_wheel
+            + p.m_right_wheel * (t13 + p.cz_right_wheel * p.cz_right_wheel)
+            + t5 * p.m_right_wheel * t3
+            + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t3);
+        let t24 = ((p.iyy_left_wheel
+            + p.m_left_wheel * (t16 + p.cz_left_wheel * p.cz_left_wheel))
+            + t0 * p.m_left_wheel * t6) + t5 * (t15 + t5 * p.m_left_wheel);
+        let t25 = T::one() / p.r;
+        let t26 = nalgebra::convert::<f64, T>(0.05_f64);
+        (t18, t19, t20, t21, t22, t23, t24, t25, t26)
     };
-    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
-        let t30 = t29 * t16.1 - t0 * t16.0;
-        let t31 = t29 * t16.0 + t6 * t16.1;
-        let t32 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t33 = t16.1 * t16.1;
-        let t34 = p.m_right_wheel * p.cz_right_wheel * t16.1 * t16.0 * t28;
-        let t35 = p.m_left_wheel * p.cz_left_wheel * t16.1 * t16.0 * t28;
-        let t36 = p.m_right_wheel * p.cz_right_wheel * t16.1 + t16.1 * t26 * t28;
-        let t37 = p.m_left_wheel * p.cz_left_wheel * t16.1 + t16.1 * t27 * t28;
-        let t38 = t16.0 * t16.0;
-        let t39 = p.m_right_wheel * p.cz_right_wheel * t16.0 + t16.0 * t26 * t28;
-        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
+    let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
+        let t27 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t28 = t19 * t25;
+        let t29 = t21 * t25;
+        let t30 = p.iyz_right_wheel - t14 + t2 * t23 * t25;
+        let t31 = t1 * t24 * t25 - t21;
+        let t32 = t2 * nu[1] * t25;
+        let t33 = t1 * nu[1] * t25;
+        let t34 = nu[1] * p.m_base_link * p.cx_base_link;
+        let t35 = nu[1] * p.m_right_wheel * t3;
+        (t27, t28, t29, t30, t31, t32, t33, t34, t35)
     };
-    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = p.m_left_wheel * p.cz_left_wheel * t16.0 + t16.0 * t27 * t28;
-        let t41 = p.iyz_right_wheel - t13 + t3 * t26 * t28;
-        let t42 = t2 * t27 * t28 - t22;
-        let t43 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-            + p.m_right_wheel * p.cz_right_wheel * t28 * t33
-            + p.m_left_wheel * p.cz_left_wheel * t28 * t33 + t16.1 * t28 * t36
-            + t16.1 * t28 * t37;
-        let t44 = t34 + t35 + t16.0 * t28 * t36 + t16.0 * t28 * t37;
-        let t45 = t16.1 * t20 * t28 - t19 - t24 + t16.1 * t22 * t28 + t3 * t28 * t36
-            - t2 * t28 * t37;
-        let t46 = t34 + t35 + t16.1 * t28 * t39 + t16.1 * t28 * t40;
-        let t47 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-            + p.m_right_wheel * p.cz_right_wheel * t28 * t38
-            + p.m_left_wheel * p.cz_left_wheel * t28 * t38 + t16.0 * t28 * t39
-            + t16.0 * t28 * t40;
-        let t48 = t18 - t25 + t16.0 * t20 * t28 + t16.0 * t22 * t28 + t3 * t28 * t39
-            - t2 * t28 * t40;
-        let t49 = t21 * p.m_right_wheel * p.cx_right_wheel * t16.1 * t28
-            + t21 * p.m_left_wheel * p.cx_left_wheel * t16.1 * t28;
-        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
+    let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
+        let t36 = nu[1] * p.ixz_right_wheel;
+        let t37 = nu[1] * p.m_left_wheel * t6;
+        let t38 = nu[1] * p.ixz_left_wheel;
+        let t39 = nu[1] * p.m_carriage * t9;
+        let t40 = p.m_right_wheel * p.cz_right_wheel + t23 * t25;
+        let t41 = p.m_left_wheel * p.cz_left_wheel + t24 * t25;
+        let t42 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
+            + p.m_right_wheel * p.cz_right_wheel * t25
+            + p.m_left_wheel * p.cz_left_wheel * t25 + t25 * t40 + t25 * t41;
+        let t43 = t2 * t25 * t40;
+        let t44 = t1 * t25 * t41;
+        (t36, t37, t38, t39, t40, t41, t42, t43, t44)
     };
-    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = t21 * p.m_right_wheel * p.cx_right_wheel * t16.0 * t28
-            + t21 * p.m_left_wheel * p.cx_left_wheel * t16.0 * t28;
-        let t51 = nu[0] * t16.1 + nu[1] * t30;
-        let t52 = nu[0] * t16.0 + nu[1] * t31;
-        let t53 = nalgebra::convert::<f64, T>(0.05_f64) * nu[1] * t16.0
-            + t0 * nu[1] * t16.1;
-        let t54 = t29 * nu[1] * t16.1 - t0 * nu[1] * t16.0;
-        let t55 = t16.1 * t43 + t16.0 * t46;
-        let t56 = t16.1 * t44 + t16.0 * t47;
-        let t57 = t3 * p.m_right_wheel * p.cz_right_wheel * t16.1 * t28 - t19 - t24
-            - t9 * p.m_left_wheel * p.cz_left_wheel * t16.1 * t28 + t16.1 * t28 * t41
-            - t16.1 * t28 * t42 + t30 * t43 + t31 * t46;
-        let t58 = t18 - t25 + t3 * p.m_right_wheel * p.cz_right_wheel * t16.0 * t28
-            - t9 * p.m_left_wheel * p.cz_left_wheel * t16.0 * t28 + t16.0 * t28 * t41
-            - t16.0 * t28 * t42 + t30 * t44 + t31 * t47;
-        let t59 = t16.1 * t28 * t51;
-        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
+        let t45 = t26 * t42;
+        let t46 = t25 * t30 - t22 + t2 * p.m_right_wheel * p.cz_right_wheel * t25
+            - t8 * p.m_left_wheel * p.cz_left_wheel * t25 - t25 * t31 + t45;
+        let t47 = t11 + t12 + t15 + t17
+            + t5 * (p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage);
+        let t48 = nu[0] + t26 * nu[1];
+        let t49 = t25 * t48;
+        let t50 = t32 + t49;
+        let t51 = t25 * t48;
+        let t52 = t33 - t51;
+        let t53 = t32 + t49 - t50;
+        (t45, t46, t47, t48, t49, t50, t51, t52, t53)
     };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = t16.0 * t28 * t52;
-        let t61 = t3 * nu[1] * t28;
-        let t62 = t59 + t60 + t61;
-        let t63 = t16.1 * t28 * t51;
-        let t64 = t16.0 * t28 * t52;
-        let t65 = t2 * nu[1] * t28;
-        let t66 = t65 - t63 - t64;
-        let t67 = t59 + t60 + t61 - t62;
-        let t68 = nu[1] * p.ixz_right_wheel;
-        let t69 = t65 - t63 - t64 - t66;
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
-    };
-    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = nu[1] * p.ixz_left_wheel;
-        let t71 = nu[1] * p.m_base_link * p.cx_base_link + nu[1] * p.m_right_wheel * t4
-            + nu[1] * p.m_left_wheel * t7 + nu[1] * p.m_carriage * t10;
-        let t72 = nu[1] * p.m_base_link * p.cy_base_link + nu[1] * p.m_right_wheel * t5
-            + nu[1] * p.m_left_wheel * t8 + nu[1] * p.m_carriage * t11;
-        let t73 = t68 - nu[1] * p.m_right_wheel * p.cz_right_wheel * t4
-            + p.ixy_right_wheel * t67;
-        let t74 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t7
-            - ((t70 + p.ixy_left_wheel * t69));
-        let t75 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t4
+    let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
+        let t54 = t33 - t51 - t52;
+        let t55 = t36 - nu[1] * p.m_right_wheel * p.cz_right_wheel * t3
+            + p.ixy_right_wheel * t53;
+        let t56 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t6
+            - ((t38 + p.ixy_left_wheel * t54));
+        let t57 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t3
             - nu[1] * p.ixz_right_wheel
-            + t32 * (t68 - ((p.ixy_right_wheel * t62 + t68)) - p.ixy_right_wheel * t62);
-        let t76 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t7
-            + (t32 * (t70 + p.ixy_left_wheel * t66 - ((t70 - p.ixy_left_wheel * t66)))
+            + t27 * (t36 - ((t36 + p.ixy_right_wheel * t50)) - p.ixy_right_wheel * t50);
+        let t58 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t6
+            + (t27 * (t38 + p.ixy_left_wheel * t52 - ((t38 - p.ixy_left_wheel * t52)))
                 - nu[1] * p.ixz_left_wheel);
-        let t77 = t16.0 * t72 - t16.1 * t71 + t16.1 * t28 * t73 - t16.1 * t28 * t74
-            - t1 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t16.0 * t28
-            + t2 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t16.0 * t28;
-        let t78 = t16.0 * t28 * t73 - t16.0 * t71 - t16.1 * t72 - t16.0 * t28 * t74
-            + t3 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t16.1 * t28
-            - t9 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t16.1 * t28;
-        let t79 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t16.1 * t16.0 * t28
-            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t16.1 * t16.0 * t28
-            + nu[1] * t16.0 * t28 * t36 + nu[1] * t16.0 * t28 * t37;
-        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+        let t59 = t25 * t55;
+        let t60 = t25 * t56;
+        let t61 = t25 * t57;
+        let t62 = t25 * t58;
+        (t54, t55, t56, t57, t58, t59, t60, t61, t62)
     };
-    let (t80, t81, t82, t83, t84, t85, t86) = {
-        let t80 = nu[1] * t16.1 * t28 * t36
-            - nu[1] * p.m_right_wheel * p.cz_right_wheel * t28 * t38
-            - nu[1] * p.m_left_wheel * p.cz_left_wheel * t28 * t38
-            + nu[1] * t16.1 * t28 * t37;
-        let t81 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t28 * t33
-            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t28 * t33
-            - nu[1] * t16.0 * t28 * t39 - nu[1] * t16.0 * t28 * t40;
-        let t82 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t16.1 * t16.0 * t28
-            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t16.1 * t16.0 * t28
-            + nu[1] * t16.1 * t28 * t39 + nu[1] * t16.1 * t28 * t40;
-        let t83 = t16.0 * t81 - t16.1 * t79;
-        let t84 = t16.1 * t80 + t16.0 * t82;
-        let t85 = t16.1 * t28 * t75 + t16.1 * t28 * t76 - nu[1] * t16.0 * t28 * t41
-            + nu[1] * t16.0 * t28 * t42 - t30 * t79 + t31 * t81;
-        let t86 = t16.0 * t28 * t75 + t16.0 * t28 * t76 + nu[1] * t16.1 * t28 * t41
-            - nu[1] * t16.1 * t28 * t42 + t30 * t80 + t31 * t82;
-        (t80, t81, t82, t83, t84, t85, t86)
+    let (t63, t64, t65, t66) = {
+        let t63 = nu[1] * t25 * t40 + nu[1] * t25 * t41;
+        let t64 = t5
+            * (nu[1] * p.m_right_wheel * p.cz_right_wheel * t25
+                + nu[1] * p.m_left_wheel * p.cz_left_wheel * t25);
+        let t65 = t20 * p.m_right_wheel * p.cx_right_wheel * t25
+            + t20 * p.m_left_wheel * p.cx_left_wheel * t25;
+        let t66 = t5 * t25;
+        (t63, t64, t65, t66)
     };
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 0)] = t16.1 * t55 + t16.0 * t56;
-    out0[(0, 1)] = t16.1 * t45 + t16.0 * t48 + t30 * t55 + t31 * t56;
-    out0[(1, 0)] = t16.1 * t57 + t16.0 * t58;
+    out0[(0, 0)] = t42;
+    out0[(0, 1)] = t28 - t22 + t29 + t43 - t44 + t45;
+    out0[(1, 0)] = t46;
     out0[(1, 1)] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
         + p.izz_carriage
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_right_wheel * (t5 * t5 + t12) + p.m_left_wheel * (t8 * t8 + t15)
-        + p.m_carriage * (t11 * t11 + t10 * t10) + t3 * t20 * t28 - t9 * t22 * t28
-        + t3 * t28 * t41 + t2 * t28 * t42 + t30 * t45 + t31 * t48 + t30 * t57
-        + t31 * t58;
+        + p.m_right_wheel * (t4 * t4 + t13) + p.m_left_wheel * (t7 * t7 + t16)
+        + p.m_carriage * (t10 * t10 + t9 * t9) + t2 * t19 * t25 - t8 * t21 * t25
+        + t2 * t25 * t30 + t1 * t25 * t31 + t26 * (t28 - t22 + t29 + t43 - t44)
+        + t5 * (t11 + t12 + t15 + t17) + t26 * t46 + t5 * t47;
     out0[(2, 2)] = p.m_carriage;
     let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out1[(0, 0)] = nu[1] * t16.1 * t56 - nu[1] * t16.0 * t55 + t16.1 * t83 + t16.0 * t84;
-    out1[(0, 1)] = t16.1 * t77 + t16.0 * t78 - t53 * t55 + t54 * t56 + t30 * t83
-        + t31 * t84;
-    out1[(1, 0)] = nu[1] * t16.1 * t58 - nu[1] * t16.0 * t57 + t16.1 * t85 + t16.0 * t86;
-    out1[(1, 1)] = p.ixz_right_wheel * t67 - p.ixz_right_wheel * t62
-        + p.ixz_left_wheel * t66 + p.ixz_left_wheel * t69 + t3 * t28 * t73
-        + t2 * t28 * t74 + t3 * t28 * t75 - t2 * t28 * t76 + t30 * t77 + t31 * t78
-        - t53 * t57 + t54 * t58 + t30 * t85 + t31 * t86;
+    out1[(0, 1)] = t59 - t34 - t35 - t37 - t39 - t60 - t0 * nu[1] * t42 + t5 * t63;
+    out1[(1, 0)] = t61 + t62 + t64 + nu[1] * t47;
+    out1[(1, 1)] = p.ixz_right_wheel * t53 - p.ixz_right_wheel * t50
+        + p.ixz_left_wheel * t52 + p.ixz_left_wheel * t54 + t2 * t25 * t55
+        + t1 * t25 * t56 + t2 * t25 * t57 - t1 * t25 * t58
+        + t26 * (t59 - t34 - t35 - t37 - t39 - t60)
+        + t5
+            * (t2 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t25
+                - nu[1] * p.m_base_link * p.cy_base_link - nu[1] * p.m_right_wheel * t4
+                - nu[1] * p.m_left_wheel * t7 - nu[1] * p.m_carriage * t10
+                - t8 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t25) - t0 * nu[1] * t46
+        + t26 * nu[1] * t47 + t26 * (t61 + t62 + t64)
+        + t5 * (nu[1] * t25 * t30 - nu[1] * t25 * t31 + t26 * t63);
     let mut out2 = nalgebra::SVector::<T, 3>::zeros();
-    out2[0] = -(t16.1 * t49 + t16.0 * t50);
+    out2[0] = -t65;
     out2[1] = nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
-        * t28
+        * t25
         - nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t28 - t30 * t49 - t31 * t50;
+            * t25 - t26 * t65;
     out2[2] = nalgebra::convert::<f64, T>(9.81_f64) * p.m_carriage;
     let mut out3 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out3[(0, 0)] = t28 * t33 + t28 * t38;
-    out3[(0, 1)] = -(t28 * t33 + t28 * t38);
-    out3[(1, 0)] = t3 * t28 + t16.1 * t28 * t30 + t16.0 * t28 * t31;
-    out3[(1, 1)] = t2 * t28 - t16.1 * t28 * t30 - t16.0 * t28 * t31;
+    out3[(0, 0)] = t25;
+    out3[(0, 1)] = -t25;
+    out3[(1, 0)] = t66;
+    out3[(1, 1)] = t66;
     out3[(2, 2)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 4, 3>::zeros();
-    out4[(0, 0)] = t16.1;
-    out4[(0, 1)] = t30;
-    out4[(1, 0)] = t16.0;
-    out4[(1, 1)] = t31;
+    out4[(0, 0)] = t18.1;
+    out4[(0, 1)] = t26 * t18.1 - t0 * t18.0;
+    out4[(1, 0)] = t18.0;
+    out4[(1, 1)] = t26 * t18.0 + t5 * t18.1;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     (out0, out1, out2, out3, out4)

@@ -983,179 +983,112 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
-        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t3 = crate::trig::sin_cos(q[3]);
-        let t4 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t5 = crate::trig::sin_cos(q[4]);
-        let t6 = p.cx_wheel_r - t0;
-        let t7 = p.cy_wheel_r - t1;
-        let t8 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t9 = p.cx_wheel_l - t0;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
-    };
-    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
-        let t10 = t2 + p.cy_wheel_l;
-        let t11 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
-        let t12 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
-        let t13 = p.cx_link2 * t3.1 * t5.1 - p.cy_link2 * t3.0
-            + p.cz_link2 * t3.1 * t5.0;
-        let t14 = p.cx_link2 * t3.0 * t5.1 + p.cy_link2 * t3.1
-            + p.cz_link2 * t3.0 * t5.0;
-        let t15 = t4 - p.cx_link2 * t5.0 + p.cz_link2 * t5.1;
-        let t16 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t17 = t6 * t6;
-        let t18 = p.m_wheel_r * p.cz_wheel_r * t7;
-        let t19 = t9 * t9;
-        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
-    };
-    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t20 = p.m_wheel_l * p.cz_wheel_l * t10;
-        let t21 = p.m_link1 * t11;
-        let t22 = p.m_link1 * (t12 * t12 + t11 * t11);
-        let t23 = p.m_link2 * t13;
-        let t24 = t14 * t14;
-        let t25 = t13 * t13;
-        let t26 = p.m_link2 * (t24 + t25);
-        let t27 = t5.0 * (p.ixz_link2 * t5.1 - p.ixx_link2 * t5.0);
-        let t28 = t5.1 * (p.izz_link2 * t5.1 - p.ixz_link2 * t5.0);
-        let t29 = crate::trig::sin_cos(q[2]);
-        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
-    };
-    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
-        let t30 = p.m_link1 * t12;
-        let t31 = p.m_link2 * t14;
-        let t32 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t6 + p.m_wheel_l * t9
-            + t21 + t23;
-        let t33 = t29.1 * t32;
-        let t34 = t29.0 * t32;
-        let t35 = p.iyz_wheel_r - t18;
-        let t36 = p.iyz_wheel_l - t20;
-        let t37 = t21 + t23;
-        let t38 = p.ixx_link2 * t3.1 * t5.1 - p.ixy_link2 * t3.0
-            + p.ixz_link2 * t3.1 * t5.0;
-        let t39 = p.ixy_link2 * t3.1 * t5.1 - p.iyy_link2 * t3.0
-            + p.iyz_link2 * t3.1 * t5.0;
-        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
-    };
-    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = p.ixz_link2 * t3.1 * t5.1 - p.iyz_link2 * t3.0
-            + p.izz_link2 * t3.1 * t5.0;
-        let t41 = p.ixx_link2 * t3.0 * t5.1 + p.ixy_link2 * t3.1
-            + p.ixz_link2 * t3.0 * t5.0;
-        let t42 = p.ixz_link2 * t3.0 * t5.1 + p.iyz_link2 * t3.1
-            + p.izz_link2 * t3.0 * t5.0;
-        let t43 = t15 * t15;
-        let t44 = t3.0 * t5.1 * t38 + t3.1 * t39 + t3.0 * t5.0 * t40
-            - p.m_link2 * t13 * t14;
-        let t45 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
-            + t30 + t31;
-        let t46 = t30 + t31;
-        let t47 = t3.0 * (t5.1 * t40 - t5.0 * t38 - p.m_link2 * t13 * t15);
-        let t48 = t3.1 * (t5.1 * t42 - t5.0 * t41 - p.m_link2 * t14 * t15);
-        let t49 = t16 * p.m_link2 * t3.0 * t13;
-        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
-    };
-    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = t4 * p.m_link2 * t3.1 * t14;
-        let t51 = t48 - t47 - t49 + t50;
-        let t52 = p.m_link2 * t3.1 * t15 - t16 * p.m_link2 * t3.1;
-        let t53 = p.m_link2 * t3.0 * t15 - t16 * p.m_link2 * t3.0;
-        let t54 = t29.1 * t45;
-        let t55 = t29.0 * t45;
-        let t56 = p.iyy_wheel_r + p.m_wheel_r * (t17 + p.cz_wheel_r * p.cz_wheel_r)
-            + t8 * p.m_wheel_r * t6 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t6);
-        let t57 = p.iyy_wheel_l + p.m_wheel_l * (t19 + p.cz_wheel_l * p.cz_wheel_l)
-            + t8 * p.m_wheel_l * t9 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t9);
-        let t58 = t29.0 * t37 + t29.1 * t46;
-        let t59 = t29.1 * t37 - t29.0 * t46;
-        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
-    };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = t29.1 * t52 - t29.0 * t53;
-        let t61 = t29.0 * t52 + t29.1 * t53;
-        let t62 = T::one() / p.r;
-        let t63 = t29.1 * t29.1;
-        let t64 = p.m_wheel_r * p.cz_wheel_r * t29.1 * t29.0 * t62;
-        let t65 = p.m_wheel_l * p.cz_wheel_l * t29.1 * t29.0 * t62;
-        let t66 = p.m_wheel_r * p.cz_wheel_r * t29.1 + t29.1 * t56 * t62;
-        let t67 = p.m_wheel_l * p.cz_wheel_l * t29.1 + t29.1 * t57 * t62;
-        let t68 = t29.0 * t29.0;
-        let t69 = p.m_wheel_r * p.cz_wheel_r * t29.0 + t29.0 * t56 * t62;
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
-    };
-    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = p.m_wheel_l * p.cz_wheel_l * t29.0 + t29.0 * t57 * t62;
-        let t71 = p.iyz_wheel_r - t18 + t2 * t56 * t62;
-        let t72 = p.iyz_wheel_l - t20 - t1 * t57 * t62;
-        let t73 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t62 * t63
-            + p.m_wheel_l * p.cz_wheel_l * t62 * t63 + t29.1 * t62 * t66
-            + t29.1 * t62 * t67;
-        let t74 = t64 + t65 + t29.0 * t62 * t66 + t29.0 * t62 * t67;
-        let t75 = t29.1 * t35 * t62 - t34 - t54 + t29.1 * t36 * t62 + t2 * t62 * t66
-            - t1 * t62 * t67;
-        let t76 = t64 + t65 + t29.1 * t62 * t69 + t29.1 * t62 * t70;
-        let t77 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t62 * t68
-            + p.m_wheel_l * p.cz_wheel_l * t62 * t68 + t29.0 * t62 * t69
-            + t29.0 * t62 * t70;
-        let t78 = t33 - t55 + t29.0 * t35 * t62 + t29.0 * t36 * t62 + t2 * t62 * t69
-            - t1 * t62 * t70;
-        let t79 = t29.1 * t73 + t29.0 * t76;
-        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
-    };
-    let (t80, t81, t82, t83, t84, t85, t86) = {
-        let t80 = t29.1 * t74 + t29.0 * t77;
-        let t81 = t29.0 * t59 - t29.1 * t58;
-        let t82 = t29.1 * t60 + t29.0 * t61;
-        let t83 = t2 * p.m_wheel_r * p.cz_wheel_r * t29.1 * t62 - t34 - t54
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t29.1 * t62 + t29.1 * t62 * t71
-            + t29.1 * t62 * t72 - t0 * t29.0 * t73 + t8 * t29.1 * t76;
-        let t84 = t33 - t55 + t2 * p.m_wheel_r * p.cz_wheel_r * t29.0 * t62
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t29.0 * t62 + t29.0 * t62 * t71
-            + t29.0 * t62 * t72 - t0 * t29.0 * t74 + t8 * t29.1 * t77;
-        let t85 = p.izz_link1 + t22 + t26 - t27 + t28 + t0 * t29.0 * t58
-            + t8 * t29.1 * t59;
-        let t86 = t48 - t47 - t49 + t50 - t0 * t29.0 * t60 + t8 * t29.1 * t61;
-        (t80, t81, t82, t83, t84, t85, t86)
-    };
+    let t0 = nalgebra::convert::<f64, T>(0.001_f64);
+    let t1 = nalgebra::convert::<f64, T>(0.175_f64);
+    let t2 = nalgebra::convert::<f64, T>(0.175_f64);
+    let t3 = crate::trig::sin_cos(q[3]);
+    let t4 = nalgebra::convert::<f64, T>(0.151_f64);
+    let t5 = crate::trig::sin_cos(q[4]);
+    let t6 = p.cx_wheel_r - t0;
+    let t7 = p.cy_wheel_r - t1;
+    let t8 = nalgebra::convert::<f64, T>(0.001_f64);
+    let t9 = p.cx_wheel_l - t0;
+    let t10 = t2 + p.cy_wheel_l;
+    let t11 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
+    let t12 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
+    let t13 = p.cx_link2 * t3.1 * t5.1 - p.cy_link2 * t3.0 + p.cz_link2 * t3.1 * t5.0;
+    let t14 = p.cx_link2 * t3.0 * t5.1 + p.cy_link2 * t3.1 + p.cz_link2 * t3.0 * t5.0;
+    let t15 = t4 - p.cx_link2 * t5.0 + p.cz_link2 * t5.1;
+    let t16 = nalgebra::convert::<f64, T>(0.151_f64);
+    let t17 = p.m_base_link * p.cx_base_link;
+    let t18 = p.m_wheel_r * t6;
+    let t19 = t6 * t6;
+    let t20 = p.m_wheel_r * p.cz_wheel_r * t7;
+    let t21 = p.m_wheel_l * t9;
+    let t22 = t9 * t9;
+    let t23 = p.m_wheel_l * p.cz_wheel_l * t10;
+    let t24 = p.m_link1 * t11;
+    let t25 = p.m_link1 * (t12 * t12 + t11 * t11);
+    let t26 = p.m_link2 * t13;
+    let t27 = t14 * t14;
+    let t28 = t13 * t13;
+    let t29 = p.m_link2 * (t27 + t28);
+    let t30 = t5.0 * (p.ixz_link2 * t5.1 - p.ixx_link2 * t5.0);
+    let t31 = t5.1 * (p.izz_link2 * t5.1 - p.ixz_link2 * t5.0);
+    let t32 = p.m_link1 * t12;
+    let t33 = p.m_link2 * t14;
+    let t34 = p.iyz_wheel_r - t20;
+    let t35 = p.iyz_wheel_l - t23;
+    let t36 = p.ixx_link2 * t3.1 * t5.1 - p.ixy_link2 * t3.0 + p.ixz_link2 * t3.1 * t5.0;
+    let t37 = p.ixy_link2 * t3.1 * t5.1 - p.iyy_link2 * t3.0 + p.iyz_link2 * t3.1 * t5.0;
+    let t38 = p.ixz_link2 * t3.1 * t5.1 - p.iyz_link2 * t3.0 + p.izz_link2 * t3.1 * t5.0;
+    let t39 = p.ixx_link2 * t3.0 * t5.1 + p.ixy_link2 * t3.1 + p.ixz_link2 * t3.0 * t5.0;
+    let t40 = p.ixz_link2 * t3.0 * t5.1 + p.iyz_link2 * t3.1 + p.izz_link2 * t3.0 * t5.0;
+    let t41 = t15 * t15;
+    let t42 = t3.0 * t5.1 * t36 + t3.1 * t37 + t3.0 * t5.0 * t38 - p.m_link2 * t13 * t14;
+    let t43 = (p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
+        + t32 + t33);
+    let t44 = (t32 + t33);
+    let t45 = t3.0 * (t5.1 * t38 - t5.0 * t36 - p.m_link2 * t13 * t15);
+    let t46 = t3.1 * (t5.1 * t40 - t5.0 * t39 - p.m_link2 * t14 * t15);
+    let t47 = t16 * p.m_link2 * t3.0 * t13;
+    let t48 = t4 * p.m_link2 * t3.1 * t14;
+    let t49 = t46 - t45 - t47 + t48;
+    let t50 = p.m_link2 * t3.1 * t15 - t16 * p.m_link2 * t3.1;
+    let t51 = p.m_link2 * t3.0 * t15 - t16 * p.m_link2 * t3.0;
+    let t52 = p.iyy_wheel_r + p.m_wheel_r * (t19 + p.cz_wheel_r * p.cz_wheel_r)
+        + t8 * p.m_wheel_r * t6 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t6);
+    let t53 = p.iyy_wheel_l + p.m_wheel_l * (t22 + p.cz_wheel_l * p.cz_wheel_l)
+        + t8 * p.m_wheel_l * t9 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t9);
+    let t54 = T::one() / p.r;
+    let t55 = p.iyz_wheel_r - t20 + t2 * t52 * t54;
+    let t56 = p.iyz_wheel_l - t23 - t1 * t53 * t54;
+    let t57 = p.m_wheel_r * p.cz_wheel_r + t52 * t54;
+    let t58 = p.m_wheel_l * p.cz_wheel_l + t53 * t54;
+    let t59 = p.izz_link1 + t25 + t29 - t30 + t31 + t8 * (t24 + t26);
+    let t60 = t46 - t45 - t47 + t48 + t8 * t51;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = t29.1 * t79 + t29.0 * t80;
-    out0[(0, 1)] = t29.1 * t75 + t29.0 * t78 - t0 * t29.0 * t79 + t8 * t29.1 * t80;
-    out0[(0, 2)] = t81;
-    out0[(0, 3)] = t82;
-    out0[(1, 0)] = t29.1 * t83 + t29.0 * t84;
+    out0[(0, 0)] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+        + p.m_wheel_r * p.cz_wheel_r * t54 + p.m_wheel_l * p.cz_wheel_l * t54 + t54 * t57
+        + t54 * t58;
+    out0[(0, 1)] = t34 * t54 - t43 + t35 * t54 + t2 * t54 * t57 - t1 * t54 * t58;
+    out0[(0, 2)] = -t44;
+    out0[(0, 3)] = t50;
+    out0[(1, 0)] = t54 * t55 - t43 + t54 * t56 + t2 * p.m_wheel_r * p.cz_wheel_r * t54
+        - t1 * p.m_wheel_l * p.cz_wheel_l * t54;
     out0[(1, 1)] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_wheel_r * (t7 * t7 + t17) + p.m_wheel_l * (t10 * t10 + t19) + t22 + t26
-        - t27 + t28 + t2 * t35 * t62 - t1 * t36 * t62 + t2 * t62 * t71 - t1 * t62 * t72
-        - t0 * t29.0 * t75 + t8 * t29.1 * t78 - t0 * t29.0 * t83 + t8 * t29.1 * t84;
-    out0[(1, 2)] = t85;
-    out0[(1, 3)] = t86;
-    out0[(2, 0)] = t81;
-    out0[(2, 1)] = t85;
-    out0[(2, 2)] = p.izz_link1 + t22 + t26 - t27 + t28;
-    out0[(2, 3)] = t51;
-    out0[(3, 0)] = t82;
-    out0[(3, 1)] = t86;
-    out0[(3, 2)] = t51;
+        + p.m_wheel_r * (t7 * t7 + t19) + p.m_wheel_l * (t10 * t10 + t22) + t25 + t29
+        - t30 + t31 + t2 * t34 * t54 - t1 * t35 * t54 + t2 * t54 * t55 - t1 * t54 * t56
+        + t8 * (t17 + t18 + t21 + t24 + t26)
+        + t8
+            * (t17 + t18 + t21 + t24 + t26
+                + t8
+                    * (p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1
+                        + p.m_link2));
+    out0[(1, 2)] = t59;
+    out0[(1, 3)] = t60;
+    out0[(2, 0)] = -t44;
+    out0[(2, 1)] = t59;
+    out0[(2, 2)] = p.izz_link1 + t25 + t29 - t30 + t31;
+    out0[(2, 3)] = t49;
+    out0[(3, 0)] = t50;
+    out0[(3, 1)] = t60;
+    out0[(3, 2)] = t49;
     out0[(3, 3)] = t3.1
         * (t3.1
-            * (t3.0 * t5.1 * t41
+            * (t3.0 * t5.1 * t39
                 + t3.1
                     * (p.ixy_link2 * t3.0 * t5.1 + p.iyy_link2 * t3.1
-                        + p.iyz_link2 * t3.0 * t5.0) + t3.0 * t5.0 * t42
-                + p.m_link2 * (t25 + t43)) - t3.0 * t44 - t16 * p.m_link2 * t3.1 * t15)
+                        + p.iyz_link2 * t3.0 * t5.0) + t3.0 * t5.0 * t40
+                + p.m_link2 * (t28 + t41)) - t3.0 * t42 - t16 * p.m_link2 * t3.1 * t15)
         - t3.0
-            * (t3.1 * t44
+            * (t3.1 * t42
                 - t3.0
-                    * (t3.1 * t5.1 * t38 - t3.0 * t39 + t3.1 * t5.0 * t40
-                        + p.m_link2 * (t24 + t43)) + t4 * p.m_link2 * t3.0 * t15)
-        - t16 * t3.1 * t52 - t16 * t3.0 * t53;
+                    * (t3.1 * t5.1 * t36 - t3.0 * t37 + t3.1 * t5.0 * t38
+                        + p.m_link2 * (t27 + t41)) + t4 * p.m_link2 * t3.0 * t15)
+        - t16 * t3.1 * t50 - t16 * t3.0 * t51;
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 4 x 4, with d/dt(Mbar) - 2 Cbar skew.
@@ -1178,7 +1111,7 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11) = {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
@@ -1189,11 +1122,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t7 = nalgebra::convert::<f64, T>(0.001_f64);
         let t8 = p.cx_wheel_l - t0;
         let t9 = t2 + p.cy_wheel_l;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
+    };
+    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
         let t10 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
         let t11 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11)
-    };
-    let (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23) = {
         let t12 = p.cx_link2 * t3.1 * t4.1 - p.cy_link2 * t3.0
             + p.cz_link2 * t3.1 * t4.0;
         let t13 = p.cx_link2 * t3.0 * t4.1 + p.cy_link2 * t3.1
@@ -1204,254 +1137,192 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t17 = nalgebra::convert::<f64, T>(0.151_f64) - t14 + t15;
         let t18 = nalgebra::convert::<f64, T>(0.151_f64);
         let t19 = p.m_link1 * t10;
+        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
+    };
+    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
         let t20 = p.m_link2 * t12;
-        let t21 = crate::trig::sin_cos(q[2]);
-        let t22 = p.m_link1 * t11;
-        let t23 = p.m_link2 * t13;
-        (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23)
-    };
-    let (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
-        let t24 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t5 + p.m_wheel_l * t8
-            + t19 + t20;
-        let t25 = t19 + t20;
-        let t26 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t6 + p.m_wheel_l * t9
-            + t22 + t23;
-        let t27 = t22 + t23;
-        let t28 = p.m_link2 * t3.1 * t17 - t18 * p.m_link2 * t3.1;
-        let t29 = p.m_link2 * t3.0 * t17 - t18 * p.m_link2 * t3.0;
-        let t30 = p.iyy_wheel_r + p.m_wheel_r * (t5 * t5 + p.cz_wheel_r * p.cz_wheel_r)
+        let t21 = p.m_link1 * t11;
+        let t22 = p.m_link2 * t13;
+        let t23 = p.iyy_wheel_r + p.m_wheel_r * (t5 * t5 + p.cz_wheel_r * p.cz_wheel_r)
             + t7 * p.m_wheel_r * t5 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t5);
-        let t31 = p.iyy_wheel_l + p.m_wheel_l * (t8 * t8 + p.cz_wheel_l * p.cz_wheel_l)
+        let t24 = p.iyy_wheel_l + p.m_wheel_l * (t8 * t8 + p.cz_wheel_l * p.cz_wheel_l)
             + t7 * p.m_wheel_l * t8 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t8);
-        let t32 = t21.0 * t25 + t21.1 * t27;
-        let t33 = t21.1 * t25 - t21.0 * t27;
-        let t34 = t21.1 * t28 - t21.0 * t29;
-        let t35 = t21.0 * t28 + t21.1 * t29;
-        (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35)
+        let t25 = T::one() / p.r;
+        let t26 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t27 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t28 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t6 + t2 * t23 * t25;
+        let t29 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t9 - t1 * t24 * t25;
+        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
     };
-    let (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47) = {
-        let t36 = T::one() / p.r;
-        let t37 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t38 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t39 = t21.1 * t21.1;
-        let t40 = p.m_wheel_r * p.cz_wheel_r * t21.1 * t21.0 * t36;
-        let t41 = p.m_wheel_l * p.cz_wheel_l * t21.1 * t21.0 * t36;
-        let t42 = p.m_wheel_r * p.cz_wheel_r * t21.1 + t21.1 * t30 * t36;
-        let t43 = p.m_wheel_l * p.cz_wheel_l * t21.1 + t21.1 * t31 * t36;
-        let t44 = t21.0 * t21.0;
-        let t45 = p.m_wheel_r * p.cz_wheel_r * t21.0 + t21.0 * t30 * t36;
-        let t46 = p.m_wheel_l * p.cz_wheel_l * t21.0 + t21.0 * t31 * t36;
-        let t47 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t6 + t2 * t30 * t36;
-        (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
+    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
+        let t30 = t2 * nu[1] * t25;
+        let t31 = t1 * nu[1] * t25;
+        let t32 = nu[1] * p.ixz_wheel_r;
+        let t33 = nu[1] * p.ixz_wheel_l;
+        let t34 = (nu[2] * p.cx_link1 * t3.1 - nu[2] * p.cy_link1 * t3.0) + nu[1] * t10;
+        let t35 = nu[2] * p.cx_link1 * t3.0 + nu[2] * p.cy_link1 * t3.1 + nu[1] * t11;
+        let t36 = p.m_link1 * t34;
+        let t37 = p.m_link1 * t35;
+        let t38 = p.m_link1 * (t11 * t34 - t10 * t35);
+        let t39 = nu[2] * p.cx_link2 * t3.0 * t4.1;
+        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
     };
-    let (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t48 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t9 - t1 * t31 * t36;
-        let t49 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t36 * t39
-            + p.m_wheel_l * p.cz_wheel_l * t36 * t39 + t21.1 * t36 * t42
-            + t21.1 * t36 * t43;
-        let t50 = t40 + t41 + t21.0 * t36 * t42 + t21.0 * t36 * t43;
-        let t51 = t40 + t41 + t21.1 * t36 * t45 + t21.1 * t36 * t46;
-        let t52 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t36 * t44
-            + p.m_wheel_l * p.cz_wheel_l * t36 * t44 + t21.0 * t36 * t45
-            + t21.0 * t36 * t46;
-        let t53 = t21.1 * t49 + t21.0 * t51;
-        let t54 = t21.1 * t50 + t21.0 * t52;
-        let t55 = t2 * p.m_wheel_r * p.cz_wheel_r * t21.1 * t36 - t21.0 * t24
-            - t21.1 * t26 - t1 * p.m_wheel_l * p.cz_wheel_l * t21.1 * t36
-            + t21.1 * t36 * t47 + t21.1 * t36 * t48 - t0 * t21.0 * t49
-            + t7 * t21.1 * t51;
-        let t56 = t21.1 * t24 - t21.0 * t26
-            + t2 * p.m_wheel_r * p.cz_wheel_r * t21.0 * t36
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t21.0 * t36 + t21.0 * t36 * t47
-            + t21.0 * t36 * t48 - t0 * t21.0 * t50 + t7 * t21.1 * t52;
-        let t57 = t21.1 * t36 * (nu[0] * t21.1 - t0 * nu[1] * t21.0);
-        let t58 = t21.0 * t36 * (nu[0] * t21.0 + t7 * nu[1] * t21.1);
-        let t59 = t2 * nu[1] * t36;
-        (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
-    };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
-        let t60 = t57 + t58 + t59;
-        let t61 = t1 * nu[1] * t36;
-        let t62 = t57 + t58 - t61;
-        let t63 = t57 + t58 + t59 - t60;
-        let t64 = nu[1] * p.ixz_wheel_r;
-        let t65 = t57 + t58 - t61 - t62;
-        let t66 = nu[1] * p.ixz_wheel_l;
-        let t67 = (nu[2] * p.cx_link1 * t3.1 - nu[2] * p.cy_link1 * t3.0) + nu[1] * t10;
-        let t68 = nu[2] * p.cx_link1 * t3.0 + nu[2] * p.cy_link1 * t3.1 + nu[1] * t11;
-        let t69 = p.m_link1 * t67;
-        let t70 = p.m_link1 * t68;
-        let t71 = p.m_link1 * (t11 * t67 - t10 * t68);
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71)
-    };
-    let (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83) = {
-        let t72 = nu[2] * p.cx_link2 * t3.0 * t4.1;
-        let t73 = nu[3] * p.cx_link2 * t3.1 * t4.0;
-        let t74 = nu[2] * p.cy_link2 * t3.1;
-        let t75 = nu[2] * p.cz_link2 * t3.0 * t4.0;
-        let t76 = nu[3] * p.cz_link2 * t3.1 * t4.1;
-        let t77 = nu[2] * p.cx_link2 * t3.1 * t4.1 - nu[3] * p.cx_link2 * t3.0 * t4.0
+    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
+        let t40 = nu[3] * p.cx_link2 * t3.1 * t4.0;
+        let t41 = nu[2] * p.cy_link2 * t3.1;
+        let t42 = nu[2] * p.cz_link2 * t3.0 * t4.0;
+        let t43 = nu[3] * p.cz_link2 * t3.1 * t4.1;
+        let t44 = nu[2] * p.cx_link2 * t3.1 * t4.1 - nu[3] * p.cx_link2 * t3.0 * t4.0
             - nu[2] * p.cy_link2 * t3.0 + nu[2] * p.cz_link2 * t3.1 * t4.0
             + nu[3] * p.cz_link2 * t3.0 * t4.1;
-        let t78 = t77 + nu[1] * t12;
-        let t79 = t76 - t72 - t73 - t74 - t75 - nu[1] * t13;
-        let t80 = nu[3] * p.cx_link2 * t4.1 + nu[3] * p.cz_link2 * t4.0;
-        let t81 = nu[2] * t3.0 * t16 + t3.1 * t80 + nu[1] * t3.0 * t16;
-        let t82 = nu[2] * t3.1 * t16 - t3.0 * t80 + nu[1] * t3.1 * t16;
-        let t83 = p.m_link2 * t78;
-        (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83)
+        let t45 = t44 + nu[1] * t12;
+        let t46 = t43 - t39 - t40 - t41 - t42 - nu[1] * t13;
+        let t47 = nu[3] * p.cx_link2 * t4.1 + nu[3] * p.cz_link2 * t4.0;
+        let t48 = nu[2] * t3.0 * t16 + t3.1 * t47 + nu[1] * t3.0 * t16;
+        let t49 = nu[2] * t3.1 * t16 - t3.0 * t47 + nu[1] * t3.1 * t16;
+        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
     };
-    let (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95) = {
-        let t84 = p.m_link2 * t79;
-        let t85 = p.m_link2 * (t13 * t78 + t12 * t79);
-        let t86 = p.m_link2 * (t3.0 * t16 * t79 - t3.1 * t16 * t78);
-        let t87 = p.m_link2 * (t13 * t81 + t12 * t82);
-        let t88 = nu[1] * t4.0 + nu[2] * t4.0;
-        let t89 = nu[1] * t4.1 + nu[2] * t4.1;
-        let t90 = p.ixx_link2 * t88;
-        let t91 = nu[3] * p.ixy_link2;
-        let t92 = nu[3] * p.iyy_link2;
-        let t93 = p.iyz_link2 * t89;
-        let t94 = p.ixz_link2 * t88;
-        let t95 = p.izz_link2 * t89;
-        (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
+    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
+        let t50 = p.m_link2 * t45;
+        let t51 = p.m_link2 * t46;
+        let t52 = p.m_link2 * (t13 * t45 + t12 * t46);
+        let t53 = p.m_link2 * (t3.0 * t16 * t46 - t3.1 * t16 * t45);
+        let t54 = p.m_link2 * (t13 * t48 + t12 * t49);
+        let t55 = nu[1] * t4.0 + nu[2] * t4.0;
+        let t56 = nu[1] * t4.1 + nu[2] * t4.1;
+        let t57 = p.ixx_link2 * t55;
+        let t58 = nu[3] * p.ixy_link2;
+        let t59 = nu[3] * p.iyy_link2;
+        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
-    let (t96, t97, t98, t99, t100, t101, t102, t103, t104, t105, t106, t107) = {
-        let t96 = p.ixy_link2 * t89;
-        let t97 = nu[3] * p.ixz_link2;
-        let t98 = p.ixy_link2 * t89;
-        let t99 = p.iyy_link2 * t89;
-        let t100 = p.iyz_link2 * t88;
-        let t101 = p.iyz_link2 * t88;
-        let t102 = p.izz_link2 * t88;
-        let t103 = nu[3] * p.ixx_link2;
-        let t104 = nu[3] * p.ixz_link2;
-        let t105 = p.ixx_link2 * t89;
-        let t106 = p.ixy_link2 * t88;
-        let t107 = nu[3] * p.iyz_link2;
-        (t96, t97, t98, t99, t100, t101, t102, t103, t104, t105, t106, t107)
+    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
+        let t60 = p.iyz_link2 * t56;
+        let t61 = p.ixz_link2 * t55;
+        let t62 = p.izz_link2 * t56;
+        let t63 = p.ixy_link2 * t56;
+        let t64 = nu[3] * p.ixz_link2;
+        let t65 = p.ixy_link2 * t56;
+        let t66 = p.iyy_link2 * t56;
+        let t67 = p.iyz_link2 * t55;
+        let t68 = p.iyz_link2 * t55;
+        let t69 = p.izz_link2 * t55;
+        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
-    let (t108, t109, t110, t111, t112, t113, t114, t115, t116, t117, t118, t119) = {
-        let t108 = p.iyy_link2 * t88;
-        let t109 = nu[3] * p.izz_link2;
-        let t110 = p.ixz_link2 * t89;
-        let t111 = nu[3] * p.ixy_link2 * t4.1;
-        let t112 = nu[3] * p.iyz_link2 * t4.0;
-        let t113 = t4.0
-            * (t99 - t107
-                + t37
-                    * (p.ixx_link2 * t89 - ((nu[3] * p.iyz_link2 - t94 + t95))
-                        + p.ixz_link2 * t88 - ((t99 - t107))));
-        let t114 = t4.1
-            * (t91 + t108
-                + t37
-                    * (t91 - t90 + p.izz_link2 * t88 - ((t91 + t108))
-                        + t38 * p.ixz_link2 * t89));
-        let t115 = t4.0
+    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
+        let t70 = nu[3] * p.ixx_link2;
+        let t71 = nu[3] * p.ixz_link2;
+        let t72 = p.ixx_link2 * t56;
+        let t73 = p.ixy_link2 * t55;
+        let t74 = nu[3] * p.iyz_link2;
+        let t75 = p.iyy_link2 * t55;
+        let t76 = nu[3] * p.izz_link2;
+        let t77 = p.ixz_link2 * t56;
+        let t78 = nu[3] * p.ixy_link2 * t4.1;
+        let t79 = nu[3] * p.iyz_link2 * t4.0;
+        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    };
+    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
+        let t80 = t4.0
+            * (t66 - t74
+                + t26
+                    * (p.ixx_link2 * t56 - ((nu[3] * p.iyz_link2 - t61 + t62))
+                        + p.ixz_link2 * t55 - ((t66 - t74))));
+        let t81 = t4.1
+            * (t58 + t75
+                + t26
+                    * (t58 - t57 + p.izz_link2 * t55 - ((t58 + t75))
+                        + t27 * p.ixz_link2 * t56));
+        let t82 = t4.0
             * (t4.1
-                * (t103 + t106
-                    + t37
-                        * (nu[3] * p.izz_link2 - ((t92 - p.ixy_link2 * t88 + t93))
-                            - p.iyz_link2 * t89 - ((t103 + t106))))
+                * (t70 + t73
+                    + t26
+                        * (nu[3] * p.izz_link2 - ((t59 - p.ixy_link2 * t55 + t60))
+                            - p.iyz_link2 * t56 - ((t70 + t73))))
                 - nu[3] * p.ixx_link2 * t4.1 - nu[3] * p.ixz_link2 * t4.0
-                - t4.0 * (t98 - t104 + t37 * (t97 - t96 - ((t98 - t104)))));
-        let t116 = t4.1
-            * (t4.1 * (t97 + t100 - t37 * (t101 + t104 + (t97 + t100)))
+                - t4.0 * (t65 - t71 + t26 * (t64 - t63 - ((t65 - t71)))));
+        let t83 = t4.1
+            * (t4.1 * (t64 + t67 - t26 * (t68 + t71 + (t64 + t67)))
                 - nu[3] * p.ixz_link2 * t4.1 - nu[3] * p.izz_link2 * t4.0
                 - t4.0
-                    * (t93 - t109
-                        + t37
-                            * (t92 + t93 - nu[3] * p.ixx_link2 - ((t93 - t109))
-                                - t38 * p.ixy_link2 * t88)));
-        let t117 = t4.0
-            * (t37
-                * (t95 - t94 - p.iyy_link2 * t89 + (t94 + t105)
-                    + t38 * nu[3] * p.iyz_link2) - t94 - t105);
-        let t118 = t4.1
-            * (t37
-                * ((t102 + t110) - ((t91 - t90 + p.ixz_link2 * t89))
-                    - nu[3] * p.ixy_link2 - p.iyy_link2 * t88) - t102 - t110);
-        let t119 = nu[1] * p.m_base_link * p.cx_base_link + nu[1] * p.m_wheel_r * t5
-            + nu[1] * p.m_wheel_l * t8 + t69 + t83;
-        (t108, t109, t110, t111, t112, t113, t114, t115, t116, t117, t118, t119)
+                    * (t60 - t76
+                        + t26
+                            * (t59 + t60 - nu[3] * p.ixx_link2 - ((t60 - t76))
+                                - t27 * p.ixy_link2 * t55)));
+        let t84 = t4.0
+            * (t26
+                * (t62 - t61 - p.iyy_link2 * t56 + (t61 + t72)
+                    + t27 * nu[3] * p.iyz_link2) - t61 - t72);
+        let t85 = t4.1
+            * (t26
+                * ((t69 + t77) - ((t58 - t57 + p.ixz_link2 * t56)) - nu[3] * p.ixy_link2
+                    - p.iyy_link2 * t55) - t69 - t77);
+        let t86 = p.m_wheel_r * p.cz_wheel_r + t23 * t25;
+        let t87 = p.m_wheel_l * p.cz_wheel_l + t24 * t25;
+        let t88 = nu[0] * t25;
+        let t89 = t30 + t88;
+        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
     };
-    let (t120, t121, t122, t123, t124, t125, t126, t127, t128, t129, t130, t131) = {
-        let t120 = t84 - nu[1] * p.m_base_link * p.cy_base_link
-            - nu[1] * p.m_wheel_r * t6 - nu[1] * p.m_wheel_l * t9 - t70;
-        let t121 = t64 - nu[1] * p.m_wheel_r * p.cz_wheel_r * t5 + p.ixy_wheel_r * t63;
-        let t122 = t66 - nu[1] * p.m_wheel_l * p.cz_wheel_l * t8 + p.ixy_wheel_l * t65;
-        let t123 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t5 - nu[1] * p.ixz_wheel_r
-            + t37 * (t64 - ((p.ixy_wheel_r * t60 + t64)) - p.ixy_wheel_r * t60);
-        let t124 = nu[1] * p.m_wheel_l * p.cz_wheel_l * t8 - nu[1] * p.ixz_wheel_l
-            + t37 * (t66 - ((p.ixy_wheel_l * t62 + t66)) - p.ixy_wheel_l * t62);
-        let t125 = t69 + t83;
-        let t126 = t84 - t70;
-        let t127 = t21.1 * t125 + t21.0 * t126;
-        let t128 = t21.1 * t126 - t21.0 * t125;
-        let t129 = p.m_link2 * t21.1 * t81 + p.m_link2 * t21.0 * t82;
-        let t130 = p.m_link2 * t21.1 * t82 - p.m_link2 * t21.0 * t81;
-        let t131 = t21.1 * t36 * t121 - t21.1 * t119 - t21.0 * t120 + t21.1 * t36 * t122
-            - t1 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t21.0 * t36
-            + t2 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t21.0 * t36;
-        (t120, t121, t122, t123, t124, t125, t126, t127, t128, t129, t130, t131)
-    };
-    let (t132, t133, t134, t135, t136, t137, t138, t139, t140) = {
-        let t132 = t21.1 * t120 - t21.0 * t119 + t21.0 * t36 * t121 + t21.0 * t36 * t122
-            + t2 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t21.1 * t36
-            - t1 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t21.1 * t36;
-        let t133 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t21.1 * t21.0 * t36
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t21.1 * t21.0 * t36
-            + nu[1] * t21.0 * t36 * t42 + nu[1] * t21.0 * t36 * t43;
-        let t134 = nu[1] * t21.1 * t36 * t42
-            - nu[1] * p.m_wheel_r * p.cz_wheel_r * t36 * t44
-            - nu[1] * p.m_wheel_l * p.cz_wheel_l * t36 * t44 + nu[1] * t21.1 * t36 * t43;
-        let t135 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t36 * t39
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t36 * t39 - nu[1] * t21.0 * t36 * t45
-            - nu[1] * t21.0 * t36 * t46;
-        let t136 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t21.1 * t21.0 * t36
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t21.1 * t21.0 * t36
-            + nu[1] * t21.1 * t36 * t45 + nu[1] * t21.1 * t36 * t46;
-        let t137 = t21.0 * t135 - t21.1 * t133;
-        let t138 = t21.1 * t134 + t21.0 * t136;
-        let t139 = t21.1 * t36 * t123 + t21.1 * t36 * t124 - nu[1] * t21.0 * t36 * t47
-            - nu[1] * t21.0 * t36 * t48 + t0 * t21.0 * t133 + t7 * t21.1 * t135;
-        let t140 = t21.0 * t36 * t123 + t21.0 * t36 * t124 + nu[1] * t21.1 * t36 * t47
-            + nu[1] * t21.1 * t36 * t48 - t0 * t21.0 * t134 + t7 * t21.1 * t136;
-        (t132, t133, t134, t135, t136, t137, t138, t139, t140)
+    let (t90, t91, t92, t93, t94, t95, t96) = {
+        let t90 = t88 - t31;
+        let t91 = t30 + t88 - t89;
+        let t92 = t88 - t31 - t90;
+        let t93 = t32 - nu[1] * p.m_wheel_r * p.cz_wheel_r * t5 + p.ixy_wheel_r * t91;
+        let t94 = t33 - nu[1] * p.m_wheel_l * p.cz_wheel_l * t8 + p.ixy_wheel_l * t92;
+        let t95 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t5 - nu[1] * p.ixz_wheel_r
+            + t26 * (t32 - ((t32 + p.ixy_wheel_r * t89)) - p.ixy_wheel_r * t89);
+        let t96 = nu[1] * p.m_wheel_l * p.cz_wheel_l * t8 - nu[1] * p.ixz_wheel_l
+            + t26 * (t33 - ((t33 + p.ixy_wheel_l * t90)) - p.ixy_wheel_l * t90);
+        (t90, t91, t92, t93, t94, t95, t96)
     };
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = nu[1] * t21.1 * t54 - nu[1] * t21.0 * t53 + t21.1 * t137
-        + t21.0 * t138;
-    out0[(0, 1)] = t21.1 * t131 + t21.0 * t132 - t0 * nu[1] * t21.1 * t53
-        - t0 * nu[1] * t21.0 * t54 - t0 * t21.0 * t137 + t7 * t21.1 * t138;
-    out0[(0, 2)] = t21.0 * t128 - t21.1 * t127;
-    out0[(0, 3)] = t21.0 * t130 - t21.1 * t129;
-    out0[(1, 0)] = nu[1] * t21.1 * t56 - nu[1] * t21.0 * t55 + t21.1 * t139
-        + t21.0 * t140;
-    out0[(1, 1)] = p.ixz_wheel_r * t63 - p.ixz_wheel_r * t60 - p.ixz_wheel_l * t62
-        + p.ixz_wheel_l * t65 + t71 + t85 - t115 + t116 + t2 * t36 * t121
-        - t1 * t36 * t122 + t2 * t36 * t123 - t1 * t36 * t124 - t0 * t21.0 * t131
-        + t7 * t21.1 * t132 - t0 * nu[1] * t21.1 * t55 - t0 * nu[1] * t21.0 * t56
-        - t0 * t21.0 * t139 + t7 * t21.1 * t140;
-    out0[(1, 2)] = t71 + t85 - t115 + t116 + t0 * t21.0 * t127 + t7 * t21.1 * t128;
-    out0[(1, 3)] = t87 - t117 + t118 + t0 * t21.0 * t129 + t7 * t21.1 * t130;
-    out0[(2, 0)] = nu[1] * t21.0 * t32 + nu[1] * t21.1 * t33;
-    out0[(2, 1)] = t71 + t85 - t115 + t116 + t0 * nu[1] * t21.1 * t32
-        - t0 * nu[1] * t21.0 * t33;
-    out0[(2, 2)] = t71 + t85 - t115 + t116;
-    out0[(2, 3)] = t87 - t117 + t118;
-    out0[(3, 0)] = nu[1] * t21.1 * t35 - nu[1] * t21.0 * t34;
-    out0[(3, 1)] = t86 - t111 - t112 - t113 + t114 - t0 * nu[1] * t21.1 * t34
-        - t0 * nu[1] * t21.0 * t35;
-    out0[(3, 2)] = t86 - t111 - t112 - t113 + t114;
+    out0[(0, 1)] = t25 * t93 - nu[1] * p.m_base_link * p.cx_base_link
+        - nu[1] * p.m_wheel_r * t5 - nu[1] * p.m_wheel_l * t8 - t36 - t50 + t25 * t94
+        - t0 * nu[1]
+            * (p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+                + p.m_wheel_r * p.cz_wheel_r * t25 + p.m_wheel_l * p.cz_wheel_l * t25
+                + t25 * t86 + t25 * t87) + t7 * (nu[1] * t25 * t86 + nu[1] * t25 * t87);
+    out0[(0, 2)] = -(t36 + t50);
+    out0[(0, 3)] = -(p.m_link2 * t48);
+    out0[(1, 0)] = t25 * t95 + t25 * t96
+        + t7
+            * (nu[1] * p.m_wheel_r * p.cz_wheel_r * t25
+                + nu[1] * p.m_wheel_l * p.cz_wheel_l * t25)
+        + nu[1]
+            * (p.m_base_link * p.cx_base_link + p.m_wheel_r * t5 + p.m_wheel_l * t8 + t19
+                + t20
+                + t7
+                    * (p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1
+                        + p.m_link2));
+    out0[(1, 1)] = t38 + t52 - t82 + t83 - p.ixz_wheel_r * t89 + p.ixz_wheel_r * t91
+        - p.ixz_wheel_l * t90 + p.ixz_wheel_l * t92 + t2 * t25 * t93 - t1 * t25 * t94
+        + t2 * t25 * t95 - t1 * t25 * t96
+        + t7
+            * (t51 - nu[1] * p.m_base_link * p.cy_base_link - nu[1] * p.m_wheel_r * t6
+                - nu[1] * p.m_wheel_l * t9 - t37
+                + t2 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t25
+                - t1 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t25)
+        - t0 * nu[1]
+            * (t25 * t28
+                - ((p.m_base_link * p.cy_base_link + p.m_wheel_r * t6 + p.m_wheel_l * t9
+                    + t21 + t22)) + t25 * t29 + t2 * p.m_wheel_r * p.cz_wheel_r * t25
+                - t1 * p.m_wheel_l * p.cz_wheel_l * t25)
+        + t7 * (nu[1] * t25 * t28 + nu[1] * t25 * t29);
+    out0[(1, 2)] = t38 + t52 - t82 + t83 + t7 * (t51 - t37);
+    out0[(1, 3)] = t54 - t84 + t85 + t7 * p.m_link2 * t49;
+    out0[(2, 0)] = nu[1] * (t19 + t20);
+    out0[(2, 1)] = t38 + t52 - t82 + t83 + t7 * nu[1] * (t21 + t22);
+    out0[(2, 2)] = t38 + t52 - t82 + t83;
+    out0[(2, 3)] = t54 - t84 + t85;
+    out0[(3, 0)] = nu[1] * (p.m_link2 * t3.0 * t17 - t18 * p.m_link2 * t3.0);
+    out0[(3, 1)] = t53 - t78 - t79 - t80 + t81
+        - t0 * nu[1] * (p.m_link2 * t3.1 * t17 - t18 * p.m_link2 * t3.1);
+    out0[(3, 2)] = t53 - t78 - t79 - t80 + t81;
     out0[(3, 3)] = p.m_link2
-        * (t3.0 * t16 * t82 - t3.1 * t16 * t81
+        * (t3.0 * t16 * t49 - t3.1 * t16 * t48
             - (t3.0 * t13 + t3.1 * t12)
-                * (nu[2] * t3.0 * t12 - nu[2] * t3.1 * t13 - t3.0 * t77
-                    - t3.1 * (t76 - t72 - t73 - t74 - t75))) - t96 - t101
-        + t37 * (t98 + t100 + (t96 + t101));
+                * (nu[2] * t3.0 * t12 - nu[2] * t3.1 * t13 - t3.0 * t44
+                    - t3.1 * (t43 - t39 - t40 - t41 - t42))) - t63 - t68
+        + t26 * (t65 + t67 + (t63 + t68));
     out0
 }
 ///  Gbar(q) = S^T G, 4.
@@ -1475,19 +1346,13 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SVector<T, 4> {
     let t0 = crate::trig::sin_cos(q[3]);
     let t1 = crate::trig::sin_cos(q[4]);
-    let t2 = crate::trig::sin_cos(q[2]);
-    let t3 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t4 = T::one() / p.r;
-    let t5 = t3 * p.m_wheel_r * p.cx_wheel_r * t2.1 * t4
-        + t3 * p.m_wheel_l * p.cx_wheel_l * t2.1 * t4;
-    let t6 = t3 * p.m_wheel_r * p.cx_wheel_r * t2.0 * t4
-        + t3 * p.m_wheel_l * p.cx_wheel_l * t2.0 * t4;
+    let t2 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t3 = T::one() / p.r;
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    out0[0] = -(t2.1 * t5 + t2.0 * t6);
-    out0[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t4
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t4
-        + nalgebra::convert::<f64, T>(0.001_f64) * t2.0 * t5
-        - nalgebra::convert::<f64, T>(0.001_f64) * t2.1 * t6;
+    out0[0] = -(t2 * p.m_wheel_r * p.cx_wheel_r * t3
+        + t2 * p.m_wheel_l * p.cx_wheel_l * t3);
+    out0[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t3
+        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t3;
     out0[3] = -(nalgebra::convert::<f64, T>(9.81_f64) * p.m_link2
         * (t0.0
             * (p.cx_link2 * t0.0 * t1.1 + p.cy_link2 * t0.1 + p.cz_link2 * t0.0 * t1.0)
@@ -1513,16 +1378,14 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-    q: &nalgebra::SVector<T, NQ>,
+    _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let t0 = crate::trig::sin_cos(q[2]);
-    let t1 = T::one() / p.r;
-    let t2 = t1 * t0.1 * t0.1 + t1 * t0.0 * t0.0;
+    let t0 = T::one() / p.r;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = t2;
-    out0[(0, 1)] = t2;
-    out0[(1, 0)] = nalgebra::convert::<f64, T>(0.175_f64) * t1;
-    out0[(1, 1)] = -(nalgebra::convert::<f64, T>(0.175_f64) * t1);
+    out0[(0, 0)] = t0;
+    out0[(0, 1)] = t0;
+    out0[(1, 0)] = nalgebra::convert::<f64, T>(0.175_f64) * t0;
+    out0[(1, 1)] = -(nalgebra::convert::<f64, T>(0.175_f64) * t0);
     out0[(2, 2)] = T::one();
     out0[(3, 3)] = T::one();
     out0
@@ -1554,7 +1417,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 4>,
     nalgebra::SMatrix<T, 5, 4>,
 ) {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13) = {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11) = {
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
@@ -1567,12 +1430,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t9 = p.cx_wheel_l - t0;
         let t10 = t2 + p.cy_wheel_l;
         let t11 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11)
+    };
+    let (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23) = {
         let t12 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
         let t13 = p.cx_link2 * t3.1 * t5.1 - p.cy_link2 * t3.0
             + p.cz_link2 * t3.1 * t5.0;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13)
-    };
-    let (t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27) = {
         let t14 = p.cx_link2 * t3.0 * t5.1 + p.cy_link2 * t3.1
             + p.cz_link2 * t3.0 * t5.0;
         let t15 = p.cx_link2 * t5.0;
@@ -1581,34 +1444,33 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t18 = t4 - t15 + t16;
         let t19 = nalgebra::convert::<f64, T>(0.151_f64);
         let t20 = t3.0 * t14 + t3.1 * t13;
-        let t21 = t6 * t6;
-        let t22 = p.m_wheel_r * p.cz_wheel_r * t7;
-        let t23 = t9 * t9;
-        let t24 = p.m_wheel_l * p.cz_wheel_l * t10;
-        let t25 = p.m_link1 * t11;
-        let t26 = p.m_link1 * (t12 * t12 + t11 * t11);
-        let t27 = p.m_link2 * t13;
-        (t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27)
+        let t21 = p.m_base_link * p.cx_base_link;
+        let t22 = p.m_wheel_r * t6;
+        let t23 = t6 * t6;
+        (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23)
     };
-    let (t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41) = {
-        let t28 = t14 * t14;
-        let t29 = t13 * t13;
-        let t30 = p.m_link2 * (t28 + t29);
-        let t31 = t5.0 * (p.ixz_link2 * t5.1 - p.ixx_link2 * t5.0);
-        let t32 = t5.1 * (p.izz_link2 * t5.1 - p.ixz_link2 * t5.0);
-        let t33 = crate::trig::sin_cos(q[2]);
-        let t34 = p.m_link1 * t12;
-        let t35 = p.m_link2 * t14;
-        let t36 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t6 + p.m_wheel_l * t9
-            + t25 + t27;
-        let t37 = t33.1 * t36;
-        let t38 = t33.0 * t36;
-        let t39 = p.iyz_wheel_r - t22;
-        let t40 = p.iyz_wheel_l - t24;
-        let t41 = t25 + t27;
-        (t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41)
+    let (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
+        let t24 = p.m_wheel_r * p.cz_wheel_r * t7;
+        let t25 = p.m_wheel_l * t9;
+        let t26 = t9 * t9;
+        let t27 = p.m_wheel_l * p.cz_wheel_l * t10;
+        let t28 = p.m_link1 * t11;
+        let t29 = p.m_link1 * (t12 * t12 + t11 * t11);
+        let t30 = p.m_link2 * t13;
+        let t31 = t14 * t14;
+        let t32 = t13 * t13;
+        let t33 = p.m_link2 * (t31 + t32);
+        let t34 = t5.0 * (p.ixz_link2 * t5.1 - p.ixx_link2 * t5.0);
+        let t35 = t5.1 * (p.izz_link2 * t5.1 - p.ixz_link2 * t5.0);
+        (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35)
     };
-    let (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55) = {
+    let (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47) = {
+        let t36 = crate::trig::sin_cos(q[2]);
+        let t37 = p.m_link1 * t12;
+        let t38 = p.m_link2 * t14;
+        let t39 = p.iyz_wheel_r - t24;
+        let t40 = p.iyz_wheel_l - t27;
+        let t41 = t28 + t30;
         let t42 = nalgebra::convert::<f64, T>(9.81_f64);
         let t43 = p.ixx_link2 * t3.1 * t5.1 - p.ixy_link2 * t3.0
             + p.ixz_link2 * t3.1 * t5.0;
@@ -1620,468 +1482,249 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             + p.ixz_link2 * t3.0 * t5.0;
         let t47 = p.ixz_link2 * t3.0 * t5.1 + p.iyz_link2 * t3.1
             + p.izz_link2 * t3.0 * t5.0;
+        (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
+    };
+    let (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
         let t48 = t18 * t18;
         let t49 = t3.0 * t5.1 * t43 + t3.1 * t44 + t3.0 * t5.0 * t45
             - p.m_link2 * t13 * t14;
-        let t50 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
-            + t34 + t35;
-        let t51 = t34 + t35;
-        let t52 = t3.0 * (t5.1 * t45 - t5.0 * t43 - p.m_link2 * t13 * t18);
-        let t53 = t3.1 * (t5.1 * t47 - t5.0 * t46 - p.m_link2 * t14 * t18);
-        let t54 = t19 * p.m_link2 * t3.0 * t13;
-        let t55 = t4 * p.m_link2 * t3.1 * t14;
-        (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55)
+        let t50 = (p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
+            + t37 + t38);
+        let t51 = t37 + t38;
+        let t52 = t51;
+        let t53 = t3.0 * (t5.1 * t45 - t5.0 * t43 - p.m_link2 * t13 * t18);
+        let t54 = t3.1 * (t5.1 * t47 - t5.0 * t46 - p.m_link2 * t14 * t18);
+        let t55 = t19 * p.m_link2 * t3.0 * t13;
+        let t56 = t4 * p.m_link2 * t3.1 * t14;
+        let t57 = t54 - t53 - t55 + t56;
+        let t58 = p.m_link2 * t3.1 * t18 - t19 * p.m_link2 * t3.1;
+        let t59 = p.m_link2 * t3.0 * t18 - t19 * p.m_link2 * t3.0;
+        (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
-    let (t56, t57, t58, t59, t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t56 = t53 - t52 - t54 + t55;
-        let t57 = p.m_link2 * t3.1 * t18 - t19 * p.m_link2 * t3.1;
-        let t58 = p.m_link2 * t3.0 * t18 - t19 * p.m_link2 * t3.0;
-        let t59 = t33.1 * t50;
-        let t60 = t33.0 * t50;
-        let t61 = p.iyy_wheel_r + p.m_wheel_r * (t21 + p.cz_wheel_r * p.cz_wheel_r)
+    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
+        let t60 = p.iyy_wheel_r + p.m_wheel_r * (t23 + p.cz_wheel_r * p.cz_wheel_r)
             + t8 * p.m_wheel_r * t6 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t6);
-        let t62 = p.iyy_wheel_l + p.m_wheel_l * (t23 + p.cz_wheel_l * p.cz_wheel_l)
+        let t61 = p.iyy_wheel_l + p.m_wheel_l * (t26 + p.cz_wheel_l * p.cz_wheel_l)
             + t8 * p.m_wheel_l * t9 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t9);
-        let t63 = t33.0 * t41 + t33.1 * t51;
-        let t64 = t33.1 * t41 - t33.0 * t51;
-        let t65 = t33.1 * t57 - t33.0 * t58;
-        let t66 = t33.0 * t57 + t33.1 * t58;
-        let t67 = T::one() / p.r;
-        let t68 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t69 = nalgebra::convert::<f64, T>(2.0_f64);
-        (t56, t57, t58, t59, t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
+        let t62 = T::one() / p.r;
+        let t63 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t64 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t65 = p.iyz_wheel_r - t24 + t2 * t60 * t62;
+        let t66 = p.iyz_wheel_l - t27 - t1 * t61 * t62;
+        let t67 = t2 * nu[1] * t62;
+        let t68 = t1 * nu[1] * t62;
+        let t69 = nu[1] * p.ixz_wheel_r;
+        let t70 = nu[1] * p.ixz_wheel_l;
+        let t71 = (nu[2] * p.cx_link1 * t3.1 - nu[2] * p.cy_link1 * t3.0) + nu[1] * t11;
+        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71)
     };
-    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83) = {
-        let t70 = t33.1 * t33.1;
-        let t71 = p.m_wheel_r * p.cz_wheel_r * t33.1 * t33.0 * t67;
-        let t72 = p.m_wheel_l * p.cz_wheel_l * t33.1 * t33.0 * t67;
-        let t73 = p.m_wheel_r * p.cz_wheel_r * t33.1 + t33.1 * t61 * t67;
-        let t74 = p.m_wheel_l * p.cz_wheel_l * t33.1 + t33.1 * t62 * t67;
-        let t75 = t33.0 * t33.0;
-        let t76 = p.m_wheel_r * p.cz_wheel_r * t33.0 + t33.0 * t61 * t67;
-        let t77 = p.m_wheel_l * p.cz_wheel_l * t33.0 + t33.0 * t62 * t67;
-        let t78 = p.iyz_wheel_r - t22 + t2 * t61 * t67;
-        let t79 = p.iyz_wheel_l - t24 - t1 * t62 * t67;
-        let t80 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t67 * t70
-            + p.m_wheel_l * p.cz_wheel_l * t67 * t70 + t33.1 * t67 * t73
-            + t33.1 * t67 * t74;
-        let t81 = t71 + t72 + t33.0 * t67 * t73 + t33.0 * t67 * t74;
-        let t82 = t33.1 * t39 * t67 - t38 - t59 + t33.1 * t40 * t67 + t2 * t67 * t73
-            - t1 * t67 * t74;
-        let t83 = t71 + t72 + t33.1 * t67 * t76 + t33.1 * t67 * t77;
-        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83)
-    };
-    let (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97) = {
-        let t84 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t67 * t75
-            + p.m_wheel_l * p.cz_wheel_l * t67 * t75 + t33.0 * t67 * t76
-            + t33.0 * t67 * t77;
-        let t85 = t37 - t60 + t33.0 * t39 * t67 + t33.0 * t40 * t67 + t2 * t67 * t76
-            - t1 * t67 * t77;
-        let t86 = t42 * p.m_wheel_r * p.cx_wheel_r * t33.1 * t67
-            + t42 * p.m_wheel_l * p.cx_wheel_l * t33.1 * t67;
-        let t87 = t42 * p.m_wheel_r * p.cx_wheel_r * t33.0 * t67
-            + t42 * p.m_wheel_l * p.cx_wheel_l * t33.0 * t67;
-        let t88 = t33.1 * t80 + t33.0 * t83;
-        let t89 = t33.1 * t81 + t33.0 * t84;
-        let t90 = t33.0 * t64 - t33.1 * t63;
-        let t91 = t33.1 * t65 + t33.0 * t66;
-        let t92 = t2 * p.m_wheel_r * p.cz_wheel_r * t33.1 * t67 - t38 - t59
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t33.1 * t67 + t33.1 * t67 * t78
-            + t33.1 * t67 * t79 - t0 * t33.0 * t80 + t8 * t33.1 * t83;
-        let t93 = t37 - t60 + t2 * p.m_wheel_r * p.cz_wheel_r * t33.0 * t67
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t33.0 * t67 + t33.0 * t67 * t78
-            + t33.0 * t67 * t79 - t0 * t33.0 * t81 + t8 * t33.1 * t84;
-        let t94 = p.izz_link1 + t26 + t30 - t31 + t32 + t0 * t33.0 * t63
-            + t8 * t33.1 * t64;
-        let t95 = t53 - t52 - t54 + t55 - t0 * t33.0 * t65 + t8 * t33.1 * t66;
-        let t96 = t33.1 * t67 * (nu[0] * t33.1 - t0 * nu[1] * t33.0);
-        let t97 = t33.0 * t67 * (nu[0] * t33.0 + t8 * nu[1] * t33.1);
-        (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97)
-    };
-    let (
-        t98,
-        t99,
-        t100,
-        t101,
-        t102,
-        t103,
-        t104,
-        t105,
-        t106,
-        t107,
-        t108,
-        t109,
-        t110,
-        t111,
-    ) = {
-        let t98 = t2 * nu[1] * t67;
-        let t99 = t96 + t97 + t98;
-        let t100 = t1 * nu[1] * t67;
-        let t101 = t96 + t97 - t100;
-        let t102 = t96 + t97 + t98 - t99;
-        let t103 = nu[1] * p.ixz_wheel_r;
-        let t104 = t96 + t97 - t100 - t101;
-        let t105 = nu[1] * p.ixz_wheel_l;
-        let t106 = (nu[2] * p.cx_link1 * t3.1 - nu[2] * p.cy_link1 * t3.0) + nu[1] * t11;
-        let t107 = nu[2] * p.cx_link1 * t3.0 + nu[2] * p.cy_link1 * t3.1 + nu[1] * t12;
-        let t108 = p.m_link1 * t106;
-        let t109 = p.m_link1 * t107;
-        let t110 = p.m_link1 * (t12 * t106 - t11 * t107);
-        let t111 = nu[2] * p.cx_link2 * t3.0 * t5.1;
-        (
-            t98,
-            t99,
-            t100,
-            t101,
-            t102,
-            t103,
-            t104,
-            t105,
-            t106,
-            t107,
-            t108,
-            t109,
-            t110,
-            t111,
-        )
-    };
-    let (
-        t112,
-        t113,
-        t114,
-        t115,
-        t116,
-        t117,
-        t118,
-        t119,
-        t120,
-        t121,
-        t122,
-        t123,
-        t124,
-        t125,
-    ) = {
-        let t112 = nu[3] * p.cx_link2 * t3.1 * t5.0;
-        let t113 = nu[2] * p.cy_link2 * t3.1;
-        let t114 = nu[2] * p.cz_link2 * t3.0 * t5.0;
-        let t115 = nu[3] * p.cz_link2 * t3.1 * t5.1;
-        let t116 = nu[2] * p.cx_link2 * t3.1 * t5.1 - nu[3] * p.cx_link2 * t3.0 * t5.0
+    let (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83) = {
+        let t72 = nu[2] * p.cx_link1 * t3.0 + nu[2] * p.cy_link1 * t3.1 + nu[1] * t12;
+        let t73 = p.m_link1 * t71;
+        let t74 = p.m_link1 * t72;
+        let t75 = p.m_link1 * (t12 * t71 - t11 * t72);
+        let t76 = nu[2] * p.cx_link2 * t3.0 * t5.1;
+        let t77 = nu[3] * p.cx_link2 * t3.1 * t5.0;
+        let t78 = nu[2] * p.cy_link2 * t3.1;
+        let t79 = nu[2] * p.cz_link2 * t3.0 * t5.0;
+        let t80 = nu[3] * p.cz_link2 * t3.1 * t5.1;
+        let t81 = nu[2] * p.cx_link2 * t3.1 * t5.1 - nu[3] * p.cx_link2 * t3.0 * t5.0
             - nu[2] * p.cy_link2 * t3.0 + nu[2] * p.cz_link2 * t3.1 * t5.0
             + nu[3] * p.cz_link2 * t3.0 * t5.1;
-        let t117 = t116 + nu[1] * t13;
-        let t118 = t115 - t111 - t112 - t113 - t114 - nu[1] * t14;
-        let t119 = nu[3] * p.cx_link2 * t5.1 + nu[3] * p.cz_link2 * t5.0;
-        let t120 = nu[2] * t3.0 * t17 + t3.1 * t119 + nu[1] * t3.0 * t17;
-        let t121 = nu[2] * t3.1 * t17 - t3.0 * t119 + nu[1] * t3.1 * t17;
-        let t122 = p.m_link2 * t117;
-        let t123 = p.m_link2 * t118;
-        let t124 = p.m_link2 * (t14 * t117 + t13 * t118);
-        let t125 = p.m_link2 * (t3.0 * t17 * t118 - t3.1 * t17 * t117);
-        (
-            t112,
-            t113,
-            t114,
-            t115,
-            t116,
-            t117,
-            t118,
-            t119,
-            t120,
-            t121,
-            t122,
-            t123,
-            t124,
-            t125,
-        )
+        let t82 = t81 + nu[1] * t13;
+        let t83 = t80 - t76 - t77 - t78 - t79 - nu[1] * t14;
+        (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83)
     };
-    let (
-        t126,
-        t127,
-        t128,
-        t129,
-        t130,
-        t131,
-        t132,
-        t133,
-        t134,
-        t135,
-        t136,
-        t137,
-        t138,
-        t139,
-    ) = {
-        let t126 = p.m_link2 * (t14 * t120 + t13 * t121);
-        let t127 = nu[1] * t5.0 + nu[2] * t5.0;
-        let t128 = nu[1] * t5.1 + nu[2] * t5.1;
-        let t129 = p.ixx_link2 * t127;
-        let t130 = nu[3] * p.ixy_link2;
-        let t131 = nu[3] * p.iyy_link2;
-        let t132 = p.iyz_link2 * t128;
-        let t133 = p.ixz_link2 * t127;
-        let t134 = p.izz_link2 * t128;
-        let t135 = p.ixy_link2 * t128;
-        let t136 = nu[3] * p.ixz_link2;
-        let t137 = p.ixy_link2 * t128;
-        let t138 = p.iyy_link2 * t128;
-        let t139 = p.iyz_link2 * t127;
-        (
-            t126,
-            t127,
-            t128,
-            t129,
-            t130,
-            t131,
-            t132,
-            t133,
-            t134,
-            t135,
-            t136,
-            t137,
-            t138,
-            t139,
-        )
+    let (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95) = {
+        let t84 = nu[3] * p.cx_link2 * t5.1 + nu[3] * p.cz_link2 * t5.0;
+        let t85 = nu[2] * t3.0 * t17 + t3.1 * t84 + nu[1] * t3.0 * t17;
+        let t86 = nu[2] * t3.1 * t17 - t3.0 * t84 + nu[1] * t3.1 * t17;
+        let t87 = p.m_link2 * t82;
+        let t88 = p.m_link2 * t83;
+        let t89 = p.m_link2 * (t14 * t82 + t13 * t83);
+        let t90 = p.m_link2 * (t3.0 * t17 * t83 - t3.1 * t17 * t82);
+        let t91 = p.m_link2 * (t14 * t85 + t13 * t86);
+        let t92 = nu[1] * t5.0 + nu[2] * t5.0;
+        let t93 = nu[1] * t5.1 + nu[2] * t5.1;
+        let t94 = p.ixx_link2 * t92;
+        let t95 = nu[3] * p.ixy_link2;
+        (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
     };
-    let (
-        t140,
-        t141,
-        t142,
-        t143,
-        t144,
-        t145,
-        t146,
-        t147,
-        t148,
-        t149,
-        t150,
-        t151,
-        t152,
-        t153,
-    ) = {
-        let t140 = p.iyz_link2 * t127;
-        let t141 = p.izz_link2 * t127;
-        let t142 = nu[3] * p.ixx_link2;
-        let t143 = nu[3] * p.ixz_link2;
-        let t144 = p.ixx_link2 * t128;
-        let t145 = p.ixy_link2 * t127;
-        let t146 = nu[3] * p.iyz_link2;
-        let t147 = p.iyy_link2 * t127;
-        let t148 = nu[3] * p.izz_link2;
-        let t149 = p.ixz_link2 * t128;
-        let t150 = nu[3] * p.ixy_link2 * t5.1;
-        let t151 = nu[3] * p.iyz_link2 * t5.0;
-        let t152 = t5.0
-            * (t138 - t146
-                + t68
-                    * (p.ixx_link2 * t128 - ((nu[3] * p.iyz_link2 - t133 + t134))
-                        + p.ixz_link2 * t127 - ((t138 - t146))));
-        let t153 = t5.1
-            * (t130 + t147
-                + t68
-                    * (t130 - t129 + p.izz_link2 * t127 - ((t130 + t147))
-                        + t69 * p.ixz_link2 * t128));
-        (
-            t140,
-            t141,
-            t142,
-            t143,
-            t144,
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
-            t150,
-            t151,
-            t152,
-            t153,
-        )
+    let (t96, t97, t98, t99, t100, t101, t102, t103, t104, t105, t106, t107) = {
+        let t96 = nu[3] * p.iyy_link2;
+        let t97 = p.iyz_link2 * t93;
+        let t98 = p.ixz_link2 * t92;
+        let t99 = p.izz_link2 * t93;
+        let t100 = p.ixy_link2 * t93;
+        let t101 = nu[3] * p.ixz_link2;
+        let t102 = p.ixy_link2 * t93;
+        let t103 = p.iyy_link2 * t93;
+        let t104 = p.iyz_link2 * t92;
+        let t105 = p.iyz_link2 * t92;
+        let t106 = p.izz_link2 * t92;
+        let t107 = nu[3] * p.ixx_link2;
+        (t96, t97, t98, t99, t100, t101, t102, t103, t104, t105, t106, t107)
     };
-    let (
-        t154,
-        t155,
-        t156,
-        t157,
-        t158,
-        t159,
-        t160,
-        t161,
-        t162,
-        t163,
-        t164,
-        t165,
-        t166,
-        t167,
-    ) = {
-        let t154 = t5.0
+    let (t108, t109, t110, t111, t112, t113, t114, t115, t116, t117, t118, t119) = {
+        let t108 = nu[3] * p.ixz_link2;
+        let t109 = p.ixx_link2 * t93;
+        let t110 = p.ixy_link2 * t92;
+        let t111 = nu[3] * p.iyz_link2;
+        let t112 = p.iyy_link2 * t92;
+        let t113 = nu[3] * p.izz_link2;
+        let t114 = p.ixz_link2 * t93;
+        let t115 = nu[3] * p.ixy_link2 * t5.1;
+        let t116 = nu[3] * p.iyz_link2 * t5.0;
+        let t117 = t5.0
+            * (t103 - t111
+                + t63
+                    * (p.ixx_link2 * t93 - ((nu[3] * p.iyz_link2 - t98 + t99))
+                        + p.ixz_link2 * t92 - ((t103 - t111))));
+        let t118 = t5.1
+            * (t95 + t112
+                + t63
+                    * (t95 - t94 + p.izz_link2 * t92 - ((t95 + t112))
+                        + t64 * p.ixz_link2 * t93));
+        let t119 = t5.0
             * (t5.1
-                * (t142 + t145
-                    + t68
-                        * (nu[3] * p.izz_link2 - ((t131 - p.ixy_link2 * t127 + t132))
-                            - p.iyz_link2 * t128 - ((t142 + t145))))
+                * (t107 + t110
+                    + t63
+                        * (nu[3] * p.izz_link2 - ((t96 - p.ixy_link2 * t92 + t97))
+                            - p.iyz_link2 * t93 - ((t107 + t110))))
                 - nu[3] * p.ixx_link2 * t5.1 - nu[3] * p.ixz_link2 * t5.0
-                - t5.0 * (t137 - t143 + t68 * (t136 - t135 - ((t137 - t143)))));
-        let t155 = t5.1
-            * (t5.1 * (t136 + t139 - t68 * (t140 + t143 + (t136 + t139)))
+                - t5.0 * (t102 - t108 + t63 * (t101 - t100 - ((t102 - t108)))));
+        (t108, t109, t110, t111, t112, t113, t114, t115, t116, t117, t118, t119)
+    };
+    let (t120, t121, t122, t123, t124, t125, t126, t127, t128, t129, t130, t131) = {
+        let t120 = t5.1
+            * (t5.1 * (t101 + t104 - t63 * (t105 + t108 + (t101 + t104)))
                 - nu[3] * p.ixz_link2 * t5.1 - nu[3] * p.izz_link2 * t5.0
                 - t5.0
-                    * (t132 - t148
-                        + t68
-                            * (t131 + t132 - nu[3] * p.ixx_link2 - ((t132 - t148))
-                                - t69 * p.ixy_link2 * t127)));
-        let t156 = t5.0
-            * (t68
-                * (t134 - t133 - p.iyy_link2 * t128 + (t133 + t144)
-                    + t69 * nu[3] * p.iyz_link2) - t133 - t144);
-        let t157 = t5.1
-            * (t68
-                * ((t141 + t149) - ((t130 - t129 + p.ixz_link2 * t128))
-                    - nu[3] * p.ixy_link2 - p.iyy_link2 * t127) - t141 - t149);
-        let t158 = nu[1] * p.m_base_link * p.cx_base_link + nu[1] * p.m_wheel_r * t6
-            + nu[1] * p.m_wheel_l * t9 + t108 + t122;
-        let t159 = t123 - nu[1] * p.m_base_link * p.cy_base_link
-            - nu[1] * p.m_wheel_r * t7 - nu[1] * p.m_wheel_l * t10 - t109;
-        let t160 = t103 - nu[1] * p.m_wheel_r * p.cz_wheel_r * t6 + p.ixy_wheel_r * t102;
-        let t161 = t105 - nu[1] * p.m_wheel_l * p.cz_wheel_l * t9 + p.ixy_wheel_l * t104;
-        let t162 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t6 - nu[1] * p.ixz_wheel_r
-            + t68 * (t103 - ((p.ixy_wheel_r * t99 + t103)) - p.ixy_wheel_r * t99);
-        let t163 = nu[1] * p.m_wheel_l * p.cz_wheel_l * t9 - nu[1] * p.ixz_wheel_l
-            + t68 * (t105 - ((p.ixy_wheel_l * t101 + t105)) - p.ixy_wheel_l * t101);
-        let t164 = t108 + t122;
-        let t165 = t123 - t109;
-        let t166 = t33.1 * t164 + t33.0 * t165;
-        let t167 = t33.1 * t165 - t33.0 * t164;
-        (
-            t154,
-            t155,
-            t156,
-            t157,
-            t158,
-            t159,
-            t160,
-            t161,
-            t162,
-            t163,
-            t164,
-            t165,
-            t166,
-            t167,
-        )
+                    * (t97 - t113
+                        + t63
+                            * (t96 + t97 - nu[3] * p.ixx_link2 - ((t97 - t113))
+                                - t64 * p.ixy_link2 * t92)));
+        let t121 = t5.0
+            * (t63
+                * (t99 - t98 - p.iyy_link2 * t93 + (t98 + t109)
+                    + t64 * nu[3] * p.iyz_link2) - t98 - t109);
+        let t122 = t5.1
+            * (t63
+                * ((t106 + t114) - ((t95 - t94 + p.ixz_link2 * t93))
+                    - nu[3] * p.ixy_link2 - p.iyy_link2 * t92) - t106 - t114);
+        let t123 = p.m_wheel_r * p.cz_wheel_r + t60 * t62;
+        let t124 = p.m_wheel_l * p.cz_wheel_l + t61 * t62;
+        let t125 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+            + p.m_wheel_r * p.cz_wheel_r * t62 + p.m_wheel_l * p.cz_wheel_l * t62
+            + t62 * t123 + t62 * t124;
+        let t126 = t62 * t65 - t50 + t62 * t66 + t2 * p.m_wheel_r * p.cz_wheel_r * t62
+            - t1 * p.m_wheel_l * p.cz_wheel_l * t62;
+        let t127 = t21 + t22 + t25 + t28 + t30
+            + t8 * (p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2);
+        let t128 = p.izz_link1 + t29 + t33 - t34 + t35 + t8 * t41;
+        let t129 = t54 - t53 - t55 + t56 + t8 * t59;
+        let t130 = nu[0] * t62;
+        let t131 = t67 + t130;
+        (t120, t121, t122, t123, t124, t125, t126, t127, t128, t129, t130, t131)
     };
-    let (t168, t169, t170, t171, t172, t173, t174, t175, t176, t177, t178, t179, t180) = {
-        let t168 = p.m_link2 * t33.1 * t120 + p.m_link2 * t33.0 * t121;
-        let t169 = p.m_link2 * t33.1 * t121 - p.m_link2 * t33.0 * t120;
-        let t170 = t33.1 * t67 * t160 - t33.1 * t158 - t33.0 * t159 + t33.1 * t67 * t161
-            - t1 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t33.0 * t67
-            + t2 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t33.0 * t67;
-        let t171 = t33.1 * t159 - t33.0 * t158 + t33.0 * t67 * t160 + t33.0 * t67 * t161
-            + t2 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t33.1 * t67
-            - t1 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t33.1 * t67;
-        let t172 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t33.1 * t33.0 * t67
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t33.1 * t33.0 * t67
-            + nu[1] * t33.0 * t67 * t73 + nu[1] * t33.0 * t67 * t74;
-        let t173 = nu[1] * t33.1 * t67 * t73
-            - nu[1] * p.m_wheel_r * p.cz_wheel_r * t67 * t75
-            - nu[1] * p.m_wheel_l * p.cz_wheel_l * t67 * t75 + nu[1] * t33.1 * t67 * t74;
-        let t174 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t67 * t70
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t67 * t70 - nu[1] * t33.0 * t67 * t76
-            - nu[1] * t33.0 * t67 * t77;
-        let t175 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t33.1 * t33.0 * t67
-            + nu[1] * p.m_wheel_l * p.cz_wheel_l * t33.1 * t33.0 * t67
-            + nu[1] * t33.1 * t67 * t76 + nu[1] * t33.1 * t67 * t77;
-        let t176 = t33.0 * t174 - t33.1 * t172;
-        let t177 = t33.1 * t173 + t33.0 * t175;
-        let t178 = t33.1 * t67 * t162 + t33.1 * t67 * t163 - nu[1] * t33.0 * t67 * t78
-            - nu[1] * t33.0 * t67 * t79 + t0 * t33.0 * t172 + t8 * t33.1 * t174;
-        let t179 = t33.0 * t67 * t162 + t33.0 * t67 * t163 + nu[1] * t33.1 * t67 * t78
-            + nu[1] * t33.1 * t67 * t79 - t0 * t33.0 * t173 + t8 * t33.1 * t175;
-        let t180 = t67 * t70 + t67 * t75;
-        (t168, t169, t170, t171, t172, t173, t174, t175, t176, t177, t178, t179, t180)
+    let (t132, t133, t134, t135, t136, t137, t138) = {
+        let t132 = t130 - t68;
+        let t133 = t67 + t130 - t131;
+        let t134 = t130 - t68 - t132;
+        let t135 = t69 - nu[1] * p.m_wheel_r * p.cz_wheel_r * t6 + p.ixy_wheel_r * t133;
+        let t136 = t70 - nu[1] * p.m_wheel_l * p.cz_wheel_l * t9 + p.ixy_wheel_l * t134;
+        let t137 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t6 - nu[1] * p.ixz_wheel_r
+            + t63 * (t69 - ((t69 + p.ixy_wheel_r * t131)) - p.ixy_wheel_r * t131);
+        let t138 = nu[1] * p.m_wheel_l * p.cz_wheel_l * t9 - nu[1] * p.ixz_wheel_l
+            + t63 * (t70 - ((t70 + p.ixy_wheel_l * t132)) - p.ixy_wheel_l * t132);
+        (t132, t133, t134, t135, t136, t137, t138)
     };
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = t33.1 * t88 + t33.0 * t89;
-    out0[(0, 1)] = t33.1 * t82 + t33.0 * t85 - t0 * t33.0 * t88 + t8 * t33.1 * t89;
-    out0[(0, 2)] = t90;
-    out0[(0, 3)] = t91;
-    out0[(1, 0)] = t33.1 * t92 + t33.0 * t93;
+    out0[(0, 0)] = t125;
+    out0[(0, 1)] = t39 * t62 - t50 + t40 * t62 + t2 * t62 * t123 - t1 * t62 * t124;
+    out0[(0, 2)] = -t52;
+    out0[(0, 3)] = t58;
+    out0[(1, 0)] = t126;
     out0[(1, 1)] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
         + p.m_base_link
             * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_wheel_r * (t7 * t7 + t21) + p.m_wheel_l * (t10 * t10 + t23) + t26 + t30
-        - t31 + t32 + t2 * t39 * t67 - t1 * t40 * t67 + t2 * t67 * t78 - t1 * t67 * t79
-        - t0 * t33.0 * t82 + t8 * t33.1 * t85 - t0 * t33.0 * t92 + t8 * t33.1 * t93;
-    out0[(1, 2)] = t94;
-    out0[(1, 3)] = t95;
-    out0[(2, 0)] = t90;
-    out0[(2, 1)] = t94;
-    out0[(2, 2)] = p.izz_link1 + t26 + t30 - t31 + t32;
-    out0[(2, 3)] = t56;
-    out0[(3, 0)] = t91;
-    out0[(3, 1)] = t95;
-    out0[(3, 2)] = t56;
+        + p.m_wheel_r * (t7 * t7 + t23) + p.m_wheel_l * (t10 * t10 + t26) + t29 + t33
+        - t34 + t35 + t2 * t39 * t62 - t1 * t40 * t62 + t2 * t62 * t65 - t1 * t62 * t66
+        + t8 * (t21 + t22 + t25 + t28 + t30) + t8 * t127;
+    out0[(1, 2)] = t128;
+    out0[(1, 3)] = t129;
+    out0[(2, 0)] = -t52;
+    out0[(2, 1)] = t128;
+    out0[(2, 2)] = p.izz_link1 + t29 + t33 - t34 + t35;
+    out0[(2, 3)] = t57;
+    out0[(3, 0)] = t58;
+    out0[(3, 1)] = t129;
+    out0[(3, 2)] = t57;
     out0[(3, 3)] = t3.1
         * (t3.1
             * (t3.0 * t5.1 * t46
                 + t3.1
                     * (p.ixy_link2 * t3.0 * t5.1 + p.iyy_link2 * t3.1
                         + p.iyz_link2 * t3.0 * t5.0) + t3.0 * t5.0 * t47
-                + p.m_link2 * (t29 + t48)) - t3.0 * t49 - t19 * p.m_link2 * t3.1 * t18)
+                + p.m_link2 * (t32 + t48)) - t3.0 * t49 - t19 * p.m_link2 * t3.1 * t18)
         - t3.0
             * (t3.1 * t49
                 - t3.0
                     * (t3.1 * t5.1 * t43 - t3.0 * t44 + t3.1 * t5.0 * t45
-                        + p.m_link2 * (t28 + t48)) + t4 * p.m_link2 * t3.0 * t18)
-        - t19 * t3.1 * t57 - t19 * t3.0 * t58;
+                        + p.m_link2 * (t31 + t48)) + t4 * p.m_link2 * t3.0 * t18)
+        - t19 * t3.1 * t58 - t19 * t3.0 * t59;
     let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out1[(0, 0)] = nu[1] * t33.1 * t89 - nu[1] * t33.0 * t88 + t33.1 * t176
-        + t33.0 * t177;
-    out1[(0, 1)] = t33.1 * t170 + t33.0 * t171 - t0 * nu[1] * t33.1 * t88
-        - t0 * nu[1] * t33.0 * t89 - t0 * t33.0 * t176 + t8 * t33.1 * t177;
-    out1[(0, 2)] = t33.0 * t167 - t33.1 * t166;
-    out1[(0, 3)] = t33.0 * t169 - t33.1 * t168;
-    out1[(1, 0)] = nu[1] * t33.1 * t93 - nu[1] * t33.0 * t92 + t33.1 * t178
-        + t33.0 * t179;
-    out1[(1, 1)] = p.ixz_wheel_r * t102 - p.ixz_wheel_r * t99 - p.ixz_wheel_l * t101
-        + p.ixz_wheel_l * t104 + t110 + t124 - t154 + t155 + t2 * t67 * t160
-        - t1 * t67 * t161 + t2 * t67 * t162 - t1 * t67 * t163 - t0 * t33.0 * t170
-        + t8 * t33.1 * t171 - t0 * nu[1] * t33.1 * t92 - t0 * nu[1] * t33.0 * t93
-        - t0 * t33.0 * t178 + t8 * t33.1 * t179;
-    out1[(1, 2)] = t110 + t124 - t154 + t155 + t0 * t33.0 * t166 + t8 * t33.1 * t167;
-    out1[(1, 3)] = t126 - t156 + t157 + t0 * t33.0 * t168 + t8 * t33.1 * t169;
-    out1[(2, 0)] = nu[1] * t33.0 * t63 + nu[1] * t33.1 * t64;
-    out1[(2, 1)] = t110 + t124 - t154 + t155 + t0 * nu[1] * t33.1 * t63
-        - t0 * nu[1] * t33.0 * t64;
-    out1[(2, 2)] = t110 + t124 - t154 + t155;
-    out1[(2, 3)] = t126 - t156 + t157;
-    out1[(3, 0)] = nu[1] * t33.1 * t66 - nu[1] * t33.0 * t65;
-    out1[(3, 1)] = t125 - t150 - t151 - t152 + t153 - t0 * nu[1] * t33.1 * t65
-        - t0 * nu[1] * t33.0 * t66;
-    out1[(3, 2)] = t125 - t150 - t151 - t152 + t153;
+    out1[(0, 1)] = t62 * t135 - nu[1] * p.m_base_link * p.cx_base_link
+        - nu[1] * p.m_wheel_r * t6 - nu[1] * p.m_wheel_l * t9 - t73 - t87 + t62 * t136
+        - t0 * nu[1] * t125 + t8 * (nu[1] * t62 * t123 + nu[1] * t62 * t124);
+    out1[(0, 2)] = -(t73 + t87);
+    out1[(0, 3)] = -(p.m_link2 * t85);
+    out1[(1, 0)] = t62 * t137 + t62 * t138
+        + t8
+            * (nu[1] * p.m_wheel_r * p.cz_wheel_r * t62
+                + nu[1] * p.m_wheel_l * p.cz_wheel_l * t62) + nu[1] * t127;
+    out1[(1, 1)] = t75 + t89 - t119 + t120 - p.ixz_wheel_r * t131 + p.ixz_wheel_r * t133
+        - p.ixz_wheel_l * t132 + p.ixz_wheel_l * t134 + t2 * t62 * t135 - t1 * t62 * t136
+        + t2 * t62 * t137 - t1 * t62 * t138
+        + t8
+            * (t88 - nu[1] * p.m_base_link * p.cy_base_link - nu[1] * p.m_wheel_r * t7
+                - nu[1] * p.m_wheel_l * t10 - t74
+                + t2 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t62
+                - t1 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t62) - t0 * nu[1] * t126
+        + t8 * (nu[1] * t62 * t65 + nu[1] * t62 * t66);
+    out1[(1, 2)] = t75 + t89 - t119 + t120 + t8 * (t88 - t74);
+    out1[(1, 3)] = t91 - t121 + t122 + t8 * p.m_link2 * t86;
+    out1[(2, 0)] = nu[1] * t41;
+    out1[(2, 1)] = t75 + t89 - t119 + t120 + t8 * nu[1] * t51;
+    out1[(2, 2)] = t75 + t89 - t119 + t120;
+    out1[(2, 3)] = t91 - t121 + t122;
+    out1[(3, 0)] = nu[1] * t59;
+    out1[(3, 1)] = t90 - t115 - t116 - t117 + t118 - t0 * nu[1] * t58;
+    out1[(3, 2)] = t90 - t115 - t116 - t117 + t118;
     out1[(3, 3)] = p.m_link2
-        * (t3.0 * t17 * t121 - t3.1 * t17 * t120
+        * (t3.0 * t17 * t86 - t3.1 * t17 * t85
             - t20
-                * (nu[2] * t3.0 * t13 - nu[2] * t3.1 * t14 - t3.0 * t116
-                    - t3.1 * (t115 - t111 - t112 - t113 - t114))) - t135 - t140
-        + t68 * (t137 + t139 + (t135 + t140));
+                * (nu[2] * t3.0 * t13 - nu[2] * t3.1 * t14 - t3.0 * t81
+                    - t3.1 * (t80 - t76 - t77 - t78 - t79))) - t100 - t105
+        + t63 * (t102 + t104 + (t100 + t105));
     let mut out2 = nalgebra::SVector::<T, 4>::zeros();
-    out2[0] = -(t33.1 * t86 + t33.0 * t87);
-    out2[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t67
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t67
-        + t0 * t33.0 * t86 - t8 * t33.1 * t87;
+    out2[0] = -(t42 * p.m_wheel_r * p.cx_wheel_r * t62
+        + t42 * p.m_wheel_l * p.cx_wheel_l * t62);
+    out2[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t62
+        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t62;
     out2[3] = -(nalgebra::convert::<f64, T>(9.81_f64) * p.m_link2 * t20);
     let mut out3 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out3[(0, 0)] = t180;
-    out3[(0, 1)] = t180;
-    out3[(1, 0)] = t2 * t67;
-    out3[(1, 1)] = -(t1 * t67);
+    out3[(0, 0)] = t62;
+    out3[(0, 1)] = t62;
+    out3[(1, 0)] = t2 * t62;
+    out3[(1, 1)] = -(t1 * t62);
     out3[(2, 2)] = T::one();
     out3[(3, 3)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 5, 4>::zeros();
-    out4[(0, 0)] = t33.1;
-    out4[(0, 1)] = -(t0 * t33.0);
-    out4[(1, 0)] = t33.0;
-    out4[(1, 1)] = t8 * t33.1;
+    out4[(0, 0)] = t36.1;
+    out4[(0, 1)] = -(t0 * t36.0);
+    out4[(1, 0)] = t36.0;
+    out4[(1, 1)] = t8 * t36.1;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

@@ -91,6 +91,9 @@ pub struct Derived {
     pub bbar: Matrix,
     /// Axle geometry.
     pub geometry: Geometry,
+    /// The entries of Mbar, Cbar, Gbar, Bbar (in that order, row-major) as derived, before the
+    /// base yaw was set to 0 in them; [`verify`] checks that this changed nothing.
+    pub reduced_with_yaw: Vec<Id>,
 }
 
 /// The coordinate names of q: `x`, `y`, `theta`, then the arm joints in order.
@@ -193,6 +196,26 @@ pub fn derive(robot: &Robot) -> Result<Derived, Error> {
     let qd_sub = reduce::qd_of_nu(&mut a, &cons.s, &qd, &nu);
     let q_rates: BTreeMap<Id, Id> = q.iter().map(|&x| (x, qd_sub[&rates[&x]])).collect();
     let red = reduce::reduce(&mut a, &folded, &cons.s, &q_rates, &qd_sub);
+    // Flat ground and vertical gravity make the reduced dynamics in the body velocities nu
+    // invariant under moving and yawing the whole robot, so Mbar, Cbar, Gbar, Bbar depend on
+    // q_r only: evaluating them at theta = 0 drops the yaw terms that would cancel at run time.
+    let reduced_with_yaw: Vec<Id> = [&red.mbar, &red.cbar, &red.gbar, &red.bbar]
+        .iter()
+        .flat_map(|m| m.data.iter().copied())
+        .collect();
+    let zero = a.num(0.0);
+    let at_zero_yaw: BTreeMap<Id, Id> = [(q[2], zero)].into_iter().collect();
+    let mut yaw_free = |m: &Matrix| Matrix {
+        rows: m.rows,
+        cols: m.cols,
+        data: a.substitute(&m.data, &at_zero_yaw),
+    };
+    let (mbar, cbar, gbar, bbar) = (
+        yaw_free(&red.mbar),
+        yaw_free(&red.cbar),
+        yaw_free(&red.gbar),
+        yaw_free(&red.bbar),
+    );
     Ok(Derived {
         arena: a,
         robot: robot.clone(),
@@ -206,11 +229,12 @@ pub fn derive(robot: &Robot) -> Result<Derived, Error> {
         a: cons.a,
         s: cons.s,
         b: folded.b,
-        mbar: red.mbar,
-        cbar: red.cbar,
-        gbar: red.gbar,
-        bbar: red.bbar,
+        mbar,
+        cbar,
+        gbar,
+        bbar,
         geometry: cons.geometry,
+        reduced_with_yaw,
     })
 }
 

@@ -203,6 +203,23 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
                 .collect(),
         },
     ];
+    // The reduced terms were evaluated at theta = 0 (yaw symmetry): compare with the general ones.
+    let reduced: Vec<Id> = [&d.mbar, &d.cbar, &d.gbar, &d.bbar]
+        .iter()
+        .flat_map(|m| m.data.iter().copied())
+        .collect();
+    let yaw = Identity {
+        property: "Mbar, Cbar, Gbar, Bbar independent of the base yaw",
+        residuals: d
+            .reduced_with_yaw
+            .iter()
+            .zip(&reduced)
+            .enumerate()
+            .map(|(k, (&g, &r))| ((k, 0), a.sub(g, r)))
+            .collect(),
+    };
+    let mut yaw_pair = d.reduced_with_yaw.clone();
+    yaw_pair.extend_from_slice(&reduced);
     let exact: Vec<bool> = identities
         .iter()
         .map(|id| proven(&d.arena, id, o))
@@ -214,6 +231,9 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
     ];
     let outputs: Vec<Id> = mats.iter().flat_map(|m| m.data.iter().copied()).collect();
     let ev = Evaluator::new(&d.arena, &outputs);
+    let yaw_exact = proven(&d.arena, &yaw, o);
+    let yaw_ev = Evaluator::new(&d.arena, &yaw_pair);
+    let mut yaw_worst = 0.0f64;
     let mut sampler = Sampler::new(d, o.seed);
     let mut worst = [0.0f64; 4];
     let (qn, vn) = (coordinate_names(&d.robot), velocity_names(&d.robot));
@@ -290,6 +310,34 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
                 ));
             }
         }
+        if !yaw_exact {
+            let y = yaw_ev.eval_map(&env)?;
+            let (general, at_zero) = y.split_at(y.len() / 2);
+            let scale = general
+                .iter()
+                .fold(f64::MIN_POSITIVE, |s, x| s.max(x.abs()))
+                .max(mbar.amax() * nu_max);
+            let (k, err) = general
+                .iter()
+                .zip(at_zero)
+                .map(|(g, z)| (g - z).abs())
+                .enumerate()
+                .fold((0, 0.0), |acc, (i, e)| if e > acc.1 { (i, e) } else { acc });
+            let rel = err / scale;
+            yaw_worst = yaw_worst.max(rel);
+            if rel > o.tolerance {
+                return Err(failed(
+                    d,
+                    yaw.property,
+                    format!("entry {k} of (Mbar, Cbar, Gbar, Bbar)"),
+                    format!(
+                        "relative difference {rel:.3e} > {:.1e} at {}",
+                        o.tolerance,
+                        state_text(d, &env)
+                    ),
+                ));
+            }
+        }
         for (name, mat) in [("M positive definite", m), ("Mbar positive definite", mbar)] {
             if mat.clone().cholesky().is_none() {
                 return Err(failed(
@@ -329,6 +377,17 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
             },
         })
         .collect();
+    checks.push(PropertyCheck {
+        property: yaw.property.to_owned(),
+        method: if yaw_exact {
+            Method::Exact
+        } else {
+            Method::Numeric {
+                states: o.states,
+                max_rel_error: yaw_worst,
+            }
+        },
+    });
     for name in [
         "M positive definite",
         "Mbar positive definite",

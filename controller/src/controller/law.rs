@@ -53,9 +53,10 @@ where
         s: &Sensors<T, NA>,
         dt: T,
     ) -> StepOutput<T, NA> {
-        let cfg = self.cfg;
-        let g = cfg.gains;
-        let lim = cfg.limits;
+        // Borrowed, not copied: the configuration holds both networks' settings (about 1 kB in f64).
+        let cfg = &self.cfg;
+        let g = &cfg.gains;
+        let lim = &cfg.limits;
         self.reference.advance(dt);
         let rs = self.reference.sample();
         let pose = self.odometry.pose;
@@ -155,8 +156,11 @@ where
                     + nn_a.get(j).copied().unwrap_or_else(T::zero)
             }),
         );
+        // Model terms at q, each evaluated once: Mbar serves the feedforward and the monitor, Bbar the torque
+        // mapping. The computed-torque modes take all of them from the model's fused call, which shares
+        // their trigonometry; the other modes need only Bbar (and Mbar when the monitor runs).
         let mut ff = SVector::<T, NV>::zeros();
-        if cfg.mode.uses_model() {
+        let (mbar, bbar) = if cfg.mode.uses_model() {
             let nu_d = stack::<T, NV, NA>(
                 v_c,
                 &core::array::from_fn(|j| {
@@ -175,18 +179,25 @@ where
                         .map_or(T::zero(), |(a, b)| *a + lam(j) * *b)
                 }),
             );
-            ff = self.model.reduced_mass_matrix(&q) * nudot_d
-                + self.model.reduced_coriolis_matrix(&q, &nu_d) * nu_d
-                + self.model.reduced_gravity_vector(&q);
+            // Cbar is evaluated at nu_d: the fused call's velocity argument.
+            let terms = self.model.reduced_dynamics(&q, &nu_d);
+            ff = terms.mbar * nudot_d + terms.cbar * nu_d + terms.gbar;
             if ff.iter().all(|x| x.is_finite()) {
                 taubar += ff;
             } else {
                 ff = SVector::zeros();
             }
-        }
+            (Some(terms.mbar), terms.bbar)
+        } else {
+            (
+                cfg.monitor
+                    .enabled
+                    .then(|| self.model.reduced_mass_matrix(&q)),
+                self.model.reduced_input_matrix(&q),
+            )
+        };
 
         // Torque mapping through Bbar = blockdiag(Bbar_v, I) (structure checked in new).
-        let bbar = self.model.reduced_input_matrix(&q);
         let taubar_v = head(&taubar);
         let Some(tau_w) = wheel_block::<T, NV, NU>(&bbar).and_then(|b| solve_wheels(&b, taubar_v))
         else {
@@ -236,10 +247,11 @@ where
             self.nn_arm.update(&r, e_norm, g.k6, dt);
         }
 
-        let v4 = if cfg.monitor.enabled {
-            monitor::v4::<T, D, NQ, NV, NU, NC>(&self.model, &q, &e, &big_e, g.k2)
-        } else {
-            T::zero()
+        let v4 = match mbar {
+            Some(m) if cfg.monitor.enabled => {
+                monitor::v4_reduced(&m, &e, kin.heading_error.1, &big_e, g.k2)
+            }
+            _ => T::zero(),
         };
         tel.reference_time = rs.time;
         tel.reference_pose = rs.pose;
@@ -262,7 +274,7 @@ where
         tel.weight_norms = [self.nn_vehicle.weight_norm(), self.nn_arm.weight_norm()];
         tel.e_norm = e_norm;
         tel.v4 = v4;
-        tel.e_bound = monitor::ultimate_bound(&g, &cfg.monitor);
+        tel.e_bound = monitor::ultimate_bound(g, &cfg.monitor);
         tel.saturated = saturated;
         tel.learning = learning;
 

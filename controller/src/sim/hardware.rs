@@ -122,7 +122,8 @@ where
     pub fn advance(&mut self, duration: f64) -> Result<(), Error> {
         let steps = ((duration / self.plant_dt).round() as usize).max(1);
         for _ in 0..steps {
-            let w = self.plant.joint_rates();
+            // The plant keeps the model terms it evaluates here for the step below, at the same state.
+            let w = self.plant.joint_rates_for_step()?;
             let mut tau = SVector::<f64, NU>::zeros();
             for i in 0..2 {
                 tau[i] = self
