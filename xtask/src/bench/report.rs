@@ -308,7 +308,10 @@ pub fn render(rows: &[Row], command: &str, samples: usize) -> String {
         "Method: each robot is generated in a child process (its own VmHWM is the peak memory; \
          derivation + emission excludes verification, shown separately); every emitted module is compiled in \
          release in its own crate of one harness workspace (`target/bench/harness/`, `-j2`, timed per robot: the \
-         generic functions are instantiated in f64 there); evaluation times are medians over {samples} samples \
+         generic functions are instantiated in f64 there; the harness inherits the workspace's release \
+         profile, fat LTO with one codegen unit, so this \"build s\" is the crate's front end and bitcode while \
+         its optimisation runs when the timing binary links; BENCHMARKS.md gives the module's full compile \
+         without LTO separately); evaluation times are medians over {samples} samples \
          of a `black_box`ed loop, f64, numeric parameters (`Params::default()`), inputs varied per sample from a \
          seeded generator. Times in ns unless marked. Baseline: the independent numeric oracle \
          (`tests::oracle`, nalgebra dynamic matrices, preallocated workspace) on the full tree of NQ + 2 \
