@@ -164,10 +164,28 @@ fn check_numbers(robot: &Robot) -> Result<(), Error> {
     Ok(())
 }
 
-/// Derives the constrained and reduced dynamics of `robot` (see the module documentation).
-///
-/// Dimensions: NQ = 3 + n (q), NV = NU = 2 + n (nu, tau), NC = 1, NF = NQ + 2 (q_f).
-pub fn derive(robot: &Robot) -> Result<Derived, Error> {
+/// The full tree up to C_f, shared by [`derive`] and [`routes`] (same symbols in the same order,
+/// so both see identical expressions).
+struct FullTree {
+    a: Arena,
+    q: Vec<Id>,
+    qd: Vec<Id>,
+    nu: Vec<Id>,
+    p: params::ParamSet,
+    /// M_f from the kinetic energy (the cross-check route) and G_f.
+    mf_energy: Matrix,
+    gf: Matrix,
+    /// M_f by composite rigid bodies.
+    mf: Matrix,
+    cons: constraints::Constraints,
+    /// qd_f = T qd, so C_f is evaluated on the rolling manifold.
+    qd_f: Vec<Id>,
+    rates: BTreeMap<Id, Id>,
+    /// C_f from the body Jacobians.
+    cf: Matrix,
+}
+
+fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
     check_numbers(robot)?;
     let mut a = Arena::with_capacity(1 << 16);
     let names = coordinate_names(robot);
@@ -177,14 +195,12 @@ pub fn derive(robot: &Robot) -> Result<Derived, Error> {
         .iter()
         .map(|n| a.sym(&format!("nu.{n}")))
         .collect();
-    let n = robot.arm_joints.len();
-    let nf = 5 + n;
+    let nf = 5 + robot.arm_joints.len();
     let p = params::build(&mut a, robot);
     let kin = kinematics::tree(&mut a, robot, &p, &q[3..])?;
-    let (_, gf) = lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
+    let (mf_energy, gf) = lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
     let mf = crba::mass_matrix(&mut a, &kin, &p, q[2], nf);
     let cons = constraints::derive(&mut a, robot, &kin, q[2], p.wheel_radius)?;
-    // qd_f = T qd, so C_f is evaluated on the rolling manifold.
     let qd_f = cons.t.mul(&mut a, &Matrix::column(qd.clone())).data;
     let rates: BTreeMap<Id, Id> = q.iter().copied().zip(qd.iter().copied()).collect();
     let wheels = [
@@ -192,6 +208,39 @@ pub fn derive(robot: &Robot) -> Result<Derived, Error> {
         (robot.joints[robot.left_wheel].child, 4),
     ];
     let cf = coriolis::coriolis(&mut a, &kin, &p, q[2], &qd_f, &rates, &wheels);
+    Ok(FullTree {
+        a,
+        q,
+        qd,
+        nu,
+        p,
+        mf_energy,
+        gf,
+        mf,
+        cons,
+        qd_f,
+        rates,
+        cf,
+    })
+}
+
+/// Derives the constrained and reduced dynamics of `robot` (see the module documentation).
+///
+/// Dimensions: NQ = 3 + n (q), NV = NU = 2 + n (nu, tau), NC = 1, NF = NQ + 2 (q_f).
+pub fn derive(robot: &Robot) -> Result<Derived, Error> {
+    let FullTree {
+        mut a,
+        q,
+        qd,
+        nu,
+        p,
+        gf,
+        mf,
+        cons,
+        rates,
+        cf,
+        ..
+    } = full_tree(robot)?;
     let folded = fold::fold(&mut a, &mf, &cf, &gf, &cons.t, &rates);
     let qd_sub = reduce::qd_of_nu(&mut a, &cons.s, &qd, &nu);
     let q_rates: BTreeMap<Id, Id> = q.iter().map(|&x| (x, qd_sub[&rates[&x]])).collect();
@@ -266,29 +315,23 @@ pub struct Routes {
 
 /// Builds [`Routes`] for `robot`.
 pub fn routes(robot: &Robot) -> Result<Routes, Error> {
-    check_numbers(robot)?;
-    let mut a = Arena::with_capacity(1 << 16);
-    let names = coordinate_names(robot);
-    let q: Vec<Id> = names.iter().map(|n| a.sym(&format!("q.{n}"))).collect();
-    let qd: Vec<Id> = names.iter().map(|n| a.sym(&format!("qd.{n}"))).collect();
+    let FullTree {
+        mut a,
+        q,
+        qd,
+        p,
+        mf_energy,
+        mf,
+        qd_f,
+        cf,
+        ..
+    } = full_tree(robot)?;
     let n = robot.arm_joints.len();
-    let nf = 5 + n;
-    let p = params::build(&mut a, robot);
-    let kin = kinematics::tree(&mut a, robot, &p, &q[3..])?;
-    let (mass_lagrange, _) = lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
-    let mass_crba = crba::mass_matrix(&mut a, &kin, &p, q[2], nf);
-    let cons = constraints::derive(&mut a, robot, &kin, q[2], p.wheel_radius)?;
-    let qd_f = cons.t.mul(&mut a, &Matrix::column(qd.clone())).data;
-    let rates: BTreeMap<Id, Id> = q.iter().copied().zip(qd.iter().copied()).collect();
-    let wheels = [
-        (robot.joints[robot.right_wheel].child, 3),
-        (robot.joints[robot.left_wheel].child, 4),
-    ];
-    let coriolis_jacobian = coriolis::coriolis(&mut a, &kin, &p, q[2], &qd_f, &rates, &wheels);
     let dep: Vec<(usize, Id)> = std::iter::once((kinematics::THETA, q[2]))
         .chain((0..n).map(|k| (5 + k, q[3 + k])))
         .collect();
-    let coriolis_christoffel = christoffel::coriolis(&mut a, &mass_lagrange, &dep, &qd_f);
+    let coriolis_christoffel = christoffel::coriolis(&mut a, &mf_energy, &dep, &qd_f);
+    let (mass_crba, mass_lagrange, coriolis_jacobian) = (mf, mf_energy, cf);
     Ok(Routes {
         arena: a,
         q,
