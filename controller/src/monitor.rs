@@ -1,31 +1,13 @@
 //! Runtime stability monitor: the paper's Lyapunov function V4 (46) and the ultimate bound (73).
 
 use crate::config::{Gains, MonitorBounds};
-use crate::kinematics::{lyapunov_v1, lyapunov_v1_with_cos};
-use model::Dynamics;
+use crate::kinematics::lyapunov_v1_with_cos;
 use nalgebra::{RealField, SMatrix, SVector};
 
-/// V4 = V1 + 1/2 (S E)^T M (S E), eq. (46), with E = (e_c, r) in R^NV, S = S(q) (NQ x NV) and M = M(q)
-/// (NQ x NQ) from the model; S E is the paper's [S_v e_c; r] because S = blockdiag(S_v, I).
-pub fn v4<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
-    model: &D,
-    q: &SVector<T, NQ>,
-    e: &[T; 3],
-    big_e: &SVector<T, NV>,
-    k2: T,
-) -> T
-where
-    T: RealField + Copy,
-    D: Dynamics<T, NQ, NV, NU, NC>,
-{
-    let z = model.null_space(q) * big_e;
-    let m = model.mass_matrix(q);
-    lyapunov_v1(e, k2) + (z.transpose() * m * z).x / (T::one() + T::one())
-}
-
-/// V4 from the reduced mass matrix: (S E)^T M (S E) = E^T (S^T M S) E = E^T Mbar E, the definition of Mbar in
-/// [`Dynamics::reduced_mass_matrix`], so this equals [`v4`] to rounding. The controller uses it because it
-/// needs no M(q), no S(q) and no NQ x NQ quadratic form, and it takes cos e3 from the kinematic law.
+/// V4 = V1 + 1/2 (S E)^T M (S E), eq. (46), with E = (e_c, r) in R^NV (S E is the paper's [S_v e_c; r]
+/// because S = blockdiag(S_v, I)), computed as V1 + 1/2 E^T Mbar E: Mbar = S^T M S is the reduced mass
+/// matrix of `model::Dynamics::reduced_mass_matrix`, so no M(q), S(q) or NQ x NQ quadratic form is
+/// needed; cos e3 comes from the kinematic law.
 pub fn v4_reduced<T: RealField + Copy, const NV: usize>(
     mbar: &SMatrix<T, NV, NV>,
     e: &[T; 3],

@@ -286,7 +286,8 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
         let x = x.get(..self.n_in).unwrap_or(x);
         // The blocks in use, two at a time: the accumulators of a pair are a fixed-size array the compiler
         // keeps in six SSE2 registers and vectorises cleanly (three blocks at once it does not), and the
-        // two blocks' add chains overlap.
+        // two blocks' add chains overlap. The first block is a const parameter as well: as a runtime offset
+        // (one loop over the pairs instead of this table) the network took 277 ns instead of 142.
         match self.n_hid.div_ceil(LANES) {
             0 | 1 => self.hidden::<0, 1>(x),
             2 => self.hidden::<0, 2>(x),

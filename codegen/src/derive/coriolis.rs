@@ -23,7 +23,7 @@
 //! oracle in the `tests` crate, and the exact normal form of [`super::christoffel`] on small
 //! robots).
 
-use super::kinematics::{THETA, TreeKin, V3, dot, mat_vec};
+use super::kinematics::{THETA, TreeKin, V3, dot, mat_vec, yaw_rotate};
 use super::params::ParamSet;
 use crate::expr::{Arena, Id, Matrix};
 use std::collections::BTreeMap;
@@ -51,11 +51,10 @@ pub fn coriolis(
     for body in &kin.bodies {
         let bp = &p.bodies[body.link];
         let m = bp.mass;
-        let massless = a.as_num(m) == Some(0.0);
-        if massless && bp.inertia.data.iter().all(|&x| a.as_num(x) == Some(0.0)) {
+        if bp.is_void(a) {
             continue;
         }
-        if !massless {
+        if !bp.is_massless(a) {
             translational(
                 a,
                 body.jv.as_slice(),
@@ -77,15 +76,7 @@ pub fn coriolis(
     for j in THETA..nf {
         let hx = a.add(&h[j][0]);
         let hy = a.add(&h[j][1]);
-        // R_2(theta) (hx, hy).
-        let (chx, shy, shx, chy) = (
-            a.mul(&[cs, hx]),
-            a.mul(&[sn, hy]),
-            a.mul(&[sn, hx]),
-            a.mul(&[cs, hy]),
-        );
-        let r0 = a.sub(chx, shy);
-        let r1 = a.add(&[shx, chy]);
+        let (r0, r1) = yaw_rotate(a, cs, sn, hx, hy);
         c.set(0, j, r0);
         c.set(1, j, r1);
         for (i, row) in terms.iter().enumerate().skip(THETA) {

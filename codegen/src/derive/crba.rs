@@ -11,7 +11,7 @@
 //! total mass, M_f[x][y] = 0. This costs one 6-vector dot product per joint pair instead of the
 //! per-body Jacobian products of [`super::lagrange`] (kept as a cross-check).
 
-use super::kinematics::{TreeKin, V3, cross, dot, mat_vec};
+use super::kinematics::{TreeKin, V3, cross, dot, mat_vec, yaw_rotate};
 use super::params::ParamSet;
 use crate::expr::{Arena, Id, Matrix};
 
@@ -36,8 +36,7 @@ pub fn mass_matrix(a: &mut Arena, kin: &TreeKin, p: &ParamSet, theta: Id, nf: us
     for body in &kin.bodies {
         let bp = &p.bodies[body.link];
         let m = bp.mass;
-        let massless = a.as_num(m) == Some(0.0);
-        if massless && bp.inertia.data.iter().all(|&x| a.as_num(x) == Some(0.0)) {
+        if bp.is_void(a) {
             continue;
         }
         let c = body.com;
@@ -110,14 +109,7 @@ pub fn mass_matrix(a: &mut Arena, kin: &TreeKin, p: &ParamSet, theta: Id, nf: us
         };
         let ci = kin.joints[i].coord;
         let (n, f) = f_vec[i];
-        let (chx, shy, shx, chy) = (
-            a.mul(&[cs, f[0]]),
-            a.mul(&[sn, f[1]]),
-            a.mul(&[sn, f[0]]),
-            a.mul(&[cs, f[1]]),
-        );
-        let m0 = a.sub(chx, shy);
-        let m1 = a.add(&[shx, chy]);
+        let (m0, m1) = yaw_rotate(a, cs, sn, f[0], f[1]);
         for (r, v) in [(0, m0), (1, m1)] {
             mf.set(r, ci, v);
             mf.set(ci, r, v);

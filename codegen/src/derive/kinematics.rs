@@ -115,6 +115,18 @@ pub fn dot(a: &mut Arena, u: &V3, v: &V3) -> Id {
     a.add(&terms)
 }
 
+/// R_2(theta) (x, y) = (c x - s y, s x + c y) with c = cos theta, s = sin theta: how a base-frame
+/// planar vector enters the world (x, y) rows of M_f and C_f.
+pub fn yaw_rotate(a: &mut Arena, c: Id, s: Id, x: Id, y: Id) -> (Id, Id) {
+    let (cx, sy, sx, cy) = (
+        a.mul(&[c, x]),
+        a.mul(&[s, y]),
+        a.mul(&[s, x]),
+        a.mul(&[c, y]),
+    );
+    (a.sub(cx, sy), a.add(&[sx, cy]))
+}
+
 /// A numeric vector as expressions.
 pub fn num_v3(a: &mut Arena, v: &nalgebra::Vector3<f64>) -> V3 {
     [a.num(v[0]), a.num(v[1]), a.num(v[2])]

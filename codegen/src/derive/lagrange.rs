@@ -7,7 +7,7 @@
 //! M_f[xy, k] = R_2(theta) h_k with h_k = sum_i m_i J_v,i[0..2, k], and the rest is
 //! yaw-independent. The potential V = g sum_i m_i z_i gives G_f = dV/dq_f = g sum_i m_i J_v,i[2, :]^T.
 
-use super::kinematics::{THETA, TreeKin, V3, dot, mat_vec};
+use super::kinematics::{THETA, TreeKin, V3, dot, mat_vec, yaw_rotate};
 use super::params::ParamSet;
 use crate::expr::{Arena, Id, Matrix};
 
@@ -27,7 +27,7 @@ pub fn mass_and_gravity(
     for body in &kin.bodies {
         let bp = &p.bodies[body.link];
         let m = bp.mass;
-        if a.as_num(m) == Some(0.0) && is_zero_matrix(a, &bp.inertia) {
+        if bp.is_void(a) {
             continue;
         }
         total_mass.push(m);
@@ -69,15 +69,7 @@ pub fn mass_and_gravity(
     for k in THETA..nf {
         let hx = a.add(&h[k][0]);
         let hy = a.add(&h[k][1]);
-        // R_2(theta) h_k = (c hx - s hy, s hx + c hy).
-        let (chx, shy, shx, chy) = (
-            a.mul(&[c, hx]),
-            a.mul(&[s, hy]),
-            a.mul(&[s, hx]),
-            a.mul(&[c, hy]),
-        );
-        let m0 = a.sub(chx, shy);
-        let m1 = a.add(&[shx, chy]);
+        let (m0, m1) = yaw_rotate(a, c, s, hx, hy);
         for (r, v) in [(0, m0), (1, m1)] {
             mf.set(r, k, v);
             mf.set(k, r, v);
@@ -96,8 +88,4 @@ pub fn mass_and_gravity(
         gf.set(k, 0, v);
     }
     (mf, gf)
-}
-
-fn is_zero_matrix(a: &Arena, m: &Matrix) -> bool {
-    m.data.iter().all(|&x| a.as_num(x) == Some(0.0))
 }

@@ -20,6 +20,18 @@ pub struct BodyParams {
     pub inertia: Matrix,
 }
 
+impl BodyParams {
+    /// Whether the mass is exactly zero.
+    pub fn is_massless(&self, a: &Arena) -> bool {
+        a.as_num(self.mass) == Some(0.0)
+    }
+
+    /// Whether the body carries neither mass nor inertia (it contributes nothing to M, C or G).
+    pub fn is_void(&self, a: &Arena) -> bool {
+        self.is_massless(a) && self.inertia.data.iter().all(|&x| a.as_num(x) == Some(0.0))
+    }
+}
+
 /// Every body's parameters plus the wheel radius, and the `Param` list of symbolic mode.
 #[derive(Clone, Debug)]
 pub struct ParamSet {

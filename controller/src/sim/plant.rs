@@ -62,10 +62,6 @@ pub struct Plant<D, const NQ: usize, const NV: usize, const NU: usize, const NC:
     modes: [SlipMode; NU],
     disturbance: Disturbance<NV>,
     last_friction: SVector<f64, NU>,
-    /// Which coordinates have friction, and whether any does: fixed by `with_friction`, tested in every
-    /// loop of the stick-slip logic, so kept rather than re-derived from the parameters each time.
-    active: [bool; NU],
-    any_active: bool,
     /// The model terms at the current state when they have already been evaluated (for the joint rates
     /// the hardware reads before a step): the step that follows starts from them instead of evaluating
     /// the model again at the same state. Cleared whenever the state or the disturbance changes.
@@ -102,8 +98,6 @@ where
             modes: [SlipMode::Stick; NU],
             disturbance: Disturbance::none(),
             last_friction: SVector::zeros(),
-            active: [false; NU],
-            any_active: false,
             current_terms: None,
         })
     }
@@ -111,8 +105,6 @@ where
     /// Sets the friction model.
     pub fn with_friction(mut self, friction: Friction<NU>) -> Self {
         self.friction = friction;
-        self.active = core::array::from_fn(|i| friction.params[i].is_active());
-        self.any_active = friction.is_active();
         self
     }
 
@@ -198,7 +190,7 @@ where
         let mut f = self.holding_forces(bbar, chol, tau, h, w);
         for i in 0..NU {
             let p = &self.friction.params[i];
-            if self.active[i] && self.modes[i] == SlipMode::Stick {
+            if p.is_active() && self.modes[i] == SlipMode::Stick {
                 f[i] = f[i].clamp(-p.breakaway(), p.breakaway());
             }
         }
@@ -263,7 +255,7 @@ where
     fn update_modes(&mut self, tau: &SVector<f64, NU>, k: &Terms<NQ, NV, NU>) -> bool {
         let w = k.bbar.transpose() * self.state.nu;
         for i in 0..NU {
-            if !self.active[i] {
+            if !self.friction.params[i].is_active() {
                 continue;
             }
             // A sliding coordinate whose rate changed sign during the last step crossed zero inside it.
@@ -282,7 +274,7 @@ where
             let mut worst: Option<(usize, f64)> = None;
             for i in 0..NU {
                 let p = &self.friction.params[i];
-                if self.active[i] && self.modes[i] == SlipMode::Stick {
+                if p.is_active() && self.modes[i] == SlipMode::Stick {
                     let ratio = raw[i].abs() / p.breakaway().max(f64::MIN_POSITIVE);
                     if ratio > 1.0 && worst.is_none_or(|(_, r)| ratio > r) {
                         worst = Some((i, ratio));
@@ -294,7 +286,9 @@ where
                 None => break,
             }
         }
-        (0..NU).any(|i| self.active[i] && self.modes[i] == SlipMode::Stick && w[i] != 0.0)
+        (0..NU).any(|i| {
+            self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick && w[i] != 0.0
+        })
     }
 
     /// Unclamped forces that hold the sticking coordinates at wdot = 0 (sliding ones: slip law).
@@ -310,7 +304,7 @@ where
         let mut stuck = [false; NU];
         for i in 0..NU {
             let p = &self.friction.params[i];
-            if self.active[i] {
+            if p.is_active() {
                 match self.modes[i] {
                     SlipMode::Stick => stuck[i] = true,
                     m => rhs[i] = p.slip(w[i], m.direction()),
@@ -334,8 +328,8 @@ where
         if !self
             .modes
             .iter()
-            .zip(self.active.iter())
-            .any(|(m, a)| *m == SlipMode::Stick && *a)
+            .zip(self.friction.params.iter())
+            .any(|(m, p)| *m == SlipMode::Stick && p.is_active())
         {
             return;
         }
@@ -347,8 +341,9 @@ where
         let j = bbar.transpose();
         let w = j * self.state.nu;
         let aw = j * chol.solve(&bbar);
-        let stuck: [bool; NU] =
-            core::array::from_fn(|i| self.active[i] && self.modes[i] == SlipMode::Stick);
+        let stuck: [bool; NU] = core::array::from_fn(|i| {
+            self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick
+        });
         if let Some(lambda) = solve_masked(&aw, &stuck, &(-w), &SVector::zeros()) {
             let nu = self.state.nu + chol.solve(&(bbar * lambda));
             // Zero the stuck rates exactly and map back through nu = (J^T J)^-1 J^T w, so that a body at
@@ -374,16 +369,17 @@ where
         let mut k0 = self.current_terms()?;
         // Whatever follows changes the state: the kept terms are stale from here on.
         self.current_terms = None;
-        if self.any_active && self.update_modes(tau, &k0) {
+        if self.friction.is_active() && self.update_modes(tau, &k0) {
             self.project_stuck();
             k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
         }
         let s = self.state;
         let all_stuck = self
-            .active
+            .friction
+            .params
             .iter()
             .zip(self.modes.iter())
-            .all(|(a, m)| *a && *m == SlipMode::Stick);
+            .all(|(p, m)| p.is_active() && *m == SlipMode::Stick);
         if all_stuck {
             // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the robot stays
             // exactly where it is; only the holding forces are recorded.
@@ -400,7 +396,7 @@ where
         self.state.q = s.q + (k1.qd + 2.0 * k2.qd + 2.0 * k3.qd + k4.qd) * w6;
         self.state.nu = s.nu + (k1.nud + 2.0 * k2.nud + 2.0 * k3.nud + k4.nud) * w6;
         for i in 0..2 {
-            if self.active[i] && self.modes[i] == SlipMode::Stick {
+            if self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick {
                 continue; // a stuck wheel does not turn, whatever rounding says
             }
             self.state.wheel_angles[i] = s.wheel_angles[i]
@@ -408,7 +404,7 @@ where
         }
         self.state.time = s.time + dt;
         self.last_friction = k1.friction;
-        if self.any_active {
+        if self.friction.is_active() {
             self.project_stuck();
         }
         let finite = self
