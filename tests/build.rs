@@ -74,6 +74,8 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
         ],
         // sin and cos of each angle from one call: the paired emission is compiled and checked.
         sin_cos: Some(quote!(::model::trig::sin_cos)),
+        prelude: Vec::new(),
+        prelude_ops: Default::default(),
     };
 
     let (x, y, rr) = (a.sym("p.x"), a.sym("p.y"), a.sym("p.r"));
@@ -113,6 +115,8 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
             data: vec![e0, e1, e2, e3, e4, e5],
         }],
         sin_cos: Some(quote!(::model::trig::sin_cos)),
+        prelude: Vec::new(),
+        prelude_ops: Default::default(),
     };
 
     let (z, o) = (a.num(0.0), a.num(1.0));
@@ -136,6 +140,8 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
             },
         ],
         sin_cos: None,
+        prelude: Vec::new(),
+        prelude_ops: Default::default(),
     };
     (a, vec![rot_spec, mixed_spec, unit_spec])
 }

@@ -120,6 +120,8 @@ fn spec(s: &Set) -> FnSpec {
         bindings,
         outputs: s.outputs.clone(),
         sin_cos: None,
+        prelude: Vec::new(),
+        prelude_ops: Default::default(),
     }
 }
 

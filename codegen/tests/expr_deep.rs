@@ -91,6 +91,8 @@ fn deep_chain_emits_shallow_code() {
             data: vec![e],
         }],
         sin_cos: None,
+        prelude: Vec::new(),
+        prelude_ops: Default::default(),
     };
     let (ts, stats) = emit_fn(&a, &spec).unwrap();
     // Inline depth is cut by temporaries: about N / MAX_INLINE_DEPTH of them.
@@ -120,6 +122,8 @@ fn emission_errors_name_the_problem() {
             data: vec![e],
         }],
         sin_cos: None,
+        prelude: Vec::new(),
+        prelude_ops: Default::default(),
     };
     let err = emit_fn(&a, &spec).unwrap_err().to_string();
     assert!(err.contains("q.y") && err.contains("'f'"), "{err}");

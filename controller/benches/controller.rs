@@ -96,7 +96,7 @@ fn bench_mode<T: RealField + Copy>(
 
 fn steps(c: &mut Criterion) {
     let m64 = Model::<f64>::default();
-    let m32 = Model::<f32>::new(m64.params.cast::<f32>());
+    let m32 = Model::<f32>::new(m64.params().cast::<f32>());
     for (group, clock) in [("cpu", Clock::ThreadCpu), ("wall", Clock::Wall)] {
         let mut g = c.benchmark_group(group);
         if let Clock::ThreadCpu = clock {

@@ -455,7 +455,13 @@ fn visit_values<T: RealField + Copy, const NA: usize>(
     ] {
         a.iter_mut().for_each(&mut f);
     }
-    for a in [&mut t.e_r, &mut t.r, &mut t.nn_arm, &mut t.feedforward_arm] {
+    for a in [
+        &mut t.arm_reference,
+        &mut t.e_r,
+        &mut t.r,
+        &mut t.nn_arm,
+        &mut t.feedforward_arm,
+    ] {
         a.iter_mut().for_each(&mut f);
     }
 }

@@ -25,6 +25,8 @@ pub struct Telemetry<T, const NA: usize> {
     pub v_c_dot: [T; 2],
     /// Velocity error e_c = v_c - (v, omega).
     pub e_c: [T; 2],
+    /// Desired arm positions q_rd at `reference_time`.
+    pub arm_reference: [T; NA],
     /// Arm error e_r = q_rd - q_r.
     pub e_r: [T; NA],
     /// Arm filtered error r = edot_r + Lambda e_r.
@@ -71,6 +73,7 @@ impl<T: RealField + Copy, const NA: usize> Telemetry<T, NA> {
             v_c: [z; 2],
             v_c_dot: [z; 2],
             e_c: [z; 2],
+            arm_reference: [z; NA],
             e_r: [z; NA],
             r: [z; NA],
             nn_vehicle: [z; 2],

@@ -34,7 +34,7 @@ fn config(mode: Mode) -> Config<f64, 2> {
 #[test]
 fn builds_in_f64_and_f32() {
     assert!(Paper::<f64>::new(Model::default(), Config::paper()).is_ok());
-    let m32 = Model::<f32>::new(Model::<f64>::default().params.cast::<f32>());
+    let m32 = Model::<f32>::new(Model::<f64>::default().params().cast::<f32>());
     assert!(Paper::<f32>::new(m32, Config::paper()).is_ok());
 }
 

@@ -110,22 +110,39 @@ impl Params<f64> {
         }
     }
 }
-/// The robot's model with its parameters; implements [`Dynamics`].
+/// Number of parameter polynomials in [`Coefficients`].
+pub const NK: usize = 0;
+/// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
+/// state monomial ([`coefficients`]).
+pub type Coefficients<T> = nalgebra::SVector<T, NK>;
+/// The robot's model: its parameters and the coefficients computed from them once;
+/// implements [`Dynamics`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Model<T> {
-    /// The parameters every function of the model reads.
-    pub params: Params<T>,
+    params: Params<T>,
+    k: Coefficients<T>,
 }
-impl<T> Model<T> {
-    /// A model with the given parameters.
-    pub const fn new(params: Params<T>) -> Self {
-        Model { params }
+impl<T: RealField + Copy> Model<T> {
+    /// A model with the given parameters (computes their [`coefficients`]).
+    pub fn new(params: Params<T>) -> Self {
+        Model {
+            params,
+            k: coefficients(&params),
+        }
+    }
+    /// The parameters every function of the model reads.
+    pub fn params(&self) -> &Params<T> {
+        &self.params
+    }
+    /// The coefficients computed from the parameters.
+    pub fn coefficients(&self) -> &Coefficients<T> {
+        &self.k
     }
 }
 impl Default for Model<f64> {
     /// The model with the description's parameter values.
     fn default() -> Self {
-        Model { params: Params::default() }
+        Model::new(Params::default())
     }
 }
 impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
@@ -147,49 +164,49 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
         [nalgebra::convert(WHEEL_SIGNS[0]), nalgebra::convert(WHEEL_SIGNS[1])]
     }
     fn mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NQ> {
-        mass_matrix(&self.params, q)
+        mass_matrix(&self.params, &self.k, q)
     }
     fn coriolis_matrix(
         &self,
         q: &SVector<T, NQ>,
         qd: &SVector<T, NQ>,
     ) -> SMatrix<T, NQ, NQ> {
-        coriolis_matrix(&self.params, q, qd)
+        coriolis_matrix(&self.params, &self.k, q, qd)
     }
     fn gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NQ> {
-        gravity_vector(&self.params, q)
+        gravity_vector(&self.params, &self.k, q)
     }
     fn constraint_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NC, NQ> {
-        constraint_matrix(&self.params, q)
+        constraint_matrix(&self.params, &self.k, q)
     }
     fn null_space(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NV> {
-        null_space(&self.params, q)
+        null_space(&self.params, &self.k, q)
     }
     fn input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NU> {
-        input_matrix(&self.params, q)
+        input_matrix(&self.params, &self.k, q)
     }
     fn reduced_mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NV> {
-        reduced_mass_matrix(&self.params, q)
+        reduced_mass_matrix(&self.params, &self.k, q)
     }
     fn reduced_coriolis_matrix(
         &self,
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> SMatrix<T, NV, NV> {
-        reduced_coriolis_matrix(&self.params, q, nu)
+        reduced_coriolis_matrix(&self.params, &self.k, q, nu)
     }
     fn reduced_gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NV> {
-        reduced_gravity_vector(&self.params, q)
+        reduced_gravity_vector(&self.params, &self.k, q)
     }
     fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU> {
-        reduced_input_matrix(&self.params, q)
+        reduced_input_matrix(&self.params, &self.k, q)
     }
     fn reduced_dynamics(
         &self,
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> crate::ReducedTerms<T, NQ, NV, NU> {
-        let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, q, nu);
+        let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, &self.k, q, nu);
         crate::ReducedTerms {
             mbar,
             cbar,
@@ -216,6 +233,7 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
 )]
 pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 10, 10> {
     let (
@@ -2132,6 +2150,7 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 10, 10> {
@@ -6206,207 +6225,374 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 10> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10) = {
-        let t0 = nalgebra::convert::<f64, T>(0.032_f64);
-        let t1 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t5 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.039_f64);
-        let t7 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t9 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.051_f64);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10)
+    let (sc0, sc1, sc2, sc3, sc4, sc5, w6, w7, w8, w9, w10, w11, w12, w13) = {
+        let sc0 = crate::trig::sin_cos(q[4]);
+        let sc1 = crate::trig::sin_cos(q[5]);
+        let sc2 = crate::trig::sin_cos(q[6]);
+        let sc3 = crate::trig::sin_cos(q[8]);
+        let sc4 = crate::trig::sin_cos(q[7]);
+        let sc5 = crate::trig::sin_cos(q[9]);
+        let w6 = sc0.1 * sc1.1;
+        let w7 = sc0.1 * sc2.1;
+        let w8 = sc0.1 * sc1.0;
+        let w9 = sc0.1 * sc2.0;
+        let w10 = sc0.0 * sc1.1;
+        let w11 = sc0.0 * sc2.1;
+        let w12 = sc0.0 * sc1.0;
+        let w13 = sc0.0 * sc2.0;
+        (sc0, sc1, sc2, sc3, sc4, sc5, w6, w7, w8, w9, w10, w11, w12, w13)
     };
-    let (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21) = {
-        let t11 = nalgebra::convert::<f64, T>(0.0065_f64);
-        let t12 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.005142561902167092_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.0024799852150505274_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t18 = crate::trig::sin_cos(q[3]);
-        let t19 = t15 * t18.1 - t16 * t18.0;
-        let t20 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * t18.0
-            + t16 * t18.1;
-        let t21 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t18.1
-            + t15 * t18.0;
-        (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21)
+    let (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27) = {
+        let w14 = w7 * sc1.1;
+        let w15 = w9 * sc1.1;
+        let w16 = w7 * sc3.1;
+        let w17 = w7 * sc4.0;
+        let w18 = w7 * sc3.0;
+        let w19 = w8 * sc4.1;
+        let w20 = w9 * sc4.1;
+        let w21 = w9 * sc3.1;
+        let w22 = w9 * sc3.0;
+        let w23 = w11 * sc1.1;
+        let w24 = w10 * sc4.1;
+        let w25 = w13 * sc1.1;
+        let w26 = w11 * sc3.1;
+        let w27 = w12 * sc2.1;
+        (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27)
     };
-    let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32) = {
-        let t22 = crate::trig::sin_cos(q[4]);
-        let t23 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t24 = t23 * t19 * t22.0;
-        let t25 = t23 * t21 * t22.0;
-        let t26 = crate::trig::sin_cos(q[5]);
-        let t27 = t19 * t22.1 * t26.1 - t20 * t26.0;
-        let t28 = t19 * t22.1 * t26.0 + t20 * t26.1;
-        let t29 = t21 * t22.1 * t26.1 + t19 * t26.0;
-        let t30 = t19 * t26.1 - t21 * t22.1 * t26.0;
-        let t31 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t32 = t31 * t27;
-        (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32)
+    let (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41) = {
+        let w28 = w11 * sc3.0;
+        let w29 = w13 * sc1.0;
+        let w30 = w12 * sc4.0;
+        let w31 = w13 * sc4.0;
+        let w32 = w17 * sc1.1;
+        let w33 = w21 * sc1.1;
+        let w34 = w22 * sc1.1;
+        let w35 = w16 * sc4.1;
+        let w36 = w18 * sc4.1;
+        let w37 = w16 * sc5.1;
+        let w38 = w16 * sc5.0;
+        let w39 = w17 * sc5.1;
+        let w40 = w18 * sc5.1;
+        let w41 = w17 * sc5.0;
+        (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41)
     };
-    let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43) = {
-        let t33 = t31 * t29;
-        let t34 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t35 = crate::trig::sin_cos(q[6]);
-        let t36 = t27 * t35.1 - t19 * t22.0 * t35.0;
-        let t37 = t27 * t35.0 + t19 * t22.0 * t35.1;
-        let t38 = t29 * t35.1 - t21 * t22.0 * t35.0;
-        let t39 = t29 * t35.0 + t21 * t22.0 * t35.1;
-        let t40 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t41 = t34 * t36;
-        let t42 = t40 * t37;
-        let t43 = t34 * t38;
-        (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43)
+    let (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55) = {
+        let w42 = w18 * sc5.0;
+        let w43 = w21 * sc4.1;
+        let w44 = w19 * sc5.1;
+        let w45 = w20 * sc5.1;
+        let w46 = w19 * sc5.0;
+        let w47 = w22 * sc4.1;
+        let w48 = w20 * sc5.0;
+        let w49 = w8 * sc3.1;
+        let w50 = w49 * sc4.0;
+        let w51 = w21 * sc4.0;
+        let w52 = w9 * sc5.1;
+        let w53 = w52 * sc4.0;
+        let w54 = w22 * sc5.1;
+        let w55 = w8 * sc4.0;
+        (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55)
     };
-    let (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54) = {
-        let t44 = t40 * t39;
-        let t45 = crate::trig::sin_cos(q[7]);
-        let t46 = t36 * t45.1 - t28 * t45.0;
-        let t47 = t36 * t45.0 + t28 * t45.1;
-        let t48 = t38 * t45.1 + t30 * t45.0;
-        let t49 = t30 * t45.1 - t38 * t45.0;
-        let t50 = crate::trig::sin_cos(q[8]);
-        let t51 = t46 * t50.1 - t37 * t50.0;
-        let t52 = t46 * t50.0 + t37 * t50.1;
-        let t53 = t48 * t50.1 - t39 * t50.0;
-        let t54 = t48 * t50.0 + t39 * t50.1;
-        (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54)
+    let (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
+        let w56 = w55 * sc3.0;
+        let w57 = w22 * sc4.0;
+        let w58 = w9 * sc4.0;
+        let w59 = w58 * sc5.0;
+        let w60 = w22 * sc5.0;
+        let w61 = w24 * sc2.1;
+        let w62 = w26 * sc1.1;
+        let w63 = w28 * sc1.1;
+        let w64 = w24 * sc5.1;
+        let w65 = w24 * sc5.0;
+        let w66 = w25 * sc3.1;
+        let w67 = w10 * sc3.1;
+        let w68 = w67 * sc4.0;
+        let w69 = w31 * sc1.1;
+        (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
     };
-    let (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65) = {
-        let t55 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t56 = t55 * t51;
-        let t57 = t55 * t53;
-        let t58 = crate::trig::sin_cos(q[9]);
-        let t59 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t60 = t2 * t27;
-        let t61 = t3 * t28;
-        let t62 = t2 * t29;
-        let t63 = t3 * t30;
-        let t64 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t65 = t64 * t19 * t22.0;
-        (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65)
+    let (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
+        let w70 = w25 * sc3.0;
+        let w71 = w10 * sc4.0;
+        let w72 = w71 * sc3.0;
+        let w73 = w28 * sc5.1;
+        let w74 = w30 * sc2.1;
+        let w75 = w28 * sc5.0;
+        let w76 = sc4.1 * sc3.1;
+        let w77 = w76 * sc0.0;
+        let w78 = w77 * sc1.0;
+        let w79 = w77 * sc2.0;
+        let w80 = sc4.1 * sc5.1;
+        let w81 = w80 * sc0.0;
+        let w82 = w81 * sc1.0;
+        let w83 = w12 * sc4.1;
+        (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
     };
-    let (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
-        let t66 = (t17 + t24);
-        let t67 = t4 * t36;
-        let t68 = t6 * t37;
-        let t69 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t70 = t69 * t28;
-        let t71 = t4 * t38;
-        let t72 = t6 * t39;
-        let t73 = t69 * t30;
-        let t74 = (t17 + t24 + t32);
-        let t75 = (t25 + t33);
-        let t76 = t8 * t47;
-        (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76)
+    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97) = {
+        let w84 = w83 * sc3.0;
+        let w85 = w83 * sc5.0;
+        let w86 = w13 * sc4.1;
+        let w87 = w86 * sc3.0;
+        let w88 = w29 * sc3.1;
+        let w89 = w30 * sc3.1;
+        let w90 = w30 * sc5.1;
+        let w91 = w31 * sc5.1;
+        let w92 = w29 * sc3.0;
+        let w93 = w30 * sc3.0;
+        let w94 = w30 * sc5.0;
+        let w95 = w31 * sc5.0;
+        let w96 = w35 * sc1.1;
+        let w97 = w36 * sc1.1;
+        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97)
     };
-    let (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87) = {
-        let t77 = t8 * t49;
-        let t78 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t79 = t78 * t37;
-        let t80 = t78 * t39;
-        let t81 = (t17 + t24 + t32 - t41 + t42);
-        let t82 = (t25 + t33 - t43 + t44);
-        let t83 = t10 * t51;
-        let t84 = t11 * t52;
-        let t85 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t86 = t85 * t47;
-        let t87 = t10 * t53;
-        (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87)
+    let (
+        w98,
+        w99,
+        w100,
+        w101,
+        w102,
+        w103,
+        w104,
+        w105,
+        w106,
+        w107,
+        w108,
+        w109,
+        w110,
+        w111,
+    ) = {
+        let w98 = w39 * sc1.1;
+        let w99 = w41 * sc1.1;
+        let w100 = w54 * sc1.1;
+        let w101 = w60 * sc1.1;
+        let w102 = w37 * sc4.1;
+        let w103 = w38 * sc4.1;
+        let w104 = w45 * sc3.1;
+        let w105 = w48 * sc3.1;
+        let w106 = w54 * sc4.1;
+        let w107 = w60 * sc4.1;
+        let w108 = w50 * sc5.1;
+        let w109 = w53 * sc3.1;
+        let w110 = w50 * sc5.0;
+        let w111 = w59 * sc3.1;
+        (
+            w98,
+            w99,
+            w100,
+            w101,
+            w102,
+            w103,
+            w104,
+            w105,
+            w106,
+            w107,
+            w108,
+            w109,
+            w110,
+            w111,
+        )
     };
-    let (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98) = {
-        let t88 = t11 * t54;
-        let t89 = t85 * t49;
-        let t90 = t17 + t24 + t32 - t41 + t42 - t81 + t83 + t84 + t86;
-        let t91 = t25 + t33 - t43 + t44 - t82 + t87 + t88 - t89;
-        let t92 = t13 * (t51 * t58.1 + t47 * t58.0);
-        let t93 = t14 * (t47 * t58.1 - t51 * t58.0);
-        let t94 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t95 = t94 * t52;
-        let t96 = t13 * (t53 * t58.1 - t49 * t58.0);
-        let t97 = t14 * (t53 * t58.0 + t49 * t58.1);
-        let t98 = t94 * t54;
-        (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
+    let (
+        w112,
+        w113,
+        w114,
+        w115,
+        w116,
+        w117,
+        w118,
+        w119,
+        w120,
+        w121,
+        w122,
+        w123,
+        w124,
+        w125,
+    ) = {
+        let w112 = w62 * sc4.1;
+        let w113 = w64 * sc2.1;
+        let w114 = w63 * sc4.1;
+        let w115 = w65 * sc2.1;
+        let w116 = w68 * sc2.1;
+        let w117 = w23 * sc5.1;
+        let w118 = w117 * sc4.0;
+        let w119 = w73 * sc1.1;
+        let w120 = w72 * sc2.1;
+        let w121 = w71 * sc2.1;
+        let w122 = w121 * sc5.0;
+        let w123 = w75 * sc1.1;
+        let w124 = w79 * sc1.1;
+        let w125 = w87 * sc1.1;
+        (
+            w112,
+            w113,
+            w114,
+            w115,
+            w116,
+            w117,
+            w118,
+            w119,
+            w120,
+            w121,
+            w122,
+            w123,
+            w124,
+            w125,
+        )
     };
-    let (t99, t100, t101) = {
-        let t99 = t17 + t24 + t32 - t41 + t42 + t56 - t81 + t92 + t93 - t95;
-        let t100 = t25 + t33 - t43 + t44 + t57 - t82 + t96 - t97 - t98;
-        let t101 = nalgebra::convert::<f64, T>(9.81_f64);
-        (t99, t100, t101)
+    let (
+        w126,
+        w127,
+        w128,
+        w129,
+        w130,
+        w131,
+        w132,
+        w133,
+        w134,
+        w135,
+        w136,
+        w137,
+        w138,
+        w139,
+    ) = {
+        let w126 = w66 * sc5.1;
+        let w127 = w68 * sc5.1;
+        let w128 = w66 * sc5.0;
+        let w129 = w68 * sc5.0;
+        let w130 = w91 * sc1.1;
+        let w131 = w70 * sc5.1;
+        let w132 = w95 * sc1.1;
+        let w133 = w70 * sc5.0;
+        let w134 = w78 * sc2.1;
+        let w135 = w84 * sc2.1;
+        let w136 = w90 * sc2.1;
+        let w137 = w94 * sc2.1;
+        let w138 = w82 * sc3.1;
+        let w139 = w79 * sc5.1;
+        (
+            w126,
+            w127,
+            w128,
+            w129,
+            w130,
+            w131,
+            w132,
+            w133,
+            w134,
+            w135,
+            w136,
+            w137,
+            w138,
+            w139,
+        )
+    };
+    let (
+        w140,
+        w141,
+        w142,
+        w143,
+        w144,
+        w145,
+        w146,
+        w147,
+        w148,
+        w149,
+        w150,
+        w151,
+        w152,
+        w153,
+    ) = {
+        let w140 = w85 * sc3.1;
+        let w141 = w79 * sc5.0;
+        let w142 = w90 * sc3.1;
+        let w143 = w94 * sc3.1;
+        let w144 = w92 * sc5.1;
+        let w145 = w93 * sc5.1;
+        let w146 = w92 * sc5.0;
+        let w147 = w94 * sc3.0;
+        let w148 = w102 * sc1.1;
+        let w149 = w103 * sc1.1;
+        let w150 = w113 * sc3.1;
+        let w151 = w115 * sc3.1;
+        let w152 = w119 * sc4.1;
+        let w153 = w123 * sc4.1;
+        (
+            w140,
+            w141,
+            w142,
+            w143,
+            w144,
+            w145,
+            w146,
+            w147,
+            w148,
+            w149,
+            w150,
+            w151,
+            w152,
+            w153,
+        )
+    };
+    let (w154, w155, w156, w157, w158, w159, t0, t1, t2, t3, t4, t5, t6, t7) = {
+        let w154 = w127 * sc2.1;
+        let w155 = w129 * sc2.1;
+        let w156 = w139 * sc1.1;
+        let w157 = w141 * sc1.1;
+        let w158 = w138 * sc2.1;
+        let w159 = w140 * sc2.1;
+        let t0 = nalgebra::convert::<f64, T>(5.121065250000001_f64);
+        let t1 = nalgebra::convert::<f64, T>(2.2076424_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.08223110758422246_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.039655707584222454_f64);
+        let t4 = nalgebra::convert::<f64, T>(1.5275150999999998_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.5717268_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.03965570758422245_f64);
+        let t7 = nalgebra::convert::<f64, T>(2.2076424_f64);
+        (w154, w155, w156, w157, w158, w159, t0, t1, t2, t3, t4, t5, t6, t7)
+    };
+    let (t8, t9, t10, t11, t12, t13, t14, t15) = {
+        let t8 = nalgebra::convert::<f64, T>(0.08223110758422246_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.039655707584222454_f64);
+        let t10 = nalgebra::convert::<f64, T>(18.269359200000004_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.04905000000000005_f64);
+        let t12 = nalgebra::convert::<f64, T>(1.5275150999999998_f64);
+        let t13 = nalgebra::convert::<f64, T>(5.121065250000001_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.5717268_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.03965570758422245_f64);
+        (t8, t9, t10, t11, t12, t13, t14, t15)
     };
     let mut out0 = nalgebra::SVector::<T, 10>::zeros();
-    out0[4] = -(t101
-        * (nalgebra::convert::<f64, T>(3.6_f64)
-            * (t20 * (t59 * t21 * t22.0 + t0 * t19)
-                + t19 * (t59 * t19 * t22.0 - t0 * t20))
-            + t1 * (t20 * (t62 + t63 + t64 * t21 * t22.0) + t19 * (t60 - t61 + t65))
-            + t5
-                * (t20 * (t25 + t33 - t71 + t72 - t73)
-                    + t19 * (t24 + t32 - t67 + t68 + t70))
-            + t7
-                * (t20 * (t25 + t33 - t43 + t77 + t80)
-                    + t19 * (t24 + t32 - t41 - t76 + t79))
-            + t9
-                * (t20 * (t25 + t33 - t43 + t44 + t87 + t88 - t89)
-                    + t19 * (t24 + t32 - t41 + t42 + t83 + t84 + t86))
-            + t12
-                * (t20 * (t25 + t33 - t43 + t44 + t57 + t96 - t97 - t98)
-                    + t19 * (t24 + t32 - t41 + t42 + t56 + t92 + t93 - t95))));
-    out0[5] = t101
-        * (t1
-            * (t19 * t22.0
-                * (t62 + t63
-                    - nalgebra::convert::<f64, T>(0.03799999999999998_f64) * t21 * t22.0)
-                - t21 * t22.0 * (t17 + t60 - t61 + t65 - t66))
-            + t5
-                * (t19 * t22.0 * (t33 - t71 + t72 - t73)
-                    - t21 * t22.0 * (t17 + t24 + t32 - t66 - t67 + t68 + t70))
-            + t7
-                * (t19 * t22.0 * (t33 - t43 + t77 + t80)
-                    - t21 * t22.0 * (t17 + t24 + t32 - t41 - t66 - t76 + t79))
-            + t9
-                * (t19 * t22.0 * (t33 - t43 + t44 + t87 + t88 - t89)
-                    - t21 * t22.0
-                        * (t17 + t24 + t32 - t41 + t42 - t66 + t83 + t84 + t86))
-            + t12
-                * (t19 * t22.0 * (t33 - t43 + t44 + t57 + t96 - t97 - t98)
-                    - t21 * t22.0
-                        * (t17 + t24 + t32 - t41 + t42 + t56 - t66 + t92 + t93 - t95)));
-    out0[6] = -(t101
-        * (t5
-            * (t28 * (t25 + t33 - t71 + t72 - t73 - t75)
-                + t30 * (t17 + t24 + t32 - t67 + t68 + t70 - t74))
-            + t7
-                * (t28 * (t25 + t33 - t43 - t75 + t77 + t80)
-                    + t30 * (t17 + t24 + t32 - t41 - t74 - t76 + t79))
-            + t9
-                * (t28 * (t25 + t33 - t43 + t44 - t75 + t87 + t88 - t89)
-                    + t30 * (t17 + t24 + t32 - t41 + t42 - t74 + t83 + t84 + t86))
-            + t12
-                * (t28 * (t25 + t33 - t43 + t44 + t57 - t75 + t96 - t97 - t98)
-                    + t30
-                        * (t17 + t24 + t32 - t41 + t42 + t56 - t74 + t92 + t93 - t95))));
-    out0[7] = t101
-        * (t7
-            * (t37 * (t25 + t33 - t43 + t77 + t80 - t82)
-                - t39 * (t17 + t24 + t32 - t41 - t76 + t79 - t81))
-            + t9 * (t37 * t91 - t39 * t90) + t12 * (t37 * t100 - t39 * t99));
-    out0[8] = -(t101 * (t9 * (t47 * t91 + t49 * t90) + t12 * (t47 * t100 + t49 * t99)));
-    out0[9] = nalgebra::convert::<f64, T>(15.9903_f64)
-        * (t54
-            * (t17 + t24 + t32 - t41 + t42 + t56 + t92 + t93 - t95
-                - ((t17 + t24 + t32 - t41 + t42 + t56)))
-            - t52
-                * (t25 + t33 - t43 + t44 + t57 + t96 - t97 - t98
-                    - ((t25 + t33 - t43 + t44 + t57))));
+    out0[4] = t0 * w14 - nalgebra::convert::<f64, T>(7.292018250000001_f64) * w6
+        - t7 * w96 - t8 * w148 + t3 * w149 + t4 * w97 - t9 * w98 + t5 * w32 - t8 * w99
+        + t4 * w33 + t2 * w100 - t10 * w15 + t1 * w34 - t9 * w101 - t9 * w44 + t5 * w19
+        - t8 * w46 + t2 * w108 + t1 * w50 - t9 * w110 - t11 * w8 - t12 * w56 + t4 * w26
+        + t2 * w73 - t10 * w11 + t1 * w28 - t9 * w75 + t2 * w139 + t1 * w79 - t9 * w141
+        - t12 * w87 + t3 * w91
+        - nalgebra::convert::<f64, T>(32.98004280000001_f64) * sc0.0 - t13 * w13
+        - t14 * w31 + t2 * w95;
+    out0[5] = t5 * w24 - t9 * w64 - t8 * w65 + t2 * w127 + t1 * w68 - t9 * w129
+        - t11 * w10 - t12 * w72 + t2 * w158 + t1 * w134 - t9 * w159 - t12 * w135
+        + t3 * w136 - t13 * w27 - t14 * w74 + t2 * w137 - t12 * w88 - t8 * w144
+        + nalgebra::convert::<f64, T>(7.292018250000001_f64) * w12
+        + nalgebra::convert::<f64, T>(18.269359200000004_f64) * w29 - t7 * w92
+        + t3 * w146;
+    out0[6] = t0 * w7 - t7 * w35 - t8 * w102 + t3 * w103 + t4 * w36 - t9 * w39 + t5 * w17
+        - t8 * w41 + t4 * w21 + t2 * w54 - t10 * w9 + t1 * w22 - t9 * w60 + t4 * w62
+        + t2 * w119 - t10 * w23 + t1 * w63 - t9 * w123 + t2 * w156 + t1 * w124
+        - t9 * w157 - t12 * w125 + t3 * w130 - t13 * w25 - t14 * w69 + t2 * w132;
+    out0[7] = t5 * w20 - t9 * w45 - t8 * w48 + t2 * w109 + t1 * w51 - t9 * w111
+        - t12 * w57 - t9 * w113 + t5 * w61 - t8 * w115 + t2 * w154 + t1 * w116
+        - t9 * w155 - t12 * w120 + t2 * w138 + t1 * w78 - t9 * w140 - t12 * w84
+        + t3 * w90 - t14 * w30 + t2 * w94;
+    out0[8] = t3 * w38 - t7 * w16 - t8 * w37 + t4 * w18 + t4 * w43 + t2 * w106 + t1 * w47
+        - t9 * w107 + t4 * w112 + t2 * w152 + t1 * w114 - t9 * w153 + t2 * w126
+        + t1 * w66 - t9 * w128 - t12 * w70 - t12 * w89 - t8 * w145 - t7 * w93
+        + t3 * w147;
+    out0[9] = t6 * w40 + t2 * w42 + t6 * w104 + t2 * w105 - t8 * w53 + t6 * w59
+        + t6 * w150 + t2 * w151 - t8 * w118 + t6 * w122 - t15 * w131 - t8 * w133
+        - t8 * w82 + t6 * w85 - t15 * w142 - t8 * w143;
     out0
 }
 ///  A(q), 1 x 10: the lateral no-slip constraint A(q) qd = 0.
@@ -6426,6 +6612,7 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
 )]
 pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 10> {
     let t0 = crate::trig::sin_cos(q[2]);
@@ -6451,6 +6638,7 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn null_space<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 10, 9> {
     let t0 = crate::trig::sin_cos(q[2]);
@@ -6484,6 +6672,7 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
 )]
 pub fn input_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 10, 9> {
     let t0 = crate::trig::sin_cos(q[2]);
@@ -6523,6 +6712,7 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 9, 9> {
     let (
@@ -8350,6 +8540,7 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 9, 9> {
@@ -12427,207 +12618,374 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 9> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10) = {
-        let t0 = nalgebra::convert::<f64, T>(0.032_f64);
-        let t1 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t5 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.039_f64);
-        let t7 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t9 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.051_f64);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10)
+    let (sc0, sc1, sc2, sc3, sc4, sc5, w6, w7, w8, w9, w10, w11, w12, w13) = {
+        let sc0 = crate::trig::sin_cos(q[4]);
+        let sc1 = crate::trig::sin_cos(q[5]);
+        let sc2 = crate::trig::sin_cos(q[6]);
+        let sc3 = crate::trig::sin_cos(q[8]);
+        let sc4 = crate::trig::sin_cos(q[7]);
+        let sc5 = crate::trig::sin_cos(q[9]);
+        let w6 = sc0.1 * sc1.1;
+        let w7 = sc0.1 * sc2.1;
+        let w8 = sc0.1 * sc1.0;
+        let w9 = sc0.1 * sc2.0;
+        let w10 = sc0.0 * sc1.1;
+        let w11 = sc0.0 * sc2.1;
+        let w12 = sc0.0 * sc1.0;
+        let w13 = sc0.0 * sc2.0;
+        (sc0, sc1, sc2, sc3, sc4, sc5, w6, w7, w8, w9, w10, w11, w12, w13)
     };
-    let (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21) = {
-        let t11 = nalgebra::convert::<f64, T>(0.0065_f64);
-        let t12 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.005142561902167092_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.0024799852150505274_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t18 = crate::trig::sin_cos(q[3]);
-        let t19 = t15 * t18.1 - t16 * t18.0;
-        let t20 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * t18.0
-            + t16 * t18.1;
-        let t21 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t18.1
-            + t15 * t18.0;
-        (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21)
+    let (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27) = {
+        let w14 = w7 * sc1.1;
+        let w15 = w9 * sc1.1;
+        let w16 = w7 * sc3.1;
+        let w17 = w7 * sc4.0;
+        let w18 = w7 * sc3.0;
+        let w19 = w8 * sc4.1;
+        let w20 = w9 * sc4.1;
+        let w21 = w9 * sc3.1;
+        let w22 = w9 * sc3.0;
+        let w23 = w11 * sc1.1;
+        let w24 = w10 * sc4.1;
+        let w25 = w13 * sc1.1;
+        let w26 = w11 * sc3.1;
+        let w27 = w12 * sc2.1;
+        (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27)
     };
-    let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32) = {
-        let t22 = crate::trig::sin_cos(q[4]);
-        let t23 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t24 = t23 * t19 * t22.0;
-        let t25 = t23 * t21 * t22.0;
-        let t26 = crate::trig::sin_cos(q[5]);
-        let t27 = t19 * t22.1 * t26.1 - t20 * t26.0;
-        let t28 = t19 * t22.1 * t26.0 + t20 * t26.1;
-        let t29 = t21 * t22.1 * t26.1 + t19 * t26.0;
-        let t30 = t19 * t26.1 - t21 * t22.1 * t26.0;
-        let t31 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t32 = t31 * t27;
-        (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32)
+    let (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41) = {
+        let w28 = w11 * sc3.0;
+        let w29 = w13 * sc1.0;
+        let w30 = w12 * sc4.0;
+        let w31 = w13 * sc4.0;
+        let w32 = w17 * sc1.1;
+        let w33 = w21 * sc1.1;
+        let w34 = w22 * sc1.1;
+        let w35 = w16 * sc4.1;
+        let w36 = w18 * sc4.1;
+        let w37 = w16 * sc5.1;
+        let w38 = w16 * sc5.0;
+        let w39 = w17 * sc5.1;
+        let w40 = w18 * sc5.1;
+        let w41 = w17 * sc5.0;
+        (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41)
     };
-    let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43) = {
-        let t33 = t31 * t29;
-        let t34 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t35 = crate::trig::sin_cos(q[6]);
-        let t36 = t27 * t35.1 - t19 * t22.0 * t35.0;
-        let t37 = t27 * t35.0 + t19 * t22.0 * t35.1;
-        let t38 = t29 * t35.1 - t21 * t22.0 * t35.0;
-        let t39 = t29 * t35.0 + t21 * t22.0 * t35.1;
-        let t40 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t41 = t34 * t36;
-        let t42 = t40 * t37;
-        let t43 = t34 * t38;
-        (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43)
+    let (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55) = {
+        let w42 = w18 * sc5.0;
+        let w43 = w21 * sc4.1;
+        let w44 = w19 * sc5.1;
+        let w45 = w20 * sc5.1;
+        let w46 = w19 * sc5.0;
+        let w47 = w22 * sc4.1;
+        let w48 = w20 * sc5.0;
+        let w49 = w8 * sc3.1;
+        let w50 = w49 * sc4.0;
+        let w51 = w21 * sc4.0;
+        let w52 = w9 * sc5.1;
+        let w53 = w52 * sc4.0;
+        let w54 = w22 * sc5.1;
+        let w55 = w8 * sc4.0;
+        (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55)
     };
-    let (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54) = {
-        let t44 = t40 * t39;
-        let t45 = crate::trig::sin_cos(q[7]);
-        let t46 = t36 * t45.1 - t28 * t45.0;
-        let t47 = t36 * t45.0 + t28 * t45.1;
-        let t48 = t38 * t45.1 + t30 * t45.0;
-        let t49 = t30 * t45.1 - t38 * t45.0;
-        let t50 = crate::trig::sin_cos(q[8]);
-        let t51 = t46 * t50.1 - t37 * t50.0;
-        let t52 = t46 * t50.0 + t37 * t50.1;
-        let t53 = t48 * t50.1 - t39 * t50.0;
-        let t54 = t48 * t50.0 + t39 * t50.1;
-        (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54)
+    let (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
+        let w56 = w55 * sc3.0;
+        let w57 = w22 * sc4.0;
+        let w58 = w9 * sc4.0;
+        let w59 = w58 * sc5.0;
+        let w60 = w22 * sc5.0;
+        let w61 = w24 * sc2.1;
+        let w62 = w26 * sc1.1;
+        let w63 = w28 * sc1.1;
+        let w64 = w24 * sc5.1;
+        let w65 = w24 * sc5.0;
+        let w66 = w25 * sc3.1;
+        let w67 = w10 * sc3.1;
+        let w68 = w67 * sc4.0;
+        let w69 = w31 * sc1.1;
+        (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
     };
-    let (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65) = {
-        let t55 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t56 = t55 * t51;
-        let t57 = t55 * t53;
-        let t58 = crate::trig::sin_cos(q[9]);
-        let t59 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t60 = t2 * t27;
-        let t61 = t3 * t28;
-        let t62 = t2 * t29;
-        let t63 = t3 * t30;
-        let t64 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t65 = t64 * t19 * t22.0;
-        (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65)
+    let (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
+        let w70 = w25 * sc3.0;
+        let w71 = w10 * sc4.0;
+        let w72 = w71 * sc3.0;
+        let w73 = w28 * sc5.1;
+        let w74 = w30 * sc2.1;
+        let w75 = w28 * sc5.0;
+        let w76 = sc4.1 * sc3.1;
+        let w77 = w76 * sc0.0;
+        let w78 = w77 * sc1.0;
+        let w79 = w77 * sc2.0;
+        let w80 = sc4.1 * sc5.1;
+        let w81 = w80 * sc0.0;
+        let w82 = w81 * sc1.0;
+        let w83 = w12 * sc4.1;
+        (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
     };
-    let (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
-        let t66 = (t17 + t24);
-        let t67 = t4 * t36;
-        let t68 = t6 * t37;
-        let t69 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t70 = t69 * t28;
-        let t71 = t4 * t38;
-        let t72 = t6 * t39;
-        let t73 = t69 * t30;
-        let t74 = (t17 + t24 + t32);
-        let t75 = (t25 + t33);
-        let t76 = t8 * t47;
-        (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76)
+    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97) = {
+        let w84 = w83 * sc3.0;
+        let w85 = w83 * sc5.0;
+        let w86 = w13 * sc4.1;
+        let w87 = w86 * sc3.0;
+        let w88 = w29 * sc3.1;
+        let w89 = w30 * sc3.1;
+        let w90 = w30 * sc5.1;
+        let w91 = w31 * sc5.1;
+        let w92 = w29 * sc3.0;
+        let w93 = w30 * sc3.0;
+        let w94 = w30 * sc5.0;
+        let w95 = w31 * sc5.0;
+        let w96 = w35 * sc1.1;
+        let w97 = w36 * sc1.1;
+        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97)
     };
-    let (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87) = {
-        let t77 = t8 * t49;
-        let t78 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t79 = t78 * t37;
-        let t80 = t78 * t39;
-        let t81 = (t17 + t24 + t32 - t41 + t42);
-        let t82 = (t25 + t33 - t43 + t44);
-        let t83 = t10 * t51;
-        let t84 = t11 * t52;
-        let t85 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t86 = t85 * t47;
-        let t87 = t10 * t53;
-        (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87)
+    let (
+        w98,
+        w99,
+        w100,
+        w101,
+        w102,
+        w103,
+        w104,
+        w105,
+        w106,
+        w107,
+        w108,
+        w109,
+        w110,
+        w111,
+    ) = {
+        let w98 = w39 * sc1.1;
+        let w99 = w41 * sc1.1;
+        let w100 = w54 * sc1.1;
+        let w101 = w60 * sc1.1;
+        let w102 = w37 * sc4.1;
+        let w103 = w38 * sc4.1;
+        let w104 = w45 * sc3.1;
+        let w105 = w48 * sc3.1;
+        let w106 = w54 * sc4.1;
+        let w107 = w60 * sc4.1;
+        let w108 = w50 * sc5.1;
+        let w109 = w53 * sc3.1;
+        let w110 = w50 * sc5.0;
+        let w111 = w59 * sc3.1;
+        (
+            w98,
+            w99,
+            w100,
+            w101,
+            w102,
+            w103,
+            w104,
+            w105,
+            w106,
+            w107,
+            w108,
+            w109,
+            w110,
+            w111,
+        )
     };
-    let (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98) = {
-        let t88 = t11 * t54;
-        let t89 = t85 * t49;
-        let t90 = t17 + t24 + t32 - t41 + t42 - t81 + t83 + t84 + t86;
-        let t91 = t25 + t33 - t43 + t44 - t82 + t87 + t88 - t89;
-        let t92 = t13 * (t51 * t58.1 + t47 * t58.0);
-        let t93 = t14 * (t47 * t58.1 - t51 * t58.0);
-        let t94 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t95 = t94 * t52;
-        let t96 = t13 * (t53 * t58.1 - t49 * t58.0);
-        let t97 = t14 * (t53 * t58.0 + t49 * t58.1);
-        let t98 = t94 * t54;
-        (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
+    let (
+        w112,
+        w113,
+        w114,
+        w115,
+        w116,
+        w117,
+        w118,
+        w119,
+        w120,
+        w121,
+        w122,
+        w123,
+        w124,
+        w125,
+    ) = {
+        let w112 = w62 * sc4.1;
+        let w113 = w64 * sc2.1;
+        let w114 = w63 * sc4.1;
+        let w115 = w65 * sc2.1;
+        let w116 = w68 * sc2.1;
+        let w117 = w23 * sc5.1;
+        let w118 = w117 * sc4.0;
+        let w119 = w73 * sc1.1;
+        let w120 = w72 * sc2.1;
+        let w121 = w71 * sc2.1;
+        let w122 = w121 * sc5.0;
+        let w123 = w75 * sc1.1;
+        let w124 = w79 * sc1.1;
+        let w125 = w87 * sc1.1;
+        (
+            w112,
+            w113,
+            w114,
+            w115,
+            w116,
+            w117,
+            w118,
+            w119,
+            w120,
+            w121,
+            w122,
+            w123,
+            w124,
+            w125,
+        )
     };
-    let (t99, t100, t101) = {
-        let t99 = t17 + t24 + t32 - t41 + t42 + t56 - t81 + t92 + t93 - t95;
-        let t100 = t25 + t33 - t43 + t44 + t57 - t82 + t96 - t97 - t98;
-        let t101 = nalgebra::convert::<f64, T>(9.81_f64);
-        (t99, t100, t101)
+    let (
+        w126,
+        w127,
+        w128,
+        w129,
+        w130,
+        w131,
+        w132,
+        w133,
+        w134,
+        w135,
+        w136,
+        w137,
+        w138,
+        w139,
+    ) = {
+        let w126 = w66 * sc5.1;
+        let w127 = w68 * sc5.1;
+        let w128 = w66 * sc5.0;
+        let w129 = w68 * sc5.0;
+        let w130 = w91 * sc1.1;
+        let w131 = w70 * sc5.1;
+        let w132 = w95 * sc1.1;
+        let w133 = w70 * sc5.0;
+        let w134 = w78 * sc2.1;
+        let w135 = w84 * sc2.1;
+        let w136 = w90 * sc2.1;
+        let w137 = w94 * sc2.1;
+        let w138 = w82 * sc3.1;
+        let w139 = w79 * sc5.1;
+        (
+            w126,
+            w127,
+            w128,
+            w129,
+            w130,
+            w131,
+            w132,
+            w133,
+            w134,
+            w135,
+            w136,
+            w137,
+            w138,
+            w139,
+        )
+    };
+    let (
+        w140,
+        w141,
+        w142,
+        w143,
+        w144,
+        w145,
+        w146,
+        w147,
+        w148,
+        w149,
+        w150,
+        w151,
+        w152,
+        w153,
+    ) = {
+        let w140 = w85 * sc3.1;
+        let w141 = w79 * sc5.0;
+        let w142 = w90 * sc3.1;
+        let w143 = w94 * sc3.1;
+        let w144 = w92 * sc5.1;
+        let w145 = w93 * sc5.1;
+        let w146 = w92 * sc5.0;
+        let w147 = w94 * sc3.0;
+        let w148 = w102 * sc1.1;
+        let w149 = w103 * sc1.1;
+        let w150 = w113 * sc3.1;
+        let w151 = w115 * sc3.1;
+        let w152 = w119 * sc4.1;
+        let w153 = w123 * sc4.1;
+        (
+            w140,
+            w141,
+            w142,
+            w143,
+            w144,
+            w145,
+            w146,
+            w147,
+            w148,
+            w149,
+            w150,
+            w151,
+            w152,
+            w153,
+        )
+    };
+    let (w154, w155, w156, w157, w158, w159, t0, t1, t2, t3, t4, t5, t6, t7) = {
+        let w154 = w127 * sc2.1;
+        let w155 = w129 * sc2.1;
+        let w156 = w139 * sc1.1;
+        let w157 = w141 * sc1.1;
+        let w158 = w138 * sc2.1;
+        let w159 = w140 * sc2.1;
+        let t0 = nalgebra::convert::<f64, T>(5.121065250000001_f64);
+        let t1 = nalgebra::convert::<f64, T>(2.2076424_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.08223110758422246_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.039655707584222454_f64);
+        let t4 = nalgebra::convert::<f64, T>(1.5275150999999998_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.5717268_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.03965570758422245_f64);
+        let t7 = nalgebra::convert::<f64, T>(2.2076424_f64);
+        (w154, w155, w156, w157, w158, w159, t0, t1, t2, t3, t4, t5, t6, t7)
+    };
+    let (t8, t9, t10, t11, t12, t13, t14, t15) = {
+        let t8 = nalgebra::convert::<f64, T>(0.08223110758422246_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.039655707584222454_f64);
+        let t10 = nalgebra::convert::<f64, T>(18.269359200000004_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.04905000000000005_f64);
+        let t12 = nalgebra::convert::<f64, T>(1.5275150999999998_f64);
+        let t13 = nalgebra::convert::<f64, T>(5.121065250000001_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.5717268_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.03965570758422245_f64);
+        (t8, t9, t10, t11, t12, t13, t14, t15)
     };
     let mut out0 = nalgebra::SVector::<T, 9>::zeros();
-    out0[3] = -(t101
-        * (nalgebra::convert::<f64, T>(3.6_f64)
-            * (t20 * (t59 * t21 * t22.0 + t0 * t19)
-                + t19 * (t59 * t19 * t22.0 - t0 * t20))
-            + t1 * (t20 * (t62 + t63 + t64 * t21 * t22.0) + t19 * (t60 - t61 + t65))
-            + t5
-                * (t20 * (t25 + t33 - t71 + t72 - t73)
-                    + t19 * (t24 + t32 - t67 + t68 + t70))
-            + t7
-                * (t20 * (t25 + t33 - t43 + t77 + t80)
-                    + t19 * (t24 + t32 - t41 - t76 + t79))
-            + t9
-                * (t20 * (t25 + t33 - t43 + t44 + t87 + t88 - t89)
-                    + t19 * (t24 + t32 - t41 + t42 + t83 + t84 + t86))
-            + t12
-                * (t20 * (t25 + t33 - t43 + t44 + t57 + t96 - t97 - t98)
-                    + t19 * (t24 + t32 - t41 + t42 + t56 + t92 + t93 - t95))));
-    out0[4] = t101
-        * (t1
-            * (t19 * t22.0
-                * (t62 + t63
-                    - nalgebra::convert::<f64, T>(0.03799999999999998_f64) * t21 * t22.0)
-                - t21 * t22.0 * (t17 + t60 - t61 + t65 - t66))
-            + t5
-                * (t19 * t22.0 * (t33 - t71 + t72 - t73)
-                    - t21 * t22.0 * (t17 + t24 + t32 - t66 - t67 + t68 + t70))
-            + t7
-                * (t19 * t22.0 * (t33 - t43 + t77 + t80)
-                    - t21 * t22.0 * (t17 + t24 + t32 - t41 - t66 - t76 + t79))
-            + t9
-                * (t19 * t22.0 * (t33 - t43 + t44 + t87 + t88 - t89)
-                    - t21 * t22.0
-                        * (t17 + t24 + t32 - t41 + t42 - t66 + t83 + t84 + t86))
-            + t12
-                * (t19 * t22.0 * (t33 - t43 + t44 + t57 + t96 - t97 - t98)
-                    - t21 * t22.0
-                        * (t17 + t24 + t32 - t41 + t42 + t56 - t66 + t92 + t93 - t95)));
-    out0[5] = -(t101
-        * (t5
-            * (t28 * (t25 + t33 - t71 + t72 - t73 - t75)
-                + t30 * (t17 + t24 + t32 - t67 + t68 + t70 - t74))
-            + t7
-                * (t28 * (t25 + t33 - t43 - t75 + t77 + t80)
-                    + t30 * (t17 + t24 + t32 - t41 - t74 - t76 + t79))
-            + t9
-                * (t28 * (t25 + t33 - t43 + t44 - t75 + t87 + t88 - t89)
-                    + t30 * (t17 + t24 + t32 - t41 + t42 - t74 + t83 + t84 + t86))
-            + t12
-                * (t28 * (t25 + t33 - t43 + t44 + t57 - t75 + t96 - t97 - t98)
-                    + t30
-                        * (t17 + t24 + t32 - t41 + t42 + t56 - t74 + t92 + t93 - t95))));
-    out0[6] = t101
-        * (t7
-            * (t37 * (t25 + t33 - t43 + t77 + t80 - t82)
-                - t39 * (t17 + t24 + t32 - t41 - t76 + t79 - t81))
-            + t9 * (t37 * t91 - t39 * t90) + t12 * (t37 * t100 - t39 * t99));
-    out0[7] = -(t101 * (t9 * (t47 * t91 + t49 * t90) + t12 * (t47 * t100 + t49 * t99)));
-    out0[8] = nalgebra::convert::<f64, T>(15.9903_f64)
-        * (t54
-            * (t17 + t24 + t32 - t41 + t42 + t56 + t92 + t93 - t95
-                - ((t17 + t24 + t32 - t41 + t42 + t56)))
-            - t52
-                * (t25 + t33 - t43 + t44 + t57 + t96 - t97 - t98
-                    - ((t25 + t33 - t43 + t44 + t57))));
+    out0[3] = t0 * w14 - nalgebra::convert::<f64, T>(7.292018250000001_f64) * w6
+        - t7 * w96 - t8 * w148 + t3 * w149 + t4 * w97 - t9 * w98 + t5 * w32 - t8 * w99
+        + t4 * w33 + t2 * w100 - t10 * w15 + t1 * w34 - t9 * w101 - t9 * w44 + t5 * w19
+        - t8 * w46 + t2 * w108 + t1 * w50 - t9 * w110 - t11 * w8 - t12 * w56 + t4 * w26
+        + t2 * w73 - t10 * w11 + t1 * w28 - t9 * w75 + t2 * w139 + t1 * w79 - t9 * w141
+        - t12 * w87 + t3 * w91
+        - nalgebra::convert::<f64, T>(32.98004280000001_f64) * sc0.0 - t13 * w13
+        - t14 * w31 + t2 * w95;
+    out0[4] = t5 * w24 - t9 * w64 - t8 * w65 + t2 * w127 + t1 * w68 - t9 * w129
+        - t11 * w10 - t12 * w72 + t2 * w158 + t1 * w134 - t9 * w159 - t12 * w135
+        + t3 * w136 - t13 * w27 - t14 * w74 + t2 * w137 - t12 * w88 - t8 * w144
+        + nalgebra::convert::<f64, T>(7.292018250000001_f64) * w12
+        + nalgebra::convert::<f64, T>(18.269359200000004_f64) * w29 - t7 * w92
+        + t3 * w146;
+    out0[5] = t0 * w7 - t7 * w35 - t8 * w102 + t3 * w103 + t4 * w36 - t9 * w39 + t5 * w17
+        - t8 * w41 + t4 * w21 + t2 * w54 - t10 * w9 + t1 * w22 - t9 * w60 + t4 * w62
+        + t2 * w119 - t10 * w23 + t1 * w63 - t9 * w123 + t2 * w156 + t1 * w124
+        - t9 * w157 - t12 * w125 + t3 * w130 - t13 * w25 - t14 * w69 + t2 * w132;
+    out0[6] = t5 * w20 - t9 * w45 - t8 * w48 + t2 * w109 + t1 * w51 - t9 * w111
+        - t12 * w57 - t9 * w113 + t5 * w61 - t8 * w115 + t2 * w154 + t1 * w116
+        - t9 * w155 - t12 * w120 + t2 * w138 + t1 * w78 - t9 * w140 - t12 * w84
+        + t3 * w90 - t14 * w30 + t2 * w94;
+    out0[7] = t3 * w38 - t7 * w16 - t8 * w37 + t4 * w18 + t4 * w43 + t2 * w106 + t1 * w47
+        - t9 * w107 + t4 * w112 + t2 * w152 + t1 * w114 - t9 * w153 + t2 * w126
+        + t1 * w66 - t9 * w128 - t12 * w70 - t12 * w89 - t8 * w145 - t7 * w93
+        + t3 * w147;
+    out0[8] = t6 * w40 + t2 * w42 + t6 * w104 + t2 * w105 - t8 * w53 + t6 * w59
+        + t6 * w150 + t2 * w151 - t8 * w118 + t6 * w122 - t15 * w131 - t8 * w133
+        - t8 * w82 + t6 * w85 - t15 * w142 - t8 * w143;
     out0
 }
 ///  Bbar(q) = S^T B, 9 x 9; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -12647,6 +13005,7 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 9, 9> {
     let t0 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
@@ -12682,6 +13041,7 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> (
@@ -18047,4 +18407,9 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out4[(8, 7)] = T::one();
     out4[(9, 8)] = T::one();
     (out0, out1, out2, out3, out4)
+}
+/// The parameter polynomials K_i(p) that functions written as sums of K_i times a state
+/// monomial read (`Model::new` computes them once); empty for a model without parameters.
+pub fn coefficients<T: nalgebra::RealField + Copy>(_p: &Params<T>) -> Coefficients<T> {
+    Coefficients::zeros()
 }

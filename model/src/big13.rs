@@ -119,22 +119,39 @@ impl Params<f64> {
         }
     }
 }
-/// The robot's model with its parameters; implements [`Dynamics`].
+/// Number of parameter polynomials in [`Coefficients`].
+pub const NK: usize = 0;
+/// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
+/// state monomial ([`coefficients`]).
+pub type Coefficients<T> = nalgebra::SVector<T, NK>;
+/// The robot's model: its parameters and the coefficients computed from them once;
+/// implements [`Dynamics`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Model<T> {
-    /// The parameters every function of the model reads.
-    pub params: Params<T>,
+    params: Params<T>,
+    k: Coefficients<T>,
 }
-impl<T> Model<T> {
-    /// A model with the given parameters.
-    pub const fn new(params: Params<T>) -> Self {
-        Model { params }
+impl<T: RealField + Copy> Model<T> {
+    /// A model with the given parameters (computes their [`coefficients`]).
+    pub fn new(params: Params<T>) -> Self {
+        Model {
+            params,
+            k: coefficients(&params),
+        }
+    }
+    /// The parameters every function of the model reads.
+    pub fn params(&self) -> &Params<T> {
+        &self.params
+    }
+    /// The coefficients computed from the parameters.
+    pub fn coefficients(&self) -> &Coefficients<T> {
+        &self.k
     }
 }
 impl Default for Model<f64> {
     /// The model with the description's parameter values.
     fn default() -> Self {
-        Model { params: Params::default() }
+        Model::new(Params::default())
     }
 }
 impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
@@ -156,49 +173,49 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
         [nalgebra::convert(WHEEL_SIGNS[0]), nalgebra::convert(WHEEL_SIGNS[1])]
     }
     fn mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NQ> {
-        mass_matrix(&self.params, q)
+        mass_matrix(&self.params, &self.k, q)
     }
     fn coriolis_matrix(
         &self,
         q: &SVector<T, NQ>,
         qd: &SVector<T, NQ>,
     ) -> SMatrix<T, NQ, NQ> {
-        coriolis_matrix(&self.params, q, qd)
+        coriolis_matrix(&self.params, &self.k, q, qd)
     }
     fn gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NQ> {
-        gravity_vector(&self.params, q)
+        gravity_vector(&self.params, &self.k, q)
     }
     fn constraint_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NC, NQ> {
-        constraint_matrix(&self.params, q)
+        constraint_matrix(&self.params, &self.k, q)
     }
     fn null_space(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NV> {
-        null_space(&self.params, q)
+        null_space(&self.params, &self.k, q)
     }
     fn input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NU> {
-        input_matrix(&self.params, q)
+        input_matrix(&self.params, &self.k, q)
     }
     fn reduced_mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NV> {
-        reduced_mass_matrix(&self.params, q)
+        reduced_mass_matrix(&self.params, &self.k, q)
     }
     fn reduced_coriolis_matrix(
         &self,
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> SMatrix<T, NV, NV> {
-        reduced_coriolis_matrix(&self.params, q, nu)
+        reduced_coriolis_matrix(&self.params, &self.k, q, nu)
     }
     fn reduced_gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NV> {
-        reduced_gravity_vector(&self.params, q)
+        reduced_gravity_vector(&self.params, &self.k, q)
     }
     fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU> {
-        reduced_input_matrix(&self.params, q)
+        reduced_input_matrix(&self.params, &self.k, q)
     }
     fn reduced_dynamics(
         &self,
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> crate::ReducedTerms<T, NQ, NV, NU> {
-        let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, q, nu);
+        let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, &self.k, q, nu);
         crate::ReducedTerms {
             mbar,
             cbar,
@@ -225,6 +242,7 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
 )]
 pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 13, 13> {
     let (
@@ -2362,6 +2380,7 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 13, 13> {
@@ -6946,219 +6965,380 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 13> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10) = {
-        let t0 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t1 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.0393_f64);
-        let t4 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.0532_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.1045_f64);
-        let t7 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0119_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.0416_f64);
-        let t10 = nalgebra::convert::<f64, T>(1.666_f64);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10)
+    let (sc0, sc1, sc2, sc3, sc4, sc5, sc6, w7, w8, w9, w10, w11, w12, w13) = {
+        let sc0 = crate::trig::sin_cos(q[5]);
+        let sc1 = crate::trig::sin_cos(q[12]);
+        let sc2 = crate::trig::sin_cos(q[6]);
+        let sc3 = crate::trig::sin_cos(q[7]);
+        let sc4 = crate::trig::sin_cos(q[8]);
+        let sc5 = crate::trig::sin_cos(q[9]);
+        let sc6 = crate::trig::sin_cos(q[10]);
+        let w7 = sc0.1 * sc2.1;
+        let w8 = sc0.1 * sc3.1;
+        let w9 = sc0.1 * sc2.0;
+        let w10 = sc0.1 * sc3.0;
+        let w11 = sc0.0 * sc2.1;
+        let w12 = sc0.0 * sc3.1;
+        let w13 = sc0.0 * sc2.0;
+        (sc0, sc1, sc2, sc3, sc4, sc5, sc6, w7, w8, w9, w10, w11, w12, w13)
     };
-    let (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21) = {
-        let t11 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.0141_f64);
-        let t13 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.005267918088737202_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.0021573378839590445_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t19 = crate::trig::sin_cos(q[4]);
-        let t20 = crate::trig::sin_cos(q[5]);
-        let t21 = nalgebra::convert::<f64, T>(0.316_f64);
-        (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21)
+    let (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27) = {
+        let w14 = sc0.0 * sc3.0;
+        let w15 = w8 * sc2.1;
+        let w16 = w10 * sc2.1;
+        let w17 = w8 * sc4.1;
+        let w18 = w8 * sc5.1;
+        let w19 = w8 * sc4.0;
+        let w20 = w8 * sc5.0;
+        let w21 = w9 * sc4.1;
+        let w22 = w10 * sc4.1;
+        let w23 = w10 * sc5.1;
+        let w24 = w9 * sc4.0;
+        let w25 = w10 * sc4.0;
+        let w26 = w10 * sc5.0;
+        let w27 = w12 * sc2.1;
+        (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27)
     };
-    let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32) = {
-        let t22 = t21 * t19.1 * t20.0;
-        let t23 = t21 * t19.0 * t20.0;
-        let t24 = crate::trig::sin_cos(q[6]);
-        let t25 = t19.1 * t20.1 * t24.1 - t19.0 * t24.0;
-        let t26 = t19.1 * t20.1 * t24.0 + t19.0 * t24.1;
-        let t27 = t19.0 * t20.1 * t24.1 + t19.1 * t24.0;
-        let t28 = t19.1 * t24.1 - t19.0 * t20.1 * t24.0;
-        let t29 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t30 = t29 * t25;
-        let t31 = t29 * t27;
-        let t32 = nalgebra::convert::<f64, T>(0.0825_f64);
-        (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32)
+    let (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41) = {
+        let w28 = w11 * sc4.1;
+        let w29 = w14 * sc2.1;
+        let w30 = w11 * sc4.0;
+        let w31 = w12 * sc5.1;
+        let w32 = w13 * sc3.1;
+        let w33 = w12 * sc5.0;
+        let w34 = w13 * sc4.1;
+        let w35 = w14 * sc4.1;
+        let w36 = w14 * sc2.0;
+        let w37 = w13 * sc4.0;
+        let w38 = w14 * sc4.0;
+        let w39 = w17 * sc2.1;
+        let w40 = w19 * sc2.1;
+        let w41 = w23 * sc2.1;
+        (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41)
     };
-    let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43) = {
-        let t33 = crate::trig::sin_cos(q[7]);
-        let t34 = t25 * t33.1 + t19.1 * t20.0 * t33.0;
-        let t35 = t19.1 * t20.0 * t33.1 - t25 * t33.0;
-        let t36 = t27 * t33.1 + t19.0 * t20.0 * t33.0;
-        let t37 = t19.0 * t20.0 * t33.1 - t27 * t33.0;
-        let t38 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t39 = t32 * t34;
-        let t40 = t38 * t35;
-        let t41 = t32 * t36;
-        let t42 = t38 * t37;
-        let t43 = crate::trig::sin_cos(q[8]);
-        (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43)
+    let (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55) = {
+        let w42 = w26 * sc2.1;
+        let w43 = w18 * sc4.1;
+        let w44 = w20 * sc4.1;
+        let w45 = w18 * sc6.1;
+        let w46 = w18 * sc6.0;
+        let w47 = w19 * sc6.1;
+        let w48 = w20 * sc6.1;
+        let w49 = w19 * sc6.0;
+        let w50 = w20 * sc6.0;
+        let w51 = w23 * sc4.1;
+        let w52 = w21 * sc6.1;
+        let w53 = w22 * sc6.1;
+        let w54 = w21 * sc6.0;
+        let w55 = w26 * sc4.1;
+        (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55)
     };
-    let (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54) = {
-        let t44 = t34 * t43.1 - t26 * t43.0;
-        let t45 = t34 * t43.0 + t26 * t43.1;
-        let t46 = t36 * t43.1 + t28 * t43.0;
-        let t47 = t28 * t43.1 - t36 * t43.0;
-        let t48 = crate::trig::sin_cos(q[9]);
-        let t49 = t44 * t48.1 + t35 * t48.0;
-        let t50 = t35 * t48.1 - t44 * t48.0;
-        let t51 = t46 * t48.1 + t37 * t48.0;
-        let t52 = t37 * t48.1 - t46 * t48.0;
-        let t53 = t18 * t49;
-        let t54 = t18 * t51;
-        (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54)
+    let (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
+        let w56 = w22 * sc6.0;
+        let w57 = w24 * sc5.1;
+        let w58 = w25 * sc5.1;
+        let w59 = w25 * sc6.1;
+        let w60 = w26 * sc6.1;
+        let w61 = w24 * sc5.0;
+        let w62 = w26 * sc4.0;
+        let w63 = w25 * sc6.0;
+        let w64 = w26 * sc6.0;
+        let w65 = w28 * sc3.1;
+        let w66 = w31 * sc2.1;
+        let w67 = w30 * sc3.1;
+        let w68 = w33 * sc2.1;
+        let w69 = w28 * sc6.1;
+        (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
     };
-    let (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65) = {
-        let t55 = crate::trig::sin_cos(q[10]);
-        let t56 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t57 = crate::trig::sin_cos(q[11]);
-        let t58 = nalgebra::convert::<f64, T>(0.08_f64) * t57.1;
-        let t59 = crate::trig::sin_cos(q[12]);
-        let t60 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t61 = t2 * t25;
-        let t62 = t3 * t26;
-        let t63 = t2 * t27;
-        let t64 = t3 * t28;
-        let t65 = nalgebra::convert::<f64, T>(0.2494_f64);
-        (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65)
+    let (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
+        let w70 = w35 * sc2.1;
+        let w71 = w28 * sc6.0;
+        let w72 = w29 * sc5.1;
+        let w73 = w30 * sc5.1;
+        let w74 = w38 * sc2.1;
+        let w75 = w29 * sc5.0;
+        let w76 = w30 * sc5.0;
+        let w77 = w34 * sc3.1;
+        let w78 = w33 * sc6.1;
+        let w79 = w37 * sc3.1;
+        let w80 = w33 * sc6.0;
+        let w81 = w34 * sc5.1;
+        let w82 = w35 * sc5.1;
+        let w83 = w34 * sc6.1;
+        (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
     };
-    let (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
-        let t66 = t65 * t19.1 * t20.0;
-        let t67 = (t18 + t22);
-        let t68 = t5 * t34;
-        let t69 = t6 * t35;
-        let t70 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t71 = t70 * t26;
-        let t72 = t5 * t36;
-        let t73 = t6 * t37;
-        let t74 = t70 * t28;
-        let t75 = (t18 + t22 + t30);
-        let t76 = (t23 + t31);
-        (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76)
+    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97) = {
+        let w84 = w34 * sc5.0;
+        let w85 = w34 * sc6.0;
+        let w86 = w35 * sc5.0;
+        let w87 = w36 * sc5.1;
+        let w88 = w37 * sc5.1;
+        let w89 = w37 * sc6.1;
+        let w90 = w38 * sc6.1;
+        let w91 = w36 * sc5.0;
+        let w92 = w37 * sc5.0;
+        let w93 = w37 * sc6.0;
+        let w94 = w38 * sc6.0;
+        let w95 = w43 * sc2.1;
+        let w96 = w44 * sc2.1;
+        let w97 = w47 * sc2.1;
+        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97)
     };
-    let (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87) = {
-        let t77 = t8 * t44;
-        let t78 = t9 * t45;
-        let t79 = t8 * t46;
-        let t80 = t9 * t47;
-        let t81 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t82 = t81 * t35;
-        let t83 = t81 * t37;
-        let t84 = (t18 + t22 + t30 - t39 + t40);
-        let t85 = (t23 + t31 - t41 + t42);
-        let t86 = t11 * t49;
-        let t87 = t12 * t50;
-        (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87)
+    let (
+        w98,
+        w99,
+        w100,
+        w101,
+        w102,
+        w103,
+        w104,
+        w105,
+        w106,
+        w107,
+        w108,
+        w109,
+        w110,
+        w111,
+    ) = {
+        let w98 = w49 * sc2.1;
+        let w99 = w60 * sc2.1;
+        let w100 = w64 * sc2.1;
+        let w101 = w45 * sc4.1;
+        let w102 = w46 * sc4.1;
+        let w103 = w53 * sc5.1;
+        let w104 = w56 * sc5.1;
+        let w105 = w60 * sc4.1;
+        let w106 = w64 * sc4.1;
+        let w107 = w57 * sc6.1;
+        let w108 = w59 * sc5.1;
+        let w109 = w57 * sc6.0;
+        let w110 = w63 * sc5.1;
+        let w111 = w66 * sc4.1;
+        (
+            w98,
+            w99,
+            w100,
+            w101,
+            w102,
+            w103,
+            w104,
+            w105,
+            w106,
+            w107,
+            w108,
+            w109,
+            w110,
+            w111,
+        )
     };
-    let (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98) = {
-        let t88 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t89 = t88 * t45;
-        let t90 = t11 * t51;
-        let t91 = t12 * t52;
-        let t92 = t88 * t47;
-        let t93 = t18 + t22 + t30 - t39 + t40 - t84 + t86 - t87 - t89;
-        let t94 = t23 + t31 - t41 + t42 - t85 + t90 - t91 + t92;
-        let t95 = t14 * (t49 * t55.1 + t45 * t55.0);
-        let t96 = t15 * (t45 * t55.1 - t49 * t55.0);
-        let t97 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t98 = t97 * t50;
-        (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
+    let (
+        w112,
+        w113,
+        w114,
+        w115,
+        w116,
+        w117,
+        w118,
+        w119,
+        w120,
+        w121,
+        w122,
+        w123,
+        w124,
+        w125,
+    ) = {
+        let w112 = w69 * sc3.1;
+        let w113 = w68 * sc4.1;
+        let w114 = w71 * sc3.1;
+        let w115 = w73 * sc3.1;
+        let w116 = w67 * sc6.1;
+        let w117 = w78 * sc2.1;
+        let w118 = w76 * sc3.1;
+        let w119 = w67 * sc6.0;
+        let w120 = w80 * sc2.1;
+        let w121 = w82 * sc2.1;
+        let w122 = w86 * sc2.1;
+        let w123 = w72 * sc6.1;
+        let w124 = w73 * sc6.1;
+        let w125 = w72 * sc6.0;
+        (
+            w112,
+            w113,
+            w114,
+            w115,
+            w116,
+            w117,
+            w118,
+            w119,
+            w120,
+            w121,
+            w122,
+            w123,
+            w124,
+            w125,
+        )
     };
-    let (t99, t100, t101, t102, t103, t104) = {
-        let t99 = t14 * (t51 * t55.1 - t47 * t55.0);
-        let t100 = t15 * (t51 * t55.0 + t47 * t55.1);
-        let t101 = t97 * t52;
-        let t102 = t18 + t22 + t30 - t39 + t40 + t53 - t84 + t95 - t96 - t98;
-        let t103 = t23 + t31 - t41 + t42 + t54 - t85 + t99 + t100 - t101;
-        let t104 = nalgebra::convert::<f64, T>(9.81_f64);
-        (t99, t100, t101, t102, t103, t104)
+    let (
+        w126,
+        w127,
+        w128,
+        w129,
+        w130,
+        w131,
+        w132,
+        w133,
+        w134,
+        w135,
+        w136,
+        w137,
+        w138,
+        w139,
+    ) = {
+        let w126 = w73 * sc6.0;
+        let w127 = w90 * sc2.1;
+        let w128 = w75 * sc6.1;
+        let w129 = w94 * sc2.1;
+        let w130 = w75 * sc6.0;
+        let w131 = w81 * sc3.1;
+        let w132 = w84 * sc3.1;
+        let w133 = w89 * sc3.1;
+        let w134 = w93 * sc3.1;
+        let w135 = w83 * sc5.1;
+        let w136 = w82 * sc6.1;
+        let w137 = w85 * sc5.1;
+        let w138 = w82 * sc6.0;
+        let w139 = w89 * sc5.1;
+        (
+            w126,
+            w127,
+            w128,
+            w129,
+            w130,
+            w131,
+            w132,
+            w133,
+            w134,
+            w135,
+            w136,
+            w137,
+            w138,
+            w139,
+        )
+    };
+    let (
+        w140,
+        w141,
+        w142,
+        w143,
+        w144,
+        w145,
+        w146,
+        w147,
+        w148,
+        w149,
+        w150,
+        w151,
+        w152,
+        w153,
+    ) = {
+        let w140 = w93 * sc5.1;
+        let w141 = w91 * sc6.1;
+        let w142 = w92 * sc6.1;
+        let w143 = w91 * sc6.0;
+        let w144 = w93 * sc5.0;
+        let w145 = w101 * sc2.1;
+        let w146 = w102 * sc2.1;
+        let w147 = w112 * sc5.1;
+        let w148 = w114 * sc5.1;
+        let w149 = w117 * sc4.1;
+        let w150 = w120 * sc4.1;
+        let w151 = w124 * sc3.1;
+        let w152 = w126 * sc3.1;
+        let w153 = w136 * sc2.1;
+        (
+            w140,
+            w141,
+            w142,
+            w143,
+            w144,
+            w145,
+            w146,
+            w147,
+            w148,
+            w149,
+            w150,
+            w151,
+            w152,
+            w153,
+        )
+    };
+    let (w154, w155, w156, t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10) = {
+        let w154 = w138 * sc2.1;
+        let w155 = w135 * sc3.1;
+        let w156 = w137 * sc3.1;
+        let t0 = nalgebra::convert::<f64, T>(5.397446304000001_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.14300527500000002_f64);
+        let t2 = nalgebra::convert::<f64, T>(2.2453127999999998_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.07570867500000002_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.031004505_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.6542563760000002_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.669889584_f64);
+        let t7 = nalgebra::convert::<f64, T>(18.858258405_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.2803364460000001_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.031004504999999998_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.075708675_f64);
+        (w154, w155, w156, t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10)
+    };
+    let (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20) = {
+        let t11 = nalgebra::convert::<f64, T>(2.2453127999999998_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.07570867500000002_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.031004505_f64);
+        let t14 = nalgebra::convert::<f64, T>(1.6542563760000002_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.14300527500000002_f64);
+        let t16 = nalgebra::convert::<f64, T>(18.858258405_f64);
+        let t17 = nalgebra::convert::<f64, T>(5.397446304000001_f64);
+        let t18 = nalgebra::convert::<f64, T>(0.669889584_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.075708675_f64);
+        let t20 = nalgebra::convert::<f64, T>(0.031004504999999998_f64);
+        (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20)
     };
     let mut out0 = nalgebra::SVector::<T, 13>::zeros();
     out0[3] = nalgebra::convert::<f64, T>(280.4384700000001_f64);
-    out0[5] = -(t104
-        * (nalgebra::convert::<f64, T>(0.646_f64)
-            * (t19.0
-                * (t60 * t19.0 * t20.0 - t0 * t19.0 * t20.1
-                    + nalgebra::convert::<f64, T>(0.0027_f64) * t19.1)
-                + t19.1
-                    * (t60 * t19.1 * t20.0 - t0 * t19.1 * t20.1
-                        - nalgebra::convert::<f64, T>(0.0027_f64) * t19.0))
-            + t1
-                * (t19.0 * (t63 + t64 + t65 * t19.0 * t20.0) + t19.1 * (t61 - t62 + t66))
-            + t4
-                * (t19.0 * (t23 + t31 - t72 + t73 - t74)
-                    + t19.1 * (t22 + t30 - t68 + t69 + t71))
-            + t7
-                * (t19.0 * (t23 + t31 - t41 - t79 + t80 + t83)
-                    + t19.1 * (t22 + t30 - t39 - t77 - t78 + t82))
-            + t10
-                * (t19.0 * (t23 + t31 - t41 + t42 + t90 - t91 + t92)
-                    + t19.1 * (t22 + t30 - t39 + t40 + t86 - t87 - t89))
-            + t13
-                * (t19.0 * (t23 + t31 - t41 + t42 + t54 + t99 + t100 - t101)
-                    + t19.1 * (t22 + t30 - t39 + t40 + t53 + t95 - t96 - t98))));
-    out0[6] = t104
-        * (t1
-            * (t19.1 * t20.0
-                * (t63 + t64
-                    - nalgebra::convert::<f64, T>(0.06659999999999999_f64) * t19.0
-                        * t20.0) - t19.0 * t20.0 * (t18 + t61 - t62 + t66 - t67))
-            + t4
-                * (t19.1 * t20.0 * (t31 - t72 + t73 - t74)
-                    - t19.0 * t20.0 * (t18 + t22 + t30 - t67 - t68 + t69 + t71))
-            + t7
-                * (t19.1 * t20.0 * (t31 - t41 - t79 + t80 + t83)
-                    - t19.0 * t20.0 * (t18 + t22 + t30 - t39 - t67 - t77 - t78 + t82))
-            + t10
-                * (t19.1 * t20.0 * (t31 - t41 + t42 + t90 - t91 + t92)
-                    - t19.0 * t20.0
-                        * (t18 + t22 + t30 - t39 + t40 - t67 + t86 - t87 - t89))
-            + t13
-                * (t19.1 * t20.0 * (t31 - t41 + t42 + t54 + t99 + t100 - t101)
-                    - t19.0 * t20.0
-                        * (t18 + t22 + t30 - t39 + t40 + t53 - t67 + t95 - t96 - t98)));
-    out0[7] = t104
-        * (t4
-            * (t26 * (t23 + t31 - t72 + t73 - t74 - t76)
-                + t28 * (t18 + t22 + t30 - t68 + t69 + t71 - t75))
-            + t7
-                * (t26 * (t23 + t31 - t41 - t76 - t79 + t80 + t83)
-                    + t28 * (t18 + t22 + t30 - t39 - t75 - t77 - t78 + t82))
-            + t10
-                * (t26 * (t23 + t31 - t41 + t42 - t76 + t90 - t91 + t92)
-                    + t28 * (t18 + t22 + t30 - t39 + t40 - t75 + t86 - t87 - t89))
-            + t13
-                * (t26 * (t23 + t31 - t41 + t42 + t54 - t76 + t99 + t100 - t101)
-                    + t28
-                        * (t18 + t22 + t30 - t39 + t40 + t53 - t75 + t95 - t96 - t98)));
-    out0[8] = t104
-        * (t7
-            * (t35 * (t23 + t31 - t41 - t79 + t80 + t83 - t85)
-                - t37 * (t18 + t22 + t30 - t39 - t77 - t78 + t82 - t84))
-            + t10 * (t35 * t94 - t37 * t93) + t13 * (t35 * t103 - t37 * t102));
-    out0[9] = t104 * (t10 * (t45 * t94 + t47 * t93) + t13 * (t45 * t103 + t47 * t102));
-    out0[10] = nalgebra::convert::<f64, T>(14.371649999999999_f64)
-        * (t52
-            * (t18 + t22 + t30 - t39 + t40 + t53 + t95 - t96 - t98
-                - ((t18 + t22 + t30 - t39 + t40 + t53)))
-            - t50
-                * (t23 + t31 - t41 + t42 + t54 + t99 + t100 - t101
-                    - ((t23 + t31 - t41 + t42 + t54))));
-    out0[12] = -(nalgebra::convert::<f64, T>(10.300500000000001_f64)
-        * (t57.0 * (t16 * t57.0 * t59.1 + t17 * t57.0 * t59.0)
-            + t57.1
-                * (t58 - t56 + t16 * t57.1 * t59.1 + t17 * t57.1 * t59.0
-                    - ((t58 - t56)))));
+    out0[5] = nalgebra::convert::<f64, T>(0.019645506_f64) * sc0.1
+        - nalgebra::convert::<f64, T>(7.299302175000001_f64) * w7 + t0 * w15 + t1 * w39
+        - t11 * w95 - t12 * w145 - t13 * w146 - t14 * w96 + t4 * w97 + t6 * w40
+        - t12 * w98 - t14 * w41 + t3 * w99 + t7 * w16 + t2 * w42 + t4 * w100 + t4 * w52
+        + t6 * w21 - t12 * w54 + t3 * w107 + t2 * w57 + t4 * w109 + t8 * w9 - t15 * w24
+        + t5 * w61 + t5 * w31 - t12 * w78 - t16 * w12 - t11 * w33 - t13 * w80
+        - t12 * w136 - t11 * w82 - t13 * w138 + t1 * w35 - t14 * w86 + t4 * w90
+        - nalgebra::convert::<f64, T>(32.702531634_f64) * sc0.0 + t0 * w14 + t6 * w38
+        - t12 * w94;
+    out0[6] = t4 * w69 + t6 * w28 - t12 * w71 + t3 * w124 + t2 * w73 + t4 * w126
+        + t8 * w11 - t15 * w30 + t5 * w76 + t3 * w155 + t2 * w131 + t4 * w156 - t15 * w77
+        + t5 * w132 - t13 * w133 - t17 * w32 - t18 * w79 + t3 * w134 + t5 * w87
+        - t12 * w141 + nalgebra::convert::<f64, T>(7.299302175000001_f64) * w13
+        - t16 * w36 - t11 * w91 - t13 * w143;
+    out0[7] = t2 * w43 - t17 * w8 - t15 * w17 + t3 * w101 + t4 * w102 + t5 * w44
+        - t13 * w47 - t18 * w19 + t3 * w49 + t5 * w23 - t12 * w60 - t16 * w10 - t11 * w26
+        - t13 * w64 - t14 * w66 + t3 * w117 + t7 * w27 + t2 * w68 + t4 * w120 + t3 * w153
+        + t2 * w121 + t4 * w154 - t15 * w70 + t5 * w122 - t13 * w127 - t17 * w29
+        - t18 * w74 + t3 * w129;
+    out0[8] = t3 * w56 - t13 * w53 - t18 * w22 - t12 * w108 - t11 * w58 - t13 * w110
+        + t1 * w25 - t14 * w62 + t4 * w112 + t6 * w65 - t12 * w114 + t3 * w151
+        + t2 * w115 + t4 * w152 - t15 * w67 + t5 * w118 + t3 * w135 + t2 * w81
+        + t4 * w137 - t15 * w34 + t5 * w84 - t13 * w89 - t18 * w37 + t3 * w93;
+    out0[9] = t2 * w18 + t3 * w45 + t4 * w46 + t5 * w20 + t5 * w51 - t12 * w105
+        - t11 * w55 - t13 * w106 - t14 * w111 + t3 * w149 + t2 * w113 + t4 * w150
+        + t3 * w123 + t2 * w72 + t4 * w125 + t5 * w75 + t5 * w88 - t12 * w142 - t11 * w92
+        - t13 * w144;
+    out0[10] = t9 * w48 - t19 * w50 + t9 * w103 - t19 * w104 + t10 * w59 + t9 * w63
+        - t20 * w147 + t10 * w148 - t19 * w116 - t20 * w119 + t9 * w128 - t19 * w130
+        - t19 * w83 - t20 * w85 + t9 * w139 - t19 * w140;
+    out0[12] = -(nalgebra::convert::<f64, T>(0.4267350000000001_f64) * sc1.1
+        + nalgebra::convert::<f64, T>(0.22072500000000003_f64) * sc1.0);
     out0
 }
 ///  A(q), 1 x 13: the lateral no-slip constraint A(q) qd = 0.
@@ -7178,6 +7358,7 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
 )]
 pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 13> {
     let t0 = crate::trig::sin_cos(q[2]);
@@ -7203,6 +7384,7 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn null_space<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 13, 12> {
     let t0 = crate::trig::sin_cos(q[2]);
@@ -7239,6 +7421,7 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
 )]
 pub fn input_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 13, 12> {
     let t0 = crate::trig::sin_cos(q[2]);
@@ -7281,6 +7464,7 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 12, 12> {
     let (
@@ -9324,6 +9508,7 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 12, 12> {
@@ -13933,219 +14118,380 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 12> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10) = {
-        let t0 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t1 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.0393_f64);
-        let t4 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.0532_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.1045_f64);
-        let t7 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0119_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.0416_f64);
-        let t10 = nalgebra::convert::<f64, T>(1.666_f64);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10)
+    let (sc0, sc1, sc2, sc3, sc4, sc5, sc6, w7, w8, w9, w10, w11, w12, w13) = {
+        let sc0 = crate::trig::sin_cos(q[5]);
+        let sc1 = crate::trig::sin_cos(q[12]);
+        let sc2 = crate::trig::sin_cos(q[6]);
+        let sc3 = crate::trig::sin_cos(q[7]);
+        let sc4 = crate::trig::sin_cos(q[8]);
+        let sc5 = crate::trig::sin_cos(q[9]);
+        let sc6 = crate::trig::sin_cos(q[10]);
+        let w7 = sc0.1 * sc2.1;
+        let w8 = sc0.1 * sc3.1;
+        let w9 = sc0.1 * sc2.0;
+        let w10 = sc0.1 * sc3.0;
+        let w11 = sc0.0 * sc2.1;
+        let w12 = sc0.0 * sc3.1;
+        let w13 = sc0.0 * sc2.0;
+        (sc0, sc1, sc2, sc3, sc4, sc5, sc6, w7, w8, w9, w10, w11, w12, w13)
     };
-    let (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21) = {
-        let t11 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.0141_f64);
-        let t13 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.005267918088737202_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.0021573378839590445_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t19 = crate::trig::sin_cos(q[4]);
-        let t20 = crate::trig::sin_cos(q[5]);
-        let t21 = nalgebra::convert::<f64, T>(0.316_f64);
-        (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21)
+    let (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27) = {
+        let w14 = sc0.0 * sc3.0;
+        let w15 = w8 * sc2.1;
+        let w16 = w10 * sc2.1;
+        let w17 = w8 * sc4.1;
+        let w18 = w8 * sc5.1;
+        let w19 = w8 * sc4.0;
+        let w20 = w8 * sc5.0;
+        let w21 = w9 * sc4.1;
+        let w22 = w10 * sc4.1;
+        let w23 = w10 * sc5.1;
+        let w24 = w9 * sc4.0;
+        let w25 = w10 * sc4.0;
+        let w26 = w10 * sc5.0;
+        let w27 = w12 * sc2.1;
+        (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27)
     };
-    let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32) = {
-        let t22 = t21 * t19.1 * t20.0;
-        let t23 = t21 * t19.0 * t20.0;
-        let t24 = crate::trig::sin_cos(q[6]);
-        let t25 = t19.1 * t20.1 * t24.1 - t19.0 * t24.0;
-        let t26 = t19.1 * t20.1 * t24.0 + t19.0 * t24.1;
-        let t27 = t19.0 * t20.1 * t24.1 + t19.1 * t24.0;
-        let t28 = t19.1 * t24.1 - t19.0 * t20.1 * t24.0;
-        let t29 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t30 = t29 * t25;
-        let t31 = t29 * t27;
-        let t32 = nalgebra::convert::<f64, T>(0.0825_f64);
-        (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32)
+    let (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41) = {
+        let w28 = w11 * sc4.1;
+        let w29 = w14 * sc2.1;
+        let w30 = w11 * sc4.0;
+        let w31 = w12 * sc5.1;
+        let w32 = w13 * sc3.1;
+        let w33 = w12 * sc5.0;
+        let w34 = w13 * sc4.1;
+        let w35 = w14 * sc4.1;
+        let w36 = w14 * sc2.0;
+        let w37 = w13 * sc4.0;
+        let w38 = w14 * sc4.0;
+        let w39 = w17 * sc2.1;
+        let w40 = w19 * sc2.1;
+        let w41 = w23 * sc2.1;
+        (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41)
     };
-    let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43) = {
-        let t33 = crate::trig::sin_cos(q[7]);
-        let t34 = t25 * t33.1 + t19.1 * t20.0 * t33.0;
-        let t35 = t19.1 * t20.0 * t33.1 - t25 * t33.0;
-        let t36 = t27 * t33.1 + t19.0 * t20.0 * t33.0;
-        let t37 = t19.0 * t20.0 * t33.1 - t27 * t33.0;
-        let t38 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t39 = t32 * t34;
-        let t40 = t38 * t35;
-        let t41 = t32 * t36;
-        let t42 = t38 * t37;
-        let t43 = crate::trig::sin_cos(q[8]);
-        (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43)
+    let (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55) = {
+        let w42 = w26 * sc2.1;
+        let w43 = w18 * sc4.1;
+        let w44 = w20 * sc4.1;
+        let w45 = w18 * sc6.1;
+        let w46 = w18 * sc6.0;
+        let w47 = w19 * sc6.1;
+        let w48 = w20 * sc6.1;
+        let w49 = w19 * sc6.0;
+        let w50 = w20 * sc6.0;
+        let w51 = w23 * sc4.1;
+        let w52 = w21 * sc6.1;
+        let w53 = w22 * sc6.1;
+        let w54 = w21 * sc6.0;
+        let w55 = w26 * sc4.1;
+        (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55)
     };
-    let (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54) = {
-        let t44 = t34 * t43.1 - t26 * t43.0;
-        let t45 = t34 * t43.0 + t26 * t43.1;
-        let t46 = t36 * t43.1 + t28 * t43.0;
-        let t47 = t28 * t43.1 - t36 * t43.0;
-        let t48 = crate::trig::sin_cos(q[9]);
-        let t49 = t44 * t48.1 + t35 * t48.0;
-        let t50 = t35 * t48.1 - t44 * t48.0;
-        let t51 = t46 * t48.1 + t37 * t48.0;
-        let t52 = t37 * t48.1 - t46 * t48.0;
-        let t53 = t18 * t49;
-        let t54 = t18 * t51;
-        (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54)
+    let (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
+        let w56 = w22 * sc6.0;
+        let w57 = w24 * sc5.1;
+        let w58 = w25 * sc5.1;
+        let w59 = w25 * sc6.1;
+        let w60 = w26 * sc6.1;
+        let w61 = w24 * sc5.0;
+        let w62 = w26 * sc4.0;
+        let w63 = w25 * sc6.0;
+        let w64 = w26 * sc6.0;
+        let w65 = w28 * sc3.1;
+        let w66 = w31 * sc2.1;
+        let w67 = w30 * sc3.1;
+        let w68 = w33 * sc2.1;
+        let w69 = w28 * sc6.1;
+        (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
     };
-    let (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65) = {
-        let t55 = crate::trig::sin_cos(q[10]);
-        let t56 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t57 = crate::trig::sin_cos(q[11]);
-        let t58 = nalgebra::convert::<f64, T>(0.08_f64) * t57.1;
-        let t59 = crate::trig::sin_cos(q[12]);
-        let t60 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t61 = t2 * t25;
-        let t62 = t3 * t26;
-        let t63 = t2 * t27;
-        let t64 = t3 * t28;
-        let t65 = nalgebra::convert::<f64, T>(0.2494_f64);
-        (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65)
+    let (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
+        let w70 = w35 * sc2.1;
+        let w71 = w28 * sc6.0;
+        let w72 = w29 * sc5.1;
+        let w73 = w30 * sc5.1;
+        let w74 = w38 * sc2.1;
+        let w75 = w29 * sc5.0;
+        let w76 = w30 * sc5.0;
+        let w77 = w34 * sc3.1;
+        let w78 = w33 * sc6.1;
+        let w79 = w37 * sc3.1;
+        let w80 = w33 * sc6.0;
+        let w81 = w34 * sc5.1;
+        let w82 = w35 * sc5.1;
+        let w83 = w34 * sc6.1;
+        (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
     };
-    let (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
-        let t66 = t65 * t19.1 * t20.0;
-        let t67 = (t18 + t22);
-        let t68 = t5 * t34;
-        let t69 = t6 * t35;
-        let t70 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t71 = t70 * t26;
-        let t72 = t5 * t36;
-        let t73 = t6 * t37;
-        let t74 = t70 * t28;
-        let t75 = (t18 + t22 + t30);
-        let t76 = (t23 + t31);
-        (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76)
+    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97) = {
+        let w84 = w34 * sc5.0;
+        let w85 = w34 * sc6.0;
+        let w86 = w35 * sc5.0;
+        let w87 = w36 * sc5.1;
+        let w88 = w37 * sc5.1;
+        let w89 = w37 * sc6.1;
+        let w90 = w38 * sc6.1;
+        let w91 = w36 * sc5.0;
+        let w92 = w37 * sc5.0;
+        let w93 = w37 * sc6.0;
+        let w94 = w38 * sc6.0;
+        let w95 = w43 * sc2.1;
+        let w96 = w44 * sc2.1;
+        let w97 = w47 * sc2.1;
+        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97)
     };
-    let (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87) = {
-        let t77 = t8 * t44;
-        let t78 = t9 * t45;
-        let t79 = t8 * t46;
-        let t80 = t9 * t47;
-        let t81 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t82 = t81 * t35;
-        let t83 = t81 * t37;
-        let t84 = (t18 + t22 + t30 - t39 + t40);
-        let t85 = (t23 + t31 - t41 + t42);
-        let t86 = t11 * t49;
-        let t87 = t12 * t50;
-        (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87)
+    let (
+        w98,
+        w99,
+        w100,
+        w101,
+        w102,
+        w103,
+        w104,
+        w105,
+        w106,
+        w107,
+        w108,
+        w109,
+        w110,
+        w111,
+    ) = {
+        let w98 = w49 * sc2.1;
+        let w99 = w60 * sc2.1;
+        let w100 = w64 * sc2.1;
+        let w101 = w45 * sc4.1;
+        let w102 = w46 * sc4.1;
+        let w103 = w53 * sc5.1;
+        let w104 = w56 * sc5.1;
+        let w105 = w60 * sc4.1;
+        let w106 = w64 * sc4.1;
+        let w107 = w57 * sc6.1;
+        let w108 = w59 * sc5.1;
+        let w109 = w57 * sc6.0;
+        let w110 = w63 * sc5.1;
+        let w111 = w66 * sc4.1;
+        (
+            w98,
+            w99,
+            w100,
+            w101,
+            w102,
+            w103,
+            w104,
+            w105,
+            w106,
+            w107,
+            w108,
+            w109,
+            w110,
+            w111,
+        )
     };
-    let (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98) = {
-        let t88 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t89 = t88 * t45;
-        let t90 = t11 * t51;
-        let t91 = t12 * t52;
-        let t92 = t88 * t47;
-        let t93 = t18 + t22 + t30 - t39 + t40 - t84 + t86 - t87 - t89;
-        let t94 = t23 + t31 - t41 + t42 - t85 + t90 - t91 + t92;
-        let t95 = t14 * (t49 * t55.1 + t45 * t55.0);
-        let t96 = t15 * (t45 * t55.1 - t49 * t55.0);
-        let t97 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t98 = t97 * t50;
-        (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
+    let (
+        w112,
+        w113,
+        w114,
+        w115,
+        w116,
+        w117,
+        w118,
+        w119,
+        w120,
+        w121,
+        w122,
+        w123,
+        w124,
+        w125,
+    ) = {
+        let w112 = w69 * sc3.1;
+        let w113 = w68 * sc4.1;
+        let w114 = w71 * sc3.1;
+        let w115 = w73 * sc3.1;
+        let w116 = w67 * sc6.1;
+        let w117 = w78 * sc2.1;
+        let w118 = w76 * sc3.1;
+        let w119 = w67 * sc6.0;
+        let w120 = w80 * sc2.1;
+        let w121 = w82 * sc2.1;
+        let w122 = w86 * sc2.1;
+        let w123 = w72 * sc6.1;
+        let w124 = w73 * sc6.1;
+        let w125 = w72 * sc6.0;
+        (
+            w112,
+            w113,
+            w114,
+            w115,
+            w116,
+            w117,
+            w118,
+            w119,
+            w120,
+            w121,
+            w122,
+            w123,
+            w124,
+            w125,
+        )
     };
-    let (t99, t100, t101, t102, t103, t104) = {
-        let t99 = t14 * (t51 * t55.1 - t47 * t55.0);
-        let t100 = t15 * (t51 * t55.0 + t47 * t55.1);
-        let t101 = t97 * t52;
-        let t102 = t18 + t22 + t30 - t39 + t40 + t53 - t84 + t95 - t96 - t98;
-        let t103 = t23 + t31 - t41 + t42 + t54 - t85 + t99 + t100 - t101;
-        let t104 = nalgebra::convert::<f64, T>(9.81_f64);
-        (t99, t100, t101, t102, t103, t104)
+    let (
+        w126,
+        w127,
+        w128,
+        w129,
+        w130,
+        w131,
+        w132,
+        w133,
+        w134,
+        w135,
+        w136,
+        w137,
+        w138,
+        w139,
+    ) = {
+        let w126 = w73 * sc6.0;
+        let w127 = w90 * sc2.1;
+        let w128 = w75 * sc6.1;
+        let w129 = w94 * sc2.1;
+        let w130 = w75 * sc6.0;
+        let w131 = w81 * sc3.1;
+        let w132 = w84 * sc3.1;
+        let w133 = w89 * sc3.1;
+        let w134 = w93 * sc3.1;
+        let w135 = w83 * sc5.1;
+        let w136 = w82 * sc6.1;
+        let w137 = w85 * sc5.1;
+        let w138 = w82 * sc6.0;
+        let w139 = w89 * sc5.1;
+        (
+            w126,
+            w127,
+            w128,
+            w129,
+            w130,
+            w131,
+            w132,
+            w133,
+            w134,
+            w135,
+            w136,
+            w137,
+            w138,
+            w139,
+        )
+    };
+    let (
+        w140,
+        w141,
+        w142,
+        w143,
+        w144,
+        w145,
+        w146,
+        w147,
+        w148,
+        w149,
+        w150,
+        w151,
+        w152,
+        w153,
+    ) = {
+        let w140 = w93 * sc5.1;
+        let w141 = w91 * sc6.1;
+        let w142 = w92 * sc6.1;
+        let w143 = w91 * sc6.0;
+        let w144 = w93 * sc5.0;
+        let w145 = w101 * sc2.1;
+        let w146 = w102 * sc2.1;
+        let w147 = w112 * sc5.1;
+        let w148 = w114 * sc5.1;
+        let w149 = w117 * sc4.1;
+        let w150 = w120 * sc4.1;
+        let w151 = w124 * sc3.1;
+        let w152 = w126 * sc3.1;
+        let w153 = w136 * sc2.1;
+        (
+            w140,
+            w141,
+            w142,
+            w143,
+            w144,
+            w145,
+            w146,
+            w147,
+            w148,
+            w149,
+            w150,
+            w151,
+            w152,
+            w153,
+        )
+    };
+    let (w154, w155, w156, t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10) = {
+        let w154 = w138 * sc2.1;
+        let w155 = w135 * sc3.1;
+        let w156 = w137 * sc3.1;
+        let t0 = nalgebra::convert::<f64, T>(5.397446304000001_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.14300527500000002_f64);
+        let t2 = nalgebra::convert::<f64, T>(2.2453127999999998_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.07570867500000002_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.031004505_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.6542563760000002_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.669889584_f64);
+        let t7 = nalgebra::convert::<f64, T>(18.858258405_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.2803364460000001_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.031004504999999998_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.075708675_f64);
+        (w154, w155, w156, t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10)
+    };
+    let (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20) = {
+        let t11 = nalgebra::convert::<f64, T>(2.2453127999999998_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.07570867500000002_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.031004505_f64);
+        let t14 = nalgebra::convert::<f64, T>(1.6542563760000002_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.14300527500000002_f64);
+        let t16 = nalgebra::convert::<f64, T>(18.858258405_f64);
+        let t17 = nalgebra::convert::<f64, T>(5.397446304000001_f64);
+        let t18 = nalgebra::convert::<f64, T>(0.669889584_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.075708675_f64);
+        let t20 = nalgebra::convert::<f64, T>(0.031004504999999998_f64);
+        (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20)
     };
     let mut out0 = nalgebra::SVector::<T, 12>::zeros();
     out0[2] = nalgebra::convert::<f64, T>(280.4384700000001_f64);
-    out0[4] = -(t104
-        * (nalgebra::convert::<f64, T>(0.646_f64)
-            * (t19.0
-                * (t60 * t19.0 * t20.0 - t0 * t19.0 * t20.1
-                    + nalgebra::convert::<f64, T>(0.0027_f64) * t19.1)
-                + t19.1
-                    * (t60 * t19.1 * t20.0 - t0 * t19.1 * t20.1
-                        - nalgebra::convert::<f64, T>(0.0027_f64) * t19.0))
-            + t1
-                * (t19.0 * (t63 + t64 + t65 * t19.0 * t20.0) + t19.1 * (t61 - t62 + t66))
-            + t4
-                * (t19.0 * (t23 + t31 - t72 + t73 - t74)
-                    + t19.1 * (t22 + t30 - t68 + t69 + t71))
-            + t7
-                * (t19.0 * (t23 + t31 - t41 - t79 + t80 + t83)
-                    + t19.1 * (t22 + t30 - t39 - t77 - t78 + t82))
-            + t10
-                * (t19.0 * (t23 + t31 - t41 + t42 + t90 - t91 + t92)
-                    + t19.1 * (t22 + t30 - t39 + t40 + t86 - t87 - t89))
-            + t13
-                * (t19.0 * (t23 + t31 - t41 + t42 + t54 + t99 + t100 - t101)
-                    + t19.1 * (t22 + t30 - t39 + t40 + t53 + t95 - t96 - t98))));
-    out0[5] = t104
-        * (t1
-            * (t19.1 * t20.0
-                * (t63 + t64
-                    - nalgebra::convert::<f64, T>(0.06659999999999999_f64) * t19.0
-                        * t20.0) - t19.0 * t20.0 * (t18 + t61 - t62 + t66 - t67))
-            + t4
-                * (t19.1 * t20.0 * (t31 - t72 + t73 - t74)
-                    - t19.0 * t20.0 * (t18 + t22 + t30 - t67 - t68 + t69 + t71))
-            + t7
-                * (t19.1 * t20.0 * (t31 - t41 - t79 + t80 + t83)
-                    - t19.0 * t20.0 * (t18 + t22 + t30 - t39 - t67 - t77 - t78 + t82))
-            + t10
-                * (t19.1 * t20.0 * (t31 - t41 + t42 + t90 - t91 + t92)
-                    - t19.0 * t20.0
-                        * (t18 + t22 + t30 - t39 + t40 - t67 + t86 - t87 - t89))
-            + t13
-                * (t19.1 * t20.0 * (t31 - t41 + t42 + t54 + t99 + t100 - t101)
-                    - t19.0 * t20.0
-                        * (t18 + t22 + t30 - t39 + t40 + t53 - t67 + t95 - t96 - t98)));
-    out0[6] = t104
-        * (t4
-            * (t26 * (t23 + t31 - t72 + t73 - t74 - t76)
-                + t28 * (t18 + t22 + t30 - t68 + t69 + t71 - t75))
-            + t7
-                * (t26 * (t23 + t31 - t41 - t76 - t79 + t80 + t83)
-                    + t28 * (t18 + t22 + t30 - t39 - t75 - t77 - t78 + t82))
-            + t10
-                * (t26 * (t23 + t31 - t41 + t42 - t76 + t90 - t91 + t92)
-                    + t28 * (t18 + t22 + t30 - t39 + t40 - t75 + t86 - t87 - t89))
-            + t13
-                * (t26 * (t23 + t31 - t41 + t42 + t54 - t76 + t99 + t100 - t101)
-                    + t28
-                        * (t18 + t22 + t30 - t39 + t40 + t53 - t75 + t95 - t96 - t98)));
-    out0[7] = t104
-        * (t7
-            * (t35 * (t23 + t31 - t41 - t79 + t80 + t83 - t85)
-                - t37 * (t18 + t22 + t30 - t39 - t77 - t78 + t82 - t84))
-            + t10 * (t35 * t94 - t37 * t93) + t13 * (t35 * t103 - t37 * t102));
-    out0[8] = t104 * (t10 * (t45 * t94 + t47 * t93) + t13 * (t45 * t103 + t47 * t102));
-    out0[9] = nalgebra::convert::<f64, T>(14.371649999999999_f64)
-        * (t52
-            * (t18 + t22 + t30 - t39 + t40 + t53 + t95 - t96 - t98
-                - ((t18 + t22 + t30 - t39 + t40 + t53)))
-            - t50
-                * (t23 + t31 - t41 + t42 + t54 + t99 + t100 - t101
-                    - ((t23 + t31 - t41 + t42 + t54))));
-    out0[11] = -(nalgebra::convert::<f64, T>(10.300500000000001_f64)
-        * (t57.0 * (t16 * t57.0 * t59.1 + t17 * t57.0 * t59.0)
-            + t57.1
-                * (t58 - t56 + t16 * t57.1 * t59.1 + t17 * t57.1 * t59.0
-                    - ((t58 - t56)))));
+    out0[4] = nalgebra::convert::<f64, T>(0.019645506_f64) * sc0.1
+        - nalgebra::convert::<f64, T>(7.299302175000001_f64) * w7 + t0 * w15 + t1 * w39
+        - t11 * w95 - t12 * w145 - t13 * w146 - t14 * w96 + t4 * w97 + t6 * w40
+        - t12 * w98 - t14 * w41 + t3 * w99 + t7 * w16 + t2 * w42 + t4 * w100 + t4 * w52
+        + t6 * w21 - t12 * w54 + t3 * w107 + t2 * w57 + t4 * w109 + t8 * w9 - t15 * w24
+        + t5 * w61 + t5 * w31 - t12 * w78 - t16 * w12 - t11 * w33 - t13 * w80
+        - t12 * w136 - t11 * w82 - t13 * w138 + t1 * w35 - t14 * w86 + t4 * w90
+        - nalgebra::convert::<f64, T>(32.702531634_f64) * sc0.0 + t0 * w14 + t6 * w38
+        - t12 * w94;
+    out0[5] = t4 * w69 + t6 * w28 - t12 * w71 + t3 * w124 + t2 * w73 + t4 * w126
+        + t8 * w11 - t15 * w30 + t5 * w76 + t3 * w155 + t2 * w131 + t4 * w156 - t15 * w77
+        + t5 * w132 - t13 * w133 - t17 * w32 - t18 * w79 + t3 * w134 + t5 * w87
+        - t12 * w141 + nalgebra::convert::<f64, T>(7.299302175000001_f64) * w13
+        - t16 * w36 - t11 * w91 - t13 * w143;
+    out0[6] = t2 * w43 - t17 * w8 - t15 * w17 + t3 * w101 + t4 * w102 + t5 * w44
+        - t13 * w47 - t18 * w19 + t3 * w49 + t5 * w23 - t12 * w60 - t16 * w10 - t11 * w26
+        - t13 * w64 - t14 * w66 + t3 * w117 + t7 * w27 + t2 * w68 + t4 * w120 + t3 * w153
+        + t2 * w121 + t4 * w154 - t15 * w70 + t5 * w122 - t13 * w127 - t17 * w29
+        - t18 * w74 + t3 * w129;
+    out0[7] = t3 * w56 - t13 * w53 - t18 * w22 - t12 * w108 - t11 * w58 - t13 * w110
+        + t1 * w25 - t14 * w62 + t4 * w112 + t6 * w65 - t12 * w114 + t3 * w151
+        + t2 * w115 + t4 * w152 - t15 * w67 + t5 * w118 + t3 * w135 + t2 * w81
+        + t4 * w137 - t15 * w34 + t5 * w84 - t13 * w89 - t18 * w37 + t3 * w93;
+    out0[8] = t2 * w18 + t3 * w45 + t4 * w46 + t5 * w20 + t5 * w51 - t12 * w105
+        - t11 * w55 - t13 * w106 - t14 * w111 + t3 * w149 + t2 * w113 + t4 * w150
+        + t3 * w123 + t2 * w72 + t4 * w125 + t5 * w75 + t5 * w88 - t12 * w142 - t11 * w92
+        - t13 * w144;
+    out0[9] = t9 * w48 - t19 * w50 + t9 * w103 - t19 * w104 + t10 * w59 + t9 * w63
+        - t20 * w147 + t10 * w148 - t19 * w116 - t20 * w119 + t9 * w128 - t19 * w130
+        - t19 * w83 - t20 * w85 + t9 * w139 - t19 * w140;
+    out0[11] = -(nalgebra::convert::<f64, T>(0.4267350000000001_f64) * sc1.1
+        + nalgebra::convert::<f64, T>(0.22072500000000003_f64) * sc1.0);
     out0
 }
 ///  Bbar(q) = S^T B, 12 x 12; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -14165,6 +14511,7 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 12, 12> {
     let t0 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
@@ -14203,6 +14550,7 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> (
@@ -20249,4 +20597,9 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out4[(11, 10)] = T::one();
     out4[(12, 11)] = T::one();
     (out0, out1, out2, out3, out4)
+}
+/// The parameter polynomials K_i(p) that functions written as sums of K_i times a state
+/// monomial read (`Model::new` computes them once); empty for a model without parameters.
+pub fn coefficients<T: nalgebra::RealField + Copy>(_p: &Params<T>) -> Coefficients<T> {
+    Coefficients::zeros()
 }

@@ -283,22 +283,39 @@ impl Params<f64> {
         }
     }
 }
-/// The robot's model with its parameters; implements [`Dynamics`].
+/// Number of parameter polynomials in [`Coefficients`].
+pub const NK: usize = 30;
+/// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
+/// state monomial ([`coefficients`]).
+pub type Coefficients<T> = nalgebra::SVector<T, NK>;
+/// The robot's model: its parameters and the coefficients computed from them once;
+/// implements [`Dynamics`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Model<T> {
-    /// The parameters every function of the model reads.
-    pub params: Params<T>,
+    params: Params<T>,
+    k: Coefficients<T>,
 }
-impl<T> Model<T> {
-    /// A model with the given parameters.
-    pub const fn new(params: Params<T>) -> Self {
-        Model { params }
+impl<T: RealField + Copy> Model<T> {
+    /// A model with the given parameters (computes their [`coefficients`]).
+    pub fn new(params: Params<T>) -> Self {
+        Model {
+            params,
+            k: coefficients(&params),
+        }
+    }
+    /// The parameters every function of the model reads.
+    pub fn params(&self) -> &Params<T> {
+        &self.params
+    }
+    /// The coefficients computed from the parameters.
+    pub fn coefficients(&self) -> &Coefficients<T> {
+        &self.k
     }
 }
 impl Default for Model<f64> {
     /// The model with the description's parameter values.
     fn default() -> Self {
-        Model { params: Params::default() }
+        Model::new(Params::default())
     }
 }
 impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
@@ -320,49 +337,49 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
         [nalgebra::convert(WHEEL_SIGNS[0]), nalgebra::convert(WHEEL_SIGNS[1])]
     }
     fn mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NQ> {
-        mass_matrix(&self.params, q)
+        mass_matrix(&self.params, &self.k, q)
     }
     fn coriolis_matrix(
         &self,
         q: &SVector<T, NQ>,
         qd: &SVector<T, NQ>,
     ) -> SMatrix<T, NQ, NQ> {
-        coriolis_matrix(&self.params, q, qd)
+        coriolis_matrix(&self.params, &self.k, q, qd)
     }
     fn gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NQ> {
-        gravity_vector(&self.params, q)
+        gravity_vector(&self.params, &self.k, q)
     }
     fn constraint_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NC, NQ> {
-        constraint_matrix(&self.params, q)
+        constraint_matrix(&self.params, &self.k, q)
     }
     fn null_space(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NV> {
-        null_space(&self.params, q)
+        null_space(&self.params, &self.k, q)
     }
     fn input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NU> {
-        input_matrix(&self.params, q)
+        input_matrix(&self.params, &self.k, q)
     }
     fn reduced_mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NV> {
-        reduced_mass_matrix(&self.params, q)
+        reduced_mass_matrix(&self.params, &self.k, q)
     }
     fn reduced_coriolis_matrix(
         &self,
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> SMatrix<T, NV, NV> {
-        reduced_coriolis_matrix(&self.params, q, nu)
+        reduced_coriolis_matrix(&self.params, &self.k, q, nu)
     }
     fn reduced_gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NV> {
-        reduced_gravity_vector(&self.params, q)
+        reduced_gravity_vector(&self.params, &self.k, q)
     }
     fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU> {
-        reduced_input_matrix(&self.params, q)
+        reduced_input_matrix(&self.params, &self.k, q)
     }
     fn reduced_dynamics(
         &self,
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> crate::ReducedTerms<T, NQ, NV, NU> {
-        let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, q, nu);
+        let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, &self.k, q, nu);
         crate::ReducedTerms {
             mbar,
             cbar,
@@ -388,81 +405,32 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
     clippy::precedence
 )]
 pub fn mass_matrix<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-    let t1 = nalgebra::convert::<f64, T>(0.25_f64);
-    let t2 = nalgebra::convert::<f64, T>(0.15_f64);
-    let t3 = p.cx_right_wheel - t0;
-    let t4 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
-    let t5 = nalgebra::convert::<f64, T>(0.2_f64);
-    let t6 = p.cx_left_wheel - t0;
-    let t7 = t1 + p.cy_left_wheel;
-    let t8 = nalgebra::convert::<f64, T>(0.25_f64);
-    let t9 = t2 + p.cx_carriage;
-    let t10 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
-    let t11 = t3 * t3;
-    let t12 = p.m_right_wheel * p.cz_right_wheel * t4;
-    let t13 = p.m_left_wheel * t6;
-    let t14 = t6 * t6;
-    let t15 = crate::trig::sin_cos(q[2]);
-    let t16 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t3 + t13
-        + p.m_carriage * t9;
-    let t17 = t15.1 * t16;
-    let t18 = t15.0 * t16;
-    let t19 = p.iyz_right_wheel - t12;
-    let t20 = p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t7;
-    let t21 = p.m_base_link * p.cy_base_link + p.m_right_wheel * t4 + p.m_left_wheel * t7
-        + p.m_carriage * t10;
-    let t22 = t15.1 * t21;
-    let t23 = t15.0 * t21;
-    let t24 = p.iyy_right_wheel
-        + p.m_right_wheel * (t11 + p.cz_right_wheel * p.cz_right_wheel)
-        + t5 * p.m_right_wheel * t3 + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t3);
-    let t25 = ((p.iyy_left_wheel
-        + p.m_left_wheel * (t14 + p.cz_left_wheel * p.cz_left_wheel))
-        + t0 * p.m_left_wheel * t6) + t5 * (t13 + t5 * p.m_left_wheel);
-    let t26 = T::one() / p.r;
-    let t27 = t15.1 * t15.1;
-    let t28 = p.m_right_wheel * p.cz_right_wheel * t15.1 * t15.0 * t26;
-    let t29 = p.m_left_wheel * p.cz_left_wheel * t15.1 * t15.0 * t26;
-    let t30 = p.m_right_wheel * p.cz_right_wheel * t15.1 + t15.1 * t24 * t26;
-    let t31 = p.m_left_wheel * p.cz_left_wheel * t15.1 + t15.1 * t25 * t26;
-    let t32 = t15.0 * t15.0;
-    let t33 = p.m_right_wheel * p.cz_right_wheel * t15.0 + t15.0 * t24 * t26;
-    let t34 = p.m_left_wheel * p.cz_left_wheel * t15.0 + t15.0 * t25 * t26;
-    let t35 = p.iyz_right_wheel - t12 + t2 * t24 * t26;
-    let t36 = t1 * t25 * t26 - t20;
+    let sc0 = crate::trig::sin_cos(q[2]);
+    let w1 = sc0.0 * sc0.1;
+    let w2 = sc0.1 * sc0.1;
+    let w3 = k[1] * w1;
+    let w4 = k[1] * w2;
+    let w5 = k[2] * sc0.1;
+    let w6 = k[2] * sc0.0;
+    let w7 = k[3] * sc0.1;
+    let w8 = k[3] * sc0.0;
+    let t0 = w5 + w8;
+    let t1 = w7 - w6;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-        + p.m_right_wheel * p.cz_right_wheel * t26 * t27
-        + p.m_left_wheel * p.cz_left_wheel * t26 * t27 + t15.1 * t26 * t30
-        + t15.1 * t26 * t31;
-    out0[(0, 1)] = t28 + t29 + t15.0 * t26 * t30 + t15.0 * t26 * t31;
-    out0[(0, 2)] = t15.1 * t19 * t26 - t18 - t22 + t15.1 * t20 * t26 + t2 * t26 * t30
-        - t1 * t26 * t31;
-    out0[(1, 0)] = t28 + t29 + t15.1 * t26 * t33 + t15.1 * t26 * t34;
-    out0[(1, 1)] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-        + p.m_right_wheel * p.cz_right_wheel * t26 * t32
-        + p.m_left_wheel * p.cz_left_wheel * t26 * t32 + t15.0 * t26 * t33
-        + t15.0 * t26 * t34;
-    out0[(1, 2)] = t17 - t23 + t15.0 * t19 * t26 + t15.0 * t20 * t26 + t2 * t26 * t33
-        - t1 * t26 * t34;
-    out0[(2, 0)] = t2 * p.m_right_wheel * p.cz_right_wheel * t15.1 * t26 - t18 - t22
-        - t8 * p.m_left_wheel * p.cz_left_wheel * t15.1 * t26 + t15.1 * t26 * t35
-        - t15.1 * t26 * t36;
-    out0[(2, 1)] = t17 - t23 + t2 * p.m_right_wheel * p.cz_right_wheel * t15.0 * t26
-        - t8 * p.m_left_wheel * p.cz_left_wheel * t15.0 * t26 + t15.0 * t26 * t35
-        - t15.0 * t26 * t36;
-    out0[(2, 2)] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
-        + p.izz_carriage
-        + p.m_base_link
-            * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_right_wheel * (t4 * t4 + t11) + p.m_left_wheel * (t7 * t7 + t14)
-        + p.m_carriage * (t10 * t10 + t9 * t9) + t2 * t19 * t26 - t8 * t20 * t26
-        + t2 * t26 * t35 + t1 * t26 * t36;
-    out0[(3, 3)] = p.m_carriage;
+    out0[(0, 0)] = k[0] + w4;
+    out0[(0, 1)] = w3;
+    out0[(0, 2)] = -t0;
+    out0[(1, 0)] = w3;
+    out0[(1, 1)] = k[4] - w4;
+    out0[(1, 2)] = t1;
+    out0[(2, 0)] = -t0;
+    out0[(2, 1)] = t1;
+    out0[(2, 2)] = k[5];
+    out0[(3, 3)] = k[6];
     out0
 }
 ///  C(q, qd), 4 x 4: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -481,92 +449,35 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-    let t1 = nalgebra::convert::<f64, T>(0.15_f64);
-    let t2 = nalgebra::convert::<f64, T>(0.25_f64);
-    let t3 = nalgebra::convert::<f64, T>(0.15_f64);
-    let t4 = p.cx_right_wheel - t0;
-    let t5 = p.cy_right_wheel - t1;
-    let t6 = nalgebra::convert::<f64, T>(0.2_f64);
-    let t7 = p.cx_left_wheel - t0;
-    let t8 = t2 + p.cy_left_wheel;
-    let t9 = crate::trig::sin_cos(q[2]);
-    let t10 = p.iyy_right_wheel
-        + p.m_right_wheel * (t4 * t4 + p.cz_right_wheel * p.cz_right_wheel)
-        + t6 * p.m_right_wheel * t4 + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t4);
-    let t11 = ((p.iyy_left_wheel
-        + p.m_left_wheel * (t7 * t7 + p.cz_left_wheel * p.cz_left_wheel))
-        + t0 * p.m_left_wheel * t7) + t6 * (p.m_left_wheel * t7 + t6 * p.m_left_wheel);
-    let t12 = T::one() / p.r;
-    let t13 = qd[0] * t9.1 * t12;
-    let t14 = qd[1] * t9.0 * t12;
-    let t15 = t3 * qd[2] * t12;
-    let t16 = t13 + t14 + t15;
-    let t17 = qd[0] * t9.1 * t12;
-    let t18 = qd[1] * t9.0 * t12;
-    let t19 = t2 * qd[2] * t12;
-    let t20 = t19 - t17 - t18;
-    let t21 = nalgebra::convert::<f64, T>(0.5_f64);
-    let t22 = t13 + t14 + t15 - t16;
-    let t23 = qd[2] * p.ixz_right_wheel;
-    let t24 = t19 - t17 - t18 - t20;
-    let t25 = qd[2] * p.ixz_left_wheel;
-    let t26 = qd[2] * p.m_base_link * p.cx_base_link + qd[2] * p.m_right_wheel * t4
-        + qd[2] * p.m_left_wheel * t7 + qd[2] * p.m_carriage * (t3 + p.cx_carriage);
-    let t27 = qd[2] * p.m_base_link * p.cy_base_link + qd[2] * p.m_right_wheel * t5
-        + qd[2] * p.m_left_wheel * t8
-        + qd[2] * p.m_carriage * (nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage);
-    let t28 = t23 - qd[2] * p.m_right_wheel * p.cz_right_wheel * t4
-        + p.ixy_right_wheel * t22;
-    let t29 = qd[2] * p.m_left_wheel * p.cz_left_wheel * t7
-        - ((t25 + p.ixy_left_wheel * t24));
-    let t30 = qd[2] * p.m_right_wheel * p.cz_right_wheel * t4 - qd[2] * p.ixz_right_wheel
-        + t21 * (t23 - ((p.ixy_right_wheel * t16 + t23)) - p.ixy_right_wheel * t16);
-    let t31 = qd[2] * p.m_left_wheel * p.cz_left_wheel * t7
-        + (t21 * (t25 + p.ixy_left_wheel * t20 - ((t25 - p.ixy_left_wheel * t20)))
-            - qd[2] * p.ixz_left_wheel);
-    let t32 = t9.1 * t9.1;
-    let t33 = p.m_right_wheel * p.cz_right_wheel * t9.1 + t9.1 * t10 * t12;
-    let t34 = p.m_left_wheel * p.cz_left_wheel * t9.1 + t9.1 * t11 * t12;
-    let t35 = t9.0 * t9.0;
-    let t36 = p.m_right_wheel * p.cz_right_wheel * t9.0 + t9.0 * t10 * t12;
-    let t37 = p.m_left_wheel * p.cz_left_wheel * t9.0 + t9.0 * t11 * t12;
-    let t38 = p.iyz_right_wheel - p.m_right_wheel * p.cz_right_wheel * t5
-        + t3 * t10 * t12;
-    let t39 = t2 * t11 * t12
-        - ((p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t8));
+    let sc0 = crate::trig::sin_cos(q[2]);
+    let w1 = qd[0] * sc0.1;
+    let w2 = qd[1] * sc0.0;
+    let w3 = qd[2] * sc0.1;
+    let w4 = qd[2] * sc0.0;
+    let w5 = w1 * sc0.0;
+    let w6 = w1 * sc0.1;
+    let w7 = w2 * sc0.1;
+    let w8 = qd[1] * sc0.1;
+    let w9 = w8 * sc0.1;
+    let w10 = w4 * sc0.1;
+    let w11 = w3 * sc0.1;
+    let w12 = k[1] * w10;
+    let w13 = k[1] * w11;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = -(qd[2] * p.m_right_wheel * p.cz_right_wheel * t9.1 * t9.0 * t12
-        + qd[2] * p.m_left_wheel * p.cz_left_wheel * t9.1 * t9.0 * t12
-        + qd[2] * t9.0 * t12 * t33 + qd[2] * t9.0 * t12 * t34);
-    out0[(0, 1)] = qd[2] * t9.1 * t12 * t33
-        - qd[2] * p.m_right_wheel * p.cz_right_wheel * t12 * t35
-        - qd[2] * p.m_left_wheel * p.cz_left_wheel * t12 * t35
-        + qd[2] * t9.1 * t12 * t34;
-    out0[(0, 2)] = t9.0 * t27 - t9.1 * t26 + t9.1 * t12 * t28 - t9.1 * t12 * t29
-        - t1 * qd[2] * p.m_right_wheel * p.cz_right_wheel * t9.0 * t12
-        + t2 * qd[2] * p.m_left_wheel * p.cz_left_wheel * t9.0 * t12;
-    out0[(1, 0)] = qd[2] * p.m_right_wheel * p.cz_right_wheel * t12 * t32
-        + qd[2] * p.m_left_wheel * p.cz_left_wheel * t12 * t32 - qd[2] * t9.0 * t12 * t36
-        - qd[2] * t9.0 * t12 * t37;
-    out0[(1, 1)] = qd[2] * p.m_right_wheel * p.cz_right_wheel * t9.1 * t9.0 * t12
-        + qd[2] * p.m_left_wheel * p.cz_left_wheel * t9.1 * t9.0 * t12
-        + qd[2] * t9.1 * t12 * t36 + qd[2] * t9.1 * t12 * t37;
-    out0[(1, 2)] = t9.0 * t12 * t28 - t9.0 * t26 - t9.1 * t27 - t9.0 * t12 * t29
-        + t3 * qd[2] * p.m_right_wheel * p.cz_right_wheel * t9.1 * t12
-        - nalgebra::convert::<f64, T>(0.25_f64) * qd[2] * p.m_left_wheel
-            * p.cz_left_wheel * t9.1 * t12;
-    out0[(2, 0)] = t9.1 * t12 * t30 + t9.1 * t12 * t31 - qd[2] * t9.0 * t12 * t38
-        + qd[2] * t9.0 * t12 * t39;
-    out0[(2, 1)] = t9.0 * t12 * t30 + t9.0 * t12 * t31 + qd[2] * t9.1 * t12 * t38
-        - qd[2] * t9.1 * t12 * t39;
-    out0[(2, 2)] = p.ixz_right_wheel * t22 - p.ixz_right_wheel * t16
-        + p.ixz_left_wheel * t20 + p.ixz_left_wheel * t24 + t3 * t12 * t28
-        + t2 * t12 * t29 + t3 * t12 * t30 - t2 * t12 * t31;
+    out0[(0, 0)] = -w12;
+    out0[(0, 1)] = w13 - qd[2] * k[7];
+    out0[(0, 2)] = w4 * k[9] - w3 * k[8];
+    out0[(1, 0)] = w13 - qd[2] * k[10];
+    out0[(1, 1)] = w12;
+    out0[(1, 2)] = -(w3 * k[9] + w4 * k[8]);
+    out0[(2, 0)] = w3 * k[12] - w6 * k[11] - w7 * k[11] - w4 * k[13];
+    out0[(2, 1)] = w9 * k[11] - w5 * k[11] - qd[1] * k[11] + w3 * k[13] + w4 * k[12];
+    out0[(2, 2)] = -(w1 * k[14] + w2 * k[14] + qd[2] * k[15]);
     out0
 }
 ///  G(q), 4: G = T^T G_f, the gradient of the potential energy.
@@ -585,22 +496,16 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn gravity_vector<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 4> {
-    let t0 = crate::trig::sin_cos(q[2]);
-    let t1 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t2 = T::one() / p.r;
+    let sc0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    out0[0] = -(t1 * p.m_right_wheel * p.cx_right_wheel * t0.1 * t2
-        + t1 * p.m_left_wheel * p.cx_left_wheel * t0.1 * t2);
-    out0[1] = -(t1 * p.m_right_wheel * p.cx_right_wheel * t0.0 * t2
-        + t1 * p.m_left_wheel * p.cx_left_wheel * t0.0 * t2);
-    out0[2] = nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
-        * t2
-        - nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t2;
-    out0[3] = nalgebra::convert::<f64, T>(9.81_f64) * p.m_carriage;
+    out0[0] = -(sc0.1 * k[16]);
+    out0[1] = -(sc0.0 * k[16]);
+    out0[2] = -k[17];
+    out0[3] = k[18];
     out0
 }
 ///  A(q), 1 x 4: the lateral no-slip constraint A(q) qd = 0.
@@ -620,6 +525,7 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
 )]
 pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 4> {
     let t0 = crate::trig::sin_cos(q[2]);
@@ -646,6 +552,7 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn null_space<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 3> {
     let t0 = crate::trig::sin_cos(q[2]);
@@ -675,18 +582,20 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn input_matrix<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 3> {
-    let t0 = crate::trig::sin_cos(q[2]);
-    let t1 = T::one() / p.r;
+    let sc0 = crate::trig::sin_cos(q[2]);
+    let w1 = k[19] * sc0.1;
+    let w2 = k[19] * sc0.0;
     let mut out0 = nalgebra::SMatrix::<T, 4, 3>::zeros();
-    out0[(0, 0)] = t0.1 * t1;
-    out0[(0, 1)] = -(t0.1 * t1);
-    out0[(1, 0)] = t0.0 * t1;
-    out0[(1, 1)] = -(t0.0 * t1);
-    out0[(2, 0)] = nalgebra::convert::<f64, T>(0.15_f64) * t1;
-    out0[(2, 1)] = nalgebra::convert::<f64, T>(0.25_f64) * t1;
+    out0[(0, 0)] = w1;
+    out0[(0, 1)] = -w1;
+    out0[(1, 0)] = w2;
+    out0[(1, 1)] = -w2;
+    out0[(2, 0)] = k[20];
+    out0[(2, 1)] = k[21];
     out0[(3, 2)] = T::one();
     out0
 }
@@ -706,70 +615,16 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 3, 3> {
-    let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-    let t1 = nalgebra::convert::<f64, T>(0.25_f64);
-    let t2 = nalgebra::convert::<f64, T>(0.15_f64);
-    let t3 = p.cx_right_wheel - t0;
-    let t4 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
-    let t5 = nalgebra::convert::<f64, T>(0.2_f64);
-    let t6 = p.cx_left_wheel - t0;
-    let t7 = t1 + p.cy_left_wheel;
-    let t8 = nalgebra::convert::<f64, T>(0.25_f64);
-    let t9 = t2 + p.cx_carriage;
-    let t10 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
-    let t11 = p.m_base_link * p.cx_base_link;
-    let t12 = p.m_right_wheel * t3;
-    let t13 = t3 * t3;
-    let t14 = p.m_right_wheel * p.cz_right_wheel * t4;
-    let t15 = p.m_left_wheel * t6;
-    let t16 = t6 * t6;
-    let t17 = p.m_carriage * t9;
-    let t18 = p.iyz_right_wheel - t14;
-    let t19 = p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t7;
-    let t20 = (p.m_base_link * p.cy_base_link + p.m_right_wheel * t4
-        + p.m_left_wheel * t7 + p.m_carriage * t10);
-    let t21 = p.iyy_right_wheel
-        + p.m_right_wheel * (t13 + p.cz_right_wheel * p.cz_right_wheel)
-        + t5 * p.m_right_wheel * t3 + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t3);
-    let t22 = ((p.iyy_left_wheel
-        + p.m_left_wheel * (t16 + p.cz_left_wheel * p.cz_left_wheel))
-        + t0 * p.m_left_wheel * t6) + t5 * (t15 + t5 * p.m_left_wheel);
-    let t23 = T::one() / p.r;
-    let t24 = nalgebra::convert::<f64, T>(0.05_f64);
-    let t25 = t18 * t23;
-    let t26 = t19 * t23;
-    let t27 = p.iyz_right_wheel - t14 + t2 * t21 * t23;
-    let t28 = t1 * t22 * t23 - t19;
-    let t29 = p.m_right_wheel * p.cz_right_wheel + t21 * t23;
-    let t30 = p.m_left_wheel * p.cz_left_wheel + t22 * t23;
-    let t31 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-        + p.m_right_wheel * p.cz_right_wheel * t23
-        + p.m_left_wheel * p.cz_left_wheel * t23 + t23 * t29 + t23 * t30;
-    let t32 = t2 * t23 * t29;
-    let t33 = t1 * t23 * t30;
-    let t34 = t24 * t31;
-    let t35 = t23 * t27 - t20 + t2 * p.m_right_wheel * p.cz_right_wheel * t23
-        - t8 * p.m_left_wheel * p.cz_left_wheel * t23 - t23 * t28 + t34;
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 0)] = t31;
-    out0[(0, 1)] = t25 - t20 + t26 + t32 - t33 + t34;
-    out0[(1, 0)] = t35;
-    out0[(1, 1)] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
-        + p.izz_carriage
-        + p.m_base_link
-            * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_right_wheel * (t4 * t4 + t13) + p.m_left_wheel * (t7 * t7 + t16)
-        + p.m_carriage * (t10 * t10 + t9 * t9) + t2 * t18 * t23 - t8 * t19 * t23
-        + t2 * t23 * t27 + t1 * t23 * t28 + t24 * (t25 - t20 + t26 + t32 - t33)
-        + t5 * (t11 + t12 + t15 + t17) + t24 * t35
-        + t5
-            * (t11 + t12 + t15 + t17
-                + t5
-                    * (p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage));
-    out0[(2, 2)] = p.m_carriage;
+    out0[(0, 0)] = k[4];
+    out0[(0, 1)] = k[22];
+    out0[(1, 0)] = k[22];
+    out0[(1, 1)] = k[23];
+    out0[(2, 2)] = k[6];
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 3 x 3, with d/dt(Mbar) - 2 Cbar skew.
@@ -788,95 +643,15 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     _q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 3, 3> {
-    let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-    let t1 = nalgebra::convert::<f64, T>(0.25_f64);
-    let t2 = nalgebra::convert::<f64, T>(0.15_f64);
-    let t3 = p.cx_right_wheel - t0;
-    let t4 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
-    let t5 = nalgebra::convert::<f64, T>(0.2_f64);
-    let t6 = p.cx_left_wheel - t0;
-    let t7 = t1 + p.cy_left_wheel;
-    let t8 = nalgebra::convert::<f64, T>(0.25_f64);
-    let t9 = t2 + p.cx_carriage;
-    let t10 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
-    let t11 = p.m_left_wheel * t6;
-    let t12 = p.iyy_right_wheel
-        + p.m_right_wheel * (t3 * t3 + p.cz_right_wheel * p.cz_right_wheel)
-        + t5 * p.m_right_wheel * t3 + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t3);
-    let t13 = ((p.iyy_left_wheel
-        + p.m_left_wheel * (t6 * t6 + p.cz_left_wheel * p.cz_left_wheel))
-        + t0 * p.m_left_wheel * t6) + t5 * (t11 + t5 * p.m_left_wheel);
-    let t14 = T::one() / p.r;
-    let t15 = nalgebra::convert::<f64, T>(0.05_f64);
-    let t16 = nalgebra::convert::<f64, T>(0.5_f64);
-    let t17 = p.iyz_right_wheel - p.m_right_wheel * p.cz_right_wheel * t4
-        + t2 * t12 * t14;
-    let t18 = t1 * t13 * t14
-        - ((p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t7));
-    let t19 = t2 * nu[1] * t14;
-    let t20 = t1 * nu[1] * t14;
-    let t21 = nu[1] * p.m_base_link * p.cx_base_link;
-    let t22 = nu[1] * p.m_right_wheel * t3;
-    let t23 = nu[1] * p.ixz_right_wheel;
-    let t24 = nu[1] * p.m_left_wheel * t6;
-    let t25 = nu[1] * p.ixz_left_wheel;
-    let t26 = nu[1] * p.m_carriage * t9;
-    let t27 = p.m_right_wheel * p.cz_right_wheel + t12 * t14;
-    let t28 = p.m_left_wheel * p.cz_left_wheel + t13 * t14;
-    let t29 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-        + p.m_right_wheel * p.cz_right_wheel * t14
-        + p.m_left_wheel * p.cz_left_wheel * t14 + t14 * t27 + t14 * t28;
-    let t30 = p.m_base_link * p.cx_base_link + p.m_right_wheel * t3 + t11
-        + p.m_carriage * t9
-        + t5 * (p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage);
-    let t31 = nu[0] + t15 * nu[1];
-    let t32 = t14 * t31;
-    let t33 = t19 + t32;
-    let t34 = t14 * t31;
-    let t35 = t20 - t34;
-    let t36 = t19 + t32 - t33;
-    let t37 = t20 - t34 - t35;
-    let t38 = t23 - nu[1] * p.m_right_wheel * p.cz_right_wheel * t3
-        + p.ixy_right_wheel * t36;
-    let t39 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t6
-        - ((t25 + p.ixy_left_wheel * t37));
-    let t40 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t3 - nu[1] * p.ixz_right_wheel
-        + t16 * (t23 - ((t23 + p.ixy_right_wheel * t33)) - p.ixy_right_wheel * t33);
-    let t41 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t6
-        + (t16 * (t25 + p.ixy_left_wheel * t35 - ((t25 - p.ixy_left_wheel * t35)))
-            - nu[1] * p.ixz_left_wheel);
-    let t42 = t14 * t38;
-    let t43 = t14 * t39;
-    let t44 = t14 * t40;
-    let t45 = t14 * t41;
-    let t46 = nu[1] * t14 * t27 + nu[1] * t14 * t28;
-    let t47 = t5
-        * (nu[1] * p.m_right_wheel * p.cz_right_wheel * t14
-            + nu[1] * p.m_left_wheel * p.cz_left_wheel * t14);
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 1)] = t42 - t21 - t22 - t24 - t26 - t43 - t0 * nu[1] * t29 + t5 * t46;
-    out0[(1, 0)] = t44 + t45 + t47 + nu[1] * t30;
-    out0[(1, 1)] = p.ixz_right_wheel * t36 - p.ixz_right_wheel * t33
-        + p.ixz_left_wheel * t35 + p.ixz_left_wheel * t37 + t2 * t14 * t38
-        + t1 * t14 * t39 + t2 * t14 * t40 - t1 * t14 * t41
-        + t15 * (t42 - t21 - t22 - t24 - t26 - t43)
-        + t5
-            * (t2 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t14
-                - nu[1] * p.m_base_link * p.cy_base_link - nu[1] * p.m_right_wheel * t4
-                - nu[1] * p.m_left_wheel * t7 - nu[1] * p.m_carriage * t10
-                - t8 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t14)
-        - t0 * nu[1]
-            * (t14 * t17
-                - ((p.m_base_link * p.cy_base_link + p.m_right_wheel * t4
-                    + p.m_left_wheel * t7 + p.m_carriage * t10))
-                + t2 * p.m_right_wheel * p.cz_right_wheel * t14
-                - t8 * p.m_left_wheel * p.cz_left_wheel * t14 - t14 * t18 + t15 * t29)
-        + t15 * nu[1] * t30 + t15 * (t44 + t45 + t47)
-        + t5 * (nu[1] * t14 * t17 - nu[1] * t14 * t18 + t15 * t46);
+    out0[(0, 1)] = -(nu[1] * k[24]);
+    out0[(1, 0)] = nu[1] * k[25] - nu[0] * k[11];
+    out0[(1, 1)] = -(nu[0] * k[26] + nu[1] * k[27]);
     out0
 }
 ///  Gbar(q) = S^T G, 3.
@@ -895,20 +670,14 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 3> {
-    let t0 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t1 = T::one() / p.r;
-    let t2 = t0 * p.m_right_wheel * p.cx_right_wheel * t1
-        + t0 * p.m_left_wheel * p.cx_left_wheel * t1;
     let mut out0 = nalgebra::SVector::<T, 3>::zeros();
-    out0[0] = -t2;
-    out0[1] = nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
-        * t1
-        - nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t1 - nalgebra::convert::<f64, T>(0.05_f64) * t2;
-    out0[2] = nalgebra::convert::<f64, T>(9.81_f64) * p.m_carriage;
+    out0[0] = -k[16];
+    out0[1] = -k[28];
+    out0[2] = k[18];
     out0
 }
 ///  Bbar(q) = S^T B, 3 x 3; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -927,16 +696,15 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 3, 3> {
-    let t0 = T::one() / p.r;
-    let t1 = nalgebra::convert::<f64, T>(0.2_f64) * t0;
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 0)] = t0;
-    out0[(0, 1)] = -t0;
-    out0[(1, 0)] = t1;
-    out0[(1, 1)] = t1;
+    out0[(0, 0)] = k[19];
+    out0[(0, 1)] = -k[19];
+    out0[(1, 0)] = k[29];
+    out0[(1, 1)] = k[29];
     out0[(2, 2)] = T::one();
     out0
 }
@@ -957,7 +725,8 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> (
@@ -967,162 +736,248 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 3, 3>,
     nalgebra::SMatrix<T, 4, 3>,
 ) {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
-        let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t3 = p.cx_right_wheel - t0;
-        let t4 = p.cy_right_wheel - nalgebra::convert::<f64, T>(0.15_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t6 = p.cx_left_wheel - t0;
-        let t7 = t1 + p.cy_left_wheel;
-        let t8 = nalgebra::convert::<f64, T>(0.25_f64);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8)
-    };
-    let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
-        let t9 = t2 + p.cx_carriage;
-        let t10 = nalgebra::convert::<f64, T>(0.02_f64) + p.cy_carriage;
-        let t11 = p.m_base_link * p.cx_base_link;
-        let t12 = p.m_right_wheel * t3;
-        let t13 = t3 * t3;
-        let t14 = p.m_right_wheel * p.cz_right_wheel * t4;
-        let t15 = p.m_left_wheel * t6;
-        let t16 = t6 * t6;
-        let t17 = p.m_carriage * t9;
-        (t9, t10, t11, t12, t13, t14, t15, t16, t17)
-    };
-    let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
-        let t18 = crate::trig::sin_cos(q[2]);
-        let t19 = p.iyz_right_wheel - t14;
-        let t20 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t21 = p.iyz_left_wheel - p.m_left_wheel * p.cz_left_wheel * t7;
-        let t22 = (p.m_base_link * p.cy_base_link + p.m_right_wheel * t4
-            + p.m_left_wheel * t7 + p.m_carriage * t10);
-        let t23 = p.iyy_right_wheel
-            + p.m_right_wheel * (t13 + p.cz_right_wheel * p.cz_right_wheel)
-            + t5 * p.m_right_wheel * t3
-            + t0 * (t0 * p.m_right_wheel + p.m_right_wheel * t3);
-        let t24 = ((p.iyy_left_wheel
-            + p.m_left_wheel * (t16 + p.cz_left_wheel * p.cz_left_wheel))
-            + t0 * p.m_left_wheel * t6) + t5 * (t15 + t5 * p.m_left_wheel);
-        let t25 = T::one() / p.r;
-        let t26 = nalgebra::convert::<f64, T>(0.05_f64);
-        (t18, t19, t20, t21, t22, t23, t24, t25, t26)
-    };
-    let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
-        let t27 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t28 = t19 * t25;
-        let t29 = t21 * t25;
-        let t30 = p.iyz_right_wheel - t14 + t2 * t23 * t25;
-        let t31 = t1 * t24 * t25 - t21;
-        let t32 = t2 * nu[1] * t25;
-        let t33 = t1 * nu[1] * t25;
-        let t34 = nu[1] * p.m_base_link * p.cx_base_link;
-        let t35 = nu[1] * p.m_right_wheel * t3;
-        (t27, t28, t29, t30, t31, t32, t33, t34, t35)
-    };
-    let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
-        let t36 = nu[1] * p.ixz_right_wheel;
-        let t37 = nu[1] * p.m_left_wheel * t6;
-        let t38 = nu[1] * p.ixz_left_wheel;
-        let t39 = nu[1] * p.m_carriage * t9;
-        let t40 = p.m_right_wheel * p.cz_right_wheel + t23 * t25;
-        let t41 = p.m_left_wheel * p.cz_left_wheel + t24 * t25;
-        let t42 = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage
-            + p.m_right_wheel * p.cz_right_wheel * t25
-            + p.m_left_wheel * p.cz_left_wheel * t25 + t25 * t40 + t25 * t41;
-        let t43 = t2 * t25 * t40;
-        let t44 = t1 * t25 * t41;
-        (t36, t37, t38, t39, t40, t41, t42, t43, t44)
-    };
-    let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
-        let t45 = t26 * t42;
-        let t46 = t25 * t30 - t22 + t2 * p.m_right_wheel * p.cz_right_wheel * t25
-            - t8 * p.m_left_wheel * p.cz_left_wheel * t25 - t25 * t31 + t45;
-        let t47 = t11 + t12 + t15 + t17
-            + t5 * (p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage);
-        let t48 = nu[0] + t26 * nu[1];
-        let t49 = t25 * t48;
-        let t50 = t32 + t49;
-        let t51 = t25 * t48;
-        let t52 = t33 - t51;
-        let t53 = t32 + t49 - t50;
-        (t45, t46, t47, t48, t49, t50, t51, t52, t53)
-    };
-    let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
-        let t54 = t33 - t51 - t52;
-        let t55 = t36 - nu[1] * p.m_right_wheel * p.cz_right_wheel * t3
-            + p.ixy_right_wheel * t53;
-        let t56 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t6
-            - ((t38 + p.ixy_left_wheel * t54));
-        let t57 = nu[1] * p.m_right_wheel * p.cz_right_wheel * t3
-            - nu[1] * p.ixz_right_wheel
-            + t27 * (t36 - ((t36 + p.ixy_right_wheel * t50)) - p.ixy_right_wheel * t50);
-        let t58 = nu[1] * p.m_left_wheel * p.cz_left_wheel * t6
-            + (t27 * (t38 + p.ixy_left_wheel * t52 - ((t38 - p.ixy_left_wheel * t52)))
-                - nu[1] * p.ixz_left_wheel);
-        let t59 = t25 * t55;
-        let t60 = t25 * t56;
-        let t61 = t25 * t57;
-        let t62 = t25 * t58;
-        (t54, t55, t56, t57, t58, t59, t60, t61, t62)
-    };
-    let (t63, t64, t65, t66) = {
-        let t63 = nu[1] * t25 * t40 + nu[1] * t25 * t41;
-        let t64 = t5
-            * (nu[1] * p.m_right_wheel * p.cz_right_wheel * t25
-                + nu[1] * p.m_left_wheel * p.cz_left_wheel * t25);
-        let t65 = t20 * p.m_right_wheel * p.cx_right_wheel * t25
-            + t20 * p.m_left_wheel * p.cx_left_wheel * t25;
-        let t66 = t5 * t25;
-        (t63, t64, t65, t66)
-    };
+    let sc0 = crate::trig::sin_cos(q[2]);
+    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 0)] = t42;
-    out0[(0, 1)] = t28 - t22 + t29 + t43 - t44 + t45;
-    out0[(1, 0)] = t46;
-    out0[(1, 1)] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
-        + p.izz_carriage
-        + p.m_base_link
-            * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_right_wheel * (t4 * t4 + t13) + p.m_left_wheel * (t7 * t7 + t16)
-        + p.m_carriage * (t10 * t10 + t9 * t9) + t2 * t19 * t25 - t8 * t21 * t25
-        + t2 * t25 * t30 + t1 * t25 * t31 + t26 * (t28 - t22 + t29 + t43 - t44)
-        + t5 * (t11 + t12 + t15 + t17) + t26 * t46 + t5 * t47;
-    out0[(2, 2)] = p.m_carriage;
+    out0[(0, 0)] = k[4];
+    out0[(0, 1)] = k[22];
+    out0[(1, 0)] = k[22];
+    out0[(1, 1)] = k[23];
+    out0[(2, 2)] = k[6];
     let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out1[(0, 1)] = t59 - t34 - t35 - t37 - t39 - t60 - t0 * nu[1] * t42 + t5 * t63;
-    out1[(1, 0)] = t61 + t62 + t64 + nu[1] * t47;
-    out1[(1, 1)] = p.ixz_right_wheel * t53 - p.ixz_right_wheel * t50
-        + p.ixz_left_wheel * t52 + p.ixz_left_wheel * t54 + t2 * t25 * t55
-        + t1 * t25 * t56 + t2 * t25 * t57 - t1 * t25 * t58
-        + t26 * (t59 - t34 - t35 - t37 - t39 - t60)
-        + t5
-            * (t2 * nu[1] * p.m_right_wheel * p.cz_right_wheel * t25
-                - nu[1] * p.m_base_link * p.cy_base_link - nu[1] * p.m_right_wheel * t4
-                - nu[1] * p.m_left_wheel * t7 - nu[1] * p.m_carriage * t10
-                - t8 * nu[1] * p.m_left_wheel * p.cz_left_wheel * t25) - t0 * nu[1] * t46
-        + t26 * nu[1] * t47 + t26 * (t61 + t62 + t64)
-        + t5 * (nu[1] * t25 * t30 - nu[1] * t25 * t31 + t26 * t63);
+    out1[(0, 1)] = -(nu[1] * k[24]);
+    out1[(1, 0)] = nu[1] * k[25] - nu[0] * k[11];
+    out1[(1, 1)] = -(nu[0] * k[26] + nu[1] * k[27]);
     let mut out2 = nalgebra::SVector::<T, 3>::zeros();
-    out2[0] = -t65;
-    out2[1] = nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
-        * t25
-        - nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t25 - t26 * t65;
-    out2[2] = nalgebra::convert::<f64, T>(9.81_f64) * p.m_carriage;
+    out2[0] = -k[16];
+    out2[1] = -k[28];
+    out2[2] = k[18];
     let mut out3 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out3[(0, 0)] = t25;
-    out3[(0, 1)] = -t25;
-    out3[(1, 0)] = t66;
-    out3[(1, 1)] = t66;
+    out3[(0, 0)] = k[19];
+    out3[(0, 1)] = -k[19];
+    out3[(1, 0)] = k[29];
+    out3[(1, 1)] = k[29];
     out3[(2, 2)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 4, 3>::zeros();
-    out4[(0, 0)] = t18.1;
-    out4[(0, 1)] = t26 * t18.1 - t0 * t18.0;
-    out4[(1, 0)] = t18.0;
-    out4[(1, 1)] = t26 * t18.0 + t5 * t18.1;
+    out4[(0, 0)] = sc0.1;
+    out4[(0, 1)] = t0 * sc0.1 - nalgebra::convert::<f64, T>(0.2_f64) * sc0.0;
+    out4[(1, 0)] = sc0.0;
+    out4[(1, 1)] = nalgebra::convert::<f64, T>(0.2_f64) * sc0.1 + t0 * sc0.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     (out0, out1, out2, out3, out4)
+}
+///  The parameter polynomials K_i(p) that functions written as sums of K_i times a state
+///  monomial read (`Model::new` computes them once); empty for a model without parameters.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn coefficients<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+) -> nalgebra::SVector<T, 30> {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
+        let t0 = nalgebra::convert::<f64, T>(0.2_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.2_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t7 = p.m_base_link * p.cx_base_link;
+        let t8 = p.cz_right_wheel * p.cz_right_wheel;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8)
+    };
+    let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
+        let t9 = p.cx_right_wheel * p.cx_right_wheel;
+        let t10 = p.m_left_wheel * p.cx_left_wheel;
+        let t11 = p.cz_left_wheel * p.cz_left_wheel;
+        let t12 = p.cx_left_wheel * p.cx_left_wheel;
+        let t13 = p.m_base_link * p.cy_base_link;
+        let t14 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t15 = p.m_right_wheel * p.cx_right_wheel;
+        let t16 = t0 * p.m_right_wheel;
+        let t17 = T::one() / p.r;
+        (t9, t10, t11, t12, t13, t14, t15, t16, t17)
+    };
+    let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
+        let t18 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t19 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t20 = p.m_right_wheel * p.cz_right_wheel * t17;
+        let t21 = p.m_left_wheel * p.cz_left_wheel * t17;
+        let t22 = T::one() / (p.r * p.r);
+        let t23 = p.m_right_wheel * t9 * t22;
+        let t24 = t19 * p.m_right_wheel * p.cz_right_wheel * t17;
+        let t25 = p.m_right_wheel * t8 * t22;
+        let t26 = p.iyy_right_wheel * t22;
+        (t18, t19, t20, t21, t22, t23, t24, t25, t26)
+    };
+    let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
+        let t27 = p.m_left_wheel * t12 * t22;
+        let t28 = t19 * p.m_left_wheel * p.cz_left_wheel * t17;
+        let t29 = p.m_left_wheel * t11 * t22;
+        let t30 = p.iyy_left_wheel * t22;
+        let t31 = t1 * p.m_right_wheel;
+        let t32 = p.m_right_wheel * p.cy_right_wheel;
+        let t33 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t34 = t2 * p.m_left_wheel;
+        let t35 = p.m_left_wheel * p.cy_left_wheel;
+        (t27, t28, t29, t30, t31, t32, t33, t34, t35)
+    };
+    let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
+        let t36 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
+        let t37 = p.m_carriage * p.cy_carriage;
+        let t38 = p.iyz_right_wheel * t17;
+        let t39 = p.iyz_left_wheel * t17;
+        let t40 = t0 * p.m_left_wheel;
+        let t41 = t3 * p.m_carriage;
+        let t42 = p.m_carriage * p.cx_carriage;
+        let t43 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t44 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        (t36, t37, t38, t39, t40, t41, t42, t43, t44)
+    };
+    let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
+        let t45 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t47 = p.m_right_wheel * t9;
+        let t48 = nalgebra::convert::<f64, T>(0.0225_f64);
+        let t49 = p.m_right_wheel * p.cy_right_wheel * p.cy_right_wheel;
+        let t50 = p.m_left_wheel * t12;
+        let t51 = p.m_left_wheel * p.cy_left_wheel * p.cy_left_wheel;
+        let t52 = p.m_carriage * p.cx_carriage * p.cx_carriage;
+        let t53 = nalgebra::convert::<f64, T>(0.04_f64);
+        (t45, t46, t47, t48, t49, t50, t51, t52, t53)
+    };
+    let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
+        let t54 = p.m_carriage * p.cy_carriage * p.cy_carriage;
+        let t55 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t17;
+        let t56 = t0 * p.m_right_wheel * p.cz_right_wheel * t17;
+        let t57 = p.ixz_right_wheel * t17;
+        let t58 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t17;
+        let t59 = t0 * p.m_left_wheel * p.cz_left_wheel * t17;
+        let t60 = p.ixz_left_wheel * t17;
+        let t61 = p.ixz_right_wheel * t17;
+        let t62 = p.ixz_left_wheel * t17;
+        (t54, t55, t56, t57, t58, t59, t60, t61, t62)
+    };
+    let (t63, t64, t65, t66, t67, t68) = {
+        let t63 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t17;
+        let t64 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t17;
+        let t65 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t67 = t5 * p.m_base_link;
+        let t68 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
+        (t63, t64, t65, t66, t67, t68)
+    };
+    let mut out0 = nalgebra::SVector::<T, 30>::zeros();
+    out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
+    out0[1] = t23 + t24 + t25 + t26 + t27 + t28 + t29 + t30;
+    out0[2] = t13 - t31 - t1 * p.m_right_wheel * t9 * t22 + t32
+        + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t17
+        - t33 * p.m_right_wheel * p.cz_right_wheel * t17
+        - t1 * p.m_right_wheel * t8 * t22 - t1 * p.iyy_right_wheel * t22
+        - p.iyz_right_wheel * t17 + t34 + t2 * p.m_left_wheel * t12 * t22 + t35
+        + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t17
+        + t18 * p.m_left_wheel * p.cz_left_wheel * t17 + t2 * p.m_left_wheel * t11 * t22
+        + t2 * p.iyy_left_wheel * t22 - p.iyz_left_wheel * t17 + t36 + t37;
+    out0[3] = t7 + t10 + t15 - t16 - t40 + t41 + t42;
+    out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t23 + t24
+        + t25 + t26 + t27 + t28 + t29 + t30;
+    out0[5] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
+        + t43 + t44 + t45 * p.m_right_wheel - t46 * p.m_right_wheel * p.cx_right_wheel
+        + t47 + t48 * p.m_right_wheel * t9 * t22
+        - t33 * p.m_right_wheel * p.cy_right_wheel
+        - t33 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t17 + t49
+        + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
+            * t17 + t48 * p.m_right_wheel * t8 * t22 + t48 * p.iyy_right_wheel * t22
+        + t4 * p.iyz_right_wheel * t17
+        + nalgebra::convert::<f64, T>(0.10250000000000001_f64) * p.m_left_wheel
+        - t46 * p.m_left_wheel * p.cx_left_wheel + t50 + t45 * p.m_left_wheel * t12 * t22
+        + t18 * p.m_left_wheel * p.cy_left_wheel
+        + t18 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t17 + t51
+        + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t17
+        + t45 * p.m_left_wheel * t11 * t22 + t45 * p.iyy_left_wheel * t22
+        - nalgebra::convert::<f64, T>(0.5_f64) * p.iyz_left_wheel * t17
+        + nalgebra::convert::<f64, T>(0.022899999999999997_f64) * p.m_carriage
+        + t4 * p.m_carriage * p.cx_carriage + t52 + t53 * p.m_carriage * p.cy_carriage
+        + t54;
+    out0[6] = p.m_carriage;
+    out0[7] = t20 + t21;
+    out0[8] = t7 + t10 + t15 - t16 - t40 + t41 + t42 + t55 - t56 - t57 + t58 - t59 - t60;
+    out0[9] = t13 - t31 + t32 + t34 + t35 + t36 + t37
+        - t1 * p.m_right_wheel * p.cz_right_wheel * t17
+        + t2 * p.m_left_wheel * p.cz_left_wheel * t17;
+    out0[10] = t20 + t21 + t23 + t25 + t26 + t27 + t29 + t30;
+    out0[11] = p.ixy_right_wheel * t22 + p.ixy_left_wheel * t22;
+    out0[12] = t55 - t56 - t57 + t58 - t59 - t60 - t1 * p.ixy_right_wheel * t22
+        + t2 * p.ixy_left_wheel * t22;
+    out0[13] = t3 * p.m_right_wheel * p.cz_right_wheel * t17
+        - t6 * p.m_left_wheel * p.cz_left_wheel * t17 + t38 + t39
+        + t3 * p.m_right_wheel * t9 * t22 - t63 + t3 * p.m_right_wheel * t8 * t22
+        + t3 * p.iyy_right_wheel * t22 - t6 * p.m_left_wheel * t12 * t22 - t64
+        - t6 * p.m_left_wheel * t11 * t22 - t6 * p.iyy_left_wheel * t22;
+    out0[14] = t61 + t62 + t3 * p.ixy_right_wheel * t22 - t6 * p.ixy_left_wheel * t22;
+    out0[15] = t48 * p.ixy_right_wheel * t22 + t3 * p.ixz_right_wheel * t17
+        + t45 * p.ixy_left_wheel * t22 - t6 * p.ixz_left_wheel * t17;
+    out0[16] = t14 * p.m_right_wheel * p.cx_right_wheel * t17
+        + t14 * p.m_left_wheel * p.cx_left_wheel * t17;
+    out0[17] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
+        * p.cx_right_wheel * t17
+        - nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
+            * t17;
+    out0[18] = t14 * p.m_carriage;
+    out0[19] = t17;
+    out0[20] = t3 * t17;
+    out0[21] = t2 * t17;
+    out0[22] = t38 - p.m_base_link * p.cy_base_link + t39 - t40 - t63 - t64
+        + nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link + t5 * p.m_right_wheel
+        + t5 * p.m_right_wheel * t9 * t22 - p.m_right_wheel * p.cy_right_wheel
+        + t65 * p.m_right_wheel * p.cz_right_wheel * t17
+        + t5 * p.m_right_wheel * t8 * t22 + t5 * p.iyy_right_wheel * t22
+        - t0 * p.m_left_wheel * t12 * t22 - p.m_left_wheel * p.cy_left_wheel
+        - t46 * p.m_left_wheel * p.cz_left_wheel * t17 - t0 * p.m_left_wheel * t11 * t22
+        - t0 * p.iyy_left_wheel * t22
+        + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage
+        - p.m_carriage * p.cy_carriage;
+    out0[23] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
+        + t43 + t44 + t47 + t49 + t50 + t51 + t52 + t54
+        + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
+        + t65 * p.m_base_link * p.cx_base_link
+        - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
+        + t53 * p.m_right_wheel + t53 * p.m_right_wheel * t9 * t22
+        - t46 * p.m_right_wheel * p.cy_right_wheel
+        - t46 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t17
+        + t66 * p.m_right_wheel * p.cz_right_wheel * t17
+        + t53 * p.m_right_wheel * t8 * t22 + t53 * p.iyy_right_wheel * t22
+        + t65 * p.iyz_right_wheel * t17 + t53 * p.m_left_wheel
+        + t53 * p.m_left_wheel * t12 * t22 + t65 * p.m_left_wheel * p.cy_left_wheel
+        + t65 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t17
+        + t66 * p.m_left_wheel * p.cz_left_wheel * t17 + t53 * p.m_left_wheel * t11 * t22
+        + t53 * p.iyy_left_wheel * t22 - t46 * p.iyz_left_wheel * t17
+        + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
+        + nalgebra::convert::<f64, T>(0.7_f64) * p.m_carriage * p.cx_carriage
+        - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
+            * p.cy_carriage;
+    out0[24] = t7 + t10 + t15 + t42 + t55 - t57 + t58 - t60 + t67 + t68;
+    out0[25] = t7 + t10 + t15 + t42 + t55 - t57 + t58 - t60 + t67 + t68
+        - t0 * p.ixy_right_wheel * t22 + t5 * p.ixy_left_wheel * t22;
+    out0[26] = t61 + t62 + t5 * p.ixy_right_wheel * t22 - t0 * p.ixy_left_wheel * t22;
+    out0[27] = t53 * p.ixy_right_wheel * t22 + t5 * p.ixz_right_wheel * t17
+        + t53 * p.ixy_left_wheel * t22 - t0 * p.ixz_left_wheel * t17;
+    out0[28] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
+        * p.cx_right_wheel * t17
+        - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
+            * t17;
+    out0[29] = t5 * t17;
+    out0
 }

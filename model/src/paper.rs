@@ -333,22 +333,39 @@ impl Params<f64> {
         }
     }
 }
-/// The robot's model with its parameters; implements [`Dynamics`].
+/// Number of parameter polynomials in [`Coefficients`].
+pub const NK: usize = 43;
+/// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
+/// state monomial ([`coefficients`]).
+pub type Coefficients<T> = nalgebra::SVector<T, NK>;
+/// The robot's model: its parameters and the coefficients computed from them once;
+/// implements [`Dynamics`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Model<T> {
-    /// The parameters every function of the model reads.
-    pub params: Params<T>,
+    params: Params<T>,
+    k: Coefficients<T>,
 }
-impl<T> Model<T> {
-    /// A model with the given parameters.
-    pub const fn new(params: Params<T>) -> Self {
-        Model { params }
+impl<T: RealField + Copy> Model<T> {
+    /// A model with the given parameters (computes their [`coefficients`]).
+    pub fn new(params: Params<T>) -> Self {
+        Model {
+            params,
+            k: coefficients(&params),
+        }
+    }
+    /// The parameters every function of the model reads.
+    pub fn params(&self) -> &Params<T> {
+        &self.params
+    }
+    /// The coefficients computed from the parameters.
+    pub fn coefficients(&self) -> &Coefficients<T> {
+        &self.k
     }
 }
 impl Default for Model<f64> {
     /// The model with the description's parameter values.
     fn default() -> Self {
-        Model { params: Params::default() }
+        Model::new(Params::default())
     }
 }
 impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
@@ -370,49 +387,49 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
         [nalgebra::convert(WHEEL_SIGNS[0]), nalgebra::convert(WHEEL_SIGNS[1])]
     }
     fn mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NQ> {
-        mass_matrix(&self.params, q)
+        mass_matrix(&self.params, &self.k, q)
     }
     fn coriolis_matrix(
         &self,
         q: &SVector<T, NQ>,
         qd: &SVector<T, NQ>,
     ) -> SMatrix<T, NQ, NQ> {
-        coriolis_matrix(&self.params, q, qd)
+        coriolis_matrix(&self.params, &self.k, q, qd)
     }
     fn gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NQ> {
-        gravity_vector(&self.params, q)
+        gravity_vector(&self.params, &self.k, q)
     }
     fn constraint_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NC, NQ> {
-        constraint_matrix(&self.params, q)
+        constraint_matrix(&self.params, &self.k, q)
     }
     fn null_space(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NV> {
-        null_space(&self.params, q)
+        null_space(&self.params, &self.k, q)
     }
     fn input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NU> {
-        input_matrix(&self.params, q)
+        input_matrix(&self.params, &self.k, q)
     }
     fn reduced_mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NV> {
-        reduced_mass_matrix(&self.params, q)
+        reduced_mass_matrix(&self.params, &self.k, q)
     }
     fn reduced_coriolis_matrix(
         &self,
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> SMatrix<T, NV, NV> {
-        reduced_coriolis_matrix(&self.params, q, nu)
+        reduced_coriolis_matrix(&self.params, &self.k, q, nu)
     }
     fn reduced_gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NV> {
-        reduced_gravity_vector(&self.params, q)
+        reduced_gravity_vector(&self.params, &self.k, q)
     }
     fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU> {
-        reduced_input_matrix(&self.params, q)
+        reduced_input_matrix(&self.params, &self.k, q)
     }
     fn reduced_dynamics(
         &self,
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> crate::ReducedTerms<T, NQ, NV, NU> {
-        let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, q, nu);
+        let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, &self.k, q, nu);
         crate::ReducedTerms {
             mbar,
             cbar,
@@ -438,169 +455,97 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
     clippy::precedence
 )]
 pub fn mass_matrix<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 5> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
-        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t3 = crate::trig::sin_cos(q[3]);
-        let t4 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t5 = crate::trig::sin_cos(q[4]);
-        let t6 = p.cx_wheel_r - t0;
-        let t7 = p.cy_wheel_r - t1;
-        let t8 = nalgebra::convert::<f64, T>(0.001_f64);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8)
-    };
-    let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
-        let t9 = p.cx_wheel_l - t0;
-        let t10 = t2 + p.cy_wheel_l;
-        let t11 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
-        let t12 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
-        let t13 = p.cx_link2 * t3.1 * t5.1 - p.cy_link2 * t3.0
-            + p.cz_link2 * t3.1 * t5.0;
-        let t14 = p.cx_link2 * t3.0 * t5.1 + p.cy_link2 * t3.1
-            + p.cz_link2 * t3.0 * t5.0;
-        let t15 = t4 - p.cx_link2 * t5.0 + p.cz_link2 * t5.1;
-        let t16 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t17 = t6 * t6;
-        (t9, t10, t11, t12, t13, t14, t15, t16, t17)
-    };
-    let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
-        let t18 = p.m_wheel_r * p.cz_wheel_r * t7;
-        let t19 = t9 * t9;
-        let t20 = p.m_wheel_l * p.cz_wheel_l * t10;
-        let t21 = p.m_link1 * t11;
-        let t22 = p.m_link1 * (t12 * t12 + t11 * t11);
-        let t23 = p.m_link2 * t13;
-        let t24 = t14 * t14;
-        let t25 = t13 * t13;
-        let t26 = p.m_link2 * (t24 + t25);
-        (t18, t19, t20, t21, t22, t23, t24, t25, t26)
-    };
-    let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
-        let t27 = t5.0 * (p.ixz_link2 * t5.1 - p.ixx_link2 * t5.0);
-        let t28 = t5.1 * (p.izz_link2 * t5.1 - p.ixz_link2 * t5.0);
-        let t29 = crate::trig::sin_cos(q[2]);
-        let t30 = p.m_link1 * t12;
-        let t31 = p.m_link2 * t14;
-        let t32 = p.m_base_link * p.cx_base_link + p.m_wheel_r * t6 + p.m_wheel_l * t9
-            + t21 + t23;
-        let t33 = t29.1 * t32;
-        let t34 = t29.0 * t32;
-        let t35 = p.iyz_wheel_r - t18;
-        (t27, t28, t29, t30, t31, t32, t33, t34, t35)
-    };
-    let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
-        let t36 = p.iyz_wheel_l - t20;
-        let t37 = p.izz_link1 + t22 + t26 - t27 + t28;
-        let t38 = t21 + t23;
-        let t39 = p.ixx_link2 * t3.1 * t5.1 - p.ixy_link2 * t3.0
-            + p.ixz_link2 * t3.1 * t5.0;
-        let t40 = p.ixy_link2 * t3.1 * t5.1 - p.iyy_link2 * t3.0
-            + p.iyz_link2 * t3.1 * t5.0;
-        let t41 = p.ixz_link2 * t3.1 * t5.1 - p.iyz_link2 * t3.0
-            + p.izz_link2 * t3.1 * t5.0;
-        let t42 = p.ixx_link2 * t3.0 * t5.1 + p.ixy_link2 * t3.1
-            + p.ixz_link2 * t3.0 * t5.0;
-        let t43 = p.ixz_link2 * t3.0 * t5.1 + p.iyz_link2 * t3.1
-            + p.izz_link2 * t3.0 * t5.0;
-        let t44 = t15 * t15;
-        (t36, t37, t38, t39, t40, t41, t42, t43, t44)
-    };
-    let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
-        let t45 = t3.0 * t5.1 * t39 + t3.1 * t40 + t3.0 * t5.0 * t41
-            - p.m_link2 * t13 * t14;
-        let t46 = p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
-            + t30 + t31;
-        let t47 = t30 + t31;
-        let t48 = t3.1 * (t5.1 * t43 - t5.0 * t42 - p.m_link2 * t14 * t15)
-            - t3.0 * (t5.1 * t41 - t5.0 * t39 - p.m_link2 * t13 * t15)
-            - t16 * p.m_link2 * t3.0 * t13 + t4 * p.m_link2 * t3.1 * t14;
-        let t49 = p.m_link2 * t3.1 * t15 - t16 * p.m_link2 * t3.1;
-        let t50 = p.m_link2 * t3.0 * t15 - t16 * p.m_link2 * t3.0;
-        let t51 = t29.1 * t46;
-        let t52 = t29.0 * t46;
-        let t53 = p.iyy_wheel_r + p.m_wheel_r * (t17 + p.cz_wheel_r * p.cz_wheel_r)
-            + t8 * p.m_wheel_r * t6 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t6);
-        (t45, t46, t47, t48, t49, t50, t51, t52, t53)
-    };
-    let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
-        let t54 = p.iyy_wheel_l + p.m_wheel_l * (t19 + p.cz_wheel_l * p.cz_wheel_l)
-            + t8 * p.m_wheel_l * t9 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t9);
-        let t55 = t29.0 * t38 + t29.1 * t47;
-        let t56 = t29.1 * t38 - t29.0 * t47;
-        let t57 = t29.1 * t49 - t29.0 * t50;
-        let t58 = t29.0 * t49 + t29.1 * t50;
-        let t59 = T::one() / p.r;
-        let t60 = t29.1 * t29.1;
-        let t61 = p.m_wheel_r * p.cz_wheel_r * t29.1 * t29.0 * t59;
-        let t62 = p.m_wheel_l * p.cz_wheel_l * t29.1 * t29.0 * t59;
-        (t54, t55, t56, t57, t58, t59, t60, t61, t62)
-    };
-    let (t63, t64, t65, t66, t67, t68, t69) = {
-        let t63 = p.m_wheel_r * p.cz_wheel_r * t29.1 + t29.1 * t53 * t59;
-        let t64 = p.m_wheel_l * p.cz_wheel_l * t29.1 + t29.1 * t54 * t59;
-        let t65 = t29.0 * t29.0;
-        let t66 = p.m_wheel_r * p.cz_wheel_r * t29.0 + t29.0 * t53 * t59;
-        let t67 = p.m_wheel_l * p.cz_wheel_l * t29.0 + t29.0 * t54 * t59;
-        let t68 = p.iyz_wheel_r - t18 + t2 * t53 * t59;
-        let t69 = p.iyz_wheel_l - t20 - t1 * t54 * t59;
-        (t63, t64, t65, t66, t67, t68, t69)
-    };
+    let sc0 = crate::trig::sin_cos(q[2]);
+    let sc1 = crate::trig::sin_cos(q[4]);
+    let sc2 = crate::trig::sin_cos(q[3]);
+    let w3 = sc0.1 * sc2.1;
+    let w4 = sc0.0 * sc0.1;
+    let w5 = sc0.1 * sc2.0;
+    let w6 = sc0.1 * sc0.1;
+    let w7 = sc0.0 * sc2.1;
+    let w8 = sc1.0 * sc1.1;
+    let w9 = sc1.1 * sc1.1;
+    let w10 = sc0.0 * sc2.0;
+    let w11 = w3 * sc1.1;
+    let w12 = w3 * sc1.0;
+    let w13 = w5 * sc1.1;
+    let w14 = w5 * sc1.0;
+    let w15 = w7 * sc1.1;
+    let w16 = w7 * sc1.0;
+    let w17 = w10 * sc1.1;
+    let w18 = w10 * sc1.0;
+    let w19 = k[1] * w4;
+    let w20 = k[1] * w6;
+    let w21 = k[2] * sc0.1;
+    let w22 = k[2] * sc0.0;
+    let w23 = k[3] * w3;
+    let w24 = k[3] * w5;
+    let w25 = k[3] * w7;
+    let w26 = k[3] * w10;
+    let w27 = k[4] * w11;
+    let w28 = k[4] * w12;
+    let w29 = k[4] * w13;
+    let w30 = k[4] * w14;
+    let w31 = k[4] * w15;
+    let w32 = k[4] * w16;
+    let w33 = k[4] * w17;
+    let w34 = k[4] * w18;
+    let w35 = k[5] * w3;
+    let w36 = k[5] * w5;
+    let w37 = k[5] * w7;
+    let w38 = k[5] * w10;
+    let w39 = k[6] * w11;
+    let w40 = k[6] * w12;
+    let w41 = k[6] * w13;
+    let w42 = k[6] * w14;
+    let w43 = k[6] * w15;
+    let w44 = k[6] * w16;
+    let w45 = k[6] * w17;
+    let w46 = k[6] * w18;
+    let w47 = k[7] * sc0.1;
+    let w48 = k[7] * sc0.0;
+    let w49 = k[10] * w8;
+    let w50 = k[11] * w9;
+    let w51 = k[13] * sc1.1;
+    let w52 = k[14] * sc1.0;
+    let t0 = w26 - w21 - w23 - w29 - w36 - w42 - w31 - w37 - w44 - w48;
+    let t1 = w26 - w23 - w29 - w36 - w42 - w31 - w37 - w44;
+    let t2 = w34 + w39 - w28 - w45;
+    let t3 = w27 + w35 + w40 + w47 - w24 - w25 - w33 - w22 - w38 - w46;
+    let t4 = w27 + w35 + w40 - w24 - w25 - w33 - w38 - w46;
+    let t5 = w41 + w43 - w30 - w32;
+    let t6 = k[12] + w49 + w50;
+    let t7 = w52 - w51;
     let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
-    out0[(0, 0)] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-        + p.m_wheel_r * p.cz_wheel_r * t59 * t60 + p.m_wheel_l * p.cz_wheel_l * t59 * t60
-        + t29.1 * t59 * t63 + t29.1 * t59 * t64;
-    out0[(0, 1)] = t61 + t62 + t29.0 * t59 * t63 + t29.0 * t59 * t64;
-    out0[(0, 2)] = t29.1 * t35 * t59 - t34 - t51 + t29.1 * t36 * t59 + t2 * t59 * t63
-        - t1 * t59 * t64;
-    out0[(0, 3)] = -t55;
-    out0[(0, 4)] = t57;
-    out0[(1, 0)] = t61 + t62 + t29.1 * t59 * t66 + t29.1 * t59 * t67;
-    out0[(1, 1)] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-        + p.m_wheel_r * p.cz_wheel_r * t59 * t65 + p.m_wheel_l * p.cz_wheel_l * t59 * t65
-        + t29.0 * t59 * t66 + t29.0 * t59 * t67;
-    out0[(1, 2)] = t33 - t52 + t29.0 * t35 * t59 + t29.0 * t36 * t59 + t2 * t59 * t66
-        - t1 * t59 * t67;
-    out0[(1, 3)] = t56;
-    out0[(1, 4)] = t58;
-    out0[(2, 0)] = t2 * p.m_wheel_r * p.cz_wheel_r * t29.1 * t59 - t34 - t51
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t29.1 * t59 + t29.1 * t59 * t68
-        + t29.1 * t59 * t69;
-    out0[(2, 1)] = t33 - t52 + t2 * p.m_wheel_r * p.cz_wheel_r * t29.0 * t59
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t29.0 * t59 + t29.0 * t59 * t68
-        + t29.0 * t59 * t69;
-    out0[(2, 2)] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
-        + p.m_base_link
-            * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_wheel_r * (t7 * t7 + t17) + p.m_wheel_l * (t10 * t10 + t19) + t22 + t26
-        - t27 + t28 + t2 * t35 * t59 - t1 * t36 * t59 + t2 * t59 * t68 - t1 * t59 * t69;
-    out0[(2, 3)] = t37;
-    out0[(2, 4)] = t48;
-    out0[(3, 0)] = -t55;
-    out0[(3, 1)] = t56;
-    out0[(3, 2)] = t37;
-    out0[(3, 3)] = t37;
-    out0[(3, 4)] = t48;
-    out0[(4, 0)] = t57;
-    out0[(4, 1)] = t58;
-    out0[(4, 2)] = t48;
-    out0[(4, 3)] = t48;
-    out0[(4, 4)] = t3.1
-        * (t3.1
-            * (t3.0 * t5.1 * t42
-                + t3.1
-                    * (p.ixy_link2 * t3.0 * t5.1 + p.iyy_link2 * t3.1
-                        + p.iyz_link2 * t3.0 * t5.0) + t3.0 * t5.0 * t43
-                + p.m_link2 * (t25 + t44)) - t3.0 * t45 - t16 * p.m_link2 * t3.1 * t15)
-        - t3.0
-            * (t3.1 * t45
-                - t3.0
-                    * (t3.1 * t5.1 * t39 - t3.0 * t40 + t3.1 * t5.0 * t41
-                        + p.m_link2 * (t24 + t44)) + t4 * p.m_link2 * t3.0 * t15)
-        - t16 * t3.1 * t49 - t16 * t3.0 * t50;
+    out0[(0, 0)] = k[0] + w20;
+    out0[(0, 1)] = w19;
+    out0[(0, 2)] = t0;
+    out0[(0, 3)] = t1;
+    out0[(0, 4)] = t2;
+    out0[(1, 0)] = w19;
+    out0[(1, 1)] = k[8] - w20;
+    out0[(1, 2)] = t3;
+    out0[(1, 3)] = t4;
+    out0[(1, 4)] = t5;
+    out0[(2, 0)] = t0;
+    out0[(2, 1)] = t3;
+    out0[(2, 2)] = k[9] + w49 + w50;
+    out0[(2, 3)] = t6;
+    out0[(2, 4)] = t7;
+    out0[(3, 0)] = t1;
+    out0[(3, 1)] = t4;
+    out0[(3, 2)] = t6;
+    out0[(3, 3)] = t6;
+    out0[(3, 4)] = t7;
+    out0[(4, 0)] = t2;
+    out0[(4, 1)] = t5;
+    out0[(4, 2)] = t7;
+    out0[(4, 3)] = t7;
+    out0[(4, 4)] = k[15];
     out0
 }
 ///  C(q, qd), 5 x 5: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -619,220 +564,199 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 5> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
-        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t3 = crate::trig::sin_cos(q[3]);
-        let t4 = crate::trig::sin_cos(q[4]);
-        let t5 = p.cx_wheel_r - t0;
-        let t6 = p.cy_wheel_r - t1;
-        let t7 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t8 = p.cx_wheel_l - t0;
-        let t9 = t2 + p.cy_wheel_l;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
+        let sc0 = crate::trig::sin_cos(q[2]);
+        let sc1 = crate::trig::sin_cos(q[4]);
+        let sc2 = crate::trig::sin_cos(q[3]);
+        let w3 = qd[0] * sc0.1;
+        let w4 = qd[1] * sc0.0;
+        let w5 = qd[2] * sc0.1;
+        let w6 = qd[2] * sc0.0;
+        let w7 = qd[4] * sc1.1;
+        let w8 = qd[4] * sc1.0;
+        let w9 = w3 * sc0.0;
+        let w10 = w3 * sc0.1;
+        let w11 = w4 * sc0.1;
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11)
     };
-    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
-        let t10 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
-        let t11 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
-        let t12 = p.cx_link2 * t3.1 * t4.1 - p.cy_link2 * t3.0
-            + p.cz_link2 * t3.1 * t4.0;
-        let t13 = p.cx_link2 * t3.0 * t4.1 + p.cy_link2 * t3.1
-            + p.cz_link2 * t3.0 * t4.0;
-        let t14 = p.cz_link2 * t4.1 - p.cx_link2 * t4.0;
-        let t15 = crate::trig::sin_cos(q[2]);
-        let t16 = p.iyy_wheel_r + p.m_wheel_r * (t5 * t5 + p.cz_wheel_r * p.cz_wheel_r)
-            + t7 * p.m_wheel_r * t5 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t5);
-        let t17 = p.iyy_wheel_l + p.m_wheel_l * (t8 * t8 + p.cz_wheel_l * p.cz_wheel_l)
-            + t7 * p.m_wheel_l * t8 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t8);
-        let t18 = T::one() / p.r;
-        let t19 = qd[0] * t15.1 * t18;
-        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
+    let (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23) = {
+        let w12 = qd[1] * sc0.1;
+        let w13 = w12 * sc0.1;
+        let w14 = w5 * sc2.1;
+        let w15 = w6 * sc0.1;
+        let w16 = w5 * sc2.0;
+        let w17 = w5 * sc0.1;
+        let w18 = w6 * sc2.1;
+        let w19 = qd[2] * sc1.1;
+        let w20 = w19 * sc1.0;
+        let w21 = w19 * sc1.1;
+        let w22 = w6 * sc2.0;
+        let w23 = qd[3] * sc0.1;
+        (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23)
     };
-    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t20 = qd[1] * t15.0 * t18;
-        let t21 = t2 * qd[2] * t18;
-        let t22 = t19 + t20 + t21;
-        let t23 = t1 * qd[2] * t18;
-        let t24 = t19 + t20 - t23;
-        let t25 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t27 = t19 + t20 + t21 - t22;
-        let t28 = qd[2] * p.ixz_wheel_r;
-        let t29 = t19 + t20 - t23 - t24;
-        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    let (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
+        let w24 = w23 * sc2.1;
+        let w25 = w23 * sc2.0;
+        let w26 = qd[3] * sc2.1;
+        let w27 = w26 * sc0.0;
+        let w28 = qd[3] * sc1.1;
+        let w29 = w28 * sc1.0;
+        let w30 = w28 * sc1.1;
+        let w31 = qd[3] * sc0.0;
+        let w32 = w31 * sc2.0;
+        let w33 = w8 * sc1.1;
+        let w34 = w7 * sc1.1;
+        let w35 = w14 * sc1.1;
+        (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35)
     };
-    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
-        let t30 = qd[2] * p.ixz_wheel_l;
-        let t31 = (qd[3] * p.cx_link1 * t3.1 - qd[3] * p.cy_link1 * t3.0) + qd[2] * t10;
-        let t32 = qd[3] * p.cx_link1 * t3.0 + qd[3] * p.cy_link1 * t3.1 + qd[2] * t11;
-        let t33 = p.m_link1 * t31;
-        let t34 = p.m_link1 * t32;
-        let t35 = p.m_link1 * (t11 * t31 - t10 * t32);
-        let t36 = qd[3] * p.cx_link2 * t3.0 * t4.1;
-        let t37 = qd[4] * p.cx_link2 * t3.1 * t4.0;
-        let t38 = qd[3] * p.cy_link2 * t3.1;
-        let t39 = qd[3] * p.cz_link2 * t3.0 * t4.0;
-        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
+    let (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47) = {
+        let w36 = w14 * sc1.0;
+        let w37 = w16 * sc1.1;
+        let w38 = w16 * sc1.0;
+        let w39 = w18 * sc1.1;
+        let w40 = w18 * sc1.0;
+        let w41 = w22 * sc1.1;
+        let w42 = w22 * sc1.0;
+        let w43 = w24 * sc1.1;
+        let w44 = w24 * sc1.0;
+        let w45 = w25 * sc1.1;
+        let w46 = w25 * sc1.0;
+        let w47 = w27 * sc1.1;
+        (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47)
     };
-    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = qd[4] * p.cz_link2 * t3.1 * t4.1;
-        let t41 = qd[3] * p.cx_link2 * t3.1 * t4.1 - qd[4] * p.cx_link2 * t3.0 * t4.0
-            - qd[3] * p.cy_link2 * t3.0 + qd[3] * p.cz_link2 * t3.1 * t4.0
-            + qd[4] * p.cz_link2 * t3.0 * t4.1;
-        let t42 = t41 + qd[2] * t12;
-        let t43 = t40 - t36 - t37 - t38 - t39 - qd[2] * t13;
-        let t44 = qd[4] * p.cx_link2 * t4.1 + qd[4] * p.cz_link2 * t4.0;
-        let t45 = qd[3] * t3.0 * t14 + t3.1 * t44 + qd[2] * t3.0 * t14;
-        let t46 = qd[3] * t3.1 * t14 - t3.0 * t44 + qd[2] * t3.1 * t14;
-        let t47 = p.m_link2 * t42;
-        let t48 = p.m_link2 * t43;
-        let t49 = p.m_link2 * (t13 * t42 + t12 * t43);
-        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
+    let (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
+        let w48 = w27 * sc1.0;
+        let w49 = w32 * sc1.1;
+        let w50 = w32 * sc1.0;
+        let w51 = qd[4] * sc0.1;
+        let w52 = w51 * sc2.1;
+        let w53 = w52 * sc1.1;
+        let w54 = w52 * sc1.0;
+        let w55 = w7 * sc0.1;
+        let w56 = w55 * sc2.0;
+        let w57 = w51 * sc2.0;
+        let w58 = w57 * sc1.0;
+        let w59 = w7 * sc2.1;
+        (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
     };
-    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = qd[2] * t4.0 + qd[3] * t4.0;
-        let t51 = qd[2] * t4.1 + qd[3] * t4.1;
-        let t52 = p.ixx_link2 * t50;
-        let t53 = qd[4] * p.ixy_link2;
-        let t54 = qd[4] * p.iyy_link2;
-        let t55 = p.iyz_link2 * t51;
-        let t56 = p.ixz_link2 * t50;
-        let t57 = p.izz_link2 * t51;
-        let t58 = p.ixy_link2 * t51;
-        let t59 = qd[4] * p.ixz_link2;
-        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
+        let w60 = w59 * sc0.0;
+        let w61 = qd[4] * sc2.1;
+        let w62 = w61 * sc0.0;
+        let w63 = w62 * sc1.0;
+        let w64 = w7 * sc0.0;
+        let w65 = w64 * sc2.0;
+        let w66 = qd[4] * sc0.0;
+        let w67 = w66 * sc2.0;
+        let w68 = w67 * sc1.0;
+        let w69 = k[1] * w15;
+        let w70 = k[1] * w17;
+        let w71 = k[3] * w14;
+        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71)
     };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = p.ixy_link2 * t51;
-        let t61 = p.iyy_link2 * t51;
-        let t62 = p.iyz_link2 * t50;
-        let t63 = p.iyz_link2 * t50;
-        let t64 = p.izz_link2 * t50;
-        let t65 = qd[4] * p.ixx_link2;
-        let t66 = qd[4] * p.ixz_link2;
-        let t67 = p.ixx_link2 * t51;
-        let t68 = p.ixy_link2 * t50;
-        let t69 = qd[4] * p.iyz_link2;
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
+    let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
+        let w72 = k[3] * w16;
+        let w73 = k[3] * w18;
+        let w74 = k[3] * w22;
+        let w75 = k[3] * w24;
+        let w76 = k[3] * w25;
+        let w77 = k[3] * w27;
+        let w78 = k[3] * w32;
+        let w79 = k[4] * w35;
+        let w80 = k[4] * w37;
+        let w81 = k[4] * w39;
+        let w82 = k[4] * w41;
+        let w83 = k[4] * w43;
+        (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
     };
-    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = p.iyy_link2 * t50;
-        let t71 = qd[4] * p.izz_link2;
-        let t72 = p.ixz_link2 * t51;
-        let t73 = t4.0
-            * (t4.1
-                * (t65 + t68
-                    + t25
-                        * (qd[4] * p.izz_link2 - ((t54 - p.ixy_link2 * t50 + t55))
-                            - p.iyz_link2 * t51 - ((t65 + t68))))
-                - qd[4] * p.ixx_link2 * t4.1 - qd[4] * p.ixz_link2 * t4.0
-                - t4.0 * (t60 - t66 + t25 * (t59 - t58 - ((t60 - t66)))));
-        let t74 = t4.1
-            * (t4.1 * (t59 + t62 - t25 * (t63 + t66 + (t59 + t62)))
-                - qd[4] * p.ixz_link2 * t4.1 - qd[4] * p.izz_link2 * t4.0
-                - t4.0
-                    * (t55 - t71
-                        + t25
-                            * (t54 + t55 - qd[4] * p.ixx_link2 - ((t55 - t71))
-                                - t26 * p.ixy_link2 * t50)));
-        let t75 = qd[2] * p.m_base_link * p.cx_base_link + qd[2] * p.m_wheel_r * t5
-            + qd[2] * p.m_wheel_l * t8 + t33 + t47;
-        let t76 = t48 - qd[2] * p.m_base_link * p.cy_base_link - qd[2] * p.m_wheel_r * t6
-            - qd[2] * p.m_wheel_l * t9 - t34;
-        let t77 = t28 - qd[2] * p.m_wheel_r * p.cz_wheel_r * t5 + p.ixy_wheel_r * t27;
-        let t78 = t30 - qd[2] * p.m_wheel_l * p.cz_wheel_l * t8 + p.ixy_wheel_l * t29;
-        let t79 = t35 + t49 - t73 + t74;
-        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95) = {
+        let w84 = k[4] * w45;
+        let w85 = k[4] * w47;
+        let w86 = k[4] * w49;
+        let w87 = k[4] * w54;
+        let w88 = k[4] * w58;
+        let w89 = k[4] * w63;
+        let w90 = k[4] * w68;
+        let w91 = k[5] * w14;
+        let w92 = k[5] * w16;
+        let w93 = k[5] * w18;
+        let w94 = k[5] * w22;
+        let w95 = k[5] * w24;
+        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95)
     };
-    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        let t80 = p.m_link2 * (t3.0 * t14 * t43 - t3.1 * t14 * t42)
-            - qd[4] * p.ixy_link2 * t4.1 - qd[4] * p.iyz_link2 * t4.0
-            - t4.0
-                * (t61 - t69
-                    + t25
-                        * (p.ixx_link2 * t51 - ((qd[4] * p.iyz_link2 - t56 + t57))
-                            + p.ixz_link2 * t50 - ((t61 - t69))))
-            + t4.1
-                * (t53 + t70
-                    + t25
-                        * (t53 - t52 + p.izz_link2 * t50 - ((t53 + t70))
-                            + t26 * p.ixz_link2 * t51));
-        let t81 = qd[2] * p.m_wheel_r * p.cz_wheel_r * t5 - qd[2] * p.ixz_wheel_r
-            + t25 * (t28 - ((p.ixy_wheel_r * t22 + t28)) - p.ixy_wheel_r * t22);
-        let t82 = qd[2] * p.m_wheel_l * p.cz_wheel_l * t8 - qd[2] * p.ixz_wheel_l
-            + t25 * (t30 - ((p.ixy_wheel_l * t24 + t30)) - p.ixy_wheel_l * t24);
-        let t83 = t33 + t47;
-        let t84 = t48 - t34;
-        let t85 = p.m_link2 * (t13 * t45 + t12 * t46)
-            - t4.0
-                * (t25
-                    * (t57 - t56 - p.iyy_link2 * t51 + (t56 + t67)
-                        + t26 * qd[4] * p.iyz_link2) - t56 - t67)
-            + t4.1
-                * (t25
-                    * ((t64 + t72) - ((t53 - t52 + p.ixz_link2 * t51))
-                        - qd[4] * p.ixy_link2 - p.iyy_link2 * t50) - t64 - t72);
-        let t86 = t15.1 * t15.1;
-        let t87 = p.m_wheel_r * p.cz_wheel_r * t15.1 + t15.1 * t16 * t18;
-        let t88 = p.m_wheel_l * p.cz_wheel_l * t15.1 + t15.1 * t17 * t18;
-        let t89 = t15.0 * t15.0;
-        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
+    let (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107) = {
+        let w96 = k[5] * w25;
+        let w97 = k[5] * w27;
+        let w98 = k[5] * w32;
+        let w99 = k[6] * w36;
+        let w100 = k[6] * w38;
+        let w101 = k[6] * w40;
+        let w102 = k[6] * w42;
+        let w103 = k[6] * w44;
+        let w104 = k[6] * w46;
+        let w105 = k[6] * w48;
+        let w106 = k[6] * w50;
+        let w107 = k[6] * w53;
+        (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107)
     };
-    let (t90, t91, t92, t93) = {
-        let t90 = p.m_wheel_r * p.cz_wheel_r * t15.0 + t15.0 * t16 * t18;
-        let t91 = p.m_wheel_l * p.cz_wheel_l * t15.0 + t15.0 * t17 * t18;
-        let t92 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t6 + t2 * t16 * t18;
-        let t93 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t9 - t1 * t17 * t18;
-        (t90, t91, t92, t93)
+    let (w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119) = {
+        let w108 = k[6] * w56;
+        let w109 = k[6] * w60;
+        let w110 = k[6] * w65;
+        let w111 = k[10] * w21;
+        let w112 = k[10] * w30;
+        let w113 = k[10] * w34;
+        let w114 = k[11] * w20;
+        let w115 = k[11] * w29;
+        let w116 = k[11] * w33;
+        let w117 = k[13] * w8;
+        let w118 = k[14] * w7;
+        let w119 = k[25] * qd[2];
+        (w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119)
+    };
+    let (w120, w121, t0, t1, t2) = {
+        let w120 = k[25] * qd[3];
+        let w121 = k[25] * qd[4];
+        let t0 = w113 - w121 - w116;
+        let t1 = w111 + w112 + w117 + w118 - w119 - w114 - w120 - w115;
+        let t2 = w114 + w115 + w119 + w120 - w111 - w112;
+        (w120, w121, t0, t1, t2)
     };
     let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
-    out0[(0, 0)] = -(qd[2] * p.m_wheel_r * p.cz_wheel_r * t15.1 * t15.0 * t18
-        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t15.1 * t15.0 * t18
-        + qd[2] * t15.0 * t18 * t87 + qd[2] * t15.0 * t18 * t88);
-    out0[(0, 1)] = qd[2] * t15.1 * t18 * t87
-        - qd[2] * p.m_wheel_r * p.cz_wheel_r * t18 * t89
-        - qd[2] * p.m_wheel_l * p.cz_wheel_l * t18 * t89 + qd[2] * t15.1 * t18 * t88;
-    out0[(0, 2)] = t15.1 * t18 * t77 - t15.1 * t75 - t15.0 * t76 + t15.1 * t18 * t78
-        - t1 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t15.0 * t18
-        + t2 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t15.0 * t18;
-    out0[(0, 3)] = -(t15.1 * t83 + t15.0 * t84);
-    out0[(0, 4)] = -(p.m_link2 * t15.1 * t45 + p.m_link2 * t15.0 * t46);
-    out0[(1, 0)] = qd[2] * p.m_wheel_r * p.cz_wheel_r * t18 * t86
-        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t18 * t86 - qd[2] * t15.0 * t18 * t90
-        - qd[2] * t15.0 * t18 * t91;
-    out0[(1, 1)] = qd[2] * p.m_wheel_r * p.cz_wheel_r * t15.1 * t15.0 * t18
-        + qd[2] * p.m_wheel_l * p.cz_wheel_l * t15.1 * t15.0 * t18
-        + qd[2] * t15.1 * t18 * t90 + qd[2] * t15.1 * t18 * t91;
-    out0[(1, 2)] = t15.1 * t76 - t15.0 * t75 + t15.0 * t18 * t77 + t15.0 * t18 * t78
-        + t2 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t15.1 * t18
-        - t1 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t15.1 * t18;
-    out0[(1, 3)] = t15.1 * t84 - t15.0 * t83;
-    out0[(1, 4)] = p.m_link2 * t15.1 * t46 - p.m_link2 * t15.0 * t45;
-    out0[(2, 0)] = t15.1 * t18 * t81 + t15.1 * t18 * t82 - qd[2] * t15.0 * t18 * t92
-        - qd[2] * t15.0 * t18 * t93;
-    out0[(2, 1)] = t15.0 * t18 * t81 + t15.0 * t18 * t82 + qd[2] * t15.1 * t18 * t92
-        + qd[2] * t15.1 * t18 * t93;
-    out0[(2, 2)] = p.ixz_wheel_r * t27 - p.ixz_wheel_r * t22 - p.ixz_wheel_l * t24
-        + p.ixz_wheel_l * t29 + t35 + t49 - t73 + t74 + t2 * t18 * t77 - t1 * t18 * t78
-        + t2 * t18 * t81 - t1 * t18 * t82;
-    out0[(2, 3)] = t79;
-    out0[(2, 4)] = t85;
-    out0[(3, 2)] = t79;
-    out0[(3, 3)] = t79;
-    out0[(3, 4)] = t85;
-    out0[(4, 2)] = t80;
-    out0[(4, 3)] = t80;
-    out0[(4, 4)] = p.m_link2
-        * (t3.0 * t14 * t46 - t3.1 * t14 * t45
-            - (t3.0 * t13 + t3.1 * t12)
-                * (qd[3] * t3.0 * t12 - qd[3] * t3.1 * t13 - t3.0 * t41
-                    - t3.1 * (t40 - t36 - t37 - t38 - t39))) - t58 - t63
-        + t25 * (t60 + t62 + (t58 + t63));
+    out0[(0, 0)] = -w69;
+    out0[(0, 1)] = w70 - qd[2] * k[16];
+    out0[(0, 2)] = w72 + w73 + w76 + w77 + w82 + w86 + w88 + w89 + w94 + w98 + w102 - w79
+        - w95 - w83 + w106 - w5 * k[17] - w91 - w99 + w6 * k[18] - w103 - w108 - w109;
+    out0[(0, 3)] = w72 + w73 + w76 + w77 + w82 + w86 + w88 + w89 + w94 + w98 + w102 - w79
+        - w95 - w83 + w106 - w91 - w99 - w103 - w108 - w109;
+    out0[(0, 4)] = w38 * k[4] - w37 * k[6] - w39 * k[6] + k[4] * w40 - k[6] * w45
+        + k[4] * w46 - k[6] * w47 + k[4] * w48 - k[4] * w53 - k[6] * w54 + k[4] * w65
+        + k[6] * w68;
+    out0[(1, 0)] = w70 - qd[2] * k[19];
+    out0[(1, 1)] = w69;
+    out0[(1, 2)] = w74 + w78 + w90 - w71 - w92 - w81 - w87 - w75 - w96 - w80 - w101
+        + w107 - w5 * k[18] - w100 - w93 - w6 * k[17] - w84 - w104 - w85 - w97 - w105
+        - w110;
+    out0[(1, 3)] = w74 + w78 + w90 - w71 - w92 - w81 - w87 - w75 - w96 - w80 - w101
+        + w107 - w100 - w93 - w84 - w104 - w85 - w97 - w105 - w110;
+    out0[(1, 4)] = w35 * k[6] - w36 * k[4] - k[6] * w41 + k[4] * w42 + k[6] * w43
+        - k[4] * w44 - k[6] * w49 + k[4] * w50 - k[4] * w56 - k[6] * w58 - k[4] * w60
+        - k[6] * w63;
+    out0[(2, 0)] = w5 * k[21] - w10 * k[20] - w11 * k[20] - w6 * k[22];
+    out0[(2, 1)] = w13 * k[20] - w9 * k[20] - qd[1] * k[20] + w5 * k[22] + w6 * k[21];
+    out0[(2, 2)] = w113 - w3 * k[23] - w4 * k[23] - qd[2] * k[24] - w121 - w116;
+    out0[(2, 3)] = t0;
+    out0[(2, 4)] = t1;
+    out0[(3, 2)] = t0;
+    out0[(3, 3)] = t0;
+    out0[(3, 4)] = t1;
+    out0[(4, 2)] = t2;
+    out0[(4, 3)] = t2;
     out0
 }
 ///  G(q), 5: G = T^T G_f, the gradient of the potential energy.
@@ -851,27 +775,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn gravity_vector<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 5> {
-    let t0 = crate::trig::sin_cos(q[3]);
-    let t1 = crate::trig::sin_cos(q[4]);
-    let t2 = crate::trig::sin_cos(q[2]);
-    let t3 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t4 = T::one() / p.r;
+    let sc0 = crate::trig::sin_cos(q[2]);
+    let sc1 = crate::trig::sin_cos(q[4]);
     let mut out0 = nalgebra::SVector::<T, 5>::zeros();
-    out0[0] = -(t3 * p.m_wheel_r * p.cx_wheel_r * t2.1 * t4
-        + t3 * p.m_wheel_l * p.cx_wheel_l * t2.1 * t4);
-    out0[1] = -(t3 * p.m_wheel_r * p.cx_wheel_r * t2.0 * t4
-        + t3 * p.m_wheel_l * p.cx_wheel_l * t2.0 * t4);
-    out0[2] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t4
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t4;
-    out0[4] = -(nalgebra::convert::<f64, T>(9.81_f64) * p.m_link2
-        * (t0.0
-            * (p.cx_link2 * t0.0 * t1.1 + p.cy_link2 * t0.1 + p.cz_link2 * t0.0 * t1.0)
-            + t0.1
-                * (p.cx_link2 * t0.1 * t1.1 - p.cy_link2 * t0.0
-                    + p.cz_link2 * t0.1 * t1.0)));
+    out0[0] = -(sc0.1 * k[26]);
+    out0[1] = -(sc0.0 * k[26]);
+    out0[2] = -k[27];
+    out0[4] = -(sc1.1 * k[28] + sc1.0 * k[29]);
     out0
 }
 ///  A(q), 1 x 5: the lateral no-slip constraint A(q) qd = 0.
@@ -891,6 +805,7 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
 )]
 pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 5> {
     let t0 = crate::trig::sin_cos(q[2]);
@@ -917,6 +832,7 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
 )]
 pub fn null_space<T: nalgebra::RealField + Copy>(
     _p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 4> {
     let t0 = crate::trig::sin_cos(q[2]);
@@ -946,20 +862,20 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn input_matrix<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 4> {
-    let t0 = crate::trig::sin_cos(q[2]);
-    let t1 = T::one() / p.r;
-    let t2 = t0.1 * t1;
-    let t3 = t0.0 * t1;
+    let sc0 = crate::trig::sin_cos(q[2]);
+    let w1 = k[30] * sc0.1;
+    let w2 = k[30] * sc0.0;
     let mut out0 = nalgebra::SMatrix::<T, 5, 4>::zeros();
-    out0[(0, 0)] = t2;
-    out0[(0, 1)] = t2;
-    out0[(1, 0)] = t3;
-    out0[(1, 1)] = t3;
-    out0[(2, 0)] = nalgebra::convert::<f64, T>(0.175_f64) * t1;
-    out0[(2, 1)] = -(nalgebra::convert::<f64, T>(0.175_f64) * t1);
+    out0[(0, 0)] = w1;
+    out0[(0, 1)] = w1;
+    out0[(1, 0)] = w2;
+    out0[(1, 1)] = w2;
+    out0[(2, 0)] = k[31];
+    out0[(2, 1)] = -k[31];
     out0[(3, 2)] = T::one();
     out0[(4, 3)] = T::one();
     out0
@@ -980,115 +896,58 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-    let t1 = nalgebra::convert::<f64, T>(0.175_f64);
-    let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-    let t3 = crate::trig::sin_cos(q[3]);
-    let t4 = nalgebra::convert::<f64, T>(0.151_f64);
-    let t5 = crate::trig::sin_cos(q[4]);
-    let t6 = p.cx_wheel_r - t0;
-    let t7 = p.cy_wheel_r - t1;
-    let t8 = nalgebra::convert::<f64, T>(0.001_f64);
-    let t9 = p.cx_wheel_l - t0;
-    let t10 = t2 + p.cy_wheel_l;
-    let t11 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
-    let t12 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
-    let t13 = p.cx_link2 * t3.1 * t5.1 - p.cy_link2 * t3.0 + p.cz_link2 * t3.1 * t5.0;
-    let t14 = p.cx_link2 * t3.0 * t5.1 + p.cy_link2 * t3.1 + p.cz_link2 * t3.0 * t5.0;
-    let t15 = t4 - p.cx_link2 * t5.0 + p.cz_link2 * t5.1;
-    let t16 = nalgebra::convert::<f64, T>(0.151_f64);
-    let t17 = p.m_base_link * p.cx_base_link;
-    let t18 = p.m_wheel_r * t6;
-    let t19 = t6 * t6;
-    let t20 = p.m_wheel_r * p.cz_wheel_r * t7;
-    let t21 = p.m_wheel_l * t9;
-    let t22 = t9 * t9;
-    let t23 = p.m_wheel_l * p.cz_wheel_l * t10;
-    let t24 = p.m_link1 * t11;
-    let t25 = p.m_link1 * (t12 * t12 + t11 * t11);
-    let t26 = p.m_link2 * t13;
-    let t27 = t14 * t14;
-    let t28 = t13 * t13;
-    let t29 = p.m_link2 * (t27 + t28);
-    let t30 = t5.0 * (p.ixz_link2 * t5.1 - p.ixx_link2 * t5.0);
-    let t31 = t5.1 * (p.izz_link2 * t5.1 - p.ixz_link2 * t5.0);
-    let t32 = p.m_link1 * t12;
-    let t33 = p.m_link2 * t14;
-    let t34 = p.iyz_wheel_r - t20;
-    let t35 = p.iyz_wheel_l - t23;
-    let t36 = p.ixx_link2 * t3.1 * t5.1 - p.ixy_link2 * t3.0 + p.ixz_link2 * t3.1 * t5.0;
-    let t37 = p.ixy_link2 * t3.1 * t5.1 - p.iyy_link2 * t3.0 + p.iyz_link2 * t3.1 * t5.0;
-    let t38 = p.ixz_link2 * t3.1 * t5.1 - p.iyz_link2 * t3.0 + p.izz_link2 * t3.1 * t5.0;
-    let t39 = p.ixx_link2 * t3.0 * t5.1 + p.ixy_link2 * t3.1 + p.ixz_link2 * t3.0 * t5.0;
-    let t40 = p.ixz_link2 * t3.0 * t5.1 + p.iyz_link2 * t3.1 + p.izz_link2 * t3.0 * t5.0;
-    let t41 = t15 * t15;
-    let t42 = t3.0 * t5.1 * t36 + t3.1 * t37 + t3.0 * t5.0 * t38 - p.m_link2 * t13 * t14;
-    let t43 = (p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
-        + t32 + t33);
-    let t44 = (t32 + t33);
-    let t45 = t3.0 * (t5.1 * t38 - t5.0 * t36 - p.m_link2 * t13 * t15);
-    let t46 = t3.1 * (t5.1 * t40 - t5.0 * t39 - p.m_link2 * t14 * t15);
-    let t47 = t16 * p.m_link2 * t3.0 * t13;
-    let t48 = t4 * p.m_link2 * t3.1 * t14;
-    let t49 = t46 - t45 - t47 + t48;
-    let t50 = p.m_link2 * t3.1 * t15 - t16 * p.m_link2 * t3.1;
-    let t51 = p.m_link2 * t3.0 * t15 - t16 * p.m_link2 * t3.0;
-    let t52 = p.iyy_wheel_r + p.m_wheel_r * (t19 + p.cz_wheel_r * p.cz_wheel_r)
-        + t8 * p.m_wheel_r * t6 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t6);
-    let t53 = p.iyy_wheel_l + p.m_wheel_l * (t22 + p.cz_wheel_l * p.cz_wheel_l)
-        + t8 * p.m_wheel_l * t9 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t9);
-    let t54 = T::one() / p.r;
-    let t55 = p.iyz_wheel_r - t20 + t2 * t52 * t54;
-    let t56 = p.iyz_wheel_l - t23 - t1 * t53 * t54;
-    let t57 = p.m_wheel_r * p.cz_wheel_r + t52 * t54;
-    let t58 = p.m_wheel_l * p.cz_wheel_l + t53 * t54;
-    let t59 = p.izz_link1 + t25 + t29 - t30 + t31 + t8 * (t24 + t26);
-    let t60 = t46 - t45 - t47 + t48 + t8 * t51;
+    let sc0 = crate::trig::sin_cos(q[3]);
+    let sc1 = crate::trig::sin_cos(q[4]);
+    let w2 = sc1.1 * sc0.1;
+    let w3 = sc1.0 * sc0.1;
+    let w4 = sc0.0 * sc1.1;
+    let w5 = sc1.0 * sc1.1;
+    let w6 = sc1.1 * sc1.1;
+    let w7 = sc1.0 * sc0.0;
+    let w8 = k[3] * sc0.1;
+    let w9 = k[4] * w3;
+    let w10 = k[4] * w4;
+    let w11 = k[5] * sc0.0;
+    let w12 = k[6] * w2;
+    let w13 = k[6] * w7;
+    let w14 = k[10] * w5;
+    let w15 = k[11] * w6;
+    let w16 = k[13] * sc1.1;
+    let w17 = k[14] * sc1.0;
+    let w18 = k[37] * sc0.1;
+    let w19 = k[38] * w2;
+    let w20 = k[38] * w7;
+    let w21 = k[39] * w3;
+    let w22 = k[39] * w4;
+    let w23 = k[40] * sc0.0;
+    let t0 = w10 + w13 + w11 + w8 + k[2];
+    let t1 = w10 + w13 + w11 + w8;
+    let t2 = w12 - w9;
+    let t3 = k[12] + w14 + w15 + w18 + w19 + w21 - w23;
+    let t4 = w17 + w22 - w20 - w16;
+    let t5 = w17 - w16;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-        + p.m_wheel_r * p.cz_wheel_r * t54 + p.m_wheel_l * p.cz_wheel_l * t54 + t54 * t57
-        + t54 * t58;
-    out0[(0, 1)] = t34 * t54 - t43 + t35 * t54 + t2 * t54 * t57 - t1 * t54 * t58;
-    out0[(0, 2)] = -t44;
-    out0[(0, 3)] = t50;
-    out0[(1, 0)] = t54 * t55 - t43 + t54 * t56 + t2 * p.m_wheel_r * p.cz_wheel_r * t54
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t54;
-    out0[(1, 1)] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
-        + p.m_base_link
-            * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_wheel_r * (t7 * t7 + t19) + p.m_wheel_l * (t10 * t10 + t22) + t25 + t29
-        - t30 + t31 + t2 * t34 * t54 - t1 * t35 * t54 + t2 * t54 * t55 - t1 * t54 * t56
-        + t8 * (t17 + t18 + t21 + t24 + t26)
-        + t8
-            * (t17 + t18 + t21 + t24 + t26
-                + t8
-                    * (p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1
-                        + p.m_link2));
-    out0[(1, 2)] = t59;
-    out0[(1, 3)] = t60;
-    out0[(2, 0)] = -t44;
-    out0[(2, 1)] = t59;
-    out0[(2, 2)] = p.izz_link1 + t25 + t29 - t30 + t31;
-    out0[(2, 3)] = t49;
-    out0[(3, 0)] = t50;
-    out0[(3, 1)] = t60;
-    out0[(3, 2)] = t49;
-    out0[(3, 3)] = t3.1
-        * (t3.1
-            * (t3.0 * t5.1 * t39
-                + t3.1
-                    * (p.ixy_link2 * t3.0 * t5.1 + p.iyy_link2 * t3.1
-                        + p.iyz_link2 * t3.0 * t5.0) + t3.0 * t5.0 * t40
-                + p.m_link2 * (t28 + t41)) - t3.0 * t42 - t16 * p.m_link2 * t3.1 * t15)
-        - t3.0
-            * (t3.1 * t42
-                - t3.0
-                    * (t3.1 * t5.1 * t36 - t3.0 * t37 + t3.1 * t5.0 * t38
-                        + p.m_link2 * (t27 + t41)) + t4 * p.m_link2 * t3.0 * t15)
-        - t16 * t3.1 * t50 - t16 * t3.0 * t51;
+    out0[(0, 0)] = k[8];
+    out0[(0, 1)] = -t0;
+    out0[(0, 2)] = -t1;
+    out0[(0, 3)] = t2;
+    out0[(1, 0)] = -t0;
+    out0[(1, 1)] = w14 + w15 + k[32] + sc0.1 * k[33] + w2 * k[34] + w3 * k[35]
+        - sc0.0 * k[36];
+    out0[(1, 2)] = t3;
+    out0[(1, 3)] = t4;
+    out0[(2, 0)] = -t1;
+    out0[(2, 1)] = t3;
+    out0[(2, 2)] = k[12] + w14 + w15;
+    out0[(2, 3)] = t5;
+    out0[(3, 0)] = t2;
+    out0[(3, 1)] = t4;
+    out0[(3, 2)] = t5;
+    out0[(3, 3)] = k[15];
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 4 x 4, with d/dt(Mbar) - 2 Cbar skew.
@@ -1107,222 +966,93 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
-        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t3 = crate::trig::sin_cos(q[3]);
-        let t4 = crate::trig::sin_cos(q[4]);
-        let t5 = p.cx_wheel_r - t0;
-        let t6 = p.cy_wheel_r - t1;
-        let t7 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t8 = p.cx_wheel_l - t0;
-        let t9 = t2 + p.cy_wheel_l;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
-    };
-    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
-        let t10 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
-        let t11 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
-        let t12 = p.cx_link2 * t3.1 * t4.1 - p.cy_link2 * t3.0
-            + p.cz_link2 * t3.1 * t4.0;
-        let t13 = p.cx_link2 * t3.0 * t4.1 + p.cy_link2 * t3.1
-            + p.cz_link2 * t3.0 * t4.0;
-        let t14 = p.cx_link2 * t4.0;
-        let t15 = p.cz_link2 * t4.1;
-        let t16 = t15 - t14;
-        let t17 = nalgebra::convert::<f64, T>(0.151_f64) - t14 + t15;
-        let t18 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t19 = p.m_link1 * t10;
-        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
-    };
-    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t20 = p.m_link2 * t12;
-        let t21 = p.m_link1 * t11;
-        let t22 = p.m_link2 * t13;
-        let t23 = p.iyy_wheel_r + p.m_wheel_r * (t5 * t5 + p.cz_wheel_r * p.cz_wheel_r)
-            + t7 * p.m_wheel_r * t5 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t5);
-        let t24 = p.iyy_wheel_l + p.m_wheel_l * (t8 * t8 + p.cz_wheel_l * p.cz_wheel_l)
-            + t7 * p.m_wheel_l * t8 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t8);
-        let t25 = T::one() / p.r;
-        let t26 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t27 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t28 = p.iyz_wheel_r - p.m_wheel_r * p.cz_wheel_r * t6 + t2 * t23 * t25;
-        let t29 = p.iyz_wheel_l - p.m_wheel_l * p.cz_wheel_l * t9 - t1 * t24 * t25;
-        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
-    };
-    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
-        let t30 = t2 * nu[1] * t25;
-        let t31 = t1 * nu[1] * t25;
-        let t32 = nu[1] * p.ixz_wheel_r;
-        let t33 = nu[1] * p.ixz_wheel_l;
-        let t34 = (nu[2] * p.cx_link1 * t3.1 - nu[2] * p.cy_link1 * t3.0) + nu[1] * t10;
-        let t35 = nu[2] * p.cx_link1 * t3.0 + nu[2] * p.cy_link1 * t3.1 + nu[1] * t11;
-        let t36 = p.m_link1 * t34;
-        let t37 = p.m_link1 * t35;
-        let t38 = p.m_link1 * (t11 * t34 - t10 * t35);
-        let t39 = nu[2] * p.cx_link2 * t3.0 * t4.1;
-        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
-    };
-    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = nu[3] * p.cx_link2 * t3.1 * t4.0;
-        let t41 = nu[2] * p.cy_link2 * t3.1;
-        let t42 = nu[2] * p.cz_link2 * t3.0 * t4.0;
-        let t43 = nu[3] * p.cz_link2 * t3.1 * t4.1;
-        let t44 = nu[2] * p.cx_link2 * t3.1 * t4.1 - nu[3] * p.cx_link2 * t3.0 * t4.0
-            - nu[2] * p.cy_link2 * t3.0 + nu[2] * p.cz_link2 * t3.1 * t4.0
-            + nu[3] * p.cz_link2 * t3.0 * t4.1;
-        let t45 = t44 + nu[1] * t12;
-        let t46 = t43 - t39 - t40 - t41 - t42 - nu[1] * t13;
-        let t47 = nu[3] * p.cx_link2 * t4.1 + nu[3] * p.cz_link2 * t4.0;
-        let t48 = nu[2] * t3.0 * t16 + t3.1 * t47 + nu[1] * t3.0 * t16;
-        let t49 = nu[2] * t3.1 * t16 - t3.0 * t47 + nu[1] * t3.1 * t16;
-        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
-    };
-    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = p.m_link2 * t45;
-        let t51 = p.m_link2 * t46;
-        let t52 = p.m_link2 * (t13 * t45 + t12 * t46);
-        let t53 = p.m_link2 * (t3.0 * t16 * t46 - t3.1 * t16 * t45);
-        let t54 = p.m_link2 * (t13 * t48 + t12 * t49);
-        let t55 = nu[1] * t4.0 + nu[2] * t4.0;
-        let t56 = nu[1] * t4.1 + nu[2] * t4.1;
-        let t57 = p.ixx_link2 * t55;
-        let t58 = nu[3] * p.ixy_link2;
-        let t59 = nu[3] * p.iyy_link2;
-        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
-    };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = p.iyz_link2 * t56;
-        let t61 = p.ixz_link2 * t55;
-        let t62 = p.izz_link2 * t56;
-        let t63 = p.ixy_link2 * t56;
-        let t64 = nu[3] * p.ixz_link2;
-        let t65 = p.ixy_link2 * t56;
-        let t66 = p.iyy_link2 * t56;
-        let t67 = p.iyz_link2 * t55;
-        let t68 = p.iyz_link2 * t55;
-        let t69 = p.izz_link2 * t55;
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
-    };
-    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = nu[3] * p.ixx_link2;
-        let t71 = nu[3] * p.ixz_link2;
-        let t72 = p.ixx_link2 * t56;
-        let t73 = p.ixy_link2 * t55;
-        let t74 = nu[3] * p.iyz_link2;
-        let t75 = p.iyy_link2 * t55;
-        let t76 = nu[3] * p.izz_link2;
-        let t77 = p.ixz_link2 * t56;
-        let t78 = nu[3] * p.ixy_link2 * t4.1;
-        let t79 = nu[3] * p.iyz_link2 * t4.0;
-        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
-    };
-    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        let t80 = t4.0
-            * (t66 - t74
-                + t26
-                    * (p.ixx_link2 * t56 - ((nu[3] * p.iyz_link2 - t61 + t62))
-                        + p.ixz_link2 * t55 - ((t66 - t74))));
-        let t81 = t4.1
-            * (t58 + t75
-                + t26
-                    * (t58 - t57 + p.izz_link2 * t55 - ((t58 + t75))
-                        + t27 * p.ixz_link2 * t56));
-        let t82 = t4.0
-            * (t4.1
-                * (t70 + t73
-                    + t26
-                        * (nu[3] * p.izz_link2 - ((t59 - p.ixy_link2 * t55 + t60))
-                            - p.iyz_link2 * t56 - ((t70 + t73))))
-                - nu[3] * p.ixx_link2 * t4.1 - nu[3] * p.ixz_link2 * t4.0
-                - t4.0 * (t65 - t71 + t26 * (t64 - t63 - ((t65 - t71)))));
-        let t83 = t4.1
-            * (t4.1 * (t64 + t67 - t26 * (t68 + t71 + (t64 + t67)))
-                - nu[3] * p.ixz_link2 * t4.1 - nu[3] * p.izz_link2 * t4.0
-                - t4.0
-                    * (t60 - t76
-                        + t26
-                            * (t59 + t60 - nu[3] * p.ixx_link2 - ((t60 - t76))
-                                - t27 * p.ixy_link2 * t55)));
-        let t84 = t4.0
-            * (t26
-                * (t62 - t61 - p.iyy_link2 * t56 + (t61 + t72)
-                    + t27 * nu[3] * p.iyz_link2) - t61 - t72);
-        let t85 = t4.1
-            * (t26
-                * ((t69 + t77) - ((t58 - t57 + p.ixz_link2 * t56)) - nu[3] * p.ixy_link2
-                    - p.iyy_link2 * t55) - t69 - t77);
-        let t86 = p.m_wheel_r * p.cz_wheel_r + t23 * t25;
-        let t87 = p.m_wheel_l * p.cz_wheel_l + t24 * t25;
-        let t88 = nu[0] * t25;
-        let t89 = t30 + t88;
-        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
-    };
-    let (t90, t91, t92, t93, t94, t95, t96) = {
-        let t90 = t88 - t31;
-        let t91 = t30 + t88 - t89;
-        let t92 = t88 - t31 - t90;
-        let t93 = t32 - nu[1] * p.m_wheel_r * p.cz_wheel_r * t5 + p.ixy_wheel_r * t91;
-        let t94 = t33 - nu[1] * p.m_wheel_l * p.cz_wheel_l * t8 + p.ixy_wheel_l * t92;
-        let t95 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t5 - nu[1] * p.ixz_wheel_r
-            + t26 * (t32 - ((t32 + p.ixy_wheel_r * t89)) - p.ixy_wheel_r * t89);
-        let t96 = nu[1] * p.m_wheel_l * p.cz_wheel_l * t8 - nu[1] * p.ixz_wheel_l
-            + t26 * (t33 - ((t33 + p.ixy_wheel_l * t90)) - p.ixy_wheel_l * t90);
-        (t90, t91, t92, t93, t94, t95, t96)
-    };
+    let sc0 = crate::trig::sin_cos(q[3]);
+    let sc1 = crate::trig::sin_cos(q[4]);
+    let w2 = nu[1] * sc0.1;
+    let w3 = nu[1] * sc0.0;
+    let w4 = nu[2] * sc0.1;
+    let w5 = nu[2] * sc0.0;
+    let w6 = nu[3] * sc1.1;
+    let w7 = nu[3] * sc1.0;
+    let w8 = w2 * sc1.1;
+    let w9 = w2 * sc1.0;
+    let w10 = w3 * sc1.1;
+    let w11 = nu[1] * sc1.1;
+    let w12 = w11 * sc1.0;
+    let w13 = w11 * sc1.1;
+    let w14 = w3 * sc1.0;
+    let w15 = w4 * sc1.1;
+    let w16 = w4 * sc1.0;
+    let w17 = w5 * sc1.1;
+    let w18 = nu[2] * sc1.1;
+    let w19 = w18 * sc1.0;
+    let w20 = w18 * sc1.1;
+    let w21 = w5 * sc1.0;
+    let w22 = w6 * sc0.1;
+    let w23 = w7 * sc0.1;
+    let w24 = w6 * sc0.0;
+    let w25 = w7 * sc1.1;
+    let w26 = w6 * sc1.1;
+    let w27 = w7 * sc0.0;
+    let w28 = k[3] * w3;
+    let w29 = k[3] * w5;
+    let w30 = k[4] * w8;
+    let w31 = k[4] * w14;
+    let w32 = k[4] * w15;
+    let w33 = k[4] * w27;
+    let w34 = k[5] * w2;
+    let w35 = k[5] * w4;
+    let w36 = k[6] * w9;
+    let w37 = k[6] * w10;
+    let w38 = k[6] * w16;
+    let w39 = k[6] * w24;
+    let w40 = k[10] * w13;
+    let w41 = k[10] * w20;
+    let w42 = k[10] * w26;
+    let w43 = k[11] * w12;
+    let w44 = k[11] * w19;
+    let w45 = k[11] * w25;
+    let w46 = k[13] * w7;
+    let w47 = k[14] * w6;
+    let w48 = k[25] * nu[1];
+    let w49 = k[25] * nu[2];
+    let w50 = k[25] * nu[3];
+    let w51 = k[37] * w3;
+    let w52 = k[37] * w5;
+    let w53 = k[38] * w9;
+    let w54 = k[38] * w10;
+    let w55 = k[38] * w17;
+    let w56 = k[38] * w23;
+    let w57 = k[39] * w8;
+    let w58 = k[39] * w14;
+    let w59 = k[39] * w21;
+    let w60 = k[39] * w22;
+    let w61 = k[40] * w2;
+    let w62 = k[40] * w4;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 1)] = t25 * t93 - nu[1] * p.m_base_link * p.cx_base_link
-        - nu[1] * p.m_wheel_r * t5 - nu[1] * p.m_wheel_l * t8 - t36 - t50 + t25 * t94
-        - t0 * nu[1]
-            * (p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-                + p.m_wheel_r * p.cz_wheel_r * t25 + p.m_wheel_l * p.cz_wheel_l * t25
-                + t25 * t86 + t25 * t87) + t7 * (nu[1] * t25 * t86 + nu[1] * t25 * t87);
-    out0[(0, 2)] = -(t36 + t50);
-    out0[(0, 3)] = -(p.m_link2 * t48);
-    out0[(1, 0)] = t25 * t95 + t25 * t96
-        + t7
-            * (nu[1] * p.m_wheel_r * p.cz_wheel_r * t25
-                + nu[1] * p.m_wheel_l * p.cz_wheel_l * t25)
-        + nu[1]
-            * (p.m_base_link * p.cx_base_link + p.m_wheel_r * t5 + p.m_wheel_l * t8 + t19
-                + t20
-                + t7
-                    * (p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1
-                        + p.m_link2));
-    out0[(1, 1)] = t38 + t52 - t82 + t83 - p.ixz_wheel_r * t89 + p.ixz_wheel_r * t91
-        - p.ixz_wheel_l * t90 + p.ixz_wheel_l * t92 + t2 * t25 * t93 - t1 * t25 * t94
-        + t2 * t25 * t95 - t1 * t25 * t96
-        + t7
-            * (t51 - nu[1] * p.m_base_link * p.cy_base_link - nu[1] * p.m_wheel_r * t6
-                - nu[1] * p.m_wheel_l * t9 - t37
-                + t2 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t25
-                - t1 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t25)
-        - t0 * nu[1]
-            * (t25 * t28
-                - ((p.m_base_link * p.cy_base_link + p.m_wheel_r * t6 + p.m_wheel_l * t9
-                    + t21 + t22)) + t25 * t29 + t2 * p.m_wheel_r * p.cz_wheel_r * t25
-                - t1 * p.m_wheel_l * p.cz_wheel_l * t25)
-        + t7 * (nu[1] * t25 * t28 + nu[1] * t25 * t29);
-    out0[(1, 2)] = t38 + t52 - t82 + t83 + t7 * (t51 - t37);
-    out0[(1, 3)] = t54 - t84 + t85 + t7 * p.m_link2 * t49;
-    out0[(2, 0)] = nu[1] * (t19 + t20);
-    out0[(2, 1)] = t38 + t52 - t82 + t83 + t7 * nu[1] * (t21 + t22);
-    out0[(2, 2)] = t38 + t52 - t82 + t83;
-    out0[(2, 3)] = t54 - t84 + t85;
-    out0[(3, 0)] = nu[1] * (p.m_link2 * t3.0 * t17 - t18 * p.m_link2 * t3.0);
-    out0[(3, 1)] = t53 - t78 - t79 - t80 + t81
-        - t0 * nu[1] * (p.m_link2 * t3.1 * t17 - t18 * p.m_link2 * t3.1);
-    out0[(3, 2)] = t53 - t78 - t79 - t80 + t81;
-    out0[(3, 3)] = p.m_link2
-        * (t3.0 * t16 * t49 - t3.1 * t16 * t48
-            - (t3.0 * t13 + t3.1 * t12)
-                * (nu[2] * t3.0 * t12 - nu[2] * t3.1 * t13 - t3.0 * t44
-                    - t3.1 * (t43 - t39 - t40 - t41 - t42))) - t63 - t68
-        + t26 * (t65 + t67 + (t63 + t68));
+    out0[(0, 1)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36 - nu[1] * k[41]
+        - w35;
+    out0[(0, 2)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36 - w35;
+    out0[(0, 3)] = w31 - w37 - k[6] * w23 - w17 * k[6] + k[4] * w21 - k[4] * w22;
+    out0[(1, 0)] = w30 + w34 + w36 - w28 - nu[0] * k[20] + nu[1] * k[42];
+    out0[(1, 1)] = w42 + w60 - w45 - w55 - w50 - w62 - w59 - w52 - w56 - nu[0] * k[23]
+        - nu[1] * k[24];
+    out0[(1, 2)] = w42 + w60 - w45 - w51 - w54 - w55 - w50 - w58 - w62 - w59 - w52 - w56
+        - w61;
+    out0[(1, 3)] = w40 + w41 + w46 + w47 + w57 - w53 - w43 - w44 - w48 - w49
+        + w15 * k[39] - w16 * k[38] - w24 * k[38] - w27 * k[39];
+    out0[(2, 0)] = w30 + w34 + w36 - w28;
+    out0[(2, 1)] = w42 + w51 + w54 + w58 + w61 - w45 - w50;
+    out0[(2, 2)] = w42 - w45 - w50;
+    out0[(2, 3)] = w40 + w41 + w46 + w47 - w43 - w44 - w48 - w49;
+    out0[(3, 0)] = w37 - w31;
+    out0[(3, 1)] = w43 + w44 + w48 + w49 + w53 - w40 - w57 - w41;
+    out0[(3, 2)] = w43 + w44 + w48 + w49 - w40 - w41;
     out0
 }
 ///  Gbar(q) = S^T G, 4.
@@ -1341,24 +1071,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 4> {
-    let t0 = crate::trig::sin_cos(q[3]);
-    let t1 = crate::trig::sin_cos(q[4]);
-    let t2 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t3 = T::one() / p.r;
+    let sc0 = crate::trig::sin_cos(q[4]);
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    out0[0] = -(t2 * p.m_wheel_r * p.cx_wheel_r * t3
-        + t2 * p.m_wheel_l * p.cx_wheel_l * t3);
-    out0[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t3
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t3;
-    out0[3] = -(nalgebra::convert::<f64, T>(9.81_f64) * p.m_link2
-        * (t0.0
-            * (p.cx_link2 * t0.0 * t1.1 + p.cy_link2 * t0.1 + p.cz_link2 * t0.0 * t1.0)
-            + t0.1
-                * (p.cx_link2 * t0.1 * t1.1 - p.cy_link2 * t0.0
-                    + p.cz_link2 * t0.1 * t1.0)));
+    out0[0] = -k[26];
+    out0[1] = -k[27];
+    out0[3] = -(sc0.1 * k[28] + sc0.0 * k[29]);
     out0
 }
 ///  Bbar(q) = S^T B, 4 x 4; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -1377,15 +1098,15 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let t0 = T::one() / p.r;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = t0;
-    out0[(0, 1)] = t0;
-    out0[(1, 0)] = nalgebra::convert::<f64, T>(0.175_f64) * t0;
-    out0[(1, 1)] = -(nalgebra::convert::<f64, T>(0.175_f64) * t0);
+    out0[(0, 0)] = k[30];
+    out0[(0, 1)] = k[30];
+    out0[(1, 0)] = k[31];
+    out0[(1, 1)] = -k[31];
     out0[(2, 2)] = T::one();
     out0[(3, 3)] = T::one();
     out0
@@ -1407,7 +1128,8 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
-    p: &Params<T>,
+    _p: &Params<T>,
+    k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> (
@@ -1417,316 +1139,376 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 4>,
     nalgebra::SMatrix<T, 5, 4>,
 ) {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11) = {
-        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t3 = crate::trig::sin_cos(q[3]);
-        let t4 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t5 = crate::trig::sin_cos(q[4]);
-        let t6 = p.cx_wheel_r - t0;
-        let t7 = p.cy_wheel_r - t1;
-        let t8 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t9 = p.cx_wheel_l - t0;
-        let t10 = t2 + p.cy_wheel_l;
-        let t11 = p.cx_link1 * t3.1 - p.cy_link1 * t3.0;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11)
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9) = {
+        let sc0 = crate::trig::sin_cos(q[2]);
+        let sc1 = crate::trig::sin_cos(q[3]);
+        let sc2 = crate::trig::sin_cos(q[4]);
+        let w3 = sc1.1 * nu[1];
+        let w4 = sc1.0 * nu[1];
+        let w5 = sc1.1 * nu[2];
+        let w6 = sc1.0 * nu[2];
+        let w7 = sc2.1 * nu[3];
+        let w8 = sc2.0 * nu[3];
+        let w9 = sc2.1 * sc1.1;
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9)
     };
-    let (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23) = {
-        let t12 = p.cx_link1 * t3.0 + p.cy_link1 * t3.1;
-        let t13 = p.cx_link2 * t3.1 * t5.1 - p.cy_link2 * t3.0
-            + p.cz_link2 * t3.1 * t5.0;
-        let t14 = p.cx_link2 * t3.0 * t5.1 + p.cy_link2 * t3.1
-            + p.cz_link2 * t3.0 * t5.0;
-        let t15 = p.cx_link2 * t5.0;
-        let t16 = p.cz_link2 * t5.1;
-        let t17 = t16 - t15;
-        let t18 = t4 - t15 + t16;
-        let t19 = nalgebra::convert::<f64, T>(0.151_f64);
-        let t20 = t3.0 * t14 + t3.1 * t13;
-        let t21 = p.m_base_link * p.cx_base_link;
-        let t22 = p.m_wheel_r * t6;
-        let t23 = t6 * t6;
-        (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23)
+    let (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19) = {
+        let w10 = sc2.0 * sc1.1;
+        let w11 = sc1.0 * sc2.1;
+        let w12 = sc2.0 * sc2.1;
+        let w13 = sc2.1 * sc2.1;
+        let w14 = sc2.0 * sc1.0;
+        let w15 = w9 * nu[1];
+        let w16 = w10 * nu[1];
+        let w17 = w11 * nu[1];
+        let w18 = w12 * nu[1];
+        let w19 = w13 * nu[1];
+        (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19)
     };
-    let (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
-        let t24 = p.m_wheel_r * p.cz_wheel_r * t7;
-        let t25 = p.m_wheel_l * t9;
-        let t26 = t9 * t9;
-        let t27 = p.m_wheel_l * p.cz_wheel_l * t10;
-        let t28 = p.m_link1 * t11;
-        let t29 = p.m_link1 * (t12 * t12 + t11 * t11);
-        let t30 = p.m_link2 * t13;
-        let t31 = t14 * t14;
-        let t32 = t13 * t13;
-        let t33 = p.m_link2 * (t31 + t32);
-        let t34 = t5.0 * (p.ixz_link2 * t5.1 - p.ixx_link2 * t5.0);
-        let t35 = t5.1 * (p.izz_link2 * t5.1 - p.ixz_link2 * t5.0);
-        (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35)
+    let (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29) = {
+        let w20 = w14 * nu[1];
+        let w21 = w9 * nu[2];
+        let w22 = w10 * nu[2];
+        let w23 = w11 * nu[2];
+        let w24 = w12 * nu[2];
+        let w25 = w13 * nu[2];
+        let w26 = w14 * nu[2];
+        let w27 = w9 * nu[3];
+        let w28 = w10 * nu[3];
+        let w29 = w11 * nu[3];
+        (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29)
     };
-    let (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47) = {
-        let t36 = crate::trig::sin_cos(q[2]);
-        let t37 = p.m_link1 * t12;
-        let t38 = p.m_link2 * t14;
-        let t39 = p.iyz_wheel_r - t24;
-        let t40 = p.iyz_wheel_l - t27;
-        let t41 = t28 + t30;
-        let t42 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t43 = p.ixx_link2 * t3.1 * t5.1 - p.ixy_link2 * t3.0
-            + p.ixz_link2 * t3.1 * t5.0;
-        let t44 = p.ixy_link2 * t3.1 * t5.1 - p.iyy_link2 * t3.0
-            + p.iyz_link2 * t3.1 * t5.0;
-        let t45 = p.ixz_link2 * t3.1 * t5.1 - p.iyz_link2 * t3.0
-            + p.izz_link2 * t3.1 * t5.0;
-        let t46 = p.ixx_link2 * t3.0 * t5.1 + p.ixy_link2 * t3.1
-            + p.ixz_link2 * t3.0 * t5.0;
-        let t47 = p.ixz_link2 * t3.0 * t5.1 + p.iyz_link2 * t3.1
-            + p.izz_link2 * t3.0 * t5.0;
-        (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
+    let (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39) = {
+        let w30 = w12 * nu[3];
+        let w31 = w13 * nu[3];
+        let w32 = w14 * nu[3];
+        let w33 = k[3] * w4;
+        let w34 = k[3] * w6;
+        let w35 = k[3] * sc1.1;
+        let w36 = k[4] * w15;
+        let w37 = k[4] * w20;
+        let w38 = k[4] * w21;
+        let w39 = k[4] * w32;
+        (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39)
     };
-    let (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t48 = t18 * t18;
-        let t49 = t3.0 * t5.1 * t43 + t3.1 * t44 + t3.0 * t5.0 * t45
-            - p.m_link2 * t13 * t14;
-        let t50 = (p.m_base_link * p.cy_base_link + p.m_wheel_r * t7 + p.m_wheel_l * t10
-            + t37 + t38);
-        let t51 = t37 + t38;
-        let t52 = t51;
-        let t53 = t3.0 * (t5.1 * t45 - t5.0 * t43 - p.m_link2 * t13 * t18);
-        let t54 = t3.1 * (t5.1 * t47 - t5.0 * t46 - p.m_link2 * t14 * t18);
-        let t55 = t19 * p.m_link2 * t3.0 * t13;
-        let t56 = t4 * p.m_link2 * t3.1 * t14;
-        let t57 = t54 - t53 - t55 + t56;
-        let t58 = p.m_link2 * t3.1 * t18 - t19 * p.m_link2 * t3.1;
-        let t59 = p.m_link2 * t3.0 * t18 - t19 * p.m_link2 * t3.0;
-        (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    let (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49) = {
+        let w40 = k[4] * w10;
+        let w41 = k[4] * w11;
+        let w42 = k[5] * w3;
+        let w43 = k[5] * w5;
+        let w44 = k[5] * sc1.0;
+        let w45 = k[6] * w16;
+        let w46 = k[6] * w17;
+        let w47 = k[6] * w22;
+        let w48 = k[6] * w29;
+        let w49 = k[6] * w9;
+        (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49)
     };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
-        let t60 = p.iyy_wheel_r + p.m_wheel_r * (t23 + p.cz_wheel_r * p.cz_wheel_r)
-            + t8 * p.m_wheel_r * t6 + t0 * (t0 * p.m_wheel_r + p.m_wheel_r * t6);
-        let t61 = p.iyy_wheel_l + p.m_wheel_l * (t26 + p.cz_wheel_l * p.cz_wheel_l)
-            + t8 * p.m_wheel_l * t9 + t0 * (t0 * p.m_wheel_l + p.m_wheel_l * t9);
-        let t62 = T::one() / p.r;
-        let t63 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t64 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t65 = p.iyz_wheel_r - t24 + t2 * t60 * t62;
-        let t66 = p.iyz_wheel_l - t27 - t1 * t61 * t62;
-        let t67 = t2 * nu[1] * t62;
-        let t68 = t1 * nu[1] * t62;
-        let t69 = nu[1] * p.ixz_wheel_r;
-        let t70 = nu[1] * p.ixz_wheel_l;
-        let t71 = (nu[2] * p.cx_link1 * t3.1 - nu[2] * p.cy_link1 * t3.0) + nu[1] * t11;
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71)
+    let (w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
+        let w50 = k[6] * w14;
+        let w51 = k[10] * w19;
+        let w52 = k[10] * w25;
+        let w53 = k[10] * w31;
+        let w54 = k[10] * w12;
+        let w55 = k[11] * w18;
+        let w56 = k[11] * w24;
+        let w57 = k[11] * w30;
+        let w58 = k[11] * w13;
+        let w59 = k[13] * w8;
+        (w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
     };
-    let (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83) = {
-        let t72 = nu[2] * p.cx_link1 * t3.0 + nu[2] * p.cy_link1 * t3.1 + nu[1] * t12;
-        let t73 = p.m_link1 * t71;
-        let t74 = p.m_link1 * t72;
-        let t75 = p.m_link1 * (t12 * t71 - t11 * t72);
-        let t76 = nu[2] * p.cx_link2 * t3.0 * t5.1;
-        let t77 = nu[3] * p.cx_link2 * t3.1 * t5.0;
-        let t78 = nu[2] * p.cy_link2 * t3.1;
-        let t79 = nu[2] * p.cz_link2 * t3.0 * t5.0;
-        let t80 = nu[3] * p.cz_link2 * t3.1 * t5.1;
-        let t81 = nu[2] * p.cx_link2 * t3.1 * t5.1 - nu[3] * p.cx_link2 * t3.0 * t5.0
-            - nu[2] * p.cy_link2 * t3.0 + nu[2] * p.cz_link2 * t3.1 * t5.0
-            + nu[3] * p.cz_link2 * t3.0 * t5.1;
-        let t82 = t81 + nu[1] * t13;
-        let t83 = t80 - t76 - t77 - t78 - t79 - nu[1] * t14;
-        (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83)
+    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
+        let w60 = k[13] * sc2.1;
+        let w61 = k[14] * w7;
+        let w62 = k[14] * sc2.0;
+        let w63 = k[25] * nu[1];
+        let w64 = k[25] * nu[2];
+        let w65 = k[25] * nu[3];
+        let w66 = k[37] * w4;
+        let w67 = k[37] * w6;
+        let w68 = k[37] * sc1.1;
+        let w69 = k[38] * w16;
+        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
     };
-    let (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95) = {
-        let t84 = nu[3] * p.cx_link2 * t5.1 + nu[3] * p.cz_link2 * t5.0;
-        let t85 = nu[2] * t3.0 * t17 + t3.1 * t84 + nu[1] * t3.0 * t17;
-        let t86 = nu[2] * t3.1 * t17 - t3.0 * t84 + nu[1] * t3.1 * t17;
-        let t87 = p.m_link2 * t82;
-        let t88 = p.m_link2 * t83;
-        let t89 = p.m_link2 * (t14 * t82 + t13 * t83);
-        let t90 = p.m_link2 * (t3.0 * t17 * t83 - t3.1 * t17 * t82);
-        let t91 = p.m_link2 * (t14 * t85 + t13 * t86);
-        let t92 = nu[1] * t5.0 + nu[2] * t5.0;
-        let t93 = nu[1] * t5.1 + nu[2] * t5.1;
-        let t94 = p.ixx_link2 * t92;
-        let t95 = nu[3] * p.ixy_link2;
-        (t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
+    let (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79) = {
+        let w70 = k[38] * w17;
+        let w71 = k[38] * w23;
+        let w72 = k[38] * w28;
+        let w73 = k[38] * w9;
+        let w74 = k[38] * w14;
+        let w75 = k[39] * w15;
+        let w76 = k[39] * w20;
+        let w77 = k[39] * w26;
+        let w78 = k[39] * w27;
+        let w79 = k[39] * w10;
+        (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79)
     };
-    let (t96, t97, t98, t99, t100, t101, t102, t103, t104, t105, t106, t107) = {
-        let t96 = nu[3] * p.iyy_link2;
-        let t97 = p.iyz_link2 * t93;
-        let t98 = p.ixz_link2 * t92;
-        let t99 = p.izz_link2 * t93;
-        let t100 = p.ixy_link2 * t93;
-        let t101 = nu[3] * p.ixz_link2;
-        let t102 = p.ixy_link2 * t93;
-        let t103 = p.iyy_link2 * t93;
-        let t104 = p.iyz_link2 * t92;
-        let t105 = p.iyz_link2 * t92;
-        let t106 = p.izz_link2 * t92;
-        let t107 = nu[3] * p.ixx_link2;
-        (t96, t97, t98, t99, t100, t101, t102, t103, t104, t105, t106, t107)
-    };
-    let (t108, t109, t110, t111, t112, t113, t114, t115, t116, t117, t118, t119) = {
-        let t108 = nu[3] * p.ixz_link2;
-        let t109 = p.ixx_link2 * t93;
-        let t110 = p.ixy_link2 * t92;
-        let t111 = nu[3] * p.iyz_link2;
-        let t112 = p.iyy_link2 * t92;
-        let t113 = nu[3] * p.izz_link2;
-        let t114 = p.ixz_link2 * t93;
-        let t115 = nu[3] * p.ixy_link2 * t5.1;
-        let t116 = nu[3] * p.iyz_link2 * t5.0;
-        let t117 = t5.0
-            * (t103 - t111
-                + t63
-                    * (p.ixx_link2 * t93 - ((nu[3] * p.iyz_link2 - t98 + t99))
-                        + p.ixz_link2 * t92 - ((t103 - t111))));
-        let t118 = t5.1
-            * (t95 + t112
-                + t63
-                    * (t95 - t94 + p.izz_link2 * t92 - ((t95 + t112))
-                        + t64 * p.ixz_link2 * t93));
-        let t119 = t5.0
-            * (t5.1
-                * (t107 + t110
-                    + t63
-                        * (nu[3] * p.izz_link2 - ((t96 - p.ixy_link2 * t92 + t97))
-                            - p.iyz_link2 * t93 - ((t107 + t110))))
-                - nu[3] * p.ixx_link2 * t5.1 - nu[3] * p.ixz_link2 * t5.0
-                - t5.0 * (t102 - t108 + t63 * (t101 - t100 - ((t102 - t108)))));
-        (t108, t109, t110, t111, t112, t113, t114, t115, t116, t117, t118, t119)
-    };
-    let (t120, t121, t122, t123, t124, t125, t126, t127, t128, t129, t130, t131) = {
-        let t120 = t5.1
-            * (t5.1 * (t101 + t104 - t63 * (t105 + t108 + (t101 + t104)))
-                - nu[3] * p.ixz_link2 * t5.1 - nu[3] * p.izz_link2 * t5.0
-                - t5.0
-                    * (t97 - t113
-                        + t63
-                            * (t96 + t97 - nu[3] * p.ixx_link2 - ((t97 - t113))
-                                - t64 * p.ixy_link2 * t92)));
-        let t121 = t5.0
-            * (t63
-                * (t99 - t98 - p.iyy_link2 * t93 + (t98 + t109)
-                    + t64 * nu[3] * p.iyz_link2) - t98 - t109);
-        let t122 = t5.1
-            * (t63
-                * ((t106 + t114) - ((t95 - t94 + p.ixz_link2 * t93))
-                    - nu[3] * p.ixy_link2 - p.iyy_link2 * t92) - t106 - t114);
-        let t123 = p.m_wheel_r * p.cz_wheel_r + t60 * t62;
-        let t124 = p.m_wheel_l * p.cz_wheel_l + t61 * t62;
-        let t125 = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_wheel_r * p.cz_wheel_r * t62 + p.m_wheel_l * p.cz_wheel_l * t62
-            + t62 * t123 + t62 * t124;
-        let t126 = t62 * t65 - t50 + t62 * t66 + t2 * p.m_wheel_r * p.cz_wheel_r * t62
-            - t1 * p.m_wheel_l * p.cz_wheel_l * t62;
-        let t127 = t21 + t22 + t25 + t28 + t30
-            + t8 * (p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2);
-        let t128 = p.izz_link1 + t29 + t33 - t34 + t35 + t8 * t41;
-        let t129 = t54 - t53 - t55 + t56 + t8 * t59;
-        let t130 = nu[0] * t62;
-        let t131 = t67 + t130;
-        (t120, t121, t122, t123, t124, t125, t126, t127, t128, t129, t130, t131)
-    };
-    let (t132, t133, t134, t135, t136, t137, t138) = {
-        let t132 = t130 - t68;
-        let t133 = t67 + t130 - t131;
-        let t134 = t130 - t68 - t132;
-        let t135 = t69 - nu[1] * p.m_wheel_r * p.cz_wheel_r * t6 + p.ixy_wheel_r * t133;
-        let t136 = t70 - nu[1] * p.m_wheel_l * p.cz_wheel_l * t9 + p.ixy_wheel_l * t134;
-        let t137 = nu[1] * p.m_wheel_r * p.cz_wheel_r * t6 - nu[1] * p.ixz_wheel_r
-            + t63 * (t69 - ((t69 + p.ixy_wheel_r * t131)) - p.ixy_wheel_r * t131);
-        let t138 = nu[1] * p.m_wheel_l * p.cz_wheel_l * t9 - nu[1] * p.ixz_wheel_l
-            + t63 * (t70 - ((t70 + p.ixy_wheel_l * t132)) - p.ixy_wheel_l * t132);
-        (t132, t133, t134, t135, t136, t137, t138)
+    let (w80, w81, w82, w83, t0, t1, t2, t3, t4, t5) = {
+        let w80 = k[39] * w11;
+        let w81 = k[40] * w3;
+        let w82 = k[40] * w5;
+        let w83 = k[40] * sc1.0;
+        let t0 = w35 + w50 + w44 + k[2] + w41;
+        let t1 = w35 + w50 + w44 + w41;
+        let t2 = w49 - w40;
+        let t3 = k[12] + w54 + w58 + w68 + w73 + w79 - w83;
+        let t4 = w62 - w60 + w80 - w74;
+        let t5 = w62 - w60;
+        (w80, w81, w82, w83, t0, t1, t2, t3, t4, t5)
     };
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = t125;
-    out0[(0, 1)] = t39 * t62 - t50 + t40 * t62 + t2 * t62 * t123 - t1 * t62 * t124;
-    out0[(0, 2)] = -t52;
-    out0[(0, 3)] = t58;
-    out0[(1, 0)] = t126;
-    out0[(1, 1)] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
-        + p.m_base_link
-            * (p.cy_base_link * p.cy_base_link + p.cx_base_link * p.cx_base_link)
-        + p.m_wheel_r * (t7 * t7 + t23) + p.m_wheel_l * (t10 * t10 + t26) + t29 + t33
-        - t34 + t35 + t2 * t39 * t62 - t1 * t40 * t62 + t2 * t62 * t65 - t1 * t62 * t66
-        + t8 * (t21 + t22 + t25 + t28 + t30) + t8 * t127;
-    out0[(1, 2)] = t128;
-    out0[(1, 3)] = t129;
-    out0[(2, 0)] = -t52;
-    out0[(2, 1)] = t128;
-    out0[(2, 2)] = p.izz_link1 + t29 + t33 - t34 + t35;
-    out0[(2, 3)] = t57;
-    out0[(3, 0)] = t58;
-    out0[(3, 1)] = t129;
-    out0[(3, 2)] = t57;
-    out0[(3, 3)] = t3.1
-        * (t3.1
-            * (t3.0 * t5.1 * t46
-                + t3.1
-                    * (p.ixy_link2 * t3.0 * t5.1 + p.iyy_link2 * t3.1
-                        + p.iyz_link2 * t3.0 * t5.0) + t3.0 * t5.0 * t47
-                + p.m_link2 * (t32 + t48)) - t3.0 * t49 - t19 * p.m_link2 * t3.1 * t18)
-        - t3.0
-            * (t3.1 * t49
-                - t3.0
-                    * (t3.1 * t5.1 * t43 - t3.0 * t44 + t3.1 * t5.0 * t45
-                        + p.m_link2 * (t31 + t48)) + t4 * p.m_link2 * t3.0 * t18)
-        - t19 * t3.1 * t58 - t19 * t3.0 * t59;
+    out0[(0, 0)] = k[8];
+    out0[(0, 1)] = -t0;
+    out0[(0, 2)] = -t1;
+    out0[(0, 3)] = t2;
+    out0[(1, 0)] = -t0;
+    out0[(1, 1)] = w54 + w58 + k[32] + sc1.1 * k[33] + w9 * k[34] + w10 * k[35]
+        - sc1.0 * k[36];
+    out0[(1, 2)] = t3;
+    out0[(1, 3)] = t4;
+    out0[(2, 0)] = -t1;
+    out0[(2, 1)] = t3;
+    out0[(2, 2)] = k[12] + w54 + w58;
+    out0[(2, 3)] = t5;
+    out0[(3, 0)] = t2;
+    out0[(3, 1)] = t4;
+    out0[(3, 2)] = t5;
+    out0[(3, 3)] = k[15];
     let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out1[(0, 1)] = t62 * t135 - nu[1] * p.m_base_link * p.cx_base_link
-        - nu[1] * p.m_wheel_r * t6 - nu[1] * p.m_wheel_l * t9 - t73 - t87 + t62 * t136
-        - t0 * nu[1] * t125 + t8 * (nu[1] * t62 * t123 + nu[1] * t62 * t124);
-    out1[(0, 2)] = -(t73 + t87);
-    out1[(0, 3)] = -(p.m_link2 * t85);
-    out1[(1, 0)] = t62 * t137 + t62 * t138
-        + t8
-            * (nu[1] * p.m_wheel_r * p.cz_wheel_r * t62
-                + nu[1] * p.m_wheel_l * p.cz_wheel_l * t62) + nu[1] * t127;
-    out1[(1, 1)] = t75 + t89 - t119 + t120 - p.ixz_wheel_r * t131 + p.ixz_wheel_r * t133
-        - p.ixz_wheel_l * t132 + p.ixz_wheel_l * t134 + t2 * t62 * t135 - t1 * t62 * t136
-        + t2 * t62 * t137 - t1 * t62 * t138
-        + t8
-            * (t88 - nu[1] * p.m_base_link * p.cy_base_link - nu[1] * p.m_wheel_r * t7
-                - nu[1] * p.m_wheel_l * t10 - t74
-                + t2 * nu[1] * p.m_wheel_r * p.cz_wheel_r * t62
-                - t1 * nu[1] * p.m_wheel_l * p.cz_wheel_l * t62) - t0 * nu[1] * t126
-        + t8 * (nu[1] * t62 * t65 + nu[1] * t62 * t66);
-    out1[(1, 2)] = t75 + t89 - t119 + t120 + t8 * (t88 - t74);
-    out1[(1, 3)] = t91 - t121 + t122 + t8 * p.m_link2 * t86;
-    out1[(2, 0)] = nu[1] * t41;
-    out1[(2, 1)] = t75 + t89 - t119 + t120 + t8 * nu[1] * t51;
-    out1[(2, 2)] = t75 + t89 - t119 + t120;
-    out1[(2, 3)] = t91 - t121 + t122;
-    out1[(3, 0)] = nu[1] * t59;
-    out1[(3, 1)] = t90 - t115 - t116 - t117 + t118 - t0 * nu[1] * t58;
-    out1[(3, 2)] = t90 - t115 - t116 - t117 + t118;
-    out1[(3, 3)] = p.m_link2
-        * (t3.0 * t17 * t86 - t3.1 * t17 * t85
-            - t20
-                * (nu[2] * t3.0 * t13 - nu[2] * t3.1 * t14 - t3.0 * t81
-                    - t3.1 * (t80 - t76 - t77 - t78 - t79))) - t100 - t105
-        + t63 * (t102 + t104 + (t100 + t105));
+    out1[(0, 1)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48
+        - nu[1] * k[41];
+    out1[(0, 2)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48;
+    out1[(0, 3)] = w37 - w46 - w23 * k[6] + w26 * k[4] - k[4] * w27 - k[6] * w28;
+    out1[(1, 0)] = w36 + w42 + w45 - w33 - nu[0] * k[20] + nu[1] * k[42];
+    out1[(1, 1)] = w53 - w65 + w78 - w67 - w72 - w57 - nu[0] * k[23] - nu[1] * k[24]
+        - w82 - w71 - w77;
+    out1[(1, 2)] = w53 - w65 + w78 - w67 - w72 - w57 - w76 - w66 - w82 - w71 - w77 - w81
+        - w70;
+    out1[(1, 3)] = w51 + w52 + w59 + w61 - w56 + w75 - w55 - w63 - w64 - w69
+        + w21 * k[39] - w22 * k[38] - w29 * k[38] - w32 * k[39];
+    out1[(2, 0)] = w36 + w42 + w45 - w33;
+    out1[(2, 1)] = w53 + w66 - w65 + w70 + w76 + w81 - w57;
+    out1[(2, 2)] = w53 - w65 - w57;
+    out1[(2, 3)] = w51 + w52 + w59 + w61 - w56 - w55 - w63 - w64;
+    out1[(3, 0)] = w46 - w37;
+    out1[(3, 1)] = w55 + w56 + w63 + w64 - w51 - w52 + w69 - w75;
+    out1[(3, 2)] = w55 + w56 + w63 + w64 - w51 - w52;
     let mut out2 = nalgebra::SVector::<T, 4>::zeros();
-    out2[0] = -(t42 * p.m_wheel_r * p.cx_wheel_r * t62
-        + t42 * p.m_wheel_l * p.cx_wheel_l * t62);
-    out2[1] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t62
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r * t62;
-    out2[3] = -(nalgebra::convert::<f64, T>(9.81_f64) * p.m_link2 * t20);
+    out2[0] = -k[26];
+    out2[1] = -k[27];
+    out2[3] = -(sc2.1 * k[28] + sc2.0 * k[29]);
     let mut out3 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out3[(0, 0)] = t62;
-    out3[(0, 1)] = t62;
-    out3[(1, 0)] = t2 * t62;
-    out3[(1, 1)] = -(t1 * t62);
+    out3[(0, 0)] = k[30];
+    out3[(0, 1)] = k[30];
+    out3[(1, 0)] = k[31];
+    out3[(1, 1)] = -k[31];
     out3[(2, 2)] = T::one();
     out3[(3, 3)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 5, 4>::zeros();
-    out4[(0, 0)] = t36.1;
-    out4[(0, 1)] = -(t0 * t36.0);
-    out4[(1, 0)] = t36.0;
-    out4[(1, 1)] = t8 * t36.1;
+    out4[(0, 0)] = sc0.1;
+    out4[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * sc0.0);
+    out4[(1, 0)] = sc0.0;
+    out4[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * sc0.1;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();
     (out0, out1, out2, out3, out4)
+}
+///  The parameter polynomials K_i(p) that functions written as sums of K_i times a state
+///  monomial read (`Model::new` computes them once); empty for a model without parameters.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn coefficients<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+) -> nalgebra::SVector<T, 43> {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
+        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t4 = p.m_base_link * p.cx_base_link;
+        let t5 = p.cz_wheel_r * p.cz_wheel_r;
+        let t6 = p.cx_wheel_r * p.cx_wheel_r;
+        let t7 = p.cz_wheel_l * p.cz_wheel_l;
+        let t8 = p.cx_wheel_l * p.cx_wheel_l;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8)
+    };
+    let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
+        let t9 = p.m_base_link * p.cy_base_link;
+        let t10 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t11 = p.m_wheel_r * p.cx_wheel_r;
+        let t12 = p.m_wheel_l * p.cx_wheel_l;
+        let t13 = t0 * p.m_wheel_r;
+        let t14 = t0 * p.m_wheel_l;
+        let t15 = T::one() / p.r;
+        let t16 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t17 = p.m_wheel_r * p.cz_wheel_r * t15;
+        (t9, t10, t11, t12, t13, t14, t15, t16, t17)
+    };
+    let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
+        let t18 = p.m_wheel_l * p.cz_wheel_l * t15;
+        let t19 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t20 = T::one() / (p.r * p.r);
+        let t21 = p.m_wheel_r * t6 * t20;
+        let t22 = t16 * p.m_wheel_r * p.cz_wheel_r * t15;
+        let t23 = p.m_wheel_r * t5 * t20;
+        let t24 = p.iyy_wheel_r * t20;
+        let t25 = p.m_wheel_l * t8 * t20;
+        let t26 = t16 * p.m_wheel_l * p.cz_wheel_l * t15;
+        (t18, t19, t20, t21, t22, t23, t24, t25, t26)
+    };
+    let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
+        let t27 = p.m_wheel_l * t7 * t20;
+        let t28 = p.iyy_wheel_l * t20;
+        let t29 = t1 * p.m_wheel_r;
+        let t30 = p.m_wheel_r * p.cy_wheel_r;
+        let t31 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t32 = t2 * p.m_wheel_l;
+        let t33 = p.m_wheel_l * p.cy_wheel_l;
+        let t34 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t35 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        (t27, t28, t29, t30, t31, t32, t33, t34, t35)
+    };
+    let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
+        let t36 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        let t37 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
+        let t38 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t39 = p.m_wheel_r * t6;
+        let t40 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t41 = t40 * p.m_wheel_r * t6 * t20;
+        let t42 = t31 * p.m_wheel_r * p.cy_wheel_r;
+        let t43 = t31 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t15;
+        let t44 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
+        (t36, t37, t38, t39, t40, t41, t42, t43, t44)
+    };
+    let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
+        let t45 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t46 = t45 * p.m_wheel_r * p.cz_wheel_r * t15;
+        let t47 = t40 * p.m_wheel_r * t5 * t20;
+        let t48 = t40 * p.iyy_wheel_r * t20;
+        let t49 = t34 * p.iyz_wheel_r * t15;
+        let t50 = p.m_wheel_l * t8;
+        let t51 = t40 * p.m_wheel_l * t8 * t20;
+        let t52 = t34 * p.m_wheel_l * p.cy_wheel_l;
+        let t53 = t34 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t15;
+        (t45, t46, t47, t48, t49, t50, t51, t52, t53)
+    };
+    let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
+        let t54 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
+        let t55 = t45 * p.m_wheel_l * p.cz_wheel_l * t15;
+        let t56 = t40 * p.m_wheel_l * t7 * t20;
+        let t57 = t40 * p.iyy_wheel_l * t20;
+        let t58 = t31 * p.iyz_wheel_l * t15;
+        let t59 = p.m_link1 * p.cx_link1 * p.cx_link1;
+        let t60 = p.m_link1 * p.cy_link1 * p.cy_link1;
+        let t61 = p.m_link2 * p.cy_link2 * p.cy_link2;
+        let t62 = p.cz_link2 * p.cz_link2;
+        (t54, t55, t56, t57, t58, t59, t60, t61, t62)
+    };
+    let (t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
+        let t63 = p.m_link2 * t62;
+        let t64 = p.m_link2 * p.cx_link2 * p.cx_link2;
+        let t65 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t15;
+        let t66 = t0 * p.m_wheel_r * p.cz_wheel_r * t15;
+        let t67 = p.ixz_wheel_r * t15;
+        let t68 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t15;
+        let t69 = t0 * p.m_wheel_l * p.cz_wheel_l * t15;
+        let t70 = p.ixz_wheel_l * t15;
+        let t71 = t1 * p.ixy_wheel_r * t20;
+        (t63, t64, t65, t66, t67, t68, t69, t70, t71)
+    };
+    let (t72, t73, t74, t75, t76) = {
+        let t72 = t2 * p.ixy_wheel_l * t20;
+        let t73 = nalgebra::convert::<f64, T>(1e-6_f64);
+        let t74 = t3 * p.m_base_link;
+        let t75 = t3 * p.m_link1;
+        let t76 = t3 * p.m_link2;
+        (t72, t73, t74, t75, t76)
+    };
+    let mut out0 = nalgebra::SVector::<T, 43>::zeros();
+    out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
+    out0[1] = t21 + t22 + t23 + t24 + t25 + t26 + t27 + t28;
+    out0[2] = t9 - t29 - t1 * p.m_wheel_r * t6 * t20 + t30
+        + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t15
+        - t31 * p.m_wheel_r * p.cz_wheel_r * t15 - t1 * p.m_wheel_r * t5 * t20
+        - t1 * p.iyy_wheel_r * t20 - p.iyz_wheel_r * t15 + t32
+        + t2 * p.m_wheel_l * t8 * t20 + t33
+        + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t15
+        + t34 * p.m_wheel_l * p.cz_wheel_l * t15 + t2 * p.m_wheel_l * t7 * t20
+        + t2 * p.iyy_wheel_l * t20 - p.iyz_wheel_l * t15;
+    out0[3] = p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2;
+    out0[4] = p.m_link2 * p.cx_link2;
+    out0[5] = p.m_link1 * p.cx_link1;
+    out0[6] = p.m_link2 * p.cz_link2;
+    out0[7] = t4 + t11 + t12 - t13 - t14;
+    out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t21
+        + t22 + t23 + t24 + t25 + t26 + t27 + t28;
+    out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1 + p.ixx_link2
+        + t35 + t36 + t37 * p.m_wheel_r - t38 * p.m_wheel_r * p.cx_wheel_r + t39 + t41
+        - t42 - t43 + t44 + t46 + t47 + t48 + t49 + t37 * p.m_wheel_l
+        - t38 * p.m_wheel_l * p.cx_wheel_l + t50 + t51 + t52 + t53 + t54 + t55 + t56
+        + t57 - t58 + t59 + t60 + t61 + t63;
+    out0[10] = t16 * p.m_link2 * p.cx_link2 * p.cz_link2
+        - nalgebra::convert::<f64, T>(2.0_f64) * p.ixz_link2;
+    out0[11] = p.izz_link2 + t64 - p.m_link2 * t62 - p.ixx_link2;
+    out0[12] = p.izz_link1 + p.ixx_link2 + t59 + t60 + t61 + t63;
+    out0[13] = p.m_link2 * p.cy_link2 * p.cz_link2 - p.iyz_link2;
+    out0[14] = p.m_link2 * p.cx_link2 * p.cy_link2 - p.ixy_link2;
+    out0[15] = p.iyy_link2 + t63 + t64;
+    out0[16] = t17 + t18;
+    out0[17] = t4 + t11 + t12 - t13 - t14 + t65 - t66 - t67 + t68 - t69 - t70;
+    out0[18] = t9 - t29 + t30 + t32 + t33 - t1 * p.m_wheel_r * p.cz_wheel_r * t15
+        + t2 * p.m_wheel_l * p.cz_wheel_l * t15;
+    out0[19] = t17 + t18 + t21 + t23 + t24 + t25 + t27 + t28;
+    out0[20] = p.ixy_wheel_r * t20 + p.ixy_wheel_l * t20;
+    out0[21] = t65 - t66 - t67 + t68 - t69 - t70 - t71 + t72;
+    out0[22] = t2 * p.m_wheel_r * p.cz_wheel_r * t15
+        - t1 * p.m_wheel_l * p.cz_wheel_l * t15 + p.iyz_wheel_r * t15
+        + p.iyz_wheel_l * t15 + t2 * p.m_wheel_r * t6 * t20
+        - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t15 + t2 * p.m_wheel_r * t5 * t20
+        + t2 * p.iyy_wheel_r * t20 - t1 * p.m_wheel_l * t8 * t20
+        - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t15 - t1 * p.m_wheel_l * t7 * t20
+        - t1 * p.iyy_wheel_l * t20;
+    out0[23] = p.ixz_wheel_r * t15 + p.ixz_wheel_l * t15 + t2 * p.ixy_wheel_r * t20
+        - t1 * p.ixy_wheel_l * t20;
+    out0[24] = t40 * p.ixy_wheel_r * t20 + t2 * p.ixz_wheel_r * t15
+        + t40 * p.ixy_wheel_l * t20 - t1 * p.ixz_wheel_l * t15;
+    out0[25] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
+    out0[26] = t10 * p.m_wheel_r * p.cx_wheel_r * t15
+        + t10 * p.m_wheel_l * p.cx_wheel_l * t15;
+    out0[27] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
+        * t15
+        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t15;
+    out0[28] = t10 * p.m_link2 * p.cx_link2;
+    out0[29] = t10 * p.m_link2 * p.cz_link2;
+    out0[30] = t15;
+    out0[31] = t2 * t15;
+    out0[32] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
+        + p.ixx_link2 + t35 + t36 + t39 + t41 - t42 - t43 + t44 + t46 + t47 + t48 + t49
+        + t50 + t51 + t52 + t53 + t54 + t55 + t56 + t57 - t58 + t59 + t60 + t61 + t63
+        + t73 * p.m_base_link + t19 * p.m_base_link * p.cx_base_link + t40 * p.m_wheel_r
+        + t40 * p.m_wheel_l + t73 * p.m_link1 + t73 * p.m_link2;
+    out0[33] = t19 * p.m_link1 * p.cx_link1;
+    out0[34] = t19 * p.m_link2 * p.cx_link2;
+    out0[35] = t19 * p.m_link2 * p.cz_link2;
+    out0[36] = t19 * p.m_link1 * p.cy_link1 + t19 * p.m_link2 * p.cy_link2;
+    out0[37] = t3 * p.m_link1 * p.cx_link1;
+    out0[38] = t3 * p.m_link2 * p.cx_link2;
+    out0[39] = t3 * p.m_link2 * p.cz_link2;
+    out0[40] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
+    out0[41] = t4 + t11 + t12 + t65 - t67 + t68 - t70 + t74 + t75 + t76;
+    out0[42] = t4 + t11 + t12 + t65 - t67 + t68 - t70 - t71 + t72 + t74 + t75 + t76;
+    out0
 }

@@ -37,6 +37,15 @@ pub fn is_unit_literal(v: f64) -> bool {
     v == 0.0 || v.abs() == 1.0
 }
 
+/// True for `-x` or `1 x` with `x` a symbol: repeating it costs nothing (the sign is carried
+/// to its user), so it never gets a temporary and every reader emits it.
+pub fn is_signed_symbol(arena: &Arena, id: Id) -> bool {
+    matches!(arena.node(id), Node::Mul(_))
+        && matches!(arena.operands(id), [c, x]
+            if arena.as_num(*c).is_some_and(is_unit_literal)
+                && matches!(arena.node(*x), Node::Sym(_)))
+}
+
 /// Plans the temporaries of the expressions `outputs` (each output entry is one use).
 pub fn plan(arena: &Arena, outputs: &[Id]) -> Plan {
     let order = reachable(arena, outputs);
@@ -85,6 +94,7 @@ pub fn plan(arena: &Arena, outputs: &[Id]) -> Plan {
         depth[i] = d;
         temp[i] = match node {
             Node::Sym(_) => false,
+            _ if is_signed_symbol(arena, id) => false,
             Node::Num(b) => uses[i] > 1 && !is_unit_literal(f64::from_bits(b)),
             _ => uses[i] > 1 || d > MAX_INLINE_DEPTH,
         };

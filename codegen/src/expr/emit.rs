@@ -9,7 +9,7 @@
 
 use super::arena::{Arena, Id, Node};
 use super::count::{OpCount, tree_ops};
-use super::cse::{is_unit_literal, plan};
+use super::cse::{is_signed_symbol, is_unit_literal, plan};
 use crate::Error;
 use proc_macro2::{Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -44,6 +44,11 @@ pub struct FnSpec {
     /// of one angle are needed (one argument reduction instead of two library calls); `None`
     /// emits `x.sin()` and `x.cos()`.
     pub sin_cos: Option<TokenStream>,
+    /// `let` statements (name, statement) emitted first, e.g. the monomials of a
+    /// [`poly`](super::poly) rewrite, which `bindings` may read by name.
+    pub prelude: Vec<(proc_macro2::Ident, TokenStream)>,
+    /// The operations of `prelude`, added to the emitted count.
+    pub prelude_ops: OpCount,
 }
 
 /// What emission did: operations before (tree) and after (emitted) CSE.
@@ -194,11 +199,12 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
         .map(|(id, ts)| (*id, binding_form(ts)))
         .collect();
     bindings.sort_by_key(|b| b.0);
-    let mut ops = OpCount::default();
+    let mut ops = spec.prelude_ops;
     let mut forms: Vec<Option<Form>> = vec![None; plan.order.len()];
-    let mut stmts: Vec<TokenStream> = Vec::new();
+    let mut stmts: Vec<TokenStream> = spec.prelude.iter().map(|p| p.1.clone()).collect();
     let mut temporaries = 0usize;
-    let mut temp_names: Vec<proc_macro2::Ident> = Vec::new();
+    let mut temp_names: Vec<proc_macro2::Ident> =
+        spec.prelude.iter().map(|p| p.0.clone()).collect();
     // With a sin_cos path, sin(a) and cos(a) both in the plan come from one call: the first of
     // the two emits it and leaves the other's form in `paired`.
     let mut partner: Vec<Option<usize>> = vec![None; plan.order.len()];
@@ -445,7 +451,9 @@ fn take_form(
         let f = forms[plan.pos(b)].clone()?;
         return Some(product_form(vec![(false, f, e)], ops));
     }
-    let shared = plan.temp[p] || matches!(arena.node(k), Node::Num(_) | Node::Sym(_));
+    let shared = plan.temp[p]
+        || matches!(arena.node(k), Node::Num(_) | Node::Sym(_))
+        || is_signed_symbol(arena, k);
     if shared {
         forms[p].clone()
     } else {

@@ -6,6 +6,7 @@
 //! - `diff` / `subst`: `Arena::diff`, `diff_many`, `time_derivative`, `substitute`;
 //! - [`eval`]: the f64 interpreter; [`count`]: operation counts;
 //! - [`nf`]: the trig-polynomial normal form (exact zero tests);
+//! - [`poly`]: entries rewritten as coefficient x monomial sums from the normal form;
 //! - [`cse`] and [`emit`]: temporaries and Rust emission.
 
 pub mod arena;
@@ -16,6 +17,7 @@ pub mod emit;
 pub mod eval;
 pub mod matrix;
 pub mod nf;
+pub mod poly;
 pub mod simplify;
 mod subst;
 

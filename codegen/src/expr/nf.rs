@@ -191,6 +191,8 @@ struct Nf<'a> {
     arena: &'a Arena,
     limits: NfLimits,
     vars: Vec<Var>,
+    /// What each variable index stands for.
+    ids: Vec<NfVar>,
     var_of: FxHashMap<(u8, Id), u32>,
     angle_memo: FxHashMap<(Id, i64), (Poly, Poly)>,
 }
@@ -243,11 +245,14 @@ impl Nf<'_> {
         // An angle gets its cos and sin variables together so sin knows its partner.
         let v = if kind == 0 {
             self.vars.push(Var::Sym);
+            self.ids.push(NfVar::Sym(id));
             self.vars.len() as u32 - 1
         } else {
             let c = self.vars.len() as u32;
             self.vars.push(Var::Cos);
             self.vars.push(Var::Sin { cos: c });
+            self.ids.push(NfVar::Cos(id));
+            self.ids.push(NfVar::Sin(id));
             self.var_of.insert((1, id), c);
             self.var_of.insert((2, id), c + 1);
             if kind == 1 { c } else { c + 1 }
@@ -488,6 +493,15 @@ impl Nf<'_> {
 
 /// The normal forms of `roots`, computed bottom-up over their shared DAG.
 fn normal_forms(arena: &Arena, roots: &[Id], limits: &NfLimits) -> Result<Vec<Poly>, NfError> {
+    Ok(normal_forms_with_vars(arena, roots, limits)?.0)
+}
+
+/// [`normal_forms`] and what each variable index stands for.
+fn normal_forms_with_vars(
+    arena: &Arena,
+    roots: &[Id],
+    limits: &NfLimits,
+) -> Result<(Vec<Poly>, Vec<NfVar>), NfError> {
     let order = reachable(arena, roots);
     let pos = |id: Id| order.binary_search(&id).expect("reachable");
     // Remaining reads of each node, so its polynomial is freed after its last parent.
@@ -504,6 +518,7 @@ fn normal_forms(arena: &Arena, roots: &[Id], limits: &NfLimits) -> Result<Vec<Po
         arena,
         limits: *limits,
         vars: Vec::new(),
+        ids: Vec::new(),
         var_of: FxHashMap::default(),
         angle_memo: FxHashMap::default(),
     };
@@ -523,10 +538,11 @@ fn normal_forms(arena: &Arena, roots: &[Id], limits: &NfLimits) -> Result<Vec<Po
         }
         polys[i] = Some(p);
     }
-    Ok(roots
+    let out = roots
         .iter()
         .map(|&r| polys[pos(r)].clone().expect("root computed"))
-        .collect())
+        .collect();
+    Ok((out, nf.ids))
 }
 
 fn cancelled(p: &Poly, tol: f64) -> bool {
@@ -564,4 +580,71 @@ fn nf_sub(a: &Poly, b: &Poly) -> Poly {
     let mut s = a.clone();
     add_into(&mut s, &neg(b));
     s
+}
+
+/// A variable of an exported normal form.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum NfVar {
+    /// A symbol (its arena id).
+    Sym(Id),
+    /// `cos` of an angle: the symbol of a linear angle term, or the node of an angle of its own.
+    Cos(Id),
+    /// `sin` of the same.
+    Sin(Id),
+}
+
+/// One term of an exported normal form: a coefficient times a product of variable powers
+/// (sorted by variable, `Sin` powers 1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NfTerm {
+    /// The monomial.
+    pub vars: Vec<(NfVar, i32)>,
+    /// Its coefficient, the exact value rounded once to the nearest f64.
+    pub coef: f64,
+}
+
+impl Dyadic {
+    /// The nearest f64 (ties to even); infinite beyond the f64 range.
+    fn to_f64(&self) -> f64 {
+        // num-bigint rounds a BigInt to the nearest f64; scaling by 2^e is then exact in the
+        // normal range, so the only rounding is this one.
+        let m = self.m.to_f64().unwrap_or(f64::NAN);
+        let e = self.e.clamp(-2200, 2200) as i32;
+        m * 2f64.powi(e / 2) * 2f64.powi(e - e / 2)
+    }
+}
+
+/// The normal forms of `roots` as term lists, sorted by monomial, with the coefficients that
+/// cancel to rounding level of their own terms (as in [`is_zero`]) dropped.
+///
+/// # Errors
+/// As the normal form: too large, or not a trig polynomial.
+pub fn polynomials(
+    arena: &Arena,
+    roots: &[Id],
+    limits: &NfLimits,
+) -> Result<Vec<Vec<NfTerm>>, NfError> {
+    let (polys, table) = normal_forms_with_vars(arena, roots, limits)?;
+    Ok(polys
+        .iter()
+        .map(|p| {
+            let mut terms: Vec<NfTerm> = p
+                .iter()
+                .filter(|(_, c)| {
+                    !c.exact.m.is_zero() && c.exact.approx().abs() > CANCEL_REL_TOL * c.scale
+                })
+                .map(|(m, c)| {
+                    let mut vars: Vec<(NfVar, i32)> =
+                        m.iter().map(|&(v, e)| (table[v as usize], e)).collect();
+                    vars.sort_unstable();
+                    NfTerm {
+                        vars,
+                        coef: c.exact.to_f64(),
+                    }
+                })
+                .collect();
+            terms.sort_by(|a, b| a.vars.cmp(&b.vars));
+            terms
+        })
+        .collect())
 }

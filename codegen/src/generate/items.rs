@@ -13,7 +13,9 @@ pub(crate) fn items(
     coords: &[String],
     vels: &[String],
     inputs: &[String],
+    nk: usize,
 ) -> Result<TokenStream, Error> {
+    let nk = Literal::usize_unsuffixed(nk);
     let [nq, nv, nu, nc] =
         [d.q.len(), d.nu.len(), inputs.len(), d.a.rows].map(Literal::usize_unsuffixed);
     let name = &d.robot.name;
@@ -90,24 +92,39 @@ pub(crate) fn items(
         #params_struct
         #params_impls
 
-        /// The robot's model with its parameters; implements [`Dynamics`].
+        /// Number of parameter polynomials in [`Coefficients`].
+        pub const NK: usize = #nk;
+        /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
+        /// state monomial ([`coefficients`]).
+        pub type Coefficients<T> = nalgebra::SVector<T, NK>;
+
+        /// The robot's model: its parameters and the coefficients computed from them once;
+        /// implements [`Dynamics`].
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct Model<T> {
-            /// The parameters every function of the model reads.
-            pub params: Params<T>,
+            params: Params<T>,
+            k: Coefficients<T>,
         }
 
-        impl<T> Model<T> {
-            /// A model with the given parameters.
-            pub const fn new(params: Params<T>) -> Self {
-                Model { params }
+        impl<T: RealField + Copy> Model<T> {
+            /// A model with the given parameters (computes their [`coefficients`]).
+            pub fn new(params: Params<T>) -> Self {
+                Model { params, k: coefficients(&params) }
+            }
+            /// The parameters every function of the model reads.
+            pub fn params(&self) -> &Params<T> {
+                &self.params
+            }
+            /// The coefficients computed from the parameters.
+            pub fn coefficients(&self) -> &Coefficients<T> {
+                &self.k
             }
         }
 
         impl Default for Model<f64> {
             /// The model with the description's parameter values.
             fn default() -> Self {
-                Model { params: Params::default() }
+                Model::new(Params::default())
             }
         }
 
@@ -130,41 +147,41 @@ pub(crate) fn items(
                 [nalgebra::convert(WHEEL_SIGNS[0]), nalgebra::convert(WHEEL_SIGNS[1])]
             }
             fn mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NQ> {
-                mass_matrix(&self.params, q)
+                mass_matrix(&self.params, &self.k, q)
             }
             fn coriolis_matrix(&self, q: &SVector<T, NQ>, qd: &SVector<T, NQ>) -> SMatrix<T, NQ, NQ> {
-                coriolis_matrix(&self.params, q, qd)
+                coriolis_matrix(&self.params, &self.k, q, qd)
             }
             fn gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NQ> {
-                gravity_vector(&self.params, q)
+                gravity_vector(&self.params, &self.k, q)
             }
             fn constraint_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NC, NQ> {
-                constraint_matrix(&self.params, q)
+                constraint_matrix(&self.params, &self.k, q)
             }
             fn null_space(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NV> {
-                null_space(&self.params, q)
+                null_space(&self.params, &self.k, q)
             }
             fn input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NU> {
-                input_matrix(&self.params, q)
+                input_matrix(&self.params, &self.k, q)
             }
             fn reduced_mass_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NV> {
-                reduced_mass_matrix(&self.params, q)
+                reduced_mass_matrix(&self.params, &self.k, q)
             }
             fn reduced_coriolis_matrix(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SMatrix<T, NV, NV> {
-                reduced_coriolis_matrix(&self.params, q, nu)
+                reduced_coriolis_matrix(&self.params, &self.k, q, nu)
             }
             fn reduced_gravity_vector(&self, q: &SVector<T, NQ>) -> SVector<T, NV> {
-                reduced_gravity_vector(&self.params, q)
+                reduced_gravity_vector(&self.params, &self.k, q)
             }
             fn reduced_input_matrix(&self, q: &SVector<T, NQ>) -> SMatrix<T, NV, NU> {
-                reduced_input_matrix(&self.params, q)
+                reduced_input_matrix(&self.params, &self.k, q)
             }
             fn reduced_dynamics(
                 &self,
                 q: &SVector<T, NQ>,
                 nu: &SVector<T, NV>,
             ) -> crate::ReducedTerms<T, NQ, NV, NU> {
-                let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, q, nu);
+                let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, &self.k, q, nu);
                 crate::ReducedTerms { mbar, cbar, gbar, bbar, s }
             }
         }

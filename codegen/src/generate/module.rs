@@ -9,11 +9,147 @@ use super::{HEADER, add_counts};
 use crate::Error;
 use crate::derive::Derived;
 use crate::expr::count::OpCount;
-use crate::expr::emit::{FnSpec, Output, emit_fn, render_file};
+use crate::expr::emit::{EmitStats, FnSpec, Output, emit_fn, render_file};
+use crate::expr::nf::NfLimits;
+use crate::expr::poly::{self, Coefficients, Context as PolyContext};
 use crate::expr::{Arena, Id, Matrix, Node};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// Normal forms of a function's entries larger than this (terms of one intermediate
+/// polynomial) are not tried as a coefficient x monomial rewrite: on the robots where the
+/// rewrite wins, the largest is a few hundred terms; past a few thousand, the DAG always wins.
+const POLY_MAX_TERMS: usize = 4000;
+
+/// One way of emitting a function: its entries, bindings and prelude.
+struct Candidate {
+    entries: Vec<Id>,
+    bindings: Vec<(Id, TokenStream)>,
+    prelude: Vec<(Ident, TokenStream)>,
+    prelude_ops: OpCount,
+    /// Every symbol the emitted code reads (entries and prelude).
+    reads: BTreeSet<Id>,
+}
+
+impl Candidate {
+    /// Emits the candidate as function `def`; `groups` are the symbol sets of the first three
+    /// arguments (parameters or coefficients, q, the velocity), which get a leading underscore
+    /// when the code reads none of theirs.
+    fn emit(
+        self,
+        arena: &Arena,
+        def: &FnDef,
+        sin_cos: &TokenStream,
+        groups: [&BTreeSet<Id>; 3],
+    ) -> Result<(TokenStream, EmitStats), Error> {
+        let reads = &self.reads;
+        let arg = |name: &str, set: &BTreeSet<Id>| {
+            if reads.iter().any(|s| set.contains(s)) {
+                format_ident!("{name}")
+            } else {
+                format_ident!("_{name}")
+            }
+        };
+        let coef = groups[0]
+            .iter()
+            .any(|s| arena.symbol_name(*s).is_some_and(|n| n.starts_with("k.")));
+        let (p_arg, k_arg) = if coef {
+            (format_ident!("_p"), arg("k", groups[0]))
+        } else {
+            (arg("p", groups[0]), format_ident!("_k"))
+        };
+        let q_arg = arg("q", groups[1]);
+        let lead =
+            quote!(#p_arg: &Params<T>, #k_arg: &Coefficients<T>, #q_arg: &nalgebra::SVector<T, NQ>);
+        let args = match def.extra {
+            Extra::None => lead,
+            Extra::Qd => {
+                let a = arg("qd", groups[2]);
+                quote!(#lead, #a: &nalgebra::SVector<T, NQ>)
+            }
+            Extra::Nu => {
+                let a = arg("nu", groups[2]);
+                quote!(#lead, #a: &nalgebra::SVector<T, NV>)
+            }
+        };
+        let mut bindings = self.bindings;
+        bindings.retain(|(s, _)| reads.contains(s));
+        let mut at = 0;
+        let outputs = def
+            .outputs
+            .iter()
+            .map(|(name, m)| {
+                let n = m.data.len();
+                at += n;
+                Output {
+                    name: (*name).to_owned(),
+                    rows: m.rows,
+                    cols: m.cols,
+                    data: self.entries[at - n..at].to_vec(),
+                }
+            })
+            .collect();
+        let spec = FnSpec {
+            name: def.name.to_owned(),
+            // A leading space makes prettyplease print `/// text` rather than `///text`.
+            doc: def
+                .doc
+                .lines()
+                .map(|l| format!(" {l}"))
+                .collect::<Vec<_>>()
+                .join("\n"),
+            args,
+            bindings,
+            // The model crate's (and an out-of-tree crate's re-export of) `model::trig`.
+            sin_cos: Some(sin_cos.clone()),
+            outputs,
+            prelude: self.prelude,
+            prelude_ops: self.prelude_ops,
+        };
+        emit_fn(arena, &spec)
+    }
+}
+
+/// `coefficients(p)`: the parameter polynomials the rewritten functions read, computed once per
+/// parameter set (`Model::new`).
+fn emit_coefficients(arena: &Arena, table: &Coefficients) -> Result<TokenStream, Error> {
+    let doc = " The parameter polynomials K_i(p) that functions written as sums of K_i times a state\n monomial read (`Model::new` computes them once); empty for a model without parameters.";
+    if table.is_empty() {
+        let lines = doc.lines().map(|l| quote!(#[doc = #l]));
+        return Ok(quote! {
+            #(#lines)*
+            pub fn coefficients<T: nalgebra::RealField + Copy>(_p: &Params<T>) -> Coefficients<T> {
+                Coefficients::zeros()
+            }
+        });
+    }
+    let mut bindings = Vec::new();
+    for &s in arena.symbols().values() {
+        if let Some(f) = arena.symbol_name(s).and_then(|n| n.strip_prefix("p.")) {
+            let f = Ident::new(f, Span::call_site());
+            bindings.push((s, quote!(p.#f)));
+        }
+    }
+    let reads = used_symbols(arena, &table.defs);
+    bindings.retain(|(s, _)| reads.contains(s));
+    let spec = FnSpec {
+        name: "coefficients".to_owned(),
+        doc: doc.to_owned(),
+        args: quote!(p: &Params<T>),
+        bindings,
+        sin_cos: None,
+        outputs: vec![Output {
+            name: "coefficients".to_owned(),
+            rows: table.len(),
+            cols: 1,
+            data: table.defs.clone(),
+        }],
+        prelude: Vec::new(),
+        prelude_ops: OpCount::default(),
+    };
+    Ok(emit_fn(arena, &spec)?.0)
+}
 
 /// The emitted module and its operation counts.
 #[derive(Debug, Clone)]
@@ -211,6 +347,10 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
 
     let param_syms: BTreeSet<Id> = d.params.iter().map(|p| p.symbol).collect();
     let q_syms: BTreeSet<Id> = d.q.iter().copied().collect();
+    let sin_cos = quote!(crate::trig::sin_cos);
+    // Rewrites add coefficient and monomial symbols; they live in a copy of the arena.
+    let mut arena = d.arena.clone();
+    let mut table = Coefficients::default();
     let mut fns = Vec::new();
     let (mut before, mut after) = (OpCount::default(), OpCount::default());
     for def in &defs {
@@ -219,99 +359,90 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
             .iter()
             .flat_map(|(_, m)| m.data.iter().copied())
             .collect();
-        let used = used_symbols(&d.arena, &entries);
-        let mut bindings: Vec<(Id, TokenStream)> = Vec::new();
+        let used = used_symbols(&arena, &entries);
+        let mut state: BTreeMap<Id, TokenStream> = BTreeMap::new();
         for (i, &s) in d.q.iter().enumerate() {
             let i = Literal::usize_unsuffixed(i);
-            bindings.push((s, quote!(q[#i])));
+            state.insert(s, quote!(q[#i]));
         }
-        match def.extra {
-            Extra::Qd => bindings.extend(d.qd.iter().enumerate().map(|(i, &s)| {
-                let i = Literal::usize_unsuffixed(i);
-                (s, quote!(qd[#i]))
-            })),
-            Extra::Nu => bindings.extend(d.nu.iter().enumerate().map(|(i, &s)| {
-                let i = Literal::usize_unsuffixed(i);
-                (s, quote!(nu[#i]))
-            })),
-            Extra::None => {}
+        let (extra_syms, extra_name) = match def.extra {
+            Extra::Qd => (d.qd.as_slice(), "qd"),
+            Extra::Nu => (d.nu.as_slice(), "nu"),
+            Extra::None => (&[][..], ""),
+        };
+        let extra_ident = format_ident!(
+            "{}",
+            if extra_name.is_empty() {
+                "x"
+            } else {
+                extra_name
+            }
+        );
+        for (i, &s) in extra_syms.iter().enumerate() {
+            let i = Literal::usize_unsuffixed(i);
+            state.insert(s, quote!(#extra_ident[#i]));
         }
+        let mut bindings: Vec<(Id, TokenStream)> =
+            state.iter().map(|(s, ts)| (*s, ts.clone())).collect();
         for p in &d.params {
             let f = Ident::new(&p.field, Span::call_site());
             bindings.push((p.symbol, quote!(p.#f)));
         }
         let bound: BTreeSet<Id> = bindings.iter().map(|(s, _)| *s).collect();
         if let Some(&stray) = used.difference(&bound).next() {
-            let name = d.arena.symbol_name(stray).unwrap_or("?").to_owned();
+            let name = arena.symbol_name(stray).unwrap_or("?").to_owned();
             return Err(gen_error(
                 d,
                 &format!("fn {}", def.name),
                 format!("entries use symbol '{name}', which is not an argument"),
             ));
         }
-        bindings.retain(|(s, _)| used.contains(s));
-        // An argument no entry reads gets a leading underscore, so the generated code stays warning-free.
-        let uses = |set: &BTreeSet<Id>| used.iter().any(|s| set.contains(s));
-        let p_arg = if uses(&param_syms) {
-            format_ident!("p")
-        } else {
-            format_ident!("_p")
+        let extra: BTreeSet<Id> = extra_syms.iter().copied().collect();
+        let dag = Candidate {
+            entries: entries.clone(),
+            bindings: bindings.clone(),
+            prelude: Vec::new(),
+            prelude_ops: OpCount::default(),
+            reads: used,
         };
-        let q_arg = if uses(&q_syms) {
-            format_ident!("q")
-        } else {
-            format_ident!("_q")
+        let (mut tokens, mut stats) =
+            dag.emit(&arena, def, &sin_cos, [&param_syms, &q_syms, &extra])?;
+        // The normal-form rewrite, kept when it emits fewer operations.
+        let mark = table.len();
+        let cx = PolyContext {
+            params: &param_syms,
+            state: &state,
+            sin_cos: &sin_cos,
+            limits: NfLimits {
+                max_terms: POLY_MAX_TERMS,
+            },
         };
-        let args = match def.extra {
-            Extra::None => quote!(#p_arg: &Params<T>, #q_arg: &nalgebra::SVector<T, NQ>),
-            Extra::Qd => {
-                let s: BTreeSet<Id> = d.qd.iter().copied().collect();
-                let a = if uses(&s) {
-                    format_ident!("qd")
-                } else {
-                    format_ident!("_qd")
-                };
-                quote!(#p_arg: &Params<T>, #q_arg: &nalgebra::SVector<T, NQ>, #a: &nalgebra::SVector<T, NQ>)
+        let coef_syms: BTreeSet<Id>;
+        if let Some(r) = poly::rewrite(&mut arena, &entries, &cx, &mut table) {
+            coef_syms = table.syms.iter().copied().collect();
+            let mut reads = used_symbols(&arena, &r.entries);
+            reads.extend(r.reads.iter().copied());
+            let mut b = bindings;
+            b.extend(r.bindings);
+            let cand = Candidate {
+                entries: r.entries,
+                bindings: b,
+                prelude: r.prelude,
+                prelude_ops: r.prelude_ops,
+                reads,
+            };
+            let (t, st) = cand.emit(&arena, def, &sin_cos, [&coef_syms, &q_syms, &extra])?;
+            if st.ops_after.total < stats.ops_after.total {
+                (tokens, stats) = (t, st);
+            } else {
+                table.truncate(mark);
             }
-            Extra::Nu => {
-                let s: BTreeSet<Id> = d.nu.iter().copied().collect();
-                let a = if uses(&s) {
-                    format_ident!("nu")
-                } else {
-                    format_ident!("_nu")
-                };
-                quote!(#p_arg: &Params<T>, #q_arg: &nalgebra::SVector<T, NQ>, #a: &nalgebra::SVector<T, NV>)
-            }
-        };
-        let spec = FnSpec {
-            name: def.name.to_owned(),
-            // A leading space makes prettyplease print `/// text` rather than `///text`.
-            doc: def
-                .doc
-                .lines()
-                .map(|l| format!(" {l}"))
-                .collect::<Vec<_>>()
-                .join("\n"),
-            args,
-            bindings,
-            // The model crate's (and an out-of-tree crate's re-export of) `model::trig`.
-            sin_cos: Some(quote!(crate::trig::sin_cos)),
-            outputs: def
-                .outputs
-                .iter()
-                .map(|(name, m)| Output {
-                    name: (*name).to_owned(),
-                    rows: m.rows,
-                    cols: m.cols,
-                    data: m.data.clone(),
-                })
-                .collect(),
-        };
-        let (tokens, stats) = emit_fn(&d.arena, &spec)?;
+        }
         before = add_counts(before, stats.ops_before);
         after = add_counts(after, stats.ops_after);
         fns.push(tokens);
     }
+    fns.push(emit_coefficients(&arena, &table)?);
 
     let docs = super::summary::module_doc(d, &coords, &vels, &inputs);
     let doc_attrs = docs.iter().map(|line| {
@@ -323,7 +454,7 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
         quote!(#![doc = #line])
     });
     let header = HEADER.trim_start_matches("//!").to_owned();
-    let items = super::items::items(d, &coords, &vels, &inputs)?;
+    let items = super::items::items(d, &coords, &vels, &inputs, table.len())?;
     let file = quote! {
         #![doc = #header]
         #![doc = ""]

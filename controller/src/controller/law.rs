@@ -261,6 +261,7 @@ where
         tel.v_c = v_c;
         tel.v_c_dot = v_c_dot;
         tel.e_c = e_c;
+        tel.arm_reference = rs.q;
         tel.e_r = e_r;
         tel.r = r;
         tel.nn_vehicle = nn_v;

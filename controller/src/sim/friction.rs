@@ -62,7 +62,7 @@ impl FrictionParams {
     /// Sliding friction f = (a0 + a1 exp(-a2 |w|)) s + b w, with the slip direction s = +-1 given
     /// separately so that it can be held constant over an integration step.
     pub fn slip(&self, w: f64, direction: f64) -> f64 {
-        (self.a0 + self.a1 * (-self.a2 * w.abs()).exp()) * direction + self.viscous * w
+        (self.a0 + self.a1 * libm::exp(-self.a2 * w.abs())) * direction + self.viscous * w
     }
 
     /// The paper's literal law a0 sgn(w) + a1 exp(-a2 |w|) sgn(w) + b w (sgn(0) = 0), used for reference.

@@ -49,7 +49,8 @@ struct Terms<const NQ: usize, const NV: usize, const NU: usize> {
     bbar: SMatrix<f64, NV, NU>,
     /// h = Cbar nu + Gbar + taubar_d.
     h: SVector<f64, NV>,
-    s: SMatrix<f64, NQ, NV>,
+    /// qdot = S(q) nu at the state the terms are of.
+    qd: SVector<f64, NQ>,
 }
 
 /// Integrates the reduced dynamics of `D` ("true" parameters) under joint torques tau.
@@ -172,9 +173,14 @@ where
     }
 
     /// The constraint residual A(q) qdot with qdot = S(q) nu (NC), which must vanish to rounding.
+    /// qdot comes from the model terms kept for the next step when they are at hand.
     pub fn constraint_residual(&self) -> SVector<f64, NC> {
         let q = &self.state.q;
-        self.model.constraint_matrix(q) * (self.model.null_space(q) * self.state.nu)
+        let qd = match &self.current_terms {
+            Some(k) => k.qd,
+            None => self.model.null_space(q) * self.state.nu,
+        };
+        self.model.constraint_matrix(q) * qd
     }
 
     /// Friction forces at the current modes: slip law on sliding coordinates, the holding force
@@ -197,7 +203,7 @@ where
         f
     }
 
-    /// Mbar (factored), Bbar, h = Cbar nu + Gbar + taubar_d and S at (t, q, nu).
+    /// Mbar (factored), Bbar, h = Cbar nu + Gbar + taubar_d and qdot = S nu at (t, q, nu).
     fn terms(
         &self,
         t: f64,
@@ -215,7 +221,7 @@ where
             chol,
             bbar: r.bbar,
             h,
-            s: r.s,
+            qd: r.s * nu,
         })
     }
 
@@ -230,7 +236,7 @@ where
         let friction = self.friction_forces(&k.bbar, &k.chol, tau, &k.h, &w);
         let nud = k.chol.solve(&(k.bbar * (tau - friction) - k.h));
         Rate {
-            qd: k.s * nu,
+            qd: k.qd,
             phid: [w[0], w[1]],
             nud,
             friction,
@@ -267,9 +273,11 @@ where
                 SlipMode::slip_towards(w[i])
             };
         }
+        let any_stuck = (0..NU)
+            .any(|i| self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick);
         // Release, one at a time, the stuck coordinate whose holding force most exceeds breakaway:
         // releasing one changes the forces the others need.
-        for _ in 0..NU {
+        for _ in 0..if any_stuck { NU } else { 0 } {
             let raw = self.holding_forces(&k.bbar, &k.chol, tau, &k.h, &w);
             let mut worst: Option<(usize, f64)> = None;
             for i in 0..NU {

@@ -325,8 +325,8 @@ where
             st.q[1] + sn * a[0] + cs * a[1],
             st.q[2],
         ];
-        let arm_ref: [f64; NA] =
-            core::array::from_fn(|j| cfg.reference.arm[j].value(tel.reference_time));
+        // The controller's own q_rd at this instant (the same sinusoids at the same time).
+        let arm_ref = tel.arm_reference;
         let arm_err = (0..NA)
             .map(|j| (arm_ref[j] - st.q[3 + j]).powi(2))
             .sum::<f64>()

@@ -30,6 +30,7 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
         codegen::description::load(std::path::Path::new(yaml)).map_err(|e| e.to_string())?;
     let oracle = tests::oracle::Oracle::try_new(&robot).map_err(|e| e.to_string())?;
     let p = m::Params::<f64>::default();
+    let k = m::coefficients(&p);
     let nqf = m::NQ + 2;
     let mut rng = Rng::new(cfg.seed);
     let states: Vec<State> = (0..cfg.samples.max(1))
@@ -43,7 +44,7 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
                 };
             }
             let nu = SVector::<f64, { m::NV }>::from_fn(|_, _| rng.uniform(-1.0, 1.0));
-            let qd = m::null_space(&p, &q) * nu;
+            let qd = m::null_space(&p, &k, &q) * nu;
             let mut q_f = oracle.full_coords(q.as_slice());
             q_f[3] = rng.uniform(-3.1, 3.1);
             q_f[4] = rng.uniform(-3.1, 3.1);
@@ -60,11 +61,11 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
 
     // The generated code and the oracle must compute the same quantities, or the comparison is void.
     let s0 = &states[0];
-    let m_gen = m::mass_matrix(&p, &s0.q);
+    let m_gen = m::mass_matrix(&p, &k, &s0.q);
     let m_ref = oracle.m(s0.q.as_slice());
-    let g_gen = m::gravity_vector(&p, &s0.q);
+    let g_gen = m::gravity_vector(&p, &k, &s0.q);
     let g_ref = oracle.g(s0.q.as_slice());
-    let cqd_gen = m::coriolis_matrix(&p, &s0.q, &s0.qd) * s0.qd;
+    let cqd_gen = m::coriolis_matrix(&p, &k, &s0.q, &s0.qd) * s0.qd;
     let cqd_ref =
         oracle.c(s0.q.as_slice(), s0.qd.as_slice()) * DVector::from_column_slice(s0.qd.as_slice());
 
@@ -78,49 +79,49 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
     };
     put(
         "mass_matrix_ns",
-        median_ns(cfg, &states, |s| m::mass_matrix(&p, &s.q)),
+        median_ns(cfg, &states, |s| m::mass_matrix(&p, &k, &s.q)),
     );
     put(
         "coriolis_matrix_ns",
-        median_ns(cfg, &states, |s| m::coriolis_matrix(&p, &s.q, &s.qd)),
+        median_ns(cfg, &states, |s| m::coriolis_matrix(&p, &k, &s.q, &s.qd)),
     );
     put(
         "coriolis_times_qd_ns",
-        median_ns(cfg, &states, |s| m::coriolis_matrix(&p, &s.q, &s.qd) * s.qd),
+        median_ns(cfg, &states, |s| m::coriolis_matrix(&p, &k, &s.q, &s.qd) * s.qd),
     );
     put(
         "gravity_vector_ns",
-        median_ns(cfg, &states, |s| m::gravity_vector(&p, &s.q)),
+        median_ns(cfg, &states, |s| m::gravity_vector(&p, &k, &s.q)),
     );
     put(
         "constraint_matrix_ns",
-        median_ns(cfg, &states, |s| m::constraint_matrix(&p, &s.q)),
+        median_ns(cfg, &states, |s| m::constraint_matrix(&p, &k, &s.q)),
     );
     put(
         "null_space_ns",
-        median_ns(cfg, &states, |s| m::null_space(&p, &s.q)),
+        median_ns(cfg, &states, |s| m::null_space(&p, &k, &s.q)),
     );
     put(
         "input_matrix_ns",
-        median_ns(cfg, &states, |s| m::input_matrix(&p, &s.q)),
+        median_ns(cfg, &states, |s| m::input_matrix(&p, &k, &s.q)),
     );
     put(
         "reduced_mass_matrix_ns",
-        median_ns(cfg, &states, |s| m::reduced_mass_matrix(&p, &s.q)),
+        median_ns(cfg, &states, |s| m::reduced_mass_matrix(&p, &k, &s.q)),
     );
     put(
         "reduced_coriolis_matrix_ns",
         median_ns(cfg, &states, |s| {
-            m::reduced_coriolis_matrix(&p, &s.q, &s.nu)
+            m::reduced_coriolis_matrix(&p, &k, &s.q, &s.nu)
         }),
     );
     put(
         "reduced_gravity_vector_ns",
-        median_ns(cfg, &states, |s| m::reduced_gravity_vector(&p, &s.q)),
+        median_ns(cfg, &states, |s| m::reduced_gravity_vector(&p, &k, &s.q)),
     );
     put(
         "reduced_input_matrix_ns",
-        median_ns(cfg, &states, |s| m::reduced_input_matrix(&p, &s.q)),
+        median_ns(cfg, &states, |s| m::reduced_input_matrix(&p, &k, &s.q)),
     );
     put(
         "oracle_crba_ns",
