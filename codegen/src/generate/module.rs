@@ -19,8 +19,10 @@ use std::collections::{BTreeMap, BTreeSet};
 
 /// Normal forms of a function's entries larger than this (terms of one intermediate
 /// polynomial) are not tried as a coefficient x monomial rewrite: on the robots where the
-/// rewrite wins, the largest is a few hundred terms; past a few thousand, the DAG always wins.
-const POLY_MAX_TERMS: usize = 4000;
+/// rewrite wins (paper, offset_base) the output is the same with a limit of 4000, and a 7-DoF arm's
+/// M and C, where the DAG wins by far, exceed it early. At 4000 the failed attempts took most
+/// of the arm's generation time (0.89 s in the bench, against 0.2 s before the rewrite).
+const POLY_MAX_TERMS: usize = 1000;
 
 /// One way of emitting a function: its entries, bindings and prelude.
 struct Candidate {
