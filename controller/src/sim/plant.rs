@@ -43,6 +43,11 @@ struct Rate<const NQ: usize, const NV: usize, const NU: usize> {
 }
 
 /// The model terms at one state, shared by the friction logic and the derivative.
+///
+/// The helpers that build and read them (`terms`, `rate`, `rate_from`, `friction_forces`,
+/// `holding_forces`) are `#[inline(always)]`: inlined into `step`, the terms stay in registers
+/// instead of being copied between calls (a 100 s run took about 5 % less time in an
+/// interleaved comparison).
 #[derive(Clone, Copy, Debug)]
 struct Terms<const NQ: usize, const NV: usize, const NU: usize> {
     chol: nalgebra::Cholesky<f64, nalgebra::Const<NV>>,
@@ -185,6 +190,7 @@ where
 
     /// Friction forces at the current modes: slip law on sliding coordinates, the holding force
     /// clamped to +-breakaway on sticking ones.
+    #[inline(always)]
     fn friction_forces(
         &self,
         bbar: &SMatrix<f64, NV, NU>,
@@ -204,6 +210,7 @@ where
     }
 
     /// Mbar (factored), Bbar, h = Cbar nu + Gbar + taubar_d and qdot = S nu at (t, q, nu).
+    #[inline(always)]
     fn terms(
         &self,
         t: f64,
@@ -226,6 +233,7 @@ where
     }
 
     /// The state derivative at a state whose terms are `k`, under joint torques tau, modes held.
+    #[inline(always)]
     fn rate_from(
         &self,
         k: &Terms<NQ, NV, NU>,
@@ -244,6 +252,7 @@ where
     }
 
     /// The state derivative at (t, q, nu) under joint torques tau, with the friction modes held.
+    #[inline(always)]
     fn rate(
         &self,
         t: f64,
@@ -300,6 +309,7 @@ where
     }
 
     /// Unclamped forces that hold the sticking coordinates at wdot = 0 (sliding ones: slip law).
+    #[inline(always)]
     fn holding_forces(
         &self,
         bbar: &SMatrix<f64, NV, NU>,
