@@ -213,9 +213,9 @@ pub struct Rvfl<T, const NO: usize> {
 }
 
 /// tanh(x) as the odd rational function x p(x^2) / q(x^2) of degrees 13/6 on |x| <= 7.9053 (beyond it,
-/// tanh is 1 to within 1e-6), clamped to [-1, 1]. A NaN input gives -1: `max` returns its other
-/// operand when one is NaN, so the input clamp maps NaN to the lower bound. The network never sees a
-/// NaN input in practice (the controller checks its signals), and the output stays in [-1, 1].
+/// tanh is 1 to within 1e-6), clamped to [-1, 1]. A NaN input gives the value at the lower bound,
+/// within 1e-6 of -1: `max` returns its other operand when one is NaN, so the input clamp maps NaN to
+/// -7.9053. The output is therefore always finite and in [-1, 1].
 pub fn fast_tanh<T: RealField + Copy>(x: T) -> T {
     let bound = lit::<T>(7.905_311_107_635_498);
     // max/min rather than clamp: branch-free on f32/f64, so the hidden-layer loop does not branch.
@@ -454,9 +454,9 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
 #[cfg(test)]
 mod tests {
     #[test]
-    fn fast_tanh_maps_nan_to_minus_one_and_stays_in_range() {
-        assert_eq!(super::fast_tanh(f64::NAN), -1.0);
-        assert_eq!(super::fast_tanh(f32::NAN), -1.0);
+    fn fast_tanh_maps_nan_near_minus_one_and_stays_in_range() {
+        assert!((super::fast_tanh(f64::NAN) + 1.0).abs() < 1e-6);
+        assert!((super::fast_tanh(f32::NAN) + 1.0).abs() < 1e-6);
         for x in [f64::NEG_INFINITY, -1e300, -8.0, 8.0, 1e300, f64::INFINITY] {
             let y = super::fast_tanh(x);
             assert!(
