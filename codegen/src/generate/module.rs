@@ -355,6 +355,10 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
     let mut table = Coefficients::default();
     let mut fns = Vec::new();
     let (mut before, mut after) = (OpCount::default(), OpCount::default());
+    // The entry sets whose rewrite failed (normal form too large or not a polynomial): a later
+    // function holding all the entries of one (the fused `reduced_dynamics`) fails too, since the
+    // normal form is computed over all its entries at once, so it is not tried.
+    let mut failed: Vec<BTreeSet<Id>> = Vec::new();
     for def in &defs {
         let entries: Vec<Id> = def
             .outputs
@@ -420,7 +424,20 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
             },
         };
         let coef_syms: BTreeSet<Id>;
-        if let Some(r) = poly::rewrite(&mut arena, &entries, &cx, &mut table) {
+        let nonzero: BTreeSet<Id> = entries
+            .iter()
+            .copied()
+            .filter(|&e| arena.as_num(e).is_none())
+            .collect();
+        let rewritten = if failed.iter().any(|f| f.is_subset(&nonzero)) {
+            None
+        } else {
+            poly::rewrite(&mut arena, &entries, &cx, &mut table)
+        };
+        if rewritten.is_none() && !nonzero.is_empty() {
+            failed.push(nonzero);
+        }
+        if let Some(r) = rewritten {
             coef_syms = table.syms.iter().copied().collect();
             let mut reads = used_symbols(&arena, &r.entries);
             reads.extend(r.reads.iter().copied());
