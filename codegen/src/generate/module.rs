@@ -32,6 +32,8 @@ struct Candidate {
     prelude_ops: OpCount,
     /// Every symbol the emitted code reads (entries and prelude).
     reads: BTreeSet<Id>,
+    /// Whether the entries read coefficients `k` (a normal-form rewrite) rather than parameters `p`.
+    coefficients: bool,
 }
 
 impl Candidate {
@@ -53,10 +55,7 @@ impl Candidate {
                 format_ident!("_{name}")
             }
         };
-        let coef = groups[0]
-            .iter()
-            .any(|s| arena.symbol_name(*s).is_some_and(|n| n.starts_with("k.")));
-        let (p_arg, k_arg) = if coef {
+        let (p_arg, k_arg) = if self.coefficients {
             (format_ident!("_p"), arg("k", groups[0]))
         } else {
             (arg("p", groups[0]), format_ident!("_k"))
@@ -410,6 +409,7 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
             prelude: Vec::new(),
             prelude_ops: OpCount::default(),
             reads: used,
+            coefficients: false,
         };
         let (mut tokens, mut stats) =
             dag.emit(&arena, def, &sin_cos, [&param_syms, &q_syms, &extra])?;
@@ -449,6 +449,7 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
                 prelude: r.prelude,
                 prelude_ops: r.prelude_ops,
                 reads,
+                coefficients: true,
             };
             let (t, st) = cand.emit(&arena, def, &sin_cos, [&coef_syms, &q_syms, &extra])?;
             if st.ops_after.total < stats.ops_after.total {
