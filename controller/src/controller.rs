@@ -85,13 +85,21 @@ impl<T: RealField + Copy, const NA: usize> SignalValues<T, NA> {
         }
     }
 
-    /// x = concat(scale_i * signal_i) into `out`.
+    /// x = concat(scale_i * signal_i) into `out` (signals beyond MAX_INPUTS entries are dropped).
     fn fill(&self, inputs: &[Option<(Signal, T)>], out: &mut [T; MAX_INPUTS]) {
-        let mut slots = out.iter_mut();
+        // One slice copy per signal: chaining a shared slot iterator through every signal costs
+        // about three times as many instructions.
+        let mut at = 0;
         for (s, scale) in inputs.iter().flatten() {
-            for (slot, v) in (&mut slots).zip(self.get(*s)) {
-                *slot = *scale * *v;
+            let src = self.get(*s);
+            let Some(dst) = out.get_mut(at..) else {
+                break;
+            };
+            let n = src.len().min(dst.len());
+            for (d, v) in dst[..n].iter_mut().zip(&src[..n]) {
+                *d = *scale * *v;
             }
+            at += n;
         }
     }
 }
@@ -463,5 +471,56 @@ fn visit_values<T: RealField + Copy, const NA: usize>(
         &mut t.feedforward_arm,
     ] {
         a.iter_mut().for_each(&mut f);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::SignalValues;
+    use crate::nn::{MAX_INPUTS, Signal};
+
+    fn values() -> SignalValues<f64, 2> {
+        let pair = |a: f64| [a, a + 0.5];
+        SignalValues {
+            v_c: pair(1.0),
+            v_c_dot: pair(2.0),
+            e_c: pair(3.0),
+            e_c_dot: pair(4.0),
+            nu: pair(5.0),
+            sgn_wheel: pair(6.0),
+            e_r: pair(7.0),
+            e_r_dot: pair(8.0),
+            r: pair(9.0),
+            qd: pair(10.0),
+            qd_ref: pair(11.0),
+            qdd_ref: pair(12.0),
+            sgn_arm: pair(13.0),
+        }
+    }
+
+    /// The input vector is the plain concatenation of the scaled signals, with no gap between
+    /// them (an earlier version skipped one slot after every signal, so the last signals of the
+    /// paper's 18-input vectors never reached the networks).
+    #[test]
+    fn fill_concatenates_the_scaled_signals() {
+        let inputs = [
+            Some((Signal::Vc, 1.0)),
+            None,
+            Some((Signal::Ec, 2.0)),
+            Some((Signal::SgnArm, -1.0)),
+        ];
+        let mut out = [0.0; MAX_INPUTS];
+        values().fill(&inputs, &mut out);
+        assert_eq!(&out[..6], &[1.0, 1.5, 6.0, 7.0, -13.0, -13.5]);
+        assert!(out[6..].iter().all(|&x| x == 0.0));
+    }
+
+    /// Signals beyond the buffer are cut, never written out of bounds.
+    #[test]
+    fn fill_stops_at_the_buffer_end() {
+        let inputs = [Some((Signal::Nu, 1.0)); MAX_INPUTS];
+        let mut out = [0.0; MAX_INPUTS];
+        values().fill(&inputs, &mut out);
+        assert!(out.chunks(2).all(|c| c == [5.0, 5.5]));
     }
 }
