@@ -87,17 +87,15 @@ impl<T: RealField + Copy, const NA: usize> SignalValues<T, NA> {
 
     /// x = concat(scale_i * signal_i) into `out` (signals beyond MAX_INPUTS entries are dropped).
     fn fill(&self, inputs: &[Option<(Signal, T)>], out: &mut [T; MAX_INPUTS]) {
-        // One slice copy per signal: chaining a shared slot iterator through every signal costs
-        // about three times as many instructions.
+        // A fresh iterator over the free slots for every signal: one shared slot iterator zipped
+        // with each signal would lose a slot at the end of every signal (zip polls its left side
+        // first), which is the bug the tests below pin.
         let mut at = 0;
         for (s, scale) in inputs.iter().flatten() {
-            let src = self.get(*s);
-            let Some(dst) = out.get_mut(at..) else {
-                break;
-            };
-            let n = src.len().min(dst.len());
-            for (d, v) in dst[..n].iter_mut().zip(&src[..n]) {
+            let mut n = 0;
+            for (d, v) in out.iter_mut().skip(at).zip(self.get(*s)) {
                 *d = *scale * *v;
+                n += 1;
             }
             at += n;
         }
