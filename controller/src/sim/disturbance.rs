@@ -71,6 +71,10 @@ impl<const NV: usize> Disturbance<NV> {
     /// taubar_d(t) = amplitude_i / K sum_k sin(omega_ik t + phase_ik), NV, bounded by `amplitude`.
     pub fn at(&self, t: f64) -> SVector<f64, NV> {
         let mut d = SVector::<f64, NV>::zeros();
+        // The plant asks at every RK4 stage; most scenarios have no disturbance at all.
+        if self.amplitude.iter().all(|a| *a == 0.0) {
+            return d;
+        }
         for (i, di) in d.iter_mut().enumerate() {
             let a = self.amplitude[i];
             if a == 0.0 {

@@ -157,18 +157,14 @@ where
     /// [`Plant::step`] (it would evaluate them at this same state first): one evaluation of the model
     /// instead of two per step when the caller needs the rates before stepping, as the motors do.
     pub fn joint_rates_for_step(&mut self) -> Result<SVector<f64, NU>, Error> {
-        let k = self.current_terms()?;
-        Ok(k.bbar.transpose() * self.state.nu)
-    }
-
-    /// The model terms at the current state, evaluated once and kept until the state changes.
-    fn current_terms(&mut self) -> Result<Terms<NQ, NV, NU>, Error> {
-        if let Some(k) = self.current_terms {
-            return Ok(k);
+        if self.current_terms.is_none() {
+            self.current_terms =
+                Some(self.terms(self.state.time, &self.state.q, &self.state.nu)?);
         }
-        let k = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
-        self.current_terms = Some(k);
-        Ok(k)
+        Ok(match &self.current_terms {
+            Some(k) => k.bbar.transpose() * self.state.nu,
+            None => self.joint_rates(),
+        })
     }
 
     /// Kinetic energy 1/2 nu^T Mbar(q) nu, J.
@@ -384,9 +380,11 @@ where
     /// Friction modes are decided once at the start of the step and held for its four stages; the
     /// holding forces of sticking coordinates are re-solved at every stage.
     pub fn step(&mut self, tau: &SVector<f64, NU>, dt: f64) -> Result<(), Error> {
-        let mut k0 = self.current_terms()?;
-        // Whatever follows changes the state: the kept terms are stale from here on.
-        self.current_terms = None;
+        // Whatever follows changes the state: the kept terms are used once more and dropped.
+        let mut k0 = match self.current_terms.take() {
+            Some(k) => k,
+            None => self.terms(self.state.time, &self.state.q, &self.state.nu)?,
+        };
         if self.friction.is_active() && self.update_modes(tau, &k0) {
             self.project_stuck();
             k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
