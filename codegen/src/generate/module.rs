@@ -370,19 +370,12 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
             let i = Literal::usize_unsuffixed(i);
             state.insert(s, quote!(q[#i]));
         }
-        let (extra_syms, extra_name) = match def.extra {
-            Extra::Qd => (d.qd.as_slice(), "qd"),
-            Extra::Nu => (d.nu.as_slice(), "nu"),
-            Extra::None => (&[][..], ""),
+        // The velocity argument, if any: its symbols and the name it is read by.
+        let (extra_syms, extra_ident) = match def.extra {
+            Extra::Qd => (d.qd.as_slice(), format_ident!("qd")),
+            Extra::Nu => (d.nu.as_slice(), format_ident!("nu")),
+            Extra::None => (&[][..], format_ident!("nu")),
         };
-        let extra_ident = format_ident!(
-            "{}",
-            if extra_name.is_empty() {
-                "x"
-            } else {
-                extra_name
-            }
-        );
         for (i, &s) in extra_syms.iter().enumerate() {
             let i = Literal::usize_unsuffixed(i);
             state.insert(s, quote!(#extra_ident[#i]));
