@@ -107,8 +107,17 @@ fn literal(v: f64, fn_name: &str) -> Result<Form, Error> {
             reason: format!("function '{fn_name}': non-finite constant {v}"),
         });
     }
-    let a = v.abs();
-    let ts = if a == 1.0 {
+    Ok(Form {
+        ts: magnitude_literal(v.abs()),
+        prec: Prec::Atom,
+        neg: v < 0.0,
+    })
+}
+
+/// The tokens of a non-negative finite constant of type `T`: `T::one()`, `T::zero()`, or
+/// `nalgebra::convert::<f64, T>(lit)` with `lit` Rust's shortest round-trip form.
+pub(crate) fn magnitude_literal(a: f64) -> TokenStream {
+    if a == 1.0 {
         quote!(T::one())
     } else if a == 0.0 {
         quote!(T::zero())
@@ -119,12 +128,7 @@ fn literal(v: f64, fn_name: &str) -> Result<Form, Error> {
         }
         let lit = syn::LitFloat::new(&format!("{s}_f64"), Span::call_site());
         quote!(nalgebra::convert::<f64, T>(#lit))
-    };
-    Ok(Form {
-        ts,
-        prec: Prec::Atom,
-        neg: v < 0.0,
-    })
+    }
 }
 
 /// Classifies a binding expression so that it is parenthesised where needed.

@@ -16,6 +16,7 @@
 
 use super::arena::{Arena, Id};
 use super::count::OpCount;
+use super::emit::magnitude_literal;
 use super::nf::{self, NfLimits, NfTerm, NfVar};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -248,7 +249,7 @@ pub fn rewrite(
             continue;
         }
         let kt = match arena.as_num(k) {
-            Some(c) => literal(c),
+            Some(c) => magnitude_literal(c),
             None => {
                 let i = table
                     .syms
@@ -346,18 +347,4 @@ fn define(
     let ts = quote!(#name);
     known.insert(m.to_vec(), ts.clone());
     ts
-}
-
-/// `nalgebra::convert::<f64, T>(c)` for a positive constant, printed as the emitter prints its
-/// literals (shortest round-trip form, `_f64` suffix).
-fn literal(c: f64) -> TokenStream {
-    if c == 1.0 {
-        return quote!(T::one());
-    }
-    let mut s = format!("{c:?}");
-    if !s.contains(['.', 'e', 'E']) {
-        s.push_str(".0");
-    }
-    let lit = syn::LitFloat::new(&format!("{s}_f64"), proc_macro2::Span::call_site());
-    quote!(nalgebra::convert::<f64, T>(#lit))
 }
