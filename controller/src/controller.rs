@@ -396,8 +396,10 @@ where
         tel.pose = self.odometry.pose;
         tel.velocity = self.velocity;
         tel.wheel_speed = self.wheel_speed;
-        tel.reference_time = self.reference.sample().time;
-        tel.reference_pose = self.reference.sample().pose;
+        let rs = self.reference.sample();
+        tel.reference_time = rs.time;
+        tel.reference_pose = rs.pose;
+        tel.arm_reference = rs.q;
         tel.weight_norms = [self.nn_vehicle.weight_norm(), self.nn_arm.weight_norm()];
         tel.e_bound = monitor::ultimate_bound(&self.cfg.gains, &self.cfg.monitor);
         sanitize(&mut tel);
