@@ -157,14 +157,13 @@ where
     /// [`Plant::step`] (it would evaluate them at this same state first): one evaluation of the model
     /// instead of two per step when the caller needs the rates before stepping, as the motors do.
     pub fn joint_rates_for_step(&mut self) -> Result<SVector<f64, NU>, Error> {
-        if self.current_terms.is_none() {
-            self.current_terms =
-                Some(self.terms(self.state.time, &self.state.q, &self.state.nu)?);
+        if let Some(k) = &self.current_terms {
+            return Ok(k.bbar.transpose() * self.state.nu);
         }
-        Ok(match &self.current_terms {
-            Some(k) => k.bbar.transpose() * self.state.nu,
-            None => self.joint_rates(),
-        })
+        let k = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
+        let w = k.bbar.transpose() * self.state.nu;
+        self.current_terms = Some(k);
+        Ok(w)
     }
 
     /// Kinetic energy 1/2 nu^T Mbar(q) nu, J.
@@ -184,6 +183,12 @@ where
         self.model.constraint_matrix(q) * qd
     }
 
+    /// Whether coordinate i has friction and is held by it (stick mode). The mode is tested first:
+    /// it is one comparison and usually decides.
+    fn sticks(&self, i: usize) -> bool {
+        self.modes[i] == SlipMode::Stick && self.friction.params[i].is_active()
+    }
+
     /// Friction forces at the current modes: slip law on sliding coordinates, the holding force
     /// clamped to +-breakaway on sticking ones.
     #[inline(always)]
@@ -197,9 +202,9 @@ where
     ) -> SVector<f64, NU> {
         let mut f = self.holding_forces(bbar, chol, tau, h, w);
         for i in 0..NU {
-            let p = &self.friction.params[i];
-            if p.is_active() && self.modes[i] == SlipMode::Stick {
-                f[i] = f[i].clamp(-p.breakaway(), p.breakaway());
+            if self.sticks(i) {
+                let b = self.friction.params[i].breakaway();
+                f[i] = f[i].clamp(-b, b);
             }
         }
         f
@@ -278,17 +283,21 @@ where
                 SlipMode::slip_towards(w[i])
             };
         }
-        let any_stuck = (0..NU)
-            .any(|i| self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick);
         // Release, one at a time, the stuck coordinate whose holding force most exceeds breakaway:
-        // releasing one changes the forces the others need.
-        for _ in 0..if any_stuck { NU } else { 0 } {
+        // releasing one changes the forces the others need. With none stuck there is nothing to
+        // release (and no holding force to solve for).
+        let rounds = if (0..NU).any(|i| self.sticks(i)) {
+            NU
+        } else {
+            0
+        };
+        for _ in 0..rounds {
             let raw = self.holding_forces(&k.bbar, &k.chol, tau, &k.h, &w);
             let mut worst: Option<(usize, f64)> = None;
             for i in 0..NU {
-                let p = &self.friction.params[i];
-                if p.is_active() && self.modes[i] == SlipMode::Stick {
-                    let ratio = raw[i].abs() / p.breakaway().max(f64::MIN_POSITIVE);
+                if self.sticks(i) {
+                    let b = self.friction.params[i].breakaway();
+                    let ratio = raw[i].abs() / b.max(f64::MIN_POSITIVE);
                     if ratio > 1.0 && worst.is_none_or(|(_, r)| ratio > r) {
                         worst = Some((i, ratio));
                     }
@@ -299,9 +308,7 @@ where
                 None => break,
             }
         }
-        (0..NU).any(|i| {
-            self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick && w[i] != 0.0
-        })
+        (0..NU).any(|i| self.sticks(i) && w[i] != 0.0)
     }
 
     /// Unclamped forces that hold the sticking coordinates at wdot = 0 (sliding ones: slip law).
@@ -339,12 +346,7 @@ where
     /// delta nu = P J_K^T lambda, J_K (nu + delta nu) = 0: the momentum-consistent velocity change
     /// static friction applies, so a stuck body cannot drift.
     fn project_stuck(&mut self) {
-        if !self
-            .modes
-            .iter()
-            .zip(self.friction.params.iter())
-            .any(|(m, p)| *m == SlipMode::Stick && p.is_active())
-        {
+        if !(0..NU).any(|i| self.sticks(i)) {
             return;
         }
         let q = self.state.q;
@@ -355,9 +357,7 @@ where
         let j = bbar.transpose();
         let w = j * self.state.nu;
         let aw = j * chol.solve(&bbar);
-        let stuck: [bool; NU] = core::array::from_fn(|i| {
-            self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick
-        });
+        let stuck: [bool; NU] = core::array::from_fn(|i| self.sticks(i));
         if let Some(lambda) = solve_masked(&aw, &stuck, &(-w), &SVector::zeros()) {
             let nu = self.state.nu + chol.solve(&(bbar * lambda));
             // Zero the stuck rates exactly and map back through nu = (J^T J)^-1 J^T w, so that a body at
@@ -390,12 +390,7 @@ where
             k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
         }
         let s = self.state;
-        let all_stuck = self
-            .friction
-            .params
-            .iter()
-            .zip(self.modes.iter())
-            .all(|(p, m)| p.is_active() && *m == SlipMode::Stick);
+        let all_stuck = (0..NU).all(|i| self.sticks(i));
         if all_stuck {
             // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the robot stays
             // exactly where it is; only the holding forces are recorded.
@@ -412,7 +407,7 @@ where
         self.state.q = s.q + (k1.qd + 2.0 * k2.qd + 2.0 * k3.qd + k4.qd) * w6;
         self.state.nu = s.nu + (k1.nud + 2.0 * k2.nud + 2.0 * k3.nud + k4.nud) * w6;
         for i in 0..2 {
-            if self.friction.params[i].is_active() && self.modes[i] == SlipMode::Stick {
+            if self.sticks(i) {
                 continue; // a stuck wheel does not turn, whatever rounding says
             }
             self.state.wheel_angles[i] = s.wheel_angles[i]
