@@ -242,6 +242,17 @@ pub fn rewrite(
             *pair_uses.entry((k, m)).or_default() += 1;
         }
     }
+    // Every coefficient is interned by now: `k[i]` for each, read by the products below and bound
+    // for the entries.
+    let k_of: BTreeMap<Id, TokenStream> = table
+        .syms
+        .iter()
+        .enumerate()
+        .map(|(i, &s)| {
+            let i = proc_macro2::Literal::usize_unsuffixed(i);
+            (s, quote!(k[#i]))
+        })
+        .collect();
     let mono_of: BTreeMap<Id, TokenStream> = bindings.iter().cloned().collect();
     let mut pair_sym: BTreeMap<(Id, Id), Id> = BTreeMap::new();
     for (&(k, m), &n) in &pair_uses {
@@ -250,15 +261,7 @@ pub fn rewrite(
         }
         let kt = match arena.as_num(k) {
             Some(c) => magnitude_literal(c),
-            None => {
-                let i = table
-                    .syms
-                    .iter()
-                    .position(|&s| s == k)
-                    .expect("a coefficient");
-                let i = proc_macro2::Literal::usize_unsuffixed(i);
-                quote!(k[#i])
-            }
+            None => k_of[&k].clone(),
         };
         let mt = &mono_of[&m];
         let name = format_ident!("w{}", prelude.len());
@@ -287,10 +290,7 @@ pub fn rewrite(
             .collect();
         entries.push(arena.add(&ids));
     }
-    for (i, &s) in table.syms.iter().enumerate() {
-        let i = proc_macro2::Literal::usize_unsuffixed(i);
-        bindings.push((s, quote!(k[#i])));
-    }
+    bindings.extend(k_of);
     ops.total = ops.add + ops.mul + ops.trig;
     let reads = monos
         .iter()

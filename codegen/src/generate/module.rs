@@ -114,7 +114,11 @@ impl Candidate {
 
 /// `coefficients(p)`: the parameter polynomials the rewritten functions read, computed once per
 /// parameter set (`Model::new`).
-fn emit_coefficients(arena: &Arena, table: &Coefficients) -> Result<TokenStream, Error> {
+fn emit_coefficients(
+    arena: &Arena,
+    table: &Coefficients,
+    params: &[(Id, TokenStream)],
+) -> Result<TokenStream, Error> {
     let doc = " The parameter polynomials K_i(p) that functions written as sums of K_i times a state\n monomial read (`Model::new` computes them once); empty for a model without parameters.";
     if table.is_empty() {
         let lines = doc.lines().map(|l| quote!(#[doc = #l]));
@@ -125,15 +129,12 @@ fn emit_coefficients(arena: &Arena, table: &Coefficients) -> Result<TokenStream,
             }
         });
     }
-    let mut bindings = Vec::new();
-    for &s in arena.symbols().values() {
-        if let Some(f) = arena.symbol_name(s).and_then(|n| n.strip_prefix("p.")) {
-            let f = Ident::new(f, Span::call_site());
-            bindings.push((s, quote!(p.#f)));
-        }
-    }
     let reads = used_symbols(arena, &table.defs);
-    bindings.retain(|(s, _)| reads.contains(s));
+    let bindings: Vec<(Id, TokenStream)> = params
+        .iter()
+        .filter(|(s, _)| reads.contains(s))
+        .cloned()
+        .collect();
     let spec = FnSpec {
         name: "coefficients".to_owned(),
         doc: doc.to_owned(),
@@ -348,6 +349,15 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
 
     let param_syms: BTreeSet<Id> = d.params.iter().map(|p| p.symbol).collect();
     let q_syms: BTreeSet<Id> = d.q.iter().copied().collect();
+    // `p.<field>` for every parameter symbol: read by the DAG form and by `coefficients`.
+    let param_bindings: Vec<(Id, TokenStream)> = d
+        .params
+        .iter()
+        .map(|p| {
+            let f = Ident::new(&p.field, Span::call_site());
+            (p.symbol, quote!(p.#f))
+        })
+        .collect();
     let sin_cos = quote!(crate::trig::sin_cos);
     // Rewrites add coefficient and monomial symbols; they live in a copy of the arena.
     let mut arena = d.arena.clone();
@@ -382,10 +392,7 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
         }
         let mut bindings: Vec<(Id, TokenStream)> =
             state.iter().map(|(s, ts)| (*s, ts.clone())).collect();
-        for p in &d.params {
-            let f = Ident::new(&p.field, Span::call_site());
-            bindings.push((p.symbol, quote!(p.#f)));
-        }
+        bindings.extend(param_bindings.iter().cloned());
         let bound: BTreeSet<Id> = bindings.iter().map(|(s, _)| *s).collect();
         if let Some(&stray) = used.difference(&bound).next() {
             let name = arena.symbol_name(stray).unwrap_or("?").to_owned();
@@ -416,7 +423,6 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
                 max_terms: POLY_MAX_TERMS,
             },
         };
-        let coef_syms: BTreeSet<Id>;
         let nonzero: BTreeSet<Id> = entries
             .iter()
             .copied()
@@ -431,7 +437,7 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
             failed.push(nonzero);
         }
         if let Some(r) = rewritten {
-            coef_syms = table.syms.iter().copied().collect();
+            let coef_syms: BTreeSet<Id> = table.syms.iter().copied().collect();
             let mut reads = used_symbols(&arena, &r.entries);
             reads.extend(r.reads.iter().copied());
             let mut b = bindings;
@@ -455,7 +461,7 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
         after = add_counts(after, stats.ops_after);
         fns.push(tokens);
     }
-    fns.push(emit_coefficients(&arena, &table)?);
+    fns.push(emit_coefficients(&arena, &table, &param_bindings)?);
 
     let docs = super::summary::module_doc(d, &coords, &vels, &inputs);
     let doc_attrs = docs.iter().map(|line| {
