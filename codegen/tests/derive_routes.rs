@@ -74,8 +74,9 @@ fn proven_equal(arena: &mut Arena, x: &[Id], y: &[Id]) -> bool {
     })
 }
 
-/// (worst M difference, worst C difference, both proven exactly) for one description.
-fn compare(rel: &str, mode: ParamMode, states: usize, exact: bool) -> (f64, f64, bool) {
+/// (worst M difference, worst C difference, worst G difference, all proven exactly) for one
+/// description.
+fn compare(rel: &str, mode: ParamMode, states: usize, exact: bool) -> (f64, f64, f64, bool) {
     let mut robot = load(&root().join(rel)).unwrap_or_else(|e| panic!("{e}"));
     robot.parameters = mode;
     let mut r = routes(&robot).unwrap_or_else(|e| panic!("{e}"));
@@ -86,10 +87,14 @@ fn compare(rel: &str, mode: ParamMode, states: usize, exact: bool) -> (f64, f64,
         r.coriolis_christoffel.data.clone(),
     );
     let wm = worst_difference(&r.arena, &m1, &m2, &defaults, states);
+    let (g1, g2) = (r.gravity_crba.data.clone(), r.gravity_lagrange.data.clone());
     let wc = worst_difference(&r.arena, &c1, &c2, &defaults, states);
-    let proven =
-        exact && proven_equal(&mut r.arena, &m1, &m2) && proven_equal(&mut r.arena, &c1, &c2);
-    (wm, wc, proven)
+    let wg = worst_difference(&r.arena, &g1, &g2, &defaults, states);
+    let proven = exact
+        && proven_equal(&mut r.arena, &m1, &m2)
+        && proven_equal(&mut r.arena, &c1, &c2)
+        && proven_equal(&mut r.arena, &g1, &g2);
+    (wm, wc, wg, proven)
 }
 
 #[test]
@@ -104,11 +109,14 @@ fn small_robots_agree_exactly() {
             // axisymmetric (equal symbols for equal moments), which the normal form cannot know;
             // numerically both are compared at the description's (axisymmetric) values.
             let exact = mode == ParamMode::Numeric;
-            let (wm, wc, proven) = compare(rel, mode, 50, exact);
+            let (wm, wc, wg, proven) = compare(rel, mode, 50, exact);
             eprintln!(
-                "{rel} {mode:?}: worst relative difference M {wm:.1e}, C {wc:.1e}, exact {proven}"
+                "{rel} {mode:?}: worst relative difference M {wm:.1e}, C {wc:.1e}, G {wg:.1e}, exact {proven}"
             );
-            assert!(wm < 1e-12 && wc < 1e-12, "{rel}: M {wm}, C {wc}");
+            assert!(
+                wm < 1e-12 && wc < 1e-12 && wg < 1e-12,
+                "{rel}: M {wm}, C {wc}, G {wg}"
+            );
             assert!(proven || !exact, "{rel}: difference not proven zero");
         }
     }
@@ -121,9 +129,12 @@ fn spatial_arms_agree_numerically() {
         "model/robots/arm7/robot.yaml",
         "model/robots/big13/robot.yaml",
     ] {
-        let (wm, wc, _) = compare(rel, ParamMode::Numeric, 30, false);
-        eprintln!("{rel}: worst relative difference M {wm:.1e}, C {wc:.1e}");
-        assert!(wm < 1e-11 && wc < 1e-11, "{rel}: M {wm}, C {wc}");
+        let (wm, wc, wg, _) = compare(rel, ParamMode::Numeric, 30, false);
+        eprintln!("{rel}: worst relative difference M {wm:.1e}, C {wc:.1e}, G {wg:.1e}");
+        assert!(
+            wm < 1e-11 && wc < 1e-11 && wg < 1e-11,
+            "{rel}: M {wm}, C {wc}, G {wg}"
+        );
     }
 }
 
@@ -135,4 +146,6 @@ fn symbolic_mass_matrices_agree_exactly() {
     let mut r = routes(&robot).unwrap_or_else(|e| panic!("{e}"));
     let (m1, m2) = (r.mass_crba.data.clone(), r.mass_lagrange.data.clone());
     assert!(proven_equal(&mut r.arena, &m1, &m2));
+    let (g1, g2) = (r.gravity_crba.data.clone(), r.gravity_lagrange.data.clone());
+    assert!(proven_equal(&mut r.arena, &g1, &g2));
 }

@@ -236,23 +236,26 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 10, 10> {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15) = {
+        let t0 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t4 = crate::trig::sin_cos(q[3]);
+        let t5 = crate::trig::sin_cos(q[4]);
+        let t6 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t8 = crate::trig::sin_cos(q[5]);
+        let t9 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t11 = crate::trig::sin_cos(q[6]);
+        let t12 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t13 = crate::trig::sin_cos(q[7]);
+        let t14 = crate::trig::sin_cos(q[8]);
+        let t15 = nalgebra::convert::<f64, T>(0.088_f64);
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15)
+    };
     let (
-        t0,
-        t1,
-        t2,
-        t3,
-        t4,
-        t5,
-        t6,
-        t7,
-        t8,
-        t9,
-        t10,
-        t11,
-        t12,
-        t13,
-        t14,
-        t15,
         t16,
         t17,
         t18,
@@ -260,57 +263,6 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t20,
         t21,
         t22,
-    ) = {
-        let t0 = nalgebra::convert::<f64, T>(3.9_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.0116523_f64);
-        let t2 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.032_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0288066_f64);
-        let t9 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.0143788_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.00205065_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t19 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.039_f64);
-        let t21 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        (
-            t0,
-            t1,
-            t2,
-            t3,
-            t4,
-            t5,
-            t6,
-            t7,
-            t8,
-            t9,
-            t10,
-            t11,
-            t12,
-            t13,
-            t14,
-            t15,
-            t16,
-            t17,
-            t18,
-            t19,
-            t20,
-            t21,
-            t22,
-        )
-    };
-    let (
         t23,
         t24,
         t25,
@@ -320,6 +272,26 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t29,
         t30,
         t31,
+    ) = {
+        let t16 = crate::trig::sin_cos(q[9]);
+        let t17 = nalgebra::convert::<f64, T>(48.33_f64);
+        let t18 = crate::trig::sin_cos(q[2]);
+        let t19 = t8.1 * t8.1 - t8.0 * t8.0;
+        let t20 = t11.1 * t11.1 - t11.0 * t11.0;
+        let t21 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t22 = t13.1 * t13.1 - t13.0 * t13.0;
+        let t23 = t14.1 * t14.1 - t14.0 * t14.0;
+        let t24 = t16.1 * t16.1 - t16.0 * t16.0;
+        let t25 = nalgebra::convert::<f64, T>(0.0164298_f64);
+        let t26 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t30 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        (t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29, t30, t31)
+    };
+    let (
         t32,
         t33,
         t34,
@@ -334,59 +306,38 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t43,
         t44,
         t45,
-    ) = {
-        let t23 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t26 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.0341733_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t34 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.051_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.0065_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t38 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t42 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.005142561902167092_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.0024799852150505274_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        (
-            t23,
-            t24,
-            t25,
-            t26,
-            t27,
-            t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
-            t34,
-            t35,
-            t36,
-            t37,
-            t38,
-            t39,
-            t40,
-            t41,
-            t42,
-            t43,
-            t44,
-            t45,
-        )
-    };
-    let (
         t46,
         t47,
+    ) = {
+        let t32 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t24
+            + nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * t16.1 * t16.0;
+        let t33 = t29 * t16.1
+            + nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t16.0;
+        let t34 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t16.1
+            - t29 * t16.0;
+        let t35 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t36 = t27 * t16.1 - t35 * t16.0;
+        let t37 = t27 * t16.0
+            + nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t16.1;
+        let t38 = t32;
+        let t39 = t34;
+        let t40 = nalgebra::convert::<f64, T>(0.176_f64) * t36;
+        let t41 = nalgebra::convert::<f64, T>(0.0816_f64)
+            + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t36;
+        let t42 = nalgebra::convert::<f64, T>(0.002234874_f64) + t31 + t32;
+        let t43 = nalgebra::convert::<f64, T>(0.008513664_f64)
+            + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t40;
+        let t44 = nalgebra::convert::<f64, T>(0.008952069999999998_f64)
+            + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t31 - t38 + t40;
+        let t45 = nalgebra::convert::<f64, T>(0.000791899_f64)
+            - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t33);
+        let t46 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64) + t15 * t37
+            - ((nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * t16.1 * t16.0
+                - nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t24));
+        let t47 = nalgebra::convert::<f64, T>(0.000226071_f64) + t39;
+        (t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
+    };
+    let (
         t48,
         t49,
         t50,
@@ -403,64 +354,33 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t61,
         t62,
         t63,
+    ) = {
+        let t48 = t42 - t43;
+        let t49 = t30 * (t42 + t43);
+        let t50 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t51 = t30 * t23 * t48 - t50 * t14.1 * t14.0 * t45;
+        let t52 = t14.1 * t46 + t14.0 * t47;
+        let t53 = t14.0 * t46 - t14.1 * t47;
+        let t54 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t55 = t14.1 * t41 - t54 * t14.0;
+        let t56 = t51;
+        let t57 = t53;
+        let t58 = nalgebra::convert::<f64, T>(0.0722_f64)
+            - (nalgebra::convert::<f64, T>(0.01392_f64) + t37);
+        let t59 = nalgebra::convert::<f64, T>(0.209_f64)
+            + (t14.0 * t41 + nalgebra::convert::<f64, T>(0.15571_f64) * t14.1);
+        let t60 = nalgebra::convert::<f64, T>(0.0599069_f64) + t49 + t51;
+        let t61 = nalgebra::convert::<f64, T>(0.052501900000000004_f64) + t44;
+        let t62 = t26 + t49 - t56;
+        let t63 = nalgebra::convert::<f64, T>(0.00171828_f64) + t52;
+        (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
+    };
+    let (
         t64,
         t65,
         t66,
         t67,
         t68,
-    ) = {
-        let t46 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.013093174309363294_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t54 = crate::trig::sin_cos(q[3]);
-        let t55 = t50 * t54.1 - t51 * t54.0;
-        let t56 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * t54.0
-            + t51 * t54.1;
-        let t57 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t54.1
-            + t50 * t54.0;
-        let t58 = crate::trig::sin_cos(q[4]);
-        let t59 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t60 = t59 * t55 * t58.0;
-        let t61 = t59 * t57 * t58.0;
-        let t62 = t59 * t58.1;
-        let t63 = t52 + t60;
-        let t64 = t53 + t62;
-        let t65 = crate::trig::sin_cos(q[5]);
-        let t66 = t55 * t58.1 * t65.1 - t56 * t65.0;
-        let t67 = t55 * t58.1 * t65.0 + t56 * t65.1;
-        let t68 = t57 * t58.1 * t65.1 + t55 * t65.0;
-        (
-            t46,
-            t47,
-            t48,
-            t49,
-            t50,
-            t51,
-            t52,
-            t53,
-            t54,
-            t55,
-            t56,
-            t57,
-            t58,
-            t59,
-            t60,
-            t61,
-            t62,
-            t63,
-            t64,
-            t65,
-            t66,
-            t67,
-            t68,
-        )
-    };
-    let (
         t69,
         t70,
         t71,
@@ -472,6 +392,29 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t77,
         t78,
         t79,
+    ) = {
+        let t64 = nalgebra::convert::<f64, T>(0.00281083_f64)
+            + (t14.1 * t14.0 * t48 + t23 * t45);
+        let t65 = nalgebra::convert::<f64, T>(0.00813829_f64) - t57;
+        let t66 = t60 - t61;
+        let t67 = t30 * (t60 + t61);
+        let t68 = t30 * t22 * t66 - t50 * t13.1 * t13.0 * t63;
+        let t69 = t13.0 * t64;
+        let t70 = t13.1 * t65;
+        let t71 = t13.1 * t64 + t13.0 * t65;
+        let t72 = t70 - t69;
+        let t73 = t13.1 * t55 - t13.0 * t58;
+        let t74 = t13.0 * t55 + t13.1 * t58;
+        let t75 = t68;
+        let t76 = nalgebra::convert::<f64, T>(0.768_f64) * t59;
+        let t77 = nalgebra::convert::<f64, T>(0.165_f64) * t73;
+        let t78 = t73 - nalgebra::convert::<f64, T>(0.423225_f64)
+            - nalgebra::convert::<f64, T>(0.0988_f64);
+        let t79 = t59 - nalgebra::convert::<f64, T>(1.96992_f64)
+            - nalgebra::convert::<f64, T>(0.1014_f64);
+        (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    };
+    let (
         t80,
         t81,
         t82,
@@ -484,61 +427,36 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t89,
         t90,
         t91,
-    ) = {
-        let t69 = t55 * t65.1 - t57 * t58.1 * t65.0;
-        let t70 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t71 = t70 * t66;
-        let t72 = t70 * t68;
-        let t73 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t74 = t73 * t58.0 * t65.1;
-        let t75 = t52 + t60 + t71;
-        let t76 = t61 + t72;
-        let t77 = t53 + t62 - t74;
-        let t78 = crate::trig::sin_cos(q[6]);
-        let t79 = t66 * t78.1 - t55 * t58.0 * t78.0;
-        let t80 = t66 * t78.0 + t55 * t58.0 * t78.1;
-        let t81 = t68 * t78.1 - t57 * t58.0 * t78.0;
-        let t82 = t68 * t78.0 + t57 * t58.0 * t78.1;
-        let t83 = t58.0 * t65.1 * t78.1 + t58.1 * t78.0;
-        let t84 = t58.1 * t78.1 - t58.0 * t65.1 * t78.0;
-        let t85 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t86 = t73 * t79;
-        let t87 = t85 * t80;
-        let t88 = t73 * t81;
-        let t89 = t85 * t82;
-        let t90 = t73 * t83;
-        let t91 = t85 * t84;
-        (
-            t69,
-            t70,
-            t71,
-            t72,
-            t73,
-            t74,
-            t75,
-            t76,
-            t77,
-            t78,
-            t79,
-            t80,
-            t81,
-            t82,
-            t83,
-            t84,
-            t85,
-            t86,
-            t87,
-            t88,
-            t89,
-            t90,
-            t91,
-        )
-    };
-    let (
         t92,
         t93,
         t94,
         t95,
+    ) = {
+        let t80 = t74 - nalgebra::convert::<f64, T>(0.065_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.0196034_f64)
+            + nalgebra::convert::<f64, T>(0.75644928_f64) + t67 + t68 - t76;
+        let t82 = nalgebra::convert::<f64, T>(0.0199578_f64)
+            + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t62 - t77;
+        let t83 = nalgebra::convert::<f64, T>(0.01660686_f64)
+            + nalgebra::convert::<f64, T>(0.7913653425_f64) + t67 - t75 - t76 - t77;
+        let t84 = t71 - nalgebra::convert::<f64, T>(0.1625184_f64) + t12 * t73
+            + t10 * t59 - nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t85 = t13.1 * t13.0 * t66 + t22 * t63 + t9 * t74
+            - nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t86 = t12 * t74 - t72
+            - nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t87 = t81 - t82;
+        let t88 = t30 * (t81 + t82);
+        let t89 = t30 * t20 * t87 - t50 * t11.1 * t11.0 * t84;
+        let t90 = t11.1 * t85 - t11.0 * t86;
+        let t91 = t11.0 * t85 + t11.1 * t86;
+        let t92 = t11.1 * t78 - t11.0 * t79;
+        let t93 = t11.0 * t78 + t11.1 * t79;
+        let t94 = t89;
+        let t95 = t91;
+        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
+    };
+    let (
         t96,
         t97,
         t98,
@@ -555,38 +473,28 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t109,
         t110,
         t111,
-        t112,
-        t113,
-        t114,
     ) = {
-        let t92 = t52 + t60 + t71 - t86 + t87;
-        let t93 = t61 + t72 - t88 + t89;
-        let t94 = t53 + t62 - t74 + t90 + t91;
-        let t95 = crate::trig::sin_cos(q[7]);
-        let t96 = t79 * t95.1 - t67 * t95.0;
-        let t97 = t79 * t95.0 + t67 * t95.1;
-        let t98 = t81 * t95.1 + t69 * t95.0;
-        let t99 = t69 * t95.1 - t81 * t95.0;
-        let t100 = t58.0 * t65.0 * t95.0 - t83 * t95.1;
-        let t101 = t83 * t95.0 + t58.0 * t65.0 * t95.1;
-        let t102 = crate::trig::sin_cos(q[8]);
-        let t103 = t96 * t102.1 - t80 * t102.0;
-        let t104 = t96 * t102.0 + t80 * t102.1;
-        let t105 = t98 * t102.1 - t82 * t102.0;
-        let t106 = t98 * t102.0 + t82 * t102.1;
-        let t107 = t100 * t102.1 - t84 * t102.0;
-        let t108 = t100 * t102.0 + t84 * t102.1;
-        let t109 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t110 = t109 * t103;
-        let t111 = t109 * t105;
-        let t112 = t109 * t107;
-        let t113 = t52 + t60 + t71 - t86 + t87 + t110;
-        let t114 = t61 + t72 - t88 + t89 + t111;
+        let t96 = nalgebra::convert::<f64, T>(0.165_f64) * t92;
+        let t97 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+            + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t92;
+        let t99 = nalgebra::convert::<f64, T>(0.06_f64) + t80;
+        let t100 = nalgebra::convert::<f64, T>(0.09119999999999999_f64) + t93;
+        let t101 = nalgebra::convert::<f64, T>(0.0193444_f64) + t88 + t89;
+        let t102 = nalgebra::convert::<f64, T>(0.024095699999999998_f64) + t97 + t83
+            + t96;
+        let t103 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) + t97 + t88
+            - t94 + t96;
+        let t104 = t90 - t10 * t80 - nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t105 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64) + t9 * t93
+            - ((t11.1 * t11.0 * t87 + t20 * t84));
+        let t106 = nalgebra::convert::<f64, T>(0.002074249_f64) - t95;
+        let t107 = t101 - t102;
+        let t108 = t30 * (t101 + t102);
+        let t109 = t30 * t19 * t107 - t50 * t8.1 * t8.0 * t104;
+        let t110 = t8.0 * t105;
+        let t111 = t8.1 * t106;
         (
-            t92,
-            t93,
-            t94,
-            t95,
             t96,
             t97,
             t98,
@@ -603,12 +511,12 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t109,
             t110,
             t111,
-            t112,
-            t113,
-            t114,
         )
     };
     let (
+        t112,
+        t113,
+        t114,
         t115,
         t116,
         t117,
@@ -622,42 +530,37 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t125,
         t126,
         t127,
-        t128,
-        t129,
-        t130,
-        t131,
-        t132,
-        t133,
-        t134,
-        t135,
-        t136,
-        t137,
     ) = {
-        let t115 = t53 + t62 - t74 + t90 + t91 + t112;
-        let t116 = crate::trig::sin_cos(q[9]);
-        let t117 = t103 * t116.1 + t97 * t116.0;
-        let t118 = t97 * t116.1 - t103 * t116.0;
-        let t119 = t105 * t116.1 - t99 * t116.0;
-        let t120 = t105 * t116.0 + t99 * t116.1;
-        let t121 = t107 * t116.1 - t101 * t116.0;
-        let t122 = t107 * t116.0 + t101 * t116.1;
-        let t123 = t52 + nalgebra::convert::<f64, T>(0.035_f64) * t56;
-        let t124 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t125 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t126 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t127 = t126 * t57 * t58.0 + t3 * t55;
-        let t128 = t52 + t126 * t55 * t58.0 - t3 * t56;
-        let t129 = t53 + t126 * t58.1;
-        let t130 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t131 = t52 + t10 * t66 - t11 * t67 + t130 * t55 * t58.0;
-        let t132 = t10 * t68 + t11 * t69 + t130 * t57 * t58.0;
-        let t133 = t53 - nalgebra::convert::<f64, T>(0.044_f64) * t58.0 * t65.1
-            + t11 * t58.0 * t65.0 + t130 * t58.1;
-        let t134 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t135 = t52 + t60 + t71 - t12 * t79 + t20 * t80 + t134 * t67;
-        let t136 = t61 + t72 - t12 * t81 + t20 * t82 - t134 * t69;
-        let t137 = t53 + t62 - t74 + t12 * t83 + t20 * t84 - t134 * t58.0 * t65.0;
+        let t112 = t8.1 * t105 - t8.0 * t106;
+        let t113 = t8.1 * t98 - t8.0 * t99;
+        let t114 = t8.0 * t98 + t8.1 * t99;
+        let t115 = nalgebra::convert::<f64, T>(0.632_f64) * t100;
+        let t116 = t100 - nalgebra::convert::<f64, T>(3.20108_f64)
+            - nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.0508752_f64)
+            + nalgebra::convert::<f64, T>(1.01154128_f64) + t108 + t109 - t115;
+        let t118 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t103;
+        let t119 = t30 * (t117 + t118);
+        let t120 = t5.1 * t113 - t5.0 * t116;
+        let t121 = (t30 * (t5.1 * t5.1 - t5.0 * t5.0) * (t117 - t118)
+            - t50 * t5.1 * t5.0
+                * (nalgebra::convert::<f64, T>(0.00298574_f64) + t7 * t113 - t112));
+        let t122 = (t5.0
+            * (nalgebra::convert::<f64, T>(0.000287981_f64) + t8.1 * t8.0 * t107
+                + t19 * t104)
+            + t5.1
+                * (nalgebra::convert::<f64, T>(0.006158550000000002_f64) + t7 * t114
+                    - ((t110 + t111))));
+        let t123 = nalgebra::convert::<f64, T>(0.11520000000000001_f64) + t114
+            - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t124 = t4.1 * t120 - t4.0 * t123;
+        let t125 = t4.0 * t120 + t4.1 * t123;
+        let t126 = t0 * t124;
+        let t127 = t126 - t1 * t125;
         (
+            t112,
+            t113,
+            t114,
             t115,
             t116,
             t117,
@@ -671,6 +574,45 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t125,
             t126,
             t127,
+        )
+    };
+    let (
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+    ) = {
+        let t128 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t127
+            - nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t129 = t2 * t124 + t0 * t125
+            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64);
+        let t130 = t18.1 * t129 + t18.0 * t128;
+        let t131 = t18.1 * t128 - t18.0 * t129;
+        let t132 = t4.1 * t123 + t4.0 * t120;
+        let t133 = t0 * t132 + t1 * t124;
+        let t134 = t126 - t2 * t132;
+        let t135 = t18.1 * t133 + t18.0 * t134;
+        let t136 = t18.1 * t134 - t18.0 * t133;
+        let t137 = t5.1 * t116 + t5.0 * t113;
+        let t138 = t1 * t4.0 * t137 - t0 * t4.1 * t137;
+        let t139 = t2 * t4.1 * t137 + t0 * t4.0 * t137;
+        let t140 = t122 + t3 * t139;
+        let t141 = t18.1 * t138 + t18.0 * t139;
+        let t142 = t18.0 * t138 - t18.1 * t139;
+        let t143 = t8.1 * t99 + t8.0 * t98;
+        (
             t128,
             t129,
             t130,
@@ -681,15 +623,15 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t135,
             t136,
             t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
         )
     };
     let (
-        t138,
-        t139,
-        t140,
-        t141,
-        t142,
-        t143,
         t144,
         t145,
         t146,
@@ -706,43 +648,24 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t157,
         t158,
         t159,
-        t160,
     ) = {
-        let t138 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t139 = t52 + t60 + t71 - t86 - t27 * t97 + t138 * t80;
-        let t140 = t61 + t72 - t88 + t27 * t99 + t138 * t82;
-        let t141 = t53 + t62 - t74 + t90 + t27 * t101 + t138 * t84;
-        let t142 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t143 = t52 + t60 + t71 - t86 + t87 + t35 * t103 + t36 * t104 + t142 * t97;
-        let t144 = t61 + t72 - t88 + t89 + t35 * t105 + t36 * t106 - t142 * t99;
-        let t145 = t53 + t62 - t74 + t90 + t91 + t35 * t107 + t36 * t108 - t142 * t101;
-        let t146 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t147 = t52 + t60 + t71 - t86 + t87 + t110 + t43 * t117 + t44 * t118
-            - t146 * t104;
-        let t148 = t61 + t72 - t88 + t89 + t111 + t43 * t119 - t44 * t120 - t146 * t106;
-        let t149 = t53 + t62 - t74 + t90 + t91 + t112 + t43 * t121 - t44 * t122
-            - t146 * t108;
-        let t150 = t0 * t123;
-        let t151 = t0
-            * (nalgebra::convert::<f64, T>(0.0012250000000000002_f64) * t55 * t55
-                + t123 * t123);
-        let t152 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t153 = t2 * t128;
-        let t154 = t127 * t127;
-        let t155 = t128 * t128;
-        let t156 = t2 * (t154 + t155);
-        let t157 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t158 = nalgebra::convert::<f64, T>(0.0102446_f64);
-        let t159 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t160 = t58.0
-            * (nalgebra::convert::<f64, T>(0.0295488_f64) * t58.0 + t157 * t58.1);
+        let t144 = (t5.0 * (t112 - t6 * t113) - t5.1 * t103);
+        let t145 = t4.1 * t5.1 * t143 + t4.0 * t113;
+        let t146 = t4.1 * t113 - t4.0 * t5.1 * t143;
+        let t147 = t0 * t145 + t1 * t146;
+        let t148 = t0 * t146 - t2 * t145;
+        let t149 = t3 * t148 - t144;
+        let t150 = t18.1 * t147 + t18.0 * t148;
+        let t151 = t18.1 * t148 - t18.0 * t147;
+        let t152 = t11.1 * t79 + t11.0 * t78;
+        let t153 = t83 + t9 * t92;
+        let t154 = t5.1 * t8.1 * t152 + t5.0 * t92;
+        let t155 = (t5.0 * (t8.1 * t90 - t8.0 * t153 + t6 * t8.0 * t152) + t5.1 * t91);
+        let t156 = t4.0 * t8.0 * t152 - t4.1 * t154;
+        let t157 = t4.0 * t154 + t4.1 * t8.0 * t152;
+        let t158 = t0 * t156 + t1 * t157;
+        let t159 = t2 * t156 - t0 * t157;
         (
-            t138,
-            t139,
-            t140,
-            t141,
-            t142,
-            t143,
             t144,
             t145,
             t146,
@@ -759,10 +682,10 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t157,
             t158,
             t159,
-            t160,
         )
     };
     let (
+        t160,
         t161,
         t162,
         t163,
@@ -778,45 +701,25 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t173,
         t174,
         t175,
-        t176,
-        t177,
-        t178,
-        t179,
-        t180,
-        t181,
-        t182,
-        t183,
     ) = {
-        let t161 = t58.1 * (t157 * t58.0 + t158 * t58.1);
-        let t162 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t163 = t9 * t131;
-        let t164 = t132 * t132;
-        let t165 = t131 * t131;
-        let t166 = t9 * (t164 + t165);
-        let t167 = t58.0 * t65.1
-            * (nalgebra::convert::<f64, T>(0.0143788_f64) * t58.0 * t65.1
-                + t14 * t58.0 * t65.0 + t15 * t58.1);
-        let t168 = t58.0 * t65.0
-            * (nalgebra::convert::<f64, T>(0.000162663_f64) * t58.0 * t65.1
-                + t16 * t58.0 * t65.0 - t17 * t58.1);
-        let t169 = t58.1
-            * (nalgebra::convert::<f64, T>(0.00205065_f64) * t58.0 * t65.1
-                - t17 * t58.0 * t65.0 + t18 * t58.1);
-        let t170 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t171 = t19 * t135;
-        let t172 = t136 * t136;
-        let t173 = t135 * t135;
-        let t174 = t19 * (t172 + t173);
-        let t175 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t176 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t177 = nalgebra::convert::<f64, T>(0.00889786_f64);
-        let t178 = t83 * (t175 * t58.0 * t65.0 - t21 * t83 - t22 * t84);
-        let t179 = t84 * (t22 * t83 + t24 * t84 - t176 * t58.0 * t65.0);
-        let t180 = t58.0 * t65.0 * (t23 * t83 + t25 * t84 - t177 * t58.0 * t65.0);
-        let t181 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t182 = t26 * t139;
-        let t183 = t140 * t140;
+        let t160 = t3 * t159 - t155;
+        let t161 = t18.1 * t158 - t18.0 * t159;
+        let t162 = t18.0 * t158 + t18.1 * t159;
+        let t163 = t13.1 * t58 + t13.0 * t55;
+        let t164 = t9 * t73;
+        let t165 = t12 * t163;
+        let t166 = t71 + t21 * t73;
+        let t167 = t164 - t62;
+        let t168 = t11.1 * t166 + t11.0 * t167;
+        let t169 = t72 - t165 - t9 * t11.0 * t163;
+        let t170 = t164 - ((t11.1 * t167 - t11.0 * t166));
+        let t171 = t8.1 * t11.1 * t163 + t8.0 * t73;
+        let t172 = t8.1 * t73 - t8.0 * t11.1 * t163;
+        let t173 = t5.0 * t11.0 * t163 - t5.1 * t171;
+        let t174 = (t5.0 * (t8.1 * t168 + t8.0 * t169 + t6 * t172) + t5.1 * t170);
+        let t175 = t4.1 * t173 - t4.0 * t172;
         (
+            t160,
             t161,
             t162,
             t163,
@@ -832,17 +735,17 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t173,
             t174,
             t175,
-            t176,
-            t177,
-            t178,
-            t179,
-            t180,
-            t181,
-            t182,
-            t183,
         )
     };
     let (
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
         t184,
         t185,
         t186,
@@ -851,6 +754,43 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t189,
         t190,
         t191,
+    ) = {
+        let t176 = t4.0 * t173 + t4.1 * t172;
+        let t177 = t0 * t175 - t1 * t176;
+        let t178 = t2 * t175 + t0 * t176;
+        let t179 = t174 + t3 * t178;
+        let t180 = t18.1 * t177 - t18.0 * t178;
+        let t181 = t18.0 * t177 + t18.1 * t178;
+        let t182 = t54 * t14.1 + t14.0 * t41;
+        let t183 = t13.0 * t52;
+        let t184 = t13.1 * t44;
+        let t185 = t9 * t13.0 * t182;
+        let t186 = t10 * t55;
+        let t187 = t12 * t13.1 * t182;
+        let t188 = t13.1 * t52 - t13.0 * t44 + t21 * t13.0 * t182;
+        let t189 = t53 - t185;
+        let t190 = t11.1 * t188 - t11.0 * t189;
+        let t191 = t11.1 * t13.1 * t182 + t11.0 * t55;
+        (
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+        )
+    };
+    let (
         t192,
         t193,
         t194,
@@ -866,39 +806,26 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t204,
         t205,
         t206,
+        t207,
     ) = {
-        let t184 = t139 * t139;
-        let t185 = t26 * (t183 + t184);
-        let t186 = t100 * (t28 * t100 + t29 * t101 - t30 * t84);
-        let t187 = t101 * (t29 * t100 + t31 * t101 + t32 * t84);
-        let t188 = t84 * (t32 * t101 - t30 * t100 + t33 * t84);
-        let t189 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t190 = t34 * t143;
-        let t191 = t144 * t144;
-        let t192 = t143 * t143;
-        let t193 = t34 * (t191 + t192);
-        let t194 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t195 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t196 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t197 = t107 * (t37 * t107 - t38 * t108 - t194 * t101);
-        let t198 = t108 * (t40 * t108 - t38 * t107 + t195 * t101);
-        let t199 = t101 * (t39 * t107 - t41 * t108 - t196 * t101);
-        let t200 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t201 = t42 * t147;
-        let t202 = t148 * t148;
-        let t203 = t147 * t147;
-        let t204 = t42 * (t202 + t203);
-        let t205 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t206 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
+        let t192 = t11.1 * t55 - t11.0 * t13.1 * t182;
+        let t193 = t183 + t184 - (t186 + t187) + t9 * t192;
+        let t194 = t185 + (t11.0 * t188 + t11.1 * t189);
+        let t195 = t8.0 * t13.0 * t182 - t8.1 * t191;
+        let t196 = t8.0 * t191 + t8.1 * t13.0 * t182;
+        let t197 = t5.1 * t195 - t5.0 * t192;
+        let t198 = (t5.0 * (t8.1 * t190 - t8.0 * t193 + t6 * t196) + t5.1 * t194);
+        let t199 = t4.1 * t197 + t4.0 * t196;
+        let t200 = t4.0 * t197 - t4.1 * t196;
+        let t201 = t0 * t199 - t1 * t200;
+        let t202 = t2 * t199 + t0 * t200;
+        let t203 = t3 * t202 - t198;
+        let t204 = t18.1 * t201 - t18.0 * t202;
+        let t205 = t18.0 * t201 + t18.1 * t202;
+        let t206 = t35 * t16.1
+            + nalgebra::convert::<f64, T>(0.00838237590053236_f64) * t16.0;
+        let t207 = t28 + t15 * t36;
         (
-            t184,
-            t185,
-            t186,
-            t187,
-            t188,
-            t189,
-            t190,
-            t191,
             t192,
             t193,
             t194,
@@ -914,10 +841,10 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t204,
             t205,
             t206,
+            t207,
         )
     };
     let (
-        t207,
         t208,
         t209,
         t210,
@@ -934,39 +861,24 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t221,
         t222,
         t223,
-        t224,
-        t225,
-        t226,
-        t227,
-        t228,
-        t229,
     ) = {
-        let t207 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t208 = t121 * (t45 * t121 + t46 * t122 + t205 * t108);
-        let t209 = t122 * (t46 * t121 + t48 * t122 + t206 * t108);
-        let t210 = t108 * (t47 * t121 + t49 * t122 + t207 * t108);
-        let t211 = nalgebra::convert::<f64, T>(48.33_f64);
-        let t212 = crate::trig::sin_cos(q[2]);
-        let t213 = t150 - nalgebra::convert::<f64, T>(0.874409393878635_f64) + t153
-            + t163 + t171 + t182 + t190 + t201;
-        let t214 = nalgebra::convert::<f64, T>(0.1365_f64) * t55;
-        let t215 = t2 * t127;
-        let t216 = t4 * t55 * t58.1 - t157 * t55 * t58.0 - t6 * t56;
-        let t217 = t5 * t55 * t58.1 - t158 * t55 * t58.0 + t7 * t56;
-        let t218 = t6 * t55 * t58.1 + t159 * t55 * t58.0 - t8 * t56;
-        let t219 = t4 * t57 * t58.1 - t157 * t57 * t58.0 + t6 * t55;
-        let t220 = t5 * t57 * t58.1 - t158 * t57 * t58.0 - t7 * t55;
-        let t221 = t129 * t129;
-        let t222 = t9 * t132;
-        let t223 = t9 * t133;
-        let t224 = t13 * t66 + t14 * t67 - t15 * t55 * t58.0;
-        let t225 = t14 * t66 + t16 * t67 + t17 * t55 * t58.0;
-        let t226 = t17 * t67 - t15 * t66 + t18 * t55 * t58.0;
-        let t227 = t13 * t68 - t14 * t69 - t15 * t57 * t58.0;
-        let t228 = t16 * t69 - t14 * t68 - t17 * t57 * t58.0;
-        let t229 = t18 * t57 * t58.0 - t15 * t68 - t17 * t69;
+        let t208 = t14.1 * t33 + t14.0 * t207;
+        let t209 = t14.1 * t207 - t14.0 * t33;
+        let t210 = t209;
+        let t211 = t13.0 * t208;
+        let t212 = t13.1 * t34;
+        let t213 = t13.0 * t36 - t13.1 * t14.1 * t206;
+        let t214 = t13.0 * t14.1 * t206 + t13.1 * t36;
+        let t215 = t9 * t214;
+        let t216 = t10 * t14.0 * t206;
+        let t217 = t12 * t213;
+        let t218 = t13.0 * t34 - t13.1 * t208 + t21 * t214;
+        let t219 = t209 - t215;
+        let t220 = t11.1 * t218 - t11.0 * t219;
+        let t221 = t11.1 * t213 + t11.0 * t14.0 * t206;
+        let t222 = t11.0 * t213 - t11.1 * t14.0 * t206;
+        let t223 = t216 + t217 - (t211 + t212) + t9 * t222;
         (
-            t207,
             t208,
             t209,
             t210,
@@ -983,15 +895,15 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t221,
             t222,
             t223,
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
         )
     };
     let (
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
         t230,
         t231,
         t232,
@@ -1002,44 +914,30 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t237,
         t238,
         t239,
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
-        t245,
-        t246,
-        t247,
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
     ) = {
-        let t230 = t66 * t224;
-        let t231 = t67 * t225;
-        let t232 = t55 * t58.0 * t226;
-        let t233 = t68 * t224;
-        let t234 = t69 * t225;
-        let t235 = t57 * t58.0 * t226;
-        let t236 = t58.0 * t65.1 * t224;
-        let t237 = t58.0 * t65.0 * t225;
-        let t238 = t58.1 * t226;
-        let t239 = t68 * t227;
-        let t240 = t69 * t228;
-        let t241 = t57 * t58.0 * t229;
-        let t242 = t58.0 * t65.1 * t227;
-        let t243 = t58.0 * t65.0 * t228;
-        let t244 = t58.1 * t229;
-        let t245 = t133 * t133;
-        let t246 = t9 * (t164 + t245);
-        let t247 = t162 * t131 * t132;
-        let t248 = t162 * t131 * t133;
-        let t249 = t9 * (t165 + t245);
-        let t250 = t162 * t132 * t133;
-        let t251 = t19 * t136;
-        let t252 = t19 * t137;
+        let t224 = t215 + (t11.0 * t218 + t11.1 * t219);
+        let t225 = t8.1 * t221 + t8.0 * t214;
+        let t226 = t8.0 * t221 - t8.1 * t214;
+        let t227 = t5.1 * t225 - t5.0 * t222;
+        let t228 = (t5.0 * (t8.1 * t220 - t8.0 * t223 - t6 * t226) + t5.1 * t224);
+        let t229 = t4.1 * t227 - t4.0 * t226;
+        let t230 = t4.0 * t227 + t4.1 * t226;
+        let t231 = t0 * t229 - t1 * t230;
+        let t232 = t2 * t229 + t0 * t230;
+        let t233 = t3 * t232 - t228;
+        let t234 = t18.1 * t231 - t18.0 * t232;
+        let t235 = t18.0 * t231 + t18.1 * t232;
+        let t236 = t25 + t119 - t121 + t3 * t134;
+        let t237 = t110 + t111 - t7 * t143;
+        let t238 = t8.0 * t90 + t8.1 * t153 - t7 * t8.1 * t152;
+        let t239 = t8.1 * t169 - t8.0 * t168 - t7 * t171;
         (
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
             t230,
             t231,
             t232,
@@ -1050,1087 +948,121 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t237,
             t238,
             t239,
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
-            t246,
-            t247,
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
         )
     };
-    let (
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
-        t261,
-        t262,
-        t263,
-        t264,
-        t265,
-        t266,
-        t267,
-        t268,
-        t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
-        t275,
-    ) = {
-        let t253 = t21 * t79 - t22 * t80 - t175 * t67;
-        let t254 = t24 * t80 - t22 * t79 + t176 * t67;
-        let t255 = t25 * t80 - t23 * t79 + t177 * t67;
-        let t256 = t21 * t81 - t22 * t82 + t175 * t69;
-        let t257 = t24 * t82 - t22 * t81 - t176 * t69;
-        let t258 = t25 * t82 - t23 * t81 - t177 * t69;
-        let t259 = t79 * t253;
-        let t260 = t80 * t254;
-        let t261 = t67 * t255;
-        let t262 = t81 * t253;
-        let t263 = t82 * t254;
-        let t264 = t69 * t255;
-        let t265 = t83 * t253;
-        let t266 = t84 * t254;
-        let t267 = t58.0 * t65.0 * t255;
-        let t268 = t81 * t256;
-        let t269 = t82 * t257;
-        let t270 = t69 * t258;
-        let t271 = t83 * t256;
-        let t272 = t84 * t257;
-        let t273 = t58.0 * t65.0 * t258;
-        let t274 = t137 * t137;
-        let t275 = t19 * (t172 + t274);
-        (
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
-            t261,
-            t262,
-            t263,
-            t264,
-            t265,
-            t266,
-            t267,
-            t268,
-            t269,
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
-            t275,
-        )
-    };
-    let (
-        t276,
-        t277,
-        t278,
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
-        t297,
-        t298,
-    ) = {
-        let t276 = t170 * t135 * t136;
-        let t277 = t170 * t135 * t137;
-        let t278 = t19 * (t173 + t274);
-        let t279 = t170 * t136 * t137;
-        let t280 = t26 * t140;
-        let t281 = t26 * t141;
-        let t282 = t28 * t96 - t29 * t97 - t30 * t80;
-        let t283 = t29 * t96 - t31 * t97 + t32 * t80;
-        let t284 = t33 * t80 - t30 * t96 - t32 * t97;
-        let t285 = t28 * t98 + t29 * t99 - t30 * t82;
-        let t286 = t29 * t98 + t31 * t99 + t32 * t82;
-        let t287 = t32 * t99 - t30 * t98 + t33 * t82;
-        let t288 = t96 * t282;
-        let t289 = t97 * t283;
-        let t290 = t80 * t284;
-        let t291 = t98 * t282;
-        let t292 = t99 * t283;
-        let t293 = t82 * t284;
-        let t294 = t100 * t282;
-        let t295 = t101 * t283;
-        let t296 = t84 * t284;
-        let t297 = t98 * t285;
-        let t298 = t99 * t286;
-        (
-            t276,
-            t277,
-            t278,
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
-            t298,
-        )
-    };
-    let (
-        t299,
-        t300,
-        t301,
-        t302,
-        t303,
-        t304,
-        t305,
-        t306,
-        t307,
-        t308,
-        t309,
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
-        t320,
-        t321,
-    ) = {
-        let t299 = t82 * t287;
-        let t300 = t100 * t285;
-        let t301 = t101 * t286;
-        let t302 = t84 * t287;
-        let t303 = t141 * t141;
-        let t304 = t26 * (t183 + t303);
-        let t305 = t181 * t139 * t140;
-        let t306 = t181 * t139 * t141;
-        let t307 = t26 * (t184 + t303);
-        let t308 = t181 * t140 * t141;
-        let t309 = t34 * t144;
-        let t310 = t34 * t145;
-        let t311 = t37 * t103 - t38 * t104 + t194 * t97;
-        let t312 = t40 * t104 - t38 * t103 - t195 * t97;
-        let t313 = t39 * t103 - t41 * t104 + t196 * t97;
-        let t314 = t37 * t105 - t38 * t106 - t194 * t99;
-        let t315 = t40 * t106 - t38 * t105 + t195 * t99;
-        let t316 = t39 * t105 - t41 * t106 - t196 * t99;
-        let t317 = t103 * t311;
-        let t318 = t104 * t312;
-        let t319 = t97 * t313;
-        let t320 = t105 * t311;
-        let t321 = t106 * t312;
-        (
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
-            t305,
-            t306,
-            t307,
-            t308,
-            t309,
-            t310,
-            t311,
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
-            t320,
-            t321,
-        )
-    };
-    let (
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
-        t330,
-        t331,
-        t332,
-        t333,
-        t334,
-        t335,
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
-    ) = {
-        let t322 = t99 * t313;
-        let t323 = t107 * t311;
-        let t324 = t108 * t312;
-        let t325 = t101 * t313;
-        let t326 = t105 * t314;
-        let t327 = t106 * t315;
-        let t328 = t99 * t316;
-        let t329 = t107 * t314;
-        let t330 = t108 * t315;
-        let t331 = t101 * t316;
-        let t332 = t145 * t145;
-        let t333 = t34 * (t191 + t332);
-        let t334 = t189 * t143 * t144;
-        let t335 = t189 * t143 * t145;
-        let t336 = t34 * (t192 + t332);
-        let t337 = t189 * t144 * t145;
-        let t338 = t42 * t148;
-        let t339 = t42 * t149;
-        let t340 = t45 * t117 - t46 * t118 + t205 * t104;
-        let t341 = t48 * t118 - t46 * t117 - t206 * t104;
-        let t342 = t49 * t118 - t47 * t117 - t207 * t104;
-        let t343 = t45 * t119 + t46 * t120 + t205 * t106;
-        let t344 = t46 * t119 + t48 * t120 + t206 * t106;
-        (
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
-            t330,
-            t331,
-            t332,
-            t333,
-            t334,
-            t335,
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
-        )
-    };
-    let (
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
-        t360,
-        t361,
-        t362,
-        t363,
-        t364,
-        t365,
-        t366,
-        t367,
-    ) = {
-        let t345 = t47 * t119 + t49 * t120 + t207 * t106;
-        let t346 = t117 * t340;
-        let t347 = t118 * t341;
-        let t348 = t104 * t342;
-        let t349 = t119 * t340;
-        let t350 = t120 * t341;
-        let t351 = t106 * t342;
-        let t352 = t121 * t340;
-        let t353 = t122 * t341;
-        let t354 = t108 * t342;
-        let t355 = t119 * t343;
-        let t356 = t120 * t344;
-        let t357 = t106 * t345;
-        let t358 = t121 * t343;
-        let t359 = t122 * t344;
-        let t360 = t108 * t345;
-        let t361 = t149 * t149;
-        let t362 = t42 * (t202 + t361);
-        let t363 = t200 * t147 * t148;
-        let t364 = t349 - t350 - t351 - t363;
-        let t365 = t200 * t147 * t149;
-        let t366 = t352 - t353 - t354 - t365;
-        let t367 = t42 * (t203 + t361);
-        (
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
-            t360,
-            t361,
-            t362,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
-        )
-    };
-    let (
-        t368,
-        t369,
-        t370,
-        t371,
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
-        t384,
-        t385,
-        t386,
-        t387,
-        t388,
-        t389,
-        t390,
-    ) = {
-        let t368 = t200 * t148 * t149;
-        let t369 = t358 + t359 + t360 - t368;
-        let t370 = t215 - nalgebra::convert::<f64, T>(0.0036234897721241777_f64) - t214
-            + t222 + t251 + t280 + t309 + t338;
-        let t371 = t215 - t214 + t222 + t251 + t280 + t309 + t338;
-        let t372 = t124 * (t150 + t153 + t163 + t171 + t182 + t190 + t201);
-        let t373 = t1 + t151 + t156 + t160 + t161 + t166 + t167 + t168 + t169 + t174
-            - t178 + t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199
-            + t204 + t208 + t209 + t210 - t372;
-        let t374 = t150 - nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t153
-            + t163 + t171 + t182 + t190 + t201;
-        let t375 = t153 + t163 + t171 + t182 + t190 + t201;
-        let t376 = t215 + t222 + t251 + t280 + t309 + t338;
-        let t377 = t2 * t129 + t223 + t252 + t281 + t310 + t339;
-        let t378 = t57 * t58.1 * t216 - t57 * t58.0 * t217 + t55 * t218
-            - t152 * t127 * t128 + t233 - t234 + t235 - t247 + t262 + t263 - t264 - t276
-            + t291 + t292 + t293 - t305 + t320 + t321 - t322 - t334 + t349 - t350 - t351
-            - t363;
-        let t379 = t56
-            * (t238 - t58.0 * t216 - t58.1 * t217 - t152 * t128 * t129 - t236 - t237
-                - t248 - t265 + t266 - t267 - t277 + t294 + t295 + t296 - t306 + t323
-                + t324 - t325 - t335 + t352 - t353 - t354 - t365);
-        let t380 = t55
-            * (t243 - t58.0 * t219 - t58.1 * t220 - t152 * t127 * t129 - t242 + t244
-                - t250 - t271 + t272 - t273 - t279 + t300 + t301 + t302 - t308 + t329
-                + t330 - t331 - t337 + t358 + t359 + t360 - t368);
-        let t381 = t53 * t56 * t375;
-        let t382 = t53 * t55 * t376;
-        let t383 = t380 - t379 - t381 + t382;
-        let t384 = t55 * t377 - nalgebra::convert::<f64, T>(5.94509_f64) * t55;
-        let t385 = t56 * t377 - nalgebra::convert::<f64, T>(5.94509_f64) * t56;
-        let t386 = t59 * t57 * t58.1 * t58.0 - t57 * t58.0 * t64;
-        let t387 = t55 * t58.0 * t64 - t58.1 * t63;
-        let t388 = t57 * t58.0 * t63
-            - nalgebra::convert::<f64, T>(0.316_f64) * t55 * t57 * t58.0 * t58.0;
-        let t389 = nalgebra::convert::<f64, T>(10.129999999999999_f64);
-        let t390 = t163 + t171 + t182 + t190 + t201;
-        (
-            t368,
-            t369,
-            t370,
-            t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
-            t377,
-            t378,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
-            t384,
-            t385,
-            t386,
-            t387,
-            t388,
-            t389,
-            t390,
-        )
-    };
-    let (
-        t391,
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
-    ) = {
-        let t391 = t222 + t251 + t280 + t309 + t338;
-        let t392 = t223 + t252 + t281 + t310 + t339;
-        let t393 = t233 - t234 + t235 - t247 + t262 + t263 - t264 - t276 + t291 + t292
-            + t293 - t305 + t320 + t321 - t322 - t334 + t349 - t350 - t351 - t363;
-        let t394 = t238 - t236 - t237 - t248 - t265 + t266 - t267 - t277 + t294 + t295
-            + t296 - t306 + t323 + t324 - t325 - t335 + t352 - t353 - t354 - t365;
-        let t395 = t243 - t242 + t244 - t250 - t271 + t272 - t273 - t279 + t300 + t301
-            + t302 - t308 + t329 + t330 - t331 - t337 + t358 + t359 + t360 - t368;
-        let t396 = t55 * t58.0 * t394;
-        let t397 = t57 * t58.0 * t395;
-        let t398 = t58.1
-            * (t166 + t167 + t168 + t169 + t174 - t178 + t179 - t180 + t185 + t186 + t187
-                + t188 + t193 + t197 + t198 - t199 + t204 + t208 + t209 + t210);
-        let t399 = t387 * t390;
-        let t400 = t386 * t391;
-        let t401 = t55 * t58.0
-            * (t230 + t231 + t232 + t246 + t259 + t260 + t261 + t275 + t288 - t289 + t290
-                + t304 + t317 + t318 + t319 + t333 + t346 + t347 - t348 + t362)
-            + t57 * t58.0 * t393 + t58.1 * t394 + t388 * t391 - t387 * t392;
-        let t402 = t55 * t58.0 * t393
-            + t57 * t58.0
-                * (t239 + t240 + t241 + t249 + t268 + t269 - t270 + t278 + t297 + t298
-                    + t299 + t307 + t326 + t327 - t328 + t336 + t355 + t356 + t357
-                    + t367) + t58.1 * t395 + t386 * t392 - t388 * t390;
-        let t403 = t396 + t397 + t398 + t399 - t400;
-        let t404 = t389 * t386 - ((t58.1 * t391 - t57 * t58.0 * t392));
-        let t405 = t389 * t387 - ((t55 * t58.0 * t392 - t58.1 * t390));
-        let t406 = t389 * t388 - ((t57 * t58.0 * t390 - t55 * t58.0 * t391));
-        let t407 = t58.0 * t65.0 * t76 - t69 * t77;
-        let t408 = t67 * t77 + t58.0 * t65.0 * t75;
-        let t409 = t69 * t75 + t67 * t76;
-        let t410 = nalgebra::convert::<f64, T>(7.7299999999999995_f64);
-        let t411 = t171 + t182 + t190 + t201;
-        let t412 = t251 + t280 + t309 + t338;
-        let t413 = t252 + t281 + t310 + t339;
-        (
-            t391,
-            t392,
-            t393,
-            t394,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
-        )
-    };
-    let (
-        t414,
-        t415,
-        t416,
-        t417,
-        t418,
-        t419,
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
-        t429,
-        t430,
-        t431,
-        t432,
-        t433,
-        t434,
-        t435,
-        t436,
-    ) = {
-        let t414 = t262 + t263 - t264 - t276 + t291 + t292 + t293 - t305 + t320 + t321
-            - t322 - t334 + t349 - t350 - t351 - t363;
-        let t415 = t266 - t265 - t267 - t277 + t294 + t295 + t296 - t306 + t323 + t324
-            - t325 - t335 + t352 - t353 - t354 - t365;
-        let t416 = t272 - t271 - t273 - t279 + t300 + t301 + t302 - t308 + t329 + t330
-            - t331 - t337 + t358 + t359 + t360 - t368;
-        let t417 = t67 * t415;
-        let t418 = t69 * t416;
-        let t419 = t58.0 * t65.0
-            * (t174 - t178 + t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198
-                - t199 + t204 + t208 + t209 + t210);
-        let t420 = t408 * t411;
-        let t421 = t407 * t412;
-        let t422 = t69 * t414
-            - t67
-                * (t259 + t260 + t261 + t275 + t288 - t289 + t290 + t304 + t317 + t318
-                    + t319 + t333 + t346 + t347 - t348 + t362) + t58.0 * t65.0 * t415
-            + t409 * t412 + t408 * t413;
-        let t423 = t69
-            * (t268 + t269 - t270 + t278 + t297 + t298 + t299 + t307 + t326 + t327 - t328
-                + t336 + t355 + t356 + t357 + t367) - t67 * t414 + t58.0 * t65.0 * t416
-            + t407 * t413 - t409 * t411;
-        let t424 = t418 - t417 + t419 - t420 - t421;
-        let t425 = t410 * t407 - ((t58.0 * t65.0 * t412 - t69 * t413));
-        let t426 = (t67 * t413 + t58.0 * t65.0 * t411) - t410 * t408;
-        let t427 = t410 * t409 - ((t69 * t411 + t67 * t412));
-        let t428 = t84 * t93 - t82 * t94;
-        let t429 = t80 * t94 - t84 * t92;
-        let t430 = t82 * t92 - t80 * t93;
-        let t431 = nalgebra::convert::<f64, T>(5.13_f64);
-        let t432 = t182 + t190 + t201;
-        let t433 = t280 + t309 + t338;
-        let t434 = t281 + t310 + t339;
-        let t435 = t291 + t292 + t293 - t305 + t320 + t321 - t322 - t334 + t349 - t350
-            - t351 - t363;
-        let t436 = t294 + t295 + t296 - t306 + t323 + t324 - t325 - t335 + t352 - t353
-            - t354 - t365;
-        (
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
-        )
-    };
-    let (
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
-        t447,
-        t448,
-        t449,
-        t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        t459,
-    ) = {
-        let t437 = t300 + t301 + t302 - t308 + t329 + t330 - t331 - t337 + t358 + t359
-            + t360 - t368;
-        let t438 = t80 * t436;
-        let t439 = t82 * t437;
-        let t440 = t84
-            * (t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204 + t208 + t209
-                + t210);
-        let t441 = t429 * t432;
-        let t442 = t428 * t433;
-        let t443 = t80
-            * (t288 - t289 + t290 + t304 + t317 + t318 + t319 + t333 + t346 + t347 - t348
-                + t362) + t82 * t435 + t84 * t436 + t430 * t433 - t429 * t434;
-        let t444 = t80 * t435
-            + t82
-                * (t297 + t298 + t299 + t307 + t326 + t327 - t328 + t336 + t355 + t356
-                    + t357 + t367) + t84 * t437 + t428 * t434 - t430 * t432;
-        let t445 = t438 + t439 + t440 + t441 - t442;
-        let t446 = t431 * t428 - ((t84 * t433 - t82 * t434));
-        let t447 = t431 * t429 - ((t80 * t434 - t84 * t432));
-        let t448 = t431 * t430 - ((t82 * t432 - t80 * t433));
-        let t449 = t93 * t101 - t94 * t99;
-        let t450 = t94 * t97 + t92 * t101;
-        let t451 = t92 * t99 + t93 * t97;
-        let t452 = nalgebra::convert::<f64, T>(3.23_f64);
-        let t453 = t190 + t201;
-        let t454 = t309 + t338;
-        let t455 = t310 + t339;
-        let t456 = t320 + t321 - t322 - t334 + t349 - t350 - t351 - t363;
-        let t457 = t323 + t324 - t325 - t335 + t352 - t353 - t354 - t365;
-        let t458 = t329 + t330 - t331 - t337 + t358 + t359 + t360 - t368;
-        let t459 = t97 * t457;
-        (
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
-            t448,
-            t449,
-            t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            t459,
-        )
-    };
-    let (
-        t460,
-        t461,
-        t462,
-        t463,
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
-        t476,
-        t477,
-        t478,
-        t479,
-        t480,
-        t481,
-        t482,
-    ) = {
-        let t460 = t99 * t458;
-        let t461 = t101 * (t193 + t197 + t198 - t199 + t204 + t208 + t209 + t210);
-        let t462 = t450 * t453;
-        let t463 = t449 * t454;
-        let t464 = t99 * t456
-            - t97 * (t317 + t318 + t319 + t333 + t346 + t347 - t348 + t362) + t101 * t457
-            + t451 * t454 + t450 * t455;
-        let t465 = t99 * (t326 + t327 - t328 + t336 + t355 + t356 + t357 + t367)
-            - t97 * t456 + t101 * t458 + t449 * t455 - t451 * t453;
-        let t466 = t460 - t459 + t461 - t462 - t463;
-        let t467 = t452 * t449 - ((t101 * t454 - t99 * t455));
-        let t468 = (t97 * t455 + t101 * t453) - t452 * t450;
-        let t469 = t452 * t451 - ((t99 * t453 + t97 * t454));
-        let t470 = t106 * t115 - t108 * t114;
-        let t471 = t108 * t113 - t104 * t115;
-        let t472 = t104 * t114 - t106 * t113;
-        let t473 = t104 * t366;
-        let t474 = t106 * t369;
-        let t475 = t108 * (t204 + t208 + t209 + t210);
-        let t476 = t42 * t147 * t471;
-        let t477 = t200 * t148 * t470;
-        let t478 = t42 * t148 * t472 - t104 * (t346 + t347 - t348 + t362) - t106 * t364
-            - t108 * t366 - t200 * t149 * t471;
-        let t479 = t42 * t149 * t470 - t104 * t364 - t106 * (t355 + t356 + t357 + t367)
-            - t108 * t369 - t200 * t147 * t472;
-        let t480 = t476 - t473 - t474 - t475 - t477;
-        let t481 = t42 * t470 - ((t42 * t106 * t149 - t200 * t108 * t148));
-        let t482 = t42 * t471 - ((t42 * t108 * t147 - t200 * t104 * t149));
-        (
-            t460,
-            t461,
-            t462,
-            t463,
-            t464,
-            t465,
-            t466,
-            t467,
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
-            t476,
-            t477,
-            t478,
-            t479,
-            t480,
-            t481,
-            t482,
-        )
-    };
-    let (
-        t483,
-        t484,
-        t485,
-        t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
-        t504,
-        t505,
-    ) = {
-        let t483 = t42 * t472 - ((t42 * t104 * t148 - t200 * t106 * t147));
-        let t484 = t212.0 * t213 + t212.1 * t370;
-        let t485 = t212.1 * t213 - t212.0 * t370;
-        let t486 = t212.1 * t371 + t212.0 * t374;
-        let t487 = t212.1 * t374 - t212.0 * t371;
-        let t488 = t212.1 * t384 - t212.0 * t385;
-        let t489 = t212.0 * t384 + t212.1 * t385;
-        let t490 = t380 - t379 - t381 + t382 - t124 * t385;
-        let t491 = t212.1 * t404 - t212.0 * t405;
-        let t492 = t212.0 * t404 + t212.1 * t405;
-        let t493 = t396 + t397 + t398 + t399 - t400 - t124 * t405;
-        let t494 = t55 * t402 - t56 * t401 - t125 * t55 * t404 - t53 * t56 * t405
-            + t52 * t55 * t406;
-        let t495 = t212.1 * t425 - t212.0 * t426;
-        let t496 = t212.0 * t425 + t212.1 * t426;
-        let t497 = t418 - t417 + t419 - t420 - t421 - t124 * t426;
-        let t498 = t55 * t423 - t56 * t422 - t125 * t55 * t425 - t53 * t56 * t426
-            + t52 * t55 * t427;
-        let t499 = t55 * t58.0 * t422 + t57 * t58.0 * t423 + t58.1 * t424 + t386 * t425
-            + t387 * t426 + t388 * t427;
-        let t500 = t212.1 * t446 - t212.0 * t447;
-        let t501 = t212.0 * t446 + t212.1 * t447;
-        let t502 = t438 + t439 + t440 + t441 - t442 - t124 * t447;
-        let t503 = t55 * t444 - t56 * t443 - t125 * t55 * t446 - t53 * t56 * t447
-            + t52 * t55 * t448;
-        let t504 = t55 * t58.0 * t443 + t57 * t58.0 * t444 + t58.1 * t445 + t386 * t446
-            + t387 * t447 + t388 * t448;
-        let t505 = t69 * t444 - t67 * t443 + t58.0 * t65.0 * t445 + t407 * t446
-            - t408 * t447 + t409 * t448;
-        (
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
-            t504,
-            t505,
-        )
-    };
-    let (
-        t506,
-        t507,
-        t508,
-        t509,
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-    ) = {
-        let t506 = t212.1 * t467 - t212.0 * t468;
-        let t507 = t212.0 * t467 + t212.1 * t468;
-        let t508 = t460 - t459 + t461 - t462 - t463 - t124 * t468;
-        let t509 = t55 * t465 - t56 * t464 - t125 * t55 * t467 - t53 * t56 * t468
-            + t52 * t55 * t469;
-        let t510 = t55 * t58.0 * t464 + t57 * t58.0 * t465 + t58.1 * t466 + t386 * t467
-            + t387 * t468 + t388 * t469;
-        let t511 = t69 * t465 - t67 * t464 + t58.0 * t65.0 * t466 + t407 * t467
-            - t408 * t468 + t409 * t469;
-        let t512 = t80 * t464 + t82 * t465 + t84 * t466 + t428 * t467 + t429 * t468
-            + t430 * t469;
-        let t513 = t212.1 * t481 - t212.0 * t482;
-        let t514 = t212.0 * t481 + t212.1 * t482;
-        let t515 = t476 - t473 - t474 - t475 - t477 - t124 * t482;
-        let t516 = t55 * t479 - t56 * t478 - t125 * t55 * t481 - t53 * t56 * t482
-            + t52 * t55 * t483;
-        let t517 = t55 * t58.0 * t478 + t57 * t58.0 * t479 + t58.1 * t480 + t386 * t481
-            + t387 * t482 + t388 * t483;
-        let t518 = t69 * t479 - t67 * t478 + t58.0 * t65.0 * t480 + t407 * t481
-            - t408 * t482 + t409 * t483;
-        let t519 = t80 * t478 + t82 * t479 + t84 * t480 + t428 * t481 + t429 * t482
-            + t430 * t483;
-        let t520 = t99 * t479 - t97 * t478 + t101 * t480 + t449 * t481 - t450 * t482
-            + t451 * t483;
-        let t521 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
-        let t522 = t521 * t212.1 * t212.0;
-        (
-            t506,
-            t507,
-            t508,
-            t509,
-            t510,
-            t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
-        )
+    let (t240, t241, t242, t243, t244, t245, t246) = {
+        let t240 = t8.0 * t190 + t8.1 * t193 + t7 * t195;
+        let t241 = t8.0 * t220 + t8.1 * t223 + t7 * t225;
+        let t242 = t70 - t69 - t165;
+        let t243 = t183 + t184 - t186 - t187;
+        let t244 = t216 - t211 - t212 + t217;
+        let t245 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
+        let t246 = t245 * t18.1 * t18.0;
+        (t240, t241, t242, t243, t244, t245, t246)
     };
     let mut out0 = nalgebra::SMatrix::<T, 10, 10>::zeros();
-    out0[(0, 0)] = t211 + t521 * t212.1 * t212.1;
-    out0[(0, 1)] = t522;
-    out0[(0, 2)] = -t484;
-    out0[(0, 3)] = -t486;
-    out0[(0, 4)] = t488;
-    out0[(0, 5)] = t491;
-    out0[(0, 6)] = t495;
-    out0[(0, 7)] = t500;
-    out0[(0, 8)] = t506;
-    out0[(0, 9)] = t513;
-    out0[(1, 0)] = t522;
-    out0[(1, 1)] = t211 + t521 * t212.0 * t212.0;
-    out0[(1, 2)] = t485;
-    out0[(1, 3)] = t487;
-    out0[(1, 4)] = t489;
-    out0[(1, 5)] = t492;
-    out0[(1, 6)] = t496;
-    out0[(1, 7)] = t501;
-    out0[(1, 8)] = t507;
-    out0[(1, 9)] = t514;
-    out0[(2, 0)] = -t484;
-    out0[(2, 1)] = t485;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(1.5544154343580163_f64) + t151 + t156
-        + t160 + t161 + t166 + t167 + t168 + t169 + t174 - t178 + t179 - t180 + t185
-        + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204 + t208 + t209 + t210;
-    out0[(2, 3)] = t373;
-    out0[(2, 4)] = t383;
-    out0[(2, 5)] = t403;
-    out0[(2, 6)] = t424;
-    out0[(2, 7)] = t445;
-    out0[(2, 8)] = t466;
-    out0[(2, 9)] = t480;
-    out0[(3, 0)] = -t486;
-    out0[(3, 1)] = t487;
-    out0[(3, 2)] = t373;
-    out0[(3, 3)] = t1 + t151 + t156 + t160 + t161 + t166 + t167 + t168 + t169 + t174
-        - t178 + t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199
-        + t204 + t208 + t209 + t210 - t372 - t124 * t374;
-    out0[(3, 4)] = t490;
-    out0[(3, 5)] = t493;
-    out0[(3, 6)] = t497;
-    out0[(3, 7)] = t502;
-    out0[(3, 8)] = t508;
-    out0[(3, 9)] = t515;
-    out0[(4, 0)] = t488;
-    out0[(4, 1)] = t489;
-    out0[(4, 2)] = t383;
-    out0[(4, 3)] = t490;
-    out0[(4, 4)] = t55
-        * (t55
-            * (t57 * t58.1 * t219 - t57 * t58.0 * t220
-                + t55 * (t6 * t57 * t58.1 + t159 * t57 * t58.0 + t8 * t55)
-                + t2 * (t155 + t221) + t239 + t240 + t241 + t249 + t268 + t269 - t270
-                + t278 + t297 + t298 + t299 + t307 + t326 + t327 - t328 + t336 + t355
-                + t356 + t357 + t367) - t56 * t378 - t125 * t55 * t377
-            - t124 * t55 * t375)
-        - t56
-            * (t55 * t378
-                - t56
-                    * (t55 * t58.1 * t216 - t55 * t58.0 * t217 - t56 * t218
-                        + t2 * (t154 + t221) + t230 + t231 + t232 + t246 + t259 + t260
-                        + t261 + t275 + t288 - t289 + t290 + t304 + t317 + t318 + t319
-                        + t333 + t346 + t347 - t348 + t362) + t52 * t55 * t376
-                + t125 * t56 * t377) - t125 * t55 * t384 - t53 * t56 * t385
-        + t52 * t55
-            * (nalgebra::convert::<f64, T>(1.6476_f64) * t55
-                - ((t55 * t375 + t56 * t376)));
-    out0[(4, 5)] = t494;
-    out0[(4, 6)] = t498;
-    out0[(4, 7)] = t503;
-    out0[(4, 8)] = t509;
-    out0[(4, 9)] = t516;
-    out0[(5, 0)] = t491;
-    out0[(5, 1)] = t492;
-    out0[(5, 2)] = t403;
-    out0[(5, 3)] = t493;
-    out0[(5, 4)] = t494;
-    out0[(5, 5)] = t55 * t58.0 * t401 + t57 * t58.0 * t402 + t58.1 * t403 + t386 * t404
-        + t387 * t405 + t388 * t406;
-    out0[(5, 6)] = t499;
-    out0[(5, 7)] = t504;
-    out0[(5, 8)] = t510;
-    out0[(5, 9)] = t517;
-    out0[(6, 0)] = t495;
-    out0[(6, 1)] = t496;
-    out0[(6, 2)] = t424;
-    out0[(6, 3)] = t497;
-    out0[(6, 4)] = t498;
-    out0[(6, 5)] = t499;
-    out0[(6, 6)] = t69 * t423 - t67 * t422 + t58.0 * t65.0 * t424 + t407 * t425
-        - t408 * t426 + t409 * t427;
-    out0[(6, 7)] = t505;
-    out0[(6, 8)] = t511;
-    out0[(6, 9)] = t518;
-    out0[(7, 0)] = t500;
-    out0[(7, 1)] = t501;
-    out0[(7, 2)] = t445;
-    out0[(7, 3)] = t502;
-    out0[(7, 4)] = t503;
-    out0[(7, 5)] = t504;
-    out0[(7, 6)] = t505;
-    out0[(7, 7)] = t80 * t443 + t82 * t444 + t84 * t445 + t428 * t446 + t429 * t447
-        + t430 * t448;
-    out0[(7, 8)] = t512;
-    out0[(7, 9)] = t519;
-    out0[(8, 0)] = t506;
-    out0[(8, 1)] = t507;
-    out0[(8, 2)] = t466;
-    out0[(8, 3)] = t508;
-    out0[(8, 4)] = t509;
-    out0[(8, 5)] = t510;
-    out0[(8, 6)] = t511;
-    out0[(8, 7)] = t512;
-    out0[(8, 8)] = t99 * t465 - t97 * t464 + t101 * t466 + t449 * t467 - t450 * t468
-        + t451 * t469;
-    out0[(8, 9)] = t520;
-    out0[(9, 0)] = t513;
-    out0[(9, 1)] = t514;
-    out0[(9, 2)] = t480;
-    out0[(9, 3)] = t515;
-    out0[(9, 4)] = t516;
-    out0[(9, 5)] = t517;
-    out0[(9, 6)] = t518;
-    out0[(9, 7)] = t519;
-    out0[(9, 8)] = t520;
-    out0[(9, 9)] = t470 * t481 - t104 * t478 - t106 * t479 - t108 * t480 + t471 * t482
-        + t472 * t483;
+    out0[(0, 0)] = t17 + t245 * t18.1 * t18.1;
+    out0[(0, 1)] = t246;
+    out0[(0, 2)] = -t130;
+    out0[(0, 3)] = -t135;
+    out0[(0, 4)] = t141;
+    out0[(0, 5)] = -t150;
+    out0[(0, 6)] = t161;
+    out0[(0, 7)] = t180;
+    out0[(0, 8)] = t204;
+    out0[(0, 9)] = t234;
+    out0[(1, 0)] = t246;
+    out0[(1, 1)] = t17 + t245 * t18.0 * t18.0;
+    out0[(1, 2)] = t131;
+    out0[(1, 3)] = t136;
+    out0[(1, 4)] = t142;
+    out0[(1, 5)] = t151;
+    out0[(1, 6)] = t162;
+    out0[(1, 7)] = t181;
+    out0[(1, 8)] = t205;
+    out0[(1, 9)] = t235;
+    out0[(2, 0)] = -t130;
+    out0[(2, 1)] = t131;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t119 - t121
+        + nalgebra::convert::<f64, T>(0.24_f64) * t127;
+    out0[(2, 3)] = t236;
+    out0[(2, 4)] = -t140;
+    out0[(2, 5)] = t149;
+    out0[(2, 6)] = t160;
+    out0[(2, 7)] = t179;
+    out0[(2, 8)] = t203;
+    out0[(2, 9)] = t233;
+    out0[(3, 0)] = -t135;
+    out0[(3, 1)] = t136;
+    out0[(3, 2)] = t236;
+    out0[(3, 3)] = t25 + t119 - t121;
+    out0[(3, 4)] = -t122;
+    out0[(3, 5)] = -t144;
+    out0[(3, 6)] = -t155;
+    out0[(3, 7)] = t174;
+    out0[(3, 8)] = -t198;
+    out0[(3, 9)] = -t228;
+    out0[(4, 0)] = t141;
+    out0[(4, 1)] = t142;
+    out0[(4, 2)] = -t140;
+    out0[(4, 3)] = -t122;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t108 - t109
+        - t115;
+    out0[(4, 5)] = t237;
+    out0[(4, 6)] = t238;
+    out0[(4, 7)] = t239;
+    out0[(4, 8)] = t240;
+    out0[(4, 9)] = t241;
+    out0[(5, 0)] = -t150;
+    out0[(5, 1)] = t151;
+    out0[(5, 2)] = t149;
+    out0[(5, 3)] = -t144;
+    out0[(5, 4)] = t237;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t88 - t94 + t96;
+    out0[(5, 6)] = -t95;
+    out0[(5, 7)] = t170;
+    out0[(5, 8)] = -t194;
+    out0[(5, 9)] = -t224;
+    out0[(6, 0)] = t161;
+    out0[(6, 1)] = t162;
+    out0[(6, 2)] = t160;
+    out0[(6, 3)] = -t155;
+    out0[(6, 4)] = t238;
+    out0[(6, 5)] = -t95;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t67 - t75 - t76 - t77;
+    out0[(6, 7)] = t242;
+    out0[(6, 8)] = t243;
+    out0[(6, 9)] = t244;
+    out0[(7, 0)] = t180;
+    out0[(7, 1)] = t181;
+    out0[(7, 2)] = t179;
+    out0[(7, 3)] = t174;
+    out0[(7, 4)] = t239;
+    out0[(7, 5)] = t170;
+    out0[(7, 6)] = t242;
+    out0[(7, 7)] = t26 + t49 - t56;
+    out0[(7, 8)] = -t57;
+    out0[(7, 9)] = -t210;
+    out0[(8, 0)] = t204;
+    out0[(8, 1)] = t205;
+    out0[(8, 2)] = t203;
+    out0[(8, 3)] = -t198;
+    out0[(8, 4)] = t240;
+    out0[(8, 5)] = -t194;
+    out0[(8, 6)] = t243;
+    out0[(8, 7)] = -t57;
+    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t38 + t40;
+    out0[(8, 9)] = -t39;
+    out0[(9, 0)] = t234;
+    out0[(9, 1)] = t235;
+    out0[(9, 2)] = t233;
+    out0[(9, 3)] = -t228;
+    out0[(9, 4)] = t241;
+    out0[(9, 5)] = -t224;
+    out0[(9, 6)] = t244;
+    out0[(9, 7)] = -t210;
+    out0[(9, 8)] = -t39;
+    out0[(9, 9)] = t28;
     out0
 }
 ///  C(q, qd), 10 x 10: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -5912,8 +4844,8 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t1108 = t29 * t649 + t37 * t801 + t46 * t944;
         let t1109 = t37 * t803 + t46 * t946;
         let t1110 = t37 * t804 + t46 * t947;
-        let t1111 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
-        let t1112 = nalgebra::convert::<f64, T>(1.2098765432098773_f64);
+        let t1111 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
+        let t1112 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
         (
             t1088,
             t1089,
@@ -6228,371 +5160,50 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 10> {
-    let (sc0, sc1, sc2, sc3, sc4, sc5, w6, w7, w8, w9, w10, w11, w12, w13) = {
-        let sc0 = crate::trig::sin_cos(q[4]);
-        let sc1 = crate::trig::sin_cos(q[5]);
-        let sc2 = crate::trig::sin_cos(q[6]);
-        let sc3 = crate::trig::sin_cos(q[8]);
-        let sc4 = crate::trig::sin_cos(q[7]);
-        let sc5 = crate::trig::sin_cos(q[9]);
-        let w6 = sc0.1 * sc1.1;
-        let w7 = sc0.1 * sc2.1;
-        let w8 = sc0.1 * sc1.0;
-        let w9 = sc0.1 * sc2.0;
-        let w10 = sc0.0 * sc1.1;
-        let w11 = sc0.0 * sc2.1;
-        let w12 = sc0.0 * sc1.0;
-        let w13 = sc0.0 * sc2.0;
-        (sc0, sc1, sc2, sc3, sc4, sc5, w6, w7, w8, w9, w10, w11, w12, w13)
-    };
-    let (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27) = {
-        let w14 = w7 * sc1.1;
-        let w15 = w9 * sc1.1;
-        let w16 = w7 * sc3.1;
-        let w17 = w7 * sc4.0;
-        let w18 = w7 * sc3.0;
-        let w19 = w8 * sc4.1;
-        let w20 = w9 * sc4.1;
-        let w21 = w9 * sc3.1;
-        let w22 = w9 * sc3.0;
-        let w23 = w11 * sc1.1;
-        let w24 = w10 * sc4.1;
-        let w25 = w13 * sc1.1;
-        let w26 = w11 * sc3.1;
-        let w27 = w12 * sc2.1;
-        (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27)
-    };
-    let (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41) = {
-        let w28 = w11 * sc3.0;
-        let w29 = w13 * sc1.0;
-        let w30 = w12 * sc4.0;
-        let w31 = w13 * sc4.0;
-        let w32 = w17 * sc1.1;
-        let w33 = w21 * sc1.1;
-        let w34 = w22 * sc1.1;
-        let w35 = w16 * sc4.1;
-        let w36 = w18 * sc4.1;
-        let w37 = w16 * sc5.1;
-        let w38 = w16 * sc5.0;
-        let w39 = w17 * sc5.1;
-        let w40 = w18 * sc5.1;
-        let w41 = w17 * sc5.0;
-        (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41)
-    };
-    let (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55) = {
-        let w42 = w18 * sc5.0;
-        let w43 = w21 * sc4.1;
-        let w44 = w19 * sc5.1;
-        let w45 = w20 * sc5.1;
-        let w46 = w19 * sc5.0;
-        let w47 = w22 * sc4.1;
-        let w48 = w20 * sc5.0;
-        let w49 = w8 * sc3.1;
-        let w50 = w49 * sc4.0;
-        let w51 = w21 * sc4.0;
-        let w52 = w9 * sc5.1;
-        let w53 = w52 * sc4.0;
-        let w54 = w22 * sc5.1;
-        let w55 = w8 * sc4.0;
-        (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55)
-    };
-    let (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
-        let w56 = w55 * sc3.0;
-        let w57 = w22 * sc4.0;
-        let w58 = w9 * sc4.0;
-        let w59 = w58 * sc5.0;
-        let w60 = w22 * sc5.0;
-        let w61 = w24 * sc2.1;
-        let w62 = w26 * sc1.1;
-        let w63 = w28 * sc1.1;
-        let w64 = w24 * sc5.1;
-        let w65 = w24 * sc5.0;
-        let w66 = w25 * sc3.1;
-        let w67 = w10 * sc3.1;
-        let w68 = w67 * sc4.0;
-        let w69 = w31 * sc1.1;
-        (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
-    };
-    let (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
-        let w70 = w25 * sc3.0;
-        let w71 = w10 * sc4.0;
-        let w72 = w71 * sc3.0;
-        let w73 = w28 * sc5.1;
-        let w74 = w30 * sc2.1;
-        let w75 = w28 * sc5.0;
-        let w76 = sc4.1 * sc3.1;
-        let w77 = w76 * sc0.0;
-        let w78 = w77 * sc1.0;
-        let w79 = w77 * sc2.0;
-        let w80 = sc4.1 * sc5.1;
-        let w81 = w80 * sc0.0;
-        let w82 = w81 * sc1.0;
-        let w83 = w12 * sc4.1;
-        (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
-    };
-    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97) = {
-        let w84 = w83 * sc3.0;
-        let w85 = w83 * sc5.0;
-        let w86 = w13 * sc4.1;
-        let w87 = w86 * sc3.0;
-        let w88 = w29 * sc3.1;
-        let w89 = w30 * sc3.1;
-        let w90 = w30 * sc5.1;
-        let w91 = w31 * sc5.1;
-        let w92 = w29 * sc3.0;
-        let w93 = w30 * sc3.0;
-        let w94 = w30 * sc5.0;
-        let w95 = w31 * sc5.0;
-        let w96 = w35 * sc1.1;
-        let w97 = w36 * sc1.1;
-        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97)
-    };
-    let (
-        w98,
-        w99,
-        w100,
-        w101,
-        w102,
-        w103,
-        w104,
-        w105,
-        w106,
-        w107,
-        w108,
-        w109,
-        w110,
-        w111,
-    ) = {
-        let w98 = w39 * sc1.1;
-        let w99 = w41 * sc1.1;
-        let w100 = w54 * sc1.1;
-        let w101 = w60 * sc1.1;
-        let w102 = w37 * sc4.1;
-        let w103 = w38 * sc4.1;
-        let w104 = w45 * sc3.1;
-        let w105 = w48 * sc3.1;
-        let w106 = w54 * sc4.1;
-        let w107 = w60 * sc4.1;
-        let w108 = w50 * sc5.1;
-        let w109 = w53 * sc3.1;
-        let w110 = w50 * sc5.0;
-        let w111 = w59 * sc3.1;
-        (
-            w98,
-            w99,
-            w100,
-            w101,
-            w102,
-            w103,
-            w104,
-            w105,
-            w106,
-            w107,
-            w108,
-            w109,
-            w110,
-            w111,
-        )
-    };
-    let (
-        w112,
-        w113,
-        w114,
-        w115,
-        w116,
-        w117,
-        w118,
-        w119,
-        w120,
-        w121,
-        w122,
-        w123,
-        w124,
-        w125,
-    ) = {
-        let w112 = w62 * sc4.1;
-        let w113 = w64 * sc2.1;
-        let w114 = w63 * sc4.1;
-        let w115 = w65 * sc2.1;
-        let w116 = w68 * sc2.1;
-        let w117 = w23 * sc5.1;
-        let w118 = w117 * sc4.0;
-        let w119 = w73 * sc1.1;
-        let w120 = w72 * sc2.1;
-        let w121 = w71 * sc2.1;
-        let w122 = w121 * sc5.0;
-        let w123 = w75 * sc1.1;
-        let w124 = w79 * sc1.1;
-        let w125 = w87 * sc1.1;
-        (
-            w112,
-            w113,
-            w114,
-            w115,
-            w116,
-            w117,
-            w118,
-            w119,
-            w120,
-            w121,
-            w122,
-            w123,
-            w124,
-            w125,
-        )
-    };
-    let (
-        w126,
-        w127,
-        w128,
-        w129,
-        w130,
-        w131,
-        w132,
-        w133,
-        w134,
-        w135,
-        w136,
-        w137,
-        w138,
-        w139,
-    ) = {
-        let w126 = w66 * sc5.1;
-        let w127 = w68 * sc5.1;
-        let w128 = w66 * sc5.0;
-        let w129 = w68 * sc5.0;
-        let w130 = w91 * sc1.1;
-        let w131 = w70 * sc5.1;
-        let w132 = w95 * sc1.1;
-        let w133 = w70 * sc5.0;
-        let w134 = w78 * sc2.1;
-        let w135 = w84 * sc2.1;
-        let w136 = w90 * sc2.1;
-        let w137 = w94 * sc2.1;
-        let w138 = w82 * sc3.1;
-        let w139 = w79 * sc5.1;
-        (
-            w126,
-            w127,
-            w128,
-            w129,
-            w130,
-            w131,
-            w132,
-            w133,
-            w134,
-            w135,
-            w136,
-            w137,
-            w138,
-            w139,
-        )
-    };
-    let (
-        w140,
-        w141,
-        w142,
-        w143,
-        w144,
-        w145,
-        w146,
-        w147,
-        w148,
-        w149,
-        w150,
-        w151,
-        w152,
-        w153,
-    ) = {
-        let w140 = w85 * sc3.1;
-        let w141 = w79 * sc5.0;
-        let w142 = w90 * sc3.1;
-        let w143 = w94 * sc3.1;
-        let w144 = w92 * sc5.1;
-        let w145 = w93 * sc5.1;
-        let w146 = w92 * sc5.0;
-        let w147 = w94 * sc3.0;
-        let w148 = w102 * sc1.1;
-        let w149 = w103 * sc1.1;
-        let w150 = w113 * sc3.1;
-        let w151 = w115 * sc3.1;
-        let w152 = w119 * sc4.1;
-        let w153 = w123 * sc4.1;
-        (
-            w140,
-            w141,
-            w142,
-            w143,
-            w144,
-            w145,
-            w146,
-            w147,
-            w148,
-            w149,
-            w150,
-            w151,
-            w152,
-            w153,
-        )
-    };
-    let (w154, w155, w156, w157, w158, w159, t0, t1, t2, t3, t4, t5, t6, t7) = {
-        let w154 = w127 * sc2.1;
-        let w155 = w129 * sc2.1;
-        let w156 = w139 * sc1.1;
-        let w157 = w141 * sc1.1;
-        let w158 = w138 * sc2.1;
-        let w159 = w140 * sc2.1;
-        let t0 = nalgebra::convert::<f64, T>(5.121065250000001_f64);
-        let t1 = nalgebra::convert::<f64, T>(2.2076424_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.08223110758422246_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.039655707584222454_f64);
-        let t4 = nalgebra::convert::<f64, T>(1.5275150999999998_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.5717268_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.03965570758422245_f64);
-        let t7 = nalgebra::convert::<f64, T>(2.2076424_f64);
-        (w154, w155, w156, w157, w158, w159, t0, t1, t2, t3, t4, t5, t6, t7)
-    };
-    let (t8, t9, t10, t11, t12, t13, t14, t15) = {
-        let t8 = nalgebra::convert::<f64, T>(0.08223110758422246_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.039655707584222454_f64);
-        let t10 = nalgebra::convert::<f64, T>(18.269359200000004_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.04905000000000005_f64);
-        let t12 = nalgebra::convert::<f64, T>(1.5275150999999998_f64);
-        let t13 = nalgebra::convert::<f64, T>(5.121065250000001_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.5717268_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.03965570758422245_f64);
-        (t8, t9, t10, t11, t12, t13, t14, t15)
-    };
+    let t0 = crate::trig::sin_cos(q[4]);
+    let t1 = crate::trig::sin_cos(q[5]);
+    let t2 = crate::trig::sin_cos(q[6]);
+    let t3 = crate::trig::sin_cos(q[7]);
+    let t4 = crate::trig::sin_cos(q[8]);
+    let t5 = crate::trig::sin_cos(q[9]);
+    let t6 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t7 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+    let t8 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+    let t9 = nalgebra::convert::<f64, T>(0.0816_f64)
+        + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t7 * t5.1
+        - nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t5.0;
+    let t10 = nalgebra::convert::<f64, T>(0.15571_f64);
+    let t11 = t4.1 * t9 - nalgebra::convert::<f64, T>(0.15571_f64) * t4.0;
+    let t12 = nalgebra::convert::<f64, T>(0.0722_f64)
+        - (nalgebra::convert::<f64, T>(0.01392_f64) + (t7 * t5.0 + t8 * t5.1));
+    let t13 = t3.1 * t11 - t3.0 * t12 - nalgebra::convert::<f64, T>(0.423225_f64)
+        - nalgebra::convert::<f64, T>(0.0988_f64);
+    let t14 = (nalgebra::convert::<f64, T>(0.209_f64) + (t4.0 * t9 + t10 * t4.1))
+        - nalgebra::convert::<f64, T>(1.96992_f64)
+        - nalgebra::convert::<f64, T>(0.1014_f64);
+    let t15 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+        + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t2.1 * t13 - t2.0 * t14;
+    let t16 = nalgebra::convert::<f64, T>(0.06_f64) + t3.0 * t11 + t3.1 * t12
+        - nalgebra::convert::<f64, T>(0.065_f64);
+    let t17 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t18 = t6 * t0.0 * t1.1 * t2.1 + t6 * t0.1 * t2.0;
+    let t19 = t6 * t0.1 * t2.1 - t17 * t0.0 * t1.1 * t2.0;
+    let t20 = t3.1 * t18 - t17 * t0.0 * t1.0 * t3.0;
+    let t21 = t17 * t0.0 * t1.0 * t3.1 + t3.0 * t18;
+    let t22 = t4.1 * t20 + t4.0 * t19;
     let mut out0 = nalgebra::SVector::<T, 10>::zeros();
-    out0[4] = t0 * w14 - nalgebra::convert::<f64, T>(7.292018250000001_f64) * w6
-        - t7 * w96 - t8 * w148 + t3 * w149 + t4 * w97 - t9 * w98 + t5 * w32 - t8 * w99
-        + t4 * w33 + t2 * w100 - t10 * w15 + t1 * w34 - t9 * w101 - t9 * w44 + t5 * w19
-        - t8 * w46 + t2 * w108 + t1 * w50 - t9 * w110 - t11 * w8 - t12 * w56 + t4 * w26
-        + t2 * w73 - t10 * w11 + t1 * w28 - t9 * w75 + t2 * w139 + t1 * w79 - t9 * w141
-        - t12 * w87 + t3 * w91
-        - nalgebra::convert::<f64, T>(32.98004280000001_f64) * sc0.0 - t13 * w13
-        - t14 * w31 + t2 * w95;
-    out0[5] = t5 * w24 - t9 * w64 - t8 * w65 + t2 * w127 + t1 * w68 - t9 * w129
-        - t11 * w10 - t12 * w72 + t2 * w158 + t1 * w134 - t9 * w159 - t12 * w135
-        + t3 * w136 - t13 * w27 - t14 * w74 + t2 * w137 - t12 * w88 - t8 * w144
-        + nalgebra::convert::<f64, T>(7.292018250000001_f64) * w12
-        + nalgebra::convert::<f64, T>(18.269359200000004_f64) * w29 - t7 * w92
-        + t3 * w146;
-    out0[6] = t0 * w7 - t7 * w35 - t8 * w102 + t3 * w103 + t4 * w36 - t9 * w39 + t5 * w17
-        - t8 * w41 + t4 * w21 + t2 * w54 - t10 * w9 + t1 * w22 - t9 * w60 + t4 * w62
-        + t2 * w119 - t10 * w23 + t1 * w63 - t9 * w123 + t2 * w156 + t1 * w124
-        - t9 * w157 - t12 * w125 + t3 * w130 - t13 * w25 - t14 * w69 + t2 * w132;
-    out0[7] = t5 * w20 - t9 * w45 - t8 * w48 + t2 * w109 + t1 * w51 - t9 * w111
-        - t12 * w57 - t9 * w113 + t5 * w61 - t8 * w115 + t2 * w154 + t1 * w116
-        - t9 * w155 - t12 * w120 + t2 * w138 + t1 * w78 - t9 * w140 - t12 * w84
-        + t3 * w90 - t14 * w30 + t2 * w94;
-    out0[8] = t3 * w38 - t7 * w16 - t8 * w37 + t4 * w18 + t4 * w43 + t2 * w106 + t1 * w47
-        - t9 * w107 + t4 * w112 + t2 * w152 + t1 * w114 - t9 * w153 + t2 * w126
-        + t1 * w66 - t9 * w128 - t12 * w70 - t12 * w89 - t8 * w145 - t7 * w93
-        + t3 * w147;
-    out0[9] = t6 * w40 + t2 * w42 + t6 * w104 + t2 * w105 - t8 * w53 + t6 * w59
-        + t6 * w150 + t2 * w151 - t8 * w118 + t6 * w122 - t15 * w131 - t8 * w133
-        - t8 * w82 + t6 * w85 - t15 * w142 - t8 * w143;
+    out0[4] = t6 * t0.0
+        * ((nalgebra::convert::<f64, T>(0.09119999999999999_f64)
+            + (t2.0 * t13 + t2.1 * t14)) - nalgebra::convert::<f64, T>(3.20108_f64)
+            - nalgebra::convert::<f64, T>(0.25200000000000006_f64))
+        - t17 * t0.1 * (t1.1 * t15 - t1.0 * t16);
+    out0[5] = t6 * t0.0 * t1.1 * t16 + t6 * t0.0 * t1.0 * t15;
+    out0[6] = t14 * t18 - t13 * t19;
+    out0[7] = t12 * t20 + t11 * t21;
+    out0[8] = t10 * t22 - t9 * (t4.1 * t19 - t4.0 * t20);
+    out0[9] = t8 * (t5.1 * t22 + t5.0 * t21)
+        - nalgebra::convert::<f64, T>(0.00838237590053236_f64)
+            * (t5.1 * t21 - t5.0 * t22);
     out0
 }
 ///  A(q), 1 x 10: the lateral no-slip constraint A(q) qd = 0.
@@ -6715,305 +5326,138 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 9, 9> {
-    let (
-        t0,
-        t1,
-        t2,
-        t3,
-        t4,
-        t5,
-        t6,
-        t7,
-        t8,
-        t9,
-        t10,
-        t11,
-        t12,
-        t13,
-        t14,
-        t15,
-        t16,
-        t17,
-        t18,
-        t19,
-        t20,
-        t21,
-        t22,
-    ) = {
-        let t0 = nalgebra::convert::<f64, T>(3.9_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.0116523_f64);
-        let t2 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.032_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0288066_f64);
-        let t9 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.0143788_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.00205065_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t19 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.039_f64);
-        let t21 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        (
-            t0,
-            t1,
-            t2,
-            t3,
-            t4,
-            t5,
-            t6,
-            t7,
-            t8,
-            t9,
-            t10,
-            t11,
-            t12,
-            t13,
-            t14,
-            t15,
-            t16,
-            t17,
-            t18,
-            t19,
-            t20,
-            t21,
-            t22,
-        )
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14) = {
+        let t0 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t4 = crate::trig::sin_cos(q[3]);
+        let t5 = crate::trig::sin_cos(q[4]);
+        let t6 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t8 = crate::trig::sin_cos(q[5]);
+        let t9 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t11 = crate::trig::sin_cos(q[6]);
+        let t12 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t13 = crate::trig::sin_cos(q[7]);
+        let t14 = crate::trig::sin_cos(q[8]);
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14)
+    };
+    let (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
+        let t15 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t16 = crate::trig::sin_cos(q[9]);
+        let t17 = t8.1 * t8.1 - t8.0 * t8.0;
+        let t18 = t11.1 * t11.1 - t11.0 * t11.0;
+        let t19 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t20 = t13.1 * t13.1 - t13.0 * t13.0;
+        let t21 = t14.1 * t14.1 - t14.0 * t14.0;
+        let t22 = t16.1 * t16.1 - t16.0 * t16.0;
+        let t23 = nalgebra::convert::<f64, T>(0.0164298_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t26 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    };
+    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
+        let t30 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t22
+            + nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * t16.1 * t16.0;
+        let t31 = t27 * t16.1
+            + nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t16.0;
+        let t32 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t16.1
+            - t27 * t16.0;
+        let t33 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t34 = t25 * t16.1 - t33 * t16.0;
+        let t35 = t25 * t16.0
+            + nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t16.1;
+        let t36 = t30;
+        let t37 = t32;
+        let t38 = nalgebra::convert::<f64, T>(0.176_f64) * t34;
+        let t39 = nalgebra::convert::<f64, T>(0.0816_f64)
+            + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t34;
+        let t40 = nalgebra::convert::<f64, T>(0.002234874_f64) + t29 + t30;
+        let t41 = nalgebra::convert::<f64, T>(0.008513664_f64)
+            + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t38;
+        let t42 = nalgebra::convert::<f64, T>(0.008952069999999998_f64)
+            + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t29 - t36 + t38;
+        let t43 = nalgebra::convert::<f64, T>(0.000791899_f64)
+            - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t31);
+        let t44 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64) + t15 * t35
+            - ((nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * t16.1 * t16.0
+                - nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t22));
+        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44)
+    };
+    let (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
+        let t45 = nalgebra::convert::<f64, T>(0.000226071_f64) + t37;
+        let t46 = t40 - t41;
+        let t47 = t28 * (t40 + t41);
+        let t48 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t49 = t28 * t21 * t46 - t48 * t14.1 * t14.0 * t43;
+        let t50 = t14.1 * t44 + t14.0 * t45;
+        let t51 = t14.0 * t44 - t14.1 * t45;
+        let t52 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t53 = t14.1 * t39 - t52 * t14.0;
+        let t54 = t49;
+        let t55 = t51;
+        let t56 = nalgebra::convert::<f64, T>(0.0722_f64)
+            - (nalgebra::convert::<f64, T>(0.01392_f64) + t35);
+        let t57 = nalgebra::convert::<f64, T>(0.209_f64)
+            + (t14.0 * t39 + nalgebra::convert::<f64, T>(0.15571_f64) * t14.1);
+        let t58 = nalgebra::convert::<f64, T>(0.0599069_f64) + t47 + t49;
+        let t59 = nalgebra::convert::<f64, T>(0.052501900000000004_f64) + t42;
+        (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    };
+    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
+        let t60 = t24 + t47 - t54;
+        let t61 = nalgebra::convert::<f64, T>(0.00171828_f64) + t50;
+        let t62 = nalgebra::convert::<f64, T>(0.00281083_f64)
+            + (t14.1 * t14.0 * t46 + t21 * t43);
+        let t63 = nalgebra::convert::<f64, T>(0.00813829_f64) - t55;
+        let t64 = t58 - t59;
+        let t65 = t28 * (t58 + t59);
+        let t66 = t28 * t20 * t64 - t48 * t13.1 * t13.0 * t61;
+        let t67 = t13.0 * t62;
+        let t68 = t13.1 * t63;
+        let t69 = t13.1 * t62 + t13.0 * t63;
+        let t70 = t68 - t67;
+        let t71 = t13.1 * t53 - t13.0 * t56;
+        let t72 = t13.0 * t53 + t13.1 * t56;
+        let t73 = t66;
+        let t74 = nalgebra::convert::<f64, T>(0.768_f64) * t57;
+        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74)
+    };
+    let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
+        let t75 = nalgebra::convert::<f64, T>(0.165_f64) * t71;
+        let t76 = t71 - nalgebra::convert::<f64, T>(0.423225_f64)
+            - nalgebra::convert::<f64, T>(0.0988_f64);
+        let t77 = t57 - nalgebra::convert::<f64, T>(1.96992_f64)
+            - nalgebra::convert::<f64, T>(0.1014_f64);
+        let t78 = t72 - nalgebra::convert::<f64, T>(0.065_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.0196034_f64)
+            + nalgebra::convert::<f64, T>(0.75644928_f64) + t65 + t66 - t74;
+        let t80 = nalgebra::convert::<f64, T>(0.0199578_f64)
+            + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t60 - t75;
+        let t81 = nalgebra::convert::<f64, T>(0.01660686_f64)
+            + nalgebra::convert::<f64, T>(0.7913653425_f64) + t65 - t73 - t74 - t75;
+        let t82 = t69 - nalgebra::convert::<f64, T>(0.1625184_f64) + t12 * t71
+            + t10 * t57 - nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t83 = t13.1 * t13.0 * t64 + t20 * t61 + t9 * t72
+            - nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t84 = t12 * t72 - t70
+            - nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t85 = t79 - t80;
+        let t86 = t28 * (t79 + t80);
+        let t87 = t28 * t18 * t85 - t48 * t11.1 * t11.0 * t82;
+        let t88 = t11.1 * t83 - t11.0 * t84;
+        let t89 = t11.0 * t83 + t11.1 * t84;
+        (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
     };
     let (
-        t23,
-        t24,
-        t25,
-        t26,
-        t27,
-        t28,
-        t29,
-        t30,
-        t31,
-        t32,
-        t33,
-        t34,
-        t35,
-        t36,
-        t37,
-        t38,
-        t39,
-        t40,
-        t41,
-        t42,
-        t43,
-        t44,
-        t45,
-    ) = {
-        let t23 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t26 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.0341733_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t34 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.051_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.0065_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t38 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t42 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.005142561902167092_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.0024799852150505274_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        (
-            t23,
-            t24,
-            t25,
-            t26,
-            t27,
-            t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
-            t34,
-            t35,
-            t36,
-            t37,
-            t38,
-            t39,
-            t40,
-            t41,
-            t42,
-            t43,
-            t44,
-            t45,
-        )
-    };
-    let (
-        t46,
-        t47,
-        t48,
-        t49,
-        t50,
-        t51,
-        t52,
-        t53,
-        t54,
-        t55,
-        t56,
-        t57,
-        t58,
-        t59,
-        t60,
-        t61,
-        t62,
-        t63,
-        t64,
-        t65,
-        t66,
-        t67,
-        t68,
-    ) = {
-        let t46 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.013093174309363294_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t54 = crate::trig::sin_cos(q[3]);
-        let t55 = t50 * t54.1 - t51 * t54.0;
-        let t56 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * t54.0
-            + t51 * t54.1;
-        let t57 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t54.1
-            + t50 * t54.0;
-        let t58 = crate::trig::sin_cos(q[4]);
-        let t59 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t60 = t59 * t55 * t58.0;
-        let t61 = t59 * t57 * t58.0;
-        let t62 = t59 * t58.1;
-        let t63 = t52 + t60;
-        let t64 = t53 + t62;
-        let t65 = crate::trig::sin_cos(q[5]);
-        let t66 = t55 * t58.1 * t65.1 - t56 * t65.0;
-        let t67 = t55 * t58.1 * t65.0 + t56 * t65.1;
-        let t68 = t57 * t58.1 * t65.1 + t55 * t65.0;
-        (
-            t46,
-            t47,
-            t48,
-            t49,
-            t50,
-            t51,
-            t52,
-            t53,
-            t54,
-            t55,
-            t56,
-            t57,
-            t58,
-            t59,
-            t60,
-            t61,
-            t62,
-            t63,
-            t64,
-            t65,
-            t66,
-            t67,
-            t68,
-        )
-    };
-    let (
-        t69,
-        t70,
-        t71,
-        t72,
-        t73,
-        t74,
-        t75,
-        t76,
-        t77,
-        t78,
-        t79,
-        t80,
-        t81,
-        t82,
-        t83,
-        t84,
-        t85,
-        t86,
-        t87,
-        t88,
-        t89,
         t90,
         t91,
-    ) = {
-        let t69 = t55 * t65.1 - t57 * t58.1 * t65.0;
-        let t70 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t71 = t70 * t66;
-        let t72 = t70 * t68;
-        let t73 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t74 = t73 * t58.0 * t65.1;
-        let t75 = t52 + t60 + t71;
-        let t76 = t61 + t72;
-        let t77 = t53 + t62 - t74;
-        let t78 = crate::trig::sin_cos(q[6]);
-        let t79 = t66 * t78.1 - t55 * t58.0 * t78.0;
-        let t80 = t66 * t78.0 + t55 * t58.0 * t78.1;
-        let t81 = t68 * t78.1 - t57 * t58.0 * t78.0;
-        let t82 = t68 * t78.0 + t57 * t58.0 * t78.1;
-        let t83 = t58.0 * t65.1 * t78.1 + t58.1 * t78.0;
-        let t84 = t58.1 * t78.1 - t58.0 * t65.1 * t78.0;
-        let t85 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t86 = t73 * t79;
-        let t87 = t85 * t80;
-        let t88 = t73 * t81;
-        let t89 = t85 * t82;
-        let t90 = t73 * t83;
-        let t91 = t85 * t84;
-        (
-            t69,
-            t70,
-            t71,
-            t72,
-            t73,
-            t74,
-            t75,
-            t76,
-            t77,
-            t78,
-            t79,
-            t80,
-            t81,
-            t82,
-            t83,
-            t84,
-            t85,
-            t86,
-            t87,
-            t88,
-            t89,
-            t90,
-            t91,
-        )
-    };
-    let (
         t92,
         t93,
         t94,
@@ -7027,6 +5471,29 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t102,
         t103,
         t104,
+    ) = {
+        let t90 = t11.1 * t76 - t11.0 * t77;
+        let t91 = t11.0 * t76 + t11.1 * t77;
+        let t92 = t87;
+        let t93 = t89;
+        let t94 = nalgebra::convert::<f64, T>(0.165_f64) * t90;
+        let t95 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+            + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t90;
+        let t97 = nalgebra::convert::<f64, T>(0.06_f64) + t78;
+        let t98 = nalgebra::convert::<f64, T>(0.09119999999999999_f64) + t91;
+        let t99 = nalgebra::convert::<f64, T>(0.0193444_f64) + t86 + t87;
+        let t100 = nalgebra::convert::<f64, T>(0.024095699999999998_f64) + t95 + t81
+            + t94;
+        let t101 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) + t95 + t86
+            - t92 + t94;
+        let t102 = t88 - t10 * t78 - nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64) + t9 * t91
+            - ((t11.1 * t11.0 * t85 + t18 * t82));
+        let t104 = nalgebra::convert::<f64, T>(0.002074249_f64) - t93;
+        (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101, t102, t103, t104)
+    };
+    let (
         t105,
         t106,
         t107,
@@ -7037,44 +5504,32 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t112,
         t113,
         t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
     ) = {
-        let t92 = t52 + t60 + t71 - t86 + t87;
-        let t93 = t61 + t72 - t88 + t89;
-        let t94 = t53 + t62 - t74 + t90 + t91;
-        let t95 = crate::trig::sin_cos(q[7]);
-        let t96 = t79 * t95.1 - t67 * t95.0;
-        let t97 = t79 * t95.0 + t67 * t95.1;
-        let t98 = t81 * t95.1 + t69 * t95.0;
-        let t99 = t69 * t95.1 - t81 * t95.0;
-        let t100 = t58.0 * t65.0 * t95.0 - t83 * t95.1;
-        let t101 = t83 * t95.0 + t58.0 * t65.0 * t95.1;
-        let t102 = crate::trig::sin_cos(q[8]);
-        let t103 = t96 * t102.1 - t80 * t102.0;
-        let t104 = t96 * t102.0 + t80 * t102.1;
-        let t105 = t98 * t102.1 - t82 * t102.0;
-        let t106 = t98 * t102.0 + t82 * t102.1;
-        let t107 = t100 * t102.1 - t84 * t102.0;
-        let t108 = t100 * t102.0 + t84 * t102.1;
-        let t109 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t110 = t109 * t103;
-        let t111 = t109 * t105;
-        let t112 = t109 * t107;
-        let t113 = t52 + t60 + t71 - t86 + t87 + t110;
-        let t114 = t61 + t72 - t88 + t89 + t111;
+        let t105 = t99 - t100;
+        let t106 = t28 * (t99 + t100);
+        let t107 = t28 * t17 * t105 - t48 * t8.1 * t8.0 * t102;
+        let t108 = t8.0 * t103;
+        let t109 = t8.1 * t104;
+        let t110 = t8.1 * t103 - t8.0 * t104;
+        let t111 = t8.1 * t96 - t8.0 * t97;
+        let t112 = t8.0 * t96 + t8.1 * t97;
+        let t113 = nalgebra::convert::<f64, T>(0.632_f64) * t98;
+        let t114 = t98 - nalgebra::convert::<f64, T>(3.20108_f64)
+            - nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t115 = nalgebra::convert::<f64, T>(0.0508752_f64)
+            + nalgebra::convert::<f64, T>(1.01154128_f64) + t106 + t107 - t113;
+        let t116 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t101;
+        let t117 = t28 * (t115 + t116);
+        let t118 = t5.1 * t111 - t5.0 * t114;
+        let t119 = (t28 * (t5.1 * t5.1 - t5.0 * t5.0) * (t115 - t116)
+            - t48 * t5.1 * t5.0
+                * (nalgebra::convert::<f64, T>(0.00298574_f64) + t7 * t111 - t110));
         (
-            t92,
-            t93,
-            t94,
-            t95,
-            t96,
-            t97,
-            t98,
-            t99,
-            t100,
-            t101,
-            t102,
-            t103,
-            t104,
             t105,
             t106,
             t107,
@@ -7085,14 +5540,14 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t112,
             t113,
             t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
         )
     };
     let (
-        t115,
-        t116,
-        t117,
-        t118,
-        t119,
         t120,
         t121,
         t122,
@@ -7108,40 +5563,30 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t132,
         t133,
         t134,
-        t135,
-        t136,
-        t137,
     ) = {
-        let t115 = t53 + t62 - t74 + t90 + t91 + t112;
-        let t116 = crate::trig::sin_cos(q[9]);
-        let t117 = t103 * t116.1 + t97 * t116.0;
-        let t118 = t97 * t116.1 - t103 * t116.0;
-        let t119 = t105 * t116.1 - t99 * t116.0;
-        let t120 = t105 * t116.0 + t99 * t116.1;
-        let t121 = t107 * t116.1 - t101 * t116.0;
-        let t122 = t107 * t116.0 + t101 * t116.1;
-        let t123 = t52 + nalgebra::convert::<f64, T>(0.035_f64) * t56;
-        let t124 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t125 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t126 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t127 = t126 * t57 * t58.0 + t3 * t55;
-        let t128 = t52 + t126 * t55 * t58.0 - t3 * t56;
-        let t129 = t53 + t126 * t58.1;
-        let t130 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t131 = t52 + t10 * t66 - t11 * t67 + t130 * t55 * t58.0;
-        let t132 = t10 * t68 + t11 * t69 + t130 * t57 * t58.0;
-        let t133 = t53 - nalgebra::convert::<f64, T>(0.044_f64) * t58.0 * t65.1
-            + t11 * t58.0 * t65.0 + t130 * t58.1;
-        let t134 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t135 = t52 + t60 + t71 - t12 * t79 + t20 * t80 + t134 * t67;
-        let t136 = t61 + t72 - t12 * t81 + t20 * t82 - t134 * t69;
-        let t137 = t53 + t62 - t74 + t12 * t83 + t20 * t84 - t134 * t58.0 * t65.0;
+        let t120 = (t5.0
+            * (nalgebra::convert::<f64, T>(0.000287981_f64) + t8.1 * t8.0 * t105
+                + t17 * t102)
+            + t5.1
+                * (nalgebra::convert::<f64, T>(0.006158550000000002_f64) + t7 * t112
+                    - ((t108 + t109))));
+        let t121 = nalgebra::convert::<f64, T>(0.11520000000000001_f64) + t112
+            - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t122 = t4.1 * t118 - t4.0 * t121;
+        let t123 = t4.0 * t118 + t4.1 * t121;
+        let t124 = t0 * t122;
+        let t125 = (t2 * t122 + t0 * t123
+            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
+        let t126 = t4.1 * t121 + t4.0 * t118;
+        let t127 = t0 * t126 + t1 * t122;
+        let t128 = t5.1 * t114 + t5.0 * t111;
+        let t129 = t1 * t4.0 * t128 - t0 * t4.1 * t128;
+        let t130 = t120 + t3 * (t2 * t4.1 * t128 + t0 * t4.0 * t128);
+        let t131 = t8.1 * t97 + t8.0 * t96;
+        let t132 = (t5.0 * (t110 - t6 * t111) - t5.1 * t101);
+        let t133 = t4.1 * t5.1 * t131 + t4.0 * t111;
+        let t134 = t4.1 * t111 - t4.0 * t5.1 * t131;
         (
-            t115,
-            t116,
-            t117,
-            t118,
-            t119,
             t120,
             t121,
             t122,
@@ -7157,12 +5602,12 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t132,
             t133,
             t134,
-            t135,
-            t136,
-            t137,
         )
     };
     let (
+        t135,
+        t136,
+        t137,
         t138,
         t139,
         t140,
@@ -7175,47 +5620,26 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t147,
         t148,
         t149,
-        t150,
-        t151,
-        t152,
-        t153,
-        t154,
-        t155,
-        t156,
-        t157,
-        t158,
-        t159,
-        t160,
     ) = {
-        let t138 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t139 = t52 + t60 + t71 - t86 - t27 * t97 + t138 * t80;
-        let t140 = t61 + t72 - t88 + t27 * t99 + t138 * t82;
-        let t141 = t53 + t62 - t74 + t90 + t27 * t101 + t138 * t84;
-        let t142 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t143 = t52 + t60 + t71 - t86 + t87 + t35 * t103 + t36 * t104 + t142 * t97;
-        let t144 = t61 + t72 - t88 + t89 + t35 * t105 + t36 * t106 - t142 * t99;
-        let t145 = t53 + t62 - t74 + t90 + t91 + t35 * t107 + t36 * t108 - t142 * t101;
-        let t146 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t147 = t52 + t60 + t71 - t86 + t87 + t110 + t43 * t117 + t44 * t118
-            - t146 * t104;
-        let t148 = t61 + t72 - t88 + t89 + t111 + t43 * t119 - t44 * t120 - t146 * t106;
-        let t149 = t53 + t62 - t74 + t90 + t91 + t112 + t43 * t121 - t44 * t122
-            - t146 * t108;
-        let t150 = t0 * t123;
-        let t151 = t0
-            * (nalgebra::convert::<f64, T>(0.0012250000000000002_f64) * t55 * t55
-                + t123 * t123);
-        let t152 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t153 = t2 * t128;
-        let t154 = t127 * t127;
-        let t155 = t128 * t128;
-        let t156 = t2 * (t154 + t155);
-        let t157 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t158 = nalgebra::convert::<f64, T>(0.0102446_f64);
-        let t159 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t160 = t58.0
-            * (nalgebra::convert::<f64, T>(0.0295488_f64) * t58.0 + t157 * t58.1);
+        let t135 = t0 * t133 + t1 * t134;
+        let t136 = t3 * (t0 * t134 - t2 * t133) - t132;
+        let t137 = t11.1 * t77 + t11.0 * t76;
+        let t138 = t81 + t9 * t90;
+        let t139 = t5.1 * t8.1 * t137 + t5.0 * t90;
+        let t140 = (t5.0 * (t8.1 * t88 - t8.0 * t138 + t6 * t8.0 * t137) + t5.1 * t89);
+        let t141 = t4.0 * t8.0 * t137 - t4.1 * t139;
+        let t142 = t4.0 * t139 + t4.1 * t8.0 * t137;
+        let t143 = t0 * t141 + t1 * t142;
+        let t144 = t3 * (t2 * t141 - t0 * t142) - t140;
+        let t145 = t13.1 * t56 + t13.0 * t53;
+        let t146 = t9 * t71;
+        let t147 = t12 * t145;
+        let t148 = t69 + t19 * t71;
+        let t149 = t146 - t60;
         (
+            t135,
+            t136,
+            t137,
             t138,
             t139,
             t140,
@@ -7228,6 +5652,41 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t147,
             t148,
             t149,
+        )
+    };
+    let (
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+    ) = {
+        let t150 = t11.1 * t148 + t11.0 * t149;
+        let t151 = t70 - t147 - t9 * t11.0 * t145;
+        let t152 = t146 - ((t11.1 * t149 - t11.0 * t148));
+        let t153 = t8.1 * t11.1 * t145 + t8.0 * t71;
+        let t154 = t8.1 * t71 - t8.0 * t11.1 * t145;
+        let t155 = t5.0 * t11.0 * t145 - t5.1 * t153;
+        let t156 = (t5.0 * (t8.1 * t150 + t8.0 * t151 + t6 * t154) + t5.1 * t152);
+        let t157 = t4.1 * t155 - t4.0 * t154;
+        let t158 = t4.0 * t155 + t4.1 * t154;
+        let t159 = t0 * t157 - t1 * t158;
+        let t160 = t156 + t3 * (t2 * t157 + t0 * t158);
+        let t161 = t52 * t14.1 + t14.0 * t39;
+        let t162 = t13.0 * t50;
+        let t163 = t13.1 * t42;
+        let t164 = t9 * t13.0 * t161;
+        (
             t150,
             t151,
             t152,
@@ -7239,13 +5698,13 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t158,
             t159,
             t160,
+            t161,
+            t162,
+            t163,
+            t164,
         )
     };
     let (
-        t161,
-        t162,
-        t163,
-        t164,
         t165,
         t166,
         t167,
@@ -7261,45 +5720,23 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t177,
         t178,
         t179,
-        t180,
-        t181,
-        t182,
-        t183,
     ) = {
-        let t161 = t58.1 * (t157 * t58.0 + t158 * t58.1);
-        let t162 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t163 = t9 * t131;
-        let t164 = t132 * t132;
-        let t165 = t131 * t131;
-        let t166 = t9 * (t164 + t165);
-        let t167 = t58.0 * t65.1
-            * (nalgebra::convert::<f64, T>(0.0143788_f64) * t58.0 * t65.1
-                + t14 * t58.0 * t65.0 + t15 * t58.1);
-        let t168 = t58.0 * t65.0
-            * (nalgebra::convert::<f64, T>(0.000162663_f64) * t58.0 * t65.1
-                + t16 * t58.0 * t65.0 - t17 * t58.1);
-        let t169 = t58.1
-            * (nalgebra::convert::<f64, T>(0.00205065_f64) * t58.0 * t65.1
-                - t17 * t58.0 * t65.0 + t18 * t58.1);
-        let t170 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t171 = t19 * t135;
-        let t172 = t136 * t136;
-        let t173 = t135 * t135;
-        let t174 = t19 * (t172 + t173);
-        let t175 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t176 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t177 = nalgebra::convert::<f64, T>(0.00889786_f64);
-        let t178 = t83 * (t175 * t58.0 * t65.0 - t21 * t83 - t22 * t84);
-        let t179 = t84 * (t22 * t83 + t24 * t84 - t176 * t58.0 * t65.0);
-        let t180 = t58.0 * t65.0 * (t23 * t83 + t25 * t84 - t177 * t58.0 * t65.0);
-        let t181 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t182 = t26 * t139;
-        let t183 = t140 * t140;
+        let t165 = t10 * t53;
+        let t166 = t12 * t13.1 * t161;
+        let t167 = t13.1 * t50 - t13.0 * t42 + t19 * t13.0 * t161;
+        let t168 = t51 - t164;
+        let t169 = t11.1 * t167 - t11.0 * t168;
+        let t170 = t11.1 * t13.1 * t161 + t11.0 * t53;
+        let t171 = t11.1 * t53 - t11.0 * t13.1 * t161;
+        let t172 = t162 + t163 - (t165 + t166) + t9 * t171;
+        let t173 = t164 + (t11.0 * t167 + t11.1 * t168);
+        let t174 = t8.0 * t13.0 * t161 - t8.1 * t170;
+        let t175 = t8.0 * t170 + t8.1 * t13.0 * t161;
+        let t176 = t5.1 * t174 - t5.0 * t171;
+        let t177 = (t5.0 * (t8.1 * t169 - t8.0 * t172 + t6 * t175) + t5.1 * t173);
+        let t178 = t4.1 * t176 + t4.0 * t175;
+        let t179 = t4.0 * t176 - t4.1 * t175;
         (
-            t161,
-            t162,
-            t163,
-            t164,
             t165,
             t166,
             t167,
@@ -7315,13 +5752,13 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t177,
             t178,
             t179,
-            t180,
-            t181,
-            t182,
-            t183,
         )
     };
     let (
+        t180,
+        t181,
+        t182,
+        t183,
         t184,
         t185,
         t186,
@@ -7333,6 +5770,42 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t192,
         t193,
         t194,
+    ) = {
+        let t180 = t0 * t178 - t1 * t179;
+        let t181 = t3 * (t2 * t178 + t0 * t179) - t177;
+        let t182 = t33 * t16.1
+            + nalgebra::convert::<f64, T>(0.00838237590053236_f64) * t16.0;
+        let t183 = t26 + t15 * t34;
+        let t184 = t14.1 * t31 + t14.0 * t183;
+        let t185 = t14.1 * t183 - t14.0 * t31;
+        let t186 = t185;
+        let t187 = t13.0 * t184;
+        let t188 = t13.1 * t32;
+        let t189 = t13.0 * t34 - t13.1 * t14.1 * t182;
+        let t190 = t13.0 * t14.1 * t182 + t13.1 * t34;
+        let t191 = t9 * t190;
+        let t192 = t10 * t14.0 * t182;
+        let t193 = t12 * t189;
+        let t194 = t13.0 * t32 - t13.1 * t184 + t19 * t190;
+        (
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+        )
+    };
+    let (
         t195,
         t196,
         t197,
@@ -7345,42 +5818,26 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t204,
         t205,
         t206,
+        t207,
+        t208,
+        t209,
     ) = {
-        let t184 = t139 * t139;
-        let t185 = t26 * (t183 + t184);
-        let t186 = t100 * (t28 * t100 + t29 * t101 - t30 * t84);
-        let t187 = t101 * (t29 * t100 + t31 * t101 + t32 * t84);
-        let t188 = t84 * (t32 * t101 - t30 * t100 + t33 * t84);
-        let t189 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t190 = t34 * t143;
-        let t191 = t144 * t144;
-        let t192 = t143 * t143;
-        let t193 = t34 * (t191 + t192);
-        let t194 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t195 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t196 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t197 = t107 * (t37 * t107 - t38 * t108 - t194 * t101);
-        let t198 = t108 * (t40 * t108 - t38 * t107 + t195 * t101);
-        let t199 = t101 * (t39 * t107 - t41 * t108 - t196 * t101);
-        let t200 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t201 = t42 * t147;
-        let t202 = t148 * t148;
-        let t203 = t147 * t147;
-        let t204 = t42 * (t202 + t203);
-        let t205 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t206 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
+        let t195 = t185 - t191;
+        let t196 = t11.1 * t194 - t11.0 * t195;
+        let t197 = t11.1 * t189 + t11.0 * t14.0 * t182;
+        let t198 = t11.0 * t189 - t11.1 * t14.0 * t182;
+        let t199 = t192 + t193 - (t187 + t188) + t9 * t198;
+        let t200 = t191 + (t11.0 * t194 + t11.1 * t195);
+        let t201 = t8.1 * t197 + t8.0 * t190;
+        let t202 = t8.0 * t197 - t8.1 * t190;
+        let t203 = t5.1 * t201 - t5.0 * t198;
+        let t204 = (t5.0 * (t8.1 * t196 - t8.0 * t199 - t6 * t202) + t5.1 * t200);
+        let t205 = t4.1 * t203 - t4.0 * t202;
+        let t206 = t4.0 * t203 + t4.1 * t202;
+        let t207 = t0 * t205 - t1 * t206;
+        let t208 = t3 * (t2 * t205 + t0 * t206) - t204;
+        let t209 = t23 + t117 - t119 + t3 * (t124 - t2 * t126);
         (
-            t184,
-            t185,
-            t186,
-            t187,
-            t188,
-            t189,
-            t190,
-            t191,
-            t192,
-            t193,
-            t194,
             t195,
             t196,
             t197,
@@ -7393,1134 +5850,106 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t204,
             t205,
             t206,
-        )
-    };
-    let (
-        t207,
-        t208,
-        t209,
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
-        t216,
-        t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
-        t224,
-        t225,
-        t226,
-        t227,
-        t228,
-        t229,
-    ) = {
-        let t207 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t208 = t121 * (t45 * t121 + t46 * t122 + t205 * t108);
-        let t209 = t122 * (t46 * t121 + t48 * t122 + t206 * t108);
-        let t210 = t108 * (t47 * t121 + t49 * t122 + t207 * t108);
-        let t211 = nalgebra::convert::<f64, T>(0.1365_f64) * t55;
-        let t212 = t2 * t127;
-        let t213 = t4 * t55 * t58.1 - t157 * t55 * t58.0 - t6 * t56;
-        let t214 = t5 * t55 * t58.1 - t158 * t55 * t58.0 + t7 * t56;
-        let t215 = t6 * t55 * t58.1 + t159 * t55 * t58.0 - t8 * t56;
-        let t216 = t4 * t57 * t58.1 - t157 * t57 * t58.0 + t6 * t55;
-        let t217 = t5 * t57 * t58.1 - t158 * t57 * t58.0 - t7 * t55;
-        let t218 = t129 * t129;
-        let t219 = t9 * t132;
-        let t220 = t9 * t133;
-        let t221 = t13 * t66 + t14 * t67 - t15 * t55 * t58.0;
-        let t222 = t14 * t66 + t16 * t67 + t17 * t55 * t58.0;
-        let t223 = t17 * t67 - t15 * t66 + t18 * t55 * t58.0;
-        let t224 = t13 * t68 - t14 * t69 - t15 * t57 * t58.0;
-        let t225 = t16 * t69 - t14 * t68 - t17 * t57 * t58.0;
-        let t226 = t18 * t57 * t58.0 - t15 * t68 - t17 * t69;
-        let t227 = t66 * t221;
-        let t228 = t67 * t222;
-        let t229 = t55 * t58.0 * t223;
-        (
             t207,
             t208,
             t209,
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
-            t216,
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
         )
     };
-    let (
-        t230,
-        t231,
-        t232,
-        t233,
-        t234,
-        t235,
-        t236,
-        t237,
-        t238,
-        t239,
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
-        t245,
-        t246,
-        t247,
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-    ) = {
-        let t230 = t68 * t221;
-        let t231 = t69 * t222;
-        let t232 = t57 * t58.0 * t223;
-        let t233 = t58.0 * t65.1 * t221;
-        let t234 = t58.0 * t65.0 * t222;
-        let t235 = t58.1 * t223;
-        let t236 = t68 * t224;
-        let t237 = t69 * t225;
-        let t238 = t57 * t58.0 * t226;
-        let t239 = t58.0 * t65.1 * t224;
-        let t240 = t58.0 * t65.0 * t225;
-        let t241 = t58.1 * t226;
-        let t242 = t133 * t133;
-        let t243 = t9 * (t164 + t242);
-        let t244 = t162 * t131 * t132;
-        let t245 = t162 * t131 * t133;
-        let t246 = t9 * (t165 + t242);
-        let t247 = t162 * t132 * t133;
-        let t248 = t19 * t136;
-        let t249 = t19 * t137;
-        let t250 = t21 * t79 - t22 * t80 - t175 * t67;
-        let t251 = t24 * t80 - t22 * t79 + t176 * t67;
-        let t252 = t25 * t80 - t23 * t79 + t177 * t67;
-        (
-            t230,
-            t231,
-            t232,
-            t233,
-            t234,
-            t235,
-            t236,
-            t237,
-            t238,
-            t239,
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
-            t246,
-            t247,
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
-        )
-    };
-    let (
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
-        t261,
-        t262,
-        t263,
-        t264,
-        t265,
-        t266,
-        t267,
-        t268,
-        t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
-        t275,
-    ) = {
-        let t253 = t21 * t81 - t22 * t82 + t175 * t69;
-        let t254 = t24 * t82 - t22 * t81 - t176 * t69;
-        let t255 = t25 * t82 - t23 * t81 - t177 * t69;
-        let t256 = t79 * t250;
-        let t257 = t80 * t251;
-        let t258 = t67 * t252;
-        let t259 = t81 * t250;
-        let t260 = t82 * t251;
-        let t261 = t69 * t252;
-        let t262 = t83 * t250;
-        let t263 = t84 * t251;
-        let t264 = t58.0 * t65.0 * t252;
-        let t265 = t81 * t253;
-        let t266 = t82 * t254;
-        let t267 = t69 * t255;
-        let t268 = t83 * t253;
-        let t269 = t84 * t254;
-        let t270 = t58.0 * t65.0 * t255;
-        let t271 = t137 * t137;
-        let t272 = t19 * (t172 + t271);
-        let t273 = t170 * t135 * t136;
-        let t274 = t170 * t135 * t137;
-        let t275 = t19 * (t173 + t271);
-        (
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
-            t261,
-            t262,
-            t263,
-            t264,
-            t265,
-            t266,
-            t267,
-            t268,
-            t269,
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
-            t275,
-        )
-    };
-    let (
-        t276,
-        t277,
-        t278,
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
-        t297,
-        t298,
-    ) = {
-        let t276 = t170 * t136 * t137;
-        let t277 = t26 * t140;
-        let t278 = t26 * t141;
-        let t279 = t28 * t96 - t29 * t97 - t30 * t80;
-        let t280 = t29 * t96 - t31 * t97 + t32 * t80;
-        let t281 = t33 * t80 - t30 * t96 - t32 * t97;
-        let t282 = t28 * t98 + t29 * t99 - t30 * t82;
-        let t283 = t29 * t98 + t31 * t99 + t32 * t82;
-        let t284 = t32 * t99 - t30 * t98 + t33 * t82;
-        let t285 = t96 * t279;
-        let t286 = t97 * t280;
-        let t287 = t80 * t281;
-        let t288 = t98 * t279;
-        let t289 = t99 * t280;
-        let t290 = t82 * t281;
-        let t291 = t100 * t279;
-        let t292 = t101 * t280;
-        let t293 = t84 * t281;
-        let t294 = t98 * t282;
-        let t295 = t99 * t283;
-        let t296 = t82 * t284;
-        let t297 = t100 * t282;
-        let t298 = t101 * t283;
-        (
-            t276,
-            t277,
-            t278,
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
-            t298,
-        )
-    };
-    let (
-        t299,
-        t300,
-        t301,
-        t302,
-        t303,
-        t304,
-        t305,
-        t306,
-        t307,
-        t308,
-        t309,
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
-        t320,
-        t321,
-    ) = {
-        let t299 = t84 * t284;
-        let t300 = t141 * t141;
-        let t301 = t26 * (t183 + t300);
-        let t302 = t181 * t139 * t140;
-        let t303 = t181 * t139 * t141;
-        let t304 = t26 * (t184 + t300);
-        let t305 = t181 * t140 * t141;
-        let t306 = t34 * t144;
-        let t307 = t34 * t145;
-        let t308 = t37 * t103 - t38 * t104 + t194 * t97;
-        let t309 = t40 * t104 - t38 * t103 - t195 * t97;
-        let t310 = t39 * t103 - t41 * t104 + t196 * t97;
-        let t311 = t37 * t105 - t38 * t106 - t194 * t99;
-        let t312 = t40 * t106 - t38 * t105 + t195 * t99;
-        let t313 = t39 * t105 - t41 * t106 - t196 * t99;
-        let t314 = t103 * t308;
-        let t315 = t104 * t309;
-        let t316 = t97 * t310;
-        let t317 = t105 * t308;
-        let t318 = t106 * t309;
-        let t319 = t99 * t310;
-        let t320 = t107 * t308;
-        let t321 = t108 * t309;
-        (
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
-            t305,
-            t306,
-            t307,
-            t308,
-            t309,
-            t310,
-            t311,
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
-            t320,
-            t321,
-        )
-    };
-    let (
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
-        t330,
-        t331,
-        t332,
-        t333,
-        t334,
-        t335,
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
-    ) = {
-        let t322 = t101 * t310;
-        let t323 = t105 * t311;
-        let t324 = t106 * t312;
-        let t325 = t99 * t313;
-        let t326 = t107 * t311;
-        let t327 = t108 * t312;
-        let t328 = t101 * t313;
-        let t329 = t145 * t145;
-        let t330 = t34 * (t191 + t329);
-        let t331 = t189 * t143 * t144;
-        let t332 = t189 * t143 * t145;
-        let t333 = t34 * (t192 + t329);
-        let t334 = t189 * t144 * t145;
-        let t335 = t42 * t148;
-        let t336 = t42 * t149;
-        let t337 = t45 * t117 - t46 * t118 + t205 * t104;
-        let t338 = t48 * t118 - t46 * t117 - t206 * t104;
-        let t339 = t49 * t118 - t47 * t117 - t207 * t104;
-        let t340 = t45 * t119 + t46 * t120 + t205 * t106;
-        let t341 = t46 * t119 + t48 * t120 + t206 * t106;
-        let t342 = t47 * t119 + t49 * t120 + t207 * t106;
-        let t343 = t117 * t337;
-        let t344 = t118 * t338;
-        (
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
-            t330,
-            t331,
-            t332,
-            t333,
-            t334,
-            t335,
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
-        )
-    };
-    let (
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
-        t360,
-        t361,
-        t362,
-        t363,
-        t364,
-        t365,
-        t366,
-        t367,
-    ) = {
-        let t345 = t104 * t339;
-        let t346 = t119 * t337;
-        let t347 = t120 * t338;
-        let t348 = t106 * t339;
-        let t349 = t121 * t337;
-        let t350 = t122 * t338;
-        let t351 = t108 * t339;
-        let t352 = t119 * t340;
-        let t353 = t120 * t341;
-        let t354 = t106 * t342;
-        let t355 = t121 * t340;
-        let t356 = t122 * t341;
-        let t357 = t108 * t342;
-        let t358 = t149 * t149;
-        let t359 = t42 * (t202 + t358);
-        let t360 = t200 * t147 * t148;
-        let t361 = t346 - t347 - t348 - t360;
-        let t362 = t200 * t147 * t149;
-        let t363 = t349 - t350 - t351 - t362;
-        let t364 = t42 * (t203 + t358);
-        let t365 = t200 * t148 * t149;
-        let t366 = t355 + t356 + t357 - t365;
-        let t367 = (t212 - nalgebra::convert::<f64, T>(0.0036234897721241777_f64) - t211
-            + t219 + t248 + t277 + t306 + t335);
-        (
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
-            t360,
-            t361,
-            t362,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
-        )
-    };
-    let (
-        t368,
-        t369,
-        t370,
-        t371,
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
-        t384,
-        t385,
-        t386,
-        t387,
-        t388,
-        t389,
-        t390,
-    ) = {
-        let t368 = t124 * (t150 + t153 + t163 + t171 + t182 + t190 + t201);
-        let t369 = t1 + t151 + t156 + t160 + t161 + t166 + t167 + t168 + t169 + t174
-            - t178 + t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199
-            + t204 + t208 + t209 + t210 - t368;
-        let t370 = (t212 - t211 + t219 + t248 + t277 + t306 + t335);
-        let t371 = t153 + t163 + t171 + t182 + t190 + t201;
-        let t372 = t212 + t219 + t248 + t277 + t306 + t335;
-        let t373 = t2 * t129 + t220 + t249 + t278 + t307 + t336;
-        let t374 = t57 * t58.1 * t213 - t57 * t58.0 * t214 + t55 * t215
-            - t152 * t127 * t128 + t230 - t231 + t232 - t244 + t259 + t260 - t261 - t273
-            + t288 + t289 + t290 - t302 + t317 + t318 - t319 - t331 + t346 - t347 - t348
-            - t360;
-        let t375 = t56
-            * (t235 - t58.0 * t213 - t58.1 * t214 - t152 * t128 * t129 - t233 - t234
-                - t245 - t262 + t263 - t264 - t274 + t291 + t292 + t293 - t303 + t320
-                + t321 - t322 - t332 + t349 - t350 - t351 - t362);
-        let t376 = t55
-            * (t240 - t58.0 * t216 - t58.1 * t217 - t152 * t127 * t129 - t239 + t241
-                - t247 - t268 + t269 - t270 - t276 + t297 + t298 + t299 - t305 + t326
-                + t327 - t328 - t334 + t355 + t356 + t357 - t365);
-        let t377 = t53 * t56 * t371;
-        let t378 = t53 * t55 * t372;
-        let t379 = t376 - t375 - t377 + t378;
-        let t380 = t55 * t373 - nalgebra::convert::<f64, T>(5.94509_f64) * t55;
-        let t381 = t56 * t373 - nalgebra::convert::<f64, T>(5.94509_f64) * t56;
-        let t382 = t59 * t57 * t58.1 * t58.0 - t57 * t58.0 * t64;
-        let t383 = t55 * t58.0 * t64 - t58.1 * t63;
-        let t384 = t57 * t58.0 * t63
-            - nalgebra::convert::<f64, T>(0.316_f64) * t55 * t57 * t58.0 * t58.0;
-        let t385 = nalgebra::convert::<f64, T>(10.129999999999999_f64);
-        let t386 = t163 + t171 + t182 + t190 + t201;
-        let t387 = t219 + t248 + t277 + t306 + t335;
-        let t388 = t220 + t249 + t278 + t307 + t336;
-        let t389 = t230 - t231 + t232 - t244 + t259 + t260 - t261 - t273 + t288 + t289
-            + t290 - t302 + t317 + t318 - t319 - t331 + t346 - t347 - t348 - t360;
-        let t390 = t235 - t233 - t234 - t245 - t262 + t263 - t264 - t274 + t291 + t292
-            + t293 - t303 + t320 + t321 - t322 - t332 + t349 - t350 - t351 - t362;
-        (
-            t368,
-            t369,
-            t370,
-            t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
-            t377,
-            t378,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
-            t384,
-            t385,
-            t386,
-            t387,
-            t388,
-            t389,
-            t390,
-        )
-    };
-    let (
-        t391,
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
-    ) = {
-        let t391 = t240 - t239 + t241 - t247 - t268 + t269 - t270 - t276 + t297 + t298
-            + t299 - t305 + t326 + t327 - t328 - t334 + t355 + t356 + t357 - t365;
-        let t392 = t55 * t58.0 * t390;
-        let t393 = t57 * t58.0 * t391;
-        let t394 = t58.1
-            * (t166 + t167 + t168 + t169 + t174 - t178 + t179 - t180 + t185 + t186 + t187
-                + t188 + t193 + t197 + t198 - t199 + t204 + t208 + t209 + t210);
-        let t395 = t383 * t386;
-        let t396 = t382 * t387;
-        let t397 = t55 * t58.0
-            * (t227 + t228 + t229 + t243 + t256 + t257 + t258 + t272 + t285 - t286 + t287
-                + t301 + t314 + t315 + t316 + t330 + t343 + t344 - t345 + t359)
-            + t57 * t58.0 * t389 + t58.1 * t390 + t384 * t387 - t383 * t388;
-        let t398 = t55 * t58.0 * t389
-            + t57 * t58.0
-                * (t236 + t237 + t238 + t246 + t265 + t266 - t267 + t275 + t294 + t295
-                    + t296 + t304 + t323 + t324 - t325 + t333 + t352 + t353 + t354
-                    + t364) + t58.1 * t391 + t382 * t388 - t384 * t386;
-        let t399 = t392 + t393 + t394 + t395 - t396;
-        let t400 = t385 * t382 - ((t58.1 * t387 - t57 * t58.0 * t388));
-        let t401 = t385 * t383 - ((t55 * t58.0 * t388 - t58.1 * t386));
-        let t402 = t385 * t384 - ((t57 * t58.0 * t386 - t55 * t58.0 * t387));
-        let t403 = t58.0 * t65.0 * t76 - t69 * t77;
-        let t404 = t67 * t77 + t58.0 * t65.0 * t75;
-        let t405 = t69 * t75 + t67 * t76;
-        let t406 = nalgebra::convert::<f64, T>(7.7299999999999995_f64);
-        let t407 = t171 + t182 + t190 + t201;
-        let t408 = t248 + t277 + t306 + t335;
-        let t409 = t249 + t278 + t307 + t336;
-        let t410 = t259 + t260 - t261 - t273 + t288 + t289 + t290 - t302 + t317 + t318
-            - t319 - t331 + t346 - t347 - t348 - t360;
-        let t411 = t263 - t262 - t264 - t274 + t291 + t292 + t293 - t303 + t320 + t321
-            - t322 - t332 + t349 - t350 - t351 - t362;
-        let t412 = t269 - t268 - t270 - t276 + t297 + t298 + t299 - t305 + t326 + t327
-            - t328 - t334 + t355 + t356 + t357 - t365;
-        let t413 = t67 * t411;
-        (
-            t391,
-            t392,
-            t393,
-            t394,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
-        )
-    };
-    let (
-        t414,
-        t415,
-        t416,
-        t417,
-        t418,
-        t419,
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
-        t429,
-        t430,
-        t431,
-        t432,
-        t433,
-        t434,
-        t435,
-        t436,
-    ) = {
-        let t414 = t69 * t412;
-        let t415 = t58.0 * t65.0
-            * (t174 - t178 + t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198
-                - t199 + t204 + t208 + t209 + t210);
-        let t416 = t404 * t407;
-        let t417 = t403 * t408;
-        let t418 = t69 * t410
-            - t67
-                * (t256 + t257 + t258 + t272 + t285 - t286 + t287 + t301 + t314 + t315
-                    + t316 + t330 + t343 + t344 - t345 + t359) + t58.0 * t65.0 * t411
-            + t405 * t408 + t404 * t409;
-        let t419 = t69
-            * (t265 + t266 - t267 + t275 + t294 + t295 + t296 + t304 + t323 + t324 - t325
-                + t333 + t352 + t353 + t354 + t364) - t67 * t410 + t58.0 * t65.0 * t412
-            + t403 * t409 - t405 * t407;
-        let t420 = t414 - t413 + t415 - t416 - t417;
-        let t421 = t406 * t403 - ((t58.0 * t65.0 * t408 - t69 * t409));
-        let t422 = (t67 * t409 + t58.0 * t65.0 * t407) - t406 * t404;
-        let t423 = t406 * t405 - ((t69 * t407 + t67 * t408));
-        let t424 = t84 * t93 - t82 * t94;
-        let t425 = t80 * t94 - t84 * t92;
-        let t426 = t82 * t92 - t80 * t93;
-        let t427 = nalgebra::convert::<f64, T>(5.13_f64);
-        let t428 = t182 + t190 + t201;
-        let t429 = t277 + t306 + t335;
-        let t430 = t278 + t307 + t336;
-        let t431 = t288 + t289 + t290 - t302 + t317 + t318 - t319 - t331 + t346 - t347
-            - t348 - t360;
-        let t432 = t291 + t292 + t293 - t303 + t320 + t321 - t322 - t332 + t349 - t350
-            - t351 - t362;
-        let t433 = t297 + t298 + t299 - t305 + t326 + t327 - t328 - t334 + t355 + t356
-            + t357 - t365;
-        let t434 = t80 * t432;
-        let t435 = t82 * t433;
-        let t436 = t84
-            * (t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204 + t208 + t209
-                + t210);
-        (
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
-        )
-    };
-    let (
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
-        t447,
-        t448,
-        t449,
-        t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        t459,
-    ) = {
-        let t437 = t425 * t428;
-        let t438 = t424 * t429;
-        let t439 = t80
-            * (t285 - t286 + t287 + t301 + t314 + t315 + t316 + t330 + t343 + t344 - t345
-                + t359) + t82 * t431 + t84 * t432 + t426 * t429 - t425 * t430;
-        let t440 = t80 * t431
-            + t82
-                * (t294 + t295 + t296 + t304 + t323 + t324 - t325 + t333 + t352 + t353
-                    + t354 + t364) + t84 * t433 + t424 * t430 - t426 * t428;
-        let t441 = t434 + t435 + t436 + t437 - t438;
-        let t442 = t427 * t424 - ((t84 * t429 - t82 * t430));
-        let t443 = t427 * t425 - ((t80 * t430 - t84 * t428));
-        let t444 = t427 * t426 - ((t82 * t428 - t80 * t429));
-        let t445 = t93 * t101 - t94 * t99;
-        let t446 = t94 * t97 + t92 * t101;
-        let t447 = t92 * t99 + t93 * t97;
-        let t448 = nalgebra::convert::<f64, T>(3.23_f64);
-        let t449 = t190 + t201;
-        let t450 = t306 + t335;
-        let t451 = t307 + t336;
-        let t452 = t317 + t318 - t319 - t331 + t346 - t347 - t348 - t360;
-        let t453 = t320 + t321 - t322 - t332 + t349 - t350 - t351 - t362;
-        let t454 = t326 + t327 - t328 - t334 + t355 + t356 + t357 - t365;
-        let t455 = t97 * t453;
-        let t456 = t99 * t454;
-        let t457 = t101 * (t193 + t197 + t198 - t199 + t204 + t208 + t209 + t210);
-        let t458 = t446 * t449;
-        let t459 = t445 * t450;
-        (
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
-            t448,
-            t449,
-            t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            t459,
-        )
-    };
-    let (
-        t460,
-        t461,
-        t462,
-        t463,
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
-        t476,
-        t477,
-        t478,
-        t479,
-        t480,
-        t481,
-        t482,
-    ) = {
-        let t460 = t99 * t452
-            - t97 * (t314 + t315 + t316 + t330 + t343 + t344 - t345 + t359) + t101 * t453
-            + t447 * t450 + t446 * t451;
-        let t461 = t99 * (t323 + t324 - t325 + t333 + t352 + t353 + t354 + t364)
-            - t97 * t452 + t101 * t454 + t445 * t451 - t447 * t449;
-        let t462 = t456 - t455 + t457 - t458 - t459;
-        let t463 = t448 * t445 - ((t101 * t450 - t99 * t451));
-        let t464 = (t97 * t451 + t101 * t449) - t448 * t446;
-        let t465 = t448 * t447 - ((t99 * t449 + t97 * t450));
-        let t466 = t106 * t115 - t108 * t114;
-        let t467 = t108 * t113 - t104 * t115;
-        let t468 = t104 * t114 - t106 * t113;
-        let t469 = t104 * t363;
-        let t470 = t106 * t366;
-        let t471 = t108 * (t204 + t208 + t209 + t210);
-        let t472 = t42 * t147 * t467;
-        let t473 = t200 * t148 * t466;
-        let t474 = t42 * t148 * t468 - t104 * (t343 + t344 - t345 + t359) - t106 * t361
-            - t108 * t363 - t200 * t149 * t467;
-        let t475 = t42 * t149 * t466 - t104 * t361 - t106 * (t352 + t353 + t354 + t364)
-            - t108 * t366 - t200 * t147 * t468;
-        let t476 = t472 - t469 - t470 - t471 - t473;
-        let t477 = t42 * t466 - ((t42 * t106 * t149 - t200 * t108 * t148));
-        let t478 = t42 * t467 - ((t42 * t108 * t147 - t200 * t104 * t149));
-        let t479 = t42 * t468 - ((t42 * t104 * t148 - t200 * t106 * t147));
-        let t480 = t376 - t375 - t377 + t378 - t124 * t381;
-        let t481 = t392 + t393 + t394 + t395 - t396 - t124 * t401;
-        let t482 = t55 * t398 - t56 * t397 - t125 * t55 * t400 - t53 * t56 * t401
-            + t52 * t55 * t402;
-        (
-            t460,
-            t461,
-            t462,
-            t463,
-            t464,
-            t465,
-            t466,
-            t467,
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
-            t476,
-            t477,
-            t478,
-            t479,
-            t480,
-            t481,
-            t482,
-        )
-    };
-    let (
-        t483,
-        t484,
-        t485,
-        t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-    ) = {
-        let t483 = t414 - t413 + t415 - t416 - t417 - t124 * t422;
-        let t484 = t55 * t419 - t56 * t418 - t125 * t55 * t421 - t53 * t56 * t422
-            + t52 * t55 * t423;
-        let t485 = t55 * t58.0 * t418 + t57 * t58.0 * t419 + t58.1 * t420 + t382 * t421
-            + t383 * t422 + t384 * t423;
-        let t486 = t434 + t435 + t436 + t437 - t438 - t124 * t443;
-        let t487 = t55 * t440 - t56 * t439 - t125 * t55 * t442 - t53 * t56 * t443
-            + t52 * t55 * t444;
-        let t488 = t55 * t58.0 * t439 + t57 * t58.0 * t440 + t58.1 * t441 + t382 * t442
-            + t383 * t443 + t384 * t444;
-        let t489 = t69 * t440 - t67 * t439 + t58.0 * t65.0 * t441 + t403 * t442
-            - t404 * t443 + t405 * t444;
-        let t490 = t456 - t455 + t457 - t458 - t459 - t124 * t464;
-        let t491 = t55 * t461 - t56 * t460 - t125 * t55 * t463 - t53 * t56 * t464
-            + t52 * t55 * t465;
-        let t492 = t55 * t58.0 * t460 + t57 * t58.0 * t461 + t58.1 * t462 + t382 * t463
-            + t383 * t464 + t384 * t465;
-        let t493 = t69 * t461 - t67 * t460 + t58.0 * t65.0 * t462 + t403 * t463
-            - t404 * t464 + t405 * t465;
-        let t494 = t80 * t460 + t82 * t461 + t84 * t462 + t424 * t463 + t425 * t464
-            + t426 * t465;
-        let t495 = t472 - t469 - t470 - t471 - t473 - t124 * t478;
-        let t496 = t55 * t475 - t56 * t474 - t125 * t55 * t477 - t53 * t56 * t478
-            + t52 * t55 * t479;
-        let t497 = t55 * t58.0 * t474 + t57 * t58.0 * t475 + t58.1 * t476 + t382 * t477
-            + t383 * t478 + t384 * t479;
-        let t498 = t69 * t475 - t67 * t474 + t58.0 * t65.0 * t476 + t403 * t477
-            - t404 * t478 + t405 * t479;
-        let t499 = t80 * t474 + t82 * t475 + t84 * t476 + t424 * t477 + t425 * t478
-            + t426 * t479;
-        let t500 = t99 * t475 - t97 * t474 + t101 * t476 + t445 * t477 - t446 * t478
-            + t447 * t479;
-        (
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-        )
+    let (t210, t211, t212, t213, t214, t215, t216, t217) = {
+        let t210 = t108 + t109 - t7 * t131;
+        let t211 = t8.0 * t88 + t8.1 * t138 - t7 * t8.1 * t137;
+        let t212 = t8.1 * t151 - t8.0 * t150 - t7 * t153;
+        let t213 = t8.0 * t169 + t8.1 * t172 + t7 * t174;
+        let t214 = t8.0 * t196 + t8.1 * t199 + t7 * t201;
+        let t215 = t68 - t67 - t147;
+        let t216 = t162 + t163 - t165 - t166;
+        let t217 = t192 - t187 - t188 + t193;
+        (t210, t211, t212, t213, t214, t215, t216, t217)
     };
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320988_f64);
-    out0[(0, 1)] = -t367;
-    out0[(0, 2)] = -t370;
-    out0[(0, 3)] = t380;
-    out0[(0, 4)] = t400;
-    out0[(0, 5)] = t421;
-    out0[(0, 6)] = t442;
-    out0[(0, 7)] = t463;
-    out0[(0, 8)] = t477;
-    out0[(1, 0)] = -t367;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.5544154343580163_f64) + t151 + t156
-        + t160 + t161 + t166 + t167 + t168 + t169 + t174 - t178 + t179 - t180 + t185
-        + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204 + t208 + t209 + t210;
-    out0[(1, 2)] = t369;
-    out0[(1, 3)] = t379;
-    out0[(1, 4)] = t399;
-    out0[(1, 5)] = t420;
-    out0[(1, 6)] = t441;
-    out0[(1, 7)] = t462;
-    out0[(1, 8)] = t476;
-    out0[(2, 0)] = -t370;
-    out0[(2, 1)] = t369;
-    out0[(2, 2)] = t1 + t151 + t156 + t160 + t161 + t166 + t167 + t168 + t169 + t174
-        - t178 + t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199
-        + t204 + t208 + t209 + t210 - t368
-        - t124
-            * (t150 - nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t153 + t163
-                + t171 + t182 + t190 + t201);
-    out0[(2, 3)] = t480;
-    out0[(2, 4)] = t481;
-    out0[(2, 5)] = t483;
-    out0[(2, 6)] = t486;
-    out0[(2, 7)] = t490;
-    out0[(2, 8)] = t495;
-    out0[(3, 0)] = t380;
-    out0[(3, 1)] = t379;
-    out0[(3, 2)] = t480;
-    out0[(3, 3)] = t55
-        * (t55
-            * (t57 * t58.1 * t216 - t57 * t58.0 * t217
-                + t55 * (t6 * t57 * t58.1 + t159 * t57 * t58.0 + t8 * t55)
-                + t2 * (t155 + t218) + t236 + t237 + t238 + t246 + t265 + t266 - t267
-                + t275 + t294 + t295 + t296 + t304 + t323 + t324 - t325 + t333 + t352
-                + t353 + t354 + t364) - t56 * t374 - t125 * t55 * t373
-            - t124 * t55 * t371)
-        - t56
-            * (t55 * t374
-                - t56
-                    * (t55 * t58.1 * t213 - t55 * t58.0 * t214 - t56 * t215
-                        + t2 * (t154 + t218) + t227 + t228 + t229 + t243 + t256 + t257
-                        + t258 + t272 + t285 - t286 + t287 + t301 + t314 + t315 + t316
-                        + t330 + t343 + t344 - t345 + t359) + t52 * t55 * t372
-                + t125 * t56 * t373) - t125 * t55 * t380 - t53 * t56 * t381
-        + t52 * t55
-            * (nalgebra::convert::<f64, T>(1.6476_f64) * t55
-                - ((t55 * t371 + t56 * t372)));
-    out0[(3, 4)] = t482;
-    out0[(3, 5)] = t484;
-    out0[(3, 6)] = t487;
-    out0[(3, 7)] = t491;
-    out0[(3, 8)] = t496;
-    out0[(4, 0)] = t400;
-    out0[(4, 1)] = t399;
-    out0[(4, 2)] = t481;
-    out0[(4, 3)] = t482;
-    out0[(4, 4)] = t55 * t58.0 * t397 + t57 * t58.0 * t398 + t58.1 * t399 + t382 * t400
-        + t383 * t401 + t384 * t402;
-    out0[(4, 5)] = t485;
-    out0[(4, 6)] = t488;
-    out0[(4, 7)] = t492;
-    out0[(4, 8)] = t497;
-    out0[(5, 0)] = t421;
-    out0[(5, 1)] = t420;
-    out0[(5, 2)] = t483;
-    out0[(5, 3)] = t484;
-    out0[(5, 4)] = t485;
-    out0[(5, 5)] = t69 * t419 - t67 * t418 + t58.0 * t65.0 * t420 + t403 * t421
-        - t404 * t422 + t405 * t423;
-    out0[(5, 6)] = t489;
-    out0[(5, 7)] = t493;
-    out0[(5, 8)] = t498;
-    out0[(6, 0)] = t442;
-    out0[(6, 1)] = t441;
-    out0[(6, 2)] = t486;
-    out0[(6, 3)] = t487;
-    out0[(6, 4)] = t488;
-    out0[(6, 5)] = t489;
-    out0[(6, 6)] = t80 * t439 + t82 * t440 + t84 * t441 + t424 * t442 + t425 * t443
-        + t426 * t444;
-    out0[(6, 7)] = t494;
-    out0[(6, 8)] = t499;
-    out0[(7, 0)] = t463;
-    out0[(7, 1)] = t462;
-    out0[(7, 2)] = t490;
-    out0[(7, 3)] = t491;
-    out0[(7, 4)] = t492;
-    out0[(7, 5)] = t493;
-    out0[(7, 6)] = t494;
-    out0[(7, 7)] = t99 * t461 - t97 * t460 + t101 * t462 + t445 * t463 - t446 * t464
-        + t447 * t465;
-    out0[(7, 8)] = t500;
-    out0[(8, 0)] = t477;
-    out0[(8, 1)] = t476;
-    out0[(8, 2)] = t495;
-    out0[(8, 3)] = t496;
-    out0[(8, 4)] = t497;
-    out0[(8, 5)] = t498;
-    out0[(8, 6)] = t499;
-    out0[(8, 7)] = t500;
-    out0[(8, 8)] = t466 * t477 - t104 * t474 - t106 * t475 - t108 * t476 + t467 * t478
-        + t468 * t479;
+    out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
+    out0[(0, 1)] = -t125;
+    out0[(0, 2)] = -t127;
+    out0[(0, 3)] = t129;
+    out0[(0, 4)] = -t135;
+    out0[(0, 5)] = t143;
+    out0[(0, 6)] = t159;
+    out0[(0, 7)] = t180;
+    out0[(0, 8)] = t207;
+    out0[(1, 0)] = -t125;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t117 - t119
+        + nalgebra::convert::<f64, T>(0.24_f64) * (t124 - t1 * t123);
+    out0[(1, 2)] = t209;
+    out0[(1, 3)] = -t130;
+    out0[(1, 4)] = t136;
+    out0[(1, 5)] = t144;
+    out0[(1, 6)] = t160;
+    out0[(1, 7)] = t181;
+    out0[(1, 8)] = t208;
+    out0[(2, 0)] = -t127;
+    out0[(2, 1)] = t209;
+    out0[(2, 2)] = t23 + t117 - t119;
+    out0[(2, 3)] = -t120;
+    out0[(2, 4)] = -t132;
+    out0[(2, 5)] = -t140;
+    out0[(2, 6)] = t156;
+    out0[(2, 7)] = -t177;
+    out0[(2, 8)] = -t204;
+    out0[(3, 0)] = t129;
+    out0[(3, 1)] = -t130;
+    out0[(3, 2)] = -t120;
+    out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t106 - t107
+        - t113;
+    out0[(3, 4)] = t210;
+    out0[(3, 5)] = t211;
+    out0[(3, 6)] = t212;
+    out0[(3, 7)] = t213;
+    out0[(3, 8)] = t214;
+    out0[(4, 0)] = -t135;
+    out0[(4, 1)] = t136;
+    out0[(4, 2)] = -t132;
+    out0[(4, 3)] = t210;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t86 - t92 + t94;
+    out0[(4, 5)] = -t93;
+    out0[(4, 6)] = t152;
+    out0[(4, 7)] = -t173;
+    out0[(4, 8)] = -t200;
+    out0[(5, 0)] = t143;
+    out0[(5, 1)] = t144;
+    out0[(5, 2)] = -t140;
+    out0[(5, 3)] = t211;
+    out0[(5, 4)] = -t93;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t65 - t73 - t74 - t75;
+    out0[(5, 6)] = t215;
+    out0[(5, 7)] = t216;
+    out0[(5, 8)] = t217;
+    out0[(6, 0)] = t159;
+    out0[(6, 1)] = t160;
+    out0[(6, 2)] = t156;
+    out0[(6, 3)] = t212;
+    out0[(6, 4)] = t152;
+    out0[(6, 5)] = t215;
+    out0[(6, 6)] = t24 + t47 - t54;
+    out0[(6, 7)] = -t55;
+    out0[(6, 8)] = -t186;
+    out0[(7, 0)] = t180;
+    out0[(7, 1)] = t181;
+    out0[(7, 2)] = -t177;
+    out0[(7, 3)] = t213;
+    out0[(7, 4)] = -t173;
+    out0[(7, 5)] = t216;
+    out0[(7, 6)] = -t55;
+    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t36 + t38;
+    out0[(7, 8)] = -t37;
+    out0[(8, 0)] = t207;
+    out0[(8, 1)] = t208;
+    out0[(8, 2)] = -t204;
+    out0[(8, 3)] = t214;
+    out0[(8, 4)] = -t200;
+    out0[(8, 5)] = t217;
+    out0[(8, 6)] = -t186;
+    out0[(8, 7)] = -t37;
+    out0[(8, 8)] = t26;
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 9 x 9, with d/dt(Mbar) - 2 Cbar skew.
@@ -8796,38 +6225,38 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     ) = {
         let t68 = t66 * t64 * t65.0;
         let t69 = t66 * t65.1;
-        let t70 = t58 + t67;
-        let t71 = t59 + t69;
-        let t72 = crate::trig::sin_cos(q[5]);
-        let t73 = t61 * t65.1 * t72.1 - t63 * t72.0;
-        let t74 = t61 * t65.1 * t72.0 + t63 * t72.1;
-        let t75 = t64 * t65.1 * t72.1 + t61 * t72.0;
-        let t76 = t61 * t72.1 - t64 * t65.1 * t72.0;
-        let t77 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t78 = t77 * t73;
-        let t79 = t77 * t75;
-        let t80 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t81 = t80 * t65.0 * t72.1;
-        let t82 = t58 + t67 + t78;
-        let t83 = t59 + t69 - t81;
-        let t84 = crate::trig::sin_cos(q[6]);
-        let t85 = t73 * t84.1 - t61 * t65.0 * t84.0;
-        let t86 = t73 * t84.0 + t61 * t65.0 * t84.1;
-        let t87 = t75 * t84.1 - t64 * t65.0 * t84.0;
-        let t88 = t75 * t84.0 + t64 * t65.0 * t84.1;
-        let t89 = t65.0 * t72.1 * t84.1 + t65.1 * t84.0;
-        let t90 = t65.1 * t84.1 - t65.0 * t72.1 * t84.0;
-        let t91 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t92 = t80 * t85;
-        let t93 = t91 * t86;
-        let t94 = t80 * t87;
-        let t95 = t91 * t88;
-        let t96 = t80 * t89;
-        let t97 = t91 * t90;
-        let t98 = t58 + t67 + t78 - t92 + t93;
-        let t99 = t59 + t69 - t81 + t96 + t97;
-        let t100 = crate::trig::sin_cos(q[7]);
-        let t101 = t85 * t100.1 - t74 * t100.0;
+        let t70 = crate::trig::sin_cos(q[5]);
+        let t71 = t61 * t65.1 * t70.1 - t63 * t70.0;
+        let t72 = t61 * t65.1 * t70.0 + t63 * t70.1;
+        let t73 = t64 * t65.1 * t70.1 + t61 * t70.0;
+        let t74 = t61 * t70.1 - t64 * t65.1 * t70.0;
+        let t75 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t76 = t75 * t71;
+        let t77 = t75 * t73;
+        let t78 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t79 = t78 * t65.0 * t70.1;
+        let t80 = crate::trig::sin_cos(q[6]);
+        let t81 = t71 * t80.1 - t61 * t65.0 * t80.0;
+        let t82 = t71 * t80.0 + t61 * t65.0 * t80.1;
+        let t83 = t73 * t80.1 - t64 * t65.0 * t80.0;
+        let t84 = t73 * t80.0 + t64 * t65.0 * t80.1;
+        let t85 = t65.0 * t70.1 * t80.1 + t65.1 * t80.0;
+        let t86 = t65.1 * t80.1 - t65.0 * t70.1 * t80.0;
+        let t87 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t88 = t78 * t81;
+        let t89 = t87 * t82;
+        let t90 = t78 * t83;
+        let t91 = t87 * t84;
+        let t92 = t78 * t85;
+        let t93 = t87 * t86;
+        let t94 = crate::trig::sin_cos(q[7]);
+        let t95 = t81 * t94.1 - t72 * t94.0;
+        let t96 = t81 * t94.0 + t72 * t94.1;
+        let t97 = t83 * t94.1 + t74 * t94.0;
+        let t98 = t74 * t94.1 - t83 * t94.0;
+        let t99 = t65.0 * t70.0 * t94.0 - t85 * t94.1;
+        let t100 = t85 * t94.0 + t65.0 * t70.0 * t94.1;
+        let t101 = t70.0 * t80.1 * t94.1 + t70.1 * t94.0;
         (
             t68,
             t69,
@@ -8901,40 +6330,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t134,
         t135,
     ) = {
-        let t102 = t85 * t100.0 + t74 * t100.1;
-        let t103 = t87 * t100.1 + t76 * t100.0;
-        let t104 = t76 * t100.1 - t87 * t100.0;
-        let t105 = t65.0 * t72.0 * t100.0 - t89 * t100.1;
-        let t106 = t89 * t100.0 + t65.0 * t72.0 * t100.1;
-        let t107 = t72.0 * t84.1 * t100.1 + t72.1 * t100.0;
-        let t108 = t72.1 * t100.1 - t72.0 * t84.1 * t100.0;
-        let t109 = crate::trig::sin_cos(q[8]);
-        let t110 = t101 * t109.1 - t86 * t109.0;
-        let t111 = t101 * t109.0 + t86 * t109.1;
-        let t112 = t103 * t109.1 - t88 * t109.0;
-        let t113 = t103 * t109.0 + t88 * t109.1;
-        let t114 = t105 * t109.1 - t90 * t109.0;
-        let t115 = t105 * t109.0 + t90 * t109.1;
-        let t116 = t107 * t109.1 - t72.0 * t84.0 * t109.0;
-        let t117 = t107 * t109.0 + t72.0 * t84.0 * t109.1;
-        let t118 = t84.0 * t100.1 * t109.1 + t84.1 * t109.0;
-        let t119 = t84.1 * t109.1 - t84.0 * t100.1 * t109.0;
-        let t120 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t121 = t120 * t110;
-        let t122 = t120 * t112;
-        let t123 = t120 * t114;
-        let t124 = t58 + t67 + t78 - t92 + t93 + t121;
-        let t125 = t59 + t69 - t81 + t96 + t97 + t123;
-        let t126 = crate::trig::sin_cos(q[9]);
-        let t127 = t114 * t126.1 - t106 * t126.0;
-        let t128 = t114 * t126.0 + t106 * t126.1;
-        let t129 = t116 * t126.1 - t108 * t126.0;
-        let t130 = t116 * t126.0 + t108 * t126.1;
-        let t131 = t118 * t126.1 + t84.0 * t100.0 * t126.0;
-        let t132 = t118 * t126.0 - t84.0 * t100.0 * t126.1;
-        let t133 = t100.0 * t109.1 * t126.1 - t100.1 * t126.0;
-        let t134 = t100.0 * t109.1 * t126.0 + t100.1 * t126.1;
-        let t135 = t58 + t1 * t63;
+        let t102 = t70.1 * t94.1 - t70.0 * t80.1 * t94.0;
+        let t103 = crate::trig::sin_cos(q[8]);
+        let t104 = t95 * t103.1 - t82 * t103.0;
+        let t105 = t95 * t103.0 + t82 * t103.1;
+        let t106 = t97 * t103.1 - t84 * t103.0;
+        let t107 = t97 * t103.0 + t84 * t103.1;
+        let t108 = t99 * t103.1 - t86 * t103.0;
+        let t109 = t99 * t103.0 + t86 * t103.1;
+        let t110 = t101 * t103.1 - t70.0 * t80.0 * t103.0;
+        let t111 = t101 * t103.0 + t70.0 * t80.0 * t103.1;
+        let t112 = t80.0 * t94.1 * t103.1 + t80.1 * t103.0;
+        let t113 = t80.1 * t103.1 - t80.0 * t94.1 * t103.0;
+        let t114 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t115 = t114 * t104;
+        let t116 = t114 * t106;
+        let t117 = t114 * t108;
+        let t118 = crate::trig::sin_cos(q[9]);
+        let t119 = t108 * t118.1 - t100 * t118.0;
+        let t120 = t108 * t118.0 + t100 * t118.1;
+        let t121 = t110 * t118.1 - t102 * t118.0;
+        let t122 = t110 * t118.0 + t102 * t118.1;
+        let t123 = t112 * t118.1 + t80.0 * t94.0 * t118.0;
+        let t124 = t112 * t118.0 - t80.0 * t94.0 * t118.1;
+        let t125 = t94.0 * t103.1 * t118.1 - t94.1 * t118.0;
+        let t126 = t94.0 * t103.1 * t118.0 + t94.1 * t118.1;
+        let t127 = t58 + t1 * t63;
+        let t128 = nalgebra::convert::<f64, T>(0.035_f64);
+        let t129 = nalgebra::convert::<f64, T>(0.07_f64);
+        let t130 = t129 * t61 * t65.0;
+        let t131 = t4 * t63;
+        let t132 = t130 - t131;
+        let t133 = t129 * t64 * t65.0 + t4 * t61;
+        let t134 = t58 + t130 - t131;
+        let t135 = t12 * t71;
         (
             t102,
             t103,
@@ -9008,40 +6437,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t168,
         t169,
     ) = {
-        let t136 = nalgebra::convert::<f64, T>(0.035_f64);
-        let t137 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t138 = t137 * t61 * t65.0;
-        let t139 = t4 * t63;
-        let t140 = t138 - t139;
-        let t141 = t137 * t64 * t65.0 + t4 * t61;
-        let t142 = t58 + t138 - t139;
-        let t143 = t12 * t73;
-        let t144 = t13 * t74;
-        let t145 = t12 * t75;
-        let t146 = t13 * t76;
-        let t147 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t148 = t147 * t65.0 * t72.1;
-        let t149 = t13 * t65.0 * t72.0;
-        let t150 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t151 = t150 * t61 * t65.0;
-        let t152 = t58 + t143 - t144 + t151;
-        let t153 = t145 + t146 + t150 * t64 * t65.0;
-        let t154 = t150 * t65.1;
-        let t155 = t143 - t144 + t151;
-        let t156 = t149 - t148 + t154;
-        let t157 = t63 * t153 + t61 * t155;
-        let t158 = t70;
-        let t159 = t58 + t143 - t144 + t151 - t158;
-        let t160 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
-        let t161 = t145 + t146 - t160 * t64 * t65.0;
-        let t162 = t71;
-        let t163 = t59 - t148 + t149 + t154 - t162;
-        let t164 = t64 * t65.0 * t163 - t65.1 * t161;
-        let t165 = t65.1 * t159 - t61 * t65.0 * t163;
-        let t166 = t61 * t65.0 * t161 - t64 * t65.0 * t159;
-        let t167 = t14 * t85;
-        let t168 = t22 * t86;
-        let t169 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t136 = t13 * t72;
+        let t137 = t12 * t73;
+        let t138 = t13 * t74;
+        let t139 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t140 = t139 * t65.0 * t70.1;
+        let t141 = t13 * t65.0 * t70.0;
+        let t142 = nalgebra::convert::<f64, T>(0.278_f64);
+        let t143 = t142 * t61 * t65.0;
+        let t144 = t58 + t135 - t136 + t143;
+        let t145 = t137 + t138 + t142 * t64 * t65.0;
+        let t146 = t142 * t65.1;
+        let t147 = t135 - t136 + t143;
+        let t148 = t141 - t140 + t146;
+        let t149 = t63 * t145 + t61 * t147;
+        let t150 = (t58 + t67);
+        let t151 = t58 + t135 - t136 + t143 - t150;
+        let t152 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
+        let t153 = t137 + t138 - t152 * t64 * t65.0;
+        let t154 = (t59 + t69);
+        let t155 = t59 - t140 + t141 + t146 - t154;
+        let t156 = t64 * t65.0 * t155 - t65.1 * t153;
+        let t157 = t65.1 * t151 - t61 * t65.0 * t155;
+        let t158 = t61 * t65.0 * t153 - t64 * t65.0 * t151;
+        let t159 = t14 * t81;
+        let t160 = t22 * t82;
+        let t161 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t162 = t161 * t72;
+        let t163 = t14 * t83;
+        let t164 = t22 * t84;
+        let t165 = t161 * t74;
+        let t166 = t14 * t85;
+        let t167 = t22 * t86;
+        let t168 = t161 * t65.0 * t70.0;
+        let t169 = t58 + t67 + t76 - t159 + t160 + t162;
         (
             t136,
             t137,
@@ -9115,40 +6544,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t202,
         t203,
     ) = {
-        let t170 = t169 * t74;
-        let t171 = t14 * t87;
-        let t172 = t22 * t88;
-        let t173 = t169 * t76;
-        let t174 = t14 * t89;
-        let t175 = t22 * t90;
-        let t176 = t169 * t65.0 * t72.0;
-        let t177 = t58 + t67 + t78 - t167 + t168 + t170;
-        let t178 = t68 + t79 - t171 + t172 - t173;
-        let t179 = t67 + t78 - t167 + t168 + t170;
-        let t180 = t69 - t81 + t174 + t175 - t176;
-        let t181 = t63 * t178 + t61 * t179;
-        let t182 = t58 + t67 + t78 - t158 - t167 + t168 + t170;
-        let t183 = t79 - t171 + t172 - t173;
-        let t184 = t59 + t69 - t81 - t162 + t174 + t175 - t176;
-        let t185 = t64 * t65.0 * t184 - t65.1 * t183;
-        let t186 = t65.1 * t182 - t61 * t65.0 * t184;
-        let t187 = t61 * t65.0 * t183 - t64 * t65.0 * t182;
-        let t188 = t82;
-        let t189 = t58 + t67 + t78 - t167 + t168 + t170 - t188;
-        let t190 = (t68 + t79);
-        let t191 = t68 + t79 - t171 + t172 - t173 - t190;
-        let t192 = t83;
-        let t193 = t59 + t69 - t81 + t174 + t175 - t176 - t192;
-        let t194 = t76 * t193 - t65.0 * t72.0 * t191;
-        let t195 = t65.0 * t72.0 * t189 + t74 * t193;
-        let t196 = t74 * t191 + t76 * t189;
-        let t197 = t30 * t102;
-        let t198 = t30 * t104;
-        let t199 = t30 * t106;
-        let t200 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t201 = t200 * t86;
-        let t202 = t58 + t67 + t78 - t92 - t197 + t201;
-        let t203 = t200 * t88;
+        let t170 = t68 + t77 - t163 + t164 - t165;
+        let t171 = t67 + t76 - t159 + t160 + t162;
+        let t172 = t69 - t79 + t166 + t167 - t168;
+        let t173 = t63 * t170 + t61 * t171;
+        let t174 = t58 + t67 + t76 - t150 - t159 + t160 + t162;
+        let t175 = t77 - t163 + t164 - t165;
+        let t176 = t59 + t69 - t79 - t154 + t166 + t167 - t168;
+        let t177 = t64 * t65.0 * t176 - t65.1 * t175;
+        let t178 = t65.1 * t174 - t61 * t65.0 * t176;
+        let t179 = t61 * t65.0 * t175 - t64 * t65.0 * t174;
+        let t180 = (t58 + t67 + t76);
+        let t181 = t58 + t67 + t76 - t159 + t160 + t162 - t180;
+        let t182 = (t68 + t77);
+        let t183 = t68 + t77 - t163 + t164 - t165 - t182;
+        let t184 = (t59 + t69 - t79);
+        let t185 = t59 + t69 - t79 + t166 + t167 - t168 - t184;
+        let t186 = t74 * t185 - t65.0 * t70.0 * t183;
+        let t187 = t65.0 * t70.0 * t181 + t72 * t185;
+        let t188 = t72 * t183 + t74 * t181;
+        let t189 = t30 * t96;
+        let t190 = t30 * t98;
+        let t191 = t30 * t100;
+        let t192 = nalgebra::convert::<f64, T>(0.274_f64);
+        let t193 = t192 * t82;
+        let t194 = t58 + t67 + t76 - t88 - t189 + t193;
+        let t195 = t192 * t84;
+        let t196 = t68 + t77 - t90 + t190 + t195;
+        let t197 = t192 * t86;
+        let t198 = t67 + t76 - t88 - t189 + t193;
+        let t199 = t69 - t79 + t92 + t191 + t197;
+        let t200 = t63 * t196 + t61 * t198;
+        let t201 = t58 + t67 + t76 - t88 - t150 - t189 + t193;
+        let t202 = t77 - t90 + t190 + t195;
+        let t203 = t59 + t69 - t79 + t92 - t154 + t191 + t197;
         (
             t170,
             t171,
@@ -9222,40 +6651,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t236,
         t237,
     ) = {
-        let t204 = t68 + t79 - t94 + t198 + t203;
-        let t205 = t200 * t90;
-        let t206 = t67 + t78 - t92 - t197 + t201;
-        let t207 = t69 - t81 + t96 + t199 + t205;
-        let t208 = t63 * t204 + t61 * t206;
-        let t209 = t58 + t67 + t78 - t92 - t158 - t197 + t201;
-        let t210 = t79 - t94 + t198 + t203;
-        let t211 = t59 + t69 - t81 + t96 - t162 + t199 + t205;
-        let t212 = t64 * t65.0 * t211 - t65.1 * t210;
-        let t213 = t65.1 * t209 - t61 * t65.0 * t211;
-        let t214 = t61 * t65.0 * t210 - t64 * t65.0 * t209;
-        let t215 = t58 + t67 + t78 - t92 - t188 - t197 + t201;
-        let t216 = t68 + t79 - t94 - t190 + t198 + t203;
-        let t217 = t59 + t69 - t81 + t96 - t192 + t199 + t205;
-        let t218 = t76 * t217 - t65.0 * t72.0 * t216;
-        let t219 = t65.0 * t72.0 * t215 + t74 * t217;
-        let t220 = t74 * t216 + t76 * t215;
-        let t221 = t98;
-        let t222 = t58 + t67 + t78 - t92 - t197 + t201 - t221;
-        let t223 = (t68 + t79 - t94 + t95);
-        let t224 = t68 + t79 - t94 + t198 + t203 - t223;
-        let t225 = t99;
-        let t226 = t59 + t69 - t81 + t96 + t199 + t205 - t225;
-        let t227 = t88 * t226 - t90 * t224;
-        let t228 = t90 * t222 - t86 * t226;
-        let t229 = t86 * t224 - t88 * t222;
-        let t230 = t38 * t110;
-        let t231 = t39 * t111;
-        let t232 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t233 = t232 * t102;
-        let t234 = t38 * t112;
-        let t235 = t39 * t113;
-        let t236 = t232 * t104;
-        let t237 = t38 * t114;
+        let t204 = t64 * t65.0 * t203 - t65.1 * t202;
+        let t205 = t65.1 * t201 - t61 * t65.0 * t203;
+        let t206 = t61 * t65.0 * t202 - t64 * t65.0 * t201;
+        let t207 = t58 + t67 + t76 - t88 - t180 - t189 + t193;
+        let t208 = t68 + t77 - t90 - t182 + t190 + t195;
+        let t209 = t59 + t69 - t79 + t92 - t184 + t191 + t197;
+        let t210 = t74 * t209 - t65.0 * t70.0 * t208;
+        let t211 = t65.0 * t70.0 * t207 + t72 * t209;
+        let t212 = t72 * t208 + t74 * t207;
+        let t213 = (t58 + t67 + t76 - t88 + t89);
+        let t214 = t58 + t67 + t76 - t88 - t189 + t193 - t213;
+        let t215 = (t68 + t77 - t90 + t91);
+        let t216 = t68 + t77 - t90 + t190 + t195 - t215;
+        let t217 = (t59 + t69 - t79 + t92 + t93);
+        let t218 = t59 + t69 - t79 + t92 + t191 + t197 - t217;
+        let t219 = t84 * t218 - t86 * t216;
+        let t220 = t86 * t214 - t82 * t218;
+        let t221 = t82 * t216 - t84 * t214;
+        let t222 = t38 * t104;
+        let t223 = t39 * t105;
+        let t224 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t225 = t224 * t96;
+        let t226 = t38 * t106;
+        let t227 = t39 * t107;
+        let t228 = t224 * t98;
+        let t229 = t38 * t108;
+        let t230 = t39 * t109;
+        let t231 = t224 * t100;
+        let t232 = t58 + t67 + t76 - t88 + t89 + t222 + t223 + t225;
+        let t233 = t68 + t77 - t90 + t91 + t226 + t227 - t228;
+        let t234 = t67 + t76 - t88 + t89 + t222 + t223 + t225;
+        let t235 = t69 - t79 + t92 + t93 + t229 + t230 - t231;
+        let t236 = t63 * t233 + t61 * t234;
+        let t237 = t58 + t67 + t76 - t88 + t89 - t150 + t222 + t223 + t225;
         (
             t204,
             t205,
@@ -9329,40 +6758,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t270,
         t271,
     ) = {
-        let t238 = t39 * t115;
-        let t239 = t232 * t106;
-        let t240 = t58 + t67 + t78 - t92 + t93 + t230 + t231 + t233;
-        let t241 = t68 + t79 - t94 + t95 + t234 + t235 - t236;
-        let t242 = t67 + t78 - t92 + t93 + t230 + t231 + t233;
-        let t243 = t69 - t81 + t96 + t97 + t237 + t238 - t239;
-        let t244 = t63 * t241 + t61 * t242;
-        let t245 = t58 + t67 + t78 - t92 + t93 - t158 + t230 + t231 + t233;
-        let t246 = t79 - t94 + t95 + t234 + t235 - t236;
-        let t247 = t59 + t69 - t81 + t96 + t97 - t162 + t237 + t238 - t239;
-        let t248 = t64 * t65.0 * t247 - t65.1 * t246;
-        let t249 = t65.1 * t245 - t61 * t65.0 * t247;
-        let t250 = t61 * t65.0 * t246 - t64 * t65.0 * t245;
-        let t251 = t58 + t67 + t78 - t92 + t93 - t188 + t230 + t231 + t233;
-        let t252 = t68 + t79 - t94 + t95 - t190 + t234 + t235 - t236;
-        let t253 = t59 + t69 - t81 + t96 + t97 - t192 + t237 + t238 - t239;
-        let t254 = t76 * t253 - t65.0 * t72.0 * t252;
-        let t255 = t65.0 * t72.0 * t251 + t74 * t253;
-        let t256 = t74 * t252 + t76 * t251;
-        let t257 = t58 + t67 + t78 - t92 + t93 - t221 + t230 + t231 + t233;
-        let t258 = t68 + t79 - t94 + t95 - t223 + t234 + t235 - t236;
-        let t259 = t59 + t69 - t81 + t96 + t97 - t225 + t237 + t238 - t239;
-        let t260 = t88 * t259 - t90 * t258;
-        let t261 = t90 * t257 - t86 * t259;
-        let t262 = t86 * t258 - t88 * t257;
-        let t263 = t104 * t259 - t106 * t258;
-        let t264 = t106 * t257 + t102 * t259;
-        let t265 = t102 * t258 + t104 * t257;
-        let t266 = t47 * (t110 * t126.1 + t102 * t126.0);
-        let t267 = t48 * (t102 * t126.1 - t110 * t126.0);
-        let t268 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t269 = t268 * t111;
-        let t270 = t47 * (t112 * t126.1 - t104 * t126.0);
-        let t271 = t48 * (t112 * t126.0 + t104 * t126.1);
+        let t238 = t77 - t90 + t91 + t226 + t227 - t228;
+        let t239 = t59 + t69 - t79 + t92 + t93 - t154 + t229 + t230 - t231;
+        let t240 = t64 * t65.0 * t239 - t65.1 * t238;
+        let t241 = t65.1 * t237 - t61 * t65.0 * t239;
+        let t242 = t61 * t65.0 * t238 - t64 * t65.0 * t237;
+        let t243 = t58 + t67 + t76 - t88 + t89 - t180 + t222 + t223 + t225;
+        let t244 = t68 + t77 - t90 + t91 - t182 + t226 + t227 - t228;
+        let t245 = t59 + t69 - t79 + t92 + t93 - t184 + t229 + t230 - t231;
+        let t246 = t74 * t245 - t65.0 * t70.0 * t244;
+        let t247 = t65.0 * t70.0 * t243 + t72 * t245;
+        let t248 = t72 * t244 + t74 * t243;
+        let t249 = t58 + t67 + t76 - t88 + t89 - t213 + t222 + t223 + t225;
+        let t250 = t68 + t77 - t90 + t91 - t215 + t226 + t227 - t228;
+        let t251 = t59 + t69 - t79 + t92 + t93 - t217 + t229 + t230 - t231;
+        let t252 = t84 * t251 - t86 * t250;
+        let t253 = t86 * t249 - t82 * t251;
+        let t254 = t82 * t250 - t84 * t249;
+        let t255 = t98 * t251 - t100 * t250;
+        let t256 = t100 * t249 + t96 * t251;
+        let t257 = t96 * t250 + t98 * t249;
+        let t258 = t47 * (t104 * t118.1 + t96 * t118.0);
+        let t259 = t48 * (t96 * t118.1 - t104 * t118.0);
+        let t260 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
+        let t261 = t260 * t105;
+        let t262 = t47 * (t106 * t118.1 - t98 * t118.0);
+        let t263 = t48 * (t106 * t118.0 + t98 * t118.1);
+        let t264 = t260 * t107;
+        let t265 = t47 * t119;
+        let t266 = t48 * t120;
+        let t267 = t260 * t109;
+        let t268 = t58 + t67 + t76 - t88 + t89 + t115 + t258 + t259 - t261;
+        let t269 = t68 + t77 - t90 + t91 + t116 + t262 - t263 - t264;
+        let t270 = t67 + t76 - t88 + t89 + t115 + t258 + t259 - t261;
+        let t271 = t69 - t79 + t92 + t93 + t117 + t265 - t266 - t267;
         (
             t238,
             t239,
@@ -9436,41 +6865,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t304,
         t305,
     ) = {
-        let t272 = t268 * t113;
-        let t273 = t47 * t127;
-        let t274 = t48 * t128;
-        let t275 = t268 * t115;
-        let t276 = t58 + t67 + t78 - t92 + t93 + t121 + t266 + t267 - t269;
-        let t277 = t68 + t79 - t94 + t95 + t122 + t270 - t271 - t272;
-        let t278 = t59 + t69 - t81 + t96 + t97 + t123 + t273 - t274 - t275;
-        let t279 = t67 + t78 - t92 + t93 + t121 + t266 + t267 - t269;
-        let t280 = t69 - t81 + t96 + t97 + t123 + t273 - t274 - t275;
-        let t281 = t63 * t277 + t61 * t279;
-        let t282 = t58 + t67 + t78 - t92 + t93 + t121 - t158 + t266 + t267 - t269;
-        let t283 = t79 - t94 + t95 + t122 + t270 - t271 - t272;
-        let t284 = t59 + t69 - t81 + t96 + t97 + t123 - t162 + t273 - t274 - t275;
-        let t285 = t64 * t65.0 * t284 - t65.1 * t283;
-        let t286 = t65.1 * t282 - t61 * t65.0 * t284;
-        let t287 = t61 * t65.0 * t283 - t64 * t65.0 * t282;
-        let t288 = t58 + t67 + t78 - t92 + t93 + t121 - t188 + t266 + t267 - t269;
-        let t289 = t68 + t79 - t94 + t95 + t122 - t190 + t270 - t271 - t272;
-        let t290 = t59 + t69 - t81 + t96 + t97 + t123 - t192 + t273 - t274 - t275;
-        let t291 = t76 * t290 - t65.0 * t72.0 * t289;
-        let t292 = t65.0 * t72.0 * t288 + t74 * t290;
-        let t293 = t74 * t289 + t76 * t288;
-        let t294 = t58 + t67 + t78 - t92 + t93 + t121 - t221 + t266 + t267 - t269;
-        let t295 = t68 + t79 - t94 + t95 + t122 - t223 + t270 - t271 - t272;
-        let t296 = t59 + t69 - t81 + t96 + t97 + t123 - t225 + t273 - t274 - t275;
-        let t297 = t88 * t296 - t90 * t295;
-        let t298 = t90 * t294 - t86 * t296;
-        let t299 = t86 * t295 - t88 * t294;
-        let t300 = t104 * t296 - t106 * t295;
-        let t301 = t106 * t294 + t102 * t296;
-        let t302 = t102 * t295 + t104 * t294;
-        let t303 = t58 + t67 + t78 - t92 + t93 + t121 + t266 + t267 - t269 - t124;
-        let t304 = t68 + t79 - t94 + t95 + t122 + t270 - t271 - t272
-            - ((t68 + t79 - t94 + t95 + t122));
-        let t305 = t59 + t69 - t81 + t96 + t97 + t123 + t273 - t274 - t275 - t125;
+        let t272 = t63 * t269 + t61 * t270;
+        let t273 = t58 + t67 + t76 - t88 + t89 + t115 - t150 + t258 + t259 - t261;
+        let t274 = t77 - t90 + t91 + t116 + t262 - t263 - t264;
+        let t275 = t59 + t69 - t79 + t92 + t93 + t117 - t154 + t265 - t266 - t267;
+        let t276 = t64 * t65.0 * t275 - t65.1 * t274;
+        let t277 = t65.1 * t273 - t61 * t65.0 * t275;
+        let t278 = t61 * t65.0 * t274 - t64 * t65.0 * t273;
+        let t279 = t58 + t67 + t76 - t88 + t89 + t115 - t180 + t258 + t259 - t261;
+        let t280 = t68 + t77 - t90 + t91 + t116 - t182 + t262 - t263 - t264;
+        let t281 = t59 + t69 - t79 + t92 + t93 + t117 - t184 + t265 - t266 - t267;
+        let t282 = t74 * t281 - t65.0 * t70.0 * t280;
+        let t283 = t65.0 * t70.0 * t279 + t72 * t281;
+        let t284 = t72 * t280 + t74 * t279;
+        let t285 = t58 + t67 + t76 - t88 + t89 + t115 - t213 + t258 + t259 - t261;
+        let t286 = t68 + t77 - t90 + t91 + t116 - t215 + t262 - t263 - t264;
+        let t287 = t59 + t69 - t79 + t92 + t93 + t117 - t217 + t265 - t266 - t267;
+        let t288 = t84 * t287 - t86 * t286;
+        let t289 = t86 * t285 - t82 * t287;
+        let t290 = t82 * t286 - t84 * t285;
+        let t291 = t98 * t287 - t100 * t286;
+        let t292 = t100 * t285 + t96 * t287;
+        let t293 = t96 * t286 + t98 * t285;
+        let t294 = t58 + t67 + t76 - t88 + t89 + t115 + t258 + t259 - t261
+            - ((t58 + t67 + t76 - t88 + t89 + t115));
+        let t295 = t68 + t77 - t90 + t91 + t116 + t262 - t263 - t264
+            - ((t68 + t77 - t90 + t91 + t116));
+        let t296 = t59 + t69 - t79 + t92 + t93 + t117 + t265 - t266 - t267
+            - ((t59 + t69 - t79 + t92 + t93 + t117));
+        let t297 = t109 * t295 - t107 * t296;
+        let t298 = t105 * t296 - t109 * t294;
+        let t299 = t107 * t294 - t105 * t295;
+        let t300 = nalgebra::convert::<f64, T>(0.0295488_f64);
+        let t301 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t302 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t303 = nalgebra::convert::<f64, T>(0.00190545_f64);
+        let t304 = nalgebra::convert::<f64, T>(0.000162663_f64);
+        let t305 = nalgebra::convert::<f64, T>(0.00205065_f64);
         (
             t272,
             t273,
@@ -9544,40 +6975,53 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t338,
         t339,
     ) = {
-        let t306 = t115 * t304 - t113 * t305;
-        let t307 = t111 * t305 - t115 * t303;
-        let t308 = t113 * t303 - t111 * t304;
-        let t309 = t0 * t135;
-        let t310 = t3 * t142;
-        let t311 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t312 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t313 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t314 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t315 = t11 * t152;
-        let t316 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t317 = nalgebra::convert::<f64, T>(0.00205065_f64);
-        let t318 = t21 * t177;
-        let t319 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t320 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t321 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t322 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t323 = t29 * t202;
-        let t324 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t325 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t326 = t37 * t240;
-        let t327 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t328 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t329 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t330 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t331 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t332 = t46 * t276;
-        let t333 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t334 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t335 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t336 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t337 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t338 = t11 * (t59 - t148 + t149 + t154);
-        let t339 = t21 * (t59 + t69 - t81 + t174 + t175 - t176);
+        let t306 = nalgebra::convert::<f64, T>(0.000309553_f64);
+        let t307 = nalgebra::convert::<f64, T>(0.00152707_f64);
+        let t308 = nalgebra::convert::<f64, T>(0.0140238_f64);
+        let t309 = nalgebra::convert::<f64, T>(0.000117243_f64);
+        let t310 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t311 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t312 = nalgebra::convert::<f64, T>(0.000588702_f64);
+        let t313 = nalgebra::convert::<f64, T>(0.000135591_f64);
+        let t314 = nalgebra::convert::<f64, T>(0.00472287_f64);
+        let t315 = nalgebra::convert::<f64, T>(0.00204617_f64);
+        let t316 = nalgebra::convert::<f64, T>(0.000261499_f64);
+        let t317 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
+        let t318 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
+        let t319 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
+        let t320 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
+        let t321 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
+        let t322 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t323 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t324 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t325 = t322 * t118.1 - t324 * t118.0;
+        let t326 = nalgebra::convert::<f64, T>(0.0816_f64)
+            + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t325;
+        let t327 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t328 = t103.1 * t326 - t327 * t103.0;
+        let t329 = nalgebra::convert::<f64, T>(0.0722_f64)
+            - (nalgebra::convert::<f64, T>(0.01392_f64)
+                + (t322 * t118.0
+                    + nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t118.1));
+        let t330 = t94.1 * t328 - t94.0 * t329;
+        let t331 = t330 - nalgebra::convert::<f64, T>(0.423225_f64)
+            - nalgebra::convert::<f64, T>(0.0988_f64);
+        let t332 = (nalgebra::convert::<f64, T>(0.209_f64)
+            + (t103.0 * t326 + nalgebra::convert::<f64, T>(0.15571_f64) * t103.1))
+            - nalgebra::convert::<f64, T>(1.96992_f64)
+            - nalgebra::convert::<f64, T>(0.1014_f64);
+        let t333 = t80.1 * t331 - t80.0 * t332;
+        let t334 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+            + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t333;
+        let t335 = nalgebra::convert::<f64, T>(0.06_f64) + t94.0 * t328 + t94.1 * t329
+            - nalgebra::convert::<f64, T>(0.065_f64);
+        let t336 = t70.1 * t334 - t70.0 * t335;
+        let t337 = (nalgebra::convert::<f64, T>(0.09119999999999999_f64)
+            + (t80.0 * t331 + t80.1 * t332)) - nalgebra::convert::<f64, T>(3.20108_f64)
+            - nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t338 = t65.1 * t336 - t65.0 * t337;
+        let t339 = nalgebra::convert::<f64, T>(0.11520000000000001_f64) + t70.0 * t334
+            + t70.1 * t335 - nalgebra::convert::<f64, T>(0.1365_f64);
         (
             t306,
             t307,
@@ -9651,42 +7095,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t372,
         t373,
     ) = {
-        let t340 = t29 * (t59 + t69 - t81 + t96 + t199 + t205);
-        let t341 = t37 * (t59 + t69 - t81 + t96 + t97 + t237 + t238 - t239);
-        let t342 = t46 * t278;
-        let t343 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t344 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t345 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t346 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t347 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t348 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t349 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t350 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t351 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t352 = t62 * nu[2] * t60.0 + t56 * nu[2] * t60.1;
-        let t353 = t57 * nu[2] * t60.0 - t62 * nu[2] * t60.1;
-        let t354 = t136 * t352;
-        let t355 = t354 + nu[1] * t135;
-        let t356 = t136 * nu[1] * t61 - t1 * t353;
-        let t357 = t354 + t136 * nu[1] * t63;
-        let t358 = t136 * t61 * t355;
-        let t359 = t135 * t356;
-        let t360 = t1 * t63 * t356;
-        let t361 = t136 * t61 * t357;
-        let t362 = t55 * nu[2] * t60.1 - t56 * nu[2] * t60.0;
-        let t363 = t137 * t65.0 * t352;
-        let t364 = t137 * nu[3] * t61 * t65.1;
-        let t365 = t4 * t353;
-        let t366 = t137 * t65.0 * t362 + t137 * nu[3] * t64 * t65.1 - t4 * t352;
-        let t367 = t366;
-        let t368 = t367 + nu[1] * t142;
-        let t369 = t364 - t363 + t365 - nu[1] * t141;
-        let t370 = t367 + nu[1] * t140;
-        let t371 = t137 * t65.1 * t352 + t2 * nu[3] * t61 * t65.0
-            + t137 * nu[1] * t63 * t65.1;
-        let t372 = t137 * nu[1] * t61 * t65.1 - t2 * t65.1 * t353
-            - t137 * nu[3] * t63 * t65.0;
-        let t373 = t141 * t368;
+        let t340 = t55 * (t60.1 * t338 - t60.0 * t339);
+        let t341 = t65.1 * t337 + t65.0 * t336;
+        let t342 = t70.1 * t335 + t70.0 * t334;
+        let t343 = t80.1 * t332 + t80.0 * t331;
+        let t344 = t65.1 * t70.1 * t343 + t65.0 * t333;
+        let t345 = t94.1 * t329 + t94.0 * t328;
+        let t346 = t70.1 * t330 - t70.0 * t80.1 * t345;
+        let t347 = t65.0 * t80.0 * t345 - t65.1 * (t70.1 * t80.1 * t345 + t70.0 * t330);
+        let t348 = t327 * t103.1 + t103.0 * t326;
+        let t349 = t80.1 * t94.1 * t348 + t80.0 * t328;
+        let t350 = t70.0 * t349 + t70.1 * t94.0 * t348;
+        let t351 = t65.1 * (t70.0 * t94.0 * t348 - t70.1 * t349)
+            - t65.0 * (t80.1 * t328 - t80.0 * t94.1 * t348);
+        let t352 = t324 * t118.1
+            + nalgebra::convert::<f64, T>(0.00838237590053236_f64) * t118.0;
+        let t353 = t94.0 * t325 - t94.1 * t103.1 * t352;
+        let t354 = t94.0 * t103.1 * t352 + t94.1 * t325;
+        let t355 = t80.1 * t353 + t80.0 * t103.0 * t352;
+        let t356 = t70.0 * t355 - t70.1 * t354;
+        let t357 = t65.1 * (t70.1 * t355 + t70.0 * t354)
+            - t65.0 * (t80.0 * t353 - t80.1 * t103.0 * t352);
+        let t358 = nalgebra::convert::<f64, T>(0.0159837_f64);
+        let t359 = nalgebra::convert::<f64, T>(0.000205751_f64);
+        let t360 = nalgebra::convert::<f64, T>(0.00833753_f64);
+        let t361 = nalgebra::convert::<f64, T>(0.0145784_f64);
+        let t362 = nalgebra::convert::<f64, T>(0.0295119_f64);
+        let t363 = nalgebra::convert::<f64, T>(0.00019629_f64);
+        let t364 = nalgebra::convert::<f64, T>(0.00881481_f64);
+        let t365 = nalgebra::convert::<f64, T>(0.00423096_f64);
+        let t366 = t62 * nu[2] * t60.0 + t56 * nu[2] * t60.1;
+        let t367 = t57 * nu[2] * t60.0 - t62 * nu[2] * t60.1;
+        let t368 = t128 * t366;
+        let t369 = t368 + nu[1] * t127;
+        let t370 = t128 * nu[1] * t61 - t1 * t367;
+        let t371 = t368 + t128 * nu[1] * t63;
+        let t372 = t128 * t61 * t369;
+        let t373 = t127 * t370;
         (
             t340,
             t341,
@@ -9760,74 +7205,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t406,
         t407,
     ) = {
-        let t374 = t142 * t369;
-        let t375 = t140 * t369;
-        let t376 = t2 * t63 * t65.1 * t369;
-        let t377 = t141 * t370;
-        let t378 = t141 * t371;
-        let t379 = nu[1] * t65.0 + nu[2] * t65.0;
-        let t380 = nu[1] * t65.1 + nu[2] * t65.1;
-        let t381 = t6 * t380;
-        let t382 = t9 * nu[3];
-        let t383 = t7 * t379;
-        let t384 = t312 * nu[3];
-        let t385 = t7 * t380;
-        let t386 = t6 * nu[3];
-        let t387 = t314 * t379;
-        let t388 = t313 * t380;
-        let t389 = t9 * t379;
-        let t390 = t311 * nu[3];
-        let t391 = t5 * t380;
-        let t392 = t312 * t379;
-        let t393 = t8 * nu[3];
-        let t394 = t314 * t380;
-        let t395 = nalgebra::convert::<f64, T>(0.0102446_f64) * t379;
-        let t396 = nalgebra::convert::<f64, T>(0.0288066_f64) * t380;
-        let t397 = t313 * nu[3];
-        let t398 = t10 * t379;
-        let t399 = t313 * nu[3] * t65.1;
-        let t400 = t9 * nu[3] * t65.0;
-        let t401 = t65.0
-            * (t396 - t382
-                + t343
-                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t380 - t382
-                        - ((t396 - t382))
-                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t379));
-        let t402 = t65.1
-            * (t343
-                * (t312 * t380 - ((t7 * nu[3] - t5 * t379 - t381)) - t8 * t379
-                    + (t397 + t398)) - t397 - t398);
-        let t403 = t65.0
-            * (t6 * nu[3] * t65.0 - t311 * nu[3] * t65.1
-                - t65.0 * (t386 + t388 - t343 * (t384 + t385 + (t386 + t388)))
-                - t65.1
-                    * (t343
-                        * ((t383 + t390) - t383
-                            + nalgebra::convert::<f64, T>(0.018562000000000002_f64)
-                                * nu[3] + nalgebra::convert::<f64, T>(0.0038109_f64) * t380)
-                        - t383 - t390));
-        let t404 = t65.1
-            * (t8 * nu[3] * t65.0 - t312 * nu[3] * t65.1
-                - t65.0
-                    * (t393 - t394
-                        + t343
-                            * (t5 * nu[3] - ((t9 * t380 - t383 + t10 * nu[3]))
-                                + t313 * t379 - ((t393 - t394))))
-                - t65.1 * (t389 - t384 + t343 * (t386 - t387 - ((t389 - t384)))));
-        let t405 = t65.0
-            * (t392 - t391
-                + t343
-                    * ((t6 * t379 + t8 * t380 + t382) + t314 * nu[3] - t10 * t380
-                        - ((t392 - t391))));
-        let t406 = t65.1
-            * (t395 - t381
-                + t343
-                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * nu[3] - t381
-                        - ((t395 - t381))
-                        - nalgebra::convert::<f64, T>(0.0007421999999999984_f64)
-                            * t379));
-        let t407 = t72.0 * t353 - t65.1 * t72.1 * t352 - nu[3] * t61 * t65.0 * t72.1
-            - nu[4] * t61 * t65.1 * t72.0 - nu[4] * t63 * t72.1;
+        let t374 = t1 * t63 * t370;
+        let t375 = t128 * t61 * t371;
+        let t376 = t55 * nu[2] * t60.1 - t56 * nu[2] * t60.0;
+        let t377 = t129 * t65.0 * t366;
+        let t378 = t129 * nu[3] * t61 * t65.1;
+        let t379 = t4 * t367;
+        let t380 = t129 * t65.0 * t376 + t129 * nu[3] * t64 * t65.1 - t4 * t366;
+        let t381 = t380;
+        let t382 = t381 + nu[1] * t134;
+        let t383 = t378 - t377 + t379 - nu[1] * t133;
+        let t384 = t381 + nu[1] * t132;
+        let t385 = t129 * t65.1 * t366 + t2 * nu[3] * t61 * t65.0
+            + t129 * nu[1] * t63 * t65.1;
+        let t386 = t129 * nu[1] * t61 * t65.1 - t2 * t65.1 * t367
+            - t129 * nu[3] * t63 * t65.0;
+        let t387 = t133 * t382;
+        let t388 = t134 * t383;
+        let t389 = t132 * t383;
+        let t390 = t2 * t63 * t65.1 * t383;
+        let t391 = t133 * t384;
+        let t392 = t133 * t385;
+        let t393 = nu[1] * t65.0 + nu[2] * t65.0;
+        let t394 = nu[1] * t65.1 + nu[2] * t65.1;
+        let t395 = t6 * t394;
+        let t396 = t9 * nu[3];
+        let t397 = t7 * t393;
+        let t398 = t301 * nu[3];
+        let t399 = t7 * t394;
+        let t400 = t6 * nu[3];
+        let t401 = t303 * t393;
+        let t402 = t302 * t394;
+        let t403 = t9 * t393;
+        let t404 = t300 * nu[3];
+        let t405 = t5 * t394;
+        let t406 = t301 * t393;
+        let t407 = t8 * nu[3];
         (
             t374,
             t375,
@@ -9901,49 +7314,79 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t440,
         t441,
     ) = {
-        let t408 = t65.1 * t72.0 * t352 + nu[3] * t61 * t65.0 * t72.0
-            - nu[4] * t61 * t65.1 * t72.1 + t72.1 * t353 + nu[4] * t63 * t72.0;
-        let t409 = t65.1 * t72.1 * t362 - nu[3] * t64 * t65.0 * t72.1
-            - nu[4] * t64 * t65.1 * t72.0 - t72.0 * t352 + nu[4] * t61 * t72.1;
-        let t410 = nu[3] * t64 * t65.0 * t72.0 - t65.1 * t72.0 * t362
-            - nu[4] * t64 * t65.1 * t72.1 - t72.1 * t352 - nu[4] * t61 * t72.0;
-        let t411 = t12 * t407;
-        let t412 = t13 * t408;
-        let t413 = t12 * t409;
-        let t414 = t13 * t410;
-        let t415 = t150 * t65.0 * t352;
-        let t416 = t150 * nu[3] * t61 * t65.1;
-        let t417 = t413 + t414 + t150 * t65.0 * t362 + t150 * nu[3] * t64 * t65.1;
-        let t418 = t417;
-        let t419 = t418 + nu[1] * t152;
-        let t420 = t411 + t412 - t415 + t416 - nu[1] * t153;
-        let t421 = t418 + nu[1] * t155;
-        let t422 = t147 * nu[3] * t65.1 * t72.1;
-        let t423 = t12 * nu[4] * t65.0 * t72.0;
-        let t424 = t13 * nu[3] * t65.1 * t72.0;
-        let t425 = t13 * nu[4] * t65.0 * t72.1;
-        let t426 = t423 - t422 + t424 + t425
+        let t408 = t303 * t394;
+        let t409 = nalgebra::convert::<f64, T>(0.0102446_f64) * t393;
+        let t410 = nalgebra::convert::<f64, T>(0.0288066_f64) * t394;
+        let t411 = t302 * nu[3];
+        let t412 = t10 * t393;
+        let t413 = t302 * nu[3] * t65.1;
+        let t414 = t9 * nu[3] * t65.0;
+        let t415 = t65.0
+            * (t410 - t396
+                + t323
+                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t394 - t396
+                        - ((t410 - t396))
+                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t393));
+        let t416 = t65.1
+            * (t323
+                * (t301 * t394 - ((t7 * nu[3] - t5 * t393 - t395)) - t8 * t393
+                    + (t411 + t412)) - t411 - t412);
+        let t417 = t65.0
+            * (t6 * nu[3] * t65.0 - t300 * nu[3] * t65.1
+                - t65.0 * (t400 + t402 - t323 * (t398 + t399 + (t400 + t402)))
+                - t65.1
+                    * (t323
+                        * ((t397 + t404) - t397
+                            + nalgebra::convert::<f64, T>(0.018562000000000002_f64)
+                                * nu[3] + nalgebra::convert::<f64, T>(0.0038109_f64) * t394)
+                        - t397 - t404));
+        let t418 = t65.1
+            * (t8 * nu[3] * t65.0 - t301 * nu[3] * t65.1
+                - t65.0
+                    * (t407 - t408
+                        + t323
+                            * (t5 * nu[3] - ((t9 * t394 - t397 + t10 * nu[3]))
+                                + t302 * t393 - ((t407 - t408))))
+                - t65.1 * (t403 - t398 + t323 * (t400 - t401 - ((t403 - t398)))));
+        let t419 = t65.0
+            * (t406 - t405
+                + t323
+                    * ((t6 * t393 + t8 * t394 + t396) + t303 * nu[3] - t10 * t394
+                        - ((t406 - t405))));
+        let t420 = t65.1
+            * (t409 - t395
+                + t323
+                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * nu[3] - t395
+                        - ((t409 - t395))
+                        - nalgebra::convert::<f64, T>(0.0007421999999999984_f64)
+                            * t393));
+        let t421 = t70.0 * t367 - t65.1 * t70.1 * t366 - nu[3] * t61 * t65.0 * t70.1
+            - nu[4] * t61 * t65.1 * t70.0 - nu[4] * t63 * t70.1;
+        let t422 = t65.1 * t70.0 * t366 + nu[3] * t61 * t65.0 * t70.0
+            - nu[4] * t61 * t65.1 * t70.1 + t70.1 * t367 + nu[4] * t63 * t70.0;
+        let t423 = t65.1 * t70.1 * t376 - nu[3] * t64 * t65.0 * t70.1
+            - nu[4] * t64 * t65.1 * t70.0 - t70.0 * t366 + nu[4] * t61 * t70.1;
+        let t424 = nu[3] * t64 * t65.0 * t70.0 - t65.1 * t70.0 * t376
+            - nu[4] * t64 * t65.1 * t70.1 - t70.1 * t366 - nu[4] * t61 * t70.0;
+        let t425 = t12 * t421;
+        let t426 = t13 * t422;
+        let t427 = t12 * t423;
+        let t428 = t13 * t424;
+        let t429 = t142 * t65.0 * t366;
+        let t430 = t142 * nu[3] * t61 * t65.1;
+        let t431 = t427 + t428 + t142 * t65.0 * t376 + t142 * nu[3] * t64 * t65.1;
+        let t432 = t431;
+        let t433 = t432 + nu[1] * t144;
+        let t434 = t425 + t426 - t429 + t430 - nu[1] * t145;
+        let t435 = t432 + nu[1] * t147;
+        let t436 = t139 * nu[3] * t65.1 * t70.1;
+        let t437 = t12 * nu[4] * t65.0 * t70.0;
+        let t438 = t13 * nu[3] * t65.1 * t70.0;
+        let t439 = t13 * nu[4] * t65.0 * t70.1;
+        let t440 = t437 - t436 + t438 + t439
             - nalgebra::convert::<f64, T>(0.278_f64) * nu[3] * t65.0;
-        let t427 = t153 * t353 - t63 * t417 + t155 * t352
-            - t61 * (t411 + t412 - t415 + t416);
-        let t428 = t61 * t426 - t156 * t352 - nu[1] * t63 * t156;
-        let t429 = t63 * t426 - t156 * t353 + nu[1] * t61 * t156;
-        let t430 = t66 * t65.0 * t352;
-        let t431 = t66 * nu[3] * t61 * t65.1;
-        let t432 = nalgebra::convert::<f64, T>(0.316_f64) * nu[3] * t65.0;
-        let t433 = (t431 - t430);
-        let t434 = t411 + t412 - t415 + t416 - t433;
-        let t435 = t413 + t414 - t160 * t65.0 * t362 - t160 * nu[3] * t64 * t65.1;
-        let t436 = t423 - t422 + t424 + t425
-            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * nu[3] * t65.0;
-        let t437 = nu[3] * t61 * t65.1 * t161 - t65.0 * t161 * t352 + t61 * t65.0 * t435
-            - t65.0 * t159 * t362 - nu[3] * t64 * t65.1 * t159 - t64 * t65.0 * t434;
-        let t438 = t65.0 * t163 * t362 + nu[3] * t64 * t65.1 * t163 + t64 * t65.0 * t436
-            + nu[3] * t65.0 * t161 - t65.1 * t435 - nu[1] * t165;
-        let t439 = t65.1 * t434 - nu[3] * t65.0 * t159 + t65.0 * t163 * t352
-            - nu[3] * t61 * t65.1 * t163 - t61 * t65.0 * t436 + nu[1] * t164;
-        let t440 = t153 * t419;
-        let t441 = t152 * t420;
+        let t441 = t145 * t367 - t63 * t431 + t147 * t366
+            - t61 * (t425 + t426 - t429 + t430);
         (
             t408,
             t409,
@@ -10017,55 +7460,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t474,
         t475,
     ) = {
-        let t442 = t155 * t420;
-        let t443 = t63 * t156 * t420;
-        let t444 = t165 * t420;
-        let t445 = t153 * t421;
-        let t446 = t153 * t428;
-        let t447 = t153 * t438;
-        let t448 = nu[3] * t72.0 - nu[1] * t65.0 * t72.1 - nu[2] * t65.0 * t72.1;
-        let t449 = nu[1] * t65.0 * t72.0 + nu[2] * t65.0 * t72.0 + nu[3] * t72.1;
-        let t450 = nu[4] + nu[1] * t65.1 + nu[2] * t65.1;
-        let t451 = t16 * t449;
-        let t452 = t19 * t450;
-        let t453 = t17 * t448;
-        let t454 = t316 * t450;
-        let t455 = t17 * t449;
-        let t456 = t16 * t450;
-        let t457 = t345 * t448;
-        let t458 = t317 * t449;
-        let t459 = t19 * t448;
-        let t460 = nalgebra::convert::<f64, T>(0.0143788_f64) * t450;
-        let t461 = t15 * t449;
-        let t462 = t316 * t448;
-        let t463 = t18 * t450;
-        let t464 = t345 * t449;
-        let t465 = t344 * t448;
-        let t466 = t346 * t449;
-        let t467 = t317 * t450;
-        let t468 = t20 * t448;
-        let t469 = t458 - t456 + t343 * (t454 - t455 - ((t458 - t456)));
-        let t470 = t343
-            * ((t453 + t460) - t453 - nalgebra::convert::<f64, T>(0.000411502_f64) * t449
-                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t450) - t453
-            - t460;
-        let t471 = t461 + t462
-            + t343
-                * (t345 * t450 - ((t18 * t449 - t16 * t448 - t452)) + t20 * t449
-                    - ((t461 + t462)));
-        let t472 = t463 + t464
-            + t343
-                * (t15 * t450 - ((t20 * t450 - t453 - t19 * t449)) + t317 * t448
-                    - ((t463 + t464)));
-        let t473 = t454 - t459 + t343 * (t457 - t456 - ((t454 - t459)));
-        let t474 = t343
-            * ((t451 + t465) - t451
-                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t448
-                - nalgebra::convert::<f64, T>(0.0041013_f64) * t450) - t451 - t465;
-        let t475 = t343
-            * ((t452 + t466) - t452 - nalgebra::convert::<f64, T>(0.000325326_f64) * t448
-                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t449) - t452
-            - t466;
+        let t442 = t61 * t440 - t148 * t366 - nu[1] * t63 * t148;
+        let t443 = t63 * t440 - t148 * t367 + nu[1] * t61 * t148;
+        let t444 = t66 * t65.0 * t366;
+        let t445 = t66 * nu[3] * t61 * t65.1;
+        let t446 = nalgebra::convert::<f64, T>(0.316_f64) * nu[3] * t65.0;
+        let t447 = (t445 - t444);
+        let t448 = t425 + t426 - t429 + t430 - t447;
+        let t449 = t427 + t428 - t152 * t65.0 * t376 - t152 * nu[3] * t64 * t65.1;
+        let t450 = t437 - t436 + t438 + t439
+            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * nu[3] * t65.0;
+        let t451 = nu[3] * t61 * t65.1 * t153 - t65.0 * t153 * t366 + t61 * t65.0 * t449
+            - t65.0 * t151 * t376 - nu[3] * t64 * t65.1 * t151 - t64 * t65.0 * t448;
+        let t452 = t65.0 * t155 * t376 + nu[3] * t64 * t65.1 * t155 + t64 * t65.0 * t450
+            + nu[3] * t65.0 * t153 - t65.1 * t449 - nu[1] * t157;
+        let t453 = t65.1 * t448 - nu[3] * t65.0 * t151 + t65.0 * t155 * t366
+            - nu[3] * t61 * t65.1 * t155 - t61 * t65.0 * t450 + nu[1] * t156;
+        let t454 = t145 * t433;
+        let t455 = t144 * t434;
+        let t456 = t147 * t434;
+        let t457 = t63 * t148 * t434;
+        let t458 = t157 * t434;
+        let t459 = t145 * t435;
+        let t460 = t145 * t442;
+        let t461 = t145 * t452;
+        let t462 = nu[3] * t70.0 - nu[1] * t65.0 * t70.1 - nu[2] * t65.0 * t70.1;
+        let t463 = nu[1] * t65.0 * t70.0 + nu[2] * t65.0 * t70.0 + nu[3] * t70.1;
+        let t464 = nu[4] + nu[1] * t65.1 + nu[2] * t65.1;
+        let t465 = t16 * t463;
+        let t466 = t19 * t464;
+        let t467 = t17 * t462;
+        let t468 = t304 * t464;
+        let t469 = t17 * t463;
+        let t470 = t16 * t464;
+        let t471 = t359 * t462;
+        let t472 = t305 * t463;
+        let t473 = t19 * t462;
+        let t474 = nalgebra::convert::<f64, T>(0.0143788_f64) * t464;
+        let t475 = t15 * t463;
         (
             t442,
             t443,
@@ -10139,49 +7571,60 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t508,
         t509,
     ) = {
-        let t476 = t467 + t468
-            + t343
-                * (t316 * t449 - ((t15 * t448 - t451 - t17 * t450)) + t18 * t448
-                    - ((t467 + t468)));
-        let t477 = t343 * (t458 - t459 - ((t457 - t455)));
-        let t478 = nu[4] * t65.0 * t72.0 - nu[3] * t65.1 * t72.1;
-        let t479 = nu[3] * t65.1 * t72.0 + nu[4] * t65.0 * t72.1;
-        let t480 = t17 * t478;
-        let t481 = t19 * t479;
-        let t482 = t346 * nu[3] * t65.0;
-        let t483 = t65.0 * t72.1 * t475;
-        let t484 = t65.0 * t72.0 * t476;
-        let t485 = t65.1 * (t457 - t455 + t477);
-        let t486 = t15 * t478 - t16 * t479 + t317 * nu[3] * t65.0 - t65.0 * t72.1 * t469
-            + t65.0 * t72.0 * t470 + t65.1 * t471;
-        let t487 = t18 * t479 - t16 * t478 + t345 * nu[3] * t65.0 - t65.0 * t72.1 * t472
-            + t65.0 * t72.0 * t473 + t65.1 * t474;
-        let t488 = t65.0 * t72.1 * t486;
-        let t489 = t65.0 * t72.0 * t487;
-        let t490 = t65.1 * (t484 - t480 - t481 - t482 - t483 + t485);
-        let t491 = t72.0 * t486;
-        let t492 = t72.1 * t487;
-        let t493 = t17 * nu[4] * t72.1;
-        let t494 = t345 * nu[4] * t72.0;
-        let t495 = t72.0 * t475;
-        let t496 = t72.1 * t476;
-        let t497 = t15 * nu[4] * t72.1 + t316 * nu[4] * t72.0 + t72.0 * t469
-            + t72.1 * t470;
-        let t498 = t72.0 * t472 - t16 * nu[4] * t72.1 - t344 * nu[4] * t72.0
-            + t72.1 * t473;
-        let t499 = t65.0 * t72.1 * t497;
-        let t500 = t65.0 * t72.0 * t498;
-        let t501 = t65.1 * (t494 - t493 + t495 + t496);
-        let t502 = t65.0 * t72.1 * t471;
-        let t503 = t65.0 * t72.0 * t474;
-        let t504 = t66 * t65.0 * t362;
-        let t505 = t66 * nu[3] * t64 * t65.1;
-        let t506 = t77 * t407;
-        let t507 = t77 * t409;
-        let t508 = t84.1 * t407 - nu[5] * t73 * t84.0 + t65.0 * t84.0 * t352
-            - nu[3] * t61 * t65.1 * t84.0 - nu[5] * t61 * t65.0 * t84.1;
-        let t509 = t84.0 * t407 + nu[5] * t73 * t84.1 - t65.0 * t84.1 * t352
-            + nu[3] * t61 * t65.1 * t84.1 - nu[5] * t61 * t65.0 * t84.0;
+        let t476 = t304 * t462;
+        let t477 = t18 * t464;
+        let t478 = t359 * t463;
+        let t479 = t358 * t462;
+        let t480 = t360 * t463;
+        let t481 = t305 * t464;
+        let t482 = t20 * t462;
+        let t483 = t472 - t470 + t323 * (t468 - t469 - ((t472 - t470)));
+        let t484 = t323
+            * ((t467 + t474) - t467 - nalgebra::convert::<f64, T>(0.000411502_f64) * t463
+                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t464) - t467
+            - t474;
+        let t485 = t475 + t476
+            + t323
+                * (t359 * t464 - ((t18 * t463 - t16 * t462 - t466)) + t20 * t463
+                    - ((t475 + t476)));
+        let t486 = t477 + t478
+            + t323
+                * (t15 * t464 - ((t20 * t464 - t467 - t19 * t463)) + t305 * t462
+                    - ((t477 + t478)));
+        let t487 = t468 - t473 + t323 * (t471 - t470 - ((t468 - t473)));
+        let t488 = t323
+            * ((t465 + t479) - t465
+                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t462
+                - nalgebra::convert::<f64, T>(0.0041013_f64) * t464) - t465 - t479;
+        let t489 = t323
+            * ((t466 + t480) - t466 - nalgebra::convert::<f64, T>(0.000325326_f64) * t462
+                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t463) - t466
+            - t480;
+        let t490 = t481 + t482
+            + t323
+                * (t304 * t463 - ((t15 * t462 - t465 - t17 * t464)) + t18 * t462
+                    - ((t481 + t482)));
+        let t491 = t323 * (t472 - t473 - ((t471 - t469)));
+        let t492 = nu[4] * t65.0 * t70.0 - nu[3] * t65.1 * t70.1;
+        let t493 = nu[3] * t65.1 * t70.0 + nu[4] * t65.0 * t70.1;
+        let t494 = t17 * t492;
+        let t495 = t19 * t493;
+        let t496 = t360 * nu[3] * t65.0;
+        let t497 = t65.0 * t70.1 * t489;
+        let t498 = t65.0 * t70.0 * t490;
+        let t499 = t65.1 * (t471 - t469 + t491);
+        let t500 = t15 * t492 - t16 * t493 + t305 * nu[3] * t65.0 - t65.0 * t70.1 * t483
+            + t65.0 * t70.0 * t484 + t65.1 * t485;
+        let t501 = t18 * t493 - t16 * t492 + t359 * nu[3] * t65.0 - t65.0 * t70.1 * t486
+            + t65.0 * t70.0 * t487 + t65.1 * t488;
+        let t502 = t65.0 * t70.1 * t500;
+        let t503 = t65.0 * t70.0 * t501;
+        let t504 = t65.1 * (t498 - t494 - t495 - t496 - t497 + t499);
+        let t505 = t70.0 * t500;
+        let t506 = t70.1 * t501;
+        let t507 = t17 * nu[4] * t70.1;
+        let t508 = t359 * nu[4] * t70.0;
+        let t509 = t70.0 * t489;
         (
             t476,
             t477,
@@ -10255,50 +7698,50 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t542,
         t543,
     ) = {
-        let t510 = t84.1 * t409 - nu[5] * t75 * t84.0 - t65.0 * t84.0 * t362
-            - nu[3] * t64 * t65.1 * t84.0 - nu[5] * t64 * t65.0 * t84.1;
-        let t511 = t84.0 * t409 + nu[5] * t75 * t84.1 + t65.0 * t84.1 * t362
-            + nu[3] * t64 * t65.1 * t84.1 - nu[5] * t64 * t65.0 * t84.0;
-        let t512 = t14 * t508;
-        let t513 = t22 * t509;
-        let t514 = t169 * t408;
-        let t515 = t14 * t510;
-        let t516 = t22 * t511;
-        let t517 = t169 * t410;
-        let t518 = t504 + t505 + t507 - t515 + t516 - t517;
-        let t519 = t518;
-        let t520 = t519 + nu[1] * t177;
-        let t521 = t431 - t430 + t506 - t512 + t513 - t514 - nu[1] * t178;
-        let t522 = t519 + nu[1] * t179;
-        let t523 = t80 * nu[3] * t65.1 * t72.1;
-        let t524 = t77 * nu[4] * t65.0 * t72.0;
-        let t525 = nu[4] * t65.0 * t72.0 * t84.1 - nu[3] * t65.1 * t72.1 * t84.1
-            + nu[5] * t65.0 * t72.1 * t84.0 + nu[3] * t65.0 * t84.0
-            - nu[5] * t65.1 * t84.1;
-        let t526 = nu[4] * t65.0 * t72.0 * t84.0 - nu[3] * t65.1 * t72.1 * t84.0
-            - nu[5] * t65.0 * t72.1 * t84.1 - nu[3] * t65.0 * t84.1
-            - nu[5] * t65.1 * t84.0;
-        let t527 = t14 * t525;
-        let t528 = t22 * t526;
-        let t529 = t169 * nu[3] * t65.1 * t72.0;
-        let t530 = t169 * nu[4] * t65.0 * t72.1;
-        let t531 = t524 - t432 - t523 - t527 + t528 - t529 - t530;
-        let t532 = t178 * t353 - t63 * t518 + t179 * t352
-            - t61 * (t431 - t430 + t506 - t512 + t513 - t514);
-        let t533 = t61 * t531 - t180 * t352 - nu[1] * t63 * t180;
-        let t534 = t63 * t531 - t180 * t353 + nu[1] * t61 * t180;
-        let t535 = t431 - t430 - t433 + t506 - t512 + t513 - t514;
-        let t536 = t507 - t515 + t516 - t517;
-        let t537 = t524 - t523 - t527 + t528 - t529 - t530;
-        let t538 = nu[3] * t61 * t65.1 * t183 - t65.0 * t183 * t352 + t61 * t65.0 * t536
-            - t65.0 * t182 * t362 - nu[3] * t64 * t65.1 * t182 - t64 * t65.0 * t535;
-        let t539 = t65.0 * t184 * t362 + nu[3] * t64 * t65.1 * t184 + t64 * t65.0 * t537
-            + nu[3] * t65.0 * t183 - t65.1 * t536 - nu[1] * t186;
-        let t540 = t65.1 * t535 - nu[3] * t65.0 * t182 + t65.0 * t184 * t352
-            - nu[3] * t61 * t65.1 * t184 - t61 * t65.0 * t537 + nu[1] * t185;
-        let t541 = (t431 - t430 + t506);
-        let t542 = t431 - t430 + t506 - t512 + t513 - t514 - t541;
-        let t543 = (t504 + t505 + t507);
+        let t510 = t70.1 * t490;
+        let t511 = t15 * nu[4] * t70.1 + t304 * nu[4] * t70.0 + t70.0 * t483
+            + t70.1 * t484;
+        let t512 = t70.0 * t486 - t16 * nu[4] * t70.1 - t358 * nu[4] * t70.0
+            + t70.1 * t487;
+        let t513 = t65.0 * t70.1 * t511;
+        let t514 = t65.0 * t70.0 * t512;
+        let t515 = t65.1 * (t508 - t507 + t509 + t510);
+        let t516 = t65.0 * t70.1 * t485;
+        let t517 = t65.0 * t70.0 * t488;
+        let t518 = t66 * t65.0 * t376;
+        let t519 = t66 * nu[3] * t64 * t65.1;
+        let t520 = t75 * t421;
+        let t521 = t75 * t423;
+        let t522 = t80.1 * t421 - nu[5] * t71 * t80.0 + t65.0 * t80.0 * t366
+            - nu[3] * t61 * t65.1 * t80.0 - nu[5] * t61 * t65.0 * t80.1;
+        let t523 = t80.0 * t421 + nu[5] * t71 * t80.1 - t65.0 * t80.1 * t366
+            + nu[3] * t61 * t65.1 * t80.1 - nu[5] * t61 * t65.0 * t80.0;
+        let t524 = t80.1 * t423 - nu[5] * t73 * t80.0 - t65.0 * t80.0 * t376
+            - nu[3] * t64 * t65.1 * t80.0 - nu[5] * t64 * t65.0 * t80.1;
+        let t525 = t80.0 * t423 + nu[5] * t73 * t80.1 + t65.0 * t80.1 * t376
+            + nu[3] * t64 * t65.1 * t80.1 - nu[5] * t64 * t65.0 * t80.0;
+        let t526 = t14 * t522;
+        let t527 = t22 * t523;
+        let t528 = t161 * t422;
+        let t529 = t14 * t524;
+        let t530 = t22 * t525;
+        let t531 = t161 * t424;
+        let t532 = t518 + t519 + t521 - t529 + t530 - t531;
+        let t533 = t532;
+        let t534 = t533 + nu[1] * t169;
+        let t535 = t445 - t444 + t520 - t526 + t527 - t528 - nu[1] * t170;
+        let t536 = t533 + nu[1] * t171;
+        let t537 = t78 * nu[3] * t65.1 * t70.1;
+        let t538 = t75 * nu[4] * t65.0 * t70.0;
+        let t539 = nu[4] * t65.0 * t70.0 * t80.1 - nu[3] * t65.1 * t70.1 * t80.1
+            + nu[5] * t65.0 * t70.1 * t80.0 + nu[3] * t65.0 * t80.0
+            - nu[5] * t65.1 * t80.1;
+        let t540 = nu[4] * t65.0 * t70.0 * t80.0 - nu[3] * t65.1 * t70.1 * t80.0
+            - nu[5] * t65.0 * t70.1 * t80.1 - nu[3] * t65.0 * t80.1
+            - nu[5] * t65.1 * t80.0;
+        let t541 = t14 * t539;
+        let t542 = t22 * t540;
+        let t543 = t161 * nu[3] * t65.1 * t70.0;
         (
             t510,
             t511,
@@ -10372,42 +7815,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t576,
         t577,
     ) = {
-        let t544 = t504 + t505 + t507 - t515 + t516 - t517 - t543;
-        let t545 = (t524 - t432 - t523);
-        let t546 = t524 - t432 - t523 - t527 + t528 - t529 - t530 - t545;
-        let t547 = t191 * t408 - t74 * t544 - t189 * t410 - t76 * t542;
-        let t548 = t193 * t410 + t76 * t546 - nu[3] * t65.1 * t72.0 * t191
-            - nu[4] * t65.0 * t72.1 * t191 - t65.0 * t72.0 * t544 - nu[1] * t195;
-        let t549 = nu[3] * t65.1 * t72.0 * t189 + nu[4] * t65.0 * t72.1 * t189
-            + t65.0 * t72.0 * t542 - t193 * t408 + t74 * t546 + nu[1] * t194;
-        let t550 = t178 * t520;
-        let t551 = t177 * t521;
-        let t552 = t179 * t521;
-        let t553 = t63 * t180 * t521;
-        let t554 = t186 * t521;
-        let t555 = t195 * t521;
-        let t556 = t178 * t522;
-        let t557 = t178 * t533;
-        let t558 = t178 * t539;
-        let t559 = t178 * t548;
-        let t560 = nu[1] * t90;
-        let t561 = nu[2] * t90;
-        let t562 = nu[3] * t72.0 * t84.0;
-        let t563 = nu[3] * t72.0 * t84.1 - nu[1] * t89 - nu[2] * t89 - nu[4] * t84.0;
-        let t564 = nu[4] * t84.1;
-        let t565 = t560 + t561 + t562 + t564;
-        let t566 = nu[1] * t65.0 * t72.0 + nu[2] * t65.0 * t72.0 + nu[3] * t72.1 + nu[5];
-        let t567 = t24 * t565;
-        let t568 = t27 * t566;
-        let t569 = t25 * t563;
-        let t570 = t322 * t566;
-        let t571 = t25 * t565;
-        let t572 = t24 * t566;
-        let t573 = t320 * t563;
-        let t574 = t319 * t565;
-        let t575 = t27 * t563;
-        let t576 = t321 * t566;
-        let t577 = t23 * t565;
+        let t544 = t161 * nu[4] * t65.0 * t70.1;
+        let t545 = t538 - t446 - t537 - t541 + t542 - t543 - t544;
+        let t546 = t170 * t367 - t63 * t532 + t171 * t366
+            - t61 * (t445 - t444 + t520 - t526 + t527 - t528);
+        let t547 = t61 * t545 - t172 * t366 - nu[1] * t63 * t172;
+        let t548 = t63 * t545 - t172 * t367 + nu[1] * t61 * t172;
+        let t549 = t445 - t444 - t447 + t520 - t526 + t527 - t528;
+        let t550 = t521 - t529 + t530 - t531;
+        let t551 = t538 - t537 - t541 + t542 - t543 - t544;
+        let t552 = nu[3] * t61 * t65.1 * t175 - t65.0 * t175 * t366 + t61 * t65.0 * t550
+            - t65.0 * t174 * t376 - nu[3] * t64 * t65.1 * t174 - t64 * t65.0 * t549;
+        let t553 = t65.0 * t176 * t376 + nu[3] * t64 * t65.1 * t176 + t64 * t65.0 * t551
+            + nu[3] * t65.0 * t175 - t65.1 * t550 - nu[1] * t178;
+        let t554 = t65.1 * t549 - nu[3] * t65.0 * t174 + t65.0 * t176 * t366
+            - nu[3] * t61 * t65.1 * t176 - t61 * t65.0 * t551 + nu[1] * t177;
+        let t555 = (t445 - t444 + t520);
+        let t556 = t445 - t444 + t520 - t526 + t527 - t528 - t555;
+        let t557 = (t518 + t519 + t521);
+        let t558 = t518 + t519 + t521 - t529 + t530 - t531 - t557;
+        let t559 = (t538 - t446 - t537);
+        let t560 = t538 - t446 - t537 - t541 + t542 - t543 - t544 - t559;
+        let t561 = t183 * t422 - t72 * t558 - t181 * t424 - t74 * t556;
+        let t562 = t185 * t424 + t74 * t560 - nu[3] * t65.1 * t70.0 * t183
+            - nu[4] * t65.0 * t70.1 * t183 - t65.0 * t70.0 * t558 - nu[1] * t187;
+        let t563 = nu[3] * t65.1 * t70.0 * t181 + nu[4] * t65.0 * t70.1 * t181
+            + t65.0 * t70.0 * t556 - t185 * t422 + t72 * t560 + nu[1] * t186;
+        let t564 = t170 * t534;
+        let t565 = t169 * t535;
+        let t566 = t171 * t535;
+        let t567 = t63 * t172 * t535;
+        let t568 = t178 * t535;
+        let t569 = t187 * t535;
+        let t570 = t170 * t536;
+        let t571 = t170 * t547;
+        let t572 = t170 * t553;
+        let t573 = t170 * t562;
+        let t574 = nu[1] * t86;
+        let t575 = nu[2] * t86;
+        let t576 = nu[3] * t70.0 * t80.0;
+        let t577 = nu[3] * t70.0 * t80.1 - nu[1] * t85 - nu[2] * t85 - nu[4] * t80.0;
         (
             t544,
             t545,
@@ -10481,62 +7928,59 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t610,
         t611,
     ) = {
-        let t578 = t322 * t563;
-        let t579 = t26 * t566;
-        let t580 = t320 * t565;
-        let t581 = t347 * t563;
-        let t582 = nalgebra::convert::<f64, T>(0.00889786_f64) * t565;
-        let t583 = t319 * t566;
-        let t584 = t28 * t563;
-        let t585 = t572 + t574 - t343 * (t570 + t571 + (t572 + t574));
-        let t586 = t576 - t569
-            + t343
-                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t565 - t569
-                    - ((t576 - t569))
-                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t566);
-        let t587 = t577 + t578
-            + t343
-                * (t320 * t566 - ((t26 * t565 - t24 * t563 - t568)) + t28 * t565
-                    - ((t577 + t578)));
-        let t588 = t343
-            * (t319 * t563 - ((t27 * t565 - t569 - t28 * t566)) - t23 * t566
-                + (t579 + t580)) - t579 - t580;
-        let t589 = t575 - t570 + t343 * (t572 - t573 - ((t575 - t570)));
-        let t590 = t343
-            * ((t567 + t581) - t567
-                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t563
-                + nalgebra::convert::<f64, T>(0.000619106_f64) * t566) - t567 - t581;
-        let t591 = t343
-            * ((t568 + t582) - t568 - nalgebra::convert::<f64, T>(0.000234486_f64) * t563
-                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t565) - t568
-            - t582;
-        let t592 = t584 - t583
-            + t343
-                * (t322 * t565 - ((t23 * t563 - t567 + t25 * t566)) + t26 * t563
-                    - ((t584 - t583)));
-        let t593 = t343 * (t574 + t575 + (t571 + t573));
-        let t594 = t593 - t571 - t573;
-        let t595 = nu[3] * t65.1 * t72.0 + nu[4] * t65.0 * t72.1;
-        let t596 = t65.0 * t72.0 * t594;
-        let t597 = t23 * t525 - t24 * t526 + t25 * t595 - t89 * t585 + t90 * t586
-            - t65.0 * t72.0 * t587;
-        let t598 = t26 * t526 - t24 * t525 - t27 * t595 - t89 * t588 + t90 * t589
-            - t65.0 * t72.0 * t590;
-        let t599 = t27 * t526 - t25 * t525 - t28 * t595 - t89 * t591 + t90 * t592
-            - t65.0 * t72.0 * t594;
-        let t600 = t89 * t597;
-        let t601 = t90 * t598;
-        let t602 = t65.0 * t72.0 * t599;
-        let t603 = t72.0 * t84.1 * t597;
-        let t604 = t72.0 * t84.0 * t598;
-        let t605 = t72.1 * t599;
-        let t606 = t84.0 * t597;
-        let t607 = t84.1 * t598;
-        let t608 = t599;
-        let t609 = nu[4] * t72.1 * t84.1 - nu[5] * t72.0 * t84.0;
-        let t610 = nu[4] * t72.1 * t84.0 + nu[5] * t72.0 * t84.1;
-        let t611 = t23 * t609 - t24 * t610 - t25 * nu[4] * t72.0 + t72.0 * t84.1 * t585
-            + t72.0 * t84.0 * t586 - t72.1 * t587;
+        let t578 = nu[4] * t80.1;
+        let t579 = t574 + t575 + t576 + t578;
+        let t580 = nu[1] * t65.0 * t70.0 + nu[2] * t65.0 * t70.0 + nu[3] * t70.1 + nu[5];
+        let t581 = t24 * t579;
+        let t582 = t27 * t580;
+        let t583 = t25 * t577;
+        let t584 = t309 * t580;
+        let t585 = t25 * t579;
+        let t586 = t24 * t580;
+        let t587 = t307 * t577;
+        let t588 = t306 * t579;
+        let t589 = t27 * t577;
+        let t590 = t308 * t580;
+        let t591 = t23 * t579;
+        let t592 = t309 * t577;
+        let t593 = t26 * t580;
+        let t594 = t307 * t579;
+        let t595 = t361 * t577;
+        let t596 = nalgebra::convert::<f64, T>(0.00889786_f64) * t579;
+        let t597 = t306 * t580;
+        let t598 = t28 * t577;
+        let t599 = t586 + t588 - t323 * (t584 + t585 + (t586 + t588));
+        let t600 = t590 - t583
+            + t323
+                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t579 - t583
+                    - ((t590 - t583))
+                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t580);
+        let t601 = t591 + t592
+            + t323
+                * (t307 * t580 - ((t26 * t579 - t24 * t577 - t582)) + t28 * t579
+                    - ((t591 + t592)));
+        let t602 = t323
+            * (t306 * t577 - ((t27 * t579 - t583 - t28 * t580)) - t23 * t580
+                + (t593 + t594)) - t593 - t594;
+        let t603 = t589 - t584 + t323 * (t586 - t587 - ((t589 - t584)));
+        let t604 = t323
+            * ((t581 + t595) - t581
+                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t577
+                + nalgebra::convert::<f64, T>(0.000619106_f64) * t580) - t581 - t595;
+        let t605 = t323
+            * ((t582 + t596) - t582 - nalgebra::convert::<f64, T>(0.000234486_f64) * t577
+                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t579) - t582
+            - t596;
+        let t606 = t598 - t597
+            + t323
+                * (t309 * t579 - ((t23 * t577 - t581 + t25 * t580)) + t26 * t577
+                    - ((t598 - t597)));
+        let t607 = t323 * (t588 + t589 + (t585 + t587));
+        let t608 = t607 - t585 - t587;
+        let t609 = nu[3] * t65.1 * t70.0 + nu[4] * t65.0 * t70.1;
+        let t610 = t65.0 * t70.0 * t608;
+        let t611 = t23 * t539 - t24 * t540 + t25 * t609 - t85 * t599 + t86 * t600
+            - t65.0 * t70.0 * t601;
         (
             t578,
             t579,
@@ -10610,49 +8054,50 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t644,
         t645,
     ) = {
-        let t612 = t26 * t610 - t24 * t609 + t27 * nu[4] * t72.0 + t72.0 * t84.1 * t588
-            + t72.0 * t84.0 * t589 - t72.1 * t590;
-        let t613 = t27 * t610 - t25 * t609 + t28 * nu[4] * t72.0 + t72.0 * t84.1 * t591
-            + t72.0 * t84.0 * t592 - t72.1 * t594;
-        let t614 = t89 * t611;
-        let t615 = t90 * t612;
-        let t616 = t65.0 * t72.0 * t613;
-        let t617 = t322 * nu[5] * t84.0 - t321 * nu[5] * t84.1 - t84.0 * t585
-            + t84.1 * t586;
-        let t618 = t322 * nu[5] * t84.1 - t347 * nu[5] * t84.0 - t84.0 * t588
-            + t84.1 * t589;
-        let t619 = t319 * nu[5] * t84.1 - t320 * nu[5] * t84.0 - t84.0 * t591
-            + t84.1 * t592;
-        let t620 = t89 * t617;
-        let t621 = t90 * t618;
-        let t622 = t65.0 * t72.0 * t619;
-        let t623 = t89 * t587;
-        let t624 = t90 * t590;
-        let t625 = t80 * t508;
-        let t626 = t80 * t510;
-        let t627 = t100.1 * t408 - t100.0 * t508 - nu[6] * t85 * t100.1
-            + nu[6] * t74 * t100.0;
-        let t628 = t100.1 * t410 - t100.0 * t510 - nu[6] * t87 * t100.1
-            - nu[6] * t76 * t100.0;
-        let t629 = t30 * t627;
-        let t630 = t30 * t628;
-        let t631 = t200 * t509;
-        let t632 = t200 * t511;
-        let t633 = t504 + t505 + t507 - t626 + t630 + t632;
-        let t634 = t633;
-        let t635 = t634 + nu[1] * t202;
-        let t636 = t431 - t430 + t506 - t625 + t629 + t631 - nu[1] * t204;
-        let t637 = t634 + nu[1] * t206;
-        let t638 = t80 * t525;
-        let t639 = nu[6] * t89 * t100.1 - t100.0 * t525 + nu[3] * t65.1 * t72.0 * t100.1
-            + nu[4] * t65.0 * t72.1 * t100.1 - nu[6] * t65.0 * t72.0 * t100.0;
-        let t640 = t30 * t639;
-        let t641 = t200 * t526;
-        let t642 = t524 - t432 - t523 - t638 + t640 + t641;
-        let t643 = t204 * t353 - t63 * t633 + t206 * t352
-            - t61 * (t431 - t430 + t506 - t625 + t629 + t631);
-        let t644 = t61 * t642 - t207 * t352 - nu[1] * t63 * t207;
-        let t645 = t63 * t642 - t207 * t353 + nu[1] * t61 * t207;
+        let t612 = t26 * t540 - t24 * t539 - t27 * t609 - t85 * t602 + t86 * t603
+            - t65.0 * t70.0 * t604;
+        let t613 = t27 * t540 - t25 * t539 - t28 * t609 - t85 * t605 + t86 * t606
+            - t65.0 * t70.0 * t608;
+        let t614 = t85 * t611;
+        let t615 = t86 * t612;
+        let t616 = t65.0 * t70.0 * t613;
+        let t617 = t70.0 * t80.1 * t611;
+        let t618 = t70.0 * t80.0 * t612;
+        let t619 = t70.1 * t613;
+        let t620 = t80.0 * t611;
+        let t621 = t80.1 * t612;
+        let t622 = t613;
+        let t623 = nu[4] * t70.1 * t80.1 - nu[5] * t70.0 * t80.0;
+        let t624 = nu[4] * t70.1 * t80.0 + nu[5] * t70.0 * t80.1;
+        let t625 = t23 * t623 - t24 * t624 - t25 * nu[4] * t70.0 + t70.0 * t80.1 * t599
+            + t70.0 * t80.0 * t600 - t70.1 * t601;
+        let t626 = t26 * t624 - t24 * t623 + t27 * nu[4] * t70.0 + t70.0 * t80.1 * t602
+            + t70.0 * t80.0 * t603 - t70.1 * t604;
+        let t627 = t27 * t624 - t25 * t623 + t28 * nu[4] * t70.0 + t70.0 * t80.1 * t605
+            + t70.0 * t80.0 * t606 - t70.1 * t608;
+        let t628 = t85 * t625;
+        let t629 = t86 * t626;
+        let t630 = t65.0 * t70.0 * t627;
+        let t631 = t309 * nu[5] * t80.0 - t308 * nu[5] * t80.1 - t80.0 * t599
+            + t80.1 * t600;
+        let t632 = t309 * nu[5] * t80.1 - t361 * nu[5] * t80.0 - t80.0 * t602
+            + t80.1 * t603;
+        let t633 = t306 * nu[5] * t80.1 - t307 * nu[5] * t80.0 - t80.0 * t605
+            + t80.1 * t606;
+        let t634 = t85 * t631;
+        let t635 = t86 * t632;
+        let t636 = t65.0 * t70.0 * t633;
+        let t637 = t85 * t601;
+        let t638 = t86 * t604;
+        let t639 = t78 * t522;
+        let t640 = t78 * t524;
+        let t641 = t94.1 * t422 - t94.0 * t522 - nu[6] * t81 * t94.1
+            + nu[6] * t72 * t94.0;
+        let t642 = t94.1 * t424 - t94.0 * t524 - nu[6] * t83 * t94.1
+            - nu[6] * t74 * t94.0;
+        let t643 = t30 * t641;
+        let t644 = t30 * t642;
+        let t645 = t192 * t523;
         (
             t612,
             t613,
@@ -10726,45 +8171,47 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t678,
         t679,
     ) = {
-        let t646 = t431 - t430 - t433 + t506 - t625 + t629 + t631;
-        let t647 = t507 - t626 + t630 + t632;
-        let t648 = t524 - t523 - t638 + t640 + t641;
-        let t649 = nu[3] * t61 * t65.1 * t210 - t65.0 * t210 * t352 + t61 * t65.0 * t647
-            - t65.0 * t209 * t362 - nu[3] * t64 * t65.1 * t209 - t64 * t65.0 * t646;
-        let t650 = t65.0 * t211 * t362 + nu[3] * t64 * t65.1 * t211 + t64 * t65.0 * t648
-            + nu[3] * t65.0 * t210 - t65.1 * t647 - nu[1] * t213;
-        let t651 = t65.1 * t646 - nu[3] * t65.0 * t209 + t65.0 * t211 * t352
-            - nu[3] * t61 * t65.1 * t211 - t61 * t65.0 * t648 + nu[1] * t212;
-        let t652 = t431 - t430 + t506 - t541 - t625 + t629 + t631;
-        let t653 = t504 + t505 + t507 - t543 - t626 + t630 + t632;
-        let t654 = t524 - t432 - t523 - t545 - t638 + t640 + t641;
-        let t655 = t216 * t408 - t74 * t653 - t215 * t410 - t76 * t652;
-        let t656 = t217 * t410 + t76 * t654 - nu[3] * t65.1 * t72.0 * t216
-            - nu[4] * t65.0 * t72.1 * t216 - t65.0 * t72.0 * t653 - nu[1] * t219;
-        let t657 = nu[3] * t65.1 * t72.0 * t215 + nu[4] * t65.0 * t72.1 * t215
-            + t65.0 * t72.0 * t652 - t217 * t408 + t74 * t654 + nu[1] * t218;
-        let t658 = t91 * t509;
-        let t659 = t91 * t511;
-        let t660 = t91 * t526;
-        let t661 = (t431 - t430 + t506 - t625 + t658);
-        let t662 = t431 - t430 + t506 - t625 + t629 + t631 - t661;
-        let t663 = (t504 + t505 + t507 - t626 + t659);
-        let t664 = t504 + t505 + t507 - t626 + t630 + t632 - t663;
-        let t665 = (t524 - t432 - t523 - t638 + t660);
-        let t666 = t524 - t432 - t523 - t638 + t640 + t641 - t665;
-        let t667 = t224 * t509 + t86 * t664 - t222 * t511 - t88 * t662;
-        let t668 = t226 * t511 + t88 * t666 - t224 * t526 - t90 * t664 - nu[1] * t228;
-        let t669 = t222 * t526 + t90 * t662 - t226 * t509 - t86 * t666 + nu[1] * t227;
-        let t670 = t204 * t635;
-        let t671 = t202 * t636;
-        let t672 = t206 * t636;
-        let t673 = t63 * t207 * t636;
-        let t674 = t213 * t636;
-        let t675 = t219 * t636;
-        let t676 = t228 * t636;
-        let t677 = t204 * t637;
-        let t678 = t204 * t644;
-        let t679 = t204 * t650;
+        let t646 = t192 * t525;
+        let t647 = t518 + t519 + t521 - t640 + t644 + t646;
+        let t648 = t647;
+        let t649 = t648 + nu[1] * t194;
+        let t650 = t445 - t444 + t520 - t639 + t643 + t645 - nu[1] * t196;
+        let t651 = t648 + nu[1] * t198;
+        let t652 = t78 * t539;
+        let t653 = nu[6] * t85 * t94.1 - t94.0 * t539 + nu[3] * t65.1 * t70.0 * t94.1
+            + nu[4] * t65.0 * t70.1 * t94.1 - nu[6] * t65.0 * t70.0 * t94.0;
+        let t654 = t30 * t653;
+        let t655 = t192 * t540;
+        let t656 = t538 - t446 - t537 - t652 + t654 + t655;
+        let t657 = t196 * t367 - t63 * t647 + t198 * t366
+            - t61 * (t445 - t444 + t520 - t639 + t643 + t645);
+        let t658 = t61 * t656 - t199 * t366 - nu[1] * t63 * t199;
+        let t659 = t63 * t656 - t199 * t367 + nu[1] * t61 * t199;
+        let t660 = t445 - t444 - t447 + t520 - t639 + t643 + t645;
+        let t661 = t521 - t640 + t644 + t646;
+        let t662 = t538 - t537 - t652 + t654 + t655;
+        let t663 = nu[3] * t61 * t65.1 * t202 - t65.0 * t202 * t366 + t61 * t65.0 * t661
+            - t65.0 * t201 * t376 - nu[3] * t64 * t65.1 * t201 - t64 * t65.0 * t660;
+        let t664 = t65.0 * t203 * t376 + nu[3] * t64 * t65.1 * t203 + t64 * t65.0 * t662
+            + nu[3] * t65.0 * t202 - t65.1 * t661 - nu[1] * t205;
+        let t665 = t65.1 * t660 - nu[3] * t65.0 * t201 + t65.0 * t203 * t366
+            - nu[3] * t61 * t65.1 * t203 - t61 * t65.0 * t662 + nu[1] * t204;
+        let t666 = t445 - t444 + t520 - t555 - t639 + t643 + t645;
+        let t667 = t518 + t519 + t521 - t557 - t640 + t644 + t646;
+        let t668 = t538 - t446 - t537 - t559 - t652 + t654 + t655;
+        let t669 = t208 * t422 - t72 * t667 - t207 * t424 - t74 * t666;
+        let t670 = t209 * t424 + t74 * t668 - nu[3] * t65.1 * t70.0 * t208
+            - nu[4] * t65.0 * t70.1 * t208 - t65.0 * t70.0 * t667 - nu[1] * t211;
+        let t671 = nu[3] * t65.1 * t70.0 * t207 + nu[4] * t65.0 * t70.1 * t207
+            + t65.0 * t70.0 * t666 - t209 * t422 + t72 * t668 + nu[1] * t210;
+        let t672 = t87 * t523;
+        let t673 = t87 * t525;
+        let t674 = t87 * t540;
+        let t675 = (t445 - t444 + t520 - t639 + t672);
+        let t676 = t445 - t444 + t520 - t639 + t643 + t645 - t675;
+        let t677 = (t518 + t519 + t521 - t640 + t673);
+        let t678 = t518 + t519 + t521 - t640 + t644 + t646 - t677;
+        let t679 = (t538 - t446 - t537 - t652 + t674);
         (
             t646,
             t647,
@@ -10838,62 +8285,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t712,
         t713,
     ) = {
-        let t680 = t204 * t656;
-        let t681 = t204 * t668;
-        let t682 = nu[1] * t105 + nu[2] * t105 + nu[3] * t107 - nu[4] * t84.0 * t100.1
-            + nu[5] * t100.0;
-        let t683 = nu[1] * t106 + nu[2] * t106 + nu[3] * t108 + nu[4] * t84.0 * t100.0
-            + nu[5] * t100.1;
-        let t684 = nu[6] + t560 + t561 + t562 + t564;
-        let t685 = t32 * t683;
-        let t686 = t35 * t684;
-        let t687 = t33 * t682;
-        let t688 = t324 * t684;
-        let t689 = t33 * t683;
-        let t690 = t32 * t684;
-        let t691 = t349 * t682;
-        let t692 = t325 * t683;
-        let t693 = t35 * t682;
-        let t694 = nalgebra::convert::<f64, T>(0.0341733_f64) * t684;
-        let t695 = t31 * t683;
-        let t696 = t324 * t682;
-        let t697 = t34 * t684;
-        let t698 = t349 * t683;
-        let t699 = t348 * t682;
-        let t700 = t350 * t683;
-        let t701 = t325 * t684;
-        let t702 = t36 * t682;
-        let t703 = t690 + t692 - t343 * (t688 + t689 + (t690 + t692));
-        let t704 = t343
-            * ((t687 + t694) - t687 + nalgebra::convert::<f64, T>(0.00039258_f64) * t683
-                - nalgebra::convert::<f64, T>(0.02069709_f64) * t684) - t687 - t694;
-        let t705 = t695 - t696
-            + t343
-                * (t36 * t683 - ((t32 * t682 + t34 * t683 + t686)) - t349 * t684
-                    - ((t695 - t696)));
-        let t706 = t697 - t698
-            + t343
-                * (t31 * t684 - ((t35 * t683 - t687 + t36 * t684)) + t325 * t682
-                    - ((t697 - t698)));
-        let t707 = t693 - t688 + t343 * (t690 - t691 - ((t693 - t688)));
-        let t708 = t685 - t699
-            + t343
-                * (t685 - ((t685 - t699))
-                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t682
-                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t684);
-        let t709 = t686 - t700
-            + t343
-                * (t686 - ((t686 - t700))
-                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t682
-                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t683);
-        let t710 = t701 + t702
-            + t343
-                * (t34 * t682 - ((t31 * t682 + t685 - t33 * t684)) - t324 * t683
-                    - ((t701 + t702)));
-        let t711 = t343 * (t692 + t693 + (t689 + t691));
-        let t712 = t711 - t689 - t691;
-        let t713 = t100.1 * t525 + nu[6] * t89 * t100.0 + nu[3] * t65.1 * t72.0 * t100.0
-            + nu[4] * t65.0 * t72.1 * t100.0 + nu[6] * t65.0 * t72.0 * t100.1;
+        let t680 = t538 - t446 - t537 - t652 + t654 + t655 - t679;
+        let t681 = t216 * t523 + t82 * t678 - t214 * t525 - t84 * t676;
+        let t682 = t218 * t525 + t84 * t680 - t216 * t540 - t86 * t678 - nu[1] * t220;
+        let t683 = t214 * t540 + t86 * t676 - t218 * t523 - t82 * t680 + nu[1] * t219;
+        let t684 = t196 * t649;
+        let t685 = t194 * t650;
+        let t686 = t198 * t650;
+        let t687 = t63 * t199 * t650;
+        let t688 = t205 * t650;
+        let t689 = t211 * t650;
+        let t690 = t220 * t650;
+        let t691 = t196 * t651;
+        let t692 = t196 * t658;
+        let t693 = t196 * t664;
+        let t694 = t196 * t670;
+        let t695 = t196 * t682;
+        let t696 = nu[1] * t99 + nu[2] * t99 + nu[3] * t101 - nu[4] * t80.0 * t94.1
+            + nu[5] * t94.0;
+        let t697 = nu[1] * t100 + nu[2] * t100 + nu[3] * t102 + nu[4] * t80.0 * t94.0
+            + nu[5] * t94.1;
+        let t698 = nu[6] + t574 + t575 + t576 + t578;
+        let t699 = t32 * t697;
+        let t700 = t35 * t698;
+        let t701 = t33 * t696;
+        let t702 = t310 * t698;
+        let t703 = t33 * t697;
+        let t704 = t32 * t698;
+        let t705 = t363 * t696;
+        let t706 = t311 * t697;
+        let t707 = t35 * t696;
+        let t708 = nalgebra::convert::<f64, T>(0.0341733_f64) * t698;
+        let t709 = t31 * t697;
+        let t710 = t310 * t696;
+        let t711 = t34 * t698;
+        let t712 = t363 * t697;
+        let t713 = t362 * t696;
         (
             t680,
             t681,
@@ -10967,48 +8394,62 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t746,
         t747,
     ) = {
-        let t714 = t33 * t713;
-        let t715 = t35 * t639;
-        let t716 = t36 * t526;
-        let t717 = t105 * t709;
-        let t718 = t106 * t710;
-        let t719 = t90 * t712;
-        let t720 = t31 * t713 + t32 * t639 - t33 * t526 + t105 * t703 + t106 * t704
-            + t90 * t705;
-        let t721 = t32 * t713 + t34 * t639 + t35 * t526 + t105 * t706 + t106 * t707
-            + t90 * t708;
-        let t722 = t715 - t714 + t716 + t717 + t718 + t719;
-        let t723 = t105 * t720;
-        let t724 = t106 * t721;
-        let t725 = t90 * t722;
-        let t726 = t107 * t720;
-        let t727 = t108 * t721;
-        let t728 = t72.0 * t84.0 * t722;
-        let t729 = t84.0 * t100.1 * t720;
-        let t730 = t84.0 * t100.0 * t721;
-        let t731 = t84.1 * t722;
-        let t732 = t100.0 * t720;
-        let t733 = t100.1 * t721;
-        let t734 = nu[4] * t72.1 * t84.1 * t100.1 - nu[5] * t72.0 * t84.0 * t100.1
-            - nu[6] * t72.0 * t84.1 * t100.0 - nu[4] * t72.0 * t100.0
-            + nu[6] * t72.1 * t100.1;
-        let t735 = nu[5] * t72.0 * t84.0 * t100.0 - nu[4] * t72.1 * t84.1 * t100.0
-            - nu[6] * t72.0 * t84.1 * t100.1 - nu[4] * t72.0 * t100.1
-            - nu[6] * t72.1 * t100.0;
-        let t736 = t33 * t734;
-        let t737 = t35 * t735;
-        let t738 = t36 * t610;
-        let t739 = t107 * t709;
-        let t740 = t108 * t710;
-        let t741 = t72.0 * t84.0 * t712;
-        let t742 = t31 * t734 + t32 * t735 - t33 * t610 + t107 * t703 + t108 * t704
-            + t72.0 * t84.0 * t705;
-        let t743 = t32 * t734 + t34 * t735 + t35 * t610 + t107 * t706 + t108 * t707
-            + t72.0 * t84.0 * t708;
-        let t744 = t737 - t736 + t738 + t739 + t740 + t741;
-        let t745 = t105 * t742;
-        let t746 = t106 * t743;
-        let t747 = t90 * t744;
+        let t714 = t364 * t697;
+        let t715 = t311 * t698;
+        let t716 = t36 * t696;
+        let t717 = t704 + t706 - t323 * (t702 + t703 + (t704 + t706));
+        let t718 = t323
+            * ((t701 + t708) - t701 + nalgebra::convert::<f64, T>(0.00039258_f64) * t697
+                - nalgebra::convert::<f64, T>(0.02069709_f64) * t698) - t701 - t708;
+        let t719 = t709 - t710
+            + t323
+                * (t36 * t697 - ((t32 * t696 + t34 * t697 + t700)) - t363 * t698
+                    - ((t709 - t710)));
+        let t720 = t711 - t712
+            + t323
+                * (t31 * t698 - ((t35 * t697 - t701 + t36 * t698)) + t311 * t696
+                    - ((t711 - t712)));
+        let t721 = t707 - t702 + t323 * (t704 - t705 - ((t707 - t702)));
+        let t722 = t699 - t713
+            + t323
+                * (t699 - ((t699 - t713))
+                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t696
+                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t698);
+        let t723 = t700 - t714
+            + t323
+                * (t700 - ((t700 - t714))
+                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t696
+                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t697);
+        let t724 = t715 + t716
+            + t323
+                * (t34 * t696 - ((t31 * t696 + t699 - t33 * t698)) - t310 * t697
+                    - ((t715 + t716)));
+        let t725 = t323 * (t706 + t707 + (t703 + t705));
+        let t726 = t725 - t703 - t705;
+        let t727 = t94.1 * t539 + nu[6] * t85 * t94.0 + nu[3] * t65.1 * t70.0 * t94.0
+            + nu[4] * t65.0 * t70.1 * t94.0 + nu[6] * t65.0 * t70.0 * t94.1;
+        let t728 = t33 * t727;
+        let t729 = t35 * t653;
+        let t730 = t36 * t540;
+        let t731 = t99 * t723;
+        let t732 = t100 * t724;
+        let t733 = t86 * t726;
+        let t734 = t31 * t727 + t32 * t653 - t33 * t540 + t99 * t717 + t100 * t718
+            + t86 * t719;
+        let t735 = t32 * t727 + t34 * t653 + t35 * t540 + t99 * t720 + t100 * t721
+            + t86 * t722;
+        let t736 = t729 - t728 + t730 + t731 + t732 + t733;
+        let t737 = t99 * t734;
+        let t738 = t100 * t735;
+        let t739 = t86 * t736;
+        let t740 = t101 * t734;
+        let t741 = t102 * t735;
+        let t742 = t70.0 * t80.0 * t736;
+        let t743 = t80.0 * t94.1 * t734;
+        let t744 = t80.0 * t94.0 * t735;
+        let t745 = t80.1 * t736;
+        let t746 = t94.0 * t734;
+        let t747 = t94.1 * t735;
         (
             t714,
             t715,
@@ -11082,50 +8523,50 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t780,
         t781,
     ) = {
-        let t748 = nu[6] * t84.0 * t100.0 - nu[5] * t84.1 * t100.1;
-        let t749 = nu[5] * t84.1 * t100.0 + nu[6] * t84.0 * t100.1;
+        let t748 = nu[4] * t70.1 * t80.1 * t94.1 - nu[5] * t70.0 * t80.0 * t94.1
+            - nu[6] * t70.0 * t80.1 * t94.0 - nu[4] * t70.0 * t94.0
+            + nu[6] * t70.1 * t94.1;
+        let t749 = nu[5] * t70.0 * t80.0 * t94.0 - nu[4] * t70.1 * t80.1 * t94.0
+            - nu[6] * t70.0 * t80.1 * t94.1 - nu[4] * t70.0 * t94.1
+            - nu[6] * t70.1 * t94.0;
         let t750 = t33 * t748;
         let t751 = t35 * t749;
-        let t752 = t350 * nu[5] * t84.0;
-        let t753 = t84.0 * t100.1 * t709;
-        let t754 = t84.0 * t100.0 * t710;
-        let t755 = t84.1 * t712;
-        let t756 = t31 * t748 + t32 * t749 + t325 * nu[5] * t84.0 - t84.0 * t100.1 * t703
-            + t84.0 * t100.0 * t704 + t84.1 * t705;
-        let t757 = t32 * t748 + t34 * t749 - t349 * nu[5] * t84.0 - t84.0 * t100.1 * t706
-            + t84.0 * t100.0 * t707 + t84.1 * t708;
-        let t758 = t751 - t750 - t752 - t753 + t754 + t755;
-        let t759 = t105 * t756;
-        let t760 = t106 * t757;
-        let t761 = t90 * t758;
-        let t762 = t33 * nu[6] * t100.1;
-        let t763 = t349 * nu[6] * t100.0;
-        let t764 = t100.0 * t709;
-        let t765 = t100.1 * t710;
-        let t766 = t31 * nu[6] * t100.1 - t324 * nu[6] * t100.0 + t100.0 * t703
-            + t100.1 * t704;
-        let t767 = t32 * nu[6] * t100.1 - t348 * nu[6] * t100.0 + t100.0 * t706
-            + t100.1 * t707;
-        let t768 = t764 - t762 - t763 + t765;
-        let t769 = t105 * t766;
-        let t770 = t106 * t767;
-        let t771 = t90 * t768;
-        let t772 = t105 * t705;
-        let t773 = t106 * t708;
-        let t774 = t100.1 * t508 - nu[6] * t85 * t100.0 + t100.0 * t408
-            - nu[6] * t74 * t100.1;
-        let t775 = t100.1 * t510 - nu[6] * t87 * t100.0 + t100.0 * t410
-            + nu[6] * t76 * t100.1;
-        let t776 = t109.1 * t774 - nu[7] * t101 * t109.0 - t109.0 * t509
-            - nu[7] * t86 * t109.1;
-        let t777 = t109.0 * t774 + nu[7] * t101 * t109.1 + t109.1 * t509
-            - nu[7] * t86 * t109.0;
-        let t778 = t109.1 * t775 - nu[7] * t103 * t109.0 - t109.0 * t511
-            - nu[7] * t88 * t109.1;
-        let t779 = t109.0 * t775 + nu[7] * t103 * t109.1 + t109.1 * t511
-            - nu[7] * t88 * t109.0;
-        let t780 = t38 * t776;
-        let t781 = t39 * t777;
+        let t752 = t36 * t624;
+        let t753 = t101 * t723;
+        let t754 = t102 * t724;
+        let t755 = t70.0 * t80.0 * t726;
+        let t756 = t31 * t748 + t32 * t749 - t33 * t624 + t101 * t717 + t102 * t718
+            + t70.0 * t80.0 * t719;
+        let t757 = t32 * t748 + t34 * t749 + t35 * t624 + t101 * t720 + t102 * t721
+            + t70.0 * t80.0 * t722;
+        let t758 = t751 - t750 + t752 + t753 + t754 + t755;
+        let t759 = t99 * t756;
+        let t760 = t100 * t757;
+        let t761 = t86 * t758;
+        let t762 = nu[6] * t80.0 * t94.0 - nu[5] * t80.1 * t94.1;
+        let t763 = nu[5] * t80.1 * t94.0 + nu[6] * t80.0 * t94.1;
+        let t764 = t33 * t762;
+        let t765 = t35 * t763;
+        let t766 = t364 * nu[5] * t80.0;
+        let t767 = t80.0 * t94.1 * t723;
+        let t768 = t80.0 * t94.0 * t724;
+        let t769 = t80.1 * t726;
+        let t770 = t31 * t762 + t32 * t763 + t311 * nu[5] * t80.0 - t80.0 * t94.1 * t717
+            + t80.0 * t94.0 * t718 + t80.1 * t719;
+        let t771 = t32 * t762 + t34 * t763 - t363 * nu[5] * t80.0 - t80.0 * t94.1 * t720
+            + t80.0 * t94.0 * t721 + t80.1 * t722;
+        let t772 = t765 - t764 - t766 - t767 + t768 + t769;
+        let t773 = t99 * t770;
+        let t774 = t100 * t771;
+        let t775 = t86 * t772;
+        let t776 = t33 * nu[6] * t94.1;
+        let t777 = t363 * nu[6] * t94.0;
+        let t778 = t94.0 * t723;
+        let t779 = t94.1 * t724;
+        let t780 = t31 * nu[6] * t94.1 - t310 * nu[6] * t94.0 + t94.0 * t717
+            + t94.1 * t718;
+        let t781 = t32 * nu[6] * t94.1 - t362 * nu[6] * t94.0 + t94.0 * t720
+            + t94.1 * t721;
         (
             t748,
             t749,
@@ -11199,48 +8640,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t814,
         t815,
     ) = {
-        let t782 = t232 * t627;
-        let t783 = t38 * t778;
-        let t784 = t39 * t779;
-        let t785 = t232 * t628;
-        let t786 = t504 + t505 + t507 - t626 + t659 + t783 + t784 - t785;
-        let t787 = t786;
-        let t788 = t787 + nu[1] * t240;
-        let t789 = t431 - t430 + t506 - t625 + t658 + t780 + t781 - t782 - nu[1] * t241;
-        let t790 = t787 + nu[1] * t242;
-        let t791 = t109.1 * t713 - nu[7] * t105 * t109.0 - t109.0 * t526
-            - nu[7] * t90 * t109.1;
-        let t792 = t109.0 * t713 + nu[7] * t105 * t109.1 + t109.1 * t526
-            - nu[7] * t90 * t109.0;
-        let t793 = t38 * t791;
-        let t794 = t39 * t792;
-        let t795 = t232 * t639;
-        let t796 = t524 - t432 - t523 - t638 + t660 + t793 + t794 - t795;
-        let t797 = t241 * t353 - t63 * t786 + t242 * t352
-            - t61 * (t431 - t430 + t506 - t625 + t658 + t780 + t781 - t782);
-        let t798 = t61 * t796 - t243 * t352 - nu[1] * t63 * t243;
-        let t799 = t63 * t796 - t243 * t353 + nu[1] * t61 * t243;
-        let t800 = t431 - t430 - t433 + t506 - t625 + t658 + t780 + t781 - t782;
-        let t801 = t507 - t626 + t659 + t783 + t784 - t785;
-        let t802 = t524 - t523 - t638 + t660 + t793 + t794 - t795;
-        let t803 = nu[3] * t61 * t65.1 * t246 - t65.0 * t246 * t352 + t61 * t65.0 * t801
-            - t65.0 * t245 * t362 - nu[3] * t64 * t65.1 * t245 - t64 * t65.0 * t800;
-        let t804 = t65.0 * t247 * t362 + nu[3] * t64 * t65.1 * t247 + t64 * t65.0 * t802
-            + nu[3] * t65.0 * t246 - t65.1 * t801 - nu[1] * t249;
-        let t805 = t65.1 * t800 - nu[3] * t65.0 * t245 + t65.0 * t247 * t352
-            - nu[3] * t61 * t65.1 * t247 - t61 * t65.0 * t802 + nu[1] * t248;
-        let t806 = t431 - t430 + t506 - t541 - t625 + t658 + t780 + t781 - t782;
-        let t807 = t504 + t505 + t507 - t543 - t626 + t659 + t783 + t784 - t785;
-        let t808 = t524 - t432 - t523 - t545 - t638 + t660 + t793 + t794 - t795;
-        let t809 = t252 * t408 - t74 * t807 - t251 * t410 - t76 * t806;
-        let t810 = t253 * t410 + t76 * t808 - nu[3] * t65.1 * t72.0 * t252
-            - nu[4] * t65.0 * t72.1 * t252 - t65.0 * t72.0 * t807 - nu[1] * t255;
-        let t811 = nu[3] * t65.1 * t72.0 * t251 + nu[4] * t65.0 * t72.1 * t251
-            + t65.0 * t72.0 * t806 - t253 * t408 + t74 * t808 + nu[1] * t254;
-        let t812 = t431 - t430 + t506 - t625 + t658 - t661 + t780 + t781 - t782;
-        let t813 = t504 + t505 + t507 - t626 + t659 - t663 + t783 + t784 - t785;
-        let t814 = t524 - t432 - t523 - t638 + t660 - t665 + t793 + t794 - t795;
-        let t815 = t258 * t509 + t86 * t813 - t257 * t511 - t88 * t812;
+        let t782 = t778 - t776 - t777 + t779;
+        let t783 = t99 * t780;
+        let t784 = t100 * t781;
+        let t785 = t86 * t782;
+        let t786 = t99 * t719;
+        let t787 = t100 * t722;
+        let t788 = t94.1 * t522 - nu[6] * t81 * t94.0 + t94.0 * t422
+            - nu[6] * t72 * t94.1;
+        let t789 = t94.1 * t524 - nu[6] * t83 * t94.0 + t94.0 * t424
+            + nu[6] * t74 * t94.1;
+        let t790 = t103.1 * t788 - nu[7] * t95 * t103.0 - t103.0 * t523
+            - nu[7] * t82 * t103.1;
+        let t791 = t103.0 * t788 + nu[7] * t95 * t103.1 + t103.1 * t523
+            - nu[7] * t82 * t103.0;
+        let t792 = t103.1 * t789 - nu[7] * t97 * t103.0 - t103.0 * t525
+            - nu[7] * t84 * t103.1;
+        let t793 = t103.0 * t789 + nu[7] * t97 * t103.1 + t103.1 * t525
+            - nu[7] * t84 * t103.0;
+        let t794 = t38 * t790;
+        let t795 = t39 * t791;
+        let t796 = t224 * t641;
+        let t797 = t38 * t792;
+        let t798 = t39 * t793;
+        let t799 = t224 * t642;
+        let t800 = t518 + t519 + t521 - t640 + t673 + t797 + t798 - t799;
+        let t801 = t800;
+        let t802 = t801 + nu[1] * t232;
+        let t803 = t445 - t444 + t520 - t639 + t672 + t794 + t795 - t796 - nu[1] * t233;
+        let t804 = t801 + nu[1] * t234;
+        let t805 = t103.1 * t727 - nu[7] * t99 * t103.0 - t103.0 * t540
+            - nu[7] * t86 * t103.1;
+        let t806 = t103.0 * t727 + nu[7] * t99 * t103.1 + t103.1 * t540
+            - nu[7] * t86 * t103.0;
+        let t807 = t38 * t805;
+        let t808 = t39 * t806;
+        let t809 = t224 * t653;
+        let t810 = t538 - t446 - t537 - t652 + t674 + t807 + t808 - t809;
+        let t811 = t233 * t367 - t63 * t800 + t234 * t366
+            - t61 * (t445 - t444 + t520 - t639 + t672 + t794 + t795 - t796);
+        let t812 = t61 * t810 - t235 * t366 - nu[1] * t63 * t235;
+        let t813 = t63 * t810 - t235 * t367 + nu[1] * t61 * t235;
+        let t814 = t445 - t444 - t447 + t520 - t639 + t672 + t794 + t795 - t796;
+        let t815 = t521 - t640 + t673 + t797 + t798 - t799;
         (
             t782,
             t783,
@@ -11314,43 +8756,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t848,
         t849,
     ) = {
-        let t816 = t259 * t511 + t88 * t814 - t258 * t526 - t90 * t813 - nu[1] * t261;
-        let t817 = t257 * t526 + t90 * t812 - t259 * t509 - t86 * t814 + nu[1] * t260;
-        let t818 = t258 * t627 - t102 * t813 - t257 * t628 - t104 * t812;
-        let t819 = t259 * t628 + t104 * t814 - t258 * t639 - t106 * t813 - nu[1] * t264;
-        let t820 = t257 * t639 + t106 * t812 - t259 * t627 + t102 * t814 + nu[1] * t263;
-        let t821 = t241 * t788;
-        let t822 = t240 * t789;
-        let t823 = t242 * t789;
-        let t824 = t63 * t243 * t789;
-        let t825 = t249 * t789;
-        let t826 = t255 * t789;
-        let t827 = t261 * t789;
-        let t828 = t264 * t789;
-        let t829 = t241 * t790;
-        let t830 = t241 * t798;
-        let t831 = t241 * t804;
-        let t832 = t241 * t810;
-        let t833 = t241 * t816;
-        let t834 = t241 * t819;
-        let t835 = nu[1] * t114 + nu[2] * t114 + nu[3] * t116 - nu[4] * t118
-            + nu[5] * t100.0 * t109.1 - nu[6] * t109.0;
-        let t836 = nu[1] * t115 + nu[2] * t115 + nu[3] * t117 + nu[4] * t119
-            + nu[5] * t100.0 * t109.0 + nu[6] * t109.1;
-        let t837 = nu[1] * t106 + nu[2] * t106 + nu[3] * t108 + nu[4] * t84.0 * t100.0
-            + nu[5] * t100.1 + nu[7];
-        let t838 = t41 * t836;
-        let t839 = t44 * t837;
-        let t840 = t42 * t835;
-        let t841 = t331 * t837;
-        let t842 = t42 * t836;
-        let t843 = t41 * t837;
-        let t844 = t328 * t835;
-        let t845 = t327 * t836;
-        let t846 = t44 * t835;
-        let t847 = t330 * t837;
-        let t848 = t40 * t836;
-        let t849 = t331 * t835;
+        let t816 = t538 - t537 - t652 + t674 + t807 + t808 - t809;
+        let t817 = nu[3] * t61 * t65.1 * t238 - t65.0 * t238 * t366 + t61 * t65.0 * t815
+            - t65.0 * t237 * t376 - nu[3] * t64 * t65.1 * t237 - t64 * t65.0 * t814;
+        let t818 = t65.0 * t239 * t376 + nu[3] * t64 * t65.1 * t239 + t64 * t65.0 * t816
+            + nu[3] * t65.0 * t238 - t65.1 * t815 - nu[1] * t241;
+        let t819 = t65.1 * t814 - nu[3] * t65.0 * t237 + t65.0 * t239 * t366
+            - nu[3] * t61 * t65.1 * t239 - t61 * t65.0 * t816 + nu[1] * t240;
+        let t820 = t445 - t444 + t520 - t555 - t639 + t672 + t794 + t795 - t796;
+        let t821 = t518 + t519 + t521 - t557 - t640 + t673 + t797 + t798 - t799;
+        let t822 = t538 - t446 - t537 - t559 - t652 + t674 + t807 + t808 - t809;
+        let t823 = t244 * t422 - t72 * t821 - t243 * t424 - t74 * t820;
+        let t824 = t245 * t424 + t74 * t822 - nu[3] * t65.1 * t70.0 * t244
+            - nu[4] * t65.0 * t70.1 * t244 - t65.0 * t70.0 * t821 - nu[1] * t247;
+        let t825 = nu[3] * t65.1 * t70.0 * t243 + nu[4] * t65.0 * t70.1 * t243
+            + t65.0 * t70.0 * t820 - t245 * t422 + t72 * t822 + nu[1] * t246;
+        let t826 = t445 - t444 + t520 - t639 + t672 - t675 + t794 + t795 - t796;
+        let t827 = t518 + t519 + t521 - t640 + t673 - t677 + t797 + t798 - t799;
+        let t828 = t538 - t446 - t537 - t652 + t674 - t679 + t807 + t808 - t809;
+        let t829 = t250 * t523 + t82 * t827 - t249 * t525 - t84 * t826;
+        let t830 = t251 * t525 + t84 * t828 - t250 * t540 - t86 * t827 - nu[1] * t253;
+        let t831 = t249 * t540 + t86 * t826 - t251 * t523 - t82 * t828 + nu[1] * t252;
+        let t832 = t250 * t641 - t96 * t827 - t249 * t642 - t98 * t826;
+        let t833 = t251 * t642 + t98 * t828 - t250 * t653 - t100 * t827 - nu[1] * t256;
+        let t834 = t249 * t653 + t100 * t826 - t251 * t641 + t96 * t828 + nu[1] * t255;
+        let t835 = t233 * t802;
+        let t836 = t232 * t803;
+        let t837 = t234 * t803;
+        let t838 = t63 * t235 * t803;
+        let t839 = t241 * t803;
+        let t840 = t247 * t803;
+        let t841 = t253 * t803;
+        let t842 = t256 * t803;
+        let t843 = t233 * t804;
+        let t844 = t233 * t812;
+        let t845 = t233 * t818;
+        let t846 = t233 * t824;
+        let t847 = t233 * t830;
+        let t848 = t233 * t833;
+        let t849 = nu[1] * t108 + nu[2] * t108 + nu[3] * t110 - nu[4] * t112
+            + nu[5] * t94.0 * t103.1 - nu[6] * t103.0;
         (
             t816,
             t817,
@@ -11424,63 +8869,65 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t882,
         t883,
     ) = {
-        let t850 = t43 * t837;
-        let t851 = t328 * t836;
-        let t852 = t351 * t835;
-        let t853 = t329 * t836;
-        let t854 = t327 * t837;
-        let t855 = t45 * t835;
-        let t856 = t843 - t845 + t343 * (t842 - t841 - ((t843 - t845)));
-        let t857 = t840 + t847
-            + t343
-                * (t840 - ((t840 + t847))
-                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t836
-                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t837);
-        let t858 = t848 + t849
-            + t343
-                * (t45 * t836 - ((t43 * t836 - t41 * t835 + t839)) - t328 * t837
-                    - ((t848 + t849)));
-        let t859 = t851 - t850
-            - t343
-                * ((t840 - t44 * t836 - t45 * t837) + t40 * t837 + t327 * t835
-                    + (t851 - t850));
-        let t860 = t343 * (t843 + t844 + (t841 + t846)) - t841 - t846;
-        let t861 = t343
-            * ((t838 + t852) - t838
-                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t835
-                - nalgebra::convert::<f64, T>(0.001177404_f64) * t837) - t838 - t852;
-        let t862 = t839 - t853
-            + t343
-                * (t839 - ((t839 - t853))
-                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t835
-                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t836);
-        let t863 = t854 + t855
-            + t343
-                * (t331 * t836 - ((t40 * t835 - t838 - t42 * t837)) + t43 * t835
-                    - ((t854 + t855)));
-        let t864 = t343 * (t845 + t846 + (t842 + t844));
-        let t865 = t842 + t844 - t864;
-        let t866 = t106 * t865;
-        let t867 = t40 * t791 - t41 * t792 - t327 * t639 + t114 * t856 + t115 * t857
-            - t106 * t858;
-        let t868 = t43 * t792 - t41 * t791 + t328 * t639 + t114 * t859 + t115 * t860
-            - t106 * t861;
-        let t869 = t42 * t791 - t44 * t792 - t329 * t639 + t114 * t862 + t115 * t863
-            - t106 * t865;
-        let t870 = t114 * t867;
-        let t871 = t115 * t868;
-        let t872 = t106 * t869;
-        let t873 = t116 * t867;
-        let t874 = t117 * t868;
-        let t875 = t108 * t869;
-        let t876 = t118 * t867;
-        let t877 = t119 * t868;
-        let t878 = t84.0 * t100.0 * t869;
-        let t879 = t100.0 * t109.1 * t867;
-        let t880 = t100.0 * t109.0 * t868;
-        let t881 = t100.1 * t869;
-        let t882 = t109.0 * t867;
-        let t883 = t109.1 * t868;
+        let t850 = nu[1] * t109 + nu[2] * t109 + nu[3] * t111 + nu[4] * t113
+            + nu[5] * t94.0 * t103.0 + nu[6] * t103.1;
+        let t851 = nu[1] * t100 + nu[2] * t100 + nu[3] * t102 + nu[4] * t80.0 * t94.0
+            + nu[5] * t94.1 + nu[7];
+        let t852 = t41 * t850;
+        let t853 = t44 * t851;
+        let t854 = t42 * t849;
+        let t855 = t316 * t851;
+        let t856 = t42 * t850;
+        let t857 = t41 * t851;
+        let t858 = t313 * t849;
+        let t859 = t312 * t850;
+        let t860 = t44 * t849;
+        let t861 = t315 * t851;
+        let t862 = t40 * t850;
+        let t863 = t316 * t849;
+        let t864 = t43 * t851;
+        let t865 = t313 * t850;
+        let t866 = t365 * t849;
+        let t867 = t314 * t850;
+        let t868 = t312 * t851;
+        let t869 = t45 * t849;
+        let t870 = t857 - t859 + t323 * (t856 - t855 - ((t857 - t859)));
+        let t871 = t854 + t861
+            + t323
+                * (t854 - ((t854 + t861))
+                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t850
+                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t851);
+        let t872 = t862 + t863
+            + t323
+                * (t45 * t850 - ((t43 * t850 - t41 * t849 + t853)) - t313 * t851
+                    - ((t862 + t863)));
+        let t873 = t865 - t864
+            - t323
+                * ((t854 - t44 * t850 - t45 * t851) + t40 * t851 + t312 * t849
+                    + (t865 - t864));
+        let t874 = t323 * (t857 + t858 + (t855 + t860)) - t855 - t860;
+        let t875 = t323
+            * ((t852 + t866) - t852
+                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t849
+                - nalgebra::convert::<f64, T>(0.001177404_f64) * t851) - t852 - t866;
+        let t876 = t853 - t867
+            + t323
+                * (t853 - ((t853 - t867))
+                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t849
+                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t850);
+        let t877 = t868 + t869
+            + t323
+                * (t316 * t850 - ((t40 * t849 - t852 - t42 * t851)) + t43 * t849
+                    - ((t868 + t869)));
+        let t878 = t323 * (t859 + t860 + (t856 + t858));
+        let t879 = t856 + t858 - t878;
+        let t880 = t100 * t879;
+        let t881 = t40 * t805 - t41 * t806 - t312 * t653 + t108 * t870 + t109 * t871
+            - t100 * t872;
+        let t882 = t43 * t806 - t41 * t805 + t313 * t653 + t108 * t873 + t109 * t874
+            - t100 * t875;
+        let t883 = t42 * t805 - t44 * t806 - t314 * t653 + t108 * t876 + t109 * t877
+            - t100 * t879;
         (
             t850,
             t851,
@@ -11554,58 +9001,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t916,
         t917,
     ) = {
-        let t884 = t869;
-        let t885 = t109.1 * t734 - nu[7] * t107 * t109.0 - nu[4] * t72.1 * t84.0 * t109.0
-            - nu[5] * t72.0 * t84.1 * t109.0 - nu[7] * t72.0 * t84.0 * t109.1;
-        let t886 = t109.0 * t734 + nu[7] * t107 * t109.1 + nu[4] * t72.1 * t84.0 * t109.1
-            + nu[5] * t72.0 * t84.1 * t109.1 - nu[7] * t72.0 * t84.0 * t109.0;
-        let t887 = t40 * t885 - t41 * t886 - t327 * t735 + t116 * t856 + t117 * t857
-            - t108 * t858;
-        let t888 = t43 * t886 - t41 * t885 + t328 * t735 + t116 * t859 + t117 * t860
-            - t108 * t861;
-        let t889 = t42 * t885 - t44 * t886 - t329 * t735 + t116 * t862 + t117 * t863
-            - t108 * t865;
-        let t890 = t114 * t887;
-        let t891 = t115 * t888;
-        let t892 = t106 * t889;
-        let t893 = nu[6] * t84.0 * t100.0 * t109.1 - nu[5] * t84.1 * t100.1 * t109.1
-            + nu[7] * t84.0 * t100.1 * t109.0 + nu[5] * t84.0 * t109.0
-            - nu[7] * t84.1 * t109.1;
-        let t894 = nu[6] * t84.0 * t100.0 * t109.0 - nu[5] * t84.1 * t100.1 * t109.0
-            - nu[7] * t84.0 * t100.1 * t109.1 - nu[5] * t84.0 * t109.1
-            - nu[7] * t84.1 * t109.0;
-        let t895 = nu[5] * t84.1 * t100.0 + nu[6] * t84.0 * t100.1;
-        let t896 = t40 * t893 - t41 * t894 - t42 * t895 - t118 * t856 + t119 * t857
-            - t84.0 * t100.0 * t858;
-        let t897 = t43 * t894 - t41 * t893 + t44 * t895 - t118 * t859 + t119 * t860
-            - t84.0 * t100.0 * t861;
-        let t898 = t42 * t893 - t44 * t894 - t45 * t895 - t118 * t862 + t119 * t863
-            - t84.0 * t100.0 * t865;
-        let t899 = t114 * t896;
-        let t900 = t115 * t897;
-        let t901 = t106 * t898;
-        let t902 = nu[6] * t100.1 * t109.1 - nu[7] * t100.0 * t109.0;
-        let t903 = nu[6] * t100.1 * t109.0 + nu[7] * t100.0 * t109.1;
-        let t904 = t40 * t902 - t41 * t903 + t42 * nu[6] * t100.0
-            + t100.0 * t109.1 * t856 + t100.0 * t109.0 * t857 - t100.1 * t858;
-        let t905 = t43 * t903 - t41 * t902 - t44 * nu[6] * t100.0
-            + t100.0 * t109.1 * t859 + t100.0 * t109.0 * t860 - t100.1 * t861;
-        let t906 = t42 * t902 - t44 * t903 + t45 * nu[6] * t100.0
-            + t100.0 * t109.1 * t862 + t100.0 * t109.0 * t863 - t100.1 * t865;
-        let t907 = t114 * t904;
-        let t908 = t115 * t905;
-        let t909 = t106 * t906;
-        let t910 = t331 * nu[7] * t109.0 - t330 * nu[7] * t109.1 - t109.0 * t856
-            + t109.1 * t857;
-        let t911 = t331 * nu[7] * t109.1 - t351 * nu[7] * t109.0 - t109.0 * t859
-            + t109.1 * t860;
-        let t912 = t328 * nu[7] * t109.0 - t327 * nu[7] * t109.1 - t109.0 * t862
-            + t109.1 * t863;
-        let t913 = t114 * t910;
-        let t914 = t115 * t911;
-        let t915 = t106 * t912;
-        let t916 = t114 * t858;
-        let t917 = t115 * t861;
+        let t884 = t108 * t881;
+        let t885 = t109 * t882;
+        let t886 = t100 * t883;
+        let t887 = t110 * t881;
+        let t888 = t111 * t882;
+        let t889 = t102 * t883;
+        let t890 = t112 * t881;
+        let t891 = t113 * t882;
+        let t892 = t80.0 * t94.0 * t883;
+        let t893 = t94.0 * t103.1 * t881;
+        let t894 = t94.0 * t103.0 * t882;
+        let t895 = t94.1 * t883;
+        let t896 = t103.0 * t881;
+        let t897 = t103.1 * t882;
+        let t898 = t883;
+        let t899 = t103.1 * t748 - nu[7] * t101 * t103.0 - nu[4] * t70.1 * t80.0 * t103.0
+            - nu[5] * t70.0 * t80.1 * t103.0 - nu[7] * t70.0 * t80.0 * t103.1;
+        let t900 = t103.0 * t748 + nu[7] * t101 * t103.1 + nu[4] * t70.1 * t80.0 * t103.1
+            + nu[5] * t70.0 * t80.1 * t103.1 - nu[7] * t70.0 * t80.0 * t103.0;
+        let t901 = t40 * t899 - t41 * t900 - t312 * t749 + t110 * t870 + t111 * t871
+            - t102 * t872;
+        let t902 = t43 * t900 - t41 * t899 + t313 * t749 + t110 * t873 + t111 * t874
+            - t102 * t875;
+        let t903 = t42 * t899 - t44 * t900 - t314 * t749 + t110 * t876 + t111 * t877
+            - t102 * t879;
+        let t904 = t108 * t901;
+        let t905 = t109 * t902;
+        let t906 = t100 * t903;
+        let t907 = nu[6] * t80.0 * t94.0 * t103.1 - nu[5] * t80.1 * t94.1 * t103.1
+            + nu[7] * t80.0 * t94.1 * t103.0 + nu[5] * t80.0 * t103.0
+            - nu[7] * t80.1 * t103.1;
+        let t908 = nu[6] * t80.0 * t94.0 * t103.0 - nu[5] * t80.1 * t94.1 * t103.0
+            - nu[7] * t80.0 * t94.1 * t103.1 - nu[5] * t80.0 * t103.1
+            - nu[7] * t80.1 * t103.0;
+        let t909 = nu[5] * t80.1 * t94.0 + nu[6] * t80.0 * t94.1;
+        let t910 = t40 * t907 - t41 * t908 - t42 * t909 - t112 * t870 + t113 * t871
+            - t80.0 * t94.0 * t872;
+        let t911 = t43 * t908 - t41 * t907 + t44 * t909 - t112 * t873 + t113 * t874
+            - t80.0 * t94.0 * t875;
+        let t912 = t42 * t907 - t44 * t908 - t45 * t909 - t112 * t876 + t113 * t877
+            - t80.0 * t94.0 * t879;
+        let t913 = t108 * t910;
+        let t914 = t109 * t911;
+        let t915 = t100 * t912;
+        let t916 = nu[6] * t94.1 * t103.1 - nu[7] * t94.0 * t103.0;
+        let t917 = nu[6] * t94.1 * t103.0 + nu[7] * t94.0 * t103.1;
         (
             t884,
             t885,
@@ -11679,56 +9120,57 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t950,
         t951,
     ) = {
-        let t918 = t120 * t776;
-        let t919 = t120 * t778;
-        let t920 = t47
-            * (t126.1 * t776 - nu[8] * t110 * t126.0 - t126.0 * t627
-                + nu[8] * t102 * t126.1);
-        let t921 = t48
-            * (t126.0 * t776 + nu[8] * t110 * t126.1 + t126.1 * t627
-                + nu[8] * t102 * t126.0);
-        let t922 = t268 * t777;
-        let t923 = t47
-            * (t126.1 * t778 - nu[8] * t112 * t126.0 - t126.0 * t628
-                - nu[8] * t104 * t126.1);
-        let t924 = t48
-            * (nu[8] * t104 * t126.0 - t126.0 * t778 - nu[8] * t112 * t126.1
-                - t126.1 * t628);
-        let t925 = t268 * t779;
-        let t926 = t504 + t505 + t507 - t626 + t659 + t919 + t923 + t924 - t925;
-        let t927 = t926;
-        let t928 = t927 + nu[1] * t276;
-        let t929 = t431 - t430 + t506 - t625 + t658 + t918 + t920 - t921 - t922
-            - nu[1] * t277;
-        let t930 = t927 + nu[1] * t279;
-        let t931 = t120 * t791;
-        let t932 = t126.1 * t791 - nu[8] * t114 * t126.0 - t126.0 * t639
-            - nu[8] * t106 * t126.1;
-        let t933 = nu[8] * t106 * t126.0 - t126.0 * t791 - nu[8] * t114 * t126.1
-            - t126.1 * t639;
-        let t934 = t47 * t932;
-        let t935 = t48 * t933;
-        let t936 = t268 * t792;
-        let t937 = t524 - t432 - t523 - t638 + t660 + t931 + t934 + t935 - t936;
-        let t938 = t277 * t353 - t63 * t926 + t279 * t352
-            - t61 * (t431 - t430 + t506 - t625 + t658 + t918 + t920 - t921 - t922);
-        let t939 = t61 * t937 - t280 * t352 - nu[1] * t63 * t280;
-        let t940 = t63 * t937 - t280 * t353 + nu[1] * t61 * t280;
-        let t941 = t431 - t430 - t433 + t506 - t625 + t658 + t918 + t920 - t921 - t922;
-        let t942 = t507 - t626 + t659 + t919 + t923 + t924 - t925;
-        let t943 = t524 - t523 - t638 + t660 + t931 + t934 + t935 - t936;
-        let t944 = nu[3] * t61 * t65.1 * t283 - t65.0 * t283 * t352 + t61 * t65.0 * t942
-            - t65.0 * t282 * t362 - nu[3] * t64 * t65.1 * t282 - t64 * t65.0 * t941;
-        let t945 = t65.0 * t284 * t362 + nu[3] * t64 * t65.1 * t284 + t64 * t65.0 * t943
-            + nu[3] * t65.0 * t283 - t65.1 * t942 - nu[1] * t286;
-        let t946 = t65.1 * t941 - nu[3] * t65.0 * t282 + t65.0 * t284 * t352
-            - nu[3] * t61 * t65.1 * t284 - t61 * t65.0 * t943 + nu[1] * t285;
-        let t947 = t431 - t430 + t506 - t541 - t625 + t658 + t918 + t920 - t921 - t922;
-        let t948 = t504 + t505 + t507 - t543 - t626 + t659 + t919 + t923 + t924 - t925;
-        let t949 = t524 - t432 - t523 - t545 - t638 + t660 + t931 + t934 + t935 - t936;
-        let t950 = t289 * t408 - t74 * t948 - t288 * t410 - t76 * t947;
-        let t951 = t290 * t410 + t76 * t949 - nu[3] * t65.1 * t72.0 * t289
-            - nu[4] * t65.0 * t72.1 * t289 - t65.0 * t72.0 * t948 - nu[1] * t292;
+        let t918 = t40 * t916 - t41 * t917 + t42 * nu[6] * t94.0 + t94.0 * t103.1 * t870
+            + t94.0 * t103.0 * t871 - t94.1 * t872;
+        let t919 = t43 * t917 - t41 * t916 - t44 * nu[6] * t94.0 + t94.0 * t103.1 * t873
+            + t94.0 * t103.0 * t874 - t94.1 * t875;
+        let t920 = t42 * t916 - t44 * t917 + t45 * nu[6] * t94.0 + t94.0 * t103.1 * t876
+            + t94.0 * t103.0 * t877 - t94.1 * t879;
+        let t921 = t108 * t918;
+        let t922 = t109 * t919;
+        let t923 = t100 * t920;
+        let t924 = t316 * nu[7] * t103.0 - t315 * nu[7] * t103.1 - t103.0 * t870
+            + t103.1 * t871;
+        let t925 = t316 * nu[7] * t103.1 - t365 * nu[7] * t103.0 - t103.0 * t873
+            + t103.1 * t874;
+        let t926 = t313 * nu[7] * t103.0 - t312 * nu[7] * t103.1 - t103.0 * t876
+            + t103.1 * t877;
+        let t927 = t108 * t924;
+        let t928 = t109 * t925;
+        let t929 = t100 * t926;
+        let t930 = t108 * t872;
+        let t931 = t109 * t875;
+        let t932 = t114 * t790;
+        let t933 = t114 * t792;
+        let t934 = t47
+            * (t118.1 * t790 - nu[8] * t104 * t118.0 - t118.0 * t641
+                + nu[8] * t96 * t118.1);
+        let t935 = t48
+            * (t118.0 * t790 + nu[8] * t104 * t118.1 + t118.1 * t641
+                + nu[8] * t96 * t118.0);
+        let t936 = t260 * t791;
+        let t937 = t47
+            * (t118.1 * t792 - nu[8] * t106 * t118.0 - t118.0 * t642
+                - nu[8] * t98 * t118.1);
+        let t938 = t48
+            * (nu[8] * t98 * t118.0 - t118.0 * t792 - nu[8] * t106 * t118.1
+                - t118.1 * t642);
+        let t939 = t260 * t793;
+        let t940 = t518 + t519 + t521 - t640 + t673 + t933 + t937 + t938 - t939;
+        let t941 = t940;
+        let t942 = t941 + nu[1] * t268;
+        let t943 = t445 - t444 + t520 - t639 + t672 + t932 + t934 - t935 - t936
+            - nu[1] * t269;
+        let t944 = t941 + nu[1] * t270;
+        let t945 = t114 * t805;
+        let t946 = t118.1 * t805 - nu[8] * t108 * t118.0 - t118.0 * t653
+            - nu[8] * t100 * t118.1;
+        let t947 = nu[8] * t100 * t118.0 - t118.0 * t805 - nu[8] * t108 * t118.1
+            - t118.1 * t653;
+        let t948 = t47 * t946;
+        let t949 = t48 * t947;
+        let t950 = t260 * t806;
+        let t951 = t538 - t446 - t537 - t652 + t674 + t945 + t948 + t949 - t950;
         (
             t918,
             t919,
@@ -11802,46 +9244,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t984,
         t985,
     ) = {
-        let t952 = nu[3] * t65.1 * t72.0 * t288 + nu[4] * t65.0 * t72.1 * t288
-            + t65.0 * t72.0 * t947 - t290 * t408 + t74 * t949 + nu[1] * t291;
-        let t953 = t431 - t430 + t506 - t625 + t658 - t661 + t918 + t920 - t921 - t922;
-        let t954 = t504 + t505 + t507 - t626 + t659 - t663 + t919 + t923 + t924 - t925;
-        let t955 = t524 - t432 - t523 - t638 + t660 - t665 + t931 + t934 + t935 - t936;
-        let t956 = t295 * t509 + t86 * t954 - t294 * t511 - t88 * t953;
-        let t957 = t296 * t511 + t88 * t955 - t295 * t526 - t90 * t954 - nu[1] * t298;
-        let t958 = t294 * t526 + t90 * t953 - t296 * t509 - t86 * t955 + nu[1] * t297;
-        let t959 = t295 * t627 - t102 * t954 - t294 * t628 - t104 * t953;
-        let t960 = t296 * t628 + t104 * t955 - t295 * t639 - t106 * t954 - nu[1] * t301;
-        let t961 = t294 * t639 + t106 * t953 - t296 * t627 + t102 * t955 + nu[1] * t300;
-        let t962 = t431 - t430 + t506 - t625 + t658 + t918 + t920 - t921 - t922
-            - ((t431 - t430 + t506 - t625 + t658 + t918));
-        let t963 = t504 + t505 + t507 - t626 + t659 + t919 + t923 + t924 - t925
-            - ((t504 + t505 + t507 - t626 + t659 + t919));
-        let t964 = t524 - t432 - t523 - t638 + t660 + t931 + t934 + t935 - t936
-            - ((t524 - t432 - t523 - t638 + t660 + t931));
-        let t965 = t303 * t779 - t304 * t777 - t111 * t963 + t113 * t962;
-        let t966 = t304 * t792 - t305 * t779 - t113 * t964 + t115 * t963 - nu[1] * t307;
-        let t967 = t305 * t777 - t303 * t792 - t115 * t962 + t111 * t964 + nu[1] * t306;
-        let t968 = t277 * t928;
-        let t969 = t276 * t929;
-        let t970 = t279 * t929;
-        let t971 = t63 * t280 * t929;
-        let t972 = t286 * t929;
-        let t973 = t292 * t929;
-        let t974 = t298 * t929;
-        let t975 = t301 * t929;
-        let t976 = t307 * t929;
-        let t977 = t277 * t930;
-        let t978 = t277 * t939;
-        let t979 = t277 * t945;
-        let t980 = t277 * t951;
-        let t981 = t277 * t957;
-        let t982 = t277 * t960;
-        let t983 = t277 * t966;
-        let t984 = nu[1] * t127 + nu[2] * t127 + nu[3] * t129 - nu[4] * t131
-            + nu[5] * t133 - nu[6] * t109.0 * t126.1 - nu[7] * t126.0;
-        let t985 = nu[4] * t132 - nu[1] * t128 - nu[2] * t128 - nu[3] * t130
-            - nu[5] * t134 + nu[6] * t109.0 * t126.0 - nu[7] * t126.1;
+        let t952 = t269 * t367 - t63 * t940 + t270 * t366
+            - t61 * (t445 - t444 + t520 - t639 + t672 + t932 + t934 - t935 - t936);
+        let t953 = t61 * t951 - t271 * t366 - nu[1] * t63 * t271;
+        let t954 = t63 * t951 - t271 * t367 + nu[1] * t61 * t271;
+        let t955 = t445 - t444 - t447 + t520 - t639 + t672 + t932 + t934 - t935 - t936;
+        let t956 = t521 - t640 + t673 + t933 + t937 + t938 - t939;
+        let t957 = t538 - t537 - t652 + t674 + t945 + t948 + t949 - t950;
+        let t958 = nu[3] * t61 * t65.1 * t274 - t65.0 * t274 * t366 + t61 * t65.0 * t956
+            - t65.0 * t273 * t376 - nu[3] * t64 * t65.1 * t273 - t64 * t65.0 * t955;
+        let t959 = t65.0 * t275 * t376 + nu[3] * t64 * t65.1 * t275 + t64 * t65.0 * t957
+            + nu[3] * t65.0 * t274 - t65.1 * t956 - nu[1] * t277;
+        let t960 = t65.1 * t955 - nu[3] * t65.0 * t273 + t65.0 * t275 * t366
+            - nu[3] * t61 * t65.1 * t275 - t61 * t65.0 * t957 + nu[1] * t276;
+        let t961 = t445 - t444 + t520 - t555 - t639 + t672 + t932 + t934 - t935 - t936;
+        let t962 = t518 + t519 + t521 - t557 - t640 + t673 + t933 + t937 + t938 - t939;
+        let t963 = t538 - t446 - t537 - t559 - t652 + t674 + t945 + t948 + t949 - t950;
+        let t964 = t280 * t422 - t72 * t962 - t279 * t424 - t74 * t961;
+        let t965 = t281 * t424 + t74 * t963 - nu[3] * t65.1 * t70.0 * t280
+            - nu[4] * t65.0 * t70.1 * t280 - t65.0 * t70.0 * t962 - nu[1] * t283;
+        let t966 = nu[3] * t65.1 * t70.0 * t279 + nu[4] * t65.0 * t70.1 * t279
+            + t65.0 * t70.0 * t961 - t281 * t422 + t72 * t963 + nu[1] * t282;
+        let t967 = t445 - t444 + t520 - t639 + t672 - t675 + t932 + t934 - t935 - t936;
+        let t968 = t518 + t519 + t521 - t640 + t673 - t677 + t933 + t937 + t938 - t939;
+        let t969 = t538 - t446 - t537 - t652 + t674 - t679 + t945 + t948 + t949 - t950;
+        let t970 = t286 * t523 + t82 * t968 - t285 * t525 - t84 * t967;
+        let t971 = t287 * t525 + t84 * t969 - t286 * t540 - t86 * t968 - nu[1] * t289;
+        let t972 = t285 * t540 + t86 * t967 - t287 * t523 - t82 * t969 + nu[1] * t288;
+        let t973 = t286 * t641 - t96 * t968 - t285 * t642 - t98 * t967;
+        let t974 = t287 * t642 + t98 * t969 - t286 * t653 - t100 * t968 - nu[1] * t292;
+        let t975 = t285 * t653 + t100 * t967 - t287 * t641 + t96 * t969 + nu[1] * t291;
+        let t976 = t445 - t444 + t520 - t639 + t672 + t932 + t934 - t935 - t936
+            - ((t445 - t444 + t520 - t639 + t672 + t932));
+        let t977 = t518 + t519 + t521 - t640 + t673 + t933 + t937 + t938 - t939
+            - ((t518 + t519 + t521 - t640 + t673 + t933));
+        let t978 = t538 - t446 - t537 - t652 + t674 + t945 + t948 + t949 - t950
+            - ((t538 - t446 - t537 - t652 + t674 + t945));
+        let t979 = t294 * t793 - t295 * t791 - t105 * t977 + t107 * t976;
+        let t980 = t295 * t806 - t296 * t793 - t107 * t978 + t109 * t977 - nu[1] * t298;
+        let t981 = t296 * t791 - t294 * t806 - t109 * t976 + t105 * t978 + nu[1] * t297;
+        let t982 = t269 * t942;
+        let t983 = t268 * t943;
+        let t984 = t270 * t943;
+        let t985 = t63 * t271 * t943;
         (
             t952,
             t953,
@@ -11915,62 +9360,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1018,
         t1019,
     ) = {
-        let t986 = nu[8] - nu[1] * t115 - nu[2] * t115 - nu[3] * t117 - nu[4] * t119
-            - nu[5] * t100.0 * t109.0 - nu[6] * t109.1;
-        let t987 = t50 * t985;
-        let t988 = t53 * t986;
-        let t989 = t51 * t984;
-        let t990 = t337 * t986;
-        let t991 = t51 * t985;
-        let t992 = t50 * t986;
-        let t993 = t334 * t984;
-        let t994 = t333 * t985;
-        let t995 = t53 * t984;
-        let t996 = t336 * t986;
-        let t997 = t49 * t985;
-        let t998 = t337 * t984;
-        let t999 = t52 * t986;
-        let t1000 = t334 * t985;
-        let t1001 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t984;
-        let t1002 = t335 * t985;
-        let t1003 = t333 * t986;
-        let t1004 = t54 * t984;
-        let t1005 = t994 - t992 + t343 * (t990 - t991 - ((t994 - t992)));
-        let t1006 = t343
-            * ((t989 + t996) - t989
-                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t985
-                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t986) - t989
-            - t996;
-        let t1007 = t997 + t998
-            + t343
-                * (t54 * t985 - ((t52 * t985 - t50 * t984 + t988)) - t334 * t986
-                    - ((t997 + t998)));
-        let t1008 = t999 - t1000
-            + t343
-                * (t49 * t986 - ((t53 * t985 - t989 + t54 * t986)) + t333 * t984
-                    - ((t999 - t1000)));
-        let t1009 = t990 + t995 - t343 * (t992 + t993 + (t990 + t995));
-        let t1010 = t343
-            * ((t987 + t1001) - t987
-                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t984
-                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t986) - t987
-            - t1001;
-        let t1011 = t988 - t1002
-            + t343
-                * (t988 - ((t988 - t1002))
-                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t984
-                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t985);
-        let t1012 = t1003 + t1004
-            + t343
-                * (t337 * t985 - ((t49 * t984 - t987 - t51 * t986)) + t52 * t984
-                    - ((t1003 + t1004)));
-        let t1013 = t343 * (t994 + t995 + (t991 + t993));
-        let t1014 = t1013 - t991 - t993;
-        let t1015 = t51 * t932;
-        let t1016 = t53 * t933;
-        let t1017 = t335 * t792;
-        let t1018 = t127 * t1011;
-        let t1019 = t128 * t1012;
+        let t986 = t277 * t943;
+        let t987 = t283 * t943;
+        let t988 = t289 * t943;
+        let t989 = t292 * t943;
+        let t990 = t298 * t943;
+        let t991 = t269 * t944;
+        let t992 = t269 * t953;
+        let t993 = t269 * t959;
+        let t994 = t269 * t965;
+        let t995 = t269 * t971;
+        let t996 = t269 * t974;
+        let t997 = t269 * t980;
+        let t998 = nu[1] * t119 + nu[2] * t119 + nu[3] * t121 - nu[4] * t123
+            + nu[5] * t125 - nu[6] * t103.0 * t118.1 - nu[7] * t118.0;
+        let t999 = nu[4] * t124 - nu[1] * t120 - nu[2] * t120 - nu[3] * t122
+            - nu[5] * t126 + nu[6] * t103.0 * t118.0 - nu[7] * t118.1;
+        let t1000 = nu[8] - nu[1] * t109 - nu[2] * t109 - nu[3] * t111 - nu[4] * t113
+            - nu[5] * t94.0 * t103.0 - nu[6] * t103.1;
+        let t1001 = t50 * t999;
+        let t1002 = t53 * t1000;
+        let t1003 = t51 * t998;
+        let t1004 = t321 * t1000;
+        let t1005 = t51 * t999;
+        let t1006 = t50 * t1000;
+        let t1007 = t318 * t998;
+        let t1008 = t317 * t999;
+        let t1009 = t53 * t998;
+        let t1010 = t320 * t1000;
+        let t1011 = t49 * t999;
+        let t1012 = t321 * t998;
+        let t1013 = t52 * t1000;
+        let t1014 = t318 * t999;
+        let t1015 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t998;
+        let t1016 = t319 * t999;
+        let t1017 = t317 * t1000;
+        let t1018 = t54 * t998;
+        let t1019 = t1008 - t1006 + t323 * (t1004 - t1005 - ((t1008 - t1006)));
         (
             t986,
             t987,
@@ -12044,46 +9470,63 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1052,
         t1053,
     ) = {
-        let t1020 = t115 * t1014;
-        let t1021 = t49 * t932 - t50 * t933 + t333 * t792 + t127 * t1005 - t128 * t1006
-            - t115 * t1007;
-        let t1022 = t52 * t933 - t50 * t932 - t334 * t792 + t127 * t1008 - t128 * t1009
-            - t115 * t1010;
-        let t1023 = t1016 - t1015 - t1017 + t1018 - t1019 - t1020;
-        let t1024 = t127 * t1021;
-        let t1025 = t128 * t1022;
-        let t1026 = t115 * t1023;
-        let t1027 = t129 * t1021;
-        let t1028 = t130 * t1022;
-        let t1029 = t117 * t1023;
-        let t1030 = t131 * t1021;
-        let t1031 = t132 * t1022;
-        let t1032 = t119 * t1023;
-        let t1033 = t133 * t1021;
-        let t1034 = t134 * t1022;
-        let t1035 = t100.0 * t109.0 * t1023;
-        let t1036 = t109.0 * t126.1 * t1021;
-        let t1037 = t109.0 * t126.0 * t1022;
-        let t1038 = t109.1 * t1023;
-        let t1039 = t126.0 * t1021;
-        let t1040 = t126.1 * t1022;
-        let t1041 = t126.1 * t885 - nu[8] * t116 * t126.0 - t126.0 * t735
-            - nu[8] * t108 * t126.1;
-        let t1042 = nu[8] * t108 * t126.0 - t126.0 * t885 - nu[8] * t116 * t126.1
-            - t126.1 * t735;
-        let t1043 = t51 * t1041;
-        let t1044 = t53 * t1042;
-        let t1045 = t335 * t886;
-        let t1046 = t129 * t1011;
-        let t1047 = t130 * t1012;
-        let t1048 = t117 * t1014;
-        let t1049 = t49 * t1041 - t50 * t1042 + t333 * t886 + t129 * t1005 - t130 * t1006
-            - t117 * t1007;
-        let t1050 = t52 * t1042 - t50 * t1041 - t334 * t886 + t129 * t1008 - t130 * t1009
-            - t117 * t1010;
-        let t1051 = t1044 - t1043 - t1045 + t1046 - t1047 - t1048;
-        let t1052 = t127 * t1049;
-        let t1053 = t128 * t1050;
+        let t1020 = t323
+            * ((t1003 + t1010) - t1003
+                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t999
+                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t1000) - t1003
+            - t1010;
+        let t1021 = t1011 + t1012
+            + t323
+                * (t54 * t999 - ((t52 * t999 - t50 * t998 + t1002)) - t318 * t1000
+                    - ((t1011 + t1012)));
+        let t1022 = t1013 - t1014
+            + t323
+                * (t49 * t1000 - ((t53 * t999 - t1003 + t54 * t1000)) + t317 * t998
+                    - ((t1013 - t1014)));
+        let t1023 = t1004 + t1009 - t323 * (t1006 + t1007 + (t1004 + t1009));
+        let t1024 = t323
+            * ((t1001 + t1015) - t1001
+                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t998
+                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t1000) - t1001
+            - t1015;
+        let t1025 = t1002 - t1016
+            + t323
+                * (t1002 - ((t1002 - t1016))
+                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t998
+                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t999);
+        let t1026 = t1017 + t1018
+            + t323
+                * (t321 * t999 - ((t49 * t998 - t1001 - t51 * t1000)) + t52 * t998
+                    - ((t1017 + t1018)));
+        let t1027 = t323 * (t1008 + t1009 + (t1005 + t1007));
+        let t1028 = t1027 - t1005 - t1007;
+        let t1029 = t51 * t946;
+        let t1030 = t53 * t947;
+        let t1031 = t319 * t806;
+        let t1032 = t119 * t1025;
+        let t1033 = t120 * t1026;
+        let t1034 = t109 * t1028;
+        let t1035 = t49 * t946 - t50 * t947 + t317 * t806 + t119 * t1019 - t120 * t1020
+            - t109 * t1021;
+        let t1036 = t52 * t947 - t50 * t946 - t318 * t806 + t119 * t1022 - t120 * t1023
+            - t109 * t1024;
+        let t1037 = t1030 - t1029 - t1031 + t1032 - t1033 - t1034;
+        let t1038 = t119 * t1035;
+        let t1039 = t120 * t1036;
+        let t1040 = t109 * t1037;
+        let t1041 = t121 * t1035;
+        let t1042 = t122 * t1036;
+        let t1043 = t111 * t1037;
+        let t1044 = t123 * t1035;
+        let t1045 = t124 * t1036;
+        let t1046 = t113 * t1037;
+        let t1047 = t125 * t1035;
+        let t1048 = t126 * t1036;
+        let t1049 = t94.0 * t103.0 * t1037;
+        let t1050 = t103.0 * t118.1 * t1035;
+        let t1051 = t103.0 * t118.0 * t1036;
+        let t1052 = t103.1 * t1037;
+        let t1053 = t118.0 * t1035;
         (
             t1020,
             t1021,
@@ -12157,52 +9600,54 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1086,
         t1087,
     ) = {
-        let t1054 = t115 * t1051;
-        let t1055 = t126.1 * t893 + nu[8] * t118 * t126.0
-            - nu[5] * t84.1 * t100.0 * t126.0 - nu[6] * t84.0 * t100.1 * t126.0
-            - nu[8] * t84.0 * t100.0 * t126.1;
-        let t1056 = nu[8] * t118 * t126.1 - t126.0 * t893
-            - nu[5] * t84.1 * t100.0 * t126.1 - nu[6] * t84.0 * t100.1 * t126.1
-            + nu[8] * t84.0 * t100.0 * t126.0;
+        let t1054 = t118.1 * t1036;
+        let t1055 = t118.1 * t899 - nu[8] * t110 * t118.0 - t118.0 * t749
+            - nu[8] * t102 * t118.1;
+        let t1056 = nu[8] * t102 * t118.0 - t118.0 * t899 - nu[8] * t110 * t118.1
+            - t118.1 * t749;
         let t1057 = t51 * t1055;
         let t1058 = t53 * t1056;
-        let t1059 = t335 * t894;
-        let t1060 = t131 * t1011;
-        let t1061 = t132 * t1012;
-        let t1062 = t119 * t1014;
-        let t1063 = t49 * t1055 - t50 * t1056 + t333 * t894 - t131 * t1005 + t132 * t1006
-            - t119 * t1007;
-        let t1064 = t52 * t1056 - t50 * t1055 - t334 * t894 - t131 * t1008 + t132 * t1009
-            - t119 * t1010;
-        let t1065 = t1058 - t1057 - t1059 - t1060 + t1061 - t1062;
-        let t1066 = t127 * t1063;
-        let t1067 = t128 * t1064;
-        let t1068 = t115 * t1065;
-        let t1069 = nu[6] * t100.1 * t109.1 * t126.1 - nu[7] * t100.0 * t109.0 * t126.1
-            - nu[8] * t100.0 * t109.1 * t126.0 + nu[6] * t100.0 * t126.0
-            - nu[8] * t100.1 * t126.1;
-        let t1070 = nu[7] * t100.0 * t109.0 * t126.0 - nu[6] * t100.1 * t109.1 * t126.0
-            - nu[8] * t100.0 * t109.1 * t126.1 + nu[6] * t100.0 * t126.1
-            + nu[8] * t100.1 * t126.0;
-        let t1071 = nu[6] * t100.1 * t109.0 + nu[7] * t100.0 * t109.1;
-        let t1072 = t51 * t1069;
-        let t1073 = t53 * t1070;
-        let t1074 = t54 * t1071;
-        let t1075 = t133 * t1011;
-        let t1076 = t134 * t1012;
-        let t1077 = t100.0 * t109.0 * t1014;
-        let t1078 = t49 * t1069 - t50 * t1070 + t51 * t1071 + t133 * t1005 - t134 * t1006
-            - t100.0 * t109.0 * t1007;
-        let t1079 = t52 * t1070 - t50 * t1069 - t53 * t1071 + t133 * t1008 - t134 * t1009
-            - t100.0 * t109.0 * t1010;
-        let t1080 = t1073 - t1072 - t1074 + t1075 - t1076 - t1077;
-        let t1081 = t127 * t1078;
-        let t1082 = t128 * t1079;
-        let t1083 = t115 * t1080;
-        let t1084 = nu[8] * t109.0 * t126.0 - nu[7] * t109.1 * t126.1;
-        let t1085 = nu[7] * t109.1 * t126.0 + nu[8] * t109.0 * t126.1;
-        let t1086 = t51 * t1084;
-        let t1087 = t53 * t1085;
+        let t1059 = t319 * t900;
+        let t1060 = t121 * t1025;
+        let t1061 = t122 * t1026;
+        let t1062 = t111 * t1028;
+        let t1063 = t49 * t1055 - t50 * t1056 + t317 * t900 + t121 * t1019 - t122 * t1020
+            - t111 * t1021;
+        let t1064 = t52 * t1056 - t50 * t1055 - t318 * t900 + t121 * t1022 - t122 * t1023
+            - t111 * t1024;
+        let t1065 = t1058 - t1057 - t1059 + t1060 - t1061 - t1062;
+        let t1066 = t119 * t1063;
+        let t1067 = t120 * t1064;
+        let t1068 = t109 * t1065;
+        let t1069 = t118.1 * t907 + nu[8] * t112 * t118.0
+            - nu[5] * t80.1 * t94.0 * t118.0 - nu[6] * t80.0 * t94.1 * t118.0
+            - nu[8] * t80.0 * t94.0 * t118.1;
+        let t1070 = nu[8] * t112 * t118.1 - t118.0 * t907
+            - nu[5] * t80.1 * t94.0 * t118.1 - nu[6] * t80.0 * t94.1 * t118.1
+            + nu[8] * t80.0 * t94.0 * t118.0;
+        let t1071 = t51 * t1069;
+        let t1072 = t53 * t1070;
+        let t1073 = t319 * t908;
+        let t1074 = t123 * t1025;
+        let t1075 = t124 * t1026;
+        let t1076 = t113 * t1028;
+        let t1077 = t49 * t1069 - t50 * t1070 + t317 * t908 - t123 * t1019 + t124 * t1020
+            - t113 * t1021;
+        let t1078 = t52 * t1070 - t50 * t1069 - t318 * t908 - t123 * t1022 + t124 * t1023
+            - t113 * t1024;
+        let t1079 = t1072 - t1071 - t1073 - t1074 + t1075 - t1076;
+        let t1080 = t119 * t1077;
+        let t1081 = t120 * t1078;
+        let t1082 = t109 * t1079;
+        let t1083 = nu[6] * t94.1 * t103.1 * t118.1 - nu[7] * t94.0 * t103.0 * t118.1
+            - nu[8] * t94.0 * t103.1 * t118.0 + nu[6] * t94.0 * t118.0
+            - nu[8] * t94.1 * t118.1;
+        let t1084 = nu[7] * t94.0 * t103.0 * t118.0 - nu[6] * t94.1 * t103.1 * t118.0
+            - nu[8] * t94.0 * t103.1 * t118.1 + nu[6] * t94.0 * t118.1
+            + nu[8] * t94.1 * t118.0;
+        let t1085 = nu[6] * t94.1 * t103.0 + nu[7] * t94.0 * t103.1;
+        let t1086 = t51 * t1083;
+        let t1087 = t53 * t1084;
         (
             t1054,
             t1055,
@@ -12263,33 +9708,59 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1107,
         t1108,
         t1109,
+        t1110,
+        t1111,
+        t1112,
+        t1113,
+        t1114,
+        t1115,
+        t1116,
+        t1117,
+        t1118,
+        t1119,
+        t1120,
+        t1121,
     ) = {
-        let t1088 = t54 * nu[7] * t109.0;
-        let t1089 = t109.0 * t126.1 * t1011;
-        let t1090 = t109.0 * t126.0 * t1012;
-        let t1091 = t109.1 * t1014;
-        let t1092 = t49 * t1084 - t50 * t1085 - t51 * nu[7] * t109.0
-            - t109.0 * t126.1 * t1005 + t109.0 * t126.0 * t1006 - t109.1 * t1007;
-        let t1093 = t52 * t1085 - t50 * t1084 + t53 * nu[7] * t109.0
-            - t109.0 * t126.1 * t1008 + t109.0 * t126.0 * t1009 - t109.1 * t1010;
-        let t1094 = t1087 - t1086 + t1088 - t1089 + t1090 - t1091;
-        let t1095 = t127 * t1092;
-        let t1096 = t128 * t1093;
-        let t1097 = t115 * t1094;
-        let t1098 = t333 * nu[8] * t126.1;
-        let t1099 = t53 * nu[8] * t126.0;
-        let t1100 = t126.0 * t1011;
-        let t1101 = t126.1 * t1012;
-        let t1102 = t336 * nu[8] * t126.1 + t50 * nu[8] * t126.0 + t126.0 * t1005
-            + t126.1 * t1006;
-        let t1103 = t337 * nu[8] * t126.1 + t52 * nu[8] * t126.0 - t126.0 * t1008
-            - t126.1 * t1009;
-        let t1104 = t1098 + t1099 - t1100 - t1101;
-        let t1105 = t127 * t1102;
-        let t1106 = t128 * t1103;
-        let t1107 = t115 * t1104;
-        let t1108 = t127 * t1007;
-        let t1109 = t128 * t1010;
+        let t1088 = t54 * t1085;
+        let t1089 = t125 * t1025;
+        let t1090 = t126 * t1026;
+        let t1091 = t94.0 * t103.0 * t1028;
+        let t1092 = t49 * t1083 - t50 * t1084 + t51 * t1085 + t125 * t1019 - t126 * t1020
+            - t94.0 * t103.0 * t1021;
+        let t1093 = t52 * t1084 - t50 * t1083 - t53 * t1085 + t125 * t1022 - t126 * t1023
+            - t94.0 * t103.0 * t1024;
+        let t1094 = t1087 - t1086 - t1088 + t1089 - t1090 - t1091;
+        let t1095 = t119 * t1092;
+        let t1096 = t120 * t1093;
+        let t1097 = t109 * t1094;
+        let t1098 = nu[8] * t103.0 * t118.0 - nu[7] * t103.1 * t118.1;
+        let t1099 = nu[7] * t103.1 * t118.0 + nu[8] * t103.0 * t118.1;
+        let t1100 = t51 * t1098;
+        let t1101 = t53 * t1099;
+        let t1102 = t54 * nu[7] * t103.0;
+        let t1103 = t103.0 * t118.1 * t1025;
+        let t1104 = t103.0 * t118.0 * t1026;
+        let t1105 = t103.1 * t1028;
+        let t1106 = t49 * t1098 - t50 * t1099 - t51 * nu[7] * t103.0
+            - t103.0 * t118.1 * t1019 + t103.0 * t118.0 * t1020 - t103.1 * t1021;
+        let t1107 = t52 * t1099 - t50 * t1098 + t53 * nu[7] * t103.0
+            - t103.0 * t118.1 * t1022 + t103.0 * t118.0 * t1023 - t103.1 * t1024;
+        let t1108 = t1101 - t1100 + t1102 - t1103 + t1104 - t1105;
+        let t1109 = t119 * t1106;
+        let t1110 = t120 * t1107;
+        let t1111 = t109 * t1108;
+        let t1112 = t317 * nu[8] * t118.1;
+        let t1113 = t53 * nu[8] * t118.0;
+        let t1114 = t118.0 * t1025;
+        let t1115 = t118.1 * t1026;
+        let t1116 = t320 * nu[8] * t118.1 + t50 * nu[8] * t118.0 + t118.0 * t1019
+            + t118.1 * t1020;
+        let t1117 = t321 * nu[8] * t118.1 + t52 * nu[8] * t118.0 - t118.0 * t1022
+            - t118.1 * t1023;
+        let t1118 = t1112 + t1113 - t1114 - t1115;
+        let t1119 = t119 * t1116;
+        let t1120 = t120 * t1117;
+        let t1121 = t109 * t1118;
         (
             t1088,
             t1089,
@@ -12313,292 +9784,297 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t1107,
             t1108,
             t1109,
+            t1110,
+            t1111,
+            t1112,
+            t1113,
+            t1114,
+            t1115,
+            t1116,
+            t1117,
+            t1118,
+            t1119,
+            t1120,
+            t1121,
         )
     };
+    let (t1122, t1123) = {
+        let t1122 = t119 * t1021;
+        let t1123 = t120 * t1024;
+        (t1122, t1123)
+    };
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 1)] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1] - t0 * t355
-        - t3 * t368 - t11 * t419 - t21 * t520 - t29 * t635 - t37 * t788 - t46 * t928;
-    out0[(0, 2)] = -(t0 * t357 + t3 * t370 + t11 * t421 + t21 * t522 + t29 * t637
-        + t37 * t790 + t46 * t930);
-    out0[(0, 3)] = t11 * t428 - t3 * t371 + t21 * t533 + t29 * t644 + t37 * t798
-        + t46 * t939;
-    out0[(0, 4)] = t11 * t438 + t21 * t539 + t29 * t650 + t37 * t804 + t46 * t945;
-    out0[(0, 5)] = t21 * t548 + t29 * t656 + t37 * t810 + t46 * t951;
-    out0[(0, 6)] = t29 * t668 + t37 * t816 + t46 * t957;
-    out0[(0, 7)] = t37 * t819 + t46 * t960;
-    out0[(0, 8)] = t46 * t966;
+    out0[(0, 1)] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1] - t0 * t369
+        - t3 * t382 - t11 * t433 - t21 * t534 - t29 * t649 - t37 * t802 - t46 * t942;
+    out0[(0, 2)] = -(t0 * t371 + t3 * t384 + t11 * t435 + t21 * t536 + t29 * t651
+        + t37 * t804 + t46 * t944);
+    out0[(0, 3)] = t11 * t442 - t3 * t385 + t21 * t547 + t29 * t658 + t37 * t812
+        + t46 * t953;
+    out0[(0, 4)] = t11 * t452 + t21 * t553 + t29 * t664 + t37 * t818 + t46 * t959;
+    out0[(0, 5)] = t21 * t562 + t29 * t670 + t37 * t824 + t46 * t965;
+    out0[(0, 6)] = t29 * t682 + t37 * t830 + t46 * t971;
+    out0[(0, 7)] = t37 * t833 + t46 * t974;
+    out0[(0, 8)] = t46 * t980;
     out0[(1, 0)] = nu[1]
-        * (t309 - nalgebra::convert::<f64, T>(0.874409393878635_f64) + t310 + t315 + t318
-            + t323 + t326 + t332);
-    out0[(1, 1)] = t0 * (t359 - t358) + t3 * (t373 + t374) - t403 - t404
-        + t11 * (t440 + t441) - t488 + t489 + t490 + t21 * (t550 + t551) - t600 + t601
-        - t602 + t29 * (t670 + t671) + t723 + t724 + t725 + t37 * (t821 + t822) + t870
-        + t871 - t872 + t46 * (t968 + t969) + t1024 - t1025 - t1026;
-    out0[(1, 2)] = t0 * (t359 - t361) + t3 * (t374 + t377) - t403 - t404
-        + t11 * (t441 + t445) - t488 + t489 + t490 + t21 * (t551 + t556) - t600 + t601
-        - t602 + t29 * (t671 + t677) + t723 + t724 + t725 + t37 * (t822 + t829) + t870
-        + t871 - t872 + t46 * (t969 + t977) + t1024 - t1025 - t1026;
-    out0[(1, 3)] = t3 * (t378 + t142 * t372) - t405 - t406 + t11 * (t152 * t429 - t446)
-        - t499 + t500 + t501 + t21 * (t177 * t534 - t557) - t614 + t615 - t616
-        + t29 * (t202 * t645 - t678) + t745 + t746 + t747 + t37 * (t240 * t799 - t830)
-        + t890 + t891 - t892 + t46 * (t276 * t940 - t978) + t1052 - t1053 - t1054;
-    out0[(1, 4)] = t11 * (t152 * t439 - t447) + t485 - t502 + t503
-        + t21 * (t177 * t540 - t558) - t620 + t621 - t622 + t29 * (t202 * t651 - t679)
-        + t759 + t760 + t761 + t37 * (t240 * t805 - t831) + t899 + t900 - t901
-        + t46 * (t276 * t946 - t979) + t1066 - t1067 - t1068;
-    out0[(1, 5)] = t21 * (t177 * t549 - t559) + t596 + t623 - t624
-        + t29 * (t202 * t657 - t680) + t769 + t770 + t771 + t37 * (t240 * t811 - t832)
-        + t907 + t908 - t909 + t46 * (t276 * t952 - t980) + t1081 - t1082 - t1083;
-    out0[(1, 6)] = t29 * (t202 * t669 - t681) + t719 + t772 + t773
-        + t37 * (t240 * t817 - t833) + t913 + t914 - t915 + t46 * (t276 * t958 - t981)
-        + t1095 - t1096 - t1097;
-    out0[(1, 7)] = t37 * (t240 * t820 - t834) + t866 - t916 - t917
-        + t46 * (t276 * t961 - t982) - t1105 - t1106 - t1107;
-    out0[(1, 8)] = t46 * (t276 * t967 - t983) - t1020 + t1108 - t1109;
-    out0[(2, 0)] = nu[1]
-        * (t309 - nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t310 + t315
-            + t318 + t323 + t326 + t332);
-    out0[(2, 1)] = t0 * (t360 - t358) + t3 * (t373 + t375) - t403 - t404
-        + t11 * (t440 + t442) - t488 + t489 + t490 + t21 * (t550 + t552) - t600 + t601
-        - t602 + t29 * (t670 + t672) + t723 + t724 + t725 + t37 * (t821 + t823) + t870
-        + t871 - t872 + t46 * (t968 + t970) + t1024 - t1025 - t1026;
-    out0[(2, 2)] = t0 * (t360 - t361) + t3 * (t375 + t377) - t403 - t404
-        + t11 * (t442 + t445) - t488 + t489 + t490 + t21 * (t552 + t556) - t600 + t601
-        - t602 + t29 * (t672 + t677) + t723 + t724 + t725 + t37 * (t823 + t829) + t870
-        + t871 - t872 + t46 * (t970 + t977) + t1024 - t1025 - t1026;
-    out0[(2, 3)] = t3 * (t378 + t140 * t372) - t405 - t406 + t11 * (t155 * t429 - t446)
-        - t499 + t500 + t501 + t21 * (t179 * t534 - t557) - t614 + t615 - t616
-        + t29 * (t206 * t645 - t678) + t745 + t746 + t747 + t37 * (t242 * t799 - t830)
-        + t890 + t891 - t892 + t46 * (t279 * t940 - t978) + t1052 - t1053 - t1054;
-    out0[(2, 4)] = t11 * (t155 * t439 - t447) + t485 - t502 + t503
-        + t21 * (t179 * t540 - t558) - t620 + t621 - t622 + t29 * (t206 * t651 - t679)
-        + t759 + t760 + t761 + t37 * (t242 * t805 - t831) + t899 + t900 - t901
-        + t46 * (t279 * t946 - t979) + t1066 - t1067 - t1068;
-    out0[(2, 5)] = t21 * (t179 * t549 - t559) + t596 + t623 - t624
-        + t29 * (t206 * t657 - t680) + t769 + t770 + t771 + t37 * (t242 * t811 - t832)
-        + t907 + t908 - t909 + t46 * (t279 * t952 - t980) + t1081 - t1082 - t1083;
-    out0[(2, 6)] = t29 * (t206 * t669 - t681) + t719 + t772 + t773
-        + t37 * (t242 * t817 - t833) + t913 + t914 - t915 + t46 * (t279 * t958 - t981)
-        + t1095 - t1096 - t1097;
-    out0[(2, 7)] = t37 * (t242 * t820 - t834) + t866 - t916 - t917
-        + t46 * (t279 * t961 - t982) - t1105 - t1106 - t1107;
-    out0[(2, 8)] = t46 * (t279 * t967 - t983) - t1020 + t1108 - t1109;
-    out0[(3, 0)] = nu[1]
-        * (t63 * (t3 * (t59 + t137 * t65.1) + t338 + t339 + t340 + t341 + t342)
-            - nalgebra::convert::<f64, T>(5.94509_f64) * t63);
-    out0[(3, 1)] = t3 * (t376 - t137 * t61 * t65.1 * t368) - t399 - t400 - t401 - t402
-        + t11 * (t443 - t61 * t156 * t419) + t491 + t492
-        + t21 * (t553 - t61 * t180 * t520) + t603 + t604 - t605
-        + t29 * (t673 - t61 * t207 * t635) + t726 + t727 + t728
-        + t37 * (t824 - t61 * t243 * t788) + t873 + t874 - t875
-        + t46 * (t971 - t61 * t280 * t928) + t1027 - t1028 - t1029;
-    out0[(3, 2)] = t3 * (t376 - t137 * t61 * t65.1 * t370) - t399 - t400 - t401 - t402
-        + t11 * (t443 - t61 * t156 * t421) + t491 + t492
-        + t21 * (t553 - t61 * t180 * t522) + t603 + t604 - t605
-        + t29 * (t673 - t61 * t207 * t637) + t726 + t727 + t728
-        + t37 * (t824 - t61 * t243 * t790) + t873 + t874 - t875
-        + t46 * (t971 - t61 * t280 * t930) + t1027 - t1028 - t1029;
+        * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t340
+            - t56 * (t60.0 * t338 + t60.1 * t339));
+    out0[(1, 1)] = t0 * (t373 - t372) + t3 * (t387 + t388) - t417 - t418
+        + t11 * (t454 + t455) - t502 + t503 + t504 + t21 * (t564 + t565) - t614 + t615
+        - t616 + t29 * (t684 + t685) + t737 + t738 + t739 + t37 * (t835 + t836) + t884
+        + t885 - t886 + t46 * (t982 + t983) + t1038 - t1039 - t1040;
+    out0[(1, 2)] = t0 * (t373 - t375) + t3 * (t388 + t391) - t417 - t418
+        + t11 * (t455 + t459) - t502 + t503 + t504 + t21 * (t565 + t570) - t614 + t615
+        - t616 + t29 * (t685 + t691) + t737 + t738 + t739 + t37 * (t836 + t843) + t884
+        + t885 - t886 + t46 * (t983 + t991) + t1038 - t1039 - t1040;
+    out0[(1, 3)] = t3 * (t392 + t134 * t386) - t419 - t420 + t11 * (t144 * t443 - t460)
+        - t513 + t514 + t515 + t21 * (t169 * t548 - t571) - t628 + t629 - t630
+        + t29 * (t194 * t659 - t692) + t759 + t760 + t761 + t37 * (t232 * t813 - t844)
+        + t904 + t905 - t906 + t46 * (t268 * t954 - t992) + t1066 - t1067 - t1068;
+    out0[(1, 4)] = t11 * (t144 * t453 - t461) + t499 - t516 + t517
+        + t21 * (t169 * t554 - t572) - t634 + t635 - t636 + t29 * (t194 * t665 - t693)
+        + t773 + t774 + t775 + t37 * (t232 * t819 - t845) + t913 + t914 - t915
+        + t46 * (t268 * t960 - t993) + t1080 - t1081 - t1082;
+    out0[(1, 5)] = t21 * (t169 * t563 - t573) + t610 + t637 - t638
+        + t29 * (t194 * t671 - t694) + t783 + t784 + t785 + t37 * (t232 * t825 - t846)
+        + t921 + t922 - t923 + t46 * (t268 * t966 - t994) + t1095 - t1096 - t1097;
+    out0[(1, 6)] = t29 * (t194 * t683 - t695) + t733 + t786 + t787
+        + t37 * (t232 * t831 - t847) + t927 + t928 - t929 + t46 * (t268 * t972 - t995)
+        + t1109 - t1110 - t1111;
+    out0[(1, 7)] = t37 * (t232 * t834 - t848) + t880 - t930 - t931
+        + t46 * (t268 * t975 - t996) - t1119 - t1120 - t1121;
+    out0[(1, 8)] = t46 * (t268 * t981 - t997) - t1034 + t1122 - t1123;
+    out0[(2, 0)] = nu[1] * (t340 - t57 * (t60.1 * t339 + t60.0 * t338));
+    out0[(2, 1)] = t0 * (t374 - t372) + t3 * (t387 + t389) - t417 - t418
+        + t11 * (t454 + t456) - t502 + t503 + t504 + t21 * (t564 + t566) - t614 + t615
+        - t616 + t29 * (t684 + t686) + t737 + t738 + t739 + t37 * (t835 + t837) + t884
+        + t885 - t886 + t46 * (t982 + t984) + t1038 - t1039 - t1040;
+    out0[(2, 2)] = t0 * (t374 - t375) + t3 * (t389 + t391) - t417 - t418
+        + t11 * (t456 + t459) - t502 + t503 + t504 + t21 * (t566 + t570) - t614 + t615
+        - t616 + t29 * (t686 + t691) + t737 + t738 + t739 + t37 * (t837 + t843) + t884
+        + t885 - t886 + t46 * (t984 + t991) + t1038 - t1039 - t1040;
+    out0[(2, 3)] = t3 * (t392 + t132 * t386) - t419 - t420 + t11 * (t147 * t443 - t460)
+        - t513 + t514 + t515 + t21 * (t171 * t548 - t571) - t628 + t629 - t630
+        + t29 * (t198 * t659 - t692) + t759 + t760 + t761 + t37 * (t234 * t813 - t844)
+        + t904 + t905 - t906 + t46 * (t270 * t954 - t992) + t1066 - t1067 - t1068;
+    out0[(2, 4)] = t11 * (t147 * t453 - t461) + t499 - t516 + t517
+        + t21 * (t171 * t554 - t572) - t634 + t635 - t636 + t29 * (t198 * t665 - t693)
+        + t773 + t774 + t775 + t37 * (t234 * t819 - t845) + t913 + t914 - t915
+        + t46 * (t270 * t960 - t993) + t1080 - t1081 - t1082;
+    out0[(2, 5)] = t21 * (t171 * t563 - t573) + t610 + t637 - t638
+        + t29 * (t198 * t671 - t694) + t783 + t784 + t785 + t37 * (t234 * t825 - t846)
+        + t921 + t922 - t923 + t46 * (t270 * t966 - t994) + t1095 - t1096 - t1097;
+    out0[(2, 6)] = t29 * (t198 * t683 - t695) + t733 + t786 + t787
+        + t37 * (t234 * t831 - t847) + t927 + t928 - t929 + t46 * (t270 * t972 - t995)
+        + t1109 - t1110 - t1111;
+    out0[(2, 7)] = t37 * (t234 * t834 - t848) + t880 - t930 - t931
+        + t46 * (t270 * t975 - t996) - t1119 - t1120 - t1121;
+    out0[(2, 8)] = t46 * (t270 * t981 - t997) - t1034 + t1122 - t1123;
+    out0[(3, 0)] = -(nu[1] * (t57 * t60.1 * t341 + t55 * t60.0 * t341));
+    out0[(3, 1)] = t3 * (t390 - t129 * t61 * t65.1 * t382) - t413 - t414 - t415 - t416
+        + t11 * (t457 - t61 * t148 * t433) + t505 + t506
+        + t21 * (t567 - t61 * t172 * t534) + t617 + t618 - t619
+        + t29 * (t687 - t61 * t199 * t649) + t740 + t741 + t742
+        + t37 * (t838 - t61 * t235 * t802) + t887 + t888 - t889
+        + t46 * (t985 - t61 * t271 * t942) + t1041 - t1042 - t1043;
+    out0[(3, 2)] = t3 * (t390 - t129 * t61 * t65.1 * t384) - t413 - t414 - t415 - t416
+        + t11 * (t457 - t61 * t148 * t435) + t505 + t506
+        + t21 * (t567 - t61 * t172 * t536) + t617 + t618 - t619
+        + t29 * (t687 - t61 * t199 * t651) + t740 + t741 + t742
+        + t37 * (t838 - t61 * t235 * t804) + t887 + t888 - t889
+        + t46 * (t985 - t61 * t271 * t944) + t1041 - t1042 - t1043;
     out0[(3, 3)] = t3
-        * (t2 * t63 * t65.1 * t372 - t137 * t61 * t65.1 * t371
-            - (t63 * t141 + t61 * t140)
-                * (t141 * t353 - t63 * t366 + t140 * t352 - t61 * (t364 - t363 + t365)))
-        - t385 - t387 + t343 * (t388 + t389 + (t385 + t387))
-        + t11 * (t61 * t156 * t428 + t63 * t156 * t429 - t157 * t427) + t72.0 * t497
-        + t72.1 * t498 + t21 * (t61 * t180 * t533 + t63 * t180 * t534 - t181 * t532)
-        + t72.0 * t84.1 * t611 + t72.0 * t84.0 * t612 - t72.1 * t613
-        + t29 * (t61 * t207 * t644 + t63 * t207 * t645 - t208 * t643) + t107 * t742
-        + t108 * t743 + t72.0 * t84.0 * t744
-        + t37 * (t61 * t243 * t798 + t63 * t243 * t799 - t244 * t797) + t116 * t887
-        + t117 * t888 - t108 * t889
-        + t46 * (t61 * t280 * t939 + t63 * t280 * t940 - t281 * t938) + t129 * t1049
-        - t130 * t1050 - t117 * t1051;
-    out0[(3, 4)] = t11 * (t61 * t156 * t438 + t63 * t156 * t439 - t157 * t437)
-        + t72.0 * t471 + t72.1 * t474
-        + t21 * (t61 * t180 * t539 + t63 * t180 * t540 - t181 * t538)
-        + t72.0 * t84.1 * t617 + t72.0 * t84.0 * t618 - t72.1 * t619
-        + t29 * (t61 * t207 * t650 + t63 * t207 * t651 - t208 * t649) + t107 * t756
-        + t108 * t757 + t72.0 * t84.0 * t758
-        + t37 * (t61 * t243 * t804 + t63 * t243 * t805 - t244 * t803) + t116 * t896
-        + t117 * t897 - t108 * t898
-        + t46 * (t61 * t280 * t945 + t63 * t280 * t946 - t281 * t944) + t129 * t1063
-        - t130 * t1064 - t117 * t1065;
-    out0[(3, 5)] = t21 * (t61 * t180 * t548 + t63 * t180 * t549 - t181 * t547)
-        + t72.1 * t594 - t72.0 * t84.1 * t587 - t72.0 * t84.0 * t590
-        + t29 * (t61 * t207 * t656 + t63 * t207 * t657 - t208 * t655) + t107 * t766
-        + t108 * t767 + t72.0 * t84.0 * t768
-        + t37 * (t61 * t243 * t810 + t63 * t243 * t811 - t244 * t809) + t116 * t904
-        + t117 * t905 - t108 * t906
-        + t46 * (t61 * t280 * t951 + t63 * t280 * t952 - t281 * t950) + t129 * t1078
-        - t130 * t1079 - t117 * t1080;
-    out0[(3, 6)] = t29 * (t61 * t207 * t668 + t63 * t207 * t669 - t208 * t667) + t741
-        + t107 * t705 + t108 * t708
-        + t37 * (t61 * t243 * t816 + t63 * t243 * t817 - t244 * t815) + t116 * t910
-        + t117 * t911 - t108 * t912
-        + t46 * (t61 * t280 * t957 + t63 * t280 * t958 - t281 * t956) + t129 * t1092
-        - t130 * t1093 - t117 * t1094;
-    out0[(3, 7)] = t37 * (t61 * t243 * t819 + t63 * t243 * t820 - t244 * t818)
-        + t108 * t865 - t116 * t858 - t117 * t861
-        + t46 * (t61 * t280 * t960 + t63 * t280 * t961 - t281 * t959) - t129 * t1102
-        - t130 * t1103 - t117 * t1104;
-    out0[(3, 8)] = t46 * (t61 * t280 * t966 + t63 * t280 * t967 - t281 * t965) - t1048
-        + t129 * t1007 - t130 * t1010;
+        * (t2 * t63 * t65.1 * t386 - t129 * t61 * t65.1 * t385
+            - (t63 * t133 + t61 * t132)
+                * (t133 * t367 - t63 * t380 + t132 * t366 - t61 * (t378 - t377 + t379)))
+        - t399 - t401 + t323 * (t402 + t403 + (t399 + t401))
+        + t11 * (t61 * t148 * t442 + t63 * t148 * t443 - t149 * t441) + t70.0 * t511
+        + t70.1 * t512 + t21 * (t61 * t172 * t547 + t63 * t172 * t548 - t173 * t546)
+        + t70.0 * t80.1 * t625 + t70.0 * t80.0 * t626 - t70.1 * t627
+        + t29 * (t61 * t199 * t658 + t63 * t199 * t659 - t200 * t657) + t101 * t756
+        + t102 * t757 + t70.0 * t80.0 * t758
+        + t37 * (t61 * t235 * t812 + t63 * t235 * t813 - t236 * t811) + t110 * t901
+        + t111 * t902 - t102 * t903
+        + t46 * (t61 * t271 * t953 + t63 * t271 * t954 - t272 * t952) + t121 * t1063
+        - t122 * t1064 - t111 * t1065;
+    out0[(3, 4)] = t11 * (t61 * t148 * t452 + t63 * t148 * t453 - t149 * t451)
+        + t70.0 * t485 + t70.1 * t488
+        + t21 * (t61 * t172 * t553 + t63 * t172 * t554 - t173 * t552)
+        + t70.0 * t80.1 * t631 + t70.0 * t80.0 * t632 - t70.1 * t633
+        + t29 * (t61 * t199 * t664 + t63 * t199 * t665 - t200 * t663) + t101 * t770
+        + t102 * t771 + t70.0 * t80.0 * t772
+        + t37 * (t61 * t235 * t818 + t63 * t235 * t819 - t236 * t817) + t110 * t910
+        + t111 * t911 - t102 * t912
+        + t46 * (t61 * t271 * t959 + t63 * t271 * t960 - t272 * t958) + t121 * t1077
+        - t122 * t1078 - t111 * t1079;
+    out0[(3, 5)] = t21 * (t61 * t172 * t562 + t63 * t172 * t563 - t173 * t561)
+        + t70.1 * t608 - t70.0 * t80.1 * t601 - t70.0 * t80.0 * t604
+        + t29 * (t61 * t199 * t670 + t63 * t199 * t671 - t200 * t669) + t101 * t780
+        + t102 * t781 + t70.0 * t80.0 * t782
+        + t37 * (t61 * t235 * t824 + t63 * t235 * t825 - t236 * t823) + t110 * t918
+        + t111 * t919 - t102 * t920
+        + t46 * (t61 * t271 * t965 + t63 * t271 * t966 - t272 * t964) + t121 * t1092
+        - t122 * t1093 - t111 * t1094;
+    out0[(3, 6)] = t29 * (t61 * t199 * t682 + t63 * t199 * t683 - t200 * t681) + t755
+        + t101 * t719 + t102 * t722
+        + t37 * (t61 * t235 * t830 + t63 * t235 * t831 - t236 * t829) + t110 * t924
+        + t111 * t925 - t102 * t926
+        + t46 * (t61 * t271 * t971 + t63 * t271 * t972 - t272 * t970) + t121 * t1106
+        - t122 * t1107 - t111 * t1108;
+    out0[(3, 7)] = t37 * (t61 * t235 * t833 + t63 * t235 * t834 - t236 * t832)
+        + t102 * t879 - t110 * t872 - t111 * t875
+        + t46 * (t61 * t271 * t974 + t63 * t271 * t975 - t272 * t973) - t121 * t1116
+        - t122 * t1117 - t111 * t1118;
+    out0[(3, 8)] = t46 * (t61 * t271 * t980 + t63 * t271 * t981 - t272 * t979) - t1062
+        + t121 * t1021 - t122 * t1024;
     out0[(4, 0)] = nu[1]
-        * (nalgebra::convert::<f64, T>(10.129999999999999_f64)
-            * (t61 * t65.0 * t71 - t65.1 * t70)
-            - ((t61 * t65.0 * (t338 + t339 + t340 + t341 + t342)
-                - t65.1 * (t315 + t318 + t323 + t326 + t332))));
-    out0[(4, 1)] = t11 * (t444 - t164 * t419) - t480 - t481 - t482 - t483 + t484 + t485
-        + t21 * (t554 - t185 * t520) - t606 + t607 + t29 * (t674 - t212 * t635) - t729
-        + t730 + t731 + t37 * (t825 - t248 * t788) - t876 + t877 - t878
-        + t46 * (t972 - t285 * t928) - t1030 + t1031 - t1032;
-    out0[(4, 2)] = t11 * (t444 - t164 * t421) - t480 - t481 - t482 - t483 + t484 + t485
-        + t21 * (t554 - t185 * t522) - t606 + t607 + t29 * (t674 - t212 * t637) - t729
-        + t730 + t731 + t37 * (t825 - t248 * t790) - t876 + t877 - t878
-        + t46 * (t972 - t285 * t930) - t1030 + t1031 - t1032;
-    out0[(4, 3)] = t11 * (t164 * t428 + t165 * t429 + t166 * t427) - t493 + t494 + t495
-        + t496 + t21 * (t185 * t533 + t186 * t534 + t187 * t532) - t84.0 * t611
-        + t84.1 * t612 + t29 * (t212 * t644 + t213 * t645 + t214 * t643)
-        - t84.0 * t100.1 * t742 + t84.0 * t100.0 * t743 + t84.1 * t744
-        + t37 * (t248 * t798 + t249 * t799 + t250 * t797) - t118 * t887 + t119 * t888
-        - t84.0 * t100.0 * t889 + t46 * (t285 * t939 + t286 * t940 + t287 * t938)
-        - t131 * t1049 + t132 * t1050 - t119 * t1051;
-    out0[(4, 4)] = t11 * (t164 * t438 + t165 * t439 + t166 * t437) - t455 + t457 + t477
-        + t21 * (t185 * t539 + t186 * t540 + t187 * t538) - t84.0 * t617 + t84.1 * t618
-        + t29 * (t212 * t650 + t213 * t651 + t214 * t649) - t84.0 * t100.1 * t756
-        + t84.0 * t100.0 * t757 + t84.1 * t758
-        + t37 * (t248 * t804 + t249 * t805 + t250 * t803) - t118 * t896 + t119 * t897
-        - t84.0 * t100.0 * t898 + t46 * (t285 * t945 + t286 * t946 + t287 * t944)
-        - t131 * t1063 + t132 * t1064 - t119 * t1065;
-    out0[(4, 5)] = t21 * (t185 * t548 + t186 * t549 + t187 * t547) + t84.0 * t587
-        - t84.1 * t590 + t29 * (t212 * t656 + t213 * t657 + t214 * t655)
-        - t84.0 * t100.1 * t766 + t84.0 * t100.0 * t767 + t84.1 * t768
-        + t37 * (t248 * t810 + t249 * t811 + t250 * t809) - t118 * t904 + t119 * t905
-        - t84.0 * t100.0 * t906 + t46 * (t285 * t951 + t286 * t952 + t287 * t950)
-        - t131 * t1078 + t132 * t1079 - t119 * t1080;
-    out0[(4, 6)] = t29 * (t212 * t668 + t213 * t669 + t214 * t667) + t755
-        - t84.0 * t100.1 * t705 + t84.0 * t100.0 * t708
-        + t37 * (t248 * t816 + t249 * t817 + t250 * t815) - t118 * t910 + t119 * t911
-        - t84.0 * t100.0 * t912 + t46 * (t285 * t957 + t286 * t958 + t287 * t956)
-        - t131 * t1092 + t132 * t1093 - t119 * t1094;
-    out0[(4, 7)] = t37 * (t248 * t819 + t249 * t820 + t250 * t818)
-        + t84.0 * t100.0 * t865 + t118 * t858 - t119 * t861
-        + t46 * (t285 * t960 + t286 * t961 + t287 * t959) + t131 * t1102 + t132 * t1103
-        - t119 * t1104;
-    out0[(4, 8)] = t46 * (t285 * t966 + t286 * t967 + t287 * t965) - t1062 - t131 * t1007
-        + t132 * t1010;
+        * (t55 * (t60.1 * t336 - t60.0 * t65.1 * t342)
+            - t57 * (t60.1 * t65.1 * t342 + t60.0 * t336));
+    out0[(4, 1)] = t11 * (t458 - t156 * t433) - t494 - t495 - t496 - t497 + t498 + t499
+        + t21 * (t568 - t177 * t534) - t620 + t621 + t29 * (t688 - t204 * t649) - t743
+        + t744 + t745 + t37 * (t839 - t240 * t802) - t890 + t891 - t892
+        + t46 * (t986 - t276 * t942) - t1044 + t1045 - t1046;
+    out0[(4, 2)] = t11 * (t458 - t156 * t435) - t494 - t495 - t496 - t497 + t498 + t499
+        + t21 * (t568 - t177 * t536) - t620 + t621 + t29 * (t688 - t204 * t651) - t743
+        + t744 + t745 + t37 * (t839 - t240 * t804) - t890 + t891 - t892
+        + t46 * (t986 - t276 * t944) - t1044 + t1045 - t1046;
+    out0[(4, 3)] = t11 * (t156 * t442 + t157 * t443 + t158 * t441) - t507 + t508 + t509
+        + t510 + t21 * (t177 * t547 + t178 * t548 + t179 * t546) - t80.0 * t625
+        + t80.1 * t626 + t29 * (t204 * t658 + t205 * t659 + t206 * t657)
+        - t80.0 * t94.1 * t756 + t80.0 * t94.0 * t757 + t80.1 * t758
+        + t37 * (t240 * t812 + t241 * t813 + t242 * t811) - t112 * t901 + t113 * t902
+        - t80.0 * t94.0 * t903 + t46 * (t276 * t953 + t277 * t954 + t278 * t952)
+        - t123 * t1063 + t124 * t1064 - t113 * t1065;
+    out0[(4, 4)] = t11 * (t156 * t452 + t157 * t453 + t158 * t451) - t469 + t471 + t491
+        + t21 * (t177 * t553 + t178 * t554 + t179 * t552) - t80.0 * t631 + t80.1 * t632
+        + t29 * (t204 * t664 + t205 * t665 + t206 * t663) - t80.0 * t94.1 * t770
+        + t80.0 * t94.0 * t771 + t80.1 * t772
+        + t37 * (t240 * t818 + t241 * t819 + t242 * t817) - t112 * t910 + t113 * t911
+        - t80.0 * t94.0 * t912 + t46 * (t276 * t959 + t277 * t960 + t278 * t958)
+        - t123 * t1077 + t124 * t1078 - t113 * t1079;
+    out0[(4, 5)] = t21 * (t177 * t562 + t178 * t563 + t179 * t561) + t80.0 * t601
+        - t80.1 * t604 + t29 * (t204 * t670 + t205 * t671 + t206 * t669)
+        - t80.0 * t94.1 * t780 + t80.0 * t94.0 * t781 + t80.1 * t782
+        + t37 * (t240 * t824 + t241 * t825 + t242 * t823) - t112 * t918 + t113 * t919
+        - t80.0 * t94.0 * t920 + t46 * (t276 * t965 + t277 * t966 + t278 * t964)
+        - t123 * t1092 + t124 * t1093 - t113 * t1094;
+    out0[(4, 6)] = t29 * (t204 * t682 + t205 * t683 + t206 * t681) + t769
+        - t80.0 * t94.1 * t719 + t80.0 * t94.0 * t722
+        + t37 * (t240 * t830 + t241 * t831 + t242 * t829) - t112 * t924 + t113 * t925
+        - t80.0 * t94.0 * t926 + t46 * (t276 * t971 + t277 * t972 + t278 * t970)
+        - t123 * t1106 + t124 * t1107 - t113 * t1108;
+    out0[(4, 7)] = t37 * (t240 * t833 + t241 * t834 + t242 * t832) + t80.0 * t94.0 * t879
+        + t112 * t872 - t113 * t875 + t46 * (t276 * t974 + t277 * t975 + t278 * t973)
+        + t123 * t1116 + t124 * t1117 - t113 * t1118;
+    out0[(4, 8)] = t46 * (t276 * t980 + t277 * t981 + t278 * t979) - t1076 - t123 * t1021
+        + t124 * t1024;
     out0[(5, 0)] = nu[1]
-        * ((t74 * (t339 + t340 + t341 + t342)
-            + t65.0 * t72.0 * (t318 + t323 + t326 + t332))
-            - nalgebra::convert::<f64, T>(7.7299999999999995_f64)
-                * (t74 * t83 + t65.0 * t72.0 * t82));
-    out0[(5, 1)] = t21 * (t555 - t194 * t520) - t608 + t29 * (t675 - t218 * t635) + t732
-        + t733 + t37 * (t826 - t254 * t788) + t879 + t880 - t881
-        + t46 * (t973 - t291 * t928) + t1033 - t1034 - t1035;
-    out0[(5, 2)] = t21 * (t555 - t194 * t522) - t608 + t29 * (t675 - t218 * t637) + t732
-        + t733 + t37 * (t826 - t254 * t790) + t879 + t880 - t881
-        + t46 * (t973 - t291 * t930) + t1033 - t1034 - t1035;
-    out0[(5, 3)] = t21 * (t194 * t533 + t195 * t534 - t196 * t532) - t613
-        + t29 * (t218 * t644 + t219 * t645 - t220 * t643) + t100.0 * t742 + t100.1 * t743
-        + t37 * (t254 * t798 + t255 * t799 - t256 * t797) + t100.0 * t109.1 * t887
-        + t100.0 * t109.0 * t888 - t100.1 * t889
-        + t46 * (t291 * t939 + t292 * t940 - t293 * t938) + t133 * t1049 - t134 * t1050
-        - t100.0 * t109.0 * t1051;
-    out0[(5, 4)] = t21 * (t194 * t539 + t195 * t540 - t196 * t538) - t619
-        + t29 * (t218 * t650 + t219 * t651 - t220 * t649) + t100.0 * t756 + t100.1 * t757
-        + t37 * (t254 * t804 + t255 * t805 - t256 * t803) + t100.0 * t109.1 * t896
-        + t100.0 * t109.0 * t897 - t100.1 * t898
-        + t46 * (t291 * t945 + t292 * t946 - t293 * t944) + t133 * t1063 - t134 * t1064
-        - t100.0 * t109.0 * t1065;
-    out0[(5, 5)] = t21 * (t194 * t548 + t195 * t549 - t196 * t547) - t571 - t573 + t593
-        + t29 * (t218 * t656 + t219 * t657 - t220 * t655) + t100.0 * t766 + t100.1 * t767
-        + t37 * (t254 * t810 + t255 * t811 - t256 * t809) + t100.0 * t109.1 * t904
-        + t100.0 * t109.0 * t905 - t100.1 * t906
-        + t46 * (t291 * t951 + t292 * t952 - t293 * t950) + t133 * t1078 - t134 * t1079
-        - t100.0 * t109.0 * t1080;
-    out0[(5, 6)] = t29 * (t218 * t668 + t219 * t669 - t220 * t667) + t100.0 * t705
-        + t100.1 * t708 + t37 * (t254 * t816 + t255 * t817 - t256 * t815)
-        + t100.0 * t109.1 * t910 + t100.0 * t109.0 * t911 - t100.1 * t912
-        + t46 * (t291 * t957 + t292 * t958 - t293 * t956) + t133 * t1092 - t134 * t1093
-        - t100.0 * t109.0 * t1094;
-    out0[(5, 7)] = t37 * (t254 * t819 + t255 * t820 - t256 * t818) + t100.1 * t865
-        - t100.0 * t109.1 * t858 - t100.0 * t109.0 * t861
-        + t46 * (t291 * t960 + t292 * t961 - t293 * t959) - t133 * t1102 - t134 * t1103
-        - t100.0 * t109.0 * t1104;
-    out0[(5, 8)] = t46 * (t291 * t966 + t292 * t967 - t293 * t965) - t1077 + t133 * t1007
-        - t134 * t1010;
+        * (t57 * (t60.0 * t70.0 * t343 - t60.1 * t344)
+            - t55 * (t60.0 * t344 + t60.1 * t70.0 * t343));
+    out0[(5, 1)] = t21 * (t569 - t186 * t534) - t622 + t29 * (t689 - t210 * t649) + t746
+        + t747 + t37 * (t840 - t246 * t802) + t893 + t894 - t895
+        + t46 * (t987 - t282 * t942) + t1047 - t1048 - t1049;
+    out0[(5, 2)] = t21 * (t569 - t186 * t536) - t622 + t29 * (t689 - t210 * t651) + t746
+        + t747 + t37 * (t840 - t246 * t804) + t893 + t894 - t895
+        + t46 * (t987 - t282 * t944) + t1047 - t1048 - t1049;
+    out0[(5, 3)] = t21 * (t186 * t547 + t187 * t548 - t188 * t546) - t627
+        + t29 * (t210 * t658 + t211 * t659 - t212 * t657) + t94.0 * t756 + t94.1 * t757
+        + t37 * (t246 * t812 + t247 * t813 - t248 * t811) + t94.0 * t103.1 * t901
+        + t94.0 * t103.0 * t902 - t94.1 * t903
+        + t46 * (t282 * t953 + t283 * t954 - t284 * t952) + t125 * t1063 - t126 * t1064
+        - t94.0 * t103.0 * t1065;
+    out0[(5, 4)] = t21 * (t186 * t553 + t187 * t554 - t188 * t552) - t633
+        + t29 * (t210 * t664 + t211 * t665 - t212 * t663) + t94.0 * t770 + t94.1 * t771
+        + t37 * (t246 * t818 + t247 * t819 - t248 * t817) + t94.0 * t103.1 * t910
+        + t94.0 * t103.0 * t911 - t94.1 * t912
+        + t46 * (t282 * t959 + t283 * t960 - t284 * t958) + t125 * t1077 - t126 * t1078
+        - t94.0 * t103.0 * t1079;
+    out0[(5, 5)] = t21 * (t186 * t562 + t187 * t563 - t188 * t561) - t585 - t587 + t607
+        + t29 * (t210 * t670 + t211 * t671 - t212 * t669) + t94.0 * t780 + t94.1 * t781
+        + t37 * (t246 * t824 + t247 * t825 - t248 * t823) + t94.0 * t103.1 * t918
+        + t94.0 * t103.0 * t919 - t94.1 * t920
+        + t46 * (t282 * t965 + t283 * t966 - t284 * t964) + t125 * t1092 - t126 * t1093
+        - t94.0 * t103.0 * t1094;
+    out0[(5, 6)] = t29 * (t210 * t682 + t211 * t683 - t212 * t681) + t94.0 * t719
+        + t94.1 * t722 + t37 * (t246 * t830 + t247 * t831 - t248 * t829)
+        + t94.0 * t103.1 * t924 + t94.0 * t103.0 * t925 - t94.1 * t926
+        + t46 * (t282 * t971 + t283 * t972 - t284 * t970) + t125 * t1106 - t126 * t1107
+        - t94.0 * t103.0 * t1108;
+    out0[(5, 7)] = t37 * (t246 * t833 + t247 * t834 - t248 * t832) + t94.1 * t879
+        - t94.0 * t103.1 * t872 - t94.0 * t103.0 * t875
+        + t46 * (t282 * t974 + t283 * t975 - t284 * t973) - t125 * t1116 - t126 * t1117
+        - t94.0 * t103.0 * t1118;
+    out0[(5, 8)] = t46 * (t282 * t980 + t283 * t981 - t284 * t979) - t1091 + t125 * t1021
+        - t126 * t1024;
     out0[(6, 0)] = nu[1]
-        * (nalgebra::convert::<f64, T>(5.13_f64) * (t86 * t99 - t90 * t98)
-            - ((t86 * (t340 + t341 + t342) - t90 * (t323 + t326 + t332))));
-    out0[(6, 1)] = t29 * (t676 - t227 * t635) - t714 + t715 + t716 + t717 + t718 + t719
-        + t37 * (t827 - t260 * t788) - t882 + t883 + t46 * (t974 - t297 * t928) - t1036
-        + t1037 - t1038;
-    out0[(6, 2)] = t29 * (t676 - t227 * t637) - t714 + t715 + t716 + t717 + t718 + t719
-        + t37 * (t827 - t260 * t790) - t882 + t883 + t46 * (t974 - t297 * t930) - t1036
-        + t1037 - t1038;
-    out0[(6, 3)] = t29 * (t227 * t644 + t228 * t645 + t229 * t643) - t736 + t737 + t738
-        + t739 + t740 + t741 + t37 * (t260 * t798 + t261 * t799 + t262 * t797)
-        - t109.0 * t887 + t109.1 * t888 + t46 * (t297 * t939 + t298 * t940 + t299 * t938)
-        - t109.0 * t126.1 * t1049 + t109.0 * t126.0 * t1050 - t109.1 * t1051;
-    out0[(6, 4)] = t29 * (t227 * t650 + t228 * t651 + t229 * t649) - t750 + t751 - t752
-        - t753 + t754 + t755 + t37 * (t260 * t804 + t261 * t805 + t262 * t803)
-        - t109.0 * t896 + t109.1 * t897 + t46 * (t297 * t945 + t298 * t946 + t299 * t944)
-        - t109.0 * t126.1 * t1063 + t109.0 * t126.0 * t1064 - t109.1 * t1065;
-    out0[(6, 5)] = t29 * (t227 * t656 + t228 * t657 + t229 * t655) - t762 - t763 + t764
-        + t765 + t37 * (t260 * t810 + t261 * t811 + t262 * t809) - t109.0 * t904
-        + t109.1 * t905 + t46 * (t297 * t951 + t298 * t952 + t299 * t950)
-        - t109.0 * t126.1 * t1078 + t109.0 * t126.0 * t1079 - t109.1 * t1080;
-    out0[(6, 6)] = t29 * (t227 * t668 + t228 * t669 + t229 * t667) - t689 - t691 + t711
-        + t37 * (t260 * t816 + t261 * t817 + t262 * t815) - t109.0 * t910 + t109.1 * t911
-        + t46 * (t297 * t957 + t298 * t958 + t299 * t956) - t109.0 * t126.1 * t1092
-        + t109.0 * t126.0 * t1093 - t109.1 * t1094;
-    out0[(6, 7)] = t37 * (t260 * t819 + t261 * t820 + t262 * t818) + t109.0 * t858
-        - t109.1 * t861 + t46 * (t297 * t960 + t298 * t961 + t299 * t959)
-        + t109.0 * t126.1 * t1102 + t109.0 * t126.0 * t1103 - t109.1 * t1104;
-    out0[(6, 8)] = t46 * (t297 * t966 + t298 * t967 + t299 * t965) - t1091
-        - t109.0 * t126.1 * t1007 + t109.0 * t126.0 * t1010;
+        * (t57 * (t60.1 * t347 - t60.0 * t346) + t55 * (t60.0 * t347 + t60.1 * t346));
+    out0[(6, 1)] = t29 * (t690 - t219 * t649) - t728 + t729 + t730 + t731 + t732 + t733
+        + t37 * (t841 - t252 * t802) - t896 + t897 + t46 * (t988 - t288 * t942) - t1050
+        + t1051 - t1052;
+    out0[(6, 2)] = t29 * (t690 - t219 * t651) - t728 + t729 + t730 + t731 + t732 + t733
+        + t37 * (t841 - t252 * t804) - t896 + t897 + t46 * (t988 - t288 * t944) - t1050
+        + t1051 - t1052;
+    out0[(6, 3)] = t29 * (t219 * t658 + t220 * t659 + t221 * t657) - t750 + t751 + t752
+        + t753 + t754 + t755 + t37 * (t252 * t812 + t253 * t813 + t254 * t811)
+        - t103.0 * t901 + t103.1 * t902 + t46 * (t288 * t953 + t289 * t954 + t290 * t952)
+        - t103.0 * t118.1 * t1063 + t103.0 * t118.0 * t1064 - t103.1 * t1065;
+    out0[(6, 4)] = t29 * (t219 * t664 + t220 * t665 + t221 * t663) - t764 + t765 - t766
+        - t767 + t768 + t769 + t37 * (t252 * t818 + t253 * t819 + t254 * t817)
+        - t103.0 * t910 + t103.1 * t911 + t46 * (t288 * t959 + t289 * t960 + t290 * t958)
+        - t103.0 * t118.1 * t1077 + t103.0 * t118.0 * t1078 - t103.1 * t1079;
+    out0[(6, 5)] = t29 * (t219 * t670 + t220 * t671 + t221 * t669) - t776 - t777 + t778
+        + t779 + t37 * (t252 * t824 + t253 * t825 + t254 * t823) - t103.0 * t918
+        + t103.1 * t919 + t46 * (t288 * t965 + t289 * t966 + t290 * t964)
+        - t103.0 * t118.1 * t1092 + t103.0 * t118.0 * t1093 - t103.1 * t1094;
+    out0[(6, 6)] = t29 * (t219 * t682 + t220 * t683 + t221 * t681) - t703 - t705 + t725
+        + t37 * (t252 * t830 + t253 * t831 + t254 * t829) - t103.0 * t924 + t103.1 * t925
+        + t46 * (t288 * t971 + t289 * t972 + t290 * t970) - t103.0 * t118.1 * t1106
+        + t103.0 * t118.0 * t1107 - t103.1 * t1108;
+    out0[(6, 7)] = t37 * (t252 * t833 + t253 * t834 + t254 * t832) + t103.0 * t872
+        - t103.1 * t875 + t46 * (t288 * t974 + t289 * t975 + t290 * t973)
+        + t103.0 * t118.1 * t1116 + t103.0 * t118.0 * t1117 - t103.1 * t1118;
+    out0[(6, 8)] = t46 * (t288 * t980 + t289 * t981 + t290 * t979) - t1105
+        - t103.0 * t118.1 * t1021 + t103.0 * t118.0 * t1024;
     out0[(7, 0)] = nu[1]
-        * ((t102 * (t341 + t342) + t106 * (t326 + t332))
-            - nalgebra::convert::<f64, T>(3.23_f64) * (t99 * t102 + t98 * t106));
-    out0[(7, 1)] = t37 * (t828 - t263 * t788) - t884 + t46 * (t975 - t300 * t928) - t1039
-        - t1040;
-    out0[(7, 2)] = t37 * (t828 - t263 * t790) - t884 + t46 * (t975 - t300 * t930) - t1039
-        - t1040;
-    out0[(7, 3)] = t37 * (t263 * t798 + t264 * t799 - t265 * t797) - t889
-        + t46 * (t300 * t939 + t301 * t940 - t302 * t938) - t126.0 * t1049
-        - t126.1 * t1050;
-    out0[(7, 4)] = t37 * (t263 * t804 + t264 * t805 - t265 * t803) - t898
-        + t46 * (t300 * t945 + t301 * t946 - t302 * t944) - t126.0 * t1063
-        - t126.1 * t1064;
-    out0[(7, 5)] = t37 * (t263 * t810 + t264 * t811 - t265 * t809) - t906
-        + t46 * (t300 * t951 + t301 * t952 - t302 * t950) - t126.0 * t1078
-        - t126.1 * t1079;
-    out0[(7, 6)] = t37 * (t263 * t816 + t264 * t817 - t265 * t815) - t912
-        + t46 * (t300 * t957 + t301 * t958 - t302 * t956) - t126.0 * t1092
-        - t126.1 * t1093;
-    out0[(7, 7)] = t37 * (t263 * t819 + t264 * t820 - t265 * t818) + t842 + t844 - t864
-        + t46 * (t300 * t960 + t301 * t961 - t302 * t959) + t126.0 * t1102
-        - t126.1 * t1103;
-    out0[(7, 8)] = t46 * (t300 * t966 + t301 * t967 - t302 * t965) - t126.0 * t1007
-        - t126.1 * t1010;
+        * (t57 * (t60.1 * t351 + t60.0 * t350) + t55 * (t60.0 * t351 - t60.1 * t350));
+    out0[(7, 1)] = t37 * (t842 - t255 * t802) - t898 + t46 * (t989 - t291 * t942) - t1053
+        - t1054;
+    out0[(7, 2)] = t37 * (t842 - t255 * t804) - t898 + t46 * (t989 - t291 * t944) - t1053
+        - t1054;
+    out0[(7, 3)] = t37 * (t255 * t812 + t256 * t813 - t257 * t811) - t903
+        + t46 * (t291 * t953 + t292 * t954 - t293 * t952) - t118.0 * t1063
+        - t118.1 * t1064;
+    out0[(7, 4)] = t37 * (t255 * t818 + t256 * t819 - t257 * t817) - t912
+        + t46 * (t291 * t959 + t292 * t960 - t293 * t958) - t118.0 * t1077
+        - t118.1 * t1078;
+    out0[(7, 5)] = t37 * (t255 * t824 + t256 * t825 - t257 * t823) - t920
+        + t46 * (t291 * t965 + t292 * t966 - t293 * t964) - t118.0 * t1092
+        - t118.1 * t1093;
+    out0[(7, 6)] = t37 * (t255 * t830 + t256 * t831 - t257 * t829) - t926
+        + t46 * (t291 * t971 + t292 * t972 - t293 * t970) - t118.0 * t1106
+        - t118.1 * t1107;
+    out0[(7, 7)] = t37 * (t255 * t833 + t256 * t834 - t257 * t832) + t856 + t858 - t878
+        + t46 * (t291 * t974 + t292 * t975 - t293 * t973) + t118.0 * t1116
+        - t118.1 * t1117;
+    out0[(7, 8)] = t46 * (t291 * t980 + t292 * t981 - t293 * t979) - t118.0 * t1021
+        - t118.1 * t1024;
     out0[(8, 0)] = nu[1]
-        * (t46 * (t115 * t124 - t111 * t125)
-            - ((t46 * t115 * t276
-                - nalgebra::convert::<f64, T>(1.63_f64) * t111 * t278)));
-    out0[(8, 1)] = t46 * (t976 - t306 * t928) - t1015 + t1016 - t1017 + t1018 - t1019
-        - t1020;
-    out0[(8, 2)] = t46 * (t976 - t306 * t930) - t1015 + t1016 - t1017 + t1018 - t1019
-        - t1020;
-    out0[(8, 3)] = t46 * (t306 * t939 + t307 * t940 + t308 * t938) - t1043 + t1044
-        - t1045 + t1046 - t1047 - t1048;
-    out0[(8, 4)] = t46 * (t306 * t945 + t307 * t946 + t308 * t944) - t1057 + t1058
-        - t1059 - t1060 + t1061 - t1062;
-    out0[(8, 5)] = t46 * (t306 * t951 + t307 * t952 + t308 * t950) - t1072 + t1073
-        - t1074 + t1075 - t1076 - t1077;
-    out0[(8, 6)] = t46 * (t306 * t957 + t307 * t958 + t308 * t956) - t1086 + t1087
-        + t1088 - t1089 + t1090 - t1091;
-    out0[(8, 7)] = t46 * (t306 * t960 + t307 * t961 + t308 * t959) + t1098 + t1099
-        - t1100 - t1101;
-    out0[(8, 8)] = t46 * (t306 * t966 + t307 * t967 + t308 * t965) - t991 - t993 + t1013;
+        * (t57 * (t60.1 * t357 - t60.0 * t356) + t55 * (t60.0 * t357 + t60.1 * t356));
+    out0[(8, 1)] = t46 * (t990 - t297 * t942) - t1029 + t1030 - t1031 + t1032 - t1033
+        - t1034;
+    out0[(8, 2)] = t46 * (t990 - t297 * t944) - t1029 + t1030 - t1031 + t1032 - t1033
+        - t1034;
+    out0[(8, 3)] = t46 * (t297 * t953 + t298 * t954 + t299 * t952) - t1057 + t1058
+        - t1059 + t1060 - t1061 - t1062;
+    out0[(8, 4)] = t46 * (t297 * t959 + t298 * t960 + t299 * t958) - t1071 + t1072
+        - t1073 - t1074 + t1075 - t1076;
+    out0[(8, 5)] = t46 * (t297 * t965 + t298 * t966 + t299 * t964) - t1086 + t1087
+        - t1088 + t1089 - t1090 - t1091;
+    out0[(8, 6)] = t46 * (t297 * t971 + t298 * t972 + t299 * t970) - t1100 + t1101
+        + t1102 - t1103 + t1104 - t1105;
+    out0[(8, 7)] = t46 * (t297 * t974 + t298 * t975 + t299 * t973) + t1112 + t1113
+        - t1114 - t1115;
+    out0[(8, 8)] = t46 * (t297 * t980 + t298 * t981 + t299 * t979) - t1005 - t1007
+        + t1027;
     out0
 }
 ///  Gbar(q) = S^T G, 9.
@@ -12621,371 +10097,50 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 9> {
-    let (sc0, sc1, sc2, sc3, sc4, sc5, w6, w7, w8, w9, w10, w11, w12, w13) = {
-        let sc0 = crate::trig::sin_cos(q[4]);
-        let sc1 = crate::trig::sin_cos(q[5]);
-        let sc2 = crate::trig::sin_cos(q[6]);
-        let sc3 = crate::trig::sin_cos(q[8]);
-        let sc4 = crate::trig::sin_cos(q[7]);
-        let sc5 = crate::trig::sin_cos(q[9]);
-        let w6 = sc0.1 * sc1.1;
-        let w7 = sc0.1 * sc2.1;
-        let w8 = sc0.1 * sc1.0;
-        let w9 = sc0.1 * sc2.0;
-        let w10 = sc0.0 * sc1.1;
-        let w11 = sc0.0 * sc2.1;
-        let w12 = sc0.0 * sc1.0;
-        let w13 = sc0.0 * sc2.0;
-        (sc0, sc1, sc2, sc3, sc4, sc5, w6, w7, w8, w9, w10, w11, w12, w13)
-    };
-    let (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27) = {
-        let w14 = w7 * sc1.1;
-        let w15 = w9 * sc1.1;
-        let w16 = w7 * sc3.1;
-        let w17 = w7 * sc4.0;
-        let w18 = w7 * sc3.0;
-        let w19 = w8 * sc4.1;
-        let w20 = w9 * sc4.1;
-        let w21 = w9 * sc3.1;
-        let w22 = w9 * sc3.0;
-        let w23 = w11 * sc1.1;
-        let w24 = w10 * sc4.1;
-        let w25 = w13 * sc1.1;
-        let w26 = w11 * sc3.1;
-        let w27 = w12 * sc2.1;
-        (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27)
-    };
-    let (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41) = {
-        let w28 = w11 * sc3.0;
-        let w29 = w13 * sc1.0;
-        let w30 = w12 * sc4.0;
-        let w31 = w13 * sc4.0;
-        let w32 = w17 * sc1.1;
-        let w33 = w21 * sc1.1;
-        let w34 = w22 * sc1.1;
-        let w35 = w16 * sc4.1;
-        let w36 = w18 * sc4.1;
-        let w37 = w16 * sc5.1;
-        let w38 = w16 * sc5.0;
-        let w39 = w17 * sc5.1;
-        let w40 = w18 * sc5.1;
-        let w41 = w17 * sc5.0;
-        (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41)
-    };
-    let (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55) = {
-        let w42 = w18 * sc5.0;
-        let w43 = w21 * sc4.1;
-        let w44 = w19 * sc5.1;
-        let w45 = w20 * sc5.1;
-        let w46 = w19 * sc5.0;
-        let w47 = w22 * sc4.1;
-        let w48 = w20 * sc5.0;
-        let w49 = w8 * sc3.1;
-        let w50 = w49 * sc4.0;
-        let w51 = w21 * sc4.0;
-        let w52 = w9 * sc5.1;
-        let w53 = w52 * sc4.0;
-        let w54 = w22 * sc5.1;
-        let w55 = w8 * sc4.0;
-        (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55)
-    };
-    let (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
-        let w56 = w55 * sc3.0;
-        let w57 = w22 * sc4.0;
-        let w58 = w9 * sc4.0;
-        let w59 = w58 * sc5.0;
-        let w60 = w22 * sc5.0;
-        let w61 = w24 * sc2.1;
-        let w62 = w26 * sc1.1;
-        let w63 = w28 * sc1.1;
-        let w64 = w24 * sc5.1;
-        let w65 = w24 * sc5.0;
-        let w66 = w25 * sc3.1;
-        let w67 = w10 * sc3.1;
-        let w68 = w67 * sc4.0;
-        let w69 = w31 * sc1.1;
-        (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
-    };
-    let (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
-        let w70 = w25 * sc3.0;
-        let w71 = w10 * sc4.0;
-        let w72 = w71 * sc3.0;
-        let w73 = w28 * sc5.1;
-        let w74 = w30 * sc2.1;
-        let w75 = w28 * sc5.0;
-        let w76 = sc4.1 * sc3.1;
-        let w77 = w76 * sc0.0;
-        let w78 = w77 * sc1.0;
-        let w79 = w77 * sc2.0;
-        let w80 = sc4.1 * sc5.1;
-        let w81 = w80 * sc0.0;
-        let w82 = w81 * sc1.0;
-        let w83 = w12 * sc4.1;
-        (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
-    };
-    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97) = {
-        let w84 = w83 * sc3.0;
-        let w85 = w83 * sc5.0;
-        let w86 = w13 * sc4.1;
-        let w87 = w86 * sc3.0;
-        let w88 = w29 * sc3.1;
-        let w89 = w30 * sc3.1;
-        let w90 = w30 * sc5.1;
-        let w91 = w31 * sc5.1;
-        let w92 = w29 * sc3.0;
-        let w93 = w30 * sc3.0;
-        let w94 = w30 * sc5.0;
-        let w95 = w31 * sc5.0;
-        let w96 = w35 * sc1.1;
-        let w97 = w36 * sc1.1;
-        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97)
-    };
-    let (
-        w98,
-        w99,
-        w100,
-        w101,
-        w102,
-        w103,
-        w104,
-        w105,
-        w106,
-        w107,
-        w108,
-        w109,
-        w110,
-        w111,
-    ) = {
-        let w98 = w39 * sc1.1;
-        let w99 = w41 * sc1.1;
-        let w100 = w54 * sc1.1;
-        let w101 = w60 * sc1.1;
-        let w102 = w37 * sc4.1;
-        let w103 = w38 * sc4.1;
-        let w104 = w45 * sc3.1;
-        let w105 = w48 * sc3.1;
-        let w106 = w54 * sc4.1;
-        let w107 = w60 * sc4.1;
-        let w108 = w50 * sc5.1;
-        let w109 = w53 * sc3.1;
-        let w110 = w50 * sc5.0;
-        let w111 = w59 * sc3.1;
-        (
-            w98,
-            w99,
-            w100,
-            w101,
-            w102,
-            w103,
-            w104,
-            w105,
-            w106,
-            w107,
-            w108,
-            w109,
-            w110,
-            w111,
-        )
-    };
-    let (
-        w112,
-        w113,
-        w114,
-        w115,
-        w116,
-        w117,
-        w118,
-        w119,
-        w120,
-        w121,
-        w122,
-        w123,
-        w124,
-        w125,
-    ) = {
-        let w112 = w62 * sc4.1;
-        let w113 = w64 * sc2.1;
-        let w114 = w63 * sc4.1;
-        let w115 = w65 * sc2.1;
-        let w116 = w68 * sc2.1;
-        let w117 = w23 * sc5.1;
-        let w118 = w117 * sc4.0;
-        let w119 = w73 * sc1.1;
-        let w120 = w72 * sc2.1;
-        let w121 = w71 * sc2.1;
-        let w122 = w121 * sc5.0;
-        let w123 = w75 * sc1.1;
-        let w124 = w79 * sc1.1;
-        let w125 = w87 * sc1.1;
-        (
-            w112,
-            w113,
-            w114,
-            w115,
-            w116,
-            w117,
-            w118,
-            w119,
-            w120,
-            w121,
-            w122,
-            w123,
-            w124,
-            w125,
-        )
-    };
-    let (
-        w126,
-        w127,
-        w128,
-        w129,
-        w130,
-        w131,
-        w132,
-        w133,
-        w134,
-        w135,
-        w136,
-        w137,
-        w138,
-        w139,
-    ) = {
-        let w126 = w66 * sc5.1;
-        let w127 = w68 * sc5.1;
-        let w128 = w66 * sc5.0;
-        let w129 = w68 * sc5.0;
-        let w130 = w91 * sc1.1;
-        let w131 = w70 * sc5.1;
-        let w132 = w95 * sc1.1;
-        let w133 = w70 * sc5.0;
-        let w134 = w78 * sc2.1;
-        let w135 = w84 * sc2.1;
-        let w136 = w90 * sc2.1;
-        let w137 = w94 * sc2.1;
-        let w138 = w82 * sc3.1;
-        let w139 = w79 * sc5.1;
-        (
-            w126,
-            w127,
-            w128,
-            w129,
-            w130,
-            w131,
-            w132,
-            w133,
-            w134,
-            w135,
-            w136,
-            w137,
-            w138,
-            w139,
-        )
-    };
-    let (
-        w140,
-        w141,
-        w142,
-        w143,
-        w144,
-        w145,
-        w146,
-        w147,
-        w148,
-        w149,
-        w150,
-        w151,
-        w152,
-        w153,
-    ) = {
-        let w140 = w85 * sc3.1;
-        let w141 = w79 * sc5.0;
-        let w142 = w90 * sc3.1;
-        let w143 = w94 * sc3.1;
-        let w144 = w92 * sc5.1;
-        let w145 = w93 * sc5.1;
-        let w146 = w92 * sc5.0;
-        let w147 = w94 * sc3.0;
-        let w148 = w102 * sc1.1;
-        let w149 = w103 * sc1.1;
-        let w150 = w113 * sc3.1;
-        let w151 = w115 * sc3.1;
-        let w152 = w119 * sc4.1;
-        let w153 = w123 * sc4.1;
-        (
-            w140,
-            w141,
-            w142,
-            w143,
-            w144,
-            w145,
-            w146,
-            w147,
-            w148,
-            w149,
-            w150,
-            w151,
-            w152,
-            w153,
-        )
-    };
-    let (w154, w155, w156, w157, w158, w159, t0, t1, t2, t3, t4, t5, t6, t7) = {
-        let w154 = w127 * sc2.1;
-        let w155 = w129 * sc2.1;
-        let w156 = w139 * sc1.1;
-        let w157 = w141 * sc1.1;
-        let w158 = w138 * sc2.1;
-        let w159 = w140 * sc2.1;
-        let t0 = nalgebra::convert::<f64, T>(5.121065250000001_f64);
-        let t1 = nalgebra::convert::<f64, T>(2.2076424_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.08223110758422246_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.039655707584222454_f64);
-        let t4 = nalgebra::convert::<f64, T>(1.5275150999999998_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.5717268_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.03965570758422245_f64);
-        let t7 = nalgebra::convert::<f64, T>(2.2076424_f64);
-        (w154, w155, w156, w157, w158, w159, t0, t1, t2, t3, t4, t5, t6, t7)
-    };
-    let (t8, t9, t10, t11, t12, t13, t14, t15) = {
-        let t8 = nalgebra::convert::<f64, T>(0.08223110758422246_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.039655707584222454_f64);
-        let t10 = nalgebra::convert::<f64, T>(18.269359200000004_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.04905000000000005_f64);
-        let t12 = nalgebra::convert::<f64, T>(1.5275150999999998_f64);
-        let t13 = nalgebra::convert::<f64, T>(5.121065250000001_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.5717268_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.03965570758422245_f64);
-        (t8, t9, t10, t11, t12, t13, t14, t15)
-    };
+    let t0 = crate::trig::sin_cos(q[4]);
+    let t1 = crate::trig::sin_cos(q[5]);
+    let t2 = crate::trig::sin_cos(q[6]);
+    let t3 = crate::trig::sin_cos(q[7]);
+    let t4 = crate::trig::sin_cos(q[8]);
+    let t5 = crate::trig::sin_cos(q[9]);
+    let t6 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t7 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+    let t8 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+    let t9 = nalgebra::convert::<f64, T>(0.0816_f64)
+        + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t7 * t5.1
+        - nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t5.0;
+    let t10 = nalgebra::convert::<f64, T>(0.15571_f64);
+    let t11 = t4.1 * t9 - nalgebra::convert::<f64, T>(0.15571_f64) * t4.0;
+    let t12 = nalgebra::convert::<f64, T>(0.0722_f64)
+        - (nalgebra::convert::<f64, T>(0.01392_f64) + (t7 * t5.0 + t8 * t5.1));
+    let t13 = t3.1 * t11 - t3.0 * t12 - nalgebra::convert::<f64, T>(0.423225_f64)
+        - nalgebra::convert::<f64, T>(0.0988_f64);
+    let t14 = (nalgebra::convert::<f64, T>(0.209_f64) + (t4.0 * t9 + t10 * t4.1))
+        - nalgebra::convert::<f64, T>(1.96992_f64)
+        - nalgebra::convert::<f64, T>(0.1014_f64);
+    let t15 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+        + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t2.1 * t13 - t2.0 * t14;
+    let t16 = nalgebra::convert::<f64, T>(0.06_f64) + t3.0 * t11 + t3.1 * t12
+        - nalgebra::convert::<f64, T>(0.065_f64);
+    let t17 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t18 = t6 * t0.0 * t1.1 * t2.1 + t6 * t0.1 * t2.0;
+    let t19 = t6 * t0.1 * t2.1 - t17 * t0.0 * t1.1 * t2.0;
+    let t20 = t3.1 * t18 - t17 * t0.0 * t1.0 * t3.0;
+    let t21 = t17 * t0.0 * t1.0 * t3.1 + t3.0 * t18;
+    let t22 = t4.1 * t20 + t4.0 * t19;
     let mut out0 = nalgebra::SVector::<T, 9>::zeros();
-    out0[3] = t0 * w14 - nalgebra::convert::<f64, T>(7.292018250000001_f64) * w6
-        - t7 * w96 - t8 * w148 + t3 * w149 + t4 * w97 - t9 * w98 + t5 * w32 - t8 * w99
-        + t4 * w33 + t2 * w100 - t10 * w15 + t1 * w34 - t9 * w101 - t9 * w44 + t5 * w19
-        - t8 * w46 + t2 * w108 + t1 * w50 - t9 * w110 - t11 * w8 - t12 * w56 + t4 * w26
-        + t2 * w73 - t10 * w11 + t1 * w28 - t9 * w75 + t2 * w139 + t1 * w79 - t9 * w141
-        - t12 * w87 + t3 * w91
-        - nalgebra::convert::<f64, T>(32.98004280000001_f64) * sc0.0 - t13 * w13
-        - t14 * w31 + t2 * w95;
-    out0[4] = t5 * w24 - t9 * w64 - t8 * w65 + t2 * w127 + t1 * w68 - t9 * w129
-        - t11 * w10 - t12 * w72 + t2 * w158 + t1 * w134 - t9 * w159 - t12 * w135
-        + t3 * w136 - t13 * w27 - t14 * w74 + t2 * w137 - t12 * w88 - t8 * w144
-        + nalgebra::convert::<f64, T>(7.292018250000001_f64) * w12
-        + nalgebra::convert::<f64, T>(18.269359200000004_f64) * w29 - t7 * w92
-        + t3 * w146;
-    out0[5] = t0 * w7 - t7 * w35 - t8 * w102 + t3 * w103 + t4 * w36 - t9 * w39 + t5 * w17
-        - t8 * w41 + t4 * w21 + t2 * w54 - t10 * w9 + t1 * w22 - t9 * w60 + t4 * w62
-        + t2 * w119 - t10 * w23 + t1 * w63 - t9 * w123 + t2 * w156 + t1 * w124
-        - t9 * w157 - t12 * w125 + t3 * w130 - t13 * w25 - t14 * w69 + t2 * w132;
-    out0[6] = t5 * w20 - t9 * w45 - t8 * w48 + t2 * w109 + t1 * w51 - t9 * w111
-        - t12 * w57 - t9 * w113 + t5 * w61 - t8 * w115 + t2 * w154 + t1 * w116
-        - t9 * w155 - t12 * w120 + t2 * w138 + t1 * w78 - t9 * w140 - t12 * w84
-        + t3 * w90 - t14 * w30 + t2 * w94;
-    out0[7] = t3 * w38 - t7 * w16 - t8 * w37 + t4 * w18 + t4 * w43 + t2 * w106 + t1 * w47
-        - t9 * w107 + t4 * w112 + t2 * w152 + t1 * w114 - t9 * w153 + t2 * w126
-        + t1 * w66 - t9 * w128 - t12 * w70 - t12 * w89 - t8 * w145 - t7 * w93
-        + t3 * w147;
-    out0[8] = t6 * w40 + t2 * w42 + t6 * w104 + t2 * w105 - t8 * w53 + t6 * w59
-        + t6 * w150 + t2 * w151 - t8 * w118 + t6 * w122 - t15 * w131 - t8 * w133
-        - t8 * w82 + t6 * w85 - t15 * w142 - t8 * w143;
+    out0[3] = t6 * t0.0
+        * ((nalgebra::convert::<f64, T>(0.09119999999999999_f64)
+            + (t2.0 * t13 + t2.1 * t14)) - nalgebra::convert::<f64, T>(3.20108_f64)
+            - nalgebra::convert::<f64, T>(0.25200000000000006_f64))
+        - t17 * t0.1 * (t1.1 * t15 - t1.0 * t16);
+    out0[4] = t6 * t0.0 * t1.1 * t16 + t6 * t0.0 * t1.0 * t15;
+    out0[5] = t14 * t18 - t13 * t19;
+    out0[6] = t12 * t20 + t11 * t21;
+    out0[7] = t10 * t22 - t9 * (t4.1 * t19 - t4.0 * t20);
+    out0[8] = t8 * (t5.1 * t22 + t5.0 * t21)
+        - nalgebra::convert::<f64, T>(0.00838237590053236_f64)
+            * (t5.1 * t21 - t5.0 * t22);
     out0
 }
 ///  Bbar(q) = S^T B, 9 x 9; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -13089,48 +10244,44 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t34,
         t35,
         t36,
-        t37,
-        t38,
     ) = {
         let t0 = nalgebra::convert::<f64, T>(3.9_f64);
         let t1 = nalgebra::convert::<f64, T>(0.035_f64);
         let t2 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.0116523_f64);
-        let t4 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.032_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.0102446_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.0288066_f64);
-        let t12 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0143788_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.00205065_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t21 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t22 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.039_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.00889786_f64);
-        let t30 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.0341733_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t38 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t3 = nalgebra::convert::<f64, T>(3.6_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.032_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.0295488_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.0102446_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.00190545_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.0288066_f64);
+        let t11 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.038_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.0143788_f64);
+        let t16 = nalgebra::convert::<f64, T>(0.000162663_f64);
+        let t17 = nalgebra::convert::<f64, T>(0.00205065_f64);
+        let t18 = nalgebra::convert::<f64, T>(0.0159837_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.000205751_f64);
+        let t20 = nalgebra::convert::<f64, T>(0.00833753_f64);
+        let t21 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.039_f64);
+        let t23 = nalgebra::convert::<f64, T>(0.0140238_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.000117243_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.000309553_f64);
+        let t26 = nalgebra::convert::<f64, T>(0.0145784_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.00152707_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.00889786_f64);
+        let t29 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t30 = nalgebra::convert::<f64, T>(0.038_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.0341733_f64);
+        let t32 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.0295119_f64);
+        let t35 = nalgebra::convert::<f64, T>(0.00019629_f64);
+        let t36 = nalgebra::convert::<f64, T>(0.00881481_f64);
         (
             t0,
             t1,
@@ -13169,11 +10320,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t34,
             t35,
             t36,
-            t37,
-            t38,
         )
     };
     let (
+        t37,
+        t38,
         t39,
         t40,
         t41,
@@ -13209,51 +10360,47 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t71,
         t72,
         t73,
-        t74,
-        t75,
-        t76,
-        t77,
     ) = {
-        let t39 = nalgebra::convert::<f64, T>(0.051_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.0065_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t42 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t47 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.005142561902167092_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.0024799852150505274_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.013093174309363294_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t37 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t38 = nalgebra::convert::<f64, T>(0.051_f64);
+        let t39 = nalgebra::convert::<f64, T>(0.0065_f64);
+        let t40 = nalgebra::convert::<f64, T>(0.00204617_f64);
+        let t41 = nalgebra::convert::<f64, T>(0.000261499_f64);
+        let t42 = nalgebra::convert::<f64, T>(0.000588702_f64);
+        let t43 = nalgebra::convert::<f64, T>(0.00423096_f64);
+        let t44 = nalgebra::convert::<f64, T>(0.000135591_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.00472287_f64);
+        let t46 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.005142561902167092_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.0024799852150505274_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.013093174309363294_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
         let t57 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t61 = crate::trig::sin_cos(q[3]);
-        let t62 = t56 * t61.1 - t57 * t61.0;
-        let t63 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t64 = t63 * t61.0 + t57 * t61.1;
-        let t65 = t58 * t61.1 + t56 * t61.0;
-        let t66 = crate::trig::sin_cos(q[4]);
+        let t58 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.433_f64);
+        let t60 = crate::trig::sin_cos(q[3]);
+        let t61 = t55 * t60.1 - t56 * t60.0;
+        let t62 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t63 = t62 * t60.0 + t56 * t60.1;
+        let t64 = t57 * t60.1 + t55 * t60.0;
+        let t65 = crate::trig::sin_cos(q[4]);
+        let t66 = nalgebra::convert::<f64, T>(0.316_f64);
         let t67 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t69 = t68 * t62 * t66.0;
-        let t70 = t68 * t65 * t66.0;
-        let t71 = t68 * t66.1;
-        let t72 = t59 + t69;
-        let t73 = t60 + t71;
-        let t74 = crate::trig::sin_cos(q[5]);
-        let t75 = t62 * t66.1 * t74.1 - t64 * t74.0;
-        let t76 = t62 * t66.1 * t74.0 + t64 * t74.1;
-        let t77 = t65 * t66.1 * t74.1 + t62 * t74.0;
+        let t68 = t67 * t61 * t65.0;
+        let t69 = t67 * t64 * t65.0;
+        let t70 = t67 * t65.1;
+        let t71 = crate::trig::sin_cos(q[5]);
+        let t72 = t61 * t65.1 * t71.1 - t63 * t71.0;
+        let t73 = t61 * t65.1 * t71.0 + t63 * t71.1;
         (
+            t37,
+            t38,
             t39,
             t40,
             t41,
@@ -13289,13 +10436,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t71,
             t72,
             t73,
-            t74,
-            t75,
-            t76,
-            t77,
         )
     };
     let (
+        t74,
+        t75,
+        t76,
+        t77,
         t78,
         t79,
         t80,
@@ -13329,53 +10476,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t108,
         t109,
         t110,
-        t111,
-        t112,
-        t113,
-        t114,
-        t115,
-        t116,
     ) = {
-        let t78 = t62 * t74.1 - t65 * t66.1 * t74.0;
+        let t74 = t64 * t65.1 * t71.1 + t61 * t71.0;
+        let t75 = t61 * t71.1 - t64 * t65.1 * t71.0;
+        let t76 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t77 = t76 * t72;
+        let t78 = t76 * t74;
         let t79 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t80 = t79 * t75;
-        let t81 = t79 * t77;
-        let t82 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t83 = t82 * t66.0 * t74.1;
-        let t84 = t59 + t69 + t80;
-        let t85 = t70 + t81;
-        let t86 = t60 + t71 - t83;
-        let t87 = crate::trig::sin_cos(q[6]);
-        let t88 = t75 * t87.1 - t62 * t66.0 * t87.0;
-        let t89 = t75 * t87.0 + t62 * t66.0 * t87.1;
-        let t90 = t77 * t87.1 - t65 * t66.0 * t87.0;
-        let t91 = t77 * t87.0 + t65 * t66.0 * t87.1;
-        let t92 = t66.0 * t74.1 * t87.1 + t66.1 * t87.0;
-        let t93 = t66.1 * t87.1 - t66.0 * t74.1 * t87.0;
-        let t94 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t95 = t82 * t88;
-        let t96 = t94 * t89;
-        let t97 = t82 * t90;
-        let t98 = t94 * t91;
-        let t99 = t82 * t92;
-        let t100 = t94 * t93;
-        let t101 = t59 + t69 + t80 - t95 + t96;
-        let t102 = t70 + t81 - t97 + t98;
-        let t103 = t60 + t71 - t83 + t99 + t100;
-        let t104 = crate::trig::sin_cos(q[7]);
-        let t105 = t88 * t104.1 - t76 * t104.0;
-        let t106 = t88 * t104.0 + t76 * t104.1;
-        let t107 = t90 * t104.1 + t78 * t104.0;
-        let t108 = t78 * t104.1 - t90 * t104.0;
-        let t109 = t66.0 * t74.0 * t104.0 - t92 * t104.1;
-        let t110 = t92 * t104.0 + t66.0 * t74.0 * t104.1;
-        let t111 = t74.0 * t87.1 * t104.1 + t74.1 * t104.0;
-        let t112 = t74.1 * t104.1 - t74.0 * t87.1 * t104.0;
-        let t113 = crate::trig::sin_cos(q[8]);
-        let t114 = t105 * t113.1 - t89 * t113.0;
-        let t115 = t105 * t113.0 + t89 * t113.1;
-        let t116 = t107 * t113.1 - t91 * t113.0;
+        let t80 = t79 * t65.0 * t71.1;
+        let t81 = crate::trig::sin_cos(q[6]);
+        let t82 = t72 * t81.1 - t61 * t65.0 * t81.0;
+        let t83 = t72 * t81.0 + t61 * t65.0 * t81.1;
+        let t84 = t74 * t81.1 - t64 * t65.0 * t81.0;
+        let t85 = t74 * t81.0 + t64 * t65.0 * t81.1;
+        let t86 = t65.0 * t71.1 * t81.1 + t65.1 * t81.0;
+        let t87 = t65.1 * t81.1 - t65.0 * t71.1 * t81.0;
+        let t88 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t89 = t79 * t82;
+        let t90 = t88 * t83;
+        let t91 = t79 * t84;
+        let t92 = t88 * t85;
+        let t93 = t79 * t86;
+        let t94 = t88 * t87;
+        let t95 = crate::trig::sin_cos(q[7]);
+        let t96 = t82 * t95.1 - t73 * t95.0;
+        let t97 = t82 * t95.0 + t73 * t95.1;
+        let t98 = t84 * t95.1 + t75 * t95.0;
+        let t99 = t75 * t95.1 - t84 * t95.0;
+        let t100 = t65.0 * t71.0 * t95.0 - t86 * t95.1;
+        let t101 = t86 * t95.0 + t65.0 * t71.0 * t95.1;
+        let t102 = t71.0 * t81.1 * t95.1 + t71.1 * t95.0;
+        let t103 = t71.1 * t95.1 - t71.0 * t81.1 * t95.0;
+        let t104 = crate::trig::sin_cos(q[8]);
+        let t105 = t96 * t104.1 - t83 * t104.0;
+        let t106 = t96 * t104.0 + t83 * t104.1;
+        let t107 = t98 * t104.1 - t85 * t104.0;
+        let t108 = t98 * t104.0 + t85 * t104.1;
+        let t109 = t100 * t104.1 - t87 * t104.0;
+        let t110 = t100 * t104.0 + t87 * t104.1;
         (
+            t74,
+            t75,
+            t76,
+            t77,
             t78,
             t79,
             t80,
@@ -13409,15 +10552,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t108,
             t109,
             t110,
-            t111,
-            t112,
-            t113,
-            t114,
-            t115,
-            t116,
         )
     };
     let (
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
         t117,
         t118,
         t119,
@@ -13449,55 +10592,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t145,
         t146,
         t147,
-        t148,
-        t149,
-        t150,
-        t151,
-        t152,
-        t153,
-        t154,
-        t155,
     ) = {
-        let t117 = t107 * t113.0 + t91 * t113.1;
-        let t118 = t109 * t113.1 - t93 * t113.0;
-        let t119 = t109 * t113.0 + t93 * t113.1;
-        let t120 = t111 * t113.1 - t74.0 * t87.0 * t113.0;
-        let t121 = t111 * t113.0 + t74.0 * t87.0 * t113.1;
-        let t122 = t87.0 * t104.1 * t113.1 + t87.1 * t113.0;
-        let t123 = t87.1 * t113.1 - t87.0 * t104.1 * t113.0;
-        let t124 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t125 = t124 * t114;
-        let t126 = t124 * t116;
-        let t127 = t124 * t118;
-        let t128 = t59 + t69 + t80 - t95 + t96 + t125;
-        let t129 = t70 + t81 - t97 + t98 + t126;
-        let t130 = t60 + t71 - t83 + t99 + t100 + t127;
-        let t131 = crate::trig::sin_cos(q[9]);
-        let t132 = t114 * t131.1 + t106 * t131.0;
-        let t133 = t106 * t131.1 - t114 * t131.0;
-        let t134 = t116 * t131.1 - t108 * t131.0;
-        let t135 = t116 * t131.0 + t108 * t131.1;
-        let t136 = t118 * t131.1 - t110 * t131.0;
-        let t137 = t118 * t131.0 + t110 * t131.1;
-        let t138 = t120 * t131.1 - t112 * t131.0;
-        let t139 = t120 * t131.0 + t112 * t131.1;
-        let t140 = t122 * t131.1 + t87.0 * t104.0 * t131.0;
-        let t141 = t122 * t131.0 - t87.0 * t104.0 * t131.1;
-        let t142 = t104.0 * t113.1 * t131.1 - t104.1 * t131.0;
-        let t143 = t104.0 * t113.1 * t131.0 + t104.1 * t131.1;
-        let t144 = t59 + t1 * t64;
-        let t145 = nalgebra::convert::<f64, T>(0.035_f64);
-        let t146 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t147 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t148 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t149 = t148 * t62 * t66.0;
-        let t150 = t5 * t64;
-        let t151 = t149 - t150;
-        let t152 = t148 * t65 * t66.0 + t5 * t62;
-        let t153 = t59 + t149 - t150;
-        let t154 = t60 + t148 * t66.1;
-        let t155 = t64 * t152 + t62 * t151;
+        let t111 = t102 * t104.1 - t71.0 * t81.0 * t104.0;
+        let t112 = t102 * t104.0 + t71.0 * t81.0 * t104.1;
+        let t113 = t81.0 * t95.1 * t104.1 + t81.1 * t104.0;
+        let t114 = t81.1 * t104.1 - t81.0 * t95.1 * t104.0;
+        let t115 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t116 = t115 * t105;
+        let t117 = t115 * t107;
+        let t118 = t115 * t109;
+        let t119 = crate::trig::sin_cos(q[9]);
+        let t120 = t109 * t119.1 - t101 * t119.0;
+        let t121 = t109 * t119.0 + t101 * t119.1;
+        let t122 = t111 * t119.1 - t103 * t119.0;
+        let t123 = t111 * t119.0 + t103 * t119.1;
+        let t124 = t113 * t119.1 + t81.0 * t95.0 * t119.0;
+        let t125 = t113 * t119.0 - t81.0 * t95.0 * t119.1;
+        let t126 = t95.0 * t104.1 * t119.1 - t95.1 * t119.0;
+        let t127 = t95.0 * t104.1 * t119.0 + t95.1 * t119.1;
+        let t128 = t58 + t1 * t63;
+        let t129 = nalgebra::convert::<f64, T>(0.035_f64);
+        let t130 = nalgebra::convert::<f64, T>(0.07_f64);
+        let t131 = t130 * t61 * t65.0;
+        let t132 = t4 * t63;
+        let t133 = t131 - t132;
+        let t134 = t130 * t64 * t65.0 + t4 * t61;
+        let t135 = t58 + t131 - t132;
+        let t136 = t12 * t72;
+        let t137 = t13 * t73;
+        let t138 = t12 * t74;
+        let t139 = t13 * t75;
+        let t140 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t141 = t140 * t65.0 * t71.1;
+        let t142 = t13 * t65.0 * t71.0;
+        let t143 = nalgebra::convert::<f64, T>(0.278_f64);
+        let t144 = t143 * t61 * t65.0;
+        let t145 = t58 + t136 - t137 + t144;
+        let t146 = t138 + t139 + t143 * t64 * t65.0;
+        let t147 = t143 * t65.1;
         (
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
             t117,
             t118,
             t119,
@@ -13529,17 +10668,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t145,
             t146,
             t147,
-            t148,
-            t149,
-            t150,
-            t151,
-            t152,
-            t153,
-            t154,
-            t155,
         )
     };
     let (
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
         t156,
         t157,
         t158,
@@ -13569,57 +10708,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t182,
         t183,
         t184,
-        t185,
-        t186,
-        t187,
-        t188,
-        t189,
-        t190,
-        t191,
-        t192,
-        t193,
-        t194,
     ) = {
-        let t156 = t13 * t75;
-        let t157 = t14 * t76;
-        let t158 = t13 * t77;
-        let t159 = t14 * t78;
-        let t160 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t161 = t160 * t66.0 * t74.1;
-        let t162 = t14 * t66.0 * t74.0;
-        let t163 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t164 = t163 * t62 * t66.0;
-        let t165 = t59 + t156 - t157 + t164;
-        let t166 = t158 + t159 + t163 * t65 * t66.0;
-        let t167 = t163 * t66.1;
-        let t168 = t60 - t161 + t162 + t167;
-        let t169 = t156 - t157 + t164;
-        let t170 = t162 - t161 + t167;
-        let t171 = t64 * t166 + t62 * t169;
-        let t172 = t72;
-        let t173 = t59 + t156 - t157 + t164 - t172;
-        let t174 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
-        let t175 = t158 + t159 - t174 * t65 * t66.0;
-        let t176 = t73;
-        let t177 = t60 - t161 + t162 + t167 - t176;
-        let t178 = t65 * t66.0 * t177 - t66.1 * t175;
-        let t179 = t66.1 * t173 - t62 * t66.0 * t177;
-        let t180 = t62 * t66.0 * t175 - t65 * t66.0 * t173;
-        let t181 = t15 * t88;
-        let t182 = t23 * t89;
-        let t183 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t184 = t183 * t76;
-        let t185 = t15 * t90;
-        let t186 = t23 * t91;
-        let t187 = t183 * t78;
-        let t188 = t15 * t92;
-        let t189 = t23 * t93;
-        let t190 = t183 * t66.0 * t74.0;
-        let t191 = t59 + t69 + t80 - t181 + t182 + t184;
-        let t192 = t70 + t81 - t185 + t186 - t187;
-        let t193 = t60 + t71 - t83 + t188 + t189 - t190;
-        let t194 = t69 + t80 - t181 + t182 + t184;
+        let t148 = t136 - t137 + t144;
+        let t149 = t142 - t141 + t147;
+        let t150 = t63 * t146 + t61 * t148;
+        let t151 = (t58 + t68);
+        let t152 = t58 + t136 - t137 + t144 - t151;
+        let t153 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
+        let t154 = t138 + t139 - t153 * t64 * t65.0;
+        let t155 = (t59 + t70);
+        let t156 = t59 - t141 + t142 + t147 - t155;
+        let t157 = t64 * t65.0 * t156 - t65.1 * t154;
+        let t158 = t65.1 * t152 - t61 * t65.0 * t156;
+        let t159 = t61 * t65.0 * t154 - t64 * t65.0 * t152;
+        let t160 = t14 * t82;
+        let t161 = t22 * t83;
+        let t162 = nalgebra::convert::<f64, T>(0.025_f64);
+        let t163 = t162 * t73;
+        let t164 = t14 * t84;
+        let t165 = t22 * t85;
+        let t166 = t162 * t75;
+        let t167 = t14 * t86;
+        let t168 = t22 * t87;
+        let t169 = t162 * t65.0 * t71.0;
+        let t170 = t58 + t68 + t77 - t160 + t161 + t163;
+        let t171 = t69 + t78 - t164 + t165 - t166;
+        let t172 = t68 + t77 - t160 + t161 + t163;
+        let t173 = t70 - t80 + t167 + t168 - t169;
+        let t174 = t63 * t171 + t61 * t172;
+        let t175 = t58 + t68 + t77 - t151 - t160 + t161 + t163;
+        let t176 = t78 - t164 + t165 - t166;
+        let t177 = t59 + t70 - t80 - t155 + t167 + t168 - t169;
+        let t178 = t64 * t65.0 * t177 - t65.1 * t176;
+        let t179 = t65.1 * t175 - t61 * t65.0 * t177;
+        let t180 = t61 * t65.0 * t176 - t64 * t65.0 * t175;
+        let t181 = (t58 + t68 + t77);
+        let t182 = t58 + t68 + t77 - t160 + t161 + t163 - t181;
+        let t183 = (t69 + t78);
+        let t184 = t69 + t78 - t164 + t165 - t166 - t183;
         (
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
             t156,
             t157,
             t158,
@@ -13649,19 +10784,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t182,
             t183,
             t184,
-            t185,
-            t186,
-            t187,
-            t188,
-            t189,
-            t190,
-            t191,
-            t192,
-            t193,
-            t194,
         )
     };
     let (
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
         t195,
         t196,
         t197,
@@ -13689,59 +10824,55 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t219,
         t220,
         t221,
-        t222,
-        t223,
-        t224,
-        t225,
-        t226,
-        t227,
-        t228,
-        t229,
-        t230,
-        t231,
-        t232,
-        t233,
     ) = {
-        let t195 = t71 - t83 + t188 + t189 - t190;
-        let t196 = t64 * t192 + t62 * t194;
-        let t197 = t59 + t69 + t80 - t172 - t181 + t182 + t184;
-        let t198 = t81 - t185 + t186 - t187;
-        let t199 = t60 + t71 - t83 - t176 + t188 + t189 - t190;
-        let t200 = t65 * t66.0 * t199 - t66.1 * t198;
-        let t201 = t66.1 * t197 - t62 * t66.0 * t199;
-        let t202 = t62 * t66.0 * t198 - t65 * t66.0 * t197;
-        let t203 = t84;
-        let t204 = t59 + t69 + t80 - t181 + t182 + t184 - t203;
-        let t205 = t85;
-        let t206 = t70 + t81 - t185 + t186 - t187 - t205;
-        let t207 = t86;
-        let t208 = t60 + t71 - t83 + t188 + t189 - t190 - t207;
-        let t209 = t78 * t208 - t66.0 * t74.0 * t206;
-        let t210 = t66.0 * t74.0 * t204 + t76 * t208;
-        let t211 = t76 * t206 + t78 * t204;
-        let t212 = t31 * t106;
-        let t213 = t31 * t108;
-        let t214 = t31 * t110;
-        let t215 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t216 = t215 * t89;
-        let t217 = t59 + t69 + t80 - t95 - t212 + t216;
-        let t218 = t215 * t91;
-        let t219 = t70 + t81 - t97 + t213 + t218;
-        let t220 = t215 * t93;
-        let t221 = t60 + t71 - t83 + t99 + t214 + t220;
-        let t222 = t69 + t80 - t95 - t212 + t216;
-        let t223 = t71 - t83 + t99 + t214 + t220;
-        let t224 = t64 * t219 + t62 * t222;
-        let t225 = t59 + t69 + t80 - t95 - t172 - t212 + t216;
-        let t226 = t81 - t97 + t213 + t218;
-        let t227 = t60 + t71 - t83 + t99 - t176 + t214 + t220;
-        let t228 = t65 * t66.0 * t227 - t66.1 * t226;
-        let t229 = t66.1 * t225 - t62 * t66.0 * t227;
-        let t230 = t62 * t66.0 * t226 - t65 * t66.0 * t225;
-        let t231 = t59 + t69 + t80 - t95 - t203 - t212 + t216;
-        let t232 = t70 + t81 - t97 - t205 + t213 + t218;
-        let t233 = t60 + t71 - t83 + t99 - t207 + t214 + t220;
+        let t185 = (t59 + t70 - t80);
+        let t186 = t59 + t70 - t80 + t167 + t168 - t169 - t185;
+        let t187 = t75 * t186 - t65.0 * t71.0 * t184;
+        let t188 = t65.0 * t71.0 * t182 + t73 * t186;
+        let t189 = t73 * t184 + t75 * t182;
+        let t190 = t30 * t97;
+        let t191 = t30 * t99;
+        let t192 = t30 * t101;
+        let t193 = nalgebra::convert::<f64, T>(0.274_f64);
+        let t194 = t193 * t83;
+        let t195 = t58 + t68 + t77 - t89 - t190 + t194;
+        let t196 = t193 * t85;
+        let t197 = t69 + t78 - t91 + t191 + t196;
+        let t198 = t193 * t87;
+        let t199 = t68 + t77 - t89 - t190 + t194;
+        let t200 = t70 - t80 + t93 + t192 + t198;
+        let t201 = t63 * t197 + t61 * t199;
+        let t202 = t58 + t68 + t77 - t89 - t151 - t190 + t194;
+        let t203 = t78 - t91 + t191 + t196;
+        let t204 = t59 + t70 - t80 + t93 - t155 + t192 + t198;
+        let t205 = t64 * t65.0 * t204 - t65.1 * t203;
+        let t206 = t65.1 * t202 - t61 * t65.0 * t204;
+        let t207 = t61 * t65.0 * t203 - t64 * t65.0 * t202;
+        let t208 = t58 + t68 + t77 - t89 - t181 - t190 + t194;
+        let t209 = t69 + t78 - t91 - t183 + t191 + t196;
+        let t210 = t59 + t70 - t80 + t93 - t185 + t192 + t198;
+        let t211 = t75 * t210 - t65.0 * t71.0 * t209;
+        let t212 = t65.0 * t71.0 * t208 + t73 * t210;
+        let t213 = t73 * t209 + t75 * t208;
+        let t214 = (t58 + t68 + t77 - t89 + t90);
+        let t215 = t58 + t68 + t77 - t89 - t190 + t194 - t214;
+        let t216 = (t69 + t78 - t91 + t92);
+        let t217 = t69 + t78 - t91 + t191 + t196 - t216;
+        let t218 = (t59 + t70 - t80 + t93 + t94);
+        let t219 = t59 + t70 - t80 + t93 + t192 + t198 - t218;
+        let t220 = t85 * t219 - t87 * t217;
+        let t221 = t87 * t215 - t83 * t219;
         (
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
             t195,
             t196,
             t197,
@@ -13769,21 +10900,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t219,
             t220,
             t221,
-            t222,
-            t223,
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
-            t231,
-            t232,
-            t233,
         )
     };
     let (
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
         t234,
         t235,
         t236,
@@ -13809,61 +10940,57 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t256,
         t257,
         t258,
-        t259,
-        t260,
-        t261,
-        t262,
-        t263,
-        t264,
-        t265,
-        t266,
-        t267,
-        t268,
-        t269,
-        t270,
-        t271,
-        t272,
     ) = {
-        let t234 = t78 * t233 - t66.0 * t74.0 * t232;
-        let t235 = t66.0 * t74.0 * t231 + t76 * t233;
-        let t236 = t76 * t232 + t78 * t231;
-        let t237 = t101;
-        let t238 = t59 + t69 + t80 - t95 - t212 + t216 - t237;
-        let t239 = t102;
-        let t240 = t70 + t81 - t97 + t213 + t218 - t239;
-        let t241 = t103;
-        let t242 = t60 + t71 - t83 + t99 + t214 + t220 - t241;
-        let t243 = t91 * t242 - t93 * t240;
-        let t244 = t93 * t238 - t89 * t242;
-        let t245 = t89 * t240 - t91 * t238;
-        let t246 = t39 * t114;
-        let t247 = t40 * t115;
-        let t248 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t249 = t248 * t106;
-        let t250 = t39 * t116;
-        let t251 = t40 * t117;
-        let t252 = t248 * t108;
-        let t253 = t39 * t118;
-        let t254 = t40 * t119;
-        let t255 = t248 * t110;
-        let t256 = t59 + t69 + t80 - t95 + t96 + t246 + t247 + t249;
-        let t257 = t70 + t81 - t97 + t98 + t250 + t251 - t252;
-        let t258 = t60 + t71 - t83 + t99 + t100 + t253 + t254 - t255;
-        let t259 = t69 + t80 - t95 + t96 + t246 + t247 + t249;
-        let t260 = t71 - t83 + t99 + t100 + t253 + t254 - t255;
-        let t261 = t64 * t257 + t62 * t259;
-        let t262 = t59 + t69 + t80 - t95 + t96 - t172 + t246 + t247 + t249;
-        let t263 = t81 - t97 + t98 + t250 + t251 - t252;
-        let t264 = t60 + t71 - t83 + t99 + t100 - t176 + t253 + t254 - t255;
-        let t265 = t65 * t66.0 * t264 - t66.1 * t263;
-        let t266 = t66.1 * t262 - t62 * t66.0 * t264;
-        let t267 = t62 * t66.0 * t263 - t65 * t66.0 * t262;
-        let t268 = t59 + t69 + t80 - t95 + t96 - t203 + t246 + t247 + t249;
-        let t269 = t70 + t81 - t97 + t98 - t205 + t250 + t251 - t252;
-        let t270 = t60 + t71 - t83 + t99 + t100 - t207 + t253 + t254 - t255;
-        let t271 = t78 * t270 - t66.0 * t74.0 * t269;
-        let t272 = t66.0 * t74.0 * t268 + t76 * t270;
+        let t222 = t83 * t217 - t85 * t215;
+        let t223 = t38 * t105;
+        let t224 = t39 * t106;
+        let t225 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t226 = t225 * t97;
+        let t227 = t38 * t107;
+        let t228 = t39 * t108;
+        let t229 = t225 * t99;
+        let t230 = t38 * t109;
+        let t231 = t39 * t110;
+        let t232 = t225 * t101;
+        let t233 = t58 + t68 + t77 - t89 + t90 + t223 + t224 + t226;
+        let t234 = t69 + t78 - t91 + t92 + t227 + t228 - t229;
+        let t235 = t68 + t77 - t89 + t90 + t223 + t224 + t226;
+        let t236 = t70 - t80 + t93 + t94 + t230 + t231 - t232;
+        let t237 = t63 * t234 + t61 * t235;
+        let t238 = t58 + t68 + t77 - t89 + t90 - t151 + t223 + t224 + t226;
+        let t239 = t78 - t91 + t92 + t227 + t228 - t229;
+        let t240 = t59 + t70 - t80 + t93 + t94 - t155 + t230 + t231 - t232;
+        let t241 = t64 * t65.0 * t240 - t65.1 * t239;
+        let t242 = t65.1 * t238 - t61 * t65.0 * t240;
+        let t243 = t61 * t65.0 * t239 - t64 * t65.0 * t238;
+        let t244 = t58 + t68 + t77 - t89 + t90 - t181 + t223 + t224 + t226;
+        let t245 = t69 + t78 - t91 + t92 - t183 + t227 + t228 - t229;
+        let t246 = t59 + t70 - t80 + t93 + t94 - t185 + t230 + t231 - t232;
+        let t247 = t75 * t246 - t65.0 * t71.0 * t245;
+        let t248 = t65.0 * t71.0 * t244 + t73 * t246;
+        let t249 = t73 * t245 + t75 * t244;
+        let t250 = t58 + t68 + t77 - t89 + t90 - t214 + t223 + t224 + t226;
+        let t251 = t69 + t78 - t91 + t92 - t216 + t227 + t228 - t229;
+        let t252 = t59 + t70 - t80 + t93 + t94 - t218 + t230 + t231 - t232;
+        let t253 = t85 * t252 - t87 * t251;
+        let t254 = t87 * t250 - t83 * t252;
+        let t255 = t83 * t251 - t85 * t250;
+        let t256 = t99 * t252 - t101 * t251;
+        let t257 = t101 * t250 + t97 * t252;
+        let t258 = t97 * t251 + t99 * t250;
         (
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
+            t232,
+            t233,
             t234,
             t235,
             t236,
@@ -13889,23 +11016,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t256,
             t257,
             t258,
-            t259,
-            t260,
-            t261,
-            t262,
-            t263,
-            t264,
-            t265,
-            t266,
-            t267,
-            t268,
-            t269,
-            t270,
-            t271,
-            t272,
         )
     };
     let (
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
+        t264,
+        t265,
+        t266,
+        t267,
+        t268,
+        t269,
+        t270,
+        t271,
+        t272,
         t273,
         t274,
         t275,
@@ -13929,63 +11056,60 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t293,
         t294,
         t295,
-        t296,
-        t297,
-        t298,
-        t299,
-        t300,
-        t301,
-        t302,
-        t303,
-        t304,
-        t305,
-        t306,
-        t307,
-        t308,
-        t309,
-        t310,
-        t311,
     ) = {
-        let t273 = t76 * t269 + t78 * t268;
-        let t274 = t59 + t69 + t80 - t95 + t96 - t237 + t246 + t247 + t249;
-        let t275 = t70 + t81 - t97 + t98 - t239 + t250 + t251 - t252;
-        let t276 = t60 + t71 - t83 + t99 + t100 - t241 + t253 + t254 - t255;
-        let t277 = t91 * t276 - t93 * t275;
-        let t278 = t93 * t274 - t89 * t276;
-        let t279 = t89 * t275 - t91 * t274;
-        let t280 = t108 * t276 - t110 * t275;
-        let t281 = t110 * t274 + t106 * t276;
-        let t282 = t106 * t275 + t108 * t274;
-        let t283 = t48 * t132;
-        let t284 = t49 * t133;
-        let t285 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t286 = t285 * t115;
-        let t287 = t48 * t134;
-        let t288 = t49 * t135;
-        let t289 = t285 * t117;
-        let t290 = t48 * t136;
-        let t291 = t49 * t137;
-        let t292 = t285 * t119;
-        let t293 = t59 + t69 + t80 - t95 + t96 + t125 + t283 + t284 - t286;
-        let t294 = t70 + t81 - t97 + t98 + t126 + t287 - t288 - t289;
-        let t295 = t60 + t71 - t83 + t99 + t100 + t127 + t290 - t291 - t292;
-        let t296 = t69 + t80 - t95 + t96 + t125 + t283 + t284 - t286;
-        let t297 = t71 - t83 + t99 + t100 + t127 + t290 - t291 - t292;
-        let t298 = t64 * t294 + t62 * t296;
-        let t299 = t59 + t69 + t80 - t95 + t96 + t125 - t172 + t283 + t284 - t286;
-        let t300 = t81 - t97 + t98 + t126 + t287 - t288 - t289;
-        let t301 = t60 + t71 - t83 + t99 + t100 + t127 - t176 + t290 - t291 - t292;
-        let t302 = t65 * t66.0 * t301 - t66.1 * t300;
-        let t303 = t66.1 * t299 - t62 * t66.0 * t301;
-        let t304 = t62 * t66.0 * t300 - t65 * t66.0 * t299;
-        let t305 = t59 + t69 + t80 - t95 + t96 + t125 - t203 + t283 + t284 - t286;
-        let t306 = t70 + t81 - t97 + t98 + t126 - t205 + t287 - t288 - t289;
-        let t307 = t60 + t71 - t83 + t99 + t100 + t127 - t207 + t290 - t291 - t292;
-        let t308 = t78 * t307 - t66.0 * t74.0 * t306;
-        let t309 = t66.0 * t74.0 * t305 + t76 * t307;
-        let t310 = t76 * t306 + t78 * t305;
-        let t311 = t59 + t69 + t80 - t95 + t96 + t125 - t237 + t283 + t284 - t286;
+        let t259 = t47 * (t105 * t119.1 + t97 * t119.0);
+        let t260 = t48 * (t97 * t119.1 - t105 * t119.0);
+        let t261 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
+        let t262 = t261 * t106;
+        let t263 = t47 * (t107 * t119.1 - t99 * t119.0);
+        let t264 = t48 * (t107 * t119.0 + t99 * t119.1);
+        let t265 = t261 * t108;
+        let t266 = t47 * t120;
+        let t267 = t48 * t121;
+        let t268 = t261 * t110;
+        let t269 = t58 + t68 + t77 - t89 + t90 + t116 + t259 + t260 - t262;
+        let t270 = t69 + t78 - t91 + t92 + t117 + t263 - t264 - t265;
+        let t271 = t68 + t77 - t89 + t90 + t116 + t259 + t260 - t262;
+        let t272 = t70 - t80 + t93 + t94 + t118 + t266 - t267 - t268;
+        let t273 = t63 * t270 + t61 * t271;
+        let t274 = t58 + t68 + t77 - t89 + t90 + t116 - t151 + t259 + t260 - t262;
+        let t275 = t78 - t91 + t92 + t117 + t263 - t264 - t265;
+        let t276 = t59 + t70 - t80 + t93 + t94 + t118 - t155 + t266 - t267 - t268;
+        let t277 = t64 * t65.0 * t276 - t65.1 * t275;
+        let t278 = t65.1 * t274 - t61 * t65.0 * t276;
+        let t279 = t61 * t65.0 * t275 - t64 * t65.0 * t274;
+        let t280 = t58 + t68 + t77 - t89 + t90 + t116 - t181 + t259 + t260 - t262;
+        let t281 = t69 + t78 - t91 + t92 + t117 - t183 + t263 - t264 - t265;
+        let t282 = t59 + t70 - t80 + t93 + t94 + t118 - t185 + t266 - t267 - t268;
+        let t283 = t75 * t282 - t65.0 * t71.0 * t281;
+        let t284 = t65.0 * t71.0 * t280 + t73 * t282;
+        let t285 = t73 * t281 + t75 * t280;
+        let t286 = t58 + t68 + t77 - t89 + t90 + t116 - t214 + t259 + t260 - t262;
+        let t287 = t69 + t78 - t91 + t92 + t117 - t216 + t263 - t264 - t265;
+        let t288 = t59 + t70 - t80 + t93 + t94 + t118 - t218 + t266 - t267 - t268;
+        let t289 = t85 * t288 - t87 * t287;
+        let t290 = t87 * t286 - t83 * t288;
+        let t291 = t83 * t287 - t85 * t286;
+        let t292 = t99 * t288 - t101 * t287;
+        let t293 = t101 * t286 + t97 * t288;
+        let t294 = t97 * t287 + t99 * t286;
+        let t295 = t58 + t68 + t77 - t89 + t90 + t116 + t259 + t260 - t262
+            - ((t58 + t68 + t77 - t89 + t90 + t116));
         (
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
+            t264,
+            t265,
+            t266,
+            t267,
+            t268,
+            t269,
+            t270,
+            t271,
+            t272,
             t273,
             t274,
             t275,
@@ -14009,25 +11133,25 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t293,
             t294,
             t295,
-            t296,
-            t297,
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
-            t305,
-            t306,
-            t307,
-            t308,
-            t309,
-            t310,
-            t311,
         )
     };
     let (
+        t296,
+        t297,
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
+        t305,
+        t306,
+        t307,
+        t308,
+        t309,
+        t310,
+        t311,
         t312,
         t313,
         t314,
@@ -14049,69 +11173,63 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t330,
         t331,
         t332,
-        t333,
-        t334,
-        t335,
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-        t350,
     ) = {
-        let t312 = t70 + t81 - t97 + t98 + t126 - t239 + t287 - t288 - t289;
-        let t313 = t60 + t71 - t83 + t99 + t100 + t127 - t241 + t290 - t291 - t292;
-        let t314 = t91 * t313 - t93 * t312;
-        let t315 = t93 * t311 - t89 * t313;
-        let t316 = t89 * t312 - t91 * t311;
-        let t317 = t108 * t313 - t110 * t312;
-        let t318 = t110 * t311 + t106 * t313;
-        let t319 = t106 * t312 + t108 * t311;
-        let t320 = t59 + t69 + t80 - t95 + t96 + t125 + t283 + t284 - t286 - t128;
-        let t321 = t70 + t81 - t97 + t98 + t126 + t287 - t288 - t289 - t129;
-        let t322 = t60 + t71 - t83 + t99 + t100 + t127 + t290 - t291 - t292 - t130;
-        let t323 = t119 * t321 - t117 * t322;
-        let t324 = t115 * t322 - t119 * t320;
-        let t325 = t117 * t320 - t115 * t321;
-        let t326 = t0 * t144;
-        let t327 = t0
-            * (nalgebra::convert::<f64, T>(0.0012250000000000002_f64) * t62 * t62
-                + t144 * t144);
-        let t328 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t329 = t4 * t153;
-        let t330 = t152 * t152;
-        let t331 = t153 * t153;
-        let t332 = t4 * (t330 + t331);
-        let t333 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t334 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t335 = nalgebra::convert::<f64, T>(0.0102446_f64);
-        let t336 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t337 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t338 = t66.0 * (t333 * t66.0 + t334 * t66.1);
-        let t339 = t66.1 * (t334 * t66.0 + t335 * t66.1);
-        let t340 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t341 = t12 * t165;
-        let t342 = t166 * t166;
-        let t343 = t165 * t165;
-        let t344 = t12 * (t342 + t343);
-        let t345 = nalgebra::convert::<f64, T>(0.0143788_f64);
-        let t346 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t347 = nalgebra::convert::<f64, T>(0.00205065_f64);
-        let t348 = t66.0 * t74.1
-            * (t345 * t66.0 * t74.1 + t17 * t66.0 * t74.0 + t18 * t66.1);
-        let t349 = t66.0 * t74.0
-            * (t346 * t66.0 * t74.1 + t19 * t66.0 * t74.0 - t20 * t66.1);
-        let t350 = t66.1 * (t347 * t66.0 * t74.1 - t20 * t66.0 * t74.0 + t21 * t66.1);
+        let t296 = t69 + t78 - t91 + t92 + t117 + t263 - t264 - t265
+            - ((t69 + t78 - t91 + t92 + t117));
+        let t297 = t59 + t70 - t80 + t93 + t94 + t118 + t266 - t267 - t268
+            - ((t59 + t70 - t80 + t93 + t94 + t118));
+        let t298 = t110 * t296 - t108 * t297;
+        let t299 = t106 * t297 - t110 * t295;
+        let t300 = t108 * t295 - t106 * t296;
+        let t301 = nalgebra::convert::<f64, T>(0.0295488_f64);
+        let t302 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t303 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t304 = nalgebra::convert::<f64, T>(0.00190545_f64);
+        let t305 = nalgebra::convert::<f64, T>(0.000162663_f64);
+        let t306 = nalgebra::convert::<f64, T>(0.00205065_f64);
+        let t307 = nalgebra::convert::<f64, T>(0.000309553_f64);
+        let t308 = nalgebra::convert::<f64, T>(0.00152707_f64);
+        let t309 = nalgebra::convert::<f64, T>(0.0140238_f64);
+        let t310 = nalgebra::convert::<f64, T>(0.000117243_f64);
+        let t311 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t312 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t313 = nalgebra::convert::<f64, T>(0.000588702_f64);
+        let t314 = nalgebra::convert::<f64, T>(0.000135591_f64);
+        let t315 = nalgebra::convert::<f64, T>(0.00472287_f64);
+        let t316 = nalgebra::convert::<f64, T>(0.00204617_f64);
+        let t317 = nalgebra::convert::<f64, T>(0.000261499_f64);
+        let t318 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
+        let t319 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
+        let t320 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
+        let t321 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
+        let t322 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
+        let t323 = crate::trig::sin_cos(q[2]);
+        let t324 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t325 = t71.1 * t71.1 - t71.0 * t71.0;
+        let t326 = t81.1 * t81.1 - t81.0 * t81.0;
+        let t327 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t328 = t95.1 * t95.1 - t95.0 * t95.0;
+        let t329 = t104.1 * t104.1 - t104.0 * t104.0;
+        let t330 = t119.1 * t119.1 - t119.0 * t119.0;
+        let t331 = nalgebra::convert::<f64, T>(0.0164298_f64);
+        let t332 = nalgebra::convert::<f64, T>(0.01155841_f64);
         (
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
+            t306,
+            t307,
+            t308,
+            t309,
+            t310,
+            t311,
             t312,
             t313,
             t314,
@@ -14133,27 +11251,27 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t330,
             t331,
             t332,
-            t333,
-            t334,
-            t335,
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
         )
     };
     let (
+        t333,
+        t334,
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
         t351,
         t352,
         t353,
@@ -14173,6 +11291,96 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t367,
         t368,
         t369,
+    ) = {
+        let t333 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t334 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t335 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t336 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t337 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t338 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t339 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t330
+            + nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * t119.1 * t119.0;
+        let t340 = t336 * t119.1
+            + nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t119.0;
+        let t341 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t119.1
+            - t336 * t119.0;
+        let t342 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t343 = t333 * t119.1 - t342 * t119.0;
+        let t344 = t333 * t119.0 + t334 * t119.1;
+        let t345 = t339;
+        let t346 = t341;
+        let t347 = nalgebra::convert::<f64, T>(0.176_f64) * t343;
+        let t348 = nalgebra::convert::<f64, T>(0.0816_f64)
+            + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t343;
+        let t349 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t350 = nalgebra::convert::<f64, T>(0.002234874_f64) + t338 + t339;
+        let t351 = nalgebra::convert::<f64, T>(0.008513664_f64)
+            + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t347;
+        let t352 = nalgebra::convert::<f64, T>(0.008952069999999998_f64)
+            + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t338 - t345 + t347;
+        let t353 = nalgebra::convert::<f64, T>(0.000791899_f64)
+            - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t340);
+        let t354 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64) + t115 * t344
+            - ((nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * t119.1 * t119.0
+                - nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t330));
+        let t355 = nalgebra::convert::<f64, T>(0.000226071_f64) + t346;
+        let t356 = t350 - t351;
+        let t357 = t337 * (t350 + t351);
+        let t358 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t359 = t337 * t329 * t356 - t358 * t104.1 * t104.0 * t353;
+        let t360 = t104.1 * t354 + t104.0 * t355;
+        let t361 = t104.0 * t354 - t104.1 * t355;
+        let t362 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t363 = t104.1 * t348 - t362 * t104.0;
+        let t364 = t359;
+        let t365 = t361;
+        let t366 = nalgebra::convert::<f64, T>(0.0722_f64)
+            - (nalgebra::convert::<f64, T>(0.01392_f64) + t344);
+        let t367 = nalgebra::convert::<f64, T>(0.209_f64)
+            + (t104.0 * t348 + t349 * t104.1);
+        let t368 = nalgebra::convert::<f64, T>(0.0599069_f64) + t357 + t359;
+        let t369 = nalgebra::convert::<f64, T>(0.052501900000000004_f64) + t352;
+        (
+            t333,
+            t334,
+            t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+        )
+    };
+    let (
         t370,
         t371,
         t372,
@@ -14193,66 +11401,71 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t387,
         t388,
         t389,
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
+        t406,
     ) = {
-        let t351 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t352 = t22 * t191;
-        let t353 = t192 * t192;
-        let t354 = t191 * t191;
-        let t355 = t22 * (t353 + t354);
-        let t356 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t357 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t358 = nalgebra::convert::<f64, T>(0.00889786_f64);
-        let t359 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t360 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t361 = t92 * (t356 * t66.0 * t74.0 - t24 * t92 - t25 * t93);
-        let t362 = t93 * (t25 * t92 + t27 * t93 - t357 * t66.0 * t74.0);
-        let t363 = t66.0 * t74.0 * (t26 * t92 + t28 * t93 - t358 * t66.0 * t74.0);
-        let t364 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t365 = t30 * t217;
-        let t366 = t219 * t219;
-        let t367 = t217 * t217;
-        let t368 = t30 * (t366 + t367);
-        let t369 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t370 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t371 = t109 * (t32 * t109 + t33 * t110 - t34 * t93);
-        let t372 = t110 * (t33 * t109 + t35 * t110 + t36 * t93);
-        let t373 = t93 * (t36 * t110 - t34 * t109 + t37 * t93);
-        let t374 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t375 = t38 * t256;
-        let t376 = t257 * t257;
-        let t377 = t256 * t256;
-        let t378 = t38 * (t376 + t377);
-        let t379 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t380 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t381 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t382 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t383 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t384 = t118 * (t41 * t118 - t42 * t119 - t379 * t110);
-        let t385 = t119 * (t44 * t119 - t42 * t118 + t380 * t110);
-        let t386 = t110 * (t43 * t118 - t45 * t119 - t381 * t110);
-        let t387 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t388 = t47 * t293;
-        let t389 = t294 * t294;
+        let t370 = t332 + t357 - t364;
+        let t371 = t32 + t360;
+        let t372 = t33 + (t104.1 * t104.0 * t356 + t329 * t353);
+        let t373 = nalgebra::convert::<f64, T>(0.00813829_f64) - t365;
+        let t374 = t368 - t369;
+        let t375 = t337 * (t368 + t369);
+        let t376 = t337 * t328 * t374 - t358 * t95.1 * t95.0 * t371;
+        let t377 = t95.0 * t372;
+        let t378 = t95.1 * t373;
+        let t379 = t95.1 * t372 + t95.0 * t373;
+        let t380 = t378 - t377;
+        let t381 = t95.1 * t363 - t95.0 * t366;
+        let t382 = t95.0 * t363 + t95.1 * t366;
+        let t383 = t376;
+        let t384 = nalgebra::convert::<f64, T>(0.768_f64) * t367;
+        let t385 = nalgebra::convert::<f64, T>(0.165_f64) * t381;
+        let t386 = t381 - nalgebra::convert::<f64, T>(0.423225_f64)
+            - nalgebra::convert::<f64, T>(0.0988_f64);
+        let t387 = t367 - nalgebra::convert::<f64, T>(1.96992_f64)
+            - nalgebra::convert::<f64, T>(0.1014_f64);
+        let t388 = t382 - nalgebra::convert::<f64, T>(0.065_f64);
+        let t389 = nalgebra::convert::<f64, T>(0.0196034_f64)
+            + nalgebra::convert::<f64, T>(0.75644928_f64) + t375 + t376 - t384;
+        let t390 = nalgebra::convert::<f64, T>(0.0199578_f64)
+            + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t370 - t385;
+        let t391 = nalgebra::convert::<f64, T>(0.01660686_f64)
+            + nalgebra::convert::<f64, T>(0.7913653425_f64) + t375 - t383 - t384 - t385;
+        let t392 = t379 - nalgebra::convert::<f64, T>(0.1625184_f64) + t88 * t381
+            + t79 * t367 - nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t393 = t95.1 * t95.0 * t374 + t328 * t371 + t76 * t382
+            - nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t394 = t88 * t382 - t380
+            - nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t395 = t389 - t390;
+        let t396 = t337 * (t389 + t390);
+        let t397 = t337 * t326 * t395 - t358 * t81.1 * t81.0 * t392;
+        let t398 = t81.1 * t393 - t81.0 * t394;
+        let t399 = t81.0 * t393 + t81.1 * t394;
+        let t400 = t81.1 * t386 - t81.0 * t387;
+        let t401 = t81.0 * t386 + t81.1 * t387;
+        let t402 = t397;
+        let t403 = t399;
+        let t404 = nalgebra::convert::<f64, T>(0.165_f64) * t400;
+        let t405 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t406 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+            + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t400;
         (
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
-            t360,
-            t361,
-            t362,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            t369,
             t370,
             t371,
             t372,
@@ -14273,26 +11486,26 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t387,
             t388,
             t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+            t402,
+            t403,
+            t404,
+            t405,
+            t406,
         )
     };
     let (
-        t390,
-        t391,
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
         t407,
         t408,
         t409,
@@ -14315,64 +11528,71 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t426,
         t427,
         t428,
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
     ) = {
-        let t390 = t293 * t293;
-        let t391 = t47 * (t389 + t390);
-        let t392 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t393 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t394 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t395 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t396 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t397 = t136 * (t50 * t136 + t51 * t137 + t392 * t119);
-        let t398 = t137 * (t51 * t136 + t53 * t137 + t393 * t119);
-        let t399 = t119 * (t52 * t136 + t54 * t137 + t394 * t119);
-        let t400 = crate::trig::sin_cos(q[2]);
-        let t401 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t402 = nalgebra::convert::<f64, T>(0.1365_f64) * t62;
-        let t403 = t4 * t152;
-        let t404 = t6 * t62 * t66.1 - t334 * t62 * t66.0 - t8 * t64;
-        let t405 = t7 * t62 * t66.1 - t335 * t62 * t66.0 + t10 * t64;
-        let t406 = t8 * t62 * t66.1 + t337 * t62 * t66.0 - t11 * t64;
-        let t407 = t6 * t65 * t66.1 - t334 * t65 * t66.0 + t8 * t62;
-        let t408 = t7 * t65 * t66.1 - t335 * t65 * t66.0 - t10 * t62;
-        let t409 = t154 * t154;
-        let t410 = t12 * t166;
-        let t411 = t12 * t168;
-        let t412 = t16 * t75 + t17 * t76 - t18 * t62 * t66.0;
-        let t413 = t17 * t75 + t19 * t76 + t20 * t62 * t66.0;
-        let t414 = t20 * t76 - t18 * t75 + t21 * t62 * t66.0;
-        let t415 = t16 * t77 - t17 * t78 - t18 * t65 * t66.0;
-        let t416 = t19 * t78 - t17 * t77 - t20 * t65 * t66.0;
-        let t417 = t21 * t65 * t66.0 - t18 * t77 - t20 * t78;
-        let t418 = t75 * t412;
-        let t419 = t76 * t413;
-        let t420 = t62 * t66.0 * t414;
-        let t421 = t77 * t412;
-        let t422 = t78 * t413;
-        let t423 = t65 * t66.0 * t414;
-        let t424 = t66.0 * t74.1 * t412;
-        let t425 = t66.0 * t74.0 * t413;
-        let t426 = t66.1 * t414;
-        let t427 = t77 * t415;
-        let t428 = t78 * t416;
+        let t407 = nalgebra::convert::<f64, T>(0.06_f64) + t388;
+        let t408 = nalgebra::convert::<f64, T>(0.09119999999999999_f64) + t401;
+        let t409 = nalgebra::convert::<f64, T>(0.0193444_f64) + t396 + t397;
+        let t410 = nalgebra::convert::<f64, T>(0.024095699999999998_f64) + t405 + t391
+            + t404;
+        let t411 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) + t405 + t396
+            - t402 + t404;
+        let t412 = t398 - t79 * t388 - nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t413 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64) + t76 * t401
+            - ((t81.1 * t81.0 * t395 + t326 * t392));
+        let t414 = nalgebra::convert::<f64, T>(0.002074249_f64) - t403;
+        let t415 = t409 - t410;
+        let t416 = t337 * (t409 + t410);
+        let t417 = t337 * t325 * t415 - t358 * t71.1 * t71.0 * t412;
+        let t418 = t71.0 * t413;
+        let t419 = t71.1 * t414;
+        let t420 = t71.1 * t413 - t71.0 * t414;
+        let t421 = t71.1 * t406 - t71.0 * t407;
+        let t422 = t71.0 * t406 + t71.1 * t407;
+        let t423 = nalgebra::convert::<f64, T>(0.632_f64) * t408;
+        let t424 = t408 - nalgebra::convert::<f64, T>(3.20108_f64)
+            - nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t425 = nalgebra::convert::<f64, T>(0.0508752_f64)
+            + nalgebra::convert::<f64, T>(1.01154128_f64) + t416 + t417 - t423;
+        let t426 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t411;
+        let t427 = t337 * (t425 + t426);
+        let t428 = t65.1 * t421 - t65.0 * t424;
+        let t429 = (t337 * (t65.1 * t65.1 - t65.0 * t65.0) * (t425 - t426)
+            - t358 * t65.1 * t65.0 * (t6 + t67 * t421 - t420));
+        let t430 = (t65.0 * (t7 + t71.1 * t71.0 * t415 + t325 * t412)
+            + t65.1
+                * (nalgebra::convert::<f64, T>(0.006158550000000002_f64) + t67 * t422
+                    - ((t418 + t419))));
+        let t431 = nalgebra::convert::<f64, T>(0.11520000000000001_f64) + t422
+            - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t432 = t60.1 * t428 - t60.0 * t431;
+        let t433 = t60.0 * t428 + t60.1 * t431;
+        let t434 = t55 * t432;
+        let t435 = t56 * t433;
+        let t436 = (t57 * t432 + t55 * t433
+            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
+        let t437 = t60.1 * t431 + t60.0 * t428;
+        let t438 = t55 * t437 + t56 * t432;
+        let t439 = t434 - t57 * t437;
+        let t440 = t65.1 * t424 + t65.0 * t421;
+        let t441 = t56 * t60.0 * t440 - t55 * t60.1 * t440;
+        let t442 = t57 * t60.1 * t440 + t55 * t60.0 * t440;
+        let t443 = t430 + t58 * t442;
         (
-            t390,
-            t391,
-            t392,
-            t393,
-            t394,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
-            t406,
             t407,
             t408,
             t409,
@@ -14395,24 +11615,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t426,
             t427,
             t428,
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
         )
     };
     let (
-        t429,
-        t430,
-        t431,
-        t432,
-        t433,
-        t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
         t444,
         t445,
         t446,
@@ -14437,62 +11657,59 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t465,
         t466,
         t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
+        t480,
     ) = {
-        let t429 = t65 * t66.0 * t417;
-        let t430 = t66.0 * t74.1 * t415;
-        let t431 = t66.0 * t74.0 * t416;
-        let t432 = t66.1 * t417;
-        let t433 = t168 * t168;
-        let t434 = t12 * (t342 + t433);
-        let t435 = t340 * t165 * t166;
-        let t436 = t340 * t165 * t168;
-        let t437 = t12 * (t343 + t433);
-        let t438 = t340 * t166 * t168;
-        let t439 = t22 * t192;
-        let t440 = t22 * t193;
-        let t441 = t24 * t88 - t25 * t89 - t356 * t76;
-        let t442 = t27 * t89 - t25 * t88 + t357 * t76;
-        let t443 = t28 * t89 - t26 * t88 + t358 * t76;
-        let t444 = t24 * t90 - t25 * t91 + t356 * t78;
-        let t445 = t27 * t91 - t25 * t90 - t357 * t78;
-        let t446 = t28 * t91 - t26 * t90 - t358 * t78;
-        let t447 = t88 * t441;
-        let t448 = t89 * t442;
-        let t449 = t76 * t443;
-        let t450 = t90 * t441;
-        let t451 = t91 * t442;
-        let t452 = t78 * t443;
-        let t453 = t92 * t441;
-        let t454 = t93 * t442;
-        let t455 = t66.0 * t74.0 * t443;
-        let t456 = t90 * t444;
-        let t457 = t91 * t445;
-        let t458 = t78 * t446;
-        let t459 = t92 * t444;
-        let t460 = t93 * t445;
-        let t461 = t66.0 * t74.0 * t446;
-        let t462 = t193 * t193;
-        let t463 = t22 * (t353 + t462);
-        let t464 = t351 * t191 * t192;
-        let t465 = t351 * t191 * t193;
-        let t466 = t22 * (t354 + t462);
-        let t467 = t351 * t192 * t193;
+        let t444 = t71.1 * t407 + t71.0 * t406;
+        let t445 = (t65.0 * (t420 - t66 * t421) - t65.1 * t411);
+        let t446 = t60.1 * t65.1 * t444 + t60.0 * t421;
+        let t447 = t60.1 * t421 - t60.0 * t65.1 * t444;
+        let t448 = t55 * t446 + t56 * t447;
+        let t449 = t55 * t447 - t57 * t446;
+        let t450 = t58 * t449 - t445;
+        let t451 = t81.1 * t387 + t81.0 * t386;
+        let t452 = t391 + t76 * t400;
+        let t453 = t65.1 * t71.1 * t451 + t65.0 * t400;
+        let t454 = (t65.0 * (t71.1 * t398 - t71.0 * t452 + t66 * t71.0 * t451)
+            + t65.1 * t399);
+        let t455 = t60.0 * t71.0 * t451 - t60.1 * t453;
+        let t456 = t60.0 * t453 + t60.1 * t71.0 * t451;
+        let t457 = t55 * t455 + t56 * t456;
+        let t458 = t57 * t455 - t55 * t456;
+        let t459 = t58 * t458 - t454;
+        let t460 = t95.1 * t366 + t95.0 * t363;
+        let t461 = t76 * t381;
+        let t462 = t88 * t460;
+        let t463 = t379 + t327 * t381;
+        let t464 = t461 - t370;
+        let t465 = t81.1 * t463 + t81.0 * t464;
+        let t466 = t380 - t462 - t76 * t81.0 * t460;
+        let t467 = t461 - ((t81.1 * t464 - t81.0 * t463));
+        let t468 = t71.1 * t81.1 * t460 + t71.0 * t381;
+        let t469 = t71.1 * t381 - t71.0 * t81.1 * t460;
+        let t470 = t65.0 * t81.0 * t460 - t65.1 * t468;
+        let t471 = (t65.0 * (t71.1 * t465 + t71.0 * t466 + t66 * t469) + t65.1 * t467);
+        let t472 = t60.1 * t470 - t60.0 * t469;
+        let t473 = t60.0 * t470 + t60.1 * t469;
+        let t474 = t55 * t472 - t56 * t473;
+        let t475 = t57 * t472 + t55 * t473;
+        let t476 = t471 + t58 * t475;
+        let t477 = t362 * t104.1 + t104.0 * t348;
+        let t478 = t95.0 * t360;
+        let t479 = t95.1 * t352;
+        let t480 = t76 * t95.0 * t477;
         (
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
             t444,
             t445,
             t446,
@@ -14517,22 +11734,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t465,
             t466,
             t467,
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
+            t480,
         )
     };
     let (
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
-        t476,
-        t477,
-        t478,
-        t479,
-        t480,
         t481,
         t482,
         t483,
@@ -14559,60 +11776,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t504,
         t505,
         t506,
+        t507,
+        t508,
+        t509,
+        t510,
+        t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
     ) = {
-        let t468 = t30 * t219;
-        let t469 = t30 * t221;
-        let t470 = t32 * t105 - t33 * t106 - t34 * t89;
-        let t471 = t33 * t105 - t35 * t106 + t36 * t89;
-        let t472 = t37 * t89 - t34 * t105 - t36 * t106;
-        let t473 = t32 * t107 + t33 * t108 - t34 * t91;
-        let t474 = t33 * t107 + t35 * t108 + t36 * t91;
-        let t475 = t36 * t108 - t34 * t107 + t37 * t91;
-        let t476 = t105 * t470;
-        let t477 = t106 * t471;
-        let t478 = t89 * t472;
-        let t479 = t107 * t470;
-        let t480 = t108 * t471;
-        let t481 = t91 * t472;
-        let t482 = t109 * t470;
-        let t483 = t110 * t471;
-        let t484 = t93 * t472;
-        let t485 = t107 * t473;
-        let t486 = t108 * t474;
-        let t487 = t91 * t475;
-        let t488 = t109 * t473;
-        let t489 = t110 * t474;
-        let t490 = t93 * t475;
-        let t491 = t221 * t221;
-        let t492 = t30 * (t366 + t491);
-        let t493 = t364 * t217 * t219;
-        let t494 = t364 * t217 * t221;
-        let t495 = t30 * (t367 + t491);
-        let t496 = t364 * t219 * t221;
-        let t497 = t38 * t257;
-        let t498 = t38 * t258;
-        let t499 = t41 * t114 - t42 * t115 + t379 * t106;
-        let t500 = t44 * t115 - t42 * t114 - t380 * t106;
-        let t501 = t43 * t114 - t45 * t115 + t381 * t106;
-        let t502 = t41 * t116 - t42 * t117 - t379 * t108;
-        let t503 = t44 * t117 - t42 * t116 + t380 * t108;
-        let t504 = t43 * t116 - t45 * t117 - t381 * t108;
-        let t505 = t114 * t499;
-        let t506 = t115 * t500;
+        let t481 = t79 * t363;
+        let t482 = t88 * t95.1 * t477;
+        let t483 = t95.1 * t360 - t95.0 * t352 + t327 * t95.0 * t477;
+        let t484 = t361 - t480;
+        let t485 = t81.1 * t483 - t81.0 * t484;
+        let t486 = t81.1 * t95.1 * t477 + t81.0 * t363;
+        let t487 = t81.1 * t363 - t81.0 * t95.1 * t477;
+        let t488 = t478 + t479 - (t481 + t482) + t76 * t487;
+        let t489 = t480 + (t81.0 * t483 + t81.1 * t484);
+        let t490 = t71.0 * t95.0 * t477 - t71.1 * t486;
+        let t491 = t71.0 * t486 + t71.1 * t95.0 * t477;
+        let t492 = t65.1 * t490 - t65.0 * t487;
+        let t493 = (t65.0 * (t71.1 * t485 - t71.0 * t488 + t66 * t491) + t65.1 * t489);
+        let t494 = t60.1 * t492 + t60.0 * t491;
+        let t495 = t60.0 * t492 - t60.1 * t491;
+        let t496 = t55 * t494 - t56 * t495;
+        let t497 = t57 * t494 + t55 * t495;
+        let t498 = t58 * t497 - t493;
+        let t499 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t500 = t342 * t119.1 + t499 * t119.0;
+        let t501 = t335 + t115 * t343;
+        let t502 = t104.1 * t340 + t104.0 * t501;
+        let t503 = t104.1 * t501 - t104.0 * t340;
+        let t504 = t503;
+        let t505 = t95.0 * t502;
+        let t506 = t95.1 * t341;
+        let t507 = t95.0 * t343 - t95.1 * t104.1 * t500;
+        let t508 = t95.0 * t104.1 * t500 + t95.1 * t343;
+        let t509 = t76 * t508;
+        let t510 = t79 * t104.0 * t500;
+        let t511 = t88 * t507;
+        let t512 = t95.0 * t341 - t95.1 * t502 + t327 * t508;
+        let t513 = t503 - t509;
+        let t514 = t81.1 * t512 - t81.0 * t513;
+        let t515 = t81.1 * t507 + t81.0 * t104.0 * t500;
+        let t516 = t81.0 * t507 - t81.1 * t104.0 * t500;
+        let t517 = t510 + t511 - (t505 + t506) + t76 * t516;
         (
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
-            t476,
-            t477,
-            t478,
-            t479,
-            t480,
             t481,
             t482,
             t483,
@@ -14639,20 +11852,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t504,
             t505,
             t506,
+            t507,
+            t508,
+            t509,
+            t510,
+            t511,
+            t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
         )
     };
     let (
-        t507,
-        t508,
-        t509,
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
         t518,
         t519,
         t520,
@@ -14681,58 +11894,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t543,
         t544,
         t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+        t552,
+        t553,
+        t554,
     ) = {
-        let t507 = t106 * t501;
-        let t508 = t116 * t499;
-        let t509 = t117 * t500;
-        let t510 = t108 * t501;
-        let t511 = t118 * t499;
-        let t512 = t119 * t500;
-        let t513 = t110 * t501;
-        let t514 = t116 * t502;
-        let t515 = t117 * t503;
-        let t516 = t108 * t504;
-        let t517 = t118 * t502;
-        let t518 = t119 * t503;
-        let t519 = t110 * t504;
-        let t520 = t258 * t258;
-        let t521 = t38 * (t376 + t520);
-        let t522 = t374 * t256 * t257;
-        let t523 = t374 * t256 * t258;
-        let t524 = t38 * (t377 + t520);
-        let t525 = t374 * t257 * t258;
-        let t526 = t47 * t294;
-        let t527 = t47 * t295;
-        let t528 = t50 * t132 - t51 * t133 + t392 * t115;
-        let t529 = t53 * t133 - t51 * t132 - t393 * t115;
-        let t530 = t54 * t133 - t52 * t132 - t394 * t115;
-        let t531 = t50 * t134 + t51 * t135 + t392 * t117;
-        let t532 = t51 * t134 + t53 * t135 + t393 * t117;
-        let t533 = t52 * t134 + t54 * t135 + t394 * t117;
-        let t534 = t132 * t528;
-        let t535 = t133 * t529;
-        let t536 = t115 * t530;
-        let t537 = t134 * t528;
-        let t538 = t135 * t529;
-        let t539 = t117 * t530;
-        let t540 = t136 * t528;
-        let t541 = t137 * t529;
-        let t542 = t119 * t530;
-        let t543 = t134 * t531;
-        let t544 = t135 * t532;
-        let t545 = t117 * t533;
+        let t518 = t509 + (t81.0 * t512 + t81.1 * t513);
+        let t519 = t71.1 * t515 + t71.0 * t508;
+        let t520 = t71.0 * t515 - t71.1 * t508;
+        let t521 = t65.1 * t519 - t65.0 * t516;
+        let t522 = (t65.0 * (t71.1 * t514 - t71.0 * t517 - t66 * t520) + t65.1 * t518);
+        let t523 = t60.1 * t521 - t60.0 * t520;
+        let t524 = t60.0 * t521 + t60.1 * t520;
+        let t525 = t55 * t523 - t56 * t524;
+        let t526 = t57 * t523 + t55 * t524;
+        let t527 = t58 * t526 - t522;
+        let t528 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t529 = t324 * t65.0 * t71.1 * t81.1 + t324 * t65.1 * t81.0;
+        let t530 = t324 * t65.1 * t81.1 - t528 * t65.0 * t71.1 * t81.0;
+        let t531 = t95.1 * t529 - t528 * t65.0 * t71.0 * t95.0;
+        let t532 = t528 * t65.0 * t71.0 * t95.1 + t95.0 * t529;
+        let t533 = t104.1 * t531 + t104.0 * t530;
+        let t534 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+        let t535 = nalgebra::convert::<f64, T>(0.0159837_f64);
+        let t536 = nalgebra::convert::<f64, T>(0.000205751_f64);
+        let t537 = nalgebra::convert::<f64, T>(0.00833753_f64);
+        let t538 = nalgebra::convert::<f64, T>(0.0145784_f64);
+        let t539 = nalgebra::convert::<f64, T>(0.0295119_f64);
+        let t540 = nalgebra::convert::<f64, T>(0.00019629_f64);
+        let t541 = nalgebra::convert::<f64, T>(0.00881481_f64);
+        let t542 = nalgebra::convert::<f64, T>(0.00423096_f64);
+        let t543 = t331 + t427 - t429 + t58 * t439;
+        let t544 = t418 + t419 - t67 * t444;
+        let t545 = t71.0 * t398 + t71.1 * t452 - t67 * t71.1 * t451;
+        let t546 = t71.1 * t466 - t71.0 * t465 - t67 * t468;
+        let t547 = t71.0 * t485 + t71.1 * t488 + t67 * t490;
+        let t548 = t71.0 * t514 + t71.1 * t517 + t67 * t519;
+        let t549 = t378 - t377 - t462;
+        let t550 = t478 + t479 - t481 - t482;
+        let t551 = t510 - t505 - t506 + t511;
+        let t552 = t62 * nu[2] * t60.0 + t56 * nu[2] * t60.1;
+        let t553 = t57 * nu[2] * t60.0 - t62 * nu[2] * t60.1;
+        let t554 = t129 * t552;
         (
-            t507,
-            t508,
-            t509,
-            t510,
-            t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
             t518,
             t519,
             t520,
@@ -14761,18 +11970,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t543,
             t544,
             t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
         )
     };
     let (
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
-        t551,
-        t552,
-        t553,
-        t554,
         t555,
         t556,
         t557,
@@ -14803,72 +12012,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t582,
         t583,
         t584,
+        t585,
+        t586,
+        t587,
+        t588,
+        t589,
+        t590,
+        t591,
     ) = {
-        let t546 = t136 * t531;
-        let t547 = t137 * t532;
-        let t548 = t119 * t533;
-        let t549 = t295 * t295;
-        let t550 = t47 * (t389 + t549);
-        let t551 = t387 * t293 * t294;
-        let t552 = t537 - t538 - t539 - t551;
-        let t553 = t387 * t293 * t295;
-        let t554 = t540 - t541 - t542 - t553;
-        let t555 = t47 * (t390 + t549);
-        let t556 = t387 * t294 * t295;
-        let t557 = t546 + t547 + t548 - t556;
-        let t558 = (t403 - nalgebra::convert::<f64, T>(0.0036234897721241777_f64) - t402
-            + t410 + t439 + t468 + t497 + t526);
-        let t559 = t146 * (t326 + t329 + t341 + t352 + t365 + t375 + t388);
-        let t560 = t3 + t327 + t332 + t338 + t339 + t344 + t348 + t349 + t350 + t355
-            - t361 + t362 - t363 + t368 + t371 + t372 + t373 + t378 + t384 + t385 - t386
-            + t391 + t397 + t398 + t399 - t559;
-        let t561 = (t403 - t402 + t410 + t439 + t468 + t497 + t526);
-        let t562 = t326 - nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t329
-            + t341 + t352 + t365 + t375 + t388;
-        let t563 = t329 + t341 + t352 + t365 + t375 + t388;
-        let t564 = t403 + t410 + t439 + t468 + t497 + t526;
-        let t565 = t4 * t154 + t411 + t440 + t469 + t498 + t527;
-        let t566 = t65 * t66.1 * t404 - t65 * t66.0 * t405 + t62 * t406
-            - t328 * t152 * t153 + t421 - t422 + t423 - t435 + t450 + t451 - t452 - t464
-            + t479 + t480 + t481 - t493 + t508 + t509 - t510 - t522 + t537 - t538 - t539
-            - t551;
-        let t567 = t64
-            * (t426 - t66.0 * t404 - t66.1 * t405 - t328 * t153 * t154 - t424 - t425
-                - t436 - t453 + t454 - t455 - t465 + t482 + t483 + t484 - t494 + t511
-                + t512 - t513 - t523 + t540 - t541 - t542 - t553);
-        let t568 = t62
-            * (t431 - t66.0 * t407 - t66.1 * t408 - t328 * t152 * t154 - t430 + t432
-                - t438 - t459 + t460 - t461 - t467 + t488 + t489 + t490 - t496 + t517
-                + t518 - t519 - t525 + t546 + t547 + t548 - t556);
-        let t569 = t60 * t64 * t563;
-        let t570 = t60 * t62 * t564;
-        let t571 = t568 - t567 - t569 + t570;
-        let t572 = t62 * t565 - nalgebra::convert::<f64, T>(5.94509_f64) * t62;
-        let t573 = t64 * t565 - nalgebra::convert::<f64, T>(5.94509_f64) * t64;
-        let t574 = t68 * t65 * t66.1 * t66.0 - t65 * t66.0 * t73;
-        let t575 = t62 * t66.0 * t73 - t66.1 * t72;
-        let t576 = t65 * t66.0 * t72 - t67 * t62 * t65 * t66.0 * t66.0;
-        let t577 = nalgebra::convert::<f64, T>(10.129999999999999_f64);
-        let t578 = t341 + t352 + t365 + t375 + t388;
-        let t579 = t410 + t439 + t468 + t497 + t526;
-        let t580 = t411 + t440 + t469 + t498 + t527;
-        let t581 = t421 - t422 + t423 - t435 + t450 + t451 - t452 - t464 + t479 + t480
-            + t481 - t493 + t508 + t509 - t510 - t522 + t537 - t538 - t539 - t551;
-        let t582 = t426 - t424 - t425 - t436 - t453 + t454 - t455 - t465 + t482 + t483
-            + t484 - t494 + t511 + t512 - t513 - t523 + t540 - t541 - t542 - t553;
-        let t583 = t431 - t430 + t432 - t438 - t459 + t460 - t461 - t467 + t488 + t489
-            + t490 - t496 + t517 + t518 - t519 - t525 + t546 + t547 + t548 - t556;
-        let t584 = t62 * t66.0 * t582;
+        let t555 = t554 + nu[1] * t128;
+        let t556 = t129 * nu[1] * t61 - t1 * t553;
+        let t557 = t554 + t129 * nu[1] * t63;
+        let t558 = t129 * t61 * t555;
+        let t559 = t128 * t556;
+        let t560 = t1 * t63 * t556;
+        let t561 = t129 * t61 * t557;
+        let t562 = t55 * nu[2] * t60.1 - t56 * nu[2] * t60.0;
+        let t563 = t130 * t65.0 * t552;
+        let t564 = t130 * nu[3] * t61 * t65.1;
+        let t565 = t4 * t553;
+        let t566 = t130 * t65.0 * t562 + t130 * nu[3] * t64 * t65.1 - t4 * t552;
+        let t567 = t566;
+        let t568 = t567 + nu[1] * t135;
+        let t569 = t564 - t563 + t565 - nu[1] * t134;
+        let t570 = t567 + nu[1] * t133;
+        let t571 = t130 * t65.1 * t552 + t2 * nu[3] * t61 * t65.0
+            + t130 * nu[1] * t63 * t65.1;
+        let t572 = t130 * nu[1] * t61 * t65.1 - t2 * t65.1 * t553
+            - t130 * nu[3] * t63 * t65.0;
+        let t573 = t134 * t568;
+        let t574 = t135 * t569;
+        let t575 = t133 * t569;
+        let t576 = t2 * t63 * t65.1 * t569;
+        let t577 = t134 * t570;
+        let t578 = t134 * t571;
+        let t579 = nu[1] * t65.0 + nu[2] * t65.0;
+        let t580 = nu[1] * t65.1 + nu[2] * t65.1;
+        let t581 = t6 * t580;
+        let t582 = t9 * nu[3];
+        let t583 = t7 * t579;
+        let t584 = t302 * nu[3];
+        let t585 = t7 * t580;
+        let t586 = t6 * nu[3];
+        let t587 = t304 * t579;
+        let t588 = t303 * t580;
+        let t589 = t9 * t579;
+        let t590 = t301 * nu[3];
+        let t591 = t5 * t580;
         (
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
             t555,
             t556,
             t557,
@@ -14899,16 +12090,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t582,
             t583,
             t584,
+            t585,
+            t586,
+            t587,
+            t588,
+            t589,
+            t590,
+            t591,
         )
     };
     let (
-        t585,
-        t586,
-        t587,
-        t588,
-        t589,
-        t590,
-        t591,
         t592,
         t593,
         t594,
@@ -14941,76 +12132,89 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t621,
         t622,
         t623,
+        t624,
+        t625,
+        t626,
+        t627,
+        t628,
     ) = {
-        let t585 = t65 * t66.0 * t583;
-        let t586 = t66.1
-            * (t344 + t348 + t349 + t350 + t355 - t361 + t362 - t363 + t368 + t371 + t372
-                + t373 + t378 + t384 + t385 - t386 + t391 + t397 + t398 + t399);
-        let t587 = t575 * t578;
-        let t588 = t574 * t579;
-        let t589 = t62 * t66.0
-            * (t418 + t419 + t420 + t434 + t447 + t448 + t449 + t463 + t476 - t477 + t478
-                + t492 + t505 + t506 + t507 + t521 + t534 + t535 - t536 + t550)
-            + t65 * t66.0 * t581 + t66.1 * t582 + t576 * t579 - t575 * t580;
-        let t590 = t62 * t66.0 * t581
-            + t65 * t66.0
-                * (t427 + t428 + t429 + t437 + t456 + t457 - t458 + t466 + t485 + t486
-                    + t487 + t495 + t514 + t515 - t516 + t524 + t543 + t544 + t545
-                    + t555) + t66.1 * t583 + t574 * t580 - t576 * t578;
-        let t591 = t584 + t585 + t586 + t587 - t588;
-        let t592 = t577 * t574 - ((t66.1 * t579 - t65 * t66.0 * t580));
-        let t593 = t577 * t575 - ((t62 * t66.0 * t580 - t66.1 * t578));
-        let t594 = t577 * t576 - ((t65 * t66.0 * t578 - t62 * t66.0 * t579));
-        let t595 = t66.0 * t74.0 * t85 - t78 * t86;
-        let t596 = t76 * t86 + t66.0 * t74.0 * t84;
-        let t597 = t78 * t84 + t76 * t85;
-        let t598 = nalgebra::convert::<f64, T>(7.7299999999999995_f64);
-        let t599 = t352 + t365 + t375 + t388;
-        let t600 = t439 + t468 + t497 + t526;
-        let t601 = t440 + t469 + t498 + t527;
-        let t602 = t450 + t451 - t452 - t464 + t479 + t480 + t481 - t493 + t508 + t509
-            - t510 - t522 + t537 - t538 - t539 - t551;
-        let t603 = t454 - t453 - t455 - t465 + t482 + t483 + t484 - t494 + t511 + t512
-            - t513 - t523 + t540 - t541 - t542 - t553;
-        let t604 = t460 - t459 - t461 - t467 + t488 + t489 + t490 - t496 + t517 + t518
-            - t519 - t525 + t546 + t547 + t548 - t556;
-        let t605 = t76 * t603;
-        let t606 = t78 * t604;
-        let t607 = t66.0 * t74.0
-            * (t355 - t361 + t362 - t363 + t368 + t371 + t372 + t373 + t378 + t384 + t385
-                - t386 + t391 + t397 + t398 + t399);
-        let t608 = t596 * t599;
-        let t609 = t595 * t600;
-        let t610 = t78 * t602
-            - t76
-                * (t447 + t448 + t449 + t463 + t476 - t477 + t478 + t492 + t505 + t506
-                    + t507 + t521 + t534 + t535 - t536 + t550) + t66.0 * t74.0 * t603
-            + t597 * t600 + t596 * t601;
-        let t611 = t78
-            * (t456 + t457 - t458 + t466 + t485 + t486 + t487 + t495 + t514 + t515 - t516
-                + t524 + t543 + t544 + t545 + t555) - t76 * t602 + t66.0 * t74.0 * t604
-            + t595 * t601 - t597 * t599;
-        let t612 = t606 - t605 + t607 - t608 - t609;
-        let t613 = t598 * t595 - ((t66.0 * t74.0 * t600 - t78 * t601));
-        let t614 = (t76 * t601 + t66.0 * t74.0 * t599) - t598 * t596;
-        let t615 = t598 * t597 - ((t78 * t599 + t76 * t600));
-        let t616 = t93 * t102 - t91 * t103;
-        let t617 = t89 * t103 - t93 * t101;
-        let t618 = t91 * t101 - t89 * t102;
-        let t619 = nalgebra::convert::<f64, T>(5.13_f64);
-        let t620 = t365 + t375 + t388;
-        let t621 = t468 + t497 + t526;
-        let t622 = t469 + t498 + t527;
-        let t623 = t479 + t480 + t481 - t493 + t508 + t509 - t510 - t522 + t537 - t538
-            - t539 - t551;
+        let t592 = t302 * t579;
+        let t593 = t8 * nu[3];
+        let t594 = t304 * t580;
+        let t595 = nalgebra::convert::<f64, T>(0.0102446_f64) * t579;
+        let t596 = nalgebra::convert::<f64, T>(0.0288066_f64) * t580;
+        let t597 = t303 * nu[3];
+        let t598 = t10 * t579;
+        let t599 = t303 * nu[3] * t65.1;
+        let t600 = t9 * nu[3] * t65.0;
+        let t601 = t65.0
+            * (t596 - t582
+                + t337
+                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t580 - t582
+                        - ((t596 - t582))
+                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t579));
+        let t602 = t65.1
+            * (t337
+                * (t302 * t580 - ((t7 * nu[3] - t5 * t579 - t581)) - t8 * t579
+                    + (t597 + t598)) - t597 - t598);
+        let t603 = t65.0
+            * (t6 * nu[3] * t65.0 - t301 * nu[3] * t65.1
+                - t65.0 * (t586 + t588 - t337 * (t584 + t585 + (t586 + t588)))
+                - t65.1
+                    * (t337
+                        * ((t583 + t590) - t583
+                            + nalgebra::convert::<f64, T>(0.018562000000000002_f64)
+                                * nu[3] + nalgebra::convert::<f64, T>(0.0038109_f64) * t580)
+                        - t583 - t590));
+        let t604 = t65.1
+            * (t8 * nu[3] * t65.0 - t302 * nu[3] * t65.1
+                - t65.0
+                    * (t593 - t594
+                        + t337
+                            * (t5 * nu[3] - ((t9 * t580 - t583 + t10 * nu[3]))
+                                + t303 * t579 - ((t593 - t594))))
+                - t65.1 * (t589 - t584 + t337 * (t586 - t587 - ((t589 - t584)))));
+        let t605 = t65.0
+            * (t592 - t591
+                + t337
+                    * ((t6 * t579 + t8 * t580 + t582) + t304 * nu[3] - t10 * t580
+                        - ((t592 - t591))));
+        let t606 = t65.1
+            * (t595 - t581
+                + t337
+                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * nu[3] - t581
+                        - ((t595 - t581))
+                        - nalgebra::convert::<f64, T>(0.0007421999999999984_f64)
+                            * t579));
+        let t607 = t71.0 * t553 - t65.1 * t71.1 * t552 - nu[3] * t61 * t65.0 * t71.1
+            - nu[4] * t61 * t65.1 * t71.0 - nu[4] * t63 * t71.1;
+        let t608 = t65.1 * t71.0 * t552 + nu[3] * t61 * t65.0 * t71.0
+            - nu[4] * t61 * t65.1 * t71.1 + t71.1 * t553 + nu[4] * t63 * t71.0;
+        let t609 = t65.1 * t71.1 * t562 - nu[3] * t64 * t65.0 * t71.1
+            - nu[4] * t64 * t65.1 * t71.0 - t71.0 * t552 + nu[4] * t61 * t71.1;
+        let t610 = nu[3] * t64 * t65.0 * t71.0 - t65.1 * t71.0 * t562
+            - nu[4] * t64 * t65.1 * t71.1 - t71.1 * t552 - nu[4] * t61 * t71.0;
+        let t611 = t12 * t607;
+        let t612 = t13 * t608;
+        let t613 = t12 * t609;
+        let t614 = t13 * t610;
+        let t615 = t143 * t65.0 * t552;
+        let t616 = t143 * nu[3] * t61 * t65.1;
+        let t617 = t613 + t614 + t143 * t65.0 * t562 + t143 * nu[3] * t64 * t65.1;
+        let t618 = t617;
+        let t619 = t618 + nu[1] * t145;
+        let t620 = t611 + t612 - t615 + t616 - nu[1] * t146;
+        let t621 = t618 + nu[1] * t148;
+        let t622 = t140 * nu[3] * t65.1 * t71.1;
+        let t623 = t12 * nu[4] * t65.0 * t71.0;
+        let t624 = t13 * nu[3] * t65.1 * t71.0;
+        let t625 = t13 * nu[4] * t65.0 * t71.1;
+        let t626 = t623 - t622 + t624 + t625
+            - nalgebra::convert::<f64, T>(0.278_f64) * nu[3] * t65.0;
+        let t627 = t146 * t553 - t63 * t617 + t148 * t552
+            - t61 * (t611 + t612 - t615 + t616);
+        let t628 = t61 * t626 - t149 * t552 - nu[1] * t63 * t149;
         (
-            t585,
-            t586,
-            t587,
-            t588,
-            t589,
-            t590,
-            t591,
             t592,
             t593,
             t594,
@@ -15043,14 +12247,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t621,
             t622,
             t623,
+            t624,
+            t625,
+            t626,
+            t627,
+            t628,
         )
     };
     let (
-        t624,
-        t625,
-        t626,
-        t627,
-        t628,
         t629,
         t630,
         t631,
@@ -15085,64 +12289,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t660,
         t661,
         t662,
+        t663,
+        t664,
+        t665,
     ) = {
-        let t624 = t482 + t483 + t484 - t494 + t511 + t512 - t513 - t523 + t540 - t541
-            - t542 - t553;
-        let t625 = t488 + t489 + t490 - t496 + t517 + t518 - t519 - t525 + t546 + t547
-            + t548 - t556;
-        let t626 = t89 * t624;
-        let t627 = t91 * t625;
-        let t628 = t93
-            * (t368 + t371 + t372 + t373 + t378 + t384 + t385 - t386 + t391 + t397 + t398
-                + t399);
-        let t629 = t617 * t620;
-        let t630 = t616 * t621;
-        let t631 = t89
-            * (t476 - t477 + t478 + t492 + t505 + t506 + t507 + t521 + t534 + t535 - t536
-                + t550) + t91 * t623 + t93 * t624 + t618 * t621 - t617 * t622;
-        let t632 = t89 * t623
-            + t91
-                * (t485 + t486 + t487 + t495 + t514 + t515 - t516 + t524 + t543 + t544
-                    + t545 + t555) + t93 * t625 + t616 * t622 - t618 * t620;
-        let t633 = t626 + t627 + t628 + t629 - t630;
-        let t634 = t619 * t616 - ((t93 * t621 - t91 * t622));
-        let t635 = t619 * t617 - ((t89 * t622 - t93 * t620));
-        let t636 = t619 * t618 - ((t91 * t620 - t89 * t621));
-        let t637 = t102 * t110 - t103 * t108;
-        let t638 = t103 * t106 + t101 * t110;
-        let t639 = t101 * t108 + t102 * t106;
-        let t640 = nalgebra::convert::<f64, T>(3.23_f64);
-        let t641 = t375 + t388;
-        let t642 = t497 + t526;
-        let t643 = t498 + t527;
-        let t644 = t508 + t509 - t510 - t522 + t537 - t538 - t539 - t551;
-        let t645 = t511 + t512 - t513 - t523 + t540 - t541 - t542 - t553;
-        let t646 = t517 + t518 - t519 - t525 + t546 + t547 + t548 - t556;
-        let t647 = t106 * t645;
-        let t648 = t108 * t646;
-        let t649 = t110 * (t378 + t384 + t385 - t386 + t391 + t397 + t398 + t399);
-        let t650 = t638 * t641;
-        let t651 = t637 * t642;
-        let t652 = t108 * t644
-            - t106 * (t505 + t506 + t507 + t521 + t534 + t535 - t536 + t550)
-            + t110 * t645 + t639 * t642 + t638 * t643;
-        let t653 = t108 * (t514 + t515 - t516 + t524 + t543 + t544 + t545 + t555)
-            - t106 * t644 + t110 * t646 + t637 * t643 - t639 * t641;
-        let t654 = t648 - t647 + t649 - t650 - t651;
-        let t655 = t640 * t637 - ((t110 * t642 - t108 * t643));
-        let t656 = (t106 * t643 + t110 * t641) - t640 * t638;
-        let t657 = t640 * t639 - ((t108 * t641 + t106 * t642));
-        let t658 = t117 * t130 - t119 * t129;
-        let t659 = t119 * t128 - t115 * t130;
-        let t660 = t115 * t129 - t117 * t128;
-        let t661 = t115 * t554;
-        let t662 = t117 * t557;
+        let t629 = t63 * t626 - t149 * t553 + nu[1] * t61 * t149;
+        let t630 = t67 * t65.0 * t552;
+        let t631 = t67 * nu[3] * t61 * t65.1;
+        let t632 = t66 * nu[3] * t65.0;
+        let t633 = (t631 - t630);
+        let t634 = t611 + t612 - t615 + t616 - t633;
+        let t635 = t613 + t614 - t153 * t65.0 * t562 - t153 * nu[3] * t64 * t65.1;
+        let t636 = t623 - t622 + t624 + t625
+            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * nu[3] * t65.0;
+        let t637 = nu[3] * t61 * t65.1 * t154 - t65.0 * t154 * t552 + t61 * t65.0 * t635
+            - t65.0 * t152 * t562 - nu[3] * t64 * t65.1 * t152 - t64 * t65.0 * t634;
+        let t638 = t65.0 * t156 * t562 + nu[3] * t64 * t65.1 * t156 + t64 * t65.0 * t636
+            + nu[3] * t65.0 * t154 - t65.1 * t635 - nu[1] * t158;
+        let t639 = t65.1 * t634 - nu[3] * t65.0 * t152 + t65.0 * t156 * t552
+            - nu[3] * t61 * t65.1 * t156 - t61 * t65.0 * t636 + nu[1] * t157;
+        let t640 = t146 * t619;
+        let t641 = t145 * t620;
+        let t642 = t148 * t620;
+        let t643 = t63 * t149 * t620;
+        let t644 = t158 * t620;
+        let t645 = t146 * t621;
+        let t646 = t146 * t628;
+        let t647 = t146 * t638;
+        let t648 = nu[3] * t71.0 - nu[1] * t65.0 * t71.1 - nu[2] * t65.0 * t71.1;
+        let t649 = nu[1] * t65.0 * t71.0 + nu[2] * t65.0 * t71.0 + nu[3] * t71.1;
+        let t650 = nu[4] + nu[1] * t65.1 + nu[2] * t65.1;
+        let t651 = t16 * t649;
+        let t652 = t19 * t650;
+        let t653 = t17 * t648;
+        let t654 = t305 * t650;
+        let t655 = t17 * t649;
+        let t656 = t16 * t650;
+        let t657 = t536 * t648;
+        let t658 = t306 * t649;
+        let t659 = t19 * t648;
+        let t660 = nalgebra::convert::<f64, T>(0.0143788_f64) * t650;
+        let t661 = t15 * t649;
+        let t662 = t305 * t648;
+        let t663 = t18 * t650;
+        let t664 = t536 * t649;
+        let t665 = t535 * t648;
         (
-            t624,
-            t625,
-            t626,
-            t627,
-            t628,
             t629,
             t630,
             t631,
@@ -15177,12 +12369,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t660,
             t661,
             t662,
+            t663,
+            t664,
+            t665,
         )
     };
     let (
-        t663,
-        t664,
-        t665,
         t666,
         t667,
         t668,
@@ -15219,67 +12411,68 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t699,
         t700,
         t701,
+        t702,
     ) = {
-        let t663 = t119 * (t391 + t397 + t398 + t399);
-        let t664 = t47 * t293 * t659;
-        let t665 = t387 * t294 * t658;
-        let t666 = t47 * t294 * t660 - t115 * (t534 + t535 - t536 + t550) - t117 * t552
-            - t119 * t554 - t387 * t295 * t659;
-        let t667 = t47 * t295 * t658 - t115 * t552 - t117 * (t543 + t544 + t545 + t555)
-            - t119 * t557 - t387 * t293 * t660;
-        let t668 = t664 - t661 - t662 - t663 - t665;
-        let t669 = t47 * t658 - ((t47 * t117 * t295 - t387 * t119 * t294));
-        let t670 = t47 * t659 - ((t47 * t119 * t293 - t387 * t115 * t295));
-        let t671 = t47 * t660 - ((t47 * t115 * t294 - t387 * t117 * t293));
-        let t672 = t568 - t567 - t569 + t570 - t146 * t573;
-        let t673 = t584 + t585 + t586 + t587 - t588 - t146 * t593;
-        let t674 = t62 * t590 - t64 * t589 - t147 * t62 * t592 - t60 * t64 * t593
-            + t59 * t62 * t594;
-        let t675 = t606 - t605 + t607 - t608 - t609 - t146 * t614;
-        let t676 = t62 * t611 - t64 * t610 - t147 * t62 * t613 - t60 * t64 * t614
-            + t59 * t62 * t615;
-        let t677 = t62 * t66.0 * t610 + t65 * t66.0 * t611 + t66.1 * t612 + t574 * t613
-            + t575 * t614 + t576 * t615;
-        let t678 = t626 + t627 + t628 + t629 - t630 - t146 * t635;
-        let t679 = t62 * t632 - t64 * t631 - t147 * t62 * t634 - t60 * t64 * t635
-            + t59 * t62 * t636;
-        let t680 = t62 * t66.0 * t631 + t65 * t66.0 * t632 + t66.1 * t633 + t574 * t634
-            + t575 * t635 + t576 * t636;
-        let t681 = t78 * t632 - t76 * t631 + t66.0 * t74.0 * t633 + t595 * t634
-            - t596 * t635 + t597 * t636;
-        let t682 = t648 - t647 + t649 - t650 - t651 - t146 * t656;
-        let t683 = t62 * t653 - t64 * t652 - t147 * t62 * t655 - t60 * t64 * t656
-            + t59 * t62 * t657;
-        let t684 = t62 * t66.0 * t652 + t65 * t66.0 * t653 + t66.1 * t654 + t574 * t655
-            + t575 * t656 + t576 * t657;
-        let t685 = t78 * t653 - t76 * t652 + t66.0 * t74.0 * t654 + t595 * t655
-            - t596 * t656 + t597 * t657;
-        let t686 = t89 * t652 + t91 * t653 + t93 * t654 + t616 * t655 + t617 * t656
-            + t618 * t657;
-        let t687 = t664 - t661 - t662 - t663 - t665 - t146 * t670;
-        let t688 = t62 * t667 - t64 * t666 - t147 * t62 * t669 - t60 * t64 * t670
-            + t59 * t62 * t671;
-        let t689 = t62 * t66.0 * t666 + t65 * t66.0 * t667 + t66.1 * t668 + t574 * t669
-            + t575 * t670 + t576 * t671;
-        let t690 = t78 * t667 - t76 * t666 + t66.0 * t74.0 * t668 + t595 * t669
-            - t596 * t670 + t597 * t671;
-        let t691 = t89 * t666 + t91 * t667 + t93 * t668 + t616 * t669 + t617 * t670
-            + t618 * t671;
-        let t692 = t108 * t667 - t106 * t666 + t110 * t668 + t637 * t669 - t638 * t670
-            + t639 * t671;
-        let t693 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
-        let t694 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t695 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t696 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t697 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t698 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t699 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t700 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t701 = nalgebra::convert::<f64, T>(0.00881481_f64);
+        let t666 = t537 * t649;
+        let t667 = t306 * t650;
+        let t668 = t20 * t648;
+        let t669 = t658 - t656 + t337 * (t654 - t655 - ((t658 - t656)));
+        let t670 = t337
+            * ((t653 + t660) - t653 - nalgebra::convert::<f64, T>(0.000411502_f64) * t649
+                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t650) - t653
+            - t660;
+        let t671 = t661 + t662
+            + t337
+                * (t536 * t650 - ((t18 * t649 - t16 * t648 - t652)) + t20 * t649
+                    - ((t661 + t662)));
+        let t672 = t663 + t664
+            + t337
+                * (t15 * t650 - ((t20 * t650 - t653 - t19 * t649)) + t306 * t648
+                    - ((t663 + t664)));
+        let t673 = t654 - t659 + t337 * (t657 - t656 - ((t654 - t659)));
+        let t674 = t337
+            * ((t651 + t665) - t651
+                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t648
+                - nalgebra::convert::<f64, T>(0.0041013_f64) * t650) - t651 - t665;
+        let t675 = t337
+            * ((t652 + t666) - t652 - nalgebra::convert::<f64, T>(0.000325326_f64) * t648
+                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t649) - t652
+            - t666;
+        let t676 = t667 + t668
+            + t337
+                * (t305 * t649 - ((t15 * t648 - t651 - t17 * t650)) + t18 * t648
+                    - ((t667 + t668)));
+        let t677 = t337 * (t658 - t659 - ((t657 - t655)));
+        let t678 = nu[4] * t65.0 * t71.0 - nu[3] * t65.1 * t71.1;
+        let t679 = nu[3] * t65.1 * t71.0 + nu[4] * t65.0 * t71.1;
+        let t680 = t17 * t678;
+        let t681 = t19 * t679;
+        let t682 = t537 * nu[3] * t65.0;
+        let t683 = t65.0 * t71.1 * t675;
+        let t684 = t65.0 * t71.0 * t676;
+        let t685 = t65.1 * (t657 - t655 + t677);
+        let t686 = t15 * t678 - t16 * t679 + t306 * nu[3] * t65.0 - t65.0 * t71.1 * t669
+            + t65.0 * t71.0 * t670 + t65.1 * t671;
+        let t687 = t18 * t679 - t16 * t678 + t536 * nu[3] * t65.0 - t65.0 * t71.1 * t672
+            + t65.0 * t71.0 * t673 + t65.1 * t674;
+        let t688 = t65.0 * t71.1 * t686;
+        let t689 = t65.0 * t71.0 * t687;
+        let t690 = t65.1 * (t684 - t680 - t681 - t682 - t683 + t685);
+        let t691 = t71.0 * t686;
+        let t692 = t71.1 * t687;
+        let t693 = t17 * nu[4] * t71.1;
+        let t694 = t536 * nu[4] * t71.0;
+        let t695 = t71.0 * t675;
+        let t696 = t71.1 * t676;
+        let t697 = t15 * nu[4] * t71.1 + t305 * nu[4] * t71.0 + t71.0 * t669
+            + t71.1 * t670;
+        let t698 = t71.0 * t672 - t16 * nu[4] * t71.1 - t535 * nu[4] * t71.0
+            + t71.1 * t673;
+        let t699 = t65.0 * t71.1 * t697;
+        let t700 = t65.0 * t71.0 * t698;
+        let t701 = t65.1 * (t694 - t693 + t695 + t696);
+        let t702 = t65.0 * t71.1 * t671;
         (
-            t663,
-            t664,
-            t665,
             t666,
             t667,
             t668,
@@ -15316,10 +12509,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t699,
             t700,
             t701,
+            t702,
         )
     };
     let (
-        t702,
         t703,
         t704,
         t705,
@@ -15357,51 +12550,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t737,
         t738,
         t739,
-        t740,
     ) = {
-        let t702 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t703 = t63 * nu[2] * t61.0 + t57 * nu[2] * t61.1;
-        let t704 = t58 * nu[2] * t61.0 - t63 * nu[2] * t61.1;
-        let t705 = t145 * t703;
-        let t706 = t705 + nu[1] * t144;
-        let t707 = t145 * nu[1] * t62 - t1 * t704;
-        let t708 = t705 + t145 * nu[1] * t64;
-        let t709 = t145 * t62 * t706;
-        let t710 = t144 * t707;
-        let t711 = t1 * t64 * t707;
-        let t712 = t145 * t62 * t708;
-        let t713 = t56 * nu[2] * t61.1 - t57 * nu[2] * t61.0;
-        let t714 = t148 * t66.0 * t703;
-        let t715 = t148 * nu[3] * t62 * t66.1;
-        let t716 = t5 * t704;
-        let t717 = t148 * t66.0 * t713 + t148 * nu[3] * t65 * t66.1 - t5 * t703;
-        let t718 = t717;
-        let t719 = t718 + nu[1] * t153;
-        let t720 = t715 - t714 + t716 - nu[1] * t152;
-        let t721 = t718 + nu[1] * t151;
-        let t722 = t148 * t66.1 * t703 + t2 * nu[3] * t62 * t66.0
-            + t148 * nu[1] * t64 * t66.1;
-        let t723 = t148 * nu[1] * t62 * t66.1 - t2 * t66.1 * t704
-            - t148 * nu[3] * t64 * t66.0;
-        let t724 = t152 * t719;
-        let t725 = t153 * t720;
-        let t726 = t151 * t720;
-        let t727 = t2 * t64 * t66.1 * t720;
-        let t728 = t152 * t721;
-        let t729 = t152 * t722;
-        let t730 = nu[1] * t66.0 + nu[2] * t66.0;
-        let t731 = nu[1] * t66.1 + nu[2] * t66.1;
-        let t732 = t7 * t731;
-        let t733 = t10 * nu[3];
-        let t734 = t8 * t730;
-        let t735 = t334 * nu[3];
-        let t736 = t8 * t731;
-        let t737 = t7 * nu[3];
-        let t738 = t337 * t730;
-        let t739 = t336 * t731;
-        let t740 = t10 * t730;
+        let t703 = t65.0 * t71.0 * t674;
+        let t704 = t67 * t65.0 * t562;
+        let t705 = t67 * nu[3] * t64 * t65.1;
+        let t706 = t76 * t607;
+        let t707 = t76 * t609;
+        let t708 = t81.1 * t607 - nu[5] * t72 * t81.0 + t65.0 * t81.0 * t552
+            - nu[3] * t61 * t65.1 * t81.0 - nu[5] * t61 * t65.0 * t81.1;
+        let t709 = t81.0 * t607 + nu[5] * t72 * t81.1 - t65.0 * t81.1 * t552
+            + nu[3] * t61 * t65.1 * t81.1 - nu[5] * t61 * t65.0 * t81.0;
+        let t710 = t81.1 * t609 - nu[5] * t74 * t81.0 - t65.0 * t81.0 * t562
+            - nu[3] * t64 * t65.1 * t81.0 - nu[5] * t64 * t65.0 * t81.1;
+        let t711 = t81.0 * t609 + nu[5] * t74 * t81.1 + t65.0 * t81.1 * t562
+            + nu[3] * t64 * t65.1 * t81.1 - nu[5] * t64 * t65.0 * t81.0;
+        let t712 = t14 * t708;
+        let t713 = t22 * t709;
+        let t714 = t162 * t608;
+        let t715 = t14 * t710;
+        let t716 = t22 * t711;
+        let t717 = t162 * t610;
+        let t718 = t704 + t705 + t707 - t715 + t716 - t717;
+        let t719 = t718;
+        let t720 = t719 + nu[1] * t170;
+        let t721 = t631 - t630 + t706 - t712 + t713 - t714 - nu[1] * t171;
+        let t722 = t719 + nu[1] * t172;
+        let t723 = t79 * nu[3] * t65.1 * t71.1;
+        let t724 = t76 * nu[4] * t65.0 * t71.0;
+        let t725 = nu[4] * t65.0 * t71.0 * t81.1 - nu[3] * t65.1 * t71.1 * t81.1
+            + nu[5] * t65.0 * t71.1 * t81.0 + nu[3] * t65.0 * t81.0
+            - nu[5] * t65.1 * t81.1;
+        let t726 = nu[4] * t65.0 * t71.0 * t81.0 - nu[3] * t65.1 * t71.1 * t81.0
+            - nu[5] * t65.0 * t71.1 * t81.1 - nu[3] * t65.0 * t81.1
+            - nu[5] * t65.1 * t81.0;
+        let t727 = t14 * t725;
+        let t728 = t22 * t726;
+        let t729 = t162 * nu[3] * t65.1 * t71.0;
+        let t730 = t162 * nu[4] * t65.0 * t71.1;
+        let t731 = t724 - t632 - t723 - t727 + t728 - t729 - t730;
+        let t732 = t171 * t553 - t63 * t718 + t172 * t552
+            - t61 * (t631 - t630 + t706 - t712 + t713 - t714);
+        let t733 = t61 * t731 - t173 * t552 - nu[1] * t63 * t173;
+        let t734 = t63 * t731 - t173 * t553 + nu[1] * t61 * t173;
+        let t735 = t631 - t630 - t633 + t706 - t712 + t713 - t714;
+        let t736 = t707 - t715 + t716 - t717;
+        let t737 = t724 - t723 - t727 + t728 - t729 - t730;
+        let t738 = nu[3] * t61 * t65.1 * t176 - t65.0 * t176 * t552 + t61 * t65.0 * t736
+            - t65.0 * t175 * t562 - nu[3] * t64 * t65.1 * t175 - t64 * t65.0 * t735;
+        let t739 = t65.0 * t177 * t562 + nu[3] * t64 * t65.1 * t177 + t64 * t65.0 * t737
+            + nu[3] * t65.0 * t176 - t65.1 * t736 - nu[1] * t179;
         (
-            t702,
             t703,
             t704,
             t705,
@@ -15439,10 +12637,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t737,
             t738,
             t739,
-            t740,
         )
     };
     let (
+        t740,
         t741,
         t742,
         t743,
@@ -15479,89 +12677,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t774,
         t775,
         t776,
-        t777,
-        t778,
-        t779,
     ) = {
-        let t741 = t333 * nu[3];
-        let t742 = t6 * t731;
-        let t743 = t334 * t730;
-        let t744 = t9 * nu[3];
-        let t745 = t337 * t731;
-        let t746 = t335 * t730;
-        let t747 = nalgebra::convert::<f64, T>(0.0288066_f64) * t731;
-        let t748 = t336 * nu[3];
-        let t749 = t11 * t730;
-        let t750 = t336 * nu[3] * t66.1;
-        let t751 = t10 * nu[3] * t66.0;
-        let t752 = t66.0
-            * (t747 - t733
-                + t694
-                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t731 - t733
-                        - ((t747 - t733))
-                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t730));
-        let t753 = t66.1
-            * (t694
-                * (t334 * t731 - ((t8 * nu[3] - t6 * t730 - t732)) - t9 * t730
-                    + (t748 + t749)) - t748 - t749);
-        let t754 = t66.0
-            * (t7 * nu[3] * t66.0 - t333 * nu[3] * t66.1
-                - t66.0 * (t737 + t739 - t694 * (t735 + t736 + (t737 + t739)))
-                - t66.1
-                    * (t694
-                        * ((t734 + t741) - t734
-                            + nalgebra::convert::<f64, T>(0.018562000000000002_f64)
-                                * nu[3] + nalgebra::convert::<f64, T>(0.0038109_f64) * t731)
-                        - t734 - t741));
-        let t755 = t66.1
-            * (t9 * nu[3] * t66.0 - t334 * nu[3] * t66.1
-                - t66.0
-                    * (t744 - t745
-                        + t694
-                            * (t6 * nu[3] - ((t10 * t731 - t734 + t11 * nu[3]))
-                                + t336 * t730 - ((t744 - t745))))
-                - t66.1 * (t740 - t735 + t694 * (t737 - t738 - ((t740 - t735)))));
-        let t756 = t66.0
-            * (t743 - t742
-                + t694
-                    * ((t7 * t730 + t9 * t731 + t733) + t337 * nu[3] - t11 * t731
-                        - ((t743 - t742))));
-        let t757 = t66.1
-            * (t746 - t732
-                + t694
-                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * nu[3] - t732
-                        - ((t746 - t732))
-                        - nalgebra::convert::<f64, T>(0.0007421999999999984_f64)
-                            * t730));
-        let t758 = t74.0 * t704 - t66.1 * t74.1 * t703 - nu[3] * t62 * t66.0 * t74.1
-            - nu[4] * t62 * t66.1 * t74.0 - nu[4] * t64 * t74.1;
-        let t759 = t66.1 * t74.0 * t703 + nu[3] * t62 * t66.0 * t74.0
-            - nu[4] * t62 * t66.1 * t74.1 + t74.1 * t704 + nu[4] * t64 * t74.0;
-        let t760 = t66.1 * t74.1 * t713 - nu[3] * t65 * t66.0 * t74.1
-            - nu[4] * t65 * t66.1 * t74.0 - t74.0 * t703 + nu[4] * t62 * t74.1;
-        let t761 = nu[3] * t65 * t66.0 * t74.0 - t66.1 * t74.0 * t713
-            - nu[4] * t65 * t66.1 * t74.1 - t74.1 * t703 - nu[4] * t62 * t74.0;
-        let t762 = t13 * t758;
-        let t763 = t14 * t759;
-        let t764 = t13 * t760;
-        let t765 = t14 * t761;
-        let t766 = t163 * t66.0 * t703;
-        let t767 = t163 * nu[3] * t62 * t66.1;
-        let t768 = t764 + t765 + t163 * t66.0 * t713 + t163 * nu[3] * t65 * t66.1;
-        let t769 = t768;
-        let t770 = t769 + nu[1] * t165;
-        let t771 = t762 + t763 - t766 + t767 - nu[1] * t166;
-        let t772 = t769 + nu[1] * t169;
-        let t773 = t160 * nu[3] * t66.1 * t74.1;
-        let t774 = t13 * nu[4] * t66.0 * t74.0;
-        let t775 = t14 * nu[3] * t66.1 * t74.0;
-        let t776 = t14 * nu[4] * t66.0 * t74.1;
-        let t777 = t774 - t773 + t775 + t776
-            - nalgebra::convert::<f64, T>(0.278_f64) * nu[3] * t66.0;
-        let t778 = t166 * t704 - t64 * t768 + t169 * t703
-            - t62 * (t762 + t763 - t766 + t767);
-        let t779 = t62 * t777 - t170 * t703 - nu[1] * t64 * t170;
+        let t740 = t65.1 * t735 - nu[3] * t65.0 * t175 + t65.0 * t177 * t552
+            - nu[3] * t61 * t65.1 * t177 - t61 * t65.0 * t737 + nu[1] * t178;
+        let t741 = (t631 - t630 + t706);
+        let t742 = t631 - t630 + t706 - t712 + t713 - t714 - t741;
+        let t743 = (t704 + t705 + t707);
+        let t744 = t704 + t705 + t707 - t715 + t716 - t717 - t743;
+        let t745 = (t724 - t632 - t723);
+        let t746 = t724 - t632 - t723 - t727 + t728 - t729 - t730 - t745;
+        let t747 = t184 * t608 - t73 * t744 - t182 * t610 - t75 * t742;
+        let t748 = t186 * t610 + t75 * t746 - nu[3] * t65.1 * t71.0 * t184
+            - nu[4] * t65.0 * t71.1 * t184 - t65.0 * t71.0 * t744 - nu[1] * t188;
+        let t749 = nu[3] * t65.1 * t71.0 * t182 + nu[4] * t65.0 * t71.1 * t182
+            + t65.0 * t71.0 * t742 - t186 * t608 + t73 * t746 + nu[1] * t187;
+        let t750 = t171 * t720;
+        let t751 = t170 * t721;
+        let t752 = t172 * t721;
+        let t753 = t63 * t173 * t721;
+        let t754 = t179 * t721;
+        let t755 = t188 * t721;
+        let t756 = t171 * t722;
+        let t757 = t171 * t733;
+        let t758 = t171 * t739;
+        let t759 = t171 * t748;
+        let t760 = nu[1] * t87;
+        let t761 = nu[2] * t87;
+        let t762 = nu[3] * t71.0 * t81.0;
+        let t763 = nu[3] * t71.0 * t81.1 - nu[1] * t86 - nu[2] * t86 - nu[4] * t81.0;
+        let t764 = nu[4] * t81.1;
+        let t765 = t760 + t761 + t762 + t764;
+        let t766 = nu[1] * t65.0 * t71.0 + nu[2] * t65.0 * t71.0 + nu[3] * t71.1 + nu[5];
+        let t767 = t24 * t765;
+        let t768 = t27 * t766;
+        let t769 = t25 * t763;
+        let t770 = t310 * t766;
+        let t771 = t25 * t765;
+        let t772 = t24 * t766;
+        let t773 = t308 * t763;
+        let t774 = t307 * t765;
+        let t775 = t27 * t763;
+        let t776 = t309 * t766;
         (
+            t740,
             t741,
             t742,
             t743,
@@ -15598,12 +12756,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t774,
             t775,
             t776,
-            t777,
-            t778,
-            t779,
         )
     };
     let (
+        t777,
+        t778,
+        t779,
         t780,
         t781,
         t782,
@@ -15638,56 +12796,72 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t811,
         t812,
         t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
     ) = {
-        let t780 = t64 * t777 - t170 * t704 + nu[1] * t62 * t170;
-        let t781 = t68 * t66.0 * t703;
-        let t782 = t68 * nu[3] * t62 * t66.1;
-        let t783 = t67 * nu[3] * t66.0;
-        let t784 = (t782 - t781);
-        let t785 = t762 + t763 - t766 + t767 - t784;
-        let t786 = t764 + t765 - t174 * t66.0 * t713 - t174 * nu[3] * t65 * t66.1;
-        let t787 = t774 - t773 + t775 + t776
-            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * nu[3] * t66.0;
-        let t788 = nu[3] * t62 * t66.1 * t175 - t66.0 * t175 * t703 + t62 * t66.0 * t786
-            - t66.0 * t173 * t713 - nu[3] * t65 * t66.1 * t173 - t65 * t66.0 * t785;
-        let t789 = t66.0 * t177 * t713 + nu[3] * t65 * t66.1 * t177 + t65 * t66.0 * t787
-            + nu[3] * t66.0 * t175 - t66.1 * t786 - nu[1] * t179;
-        let t790 = t66.1 * t785 - nu[3] * t66.0 * t173 + t66.0 * t177 * t703
-            - nu[3] * t62 * t66.1 * t177 - t62 * t66.0 * t787 + nu[1] * t178;
-        let t791 = t166 * t770;
-        let t792 = t165 * t771;
-        let t793 = t169 * t771;
-        let t794 = t64 * t170 * t771;
-        let t795 = t179 * t771;
-        let t796 = t166 * t772;
-        let t797 = t166 * t779;
-        let t798 = t166 * t789;
-        let t799 = nu[3] * t74.0 - nu[1] * t66.0 * t74.1 - nu[2] * t66.0 * t74.1;
-        let t800 = nu[1] * t66.0 * t74.0 + nu[2] * t66.0 * t74.0 + nu[3] * t74.1;
-        let t801 = nu[4] + nu[1] * t66.1 + nu[2] * t66.1;
-        let t802 = t17 * t800;
-        let t803 = t20 * t801;
-        let t804 = t18 * t799;
-        let t805 = t346 * t801;
-        let t806 = t18 * t800;
-        let t807 = t17 * t801;
-        let t808 = t696 * t799;
-        let t809 = t347 * t800;
-        let t810 = t20 * t799;
-        let t811 = t345 * t801;
-        let t812 = t16 * t800;
-        let t813 = t346 * t799;
-        let t814 = t19 * t801;
-        let t815 = t696 * t800;
-        let t816 = t695 * t799;
-        let t817 = t697 * t800;
-        let t818 = t347 * t801;
+        let t777 = t23 * t765;
+        let t778 = t310 * t763;
+        let t779 = t26 * t766;
+        let t780 = t308 * t765;
+        let t781 = t538 * t763;
+        let t782 = nalgebra::convert::<f64, T>(0.00889786_f64) * t765;
+        let t783 = t307 * t766;
+        let t784 = t28 * t763;
+        let t785 = t772 + t774 - t337 * (t770 + t771 + (t772 + t774));
+        let t786 = t776 - t769
+            + t337
+                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t765 - t769
+                    - ((t776 - t769))
+                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t766);
+        let t787 = t777 + t778
+            + t337
+                * (t308 * t766 - ((t26 * t765 - t24 * t763 - t768)) + t28 * t765
+                    - ((t777 + t778)));
+        let t788 = t337
+            * (t307 * t763 - ((t27 * t765 - t769 - t28 * t766)) - t23 * t766
+                + (t779 + t780)) - t779 - t780;
+        let t789 = t775 - t770 + t337 * (t772 - t773 - ((t775 - t770)));
+        let t790 = t337
+            * ((t767 + t781) - t767
+                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t763
+                + nalgebra::convert::<f64, T>(0.000619106_f64) * t766) - t767 - t781;
+        let t791 = t337
+            * ((t768 + t782) - t768 - nalgebra::convert::<f64, T>(0.000234486_f64) * t763
+                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t765) - t768
+            - t782;
+        let t792 = t784 - t783
+            + t337
+                * (t310 * t765 - ((t23 * t763 - t767 + t25 * t766)) + t26 * t763
+                    - ((t784 - t783)));
+        let t793 = t337 * (t774 + t775 + (t771 + t773));
+        let t794 = t793 - t771 - t773;
+        let t795 = nu[3] * t65.1 * t71.0 + nu[4] * t65.0 * t71.1;
+        let t796 = t65.0 * t71.0 * t794;
+        let t797 = t23 * t725 - t24 * t726 + t25 * t795 - t86 * t785 + t87 * t786
+            - t65.0 * t71.0 * t787;
+        let t798 = t26 * t726 - t24 * t725 - t27 * t795 - t86 * t788 + t87 * t789
+            - t65.0 * t71.0 * t790;
+        let t799 = t27 * t726 - t25 * t725 - t28 * t795 - t86 * t791 + t87 * t792
+            - t65.0 * t71.0 * t794;
+        let t800 = t86 * t797;
+        let t801 = t87 * t798;
+        let t802 = t65.0 * t71.0 * t799;
+        let t803 = t71.0 * t81.1 * t797;
+        let t804 = t71.0 * t81.0 * t798;
+        let t805 = t71.1 * t799;
+        let t806 = t81.0 * t797;
+        let t807 = t81.1 * t798;
+        let t808 = t799;
+        let t809 = nu[4] * t71.1 * t81.1 - nu[5] * t71.0 * t81.0;
+        let t810 = nu[4] * t71.1 * t81.0 + nu[5] * t71.0 * t81.1;
+        let t811 = t23 * t809 - t24 * t810 - t25 * nu[4] * t71.0 + t71.0 * t81.1 * t785
+            + t71.0 * t81.0 * t786 - t71.1 * t787;
+        let t812 = t26 * t810 - t24 * t809 + t27 * nu[4] * t71.0 + t71.0 * t81.1 * t788
+            + t71.0 * t81.0 * t789 - t71.1 * t790;
+        let t813 = t27 * t810 - t25 * t809 + t28 * nu[4] * t71.0 + t71.0 * t81.1 * t791
+            + t71.0 * t81.0 * t792 - t71.1 * t794;
         (
+            t777,
+            t778,
+            t779,
             t780,
             t781,
             t782,
@@ -15722,14 +12896,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t811,
             t812,
             t813,
-            t814,
-            t815,
-            t816,
-            t817,
-            t818,
         )
     };
     let (
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
         t819,
         t820,
         t821,
@@ -15762,76 +12936,59 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t848,
         t849,
         t850,
-        t851,
-        t852,
-        t853,
-        t854,
-        t855,
-        t856,
-        t857,
     ) = {
-        let t819 = t21 * t799;
-        let t820 = t809 - t807 + t694 * (t805 - t806 - ((t809 - t807)));
-        let t821 = t694
-            * ((t804 + t811) - t804 - nalgebra::convert::<f64, T>(0.000411502_f64) * t800
-                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t801) - t804
-            - t811;
-        let t822 = t812 + t813
-            + t694
-                * (t696 * t801 - ((t19 * t800 - t17 * t799 - t803)) + t21 * t800
-                    - ((t812 + t813)));
-        let t823 = t814 + t815
-            + t694
-                * (t16 * t801 - ((t21 * t801 - t804 - t20 * t800)) + t347 * t799
-                    - ((t814 + t815)));
-        let t824 = t805 - t810 + t694 * (t808 - t807 - ((t805 - t810)));
-        let t825 = t694
-            * ((t802 + t816) - t802
-                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t799
-                - nalgebra::convert::<f64, T>(0.0041013_f64) * t801) - t802 - t816;
-        let t826 = t694
-            * ((t803 + t817) - t803 - nalgebra::convert::<f64, T>(0.000325326_f64) * t799
-                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t800) - t803
-            - t817;
-        let t827 = t818 + t819
-            + t694
-                * (t346 * t800 - ((t16 * t799 - t802 - t18 * t801)) + t19 * t799
-                    - ((t818 + t819)));
-        let t828 = t694 * (t809 - t810 - ((t808 - t806)));
-        let t829 = nu[4] * t66.0 * t74.0 - nu[3] * t66.1 * t74.1;
-        let t830 = nu[3] * t66.1 * t74.0 + nu[4] * t66.0 * t74.1;
-        let t831 = t18 * t829;
-        let t832 = t20 * t830;
-        let t833 = t697 * nu[3] * t66.0;
-        let t834 = t66.0 * t74.1 * t826;
-        let t835 = t66.0 * t74.0 * t827;
-        let t836 = t66.1 * (t808 - t806 + t828);
-        let t837 = t16 * t829 - t17 * t830 + t347 * nu[3] * t66.0 - t66.0 * t74.1 * t820
-            + t66.0 * t74.0 * t821 + t66.1 * t822;
-        let t838 = t19 * t830 - t17 * t829 + t696 * nu[3] * t66.0 - t66.0 * t74.1 * t823
-            + t66.0 * t74.0 * t824 + t66.1 * t825;
-        let t839 = t66.0 * t74.1 * t837;
-        let t840 = t66.0 * t74.0 * t838;
-        let t841 = t66.1 * (t835 - t831 - t832 - t833 - t834 + t836);
-        let t842 = t74.0 * t837;
-        let t843 = t74.1 * t838;
-        let t844 = t18 * nu[4] * t74.1;
-        let t845 = t696 * nu[4] * t74.0;
-        let t846 = t74.0 * t826;
-        let t847 = t74.1 * t827;
-        let t848 = t16 * nu[4] * t74.1 + t346 * nu[4] * t74.0 + t74.0 * t820
-            + t74.1 * t821;
-        let t849 = t74.0 * t823 - t17 * nu[4] * t74.1 - t695 * nu[4] * t74.0
-            + t74.1 * t824;
-        let t850 = t66.0 * t74.1 * t848;
-        let t851 = t66.0 * t74.0 * t849;
-        let t852 = t66.1 * (t845 - t844 + t846 + t847);
-        let t853 = t66.0 * t74.1 * t822;
-        let t854 = t66.0 * t74.0 * t825;
-        let t855 = t68 * t66.0 * t713;
-        let t856 = t68 * nu[3] * t65 * t66.1;
-        let t857 = t79 * t758;
+        let t814 = t86 * t811;
+        let t815 = t87 * t812;
+        let t816 = t65.0 * t71.0 * t813;
+        let t817 = t310 * nu[5] * t81.0 - t309 * nu[5] * t81.1 - t81.0 * t785
+            + t81.1 * t786;
+        let t818 = t310 * nu[5] * t81.1 - t538 * nu[5] * t81.0 - t81.0 * t788
+            + t81.1 * t789;
+        let t819 = t307 * nu[5] * t81.1 - t308 * nu[5] * t81.0 - t81.0 * t791
+            + t81.1 * t792;
+        let t820 = t86 * t817;
+        let t821 = t87 * t818;
+        let t822 = t65.0 * t71.0 * t819;
+        let t823 = t86 * t787;
+        let t824 = t87 * t790;
+        let t825 = t79 * t708;
+        let t826 = t79 * t710;
+        let t827 = t95.1 * t608 - t95.0 * t708 - nu[6] * t82 * t95.1
+            + nu[6] * t73 * t95.0;
+        let t828 = t95.1 * t610 - t95.0 * t710 - nu[6] * t84 * t95.1
+            - nu[6] * t75 * t95.0;
+        let t829 = t30 * t827;
+        let t830 = t30 * t828;
+        let t831 = t193 * t709;
+        let t832 = t193 * t711;
+        let t833 = t704 + t705 + t707 - t826 + t830 + t832;
+        let t834 = t833;
+        let t835 = t834 + nu[1] * t195;
+        let t836 = t631 - t630 + t706 - t825 + t829 + t831 - nu[1] * t197;
+        let t837 = t834 + nu[1] * t199;
+        let t838 = t79 * t725;
+        let t839 = nu[6] * t86 * t95.1 - t95.0 * t725 + nu[3] * t65.1 * t71.0 * t95.1
+            + nu[4] * t65.0 * t71.1 * t95.1 - nu[6] * t65.0 * t71.0 * t95.0;
+        let t840 = t30 * t839;
+        let t841 = t193 * t726;
+        let t842 = t724 - t632 - t723 - t838 + t840 + t841;
+        let t843 = t197 * t553 - t63 * t833 + t199 * t552
+            - t61 * (t631 - t630 + t706 - t825 + t829 + t831);
+        let t844 = t61 * t842 - t200 * t552 - nu[1] * t63 * t200;
+        let t845 = t63 * t842 - t200 * t553 + nu[1] * t61 * t200;
+        let t846 = t631 - t630 - t633 + t706 - t825 + t829 + t831;
+        let t847 = t707 - t826 + t830 + t832;
+        let t848 = t724 - t723 - t838 + t840 + t841;
+        let t849 = nu[3] * t61 * t65.1 * t203 - t65.0 * t203 * t552 + t61 * t65.0 * t847
+            - t65.0 * t202 * t562 - nu[3] * t64 * t65.1 * t202 - t64 * t65.0 * t846;
+        let t850 = t65.0 * t204 * t562 + nu[3] * t64 * t65.1 * t204 + t64 * t65.0 * t848
+            + nu[3] * t65.0 * t203 - t65.1 * t847 - nu[1] * t206;
         (
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
             t819,
             t820,
             t821,
@@ -15864,16 +13021,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t848,
             t849,
             t850,
-            t851,
-            t852,
-            t853,
-            t854,
-            t855,
-            t856,
-            t857,
         )
     };
     let (
+        t851,
+        t852,
+        t853,
+        t854,
+        t855,
+        t856,
+        t857,
         t858,
         t859,
         t860,
@@ -15904,68 +13061,57 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t885,
         t886,
         t887,
-        t888,
-        t889,
-        t890,
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
-        t896,
     ) = {
-        let t858 = t79 * t760;
-        let t859 = t87.1 * t758 - nu[5] * t75 * t87.0 + t66.0 * t87.0 * t703
-            - nu[3] * t62 * t66.1 * t87.0 - nu[5] * t62 * t66.0 * t87.1;
-        let t860 = t87.0 * t758 + nu[5] * t75 * t87.1 - t66.0 * t87.1 * t703
-            + nu[3] * t62 * t66.1 * t87.1 - nu[5] * t62 * t66.0 * t87.0;
-        let t861 = t87.1 * t760 - nu[5] * t77 * t87.0 - t66.0 * t87.0 * t713
-            - nu[3] * t65 * t66.1 * t87.0 - nu[5] * t65 * t66.0 * t87.1;
-        let t862 = t87.0 * t760 + nu[5] * t77 * t87.1 + t66.0 * t87.1 * t713
-            + nu[3] * t65 * t66.1 * t87.1 - nu[5] * t65 * t66.0 * t87.0;
-        let t863 = t15 * t859;
-        let t864 = t23 * t860;
-        let t865 = t183 * t759;
-        let t866 = t15 * t861;
-        let t867 = t23 * t862;
-        let t868 = t183 * t761;
-        let t869 = t855 + t856 + t858 - t866 + t867 - t868;
-        let t870 = t869;
-        let t871 = t870 + nu[1] * t191;
-        let t872 = t782 - t781 + t857 - t863 + t864 - t865 - nu[1] * t192;
-        let t873 = t870 + nu[1] * t194;
-        let t874 = t82 * nu[3] * t66.1 * t74.1;
-        let t875 = t79 * nu[4] * t66.0 * t74.0;
-        let t876 = nu[4] * t66.0 * t74.0 * t87.1 - nu[3] * t66.1 * t74.1 * t87.1
-            + nu[5] * t66.0 * t74.1 * t87.0 + nu[3] * t66.0 * t87.0
-            - nu[5] * t66.1 * t87.1;
-        let t877 = nu[4] * t66.0 * t74.0 * t87.0 - nu[3] * t66.1 * t74.1 * t87.0
-            - nu[5] * t66.0 * t74.1 * t87.1 - nu[3] * t66.0 * t87.1
-            - nu[5] * t66.1 * t87.0;
-        let t878 = t15 * t876;
-        let t879 = t23 * t877;
-        let t880 = t183 * nu[3] * t66.1 * t74.0;
-        let t881 = t183 * nu[4] * t66.0 * t74.1;
-        let t882 = t875 - t783 - t874 - t878 + t879 - t880 - t881;
-        let t883 = t192 * t704 - t64 * t869 + t194 * t703
-            - t62 * (t782 - t781 + t857 - t863 + t864 - t865);
-        let t884 = t62 * t882 - t195 * t703 - nu[1] * t64 * t195;
-        let t885 = t64 * t882 - t195 * t704 + nu[1] * t62 * t195;
-        let t886 = t782 - t781 - t784 + t857 - t863 + t864 - t865;
-        let t887 = t858 - t866 + t867 - t868;
-        let t888 = t875 - t874 - t878 + t879 - t880 - t881;
-        let t889 = nu[3] * t62 * t66.1 * t198 - t66.0 * t198 * t703 + t62 * t66.0 * t887
-            - t66.0 * t197 * t713 - nu[3] * t65 * t66.1 * t197 - t65 * t66.0 * t886;
-        let t890 = t66.0 * t199 * t713 + nu[3] * t65 * t66.1 * t199 + t65 * t66.0 * t888
-            + nu[3] * t66.0 * t198 - t66.1 * t887 - nu[1] * t201;
-        let t891 = t66.1 * t886 - nu[3] * t66.0 * t197 + t66.0 * t199 * t703
-            - nu[3] * t62 * t66.1 * t199 - t62 * t66.0 * t888 + nu[1] * t200;
-        let t892 = (t782 - t781 + t857);
-        let t893 = t782 - t781 + t857 - t863 + t864 - t865 - t892;
-        let t894 = (t855 + t856 + t858);
-        let t895 = t855 + t856 + t858 - t866 + t867 - t868 - t894;
-        let t896 = (t875 - t783 - t874);
+        let t851 = t65.1 * t846 - nu[3] * t65.0 * t202 + t65.0 * t204 * t552
+            - nu[3] * t61 * t65.1 * t204 - t61 * t65.0 * t848 + nu[1] * t205;
+        let t852 = t631 - t630 + t706 - t741 - t825 + t829 + t831;
+        let t853 = t704 + t705 + t707 - t743 - t826 + t830 + t832;
+        let t854 = t724 - t632 - t723 - t745 - t838 + t840 + t841;
+        let t855 = t209 * t608 - t73 * t853 - t208 * t610 - t75 * t852;
+        let t856 = t210 * t610 + t75 * t854 - nu[3] * t65.1 * t71.0 * t209
+            - nu[4] * t65.0 * t71.1 * t209 - t65.0 * t71.0 * t853 - nu[1] * t212;
+        let t857 = nu[3] * t65.1 * t71.0 * t208 + nu[4] * t65.0 * t71.1 * t208
+            + t65.0 * t71.0 * t852 - t210 * t608 + t73 * t854 + nu[1] * t211;
+        let t858 = t88 * t709;
+        let t859 = t88 * t711;
+        let t860 = t88 * t726;
+        let t861 = (t631 - t630 + t706 - t825 + t858);
+        let t862 = t631 - t630 + t706 - t825 + t829 + t831 - t861;
+        let t863 = (t704 + t705 + t707 - t826 + t859);
+        let t864 = t704 + t705 + t707 - t826 + t830 + t832 - t863;
+        let t865 = (t724 - t632 - t723 - t838 + t860);
+        let t866 = t724 - t632 - t723 - t838 + t840 + t841 - t865;
+        let t867 = t217 * t709 + t83 * t864 - t215 * t711 - t85 * t862;
+        let t868 = t219 * t711 + t85 * t866 - t217 * t726 - t87 * t864 - nu[1] * t221;
+        let t869 = t215 * t726 + t87 * t862 - t219 * t709 - t83 * t866 + nu[1] * t220;
+        let t870 = t197 * t835;
+        let t871 = t195 * t836;
+        let t872 = t199 * t836;
+        let t873 = t63 * t200 * t836;
+        let t874 = t206 * t836;
+        let t875 = t212 * t836;
+        let t876 = t221 * t836;
+        let t877 = t197 * t837;
+        let t878 = t197 * t844;
+        let t879 = t197 * t850;
+        let t880 = t197 * t856;
+        let t881 = t197 * t868;
+        let t882 = nu[1] * t100 + nu[2] * t100 + nu[3] * t102 - nu[4] * t81.0 * t95.1
+            + nu[5] * t95.0;
+        let t883 = nu[1] * t101 + nu[2] * t101 + nu[3] * t103 + nu[4] * t81.0 * t95.0
+            + nu[5] * t95.1;
+        let t884 = nu[6] + t760 + t761 + t762 + t764;
+        let t885 = t32 * t883;
+        let t886 = t35 * t884;
+        let t887 = t33 * t882;
         (
+            t851,
+            t852,
+            t853,
+            t854,
+            t855,
+            t856,
+            t857,
             t858,
             t859,
             t860,
@@ -15996,18 +13142,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t885,
             t886,
             t887,
-            t888,
-            t889,
-            t890,
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
-            t896,
         )
     };
     let (
+        t888,
+        t889,
+        t890,
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
         t897,
         t898,
         t899,
@@ -16036,60 +13182,76 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t922,
         t923,
         t924,
-        t925,
-        t926,
-        t927,
-        t928,
-        t929,
-        t930,
-        t931,
-        t932,
-        t933,
-        t934,
-        t935,
     ) = {
-        let t897 = t875 - t783 - t874 - t878 + t879 - t880 - t881 - t896;
-        let t898 = t206 * t759 - t76 * t895 - t204 * t761 - t78 * t893;
-        let t899 = t208 * t761 + t78 * t897 - nu[3] * t66.1 * t74.0 * t206
-            - nu[4] * t66.0 * t74.1 * t206 - t66.0 * t74.0 * t895 - nu[1] * t210;
-        let t900 = nu[3] * t66.1 * t74.0 * t204 + nu[4] * t66.0 * t74.1 * t204
-            + t66.0 * t74.0 * t893 - t208 * t759 + t76 * t897 + nu[1] * t209;
-        let t901 = t192 * t871;
-        let t902 = t191 * t872;
-        let t903 = t194 * t872;
-        let t904 = t64 * t195 * t872;
-        let t905 = t201 * t872;
-        let t906 = t210 * t872;
-        let t907 = t192 * t873;
-        let t908 = t192 * t884;
-        let t909 = t192 * t890;
-        let t910 = t192 * t899;
-        let t911 = nu[1] * t93;
-        let t912 = nu[2] * t93;
-        let t913 = nu[3] * t74.0 * t87.0;
-        let t914 = nu[3] * t74.0 * t87.1 - nu[1] * t92 - nu[2] * t92 - nu[4] * t87.0;
-        let t915 = nu[4] * t87.1;
-        let t916 = t911 + t912 + t913 + t915;
-        let t917 = nu[1] * t66.0 * t74.0 + nu[2] * t66.0 * t74.0 + nu[3] * t74.1 + nu[5];
-        let t918 = t25 * t916;
-        let t919 = t28 * t917;
-        let t920 = t26 * t914;
-        let t921 = t360 * t917;
-        let t922 = t26 * t916;
-        let t923 = t25 * t917;
-        let t924 = t357 * t914;
-        let t925 = t356 * t916;
-        let t926 = t28 * t914;
-        let t927 = t359 * t917;
-        let t928 = t24 * t916;
-        let t929 = t360 * t914;
-        let t930 = t27 * t917;
-        let t931 = t357 * t916;
-        let t932 = t698 * t914;
-        let t933 = t358 * t916;
-        let t934 = t356 * t917;
-        let t935 = t29 * t914;
+        let t888 = t311 * t884;
+        let t889 = t33 * t883;
+        let t890 = t32 * t884;
+        let t891 = t540 * t882;
+        let t892 = t312 * t883;
+        let t893 = t35 * t882;
+        let t894 = nalgebra::convert::<f64, T>(0.0341733_f64) * t884;
+        let t895 = t31 * t883;
+        let t896 = t311 * t882;
+        let t897 = t34 * t884;
+        let t898 = t540 * t883;
+        let t899 = t539 * t882;
+        let t900 = t541 * t883;
+        let t901 = t312 * t884;
+        let t902 = t36 * t882;
+        let t903 = t890 + t892 - t337 * (t888 + t889 + (t890 + t892));
+        let t904 = t337
+            * ((t887 + t894) - t887 + nalgebra::convert::<f64, T>(0.00039258_f64) * t883
+                - nalgebra::convert::<f64, T>(0.02069709_f64) * t884) - t887 - t894;
+        let t905 = t895 - t896
+            + t337
+                * (t36 * t883 - ((t32 * t882 + t34 * t883 + t886)) - t540 * t884
+                    - ((t895 - t896)));
+        let t906 = t897 - t898
+            + t337
+                * (t31 * t884 - ((t35 * t883 - t887 + t36 * t884)) + t312 * t882
+                    - ((t897 - t898)));
+        let t907 = t893 - t888 + t337 * (t890 - t891 - ((t893 - t888)));
+        let t908 = t885 - t899
+            + t337
+                * (t885 - ((t885 - t899))
+                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t882
+                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t884);
+        let t909 = t886 - t900
+            + t337
+                * (t886 - ((t886 - t900))
+                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t882
+                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t883);
+        let t910 = t901 + t902
+            + t337
+                * (t34 * t882 - ((t31 * t882 + t885 - t33 * t884)) - t311 * t883
+                    - ((t901 + t902)));
+        let t911 = t337 * (t892 + t893 + (t889 + t891));
+        let t912 = t911 - t889 - t891;
+        let t913 = t95.1 * t725 + nu[6] * t86 * t95.0 + nu[3] * t65.1 * t71.0 * t95.0
+            + nu[4] * t65.0 * t71.1 * t95.0 + nu[6] * t65.0 * t71.0 * t95.1;
+        let t914 = t33 * t913;
+        let t915 = t35 * t839;
+        let t916 = t36 * t726;
+        let t917 = t100 * t909;
+        let t918 = t101 * t910;
+        let t919 = t87 * t912;
+        let t920 = t31 * t913 + t32 * t839 - t33 * t726 + t100 * t903 + t101 * t904
+            + t87 * t905;
+        let t921 = t32 * t913 + t34 * t839 + t35 * t726 + t100 * t906 + t101 * t907
+            + t87 * t908;
+        let t922 = t915 - t914 + t916 + t917 + t918 + t919;
+        let t923 = t100 * t920;
+        let t924 = t101 * t921;
         (
+            t888,
+            t889,
+            t890,
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
             t897,
             t898,
             t899,
@@ -16118,20 +13280,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t922,
             t923,
             t924,
-            t925,
-            t926,
-            t927,
-            t928,
-            t929,
-            t930,
-            t931,
-            t932,
-            t933,
-            t934,
-            t935,
         )
     };
     let (
+        t925,
+        t926,
+        t927,
+        t928,
+        t929,
+        t930,
+        t931,
+        t932,
+        t933,
+        t934,
+        t935,
         t936,
         t937,
         t938,
@@ -16158,87 +13320,64 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t959,
         t960,
         t961,
-        t962,
-        t963,
-        t964,
-        t965,
-        t966,
-        t967,
-        t968,
-        t969,
-        t970,
-        t971,
-        t972,
-        t973,
-        t974,
     ) = {
-        let t936 = t923 + t925 - t694 * (t921 + t922 + (t923 + t925));
-        let t937 = t927 - t920
-            + t694
-                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t916 - t920
-                    - ((t927 - t920))
-                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t917);
-        let t938 = t928 + t929
-            + t694
-                * (t357 * t917 - ((t27 * t916 - t25 * t914 - t919)) + t29 * t916
-                    - ((t928 + t929)));
-        let t939 = t694
-            * (t356 * t914 - ((t28 * t916 - t920 - t29 * t917)) - t24 * t917
-                + (t930 + t931)) - t930 - t931;
-        let t940 = t926 - t921 + t694 * (t923 - t924 - ((t926 - t921)));
-        let t941 = t694
-            * ((t918 + t932) - t918
-                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t914
-                + nalgebra::convert::<f64, T>(0.000619106_f64) * t917) - t918 - t932;
-        let t942 = t694
-            * ((t919 + t933) - t919 - nalgebra::convert::<f64, T>(0.000234486_f64) * t914
-                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t916) - t919
-            - t933;
-        let t943 = t935 - t934
-            + t694
-                * (t360 * t916 - ((t24 * t914 - t918 + t26 * t917)) + t27 * t914
-                    - ((t935 - t934)));
-        let t944 = t694 * (t925 + t926 + (t922 + t924));
-        let t945 = t944 - t922 - t924;
-        let t946 = nu[3] * t66.1 * t74.0 + nu[4] * t66.0 * t74.1;
-        let t947 = t66.0 * t74.0 * t945;
-        let t948 = t24 * t876 - t25 * t877 + t26 * t946 - t92 * t936 + t93 * t937
-            - t66.0 * t74.0 * t938;
-        let t949 = t27 * t877 - t25 * t876 - t28 * t946 - t92 * t939 + t93 * t940
-            - t66.0 * t74.0 * t941;
-        let t950 = t28 * t877 - t26 * t876 - t29 * t946 - t92 * t942 + t93 * t943
-            - t66.0 * t74.0 * t945;
-        let t951 = t92 * t948;
-        let t952 = t93 * t949;
-        let t953 = t66.0 * t74.0 * t950;
-        let t954 = t74.0 * t87.1 * t948;
-        let t955 = t74.0 * t87.0 * t949;
-        let t956 = t74.1 * t950;
-        let t957 = t87.0 * t948;
-        let t958 = t87.1 * t949;
-        let t959 = t950;
-        let t960 = nu[4] * t74.1 * t87.1 - nu[5] * t74.0 * t87.0;
-        let t961 = nu[4] * t74.1 * t87.0 + nu[5] * t74.0 * t87.1;
-        let t962 = t24 * t960 - t25 * t961 - t26 * nu[4] * t74.0 + t74.0 * t87.1 * t936
-            + t74.0 * t87.0 * t937 - t74.1 * t938;
-        let t963 = t27 * t961 - t25 * t960 + t28 * nu[4] * t74.0 + t74.0 * t87.1 * t939
-            + t74.0 * t87.0 * t940 - t74.1 * t941;
-        let t964 = t28 * t961 - t26 * t960 + t29 * nu[4] * t74.0 + t74.0 * t87.1 * t942
-            + t74.0 * t87.0 * t943 - t74.1 * t945;
-        let t965 = t92 * t962;
-        let t966 = t93 * t963;
-        let t967 = t66.0 * t74.0 * t964;
-        let t968 = t360 * nu[5] * t87.0 - t359 * nu[5] * t87.1 - t87.0 * t936
-            + t87.1 * t937;
-        let t969 = t360 * nu[5] * t87.1 - t698 * nu[5] * t87.0 - t87.0 * t939
-            + t87.1 * t940;
-        let t970 = t356 * nu[5] * t87.1 - t357 * nu[5] * t87.0 - t87.0 * t942
-            + t87.1 * t943;
-        let t971 = t92 * t968;
-        let t972 = t93 * t969;
-        let t973 = t66.0 * t74.0 * t970;
-        let t974 = t92 * t938;
+        let t925 = t87 * t922;
+        let t926 = t102 * t920;
+        let t927 = t103 * t921;
+        let t928 = t71.0 * t81.0 * t922;
+        let t929 = t81.0 * t95.1 * t920;
+        let t930 = t81.0 * t95.0 * t921;
+        let t931 = t81.1 * t922;
+        let t932 = t95.0 * t920;
+        let t933 = t95.1 * t921;
+        let t934 = nu[4] * t71.1 * t81.1 * t95.1 - nu[5] * t71.0 * t81.0 * t95.1
+            - nu[6] * t71.0 * t81.1 * t95.0 - nu[4] * t71.0 * t95.0
+            + nu[6] * t71.1 * t95.1;
+        let t935 = nu[5] * t71.0 * t81.0 * t95.0 - nu[4] * t71.1 * t81.1 * t95.0
+            - nu[6] * t71.0 * t81.1 * t95.1 - nu[4] * t71.0 * t95.1
+            - nu[6] * t71.1 * t95.0;
+        let t936 = t33 * t934;
+        let t937 = t35 * t935;
+        let t938 = t36 * t810;
+        let t939 = t102 * t909;
+        let t940 = t103 * t910;
+        let t941 = t71.0 * t81.0 * t912;
+        let t942 = t31 * t934 + t32 * t935 - t33 * t810 + t102 * t903 + t103 * t904
+            + t71.0 * t81.0 * t905;
+        let t943 = t32 * t934 + t34 * t935 + t35 * t810 + t102 * t906 + t103 * t907
+            + t71.0 * t81.0 * t908;
+        let t944 = t937 - t936 + t938 + t939 + t940 + t941;
+        let t945 = t100 * t942;
+        let t946 = t101 * t943;
+        let t947 = t87 * t944;
+        let t948 = nu[6] * t81.0 * t95.0 - nu[5] * t81.1 * t95.1;
+        let t949 = nu[5] * t81.1 * t95.0 + nu[6] * t81.0 * t95.1;
+        let t950 = t33 * t948;
+        let t951 = t35 * t949;
+        let t952 = t541 * nu[5] * t81.0;
+        let t953 = t81.0 * t95.1 * t909;
+        let t954 = t81.0 * t95.0 * t910;
+        let t955 = t81.1 * t912;
+        let t956 = t31 * t948 + t32 * t949 + t312 * nu[5] * t81.0 - t81.0 * t95.1 * t903
+            + t81.0 * t95.0 * t904 + t81.1 * t905;
+        let t957 = t32 * t948 + t34 * t949 - t540 * nu[5] * t81.0 - t81.0 * t95.1 * t906
+            + t81.0 * t95.0 * t907 + t81.1 * t908;
+        let t958 = t951 - t950 - t952 - t953 + t954 + t955;
+        let t959 = t100 * t956;
+        let t960 = t101 * t957;
+        let t961 = t87 * t958;
         (
+            t925,
+            t926,
+            t927,
+            t928,
+            t929,
+            t930,
+            t931,
+            t932,
+            t933,
+            t934,
+            t935,
             t936,
             t937,
             t938,
@@ -16265,22 +13404,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t959,
             t960,
             t961,
-            t962,
-            t963,
-            t964,
-            t965,
-            t966,
-            t967,
-            t968,
-            t969,
-            t970,
-            t971,
-            t972,
-            t973,
-            t974,
         )
     };
     let (
+        t962,
+        t963,
+        t964,
+        t965,
+        t966,
+        t967,
+        t968,
+        t969,
+        t970,
+        t971,
+        t972,
+        t973,
+        t974,
         t975,
         t976,
         t977,
@@ -16305,71 +13444,69 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t996,
         t997,
         t998,
-        t999,
-        t1000,
-        t1001,
-        t1002,
-        t1003,
-        t1004,
-        t1005,
-        t1006,
-        t1007,
-        t1008,
-        t1009,
-        t1010,
-        t1011,
-        t1012,
-        t1013,
     ) = {
-        let t975 = t93 * t941;
-        let t976 = t82 * t859;
-        let t977 = t82 * t861;
-        let t978 = t104.1 * t759 - t104.0 * t859 - nu[6] * t88 * t104.1
-            + nu[6] * t76 * t104.0;
-        let t979 = t104.1 * t761 - t104.0 * t861 - nu[6] * t90 * t104.1
-            - nu[6] * t78 * t104.0;
-        let t980 = t31 * t978;
-        let t981 = t31 * t979;
-        let t982 = t215 * t860;
-        let t983 = t215 * t862;
-        let t984 = t855 + t856 + t858 - t977 + t981 + t983;
-        let t985 = t984;
-        let t986 = t985 + nu[1] * t217;
-        let t987 = t782 - t781 + t857 - t976 + t980 + t982 - nu[1] * t219;
-        let t988 = t985 + nu[1] * t222;
-        let t989 = t82 * t876;
-        let t990 = nu[6] * t92 * t104.1 - t104.0 * t876 + nu[3] * t66.1 * t74.0 * t104.1
-            + nu[4] * t66.0 * t74.1 * t104.1 - nu[6] * t66.0 * t74.0 * t104.0;
-        let t991 = t31 * t990;
-        let t992 = t215 * t877;
-        let t993 = t875 - t783 - t874 - t989 + t991 + t992;
-        let t994 = t219 * t704 - t64 * t984 + t222 * t703
-            - t62 * (t782 - t781 + t857 - t976 + t980 + t982);
-        let t995 = t62 * t993 - t223 * t703 - nu[1] * t64 * t223;
-        let t996 = t64 * t993 - t223 * t704 + nu[1] * t62 * t223;
-        let t997 = t782 - t781 - t784 + t857 - t976 + t980 + t982;
-        let t998 = t858 - t977 + t981 + t983;
-        let t999 = t875 - t874 - t989 + t991 + t992;
-        let t1000 = nu[3] * t62 * t66.1 * t226 - t66.0 * t226 * t703 + t62 * t66.0 * t998
-            - t66.0 * t225 * t713 - nu[3] * t65 * t66.1 * t225 - t65 * t66.0 * t997;
-        let t1001 = t66.0 * t227 * t713 + nu[3] * t65 * t66.1 * t227 + t65 * t66.0 * t999
-            + nu[3] * t66.0 * t226 - t66.1 * t998 - nu[1] * t229;
-        let t1002 = t66.1 * t997 - nu[3] * t66.0 * t225 + t66.0 * t227 * t703
-            - nu[3] * t62 * t66.1 * t227 - t62 * t66.0 * t999 + nu[1] * t228;
-        let t1003 = t782 - t781 + t857 - t892 - t976 + t980 + t982;
-        let t1004 = t855 + t856 + t858 - t894 - t977 + t981 + t983;
-        let t1005 = t875 - t783 - t874 - t896 - t989 + t991 + t992;
-        let t1006 = t232 * t759 - t76 * t1004 - t231 * t761 - t78 * t1003;
-        let t1007 = t233 * t761 + t78 * t1005 - nu[3] * t66.1 * t74.0 * t232
-            - nu[4] * t66.0 * t74.1 * t232 - t66.0 * t74.0 * t1004 - nu[1] * t235;
-        let t1008 = nu[3] * t66.1 * t74.0 * t231 + nu[4] * t66.0 * t74.1 * t231
-            + t66.0 * t74.0 * t1003 - t233 * t759 + t76 * t1005 + nu[1] * t234;
-        let t1009 = t94 * t860;
-        let t1010 = t94 * t862;
-        let t1011 = t94 * t877;
-        let t1012 = (t782 - t781 + t857 - t976 + t1009);
-        let t1013 = t782 - t781 + t857 - t976 + t980 + t982 - t1012;
+        let t962 = t33 * nu[6] * t95.1;
+        let t963 = t540 * nu[6] * t95.0;
+        let t964 = t95.0 * t909;
+        let t965 = t95.1 * t910;
+        let t966 = t31 * nu[6] * t95.1 - t311 * nu[6] * t95.0 + t95.0 * t903
+            + t95.1 * t904;
+        let t967 = t32 * nu[6] * t95.1 - t539 * nu[6] * t95.0 + t95.0 * t906
+            + t95.1 * t907;
+        let t968 = t964 - t962 - t963 + t965;
+        let t969 = t100 * t966;
+        let t970 = t101 * t967;
+        let t971 = t87 * t968;
+        let t972 = t100 * t905;
+        let t973 = t101 * t908;
+        let t974 = t95.1 * t708 - nu[6] * t82 * t95.0 + t95.0 * t608
+            - nu[6] * t73 * t95.1;
+        let t975 = t95.1 * t710 - nu[6] * t84 * t95.0 + t95.0 * t610
+            + nu[6] * t75 * t95.1;
+        let t976 = t104.1 * t974 - nu[7] * t96 * t104.0 - t104.0 * t709
+            - nu[7] * t83 * t104.1;
+        let t977 = t104.0 * t974 + nu[7] * t96 * t104.1 + t104.1 * t709
+            - nu[7] * t83 * t104.0;
+        let t978 = t104.1 * t975 - nu[7] * t98 * t104.0 - t104.0 * t711
+            - nu[7] * t85 * t104.1;
+        let t979 = t104.0 * t975 + nu[7] * t98 * t104.1 + t104.1 * t711
+            - nu[7] * t85 * t104.0;
+        let t980 = t38 * t976;
+        let t981 = t39 * t977;
+        let t982 = t225 * t827;
+        let t983 = t38 * t978;
+        let t984 = t39 * t979;
+        let t985 = t225 * t828;
+        let t986 = t704 + t705 + t707 - t826 + t859 + t983 + t984 - t985;
+        let t987 = t986;
+        let t988 = t987 + nu[1] * t233;
+        let t989 = t631 - t630 + t706 - t825 + t858 + t980 + t981 - t982 - nu[1] * t234;
+        let t990 = t987 + nu[1] * t235;
+        let t991 = t104.1 * t913 - nu[7] * t100 * t104.0 - t104.0 * t726
+            - nu[7] * t87 * t104.1;
+        let t992 = t104.0 * t913 + nu[7] * t100 * t104.1 + t104.1 * t726
+            - nu[7] * t87 * t104.0;
+        let t993 = t38 * t991;
+        let t994 = t39 * t992;
+        let t995 = t225 * t839;
+        let t996 = t724 - t632 - t723 - t838 + t860 + t993 + t994 - t995;
+        let t997 = t234 * t553 - t63 * t986 + t235 * t552
+            - t61 * (t631 - t630 + t706 - t825 + t858 + t980 + t981 - t982);
+        let t998 = t61 * t996 - t236 * t552 - nu[1] * t63 * t236;
         (
+            t962,
+            t963,
+            t964,
+            t965,
+            t966,
+            t967,
+            t968,
+            t969,
+            t970,
+            t971,
+            t972,
+            t973,
+            t974,
             t975,
             t976,
             t977,
@@ -16394,24 +13531,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t996,
             t997,
             t998,
-            t999,
-            t1000,
-            t1001,
-            t1002,
-            t1003,
-            t1004,
-            t1005,
-            t1006,
-            t1007,
-            t1008,
-            t1009,
-            t1010,
-            t1011,
-            t1012,
-            t1013,
         )
     };
     let (
+        t999,
+        t1000,
+        t1001,
+        t1002,
+        t1003,
+        t1004,
+        t1005,
+        t1006,
+        t1007,
+        t1008,
+        t1009,
+        t1010,
+        t1011,
+        t1012,
+        t1013,
         t1014,
         t1015,
         t1016,
@@ -16434,66 +13571,69 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1033,
         t1034,
         t1035,
-        t1036,
-        t1037,
-        t1038,
-        t1039,
-        t1040,
-        t1041,
-        t1042,
-        t1043,
-        t1044,
-        t1045,
-        t1046,
-        t1047,
-        t1048,
-        t1049,
-        t1050,
-        t1051,
-        t1052,
     ) = {
-        let t1014 = (t855 + t856 + t858 - t977 + t1010);
-        let t1015 = t855 + t856 + t858 - t977 + t981 + t983 - t1014;
-        let t1016 = (t875 - t783 - t874 - t989 + t1011);
-        let t1017 = t875 - t783 - t874 - t989 + t991 + t992 - t1016;
-        let t1018 = t240 * t860 + t89 * t1015 - t238 * t862 - t91 * t1013;
-        let t1019 = t242 * t862 + t91 * t1017 - t240 * t877 - t93 * t1015 - nu[1] * t244;
-        let t1020 = t238 * t877 + t93 * t1013 - t242 * t860 - t89 * t1017 + nu[1] * t243;
-        let t1021 = t219 * t986;
-        let t1022 = t217 * t987;
-        let t1023 = t222 * t987;
-        let t1024 = t64 * t223 * t987;
-        let t1025 = t229 * t987;
-        let t1026 = t235 * t987;
-        let t1027 = t244 * t987;
-        let t1028 = t219 * t988;
-        let t1029 = t219 * t995;
-        let t1030 = t219 * t1001;
-        let t1031 = t219 * t1007;
-        let t1032 = t219 * t1019;
-        let t1033 = nu[1] * t109 + nu[2] * t109 + nu[3] * t111 - nu[4] * t87.0 * t104.1
-            + nu[5] * t104.0;
-        let t1034 = nu[1] * t110 + nu[2] * t110 + nu[3] * t112 + nu[4] * t87.0 * t104.0
-            + nu[5] * t104.1;
-        let t1035 = nu[6] + t911 + t912 + t913 + t915;
-        let t1036 = t33 * t1034;
-        let t1037 = t36 * t1035;
-        let t1038 = t34 * t1033;
-        let t1039 = t369 * t1035;
-        let t1040 = t34 * t1034;
-        let t1041 = t33 * t1035;
-        let t1042 = t700 * t1033;
-        let t1043 = t370 * t1034;
-        let t1044 = t36 * t1033;
-        let t1045 = nalgebra::convert::<f64, T>(0.0341733_f64) * t1035;
-        let t1046 = t32 * t1034;
-        let t1047 = t369 * t1033;
-        let t1048 = t35 * t1035;
-        let t1049 = t700 * t1034;
-        let t1050 = t699 * t1033;
-        let t1051 = t701 * t1034;
-        let t1052 = t370 * t1035;
+        let t999 = t63 * t996 - t236 * t553 + nu[1] * t61 * t236;
+        let t1000 = t631 - t630 - t633 + t706 - t825 + t858 + t980 + t981 - t982;
+        let t1001 = t707 - t826 + t859 + t983 + t984 - t985;
+        let t1002 = t724 - t723 - t838 + t860 + t993 + t994 - t995;
+        let t1003 = nu[3] * t61 * t65.1 * t239 - t65.0 * t239 * t552
+            + t61 * t65.0 * t1001 - t65.0 * t238 * t562 - nu[3] * t64 * t65.1 * t238
+            - t64 * t65.0 * t1000;
+        let t1004 = t65.0 * t240 * t562 + nu[3] * t64 * t65.1 * t240
+            + t64 * t65.0 * t1002 + nu[3] * t65.0 * t239 - t65.1 * t1001 - nu[1] * t242;
+        let t1005 = t65.1 * t1000 - nu[3] * t65.0 * t238 + t65.0 * t240 * t552
+            - nu[3] * t61 * t65.1 * t240 - t61 * t65.0 * t1002 + nu[1] * t241;
+        let t1006 = t631 - t630 + t706 - t741 - t825 + t858 + t980 + t981 - t982;
+        let t1007 = t704 + t705 + t707 - t743 - t826 + t859 + t983 + t984 - t985;
+        let t1008 = t724 - t632 - t723 - t745 - t838 + t860 + t993 + t994 - t995;
+        let t1009 = t245 * t608 - t73 * t1007 - t244 * t610 - t75 * t1006;
+        let t1010 = t246 * t610 + t75 * t1008 - nu[3] * t65.1 * t71.0 * t245
+            - nu[4] * t65.0 * t71.1 * t245 - t65.0 * t71.0 * t1007 - nu[1] * t248;
+        let t1011 = nu[3] * t65.1 * t71.0 * t244 + nu[4] * t65.0 * t71.1 * t244
+            + t65.0 * t71.0 * t1006 - t246 * t608 + t73 * t1008 + nu[1] * t247;
+        let t1012 = t631 - t630 + t706 - t825 + t858 - t861 + t980 + t981 - t982;
+        let t1013 = t704 + t705 + t707 - t826 + t859 - t863 + t983 + t984 - t985;
+        let t1014 = t724 - t632 - t723 - t838 + t860 - t865 + t993 + t994 - t995;
+        let t1015 = t251 * t709 + t83 * t1013 - t250 * t711 - t85 * t1012;
+        let t1016 = t252 * t711 + t85 * t1014 - t251 * t726 - t87 * t1013 - nu[1] * t254;
+        let t1017 = t250 * t726 + t87 * t1012 - t252 * t709 - t83 * t1014 + nu[1] * t253;
+        let t1018 = t251 * t827 - t97 * t1013 - t250 * t828 - t99 * t1012;
+        let t1019 = t252 * t828 + t99 * t1014 - t251 * t839 - t101 * t1013
+            - nu[1] * t257;
+        let t1020 = t250 * t839 + t101 * t1012 - t252 * t827 + t97 * t1014
+            + nu[1] * t256;
+        let t1021 = t234 * t988;
+        let t1022 = t233 * t989;
+        let t1023 = t235 * t989;
+        let t1024 = t63 * t236 * t989;
+        let t1025 = t242 * t989;
+        let t1026 = t248 * t989;
+        let t1027 = t254 * t989;
+        let t1028 = t257 * t989;
+        let t1029 = t234 * t990;
+        let t1030 = t234 * t998;
+        let t1031 = t234 * t1004;
+        let t1032 = t234 * t1010;
+        let t1033 = t234 * t1016;
+        let t1034 = t234 * t1019;
+        let t1035 = nu[1] * t109 + nu[2] * t109 + nu[3] * t111 - nu[4] * t113
+            + nu[5] * t95.0 * t104.1 - nu[6] * t104.0;
         (
+            t999,
+            t1000,
+            t1001,
+            t1002,
+            t1003,
+            t1004,
+            t1005,
+            t1006,
+            t1007,
+            t1008,
+            t1009,
+            t1010,
+            t1011,
+            t1012,
+            t1013,
             t1014,
             t1015,
             t1016,
@@ -16516,26 +13656,26 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1033,
             t1034,
             t1035,
-            t1036,
-            t1037,
-            t1038,
-            t1039,
-            t1040,
-            t1041,
-            t1042,
-            t1043,
-            t1044,
-            t1045,
-            t1046,
-            t1047,
-            t1048,
-            t1049,
-            t1050,
-            t1051,
-            t1052,
         )
     };
     let (
+        t1036,
+        t1037,
+        t1038,
+        t1039,
+        t1040,
+        t1041,
+        t1042,
+        t1043,
+        t1044,
+        t1045,
+        t1046,
+        t1047,
+        t1048,
+        t1049,
+        t1050,
+        t1051,
+        t1052,
         t1053,
         t1054,
         t1055,
@@ -16556,93 +13696,87 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1070,
         t1071,
         t1072,
-        t1073,
-        t1074,
-        t1075,
-        t1076,
-        t1077,
-        t1078,
-        t1079,
-        t1080,
-        t1081,
-        t1082,
-        t1083,
-        t1084,
-        t1085,
-        t1086,
-        t1087,
-        t1088,
-        t1089,
-        t1090,
-        t1091,
     ) = {
-        let t1053 = t37 * t1033;
-        let t1054 = t1041 + t1043 - t694 * (t1039 + t1040 + (t1041 + t1043));
-        let t1055 = t694
-            * ((t1038 + t1045) - t1038
-                + nalgebra::convert::<f64, T>(0.00039258_f64) * t1034
-                - nalgebra::convert::<f64, T>(0.02069709_f64) * t1035) - t1038 - t1045;
-        let t1056 = t1046 - t1047
-            + t694
-                * (t37 * t1034 - ((t33 * t1033 + t35 * t1034 + t1037)) - t700 * t1035
-                    - ((t1046 - t1047)));
-        let t1057 = t1048 - t1049
-            + t694
-                * (t32 * t1035 - ((t36 * t1034 - t1038 + t37 * t1035)) + t370 * t1033
-                    - ((t1048 - t1049)));
-        let t1058 = t1044 - t1039 + t694 * (t1041 - t1042 - ((t1044 - t1039)));
-        let t1059 = t1036 - t1050
-            + t694
-                * (t1036 - ((t1036 - t1050))
-                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t1033
-                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t1035);
-        let t1060 = t1037 - t1051
-            + t694
-                * (t1037 - ((t1037 - t1051))
-                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t1033
-                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t1034);
-        let t1061 = t1052 + t1053
-            + t694
-                * (t35 * t1033 - ((t32 * t1033 + t1036 - t34 * t1035)) - t369 * t1034
-                    - ((t1052 + t1053)));
-        let t1062 = t694 * (t1043 + t1044 + (t1040 + t1042));
-        let t1063 = t1062 - t1040 - t1042;
-        let t1064 = t104.1 * t876 + nu[6] * t92 * t104.0 + nu[3] * t66.1 * t74.0 * t104.0
-            + nu[4] * t66.0 * t74.1 * t104.0 + nu[6] * t66.0 * t74.0 * t104.1;
-        let t1065 = t34 * t1064;
-        let t1066 = t36 * t990;
-        let t1067 = t37 * t877;
-        let t1068 = t109 * t1060;
-        let t1069 = t110 * t1061;
-        let t1070 = t93 * t1063;
-        let t1071 = t32 * t1064 + t33 * t990 - t34 * t877 + t109 * t1054 + t110 * t1055
-            + t93 * t1056;
-        let t1072 = t33 * t1064 + t35 * t990 + t36 * t877 + t109 * t1057 + t110 * t1058
-            + t93 * t1059;
-        let t1073 = t1066 - t1065 + t1067 + t1068 + t1069 + t1070;
-        let t1074 = t109 * t1071;
-        let t1075 = t110 * t1072;
-        let t1076 = t93 * t1073;
-        let t1077 = t111 * t1071;
-        let t1078 = t112 * t1072;
-        let t1079 = t74.0 * t87.0 * t1073;
-        let t1080 = t87.0 * t104.1 * t1071;
-        let t1081 = t87.0 * t104.0 * t1072;
-        let t1082 = t87.1 * t1073;
-        let t1083 = t104.0 * t1071;
-        let t1084 = t104.1 * t1072;
-        let t1085 = nu[4] * t74.1 * t87.1 * t104.1 - nu[5] * t74.0 * t87.0 * t104.1
-            - nu[6] * t74.0 * t87.1 * t104.0 - nu[4] * t74.0 * t104.0
-            + nu[6] * t74.1 * t104.1;
-        let t1086 = nu[5] * t74.0 * t87.0 * t104.0 - nu[4] * t74.1 * t87.1 * t104.0
-            - nu[6] * t74.0 * t87.1 * t104.1 - nu[4] * t74.0 * t104.1
-            - nu[6] * t74.1 * t104.0;
-        let t1087 = t34 * t1085;
-        let t1088 = t36 * t1086;
-        let t1089 = t37 * t961;
-        let t1090 = t111 * t1060;
-        let t1091 = t112 * t1061;
+        let t1036 = nu[1] * t110 + nu[2] * t110 + nu[3] * t112 + nu[4] * t114
+            + nu[5] * t95.0 * t104.0 + nu[6] * t104.1;
+        let t1037 = nu[1] * t101 + nu[2] * t101 + nu[3] * t103 + nu[4] * t81.0 * t95.0
+            + nu[5] * t95.1 + nu[7];
+        let t1038 = t41 * t1036;
+        let t1039 = t44 * t1037;
+        let t1040 = t42 * t1035;
+        let t1041 = t317 * t1037;
+        let t1042 = t42 * t1036;
+        let t1043 = t41 * t1037;
+        let t1044 = t314 * t1035;
+        let t1045 = t313 * t1036;
+        let t1046 = t44 * t1035;
+        let t1047 = t316 * t1037;
+        let t1048 = t40 * t1036;
+        let t1049 = t317 * t1035;
+        let t1050 = t43 * t1037;
+        let t1051 = t314 * t1036;
+        let t1052 = t542 * t1035;
+        let t1053 = t315 * t1036;
+        let t1054 = t313 * t1037;
+        let t1055 = t45 * t1035;
+        let t1056 = t1043 - t1045 + t337 * (t1042 - t1041 - ((t1043 - t1045)));
+        let t1057 = t1040 + t1047
+            + t337
+                * (t1040 - ((t1040 + t1047))
+                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t1036
+                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t1037);
+        let t1058 = t1048 + t1049
+            + t337
+                * (t45 * t1036 - ((t43 * t1036 - t41 * t1035 + t1039)) - t314 * t1037
+                    - ((t1048 + t1049)));
+        let t1059 = t1051 - t1050
+            - t337
+                * ((t1040 - t44 * t1036 - t45 * t1037) + t40 * t1037 + t313 * t1035
+                    + (t1051 - t1050));
+        let t1060 = t337 * (t1043 + t1044 + (t1041 + t1046)) - t1041 - t1046;
+        let t1061 = t337
+            * ((t1038 + t1052) - t1038
+                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t1035
+                - nalgebra::convert::<f64, T>(0.001177404_f64) * t1037) - t1038 - t1052;
+        let t1062 = t1039 - t1053
+            + t337
+                * (t1039 - ((t1039 - t1053))
+                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t1035
+                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t1036);
+        let t1063 = t1054 + t1055
+            + t337
+                * (t317 * t1036 - ((t40 * t1035 - t1038 - t42 * t1037)) + t43 * t1035
+                    - ((t1054 + t1055)));
+        let t1064 = t337 * (t1045 + t1046 + (t1042 + t1044));
+        let t1065 = t1042 + t1044 - t1064;
+        let t1066 = t101 * t1065;
+        let t1067 = t40 * t991 - t41 * t992 - t313 * t839 + t109 * t1056 + t110 * t1057
+            - t101 * t1058;
+        let t1068 = t43 * t992 - t41 * t991 + t314 * t839 + t109 * t1059 + t110 * t1060
+            - t101 * t1061;
+        let t1069 = t42 * t991 - t44 * t992 - t315 * t839 + t109 * t1062 + t110 * t1063
+            - t101 * t1065;
+        let t1070 = t109 * t1067;
+        let t1071 = t110 * t1068;
+        let t1072 = t101 * t1069;
         (
+            t1036,
+            t1037,
+            t1038,
+            t1039,
+            t1040,
+            t1041,
+            t1042,
+            t1043,
+            t1044,
+            t1045,
+            t1046,
+            t1047,
+            t1048,
+            t1049,
+            t1050,
+            t1051,
+            t1052,
             t1053,
             t1054,
             t1055,
@@ -16663,6 +13797,102 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1070,
             t1071,
             t1072,
+        )
+    };
+    let (
+        t1073,
+        t1074,
+        t1075,
+        t1076,
+        t1077,
+        t1078,
+        t1079,
+        t1080,
+        t1081,
+        t1082,
+        t1083,
+        t1084,
+        t1085,
+        t1086,
+        t1087,
+        t1088,
+        t1089,
+        t1090,
+        t1091,
+        t1092,
+        t1093,
+        t1094,
+        t1095,
+        t1096,
+        t1097,
+        t1098,
+        t1099,
+        t1100,
+        t1101,
+        t1102,
+        t1103,
+        t1104,
+        t1105,
+        t1106,
+        t1107,
+        t1108,
+        t1109,
+    ) = {
+        let t1073 = t111 * t1067;
+        let t1074 = t112 * t1068;
+        let t1075 = t103 * t1069;
+        let t1076 = t113 * t1067;
+        let t1077 = t114 * t1068;
+        let t1078 = t81.0 * t95.0 * t1069;
+        let t1079 = t95.0 * t104.1 * t1067;
+        let t1080 = t95.0 * t104.0 * t1068;
+        let t1081 = t95.1 * t1069;
+        let t1082 = t104.0 * t1067;
+        let t1083 = t104.1 * t1068;
+        let t1084 = t1069;
+        let t1085 = t104.1 * t934 - nu[7] * t102 * t104.0
+            - nu[4] * t71.1 * t81.0 * t104.0 - nu[5] * t71.0 * t81.1 * t104.0
+            - nu[7] * t71.0 * t81.0 * t104.1;
+        let t1086 = t104.0 * t934 + nu[7] * t102 * t104.1
+            + nu[4] * t71.1 * t81.0 * t104.1 + nu[5] * t71.0 * t81.1 * t104.1
+            - nu[7] * t71.0 * t81.0 * t104.0;
+        let t1087 = t40 * t1085 - t41 * t1086 - t313 * t935 + t111 * t1056 + t112 * t1057
+            - t103 * t1058;
+        let t1088 = t43 * t1086 - t41 * t1085 + t314 * t935 + t111 * t1059 + t112 * t1060
+            - t103 * t1061;
+        let t1089 = t42 * t1085 - t44 * t1086 - t315 * t935 + t111 * t1062 + t112 * t1063
+            - t103 * t1065;
+        let t1090 = t109 * t1087;
+        let t1091 = t110 * t1088;
+        let t1092 = t101 * t1089;
+        let t1093 = nu[6] * t81.0 * t95.0 * t104.1 - nu[5] * t81.1 * t95.1 * t104.1
+            + nu[7] * t81.0 * t95.1 * t104.0 + nu[5] * t81.0 * t104.0
+            - nu[7] * t81.1 * t104.1;
+        let t1094 = nu[6] * t81.0 * t95.0 * t104.0 - nu[5] * t81.1 * t95.1 * t104.0
+            - nu[7] * t81.0 * t95.1 * t104.1 - nu[5] * t81.0 * t104.1
+            - nu[7] * t81.1 * t104.0;
+        let t1095 = nu[5] * t81.1 * t95.0 + nu[6] * t81.0 * t95.1;
+        let t1096 = t40 * t1093 - t41 * t1094 - t42 * t1095 - t113 * t1056 + t114 * t1057
+            - t81.0 * t95.0 * t1058;
+        let t1097 = t43 * t1094 - t41 * t1093 + t44 * t1095 - t113 * t1059 + t114 * t1060
+            - t81.0 * t95.0 * t1061;
+        let t1098 = t42 * t1093 - t44 * t1094 - t45 * t1095 - t113 * t1062 + t114 * t1063
+            - t81.0 * t95.0 * t1065;
+        let t1099 = t109 * t1096;
+        let t1100 = t110 * t1097;
+        let t1101 = t101 * t1098;
+        let t1102 = nu[6] * t95.1 * t104.1 - nu[7] * t95.0 * t104.0;
+        let t1103 = nu[6] * t95.1 * t104.0 + nu[7] * t95.0 * t104.1;
+        let t1104 = t40 * t1102 - t41 * t1103 + t42 * nu[6] * t95.0
+            + t95.0 * t104.1 * t1056 + t95.0 * t104.0 * t1057 - t95.1 * t1058;
+        let t1105 = t43 * t1103 - t41 * t1102 - t44 * nu[6] * t95.0
+            + t95.0 * t104.1 * t1059 + t95.0 * t104.0 * t1060 - t95.1 * t1061;
+        let t1106 = t42 * t1102 - t44 * t1103 + t45 * nu[6] * t95.0
+            + t95.0 * t104.1 * t1062 + t95.0 * t104.0 * t1063 - t95.1 * t1065;
+        let t1107 = t109 * t1104;
+        let t1108 = t110 * t1105;
+        let t1109 = t101 * t1106;
+        (
             t1073,
             t1074,
             t1075,
@@ -16682,27 +13912,27 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1089,
             t1090,
             t1091,
+            t1092,
+            t1093,
+            t1094,
+            t1095,
+            t1096,
+            t1097,
+            t1098,
+            t1099,
+            t1100,
+            t1101,
+            t1102,
+            t1103,
+            t1104,
+            t1105,
+            t1106,
+            t1107,
+            t1108,
+            t1109,
         )
     };
     let (
-        t1092,
-        t1093,
-        t1094,
-        t1095,
-        t1096,
-        t1097,
-        t1098,
-        t1099,
-        t1100,
-        t1101,
-        t1102,
-        t1103,
-        t1104,
-        t1105,
-        t1106,
-        t1107,
-        t1108,
-        t1109,
         t1110,
         t1111,
         t1112,
@@ -16724,77 +13954,81 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1128,
         t1129,
         t1130,
+        t1131,
+        t1132,
+        t1133,
+        t1134,
+        t1135,
+        t1136,
+        t1137,
+        t1138,
+        t1139,
+        t1140,
+        t1141,
+        t1142,
+        t1143,
+        t1144,
+        t1145,
+        t1146,
     ) = {
-        let t1092 = t74.0 * t87.0 * t1063;
-        let t1093 = t32 * t1085 + t33 * t1086 - t34 * t961 + t111 * t1054 + t112 * t1055
-            + t74.0 * t87.0 * t1056;
-        let t1094 = t33 * t1085 + t35 * t1086 + t36 * t961 + t111 * t1057 + t112 * t1058
-            + t74.0 * t87.0 * t1059;
-        let t1095 = t1088 - t1087 + t1089 + t1090 + t1091 + t1092;
-        let t1096 = t109 * t1093;
-        let t1097 = t110 * t1094;
-        let t1098 = t93 * t1095;
-        let t1099 = nu[6] * t87.0 * t104.0 - nu[5] * t87.1 * t104.1;
-        let t1100 = nu[5] * t87.1 * t104.0 + nu[6] * t87.0 * t104.1;
-        let t1101 = t34 * t1099;
-        let t1102 = t36 * t1100;
-        let t1103 = t701 * nu[5] * t87.0;
-        let t1104 = t87.0 * t104.1 * t1060;
-        let t1105 = t87.0 * t104.0 * t1061;
-        let t1106 = t87.1 * t1063;
-        let t1107 = t32 * t1099 + t33 * t1100 + t370 * nu[5] * t87.0
-            - t87.0 * t104.1 * t1054 + t87.0 * t104.0 * t1055 + t87.1 * t1056;
-        let t1108 = t33 * t1099 + t35 * t1100 - t700 * nu[5] * t87.0
-            - t87.0 * t104.1 * t1057 + t87.0 * t104.0 * t1058 + t87.1 * t1059;
-        let t1109 = t1102 - t1101 - t1103 - t1104 + t1105 + t1106;
-        let t1110 = t109 * t1107;
-        let t1111 = t110 * t1108;
-        let t1112 = t93 * t1109;
-        let t1113 = t34 * nu[6] * t104.1;
-        let t1114 = t700 * nu[6] * t104.0;
-        let t1115 = t104.0 * t1060;
-        let t1116 = t104.1 * t1061;
-        let t1117 = t32 * nu[6] * t104.1 - t369 * nu[6] * t104.0 + t104.0 * t1054
-            + t104.1 * t1055;
-        let t1118 = t33 * nu[6] * t104.1 - t699 * nu[6] * t104.0 + t104.0 * t1057
-            + t104.1 * t1058;
-        let t1119 = t1115 - t1113 - t1114 + t1116;
-        let t1120 = t109 * t1117;
-        let t1121 = t110 * t1118;
-        let t1122 = t93 * t1119;
-        let t1123 = t109 * t1056;
-        let t1124 = t110 * t1059;
-        let t1125 = t104.1 * t859 - nu[6] * t88 * t104.0 + t104.0 * t759
-            - nu[6] * t76 * t104.1;
-        let t1126 = t104.1 * t861 - nu[6] * t90 * t104.0 + t104.0 * t761
-            + nu[6] * t78 * t104.1;
-        let t1127 = t113.1 * t1125 - nu[7] * t105 * t113.0 - t113.0 * t860
-            - nu[7] * t89 * t113.1;
-        let t1128 = t113.0 * t1125 + nu[7] * t105 * t113.1 + t113.1 * t860
-            - nu[7] * t89 * t113.0;
-        let t1129 = t113.1 * t1126 - nu[7] * t107 * t113.0 - t113.0 * t862
-            - nu[7] * t91 * t113.1;
-        let t1130 = t113.0 * t1126 + nu[7] * t107 * t113.1 + t113.1 * t862
-            - nu[7] * t91 * t113.0;
+        let t1110 = t317 * nu[7] * t104.0 - t316 * nu[7] * t104.1 - t104.0 * t1056
+            + t104.1 * t1057;
+        let t1111 = t317 * nu[7] * t104.1 - t542 * nu[7] * t104.0 - t104.0 * t1059
+            + t104.1 * t1060;
+        let t1112 = t314 * nu[7] * t104.0 - t313 * nu[7] * t104.1 - t104.0 * t1062
+            + t104.1 * t1063;
+        let t1113 = t109 * t1110;
+        let t1114 = t110 * t1111;
+        let t1115 = t101 * t1112;
+        let t1116 = t109 * t1058;
+        let t1117 = t110 * t1061;
+        let t1118 = t115 * t976;
+        let t1119 = t115 * t978;
+        let t1120 = t47
+            * (t119.1 * t976 - nu[8] * t105 * t119.0 - t119.0 * t827
+                + nu[8] * t97 * t119.1);
+        let t1121 = t48
+            * (t119.0 * t976 + nu[8] * t105 * t119.1 + t119.1 * t827
+                + nu[8] * t97 * t119.0);
+        let t1122 = t261 * t977;
+        let t1123 = t47
+            * (t119.1 * t978 - nu[8] * t107 * t119.0 - t119.0 * t828
+                - nu[8] * t99 * t119.1);
+        let t1124 = t48
+            * (nu[8] * t99 * t119.0 - t119.0 * t978 - nu[8] * t107 * t119.1
+                - t119.1 * t828);
+        let t1125 = t261 * t979;
+        let t1126 = t704 + t705 + t707 - t826 + t859 + t1119 + t1123 + t1124 - t1125;
+        let t1127 = t1126;
+        let t1128 = t1127 + nu[1] * t269;
+        let t1129 = t631 - t630 + t706 - t825 + t858 + t1118 + t1120 - t1121 - t1122
+            - nu[1] * t270;
+        let t1130 = t1127 + nu[1] * t271;
+        let t1131 = t115 * t991;
+        let t1132 = t119.1 * t991 - nu[8] * t109 * t119.0 - t119.0 * t839
+            - nu[8] * t101 * t119.1;
+        let t1133 = nu[8] * t101 * t119.0 - t119.0 * t991 - nu[8] * t109 * t119.1
+            - t119.1 * t839;
+        let t1134 = t47 * t1132;
+        let t1135 = t48 * t1133;
+        let t1136 = t261 * t992;
+        let t1137 = t724 - t632 - t723 - t838 + t860 + t1131 + t1134 + t1135 - t1136;
+        let t1138 = t270 * t553 - t63 * t1126 + t271 * t552
+            - t61 * (t631 - t630 + t706 - t825 + t858 + t1118 + t1120 - t1121 - t1122);
+        let t1139 = t61 * t1137 - t272 * t552 - nu[1] * t63 * t272;
+        let t1140 = t63 * t1137 - t272 * t553 + nu[1] * t61 * t272;
+        let t1141 = t631 - t630 - t633 + t706 - t825 + t858 + t1118 + t1120 - t1121
+            - t1122;
+        let t1142 = t707 - t826 + t859 + t1119 + t1123 + t1124 - t1125;
+        let t1143 = t724 - t723 - t838 + t860 + t1131 + t1134 + t1135 - t1136;
+        let t1144 = nu[3] * t61 * t65.1 * t275 - t65.0 * t275 * t552
+            + t61 * t65.0 * t1142 - t65.0 * t274 * t562 - nu[3] * t64 * t65.1 * t274
+            - t64 * t65.0 * t1141;
+        let t1145 = t65.0 * t276 * t562 + nu[3] * t64 * t65.1 * t276
+            + t64 * t65.0 * t1143 + nu[3] * t65.0 * t275 - t65.1 * t1142 - nu[1] * t278;
+        let t1146 = t65.1 * t1141 - nu[3] * t65.0 * t274 + t65.0 * t276 * t552
+            - nu[3] * t61 * t65.1 * t276 - t61 * t65.0 * t1143 + nu[1] * t277;
         (
-            t1092,
-            t1093,
-            t1094,
-            t1095,
-            t1096,
-            t1097,
-            t1098,
-            t1099,
-            t1100,
-            t1101,
-            t1102,
-            t1103,
-            t1104,
-            t1105,
-            t1106,
-            t1107,
-            t1108,
-            t1109,
             t1110,
             t1111,
             t1112,
@@ -16816,25 +14050,25 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1128,
             t1129,
             t1130,
+            t1131,
+            t1132,
+            t1133,
+            t1134,
+            t1135,
+            t1136,
+            t1137,
+            t1138,
+            t1139,
+            t1140,
+            t1141,
+            t1142,
+            t1143,
+            t1144,
+            t1145,
+            t1146,
         )
     };
     let (
-        t1131,
-        t1132,
-        t1133,
-        t1134,
-        t1135,
-        t1136,
-        t1137,
-        t1138,
-        t1139,
-        t1140,
-        t1141,
-        t1142,
-        t1143,
-        t1144,
-        t1145,
-        t1146,
         t1147,
         t1148,
         t1149,
@@ -16858,73 +14092,74 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1167,
         t1168,
         t1169,
+        t1170,
+        t1171,
+        t1172,
+        t1173,
+        t1174,
+        t1175,
+        t1176,
+        t1177,
+        t1178,
+        t1179,
+        t1180,
+        t1181,
+        t1182,
+        t1183,
     ) = {
-        let t1131 = t39 * t1127;
-        let t1132 = t40 * t1128;
-        let t1133 = t248 * t978;
-        let t1134 = t39 * t1129;
-        let t1135 = t40 * t1130;
-        let t1136 = t248 * t979;
-        let t1137 = t855 + t856 + t858 - t977 + t1010 + t1134 + t1135 - t1136;
-        let t1138 = t1137;
-        let t1139 = t1138 + nu[1] * t256;
-        let t1140 = t782 - t781 + t857 - t976 + t1009 + t1131 + t1132 - t1133
-            - nu[1] * t257;
-        let t1141 = t1138 + nu[1] * t259;
-        let t1142 = t113.1 * t1064 - nu[7] * t109 * t113.0 - t113.0 * t877
-            - nu[7] * t93 * t113.1;
-        let t1143 = t113.0 * t1064 + nu[7] * t109 * t113.1 + t113.1 * t877
-            - nu[7] * t93 * t113.0;
-        let t1144 = t39 * t1142;
-        let t1145 = t40 * t1143;
-        let t1146 = t248 * t990;
-        let t1147 = t875 - t783 - t874 - t989 + t1011 + t1144 + t1145 - t1146;
-        let t1148 = t257 * t704 - t64 * t1137 + t259 * t703
-            - t62 * (t782 - t781 + t857 - t976 + t1009 + t1131 + t1132 - t1133);
-        let t1149 = t62 * t1147 - t260 * t703 - nu[1] * t64 * t260;
-        let t1150 = t64 * t1147 - t260 * t704 + nu[1] * t62 * t260;
-        let t1151 = t782 - t781 - t784 + t857 - t976 + t1009 + t1131 + t1132 - t1133;
-        let t1152 = t858 - t977 + t1010 + t1134 + t1135 - t1136;
-        let t1153 = t875 - t874 - t989 + t1011 + t1144 + t1145 - t1146;
-        let t1154 = nu[3] * t62 * t66.1 * t263 - t66.0 * t263 * t703
-            + t62 * t66.0 * t1152 - t66.0 * t262 * t713 - nu[3] * t65 * t66.1 * t262
-            - t65 * t66.0 * t1151;
-        let t1155 = t66.0 * t264 * t713 + nu[3] * t65 * t66.1 * t264
-            + t65 * t66.0 * t1153 + nu[3] * t66.0 * t263 - t66.1 * t1152 - nu[1] * t266;
-        let t1156 = t66.1 * t1151 - nu[3] * t66.0 * t262 + t66.0 * t264 * t703
-            - nu[3] * t62 * t66.1 * t264 - t62 * t66.0 * t1153 + nu[1] * t265;
-        let t1157 = t782 - t781 + t857 - t892 - t976 + t1009 + t1131 + t1132 - t1133;
-        let t1158 = t855 + t856 + t858 - t894 - t977 + t1010 + t1134 + t1135 - t1136;
-        let t1159 = t875 - t783 - t874 - t896 - t989 + t1011 + t1144 + t1145 - t1146;
-        let t1160 = t269 * t759 - t76 * t1158 - t268 * t761 - t78 * t1157;
-        let t1161 = t270 * t761 + t78 * t1159 - nu[3] * t66.1 * t74.0 * t269
-            - nu[4] * t66.0 * t74.1 * t269 - t66.0 * t74.0 * t1158 - nu[1] * t272;
-        let t1162 = nu[3] * t66.1 * t74.0 * t268 + nu[4] * t66.0 * t74.1 * t268
-            + t66.0 * t74.0 * t1157 - t270 * t759 + t76 * t1159 + nu[1] * t271;
-        let t1163 = t782 - t781 + t857 - t976 + t1009 - t1012 + t1131 + t1132 - t1133;
-        let t1164 = t855 + t856 + t858 - t977 + t1010 - t1014 + t1134 + t1135 - t1136;
-        let t1165 = t875 - t783 - t874 - t989 + t1011 - t1016 + t1144 + t1145 - t1146;
-        let t1166 = t275 * t860 + t89 * t1164 - t274 * t862 - t91 * t1163;
-        let t1167 = t276 * t862 + t91 * t1165 - t275 * t877 - t93 * t1164 - nu[1] * t278;
-        let t1168 = t274 * t877 + t93 * t1163 - t276 * t860 - t89 * t1165 + nu[1] * t277;
-        let t1169 = t275 * t978 - t106 * t1164 - t274 * t979 - t108 * t1163;
+        let t1147 = t631 - t630 + t706 - t741 - t825 + t858 + t1118 + t1120 - t1121
+            - t1122;
+        let t1148 = t704 + t705 + t707 - t743 - t826 + t859 + t1119 + t1123 + t1124
+            - t1125;
+        let t1149 = t724 - t632 - t723 - t745 - t838 + t860 + t1131 + t1134 + t1135
+            - t1136;
+        let t1150 = t281 * t608 - t73 * t1148 - t280 * t610 - t75 * t1147;
+        let t1151 = t282 * t610 + t75 * t1149 - nu[3] * t65.1 * t71.0 * t281
+            - nu[4] * t65.0 * t71.1 * t281 - t65.0 * t71.0 * t1148 - nu[1] * t284;
+        let t1152 = nu[3] * t65.1 * t71.0 * t280 + nu[4] * t65.0 * t71.1 * t280
+            + t65.0 * t71.0 * t1147 - t282 * t608 + t73 * t1149 + nu[1] * t283;
+        let t1153 = t631 - t630 + t706 - t825 + t858 - t861 + t1118 + t1120 - t1121
+            - t1122;
+        let t1154 = t704 + t705 + t707 - t826 + t859 - t863 + t1119 + t1123 + t1124
+            - t1125;
+        let t1155 = t724 - t632 - t723 - t838 + t860 - t865 + t1131 + t1134 + t1135
+            - t1136;
+        let t1156 = t287 * t709 + t83 * t1154 - t286 * t711 - t85 * t1153;
+        let t1157 = t288 * t711 + t85 * t1155 - t287 * t726 - t87 * t1154 - nu[1] * t290;
+        let t1158 = t286 * t726 + t87 * t1153 - t288 * t709 - t83 * t1155 + nu[1] * t289;
+        let t1159 = t287 * t827 - t97 * t1154 - t286 * t828 - t99 * t1153;
+        let t1160 = t288 * t828 + t99 * t1155 - t287 * t839 - t101 * t1154
+            - nu[1] * t293;
+        let t1161 = t286 * t839 + t101 * t1153 - t288 * t827 + t97 * t1155
+            + nu[1] * t292;
+        let t1162 = t631 - t630 + t706 - t825 + t858 + t1118 + t1120 - t1121 - t1122
+            - ((t631 - t630 + t706 - t825 + t858 + t1118));
+        let t1163 = t704 + t705 + t707 - t826 + t859 + t1119 + t1123 + t1124 - t1125
+            - ((t704 + t705 + t707 - t826 + t859 + t1119));
+        let t1164 = t724 - t632 - t723 - t838 + t860 + t1131 + t1134 + t1135 - t1136
+            - ((t724 - t632 - t723 - t838 + t860 + t1131));
+        let t1165 = t295 * t979 - t296 * t977 - t106 * t1163 + t108 * t1162;
+        let t1166 = t296 * t992 - t297 * t979 - t108 * t1164 + t110 * t1163
+            - nu[1] * t299;
+        let t1167 = t297 * t977 - t295 * t992 - t110 * t1162 + t106 * t1164
+            + nu[1] * t298;
+        let t1168 = t270 * t1128;
+        let t1169 = t269 * t1129;
+        let t1170 = t271 * t1129;
+        let t1171 = t63 * t272 * t1129;
+        let t1172 = t278 * t1129;
+        let t1173 = t284 * t1129;
+        let t1174 = t290 * t1129;
+        let t1175 = t293 * t1129;
+        let t1176 = t299 * t1129;
+        let t1177 = t270 * t1130;
+        let t1178 = t270 * t1139;
+        let t1179 = t270 * t1145;
+        let t1180 = t270 * t1151;
+        let t1181 = t270 * t1157;
+        let t1182 = t270 * t1160;
+        let t1183 = t270 * t1166;
         (
-            t1131,
-            t1132,
-            t1133,
-            t1134,
-            t1135,
-            t1136,
-            t1137,
-            t1138,
-            t1139,
-            t1140,
-            t1141,
-            t1142,
-            t1143,
-            t1144,
-            t1145,
-            t1146,
             t1147,
             t1148,
             t1149,
@@ -16948,23 +14183,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1167,
             t1168,
             t1169,
+            t1170,
+            t1171,
+            t1172,
+            t1173,
+            t1174,
+            t1175,
+            t1176,
+            t1177,
+            t1178,
+            t1179,
+            t1180,
+            t1181,
+            t1182,
+            t1183,
         )
     };
     let (
-        t1170,
-        t1171,
-        t1172,
-        t1173,
-        t1174,
-        t1175,
-        t1176,
-        t1177,
-        t1178,
-        t1179,
-        t1180,
-        t1181,
-        t1182,
-        t1183,
         t1184,
         t1185,
         t1186,
@@ -16990,70 +14225,81 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1206,
         t1207,
         t1208,
+        t1209,
+        t1210,
+        t1211,
+        t1212,
+        t1213,
+        t1214,
+        t1215,
+        t1216,
+        t1217,
+        t1218,
+        t1219,
+        t1220,
     ) = {
-        let t1170 = t276 * t979 + t108 * t1165 - t275 * t990 - t110 * t1164
-            - nu[1] * t281;
-        let t1171 = t274 * t990 + t110 * t1163 - t276 * t978 + t106 * t1165
-            + nu[1] * t280;
-        let t1172 = t257 * t1139;
-        let t1173 = t256 * t1140;
-        let t1174 = t259 * t1140;
-        let t1175 = t64 * t260 * t1140;
-        let t1176 = t266 * t1140;
-        let t1177 = t272 * t1140;
-        let t1178 = t278 * t1140;
-        let t1179 = t281 * t1140;
-        let t1180 = t257 * t1141;
-        let t1181 = t257 * t1149;
-        let t1182 = t257 * t1155;
-        let t1183 = t257 * t1161;
-        let t1184 = t257 * t1167;
-        let t1185 = t257 * t1170;
-        let t1186 = nu[1] * t118 + nu[2] * t118 + nu[3] * t120 - nu[4] * t122
-            + nu[5] * t104.0 * t113.1 - nu[6] * t113.0;
-        let t1187 = nu[1] * t119 + nu[2] * t119 + nu[3] * t121 + nu[4] * t123
-            + nu[5] * t104.0 * t113.0 + nu[6] * t113.1;
-        let t1188 = nu[1] * t110 + nu[2] * t110 + nu[3] * t112 + nu[4] * t87.0 * t104.0
-            + nu[5] * t104.1 + nu[7];
-        let t1189 = t42 * t1187;
-        let t1190 = t45 * t1188;
-        let t1191 = t43 * t1186;
-        let t1192 = t383 * t1188;
-        let t1193 = t43 * t1187;
-        let t1194 = t42 * t1188;
-        let t1195 = t380 * t1186;
-        let t1196 = t379 * t1187;
-        let t1197 = t45 * t1186;
-        let t1198 = t382 * t1188;
-        let t1199 = t41 * t1187;
-        let t1200 = t383 * t1186;
-        let t1201 = t44 * t1188;
-        let t1202 = t380 * t1187;
-        let t1203 = t702 * t1186;
-        let t1204 = t381 * t1187;
-        let t1205 = t379 * t1188;
-        let t1206 = t46 * t1186;
-        let t1207 = t1194 - t1196 + t694 * (t1193 - t1192 - ((t1194 - t1196)));
-        let t1208 = t1191 + t1198
-            + t694
-                * (t1191 - ((t1191 + t1198))
-                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t1187
-                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t1188);
+        let t1184 = nu[1] * t120 + nu[2] * t120 + nu[3] * t122 - nu[4] * t124
+            + nu[5] * t126 - nu[6] * t104.0 * t119.1 - nu[7] * t119.0;
+        let t1185 = nu[4] * t125 - nu[1] * t121 - nu[2] * t121 - nu[3] * t123
+            - nu[5] * t127 + nu[6] * t104.0 * t119.0 - nu[7] * t119.1;
+        let t1186 = nu[8] - nu[1] * t110 - nu[2] * t110 - nu[3] * t112 - nu[4] * t114
+            - nu[5] * t95.0 * t104.0 - nu[6] * t104.1;
+        let t1187 = t50 * t1185;
+        let t1188 = t53 * t1186;
+        let t1189 = t51 * t1184;
+        let t1190 = t322 * t1186;
+        let t1191 = t51 * t1185;
+        let t1192 = t50 * t1186;
+        let t1193 = t319 * t1184;
+        let t1194 = t318 * t1185;
+        let t1195 = t53 * t1184;
+        let t1196 = t321 * t1186;
+        let t1197 = t49 * t1185;
+        let t1198 = t322 * t1184;
+        let t1199 = t52 * t1186;
+        let t1200 = t319 * t1185;
+        let t1201 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t1184;
+        let t1202 = t320 * t1185;
+        let t1203 = t318 * t1186;
+        let t1204 = t54 * t1184;
+        let t1205 = t1194 - t1192 + t337 * (t1190 - t1191 - ((t1194 - t1192)));
+        let t1206 = t337
+            * ((t1189 + t1196) - t1189
+                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t1185
+                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t1186) - t1189
+            - t1196;
+        let t1207 = t1197 + t1198
+            + t337
+                * (t54 * t1185 - ((t52 * t1185 - t50 * t1184 + t1188)) - t319 * t1186
+                    - ((t1197 + t1198)));
+        let t1208 = t1199 - t1200
+            + t337
+                * (t49 * t1186 - ((t53 * t1185 - t1189 + t54 * t1186)) + t318 * t1184
+                    - ((t1199 - t1200)));
+        let t1209 = t1190 + t1195 - t337 * (t1192 + t1193 + (t1190 + t1195));
+        let t1210 = t337
+            * ((t1187 + t1201) - t1187
+                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t1184
+                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t1186) - t1187
+            - t1201;
+        let t1211 = t1188 - t1202
+            + t337
+                * (t1188 - ((t1188 - t1202))
+                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t1184
+                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t1185);
+        let t1212 = t1203 + t1204
+            + t337
+                * (t322 * t1185 - ((t49 * t1184 - t1187 - t51 * t1186)) + t52 * t1184
+                    - ((t1203 + t1204)));
+        let t1213 = t337 * (t1194 + t1195 + (t1191 + t1193));
+        let t1214 = t1213 - t1191 - t1193;
+        let t1215 = t51 * t1132;
+        let t1216 = t53 * t1133;
+        let t1217 = t320 * t992;
+        let t1218 = t120 * t1211;
+        let t1219 = t121 * t1212;
+        let t1220 = t110 * t1214;
         (
-            t1170,
-            t1171,
-            t1172,
-            t1173,
-            t1174,
-            t1175,
-            t1176,
-            t1177,
-            t1178,
-            t1179,
-            t1180,
-            t1181,
-            t1182,
-            t1183,
             t1184,
             t1185,
             t1186,
@@ -17079,21 +14325,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1206,
             t1207,
             t1208,
+            t1209,
+            t1210,
+            t1211,
+            t1212,
+            t1213,
+            t1214,
+            t1215,
+            t1216,
+            t1217,
+            t1218,
+            t1219,
+            t1220,
         )
     };
     let (
-        t1209,
-        t1210,
-        t1211,
-        t1212,
-        t1213,
-        t1214,
-        t1215,
-        t1216,
-        t1217,
-        t1218,
-        t1219,
-        t1220,
         t1221,
         t1222,
         t1223,
@@ -17121,90 +14367,65 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1245,
         t1246,
         t1247,
+        t1248,
+        t1249,
+        t1250,
+        t1251,
+        t1252,
+        t1253,
+        t1254,
+        t1255,
+        t1256,
+        t1257,
     ) = {
-        let t1209 = t1199 + t1200
-            + t694
-                * (t46 * t1187 - ((t44 * t1187 - t42 * t1186 + t1190)) - t380 * t1188
-                    - ((t1199 + t1200)));
-        let t1210 = t1202 - t1201
-            - t694
-                * ((t1191 - t45 * t1187 - t46 * t1188) + t41 * t1188 + t379 * t1186
-                    + (t1202 - t1201));
-        let t1211 = t694 * (t1194 + t1195 + (t1192 + t1197)) - t1192 - t1197;
-        let t1212 = t694
-            * ((t1189 + t1203) - t1189
-                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t1186
-                - nalgebra::convert::<f64, T>(0.001177404_f64) * t1188) - t1189 - t1203;
-        let t1213 = t1190 - t1204
-            + t694
-                * (t1190 - ((t1190 - t1204))
-                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t1186
-                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t1187);
-        let t1214 = t1205 + t1206
-            + t694
-                * (t383 * t1187 - ((t41 * t1186 - t1189 - t43 * t1188)) + t44 * t1186
-                    - ((t1205 + t1206)));
-        let t1215 = t694 * (t1196 + t1197 + (t1193 + t1195));
-        let t1216 = t1193 + t1195 - t1215;
-        let t1217 = t110 * t1216;
-        let t1218 = t41 * t1142 - t42 * t1143 - t379 * t990 + t118 * t1207 + t119 * t1208
-            - t110 * t1209;
-        let t1219 = t44 * t1143 - t42 * t1142 + t380 * t990 + t118 * t1210 + t119 * t1211
-            - t110 * t1212;
-        let t1220 = t43 * t1142 - t45 * t1143 - t381 * t990 + t118 * t1213 + t119 * t1214
-            - t110 * t1216;
-        let t1221 = t118 * t1218;
-        let t1222 = t119 * t1219;
-        let t1223 = t110 * t1220;
-        let t1224 = t120 * t1218;
-        let t1225 = t121 * t1219;
-        let t1226 = t112 * t1220;
-        let t1227 = t122 * t1218;
-        let t1228 = t123 * t1219;
-        let t1229 = t87.0 * t104.0 * t1220;
-        let t1230 = t104.0 * t113.1 * t1218;
-        let t1231 = t104.0 * t113.0 * t1219;
-        let t1232 = t104.1 * t1220;
-        let t1233 = t113.0 * t1218;
-        let t1234 = t113.1 * t1219;
-        let t1235 = t1220;
-        let t1236 = t113.1 * t1085 - nu[7] * t111 * t113.0
-            - nu[4] * t74.1 * t87.0 * t113.0 - nu[5] * t74.0 * t87.1 * t113.0
-            - nu[7] * t74.0 * t87.0 * t113.1;
-        let t1237 = t113.0 * t1085 + nu[7] * t111 * t113.1
-            + nu[4] * t74.1 * t87.0 * t113.1 + nu[5] * t74.0 * t87.1 * t113.1
-            - nu[7] * t74.0 * t87.0 * t113.0;
-        let t1238 = t41 * t1236 - t42 * t1237 - t379 * t1086 + t120 * t1207
-            + t121 * t1208 - t112 * t1209;
-        let t1239 = t44 * t1237 - t42 * t1236 + t380 * t1086 + t120 * t1210
-            + t121 * t1211 - t112 * t1212;
-        let t1240 = t43 * t1236 - t45 * t1237 - t381 * t1086 + t120 * t1213
-            + t121 * t1214 - t112 * t1216;
-        let t1241 = t118 * t1238;
-        let t1242 = t119 * t1239;
-        let t1243 = t110 * t1240;
-        let t1244 = nu[6] * t87.0 * t104.0 * t113.1 - nu[5] * t87.1 * t104.1 * t113.1
-            + nu[7] * t87.0 * t104.1 * t113.0 + nu[5] * t87.0 * t113.0
-            - nu[7] * t87.1 * t113.1;
-        let t1245 = nu[6] * t87.0 * t104.0 * t113.0 - nu[5] * t87.1 * t104.1 * t113.0
-            - nu[7] * t87.0 * t104.1 * t113.1 - nu[5] * t87.0 * t113.1
-            - nu[7] * t87.1 * t113.0;
-        let t1246 = nu[5] * t87.1 * t104.0 + nu[6] * t87.0 * t104.1;
-        let t1247 = t41 * t1244 - t42 * t1245 - t43 * t1246 - t122 * t1207 + t123 * t1208
-            - t87.0 * t104.0 * t1209;
+        let t1221 = t49 * t1132 - t50 * t1133 + t318 * t992 + t120 * t1205 - t121 * t1206
+            - t110 * t1207;
+        let t1222 = t52 * t1133 - t50 * t1132 - t319 * t992 + t120 * t1208 - t121 * t1209
+            - t110 * t1210;
+        let t1223 = t1216 - t1215 - t1217 + t1218 - t1219 - t1220;
+        let t1224 = t120 * t1221;
+        let t1225 = t121 * t1222;
+        let t1226 = t110 * t1223;
+        let t1227 = t122 * t1221;
+        let t1228 = t123 * t1222;
+        let t1229 = t112 * t1223;
+        let t1230 = t124 * t1221;
+        let t1231 = t125 * t1222;
+        let t1232 = t114 * t1223;
+        let t1233 = t126 * t1221;
+        let t1234 = t127 * t1222;
+        let t1235 = t95.0 * t104.0 * t1223;
+        let t1236 = t104.0 * t119.1 * t1221;
+        let t1237 = t104.0 * t119.0 * t1222;
+        let t1238 = t104.1 * t1223;
+        let t1239 = t119.0 * t1221;
+        let t1240 = t119.1 * t1222;
+        let t1241 = t119.1 * t1085 - nu[8] * t111 * t119.0 - t119.0 * t935
+            - nu[8] * t103 * t119.1;
+        let t1242 = nu[8] * t103 * t119.0 - t119.0 * t1085 - nu[8] * t111 * t119.1
+            - t119.1 * t935;
+        let t1243 = t51 * t1241;
+        let t1244 = t53 * t1242;
+        let t1245 = t320 * t1086;
+        let t1246 = t122 * t1211;
+        let t1247 = t123 * t1212;
+        let t1248 = t112 * t1214;
+        let t1249 = t49 * t1241 - t50 * t1242 + t318 * t1086 + t122 * t1205
+            - t123 * t1206 - t112 * t1207;
+        let t1250 = t52 * t1242 - t50 * t1241 - t319 * t1086 + t122 * t1208
+            - t123 * t1209 - t112 * t1210;
+        let t1251 = t1244 - t1243 - t1245 + t1246 - t1247 - t1248;
+        let t1252 = t120 * t1249;
+        let t1253 = t121 * t1250;
+        let t1254 = t110 * t1251;
+        let t1255 = t119.1 * t1093 + nu[8] * t113 * t119.0
+            - nu[5] * t81.1 * t95.0 * t119.0 - nu[6] * t81.0 * t95.1 * t119.0
+            - nu[8] * t81.0 * t95.0 * t119.1;
+        let t1256 = nu[8] * t113 * t119.1 - t119.0 * t1093
+            - nu[5] * t81.1 * t95.0 * t119.1 - nu[6] * t81.0 * t95.1 * t119.1
+            + nu[8] * t81.0 * t95.0 * t119.0;
+        let t1257 = t51 * t1255;
         (
-            t1209,
-            t1210,
-            t1211,
-            t1212,
-            t1213,
-            t1214,
-            t1215,
-            t1216,
-            t1217,
-            t1218,
-            t1219,
-            t1220,
             t1221,
             t1222,
             t1223,
@@ -17232,19 +14453,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1245,
             t1246,
             t1247,
+            t1248,
+            t1249,
+            t1250,
+            t1251,
+            t1252,
+            t1253,
+            t1254,
+            t1255,
+            t1256,
+            t1257,
         )
     };
     let (
-        t1248,
-        t1249,
-        t1250,
-        t1251,
-        t1252,
-        t1253,
-        t1254,
-        t1255,
-        t1256,
-        t1257,
         t1258,
         t1259,
         t1260,
@@ -17274,76 +14495,63 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1284,
         t1285,
         t1286,
+        t1287,
+        t1288,
+        t1289,
+        t1290,
+        t1291,
+        t1292,
+        t1293,
+        t1294,
     ) = {
-        let t1248 = t44 * t1245 - t42 * t1244 + t45 * t1246 - t122 * t1210 + t123 * t1211
-            - t87.0 * t104.0 * t1212;
-        let t1249 = t43 * t1244 - t45 * t1245 - t46 * t1246 - t122 * t1213 + t123 * t1214
-            - t87.0 * t104.0 * t1216;
-        let t1250 = t118 * t1247;
-        let t1251 = t119 * t1248;
-        let t1252 = t110 * t1249;
-        let t1253 = nu[6] * t104.1 * t113.1 - nu[7] * t104.0 * t113.0;
-        let t1254 = nu[6] * t104.1 * t113.0 + nu[7] * t104.0 * t113.1;
-        let t1255 = t41 * t1253 - t42 * t1254 + t43 * nu[6] * t104.0
-            + t104.0 * t113.1 * t1207 + t104.0 * t113.0 * t1208 - t104.1 * t1209;
-        let t1256 = t44 * t1254 - t42 * t1253 - t45 * nu[6] * t104.0
-            + t104.0 * t113.1 * t1210 + t104.0 * t113.0 * t1211 - t104.1 * t1212;
-        let t1257 = t43 * t1253 - t45 * t1254 + t46 * nu[6] * t104.0
-            + t104.0 * t113.1 * t1213 + t104.0 * t113.0 * t1214 - t104.1 * t1216;
-        let t1258 = t118 * t1255;
-        let t1259 = t119 * t1256;
-        let t1260 = t110 * t1257;
-        let t1261 = t383 * nu[7] * t113.0 - t382 * nu[7] * t113.1 - t113.0 * t1207
-            + t113.1 * t1208;
-        let t1262 = t383 * nu[7] * t113.1 - t702 * nu[7] * t113.0 - t113.0 * t1210
-            + t113.1 * t1211;
-        let t1263 = t380 * nu[7] * t113.0 - t379 * nu[7] * t113.1 - t113.0 * t1213
-            + t113.1 * t1214;
-        let t1264 = t118 * t1261;
-        let t1265 = t119 * t1262;
-        let t1266 = t110 * t1263;
-        let t1267 = t118 * t1209;
-        let t1268 = t119 * t1212;
-        let t1269 = t124 * t1127;
-        let t1270 = t124 * t1129;
-        let t1271 = t48
-            * (t131.1 * t1127 - nu[8] * t114 * t131.0 - t131.0 * t978
-                + nu[8] * t106 * t131.1);
-        let t1272 = t49
-            * (t131.0 * t1127 + nu[8] * t114 * t131.1 + t131.1 * t978
-                + nu[8] * t106 * t131.0);
-        let t1273 = t285 * t1128;
-        let t1274 = t48
-            * (t131.1 * t1129 - nu[8] * t116 * t131.0 - t131.0 * t979
-                - nu[8] * t108 * t131.1);
-        let t1275 = t49
-            * (nu[8] * t108 * t131.0 - t131.0 * t1129 - nu[8] * t116 * t131.1
-                - t131.1 * t979);
-        let t1276 = t285 * t1130;
-        let t1277 = t855 + t856 + t858 - t977 + t1010 + t1270 + t1274 + t1275 - t1276;
-        let t1278 = t1277;
-        let t1279 = t1278 + nu[1] * t293;
-        let t1280 = t782 - t781 + t857 - t976 + t1009 + t1269 + t1271 - t1272 - t1273
-            - nu[1] * t294;
-        let t1281 = t1278 + nu[1] * t296;
-        let t1282 = t124 * t1142;
-        let t1283 = t131.1 * t1142 - nu[8] * t118 * t131.0 - t131.0 * t990
-            - nu[8] * t110 * t131.1;
-        let t1284 = nu[8] * t110 * t131.0 - t131.0 * t1142 - nu[8] * t118 * t131.1
-            - t131.1 * t990;
-        let t1285 = t48 * t1283;
-        let t1286 = t49 * t1284;
+        let t1258 = t53 * t1256;
+        let t1259 = t320 * t1094;
+        let t1260 = t124 * t1211;
+        let t1261 = t125 * t1212;
+        let t1262 = t114 * t1214;
+        let t1263 = t49 * t1255 - t50 * t1256 + t318 * t1094 - t124 * t1205
+            + t125 * t1206 - t114 * t1207;
+        let t1264 = t52 * t1256 - t50 * t1255 - t319 * t1094 - t124 * t1208
+            + t125 * t1209 - t114 * t1210;
+        let t1265 = t1258 - t1257 - t1259 - t1260 + t1261 - t1262;
+        let t1266 = t120 * t1263;
+        let t1267 = t121 * t1264;
+        let t1268 = t110 * t1265;
+        let t1269 = nu[6] * t95.1 * t104.1 * t119.1 - nu[7] * t95.0 * t104.0 * t119.1
+            - nu[8] * t95.0 * t104.1 * t119.0 + nu[6] * t95.0 * t119.0
+            - nu[8] * t95.1 * t119.1;
+        let t1270 = nu[7] * t95.0 * t104.0 * t119.0 - nu[6] * t95.1 * t104.1 * t119.0
+            - nu[8] * t95.0 * t104.1 * t119.1 + nu[6] * t95.0 * t119.1
+            + nu[8] * t95.1 * t119.0;
+        let t1271 = nu[6] * t95.1 * t104.0 + nu[7] * t95.0 * t104.1;
+        let t1272 = t51 * t1269;
+        let t1273 = t53 * t1270;
+        let t1274 = t54 * t1271;
+        let t1275 = t126 * t1211;
+        let t1276 = t127 * t1212;
+        let t1277 = t95.0 * t104.0 * t1214;
+        let t1278 = t49 * t1269 - t50 * t1270 + t51 * t1271 + t126 * t1205 - t127 * t1206
+            - t95.0 * t104.0 * t1207;
+        let t1279 = t52 * t1270 - t50 * t1269 - t53 * t1271 + t126 * t1208 - t127 * t1209
+            - t95.0 * t104.0 * t1210;
+        let t1280 = t1273 - t1272 - t1274 + t1275 - t1276 - t1277;
+        let t1281 = t120 * t1278;
+        let t1282 = t121 * t1279;
+        let t1283 = t110 * t1280;
+        let t1284 = nu[8] * t104.0 * t119.0 - nu[7] * t104.1 * t119.1;
+        let t1285 = nu[7] * t104.1 * t119.0 + nu[8] * t104.0 * t119.1;
+        let t1286 = t51 * t1284;
+        let t1287 = t53 * t1285;
+        let t1288 = t54 * nu[7] * t104.0;
+        let t1289 = t104.0 * t119.1 * t1211;
+        let t1290 = t104.0 * t119.0 * t1212;
+        let t1291 = t104.1 * t1214;
+        let t1292 = t49 * t1284 - t50 * t1285 - t51 * nu[7] * t104.0
+            - t104.0 * t119.1 * t1205 + t104.0 * t119.0 * t1206 - t104.1 * t1207;
+        let t1293 = t52 * t1285 - t50 * t1284 + t53 * nu[7] * t104.0
+            - t104.0 * t119.1 * t1208 + t104.0 * t119.0 * t1209 - t104.1 * t1210;
+        let t1294 = t1287 - t1286 + t1288 - t1289 + t1290 - t1291;
         (
-            t1248,
-            t1249,
-            t1250,
-            t1251,
-            t1252,
-            t1253,
-            t1254,
-            t1255,
-            t1256,
-            t1257,
             t1258,
             t1259,
             t1260,
@@ -17373,17 +14581,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1284,
             t1285,
             t1286,
+            t1287,
+            t1288,
+            t1289,
+            t1290,
+            t1291,
+            t1292,
+            t1293,
+            t1294,
         )
     };
     let (
-        t1287,
-        t1288,
-        t1289,
-        t1290,
-        t1291,
-        t1292,
-        t1293,
-        t1294,
         t1295,
         t1296,
         t1297,
@@ -17399,92 +14607,25 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1307,
         t1308,
         t1309,
-        t1310,
-        t1311,
-        t1312,
-        t1313,
-        t1314,
-        t1315,
-        t1316,
-        t1317,
-        t1318,
-        t1319,
-        t1320,
-        t1321,
-        t1322,
-        t1323,
-        t1324,
-        t1325,
     ) = {
-        let t1287 = t285 * t1143;
-        let t1288 = t875 - t783 - t874 - t989 + t1011 + t1282 + t1285 + t1286 - t1287;
-        let t1289 = t294 * t704 - t64 * t1277 + t296 * t703
-            - t62 * (t782 - t781 + t857 - t976 + t1009 + t1269 + t1271 - t1272 - t1273);
-        let t1290 = t62 * t1288 - t297 * t703 - nu[1] * t64 * t297;
-        let t1291 = t64 * t1288 - t297 * t704 + nu[1] * t62 * t297;
-        let t1292 = t782 - t781 - t784 + t857 - t976 + t1009 + t1269 + t1271 - t1272
-            - t1273;
-        let t1293 = t858 - t977 + t1010 + t1270 + t1274 + t1275 - t1276;
-        let t1294 = t875 - t874 - t989 + t1011 + t1282 + t1285 + t1286 - t1287;
-        let t1295 = nu[3] * t62 * t66.1 * t300 - t66.0 * t300 * t703
-            + t62 * t66.0 * t1293 - t66.0 * t299 * t713 - nu[3] * t65 * t66.1 * t299
-            - t65 * t66.0 * t1292;
-        let t1296 = t66.0 * t301 * t713 + nu[3] * t65 * t66.1 * t301
-            + t65 * t66.0 * t1294 + nu[3] * t66.0 * t300 - t66.1 * t1293 - nu[1] * t303;
-        let t1297 = t66.1 * t1292 - nu[3] * t66.0 * t299 + t66.0 * t301 * t703
-            - nu[3] * t62 * t66.1 * t301 - t62 * t66.0 * t1294 + nu[1] * t302;
-        let t1298 = t782 - t781 + t857 - t892 - t976 + t1009 + t1269 + t1271 - t1272
-            - t1273;
-        let t1299 = t855 + t856 + t858 - t894 - t977 + t1010 + t1270 + t1274 + t1275
-            - t1276;
-        let t1300 = t875 - t783 - t874 - t896 - t989 + t1011 + t1282 + t1285 + t1286
-            - t1287;
-        let t1301 = t306 * t759 - t76 * t1299 - t305 * t761 - t78 * t1298;
-        let t1302 = t307 * t761 + t78 * t1300 - nu[3] * t66.1 * t74.0 * t306
-            - nu[4] * t66.0 * t74.1 * t306 - t66.0 * t74.0 * t1299 - nu[1] * t309;
-        let t1303 = nu[3] * t66.1 * t74.0 * t305 + nu[4] * t66.0 * t74.1 * t305
-            + t66.0 * t74.0 * t1298 - t307 * t759 + t76 * t1300 + nu[1] * t308;
-        let t1304 = t782 - t781 + t857 - t976 + t1009 - t1012 + t1269 + t1271 - t1272
-            - t1273;
-        let t1305 = t855 + t856 + t858 - t977 + t1010 - t1014 + t1270 + t1274 + t1275
-            - t1276;
-        let t1306 = t875 - t783 - t874 - t989 + t1011 - t1016 + t1282 + t1285 + t1286
-            - t1287;
-        let t1307 = t312 * t860 + t89 * t1305 - t311 * t862 - t91 * t1304;
-        let t1308 = t313 * t862 + t91 * t1306 - t312 * t877 - t93 * t1305 - nu[1] * t315;
-        let t1309 = t311 * t877 + t93 * t1304 - t313 * t860 - t89 * t1306 + nu[1] * t314;
-        let t1310 = t312 * t978 - t106 * t1305 - t311 * t979 - t108 * t1304;
-        let t1311 = t313 * t979 + t108 * t1306 - t312 * t990 - t110 * t1305
-            - nu[1] * t318;
-        let t1312 = t311 * t990 + t110 * t1304 - t313 * t978 + t106 * t1306
-            + nu[1] * t317;
-        let t1313 = t782 - t781 + t857 - t976 + t1009 + t1269 + t1271 - t1272 - t1273
-            - ((t782 - t781 + t857 - t976 + t1009 + t1269));
-        let t1314 = t855 + t856 + t858 - t977 + t1010 + t1270 + t1274 + t1275 - t1276
-            - ((t855 + t856 + t858 - t977 + t1010 + t1270));
-        let t1315 = t875 - t783 - t874 - t989 + t1011 + t1282 + t1285 + t1286 - t1287
-            - ((t875 - t783 - t874 - t989 + t1011 + t1282));
-        let t1316 = t320 * t1130 - t321 * t1128 - t115 * t1314 + t117 * t1313;
-        let t1317 = t321 * t1143 - t322 * t1130 - t117 * t1315 + t119 * t1314
-            - nu[1] * t324;
-        let t1318 = t322 * t1128 - t320 * t1143 - t119 * t1313 + t115 * t1315
-            + nu[1] * t323;
-        let t1319 = t294 * t1279;
-        let t1320 = t293 * t1280;
-        let t1321 = t296 * t1280;
-        let t1322 = t64 * t297 * t1280;
-        let t1323 = t303 * t1280;
-        let t1324 = t309 * t1280;
-        let t1325 = t315 * t1280;
+        let t1295 = t120 * t1292;
+        let t1296 = t121 * t1293;
+        let t1297 = t110 * t1294;
+        let t1298 = t318 * nu[8] * t119.1;
+        let t1299 = t53 * nu[8] * t119.0;
+        let t1300 = t119.0 * t1211;
+        let t1301 = t119.1 * t1212;
+        let t1302 = t321 * nu[8] * t119.1 + t50 * nu[8] * t119.0 + t119.0 * t1205
+            + t119.1 * t1206;
+        let t1303 = t322 * nu[8] * t119.1 + t52 * nu[8] * t119.0 - t119.0 * t1208
+            - t119.1 * t1209;
+        let t1304 = t1298 + t1299 - t1300 - t1301;
+        let t1305 = t120 * t1302;
+        let t1306 = t121 * t1303;
+        let t1307 = t110 * t1304;
+        let t1308 = t120 * t1207;
+        let t1309 = t121 * t1210;
         (
-            t1287,
-            t1288,
-            t1289,
-            t1290,
-            t1291,
-            t1292,
-            t1293,
-            t1294,
             t1295,
             t1296,
             t1297,
@@ -17500,892 +14641,374 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1307,
             t1308,
             t1309,
-            t1310,
-            t1311,
-            t1312,
-            t1313,
-            t1314,
-            t1315,
-            t1316,
-            t1317,
-            t1318,
-            t1319,
-            t1320,
-            t1321,
-            t1322,
-            t1323,
-            t1324,
-            t1325,
-        )
-    };
-    let (
-        t1326,
-        t1327,
-        t1328,
-        t1329,
-        t1330,
-        t1331,
-        t1332,
-        t1333,
-        t1334,
-        t1335,
-        t1336,
-        t1337,
-        t1338,
-        t1339,
-        t1340,
-        t1341,
-        t1342,
-        t1343,
-        t1344,
-        t1345,
-        t1346,
-        t1347,
-        t1348,
-        t1349,
-        t1350,
-        t1351,
-        t1352,
-        t1353,
-        t1354,
-        t1355,
-        t1356,
-        t1357,
-        t1358,
-        t1359,
-        t1360,
-        t1361,
-        t1362,
-        t1363,
-        t1364,
-    ) = {
-        let t1326 = t318 * t1280;
-        let t1327 = t324 * t1280;
-        let t1328 = t294 * t1281;
-        let t1329 = t294 * t1290;
-        let t1330 = t294 * t1296;
-        let t1331 = t294 * t1302;
-        let t1332 = t294 * t1308;
-        let t1333 = t294 * t1311;
-        let t1334 = t294 * t1317;
-        let t1335 = nu[1] * t136 + nu[2] * t136 + nu[3] * t138 - nu[4] * t140
-            + nu[5] * t142 - nu[6] * t113.0 * t131.1 - nu[7] * t131.0;
-        let t1336 = nu[4] * t141 - nu[1] * t137 - nu[2] * t137 - nu[3] * t139
-            - nu[5] * t143 + nu[6] * t113.0 * t131.0 - nu[7] * t131.1;
-        let t1337 = nu[8] - nu[1] * t119 - nu[2] * t119 - nu[3] * t121 - nu[4] * t123
-            - nu[5] * t104.0 * t113.0 - nu[6] * t113.1;
-        let t1338 = t51 * t1336;
-        let t1339 = t54 * t1337;
-        let t1340 = t52 * t1335;
-        let t1341 = t396 * t1337;
-        let t1342 = t52 * t1336;
-        let t1343 = t51 * t1337;
-        let t1344 = t393 * t1335;
-        let t1345 = t392 * t1336;
-        let t1346 = t54 * t1335;
-        let t1347 = t395 * t1337;
-        let t1348 = t50 * t1336;
-        let t1349 = t396 * t1335;
-        let t1350 = t53 * t1337;
-        let t1351 = t393 * t1336;
-        let t1352 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t1335;
-        let t1353 = t394 * t1336;
-        let t1354 = t392 * t1337;
-        let t1355 = t55 * t1335;
-        let t1356 = t1345 - t1343 + t694 * (t1341 - t1342 - ((t1345 - t1343)));
-        let t1357 = t694
-            * ((t1340 + t1347) - t1340
-                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t1336
-                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t1337) - t1340
-            - t1347;
-        let t1358 = t1348 + t1349
-            + t694
-                * (t55 * t1336 - ((t53 * t1336 - t51 * t1335 + t1339)) - t393 * t1337
-                    - ((t1348 + t1349)));
-        let t1359 = t1350 - t1351
-            + t694
-                * (t50 * t1337 - ((t54 * t1336 - t1340 + t55 * t1337)) + t392 * t1335
-                    - ((t1350 - t1351)));
-        let t1360 = t1341 + t1346 - t694 * (t1343 + t1344 + (t1341 + t1346));
-        let t1361 = t694
-            * ((t1338 + t1352) - t1338
-                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t1335
-                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t1337) - t1338
-            - t1352;
-        let t1362 = t1339 - t1353
-            + t694
-                * (t1339 - ((t1339 - t1353))
-                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t1335
-                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t1336);
-        let t1363 = t1354 + t1355
-            + t694
-                * (t396 * t1336 - ((t50 * t1335 - t1338 - t52 * t1337)) + t53 * t1335
-                    - ((t1354 + t1355)));
-        let t1364 = t694 * (t1345 + t1346 + (t1342 + t1344));
-        (
-            t1326,
-            t1327,
-            t1328,
-            t1329,
-            t1330,
-            t1331,
-            t1332,
-            t1333,
-            t1334,
-            t1335,
-            t1336,
-            t1337,
-            t1338,
-            t1339,
-            t1340,
-            t1341,
-            t1342,
-            t1343,
-            t1344,
-            t1345,
-            t1346,
-            t1347,
-            t1348,
-            t1349,
-            t1350,
-            t1351,
-            t1352,
-            t1353,
-            t1354,
-            t1355,
-            t1356,
-            t1357,
-            t1358,
-            t1359,
-            t1360,
-            t1361,
-            t1362,
-            t1363,
-            t1364,
-        )
-    };
-    let (
-        t1365,
-        t1366,
-        t1367,
-        t1368,
-        t1369,
-        t1370,
-        t1371,
-        t1372,
-        t1373,
-        t1374,
-        t1375,
-        t1376,
-        t1377,
-        t1378,
-        t1379,
-        t1380,
-        t1381,
-        t1382,
-        t1383,
-        t1384,
-        t1385,
-        t1386,
-        t1387,
-        t1388,
-        t1389,
-        t1390,
-        t1391,
-        t1392,
-        t1393,
-        t1394,
-        t1395,
-        t1396,
-        t1397,
-        t1398,
-        t1399,
-        t1400,
-        t1401,
-        t1402,
-        t1403,
-    ) = {
-        let t1365 = t1364 - t1342 - t1344;
-        let t1366 = t52 * t1283;
-        let t1367 = t54 * t1284;
-        let t1368 = t394 * t1143;
-        let t1369 = t136 * t1362;
-        let t1370 = t137 * t1363;
-        let t1371 = t119 * t1365;
-        let t1372 = t50 * t1283 - t51 * t1284 + t392 * t1143 + t136 * t1356
-            - t137 * t1357 - t119 * t1358;
-        let t1373 = t53 * t1284 - t51 * t1283 - t393 * t1143 + t136 * t1359
-            - t137 * t1360 - t119 * t1361;
-        let t1374 = t1367 - t1366 - t1368 + t1369 - t1370 - t1371;
-        let t1375 = t136 * t1372;
-        let t1376 = t137 * t1373;
-        let t1377 = t119 * t1374;
-        let t1378 = t138 * t1372;
-        let t1379 = t139 * t1373;
-        let t1380 = t121 * t1374;
-        let t1381 = t140 * t1372;
-        let t1382 = t141 * t1373;
-        let t1383 = t123 * t1374;
-        let t1384 = t142 * t1372;
-        let t1385 = t143 * t1373;
-        let t1386 = t104.0 * t113.0 * t1374;
-        let t1387 = t113.0 * t131.1 * t1372;
-        let t1388 = t113.0 * t131.0 * t1373;
-        let t1389 = t113.1 * t1374;
-        let t1390 = t131.0 * t1372;
-        let t1391 = t131.1 * t1373;
-        let t1392 = t131.1 * t1236 - nu[8] * t120 * t131.0 - t131.0 * t1086
-            - nu[8] * t112 * t131.1;
-        let t1393 = nu[8] * t112 * t131.0 - t131.0 * t1236 - nu[8] * t120 * t131.1
-            - t131.1 * t1086;
-        let t1394 = t52 * t1392;
-        let t1395 = t54 * t1393;
-        let t1396 = t394 * t1237;
-        let t1397 = t138 * t1362;
-        let t1398 = t139 * t1363;
-        let t1399 = t121 * t1365;
-        let t1400 = t50 * t1392 - t51 * t1393 + t392 * t1237 + t138 * t1356
-            - t139 * t1357 - t121 * t1358;
-        let t1401 = t53 * t1393 - t51 * t1392 - t393 * t1237 + t138 * t1359
-            - t139 * t1360 - t121 * t1361;
-        let t1402 = t1395 - t1394 - t1396 + t1397 - t1398 - t1399;
-        let t1403 = t136 * t1400;
-        (
-            t1365,
-            t1366,
-            t1367,
-            t1368,
-            t1369,
-            t1370,
-            t1371,
-            t1372,
-            t1373,
-            t1374,
-            t1375,
-            t1376,
-            t1377,
-            t1378,
-            t1379,
-            t1380,
-            t1381,
-            t1382,
-            t1383,
-            t1384,
-            t1385,
-            t1386,
-            t1387,
-            t1388,
-            t1389,
-            t1390,
-            t1391,
-            t1392,
-            t1393,
-            t1394,
-            t1395,
-            t1396,
-            t1397,
-            t1398,
-            t1399,
-            t1400,
-            t1401,
-            t1402,
-            t1403,
-        )
-    };
-    let (
-        t1404,
-        t1405,
-        t1406,
-        t1407,
-        t1408,
-        t1409,
-        t1410,
-        t1411,
-        t1412,
-        t1413,
-        t1414,
-        t1415,
-        t1416,
-        t1417,
-        t1418,
-        t1419,
-        t1420,
-        t1421,
-        t1422,
-        t1423,
-        t1424,
-        t1425,
-        t1426,
-        t1427,
-        t1428,
-        t1429,
-        t1430,
-        t1431,
-        t1432,
-        t1433,
-        t1434,
-        t1435,
-        t1436,
-        t1437,
-        t1438,
-        t1439,
-        t1440,
-        t1441,
-        t1442,
-    ) = {
-        let t1404 = t137 * t1401;
-        let t1405 = t119 * t1402;
-        let t1406 = t131.1 * t1244 + nu[8] * t122 * t131.0
-            - nu[5] * t87.1 * t104.0 * t131.0 - nu[6] * t87.0 * t104.1 * t131.0
-            - nu[8] * t87.0 * t104.0 * t131.1;
-        let t1407 = nu[8] * t122 * t131.1 - t131.0 * t1244
-            - nu[5] * t87.1 * t104.0 * t131.1 - nu[6] * t87.0 * t104.1 * t131.1
-            + nu[8] * t87.0 * t104.0 * t131.0;
-        let t1408 = t52 * t1406;
-        let t1409 = t54 * t1407;
-        let t1410 = t394 * t1245;
-        let t1411 = t140 * t1362;
-        let t1412 = t141 * t1363;
-        let t1413 = t123 * t1365;
-        let t1414 = t50 * t1406 - t51 * t1407 + t392 * t1245 - t140 * t1356
-            + t141 * t1357 - t123 * t1358;
-        let t1415 = t53 * t1407 - t51 * t1406 - t393 * t1245 - t140 * t1359
-            + t141 * t1360 - t123 * t1361;
-        let t1416 = t1409 - t1408 - t1410 - t1411 + t1412 - t1413;
-        let t1417 = t136 * t1414;
-        let t1418 = t137 * t1415;
-        let t1419 = t119 * t1416;
-        let t1420 = nu[6] * t104.1 * t113.1 * t131.1 - nu[7] * t104.0 * t113.0 * t131.1
-            - nu[8] * t104.0 * t113.1 * t131.0 + nu[6] * t104.0 * t131.0
-            - nu[8] * t104.1 * t131.1;
-        let t1421 = nu[7] * t104.0 * t113.0 * t131.0 - nu[6] * t104.1 * t113.1 * t131.0
-            - nu[8] * t104.0 * t113.1 * t131.1 + nu[6] * t104.0 * t131.1
-            + nu[8] * t104.1 * t131.0;
-        let t1422 = nu[6] * t104.1 * t113.0 + nu[7] * t104.0 * t113.1;
-        let t1423 = t52 * t1420;
-        let t1424 = t54 * t1421;
-        let t1425 = t55 * t1422;
-        let t1426 = t142 * t1362;
-        let t1427 = t143 * t1363;
-        let t1428 = t104.0 * t113.0 * t1365;
-        let t1429 = t50 * t1420 - t51 * t1421 + t52 * t1422 + t142 * t1356 - t143 * t1357
-            - t104.0 * t113.0 * t1358;
-        let t1430 = t53 * t1421 - t51 * t1420 - t54 * t1422 + t142 * t1359 - t143 * t1360
-            - t104.0 * t113.0 * t1361;
-        let t1431 = t1424 - t1423 - t1425 + t1426 - t1427 - t1428;
-        let t1432 = t136 * t1429;
-        let t1433 = t137 * t1430;
-        let t1434 = t119 * t1431;
-        let t1435 = nu[8] * t113.0 * t131.0 - nu[7] * t113.1 * t131.1;
-        let t1436 = nu[7] * t113.1 * t131.0 + nu[8] * t113.0 * t131.1;
-        let t1437 = t52 * t1435;
-        let t1438 = t54 * t1436;
-        let t1439 = t55 * nu[7] * t113.0;
-        let t1440 = t113.0 * t131.1 * t1362;
-        let t1441 = t113.0 * t131.0 * t1363;
-        let t1442 = t113.1 * t1365;
-        (
-            t1404,
-            t1405,
-            t1406,
-            t1407,
-            t1408,
-            t1409,
-            t1410,
-            t1411,
-            t1412,
-            t1413,
-            t1414,
-            t1415,
-            t1416,
-            t1417,
-            t1418,
-            t1419,
-            t1420,
-            t1421,
-            t1422,
-            t1423,
-            t1424,
-            t1425,
-            t1426,
-            t1427,
-            t1428,
-            t1429,
-            t1430,
-            t1431,
-            t1432,
-            t1433,
-            t1434,
-            t1435,
-            t1436,
-            t1437,
-            t1438,
-            t1439,
-            t1440,
-            t1441,
-            t1442,
-        )
-    };
-    let (
-        t1443,
-        t1444,
-        t1445,
-        t1446,
-        t1447,
-        t1448,
-        t1449,
-        t1450,
-        t1451,
-        t1452,
-        t1453,
-        t1454,
-        t1455,
-        t1456,
-        t1457,
-        t1458,
-        t1459,
-        t1460,
-    ) = {
-        let t1443 = t50 * t1435 - t51 * t1436 - t52 * nu[7] * t113.0
-            - t113.0 * t131.1 * t1356 + t113.0 * t131.0 * t1357 - t113.1 * t1358;
-        let t1444 = t53 * t1436 - t51 * t1435 + t54 * nu[7] * t113.0
-            - t113.0 * t131.1 * t1359 + t113.0 * t131.0 * t1360 - t113.1 * t1361;
-        let t1445 = t1438 - t1437 + t1439 - t1440 + t1441 - t1442;
-        let t1446 = t136 * t1443;
-        let t1447 = t137 * t1444;
-        let t1448 = t119 * t1445;
-        let t1449 = t392 * nu[8] * t131.1;
-        let t1450 = t54 * nu[8] * t131.0;
-        let t1451 = t131.0 * t1362;
-        let t1452 = t131.1 * t1363;
-        let t1453 = t395 * nu[8] * t131.1 + t51 * nu[8] * t131.0 + t131.0 * t1356
-            + t131.1 * t1357;
-        let t1454 = t396 * nu[8] * t131.1 + t53 * nu[8] * t131.0 - t131.0 * t1359
-            - t131.1 * t1360;
-        let t1455 = t1449 + t1450 - t1451 - t1452;
-        let t1456 = t136 * t1453;
-        let t1457 = t137 * t1454;
-        let t1458 = t119 * t1455;
-        let t1459 = t136 * t1358;
-        let t1460 = t137 * t1361;
-        (
-            t1443,
-            t1444,
-            t1445,
-            t1446,
-            t1447,
-            t1448,
-            t1449,
-            t1450,
-            t1451,
-            t1452,
-            t1453,
-            t1454,
-            t1455,
-            t1456,
-            t1457,
-            t1458,
-            t1459,
-            t1460,
         )
     };
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320988_f64);
-    out0[(0, 1)] = -t558;
-    out0[(0, 2)] = -t561;
-    out0[(0, 3)] = t572;
-    out0[(0, 4)] = t592;
-    out0[(0, 5)] = t613;
-    out0[(0, 6)] = t634;
-    out0[(0, 7)] = t655;
-    out0[(0, 8)] = t669;
-    out0[(1, 0)] = -t558;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.5544154343580163_f64) + t327 + t332
-        + t338 + t339 + t344 + t348 + t349 + t350 + t355 - t361 + t362 - t363 + t368
-        + t371 + t372 + t373 + t378 + t384 + t385 - t386 + t391 + t397 + t398 + t399;
-    out0[(1, 2)] = t560;
-    out0[(1, 3)] = t571;
-    out0[(1, 4)] = t591;
-    out0[(1, 5)] = t612;
-    out0[(1, 6)] = t633;
-    out0[(1, 7)] = t654;
-    out0[(1, 8)] = t668;
-    out0[(2, 0)] = -t561;
-    out0[(2, 1)] = t560;
-    out0[(2, 2)] = t3 + t327 + t332 + t338 + t339 + t344 + t348 + t349 + t350 + t355
-        - t361 + t362 - t363 + t368 + t371 + t372 + t373 + t378 + t384 + t385 - t386
-        + t391 + t397 + t398 + t399 - t559 - t146 * t562;
-    out0[(2, 3)] = t672;
-    out0[(2, 4)] = t673;
-    out0[(2, 5)] = t675;
-    out0[(2, 6)] = t678;
-    out0[(2, 7)] = t682;
-    out0[(2, 8)] = t687;
-    out0[(3, 0)] = t572;
-    out0[(3, 1)] = t571;
-    out0[(3, 2)] = t672;
-    out0[(3, 3)] = t62
-        * (t62
-            * (t65 * t66.1 * t407 - t65 * t66.0 * t408
-                + t62 * (t8 * t65 * t66.1 + t337 * t65 * t66.0 + t11 * t62)
-                + t4 * (t331 + t409) + t427 + t428 + t429 + t437 + t456 + t457 - t458
-                + t466 + t485 + t486 + t487 + t495 + t514 + t515 - t516 + t524 + t543
-                + t544 + t545 + t555) - t64 * t566 - t147 * t62 * t565
-            - t146 * t62 * t563)
-        - t64
-            * (t62 * t566
-                - t64
-                    * (t62 * t66.1 * t404 - t62 * t66.0 * t405 - t64 * t406
-                        + t4 * (t330 + t409) + t418 + t419 + t420 + t434 + t447 + t448
-                        + t449 + t463 + t476 - t477 + t478 + t492 + t505 + t506 + t507
-                        + t521 + t534 + t535 - t536 + t550) + t59 * t62 * t564
-                + t147 * t64 * t565) - t147 * t62 * t572 - t60 * t64 * t573
-        + t59 * t62
-            * (nalgebra::convert::<f64, T>(1.6476_f64) * t62
-                - ((t62 * t563 + t64 * t564)));
-    out0[(3, 4)] = t674;
-    out0[(3, 5)] = t676;
-    out0[(3, 6)] = t679;
-    out0[(3, 7)] = t683;
-    out0[(3, 8)] = t688;
-    out0[(4, 0)] = t592;
-    out0[(4, 1)] = t591;
-    out0[(4, 2)] = t673;
-    out0[(4, 3)] = t674;
-    out0[(4, 4)] = t62 * t66.0 * t589 + t65 * t66.0 * t590 + t66.1 * t591 + t574 * t592
-        + t575 * t593 + t576 * t594;
-    out0[(4, 5)] = t677;
-    out0[(4, 6)] = t680;
-    out0[(4, 7)] = t684;
-    out0[(4, 8)] = t689;
-    out0[(5, 0)] = t613;
-    out0[(5, 1)] = t612;
-    out0[(5, 2)] = t675;
-    out0[(5, 3)] = t676;
-    out0[(5, 4)] = t677;
-    out0[(5, 5)] = t78 * t611 - t76 * t610 + t66.0 * t74.0 * t612 + t595 * t613
-        - t596 * t614 + t597 * t615;
-    out0[(5, 6)] = t681;
-    out0[(5, 7)] = t685;
-    out0[(5, 8)] = t690;
-    out0[(6, 0)] = t634;
-    out0[(6, 1)] = t633;
-    out0[(6, 2)] = t678;
-    out0[(6, 3)] = t679;
-    out0[(6, 4)] = t680;
-    out0[(6, 5)] = t681;
-    out0[(6, 6)] = t89 * t631 + t91 * t632 + t93 * t633 + t616 * t634 + t617 * t635
-        + t618 * t636;
-    out0[(6, 7)] = t686;
-    out0[(6, 8)] = t691;
-    out0[(7, 0)] = t655;
-    out0[(7, 1)] = t654;
-    out0[(7, 2)] = t682;
-    out0[(7, 3)] = t683;
-    out0[(7, 4)] = t684;
-    out0[(7, 5)] = t685;
-    out0[(7, 6)] = t686;
-    out0[(7, 7)] = t108 * t653 - t106 * t652 + t110 * t654 + t637 * t655 - t638 * t656
-        + t639 * t657;
-    out0[(7, 8)] = t692;
-    out0[(8, 0)] = t669;
-    out0[(8, 1)] = t668;
-    out0[(8, 2)] = t687;
-    out0[(8, 3)] = t688;
-    out0[(8, 4)] = t689;
-    out0[(8, 5)] = t690;
-    out0[(8, 6)] = t691;
-    out0[(8, 7)] = t692;
-    out0[(8, 8)] = t658 * t669 - t115 * t666 - t117 * t667 - t119 * t668 + t659 * t670
-        + t660 * t671;
+    out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
+    out0[(0, 1)] = -t436;
+    out0[(0, 2)] = -t438;
+    out0[(0, 3)] = t441;
+    out0[(0, 4)] = -t448;
+    out0[(0, 5)] = t457;
+    out0[(0, 6)] = t474;
+    out0[(0, 7)] = t496;
+    out0[(0, 8)] = t525;
+    out0[(1, 0)] = -t436;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t427 - t429
+        + nalgebra::convert::<f64, T>(0.24_f64) * (t434 - t435);
+    out0[(1, 2)] = t543;
+    out0[(1, 3)] = -t443;
+    out0[(1, 4)] = t450;
+    out0[(1, 5)] = t459;
+    out0[(1, 6)] = t476;
+    out0[(1, 7)] = t498;
+    out0[(1, 8)] = t527;
+    out0[(2, 0)] = -t438;
+    out0[(2, 1)] = t543;
+    out0[(2, 2)] = t331 + t427 - t429;
+    out0[(2, 3)] = -t430;
+    out0[(2, 4)] = -t445;
+    out0[(2, 5)] = -t454;
+    out0[(2, 6)] = t471;
+    out0[(2, 7)] = -t493;
+    out0[(2, 8)] = -t522;
+    out0[(3, 0)] = t441;
+    out0[(3, 1)] = -t443;
+    out0[(3, 2)] = -t430;
+    out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t416 - t417
+        - t423;
+    out0[(3, 4)] = t544;
+    out0[(3, 5)] = t545;
+    out0[(3, 6)] = t546;
+    out0[(3, 7)] = t547;
+    out0[(3, 8)] = t548;
+    out0[(4, 0)] = -t448;
+    out0[(4, 1)] = t450;
+    out0[(4, 2)] = -t445;
+    out0[(4, 3)] = t544;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t396 - t402 + t404;
+    out0[(4, 5)] = -t403;
+    out0[(4, 6)] = t467;
+    out0[(4, 7)] = -t489;
+    out0[(4, 8)] = -t518;
+    out0[(5, 0)] = t457;
+    out0[(5, 1)] = t459;
+    out0[(5, 2)] = -t454;
+    out0[(5, 3)] = t545;
+    out0[(5, 4)] = -t403;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t375 - t383 - t384
+        - t385;
+    out0[(5, 6)] = t549;
+    out0[(5, 7)] = t550;
+    out0[(5, 8)] = t551;
+    out0[(6, 0)] = t474;
+    out0[(6, 1)] = t476;
+    out0[(6, 2)] = t471;
+    out0[(6, 3)] = t546;
+    out0[(6, 4)] = t467;
+    out0[(6, 5)] = t549;
+    out0[(6, 6)] = t332 + t357 - t364;
+    out0[(6, 7)] = -t365;
+    out0[(6, 8)] = -t504;
+    out0[(7, 0)] = t496;
+    out0[(7, 1)] = t498;
+    out0[(7, 2)] = -t493;
+    out0[(7, 3)] = t547;
+    out0[(7, 4)] = -t489;
+    out0[(7, 5)] = t550;
+    out0[(7, 6)] = -t365;
+    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t345 + t347;
+    out0[(7, 8)] = -t346;
+    out0[(8, 0)] = t525;
+    out0[(8, 1)] = t527;
+    out0[(8, 2)] = -t522;
+    out0[(8, 3)] = t548;
+    out0[(8, 4)] = -t518;
+    out0[(8, 5)] = t551;
+    out0[(8, 6)] = -t504;
+    out0[(8, 7)] = -t346;
+    out0[(8, 8)] = t335;
     let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out1[(0, 1)] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1] - t0 * t706
-        - t4 * t719 - t12 * t770 - t22 * t871 - t30 * t986 - t38 * t1139 - t47 * t1279;
-    out1[(0, 2)] = -(t0 * t708 + t4 * t721 + t12 * t772 + t22 * t873 + t30 * t988
-        + t38 * t1141 + t47 * t1281);
-    out1[(0, 3)] = t12 * t779 - t4 * t722 + t22 * t884 + t30 * t995 + t38 * t1149
-        + t47 * t1290;
-    out1[(0, 4)] = t12 * t789 + t22 * t890 + t30 * t1001 + t38 * t1155 + t47 * t1296;
-    out1[(0, 5)] = t22 * t899 + t30 * t1007 + t38 * t1161 + t47 * t1302;
-    out1[(0, 6)] = t30 * t1019 + t38 * t1167 + t47 * t1308;
-    out1[(0, 7)] = t38 * t1170 + t47 * t1311;
-    out1[(0, 8)] = t47 * t1317;
+    out1[(0, 1)] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1] - t0 * t555
+        - t3 * t568 - t11 * t619 - t21 * t720 - t29 * t835 - t37 * t988 - t46 * t1128;
+    out1[(0, 2)] = -(t0 * t557 + t3 * t570 + t11 * t621 + t21 * t722 + t29 * t837
+        + t37 * t990 + t46 * t1130);
+    out1[(0, 3)] = t11 * t628 - t3 * t571 + t21 * t733 + t29 * t844 + t37 * t998
+        + t46 * t1139;
+    out1[(0, 4)] = t11 * t638 + t21 * t739 + t29 * t850 + t37 * t1004 + t46 * t1145;
+    out1[(0, 5)] = t21 * t748 + t29 * t856 + t37 * t1010 + t46 * t1151;
+    out1[(0, 6)] = t29 * t868 + t37 * t1016 + t46 * t1157;
+    out1[(0, 7)] = t37 * t1019 + t46 * t1160;
+    out1[(0, 8)] = t46 * t1166;
     out1[(1, 0)] = nu[1]
-        * (t326 - nalgebra::convert::<f64, T>(0.874409393878635_f64) + t329 + t341 + t352
-            + t365 + t375 + t388);
-    out1[(1, 1)] = t0 * (t710 - t709) + t4 * (t724 + t725) - t754 - t755
-        + t12 * (t791 + t792) - t839 + t840 + t841 + t22 * (t901 + t902) - t951 + t952
-        - t953 + t30 * (t1021 + t1022) + t1074 + t1075 + t1076 + t38 * (t1172 + t1173)
-        + t1221 + t1222 - t1223 + t47 * (t1319 + t1320) + t1375 - t1376 - t1377;
-    out1[(1, 2)] = t0 * (t710 - t712) + t4 * (t725 + t728) - t754 - t755
-        + t12 * (t792 + t796) - t839 + t840 + t841 + t22 * (t902 + t907) - t951 + t952
-        - t953 + t30 * (t1022 + t1028) + t1074 + t1075 + t1076 + t38 * (t1173 + t1180)
-        + t1221 + t1222 - t1223 + t47 * (t1320 + t1328) + t1375 - t1376 - t1377;
-    out1[(1, 3)] = t4 * (t729 + t153 * t723) - t756 - t757 + t12 * (t165 * t780 - t797)
-        - t850 + t851 + t852 + t22 * (t191 * t885 - t908) - t965 + t966 - t967
-        + t30 * (t217 * t996 - t1029) + t1096 + t1097 + t1098
-        + t38 * (t256 * t1150 - t1181) + t1241 + t1242 - t1243
-        + t47 * (t293 * t1291 - t1329) + t1403 - t1404 - t1405;
-    out1[(1, 4)] = t12 * (t165 * t790 - t798) + t836 - t853 + t854
-        + t22 * (t191 * t891 - t909) - t971 + t972 - t973 + t30 * (t217 * t1002 - t1030)
-        + t1110 + t1111 + t1112 + t38 * (t256 * t1156 - t1182) + t1250 + t1251 - t1252
-        + t47 * (t293 * t1297 - t1330) + t1417 - t1418 - t1419;
-    out1[(1, 5)] = t22 * (t191 * t900 - t910) + t947 + t974 - t975
-        + t30 * (t217 * t1008 - t1031) + t1120 + t1121 + t1122
-        + t38 * (t256 * t1162 - t1183) + t1258 + t1259 - t1260
-        + t47 * (t293 * t1303 - t1331) + t1432 - t1433 - t1434;
-    out1[(1, 6)] = t30 * (t217 * t1020 - t1032) + t1070 + t1123 + t1124
-        + t38 * (t256 * t1168 - t1184) + t1264 + t1265 - t1266
-        + t47 * (t293 * t1309 - t1332) + t1446 - t1447 - t1448;
-    out1[(1, 7)] = t38 * (t256 * t1171 - t1185) + t1217 - t1267 - t1268
-        + t47 * (t293 * t1312 - t1333) - t1456 - t1457 - t1458;
-    out1[(1, 8)] = t47 * (t293 * t1318 - t1334) - t1371 + t1459 - t1460;
-    out1[(2, 0)] = nu[1] * t562;
-    out1[(2, 1)] = t0 * (t711 - t709) + t4 * (t724 + t726) - t754 - t755
-        + t12 * (t791 + t793) - t839 + t840 + t841 + t22 * (t901 + t903) - t951 + t952
-        - t953 + t30 * (t1021 + t1023) + t1074 + t1075 + t1076 + t38 * (t1172 + t1174)
-        + t1221 + t1222 - t1223 + t47 * (t1319 + t1321) + t1375 - t1376 - t1377;
-    out1[(2, 2)] = t0 * (t711 - t712) + t4 * (t726 + t728) - t754 - t755
-        + t12 * (t793 + t796) - t839 + t840 + t841 + t22 * (t903 + t907) - t951 + t952
-        - t953 + t30 * (t1023 + t1028) + t1074 + t1075 + t1076 + t38 * (t1174 + t1180)
-        + t1221 + t1222 - t1223 + t47 * (t1321 + t1328) + t1375 - t1376 - t1377;
-    out1[(2, 3)] = t4 * (t729 + t151 * t723) - t756 - t757 + t12 * (t169 * t780 - t797)
-        - t850 + t851 + t852 + t22 * (t194 * t885 - t908) - t965 + t966 - t967
-        + t30 * (t222 * t996 - t1029) + t1096 + t1097 + t1098
-        + t38 * (t259 * t1150 - t1181) + t1241 + t1242 - t1243
-        + t47 * (t296 * t1291 - t1329) + t1403 - t1404 - t1405;
-    out1[(2, 4)] = t12 * (t169 * t790 - t798) + t836 - t853 + t854
-        + t22 * (t194 * t891 - t909) - t971 + t972 - t973 + t30 * (t222 * t1002 - t1030)
-        + t1110 + t1111 + t1112 + t38 * (t259 * t1156 - t1182) + t1250 + t1251 - t1252
-        + t47 * (t296 * t1297 - t1330) + t1417 - t1418 - t1419;
-    out1[(2, 5)] = t22 * (t194 * t900 - t910) + t947 + t974 - t975
-        + t30 * (t222 * t1008 - t1031) + t1120 + t1121 + t1122
-        + t38 * (t259 * t1162 - t1183) + t1258 + t1259 - t1260
-        + t47 * (t296 * t1303 - t1331) + t1432 - t1433 - t1434;
-    out1[(2, 6)] = t30 * (t222 * t1020 - t1032) + t1070 + t1123 + t1124
-        + t38 * (t259 * t1168 - t1184) + t1264 + t1265 - t1266
-        + t47 * (t296 * t1309 - t1332) + t1446 - t1447 - t1448;
-    out1[(2, 7)] = t38 * (t259 * t1171 - t1185) + t1217 - t1267 - t1268
-        + t47 * (t296 * t1312 - t1333) - t1456 - t1457 - t1458;
-    out1[(2, 8)] = t47 * (t296 * t1318 - t1334) - t1371 + t1459 - t1460;
-    out1[(3, 0)] = nu[1] * t573;
-    out1[(3, 1)] = t4 * (t727 - t148 * t62 * t66.1 * t719) - t750 - t751 - t752 - t753
-        + t12 * (t794 - t62 * t170 * t770) + t842 + t843
-        + t22 * (t904 - t62 * t195 * t871) + t954 + t955 - t956
-        + t30 * (t1024 - t62 * t223 * t986) + t1077 + t1078 + t1079
-        + t38 * (t1175 - t62 * t260 * t1139) + t1224 + t1225 - t1226
-        + t47 * (t1322 - t62 * t297 * t1279) + t1378 - t1379 - t1380;
-    out1[(3, 2)] = t4 * (t727 - t148 * t62 * t66.1 * t721) - t750 - t751 - t752 - t753
-        + t12 * (t794 - t62 * t170 * t772) + t842 + t843
-        + t22 * (t904 - t62 * t195 * t873) + t954 + t955 - t956
-        + t30 * (t1024 - t62 * t223 * t988) + t1077 + t1078 + t1079
-        + t38 * (t1175 - t62 * t260 * t1141) + t1224 + t1225 - t1226
-        + t47 * (t1322 - t62 * t297 * t1281) + t1378 - t1379 - t1380;
-    out1[(3, 3)] = t4
-        * (t2 * t64 * t66.1 * t723 - t148 * t62 * t66.1 * t722
-            - t155
-                * (t152 * t704 - t64 * t717 + t151 * t703 - t62 * (t715 - t714 + t716)))
-        - t736 - t738 + t694 * (t739 + t740 + (t736 + t738))
-        + t12 * (t62 * t170 * t779 + t64 * t170 * t780 - t171 * t778) + t74.0 * t848
-        + t74.1 * t849 + t22 * (t62 * t195 * t884 + t64 * t195 * t885 - t196 * t883)
-        + t74.0 * t87.1 * t962 + t74.0 * t87.0 * t963 - t74.1 * t964
-        + t30 * (t62 * t223 * t995 + t64 * t223 * t996 - t224 * t994) + t111 * t1093
-        + t112 * t1094 + t74.0 * t87.0 * t1095
-        + t38 * (t62 * t260 * t1149 + t64 * t260 * t1150 - t261 * t1148) + t120 * t1238
-        + t121 * t1239 - t112 * t1240
-        + t47 * (t62 * t297 * t1290 + t64 * t297 * t1291 - t298 * t1289) + t138 * t1400
-        - t139 * t1401 - t121 * t1402;
-    out1[(3, 4)] = t12 * (t62 * t170 * t789 + t64 * t170 * t790 - t171 * t788)
-        + t74.0 * t822 + t74.1 * t825
-        + t22 * (t62 * t195 * t890 + t64 * t195 * t891 - t196 * t889)
-        + t74.0 * t87.1 * t968 + t74.0 * t87.0 * t969 - t74.1 * t970
-        + t30 * (t62 * t223 * t1001 + t64 * t223 * t1002 - t224 * t1000) + t111 * t1107
-        + t112 * t1108 + t74.0 * t87.0 * t1109
-        + t38 * (t62 * t260 * t1155 + t64 * t260 * t1156 - t261 * t1154) + t120 * t1247
-        + t121 * t1248 - t112 * t1249
-        + t47 * (t62 * t297 * t1296 + t64 * t297 * t1297 - t298 * t1295) + t138 * t1414
-        - t139 * t1415 - t121 * t1416;
-    out1[(3, 5)] = t22 * (t62 * t195 * t899 + t64 * t195 * t900 - t196 * t898)
-        + t74.1 * t945 - t74.0 * t87.1 * t938 - t74.0 * t87.0 * t941
-        + t30 * (t62 * t223 * t1007 + t64 * t223 * t1008 - t224 * t1006) + t111 * t1117
-        + t112 * t1118 + t74.0 * t87.0 * t1119
-        + t38 * (t62 * t260 * t1161 + t64 * t260 * t1162 - t261 * t1160) + t120 * t1255
-        + t121 * t1256 - t112 * t1257
-        + t47 * (t62 * t297 * t1302 + t64 * t297 * t1303 - t298 * t1301) + t138 * t1429
-        - t139 * t1430 - t121 * t1431;
-    out1[(3, 6)] = t30 * (t62 * t223 * t1019 + t64 * t223 * t1020 - t224 * t1018) + t1092
-        + t111 * t1056 + t112 * t1059
-        + t38 * (t62 * t260 * t1167 + t64 * t260 * t1168 - t261 * t1166) + t120 * t1261
-        + t121 * t1262 - t112 * t1263
-        + t47 * (t62 * t297 * t1308 + t64 * t297 * t1309 - t298 * t1307) + t138 * t1443
-        - t139 * t1444 - t121 * t1445;
-    out1[(3, 7)] = t38 * (t62 * t260 * t1170 + t64 * t260 * t1171 - t261 * t1169)
-        + t112 * t1216 - t120 * t1209 - t121 * t1212
-        + t47 * (t62 * t297 * t1311 + t64 * t297 * t1312 - t298 * t1310) - t138 * t1453
-        - t139 * t1454 - t121 * t1455;
-    out1[(3, 8)] = t47 * (t62 * t297 * t1317 + t64 * t297 * t1318 - t298 * t1316) - t1399
-        + t138 * t1358 - t139 * t1361;
-    out1[(4, 0)] = nu[1] * t593;
-    out1[(4, 1)] = t12 * (t795 - t178 * t770) - t831 - t832 - t833 - t834 + t835 + t836
-        + t22 * (t905 - t200 * t871) - t957 + t958 + t30 * (t1025 - t228 * t986) - t1080
-        + t1081 + t1082 + t38 * (t1176 - t265 * t1139) - t1227 + t1228 - t1229
-        + t47 * (t1323 - t302 * t1279) - t1381 + t1382 - t1383;
-    out1[(4, 2)] = t12 * (t795 - t178 * t772) - t831 - t832 - t833 - t834 + t835 + t836
-        + t22 * (t905 - t200 * t873) - t957 + t958 + t30 * (t1025 - t228 * t988) - t1080
-        + t1081 + t1082 + t38 * (t1176 - t265 * t1141) - t1227 + t1228 - t1229
-        + t47 * (t1323 - t302 * t1281) - t1381 + t1382 - t1383;
-    out1[(4, 3)] = t12 * (t178 * t779 + t179 * t780 + t180 * t778) - t844 + t845 + t846
-        + t847 + t22 * (t200 * t884 + t201 * t885 + t202 * t883) - t87.0 * t962
-        + t87.1 * t963 + t30 * (t228 * t995 + t229 * t996 + t230 * t994)
-        - t87.0 * t104.1 * t1093 + t87.0 * t104.0 * t1094 + t87.1 * t1095
-        + t38 * (t265 * t1149 + t266 * t1150 + t267 * t1148) - t122 * t1238
-        + t123 * t1239 - t87.0 * t104.0 * t1240
-        + t47 * (t302 * t1290 + t303 * t1291 + t304 * t1289) - t140 * t1400
-        + t141 * t1401 - t123 * t1402;
-    out1[(4, 4)] = t12 * (t178 * t789 + t179 * t790 + t180 * t788) - t806 + t808 + t828
-        + t22 * (t200 * t890 + t201 * t891 + t202 * t889) - t87.0 * t968 + t87.1 * t969
-        + t30 * (t228 * t1001 + t229 * t1002 + t230 * t1000) - t87.0 * t104.1 * t1107
-        + t87.0 * t104.0 * t1108 + t87.1 * t1109
-        + t38 * (t265 * t1155 + t266 * t1156 + t267 * t1154) - t122 * t1247
-        + t123 * t1248 - t87.0 * t104.0 * t1249
-        + t47 * (t302 * t1296 + t303 * t1297 + t304 * t1295) - t140 * t1414
-        + t141 * t1415 - t123 * t1416;
-    out1[(4, 5)] = t22 * (t200 * t899 + t201 * t900 + t202 * t898) + t87.0 * t938
-        - t87.1 * t941 + t30 * (t228 * t1007 + t229 * t1008 + t230 * t1006)
-        - t87.0 * t104.1 * t1117 + t87.0 * t104.0 * t1118 + t87.1 * t1119
-        + t38 * (t265 * t1161 + t266 * t1162 + t267 * t1160) - t122 * t1255
-        + t123 * t1256 - t87.0 * t104.0 * t1257
-        + t47 * (t302 * t1302 + t303 * t1303 + t304 * t1301) - t140 * t1429
-        + t141 * t1430 - t123 * t1431;
-    out1[(4, 6)] = t30 * (t228 * t1019 + t229 * t1020 + t230 * t1018) + t1106
-        - t87.0 * t104.1 * t1056 + t87.0 * t104.0 * t1059
-        + t38 * (t265 * t1167 + t266 * t1168 + t267 * t1166) - t122 * t1261
-        + t123 * t1262 - t87.0 * t104.0 * t1263
-        + t47 * (t302 * t1308 + t303 * t1309 + t304 * t1307) - t140 * t1443
-        + t141 * t1444 - t123 * t1445;
-    out1[(4, 7)] = t38 * (t265 * t1170 + t266 * t1171 + t267 * t1169)
-        + t87.0 * t104.0 * t1216 + t122 * t1209 - t123 * t1212
-        + t47 * (t302 * t1311 + t303 * t1312 + t304 * t1310) + t140 * t1453
-        + t141 * t1454 - t123 * t1455;
-    out1[(4, 8)] = t47 * (t302 * t1317 + t303 * t1318 + t304 * t1316) - t1413
-        - t140 * t1358 + t141 * t1361;
-    out1[(5, 0)] = nu[1] * t614;
-    out1[(5, 1)] = t22 * (t906 - t209 * t871) - t959 + t30 * (t1026 - t234 * t986)
-        + t1083 + t1084 + t38 * (t1177 - t271 * t1139) + t1230 + t1231 - t1232
-        + t47 * (t1324 - t308 * t1279) + t1384 - t1385 - t1386;
-    out1[(5, 2)] = t22 * (t906 - t209 * t873) - t959 + t30 * (t1026 - t234 * t988)
-        + t1083 + t1084 + t38 * (t1177 - t271 * t1141) + t1230 + t1231 - t1232
-        + t47 * (t1324 - t308 * t1281) + t1384 - t1385 - t1386;
-    out1[(5, 3)] = t22 * (t209 * t884 + t210 * t885 - t211 * t883) - t964
-        + t30 * (t234 * t995 + t235 * t996 - t236 * t994) + t104.0 * t1093
-        + t104.1 * t1094 + t38 * (t271 * t1149 + t272 * t1150 - t273 * t1148)
-        + t104.0 * t113.1 * t1238 + t104.0 * t113.0 * t1239 - t104.1 * t1240
-        + t47 * (t308 * t1290 + t309 * t1291 - t310 * t1289) + t142 * t1400
-        - t143 * t1401 - t104.0 * t113.0 * t1402;
-    out1[(5, 4)] = t22 * (t209 * t890 + t210 * t891 - t211 * t889) - t970
-        + t30 * (t234 * t1001 + t235 * t1002 - t236 * t1000) + t104.0 * t1107
-        + t104.1 * t1108 + t38 * (t271 * t1155 + t272 * t1156 - t273 * t1154)
-        + t104.0 * t113.1 * t1247 + t104.0 * t113.0 * t1248 - t104.1 * t1249
-        + t47 * (t308 * t1296 + t309 * t1297 - t310 * t1295) + t142 * t1414
-        - t143 * t1415 - t104.0 * t113.0 * t1416;
-    out1[(5, 5)] = t22 * (t209 * t899 + t210 * t900 - t211 * t898) - t922 - t924 + t944
-        + t30 * (t234 * t1007 + t235 * t1008 - t236 * t1006) + t104.0 * t1117
-        + t104.1 * t1118 + t38 * (t271 * t1161 + t272 * t1162 - t273 * t1160)
-        + t104.0 * t113.1 * t1255 + t104.0 * t113.0 * t1256 - t104.1 * t1257
-        + t47 * (t308 * t1302 + t309 * t1303 - t310 * t1301) + t142 * t1429
-        - t143 * t1430 - t104.0 * t113.0 * t1431;
-    out1[(5, 6)] = t30 * (t234 * t1019 + t235 * t1020 - t236 * t1018) + t104.0 * t1056
-        + t104.1 * t1059 + t38 * (t271 * t1167 + t272 * t1168 - t273 * t1166)
-        + t104.0 * t113.1 * t1261 + t104.0 * t113.0 * t1262 - t104.1 * t1263
-        + t47 * (t308 * t1308 + t309 * t1309 - t310 * t1307) + t142 * t1443
-        - t143 * t1444 - t104.0 * t113.0 * t1445;
-    out1[(5, 7)] = t38 * (t271 * t1170 + t272 * t1171 - t273 * t1169) + t104.1 * t1216
-        - t104.0 * t113.1 * t1209 - t104.0 * t113.0 * t1212
-        + t47 * (t308 * t1311 + t309 * t1312 - t310 * t1310) - t142 * t1453
-        - t143 * t1454 - t104.0 * t113.0 * t1455;
-    out1[(5, 8)] = t47 * (t308 * t1317 + t309 * t1318 - t310 * t1316) - t1428
-        + t142 * t1358 - t143 * t1361;
-    out1[(6, 0)] = nu[1] * t635;
-    out1[(6, 1)] = t30 * (t1027 - t243 * t986) - t1065 + t1066 + t1067 + t1068 + t1069
-        + t1070 + t38 * (t1178 - t277 * t1139) - t1233 + t1234
-        + t47 * (t1325 - t314 * t1279) - t1387 + t1388 - t1389;
-    out1[(6, 2)] = t30 * (t1027 - t243 * t988) - t1065 + t1066 + t1067 + t1068 + t1069
-        + t1070 + t38 * (t1178 - t277 * t1141) - t1233 + t1234
-        + t47 * (t1325 - t314 * t1281) - t1387 + t1388 - t1389;
-    out1[(6, 3)] = t30 * (t243 * t995 + t244 * t996 + t245 * t994) - t1087 + t1088
-        + t1089 + t1090 + t1091 + t1092
-        + t38 * (t277 * t1149 + t278 * t1150 + t279 * t1148) - t113.0 * t1238
-        + t113.1 * t1239 + t47 * (t314 * t1290 + t315 * t1291 + t316 * t1289)
-        - t113.0 * t131.1 * t1400 + t113.0 * t131.0 * t1401 - t113.1 * t1402;
-    out1[(6, 4)] = t30 * (t243 * t1001 + t244 * t1002 + t245 * t1000) - t1101 + t1102
-        - t1103 - t1104 + t1105 + t1106
-        + t38 * (t277 * t1155 + t278 * t1156 + t279 * t1154) - t113.0 * t1247
-        + t113.1 * t1248 + t47 * (t314 * t1296 + t315 * t1297 + t316 * t1295)
-        - t113.0 * t131.1 * t1414 + t113.0 * t131.0 * t1415 - t113.1 * t1416;
-    out1[(6, 5)] = t30 * (t243 * t1007 + t244 * t1008 + t245 * t1006) - t1113 - t1114
-        + t1115 + t1116 + t38 * (t277 * t1161 + t278 * t1162 + t279 * t1160)
-        - t113.0 * t1255 + t113.1 * t1256
-        + t47 * (t314 * t1302 + t315 * t1303 + t316 * t1301) - t113.0 * t131.1 * t1429
-        + t113.0 * t131.0 * t1430 - t113.1 * t1431;
-    out1[(6, 6)] = t30 * (t243 * t1019 + t244 * t1020 + t245 * t1018) - t1040 - t1042
-        + t1062 + t38 * (t277 * t1167 + t278 * t1168 + t279 * t1166) - t113.0 * t1261
-        + t113.1 * t1262 + t47 * (t314 * t1308 + t315 * t1309 + t316 * t1307)
-        - t113.0 * t131.1 * t1443 + t113.0 * t131.0 * t1444 - t113.1 * t1445;
-    out1[(6, 7)] = t38 * (t277 * t1170 + t278 * t1171 + t279 * t1169) + t113.0 * t1209
-        - t113.1 * t1212 + t47 * (t314 * t1311 + t315 * t1312 + t316 * t1310)
-        + t113.0 * t131.1 * t1453 + t113.0 * t131.0 * t1454 - t113.1 * t1455;
-    out1[(6, 8)] = t47 * (t314 * t1317 + t315 * t1318 + t316 * t1316) - t1442
-        - t113.0 * t131.1 * t1358 + t113.0 * t131.0 * t1361;
-    out1[(7, 0)] = nu[1] * t656;
-    out1[(7, 1)] = t38 * (t1179 - t280 * t1139) - t1235 + t47 * (t1326 - t317 * t1279)
-        - t1390 - t1391;
-    out1[(7, 2)] = t38 * (t1179 - t280 * t1141) - t1235 + t47 * (t1326 - t317 * t1281)
-        - t1390 - t1391;
-    out1[(7, 3)] = t38 * (t280 * t1149 + t281 * t1150 - t282 * t1148) - t1240
-        + t47 * (t317 * t1290 + t318 * t1291 - t319 * t1289) - t131.0 * t1400
-        - t131.1 * t1401;
-    out1[(7, 4)] = t38 * (t280 * t1155 + t281 * t1156 - t282 * t1154) - t1249
-        + t47 * (t317 * t1296 + t318 * t1297 - t319 * t1295) - t131.0 * t1414
-        - t131.1 * t1415;
-    out1[(7, 5)] = t38 * (t280 * t1161 + t281 * t1162 - t282 * t1160) - t1257
-        + t47 * (t317 * t1302 + t318 * t1303 - t319 * t1301) - t131.0 * t1429
-        - t131.1 * t1430;
-    out1[(7, 6)] = t38 * (t280 * t1167 + t281 * t1168 - t282 * t1166) - t1263
-        + t47 * (t317 * t1308 + t318 * t1309 - t319 * t1307) - t131.0 * t1443
-        - t131.1 * t1444;
-    out1[(7, 7)] = t38 * (t280 * t1170 + t281 * t1171 - t282 * t1169) + t1193 + t1195
-        - t1215 + t47 * (t317 * t1311 + t318 * t1312 - t319 * t1310) + t131.0 * t1453
-        - t131.1 * t1454;
-    out1[(7, 8)] = t47 * (t317 * t1317 + t318 * t1318 - t319 * t1316) - t131.0 * t1358
-        - t131.1 * t1361;
-    out1[(8, 0)] = nu[1] * t670;
-    out1[(8, 1)] = t47 * (t1327 - t323 * t1279) - t1366 + t1367 - t1368 + t1369 - t1370
-        - t1371;
-    out1[(8, 2)] = t47 * (t1327 - t323 * t1281) - t1366 + t1367 - t1368 + t1369 - t1370
-        - t1371;
-    out1[(8, 3)] = t47 * (t323 * t1290 + t324 * t1291 + t325 * t1289) - t1394 + t1395
-        - t1396 + t1397 - t1398 - t1399;
-    out1[(8, 4)] = t47 * (t323 * t1296 + t324 * t1297 + t325 * t1295) - t1408 + t1409
-        - t1410 - t1411 + t1412 - t1413;
-    out1[(8, 5)] = t47 * (t323 * t1302 + t324 * t1303 + t325 * t1301) - t1423 + t1424
-        - t1425 + t1426 - t1427 - t1428;
-    out1[(8, 6)] = t47 * (t323 * t1308 + t324 * t1309 + t325 * t1307) - t1437 + t1438
-        + t1439 - t1440 + t1441 - t1442;
-    out1[(8, 7)] = t47 * (t323 * t1311 + t324 * t1312 + t325 * t1310) + t1449 + t1450
-        - t1451 - t1452;
-    out1[(8, 8)] = t47 * (t323 * t1317 + t324 * t1318 + t325 * t1316) - t1342 - t1344
-        + t1364;
+        * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t434 - t435);
+    out1[(1, 1)] = t0 * (t559 - t558) + t3 * (t573 + t574) - t603 - t604
+        + t11 * (t640 + t641) - t688 + t689 + t690 + t21 * (t750 + t751) - t800 + t801
+        - t802 + t29 * (t870 + t871) + t923 + t924 + t925 + t37 * (t1021 + t1022) + t1070
+        + t1071 - t1072 + t46 * (t1168 + t1169) + t1224 - t1225 - t1226;
+    out1[(1, 2)] = t0 * (t559 - t561) + t3 * (t574 + t577) - t603 - t604
+        + t11 * (t641 + t645) - t688 + t689 + t690 + t21 * (t751 + t756) - t800 + t801
+        - t802 + t29 * (t871 + t877) + t923 + t924 + t925 + t37 * (t1022 + t1029) + t1070
+        + t1071 - t1072 + t46 * (t1169 + t1177) + t1224 - t1225 - t1226;
+    out1[(1, 3)] = t3 * (t578 + t135 * t572) - t605 - t606 + t11 * (t145 * t629 - t646)
+        - t699 + t700 + t701 + t21 * (t170 * t734 - t757) - t814 + t815 - t816
+        + t29 * (t195 * t845 - t878) + t945 + t946 + t947 + t37 * (t233 * t999 - t1030)
+        + t1090 + t1091 - t1092 + t46 * (t269 * t1140 - t1178) + t1252 - t1253 - t1254;
+    out1[(1, 4)] = t11 * (t145 * t639 - t647) + t685 - t702 + t703
+        + t21 * (t170 * t740 - t758) - t820 + t821 - t822 + t29 * (t195 * t851 - t879)
+        + t959 + t960 + t961 + t37 * (t233 * t1005 - t1031) + t1099 + t1100 - t1101
+        + t46 * (t269 * t1146 - t1179) + t1266 - t1267 - t1268;
+    out1[(1, 5)] = t21 * (t170 * t749 - t759) + t796 + t823 - t824
+        + t29 * (t195 * t857 - t880) + t969 + t970 + t971 + t37 * (t233 * t1011 - t1032)
+        + t1107 + t1108 - t1109 + t46 * (t269 * t1152 - t1180) + t1281 - t1282 - t1283;
+    out1[(1, 6)] = t29 * (t195 * t869 - t881) + t919 + t972 + t973
+        + t37 * (t233 * t1017 - t1033) + t1113 + t1114 - t1115
+        + t46 * (t269 * t1158 - t1181) + t1295 - t1296 - t1297;
+    out1[(1, 7)] = t37 * (t233 * t1020 - t1034) + t1066 - t1116 - t1117
+        + t46 * (t269 * t1161 - t1182) - t1305 - t1306 - t1307;
+    out1[(1, 8)] = t46 * (t269 * t1167 - t1183) - t1220 + t1308 - t1309;
+    out1[(2, 0)] = nu[1] * t439;
+    out1[(2, 1)] = t0 * (t560 - t558) + t3 * (t573 + t575) - t603 - t604
+        + t11 * (t640 + t642) - t688 + t689 + t690 + t21 * (t750 + t752) - t800 + t801
+        - t802 + t29 * (t870 + t872) + t923 + t924 + t925 + t37 * (t1021 + t1023) + t1070
+        + t1071 - t1072 + t46 * (t1168 + t1170) + t1224 - t1225 - t1226;
+    out1[(2, 2)] = t0 * (t560 - t561) + t3 * (t575 + t577) - t603 - t604
+        + t11 * (t642 + t645) - t688 + t689 + t690 + t21 * (t752 + t756) - t800 + t801
+        - t802 + t29 * (t872 + t877) + t923 + t924 + t925 + t37 * (t1023 + t1029) + t1070
+        + t1071 - t1072 + t46 * (t1170 + t1177) + t1224 - t1225 - t1226;
+    out1[(2, 3)] = t3 * (t578 + t133 * t572) - t605 - t606 + t11 * (t148 * t629 - t646)
+        - t699 + t700 + t701 + t21 * (t172 * t734 - t757) - t814 + t815 - t816
+        + t29 * (t199 * t845 - t878) + t945 + t946 + t947 + t37 * (t235 * t999 - t1030)
+        + t1090 + t1091 - t1092 + t46 * (t271 * t1140 - t1178) + t1252 - t1253 - t1254;
+    out1[(2, 4)] = t11 * (t148 * t639 - t647) + t685 - t702 + t703
+        + t21 * (t172 * t740 - t758) - t820 + t821 - t822 + t29 * (t199 * t851 - t879)
+        + t959 + t960 + t961 + t37 * (t235 * t1005 - t1031) + t1099 + t1100 - t1101
+        + t46 * (t271 * t1146 - t1179) + t1266 - t1267 - t1268;
+    out1[(2, 5)] = t21 * (t172 * t749 - t759) + t796 + t823 - t824
+        + t29 * (t199 * t857 - t880) + t969 + t970 + t971 + t37 * (t235 * t1011 - t1032)
+        + t1107 + t1108 - t1109 + t46 * (t271 * t1152 - t1180) + t1281 - t1282 - t1283;
+    out1[(2, 6)] = t29 * (t199 * t869 - t881) + t919 + t972 + t973
+        + t37 * (t235 * t1017 - t1033) + t1113 + t1114 - t1115
+        + t46 * (t271 * t1158 - t1181) + t1295 - t1296 - t1297;
+    out1[(2, 7)] = t37 * (t235 * t1020 - t1034) + t1066 - t1116 - t1117
+        + t46 * (t271 * t1161 - t1182) - t1305 - t1306 - t1307;
+    out1[(2, 8)] = t46 * (t271 * t1167 - t1183) - t1220 + t1308 - t1309;
+    out1[(3, 0)] = -(nu[1] * t442);
+    out1[(3, 1)] = t3 * (t576 - t130 * t61 * t65.1 * t568) - t599 - t600 - t601 - t602
+        + t11 * (t643 - t61 * t149 * t619) + t691 + t692
+        + t21 * (t753 - t61 * t173 * t720) + t803 + t804 - t805
+        + t29 * (t873 - t61 * t200 * t835) + t926 + t927 + t928
+        + t37 * (t1024 - t61 * t236 * t988) + t1073 + t1074 - t1075
+        + t46 * (t1171 - t61 * t272 * t1128) + t1227 - t1228 - t1229;
+    out1[(3, 2)] = t3 * (t576 - t130 * t61 * t65.1 * t570) - t599 - t600 - t601 - t602
+        + t11 * (t643 - t61 * t149 * t621) + t691 + t692
+        + t21 * (t753 - t61 * t173 * t722) + t803 + t804 - t805
+        + t29 * (t873 - t61 * t200 * t837) + t926 + t927 + t928
+        + t37 * (t1024 - t61 * t236 * t990) + t1073 + t1074 - t1075
+        + t46 * (t1171 - t61 * t272 * t1130) + t1227 - t1228 - t1229;
+    out1[(3, 3)] = t3
+        * (t2 * t63 * t65.1 * t572 - t130 * t61 * t65.1 * t571
+            - (t63 * t134 + t61 * t133)
+                * (t134 * t553 - t63 * t566 + t133 * t552 - t61 * (t564 - t563 + t565)))
+        - t585 - t587 + t337 * (t588 + t589 + (t585 + t587))
+        + t11 * (t61 * t149 * t628 + t63 * t149 * t629 - t150 * t627) + t71.0 * t697
+        + t71.1 * t698 + t21 * (t61 * t173 * t733 + t63 * t173 * t734 - t174 * t732)
+        + t71.0 * t81.1 * t811 + t71.0 * t81.0 * t812 - t71.1 * t813
+        + t29 * (t61 * t200 * t844 + t63 * t200 * t845 - t201 * t843) + t102 * t942
+        + t103 * t943 + t71.0 * t81.0 * t944
+        + t37 * (t61 * t236 * t998 + t63 * t236 * t999 - t237 * t997) + t111 * t1087
+        + t112 * t1088 - t103 * t1089
+        + t46 * (t61 * t272 * t1139 + t63 * t272 * t1140 - t273 * t1138) + t122 * t1249
+        - t123 * t1250 - t112 * t1251;
+    out1[(3, 4)] = t11 * (t61 * t149 * t638 + t63 * t149 * t639 - t150 * t637)
+        + t71.0 * t671 + t71.1 * t674
+        + t21 * (t61 * t173 * t739 + t63 * t173 * t740 - t174 * t738)
+        + t71.0 * t81.1 * t817 + t71.0 * t81.0 * t818 - t71.1 * t819
+        + t29 * (t61 * t200 * t850 + t63 * t200 * t851 - t201 * t849) + t102 * t956
+        + t103 * t957 + t71.0 * t81.0 * t958
+        + t37 * (t61 * t236 * t1004 + t63 * t236 * t1005 - t237 * t1003) + t111 * t1096
+        + t112 * t1097 - t103 * t1098
+        + t46 * (t61 * t272 * t1145 + t63 * t272 * t1146 - t273 * t1144) + t122 * t1263
+        - t123 * t1264 - t112 * t1265;
+    out1[(3, 5)] = t21 * (t61 * t173 * t748 + t63 * t173 * t749 - t174 * t747)
+        + t71.1 * t794 - t71.0 * t81.1 * t787 - t71.0 * t81.0 * t790
+        + t29 * (t61 * t200 * t856 + t63 * t200 * t857 - t201 * t855) + t102 * t966
+        + t103 * t967 + t71.0 * t81.0 * t968
+        + t37 * (t61 * t236 * t1010 + t63 * t236 * t1011 - t237 * t1009) + t111 * t1104
+        + t112 * t1105 - t103 * t1106
+        + t46 * (t61 * t272 * t1151 + t63 * t272 * t1152 - t273 * t1150) + t122 * t1278
+        - t123 * t1279 - t112 * t1280;
+    out1[(3, 6)] = t29 * (t61 * t200 * t868 + t63 * t200 * t869 - t201 * t867) + t941
+        + t102 * t905 + t103 * t908
+        + t37 * (t61 * t236 * t1016 + t63 * t236 * t1017 - t237 * t1015) + t111 * t1110
+        + t112 * t1111 - t103 * t1112
+        + t46 * (t61 * t272 * t1157 + t63 * t272 * t1158 - t273 * t1156) + t122 * t1292
+        - t123 * t1293 - t112 * t1294;
+    out1[(3, 7)] = t37 * (t61 * t236 * t1019 + t63 * t236 * t1020 - t237 * t1018)
+        + t103 * t1065 - t111 * t1058 - t112 * t1061
+        + t46 * (t61 * t272 * t1160 + t63 * t272 * t1161 - t273 * t1159) - t122 * t1302
+        - t123 * t1303 - t112 * t1304;
+    out1[(3, 8)] = t46 * (t61 * t272 * t1166 + t63 * t272 * t1167 - t273 * t1165) - t1248
+        + t122 * t1207 - t123 * t1210;
+    out1[(4, 0)] = nu[1] * t449;
+    out1[(4, 1)] = t11 * (t644 - t157 * t619) - t680 - t681 - t682 - t683 + t684 + t685
+        + t21 * (t754 - t178 * t720) - t806 + t807 + t29 * (t874 - t205 * t835) - t929
+        + t930 + t931 + t37 * (t1025 - t241 * t988) - t1076 + t1077 - t1078
+        + t46 * (t1172 - t277 * t1128) - t1230 + t1231 - t1232;
+    out1[(4, 2)] = t11 * (t644 - t157 * t621) - t680 - t681 - t682 - t683 + t684 + t685
+        + t21 * (t754 - t178 * t722) - t806 + t807 + t29 * (t874 - t205 * t837) - t929
+        + t930 + t931 + t37 * (t1025 - t241 * t990) - t1076 + t1077 - t1078
+        + t46 * (t1172 - t277 * t1130) - t1230 + t1231 - t1232;
+    out1[(4, 3)] = t11 * (t157 * t628 + t158 * t629 + t159 * t627) - t693 + t694 + t695
+        + t696 + t21 * (t178 * t733 + t179 * t734 + t180 * t732) - t81.0 * t811
+        + t81.1 * t812 + t29 * (t205 * t844 + t206 * t845 + t207 * t843)
+        - t81.0 * t95.1 * t942 + t81.0 * t95.0 * t943 + t81.1 * t944
+        + t37 * (t241 * t998 + t242 * t999 + t243 * t997) - t113 * t1087 + t114 * t1088
+        - t81.0 * t95.0 * t1089 + t46 * (t277 * t1139 + t278 * t1140 + t279 * t1138)
+        - t124 * t1249 + t125 * t1250 - t114 * t1251;
+    out1[(4, 4)] = t11 * (t157 * t638 + t158 * t639 + t159 * t637) - t655 + t657 + t677
+        + t21 * (t178 * t739 + t179 * t740 + t180 * t738) - t81.0 * t817 + t81.1 * t818
+        + t29 * (t205 * t850 + t206 * t851 + t207 * t849) - t81.0 * t95.1 * t956
+        + t81.0 * t95.0 * t957 + t81.1 * t958
+        + t37 * (t241 * t1004 + t242 * t1005 + t243 * t1003) - t113 * t1096
+        + t114 * t1097 - t81.0 * t95.0 * t1098
+        + t46 * (t277 * t1145 + t278 * t1146 + t279 * t1144) - t124 * t1263
+        + t125 * t1264 - t114 * t1265;
+    out1[(4, 5)] = t21 * (t178 * t748 + t179 * t749 + t180 * t747) + t81.0 * t787
+        - t81.1 * t790 + t29 * (t205 * t856 + t206 * t857 + t207 * t855)
+        - t81.0 * t95.1 * t966 + t81.0 * t95.0 * t967 + t81.1 * t968
+        + t37 * (t241 * t1010 + t242 * t1011 + t243 * t1009) - t113 * t1104
+        + t114 * t1105 - t81.0 * t95.0 * t1106
+        + t46 * (t277 * t1151 + t278 * t1152 + t279 * t1150) - t124 * t1278
+        + t125 * t1279 - t114 * t1280;
+    out1[(4, 6)] = t29 * (t205 * t868 + t206 * t869 + t207 * t867) + t955
+        - t81.0 * t95.1 * t905 + t81.0 * t95.0 * t908
+        + t37 * (t241 * t1016 + t242 * t1017 + t243 * t1015) - t113 * t1110
+        + t114 * t1111 - t81.0 * t95.0 * t1112
+        + t46 * (t277 * t1157 + t278 * t1158 + t279 * t1156) - t124 * t1292
+        + t125 * t1293 - t114 * t1294;
+    out1[(4, 7)] = t37 * (t241 * t1019 + t242 * t1020 + t243 * t1018)
+        + t81.0 * t95.0 * t1065 + t113 * t1058 - t114 * t1061
+        + t46 * (t277 * t1160 + t278 * t1161 + t279 * t1159) + t124 * t1302
+        + t125 * t1303 - t114 * t1304;
+    out1[(4, 8)] = t46 * (t277 * t1166 + t278 * t1167 + t279 * t1165) - t1262
+        - t124 * t1207 + t125 * t1210;
+    out1[(5, 0)] = nu[1] * t458;
+    out1[(5, 1)] = t21 * (t755 - t187 * t720) - t808 + t29 * (t875 - t211 * t835) + t932
+        + t933 + t37 * (t1026 - t247 * t988) + t1079 + t1080 - t1081
+        + t46 * (t1173 - t283 * t1128) + t1233 - t1234 - t1235;
+    out1[(5, 2)] = t21 * (t755 - t187 * t722) - t808 + t29 * (t875 - t211 * t837) + t932
+        + t933 + t37 * (t1026 - t247 * t990) + t1079 + t1080 - t1081
+        + t46 * (t1173 - t283 * t1130) + t1233 - t1234 - t1235;
+    out1[(5, 3)] = t21 * (t187 * t733 + t188 * t734 - t189 * t732) - t813
+        + t29 * (t211 * t844 + t212 * t845 - t213 * t843) + t95.0 * t942 + t95.1 * t943
+        + t37 * (t247 * t998 + t248 * t999 - t249 * t997) + t95.0 * t104.1 * t1087
+        + t95.0 * t104.0 * t1088 - t95.1 * t1089
+        + t46 * (t283 * t1139 + t284 * t1140 - t285 * t1138) + t126 * t1249
+        - t127 * t1250 - t95.0 * t104.0 * t1251;
+    out1[(5, 4)] = t21 * (t187 * t739 + t188 * t740 - t189 * t738) - t819
+        + t29 * (t211 * t850 + t212 * t851 - t213 * t849) + t95.0 * t956 + t95.1 * t957
+        + t37 * (t247 * t1004 + t248 * t1005 - t249 * t1003) + t95.0 * t104.1 * t1096
+        + t95.0 * t104.0 * t1097 - t95.1 * t1098
+        + t46 * (t283 * t1145 + t284 * t1146 - t285 * t1144) + t126 * t1263
+        - t127 * t1264 - t95.0 * t104.0 * t1265;
+    out1[(5, 5)] = t21 * (t187 * t748 + t188 * t749 - t189 * t747) - t771 - t773 + t793
+        + t29 * (t211 * t856 + t212 * t857 - t213 * t855) + t95.0 * t966 + t95.1 * t967
+        + t37 * (t247 * t1010 + t248 * t1011 - t249 * t1009) + t95.0 * t104.1 * t1104
+        + t95.0 * t104.0 * t1105 - t95.1 * t1106
+        + t46 * (t283 * t1151 + t284 * t1152 - t285 * t1150) + t126 * t1278
+        - t127 * t1279 - t95.0 * t104.0 * t1280;
+    out1[(5, 6)] = t29 * (t211 * t868 + t212 * t869 - t213 * t867) + t95.0 * t905
+        + t95.1 * t908 + t37 * (t247 * t1016 + t248 * t1017 - t249 * t1015)
+        + t95.0 * t104.1 * t1110 + t95.0 * t104.0 * t1111 - t95.1 * t1112
+        + t46 * (t283 * t1157 + t284 * t1158 - t285 * t1156) + t126 * t1292
+        - t127 * t1293 - t95.0 * t104.0 * t1294;
+    out1[(5, 7)] = t37 * (t247 * t1019 + t248 * t1020 - t249 * t1018) + t95.1 * t1065
+        - t95.0 * t104.1 * t1058 - t95.0 * t104.0 * t1061
+        + t46 * (t283 * t1160 + t284 * t1161 - t285 * t1159) - t126 * t1302
+        - t127 * t1303 - t95.0 * t104.0 * t1304;
+    out1[(5, 8)] = t46 * (t283 * t1166 + t284 * t1167 - t285 * t1165) - t1277
+        + t126 * t1207 - t127 * t1210;
+    out1[(6, 0)] = nu[1] * t475;
+    out1[(6, 1)] = t29 * (t876 - t220 * t835) - t914 + t915 + t916 + t917 + t918 + t919
+        + t37 * (t1027 - t253 * t988) - t1082 + t1083 + t46 * (t1174 - t289 * t1128)
+        - t1236 + t1237 - t1238;
+    out1[(6, 2)] = t29 * (t876 - t220 * t837) - t914 + t915 + t916 + t917 + t918 + t919
+        + t37 * (t1027 - t253 * t990) - t1082 + t1083 + t46 * (t1174 - t289 * t1130)
+        - t1236 + t1237 - t1238;
+    out1[(6, 3)] = t29 * (t220 * t844 + t221 * t845 + t222 * t843) - t936 + t937 + t938
+        + t939 + t940 + t941 + t37 * (t253 * t998 + t254 * t999 + t255 * t997)
+        - t104.0 * t1087 + t104.1 * t1088
+        + t46 * (t289 * t1139 + t290 * t1140 + t291 * t1138) - t104.0 * t119.1 * t1249
+        + t104.0 * t119.0 * t1250 - t104.1 * t1251;
+    out1[(6, 4)] = t29 * (t220 * t850 + t221 * t851 + t222 * t849) - t950 + t951 - t952
+        - t953 + t954 + t955 + t37 * (t253 * t1004 + t254 * t1005 + t255 * t1003)
+        - t104.0 * t1096 + t104.1 * t1097
+        + t46 * (t289 * t1145 + t290 * t1146 + t291 * t1144) - t104.0 * t119.1 * t1263
+        + t104.0 * t119.0 * t1264 - t104.1 * t1265;
+    out1[(6, 5)] = t29 * (t220 * t856 + t221 * t857 + t222 * t855) - t962 - t963 + t964
+        + t965 + t37 * (t253 * t1010 + t254 * t1011 + t255 * t1009) - t104.0 * t1104
+        + t104.1 * t1105 + t46 * (t289 * t1151 + t290 * t1152 + t291 * t1150)
+        - t104.0 * t119.1 * t1278 + t104.0 * t119.0 * t1279 - t104.1 * t1280;
+    out1[(6, 6)] = t29 * (t220 * t868 + t221 * t869 + t222 * t867) - t889 - t891 + t911
+        + t37 * (t253 * t1016 + t254 * t1017 + t255 * t1015) - t104.0 * t1110
+        + t104.1 * t1111 + t46 * (t289 * t1157 + t290 * t1158 + t291 * t1156)
+        - t104.0 * t119.1 * t1292 + t104.0 * t119.0 * t1293 - t104.1 * t1294;
+    out1[(6, 7)] = t37 * (t253 * t1019 + t254 * t1020 + t255 * t1018) + t104.0 * t1058
+        - t104.1 * t1061 + t46 * (t289 * t1160 + t290 * t1161 + t291 * t1159)
+        + t104.0 * t119.1 * t1302 + t104.0 * t119.0 * t1303 - t104.1 * t1304;
+    out1[(6, 8)] = t46 * (t289 * t1166 + t290 * t1167 + t291 * t1165) - t1291
+        - t104.0 * t119.1 * t1207 + t104.0 * t119.0 * t1210;
+    out1[(7, 0)] = nu[1] * t497;
+    out1[(7, 1)] = t37 * (t1028 - t256 * t988) - t1084 + t46 * (t1175 - t292 * t1128)
+        - t1239 - t1240;
+    out1[(7, 2)] = t37 * (t1028 - t256 * t990) - t1084 + t46 * (t1175 - t292 * t1130)
+        - t1239 - t1240;
+    out1[(7, 3)] = t37 * (t256 * t998 + t257 * t999 - t258 * t997) - t1089
+        + t46 * (t292 * t1139 + t293 * t1140 - t294 * t1138) - t119.0 * t1249
+        - t119.1 * t1250;
+    out1[(7, 4)] = t37 * (t256 * t1004 + t257 * t1005 - t258 * t1003) - t1098
+        + t46 * (t292 * t1145 + t293 * t1146 - t294 * t1144) - t119.0 * t1263
+        - t119.1 * t1264;
+    out1[(7, 5)] = t37 * (t256 * t1010 + t257 * t1011 - t258 * t1009) - t1106
+        + t46 * (t292 * t1151 + t293 * t1152 - t294 * t1150) - t119.0 * t1278
+        - t119.1 * t1279;
+    out1[(7, 6)] = t37 * (t256 * t1016 + t257 * t1017 - t258 * t1015) - t1112
+        + t46 * (t292 * t1157 + t293 * t1158 - t294 * t1156) - t119.0 * t1292
+        - t119.1 * t1293;
+    out1[(7, 7)] = t37 * (t256 * t1019 + t257 * t1020 - t258 * t1018) + t1042 + t1044
+        - t1064 + t46 * (t292 * t1160 + t293 * t1161 - t294 * t1159) + t119.0 * t1302
+        - t119.1 * t1303;
+    out1[(7, 8)] = t46 * (t292 * t1166 + t293 * t1167 - t294 * t1165) - t119.0 * t1207
+        - t119.1 * t1210;
+    out1[(8, 0)] = nu[1] * t526;
+    out1[(8, 1)] = t46 * (t1176 - t298 * t1128) - t1215 + t1216 - t1217 + t1218 - t1219
+        - t1220;
+    out1[(8, 2)] = t46 * (t1176 - t298 * t1130) - t1215 + t1216 - t1217 + t1218 - t1219
+        - t1220;
+    out1[(8, 3)] = t46 * (t298 * t1139 + t299 * t1140 + t300 * t1138) - t1243 + t1244
+        - t1245 + t1246 - t1247 - t1248;
+    out1[(8, 4)] = t46 * (t298 * t1145 + t299 * t1146 + t300 * t1144) - t1257 + t1258
+        - t1259 - t1260 + t1261 - t1262;
+    out1[(8, 5)] = t46 * (t298 * t1151 + t299 * t1152 + t300 * t1150) - t1272 + t1273
+        - t1274 + t1275 - t1276 - t1277;
+    out1[(8, 6)] = t46 * (t298 * t1157 + t299 * t1158 + t300 * t1156) - t1286 + t1287
+        + t1288 - t1289 + t1290 - t1291;
+    out1[(8, 7)] = t46 * (t298 * t1160 + t299 * t1161 + t300 * t1159) + t1298 + t1299
+        - t1300 - t1301;
+    out1[(8, 8)] = t46 * (t298 * t1166 + t299 * t1167 + t300 * t1165) - t1191 - t1193
+        + t1213;
     let mut out2 = nalgebra::SVector::<T, 9>::zeros();
-    out2[3] = -(t401
-        * (t4 * t155 + t12 * t171 + t22 * t196 + t30 * t224 + t38 * t261 + t47 * t298));
-    out2[4] = t401 * (t12 * t180 + t22 * t202 + t30 * t230 + t38 * t267 + t47 * t304);
-    out2[5] = -(t401 * (t22 * t211 + t30 * t236 + t38 * t273 + t47 * t310));
-    out2[6] = t401 * (t30 * t245 + t38 * t279 + t47 * t316);
-    out2[7] = -(t401 * (t38 * t282 + t47 * t319));
-    out2[8] = nalgebra::convert::<f64, T>(15.9903_f64) * t325;
+    out2[3] = t324 * t65.0 * t424 - t528 * t65.1 * t421;
+    out2[4] = t324 * t65.0 * t71.1 * t407 + t324 * t65.0 * t71.0 * t406;
+    out2[5] = t387 * t529 - t386 * t530;
+    out2[6] = t366 * t531 + t363 * t532;
+    out2[7] = t349 * t533 - t348 * (t104.1 * t530 - t104.0 * t531);
+    out2[8] = t334 * (t119.1 * t533 + t119.0 * t532)
+        - t499 * (t119.1 * t532 - t119.0 * t533);
     let mut out3 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out3[(0, 0)] = t693;
-    out3[(0, 1)] = t693;
+    out3[(0, 0)] = t534;
+    out3[(0, 1)] = t534;
     out3[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out3[(2, 2)] = T::one();
@@ -18396,8 +15019,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out3[(7, 7)] = T::one();
     out3[(8, 8)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 10, 9>::zeros();
-    out4[(0, 0)] = t400.1;
-    out4[(1, 0)] = t400.0;
+    out4[(0, 0)] = t323.1;
+    out4[(1, 0)] = t323.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

@@ -245,23 +245,26 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 13, 13> {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15) = {
+        let t0 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t1 = crate::trig::sin_cos(q[4]);
+        let t2 = crate::trig::sin_cos(q[5]);
+        let t3 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t5 = crate::trig::sin_cos(q[6]);
+        let t6 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t8 = crate::trig::sin_cos(q[7]);
+        let t9 = crate::trig::sin_cos(q[8]);
+        let t10 = crate::trig::sin_cos(q[9]);
+        let t11 = crate::trig::sin_cos(q[10]);
+        let t12 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t13 = crate::trig::sin_cos(q[11]);
+        let t14 = crate::trig::sin_cos(q[12]);
+        let t15 = nalgebra::convert::<f64, T>(0.088_f64);
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15)
+    };
     let (
-        t0,
-        t1,
-        t2,
-        t3,
-        t4,
-        t5,
-        t6,
-        t7,
-        t8,
-        t9,
-        t10,
-        t11,
-        t12,
-        t13,
-        t14,
-        t15,
         t16,
         t17,
         t18,
@@ -271,61 +274,6 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t22,
         t23,
         t24,
-    ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.0078_f64);
-        let t1 = nalgebra::convert::<f64, T>(4.97_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.0039_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.0091_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t9 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.0393_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.0372_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t18 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.0532_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.1045_f64);
-        let t21 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t24 = nalgebra::convert::<f64, T>(1.225_f64);
-        (
-            t0,
-            t1,
-            t2,
-            t3,
-            t4,
-            t5,
-            t6,
-            t7,
-            t8,
-            t9,
-            t10,
-            t11,
-            t12,
-            t13,
-            t14,
-            t15,
-            t16,
-            t17,
-            t18,
-            t19,
-            t20,
-            t21,
-            t22,
-            t23,
-            t24,
-        )
-    };
-    let (
         t25,
         t26,
         t27,
@@ -333,6 +281,30 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t29,
         t30,
         t31,
+    ) = {
+        let t16 = crate::trig::sin_cos(q[2]);
+        let t17 = t5.1 * t5.1 - t5.0 * t5.0;
+        let t18 = t8.1 * t8.1 - t8.0 * t8.0;
+        let t19 = t9.1 * t9.1 - t9.0 * t9.0;
+        let t20 = t10.1 * t10.1 - t10.0 * t10.0;
+        let t21 = t11.1 * t11.1 - t11.0 * t11.0;
+        let t22 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t23 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t26 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t14.1
+            + t27 * t14.0;
+        let t29 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64)
+            * (t14.1 * t14.1 - t14.0 * t14.0)
+            + nalgebra::convert::<f64, T>(0.00229_f64) * t14.1 * t14.0);
+        let t30 = (nalgebra::convert::<f64, T>(0.0001_f64) * t14.0
+            - nalgebra::convert::<f64, T>(5e-5_f64) * t14.1);
+        let t31 = nalgebra::convert::<f64, T>(0.16_f64) * t28;
+        (t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29, t30, t31)
+    };
+    let (
         t32,
         t33,
         t34,
@@ -349,63 +321,37 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t45,
         t46,
         t47,
-        t48,
-        t49,
     ) = {
-        let t25 = nalgebra::convert::<f64, T>(0.0119_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.0416_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.0021_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.004_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.0294_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0023_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t33 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.0141_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.0012_f64);
-        let t38 = nalgebra::convert::<f64, T>(0.004_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t40 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.005267918088737202_f64);
-        let t42 = nalgebra::convert::<f64, T>(0.0021573378839590445_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.016099998100682595_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.0012_f64);
-        (
-            t25,
-            t26,
-            t27,
-            t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
-            t34,
-            t35,
-            t36,
-            t37,
-            t38,
-            t39,
-            t40,
-            t41,
-            t42,
-            t43,
-            t44,
-            t45,
-            t46,
-            t47,
-            t48,
-            t49,
-        )
+        let t32 = nalgebra::convert::<f64, T>(0.0062_f64)
+            + nalgebra::convert::<f64, T>(0.084_f64) + t28;
+        let t33 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
+        let t35 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t21
+            + nalgebra::convert::<f64, T>(0.0027336295_f64) * t11.1 * t11.0;
+        let t36 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.0
+            - t25 * t11.1;
+        let t37 = t25 * t11.0
+            + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.1;
+        let t38 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t39 = t24 * t11.1 + t38 * t11.0;
+        let t40 = t24 * t11.0
+            - nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t11.1;
+        let t41 = t35;
+        let t42 = nalgebra::convert::<f64, T>(0.176_f64) * t39;
+        let t43 = nalgebra::convert::<f64, T>(0.09996_f64)
+            + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t39;
+        let t44 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t34 + t35;
+        let t45 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
+            + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t42;
+        let t46 = nalgebra::convert::<f64, T>(0.01122881746_f64)
+            + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t34 - t41 + t42;
+        let t47 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
+            + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t36;
+        (t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
     };
     let (
+        t48,
+        t49,
         t50,
         t51,
         t52,
@@ -420,6 +366,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t61,
         t62,
         t63,
+    ) = {
+        let t48 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t11.1 * t11.0
+            - nalgebra::convert::<f64, T>(0.00136681475_f64) * t21 - t15 * t40
+            - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t49 = t37 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t50 = t44 - t45;
+        let t51 = t26 * (t44 + t45);
+        let t52 = t26 * t20 * t50 - t33 * t10.1 * t10.0 * t47;
+        let t53 = t10.1 * t48 - t10.0 * t49;
+        let t54 = t10.0 * t48 + t10.1 * t49;
+        let t55 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t56 = t10.1 * t43 + t55 * t10.0;
+        let t57 = t52;
+        let t58 = t56 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.05096_f64)
+            - ((t40 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+        let t60 = t10.0 * t43
+            - nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t10.1
+            - nalgebra::convert::<f64, T>(0.125195_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.050414865_f64) + t51 + t52;
+        let t62 = nalgebra::convert::<f64, T>(0.04236840125_f64) + t46;
+        let t63 = t23 + t51 - t57;
+        (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
+    };
+    let (
         t64,
         t65,
         t66,
@@ -431,66 +402,33 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t72,
         t73,
         t74,
-    ) = {
-        let t50 = nalgebra::convert::<f64, T>(0.0009_f64);
-        let t51 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t56 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
-        let t60 = t59 + q[3];
-        let t61 = crate::trig::sin_cos(q[4]);
-        let t62 = crate::trig::sin_cos(q[5]);
-        let t63 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t64 = t63 * t61.1 * t62.0;
-        let t65 = t63 * t61.0 * t62.0;
-        let t66 = t63 * t62.1;
-        let t67 = t58 + t64;
-        let t68 = t59 + q[3] + t66;
-        let t69 = crate::trig::sin_cos(q[6]);
-        let t70 = t61.1 * t62.1 * t69.1 - t61.0 * t69.0;
-        let t71 = t61.1 * t62.1 * t69.0 + t61.0 * t69.1;
-        let t72 = t61.0 * t62.1 * t69.1 + t61.1 * t69.0;
-        let t73 = t61.1 * t69.1 - t61.0 * t62.1 * t69.0;
-        let t74 = nalgebra::convert::<f64, T>(0.0825_f64);
-        (
-            t50,
-            t51,
-            t52,
-            t53,
-            t54,
-            t55,
-            t56,
-            t57,
-            t58,
-            t59,
-            t60,
-            t61,
-            t62,
-            t63,
-            t64,
-            t65,
-            t66,
-            t67,
-            t68,
-            t69,
-            t70,
-            t71,
-            t72,
-            t73,
-            t74,
-        )
-    };
-    let (
         t75,
         t76,
         t77,
         t78,
         t79,
+    ) = {
+        let t64 = nalgebra::convert::<f64, T>(0.001493576_f64) + t53;
+        let t65 = t10.1 * t10.0 * t50 + t20 * t47
+            - nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.007508112_f64) - t54;
+        let t67 = t61 - t62;
+        let t68 = t26 * (t61 + t62);
+        let t69 = t26 * t19 * t67 + t33 * t9.1 * t9.0 * t64;
+        let t70 = t9.1 * t65 - t9.0 * t66;
+        let t71 = t9.1 * t58 - t9.0 * t59;
+        let t72 = t9.0 * t58 + t9.1 * t59;
+        let t73 = t69;
+        let t74 = (t9.0 * t65 + t9.1 * t66);
+        let t75 = nalgebra::convert::<f64, T>(0.768_f64) * t60;
+        let t76 = nalgebra::convert::<f64, T>(0.165_f64) * t71;
+        let t77 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t78 = t77 * t71;
+        let t79 = t71 - nalgebra::convert::<f64, T>(0.35937_f64)
+            - nalgebra::convert::<f64, T>(0.1908284_f64);
+        (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    };
+    let (
         t80,
         t81,
         t82,
@@ -507,65 +445,38 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t93,
         t94,
         t95,
+    ) = {
+        let t80 = nalgebra::convert::<f64, T>(0.3748415_f64)
+            + nalgebra::convert::<f64, T>(1.672704_f64) + t60;
+        let t81 = nalgebra::convert::<f64, T>(0.0982838_f64) - t72;
+        let t82 = nalgebra::convert::<f64, T>(0.06776391287_f64)
+            + nalgebra::convert::<f64, T>(0.642318336_f64) + t68 + t69 + t75;
+        let t83 = nalgebra::convert::<f64, T>(0.032445047_f64)
+            + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t63 - t76;
+        let t84 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
+            + nalgebra::convert::<f64, T>(0.671966361_f64) + t68 - t73 + t75 - t76;
+        let t85 = nalgebra::convert::<f64, T>(0.0277415678_f64)
+            + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t70 - t78
+            + t6 * t60;
+        let t86 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
+            - ((t9.1 * t9.0 * t67 - t19 * t64) + t7 * t72);
+        let t87 = nalgebra::convert::<f64, T>(0.384_f64) * t72 - t74
+            - nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t88 = t82 - t83;
+        let t89 = t26 * (t82 + t83);
+        let t90 = t26 * t18 * t88 - t33 * t8.1 * t8.0 * t85;
+        let t91 = t8.1 * t86 - t8.0 * t87;
+        let t92 = t8.0 * t86 + t8.1 * t87;
+        let t93 = t8.1 * t79 - t8.0 * t80;
+        let t94 = t8.0 * t79 + t8.1 * t80;
+        let t95 = t90;
+        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
+    };
+    let (
         t96,
         t97,
         t98,
         t99,
-    ) = {
-        let t75 = t74 * t70;
-        let t76 = t74 * t72;
-        let t77 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t78 = t77 * t62.0 * t69.1;
-        let t79 = t58 + t64 + t75;
-        let t80 = t65 + t76;
-        let t81 = t59 + q[3] + t66 - t78;
-        let t82 = crate::trig::sin_cos(q[7]);
-        let t83 = t70 * t82.1 + t61.1 * t62.0 * t82.0;
-        let t84 = t61.1 * t62.0 * t82.1 - t70 * t82.0;
-        let t85 = t72 * t82.1 + t61.0 * t62.0 * t82.0;
-        let t86 = t61.0 * t62.0 * t82.1 - t72 * t82.0;
-        let t87 = t62.1 * t82.0 - t62.0 * t69.1 * t82.1;
-        let t88 = t62.0 * t69.1 * t82.0 + t62.1 * t82.1;
-        let t89 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t90 = t77 * t83;
-        let t91 = t89 * t84;
-        let t92 = t77 * t85;
-        let t93 = t89 * t86;
-        let t94 = t77 * t87;
-        let t95 = t89 * t88;
-        let t96 = t58 + t64 + t75 - t90 + t91;
-        let t97 = t65 + t76 - t92 + t93;
-        let t98 = t59 + q[3] + t66 - t78 - t94 + t95;
-        let t99 = crate::trig::sin_cos(q[8]);
-        (
-            t75,
-            t76,
-            t77,
-            t78,
-            t79,
-            t80,
-            t81,
-            t82,
-            t83,
-            t84,
-            t85,
-            t86,
-            t87,
-            t88,
-            t89,
-            t90,
-            t91,
-            t92,
-            t93,
-            t94,
-            t95,
-            t96,
-            t97,
-            t98,
-            t99,
-        )
-    };
-    let (
         t100,
         t101,
         t102,
@@ -578,6 +489,46 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t109,
         t110,
         t111,
+    ) = {
+        let t96 = nalgebra::convert::<f64, T>(0.165_f64) * t93;
+        let t97 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.08877_f64)
+            + nalgebra::convert::<f64, T>(0.6552975_f64) + t93;
+        let t99 = nalgebra::convert::<f64, T>(0.1268604_f64) - t81;
+        let t100 = t94 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t89 + t90;
+        let t102 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t97 + t84 + t96;
+        let t103 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t97 + t89 - t95
+            + t96;
+        let t104 = t6 * t81 - t91 - nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t105 = t8.1 * t8.0 * t88 + t18 * t85 - t7 * t94
+            - nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t92;
+        let t107 = t101 - t102;
+        let t108 = t26 * (t101 + t102);
+        let t109 = t26 * t17 * t107 - t33 * t5.1 * t5.0 * t104;
+        let t110 = t5.0 * t105;
+        let t111 = t5.1 * t106;
+        (
+            t96,
+            t97,
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+        )
+    };
+    let (
         t112,
         t113,
         t114,
@@ -591,45 +542,39 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t122,
         t123,
         t124,
+        t125,
+        t126,
+        t127,
     ) = {
-        let t100 = t83 * t99.1 - t71 * t99.0;
-        let t101 = t83 * t99.0 + t71 * t99.1;
-        let t102 = t85 * t99.1 + t73 * t99.0;
-        let t103 = t73 * t99.1 - t85 * t99.0;
-        let t104 = t87 * t99.1 + t62.0 * t69.0 * t99.0;
-        let t105 = t62.0 * t69.0 * t99.1 - t87 * t99.0;
-        let t106 = crate::trig::sin_cos(q[9]);
-        let t107 = t100 * t106.1 + t84 * t106.0;
-        let t108 = t84 * t106.1 - t100 * t106.0;
-        let t109 = t102 * t106.1 + t86 * t106.0;
-        let t110 = t86 * t106.1 - t102 * t106.0;
-        let t111 = t104 * t106.1 + t88 * t106.0;
-        let t112 = t88 * t106.1 - t104 * t106.0;
-        let t113 = t58 * t107;
-        let t114 = t58 * t109;
-        let t115 = t58 * t111;
-        let t116 = t58 + t64 + t75 - t90 + t91 + t113;
-        let t117 = t65 + t76 - t92 + t93 + t114;
-        let t118 = t59 + q[3] + t66 - t78 - t94 + t95 + t115;
-        let t119 = crate::trig::sin_cos(q[10]);
-        let t120 = t107 * t119.1 + t101 * t119.0;
-        let t121 = t101 * t119.1 - t107 * t119.0;
-        let t122 = t109 * t119.1 - t103 * t119.0;
-        let t123 = t109 * t119.0 + t103 * t119.1;
-        let t124 = t111 * t119.1 - t105 * t119.0;
+        let t112 = t5.1 * t105 + t5.0 * t106;
+        let t113 = t5.1 * t98 - t5.0 * t99;
+        let t114 = t5.0 * t98 + t5.1 * t99;
+        let t115 = nalgebra::convert::<f64, T>(0.632_f64) * t100;
+        let t116 = t113 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.0185402_f64)
+            + nalgebra::convert::<f64, T>(3.530036_f64) + t100;
+        let t118 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
+            + nalgebra::convert::<f64, T>(1.115491376_f64) + t108 + t109 + t115;
+        let t119 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t103;
+        let t120 = t26 * (t118 + t119);
+        let t121 = t2.1 * t116 + t2.0 * t117;
+        let t122 = (t26 * (t2.1 * t2.1 - t2.0 * t2.0) * (t118 - t119)
+            - t33 * t2.1 * t2.0
+                * (t4 * t113 - t112 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
+        let t123 = (t2.0
+            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t5.1 * t5.0 * t107
+                + t17 * t104)
+            + t2.1
+                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t4 * t114
+                    - ((t110 - t111))));
+        let t124 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t121;
+        let t125 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
+            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t114;
+        let t126 = t1.1 * t124 - t1.0 * t125;
+        let t127 = nalgebra::convert::<f64, T>(0.0334_f64) + t13.1 * t32
+            - nalgebra::convert::<f64, T>(0.01625_f64)
+            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t126;
         (
-            t100,
-            t101,
-            t102,
-            t103,
-            t104,
-            t105,
-            t106,
-            t107,
-            t108,
-            t109,
-            t110,
-            t111,
             t112,
             t113,
             t114,
@@ -643,12 +588,12 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t122,
             t123,
             t124,
+            t125,
+            t126,
+            t127,
         )
     };
     let (
-        t125,
-        t126,
-        t127,
         t128,
         t129,
         t130,
@@ -665,45 +610,27 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t141,
         t142,
         t143,
-        t144,
-        t145,
-        t146,
-        t147,
-        t148,
-        t149,
     ) = {
-        let t125 = t111 * t119.0 + t105 * t119.1;
-        let t126 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t127 = crate::trig::sin_cos(q[11]);
-        let t128 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t129 = t128 * t127.1;
-        let t130 = nalgebra::convert::<f64, T>(0.87_f64);
-        let t131 = t130 + q[3];
-        let t132 = crate::trig::sin_cos(q[12]);
-        let t133 = t2 * t61.0 + nalgebra::convert::<f64, T>(0.0021_f64) * t61.1;
-        let t134 = t58 + t2 * t61.1 - t28 * t61.0;
-        let t135 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t136 = t5 * t61.1 * t62.1;
-        let t137 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t138 = t5 * t61.0 * t62.1;
-        let t139 = t137 * t61.0 * t62.0 - t138
-            + nalgebra::convert::<f64, T>(0.0027_f64) * t61.1;
-        let t140 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t141 = t140 * t62.0;
-        let t142 = t58 - t136 + t137 * t61.1 * t62.0
-            - nalgebra::convert::<f64, T>(0.0027_f64) * t61.0;
-        let t143 = t59 + q[3] + t141 + t137 * t62.1;
-        let t144 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t145 = t58 + t10 * t70 - t11 * t71 + t144 * t61.1 * t62.0;
-        let t146 = t10 * t72 + t11 * t73 + t144 * t61.0 * t62.0;
-        let t147 = t59 + q[3] - nalgebra::convert::<f64, T>(0.0275_f64) * t62.0 * t69.1
-            + t11 * t62.0 * t69.0 + t144 * t62.1;
-        let t148 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t149 = t58 + t64 + t75 - t19 * t83 + t20 * t84 + t148 * t71;
+        let t128 = nalgebra::convert::<f64, T>(70.457_f64);
+        let t129 = t127 - nalgebra::convert::<f64, T>(1.772394_f64)
+            - nalgebra::convert::<f64, T>(1.486_f64);
+        let t130 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t13.0 * t32 + t1.0 * t124
+            + t1.1 * t125;
+        let t131 = t16.1 * t130 + t16.0 * t129;
+        let t132 = t16.1 * t129 - t16.0 * t130;
+        let t133 = t1.1 * t125 + t1.0 * t124;
+        let t134 = t16.1 * t133 + t16.0 * t126;
+        let t135 = t16.1 * t126 - t16.0 * t133;
+        let t136 = t2.1 * t117 - t2.0 * t116;
+        let t137 = t121;
+        let t138 = t1.1 * t16.1 * t136 - t1.0 * t16.0 * t136;
+        let t139 = t1.1 * t16.0 * t136 + t1.0 * t16.1 * t136;
+        let t140 = t5.1 * t99 + t5.0 * t98;
+        let t141 = t2.0 * t140;
+        let t142 = (t2.0 * (t112 - t3 * t113) - t2.1 * t103);
+        let t143 = t1.1 * t2.1 * t140 + t1.0 * t113;
         (
-            t125,
-            t126,
-            t127,
             t128,
             t129,
             t130,
@@ -720,15 +647,15 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t141,
             t142,
             t143,
-            t144,
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
         )
     };
     let (
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
         t150,
         t151,
         t152,
@@ -739,6 +666,43 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t157,
         t158,
         t159,
+    ) = {
+        let t144 = t1.1 * t113 - t1.0 * t2.1 * t140;
+        let t145 = t16.1 * t143 + t16.0 * t144;
+        let t146 = t16.1 * t144 - t16.0 * t143;
+        let t147 = t8.1 * t80 + t8.0 * t79;
+        let t148 = t84 + t7 * t93;
+        let t149 = t2.0 * t93 - t2.1 * t5.1 * t147;
+        let t150 = (t2.0 * t5.1 * t147 + t2.1 * t93);
+        let t151 = (t2.0 * (t5.1 * t91 + t5.0 * t148 + t3 * t5.0 * t147) - t2.1 * t92);
+        let t152 = t1.1 * t149 + t1.0 * t5.0 * t147;
+        let t153 = t1.0 * t149 - t1.1 * t5.0 * t147;
+        let t154 = t16.1 * t152 - t16.0 * t153;
+        let t155 = t16.0 * t152 + t16.1 * t153;
+        let t156 = t9.1 * t59 + t9.0 * t58;
+        let t157 = t6 * t71;
+        let t158 = t70 - t78;
+        let t159 = t63 - t7 * t71;
+        (
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+        )
+    };
+    let (
         t160,
         t161,
         t162,
@@ -754,48 +718,26 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t172,
         t173,
         t174,
+        t175,
     ) = {
-        let t150 = t65 + t76 - t19 * t85 + t20 * t86 - t148 * t73;
-        let t151 = t59 + q[3] + t66 - t78 - t19 * t87 + t20 * t88 - t148 * t62.0 * t69.0;
-        let t152 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t153 = t58 + t64 + t75 - t90 - t25 * t100 - t26 * t101 + t152 * t84;
-        let t154 = t65 + t76 - t92 - t25 * t102 + t26 * t103 + t152 * t86;
-        let t155 = t59 + q[3] + t66 - t78 - t94 - t25 * t104 + t26 * t105 + t152 * t88;
-        let t156 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t157 = t58 + t64 + t75 - t90 + t91 + t34 * t107 - t35 * t108 - t156 * t101;
-        let t158 = t65 + t76 - t92 + t93 + t34 * t109 - t35 * t110 + t156 * t103;
-        let t159 = t59 + q[3] + t66 - t78 - t94 + t95 + t34 * t111 - t35 * t112
-            + t156 * t105;
-        let t160 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t161 = t58 + t64 + t75 - t90 + t91 + t113 + t41 * t120 - t42 * t121
-            - t160 * t108;
-        let t162 = t65 + t76 - t92 + t93 + t114 + t41 * t122 + t42 * t123 - t160 * t110;
-        let t163 = t59 + q[3] + t66 - t78 - t94 + t95 + t115 + t41 * t124 + t42 * t125
-            - t160 * t112;
-        let t164 = nalgebra::convert::<f64, T>(0.01_f64) * t127.1 - t126;
-        let t165 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t166 = t129 - t126 + t52 * t127.1 * t132.1 + t53 * t127.1 * t132.0;
-        let t167 = t128 * t127.0 + t52 * t127.0 * t132.1 + t53 * t127.0 * t132.0;
-        let t168 = t130 + q[3]
-            - nalgebra::convert::<f64, T>(0.04142857142857143_f64) * t132.0
-            + t53 * t132.1;
-        let t169 = t1 * t134;
-        let t170 = t1 * (t133 * t133 + t134 * t134);
-        let t171 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t172 = t4 * t142;
-        let t173 = t139 * t139;
-        let t174 = t142 * t142;
+        let t160 = t77 * t156 - t74;
+        let t161 = t8.0 * t158;
+        let t162 = t8.1 * t159;
+        let t163 = t8.1 * t158 - t8.0 * t159;
+        let t164 = t7 * t8.0 * t156 - t160;
+        let t165 = t5.1 * t8.1 * t156 + t5.0 * t71;
+        let t166 = t5.1 * t71 - t5.0 * t8.1 * t156;
+        let t167 = t2.1 * t165 + t2.0 * t8.0 * t156;
+        let t168 = (t2.1 * t8.0 * t156 - t2.0 * t165);
+        let t169 = (t2.0 * (t5.1 * t163 - t5.0 * t164 - t3 * t166)
+            - t2.1 * (t157 + t161 + t162));
+        let t170 = t1.1 * t167 + t1.0 * t166;
+        let t171 = t1.1 * t166 - t1.0 * t167;
+        let t172 = t16.1 * t170 + t16.0 * t171;
+        let t173 = t16.1 * t171 - t16.0 * t170;
+        let t174 = t55 * t10.1 - t10.0 * t43;
+        let t175 = (t9.0 * t53 - t9.1 * t46);
         (
-            t150,
-            t151,
-            t152,
-            t153,
-            t154,
-            t155,
-            t156,
-            t157,
-            t158,
-            t159,
             t160,
             t161,
             t162,
@@ -811,10 +753,10 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t172,
             t173,
             t174,
+            t175,
         )
     };
     let (
-        t175,
         t176,
         t177,
         t178,
@@ -831,49 +773,25 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t189,
         t190,
         t191,
-        t192,
-        t193,
-        t194,
-        t195,
-        t196,
-        t197,
-        t198,
-        t199,
     ) = {
-        let t175 = t4 * (t173 + t174);
-        let t176 = nalgebra::convert::<f64, T>(0.0281_f64);
-        let t177 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t178 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t179 = t62.0
-            * (t140 * t62.1 - nalgebra::convert::<f64, T>(0.0079_f64) * t62.0);
-        let t180 = t62.1 * (t141 - t176 * t62.1);
-        let t181 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t182 = t9 * t145;
-        let t183 = t146 * t146;
-        let t184 = t145 * t145;
-        let t185 = t9 * (t183 + t184);
-        let t186 = t62.0 * t69.1
-            * (nalgebra::convert::<f64, T>(0.0372_f64) * t62.0 * t69.1
-                + t13 * t62.0 * t69.0 + t14 * t62.1);
-        let t187 = t62.0 * t69.0
-            * (nalgebra::convert::<f64, T>(0.0048_f64) * t62.0 * t69.1
-                + t15 * t62.0 * t69.0 - t16 * t62.1);
-        let t188 = t62.1
-            * (nalgebra::convert::<f64, T>(0.0114_f64) * t62.0 * t69.1
-                - t16 * t62.0 * t69.0 + t17 * t62.1);
-        let t189 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t190 = t18 * t149;
-        let t191 = t150 * t150;
-        let t192 = t149 * t149;
-        let t193 = t18 * (t191 + t192);
-        let t194 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t195 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t196 = nalgebra::convert::<f64, T>(0.0283_f64);
-        let t197 = t87 * (t8 * t87 + t0 * t88 + t194 * t62.0 * t69.0);
-        let t198 = t88 * (t0 * t87 + t22 * t88 - t195 * t62.0 * t69.0);
-        let t199 = t62.0 * t69.0 * (t23 * t88 - t21 * t87 - t196 * t62.0 * t69.0);
+        let t176 = t6 * t9.0 * t174;
+        let t177 = t7 * t56;
+        let t178 = t77 * t9.1 * t174;
+        let t179 = t9.1 * t53 + t9.0 * t46 - t77 * t9.0 * t174;
+        let t180 = t54 - t7 * t9.0 * t174;
+        let t181 = t8.0 * t179;
+        let t182 = t8.1 * t180;
+        let t183 = t8.1 * t179 - t8.0 * t180;
+        let t184 = t8.1 * t9.1 * t174 - t8.0 * t56;
+        let t185 = t8.0 * t9.1 * t174 + t8.1 * t56;
+        let t186 = (t175 + t177 + t178) - t7 * t185;
+        let t187 = t5.1 * t184 - t5.0 * t9.0 * t174;
+        let t188 = t5.0 * t184 + t5.1 * t9.0 * t174;
+        let t189 = t2.1 * t187 + t2.0 * t185;
+        let t190 = (t2.0 * t187 - t2.1 * t185);
+        let t191 = (t2.0 * (t5.1 * t183 - t5.0 * t186 - t3 * t188)
+            - t2.1 * (t176 + t181 + t182));
         (
-            t175,
             t176,
             t177,
             t178,
@@ -890,17 +808,17 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t189,
             t190,
             t191,
-            t192,
-            t193,
-            t194,
-            t195,
-            t196,
-            t197,
-            t198,
-            t199,
         )
     };
     let (
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
         t200,
         t201,
         t202,
@@ -909,6 +827,43 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t205,
         t206,
         t207,
+    ) = {
+        let t192 = t1.1 * t189 - t1.0 * t188;
+        let t193 = t1.0 * t189 + t1.1 * t188;
+        let t194 = t16.1 * t192 - t16.0 * t193;
+        let t195 = t16.0 * t192 + t16.1 * t193;
+        let t196 = t38 * t11.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t11.0;
+        let t197 = nalgebra::convert::<f64, T>(0.0071946239_f64) + t15 * t39;
+        let t198 = t10.1 * t36 + t10.0 * t197;
+        let t199 = t10.0 * t36 - t10.1 * t197;
+        let t200 = t9.1 * t10.1 * t196 + t9.0 * t39;
+        let t201 = t9.0 * t10.1 * t196 - t9.1 * t39;
+        let t202 = (t9.0 * t198 + t9.1 * t37);
+        let t203 = t6 * t201;
+        let t204 = t7 * t10.0 * t196;
+        let t205 = t77 * t200;
+        let t206 = t9.1 * t198 - t9.0 * t37 - t77 * t201;
+        let t207 = t199 - t7 * t201;
+        (
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+        )
+    };
+    let (
         t208,
         t209,
         t210,
@@ -925,42 +880,25 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t221,
         t222,
         t223,
-        t224,
     ) = {
-        let t200 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t201 = t24 * t153;
-        let t202 = t154 * t154;
-        let t203 = t153 * t153;
-        let t204 = t24 * (t202 + t203);
-        let t205 = t104 * (t27 * t104 - t28 * t105 - t29 * t88);
-        let t206 = t105 * (t30 * t105 - t28 * t104 + t31 * t88);
-        let t207 = t88 * (t31 * t105 - t29 * t104 + t32 * t88);
-        let t208 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t209 = t33 * t157;
-        let t210 = t158 * t158;
-        let t211 = t157 * t157;
-        let t212 = t33 * (t210 + t211);
-        let t213 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t214 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t215 = t111 * (t36 * t111 + t7 * t112 + t49 * t105);
-        let t216 = t112 * (t7 * t111 + t38 * t112 + t213 * t105);
-        let t217 = t105 * (t37 * t111 + t39 * t112 + t214 * t105);
-        let t218 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t219 = t40 * t161;
-        let t220 = t162 * t162;
-        let t221 = t161 * t161;
-        let t222 = t40 * (t220 + t221);
-        let t223 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t224 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
+        let t208 = t8.0 * t206;
+        let t209 = t8.1 * t207;
+        let t210 = t8.1 * t206 - t8.0 * t207;
+        let t211 = t8.1 * t200 - t8.0 * t10.0 * t196;
+        let t212 = t8.0 * t200 + t8.1 * t10.0 * t196;
+        let t213 = (t202 + t204 + t205) - t7 * t212;
+        let t214 = t5.1 * t211 - t5.0 * t201;
+        let t215 = t5.0 * t211 + t5.1 * t201;
+        let t216 = t2.1 * t214 + t2.0 * t212;
+        let t217 = (t2.0 * t214 - t2.1 * t212);
+        let t218 = (t2.0 * (t5.1 * t210 - t5.0 * t213 - t3 * t215)
+            - t2.1 * (t203 + t208 + t209));
+        let t219 = t1.1 * t216 - t1.0 * t215;
+        let t220 = t1.0 * t216 + t1.1 * t215;
+        let t221 = t16.1 * t219 - t16.0 * t220;
+        let t222 = t16.0 * t219 + t16.1 * t220;
+        let t223 = t13.0 * t16.1 * t32 + t13.1 * t16.0 * t32;
         (
-            t200,
-            t201,
-            t202,
-            t203,
-            t204,
-            t205,
-            t206,
-            t207,
             t208,
             t209,
             t210,
@@ -977,10 +915,10 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t221,
             t222,
             t223,
-            t224,
         )
     };
     let (
+        t224,
         t225,
         t226,
         t227,
@@ -996,50 +934,26 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t237,
         t238,
         t239,
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
-        t245,
-        t246,
-        t247,
-        t248,
-        t249,
     ) = {
-        let t225 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t226 = t124 * (t43 * t124 + t44 * t125 + t223 * t112);
-        let t227 = t125 * (t224 * t112 - t44 * t124 - t46 * t125);
-        let t228 = t112 * (t47 * t125 - t45 * t124 - t225 * t112);
-        let t229 = t48 * t164;
-        let t230 = t127.0 * t127.0;
-        let t231 = t48 * (t7 * t230 + t164 * t164);
-        let t232 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t233 = t51 * t166;
-        let t234 = t167 * t167;
-        let t235 = t166 * t166;
-        let t236 = t51 * (t234 + t235);
-        let t237 = t132.0
-            * (nalgebra::convert::<f64, T>(0.002162857142857143_f64) * t132.0
-                + t55 * t132.1);
-        let t238 = t132.1
-            * (nalgebra::convert::<f64, T>(0.00021285714285714286_f64) * t132.0
-                + t57 * t132.1);
-        let t239 = nalgebra::convert::<f64, T>(70.45700000000001_f64);
-        let t240 = crate::trig::sin_cos(q[2]);
-        let t241 = t169 - nalgebra::convert::<f64, T>(2.13031_f64) + t172 + t182 + t190
-            + t201 + t209 + t219 + t229 + t233;
-        let t242 = t1 * t133;
-        let t243 = t4 * t139;
-        let t244 = t6 * t61.1 * t62.1 + t140 * t61.1 * t62.0 - t177 * t61.0;
-        let t245 = t136 + t176 * t61.1 * t62.0 + t178 * t61.0;
-        let t246 = t7 * t61.1 * t62.1 - t178 * t61.1 * t62.0
-            - nalgebra::convert::<f64, T>(0.0259_f64) * t61.0;
-        let t247 = t6 * t61.0 * t62.1 + t140 * t61.0 * t62.0 + t7 * t61.1;
-        let t248 = nalgebra::convert::<f64, T>(0.0007_f64) * t61.1 - t138
-            - t176 * t61.0 * t62.0;
-        let t249 = t143 * t143;
+        let t224 = t13.1 * t16.1 * t32 - t13.0 * t16.0 * t32;
+        let t225 = t27 * t14.1
+            - nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t14.0;
+        let t226 = t28;
+        let t227 = t13.1 * t16.1 * t225 - t13.0 * t16.0 * t225;
+        let t228 = t13.1 * t16.0 * t225 + t13.0 * t16.1 * t225;
+        let t229 = t22 + t120 - t122 + t0 * t126;
+        let t230 = t0 * t1.0 * t136 - t123;
+        let t231 = t0 * t144 - t142;
+        let t232 = t0 * t153 - t151;
+        let t233 = t0 * t171 - t169;
+        let t234 = t0 * t193 - t191;
+        let t235 = t0 * t220 - t218;
+        let t236 = nalgebra::convert::<f64, T>(0.011137000000000001_f64);
+        let t237 = t236 + t29 + t31 - t12 * t13.1 * t32;
+        let t238 = t30 + t12 * t13.0 * t225;
+        let t239 = t110 - t111 - t4 * t140;
         (
+            t224,
             t225,
             t226,
             t227,
@@ -1055,1312 +969,159 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t237,
             t238,
             t239,
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
-            t246,
-            t247,
-            t248,
-            t249,
         )
     };
-    let (
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
-        t261,
-        t262,
-        t263,
-        t264,
-        t265,
-        t266,
-        t267,
-        t268,
-        t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
-    ) = {
-        let t250 = t9 * t146;
-        let t251 = t9 * t147;
-        let t252 = t12 * t70 + t13 * t71 - t14 * t61.1 * t62.0;
-        let t253 = t13 * t70 + t15 * t71 + t16 * t61.1 * t62.0;
-        let t254 = t16 * t71 - t14 * t70 + t17 * t61.1 * t62.0;
-        let t255 = t12 * t72 - t13 * t73 - t14 * t61.0 * t62.0;
-        let t256 = t15 * t73 - t13 * t72 - t16 * t61.0 * t62.0;
-        let t257 = t17 * t61.0 * t62.0 - t14 * t72 - t16 * t73;
-        let t258 = t70 * t252;
-        let t259 = t71 * t253;
-        let t260 = t61.1 * t62.0 * t254;
-        let t261 = t72 * t252;
-        let t262 = t73 * t253;
-        let t263 = t61.0 * t62.0 * t254;
-        let t264 = t62.0 * t69.1 * t252;
-        let t265 = t62.0 * t69.0 * t253;
-        let t266 = t62.1 * t254;
-        let t267 = t72 * t255;
-        let t268 = t73 * t256;
-        let t269 = t61.0 * t62.0 * t257;
-        let t270 = t62.0 * t69.1 * t255;
-        let t271 = t62.0 * t69.0 * t256;
-        let t272 = t62.1 * t257;
-        let t273 = t147 * t147;
-        let t274 = t9 * (t183 + t273);
-        (
-            t250,
-            t251,
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
-            t261,
-            t262,
-            t263,
-            t264,
-            t265,
-            t266,
-            t267,
-            t268,
-            t269,
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
-        )
-    };
-    let (
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
-        t297,
-        t298,
-        t299,
-    ) = {
-        let t275 = t181 * t145 * t146;
-        let t276 = t181 * t145 * t147;
-        let t277 = t9 * (t184 + t273);
-        let t278 = t181 * t146 * t147;
-        let t279 = t18 * t150;
-        let t280 = t18 * t151;
-        let t281 = t8 * t83 + t0 * t84 - t194 * t71;
-        let t282 = t0 * t83 + t22 * t84 + t195 * t71;
-        let t283 = t23 * t84 - t21 * t83 + t196 * t71;
-        let t284 = t8 * t85 + t0 * t86 + t194 * t73;
-        let t285 = t0 * t85 + t22 * t86 - t195 * t73;
-        let t286 = t23 * t86 - t21 * t85 - t196 * t73;
-        let t287 = t83 * t281;
-        let t288 = t84 * t282;
-        let t289 = t71 * t283;
-        let t290 = t85 * t281;
-        let t291 = t86 * t282;
-        let t292 = t73 * t283;
-        let t293 = t87 * t281;
-        let t294 = t88 * t282;
-        let t295 = t62.0 * t69.0 * t283;
-        let t296 = t85 * t284;
-        let t297 = t86 * t285;
-        let t298 = t73 * t286;
-        let t299 = t87 * t284;
-        (
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
-            t298,
-            t299,
-        )
-    };
-    let (
-        t300,
-        t301,
-        t302,
-        t303,
-        t304,
-        t305,
-        t306,
-        t307,
-        t308,
-        t309,
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
-        t320,
-        t321,
-        t322,
-        t323,
-        t324,
-    ) = {
-        let t300 = t88 * t285;
-        let t301 = t62.0 * t69.0 * t286;
-        let t302 = t151 * t151;
-        let t303 = t18 * (t191 + t302);
-        let t304 = t189 * t149 * t150;
-        let t305 = t189 * t149 * t151;
-        let t306 = t18 * (t192 + t302);
-        let t307 = t189 * t150 * t151;
-        let t308 = t24 * t154;
-        let t309 = t24 * t155;
-        let t310 = t27 * t100 + t28 * t101 - t29 * t84;
-        let t311 = t31 * t84 - t28 * t100 - t30 * t101;
-        let t312 = t32 * t84 - t29 * t100 - t31 * t101;
-        let t313 = t27 * t102 - t28 * t103 - t29 * t86;
-        let t314 = t30 * t103 - t28 * t102 + t31 * t86;
-        let t315 = t31 * t103 - t29 * t102 + t32 * t86;
-        let t316 = t100 * t310;
-        let t317 = t101 * t311;
-        let t318 = t84 * t312;
-        let t319 = t102 * t310;
-        let t320 = t103 * t311;
-        let t321 = t86 * t312;
-        let t322 = t104 * t310;
-        let t323 = t105 * t311;
-        let t324 = t88 * t312;
-        (
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
-            t305,
-            t306,
-            t307,
-            t308,
-            t309,
-            t310,
-            t311,
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
-            t320,
-            t321,
-            t322,
-            t323,
-            t324,
-        )
-    };
-    let (
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
-        t330,
-        t331,
-        t332,
-        t333,
-        t334,
-        t335,
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-    ) = {
-        let t325 = t102 * t313;
-        let t326 = t103 * t314;
-        let t327 = t86 * t315;
-        let t328 = t104 * t313;
-        let t329 = t105 * t314;
-        let t330 = t88 * t315;
-        let t331 = t155 * t155;
-        let t332 = t24 * (t202 + t331);
-        let t333 = t200 * t153 * t154;
-        let t334 = t200 * t153 * t155;
-        let t335 = t24 * (t203 + t331);
-        let t336 = t200 * t154 * t155;
-        let t337 = t33 * t158;
-        let t338 = t33 * t159;
-        let t339 = t36 * t107 + t7 * t108 - t49 * t101;
-        let t340 = t7 * t107 + t38 * t108 - t213 * t101;
-        let t341 = t214 * t101 - t37 * t107 - t39 * t108;
-        let t342 = t36 * t109 + t7 * t110 + t49 * t103;
-        let t343 = t7 * t109 + t38 * t110 + t213 * t103;
-        let t344 = t37 * t109 + t39 * t110 + t214 * t103;
-        let t345 = t107 * t339;
-        let t346 = t108 * t340;
-        let t347 = t101 * t341;
-        let t348 = t109 * t339;
-        let t349 = t110 * t340;
-        (
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
-            t330,
-            t331,
-            t332,
-            t333,
-            t334,
-            t335,
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-        )
-    };
-    let (
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
-        t360,
-        t361,
-        t362,
-        t363,
-        t364,
-        t365,
-        t366,
-        t367,
-        t368,
-        t369,
-        t370,
-        t371,
-        t372,
-        t373,
-        t374,
-    ) = {
-        let t350 = t103 * t341;
-        let t351 = t111 * t339;
-        let t352 = t112 * t340;
-        let t353 = t105 * t341;
-        let t354 = t109 * t342;
-        let t355 = t110 * t343;
-        let t356 = t103 * t344;
-        let t357 = t111 * t342;
-        let t358 = t112 * t343;
-        let t359 = t105 * t344;
-        let t360 = t159 * t159;
-        let t361 = t33 * (t210 + t360);
-        let t362 = t208 * t157 * t158;
-        let t363 = t208 * t157 * t159;
-        let t364 = t33 * (t211 + t360);
-        let t365 = t208 * t158 * t159;
-        let t366 = t40 * t162;
-        let t367 = t40 * t163;
-        let t368 = t43 * t120 - t44 * t121 + t223 * t108;
-        let t369 = t46 * t121 - t44 * t120 + t224 * t108;
-        let t370 = t45 * t120 + t47 * t121 + t225 * t108;
-        let t371 = t43 * t122 + t44 * t123 + t223 * t110;
-        let t372 = t224 * t110 - t44 * t122 - t46 * t123;
-        let t373 = t47 * t123 - t45 * t122 - t225 * t110;
-        let t374 = t120 * t368;
-        (
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
-            t360,
-            t361,
-            t362,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            t369,
-            t370,
-            t371,
-            t372,
-            t373,
-            t374,
-        )
-    };
-    let (
-        t375,
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
-        t384,
-        t385,
-        t386,
-        t387,
-        t388,
-        t389,
-        t390,
-        t391,
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-    ) = {
-        let t375 = t121 * t369;
-        let t376 = t108 * t370;
-        let t377 = t122 * t368;
-        let t378 = t123 * t369;
-        let t379 = t110 * t370;
-        let t380 = t124 * t368;
-        let t381 = t125 * t369;
-        let t382 = t112 * t370;
-        let t383 = t122 * t371;
-        let t384 = t123 * t372;
-        let t385 = t110 * t373;
-        let t386 = t124 * t371;
-        let t387 = t125 * t372;
-        let t388 = t112 * t373;
-        let t389 = t163 * t163;
-        let t390 = t40 * (t220 + t389);
-        let t391 = t218 * t161 * t162;
-        let t392 = t377 - t378 + t379 - t391;
-        let t393 = t218 * t161 * t163;
-        let t394 = t380 - t381 + t382 - t393;
-        let t395 = t40 * (t221 + t389);
-        let t396 = t218 * t162 * t163;
-        let t397 = t386 - t387 - t388 - t396;
-        let t398 = nalgebra::convert::<f64, T>(0.0062_f64) * t127.0;
-        let t399 = t51 * t167;
-        (
-            t375,
-            t376,
-            t377,
-            t378,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
-            t384,
-            t385,
-            t386,
-            t387,
-            t388,
-            t389,
-            t390,
-            t391,
-            t392,
-            t393,
-            t394,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
-        )
-    };
-    let (
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
-        t414,
-        t415,
-        t416,
-        t417,
-        t418,
-        t419,
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-    ) = {
-        let t400 = t54 * t127.1 * t132.1 - t177 * t127.0 - t55 * t127.1 * t132.0;
-        let t401 = t7 * t127.1 * t132.1
-            - nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t127.0
-            + t56 * t127.1 * t132.0;
-        let t402 = t57 * t127.1 * t132.0 - t55 * t127.1 * t132.1
-            - nalgebra::convert::<f64, T>(5e-5_f64) * t127.0;
-        let t403 = t7 * t127.1 + t54 * t127.0 * t132.1 - t55 * t127.0 * t132.0;
-        let t404 = t56 * t127.1 - t55 * t127.0 * t132.1 + t57 * t127.0 * t132.0;
-        let t405 = t168 * t168;
-        let t406 = t127.0 * t132.1 * t400 + t127.1 * t401 + t127.0 * t132.0 * t402
-            - t232 * t166 * t167;
-        let t407 = nalgebra::convert::<f64, T>(0.0855_f64) + t242 + t243 + t250 + t279
-            + t308 + t337 + t366 + t398 + t399;
-        let t408 = t242 + t243 + t250 + t279 + t308 + t337 + t366;
-        let t409 = t135 * (t169 + t172 + t182 + t190 + t201 + t209 + t219);
-        let t410 = t3 + t170 + t175 - t179 - t180 + t185 + t186 + t187 + t188 + t193
-            + t197 + t198 - t199 + t204 + t205 + t206 + t207 + t212 + t215 + t216 + t217
-            + t222 + t226 - t227 - t228 - t409;
-        let t411 = t169 - nalgebra::convert::<f64, T>(1.477256_f64) + t172 + t182 + t190
-            + t201 + t209 + t219;
-        let t412 = t172 + t182 + t190 + t201 + t209 + t219;
-        let t413 = t243 + t250 + t279 + t308 + t337 + t366;
-        let t414 = t4 * t143 + t251 + t280 + t309 + t338 + t367;
-        let t415 = t61.0 * t62.1 * t244 + t61.0 * t62.0 * t245 + t61.1 * t246
-            - t171 * t139 * t142 + t261 - t262 + t263 - t275 + t290 + t291 - t292 - t304
-            + t319 + t320 + t321 - t333 + t348 + t349 - t350 - t362 + t377 - t378 + t379
-            - t391;
-        let t416 = t61.0
-            * (t62.1 * t245 - t62.0 * t244 - t171 * t142 * t143 - t264 - t265 + t266
-                - t276 + t293 + t294 - t295 - t305 + t322 + t323 + t324 - t334 + t351
-                + t352 - t353 - t363 + t380 - t381 + t382 - t393);
-        let t417 = t61.1
-            * (t271 - t62.0 * t247 - t62.1 * t248 - t171 * t139 * t143 - t270 + t272
-                - t278 + t299 + t300 - t301 - t307 + t328 + t329 + t330 - t336 + t357
-                + t358 + t359 - t365 + t386 - t387 - t388 - t396);
-        let t418 = t60 * t61.0 * t412;
-        let t419 = t60 * t61.1 * t413;
-        let t420 = t417 - t416 - t418 + t419;
-        let t421 = nalgebra::convert::<f64, T>(11.817_f64);
-        let t422 = t61.1 * t414 - t421 * t60 * t61.1;
-        let t423 = t61.0 * t414 - t421 * t60 * t61.0;
-        let t424 = nalgebra::convert::<f64, T>(1.039896_f64) * t61.1
-            - ((t61.1 * t412 + t61.0 * t413));
-        (
-            t400,
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-        )
-    };
-    let (
-        t425,
-        t426,
-        t427,
-        t428,
-        t429,
-        t430,
-        t431,
-        t432,
-        t433,
-        t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
-        t447,
-        t448,
-        t449,
-    ) = {
-        let t425 = t63 * t61.0 * t62.1 * t62.0 - t61.0 * t62.0 * t68;
-        let t426 = t61.1 * t62.0 * t68 - t62.1 * t67;
-        let t427 = t61.0 * t62.0 * t67
-            - nalgebra::convert::<f64, T>(0.316_f64) * t61.1 * t61.0 * t62.0 * t62.0;
-        let t428 = nalgebra::convert::<f64, T>(11.171000000000001_f64);
-        let t429 = t182 + t190 + t201 + t209 + t219;
-        let t430 = t250 + t279 + t308 + t337 + t366;
-        let t431 = t251 + t280 + t309 + t338 + t367;
-        let t432 = t261 - t262 + t263 - t275 + t290 + t291 - t292 - t304 + t319 + t320
-            + t321 - t333 + t348 + t349 - t350 - t362 + t377 - t378 + t379 - t391;
-        let t433 = t266 - t264 - t265 - t276 + t293 + t294 - t295 - t305 + t322 + t323
-            + t324 - t334 + t351 + t352 - t353 - t363 + t380 - t381 + t382 - t393;
-        let t434 = t271 - t270 + t272 - t278 + t299 + t300 - t301 - t307 + t328 + t329
-            + t330 - t336 + t357 + t358 + t359 - t365 + t386 - t387 - t388 - t396;
-        let t435 = t61.1 * t62.0 * t433;
-        let t436 = t61.0 * t62.0 * t434;
-        let t437 = t62.1
-            * (t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204 + t205 + t206
-                + t207 + t212 + t215 + t216 + t217 + t222 + t226 - t227 - t228);
-        let t438 = t426 * t429;
-        let t439 = t425 * t430;
-        let t440 = t61.1 * t62.0
-            * (t258 + t259 + t260 + t274 + t287 + t288 + t289 + t303 + t316 - t317 + t318
-                + t332 + t345 + t346 + t347 + t361 + t374 + t375 + t376 + t390)
-            + t61.0 * t62.0 * t432 + t62.1 * t433 + t427 * t430 - t426 * t431;
-        let t441 = t61.1 * t62.0 * t432
-            + t61.0 * t62.0
-                * (t267 + t268 + t269 + t277 + t296 + t297 - t298 + t306 + t325 + t326
-                    + t327 + t335 + t354 + t355 + t356 + t364 + t383 - t384 - t385
-                    + t395) + t62.1 * t434 + t425 * t431 - t427 * t429;
-        let t442 = t435 + t436 + t437 + t438 - t439;
-        let t443 = t428 * t425 - ((t62.1 * t430 - t61.0 * t62.0 * t431));
-        let t444 = t428 * t426 - ((t61.1 * t62.0 * t431 - t62.1 * t429));
-        let t445 = t428 * t427 - ((t61.0 * t62.0 * t429 - t61.1 * t62.0 * t430));
-        let t446 = t73 * t81 - t62.0 * t69.0 * t80;
-        let t447 = t71 * t81 + t62.0 * t69.0 * t79;
-        let t448 = t73 * t79 + t71 * t80;
-        let t449 = nalgebra::convert::<f64, T>(7.943_f64);
-        (
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
-            t448,
-            t449,
-        )
-    };
-    let (
-        t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        t459,
-        t460,
-        t461,
-        t462,
-        t463,
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-    ) = {
-        let t450 = t190 + t201 + t209 + t219;
-        let t451 = t279 + t308 + t337 + t366;
-        let t452 = t280 + t309 + t338 + t367;
-        let t453 = t290 + t291 - t292 - t304 + t319 + t320 + t321 - t333 + t348 + t349
-            - t350 - t362 + t377 - t378 + t379 - t391;
-        let t454 = t293 + t294 - t295 - t305 + t322 + t323 + t324 - t334 + t351 + t352
-            - t353 - t363 + t380 - t381 + t382 - t393;
-        let t455 = t299 + t300 - t301 - t307 + t328 + t329 + t330 - t336 + t357 + t358
-            + t359 - t365 + t386 - t387 - t388 - t396;
-        let t456 = t71 * t454;
-        let t457 = t73 * t455;
-        let t458 = t62.0 * t69.0
-            * (t193 + t197 + t198 - t199 + t204 + t205 + t206 + t207 + t212 + t215 + t216
-                + t217 + t222 + t226 - t227 - t228);
-        let t459 = t447 * t450;
-        let t460 = t446 * t451;
-        let t461 = t71
-            * (t287 + t288 + t289 + t303 + t316 - t317 + t318 + t332 + t345 + t346 + t347
-                + t361 + t374 + t375 + t376 + t390) - t73 * t453 - t62.0 * t69.0 * t454
-            - t448 * t451 - t447 * t452;
-        let t462 = t71 * t453
-            - t73
-                * (t296 + t297 - t298 + t306 + t325 + t326 + t327 + t335 + t354 + t355
-                    + t356 + t364 + t383 - t384 - t385 + t395) - t62.0 * t69.0 * t455
-            + t446 * t452 + t448 * t450;
-        let t463 = t456 - t457 - t458 + t459 - t460;
-        let t464 = t449 * t446 - ((t73 * t452 - t62.0 * t69.0 * t451));
-        let t465 = t449 * t447 - ((t71 * t452 + t62.0 * t69.0 * t450));
-        let t466 = (t73 * t450 + t71 * t451) - t449 * t448;
-        let t467 = t88 * t97 - t86 * t98;
-        let t468 = t84 * t98 - t88 * t96;
-        let t469 = t86 * t96 - t84 * t97;
-        let t470 = nalgebra::convert::<f64, T>(4.356_f64);
-        let t471 = t201 + t209 + t219;
-        let t472 = t308 + t337 + t366;
-        let t473 = t309 + t338 + t367;
-        let t474 = t319 + t320 + t321 - t333 + t348 + t349 - t350 - t362 + t377 - t378
-            + t379 - t391;
-        (
-            t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            t459,
-            t460,
-            t461,
-            t462,
-            t463,
-            t464,
-            t465,
-            t466,
-            t467,
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-        )
-    };
-    let (
-        t475,
-        t476,
-        t477,
-        t478,
-        t479,
-        t480,
-        t481,
-        t482,
-        t483,
-        t484,
-        t485,
-        t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-    ) = {
-        let t475 = t322 + t323 + t324 - t334 + t351 + t352 - t353 - t363 + t380 - t381
-            + t382 - t393;
-        let t476 = t328 + t329 + t330 - t336 + t357 + t358 + t359 - t365 + t386 - t387
-            - t388 - t396;
-        let t477 = t84 * t475;
-        let t478 = t86 * t476;
-        let t479 = t88
-            * (t204 + t205 + t206 + t207 + t212 + t215 + t216 + t217 + t222 + t226 - t227
-                - t228);
-        let t480 = t468 * t471;
-        let t481 = t467 * t472;
-        let t482 = t84
-            * (t316 - t317 + t318 + t332 + t345 + t346 + t347 + t361 + t374 + t375 + t376
-                + t390) + t86 * t474 + t88 * t475 + t469 * t472 - t468 * t473;
-        let t483 = t84 * t474
-            + t86
-                * (t325 + t326 + t327 + t335 + t354 + t355 + t356 + t364 + t383 - t384
-                    - t385 + t395) + t88 * t476 + t467 * t473 - t469 * t471;
-        let t484 = t477 + t478 + t479 + t480 - t481;
-        let t485 = t470 * t467 - ((t88 * t472 - t86 * t473));
-        let t486 = t470 * t468 - ((t84 * t473 - t88 * t471));
-        let t487 = t470 * t469 - ((t86 * t471 - t84 * t472));
-        let t488 = t98 * t103 - t97 * t105;
-        let t489 = t98 * t101 + t96 * t105;
-        let t490 = t96 * t103 + t97 * t101;
-        let t491 = nalgebra::convert::<f64, T>(3.131_f64);
-        let t492 = t209 + t219;
-        let t493 = t337 + t366;
-        let t494 = t338 + t367;
-        let t495 = t348 + t349 - t350 - t362 + t377 - t378 + t379 - t391;
-        let t496 = t351 + t352 - t353 - t363 + t380 - t381 + t382 - t393;
-        let t497 = t357 + t358 + t359 - t365 + t386 - t387 - t388 - t396;
-        let t498 = t101 * t496;
-        let t499 = t103 * t497;
-        (
-            t475,
-            t476,
-            t477,
-            t478,
-            t479,
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-        )
-    };
-    let (
-        t500,
-        t501,
-        t502,
-        t503,
-        t504,
-        t505,
-        t506,
-        t507,
-        t508,
-        t509,
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-        t523,
-        t524,
-    ) = {
-        let t500 = t105 * (t212 + t215 + t216 + t217 + t222 + t226 - t227 - t228);
-        let t501 = t489 * t492;
-        let t502 = t488 * t493;
-        let t503 = t101 * (t345 + t346 + t347 + t361 + t374 + t375 + t376 + t390)
-            - t103 * t495 - t105 * t496 - t490 * t493 - t489 * t494;
-        let t504 = t101 * t495
-            - t103 * (t354 + t355 + t356 + t364 + t383 - t384 - t385 + t395)
-            - t105 * t497 + t488 * t494 + t490 * t492;
-        let t505 = t498 - t499 - t500 + t501 - t502;
-        let t506 = t491 * t488 - ((t103 * t494 - t105 * t493));
-        let t507 = t491 * t489 - ((t101 * t494 + t105 * t492));
-        let t508 = (t103 * t492 + t101 * t493) - t491 * t490;
-        let t509 = t110 * t118 - t112 * t117;
-        let t510 = t112 * t116 - t108 * t118;
-        let t511 = t108 * t117 - t110 * t116;
-        let t512 = t108 * t394;
-        let t513 = t110 * t397;
-        let t514 = t112 * (t222 + t226 - t227 - t228);
-        let t515 = t40 * t161 * t510;
-        let t516 = t218 * t162 * t509;
-        let t517 = t40 * t162 * t511 - t108 * (t374 + t375 + t376 + t390) - t110 * t392
-            - t112 * t394 - t218 * t163 * t510;
-        let t518 = t40 * t163 * t509 - t108 * t392 - t110 * (t383 - t384 - t385 + t395)
-            - t112 * t397 - t218 * t161 * t511;
-        let t519 = t515 - t512 - t513 - t514 - t516;
-        let t520 = t40 * t509 - ((t40 * t110 * t163 - t218 * t112 * t162));
-        let t521 = t40 * t510 - ((t40 * t112 * t161 - t218 * t108 * t163));
-        let t522 = t40 * t511 - ((t40 * t108 * t162 - t218 * t110 * t161));
-        let t523 = t398 + t399;
-        let t524 = t165 * (t229 + t233);
-        (
-            t500,
-            t501,
-            t502,
-            t503,
-            t504,
-            t505,
-            t506,
-            t507,
-            t508,
-            t509,
-            t510,
-            t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
-            t523,
-            t524,
-        )
-    };
-    let (
-        t525,
-        t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
-        t546,
-        t547,
-        t548,
-        t549,
-    ) = {
-        let t525 = t50 + t231 + t236 + t237 + t238 + t524;
-        let t526 = nalgebra::convert::<f64, T>(0.07014_f64) + t229 + t233;
-        let t527 = t127.1 * (t129 - t126) + t128 * t230;
-        let t528 = t127.0 * (t132.1 * t402 - t132.0 * t400 - t232 * t166 * t168);
-        let t529 = t127.1 * (t132.1 * t404 - t132.0 * t403 - t232 * t167 * t168);
-        let t530 = t232 * t127.0 * t131 * t166;
-        let t531 = t51 * t127.1 * t131 * t167;
-        let t532 = t529 - t528 - t530 + t531;
-        let t533 = t51 * t127.1 * t168 - t232 * t127.1 * t131;
-        let t534 = t51 * t127.0 * t168 - t232 * t127.0 * t131;
-        let t535 = t51 * t527 - ((t51 * t127.1 * t166 + t51 * t127.0 * t167));
-        let t536 = t240.0 * t241 + t240.1 * t407;
-        let t537 = t240.1 * t241 - t240.0 * t407;
-        let t538 = t240.1 * t408 + t240.0 * t411;
-        let t539 = t240.1 * t411 - t240.0 * t408;
-        let t540 = t240.1 * t422 - t240.0 * t423;
-        let t541 = t240.0 * t422 + t240.1 * t423;
-        let t542 = t417 - t416 - t418 + t419 - t135 * t423;
-        let t543 = t240.1 * t443 - t240.0 * t444;
-        let t544 = t240.0 * t443 + t240.1 * t444;
-        let t545 = t435 + t436 + t437 + t438 - t439 - t135 * t444;
-        let t546 = t61.1 * t441 - t61.0 * t440 - t60 * t61.1 * t443 - t60 * t61.0 * t444
-            + t58 * t61.1 * t445;
-        let t547 = t240.1 * t464 - t240.0 * t465;
-        let t548 = t240.0 * t464 + t240.1 * t465;
-        let t549 = t456 - t457 - t458 + t459 - t460 - t135 * t465;
-        (
-            t525,
-            t526,
-            t527,
-            t528,
-            t529,
-            t530,
-            t531,
-            t532,
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-            t539,
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
-            t546,
-            t547,
-            t548,
-            t549,
-        )
-    };
-    let (
-        t550,
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
-        t558,
-        t559,
-        t560,
-        t561,
-        t562,
-        t563,
-        t564,
-        t565,
-        t566,
-        t567,
-        t568,
-        t569,
-        t570,
-        t571,
-        t572,
-        t573,
-        t574,
-    ) = {
-        let t550 = t61.1 * t462 - t61.0 * t461 - t60 * t61.1 * t464 - t60 * t61.0 * t465
-            + t58 * t61.1 * t466;
-        let t551 = t61.1 * t62.0 * t461 + t61.0 * t62.0 * t462 + t62.1 * t463
-            + t425 * t464 + t426 * t465 + t427 * t466;
-        let t552 = t240.1 * t485 - t240.0 * t486;
-        let t553 = t240.0 * t485 + t240.1 * t486;
-        let t554 = t477 + t478 + t479 + t480 - t481 - t135 * t486;
-        let t555 = t61.1 * t483 - t61.0 * t482 - t60 * t61.1 * t485 - t60 * t61.0 * t486
-            + t58 * t61.1 * t487;
-        let t556 = t61.1 * t62.0 * t482 + t61.0 * t62.0 * t483 + t62.1 * t484
-            + t425 * t485 + t426 * t486 + t427 * t487;
-        let t557 = t71 * t482 - t73 * t483 - t62.0 * t69.0 * t484 + t446 * t485
-            + t447 * t486 - t448 * t487;
-        let t558 = t240.1 * t506 - t240.0 * t507;
-        let t559 = t240.0 * t506 + t240.1 * t507;
-        let t560 = t498 - t499 - t500 + t501 - t502 - t135 * t507;
-        let t561 = t61.1 * t504 - t61.0 * t503 - t60 * t61.1 * t506 - t60 * t61.0 * t507
-            + t58 * t61.1 * t508;
-        let t562 = t61.1 * t62.0 * t503 + t61.0 * t62.0 * t504 + t62.1 * t505
-            + t425 * t506 + t426 * t507 + t427 * t508;
-        let t563 = t71 * t503 - t73 * t504 - t62.0 * t69.0 * t505 + t446 * t506
-            + t447 * t507 - t448 * t508;
-        let t564 = t84 * t503 + t86 * t504 + t88 * t505 + t467 * t506 + t468 * t507
-            + t469 * t508;
-        let t565 = t240.1 * t520 - t240.0 * t521;
-        let t566 = t240.0 * t520 + t240.1 * t521;
-        let t567 = t515 - t512 - t513 - t514 - t516 - t135 * t521;
-        let t568 = t61.1 * t518 - t61.0 * t517 - t60 * t61.1 * t520 - t60 * t61.0 * t521
-            + t58 * t61.1 * t522;
-        let t569 = t61.1 * t62.0 * t517 + t61.0 * t62.0 * t518 + t62.1 * t519
-            + t425 * t520 + t426 * t521 + t427 * t522;
-        let t570 = t71 * t517 - t73 * t518 - t62.0 * t69.0 * t519 + t446 * t520
-            + t447 * t521 - t448 * t522;
-        let t571 = t84 * t517 + t86 * t518 + t88 * t519 + t467 * t520 + t468 * t521
-            + t469 * t522;
-        let t572 = t101 * t517 - t103 * t518 - t105 * t519 + t488 * t520 + t489 * t521
-            - t490 * t522;
-        let t573 = t240.1 * t523 + t240.0 * t526;
-        let t574 = t240.1 * t526 - t240.0 * t523;
-        (
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
-            t558,
-            t559,
-            t560,
-            t561,
-            t562,
-            t563,
-            t564,
-            t565,
-            t566,
-            t567,
-            t568,
-            t569,
-            t570,
-            t571,
-            t572,
-            t573,
-            t574,
-        )
-    };
-    let (t575, t576, t577, t578, t579) = {
-        let t575 = t240.1 * t533 - t240.0 * t534;
-        let t576 = t240.0 * t533 + t240.1 * t534;
-        let t577 = t529 - t528 - t530 + t531 + t165 * t534;
-        let t578 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t579 = t578 * t240.1 * t240.0;
-        (t575, t576, t577, t578, t579)
+    let (t240, t241, t242, t243, t244, t245, t246, t247, t248, t249, t250) = {
+        let t240 = t5.0 * t91 - t5.1 * t148 - t4 * t5.1 * t147;
+        let t241 = t5.0 * t163 + t5.1 * t164 - t4 * t165;
+        let t242 = t5.0 * t183 + t5.1 * t186 + t4 * t187;
+        let t243 = t5.0 * t210 + t5.1 * t213 + t4 * t214;
+        let t244 = t157 + t161 + t162;
+        let t245 = t176 + t181 + t182;
+        let t246 = t203 + t208 + t209;
+        let t247 = t175 + t177 + t178;
+        let t248 = t202 + t204 + t205;
+        let t249 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t250 = t249 * t16.1 * t16.0;
+        (t240, t241, t242, t243, t244, t245, t246, t247, t248, t249, t250)
     };
     let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
-    out0[(0, 0)] = t239 + t578 * t240.1 * t240.1;
-    out0[(0, 1)] = t579;
-    out0[(0, 2)] = -t536;
-    out0[(0, 4)] = -t538;
-    out0[(0, 5)] = t540;
-    out0[(0, 6)] = t543;
-    out0[(0, 7)] = t547;
-    out0[(0, 8)] = t552;
-    out0[(0, 9)] = t558;
-    out0[(0, 10)] = t565;
-    out0[(0, 11)] = -t573;
-    out0[(0, 12)] = t575;
-    out0[(1, 0)] = t579;
-    out0[(1, 1)] = t239 + t578 * t240.0 * t240.0;
-    out0[(1, 2)] = t537;
-    out0[(1, 4)] = t539;
-    out0[(1, 5)] = t541;
-    out0[(1, 6)] = t544;
-    out0[(1, 7)] = t548;
-    out0[(1, 8)] = t553;
-    out0[(1, 9)] = t559;
-    out0[(1, 10)] = t566;
-    out0[(1, 11)] = t574;
-    out0[(1, 12)] = t576;
-    out0[(2, 0)] = -t536;
-    out0[(2, 1)] = t537;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(2.353119148123424_f64) + t170 + t175
-        - t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204
-        + t205 + t206 + t207 + t212 + t215 + t216 + t217 + t222 + t226 - t227 - t228
-        + t231 + t236 + t237 + t238;
-    out0[(2, 4)] = t410;
-    out0[(2, 5)] = t420;
-    out0[(2, 6)] = t442;
-    out0[(2, 7)] = t463;
-    out0[(2, 8)] = t484;
-    out0[(2, 9)] = t505;
-    out0[(2, 10)] = t519;
-    out0[(2, 11)] = t525;
-    out0[(2, 12)] = t532;
-    out0[(3, 3)] = nalgebra::convert::<f64, T>(28.587000000000007_f64);
-    out0[(3, 5)] = t424;
-    out0[(3, 6)] = t445;
-    out0[(3, 7)] = t466;
-    out0[(3, 8)] = t487;
-    out0[(3, 9)] = t508;
-    out0[(3, 10)] = t522;
-    out0[(3, 12)] = t535;
-    out0[(4, 0)] = -t538;
-    out0[(4, 1)] = t539;
-    out0[(4, 2)] = t410;
-    out0[(4, 4)] = t3 + t170 + t175 - t179 - t180 + t185 + t186 + t187 + t188 + t193
-        + t197 + t198 - t199 + t204 + t205 + t206 + t207 + t212 + t215 + t216 + t217
-        + t222 + t226 - t227 - t228 - t409 - t135 * t411;
-    out0[(4, 5)] = t542;
-    out0[(4, 6)] = t545;
-    out0[(4, 7)] = t549;
-    out0[(4, 8)] = t554;
-    out0[(4, 9)] = t560;
-    out0[(4, 10)] = t567;
-    out0[(5, 0)] = t540;
-    out0[(5, 1)] = t541;
-    out0[(5, 2)] = t420;
-    out0[(5, 3)] = t424;
-    out0[(5, 4)] = t542;
-    out0[(5, 5)] = t61.1
-        * (t61.1
-            * (t61.0 * t62.1 * t247 - t61.0 * t62.0 * t248
-                + t61.1 * (t7 * t61.0 * t62.1 - t178 * t61.0 * t62.0 + t8 * t61.1)
-                + t4 * (t174 + t249) + t267 + t268 + t269 + t277 + t296 + t297 - t298
-                + t306 + t325 + t326 + t327 + t335 + t354 + t355 + t356 + t364 + t383
-                - t384 - t385 + t395) - t61.0 * t415 - t60 * t61.1 * t414
-            - t135 * t61.1 * t412)
-        - t61.0
-            * (t61.1 * t415
-                - t61.0
-                    * (t61.1 * t62.1 * t244 + t61.1 * t62.0 * t245 - t61.0 * t246
-                        + t4 * (t173 + t249) + t258 + t259 + t260 + t274 + t287 + t288
-                        + t289 + t303 + t316 - t317 + t318 + t332 + t345 + t346 + t347
-                        + t361 + t374 + t375 + t376 + t390) + t58 * t61.1 * t413
-                + t60 * t61.0 * t414) - t60 * t61.1 * t422 - t60 * t61.0 * t423
-        + t58 * t61.1 * t424;
-    out0[(5, 6)] = t546;
-    out0[(5, 7)] = t550;
-    out0[(5, 8)] = t555;
-    out0[(5, 9)] = t561;
-    out0[(5, 10)] = t568;
-    out0[(6, 0)] = t543;
-    out0[(6, 1)] = t544;
-    out0[(6, 2)] = t442;
-    out0[(6, 3)] = t445;
-    out0[(6, 4)] = t545;
-    out0[(6, 5)] = t546;
-    out0[(6, 6)] = t61.1 * t62.0 * t440 + t61.0 * t62.0 * t441 + t62.1 * t442
-        + t425 * t443 + t426 * t444 + t427 * t445;
-    out0[(6, 7)] = t551;
-    out0[(6, 8)] = t556;
-    out0[(6, 9)] = t562;
-    out0[(6, 10)] = t569;
-    out0[(7, 0)] = t547;
-    out0[(7, 1)] = t548;
-    out0[(7, 2)] = t463;
-    out0[(7, 3)] = t466;
-    out0[(7, 4)] = t549;
-    out0[(7, 5)] = t550;
-    out0[(7, 6)] = t551;
-    out0[(7, 7)] = t71 * t461 - t73 * t462 - t62.0 * t69.0 * t463 + t446 * t464
-        + t447 * t465 - t448 * t466;
-    out0[(7, 8)] = t557;
-    out0[(7, 9)] = t563;
-    out0[(7, 10)] = t570;
-    out0[(8, 0)] = t552;
-    out0[(8, 1)] = t553;
-    out0[(8, 2)] = t484;
-    out0[(8, 3)] = t487;
-    out0[(8, 4)] = t554;
-    out0[(8, 5)] = t555;
-    out0[(8, 6)] = t556;
-    out0[(8, 7)] = t557;
-    out0[(8, 8)] = t84 * t482 + t86 * t483 + t88 * t484 + t467 * t485 + t468 * t486
-        + t469 * t487;
-    out0[(8, 9)] = t564;
-    out0[(8, 10)] = t571;
-    out0[(9, 0)] = t558;
-    out0[(9, 1)] = t559;
-    out0[(9, 2)] = t505;
-    out0[(9, 3)] = t508;
-    out0[(9, 4)] = t560;
-    out0[(9, 5)] = t561;
-    out0[(9, 6)] = t562;
-    out0[(9, 7)] = t563;
-    out0[(9, 8)] = t564;
-    out0[(9, 9)] = t101 * t503 - t103 * t504 - t105 * t505 + t488 * t506 + t489 * t507
-        - t490 * t508;
-    out0[(9, 10)] = t572;
-    out0[(10, 0)] = t565;
-    out0[(10, 1)] = t566;
-    out0[(10, 2)] = t519;
-    out0[(10, 3)] = t522;
-    out0[(10, 4)] = t567;
-    out0[(10, 5)] = t568;
-    out0[(10, 6)] = t569;
-    out0[(10, 7)] = t570;
-    out0[(10, 8)] = t571;
-    out0[(10, 9)] = t572;
-    out0[(10, 10)] = t509 * t520 - t108 * t517 - t110 * t518 - t112 * t519 + t510 * t521
-        + t511 * t522;
-    out0[(11, 0)] = -t573;
-    out0[(11, 1)] = t574;
-    out0[(11, 2)] = t525;
-    out0[(11, 11)] = t50 + t231 + t236 + t237 + t238 + t524 + t165 * t526;
-    out0[(11, 12)] = t577;
-    out0[(12, 0)] = t575;
-    out0[(12, 1)] = t576;
-    out0[(12, 2)] = t532;
-    out0[(12, 3)] = t535;
-    out0[(12, 11)] = t577;
-    out0[(12, 12)] = t127.1
-        * (t127.1
-            * (t127.0 * t132.1 * t403
-                + t127.1
-                    * (t7 * t127.0 * t132.1
-                        + nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t127.1
-                        + t56 * t127.0 * t132.0) + t127.0 * t132.0 * t404
-                + t51 * (t235 + t405)) - t127.0 * t406 - t232 * t127.1 * t131 * t168
-            - t232 * t166 * t527)
-        - t127.0
-            * (t127.1 * t406
-                - t127.0
-                    * (t127.1 * t132.1 * t400 - t127.0 * t401 + t127.1 * t132.0 * t402
-                        + t51 * (t234 + t405)) + t51 * t167 * t527
-                + t51 * t127.0 * t131 * t168) - t127.1 * t131 * t533
-        - t127.0 * t131 * t534 + t527 * t535;
+    out0[(0, 0)] = t128 + t249 * t16.1 * t16.1;
+    out0[(0, 1)] = t250;
+    out0[(0, 2)] = -t131;
+    out0[(0, 4)] = -t134;
+    out0[(0, 5)] = t138;
+    out0[(0, 6)] = -t145;
+    out0[(0, 7)] = t154;
+    out0[(0, 8)] = -t172;
+    out0[(0, 9)] = t194;
+    out0[(0, 10)] = t221;
+    out0[(0, 11)] = -t223;
+    out0[(0, 12)] = t227;
+    out0[(1, 0)] = t250;
+    out0[(1, 1)] = t128 + t249 * t16.0 * t16.0;
+    out0[(1, 2)] = t132;
+    out0[(1, 4)] = t135;
+    out0[(1, 5)] = t139;
+    out0[(1, 6)] = t146;
+    out0[(1, 7)] = t155;
+    out0[(1, 8)] = t173;
+    out0[(1, 9)] = t195;
+    out0[(1, 10)] = t222;
+    out0[(1, 11)] = t224;
+    out0[(1, 12)] = t228;
+    out0[(2, 0)] = -t131;
+    out0[(2, 1)] = t132;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t29 + t31
+        + nalgebra::convert::<f64, T>(0.04_f64) * t13.1 * t32 + t120 - t122
+        + nalgebra::convert::<f64, T>(0.3_f64) * t126
+        - nalgebra::convert::<f64, T>(0.124_f64) * t127;
+    out0[(2, 4)] = t229;
+    out0[(2, 5)] = t230;
+    out0[(2, 6)] = t231;
+    out0[(2, 7)] = t232;
+    out0[(2, 8)] = t233;
+    out0[(2, 9)] = t234;
+    out0[(2, 10)] = t235;
+    out0[(2, 11)] = t237;
+    out0[(2, 12)] = -t238;
+    out0[(3, 3)] = nalgebra::convert::<f64, T>(28.587_f64);
+    out0[(3, 5)] = -t137;
+    out0[(3, 6)] = t141;
+    out0[(3, 7)] = t150;
+    out0[(3, 8)] = -t168;
+    out0[(3, 9)] = -t190;
+    out0[(3, 10)] = -t217;
+    out0[(3, 12)] = -t226;
+    out0[(4, 0)] = -t134;
+    out0[(4, 1)] = t135;
+    out0[(4, 2)] = t229;
+    out0[(4, 4)] = t22 + t120 - t122;
+    out0[(4, 5)] = -t123;
+    out0[(4, 6)] = -t142;
+    out0[(4, 7)] = -t151;
+    out0[(4, 8)] = -t169;
+    out0[(4, 9)] = -t191;
+    out0[(4, 10)] = -t218;
+    out0[(5, 0)] = t138;
+    out0[(5, 1)] = t139;
+    out0[(5, 2)] = t230;
+    out0[(5, 3)] = -t137;
+    out0[(5, 4)] = -t123;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t108 - t109 + t115;
+    out0[(5, 6)] = t239;
+    out0[(5, 7)] = t240;
+    out0[(5, 8)] = t241;
+    out0[(5, 9)] = t242;
+    out0[(5, 10)] = t243;
+    out0[(6, 0)] = -t145;
+    out0[(6, 1)] = t146;
+    out0[(6, 2)] = t231;
+    out0[(6, 3)] = t141;
+    out0[(6, 4)] = -t142;
+    out0[(6, 5)] = t239;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t89 - t95
+        + t96;
+    out0[(6, 7)] = t92;
+    out0[(6, 8)] = t244;
+    out0[(6, 9)] = t245;
+    out0[(6, 10)] = t246;
+    out0[(7, 0)] = t154;
+    out0[(7, 1)] = t155;
+    out0[(7, 2)] = t232;
+    out0[(7, 3)] = t150;
+    out0[(7, 4)] = -t151;
+    out0[(7, 5)] = t240;
+    out0[(7, 6)] = t92;
+    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t68 - t73 + t75
+        - t76;
+    out0[(7, 8)] = t160;
+    out0[(7, 9)] = -t247;
+    out0[(7, 10)] = -t248;
+    out0[(8, 0)] = -t172;
+    out0[(8, 1)] = t173;
+    out0[(8, 2)] = t233;
+    out0[(8, 3)] = -t168;
+    out0[(8, 4)] = -t169;
+    out0[(8, 5)] = t241;
+    out0[(8, 6)] = t244;
+    out0[(8, 7)] = t160;
+    out0[(8, 8)] = t23 + t51 - t57;
+    out0[(8, 9)] = t54;
+    out0[(8, 10)] = t199;
+    out0[(9, 0)] = t194;
+    out0[(9, 1)] = t195;
+    out0[(9, 2)] = t234;
+    out0[(9, 3)] = -t190;
+    out0[(9, 4)] = -t191;
+    out0[(9, 5)] = t242;
+    out0[(9, 6)] = t245;
+    out0[(9, 7)] = -t247;
+    out0[(9, 8)] = t54;
+    out0[(9, 9)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t41 + t42;
+    out0[(9, 10)] = -t37;
+    out0[(10, 0)] = t221;
+    out0[(10, 1)] = t222;
+    out0[(10, 2)] = t235;
+    out0[(10, 3)] = -t217;
+    out0[(10, 4)] = -t218;
+    out0[(10, 5)] = t243;
+    out0[(10, 6)] = t246;
+    out0[(10, 7)] = -t248;
+    out0[(10, 8)] = t199;
+    out0[(10, 9)] = -t37;
+    out0[(10, 10)] = nalgebra::convert::<f64, T>(0.0071946239_f64);
+    out0[(11, 0)] = -t223;
+    out0[(11, 1)] = t224;
+    out0[(11, 2)] = t237;
+    out0[(11, 11)] = t236 + t29 + t31;
+    out0[(11, 12)] = -t30;
+    out0[(12, 0)] = t227;
+    out0[(12, 1)] = t228;
+    out0[(12, 2)] = -t238;
+    out0[(12, 3)] = -t226;
+    out0[(12, 11)] = -t30;
+    out0[(12, 12)] = nalgebra::convert::<f64, T>(0.0041600000000000005_f64);
     out0
 }
 ///  C(q, qd), 13 x 13: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -3474,7 +2235,7 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t352 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
         let t353 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
         let t354 = crate::trig::sin_cos(q[2]);
-        let t355 = nalgebra::convert::<f64, T>(0.0259_f64);
+        let t355 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
         let t356 = nalgebra::convert::<f64, T>(5e-5_f64);
         let t357 = nalgebra::convert::<f64, T>(0.5_f64);
         let t358 = (t2 * qd[4] * t67.1 - t32 * qd[4] * t67.0);
@@ -3675,79 +2436,79 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     ) = {
         let t396 = t5 * qd[5];
         let t397 = t335 * t389;
-        let t398 = t334 * t390;
-        let t399 = t10 * t389;
-        let t400 = t333 * qd[5];
-        let t401 = t7 * t390;
-        let t402 = t149 * t389;
-        let t403 = t9 * qd[5];
-        let t404 = t335 * t390;
-        let t405 = nalgebra::convert::<f64, T>(0.0281_f64) * t389;
-        let t406 = t355 * t390;
-        let t407 = t334 * qd[5];
-        let t408 = t11 * t389;
-        let t409 = nalgebra::convert::<f64, T>(0.0002_f64);
-        let t410 = t334 * qd[5] * t68.1;
-        let t411 = t10 * qd[5] * t68.0;
-        let t412 = t68.0
-            * (t392 + t406
+        let t398 = nalgebra::convert::<f64, T>(0.0259_f64);
+        let t399 = t334 * t390;
+        let t400 = t10 * t389;
+        let t401 = t333 * qd[5];
+        let t402 = t7 * t390;
+        let t403 = t149 * t389;
+        let t404 = t9 * qd[5];
+        let t405 = t335 * t390;
+        let t406 = nalgebra::convert::<f64, T>(0.0281_f64) * t389;
+        let t407 = t398 * t390;
+        let t408 = t334 * qd[5];
+        let t409 = t11 * t389;
+        let t410 = nalgebra::convert::<f64, T>(0.0002_f64);
+        let t411 = t334 * qd[5] * t68.1;
+        let t412 = t10 * qd[5] * t68.0;
+        let t413 = t68.0
+            * (t392 + t407
                 + t357
-                    * (t392 - ((t392 + t406))
+                    * (t392 - ((t392 + t407))
                         + nalgebra::convert::<f64, T>(0.0062_f64) * t389
                         - nalgebra::convert::<f64, T>(0.0202_f64) * t390));
-        let t413 = t68.1
+        let t414 = t68.1
             * (t357
-                * ((t407 + t408) - ((t391 - t7 * t389 + t8 * qd[5])) - t149 * t390
-                    - t9 * t389) - t407 - t408);
-        let t414 = t68.0
+                * ((t408 + t409) - ((t391 - t7 * t389 + t8 * qd[5])) - t149 * t390
+                    - t9 * t389) - t408 - t409);
+        let t415 = t68.0
             * (t333 * qd[5] * t68.1 + t5 * qd[5] * t68.0
-                + t68.0 * (t398 - t396 + t357 * (t394 - t395 - ((t398 - t396))))
+                + t68.0 * (t399 - t396 + t357 * (t394 - t395 - ((t399 - t396))))
                 + t68.1
                     * (t357
-                        * ((t393 + t400) - t393
+                        * ((t393 + t401) - t393
                             - nalgebra::convert::<f64, T>(0.0022000000000000006_f64)
                                 * qd[5] - nalgebra::convert::<f64, T>(0.0014_f64) * t390)
-                        - t393 - t400));
-        let t415 = t68.1
+                        - t393 - t401));
+        let t416 = t68.1
             * (t377 + t9 * qd[5] * t68.0
                 - t68.0
-                    * (t403 + t404
+                    * (t404 + t405
                         + t357
                             * (t7 * qd[5] - ((t11 * qd[5] - t393 - t10 * t390))
-                                + t334 * t389 - ((t403 + t404))))
-                - t68.1 * (t394 - t399 + t357 * (t397 - t396 - ((t394 - t399)))));
-        let t416 = t68.0
+                                + t334 * t389 - ((t404 + t405))))
+                - t68.1 * (t394 - t400 + t357 * (t397 - t396 - ((t394 - t400)))));
+        let t417 = t68.0
             * (t357
-                * ((t401 + t402) - ((t5 * t389 - t9 * t390 + t392)) - t335 * qd[5]
-                    - t11 * t390) - t401 - t402);
-        let t417 = t68.1
-            * (t391 + t405
+                * ((t402 + t403) - ((t5 * t389 - t9 * t390 + t392)) - t335 * qd[5]
+                    - t11 * t390) - t402 - t403);
+        let t418 = t68.1
+            * (t391 + t406
                 + t357
-                    * (t391 - ((t391 + t405)) + t409 * qd[5]
+                    * (t391 - ((t391 + t406)) + t410 * qd[5]
                         + nalgebra::convert::<f64, T>(0.018_f64) * t389));
-        let t418 = qd[4] * t67.0 * t68.1 * t74.1 + qd[5] * t67.1 * t68.0 * t74.1
+        let t419 = qd[4] * t67.0 * t68.1 * t74.1 + qd[5] * t67.1 * t68.0 * t74.1
             + qd[6] * t67.1 * t68.1 * t74.0 + qd[4] * t67.1 * t74.0
             + qd[6] * t67.0 * t74.1;
-        let t419 = qd[4] * t67.0 * t68.1 * t74.0 + qd[5] * t67.1 * t68.0 * t74.0
+        let t420 = qd[4] * t67.0 * t68.1 * t74.0 + qd[5] * t67.1 * t68.0 * t74.0
             - qd[6] * t67.1 * t68.1 * t74.1 - qd[4] * t67.1 * t74.1
             + qd[6] * t67.0 * t74.0;
-        let t420 = qd[4] * t67.1 * t68.1 * t74.1 - qd[5] * t67.0 * t68.0 * t74.1
+        let t421 = qd[4] * t67.1 * t68.1 * t74.1 - qd[5] * t67.0 * t68.0 * t74.1
             - qd[6] * t67.0 * t68.1 * t74.0 - qd[4] * t67.0 * t74.0
             + qd[6] * t67.1 * t74.1;
-        let t421 = qd[5] * t67.0 * t68.0 * t74.0 - qd[4] * t67.1 * t68.1 * t74.0
+        let t422 = qd[5] * t67.0 * t68.0 * t74.0 - qd[4] * t67.1 * t68.1 * t74.0
             - qd[6] * t67.0 * t68.1 * t74.1 - qd[4] * t67.0 * t74.1
             - qd[6] * t67.1 * t74.0;
-        let t422 = t13 * t418;
-        let t423 = t14 * t419;
-        let t424 = t13 * t420;
-        let t425 = t14 * t421;
-        let t426 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t427 = t426 * qd[4] * t67.0 * t68.0;
-        let t428 = t159 * qd[5] * t67.1 * t68.1;
-        let t429 = t424 + t425 + t159 * qd[4] * t67.1 * t68.0
+        let t423 = t13 * t419;
+        let t424 = t14 * t420;
+        let t425 = t13 * t421;
+        let t426 = t14 * t422;
+        let t427 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t428 = t427 * qd[4] * t67.0 * t68.0;
+        let t429 = t159 * qd[5] * t67.1 * t68.1;
+        let t430 = t425 + t426 + t159 * qd[4] * t67.1 * t68.0
             + t159 * qd[5] * t67.0 * t68.1;
-        let t430 = t429;
-        let t431 = t430 + qd[2] * t161;
+        let t431 = t430;
         (
             t396,
             t397,
@@ -3825,48 +2586,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t466,
         t467,
     ) = {
-        let t432 = t423 - t422 - t427 + t428 - qd[2] * t162;
-        let t433 = t430 + qd[2] * t164;
-        let t434 = t156 * qd[5] * t68.1 * t74.1;
-        let t435 = t13 * qd[6] * t68.0 * t74.0;
-        let t436 = t14 * qd[5] * t68.1 * t74.0;
-        let t437 = t14 * qd[6] * t68.0 * t74.1;
-        let t438 = t426 * qd[5] * t68.0;
-        let t439 = t435 - t434 + t436 + t437 - t438;
-        let t440 = qd[4] * t67.0 * t164 - qd[4] * t67.1 * t162 - t67.0 * t429
-            - t67.1 * (t423 - t422 - t427 + t428);
-        let t441 = t67.1 * t439 - qd[4] * t67.0 * t165 - qd[2] * t67.0 * t165;
-        let t442 = qd[4] * t67.1 * t165 + t67.0 * t439 + qd[2] * t67.1 * t165;
-        let t443 = t69 * qd[4] * t67.0 * t68.0;
-        let t444 = t70 * qd[5] * t67.1 * t68.1;
-        let t445 = t69 * qd[5] * t68.0;
-        let t446 = (t444 - t443);
-        let t447 = t423 - t422 - t427 + t428 - t446;
-        let t448 = t424 + t425 - t169 * qd[4] * t67.1 * t68.0
+        let t432 = t431 + qd[2] * t161;
+        let t433 = t424 - t423 - t428 + t429 - qd[2] * t162;
+        let t434 = t431 + qd[2] * t164;
+        let t435 = t156 * qd[5] * t68.1 * t74.1;
+        let t436 = t13 * qd[6] * t68.0 * t74.0;
+        let t437 = t14 * qd[5] * t68.1 * t74.0;
+        let t438 = t14 * qd[6] * t68.0 * t74.1;
+        let t439 = t427 * qd[5] * t68.0;
+        let t440 = t436 - t435 + t437 + t438 - t439;
+        let t441 = qd[4] * t67.0 * t164 - qd[4] * t67.1 * t162 - t67.0 * t430
+            - t67.1 * (t424 - t423 - t428 + t429);
+        let t442 = t67.1 * t440 - qd[4] * t67.0 * t165 - qd[2] * t67.0 * t165;
+        let t443 = qd[4] * t67.1 * t165 + t67.0 * t440 + qd[2] * t67.1 * t165;
+        let t444 = t69 * qd[4] * t67.0 * t68.0;
+        let t445 = t70 * qd[5] * t67.1 * t68.1;
+        let t446 = t69 * qd[5] * t68.0;
+        let t447 = (t445 - t444);
+        let t448 = t424 - t423 - t428 + t429 - t447;
+        let t449 = t425 + t426 - t169 * qd[4] * t67.1 * t68.0
             - t169 * qd[5] * t67.0 * t68.1;
-        let t449 = (qd[3] - t445);
-        let t450 = qd[3] - t434 + t435 + t436 + t437 - t438 - t449;
-        let t451 = qd[5] * t67.1 * t68.1 * t170 - qd[4] * t67.0 * t68.0 * t170
-            + t67.1 * t68.0 * t448 - qd[4] * t67.1 * t68.0 * t168
-            - qd[5] * t67.0 * t68.1 * t168 - t67.0 * t68.0 * t447;
-        let t452 = qd[4] * t67.1 * t68.0 * t172 + qd[5] * t67.0 * t68.1 * t172
-            + t67.0 * t68.0 * t450 + qd[5] * t68.0 * t170 - t68.1 * t448 - qd[2] * t174;
-        let t453 = t68.1 * t447 - qd[5] * t68.0 * t168 + qd[4] * t67.0 * t68.0 * t172
-            - qd[5] * t67.1 * t68.1 * t172 - t67.1 * t68.0 * t450 + qd[2] * t173;
-        let t454 = t12 * t432;
-        let t455 = t162 * t431;
-        let t456 = t161 * t432;
-        let t457 = t164 * t432;
-        let t458 = t67.0 * t165 * t432;
-        let t459 = t174 * t432;
-        let t460 = t162 * t433;
-        let t461 = t162 * t441;
-        let t462 = t162 * t452;
-        let t463 = qd[5] * t74.0 - qd[2] * t68.0 * t74.1 - qd[4] * t68.0 * t74.1;
-        let t464 = qd[2] * t68.0 * t74.0 + qd[4] * t68.0 * t74.0 + qd[5] * t74.1;
-        let t465 = qd[6] + qd[2] * t68.1 + qd[4] * t68.1;
-        let t466 = t16 * t464;
-        let t467 = t19 * t465;
+        let t450 = (qd[3] - t446);
+        let t451 = qd[3] - t435 + t436 + t437 + t438 - t439 - t450;
+        let t452 = qd[5] * t67.1 * t68.1 * t170 - qd[4] * t67.0 * t68.0 * t170
+            + t67.1 * t68.0 * t449 - qd[4] * t67.1 * t68.0 * t168
+            - qd[5] * t67.0 * t68.1 * t168 - t67.0 * t68.0 * t448;
+        let t453 = qd[4] * t67.1 * t68.0 * t172 + qd[5] * t67.0 * t68.1 * t172
+            + t67.0 * t68.0 * t451 + qd[5] * t68.0 * t170 - t68.1 * t449 - qd[2] * t174;
+        let t454 = t68.1 * t448 - qd[5] * t68.0 * t168 + qd[4] * t67.0 * t68.0 * t172
+            - qd[5] * t67.1 * t68.1 * t172 - t67.1 * t68.0 * t451 + qd[2] * t173;
+        let t455 = t12 * t433;
+        let t456 = t162 * t432;
+        let t457 = t161 * t433;
+        let t458 = t164 * t433;
+        let t459 = t67.0 * t165 * t433;
+        let t460 = t174 * t433;
+        let t461 = t162 * t434;
+        let t462 = t162 * t442;
+        let t463 = t162 * t453;
+        let t464 = qd[5] * t74.0 - qd[2] * t68.0 * t74.1 - qd[4] * t68.0 * t74.1;
+        let t465 = qd[2] * t68.0 * t74.0 + qd[4] * t68.0 * t74.0 + qd[5] * t74.1;
+        let t466 = qd[6] + qd[2] * t68.1 + qd[4] * t68.1;
+        let t467 = t16 * t465;
         (
             t432,
             t433,
@@ -3944,59 +2705,59 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t502,
         t503,
     ) = {
-        let t468 = t17 * t463;
-        let t469 = t336 * t465;
-        let t470 = t17 * t464;
-        let t471 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t472 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t473 = t16 * t465;
-        let t474 = t472 * t463;
-        let t475 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t476 = t337 * t464;
-        let t477 = t19 * t463;
-        let t478 = nalgebra::convert::<f64, T>(0.0372_f64) * t465;
-        let t479 = t15 * t464;
-        let t480 = t336 * t463;
-        let t481 = t18 * t465;
-        let t482 = t472 * t464;
-        let t483 = t471 * t463;
-        let t484 = t475 * t464;
-        let t485 = t337 * t465;
-        let t486 = t20 * t463;
-        let t487 = t476 - t473 + t357 * (t469 - t470 - ((t476 - t473)));
-        let t488 = t357
-            * ((t468 + t478) - t468 - nalgebra::convert::<f64, T>(0.0256_f64) * t464
-                - nalgebra::convert::<f64, T>(0.0253_f64) * t465) - t468 - t478;
-        let t489 = t479 + t480
+        let t468 = t19 * t466;
+        let t469 = t17 * t464;
+        let t470 = t336 * t466;
+        let t471 = t17 * t465;
+        let t472 = nalgebra::convert::<f64, T>(0.0361_f64);
+        let t473 = nalgebra::convert::<f64, T>(0.0128_f64);
+        let t474 = t16 * t466;
+        let t475 = t473 * t464;
+        let t476 = nalgebra::convert::<f64, T>(0.0108_f64);
+        let t477 = t337 * t465;
+        let t478 = t19 * t464;
+        let t479 = nalgebra::convert::<f64, T>(0.0372_f64) * t466;
+        let t480 = t15 * t465;
+        let t481 = t336 * t464;
+        let t482 = t18 * t466;
+        let t483 = t473 * t465;
+        let t484 = t472 * t464;
+        let t485 = t476 * t465;
+        let t486 = t337 * t466;
+        let t487 = t20 * t464;
+        let t488 = t477 - t474 + t357 * (t470 - t471 - ((t477 - t474)));
+        let t489 = t357
+            * ((t469 + t479) - t469 - nalgebra::convert::<f64, T>(0.0256_f64) * t465
+                - nalgebra::convert::<f64, T>(0.0253_f64) * t466) - t469 - t479;
+        let t490 = t480 + t481
             + t357
-                * (t472 * t465 - ((t18 * t464 - t16 * t463 - t467)) + t20 * t464
-                    - ((t479 + t480)));
-        let t490 = t481 + t482
+                * (t473 * t466 - ((t18 * t465 - t16 * t464 - t468)) + t20 * t465
+                    - ((t480 + t481)));
+        let t491 = t482 + t483
             + t357
-                * (t15 * t465 - ((t20 * t465 - t468 - t19 * t464)) + t337 * t463
-                    - ((t481 + t482)));
-        let t491 = t469 - t477 + t357 * (t474 - t473 - ((t469 - t477)));
-        let t492 = t357
-            * ((t466 + t483) - t466
-                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t463
-                - nalgebra::convert::<f64, T>(0.0228_f64) * t465) - t466 - t483;
+                * (t15 * t466 - ((t20 * t466 - t469 - t19 * t465)) + t337 * t464
+                    - ((t482 + t483)));
+        let t492 = t470 - t478 + t357 * (t475 - t474 - ((t470 - t478)));
         let t493 = t357
-            * ((t467 + t484) - t467 - nalgebra::convert::<f64, T>(0.0096_f64) * t463
-                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t464) - t467
-            - t484;
-        let t494 = t485 + t486
+            * ((t467 + t484) - t467
+                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t464
+                - nalgebra::convert::<f64, T>(0.0228_f64) * t466) - t467 - t484;
+        let t494 = t357
+            * ((t468 + t485) - t468 - nalgebra::convert::<f64, T>(0.0096_f64) * t464
+                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t465) - t468
+            - t485;
+        let t495 = t486 + t487
             + t357
-                * (t336 * t464 - ((t15 * t463 - t466 - t17 * t465)) + t18 * t463
-                    - ((t485 + t486)));
-        let t495 = t357 * (t476 - t477 - ((t474 - t470)));
-        let t496 = qd[6] * t68.0 * t74.0 - qd[5] * t68.1 * t74.1;
-        let t497 = qd[5] * t68.1 * t74.0 + qd[6] * t68.0 * t74.1;
-        let t498 = t17 * t496;
-        let t499 = t19 * t497;
-        let t500 = t475 * qd[5] * t68.0;
-        let t501 = t68.0 * t74.1 * t493;
-        let t502 = t68.0 * t74.0 * t494;
-        let t503 = t68.1 * (t474 - t470 + t495);
+                * (t336 * t465 - ((t15 * t464 - t467 - t17 * t466)) + t18 * t464
+                    - ((t486 + t487)));
+        let t496 = t357 * (t477 - t478 - ((t475 - t471)));
+        let t497 = qd[6] * t68.0 * t74.0 - qd[5] * t68.1 * t74.1;
+        let t498 = qd[5] * t68.1 * t74.0 + qd[6] * t68.0 * t74.1;
+        let t499 = t17 * t497;
+        let t500 = t19 * t498;
+        let t501 = t476 * qd[5] * t68.0;
+        let t502 = t68.0 * t74.1 * t494;
+        let t503 = t68.0 * t74.0 * t495;
         (
             t468,
             t469,
@@ -4074,50 +2835,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t538,
         t539,
     ) = {
-        let t504 = t15 * t496 - t16 * t497 + t337 * qd[5] * t68.0 - t68.0 * t74.1 * t487
-            + t68.0 * t74.0 * t488 + t68.1 * t489;
-        let t505 = t18 * t497 - t16 * t496 + t472 * qd[5] * t68.0 - t68.0 * t74.1 * t490
-            + t68.0 * t74.0 * t491 + t68.1 * t492;
-        let t506 = t68.0 * t74.1 * t504;
-        let t507 = t68.0 * t74.0 * t505;
-        let t508 = t68.1 * (t502 - t498 - t499 - t500 - t501 + t503);
-        let t509 = t74.0 * t504;
-        let t510 = t74.1 * t505;
-        let t511 = t17 * qd[6] * t74.1;
-        let t512 = t472 * qd[6] * t74.0;
-        let t513 = t74.0 * t493;
-        let t514 = t74.1 * t494;
-        let t515 = t15 * qd[6] * t74.1 + t336 * qd[6] * t74.0 + t74.0 * t487
-            + t74.1 * t488;
-        let t516 = t74.0 * t490 - t16 * qd[6] * t74.1 - t471 * qd[6] * t74.0
-            + t74.1 * t491;
-        let t517 = t68.0 * t74.1 * t515;
-        let t518 = t68.0 * t74.0 * t516;
-        let t519 = t68.1 * (t512 - t511 + t513 + t514);
-        let t520 = t68.0 * t74.1 * t489;
-        let t521 = t68.0 * t74.0 * t492;
-        let t522 = t70 * qd[4] * t67.1 * t68.0;
-        let t523 = t70 * qd[5] * t67.0 * t68.1;
-        let t524 = t79 * t418;
-        let t525 = t79 * t420;
-        let t526 = qd[5] * t67.1 * t68.1 * t84.0 - t84.1 * t418 - qd[7] * t75 * t84.0
+        let t504 = t68.1 * (t475 - t471 + t496);
+        let t505 = t15 * t497 - t16 * t498 + t337 * qd[5] * t68.0 - t68.0 * t74.1 * t488
+            + t68.0 * t74.0 * t489 + t68.1 * t490;
+        let t506 = t18 * t498 - t16 * t497 + t473 * qd[5] * t68.0 - t68.0 * t74.1 * t491
+            + t68.0 * t74.0 * t492 + t68.1 * t493;
+        let t507 = t68.0 * t74.1 * t505;
+        let t508 = t68.0 * t74.0 * t506;
+        let t509 = t68.1 * (t503 - t499 - t500 - t501 - t502 + t504);
+        let t510 = t74.0 * t505;
+        let t511 = t74.1 * t506;
+        let t512 = t17 * qd[6] * t74.1;
+        let t513 = t473 * qd[6] * t74.0;
+        let t514 = t74.0 * t494;
+        let t515 = t74.1 * t495;
+        let t516 = t15 * qd[6] * t74.1 + t336 * qd[6] * t74.0 + t74.0 * t488
+            + t74.1 * t489;
+        let t517 = t74.0 * t491 - t16 * qd[6] * t74.1 - t472 * qd[6] * t74.0
+            + t74.1 * t492;
+        let t518 = t68.0 * t74.1 * t516;
+        let t519 = t68.0 * t74.0 * t517;
+        let t520 = t68.1 * (t513 - t512 + t514 + t515);
+        let t521 = t68.0 * t74.1 * t490;
+        let t522 = t68.0 * t74.0 * t493;
+        let t523 = t70 * qd[4] * t67.1 * t68.0;
+        let t524 = t70 * qd[5] * t67.0 * t68.1;
+        let t525 = t79 * t419;
+        let t526 = t79 * t421;
+        let t527 = qd[5] * t67.1 * t68.1 * t84.0 - t84.1 * t419 - qd[7] * t75 * t84.0
             - qd[4] * t67.0 * t68.0 * t84.0 + qd[7] * t67.1 * t68.0 * t84.1;
-        let t527 = t84.0 * t418 - qd[7] * t75 * t84.1 - qd[4] * t67.0 * t68.0 * t84.1
+        let t528 = t84.0 * t419 - qd[7] * t75 * t84.1 - qd[4] * t67.0 * t68.0 * t84.1
             + qd[5] * t67.1 * t68.1 * t84.1 - qd[7] * t67.1 * t68.0 * t84.0;
-        let t528 = t84.1 * t420 - qd[7] * t77 * t84.0 + qd[4] * t67.1 * t68.0 * t84.0
+        let t529 = t84.1 * t421 - qd[7] * t77 * t84.0 + qd[4] * t67.1 * t68.0 * t84.0
             + qd[5] * t67.0 * t68.1 * t84.0 + qd[7] * t67.0 * t68.0 * t84.1;
-        let t529 = qd[4] * t67.1 * t68.0 * t84.1 - t84.0 * t420 - qd[7] * t77 * t84.1
+        let t530 = qd[4] * t67.1 * t68.0 * t84.1 - t84.0 * t421 - qd[7] * t77 * t84.1
             + qd[5] * t67.0 * t68.1 * t84.1 - qd[7] * t67.0 * t68.0 * t84.0;
-        let t530 = t22 * t526;
-        let t531 = t23 * t527;
-        let t532 = t178 * t419;
-        let t533 = t22 * t528;
-        let t534 = t23 * t529;
-        let t535 = t178 * t421;
-        let t536 = t522 + t523 + t525 - t533 + t534 - t535;
-        let t537 = t536;
-        let t538 = t537 + qd[2] * t186;
-        let t539 = t444 - t443 - t524 - t530 + t531 - t532 - qd[2] * t187;
+        let t531 = t22 * t527;
+        let t532 = t23 * t528;
+        let t533 = t178 * t420;
+        let t534 = t22 * t529;
+        let t535 = t23 * t530;
+        let t536 = t178 * t422;
+        let t537 = t523 + t524 + t526 - t534 + t535 - t536;
+        let t538 = t537;
+        let t539 = t538 + qd[2] * t186;
         (
             t504,
             t505,
@@ -4195,54 +2956,54 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t574,
         t575,
     ) = {
-        let t540 = t537 + qd[2] * t188;
-        let t541 = t82 * qd[5] * t68.1 * t74.1;
-        let t542 = t79 * qd[6] * t68.0 * t74.0;
-        let t543 = qd[6] * t68.0 * t74.0 * t84.1 - qd[5] * t68.1 * t74.1 * t84.1
+        let t540 = t445 - t444 - t525 - t531 + t532 - t533 - qd[2] * t187;
+        let t541 = t538 + qd[2] * t188;
+        let t542 = t82 * qd[5] * t68.1 * t74.1;
+        let t543 = t79 * qd[6] * t68.0 * t74.0;
+        let t544 = qd[6] * t68.0 * t74.0 * t84.1 - qd[5] * t68.1 * t74.1 * t84.1
             + qd[7] * t68.0 * t74.1 * t84.0 - qd[5] * t68.0 * t84.0
             + qd[7] * t68.1 * t84.1;
-        let t544 = qd[5] * t68.1 * t74.1 * t84.0 - qd[6] * t68.0 * t74.0 * t84.0
+        let t545 = qd[5] * t68.1 * t74.1 * t84.0 - qd[6] * t68.0 * t74.0 * t84.0
             + qd[7] * t68.0 * t74.1 * t84.1 - qd[5] * t68.0 * t84.1
             - qd[7] * t68.1 * t84.0;
-        let t545 = t22 * t543;
-        let t546 = t23 * t544;
-        let t547 = t178 * qd[5] * t68.1 * t74.0;
-        let t548 = t178 * qd[6] * t68.0 * t74.1;
-        let t549 = t542 - t445 - t541 - t545 + t546 - t547 - t548;
-        let t550 = qd[4] * t67.0 * t188 - qd[4] * t67.1 * t187 - t67.0 * t536
-            - t67.1 * (t444 - t443 - t524 - t530 + t531 - t532);
-        let t551 = t67.1 * t549 - qd[4] * t67.0 * t189 - qd[2] * t67.0 * t189;
-        let t552 = qd[4] * t67.1 * t189 + t67.0 * t549 + qd[2] * t67.1 * t189;
-        let t553 = t444 - t443 - t446 - t524 - t530 + t531 - t532;
-        let t554 = t525 - t533 + t534 - t535;
-        let t555 = qd[3] - t445 - t449 - t541 + t542 - t545 + t546 - t547 - t548;
-        let t556 = qd[5] * t67.1 * t68.1 * t192 - qd[4] * t67.0 * t68.0 * t192
-            + t67.1 * t68.0 * t554 - qd[4] * t67.1 * t68.0 * t191
-            - qd[5] * t67.0 * t68.1 * t191 - t67.0 * t68.0 * t553;
-        let t557 = qd[4] * t67.1 * t68.0 * t193 + qd[5] * t67.0 * t68.1 * t193
-            + t67.0 * t68.0 * t555 + qd[5] * t68.0 * t192 - t68.1 * t554 - qd[2] * t195;
-        let t558 = t68.1 * t553 - qd[5] * t68.0 * t191 + qd[4] * t67.0 * t68.0 * t193
-            - qd[5] * t67.1 * t68.1 * t193 - t67.1 * t68.0 * t555 + qd[2] * t194;
-        let t559 = (t444 - t443 - t524);
-        let t560 = t444 - t443 - t524 - t530 + t531 - t532 - t559;
-        let t561 = (t522 + t523 + t525);
-        let t562 = t522 + t523 + t525 - t533 + t534 - t535 - t561;
-        let t563 = (qd[3] - t445 - t541 + t542);
-        let t564 = qd[3] - t445 - t541 + t542 - t545 + t546 - t547 - t548 - t563;
-        let t565 = t76 * t562 - t200 * t419 + t198 * t421 + t78 * t560;
-        let t566 = qd[5] * t68.1 * t74.0 * t200 - t202 * t421 - t78 * t564
-            + qd[6] * t68.0 * t74.1 * t200 + t68.0 * t74.0 * t562 + qd[2] * t204;
-        let t567 = t202 * t419 - qd[5] * t68.1 * t74.0 * t198
-            - qd[6] * t68.0 * t74.1 * t198 - t68.0 * t74.0 * t560 - t76 * t564
+        let t546 = t22 * t544;
+        let t547 = t23 * t545;
+        let t548 = t178 * qd[5] * t68.1 * t74.0;
+        let t549 = t178 * qd[6] * t68.0 * t74.1;
+        let t550 = t543 - t446 - t542 - t546 + t547 - t548 - t549;
+        let t551 = qd[4] * t67.0 * t188 - qd[4] * t67.1 * t187 - t67.0 * t537
+            - t67.1 * (t445 - t444 - t525 - t531 + t532 - t533);
+        let t552 = t67.1 * t550 - qd[4] * t67.0 * t189 - qd[2] * t67.0 * t189;
+        let t553 = qd[4] * t67.1 * t189 + t67.0 * t550 + qd[2] * t67.1 * t189;
+        let t554 = t445 - t444 - t447 - t525 - t531 + t532 - t533;
+        let t555 = t526 - t534 + t535 - t536;
+        let t556 = qd[3] - t446 - t450 - t542 + t543 - t546 + t547 - t548 - t549;
+        let t557 = qd[5] * t67.1 * t68.1 * t192 - qd[4] * t67.0 * t68.0 * t192
+            + t67.1 * t68.0 * t555 - qd[4] * t67.1 * t68.0 * t191
+            - qd[5] * t67.0 * t68.1 * t191 - t67.0 * t68.0 * t554;
+        let t558 = qd[4] * t67.1 * t68.0 * t193 + qd[5] * t67.0 * t68.1 * t193
+            + t67.0 * t68.0 * t556 + qd[5] * t68.0 * t192 - t68.1 * t555 - qd[2] * t195;
+        let t559 = t68.1 * t554 - qd[5] * t68.0 * t191 + qd[4] * t67.0 * t68.0 * t193
+            - qd[5] * t67.1 * t68.1 * t193 - t67.1 * t68.0 * t556 + qd[2] * t194;
+        let t560 = (t445 - t444 - t525);
+        let t561 = t445 - t444 - t525 - t531 + t532 - t533 - t560;
+        let t562 = (t523 + t524 + t526);
+        let t563 = t523 + t524 + t526 - t534 + t535 - t536 - t562;
+        let t564 = (qd[3] - t446 - t542 + t543);
+        let t565 = qd[3] - t446 - t542 + t543 - t546 + t547 - t548 - t549 - t564;
+        let t566 = t76 * t563 - t200 * t420 + t198 * t422 + t78 * t561;
+        let t567 = qd[5] * t68.1 * t74.0 * t200 - t202 * t422 - t78 * t565
+            + qd[6] * t68.0 * t74.1 * t200 + t68.0 * t74.0 * t563 + qd[2] * t204;
+        let t568 = t202 * t420 - qd[5] * t68.1 * t74.0 * t198
+            - qd[6] * t68.0 * t74.1 * t198 - t68.0 * t74.0 * t561 - t76 * t565
             + qd[2] * t203;
-        let t568 = t21 * t539;
-        let t569 = t187 * t538;
-        let t570 = t186 * t539;
-        let t571 = t188 * t539;
-        let t572 = t67.0 * t189 * t539;
-        let t573 = t195 * t539;
-        let t574 = t204 * t539;
-        let t575 = t187 * t540;
+        let t569 = t21 * t540;
+        let t570 = t187 * t539;
+        let t571 = t186 * t540;
+        let t572 = t188 * t540;
+        let t573 = t67.0 * t189 * t540;
+        let t574 = t195 * t540;
+        let t575 = t204 * t540;
         (
             t540,
             t541,
@@ -4320,61 +3081,58 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t610,
         t611,
     ) = {
-        let t576 = t187 * t551;
-        let t577 = t187 * t557;
-        let t578 = t187 * t566;
-        let t579 = qd[2] * t90;
-        let t580 = qd[4] * t90;
-        let t581 = qd[5] * t74.0 * t84.0;
-        let t582 = qd[2] * t89 + qd[4] * t89 + qd[5] * t74.0 * t84.1 + qd[6] * t84.0;
-        let t583 = qd[6] * t84.1;
-        let t584 = t579 + t580 - t581 + t583;
-        let t585 = qd[7] - qd[2] * t68.0 * t74.0 - qd[4] * t68.0 * t74.0 - qd[5] * t74.1;
-        let t586 = t0 * t584;
-        let t587 = t26 * t585;
-        let t588 = t24 * t582;
-        let t589 = t340 * t585;
-        let t590 = t24 * t584;
-        let t591 = t0 * t585;
-        let t592 = t339 * t582;
-        let t593 = t338 * t584;
-        let t594 = t26 * t582;
-        let t595 = t355 * t585;
-        let t596 = t11 * t584;
-        let t597 = t340 * t582;
-        let t598 = t25 * t585;
-        let t599 = t339 * t584;
-        let t600 = t341 * t582;
-        let t601 = nalgebra::convert::<f64, T>(0.0283_f64) * t584;
-        let t602 = t338 * t585;
-        let t603 = t27 * t582;
-        let t604 = t591 + t593 - t357 * (t589 + t590 + (t591 + t593));
-        let t605 = t357
-            * ((t588 + t595) - t588 + nalgebra::convert::<f64, T>(0.0172_f64) * t584
-                + t36 * t585) - t588 - t595;
-        let t606 = t596 - t597
+        let t576 = t187 * t541;
+        let t577 = t187 * t552;
+        let t578 = t187 * t558;
+        let t579 = t187 * t567;
+        let t580 = qd[2] * t90;
+        let t581 = qd[4] * t90;
+        let t582 = qd[5] * t74.0 * t84.0;
+        let t583 = qd[2] * t89 + qd[4] * t89 + qd[5] * t74.0 * t84.1 + qd[6] * t84.0;
+        let t584 = qd[6] * t84.1;
+        let t585 = t580 + t581 - t582 + t584;
+        let t586 = qd[7] - qd[2] * t68.0 * t74.0 - qd[4] * t68.0 * t74.0 - qd[5] * t74.1;
+        let t587 = t0 * t585;
+        let t588 = t26 * t586;
+        let t589 = t24 * t583;
+        let t590 = t340 * t586;
+        let t591 = t24 * t585;
+        let t592 = t0 * t586;
+        let t593 = t339 * t583;
+        let t594 = t338 * t585;
+        let t595 = t26 * t583;
+        let t596 = t398 * t586;
+        let t597 = t11 * t585;
+        let t598 = t340 * t583;
+        let t599 = t25 * t586;
+        let t600 = t339 * t585;
+        let t601 = t341 * t583;
+        let t602 = nalgebra::convert::<f64, T>(0.0283_f64) * t585;
+        let t603 = t338 * t586;
+        let t604 = t27 * t583;
+        let t605 = t592 + t594 - t357 * (t590 + t591 + (t592 + t594));
+        let t606 = t357
+            * ((t589 + t596) - t589 + nalgebra::convert::<f64, T>(0.0172_f64) * t585
+                + t36 * t586) - t589 - t596;
+        let t607 = t597 - t598
             + t357
-                * (t27 * t584 - ((t0 * t582 + t25 * t584 + t587)) - t339 * t585
-                    - ((t596 - t597)));
-        let t607 = t598 - t599
+                * (t27 * t585 - ((t0 * t583 + t25 * t585 + t588)) - t339 * t586
+                    - ((t597 - t598)));
+        let t608 = t599 - t600
             + t357
-                * (t11 * t585 - ((t26 * t584 - t588 + t27 * t585)) + t338 * t582
-                    - ((t598 - t599)));
-        let t608 = t594 - t589 + t357 * (t591 - t592 - ((t594 - t589)));
-        let t609 = t586 - t600
-            + t357
-                * (t586 - ((t586 - t600))
-                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t582
-                    - nalgebra::convert::<f64, T>(0.0026_f64) * t585);
+                * (t11 * t586 - ((t26 * t585 - t589 + t27 * t586)) + t338 * t583
+                    - ((t599 - t600)));
+        let t609 = t595 - t590 + t357 * (t592 - t593 - ((t595 - t590)));
         let t610 = t587 - t601
             + t357
                 * (t587 - ((t587 - t601))
-                    + nalgebra::convert::<f64, T>(0.0156_f64) * t582
-                    - nalgebra::convert::<f64, T>(0.0063_f64) * t584);
-        let t611 = t602 + t603
+                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t583
+                    - nalgebra::convert::<f64, T>(0.0026_f64) * t586);
+        let t611 = t588 - t602
             + t357
-                * (t25 * t582 - ((t11 * t582 + t586 - t24 * t585)) - t340 * t584
-                    - ((t602 + t603)));
+                * (t588 - ((t588 - t602))
+                    + nalgebra::convert::<f64, T>(0.0156_f64) * t583
+                    - nalgebra::convert::<f64, T>(0.0063_f64) * t585);
         (
             t576,
             t577,
@@ -4452,46 +3210,49 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t646,
         t647,
     ) = {
-        let t612 = t357 * (t593 + t594 + (t590 + t592));
-        let t613 = t612 - t590 - t592;
-        let t614 = qd[5] * t68.1 * t74.0 + qd[6] * t68.0 * t74.1;
-        let t615 = t24 * t543;
-        let t616 = t26 * t544;
-        let t617 = t27 * t614;
-        let t618 = t89 * t610;
-        let t619 = t90 * t611;
-        let t620 = t68.0 * t74.0 * t613;
-        let t621 = t11 * t543 + t0 * t544 + t24 * t614 + t89 * t604 + t90 * t605
-            - t68.0 * t74.0 * t606;
-        let t622 = t0 * t543 + t25 * t544 - t26 * t614 + t89 * t607 + t90 * t608
-            - t68.0 * t74.0 * t609;
-        let t623 = t616 - t615 - t617 + t618 + t619 - t620;
-        let t624 = t89 * t621;
-        let t625 = t90 * t622;
-        let t626 = t68.0 * t74.0 * t623;
-        let t627 = t74.0 * t84.1 * t621;
-        let t628 = t74.0 * t84.0 * t622;
-        let t629 = t74.1 * t623;
-        let t630 = t84.0 * t621;
-        let t631 = t84.1 * t622;
-        let t632 = qd[6] * t74.1 * t84.1 - qd[7] * t74.0 * t84.0;
-        let t633 = qd[6] * t74.1 * t84.0 + qd[7] * t74.0 * t84.1;
-        let t634 = t24 * t632;
-        let t635 = t26 * t633;
-        let t636 = t27 * qd[6] * t74.0;
-        let t637 = t74.0 * t84.1 * t610;
-        let t638 = t74.0 * t84.0 * t611;
-        let t639 = t74.1 * t613;
-        let t640 = t11 * t632 - t0 * t633 - t24 * qd[6] * t74.0 + t74.0 * t84.1 * t604
-            - t74.0 * t84.0 * t605 - t74.1 * t606;
-        let t641 = t0 * t632 - t25 * t633 + t26 * qd[6] * t74.0 + t74.0 * t84.1 * t607
-            - t74.0 * t84.0 * t608 - t74.1 * t609;
-        let t642 = t636 - t634 - t635 + t637 - t638 - t639;
-        let t643 = t89 * t640;
-        let t644 = t90 * t641;
-        let t645 = t68.0 * t74.0 * t642;
-        let t646 = t24 * qd[7] * t84.1;
-        let t647 = t339 * qd[7] * t84.0;
+        let t612 = t603 + t604
+            + t357
+                * (t25 * t583 - ((t11 * t583 + t587 - t24 * t586)) - t340 * t585
+                    - ((t603 + t604)));
+        let t613 = t357 * (t594 + t595 + (t591 + t593));
+        let t614 = t613 - t591 - t593;
+        let t615 = qd[5] * t68.1 * t74.0 + qd[6] * t68.0 * t74.1;
+        let t616 = t24 * t544;
+        let t617 = t26 * t545;
+        let t618 = t27 * t615;
+        let t619 = t89 * t611;
+        let t620 = t90 * t612;
+        let t621 = t68.0 * t74.0 * t614;
+        let t622 = t11 * t544 + t0 * t545 + t24 * t615 + t89 * t605 + t90 * t606
+            - t68.0 * t74.0 * t607;
+        let t623 = t0 * t544 + t25 * t545 - t26 * t615 + t89 * t608 + t90 * t609
+            - t68.0 * t74.0 * t610;
+        let t624 = t617 - t616 - t618 + t619 + t620 - t621;
+        let t625 = t89 * t622;
+        let t626 = t90 * t623;
+        let t627 = t68.0 * t74.0 * t624;
+        let t628 = t74.0 * t84.1 * t622;
+        let t629 = t74.0 * t84.0 * t623;
+        let t630 = t74.1 * t624;
+        let t631 = t84.0 * t622;
+        let t632 = t84.1 * t623;
+        let t633 = qd[6] * t74.1 * t84.1 - qd[7] * t74.0 * t84.0;
+        let t634 = qd[6] * t74.1 * t84.0 + qd[7] * t74.0 * t84.1;
+        let t635 = t24 * t633;
+        let t636 = t26 * t634;
+        let t637 = t27 * qd[6] * t74.0;
+        let t638 = t74.0 * t84.1 * t611;
+        let t639 = t74.0 * t84.0 * t612;
+        let t640 = t74.1 * t614;
+        let t641 = t11 * t633 - t0 * t634 - t24 * qd[6] * t74.0 + t74.0 * t84.1 * t605
+            - t74.0 * t84.0 * t606 - t74.1 * t607;
+        let t642 = t0 * t633 - t25 * t634 + t26 * qd[6] * t74.0 + t74.0 * t84.1 * t608
+            - t74.0 * t84.0 * t609 - t74.1 * t610;
+        let t643 = t637 - t635 - t636 + t638 - t639 - t640;
+        let t644 = t89 * t641;
+        let t645 = t90 * t642;
+        let t646 = t68.0 * t74.0 * t643;
+        let t647 = t24 * qd[7] * t84.1;
         (
             t612,
             t613,
@@ -4569,51 +3330,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t682,
         t683,
     ) = {
-        let t648 = t84.0 * t610;
-        let t649 = t84.1 * t611;
-        let t650 = t11 * qd[7] * t84.1 - t340 * qd[7] * t84.0 + t84.0 * t604
-            + t84.1 * t605;
-        let t651 = t0 * qd[7] * t84.1 - t341 * qd[7] * t84.0 + t84.0 * t607
-            + t84.1 * t608;
-        let t652 = t648 - t646 - t647 + t649;
-        let t653 = t89 * t650;
-        let t654 = t90 * t651;
-        let t655 = t68.0 * t74.0 * t652;
-        let t656 = t89 * t606;
-        let t657 = t90 * t609;
-        let t658 = t82 * t526;
-        let t659 = t82 * t528;
-        let t660 = t98.1 * t526 - qd[8] * t85 * t98.0 + t98.0 * t419
+        let t648 = t339 * qd[7] * t84.0;
+        let t649 = t84.0 * t611;
+        let t650 = t84.1 * t612;
+        let t651 = t11 * qd[7] * t84.1 - t340 * qd[7] * t84.0 + t84.0 * t605
+            + t84.1 * t606;
+        let t652 = t0 * qd[7] * t84.1 - t341 * qd[7] * t84.0 + t84.0 * t608
+            + t84.1 * t609;
+        let t653 = t649 - t647 - t648 + t650;
+        let t654 = t89 * t651;
+        let t655 = t90 * t652;
+        let t656 = t68.0 * t74.0 * t653;
+        let t657 = t89 * t607;
+        let t658 = t90 * t610;
+        let t659 = t82 * t527;
+        let t660 = t82 * t529;
+        let t661 = t98.1 * t527 - qd[8] * t85 * t98.0 + t98.0 * t420
             - qd[8] * t76 * t98.1;
-        let t661 = t98.1 * t419 - t98.0 * t526 - qd[8] * t85 * t98.1
+        let t662 = t98.1 * t420 - t98.0 * t527 - qd[8] * t85 * t98.1
             + qd[8] * t76 * t98.0;
-        let t662 = t98.1 * t528 - qd[8] * t87 * t98.0 + t98.0 * t421
+        let t663 = t98.1 * t529 - qd[8] * t87 * t98.0 + t98.0 * t422
             + qd[8] * t78 * t98.1;
-        let t663 = t98.1 * t421 - t98.0 * t528 - qd[8] * t87 * t98.1
+        let t664 = t98.1 * t422 - t98.0 * t529 - qd[8] * t87 * t98.1
             - qd[8] * t78 * t98.0;
-        let t664 = t29 * t660;
-        let t665 = t30 * t661;
-        let t666 = t29 * t662;
-        let t667 = t30 * t663;
-        let t668 = t212 * t527;
-        let t669 = t212 * t529;
-        let t670 = t522 + t523 + t525 - t659 - t666 + t667 + t669;
-        let t671 = t670;
-        let t672 = t671 + qd[2] * t214;
-        let t673 = t444 - t443 - t524 - t658 - t664 + t665 + t668 - qd[2] * t216;
-        let t674 = t671 + qd[2] * t218;
-        let t675 = t82 * t543;
-        let t676 = t98.1 * t543 - qd[8] * t89 * t98.0 + qd[5] * t68.1 * t74.0 * t98.0
+        let t665 = t29 * t661;
+        let t666 = t30 * t662;
+        let t667 = t29 * t663;
+        let t668 = t30 * t664;
+        let t669 = t212 * t528;
+        let t670 = t212 * t530;
+        let t671 = t523 + t524 + t526 - t660 - t667 + t668 + t670;
+        let t672 = t671;
+        let t673 = t672 + qd[2] * t214;
+        let t674 = t445 - t444 - t525 - t659 - t665 + t666 + t669 - qd[2] * t216;
+        let t675 = t672 + qd[2] * t218;
+        let t676 = t82 * t544;
+        let t677 = t98.1 * t544 - qd[8] * t89 * t98.0 + qd[5] * t68.1 * t74.0 * t98.0
             + qd[6] * t68.0 * t74.1 * t98.0 + qd[8] * t68.0 * t74.0 * t98.1;
-        let t677 = qd[5] * t68.1 * t74.0 * t98.1 - t98.0 * t543 - qd[8] * t89 * t98.1
+        let t678 = qd[5] * t68.1 * t74.0 * t98.1 - t98.0 * t544 - qd[8] * t89 * t98.1
             + qd[6] * t68.0 * t74.1 * t98.1 - qd[8] * t68.0 * t74.0 * t98.0;
-        let t678 = t29 * t676;
-        let t679 = t30 * t677;
-        let t680 = t212 * t544;
-        let t681 = t542 - t445 - t541 - t675 - t678 + t679 + t680;
-        let t682 = qd[4] * t67.0 * t218 - qd[4] * t67.1 * t216 - t67.0 * t670
-            - t67.1 * (t444 - t443 - t524 - t658 - t664 + t665 + t668);
-        let t683 = t67.1 * t681 - qd[4] * t67.0 * t219 - qd[2] * t67.0 * t219;
+        let t679 = t29 * t677;
+        let t680 = t30 * t678;
+        let t681 = t212 * t545;
+        let t682 = t543 - t446 - t542 - t676 - t679 + t680 + t681;
+        let t683 = qd[4] * t67.0 * t218 - qd[4] * t67.1 * t216 - t67.0 * t671
+            - t67.1 * (t445 - t444 - t525 - t659 - t665 + t666 + t669);
         (
             t648,
             t649,
@@ -4691,49 +3452,49 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t718,
         t719,
     ) = {
-        let t684 = qd[4] * t67.1 * t219 + t67.0 * t681 + qd[2] * t67.1 * t219;
-        let t685 = t444 - t443 - t446 - t524 - t658 - t664 + t665 + t668;
-        let t686 = t525 - t659 - t666 + t667 + t669;
-        let t687 = qd[3] - t445 - t449 - t541 + t542 - t675 - t678 + t679 + t680;
-        let t688 = qd[5] * t67.1 * t68.1 * t222 - qd[4] * t67.0 * t68.0 * t222
-            + t67.1 * t68.0 * t686 - qd[4] * t67.1 * t68.0 * t221
-            - qd[5] * t67.0 * t68.1 * t221 - t67.0 * t68.0 * t685;
-        let t689 = qd[4] * t67.1 * t68.0 * t223 + qd[5] * t67.0 * t68.1 * t223
-            + t67.0 * t68.0 * t687 + qd[5] * t68.0 * t222 - t68.1 * t686 - qd[2] * t225;
-        let t690 = t68.1 * t685 - qd[5] * t68.0 * t221 + qd[4] * t67.0 * t68.0 * t223
-            - qd[5] * t67.1 * t68.1 * t223 - t67.1 * t68.0 * t687 + qd[2] * t224;
-        let t691 = t444 - t443 - t524 - t559 - t658 - t664 + t665 + t668;
-        let t692 = t522 + t523 + t525 - t561 - t659 - t666 + t667 + t669;
-        let t693 = qd[3] - t445 - t541 + t542 - t563 - t675 - t678 + t679 + t680;
-        let t694 = t76 * t692 - t228 * t419 + t227 * t421 + t78 * t691;
-        let t695 = qd[5] * t68.1 * t74.0 * t228 - t229 * t421 - t78 * t693
-            + qd[6] * t68.0 * t74.1 * t228 + t68.0 * t74.0 * t692 + qd[2] * t231;
-        let t696 = t229 * t419 - qd[5] * t68.1 * t74.0 * t227
-            - qd[6] * t68.0 * t74.1 * t227 - t68.0 * t74.0 * t691 - t76 * t693
+        let t684 = t67.1 * t682 - qd[4] * t67.0 * t219 - qd[2] * t67.0 * t219;
+        let t685 = qd[4] * t67.1 * t219 + t67.0 * t682 + qd[2] * t67.1 * t219;
+        let t686 = t445 - t444 - t447 - t525 - t659 - t665 + t666 + t669;
+        let t687 = t526 - t660 - t667 + t668 + t670;
+        let t688 = qd[3] - t446 - t450 - t542 + t543 - t676 - t679 + t680 + t681;
+        let t689 = qd[5] * t67.1 * t68.1 * t222 - qd[4] * t67.0 * t68.0 * t222
+            + t67.1 * t68.0 * t687 - qd[4] * t67.1 * t68.0 * t221
+            - qd[5] * t67.0 * t68.1 * t221 - t67.0 * t68.0 * t686;
+        let t690 = qd[4] * t67.1 * t68.0 * t223 + qd[5] * t67.0 * t68.1 * t223
+            + t67.0 * t68.0 * t688 + qd[5] * t68.0 * t222 - t68.1 * t687 - qd[2] * t225;
+        let t691 = t68.1 * t686 - qd[5] * t68.0 * t221 + qd[4] * t67.0 * t68.0 * t223
+            - qd[5] * t67.1 * t68.1 * t223 - t67.1 * t68.0 * t688 + qd[2] * t224;
+        let t692 = t445 - t444 - t525 - t560 - t659 - t665 + t666 + t669;
+        let t693 = t523 + t524 + t526 - t562 - t660 - t667 + t668 + t670;
+        let t694 = qd[3] - t446 - t542 + t543 - t564 - t676 - t679 + t680 + t681;
+        let t695 = t76 * t693 - t228 * t420 + t227 * t422 + t78 * t692;
+        let t696 = qd[5] * t68.1 * t74.0 * t228 - t229 * t422 - t78 * t694
+            + qd[6] * t68.0 * t74.1 * t228 + t68.0 * t74.0 * t693 + qd[2] * t231;
+        let t697 = t229 * t420 - qd[5] * t68.1 * t74.0 * t227
+            - qd[6] * t68.0 * t74.1 * t227 - t68.0 * t74.0 * t692 - t76 * t694
             + qd[2] * t230;
-        let t697 = t91 * t527;
-        let t698 = t91 * t529;
-        let t699 = t91 * t544;
-        let t700 = (t444 - t443 - t524 - t658 + t697);
-        let t701 = t444 - t443 - t524 - t658 - t664 + t665 + t668 - t700;
-        let t702 = (t522 + t523 + t525 - t659 + t698);
-        let t703 = t522 + t523 + t525 - t659 - t666 + t667 + t669 - t702;
-        let t704 = (qd[3] - t445 - t541 + t542 - t675 + t699);
-        let t705 = qd[3] - t445 - t541 + t542 - t675 - t678 + t679 + t680 - t704;
-        let t706 = t236 * t527 + t86 * t703 - t234 * t529 - t88 * t701;
-        let t707 = t238 * t529 + t88 * t705 - t236 * t544 - t90 * t703 - qd[2] * t240;
-        let t708 = t234 * t544 + t90 * t701 - t238 * t527 - t86 * t705 + qd[2] * t239;
-        let t709 = t28 * t673;
-        let t710 = t216 * t672;
-        let t711 = t214 * t673;
-        let t712 = t218 * t673;
-        let t713 = t67.0 * t219 * t673;
-        let t714 = t225 * t673;
-        let t715 = t231 * t673;
-        let t716 = t240 * t673;
-        let t717 = t216 * t674;
-        let t718 = t216 * t683;
-        let t719 = t216 * t689;
+        let t698 = t91 * t528;
+        let t699 = t91 * t530;
+        let t700 = t91 * t545;
+        let t701 = (t445 - t444 - t525 - t659 + t698);
+        let t702 = t445 - t444 - t525 - t659 - t665 + t666 + t669 - t701;
+        let t703 = (t523 + t524 + t526 - t660 + t699);
+        let t704 = t523 + t524 + t526 - t660 - t667 + t668 + t670 - t703;
+        let t705 = (qd[3] - t446 - t542 + t543 - t676 + t700);
+        let t706 = qd[3] - t446 - t542 + t543 - t676 - t679 + t680 + t681 - t705;
+        let t707 = t236 * t528 + t86 * t704 - t234 * t530 - t88 * t702;
+        let t708 = t238 * t530 + t88 * t706 - t236 * t545 - t90 * t704 - qd[2] * t240;
+        let t709 = t234 * t545 + t90 * t702 - t238 * t528 - t86 * t706 + qd[2] * t239;
+        let t710 = t28 * t674;
+        let t711 = t216 * t673;
+        let t712 = t214 * t674;
+        let t713 = t218 * t674;
+        let t714 = t67.0 * t219 * t674;
+        let t715 = t225 * t674;
+        let t716 = t231 * t674;
+        let t717 = t240 * t674;
+        let t718 = t216 * t675;
+        let t719 = t216 * t684;
         (
             t684,
             t685,
@@ -4811,62 +3572,62 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t754,
         t755,
     ) = {
-        let t720 = t216 * t695;
-        let t721 = t216 * t707;
-        let t722 = qd[2] * t103 + qd[4] * t103 + qd[5] * t105 + qd[6] * t84.0 * t98.1
+        let t720 = t216 * t690;
+        let t721 = t216 * t696;
+        let t722 = t216 * t708;
+        let t723 = qd[2] * t103 + qd[4] * t103 + qd[5] * t105 + qd[6] * t84.0 * t98.1
             - qd[7] * t98.0;
-        let t723 = qd[2] * t104 + qd[4] * t104 + qd[5] * t106 - qd[6] * t84.0 * t98.0
+        let t724 = qd[2] * t104 + qd[4] * t104 + qd[5] * t106 - qd[6] * t84.0 * t98.0
             - qd[7] * t98.1;
-        let t724 = qd[8] + t579 + t580 - t581 + t583;
-        let t725 = t32 * t723;
-        let t726 = t35 * t724;
-        let t727 = t33 * t722;
-        let t728 = t3 * t724;
-        let t729 = t33 * t723;
-        let t730 = t32 * t724;
-        let t731 = t342 * t722;
-        let t732 = t42 * t723;
-        let t733 = t35 * t722;
-        let t734 = t344 * t724;
-        let t735 = t31 * t723;
-        let t736 = t3 * t722;
-        let t737 = t34 * t724;
-        let t738 = t342 * t723;
-        let t739 = nalgebra::convert::<f64, T>(0.0294_f64) * t722;
-        let t740 = t343 * t723;
-        let t741 = t42 * t724;
-        let t742 = t36 * t722;
-        let t743 = t732 - t730 + t357 * (t728 - t729 - ((t732 - t730)));
-        let t744 = t357
-            * ((t727 + t734) - t727 + nalgebra::convert::<f64, T>(0.0046_f64) * t723
-                - nalgebra::convert::<f64, T>(0.0207_f64) * t724) - t727 - t734;
-        let t745 = t735 + t736
+        let t725 = qd[8] + t580 + t581 - t582 + t584;
+        let t726 = t32 * t724;
+        let t727 = t35 * t725;
+        let t728 = t33 * t723;
+        let t729 = t3 * t725;
+        let t730 = t33 * t724;
+        let t731 = t32 * t725;
+        let t732 = t342 * t723;
+        let t733 = t42 * t724;
+        let t734 = t35 * t723;
+        let t735 = t344 * t725;
+        let t736 = t31 * t724;
+        let t737 = t3 * t723;
+        let t738 = t34 * t725;
+        let t739 = t342 * t724;
+        let t740 = nalgebra::convert::<f64, T>(0.0294_f64) * t723;
+        let t741 = t343 * t724;
+        let t742 = t42 * t725;
+        let t743 = t36 * t723;
+        let t744 = t733 - t731 + t357 * (t729 - t730 - ((t733 - t731)));
+        let t745 = t357
+            * ((t728 + t735) - t728 + nalgebra::convert::<f64, T>(0.0046_f64) * t724
+                - nalgebra::convert::<f64, T>(0.0207_f64) * t725) - t728 - t735;
+        let t746 = t736 + t737
             + t357
-                * (t36 * t723 - ((t34 * t723 - t32 * t722 + t726)) - t342 * t724
-                    - ((t735 + t736)));
-        let t746 = t737 - t738
+                * (t36 * t724 - ((t34 * t724 - t32 * t723 + t727)) - t342 * t725
+                    - ((t736 + t737)));
+        let t747 = t738 - t739
             + t357
-                * (t31 * t724 - ((t35 * t723 - t727 + t36 * t724)) + t42 * t722
-                    - ((t737 - t738)));
-        let t747 = t728 + t733 - t357 * (t730 + t731 + (t728 + t733));
-        let t748 = t357
-            * ((t725 + t739) - t725
-                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t722
-                - nalgebra::convert::<f64, T>(0.008_f64) * t724) - t725 - t739;
-        let t749 = t726 - t740
+                * (t31 * t725 - ((t35 * t724 - t728 + t36 * t725)) + t42 * t723
+                    - ((t738 - t739)));
+        let t748 = t729 + t734 - t357 * (t731 + t732 + (t729 + t734));
+        let t749 = t357
+            * ((t726 + t740) - t726
+                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t723
+                - nalgebra::convert::<f64, T>(0.008_f64) * t725) - t726 - t740;
+        let t750 = t727 - t741
             + t357
-                * (t726 - ((t726 - t740))
-                    - nalgebra::convert::<f64, T>(0.0042_f64) * t722
-                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t723);
-        let t750 = t741 + t742
+                * (t727 - ((t727 - t741))
+                    - nalgebra::convert::<f64, T>(0.0042_f64) * t723
+                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t724);
+        let t751 = t742 + t743
             + t357
-                * (t3 * t723 - ((t31 * t722 - t725 - t33 * t724)) + t34 * t722
-                    - ((t741 + t742)));
-        let t751 = t357 * (t732 + t733 + (t729 + t731));
-        let t752 = t751 - t729 - t731;
-        let t753 = t33 * t676;
-        let t754 = t35 * t677;
-        let t755 = t36 * t544;
+                * (t3 * t724 - ((t31 * t723 - t726 - t33 * t725)) + t34 * t723
+                    - ((t742 + t743)));
+        let t752 = t357 * (t733 + t734 + (t730 + t732));
+        let t753 = t752 - t730 - t732;
+        let t754 = t33 * t677;
+        let t755 = t35 * t678;
         (
             t720,
             t721,
@@ -4944,50 +3705,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t790,
         t791,
     ) = {
-        let t756 = t103 * t749;
-        let t757 = t104 * t750;
-        let t758 = t90 * t752;
-        let t759 = t31 * t676 - t32 * t677 - t33 * t544 + t103 * t743 + t104 * t744
-            + t90 * t745;
-        let t760 = t34 * t677 - t32 * t676 + t35 * t544 + t103 * t746 + t104 * t747
-            + t90 * t748;
-        let t761 = t754 - t753 + t755 + t756 + t757 + t758;
-        let t762 = t103 * t759;
-        let t763 = t104 * t760;
-        let t764 = t90 * t761;
-        let t765 = t105 * t759;
-        let t766 = t106 * t760;
-        let t767 = t74.0 * t84.0 * t761;
-        let t768 = t84.0 * t98.1 * t759;
-        let t769 = t84.0 * t98.0 * t760;
-        let t770 = t84.1 * t761;
-        let t771 = t98.0 * t759;
-        let t772 = t98.1 * t760;
-        let t773 = qd[6] * t74.1 * t84.1 * t98.1 - qd[7] * t74.0 * t84.0 * t98.1
+        let t756 = t36 * t545;
+        let t757 = t103 * t750;
+        let t758 = t104 * t751;
+        let t759 = t90 * t753;
+        let t760 = t31 * t677 - t32 * t678 - t33 * t545 + t103 * t744 + t104 * t745
+            + t90 * t746;
+        let t761 = t34 * t678 - t32 * t677 + t35 * t545 + t103 * t747 + t104 * t748
+            + t90 * t749;
+        let t762 = t755 - t754 + t756 + t757 + t758 + t759;
+        let t763 = t103 * t760;
+        let t764 = t104 * t761;
+        let t765 = t90 * t762;
+        let t766 = t105 * t760;
+        let t767 = t106 * t761;
+        let t768 = t74.0 * t84.0 * t762;
+        let t769 = t84.0 * t98.1 * t760;
+        let t770 = t84.0 * t98.0 * t761;
+        let t771 = t84.1 * t762;
+        let t772 = t98.0 * t760;
+        let t773 = t98.1 * t761;
+        let t774 = qd[6] * t74.1 * t84.1 * t98.1 - qd[7] * t74.0 * t84.0 * t98.1
             - qd[8] * t74.0 * t84.1 * t98.0 - qd[6] * t74.0 * t98.0
             + qd[8] * t74.1 * t98.1;
-        let t774 = qd[7] * t74.0 * t84.0 * t98.0 - qd[6] * t74.1 * t84.1 * t98.0
+        let t775 = qd[7] * t74.0 * t84.0 * t98.0 - qd[6] * t74.1 * t84.1 * t98.0
             - qd[8] * t74.0 * t84.1 * t98.1 - qd[6] * t74.0 * t98.1
             - qd[8] * t74.1 * t98.0;
-        let t775 = t33 * t773;
-        let t776 = t35 * t774;
-        let t777 = t36 * t633;
-        let t778 = t105 * t749;
-        let t779 = t106 * t750;
-        let t780 = t74.0 * t84.0 * t752;
-        let t781 = t31 * t773 - t32 * t774 + t33 * t633 + t105 * t743 + t106 * t744
-            - t74.0 * t84.0 * t745;
-        let t782 = t34 * t774 - t32 * t773 - t35 * t633 + t105 * t746 + t106 * t747
-            - t74.0 * t84.0 * t748;
-        let t783 = t776 - t775 - t777 + t778 + t779 - t780;
-        let t784 = t103 * t781;
-        let t785 = t104 * t782;
-        let t786 = t90 * t783;
-        let t787 = qd[7] * t84.1 * t98.1 - qd[8] * t84.0 * t98.0;
-        let t788 = qd[7] * t84.1 * t98.0 + qd[8] * t84.0 * t98.1;
-        let t789 = t33 * t787;
-        let t790 = t35 * t788;
-        let t791 = t343 * qd[7] * t84.0;
+        let t776 = t33 * t774;
+        let t777 = t35 * t775;
+        let t778 = t36 * t634;
+        let t779 = t105 * t750;
+        let t780 = t106 * t751;
+        let t781 = t74.0 * t84.0 * t753;
+        let t782 = t31 * t774 - t32 * t775 + t33 * t634 + t105 * t744 + t106 * t745
+            - t74.0 * t84.0 * t746;
+        let t783 = t34 * t775 - t32 * t774 - t35 * t634 + t105 * t747 + t106 * t748
+            - t74.0 * t84.0 * t749;
+        let t784 = t777 - t776 - t778 + t779 + t780 - t781;
+        let t785 = t103 * t782;
+        let t786 = t104 * t783;
+        let t787 = t90 * t784;
+        let t788 = qd[7] * t84.1 * t98.1 - qd[8] * t84.0 * t98.0;
+        let t789 = qd[7] * t84.1 * t98.0 + qd[8] * t84.0 * t98.1;
+        let t790 = t33 * t788;
+        let t791 = t35 * t789;
         (
             t756,
             t757,
@@ -5065,50 +3826,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t826,
         t827,
     ) = {
-        let t792 = t84.0 * t98.1 * t749;
-        let t793 = t84.0 * t98.0 * t750;
-        let t794 = t84.1 * t752;
-        let t795 = t31 * t787 + t32 * t788 + t42 * qd[7] * t84.0 + t84.0 * t98.1 * t743
-            - t84.0 * t98.0 * t744 + t84.1 * t745;
-        let t796 = t84.0 * t98.1 * t746 - t32 * t787 - t34 * t788 - t342 * qd[7] * t84.0
-            - t84.0 * t98.0 * t747 + t84.1 * t748;
-        let t797 = t792 - t789 - t790 - t791 - t793 + t794;
-        let t798 = t103 * t795;
-        let t799 = t104 * t796;
-        let t800 = t90 * t797;
-        let t801 = t42 * qd[8] * t98.1;
-        let t802 = t35 * qd[8] * t98.0;
-        let t803 = t98.0 * t749;
-        let t804 = t98.1 * t750;
-        let t805 = t344 * qd[8] * t98.1 + t32 * qd[8] * t98.0 + t98.0 * t743
-            + t98.1 * t744;
-        let t806 = t3 * qd[8] * t98.1 + t34 * qd[8] * t98.0 - t98.0 * t746
-            - t98.1 * t747;
-        let t807 = t801 + t802 - t803 - t804;
-        let t808 = t103 * t805;
-        let t809 = t104 * t806;
-        let t810 = t90 * t807;
-        let t811 = t103 * t745;
-        let t812 = t104 * t748;
-        let t813 = t107.1 * t660 - qd[9] * t99 * t107.0 + t107.0 * t527
+        let t792 = t343 * qd[7] * t84.0;
+        let t793 = t84.0 * t98.1 * t750;
+        let t794 = t84.0 * t98.0 * t751;
+        let t795 = t84.1 * t753;
+        let t796 = t31 * t788 + t32 * t789 + t42 * qd[7] * t84.0 + t84.0 * t98.1 * t744
+            - t84.0 * t98.0 * t745 + t84.1 * t746;
+        let t797 = t84.0 * t98.1 * t747 - t32 * t788 - t34 * t789 - t342 * qd[7] * t84.0
+            - t84.0 * t98.0 * t748 + t84.1 * t749;
+        let t798 = t793 - t790 - t791 - t792 - t794 + t795;
+        let t799 = t103 * t796;
+        let t800 = t104 * t797;
+        let t801 = t90 * t798;
+        let t802 = t42 * qd[8] * t98.1;
+        let t803 = t35 * qd[8] * t98.0;
+        let t804 = t98.0 * t750;
+        let t805 = t98.1 * t751;
+        let t806 = t344 * qd[8] * t98.1 + t32 * qd[8] * t98.0 + t98.0 * t744
+            + t98.1 * t745;
+        let t807 = t3 * qd[8] * t98.1 + t34 * qd[8] * t98.0 - t98.0 * t747
+            - t98.1 * t748;
+        let t808 = t802 + t803 - t804 - t805;
+        let t809 = t103 * t806;
+        let t810 = t104 * t807;
+        let t811 = t90 * t808;
+        let t812 = t103 * t746;
+        let t813 = t104 * t749;
+        let t814 = t107.1 * t661 - qd[9] * t99 * t107.0 + t107.0 * t528
             + qd[9] * t86 * t107.1;
-        let t814 = t107.1 * t527 - t107.0 * t660 - qd[9] * t99 * t107.1
+        let t815 = t107.1 * t528 - t107.0 * t661 - qd[9] * t99 * t107.1
             - qd[9] * t86 * t107.0;
-        let t815 = t107.1 * t662 - qd[9] * t101 * t107.0 + t107.0 * t529
+        let t816 = t107.1 * t663 - qd[9] * t101 * t107.0 + t107.0 * t530
             + qd[9] * t88 * t107.1;
-        let t816 = t107.1 * t529 - t107.0 * t662 - qd[9] * t101 * t107.1
+        let t817 = t107.1 * t530 - t107.0 * t663 - qd[9] * t101 * t107.1
             - qd[9] * t88 * t107.0;
-        let t817 = t38 * t813;
-        let t818 = t39 * t814;
-        let t819 = t244 * t661;
-        let t820 = t38 * t815;
-        let t821 = t39 * t816;
-        let t822 = t244 * t663;
-        let t823 = t522 + t523 + t525 - t659 + t698 + t820 - t821 + t822;
-        let t824 = t823;
-        let t825 = t824 + qd[2] * t252;
-        let t826 = t444 - t443 - t524 - t658 + t697 + t817 - t818 + t819 - qd[2] * t253;
-        let t827 = t824 + qd[2] * t254;
+        let t818 = t38 * t814;
+        let t819 = t39 * t815;
+        let t820 = t244 * t662;
+        let t821 = t38 * t816;
+        let t822 = t39 * t817;
+        let t823 = t244 * t664;
+        let t824 = t523 + t524 + t526 - t660 + t699 + t821 - t822 + t823;
+        let t825 = t824;
+        let t826 = t825 + qd[2] * t252;
+        let t827 = t445 - t444 - t525 - t659 + t698 + t818 - t819 + t820 - qd[2] * t253;
         (
             t792,
             t793,
@@ -5186,52 +3947,52 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t862,
         t863,
     ) = {
-        let t828 = t107.1 * t676 - qd[9] * t103 * t107.0 + t107.0 * t544
+        let t828 = t825 + qd[2] * t254;
+        let t829 = t107.1 * t677 - qd[9] * t103 * t107.0 + t107.0 * t545
             + qd[9] * t90 * t107.1;
-        let t829 = t107.1 * t544 - t107.0 * t676 - qd[9] * t103 * t107.1
+        let t830 = t107.1 * t545 - t107.0 * t677 - qd[9] * t103 * t107.1
             - qd[9] * t90 * t107.0;
-        let t830 = t38 * t828;
-        let t831 = t39 * t829;
-        let t832 = t244 * t677;
-        let t833 = t542 - t445 - t541 - t675 + t699 + t830 - t831 + t832;
-        let t834 = qd[4] * t67.0 * t254 - qd[4] * t67.1 * t253 - t67.0 * t823
-            - t67.1 * (t444 - t443 - t524 - t658 + t697 + t817 - t818 + t819);
-        let t835 = t67.1 * t833 - qd[4] * t67.0 * t255 - qd[2] * t67.0 * t255;
-        let t836 = qd[4] * t67.1 * t255 + t67.0 * t833 + qd[2] * t67.1 * t255;
-        let t837 = t444 - t443 - t446 - t524 - t658 + t697 + t817 - t818 + t819;
-        let t838 = t525 - t659 + t698 + t820 - t821 + t822;
-        let t839 = qd[3] - t445 - t449 - t541 + t542 - t675 + t699 + t830 - t831 + t832;
-        let t840 = qd[5] * t67.1 * t68.1 * t258 - qd[4] * t67.0 * t68.0 * t258
-            + t67.1 * t68.0 * t838 - qd[4] * t67.1 * t68.0 * t257
-            - qd[5] * t67.0 * t68.1 * t257 - t67.0 * t68.0 * t837;
-        let t841 = qd[4] * t67.1 * t68.0 * t259 + qd[5] * t67.0 * t68.1 * t259
-            + t67.0 * t68.0 * t839 + qd[5] * t68.0 * t258 - t68.1 * t838 - qd[2] * t261;
-        let t842 = t68.1 * t837 - qd[5] * t68.0 * t257 + qd[4] * t67.0 * t68.0 * t259
-            - qd[5] * t67.1 * t68.1 * t259 - t67.1 * t68.0 * t839 + qd[2] * t260;
-        let t843 = t444 - t443 - t524 - t559 - t658 + t697 + t817 - t818 + t819;
-        let t844 = t522 + t523 + t525 - t561 - t659 + t698 + t820 - t821 + t822;
-        let t845 = qd[3] - t445 - t541 + t542 - t563 - t675 + t699 + t830 - t831 + t832;
-        let t846 = t76 * t844 - t264 * t419 + t263 * t421 + t78 * t843;
-        let t847 = qd[5] * t68.1 * t74.0 * t264 - t265 * t421 - t78 * t845
-            + qd[6] * t68.0 * t74.1 * t264 + t68.0 * t74.0 * t844 + qd[2] * t267;
-        let t848 = t265 * t419 - qd[5] * t68.1 * t74.0 * t263
-            - qd[6] * t68.0 * t74.1 * t263 - t68.0 * t74.0 * t843 - t76 * t845
+        let t831 = t38 * t829;
+        let t832 = t39 * t830;
+        let t833 = t244 * t678;
+        let t834 = t543 - t446 - t542 - t676 + t700 + t831 - t832 + t833;
+        let t835 = qd[4] * t67.0 * t254 - qd[4] * t67.1 * t253 - t67.0 * t824
+            - t67.1 * (t445 - t444 - t525 - t659 + t698 + t818 - t819 + t820);
+        let t836 = t67.1 * t834 - qd[4] * t67.0 * t255 - qd[2] * t67.0 * t255;
+        let t837 = qd[4] * t67.1 * t255 + t67.0 * t834 + qd[2] * t67.1 * t255;
+        let t838 = t445 - t444 - t447 - t525 - t659 + t698 + t818 - t819 + t820;
+        let t839 = t526 - t660 + t699 + t821 - t822 + t823;
+        let t840 = qd[3] - t446 - t450 - t542 + t543 - t676 + t700 + t831 - t832 + t833;
+        let t841 = qd[5] * t67.1 * t68.1 * t258 - qd[4] * t67.0 * t68.0 * t258
+            + t67.1 * t68.0 * t839 - qd[4] * t67.1 * t68.0 * t257
+            - qd[5] * t67.0 * t68.1 * t257 - t67.0 * t68.0 * t838;
+        let t842 = qd[4] * t67.1 * t68.0 * t259 + qd[5] * t67.0 * t68.1 * t259
+            + t67.0 * t68.0 * t840 + qd[5] * t68.0 * t258 - t68.1 * t839 - qd[2] * t261;
+        let t843 = t68.1 * t838 - qd[5] * t68.0 * t257 + qd[4] * t67.0 * t68.0 * t259
+            - qd[5] * t67.1 * t68.1 * t259 - t67.1 * t68.0 * t840 + qd[2] * t260;
+        let t844 = t445 - t444 - t525 - t560 - t659 + t698 + t818 - t819 + t820;
+        let t845 = t523 + t524 + t526 - t562 - t660 + t699 + t821 - t822 + t823;
+        let t846 = qd[3] - t446 - t542 + t543 - t564 - t676 + t700 + t831 - t832 + t833;
+        let t847 = t76 * t845 - t264 * t420 + t263 * t422 + t78 * t844;
+        let t848 = qd[5] * t68.1 * t74.0 * t264 - t265 * t422 - t78 * t846
+            + qd[6] * t68.0 * t74.1 * t264 + t68.0 * t74.0 * t845 + qd[2] * t267;
+        let t849 = t265 * t420 - qd[5] * t68.1 * t74.0 * t263
+            - qd[6] * t68.0 * t74.1 * t263 - t68.0 * t74.0 * t844 - t76 * t846
             + qd[2] * t266;
-        let t849 = t444 - t443 - t524 - t658 + t697 - t700 + t817 - t818 + t819;
-        let t850 = t522 + t523 + t525 - t659 + t698 - t702 + t820 - t821 + t822;
-        let t851 = qd[3] - t445 - t541 + t542 - t675 + t699 - t704 + t830 - t831 + t832;
-        let t852 = t270 * t527 + t86 * t850 - t269 * t529 - t88 * t849;
-        let t853 = t271 * t529 + t88 * t851 - t270 * t544 - t90 * t850 - qd[2] * t273;
-        let t854 = t269 * t544 + t90 * t849 - t271 * t527 - t86 * t851 + qd[2] * t272;
-        let t855 = t100 * t850 - t270 * t661 + t269 * t663 + t102 * t849;
-        let t856 = t270 * t677 - t271 * t663 - t102 * t851 + t104 * t850 + qd[2] * t276;
-        let t857 = t271 * t661 - t269 * t677 - t104 * t849 - t100 * t851 + qd[2] * t275;
-        let t858 = t37 * t826;
-        let t859 = t253 * t825;
-        let t860 = t252 * t826;
-        let t861 = t254 * t826;
-        let t862 = t67.0 * t255 * t826;
-        let t863 = t261 * t826;
+        let t850 = t445 - t444 - t525 - t659 + t698 - t701 + t818 - t819 + t820;
+        let t851 = t523 + t524 + t526 - t660 + t699 - t703 + t821 - t822 + t823;
+        let t852 = qd[3] - t446 - t542 + t543 - t676 + t700 - t705 + t831 - t832 + t833;
+        let t853 = t270 * t528 + t86 * t851 - t269 * t530 - t88 * t850;
+        let t854 = t271 * t530 + t88 * t852 - t270 * t545 - t90 * t851 - qd[2] * t273;
+        let t855 = t269 * t545 + t90 * t850 - t271 * t528 - t86 * t852 + qd[2] * t272;
+        let t856 = t100 * t851 - t270 * t662 + t269 * t664 + t102 * t850;
+        let t857 = t270 * t678 - t271 * t664 - t102 * t852 + t104 * t851 + qd[2] * t276;
+        let t858 = t271 * t662 - t269 * t678 - t104 * t850 - t100 * t852 + qd[2] * t275;
+        let t859 = t37 * t827;
+        let t860 = t253 * t826;
+        let t861 = t252 * t827;
+        let t862 = t254 * t827;
+        let t863 = t67.0 * t255 * t827;
         (
             t828,
             t829,
@@ -5309,58 +4070,54 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t898,
         t899,
     ) = {
-        let t864 = t267 * t826;
-        let t865 = t273 * t826;
-        let t866 = t276 * t826;
-        let t867 = t253 * t827;
-        let t868 = t253 * t835;
-        let t869 = t253 * t841;
-        let t870 = t253 * t847;
-        let t871 = t253 * t853;
-        let t872 = t253 * t856;
-        let t873 = qd[2] * t112 + qd[4] * t112 + qd[5] * t114 + qd[6] * t116
+        let t864 = t261 * t827;
+        let t865 = t267 * t827;
+        let t866 = t273 * t827;
+        let t867 = t276 * t827;
+        let t868 = t253 * t828;
+        let t869 = t253 * t836;
+        let t870 = t253 * t842;
+        let t871 = t253 * t848;
+        let t872 = t253 * t854;
+        let t873 = t253 * t857;
+        let t874 = qd[2] * t112 + qd[4] * t112 + qd[5] * t114 + qd[6] * t116
             - qd[7] * t98.0 * t107.1 + qd[8] * t107.0;
-        let t874 = qd[2] * t113 + qd[4] * t113 - qd[5] * t115 + qd[6] * t117
+        let t875 = qd[2] * t113 + qd[4] * t113 - qd[5] * t115 + qd[6] * t117
             + qd[7] * t98.0 * t107.0 + qd[8] * t107.1;
-        let t875 = qd[9] + qd[6] * t84.0 * t98.0 + qd[7] * t98.1 - qd[2] * t104
+        let t876 = qd[9] + qd[6] * t84.0 * t98.0 + qd[7] * t98.1 - qd[2] * t104
             - qd[4] * t104 - qd[5] * t106;
-        let t876 = t8 * t874;
-        let t877 = t43 * t875;
-        let t878 = t41 * t873;
-        let t879 = t334 * t875;
-        let t880 = t41 * t874;
-        let t881 = t8 * t875;
-        let t882 = t345 * t873;
-        let t883 = t56 * t874;
-        let t884 = t43 * t873;
-        let t885 = nalgebra::convert::<f64, T>(0.002_f64) * t875;
-        let t886 = t40 * t874;
-        let t887 = t334 * t873;
-        let t888 = t42 * t875;
-        let t889 = t345 * t874;
-        let t890 = t33 * t873;
-        let t891 = t346 * t874;
-        let t892 = t56 * t875;
-        let t893 = t44 * t873;
-        let t894 = t881 + t883 - t357 * (t879 + t880 + (t881 + t883));
-        let t895 = t357
-            * ((t878 + t885) - t878 - nalgebra::convert::<f64, T>(0.0006_f64) * t874
-                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t875) - t878
-            - t885;
-        let t896 = t886 - t887
+        let t877 = t8 * t875;
+        let t878 = t43 * t876;
+        let t879 = t41 * t874;
+        let t880 = t334 * t876;
+        let t881 = t41 * t875;
+        let t882 = t8 * t876;
+        let t883 = t345 * t874;
+        let t884 = t56 * t875;
+        let t885 = t43 * t874;
+        let t886 = nalgebra::convert::<f64, T>(0.002_f64) * t876;
+        let t887 = t40 * t875;
+        let t888 = t334 * t874;
+        let t889 = t42 * t876;
+        let t890 = t345 * t875;
+        let t891 = t33 * t874;
+        let t892 = t346 * t875;
+        let t893 = t56 * t876;
+        let t894 = t44 * t874;
+        let t895 = t882 + t884 - t357 * (t880 + t881 + (t882 + t884));
+        let t896 = t357
+            * ((t879 + t886) - t879 - nalgebra::convert::<f64, T>(0.0006_f64) * t875
+                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t876) - t879
+            - t886;
+        let t897 = t887 - t888
             + t357
-                * (t345 * t875 - ((t8 * t873 + t42 * t874 - t877)) + t44 * t874
-                    - ((t886 - t887)));
-        let t897 = t888 + t889
+                * (t345 * t876 - ((t8 * t874 + t42 * t875 - t878)) + t44 * t875
+                    - ((t887 - t888)));
+        let t898 = t889 + t890
             + t357
-                * (t40 * t875 - ((t44 * t875 - t878 - t43 * t874)) + t56 * t873
-                    - ((t888 + t889)));
-        let t898 = t357 * (t881 + t882 + (t879 + t884)) - t879 - t884;
-        let t899 = t876 - t890
-            + t357
-                * (t876 - ((t876 - t890))
-                    - nalgebra::convert::<f64, T>(0.0029_f64) * t873
-                    - nalgebra::convert::<f64, T>(0.0024_f64) * t875);
+                * (t40 * t876 - ((t44 * t876 - t879 - t43 * t875)) + t56 * t874
+                    - ((t889 + t890)));
+        let t899 = t357 * (t882 + t883 + (t880 + t885)) - t880 - t885;
         (
             t864,
             t865,
@@ -5438,50 +4195,53 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t934,
         t935,
     ) = {
-        let t900 = t357 * (t886 - t877 + (t877 + t891) + t409 * t873) - t877 - t891;
-        let t901 = t892 + t893
+        let t900 = t877 - t891
             + t357
-                * (t42 * t873 - ((t40 * t873 + t876 - t41 * t875)) - t334 * t874
-                    - ((t892 + t893)));
-        let t902 = t357 * (t883 - t884 - ((t882 - t880)));
-        let t903 = t882 - t880 + t902;
-        let t904 = t41 * t828;
-        let t905 = t43 * t829;
-        let t906 = t346 * t677;
-        let t907 = t112 * t900;
-        let t908 = t113 * t901;
-        let t909 = t104 * t903;
-        let t910 = t40 * t828 + t8 * t829 + t56 * t677 + t112 * t894 + t113 * t895
-            - t104 * t896;
-        let t911 = t8 * t828 + t42 * t829 + t345 * t677 + t112 * t897 + t113 * t898
-            - t104 * t899;
-        let t912 = t907 - t904 - t905 - t906 + t908 - t909;
-        let t913 = t112 * t910;
-        let t914 = t113 * t911;
-        let t915 = t104 * t912;
-        let t916 = t114 * t910;
-        let t917 = t115 * t911;
-        let t918 = t106 * t912;
-        let t919 = t116 * t910;
-        let t920 = t117 * t911;
-        let t921 = t84.0 * t98.0 * t912;
-        let t922 = t98.0 * t107.1 * t910;
-        let t923 = t98.0 * t107.0 * t911;
-        let t924 = t98.1 * t912;
-        let t925 = t107.0 * t910;
-        let t926 = t107.1 * t911;
-        let t927 = t107.1 * t773 - qd[9] * t105 * t107.0 - qd[6] * t74.1 * t84.0 * t107.0
+                * (t877 - ((t877 - t891))
+                    - nalgebra::convert::<f64, T>(0.0029_f64) * t874
+                    - nalgebra::convert::<f64, T>(0.0024_f64) * t876);
+        let t901 = t357 * (t887 - t878 + (t878 + t892) + t410 * t874) - t878 - t892;
+        let t902 = t893 + t894
+            + t357
+                * (t42 * t874 - ((t40 * t874 + t877 - t41 * t876)) - t334 * t875
+                    - ((t893 + t894)));
+        let t903 = t357 * (t884 - t885 - ((t883 - t881)));
+        let t904 = t883 - t881 + t903;
+        let t905 = t41 * t829;
+        let t906 = t43 * t830;
+        let t907 = t346 * t678;
+        let t908 = t112 * t901;
+        let t909 = t113 * t902;
+        let t910 = t104 * t904;
+        let t911 = t40 * t829 + t8 * t830 + t56 * t678 + t112 * t895 + t113 * t896
+            - t104 * t897;
+        let t912 = t8 * t829 + t42 * t830 + t345 * t678 + t112 * t898 + t113 * t899
+            - t104 * t900;
+        let t913 = t908 - t905 - t906 - t907 + t909 - t910;
+        let t914 = t112 * t911;
+        let t915 = t113 * t912;
+        let t916 = t104 * t913;
+        let t917 = t114 * t911;
+        let t918 = t115 * t912;
+        let t919 = t106 * t913;
+        let t920 = t116 * t911;
+        let t921 = t117 * t912;
+        let t922 = t84.0 * t98.0 * t913;
+        let t923 = t98.0 * t107.1 * t911;
+        let t924 = t98.0 * t107.0 * t912;
+        let t925 = t98.1 * t913;
+        let t926 = t107.0 * t911;
+        let t927 = t107.1 * t912;
+        let t928 = t107.1 * t774 - qd[9] * t105 * t107.0 - qd[6] * t74.1 * t84.0 * t107.0
             - qd[7] * t74.0 * t84.1 * t107.0 - qd[9] * t74.0 * t84.0 * t107.1;
-        let t928 = qd[9] * t74.0 * t84.0 * t107.0 - t107.0 * t773 - qd[9] * t105 * t107.1
+        let t929 = qd[9] * t74.0 * t84.0 * t107.0 - t107.0 * t774 - qd[9] * t105 * t107.1
             - qd[6] * t74.1 * t84.0 * t107.1 - qd[7] * t74.0 * t84.1 * t107.1;
-        let t929 = t41 * t927;
-        let t930 = t43 * t928;
-        let t931 = t346 * t774;
-        let t932 = t114 * t900;
-        let t933 = t115 * t901;
-        let t934 = t106 * t903;
-        let t935 = t40 * t927 + t8 * t928 + t56 * t774 + t114 * t894 - t115 * t895
-            - t106 * t896;
+        let t930 = t41 * t928;
+        let t931 = t43 * t929;
+        let t932 = t346 * t775;
+        let t933 = t114 * t901;
+        let t934 = t115 * t902;
+        let t935 = t106 * t904;
         (
             t900,
             t901,
@@ -5559,51 +4319,52 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t970,
         t971,
     ) = {
-        let t936 = t8 * t927 + t42 * t928 + t345 * t774 + t114 * t897 - t115 * t898
-            - t106 * t899;
-        let t937 = t932 - t929 - t930 - t931 - t933 - t934;
-        let t938 = t112 * t935;
-        let t939 = t113 * t936;
-        let t940 = t104 * t937;
-        let t941 = qd[7] * t84.1 * t98.0 + qd[8] * t84.0 * t98.1;
-        let t942 = qd[7] * t84.1 * t98.1 * t107.1 - qd[8] * t84.0 * t98.0 * t107.1
+        let t936 = t40 * t928 + t8 * t929 + t56 * t775 + t114 * t895 - t115 * t896
+            - t106 * t897;
+        let t937 = t8 * t928 + t42 * t929 + t345 * t775 + t114 * t898 - t115 * t899
+            - t106 * t900;
+        let t938 = t933 - t930 - t931 - t932 - t934 - t935;
+        let t939 = t112 * t936;
+        let t940 = t113 * t937;
+        let t941 = t104 * t938;
+        let t942 = qd[7] * t84.1 * t98.0 + qd[8] * t84.0 * t98.1;
+        let t943 = qd[7] * t84.1 * t98.1 * t107.1 - qd[8] * t84.0 * t98.0 * t107.1
             - qd[9] * t84.0 * t98.1 * t107.0 - qd[7] * t84.0 * t107.0
             + qd[9] * t84.1 * t107.1;
-        let t943 = qd[8] * t84.0 * t98.0 * t107.0 - qd[7] * t84.1 * t98.1 * t107.0
+        let t944 = qd[8] * t84.0 * t98.0 * t107.0 - qd[7] * t84.1 * t98.1 * t107.0
             - qd[9] * t84.0 * t98.1 * t107.1 - qd[7] * t84.0 * t107.1
             - qd[9] * t84.1 * t107.0;
-        let t944 = t41 * t942;
-        let t945 = t43 * t943;
-        let t946 = t44 * t941;
-        let t947 = t116 * t900;
-        let t948 = t117 * t901;
-        let t949 = t84.0 * t98.0 * t903;
-        let t950 = t40 * t942 + t8 * t943 - t41 * t941 + t116 * t894 + t117 * t895
-            + t84.0 * t98.0 * t896;
-        let t951 = t8 * t942 + t42 * t943 - t43 * t941 + t116 * t897 + t117 * t898
-            + t84.0 * t98.0 * t899;
-        let t952 = t946 - t944 - t945 + t947 + t948 + t949;
-        let t953 = t112 * t950;
-        let t954 = t113 * t951;
-        let t955 = t104 * t952;
-        let t956 = qd[9] * t98.0 * t107.0 - qd[8] * t98.1 * t107.1;
-        let t957 = qd[8] * t98.1 * t107.0 + qd[9] * t98.0 * t107.1;
-        let t958 = t41 * t956;
-        let t959 = t43 * t957;
-        let t960 = t346 * qd[8] * t98.0;
-        let t961 = t98.0 * t107.1 * t900;
-        let t962 = t98.0 * t107.0 * t901;
-        let t963 = t98.1 * t903;
-        let t964 = t40 * t956 + t8 * t957 + t56 * qd[8] * t98.0 - t98.0 * t107.1 * t894
-            + t98.0 * t107.0 * t895 + t98.1 * t896;
-        let t965 = t8 * t956 + t42 * t957 + t345 * qd[8] * t98.0 - t98.0 * t107.1 * t897
-            + t98.0 * t107.0 * t898 + t98.1 * t899;
-        let t966 = t962 - t958 - t959 - t960 - t961 + t963;
-        let t967 = t112 * t964;
-        let t968 = t113 * t965;
-        let t969 = t104 * t966;
-        let t970 = t41 * qd[9] * t107.1;
-        let t971 = t345 * qd[9] * t107.0;
+        let t945 = t41 * t943;
+        let t946 = t43 * t944;
+        let t947 = t44 * t942;
+        let t948 = t116 * t901;
+        let t949 = t117 * t902;
+        let t950 = t84.0 * t98.0 * t904;
+        let t951 = t40 * t943 + t8 * t944 - t41 * t942 + t116 * t895 + t117 * t896
+            + t84.0 * t98.0 * t897;
+        let t952 = t8 * t943 + t42 * t944 - t43 * t942 + t116 * t898 + t117 * t899
+            + t84.0 * t98.0 * t900;
+        let t953 = t947 - t945 - t946 + t948 + t949 + t950;
+        let t954 = t112 * t951;
+        let t955 = t113 * t952;
+        let t956 = t104 * t953;
+        let t957 = qd[9] * t98.0 * t107.0 - qd[8] * t98.1 * t107.1;
+        let t958 = qd[8] * t98.1 * t107.0 + qd[9] * t98.0 * t107.1;
+        let t959 = t41 * t957;
+        let t960 = t43 * t958;
+        let t961 = t346 * qd[8] * t98.0;
+        let t962 = t98.0 * t107.1 * t901;
+        let t963 = t98.0 * t107.0 * t902;
+        let t964 = t98.1 * t904;
+        let t965 = t40 * t957 + t8 * t958 + t56 * qd[8] * t98.0 - t98.0 * t107.1 * t895
+            + t98.0 * t107.0 * t896 + t98.1 * t897;
+        let t966 = t8 * t957 + t42 * t958 + t345 * qd[8] * t98.0 - t98.0 * t107.1 * t898
+            + t98.0 * t107.0 * t899 + t98.1 * t900;
+        let t967 = t963 - t959 - t960 - t961 - t962 + t964;
+        let t968 = t112 * t965;
+        let t969 = t113 * t966;
+        let t970 = t104 * t967;
+        let t971 = t41 * qd[9] * t107.1;
         (
             t936,
             t937,
@@ -5681,57 +4442,56 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1006,
         t1007,
     ) = {
-        let t972 = t107.0 * t900;
-        let t973 = t107.1 * t901;
-        let t974 = t40 * qd[9] * t107.1 - t334 * qd[9] * t107.0 + t107.0 * t894
-            + t107.1 * t895;
-        let t975 = t8 * qd[9] * t107.1 - t33 * qd[9] * t107.0 + t107.0 * t897
-            + t107.1 * t898;
-        let t976 = t971 - t970 + t972 + t973;
-        let t977 = t112 * t974;
-        let t978 = t113 * t975;
-        let t979 = t104 * t976;
-        let t980 = t112 * t896;
-        let t981 = t113 * t899;
-        let t982 = t65 * t813;
-        let t983 = t65 * t815;
-        let t984 = t46
-            * (t121.1 * t813 - qd[10] * t108 * t121.0 - t121.0 * t661
+        let t972 = t345 * qd[9] * t107.0;
+        let t973 = t107.0 * t901;
+        let t974 = t107.1 * t902;
+        let t975 = t40 * qd[9] * t107.1 - t334 * qd[9] * t107.0 + t107.0 * t895
+            + t107.1 * t896;
+        let t976 = t8 * qd[9] * t107.1 - t33 * qd[9] * t107.0 + t107.0 * t898
+            + t107.1 * t899;
+        let t977 = t972 - t971 + t973 + t974;
+        let t978 = t112 * t975;
+        let t979 = t113 * t976;
+        let t980 = t104 * t977;
+        let t981 = t112 * t897;
+        let t982 = t113 * t900;
+        let t983 = t65 * t814;
+        let t984 = t65 * t816;
+        let t985 = t46
+            * (t121.1 * t814 - qd[10] * t108 * t121.0 - t121.0 * t662
                 + qd[10] * t100 * t121.1);
-        let t985 = t47
-            * (t121.0 * t813 + qd[10] * t108 * t121.1 + t121.1 * t661
+        let t986 = t47
+            * (t121.0 * t814 + qd[10] * t108 * t121.1 + t121.1 * t662
                 + qd[10] * t100 * t121.0);
-        let t986 = t280 * t814;
-        let t987 = t46
-            * (t121.1 * t815 - qd[10] * t110 * t121.0 - t121.0 * t663
+        let t987 = t280 * t815;
+        let t988 = t46
+            * (t121.1 * t816 - qd[10] * t110 * t121.0 - t121.0 * t664
                 - qd[10] * t102 * t121.1);
-        let t988 = t47
-            * (qd[10] * t102 * t121.0 - t121.0 * t815 - qd[10] * t110 * t121.1
-                - t121.1 * t663);
-        let t989 = t280 * t816;
-        let t990 = t522 + t523 + t525 - t659 + t698 + t983 + t987 - t988 - t989;
-        let t991 = t990;
-        let t992 = t991 + qd[2] * t288;
-        let t993 = t444 - t443 - t524 - t658 + t697 + t982 + t984 + t985 - t986
+        let t989 = t47
+            * (qd[10] * t102 * t121.0 - t121.0 * t816 - qd[10] * t110 * t121.1
+                - t121.1 * t664);
+        let t990 = t280 * t817;
+        let t991 = t523 + t524 + t526 - t660 + t699 + t984 + t988 - t989 - t990;
+        let t992 = t991;
+        let t993 = t992 + qd[2] * t288;
+        let t994 = t445 - t444 - t525 - t659 + t698 + t983 + t985 + t986 - t987
             - qd[2] * t289;
-        let t994 = t991 + qd[2] * t290;
-        let t995 = t65 * t828;
-        let t996 = t121.1 * t828 - qd[10] * t112 * t121.0 - t121.0 * t677
+        let t995 = t992 + qd[2] * t290;
+        let t996 = t65 * t829;
+        let t997 = t121.1 * t829 - qd[10] * t112 * t121.0 - t121.0 * t678
             - qd[10] * t104 * t121.1;
-        let t997 = qd[10] * t104 * t121.0 - t121.0 * t828 - qd[10] * t112 * t121.1
-            - t121.1 * t677;
-        let t998 = t46 * t996;
-        let t999 = t47 * t997;
-        let t1000 = t280 * t829;
-        let t1001 = t542 - t445 - t541 - t675 + t699 + t995 + t998 - t999 - t1000;
-        let t1002 = qd[4] * t67.0 * t290 - qd[4] * t67.1 * t289 - t67.0 * t990
-            - t67.1 * (t444 - t443 - t524 - t658 + t697 + t982 + t984 + t985 - t986);
-        let t1003 = t67.1 * t1001 - qd[4] * t67.0 * t291 - qd[2] * t67.0 * t291;
-        let t1004 = qd[4] * t67.1 * t291 + t67.0 * t1001 + qd[2] * t67.1 * t291;
-        let t1005 = t444 - t443 - t446 - t524 - t658 + t697 + t982 + t984 + t985 - t986;
-        let t1006 = t525 - t659 + t698 + t983 + t987 - t988 - t989;
-        let t1007 = qd[3] - t445 - t449 - t541 + t542 - t675 + t699 + t995 + t998 - t999
-            - t1000;
+        let t998 = qd[10] * t104 * t121.0 - t121.0 * t829 - qd[10] * t112 * t121.1
+            - t121.1 * t678;
+        let t999 = t46 * t997;
+        let t1000 = t47 * t998;
+        let t1001 = t280 * t830;
+        let t1002 = t543 - t446 - t542 - t676 + t700 + t996 + t999 - t1000 - t1001;
+        let t1003 = qd[4] * t67.0 * t290 - qd[4] * t67.1 * t289 - t67.0 * t991
+            - t67.1 * (t445 - t444 - t525 - t659 + t698 + t983 + t985 + t986 - t987);
+        let t1004 = t67.1 * t1002 - qd[4] * t67.0 * t291 - qd[2] * t67.0 * t291;
+        let t1005 = qd[4] * t67.1 * t291 + t67.0 * t1002 + qd[2] * t67.1 * t291;
+        let t1006 = t445 - t444 - t447 - t525 - t659 + t698 + t983 + t985 + t986 - t987;
+        let t1007 = t526 - t660 + t699 + t984 + t988 - t989 - t990;
         (
             t972,
             t973,
@@ -5809,59 +4569,60 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1042,
         t1043,
     ) = {
-        let t1008 = qd[5] * t67.1 * t68.1 * t294 - qd[4] * t67.0 * t68.0 * t294
-            + t67.1 * t68.0 * t1006 - qd[4] * t67.1 * t68.0 * t293
-            - qd[5] * t67.0 * t68.1 * t293 - t67.0 * t68.0 * t1005;
-        let t1009 = qd[4] * t67.1 * t68.0 * t295 + qd[5] * t67.0 * t68.1 * t295
-            + t67.0 * t68.0 * t1007 + qd[5] * t68.0 * t294 - t68.1 * t1006
+        let t1008 = qd[3] - t446 - t450 - t542 + t543 - t676 + t700 + t996 + t999 - t1000
+            - t1001;
+        let t1009 = qd[5] * t67.1 * t68.1 * t294 - qd[4] * t67.0 * t68.0 * t294
+            + t67.1 * t68.0 * t1007 - qd[4] * t67.1 * t68.0 * t293
+            - qd[5] * t67.0 * t68.1 * t293 - t67.0 * t68.0 * t1006;
+        let t1010 = qd[4] * t67.1 * t68.0 * t295 + qd[5] * t67.0 * t68.1 * t295
+            + t67.0 * t68.0 * t1008 + qd[5] * t68.0 * t294 - t68.1 * t1007
             - qd[2] * t297;
-        let t1010 = t68.1 * t1005 - qd[5] * t68.0 * t293 + qd[4] * t67.0 * t68.0 * t295
-            - qd[5] * t67.1 * t68.1 * t295 - t67.1 * t68.0 * t1007 + qd[2] * t296;
-        let t1011 = t444 - t443 - t524 - t559 - t658 + t697 + t982 + t984 + t985 - t986;
-        let t1012 = t522 + t523 + t525 - t561 - t659 + t698 + t983 + t987 - t988 - t989;
-        let t1013 = qd[3] - t445 - t541 + t542 - t563 - t675 + t699 + t995 + t998 - t999
-            - t1000;
-        let t1014 = t76 * t1012 - t300 * t419 + t299 * t421 + t78 * t1011;
-        let t1015 = qd[5] * t68.1 * t74.0 * t300 - t301 * t421 - t78 * t1013
-            + qd[6] * t68.0 * t74.1 * t300 + t68.0 * t74.0 * t1012 + qd[2] * t303;
-        let t1016 = t301 * t419 - qd[5] * t68.1 * t74.0 * t299
-            - qd[6] * t68.0 * t74.1 * t299 - t68.0 * t74.0 * t1011 - t76 * t1013
+        let t1011 = t68.1 * t1006 - qd[5] * t68.0 * t293 + qd[4] * t67.0 * t68.0 * t295
+            - qd[5] * t67.1 * t68.1 * t295 - t67.1 * t68.0 * t1008 + qd[2] * t296;
+        let t1012 = t445 - t444 - t525 - t560 - t659 + t698 + t983 + t985 + t986 - t987;
+        let t1013 = t523 + t524 + t526 - t562 - t660 + t699 + t984 + t988 - t989 - t990;
+        let t1014 = qd[3] - t446 - t542 + t543 - t564 - t676 + t700 + t996 + t999 - t1000
+            - t1001;
+        let t1015 = t76 * t1013 - t300 * t420 + t299 * t422 + t78 * t1012;
+        let t1016 = qd[5] * t68.1 * t74.0 * t300 - t301 * t422 - t78 * t1014
+            + qd[6] * t68.0 * t74.1 * t300 + t68.0 * t74.0 * t1013 + qd[2] * t303;
+        let t1017 = t301 * t420 - qd[5] * t68.1 * t74.0 * t299
+            - qd[6] * t68.0 * t74.1 * t299 - t68.0 * t74.0 * t1012 - t76 * t1014
             + qd[2] * t302;
-        let t1017 = t444 - t443 - t524 - t658 + t697 - t700 + t982 + t984 + t985 - t986;
-        let t1018 = t522 + t523 + t525 - t659 + t698 - t702 + t983 + t987 - t988 - t989;
-        let t1019 = qd[3] - t445 - t541 + t542 - t675 + t699 - t704 + t995 + t998 - t999
-            - t1000;
-        let t1020 = t306 * t527 + t86 * t1018 - t305 * t529 - t88 * t1017;
-        let t1021 = t307 * t529 + t88 * t1019 - t306 * t544 - t90 * t1018 - qd[2] * t309;
-        let t1022 = t305 * t544 + t90 * t1017 - t307 * t527 - t86 * t1019 + qd[2] * t308;
-        let t1023 = t100 * t1018 - t306 * t661 + t305 * t663 + t102 * t1017;
-        let t1024 = t306 * t677 - t307 * t663 - t102 * t1019 + t104 * t1018
+        let t1018 = t445 - t444 - t525 - t659 + t698 - t701 + t983 + t985 + t986 - t987;
+        let t1019 = t523 + t524 + t526 - t660 + t699 - t703 + t984 + t988 - t989 - t990;
+        let t1020 = qd[3] - t446 - t542 + t543 - t676 + t700 - t705 + t996 + t999 - t1000
+            - t1001;
+        let t1021 = t306 * t528 + t86 * t1019 - t305 * t530 - t88 * t1018;
+        let t1022 = t307 * t530 + t88 * t1020 - t306 * t545 - t90 * t1019 - qd[2] * t309;
+        let t1023 = t305 * t545 + t90 * t1018 - t307 * t528 - t86 * t1020 + qd[2] * t308;
+        let t1024 = t100 * t1019 - t306 * t662 + t305 * t664 + t102 * t1018;
+        let t1025 = t306 * t678 - t307 * t664 - t102 * t1020 + t104 * t1019
             + qd[2] * t312;
-        let t1025 = t307 * t661 - t305 * t677 - t104 * t1017 - t100 * t1019
+        let t1026 = t307 * t662 - t305 * t678 - t104 * t1018 - t100 * t1020
             + qd[2] * t311;
-        let t1026 = t444 - t443 - t524 - t658 + t697 + t982 + t984 + t985 - t986
-            - ((t444 - t443 - t524 - t658 + t697 + t982));
-        let t1027 = t522 + t523 + t525 - t659 + t698 + t983 + t987 - t988 - t989
-            - ((t522 + t523 + t525 - t659 + t698 + t983));
-        let t1028 = qd[3] - t445 - t541 + t542 - t675 + t699 + t995 + t998 - t999 - t1000
-            - ((qd[3] - t445 - t541 + t542 - t675 + t699 + t995));
-        let t1029 = t314 * t816 - t315 * t814 - t109 * t1027 + t111 * t1026;
-        let t1030 = t315 * t829 - t316 * t816 - t111 * t1028 + t113 * t1027
+        let t1027 = t445 - t444 - t525 - t659 + t698 + t983 + t985 + t986 - t987
+            - ((t445 - t444 - t525 - t659 + t698 + t983));
+        let t1028 = t523 + t524 + t526 - t660 + t699 + t984 + t988 - t989 - t990
+            - ((t523 + t524 + t526 - t660 + t699 + t984));
+        let t1029 = qd[3] - t446 - t542 + t543 - t676 + t700 + t996 + t999 - t1000
+            - t1001 - ((qd[3] - t446 - t542 + t543 - t676 + t700 + t996));
+        let t1030 = t314 * t817 - t315 * t815 - t109 * t1028 + t111 * t1027;
+        let t1031 = t315 * t830 - t316 * t817 - t111 * t1029 + t113 * t1028
             - qd[2] * t318;
-        let t1031 = t316 * t814 - t314 * t829 - t113 * t1026 + t109 * t1028
+        let t1032 = t316 * t815 - t314 * t830 - t113 * t1027 + t109 * t1029
             + qd[2] * t317;
-        let t1032 = t45 * t993;
-        let t1033 = t289 * t992;
-        let t1034 = t288 * t993;
-        let t1035 = t290 * t993;
-        let t1036 = t67.0 * t291 * t993;
-        let t1037 = t297 * t993;
-        let t1038 = t303 * t993;
-        let t1039 = t309 * t993;
-        let t1040 = t312 * t993;
-        let t1041 = t318 * t993;
-        let t1042 = t289 * t994;
-        let t1043 = t289 * t1003;
+        let t1033 = t45 * t994;
+        let t1034 = t289 * t993;
+        let t1035 = t288 * t994;
+        let t1036 = t290 * t994;
+        let t1037 = t67.0 * t291 * t994;
+        let t1038 = t297 * t994;
+        let t1039 = t303 * t994;
+        let t1040 = t309 * t994;
+        let t1041 = t312 * t994;
+        let t1042 = t318 * t994;
+        let t1043 = t289 * t995;
         (
             t1008,
             t1009,
@@ -5939,66 +4700,66 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1078,
         t1079,
     ) = {
-        let t1044 = t289 * t1009;
-        let t1045 = t289 * t1015;
-        let t1046 = t289 * t1021;
-        let t1047 = t289 * t1024;
-        let t1048 = t289 * t1030;
-        let t1049 = qd[2] * t122 + qd[4] * t122 + qd[5] * t124 + qd[6] * t126
+        let t1044 = t289 * t1004;
+        let t1045 = t289 * t1010;
+        let t1046 = t289 * t1016;
+        let t1047 = t289 * t1022;
+        let t1048 = t289 * t1025;
+        let t1049 = t289 * t1031;
+        let t1050 = qd[2] * t122 + qd[4] * t122 + qd[5] * t124 + qd[6] * t126
             + qd[7] * t128 + qd[8] * t107.0 * t121.1 + qd[9] * t121.0;
-        let t1050 = qd[6] * t127 - qd[2] * t123 - qd[4] * t123 - qd[5] * t125
+        let t1051 = qd[6] * t127 - qd[2] * t123 - qd[4] * t123 - qd[5] * t125
             + qd[7] * t129 - qd[8] * t107.0 * t121.0 + qd[9] * t121.1;
-        let t1051 = qd[10] - qd[2] * t113 - qd[4] * t113 + qd[5] * t115 - qd[6] * t117
+        let t1052 = qd[10] - qd[2] * t113 - qd[4] * t113 + qd[5] * t115 - qd[6] * t117
             - qd[7] * t98.0 * t107.0 - qd[8] * t107.1;
-        let t1052 = t49 * t1050;
-        let t1053 = t52 * t1051;
-        let t1054 = t50 * t1049;
-        let t1055 = t350 * t1051;
-        let t1056 = t50 * t1050;
-        let t1057 = t49 * t1051;
-        let t1058 = t348 * t1049;
-        let t1059 = t347 * t1050;
-        let t1060 = t52 * t1049;
-        let t1061 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1051;
-        let t1062 = t48 * t1050;
-        let t1063 = t350 * t1049;
-        let t1064 = t51 * t1051;
-        let t1065 = t348 * t1050;
-        let t1066 = t351 * t1049;
-        let t1067 = t349 * t1050;
-        let t1068 = t347 * t1051;
-        let t1069 = t53 * t1049;
-        let t1070 = t1059 - t1057 + t357 * (t1055 - t1056 - ((t1059 - t1057)));
-        let t1071 = t357
-            * ((t1054 + t1061) - t1054
-                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1050
-                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1051) - t1054
-            - t1061;
-        let t1072 = t1062 + t1063
+        let t1053 = t49 * t1051;
+        let t1054 = t52 * t1052;
+        let t1055 = t50 * t1050;
+        let t1056 = t350 * t1052;
+        let t1057 = t50 * t1051;
+        let t1058 = t49 * t1052;
+        let t1059 = t348 * t1050;
+        let t1060 = t347 * t1051;
+        let t1061 = t52 * t1050;
+        let t1062 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1052;
+        let t1063 = t48 * t1051;
+        let t1064 = t350 * t1050;
+        let t1065 = t51 * t1052;
+        let t1066 = t348 * t1051;
+        let t1067 = t351 * t1050;
+        let t1068 = t349 * t1051;
+        let t1069 = t347 * t1052;
+        let t1070 = t53 * t1050;
+        let t1071 = t1060 - t1058 + t357 * (t1056 - t1057 - ((t1060 - t1058)));
+        let t1072 = t357
+            * ((t1055 + t1062) - t1055
+                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1051
+                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1052) - t1055
+            - t1062;
+        let t1073 = t1063 + t1064
             + t357
-                * (t348 * t1051 - ((t51 * t1050 - t49 * t1049 - t1053)) + t53 * t1050
-                    - ((t1062 + t1063)));
-        let t1073 = t1064 + t1065
+                * (t348 * t1052 - ((t51 * t1051 - t49 * t1050 - t1054)) + t53 * t1051
+                    - ((t1063 + t1064)));
+        let t1074 = t1065 + t1066
             + t357
-                * (t48 * t1051 - ((t53 * t1051 - t1054 - t52 * t1050)) + t347 * t1049
-                    - ((t1064 + t1065)));
-        let t1074 = t1055 - t1060 + t357 * (t1058 - t1057 - ((t1055 - t1060)));
-        let t1075 = t357
-            * ((t1052 + t1066) - t1052
-                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1049
-                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1051) - t1052
-            - t1066;
+                * (t48 * t1052 - ((t53 * t1052 - t1055 - t52 * t1051)) + t347 * t1050
+                    - ((t1065 + t1066)));
+        let t1075 = t1056 - t1061 + t357 * (t1059 - t1058 - ((t1056 - t1061)));
         let t1076 = t357
             * ((t1053 + t1067) - t1053
-                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1049
-                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1050) - t1053
+                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1050
+                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1052) - t1053
             - t1067;
-        let t1077 = t1068 + t1069
+        let t1077 = t357
+            * ((t1054 + t1068) - t1054
+                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1050
+                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1051) - t1054
+            - t1068;
+        let t1078 = t1069 + t1070
             + t357
-                * (t350 * t1050 - ((t48 * t1049 - t1052 - t50 * t1051)) + t51 * t1049
-                    - ((t1068 + t1069)));
-        let t1078 = t357 * (t1059 - t1060 - ((t1058 - t1056)));
-        let t1079 = t1058 - t1056 + t1078;
+                * (t350 * t1051 - ((t48 * t1050 - t1053 - t50 * t1052)) + t51 * t1050
+                    - ((t1069 + t1070)));
+        let t1079 = t357 * (t1060 - t1061 - ((t1059 - t1057)));
         (
             t1044,
             t1045,
@@ -6076,48 +4837,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1114,
         t1115,
     ) = {
-        let t1080 = t50 * t996;
-        let t1081 = t52 * t997;
-        let t1082 = t349 * t829;
-        let t1083 = t122 * t1076;
-        let t1084 = t123 * t1077;
-        let t1085 = t113 * t1079;
-        let t1086 = t48 * t996 - t49 * t997 + t347 * t829 + t122 * t1070 - t123 * t1071
-            - t113 * t1072;
-        let t1087 = t51 * t997 - t49 * t996 + t348 * t829 + t122 * t1073 - t123 * t1074
-            - t113 * t1075;
-        let t1088 = t1083 - t1080 - t1081 - t1082 - t1084 - t1085;
-        let t1089 = t122 * t1086;
-        let t1090 = t123 * t1087;
-        let t1091 = t113 * t1088;
-        let t1092 = t124 * t1086;
-        let t1093 = t125 * t1087;
-        let t1094 = t115 * t1088;
-        let t1095 = t126 * t1086;
-        let t1096 = t127 * t1087;
-        let t1097 = t117 * t1088;
-        let t1098 = t128 * t1086;
-        let t1099 = t129 * t1087;
-        let t1100 = t98.0 * t107.0 * t1088;
-        let t1101 = t107.0 * t121.1 * t1086;
-        let t1102 = t107.0 * t121.0 * t1087;
-        let t1103 = t107.1 * t1088;
-        let t1104 = t121.0 * t1086;
-        let t1105 = t121.1 * t1087;
-        let t1106 = t121.1 * t927 - qd[10] * t114 * t121.0 - t121.0 * t774
+        let t1080 = t1059 - t1057 + t1079;
+        let t1081 = t50 * t997;
+        let t1082 = t52 * t998;
+        let t1083 = t349 * t830;
+        let t1084 = t122 * t1077;
+        let t1085 = t123 * t1078;
+        let t1086 = t113 * t1080;
+        let t1087 = t48 * t997 - t49 * t998 + t347 * t830 + t122 * t1071 - t123 * t1072
+            - t113 * t1073;
+        let t1088 = t51 * t998 - t49 * t997 + t348 * t830 + t122 * t1074 - t123 * t1075
+            - t113 * t1076;
+        let t1089 = t1084 - t1081 - t1082 - t1083 - t1085 - t1086;
+        let t1090 = t122 * t1087;
+        let t1091 = t123 * t1088;
+        let t1092 = t113 * t1089;
+        let t1093 = t124 * t1087;
+        let t1094 = t125 * t1088;
+        let t1095 = t115 * t1089;
+        let t1096 = t126 * t1087;
+        let t1097 = t127 * t1088;
+        let t1098 = t117 * t1089;
+        let t1099 = t128 * t1087;
+        let t1100 = t129 * t1088;
+        let t1101 = t98.0 * t107.0 * t1089;
+        let t1102 = t107.0 * t121.1 * t1087;
+        let t1103 = t107.0 * t121.0 * t1088;
+        let t1104 = t107.1 * t1089;
+        let t1105 = t121.0 * t1087;
+        let t1106 = t121.1 * t1088;
+        let t1107 = t121.1 * t928 - qd[10] * t114 * t121.0 - t121.0 * t775
             - qd[10] * t106 * t121.1;
-        let t1107 = qd[10] * t106 * t121.0 - t121.0 * t927 - qd[10] * t114 * t121.1
-            - t121.1 * t774;
-        let t1108 = t50 * t1106;
-        let t1109 = t52 * t1107;
-        let t1110 = t349 * t928;
-        let t1111 = t124 * t1076;
-        let t1112 = t125 * t1077;
-        let t1113 = t115 * t1079;
-        let t1114 = t48 * t1106 - t49 * t1107 + t347 * t928 + t124 * t1070 - t125 * t1071
-            + t115 * t1072;
-        let t1115 = t51 * t1107 - t49 * t1106 + t348 * t928 + t124 * t1073 - t125 * t1074
-            + t115 * t1075;
+        let t1108 = qd[10] * t106 * t121.0 - t121.0 * t928 - qd[10] * t114 * t121.1
+            - t121.1 * t775;
+        let t1109 = t50 * t1107;
+        let t1110 = t52 * t1108;
+        let t1111 = t349 * t929;
+        let t1112 = t124 * t1077;
+        let t1113 = t125 * t1078;
+        let t1114 = t115 * t1080;
+        let t1115 = t48 * t1107 - t49 * t1108 + t347 * t929 + t124 * t1071 - t125 * t1072
+            + t115 * t1073;
         (
             t1080,
             t1081,
@@ -6195,54 +4955,55 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1150,
         t1151,
     ) = {
-        let t1116 = t1111 - t1108 - t1109 - t1110 - t1112 + t1113;
-        let t1117 = t122 * t1114;
-        let t1118 = t123 * t1115;
-        let t1119 = t113 * t1116;
-        let t1120 = t121.1 * t942 - qd[10] * t116 * t121.0
+        let t1116 = t51 * t1108 - t49 * t1107 + t348 * t929 + t124 * t1074 - t125 * t1075
+            + t115 * t1076;
+        let t1117 = t1112 - t1109 - t1110 - t1111 - t1113 + t1114;
+        let t1118 = t122 * t1115;
+        let t1119 = t123 * t1116;
+        let t1120 = t113 * t1117;
+        let t1121 = t121.1 * t943 - qd[10] * t116 * t121.0
             + qd[7] * t84.1 * t98.0 * t121.0 + qd[8] * t84.0 * t98.1 * t121.0
             + qd[10] * t84.0 * t98.0 * t121.1;
-        let t1121 = qd[7] * t84.1 * t98.0 * t121.1 - t121.0 * t942
+        let t1122 = qd[7] * t84.1 * t98.0 * t121.1 - t121.0 * t943
             - qd[10] * t116 * t121.1 + qd[8] * t84.0 * t98.1 * t121.1
             - qd[10] * t84.0 * t98.0 * t121.0;
-        let t1122 = t50 * t1120;
-        let t1123 = t52 * t1121;
-        let t1124 = t349 * t943;
-        let t1125 = t126 * t1076;
-        let t1126 = t127 * t1077;
-        let t1127 = t117 * t1079;
-        let t1128 = t48 * t1120 - t49 * t1121 + t347 * t943 + t126 * t1070 + t127 * t1071
-            - t117 * t1072;
-        let t1129 = t51 * t1121 - t49 * t1120 + t348 * t943 + t126 * t1073 + t127 * t1074
-            - t117 * t1075;
-        let t1130 = t1125 - t1122 - t1123 - t1124 + t1126 - t1127;
-        let t1131 = t122 * t1128;
-        let t1132 = t123 * t1129;
-        let t1133 = t113 * t1130;
-        let t1134 = qd[9] * t98.0 * t107.0 * t121.1 - qd[8] * t98.1 * t107.1 * t121.1
+        let t1123 = t50 * t1121;
+        let t1124 = t52 * t1122;
+        let t1125 = t349 * t944;
+        let t1126 = t126 * t1077;
+        let t1127 = t127 * t1078;
+        let t1128 = t117 * t1080;
+        let t1129 = t48 * t1121 - t49 * t1122 + t347 * t944 + t126 * t1071 + t127 * t1072
+            - t117 * t1073;
+        let t1130 = t51 * t1122 - t49 * t1121 + t348 * t944 + t126 * t1074 + t127 * t1075
+            - t117 * t1076;
+        let t1131 = t1126 - t1123 - t1124 - t1125 + t1127 - t1128;
+        let t1132 = t122 * t1129;
+        let t1133 = t123 * t1130;
+        let t1134 = t113 * t1131;
+        let t1135 = qd[9] * t98.0 * t107.0 * t121.1 - qd[8] * t98.1 * t107.1 * t121.1
             + qd[10] * t98.0 * t107.1 * t121.0 - qd[8] * t98.0 * t121.0
             + qd[10] * t98.1 * t121.1;
-        let t1135 = qd[8] * t98.1 * t107.1 * t121.0 - qd[9] * t98.0 * t107.0 * t121.0
+        let t1136 = qd[8] * t98.1 * t107.1 * t121.0 - qd[9] * t98.0 * t107.0 * t121.0
             + qd[10] * t98.0 * t107.1 * t121.1 - qd[8] * t98.0 * t121.1
             - qd[10] * t98.1 * t121.0;
-        let t1136 = qd[8] * t98.1 * t107.0 + qd[9] * t98.0 * t107.1;
-        let t1137 = t50 * t1134;
-        let t1138 = t52 * t1135;
-        let t1139 = t53 * t1136;
-        let t1140 = t128 * t1076;
-        let t1141 = t129 * t1077;
-        let t1142 = t98.0 * t107.0 * t1079;
-        let t1143 = t48 * t1134 - t49 * t1135 + t50 * t1136 + t128 * t1070 + t129 * t1071
-            - t98.0 * t107.0 * t1072;
-        let t1144 = t51 * t1135 - t49 * t1134 + t52 * t1136 + t128 * t1073 + t129 * t1074
-            - t98.0 * t107.0 * t1075;
-        let t1145 = t1140 - t1137 - t1138 - t1139 + t1141 - t1142;
-        let t1146 = t122 * t1143;
-        let t1147 = t123 * t1144;
-        let t1148 = t113 * t1145;
-        let t1149 = qd[9] * t107.1 * t121.1 - qd[10] * t107.0 * t121.0;
-        let t1150 = qd[9] * t107.1 * t121.0 + qd[10] * t107.0 * t121.1;
-        let t1151 = t50 * t1149;
+        let t1137 = qd[8] * t98.1 * t107.0 + qd[9] * t98.0 * t107.1;
+        let t1138 = t50 * t1135;
+        let t1139 = t52 * t1136;
+        let t1140 = t53 * t1137;
+        let t1141 = t128 * t1077;
+        let t1142 = t129 * t1078;
+        let t1143 = t98.0 * t107.0 * t1080;
+        let t1144 = t48 * t1135 - t49 * t1136 + t50 * t1137 + t128 * t1071 + t129 * t1072
+            - t98.0 * t107.0 * t1073;
+        let t1145 = t51 * t1136 - t49 * t1135 + t52 * t1137 + t128 * t1074 + t129 * t1075
+            - t98.0 * t107.0 * t1076;
+        let t1146 = t1141 - t1138 - t1139 - t1140 + t1142 - t1143;
+        let t1147 = t122 * t1144;
+        let t1148 = t123 * t1145;
+        let t1149 = t113 * t1146;
+        let t1150 = qd[9] * t107.1 * t121.1 - qd[10] * t107.0 * t121.0;
+        let t1151 = qd[9] * t107.1 * t121.0 + qd[10] * t107.0 * t121.1;
         (
             t1116,
             t1117,
@@ -6320,46 +5081,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1186,
         t1187,
     ) = {
-        let t1152 = t52 * t1150;
-        let t1153 = t53 * qd[9] * t107.0;
-        let t1154 = t107.0 * t121.1 * t1076;
-        let t1155 = t107.0 * t121.0 * t1077;
-        let t1156 = t107.1 * t1079;
-        let t1157 = t48 * t1149 + t49 * t1150 - t50 * qd[9] * t107.0
-            + t107.0 * t121.1 * t1070 - t107.0 * t121.0 * t1071 - t107.1 * t1072;
-        let t1158 = t107.0 * t121.1 * t1073 - t49 * t1149 - t51 * t1150
-            - t52 * qd[9] * t107.0 - t107.0 * t121.0 * t1074 - t107.1 * t1075;
-        let t1159 = t1152 - t1151 + t1153 + t1154 - t1155 - t1156;
-        let t1160 = t122 * t1157;
-        let t1161 = t123 * t1158;
-        let t1162 = t113 * t1159;
-        let t1163 = t50 * qd[10] * t121.1;
-        let t1164 = t348 * qd[10] * t121.0;
-        let t1165 = t121.0 * t1076;
-        let t1166 = t121.1 * t1077;
-        let t1167 = t48 * qd[10] * t121.1 + t350 * qd[10] * t121.0 + t121.0 * t1070
-            + t121.1 * t1071;
-        let t1168 = t121.0 * t1073 - t49 * qd[10] * t121.1 - t351 * qd[10] * t121.0
-            + t121.1 * t1074;
-        let t1169 = t1164 - t1163 + t1165 + t1166;
-        let t1170 = t122 * t1167;
-        let t1171 = t123 * t1168;
-        let t1172 = t113 * t1169;
-        let t1173 = t122 * t1072;
-        let t1174 = t123 * t1075;
-        let t1175 = t321 * qd[11] * t131.1;
-        let t1176 = t1175 + qd[2] * t320;
-        let t1177 = t321 * qd[11] * t131.0 + t321 * qd[2] * t131.0;
-        let t1178 = t1175 + t321 * qd[2] * t131.1;
-        let t1179 = t54 * t1177;
-        let t1180 = t321 * t131.0 * t1176;
-        let t1181 = t320 * t1177;
-        let t1182 = t55 * t131.1 * t1177;
-        let t1183 = t321 * t131.0 * t1178;
-        let t1184 = t327 * qd[11] * t131.0 * t135.1;
-        let t1185 = t327 * qd[12] * t131.1 * t135.0;
-        let t1186 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t1187 = t1186 * qd[11] * t131.0 * t135.0;
+        let t1152 = t50 * t1150;
+        let t1153 = t52 * t1151;
+        let t1154 = t53 * qd[9] * t107.0;
+        let t1155 = t107.0 * t121.1 * t1077;
+        let t1156 = t107.0 * t121.0 * t1078;
+        let t1157 = t107.1 * t1080;
+        let t1158 = t48 * t1150 + t49 * t1151 - t50 * qd[9] * t107.0
+            + t107.0 * t121.1 * t1071 - t107.0 * t121.0 * t1072 - t107.1 * t1073;
+        let t1159 = t107.0 * t121.1 * t1074 - t49 * t1150 - t51 * t1151
+            - t52 * qd[9] * t107.0 - t107.0 * t121.0 * t1075 - t107.1 * t1076;
+        let t1160 = t1153 - t1152 + t1154 + t1155 - t1156 - t1157;
+        let t1161 = t122 * t1158;
+        let t1162 = t123 * t1159;
+        let t1163 = t113 * t1160;
+        let t1164 = t50 * qd[10] * t121.1;
+        let t1165 = t348 * qd[10] * t121.0;
+        let t1166 = t121.0 * t1077;
+        let t1167 = t121.1 * t1078;
+        let t1168 = t48 * qd[10] * t121.1 + t350 * qd[10] * t121.0 + t121.0 * t1071
+            + t121.1 * t1072;
+        let t1169 = t121.0 * t1074 - t49 * qd[10] * t121.1 - t351 * qd[10] * t121.0
+            + t121.1 * t1075;
+        let t1170 = t1165 - t1164 + t1166 + t1167;
+        let t1171 = t122 * t1168;
+        let t1172 = t123 * t1169;
+        let t1173 = t113 * t1170;
+        let t1174 = t122 * t1073;
+        let t1175 = t123 * t1076;
+        let t1176 = t321 * qd[11] * t131.1;
+        let t1177 = t1176 + qd[2] * t320;
+        let t1178 = t321 * qd[11] * t131.0 + t321 * qd[2] * t131.0;
+        let t1179 = t1176 + t321 * qd[2] * t131.1;
+        let t1180 = t54 * t1178;
+        let t1181 = t321 * t131.0 * t1177;
+        let t1182 = t320 * t1178;
+        let t1183 = t55 * t131.1 * t1178;
+        let t1184 = t321 * t131.0 * t1179;
+        let t1185 = t327 * qd[11] * t131.0 * t135.1;
+        let t1186 = t327 * qd[12] * t131.1 * t135.0;
+        let t1187 = t355 * qd[11] * t131.0 * t135.0;
         (
             t1152,
             t1153,
@@ -6445,12 +5206,12 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t1193 = (t132 * qd[11] * t131.1 + t1189 - t1190 + t1191 + t1192);
         let t1194 = t1193 + qd[2] * t328;
         let t1195 = t1188 - nalgebra::convert::<f64, T>(0.08_f64) * qd[11] * t131.0
-            - t1184 - t1185 - t1187 - qd[2] * t329;
+            - t1185 - t1186 - t1187 - qd[2] * t329;
         let t1196 = t1193 + qd[2] * t330;
-        let t1197 = t327 * qd[12] * t135.1 + t1186 * qd[12] * t135.0;
+        let t1197 = t327 * qd[12] * t135.1 + t355 * qd[12] * t135.0;
         let t1198 = qd[11] * t131.0 * t331 - qd[11] * t131.1 * t326
             - t131.0 * (t1189 - t1190 + t1191 + t1192)
-            - t131.1 * (t1188 - t1184 - t1185 - t1187);
+            - t131.1 * (t1188 - t1185 - t1186 - t1187);
         let t1199 = qd[11] * t131.0 * t332 + t131.1 * t1197 + qd[2] * t131.0 * t332;
         let t1200 = qd[11] * t131.1 * t332 - t131.0 * t1197 + qd[2] * t131.1 * t332;
         let t1201 = t57 * t1195;
@@ -6582,7 +5343,7 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
                         + t357
                             * (t1211 - ((t1211 - t1226))
                                 - nalgebra::convert::<f64, T>(0.00028714285714285756_f64)
-                                    * qd[12] - t409 * t1208))
+                                    * qd[12] - t410 * t1208))
                 + t135.1 * (t1216 - t1214 + t357 * (t1218 - t1219 - ((t1216 - t1214)))));
         let t1235 = t135.0
             * (t1212 - t1220
@@ -6596,27 +5357,27 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
                     * ((t1210 - t60 * t1208 - t61 * t1209) + t334 * qd[12] + t62 * t1208
                         + (t1227 - t1228)));
         let t1237 = nalgebra::convert::<f64, T>(2.13031_f64) * qd[2] - t1 * t359
-            - t4 * t374 - t12 * t431 - t21 * t538 - t28 * t672 - t37 * t825 - t45 * t992
-            - t54 * t1176 - t57 * t1194;
-        let t1238 = t382 - t362 + t454 + t568 + t709 + t858 + t1032 - t1179 + t1201
+            - t4 * t374 - t12 * t432 - t21 * t539 - t28 * t673 - t37 * t826 - t45 * t993
+            - t54 * t1177 - t57 * t1194;
+        let t1238 = t382 - t362 + t455 + t569 + t710 + t859 + t1033 - t1180 + t1201
             - nalgebra::convert::<f64, T>(0.0855_f64) * qd[2];
-        let t1239 = t1 * t361 + t4 * t376 + t12 * t433 + t21 * t540 + t28 * t674
-            + t37 * t827 + t45 * t994;
-        let t1240 = t382 - t362 + t454 + t568 + t709 + t858 + t1032;
-        let t1241 = t4 * t380 + t12 * t441 + t21 * t551 + t28 * t683 + t37 * t835
-            + t45 * t1003;
-        let t1242 = t4 * t381 + t12 * t442 + t21 * t552 + t28 * t684 + t37 * t836
+        let t1239 = t1 * t361 + t4 * t376 + t12 * t434 + t21 * t541 + t28 * t675
+            + t37 * t828 + t45 * t995;
+        let t1240 = t382 - t362 + t455 + t569 + t710 + t859 + t1033;
+        let t1241 = t4 * t380 + t12 * t442 + t21 * t552 + t28 * t684 + t37 * t836
             + t45 * t1004;
-        let t1243 = t12 * t452 + t21 * t557 + t28 * t689 + t37 * t841 + t45 * t1009;
-        let t1244 = t12 * t453 + t21 * t558 + t28 * t690 + t37 * t842 + t45 * t1010;
-        let t1245 = t21 * t566 + t28 * t695 + t37 * t847 + t45 * t1015;
-        let t1246 = t21 * t567 + t28 * t696 + t37 * t848 + t45 * t1016;
-        let t1247 = t28 * t707 + t37 * t853 + t45 * t1021;
-        let t1248 = t28 * t708 + t37 * t854 + t45 * t1022;
-        let t1249 = t37 * t856 + t45 * t1024;
-        let t1250 = t37 * t857 + t45 * t1025;
-        let t1251 = t54 * t1178 + t57 * t1196;
-        let t1252 = t1201 - t1179;
+        let t1242 = t4 * t381 + t12 * t443 + t21 * t553 + t28 * t685 + t37 * t837
+            + t45 * t1005;
+        let t1243 = t12 * t453 + t21 * t558 + t28 * t690 + t37 * t842 + t45 * t1010;
+        let t1244 = t12 * t454 + t21 * t559 + t28 * t691 + t37 * t843 + t45 * t1011;
+        let t1245 = t21 * t567 + t28 * t696 + t37 * t848 + t45 * t1016;
+        let t1246 = t21 * t568 + t28 * t697 + t37 * t849 + t45 * t1017;
+        let t1247 = t28 * t708 + t37 * t854 + t45 * t1022;
+        let t1248 = t28 * t709 + t37 * t855 + t45 * t1023;
+        let t1249 = t37 * t857 + t45 * t1025;
+        let t1250 = t37 * t858 + t45 * t1026;
+        let t1251 = t54 * t1179 + t57 * t1196;
+        let t1252 = t1201 - t1180;
         let t1253 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
         let t1254 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
         (
@@ -6663,8 +5424,8 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     out0[(0, 7)] = t354.1 * t1245 - t354.0 * t1246;
     out0[(0, 8)] = t354.1 * t1247 - t354.0 * t1248;
     out0[(0, 9)] = t354.1 * t1249 - t354.0 * t1250;
-    out0[(0, 10)] = t45 * t354.1 * t1030
-        - nalgebra::convert::<f64, T>(1.4649999999999999_f64) * t354.0 * t1031;
+    out0[(0, 10)] = t45 * t354.1 * t1031
+        - nalgebra::convert::<f64, T>(1.4649999999999999_f64) * t354.0 * t1032;
     out0[(0, 11)] = -(t354.1 * t1251 + t354.0 * t1252);
     out0[(0, 12)] = -(t57 * t354.1 * t1199
         + nalgebra::convert::<f64, T>(1.05_f64) * t354.0 * t1200);
@@ -6677,266 +5438,266 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     out0[(1, 7)] = t354.0 * t1245 + t354.1 * t1246;
     out0[(1, 8)] = t354.0 * t1247 + t354.1 * t1248;
     out0[(1, 9)] = t354.0 * t1249 + t354.1 * t1250;
-    out0[(1, 10)] = t45 * t354.0 * t1030 + t45 * t354.1 * t1031;
+    out0[(1, 10)] = t45 * t354.0 * t1031 + t45 * t354.1 * t1032;
     out0[(1, 11)] = t354.1 * t1252 - t354.0 * t1251;
     out0[(1, 12)] = t57 * t354.1 * t1200 - t57 * t354.0 * t1199;
-    out0[(2, 2)] = t1 * (t363 - t364) + t4 * (t383 + t384) + t414 - t415
-        + t12 * (t455 + t456) - t506 + t507 + t508 + t21 * (t569 + t570) + t624 + t625
-        - t626 + t28 * (t710 + t711) + t762 + t763 + t764 + t37 * (t859 + t860) + t913
-        + t914 - t915 + t45 * (t1033 + t1034) + t1089 - t1090 - t1091
-        + t54 * (t1180 - t1181) + t57 * (t1202 + t1203) - t1233 + t1234;
-    out0[(2, 4)] = t1 * (t366 - t364) + t4 * (t384 + t387) + t414 - t415
-        + t12 * (t456 + t460) - t506 + t507 + t508 + t21 * (t570 + t575) + t624 + t625
-        - t626 + t28 * (t711 + t717) + t762 + t763 + t764 + t37 * (t860 + t867) + t913
-        + t914 - t915 + t45 * (t1034 + t1042) + t1089 - t1090 - t1091;
-    out0[(2, 5)] = t4 * (t150 * t381 - t388) - t416 - t417 + t12 * (t161 * t442 - t461)
-        - t517 + t518 + t519 + t21 * (t186 * t552 - t576) + t643 + t644 - t645
-        + t28 * (t214 * t684 - t718) + t784 + t785 + t786 + t37 * (t252 * t836 - t868)
-        + t938 + t939 - t940 + t45 * (t288 * t1004 - t1043) + t1117 - t1118 - t1119;
-    out0[(2, 6)] = t12 * (t161 * t453 - t462) + t503 - t520 + t521
-        + t21 * (t186 * t558 - t577) + t653 + t654 - t655 + t28 * (t214 * t690 - t719)
-        + t798 + t799 + t800 + t37 * (t252 * t842 - t869) + t953 + t954 - t955
-        + t45 * (t288 * t1010 - t1044) + t1131 - t1132 - t1133;
-    out0[(2, 7)] = t21 * (t186 * t567 - t578) - t620 + t656 + t657
-        + t28 * (t214 * t696 - t720) - t808 + t809 + t810 + t37 * (t252 * t848 - t870)
-        + t967 + t968 - t969 + t45 * (t288 * t1016 - t1045) + t1146 - t1147 - t1148;
-    out0[(2, 8)] = t28 * (t214 * t708 - t721) + t758 + t811 + t812
-        + t37 * (t252 * t854 - t871) + t977 + t978 - t979 + t45 * (t288 * t1022 - t1046)
-        + t1160 - t1161 - t1162;
-    out0[(2, 9)] = t37 * (t252 * t857 - t872) - t909 + t980 + t981
-        + t45 * (t288 * t1025 - t1047) + t1170 - t1171 - t1172;
-    out0[(2, 10)] = t45 * (t288 * t1031 - t1048) - t1085 + t1173 - t1174;
-    out0[(2, 11)] = t54 * (t1183 - t1181) + t57 * (t1203 + t1206) - t1233 + t1234;
+    out0[(2, 2)] = t1 * (t363 - t364) + t4 * (t383 + t384) + t415 - t416
+        + t12 * (t456 + t457) - t507 + t508 + t509 + t21 * (t570 + t571) + t625 + t626
+        - t627 + t28 * (t711 + t712) + t763 + t764 + t765 + t37 * (t860 + t861) + t914
+        + t915 - t916 + t45 * (t1034 + t1035) + t1090 - t1091 - t1092
+        + t54 * (t1181 - t1182) + t57 * (t1202 + t1203) - t1233 + t1234;
+    out0[(2, 4)] = t1 * (t366 - t364) + t4 * (t384 + t387) + t415 - t416
+        + t12 * (t457 + t461) - t507 + t508 + t509 + t21 * (t571 + t576) + t625 + t626
+        - t627 + t28 * (t712 + t718) + t763 + t764 + t765 + t37 * (t861 + t868) + t914
+        + t915 - t916 + t45 * (t1035 + t1043) + t1090 - t1091 - t1092;
+    out0[(2, 5)] = t4 * (t150 * t381 - t388) - t417 - t418 + t12 * (t161 * t443 - t462)
+        - t518 + t519 + t520 + t21 * (t186 * t553 - t577) + t644 + t645 - t646
+        + t28 * (t214 * t685 - t719) + t785 + t786 + t787 + t37 * (t252 * t837 - t869)
+        + t939 + t940 - t941 + t45 * (t288 * t1005 - t1044) + t1118 - t1119 - t1120;
+    out0[(2, 6)] = t12 * (t161 * t454 - t463) + t504 - t521 + t522
+        + t21 * (t186 * t559 - t578) + t654 + t655 - t656 + t28 * (t214 * t691 - t720)
+        + t799 + t800 + t801 + t37 * (t252 * t843 - t870) + t954 + t955 - t956
+        + t45 * (t288 * t1011 - t1045) + t1132 - t1133 - t1134;
+    out0[(2, 7)] = t21 * (t186 * t568 - t579) - t621 + t657 + t658
+        + t28 * (t214 * t697 - t721) - t809 + t810 + t811 + t37 * (t252 * t849 - t871)
+        + t968 + t969 - t970 + t45 * (t288 * t1017 - t1046) + t1147 - t1148 - t1149;
+    out0[(2, 8)] = t28 * (t214 * t709 - t722) + t759 + t812 + t813
+        + t37 * (t252 * t855 - t872) + t978 + t979 - t980 + t45 * (t288 * t1023 - t1047)
+        + t1161 - t1162 - t1163;
+    out0[(2, 9)] = t37 * (t252 * t858 - t873) - t910 + t981 + t982
+        + t45 * (t288 * t1026 - t1048) + t1171 - t1172 - t1173;
+    out0[(2, 10)] = t45 * (t288 * t1032 - t1049) - t1086 + t1174 - t1175;
+    out0[(2, 11)] = t54 * (t1184 - t1182) + t57 * (t1203 + t1206) - t1233 + t1234;
     out0[(2, 12)] = t57 * (t1207 + t328 * t1200) - t1235 + t1236;
-    out0[(3, 5)] = t4 * t379 + t12 * t440 + t21 * t550 + t28 * t682 + t37 * t834
-        + t45 * t1002;
-    out0[(3, 6)] = t12 * t451 + t21 * t556 + t28 * t688 + t37 * t840 + t45 * t1008;
-    out0[(3, 7)] = t21 * t565 + t28 * t694 + t37 * t846 + t45 * t1014;
-    out0[(3, 8)] = t28 * t706 + t37 * t852 + t45 * t1020;
-    out0[(3, 9)] = t37 * t855 + t45 * t1023;
-    out0[(3, 10)] = t45 * t1029;
+    out0[(3, 5)] = t4 * t379 + t12 * t441 + t21 * t551 + t28 * t683 + t37 * t835
+        + t45 * t1003;
+    out0[(3, 6)] = t12 * t452 + t21 * t557 + t28 * t689 + t37 * t841 + t45 * t1009;
+    out0[(3, 7)] = t21 * t566 + t28 * t695 + t37 * t847 + t45 * t1015;
+    out0[(3, 8)] = t28 * t707 + t37 * t853 + t45 * t1021;
+    out0[(3, 9)] = t37 * t856 + t45 * t1024;
+    out0[(3, 10)] = t45 * t1030;
     out0[(3, 12)] = t57 * t1198;
-    out0[(4, 2)] = t1 * (t363 - t365) + t4 * (t383 + t385) + t414 - t415
-        + t12 * (t455 + t457) - t506 + t507 + t508 + t21 * (t569 + t571) + t624 + t625
-        - t626 + t28 * (t710 + t712) + t762 + t763 + t764 + t37 * (t859 + t861) + t913
-        + t914 - t915 + t45 * (t1033 + t1035) + t1089 - t1090 - t1091;
-    out0[(4, 4)] = t1 * (t366 - t365) + t4 * (t385 + t387) + t414 - t415
-        + t12 * (t457 + t460) - t506 + t507 + t508 + t21 * (t571 + t575) + t624 + t625
-        - t626 + t28 * (t712 + t717) + t762 + t763 + t764 + t37 * (t861 + t867) + t913
-        + t914 - t915 + t45 * (t1035 + t1042) + t1089 - t1090 - t1091;
-    out0[(4, 5)] = t4 * (t147 * t381 - t388) - t416 - t417 + t12 * (t164 * t442 - t461)
-        - t517 + t518 + t519 + t21 * (t188 * t552 - t576) + t643 + t644 - t645
-        + t28 * (t218 * t684 - t718) + t784 + t785 + t786 + t37 * (t254 * t836 - t868)
-        + t938 + t939 - t940 + t45 * (t290 * t1004 - t1043) + t1117 - t1118 - t1119;
-    out0[(4, 6)] = t12 * (t164 * t453 - t462) + t503 - t520 + t521
-        + t21 * (t188 * t558 - t577) + t653 + t654 - t655 + t28 * (t218 * t690 - t719)
-        + t798 + t799 + t800 + t37 * (t254 * t842 - t869) + t953 + t954 - t955
-        + t45 * (t290 * t1010 - t1044) + t1131 - t1132 - t1133;
-    out0[(4, 7)] = t21 * (t188 * t567 - t578) - t620 + t656 + t657
-        + t28 * (t218 * t696 - t720) - t808 + t809 + t810 + t37 * (t254 * t848 - t870)
-        + t967 + t968 - t969 + t45 * (t290 * t1016 - t1045) + t1146 - t1147 - t1148;
-    out0[(4, 8)] = t28 * (t218 * t708 - t721) + t758 + t811 + t812
-        + t37 * (t254 * t854 - t871) + t977 + t978 - t979 + t45 * (t290 * t1022 - t1046)
-        + t1160 - t1161 - t1162;
-    out0[(4, 9)] = t37 * (t254 * t857 - t872) - t909 + t980 + t981
-        + t45 * (t290 * t1025 - t1047) + t1170 - t1171 - t1172;
-    out0[(4, 10)] = t45 * (t290 * t1031 - t1048) - t1085 + t1173 - t1174;
-    out0[(5, 2)] = t4 * (t386 - t67.1 * t151 * t374) - t410 + t411 - t412 - t413
-        + t12 * (t458 - t67.1 * t165 * t431) + t509 + t510
-        + t21 * (t572 - t67.1 * t189 * t538) + t627 - t628 - t629
-        + t28 * (t713 - t67.1 * t219 * t672) + t765 + t766 - t767
-        + t37 * (t862 - t67.1 * t255 * t825) + t916 - t917 - t918
-        + t45 * (t1036 - t67.1 * t291 * t992) + t1092 - t1093 + t1094;
-    out0[(5, 4)] = t4 * (t386 - t67.1 * t151 * t376) - t410 + t411 - t412 - t413
-        + t12 * (t458 - t67.1 * t165 * t433) + t509 + t510
-        + t21 * (t572 - t67.1 * t189 * t540) + t627 - t628 - t629
-        + t28 * (t713 - t67.1 * t219 * t674) + t765 + t766 - t767
-        + t37 * (t862 - t67.1 * t255 * t827) + t916 - t917 - t918
-        + t45 * (t1036 - t67.1 * t291 * t994) + t1092 - t1093 + t1094;
+    out0[(4, 2)] = t1 * (t363 - t365) + t4 * (t383 + t385) + t415 - t416
+        + t12 * (t456 + t458) - t507 + t508 + t509 + t21 * (t570 + t572) + t625 + t626
+        - t627 + t28 * (t711 + t713) + t763 + t764 + t765 + t37 * (t860 + t862) + t914
+        + t915 - t916 + t45 * (t1034 + t1036) + t1090 - t1091 - t1092;
+    out0[(4, 4)] = t1 * (t366 - t365) + t4 * (t385 + t387) + t415 - t416
+        + t12 * (t458 + t461) - t507 + t508 + t509 + t21 * (t572 + t576) + t625 + t626
+        - t627 + t28 * (t713 + t718) + t763 + t764 + t765 + t37 * (t862 + t868) + t914
+        + t915 - t916 + t45 * (t1036 + t1043) + t1090 - t1091 - t1092;
+    out0[(4, 5)] = t4 * (t147 * t381 - t388) - t417 - t418 + t12 * (t164 * t443 - t462)
+        - t518 + t519 + t520 + t21 * (t188 * t553 - t577) + t644 + t645 - t646
+        + t28 * (t218 * t685 - t719) + t785 + t786 + t787 + t37 * (t254 * t837 - t869)
+        + t939 + t940 - t941 + t45 * (t290 * t1005 - t1044) + t1118 - t1119 - t1120;
+    out0[(4, 6)] = t12 * (t164 * t454 - t463) + t504 - t521 + t522
+        + t21 * (t188 * t559 - t578) + t654 + t655 - t656 + t28 * (t218 * t691 - t720)
+        + t799 + t800 + t801 + t37 * (t254 * t843 - t870) + t954 + t955 - t956
+        + t45 * (t290 * t1011 - t1045) + t1132 - t1133 - t1134;
+    out0[(4, 7)] = t21 * (t188 * t568 - t579) - t621 + t657 + t658
+        + t28 * (t218 * t697 - t721) - t809 + t810 + t811 + t37 * (t254 * t849 - t871)
+        + t968 + t969 - t970 + t45 * (t290 * t1017 - t1046) + t1147 - t1148 - t1149;
+    out0[(4, 8)] = t28 * (t218 * t709 - t722) + t759 + t812 + t813
+        + t37 * (t254 * t855 - t872) + t978 + t979 - t980 + t45 * (t290 * t1023 - t1047)
+        + t1161 - t1162 - t1163;
+    out0[(4, 9)] = t37 * (t254 * t858 - t873) - t910 + t981 + t982
+        + t45 * (t290 * t1026 - t1048) + t1171 - t1172 - t1173;
+    out0[(4, 10)] = t45 * (t290 * t1032 - t1049) - t1086 + t1174 - t1175;
+    out0[(5, 2)] = t4 * (t386 - t67.1 * t151 * t374) - t411 + t412 - t413 - t414
+        + t12 * (t459 - t67.1 * t165 * t432) + t510 + t511
+        + t21 * (t573 - t67.1 * t189 * t539) + t628 - t629 - t630
+        + t28 * (t714 - t67.1 * t219 * t673) + t766 + t767 - t768
+        + t37 * (t863 - t67.1 * t255 * t826) + t917 - t918 - t919
+        + t45 * (t1037 - t67.1 * t291 * t993) + t1093 - t1094 + t1095;
+    out0[(5, 4)] = t4 * (t386 - t67.1 * t151 * t376) - t411 + t412 - t413 - t414
+        + t12 * (t459 - t67.1 * t165 * t434) + t510 + t511
+        + t21 * (t573 - t67.1 * t189 * t541) + t628 - t629 - t630
+        + t28 * (t714 - t67.1 * t219 * t675) + t766 + t767 - t768
+        + t37 * (t863 - t67.1 * t255 * t828) + t917 - t918 - t919
+        + t45 * (t1037 - t67.1 * t291 * t995) + t1093 - t1094 + t1095;
     out0[(5, 5)] = t4
         * (t67.1 * t151 * t380 + t67.0 * t151 * t381
             - (t67.0 * t148 + t67.1 * t147) * t379) - t395 + t397
-        + t357 * (t398 - t399 - ((t397 - t395)))
-        + t12 * (t67.1 * t165 * t441 + t67.0 * t165 * t442 - t166 * t440) + t74.0 * t515
-        + t74.1 * t516 + t21 * (t67.1 * t189 * t551 + t67.0 * t189 * t552 - t190 * t550)
-        + t74.0 * t84.1 * t640 - t74.0 * t84.0 * t641 - t74.1 * t642
-        + t28 * (t67.1 * t219 * t683 + t67.0 * t219 * t684 - t220 * t682) + t105 * t781
-        + t106 * t782 - t74.0 * t84.0 * t783
-        + t37 * (t67.1 * t255 * t835 + t67.0 * t255 * t836 - t256 * t834) + t114 * t935
-        - t115 * t936 - t106 * t937
-        + t45 * (t67.1 * t291 * t1003 + t67.0 * t291 * t1004 - t292 * t1002)
-        + t124 * t1114 - t125 * t1115 + t115 * t1116;
-    out0[(5, 6)] = t12 * (t67.1 * t165 * t452 + t67.0 * t165 * t453 - t166 * t451)
-        + t74.0 * t489 + t74.1 * t492
-        + t21 * (t67.1 * t189 * t557 + t67.0 * t189 * t558 - t190 * t556)
-        + t74.0 * t84.1 * t650 - t74.0 * t84.0 * t651 - t74.1 * t652
-        + t28 * (t67.1 * t219 * t689 + t67.0 * t219 * t690 - t220 * t688) + t105 * t795
-        + t106 * t796 - t74.0 * t84.0 * t797
-        + t37 * (t67.1 * t255 * t841 + t67.0 * t255 * t842 - t256 * t840) + t114 * t950
-        - t115 * t951 - t106 * t952
-        + t45 * (t67.1 * t291 * t1009 + t67.0 * t291 * t1010 - t292 * t1008)
-        + t124 * t1128 - t125 * t1129 + t115 * t1130;
-    out0[(5, 7)] = t21 * (t67.1 * t189 * t566 + t67.0 * t189 * t567 - t190 * t565) - t639
-        + t74.0 * t84.1 * t606 - t74.0 * t84.0 * t609
-        + t28 * (t67.1 * t219 * t695 + t67.0 * t219 * t696 - t220 * t694) - t105 * t805
-        + t106 * t806 - t74.0 * t84.0 * t807
-        + t37 * (t67.1 * t255 * t847 + t67.0 * t255 * t848 - t256 * t846) + t114 * t964
-        - t115 * t965 - t106 * t966
-        + t45 * (t67.1 * t291 * t1015 + t67.0 * t291 * t1016 - t292 * t1014)
-        + t124 * t1143 - t125 * t1144 + t115 * t1145;
-    out0[(5, 8)] = t28 * (t67.1 * t219 * t707 + t67.0 * t219 * t708 - t220 * t706) - t780
-        + t105 * t745 + t106 * t748
-        + t37 * (t67.1 * t255 * t853 + t67.0 * t255 * t854 - t256 * t852) + t114 * t974
-        - t115 * t975 - t106 * t976
-        + t45 * (t67.1 * t291 * t1021 + t67.0 * t291 * t1022 - t292 * t1020)
-        + t124 * t1157 - t125 * t1158 + t115 * t1159;
-    out0[(5, 9)] = t37 * (t67.1 * t255 * t856 + t67.0 * t255 * t857 - t256 * t855) - t934
-        + t114 * t896 - t115 * t899
-        + t45 * (t67.1 * t291 * t1024 + t67.0 * t291 * t1025 - t292 * t1023)
-        + t124 * t1167 - t125 * t1168 + t115 * t1169;
-    out0[(5, 10)] = t45 * (t67.1 * t291 * t1030 + t67.0 * t291 * t1031 - t292 * t1029)
-        + t1113 + t124 * t1072 - t125 * t1075;
-    out0[(6, 2)] = t12 * (t459 - t173 * t431) - t498 - t499 - t500 - t501 + t502 + t503
-        + t21 * (t573 - t194 * t538) + t630 + t631 + t28 * (t714 - t224 * t672) + t768
-        - t769 + t770 + t37 * (t863 - t260 * t825) + t919 + t920 + t921
-        + t45 * (t1037 - t296 * t992) + t1095 + t1096 - t1097;
-    out0[(6, 4)] = t12 * (t459 - t173 * t433) - t498 - t499 - t500 - t501 + t502 + t503
-        + t21 * (t573 - t194 * t540) + t630 + t631 + t28 * (t714 - t224 * t674) + t768
-        - t769 + t770 + t37 * (t863 - t260 * t827) + t919 + t920 + t921
-        + t45 * (t1037 - t296 * t994) + t1095 + t1096 - t1097;
-    out0[(6, 5)] = t12 * (t173 * t441 + t174 * t442 + t175 * t440) - t511 + t512 + t513
-        + t514 + t21 * (t194 * t551 + t195 * t552 + t196 * t550) + t84.0 * t640
-        + t84.1 * t641 + t28 * (t224 * t683 + t225 * t684 + t226 * t682)
-        + t84.0 * t98.1 * t781 - t84.0 * t98.0 * t782 + t84.1 * t783
-        + t37 * (t260 * t835 + t261 * t836 + t262 * t834) + t116 * t935 + t117 * t936
-        + t84.0 * t98.0 * t937 + t45 * (t296 * t1003 + t297 * t1004 + t298 * t1002)
-        + t126 * t1114 + t127 * t1115 - t117 * t1116;
-    out0[(6, 6)] = t12 * (t173 * t452 + t174 * t453 + t175 * t451) - t470 + t474 + t495
-        + t21 * (t194 * t557 + t195 * t558 + t196 * t556) + t84.0 * t650 + t84.1 * t651
-        + t28 * (t224 * t689 + t225 * t690 + t226 * t688) + t84.0 * t98.1 * t795
-        - t84.0 * t98.0 * t796 + t84.1 * t797
-        + t37 * (t260 * t841 + t261 * t842 + t262 * t840) + t116 * t950 + t117 * t951
-        + t84.0 * t98.0 * t952 + t45 * (t296 * t1009 + t297 * t1010 + t298 * t1008)
-        + t126 * t1128 + t127 * t1129 - t117 * t1130;
-    out0[(6, 7)] = t21 * (t194 * t566 + t195 * t567 + t196 * t565) + t84.0 * t606
-        + t84.1 * t609 + t28 * (t224 * t695 + t225 * t696 + t226 * t694)
-        - t84.0 * t98.1 * t805 - t84.0 * t98.0 * t806 + t84.1 * t807
-        + t37 * (t260 * t847 + t261 * t848 + t262 * t846) + t116 * t964 + t117 * t965
-        + t84.0 * t98.0 * t966 + t45 * (t296 * t1015 + t297 * t1016 + t298 * t1014)
-        + t126 * t1143 + t127 * t1144 - t117 * t1145;
-    out0[(6, 8)] = t28 * (t224 * t707 + t225 * t708 + t226 * t706) + t794
-        + t84.0 * t98.1 * t745 - t84.0 * t98.0 * t748
-        + t37 * (t260 * t853 + t261 * t854 + t262 * t852) + t116 * t974 + t117 * t975
-        + t84.0 * t98.0 * t976 + t45 * (t296 * t1021 + t297 * t1022 + t298 * t1020)
-        + t126 * t1157 + t127 * t1158 - t117 * t1159;
-    out0[(6, 9)] = t37 * (t260 * t856 + t261 * t857 + t262 * t855) + t949 + t116 * t896
-        + t117 * t899 + t45 * (t296 * t1024 + t297 * t1025 + t298 * t1023) + t126 * t1167
-        + t127 * t1168 - t117 * t1169;
-    out0[(6, 10)] = t45 * (t296 * t1030 + t297 * t1031 + t298 * t1029) - t1127
-        + t126 * t1072 + t127 * t1075;
-    out0[(7, 2)] = t616 - t21 * (t203 * t538 + t574) - t615 - t617 + t618 + t619 - t620
-        - t28 * (t230 * t672 + t715) - t771 - t772 - t37 * (t266 * t825 + t864) - t922
-        + t923 + t924 - t45 * (t302 * t992 + t1038) + t1098 + t1099 - t1100;
-    out0[(7, 4)] = t616 - t21 * (t574 + t203 * t540) - t615 - t617 + t618 + t619 - t620
-        - t28 * (t715 + t230 * t674) - t771 - t772 - t37 * (t864 + t266 * t827) - t922
-        + t923 + t924 - t45 * (t1038 + t302 * t994) + t1098 + t1099 - t1100;
-    out0[(7, 5)] = t21 * (t203 * t551 - t204 * t552 + t205 * t550) - t634 - t635 + t636
-        + t637 - t638 - t639 + t28 * (t230 * t683 - t231 * t684 + t232 * t682)
-        - t98.0 * t781 - t98.1 * t782 + t37 * (t266 * t835 - t267 * t836 + t268 * t834)
-        - t98.0 * t107.1 * t935 + t98.0 * t107.0 * t936 + t98.1 * t937
-        + t45 * (t302 * t1003 - t303 * t1004 + t304 * t1002) + t128 * t1114
-        + t129 * t1115 - t98.0 * t107.0 * t1116;
-    out0[(7, 6)] = t21 * (t203 * t557 - t204 * t558 + t205 * t556) - t646 - t647 + t648
-        + t649 + t28 * (t230 * t689 - t231 * t690 + t232 * t688) - t98.0 * t795
-        - t98.1 * t796 + t37 * (t266 * t841 - t267 * t842 + t268 * t840)
-        - t98.0 * t107.1 * t950 + t98.0 * t107.0 * t951 + t98.1 * t952
-        + t45 * (t302 * t1009 - t303 * t1010 + t304 * t1008) + t128 * t1128
-        + t129 * t1129 - t98.0 * t107.0 * t1130;
-    out0[(7, 7)] = t21 * (t203 * t566 - t204 * t567 + t205 * t565) - t590 - t592 + t612
-        + t28 * (t230 * t695 - t231 * t696 + t232 * t694) + t98.0 * t805 - t98.1 * t806
-        + t37 * (t266 * t847 - t267 * t848 + t268 * t846) - t98.0 * t107.1 * t964
-        + t98.0 * t107.0 * t965 + t98.1 * t966
-        + t45 * (t302 * t1015 - t303 * t1016 + t304 * t1014) + t128 * t1143
-        + t129 * t1144 - t98.0 * t107.0 * t1145;
-    out0[(7, 8)] = t28 * (t230 * t707 - t231 * t708 + t232 * t706) - t98.0 * t745
-        - t98.1 * t748 + t37 * (t266 * t853 - t267 * t854 + t268 * t852)
-        - t98.0 * t107.1 * t974 + t98.0 * t107.0 * t975 + t98.1 * t976
-        + t45 * (t302 * t1021 - t303 * t1022 + t304 * t1020) + t128 * t1157
-        + t129 * t1158 - t98.0 * t107.0 * t1159;
-    out0[(7, 9)] = t37 * (t266 * t856 - t267 * t857 + t268 * t855) + t963
-        - t98.0 * t107.1 * t896 + t98.0 * t107.0 * t899
-        + t45 * (t302 * t1024 - t303 * t1025 + t304 * t1023) + t128 * t1167
-        + t129 * t1168 - t98.0 * t107.0 * t1169;
-    out0[(7, 10)] = t45 * (t302 * t1030 - t303 * t1031 + t304 * t1029) - t1142
-        + t128 * t1072 + t129 * t1075;
-    out0[(8, 2)] = t28 * (t716 - t239 * t672) - t753 + t754 + t755 + t756 + t757 + t758
-        + t37 * (t865 - t272 * t825) + t925 + t926 + t45 * (t1039 - t308 * t992) + t1101
-        - t1102 - t1103;
-    out0[(8, 4)] = t28 * (t716 - t239 * t674) - t753 + t754 + t755 + t756 + t757 + t758
-        + t37 * (t865 - t272 * t827) + t925 + t926 + t45 * (t1039 - t308 * t994) + t1101
-        - t1102 - t1103;
-    out0[(8, 5)] = t28 * (t239 * t683 + t240 * t684 + t241 * t682) - t775 + t776 - t777
-        + t778 + t779 - t780 + t37 * (t272 * t835 + t273 * t836 + t274 * t834)
-        + t107.0 * t935 + t107.1 * t936
-        + t45 * (t308 * t1003 + t309 * t1004 + t310 * t1002) + t107.0 * t121.1 * t1114
-        - t107.0 * t121.0 * t1115 - t107.1 * t1116;
-    out0[(8, 6)] = t28 * (t239 * t689 + t240 * t690 + t241 * t688) - t789 - t790 - t791
-        + t792 - t793 + t794 + t37 * (t272 * t841 + t273 * t842 + t274 * t840)
-        + t107.0 * t950 + t107.1 * t951
-        + t45 * (t308 * t1009 + t309 * t1010 + t310 * t1008) + t107.0 * t121.1 * t1128
-        - t107.0 * t121.0 * t1129 - t107.1 * t1130;
-    out0[(8, 7)] = t28 * (t239 * t695 + t240 * t696 + t241 * t694) + t801 + t802 - t803
-        - t804 + t37 * (t272 * t847 + t273 * t848 + t274 * t846) + t107.0 * t964
-        + t107.1 * t965 + t45 * (t308 * t1015 + t309 * t1016 + t310 * t1014)
-        + t107.0 * t121.1 * t1143 - t107.0 * t121.0 * t1144 - t107.1 * t1145;
-    out0[(8, 8)] = t28 * (t239 * t707 + t240 * t708 + t241 * t706) - t729 - t731 + t751
-        + t37 * (t272 * t853 + t273 * t854 + t274 * t852) + t107.0 * t974 + t107.1 * t975
-        + t45 * (t308 * t1021 + t309 * t1022 + t310 * t1020) + t107.0 * t121.1 * t1157
-        - t107.0 * t121.0 * t1158 - t107.1 * t1159;
-    out0[(8, 9)] = t37 * (t272 * t856 + t273 * t857 + t274 * t855) + t107.0 * t896
-        + t107.1 * t899 + t45 * (t308 * t1024 + t309 * t1025 + t310 * t1023)
-        + t107.0 * t121.1 * t1167 - t107.0 * t121.0 * t1168 - t107.1 * t1169;
-    out0[(8, 10)] = t45 * (t308 * t1030 + t309 * t1031 + t310 * t1029) - t1156
-        + t107.0 * t121.1 * t1072 - t107.0 * t121.0 * t1075;
-    out0[(9, 2)] = t907 - t37 * (t275 * t825 + t866) - t904 - t905 - t906 + t908 - t909
-        - t45 * (t311 * t992 + t1040) + t1104 + t1105;
-    out0[(9, 4)] = t907 - t37 * (t866 + t275 * t827) - t904 - t905 - t906 + t908 - t909
-        - t45 * (t1040 + t311 * t994) + t1104 + t1105;
-    out0[(9, 5)] = t37 * (t275 * t835 - t276 * t836 + t277 * t834) - t929 - t930 - t931
-        + t932 - t933 - t934 + t45 * (t311 * t1003 - t312 * t1004 + t313 * t1002)
-        + t121.0 * t1114 + t121.1 * t1115;
-    out0[(9, 6)] = t37 * (t275 * t841 - t276 * t842 + t277 * t840) - t944 - t945 + t946
-        + t947 + t948 + t949 + t45 * (t311 * t1009 - t312 * t1010 + t313 * t1008)
-        + t121.0 * t1128 + t121.1 * t1129;
-    out0[(9, 7)] = t37 * (t275 * t847 - t276 * t848 + t277 * t846) - t958 - t959 - t960
-        - t961 + t962 + t963 + t45 * (t311 * t1015 - t312 * t1016 + t313 * t1014)
-        + t121.0 * t1143 + t121.1 * t1144;
-    out0[(9, 8)] = t37 * (t275 * t853 - t276 * t854 + t277 * t852) - t970 + t971 + t972
-        + t973 + t45 * (t311 * t1021 - t312 * t1022 + t313 * t1020) + t121.0 * t1157
-        + t121.1 * t1158;
-    out0[(9, 9)] = t37 * (t275 * t856 - t276 * t857 + t277 * t855) - t880 + t882 + t902
-        + t45 * (t311 * t1024 - t312 * t1025 + t313 * t1023) + t121.0 * t1167
-        + t121.1 * t1168;
-    out0[(9, 10)] = t45 * (t311 * t1030 - t312 * t1031 + t313 * t1029) + t121.0 * t1072
-        + t121.1 * t1075;
-    out0[(10, 2)] = t45 * (t1041 - t317 * t992) - t1080 - t1081 - t1082 + t1083 - t1084
-        - t1085;
-    out0[(10, 4)] = t45 * (t1041 - t317 * t994) - t1080 - t1081 - t1082 + t1083 - t1084
-        - t1085;
-    out0[(10, 5)] = t45 * (t317 * t1003 + t318 * t1004 + t319 * t1002) - t1108 - t1109
-        - t1110 + t1111 - t1112 + t1113;
-    out0[(10, 6)] = t45 * (t317 * t1009 + t318 * t1010 + t319 * t1008) - t1122 - t1123
-        - t1124 + t1125 + t1126 - t1127;
-    out0[(10, 7)] = t45 * (t317 * t1015 + t318 * t1016 + t319 * t1014) - t1137 - t1138
-        - t1139 + t1140 + t1141 - t1142;
-    out0[(10, 8)] = t45 * (t317 * t1021 + t318 * t1022 + t319 * t1020) - t1151 + t1152
-        + t1153 + t1154 - t1155 - t1156;
-    out0[(10, 9)] = t45 * (t317 * t1024 + t318 * t1025 + t319 * t1023) - t1163 + t1164
-        + t1165 + t1166;
-    out0[(10, 10)] = t45 * (t317 * t1030 + t318 * t1031 + t319 * t1029) - t1056 + t1058
-        + t1078;
-    out0[(11, 2)] = t54 * (t1180 - t1182) + t57 * (t1202 + t1204) - t1233 + t1234;
-    out0[(11, 11)] = t54 * (t1183 - t1182) + t57 * (t1204 + t1206) - t1233 + t1234;
+        + t357 * (t399 - t400 - ((t397 - t395)))
+        + t12 * (t67.1 * t165 * t442 + t67.0 * t165 * t443 - t166 * t441) + t74.0 * t516
+        + t74.1 * t517 + t21 * (t67.1 * t189 * t552 + t67.0 * t189 * t553 - t190 * t551)
+        + t74.0 * t84.1 * t641 - t74.0 * t84.0 * t642 - t74.1 * t643
+        + t28 * (t67.1 * t219 * t684 + t67.0 * t219 * t685 - t220 * t683) + t105 * t782
+        + t106 * t783 - t74.0 * t84.0 * t784
+        + t37 * (t67.1 * t255 * t836 + t67.0 * t255 * t837 - t256 * t835) + t114 * t936
+        - t115 * t937 - t106 * t938
+        + t45 * (t67.1 * t291 * t1004 + t67.0 * t291 * t1005 - t292 * t1003)
+        + t124 * t1115 - t125 * t1116 + t115 * t1117;
+    out0[(5, 6)] = t12 * (t67.1 * t165 * t453 + t67.0 * t165 * t454 - t166 * t452)
+        + t74.0 * t490 + t74.1 * t493
+        + t21 * (t67.1 * t189 * t558 + t67.0 * t189 * t559 - t190 * t557)
+        + t74.0 * t84.1 * t651 - t74.0 * t84.0 * t652 - t74.1 * t653
+        + t28 * (t67.1 * t219 * t690 + t67.0 * t219 * t691 - t220 * t689) + t105 * t796
+        + t106 * t797 - t74.0 * t84.0 * t798
+        + t37 * (t67.1 * t255 * t842 + t67.0 * t255 * t843 - t256 * t841) + t114 * t951
+        - t115 * t952 - t106 * t953
+        + t45 * (t67.1 * t291 * t1010 + t67.0 * t291 * t1011 - t292 * t1009)
+        + t124 * t1129 - t125 * t1130 + t115 * t1131;
+    out0[(5, 7)] = t21 * (t67.1 * t189 * t567 + t67.0 * t189 * t568 - t190 * t566) - t640
+        + t74.0 * t84.1 * t607 - t74.0 * t84.0 * t610
+        + t28 * (t67.1 * t219 * t696 + t67.0 * t219 * t697 - t220 * t695) - t105 * t806
+        + t106 * t807 - t74.0 * t84.0 * t808
+        + t37 * (t67.1 * t255 * t848 + t67.0 * t255 * t849 - t256 * t847) + t114 * t965
+        - t115 * t966 - t106 * t967
+        + t45 * (t67.1 * t291 * t1016 + t67.0 * t291 * t1017 - t292 * t1015)
+        + t124 * t1144 - t125 * t1145 + t115 * t1146;
+    out0[(5, 8)] = t28 * (t67.1 * t219 * t708 + t67.0 * t219 * t709 - t220 * t707) - t781
+        + t105 * t746 + t106 * t749
+        + t37 * (t67.1 * t255 * t854 + t67.0 * t255 * t855 - t256 * t853) + t114 * t975
+        - t115 * t976 - t106 * t977
+        + t45 * (t67.1 * t291 * t1022 + t67.0 * t291 * t1023 - t292 * t1021)
+        + t124 * t1158 - t125 * t1159 + t115 * t1160;
+    out0[(5, 9)] = t37 * (t67.1 * t255 * t857 + t67.0 * t255 * t858 - t256 * t856) - t935
+        + t114 * t897 - t115 * t900
+        + t45 * (t67.1 * t291 * t1025 + t67.0 * t291 * t1026 - t292 * t1024)
+        + t124 * t1168 - t125 * t1169 + t115 * t1170;
+    out0[(5, 10)] = t45 * (t67.1 * t291 * t1031 + t67.0 * t291 * t1032 - t292 * t1030)
+        + t1114 + t124 * t1073 - t125 * t1076;
+    out0[(6, 2)] = t12 * (t460 - t173 * t432) - t499 - t500 - t501 - t502 + t503 + t504
+        + t21 * (t574 - t194 * t539) + t631 + t632 + t28 * (t715 - t224 * t673) + t769
+        - t770 + t771 + t37 * (t864 - t260 * t826) + t920 + t921 + t922
+        + t45 * (t1038 - t296 * t993) + t1096 + t1097 - t1098;
+    out0[(6, 4)] = t12 * (t460 - t173 * t434) - t499 - t500 - t501 - t502 + t503 + t504
+        + t21 * (t574 - t194 * t541) + t631 + t632 + t28 * (t715 - t224 * t675) + t769
+        - t770 + t771 + t37 * (t864 - t260 * t828) + t920 + t921 + t922
+        + t45 * (t1038 - t296 * t995) + t1096 + t1097 - t1098;
+    out0[(6, 5)] = t12 * (t173 * t442 + t174 * t443 + t175 * t441) - t512 + t513 + t514
+        + t515 + t21 * (t194 * t552 + t195 * t553 + t196 * t551) + t84.0 * t641
+        + t84.1 * t642 + t28 * (t224 * t684 + t225 * t685 + t226 * t683)
+        + t84.0 * t98.1 * t782 - t84.0 * t98.0 * t783 + t84.1 * t784
+        + t37 * (t260 * t836 + t261 * t837 + t262 * t835) + t116 * t936 + t117 * t937
+        + t84.0 * t98.0 * t938 + t45 * (t296 * t1004 + t297 * t1005 + t298 * t1003)
+        + t126 * t1115 + t127 * t1116 - t117 * t1117;
+    out0[(6, 6)] = t12 * (t173 * t453 + t174 * t454 + t175 * t452) - t471 + t475 + t496
+        + t21 * (t194 * t558 + t195 * t559 + t196 * t557) + t84.0 * t651 + t84.1 * t652
+        + t28 * (t224 * t690 + t225 * t691 + t226 * t689) + t84.0 * t98.1 * t796
+        - t84.0 * t98.0 * t797 + t84.1 * t798
+        + t37 * (t260 * t842 + t261 * t843 + t262 * t841) + t116 * t951 + t117 * t952
+        + t84.0 * t98.0 * t953 + t45 * (t296 * t1010 + t297 * t1011 + t298 * t1009)
+        + t126 * t1129 + t127 * t1130 - t117 * t1131;
+    out0[(6, 7)] = t21 * (t194 * t567 + t195 * t568 + t196 * t566) + t84.0 * t607
+        + t84.1 * t610 + t28 * (t224 * t696 + t225 * t697 + t226 * t695)
+        - t84.0 * t98.1 * t806 - t84.0 * t98.0 * t807 + t84.1 * t808
+        + t37 * (t260 * t848 + t261 * t849 + t262 * t847) + t116 * t965 + t117 * t966
+        + t84.0 * t98.0 * t967 + t45 * (t296 * t1016 + t297 * t1017 + t298 * t1015)
+        + t126 * t1144 + t127 * t1145 - t117 * t1146;
+    out0[(6, 8)] = t28 * (t224 * t708 + t225 * t709 + t226 * t707) + t795
+        + t84.0 * t98.1 * t746 - t84.0 * t98.0 * t749
+        + t37 * (t260 * t854 + t261 * t855 + t262 * t853) + t116 * t975 + t117 * t976
+        + t84.0 * t98.0 * t977 + t45 * (t296 * t1022 + t297 * t1023 + t298 * t1021)
+        + t126 * t1158 + t127 * t1159 - t117 * t1160;
+    out0[(6, 9)] = t37 * (t260 * t857 + t261 * t858 + t262 * t856) + t950 + t116 * t897
+        + t117 * t900 + t45 * (t296 * t1025 + t297 * t1026 + t298 * t1024) + t126 * t1168
+        + t127 * t1169 - t117 * t1170;
+    out0[(6, 10)] = t45 * (t296 * t1031 + t297 * t1032 + t298 * t1030) - t1128
+        + t126 * t1073 + t127 * t1076;
+    out0[(7, 2)] = t617 - t21 * (t203 * t539 + t575) - t616 - t618 + t619 + t620 - t621
+        - t28 * (t230 * t673 + t716) - t772 - t773 - t37 * (t266 * t826 + t865) - t923
+        + t924 + t925 - t45 * (t302 * t993 + t1039) + t1099 + t1100 - t1101;
+    out0[(7, 4)] = t617 - t21 * (t575 + t203 * t541) - t616 - t618 + t619 + t620 - t621
+        - t28 * (t716 + t230 * t675) - t772 - t773 - t37 * (t865 + t266 * t828) - t923
+        + t924 + t925 - t45 * (t1039 + t302 * t995) + t1099 + t1100 - t1101;
+    out0[(7, 5)] = t21 * (t203 * t552 - t204 * t553 + t205 * t551) - t635 - t636 + t637
+        + t638 - t639 - t640 + t28 * (t230 * t684 - t231 * t685 + t232 * t683)
+        - t98.0 * t782 - t98.1 * t783 + t37 * (t266 * t836 - t267 * t837 + t268 * t835)
+        - t98.0 * t107.1 * t936 + t98.0 * t107.0 * t937 + t98.1 * t938
+        + t45 * (t302 * t1004 - t303 * t1005 + t304 * t1003) + t128 * t1115
+        + t129 * t1116 - t98.0 * t107.0 * t1117;
+    out0[(7, 6)] = t21 * (t203 * t558 - t204 * t559 + t205 * t557) - t647 - t648 + t649
+        + t650 + t28 * (t230 * t690 - t231 * t691 + t232 * t689) - t98.0 * t796
+        - t98.1 * t797 + t37 * (t266 * t842 - t267 * t843 + t268 * t841)
+        - t98.0 * t107.1 * t951 + t98.0 * t107.0 * t952 + t98.1 * t953
+        + t45 * (t302 * t1010 - t303 * t1011 + t304 * t1009) + t128 * t1129
+        + t129 * t1130 - t98.0 * t107.0 * t1131;
+    out0[(7, 7)] = t21 * (t203 * t567 - t204 * t568 + t205 * t566) - t591 - t593 + t613
+        + t28 * (t230 * t696 - t231 * t697 + t232 * t695) + t98.0 * t806 - t98.1 * t807
+        + t37 * (t266 * t848 - t267 * t849 + t268 * t847) - t98.0 * t107.1 * t965
+        + t98.0 * t107.0 * t966 + t98.1 * t967
+        + t45 * (t302 * t1016 - t303 * t1017 + t304 * t1015) + t128 * t1144
+        + t129 * t1145 - t98.0 * t107.0 * t1146;
+    out0[(7, 8)] = t28 * (t230 * t708 - t231 * t709 + t232 * t707) - t98.0 * t746
+        - t98.1 * t749 + t37 * (t266 * t854 - t267 * t855 + t268 * t853)
+        - t98.0 * t107.1 * t975 + t98.0 * t107.0 * t976 + t98.1 * t977
+        + t45 * (t302 * t1022 - t303 * t1023 + t304 * t1021) + t128 * t1158
+        + t129 * t1159 - t98.0 * t107.0 * t1160;
+    out0[(7, 9)] = t37 * (t266 * t857 - t267 * t858 + t268 * t856) + t964
+        - t98.0 * t107.1 * t897 + t98.0 * t107.0 * t900
+        + t45 * (t302 * t1025 - t303 * t1026 + t304 * t1024) + t128 * t1168
+        + t129 * t1169 - t98.0 * t107.0 * t1170;
+    out0[(7, 10)] = t45 * (t302 * t1031 - t303 * t1032 + t304 * t1030) - t1143
+        + t128 * t1073 + t129 * t1076;
+    out0[(8, 2)] = t28 * (t717 - t239 * t673) - t754 + t755 + t756 + t757 + t758 + t759
+        + t37 * (t866 - t272 * t826) + t926 + t927 + t45 * (t1040 - t308 * t993) + t1102
+        - t1103 - t1104;
+    out0[(8, 4)] = t28 * (t717 - t239 * t675) - t754 + t755 + t756 + t757 + t758 + t759
+        + t37 * (t866 - t272 * t828) + t926 + t927 + t45 * (t1040 - t308 * t995) + t1102
+        - t1103 - t1104;
+    out0[(8, 5)] = t28 * (t239 * t684 + t240 * t685 + t241 * t683) - t776 + t777 - t778
+        + t779 + t780 - t781 + t37 * (t272 * t836 + t273 * t837 + t274 * t835)
+        + t107.0 * t936 + t107.1 * t937
+        + t45 * (t308 * t1004 + t309 * t1005 + t310 * t1003) + t107.0 * t121.1 * t1115
+        - t107.0 * t121.0 * t1116 - t107.1 * t1117;
+    out0[(8, 6)] = t28 * (t239 * t690 + t240 * t691 + t241 * t689) - t790 - t791 - t792
+        + t793 - t794 + t795 + t37 * (t272 * t842 + t273 * t843 + t274 * t841)
+        + t107.0 * t951 + t107.1 * t952
+        + t45 * (t308 * t1010 + t309 * t1011 + t310 * t1009) + t107.0 * t121.1 * t1129
+        - t107.0 * t121.0 * t1130 - t107.1 * t1131;
+    out0[(8, 7)] = t28 * (t239 * t696 + t240 * t697 + t241 * t695) + t802 + t803 - t804
+        - t805 + t37 * (t272 * t848 + t273 * t849 + t274 * t847) + t107.0 * t965
+        + t107.1 * t966 + t45 * (t308 * t1016 + t309 * t1017 + t310 * t1015)
+        + t107.0 * t121.1 * t1144 - t107.0 * t121.0 * t1145 - t107.1 * t1146;
+    out0[(8, 8)] = t28 * (t239 * t708 + t240 * t709 + t241 * t707) - t730 - t732 + t752
+        + t37 * (t272 * t854 + t273 * t855 + t274 * t853) + t107.0 * t975 + t107.1 * t976
+        + t45 * (t308 * t1022 + t309 * t1023 + t310 * t1021) + t107.0 * t121.1 * t1158
+        - t107.0 * t121.0 * t1159 - t107.1 * t1160;
+    out0[(8, 9)] = t37 * (t272 * t857 + t273 * t858 + t274 * t856) + t107.0 * t897
+        + t107.1 * t900 + t45 * (t308 * t1025 + t309 * t1026 + t310 * t1024)
+        + t107.0 * t121.1 * t1168 - t107.0 * t121.0 * t1169 - t107.1 * t1170;
+    out0[(8, 10)] = t45 * (t308 * t1031 + t309 * t1032 + t310 * t1030) - t1157
+        + t107.0 * t121.1 * t1073 - t107.0 * t121.0 * t1076;
+    out0[(9, 2)] = t908 - t37 * (t275 * t826 + t867) - t905 - t906 - t907 + t909 - t910
+        - t45 * (t311 * t993 + t1041) + t1105 + t1106;
+    out0[(9, 4)] = t908 - t37 * (t867 + t275 * t828) - t905 - t906 - t907 + t909 - t910
+        - t45 * (t1041 + t311 * t995) + t1105 + t1106;
+    out0[(9, 5)] = t37 * (t275 * t836 - t276 * t837 + t277 * t835) - t930 - t931 - t932
+        + t933 - t934 - t935 + t45 * (t311 * t1004 - t312 * t1005 + t313 * t1003)
+        + t121.0 * t1115 + t121.1 * t1116;
+    out0[(9, 6)] = t37 * (t275 * t842 - t276 * t843 + t277 * t841) - t945 - t946 + t947
+        + t948 + t949 + t950 + t45 * (t311 * t1010 - t312 * t1011 + t313 * t1009)
+        + t121.0 * t1129 + t121.1 * t1130;
+    out0[(9, 7)] = t37 * (t275 * t848 - t276 * t849 + t277 * t847) - t959 - t960 - t961
+        - t962 + t963 + t964 + t45 * (t311 * t1016 - t312 * t1017 + t313 * t1015)
+        + t121.0 * t1144 + t121.1 * t1145;
+    out0[(9, 8)] = t37 * (t275 * t854 - t276 * t855 + t277 * t853) - t971 + t972 + t973
+        + t974 + t45 * (t311 * t1022 - t312 * t1023 + t313 * t1021) + t121.0 * t1158
+        + t121.1 * t1159;
+    out0[(9, 9)] = t37 * (t275 * t857 - t276 * t858 + t277 * t856) - t881 + t883 + t903
+        + t45 * (t311 * t1025 - t312 * t1026 + t313 * t1024) + t121.0 * t1168
+        + t121.1 * t1169;
+    out0[(9, 10)] = t45 * (t311 * t1031 - t312 * t1032 + t313 * t1030) + t121.0 * t1073
+        + t121.1 * t1076;
+    out0[(10, 2)] = t45 * (t1042 - t317 * t993) - t1081 - t1082 - t1083 + t1084 - t1085
+        - t1086;
+    out0[(10, 4)] = t45 * (t1042 - t317 * t995) - t1081 - t1082 - t1083 + t1084 - t1085
+        - t1086;
+    out0[(10, 5)] = t45 * (t317 * t1004 + t318 * t1005 + t319 * t1003) - t1109 - t1110
+        - t1111 + t1112 - t1113 + t1114;
+    out0[(10, 6)] = t45 * (t317 * t1010 + t318 * t1011 + t319 * t1009) - t1123 - t1124
+        - t1125 + t1126 + t1127 - t1128;
+    out0[(10, 7)] = t45 * (t317 * t1016 + t318 * t1017 + t319 * t1015) - t1138 - t1139
+        - t1140 + t1141 + t1142 - t1143;
+    out0[(10, 8)] = t45 * (t317 * t1022 + t318 * t1023 + t319 * t1021) - t1152 + t1153
+        + t1154 + t1155 - t1156 - t1157;
+    out0[(10, 9)] = t45 * (t317 * t1025 + t318 * t1026 + t319 * t1024) - t1164 + t1165
+        + t1166 + t1167;
+    out0[(10, 10)] = t45 * (t317 * t1031 + t318 * t1032 + t319 * t1030) - t1057 + t1059
+        + t1079;
+    out0[(11, 2)] = t54 * (t1181 - t1183) + t57 * (t1202 + t1204) - t1233 + t1234;
+    out0[(11, 11)] = t54 * (t1184 - t1183) + t57 * (t1204 + t1206) - t1233 + t1234;
     out0[(11, 12)] = t57 * (t1207 + t330 * t1200) - t1235 + t1236;
     out0[(12, 2)] = t57 * (t1205 - t131.1 * t332 * t1194) - t1229 - t1230 - t1231
         + t1232;
@@ -6968,377 +5729,57 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 13> {
-    let (sc0, sc1, sc2, sc3, sc4, sc5, sc6, w7, w8, w9, w10, w11, w12, w13) = {
-        let sc0 = crate::trig::sin_cos(q[5]);
-        let sc1 = crate::trig::sin_cos(q[12]);
-        let sc2 = crate::trig::sin_cos(q[6]);
-        let sc3 = crate::trig::sin_cos(q[7]);
-        let sc4 = crate::trig::sin_cos(q[8]);
-        let sc5 = crate::trig::sin_cos(q[9]);
-        let sc6 = crate::trig::sin_cos(q[10]);
-        let w7 = sc0.1 * sc2.1;
-        let w8 = sc0.1 * sc3.1;
-        let w9 = sc0.1 * sc2.0;
-        let w10 = sc0.1 * sc3.0;
-        let w11 = sc0.0 * sc2.1;
-        let w12 = sc0.0 * sc3.1;
-        let w13 = sc0.0 * sc2.0;
-        (sc0, sc1, sc2, sc3, sc4, sc5, sc6, w7, w8, w9, w10, w11, w12, w13)
-    };
-    let (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27) = {
-        let w14 = sc0.0 * sc3.0;
-        let w15 = w8 * sc2.1;
-        let w16 = w10 * sc2.1;
-        let w17 = w8 * sc4.1;
-        let w18 = w8 * sc5.1;
-        let w19 = w8 * sc4.0;
-        let w20 = w8 * sc5.0;
-        let w21 = w9 * sc4.1;
-        let w22 = w10 * sc4.1;
-        let w23 = w10 * sc5.1;
-        let w24 = w9 * sc4.0;
-        let w25 = w10 * sc4.0;
-        let w26 = w10 * sc5.0;
-        let w27 = w12 * sc2.1;
-        (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27)
-    };
-    let (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41) = {
-        let w28 = w11 * sc4.1;
-        let w29 = w14 * sc2.1;
-        let w30 = w11 * sc4.0;
-        let w31 = w12 * sc5.1;
-        let w32 = w13 * sc3.1;
-        let w33 = w12 * sc5.0;
-        let w34 = w13 * sc4.1;
-        let w35 = w14 * sc4.1;
-        let w36 = w14 * sc2.0;
-        let w37 = w13 * sc4.0;
-        let w38 = w14 * sc4.0;
-        let w39 = w17 * sc2.1;
-        let w40 = w19 * sc2.1;
-        let w41 = w23 * sc2.1;
-        (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41)
-    };
-    let (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55) = {
-        let w42 = w26 * sc2.1;
-        let w43 = w18 * sc4.1;
-        let w44 = w20 * sc4.1;
-        let w45 = w18 * sc6.1;
-        let w46 = w18 * sc6.0;
-        let w47 = w19 * sc6.1;
-        let w48 = w20 * sc6.1;
-        let w49 = w19 * sc6.0;
-        let w50 = w20 * sc6.0;
-        let w51 = w23 * sc4.1;
-        let w52 = w21 * sc6.1;
-        let w53 = w22 * sc6.1;
-        let w54 = w21 * sc6.0;
-        let w55 = w26 * sc4.1;
-        (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55)
-    };
-    let (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
-        let w56 = w22 * sc6.0;
-        let w57 = w24 * sc5.1;
-        let w58 = w25 * sc5.1;
-        let w59 = w25 * sc6.1;
-        let w60 = w26 * sc6.1;
-        let w61 = w24 * sc5.0;
-        let w62 = w26 * sc4.0;
-        let w63 = w25 * sc6.0;
-        let w64 = w26 * sc6.0;
-        let w65 = w28 * sc3.1;
-        let w66 = w31 * sc2.1;
-        let w67 = w30 * sc3.1;
-        let w68 = w33 * sc2.1;
-        let w69 = w28 * sc6.1;
-        (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
-    };
-    let (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
-        let w70 = w35 * sc2.1;
-        let w71 = w28 * sc6.0;
-        let w72 = w29 * sc5.1;
-        let w73 = w30 * sc5.1;
-        let w74 = w38 * sc2.1;
-        let w75 = w29 * sc5.0;
-        let w76 = w30 * sc5.0;
-        let w77 = w34 * sc3.1;
-        let w78 = w33 * sc6.1;
-        let w79 = w37 * sc3.1;
-        let w80 = w33 * sc6.0;
-        let w81 = w34 * sc5.1;
-        let w82 = w35 * sc5.1;
-        let w83 = w34 * sc6.1;
-        (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
-    };
-    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97) = {
-        let w84 = w34 * sc5.0;
-        let w85 = w34 * sc6.0;
-        let w86 = w35 * sc5.0;
-        let w87 = w36 * sc5.1;
-        let w88 = w37 * sc5.1;
-        let w89 = w37 * sc6.1;
-        let w90 = w38 * sc6.1;
-        let w91 = w36 * sc5.0;
-        let w92 = w37 * sc5.0;
-        let w93 = w37 * sc6.0;
-        let w94 = w38 * sc6.0;
-        let w95 = w43 * sc2.1;
-        let w96 = w44 * sc2.1;
-        let w97 = w47 * sc2.1;
-        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97)
-    };
-    let (
-        w98,
-        w99,
-        w100,
-        w101,
-        w102,
-        w103,
-        w104,
-        w105,
-        w106,
-        w107,
-        w108,
-        w109,
-        w110,
-        w111,
-    ) = {
-        let w98 = w49 * sc2.1;
-        let w99 = w60 * sc2.1;
-        let w100 = w64 * sc2.1;
-        let w101 = w45 * sc4.1;
-        let w102 = w46 * sc4.1;
-        let w103 = w53 * sc5.1;
-        let w104 = w56 * sc5.1;
-        let w105 = w60 * sc4.1;
-        let w106 = w64 * sc4.1;
-        let w107 = w57 * sc6.1;
-        let w108 = w59 * sc5.1;
-        let w109 = w57 * sc6.0;
-        let w110 = w63 * sc5.1;
-        let w111 = w66 * sc4.1;
-        (
-            w98,
-            w99,
-            w100,
-            w101,
-            w102,
-            w103,
-            w104,
-            w105,
-            w106,
-            w107,
-            w108,
-            w109,
-            w110,
-            w111,
-        )
-    };
-    let (
-        w112,
-        w113,
-        w114,
-        w115,
-        w116,
-        w117,
-        w118,
-        w119,
-        w120,
-        w121,
-        w122,
-        w123,
-        w124,
-        w125,
-    ) = {
-        let w112 = w69 * sc3.1;
-        let w113 = w68 * sc4.1;
-        let w114 = w71 * sc3.1;
-        let w115 = w73 * sc3.1;
-        let w116 = w67 * sc6.1;
-        let w117 = w78 * sc2.1;
-        let w118 = w76 * sc3.1;
-        let w119 = w67 * sc6.0;
-        let w120 = w80 * sc2.1;
-        let w121 = w82 * sc2.1;
-        let w122 = w86 * sc2.1;
-        let w123 = w72 * sc6.1;
-        let w124 = w73 * sc6.1;
-        let w125 = w72 * sc6.0;
-        (
-            w112,
-            w113,
-            w114,
-            w115,
-            w116,
-            w117,
-            w118,
-            w119,
-            w120,
-            w121,
-            w122,
-            w123,
-            w124,
-            w125,
-        )
-    };
-    let (
-        w126,
-        w127,
-        w128,
-        w129,
-        w130,
-        w131,
-        w132,
-        w133,
-        w134,
-        w135,
-        w136,
-        w137,
-        w138,
-        w139,
-    ) = {
-        let w126 = w73 * sc6.0;
-        let w127 = w90 * sc2.1;
-        let w128 = w75 * sc6.1;
-        let w129 = w94 * sc2.1;
-        let w130 = w75 * sc6.0;
-        let w131 = w81 * sc3.1;
-        let w132 = w84 * sc3.1;
-        let w133 = w89 * sc3.1;
-        let w134 = w93 * sc3.1;
-        let w135 = w83 * sc5.1;
-        let w136 = w82 * sc6.1;
-        let w137 = w85 * sc5.1;
-        let w138 = w82 * sc6.0;
-        let w139 = w89 * sc5.1;
-        (
-            w126,
-            w127,
-            w128,
-            w129,
-            w130,
-            w131,
-            w132,
-            w133,
-            w134,
-            w135,
-            w136,
-            w137,
-            w138,
-            w139,
-        )
-    };
-    let (
-        w140,
-        w141,
-        w142,
-        w143,
-        w144,
-        w145,
-        w146,
-        w147,
-        w148,
-        w149,
-        w150,
-        w151,
-        w152,
-        w153,
-    ) = {
-        let w140 = w93 * sc5.1;
-        let w141 = w91 * sc6.1;
-        let w142 = w92 * sc6.1;
-        let w143 = w91 * sc6.0;
-        let w144 = w93 * sc5.0;
-        let w145 = w101 * sc2.1;
-        let w146 = w102 * sc2.1;
-        let w147 = w112 * sc5.1;
-        let w148 = w114 * sc5.1;
-        let w149 = w117 * sc4.1;
-        let w150 = w120 * sc4.1;
-        let w151 = w124 * sc3.1;
-        let w152 = w126 * sc3.1;
-        let w153 = w136 * sc2.1;
-        (
-            w140,
-            w141,
-            w142,
-            w143,
-            w144,
-            w145,
-            w146,
-            w147,
-            w148,
-            w149,
-            w150,
-            w151,
-            w152,
-            w153,
-        )
-    };
-    let (w154, w155, w156, t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10) = {
-        let w154 = w138 * sc2.1;
-        let w155 = w135 * sc3.1;
-        let w156 = w137 * sc3.1;
-        let t0 = nalgebra::convert::<f64, T>(5.397446304000001_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.14300527500000002_f64);
-        let t2 = nalgebra::convert::<f64, T>(2.2453127999999998_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.07570867500000002_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.031004505_f64);
-        let t5 = nalgebra::convert::<f64, T>(1.6542563760000002_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.669889584_f64);
-        let t7 = nalgebra::convert::<f64, T>(18.858258405_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.2803364460000001_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.031004504999999998_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.075708675_f64);
-        (w154, w155, w156, t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10)
-    };
-    let (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20) = {
-        let t11 = nalgebra::convert::<f64, T>(2.2453127999999998_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.07570867500000002_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.031004505_f64);
-        let t14 = nalgebra::convert::<f64, T>(1.6542563760000002_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.14300527500000002_f64);
-        let t16 = nalgebra::convert::<f64, T>(18.858258405_f64);
-        let t17 = nalgebra::convert::<f64, T>(5.397446304000001_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.669889584_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.075708675_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.031004504999999998_f64);
-        (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20)
-    };
+    let t0 = crate::trig::sin_cos(q[5]);
+    let t1 = crate::trig::sin_cos(q[6]);
+    let t2 = crate::trig::sin_cos(q[7]);
+    let t3 = crate::trig::sin_cos(q[8]);
+    let t4 = crate::trig::sin_cos(q[9]);
+    let t5 = crate::trig::sin_cos(q[10]);
+    let t6 = crate::trig::sin_cos(q[12]);
+    let t7 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t8 = nalgebra::convert::<f64, T>(0.0077175_f64);
+    let t9 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+    let t10 = nalgebra::convert::<f64, T>(0.09996_f64)
+        + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t8 * t5.1
+        + nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t5.0;
+    let t11 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+    let t12 = t4.1 * t10 + nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t4.0
+        - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+    let t13 = nalgebra::convert::<f64, T>(0.05096_f64)
+        - ((t8 * t5.0 - t9 * t5.1 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+    let t14 = t3.1 * t12 - t3.0 * t13 - nalgebra::convert::<f64, T>(0.35937_f64)
+        - nalgebra::convert::<f64, T>(0.1908284_f64);
+    let t15 = nalgebra::convert::<f64, T>(0.3748415_f64)
+        + nalgebra::convert::<f64, T>(1.672704_f64) + t4.0 * t10 - t11 * t4.1
+        - nalgebra::convert::<f64, T>(0.125195_f64);
+    let t16 = nalgebra::convert::<f64, T>(0.08877_f64)
+        + nalgebra::convert::<f64, T>(0.6552975_f64) + t2.1 * t14 - t2.0 * t15;
+    let t17 = nalgebra::convert::<f64, T>(0.1268604_f64)
+        - ((nalgebra::convert::<f64, T>(0.0982838_f64) - ((t3.0 * t12 + t3.1 * t13))));
+    let t18 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t19 = t7 * t0.0 * t1.1 * t2.1 - t18 * t0.1 * t2.0;
+    let t20 = t18 * t0.1 * t2.1 + t18 * t0.0 * t1.1 * t2.0;
+    let t21 = t3.1 * t19 - t18 * t0.0 * t1.0 * t3.0;
+    let t22 = t18 * t0.0 * t1.0 * t3.1 + t3.0 * t19;
+    let t23 = t4.1 * t21 - t4.0 * t20;
     let mut out0 = nalgebra::SVector::<T, 13>::zeros();
-    out0[3] = nalgebra::convert::<f64, T>(280.4384700000001_f64);
-    out0[5] = nalgebra::convert::<f64, T>(0.019645506_f64) * sc0.1
-        - nalgebra::convert::<f64, T>(7.299302175000001_f64) * w7 + t0 * w15 + t1 * w39
-        - t11 * w95 - t12 * w145 - t13 * w146 - t14 * w96 + t4 * w97 + t6 * w40
-        - t12 * w98 - t14 * w41 + t3 * w99 + t7 * w16 + t2 * w42 + t4 * w100 + t4 * w52
-        + t6 * w21 - t12 * w54 + t3 * w107 + t2 * w57 + t4 * w109 + t8 * w9 - t15 * w24
-        + t5 * w61 + t5 * w31 - t12 * w78 - t16 * w12 - t11 * w33 - t13 * w80
-        - t12 * w136 - t11 * w82 - t13 * w138 + t1 * w35 - t14 * w86 + t4 * w90
-        - nalgebra::convert::<f64, T>(32.702531634_f64) * sc0.0 + t0 * w14 + t6 * w38
-        - t12 * w94;
-    out0[6] = t4 * w69 + t6 * w28 - t12 * w71 + t3 * w124 + t2 * w73 + t4 * w126
-        + t8 * w11 - t15 * w30 + t5 * w76 + t3 * w155 + t2 * w131 + t4 * w156 - t15 * w77
-        + t5 * w132 - t13 * w133 - t17 * w32 - t18 * w79 + t3 * w134 + t5 * w87
-        - t12 * w141 + nalgebra::convert::<f64, T>(7.299302175000001_f64) * w13
-        - t16 * w36 - t11 * w91 - t13 * w143;
-    out0[7] = t2 * w43 - t17 * w8 - t15 * w17 + t3 * w101 + t4 * w102 + t5 * w44
-        - t13 * w47 - t18 * w19 + t3 * w49 + t5 * w23 - t12 * w60 - t16 * w10 - t11 * w26
-        - t13 * w64 - t14 * w66 + t3 * w117 + t7 * w27 + t2 * w68 + t4 * w120 + t3 * w153
-        + t2 * w121 + t4 * w154 - t15 * w70 + t5 * w122 - t13 * w127 - t17 * w29
-        - t18 * w74 + t3 * w129;
-    out0[8] = t3 * w56 - t13 * w53 - t18 * w22 - t12 * w108 - t11 * w58 - t13 * w110
-        + t1 * w25 - t14 * w62 + t4 * w112 + t6 * w65 - t12 * w114 + t3 * w151
-        + t2 * w115 + t4 * w152 - t15 * w67 + t5 * w118 + t3 * w135 + t2 * w81
-        + t4 * w137 - t15 * w34 + t5 * w84 - t13 * w89 - t18 * w37 + t3 * w93;
-    out0[9] = t2 * w18 + t3 * w45 + t4 * w46 + t5 * w20 + t5 * w51 - t12 * w105
-        - t11 * w55 - t13 * w106 - t14 * w111 + t3 * w149 + t2 * w113 + t4 * w150
-        + t3 * w123 + t2 * w72 + t4 * w125 + t5 * w75 + t5 * w88 - t12 * w142 - t11 * w92
-        - t13 * w144;
-    out0[10] = t9 * w48 - t19 * w50 + t9 * w103 - t19 * w104 + t10 * w59 + t9 * w63
-        - t20 * w147 + t10 * w148 - t19 * w116 - t20 * w119 + t9 * w128 - t19 * w130
-        - t19 * w83 - t20 * w85 + t9 * w139 - t19 * w140;
-    out0[12] = -(nalgebra::convert::<f64, T>(0.4267350000000001_f64) * sc1.1
-        + nalgebra::convert::<f64, T>(0.22072500000000003_f64) * sc1.0);
+    out0[3] = nalgebra::convert::<f64, T>(280.43847_f64);
+    out0[5] = -(t7 * t0.0
+        * (nalgebra::convert::<f64, T>(0.0185402_f64)
+            + nalgebra::convert::<f64, T>(3.530036_f64)
+            + (t2.0 * t14 + t2.1 * t15
+                - nalgebra::convert::<f64, T>(0.21498480000000003_f64)))
+        + t18 * t0.1
+            * (t1.1 * t16 - t1.0 * t17
+                - nalgebra::convert::<f64, T>(0.0020025999999999998_f64)));
+    out0[6] = t7 * t0.0 * t1.1 * t17 + t7 * t0.0 * t1.0 * t16;
+    out0[7] = t15 * t19 + t14 * t20;
+    out0[8] = t13 * t21 + t12 * t22;
+    out0[9] = t10 * (t4.1 * t20 + t4.0 * t21) - t11 * t23;
+    out0[10] = -(t9 * (t5.1 * t23 + t5.0 * t22)
+        + nalgebra::convert::<f64, T>(0.0077175_f64) * (t5.1 * t22 - t5.0 * t23));
+    out0[12] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t6.0
+        + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t6.1);
     out0
 }
 ///  A(q), 1 x 13: the lateral no-slip constraint A(q) qd = 0.
@@ -7467,315 +5908,149 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 12, 12> {
-    let (
-        t0,
-        t1,
-        t2,
-        t3,
-        t4,
-        t5,
-        t6,
-        t7,
-        t8,
-        t9,
-        t10,
-        t11,
-        t12,
-        t13,
-        t14,
-        t15,
-        t16,
-        t17,
-        t18,
-        t19,
-        t20,
-        t21,
-        t22,
-        t23,
-    ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.0078_f64);
-        let t1 = nalgebra::convert::<f64, T>(4.97_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.0039_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.0091_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t9 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.0393_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.0372_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t18 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.0532_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.1045_f64);
-        let t21 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.0086_f64);
-        (
-            t0,
-            t1,
-            t2,
-            t3,
-            t4,
-            t5,
-            t6,
-            t7,
-            t8,
-            t9,
-            t10,
-            t11,
-            t12,
-            t13,
-            t14,
-            t15,
-            t16,
-            t17,
-            t18,
-            t19,
-            t20,
-            t21,
-            t22,
-            t23,
-        )
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14) = {
+        let t0 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t1 = crate::trig::sin_cos(q[4]);
+        let t2 = crate::trig::sin_cos(q[5]);
+        let t3 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t5 = crate::trig::sin_cos(q[6]);
+        let t6 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t8 = crate::trig::sin_cos(q[7]);
+        let t9 = crate::trig::sin_cos(q[8]);
+        let t10 = crate::trig::sin_cos(q[9]);
+        let t11 = crate::trig::sin_cos(q[10]);
+        let t12 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t13 = crate::trig::sin_cos(q[11]);
+        let t14 = crate::trig::sin_cos(q[12]);
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14)
+    };
+    let (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
+        let t15 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t16 = t5.1 * t5.1 - t5.0 * t5.0;
+        let t17 = t8.1 * t8.1 - t8.0 * t8.0;
+        let t18 = t9.1 * t9.1 - t9.0 * t9.0;
+        let t19 = t10.1 * t10.1 - t10.0 * t10.0;
+        let t20 = t11.1 * t11.1 - t11.0 * t11.0;
+        let t21 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t23 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t26 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t14.1
+            + t26 * t14.0;
+        let t28 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64)
+            * (t14.1 * t14.1 - t14.0 * t14.0)
+            + nalgebra::convert::<f64, T>(0.00229_f64) * t14.1 * t14.0);
+        let t29 = (nalgebra::convert::<f64, T>(0.0001_f64) * t14.0
+            - nalgebra::convert::<f64, T>(5e-5_f64) * t14.1);
+        (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    };
+    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
+        let t30 = nalgebra::convert::<f64, T>(0.16_f64) * t27;
+        let t31 = nalgebra::convert::<f64, T>(0.0062_f64)
+            + nalgebra::convert::<f64, T>(0.084_f64) + t27;
+        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t20
+            + nalgebra::convert::<f64, T>(0.0027336295_f64) * t11.1 * t11.0;
+        let t35 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.0
+            - t24 * t11.1;
+        let t36 = t24 * t11.0
+            + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.1;
+        let t37 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t38 = t23 * t11.1 + t37 * t11.0;
+        let t39 = t23 * t11.0
+            - nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t11.1;
+        let t40 = t34;
+        let t41 = nalgebra::convert::<f64, T>(0.176_f64) * t38;
+        let t42 = nalgebra::convert::<f64, T>(0.09996_f64)
+            + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t38;
+        let t43 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t33 + t34;
+        let t44 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
+            + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t41;
+        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44)
+    };
+    let (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
+        let t45 = nalgebra::convert::<f64, T>(0.01122881746_f64)
+            + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t33 - t40 + t41;
+        let t46 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
+            + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t35;
+        let t47 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t11.1 * t11.0
+            - nalgebra::convert::<f64, T>(0.00136681475_f64) * t20 - t15 * t39
+            - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t48 = t36 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t49 = t43 - t44;
+        let t50 = t25 * (t43 + t44);
+        let t51 = t25 * t19 * t49 - t32 * t10.1 * t10.0 * t46;
+        let t52 = t10.1 * t47 - t10.0 * t48;
+        let t53 = t10.0 * t47 + t10.1 * t48;
+        let t54 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t55 = t10.1 * t42 + t54 * t10.0;
+        let t56 = t51;
+        let t57 = t55 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.05096_f64)
+            - ((t39 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+        let t59 = t10.0 * t42
+            - nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t10.1
+            - nalgebra::convert::<f64, T>(0.125195_f64);
+        (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    };
+    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
+        let t60 = nalgebra::convert::<f64, T>(0.050414865_f64) + t50 + t51;
+        let t61 = nalgebra::convert::<f64, T>(0.04236840125_f64) + t45;
+        let t62 = t22 + t50 - t56;
+        let t63 = nalgebra::convert::<f64, T>(0.001493576_f64) + t52;
+        let t64 = t10.1 * t10.0 * t49 + t19 * t46
+            - nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.007508112_f64) - t53;
+        let t66 = t60 - t61;
+        let t67 = t25 * (t60 + t61);
+        let t68 = t25 * t18 * t66 + t32 * t9.1 * t9.0 * t63;
+        let t69 = t9.1 * t64 - t9.0 * t65;
+        let t70 = t9.1 * t57 - t9.0 * t58;
+        let t71 = t9.0 * t57 + t9.1 * t58;
+        let t72 = t68;
+        let t73 = (t9.0 * t64 + t9.1 * t65);
+        let t74 = nalgebra::convert::<f64, T>(0.768_f64) * t59;
+        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74)
+    };
+    let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
+        let t75 = nalgebra::convert::<f64, T>(0.165_f64) * t70;
+        let t76 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t77 = t76 * t70;
+        let t78 = t70 - nalgebra::convert::<f64, T>(0.35937_f64)
+            - nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.3748415_f64)
+            + nalgebra::convert::<f64, T>(1.672704_f64) + t59;
+        let t80 = nalgebra::convert::<f64, T>(0.0982838_f64) - t71;
+        let t81 = nalgebra::convert::<f64, T>(0.06776391287_f64)
+            + nalgebra::convert::<f64, T>(0.642318336_f64) + t67 + t68 + t74;
+        let t82 = nalgebra::convert::<f64, T>(0.032445047_f64)
+            + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t62 - t75;
+        let t83 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
+            + nalgebra::convert::<f64, T>(0.671966361_f64) + t67 - t72 + t74 - t75;
+        let t84 = nalgebra::convert::<f64, T>(0.0277415678_f64)
+            + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t69 - t77
+            + t6 * t59;
+        let t85 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
+            - ((t9.1 * t9.0 * t66 - t18 * t63) + t7 * t71);
+        let t86 = nalgebra::convert::<f64, T>(0.384_f64) * t71 - t73
+            - nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t87 = t81 - t82;
+        let t88 = t25 * (t81 + t82);
+        let t89 = t25 * t17 * t87 - t32 * t8.1 * t8.0 * t84;
+        (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
     };
     let (
-        t24,
-        t25,
-        t26,
-        t27,
-        t28,
-        t29,
-        t30,
-        t31,
-        t32,
-        t33,
-        t34,
-        t35,
-        t36,
-        t37,
-        t38,
-        t39,
-        t40,
-        t41,
-        t42,
-        t43,
-        t44,
-        t45,
-        t46,
-        t47,
-    ) = {
-        let t24 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.0119_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.0416_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.0021_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.004_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.0294_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0023_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t33 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.0141_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.0012_f64);
-        let t38 = nalgebra::convert::<f64, T>(0.004_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t40 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.005267918088737202_f64);
-        let t42 = nalgebra::convert::<f64, T>(0.0021573378839590445_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.016099998100682595_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        (
-            t24,
-            t25,
-            t26,
-            t27,
-            t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
-            t34,
-            t35,
-            t36,
-            t37,
-            t38,
-            t39,
-            t40,
-            t41,
-            t42,
-            t43,
-            t44,
-            t45,
-            t46,
-            t47,
-        )
-    };
-    let (
-        t48,
-        t49,
-        t50,
-        t51,
-        t52,
-        t53,
-        t54,
-        t55,
-        t56,
-        t57,
-        t58,
-        t59,
-        t60,
-        t61,
-        t62,
-        t63,
-        t64,
-        t65,
-        t66,
-        t67,
-        t68,
-        t69,
-        t70,
-        t71,
-    ) = {
-        let t48 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.0012_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.0009_f64);
-        let t51 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t56 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
-        let t60 = t59 + q[3];
-        let t61 = crate::trig::sin_cos(q[4]);
-        let t62 = crate::trig::sin_cos(q[5]);
-        let t63 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t64 = t63 * t61.1 * t62.0;
-        let t65 = t63 * t61.0 * t62.0;
-        let t66 = t63 * t62.1;
-        let t67 = t58 + t64;
-        let t68 = t59 + q[3] + t66;
-        let t69 = crate::trig::sin_cos(q[6]);
-        let t70 = t61.1 * t62.1 * t69.1 - t61.0 * t69.0;
-        let t71 = t61.1 * t62.1 * t69.0 + t61.0 * t69.1;
-        (
-            t48,
-            t49,
-            t50,
-            t51,
-            t52,
-            t53,
-            t54,
-            t55,
-            t56,
-            t57,
-            t58,
-            t59,
-            t60,
-            t61,
-            t62,
-            t63,
-            t64,
-            t65,
-            t66,
-            t67,
-            t68,
-            t69,
-            t70,
-            t71,
-        )
-    };
-    let (
-        t72,
-        t73,
-        t74,
-        t75,
-        t76,
-        t77,
-        t78,
-        t79,
-        t80,
-        t81,
-        t82,
-        t83,
-        t84,
-        t85,
-        t86,
-        t87,
-        t88,
-        t89,
         t90,
         t91,
         t92,
         t93,
         t94,
         t95,
-    ) = {
-        let t72 = t61.0 * t62.1 * t69.1 + t61.1 * t69.0;
-        let t73 = t61.1 * t69.1 - t61.0 * t62.1 * t69.0;
-        let t74 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t75 = t74 * t70;
-        let t76 = t74 * t72;
-        let t77 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t78 = t77 * t62.0 * t69.1;
-        let t79 = t58 + t64 + t75;
-        let t80 = t65 + t76;
-        let t81 = t59 + q[3] + t66 - t78;
-        let t82 = crate::trig::sin_cos(q[7]);
-        let t83 = t70 * t82.1 + t61.1 * t62.0 * t82.0;
-        let t84 = t61.1 * t62.0 * t82.1 - t70 * t82.0;
-        let t85 = t72 * t82.1 + t61.0 * t62.0 * t82.0;
-        let t86 = t61.0 * t62.0 * t82.1 - t72 * t82.0;
-        let t87 = t62.1 * t82.0 - t62.0 * t69.1 * t82.1;
-        let t88 = t62.0 * t69.1 * t82.0 + t62.1 * t82.1;
-        let t89 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t90 = t77 * t83;
-        let t91 = t89 * t84;
-        let t92 = t77 * t85;
-        let t93 = t89 * t86;
-        let t94 = t77 * t87;
-        let t95 = t89 * t88;
-        (
-            t72,
-            t73,
-            t74,
-            t75,
-            t76,
-            t77,
-            t78,
-            t79,
-            t80,
-            t81,
-            t82,
-            t83,
-            t84,
-            t85,
-            t86,
-            t87,
-            t88,
-            t89,
-            t90,
-            t91,
-            t92,
-            t93,
-            t94,
-            t95,
-        )
-    };
-    let (
         t96,
         t97,
         t98,
@@ -7785,6 +6060,28 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t102,
         t103,
         t104,
+    ) = {
+        let t90 = t8.1 * t85 - t8.0 * t86;
+        let t91 = t8.0 * t85 + t8.1 * t86;
+        let t92 = t8.1 * t78 - t8.0 * t79;
+        let t93 = t8.0 * t78 + t8.1 * t79;
+        let t94 = t89;
+        let t95 = nalgebra::convert::<f64, T>(0.165_f64) * t92;
+        let t96 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.08877_f64)
+            + nalgebra::convert::<f64, T>(0.6552975_f64) + t92;
+        let t98 = nalgebra::convert::<f64, T>(0.1268604_f64) - t80;
+        let t99 = t93 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t88 + t89;
+        let t101 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t96 + t83 + t95;
+        let t102 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t96 + t88 - t94
+            + t95;
+        let t103 = t6 * t80 - t90 - nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t104 = t8.1 * t8.0 * t87 + t17 * t84 - t7 * t93
+            - nalgebra::convert::<f64, T>(0.005487918_f64);
+        (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101, t102, t103, t104)
+    };
+    let (
         t105,
         t106,
         t107,
@@ -7801,40 +6098,24 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t118,
         t119,
     ) = {
-        let t96 = t58 + t64 + t75 - t90 + t91;
-        let t97 = t65 + t76 - t92 + t93;
-        let t98 = t59 + q[3] + t66 - t78 - t94 + t95;
-        let t99 = crate::trig::sin_cos(q[8]);
-        let t100 = t83 * t99.1 - t71 * t99.0;
-        let t101 = t83 * t99.0 + t71 * t99.1;
-        let t102 = t85 * t99.1 + t73 * t99.0;
-        let t103 = t73 * t99.1 - t85 * t99.0;
-        let t104 = t87 * t99.1 + t62.0 * t69.0 * t99.0;
-        let t105 = t62.0 * t69.0 * t99.1 - t87 * t99.0;
-        let t106 = crate::trig::sin_cos(q[9]);
-        let t107 = t100 * t106.1 + t84 * t106.0;
-        let t108 = t84 * t106.1 - t100 * t106.0;
-        let t109 = t102 * t106.1 + t86 * t106.0;
-        let t110 = t86 * t106.1 - t102 * t106.0;
-        let t111 = t104 * t106.1 + t88 * t106.0;
-        let t112 = t88 * t106.1 - t104 * t106.0;
-        let t113 = t58 * t107;
-        let t114 = t58 * t109;
-        let t115 = t58 * t111;
-        let t116 = t58 + t64 + t75 - t90 + t91 + t113;
-        let t117 = t65 + t76 - t92 + t93 + t114;
-        let t118 = t59 + q[3] + t66 - t78 - t94 + t95 + t115;
-        let t119 = crate::trig::sin_cos(q[10]);
+        let t105 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t91;
+        let t106 = t100 - t101;
+        let t107 = t25 * (t100 + t101);
+        let t108 = t25 * t16 * t106 - t32 * t5.1 * t5.0 * t103;
+        let t109 = t5.0 * t104;
+        let t110 = t5.1 * t105;
+        let t111 = t5.1 * t104 + t5.0 * t105;
+        let t112 = t5.1 * t97 - t5.0 * t98;
+        let t113 = t5.0 * t97 + t5.1 * t98;
+        let t114 = nalgebra::convert::<f64, T>(0.632_f64) * t99;
+        let t115 = t112 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t116 = nalgebra::convert::<f64, T>(0.0185402_f64)
+            + nalgebra::convert::<f64, T>(3.530036_f64) + t99;
+        let t117 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
+            + nalgebra::convert::<f64, T>(1.115491376_f64) + t107 + t108 + t114;
+        let t118 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t102;
+        let t119 = t25 * (t117 + t118);
         (
-            t96,
-            t97,
-            t98,
-            t99,
-            t100,
-            t101,
-            t102,
-            t103,
-            t104,
             t105,
             t106,
             t107,
@@ -7868,42 +6149,32 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t132,
         t133,
         t134,
-        t135,
-        t136,
-        t137,
-        t138,
-        t139,
-        t140,
-        t141,
-        t142,
-        t143,
     ) = {
-        let t120 = t107 * t119.1 + t101 * t119.0;
-        let t121 = t101 * t119.1 - t107 * t119.0;
-        let t122 = t109 * t119.1 - t103 * t119.0;
-        let t123 = t109 * t119.0 + t103 * t119.1;
-        let t124 = t111 * t119.1 - t105 * t119.0;
-        let t125 = t111 * t119.0 + t105 * t119.1;
-        let t126 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t127 = crate::trig::sin_cos(q[11]);
-        let t128 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t129 = t128 * t127.1;
-        let t130 = nalgebra::convert::<f64, T>(0.87_f64);
-        let t131 = t130 + q[3];
-        let t132 = crate::trig::sin_cos(q[12]);
-        let t133 = t2 * t61.0 + nalgebra::convert::<f64, T>(0.0021_f64) * t61.1;
-        let t134 = t58 + t2 * t61.1 - t28 * t61.0;
-        let t135 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t136 = t5 * t61.1 * t62.1;
-        let t137 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t138 = t5 * t61.0 * t62.1;
-        let t139 = t137 * t61.0 * t62.0 - t138
-            + nalgebra::convert::<f64, T>(0.0027_f64) * t61.1;
-        let t140 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t141 = t140 * t62.0;
-        let t142 = t58 - t136 + t137 * t61.1 * t62.0
-            - nalgebra::convert::<f64, T>(0.0027_f64) * t61.0;
-        let t143 = t59 + q[3] + t141 + t137 * t62.1;
+        let t120 = t2.1 * t115 + t2.0 * t116;
+        let t121 = (t25 * (t2.1 * t2.1 - t2.0 * t2.0) * (t117 - t118)
+            - t32 * t2.1 * t2.0
+                * (t4 * t112 - t111 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
+        let t122 = (t2.0
+            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t5.1 * t5.0 * t106
+                + t16 * t103)
+            + t2.1
+                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t4 * t113
+                    - ((t109 - t110))));
+        let t123 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t120;
+        let t124 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
+            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t113;
+        let t125 = t1.1 * t123 - t1.0 * t124;
+        let t126 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t13.0 * t31 + t1.0 * t123
+            + t1.1 * t124);
+        let t127 = t1.1 * t124 + t1.0 * t123;
+        let t128 = t2.1 * t116 - t2.0 * t115;
+        let t129 = t120;
+        let t130 = t1.1 * t128;
+        let t131 = t5.1 * t98 + t5.0 * t97;
+        let t132 = t2.0 * t131;
+        let t133 = (t2.0 * (t111 - t3 * t112) - t2.1 * t102);
+        let t134 = t1.1 * t2.1 * t131 + t1.0 * t112;
         (
             t120,
             t121,
@@ -7920,6 +6191,41 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t132,
             t133,
             t134,
+        )
+    };
+    let (
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+    ) = {
+        let t135 = t8.1 * t79 + t8.0 * t78;
+        let t136 = t83 + t7 * t92;
+        let t137 = t2.0 * t92 - t2.1 * t5.1 * t135;
+        let t138 = (t2.0 * t5.1 * t135 + t2.1 * t92);
+        let t139 = (t2.0 * (t5.1 * t90 + t5.0 * t136 + t3 * t5.0 * t135) - t2.1 * t91);
+        let t140 = t1.1 * t137 + t1.0 * t5.0 * t135;
+        let t141 = t9.1 * t58 + t9.0 * t57;
+        let t142 = t6 * t70;
+        let t143 = t69 - t77;
+        let t144 = t62 - t7 * t70;
+        let t145 = t76 * t141 - t73;
+        let t146 = t8.0 * t143;
+        let t147 = t8.1 * t144;
+        let t148 = t8.1 * t143 - t8.0 * t144;
+        let t149 = t7 * t8.0 * t141 - t145;
+        (
             t135,
             t136,
             t137,
@@ -7929,15 +6235,15 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t141,
             t142,
             t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
         )
     };
     let (
-        t144,
-        t145,
-        t146,
-        t147,
-        t148,
-        t149,
         t150,
         t151,
         t152,
@@ -7953,45 +6259,24 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t162,
         t163,
         t164,
-        t165,
-        t166,
-        t167,
     ) = {
-        let t144 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t145 = t58 + t10 * t70 - t11 * t71 + t144 * t61.1 * t62.0;
-        let t146 = t10 * t72 + t11 * t73 + t144 * t61.0 * t62.0;
-        let t147 = t59 + q[3] - nalgebra::convert::<f64, T>(0.0275_f64) * t62.0 * t69.1
-            + t11 * t62.0 * t69.0 + t144 * t62.1;
-        let t148 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t149 = t58 + t64 + t75 - t19 * t83 + t20 * t84 + t148 * t71;
-        let t150 = t65 + t76 - t19 * t85 + t20 * t86 - t148 * t73;
-        let t151 = t59 + q[3] + t66 - t78 - t19 * t87 + t20 * t88 - t148 * t62.0 * t69.0;
-        let t152 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t153 = t58 + t64 + t75 - t90 - t25 * t100 - t26 * t101 + t152 * t84;
-        let t154 = t65 + t76 - t92 - t25 * t102 + t26 * t103 + t152 * t86;
-        let t155 = t59 + q[3] + t66 - t78 - t94 - t25 * t104 + t26 * t105 + t152 * t88;
-        let t156 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t157 = t58 + t64 + t75 - t90 + t91 + t34 * t107 - t35 * t108 - t156 * t101;
-        let t158 = t65 + t76 - t92 + t93 + t34 * t109 - t35 * t110 + t156 * t103;
-        let t159 = t59 + q[3] + t66 - t78 - t94 + t95 + t34 * t111 - t35 * t112
-            + t156 * t105;
-        let t160 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t161 = t58 + t64 + t75 - t90 + t91 + t113 + t41 * t120 - t42 * t121
-            - t160 * t108;
-        let t162 = t65 + t76 - t92 + t93 + t114 + t41 * t122 + t42 * t123 - t160 * t110;
-        let t163 = t59 + q[3] + t66 - t78 - t94 + t95 + t115 + t41 * t124 + t42 * t125
-            - t160 * t112;
-        let t164 = nalgebra::convert::<f64, T>(0.01_f64) * t127.1 - t126;
-        let t165 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t166 = t129 - t126 + t52 * t127.1 * t132.1 + t53 * t127.1 * t132.0;
-        let t167 = t128 * t127.0 + t52 * t127.0 * t132.1 + t53 * t127.0 * t132.0;
+        let t150 = t5.1 * t8.1 * t141 + t5.0 * t70;
+        let t151 = t5.1 * t70 - t5.0 * t8.1 * t141;
+        let t152 = t2.1 * t150 + t2.0 * t8.0 * t141;
+        let t153 = (t2.1 * t8.0 * t141 - t2.0 * t150);
+        let t154 = (t2.0 * (t5.1 * t148 - t5.0 * t149 - t3 * t151)
+            - t2.1 * (t142 + t146 + t147));
+        let t155 = t1.1 * t152 + t1.0 * t151;
+        let t156 = t54 * t10.1 - t10.0 * t42;
+        let t157 = (t9.0 * t52 - t9.1 * t45);
+        let t158 = t6 * t9.0 * t156;
+        let t159 = t7 * t55;
+        let t160 = t76 * t9.1 * t156;
+        let t161 = t9.1 * t52 + t9.0 * t45 - t76 * t9.0 * t156;
+        let t162 = t53 - t7 * t9.0 * t156;
+        let t163 = t8.0 * t161;
+        let t164 = t8.1 * t162;
         (
-            t144,
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
             t150,
             t151,
             t152,
@@ -8007,12 +6292,12 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t162,
             t163,
             t164,
-            t165,
-            t166,
-            t167,
         )
     };
     let (
+        t165,
+        t166,
+        t167,
         t168,
         t169,
         t170,
@@ -8025,53 +6310,27 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t177,
         t178,
         t179,
-        t180,
-        t181,
-        t182,
-        t183,
-        t184,
-        t185,
-        t186,
-        t187,
-        t188,
-        t189,
-        t190,
-        t191,
     ) = {
-        let t168 = t130 + q[3]
-            - nalgebra::convert::<f64, T>(0.04142857142857143_f64) * t132.0
-            + t53 * t132.1;
-        let t169 = t1 * t134;
-        let t170 = t1 * (t133 * t133 + t134 * t134);
-        let t171 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t172 = t4 * t142;
-        let t173 = t139 * t139;
-        let t174 = t142 * t142;
-        let t175 = t4 * (t173 + t174);
-        let t176 = nalgebra::convert::<f64, T>(0.0281_f64);
-        let t177 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t178 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t179 = t62.0
-            * (t140 * t62.1 - nalgebra::convert::<f64, T>(0.0079_f64) * t62.0);
-        let t180 = t62.1 * (t141 - t176 * t62.1);
-        let t181 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t182 = t9 * t145;
-        let t183 = t146 * t146;
-        let t184 = t145 * t145;
-        let t185 = t9 * (t183 + t184);
-        let t186 = t62.0 * t69.1
-            * (nalgebra::convert::<f64, T>(0.0372_f64) * t62.0 * t69.1
-                + t13 * t62.0 * t69.0 + t14 * t62.1);
-        let t187 = t62.0 * t69.0
-            * (nalgebra::convert::<f64, T>(0.0048_f64) * t62.0 * t69.1
-                + t15 * t62.0 * t69.0 - t16 * t62.1);
-        let t188 = t62.1
-            * (nalgebra::convert::<f64, T>(0.0114_f64) * t62.0 * t69.1
-                - t16 * t62.0 * t69.0 + t17 * t62.1);
-        let t189 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t190 = t18 * t149;
-        let t191 = t150 * t150;
+        let t165 = t8.1 * t161 - t8.0 * t162;
+        let t166 = t8.1 * t9.1 * t156 - t8.0 * t55;
+        let t167 = t8.0 * t9.1 * t156 + t8.1 * t55;
+        let t168 = (t157 + t159 + t160) - t7 * t167;
+        let t169 = t5.1 * t166 - t5.0 * t9.0 * t156;
+        let t170 = t5.0 * t166 + t5.1 * t9.0 * t156;
+        let t171 = t2.1 * t169 + t2.0 * t167;
+        let t172 = (t2.0 * t169 - t2.1 * t167);
+        let t173 = (t2.0 * (t5.1 * t165 - t5.0 * t168 - t3 * t170)
+            - t2.1 * (t158 + t163 + t164));
+        let t174 = t1.1 * t171 - t1.0 * t170;
+        let t175 = t37 * t11.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t11.0;
+        let t176 = nalgebra::convert::<f64, T>(0.0071946239_f64) + t15 * t38;
+        let t177 = t10.1 * t35 + t10.0 * t176;
+        let t178 = t10.0 * t35 - t10.1 * t176;
+        let t179 = t9.1 * t10.1 * t175 + t9.0 * t38;
         (
+            t165,
+            t166,
+            t167,
             t168,
             t169,
             t170,
@@ -8084,6 +6343,41 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t177,
             t178,
             t179,
+        )
+    };
+    let (
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+    ) = {
+        let t180 = t9.0 * t10.1 * t175 - t9.1 * t38;
+        let t181 = (t9.0 * t177 + t9.1 * t36);
+        let t182 = t6 * t180;
+        let t183 = t7 * t10.0 * t175;
+        let t184 = t76 * t179;
+        let t185 = t9.1 * t177 - t9.0 * t36 - t76 * t180;
+        let t186 = t178 - t7 * t180;
+        let t187 = t8.0 * t185;
+        let t188 = t8.1 * t186;
+        let t189 = t8.1 * t185 - t8.0 * t186;
+        let t190 = t8.1 * t179 - t8.0 * t10.0 * t175;
+        let t191 = t8.0 * t179 + t8.1 * t10.0 * t175;
+        let t192 = (t181 + t183 + t184) - t7 * t191;
+        let t193 = t5.1 * t190 - t5.0 * t180;
+        let t194 = t5.0 * t190 + t5.1 * t180;
+        (
             t180,
             t181,
             t182,
@@ -8096,12 +6390,12 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t189,
             t190,
             t191,
+            t192,
+            t193,
+            t194,
         )
     };
     let (
-        t192,
-        t193,
-        t194,
         t195,
         t196,
         t197,
@@ -8117,41 +6411,25 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t207,
         t208,
         t209,
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
     ) = {
-        let t192 = t149 * t149;
-        let t193 = t18 * (t191 + t192);
-        let t194 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t195 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t196 = nalgebra::convert::<f64, T>(0.0283_f64);
-        let t197 = t87 * (t8 * t87 + t0 * t88 + t194 * t62.0 * t69.0);
-        let t198 = t88 * (t0 * t87 + t22 * t88 - t195 * t62.0 * t69.0);
-        let t199 = t62.0 * t69.0 * (t23 * t88 - t21 * t87 - t196 * t62.0 * t69.0);
-        let t200 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t201 = t24 * t153;
-        let t202 = t154 * t154;
-        let t203 = t153 * t153;
-        let t204 = t24 * (t202 + t203);
-        let t205 = t104 * (t27 * t104 - t28 * t105 - t29 * t88);
-        let t206 = t105 * (t30 * t105 - t28 * t104 + t31 * t88);
-        let t207 = t88 * (t31 * t105 - t29 * t104 + t32 * t88);
-        let t208 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t209 = t33 * t157;
-        let t210 = t158 * t158;
-        let t211 = t157 * t157;
-        let t212 = t33 * (t210 + t211);
-        let t213 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t214 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t215 = t111 * (t36 * t111 + t7 * t112 + t49 * t105);
+        let t195 = t2.1 * t193 + t2.0 * t191;
+        let t196 = (t2.0 * t193 - t2.1 * t191);
+        let t197 = (t2.0 * (t5.1 * t189 - t5.0 * t192 - t3 * t194)
+            - t2.1 * (t182 + t187 + t188));
+        let t198 = t1.1 * t195 - t1.0 * t194;
+        let t199 = t13.0 * t31;
+        let t200 = t26 * t14.1
+            - nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t14.0;
+        let t201 = t27;
+        let t202 = t13.1 * t200;
+        let t203 = t21 + t119 - t121 + t0 * t125;
+        let t204 = t0 * t1.0 * t128 - t122;
+        let t205 = t0 * (t1.1 * t112 - t1.0 * t2.1 * t131) - t133;
+        let t206 = t0 * (t1.0 * t137 - t1.1 * t5.0 * t135) - t139;
+        let t207 = t0 * (t1.1 * t151 - t1.0 * t152) - t154;
+        let t208 = t0 * (t1.0 * t171 + t1.1 * t170) - t173;
+        let t209 = t0 * (t1.0 * t195 + t1.1 * t194) - t197;
         (
-            t192,
-            t193,
-            t194,
             t195,
             t196,
             t197,
@@ -8167,1328 +6445,141 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t207,
             t208,
             t209,
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
         )
     };
-    let (
-        t216,
-        t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
-        t224,
-        t225,
-        t226,
-        t227,
-        t228,
-        t229,
-        t230,
-        t231,
-        t232,
-        t233,
-        t234,
-        t235,
-        t236,
-        t237,
-        t238,
-        t239,
-    ) = {
-        let t216 = t112 * (t7 * t111 + t38 * t112 + t213 * t105);
-        let t217 = t105 * (t37 * t111 + t39 * t112 + t214 * t105);
-        let t218 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t219 = t40 * t161;
-        let t220 = t162 * t162;
-        let t221 = t161 * t161;
-        let t222 = t40 * (t220 + t221);
-        let t223 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t224 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t225 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t226 = t124 * (t43 * t124 + t44 * t125 + t223 * t112);
-        let t227 = t125 * (t224 * t112 - t44 * t124 - t46 * t125);
-        let t228 = t112 * (t47 * t125 - t45 * t124 - t225 * t112);
-        let t229 = t48 * t164;
-        let t230 = t127.0 * t127.0;
-        let t231 = t48 * (t7 * t230 + t164 * t164);
-        let t232 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t233 = t51 * t166;
-        let t234 = t167 * t167;
-        let t235 = t166 * t166;
-        let t236 = t51 * (t234 + t235);
-        let t237 = t132.0
-            * (nalgebra::convert::<f64, T>(0.002162857142857143_f64) * t132.0
-                + t55 * t132.1);
-        let t238 = t132.1
-            * (nalgebra::convert::<f64, T>(0.00021285714285714286_f64) * t132.0
-                + t57 * t132.1);
-        let t239 = t1 * t133;
-        (
-            t216,
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
-            t231,
-            t232,
-            t233,
-            t234,
-            t235,
-            t236,
-            t237,
-            t238,
-            t239,
-        )
-    };
-    let (
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
-        t245,
-        t246,
-        t247,
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
-        t261,
-        t262,
-        t263,
-    ) = {
-        let t240 = t4 * t139;
-        let t241 = t6 * t61.1 * t62.1 + t140 * t61.1 * t62.0 - t177 * t61.0;
-        let t242 = t136 + t176 * t61.1 * t62.0 + t178 * t61.0;
-        let t243 = t7 * t61.1 * t62.1 - t178 * t61.1 * t62.0
-            - nalgebra::convert::<f64, T>(0.0259_f64) * t61.0;
-        let t244 = t6 * t61.0 * t62.1 + t140 * t61.0 * t62.0 + t7 * t61.1;
-        let t245 = nalgebra::convert::<f64, T>(0.0007_f64) * t61.1 - t138
-            - t176 * t61.0 * t62.0;
-        let t246 = t143 * t143;
-        let t247 = t9 * t146;
-        let t248 = t9 * t147;
-        let t249 = t12 * t70 + t13 * t71 - t14 * t61.1 * t62.0;
-        let t250 = t13 * t70 + t15 * t71 + t16 * t61.1 * t62.0;
-        let t251 = t16 * t71 - t14 * t70 + t17 * t61.1 * t62.0;
-        let t252 = t12 * t72 - t13 * t73 - t14 * t61.0 * t62.0;
-        let t253 = t15 * t73 - t13 * t72 - t16 * t61.0 * t62.0;
-        let t254 = t17 * t61.0 * t62.0 - t14 * t72 - t16 * t73;
-        let t255 = t70 * t249;
-        let t256 = t71 * t250;
-        let t257 = t61.1 * t62.0 * t251;
-        let t258 = t72 * t249;
-        let t259 = t73 * t250;
-        let t260 = t61.0 * t62.0 * t251;
-        let t261 = t62.0 * t69.1 * t249;
-        let t262 = t62.0 * t69.0 * t250;
-        let t263 = t62.1 * t251;
-        (
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
-            t246,
-            t247,
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
-            t261,
-            t262,
-            t263,
-        )
-    };
-    let (
-        t264,
-        t265,
-        t266,
-        t267,
-        t268,
-        t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-    ) = {
-        let t264 = t72 * t252;
-        let t265 = t73 * t253;
-        let t266 = t61.0 * t62.0 * t254;
-        let t267 = t62.0 * t69.1 * t252;
-        let t268 = t62.0 * t69.0 * t253;
-        let t269 = t62.1 * t254;
-        let t270 = t147 * t147;
-        let t271 = t9 * (t183 + t270);
-        let t272 = t181 * t145 * t146;
-        let t273 = t181 * t145 * t147;
-        let t274 = t9 * (t184 + t270);
-        let t275 = t181 * t146 * t147;
-        let t276 = t18 * t150;
-        let t277 = t18 * t151;
-        let t278 = t8 * t83 + t0 * t84 - t194 * t71;
-        let t279 = t0 * t83 + t22 * t84 + t195 * t71;
-        let t280 = t23 * t84 - t21 * t83 + t196 * t71;
-        let t281 = t8 * t85 + t0 * t86 + t194 * t73;
-        let t282 = t0 * t85 + t22 * t86 - t195 * t73;
-        let t283 = t23 * t86 - t21 * t85 - t196 * t73;
-        let t284 = t83 * t278;
-        let t285 = t84 * t279;
-        let t286 = t71 * t280;
-        let t287 = t85 * t278;
-        (
-            t264,
-            t265,
-            t266,
-            t267,
-            t268,
-            t269,
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-        )
-    };
-    let (
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
-        t297,
-        t298,
-        t299,
-        t300,
-        t301,
-        t302,
-        t303,
-        t304,
-        t305,
-        t306,
-        t307,
-        t308,
-        t309,
-        t310,
-        t311,
-    ) = {
-        let t288 = t86 * t279;
-        let t289 = t73 * t280;
-        let t290 = t87 * t278;
-        let t291 = t88 * t279;
-        let t292 = t62.0 * t69.0 * t280;
-        let t293 = t85 * t281;
-        let t294 = t86 * t282;
-        let t295 = t73 * t283;
-        let t296 = t87 * t281;
-        let t297 = t88 * t282;
-        let t298 = t62.0 * t69.0 * t283;
-        let t299 = t151 * t151;
-        let t300 = t18 * (t191 + t299);
-        let t301 = t189 * t149 * t150;
-        let t302 = t189 * t149 * t151;
-        let t303 = t18 * (t192 + t299);
-        let t304 = t189 * t150 * t151;
-        let t305 = t24 * t154;
-        let t306 = t24 * t155;
-        let t307 = t27 * t100 + t28 * t101 - t29 * t84;
-        let t308 = t31 * t84 - t28 * t100 - t30 * t101;
-        let t309 = t32 * t84 - t29 * t100 - t31 * t101;
-        let t310 = t27 * t102 - t28 * t103 - t29 * t86;
-        let t311 = t30 * t103 - t28 * t102 + t31 * t86;
-        (
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
-            t305,
-            t306,
-            t307,
-            t308,
-            t309,
-            t310,
-            t311,
-        )
-    };
-    let (
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
-        t320,
-        t321,
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
-        t330,
-        t331,
-        t332,
-        t333,
-        t334,
-        t335,
-    ) = {
-        let t312 = t31 * t103 - t29 * t102 + t32 * t86;
-        let t313 = t100 * t307;
-        let t314 = t101 * t308;
-        let t315 = t84 * t309;
-        let t316 = t102 * t307;
-        let t317 = t103 * t308;
-        let t318 = t86 * t309;
-        let t319 = t104 * t307;
-        let t320 = t105 * t308;
-        let t321 = t88 * t309;
-        let t322 = t102 * t310;
-        let t323 = t103 * t311;
-        let t324 = t86 * t312;
-        let t325 = t104 * t310;
-        let t326 = t105 * t311;
-        let t327 = t88 * t312;
-        let t328 = t155 * t155;
-        let t329 = t24 * (t202 + t328);
-        let t330 = t200 * t153 * t154;
-        let t331 = t200 * t153 * t155;
-        let t332 = t24 * (t203 + t328);
-        let t333 = t200 * t154 * t155;
-        let t334 = t33 * t158;
-        let t335 = t33 * t159;
-        (
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
-            t320,
-            t321,
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
-            t330,
-            t331,
-            t332,
-            t333,
-            t334,
-            t335,
-        )
-    };
-    let (
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
-    ) = {
-        let t336 = t36 * t107 + t7 * t108 - t49 * t101;
-        let t337 = t7 * t107 + t38 * t108 - t213 * t101;
-        let t338 = t214 * t101 - t37 * t107 - t39 * t108;
-        let t339 = t36 * t109 + t7 * t110 + t49 * t103;
-        let t340 = t7 * t109 + t38 * t110 + t213 * t103;
-        let t341 = t37 * t109 + t39 * t110 + t214 * t103;
-        let t342 = t107 * t336;
-        let t343 = t108 * t337;
-        let t344 = t101 * t338;
-        let t345 = t109 * t336;
-        let t346 = t110 * t337;
-        let t347 = t103 * t338;
-        let t348 = t111 * t336;
-        let t349 = t112 * t337;
-        let t350 = t105 * t338;
-        let t351 = t109 * t339;
-        let t352 = t110 * t340;
-        let t353 = t103 * t341;
-        let t354 = t111 * t339;
-        let t355 = t112 * t340;
-        let t356 = t105 * t341;
-        let t357 = t159 * t159;
-        let t358 = t33 * (t210 + t357);
-        let t359 = t208 * t157 * t158;
-        (
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
-        )
-    };
-    let (
-        t360,
-        t361,
-        t362,
-        t363,
-        t364,
-        t365,
-        t366,
-        t367,
-        t368,
-        t369,
-        t370,
-        t371,
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
-    ) = {
-        let t360 = t208 * t157 * t159;
-        let t361 = t33 * (t211 + t357);
-        let t362 = t208 * t158 * t159;
-        let t363 = t40 * t162;
-        let t364 = t40 * t163;
-        let t365 = t43 * t120 - t44 * t121 + t223 * t108;
-        let t366 = t46 * t121 - t44 * t120 + t224 * t108;
-        let t367 = t45 * t120 + t47 * t121 + t225 * t108;
-        let t368 = t43 * t122 + t44 * t123 + t223 * t110;
-        let t369 = t224 * t110 - t44 * t122 - t46 * t123;
-        let t370 = t47 * t123 - t45 * t122 - t225 * t110;
-        let t371 = t120 * t365;
-        let t372 = t121 * t366;
-        let t373 = t108 * t367;
-        let t374 = t122 * t365;
-        let t375 = t123 * t366;
-        let t376 = t110 * t367;
-        let t377 = t124 * t365;
-        let t378 = t125 * t366;
-        let t379 = t112 * t367;
-        let t380 = t122 * t368;
-        let t381 = t123 * t369;
-        let t382 = t110 * t370;
-        let t383 = t124 * t368;
-        (
-            t360,
-            t361,
-            t362,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            t369,
-            t370,
-            t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
-            t377,
-            t378,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
-        )
-    };
-    let (
-        t384,
-        t385,
-        t386,
-        t387,
-        t388,
-        t389,
-        t390,
-        t391,
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
-    ) = {
-        let t384 = t125 * t369;
-        let t385 = t112 * t370;
-        let t386 = t163 * t163;
-        let t387 = t40 * (t220 + t386);
-        let t388 = t218 * t161 * t162;
-        let t389 = t374 - t375 + t376 - t388;
-        let t390 = t218 * t161 * t163;
-        let t391 = t377 - t378 + t379 - t390;
-        let t392 = t40 * (t221 + t386);
-        let t393 = t218 * t162 * t163;
-        let t394 = t383 - t384 - t385 - t393;
-        let t395 = nalgebra::convert::<f64, T>(0.0062_f64) * t127.0;
-        let t396 = t51 * t167;
-        let t397 = t54 * t127.1 * t132.1 - t177 * t127.0 - t55 * t127.1 * t132.0;
-        let t398 = t7 * t127.1 * t132.1
-            - nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t127.0
-            + t56 * t127.1 * t132.0;
-        let t399 = t57 * t127.1 * t132.0 - t55 * t127.1 * t132.1
-            - nalgebra::convert::<f64, T>(5e-5_f64) * t127.0;
-        let t400 = t7 * t127.1 + t54 * t127.0 * t132.1 - t55 * t127.0 * t132.0;
-        let t401 = t56 * t127.1 - t55 * t127.0 * t132.1 + t57 * t127.0 * t132.0;
-        let t402 = t168 * t168;
-        let t403 = t127.0 * t132.1 * t397 + t127.1 * t398 + t127.0 * t132.0 * t399
-            - t232 * t166 * t167;
-        let t404 = (nalgebra::convert::<f64, T>(0.0855_f64) + t239 + t240 + t247 + t276
-            + t305 + t334 + t363 + t395 + t396);
-        let t405 = t135 * (t169 + t172 + t182 + t190 + t201 + t209 + t219);
-        let t406 = t3 + t170 + t175 - t179 - t180 + t185 + t186 + t187 + t188 + t193
-            + t197 + t198 - t199 + t204 + t205 + t206 + t207 + t212 + t215 + t216 + t217
-            + t222 + t226 - t227 - t228 - t405;
-        let t407 = (t239 + t240 + t247 + t276 + t305 + t334 + t363);
-        (
-            t384,
-            t385,
-            t386,
-            t387,
-            t388,
-            t389,
-            t390,
-            t391,
-            t392,
-            t393,
-            t394,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
-            t406,
-            t407,
-        )
-    };
-    let (
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
-        t414,
-        t415,
-        t416,
-        t417,
-        t418,
-        t419,
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
-        t429,
-        t430,
-        t431,
-    ) = {
-        let t408 = t172 + t182 + t190 + t201 + t209 + t219;
-        let t409 = t240 + t247 + t276 + t305 + t334 + t363;
-        let t410 = t4 * t143 + t248 + t277 + t306 + t335 + t364;
-        let t411 = t61.0 * t62.1 * t241 + t61.0 * t62.0 * t242 + t61.1 * t243
-            - t171 * t139 * t142 + t258 - t259 + t260 - t272 + t287 + t288 - t289 - t301
-            + t316 + t317 + t318 - t330 + t345 + t346 - t347 - t359 + t374 - t375 + t376
-            - t388;
-        let t412 = t61.0
-            * (t62.1 * t242 - t62.0 * t241 - t171 * t142 * t143 - t261 - t262 + t263
-                - t273 + t290 + t291 - t292 - t302 + t319 + t320 + t321 - t331 + t348
-                + t349 - t350 - t360 + t377 - t378 + t379 - t390);
-        let t413 = t61.1
-            * (t268 - t62.0 * t244 - t62.1 * t245 - t171 * t139 * t143 - t267 + t269
-                - t275 + t296 + t297 - t298 - t304 + t325 + t326 + t327 - t333 + t354
-                + t355 + t356 - t362 + t383 - t384 - t385 - t393);
-        let t414 = t60 * t61.0 * t408;
-        let t415 = t60 * t61.1 * t409;
-        let t416 = t413 - t412 - t414 + t415;
-        let t417 = nalgebra::convert::<f64, T>(11.817_f64);
-        let t418 = t61.1 * t410 - t417 * t60 * t61.1;
-        let t419 = t61.0 * t410 - t417 * t60 * t61.0;
-        let t420 = nalgebra::convert::<f64, T>(1.039896_f64) * t61.1
-            - ((t61.1 * t408 + t61.0 * t409));
-        let t421 = t63 * t61.0 * t62.1 * t62.0 - t61.0 * t62.0 * t68;
-        let t422 = t61.1 * t62.0 * t68 - t62.1 * t67;
-        let t423 = t61.0 * t62.0 * t67
-            - nalgebra::convert::<f64, T>(0.316_f64) * t61.1 * t61.0 * t62.0 * t62.0;
-        let t424 = nalgebra::convert::<f64, T>(11.171000000000001_f64);
-        let t425 = t182 + t190 + t201 + t209 + t219;
-        let t426 = t247 + t276 + t305 + t334 + t363;
-        let t427 = t248 + t277 + t306 + t335 + t364;
-        let t428 = t258 - t259 + t260 - t272 + t287 + t288 - t289 - t301 + t316 + t317
-            + t318 - t330 + t345 + t346 - t347 - t359 + t374 - t375 + t376 - t388;
-        let t429 = t263 - t261 - t262 - t273 + t290 + t291 - t292 - t302 + t319 + t320
-            + t321 - t331 + t348 + t349 - t350 - t360 + t377 - t378 + t379 - t390;
-        let t430 = t268 - t267 + t269 - t275 + t296 + t297 - t298 - t304 + t325 + t326
-            + t327 - t333 + t354 + t355 + t356 - t362 + t383 - t384 - t385 - t393;
-        let t431 = t61.1 * t62.0 * t429;
-        (
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            t430,
-            t431,
-        )
-    };
-    let (
-        t432,
-        t433,
-        t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
-        t447,
-        t448,
-        t449,
-        t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-    ) = {
-        let t432 = t61.0 * t62.0 * t430;
-        let t433 = t62.1
-            * (t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204 + t205 + t206
-                + t207 + t212 + t215 + t216 + t217 + t222 + t226 - t227 - t228);
-        let t434 = t422 * t425;
-        let t435 = t421 * t426;
-        let t436 = t61.1 * t62.0
-            * (t255 + t256 + t257 + t271 + t284 + t285 + t286 + t300 + t313 - t314 + t315
-                + t329 + t342 + t343 + t344 + t358 + t371 + t372 + t373 + t387)
-            + t61.0 * t62.0 * t428 + t62.1 * t429 + t423 * t426 - t422 * t427;
-        let t437 = t61.1 * t62.0 * t428
-            + t61.0 * t62.0
-                * (t264 + t265 + t266 + t274 + t293 + t294 - t295 + t303 + t322 + t323
-                    + t324 + t332 + t351 + t352 + t353 + t361 + t380 - t381 - t382
-                    + t392) + t62.1 * t430 + t421 * t427 - t423 * t425;
-        let t438 = t431 + t432 + t433 + t434 - t435;
-        let t439 = t424 * t421 - ((t62.1 * t426 - t61.0 * t62.0 * t427));
-        let t440 = t424 * t422 - ((t61.1 * t62.0 * t427 - t62.1 * t425));
-        let t441 = t424 * t423 - ((t61.0 * t62.0 * t425 - t61.1 * t62.0 * t426));
-        let t442 = t73 * t81 - t62.0 * t69.0 * t80;
-        let t443 = t71 * t81 + t62.0 * t69.0 * t79;
-        let t444 = t73 * t79 + t71 * t80;
-        let t445 = nalgebra::convert::<f64, T>(7.943_f64);
-        let t446 = t190 + t201 + t209 + t219;
-        let t447 = t276 + t305 + t334 + t363;
-        let t448 = t277 + t306 + t335 + t364;
-        let t449 = t287 + t288 - t289 - t301 + t316 + t317 + t318 - t330 + t345 + t346
-            - t347 - t359 + t374 - t375 + t376 - t388;
-        let t450 = t290 + t291 - t292 - t302 + t319 + t320 + t321 - t331 + t348 + t349
-            - t350 - t360 + t377 - t378 + t379 - t390;
-        let t451 = t296 + t297 - t298 - t304 + t325 + t326 + t327 - t333 + t354 + t355
-            + t356 - t362 + t383 - t384 - t385 - t393;
-        let t452 = t71 * t450;
-        let t453 = t73 * t451;
-        let t454 = t62.0 * t69.0
-            * (t193 + t197 + t198 - t199 + t204 + t205 + t206 + t207 + t212 + t215 + t216
-                + t217 + t222 + t226 - t227 - t228);
-        let t455 = t443 * t446;
-        (
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
-            t448,
-            t449,
-            t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-        )
-    };
-    let (
-        t456,
-        t457,
-        t458,
-        t459,
-        t460,
-        t461,
-        t462,
-        t463,
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
-        t476,
-        t477,
-        t478,
-        t479,
-    ) = {
-        let t456 = t442 * t447;
-        let t457 = t71
-            * (t284 + t285 + t286 + t300 + t313 - t314 + t315 + t329 + t342 + t343 + t344
-                + t358 + t371 + t372 + t373 + t387) - t73 * t449 - t62.0 * t69.0 * t450
-            - t444 * t447 - t443 * t448;
-        let t458 = t71 * t449
-            - t73
-                * (t293 + t294 - t295 + t303 + t322 + t323 + t324 + t332 + t351 + t352
-                    + t353 + t361 + t380 - t381 - t382 + t392) - t62.0 * t69.0 * t451
-            + t442 * t448 + t444 * t446;
-        let t459 = t452 - t453 - t454 + t455 - t456;
-        let t460 = t445 * t442 - ((t73 * t448 - t62.0 * t69.0 * t447));
-        let t461 = t445 * t443 - ((t71 * t448 + t62.0 * t69.0 * t446));
-        let t462 = (t73 * t446 + t71 * t447) - t445 * t444;
-        let t463 = t88 * t97 - t86 * t98;
-        let t464 = t84 * t98 - t88 * t96;
-        let t465 = t86 * t96 - t84 * t97;
-        let t466 = nalgebra::convert::<f64, T>(4.356_f64);
-        let t467 = t201 + t209 + t219;
-        let t468 = t305 + t334 + t363;
-        let t469 = t306 + t335 + t364;
-        let t470 = t316 + t317 + t318 - t330 + t345 + t346 - t347 - t359 + t374 - t375
-            + t376 - t388;
-        let t471 = t319 + t320 + t321 - t331 + t348 + t349 - t350 - t360 + t377 - t378
-            + t379 - t390;
-        let t472 = t325 + t326 + t327 - t333 + t354 + t355 + t356 - t362 + t383 - t384
-            - t385 - t393;
-        let t473 = t84 * t471;
-        let t474 = t86 * t472;
-        let t475 = t88
-            * (t204 + t205 + t206 + t207 + t212 + t215 + t216 + t217 + t222 + t226 - t227
-                - t228);
-        let t476 = t464 * t467;
-        let t477 = t463 * t468;
-        let t478 = t84
-            * (t313 - t314 + t315 + t329 + t342 + t343 + t344 + t358 + t371 + t372 + t373
-                + t387) + t86 * t470 + t88 * t471 + t465 * t468 - t464 * t469;
-        let t479 = t84 * t470
-            + t86
-                * (t322 + t323 + t324 + t332 + t351 + t352 + t353 + t361 + t380 - t381
-                    - t382 + t392) + t88 * t472 + t463 * t469 - t465 * t467;
-        (
-            t456,
-            t457,
-            t458,
-            t459,
-            t460,
-            t461,
-            t462,
-            t463,
-            t464,
-            t465,
-            t466,
-            t467,
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
-            t476,
-            t477,
-            t478,
-            t479,
-        )
-    };
-    let (
-        t480,
-        t481,
-        t482,
-        t483,
-        t484,
-        t485,
-        t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
-    ) = {
-        let t480 = t473 + t474 + t475 + t476 - t477;
-        let t481 = t466 * t463 - ((t88 * t468 - t86 * t469));
-        let t482 = t466 * t464 - ((t84 * t469 - t88 * t467));
-        let t483 = t466 * t465 - ((t86 * t467 - t84 * t468));
-        let t484 = t98 * t103 - t97 * t105;
-        let t485 = t98 * t101 + t96 * t105;
-        let t486 = t96 * t103 + t97 * t101;
-        let t487 = nalgebra::convert::<f64, T>(3.131_f64);
-        let t488 = t209 + t219;
-        let t489 = t334 + t363;
-        let t490 = t335 + t364;
-        let t491 = t345 + t346 - t347 - t359 + t374 - t375 + t376 - t388;
-        let t492 = t348 + t349 - t350 - t360 + t377 - t378 + t379 - t390;
-        let t493 = t354 + t355 + t356 - t362 + t383 - t384 - t385 - t393;
-        let t494 = t101 * t492;
-        let t495 = t103 * t493;
-        let t496 = t105 * (t212 + t215 + t216 + t217 + t222 + t226 - t227 - t228);
-        let t497 = t485 * t488;
-        let t498 = t484 * t489;
-        let t499 = t101 * (t342 + t343 + t344 + t358 + t371 + t372 + t373 + t387)
-            - t103 * t491 - t105 * t492 - t486 * t489 - t485 * t490;
-        let t500 = t101 * t491
-            - t103 * (t351 + t352 + t353 + t361 + t380 - t381 - t382 + t392)
-            - t105 * t493 + t484 * t490 + t486 * t488;
-        let t501 = t494 - t495 - t496 + t497 - t498;
-        let t502 = t487 * t484 - ((t103 * t490 - t105 * t489));
-        let t503 = t487 * t485 - ((t101 * t490 + t105 * t488));
-        (
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
-        )
-    };
-    let (
-        t504,
-        t505,
-        t506,
-        t507,
-        t508,
-        t509,
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
-    ) = {
-        let t504 = (t103 * t488 + t101 * t489) - t487 * t486;
-        let t505 = t110 * t118 - t112 * t117;
-        let t506 = t112 * t116 - t108 * t118;
-        let t507 = t108 * t117 - t110 * t116;
-        let t508 = t108 * t391;
-        let t509 = t110 * t394;
-        let t510 = t112 * (t222 + t226 - t227 - t228);
-        let t511 = t40 * t161 * t506;
-        let t512 = t218 * t162 * t505;
-        let t513 = t40 * t162 * t507 - t108 * (t371 + t372 + t373 + t387) - t110 * t389
-            - t112 * t391 - t218 * t163 * t506;
-        let t514 = t40 * t163 * t505 - t108 * t389 - t110 * (t380 - t381 - t382 + t392)
-            - t112 * t394 - t218 * t161 * t507;
-        let t515 = t511 - t508 - t509 - t510 - t512;
-        let t516 = t40 * t505 - ((t40 * t110 * t163 - t218 * t112 * t162));
-        let t517 = t40 * t506 - ((t40 * t112 * t161 - t218 * t108 * t163));
-        let t518 = t40 * t507 - ((t40 * t108 * t162 - t218 * t110 * t161));
-        let t519 = t165 * (t229 + t233);
-        let t520 = t50 + t231 + t236 + t237 + t238 + t519;
-        let t521 = (t395 + t396);
-        let t522 = t127.1 * (t129 - t126) + t128 * t230;
-        let t523 = t127.0 * (t132.1 * t399 - t132.0 * t397 - t232 * t166 * t168);
-        let t524 = t127.1 * (t132.1 * t401 - t132.0 * t400 - t232 * t167 * t168);
-        let t525 = t232 * t127.0 * t131 * t166;
-        let t526 = t51 * t127.1 * t131 * t167;
-        let t527 = t524 - t523 - t525 + t526;
-        (
-            t504,
-            t505,
-            t506,
-            t507,
-            t508,
-            t509,
-            t510,
-            t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
-            t527,
-        )
-    };
-    let (
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
-        t551,
-    ) = {
-        let t528 = t51 * t127.1 * t168 - t232 * t127.1 * t131;
-        let t529 = t51 * t127.0 * t168 - t232 * t127.0 * t131;
-        let t530 = t51 * t522 - ((t51 * t127.1 * t166 + t51 * t127.0 * t167));
-        let t531 = t413 - t412 - t414 + t415 - t135 * t419;
-        let t532 = t431 + t432 + t433 + t434 - t435 - t135 * t440;
-        let t533 = t61.1 * t437 - t61.0 * t436 - t60 * t61.1 * t439 - t60 * t61.0 * t440
-            + t58 * t61.1 * t441;
-        let t534 = t452 - t453 - t454 + t455 - t456 - t135 * t461;
-        let t535 = t61.1 * t458 - t61.0 * t457 - t60 * t61.1 * t460 - t60 * t61.0 * t461
-            + t58 * t61.1 * t462;
-        let t536 = t61.1 * t62.0 * t457 + t61.0 * t62.0 * t458 + t62.1 * t459
-            + t421 * t460 + t422 * t461 + t423 * t462;
-        let t537 = t473 + t474 + t475 + t476 - t477 - t135 * t482;
-        let t538 = t61.1 * t479 - t61.0 * t478 - t60 * t61.1 * t481 - t60 * t61.0 * t482
-            + t58 * t61.1 * t483;
-        let t539 = t61.1 * t62.0 * t478 + t61.0 * t62.0 * t479 + t62.1 * t480
-            + t421 * t481 + t422 * t482 + t423 * t483;
-        let t540 = t71 * t478 - t73 * t479 - t62.0 * t69.0 * t480 + t442 * t481
-            + t443 * t482 - t444 * t483;
-        let t541 = t494 - t495 - t496 + t497 - t498 - t135 * t503;
-        let t542 = t61.1 * t500 - t61.0 * t499 - t60 * t61.1 * t502 - t60 * t61.0 * t503
-            + t58 * t61.1 * t504;
-        let t543 = t61.1 * t62.0 * t499 + t61.0 * t62.0 * t500 + t62.1 * t501
-            + t421 * t502 + t422 * t503 + t423 * t504;
-        let t544 = t71 * t499 - t73 * t500 - t62.0 * t69.0 * t501 + t442 * t502
-            + t443 * t503 - t444 * t504;
-        let t545 = t84 * t499 + t86 * t500 + t88 * t501 + t463 * t502 + t464 * t503
-            + t465 * t504;
-        let t546 = t511 - t508 - t509 - t510 - t512 - t135 * t517;
-        let t547 = t61.1 * t514 - t61.0 * t513 - t60 * t61.1 * t516 - t60 * t61.0 * t517
-            + t58 * t61.1 * t518;
-        let t548 = t61.1 * t62.0 * t513 + t61.0 * t62.0 * t514 + t62.1 * t515
-            + t421 * t516 + t422 * t517 + t423 * t518;
-        let t549 = t71 * t513 - t73 * t514 - t62.0 * t69.0 * t515 + t442 * t516
-            + t443 * t517 - t444 * t518;
-        let t550 = t84 * t513 + t86 * t514 + t88 * t515 + t463 * t516 + t464 * t517
-            + t465 * t518;
-        let t551 = t101 * t513 - t103 * t514 - t105 * t515 + t484 * t516 + t485 * t517
-            - t486 * t518;
-        (
-            t528,
-            t529,
-            t530,
-            t531,
-            t532,
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-            t539,
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-            t551,
-        )
-    };
-    let (t552,) = {
-        let t552 = t524 - t523 - t525 + t526 + t165 * t529;
-        (t552,)
+    let (t210, t211, t212, t213, t214, t215, t216, t217, t218, t219, t220, t221, t222) = {
+        let t210 = nalgebra::convert::<f64, T>(0.011137000000000001_f64);
+        let t211 = t210 + t28 + t30 - t12 * t13.1 * t31;
+        let t212 = t29 + t12 * t13.0 * t200;
+        let t213 = t109 - t110 - t4 * t131;
+        let t214 = t5.0 * t90 - t5.1 * t136 - t4 * t5.1 * t135;
+        let t215 = t5.0 * t148 + t5.1 * t149 - t4 * t150;
+        let t216 = t5.0 * t165 + t5.1 * t168 + t4 * t169;
+        let t217 = t5.0 * t189 + t5.1 * t192 + t4 * t193;
+        let t218 = t142 + t146 + t147;
+        let t219 = t158 + t163 + t164;
+        let t220 = t182 + t187 + t188;
+        let t221 = t157 + t159 + t160;
+        let t222 = t181 + t183 + t184;
+        (t210, t211, t212, t213, t214, t215, t216, t217, t218, t219, t220, t221, t222)
     };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487446210932_f64);
-    out0[(0, 1)] = -t404;
-    out0[(0, 3)] = -t407;
-    out0[(0, 4)] = t418;
-    out0[(0, 5)] = t439;
-    out0[(0, 6)] = t460;
-    out0[(0, 7)] = t481;
-    out0[(0, 8)] = t502;
-    out0[(0, 9)] = t516;
-    out0[(0, 10)] = -t521;
-    out0[(0, 11)] = t528;
-    out0[(1, 0)] = -t404;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.353119148123424_f64) + t170 + t175
-        - t179 - t180 + t185 + t186 + t187 + t188 + t193 + t197 + t198 - t199 + t204
-        + t205 + t206 + t207 + t212 + t215 + t216 + t217 + t222 + t226 - t227 - t228
-        + t231 + t236 + t237 + t238;
-    out0[(1, 3)] = t406;
-    out0[(1, 4)] = t416;
-    out0[(1, 5)] = t438;
-    out0[(1, 6)] = t459;
-    out0[(1, 7)] = t480;
-    out0[(1, 8)] = t501;
-    out0[(1, 9)] = t515;
-    out0[(1, 10)] = t520;
-    out0[(1, 11)] = t527;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587000000000007_f64);
-    out0[(2, 4)] = t420;
-    out0[(2, 5)] = t441;
-    out0[(2, 6)] = t462;
-    out0[(2, 7)] = t483;
-    out0[(2, 8)] = t504;
-    out0[(2, 9)] = t518;
-    out0[(2, 11)] = t530;
-    out0[(3, 0)] = -t407;
-    out0[(3, 1)] = t406;
-    out0[(3, 3)] = t3 + t170 + t175 - t179 - t180 + t185 + t186 + t187 + t188 + t193
-        + t197 + t198 - t199 + t204 + t205 + t206 + t207 + t212 + t215 + t216 + t217
-        + t222 + t226 - t227 - t228 - t405
-        - t135
-            * (t169 - nalgebra::convert::<f64, T>(1.477256_f64) + t172 + t182 + t190
-                + t201 + t209 + t219);
-    out0[(3, 4)] = t531;
-    out0[(3, 5)] = t532;
-    out0[(3, 6)] = t534;
-    out0[(3, 7)] = t537;
-    out0[(3, 8)] = t541;
-    out0[(3, 9)] = t546;
-    out0[(4, 0)] = t418;
-    out0[(4, 1)] = t416;
-    out0[(4, 2)] = t420;
-    out0[(4, 3)] = t531;
-    out0[(4, 4)] = t61.1
-        * (t61.1
-            * (t61.0 * t62.1 * t244 - t61.0 * t62.0 * t245
-                + t61.1 * (t7 * t61.0 * t62.1 - t178 * t61.0 * t62.0 + t8 * t61.1)
-                + t4 * (t174 + t246) + t264 + t265 + t266 + t274 + t293 + t294 - t295
-                + t303 + t322 + t323 + t324 + t332 + t351 + t352 + t353 + t361 + t380
-                - t381 - t382 + t392) - t61.0 * t411 - t60 * t61.1 * t410
-            - t135 * t61.1 * t408)
-        - t61.0
-            * (t61.1 * t411
-                - t61.0
-                    * (t61.1 * t62.1 * t241 + t61.1 * t62.0 * t242 - t61.0 * t243
-                        + t4 * (t173 + t246) + t255 + t256 + t257 + t271 + t284 + t285
-                        + t286 + t300 + t313 - t314 + t315 + t329 + t342 + t343 + t344
-                        + t358 + t371 + t372 + t373 + t387) + t58 * t61.1 * t409
-                + t60 * t61.0 * t410) - t60 * t61.1 * t418 - t60 * t61.0 * t419
-        + t58 * t61.1 * t420;
-    out0[(4, 5)] = t533;
-    out0[(4, 6)] = t535;
-    out0[(4, 7)] = t538;
-    out0[(4, 8)] = t542;
-    out0[(4, 9)] = t547;
-    out0[(5, 0)] = t439;
-    out0[(5, 1)] = t438;
-    out0[(5, 2)] = t441;
-    out0[(5, 3)] = t532;
-    out0[(5, 4)] = t533;
-    out0[(5, 5)] = t61.1 * t62.0 * t436 + t61.0 * t62.0 * t437 + t62.1 * t438
-        + t421 * t439 + t422 * t440 + t423 * t441;
-    out0[(5, 6)] = t536;
-    out0[(5, 7)] = t539;
-    out0[(5, 8)] = t543;
-    out0[(5, 9)] = t548;
-    out0[(6, 0)] = t460;
-    out0[(6, 1)] = t459;
-    out0[(6, 2)] = t462;
-    out0[(6, 3)] = t534;
-    out0[(6, 4)] = t535;
-    out0[(6, 5)] = t536;
-    out0[(6, 6)] = t71 * t457 - t73 * t458 - t62.0 * t69.0 * t459 + t442 * t460
-        + t443 * t461 - t444 * t462;
-    out0[(6, 7)] = t540;
-    out0[(6, 8)] = t544;
-    out0[(6, 9)] = t549;
-    out0[(7, 0)] = t481;
-    out0[(7, 1)] = t480;
-    out0[(7, 2)] = t483;
-    out0[(7, 3)] = t537;
-    out0[(7, 4)] = t538;
-    out0[(7, 5)] = t539;
-    out0[(7, 6)] = t540;
-    out0[(7, 7)] = t84 * t478 + t86 * t479 + t88 * t480 + t463 * t481 + t464 * t482
-        + t465 * t483;
-    out0[(7, 8)] = t545;
-    out0[(7, 9)] = t550;
-    out0[(8, 0)] = t502;
-    out0[(8, 1)] = t501;
-    out0[(8, 2)] = t504;
-    out0[(8, 3)] = t541;
-    out0[(8, 4)] = t542;
-    out0[(8, 5)] = t543;
-    out0[(8, 6)] = t544;
-    out0[(8, 7)] = t545;
-    out0[(8, 8)] = t101 * t499 - t103 * t500 - t105 * t501 + t484 * t502 + t485 * t503
-        - t486 * t504;
-    out0[(8, 9)] = t551;
-    out0[(9, 0)] = t516;
-    out0[(9, 1)] = t515;
-    out0[(9, 2)] = t518;
-    out0[(9, 3)] = t546;
-    out0[(9, 4)] = t547;
-    out0[(9, 5)] = t548;
-    out0[(9, 6)] = t549;
-    out0[(9, 7)] = t550;
-    out0[(9, 8)] = t551;
-    out0[(9, 9)] = t505 * t516 - t108 * t513 - t110 * t514 - t112 * t515 + t506 * t517
-        + t507 * t518;
-    out0[(10, 0)] = -t521;
-    out0[(10, 1)] = t520;
-    out0[(10, 10)] = t50 + t231 + t236 + t237 + t238 + t519
-        + t165 * (nalgebra::convert::<f64, T>(0.07014_f64) + t229 + t233);
-    out0[(10, 11)] = t552;
-    out0[(11, 0)] = t528;
-    out0[(11, 1)] = t527;
-    out0[(11, 2)] = t530;
-    out0[(11, 10)] = t552;
-    out0[(11, 11)] = t127.1
-        * (t127.1
-            * (t127.0 * t132.1 * t400
-                + t127.1
-                    * (t7 * t127.0 * t132.1
-                        + nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t127.1
-                        + t56 * t127.0 * t132.0) + t127.0 * t132.0 * t401
-                + t51 * (t235 + t402)) - t127.0 * t403 - t232 * t127.1 * t131 * t168
-            - t232 * t166 * t522)
-        - t127.0
-            * (t127.1 * t403
-                - t127.0
-                    * (t127.1 * t132.1 * t397 - t127.0 * t398 + t127.1 * t132.0 * t399
-                        + t51 * (t234 + t402)) + t51 * t167 * t522
-                + t51 * t127.0 * t131 * t168) - t127.1 * t131 * t528
-        - t127.0 * t131 * t529 + t522 * t530;
+    out0[(0, 0)] = nalgebra::convert::<f64, T>(72.0648744621093_f64);
+    out0[(0, 1)] = -t126;
+    out0[(0, 3)] = -t127;
+    out0[(0, 4)] = t130;
+    out0[(0, 5)] = -t134;
+    out0[(0, 6)] = t140;
+    out0[(0, 7)] = -t155;
+    out0[(0, 8)] = t174;
+    out0[(0, 9)] = t198;
+    out0[(0, 10)] = -t199;
+    out0[(0, 11)] = t202;
+    out0[(1, 0)] = -t126;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t28 + t30
+        + nalgebra::convert::<f64, T>(0.04_f64) * t13.1 * t31 + t119 - t121
+        + nalgebra::convert::<f64, T>(0.3_f64) * t125
+        - nalgebra::convert::<f64, T>(0.124_f64)
+            * (nalgebra::convert::<f64, T>(0.0334_f64) + t13.1 * t31
+                - nalgebra::convert::<f64, T>(0.01625_f64)
+                + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t125);
+    out0[(1, 3)] = t203;
+    out0[(1, 4)] = t204;
+    out0[(1, 5)] = t205;
+    out0[(1, 6)] = t206;
+    out0[(1, 7)] = t207;
+    out0[(1, 8)] = t208;
+    out0[(1, 9)] = t209;
+    out0[(1, 10)] = t211;
+    out0[(1, 11)] = -t212;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587_f64);
+    out0[(2, 4)] = -t129;
+    out0[(2, 5)] = t132;
+    out0[(2, 6)] = t138;
+    out0[(2, 7)] = -t153;
+    out0[(2, 8)] = -t172;
+    out0[(2, 9)] = -t196;
+    out0[(2, 11)] = -t201;
+    out0[(3, 0)] = -t127;
+    out0[(3, 1)] = t203;
+    out0[(3, 3)] = t21 + t119 - t121;
+    out0[(3, 4)] = -t122;
+    out0[(3, 5)] = -t133;
+    out0[(3, 6)] = -t139;
+    out0[(3, 7)] = -t154;
+    out0[(3, 8)] = -t173;
+    out0[(3, 9)] = -t197;
+    out0[(4, 0)] = t130;
+    out0[(4, 1)] = t204;
+    out0[(4, 2)] = -t129;
+    out0[(4, 3)] = -t122;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t107 - t108 + t114;
+    out0[(4, 5)] = t213;
+    out0[(4, 6)] = t214;
+    out0[(4, 7)] = t215;
+    out0[(4, 8)] = t216;
+    out0[(4, 9)] = t217;
+    out0[(5, 0)] = -t134;
+    out0[(5, 1)] = t205;
+    out0[(5, 2)] = t132;
+    out0[(5, 3)] = -t133;
+    out0[(5, 4)] = t213;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t88 - t94
+        + t95;
+    out0[(5, 6)] = t91;
+    out0[(5, 7)] = t218;
+    out0[(5, 8)] = t219;
+    out0[(5, 9)] = t220;
+    out0[(6, 0)] = t140;
+    out0[(6, 1)] = t206;
+    out0[(6, 2)] = t138;
+    out0[(6, 3)] = -t139;
+    out0[(6, 4)] = t214;
+    out0[(6, 5)] = t91;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t67 - t72 + t74
+        - t75;
+    out0[(6, 7)] = t145;
+    out0[(6, 8)] = -t221;
+    out0[(6, 9)] = -t222;
+    out0[(7, 0)] = -t155;
+    out0[(7, 1)] = t207;
+    out0[(7, 2)] = -t153;
+    out0[(7, 3)] = -t154;
+    out0[(7, 4)] = t215;
+    out0[(7, 5)] = t218;
+    out0[(7, 6)] = t145;
+    out0[(7, 7)] = t22 + t50 - t56;
+    out0[(7, 8)] = t53;
+    out0[(7, 9)] = t178;
+    out0[(8, 0)] = t174;
+    out0[(8, 1)] = t208;
+    out0[(8, 2)] = -t172;
+    out0[(8, 3)] = -t173;
+    out0[(8, 4)] = t216;
+    out0[(8, 5)] = t219;
+    out0[(8, 6)] = -t221;
+    out0[(8, 7)] = t53;
+    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t40 + t41;
+    out0[(8, 9)] = -t36;
+    out0[(9, 0)] = t198;
+    out0[(9, 1)] = t209;
+    out0[(9, 2)] = -t196;
+    out0[(9, 3)] = -t197;
+    out0[(9, 4)] = t217;
+    out0[(9, 5)] = t220;
+    out0[(9, 6)] = -t222;
+    out0[(9, 7)] = t178;
+    out0[(9, 8)] = -t36;
+    out0[(9, 9)] = nalgebra::convert::<f64, T>(0.0071946239_f64);
+    out0[(10, 0)] = -t199;
+    out0[(10, 1)] = t211;
+    out0[(10, 10)] = t210 + t28 + t30;
+    out0[(10, 11)] = -t29;
+    out0[(11, 0)] = t202;
+    out0[(11, 1)] = -t212;
+    out0[(11, 2)] = -t201;
+    out0[(11, 10)] = -t29;
+    out0[(11, 11)] = nalgebra::convert::<f64, T>(0.0041600000000000005_f64);
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 12 x 12, with d/dt(Mbar) - 2 Cbar skew.
@@ -9694,11 +6785,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t64 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
         let t65 = nalgebra::convert::<f64, T>(0.088_f64);
         let t66 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
-        let t67 = t66 + q[3];
-        let t68 = crate::trig::sin_cos(q[4]);
-        let t69 = crate::trig::sin_cos(q[5]);
+        let t67 = crate::trig::sin_cos(q[4]);
+        let t68 = crate::trig::sin_cos(q[5]);
+        let t69 = nalgebra::convert::<f64, T>(0.316_f64);
         let t70 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t71 = t70 * t67.1 * t68.0;
         (
             t36,
             t37,
@@ -9776,42 +6867,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t106,
         t107,
     ) = {
-        let t72 = t71 * t68.1 * t69.0;
-        let t73 = t71 * t68.0 * t69.0;
-        let t74 = t71 * t69.1;
-        let t75 = t65 + t72;
-        let t76 = t66 + q[3] + t74;
-        let t77 = crate::trig::sin_cos(q[6]);
-        let t78 = t68.1 * t69.1 * t77.1 - t68.0 * t77.0;
-        let t79 = t68.1 * t69.1 * t77.0 + t68.0 * t77.1;
-        let t80 = t68.0 * t69.1 * t77.1 + t68.1 * t77.0;
-        let t81 = t68.1 * t77.1 - t68.0 * t69.1 * t77.0;
+        let t72 = t70 * t67.0 * t68.0;
+        let t73 = t70 * t68.1;
+        let t74 = crate::trig::sin_cos(q[6]);
+        let t75 = t67.1 * t68.1 * t74.1 - t67.0 * t74.0;
+        let t76 = t67.1 * t68.1 * t74.0 + t67.0 * t74.1;
+        let t77 = t67.0 * t68.1 * t74.1 + t67.1 * t74.0;
+        let t78 = t67.1 * t74.1 - t67.0 * t68.1 * t74.0;
+        let t79 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t80 = t79 * t75;
+        let t81 = t79 * t77;
         let t82 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t83 = t82 * t78;
-        let t84 = t82 * t80;
-        let t85 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t86 = t85 * t69.0 * t77.1;
-        let t87 = t65 + t72 + t83;
-        let t88 = t66 + q[3] + t74 - t86;
-        let t89 = crate::trig::sin_cos(q[7]);
-        let t90 = t78 * t89.1 + t68.1 * t69.0 * t89.0;
-        let t91 = t68.1 * t69.0 * t89.1 - t78 * t89.0;
-        let t92 = t80 * t89.1 + t68.0 * t69.0 * t89.0;
-        let t93 = t68.0 * t69.0 * t89.1 - t80 * t89.0;
-        let t94 = t69.1 * t89.0 - t69.0 * t77.1 * t89.1;
-        let t95 = t69.0 * t77.1 * t89.0 + t69.1 * t89.1;
-        let t96 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t97 = t85 * t90;
-        let t98 = t96 * t91;
-        let t99 = t85 * t92;
-        let t100 = t96 * t93;
-        let t101 = t85 * t94;
-        let t102 = t96 * t95;
-        let t103 = t65 + t72 + t83 - t97 + t98;
-        let t104 = t66 + q[3] + t74 - t86 - t101 + t102;
-        let t105 = crate::trig::sin_cos(q[8]);
-        let t106 = t90 * t105.1 - t79 * t105.0;
-        let t107 = t90 * t105.0 + t79 * t105.1;
+        let t83 = t82 * t68.0 * t74.1;
+        let t84 = crate::trig::sin_cos(q[7]);
+        let t85 = t75 * t84.1 + t67.1 * t68.0 * t84.0;
+        let t86 = t67.1 * t68.0 * t84.1 - t75 * t84.0;
+        let t87 = t77 * t84.1 + t67.0 * t68.0 * t84.0;
+        let t88 = t67.0 * t68.0 * t84.1 - t77 * t84.0;
+        let t89 = t68.1 * t84.0 - t68.0 * t74.1 * t84.1;
+        let t90 = t68.0 * t74.1 * t84.0 + t68.1 * t84.1;
+        let t91 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t92 = t82 * t85;
+        let t93 = t91 * t86;
+        let t94 = t82 * t87;
+        let t95 = t91 * t88;
+        let t96 = t82 * t89;
+        let t97 = t91 * t90;
+        let t98 = crate::trig::sin_cos(q[8]);
+        let t99 = t85 * t98.1 - t76 * t98.0;
+        let t100 = t85 * t98.0 + t76 * t98.1;
+        let t101 = t87 * t98.1 + t78 * t98.0;
+        let t102 = t78 * t98.1 - t87 * t98.0;
+        let t103 = t89 * t98.1 + t68.0 * t74.0 * t98.0;
+        let t104 = t68.0 * t74.0 * t98.1 - t89 * t98.0;
+        let t105 = t74.0 * t84.1 * t98.1 + t74.1 * t98.0;
+        let t106 = t74.1 * t98.1 - t74.0 * t84.1 * t98.0;
+        let t107 = crate::trig::sin_cos(q[9]);
         (
             t72,
             t73,
@@ -9889,42 +6980,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t142,
         t143,
     ) = {
-        let t108 = t92 * t105.1 + t81 * t105.0;
-        let t109 = t81 * t105.1 - t92 * t105.0;
-        let t110 = t94 * t105.1 + t69.0 * t77.0 * t105.0;
-        let t111 = t69.0 * t77.0 * t105.1 - t94 * t105.0;
-        let t112 = t77.0 * t89.1 * t105.1 + t77.1 * t105.0;
-        let t113 = t77.1 * t105.1 - t77.0 * t89.1 * t105.0;
-        let t114 = crate::trig::sin_cos(q[9]);
-        let t115 = t106 * t114.1 + t91 * t114.0;
-        let t116 = t91 * t114.1 - t106 * t114.0;
-        let t117 = t108 * t114.1 + t93 * t114.0;
-        let t118 = t93 * t114.1 - t108 * t114.0;
-        let t119 = t110 * t114.1 + t95 * t114.0;
-        let t120 = t95 * t114.1 - t110 * t114.0;
-        let t121 = t112 * t114.1 - t77.0 * t89.0 * t114.0;
-        let t122 = t112 * t114.0 + t77.0 * t89.0 * t114.1;
-        let t123 = t89.0 * t105.1 * t114.1 + t89.1 * t114.0;
-        let t124 = t89.1 * t114.1 - t89.0 * t105.1 * t114.0;
-        let t125 = t65 * t115;
-        let t126 = t65 * t117;
-        let t127 = t65 * t119;
-        let t128 = t65 + t72 + t83 - t97 + t98 + t125;
-        let t129 = t66 + q[3] + t74 - t86 - t101 + t102 + t127;
-        let t130 = crate::trig::sin_cos(q[10]);
-        let t131 = t119 * t130.1 - t111 * t130.0;
-        let t132 = t119 * t130.0 + t111 * t130.1;
-        let t133 = t121 * t130.1 - t113 * t130.0;
-        let t134 = t121 * t130.0 + t113 * t130.1;
-        let t135 = t123 * t130.1 + t89.0 * t105.0 * t130.0;
-        let t136 = t89.0 * t105.0 * t130.1 - t123 * t130.0;
-        let t137 = t105.1 * t130.0 - t105.0 * t114.1 * t130.1;
-        let t138 = t105.0 * t114.1 * t130.0 + t105.1 * t130.1;
-        let t139 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t140 = crate::trig::sin_cos(q[11]);
-        let t141 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t142 = t141 * t140.1;
-        let t143 = nalgebra::convert::<f64, T>(0.87_f64);
+        let t108 = t99 * t107.1 + t86 * t107.0;
+        let t109 = t86 * t107.1 - t99 * t107.0;
+        let t110 = t101 * t107.1 + t88 * t107.0;
+        let t111 = t88 * t107.1 - t101 * t107.0;
+        let t112 = t103 * t107.1 + t90 * t107.0;
+        let t113 = t90 * t107.1 - t103 * t107.0;
+        let t114 = t105 * t107.1 - t74.0 * t84.0 * t107.0;
+        let t115 = t105 * t107.0 + t74.0 * t84.0 * t107.1;
+        let t116 = t84.0 * t98.1 * t107.1 + t84.1 * t107.0;
+        let t117 = t84.1 * t107.1 - t84.0 * t98.1 * t107.0;
+        let t118 = t65 * t108;
+        let t119 = t65 * t110;
+        let t120 = t65 * t112;
+        let t121 = crate::trig::sin_cos(q[10]);
+        let t122 = t112 * t121.1 - t104 * t121.0;
+        let t123 = t112 * t121.0 + t104 * t121.1;
+        let t124 = t114 * t121.1 - t106 * t121.0;
+        let t125 = t114 * t121.0 + t106 * t121.1;
+        let t126 = t116 * t121.1 + t84.0 * t98.0 * t121.0;
+        let t127 = t84.0 * t98.0 * t121.1 - t116 * t121.0;
+        let t128 = t98.1 * t121.0 - t98.0 * t107.1 * t121.1;
+        let t129 = t98.0 * t107.1 * t121.0 + t98.1 * t121.1;
+        let t130 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t131 = crate::trig::sin_cos(q[11]);
+        let t132 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t133 = t132 * t131.1;
+        let t134 = nalgebra::convert::<f64, T>(0.87_f64);
+        let t135 = crate::trig::sin_cos(q[12]);
+        let t136 = t2 * t67.1;
+        let t137 = t32 * t67.0;
+        let t138 = t136 - t137;
+        let t139 = t2 * t67.0 + t3 * t67.1;
+        let t140 = t65 + t136 - t137;
+        let t141 = (t66 + q[3]);
+        let t142 = t5 * t67.1 * t68.1;
+        let t143 = nalgebra::convert::<f64, T>(0.0287_f64);
         (
             t108,
             t109,
@@ -10002,43 +7093,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t178,
         t179,
     ) = {
-        let t144 = t143 + q[3];
-        let t145 = crate::trig::sin_cos(q[12]);
-        let t146 = t2 * t68.1;
-        let t147 = t32 * t68.0;
-        let t148 = t146 - t147;
-        let t149 = t2 * t68.0 + t3 * t68.1;
-        let t150 = t65 + t146 - t147;
-        let t151 = t67;
-        let t152 = t5 * t68.1 * t69.1;
-        let t153 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t154 = t153 * t68.1 * t69.0;
-        let t155 = nalgebra::convert::<f64, T>(0.0027_f64);
-        let t156 = t155 * t68.0;
-        let t157 = t154 - t152 - t156;
-        let t158 = t153 * t68.0 * t69.0 - t5 * t68.0 * t69.1
-            + nalgebra::convert::<f64, T>(0.0027_f64) * t68.1;
-        let t159 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t160 = t159 * t69.0;
-        let t161 = t153 * t69.1;
-        let t162 = t65 - t152 + t154 - t156;
-        let t163 = t66 + q[3] - t151 + t160 + t161;
-        let t164 = t13 * t78;
-        let t165 = t14 * t79;
-        let t166 = t13 * t80;
-        let t167 = t14 * t81;
-        let t168 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t169 = t168 * t69.0 * t77.1;
-        let t170 = t14 * t69.0 * t77.0;
-        let t171 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t172 = t171 * t68.1 * t69.0;
-        let t173 = t65 + t164 - t165 + t172;
-        let t174 = t166 + t167 + t171 * t68.0 * t69.0;
-        let t175 = t171 * t69.1;
-        let t176 = t164 - t165 + t172;
-        let t177 = t66 + q[3] - t151 - t169 + t170 + t175;
-        let t178 = t68.0 * t174 + t68.1 * t176;
-        let t179 = t75;
+        let t144 = t143 * t67.1 * t68.0;
+        let t145 = nalgebra::convert::<f64, T>(0.0027_f64);
+        let t146 = t145 * t67.0;
+        let t147 = t144 - t142 - t146;
+        let t148 = t143 * t67.0 * t68.0 - t5 * t67.0 * t68.1
+            + nalgebra::convert::<f64, T>(0.0027_f64) * t67.1;
+        let t149 = nalgebra::convert::<f64, T>(0.0031_f64);
+        let t150 = t65 - t142 + t144 - t146;
+        let t151 = t66 + q[3] - t141 + t149 * t68.0 + t143 * t68.1;
+        let t152 = t13 * t75;
+        let t153 = t14 * t76;
+        let t154 = t13 * t77;
+        let t155 = t14 * t78;
+        let t156 = nalgebra::convert::<f64, T>(0.0275_f64);
+        let t157 = t156 * t68.0 * t74.1;
+        let t158 = t14 * t68.0 * t74.0;
+        let t159 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t160 = t159 * t67.1 * t68.0;
+        let t161 = t65 + t152 - t153 + t160;
+        let t162 = t154 + t155 + t159 * t67.0 * t68.0;
+        let t163 = t159 * t68.1;
+        let t164 = t152 - t153 + t160;
+        let t165 = t66 + q[3] - t141 - t157 + t158 + t163;
+        let t166 = t67.0 * t162 + t67.1 * t164;
+        let t167 = (t65 + t71);
+        let t168 = t65 + t152 - t153 + t160 - t167;
+        let t169 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
+        let t170 = t154 + t155 - t169 * t67.0 * t68.0;
+        let t171 = (t66 + q[3] + t73);
+        let t172 = t66 + q[3] - t157 + t158 + t163 - t171;
+        let t173 = t67.0 * t68.0 * t172 - t68.1 * t170;
+        let t174 = t68.1 * t168 - t67.1 * t68.0 * t172;
+        let t175 = t67.1 * t68.0 * t170 - t67.0 * t68.0 * t168;
+        let t176 = t22 * t85;
+        let t177 = t23 * t86;
+        let t178 = nalgebra::convert::<f64, T>(0.0274_f64);
+        let t179 = t178 * t76;
         (
             t144,
             t145,
@@ -10116,42 +7207,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t214,
         t215,
     ) = {
-        let t180 = t65 + t164 - t165 + t172 - t179;
-        let t181 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
-        let t182 = t166 + t167 - t181 * t68.0 * t69.0;
-        let t183 = t76;
-        let t184 = t66 + q[3] - t169 + t170 + t175 - t183;
-        let t185 = t68.0 * t69.0 * t184 - t69.1 * t182;
-        let t186 = t69.1 * t180 - t68.1 * t69.0 * t184;
-        let t187 = t68.1 * t69.0 * t182 - t68.0 * t69.0 * t180;
-        let t188 = t22 * t90;
-        let t189 = t23 * t91;
-        let t190 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t191 = t190 * t79;
-        let t192 = t22 * t92;
-        let t193 = t23 * t93;
-        let t194 = t190 * t81;
-        let t195 = t22 * t94;
-        let t196 = t23 * t95;
-        let t197 = t190 * t69.0 * t77.0;
-        let t198 = t65 + t72 + t83 - t188 + t189 + t191;
-        let t199 = t73 + t84 - t192 + t193 - t194;
-        let t200 = t72 + t83 - t188 + t189 + t191;
-        let t201 = t66 + q[3] + t74 - t86 - t151 - t195 + t196 - t197;
-        let t202 = t68.0 * t199 + t68.1 * t200;
-        let t203 = t65 + t72 + t83 - t179 - t188 + t189 + t191;
-        let t204 = t84 - t192 + t193 - t194;
-        let t205 = t66 + q[3] + t74 - t86 - t183 - t195 + t196 - t197;
-        let t206 = t68.0 * t69.0 * t205 - t69.1 * t204;
-        let t207 = t69.1 * t203 - t68.1 * t69.0 * t205;
-        let t208 = t68.1 * t69.0 * t204 - t68.0 * t69.0 * t203;
-        let t209 = t87;
-        let t210 = t65 + t72 + t83 - t188 + t189 + t191 - t209;
-        let t211 = (t73 + t84);
-        let t212 = t73 + t84 - t192 + t193 - t194 - t211;
-        let t213 = t88;
-        let t214 = t66 + q[3] + t74 - t86 - t195 + t196 - t197 - t213;
-        let t215 = t69.0 * t77.0 * t212 - t81 * t214;
+        let t180 = t22 * t87;
+        let t181 = t23 * t88;
+        let t182 = t178 * t78;
+        let t183 = t22 * t89;
+        let t184 = t23 * t90;
+        let t185 = t178 * t68.0 * t74.0;
+        let t186 = t65 + t71 + t80 - t176 + t177 + t179;
+        let t187 = t72 + t81 - t180 + t181 - t182;
+        let t188 = t71 + t80 - t176 + t177 + t179;
+        let t189 = t66 + q[3] + t73 - t83 - t141 - t183 + t184 - t185;
+        let t190 = t67.0 * t187 + t67.1 * t188;
+        let t191 = t65 + t71 + t80 - t167 - t176 + t177 + t179;
+        let t192 = t81 - t180 + t181 - t182;
+        let t193 = t66 + q[3] + t73 - t83 - t171 - t183 + t184 - t185;
+        let t194 = t67.0 * t68.0 * t193 - t68.1 * t192;
+        let t195 = t68.1 * t191 - t67.1 * t68.0 * t193;
+        let t196 = t67.1 * t68.0 * t192 - t67.0 * t68.0 * t191;
+        let t197 = (t65 + t71 + t80);
+        let t198 = t65 + t71 + t80 - t176 + t177 + t179 - t197;
+        let t199 = (t72 + t81);
+        let t200 = t72 + t81 - t180 + t181 - t182 - t199;
+        let t201 = (t66 + q[3] + t73 - t83);
+        let t202 = t66 + q[3] + t73 - t83 - t183 + t184 - t185 - t201;
+        let t203 = t68.0 * t74.0 * t200 - t78 * t202;
+        let t204 = t68.0 * t74.0 * t198 + t76 * t202;
+        let t205 = t76 * t200 + t78 * t198;
+        let t206 = t29 * t99;
+        let t207 = t30 * t100;
+        let t208 = t29 * t101;
+        let t209 = t30 * t102;
+        let t210 = t29 * t103;
+        let t211 = t30 * t104;
+        let t212 = nalgebra::convert::<f64, T>(0.2818_f64);
+        let t213 = t212 * t86;
+        let t214 = t65 + t71 + t80 - t92 - t206 - t207 + t213;
+        let t215 = t212 * t88;
         (
             t180,
             t181,
@@ -10229,42 +7320,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t250,
         t251,
     ) = {
-        let t216 = t69.0 * t77.0 * t210 + t79 * t214;
-        let t217 = t79 * t212 + t81 * t210;
-        let t218 = t29 * t106;
-        let t219 = t30 * t107;
-        let t220 = t29 * t108;
-        let t221 = t30 * t109;
-        let t222 = t29 * t110;
-        let t223 = t30 * t111;
-        let t224 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t225 = t224 * t91;
-        let t226 = t65 + t72 + t83 - t97 - t218 - t219 + t225;
-        let t227 = t224 * t93;
-        let t228 = t73 + t84 - t99 - t220 + t221 + t227;
-        let t229 = t224 * t95;
-        let t230 = t72 + t83 - t97 - t218 - t219 + t225;
-        let t231 = t66 + q[3] + t74 - t86 - t101 - t151 - t222 + t223 + t229;
-        let t232 = t68.0 * t228 + t68.1 * t230;
-        let t233 = t65 + t72 + t83 - t97 - t179 - t218 - t219 + t225;
-        let t234 = t84 - t99 - t220 + t221 + t227;
-        let t235 = t66 + q[3] + t74 - t86 - t101 - t183 - t222 + t223 + t229;
-        let t236 = t68.0 * t69.0 * t235 - t69.1 * t234;
-        let t237 = t69.1 * t233 - t68.1 * t69.0 * t235;
-        let t238 = t68.1 * t69.0 * t234 - t68.0 * t69.0 * t233;
-        let t239 = t65 + t72 + t83 - t97 - t209 - t218 - t219 + t225;
-        let t240 = t73 + t84 - t99 - t211 - t220 + t221 + t227;
-        let t241 = t66 + q[3] + t74 - t86 - t101 - t213 - t222 + t223 + t229;
-        let t242 = t69.0 * t77.0 * t240 - t81 * t241;
-        let t243 = t69.0 * t77.0 * t239 + t79 * t241;
-        let t244 = t79 * t240 + t81 * t239;
-        let t245 = t103;
-        let t246 = t65 + t72 + t83 - t97 - t218 - t219 + t225 - t245;
-        let t247 = (t73 + t84 - t99 + t100);
-        let t248 = t73 + t84 - t99 - t220 + t221 + t227 - t247;
-        let t249 = t104;
-        let t250 = t66 + q[3] + t74 - t86 - t101 - t222 + t223 + t229 - t249;
-        let t251 = t93 * t250 - t95 * t248;
+        let t216 = t72 + t81 - t94 - t208 + t209 + t215;
+        let t217 = t212 * t90;
+        let t218 = t71 + t80 - t92 - t206 - t207 + t213;
+        let t219 = t66 + q[3] + t73 - t83 - t96 - t141 - t210 + t211 + t217;
+        let t220 = t67.0 * t216 + t67.1 * t218;
+        let t221 = t65 + t71 + t80 - t92 - t167 - t206 - t207 + t213;
+        let t222 = t81 - t94 - t208 + t209 + t215;
+        let t223 = t66 + q[3] + t73 - t83 - t96 - t171 - t210 + t211 + t217;
+        let t224 = t67.0 * t68.0 * t223 - t68.1 * t222;
+        let t225 = t68.1 * t221 - t67.1 * t68.0 * t223;
+        let t226 = t67.1 * t68.0 * t222 - t67.0 * t68.0 * t221;
+        let t227 = t65 + t71 + t80 - t92 - t197 - t206 - t207 + t213;
+        let t228 = t72 + t81 - t94 - t199 - t208 + t209 + t215;
+        let t229 = t66 + q[3] + t73 - t83 - t96 - t201 - t210 + t211 + t217;
+        let t230 = t68.0 * t74.0 * t228 - t78 * t229;
+        let t231 = t68.0 * t74.0 * t227 + t76 * t229;
+        let t232 = t76 * t228 + t78 * t227;
+        let t233 = (t65 + t71 + t80 - t92 + t93);
+        let t234 = t65 + t71 + t80 - t92 - t206 - t207 + t213 - t233;
+        let t235 = (t72 + t81 - t94 + t95);
+        let t236 = t72 + t81 - t94 - t208 + t209 + t215 - t235;
+        let t237 = (t66 + q[3] + t73 - t83 - t96 + t97);
+        let t238 = t66 + q[3] + t73 - t83 - t96 - t210 + t211 + t217 - t237;
+        let t239 = t88 * t238 - t90 * t236;
+        let t240 = t90 * t234 - t86 * t238;
+        let t241 = t86 * t236 - t88 * t234;
+        let t242 = t38 * t108;
+        let t243 = t39 * t109;
+        let t244 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t245 = t244 * t100;
+        let t246 = t38 * t110;
+        let t247 = t39 * t111;
+        let t248 = t244 * t102;
+        let t249 = t38 * t112;
+        let t250 = t39 * t113;
+        let t251 = t244 * t104;
         (
             t216,
             t217,
@@ -10342,42 +7433,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t286,
         t287,
     ) = {
-        let t252 = t95 * t246 - t91 * t250;
-        let t253 = t91 * t248 - t93 * t246;
-        let t254 = t38 * t115;
-        let t255 = t39 * t116;
-        let t256 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t257 = t256 * t107;
-        let t258 = t38 * t117;
-        let t259 = t39 * t118;
-        let t260 = t256 * t109;
-        let t261 = t38 * t119;
-        let t262 = t39 * t120;
-        let t263 = t256 * t111;
-        let t264 = t65 + t72 + t83 - t97 + t98 + t254 - t255 - t257;
-        let t265 = t73 + t84 - t99 + t100 + t258 - t259 + t260;
-        let t266 = t72 + t83 - t97 + t98 + t254 - t255 - t257;
-        let t267 = t66 + q[3] + t74 - t86 - t101 + t102 - t151 + t261 - t262 + t263;
-        let t268 = t68.0 * t265 + t68.1 * t266;
-        let t269 = t65 + t72 + t83 - t97 + t98 - t179 + t254 - t255 - t257;
-        let t270 = t84 - t99 + t100 + t258 - t259 + t260;
-        let t271 = t66 + q[3] + t74 - t86 - t101 + t102 - t183 + t261 - t262 + t263;
-        let t272 = t68.0 * t69.0 * t271 - t69.1 * t270;
-        let t273 = t69.1 * t269 - t68.1 * t69.0 * t271;
-        let t274 = t68.1 * t69.0 * t270 - t68.0 * t69.0 * t269;
-        let t275 = t65 + t72 + t83 - t97 + t98 - t209 + t254 - t255 - t257;
-        let t276 = t73 + t84 - t99 + t100 - t211 + t258 - t259 + t260;
-        let t277 = t66 + q[3] + t74 - t86 - t101 + t102 - t213 + t261 - t262 + t263;
-        let t278 = t69.0 * t77.0 * t276 - t81 * t277;
-        let t279 = t69.0 * t77.0 * t275 + t79 * t277;
-        let t280 = t79 * t276 + t81 * t275;
-        let t281 = t65 + t72 + t83 - t97 + t98 - t245 + t254 - t255 - t257;
-        let t282 = t73 + t84 - t99 + t100 - t247 + t258 - t259 + t260;
-        let t283 = t66 + q[3] + t74 - t86 - t101 + t102 - t249 + t261 - t262 + t263;
-        let t284 = t93 * t283 - t95 * t282;
-        let t285 = t95 * t281 - t91 * t283;
-        let t286 = t91 * t282 - t93 * t281;
-        let t287 = t111 * t282 - t109 * t283;
+        let t252 = t65 + t71 + t80 - t92 + t93 + t242 - t243 - t245;
+        let t253 = t72 + t81 - t94 + t95 + t246 - t247 + t248;
+        let t254 = t71 + t80 - t92 + t93 + t242 - t243 - t245;
+        let t255 = t66 + q[3] + t73 - t83 - t96 + t97 - t141 + t249 - t250 + t251;
+        let t256 = t67.0 * t253 + t67.1 * t254;
+        let t257 = t65 + t71 + t80 - t92 + t93 - t167 + t242 - t243 - t245;
+        let t258 = t81 - t94 + t95 + t246 - t247 + t248;
+        let t259 = t66 + q[3] + t73 - t83 - t96 + t97 - t171 + t249 - t250 + t251;
+        let t260 = t67.0 * t68.0 * t259 - t68.1 * t258;
+        let t261 = t68.1 * t257 - t67.1 * t68.0 * t259;
+        let t262 = t67.1 * t68.0 * t258 - t67.0 * t68.0 * t257;
+        let t263 = t65 + t71 + t80 - t92 + t93 - t197 + t242 - t243 - t245;
+        let t264 = t72 + t81 - t94 + t95 - t199 + t246 - t247 + t248;
+        let t265 = t66 + q[3] + t73 - t83 - t96 + t97 - t201 + t249 - t250 + t251;
+        let t266 = t68.0 * t74.0 * t264 - t78 * t265;
+        let t267 = t68.0 * t74.0 * t263 + t76 * t265;
+        let t268 = t76 * t264 + t78 * t263;
+        let t269 = t65 + t71 + t80 - t92 + t93 - t233 + t242 - t243 - t245;
+        let t270 = t72 + t81 - t94 + t95 - t235 + t246 - t247 + t248;
+        let t271 = t66 + q[3] + t73 - t83 - t96 + t97 - t237 + t249 - t250 + t251;
+        let t272 = t88 * t271 - t90 * t270;
+        let t273 = t90 * t269 - t86 * t271;
+        let t274 = t86 * t270 - t88 * t269;
+        let t275 = t104 * t270 - t102 * t271;
+        let t276 = t104 * t269 + t100 * t271;
+        let t277 = t100 * t270 + t102 * t269;
+        let t278 = t46 * (t108 * t121.1 + t100 * t121.0);
+        let t279 = t47 * (t100 * t121.1 - t108 * t121.0);
+        let t280 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
+        let t281 = t280 * t109;
+        let t282 = t46 * (t110 * t121.1 - t102 * t121.0);
+        let t283 = t47 * (t110 * t121.0 + t102 * t121.1);
+        let t284 = t280 * t111;
+        let t285 = t46 * t122;
+        let t286 = t47 * t123;
+        let t287 = t280 * t113;
         (
             t252,
             t253,
@@ -10455,46 +7546,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t322,
         t323,
     ) = {
-        let t288 = t111 * t281 + t107 * t283;
-        let t289 = t107 * t282 + t109 * t281;
-        let t290 = t46 * (t115 * t130.1 + t107 * t130.0);
-        let t291 = t47 * (t107 * t130.1 - t115 * t130.0);
-        let t292 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t293 = t292 * t116;
-        let t294 = t46 * (t117 * t130.1 - t109 * t130.0);
-        let t295 = t47 * (t117 * t130.0 + t109 * t130.1);
-        let t296 = t292 * t118;
-        let t297 = t46 * t131;
-        let t298 = t47 * t132;
-        let t299 = t292 * t120;
-        let t300 = t65 + t72 + t83 - t97 + t98 + t125 + t290 - t291 - t293;
-        let t301 = t73 + t84 - t99 + t100 + t126 + t294 + t295 - t296;
-        let t302 = t66 + q[3] + t74 - t86 - t101 + t102 + t127 + t297 + t298 - t299;
-        let t303 = t72 + t83 - t97 + t98 + t125 + t290 - t291 - t293;
-        let t304 = t66 + q[3] + t74 - t86 - t101 + t102 + t127 - t151 + t297 + t298
-            - t299;
-        let t305 = t68.0 * t301 + t68.1 * t303;
-        let t306 = t65 + t72 + t83 - t97 + t98 + t125 - t179 + t290 - t291 - t293;
-        let t307 = t84 - t99 + t100 + t126 + t294 + t295 - t296;
-        let t308 = t66 + q[3] + t74 - t86 - t101 + t102 + t127 - t183 + t297 + t298
-            - t299;
-        let t309 = t68.0 * t69.0 * t308 - t69.1 * t307;
-        let t310 = t69.1 * t306 - t68.1 * t69.0 * t308;
-        let t311 = t68.1 * t69.0 * t307 - t68.0 * t69.0 * t306;
-        let t312 = t65 + t72 + t83 - t97 + t98 + t125 - t209 + t290 - t291 - t293;
-        let t313 = t73 + t84 - t99 + t100 + t126 - t211 + t294 + t295 - t296;
-        let t314 = t66 + q[3] + t74 - t86 - t101 + t102 + t127 - t213 + t297 + t298
-            - t299;
-        let t315 = t69.0 * t77.0 * t313 - t81 * t314;
-        let t316 = t69.0 * t77.0 * t312 + t79 * t314;
-        let t317 = t79 * t313 + t81 * t312;
-        let t318 = t65 + t72 + t83 - t97 + t98 + t125 - t245 + t290 - t291 - t293;
-        let t319 = t73 + t84 - t99 + t100 + t126 - t247 + t294 + t295 - t296;
-        let t320 = t66 + q[3] + t74 - t86 - t101 + t102 + t127 - t249 + t297 + t298
-            - t299;
-        let t321 = t93 * t320 - t95 * t319;
-        let t322 = t95 * t318 - t91 * t320;
-        let t323 = t91 * t319 - t93 * t318;
+        let t288 = t65 + t71 + t80 - t92 + t93 + t118 + t278 - t279 - t281;
+        let t289 = t72 + t81 - t94 + t95 + t119 + t282 + t283 - t284;
+        let t290 = t71 + t80 - t92 + t93 + t118 + t278 - t279 - t281;
+        let t291 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t141 + t285 + t286 - t287;
+        let t292 = t67.0 * t289 + t67.1 * t290;
+        let t293 = t65 + t71 + t80 - t92 + t93 + t118 - t167 + t278 - t279 - t281;
+        let t294 = t81 - t94 + t95 + t119 + t282 + t283 - t284;
+        let t295 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t171 + t285 + t286 - t287;
+        let t296 = t67.0 * t68.0 * t295 - t68.1 * t294;
+        let t297 = t68.1 * t293 - t67.1 * t68.0 * t295;
+        let t298 = t67.1 * t68.0 * t294 - t67.0 * t68.0 * t293;
+        let t299 = t65 + t71 + t80 - t92 + t93 + t118 - t197 + t278 - t279 - t281;
+        let t300 = t72 + t81 - t94 + t95 + t119 - t199 + t282 + t283 - t284;
+        let t301 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t201 + t285 + t286 - t287;
+        let t302 = t68.0 * t74.0 * t300 - t78 * t301;
+        let t303 = t68.0 * t74.0 * t299 + t76 * t301;
+        let t304 = t76 * t300 + t78 * t299;
+        let t305 = t65 + t71 + t80 - t92 + t93 + t118 - t233 + t278 - t279 - t281;
+        let t306 = t72 + t81 - t94 + t95 + t119 - t235 + t282 + t283 - t284;
+        let t307 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t237 + t285 + t286 - t287;
+        let t308 = t88 * t307 - t90 * t306;
+        let t309 = t90 * t305 - t86 * t307;
+        let t310 = t86 * t306 - t88 * t305;
+        let t311 = t104 * t306 - t102 * t307;
+        let t312 = t104 * t305 + t100 * t307;
+        let t313 = t100 * t306 + t102 * t305;
+        let t314 = t65 + t71 + t80 - t92 + t93 + t118 + t278 - t279 - t281
+            - ((t65 + t71 + t80 - t92 + t93 + t118));
+        let t315 = t72 + t81 - t94 + t95 + t119 + t282 + t283 - t284
+            - ((t72 + t81 - t94 + t95 + t119));
+        let t316 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 + t285 + t286 - t287
+            - ((t66 + q[3] + t73 - t83 - t96 + t97 + t120));
+        let t317 = t113 * t315 - t111 * t316;
+        let t318 = t109 * t316 - t113 * t314;
+        let t319 = t111 * t314 - t109 * t315;
+        let t320 = t55 * t131.1 - t130;
+        let t321 = nalgebra::convert::<f64, T>(0.01_f64);
+        let t322 = t58 * t131.1 * t135.1;
+        let t323 = t59 * t131.1 * t135.0;
         (
             t288,
             t289,
@@ -10572,44 +7662,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t358,
         t359,
     ) = {
-        let t324 = t111 * t319 - t109 * t320;
-        let t325 = t111 * t318 + t107 * t320;
-        let t326 = t107 * t319 + t109 * t318;
-        let t327 = t65 + t72 + t83 - t97 + t98 + t125 + t290 - t291 - t293 - t128;
-        let t328 = t73 + t84 - t99 + t100 + t126 + t294 + t295 - t296
-            - ((t73 + t84 - t99 + t100 + t126));
-        let t329 = t66 + q[3] + t74 - t86 - t101 + t102 + t127 + t297 + t298 - t299
-            - t129;
-        let t330 = t120 * t328 - t118 * t329;
-        let t331 = t116 * t329 - t120 * t327;
-        let t332 = t118 * t327 - t116 * t328;
-        let t333 = t55 * t140.1 - t139;
-        let t334 = nalgebra::convert::<f64, T>(0.01_f64);
-        let t335 = t58 * t140.1 * t145.1;
-        let t336 = t59 * t140.1 * t145.0;
-        let t337 = t58 * t140.0 * t145.1;
-        let t338 = t59 * t140.0 * t145.0;
-        let t339 = t337 + t338;
-        let t340 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t341 = t340 * t145.0;
-        let t342 = t59 * t145.1;
-        let t343 = t142 - t139 + t335 + t336;
-        let t344 = t141 * t140.0 + t337 + t338;
-        let t345 = t142 + t335 + t336;
-        let t346 = t142 - t139 + t335 + t336 - ((t142 - t139));
-        let t347 = t143 + q[3] - t341 + t342 - t144;
-        let t348 = t1 * t150;
-        let t349 = t4 * t162;
-        let t350 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t351 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t352 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t353 = t12 * t173;
-        let t354 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t355 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t356 = t21 * t198;
-        let t357 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t358 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t359 = nalgebra::convert::<f64, T>(0.0078_f64);
+        let t324 = t58 * t131.0 * t135.1;
+        let t325 = t59 * t131.0 * t135.0;
+        let t326 = t324 + t325;
+        let t327 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
+        let t328 = t133 - t130 + t322 + t323;
+        let t329 = t132 * t131.0 + t324 + t325;
+        let t330 = t133 + t322 + t323;
+        let t331 = t133 - t130 + t322 + t323 - ((t133 - t130));
+        let t332 = t134 + q[3] - t327 * t135.0 + t59 * t135.1 - ((t134 + q[3]));
+        let t333 = nalgebra::convert::<f64, T>(0.0079_f64);
+        let t334 = nalgebra::convert::<f64, T>(0.0001_f64);
+        let t335 = nalgebra::convert::<f64, T>(0.0007_f64);
+        let t336 = nalgebra::convert::<f64, T>(0.0048_f64);
+        let t337 = nalgebra::convert::<f64, T>(0.0114_f64);
+        let t338 = nalgebra::convert::<f64, T>(0.0013_f64);
+        let t339 = nalgebra::convert::<f64, T>(0.0086_f64);
+        let t340 = nalgebra::convert::<f64, T>(0.0078_f64);
+        let t341 = nalgebra::convert::<f64, T>(0.0196_f64);
+        let t342 = nalgebra::convert::<f64, T>(0.0023_f64);
+        let t343 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t344 = nalgebra::convert::<f64, T>(0.0355_f64);
+        let t345 = nalgebra::convert::<f64, T>(0.0003_f64);
+        let t346 = nalgebra::convert::<f64, T>(0.0049_f64);
+        let t347 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
+        let t348 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
+        let t349 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
+        let t350 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
+        let t351 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
+        let t352 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
+        let t353 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
+        let t354 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t355 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
+        let t356 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t357 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t358 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t359 = nalgebra::convert::<f64, T>(0.0062_f64)
+            + nalgebra::convert::<f64, T>(0.084_f64)
+            + nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t135.1
+            + t358 * t135.0;
         (
             t324,
             t325,
@@ -10687,43 +7778,62 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t394,
         t395,
     ) = {
-        let t360 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t361 = t28 * t226;
-        let t362 = nalgebra::convert::<f64, T>(0.0023_f64);
-        let t363 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t364 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t365 = t37 * t264;
-        let t366 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t367 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t368 = t45 * t300;
-        let t369 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t370 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t371 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t372 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t373 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t374 = t54 * t333;
-        let t375 = t57 * t343;
-        let t376 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t377 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t378 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t379 = t12 * (t66 + q[3] - t169 + t170 + t175);
-        let t380 = t21 * (t66 + q[3] + t74 - t86 - t195 + t196 - t197);
-        let t381 = t28 * (t66 + q[3] + t74 - t86 - t101 - t222 + t223 + t229);
-        let t382 = t37 * (t66 + q[3] + t74 - t86 - t101 + t102 + t261 - t262 + t263);
-        let t383 = t45 * t302;
-        let t384 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t385 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t386 = nalgebra::convert::<f64, T>(0.0002_f64);
-        let t387 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t388 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t389 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t390 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t391 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
+        let t360 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t361 = t354 * t121.1 + t360 * t121.0;
+        let t362 = nalgebra::convert::<f64, T>(0.09996_f64)
+            + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t361;
+        let t363 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t364 = t107.1 * t362 + t363 * t107.0;
+        let t365 = t364 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t366 = nalgebra::convert::<f64, T>(0.05096_f64)
+            - ((t354 * t121.0
+                - nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t121.1
+                - nalgebra::convert::<f64, T>(0.0173264_f64)));
+        let t367 = t98.1 * t365 - t98.0 * t366;
+        let t368 = t367 - nalgebra::convert::<f64, T>(0.35937_f64)
+            - nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t369 = nalgebra::convert::<f64, T>(0.3748415_f64)
+            + nalgebra::convert::<f64, T>(1.672704_f64) + t107.0 * t362
+            - nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t107.1
+            - nalgebra::convert::<f64, T>(0.125195_f64);
+        let t370 = t84.1 * t368 - t84.0 * t369;
+        let t371 = nalgebra::convert::<f64, T>(0.08877_f64)
+            + nalgebra::convert::<f64, T>(0.6552975_f64) + t370;
+        let t372 = nalgebra::convert::<f64, T>(0.1268604_f64)
+            - ((nalgebra::convert::<f64, T>(0.0982838_f64)
+                - ((t98.0 * t365 + t98.1 * t366))));
+        let t373 = t74.1 * t371 - t74.0 * t372;
+        let t374 = t373 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t375 = nalgebra::convert::<f64, T>(0.0185402_f64)
+            + nalgebra::convert::<f64, T>(3.530036_f64)
+            + (t84.0 * t368 + t84.1 * t369
+                - nalgebra::convert::<f64, T>(0.21498480000000003_f64));
+        let t376 = t67.1
+            * (nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t68.1 * t374
+                + t68.0 * t375);
+        let t377 = t67.0
+            * (nalgebra::convert::<f64, T>(0.010436999999999998_f64)
+                + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t74.0 * t371
+                + t74.1 * t372);
+        let t378 = t84.1 * t369 + t84.0 * t368;
+        let t379 = t98.1 * t366 + t98.0 * t365;
+        let t380 = t363 * t107.1 - t107.0 * t362;
+        let t381 = t84.1 * t98.1 * t380 - t84.0 * t364;
+        let t382 = t360 * t121.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t121.0;
+        let t383 = t98.1 * t107.1 * t382 + t98.0 * t361;
+        let t384 = t98.0 * t107.1 * t382 - t98.1 * t361;
+        let t385 = t84.1 * t383 - t84.0 * t107.0 * t382;
+        let t386 = nalgebra::convert::<f64, T>(0.0259_f64);
+        let t387 = nalgebra::convert::<f64, T>(0.0002_f64);
+        let t388 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t389 = nalgebra::convert::<f64, T>(0.0361_f64);
+        let t390 = nalgebra::convert::<f64, T>(0.0128_f64);
+        let t391 = nalgebra::convert::<f64, T>(0.0108_f64);
         let t392 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t393 = (t2 * nu[3] * t68.1 - t32 * nu[3] * t68.0);
-        let t394 = t393 + nu[1] * t150;
-        let t395 = nalgebra::convert::<f64, T>(0.0039_f64) * nu[3] * t68.0
-            + t32 * nu[3] * t68.1 + nu[1] * t149;
+        let t393 = (t2 * nu[3] * t67.1 - t32 * nu[3] * t67.0);
+        let t394 = t393 + nu[1] * t140;
+        let t395 = nalgebra::convert::<f64, T>(0.0039_f64) * nu[3] * t67.0
+            + t32 * nu[3] * t67.1 + nu[1] * t139;
         (
             t360,
             t361,
@@ -10801,45 +7911,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t430,
         t431,
     ) = {
-        let t396 = t393 + nu[1] * t148;
-        let t397 = t149 * t394;
-        let t398 = t150 * t395;
-        let t399 = t148 * t395;
-        let t400 = t149 * t396;
-        let t401 = t159 * nu[3] * t68.0 * t69.1;
-        let t402 = t159 * nu[4] * t68.1 * t69.0;
-        let t403 = t6 * nu[3] * t68.0 * t69.0;
-        let t404 = t153 * nu[4] * t68.1 * t69.1;
-        let t405 = t155 * nu[3] * t68.1;
-        let t406 = t159 * nu[4] * t68.0 * t69.0 - t5 * nu[3] * t68.1 * t69.1
-            + t153 * nu[3] * t68.1 * t69.0 + t153 * nu[4] * t68.0 * t69.1
-            - t155 * nu[3] * t68.0;
+        let t396 = t393 + nu[1] * t138;
+        let t397 = t139 * t394;
+        let t398 = t140 * t395;
+        let t399 = t138 * t395;
+        let t400 = t139 * t396;
+        let t401 = t149 * nu[3] * t67.0 * t68.1;
+        let t402 = t149 * nu[4] * t67.1 * t68.0;
+        let t403 = t6 * nu[3] * t67.0 * t68.0;
+        let t404 = t143 * nu[4] * t67.1 * t68.1;
+        let t405 = t145 * nu[3] * t67.1;
+        let t406 = t149 * nu[4] * t67.0 * t68.0 - t5 * nu[3] * t67.1 * t68.1
+            + t143 * nu[3] * t67.1 * t68.0 + t143 * nu[4] * t67.0 * t68.1
+            - t145 * nu[3] * t67.0;
         let t407 = t406;
-        let t408 = t407 + nu[1] * t162;
-        let t409 = t401 + t402 - t403 + t404 - t405 - nu[1] * t158;
-        let t410 = t407 + nu[1] * t157;
-        let t411 = t159 * nu[4] * t69.1;
-        let t412 = t411 - t6 * nu[4] * t69.0;
-        let t413 = nu[3] * t68.0 * t157 - nu[3] * t68.1 * t158 - t68.0 * t406
-            - t68.1 * (t401 + t402 - t403 + t404 - t405);
-        let t414 = t68.1 * t412 - nu[3] * t68.0 * t163 - nu[1] * t68.0 * t163;
-        let t415 = nu[3] * t68.1 * t163 + t68.0 * t412 + nu[1] * t68.1 * t163;
-        let t416 = t158 * t408;
-        let t417 = t162 * t409;
-        let t418 = t157 * t409;
-        let t419 = t68.0 * t163 * t409;
-        let t420 = t158 * t410;
-        let t421 = t158 * t414;
-        let t422 = nu[1] * t69.0 + nu[3] * t69.0;
-        let t423 = nu[1] * t69.1 + nu[3] * t69.1;
+        let t408 = t407 + nu[1] * t150;
+        let t409 = t401 + t402 - t403 + t404 - t405 - nu[1] * t148;
+        let t410 = t407 + nu[1] * t147;
+        let t411 = t149 * nu[4] * t68.1;
+        let t412 = t411 - t6 * nu[4] * t68.0;
+        let t413 = nu[3] * t67.0 * t147 - nu[3] * t67.1 * t148 - t67.0 * t406
+            - t67.1 * (t401 + t402 - t403 + t404 - t405);
+        let t414 = t67.1 * t412 - nu[3] * t67.0 * t151 - nu[1] * t67.0 * t151;
+        let t415 = nu[3] * t67.1 * t151 + t67.0 * t412 + nu[1] * t67.1 * t151;
+        let t416 = t148 * t408;
+        let t417 = t150 * t409;
+        let t418 = t147 * t409;
+        let t419 = t67.0 * t151 * t409;
+        let t420 = t148 * t410;
+        let t421 = t148 * t414;
+        let t422 = nu[1] * t68.0 + nu[3] * t68.0;
+        let t423 = nu[1] * t68.1 + nu[3] * t68.1;
         let t424 = t5 * t423;
         let t425 = t10 * nu[4];
         let t426 = t8 * t422;
-        let t427 = t159 * nu[4];
+        let t427 = t149 * nu[4];
         let t428 = t8 * t423;
         let t429 = t5 * nu[4];
-        let t430 = t352 * t422;
-        let t431 = t351 * t423;
+        let t430 = t335 * t422;
+        let t431 = t334 * t423;
         (
             t396,
             t397,
@@ -10918,80 +8028,80 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t467,
     ) = {
         let t432 = t10 * t422;
-        let t433 = t350 * nu[4];
+        let t433 = t333 * nu[4];
         let t434 = t7 * t423;
-        let t435 = t159 * t422;
+        let t435 = t149 * t422;
         let t436 = t9 * nu[4];
-        let t437 = t352 * t423;
+        let t437 = t335 * t423;
         let t438 = nalgebra::convert::<f64, T>(0.0281_f64) * t422;
-        let t439 = t378 * t423;
-        let t440 = t351 * nu[4];
+        let t439 = t386 * t423;
+        let t440 = t334 * nu[4];
         let t441 = t11 * t422;
-        let t442 = t351 * nu[4] * t69.1;
-        let t443 = t10 * nu[4] * t69.0;
-        let t444 = t69.0
+        let t442 = t334 * nu[4] * t68.1;
+        let t443 = t10 * nu[4] * t68.0;
+        let t444 = t68.0
             * (t425 + t439
-                + t385
+                + t357
                     * (t425 - ((t425 + t439))
                         + nalgebra::convert::<f64, T>(0.0062_f64) * t422
                         - nalgebra::convert::<f64, T>(0.0202_f64) * t423));
-        let t445 = t69.1
-            * (t385
-                * ((t440 + t441) - ((t424 - t7 * t422 + t8 * nu[4])) - t159 * t423
+        let t445 = t68.1
+            * (t357
+                * ((t440 + t441) - ((t424 - t7 * t422 + t8 * nu[4])) - t149 * t423
                     - t9 * t422) - t440 - t441);
-        let t446 = t69.0
-            * (t350 * nu[4] * t69.1 + t5 * nu[4] * t69.0
-                + t69.0 * (t431 - t429 + t385 * (t427 - t428 - ((t431 - t429))))
-                + t69.1
-                    * (t385
+        let t446 = t68.0
+            * (t333 * nu[4] * t68.1 + t5 * nu[4] * t68.0
+                + t68.0 * (t431 - t429 + t357 * (t427 - t428 - ((t431 - t429))))
+                + t68.1
+                    * (t357
                         * ((t426 + t433) - t426
                             - nalgebra::convert::<f64, T>(0.0022000000000000006_f64)
                                 * nu[4] - nalgebra::convert::<f64, T>(0.0014_f64) * t423)
                         - t426 - t433));
-        let t447 = t69.1
-            * (t411 + t9 * nu[4] * t69.0
-                - t69.0
+        let t447 = t68.1
+            * (t411 + t9 * nu[4] * t68.0
+                - t68.0
                     * (t436 + t437
-                        + t385
+                        + t357
                             * (t7 * nu[4] - ((t11 * nu[4] - t426 - t10 * t423))
-                                + t351 * t422 - ((t436 + t437))))
-                - t69.1 * (t427 - t432 + t385 * (t430 - t429 - ((t427 - t432)))));
-        let t448 = t69.0
-            * (t385
-                * ((t434 + t435) - ((t5 * t422 - t9 * t423 + t425)) - t352 * nu[4]
+                                + t334 * t422 - ((t436 + t437))))
+                - t68.1 * (t427 - t432 + t357 * (t430 - t429 - ((t427 - t432)))));
+        let t448 = t68.0
+            * (t357
+                * ((t434 + t435) - ((t5 * t422 - t9 * t423 + t425)) - t335 * nu[4]
                     - t11 * t423) - t434 - t435);
-        let t449 = t69.1
+        let t449 = t68.1
             * (t424 + t438
-                + t385
-                    * (t424 - ((t424 + t438)) + t386 * nu[4]
+                + t357
+                    * (t424 - ((t424 + t438)) + t387 * nu[4]
                         + nalgebra::convert::<f64, T>(0.018_f64) * t422));
-        let t450 = nu[3] * t68.0 * t69.1 * t77.1 + nu[4] * t68.1 * t69.0 * t77.1
-            + nu[5] * t68.1 * t69.1 * t77.0 + nu[3] * t68.1 * t77.0
-            + nu[5] * t68.0 * t77.1;
-        let t451 = nu[3] * t68.0 * t69.1 * t77.0 + nu[4] * t68.1 * t69.0 * t77.0
-            - nu[5] * t68.1 * t69.1 * t77.1 - nu[3] * t68.1 * t77.1
-            + nu[5] * t68.0 * t77.0;
-        let t452 = nu[3] * t68.1 * t69.1 * t77.1 - nu[4] * t68.0 * t69.0 * t77.1
-            - nu[5] * t68.0 * t69.1 * t77.0 - nu[3] * t68.0 * t77.0
-            + nu[5] * t68.1 * t77.1;
-        let t453 = nu[4] * t68.0 * t69.0 * t77.0 - nu[3] * t68.1 * t69.1 * t77.0
-            - nu[5] * t68.0 * t69.1 * t77.1 - nu[3] * t68.0 * t77.1
-            - nu[5] * t68.1 * t77.0;
+        let t450 = nu[3] * t67.0 * t68.1 * t74.1 + nu[4] * t67.1 * t68.0 * t74.1
+            + nu[5] * t67.1 * t68.1 * t74.0 + nu[3] * t67.1 * t74.0
+            + nu[5] * t67.0 * t74.1;
+        let t451 = nu[3] * t67.0 * t68.1 * t74.0 + nu[4] * t67.1 * t68.0 * t74.0
+            - nu[5] * t67.1 * t68.1 * t74.1 - nu[3] * t67.1 * t74.1
+            + nu[5] * t67.0 * t74.0;
+        let t452 = nu[3] * t67.1 * t68.1 * t74.1 - nu[4] * t67.0 * t68.0 * t74.1
+            - nu[5] * t67.0 * t68.1 * t74.0 - nu[3] * t67.0 * t74.0
+            + nu[5] * t67.1 * t74.1;
+        let t453 = nu[4] * t67.0 * t68.0 * t74.0 - nu[3] * t67.1 * t68.1 * t74.0
+            - nu[5] * t67.0 * t68.1 * t74.1 - nu[3] * t67.0 * t74.1
+            - nu[5] * t67.1 * t74.0;
         let t454 = t13 * t450;
         let t455 = t14 * t451;
         let t456 = t13 * t452;
         let t457 = t14 * t453;
-        let t458 = t387 * nu[3] * t68.0 * t69.0;
-        let t459 = t171 * nu[4] * t68.1 * t69.1;
-        let t460 = t456 + t457 + t171 * nu[3] * t68.1 * t69.0
-            + t171 * nu[4] * t68.0 * t69.1;
+        let t458 = t388 * nu[3] * t67.0 * t68.0;
+        let t459 = t159 * nu[4] * t67.1 * t68.1;
+        let t460 = t456 + t457 + t159 * nu[3] * t67.1 * t68.0
+            + t159 * nu[4] * t67.0 * t68.1;
         let t461 = t460;
-        let t462 = t461 + nu[1] * t173;
-        let t463 = t455 - t454 - t458 + t459 - nu[1] * t174;
-        let t464 = t461 + nu[1] * t176;
-        let t465 = t168 * nu[4] * t69.1 * t77.1;
-        let t466 = t13 * nu[5] * t69.0 * t77.0;
-        let t467 = t14 * nu[4] * t69.1 * t77.0;
+        let t462 = t461 + nu[1] * t161;
+        let t463 = t455 - t454 - t458 + t459 - nu[1] * t162;
+        let t464 = t461 + nu[1] * t164;
+        let t465 = t156 * nu[4] * t68.1 * t74.1;
+        let t466 = t13 * nu[5] * t68.0 * t74.0;
+        let t467 = t14 * nu[4] * t68.1 * t74.0;
         (
             t432,
             t433,
@@ -11069,48 +8179,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t502,
         t503,
     ) = {
-        let t468 = t14 * nu[5] * t69.0 * t77.1;
-        let t469 = t387 * nu[4] * t69.0;
+        let t468 = t14 * nu[5] * t68.0 * t74.1;
+        let t469 = t388 * nu[4] * t68.0;
         let t470 = t466 - t465 + t467 + t468 - t469;
-        let t471 = nu[3] * t68.0 * t176 - nu[3] * t68.1 * t174 - t68.0 * t460
-            - t68.1 * (t455 - t454 - t458 + t459);
-        let t472 = t68.1 * t470 - nu[3] * t68.0 * t177 - nu[1] * t68.0 * t177;
-        let t473 = nu[3] * t68.1 * t177 + t68.0 * t470 + nu[1] * t68.1 * t177;
-        let t474 = t70 * nu[3] * t68.0 * t69.0;
-        let t475 = t71 * nu[4] * t68.1 * t69.1;
-        let t476 = t70 * nu[4] * t69.0;
+        let t471 = nu[3] * t67.0 * t164 - nu[3] * t67.1 * t162 - t67.0 * t460
+            - t67.1 * (t455 - t454 - t458 + t459);
+        let t472 = t67.1 * t470 - nu[3] * t67.0 * t165 - nu[1] * t67.0 * t165;
+        let t473 = nu[3] * t67.1 * t165 + t67.0 * t470 + nu[1] * t67.1 * t165;
+        let t474 = t69 * nu[3] * t67.0 * t68.0;
+        let t475 = t70 * nu[4] * t67.1 * t68.1;
+        let t476 = t69 * nu[4] * t68.0;
         let t477 = (t475 - t474);
         let t478 = t455 - t454 - t458 + t459 - t477;
-        let t479 = t456 + t457 - t181 * nu[3] * t68.1 * t69.0
-            - t181 * nu[4] * t68.0 * t69.1;
+        let t479 = t456 + t457 - t169 * nu[3] * t67.1 * t68.0
+            - t169 * nu[4] * t67.0 * t68.1;
         let t480 = (nu[2] - t476);
         let t481 = nu[2] - t465 + t466 + t467 + t468 - t469 - t480;
-        let t482 = nu[4] * t68.1 * t69.1 * t182 - nu[3] * t68.0 * t69.0 * t182
-            + t68.1 * t69.0 * t479 - nu[3] * t68.1 * t69.0 * t180
-            - nu[4] * t68.0 * t69.1 * t180 - t68.0 * t69.0 * t478;
-        let t483 = nu[3] * t68.1 * t69.0 * t184 + nu[4] * t68.0 * t69.1 * t184
-            + t68.0 * t69.0 * t481 + nu[4] * t69.0 * t182 - t69.1 * t479 - nu[1] * t186;
-        let t484 = t69.1 * t478 - nu[4] * t69.0 * t180 + nu[3] * t68.0 * t69.0 * t184
-            - nu[4] * t68.1 * t69.1 * t184 - t68.1 * t69.0 * t481 + nu[1] * t185;
-        let t485 = t174 * t462;
-        let t486 = t173 * t463;
-        let t487 = t176 * t463;
-        let t488 = t68.0 * t177 * t463;
-        let t489 = t186 * t463;
-        let t490 = t174 * t464;
-        let t491 = t174 * t472;
-        let t492 = t174 * t483;
-        let t493 = nu[4] * t77.0 - nu[1] * t69.0 * t77.1 - nu[3] * t69.0 * t77.1;
-        let t494 = nu[1] * t69.0 * t77.0 + nu[3] * t69.0 * t77.0 + nu[4] * t77.1;
-        let t495 = nu[5] + nu[1] * t69.1 + nu[3] * t69.1;
+        let t482 = nu[4] * t67.1 * t68.1 * t170 - nu[3] * t67.0 * t68.0 * t170
+            + t67.1 * t68.0 * t479 - nu[3] * t67.1 * t68.0 * t168
+            - nu[4] * t67.0 * t68.1 * t168 - t67.0 * t68.0 * t478;
+        let t483 = nu[3] * t67.1 * t68.0 * t172 + nu[4] * t67.0 * t68.1 * t172
+            + t67.0 * t68.0 * t481 + nu[4] * t68.0 * t170 - t68.1 * t479 - nu[1] * t174;
+        let t484 = t68.1 * t478 - nu[4] * t68.0 * t168 + nu[3] * t67.0 * t68.0 * t172
+            - nu[4] * t67.1 * t68.1 * t172 - t67.1 * t68.0 * t481 + nu[1] * t173;
+        let t485 = t162 * t462;
+        let t486 = t161 * t463;
+        let t487 = t164 * t463;
+        let t488 = t67.0 * t165 * t463;
+        let t489 = t174 * t463;
+        let t490 = t162 * t464;
+        let t491 = t162 * t472;
+        let t492 = t162 * t483;
+        let t493 = nu[4] * t74.0 - nu[1] * t68.0 * t74.1 - nu[3] * t68.0 * t74.1;
+        let t494 = nu[1] * t68.0 * t74.0 + nu[3] * t68.0 * t74.0 + nu[4] * t74.1;
+        let t495 = nu[5] + nu[1] * t68.1 + nu[3] * t68.1;
         let t496 = t16 * t494;
         let t497 = t19 * t495;
         let t498 = t17 * t493;
-        let t499 = t354 * t495;
+        let t499 = t336 * t495;
         let t500 = t17 * t494;
         let t501 = t16 * t495;
-        let t502 = t389 * t493;
-        let t503 = t355 * t494;
+        let t502 = t390 * t493;
+        let t503 = t337 * t494;
         (
             t468,
             t469,
@@ -11191,58 +8301,58 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t504 = t19 * t493;
         let t505 = nalgebra::convert::<f64, T>(0.0372_f64) * t495;
         let t506 = t15 * t494;
-        let t507 = t354 * t493;
+        let t507 = t336 * t493;
         let t508 = t18 * t495;
-        let t509 = t389 * t494;
-        let t510 = t388 * t493;
-        let t511 = t390 * t494;
-        let t512 = t355 * t495;
+        let t509 = t390 * t494;
+        let t510 = t389 * t493;
+        let t511 = t391 * t494;
+        let t512 = t337 * t495;
         let t513 = t20 * t493;
-        let t514 = t503 - t501 + t385 * (t499 - t500 - ((t503 - t501)));
-        let t515 = t385
+        let t514 = t503 - t501 + t357 * (t499 - t500 - ((t503 - t501)));
+        let t515 = t357
             * ((t498 + t505) - t498 - nalgebra::convert::<f64, T>(0.0256_f64) * t494
                 - nalgebra::convert::<f64, T>(0.0253_f64) * t495) - t498 - t505;
         let t516 = t506 + t507
-            + t385
-                * (t389 * t495 - ((t18 * t494 - t16 * t493 - t497)) + t20 * t494
+            + t357
+                * (t390 * t495 - ((t18 * t494 - t16 * t493 - t497)) + t20 * t494
                     - ((t506 + t507)));
         let t517 = t508 + t509
-            + t385
-                * (t15 * t495 - ((t20 * t495 - t498 - t19 * t494)) + t355 * t493
+            + t357
+                * (t15 * t495 - ((t20 * t495 - t498 - t19 * t494)) + t337 * t493
                     - ((t508 + t509)));
-        let t518 = t499 - t504 + t385 * (t502 - t501 - ((t499 - t504)));
-        let t519 = t385
+        let t518 = t499 - t504 + t357 * (t502 - t501 - ((t499 - t504)));
+        let t519 = t357
             * ((t496 + t510) - t496
                 + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t493
                 - nalgebra::convert::<f64, T>(0.0228_f64) * t495) - t496 - t510;
-        let t520 = t385
+        let t520 = t357
             * ((t497 + t511) - t497 - nalgebra::convert::<f64, T>(0.0096_f64) * t493
                 - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t494) - t497
             - t511;
         let t521 = t512 + t513
-            + t385
-                * (t354 * t494 - ((t15 * t493 - t496 - t17 * t495)) + t18 * t493
+            + t357
+                * (t336 * t494 - ((t15 * t493 - t496 - t17 * t495)) + t18 * t493
                     - ((t512 + t513)));
-        let t522 = t385 * (t503 - t504 - ((t502 - t500)));
-        let t523 = nu[5] * t69.0 * t77.0 - nu[4] * t69.1 * t77.1;
-        let t524 = nu[4] * t69.1 * t77.0 + nu[5] * t69.0 * t77.1;
+        let t522 = t357 * (t503 - t504 - ((t502 - t500)));
+        let t523 = nu[5] * t68.0 * t74.0 - nu[4] * t68.1 * t74.1;
+        let t524 = nu[4] * t68.1 * t74.0 + nu[5] * t68.0 * t74.1;
         let t525 = t17 * t523;
         let t526 = t19 * t524;
-        let t527 = t390 * nu[4] * t69.0;
-        let t528 = t69.0 * t77.1 * t520;
-        let t529 = t69.0 * t77.0 * t521;
-        let t530 = t69.1 * (t502 - t500 + t522);
-        let t531 = t15 * t523 - t16 * t524 + t355 * nu[4] * t69.0 - t69.0 * t77.1 * t514
-            + t69.0 * t77.0 * t515 + t69.1 * t516;
-        let t532 = t18 * t524 - t16 * t523 + t389 * nu[4] * t69.0 - t69.0 * t77.1 * t517
-            + t69.0 * t77.0 * t518 + t69.1 * t519;
-        let t533 = t69.0 * t77.1 * t531;
-        let t534 = t69.0 * t77.0 * t532;
-        let t535 = t69.1 * (t529 - t525 - t526 - t527 - t528 + t530);
-        let t536 = t77.0 * t531;
-        let t537 = t77.1 * t532;
-        let t538 = t17 * nu[5] * t77.1;
-        let t539 = t389 * nu[5] * t77.0;
+        let t527 = t391 * nu[4] * t68.0;
+        let t528 = t68.0 * t74.1 * t520;
+        let t529 = t68.0 * t74.0 * t521;
+        let t530 = t68.1 * (t502 - t500 + t522);
+        let t531 = t15 * t523 - t16 * t524 + t337 * nu[4] * t68.0 - t68.0 * t74.1 * t514
+            + t68.0 * t74.0 * t515 + t68.1 * t516;
+        let t532 = t18 * t524 - t16 * t523 + t390 * nu[4] * t68.0 - t68.0 * t74.1 * t517
+            + t68.0 * t74.0 * t518 + t68.1 * t519;
+        let t533 = t68.0 * t74.1 * t531;
+        let t534 = t68.0 * t74.0 * t532;
+        let t535 = t68.1 * (t529 - t525 - t526 - t527 - t528 + t530);
+        let t536 = t74.0 * t531;
+        let t537 = t74.1 * t532;
+        let t538 = t17 * nu[5] * t74.1;
+        let t539 = t390 * nu[5] * t74.0;
         (
             t504,
             t505,
@@ -11320,52 +8430,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t574,
         t575,
     ) = {
-        let t540 = t77.0 * t520;
-        let t541 = t77.1 * t521;
-        let t542 = t15 * nu[5] * t77.1 + t354 * nu[5] * t77.0 + t77.0 * t514
-            + t77.1 * t515;
-        let t543 = t77.0 * t517 - t16 * nu[5] * t77.1 - t388 * nu[5] * t77.0
-            + t77.1 * t518;
-        let t544 = t69.0 * t77.1 * t542;
-        let t545 = t69.0 * t77.0 * t543;
-        let t546 = t69.1 * (t539 - t538 + t540 + t541);
-        let t547 = t69.0 * t77.1 * t516;
-        let t548 = t69.0 * t77.0 * t519;
-        let t549 = t71 * nu[3] * t68.1 * t69.0;
-        let t550 = t71 * nu[4] * t68.0 * t69.1;
-        let t551 = t82 * t450;
-        let t552 = t82 * t452;
-        let t553 = nu[4] * t68.1 * t69.1 * t89.0 - t89.1 * t450 - nu[6] * t78 * t89.0
-            - nu[3] * t68.0 * t69.0 * t89.0 + nu[6] * t68.1 * t69.0 * t89.1;
-        let t554 = t89.0 * t450 - nu[6] * t78 * t89.1 - nu[3] * t68.0 * t69.0 * t89.1
-            + nu[4] * t68.1 * t69.1 * t89.1 - nu[6] * t68.1 * t69.0 * t89.0;
-        let t555 = t89.1 * t452 - nu[6] * t80 * t89.0 + nu[3] * t68.1 * t69.0 * t89.0
-            + nu[4] * t68.0 * t69.1 * t89.0 + nu[6] * t68.0 * t69.0 * t89.1;
-        let t556 = nu[3] * t68.1 * t69.0 * t89.1 - t89.0 * t452 - nu[6] * t80 * t89.1
-            + nu[4] * t68.0 * t69.1 * t89.1 - nu[6] * t68.0 * t69.0 * t89.0;
+        let t540 = t74.0 * t520;
+        let t541 = t74.1 * t521;
+        let t542 = t15 * nu[5] * t74.1 + t336 * nu[5] * t74.0 + t74.0 * t514
+            + t74.1 * t515;
+        let t543 = t74.0 * t517 - t16 * nu[5] * t74.1 - t389 * nu[5] * t74.0
+            + t74.1 * t518;
+        let t544 = t68.0 * t74.1 * t542;
+        let t545 = t68.0 * t74.0 * t543;
+        let t546 = t68.1 * (t539 - t538 + t540 + t541);
+        let t547 = t68.0 * t74.1 * t516;
+        let t548 = t68.0 * t74.0 * t519;
+        let t549 = t70 * nu[3] * t67.1 * t68.0;
+        let t550 = t70 * nu[4] * t67.0 * t68.1;
+        let t551 = t79 * t450;
+        let t552 = t79 * t452;
+        let t553 = nu[4] * t67.1 * t68.1 * t84.0 - t84.1 * t450 - nu[6] * t75 * t84.0
+            - nu[3] * t67.0 * t68.0 * t84.0 + nu[6] * t67.1 * t68.0 * t84.1;
+        let t554 = t84.0 * t450 - nu[6] * t75 * t84.1 - nu[3] * t67.0 * t68.0 * t84.1
+            + nu[4] * t67.1 * t68.1 * t84.1 - nu[6] * t67.1 * t68.0 * t84.0;
+        let t555 = t84.1 * t452 - nu[6] * t77 * t84.0 + nu[3] * t67.1 * t68.0 * t84.0
+            + nu[4] * t67.0 * t68.1 * t84.0 + nu[6] * t67.0 * t68.0 * t84.1;
+        let t556 = nu[3] * t67.1 * t68.0 * t84.1 - t84.0 * t452 - nu[6] * t77 * t84.1
+            + nu[4] * t67.0 * t68.1 * t84.1 - nu[6] * t67.0 * t68.0 * t84.0;
         let t557 = t22 * t553;
         let t558 = t23 * t554;
-        let t559 = t190 * t451;
+        let t559 = t178 * t451;
         let t560 = t22 * t555;
         let t561 = t23 * t556;
-        let t562 = t190 * t453;
+        let t562 = t178 * t453;
         let t563 = t549 + t550 + t552 - t560 + t561 - t562;
         let t564 = t563;
-        let t565 = t564 + nu[1] * t198;
-        let t566 = t475 - t474 - t551 - t557 + t558 - t559 - nu[1] * t199;
-        let t567 = t564 + nu[1] * t200;
-        let t568 = t85 * nu[4] * t69.1 * t77.1;
-        let t569 = t82 * nu[5] * t69.0 * t77.0;
-        let t570 = nu[5] * t69.0 * t77.0 * t89.1 - nu[4] * t69.1 * t77.1 * t89.1
-            + nu[6] * t69.0 * t77.1 * t89.0 - nu[4] * t69.0 * t89.0
-            + nu[6] * t69.1 * t89.1;
-        let t571 = nu[4] * t69.1 * t77.1 * t89.0 - nu[5] * t69.0 * t77.0 * t89.0
-            + nu[6] * t69.0 * t77.1 * t89.1 - nu[4] * t69.0 * t89.1
-            - nu[6] * t69.1 * t89.0;
+        let t565 = t564 + nu[1] * t186;
+        let t566 = t475 - t474 - t551 - t557 + t558 - t559 - nu[1] * t187;
+        let t567 = t564 + nu[1] * t188;
+        let t568 = t82 * nu[4] * t68.1 * t74.1;
+        let t569 = t79 * nu[5] * t68.0 * t74.0;
+        let t570 = nu[5] * t68.0 * t74.0 * t84.1 - nu[4] * t68.1 * t74.1 * t84.1
+            + nu[6] * t68.0 * t74.1 * t84.0 - nu[4] * t68.0 * t84.0
+            + nu[6] * t68.1 * t84.1;
+        let t571 = nu[4] * t68.1 * t74.1 * t84.0 - nu[5] * t68.0 * t74.0 * t84.0
+            + nu[6] * t68.0 * t74.1 * t84.1 - nu[4] * t68.0 * t84.1
+            - nu[6] * t68.1 * t84.0;
         let t572 = t22 * t570;
         let t573 = t23 * t571;
-        let t574 = t190 * nu[4] * t69.1 * t77.0;
-        let t575 = t190 * nu[5] * t69.0 * t77.1;
+        let t574 = t178 * nu[4] * t68.1 * t74.0;
+        let t575 = t178 * nu[5] * t68.0 * t74.1;
         (
             t540,
             t541,
@@ -11444,49 +8554,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t611,
     ) = {
         let t576 = t569 - t476 - t568 - t572 + t573 - t574 - t575;
-        let t577 = nu[3] * t68.0 * t200 - nu[3] * t68.1 * t199 - t68.0 * t563
-            - t68.1 * (t475 - t474 - t551 - t557 + t558 - t559);
-        let t578 = t68.1 * t576 - nu[3] * t68.0 * t201 - nu[1] * t68.0 * t201;
-        let t579 = nu[3] * t68.1 * t201 + t68.0 * t576 + nu[1] * t68.1 * t201;
+        let t577 = nu[3] * t67.0 * t188 - nu[3] * t67.1 * t187 - t67.0 * t563
+            - t67.1 * (t475 - t474 - t551 - t557 + t558 - t559);
+        let t578 = t67.1 * t576 - nu[3] * t67.0 * t189 - nu[1] * t67.0 * t189;
+        let t579 = nu[3] * t67.1 * t189 + t67.0 * t576 + nu[1] * t67.1 * t189;
         let t580 = t475 - t474 - t477 - t551 - t557 + t558 - t559;
         let t581 = t552 - t560 + t561 - t562;
         let t582 = nu[2] - t476 - t480 - t568 + t569 - t572 + t573 - t574 - t575;
-        let t583 = nu[4] * t68.1 * t69.1 * t204 - nu[3] * t68.0 * t69.0 * t204
-            + t68.1 * t69.0 * t581 - nu[3] * t68.1 * t69.0 * t203
-            - nu[4] * t68.0 * t69.1 * t203 - t68.0 * t69.0 * t580;
-        let t584 = nu[3] * t68.1 * t69.0 * t205 + nu[4] * t68.0 * t69.1 * t205
-            + t68.0 * t69.0 * t582 + nu[4] * t69.0 * t204 - t69.1 * t581 - nu[1] * t207;
-        let t585 = t69.1 * t580 - nu[4] * t69.0 * t203 + nu[3] * t68.0 * t69.0 * t205
-            - nu[4] * t68.1 * t69.1 * t205 - t68.1 * t69.0 * t582 + nu[1] * t206;
+        let t583 = nu[4] * t67.1 * t68.1 * t192 - nu[3] * t67.0 * t68.0 * t192
+            + t67.1 * t68.0 * t581 - nu[3] * t67.1 * t68.0 * t191
+            - nu[4] * t67.0 * t68.1 * t191 - t67.0 * t68.0 * t580;
+        let t584 = nu[3] * t67.1 * t68.0 * t193 + nu[4] * t67.0 * t68.1 * t193
+            + t67.0 * t68.0 * t582 + nu[4] * t68.0 * t192 - t68.1 * t581 - nu[1] * t195;
+        let t585 = t68.1 * t580 - nu[4] * t68.0 * t191 + nu[3] * t67.0 * t68.0 * t193
+            - nu[4] * t67.1 * t68.1 * t193 - t67.1 * t68.0 * t582 + nu[1] * t194;
         let t586 = (t475 - t474 - t551);
         let t587 = t475 - t474 - t551 - t557 + t558 - t559 - t586;
         let t588 = (t549 + t550 + t552);
         let t589 = t549 + t550 + t552 - t560 + t561 - t562 - t588;
         let t590 = (nu[2] - t476 - t568 + t569);
         let t591 = nu[2] - t476 - t568 + t569 - t572 + t573 - t574 - t575 - t590;
-        let t592 = t79 * t589 - t212 * t451 + t210 * t453 + t81 * t587;
-        let t593 = nu[4] * t69.1 * t77.0 * t212 - t214 * t453 - t81 * t591
-            + nu[5] * t69.0 * t77.1 * t212 + t69.0 * t77.0 * t589 + nu[1] * t216;
-        let t594 = t214 * t451 - nu[4] * t69.1 * t77.0 * t210
-            - nu[5] * t69.0 * t77.1 * t210 - t69.0 * t77.0 * t587 - t79 * t591
-            + nu[1] * t215;
-        let t595 = t199 * t565;
-        let t596 = t198 * t566;
-        let t597 = t200 * t566;
-        let t598 = t68.0 * t201 * t566;
-        let t599 = t207 * t566;
-        let t600 = t216 * t566;
-        let t601 = t199 * t567;
-        let t602 = t199 * t578;
-        let t603 = t199 * t584;
-        let t604 = t199 * t593;
-        let t605 = nu[1] * t95;
-        let t606 = nu[3] * t95;
-        let t607 = nu[4] * t77.0 * t89.0;
-        let t608 = nu[1] * t94 + nu[3] * t94 + nu[4] * t77.0 * t89.1 + nu[5] * t89.0;
-        let t609 = nu[5] * t89.1;
+        let t592 = t76 * t589 - t200 * t451 + t198 * t453 + t78 * t587;
+        let t593 = nu[4] * t68.1 * t74.0 * t200 - t202 * t453 - t78 * t591
+            + nu[5] * t68.0 * t74.1 * t200 + t68.0 * t74.0 * t589 + nu[1] * t204;
+        let t594 = t202 * t451 - nu[4] * t68.1 * t74.0 * t198
+            - nu[5] * t68.0 * t74.1 * t198 - t68.0 * t74.0 * t587 - t76 * t591
+            + nu[1] * t203;
+        let t595 = t187 * t565;
+        let t596 = t186 * t566;
+        let t597 = t188 * t566;
+        let t598 = t67.0 * t189 * t566;
+        let t599 = t195 * t566;
+        let t600 = t204 * t566;
+        let t601 = t187 * t567;
+        let t602 = t187 * t578;
+        let t603 = t187 * t584;
+        let t604 = t187 * t593;
+        let t605 = nu[1] * t90;
+        let t606 = nu[3] * t90;
+        let t607 = nu[4] * t74.0 * t84.0;
+        let t608 = nu[1] * t89 + nu[3] * t89 + nu[4] * t74.0 * t84.1 + nu[5] * t84.0;
+        let t609 = nu[5] * t84.1;
         let t610 = t605 + t606 - t607 + t609;
-        let t611 = nu[6] - nu[1] * t69.0 * t77.0 - nu[3] * t69.0 * t77.0 - nu[4] * t77.1;
+        let t611 = nu[6] - nu[1] * t68.0 * t74.0 - nu[3] * t68.0 * t74.0 - nu[4] * t74.1;
         (
             t576,
             t577,
@@ -11567,59 +8677,59 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t612 = t0 * t610;
         let t613 = t26 * t611;
         let t614 = t24 * t608;
-        let t615 = t359 * t611;
+        let t615 = t340 * t611;
         let t616 = t24 * t610;
         let t617 = t0 * t611;
-        let t618 = t358 * t608;
-        let t619 = t357 * t610;
+        let t618 = t339 * t608;
+        let t619 = t338 * t610;
         let t620 = t26 * t608;
-        let t621 = t378 * t611;
+        let t621 = t386 * t611;
         let t622 = t11 * t610;
-        let t623 = t359 * t608;
+        let t623 = t340 * t608;
         let t624 = t25 * t611;
-        let t625 = t358 * t610;
-        let t626 = t360 * t608;
+        let t625 = t339 * t610;
+        let t626 = t341 * t608;
         let t627 = nalgebra::convert::<f64, T>(0.0283_f64) * t610;
-        let t628 = t357 * t611;
+        let t628 = t338 * t611;
         let t629 = t27 * t608;
-        let t630 = t617 + t619 - t385 * (t615 + t616 + (t617 + t619));
-        let t631 = t385
+        let t630 = t617 + t619 - t357 * (t615 + t616 + (t617 + t619));
+        let t631 = t357
             * ((t614 + t621) - t614 + nalgebra::convert::<f64, T>(0.0172_f64) * t610
                 + t36 * t611) - t614 - t621;
         let t632 = t622 - t623
-            + t385
-                * (t27 * t610 - ((t0 * t608 + t25 * t610 + t613)) - t358 * t611
+            + t357
+                * (t27 * t610 - ((t0 * t608 + t25 * t610 + t613)) - t339 * t611
                     - ((t622 - t623)));
         let t633 = t624 - t625
-            + t385
-                * (t11 * t611 - ((t26 * t610 - t614 + t27 * t611)) + t357 * t608
+            + t357
+                * (t11 * t611 - ((t26 * t610 - t614 + t27 * t611)) + t338 * t608
                     - ((t624 - t625)));
-        let t634 = t620 - t615 + t385 * (t617 - t618 - ((t620 - t615)));
+        let t634 = t620 - t615 + t357 * (t617 - t618 - ((t620 - t615)));
         let t635 = t612 - t626
-            + t385
+            + t357
                 * (t612 - ((t612 - t626))
                     - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t608
                     - nalgebra::convert::<f64, T>(0.0026_f64) * t611);
         let t636 = t613 - t627
-            + t385
+            + t357
                 * (t613 - ((t613 - t627))
                     + nalgebra::convert::<f64, T>(0.0156_f64) * t608
                     - nalgebra::convert::<f64, T>(0.0063_f64) * t610);
         let t637 = t628 + t629
-            + t385
-                * (t25 * t608 - ((t11 * t608 + t612 - t24 * t611)) - t359 * t610
+            + t357
+                * (t25 * t608 - ((t11 * t608 + t612 - t24 * t611)) - t340 * t610
                     - ((t628 + t629)));
-        let t638 = t385 * (t619 + t620 + (t616 + t618));
+        let t638 = t357 * (t619 + t620 + (t616 + t618));
         let t639 = t638 - t616 - t618;
-        let t640 = nu[4] * t69.1 * t77.0 + nu[5] * t69.0 * t77.1;
+        let t640 = nu[4] * t68.1 * t74.0 + nu[5] * t68.0 * t74.1;
         let t641 = t24 * t570;
         let t642 = t26 * t571;
         let t643 = t27 * t640;
-        let t644 = t94 * t636;
-        let t645 = t95 * t637;
-        let t646 = t69.0 * t77.0 * t639;
-        let t647 = t11 * t570 + t0 * t571 + t24 * t640 + t94 * t630 + t95 * t631
-            - t69.0 * t77.0 * t632;
+        let t644 = t89 * t636;
+        let t645 = t90 * t637;
+        let t646 = t68.0 * t74.0 * t639;
+        let t647 = t11 * t570 + t0 * t571 + t24 * t640 + t89 * t630 + t90 * t631
+            - t68.0 * t74.0 * t632;
         (
             t612,
             t613,
@@ -11697,47 +8807,47 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t682,
         t683,
     ) = {
-        let t648 = t0 * t570 + t25 * t571 - t26 * t640 + t94 * t633 + t95 * t634
-            - t69.0 * t77.0 * t635;
+        let t648 = t0 * t570 + t25 * t571 - t26 * t640 + t89 * t633 + t90 * t634
+            - t68.0 * t74.0 * t635;
         let t649 = t642 - t641 - t643 + t644 + t645 - t646;
-        let t650 = t94 * t647;
-        let t651 = t95 * t648;
-        let t652 = t69.0 * t77.0 * t649;
-        let t653 = t77.0 * t89.1 * t647;
-        let t654 = t77.0 * t89.0 * t648;
-        let t655 = t77.1 * t649;
-        let t656 = t89.0 * t647;
-        let t657 = t89.1 * t648;
-        let t658 = nu[5] * t77.1 * t89.1 - nu[6] * t77.0 * t89.0;
-        let t659 = nu[5] * t77.1 * t89.0 + nu[6] * t77.0 * t89.1;
+        let t650 = t89 * t647;
+        let t651 = t90 * t648;
+        let t652 = t68.0 * t74.0 * t649;
+        let t653 = t74.0 * t84.1 * t647;
+        let t654 = t74.0 * t84.0 * t648;
+        let t655 = t74.1 * t649;
+        let t656 = t84.0 * t647;
+        let t657 = t84.1 * t648;
+        let t658 = nu[5] * t74.1 * t84.1 - nu[6] * t74.0 * t84.0;
+        let t659 = nu[5] * t74.1 * t84.0 + nu[6] * t74.0 * t84.1;
         let t660 = t24 * t658;
         let t661 = t26 * t659;
-        let t662 = t27 * nu[5] * t77.0;
-        let t663 = t77.0 * t89.1 * t636;
-        let t664 = t77.0 * t89.0 * t637;
-        let t665 = t77.1 * t639;
-        let t666 = t11 * t658 - t0 * t659 - t24 * nu[5] * t77.0 + t77.0 * t89.1 * t630
-            - t77.0 * t89.0 * t631 - t77.1 * t632;
-        let t667 = t0 * t658 - t25 * t659 + t26 * nu[5] * t77.0 + t77.0 * t89.1 * t633
-            - t77.0 * t89.0 * t634 - t77.1 * t635;
+        let t662 = t27 * nu[5] * t74.0;
+        let t663 = t74.0 * t84.1 * t636;
+        let t664 = t74.0 * t84.0 * t637;
+        let t665 = t74.1 * t639;
+        let t666 = t11 * t658 - t0 * t659 - t24 * nu[5] * t74.0 + t74.0 * t84.1 * t630
+            - t74.0 * t84.0 * t631 - t74.1 * t632;
+        let t667 = t0 * t658 - t25 * t659 + t26 * nu[5] * t74.0 + t74.0 * t84.1 * t633
+            - t74.0 * t84.0 * t634 - t74.1 * t635;
         let t668 = t662 - t660 - t661 + t663 - t664 - t665;
-        let t669 = t94 * t666;
-        let t670 = t95 * t667;
-        let t671 = t69.0 * t77.0 * t668;
-        let t672 = t24 * nu[6] * t89.1;
-        let t673 = t358 * nu[6] * t89.0;
-        let t674 = t89.0 * t636;
-        let t675 = t89.1 * t637;
-        let t676 = t11 * nu[6] * t89.1 - t359 * nu[6] * t89.0 + t89.0 * t630
-            + t89.1 * t631;
-        let t677 = t0 * nu[6] * t89.1 - t360 * nu[6] * t89.0 + t89.0 * t633
-            + t89.1 * t634;
+        let t669 = t89 * t666;
+        let t670 = t90 * t667;
+        let t671 = t68.0 * t74.0 * t668;
+        let t672 = t24 * nu[6] * t84.1;
+        let t673 = t339 * nu[6] * t84.0;
+        let t674 = t84.0 * t636;
+        let t675 = t84.1 * t637;
+        let t676 = t11 * nu[6] * t84.1 - t340 * nu[6] * t84.0 + t84.0 * t630
+            + t84.1 * t631;
+        let t677 = t0 * nu[6] * t84.1 - t341 * nu[6] * t84.0 + t84.0 * t633
+            + t84.1 * t634;
         let t678 = t674 - t672 - t673 + t675;
-        let t679 = t94 * t676;
-        let t680 = t95 * t677;
-        let t681 = t69.0 * t77.0 * t678;
-        let t682 = t94 * t632;
-        let t683 = t95 * t635;
+        let t679 = t89 * t676;
+        let t680 = t90 * t677;
+        let t681 = t68.0 * t74.0 * t678;
+        let t682 = t89 * t632;
+        let t683 = t90 * t635;
         (
             t648,
             t649,
@@ -11815,50 +8925,50 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t718,
         t719,
     ) = {
-        let t684 = t85 * t553;
-        let t685 = t85 * t555;
-        let t686 = t105.1 * t553 - nu[7] * t90 * t105.0 + t105.0 * t451
-            - nu[7] * t79 * t105.1;
-        let t687 = t105.1 * t451 - t105.0 * t553 - nu[7] * t90 * t105.1
-            + nu[7] * t79 * t105.0;
-        let t688 = t105.1 * t555 - nu[7] * t92 * t105.0 + t105.0 * t453
-            + nu[7] * t81 * t105.1;
-        let t689 = t105.1 * t453 - t105.0 * t555 - nu[7] * t92 * t105.1
-            - nu[7] * t81 * t105.0;
+        let t684 = t82 * t553;
+        let t685 = t82 * t555;
+        let t686 = t98.1 * t553 - nu[7] * t85 * t98.0 + t98.0 * t451
+            - nu[7] * t76 * t98.1;
+        let t687 = t98.1 * t451 - t98.0 * t553 - nu[7] * t85 * t98.1
+            + nu[7] * t76 * t98.0;
+        let t688 = t98.1 * t555 - nu[7] * t87 * t98.0 + t98.0 * t453
+            + nu[7] * t78 * t98.1;
+        let t689 = t98.1 * t453 - t98.0 * t555 - nu[7] * t87 * t98.1
+            - nu[7] * t78 * t98.0;
         let t690 = t29 * t686;
         let t691 = t30 * t687;
         let t692 = t29 * t688;
         let t693 = t30 * t689;
-        let t694 = t224 * t554;
-        let t695 = t224 * t556;
+        let t694 = t212 * t554;
+        let t695 = t212 * t556;
         let t696 = t549 + t550 + t552 - t685 - t692 + t693 + t695;
         let t697 = t696;
-        let t698 = t697 + nu[1] * t226;
-        let t699 = t475 - t474 - t551 - t684 - t690 + t691 + t694 - nu[1] * t228;
-        let t700 = t697 + nu[1] * t230;
-        let t701 = t85 * t570;
-        let t702 = t105.1 * t570 - nu[7] * t94 * t105.0 + nu[4] * t69.1 * t77.0 * t105.0
-            + nu[5] * t69.0 * t77.1 * t105.0 + nu[7] * t69.0 * t77.0 * t105.1;
-        let t703 = nu[4] * t69.1 * t77.0 * t105.1 - t105.0 * t570 - nu[7] * t94 * t105.1
-            + nu[5] * t69.0 * t77.1 * t105.1 - nu[7] * t69.0 * t77.0 * t105.0;
+        let t698 = t697 + nu[1] * t214;
+        let t699 = t475 - t474 - t551 - t684 - t690 + t691 + t694 - nu[1] * t216;
+        let t700 = t697 + nu[1] * t218;
+        let t701 = t82 * t570;
+        let t702 = t98.1 * t570 - nu[7] * t89 * t98.0 + nu[4] * t68.1 * t74.0 * t98.0
+            + nu[5] * t68.0 * t74.1 * t98.0 + nu[7] * t68.0 * t74.0 * t98.1;
+        let t703 = nu[4] * t68.1 * t74.0 * t98.1 - t98.0 * t570 - nu[7] * t89 * t98.1
+            + nu[5] * t68.0 * t74.1 * t98.1 - nu[7] * t68.0 * t74.0 * t98.0;
         let t704 = t29 * t702;
         let t705 = t30 * t703;
-        let t706 = t224 * t571;
+        let t706 = t212 * t571;
         let t707 = t569 - t476 - t568 - t701 - t704 + t705 + t706;
-        let t708 = nu[3] * t68.0 * t230 - nu[3] * t68.1 * t228 - t68.0 * t696
-            - t68.1 * (t475 - t474 - t551 - t684 - t690 + t691 + t694);
-        let t709 = t68.1 * t707 - nu[3] * t68.0 * t231 - nu[1] * t68.0 * t231;
-        let t710 = nu[3] * t68.1 * t231 + t68.0 * t707 + nu[1] * t68.1 * t231;
+        let t708 = nu[3] * t67.0 * t218 - nu[3] * t67.1 * t216 - t67.0 * t696
+            - t67.1 * (t475 - t474 - t551 - t684 - t690 + t691 + t694);
+        let t709 = t67.1 * t707 - nu[3] * t67.0 * t219 - nu[1] * t67.0 * t219;
+        let t710 = nu[3] * t67.1 * t219 + t67.0 * t707 + nu[1] * t67.1 * t219;
         let t711 = t475 - t474 - t477 - t551 - t684 - t690 + t691 + t694;
         let t712 = t552 - t685 - t692 + t693 + t695;
         let t713 = nu[2] - t476 - t480 - t568 + t569 - t701 - t704 + t705 + t706;
-        let t714 = nu[4] * t68.1 * t69.1 * t234 - nu[3] * t68.0 * t69.0 * t234
-            + t68.1 * t69.0 * t712 - nu[3] * t68.1 * t69.0 * t233
-            - nu[4] * t68.0 * t69.1 * t233 - t68.0 * t69.0 * t711;
-        let t715 = nu[3] * t68.1 * t69.0 * t235 + nu[4] * t68.0 * t69.1 * t235
-            + t68.0 * t69.0 * t713 + nu[4] * t69.0 * t234 - t69.1 * t712 - nu[1] * t237;
-        let t716 = t69.1 * t711 - nu[4] * t69.0 * t233 + nu[3] * t68.0 * t69.0 * t235
-            - nu[4] * t68.1 * t69.1 * t235 - t68.1 * t69.0 * t713 + nu[1] * t236;
+        let t714 = nu[4] * t67.1 * t68.1 * t222 - nu[3] * t67.0 * t68.0 * t222
+            + t67.1 * t68.0 * t712 - nu[3] * t67.1 * t68.0 * t221
+            - nu[4] * t67.0 * t68.1 * t221 - t67.0 * t68.0 * t711;
+        let t715 = nu[3] * t67.1 * t68.0 * t223 + nu[4] * t67.0 * t68.1 * t223
+            + t67.0 * t68.0 * t713 + nu[4] * t68.0 * t222 - t68.1 * t712 - nu[1] * t225;
+        let t716 = t68.1 * t711 - nu[4] * t68.0 * t221 + nu[3] * t67.0 * t68.0 * t223
+            - nu[4] * t67.1 * t68.1 * t223 - t67.1 * t68.0 * t713 + nu[1] * t224;
         let t717 = t475 - t474 - t551 - t586 - t684 - t690 + t691 + t694;
         let t718 = t549 + t550 + t552 - t588 - t685 - t692 + t693 + t695;
         let t719 = nu[2] - t476 - t568 + t569 - t590 - t701 - t704 + t705 + t706;
@@ -11939,40 +9049,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t754,
         t755,
     ) = {
-        let t720 = t79 * t718 - t240 * t451 + t239 * t453 + t81 * t717;
-        let t721 = nu[4] * t69.1 * t77.0 * t240 - t241 * t453 - t81 * t719
-            + nu[5] * t69.0 * t77.1 * t240 + t69.0 * t77.0 * t718 + nu[1] * t243;
-        let t722 = t241 * t451 - nu[4] * t69.1 * t77.0 * t239
-            - nu[5] * t69.0 * t77.1 * t239 - t69.0 * t77.0 * t717 - t79 * t719
-            + nu[1] * t242;
-        let t723 = t96 * t554;
-        let t724 = t96 * t556;
-        let t725 = t96 * t571;
+        let t720 = t76 * t718 - t228 * t451 + t227 * t453 + t78 * t717;
+        let t721 = nu[4] * t68.1 * t74.0 * t228 - t229 * t453 - t78 * t719
+            + nu[5] * t68.0 * t74.1 * t228 + t68.0 * t74.0 * t718 + nu[1] * t231;
+        let t722 = t229 * t451 - nu[4] * t68.1 * t74.0 * t227
+            - nu[5] * t68.0 * t74.1 * t227 - t68.0 * t74.0 * t717 - t76 * t719
+            + nu[1] * t230;
+        let t723 = t91 * t554;
+        let t724 = t91 * t556;
+        let t725 = t91 * t571;
         let t726 = (t475 - t474 - t551 - t684 + t723);
         let t727 = t475 - t474 - t551 - t684 - t690 + t691 + t694 - t726;
         let t728 = (t549 + t550 + t552 - t685 + t724);
         let t729 = t549 + t550 + t552 - t685 - t692 + t693 + t695 - t728;
         let t730 = (nu[2] - t476 - t568 + t569 - t701 + t725);
         let t731 = nu[2] - t476 - t568 + t569 - t701 - t704 + t705 + t706 - t730;
-        let t732 = t248 * t554 + t91 * t729 - t246 * t556 - t93 * t727;
-        let t733 = t250 * t556 + t93 * t731 - t248 * t571 - t95 * t729 - nu[1] * t252;
-        let t734 = t246 * t571 + t95 * t727 - t250 * t554 - t91 * t731 + nu[1] * t251;
-        let t735 = t228 * t698;
-        let t736 = t226 * t699;
-        let t737 = t230 * t699;
-        let t738 = t68.0 * t231 * t699;
-        let t739 = t237 * t699;
-        let t740 = t243 * t699;
-        let t741 = t252 * t699;
-        let t742 = t228 * t700;
-        let t743 = t228 * t709;
-        let t744 = t228 * t715;
-        let t745 = t228 * t721;
-        let t746 = t228 * t733;
-        let t747 = nu[1] * t110 + nu[3] * t110 + nu[4] * t112 + nu[5] * t89.0 * t105.1
-            - nu[6] * t105.0;
-        let t748 = nu[1] * t111 + nu[3] * t111 + nu[4] * t113 - nu[5] * t89.0 * t105.0
-            - nu[6] * t105.1;
+        let t732 = t236 * t554 + t86 * t729 - t234 * t556 - t88 * t727;
+        let t733 = t238 * t556 + t88 * t731 - t236 * t571 - t90 * t729 - nu[1] * t240;
+        let t734 = t234 * t571 + t90 * t727 - t238 * t554 - t86 * t731 + nu[1] * t239;
+        let t735 = t216 * t698;
+        let t736 = t214 * t699;
+        let t737 = t218 * t699;
+        let t738 = t67.0 * t219 * t699;
+        let t739 = t225 * t699;
+        let t740 = t231 * t699;
+        let t741 = t240 * t699;
+        let t742 = t216 * t700;
+        let t743 = t216 * t709;
+        let t744 = t216 * t715;
+        let t745 = t216 * t721;
+        let t746 = t216 * t733;
+        let t747 = nu[1] * t103 + nu[3] * t103 + nu[4] * t105 + nu[5] * t84.0 * t98.1
+            - nu[6] * t98.0;
+        let t748 = nu[1] * t104 + nu[3] * t104 + nu[4] * t106 - nu[5] * t84.0 * t98.0
+            - nu[6] * t98.1;
         let t749 = nu[7] + t605 + t606 - t607 + t609;
         let t750 = t32 * t748;
         let t751 = t35 * t749;
@@ -12057,62 +9167,62 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t790,
         t791,
     ) = {
-        let t756 = t362 * t747;
+        let t756 = t342 * t747;
         let t757 = t42 * t748;
         let t758 = t35 * t747;
-        let t759 = t364 * t749;
+        let t759 = t344 * t749;
         let t760 = t31 * t748;
         let t761 = t3 * t747;
         let t762 = t34 * t749;
-        let t763 = t362 * t748;
+        let t763 = t342 * t748;
         let t764 = nalgebra::convert::<f64, T>(0.0294_f64) * t747;
-        let t765 = t363 * t748;
+        let t765 = t343 * t748;
         let t766 = t42 * t749;
         let t767 = t36 * t747;
-        let t768 = t757 - t755 + t385 * (t753 - t754 - ((t757 - t755)));
-        let t769 = t385
+        let t768 = t757 - t755 + t357 * (t753 - t754 - ((t757 - t755)));
+        let t769 = t357
             * ((t752 + t759) - t752 + nalgebra::convert::<f64, T>(0.0046_f64) * t748
                 - nalgebra::convert::<f64, T>(0.0207_f64) * t749) - t752 - t759;
         let t770 = t760 + t761
-            + t385
-                * (t36 * t748 - ((t34 * t748 - t32 * t747 + t751)) - t362 * t749
+            + t357
+                * (t36 * t748 - ((t34 * t748 - t32 * t747 + t751)) - t342 * t749
                     - ((t760 + t761)));
         let t771 = t762 - t763
-            + t385
+            + t357
                 * (t31 * t749 - ((t35 * t748 - t752 + t36 * t749)) + t42 * t747
                     - ((t762 - t763)));
-        let t772 = t753 + t758 - t385 * (t755 + t756 + (t753 + t758));
-        let t773 = t385
+        let t772 = t753 + t758 - t357 * (t755 + t756 + (t753 + t758));
+        let t773 = t357
             * ((t750 + t764) - t750
                 + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t747
                 - nalgebra::convert::<f64, T>(0.008_f64) * t749) - t750 - t764;
         let t774 = t751 - t765
-            + t385
+            + t357
                 * (t751 - ((t751 - t765))
                     - nalgebra::convert::<f64, T>(0.0042_f64) * t747
                     - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t748);
         let t775 = t766 + t767
-            + t385
+            + t357
                 * (t3 * t748 - ((t31 * t747 - t750 - t33 * t749)) + t34 * t747
                     - ((t766 + t767)));
-        let t776 = t385 * (t757 + t758 + (t754 + t756));
+        let t776 = t357 * (t757 + t758 + (t754 + t756));
         let t777 = t776 - t754 - t756;
         let t778 = t33 * t702;
         let t779 = t35 * t703;
         let t780 = t36 * t571;
-        let t781 = t110 * t774;
-        let t782 = t111 * t775;
-        let t783 = t95 * t777;
-        let t784 = t31 * t702 - t32 * t703 - t33 * t571 + t110 * t768 + t111 * t769
-            + t95 * t770;
-        let t785 = t34 * t703 - t32 * t702 + t35 * t571 + t110 * t771 + t111 * t772
-            + t95 * t773;
+        let t781 = t103 * t774;
+        let t782 = t104 * t775;
+        let t783 = t90 * t777;
+        let t784 = t31 * t702 - t32 * t703 - t33 * t571 + t103 * t768 + t104 * t769
+            + t90 * t770;
+        let t785 = t34 * t703 - t32 * t702 + t35 * t571 + t103 * t771 + t104 * t772
+            + t90 * t773;
         let t786 = t779 - t778 + t780 + t781 + t782 + t783;
-        let t787 = t110 * t784;
-        let t788 = t111 * t785;
-        let t789 = t95 * t786;
-        let t790 = t112 * t784;
-        let t791 = t113 * t785;
+        let t787 = t103 * t784;
+        let t788 = t104 * t785;
+        let t789 = t90 * t786;
+        let t790 = t105 * t784;
+        let t791 = t106 * t785;
         (
             t756,
             t757,
@@ -12190,50 +9300,50 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t826,
         t827,
     ) = {
-        let t792 = t77.0 * t89.0 * t786;
-        let t793 = t89.0 * t105.1 * t784;
-        let t794 = t89.0 * t105.0 * t785;
-        let t795 = t89.1 * t786;
-        let t796 = t105.0 * t784;
-        let t797 = t105.1 * t785;
-        let t798 = nu[5] * t77.1 * t89.1 * t105.1 - nu[6] * t77.0 * t89.0 * t105.1
-            - nu[7] * t77.0 * t89.1 * t105.0 - nu[5] * t77.0 * t105.0
-            + nu[7] * t77.1 * t105.1;
-        let t799 = nu[6] * t77.0 * t89.0 * t105.0 - nu[5] * t77.1 * t89.1 * t105.0
-            - nu[7] * t77.0 * t89.1 * t105.1 - nu[5] * t77.0 * t105.1
-            - nu[7] * t77.1 * t105.0;
+        let t792 = t74.0 * t84.0 * t786;
+        let t793 = t84.0 * t98.1 * t784;
+        let t794 = t84.0 * t98.0 * t785;
+        let t795 = t84.1 * t786;
+        let t796 = t98.0 * t784;
+        let t797 = t98.1 * t785;
+        let t798 = nu[5] * t74.1 * t84.1 * t98.1 - nu[6] * t74.0 * t84.0 * t98.1
+            - nu[7] * t74.0 * t84.1 * t98.0 - nu[5] * t74.0 * t98.0
+            + nu[7] * t74.1 * t98.1;
+        let t799 = nu[6] * t74.0 * t84.0 * t98.0 - nu[5] * t74.1 * t84.1 * t98.0
+            - nu[7] * t74.0 * t84.1 * t98.1 - nu[5] * t74.0 * t98.1
+            - nu[7] * t74.1 * t98.0;
         let t800 = t33 * t798;
         let t801 = t35 * t799;
         let t802 = t36 * t659;
-        let t803 = t112 * t774;
-        let t804 = t113 * t775;
-        let t805 = t77.0 * t89.0 * t777;
-        let t806 = t31 * t798 - t32 * t799 + t33 * t659 + t112 * t768 + t113 * t769
-            - t77.0 * t89.0 * t770;
-        let t807 = t34 * t799 - t32 * t798 - t35 * t659 + t112 * t771 + t113 * t772
-            - t77.0 * t89.0 * t773;
+        let t803 = t105 * t774;
+        let t804 = t106 * t775;
+        let t805 = t74.0 * t84.0 * t777;
+        let t806 = t31 * t798 - t32 * t799 + t33 * t659 + t105 * t768 + t106 * t769
+            - t74.0 * t84.0 * t770;
+        let t807 = t34 * t799 - t32 * t798 - t35 * t659 + t105 * t771 + t106 * t772
+            - t74.0 * t84.0 * t773;
         let t808 = t801 - t800 - t802 + t803 + t804 - t805;
-        let t809 = t110 * t806;
-        let t810 = t111 * t807;
-        let t811 = t95 * t808;
-        let t812 = nu[6] * t89.1 * t105.1 - nu[7] * t89.0 * t105.0;
-        let t813 = nu[6] * t89.1 * t105.0 + nu[7] * t89.0 * t105.1;
+        let t809 = t103 * t806;
+        let t810 = t104 * t807;
+        let t811 = t90 * t808;
+        let t812 = nu[6] * t84.1 * t98.1 - nu[7] * t84.0 * t98.0;
+        let t813 = nu[6] * t84.1 * t98.0 + nu[7] * t84.0 * t98.1;
         let t814 = t33 * t812;
         let t815 = t35 * t813;
-        let t816 = t363 * nu[6] * t89.0;
-        let t817 = t89.0 * t105.1 * t774;
-        let t818 = t89.0 * t105.0 * t775;
-        let t819 = t89.1 * t777;
-        let t820 = t31 * t812 + t32 * t813 + t42 * nu[6] * t89.0 + t89.0 * t105.1 * t768
-            - t89.0 * t105.0 * t769 + t89.1 * t770;
-        let t821 = t89.0 * t105.1 * t771 - t32 * t812 - t34 * t813 - t362 * nu[6] * t89.0
-            - t89.0 * t105.0 * t772 + t89.1 * t773;
+        let t816 = t343 * nu[6] * t84.0;
+        let t817 = t84.0 * t98.1 * t774;
+        let t818 = t84.0 * t98.0 * t775;
+        let t819 = t84.1 * t777;
+        let t820 = t31 * t812 + t32 * t813 + t42 * nu[6] * t84.0 + t84.0 * t98.1 * t768
+            - t84.0 * t98.0 * t769 + t84.1 * t770;
+        let t821 = t84.0 * t98.1 * t771 - t32 * t812 - t34 * t813 - t342 * nu[6] * t84.0
+            - t84.0 * t98.0 * t772 + t84.1 * t773;
         let t822 = t817 - t814 - t815 - t816 - t818 + t819;
-        let t823 = t110 * t820;
-        let t824 = t111 * t821;
-        let t825 = t95 * t822;
-        let t826 = t42 * nu[7] * t105.1;
-        let t827 = t35 * nu[7] * t105.0;
+        let t823 = t103 * t820;
+        let t824 = t104 * t821;
+        let t825 = t90 * t822;
+        let t826 = t42 * nu[7] * t98.1;
+        let t827 = t35 * nu[7] * t98.0;
         (
             t792,
             t793,
@@ -12311,49 +9421,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t862,
         t863,
     ) = {
-        let t828 = t105.0 * t774;
-        let t829 = t105.1 * t775;
-        let t830 = t364 * nu[7] * t105.1 + t32 * nu[7] * t105.0 + t105.0 * t768
-            + t105.1 * t769;
-        let t831 = t3 * nu[7] * t105.1 + t34 * nu[7] * t105.0 - t105.0 * t771
-            - t105.1 * t772;
+        let t828 = t98.0 * t774;
+        let t829 = t98.1 * t775;
+        let t830 = t344 * nu[7] * t98.1 + t32 * nu[7] * t98.0 + t98.0 * t768
+            + t98.1 * t769;
+        let t831 = t3 * nu[7] * t98.1 + t34 * nu[7] * t98.0 - t98.0 * t771
+            - t98.1 * t772;
         let t832 = t826 + t827 - t828 - t829;
-        let t833 = t110 * t830;
-        let t834 = t111 * t831;
-        let t835 = t95 * t832;
-        let t836 = t110 * t770;
-        let t837 = t111 * t773;
-        let t838 = t114.1 * t686 - nu[8] * t106 * t114.0 + t114.0 * t554
-            + nu[8] * t91 * t114.1;
-        let t839 = t114.1 * t554 - t114.0 * t686 - nu[8] * t106 * t114.1
-            - nu[8] * t91 * t114.0;
-        let t840 = t114.1 * t688 - nu[8] * t108 * t114.0 + t114.0 * t556
-            + nu[8] * t93 * t114.1;
-        let t841 = t114.1 * t556 - t114.0 * t688 - nu[8] * t108 * t114.1
-            - nu[8] * t93 * t114.0;
+        let t833 = t103 * t830;
+        let t834 = t104 * t831;
+        let t835 = t90 * t832;
+        let t836 = t103 * t770;
+        let t837 = t104 * t773;
+        let t838 = t107.1 * t686 - nu[8] * t99 * t107.0 + t107.0 * t554
+            + nu[8] * t86 * t107.1;
+        let t839 = t107.1 * t554 - t107.0 * t686 - nu[8] * t99 * t107.1
+            - nu[8] * t86 * t107.0;
+        let t840 = t107.1 * t688 - nu[8] * t101 * t107.0 + t107.0 * t556
+            + nu[8] * t88 * t107.1;
+        let t841 = t107.1 * t556 - t107.0 * t688 - nu[8] * t101 * t107.1
+            - nu[8] * t88 * t107.0;
         let t842 = t38 * t838;
         let t843 = t39 * t839;
-        let t844 = t256 * t687;
+        let t844 = t244 * t687;
         let t845 = t38 * t840;
         let t846 = t39 * t841;
-        let t847 = t256 * t689;
+        let t847 = t244 * t689;
         let t848 = t549 + t550 + t552 - t685 + t724 + t845 - t846 + t847;
         let t849 = t848;
-        let t850 = t849 + nu[1] * t264;
-        let t851 = t475 - t474 - t551 - t684 + t723 + t842 - t843 + t844 - nu[1] * t265;
-        let t852 = t849 + nu[1] * t266;
-        let t853 = t114.1 * t702 - nu[8] * t110 * t114.0 + t114.0 * t571
-            + nu[8] * t95 * t114.1;
-        let t854 = t114.1 * t571 - t114.0 * t702 - nu[8] * t110 * t114.1
-            - nu[8] * t95 * t114.0;
+        let t850 = t849 + nu[1] * t252;
+        let t851 = t475 - t474 - t551 - t684 + t723 + t842 - t843 + t844 - nu[1] * t253;
+        let t852 = t849 + nu[1] * t254;
+        let t853 = t107.1 * t702 - nu[8] * t103 * t107.0 + t107.0 * t571
+            + nu[8] * t90 * t107.1;
+        let t854 = t107.1 * t571 - t107.0 * t702 - nu[8] * t103 * t107.1
+            - nu[8] * t90 * t107.0;
         let t855 = t38 * t853;
         let t856 = t39 * t854;
-        let t857 = t256 * t703;
+        let t857 = t244 * t703;
         let t858 = t569 - t476 - t568 - t701 + t725 + t855 - t856 + t857;
-        let t859 = nu[3] * t68.0 * t266 - nu[3] * t68.1 * t265 - t68.0 * t848
-            - t68.1 * (t475 - t474 - t551 - t684 + t723 + t842 - t843 + t844);
-        let t860 = t68.1 * t858 - nu[3] * t68.0 * t267 - nu[1] * t68.0 * t267;
-        let t861 = nu[3] * t68.1 * t267 + t68.0 * t858 + nu[1] * t68.1 * t267;
+        let t859 = nu[3] * t67.0 * t254 - nu[3] * t67.1 * t253 - t67.0 * t848
+            - t67.1 * (t475 - t474 - t551 - t684 + t723 + t842 - t843 + t844);
+        let t860 = t67.1 * t858 - nu[3] * t67.0 * t255 - nu[1] * t67.0 * t255;
+        let t861 = nu[3] * t67.1 * t255 + t67.0 * t858 + nu[1] * t67.1 * t255;
         let t862 = t475 - t474 - t477 - t551 - t684 + t723 + t842 - t843 + t844;
         let t863 = t552 - t685 + t724 + t845 - t846 + t847;
         (
@@ -12434,51 +9544,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t899,
     ) = {
         let t864 = nu[2] - t476 - t480 - t568 + t569 - t701 + t725 + t855 - t856 + t857;
-        let t865 = nu[4] * t68.1 * t69.1 * t270 - nu[3] * t68.0 * t69.0 * t270
-            + t68.1 * t69.0 * t863 - nu[3] * t68.1 * t69.0 * t269
-            - nu[4] * t68.0 * t69.1 * t269 - t68.0 * t69.0 * t862;
-        let t866 = nu[3] * t68.1 * t69.0 * t271 + nu[4] * t68.0 * t69.1 * t271
-            + t68.0 * t69.0 * t864 + nu[4] * t69.0 * t270 - t69.1 * t863 - nu[1] * t273;
-        let t867 = t69.1 * t862 - nu[4] * t69.0 * t269 + nu[3] * t68.0 * t69.0 * t271
-            - nu[4] * t68.1 * t69.1 * t271 - t68.1 * t69.0 * t864 + nu[1] * t272;
+        let t865 = nu[4] * t67.1 * t68.1 * t258 - nu[3] * t67.0 * t68.0 * t258
+            + t67.1 * t68.0 * t863 - nu[3] * t67.1 * t68.0 * t257
+            - nu[4] * t67.0 * t68.1 * t257 - t67.0 * t68.0 * t862;
+        let t866 = nu[3] * t67.1 * t68.0 * t259 + nu[4] * t67.0 * t68.1 * t259
+            + t67.0 * t68.0 * t864 + nu[4] * t68.0 * t258 - t68.1 * t863 - nu[1] * t261;
+        let t867 = t68.1 * t862 - nu[4] * t68.0 * t257 + nu[3] * t67.0 * t68.0 * t259
+            - nu[4] * t67.1 * t68.1 * t259 - t67.1 * t68.0 * t864 + nu[1] * t260;
         let t868 = t475 - t474 - t551 - t586 - t684 + t723 + t842 - t843 + t844;
         let t869 = t549 + t550 + t552 - t588 - t685 + t724 + t845 - t846 + t847;
         let t870 = nu[2] - t476 - t568 + t569 - t590 - t701 + t725 + t855 - t856 + t857;
-        let t871 = t79 * t869 - t276 * t451 + t275 * t453 + t81 * t868;
-        let t872 = nu[4] * t69.1 * t77.0 * t276 - t277 * t453 - t81 * t870
-            + nu[5] * t69.0 * t77.1 * t276 + t69.0 * t77.0 * t869 + nu[1] * t279;
-        let t873 = t277 * t451 - nu[4] * t69.1 * t77.0 * t275
-            - nu[5] * t69.0 * t77.1 * t275 - t69.0 * t77.0 * t868 - t79 * t870
-            + nu[1] * t278;
+        let t871 = t76 * t869 - t264 * t451 + t263 * t453 + t78 * t868;
+        let t872 = nu[4] * t68.1 * t74.0 * t264 - t265 * t453 - t78 * t870
+            + nu[5] * t68.0 * t74.1 * t264 + t68.0 * t74.0 * t869 + nu[1] * t267;
+        let t873 = t265 * t451 - nu[4] * t68.1 * t74.0 * t263
+            - nu[5] * t68.0 * t74.1 * t263 - t68.0 * t74.0 * t868 - t76 * t870
+            + nu[1] * t266;
         let t874 = t475 - t474 - t551 - t684 + t723 - t726 + t842 - t843 + t844;
         let t875 = t549 + t550 + t552 - t685 + t724 - t728 + t845 - t846 + t847;
         let t876 = nu[2] - t476 - t568 + t569 - t701 + t725 - t730 + t855 - t856 + t857;
-        let t877 = t282 * t554 + t91 * t875 - t281 * t556 - t93 * t874;
-        let t878 = t283 * t556 + t93 * t876 - t282 * t571 - t95 * t875 - nu[1] * t285;
-        let t879 = t281 * t571 + t95 * t874 - t283 * t554 - t91 * t876 + nu[1] * t284;
-        let t880 = t107 * t875 - t282 * t687 + t281 * t689 + t109 * t874;
-        let t881 = t282 * t703 - t283 * t689 - t109 * t876 + t111 * t875 + nu[1] * t288;
-        let t882 = t283 * t687 - t281 * t703 - t111 * t874 - t107 * t876 + nu[1] * t287;
-        let t883 = t265 * t850;
-        let t884 = t264 * t851;
-        let t885 = t266 * t851;
-        let t886 = t68.0 * t267 * t851;
-        let t887 = t273 * t851;
-        let t888 = t279 * t851;
-        let t889 = t285 * t851;
-        let t890 = t288 * t851;
-        let t891 = t265 * t852;
-        let t892 = t265 * t860;
-        let t893 = t265 * t866;
-        let t894 = t265 * t872;
-        let t895 = t265 * t878;
-        let t896 = t265 * t881;
-        let t897 = nu[1] * t119 + nu[3] * t119 + nu[4] * t121 + nu[5] * t123
-            - nu[6] * t105.0 * t114.1 + nu[7] * t114.0;
-        let t898 = nu[1] * t120 + nu[3] * t120 - nu[4] * t122 + nu[5] * t124
-            + nu[6] * t105.0 * t114.0 + nu[7] * t114.1;
-        let t899 = nu[8] + nu[5] * t89.0 * t105.0 + nu[6] * t105.1 - nu[1] * t111
-            - nu[3] * t111 - nu[4] * t113;
+        let t877 = t270 * t554 + t86 * t875 - t269 * t556 - t88 * t874;
+        let t878 = t271 * t556 + t88 * t876 - t270 * t571 - t90 * t875 - nu[1] * t273;
+        let t879 = t269 * t571 + t90 * t874 - t271 * t554 - t86 * t876 + nu[1] * t272;
+        let t880 = t100 * t875 - t270 * t687 + t269 * t689 + t102 * t874;
+        let t881 = t270 * t703 - t271 * t689 - t102 * t876 + t104 * t875 + nu[1] * t276;
+        let t882 = t271 * t687 - t269 * t703 - t104 * t874 - t100 * t876 + nu[1] * t275;
+        let t883 = t253 * t850;
+        let t884 = t252 * t851;
+        let t885 = t254 * t851;
+        let t886 = t67.0 * t255 * t851;
+        let t887 = t261 * t851;
+        let t888 = t267 * t851;
+        let t889 = t273 * t851;
+        let t890 = t276 * t851;
+        let t891 = t253 * t852;
+        let t892 = t253 * t860;
+        let t893 = t253 * t866;
+        let t894 = t253 * t872;
+        let t895 = t253 * t878;
+        let t896 = t253 * t881;
+        let t897 = nu[1] * t112 + nu[3] * t112 + nu[4] * t114 + nu[5] * t116
+            - nu[6] * t98.0 * t107.1 + nu[7] * t107.0;
+        let t898 = nu[1] * t113 + nu[3] * t113 - nu[4] * t115 + nu[5] * t117
+            + nu[6] * t98.0 * t107.0 + nu[7] * t107.1;
+        let t899 = nu[8] + nu[5] * t84.0 * t98.0 + nu[6] * t98.1 - nu[1] * t104
+            - nu[3] * t104 - nu[4] * t106;
         (
             t864,
             t865,
@@ -12559,57 +9669,57 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t900 = t8 * t898;
         let t901 = t43 * t899;
         let t902 = t41 * t897;
-        let t903 = t351 * t899;
+        let t903 = t334 * t899;
         let t904 = t41 * t898;
         let t905 = t8 * t899;
-        let t906 = t366 * t897;
+        let t906 = t345 * t897;
         let t907 = t56 * t898;
         let t908 = t43 * t897;
         let t909 = nalgebra::convert::<f64, T>(0.002_f64) * t899;
         let t910 = t40 * t898;
-        let t911 = t351 * t897;
+        let t911 = t334 * t897;
         let t912 = t42 * t899;
-        let t913 = t366 * t898;
+        let t913 = t345 * t898;
         let t914 = t33 * t897;
-        let t915 = t367 * t898;
+        let t915 = t346 * t898;
         let t916 = t56 * t899;
         let t917 = t44 * t897;
-        let t918 = t905 + t907 - t385 * (t903 + t904 + (t905 + t907));
-        let t919 = t385
+        let t918 = t905 + t907 - t357 * (t903 + t904 + (t905 + t907));
+        let t919 = t357
             * ((t902 + t909) - t902 - nalgebra::convert::<f64, T>(0.0006_f64) * t898
                 + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t899) - t902
             - t909;
         let t920 = t910 - t911
-            + t385
-                * (t366 * t899 - ((t8 * t897 + t42 * t898 - t901)) + t44 * t898
+            + t357
+                * (t345 * t899 - ((t8 * t897 + t42 * t898 - t901)) + t44 * t898
                     - ((t910 - t911)));
         let t921 = t912 + t913
-            + t385
+            + t357
                 * (t40 * t899 - ((t44 * t899 - t902 - t43 * t898)) + t56 * t897
                     - ((t912 + t913)));
-        let t922 = t385 * (t905 + t906 + (t903 + t908)) - t903 - t908;
+        let t922 = t357 * (t905 + t906 + (t903 + t908)) - t903 - t908;
         let t923 = t900 - t914
-            + t385
+            + t357
                 * (t900 - ((t900 - t914))
                     - nalgebra::convert::<f64, T>(0.0029_f64) * t897
                     - nalgebra::convert::<f64, T>(0.0024_f64) * t899);
-        let t924 = t385 * (t910 - t901 + (t901 + t915) + t386 * t897) - t901 - t915;
+        let t924 = t357 * (t910 - t901 + (t901 + t915) + t387 * t897) - t901 - t915;
         let t925 = t916 + t917
-            + t385
-                * (t42 * t897 - ((t40 * t897 + t900 - t41 * t899)) - t351 * t898
+            + t357
+                * (t42 * t897 - ((t40 * t897 + t900 - t41 * t899)) - t334 * t898
                     - ((t916 + t917)));
-        let t926 = t385 * (t907 - t908 - ((t906 - t904)));
+        let t926 = t357 * (t907 - t908 - ((t906 - t904)));
         let t927 = t906 - t904 + t926;
         let t928 = t41 * t853;
         let t929 = t43 * t854;
-        let t930 = t367 * t703;
-        let t931 = t119 * t924;
-        let t932 = t120 * t925;
-        let t933 = t111 * t927;
-        let t934 = t40 * t853 + t8 * t854 + t56 * t703 + t119 * t918 + t120 * t919
-            - t111 * t920;
-        let t935 = t8 * t853 + t42 * t854 + t366 * t703 + t119 * t921 + t120 * t922
-            - t111 * t923;
+        let t930 = t346 * t703;
+        let t931 = t112 * t924;
+        let t932 = t113 * t925;
+        let t933 = t104 * t927;
+        let t934 = t40 * t853 + t8 * t854 + t56 * t703 + t112 * t918 + t113 * t919
+            - t104 * t920;
+        let t935 = t8 * t853 + t42 * t854 + t345 * t703 + t112 * t921 + t113 * t922
+            - t104 * t923;
         (
             t900,
             t901,
@@ -12688,49 +9798,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t971,
     ) = {
         let t936 = t931 - t928 - t929 - t930 + t932 - t933;
-        let t937 = t119 * t934;
-        let t938 = t120 * t935;
-        let t939 = t111 * t936;
-        let t940 = t121 * t934;
-        let t941 = t122 * t935;
-        let t942 = t113 * t936;
-        let t943 = t123 * t934;
-        let t944 = t124 * t935;
-        let t945 = t89.0 * t105.0 * t936;
-        let t946 = t105.0 * t114.1 * t934;
-        let t947 = t105.0 * t114.0 * t935;
-        let t948 = t105.1 * t936;
-        let t949 = t114.0 * t934;
-        let t950 = t114.1 * t935;
-        let t951 = t114.1 * t798 - nu[8] * t112 * t114.0 - nu[5] * t77.1 * t89.0 * t114.0
-            - nu[6] * t77.0 * t89.1 * t114.0 - nu[8] * t77.0 * t89.0 * t114.1;
-        let t952 = nu[8] * t77.0 * t89.0 * t114.0 - t114.0 * t798 - nu[8] * t112 * t114.1
-            - nu[5] * t77.1 * t89.0 * t114.1 - nu[6] * t77.0 * t89.1 * t114.1;
+        let t937 = t112 * t934;
+        let t938 = t113 * t935;
+        let t939 = t104 * t936;
+        let t940 = t114 * t934;
+        let t941 = t115 * t935;
+        let t942 = t106 * t936;
+        let t943 = t116 * t934;
+        let t944 = t117 * t935;
+        let t945 = t84.0 * t98.0 * t936;
+        let t946 = t98.0 * t107.1 * t934;
+        let t947 = t98.0 * t107.0 * t935;
+        let t948 = t98.1 * t936;
+        let t949 = t107.0 * t934;
+        let t950 = t107.1 * t935;
+        let t951 = t107.1 * t798 - nu[8] * t105 * t107.0 - nu[5] * t74.1 * t84.0 * t107.0
+            - nu[6] * t74.0 * t84.1 * t107.0 - nu[8] * t74.0 * t84.0 * t107.1;
+        let t952 = nu[8] * t74.0 * t84.0 * t107.0 - t107.0 * t798 - nu[8] * t105 * t107.1
+            - nu[5] * t74.1 * t84.0 * t107.1 - nu[6] * t74.0 * t84.1 * t107.1;
         let t953 = t41 * t951;
         let t954 = t43 * t952;
-        let t955 = t367 * t799;
-        let t956 = t121 * t924;
-        let t957 = t122 * t925;
-        let t958 = t113 * t927;
-        let t959 = t40 * t951 + t8 * t952 + t56 * t799 + t121 * t918 - t122 * t919
-            - t113 * t920;
-        let t960 = t8 * t951 + t42 * t952 + t366 * t799 + t121 * t921 - t122 * t922
-            - t113 * t923;
+        let t955 = t346 * t799;
+        let t956 = t114 * t924;
+        let t957 = t115 * t925;
+        let t958 = t106 * t927;
+        let t959 = t40 * t951 + t8 * t952 + t56 * t799 + t114 * t918 - t115 * t919
+            - t106 * t920;
+        let t960 = t8 * t951 + t42 * t952 + t345 * t799 + t114 * t921 - t115 * t922
+            - t106 * t923;
         let t961 = t956 - t953 - t954 - t955 - t957 - t958;
-        let t962 = t119 * t959;
-        let t963 = t120 * t960;
-        let t964 = t111 * t961;
-        let t965 = nu[6] * t89.1 * t105.0 + nu[7] * t89.0 * t105.1;
-        let t966 = nu[6] * t89.1 * t105.1 * t114.1 - nu[7] * t89.0 * t105.0 * t114.1
-            - nu[8] * t89.0 * t105.1 * t114.0 - nu[6] * t89.0 * t114.0
-            + nu[8] * t89.1 * t114.1;
-        let t967 = nu[7] * t89.0 * t105.0 * t114.0 - nu[6] * t89.1 * t105.1 * t114.0
-            - nu[8] * t89.0 * t105.1 * t114.1 - nu[6] * t89.0 * t114.1
-            - nu[8] * t89.1 * t114.0;
+        let t962 = t112 * t959;
+        let t963 = t113 * t960;
+        let t964 = t104 * t961;
+        let t965 = nu[6] * t84.1 * t98.0 + nu[7] * t84.0 * t98.1;
+        let t966 = nu[6] * t84.1 * t98.1 * t107.1 - nu[7] * t84.0 * t98.0 * t107.1
+            - nu[8] * t84.0 * t98.1 * t107.0 - nu[6] * t84.0 * t107.0
+            + nu[8] * t84.1 * t107.1;
+        let t967 = nu[7] * t84.0 * t98.0 * t107.0 - nu[6] * t84.1 * t98.1 * t107.0
+            - nu[8] * t84.0 * t98.1 * t107.1 - nu[6] * t84.0 * t107.1
+            - nu[8] * t84.1 * t107.0;
         let t968 = t41 * t966;
         let t969 = t43 * t967;
         let t970 = t44 * t965;
-        let t971 = t123 * t924;
+        let t971 = t116 * t924;
         (
             t936,
             t937,
@@ -12808,46 +9918,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1006,
         t1007,
     ) = {
-        let t972 = t124 * t925;
-        let t973 = t89.0 * t105.0 * t927;
-        let t974 = t40 * t966 + t8 * t967 - t41 * t965 + t123 * t918 + t124 * t919
-            + t89.0 * t105.0 * t920;
-        let t975 = t8 * t966 + t42 * t967 - t43 * t965 + t123 * t921 + t124 * t922
-            + t89.0 * t105.0 * t923;
+        let t972 = t117 * t925;
+        let t973 = t84.0 * t98.0 * t927;
+        let t974 = t40 * t966 + t8 * t967 - t41 * t965 + t116 * t918 + t117 * t919
+            + t84.0 * t98.0 * t920;
+        let t975 = t8 * t966 + t42 * t967 - t43 * t965 + t116 * t921 + t117 * t922
+            + t84.0 * t98.0 * t923;
         let t976 = t970 - t968 - t969 + t971 + t972 + t973;
-        let t977 = t119 * t974;
-        let t978 = t120 * t975;
-        let t979 = t111 * t976;
-        let t980 = nu[8] * t105.0 * t114.0 - nu[7] * t105.1 * t114.1;
-        let t981 = nu[7] * t105.1 * t114.0 + nu[8] * t105.0 * t114.1;
+        let t977 = t112 * t974;
+        let t978 = t113 * t975;
+        let t979 = t104 * t976;
+        let t980 = nu[8] * t98.0 * t107.0 - nu[7] * t98.1 * t107.1;
+        let t981 = nu[7] * t98.1 * t107.0 + nu[8] * t98.0 * t107.1;
         let t982 = t41 * t980;
         let t983 = t43 * t981;
-        let t984 = t367 * nu[7] * t105.0;
-        let t985 = t105.0 * t114.1 * t924;
-        let t986 = t105.0 * t114.0 * t925;
-        let t987 = t105.1 * t927;
-        let t988 = t40 * t980 + t8 * t981 + t56 * nu[7] * t105.0 - t105.0 * t114.1 * t918
-            + t105.0 * t114.0 * t919 + t105.1 * t920;
-        let t989 = t8 * t980 + t42 * t981 + t366 * nu[7] * t105.0
-            - t105.0 * t114.1 * t921 + t105.0 * t114.0 * t922 + t105.1 * t923;
+        let t984 = t346 * nu[7] * t98.0;
+        let t985 = t98.0 * t107.1 * t924;
+        let t986 = t98.0 * t107.0 * t925;
+        let t987 = t98.1 * t927;
+        let t988 = t40 * t980 + t8 * t981 + t56 * nu[7] * t98.0 - t98.0 * t107.1 * t918
+            + t98.0 * t107.0 * t919 + t98.1 * t920;
+        let t989 = t8 * t980 + t42 * t981 + t345 * nu[7] * t98.0 - t98.0 * t107.1 * t921
+            + t98.0 * t107.0 * t922 + t98.1 * t923;
         let t990 = t986 - t982 - t983 - t984 - t985 + t987;
-        let t991 = t119 * t988;
-        let t992 = t120 * t989;
-        let t993 = t111 * t990;
-        let t994 = t41 * nu[8] * t114.1;
-        let t995 = t366 * nu[8] * t114.0;
-        let t996 = t114.0 * t924;
-        let t997 = t114.1 * t925;
-        let t998 = t40 * nu[8] * t114.1 - t351 * nu[8] * t114.0 + t114.0 * t918
-            + t114.1 * t919;
-        let t999 = t8 * nu[8] * t114.1 - t33 * nu[8] * t114.0 + t114.0 * t921
-            + t114.1 * t922;
+        let t991 = t112 * t988;
+        let t992 = t113 * t989;
+        let t993 = t104 * t990;
+        let t994 = t41 * nu[8] * t107.1;
+        let t995 = t345 * nu[8] * t107.0;
+        let t996 = t107.0 * t924;
+        let t997 = t107.1 * t925;
+        let t998 = t40 * nu[8] * t107.1 - t334 * nu[8] * t107.0 + t107.0 * t918
+            + t107.1 * t919;
+        let t999 = t8 * nu[8] * t107.1 - t33 * nu[8] * t107.0 + t107.0 * t921
+            + t107.1 * t922;
         let t1000 = t995 - t994 + t996 + t997;
-        let t1001 = t119 * t998;
-        let t1002 = t120 * t999;
-        let t1003 = t111 * t1000;
-        let t1004 = t119 * t920;
-        let t1005 = t120 * t923;
+        let t1001 = t112 * t998;
+        let t1002 = t113 * t999;
+        let t1003 = t104 * t1000;
+        let t1004 = t112 * t920;
+        let t1005 = t113 * t923;
         let t1006 = t65 * t838;
         let t1007 = t65 * t840;
         (
@@ -12928,63 +10038,63 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1043,
     ) = {
         let t1008 = t46
-            * (t130.1 * t838 - nu[9] * t115 * t130.0 - t130.0 * t687
-                + nu[9] * t107 * t130.1);
+            * (t121.1 * t838 - nu[9] * t108 * t121.0 - t121.0 * t687
+                + nu[9] * t100 * t121.1);
         let t1009 = t47
-            * (t130.0 * t838 + nu[9] * t115 * t130.1 + t130.1 * t687
-                + nu[9] * t107 * t130.0);
-        let t1010 = t292 * t839;
+            * (t121.0 * t838 + nu[9] * t108 * t121.1 + t121.1 * t687
+                + nu[9] * t100 * t121.0);
+        let t1010 = t280 * t839;
         let t1011 = t46
-            * (t130.1 * t840 - nu[9] * t117 * t130.0 - t130.0 * t689
-                - nu[9] * t109 * t130.1);
+            * (t121.1 * t840 - nu[9] * t110 * t121.0 - t121.0 * t689
+                - nu[9] * t102 * t121.1);
         let t1012 = t47
-            * (nu[9] * t109 * t130.0 - t130.0 * t840 - nu[9] * t117 * t130.1
-                - t130.1 * t689);
-        let t1013 = t292 * t841;
+            * (nu[9] * t102 * t121.0 - t121.0 * t840 - nu[9] * t110 * t121.1
+                - t121.1 * t689);
+        let t1013 = t280 * t841;
         let t1014 = t549 + t550 + t552 - t685 + t724 + t1007 + t1011 - t1012 - t1013;
         let t1015 = t1014;
-        let t1016 = t1015 + nu[1] * t300;
+        let t1016 = t1015 + nu[1] * t288;
         let t1017 = t475 - t474 - t551 - t684 + t723 + t1006 + t1008 + t1009 - t1010
-            - nu[1] * t301;
-        let t1018 = t1015 + nu[1] * t303;
+            - nu[1] * t289;
+        let t1018 = t1015 + nu[1] * t290;
         let t1019 = t65 * t853;
-        let t1020 = t130.1 * t853 - nu[9] * t119 * t130.0 - t130.0 * t703
-            - nu[9] * t111 * t130.1;
-        let t1021 = nu[9] * t111 * t130.0 - t130.0 * t853 - nu[9] * t119 * t130.1
-            - t130.1 * t703;
+        let t1020 = t121.1 * t853 - nu[9] * t112 * t121.0 - t121.0 * t703
+            - nu[9] * t104 * t121.1;
+        let t1021 = nu[9] * t104 * t121.0 - t121.0 * t853 - nu[9] * t112 * t121.1
+            - t121.1 * t703;
         let t1022 = t46 * t1020;
         let t1023 = t47 * t1021;
-        let t1024 = t292 * t854;
+        let t1024 = t280 * t854;
         let t1025 = t569 - t476 - t568 - t701 + t725 + t1019 + t1022 - t1023 - t1024;
-        let t1026 = nu[3] * t68.0 * t303 - nu[3] * t68.1 * t301 - t68.0 * t1014
-            - t68.1 * (t475 - t474 - t551 - t684 + t723 + t1006 + t1008 + t1009 - t1010);
-        let t1027 = t68.1 * t1025 - nu[3] * t68.0 * t304 - nu[1] * t68.0 * t304;
-        let t1028 = nu[3] * t68.1 * t304 + t68.0 * t1025 + nu[1] * t68.1 * t304;
+        let t1026 = nu[3] * t67.0 * t290 - nu[3] * t67.1 * t289 - t67.0 * t1014
+            - t67.1 * (t475 - t474 - t551 - t684 + t723 + t1006 + t1008 + t1009 - t1010);
+        let t1027 = t67.1 * t1025 - nu[3] * t67.0 * t291 - nu[1] * t67.0 * t291;
+        let t1028 = nu[3] * t67.1 * t291 + t67.0 * t1025 + nu[1] * t67.1 * t291;
         let t1029 = t475 - t474 - t477 - t551 - t684 + t723 + t1006 + t1008 + t1009
             - t1010;
         let t1030 = t552 - t685 + t724 + t1007 + t1011 - t1012 - t1013;
         let t1031 = nu[2] - t476 - t480 - t568 + t569 - t701 + t725 + t1019 + t1022
             - t1023 - t1024;
-        let t1032 = nu[4] * t68.1 * t69.1 * t307 - nu[3] * t68.0 * t69.0 * t307
-            + t68.1 * t69.0 * t1030 - nu[3] * t68.1 * t69.0 * t306
-            - nu[4] * t68.0 * t69.1 * t306 - t68.0 * t69.0 * t1029;
-        let t1033 = nu[3] * t68.1 * t69.0 * t308 + nu[4] * t68.0 * t69.1 * t308
-            + t68.0 * t69.0 * t1031 + nu[4] * t69.0 * t307 - t69.1 * t1030
-            - nu[1] * t310;
-        let t1034 = t69.1 * t1029 - nu[4] * t69.0 * t306 + nu[3] * t68.0 * t69.0 * t308
-            - nu[4] * t68.1 * t69.1 * t308 - t68.1 * t69.0 * t1031 + nu[1] * t309;
+        let t1032 = nu[4] * t67.1 * t68.1 * t294 - nu[3] * t67.0 * t68.0 * t294
+            + t67.1 * t68.0 * t1030 - nu[3] * t67.1 * t68.0 * t293
+            - nu[4] * t67.0 * t68.1 * t293 - t67.0 * t68.0 * t1029;
+        let t1033 = nu[3] * t67.1 * t68.0 * t295 + nu[4] * t67.0 * t68.1 * t295
+            + t67.0 * t68.0 * t1031 + nu[4] * t68.0 * t294 - t68.1 * t1030
+            - nu[1] * t297;
+        let t1034 = t68.1 * t1029 - nu[4] * t68.0 * t293 + nu[3] * t67.0 * t68.0 * t295
+            - nu[4] * t67.1 * t68.1 * t295 - t67.1 * t68.0 * t1031 + nu[1] * t296;
         let t1035 = t475 - t474 - t551 - t586 - t684 + t723 + t1006 + t1008 + t1009
             - t1010;
         let t1036 = t549 + t550 + t552 - t588 - t685 + t724 + t1007 + t1011 - t1012
             - t1013;
         let t1037 = nu[2] - t476 - t568 + t569 - t590 - t701 + t725 + t1019 + t1022
             - t1023 - t1024;
-        let t1038 = t79 * t1036 - t313 * t451 + t312 * t453 + t81 * t1035;
-        let t1039 = nu[4] * t69.1 * t77.0 * t313 - t314 * t453 - t81 * t1037
-            + nu[5] * t69.0 * t77.1 * t313 + t69.0 * t77.0 * t1036 + nu[1] * t316;
-        let t1040 = t314 * t451 - nu[4] * t69.1 * t77.0 * t312
-            - nu[5] * t69.0 * t77.1 * t312 - t69.0 * t77.0 * t1035 - t79 * t1037
-            + nu[1] * t315;
+        let t1038 = t76 * t1036 - t300 * t451 + t299 * t453 + t78 * t1035;
+        let t1039 = nu[4] * t68.1 * t74.0 * t300 - t301 * t453 - t78 * t1037
+            + nu[5] * t68.0 * t74.1 * t300 + t68.0 * t74.0 * t1036 + nu[1] * t303;
+        let t1040 = t301 * t451 - nu[4] * t68.1 * t74.0 * t299
+            - nu[5] * t68.0 * t74.1 * t299 - t68.0 * t74.0 * t1035 - t76 * t1037
+            + nu[1] * t302;
         let t1041 = t475 - t474 - t551 - t684 + t723 - t726 + t1006 + t1008 + t1009
             - t1010;
         let t1042 = t549 + t550 + t552 - t685 + t724 - t728 + t1007 + t1011 - t1012
@@ -13068,51 +10178,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1078,
         t1079,
     ) = {
-        let t1044 = t319 * t554 + t91 * t1042 - t318 * t556 - t93 * t1041;
-        let t1045 = t320 * t556 + t93 * t1043 - t319 * t571 - t95 * t1042 - nu[1] * t322;
-        let t1046 = t318 * t571 + t95 * t1041 - t320 * t554 - t91 * t1043 + nu[1] * t321;
-        let t1047 = t107 * t1042 - t319 * t687 + t318 * t689 + t109 * t1041;
-        let t1048 = t319 * t703 - t320 * t689 - t109 * t1043 + t111 * t1042
-            + nu[1] * t325;
-        let t1049 = t320 * t687 - t318 * t703 - t111 * t1041 - t107 * t1043
-            + nu[1] * t324;
+        let t1044 = t306 * t554 + t86 * t1042 - t305 * t556 - t88 * t1041;
+        let t1045 = t307 * t556 + t88 * t1043 - t306 * t571 - t90 * t1042 - nu[1] * t309;
+        let t1046 = t305 * t571 + t90 * t1041 - t307 * t554 - t86 * t1043 + nu[1] * t308;
+        let t1047 = t100 * t1042 - t306 * t687 + t305 * t689 + t102 * t1041;
+        let t1048 = t306 * t703 - t307 * t689 - t102 * t1043 + t104 * t1042
+            + nu[1] * t312;
+        let t1049 = t307 * t687 - t305 * t703 - t104 * t1041 - t100 * t1043
+            + nu[1] * t311;
         let t1050 = t475 - t474 - t551 - t684 + t723 + t1006 + t1008 + t1009 - t1010
             - ((t475 - t474 - t551 - t684 + t723 + t1006));
         let t1051 = t549 + t550 + t552 - t685 + t724 + t1007 + t1011 - t1012 - t1013
             - ((t549 + t550 + t552 - t685 + t724 + t1007));
         let t1052 = nu[2] - t476 - t568 + t569 - t701 + t725 + t1019 + t1022 - t1023
             - t1024 - ((nu[2] - t476 - t568 + t569 - t701 + t725 + t1019));
-        let t1053 = t327 * t841 - t328 * t839 - t116 * t1051 + t118 * t1050;
-        let t1054 = t328 * t854 - t329 * t841 - t118 * t1052 + t120 * t1051
-            - nu[1] * t331;
-        let t1055 = t329 * t839 - t327 * t854 - t120 * t1050 + t116 * t1052
-            + nu[1] * t330;
-        let t1056 = t301 * t1016;
-        let t1057 = t300 * t1017;
-        let t1058 = t303 * t1017;
-        let t1059 = t68.0 * t304 * t1017;
-        let t1060 = t310 * t1017;
-        let t1061 = t316 * t1017;
-        let t1062 = t322 * t1017;
-        let t1063 = t325 * t1017;
-        let t1064 = t331 * t1017;
-        let t1065 = t301 * t1018;
-        let t1066 = t301 * t1027;
-        let t1067 = t301 * t1033;
-        let t1068 = t301 * t1039;
-        let t1069 = t301 * t1045;
-        let t1070 = t301 * t1048;
-        let t1071 = t301 * t1054;
-        let t1072 = nu[1] * t131 + nu[3] * t131 + nu[4] * t133 + nu[5] * t135
-            + nu[6] * t137 + nu[7] * t114.0 * t130.1 + nu[8] * t130.0;
-        let t1073 = nu[5] * t136 - nu[1] * t132 - nu[3] * t132 - nu[4] * t134
-            + nu[6] * t138 - nu[7] * t114.0 * t130.0 + nu[8] * t130.1;
-        let t1074 = nu[9] - nu[1] * t120 - nu[3] * t120 + nu[4] * t122 - nu[5] * t124
-            - nu[6] * t105.0 * t114.0 - nu[7] * t114.1;
+        let t1053 = t314 * t841 - t315 * t839 - t109 * t1051 + t111 * t1050;
+        let t1054 = t315 * t854 - t316 * t841 - t111 * t1052 + t113 * t1051
+            - nu[1] * t318;
+        let t1055 = t316 * t839 - t314 * t854 - t113 * t1050 + t109 * t1052
+            + nu[1] * t317;
+        let t1056 = t289 * t1016;
+        let t1057 = t288 * t1017;
+        let t1058 = t290 * t1017;
+        let t1059 = t67.0 * t291 * t1017;
+        let t1060 = t297 * t1017;
+        let t1061 = t303 * t1017;
+        let t1062 = t309 * t1017;
+        let t1063 = t312 * t1017;
+        let t1064 = t318 * t1017;
+        let t1065 = t289 * t1018;
+        let t1066 = t289 * t1027;
+        let t1067 = t289 * t1033;
+        let t1068 = t289 * t1039;
+        let t1069 = t289 * t1045;
+        let t1070 = t289 * t1048;
+        let t1071 = t289 * t1054;
+        let t1072 = nu[1] * t122 + nu[3] * t122 + nu[4] * t124 + nu[5] * t126
+            + nu[6] * t128 + nu[7] * t107.0 * t121.1 + nu[8] * t121.0;
+        let t1073 = nu[5] * t127 - nu[1] * t123 - nu[3] * t123 - nu[4] * t125
+            + nu[6] * t129 - nu[7] * t107.0 * t121.0 + nu[8] * t121.1;
+        let t1074 = nu[9] - nu[1] * t113 - nu[3] * t113 + nu[4] * t115 - nu[5] * t117
+            - nu[6] * t98.0 * t107.0 - nu[7] * t107.1;
         let t1075 = t49 * t1073;
         let t1076 = t52 * t1074;
         let t1077 = t50 * t1072;
-        let t1078 = t372 * t1074;
+        let t1078 = t350 * t1074;
         let t1079 = t50 * t1073;
         (
             t1044,
@@ -13192,64 +10302,64 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1115,
     ) = {
         let t1080 = t49 * t1074;
-        let t1081 = t370 * t1072;
-        let t1082 = t369 * t1073;
+        let t1081 = t348 * t1072;
+        let t1082 = t347 * t1073;
         let t1083 = t52 * t1072;
         let t1084 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1074;
         let t1085 = t48 * t1073;
-        let t1086 = t372 * t1072;
+        let t1086 = t350 * t1072;
         let t1087 = t51 * t1074;
-        let t1088 = t370 * t1073;
-        let t1089 = t373 * t1072;
-        let t1090 = t371 * t1073;
-        let t1091 = t369 * t1074;
+        let t1088 = t348 * t1073;
+        let t1089 = t351 * t1072;
+        let t1090 = t349 * t1073;
+        let t1091 = t347 * t1074;
         let t1092 = t53 * t1072;
-        let t1093 = t1082 - t1080 + t385 * (t1078 - t1079 - ((t1082 - t1080)));
-        let t1094 = t385
+        let t1093 = t1082 - t1080 + t357 * (t1078 - t1079 - ((t1082 - t1080)));
+        let t1094 = t357
             * ((t1077 + t1084) - t1077
                 - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1073
                 - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1074) - t1077
             - t1084;
         let t1095 = t1085 + t1086
-            + t385
-                * (t370 * t1074 - ((t51 * t1073 - t49 * t1072 - t1076)) + t53 * t1073
+            + t357
+                * (t348 * t1074 - ((t51 * t1073 - t49 * t1072 - t1076)) + t53 * t1073
                     - ((t1085 + t1086)));
         let t1096 = t1087 + t1088
-            + t385
-                * (t48 * t1074 - ((t53 * t1074 - t1077 - t52 * t1073)) + t369 * t1072
+            + t357
+                * (t48 * t1074 - ((t53 * t1074 - t1077 - t52 * t1073)) + t347 * t1072
                     - ((t1087 + t1088)));
-        let t1097 = t1078 - t1083 + t385 * (t1081 - t1080 - ((t1078 - t1083)));
-        let t1098 = t385
+        let t1097 = t1078 - t1083 + t357 * (t1081 - t1080 - ((t1078 - t1083)));
+        let t1098 = t357
             * ((t1075 + t1089) - t1075
                 + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1072
                 - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1074) - t1075
             - t1089;
-        let t1099 = t385
+        let t1099 = t357
             * ((t1076 + t1090) - t1076
                 - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1072
                 - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1073) - t1076
             - t1090;
         let t1100 = t1091 + t1092
-            + t385
-                * (t372 * t1073 - ((t48 * t1072 - t1075 - t50 * t1074)) + t51 * t1072
+            + t357
+                * (t350 * t1073 - ((t48 * t1072 - t1075 - t50 * t1074)) + t51 * t1072
                     - ((t1091 + t1092)));
-        let t1101 = t385 * (t1082 - t1083 - ((t1081 - t1079)));
+        let t1101 = t357 * (t1082 - t1083 - ((t1081 - t1079)));
         let t1102 = t1081 - t1079 + t1101;
         let t1103 = t50 * t1020;
         let t1104 = t52 * t1021;
-        let t1105 = t371 * t854;
-        let t1106 = t131 * t1099;
-        let t1107 = t132 * t1100;
-        let t1108 = t120 * t1102;
-        let t1109 = t48 * t1020 - t49 * t1021 + t369 * t854 + t131 * t1093 - t132 * t1094
-            - t120 * t1095;
-        let t1110 = t51 * t1021 - t49 * t1020 + t370 * t854 + t131 * t1096 - t132 * t1097
-            - t120 * t1098;
+        let t1105 = t349 * t854;
+        let t1106 = t122 * t1099;
+        let t1107 = t123 * t1100;
+        let t1108 = t113 * t1102;
+        let t1109 = t48 * t1020 - t49 * t1021 + t347 * t854 + t122 * t1093 - t123 * t1094
+            - t113 * t1095;
+        let t1110 = t51 * t1021 - t49 * t1020 + t348 * t854 + t122 * t1096 - t123 * t1097
+            - t113 * t1098;
         let t1111 = t1106 - t1103 - t1104 - t1105 - t1107 - t1108;
-        let t1112 = t131 * t1109;
-        let t1113 = t132 * t1110;
-        let t1114 = t120 * t1111;
-        let t1115 = t133 * t1109;
+        let t1112 = t122 * t1109;
+        let t1113 = t123 * t1110;
+        let t1114 = t113 * t1111;
+        let t1115 = t124 * t1109;
         (
             t1080,
             t1081,
@@ -13327,51 +10437,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1150,
         t1151,
     ) = {
-        let t1116 = t134 * t1110;
-        let t1117 = t122 * t1111;
-        let t1118 = t135 * t1109;
-        let t1119 = t136 * t1110;
-        let t1120 = t124 * t1111;
-        let t1121 = t137 * t1109;
-        let t1122 = t138 * t1110;
-        let t1123 = t105.0 * t114.0 * t1111;
-        let t1124 = t114.0 * t130.1 * t1109;
-        let t1125 = t114.0 * t130.0 * t1110;
-        let t1126 = t114.1 * t1111;
-        let t1127 = t130.0 * t1109;
-        let t1128 = t130.1 * t1110;
-        let t1129 = t130.1 * t951 - nu[9] * t121 * t130.0 - t130.0 * t799
-            - nu[9] * t113 * t130.1;
-        let t1130 = nu[9] * t113 * t130.0 - t130.0 * t951 - nu[9] * t121 * t130.1
-            - t130.1 * t799;
+        let t1116 = t125 * t1110;
+        let t1117 = t115 * t1111;
+        let t1118 = t126 * t1109;
+        let t1119 = t127 * t1110;
+        let t1120 = t117 * t1111;
+        let t1121 = t128 * t1109;
+        let t1122 = t129 * t1110;
+        let t1123 = t98.0 * t107.0 * t1111;
+        let t1124 = t107.0 * t121.1 * t1109;
+        let t1125 = t107.0 * t121.0 * t1110;
+        let t1126 = t107.1 * t1111;
+        let t1127 = t121.0 * t1109;
+        let t1128 = t121.1 * t1110;
+        let t1129 = t121.1 * t951 - nu[9] * t114 * t121.0 - t121.0 * t799
+            - nu[9] * t106 * t121.1;
+        let t1130 = nu[9] * t106 * t121.0 - t121.0 * t951 - nu[9] * t114 * t121.1
+            - t121.1 * t799;
         let t1131 = t50 * t1129;
         let t1132 = t52 * t1130;
-        let t1133 = t371 * t952;
-        let t1134 = t133 * t1099;
-        let t1135 = t134 * t1100;
-        let t1136 = t122 * t1102;
-        let t1137 = t48 * t1129 - t49 * t1130 + t369 * t952 + t133 * t1093 - t134 * t1094
-            + t122 * t1095;
-        let t1138 = t51 * t1130 - t49 * t1129 + t370 * t952 + t133 * t1096 - t134 * t1097
-            + t122 * t1098;
+        let t1133 = t349 * t952;
+        let t1134 = t124 * t1099;
+        let t1135 = t125 * t1100;
+        let t1136 = t115 * t1102;
+        let t1137 = t48 * t1129 - t49 * t1130 + t347 * t952 + t124 * t1093 - t125 * t1094
+            + t115 * t1095;
+        let t1138 = t51 * t1130 - t49 * t1129 + t348 * t952 + t124 * t1096 - t125 * t1097
+            + t115 * t1098;
         let t1139 = t1134 - t1131 - t1132 - t1133 - t1135 + t1136;
-        let t1140 = t131 * t1137;
-        let t1141 = t132 * t1138;
-        let t1142 = t120 * t1139;
-        let t1143 = t130.1 * t966 - nu[9] * t123 * t130.0
-            + nu[6] * t89.1 * t105.0 * t130.0 + nu[7] * t89.0 * t105.1 * t130.0
-            + nu[9] * t89.0 * t105.0 * t130.1;
-        let t1144 = nu[6] * t89.1 * t105.0 * t130.1 - t130.0 * t966
-            - nu[9] * t123 * t130.1 + nu[7] * t89.0 * t105.1 * t130.1
-            - nu[9] * t89.0 * t105.0 * t130.0;
+        let t1140 = t122 * t1137;
+        let t1141 = t123 * t1138;
+        let t1142 = t113 * t1139;
+        let t1143 = t121.1 * t966 - nu[9] * t116 * t121.0
+            + nu[6] * t84.1 * t98.0 * t121.0 + nu[7] * t84.0 * t98.1 * t121.0
+            + nu[9] * t84.0 * t98.0 * t121.1;
+        let t1144 = nu[6] * t84.1 * t98.0 * t121.1 - t121.0 * t966
+            - nu[9] * t116 * t121.1 + nu[7] * t84.0 * t98.1 * t121.1
+            - nu[9] * t84.0 * t98.0 * t121.0;
         let t1145 = t50 * t1143;
         let t1146 = t52 * t1144;
-        let t1147 = t371 * t967;
-        let t1148 = t135 * t1099;
-        let t1149 = t136 * t1100;
-        let t1150 = t124 * t1102;
-        let t1151 = t48 * t1143 - t49 * t1144 + t369 * t967 + t135 * t1093 + t136 * t1094
-            - t124 * t1095;
+        let t1147 = t349 * t967;
+        let t1148 = t126 * t1099;
+        let t1149 = t127 * t1100;
+        let t1150 = t117 * t1102;
+        let t1151 = t48 * t1143 - t49 * t1144 + t347 * t967 + t126 * t1093 + t127 * t1094
+            - t117 * t1095;
         (
             t1116,
             t1117,
@@ -13449,51 +10559,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1186,
         t1187,
     ) = {
-        let t1152 = t51 * t1144 - t49 * t1143 + t370 * t967 + t135 * t1096 + t136 * t1097
-            - t124 * t1098;
+        let t1152 = t51 * t1144 - t49 * t1143 + t348 * t967 + t126 * t1096 + t127 * t1097
+            - t117 * t1098;
         let t1153 = t1148 - t1145 - t1146 - t1147 + t1149 - t1150;
-        let t1154 = t131 * t1151;
-        let t1155 = t132 * t1152;
-        let t1156 = t120 * t1153;
-        let t1157 = nu[8] * t105.0 * t114.0 * t130.1 - nu[7] * t105.1 * t114.1 * t130.1
-            + nu[9] * t105.0 * t114.1 * t130.0 - nu[7] * t105.0 * t130.0
-            + nu[9] * t105.1 * t130.1;
-        let t1158 = nu[7] * t105.1 * t114.1 * t130.0 - nu[8] * t105.0 * t114.0 * t130.0
-            + nu[9] * t105.0 * t114.1 * t130.1 - nu[7] * t105.0 * t130.1
-            - nu[9] * t105.1 * t130.0;
-        let t1159 = nu[7] * t105.1 * t114.0 + nu[8] * t105.0 * t114.1;
+        let t1154 = t122 * t1151;
+        let t1155 = t123 * t1152;
+        let t1156 = t113 * t1153;
+        let t1157 = nu[8] * t98.0 * t107.0 * t121.1 - nu[7] * t98.1 * t107.1 * t121.1
+            + nu[9] * t98.0 * t107.1 * t121.0 - nu[7] * t98.0 * t121.0
+            + nu[9] * t98.1 * t121.1;
+        let t1158 = nu[7] * t98.1 * t107.1 * t121.0 - nu[8] * t98.0 * t107.0 * t121.0
+            + nu[9] * t98.0 * t107.1 * t121.1 - nu[7] * t98.0 * t121.1
+            - nu[9] * t98.1 * t121.0;
+        let t1159 = nu[7] * t98.1 * t107.0 + nu[8] * t98.0 * t107.1;
         let t1160 = t50 * t1157;
         let t1161 = t52 * t1158;
         let t1162 = t53 * t1159;
-        let t1163 = t137 * t1099;
-        let t1164 = t138 * t1100;
-        let t1165 = t105.0 * t114.0 * t1102;
-        let t1166 = t48 * t1157 - t49 * t1158 + t50 * t1159 + t137 * t1093 + t138 * t1094
-            - t105.0 * t114.0 * t1095;
-        let t1167 = t51 * t1158 - t49 * t1157 + t52 * t1159 + t137 * t1096 + t138 * t1097
-            - t105.0 * t114.0 * t1098;
+        let t1163 = t128 * t1099;
+        let t1164 = t129 * t1100;
+        let t1165 = t98.0 * t107.0 * t1102;
+        let t1166 = t48 * t1157 - t49 * t1158 + t50 * t1159 + t128 * t1093 + t129 * t1094
+            - t98.0 * t107.0 * t1095;
+        let t1167 = t51 * t1158 - t49 * t1157 + t52 * t1159 + t128 * t1096 + t129 * t1097
+            - t98.0 * t107.0 * t1098;
         let t1168 = t1163 - t1160 - t1161 - t1162 + t1164 - t1165;
-        let t1169 = t131 * t1166;
-        let t1170 = t132 * t1167;
-        let t1171 = t120 * t1168;
-        let t1172 = nu[8] * t114.1 * t130.1 - nu[9] * t114.0 * t130.0;
-        let t1173 = nu[8] * t114.1 * t130.0 + nu[9] * t114.0 * t130.1;
+        let t1169 = t122 * t1166;
+        let t1170 = t123 * t1167;
+        let t1171 = t113 * t1168;
+        let t1172 = nu[8] * t107.1 * t121.1 - nu[9] * t107.0 * t121.0;
+        let t1173 = nu[8] * t107.1 * t121.0 + nu[9] * t107.0 * t121.1;
         let t1174 = t50 * t1172;
         let t1175 = t52 * t1173;
-        let t1176 = t53 * nu[8] * t114.0;
-        let t1177 = t114.0 * t130.1 * t1099;
-        let t1178 = t114.0 * t130.0 * t1100;
-        let t1179 = t114.1 * t1102;
-        let t1180 = t48 * t1172 + t49 * t1173 - t50 * nu[8] * t114.0
-            + t114.0 * t130.1 * t1093 - t114.0 * t130.0 * t1094 - t114.1 * t1095;
-        let t1181 = t114.0 * t130.1 * t1096 - t49 * t1172 - t51 * t1173
-            - t52 * nu[8] * t114.0 - t114.0 * t130.0 * t1097 - t114.1 * t1098;
+        let t1176 = t53 * nu[8] * t107.0;
+        let t1177 = t107.0 * t121.1 * t1099;
+        let t1178 = t107.0 * t121.0 * t1100;
+        let t1179 = t107.1 * t1102;
+        let t1180 = t48 * t1172 + t49 * t1173 - t50 * nu[8] * t107.0
+            + t107.0 * t121.1 * t1093 - t107.0 * t121.0 * t1094 - t107.1 * t1095;
+        let t1181 = t107.0 * t121.1 * t1096 - t49 * t1172 - t51 * t1173
+            - t52 * nu[8] * t107.0 - t107.0 * t121.0 * t1097 - t107.1 * t1098;
         let t1182 = t1175 - t1174 + t1176 + t1177 - t1178 - t1179;
-        let t1183 = t131 * t1180;
-        let t1184 = t132 * t1181;
-        let t1185 = t120 * t1182;
-        let t1186 = t50 * nu[9] * t130.1;
-        let t1187 = t370 * nu[9] * t130.0;
+        let t1183 = t122 * t1180;
+        let t1184 = t123 * t1181;
+        let t1185 = t113 * t1182;
+        let t1186 = t50 * nu[9] * t121.1;
+        let t1187 = t348 * nu[9] * t121.0;
         (
             t1152,
             t1153,
@@ -13571,47 +10681,47 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1222,
         t1223,
     ) = {
-        let t1188 = t130.0 * t1099;
-        let t1189 = t130.1 * t1100;
-        let t1190 = t48 * nu[9] * t130.1 + t372 * nu[9] * t130.0 + t130.0 * t1093
-            + t130.1 * t1094;
-        let t1191 = t130.0 * t1096 - t49 * nu[9] * t130.1 - t373 * nu[9] * t130.0
-            + t130.1 * t1097;
+        let t1188 = t121.0 * t1099;
+        let t1189 = t121.1 * t1100;
+        let t1190 = t48 * nu[9] * t121.1 + t350 * nu[9] * t121.0 + t121.0 * t1093
+            + t121.1 * t1094;
+        let t1191 = t121.0 * t1096 - t49 * nu[9] * t121.1 - t351 * nu[9] * t121.0
+            + t121.1 * t1097;
         let t1192 = t1187 - t1186 + t1188 + t1189;
-        let t1193 = t131 * t1190;
-        let t1194 = t132 * t1191;
-        let t1195 = t120 * t1192;
-        let t1196 = t131 * t1095;
-        let t1197 = t132 * t1098;
-        let t1198 = t334 * nu[10] * t140.1;
-        let t1199 = t1198 + nu[1] * t333;
-        let t1200 = t334 * nu[10] * t140.0 + t334 * nu[1] * t140.0;
-        let t1201 = t1198 + t334 * nu[1] * t140.1;
-        let t1202 = t334 * t140.0 * t1199;
-        let t1203 = t333 * t1200;
-        let t1204 = t55 * t140.1 * t1200;
-        let t1205 = t334 * t140.0 * t1201;
-        let t1206 = t340 * nu[10] * t140.0 * t145.1;
-        let t1207 = t340 * nu[11] * t140.1 * t145.0;
-        let t1208 = t391 * nu[10] * t140.0 * t145.0;
-        let t1209 = t59 * nu[11] * t140.1 * t145.1;
-        let t1210 = t58 * nu[10] * t140.1 * t145.1;
-        let t1211 = t340 * nu[11] * t140.0 * t145.0;
-        let t1212 = t59 * nu[10] * t140.1 * t145.0;
-        let t1213 = t59 * nu[11] * t140.0 * t145.1;
-        let t1214 = (t141 * nu[10] * t140.1 + t1210 - t1211 + t1212 + t1213);
-        let t1215 = t1214 + nu[1] * t343;
-        let t1216 = t1209 - nalgebra::convert::<f64, T>(0.08_f64) * nu[10] * t140.0
-            - t1206 - t1207 - t1208 - nu[1] * t344;
-        let t1217 = t1214 + nu[1] * t345;
-        let t1218 = t340 * nu[11] * t145.1 + t391 * nu[11] * t145.0;
-        let t1219 = nu[10] * t140.0 * t346 - nu[10] * t140.1 * t339
-            - t140.0 * (t1210 - t1211 + t1212 + t1213)
-            - t140.1 * (t1209 - t1206 - t1207 - t1208);
-        let t1220 = nu[10] * t140.0 * t347 + t140.1 * t1218 + nu[1] * t140.0 * t347;
-        let t1221 = nu[10] * t140.1 * t347 - t140.0 * t1218 + nu[1] * t140.1 * t347;
-        let t1222 = t344 * t1215;
-        let t1223 = t343 * t1216;
+        let t1193 = t122 * t1190;
+        let t1194 = t123 * t1191;
+        let t1195 = t113 * t1192;
+        let t1196 = t122 * t1095;
+        let t1197 = t123 * t1098;
+        let t1198 = t321 * nu[10] * t131.1;
+        let t1199 = t1198 + nu[1] * t320;
+        let t1200 = t321 * nu[10] * t131.0 + t321 * nu[1] * t131.0;
+        let t1201 = t1198 + t321 * nu[1] * t131.1;
+        let t1202 = t321 * t131.0 * t1199;
+        let t1203 = t320 * t1200;
+        let t1204 = t55 * t131.1 * t1200;
+        let t1205 = t321 * t131.0 * t1201;
+        let t1206 = t327 * nu[10] * t131.0 * t135.1;
+        let t1207 = t327 * nu[11] * t131.1 * t135.0;
+        let t1208 = t355 * nu[10] * t131.0 * t135.0;
+        let t1209 = t59 * nu[11] * t131.1 * t135.1;
+        let t1210 = t58 * nu[10] * t131.1 * t135.1;
+        let t1211 = t327 * nu[11] * t131.0 * t135.0;
+        let t1212 = t59 * nu[10] * t131.1 * t135.0;
+        let t1213 = t59 * nu[11] * t131.0 * t135.1;
+        let t1214 = (t132 * nu[10] * t131.1 + t1210 - t1211 + t1212 + t1213);
+        let t1215 = t1214 + nu[1] * t328;
+        let t1216 = t1209 - nalgebra::convert::<f64, T>(0.08_f64) * nu[10] * t131.0
+            - t1206 - t1207 - t1208 - nu[1] * t329;
+        let t1217 = t1214 + nu[1] * t330;
+        let t1218 = t327 * nu[11] * t135.1 + t355 * nu[11] * t135.0;
+        let t1219 = nu[10] * t131.0 * t331 - nu[10] * t131.1 * t326
+            - t131.0 * (t1210 - t1211 + t1212 + t1213)
+            - t131.1 * (t1209 - t1206 - t1207 - t1208);
+        let t1220 = nu[10] * t131.0 * t332 + t131.1 * t1218 + nu[1] * t131.0 * t332;
+        let t1221 = nu[10] * t131.1 * t332 - t131.0 * t1218 + nu[1] * t131.1 * t332;
+        let t1222 = t329 * t1215;
+        let t1223 = t328 * t1216;
         (
             t1188,
             t1189,
@@ -13685,71 +10795,71 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t1254,
         t1255,
     ) = {
-        let t1224 = t345 * t1216;
-        let t1225 = t140.0 * t347 * t1216;
-        let t1226 = t344 * t1217;
-        let t1227 = t344 * t1220;
-        let t1228 = nu[1] * t145.0 + nu[10] * t145.0;
-        let t1229 = nu[1] * t145.1 + nu[10] * t145.1;
+        let t1224 = t330 * t1216;
+        let t1225 = t131.0 * t332 * t1216;
+        let t1226 = t329 * t1217;
+        let t1227 = t329 * t1220;
+        let t1228 = nu[1] * t135.0 + nu[10] * t135.0;
+        let t1229 = nu[1] * t135.1 + nu[10] * t135.1;
         let t1230 = t8 * nu[11];
         let t1231 = t63 * t1229;
         let t1232 = t61 * t1228;
-        let t1233 = t351 * t1229;
+        let t1233 = t334 * t1229;
         let t1234 = t61 * nu[11];
         let t1235 = t8 * t1229;
-        let t1236 = t384 * t1228;
-        let t1237 = t377 * nu[11];
+        let t1236 = t356 * t1228;
+        let t1237 = t353 * nu[11];
         let t1238 = t63 * t1228;
-        let t1239 = t376 * t1229;
+        let t1239 = t352 * t1229;
         let t1240 = t60 * nu[11];
-        let t1241 = t351 * t1228;
+        let t1241 = t334 * t1228;
         let t1242 = t62 * t1229;
-        let t1243 = t384 * nu[11];
+        let t1243 = t356 * nu[11];
         let t1244 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t1228;
         let t1245 = t392 * nu[11];
-        let t1246 = t377 * t1229;
+        let t1246 = t353 * t1229;
         let t1247 = t64 * t1228;
-        let t1248 = t351 * nu[11] * t145.1;
-        let t1249 = t384 * nu[11] * t145.0;
-        let t1250 = t145.0
+        let t1248 = t334 * nu[11] * t135.1;
+        let t1249 = t356 * nu[11] * t135.0;
+        let t1250 = t135.0
             * (t1242 - t1243
-                + t385
+                + t357
                     * (t60 * t1229 - ((t1232 + t63 * nu[11] + t64 * t1229))
-                        - t377 * t1228 - ((t1242 - t1243))));
-        let t1251 = t145.1
+                        - t353 * t1228 - ((t1242 - t1243))));
+        let t1251 = t135.1
             * (t1230 + t1244
-                + t385
+                + t357
                     * (t1230 - ((t1230 + t1244))
                         + nalgebra::convert::<f64, T>(0.0002999999999999999_f64) * t1228
                         - nalgebra::convert::<f64, T>(0.0004257142857142857_f64)
                             * t1229));
-        let t1252 = t145.0
-            * (t377 * nu[11] * t145.0 - t376 * nu[11] * t145.1
-                - t145.0 * (t1235 + t1237 - t385 * (t1233 + t1234 + (t1235 + t1237)))
-                + t145.1
+        let t1252 = t135.0
+            * (t353 * nu[11] * t135.0 - t352 * nu[11] * t135.1
+                - t135.0 * (t1235 + t1237 - t357 * (t1233 + t1234 + (t1235 + t1237)))
+                + t135.1
                     * (t1240 + t1241
-                        + t385
+                        + t357
                             * (t64 * nu[11] - ((t62 * nu[11] - t8 * t1228 + t1231))
-                                - t384 * t1229 - ((t1240 + t1241)))));
-        let t1253 = t145.1
-            * (t377 * nu[11] * t145.1 - t392 * nu[11] * t145.0
-                - t145.0
+                                - t356 * t1229 - ((t1240 + t1241)))));
+        let t1253 = t135.1
+            * (t353 * nu[11] * t135.1 - t392 * nu[11] * t135.0
+                - t135.0
                     * (t1231 - t1245
-                        + t385
+                        + t357
                             * (t1231 - ((t1231 - t1245))
                                 - nalgebra::convert::<f64, T>(0.00028714285714285756_f64)
-                                    * nu[11] - t386 * t1228))
-                + t145.1 * (t1236 - t1234 + t385 * (t1237 - t1238 - ((t1236 - t1234)))));
-        let t1254 = t145.0
+                                    * nu[11] - t387 * t1228))
+                + t135.1 * (t1236 - t1234 + t357 * (t1237 - t1238 - ((t1236 - t1234)))));
+        let t1254 = t135.0
             * (t1232 - t1239
-                + t385
+                + t357
                     * (t1230 + t1232 - ((t1232 - t1239))
                         + nalgebra::convert::<f64, T>(0.0005871428571428575_f64)
                             * t1229));
-        let t1255 = t145.1
+        let t1255 = t135.1
             * (t1246 - t1247
-                - t385
-                    * ((t1230 - t60 * t1228 - t61 * t1229) + t351 * nu[11] + t62 * t1228
+                - t357
+                    * ((t1230 - t60 * t1228 - t61 * t1229) + t334 * nu[11] + t62 * t1228
                         + (t1246 - t1247)));
         (
             t1224,
@@ -13802,8 +10912,8 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     out0[(0, 10)] = -(t54 * t1201 + t57 * t1217);
     out0[(0, 11)] = -(t57 * t1220);
     out0[(1, 0)] = nu[1]
-        * (t348 - nalgebra::convert::<f64, T>(2.13031_f64) + t349 + t353 + t356 + t361
-            + t365 + t368 + t374 + t375);
+        * (t131.1 * t359 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t376
+            - t377);
     out0[(1, 1)] = t1 * (t397 - t398) + t4 * (t416 + t417) + t446 - t447
         + t12 * (t485 + t486) - t533 + t534 + t535 + t21 * (t595 + t596) + t650 + t651
         - t652 + t28 * (t735 + t736) + t787 + t788 + t789 + t37 * (t883 + t884) + t937
@@ -13813,25 +10923,25 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         + t12 * (t486 + t490) - t533 + t534 + t535 + t21 * (t596 + t601) + t650 + t651
         - t652 + t28 * (t736 + t742) + t787 + t788 + t789 + t37 * (t884 + t891) + t937
         + t938 - t939 + t45 * (t1057 + t1065) + t1112 - t1113 - t1114;
-    out0[(1, 4)] = t4 * (t162 * t415 - t421) - t448 - t449 + t12 * (t173 * t473 - t491)
-        - t544 + t545 + t546 + t21 * (t198 * t579 - t602) + t669 + t670 - t671
-        + t28 * (t226 * t710 - t743) + t809 + t810 + t811 + t37 * (t264 * t861 - t892)
-        + t962 + t963 - t964 + t45 * (t300 * t1028 - t1066) + t1140 - t1141 - t1142;
-    out0[(1, 5)] = t12 * (t173 * t484 - t492) + t530 - t547 + t548
-        + t21 * (t198 * t585 - t603) + t679 + t680 - t681 + t28 * (t226 * t716 - t744)
-        + t823 + t824 + t825 + t37 * (t264 * t867 - t893) + t977 + t978 - t979
-        + t45 * (t300 * t1034 - t1067) + t1154 - t1155 - t1156;
-    out0[(1, 6)] = t21 * (t198 * t594 - t604) - t646 + t682 + t683
-        + t28 * (t226 * t722 - t745) - t833 + t834 + t835 + t37 * (t264 * t873 - t894)
-        + t991 + t992 - t993 + t45 * (t300 * t1040 - t1068) + t1169 - t1170 - t1171;
-    out0[(1, 7)] = t28 * (t226 * t734 - t746) + t783 + t836 + t837
-        + t37 * (t264 * t879 - t895) + t1001 + t1002 - t1003
-        + t45 * (t300 * t1046 - t1069) + t1183 - t1184 - t1185;
-    out0[(1, 8)] = t37 * (t264 * t882 - t896) - t933 + t1004 + t1005
-        + t45 * (t300 * t1049 - t1070) + t1193 - t1194 - t1195;
-    out0[(1, 9)] = t45 * (t300 * t1055 - t1071) - t1108 + t1196 - t1197;
+    out0[(1, 4)] = t4 * (t150 * t415 - t421) - t448 - t449 + t12 * (t161 * t473 - t491)
+        - t544 + t545 + t546 + t21 * (t186 * t579 - t602) + t669 + t670 - t671
+        + t28 * (t214 * t710 - t743) + t809 + t810 + t811 + t37 * (t252 * t861 - t892)
+        + t962 + t963 - t964 + t45 * (t288 * t1028 - t1066) + t1140 - t1141 - t1142;
+    out0[(1, 5)] = t12 * (t161 * t484 - t492) + t530 - t547 + t548
+        + t21 * (t186 * t585 - t603) + t679 + t680 - t681 + t28 * (t214 * t716 - t744)
+        + t823 + t824 + t825 + t37 * (t252 * t867 - t893) + t977 + t978 - t979
+        + t45 * (t288 * t1034 - t1067) + t1154 - t1155 - t1156;
+    out0[(1, 6)] = t21 * (t186 * t594 - t604) - t646 + t682 + t683
+        + t28 * (t214 * t722 - t745) - t833 + t834 + t835 + t37 * (t252 * t873 - t894)
+        + t991 + t992 - t993 + t45 * (t288 * t1040 - t1068) + t1169 - t1170 - t1171;
+    out0[(1, 7)] = t28 * (t214 * t734 - t746) + t783 + t836 + t837
+        + t37 * (t252 * t879 - t895) + t1001 + t1002 - t1003
+        + t45 * (t288 * t1046 - t1069) + t1183 - t1184 - t1185;
+    out0[(1, 8)] = t37 * (t252 * t882 - t896) - t933 + t1004 + t1005
+        + t45 * (t288 * t1049 - t1070) + t1193 - t1194 - t1195;
+    out0[(1, 9)] = t45 * (t288 * t1055 - t1071) - t1108 + t1196 - t1197;
     out0[(1, 10)] = t54 * (t1205 - t1203) + t57 * (t1223 + t1226) - t1252 + t1253;
-    out0[(1, 11)] = t57 * (t1227 + t343 * t1221) - t1254 + t1255;
+    out0[(1, 11)] = t57 * (t1227 + t328 * t1221) - t1254 + t1255;
     out0[(2, 4)] = t4 * t413 + t12 * t471 + t21 * t577 + t28 * t708 + t37 * t859
         + t45 * t1026;
     out0[(2, 5)] = t12 * t482 + t21 * t583 + t28 * t714 + t37 * t865 + t45 * t1032;
@@ -13840,9 +10950,7 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     out0[(2, 8)] = t37 * t880 + t45 * t1047;
     out0[(2, 9)] = t45 * t1053;
     out0[(2, 11)] = t57 * t1219;
-    out0[(3, 0)] = nu[1]
-        * (t348 - nalgebra::convert::<f64, T>(1.477256_f64) + t349 + t353 + t356 + t361
-            + t365 + t368);
+    out0[(3, 0)] = nu[1] * (t376 - t377);
     out0[(3, 1)] = t1 * (t397 - t399) + t4 * (t416 + t418) + t446 - t447
         + t12 * (t485 + t487) - t533 + t534 + t535 + t21 * (t595 + t597) + t650 + t651
         - t652 + t28 * (t735 + t737) + t787 + t788 + t789 + t37 * (t883 + t885) + t937
@@ -13851,254 +10959,252 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         + t12 * (t487 + t490) - t533 + t534 + t535 + t21 * (t597 + t601) + t650 + t651
         - t652 + t28 * (t737 + t742) + t787 + t788 + t789 + t37 * (t885 + t891) + t937
         + t938 - t939 + t45 * (t1058 + t1065) + t1112 - t1113 - t1114;
-    out0[(3, 4)] = t4 * (t157 * t415 - t421) - t448 - t449 + t12 * (t176 * t473 - t491)
-        - t544 + t545 + t546 + t21 * (t200 * t579 - t602) + t669 + t670 - t671
-        + t28 * (t230 * t710 - t743) + t809 + t810 + t811 + t37 * (t266 * t861 - t892)
-        + t962 + t963 - t964 + t45 * (t303 * t1028 - t1066) + t1140 - t1141 - t1142;
-    out0[(3, 5)] = t12 * (t176 * t484 - t492) + t530 - t547 + t548
-        + t21 * (t200 * t585 - t603) + t679 + t680 - t681 + t28 * (t230 * t716 - t744)
-        + t823 + t824 + t825 + t37 * (t266 * t867 - t893) + t977 + t978 - t979
-        + t45 * (t303 * t1034 - t1067) + t1154 - t1155 - t1156;
-    out0[(3, 6)] = t21 * (t200 * t594 - t604) - t646 + t682 + t683
-        + t28 * (t230 * t722 - t745) - t833 + t834 + t835 + t37 * (t266 * t873 - t894)
-        + t991 + t992 - t993 + t45 * (t303 * t1040 - t1068) + t1169 - t1170 - t1171;
-    out0[(3, 7)] = t28 * (t230 * t734 - t746) + t783 + t836 + t837
-        + t37 * (t266 * t879 - t895) + t1001 + t1002 - t1003
-        + t45 * (t303 * t1046 - t1069) + t1183 - t1184 - t1185;
-    out0[(3, 8)] = t37 * (t266 * t882 - t896) - t933 + t1004 + t1005
-        + t45 * (t303 * t1049 - t1070) + t1193 - t1194 - t1195;
-    out0[(3, 9)] = t45 * (t303 * t1055 - t1071) - t1108 + t1196 - t1197;
-    out0[(4, 0)] = nu[1]
-        * (t68.0 * (t4 * (t66 + q[3] + t160 + t161) + t379 + t380 + t381 + t382 + t383)
-            - nalgebra::convert::<f64, T>(11.817_f64) * t67 * t68.0);
-    out0[(4, 1)] = t4 * (t419 - t68.1 * t163 * t408) - t442 + t443 - t444 - t445
-        + t12 * (t488 - t68.1 * t177 * t462) + t536 + t537
-        + t21 * (t598 - t68.1 * t201 * t565) + t653 - t654 - t655
-        + t28 * (t738 - t68.1 * t231 * t698) + t790 + t791 - t792
-        + t37 * (t886 - t68.1 * t267 * t850) + t940 - t941 - t942
-        + t45 * (t1059 - t68.1 * t304 * t1016) + t1115 - t1116 + t1117;
-    out0[(4, 3)] = t4 * (t419 - t68.1 * t163 * t410) - t442 + t443 - t444 - t445
-        + t12 * (t488 - t68.1 * t177 * t464) + t536 + t537
-        + t21 * (t598 - t68.1 * t201 * t567) + t653 - t654 - t655
-        + t28 * (t738 - t68.1 * t231 * t700) + t790 + t791 - t792
-        + t37 * (t886 - t68.1 * t267 * t852) + t940 - t941 - t942
-        + t45 * (t1059 - t68.1 * t304 * t1018) + t1115 - t1116 + t1117;
+    out0[(3, 4)] = t4 * (t147 * t415 - t421) - t448 - t449 + t12 * (t164 * t473 - t491)
+        - t544 + t545 + t546 + t21 * (t188 * t579 - t602) + t669 + t670 - t671
+        + t28 * (t218 * t710 - t743) + t809 + t810 + t811 + t37 * (t254 * t861 - t892)
+        + t962 + t963 - t964 + t45 * (t290 * t1028 - t1066) + t1140 - t1141 - t1142;
+    out0[(3, 5)] = t12 * (t164 * t484 - t492) + t530 - t547 + t548
+        + t21 * (t188 * t585 - t603) + t679 + t680 - t681 + t28 * (t218 * t716 - t744)
+        + t823 + t824 + t825 + t37 * (t254 * t867 - t893) + t977 + t978 - t979
+        + t45 * (t290 * t1034 - t1067) + t1154 - t1155 - t1156;
+    out0[(3, 6)] = t21 * (t188 * t594 - t604) - t646 + t682 + t683
+        + t28 * (t218 * t722 - t745) - t833 + t834 + t835 + t37 * (t254 * t873 - t894)
+        + t991 + t992 - t993 + t45 * (t290 * t1040 - t1068) + t1169 - t1170 - t1171;
+    out0[(3, 7)] = t28 * (t218 * t734 - t746) + t783 + t836 + t837
+        + t37 * (t254 * t879 - t895) + t1001 + t1002 - t1003
+        + t45 * (t290 * t1046 - t1069) + t1183 - t1184 - t1185;
+    out0[(3, 8)] = t37 * (t254 * t882 - t896) - t933 + t1004 + t1005
+        + t45 * (t290 * t1049 - t1070) + t1193 - t1194 - t1195;
+    out0[(3, 9)] = t45 * (t290 * t1055 - t1071) - t1108 + t1196 - t1197;
+    out0[(4, 0)] = nu[1] * t67.0 * (t68.1 * t375 - t68.0 * t374);
+    out0[(4, 1)] = t4 * (t419 - t67.1 * t151 * t408) - t442 + t443 - t444 - t445
+        + t12 * (t488 - t67.1 * t165 * t462) + t536 + t537
+        + t21 * (t598 - t67.1 * t189 * t565) + t653 - t654 - t655
+        + t28 * (t738 - t67.1 * t219 * t698) + t790 + t791 - t792
+        + t37 * (t886 - t67.1 * t255 * t850) + t940 - t941 - t942
+        + t45 * (t1059 - t67.1 * t291 * t1016) + t1115 - t1116 + t1117;
+    out0[(4, 3)] = t4 * (t419 - t67.1 * t151 * t410) - t442 + t443 - t444 - t445
+        + t12 * (t488 - t67.1 * t165 * t464) + t536 + t537
+        + t21 * (t598 - t67.1 * t189 * t567) + t653 - t654 - t655
+        + t28 * (t738 - t67.1 * t219 * t700) + t790 + t791 - t792
+        + t37 * (t886 - t67.1 * t255 * t852) + t940 - t941 - t942
+        + t45 * (t1059 - t67.1 * t291 * t1018) + t1115 - t1116 + t1117;
     out0[(4, 4)] = t4
-        * (t68.1 * t163 * t414 + t68.0 * t163 * t415
-            - (t68.0 * t158 + t68.1 * t157) * t413) - t428 + t430
-        + t385 * (t431 - t432 - ((t430 - t428)))
-        + t12 * (t68.1 * t177 * t472 + t68.0 * t177 * t473 - t178 * t471) + t77.0 * t542
-        + t77.1 * t543 + t21 * (t68.1 * t201 * t578 + t68.0 * t201 * t579 - t202 * t577)
-        + t77.0 * t89.1 * t666 - t77.0 * t89.0 * t667 - t77.1 * t668
-        + t28 * (t68.1 * t231 * t709 + t68.0 * t231 * t710 - t232 * t708) + t112 * t806
-        + t113 * t807 - t77.0 * t89.0 * t808
-        + t37 * (t68.1 * t267 * t860 + t68.0 * t267 * t861 - t268 * t859) + t121 * t959
-        - t122 * t960 - t113 * t961
-        + t45 * (t68.1 * t304 * t1027 + t68.0 * t304 * t1028 - t305 * t1026)
-        + t133 * t1137 - t134 * t1138 + t122 * t1139;
-    out0[(4, 5)] = t12 * (t68.1 * t177 * t483 + t68.0 * t177 * t484 - t178 * t482)
-        + t77.0 * t516 + t77.1 * t519
-        + t21 * (t68.1 * t201 * t584 + t68.0 * t201 * t585 - t202 * t583)
-        + t77.0 * t89.1 * t676 - t77.0 * t89.0 * t677 - t77.1 * t678
-        + t28 * (t68.1 * t231 * t715 + t68.0 * t231 * t716 - t232 * t714) + t112 * t820
-        + t113 * t821 - t77.0 * t89.0 * t822
-        + t37 * (t68.1 * t267 * t866 + t68.0 * t267 * t867 - t268 * t865) + t121 * t974
-        - t122 * t975 - t113 * t976
-        + t45 * (t68.1 * t304 * t1033 + t68.0 * t304 * t1034 - t305 * t1032)
-        + t133 * t1151 - t134 * t1152 + t122 * t1153;
-    out0[(4, 6)] = t21 * (t68.1 * t201 * t593 + t68.0 * t201 * t594 - t202 * t592) - t665
-        + t77.0 * t89.1 * t632 - t77.0 * t89.0 * t635
-        + t28 * (t68.1 * t231 * t721 + t68.0 * t231 * t722 - t232 * t720) - t112 * t830
-        + t113 * t831 - t77.0 * t89.0 * t832
-        + t37 * (t68.1 * t267 * t872 + t68.0 * t267 * t873 - t268 * t871) + t121 * t988
-        - t122 * t989 - t113 * t990
-        + t45 * (t68.1 * t304 * t1039 + t68.0 * t304 * t1040 - t305 * t1038)
-        + t133 * t1166 - t134 * t1167 + t122 * t1168;
-    out0[(4, 7)] = t28 * (t68.1 * t231 * t733 + t68.0 * t231 * t734 - t232 * t732) - t805
-        + t112 * t770 + t113 * t773
-        + t37 * (t68.1 * t267 * t878 + t68.0 * t267 * t879 - t268 * t877) + t121 * t998
-        - t122 * t999 - t113 * t1000
-        + t45 * (t68.1 * t304 * t1045 + t68.0 * t304 * t1046 - t305 * t1044)
-        + t133 * t1180 - t134 * t1181 + t122 * t1182;
-    out0[(4, 8)] = t37 * (t68.1 * t267 * t881 + t68.0 * t267 * t882 - t268 * t880) - t958
-        + t121 * t920 - t122 * t923
-        + t45 * (t68.1 * t304 * t1048 + t68.0 * t304 * t1049 - t305 * t1047)
-        + t133 * t1190 - t134 * t1191 + t122 * t1192;
-    out0[(4, 9)] = t45 * (t68.1 * t304 * t1054 + t68.0 * t304 * t1055 - t305 * t1053)
-        + t1136 + t133 * t1095 - t134 * t1098;
+        * (t67.1 * t151 * t414 + t67.0 * t151 * t415
+            - (t67.0 * t148 + t67.1 * t147) * t413) - t428 + t430
+        + t357 * (t431 - t432 - ((t430 - t428)))
+        + t12 * (t67.1 * t165 * t472 + t67.0 * t165 * t473 - t166 * t471) + t74.0 * t542
+        + t74.1 * t543 + t21 * (t67.1 * t189 * t578 + t67.0 * t189 * t579 - t190 * t577)
+        + t74.0 * t84.1 * t666 - t74.0 * t84.0 * t667 - t74.1 * t668
+        + t28 * (t67.1 * t219 * t709 + t67.0 * t219 * t710 - t220 * t708) + t105 * t806
+        + t106 * t807 - t74.0 * t84.0 * t808
+        + t37 * (t67.1 * t255 * t860 + t67.0 * t255 * t861 - t256 * t859) + t114 * t959
+        - t115 * t960 - t106 * t961
+        + t45 * (t67.1 * t291 * t1027 + t67.0 * t291 * t1028 - t292 * t1026)
+        + t124 * t1137 - t125 * t1138 + t115 * t1139;
+    out0[(4, 5)] = t12 * (t67.1 * t165 * t483 + t67.0 * t165 * t484 - t166 * t482)
+        + t74.0 * t516 + t74.1 * t519
+        + t21 * (t67.1 * t189 * t584 + t67.0 * t189 * t585 - t190 * t583)
+        + t74.0 * t84.1 * t676 - t74.0 * t84.0 * t677 - t74.1 * t678
+        + t28 * (t67.1 * t219 * t715 + t67.0 * t219 * t716 - t220 * t714) + t105 * t820
+        + t106 * t821 - t74.0 * t84.0 * t822
+        + t37 * (t67.1 * t255 * t866 + t67.0 * t255 * t867 - t256 * t865) + t114 * t974
+        - t115 * t975 - t106 * t976
+        + t45 * (t67.1 * t291 * t1033 + t67.0 * t291 * t1034 - t292 * t1032)
+        + t124 * t1151 - t125 * t1152 + t115 * t1153;
+    out0[(4, 6)] = t21 * (t67.1 * t189 * t593 + t67.0 * t189 * t594 - t190 * t592) - t665
+        + t74.0 * t84.1 * t632 - t74.0 * t84.0 * t635
+        + t28 * (t67.1 * t219 * t721 + t67.0 * t219 * t722 - t220 * t720) - t105 * t830
+        + t106 * t831 - t74.0 * t84.0 * t832
+        + t37 * (t67.1 * t255 * t872 + t67.0 * t255 * t873 - t256 * t871) + t114 * t988
+        - t115 * t989 - t106 * t990
+        + t45 * (t67.1 * t291 * t1039 + t67.0 * t291 * t1040 - t292 * t1038)
+        + t124 * t1166 - t125 * t1167 + t115 * t1168;
+    out0[(4, 7)] = t28 * (t67.1 * t219 * t733 + t67.0 * t219 * t734 - t220 * t732) - t805
+        + t105 * t770 + t106 * t773
+        + t37 * (t67.1 * t255 * t878 + t67.0 * t255 * t879 - t256 * t877) + t114 * t998
+        - t115 * t999 - t106 * t1000
+        + t45 * (t67.1 * t291 * t1045 + t67.0 * t291 * t1046 - t292 * t1044)
+        + t124 * t1180 - t125 * t1181 + t115 * t1182;
+    out0[(4, 8)] = t37 * (t67.1 * t255 * t881 + t67.0 * t255 * t882 - t256 * t880) - t958
+        + t114 * t920 - t115 * t923
+        + t45 * (t67.1 * t291 * t1048 + t67.0 * t291 * t1049 - t292 * t1047)
+        + t124 * t1190 - t125 * t1191 + t115 * t1192;
+    out0[(4, 9)] = t45 * (t67.1 * t291 * t1054 + t67.0 * t291 * t1055 - t292 * t1053)
+        + t1136 + t124 * t1095 - t125 * t1098;
     out0[(5, 0)] = nu[1]
-        * (nalgebra::convert::<f64, T>(11.171000000000001_f64)
-            * (t68.1 * t69.0 * t76 - t69.1 * t75)
-            - ((t68.1 * t69.0 * (t379 + t380 + t381 + t382 + t383)
-                - t69.1 * (t353 + t356 + t361 + t365 + t368))));
-    out0[(5, 1)] = t12 * (t489 - t185 * t462) - t525 - t526 - t527 - t528 + t529 + t530
-        + t21 * (t599 - t206 * t565) + t656 + t657 + t28 * (t739 - t236 * t698) + t793
-        - t794 + t795 + t37 * (t887 - t272 * t850) + t943 + t944 + t945
-        + t45 * (t1060 - t309 * t1016) + t1118 + t1119 - t1120;
-    out0[(5, 3)] = t12 * (t489 - t185 * t464) - t525 - t526 - t527 - t528 + t529 + t530
-        + t21 * (t599 - t206 * t567) + t656 + t657 + t28 * (t739 - t236 * t700) + t793
-        - t794 + t795 + t37 * (t887 - t272 * t852) + t943 + t944 + t945
-        + t45 * (t1060 - t309 * t1018) + t1118 + t1119 - t1120;
-    out0[(5, 4)] = t12 * (t185 * t472 + t186 * t473 + t187 * t471) - t538 + t539 + t540
-        + t541 + t21 * (t206 * t578 + t207 * t579 + t208 * t577) + t89.0 * t666
-        + t89.1 * t667 + t28 * (t236 * t709 + t237 * t710 + t238 * t708)
-        + t89.0 * t105.1 * t806 - t89.0 * t105.0 * t807 + t89.1 * t808
-        + t37 * (t272 * t860 + t273 * t861 + t274 * t859) + t123 * t959 + t124 * t960
-        + t89.0 * t105.0 * t961 + t45 * (t309 * t1027 + t310 * t1028 + t311 * t1026)
-        + t135 * t1137 + t136 * t1138 - t124 * t1139;
-    out0[(5, 5)] = t12 * (t185 * t483 + t186 * t484 + t187 * t482) - t500 + t502 + t522
-        + t21 * (t206 * t584 + t207 * t585 + t208 * t583) + t89.0 * t676 + t89.1 * t677
-        + t28 * (t236 * t715 + t237 * t716 + t238 * t714) + t89.0 * t105.1 * t820
-        - t89.0 * t105.0 * t821 + t89.1 * t822
-        + t37 * (t272 * t866 + t273 * t867 + t274 * t865) + t123 * t974 + t124 * t975
-        + t89.0 * t105.0 * t976 + t45 * (t309 * t1033 + t310 * t1034 + t311 * t1032)
-        + t135 * t1151 + t136 * t1152 - t124 * t1153;
-    out0[(5, 6)] = t21 * (t206 * t593 + t207 * t594 + t208 * t592) + t89.0 * t632
-        + t89.1 * t635 + t28 * (t236 * t721 + t237 * t722 + t238 * t720)
-        - t89.0 * t105.1 * t830 - t89.0 * t105.0 * t831 + t89.1 * t832
-        + t37 * (t272 * t872 + t273 * t873 + t274 * t871) + t123 * t988 + t124 * t989
-        + t89.0 * t105.0 * t990 + t45 * (t309 * t1039 + t310 * t1040 + t311 * t1038)
-        + t135 * t1166 + t136 * t1167 - t124 * t1168;
-    out0[(5, 7)] = t28 * (t236 * t733 + t237 * t734 + t238 * t732) + t819
-        + t89.0 * t105.1 * t770 - t89.0 * t105.0 * t773
-        + t37 * (t272 * t878 + t273 * t879 + t274 * t877) + t123 * t998 + t124 * t999
-        + t89.0 * t105.0 * t1000 + t45 * (t309 * t1045 + t310 * t1046 + t311 * t1044)
-        + t135 * t1180 + t136 * t1181 - t124 * t1182;
-    out0[(5, 8)] = t37 * (t272 * t881 + t273 * t882 + t274 * t880) + t973 + t123 * t920
-        + t124 * t923 + t45 * (t309 * t1048 + t310 * t1049 + t311 * t1047) + t135 * t1190
-        + t136 * t1191 - t124 * t1192;
-    out0[(5, 9)] = t45 * (t309 * t1054 + t310 * t1055 + t311 * t1053) - t1150
-        + t135 * t1095 + t136 * t1098;
+        * (t67.1 * t373 - t67.0 * t68.1 * (t74.1 * t372 + t74.0 * t371));
+    out0[(5, 1)] = t12 * (t489 - t173 * t462) - t525 - t526 - t527 - t528 + t529 + t530
+        + t21 * (t599 - t194 * t565) + t656 + t657 + t28 * (t739 - t224 * t698) + t793
+        - t794 + t795 + t37 * (t887 - t260 * t850) + t943 + t944 + t945
+        + t45 * (t1060 - t296 * t1016) + t1118 + t1119 - t1120;
+    out0[(5, 3)] = t12 * (t489 - t173 * t464) - t525 - t526 - t527 - t528 + t529 + t530
+        + t21 * (t599 - t194 * t567) + t656 + t657 + t28 * (t739 - t224 * t700) + t793
+        - t794 + t795 + t37 * (t887 - t260 * t852) + t943 + t944 + t945
+        + t45 * (t1060 - t296 * t1018) + t1118 + t1119 - t1120;
+    out0[(5, 4)] = t12 * (t173 * t472 + t174 * t473 + t175 * t471) - t538 + t539 + t540
+        + t541 + t21 * (t194 * t578 + t195 * t579 + t196 * t577) + t84.0 * t666
+        + t84.1 * t667 + t28 * (t224 * t709 + t225 * t710 + t226 * t708)
+        + t84.0 * t98.1 * t806 - t84.0 * t98.0 * t807 + t84.1 * t808
+        + t37 * (t260 * t860 + t261 * t861 + t262 * t859) + t116 * t959 + t117 * t960
+        + t84.0 * t98.0 * t961 + t45 * (t296 * t1027 + t297 * t1028 + t298 * t1026)
+        + t126 * t1137 + t127 * t1138 - t117 * t1139;
+    out0[(5, 5)] = t12 * (t173 * t483 + t174 * t484 + t175 * t482) - t500 + t502 + t522
+        + t21 * (t194 * t584 + t195 * t585 + t196 * t583) + t84.0 * t676 + t84.1 * t677
+        + t28 * (t224 * t715 + t225 * t716 + t226 * t714) + t84.0 * t98.1 * t820
+        - t84.0 * t98.0 * t821 + t84.1 * t822
+        + t37 * (t260 * t866 + t261 * t867 + t262 * t865) + t116 * t974 + t117 * t975
+        + t84.0 * t98.0 * t976 + t45 * (t296 * t1033 + t297 * t1034 + t298 * t1032)
+        + t126 * t1151 + t127 * t1152 - t117 * t1153;
+    out0[(5, 6)] = t21 * (t194 * t593 + t195 * t594 + t196 * t592) + t84.0 * t632
+        + t84.1 * t635 + t28 * (t224 * t721 + t225 * t722 + t226 * t720)
+        - t84.0 * t98.1 * t830 - t84.0 * t98.0 * t831 + t84.1 * t832
+        + t37 * (t260 * t872 + t261 * t873 + t262 * t871) + t116 * t988 + t117 * t989
+        + t84.0 * t98.0 * t990 + t45 * (t296 * t1039 + t297 * t1040 + t298 * t1038)
+        + t126 * t1166 + t127 * t1167 - t117 * t1168;
+    out0[(5, 7)] = t28 * (t224 * t733 + t225 * t734 + t226 * t732) + t819
+        + t84.0 * t98.1 * t770 - t84.0 * t98.0 * t773
+        + t37 * (t260 * t878 + t261 * t879 + t262 * t877) + t116 * t998 + t117 * t999
+        + t84.0 * t98.0 * t1000 + t45 * (t296 * t1045 + t297 * t1046 + t298 * t1044)
+        + t126 * t1180 + t127 * t1181 - t117 * t1182;
+    out0[(5, 8)] = t37 * (t260 * t881 + t261 * t882 + t262 * t880) + t973 + t116 * t920
+        + t117 * t923 + t45 * (t296 * t1048 + t297 * t1049 + t298 * t1047) + t126 * t1190
+        + t127 * t1191 - t117 * t1192;
+    out0[(5, 9)] = t45 * (t296 * t1054 + t297 * t1055 + t298 * t1053) - t1150
+        + t126 * t1095 + t127 * t1098;
     out0[(6, 0)] = nu[1]
-        * (nalgebra::convert::<f64, T>(7.943_f64) * (t79 * t88 + t69.0 * t77.0 * t87)
-            - ((t79 * (t380 + t381 + t382 + t383)
-                + t69.0 * t77.0 * (t356 + t361 + t365 + t368))));
-    out0[(6, 1)] = t642 - t21 * (t215 * t565 + t600) - t641 - t643 + t644 + t645 - t646
-        - t28 * (t242 * t698 + t740) - t796 - t797 - t37 * (t278 * t850 + t888) - t946
-        + t947 + t948 - t45 * (t315 * t1016 + t1061) + t1121 + t1122 - t1123;
-    out0[(6, 3)] = t642 - t21 * (t600 + t215 * t567) - t641 - t643 + t644 + t645 - t646
-        - t28 * (t740 + t242 * t700) - t796 - t797 - t37 * (t888 + t278 * t852) - t946
-        + t947 + t948 - t45 * (t1061 + t315 * t1018) + t1121 + t1122 - t1123;
-    out0[(6, 4)] = t21 * (t215 * t578 - t216 * t579 + t217 * t577) - t660 - t661 + t662
-        + t663 - t664 - t665 + t28 * (t242 * t709 - t243 * t710 + t244 * t708)
-        - t105.0 * t806 - t105.1 * t807 + t37 * (t278 * t860 - t279 * t861 + t280 * t859)
-        - t105.0 * t114.1 * t959 + t105.0 * t114.0 * t960 + t105.1 * t961
-        + t45 * (t315 * t1027 - t316 * t1028 + t317 * t1026) + t137 * t1137
-        + t138 * t1138 - t105.0 * t114.0 * t1139;
-    out0[(6, 5)] = t21 * (t215 * t584 - t216 * t585 + t217 * t583) - t672 - t673 + t674
-        + t675 + t28 * (t242 * t715 - t243 * t716 + t244 * t714) - t105.0 * t820
-        - t105.1 * t821 + t37 * (t278 * t866 - t279 * t867 + t280 * t865)
-        - t105.0 * t114.1 * t974 + t105.0 * t114.0 * t975 + t105.1 * t976
-        + t45 * (t315 * t1033 - t316 * t1034 + t317 * t1032) + t137 * t1151
-        + t138 * t1152 - t105.0 * t114.0 * t1153;
-    out0[(6, 6)] = t21 * (t215 * t593 - t216 * t594 + t217 * t592) - t616 - t618 + t638
-        + t28 * (t242 * t721 - t243 * t722 + t244 * t720) + t105.0 * t830 - t105.1 * t831
-        + t37 * (t278 * t872 - t279 * t873 + t280 * t871) - t105.0 * t114.1 * t988
-        + t105.0 * t114.0 * t989 + t105.1 * t990
-        + t45 * (t315 * t1039 - t316 * t1040 + t317 * t1038) + t137 * t1166
-        + t138 * t1167 - t105.0 * t114.0 * t1168;
-    out0[(6, 7)] = t28 * (t242 * t733 - t243 * t734 + t244 * t732) - t105.0 * t770
-        - t105.1 * t773 + t37 * (t278 * t878 - t279 * t879 + t280 * t877)
-        - t105.0 * t114.1 * t998 + t105.0 * t114.0 * t999 + t105.1 * t1000
-        + t45 * (t315 * t1045 - t316 * t1046 + t317 * t1044) + t137 * t1180
-        + t138 * t1181 - t105.0 * t114.0 * t1182;
-    out0[(6, 8)] = t37 * (t278 * t881 - t279 * t882 + t280 * t880) + t987
-        - t105.0 * t114.1 * t920 + t105.0 * t114.0 * t923
-        + t45 * (t315 * t1048 - t316 * t1049 + t317 * t1047) + t137 * t1190
-        + t138 * t1191 - t105.0 * t114.0 * t1192;
-    out0[(6, 9)] = t45 * (t315 * t1054 - t316 * t1055 + t317 * t1053) - t1165
-        + t137 * t1095 + t138 * t1098;
+        * (t67.0 * (t68.0 * t370 - t68.1 * t74.1 * t378) - t67.1 * t74.0 * t378);
+    out0[(6, 1)] = t642 - t21 * (t203 * t565 + t600) - t641 - t643 + t644 + t645 - t646
+        - t28 * (t230 * t698 + t740) - t796 - t797 - t37 * (t266 * t850 + t888) - t946
+        + t947 + t948 - t45 * (t302 * t1016 + t1061) + t1121 + t1122 - t1123;
+    out0[(6, 3)] = t642 - t21 * (t600 + t203 * t567) - t641 - t643 + t644 + t645 - t646
+        - t28 * (t740 + t230 * t700) - t796 - t797 - t37 * (t888 + t266 * t852) - t946
+        + t947 + t948 - t45 * (t1061 + t302 * t1018) + t1121 + t1122 - t1123;
+    out0[(6, 4)] = t21 * (t203 * t578 - t204 * t579 + t205 * t577) - t660 - t661 + t662
+        + t663 - t664 - t665 + t28 * (t230 * t709 - t231 * t710 + t232 * t708)
+        - t98.0 * t806 - t98.1 * t807 + t37 * (t266 * t860 - t267 * t861 + t268 * t859)
+        - t98.0 * t107.1 * t959 + t98.0 * t107.0 * t960 + t98.1 * t961
+        + t45 * (t302 * t1027 - t303 * t1028 + t304 * t1026) + t128 * t1137
+        + t129 * t1138 - t98.0 * t107.0 * t1139;
+    out0[(6, 5)] = t21 * (t203 * t584 - t204 * t585 + t205 * t583) - t672 - t673 + t674
+        + t675 + t28 * (t230 * t715 - t231 * t716 + t232 * t714) - t98.0 * t820
+        - t98.1 * t821 + t37 * (t266 * t866 - t267 * t867 + t268 * t865)
+        - t98.0 * t107.1 * t974 + t98.0 * t107.0 * t975 + t98.1 * t976
+        + t45 * (t302 * t1033 - t303 * t1034 + t304 * t1032) + t128 * t1151
+        + t129 * t1152 - t98.0 * t107.0 * t1153;
+    out0[(6, 6)] = t21 * (t203 * t593 - t204 * t594 + t205 * t592) - t616 - t618 + t638
+        + t28 * (t230 * t721 - t231 * t722 + t232 * t720) + t98.0 * t830 - t98.1 * t831
+        + t37 * (t266 * t872 - t267 * t873 + t268 * t871) - t98.0 * t107.1 * t988
+        + t98.0 * t107.0 * t989 + t98.1 * t990
+        + t45 * (t302 * t1039 - t303 * t1040 + t304 * t1038) + t128 * t1166
+        + t129 * t1167 - t98.0 * t107.0 * t1168;
+    out0[(6, 7)] = t28 * (t230 * t733 - t231 * t734 + t232 * t732) - t98.0 * t770
+        - t98.1 * t773 + t37 * (t266 * t878 - t267 * t879 + t268 * t877)
+        - t98.0 * t107.1 * t998 + t98.0 * t107.0 * t999 + t98.1 * t1000
+        + t45 * (t302 * t1045 - t303 * t1046 + t304 * t1044) + t128 * t1180
+        + t129 * t1181 - t98.0 * t107.0 * t1182;
+    out0[(6, 8)] = t37 * (t266 * t881 - t267 * t882 + t268 * t880) + t987
+        - t98.0 * t107.1 * t920 + t98.0 * t107.0 * t923
+        + t45 * (t302 * t1048 - t303 * t1049 + t304 * t1047) + t128 * t1190
+        + t129 * t1191 - t98.0 * t107.0 * t1192;
+    out0[(6, 9)] = t45 * (t302 * t1054 - t303 * t1055 + t304 * t1053) - t1165
+        + t128 * t1095 + t129 * t1098;
     out0[(7, 0)] = nu[1]
-        * (nalgebra::convert::<f64, T>(4.356_f64) * (t91 * t104 - t95 * t103)
-            - ((t91 * (t381 + t382 + t383) - t95 * (t361 + t365 + t368))));
-    out0[(7, 1)] = t28 * (t741 - t251 * t698) - t778 + t779 + t780 + t781 + t782 + t783
-        + t37 * (t889 - t284 * t850) + t949 + t950 + t45 * (t1062 - t321 * t1016) + t1124
+        * (t67.1 * (t74.1 * t367 - t74.0 * t84.1 * t379)
+            - t67.0
+                * (t68.1 * (t74.1 * t84.1 * t379 + t74.0 * t367)
+                    + t68.0 * t84.0 * t379));
+    out0[(7, 1)] = t28 * (t741 - t239 * t698) - t778 + t779 + t780 + t781 + t782 + t783
+        + t37 * (t889 - t272 * t850) + t949 + t950 + t45 * (t1062 - t308 * t1016) + t1124
         - t1125 - t1126;
-    out0[(7, 3)] = t28 * (t741 - t251 * t700) - t778 + t779 + t780 + t781 + t782 + t783
-        + t37 * (t889 - t284 * t852) + t949 + t950 + t45 * (t1062 - t321 * t1018) + t1124
+    out0[(7, 3)] = t28 * (t741 - t239 * t700) - t778 + t779 + t780 + t781 + t782 + t783
+        + t37 * (t889 - t272 * t852) + t949 + t950 + t45 * (t1062 - t308 * t1018) + t1124
         - t1125 - t1126;
-    out0[(7, 4)] = t28 * (t251 * t709 + t252 * t710 + t253 * t708) - t800 + t801 - t802
-        + t803 + t804 - t805 + t37 * (t284 * t860 + t285 * t861 + t286 * t859)
-        + t114.0 * t959 + t114.1 * t960
-        + t45 * (t321 * t1027 + t322 * t1028 + t323 * t1026) + t114.0 * t130.1 * t1137
-        - t114.0 * t130.0 * t1138 - t114.1 * t1139;
-    out0[(7, 5)] = t28 * (t251 * t715 + t252 * t716 + t253 * t714) - t814 - t815 - t816
-        + t817 - t818 + t819 + t37 * (t284 * t866 + t285 * t867 + t286 * t865)
-        + t114.0 * t974 + t114.1 * t975
-        + t45 * (t321 * t1033 + t322 * t1034 + t323 * t1032) + t114.0 * t130.1 * t1151
-        - t114.0 * t130.0 * t1152 - t114.1 * t1153;
-    out0[(7, 6)] = t28 * (t251 * t721 + t252 * t722 + t253 * t720) + t826 + t827 - t828
-        - t829 + t37 * (t284 * t872 + t285 * t873 + t286 * t871) + t114.0 * t988
-        + t114.1 * t989 + t45 * (t321 * t1039 + t322 * t1040 + t323 * t1038)
-        + t114.0 * t130.1 * t1166 - t114.0 * t130.0 * t1167 - t114.1 * t1168;
-    out0[(7, 7)] = t28 * (t251 * t733 + t252 * t734 + t253 * t732) - t754 - t756 + t776
-        + t37 * (t284 * t878 + t285 * t879 + t286 * t877) + t114.0 * t998 + t114.1 * t999
-        + t45 * (t321 * t1045 + t322 * t1046 + t323 * t1044) + t114.0 * t130.1 * t1180
-        - t114.0 * t130.0 * t1181 - t114.1 * t1182;
-    out0[(7, 8)] = t37 * (t284 * t881 + t285 * t882 + t286 * t880) + t114.0 * t920
-        + t114.1 * t923 + t45 * (t321 * t1048 + t322 * t1049 + t323 * t1047)
-        + t114.0 * t130.1 * t1190 - t114.0 * t130.0 * t1191 - t114.1 * t1192;
-    out0[(7, 9)] = t45 * (t321 * t1054 + t322 * t1055 + t323 * t1053) - t1179
-        + t114.0 * t130.1 * t1095 - t114.0 * t130.0 * t1098;
+    out0[(7, 4)] = t28 * (t239 * t709 + t240 * t710 + t241 * t708) - t800 + t801 - t802
+        + t803 + t804 - t805 + t37 * (t272 * t860 + t273 * t861 + t274 * t859)
+        + t107.0 * t959 + t107.1 * t960
+        + t45 * (t308 * t1027 + t309 * t1028 + t310 * t1026) + t107.0 * t121.1 * t1137
+        - t107.0 * t121.0 * t1138 - t107.1 * t1139;
+    out0[(7, 5)] = t28 * (t239 * t715 + t240 * t716 + t241 * t714) - t814 - t815 - t816
+        + t817 - t818 + t819 + t37 * (t272 * t866 + t273 * t867 + t274 * t865)
+        + t107.0 * t974 + t107.1 * t975
+        + t45 * (t308 * t1033 + t309 * t1034 + t310 * t1032) + t107.0 * t121.1 * t1151
+        - t107.0 * t121.0 * t1152 - t107.1 * t1153;
+    out0[(7, 6)] = t28 * (t239 * t721 + t240 * t722 + t241 * t720) + t826 + t827 - t828
+        - t829 + t37 * (t272 * t872 + t273 * t873 + t274 * t871) + t107.0 * t988
+        + t107.1 * t989 + t45 * (t308 * t1039 + t309 * t1040 + t310 * t1038)
+        + t107.0 * t121.1 * t1166 - t107.0 * t121.0 * t1167 - t107.1 * t1168;
+    out0[(7, 7)] = t28 * (t239 * t733 + t240 * t734 + t241 * t732) - t754 - t756 + t776
+        + t37 * (t272 * t878 + t273 * t879 + t274 * t877) + t107.0 * t998 + t107.1 * t999
+        + t45 * (t308 * t1045 + t309 * t1046 + t310 * t1044) + t107.0 * t121.1 * t1180
+        - t107.0 * t121.0 * t1181 - t107.1 * t1182;
+    out0[(7, 8)] = t37 * (t272 * t881 + t273 * t882 + t274 * t880) + t107.0 * t920
+        + t107.1 * t923 + t45 * (t308 * t1048 + t309 * t1049 + t310 * t1047)
+        + t107.0 * t121.1 * t1190 - t107.0 * t121.0 * t1191 - t107.1 * t1192;
+    out0[(7, 9)] = t45 * (t308 * t1054 + t309 * t1055 + t310 * t1053) - t1179
+        + t107.0 * t121.1 * t1095 - t107.0 * t121.0 * t1098;
     out0[(8, 0)] = nu[1]
-        * (nalgebra::convert::<f64, T>(3.131_f64) * (t104 * t107 + t103 * t111)
-            - ((t107 * (t382 + t383) + t111 * (t365 + t368))));
-    out0[(8, 1)] = t931 - t37 * (t287 * t850 + t890) - t928 - t929 - t930 + t932 - t933
-        - t45 * (t324 * t1016 + t1063) + t1127 + t1128;
-    out0[(8, 3)] = t931 - t37 * (t890 + t287 * t852) - t928 - t929 - t930 + t932 - t933
-        - t45 * (t1063 + t324 * t1018) + t1127 + t1128;
-    out0[(8, 4)] = t37 * (t287 * t860 - t288 * t861 + t289 * t859) - t953 - t954 - t955
-        + t956 - t957 - t958 + t45 * (t324 * t1027 - t325 * t1028 + t326 * t1026)
-        + t130.0 * t1137 + t130.1 * t1138;
-    out0[(8, 5)] = t37 * (t287 * t866 - t288 * t867 + t289 * t865) - t968 - t969 + t970
-        + t971 + t972 + t973 + t45 * (t324 * t1033 - t325 * t1034 + t326 * t1032)
-        + t130.0 * t1151 + t130.1 * t1152;
-    out0[(8, 6)] = t37 * (t287 * t872 - t288 * t873 + t289 * t871) - t982 - t983 - t984
-        - t985 + t986 + t987 + t45 * (t324 * t1039 - t325 * t1040 + t326 * t1038)
-        + t130.0 * t1166 + t130.1 * t1167;
-    out0[(8, 7)] = t37 * (t287 * t878 - t288 * t879 + t289 * t877) - t994 + t995 + t996
-        + t997 + t45 * (t324 * t1045 - t325 * t1046 + t326 * t1044) + t130.0 * t1180
-        + t130.1 * t1181;
-    out0[(8, 8)] = t37 * (t287 * t881 - t288 * t882 + t289 * t880) - t904 + t906 + t926
-        + t45 * (t324 * t1048 - t325 * t1049 + t326 * t1047) + t130.0 * t1190
-        + t130.1 * t1191;
-    out0[(8, 9)] = t45 * (t324 * t1054 - t325 * t1055 + t326 * t1053) + t130.0 * t1095
-        + t130.1 * t1098;
+        * (t67.0
+            * (t68.1 * (t74.1 * t381 - t74.0 * t98.0 * t380)
+                + t68.0 * (t84.0 * t98.1 * t380 + t84.1 * t364))
+            + t67.1 * (t74.0 * t381 + t74.1 * t98.0 * t380));
+    out0[(8, 1)] = t931 - t37 * (t275 * t850 + t890) - t928 - t929 - t930 + t932 - t933
+        - t45 * (t311 * t1016 + t1063) + t1127 + t1128;
+    out0[(8, 3)] = t931 - t37 * (t890 + t275 * t852) - t928 - t929 - t930 + t932 - t933
+        - t45 * (t1063 + t311 * t1018) + t1127 + t1128;
+    out0[(8, 4)] = t37 * (t275 * t860 - t276 * t861 + t277 * t859) - t953 - t954 - t955
+        + t956 - t957 - t958 + t45 * (t311 * t1027 - t312 * t1028 + t313 * t1026)
+        + t121.0 * t1137 + t121.1 * t1138;
+    out0[(8, 5)] = t37 * (t275 * t866 - t276 * t867 + t277 * t865) - t968 - t969 + t970
+        + t971 + t972 + t973 + t45 * (t311 * t1033 - t312 * t1034 + t313 * t1032)
+        + t121.0 * t1151 + t121.1 * t1152;
+    out0[(8, 6)] = t37 * (t275 * t872 - t276 * t873 + t277 * t871) - t982 - t983 - t984
+        - t985 + t986 + t987 + t45 * (t311 * t1039 - t312 * t1040 + t313 * t1038)
+        + t121.0 * t1166 + t121.1 * t1167;
+    out0[(8, 7)] = t37 * (t275 * t878 - t276 * t879 + t277 * t877) - t994 + t995 + t996
+        + t997 + t45 * (t311 * t1045 - t312 * t1046 + t313 * t1044) + t121.0 * t1180
+        + t121.1 * t1181;
+    out0[(8, 8)] = t37 * (t275 * t881 - t276 * t882 + t277 * t880) - t904 + t906 + t926
+        + t45 * (t311 * t1048 - t312 * t1049 + t313 * t1047) + t121.0 * t1190
+        + t121.1 * t1191;
+    out0[(8, 9)] = t45 * (t311 * t1054 - t312 * t1055 + t313 * t1053) + t121.0 * t1095
+        + t121.1 * t1098;
     out0[(9, 0)] = nu[1]
-        * (t45 * (t120 * t128 - t116 * t129)
-            - ((t45 * t120 * t300
-                - nalgebra::convert::<f64, T>(1.4649999999999999_f64) * t116 * t302)));
-    out0[(9, 1)] = t45 * (t1064 - t330 * t1016) - t1103 - t1104 - t1105 + t1106 - t1107
+        * (t67.0
+            * (t68.1 * (t74.1 * t385 - t74.0 * t384)
+                + t68.0 * (t84.0 * t383 + t84.1 * t107.0 * t382))
+            + t67.1 * (t74.0 * t385 + t74.1 * t384));
+    out0[(9, 1)] = t45 * (t1064 - t317 * t1016) - t1103 - t1104 - t1105 + t1106 - t1107
         - t1108;
-    out0[(9, 3)] = t45 * (t1064 - t330 * t1018) - t1103 - t1104 - t1105 + t1106 - t1107
+    out0[(9, 3)] = t45 * (t1064 - t317 * t1018) - t1103 - t1104 - t1105 + t1106 - t1107
         - t1108;
-    out0[(9, 4)] = t45 * (t330 * t1027 + t331 * t1028 + t332 * t1026) - t1131 - t1132
+    out0[(9, 4)] = t45 * (t317 * t1027 + t318 * t1028 + t319 * t1026) - t1131 - t1132
         - t1133 + t1134 - t1135 + t1136;
-    out0[(9, 5)] = t45 * (t330 * t1033 + t331 * t1034 + t332 * t1032) - t1145 - t1146
+    out0[(9, 5)] = t45 * (t317 * t1033 + t318 * t1034 + t319 * t1032) - t1145 - t1146
         - t1147 + t1148 + t1149 - t1150;
-    out0[(9, 6)] = t45 * (t330 * t1039 + t331 * t1040 + t332 * t1038) - t1160 - t1161
+    out0[(9, 6)] = t45 * (t317 * t1039 + t318 * t1040 + t319 * t1038) - t1160 - t1161
         - t1162 + t1163 + t1164 - t1165;
-    out0[(9, 7)] = t45 * (t330 * t1045 + t331 * t1046 + t332 * t1044) - t1174 + t1175
+    out0[(9, 7)] = t45 * (t317 * t1045 + t318 * t1046 + t319 * t1044) - t1174 + t1175
         + t1176 + t1177 - t1178 - t1179;
-    out0[(9, 8)] = t45 * (t330 * t1048 + t331 * t1049 + t332 * t1047) - t1186 + t1187
+    out0[(9, 8)] = t45 * (t317 * t1048 + t318 * t1049 + t319 * t1047) - t1186 + t1187
         + t1188 + t1189;
-    out0[(9, 9)] = t45 * (t330 * t1054 + t331 * t1055 + t332 * t1053) - t1079 + t1081
+    out0[(9, 9)] = t45 * (t317 * t1054 + t318 * t1055 + t319 * t1053) - t1079 + t1081
         + t1101;
-    out0[(10, 0)] = nu[1] * (nalgebra::convert::<f64, T>(0.07014_f64) + t374 + t375);
+    out0[(10, 0)] = nu[1] * t131.1 * t359;
     out0[(10, 1)] = t54 * (t1202 - t1204) + t57 * (t1222 + t1224) - t1252 + t1253;
     out0[(10, 10)] = t54 * (t1205 - t1204) + t57 * (t1224 + t1226) - t1252 + t1253;
-    out0[(10, 11)] = t57 * (t1227 + t345 * t1221) - t1254 + t1255;
-    out0[(11, 0)] = nu[1]
-        * (t57 * t140.0 * (t143 + q[3] - t341 + t342)
-            - nalgebra::convert::<f64, T>(1.05_f64) * t140.0 * t144);
-    out0[(11, 1)] = t57 * (t1225 - t140.1 * t347 * t1215) - t1248 - t1249 - t1250
+    out0[(10, 11)] = t57 * (t1227 + t330 * t1221) - t1254 + t1255;
+    out0[(11, 0)] = nu[1] * t131.0
+        * (t358 * t135.1
+            - nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t135.0);
+    out0[(11, 1)] = t57 * (t1225 - t131.1 * t332 * t1215) - t1248 - t1249 - t1250
         + t1251;
-    out0[(11, 10)] = t57 * (t1225 - t140.1 * t347 * t1217) - t1248 - t1249 - t1250
+    out0[(11, 10)] = t57 * (t1225 - t131.1 * t332 * t1217) - t1248 - t1249 - t1250
         + t1251;
     out0[(11, 11)] = t57
-        * (t140.0 * t347 * t1221 - t140.1 * t347 * t1220
-            - (t140.0 * t339 + t140.1 * t346) * t1219) - t1233 - t1238
-        + t385 * (t1235 + t1236 + (t1233 + t1238));
+        * (t131.0 * t332 * t1221 - t131.1 * t332 * t1220
+            - (t131.0 * t326 + t131.1 * t331) * t1219) - t1233 - t1238
+        + t357 * (t1235 + t1236 + (t1233 + t1238));
     out0
 }
 ///  Gbar(q) = S^T G, 12.
@@ -14121,377 +11227,57 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 12> {
-    let (sc0, sc1, sc2, sc3, sc4, sc5, sc6, w7, w8, w9, w10, w11, w12, w13) = {
-        let sc0 = crate::trig::sin_cos(q[5]);
-        let sc1 = crate::trig::sin_cos(q[12]);
-        let sc2 = crate::trig::sin_cos(q[6]);
-        let sc3 = crate::trig::sin_cos(q[7]);
-        let sc4 = crate::trig::sin_cos(q[8]);
-        let sc5 = crate::trig::sin_cos(q[9]);
-        let sc6 = crate::trig::sin_cos(q[10]);
-        let w7 = sc0.1 * sc2.1;
-        let w8 = sc0.1 * sc3.1;
-        let w9 = sc0.1 * sc2.0;
-        let w10 = sc0.1 * sc3.0;
-        let w11 = sc0.0 * sc2.1;
-        let w12 = sc0.0 * sc3.1;
-        let w13 = sc0.0 * sc2.0;
-        (sc0, sc1, sc2, sc3, sc4, sc5, sc6, w7, w8, w9, w10, w11, w12, w13)
-    };
-    let (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27) = {
-        let w14 = sc0.0 * sc3.0;
-        let w15 = w8 * sc2.1;
-        let w16 = w10 * sc2.1;
-        let w17 = w8 * sc4.1;
-        let w18 = w8 * sc5.1;
-        let w19 = w8 * sc4.0;
-        let w20 = w8 * sc5.0;
-        let w21 = w9 * sc4.1;
-        let w22 = w10 * sc4.1;
-        let w23 = w10 * sc5.1;
-        let w24 = w9 * sc4.0;
-        let w25 = w10 * sc4.0;
-        let w26 = w10 * sc5.0;
-        let w27 = w12 * sc2.1;
-        (w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27)
-    };
-    let (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41) = {
-        let w28 = w11 * sc4.1;
-        let w29 = w14 * sc2.1;
-        let w30 = w11 * sc4.0;
-        let w31 = w12 * sc5.1;
-        let w32 = w13 * sc3.1;
-        let w33 = w12 * sc5.0;
-        let w34 = w13 * sc4.1;
-        let w35 = w14 * sc4.1;
-        let w36 = w14 * sc2.0;
-        let w37 = w13 * sc4.0;
-        let w38 = w14 * sc4.0;
-        let w39 = w17 * sc2.1;
-        let w40 = w19 * sc2.1;
-        let w41 = w23 * sc2.1;
-        (w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41)
-    };
-    let (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55) = {
-        let w42 = w26 * sc2.1;
-        let w43 = w18 * sc4.1;
-        let w44 = w20 * sc4.1;
-        let w45 = w18 * sc6.1;
-        let w46 = w18 * sc6.0;
-        let w47 = w19 * sc6.1;
-        let w48 = w20 * sc6.1;
-        let w49 = w19 * sc6.0;
-        let w50 = w20 * sc6.0;
-        let w51 = w23 * sc4.1;
-        let w52 = w21 * sc6.1;
-        let w53 = w22 * sc6.1;
-        let w54 = w21 * sc6.0;
-        let w55 = w26 * sc4.1;
-        (w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55)
-    };
-    let (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
-        let w56 = w22 * sc6.0;
-        let w57 = w24 * sc5.1;
-        let w58 = w25 * sc5.1;
-        let w59 = w25 * sc6.1;
-        let w60 = w26 * sc6.1;
-        let w61 = w24 * sc5.0;
-        let w62 = w26 * sc4.0;
-        let w63 = w25 * sc6.0;
-        let w64 = w26 * sc6.0;
-        let w65 = w28 * sc3.1;
-        let w66 = w31 * sc2.1;
-        let w67 = w30 * sc3.1;
-        let w68 = w33 * sc2.1;
-        let w69 = w28 * sc6.1;
-        (w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
-    };
-    let (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
-        let w70 = w35 * sc2.1;
-        let w71 = w28 * sc6.0;
-        let w72 = w29 * sc5.1;
-        let w73 = w30 * sc5.1;
-        let w74 = w38 * sc2.1;
-        let w75 = w29 * sc5.0;
-        let w76 = w30 * sc5.0;
-        let w77 = w34 * sc3.1;
-        let w78 = w33 * sc6.1;
-        let w79 = w37 * sc3.1;
-        let w80 = w33 * sc6.0;
-        let w81 = w34 * sc5.1;
-        let w82 = w35 * sc5.1;
-        let w83 = w34 * sc6.1;
-        (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
-    };
-    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97) = {
-        let w84 = w34 * sc5.0;
-        let w85 = w34 * sc6.0;
-        let w86 = w35 * sc5.0;
-        let w87 = w36 * sc5.1;
-        let w88 = w37 * sc5.1;
-        let w89 = w37 * sc6.1;
-        let w90 = w38 * sc6.1;
-        let w91 = w36 * sc5.0;
-        let w92 = w37 * sc5.0;
-        let w93 = w37 * sc6.0;
-        let w94 = w38 * sc6.0;
-        let w95 = w43 * sc2.1;
-        let w96 = w44 * sc2.1;
-        let w97 = w47 * sc2.1;
-        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97)
-    };
-    let (
-        w98,
-        w99,
-        w100,
-        w101,
-        w102,
-        w103,
-        w104,
-        w105,
-        w106,
-        w107,
-        w108,
-        w109,
-        w110,
-        w111,
-    ) = {
-        let w98 = w49 * sc2.1;
-        let w99 = w60 * sc2.1;
-        let w100 = w64 * sc2.1;
-        let w101 = w45 * sc4.1;
-        let w102 = w46 * sc4.1;
-        let w103 = w53 * sc5.1;
-        let w104 = w56 * sc5.1;
-        let w105 = w60 * sc4.1;
-        let w106 = w64 * sc4.1;
-        let w107 = w57 * sc6.1;
-        let w108 = w59 * sc5.1;
-        let w109 = w57 * sc6.0;
-        let w110 = w63 * sc5.1;
-        let w111 = w66 * sc4.1;
-        (
-            w98,
-            w99,
-            w100,
-            w101,
-            w102,
-            w103,
-            w104,
-            w105,
-            w106,
-            w107,
-            w108,
-            w109,
-            w110,
-            w111,
-        )
-    };
-    let (
-        w112,
-        w113,
-        w114,
-        w115,
-        w116,
-        w117,
-        w118,
-        w119,
-        w120,
-        w121,
-        w122,
-        w123,
-        w124,
-        w125,
-    ) = {
-        let w112 = w69 * sc3.1;
-        let w113 = w68 * sc4.1;
-        let w114 = w71 * sc3.1;
-        let w115 = w73 * sc3.1;
-        let w116 = w67 * sc6.1;
-        let w117 = w78 * sc2.1;
-        let w118 = w76 * sc3.1;
-        let w119 = w67 * sc6.0;
-        let w120 = w80 * sc2.1;
-        let w121 = w82 * sc2.1;
-        let w122 = w86 * sc2.1;
-        let w123 = w72 * sc6.1;
-        let w124 = w73 * sc6.1;
-        let w125 = w72 * sc6.0;
-        (
-            w112,
-            w113,
-            w114,
-            w115,
-            w116,
-            w117,
-            w118,
-            w119,
-            w120,
-            w121,
-            w122,
-            w123,
-            w124,
-            w125,
-        )
-    };
-    let (
-        w126,
-        w127,
-        w128,
-        w129,
-        w130,
-        w131,
-        w132,
-        w133,
-        w134,
-        w135,
-        w136,
-        w137,
-        w138,
-        w139,
-    ) = {
-        let w126 = w73 * sc6.0;
-        let w127 = w90 * sc2.1;
-        let w128 = w75 * sc6.1;
-        let w129 = w94 * sc2.1;
-        let w130 = w75 * sc6.0;
-        let w131 = w81 * sc3.1;
-        let w132 = w84 * sc3.1;
-        let w133 = w89 * sc3.1;
-        let w134 = w93 * sc3.1;
-        let w135 = w83 * sc5.1;
-        let w136 = w82 * sc6.1;
-        let w137 = w85 * sc5.1;
-        let w138 = w82 * sc6.0;
-        let w139 = w89 * sc5.1;
-        (
-            w126,
-            w127,
-            w128,
-            w129,
-            w130,
-            w131,
-            w132,
-            w133,
-            w134,
-            w135,
-            w136,
-            w137,
-            w138,
-            w139,
-        )
-    };
-    let (
-        w140,
-        w141,
-        w142,
-        w143,
-        w144,
-        w145,
-        w146,
-        w147,
-        w148,
-        w149,
-        w150,
-        w151,
-        w152,
-        w153,
-    ) = {
-        let w140 = w93 * sc5.1;
-        let w141 = w91 * sc6.1;
-        let w142 = w92 * sc6.1;
-        let w143 = w91 * sc6.0;
-        let w144 = w93 * sc5.0;
-        let w145 = w101 * sc2.1;
-        let w146 = w102 * sc2.1;
-        let w147 = w112 * sc5.1;
-        let w148 = w114 * sc5.1;
-        let w149 = w117 * sc4.1;
-        let w150 = w120 * sc4.1;
-        let w151 = w124 * sc3.1;
-        let w152 = w126 * sc3.1;
-        let w153 = w136 * sc2.1;
-        (
-            w140,
-            w141,
-            w142,
-            w143,
-            w144,
-            w145,
-            w146,
-            w147,
-            w148,
-            w149,
-            w150,
-            w151,
-            w152,
-            w153,
-        )
-    };
-    let (w154, w155, w156, t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10) = {
-        let w154 = w138 * sc2.1;
-        let w155 = w135 * sc3.1;
-        let w156 = w137 * sc3.1;
-        let t0 = nalgebra::convert::<f64, T>(5.397446304000001_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.14300527500000002_f64);
-        let t2 = nalgebra::convert::<f64, T>(2.2453127999999998_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.07570867500000002_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.031004505_f64);
-        let t5 = nalgebra::convert::<f64, T>(1.6542563760000002_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.669889584_f64);
-        let t7 = nalgebra::convert::<f64, T>(18.858258405_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.2803364460000001_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.031004504999999998_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.075708675_f64);
-        (w154, w155, w156, t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10)
-    };
-    let (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20) = {
-        let t11 = nalgebra::convert::<f64, T>(2.2453127999999998_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.07570867500000002_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.031004505_f64);
-        let t14 = nalgebra::convert::<f64, T>(1.6542563760000002_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.14300527500000002_f64);
-        let t16 = nalgebra::convert::<f64, T>(18.858258405_f64);
-        let t17 = nalgebra::convert::<f64, T>(5.397446304000001_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.669889584_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.075708675_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.031004504999999998_f64);
-        (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20)
-    };
+    let t0 = crate::trig::sin_cos(q[5]);
+    let t1 = crate::trig::sin_cos(q[6]);
+    let t2 = crate::trig::sin_cos(q[7]);
+    let t3 = crate::trig::sin_cos(q[8]);
+    let t4 = crate::trig::sin_cos(q[9]);
+    let t5 = crate::trig::sin_cos(q[10]);
+    let t6 = crate::trig::sin_cos(q[12]);
+    let t7 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t8 = nalgebra::convert::<f64, T>(0.0077175_f64);
+    let t9 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+    let t10 = nalgebra::convert::<f64, T>(0.09996_f64)
+        + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t8 * t5.1
+        + nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t5.0;
+    let t11 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+    let t12 = t4.1 * t10 + nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t4.0
+        - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+    let t13 = nalgebra::convert::<f64, T>(0.05096_f64)
+        - ((t8 * t5.0 - t9 * t5.1 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+    let t14 = t3.1 * t12 - t3.0 * t13 - nalgebra::convert::<f64, T>(0.35937_f64)
+        - nalgebra::convert::<f64, T>(0.1908284_f64);
+    let t15 = nalgebra::convert::<f64, T>(0.3748415_f64)
+        + nalgebra::convert::<f64, T>(1.672704_f64) + t4.0 * t10 - t11 * t4.1
+        - nalgebra::convert::<f64, T>(0.125195_f64);
+    let t16 = nalgebra::convert::<f64, T>(0.08877_f64)
+        + nalgebra::convert::<f64, T>(0.6552975_f64) + t2.1 * t14 - t2.0 * t15;
+    let t17 = nalgebra::convert::<f64, T>(0.1268604_f64)
+        - ((nalgebra::convert::<f64, T>(0.0982838_f64) - ((t3.0 * t12 + t3.1 * t13))));
+    let t18 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t19 = t7 * t0.0 * t1.1 * t2.1 - t18 * t0.1 * t2.0;
+    let t20 = t18 * t0.1 * t2.1 + t18 * t0.0 * t1.1 * t2.0;
+    let t21 = t3.1 * t19 - t18 * t0.0 * t1.0 * t3.0;
+    let t22 = t18 * t0.0 * t1.0 * t3.1 + t3.0 * t19;
+    let t23 = t4.1 * t21 - t4.0 * t20;
     let mut out0 = nalgebra::SVector::<T, 12>::zeros();
-    out0[2] = nalgebra::convert::<f64, T>(280.4384700000001_f64);
-    out0[4] = nalgebra::convert::<f64, T>(0.019645506_f64) * sc0.1
-        - nalgebra::convert::<f64, T>(7.299302175000001_f64) * w7 + t0 * w15 + t1 * w39
-        - t11 * w95 - t12 * w145 - t13 * w146 - t14 * w96 + t4 * w97 + t6 * w40
-        - t12 * w98 - t14 * w41 + t3 * w99 + t7 * w16 + t2 * w42 + t4 * w100 + t4 * w52
-        + t6 * w21 - t12 * w54 + t3 * w107 + t2 * w57 + t4 * w109 + t8 * w9 - t15 * w24
-        + t5 * w61 + t5 * w31 - t12 * w78 - t16 * w12 - t11 * w33 - t13 * w80
-        - t12 * w136 - t11 * w82 - t13 * w138 + t1 * w35 - t14 * w86 + t4 * w90
-        - nalgebra::convert::<f64, T>(32.702531634_f64) * sc0.0 + t0 * w14 + t6 * w38
-        - t12 * w94;
-    out0[5] = t4 * w69 + t6 * w28 - t12 * w71 + t3 * w124 + t2 * w73 + t4 * w126
-        + t8 * w11 - t15 * w30 + t5 * w76 + t3 * w155 + t2 * w131 + t4 * w156 - t15 * w77
-        + t5 * w132 - t13 * w133 - t17 * w32 - t18 * w79 + t3 * w134 + t5 * w87
-        - t12 * w141 + nalgebra::convert::<f64, T>(7.299302175000001_f64) * w13
-        - t16 * w36 - t11 * w91 - t13 * w143;
-    out0[6] = t2 * w43 - t17 * w8 - t15 * w17 + t3 * w101 + t4 * w102 + t5 * w44
-        - t13 * w47 - t18 * w19 + t3 * w49 + t5 * w23 - t12 * w60 - t16 * w10 - t11 * w26
-        - t13 * w64 - t14 * w66 + t3 * w117 + t7 * w27 + t2 * w68 + t4 * w120 + t3 * w153
-        + t2 * w121 + t4 * w154 - t15 * w70 + t5 * w122 - t13 * w127 - t17 * w29
-        - t18 * w74 + t3 * w129;
-    out0[7] = t3 * w56 - t13 * w53 - t18 * w22 - t12 * w108 - t11 * w58 - t13 * w110
-        + t1 * w25 - t14 * w62 + t4 * w112 + t6 * w65 - t12 * w114 + t3 * w151
-        + t2 * w115 + t4 * w152 - t15 * w67 + t5 * w118 + t3 * w135 + t2 * w81
-        + t4 * w137 - t15 * w34 + t5 * w84 - t13 * w89 - t18 * w37 + t3 * w93;
-    out0[8] = t2 * w18 + t3 * w45 + t4 * w46 + t5 * w20 + t5 * w51 - t12 * w105
-        - t11 * w55 - t13 * w106 - t14 * w111 + t3 * w149 + t2 * w113 + t4 * w150
-        + t3 * w123 + t2 * w72 + t4 * w125 + t5 * w75 + t5 * w88 - t12 * w142 - t11 * w92
-        - t13 * w144;
-    out0[9] = t9 * w48 - t19 * w50 + t9 * w103 - t19 * w104 + t10 * w59 + t9 * w63
-        - t20 * w147 + t10 * w148 - t19 * w116 - t20 * w119 + t9 * w128 - t19 * w130
-        - t19 * w83 - t20 * w85 + t9 * w139 - t19 * w140;
-    out0[11] = -(nalgebra::convert::<f64, T>(0.4267350000000001_f64) * sc1.1
-        + nalgebra::convert::<f64, T>(0.22072500000000003_f64) * sc1.0);
+    out0[2] = nalgebra::convert::<f64, T>(280.43847_f64);
+    out0[4] = -(t7 * t0.0
+        * (nalgebra::convert::<f64, T>(0.0185402_f64)
+            + nalgebra::convert::<f64, T>(3.530036_f64)
+            + (t2.0 * t14 + t2.1 * t15
+                - nalgebra::convert::<f64, T>(0.21498480000000003_f64)))
+        + t18 * t0.1
+            * (t1.1 * t16 - t1.0 * t17
+                - nalgebra::convert::<f64, T>(0.0020025999999999998_f64)));
+    out0[5] = t7 * t0.0 * t1.1 * t17 + t7 * t0.0 * t1.0 * t16;
+    out0[6] = t15 * t19 + t14 * t20;
+    out0[7] = t13 * t21 + t12 * t22;
+    out0[8] = t10 * (t4.1 * t20 + t4.0 * t21) - t11 * t23;
+    out0[9] = -(t9 * (t5.1 * t23 + t5.0 * t22)
+        + nalgebra::convert::<f64, T>(0.0077175_f64) * (t5.1 * t22 - t5.0 * t23));
+    out0[11] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t6.0
+        + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t6.1);
     out0
 }
 ///  Bbar(q) = S^T B, 12 x 12; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -14600,50 +11386,46 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t36,
         t37,
         t38,
-        t39,
-        t40,
     ) = {
         let t0 = nalgebra::convert::<f64, T>(0.0078_f64);
         let t1 = nalgebra::convert::<f64, T>(4.97_f64);
         let t2 = nalgebra::convert::<f64, T>(0.0039_f64);
         let t3 = nalgebra::convert::<f64, T>(0.0021_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.0091_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.0281_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t13 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.0393_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0372_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t21 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t22 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.0532_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.1045_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.0283_f64);
-        let t29 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.0119_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0416_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.0021_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.004_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.0294_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.0023_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t38 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.0141_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.0031_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.0287_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.0079_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.0001_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.0281_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.0007_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.0259_f64);
+        let t12 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.0275_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.0393_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.0372_f64);
+        let t16 = nalgebra::convert::<f64, T>(0.0048_f64);
+        let t17 = nalgebra::convert::<f64, T>(0.0114_f64);
+        let t18 = nalgebra::convert::<f64, T>(0.0361_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.0128_f64);
+        let t20 = nalgebra::convert::<f64, T>(0.0108_f64);
+        let t21 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.0532_f64);
+        let t23 = nalgebra::convert::<f64, T>(0.1045_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.0013_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.0196_f64);
+        let t26 = nalgebra::convert::<f64, T>(0.0086_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.0283_f64);
+        let t28 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.0119_f64);
+        let t30 = nalgebra::convert::<f64, T>(0.0416_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.0355_f64);
+        let t32 = nalgebra::convert::<f64, T>(0.0021_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.004_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.0294_f64);
+        let t35 = nalgebra::convert::<f64, T>(0.0023_f64);
+        let t36 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t37 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t38 = nalgebra::convert::<f64, T>(0.06_f64);
         (
             t0,
             t1,
@@ -14684,11 +11466,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t36,
             t37,
             t38,
-            t39,
-            t40,
         )
     };
     let (
+        t39,
+        t40,
         t41,
         t42,
         t43,
@@ -14726,53 +11508,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t75,
         t76,
         t77,
-        t78,
-        t79,
-        t80,
-        t81,
     ) = {
-        let t41 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t42 = nalgebra::convert::<f64, T>(0.0012_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.004_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t46 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.005267918088737202_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.0021573378839590445_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.016099998100682595_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.01_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.0012_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.0009_f64);
-        let t59 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64);
-        let t65 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
-        let t69 = t68 + q[3];
-        let t70 = crate::trig::sin_cos(q[4]);
-        let t71 = crate::trig::sin_cos(q[5]);
-        let t72 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t74 = t73 * t70.1 * t71.0;
-        let t75 = t73 * t70.0 * t71.0;
-        let t76 = t73 * t71.1;
-        let t77 = t67 + t74;
-        let t78 = t68 + q[3] + t76;
-        let t79 = crate::trig::sin_cos(q[6]);
-        let t80 = t70.1 * t71.1 * t79.1 - t70.0 * t79.0;
-        let t81 = t70.1 * t71.1 * t79.0 + t70.0 * t79.1;
+        let t39 = nalgebra::convert::<f64, T>(0.0141_f64);
+        let t40 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t41 = nalgebra::convert::<f64, T>(0.0012_f64);
+        let t42 = nalgebra::convert::<f64, T>(0.004_f64);
+        let t43 = nalgebra::convert::<f64, T>(0.0003_f64);
+        let t44 = nalgebra::convert::<f64, T>(0.0049_f64);
+        let t45 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.005267918088737202_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.0021573378839590445_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.016099998100682595_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.01_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.0012_f64);
+        let t57 = nalgebra::convert::<f64, T>(1.05_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64);
+        let t63 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
+        let t67 = crate::trig::sin_cos(q[4]);
+        let t68 = crate::trig::sin_cos(q[5]);
+        let t69 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t71 = t70 * t67.1 * t68.0;
+        let t72 = t70 * t67.0 * t68.0;
+        let t73 = t70 * t68.1;
+        let t74 = crate::trig::sin_cos(q[6]);
+        let t75 = t67.1 * t68.1 * t74.1 - t67.0 * t74.0;
+        let t76 = t67.1 * t68.1 * t74.0 + t67.0 * t74.1;
+        let t77 = t67.0 * t68.1 * t74.1 + t67.1 * t74.0;
         (
+            t39,
+            t40,
             t41,
             t42,
             t43,
@@ -14810,13 +11588,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t75,
             t76,
             t77,
-            t78,
-            t79,
-            t80,
-            t81,
         )
     };
     let (
+        t78,
+        t79,
+        t80,
+        t81,
         t82,
         t83,
         t84,
@@ -14852,55 +11630,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t114,
         t115,
         t116,
-        t117,
-        t118,
-        t119,
-        t120,
-        t121,
-        t122,
     ) = {
-        let t82 = t70.0 * t71.1 * t79.1 + t70.1 * t79.0;
-        let t83 = t70.1 * t79.1 - t70.0 * t71.1 * t79.0;
-        let t84 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t85 = t84 * t80;
-        let t86 = t84 * t82;
-        let t87 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t88 = t87 * t71.0 * t79.1;
-        let t89 = t67 + t74 + t85;
-        let t90 = t75 + t86;
-        let t91 = t68 + q[3] + t76 - t88;
-        let t92 = crate::trig::sin_cos(q[7]);
-        let t93 = t80 * t92.1 + t70.1 * t71.0 * t92.0;
-        let t94 = t70.1 * t71.0 * t92.1 - t80 * t92.0;
-        let t95 = t82 * t92.1 + t70.0 * t71.0 * t92.0;
-        let t96 = t70.0 * t71.0 * t92.1 - t82 * t92.0;
-        let t97 = t71.1 * t92.0 - t71.0 * t79.1 * t92.1;
-        let t98 = t71.0 * t79.1 * t92.0 + t71.1 * t92.1;
-        let t99 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t100 = t87 * t93;
-        let t101 = t99 * t94;
-        let t102 = t87 * t95;
-        let t103 = t99 * t96;
-        let t104 = t87 * t97;
-        let t105 = t99 * t98;
-        let t106 = t67 + t74 + t85 - t100 + t101;
-        let t107 = t75 + t86 - t102 + t103;
-        let t108 = t68 + q[3] + t76 - t88 - t104 + t105;
-        let t109 = crate::trig::sin_cos(q[8]);
-        let t110 = t93 * t109.1 - t81 * t109.0;
-        let t111 = t93 * t109.0 + t81 * t109.1;
-        let t112 = t95 * t109.1 + t83 * t109.0;
-        let t113 = t83 * t109.1 - t95 * t109.0;
-        let t114 = t97 * t109.1 + t71.0 * t79.0 * t109.0;
-        let t115 = t71.0 * t79.0 * t109.1 - t97 * t109.0;
-        let t116 = t79.0 * t92.1 * t109.1 + t79.1 * t109.0;
-        let t117 = t79.1 * t109.1 - t79.0 * t92.1 * t109.0;
-        let t118 = crate::trig::sin_cos(q[9]);
-        let t119 = t110 * t118.1 + t94 * t118.0;
-        let t120 = t94 * t118.1 - t110 * t118.0;
-        let t121 = t112 * t118.1 + t96 * t118.0;
-        let t122 = t96 * t118.1 - t112 * t118.0;
+        let t78 = t67.1 * t74.1 - t67.0 * t68.1 * t74.0;
+        let t79 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t80 = t79 * t75;
+        let t81 = t79 * t77;
+        let t82 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t83 = t82 * t68.0 * t74.1;
+        let t84 = crate::trig::sin_cos(q[7]);
+        let t85 = t75 * t84.1 + t67.1 * t68.0 * t84.0;
+        let t86 = t67.1 * t68.0 * t84.1 - t75 * t84.0;
+        let t87 = t77 * t84.1 + t67.0 * t68.0 * t84.0;
+        let t88 = t67.0 * t68.0 * t84.1 - t77 * t84.0;
+        let t89 = t68.1 * t84.0 - t68.0 * t74.1 * t84.1;
+        let t90 = t68.0 * t74.1 * t84.0 + t68.1 * t84.1;
+        let t91 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t92 = t82 * t85;
+        let t93 = t91 * t86;
+        let t94 = t82 * t87;
+        let t95 = t91 * t88;
+        let t96 = t82 * t89;
+        let t97 = t91 * t90;
+        let t98 = crate::trig::sin_cos(q[8]);
+        let t99 = t85 * t98.1 - t76 * t98.0;
+        let t100 = t85 * t98.0 + t76 * t98.1;
+        let t101 = t87 * t98.1 + t78 * t98.0;
+        let t102 = t78 * t98.1 - t87 * t98.0;
+        let t103 = t89 * t98.1 + t68.0 * t74.0 * t98.0;
+        let t104 = t68.0 * t74.0 * t98.1 - t89 * t98.0;
+        let t105 = t74.0 * t84.1 * t98.1 + t74.1 * t98.0;
+        let t106 = t74.1 * t98.1 - t74.0 * t84.1 * t98.0;
+        let t107 = crate::trig::sin_cos(q[9]);
+        let t108 = t99 * t107.1 + t86 * t107.0;
+        let t109 = t86 * t107.1 - t99 * t107.0;
+        let t110 = t101 * t107.1 + t88 * t107.0;
+        let t111 = t88 * t107.1 - t101 * t107.0;
+        let t112 = t103 * t107.1 + t90 * t107.0;
+        let t113 = t90 * t107.1 - t103 * t107.0;
+        let t114 = t105 * t107.1 - t74.0 * t84.0 * t107.0;
+        let t115 = t105 * t107.0 + t74.0 * t84.0 * t107.1;
+        let t116 = t84.0 * t98.1 * t107.1 + t84.1 * t107.0;
         (
+            t78,
+            t79,
+            t80,
+            t81,
             t82,
             t83,
             t84,
@@ -14936,15 +11710,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t114,
             t115,
             t116,
-            t117,
-            t118,
-            t119,
-            t120,
-            t121,
-            t122,
         )
     };
     let (
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
         t123,
         t124,
         t125,
@@ -14978,57 +11752,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t153,
         t154,
         t155,
-        t156,
-        t157,
-        t158,
-        t159,
-        t160,
-        t161,
-        t162,
-        t163,
     ) = {
-        let t123 = t114 * t118.1 + t98 * t118.0;
-        let t124 = t98 * t118.1 - t114 * t118.0;
-        let t125 = t116 * t118.1 - t79.0 * t92.0 * t118.0;
-        let t126 = t116 * t118.0 + t79.0 * t92.0 * t118.1;
-        let t127 = t92.0 * t109.1 * t118.1 + t92.1 * t118.0;
-        let t128 = t92.1 * t118.1 - t92.0 * t109.1 * t118.0;
-        let t129 = t67 * t119;
-        let t130 = t67 * t121;
-        let t131 = t67 * t123;
-        let t132 = t67 + t74 + t85 - t100 + t101 + t129;
-        let t133 = t75 + t86 - t102 + t103 + t130;
-        let t134 = t68 + q[3] + t76 - t88 - t104 + t105 + t131;
-        let t135 = crate::trig::sin_cos(q[10]);
-        let t136 = t119 * t135.1 + t111 * t135.0;
-        let t137 = t111 * t135.1 - t119 * t135.0;
-        let t138 = t121 * t135.1 - t113 * t135.0;
-        let t139 = t121 * t135.0 + t113 * t135.1;
-        let t140 = t123 * t135.1 - t115 * t135.0;
-        let t141 = t123 * t135.0 + t115 * t135.1;
-        let t142 = t125 * t135.1 - t117 * t135.0;
-        let t143 = t125 * t135.0 + t117 * t135.1;
-        let t144 = t127 * t135.1 + t92.0 * t109.0 * t135.0;
-        let t145 = t92.0 * t109.0 * t135.1 - t127 * t135.0;
-        let t146 = t109.1 * t135.0 - t109.0 * t118.1 * t135.1;
-        let t147 = t109.0 * t118.1 * t135.0 + t109.1 * t135.1;
-        let t148 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t149 = crate::trig::sin_cos(q[11]);
-        let t150 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t151 = t150 * t149.1;
-        let t152 = t151 - t148;
-        let t153 = nalgebra::convert::<f64, T>(0.87_f64);
-        let t154 = t153 + q[3];
-        let t155 = crate::trig::sin_cos(q[12]);
-        let t156 = t2 * t70.1;
-        let t157 = t33 * t70.0;
-        let t158 = t156 - t157;
-        let t159 = t2 * t70.0 + t3 * t70.1;
-        let t160 = t67 + t156 - t157;
-        let t161 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t162 = t69;
-        let t163 = t6 * t70.1 * t71.1;
+        let t117 = t84.1 * t107.1 - t84.0 * t98.1 * t107.0;
+        let t118 = t65 * t108;
+        let t119 = t65 * t110;
+        let t120 = t65 * t112;
+        let t121 = crate::trig::sin_cos(q[10]);
+        let t122 = t112 * t121.1 - t104 * t121.0;
+        let t123 = t112 * t121.0 + t104 * t121.1;
+        let t124 = t114 * t121.1 - t106 * t121.0;
+        let t125 = t114 * t121.0 + t106 * t121.1;
+        let t126 = t116 * t121.1 + t84.0 * t98.0 * t121.0;
+        let t127 = t84.0 * t98.0 * t121.1 - t116 * t121.0;
+        let t128 = t98.1 * t121.0 - t98.0 * t107.1 * t121.1;
+        let t129 = t98.0 * t107.1 * t121.0 + t98.1 * t121.1;
+        let t130 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t131 = crate::trig::sin_cos(q[11]);
+        let t132 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t133 = t132 * t131.1;
+        let t134 = nalgebra::convert::<f64, T>(0.87_f64);
+        let t135 = crate::trig::sin_cos(q[12]);
+        let t136 = t2 * t67.1;
+        let t137 = t32 * t67.0;
+        let t138 = t136 - t137;
+        let t139 = t2 * t67.0 + t3 * t67.1;
+        let t140 = t65 + t136 - t137;
+        let t141 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t142 = (t66 + q[3]);
+        let t143 = t5 * t67.1 * t68.1;
+        let t144 = nalgebra::convert::<f64, T>(0.0287_f64);
+        let t145 = t144 * t67.1 * t68.0;
+        let t146 = nalgebra::convert::<f64, T>(0.0027_f64);
+        let t147 = t146 * t67.0;
+        let t148 = t145 - t143 - t147;
+        let t149 = t144 * t67.0 * t68.0 - t5 * t67.0 * t68.1
+            + nalgebra::convert::<f64, T>(0.0027_f64) * t67.1;
+        let t150 = nalgebra::convert::<f64, T>(0.0031_f64);
+        let t151 = t65 - t143 + t145 - t147;
+        let t152 = t66 + q[3] - t142 + t150 * t68.0 + t144 * t68.1;
+        let t153 = t13 * t75;
+        let t154 = t14 * t76;
+        let t155 = t13 * t77;
         (
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
             t123,
             t124,
             t125,
@@ -15062,17 +11833,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t153,
             t154,
             t155,
-            t156,
-            t157,
-            t158,
-            t159,
-            t160,
-            t161,
-            t162,
-            t163,
         )
     };
     let (
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
         t164,
         t165,
         t166,
@@ -15104,60 +11875,55 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t192,
         t193,
         t194,
-        t195,
-        t196,
-        t197,
-        t198,
-        t199,
-        t200,
-        t201,
-        t202,
-        t203,
-        t204,
     ) = {
-        let t164 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t165 = t164 * t70.1 * t71.0;
-        let t166 = nalgebra::convert::<f64, T>(0.0027_f64);
-        let t167 = t166 * t70.0;
-        let t168 = t165 - t163 - t167;
-        let t169 = t6 * t70.0 * t71.1;
-        let t170 = t164 * t70.0 * t71.0 - t169
-            + nalgebra::convert::<f64, T>(0.0027_f64) * t70.1;
-        let t171 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t172 = t171 * t71.0;
-        let t173 = t164 * t71.1;
-        let t174 = t67 - t163 + t165 - t167;
-        let t175 = t68 + q[3] + t172 + t173;
-        let t176 = t68 + q[3] - t162 + t172 + t173;
-        let t177 = t70.0 * t170 + t70.1 * t168;
-        let t178 = t14 * t80;
-        let t179 = t15 * t81;
-        let t180 = t14 * t82;
-        let t181 = t15 * t83;
-        let t182 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t183 = t182 * t71.0 * t79.1;
-        let t184 = t15 * t71.0 * t79.0;
-        let t185 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t186 = t185 * t70.1 * t71.0;
-        let t187 = t67 + t178 - t179 + t186;
-        let t188 = t180 + t181 + t185 * t70.0 * t71.0;
-        let t189 = t185 * t71.1;
-        let t190 = t68 + q[3] - t183 + t184 + t189;
-        let t191 = t178 - t179 + t186;
-        let t192 = t68 + q[3] - t162 - t183 + t184 + t189;
-        let t193 = t70.0 * t188 + t70.1 * t191;
-        let t194 = t77;
-        let t195 = t67 + t178 - t179 + t186 - t194;
-        let t196 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
-        let t197 = t180 + t181 - t196 * t70.0 * t71.0;
-        let t198 = t78;
-        let t199 = t68 + q[3] - t183 + t184 + t189 - t198;
-        let t200 = t70.0 * t71.0 * t199 - t71.1 * t197;
-        let t201 = t71.1 * t195 - t70.1 * t71.0 * t199;
-        let t202 = t70.1 * t71.0 * t197 - t70.0 * t71.0 * t195;
-        let t203 = t23 * t93;
-        let t204 = t24 * t94;
+        let t156 = t14 * t78;
+        let t157 = nalgebra::convert::<f64, T>(0.0275_f64);
+        let t158 = t157 * t68.0 * t74.1;
+        let t159 = t14 * t68.0 * t74.0;
+        let t160 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t161 = t160 * t67.1 * t68.0;
+        let t162 = t65 + t153 - t154 + t161;
+        let t163 = t155 + t156 + t160 * t67.0 * t68.0;
+        let t164 = t160 * t68.1;
+        let t165 = t153 - t154 + t161;
+        let t166 = t66 + q[3] - t142 - t158 + t159 + t164;
+        let t167 = t67.0 * t163 + t67.1 * t165;
+        let t168 = (t65 + t71);
+        let t169 = t65 + t153 - t154 + t161 - t168;
+        let t170 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
+        let t171 = t155 + t156 - t170 * t67.0 * t68.0;
+        let t172 = (t66 + q[3] + t73);
+        let t173 = t66 + q[3] - t158 + t159 + t164 - t172;
+        let t174 = t67.0 * t68.0 * t173 - t68.1 * t171;
+        let t175 = t68.1 * t169 - t67.1 * t68.0 * t173;
+        let t176 = t67.1 * t68.0 * t171 - t67.0 * t68.0 * t169;
+        let t177 = t22 * t85;
+        let t178 = t23 * t86;
+        let t179 = nalgebra::convert::<f64, T>(0.0274_f64);
+        let t180 = t179 * t76;
+        let t181 = t22 * t87;
+        let t182 = t23 * t88;
+        let t183 = t179 * t78;
+        let t184 = t22 * t89;
+        let t185 = t23 * t90;
+        let t186 = t179 * t68.0 * t74.0;
+        let t187 = t65 + t71 + t80 - t177 + t178 + t180;
+        let t188 = t72 + t81 - t181 + t182 - t183;
+        let t189 = t71 + t80 - t177 + t178 + t180;
+        let t190 = t66 + q[3] + t73 - t83 - t142 - t184 + t185 - t186;
+        let t191 = t67.0 * t188 + t67.1 * t189;
+        let t192 = t65 + t71 + t80 - t168 - t177 + t178 + t180;
+        let t193 = t81 - t181 + t182 - t183;
+        let t194 = t66 + q[3] + t73 - t83 - t172 - t184 + t185 - t186;
         (
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
             t164,
             t165,
             t166,
@@ -15189,19 +11955,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t192,
             t193,
             t194,
-            t195,
-            t196,
-            t197,
-            t198,
-            t199,
-            t200,
-            t201,
-            t202,
-            t203,
-            t204,
         )
     };
     let (
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
         t205,
         t206,
         t207,
@@ -15231,61 +11997,57 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t231,
         t232,
         t233,
-        t234,
-        t235,
-        t236,
-        t237,
-        t238,
-        t239,
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
-        t245,
     ) = {
-        let t205 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t206 = t205 * t81;
-        let t207 = t23 * t95;
-        let t208 = t24 * t96;
-        let t209 = t205 * t83;
-        let t210 = t23 * t97;
-        let t211 = t24 * t98;
-        let t212 = t205 * t71.0 * t79.0;
-        let t213 = t67 + t74 + t85 - t203 + t204 + t206;
-        let t214 = t75 + t86 - t207 + t208 - t209;
-        let t215 = t68 + q[3] + t76 - t88 - t210 + t211 - t212;
-        let t216 = t74 + t85 - t203 + t204 + t206;
-        let t217 = t68 + q[3] + t76 - t88 - t162 - t210 + t211 - t212;
-        let t218 = t70.0 * t214 + t70.1 * t216;
-        let t219 = t67 + t74 + t85 - t194 - t203 + t204 + t206;
-        let t220 = t86 - t207 + t208 - t209;
-        let t221 = t68 + q[3] + t76 - t88 - t198 - t210 + t211 - t212;
-        let t222 = t70.0 * t71.0 * t221 - t71.1 * t220;
-        let t223 = t71.1 * t219 - t70.1 * t71.0 * t221;
-        let t224 = t70.1 * t71.0 * t220 - t70.0 * t71.0 * t219;
-        let t225 = t89;
-        let t226 = t67 + t74 + t85 - t203 + t204 + t206 - t225;
-        let t227 = t90;
-        let t228 = t75 + t86 - t207 + t208 - t209 - t227;
-        let t229 = t91;
-        let t230 = t68 + q[3] + t76 - t88 - t210 + t211 - t212 - t229;
-        let t231 = t71.0 * t79.0 * t228 - t83 * t230;
-        let t232 = t71.0 * t79.0 * t226 + t81 * t230;
-        let t233 = t81 * t228 + t83 * t226;
-        let t234 = t30 * t110;
-        let t235 = t31 * t111;
-        let t236 = t30 * t112;
-        let t237 = t31 * t113;
-        let t238 = t30 * t114;
-        let t239 = t31 * t115;
-        let t240 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t241 = t240 * t94;
-        let t242 = t67 + t74 + t85 - t100 - t234 - t235 + t241;
-        let t243 = t240 * t96;
-        let t244 = t75 + t86 - t102 - t236 + t237 + t243;
-        let t245 = t240 * t98;
+        let t195 = t67.0 * t68.0 * t194 - t68.1 * t193;
+        let t196 = t68.1 * t192 - t67.1 * t68.0 * t194;
+        let t197 = t67.1 * t68.0 * t193 - t67.0 * t68.0 * t192;
+        let t198 = (t65 + t71 + t80);
+        let t199 = t65 + t71 + t80 - t177 + t178 + t180 - t198;
+        let t200 = (t72 + t81);
+        let t201 = t72 + t81 - t181 + t182 - t183 - t200;
+        let t202 = (t66 + q[3] + t73 - t83);
+        let t203 = t66 + q[3] + t73 - t83 - t184 + t185 - t186 - t202;
+        let t204 = t68.0 * t74.0 * t201 - t78 * t203;
+        let t205 = t68.0 * t74.0 * t199 + t76 * t203;
+        let t206 = t76 * t201 + t78 * t199;
+        let t207 = t29 * t99;
+        let t208 = t30 * t100;
+        let t209 = t29 * t101;
+        let t210 = t30 * t102;
+        let t211 = t29 * t103;
+        let t212 = t30 * t104;
+        let t213 = nalgebra::convert::<f64, T>(0.2818_f64);
+        let t214 = t213 * t86;
+        let t215 = t65 + t71 + t80 - t92 - t207 - t208 + t214;
+        let t216 = t213 * t88;
+        let t217 = t72 + t81 - t94 - t209 + t210 + t216;
+        let t218 = t213 * t90;
+        let t219 = t71 + t80 - t92 - t207 - t208 + t214;
+        let t220 = t66 + q[3] + t73 - t83 - t96 - t142 - t211 + t212 + t218;
+        let t221 = t67.0 * t217 + t67.1 * t219;
+        let t222 = t65 + t71 + t80 - t92 - t168 - t207 - t208 + t214;
+        let t223 = t81 - t94 - t209 + t210 + t216;
+        let t224 = t66 + q[3] + t73 - t83 - t96 - t172 - t211 + t212 + t218;
+        let t225 = t67.0 * t68.0 * t224 - t68.1 * t223;
+        let t226 = t68.1 * t222 - t67.1 * t68.0 * t224;
+        let t227 = t67.1 * t68.0 * t223 - t67.0 * t68.0 * t222;
+        let t228 = t65 + t71 + t80 - t92 - t198 - t207 - t208 + t214;
+        let t229 = t72 + t81 - t94 - t200 - t209 + t210 + t216;
+        let t230 = t66 + q[3] + t73 - t83 - t96 - t202 - t211 + t212 + t218;
+        let t231 = t68.0 * t74.0 * t229 - t78 * t230;
+        let t232 = t68.0 * t74.0 * t228 + t76 * t230;
+        let t233 = t76 * t229 + t78 * t228;
         (
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
             t205,
             t206,
             t207,
@@ -15315,21 +12077,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t231,
             t232,
             t233,
-            t234,
-            t235,
-            t236,
-            t237,
-            t238,
-            t239,
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
         )
     };
     let (
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
         t246,
         t247,
         t248,
@@ -15357,63 +12119,59 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t270,
         t271,
         t272,
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
     ) = {
-        let t246 = t68 + q[3] + t76 - t88 - t104 - t238 + t239 + t245;
-        let t247 = t74 + t85 - t100 - t234 - t235 + t241;
-        let t248 = t68 + q[3] + t76 - t88 - t104 - t162 - t238 + t239 + t245;
-        let t249 = t70.0 * t244 + t70.1 * t247;
-        let t250 = t67 + t74 + t85 - t100 - t194 - t234 - t235 + t241;
-        let t251 = t86 - t102 - t236 + t237 + t243;
-        let t252 = t68 + q[3] + t76 - t88 - t104 - t198 - t238 + t239 + t245;
-        let t253 = t70.0 * t71.0 * t252 - t71.1 * t251;
-        let t254 = t71.1 * t250 - t70.1 * t71.0 * t252;
-        let t255 = t70.1 * t71.0 * t251 - t70.0 * t71.0 * t250;
-        let t256 = t67 + t74 + t85 - t100 - t225 - t234 - t235 + t241;
-        let t257 = t75 + t86 - t102 - t227 - t236 + t237 + t243;
-        let t258 = t68 + q[3] + t76 - t88 - t104 - t229 - t238 + t239 + t245;
-        let t259 = t71.0 * t79.0 * t257 - t83 * t258;
-        let t260 = t71.0 * t79.0 * t256 + t81 * t258;
-        let t261 = t81 * t257 + t83 * t256;
-        let t262 = t106;
-        let t263 = t67 + t74 + t85 - t100 - t234 - t235 + t241 - t262;
-        let t264 = t107;
-        let t265 = t75 + t86 - t102 - t236 + t237 + t243 - t264;
-        let t266 = t108;
-        let t267 = t68 + q[3] + t76 - t88 - t104 - t238 + t239 + t245 - t266;
-        let t268 = t96 * t267 - t98 * t265;
-        let t269 = t98 * t263 - t94 * t267;
-        let t270 = t94 * t265 - t96 * t263;
-        let t271 = t39 * t119;
-        let t272 = t40 * t120;
-        let t273 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t274 = t273 * t111;
-        let t275 = t39 * t121;
-        let t276 = t40 * t122;
-        let t277 = t273 * t113;
-        let t278 = t39 * t123;
-        let t279 = t40 * t124;
-        let t280 = t273 * t115;
-        let t281 = t67 + t74 + t85 - t100 + t101 + t271 - t272 - t274;
-        let t282 = t75 + t86 - t102 + t103 + t275 - t276 + t277;
-        let t283 = t68 + q[3] + t76 - t88 - t104 + t105 + t278 - t279 + t280;
-        let t284 = t74 + t85 - t100 + t101 + t271 - t272 - t274;
-        let t285 = t68 + q[3] + t76 - t88 - t104 + t105 - t162 + t278 - t279 + t280;
-        let t286 = t70.0 * t282 + t70.1 * t284;
+        let t234 = (t65 + t71 + t80 - t92 + t93);
+        let t235 = t65 + t71 + t80 - t92 - t207 - t208 + t214 - t234;
+        let t236 = (t72 + t81 - t94 + t95);
+        let t237 = t72 + t81 - t94 - t209 + t210 + t216 - t236;
+        let t238 = (t66 + q[3] + t73 - t83 - t96 + t97);
+        let t239 = t66 + q[3] + t73 - t83 - t96 - t211 + t212 + t218 - t238;
+        let t240 = t88 * t239 - t90 * t237;
+        let t241 = t90 * t235 - t86 * t239;
+        let t242 = t86 * t237 - t88 * t235;
+        let t243 = t38 * t108;
+        let t244 = t39 * t109;
+        let t245 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t246 = t245 * t100;
+        let t247 = t38 * t110;
+        let t248 = t39 * t111;
+        let t249 = t245 * t102;
+        let t250 = t38 * t112;
+        let t251 = t39 * t113;
+        let t252 = t245 * t104;
+        let t253 = t65 + t71 + t80 - t92 + t93 + t243 - t244 - t246;
+        let t254 = t72 + t81 - t94 + t95 + t247 - t248 + t249;
+        let t255 = t71 + t80 - t92 + t93 + t243 - t244 - t246;
+        let t256 = t66 + q[3] + t73 - t83 - t96 + t97 - t142 + t250 - t251 + t252;
+        let t257 = t67.0 * t254 + t67.1 * t255;
+        let t258 = t65 + t71 + t80 - t92 + t93 - t168 + t243 - t244 - t246;
+        let t259 = t81 - t94 + t95 + t247 - t248 + t249;
+        let t260 = t66 + q[3] + t73 - t83 - t96 + t97 - t172 + t250 - t251 + t252;
+        let t261 = t67.0 * t68.0 * t260 - t68.1 * t259;
+        let t262 = t68.1 * t258 - t67.1 * t68.0 * t260;
+        let t263 = t67.1 * t68.0 * t259 - t67.0 * t68.0 * t258;
+        let t264 = t65 + t71 + t80 - t92 + t93 - t198 + t243 - t244 - t246;
+        let t265 = t72 + t81 - t94 + t95 - t200 + t247 - t248 + t249;
+        let t266 = t66 + q[3] + t73 - t83 - t96 + t97 - t202 + t250 - t251 + t252;
+        let t267 = t68.0 * t74.0 * t265 - t78 * t266;
+        let t268 = t68.0 * t74.0 * t264 + t76 * t266;
+        let t269 = t76 * t265 + t78 * t264;
+        let t270 = t65 + t71 + t80 - t92 + t93 - t234 + t243 - t244 - t246;
+        let t271 = t72 + t81 - t94 + t95 - t236 + t247 - t248 + t249;
+        let t272 = t66 + q[3] + t73 - t83 - t96 + t97 - t238 + t250 - t251 + t252;
         (
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
             t246,
             t247,
             t248,
@@ -15441,23 +12199,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t270,
             t271,
             t272,
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
         )
     };
     let (
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
         t287,
         t288,
         t289,
@@ -15483,67 +12241,61 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t309,
         t310,
         t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
-        t320,
-        t321,
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
     ) = {
-        let t287 = t67 + t74 + t85 - t100 + t101 - t194 + t271 - t272 - t274;
-        let t288 = t86 - t102 + t103 + t275 - t276 + t277;
-        let t289 = t68 + q[3] + t76 - t88 - t104 + t105 - t198 + t278 - t279 + t280;
-        let t290 = t70.0 * t71.0 * t289 - t71.1 * t288;
-        let t291 = t71.1 * t287 - t70.1 * t71.0 * t289;
-        let t292 = t70.1 * t71.0 * t288 - t70.0 * t71.0 * t287;
-        let t293 = t67 + t74 + t85 - t100 + t101 - t225 + t271 - t272 - t274;
-        let t294 = t75 + t86 - t102 + t103 - t227 + t275 - t276 + t277;
-        let t295 = t68 + q[3] + t76 - t88 - t104 + t105 - t229 + t278 - t279 + t280;
-        let t296 = t71.0 * t79.0 * t294 - t83 * t295;
-        let t297 = t71.0 * t79.0 * t293 + t81 * t295;
-        let t298 = t81 * t294 + t83 * t293;
-        let t299 = t67 + t74 + t85 - t100 + t101 - t262 + t271 - t272 - t274;
-        let t300 = t75 + t86 - t102 + t103 - t264 + t275 - t276 + t277;
-        let t301 = t68 + q[3] + t76 - t88 - t104 + t105 - t266 + t278 - t279 + t280;
-        let t302 = t96 * t301 - t98 * t300;
-        let t303 = t98 * t299 - t94 * t301;
-        let t304 = t94 * t300 - t96 * t299;
-        let t305 = t115 * t300 - t113 * t301;
-        let t306 = t115 * t299 + t111 * t301;
-        let t307 = t111 * t300 + t113 * t299;
-        let t308 = t47 * t136;
-        let t309 = t48 * t137;
-        let t310 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t311 = t310 * t120;
-        let t312 = t47 * t138;
-        let t313 = t48 * t139;
-        let t314 = t310 * t122;
-        let t315 = t47 * t140;
-        let t316 = t48 * t141;
-        let t317 = t310 * t124;
-        let t318 = t67 + t74 + t85 - t100 + t101 + t129 + t308 - t309 - t311;
-        let t319 = t75 + t86 - t102 + t103 + t130 + t312 + t313 - t314;
-        let t320 = t68 + q[3] + t76 - t88 - t104 + t105 + t131 + t315 + t316 - t317;
-        let t321 = t74 + t85 - t100 + t101 + t129 + t308 - t309 - t311;
-        let t322 = t68 + q[3] + t76 - t88 - t104 + t105 + t131 - t162 + t315 + t316
-            - t317;
-        let t323 = t70.0 * t319 + t70.1 * t321;
-        let t324 = t67 + t74 + t85 - t100 + t101 + t129 - t194 + t308 - t309 - t311;
-        let t325 = t86 - t102 + t103 + t130 + t312 + t313 - t314;
-        let t326 = t68 + q[3] + t76 - t88 - t104 + t105 + t131 - t198 + t315 + t316
-            - t317;
-        let t327 = t70.0 * t71.0 * t326 - t71.1 * t325;
+        let t273 = t88 * t272 - t90 * t271;
+        let t274 = t90 * t270 - t86 * t272;
+        let t275 = t86 * t271 - t88 * t270;
+        let t276 = t104 * t271 - t102 * t272;
+        let t277 = t104 * t270 + t100 * t272;
+        let t278 = t100 * t271 + t102 * t270;
+        let t279 = t46 * (t108 * t121.1 + t100 * t121.0);
+        let t280 = t47 * (t100 * t121.1 - t108 * t121.0);
+        let t281 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
+        let t282 = t281 * t109;
+        let t283 = t46 * (t110 * t121.1 - t102 * t121.0);
+        let t284 = t47 * (t110 * t121.0 + t102 * t121.1);
+        let t285 = t281 * t111;
+        let t286 = t46 * t122;
+        let t287 = t47 * t123;
+        let t288 = t281 * t113;
+        let t289 = t65 + t71 + t80 - t92 + t93 + t118 + t279 - t280 - t282;
+        let t290 = t72 + t81 - t94 + t95 + t119 + t283 + t284 - t285;
+        let t291 = t71 + t80 - t92 + t93 + t118 + t279 - t280 - t282;
+        let t292 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t142 + t286 + t287 - t288;
+        let t293 = t67.0 * t290 + t67.1 * t291;
+        let t294 = t65 + t71 + t80 - t92 + t93 + t118 - t168 + t279 - t280 - t282;
+        let t295 = t81 - t94 + t95 + t119 + t283 + t284 - t285;
+        let t296 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t172 + t286 + t287 - t288;
+        let t297 = t67.0 * t68.0 * t296 - t68.1 * t295;
+        let t298 = t68.1 * t294 - t67.1 * t68.0 * t296;
+        let t299 = t67.1 * t68.0 * t295 - t67.0 * t68.0 * t294;
+        let t300 = t65 + t71 + t80 - t92 + t93 + t118 - t198 + t279 - t280 - t282;
+        let t301 = t72 + t81 - t94 + t95 + t119 - t200 + t283 + t284 - t285;
+        let t302 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t202 + t286 + t287 - t288;
+        let t303 = t68.0 * t74.0 * t301 - t78 * t302;
+        let t304 = t68.0 * t74.0 * t300 + t76 * t302;
+        let t305 = t76 * t301 + t78 * t300;
+        let t306 = t65 + t71 + t80 - t92 + t93 + t118 - t234 + t279 - t280 - t282;
+        let t307 = t72 + t81 - t94 + t95 + t119 - t236 + t283 + t284 - t285;
+        let t308 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t238 + t286 + t287 - t288;
+        let t309 = t88 * t308 - t90 * t307;
+        let t310 = t90 * t306 - t86 * t308;
+        let t311 = t86 * t307 - t88 * t306;
         (
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
             t287,
             t288,
             t289,
@@ -15569,25 +12321,25 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t309,
             t310,
             t311,
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
-            t320,
-            t321,
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
         )
     };
     let (
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
         t328,
         t329,
         t330,
@@ -15611,70 +12363,66 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t348,
         t349,
         t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
-        t360,
-        t361,
-        t362,
-        t363,
-        t364,
-        t365,
-        t366,
-        t367,
-        t368,
     ) = {
-        let t328 = t71.1 * t324 - t70.1 * t71.0 * t326;
-        let t329 = t70.1 * t71.0 * t325 - t70.0 * t71.0 * t324;
-        let t330 = t67 + t74 + t85 - t100 + t101 + t129 - t225 + t308 - t309 - t311;
-        let t331 = t75 + t86 - t102 + t103 + t130 - t227 + t312 + t313 - t314;
-        let t332 = t68 + q[3] + t76 - t88 - t104 + t105 + t131 - t229 + t315 + t316
-            - t317;
-        let t333 = t71.0 * t79.0 * t331 - t83 * t332;
-        let t334 = t71.0 * t79.0 * t330 + t81 * t332;
-        let t335 = t81 * t331 + t83 * t330;
-        let t336 = t67 + t74 + t85 - t100 + t101 + t129 - t262 + t308 - t309 - t311;
-        let t337 = t75 + t86 - t102 + t103 + t130 - t264 + t312 + t313 - t314;
-        let t338 = t68 + q[3] + t76 - t88 - t104 + t105 + t131 - t266 + t315 + t316
-            - t317;
-        let t339 = t96 * t338 - t98 * t337;
-        let t340 = t98 * t336 - t94 * t338;
-        let t341 = t94 * t337 - t96 * t336;
-        let t342 = t115 * t337 - t113 * t338;
-        let t343 = t115 * t336 + t111 * t338;
-        let t344 = t111 * t337 + t113 * t336;
-        let t345 = t67 + t74 + t85 - t100 + t101 + t129 + t308 - t309 - t311 - t132;
-        let t346 = t75 + t86 - t102 + t103 + t130 + t312 + t313 - t314 - t133;
-        let t347 = t68 + q[3] + t76 - t88 - t104 + t105 + t131 + t315 + t316 - t317
-            - t134;
-        let t348 = t124 * t346 - t122 * t347;
-        let t349 = t120 * t347 - t124 * t345;
-        let t350 = t122 * t345 - t120 * t346;
-        let t351 = t56 * t149.1 - t148;
-        let t352 = nalgebra::convert::<f64, T>(0.01_f64);
-        let t353 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t354 = t60 * t149.1 * t155.1;
-        let t355 = t61 * t149.1 * t155.0;
-        let t356 = t60 * t149.0 * t155.1;
-        let t357 = t61 * t149.0 * t155.0;
-        let t358 = t356 + t357;
-        let t359 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t360 = t359 * t155.0;
-        let t361 = t61 * t155.1;
-        let t362 = t151 - t148 + t354 + t355;
-        let t363 = t150 * t149.0 + t356 + t357;
-        let t364 = t153 + q[3] - t360 + t361;
-        let t365 = t151 + t354 + t355;
-        let t366 = t151 - t148 + t354 + t355 - t152;
-        let t367 = t153 + q[3] - t360 + t361 - t154;
-        let t368 = t149.0 * t358 + t149.1 * t366;
+        let t312 = t104 * t307 - t102 * t308;
+        let t313 = t104 * t306 + t100 * t308;
+        let t314 = t100 * t307 + t102 * t306;
+        let t315 = t65 + t71 + t80 - t92 + t93 + t118 + t279 - t280 - t282
+            - ((t65 + t71 + t80 - t92 + t93 + t118));
+        let t316 = t72 + t81 - t94 + t95 + t119 + t283 + t284 - t285
+            - ((t72 + t81 - t94 + t95 + t119));
+        let t317 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 + t286 + t287 - t288
+            - ((t66 + q[3] + t73 - t83 - t96 + t97 + t120));
+        let t318 = t113 * t316 - t111 * t317;
+        let t319 = t109 * t317 - t113 * t315;
+        let t320 = t111 * t315 - t109 * t316;
+        let t321 = t55 * t131.1 - t130;
+        let t322 = nalgebra::convert::<f64, T>(0.01_f64);
+        let t323 = t58 * t131.1 * t135.1;
+        let t324 = t59 * t131.1 * t135.0;
+        let t325 = t58 * t131.0 * t135.1;
+        let t326 = t59 * t131.0 * t135.0;
+        let t327 = t325 + t326;
+        let t328 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
+        let t329 = t133 - t130 + t323 + t324;
+        let t330 = t132 * t131.0 + t325 + t326;
+        let t331 = t133 + t323 + t324;
+        let t332 = t133 - t130 + t323 + t324 - ((t133 - t130));
+        let t333 = t134 + q[3] - t328 * t135.0 + t59 * t135.1 - ((t134 + q[3]));
+        let t334 = nalgebra::convert::<f64, T>(0.0079_f64);
+        let t335 = nalgebra::convert::<f64, T>(0.0001_f64);
+        let t336 = nalgebra::convert::<f64, T>(0.0007_f64);
+        let t337 = nalgebra::convert::<f64, T>(0.0048_f64);
+        let t338 = nalgebra::convert::<f64, T>(0.0114_f64);
+        let t339 = nalgebra::convert::<f64, T>(0.0013_f64);
+        let t340 = nalgebra::convert::<f64, T>(0.0086_f64);
+        let t341 = nalgebra::convert::<f64, T>(0.0078_f64);
+        let t342 = nalgebra::convert::<f64, T>(0.0196_f64);
+        let t343 = nalgebra::convert::<f64, T>(0.0023_f64);
+        let t344 = nalgebra::convert::<f64, T>(0.0087_f64);
+        let t345 = nalgebra::convert::<f64, T>(0.0355_f64);
+        let t346 = nalgebra::convert::<f64, T>(0.0003_f64);
+        let t347 = nalgebra::convert::<f64, T>(0.0049_f64);
+        let t348 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
+        let t349 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
+        let t350 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
         (
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
             t328,
             t329,
             t330,
@@ -15698,27 +12446,27 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t348,
             t349,
             t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
-            t360,
-            t361,
-            t362,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
         )
     };
     let (
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
+        t360,
+        t361,
+        t362,
+        t363,
+        t364,
+        t365,
+        t366,
+        t367,
+        t368,
         t369,
         t370,
         t371,
@@ -15740,71 +12488,73 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t387,
         t388,
         t389,
-        t390,
-        t391,
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
     ) = {
-        let t369 = t1 * t160;
-        let t370 = t1 * (t159 * t159 + t160 * t160);
-        let t371 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t372 = t5 * t174;
-        let t373 = t170 * t170;
-        let t374 = t174 * t174;
-        let t375 = t5 * (t373 + t374);
-        let t376 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t377 = nalgebra::convert::<f64, T>(0.0281_f64);
-        let t378 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t379 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t380 = t71.0 * (t171 * t71.1 - t376 * t71.0);
-        let t381 = t71.1 * (t172 - t377 * t71.1);
-        let t382 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t383 = t13 * t187;
-        let t384 = t188 * t188;
-        let t385 = t187 * t187;
-        let t386 = t13 * (t384 + t385);
-        let t387 = nalgebra::convert::<f64, T>(0.0372_f64);
-        let t388 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t389 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t390 = t71.0 * t79.1
-            * (t387 * t71.0 * t79.1 + t17 * t71.0 * t79.0 + t18 * t71.1);
-        let t391 = t71.0 * t79.0
-            * (t388 * t71.0 * t79.1 + t19 * t71.0 * t79.0 - t20 * t71.1);
-        let t392 = t71.1 * (t389 * t71.0 * t79.1 - t20 * t71.0 * t79.0 + t21 * t71.1);
-        let t393 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t394 = t22 * t213;
-        let t395 = t214 * t214;
-        let t396 = t213 * t213;
-        let t397 = t22 * (t395 + t396);
-        let t398 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t399 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t400 = nalgebra::convert::<f64, T>(0.0283_f64);
-        let t401 = nalgebra::convert::<f64, T>(0.0078_f64);
-        let t402 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t403 = t97 * (t12 * t97 + t0 * t98 + t398 * t71.0 * t79.0);
-        let t404 = t98 * (t0 * t97 + t26 * t98 - t399 * t71.0 * t79.0);
-        let t405 = t71.0 * t79.0 * (t27 * t98 - t25 * t97 - t400 * t71.0 * t79.0);
-        let t406 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t407 = t29 * t242;
-        let t408 = t244 * t244;
-        let t409 = t242 * t242;
+        let t351 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
+        let t352 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
+        let t353 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
+        let t354 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
+        let t355 = crate::trig::sin_cos(q[2]);
+        let t356 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t357 = t74.1 * t74.1 - t74.0 * t74.0;
+        let t358 = t84.1 * t84.1 - t84.0 * t84.0;
+        let t359 = t98.1 * t98.1 - t98.0 * t98.0;
+        let t360 = t107.1 * t107.1 - t107.0 * t107.0;
+        let t361 = t121.1 * t121.1 - t121.0 * t121.0;
+        let t362 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t363 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t364 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t365 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t366 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t367 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
+        let t368 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t369 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t370 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t371 = nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t135.1
+            + t370 * t135.0;
+        let t372 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64)
+            * (t135.1 * t135.1 - t135.0 * t135.0)
+            + nalgebra::convert::<f64, T>(0.00229_f64) * t135.1 * t135.0);
+        let t373 = (t8 * t135.0 - t368 * t135.1);
+        let t374 = nalgebra::convert::<f64, T>(0.16_f64) * t371;
+        let t375 = nalgebra::convert::<f64, T>(0.0062_f64)
+            + nalgebra::convert::<f64, T>(0.084_f64) + t371;
+        let t376 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t377 = t131.1 * t375;
+        let t378 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
+        let t379 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t361
+            + nalgebra::convert::<f64, T>(0.0027336295_f64) * t121.1 * t121.0;
+        let t380 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t121.0
+            - t366 * t121.1;
+        let t381 = t366 * t121.0
+            + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t121.1;
+        let t382 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t383 = t364 * t121.1 + t382 * t121.0;
+        let t384 = t364 * t121.0 - t365 * t121.1;
+        let t385 = t379;
+        let t386 = nalgebra::convert::<f64, T>(0.176_f64) * t383;
+        let t387 = nalgebra::convert::<f64, T>(0.09996_f64)
+            + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t383;
+        let t388 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t389 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t378 + t379;
         (
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
             t369,
             t370,
             t371,
@@ -15826,6 +12576,101 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t387,
             t388,
             t389,
+        )
+    };
+    let (
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+        t414,
+        t415,
+        t416,
+        t417,
+        t418,
+        t419,
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
+        t425,
+        t426,
+        t427,
+        t428,
+    ) = {
+        let t390 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
+            + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t386;
+        let t391 = nalgebra::convert::<f64, T>(0.01122881746_f64)
+            + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t378 - t385 + t386;
+        let t392 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
+            + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t380;
+        let t393 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t121.1
+            * t121.0 - nalgebra::convert::<f64, T>(0.00136681475_f64) * t361
+            - t141 * t384 - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t394 = t381 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t395 = t389 - t390;
+        let t396 = t369 * (t389 + t390);
+        let t397 = t369 * t360 * t395 - t376 * t107.1 * t107.0 * t392;
+        let t398 = t107.1 * t393 - t107.0 * t394;
+        let t399 = t107.0 * t393 + t107.1 * t394;
+        let t400 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t401 = t107.1 * t387 + t400 * t107.0;
+        let t402 = t397;
+        let t403 = t401 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t404 = nalgebra::convert::<f64, T>(0.05096_f64)
+            - ((t384 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+        let t405 = t107.0 * t387 - t388 * t107.1
+            - nalgebra::convert::<f64, T>(0.125195_f64);
+        let t406 = nalgebra::convert::<f64, T>(0.050414865_f64) + t396 + t397;
+        let t407 = nalgebra::convert::<f64, T>(0.04236840125_f64) + t391;
+        let t408 = t363 + t396 - t402;
+        let t409 = nalgebra::convert::<f64, T>(0.001493576_f64) + t398;
+        let t410 = t107.1 * t107.0 * t395 + t360 * t392
+            - nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t411 = nalgebra::convert::<f64, T>(0.007508112_f64) - t399;
+        let t412 = t406 - t407;
+        let t413 = t369 * (t406 + t407);
+        let t414 = t369 * t359 * t412 + t376 * t98.1 * t98.0 * t409;
+        let t415 = t98.1 * t410 - t98.0 * t411;
+        let t416 = t98.1 * t403 - t98.0 * t404;
+        let t417 = t98.0 * t403 + t98.1 * t404;
+        let t418 = t414;
+        let t419 = (t98.0 * t410 + t98.1 * t411);
+        let t420 = nalgebra::convert::<f64, T>(0.768_f64) * t405;
+        let t421 = nalgebra::convert::<f64, T>(0.165_f64) * t416;
+        let t422 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t423 = t422 * t416;
+        let t424 = t416 - nalgebra::convert::<f64, T>(0.35937_f64)
+            - nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t425 = nalgebra::convert::<f64, T>(0.3748415_f64)
+            + nalgebra::convert::<f64, T>(1.672704_f64) + t405;
+        let t426 = nalgebra::convert::<f64, T>(0.0982838_f64) - t417;
+        let t427 = nalgebra::convert::<f64, T>(0.06776391287_f64)
+            + nalgebra::convert::<f64, T>(0.642318336_f64) + t413 + t414 + t420;
+        let t428 = nalgebra::convert::<f64, T>(0.032445047_f64)
+            + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t408 - t421;
+        (
             t390,
             t391,
             t392,
@@ -15846,28 +12691,28 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t407,
             t408,
             t409,
+            t410,
+            t411,
+            t412,
+            t413,
+            t414,
+            t415,
+            t416,
+            t417,
+            t418,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
         )
     };
     let (
-        t410,
-        t411,
-        t412,
-        t413,
-        t414,
-        t415,
-        t416,
-        t417,
-        t418,
-        t419,
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
         t429,
         t430,
         t431,
@@ -15890,68 +12735,76 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t448,
         t449,
         t450,
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
+        t456,
+        t457,
+        t458,
+        t459,
+        t460,
+        t461,
+        t462,
+        t463,
+        t464,
+        t465,
+        t466,
+        t467,
     ) = {
-        let t410 = t29 * (t408 + t409);
-        let t411 = nalgebra::convert::<f64, T>(0.0023_f64);
-        let t412 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t413 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t414 = t114 * (t32 * t114 - t33 * t115 - t34 * t98);
-        let t415 = t115 * (t35 * t115 - t33 * t114 + t36 * t98);
-        let t416 = t98 * (t36 * t115 - t34 * t114 + t37 * t98);
-        let t417 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t418 = t38 * t281;
-        let t419 = t282 * t282;
-        let t420 = t281 * t281;
-        let t421 = t38 * (t419 + t420);
-        let t422 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t423 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t424 = t123 * (t41 * t123 + t9 * t124 + t57 * t115);
-        let t425 = t124 * (t9 * t123 + t43 * t124 + t422 * t115);
-        let t426 = t115 * (t42 * t123 + t44 * t124 + t423 * t115);
-        let t427 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t428 = t46 * t318;
-        let t429 = t319 * t319;
-        let t430 = t318 * t318;
-        let t431 = t46 * (t429 + t430);
-        let t432 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t433 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t434 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t435 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t436 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t437 = t140 * (t49 * t140 + t50 * t141 + t432 * t124);
-        let t438 = t141 * (t433 * t124 - t50 * t140 - t52 * t141);
-        let t439 = t124 * (t53 * t141 - t51 * t140 - t434 * t124);
-        let t440 = t55 * t351;
-        let t441 = t149.0 * t149.0;
-        let t442 = t55 * (t9 * t441 + t351 * t351);
-        let t443 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t444 = t59 * t362;
-        let t445 = t363 * t363;
-        let t446 = t362 * t362;
-        let t447 = t59 * (t445 + t446);
-        let t448 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t449 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t450 = t155.0 * (t448 * t155.0 + t63 * t155.1);
+        let t429 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
+            + nalgebra::convert::<f64, T>(0.671966361_f64) + t413 - t418 + t420 - t421;
+        let t430 = nalgebra::convert::<f64, T>(0.0277415678_f64)
+            + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t415 - t423
+            + t79 * t405;
+        let t431 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
+            - ((t98.1 * t98.0 * t412 - t359 * t409) + t82 * t417);
+        let t432 = t91 * t417 - t419
+            - nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t433 = t427 - t428;
+        let t434 = t369 * (t427 + t428);
+        let t435 = t369 * t358 * t433 - t376 * t84.1 * t84.0 * t430;
+        let t436 = t84.1 * t431 - t84.0 * t432;
+        let t437 = t84.0 * t431 + t84.1 * t432;
+        let t438 = t84.1 * t424 - t84.0 * t425;
+        let t439 = t84.0 * t424 + t84.1 * t425;
+        let t440 = t435;
+        let t441 = nalgebra::convert::<f64, T>(0.165_f64) * t438;
+        let t442 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t443 = nalgebra::convert::<f64, T>(0.08877_f64)
+            + nalgebra::convert::<f64, T>(0.6552975_f64) + t438;
+        let t444 = nalgebra::convert::<f64, T>(0.1268604_f64) - t426;
+        let t445 = t439 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t446 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t434 + t435;
+        let t447 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t442 + t429 + t441;
+        let t448 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t442 + t434 - t440
+            + t441;
+        let t449 = t79 * t426 - t436 - nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t450 = t84.1 * t84.0 * t433 + t358 * t430 - t82 * t439
+            - nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t451 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t437;
+        let t452 = t446 - t447;
+        let t453 = t369 * (t446 + t447);
+        let t454 = t369 * t357 * t452 - t376 * t74.1 * t74.0 * t449;
+        let t455 = t74.0 * t450;
+        let t456 = t74.1 * t451;
+        let t457 = t74.1 * t450 + t74.0 * t451;
+        let t458 = t74.1 * t443 - t74.0 * t444;
+        let t459 = t74.0 * t443 + t74.1 * t444;
+        let t460 = nalgebra::convert::<f64, T>(0.632_f64) * t445;
+        let t461 = t458 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t462 = nalgebra::convert::<f64, T>(0.0185402_f64)
+            + nalgebra::convert::<f64, T>(3.530036_f64) + t445;
+        let t463 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
+            + nalgebra::convert::<f64, T>(1.115491376_f64) + t453 + t454 + t460;
+        let t464 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t448;
+        let t465 = t369 * (t463 + t464);
+        let t466 = t68.1 * t461 + t68.0 * t462;
+        let t467 = (t369 * (t68.1 * t68.1 - t68.0 * t68.0) * (t463 - t464)
+            - t376 * t68.1 * t68.0
+                * (t70 * t458 - t457 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
         (
-            t410,
-            t411,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
             t429,
             t430,
             t431,
@@ -15974,26 +12827,26 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t448,
             t449,
             t450,
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
+            t456,
+            t457,
+            t458,
+            t459,
+            t460,
+            t461,
+            t462,
+            t463,
+            t464,
+            t465,
+            t466,
+            t467,
         )
     };
     let (
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        t459,
-        t460,
-        t461,
-        t462,
-        t463,
-        t464,
-        t465,
-        t466,
-        t467,
         t468,
         t469,
         t470,
@@ -16018,66 +12871,72 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t489,
         t490,
         t491,
+        t492,
+        t493,
+        t494,
+        t495,
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
+        t504,
+        t505,
+        t506,
     ) = {
-        let t451 = t155.1 * (t449 * t155.0 + t66 * t155.1);
-        let t452 = crate::trig::sin_cos(q[2]);
-        let t453 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t454 = t1 * t159;
-        let t455 = t5 * t170;
-        let t456 = t8 * t70.1 * t71.1 + t171 * t70.1 * t71.0 - t378 * t70.0;
-        let t457 = t163 + t377 * t70.1 * t71.0 + t379 * t70.0;
-        let t458 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t459 = t9 * t70.1 * t71.1 - t379 * t70.1 * t71.0 - t458 * t70.0;
-        let t460 = t8 * t70.0 * t71.1 + t171 * t70.0 * t71.0 + t9 * t70.1;
-        let t461 = t11 * t70.1 - t169 - t377 * t70.0 * t71.0;
-        let t462 = t175 * t175;
-        let t463 = t13 * t188;
-        let t464 = t13 * t190;
-        let t465 = t16 * t80 + t17 * t81 - t18 * t70.1 * t71.0;
-        let t466 = t17 * t80 + t19 * t81 + t20 * t70.1 * t71.0;
-        let t467 = t20 * t81 - t18 * t80 + t21 * t70.1 * t71.0;
-        let t468 = t16 * t82 - t17 * t83 - t18 * t70.0 * t71.0;
-        let t469 = t19 * t83 - t17 * t82 - t20 * t70.0 * t71.0;
-        let t470 = t21 * t70.0 * t71.0 - t18 * t82 - t20 * t83;
-        let t471 = t80 * t465;
-        let t472 = t81 * t466;
-        let t473 = t70.1 * t71.0 * t467;
-        let t474 = t82 * t465;
-        let t475 = t83 * t466;
-        let t476 = t70.0 * t71.0 * t467;
-        let t477 = t71.0 * t79.1 * t465;
-        let t478 = t71.0 * t79.0 * t466;
-        let t479 = t71.1 * t467;
-        let t480 = t82 * t468;
-        let t481 = t83 * t469;
-        let t482 = t70.0 * t71.0 * t470;
-        let t483 = t71.0 * t79.1 * t468;
-        let t484 = t71.0 * t79.0 * t469;
-        let t485 = t71.1 * t470;
-        let t486 = t190 * t190;
-        let t487 = t13 * (t384 + t486);
-        let t488 = t382 * t187 * t188;
-        let t489 = t382 * t187 * t190;
-        let t490 = t13 * (t385 + t486);
-        let t491 = t382 * t188 * t190;
+        let t468 = (t68.0
+            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t74.1 * t74.0 * t452
+                + t357 * t449)
+            + t68.1
+                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t70 * t459
+                    - ((t455 - t456))));
+        let t469 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t466;
+        let t470 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
+            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t459;
+        let t471 = t67.1 * t469;
+        let t472 = t67.0 * t470;
+        let t473 = t471 - t472;
+        let t474 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t131.0 * t375 + t67.0 * t469
+            + t67.1 * t470);
+        let t475 = t67.1 * t470 + t67.0 * t469;
+        let t476 = t68.1 * t462 - t68.0 * t461;
+        let t477 = t466;
+        let t478 = t67.1 * t476;
+        let t479 = t74.1 * t444 + t74.0 * t443;
+        let t480 = t68.0 * t479;
+        let t481 = (t68.0 * (t457 - t69 * t458) - t68.1 * t448);
+        let t482 = t67.1 * t68.1 * t479 + t67.0 * t458;
+        let t483 = t67.1 * t458 - t67.0 * t68.1 * t479;
+        let t484 = t84.1 * t425 + t84.0 * t424;
+        let t485 = t429 + t82 * t438;
+        let t486 = t68.0 * t438 - t68.1 * t74.1 * t484;
+        let t487 = (t68.0 * t74.1 * t484 + t68.1 * t438);
+        let t488 = (t68.0 * (t74.1 * t436 + t74.0 * t485 + t69 * t74.0 * t484)
+            - t68.1 * t437);
+        let t489 = t67.1 * t486 + t67.0 * t74.0 * t484;
+        let t490 = t67.0 * t486 - t67.1 * t74.0 * t484;
+        let t491 = t98.1 * t404 + t98.0 * t403;
+        let t492 = t79 * t416;
+        let t493 = t415 - t423;
+        let t494 = t408 - t82 * t416;
+        let t495 = t422 * t491 - t419;
+        let t496 = t84.0 * t493;
+        let t497 = t84.1 * t494;
+        let t498 = t84.1 * t493 - t84.0 * t494;
+        let t499 = t82 * t84.0 * t491 - t495;
+        let t500 = t74.1 * t84.1 * t491 + t74.0 * t416;
+        let t501 = t74.1 * t416 - t74.0 * t84.1 * t491;
+        let t502 = t68.1 * t500 + t68.0 * t84.0 * t491;
+        let t503 = (t68.1 * t84.0 * t491 - t68.0 * t500);
+        let t504 = (t68.0 * (t74.1 * t498 - t74.0 * t499 - t69 * t501)
+            - t68.1 * (t492 + t496 + t497));
+        let t505 = t67.1 * t502 + t67.0 * t501;
+        let t506 = t67.1 * t501 - t67.0 * t502;
         (
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            t459,
-            t460,
-            t461,
-            t462,
-            t463,
-            t464,
-            t465,
-            t466,
-            t467,
             t468,
             t469,
             t470,
@@ -16102,24 +12961,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t489,
             t490,
             t491,
+            t492,
+            t493,
+            t494,
+            t495,
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
+            t504,
+            t505,
+            t506,
         )
     };
     let (
-        t492,
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
-        t504,
-        t505,
-        t506,
         t507,
         t508,
         t509,
@@ -16146,64 +13005,61 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t530,
         t531,
         t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
     ) = {
-        let t492 = t22 * t214;
-        let t493 = t22 * t215;
-        let t494 = t12 * t93 + t0 * t94 - t398 * t81;
-        let t495 = t0 * t93 + t26 * t94 + t399 * t81;
-        let t496 = t27 * t94 - t25 * t93 + t400 * t81;
-        let t497 = t12 * t95 + t0 * t96 + t398 * t83;
-        let t498 = t0 * t95 + t26 * t96 - t399 * t83;
-        let t499 = t27 * t96 - t25 * t95 - t400 * t83;
-        let t500 = t93 * t494;
-        let t501 = t94 * t495;
-        let t502 = t81 * t496;
-        let t503 = t95 * t494;
-        let t504 = t96 * t495;
-        let t505 = t83 * t496;
-        let t506 = t97 * t494;
-        let t507 = t98 * t495;
-        let t508 = t71.0 * t79.0 * t496;
-        let t509 = t95 * t497;
-        let t510 = t96 * t498;
-        let t511 = t83 * t499;
-        let t512 = t97 * t497;
-        let t513 = t98 * t498;
-        let t514 = t71.0 * t79.0 * t499;
-        let t515 = t215 * t215;
-        let t516 = t22 * (t395 + t515);
-        let t517 = t393 * t213 * t214;
-        let t518 = t393 * t213 * t215;
-        let t519 = t22 * (t396 + t515);
-        let t520 = t393 * t214 * t215;
-        let t521 = t29 * t244;
-        let t522 = t29 * t246;
-        let t523 = t32 * t110 + t33 * t111 - t34 * t94;
-        let t524 = t36 * t94 - t33 * t110 - t35 * t111;
-        let t525 = t37 * t94 - t34 * t110 - t36 * t111;
-        let t526 = t32 * t112 - t33 * t113 - t34 * t96;
-        let t527 = t35 * t113 - t33 * t112 + t36 * t96;
-        let t528 = t36 * t113 - t34 * t112 + t37 * t96;
-        let t529 = t110 * t523;
-        let t530 = t111 * t524;
-        let t531 = t94 * t525;
-        let t532 = t112 * t523;
+        let t507 = t400 * t107.1 - t107.0 * t387;
+        let t508 = (t98.0 * t398 - t98.1 * t391);
+        let t509 = t79 * t98.0 * t507;
+        let t510 = t82 * t401;
+        let t511 = t422 * t98.1 * t507;
+        let t512 = t98.1 * t398 + t98.0 * t391 - t422 * t98.0 * t507;
+        let t513 = t399 - t82 * t98.0 * t507;
+        let t514 = t84.0 * t512;
+        let t515 = t84.1 * t513;
+        let t516 = t84.1 * t512 - t84.0 * t513;
+        let t517 = t84.1 * t98.1 * t507 - t84.0 * t401;
+        let t518 = t84.0 * t98.1 * t507 + t84.1 * t401;
+        let t519 = (t508 + t510 + t511) - t82 * t518;
+        let t520 = t74.1 * t517 - t74.0 * t98.0 * t507;
+        let t521 = t74.0 * t517 + t74.1 * t98.0 * t507;
+        let t522 = t68.1 * t520 + t68.0 * t518;
+        let t523 = (t68.0 * t520 - t68.1 * t518);
+        let t524 = (t68.0 * (t74.1 * t516 - t74.0 * t519 - t69 * t521)
+            - t68.1 * (t509 + t514 + t515));
+        let t525 = t67.1 * t522 - t67.0 * t521;
+        let t526 = t67.0 * t522 + t67.1 * t521;
+        let t527 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t528 = t382 * t121.1 - t527 * t121.0;
+        let t529 = nalgebra::convert::<f64, T>(0.0071946239_f64) + t141 * t383;
+        let t530 = t107.1 * t380 + t107.0 * t529;
+        let t531 = t107.0 * t380 - t107.1 * t529;
+        let t532 = t98.1 * t107.1 * t528 + t98.0 * t383;
+        let t533 = t98.0 * t107.1 * t528 - t98.1 * t383;
+        let t534 = (t98.0 * t530 + t98.1 * t381);
+        let t535 = t79 * t533;
+        let t536 = t82 * t107.0 * t528;
+        let t537 = t422 * t532;
+        let t538 = t98.1 * t530 - t98.0 * t381 - t422 * t533;
+        let t539 = t531 - t82 * t533;
+        let t540 = t84.0 * t538;
+        let t541 = t84.1 * t539;
+        let t542 = t84.1 * t538 - t84.0 * t539;
+        let t543 = t84.1 * t532 - t84.0 * t107.0 * t528;
+        let t544 = t84.0 * t532 + t84.1 * t107.0 * t528;
+        let t545 = (t534 + t536 + t537) - t82 * t544;
         (
-            t492,
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
-            t504,
-            t505,
-            t506,
             t507,
             t508,
             t509,
@@ -16230,22 +13086,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t530,
             t531,
             t532,
+            t533,
+            t534,
+            t535,
+            t536,
+            t537,
+            t538,
+            t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
         )
     };
     let (
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
         t546,
         t547,
         t548,
@@ -16274,62 +13130,60 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t571,
         t572,
         t573,
+        t574,
+        t575,
+        t576,
+        t577,
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
     ) = {
-        let t533 = t113 * t524;
-        let t534 = t96 * t525;
-        let t535 = t114 * t523;
-        let t536 = t115 * t524;
-        let t537 = t98 * t525;
-        let t538 = t112 * t526;
-        let t539 = t113 * t527;
-        let t540 = t96 * t528;
-        let t541 = t114 * t526;
-        let t542 = t115 * t527;
-        let t543 = t98 * t528;
-        let t544 = t246 * t246;
-        let t545 = t29 * (t408 + t544);
-        let t546 = t406 * t242 * t244;
-        let t547 = t406 * t242 * t246;
-        let t548 = t29 * (t409 + t544);
-        let t549 = t406 * t244 * t246;
-        let t550 = t38 * t282;
-        let t551 = t38 * t283;
-        let t552 = t41 * t119 + t9 * t120 - t57 * t111;
-        let t553 = t9 * t119 + t43 * t120 - t422 * t111;
-        let t554 = t423 * t111 - t42 * t119 - t44 * t120;
-        let t555 = t41 * t121 + t9 * t122 + t57 * t113;
-        let t556 = t9 * t121 + t43 * t122 + t422 * t113;
-        let t557 = t42 * t121 + t44 * t122 + t423 * t113;
-        let t558 = t119 * t552;
-        let t559 = t120 * t553;
-        let t560 = t111 * t554;
-        let t561 = t121 * t552;
-        let t562 = t122 * t553;
-        let t563 = t113 * t554;
-        let t564 = t123 * t552;
-        let t565 = t124 * t553;
-        let t566 = t115 * t554;
-        let t567 = t121 * t555;
-        let t568 = t122 * t556;
-        let t569 = t113 * t557;
-        let t570 = t123 * t555;
-        let t571 = t124 * t556;
-        let t572 = t115 * t557;
-        let t573 = t283 * t283;
+        let t546 = t74.1 * t543 - t74.0 * t533;
+        let t547 = t74.0 * t543 + t74.1 * t533;
+        let t548 = t68.1 * t546 + t68.0 * t544;
+        let t549 = (t68.0 * t546 - t68.1 * t544);
+        let t550 = (t68.0 * (t74.1 * t542 - t74.0 * t545 - t69 * t547)
+            - t68.1 * (t535 + t540 + t541));
+        let t551 = t67.1 * t548 - t67.0 * t547;
+        let t552 = t67.0 * t548 + t67.1 * t547;
+        let t553 = t131.0 * t375;
+        let t554 = t370 * t135.1
+            - nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t135.0;
+        let t555 = t371;
+        let t556 = t131.1 * t554;
+        let t557 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t558 = t356 * t68.0 * t74.1 * t84.1 - t557 * t68.1 * t84.0;
+        let t559 = t557 * t68.1 * t84.1 + t557 * t68.0 * t74.1 * t84.0;
+        let t560 = t98.1 * t558 - t557 * t68.0 * t74.0 * t98.0;
+        let t561 = t557 * t68.0 * t74.0 * t98.1 + t98.0 * t558;
+        let t562 = t107.1 * t560 - t107.0 * t559;
+        let t563 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+        let t564 = nalgebra::convert::<f64, T>(0.0259_f64);
+        let t565 = nalgebra::convert::<f64, T>(0.0002_f64);
+        let t566 = nalgebra::convert::<f64, T>(0.2494_f64);
+        let t567 = nalgebra::convert::<f64, T>(0.0361_f64);
+        let t568 = nalgebra::convert::<f64, T>(0.0128_f64);
+        let t569 = nalgebra::convert::<f64, T>(0.0108_f64);
+        let t570 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
+        let t571 = t362 + t465 - t467 + t65 * t473;
+        let t572 = t65 * t67.0 * t476 - t468;
+        let t573 = t65 * t483 - t481;
+        let t574 = t65 * t490 - t488;
+        let t575 = t65 * t506 - t504;
+        let t576 = t65 * t526 - t524;
+        let t577 = t65 * t552 - t550;
+        let t578 = nalgebra::convert::<f64, T>(0.011137000000000001_f64);
+        let t579 = t578 + t372 + t374 - t130 * t131.1 * t375;
+        let t580 = t373 + t130 * t131.0 * t554;
+        let t581 = t455 - t456 - t70 * t479;
+        let t582 = t74.0 * t436 - t74.1 * t485 - t70 * t74.1 * t484;
+        let t583 = t74.0 * t498 + t74.1 * t499 - t70 * t500;
+        let t584 = t74.0 * t516 + t74.1 * t519 + t70 * t520;
         (
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-            t539,
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
             t546,
             t547,
             t548,
@@ -16358,20 +13212,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t571,
             t572,
             t573,
+            t574,
+            t575,
+            t576,
+            t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
         )
     };
     let (
-        t574,
-        t575,
-        t576,
-        t577,
-        t578,
-        t579,
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
         t585,
         t586,
         t587,
@@ -16402,60 +13256,60 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t612,
         t613,
         t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
+        t620,
+        t621,
+        t622,
+        t623,
     ) = {
-        let t574 = t38 * (t419 + t573);
-        let t575 = t417 * t281 * t282;
-        let t576 = t417 * t281 * t283;
-        let t577 = t38 * (t420 + t573);
-        let t578 = t417 * t282 * t283;
-        let t579 = t46 * t319;
-        let t580 = t46 * t320;
-        let t581 = t49 * t136 - t50 * t137 + t432 * t120;
-        let t582 = t52 * t137 - t50 * t136 + t433 * t120;
-        let t583 = t51 * t136 + t53 * t137 + t434 * t120;
-        let t584 = t49 * t138 + t50 * t139 + t432 * t122;
-        let t585 = t433 * t122 - t50 * t138 - t52 * t139;
-        let t586 = t53 * t139 - t51 * t138 - t434 * t122;
-        let t587 = t136 * t581;
-        let t588 = t137 * t582;
-        let t589 = t120 * t583;
-        let t590 = t138 * t581;
-        let t591 = t139 * t582;
-        let t592 = t122 * t583;
-        let t593 = t140 * t581;
-        let t594 = t141 * t582;
-        let t595 = t124 * t583;
-        let t596 = t138 * t584;
-        let t597 = t139 * t585;
-        let t598 = t122 * t586;
-        let t599 = t140 * t584;
-        let t600 = t141 * t585;
-        let t601 = t124 * t586;
-        let t602 = t320 * t320;
-        let t603 = t46 * (t429 + t602);
-        let t604 = t427 * t318 * t319;
-        let t605 = t590 - t591 + t592 - t604;
-        let t606 = t427 * t318 * t320;
-        let t607 = t593 - t594 + t595 - t606;
-        let t608 = t46 * (t430 + t602);
-        let t609 = t427 * t319 * t320;
-        let t610 = t599 - t600 - t601 - t609;
-        let t611 = nalgebra::convert::<f64, T>(0.0062_f64) * t149.0;
-        let t612 = t59 * t363;
-        let t613 = t62 * t149.1 * t155.1 - t378 * t149.0 - t63 * t149.1 * t155.0;
-        let t614 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64);
+        let t585 = t74.0 * t542 + t74.1 * t545 + t70 * t546;
+        let t586 = t492 + t496 + t497;
+        let t587 = t509 + t514 + t515;
+        let t588 = t535 + t540 + t541;
+        let t589 = t508 + t510 + t511;
+        let t590 = t534 + t536 + t537;
+        let t591 = (t2 * nu[3] * t67.1 - t32 * nu[3] * t67.0);
+        let t592 = t591 + nu[1] * t140;
+        let t593 = nalgebra::convert::<f64, T>(0.0039_f64) * nu[3] * t67.0
+            + t32 * nu[3] * t67.1 + nu[1] * t139;
+        let t594 = t591 + nu[1] * t138;
+        let t595 = t139 * t592;
+        let t596 = t140 * t593;
+        let t597 = t138 * t593;
+        let t598 = t139 * t594;
+        let t599 = t150 * nu[3] * t67.0 * t68.1;
+        let t600 = t150 * nu[4] * t67.1 * t68.0;
+        let t601 = t6 * nu[3] * t67.0 * t68.0;
+        let t602 = t144 * nu[4] * t67.1 * t68.1;
+        let t603 = t146 * nu[3] * t67.1;
+        let t604 = t150 * nu[4] * t67.0 * t68.0 - t5 * nu[3] * t67.1 * t68.1
+            + t144 * nu[3] * t67.1 * t68.0 + t144 * nu[4] * t67.0 * t68.1
+            - t146 * nu[3] * t67.0;
+        let t605 = t604;
+        let t606 = t605 + nu[1] * t151;
+        let t607 = t599 + t600 - t601 + t602 - t603 - nu[1] * t149;
+        let t608 = t605 + nu[1] * t148;
+        let t609 = t150 * nu[4] * t68.1;
+        let t610 = t609 - t6 * nu[4] * t68.0;
+        let t611 = nu[3] * t67.0 * t148 - nu[3] * t67.1 * t149 - t67.0 * t604
+            - t67.1 * (t599 + t600 - t601 + t602 - t603);
+        let t612 = t67.1 * t610 - nu[3] * t67.0 * t152 - nu[1] * t67.0 * t152;
+        let t613 = nu[3] * t67.1 * t152 + t67.0 * t610 + nu[1] * t67.1 * t152;
+        let t614 = t149 * t606;
+        let t615 = t151 * t607;
+        let t616 = t148 * t607;
+        let t617 = t67.0 * t152 * t607;
+        let t618 = t149 * t608;
+        let t619 = t149 * t612;
+        let t620 = nu[1] * t68.0 + nu[3] * t68.0;
+        let t621 = nu[1] * t68.1 + nu[3] * t68.1;
+        let t622 = t5 * t621;
+        let t623 = t10 * nu[4];
         (
-            t574,
-            t575,
-            t576,
-            t577,
-            t578,
-            t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
             t585,
             t586,
             t587,
@@ -16486,18 +13340,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t612,
             t613,
             t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
+            t620,
+            t621,
+            t622,
+            t623,
         )
     };
     let (
-        t615,
-        t616,
-        t617,
-        t618,
-        t619,
-        t620,
-        t621,
-        t622,
-        t623,
         t624,
         t625,
         t626,
@@ -16530,81 +13384,93 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t653,
         t654,
         t655,
+        t656,
+        t657,
+        t658,
+        t659,
+        t660,
+        t661,
+        t662,
     ) = {
-        let t615 = t9 * t149.1 * t155.1 - t614 * t149.0 + t65 * t149.1 * t155.0;
-        let t616 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t617 = t66 * t149.1 * t155.0 - t63 * t149.1 * t155.1 - t616 * t149.0;
-        let t618 = t9 * t149.1 + t62 * t149.0 * t155.1 - t63 * t149.0 * t155.0;
-        let t619 = t65 * t149.1 - t63 * t149.0 * t155.1 + t66 * t149.0 * t155.0;
-        let t620 = t364 * t364;
-        let t621 = t149.0 * t155.1 * t613 + t149.1 * t615 + t149.0 * t155.0 * t617
-            - t443 * t362 * t363;
-        let t622 = (nalgebra::convert::<f64, T>(0.0855_f64) + t454 + t455 + t463 + t492
-            + t521 + t550 + t579 + t611 + t612);
-        let t623 = t161 * (t369 + t372 + t383 + t394 + t407 + t418 + t428);
-        let t624 = t4 + t370 + t375 - t380 - t381 + t386 + t390 + t391 + t392 + t397
-            + t403 + t404 - t405 + t410 + t414 + t415 + t416 + t421 + t424 + t425 + t426
-            + t431 + t437 - t438 - t439 - t623;
-        let t625 = (t454 + t455 + t463 + t492 + t521 + t550 + t579);
-        let t626 = t369 - nalgebra::convert::<f64, T>(1.477256_f64) + t372 + t383 + t394
-            + t407 + t418 + t428;
-        let t627 = t372 + t383 + t394 + t407 + t418 + t428;
-        let t628 = t455 + t463 + t492 + t521 + t550 + t579;
-        let t629 = t5 * t175 + t464 + t493 + t522 + t551 + t580;
-        let t630 = t70.0 * t71.1 * t456 + t70.0 * t71.0 * t457 + t70.1 * t459
-            - t371 * t170 * t174 + t474 - t475 + t476 - t488 + t503 + t504 - t505 - t517
-            + t532 + t533 + t534 - t546 + t561 + t562 - t563 - t575 + t590 - t591 + t592
-            - t604;
-        let t631 = t70.0
-            * (t71.1 * t457 - t71.0 * t456 - t371 * t174 * t175 - t477 - t478 + t479
-                - t489 + t506 + t507 - t508 - t518 + t535 + t536 + t537 - t547 + t564
-                + t565 - t566 - t576 + t593 - t594 + t595 - t606);
-        let t632 = t70.1
-            * (t484 - t71.0 * t460 - t71.1 * t461 - t371 * t170 * t175 - t483 + t485
-                - t491 + t512 + t513 - t514 - t520 + t541 + t542 + t543 - t549 + t570
-                + t571 + t572 - t578 + t599 - t600 - t601 - t609);
-        let t633 = t69 * t70.0 * t627;
-        let t634 = t69 * t70.1 * t628;
-        let t635 = t632 - t631 - t633 + t634;
-        let t636 = nalgebra::convert::<f64, T>(11.817_f64);
-        let t637 = t70.1 * t629 - t636 * t69 * t70.1;
-        let t638 = t70.0 * t629 - t636 * t69 * t70.0;
-        let t639 = nalgebra::convert::<f64, T>(1.039896_f64) * t70.1
-            - ((t70.1 * t627 + t70.0 * t628));
-        let t640 = t73 * t70.0 * t71.1 * t71.0 - t70.0 * t71.0 * t78;
-        let t641 = t70.1 * t71.0 * t78 - t71.1 * t77;
-        let t642 = t70.0 * t71.0 * t77 - t72 * t70.1 * t70.0 * t71.0 * t71.0;
-        let t643 = nalgebra::convert::<f64, T>(11.171000000000001_f64);
-        let t644 = t383 + t394 + t407 + t418 + t428;
-        let t645 = t463 + t492 + t521 + t550 + t579;
-        let t646 = t464 + t493 + t522 + t551 + t580;
-        let t647 = t474 - t475 + t476 - t488 + t503 + t504 - t505 - t517 + t532 + t533
-            + t534 - t546 + t561 + t562 - t563 - t575 + t590 - t591 + t592 - t604;
-        let t648 = t479 - t477 - t478 - t489 + t506 + t507 - t508 - t518 + t535 + t536
-            + t537 - t547 + t564 + t565 - t566 - t576 + t593 - t594 + t595 - t606;
-        let t649 = t484 - t483 + t485 - t491 + t512 + t513 - t514 - t520 + t541 + t542
-            + t543 - t549 + t570 + t571 + t572 - t578 + t599 - t600 - t601 - t609;
-        let t650 = t70.1 * t71.0 * t648;
-        let t651 = t70.0 * t71.0 * t649;
-        let t652 = t71.1
-            * (t386 + t390 + t391 + t392 + t397 + t403 + t404 - t405 + t410 + t414 + t415
-                + t416 + t421 + t424 + t425 + t426 + t431 + t437 - t438 - t439);
-        let t653 = t641 * t644;
-        let t654 = t640 * t645;
-        let t655 = t70.1 * t71.0
-            * (t471 + t472 + t473 + t487 + t500 + t501 + t502 + t516 + t529 - t530 + t531
-                + t545 + t558 + t559 + t560 + t574 + t587 + t588 + t589 + t603)
-            + t70.0 * t71.0 * t647 + t71.1 * t648 + t642 * t645 - t641 * t646;
+        let t624 = t8 * t620;
+        let t625 = t150 * nu[4];
+        let t626 = t8 * t621;
+        let t627 = t5 * nu[4];
+        let t628 = t336 * t620;
+        let t629 = t335 * t621;
+        let t630 = t10 * t620;
+        let t631 = t334 * nu[4];
+        let t632 = t7 * t621;
+        let t633 = t150 * t620;
+        let t634 = t9 * nu[4];
+        let t635 = t336 * t621;
+        let t636 = nalgebra::convert::<f64, T>(0.0281_f64) * t620;
+        let t637 = t564 * t621;
+        let t638 = t335 * nu[4];
+        let t639 = t11 * t620;
+        let t640 = t335 * nu[4] * t68.1;
+        let t641 = t10 * nu[4] * t68.0;
+        let t642 = t68.0
+            * (t623 + t637
+                + t369
+                    * (t623 - ((t623 + t637))
+                        + nalgebra::convert::<f64, T>(0.0062_f64) * t620
+                        - nalgebra::convert::<f64, T>(0.0202_f64) * t621));
+        let t643 = t68.1
+            * (t369
+                * ((t638 + t639) - ((t622 - t7 * t620 + t8 * nu[4])) - t150 * t621
+                    - t9 * t620) - t638 - t639);
+        let t644 = t68.0
+            * (t334 * nu[4] * t68.1 + t5 * nu[4] * t68.0
+                + t68.0 * (t629 - t627 + t369 * (t625 - t626 - ((t629 - t627))))
+                + t68.1
+                    * (t369
+                        * ((t624 + t631) - t624
+                            - nalgebra::convert::<f64, T>(0.0022000000000000006_f64)
+                                * nu[4] - nalgebra::convert::<f64, T>(0.0014_f64) * t621)
+                        - t624 - t631));
+        let t645 = t68.1
+            * (t609 + t9 * nu[4] * t68.0
+                - t68.0
+                    * (t634 + t635
+                        + t369
+                            * (t7 * nu[4] - ((t11 * nu[4] - t624 - t10 * t621))
+                                + t335 * t620 - ((t634 + t635))))
+                - t68.1 * (t625 - t630 + t369 * (t628 - t627 - ((t625 - t630)))));
+        let t646 = t68.0
+            * (t369
+                * ((t632 + t633) - ((t5 * t620 - t9 * t621 + t623)) - t336 * nu[4]
+                    - t11 * t621) - t632 - t633);
+        let t647 = t68.1
+            * (t622 + t636
+                + t369
+                    * (t622 - ((t622 + t636)) + t565 * nu[4]
+                        + nalgebra::convert::<f64, T>(0.018_f64) * t620));
+        let t648 = nu[3] * t67.0 * t68.1 * t74.1 + nu[4] * t67.1 * t68.0 * t74.1
+            + nu[5] * t67.1 * t68.1 * t74.0 + nu[3] * t67.1 * t74.0
+            + nu[5] * t67.0 * t74.1;
+        let t649 = nu[3] * t67.0 * t68.1 * t74.0 + nu[4] * t67.1 * t68.0 * t74.0
+            - nu[5] * t67.1 * t68.1 * t74.1 - nu[3] * t67.1 * t74.1
+            + nu[5] * t67.0 * t74.0;
+        let t650 = nu[3] * t67.1 * t68.1 * t74.1 - nu[4] * t67.0 * t68.0 * t74.1
+            - nu[5] * t67.0 * t68.1 * t74.0 - nu[3] * t67.0 * t74.0
+            + nu[5] * t67.1 * t74.1;
+        let t651 = nu[4] * t67.0 * t68.0 * t74.0 - nu[3] * t67.1 * t68.1 * t74.0
+            - nu[5] * t67.0 * t68.1 * t74.1 - nu[3] * t67.0 * t74.1
+            - nu[5] * t67.1 * t74.0;
+        let t652 = t13 * t648;
+        let t653 = t14 * t649;
+        let t654 = t13 * t650;
+        let t655 = t14 * t651;
+        let t656 = t566 * nu[3] * t67.0 * t68.0;
+        let t657 = t160 * nu[4] * t67.1 * t68.1;
+        let t658 = t654 + t655 + t160 * nu[3] * t67.1 * t68.0
+            + t160 * nu[4] * t67.0 * t68.1;
+        let t659 = t658;
+        let t660 = t659 + nu[1] * t162;
+        let t661 = t653 - t652 - t656 + t657 - nu[1] * t163;
+        let t662 = t659 + nu[1] * t165;
         (
-            t615,
-            t616,
-            t617,
-            t618,
-            t619,
-            t620,
-            t621,
-            t622,
-            t623,
             t624,
             t625,
             t626,
@@ -16637,16 +13503,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t653,
             t654,
             t655,
+            t656,
+            t657,
+            t658,
+            t659,
+            t660,
+            t661,
+            t662,
         )
     };
     let (
-        t656,
-        t657,
-        t658,
-        t659,
-        t660,
-        t661,
-        t662,
         t663,
         t664,
         t665,
@@ -16681,77 +13547,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t694,
         t695,
         t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
     ) = {
-        let t656 = t70.1 * t71.0 * t647
-            + t70.0 * t71.0
-                * (t480 + t481 + t482 + t490 + t509 + t510 - t511 + t519 + t538 + t539
-                    + t540 + t548 + t567 + t568 + t569 + t577 + t596 - t597 - t598
-                    + t608) + t71.1 * t649 + t640 * t646 - t642 * t644;
-        let t657 = t650 + t651 + t652 + t653 - t654;
-        let t658 = t643 * t640 - ((t71.1 * t645 - t70.0 * t71.0 * t646));
-        let t659 = t643 * t641 - ((t70.1 * t71.0 * t646 - t71.1 * t644));
-        let t660 = t643 * t642 - ((t70.0 * t71.0 * t644 - t70.1 * t71.0 * t645));
-        let t661 = t83 * t91 - t71.0 * t79.0 * t90;
-        let t662 = t81 * t91 + t71.0 * t79.0 * t89;
-        let t663 = t83 * t89 + t81 * t90;
-        let t664 = nalgebra::convert::<f64, T>(7.943_f64);
-        let t665 = t394 + t407 + t418 + t428;
-        let t666 = t492 + t521 + t550 + t579;
-        let t667 = t493 + t522 + t551 + t580;
-        let t668 = t503 + t504 - t505 - t517 + t532 + t533 + t534 - t546 + t561 + t562
-            - t563 - t575 + t590 - t591 + t592 - t604;
-        let t669 = t506 + t507 - t508 - t518 + t535 + t536 + t537 - t547 + t564 + t565
-            - t566 - t576 + t593 - t594 + t595 - t606;
-        let t670 = t512 + t513 - t514 - t520 + t541 + t542 + t543 - t549 + t570 + t571
-            + t572 - t578 + t599 - t600 - t601 - t609;
-        let t671 = t81 * t669;
-        let t672 = t83 * t670;
-        let t673 = t71.0 * t79.0
-            * (t397 + t403 + t404 - t405 + t410 + t414 + t415 + t416 + t421 + t424 + t425
-                + t426 + t431 + t437 - t438 - t439);
-        let t674 = t662 * t665;
-        let t675 = t661 * t666;
-        let t676 = t81
-            * (t500 + t501 + t502 + t516 + t529 - t530 + t531 + t545 + t558 + t559 + t560
-                + t574 + t587 + t588 + t589 + t603) - t83 * t668 - t71.0 * t79.0 * t669
-            - t663 * t666 - t662 * t667;
-        let t677 = t81 * t668
-            - t83
-                * (t509 + t510 - t511 + t519 + t538 + t539 + t540 + t548 + t567 + t568
-                    + t569 + t577 + t596 - t597 - t598 + t608) - t71.0 * t79.0 * t670
-            + t661 * t667 + t663 * t665;
-        let t678 = t671 - t672 - t673 + t674 - t675;
-        let t679 = t664 * t661 - ((t83 * t667 - t71.0 * t79.0 * t666));
-        let t680 = t664 * t662 - ((t81 * t667 + t71.0 * t79.0 * t665));
-        let t681 = (t83 * t665 + t81 * t666) - t664 * t663;
-        let t682 = t98 * t107 - t96 * t108;
-        let t683 = t94 * t108 - t98 * t106;
-        let t684 = t96 * t106 - t94 * t107;
-        let t685 = nalgebra::convert::<f64, T>(4.356_f64);
-        let t686 = t407 + t418 + t428;
-        let t687 = t521 + t550 + t579;
-        let t688 = t522 + t551 + t580;
-        let t689 = t532 + t533 + t534 - t546 + t561 + t562 - t563 - t575 + t590 - t591
-            + t592 - t604;
-        let t690 = t535 + t536 + t537 - t547 + t564 + t565 - t566 - t576 + t593 - t594
-            + t595 - t606;
-        let t691 = t541 + t542 + t543 - t549 + t570 + t571 + t572 - t578 + t599 - t600
-            - t601 - t609;
-        let t692 = t94 * t690;
-        let t693 = t96 * t691;
-        let t694 = t98
-            * (t410 + t414 + t415 + t416 + t421 + t424 + t425 + t426 + t431 + t437 - t438
-                - t439);
-        let t695 = t683 * t686;
-        let t696 = t682 * t687;
+        let t663 = t157 * nu[4] * t68.1 * t74.1;
+        let t664 = t13 * nu[5] * t68.0 * t74.0;
+        let t665 = t14 * nu[4] * t68.1 * t74.0;
+        let t666 = t14 * nu[5] * t68.0 * t74.1;
+        let t667 = t566 * nu[4] * t68.0;
+        let t668 = t664 - t663 + t665 + t666 - t667;
+        let t669 = nu[3] * t67.0 * t165 - nu[3] * t67.1 * t163 - t67.0 * t658
+            - t67.1 * (t653 - t652 - t656 + t657);
+        let t670 = t67.1 * t668 - nu[3] * t67.0 * t166 - nu[1] * t67.0 * t166;
+        let t671 = nu[3] * t67.1 * t166 + t67.0 * t668 + nu[1] * t67.1 * t166;
+        let t672 = t69 * nu[3] * t67.0 * t68.0;
+        let t673 = t70 * nu[4] * t67.1 * t68.1;
+        let t674 = t69 * nu[4] * t68.0;
+        let t675 = (t673 - t672);
+        let t676 = t653 - t652 - t656 + t657 - t675;
+        let t677 = t654 + t655 - t170 * nu[3] * t67.1 * t68.0
+            - t170 * nu[4] * t67.0 * t68.1;
+        let t678 = (nu[2] - t674);
+        let t679 = nu[2] - t663 + t664 + t665 + t666 - t667 - t678;
+        let t680 = nu[4] * t67.1 * t68.1 * t171 - nu[3] * t67.0 * t68.0 * t171
+            + t67.1 * t68.0 * t677 - nu[3] * t67.1 * t68.0 * t169
+            - nu[4] * t67.0 * t68.1 * t169 - t67.0 * t68.0 * t676;
+        let t681 = nu[3] * t67.1 * t68.0 * t173 + nu[4] * t67.0 * t68.1 * t173
+            + t67.0 * t68.0 * t679 + nu[4] * t68.0 * t171 - t68.1 * t677 - nu[1] * t175;
+        let t682 = t68.1 * t676 - nu[4] * t68.0 * t169 + nu[3] * t67.0 * t68.0 * t173
+            - nu[4] * t67.1 * t68.1 * t173 - t67.1 * t68.0 * t679 + nu[1] * t174;
+        let t683 = t163 * t660;
+        let t684 = t162 * t661;
+        let t685 = t165 * t661;
+        let t686 = t67.0 * t166 * t661;
+        let t687 = t175 * t661;
+        let t688 = t163 * t662;
+        let t689 = t163 * t670;
+        let t690 = t163 * t681;
+        let t691 = nu[4] * t74.0 - nu[1] * t68.0 * t74.1 - nu[3] * t68.0 * t74.1;
+        let t692 = nu[1] * t68.0 * t74.0 + nu[3] * t68.0 * t74.0 + nu[4] * t74.1;
+        let t693 = nu[5] + nu[1] * t68.1 + nu[3] * t68.1;
+        let t694 = t16 * t692;
+        let t695 = t19 * t693;
+        let t696 = t17 * t691;
+        let t697 = t337 * t693;
+        let t698 = t17 * t692;
+        let t699 = t16 * t693;
+        let t700 = t568 * t691;
+        let t701 = t338 * t692;
         (
-            t656,
-            t657,
-            t658,
-            t659,
-            t660,
-            t661,
-            t662,
             t663,
             t664,
             t665,
@@ -16786,14 +13633,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t694,
             t695,
             t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
         )
     };
     let (
-        t697,
-        t698,
-        t699,
-        t700,
-        t701,
         t702,
         t703,
         t704,
@@ -16830,64 +13677,70 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t735,
         t736,
         t737,
+        t738,
+        t739,
+        t740,
     ) = {
-        let t697 = t94
-            * (t529 - t530 + t531 + t545 + t558 + t559 + t560 + t574 + t587 + t588 + t589
-                + t603) + t96 * t689 + t98 * t690 + t684 * t687 - t683 * t688;
-        let t698 = t94 * t689
-            + t96
-                * (t538 + t539 + t540 + t548 + t567 + t568 + t569 + t577 + t596 - t597
-                    - t598 + t608) + t98 * t691 + t682 * t688 - t684 * t686;
-        let t699 = t692 + t693 + t694 + t695 - t696;
-        let t700 = t685 * t682 - ((t98 * t687 - t96 * t688));
-        let t701 = t685 * t683 - ((t94 * t688 - t98 * t686));
-        let t702 = t685 * t684 - ((t96 * t686 - t94 * t687));
-        let t703 = t108 * t113 - t107 * t115;
-        let t704 = t108 * t111 + t106 * t115;
-        let t705 = t106 * t113 + t107 * t111;
-        let t706 = nalgebra::convert::<f64, T>(3.131_f64);
-        let t707 = t418 + t428;
-        let t708 = t550 + t579;
-        let t709 = t551 + t580;
-        let t710 = t561 + t562 - t563 - t575 + t590 - t591 + t592 - t604;
-        let t711 = t564 + t565 - t566 - t576 + t593 - t594 + t595 - t606;
-        let t712 = t570 + t571 + t572 - t578 + t599 - t600 - t601 - t609;
-        let t713 = t111 * t711;
-        let t714 = t113 * t712;
-        let t715 = t115 * (t421 + t424 + t425 + t426 + t431 + t437 - t438 - t439);
-        let t716 = t704 * t707;
-        let t717 = t703 * t708;
-        let t718 = t111 * (t558 + t559 + t560 + t574 + t587 + t588 + t589 + t603)
-            - t113 * t710 - t115 * t711 - t705 * t708 - t704 * t709;
-        let t719 = t111 * t710
-            - t113 * (t567 + t568 + t569 + t577 + t596 - t597 - t598 + t608)
-            - t115 * t712 + t703 * t709 + t705 * t707;
-        let t720 = t713 - t714 - t715 + t716 - t717;
-        let t721 = t706 * t703 - ((t113 * t709 - t115 * t708));
-        let t722 = t706 * t704 - ((t111 * t709 + t115 * t707));
-        let t723 = (t113 * t707 + t111 * t708) - t706 * t705;
-        let t724 = t122 * t134 - t124 * t133;
-        let t725 = t124 * t132 - t120 * t134;
-        let t726 = t120 * t133 - t122 * t132;
-        let t727 = t120 * t607;
-        let t728 = t122 * t610;
-        let t729 = t124 * (t431 + t437 - t438 - t439);
-        let t730 = t46 * t318 * t725;
-        let t731 = t427 * t319 * t724;
-        let t732 = t46 * t319 * t726 - t120 * (t587 + t588 + t589 + t603) - t122 * t605
-            - t124 * t607 - t427 * t320 * t725;
-        let t733 = t46 * t320 * t724 - t120 * t605 - t122 * (t596 - t597 - t598 + t608)
-            - t124 * t610 - t427 * t318 * t726;
-        let t734 = t730 - t727 - t728 - t729 - t731;
-        let t735 = t46 * t724 - ((t46 * t122 * t320 - t427 * t124 * t319));
-        let t736 = t46 * t725 - ((t46 * t124 * t318 - t427 * t120 * t320));
-        let t737 = t46 * t726 - ((t46 * t120 * t319 - t427 * t122 * t318));
+        let t702 = t19 * t691;
+        let t703 = nalgebra::convert::<f64, T>(0.0372_f64) * t693;
+        let t704 = t15 * t692;
+        let t705 = t337 * t691;
+        let t706 = t18 * t693;
+        let t707 = t568 * t692;
+        let t708 = t567 * t691;
+        let t709 = t569 * t692;
+        let t710 = t338 * t693;
+        let t711 = t20 * t691;
+        let t712 = t701 - t699 + t369 * (t697 - t698 - ((t701 - t699)));
+        let t713 = t369
+            * ((t696 + t703) - t696 - nalgebra::convert::<f64, T>(0.0256_f64) * t692
+                - nalgebra::convert::<f64, T>(0.0253_f64) * t693) - t696 - t703;
+        let t714 = t704 + t705
+            + t369
+                * (t568 * t693 - ((t18 * t692 - t16 * t691 - t695)) + t20 * t692
+                    - ((t704 + t705)));
+        let t715 = t706 + t707
+            + t369
+                * (t15 * t693 - ((t20 * t693 - t696 - t19 * t692)) + t338 * t691
+                    - ((t706 + t707)));
+        let t716 = t697 - t702 + t369 * (t700 - t699 - ((t697 - t702)));
+        let t717 = t369
+            * ((t694 + t708) - t694
+                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t691
+                - nalgebra::convert::<f64, T>(0.0228_f64) * t693) - t694 - t708;
+        let t718 = t369
+            * ((t695 + t709) - t695 - nalgebra::convert::<f64, T>(0.0096_f64) * t691
+                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t692) - t695
+            - t709;
+        let t719 = t710 + t711
+            + t369
+                * (t337 * t692 - ((t15 * t691 - t694 - t17 * t693)) + t18 * t691
+                    - ((t710 + t711)));
+        let t720 = t369 * (t701 - t702 - ((t700 - t698)));
+        let t721 = nu[5] * t68.0 * t74.0 - nu[4] * t68.1 * t74.1;
+        let t722 = nu[4] * t68.1 * t74.0 + nu[5] * t68.0 * t74.1;
+        let t723 = t17 * t721;
+        let t724 = t19 * t722;
+        let t725 = t569 * nu[4] * t68.0;
+        let t726 = t68.0 * t74.1 * t718;
+        let t727 = t68.0 * t74.0 * t719;
+        let t728 = t68.1 * (t700 - t698 + t720);
+        let t729 = t15 * t721 - t16 * t722 + t338 * nu[4] * t68.0 - t68.0 * t74.1 * t712
+            + t68.0 * t74.0 * t713 + t68.1 * t714;
+        let t730 = t18 * t722 - t16 * t721 + t568 * nu[4] * t68.0 - t68.0 * t74.1 * t715
+            + t68.0 * t74.0 * t716 + t68.1 * t717;
+        let t731 = t68.0 * t74.1 * t729;
+        let t732 = t68.0 * t74.0 * t730;
+        let t733 = t68.1 * (t727 - t723 - t724 - t725 - t726 + t728);
+        let t734 = t74.0 * t729;
+        let t735 = t74.1 * t730;
+        let t736 = t17 * nu[5] * t74.1;
+        let t737 = t568 * nu[5] * t74.0;
+        let t738 = t74.0 * t718;
+        let t739 = t74.1 * t719;
+        let t740 = t15 * nu[5] * t74.1 + t337 * nu[5] * t74.0 + t74.0 * t712
+            + t74.1 * t713;
         (
-            t697,
-            t698,
-            t699,
-            t700,
-            t701,
             t702,
             t703,
             t704,
@@ -16924,12 +13777,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t735,
             t736,
             t737,
+            t738,
+            t739,
+            t740,
         )
     };
     let (
-        t738,
-        t739,
-        t740,
         t741,
         t742,
         t743,
@@ -16968,67 +13821,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t776,
         t777,
         t778,
+        t779,
     ) = {
-        let t738 = t353 * (t440 + t444);
-        let t739 = t58 + t442 + t447 + t450 + t451 + t738;
-        let t740 = (t611 + t612);
-        let t741 = nalgebra::convert::<f64, T>(0.07014_f64) + t440 + t444;
-        let t742 = t149.1 * t152 + t150 * t441;
-        let t743 = t149.0 * (t155.1 * t617 - t155.0 * t613 - t443 * t362 * t364);
-        let t744 = t149.1 * (t155.1 * t619 - t155.0 * t618 - t443 * t363 * t364);
-        let t745 = t443 * t149.0 * t154 * t362;
-        let t746 = t59 * t149.1 * t154 * t363;
-        let t747 = t744 - t743 - t745 + t746;
-        let t748 = t59 * t149.1 * t364 - t443 * t149.1 * t154;
-        let t749 = t59 * t149.0 * t364 - t443 * t149.0 * t154;
-        let t750 = t59 * t742 - ((t59 * t149.1 * t362 + t59 * t149.0 * t363));
-        let t751 = t632 - t631 - t633 + t634 - t161 * t638;
-        let t752 = t650 + t651 + t652 + t653 - t654 - t161 * t659;
-        let t753 = t70.1 * t656 - t70.0 * t655 - t69 * t70.1 * t658 - t69 * t70.0 * t659
-            + t67 * t70.1 * t660;
-        let t754 = t671 - t672 - t673 + t674 - t675 - t161 * t680;
-        let t755 = t70.1 * t677 - t70.0 * t676 - t69 * t70.1 * t679 - t69 * t70.0 * t680
-            + t67 * t70.1 * t681;
-        let t756 = t70.1 * t71.0 * t676 + t70.0 * t71.0 * t677 + t71.1 * t678
-            + t640 * t679 + t641 * t680 + t642 * t681;
-        let t757 = t692 + t693 + t694 + t695 - t696 - t161 * t701;
-        let t758 = t70.1 * t698 - t70.0 * t697 - t69 * t70.1 * t700 - t69 * t70.0 * t701
-            + t67 * t70.1 * t702;
-        let t759 = t70.1 * t71.0 * t697 + t70.0 * t71.0 * t698 + t71.1 * t699
-            + t640 * t700 + t641 * t701 + t642 * t702;
-        let t760 = t81 * t697 - t83 * t698 - t71.0 * t79.0 * t699 + t661 * t700
-            + t662 * t701 - t663 * t702;
-        let t761 = t713 - t714 - t715 + t716 - t717 - t161 * t722;
-        let t762 = t70.1 * t719 - t70.0 * t718 - t69 * t70.1 * t721 - t69 * t70.0 * t722
-            + t67 * t70.1 * t723;
-        let t763 = t70.1 * t71.0 * t718 + t70.0 * t71.0 * t719 + t71.1 * t720
-            + t640 * t721 + t641 * t722 + t642 * t723;
-        let t764 = t81 * t718 - t83 * t719 - t71.0 * t79.0 * t720 + t661 * t721
-            + t662 * t722 - t663 * t723;
-        let t765 = t94 * t718 + t96 * t719 + t98 * t720 + t682 * t721 + t683 * t722
-            + t684 * t723;
-        let t766 = t730 - t727 - t728 - t729 - t731 - t161 * t736;
-        let t767 = t70.1 * t733 - t70.0 * t732 - t69 * t70.1 * t735 - t69 * t70.0 * t736
-            + t67 * t70.1 * t737;
-        let t768 = t70.1 * t71.0 * t732 + t70.0 * t71.0 * t733 + t71.1 * t734
-            + t640 * t735 + t641 * t736 + t642 * t737;
-        let t769 = t81 * t732 - t83 * t733 - t71.0 * t79.0 * t734 + t661 * t735
-            + t662 * t736 - t663 * t737;
-        let t770 = t94 * t732 + t96 * t733 + t98 * t734 + t682 * t735 + t683 * t736
-            + t684 * t737;
-        let t771 = t111 * t732 - t113 * t733 - t115 * t734 + t703 * t735 + t704 * t736
-            - t705 * t737;
-        let t772 = t744 - t743 - t745 + t746 + t353 * t749;
-        let t773 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-        let t774 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t775 = nalgebra::convert::<f64, T>(0.0002_f64);
-        let t776 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t777 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t778 = nalgebra::convert::<f64, T>(0.0128_f64);
+        let t741 = t74.0 * t715 - t16 * nu[5] * t74.1 - t567 * nu[5] * t74.0
+            + t74.1 * t716;
+        let t742 = t68.0 * t74.1 * t740;
+        let t743 = t68.0 * t74.0 * t741;
+        let t744 = t68.1 * (t737 - t736 + t738 + t739);
+        let t745 = t68.0 * t74.1 * t714;
+        let t746 = t68.0 * t74.0 * t717;
+        let t747 = t70 * nu[3] * t67.1 * t68.0;
+        let t748 = t70 * nu[4] * t67.0 * t68.1;
+        let t749 = t79 * t648;
+        let t750 = t79 * t650;
+        let t751 = nu[4] * t67.1 * t68.1 * t84.0 - t84.1 * t648 - nu[6] * t75 * t84.0
+            - nu[3] * t67.0 * t68.0 * t84.0 + nu[6] * t67.1 * t68.0 * t84.1;
+        let t752 = t84.0 * t648 - nu[6] * t75 * t84.1 - nu[3] * t67.0 * t68.0 * t84.1
+            + nu[4] * t67.1 * t68.1 * t84.1 - nu[6] * t67.1 * t68.0 * t84.0;
+        let t753 = t84.1 * t650 - nu[6] * t77 * t84.0 + nu[3] * t67.1 * t68.0 * t84.0
+            + nu[4] * t67.0 * t68.1 * t84.0 + nu[6] * t67.0 * t68.0 * t84.1;
+        let t754 = nu[3] * t67.1 * t68.0 * t84.1 - t84.0 * t650 - nu[6] * t77 * t84.1
+            + nu[4] * t67.0 * t68.1 * t84.1 - nu[6] * t67.0 * t68.0 * t84.0;
+        let t755 = t22 * t751;
+        let t756 = t23 * t752;
+        let t757 = t179 * t649;
+        let t758 = t22 * t753;
+        let t759 = t23 * t754;
+        let t760 = t179 * t651;
+        let t761 = t747 + t748 + t750 - t758 + t759 - t760;
+        let t762 = t761;
+        let t763 = t762 + nu[1] * t187;
+        let t764 = t673 - t672 - t749 - t755 + t756 - t757 - nu[1] * t188;
+        let t765 = t762 + nu[1] * t189;
+        let t766 = t82 * nu[4] * t68.1 * t74.1;
+        let t767 = t79 * nu[5] * t68.0 * t74.0;
+        let t768 = nu[5] * t68.0 * t74.0 * t84.1 - nu[4] * t68.1 * t74.1 * t84.1
+            + nu[6] * t68.0 * t74.1 * t84.0 - nu[4] * t68.0 * t84.0
+            + nu[6] * t68.1 * t84.1;
+        let t769 = nu[4] * t68.1 * t74.1 * t84.0 - nu[5] * t68.0 * t74.0 * t84.0
+            + nu[6] * t68.0 * t74.1 * t84.1 - nu[4] * t68.0 * t84.1
+            - nu[6] * t68.1 * t84.0;
+        let t770 = t22 * t768;
+        let t771 = t23 * t769;
+        let t772 = t179 * nu[4] * t68.1 * t74.0;
+        let t773 = t179 * nu[5] * t68.0 * t74.1;
+        let t774 = t767 - t674 - t766 - t770 + t771 - t772 - t773;
+        let t775 = nu[3] * t67.0 * t189 - nu[3] * t67.1 * t188 - t67.0 * t761
+            - t67.1 * (t673 - t672 - t749 - t755 + t756 - t757);
+        let t776 = t67.1 * t774 - nu[3] * t67.0 * t190 - nu[1] * t67.0 * t190;
+        let t777 = nu[3] * t67.1 * t190 + t67.0 * t774 + nu[1] * t67.1 * t190;
+        let t778 = t673 - t672 - t675 - t749 - t755 + t756 - t757;
+        let t779 = t750 - t758 + t759 - t760;
         (
-            t738,
-            t739,
-            t740,
             t741,
             t742,
             t743,
@@ -17067,10 +13911,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t776,
             t777,
             t778,
+            t779,
         )
     };
     let (
-        t779,
         t780,
         t781,
         t782,
@@ -17110,55 +13954,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t816,
         t817,
         t818,
-        t819,
     ) = {
-        let t779 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t780 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t781 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t782 = (t2 * nu[3] * t70.1 - t33 * nu[3] * t70.0);
-        let t783 = t782 + nu[1] * t160;
-        let t784 = nalgebra::convert::<f64, T>(0.0039_f64) * nu[3] * t70.0
-            + t33 * nu[3] * t70.1 + nu[1] * t159;
-        let t785 = t782 + nu[1] * t158;
-        let t786 = t159 * t783;
-        let t787 = t160 * t784;
-        let t788 = t158 * t784;
-        let t789 = t159 * t785;
-        let t790 = t171 * nu[3] * t70.0 * t71.1;
-        let t791 = t171 * nu[4] * t70.1 * t71.0;
-        let t792 = t7 * nu[3] * t70.0 * t71.0;
-        let t793 = t164 * nu[4] * t70.1 * t71.1;
-        let t794 = t166 * nu[3] * t70.1;
-        let t795 = t171 * nu[4] * t70.0 * t71.0 - t6 * nu[3] * t70.1 * t71.1
-            + t164 * nu[3] * t70.1 * t71.0 + t164 * nu[4] * t70.0 * t71.1
-            - t166 * nu[3] * t70.0;
-        let t796 = t795;
-        let t797 = t796 + nu[1] * t174;
-        let t798 = t790 + t791 - t792 + t793 - t794 - nu[1] * t170;
-        let t799 = t796 + nu[1] * t168;
-        let t800 = t171 * nu[4] * t71.1;
-        let t801 = t800 - t7 * nu[4] * t71.0;
-        let t802 = nu[3] * t70.0 * t168 - nu[3] * t70.1 * t170 - t70.0 * t795
-            - t70.1 * (t790 + t791 - t792 + t793 - t794);
-        let t803 = t70.1 * t801 - nu[3] * t70.0 * t176 - nu[1] * t70.0 * t176;
-        let t804 = nu[3] * t70.1 * t176 + t70.0 * t801 + nu[1] * t70.1 * t176;
-        let t805 = t170 * t797;
-        let t806 = t174 * t798;
-        let t807 = t168 * t798;
-        let t808 = t70.0 * t176 * t798;
-        let t809 = t170 * t799;
-        let t810 = t170 * t803;
-        let t811 = nu[1] * t71.0 + nu[3] * t71.0;
-        let t812 = nu[1] * t71.1 + nu[3] * t71.1;
-        let t813 = t6 * t812;
-        let t814 = t11 * nu[4];
-        let t815 = t9 * t811;
-        let t816 = t171 * nu[4];
-        let t817 = t9 * t812;
-        let t818 = t6 * nu[4];
-        let t819 = t379 * t811;
+        let t780 = nu[2] - t674 - t678 - t766 + t767 - t770 + t771 - t772 - t773;
+        let t781 = nu[4] * t67.1 * t68.1 * t193 - nu[3] * t67.0 * t68.0 * t193
+            + t67.1 * t68.0 * t779 - nu[3] * t67.1 * t68.0 * t192
+            - nu[4] * t67.0 * t68.1 * t192 - t67.0 * t68.0 * t778;
+        let t782 = nu[3] * t67.1 * t68.0 * t194 + nu[4] * t67.0 * t68.1 * t194
+            + t67.0 * t68.0 * t780 + nu[4] * t68.0 * t193 - t68.1 * t779 - nu[1] * t196;
+        let t783 = t68.1 * t778 - nu[4] * t68.0 * t192 + nu[3] * t67.0 * t68.0 * t194
+            - nu[4] * t67.1 * t68.1 * t194 - t67.1 * t68.0 * t780 + nu[1] * t195;
+        let t784 = (t673 - t672 - t749);
+        let t785 = t673 - t672 - t749 - t755 + t756 - t757 - t784;
+        let t786 = (t747 + t748 + t750);
+        let t787 = t747 + t748 + t750 - t758 + t759 - t760 - t786;
+        let t788 = (nu[2] - t674 - t766 + t767);
+        let t789 = nu[2] - t674 - t766 + t767 - t770 + t771 - t772 - t773 - t788;
+        let t790 = t76 * t787 - t201 * t649 + t199 * t651 + t78 * t785;
+        let t791 = nu[4] * t68.1 * t74.0 * t201 - t203 * t651 - t78 * t789
+            + nu[5] * t68.0 * t74.1 * t201 + t68.0 * t74.0 * t787 + nu[1] * t205;
+        let t792 = t203 * t649 - nu[4] * t68.1 * t74.0 * t199
+            - nu[5] * t68.0 * t74.1 * t199 - t68.0 * t74.0 * t785 - t76 * t789
+            + nu[1] * t204;
+        let t793 = t188 * t763;
+        let t794 = t187 * t764;
+        let t795 = t189 * t764;
+        let t796 = t67.0 * t190 * t764;
+        let t797 = t196 * t764;
+        let t798 = t205 * t764;
+        let t799 = t188 * t765;
+        let t800 = t188 * t776;
+        let t801 = t188 * t782;
+        let t802 = t188 * t791;
+        let t803 = nu[1] * t90;
+        let t804 = nu[3] * t90;
+        let t805 = nu[4] * t74.0 * t84.0;
+        let t806 = nu[1] * t89 + nu[3] * t89 + nu[4] * t74.0 * t84.1 + nu[5] * t84.0;
+        let t807 = nu[5] * t84.1;
+        let t808 = t803 + t804 - t805 + t807;
+        let t809 = nu[6] - nu[1] * t68.0 * t74.0 - nu[3] * t68.0 * t74.0 - nu[4] * t74.1;
+        let t810 = t0 * t808;
+        let t811 = t26 * t809;
+        let t812 = t24 * t806;
+        let t813 = t341 * t809;
+        let t814 = t24 * t808;
+        let t815 = t0 * t809;
+        let t816 = t340 * t806;
+        let t817 = t339 * t808;
+        let t818 = t26 * t806;
         (
-            t779,
             t780,
             t781,
             t782,
@@ -17198,10 +14041,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t816,
             t817,
             t818,
-            t819,
         )
     };
     let (
+        t819,
         t820,
         t821,
         t822,
@@ -17240,92 +14083,69 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t855,
         t856,
         t857,
-        t858,
-        t859,
-        t860,
     ) = {
-        let t820 = t378 * t812;
-        let t821 = t11 * t811;
-        let t822 = t376 * nu[4];
-        let t823 = t8 * t812;
-        let t824 = t171 * t811;
-        let t825 = t10 * nu[4];
-        let t826 = t379 * t812;
-        let t827 = t377 * t811;
-        let t828 = t458 * t812;
-        let t829 = t378 * nu[4];
-        let t830 = t12 * t811;
-        let t831 = t378 * nu[4] * t71.1;
-        let t832 = t11 * nu[4] * t71.0;
-        let t833 = t71.0
-            * (t814 + t828
-                + t774
-                    * (t814 - ((t814 + t828))
-                        + nalgebra::convert::<f64, T>(0.0062_f64) * t811
-                        - nalgebra::convert::<f64, T>(0.0202_f64) * t812));
-        let t834 = t71.1
-            * (t774
-                * ((t829 + t830) - ((t813 - t8 * t811 + t9 * nu[4])) - t171 * t812
-                    - t10 * t811) - t829 - t830);
-        let t835 = t71.0
-            * (t376 * nu[4] * t71.1 + t6 * nu[4] * t71.0
-                + t71.0 * (t820 - t818 + t774 * (t816 - t817 - ((t820 - t818))))
-                + t71.1
-                    * (t774
-                        * ((t815 + t822) - t815
-                            - nalgebra::convert::<f64, T>(0.0022000000000000006_f64)
-                                * nu[4] - nalgebra::convert::<f64, T>(0.0014_f64) * t812)
-                        - t815 - t822));
-        let t836 = t71.1
-            * (t800 + t10 * nu[4] * t71.0
-                - t71.0
-                    * (t825 + t826
-                        + t774
-                            * (t8 * nu[4] - ((t12 * nu[4] - t815 - t11 * t812))
-                                + t378 * t811 - ((t825 + t826))))
-                - t71.1 * (t816 - t821 + t774 * (t819 - t818 - ((t816 - t821)))));
-        let t837 = t71.0
-            * (t774
-                * ((t823 + t824) - ((t6 * t811 - t10 * t812 + t814)) - t379 * nu[4]
-                    - t12 * t812) - t823 - t824);
-        let t838 = t71.1
-            * (t813 + t827
-                + t774
-                    * (t813 - ((t813 + t827)) + t775 * nu[4]
-                        + nalgebra::convert::<f64, T>(0.018_f64) * t811));
-        let t839 = nu[3] * t70.0 * t71.1 * t79.1 + nu[4] * t70.1 * t71.0 * t79.1
-            + nu[5] * t70.1 * t71.1 * t79.0 + nu[3] * t70.1 * t79.0
-            + nu[5] * t70.0 * t79.1;
-        let t840 = nu[3] * t70.0 * t71.1 * t79.0 + nu[4] * t70.1 * t71.0 * t79.0
-            - nu[5] * t70.1 * t71.1 * t79.1 - nu[3] * t70.1 * t79.1
-            + nu[5] * t70.0 * t79.0;
-        let t841 = nu[3] * t70.1 * t71.1 * t79.1 - nu[4] * t70.0 * t71.0 * t79.1
-            - nu[5] * t70.0 * t71.1 * t79.0 - nu[3] * t70.0 * t79.0
-            + nu[5] * t70.1 * t79.1;
-        let t842 = nu[4] * t70.0 * t71.0 * t79.0 - nu[3] * t70.1 * t71.1 * t79.0
-            - nu[5] * t70.0 * t71.1 * t79.1 - nu[3] * t70.0 * t79.1
-            - nu[5] * t70.1 * t79.0;
-        let t843 = t14 * t839;
-        let t844 = t15 * t840;
-        let t845 = t14 * t841;
-        let t846 = t15 * t842;
-        let t847 = t776 * nu[3] * t70.0 * t71.0;
-        let t848 = t185 * nu[4] * t70.1 * t71.1;
-        let t849 = t845 + t846 + t185 * nu[3] * t70.1 * t71.0
-            + t185 * nu[4] * t70.0 * t71.1;
-        let t850 = t849;
-        let t851 = t850 + nu[1] * t187;
-        let t852 = t844 - t843 - t847 + t848 - nu[1] * t188;
-        let t853 = t850 + nu[1] * t191;
-        let t854 = t182 * nu[4] * t71.1 * t79.1;
-        let t855 = t14 * nu[5] * t71.0 * t79.0;
-        let t856 = t15 * nu[4] * t71.1 * t79.0;
-        let t857 = t15 * nu[5] * t71.0 * t79.1;
-        let t858 = t776 * nu[4] * t71.0;
-        let t859 = t855 - t854 + t856 + t857 - t858;
-        let t860 = nu[3] * t70.0 * t191 - nu[3] * t70.1 * t188 - t70.0 * t849
-            - t70.1 * (t844 - t843 - t847 + t848);
+        let t819 = t564 * t809;
+        let t820 = t11 * t808;
+        let t821 = t341 * t806;
+        let t822 = t25 * t809;
+        let t823 = t340 * t808;
+        let t824 = t342 * t806;
+        let t825 = nalgebra::convert::<f64, T>(0.0283_f64) * t808;
+        let t826 = t339 * t809;
+        let t827 = t27 * t806;
+        let t828 = t815 + t817 - t369 * (t813 + t814 + (t815 + t817));
+        let t829 = t369
+            * ((t812 + t819) - t812 + nalgebra::convert::<f64, T>(0.0172_f64) * t808
+                + t36 * t809) - t812 - t819;
+        let t830 = t820 - t821
+            + t369
+                * (t27 * t808 - ((t0 * t806 + t25 * t808 + t811)) - t340 * t809
+                    - ((t820 - t821)));
+        let t831 = t822 - t823
+            + t369
+                * (t11 * t809 - ((t26 * t808 - t812 + t27 * t809)) + t339 * t806
+                    - ((t822 - t823)));
+        let t832 = t818 - t813 + t369 * (t815 - t816 - ((t818 - t813)));
+        let t833 = t810 - t824
+            + t369
+                * (t810 - ((t810 - t824))
+                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t806
+                    - nalgebra::convert::<f64, T>(0.0026_f64) * t809);
+        let t834 = t811 - t825
+            + t369
+                * (t811 - ((t811 - t825))
+                    + nalgebra::convert::<f64, T>(0.0156_f64) * t806
+                    - nalgebra::convert::<f64, T>(0.0063_f64) * t808);
+        let t835 = t826 + t827
+            + t369
+                * (t25 * t806 - ((t11 * t806 + t810 - t24 * t809)) - t341 * t808
+                    - ((t826 + t827)));
+        let t836 = t369 * (t817 + t818 + (t814 + t816));
+        let t837 = t836 - t814 - t816;
+        let t838 = nu[4] * t68.1 * t74.0 + nu[5] * t68.0 * t74.1;
+        let t839 = t24 * t768;
+        let t840 = t26 * t769;
+        let t841 = t27 * t838;
+        let t842 = t89 * t834;
+        let t843 = t90 * t835;
+        let t844 = t68.0 * t74.0 * t837;
+        let t845 = t11 * t768 + t0 * t769 + t24 * t838 + t89 * t828 + t90 * t829
+            - t68.0 * t74.0 * t830;
+        let t846 = t0 * t768 + t25 * t769 - t26 * t838 + t89 * t831 + t90 * t832
+            - t68.0 * t74.0 * t833;
+        let t847 = t840 - t839 - t841 + t842 + t843 - t844;
+        let t848 = t89 * t845;
+        let t849 = t90 * t846;
+        let t850 = t68.0 * t74.0 * t847;
+        let t851 = t74.0 * t84.1 * t845;
+        let t852 = t74.0 * t84.0 * t846;
+        let t853 = t74.1 * t847;
+        let t854 = t84.0 * t845;
+        let t855 = t84.1 * t846;
+        let t856 = nu[5] * t74.1 * t84.1 - nu[6] * t74.0 * t84.0;
+        let t857 = nu[5] * t74.1 * t84.0 + nu[6] * t74.0 * t84.1;
         (
+            t819,
             t820,
             t821,
             t822,
@@ -17364,12 +14184,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t855,
             t856,
             t857,
-            t858,
-            t859,
-            t860,
         )
     };
     let (
+        t858,
+        t859,
+        t860,
         t861,
         t862,
         t863,
@@ -17406,59 +14226,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t894,
         t895,
         t896,
-        t897,
-        t898,
-        t899,
-        t900,
-        t901,
     ) = {
-        let t861 = t70.1 * t859 - nu[3] * t70.0 * t192 - nu[1] * t70.0 * t192;
-        let t862 = nu[3] * t70.1 * t192 + t70.0 * t859 + nu[1] * t70.1 * t192;
-        let t863 = t72 * nu[3] * t70.0 * t71.0;
-        let t864 = t73 * nu[4] * t70.1 * t71.1;
-        let t865 = t72 * nu[4] * t71.0;
-        let t866 = (t864 - t863);
-        let t867 = t844 - t843 - t847 + t848 - t866;
-        let t868 = t845 + t846 - t196 * nu[3] * t70.1 * t71.0
-            - t196 * nu[4] * t70.0 * t71.1;
-        let t869 = (nu[2] - t865);
-        let t870 = nu[2] - t854 + t855 + t856 + t857 - t858 - t869;
-        let t871 = nu[4] * t70.1 * t71.1 * t197 - nu[3] * t70.0 * t71.0 * t197
-            + t70.1 * t71.0 * t868 - nu[3] * t70.1 * t71.0 * t195
-            - nu[4] * t70.0 * t71.1 * t195 - t70.0 * t71.0 * t867;
-        let t872 = nu[3] * t70.1 * t71.0 * t199 + nu[4] * t70.0 * t71.1 * t199
-            + t70.0 * t71.0 * t870 + nu[4] * t71.0 * t197 - t71.1 * t868 - nu[1] * t201;
-        let t873 = t71.1 * t867 - nu[4] * t71.0 * t195 + nu[3] * t70.0 * t71.0 * t199
-            - nu[4] * t70.1 * t71.1 * t199 - t70.1 * t71.0 * t870 + nu[1] * t200;
-        let t874 = t188 * t851;
-        let t875 = t187 * t852;
-        let t876 = t191 * t852;
-        let t877 = t70.0 * t192 * t852;
-        let t878 = t201 * t852;
-        let t879 = t188 * t853;
-        let t880 = t188 * t861;
-        let t881 = t188 * t872;
-        let t882 = nu[4] * t79.0 - nu[1] * t71.0 * t79.1 - nu[3] * t71.0 * t79.1;
-        let t883 = nu[1] * t71.0 * t79.0 + nu[3] * t71.0 * t79.0 + nu[4] * t79.1;
-        let t884 = nu[5] + nu[1] * t71.1 + nu[3] * t71.1;
-        let t885 = t17 * t883;
-        let t886 = t20 * t884;
-        let t887 = t18 * t882;
-        let t888 = t388 * t884;
-        let t889 = t18 * t883;
-        let t890 = t17 * t884;
-        let t891 = t778 * t882;
-        let t892 = t389 * t883;
-        let t893 = t20 * t882;
-        let t894 = t387 * t884;
-        let t895 = t16 * t883;
-        let t896 = t388 * t882;
-        let t897 = t19 * t884;
-        let t898 = t778 * t883;
-        let t899 = t777 * t882;
-        let t900 = t779 * t883;
-        let t901 = t389 * t884;
+        let t858 = t24 * t856;
+        let t859 = t26 * t857;
+        let t860 = t27 * nu[5] * t74.0;
+        let t861 = t74.0 * t84.1 * t834;
+        let t862 = t74.0 * t84.0 * t835;
+        let t863 = t74.1 * t837;
+        let t864 = t11 * t856 - t0 * t857 - t24 * nu[5] * t74.0 + t74.0 * t84.1 * t828
+            - t74.0 * t84.0 * t829 - t74.1 * t830;
+        let t865 = t0 * t856 - t25 * t857 + t26 * nu[5] * t74.0 + t74.0 * t84.1 * t831
+            - t74.0 * t84.0 * t832 - t74.1 * t833;
+        let t866 = t860 - t858 - t859 + t861 - t862 - t863;
+        let t867 = t89 * t864;
+        let t868 = t90 * t865;
+        let t869 = t68.0 * t74.0 * t866;
+        let t870 = t24 * nu[6] * t84.1;
+        let t871 = t340 * nu[6] * t84.0;
+        let t872 = t84.0 * t834;
+        let t873 = t84.1 * t835;
+        let t874 = t11 * nu[6] * t84.1 - t341 * nu[6] * t84.0 + t84.0 * t828
+            + t84.1 * t829;
+        let t875 = t0 * nu[6] * t84.1 - t342 * nu[6] * t84.0 + t84.0 * t831
+            + t84.1 * t832;
+        let t876 = t872 - t870 - t871 + t873;
+        let t877 = t89 * t874;
+        let t878 = t90 * t875;
+        let t879 = t68.0 * t74.0 * t876;
+        let t880 = t89 * t830;
+        let t881 = t90 * t833;
+        let t882 = t82 * t751;
+        let t883 = t82 * t753;
+        let t884 = t98.1 * t751 - nu[7] * t85 * t98.0 + t98.0 * t649
+            - nu[7] * t76 * t98.1;
+        let t885 = t98.1 * t649 - t98.0 * t751 - nu[7] * t85 * t98.1
+            + nu[7] * t76 * t98.0;
+        let t886 = t98.1 * t753 - nu[7] * t87 * t98.0 + t98.0 * t651
+            + nu[7] * t78 * t98.1;
+        let t887 = t98.1 * t651 - t98.0 * t753 - nu[7] * t87 * t98.1
+            - nu[7] * t78 * t98.0;
+        let t888 = t29 * t884;
+        let t889 = t30 * t885;
+        let t890 = t29 * t886;
+        let t891 = t30 * t887;
+        let t892 = t213 * t752;
+        let t893 = t213 * t754;
+        let t894 = t747 + t748 + t750 - t883 - t890 + t891 + t893;
+        let t895 = t894;
+        let t896 = t895 + nu[1] * t215;
         (
+            t858,
+            t859,
+            t860,
             t861,
             t862,
             t863,
@@ -17495,14 +14314,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t894,
             t895,
             t896,
-            t897,
-            t898,
-            t899,
-            t900,
-            t901,
         )
     };
     let (
+        t897,
+        t898,
+        t899,
+        t900,
+        t901,
         t902,
         t903,
         t904,
@@ -17537,78 +14356,62 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t933,
         t934,
         t935,
-        t936,
-        t937,
-        t938,
-        t939,
-        t940,
-        t941,
-        t942,
     ) = {
-        let t902 = t21 * t882;
-        let t903 = t892 - t890 + t774 * (t888 - t889 - ((t892 - t890)));
-        let t904 = t774
-            * ((t887 + t894) - t887 - nalgebra::convert::<f64, T>(0.0256_f64) * t883
-                - nalgebra::convert::<f64, T>(0.0253_f64) * t884) - t887 - t894;
-        let t905 = t895 + t896
-            + t774
-                * (t778 * t884 - ((t19 * t883 - t17 * t882 - t886)) + t21 * t883
-                    - ((t895 + t896)));
-        let t906 = t897 + t898
-            + t774
-                * (t16 * t884 - ((t21 * t884 - t887 - t20 * t883)) + t389 * t882
-                    - ((t897 + t898)));
-        let t907 = t888 - t893 + t774 * (t891 - t890 - ((t888 - t893)));
-        let t908 = t774
-            * ((t885 + t899) - t885
-                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t882
-                - nalgebra::convert::<f64, T>(0.0228_f64) * t884) - t885 - t899;
-        let t909 = t774
-            * ((t886 + t900) - t886 - nalgebra::convert::<f64, T>(0.0096_f64) * t882
-                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t883) - t886
-            - t900;
-        let t910 = t901 + t902
-            + t774
-                * (t388 * t883 - ((t16 * t882 - t885 - t18 * t884)) + t19 * t882
-                    - ((t901 + t902)));
-        let t911 = t774 * (t892 - t893 - ((t891 - t889)));
-        let t912 = nu[5] * t71.0 * t79.0 - nu[4] * t71.1 * t79.1;
-        let t913 = nu[4] * t71.1 * t79.0 + nu[5] * t71.0 * t79.1;
-        let t914 = t18 * t912;
-        let t915 = t20 * t913;
-        let t916 = t779 * nu[4] * t71.0;
-        let t917 = t71.0 * t79.1 * t909;
-        let t918 = t71.0 * t79.0 * t910;
-        let t919 = t71.1 * (t891 - t889 + t911);
-        let t920 = t16 * t912 - t17 * t913 + t389 * nu[4] * t71.0 - t71.0 * t79.1 * t903
-            + t71.0 * t79.0 * t904 + t71.1 * t905;
-        let t921 = t19 * t913 - t17 * t912 + t778 * nu[4] * t71.0 - t71.0 * t79.1 * t906
-            + t71.0 * t79.0 * t907 + t71.1 * t908;
-        let t922 = t71.0 * t79.1 * t920;
-        let t923 = t71.0 * t79.0 * t921;
-        let t924 = t71.1 * (t918 - t914 - t915 - t916 - t917 + t919);
-        let t925 = t79.0 * t920;
-        let t926 = t79.1 * t921;
-        let t927 = t18 * nu[5] * t79.1;
-        let t928 = t778 * nu[5] * t79.0;
-        let t929 = t79.0 * t909;
-        let t930 = t79.1 * t910;
-        let t931 = t16 * nu[5] * t79.1 + t388 * nu[5] * t79.0 + t79.0 * t903
-            + t79.1 * t904;
-        let t932 = t79.0 * t906 - t17 * nu[5] * t79.1 - t777 * nu[5] * t79.0
-            + t79.1 * t907;
-        let t933 = t71.0 * t79.1 * t931;
-        let t934 = t71.0 * t79.0 * t932;
-        let t935 = t71.1 * (t928 - t927 + t929 + t930);
-        let t936 = t71.0 * t79.1 * t905;
-        let t937 = t71.0 * t79.0 * t908;
-        let t938 = t73 * nu[3] * t70.1 * t71.0;
-        let t939 = t73 * nu[4] * t70.0 * t71.1;
-        let t940 = t84 * t839;
-        let t941 = t84 * t841;
-        let t942 = nu[4] * t70.1 * t71.1 * t92.0 - t92.1 * t839 - nu[6] * t80 * t92.0
-            - nu[3] * t70.0 * t71.0 * t92.0 + nu[6] * t70.1 * t71.0 * t92.1;
+        let t897 = t673 - t672 - t749 - t882 - t888 + t889 + t892 - nu[1] * t217;
+        let t898 = t895 + nu[1] * t219;
+        let t899 = t82 * t768;
+        let t900 = t98.1 * t768 - nu[7] * t89 * t98.0 + nu[4] * t68.1 * t74.0 * t98.0
+            + nu[5] * t68.0 * t74.1 * t98.0 + nu[7] * t68.0 * t74.0 * t98.1;
+        let t901 = nu[4] * t68.1 * t74.0 * t98.1 - t98.0 * t768 - nu[7] * t89 * t98.1
+            + nu[5] * t68.0 * t74.1 * t98.1 - nu[7] * t68.0 * t74.0 * t98.0;
+        let t902 = t29 * t900;
+        let t903 = t30 * t901;
+        let t904 = t213 * t769;
+        let t905 = t767 - t674 - t766 - t899 - t902 + t903 + t904;
+        let t906 = nu[3] * t67.0 * t219 - nu[3] * t67.1 * t217 - t67.0 * t894
+            - t67.1 * (t673 - t672 - t749 - t882 - t888 + t889 + t892);
+        let t907 = t67.1 * t905 - nu[3] * t67.0 * t220 - nu[1] * t67.0 * t220;
+        let t908 = nu[3] * t67.1 * t220 + t67.0 * t905 + nu[1] * t67.1 * t220;
+        let t909 = t673 - t672 - t675 - t749 - t882 - t888 + t889 + t892;
+        let t910 = t750 - t883 - t890 + t891 + t893;
+        let t911 = nu[2] - t674 - t678 - t766 + t767 - t899 - t902 + t903 + t904;
+        let t912 = nu[4] * t67.1 * t68.1 * t223 - nu[3] * t67.0 * t68.0 * t223
+            + t67.1 * t68.0 * t910 - nu[3] * t67.1 * t68.0 * t222
+            - nu[4] * t67.0 * t68.1 * t222 - t67.0 * t68.0 * t909;
+        let t913 = nu[3] * t67.1 * t68.0 * t224 + nu[4] * t67.0 * t68.1 * t224
+            + t67.0 * t68.0 * t911 + nu[4] * t68.0 * t223 - t68.1 * t910 - nu[1] * t226;
+        let t914 = t68.1 * t909 - nu[4] * t68.0 * t222 + nu[3] * t67.0 * t68.0 * t224
+            - nu[4] * t67.1 * t68.1 * t224 - t67.1 * t68.0 * t911 + nu[1] * t225;
+        let t915 = t673 - t672 - t749 - t784 - t882 - t888 + t889 + t892;
+        let t916 = t747 + t748 + t750 - t786 - t883 - t890 + t891 + t893;
+        let t917 = nu[2] - t674 - t766 + t767 - t788 - t899 - t902 + t903 + t904;
+        let t918 = t76 * t916 - t229 * t649 + t228 * t651 + t78 * t915;
+        let t919 = nu[4] * t68.1 * t74.0 * t229 - t230 * t651 - t78 * t917
+            + nu[5] * t68.0 * t74.1 * t229 + t68.0 * t74.0 * t916 + nu[1] * t232;
+        let t920 = t230 * t649 - nu[4] * t68.1 * t74.0 * t228
+            - nu[5] * t68.0 * t74.1 * t228 - t68.0 * t74.0 * t915 - t76 * t917
+            + nu[1] * t231;
+        let t921 = t91 * t752;
+        let t922 = t91 * t754;
+        let t923 = t91 * t769;
+        let t924 = (t673 - t672 - t749 - t882 + t921);
+        let t925 = t673 - t672 - t749 - t882 - t888 + t889 + t892 - t924;
+        let t926 = (t747 + t748 + t750 - t883 + t922);
+        let t927 = t747 + t748 + t750 - t883 - t890 + t891 + t893 - t926;
+        let t928 = (nu[2] - t674 - t766 + t767 - t899 + t923);
+        let t929 = nu[2] - t674 - t766 + t767 - t899 - t902 + t903 + t904 - t928;
+        let t930 = t237 * t752 + t86 * t927 - t235 * t754 - t88 * t925;
+        let t931 = t239 * t754 + t88 * t929 - t237 * t769 - t90 * t927 - nu[1] * t241;
+        let t932 = t235 * t769 + t90 * t925 - t239 * t752 - t86 * t929 + nu[1] * t240;
+        let t933 = t217 * t896;
+        let t934 = t215 * t897;
+        let t935 = t219 * t897;
         (
+            t897,
+            t898,
+            t899,
+            t900,
+            t901,
             t902,
             t903,
             t904,
@@ -17643,16 +14446,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t933,
             t934,
             t935,
-            t936,
-            t937,
-            t938,
-            t939,
-            t940,
-            t941,
-            t942,
         )
     };
     let (
+        t936,
+        t937,
+        t938,
+        t939,
+        t940,
+        t941,
+        t942,
         t943,
         t944,
         t945,
@@ -17685,73 +14488,74 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t972,
         t973,
         t974,
-        t975,
-        t976,
-        t977,
-        t978,
-        t979,
-        t980,
-        t981,
-        t982,
-        t983,
     ) = {
-        let t943 = t92.0 * t839 - nu[6] * t80 * t92.1 - nu[3] * t70.0 * t71.0 * t92.1
-            + nu[4] * t70.1 * t71.1 * t92.1 - nu[6] * t70.1 * t71.0 * t92.0;
-        let t944 = t92.1 * t841 - nu[6] * t82 * t92.0 + nu[3] * t70.1 * t71.0 * t92.0
-            + nu[4] * t70.0 * t71.1 * t92.0 + nu[6] * t70.0 * t71.0 * t92.1;
-        let t945 = nu[3] * t70.1 * t71.0 * t92.1 - t92.0 * t841 - nu[6] * t82 * t92.1
-            + nu[4] * t70.0 * t71.1 * t92.1 - nu[6] * t70.0 * t71.0 * t92.0;
-        let t946 = t23 * t942;
-        let t947 = t24 * t943;
-        let t948 = t205 * t840;
-        let t949 = t23 * t944;
-        let t950 = t24 * t945;
-        let t951 = t205 * t842;
-        let t952 = t938 + t939 + t941 - t949 + t950 - t951;
-        let t953 = t952;
-        let t954 = t953 + nu[1] * t213;
-        let t955 = t864 - t863 - t940 - t946 + t947 - t948 - nu[1] * t214;
-        let t956 = t953 + nu[1] * t216;
-        let t957 = t87 * nu[4] * t71.1 * t79.1;
-        let t958 = t84 * nu[5] * t71.0 * t79.0;
-        let t959 = nu[5] * t71.0 * t79.0 * t92.1 - nu[4] * t71.1 * t79.1 * t92.1
-            + nu[6] * t71.0 * t79.1 * t92.0 - nu[4] * t71.0 * t92.0
-            + nu[6] * t71.1 * t92.1;
-        let t960 = nu[4] * t71.1 * t79.1 * t92.0 - nu[5] * t71.0 * t79.0 * t92.0
-            + nu[6] * t71.0 * t79.1 * t92.1 - nu[4] * t71.0 * t92.1
-            - nu[6] * t71.1 * t92.0;
-        let t961 = t23 * t959;
-        let t962 = t24 * t960;
-        let t963 = t205 * nu[4] * t71.1 * t79.0;
-        let t964 = t205 * nu[5] * t71.0 * t79.1;
-        let t965 = t958 - t865 - t957 - t961 + t962 - t963 - t964;
-        let t966 = nu[3] * t70.0 * t216 - nu[3] * t70.1 * t214 - t70.0 * t952
-            - t70.1 * (t864 - t863 - t940 - t946 + t947 - t948);
-        let t967 = t70.1 * t965 - nu[3] * t70.0 * t217 - nu[1] * t70.0 * t217;
-        let t968 = nu[3] * t70.1 * t217 + t70.0 * t965 + nu[1] * t70.1 * t217;
-        let t969 = t864 - t863 - t866 - t940 - t946 + t947 - t948;
-        let t970 = t941 - t949 + t950 - t951;
-        let t971 = nu[2] - t865 - t869 - t957 + t958 - t961 + t962 - t963 - t964;
-        let t972 = nu[4] * t70.1 * t71.1 * t220 - nu[3] * t70.0 * t71.0 * t220
-            + t70.1 * t71.0 * t970 - nu[3] * t70.1 * t71.0 * t219
-            - nu[4] * t70.0 * t71.1 * t219 - t70.0 * t71.0 * t969;
-        let t973 = nu[3] * t70.1 * t71.0 * t221 + nu[4] * t70.0 * t71.1 * t221
-            + t70.0 * t71.0 * t971 + nu[4] * t71.0 * t220 - t71.1 * t970 - nu[1] * t223;
-        let t974 = t71.1 * t969 - nu[4] * t71.0 * t219 + nu[3] * t70.0 * t71.0 * t221
-            - nu[4] * t70.1 * t71.1 * t221 - t70.1 * t71.0 * t971 + nu[1] * t222;
-        let t975 = (t864 - t863 - t940);
-        let t976 = t864 - t863 - t940 - t946 + t947 - t948 - t975;
-        let t977 = (t938 + t939 + t941);
-        let t978 = t938 + t939 + t941 - t949 + t950 - t951 - t977;
-        let t979 = (nu[2] - t865 - t957 + t958);
-        let t980 = nu[2] - t865 - t957 + t958 - t961 + t962 - t963 - t964 - t979;
-        let t981 = t81 * t978 - t228 * t840 + t226 * t842 + t83 * t976;
-        let t982 = nu[4] * t71.1 * t79.0 * t228 - t230 * t842 - t83 * t980
-            + nu[5] * t71.0 * t79.1 * t228 + t71.0 * t79.0 * t978 + nu[1] * t232;
-        let t983 = t230 * t840 - nu[4] * t71.1 * t79.0 * t226
-            - nu[5] * t71.0 * t79.1 * t226 - t71.0 * t79.0 * t976 - t81 * t980
-            + nu[1] * t231;
+        let t936 = t67.0 * t220 * t897;
+        let t937 = t226 * t897;
+        let t938 = t232 * t897;
+        let t939 = t241 * t897;
+        let t940 = t217 * t898;
+        let t941 = t217 * t907;
+        let t942 = t217 * t913;
+        let t943 = t217 * t919;
+        let t944 = t217 * t931;
+        let t945 = nu[1] * t103 + nu[3] * t103 + nu[4] * t105 + nu[5] * t84.0 * t98.1
+            - nu[6] * t98.0;
+        let t946 = nu[1] * t104 + nu[3] * t104 + nu[4] * t106 - nu[5] * t84.0 * t98.0
+            - nu[6] * t98.1;
+        let t947 = nu[7] + t803 + t804 - t805 + t807;
+        let t948 = t32 * t946;
+        let t949 = t35 * t947;
+        let t950 = t33 * t945;
+        let t951 = t3 * t947;
+        let t952 = t33 * t946;
+        let t953 = t32 * t947;
+        let t954 = t343 * t945;
+        let t955 = t42 * t946;
+        let t956 = t35 * t945;
+        let t957 = t345 * t947;
+        let t958 = t31 * t946;
+        let t959 = t3 * t945;
+        let t960 = t34 * t947;
+        let t961 = t343 * t946;
+        let t962 = nalgebra::convert::<f64, T>(0.0294_f64) * t945;
+        let t963 = t344 * t946;
+        let t964 = t42 * t947;
+        let t965 = t36 * t945;
+        let t966 = t955 - t953 + t369 * (t951 - t952 - ((t955 - t953)));
+        let t967 = t369
+            * ((t950 + t957) - t950 + nalgebra::convert::<f64, T>(0.0046_f64) * t946
+                - nalgebra::convert::<f64, T>(0.0207_f64) * t947) - t950 - t957;
+        let t968 = t958 + t959
+            + t369
+                * (t36 * t946 - ((t34 * t946 - t32 * t945 + t949)) - t343 * t947
+                    - ((t958 + t959)));
+        let t969 = t960 - t961
+            + t369
+                * (t31 * t947 - ((t35 * t946 - t950 + t36 * t947)) + t42 * t945
+                    - ((t960 - t961)));
+        let t970 = t951 + t956 - t369 * (t953 + t954 + (t951 + t956));
+        let t971 = t369
+            * ((t948 + t962) - t948
+                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t945
+                - nalgebra::convert::<f64, T>(0.008_f64) * t947) - t948 - t962;
+        let t972 = t949 - t963
+            + t369
+                * (t949 - ((t949 - t963))
+                    - nalgebra::convert::<f64, T>(0.0042_f64) * t945
+                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t946);
+        let t973 = t964 + t965
+            + t369
+                * (t3 * t946 - ((t31 * t945 - t948 - t33 * t947)) + t34 * t945
+                    - ((t964 + t965)));
+        let t974 = t369 * (t955 + t956 + (t952 + t954));
         (
+            t936,
+            t937,
+            t938,
+            t939,
+            t940,
+            t941,
+            t942,
             t943,
             t944,
             t945,
@@ -17784,18 +14588,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t972,
             t973,
             t974,
-            t975,
-            t976,
-            t977,
-            t978,
-            t979,
-            t980,
-            t981,
-            t982,
-            t983,
         )
     };
     let (
+        t975,
+        t976,
+        t977,
+        t978,
+        t979,
+        t980,
+        t981,
+        t982,
+        t983,
         t984,
         t985,
         t986,
@@ -17826,73 +14630,64 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1011,
         t1012,
         t1013,
-        t1014,
-        t1015,
-        t1016,
-        t1017,
-        t1018,
-        t1019,
-        t1020,
-        t1021,
-        t1022,
-        t1023,
-        t1024,
     ) = {
-        let t984 = t214 * t954;
-        let t985 = t213 * t955;
-        let t986 = t216 * t955;
-        let t987 = t70.0 * t217 * t955;
-        let t988 = t223 * t955;
-        let t989 = t232 * t955;
-        let t990 = t214 * t956;
-        let t991 = t214 * t967;
-        let t992 = t214 * t973;
-        let t993 = t214 * t982;
-        let t994 = nu[1] * t98;
-        let t995 = nu[3] * t98;
-        let t996 = nu[4] * t79.0 * t92.0;
-        let t997 = nu[1] * t97 + nu[3] * t97 + nu[4] * t79.0 * t92.1 + nu[5] * t92.0;
-        let t998 = nu[5] * t92.1;
-        let t999 = t994 + t995 - t996 + t998;
-        let t1000 = nu[6] - nu[1] * t71.0 * t79.0 - nu[3] * t71.0 * t79.0
-            - nu[4] * t79.1;
-        let t1001 = t0 * t999;
-        let t1002 = t27 * t1000;
-        let t1003 = t25 * t997;
-        let t1004 = t401 * t1000;
-        let t1005 = t25 * t999;
-        let t1006 = t0 * t1000;
-        let t1007 = t399 * t997;
-        let t1008 = t398 * t999;
-        let t1009 = t27 * t997;
-        let t1010 = t458 * t1000;
-        let t1011 = t12 * t999;
-        let t1012 = t401 * t997;
-        let t1013 = t26 * t1000;
-        let t1014 = t399 * t999;
-        let t1015 = t402 * t997;
-        let t1016 = t400 * t999;
-        let t1017 = t398 * t1000;
-        let t1018 = t28 * t997;
-        let t1019 = t1006 + t1008 - t774 * (t1004 + t1005 + (t1006 + t1008));
-        let t1020 = t774
-            * ((t1003 + t1010) - t1003 + nalgebra::convert::<f64, T>(0.0172_f64) * t999
-                + t37 * t1000) - t1003 - t1010;
-        let t1021 = t1011 - t1012
-            + t774
-                * (t28 * t999 - ((t0 * t997 + t26 * t999 + t1002)) - t399 * t1000
-                    - ((t1011 - t1012)));
-        let t1022 = t1013 - t1014
-            + t774
-                * (t12 * t1000 - ((t27 * t999 - t1003 + t28 * t1000)) + t398 * t997
-                    - ((t1013 - t1014)));
-        let t1023 = t1009 - t1004 + t774 * (t1006 - t1007 - ((t1009 - t1004)));
-        let t1024 = t1001 - t1015
-            + t774
-                * (t1001 - ((t1001 - t1015))
-                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t997
-                    - nalgebra::convert::<f64, T>(0.0026_f64) * t1000);
+        let t975 = t974 - t952 - t954;
+        let t976 = t33 * t900;
+        let t977 = t35 * t901;
+        let t978 = t36 * t769;
+        let t979 = t103 * t972;
+        let t980 = t104 * t973;
+        let t981 = t90 * t975;
+        let t982 = t31 * t900 - t32 * t901 - t33 * t769 + t103 * t966 + t104 * t967
+            + t90 * t968;
+        let t983 = t34 * t901 - t32 * t900 + t35 * t769 + t103 * t969 + t104 * t970
+            + t90 * t971;
+        let t984 = t977 - t976 + t978 + t979 + t980 + t981;
+        let t985 = t103 * t982;
+        let t986 = t104 * t983;
+        let t987 = t90 * t984;
+        let t988 = t105 * t982;
+        let t989 = t106 * t983;
+        let t990 = t74.0 * t84.0 * t984;
+        let t991 = t84.0 * t98.1 * t982;
+        let t992 = t84.0 * t98.0 * t983;
+        let t993 = t84.1 * t984;
+        let t994 = t98.0 * t982;
+        let t995 = t98.1 * t983;
+        let t996 = nu[5] * t74.1 * t84.1 * t98.1 - nu[6] * t74.0 * t84.0 * t98.1
+            - nu[7] * t74.0 * t84.1 * t98.0 - nu[5] * t74.0 * t98.0
+            + nu[7] * t74.1 * t98.1;
+        let t997 = nu[6] * t74.0 * t84.0 * t98.0 - nu[5] * t74.1 * t84.1 * t98.0
+            - nu[7] * t74.0 * t84.1 * t98.1 - nu[5] * t74.0 * t98.1
+            - nu[7] * t74.1 * t98.0;
+        let t998 = t33 * t996;
+        let t999 = t35 * t997;
+        let t1000 = t36 * t857;
+        let t1001 = t105 * t972;
+        let t1002 = t106 * t973;
+        let t1003 = t74.0 * t84.0 * t975;
+        let t1004 = t31 * t996 - t32 * t997 + t33 * t857 + t105 * t966 + t106 * t967
+            - t74.0 * t84.0 * t968;
+        let t1005 = t34 * t997 - t32 * t996 - t35 * t857 + t105 * t969 + t106 * t970
+            - t74.0 * t84.0 * t971;
+        let t1006 = t999 - t998 - t1000 + t1001 + t1002 - t1003;
+        let t1007 = t103 * t1004;
+        let t1008 = t104 * t1005;
+        let t1009 = t90 * t1006;
+        let t1010 = nu[6] * t84.1 * t98.1 - nu[7] * t84.0 * t98.0;
+        let t1011 = nu[6] * t84.1 * t98.0 + nu[7] * t84.0 * t98.1;
+        let t1012 = t33 * t1010;
+        let t1013 = t35 * t1011;
         (
+            t975,
+            t976,
+            t977,
+            t978,
+            t979,
+            t980,
+            t981,
+            t982,
+            t983,
             t984,
             t985,
             t986,
@@ -17923,20 +14718,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1011,
             t1012,
             t1013,
-            t1014,
-            t1015,
-            t1016,
-            t1017,
-            t1018,
-            t1019,
-            t1020,
-            t1021,
-            t1022,
-            t1023,
-            t1024,
         )
     };
     let (
+        t1014,
+        t1015,
+        t1016,
+        t1017,
+        t1018,
+        t1019,
+        t1020,
+        t1021,
+        t1022,
+        t1023,
+        t1024,
         t1025,
         t1026,
         t1027,
@@ -17965,74 +14760,69 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1050,
         t1051,
         t1052,
-        t1053,
-        t1054,
-        t1055,
-        t1056,
-        t1057,
-        t1058,
-        t1059,
-        t1060,
-        t1061,
-        t1062,
-        t1063,
-        t1064,
-        t1065,
     ) = {
-        let t1025 = t1002 - t1016
-            + t774
-                * (t1002 - ((t1002 - t1016))
-                    + nalgebra::convert::<f64, T>(0.0156_f64) * t997
-                    - nalgebra::convert::<f64, T>(0.0063_f64) * t999);
-        let t1026 = t1017 + t1018
-            + t774
-                * (t26 * t997 - ((t12 * t997 + t1001 - t25 * t1000)) - t401 * t999
-                    - ((t1017 + t1018)));
-        let t1027 = t774 * (t1008 + t1009 + (t1005 + t1007));
-        let t1028 = t1027 - t1005 - t1007;
-        let t1029 = nu[4] * t71.1 * t79.0 + nu[5] * t71.0 * t79.1;
-        let t1030 = t25 * t959;
-        let t1031 = t27 * t960;
-        let t1032 = t28 * t1029;
-        let t1033 = t97 * t1025;
-        let t1034 = t98 * t1026;
-        let t1035 = t71.0 * t79.0 * t1028;
-        let t1036 = t12 * t959 + t0 * t960 + t25 * t1029 + t97 * t1019 + t98 * t1020
-            - t71.0 * t79.0 * t1021;
-        let t1037 = t0 * t959 + t26 * t960 - t27 * t1029 + t97 * t1022 + t98 * t1023
-            - t71.0 * t79.0 * t1024;
-        let t1038 = t1031 - t1030 - t1032 + t1033 + t1034 - t1035;
-        let t1039 = t97 * t1036;
-        let t1040 = t98 * t1037;
-        let t1041 = t71.0 * t79.0 * t1038;
-        let t1042 = t79.0 * t92.1 * t1036;
-        let t1043 = t79.0 * t92.0 * t1037;
-        let t1044 = t79.1 * t1038;
-        let t1045 = t92.0 * t1036;
-        let t1046 = t92.1 * t1037;
-        let t1047 = nu[5] * t79.1 * t92.1 - nu[6] * t79.0 * t92.0;
-        let t1048 = nu[5] * t79.1 * t92.0 + nu[6] * t79.0 * t92.1;
-        let t1049 = t25 * t1047;
-        let t1050 = t27 * t1048;
-        let t1051 = t28 * nu[5] * t79.0;
-        let t1052 = t79.0 * t92.1 * t1025;
-        let t1053 = t79.0 * t92.0 * t1026;
-        let t1054 = t79.1 * t1028;
-        let t1055 = t12 * t1047 - t0 * t1048 - t25 * nu[5] * t79.0
-            + t79.0 * t92.1 * t1019 - t79.0 * t92.0 * t1020 - t79.1 * t1021;
-        let t1056 = t0 * t1047 - t26 * t1048 + t27 * nu[5] * t79.0
-            + t79.0 * t92.1 * t1022 - t79.0 * t92.0 * t1023 - t79.1 * t1024;
-        let t1057 = t1051 - t1049 - t1050 + t1052 - t1053 - t1054;
-        let t1058 = t97 * t1055;
-        let t1059 = t98 * t1056;
-        let t1060 = t71.0 * t79.0 * t1057;
-        let t1061 = t25 * nu[6] * t92.1;
-        let t1062 = t399 * nu[6] * t92.0;
-        let t1063 = t92.0 * t1025;
-        let t1064 = t92.1 * t1026;
-        let t1065 = t12 * nu[6] * t92.1 - t401 * nu[6] * t92.0 + t92.0 * t1019
-            + t92.1 * t1020;
+        let t1014 = t344 * nu[6] * t84.0;
+        let t1015 = t84.0 * t98.1 * t972;
+        let t1016 = t84.0 * t98.0 * t973;
+        let t1017 = t84.1 * t975;
+        let t1018 = t31 * t1010 + t32 * t1011 + t42 * nu[6] * t84.0
+            + t84.0 * t98.1 * t966 - t84.0 * t98.0 * t967 + t84.1 * t968;
+        let t1019 = t84.0 * t98.1 * t969 - t32 * t1010 - t34 * t1011
+            - t343 * nu[6] * t84.0 - t84.0 * t98.0 * t970 + t84.1 * t971;
+        let t1020 = t1015 - t1012 - t1013 - t1014 - t1016 + t1017;
+        let t1021 = t103 * t1018;
+        let t1022 = t104 * t1019;
+        let t1023 = t90 * t1020;
+        let t1024 = t42 * nu[7] * t98.1;
+        let t1025 = t35 * nu[7] * t98.0;
+        let t1026 = t98.0 * t972;
+        let t1027 = t98.1 * t973;
+        let t1028 = t345 * nu[7] * t98.1 + t32 * nu[7] * t98.0 + t98.0 * t966
+            + t98.1 * t967;
+        let t1029 = t3 * nu[7] * t98.1 + t34 * nu[7] * t98.0 - t98.0 * t969
+            - t98.1 * t970;
+        let t1030 = t1024 + t1025 - t1026 - t1027;
+        let t1031 = t103 * t1028;
+        let t1032 = t104 * t1029;
+        let t1033 = t90 * t1030;
+        let t1034 = t103 * t968;
+        let t1035 = t104 * t971;
+        let t1036 = t107.1 * t884 - nu[8] * t99 * t107.0 + t107.0 * t752
+            + nu[8] * t86 * t107.1;
+        let t1037 = t107.1 * t752 - t107.0 * t884 - nu[8] * t99 * t107.1
+            - nu[8] * t86 * t107.0;
+        let t1038 = t107.1 * t886 - nu[8] * t101 * t107.0 + t107.0 * t754
+            + nu[8] * t88 * t107.1;
+        let t1039 = t107.1 * t754 - t107.0 * t886 - nu[8] * t101 * t107.1
+            - nu[8] * t88 * t107.0;
+        let t1040 = t38 * t1036;
+        let t1041 = t39 * t1037;
+        let t1042 = t245 * t885;
+        let t1043 = t38 * t1038;
+        let t1044 = t39 * t1039;
+        let t1045 = t245 * t887;
+        let t1046 = t747 + t748 + t750 - t883 + t922 + t1043 - t1044 + t1045;
+        let t1047 = t1046;
+        let t1048 = t1047 + nu[1] * t253;
+        let t1049 = t673 - t672 - t749 - t882 + t921 + t1040 - t1041 + t1042
+            - nu[1] * t254;
+        let t1050 = t1047 + nu[1] * t255;
+        let t1051 = t107.1 * t900 - nu[8] * t103 * t107.0 + t107.0 * t769
+            + nu[8] * t90 * t107.1;
+        let t1052 = t107.1 * t769 - t107.0 * t900 - nu[8] * t103 * t107.1
+            - nu[8] * t90 * t107.0;
         (
+            t1014,
+            t1015,
+            t1016,
+            t1017,
+            t1018,
+            t1019,
+            t1020,
+            t1021,
+            t1022,
+            t1023,
+            t1024,
             t1025,
             t1026,
             t1027,
@@ -18061,22 +14851,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1050,
             t1051,
             t1052,
-            t1053,
-            t1054,
-            t1055,
-            t1056,
-            t1057,
-            t1058,
-            t1059,
-            t1060,
-            t1061,
-            t1062,
-            t1063,
-            t1064,
-            t1065,
         )
     };
     let (
+        t1053,
+        t1054,
+        t1055,
+        t1056,
+        t1057,
+        t1058,
+        t1059,
+        t1060,
+        t1061,
+        t1062,
+        t1063,
+        t1064,
+        t1065,
         t1066,
         t1067,
         t1068,
@@ -18103,77 +14893,74 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1089,
         t1090,
         t1091,
-        t1092,
-        t1093,
-        t1094,
-        t1095,
-        t1096,
-        t1097,
-        t1098,
-        t1099,
-        t1100,
-        t1101,
-        t1102,
-        t1103,
-        t1104,
-        t1105,
-        t1106,
     ) = {
-        let t1066 = t0 * nu[6] * t92.1 - t402 * nu[6] * t92.0 + t92.0 * t1022
-            + t92.1 * t1023;
-        let t1067 = t1063 - t1061 - t1062 + t1064;
-        let t1068 = t97 * t1065;
-        let t1069 = t98 * t1066;
-        let t1070 = t71.0 * t79.0 * t1067;
-        let t1071 = t97 * t1021;
-        let t1072 = t98 * t1024;
-        let t1073 = t87 * t942;
-        let t1074 = t87 * t944;
-        let t1075 = t109.1 * t942 - nu[7] * t93 * t109.0 + t109.0 * t840
-            - nu[7] * t81 * t109.1;
-        let t1076 = t109.1 * t840 - t109.0 * t942 - nu[7] * t93 * t109.1
-            + nu[7] * t81 * t109.0;
-        let t1077 = t109.1 * t944 - nu[7] * t95 * t109.0 + t109.0 * t842
-            + nu[7] * t83 * t109.1;
-        let t1078 = t109.1 * t842 - t109.0 * t944 - nu[7] * t95 * t109.1
-            - nu[7] * t83 * t109.0;
-        let t1079 = t30 * t1075;
-        let t1080 = t31 * t1076;
-        let t1081 = t30 * t1077;
-        let t1082 = t31 * t1078;
-        let t1083 = t240 * t943;
-        let t1084 = t240 * t945;
-        let t1085 = t938 + t939 + t941 - t1074 - t1081 + t1082 + t1084;
-        let t1086 = t1085;
-        let t1087 = t1086 + nu[1] * t242;
-        let t1088 = t864 - t863 - t940 - t1073 - t1079 + t1080 + t1083 - nu[1] * t244;
-        let t1089 = t1086 + nu[1] * t247;
-        let t1090 = t87 * t959;
-        let t1091 = t109.1 * t959 - nu[7] * t97 * t109.0 + nu[4] * t71.1 * t79.0 * t109.0
-            + nu[5] * t71.0 * t79.1 * t109.0 + nu[7] * t71.0 * t79.0 * t109.1;
-        let t1092 = nu[4] * t71.1 * t79.0 * t109.1 - t109.0 * t959 - nu[7] * t97 * t109.1
-            + nu[5] * t71.0 * t79.1 * t109.1 - nu[7] * t71.0 * t79.0 * t109.0;
-        let t1093 = t30 * t1091;
-        let t1094 = t31 * t1092;
-        let t1095 = t240 * t960;
-        let t1096 = t958 - t865 - t957 - t1090 - t1093 + t1094 + t1095;
-        let t1097 = nu[3] * t70.0 * t247 - nu[3] * t70.1 * t244 - t70.0 * t1085
-            - t70.1 * (t864 - t863 - t940 - t1073 - t1079 + t1080 + t1083);
-        let t1098 = t70.1 * t1096 - nu[3] * t70.0 * t248 - nu[1] * t70.0 * t248;
-        let t1099 = nu[3] * t70.1 * t248 + t70.0 * t1096 + nu[1] * t70.1 * t248;
-        let t1100 = t864 - t863 - t866 - t940 - t1073 - t1079 + t1080 + t1083;
-        let t1101 = t941 - t1074 - t1081 + t1082 + t1084;
-        let t1102 = nu[2] - t865 - t869 - t957 + t958 - t1090 - t1093 + t1094 + t1095;
-        let t1103 = nu[4] * t70.1 * t71.1 * t251 - nu[3] * t70.0 * t71.0 * t251
-            + t70.1 * t71.0 * t1101 - nu[3] * t70.1 * t71.0 * t250
-            - nu[4] * t70.0 * t71.1 * t250 - t70.0 * t71.0 * t1100;
-        let t1104 = nu[3] * t70.1 * t71.0 * t252 + nu[4] * t70.0 * t71.1 * t252
-            + t70.0 * t71.0 * t1102 + nu[4] * t71.0 * t251 - t71.1 * t1101
-            - nu[1] * t254;
-        let t1105 = t71.1 * t1100 - nu[4] * t71.0 * t250 + nu[3] * t70.0 * t71.0 * t252
-            - nu[4] * t70.1 * t71.1 * t252 - t70.1 * t71.0 * t1102 + nu[1] * t253;
-        let t1106 = t864 - t863 - t940 - t975 - t1073 - t1079 + t1080 + t1083;
+        let t1053 = t38 * t1051;
+        let t1054 = t39 * t1052;
+        let t1055 = t245 * t901;
+        let t1056 = t767 - t674 - t766 - t899 + t923 + t1053 - t1054 + t1055;
+        let t1057 = nu[3] * t67.0 * t255 - nu[3] * t67.1 * t254 - t67.0 * t1046
+            - t67.1 * (t673 - t672 - t749 - t882 + t921 + t1040 - t1041 + t1042);
+        let t1058 = t67.1 * t1056 - nu[3] * t67.0 * t256 - nu[1] * t67.0 * t256;
+        let t1059 = nu[3] * t67.1 * t256 + t67.0 * t1056 + nu[1] * t67.1 * t256;
+        let t1060 = t673 - t672 - t675 - t749 - t882 + t921 + t1040 - t1041 + t1042;
+        let t1061 = t750 - t883 + t922 + t1043 - t1044 + t1045;
+        let t1062 = nu[2] - t674 - t678 - t766 + t767 - t899 + t923 + t1053 - t1054
+            + t1055;
+        let t1063 = nu[4] * t67.1 * t68.1 * t259 - nu[3] * t67.0 * t68.0 * t259
+            + t67.1 * t68.0 * t1061 - nu[3] * t67.1 * t68.0 * t258
+            - nu[4] * t67.0 * t68.1 * t258 - t67.0 * t68.0 * t1060;
+        let t1064 = nu[3] * t67.1 * t68.0 * t260 + nu[4] * t67.0 * t68.1 * t260
+            + t67.0 * t68.0 * t1062 + nu[4] * t68.0 * t259 - t68.1 * t1061
+            - nu[1] * t262;
+        let t1065 = t68.1 * t1060 - nu[4] * t68.0 * t258 + nu[3] * t67.0 * t68.0 * t260
+            - nu[4] * t67.1 * t68.1 * t260 - t67.1 * t68.0 * t1062 + nu[1] * t261;
+        let t1066 = t673 - t672 - t749 - t784 - t882 + t921 + t1040 - t1041 + t1042;
+        let t1067 = t747 + t748 + t750 - t786 - t883 + t922 + t1043 - t1044 + t1045;
+        let t1068 = nu[2] - t674 - t766 + t767 - t788 - t899 + t923 + t1053 - t1054
+            + t1055;
+        let t1069 = t76 * t1067 - t265 * t649 + t264 * t651 + t78 * t1066;
+        let t1070 = nu[4] * t68.1 * t74.0 * t265 - t266 * t651 - t78 * t1068
+            + nu[5] * t68.0 * t74.1 * t265 + t68.0 * t74.0 * t1067 + nu[1] * t268;
+        let t1071 = t266 * t649 - nu[4] * t68.1 * t74.0 * t264
+            - nu[5] * t68.0 * t74.1 * t264 - t68.0 * t74.0 * t1066 - t76 * t1068
+            + nu[1] * t267;
+        let t1072 = t673 - t672 - t749 - t882 + t921 - t924 + t1040 - t1041 + t1042;
+        let t1073 = t747 + t748 + t750 - t883 + t922 - t926 + t1043 - t1044 + t1045;
+        let t1074 = nu[2] - t674 - t766 + t767 - t899 + t923 - t928 + t1053 - t1054
+            + t1055;
+        let t1075 = t271 * t752 + t86 * t1073 - t270 * t754 - t88 * t1072;
+        let t1076 = t272 * t754 + t88 * t1074 - t271 * t769 - t90 * t1073 - nu[1] * t274;
+        let t1077 = t270 * t769 + t90 * t1072 - t272 * t752 - t86 * t1074 + nu[1] * t273;
+        let t1078 = t100 * t1073 - t271 * t885 + t270 * t887 + t102 * t1072;
+        let t1079 = t271 * t901 - t272 * t887 - t102 * t1074 + t104 * t1073
+            + nu[1] * t277;
+        let t1080 = t272 * t885 - t270 * t901 - t104 * t1072 - t100 * t1074
+            + nu[1] * t276;
+        let t1081 = t254 * t1048;
+        let t1082 = t253 * t1049;
+        let t1083 = t255 * t1049;
+        let t1084 = t67.0 * t256 * t1049;
+        let t1085 = t262 * t1049;
+        let t1086 = t268 * t1049;
+        let t1087 = t274 * t1049;
+        let t1088 = t277 * t1049;
+        let t1089 = t254 * t1050;
+        let t1090 = t254 * t1058;
+        let t1091 = t254 * t1064;
         (
+            t1053,
+            t1054,
+            t1055,
+            t1056,
+            t1057,
+            t1058,
+            t1059,
+            t1060,
+            t1061,
+            t1062,
+            t1063,
+            t1064,
+            t1065,
             t1066,
             t1067,
             t1068,
@@ -18200,24 +14987,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1089,
             t1090,
             t1091,
-            t1092,
-            t1093,
-            t1094,
-            t1095,
-            t1096,
-            t1097,
-            t1098,
-            t1099,
-            t1100,
-            t1101,
-            t1102,
-            t1103,
-            t1104,
-            t1105,
-            t1106,
         )
     };
     let (
+        t1092,
+        t1093,
+        t1094,
+        t1095,
+        t1096,
+        t1097,
+        t1098,
+        t1099,
+        t1100,
+        t1101,
+        t1102,
+        t1103,
+        t1104,
+        t1105,
+        t1106,
         t1107,
         t1108,
         t1109,
@@ -18242,71 +15029,82 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1128,
         t1129,
         t1130,
-        t1131,
-        t1132,
-        t1133,
-        t1134,
-        t1135,
-        t1136,
-        t1137,
-        t1138,
-        t1139,
-        t1140,
-        t1141,
-        t1142,
-        t1143,
-        t1144,
-        t1145,
-        t1146,
-        t1147,
     ) = {
-        let t1107 = t938 + t939 + t941 - t977 - t1074 - t1081 + t1082 + t1084;
-        let t1108 = nu[2] - t865 - t957 + t958 - t979 - t1090 - t1093 + t1094 + t1095;
-        let t1109 = t81 * t1107 - t257 * t840 + t256 * t842 + t83 * t1106;
-        let t1110 = nu[4] * t71.1 * t79.0 * t257 - t258 * t842 - t83 * t1108
-            + nu[5] * t71.0 * t79.1 * t257 + t71.0 * t79.0 * t1107 + nu[1] * t260;
-        let t1111 = t258 * t840 - nu[4] * t71.1 * t79.0 * t256
-            - nu[5] * t71.0 * t79.1 * t256 - t71.0 * t79.0 * t1106 - t81 * t1108
-            + nu[1] * t259;
-        let t1112 = t99 * t943;
-        let t1113 = t99 * t945;
-        let t1114 = t99 * t960;
-        let t1115 = (t864 - t863 - t940 - t1073 + t1112);
-        let t1116 = t864 - t863 - t940 - t1073 - t1079 + t1080 + t1083 - t1115;
-        let t1117 = (t938 + t939 + t941 - t1074 + t1113);
-        let t1118 = t938 + t939 + t941 - t1074 - t1081 + t1082 + t1084 - t1117;
-        let t1119 = (nu[2] - t865 - t957 + t958 - t1090 + t1114);
-        let t1120 = nu[2] - t865 - t957 + t958 - t1090 - t1093 + t1094 + t1095 - t1119;
-        let t1121 = t265 * t943 + t94 * t1118 - t263 * t945 - t96 * t1116;
-        let t1122 = t267 * t945 + t96 * t1120 - t265 * t960 - t98 * t1118 - nu[1] * t269;
-        let t1123 = t263 * t960 + t98 * t1116 - t267 * t943 - t94 * t1120 + nu[1] * t268;
-        let t1124 = t244 * t1087;
-        let t1125 = t242 * t1088;
-        let t1126 = t247 * t1088;
-        let t1127 = t70.0 * t248 * t1088;
-        let t1128 = t254 * t1088;
-        let t1129 = t260 * t1088;
-        let t1130 = t269 * t1088;
-        let t1131 = t244 * t1089;
-        let t1132 = t244 * t1098;
-        let t1133 = t244 * t1104;
-        let t1134 = t244 * t1110;
-        let t1135 = t244 * t1122;
-        let t1136 = nu[1] * t114 + nu[3] * t114 + nu[4] * t116 + nu[5] * t92.0 * t109.1
-            - nu[6] * t109.0;
-        let t1137 = nu[1] * t115 + nu[3] * t115 + nu[4] * t117 - nu[5] * t92.0 * t109.0
-            - nu[6] * t109.1;
-        let t1138 = nu[7] + t994 + t995 - t996 + t998;
-        let t1139 = t33 * t1137;
-        let t1140 = t36 * t1138;
-        let t1141 = t34 * t1136;
-        let t1142 = t3 * t1138;
-        let t1143 = t34 * t1137;
-        let t1144 = t33 * t1138;
-        let t1145 = t411 * t1136;
-        let t1146 = t43 * t1137;
-        let t1147 = t36 * t1136;
+        let t1092 = t254 * t1070;
+        let t1093 = t254 * t1076;
+        let t1094 = t254 * t1079;
+        let t1095 = nu[1] * t112 + nu[3] * t112 + nu[4] * t114 + nu[5] * t116
+            - nu[6] * t98.0 * t107.1 + nu[7] * t107.0;
+        let t1096 = nu[1] * t113 + nu[3] * t113 - nu[4] * t115 + nu[5] * t117
+            + nu[6] * t98.0 * t107.0 + nu[7] * t107.1;
+        let t1097 = nu[8] + nu[5] * t84.0 * t98.0 + nu[6] * t98.1 - nu[1] * t104
+            - nu[3] * t104 - nu[4] * t106;
+        let t1098 = t8 * t1096;
+        let t1099 = t43 * t1097;
+        let t1100 = t41 * t1095;
+        let t1101 = t335 * t1097;
+        let t1102 = t41 * t1096;
+        let t1103 = t8 * t1097;
+        let t1104 = t346 * t1095;
+        let t1105 = t56 * t1096;
+        let t1106 = t43 * t1095;
+        let t1107 = nalgebra::convert::<f64, T>(0.002_f64) * t1097;
+        let t1108 = t40 * t1096;
+        let t1109 = t335 * t1095;
+        let t1110 = t42 * t1097;
+        let t1111 = t346 * t1096;
+        let t1112 = t33 * t1095;
+        let t1113 = t347 * t1096;
+        let t1114 = t56 * t1097;
+        let t1115 = t44 * t1095;
+        let t1116 = t1103 + t1105 - t369 * (t1101 + t1102 + (t1103 + t1105));
+        let t1117 = t369
+            * ((t1100 + t1107) - t1100 - nalgebra::convert::<f64, T>(0.0006_f64) * t1096
+                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t1097) - t1100
+            - t1107;
+        let t1118 = t1108 - t1109
+            + t369
+                * (t346 * t1097 - ((t8 * t1095 + t42 * t1096 - t1099)) + t44 * t1096
+                    - ((t1108 - t1109)));
+        let t1119 = t1110 + t1111
+            + t369
+                * (t40 * t1097 - ((t44 * t1097 - t1100 - t43 * t1096)) + t56 * t1095
+                    - ((t1110 + t1111)));
+        let t1120 = t369 * (t1103 + t1104 + (t1101 + t1106)) - t1101 - t1106;
+        let t1121 = t1098 - t1112
+            + t369
+                * (t1098 - ((t1098 - t1112))
+                    - nalgebra::convert::<f64, T>(0.0029_f64) * t1095
+                    - nalgebra::convert::<f64, T>(0.0024_f64) * t1097);
+        let t1122 = t369 * (t1108 - t1099 + (t1099 + t1113) + t565 * t1095) - t1099
+            - t1113;
+        let t1123 = t1114 + t1115
+            + t369
+                * (t42 * t1095 - ((t40 * t1095 + t1098 - t41 * t1097)) - t335 * t1096
+                    - ((t1114 + t1115)));
+        let t1124 = t369 * (t1105 - t1106 - ((t1104 - t1102)));
+        let t1125 = t1104 - t1102 + t1124;
+        let t1126 = t41 * t1051;
+        let t1127 = t43 * t1052;
+        let t1128 = t347 * t901;
+        let t1129 = t112 * t1122;
+        let t1130 = t113 * t1123;
         (
+            t1092,
+            t1093,
+            t1094,
+            t1095,
+            t1096,
+            t1097,
+            t1098,
+            t1099,
+            t1100,
+            t1101,
+            t1102,
+            t1103,
+            t1104,
+            t1105,
+            t1106,
             t1107,
             t1108,
             t1109,
@@ -18331,26 +15129,26 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1128,
             t1129,
             t1130,
-            t1131,
-            t1132,
-            t1133,
-            t1134,
-            t1135,
-            t1136,
-            t1137,
-            t1138,
-            t1139,
-            t1140,
-            t1141,
-            t1142,
-            t1143,
-            t1144,
-            t1145,
-            t1146,
-            t1147,
         )
     };
     let (
+        t1131,
+        t1132,
+        t1133,
+        t1134,
+        t1135,
+        t1136,
+        t1137,
+        t1138,
+        t1139,
+        t1140,
+        t1141,
+        t1142,
+        t1143,
+        t1144,
+        t1145,
+        t1146,
+        t1147,
         t1148,
         t1149,
         t1150,
@@ -18373,92 +15171,76 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1167,
         t1168,
         t1169,
-        t1170,
-        t1171,
-        t1172,
-        t1173,
-        t1174,
-        t1175,
-        t1176,
-        t1177,
-        t1178,
-        t1179,
-        t1180,
-        t1181,
-        t1182,
-        t1183,
-        t1184,
-        t1185,
-        t1186,
-        t1187,
-        t1188,
     ) = {
-        let t1148 = t413 * t1138;
-        let t1149 = t32 * t1137;
-        let t1150 = t3 * t1136;
-        let t1151 = t35 * t1138;
-        let t1152 = t411 * t1137;
-        let t1153 = nalgebra::convert::<f64, T>(0.0294_f64) * t1136;
-        let t1154 = t412 * t1137;
-        let t1155 = t43 * t1138;
-        let t1156 = t37 * t1136;
-        let t1157 = t1146 - t1144 + t774 * (t1142 - t1143 - ((t1146 - t1144)));
-        let t1158 = t774
-            * ((t1141 + t1148) - t1141 + nalgebra::convert::<f64, T>(0.0046_f64) * t1137
-                - nalgebra::convert::<f64, T>(0.0207_f64) * t1138) - t1141 - t1148;
-        let t1159 = t1149 + t1150
-            + t774
-                * (t37 * t1137 - ((t35 * t1137 - t33 * t1136 + t1140)) - t411 * t1138
-                    - ((t1149 + t1150)));
-        let t1160 = t1151 - t1152
-            + t774
-                * (t32 * t1138 - ((t36 * t1137 - t1141 + t37 * t1138)) + t43 * t1136
-                    - ((t1151 - t1152)));
-        let t1161 = t1142 + t1147 - t774 * (t1144 + t1145 + (t1142 + t1147));
-        let t1162 = t774
-            * ((t1139 + t1153) - t1139
-                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t1136
-                - nalgebra::convert::<f64, T>(0.008_f64) * t1138) - t1139 - t1153;
-        let t1163 = t1140 - t1154
-            + t774
-                * (t1140 - ((t1140 - t1154))
-                    - nalgebra::convert::<f64, T>(0.0042_f64) * t1136
-                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t1137);
-        let t1164 = t1155 + t1156
-            + t774
-                * (t3 * t1137 - ((t32 * t1136 - t1139 - t34 * t1138)) + t35 * t1136
-                    - ((t1155 + t1156)));
-        let t1165 = t774 * (t1146 + t1147 + (t1143 + t1145));
-        let t1166 = t1165 - t1143 - t1145;
-        let t1167 = t34 * t1091;
-        let t1168 = t36 * t1092;
-        let t1169 = t37 * t960;
-        let t1170 = t114 * t1163;
-        let t1171 = t115 * t1164;
-        let t1172 = t98 * t1166;
-        let t1173 = t32 * t1091 - t33 * t1092 - t34 * t960 + t114 * t1157 + t115 * t1158
-            + t98 * t1159;
-        let t1174 = t35 * t1092 - t33 * t1091 + t36 * t960 + t114 * t1160 + t115 * t1161
-            + t98 * t1162;
-        let t1175 = t1168 - t1167 + t1169 + t1170 + t1171 + t1172;
-        let t1176 = t114 * t1173;
-        let t1177 = t115 * t1174;
-        let t1178 = t98 * t1175;
-        let t1179 = t116 * t1173;
-        let t1180 = t117 * t1174;
-        let t1181 = t79.0 * t92.0 * t1175;
-        let t1182 = t92.0 * t109.1 * t1173;
-        let t1183 = t92.0 * t109.0 * t1174;
-        let t1184 = t92.1 * t1175;
-        let t1185 = t109.0 * t1173;
-        let t1186 = t109.1 * t1174;
-        let t1187 = nu[5] * t79.1 * t92.1 * t109.1 - nu[6] * t79.0 * t92.0 * t109.1
-            - nu[7] * t79.0 * t92.1 * t109.0 - nu[5] * t79.0 * t109.0
-            + nu[7] * t79.1 * t109.1;
-        let t1188 = nu[6] * t79.0 * t92.0 * t109.0 - nu[5] * t79.1 * t92.1 * t109.0
-            - nu[7] * t79.0 * t92.1 * t109.1 - nu[5] * t79.0 * t109.1
-            - nu[7] * t79.1 * t109.0;
+        let t1131 = t104 * t1125;
+        let t1132 = t40 * t1051 + t8 * t1052 + t56 * t901 + t112 * t1116 + t113 * t1117
+            - t104 * t1118;
+        let t1133 = t8 * t1051 + t42 * t1052 + t346 * t901 + t112 * t1119 + t113 * t1120
+            - t104 * t1121;
+        let t1134 = t1129 - t1126 - t1127 - t1128 + t1130 - t1131;
+        let t1135 = t112 * t1132;
+        let t1136 = t113 * t1133;
+        let t1137 = t104 * t1134;
+        let t1138 = t114 * t1132;
+        let t1139 = t115 * t1133;
+        let t1140 = t106 * t1134;
+        let t1141 = t116 * t1132;
+        let t1142 = t117 * t1133;
+        let t1143 = t84.0 * t98.0 * t1134;
+        let t1144 = t98.0 * t107.1 * t1132;
+        let t1145 = t98.0 * t107.0 * t1133;
+        let t1146 = t98.1 * t1134;
+        let t1147 = t107.0 * t1132;
+        let t1148 = t107.1 * t1133;
+        let t1149 = t107.1 * t996 - nu[8] * t105 * t107.0
+            - nu[5] * t74.1 * t84.0 * t107.0 - nu[6] * t74.0 * t84.1 * t107.0
+            - nu[8] * t74.0 * t84.0 * t107.1;
+        let t1150 = nu[8] * t74.0 * t84.0 * t107.0 - t107.0 * t996
+            - nu[8] * t105 * t107.1 - nu[5] * t74.1 * t84.0 * t107.1
+            - nu[6] * t74.0 * t84.1 * t107.1;
+        let t1151 = t41 * t1149;
+        let t1152 = t43 * t1150;
+        let t1153 = t347 * t997;
+        let t1154 = t114 * t1122;
+        let t1155 = t115 * t1123;
+        let t1156 = t106 * t1125;
+        let t1157 = t40 * t1149 + t8 * t1150 + t56 * t997 + t114 * t1116 - t115 * t1117
+            - t106 * t1118;
+        let t1158 = t8 * t1149 + t42 * t1150 + t346 * t997 + t114 * t1119 - t115 * t1120
+            - t106 * t1121;
+        let t1159 = t1154 - t1151 - t1152 - t1153 - t1155 - t1156;
+        let t1160 = t112 * t1157;
+        let t1161 = t113 * t1158;
+        let t1162 = t104 * t1159;
+        let t1163 = nu[6] * t84.1 * t98.0 + nu[7] * t84.0 * t98.1;
+        let t1164 = nu[6] * t84.1 * t98.1 * t107.1 - nu[7] * t84.0 * t98.0 * t107.1
+            - nu[8] * t84.0 * t98.1 * t107.0 - nu[6] * t84.0 * t107.0
+            + nu[8] * t84.1 * t107.1;
+        let t1165 = nu[7] * t84.0 * t98.0 * t107.0 - nu[6] * t84.1 * t98.1 * t107.0
+            - nu[8] * t84.0 * t98.1 * t107.1 - nu[6] * t84.0 * t107.1
+            - nu[8] * t84.1 * t107.0;
+        let t1166 = t41 * t1164;
+        let t1167 = t43 * t1165;
+        let t1168 = t44 * t1163;
+        let t1169 = t116 * t1122;
         (
+            t1131,
+            t1132,
+            t1133,
+            t1134,
+            t1135,
+            t1136,
+            t1137,
+            t1138,
+            t1139,
+            t1140,
+            t1141,
+            t1142,
+            t1143,
+            t1144,
+            t1145,
+            t1146,
+            t1147,
             t1148,
             t1149,
             t1150,
@@ -18481,28 +15263,28 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1167,
             t1168,
             t1169,
-            t1170,
-            t1171,
-            t1172,
-            t1173,
-            t1174,
-            t1175,
-            t1176,
-            t1177,
-            t1178,
-            t1179,
-            t1180,
-            t1181,
-            t1182,
-            t1183,
-            t1184,
-            t1185,
-            t1186,
-            t1187,
-            t1188,
         )
     };
     let (
+        t1170,
+        t1171,
+        t1172,
+        t1173,
+        t1174,
+        t1175,
+        t1176,
+        t1177,
+        t1178,
+        t1179,
+        t1180,
+        t1181,
+        t1182,
+        t1183,
+        t1184,
+        t1185,
+        t1186,
+        t1187,
+        t1188,
         t1189,
         t1190,
         t1191,
@@ -18523,6 +15305,99 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1206,
         t1207,
         t1208,
+    ) = {
+        let t1170 = t117 * t1123;
+        let t1171 = t84.0 * t98.0 * t1125;
+        let t1172 = t40 * t1164 + t8 * t1165 - t41 * t1163 + t116 * t1116 + t117 * t1117
+            + t84.0 * t98.0 * t1118;
+        let t1173 = t8 * t1164 + t42 * t1165 - t43 * t1163 + t116 * t1119 + t117 * t1120
+            + t84.0 * t98.0 * t1121;
+        let t1174 = t1168 - t1166 - t1167 + t1169 + t1170 + t1171;
+        let t1175 = t112 * t1172;
+        let t1176 = t113 * t1173;
+        let t1177 = t104 * t1174;
+        let t1178 = nu[8] * t98.0 * t107.0 - nu[7] * t98.1 * t107.1;
+        let t1179 = nu[7] * t98.1 * t107.0 + nu[8] * t98.0 * t107.1;
+        let t1180 = t41 * t1178;
+        let t1181 = t43 * t1179;
+        let t1182 = t347 * nu[7] * t98.0;
+        let t1183 = t98.0 * t107.1 * t1122;
+        let t1184 = t98.0 * t107.0 * t1123;
+        let t1185 = t98.1 * t1125;
+        let t1186 = t40 * t1178 + t8 * t1179 + t56 * nu[7] * t98.0
+            - t98.0 * t107.1 * t1116 + t98.0 * t107.0 * t1117 + t98.1 * t1118;
+        let t1187 = t8 * t1178 + t42 * t1179 + t346 * nu[7] * t98.0
+            - t98.0 * t107.1 * t1119 + t98.0 * t107.0 * t1120 + t98.1 * t1121;
+        let t1188 = t1184 - t1180 - t1181 - t1182 - t1183 + t1185;
+        let t1189 = t112 * t1186;
+        let t1190 = t113 * t1187;
+        let t1191 = t104 * t1188;
+        let t1192 = t41 * nu[8] * t107.1;
+        let t1193 = t346 * nu[8] * t107.0;
+        let t1194 = t107.0 * t1122;
+        let t1195 = t107.1 * t1123;
+        let t1196 = t40 * nu[8] * t107.1 - t335 * nu[8] * t107.0 + t107.0 * t1116
+            + t107.1 * t1117;
+        let t1197 = t8 * nu[8] * t107.1 - t33 * nu[8] * t107.0 + t107.0 * t1119
+            + t107.1 * t1120;
+        let t1198 = t1193 - t1192 + t1194 + t1195;
+        let t1199 = t112 * t1196;
+        let t1200 = t113 * t1197;
+        let t1201 = t104 * t1198;
+        let t1202 = t112 * t1118;
+        let t1203 = t113 * t1121;
+        let t1204 = t65 * t1036;
+        let t1205 = t65 * t1038;
+        let t1206 = t46
+            * (t121.1 * t1036 - nu[9] * t108 * t121.0 - t121.0 * t885
+                + nu[9] * t100 * t121.1);
+        let t1207 = t47
+            * (t121.0 * t1036 + nu[9] * t108 * t121.1 + t121.1 * t885
+                + nu[9] * t100 * t121.0);
+        let t1208 = t281 * t1037;
+        (
+            t1170,
+            t1171,
+            t1172,
+            t1173,
+            t1174,
+            t1175,
+            t1176,
+            t1177,
+            t1178,
+            t1179,
+            t1180,
+            t1181,
+            t1182,
+            t1183,
+            t1184,
+            t1185,
+            t1186,
+            t1187,
+            t1188,
+            t1189,
+            t1190,
+            t1191,
+            t1192,
+            t1193,
+            t1194,
+            t1195,
+            t1196,
+            t1197,
+            t1198,
+            t1199,
+            t1200,
+            t1201,
+            t1202,
+            t1203,
+            t1204,
+            t1205,
+            t1206,
+            t1207,
+            t1208,
+        )
+    };
+    let (
         t1209,
         t1210,
         t1211,
@@ -18544,78 +15419,91 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1227,
         t1228,
         t1229,
+        t1230,
+        t1231,
+        t1232,
+        t1233,
+        t1234,
+        t1235,
+        t1236,
+        t1237,
+        t1238,
+        t1239,
+        t1240,
+        t1241,
+        t1242,
+        t1243,
+        t1244,
+        t1245,
+        t1246,
+        t1247,
     ) = {
-        let t1189 = t34 * t1187;
-        let t1190 = t36 * t1188;
-        let t1191 = t37 * t1048;
-        let t1192 = t116 * t1163;
-        let t1193 = t117 * t1164;
-        let t1194 = t79.0 * t92.0 * t1166;
-        let t1195 = t32 * t1187 - t33 * t1188 + t34 * t1048 + t116 * t1157 + t117 * t1158
-            - t79.0 * t92.0 * t1159;
-        let t1196 = t35 * t1188 - t33 * t1187 - t36 * t1048 + t116 * t1160 + t117 * t1161
-            - t79.0 * t92.0 * t1162;
-        let t1197 = t1190 - t1189 - t1191 + t1192 + t1193 - t1194;
-        let t1198 = t114 * t1195;
-        let t1199 = t115 * t1196;
-        let t1200 = t98 * t1197;
-        let t1201 = nu[6] * t92.1 * t109.1 - nu[7] * t92.0 * t109.0;
-        let t1202 = nu[6] * t92.1 * t109.0 + nu[7] * t92.0 * t109.1;
-        let t1203 = t34 * t1201;
-        let t1204 = t36 * t1202;
-        let t1205 = t412 * nu[6] * t92.0;
-        let t1206 = t92.0 * t109.1 * t1163;
-        let t1207 = t92.0 * t109.0 * t1164;
-        let t1208 = t92.1 * t1166;
-        let t1209 = t32 * t1201 + t33 * t1202 + t43 * nu[6] * t92.0
-            + t92.0 * t109.1 * t1157 - t92.0 * t109.0 * t1158 + t92.1 * t1159;
-        let t1210 = t92.0 * t109.1 * t1160 - t33 * t1201 - t35 * t1202
-            - t411 * nu[6] * t92.0 - t92.0 * t109.0 * t1161 + t92.1 * t1162;
-        let t1211 = t1206 - t1203 - t1204 - t1205 - t1207 + t1208;
-        let t1212 = t114 * t1209;
-        let t1213 = t115 * t1210;
-        let t1214 = t98 * t1211;
-        let t1215 = t43 * nu[7] * t109.1;
-        let t1216 = t36 * nu[7] * t109.0;
-        let t1217 = t109.0 * t1163;
-        let t1218 = t109.1 * t1164;
-        let t1219 = t413 * nu[7] * t109.1 + t33 * nu[7] * t109.0 + t109.0 * t1157
-            + t109.1 * t1158;
-        let t1220 = t3 * nu[7] * t109.1 + t35 * nu[7] * t109.0 - t109.0 * t1160
-            - t109.1 * t1161;
-        let t1221 = t1215 + t1216 - t1217 - t1218;
-        let t1222 = t114 * t1219;
-        let t1223 = t115 * t1220;
-        let t1224 = t98 * t1221;
-        let t1225 = t114 * t1159;
-        let t1226 = t115 * t1162;
-        let t1227 = t118.1 * t1075 - nu[8] * t110 * t118.0 + t118.0 * t943
-            + nu[8] * t94 * t118.1;
-        let t1228 = t118.1 * t943 - t118.0 * t1075 - nu[8] * t110 * t118.1
-            - nu[8] * t94 * t118.0;
-        let t1229 = t118.1 * t1077 - nu[8] * t112 * t118.0 + t118.0 * t945
-            + nu[8] * t96 * t118.1;
+        let t1209 = t46
+            * (t121.1 * t1038 - nu[9] * t110 * t121.0 - t121.0 * t887
+                - nu[9] * t102 * t121.1);
+        let t1210 = t47
+            * (nu[9] * t102 * t121.0 - t121.0 * t1038 - nu[9] * t110 * t121.1
+                - t121.1 * t887);
+        let t1211 = t281 * t1039;
+        let t1212 = t747 + t748 + t750 - t883 + t922 + t1205 + t1209 - t1210 - t1211;
+        let t1213 = t1212;
+        let t1214 = t1213 + nu[1] * t289;
+        let t1215 = t673 - t672 - t749 - t882 + t921 + t1204 + t1206 + t1207 - t1208
+            - nu[1] * t290;
+        let t1216 = t1213 + nu[1] * t291;
+        let t1217 = t65 * t1051;
+        let t1218 = t121.1 * t1051 - nu[9] * t112 * t121.0 - t121.0 * t901
+            - nu[9] * t104 * t121.1;
+        let t1219 = nu[9] * t104 * t121.0 - t121.0 * t1051 - nu[9] * t112 * t121.1
+            - t121.1 * t901;
+        let t1220 = t46 * t1218;
+        let t1221 = t47 * t1219;
+        let t1222 = t281 * t1052;
+        let t1223 = t767 - t674 - t766 - t899 + t923 + t1217 + t1220 - t1221 - t1222;
+        let t1224 = nu[3] * t67.0 * t291 - nu[3] * t67.1 * t290 - t67.0 * t1212
+            - t67.1 * (t673 - t672 - t749 - t882 + t921 + t1204 + t1206 + t1207 - t1208);
+        let t1225 = t67.1 * t1223 - nu[3] * t67.0 * t292 - nu[1] * t67.0 * t292;
+        let t1226 = nu[3] * t67.1 * t292 + t67.0 * t1223 + nu[1] * t67.1 * t292;
+        let t1227 = t673 - t672 - t675 - t749 - t882 + t921 + t1204 + t1206 + t1207
+            - t1208;
+        let t1228 = t750 - t883 + t922 + t1205 + t1209 - t1210 - t1211;
+        let t1229 = nu[2] - t674 - t678 - t766 + t767 - t899 + t923 + t1217 + t1220
+            - t1221 - t1222;
+        let t1230 = nu[4] * t67.1 * t68.1 * t295 - nu[3] * t67.0 * t68.0 * t295
+            + t67.1 * t68.0 * t1228 - nu[3] * t67.1 * t68.0 * t294
+            - nu[4] * t67.0 * t68.1 * t294 - t67.0 * t68.0 * t1227;
+        let t1231 = nu[3] * t67.1 * t68.0 * t296 + nu[4] * t67.0 * t68.1 * t296
+            + t67.0 * t68.0 * t1229 + nu[4] * t68.0 * t295 - t68.1 * t1228
+            - nu[1] * t298;
+        let t1232 = t68.1 * t1227 - nu[4] * t68.0 * t294 + nu[3] * t67.0 * t68.0 * t296
+            - nu[4] * t67.1 * t68.1 * t296 - t67.1 * t68.0 * t1229 + nu[1] * t297;
+        let t1233 = t673 - t672 - t749 - t784 - t882 + t921 + t1204 + t1206 + t1207
+            - t1208;
+        let t1234 = t747 + t748 + t750 - t786 - t883 + t922 + t1205 + t1209 - t1210
+            - t1211;
+        let t1235 = nu[2] - t674 - t766 + t767 - t788 - t899 + t923 + t1217 + t1220
+            - t1221 - t1222;
+        let t1236 = t76 * t1234 - t301 * t649 + t300 * t651 + t78 * t1233;
+        let t1237 = nu[4] * t68.1 * t74.0 * t301 - t302 * t651 - t78 * t1235
+            + nu[5] * t68.0 * t74.1 * t301 + t68.0 * t74.0 * t1234 + nu[1] * t304;
+        let t1238 = t302 * t649 - nu[4] * t68.1 * t74.0 * t300
+            - nu[5] * t68.0 * t74.1 * t300 - t68.0 * t74.0 * t1233 - t76 * t1235
+            + nu[1] * t303;
+        let t1239 = t673 - t672 - t749 - t882 + t921 - t924 + t1204 + t1206 + t1207
+            - t1208;
+        let t1240 = t747 + t748 + t750 - t883 + t922 - t926 + t1205 + t1209 - t1210
+            - t1211;
+        let t1241 = nu[2] - t674 - t766 + t767 - t899 + t923 - t928 + t1217 + t1220
+            - t1221 - t1222;
+        let t1242 = t307 * t752 + t86 * t1240 - t306 * t754 - t88 * t1239;
+        let t1243 = t308 * t754 + t88 * t1241 - t307 * t769 - t90 * t1240 - nu[1] * t310;
+        let t1244 = t306 * t769 + t90 * t1239 - t308 * t752 - t86 * t1241 + nu[1] * t309;
+        let t1245 = t100 * t1240 - t307 * t885 + t306 * t887 + t102 * t1239;
+        let t1246 = t307 * t901 - t308 * t887 - t102 * t1241 + t104 * t1240
+            + nu[1] * t313;
+        let t1247 = t308 * t885 - t306 * t901 - t104 * t1239 - t100 * t1241
+            + nu[1] * t312;
         (
-            t1189,
-            t1190,
-            t1191,
-            t1192,
-            t1193,
-            t1194,
-            t1195,
-            t1196,
-            t1197,
-            t1198,
-            t1199,
-            t1200,
-            t1201,
-            t1202,
-            t1203,
-            t1204,
-            t1205,
-            t1206,
-            t1207,
-            t1208,
             t1209,
             t1210,
             t1211,
@@ -18637,27 +15525,27 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1227,
             t1228,
             t1229,
+            t1230,
+            t1231,
+            t1232,
+            t1233,
+            t1234,
+            t1235,
+            t1236,
+            t1237,
+            t1238,
+            t1239,
+            t1240,
+            t1241,
+            t1242,
+            t1243,
+            t1244,
+            t1245,
+            t1246,
+            t1247,
         )
     };
     let (
-        t1230,
-        t1231,
-        t1232,
-        t1233,
-        t1234,
-        t1235,
-        t1236,
-        t1237,
-        t1238,
-        t1239,
-        t1240,
-        t1241,
-        t1242,
-        t1243,
-        t1244,
-        t1245,
-        t1246,
-        t1247,
         t1248,
         t1249,
         t1250,
@@ -18681,84 +15569,71 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1268,
         t1269,
         t1270,
+        t1271,
+        t1272,
+        t1273,
+        t1274,
+        t1275,
+        t1276,
+        t1277,
+        t1278,
+        t1279,
+        t1280,
+        t1281,
+        t1282,
+        t1283,
+        t1284,
+        t1285,
+        t1286,
     ) = {
-        let t1230 = t118.1 * t945 - t118.0 * t1077 - nu[8] * t112 * t118.1
-            - nu[8] * t96 * t118.0;
-        let t1231 = t39 * t1227;
-        let t1232 = t40 * t1228;
-        let t1233 = t273 * t1076;
-        let t1234 = t39 * t1229;
-        let t1235 = t40 * t1230;
-        let t1236 = t273 * t1078;
-        let t1237 = t938 + t939 + t941 - t1074 + t1113 + t1234 - t1235 + t1236;
-        let t1238 = t1237;
-        let t1239 = t1238 + nu[1] * t281;
-        let t1240 = t864 - t863 - t940 - t1073 + t1112 + t1231 - t1232 + t1233
-            - nu[1] * t282;
-        let t1241 = t1238 + nu[1] * t284;
-        let t1242 = t118.1 * t1091 - nu[8] * t114 * t118.0 + t118.0 * t960
-            + nu[8] * t98 * t118.1;
-        let t1243 = t118.1 * t960 - t118.0 * t1091 - nu[8] * t114 * t118.1
-            - nu[8] * t98 * t118.0;
-        let t1244 = t39 * t1242;
-        let t1245 = t40 * t1243;
-        let t1246 = t273 * t1092;
-        let t1247 = t958 - t865 - t957 - t1090 + t1114 + t1244 - t1245 + t1246;
-        let t1248 = nu[3] * t70.0 * t284 - nu[3] * t70.1 * t282 - t70.0 * t1237
-            - t70.1 * (t864 - t863 - t940 - t1073 + t1112 + t1231 - t1232 + t1233);
-        let t1249 = t70.1 * t1247 - nu[3] * t70.0 * t285 - nu[1] * t70.0 * t285;
-        let t1250 = nu[3] * t70.1 * t285 + t70.0 * t1247 + nu[1] * t70.1 * t285;
-        let t1251 = t864 - t863 - t866 - t940 - t1073 + t1112 + t1231 - t1232 + t1233;
-        let t1252 = t941 - t1074 + t1113 + t1234 - t1235 + t1236;
-        let t1253 = nu[2] - t865 - t869 - t957 + t958 - t1090 + t1114 + t1244 - t1245
-            + t1246;
-        let t1254 = nu[4] * t70.1 * t71.1 * t288 - nu[3] * t70.0 * t71.0 * t288
-            + t70.1 * t71.0 * t1252 - nu[3] * t70.1 * t71.0 * t287
-            - nu[4] * t70.0 * t71.1 * t287 - t70.0 * t71.0 * t1251;
-        let t1255 = nu[3] * t70.1 * t71.0 * t289 + nu[4] * t70.0 * t71.1 * t289
-            + t70.0 * t71.0 * t1253 + nu[4] * t71.0 * t288 - t71.1 * t1252
-            - nu[1] * t291;
-        let t1256 = t71.1 * t1251 - nu[4] * t71.0 * t287 + nu[3] * t70.0 * t71.0 * t289
-            - nu[4] * t70.1 * t71.1 * t289 - t70.1 * t71.0 * t1253 + nu[1] * t290;
-        let t1257 = t864 - t863 - t940 - t975 - t1073 + t1112 + t1231 - t1232 + t1233;
-        let t1258 = t938 + t939 + t941 - t977 - t1074 + t1113 + t1234 - t1235 + t1236;
-        let t1259 = nu[2] - t865 - t957 + t958 - t979 - t1090 + t1114 + t1244 - t1245
-            + t1246;
-        let t1260 = t81 * t1258 - t294 * t840 + t293 * t842 + t83 * t1257;
-        let t1261 = nu[4] * t71.1 * t79.0 * t294 - t295 * t842 - t83 * t1259
-            + nu[5] * t71.0 * t79.1 * t294 + t71.0 * t79.0 * t1258 + nu[1] * t297;
-        let t1262 = t295 * t840 - nu[4] * t71.1 * t79.0 * t293
-            - nu[5] * t71.0 * t79.1 * t293 - t71.0 * t79.0 * t1257 - t81 * t1259
-            + nu[1] * t296;
-        let t1263 = t864 - t863 - t940 - t1073 + t1112 - t1115 + t1231 - t1232 + t1233;
-        let t1264 = t938 + t939 + t941 - t1074 + t1113 - t1117 + t1234 - t1235 + t1236;
-        let t1265 = nu[2] - t865 - t957 + t958 - t1090 + t1114 - t1119 + t1244 - t1245
-            + t1246;
-        let t1266 = t300 * t943 + t94 * t1264 - t299 * t945 - t96 * t1263;
-        let t1267 = t301 * t945 + t96 * t1265 - t300 * t960 - t98 * t1264 - nu[1] * t303;
-        let t1268 = t299 * t960 + t98 * t1263 - t301 * t943 - t94 * t1265 + nu[1] * t302;
-        let t1269 = t111 * t1264 - t300 * t1076 + t299 * t1078 + t113 * t1263;
-        let t1270 = t300 * t1092 - t301 * t1078 - t113 * t1265 + t115 * t1264
-            + nu[1] * t306;
+        let t1248 = t673 - t672 - t749 - t882 + t921 + t1204 + t1206 + t1207 - t1208
+            - ((t673 - t672 - t749 - t882 + t921 + t1204));
+        let t1249 = t747 + t748 + t750 - t883 + t922 + t1205 + t1209 - t1210 - t1211
+            - ((t747 + t748 + t750 - t883 + t922 + t1205));
+        let t1250 = nu[2] - t674 - t766 + t767 - t899 + t923 + t1217 + t1220 - t1221
+            - t1222 - ((nu[2] - t674 - t766 + t767 - t899 + t923 + t1217));
+        let t1251 = t315 * t1039 - t316 * t1037 - t109 * t1249 + t111 * t1248;
+        let t1252 = t316 * t1052 - t317 * t1039 - t111 * t1250 + t113 * t1249
+            - nu[1] * t319;
+        let t1253 = t317 * t1037 - t315 * t1052 - t113 * t1248 + t109 * t1250
+            + nu[1] * t318;
+        let t1254 = t290 * t1214;
+        let t1255 = t289 * t1215;
+        let t1256 = t291 * t1215;
+        let t1257 = t67.0 * t292 * t1215;
+        let t1258 = t298 * t1215;
+        let t1259 = t304 * t1215;
+        let t1260 = t310 * t1215;
+        let t1261 = t313 * t1215;
+        let t1262 = t319 * t1215;
+        let t1263 = t290 * t1216;
+        let t1264 = t290 * t1225;
+        let t1265 = t290 * t1231;
+        let t1266 = t290 * t1237;
+        let t1267 = t290 * t1243;
+        let t1268 = t290 * t1246;
+        let t1269 = t290 * t1252;
+        let t1270 = nu[1] * t122 + nu[3] * t122 + nu[4] * t124 + nu[5] * t126
+            + nu[6] * t128 + nu[7] * t107.0 * t121.1 + nu[8] * t121.0;
+        let t1271 = nu[5] * t127 - nu[1] * t123 - nu[3] * t123 - nu[4] * t125
+            + nu[6] * t129 - nu[7] * t107.0 * t121.0 + nu[8] * t121.1;
+        let t1272 = nu[9] - nu[1] * t113 - nu[3] * t113 + nu[4] * t115 - nu[5] * t117
+            - nu[6] * t98.0 * t107.0 - nu[7] * t107.1;
+        let t1273 = t49 * t1271;
+        let t1274 = t52 * t1272;
+        let t1275 = t50 * t1270;
+        let t1276 = t351 * t1272;
+        let t1277 = t50 * t1271;
+        let t1278 = t49 * t1272;
+        let t1279 = t349 * t1270;
+        let t1280 = t348 * t1271;
+        let t1281 = t52 * t1270;
+        let t1282 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1272;
+        let t1283 = t48 * t1271;
+        let t1284 = t351 * t1270;
+        let t1285 = t51 * t1272;
+        let t1286 = t349 * t1271;
         (
-            t1230,
-            t1231,
-            t1232,
-            t1233,
-            t1234,
-            t1235,
-            t1236,
-            t1237,
-            t1238,
-            t1239,
-            t1240,
-            t1241,
-            t1242,
-            t1243,
-            t1244,
-            t1245,
-            t1246,
-            t1247,
             t1248,
             t1249,
             t1250,
@@ -18782,25 +15657,25 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1268,
             t1269,
             t1270,
+            t1271,
+            t1272,
+            t1273,
+            t1274,
+            t1275,
+            t1276,
+            t1277,
+            t1278,
+            t1279,
+            t1280,
+            t1281,
+            t1282,
+            t1283,
+            t1284,
+            t1285,
+            t1286,
         )
     };
     let (
-        t1271,
-        t1272,
-        t1273,
-        t1274,
-        t1275,
-        t1276,
-        t1277,
-        t1278,
-        t1279,
-        t1280,
-        t1281,
-        t1282,
-        t1283,
-        t1284,
-        t1285,
-        t1286,
         t1287,
         t1288,
         t1289,
@@ -18826,78 +15701,84 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1309,
         t1310,
         t1311,
+        t1312,
+        t1313,
+        t1314,
+        t1315,
+        t1316,
+        t1317,
+        t1318,
+        t1319,
+        t1320,
+        t1321,
+        t1322,
+        t1323,
+        t1324,
+        t1325,
     ) = {
-        let t1271 = t301 * t1076 - t299 * t1092 - t115 * t1263 - t111 * t1265
-            + nu[1] * t305;
-        let t1272 = t282 * t1239;
-        let t1273 = t281 * t1240;
-        let t1274 = t284 * t1240;
-        let t1275 = t70.0 * t285 * t1240;
-        let t1276 = t291 * t1240;
-        let t1277 = t297 * t1240;
-        let t1278 = t303 * t1240;
-        let t1279 = t306 * t1240;
-        let t1280 = t282 * t1241;
-        let t1281 = t282 * t1249;
-        let t1282 = t282 * t1255;
-        let t1283 = t282 * t1261;
-        let t1284 = t282 * t1267;
-        let t1285 = t282 * t1270;
-        let t1286 = nu[1] * t123 + nu[3] * t123 + nu[4] * t125 + nu[5] * t127
-            - nu[6] * t109.0 * t118.1 + nu[7] * t118.0;
-        let t1287 = nu[1] * t124 + nu[3] * t124 - nu[4] * t126 + nu[5] * t128
-            + nu[6] * t109.0 * t118.0 + nu[7] * t118.1;
-        let t1288 = nu[8] + nu[5] * t92.0 * t109.0 + nu[6] * t109.1 - nu[1] * t115
-            - nu[3] * t115 - nu[4] * t117;
-        let t1289 = t9 * t1287;
-        let t1290 = t44 * t1288;
-        let t1291 = t42 * t1286;
-        let t1292 = t378 * t1288;
-        let t1293 = t42 * t1287;
-        let t1294 = t9 * t1288;
-        let t1295 = t422 * t1286;
-        let t1296 = t57 * t1287;
-        let t1297 = t44 * t1286;
-        let t1298 = nalgebra::convert::<f64, T>(0.002_f64) * t1288;
-        let t1299 = t41 * t1287;
-        let t1300 = t378 * t1286;
-        let t1301 = t43 * t1288;
-        let t1302 = t422 * t1287;
-        let t1303 = t34 * t1286;
-        let t1304 = t423 * t1287;
-        let t1305 = t57 * t1288;
-        let t1306 = t45 * t1286;
-        let t1307 = t1294 + t1296 - t774 * (t1292 + t1293 + (t1294 + t1296));
-        let t1308 = t774
-            * ((t1291 + t1298) - t1291 - nalgebra::convert::<f64, T>(0.0006_f64) * t1287
-                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t1288) - t1291
-            - t1298;
-        let t1309 = t1299 - t1300
-            + t774
-                * (t422 * t1288 - ((t9 * t1286 + t43 * t1287 - t1290)) + t45 * t1287
-                    - ((t1299 - t1300)));
-        let t1310 = t1301 + t1302
-            + t774
-                * (t41 * t1288 - ((t45 * t1288 - t1291 - t44 * t1287)) + t57 * t1286
-                    - ((t1301 + t1302)));
-        let t1311 = t774 * (t1294 + t1295 + (t1292 + t1297)) - t1292 - t1297;
+        let t1287 = t352 * t1270;
+        let t1288 = t350 * t1271;
+        let t1289 = t348 * t1272;
+        let t1290 = t53 * t1270;
+        let t1291 = t1280 - t1278 + t369 * (t1276 - t1277 - ((t1280 - t1278)));
+        let t1292 = t369
+            * ((t1275 + t1282) - t1275
+                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1271
+                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1272) - t1275
+            - t1282;
+        let t1293 = t1283 + t1284
+            + t369
+                * (t349 * t1272 - ((t51 * t1271 - t49 * t1270 - t1274)) + t53 * t1271
+                    - ((t1283 + t1284)));
+        let t1294 = t1285 + t1286
+            + t369
+                * (t48 * t1272 - ((t53 * t1272 - t1275 - t52 * t1271)) + t348 * t1270
+                    - ((t1285 + t1286)));
+        let t1295 = t1276 - t1281 + t369 * (t1279 - t1278 - ((t1276 - t1281)));
+        let t1296 = t369
+            * ((t1273 + t1287) - t1273
+                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1270
+                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1272) - t1273
+            - t1287;
+        let t1297 = t369
+            * ((t1274 + t1288) - t1274
+                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1270
+                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1271) - t1274
+            - t1288;
+        let t1298 = t1289 + t1290
+            + t369
+                * (t351 * t1271 - ((t48 * t1270 - t1273 - t50 * t1272)) + t51 * t1270
+                    - ((t1289 + t1290)));
+        let t1299 = t369 * (t1280 - t1281 - ((t1279 - t1277)));
+        let t1300 = t1279 - t1277 + t1299;
+        let t1301 = t50 * t1218;
+        let t1302 = t52 * t1219;
+        let t1303 = t350 * t1052;
+        let t1304 = t122 * t1297;
+        let t1305 = t123 * t1298;
+        let t1306 = t113 * t1300;
+        let t1307 = t48 * t1218 - t49 * t1219 + t348 * t1052 + t122 * t1291
+            - t123 * t1292 - t113 * t1293;
+        let t1308 = t51 * t1219 - t49 * t1218 + t349 * t1052 + t122 * t1294
+            - t123 * t1295 - t113 * t1296;
+        let t1309 = t1304 - t1301 - t1302 - t1303 - t1305 - t1306;
+        let t1310 = t122 * t1307;
+        let t1311 = t123 * t1308;
+        let t1312 = t113 * t1309;
+        let t1313 = t124 * t1307;
+        let t1314 = t125 * t1308;
+        let t1315 = t115 * t1309;
+        let t1316 = t126 * t1307;
+        let t1317 = t127 * t1308;
+        let t1318 = t117 * t1309;
+        let t1319 = t128 * t1307;
+        let t1320 = t129 * t1308;
+        let t1321 = t98.0 * t107.0 * t1309;
+        let t1322 = t107.0 * t121.1 * t1307;
+        let t1323 = t107.0 * t121.0 * t1308;
+        let t1324 = t107.1 * t1309;
+        let t1325 = t121.0 * t1307;
         (
-            t1271,
-            t1272,
-            t1273,
-            t1274,
-            t1275,
-            t1276,
-            t1277,
-            t1278,
-            t1279,
-            t1280,
-            t1281,
-            t1282,
-            t1283,
-            t1284,
-            t1285,
-            t1286,
             t1287,
             t1288,
             t1289,
@@ -18923,23 +15804,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1309,
             t1310,
             t1311,
+            t1312,
+            t1313,
+            t1314,
+            t1315,
+            t1316,
+            t1317,
+            t1318,
+            t1319,
+            t1320,
+            t1321,
+            t1322,
+            t1323,
+            t1324,
+            t1325,
         )
     };
     let (
-        t1312,
-        t1313,
-        t1314,
-        t1315,
-        t1316,
-        t1317,
-        t1318,
-        t1319,
-        t1320,
-        t1321,
-        t1322,
-        t1323,
-        t1324,
-        t1325,
         t1326,
         t1327,
         t1328,
@@ -18967,79 +15848,74 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1350,
         t1351,
         t1352,
+        t1353,
+        t1354,
+        t1355,
+        t1356,
+        t1357,
+        t1358,
+        t1359,
+        t1360,
+        t1361,
+        t1362,
+        t1363,
+        t1364,
     ) = {
-        let t1312 = t1289 - t1303
-            + t774
-                * (t1289 - ((t1289 - t1303))
-                    - nalgebra::convert::<f64, T>(0.0029_f64) * t1286
-                    - nalgebra::convert::<f64, T>(0.0024_f64) * t1288);
-        let t1313 = t774 * (t1299 - t1290 + (t1290 + t1304) + t775 * t1286) - t1290
-            - t1304;
-        let t1314 = t1305 + t1306
-            + t774
-                * (t43 * t1286 - ((t41 * t1286 + t1289 - t42 * t1288)) - t378 * t1287
-                    - ((t1305 + t1306)));
-        let t1315 = t774 * (t1296 - t1297 - ((t1295 - t1293)));
-        let t1316 = t1295 - t1293 + t1315;
-        let t1317 = t42 * t1242;
-        let t1318 = t44 * t1243;
-        let t1319 = t423 * t1092;
-        let t1320 = t123 * t1313;
-        let t1321 = t124 * t1314;
-        let t1322 = t115 * t1316;
-        let t1323 = t41 * t1242 + t9 * t1243 + t57 * t1092 + t123 * t1307 + t124 * t1308
-            - t115 * t1309;
-        let t1324 = t9 * t1242 + t43 * t1243 + t422 * t1092 + t123 * t1310 + t124 * t1311
-            - t115 * t1312;
-        let t1325 = t1320 - t1317 - t1318 - t1319 + t1321 - t1322;
-        let t1326 = t123 * t1323;
-        let t1327 = t124 * t1324;
-        let t1328 = t115 * t1325;
-        let t1329 = t125 * t1323;
-        let t1330 = t126 * t1324;
-        let t1331 = t117 * t1325;
-        let t1332 = t127 * t1323;
-        let t1333 = t128 * t1324;
-        let t1334 = t92.0 * t109.0 * t1325;
-        let t1335 = t109.0 * t118.1 * t1323;
-        let t1336 = t109.0 * t118.0 * t1324;
-        let t1337 = t109.1 * t1325;
-        let t1338 = t118.0 * t1323;
-        let t1339 = t118.1 * t1324;
-        let t1340 = t118.1 * t1187 - nu[8] * t116 * t118.0
-            - nu[5] * t79.1 * t92.0 * t118.0 - nu[6] * t79.0 * t92.1 * t118.0
-            - nu[8] * t79.0 * t92.0 * t118.1;
-        let t1341 = nu[8] * t79.0 * t92.0 * t118.0 - t118.0 * t1187
-            - nu[8] * t116 * t118.1 - nu[5] * t79.1 * t92.0 * t118.1
-            - nu[6] * t79.0 * t92.1 * t118.1;
-        let t1342 = t42 * t1340;
-        let t1343 = t44 * t1341;
-        let t1344 = t423 * t1188;
-        let t1345 = t125 * t1313;
-        let t1346 = t126 * t1314;
-        let t1347 = t117 * t1316;
-        let t1348 = t41 * t1340 + t9 * t1341 + t57 * t1188 + t125 * t1307 - t126 * t1308
-            - t117 * t1309;
-        let t1349 = t9 * t1340 + t43 * t1341 + t422 * t1188 + t125 * t1310 - t126 * t1311
-            - t117 * t1312;
-        let t1350 = t1345 - t1342 - t1343 - t1344 - t1346 - t1347;
-        let t1351 = t123 * t1348;
-        let t1352 = t124 * t1349;
+        let t1326 = t121.1 * t1308;
+        let t1327 = t121.1 * t1149 - nu[9] * t114 * t121.0 - t121.0 * t997
+            - nu[9] * t106 * t121.1;
+        let t1328 = nu[9] * t106 * t121.0 - t121.0 * t1149 - nu[9] * t114 * t121.1
+            - t121.1 * t997;
+        let t1329 = t50 * t1327;
+        let t1330 = t52 * t1328;
+        let t1331 = t350 * t1150;
+        let t1332 = t124 * t1297;
+        let t1333 = t125 * t1298;
+        let t1334 = t115 * t1300;
+        let t1335 = t48 * t1327 - t49 * t1328 + t348 * t1150 + t124 * t1291
+            - t125 * t1292 + t115 * t1293;
+        let t1336 = t51 * t1328 - t49 * t1327 + t349 * t1150 + t124 * t1294
+            - t125 * t1295 + t115 * t1296;
+        let t1337 = t1332 - t1329 - t1330 - t1331 - t1333 + t1334;
+        let t1338 = t122 * t1335;
+        let t1339 = t123 * t1336;
+        let t1340 = t113 * t1337;
+        let t1341 = t121.1 * t1164 - nu[9] * t116 * t121.0
+            + nu[6] * t84.1 * t98.0 * t121.0 + nu[7] * t84.0 * t98.1 * t121.0
+            + nu[9] * t84.0 * t98.0 * t121.1;
+        let t1342 = nu[6] * t84.1 * t98.0 * t121.1 - t121.0 * t1164
+            - nu[9] * t116 * t121.1 + nu[7] * t84.0 * t98.1 * t121.1
+            - nu[9] * t84.0 * t98.0 * t121.0;
+        let t1343 = t50 * t1341;
+        let t1344 = t52 * t1342;
+        let t1345 = t350 * t1165;
+        let t1346 = t126 * t1297;
+        let t1347 = t127 * t1298;
+        let t1348 = t117 * t1300;
+        let t1349 = t48 * t1341 - t49 * t1342 + t348 * t1165 + t126 * t1291
+            + t127 * t1292 - t117 * t1293;
+        let t1350 = t51 * t1342 - t49 * t1341 + t349 * t1165 + t126 * t1294
+            + t127 * t1295 - t117 * t1296;
+        let t1351 = t1346 - t1343 - t1344 - t1345 + t1347 - t1348;
+        let t1352 = t122 * t1349;
+        let t1353 = t123 * t1350;
+        let t1354 = t113 * t1351;
+        let t1355 = nu[8] * t98.0 * t107.0 * t121.1 - nu[7] * t98.1 * t107.1 * t121.1
+            + nu[9] * t98.0 * t107.1 * t121.0 - nu[7] * t98.0 * t121.0
+            + nu[9] * t98.1 * t121.1;
+        let t1356 = nu[7] * t98.1 * t107.1 * t121.0 - nu[8] * t98.0 * t107.0 * t121.0
+            + nu[9] * t98.0 * t107.1 * t121.1 - nu[7] * t98.0 * t121.1
+            - nu[9] * t98.1 * t121.0;
+        let t1357 = nu[7] * t98.1 * t107.0 + nu[8] * t98.0 * t107.1;
+        let t1358 = t50 * t1355;
+        let t1359 = t52 * t1356;
+        let t1360 = t53 * t1357;
+        let t1361 = t128 * t1297;
+        let t1362 = t129 * t1298;
+        let t1363 = t98.0 * t107.0 * t1300;
+        let t1364 = t48 * t1355 - t49 * t1356 + t50 * t1357 + t128 * t1291 + t129 * t1292
+            - t98.0 * t107.0 * t1293;
         (
-            t1312,
-            t1313,
-            t1314,
-            t1315,
-            t1316,
-            t1317,
-            t1318,
-            t1319,
-            t1320,
-            t1321,
-            t1322,
-            t1323,
-            t1324,
-            t1325,
             t1326,
             t1327,
             t1328,
@@ -19067,21 +15943,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1350,
             t1351,
             t1352,
+            t1353,
+            t1354,
+            t1355,
+            t1356,
+            t1357,
+            t1358,
+            t1359,
+            t1360,
+            t1361,
+            t1362,
+            t1363,
+            t1364,
         )
     };
     let (
-        t1353,
-        t1354,
-        t1355,
-        t1356,
-        t1357,
-        t1358,
-        t1359,
-        t1360,
-        t1361,
-        t1362,
-        t1363,
-        t1364,
         t1365,
         t1366,
         t1367,
@@ -19111,71 +15987,62 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1391,
         t1392,
         t1393,
+        t1394,
+        t1395,
+        t1396,
+        t1397,
+        t1398,
+        t1399,
+        t1400,
+        t1401,
+        t1402,
+        t1403,
     ) = {
-        let t1353 = t115 * t1350;
-        let t1354 = nu[6] * t92.1 * t109.0 + nu[7] * t92.0 * t109.1;
-        let t1355 = nu[6] * t92.1 * t109.1 * t118.1 - nu[7] * t92.0 * t109.0 * t118.1
-            - nu[8] * t92.0 * t109.1 * t118.0 - nu[6] * t92.0 * t118.0
-            + nu[8] * t92.1 * t118.1;
-        let t1356 = nu[7] * t92.0 * t109.0 * t118.0 - nu[6] * t92.1 * t109.1 * t118.0
-            - nu[8] * t92.0 * t109.1 * t118.1 - nu[6] * t92.0 * t118.1
-            - nu[8] * t92.1 * t118.0;
-        let t1357 = t42 * t1355;
-        let t1358 = t44 * t1356;
-        let t1359 = t45 * t1354;
-        let t1360 = t127 * t1313;
-        let t1361 = t128 * t1314;
-        let t1362 = t92.0 * t109.0 * t1316;
-        let t1363 = t41 * t1355 + t9 * t1356 - t42 * t1354 + t127 * t1307 + t128 * t1308
-            + t92.0 * t109.0 * t1309;
-        let t1364 = t9 * t1355 + t43 * t1356 - t44 * t1354 + t127 * t1310 + t128 * t1311
-            + t92.0 * t109.0 * t1312;
-        let t1365 = t1359 - t1357 - t1358 + t1360 + t1361 + t1362;
-        let t1366 = t123 * t1363;
-        let t1367 = t124 * t1364;
-        let t1368 = t115 * t1365;
-        let t1369 = nu[8] * t109.0 * t118.0 - nu[7] * t109.1 * t118.1;
-        let t1370 = nu[7] * t109.1 * t118.0 + nu[8] * t109.0 * t118.1;
-        let t1371 = t42 * t1369;
-        let t1372 = t44 * t1370;
-        let t1373 = t423 * nu[7] * t109.0;
-        let t1374 = t109.0 * t118.1 * t1313;
-        let t1375 = t109.0 * t118.0 * t1314;
-        let t1376 = t109.1 * t1316;
-        let t1377 = t41 * t1369 + t9 * t1370 + t57 * nu[7] * t109.0
-            - t109.0 * t118.1 * t1307 + t109.0 * t118.0 * t1308 + t109.1 * t1309;
-        let t1378 = t9 * t1369 + t43 * t1370 + t422 * nu[7] * t109.0
-            - t109.0 * t118.1 * t1310 + t109.0 * t118.0 * t1311 + t109.1 * t1312;
-        let t1379 = t1375 - t1371 - t1372 - t1373 - t1374 + t1376;
-        let t1380 = t123 * t1377;
-        let t1381 = t124 * t1378;
-        let t1382 = t115 * t1379;
-        let t1383 = t42 * nu[8] * t118.1;
-        let t1384 = t422 * nu[8] * t118.0;
-        let t1385 = t118.0 * t1313;
-        let t1386 = t118.1 * t1314;
-        let t1387 = t41 * nu[8] * t118.1 - t378 * nu[8] * t118.0 + t118.0 * t1307
-            + t118.1 * t1308;
-        let t1388 = t9 * nu[8] * t118.1 - t34 * nu[8] * t118.0 + t118.0 * t1310
-            + t118.1 * t1311;
-        let t1389 = t1384 - t1383 + t1385 + t1386;
-        let t1390 = t123 * t1387;
-        let t1391 = t124 * t1388;
-        let t1392 = t115 * t1389;
-        let t1393 = t123 * t1309;
+        let t1365 = t51 * t1356 - t49 * t1355 + t52 * t1357 + t128 * t1294 + t129 * t1295
+            - t98.0 * t107.0 * t1296;
+        let t1366 = t1361 - t1358 - t1359 - t1360 + t1362 - t1363;
+        let t1367 = t122 * t1364;
+        let t1368 = t123 * t1365;
+        let t1369 = t113 * t1366;
+        let t1370 = nu[8] * t107.1 * t121.1 - nu[9] * t107.0 * t121.0;
+        let t1371 = nu[8] * t107.1 * t121.0 + nu[9] * t107.0 * t121.1;
+        let t1372 = t50 * t1370;
+        let t1373 = t52 * t1371;
+        let t1374 = t53 * nu[8] * t107.0;
+        let t1375 = t107.0 * t121.1 * t1297;
+        let t1376 = t107.0 * t121.0 * t1298;
+        let t1377 = t107.1 * t1300;
+        let t1378 = t48 * t1370 + t49 * t1371 - t50 * nu[8] * t107.0
+            + t107.0 * t121.1 * t1291 - t107.0 * t121.0 * t1292 - t107.1 * t1293;
+        let t1379 = t107.0 * t121.1 * t1294 - t49 * t1370 - t51 * t1371
+            - t52 * nu[8] * t107.0 - t107.0 * t121.0 * t1295 - t107.1 * t1296;
+        let t1380 = t1373 - t1372 + t1374 + t1375 - t1376 - t1377;
+        let t1381 = t122 * t1378;
+        let t1382 = t123 * t1379;
+        let t1383 = t113 * t1380;
+        let t1384 = t50 * nu[9] * t121.1;
+        let t1385 = t349 * nu[9] * t121.0;
+        let t1386 = t121.0 * t1297;
+        let t1387 = t121.1 * t1298;
+        let t1388 = t48 * nu[9] * t121.1 + t351 * nu[9] * t121.0 + t121.0 * t1291
+            + t121.1 * t1292;
+        let t1389 = t121.0 * t1294 - t49 * nu[9] * t121.1 - t352 * nu[9] * t121.0
+            + t121.1 * t1295;
+        let t1390 = t1385 - t1384 + t1386 + t1387;
+        let t1391 = t122 * t1388;
+        let t1392 = t123 * t1389;
+        let t1393 = t113 * t1390;
+        let t1394 = t122 * t1293;
+        let t1395 = t123 * t1296;
+        let t1396 = t322 * nu[10] * t131.1;
+        let t1397 = t1396 + nu[1] * t321;
+        let t1398 = t322 * nu[10] * t131.0 + t322 * nu[1] * t131.0;
+        let t1399 = t1396 + t322 * nu[1] * t131.1;
+        let t1400 = t322 * t131.0 * t1397;
+        let t1401 = t321 * t1398;
+        let t1402 = t55 * t131.1 * t1398;
+        let t1403 = t322 * t131.0 * t1399;
         (
-            t1353,
-            t1354,
-            t1355,
-            t1356,
-            t1357,
-            t1358,
-            t1359,
-            t1360,
-            t1361,
-            t1362,
-            t1363,
-            t1364,
             t1365,
             t1366,
             t1367,
@@ -19205,19 +16072,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1391,
             t1392,
             t1393,
+            t1394,
+            t1395,
+            t1396,
+            t1397,
+            t1398,
+            t1399,
+            t1400,
+            t1401,
+            t1402,
+            t1403,
         )
     };
     let (
-        t1394,
-        t1395,
-        t1396,
-        t1397,
-        t1398,
-        t1399,
-        t1400,
-        t1401,
-        t1402,
-        t1403,
         t1404,
         t1405,
         t1406,
@@ -19249,88 +16116,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1432,
         t1433,
         t1434,
+        t1435,
+        t1436,
+        t1437,
+        t1438,
+        t1439,
+        t1440,
+        t1441,
+        t1442,
     ) = {
-        let t1394 = t124 * t1312;
-        let t1395 = t67 * t1227;
-        let t1396 = t67 * t1229;
-        let t1397 = t47
-            * (t135.1 * t1227 - nu[9] * t119 * t135.0 - t135.0 * t1076
-                + nu[9] * t111 * t135.1);
-        let t1398 = t48
-            * (t135.0 * t1227 + nu[9] * t119 * t135.1 + t135.1 * t1076
-                + nu[9] * t111 * t135.0);
-        let t1399 = t310 * t1228;
-        let t1400 = t47
-            * (t135.1 * t1229 - nu[9] * t121 * t135.0 - t135.0 * t1078
-                - nu[9] * t113 * t135.1);
-        let t1401 = t48
-            * (nu[9] * t113 * t135.0 - t135.0 * t1229 - nu[9] * t121 * t135.1
-                - t135.1 * t1078);
-        let t1402 = t310 * t1230;
-        let t1403 = t938 + t939 + t941 - t1074 + t1113 + t1396 + t1400 - t1401 - t1402;
-        let t1404 = t1403;
-        let t1405 = t1404 + nu[1] * t318;
-        let t1406 = t864 - t863 - t940 - t1073 + t1112 + t1395 + t1397 + t1398 - t1399
-            - nu[1] * t319;
-        let t1407 = t1404 + nu[1] * t321;
-        let t1408 = t67 * t1242;
-        let t1409 = t135.1 * t1242 - nu[9] * t123 * t135.0 - t135.0 * t1092
-            - nu[9] * t115 * t135.1;
-        let t1410 = nu[9] * t115 * t135.0 - t135.0 * t1242 - nu[9] * t123 * t135.1
-            - t135.1 * t1092;
-        let t1411 = t47 * t1409;
-        let t1412 = t48 * t1410;
-        let t1413 = t310 * t1243;
-        let t1414 = t958 - t865 - t957 - t1090 + t1114 + t1408 + t1411 - t1412 - t1413;
-        let t1415 = nu[3] * t70.0 * t321 - nu[3] * t70.1 * t319 - t70.0 * t1403
-            - t70.1
-                * (t864 - t863 - t940 - t1073 + t1112 + t1395 + t1397 + t1398 - t1399);
-        let t1416 = t70.1 * t1414 - nu[3] * t70.0 * t322 - nu[1] * t70.0 * t322;
-        let t1417 = nu[3] * t70.1 * t322 + t70.0 * t1414 + nu[1] * t70.1 * t322;
-        let t1418 = t864 - t863 - t866 - t940 - t1073 + t1112 + t1395 + t1397 + t1398
-            - t1399;
-        let t1419 = t941 - t1074 + t1113 + t1396 + t1400 - t1401 - t1402;
-        let t1420 = nu[2] - t865 - t869 - t957 + t958 - t1090 + t1114 + t1408 + t1411
-            - t1412 - t1413;
-        let t1421 = nu[4] * t70.1 * t71.1 * t325 - nu[3] * t70.0 * t71.0 * t325
-            + t70.1 * t71.0 * t1419 - nu[3] * t70.1 * t71.0 * t324
-            - nu[4] * t70.0 * t71.1 * t324 - t70.0 * t71.0 * t1418;
-        let t1422 = nu[3] * t70.1 * t71.0 * t326 + nu[4] * t70.0 * t71.1 * t326
-            + t70.0 * t71.0 * t1420 + nu[4] * t71.0 * t325 - t71.1 * t1419
-            - nu[1] * t328;
-        let t1423 = t71.1 * t1418 - nu[4] * t71.0 * t324 + nu[3] * t70.0 * t71.0 * t326
-            - nu[4] * t70.1 * t71.1 * t326 - t70.1 * t71.0 * t1420 + nu[1] * t327;
-        let t1424 = t864 - t863 - t940 - t975 - t1073 + t1112 + t1395 + t1397 + t1398
-            - t1399;
-        let t1425 = t938 + t939 + t941 - t977 - t1074 + t1113 + t1396 + t1400 - t1401
-            - t1402;
-        let t1426 = nu[2] - t865 - t957 + t958 - t979 - t1090 + t1114 + t1408 + t1411
-            - t1412 - t1413;
-        let t1427 = t81 * t1425 - t331 * t840 + t330 * t842 + t83 * t1424;
-        let t1428 = nu[4] * t71.1 * t79.0 * t331 - t332 * t842 - t83 * t1426
-            + nu[5] * t71.0 * t79.1 * t331 + t71.0 * t79.0 * t1425 + nu[1] * t334;
-        let t1429 = t332 * t840 - nu[4] * t71.1 * t79.0 * t330
-            - nu[5] * t71.0 * t79.1 * t330 - t71.0 * t79.0 * t1424 - t81 * t1426
-            + nu[1] * t333;
-        let t1430 = t864 - t863 - t940 - t1073 + t1112 - t1115 + t1395 + t1397 + t1398
-            - t1399;
-        let t1431 = t938 + t939 + t941 - t1074 + t1113 - t1117 + t1396 + t1400 - t1401
-            - t1402;
-        let t1432 = nu[2] - t865 - t957 + t958 - t1090 + t1114 - t1119 + t1408 + t1411
-            - t1412 - t1413;
-        let t1433 = t337 * t943 + t94 * t1431 - t336 * t945 - t96 * t1430;
-        let t1434 = t338 * t945 + t96 * t1432 - t337 * t960 - t98 * t1431 - nu[1] * t340;
+        let t1404 = t328 * nu[10] * t131.0 * t135.1;
+        let t1405 = t328 * nu[11] * t131.1 * t135.0;
+        let t1406 = t367 * nu[10] * t131.0 * t135.0;
+        let t1407 = t59 * nu[11] * t131.1 * t135.1;
+        let t1408 = t58 * nu[10] * t131.1 * t135.1;
+        let t1409 = t328 * nu[11] * t131.0 * t135.0;
+        let t1410 = t59 * nu[10] * t131.1 * t135.0;
+        let t1411 = t59 * nu[11] * t131.0 * t135.1;
+        let t1412 = (t132 * nu[10] * t131.1 + t1408 - t1409 + t1410 + t1411);
+        let t1413 = t1412 + nu[1] * t329;
+        let t1414 = t1407 - nalgebra::convert::<f64, T>(0.08_f64) * nu[10] * t131.0
+            - t1404 - t1405 - t1406 - nu[1] * t330;
+        let t1415 = t1412 + nu[1] * t331;
+        let t1416 = t328 * nu[11] * t135.1 + t367 * nu[11] * t135.0;
+        let t1417 = nu[10] * t131.0 * t332 - nu[10] * t131.1 * t327
+            - t131.0 * (t1408 - t1409 + t1410 + t1411)
+            - t131.1 * (t1407 - t1404 - t1405 - t1406);
+        let t1418 = nu[10] * t131.0 * t333 + t131.1 * t1416 + nu[1] * t131.0 * t333;
+        let t1419 = nu[10] * t131.1 * t333 - t131.0 * t1416 + nu[1] * t131.1 * t333;
+        let t1420 = t330 * t1413;
+        let t1421 = t329 * t1414;
+        let t1422 = t331 * t1414;
+        let t1423 = t131.0 * t333 * t1414;
+        let t1424 = t330 * t1415;
+        let t1425 = t330 * t1418;
+        let t1426 = nu[1] * t135.0 + nu[10] * t135.0;
+        let t1427 = nu[1] * t135.1 + nu[10] * t135.1;
+        let t1428 = t8 * nu[11];
+        let t1429 = t63 * t1427;
+        let t1430 = t61 * t1426;
+        let t1431 = t335 * t1427;
+        let t1432 = t61 * nu[11];
+        let t1433 = t8 * t1427;
+        let t1434 = t368 * t1426;
+        let t1435 = t354 * nu[11];
+        let t1436 = t63 * t1426;
+        let t1437 = t353 * t1427;
+        let t1438 = t60 * nu[11];
+        let t1439 = t335 * t1426;
+        let t1440 = t62 * t1427;
+        let t1441 = t368 * nu[11];
+        let t1442 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t1426;
         (
-            t1394,
-            t1395,
-            t1396,
-            t1397,
-            t1398,
-            t1399,
-            t1400,
-            t1401,
-            t1402,
-            t1403,
             t1404,
             t1405,
             t1406,
@@ -19362,103 +16199,6 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1432,
             t1433,
             t1434,
-        )
-    };
-    let (
-        t1435,
-        t1436,
-        t1437,
-        t1438,
-        t1439,
-        t1440,
-        t1441,
-        t1442,
-        t1443,
-        t1444,
-        t1445,
-        t1446,
-        t1447,
-        t1448,
-        t1449,
-        t1450,
-        t1451,
-        t1452,
-        t1453,
-        t1454,
-        t1455,
-        t1456,
-        t1457,
-        t1458,
-        t1459,
-        t1460,
-        t1461,
-        t1462,
-        t1463,
-        t1464,
-        t1465,
-        t1466,
-        t1467,
-        t1468,
-        t1469,
-        t1470,
-        t1471,
-        t1472,
-        t1473,
-        t1474,
-        t1475,
-    ) = {
-        let t1435 = t336 * t960 + t98 * t1430 - t338 * t943 - t94 * t1432 + nu[1] * t339;
-        let t1436 = t111 * t1431 - t337 * t1076 + t336 * t1078 + t113 * t1430;
-        let t1437 = t337 * t1092 - t338 * t1078 - t113 * t1432 + t115 * t1431
-            + nu[1] * t343;
-        let t1438 = t338 * t1076 - t336 * t1092 - t115 * t1430 - t111 * t1432
-            + nu[1] * t342;
-        let t1439 = t864 - t863 - t940 - t1073 + t1112 + t1395 + t1397 + t1398 - t1399
-            - ((t864 - t863 - t940 - t1073 + t1112 + t1395));
-        let t1440 = t938 + t939 + t941 - t1074 + t1113 + t1396 + t1400 - t1401 - t1402
-            - ((t938 + t939 + t941 - t1074 + t1113 + t1396));
-        let t1441 = nu[2] - t865 - t957 + t958 - t1090 + t1114 + t1408 + t1411 - t1412
-            - t1413 - ((nu[2] - t865 - t957 + t958 - t1090 + t1114 + t1408));
-        let t1442 = t345 * t1230 - t346 * t1228 - t120 * t1440 + t122 * t1439;
-        let t1443 = t346 * t1243 - t347 * t1230 - t122 * t1441 + t124 * t1440
-            - nu[1] * t349;
-        let t1444 = t347 * t1228 - t345 * t1243 - t124 * t1439 + t120 * t1441
-            + nu[1] * t348;
-        let t1445 = t319 * t1405;
-        let t1446 = t318 * t1406;
-        let t1447 = t321 * t1406;
-        let t1448 = t70.0 * t322 * t1406;
-        let t1449 = t328 * t1406;
-        let t1450 = t334 * t1406;
-        let t1451 = t340 * t1406;
-        let t1452 = t343 * t1406;
-        let t1453 = t349 * t1406;
-        let t1454 = t319 * t1407;
-        let t1455 = t319 * t1416;
-        let t1456 = t319 * t1422;
-        let t1457 = t319 * t1428;
-        let t1458 = t319 * t1434;
-        let t1459 = t319 * t1437;
-        let t1460 = t319 * t1443;
-        let t1461 = nu[1] * t140 + nu[3] * t140 + nu[4] * t142 + nu[5] * t144
-            + nu[6] * t146 + nu[7] * t118.0 * t135.1 + nu[8] * t135.0;
-        let t1462 = nu[5] * t145 - nu[1] * t141 - nu[3] * t141 - nu[4] * t143
-            + nu[6] * t147 - nu[7] * t118.0 * t135.0 + nu[8] * t135.1;
-        let t1463 = nu[9] - nu[1] * t124 - nu[3] * t124 + nu[4] * t126 - nu[5] * t128
-            - nu[6] * t109.0 * t118.0 - nu[7] * t118.1;
-        let t1464 = t50 * t1462;
-        let t1465 = t53 * t1463;
-        let t1466 = t51 * t1461;
-        let t1467 = t435 * t1463;
-        let t1468 = t51 * t1462;
-        let t1469 = t50 * t1463;
-        let t1470 = t433 * t1461;
-        let t1471 = t432 * t1462;
-        let t1472 = t53 * t1461;
-        let t1473 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1463;
-        let t1474 = t49 * t1462;
-        let t1475 = t435 * t1461;
-        (
             t1435,
             t1436,
             t1437,
@@ -19467,1109 +16207,493 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1440,
             t1441,
             t1442,
-            t1443,
-            t1444,
-            t1445,
-            t1446,
-            t1447,
-            t1448,
-            t1449,
-            t1450,
-            t1451,
-            t1452,
-            t1453,
-            t1454,
-            t1455,
-            t1456,
-            t1457,
-            t1458,
-            t1459,
-            t1460,
-            t1461,
-            t1462,
-            t1463,
-            t1464,
-            t1465,
-            t1466,
-            t1467,
-            t1468,
-            t1469,
-            t1470,
-            t1471,
-            t1472,
-            t1473,
-            t1474,
-            t1475,
         )
     };
-    let (
-        t1476,
-        t1477,
-        t1478,
-        t1479,
-        t1480,
-        t1481,
-        t1482,
-        t1483,
-        t1484,
-        t1485,
-        t1486,
-        t1487,
-        t1488,
-        t1489,
-        t1490,
-        t1491,
-        t1492,
-        t1493,
-        t1494,
-        t1495,
-        t1496,
-        t1497,
-        t1498,
-        t1499,
-        t1500,
-        t1501,
-        t1502,
-        t1503,
-        t1504,
-        t1505,
-        t1506,
-        t1507,
-        t1508,
-        t1509,
-        t1510,
-        t1511,
-        t1512,
-        t1513,
-        t1514,
-        t1515,
-        t1516,
-    ) = {
-        let t1476 = t52 * t1463;
-        let t1477 = t433 * t1462;
-        let t1478 = t436 * t1461;
-        let t1479 = t434 * t1462;
-        let t1480 = t432 * t1463;
-        let t1481 = t54 * t1461;
-        let t1482 = t1471 - t1469 + t774 * (t1467 - t1468 - ((t1471 - t1469)));
-        let t1483 = t774
-            * ((t1466 + t1473) - t1466
-                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1462
-                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1463) - t1466
-            - t1473;
-        let t1484 = t1474 + t1475
-            + t774
-                * (t433 * t1463 - ((t52 * t1462 - t50 * t1461 - t1465)) + t54 * t1462
-                    - ((t1474 + t1475)));
-        let t1485 = t1476 + t1477
-            + t774
-                * (t49 * t1463 - ((t54 * t1463 - t1466 - t53 * t1462)) + t432 * t1461
-                    - ((t1476 + t1477)));
-        let t1486 = t1467 - t1472 + t774 * (t1470 - t1469 - ((t1467 - t1472)));
-        let t1487 = t774
-            * ((t1464 + t1478) - t1464
-                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1461
-                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1463) - t1464
-            - t1478;
-        let t1488 = t774
-            * ((t1465 + t1479) - t1465
-                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1461
-                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1462) - t1465
-            - t1479;
-        let t1489 = t1480 + t1481
-            + t774
-                * (t435 * t1462 - ((t49 * t1461 - t1464 - t51 * t1463)) + t52 * t1461
-                    - ((t1480 + t1481)));
-        let t1490 = t774 * (t1471 - t1472 - ((t1470 - t1468)));
-        let t1491 = t1470 - t1468 + t1490;
-        let t1492 = t51 * t1409;
-        let t1493 = t53 * t1410;
-        let t1494 = t434 * t1243;
-        let t1495 = t140 * t1488;
-        let t1496 = t141 * t1489;
-        let t1497 = t124 * t1491;
-        let t1498 = t49 * t1409 - t50 * t1410 + t432 * t1243 + t140 * t1482
-            - t141 * t1483 - t124 * t1484;
-        let t1499 = t52 * t1410 - t50 * t1409 + t433 * t1243 + t140 * t1485
-            - t141 * t1486 - t124 * t1487;
-        let t1500 = t1495 - t1492 - t1493 - t1494 - t1496 - t1497;
-        let t1501 = t140 * t1498;
-        let t1502 = t141 * t1499;
-        let t1503 = t124 * t1500;
-        let t1504 = t142 * t1498;
-        let t1505 = t143 * t1499;
-        let t1506 = t126 * t1500;
-        let t1507 = t144 * t1498;
-        let t1508 = t145 * t1499;
-        let t1509 = t128 * t1500;
-        let t1510 = t146 * t1498;
-        let t1511 = t147 * t1499;
-        let t1512 = t109.0 * t118.0 * t1500;
-        let t1513 = t118.0 * t135.1 * t1498;
-        let t1514 = t118.0 * t135.0 * t1499;
-        let t1515 = t118.1 * t1500;
-        let t1516 = t135.0 * t1498;
-        (
-            t1476,
-            t1477,
-            t1478,
-            t1479,
-            t1480,
-            t1481,
-            t1482,
-            t1483,
-            t1484,
-            t1485,
-            t1486,
-            t1487,
-            t1488,
-            t1489,
-            t1490,
-            t1491,
-            t1492,
-            t1493,
-            t1494,
-            t1495,
-            t1496,
-            t1497,
-            t1498,
-            t1499,
-            t1500,
-            t1501,
-            t1502,
-            t1503,
-            t1504,
-            t1505,
-            t1506,
-            t1507,
-            t1508,
-            t1509,
-            t1510,
-            t1511,
-            t1512,
-            t1513,
-            t1514,
-            t1515,
-            t1516,
-        )
-    };
-    let (
-        t1517,
-        t1518,
-        t1519,
-        t1520,
-        t1521,
-        t1522,
-        t1523,
-        t1524,
-        t1525,
-        t1526,
-        t1527,
-        t1528,
-        t1529,
-        t1530,
-        t1531,
-        t1532,
-        t1533,
-        t1534,
-        t1535,
-        t1536,
-        t1537,
-        t1538,
-        t1539,
-        t1540,
-        t1541,
-        t1542,
-        t1543,
-        t1544,
-        t1545,
-        t1546,
-        t1547,
-        t1548,
-        t1549,
-        t1550,
-        t1551,
-        t1552,
-        t1553,
-        t1554,
-        t1555,
-        t1556,
-        t1557,
-    ) = {
-        let t1517 = t135.1 * t1499;
-        let t1518 = t135.1 * t1340 - nu[9] * t125 * t135.0 - t135.0 * t1188
-            - nu[9] * t117 * t135.1;
-        let t1519 = nu[9] * t117 * t135.0 - t135.0 * t1340 - nu[9] * t125 * t135.1
-            - t135.1 * t1188;
-        let t1520 = t51 * t1518;
-        let t1521 = t53 * t1519;
-        let t1522 = t434 * t1341;
-        let t1523 = t142 * t1488;
-        let t1524 = t143 * t1489;
-        let t1525 = t126 * t1491;
-        let t1526 = t49 * t1518 - t50 * t1519 + t432 * t1341 + t142 * t1482
-            - t143 * t1483 + t126 * t1484;
-        let t1527 = t52 * t1519 - t50 * t1518 + t433 * t1341 + t142 * t1485
-            - t143 * t1486 + t126 * t1487;
-        let t1528 = t1523 - t1520 - t1521 - t1522 - t1524 + t1525;
-        let t1529 = t140 * t1526;
-        let t1530 = t141 * t1527;
-        let t1531 = t124 * t1528;
-        let t1532 = t135.1 * t1355 - nu[9] * t127 * t135.0
-            + nu[6] * t92.1 * t109.0 * t135.0 + nu[7] * t92.0 * t109.1 * t135.0
-            + nu[9] * t92.0 * t109.0 * t135.1;
-        let t1533 = nu[6] * t92.1 * t109.0 * t135.1 - t135.0 * t1355
-            - nu[9] * t127 * t135.1 + nu[7] * t92.0 * t109.1 * t135.1
-            - nu[9] * t92.0 * t109.0 * t135.0;
-        let t1534 = t51 * t1532;
-        let t1535 = t53 * t1533;
-        let t1536 = t434 * t1356;
-        let t1537 = t144 * t1488;
-        let t1538 = t145 * t1489;
-        let t1539 = t128 * t1491;
-        let t1540 = t49 * t1532 - t50 * t1533 + t432 * t1356 + t144 * t1482
-            + t145 * t1483 - t128 * t1484;
-        let t1541 = t52 * t1533 - t50 * t1532 + t433 * t1356 + t144 * t1485
-            + t145 * t1486 - t128 * t1487;
-        let t1542 = t1537 - t1534 - t1535 - t1536 + t1538 - t1539;
-        let t1543 = t140 * t1540;
-        let t1544 = t141 * t1541;
-        let t1545 = t124 * t1542;
-        let t1546 = nu[8] * t109.0 * t118.0 * t135.1 - nu[7] * t109.1 * t118.1 * t135.1
-            + nu[9] * t109.0 * t118.1 * t135.0 - nu[7] * t109.0 * t135.0
-            + nu[9] * t109.1 * t135.1;
-        let t1547 = nu[7] * t109.1 * t118.1 * t135.0 - nu[8] * t109.0 * t118.0 * t135.0
-            + nu[9] * t109.0 * t118.1 * t135.1 - nu[7] * t109.0 * t135.1
-            - nu[9] * t109.1 * t135.0;
-        let t1548 = nu[7] * t109.1 * t118.0 + nu[8] * t109.0 * t118.1;
-        let t1549 = t51 * t1546;
-        let t1550 = t53 * t1547;
-        let t1551 = t54 * t1548;
-        let t1552 = t146 * t1488;
-        let t1553 = t147 * t1489;
-        let t1554 = t109.0 * t118.0 * t1491;
-        let t1555 = t49 * t1546 - t50 * t1547 + t51 * t1548 + t146 * t1482 + t147 * t1483
-            - t109.0 * t118.0 * t1484;
-        let t1556 = t52 * t1547 - t50 * t1546 + t53 * t1548 + t146 * t1485 + t147 * t1486
-            - t109.0 * t118.0 * t1487;
-        let t1557 = t1552 - t1549 - t1550 - t1551 + t1553 - t1554;
-        (
-            t1517,
-            t1518,
-            t1519,
-            t1520,
-            t1521,
-            t1522,
-            t1523,
-            t1524,
-            t1525,
-            t1526,
-            t1527,
-            t1528,
-            t1529,
-            t1530,
-            t1531,
-            t1532,
-            t1533,
-            t1534,
-            t1535,
-            t1536,
-            t1537,
-            t1538,
-            t1539,
-            t1540,
-            t1541,
-            t1542,
-            t1543,
-            t1544,
-            t1545,
-            t1546,
-            t1547,
-            t1548,
-            t1549,
-            t1550,
-            t1551,
-            t1552,
-            t1553,
-            t1554,
-            t1555,
-            t1556,
-            t1557,
-        )
-    };
-    let (
-        t1558,
-        t1559,
-        t1560,
-        t1561,
-        t1562,
-        t1563,
-        t1564,
-        t1565,
-        t1566,
-        t1567,
-        t1568,
-        t1569,
-        t1570,
-        t1571,
-        t1572,
-        t1573,
-        t1574,
-        t1575,
-        t1576,
-        t1577,
-        t1578,
-        t1579,
-        t1580,
-        t1581,
-        t1582,
-        t1583,
-        t1584,
-        t1585,
-        t1586,
-        t1587,
-        t1588,
-        t1589,
-        t1590,
-        t1591,
-        t1592,
-        t1593,
-        t1594,
-        t1595,
-        t1596,
-        t1597,
-        t1598,
-    ) = {
-        let t1558 = t140 * t1555;
-        let t1559 = t141 * t1556;
-        let t1560 = t124 * t1557;
-        let t1561 = nu[8] * t118.1 * t135.1 - nu[9] * t118.0 * t135.0;
-        let t1562 = nu[8] * t118.1 * t135.0 + nu[9] * t118.0 * t135.1;
-        let t1563 = t51 * t1561;
-        let t1564 = t53 * t1562;
-        let t1565 = t54 * nu[8] * t118.0;
-        let t1566 = t118.0 * t135.1 * t1488;
-        let t1567 = t118.0 * t135.0 * t1489;
-        let t1568 = t118.1 * t1491;
-        let t1569 = t49 * t1561 + t50 * t1562 - t51 * nu[8] * t118.0
-            + t118.0 * t135.1 * t1482 - t118.0 * t135.0 * t1483 - t118.1 * t1484;
-        let t1570 = t118.0 * t135.1 * t1485 - t50 * t1561 - t52 * t1562
-            - t53 * nu[8] * t118.0 - t118.0 * t135.0 * t1486 - t118.1 * t1487;
-        let t1571 = t1564 - t1563 + t1565 + t1566 - t1567 - t1568;
-        let t1572 = t140 * t1569;
-        let t1573 = t141 * t1570;
-        let t1574 = t124 * t1571;
-        let t1575 = t51 * nu[9] * t135.1;
-        let t1576 = t433 * nu[9] * t135.0;
-        let t1577 = t135.0 * t1488;
-        let t1578 = t135.1 * t1489;
-        let t1579 = t49 * nu[9] * t135.1 + t435 * nu[9] * t135.0 + t135.0 * t1482
-            + t135.1 * t1483;
-        let t1580 = t135.0 * t1485 - t50 * nu[9] * t135.1 - t436 * nu[9] * t135.0
-            + t135.1 * t1486;
-        let t1581 = t1576 - t1575 + t1577 + t1578;
-        let t1582 = t140 * t1579;
-        let t1583 = t141 * t1580;
-        let t1584 = t124 * t1581;
-        let t1585 = t140 * t1484;
-        let t1586 = t141 * t1487;
-        let t1587 = t352 * nu[10] * t149.1;
-        let t1588 = t1587 + nu[1] * t351;
-        let t1589 = t352 * nu[10] * t149.0 + t352 * nu[1] * t149.0;
-        let t1590 = t1587 + t352 * nu[1] * t149.1;
-        let t1591 = t352 * t149.0 * t1588;
-        let t1592 = t351 * t1589;
-        let t1593 = t56 * t149.1 * t1589;
-        let t1594 = t352 * t149.0 * t1590;
-        let t1595 = t359 * nu[10] * t149.0 * t155.1;
-        let t1596 = t359 * nu[11] * t149.1 * t155.0;
-        let t1597 = t780 * nu[10] * t149.0 * t155.0;
-        let t1598 = t61 * nu[11] * t149.1 * t155.1;
-        (
-            t1558,
-            t1559,
-            t1560,
-            t1561,
-            t1562,
-            t1563,
-            t1564,
-            t1565,
-            t1566,
-            t1567,
-            t1568,
-            t1569,
-            t1570,
-            t1571,
-            t1572,
-            t1573,
-            t1574,
-            t1575,
-            t1576,
-            t1577,
-            t1578,
-            t1579,
-            t1580,
-            t1581,
-            t1582,
-            t1583,
-            t1584,
-            t1585,
-            t1586,
-            t1587,
-            t1588,
-            t1589,
-            t1590,
-            t1591,
-            t1592,
-            t1593,
-            t1594,
-            t1595,
-            t1596,
-            t1597,
-            t1598,
-        )
-    };
-    let (
-        t1599,
-        t1600,
-        t1601,
-        t1602,
-        t1603,
-        t1604,
-        t1605,
-        t1606,
-        t1607,
-        t1608,
-        t1609,
-        t1610,
-        t1611,
-        t1612,
-        t1613,
-        t1614,
-        t1615,
-        t1616,
-        t1617,
-        t1618,
-        t1619,
-        t1620,
-        t1621,
-        t1622,
-        t1623,
-        t1624,
-        t1625,
-        t1626,
-        t1627,
-        t1628,
-        t1629,
-        t1630,
-        t1631,
-        t1632,
-        t1633,
-        t1634,
-        t1635,
-        t1636,
-        t1637,
-        t1638,
-        t1639,
-    ) = {
-        let t1599 = t60 * nu[10] * t149.1 * t155.1;
-        let t1600 = t359 * nu[11] * t149.0 * t155.0;
-        let t1601 = t61 * nu[10] * t149.1 * t155.0;
-        let t1602 = t61 * nu[11] * t149.0 * t155.1;
-        let t1603 = (t150 * nu[10] * t149.1 + t1599 - t1600 + t1601 + t1602);
-        let t1604 = t1603 + nu[1] * t362;
-        let t1605 = t1598 - nalgebra::convert::<f64, T>(0.08_f64) * nu[10] * t149.0
-            - t1595 - t1596 - t1597 - nu[1] * t363;
-        let t1606 = t1603 + nu[1] * t365;
-        let t1607 = t359 * nu[11] * t155.1 + t780 * nu[11] * t155.0;
-        let t1608 = nu[10] * t149.0 * t366 - nu[10] * t149.1 * t358
-            - t149.0 * (t1599 - t1600 + t1601 + t1602)
-            - t149.1 * (t1598 - t1595 - t1596 - t1597);
-        let t1609 = nu[10] * t149.0 * t367 + t149.1 * t1607 + nu[1] * t149.0 * t367;
-        let t1610 = nu[10] * t149.1 * t367 - t149.0 * t1607 + nu[1] * t149.1 * t367;
-        let t1611 = t363 * t1604;
-        let t1612 = t362 * t1605;
-        let t1613 = t365 * t1605;
-        let t1614 = t149.0 * t367 * t1605;
-        let t1615 = t363 * t1606;
-        let t1616 = t363 * t1609;
-        let t1617 = nu[1] * t155.0 + nu[10] * t155.0;
-        let t1618 = nu[1] * t155.1 + nu[10] * t155.1;
-        let t1619 = t9 * nu[11];
-        let t1620 = t65 * t1618;
-        let t1621 = t63 * t1617;
-        let t1622 = t378 * t1618;
-        let t1623 = t63 * nu[11];
-        let t1624 = t9 * t1618;
-        let t1625 = t616 * t1617;
-        let t1626 = t449 * nu[11];
-        let t1627 = t65 * t1617;
-        let t1628 = t448 * t1618;
-        let t1629 = t62 * nu[11];
-        let t1630 = t378 * t1617;
-        let t1631 = t64 * t1618;
-        let t1632 = t616 * nu[11];
-        let t1633 = t614 * t1617;
-        let t1634 = t781 * nu[11];
-        let t1635 = t449 * t1618;
-        let t1636 = t66 * t1617;
-        let t1637 = t378 * nu[11] * t155.1;
-        let t1638 = t616 * nu[11] * t155.0;
-        let t1639 = t155.0
-            * (t1631 - t1632
-                + t774
-                    * (t62 * t1618 - ((t1621 + t65 * nu[11] + t66 * t1618))
-                        - t449 * t1617 - ((t1631 - t1632))));
-        (
-            t1599,
-            t1600,
-            t1601,
-            t1602,
-            t1603,
-            t1604,
-            t1605,
-            t1606,
-            t1607,
-            t1608,
-            t1609,
-            t1610,
-            t1611,
-            t1612,
-            t1613,
-            t1614,
-            t1615,
-            t1616,
-            t1617,
-            t1618,
-            t1619,
-            t1620,
-            t1621,
-            t1622,
-            t1623,
-            t1624,
-            t1625,
-            t1626,
-            t1627,
-            t1628,
-            t1629,
-            t1630,
-            t1631,
-            t1632,
-            t1633,
-            t1634,
-            t1635,
-            t1636,
-            t1637,
-            t1638,
-            t1639,
-        )
-    };
-    let (t1640, t1641, t1642, t1643, t1644) = {
-        let t1640 = t155.1
-            * (t1619 + t1633
-                + t774
-                    * (t1619 - ((t1619 + t1633))
-                        + nalgebra::convert::<f64, T>(0.0002999999999999999_f64) * t1617
+    let (t1443, t1444, t1445, t1446, t1447, t1448, t1449, t1450, t1451, t1452, t1453) = {
+        let t1443 = t570 * nu[11];
+        let t1444 = t354 * t1427;
+        let t1445 = t64 * t1426;
+        let t1446 = t335 * nu[11] * t135.1;
+        let t1447 = t368 * nu[11] * t135.0;
+        let t1448 = t135.0
+            * (t1440 - t1441
+                + t369
+                    * (t60 * t1427 - ((t1430 + t63 * nu[11] + t64 * t1427))
+                        - t354 * t1426 - ((t1440 - t1441))));
+        let t1449 = t135.1
+            * (t1428 + t1442
+                + t369
+                    * (t1428 - ((t1428 + t1442))
+                        + nalgebra::convert::<f64, T>(0.0002999999999999999_f64) * t1426
                         - nalgebra::convert::<f64, T>(0.0004257142857142857_f64)
-                            * t1618));
-        let t1641 = t155.0
-            * (t449 * nu[11] * t155.0 - t448 * nu[11] * t155.1
-                - t155.0 * (t1624 + t1626 - t774 * (t1622 + t1623 + (t1624 + t1626)))
-                + t155.1
-                    * (t1629 + t1630
-                        + t774
-                            * (t66 * nu[11] - ((t64 * nu[11] - t9 * t1617 + t1620))
-                                - t616 * t1618 - ((t1629 + t1630)))));
-        let t1642 = t155.1
-            * (t449 * nu[11] * t155.1 - t781 * nu[11] * t155.0
-                - t155.0
-                    * (t1620 - t1634
-                        + t774
-                            * (t1620 - ((t1620 - t1634))
+                            * t1427));
+        let t1450 = t135.0
+            * (t354 * nu[11] * t135.0 - t353 * nu[11] * t135.1
+                - t135.0 * (t1433 + t1435 - t369 * (t1431 + t1432 + (t1433 + t1435)))
+                + t135.1
+                    * (t1438 + t1439
+                        + t369
+                            * (t64 * nu[11] - ((t62 * nu[11] - t8 * t1426 + t1429))
+                                - t368 * t1427 - ((t1438 + t1439)))));
+        let t1451 = t135.1
+            * (t354 * nu[11] * t135.1 - t570 * nu[11] * t135.0
+                - t135.0
+                    * (t1429 - t1443
+                        + t369
+                            * (t1429 - ((t1429 - t1443))
                                 - nalgebra::convert::<f64, T>(0.00028714285714285756_f64)
-                                    * nu[11] - t775 * t1617))
-                + t155.1 * (t1625 - t1623 + t774 * (t1626 - t1627 - ((t1625 - t1623)))));
-        let t1643 = t155.0
-            * (t1621 - t1628
-                + t774
-                    * (t1619 + t1621 - ((t1621 - t1628))
+                                    * nu[11] - t565 * t1426))
+                + t135.1 * (t1434 - t1432 + t369 * (t1435 - t1436 - ((t1434 - t1432)))));
+        let t1452 = t135.0
+            * (t1430 - t1437
+                + t369
+                    * (t1428 + t1430 - ((t1430 - t1437))
                         + nalgebra::convert::<f64, T>(0.0005871428571428575_f64)
-                            * t1618));
-        let t1644 = t155.1
-            * (t1635 - t1636
-                - t774
-                    * ((t1619 - t62 * t1617 - t63 * t1618) + t378 * nu[11] + t64 * t1617
-                        + (t1635 - t1636)));
-        (t1640, t1641, t1642, t1643, t1644)
+                            * t1427));
+        let t1453 = t135.1
+            * (t1444 - t1445
+                - t369
+                    * ((t1428 - t60 * t1426 - t61 * t1427) + t335 * nu[11] + t62 * t1426
+                        + (t1444 - t1445)));
+        (t1443, t1444, t1445, t1446, t1447, t1448, t1449, t1450, t1451, t1452, t1453)
     };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487446210932_f64);
-    out0[(0, 1)] = -t622;
-    out0[(0, 3)] = -t625;
-    out0[(0, 4)] = t637;
-    out0[(0, 5)] = t658;
-    out0[(0, 6)] = t679;
-    out0[(0, 7)] = t700;
-    out0[(0, 8)] = t721;
-    out0[(0, 9)] = t735;
-    out0[(0, 10)] = -t740;
-    out0[(0, 11)] = t748;
-    out0[(1, 0)] = -t622;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.353119148123424_f64) + t370 + t375
-        - t380 - t381 + t386 + t390 + t391 + t392 + t397 + t403 + t404 - t405 + t410
-        + t414 + t415 + t416 + t421 + t424 + t425 + t426 + t431 + t437 - t438 - t439
-        + t442 + t447 + t450 + t451;
-    out0[(1, 3)] = t624;
-    out0[(1, 4)] = t635;
-    out0[(1, 5)] = t657;
-    out0[(1, 6)] = t678;
-    out0[(1, 7)] = t699;
-    out0[(1, 8)] = t720;
-    out0[(1, 9)] = t734;
-    out0[(1, 10)] = t739;
-    out0[(1, 11)] = t747;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587000000000007_f64);
-    out0[(2, 4)] = t639;
-    out0[(2, 5)] = t660;
-    out0[(2, 6)] = t681;
-    out0[(2, 7)] = t702;
-    out0[(2, 8)] = t723;
-    out0[(2, 9)] = t737;
-    out0[(2, 11)] = t750;
-    out0[(3, 0)] = -t625;
-    out0[(3, 1)] = t624;
-    out0[(3, 3)] = t4 + t370 + t375 - t380 - t381 + t386 + t390 + t391 + t392 + t397
-        + t403 + t404 - t405 + t410 + t414 + t415 + t416 + t421 + t424 + t425 + t426
-        + t431 + t437 - t438 - t439 - t623 - t161 * t626;
-    out0[(3, 4)] = t751;
-    out0[(3, 5)] = t752;
-    out0[(3, 6)] = t754;
-    out0[(3, 7)] = t757;
-    out0[(3, 8)] = t761;
-    out0[(3, 9)] = t766;
-    out0[(4, 0)] = t637;
-    out0[(4, 1)] = t635;
-    out0[(4, 2)] = t639;
-    out0[(4, 3)] = t751;
-    out0[(4, 4)] = t70.1
-        * (t70.1
-            * (t70.0 * t71.1 * t460 - t70.0 * t71.0 * t461
-                + t70.1 * (t9 * t70.0 * t71.1 - t379 * t70.0 * t71.0 + t12 * t70.1)
-                + t5 * (t374 + t462) + t480 + t481 + t482 + t490 + t509 + t510 - t511
-                + t519 + t538 + t539 + t540 + t548 + t567 + t568 + t569 + t577 + t596
-                - t597 - t598 + t608) - t70.0 * t630 - t69 * t70.1 * t629
-            - t161 * t70.1 * t627)
-        - t70.0
-            * (t70.1 * t630
-                - t70.0
-                    * (t70.1 * t71.1 * t456 + t70.1 * t71.0 * t457 - t70.0 * t459
-                        + t5 * (t373 + t462) + t471 + t472 + t473 + t487 + t500 + t501
-                        + t502 + t516 + t529 - t530 + t531 + t545 + t558 + t559 + t560
-                        + t574 + t587 + t588 + t589 + t603) + t67 * t70.1 * t628
-                + t69 * t70.0 * t629) - t69 * t70.1 * t637 - t69 * t70.0 * t638
-        + t67 * t70.1 * t639;
-    out0[(4, 5)] = t753;
-    out0[(4, 6)] = t755;
-    out0[(4, 7)] = t758;
-    out0[(4, 8)] = t762;
-    out0[(4, 9)] = t767;
-    out0[(5, 0)] = t658;
-    out0[(5, 1)] = t657;
-    out0[(5, 2)] = t660;
-    out0[(5, 3)] = t752;
-    out0[(5, 4)] = t753;
-    out0[(5, 5)] = t70.1 * t71.0 * t655 + t70.0 * t71.0 * t656 + t71.1 * t657
-        + t640 * t658 + t641 * t659 + t642 * t660;
-    out0[(5, 6)] = t756;
-    out0[(5, 7)] = t759;
-    out0[(5, 8)] = t763;
-    out0[(5, 9)] = t768;
-    out0[(6, 0)] = t679;
-    out0[(6, 1)] = t678;
-    out0[(6, 2)] = t681;
-    out0[(6, 3)] = t754;
-    out0[(6, 4)] = t755;
-    out0[(6, 5)] = t756;
-    out0[(6, 6)] = t81 * t676 - t83 * t677 - t71.0 * t79.0 * t678 + t661 * t679
-        + t662 * t680 - t663 * t681;
-    out0[(6, 7)] = t760;
-    out0[(6, 8)] = t764;
-    out0[(6, 9)] = t769;
-    out0[(7, 0)] = t700;
-    out0[(7, 1)] = t699;
-    out0[(7, 2)] = t702;
-    out0[(7, 3)] = t757;
-    out0[(7, 4)] = t758;
-    out0[(7, 5)] = t759;
-    out0[(7, 6)] = t760;
-    out0[(7, 7)] = t94 * t697 + t96 * t698 + t98 * t699 + t682 * t700 + t683 * t701
-        + t684 * t702;
-    out0[(7, 8)] = t765;
-    out0[(7, 9)] = t770;
-    out0[(8, 0)] = t721;
-    out0[(8, 1)] = t720;
-    out0[(8, 2)] = t723;
-    out0[(8, 3)] = t761;
-    out0[(8, 4)] = t762;
-    out0[(8, 5)] = t763;
-    out0[(8, 6)] = t764;
-    out0[(8, 7)] = t765;
-    out0[(8, 8)] = t111 * t718 - t113 * t719 - t115 * t720 + t703 * t721 + t704 * t722
-        - t705 * t723;
-    out0[(8, 9)] = t771;
-    out0[(9, 0)] = t735;
-    out0[(9, 1)] = t734;
-    out0[(9, 2)] = t737;
-    out0[(9, 3)] = t766;
-    out0[(9, 4)] = t767;
-    out0[(9, 5)] = t768;
-    out0[(9, 6)] = t769;
-    out0[(9, 7)] = t770;
-    out0[(9, 8)] = t771;
-    out0[(9, 9)] = t724 * t735 - t120 * t732 - t122 * t733 - t124 * t734 + t725 * t736
-        + t726 * t737;
-    out0[(10, 0)] = -t740;
-    out0[(10, 1)] = t739;
-    out0[(10, 10)] = t58 + t442 + t447 + t450 + t451 + t738 + t353 * t741;
-    out0[(10, 11)] = t772;
-    out0[(11, 0)] = t748;
-    out0[(11, 1)] = t747;
-    out0[(11, 2)] = t750;
-    out0[(11, 10)] = t772;
-    out0[(11, 11)] = t149.1
-        * (t149.1
-            * (t149.0 * t155.1 * t618
-                + t149.1 * (t9 * t149.0 * t155.1 + t64 * t149.1 + t65 * t149.0 * t155.0)
-                + t149.0 * t155.0 * t619 + t59 * (t446 + t620)) - t149.0 * t621
-            - t443 * t149.1 * t154 * t364 - t443 * t362 * t742)
-        - t149.0
-            * (t149.1 * t621
-                - t149.0
-                    * (t149.1 * t155.1 * t613 - t149.0 * t615 + t149.1 * t155.0 * t617
-                        + t59 * (t445 + t620)) + t59 * t363 * t742
-                + t59 * t149.0 * t154 * t364) - t149.1 * t154 * t748
-        - t149.0 * t154 * t749 + t742 * t750;
+    out0[(0, 0)] = nalgebra::convert::<f64, T>(72.0648744621093_f64);
+    out0[(0, 1)] = -t474;
+    out0[(0, 3)] = -t475;
+    out0[(0, 4)] = t478;
+    out0[(0, 5)] = -t482;
+    out0[(0, 6)] = t489;
+    out0[(0, 7)] = -t505;
+    out0[(0, 8)] = t525;
+    out0[(0, 9)] = t551;
+    out0[(0, 10)] = -t553;
+    out0[(0, 11)] = t556;
+    out0[(1, 0)] = -t474;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t372 + t374
+        + nalgebra::convert::<f64, T>(0.04_f64) * t131.1 * t375 + t465 - t467
+        + nalgebra::convert::<f64, T>(0.3_f64) * t473
+        - nalgebra::convert::<f64, T>(0.124_f64)
+            * (nalgebra::convert::<f64, T>(0.0334_f64) + t377
+                - nalgebra::convert::<f64, T>(0.01625_f64)
+                + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t473);
+    out0[(1, 3)] = t571;
+    out0[(1, 4)] = t572;
+    out0[(1, 5)] = t573;
+    out0[(1, 6)] = t574;
+    out0[(1, 7)] = t575;
+    out0[(1, 8)] = t576;
+    out0[(1, 9)] = t577;
+    out0[(1, 10)] = t579;
+    out0[(1, 11)] = -t580;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587_f64);
+    out0[(2, 4)] = -t477;
+    out0[(2, 5)] = t480;
+    out0[(2, 6)] = t487;
+    out0[(2, 7)] = -t503;
+    out0[(2, 8)] = -t523;
+    out0[(2, 9)] = -t549;
+    out0[(2, 11)] = -t555;
+    out0[(3, 0)] = -t475;
+    out0[(3, 1)] = t571;
+    out0[(3, 3)] = t362 + t465 - t467;
+    out0[(3, 4)] = -t468;
+    out0[(3, 5)] = -t481;
+    out0[(3, 6)] = -t488;
+    out0[(3, 7)] = -t504;
+    out0[(3, 8)] = -t524;
+    out0[(3, 9)] = -t550;
+    out0[(4, 0)] = t478;
+    out0[(4, 1)] = t572;
+    out0[(4, 2)] = -t477;
+    out0[(4, 3)] = -t468;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t453 - t454 + t460;
+    out0[(4, 5)] = t581;
+    out0[(4, 6)] = t582;
+    out0[(4, 7)] = t583;
+    out0[(4, 8)] = t584;
+    out0[(4, 9)] = t585;
+    out0[(5, 0)] = -t482;
+    out0[(5, 1)] = t573;
+    out0[(5, 2)] = t480;
+    out0[(5, 3)] = -t481;
+    out0[(5, 4)] = t581;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t434 - t440
+        + t441;
+    out0[(5, 6)] = t437;
+    out0[(5, 7)] = t586;
+    out0[(5, 8)] = t587;
+    out0[(5, 9)] = t588;
+    out0[(6, 0)] = t489;
+    out0[(6, 1)] = t574;
+    out0[(6, 2)] = t487;
+    out0[(6, 3)] = -t488;
+    out0[(6, 4)] = t582;
+    out0[(6, 5)] = t437;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t413 - t418
+        + t420 - t421;
+    out0[(6, 7)] = t495;
+    out0[(6, 8)] = -t589;
+    out0[(6, 9)] = -t590;
+    out0[(7, 0)] = -t505;
+    out0[(7, 1)] = t575;
+    out0[(7, 2)] = -t503;
+    out0[(7, 3)] = -t504;
+    out0[(7, 4)] = t583;
+    out0[(7, 5)] = t586;
+    out0[(7, 6)] = t495;
+    out0[(7, 7)] = t363 + t396 - t402;
+    out0[(7, 8)] = t399;
+    out0[(7, 9)] = t531;
+    out0[(8, 0)] = t525;
+    out0[(8, 1)] = t576;
+    out0[(8, 2)] = -t523;
+    out0[(8, 3)] = -t524;
+    out0[(8, 4)] = t584;
+    out0[(8, 5)] = t587;
+    out0[(8, 6)] = -t589;
+    out0[(8, 7)] = t399;
+    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t385 + t386;
+    out0[(8, 9)] = -t381;
+    out0[(9, 0)] = t551;
+    out0[(9, 1)] = t577;
+    out0[(9, 2)] = -t549;
+    out0[(9, 3)] = -t550;
+    out0[(9, 4)] = t585;
+    out0[(9, 5)] = t588;
+    out0[(9, 6)] = -t590;
+    out0[(9, 7)] = t531;
+    out0[(9, 8)] = -t381;
+    out0[(9, 9)] = nalgebra::convert::<f64, T>(0.0071946239_f64);
+    out0[(10, 0)] = -t553;
+    out0[(10, 1)] = t579;
+    out0[(10, 10)] = t578 + t372 + t374;
+    out0[(10, 11)] = -t373;
+    out0[(11, 0)] = t556;
+    out0[(11, 1)] = -t580;
+    out0[(11, 2)] = -t555;
+    out0[(11, 10)] = -t373;
+    out0[(11, 11)] = nalgebra::convert::<f64, T>(0.0041600000000000005_f64);
     let mut out1 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out1[(0, 1)] = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1] - t1 * t783
-        - t5 * t797 - t13 * t851 - t22 * t954 - t29 * t1087 - t38 * t1239 - t46 * t1405
-        - t55 * t1588 - t59 * t1604;
-    out1[(0, 3)] = -(t1 * t785 + t5 * t799 + t13 * t853 + t22 * t956 + t29 * t1089
-        + t38 * t1241 + t46 * t1407);
-    out1[(0, 4)] = t5 * t803 + t13 * t861 + t22 * t967 + t29 * t1098 + t38 * t1249
-        + t46 * t1416;
-    out1[(0, 5)] = t13 * t872 + t22 * t973 + t29 * t1104 + t38 * t1255 + t46 * t1422;
-    out1[(0, 6)] = t22 * t982 + t29 * t1110 + t38 * t1261 + t46 * t1428;
-    out1[(0, 7)] = t29 * t1122 + t38 * t1267 + t46 * t1434;
-    out1[(0, 8)] = t38 * t1270 + t46 * t1437;
-    out1[(0, 9)] = t46 * t1443;
-    out1[(0, 10)] = -(t55 * t1590 + t59 * t1606);
-    out1[(0, 11)] = -(t59 * t1609);
+    out1[(0, 1)] = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1] - t1 * t592
+        - t4 * t606 - t12 * t660 - t21 * t763 - t28 * t896 - t37 * t1048 - t45 * t1214
+        - t54 * t1397 - t57 * t1413;
+    out1[(0, 3)] = -(t1 * t594 + t4 * t608 + t12 * t662 + t21 * t765 + t28 * t898
+        + t37 * t1050 + t45 * t1216);
+    out1[(0, 4)] = t4 * t612 + t12 * t670 + t21 * t776 + t28 * t907 + t37 * t1058
+        + t45 * t1225;
+    out1[(0, 5)] = t12 * t681 + t21 * t782 + t28 * t913 + t37 * t1064 + t45 * t1231;
+    out1[(0, 6)] = t21 * t791 + t28 * t919 + t37 * t1070 + t45 * t1237;
+    out1[(0, 7)] = t28 * t931 + t37 * t1076 + t45 * t1243;
+    out1[(0, 8)] = t37 * t1079 + t45 * t1246;
+    out1[(0, 9)] = t45 * t1252;
+    out1[(0, 10)] = -(t54 * t1399 + t57 * t1415);
+    out1[(0, 11)] = -(t57 * t1418);
     out1[(1, 0)] = nu[1]
-        * (t369 - nalgebra::convert::<f64, T>(2.13031_f64) + t372 + t383 + t394 + t407
-            + t418 + t428 + t440 + t444);
-    out1[(1, 1)] = t1 * (t786 - t787) + t5 * (t805 + t806) + t835 - t836
-        + t13 * (t874 + t875) - t922 + t923 + t924 + t22 * (t984 + t985) + t1039 + t1040
-        - t1041 + t29 * (t1124 + t1125) + t1176 + t1177 + t1178 + t38 * (t1272 + t1273)
-        + t1326 + t1327 - t1328 + t46 * (t1445 + t1446) + t1501 - t1502 - t1503
-        + t55 * (t1591 - t1592) + t59 * (t1611 + t1612) - t1641 + t1642;
-    out1[(1, 3)] = t1 * (t789 - t787) + t5 * (t806 + t809) + t835 - t836
-        + t13 * (t875 + t879) - t922 + t923 + t924 + t22 * (t985 + t990) + t1039 + t1040
-        - t1041 + t29 * (t1125 + t1131) + t1176 + t1177 + t1178 + t38 * (t1273 + t1280)
-        + t1326 + t1327 - t1328 + t46 * (t1446 + t1454) + t1501 - t1502 - t1503;
-    out1[(1, 4)] = t5 * (t174 * t804 - t810) - t837 - t838 + t13 * (t187 * t862 - t880)
-        - t933 + t934 + t935 + t22 * (t213 * t968 - t991) + t1058 + t1059 - t1060
-        + t29 * (t242 * t1099 - t1132) + t1198 + t1199 + t1200
-        + t38 * (t281 * t1250 - t1281) + t1351 + t1352 - t1353
-        + t46 * (t318 * t1417 - t1455) + t1529 - t1530 - t1531;
-    out1[(1, 5)] = t13 * (t187 * t873 - t881) + t919 - t936 + t937
-        + t22 * (t213 * t974 - t992) + t1068 + t1069 - t1070
-        + t29 * (t242 * t1105 - t1133) + t1212 + t1213 + t1214
-        + t38 * (t281 * t1256 - t1282) + t1366 + t1367 - t1368
-        + t46 * (t318 * t1423 - t1456) + t1543 - t1544 - t1545;
-    out1[(1, 6)] = t22 * (t213 * t983 - t993) - t1035 + t1071 + t1072
-        + t29 * (t242 * t1111 - t1134) - t1222 + t1223 + t1224
-        + t38 * (t281 * t1262 - t1283) + t1380 + t1381 - t1382
-        + t46 * (t318 * t1429 - t1457) + t1558 - t1559 - t1560;
-    out1[(1, 7)] = t29 * (t242 * t1123 - t1135) + t1172 + t1225 + t1226
-        + t38 * (t281 * t1268 - t1284) + t1390 + t1391 - t1392
-        + t46 * (t318 * t1435 - t1458) + t1572 - t1573 - t1574;
-    out1[(1, 8)] = t38 * (t281 * t1271 - t1285) - t1322 + t1393 + t1394
-        + t46 * (t318 * t1438 - t1459) + t1582 - t1583 - t1584;
-    out1[(1, 9)] = t46 * (t318 * t1444 - t1460) - t1497 + t1585 - t1586;
-    out1[(1, 10)] = t55 * (t1594 - t1592) + t59 * (t1612 + t1615) - t1641 + t1642;
-    out1[(1, 11)] = t59 * (t1616 + t362 * t1610) - t1643 + t1644;
-    out1[(2, 4)] = t5 * t802 + t13 * t860 + t22 * t966 + t29 * t1097 + t38 * t1248
-        + t46 * t1415;
-    out1[(2, 5)] = t13 * t871 + t22 * t972 + t29 * t1103 + t38 * t1254 + t46 * t1421;
-    out1[(2, 6)] = t22 * t981 + t29 * t1109 + t38 * t1260 + t46 * t1427;
-    out1[(2, 7)] = t29 * t1121 + t38 * t1266 + t46 * t1433;
-    out1[(2, 8)] = t38 * t1269 + t46 * t1436;
-    out1[(2, 9)] = t46 * t1442;
-    out1[(2, 11)] = t59 * t1608;
-    out1[(3, 0)] = nu[1] * t626;
-    out1[(3, 1)] = t1 * (t786 - t788) + t5 * (t805 + t807) + t835 - t836
-        + t13 * (t874 + t876) - t922 + t923 + t924 + t22 * (t984 + t986) + t1039 + t1040
-        - t1041 + t29 * (t1124 + t1126) + t1176 + t1177 + t1178 + t38 * (t1272 + t1274)
-        + t1326 + t1327 - t1328 + t46 * (t1445 + t1447) + t1501 - t1502 - t1503;
-    out1[(3, 3)] = t1 * (t789 - t788) + t5 * (t807 + t809) + t835 - t836
-        + t13 * (t876 + t879) - t922 + t923 + t924 + t22 * (t986 + t990) + t1039 + t1040
-        - t1041 + t29 * (t1126 + t1131) + t1176 + t1177 + t1178 + t38 * (t1274 + t1280)
-        + t1326 + t1327 - t1328 + t46 * (t1447 + t1454) + t1501 - t1502 - t1503;
-    out1[(3, 4)] = t5 * (t168 * t804 - t810) - t837 - t838 + t13 * (t191 * t862 - t880)
-        - t933 + t934 + t935 + t22 * (t216 * t968 - t991) + t1058 + t1059 - t1060
-        + t29 * (t247 * t1099 - t1132) + t1198 + t1199 + t1200
-        + t38 * (t284 * t1250 - t1281) + t1351 + t1352 - t1353
-        + t46 * (t321 * t1417 - t1455) + t1529 - t1530 - t1531;
-    out1[(3, 5)] = t13 * (t191 * t873 - t881) + t919 - t936 + t937
-        + t22 * (t216 * t974 - t992) + t1068 + t1069 - t1070
-        + t29 * (t247 * t1105 - t1133) + t1212 + t1213 + t1214
-        + t38 * (t284 * t1256 - t1282) + t1366 + t1367 - t1368
-        + t46 * (t321 * t1423 - t1456) + t1543 - t1544 - t1545;
-    out1[(3, 6)] = t22 * (t216 * t983 - t993) - t1035 + t1071 + t1072
-        + t29 * (t247 * t1111 - t1134) - t1222 + t1223 + t1224
-        + t38 * (t284 * t1262 - t1283) + t1380 + t1381 - t1382
-        + t46 * (t321 * t1429 - t1457) + t1558 - t1559 - t1560;
-    out1[(3, 7)] = t29 * (t247 * t1123 - t1135) + t1172 + t1225 + t1226
-        + t38 * (t284 * t1268 - t1284) + t1390 + t1391 - t1392
-        + t46 * (t321 * t1435 - t1458) + t1572 - t1573 - t1574;
-    out1[(3, 8)] = t38 * (t284 * t1271 - t1285) - t1322 + t1393 + t1394
-        + t46 * (t321 * t1438 - t1459) + t1582 - t1583 - t1584;
-    out1[(3, 9)] = t46 * (t321 * t1444 - t1460) - t1497 + t1585 - t1586;
-    out1[(4, 0)] = nu[1] * t638;
-    out1[(4, 1)] = t5 * (t808 - t70.1 * t176 * t797) - t831 + t832 - t833 - t834
-        + t13 * (t877 - t70.1 * t192 * t851) + t925 + t926
-        + t22 * (t987 - t70.1 * t217 * t954) + t1042 - t1043 - t1044
-        + t29 * (t1127 - t70.1 * t248 * t1087) + t1179 + t1180 - t1181
-        + t38 * (t1275 - t70.1 * t285 * t1239) + t1329 - t1330 - t1331
-        + t46 * (t1448 - t70.1 * t322 * t1405) + t1504 - t1505 + t1506;
-    out1[(4, 3)] = t5 * (t808 - t70.1 * t176 * t799) - t831 + t832 - t833 - t834
-        + t13 * (t877 - t70.1 * t192 * t853) + t925 + t926
-        + t22 * (t987 - t70.1 * t217 * t956) + t1042 - t1043 - t1044
-        + t29 * (t1127 - t70.1 * t248 * t1089) + t1179 + t1180 - t1181
-        + t38 * (t1275 - t70.1 * t285 * t1241) + t1329 - t1330 - t1331
-        + t46 * (t1448 - t70.1 * t322 * t1407) + t1504 - t1505 + t1506;
-    out1[(4, 4)] = t5 * (t70.1 * t176 * t803 + t70.0 * t176 * t804 - t177 * t802) - t817
-        + t819 + t774 * (t820 - t821 - ((t819 - t817)))
-        + t13 * (t70.1 * t192 * t861 + t70.0 * t192 * t862 - t193 * t860) + t79.0 * t931
-        + t79.1 * t932 + t22 * (t70.1 * t217 * t967 + t70.0 * t217 * t968 - t218 * t966)
-        + t79.0 * t92.1 * t1055 - t79.0 * t92.0 * t1056 - t79.1 * t1057
-        + t29 * (t70.1 * t248 * t1098 + t70.0 * t248 * t1099 - t249 * t1097)
-        + t116 * t1195 + t117 * t1196 - t79.0 * t92.0 * t1197
-        + t38 * (t70.1 * t285 * t1249 + t70.0 * t285 * t1250 - t286 * t1248)
-        + t125 * t1348 - t126 * t1349 - t117 * t1350
-        + t46 * (t70.1 * t322 * t1416 + t70.0 * t322 * t1417 - t323 * t1415)
-        + t142 * t1526 - t143 * t1527 + t126 * t1528;
-    out1[(4, 5)] = t13 * (t70.1 * t192 * t872 + t70.0 * t192 * t873 - t193 * t871)
-        + t79.0 * t905 + t79.1 * t908
-        + t22 * (t70.1 * t217 * t973 + t70.0 * t217 * t974 - t218 * t972)
-        + t79.0 * t92.1 * t1065 - t79.0 * t92.0 * t1066 - t79.1 * t1067
-        + t29 * (t70.1 * t248 * t1104 + t70.0 * t248 * t1105 - t249 * t1103)
-        + t116 * t1209 + t117 * t1210 - t79.0 * t92.0 * t1211
-        + t38 * (t70.1 * t285 * t1255 + t70.0 * t285 * t1256 - t286 * t1254)
-        + t125 * t1363 - t126 * t1364 - t117 * t1365
-        + t46 * (t70.1 * t322 * t1422 + t70.0 * t322 * t1423 - t323 * t1421)
-        + t142 * t1540 - t143 * t1541 + t126 * t1542;
-    out1[(4, 6)] = t22 * (t70.1 * t217 * t982 + t70.0 * t217 * t983 - t218 * t981)
-        - t1054 + t79.0 * t92.1 * t1021 - t79.0 * t92.0 * t1024
-        + t29 * (t70.1 * t248 * t1110 + t70.0 * t248 * t1111 - t249 * t1109)
-        - t116 * t1219 + t117 * t1220 - t79.0 * t92.0 * t1221
-        + t38 * (t70.1 * t285 * t1261 + t70.0 * t285 * t1262 - t286 * t1260)
-        + t125 * t1377 - t126 * t1378 - t117 * t1379
-        + t46 * (t70.1 * t322 * t1428 + t70.0 * t322 * t1429 - t323 * t1427)
-        + t142 * t1555 - t143 * t1556 + t126 * t1557;
-    out1[(4, 7)] = t29 * (t70.1 * t248 * t1122 + t70.0 * t248 * t1123 - t249 * t1121)
-        - t1194 + t116 * t1159 + t117 * t1162
-        + t38 * (t70.1 * t285 * t1267 + t70.0 * t285 * t1268 - t286 * t1266)
-        + t125 * t1387 - t126 * t1388 - t117 * t1389
-        + t46 * (t70.1 * t322 * t1434 + t70.0 * t322 * t1435 - t323 * t1433)
-        + t142 * t1569 - t143 * t1570 + t126 * t1571;
-    out1[(4, 8)] = t38 * (t70.1 * t285 * t1270 + t70.0 * t285 * t1271 - t286 * t1269)
-        - t1347 + t125 * t1309 - t126 * t1312
-        + t46 * (t70.1 * t322 * t1437 + t70.0 * t322 * t1438 - t323 * t1436)
-        + t142 * t1579 - t143 * t1580 + t126 * t1581;
-    out1[(4, 9)] = t46 * (t70.1 * t322 * t1443 + t70.0 * t322 * t1444 - t323 * t1442)
-        + t1525 + t142 * t1484 - t143 * t1487;
-    out1[(5, 0)] = nu[1] * t659;
-    out1[(5, 1)] = t13 * (t878 - t200 * t851) - t914 - t915 - t916 - t917 + t918 + t919
-        + t22 * (t988 - t222 * t954) + t1045 + t1046 + t29 * (t1128 - t253 * t1087)
-        + t1182 - t1183 + t1184 + t38 * (t1276 - t290 * t1239) + t1332 + t1333 + t1334
-        + t46 * (t1449 - t327 * t1405) + t1507 + t1508 - t1509;
-    out1[(5, 3)] = t13 * (t878 - t200 * t853) - t914 - t915 - t916 - t917 + t918 + t919
-        + t22 * (t988 - t222 * t956) + t1045 + t1046 + t29 * (t1128 - t253 * t1089)
-        + t1182 - t1183 + t1184 + t38 * (t1276 - t290 * t1241) + t1332 + t1333 + t1334
-        + t46 * (t1449 - t327 * t1407) + t1507 + t1508 - t1509;
-    out1[(5, 4)] = t13 * (t200 * t861 + t201 * t862 + t202 * t860) - t927 + t928 + t929
-        + t930 + t22 * (t222 * t967 + t223 * t968 + t224 * t966) + t92.0 * t1055
-        + t92.1 * t1056 + t29 * (t253 * t1098 + t254 * t1099 + t255 * t1097)
-        + t92.0 * t109.1 * t1195 - t92.0 * t109.0 * t1196 + t92.1 * t1197
-        + t38 * (t290 * t1249 + t291 * t1250 + t292 * t1248) + t127 * t1348
-        + t128 * t1349 + t92.0 * t109.0 * t1350
-        + t46 * (t327 * t1416 + t328 * t1417 + t329 * t1415) + t144 * t1526
-        + t145 * t1527 - t128 * t1528;
-    out1[(5, 5)] = t13 * (t200 * t872 + t201 * t873 + t202 * t871) - t889 + t891 + t911
-        + t22 * (t222 * t973 + t223 * t974 + t224 * t972) + t92.0 * t1065 + t92.1 * t1066
-        + t29 * (t253 * t1104 + t254 * t1105 + t255 * t1103) + t92.0 * t109.1 * t1209
-        - t92.0 * t109.0 * t1210 + t92.1 * t1211
-        + t38 * (t290 * t1255 + t291 * t1256 + t292 * t1254) + t127 * t1363
-        + t128 * t1364 + t92.0 * t109.0 * t1365
-        + t46 * (t327 * t1422 + t328 * t1423 + t329 * t1421) + t144 * t1540
-        + t145 * t1541 - t128 * t1542;
-    out1[(5, 6)] = t22 * (t222 * t982 + t223 * t983 + t224 * t981) + t92.0 * t1021
-        + t92.1 * t1024 + t29 * (t253 * t1110 + t254 * t1111 + t255 * t1109)
-        - t92.0 * t109.1 * t1219 - t92.0 * t109.0 * t1220 + t92.1 * t1221
-        + t38 * (t290 * t1261 + t291 * t1262 + t292 * t1260) + t127 * t1377
-        + t128 * t1378 + t92.0 * t109.0 * t1379
-        + t46 * (t327 * t1428 + t328 * t1429 + t329 * t1427) + t144 * t1555
-        + t145 * t1556 - t128 * t1557;
-    out1[(5, 7)] = t29 * (t253 * t1122 + t254 * t1123 + t255 * t1121) + t1208
-        + t92.0 * t109.1 * t1159 - t92.0 * t109.0 * t1162
-        + t38 * (t290 * t1267 + t291 * t1268 + t292 * t1266) + t127 * t1387
-        + t128 * t1388 + t92.0 * t109.0 * t1389
-        + t46 * (t327 * t1434 + t328 * t1435 + t329 * t1433) + t144 * t1569
-        + t145 * t1570 - t128 * t1571;
-    out1[(5, 8)] = t38 * (t290 * t1270 + t291 * t1271 + t292 * t1269) + t1362
-        + t127 * t1309 + t128 * t1312
-        + t46 * (t327 * t1437 + t328 * t1438 + t329 * t1436) + t144 * t1579
-        + t145 * t1580 - t128 * t1581;
-    out1[(5, 9)] = t46 * (t327 * t1443 + t328 * t1444 + t329 * t1442) - t1539
-        + t144 * t1484 + t145 * t1487;
-    out1[(6, 0)] = nu[1] * t680;
-    out1[(6, 1)] = t1031 - t22 * (t231 * t954 + t989) - t1030 - t1032 + t1033 + t1034
-        - t1035 - t29 * (t259 * t1087 + t1129) - t1185 - t1186
-        - t38 * (t296 * t1239 + t1277) - t1335 + t1336 + t1337
-        - t46 * (t333 * t1405 + t1450) + t1510 + t1511 - t1512;
-    out1[(6, 3)] = t1031 - t22 * (t989 + t231 * t956) - t1030 - t1032 + t1033 + t1034
-        - t1035 - t29 * (t1129 + t259 * t1089) - t1185 - t1186
-        - t38 * (t1277 + t296 * t1241) - t1335 + t1336 + t1337
-        - t46 * (t1450 + t333 * t1407) + t1510 + t1511 - t1512;
-    out1[(6, 4)] = t22 * (t231 * t967 - t232 * t968 + t233 * t966) - t1049 - t1050
-        + t1051 + t1052 - t1053 - t1054
-        + t29 * (t259 * t1098 - t260 * t1099 + t261 * t1097) - t109.0 * t1195
-        - t109.1 * t1196 + t38 * (t296 * t1249 - t297 * t1250 + t298 * t1248)
-        - t109.0 * t118.1 * t1348 + t109.0 * t118.0 * t1349 + t109.1 * t1350
-        + t46 * (t333 * t1416 - t334 * t1417 + t335 * t1415) + t146 * t1526
-        + t147 * t1527 - t109.0 * t118.0 * t1528;
-    out1[(6, 5)] = t22 * (t231 * t973 - t232 * t974 + t233 * t972) - t1061 - t1062
-        + t1063 + t1064 + t29 * (t259 * t1104 - t260 * t1105 + t261 * t1103)
-        - t109.0 * t1209 - t109.1 * t1210
-        + t38 * (t296 * t1255 - t297 * t1256 + t298 * t1254) - t109.0 * t118.1 * t1363
-        + t109.0 * t118.0 * t1364 + t109.1 * t1365
-        + t46 * (t333 * t1422 - t334 * t1423 + t335 * t1421) + t146 * t1540
-        + t147 * t1541 - t109.0 * t118.0 * t1542;
-    out1[(6, 6)] = t22 * (t231 * t982 - t232 * t983 + t233 * t981) - t1005 - t1007
-        + t1027 + t29 * (t259 * t1110 - t260 * t1111 + t261 * t1109) + t109.0 * t1219
-        - t109.1 * t1220 + t38 * (t296 * t1261 - t297 * t1262 + t298 * t1260)
-        - t109.0 * t118.1 * t1377 + t109.0 * t118.0 * t1378 + t109.1 * t1379
-        + t46 * (t333 * t1428 - t334 * t1429 + t335 * t1427) + t146 * t1555
-        + t147 * t1556 - t109.0 * t118.0 * t1557;
-    out1[(6, 7)] = t29 * (t259 * t1122 - t260 * t1123 + t261 * t1121) - t109.0 * t1159
-        - t109.1 * t1162 + t38 * (t296 * t1267 - t297 * t1268 + t298 * t1266)
-        - t109.0 * t118.1 * t1387 + t109.0 * t118.0 * t1388 + t109.1 * t1389
-        + t46 * (t333 * t1434 - t334 * t1435 + t335 * t1433) + t146 * t1569
-        + t147 * t1570 - t109.0 * t118.0 * t1571;
-    out1[(6, 8)] = t38 * (t296 * t1270 - t297 * t1271 + t298 * t1269) + t1376
-        - t109.0 * t118.1 * t1309 + t109.0 * t118.0 * t1312
-        + t46 * (t333 * t1437 - t334 * t1438 + t335 * t1436) + t146 * t1579
-        + t147 * t1580 - t109.0 * t118.0 * t1581;
-    out1[(6, 9)] = t46 * (t333 * t1443 - t334 * t1444 + t335 * t1442) - t1554
-        + t146 * t1484 + t147 * t1487;
-    out1[(7, 0)] = nu[1] * t701;
-    out1[(7, 1)] = t29 * (t1130 - t268 * t1087) - t1167 + t1168 + t1169 + t1170 + t1171
-        + t1172 + t38 * (t1278 - t302 * t1239) + t1338 + t1339
-        + t46 * (t1451 - t339 * t1405) + t1513 - t1514 - t1515;
-    out1[(7, 3)] = t29 * (t1130 - t268 * t1089) - t1167 + t1168 + t1169 + t1170 + t1171
-        + t1172 + t38 * (t1278 - t302 * t1241) + t1338 + t1339
-        + t46 * (t1451 - t339 * t1407) + t1513 - t1514 - t1515;
-    out1[(7, 4)] = t29 * (t268 * t1098 + t269 * t1099 + t270 * t1097) - t1189 + t1190
-        - t1191 + t1192 + t1193 - t1194
-        + t38 * (t302 * t1249 + t303 * t1250 + t304 * t1248) + t118.0 * t1348
-        + t118.1 * t1349 + t46 * (t339 * t1416 + t340 * t1417 + t341 * t1415)
-        + t118.0 * t135.1 * t1526 - t118.0 * t135.0 * t1527 - t118.1 * t1528;
-    out1[(7, 5)] = t29 * (t268 * t1104 + t269 * t1105 + t270 * t1103) - t1203 - t1204
-        - t1205 + t1206 - t1207 + t1208
-        + t38 * (t302 * t1255 + t303 * t1256 + t304 * t1254) + t118.0 * t1363
-        + t118.1 * t1364 + t46 * (t339 * t1422 + t340 * t1423 + t341 * t1421)
-        + t118.0 * t135.1 * t1540 - t118.0 * t135.0 * t1541 - t118.1 * t1542;
-    out1[(7, 6)] = t29 * (t268 * t1110 + t269 * t1111 + t270 * t1109) + t1215 + t1216
-        - t1217 - t1218 + t38 * (t302 * t1261 + t303 * t1262 + t304 * t1260)
-        + t118.0 * t1377 + t118.1 * t1378
-        + t46 * (t339 * t1428 + t340 * t1429 + t341 * t1427) + t118.0 * t135.1 * t1555
-        - t118.0 * t135.0 * t1556 - t118.1 * t1557;
-    out1[(7, 7)] = t29 * (t268 * t1122 + t269 * t1123 + t270 * t1121) - t1143 - t1145
-        + t1165 + t38 * (t302 * t1267 + t303 * t1268 + t304 * t1266) + t118.0 * t1387
-        + t118.1 * t1388 + t46 * (t339 * t1434 + t340 * t1435 + t341 * t1433)
-        + t118.0 * t135.1 * t1569 - t118.0 * t135.0 * t1570 - t118.1 * t1571;
-    out1[(7, 8)] = t38 * (t302 * t1270 + t303 * t1271 + t304 * t1269) + t118.0 * t1309
-        + t118.1 * t1312 + t46 * (t339 * t1437 + t340 * t1438 + t341 * t1436)
-        + t118.0 * t135.1 * t1579 - t118.0 * t135.0 * t1580 - t118.1 * t1581;
-    out1[(7, 9)] = t46 * (t339 * t1443 + t340 * t1444 + t341 * t1442) - t1568
-        + t118.0 * t135.1 * t1484 - t118.0 * t135.0 * t1487;
-    out1[(8, 0)] = nu[1] * t722;
-    out1[(8, 1)] = t1320 - t38 * (t305 * t1239 + t1279) - t1317 - t1318 - t1319 + t1321
-        - t1322 - t46 * (t342 * t1405 + t1452) + t1516 + t1517;
-    out1[(8, 3)] = t1320 - t38 * (t1279 + t305 * t1241) - t1317 - t1318 - t1319 + t1321
-        - t1322 - t46 * (t1452 + t342 * t1407) + t1516 + t1517;
-    out1[(8, 4)] = t38 * (t305 * t1249 - t306 * t1250 + t307 * t1248) - t1342 - t1343
-        - t1344 + t1345 - t1346 - t1347
-        + t46 * (t342 * t1416 - t343 * t1417 + t344 * t1415) + t135.0 * t1526
-        + t135.1 * t1527;
-    out1[(8, 5)] = t38 * (t305 * t1255 - t306 * t1256 + t307 * t1254) - t1357 - t1358
-        + t1359 + t1360 + t1361 + t1362
-        + t46 * (t342 * t1422 - t343 * t1423 + t344 * t1421) + t135.0 * t1540
-        + t135.1 * t1541;
-    out1[(8, 6)] = t38 * (t305 * t1261 - t306 * t1262 + t307 * t1260) - t1371 - t1372
-        - t1373 - t1374 + t1375 + t1376
-        + t46 * (t342 * t1428 - t343 * t1429 + t344 * t1427) + t135.0 * t1555
-        + t135.1 * t1556;
-    out1[(8, 7)] = t38 * (t305 * t1267 - t306 * t1268 + t307 * t1266) - t1383 + t1384
-        + t1385 + t1386 + t46 * (t342 * t1434 - t343 * t1435 + t344 * t1433)
-        + t135.0 * t1569 + t135.1 * t1570;
-    out1[(8, 8)] = t38 * (t305 * t1270 - t306 * t1271 + t307 * t1269) - t1293 + t1295
-        + t1315 + t46 * (t342 * t1437 - t343 * t1438 + t344 * t1436) + t135.0 * t1579
-        + t135.1 * t1580;
-    out1[(8, 9)] = t46 * (t342 * t1443 - t343 * t1444 + t344 * t1442) + t135.0 * t1484
-        + t135.1 * t1487;
-    out1[(9, 0)] = nu[1] * t736;
-    out1[(9, 1)] = t46 * (t1453 - t348 * t1405) - t1492 - t1493 - t1494 + t1495 - t1496
-        - t1497;
-    out1[(9, 3)] = t46 * (t1453 - t348 * t1407) - t1492 - t1493 - t1494 + t1495 - t1496
-        - t1497;
-    out1[(9, 4)] = t46 * (t348 * t1416 + t349 * t1417 + t350 * t1415) - t1520 - t1521
-        - t1522 + t1523 - t1524 + t1525;
-    out1[(9, 5)] = t46 * (t348 * t1422 + t349 * t1423 + t350 * t1421) - t1534 - t1535
-        - t1536 + t1537 + t1538 - t1539;
-    out1[(9, 6)] = t46 * (t348 * t1428 + t349 * t1429 + t350 * t1427) - t1549 - t1550
-        - t1551 + t1552 + t1553 - t1554;
-    out1[(9, 7)] = t46 * (t348 * t1434 + t349 * t1435 + t350 * t1433) - t1563 + t1564
-        + t1565 + t1566 - t1567 - t1568;
-    out1[(9, 8)] = t46 * (t348 * t1437 + t349 * t1438 + t350 * t1436) - t1575 + t1576
-        + t1577 + t1578;
-    out1[(9, 9)] = t46 * (t348 * t1443 + t349 * t1444 + t350 * t1442) - t1468 + t1470
-        + t1490;
-    out1[(10, 0)] = nu[1] * t741;
-    out1[(10, 1)] = t55 * (t1591 - t1593) + t59 * (t1611 + t1613) - t1641 + t1642;
-    out1[(10, 10)] = t55 * (t1594 - t1593) + t59 * (t1613 + t1615) - t1641 + t1642;
-    out1[(10, 11)] = t59 * (t1616 + t365 * t1610) - t1643 + t1644;
-    out1[(11, 0)] = nu[1] * t749;
-    out1[(11, 1)] = t59 * (t1614 - t149.1 * t367 * t1604) - t1637 - t1638 - t1639
-        + t1640;
-    out1[(11, 10)] = t59 * (t1614 - t149.1 * t367 * t1606) - t1637 - t1638 - t1639
-        + t1640;
-    out1[(11, 11)] = t59 * (t149.0 * t367 * t1610 - t149.1 * t367 * t1609 - t368 * t1608)
-        - t1622 - t1627 + t774 * (t1624 + t1625 + (t1622 + t1627));
+        * (t377 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t471 - t472);
+    out1[(1, 1)] = t1 * (t595 - t596) + t4 * (t614 + t615) + t644 - t645
+        + t12 * (t683 + t684) - t731 + t732 + t733 + t21 * (t793 + t794) + t848 + t849
+        - t850 + t28 * (t933 + t934) + t985 + t986 + t987 + t37 * (t1081 + t1082) + t1135
+        + t1136 - t1137 + t45 * (t1254 + t1255) + t1310 - t1311 - t1312
+        + t54 * (t1400 - t1401) + t57 * (t1420 + t1421) - t1450 + t1451;
+    out1[(1, 3)] = t1 * (t598 - t596) + t4 * (t615 + t618) + t644 - t645
+        + t12 * (t684 + t688) - t731 + t732 + t733 + t21 * (t794 + t799) + t848 + t849
+        - t850 + t28 * (t934 + t940) + t985 + t986 + t987 + t37 * (t1082 + t1089) + t1135
+        + t1136 - t1137 + t45 * (t1255 + t1263) + t1310 - t1311 - t1312;
+    out1[(1, 4)] = t4 * (t151 * t613 - t619) - t646 - t647 + t12 * (t162 * t671 - t689)
+        - t742 + t743 + t744 + t21 * (t187 * t777 - t800) + t867 + t868 - t869
+        + t28 * (t215 * t908 - t941) + t1007 + t1008 + t1009
+        + t37 * (t253 * t1059 - t1090) + t1160 + t1161 - t1162
+        + t45 * (t289 * t1226 - t1264) + t1338 - t1339 - t1340;
+    out1[(1, 5)] = t12 * (t162 * t682 - t690) + t728 - t745 + t746
+        + t21 * (t187 * t783 - t801) + t877 + t878 - t879 + t28 * (t215 * t914 - t942)
+        + t1021 + t1022 + t1023 + t37 * (t253 * t1065 - t1091) + t1175 + t1176 - t1177
+        + t45 * (t289 * t1232 - t1265) + t1352 - t1353 - t1354;
+    out1[(1, 6)] = t21 * (t187 * t792 - t802) - t844 + t880 + t881
+        + t28 * (t215 * t920 - t943) - t1031 + t1032 + t1033
+        + t37 * (t253 * t1071 - t1092) + t1189 + t1190 - t1191
+        + t45 * (t289 * t1238 - t1266) + t1367 - t1368 - t1369;
+    out1[(1, 7)] = t28 * (t215 * t932 - t944) + t981 + t1034 + t1035
+        + t37 * (t253 * t1077 - t1093) + t1199 + t1200 - t1201
+        + t45 * (t289 * t1244 - t1267) + t1381 - t1382 - t1383;
+    out1[(1, 8)] = t37 * (t253 * t1080 - t1094) - t1131 + t1202 + t1203
+        + t45 * (t289 * t1247 - t1268) + t1391 - t1392 - t1393;
+    out1[(1, 9)] = t45 * (t289 * t1253 - t1269) - t1306 + t1394 - t1395;
+    out1[(1, 10)] = t54 * (t1403 - t1401) + t57 * (t1421 + t1424) - t1450 + t1451;
+    out1[(1, 11)] = t57 * (t1425 + t329 * t1419) - t1452 + t1453;
+    out1[(2, 4)] = t4 * t611 + t12 * t669 + t21 * t775 + t28 * t906 + t37 * t1057
+        + t45 * t1224;
+    out1[(2, 5)] = t12 * t680 + t21 * t781 + t28 * t912 + t37 * t1063 + t45 * t1230;
+    out1[(2, 6)] = t21 * t790 + t28 * t918 + t37 * t1069 + t45 * t1236;
+    out1[(2, 7)] = t28 * t930 + t37 * t1075 + t45 * t1242;
+    out1[(2, 8)] = t37 * t1078 + t45 * t1245;
+    out1[(2, 9)] = t45 * t1251;
+    out1[(2, 11)] = t57 * t1417;
+    out1[(3, 0)] = nu[1] * t473;
+    out1[(3, 1)] = t1 * (t595 - t597) + t4 * (t614 + t616) + t644 - t645
+        + t12 * (t683 + t685) - t731 + t732 + t733 + t21 * (t793 + t795) + t848 + t849
+        - t850 + t28 * (t933 + t935) + t985 + t986 + t987 + t37 * (t1081 + t1083) + t1135
+        + t1136 - t1137 + t45 * (t1254 + t1256) + t1310 - t1311 - t1312;
+    out1[(3, 3)] = t1 * (t598 - t597) + t4 * (t616 + t618) + t644 - t645
+        + t12 * (t685 + t688) - t731 + t732 + t733 + t21 * (t795 + t799) + t848 + t849
+        - t850 + t28 * (t935 + t940) + t985 + t986 + t987 + t37 * (t1083 + t1089) + t1135
+        + t1136 - t1137 + t45 * (t1256 + t1263) + t1310 - t1311 - t1312;
+    out1[(3, 4)] = t4 * (t148 * t613 - t619) - t646 - t647 + t12 * (t165 * t671 - t689)
+        - t742 + t743 + t744 + t21 * (t189 * t777 - t800) + t867 + t868 - t869
+        + t28 * (t219 * t908 - t941) + t1007 + t1008 + t1009
+        + t37 * (t255 * t1059 - t1090) + t1160 + t1161 - t1162
+        + t45 * (t291 * t1226 - t1264) + t1338 - t1339 - t1340;
+    out1[(3, 5)] = t12 * (t165 * t682 - t690) + t728 - t745 + t746
+        + t21 * (t189 * t783 - t801) + t877 + t878 - t879 + t28 * (t219 * t914 - t942)
+        + t1021 + t1022 + t1023 + t37 * (t255 * t1065 - t1091) + t1175 + t1176 - t1177
+        + t45 * (t291 * t1232 - t1265) + t1352 - t1353 - t1354;
+    out1[(3, 6)] = t21 * (t189 * t792 - t802) - t844 + t880 + t881
+        + t28 * (t219 * t920 - t943) - t1031 + t1032 + t1033
+        + t37 * (t255 * t1071 - t1092) + t1189 + t1190 - t1191
+        + t45 * (t291 * t1238 - t1266) + t1367 - t1368 - t1369;
+    out1[(3, 7)] = t28 * (t219 * t932 - t944) + t981 + t1034 + t1035
+        + t37 * (t255 * t1077 - t1093) + t1199 + t1200 - t1201
+        + t45 * (t291 * t1244 - t1267) + t1381 - t1382 - t1383;
+    out1[(3, 8)] = t37 * (t255 * t1080 - t1094) - t1131 + t1202 + t1203
+        + t45 * (t291 * t1247 - t1268) + t1391 - t1392 - t1393;
+    out1[(3, 9)] = t45 * (t291 * t1253 - t1269) - t1306 + t1394 - t1395;
+    out1[(4, 0)] = nu[1] * t67.0 * t476;
+    out1[(4, 1)] = t4 * (t617 - t67.1 * t152 * t606) - t640 + t641 - t642 - t643
+        + t12 * (t686 - t67.1 * t166 * t660) + t734 + t735
+        + t21 * (t796 - t67.1 * t190 * t763) + t851 - t852 - t853
+        + t28 * (t936 - t67.1 * t220 * t896) + t988 + t989 - t990
+        + t37 * (t1084 - t67.1 * t256 * t1048) + t1138 - t1139 - t1140
+        + t45 * (t1257 - t67.1 * t292 * t1214) + t1313 - t1314 + t1315;
+    out1[(4, 3)] = t4 * (t617 - t67.1 * t152 * t608) - t640 + t641 - t642 - t643
+        + t12 * (t686 - t67.1 * t166 * t662) + t734 + t735
+        + t21 * (t796 - t67.1 * t190 * t765) + t851 - t852 - t853
+        + t28 * (t936 - t67.1 * t220 * t898) + t988 + t989 - t990
+        + t37 * (t1084 - t67.1 * t256 * t1050) + t1138 - t1139 - t1140
+        + t45 * (t1257 - t67.1 * t292 * t1216) + t1313 - t1314 + t1315;
+    out1[(4, 4)] = t4
+        * (t67.1 * t152 * t612 + t67.0 * t152 * t613
+            - (t67.0 * t149 + t67.1 * t148) * t611) - t626 + t628
+        + t369 * (t629 - t630 - ((t628 - t626)))
+        + t12 * (t67.1 * t166 * t670 + t67.0 * t166 * t671 - t167 * t669) + t74.0 * t740
+        + t74.1 * t741 + t21 * (t67.1 * t190 * t776 + t67.0 * t190 * t777 - t191 * t775)
+        + t74.0 * t84.1 * t864 - t74.0 * t84.0 * t865 - t74.1 * t866
+        + t28 * (t67.1 * t220 * t907 + t67.0 * t220 * t908 - t221 * t906) + t105 * t1004
+        + t106 * t1005 - t74.0 * t84.0 * t1006
+        + t37 * (t67.1 * t256 * t1058 + t67.0 * t256 * t1059 - t257 * t1057)
+        + t114 * t1157 - t115 * t1158 - t106 * t1159
+        + t45 * (t67.1 * t292 * t1225 + t67.0 * t292 * t1226 - t293 * t1224)
+        + t124 * t1335 - t125 * t1336 + t115 * t1337;
+    out1[(4, 5)] = t12 * (t67.1 * t166 * t681 + t67.0 * t166 * t682 - t167 * t680)
+        + t74.0 * t714 + t74.1 * t717
+        + t21 * (t67.1 * t190 * t782 + t67.0 * t190 * t783 - t191 * t781)
+        + t74.0 * t84.1 * t874 - t74.0 * t84.0 * t875 - t74.1 * t876
+        + t28 * (t67.1 * t220 * t913 + t67.0 * t220 * t914 - t221 * t912) + t105 * t1018
+        + t106 * t1019 - t74.0 * t84.0 * t1020
+        + t37 * (t67.1 * t256 * t1064 + t67.0 * t256 * t1065 - t257 * t1063)
+        + t114 * t1172 - t115 * t1173 - t106 * t1174
+        + t45 * (t67.1 * t292 * t1231 + t67.0 * t292 * t1232 - t293 * t1230)
+        + t124 * t1349 - t125 * t1350 + t115 * t1351;
+    out1[(4, 6)] = t21 * (t67.1 * t190 * t791 + t67.0 * t190 * t792 - t191 * t790) - t863
+        + t74.0 * t84.1 * t830 - t74.0 * t84.0 * t833
+        + t28 * (t67.1 * t220 * t919 + t67.0 * t220 * t920 - t221 * t918) - t105 * t1028
+        + t106 * t1029 - t74.0 * t84.0 * t1030
+        + t37 * (t67.1 * t256 * t1070 + t67.0 * t256 * t1071 - t257 * t1069)
+        + t114 * t1186 - t115 * t1187 - t106 * t1188
+        + t45 * (t67.1 * t292 * t1237 + t67.0 * t292 * t1238 - t293 * t1236)
+        + t124 * t1364 - t125 * t1365 + t115 * t1366;
+    out1[(4, 7)] = t28 * (t67.1 * t220 * t931 + t67.0 * t220 * t932 - t221 * t930)
+        - t1003 + t105 * t968 + t106 * t971
+        + t37 * (t67.1 * t256 * t1076 + t67.0 * t256 * t1077 - t257 * t1075)
+        + t114 * t1196 - t115 * t1197 - t106 * t1198
+        + t45 * (t67.1 * t292 * t1243 + t67.0 * t292 * t1244 - t293 * t1242)
+        + t124 * t1378 - t125 * t1379 + t115 * t1380;
+    out1[(4, 8)] = t37 * (t67.1 * t256 * t1079 + t67.0 * t256 * t1080 - t257 * t1078)
+        - t1156 + t114 * t1118 - t115 * t1121
+        + t45 * (t67.1 * t292 * t1246 + t67.0 * t292 * t1247 - t293 * t1245)
+        + t124 * t1388 - t125 * t1389 + t115 * t1390;
+    out1[(4, 9)] = t45 * (t67.1 * t292 * t1252 + t67.0 * t292 * t1253 - t293 * t1251)
+        + t1334 + t124 * t1293 - t125 * t1296;
+    out1[(5, 0)] = nu[1] * t483;
+    out1[(5, 1)] = t12 * (t687 - t174 * t660) - t723 - t724 - t725 - t726 + t727 + t728
+        + t21 * (t797 - t195 * t763) + t854 + t855 + t28 * (t937 - t225 * t896) + t991
+        - t992 + t993 + t37 * (t1085 - t261 * t1048) + t1141 + t1142 + t1143
+        + t45 * (t1258 - t297 * t1214) + t1316 + t1317 - t1318;
+    out1[(5, 3)] = t12 * (t687 - t174 * t662) - t723 - t724 - t725 - t726 + t727 + t728
+        + t21 * (t797 - t195 * t765) + t854 + t855 + t28 * (t937 - t225 * t898) + t991
+        - t992 + t993 + t37 * (t1085 - t261 * t1050) + t1141 + t1142 + t1143
+        + t45 * (t1258 - t297 * t1216) + t1316 + t1317 - t1318;
+    out1[(5, 4)] = t12 * (t174 * t670 + t175 * t671 + t176 * t669) - t736 + t737 + t738
+        + t739 + t21 * (t195 * t776 + t196 * t777 + t197 * t775) + t84.0 * t864
+        + t84.1 * t865 + t28 * (t225 * t907 + t226 * t908 + t227 * t906)
+        + t84.0 * t98.1 * t1004 - t84.0 * t98.0 * t1005 + t84.1 * t1006
+        + t37 * (t261 * t1058 + t262 * t1059 + t263 * t1057) + t116 * t1157
+        + t117 * t1158 + t84.0 * t98.0 * t1159
+        + t45 * (t297 * t1225 + t298 * t1226 + t299 * t1224) + t126 * t1335
+        + t127 * t1336 - t117 * t1337;
+    out1[(5, 5)] = t12 * (t174 * t681 + t175 * t682 + t176 * t680) - t698 + t700 + t720
+        + t21 * (t195 * t782 + t196 * t783 + t197 * t781) + t84.0 * t874 + t84.1 * t875
+        + t28 * (t225 * t913 + t226 * t914 + t227 * t912) + t84.0 * t98.1 * t1018
+        - t84.0 * t98.0 * t1019 + t84.1 * t1020
+        + t37 * (t261 * t1064 + t262 * t1065 + t263 * t1063) + t116 * t1172
+        + t117 * t1173 + t84.0 * t98.0 * t1174
+        + t45 * (t297 * t1231 + t298 * t1232 + t299 * t1230) + t126 * t1349
+        + t127 * t1350 - t117 * t1351;
+    out1[(5, 6)] = t21 * (t195 * t791 + t196 * t792 + t197 * t790) + t84.0 * t830
+        + t84.1 * t833 + t28 * (t225 * t919 + t226 * t920 + t227 * t918)
+        - t84.0 * t98.1 * t1028 - t84.0 * t98.0 * t1029 + t84.1 * t1030
+        + t37 * (t261 * t1070 + t262 * t1071 + t263 * t1069) + t116 * t1186
+        + t117 * t1187 + t84.0 * t98.0 * t1188
+        + t45 * (t297 * t1237 + t298 * t1238 + t299 * t1236) + t126 * t1364
+        + t127 * t1365 - t117 * t1366;
+    out1[(5, 7)] = t28 * (t225 * t931 + t226 * t932 + t227 * t930) + t1017
+        + t84.0 * t98.1 * t968 - t84.0 * t98.0 * t971
+        + t37 * (t261 * t1076 + t262 * t1077 + t263 * t1075) + t116 * t1196
+        + t117 * t1197 + t84.0 * t98.0 * t1198
+        + t45 * (t297 * t1243 + t298 * t1244 + t299 * t1242) + t126 * t1378
+        + t127 * t1379 - t117 * t1380;
+    out1[(5, 8)] = t37 * (t261 * t1079 + t262 * t1080 + t263 * t1078) + t1171
+        + t116 * t1118 + t117 * t1121
+        + t45 * (t297 * t1246 + t298 * t1247 + t299 * t1245) + t126 * t1388
+        + t127 * t1389 - t117 * t1390;
+    out1[(5, 9)] = t45 * (t297 * t1252 + t298 * t1253 + t299 * t1251) - t1348
+        + t126 * t1293 + t127 * t1296;
+    out1[(6, 0)] = nu[1] * t490;
+    out1[(6, 1)] = t840 - t21 * (t204 * t763 + t798) - t839 - t841 + t842 + t843 - t844
+        - t28 * (t231 * t896 + t938) - t994 - t995 - t37 * (t267 * t1048 + t1086) - t1144
+        + t1145 + t1146 - t45 * (t303 * t1214 + t1259) + t1319 + t1320 - t1321;
+    out1[(6, 3)] = t840 - t21 * (t798 + t204 * t765) - t839 - t841 + t842 + t843 - t844
+        - t28 * (t938 + t231 * t898) - t994 - t995 - t37 * (t1086 + t267 * t1050) - t1144
+        + t1145 + t1146 - t45 * (t1259 + t303 * t1216) + t1319 + t1320 - t1321;
+    out1[(6, 4)] = t21 * (t204 * t776 - t205 * t777 + t206 * t775) - t858 - t859 + t860
+        + t861 - t862 - t863 + t28 * (t231 * t907 - t232 * t908 + t233 * t906)
+        - t98.0 * t1004 - t98.1 * t1005
+        + t37 * (t267 * t1058 - t268 * t1059 + t269 * t1057) - t98.0 * t107.1 * t1157
+        + t98.0 * t107.0 * t1158 + t98.1 * t1159
+        + t45 * (t303 * t1225 - t304 * t1226 + t305 * t1224) + t128 * t1335
+        + t129 * t1336 - t98.0 * t107.0 * t1337;
+    out1[(6, 5)] = t21 * (t204 * t782 - t205 * t783 + t206 * t781) - t870 - t871 + t872
+        + t873 + t28 * (t231 * t913 - t232 * t914 + t233 * t912) - t98.0 * t1018
+        - t98.1 * t1019 + t37 * (t267 * t1064 - t268 * t1065 + t269 * t1063)
+        - t98.0 * t107.1 * t1172 + t98.0 * t107.0 * t1173 + t98.1 * t1174
+        + t45 * (t303 * t1231 - t304 * t1232 + t305 * t1230) + t128 * t1349
+        + t129 * t1350 - t98.0 * t107.0 * t1351;
+    out1[(6, 6)] = t21 * (t204 * t791 - t205 * t792 + t206 * t790) - t814 - t816 + t836
+        + t28 * (t231 * t919 - t232 * t920 + t233 * t918) + t98.0 * t1028 - t98.1 * t1029
+        + t37 * (t267 * t1070 - t268 * t1071 + t269 * t1069) - t98.0 * t107.1 * t1186
+        + t98.0 * t107.0 * t1187 + t98.1 * t1188
+        + t45 * (t303 * t1237 - t304 * t1238 + t305 * t1236) + t128 * t1364
+        + t129 * t1365 - t98.0 * t107.0 * t1366;
+    out1[(6, 7)] = t28 * (t231 * t931 - t232 * t932 + t233 * t930) - t98.0 * t968
+        - t98.1 * t971 + t37 * (t267 * t1076 - t268 * t1077 + t269 * t1075)
+        - t98.0 * t107.1 * t1196 + t98.0 * t107.0 * t1197 + t98.1 * t1198
+        + t45 * (t303 * t1243 - t304 * t1244 + t305 * t1242) + t128 * t1378
+        + t129 * t1379 - t98.0 * t107.0 * t1380;
+    out1[(6, 8)] = t37 * (t267 * t1079 - t268 * t1080 + t269 * t1078) + t1185
+        - t98.0 * t107.1 * t1118 + t98.0 * t107.0 * t1121
+        + t45 * (t303 * t1246 - t304 * t1247 + t305 * t1245) + t128 * t1388
+        + t129 * t1389 - t98.0 * t107.0 * t1390;
+    out1[(6, 9)] = t45 * (t303 * t1252 - t304 * t1253 + t305 * t1251) - t1363
+        + t128 * t1293 + t129 * t1296;
+    out1[(7, 0)] = nu[1] * t506;
+    out1[(7, 1)] = t28 * (t939 - t240 * t896) - t976 + t977 + t978 + t979 + t980 + t981
+        + t37 * (t1087 - t273 * t1048) + t1147 + t1148 + t45 * (t1260 - t309 * t1214)
+        + t1322 - t1323 - t1324;
+    out1[(7, 3)] = t28 * (t939 - t240 * t898) - t976 + t977 + t978 + t979 + t980 + t981
+        + t37 * (t1087 - t273 * t1050) + t1147 + t1148 + t45 * (t1260 - t309 * t1216)
+        + t1322 - t1323 - t1324;
+    out1[(7, 4)] = t28 * (t240 * t907 + t241 * t908 + t242 * t906) - t998 + t999 - t1000
+        + t1001 + t1002 - t1003 + t37 * (t273 * t1058 + t274 * t1059 + t275 * t1057)
+        + t107.0 * t1157 + t107.1 * t1158
+        + t45 * (t309 * t1225 + t310 * t1226 + t311 * t1224) + t107.0 * t121.1 * t1335
+        - t107.0 * t121.0 * t1336 - t107.1 * t1337;
+    out1[(7, 5)] = t28 * (t240 * t913 + t241 * t914 + t242 * t912) - t1012 - t1013
+        - t1014 + t1015 - t1016 + t1017
+        + t37 * (t273 * t1064 + t274 * t1065 + t275 * t1063) + t107.0 * t1172
+        + t107.1 * t1173 + t45 * (t309 * t1231 + t310 * t1232 + t311 * t1230)
+        + t107.0 * t121.1 * t1349 - t107.0 * t121.0 * t1350 - t107.1 * t1351;
+    out1[(7, 6)] = t28 * (t240 * t919 + t241 * t920 + t242 * t918) + t1024 + t1025
+        - t1026 - t1027 + t37 * (t273 * t1070 + t274 * t1071 + t275 * t1069)
+        + t107.0 * t1186 + t107.1 * t1187
+        + t45 * (t309 * t1237 + t310 * t1238 + t311 * t1236) + t107.0 * t121.1 * t1364
+        - t107.0 * t121.0 * t1365 - t107.1 * t1366;
+    out1[(7, 7)] = t28 * (t240 * t931 + t241 * t932 + t242 * t930) - t952 - t954 + t974
+        + t37 * (t273 * t1076 + t274 * t1077 + t275 * t1075) + t107.0 * t1196
+        + t107.1 * t1197 + t45 * (t309 * t1243 + t310 * t1244 + t311 * t1242)
+        + t107.0 * t121.1 * t1378 - t107.0 * t121.0 * t1379 - t107.1 * t1380;
+    out1[(7, 8)] = t37 * (t273 * t1079 + t274 * t1080 + t275 * t1078) + t107.0 * t1118
+        + t107.1 * t1121 + t45 * (t309 * t1246 + t310 * t1247 + t311 * t1245)
+        + t107.0 * t121.1 * t1388 - t107.0 * t121.0 * t1389 - t107.1 * t1390;
+    out1[(7, 9)] = t45 * (t309 * t1252 + t310 * t1253 + t311 * t1251) - t1377
+        + t107.0 * t121.1 * t1293 - t107.0 * t121.0 * t1296;
+    out1[(8, 0)] = nu[1] * t526;
+    out1[(8, 1)] = t1129 - t37 * (t276 * t1048 + t1088) - t1126 - t1127 - t1128 + t1130
+        - t1131 - t45 * (t312 * t1214 + t1261) + t1325 + t1326;
+    out1[(8, 3)] = t1129 - t37 * (t1088 + t276 * t1050) - t1126 - t1127 - t1128 + t1130
+        - t1131 - t45 * (t1261 + t312 * t1216) + t1325 + t1326;
+    out1[(8, 4)] = t37 * (t276 * t1058 - t277 * t1059 + t278 * t1057) - t1151 - t1152
+        - t1153 + t1154 - t1155 - t1156
+        + t45 * (t312 * t1225 - t313 * t1226 + t314 * t1224) + t121.0 * t1335
+        + t121.1 * t1336;
+    out1[(8, 5)] = t37 * (t276 * t1064 - t277 * t1065 + t278 * t1063) - t1166 - t1167
+        + t1168 + t1169 + t1170 + t1171
+        + t45 * (t312 * t1231 - t313 * t1232 + t314 * t1230) + t121.0 * t1349
+        + t121.1 * t1350;
+    out1[(8, 6)] = t37 * (t276 * t1070 - t277 * t1071 + t278 * t1069) - t1180 - t1181
+        - t1182 - t1183 + t1184 + t1185
+        + t45 * (t312 * t1237 - t313 * t1238 + t314 * t1236) + t121.0 * t1364
+        + t121.1 * t1365;
+    out1[(8, 7)] = t37 * (t276 * t1076 - t277 * t1077 + t278 * t1075) - t1192 + t1193
+        + t1194 + t1195 + t45 * (t312 * t1243 - t313 * t1244 + t314 * t1242)
+        + t121.0 * t1378 + t121.1 * t1379;
+    out1[(8, 8)] = t37 * (t276 * t1079 - t277 * t1080 + t278 * t1078) - t1102 + t1104
+        + t1124 + t45 * (t312 * t1246 - t313 * t1247 + t314 * t1245) + t121.0 * t1388
+        + t121.1 * t1389;
+    out1[(8, 9)] = t45 * (t312 * t1252 - t313 * t1253 + t314 * t1251) + t121.0 * t1293
+        + t121.1 * t1296;
+    out1[(9, 0)] = nu[1] * t552;
+    out1[(9, 1)] = t45 * (t1262 - t318 * t1214) - t1301 - t1302 - t1303 + t1304 - t1305
+        - t1306;
+    out1[(9, 3)] = t45 * (t1262 - t318 * t1216) - t1301 - t1302 - t1303 + t1304 - t1305
+        - t1306;
+    out1[(9, 4)] = t45 * (t318 * t1225 + t319 * t1226 + t320 * t1224) - t1329 - t1330
+        - t1331 + t1332 - t1333 + t1334;
+    out1[(9, 5)] = t45 * (t318 * t1231 + t319 * t1232 + t320 * t1230) - t1343 - t1344
+        - t1345 + t1346 + t1347 - t1348;
+    out1[(9, 6)] = t45 * (t318 * t1237 + t319 * t1238 + t320 * t1236) - t1358 - t1359
+        - t1360 + t1361 + t1362 - t1363;
+    out1[(9, 7)] = t45 * (t318 * t1243 + t319 * t1244 + t320 * t1242) - t1372 + t1373
+        + t1374 + t1375 - t1376 - t1377;
+    out1[(9, 8)] = t45 * (t318 * t1246 + t319 * t1247 + t320 * t1245) - t1384 + t1385
+        + t1386 + t1387;
+    out1[(9, 9)] = t45 * (t318 * t1252 + t319 * t1253 + t320 * t1251) - t1277 + t1279
+        + t1299;
+    out1[(10, 0)] = nu[1] * t131.1 * t375;
+    out1[(10, 1)] = t54 * (t1400 - t1402) + t57 * (t1420 + t1422) - t1450 + t1451;
+    out1[(10, 10)] = t54 * (t1403 - t1402) + t57 * (t1422 + t1424) - t1450 + t1451;
+    out1[(10, 11)] = t57 * (t1425 + t331 * t1419) - t1452 + t1453;
+    out1[(11, 0)] = nu[1] * t131.0 * t554;
+    out1[(11, 1)] = t57 * (t1423 - t131.1 * t333 * t1413) - t1446 - t1447 - t1448
+        + t1449;
+    out1[(11, 10)] = t57 * (t1423 - t131.1 * t333 * t1415) - t1446 - t1447 - t1448
+        + t1449;
+    out1[(11, 11)] = t57
+        * (t131.0 * t333 * t1419 - t131.1 * t333 * t1418
+            - (t131.0 * t327 + t131.1 * t332) * t1417) - t1431 - t1436
+        + t369 * (t1433 + t1434 + (t1431 + t1436));
     let mut out2 = nalgebra::SVector::<T, 12>::zeros();
-    out2[2] = nalgebra::convert::<f64, T>(280.4384700000001_f64);
-    out2[4] = -(t453
-        * (t5 * t177 + t13 * t193 + t22 * t218 + t29 * t249 + t38 * t286 + t46 * t323));
-    out2[5] = t453 * (t13 * t202 + t22 * t224 + t29 * t255 + t38 * t292 + t46 * t329);
-    out2[6] = t453 * (t22 * t233 + t29 * t261 + t38 * t298 + t46 * t335);
-    out2[7] = t453 * (t29 * t270 + t38 * t304 + t46 * t341);
-    out2[8] = t453 * (t38 * t307 + t46 * t344);
-    out2[9] = nalgebra::convert::<f64, T>(14.371649999999999_f64) * t350;
-    out2[11] = -(nalgebra::convert::<f64, T>(10.300500000000001_f64) * t368);
+    out2[2] = nalgebra::convert::<f64, T>(280.43847_f64);
+    out2[4] = -(t356 * t68.0 * t462 + t557 * t68.1 * t461);
+    out2[5] = t356 * t68.0 * t74.1 * t444 + t356 * t68.0 * t74.0 * t443;
+    out2[6] = t425 * t558 + t424 * t559;
+    out2[7] = t404 * t560 + t403 * t561;
+    out2[8] = t387 * (t107.1 * t559 + t107.0 * t560) - t388 * t562;
+    out2[9] = -(t365 * (t121.1 * t562 + t121.0 * t561)
+        + t527 * (t121.1 * t561 - t121.0 * t562));
+    out2[11] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t135.0
+        + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t135.1);
     let mut out3 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out3[(0, 0)] = t773;
-    out3[(0, 1)] = t773;
+    out3[(0, 0)] = t563;
+    out3[(0, 1)] = t563;
     out3[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out3[(2, 2)] = T::one();
@@ -20583,8 +16707,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out3[(10, 10)] = T::one();
     out3[(11, 11)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 13, 12>::zeros();
-    out4[(0, 0)] = t452.1;
-    out4[(1, 0)] = t452.0;
+    out4[(0, 0)] = t355.1;
+    out4[(1, 0)] = t355.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

@@ -806,73 +806,73 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t13 = p.m_base_link * p.cy_base_link;
         let t14 = nalgebra::convert::<f64, T>(9.81_f64);
         let t15 = p.m_right_wheel * p.cx_right_wheel;
-        let t16 = t0 * p.m_right_wheel;
-        let t17 = T::one() / p.r;
+        let t16 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t17 = p.m_base_link * p.cy_base_link * p.cy_base_link;
         (t9, t10, t11, t12, t13, t14, t15, t16, t17)
     };
     let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
-        let t18 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t19 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t20 = p.m_right_wheel * p.cz_right_wheel * t17;
-        let t21 = p.m_left_wheel * p.cz_left_wheel * t17;
-        let t22 = T::one() / (p.r * p.r);
-        let t23 = p.m_right_wheel * t9 * t22;
-        let t24 = t19 * p.m_right_wheel * p.cz_right_wheel * t17;
-        let t25 = p.m_right_wheel * t8 * t22;
-        let t26 = p.iyy_right_wheel * t22;
+        let t18 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t19 = p.m_right_wheel * p.cy_right_wheel;
+        let t20 = p.m_right_wheel * p.cy_right_wheel * p.cy_right_wheel;
+        let t21 = p.m_right_wheel * t9;
+        let t22 = p.m_left_wheel * p.cy_left_wheel;
+        let t23 = p.m_left_wheel * p.cy_left_wheel * p.cy_left_wheel;
+        let t24 = p.m_left_wheel * t12;
+        let t25 = p.m_carriage * p.cx_carriage;
+        let t26 = p.m_carriage * p.cy_carriage;
         (t18, t19, t20, t21, t22, t23, t24, t25, t26)
     };
     let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
-        let t27 = p.m_left_wheel * t12 * t22;
-        let t28 = t19 * p.m_left_wheel * p.cz_left_wheel * t17;
-        let t29 = p.m_left_wheel * t11 * t22;
-        let t30 = p.iyy_left_wheel * t22;
-        let t31 = t1 * p.m_right_wheel;
-        let t32 = p.m_right_wheel * p.cy_right_wheel;
-        let t33 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t27 = p.m_carriage * p.cy_carriage * p.cy_carriage;
+        let t28 = p.m_carriage * p.cx_carriage * p.cx_carriage;
+        let t29 = t3 * p.m_carriage;
+        let t30 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
+        let t31 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t32 = nalgebra::convert::<f64, T>(0.0225_f64);
+        let t33 = t0 * p.m_left_wheel;
         let t34 = t2 * p.m_left_wheel;
-        let t35 = p.m_left_wheel * p.cy_left_wheel;
+        let t35 = nalgebra::convert::<f64, T>(0.5_f64);
         (t27, t28, t29, t30, t31, t32, t33, t34, t35)
     };
     let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
-        let t36 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
-        let t37 = p.m_carriage * p.cy_carriage;
-        let t38 = p.iyz_right_wheel * t17;
-        let t39 = p.iyz_left_wheel * t17;
-        let t40 = t0 * p.m_left_wheel;
-        let t41 = t3 * p.m_carriage;
-        let t42 = p.m_carriage * p.cx_carriage;
-        let t43 = p.m_base_link * p.cx_base_link * p.cx_base_link;
-        let t44 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        let t36 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t37 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t38 = t0 * p.m_right_wheel;
+        let t39 = t1 * p.m_right_wheel;
+        let t40 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t41 = T::one() / p.r;
+        let t42 = p.m_right_wheel * p.cz_right_wheel * t41;
+        let t43 = p.m_left_wheel * p.cz_left_wheel * t41;
+        let t44 = T::one() / (p.r * p.r);
         (t36, t37, t38, t39, t40, t41, t42, t43, t44)
     };
     let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
-        let t45 = nalgebra::convert::<f64, T>(0.0625_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t47 = p.m_right_wheel * t9;
-        let t48 = nalgebra::convert::<f64, T>(0.0225_f64);
-        let t49 = p.m_right_wheel * p.cy_right_wheel * p.cy_right_wheel;
-        let t50 = p.m_left_wheel * t12;
-        let t51 = p.m_left_wheel * p.cy_left_wheel * p.cy_left_wheel;
-        let t52 = p.m_carriage * p.cx_carriage * p.cx_carriage;
-        let t53 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t45 = p.m_right_wheel * t9 * t44;
+        let t46 = t16 * p.m_right_wheel * p.cz_right_wheel * t41;
+        let t47 = p.m_right_wheel * t8 * t44;
+        let t48 = p.iyy_right_wheel * t44;
+        let t49 = p.m_left_wheel * t12 * t44;
+        let t50 = t16 * p.m_left_wheel * p.cz_left_wheel * t41;
+        let t51 = p.m_left_wheel * t11 * t44;
+        let t52 = p.iyy_left_wheel * t44;
+        let t53 = p.iyz_right_wheel * t41;
         (t45, t46, t47, t48, t49, t50, t51, t52, t53)
     };
     let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
-        let t54 = p.m_carriage * p.cy_carriage * p.cy_carriage;
-        let t55 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t17;
-        let t56 = t0 * p.m_right_wheel * p.cz_right_wheel * t17;
-        let t57 = p.ixz_right_wheel * t17;
-        let t58 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t17;
-        let t59 = t0 * p.m_left_wheel * p.cz_left_wheel * t17;
-        let t60 = p.ixz_left_wheel * t17;
-        let t61 = p.ixz_right_wheel * t17;
-        let t62 = p.ixz_left_wheel * t17;
+        let t54 = p.iyz_left_wheel * t41;
+        let t55 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t41;
+        let t56 = t0 * p.m_right_wheel * p.cz_right_wheel * t41;
+        let t57 = p.ixz_right_wheel * t41;
+        let t58 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t41;
+        let t59 = t0 * p.m_left_wheel * p.cz_left_wheel * t41;
+        let t60 = p.ixz_left_wheel * t41;
+        let t61 = p.ixz_right_wheel * t41;
+        let t62 = p.ixz_left_wheel * t41;
         (t54, t55, t56, t57, t58, t59, t60, t61, t62)
     };
     let (t63, t64, t65, t66, t67, t68) = {
-        let t63 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t17;
-        let t64 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t17;
+        let t63 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41;
+        let t64 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41;
         let t65 = nalgebra::convert::<f64, T>(0.4_f64);
         let t66 = nalgebra::convert::<f64, T>(0.08_f64);
         let t67 = t5 * p.m_base_link;
@@ -881,103 +881,102 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     };
     let mut out0 = nalgebra::SVector::<T, 30>::zeros();
     out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
-    out0[1] = t23 + t24 + t25 + t26 + t27 + t28 + t29 + t30;
-    out0[2] = t13 - t31 - t1 * p.m_right_wheel * t9 * t22 + t32
-        + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t17
-        - t33 * p.m_right_wheel * p.cz_right_wheel * t17
-        - t1 * p.m_right_wheel * t8 * t22 - t1 * p.iyy_right_wheel * t22
-        - p.iyz_right_wheel * t17 + t34 + t2 * p.m_left_wheel * t12 * t22 + t35
-        + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t17
-        + t18 * p.m_left_wheel * p.cz_left_wheel * t17 + t2 * p.m_left_wheel * t11 * t22
-        + t2 * p.iyy_left_wheel * t22 - p.iyz_left_wheel * t17 + t36 + t37;
-    out0[3] = t7 + t10 + t15 - t16 - t40 + t41 + t42;
-    out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t23 + t24
-        + t25 + t26 + t27 + t28 + t29 + t30;
+    out0[1] = t45 + t46 + t47 + t48 + t49 + t50 + t51 + t52;
+    out0[2] = t13 + t19 + t22 + t26 + t30 + t34 - t39 - t1 * p.m_right_wheel * t9 * t44
+        + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
+        - t40 * p.m_right_wheel * p.cz_right_wheel * t41
+        - t1 * p.m_right_wheel * t8 * t44 - t1 * p.iyy_right_wheel * t44
+        - p.iyz_right_wheel * t41 + t2 * p.m_left_wheel * t12 * t44
+        + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
+        + t35 * p.m_left_wheel * p.cz_left_wheel * t41 + t2 * p.m_left_wheel * t11 * t44
+        + t2 * p.iyy_left_wheel * t44 - p.iyz_left_wheel * t41;
+    out0[3] = t7 + t10 + t15 + t25 + t29 - t33 - t38;
+    out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t45 + t46
+        + t47 + t48 + t49 + t50 + t51 + t52;
     out0[5] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
-        + t43 + t44 + t45 * p.m_right_wheel - t46 * p.m_right_wheel * p.cx_right_wheel
-        + t47 + t48 * p.m_right_wheel * t9 * t22
-        - t33 * p.m_right_wheel * p.cy_right_wheel
-        - t33 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t17 + t49
-        + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
-            * t17 + t48 * p.m_right_wheel * t8 * t22 + t48 * p.iyy_right_wheel * t22
-        + t4 * p.iyz_right_wheel * t17
+        + t17 + t18 + t20 + t21 + t23 + t24 + t27 + t28
+        + t31 * p.m_carriage * p.cy_carriage + t4 * p.m_carriage * p.cx_carriage
+        + nalgebra::convert::<f64, T>(0.0229_f64) * p.m_carriage
+        + t35 * p.m_left_wheel * p.cy_left_wheel - t37 * p.m_left_wheel * p.cx_left_wheel
         + nalgebra::convert::<f64, T>(0.10250000000000001_f64) * p.m_left_wheel
-        - t46 * p.m_left_wheel * p.cx_left_wheel + t50 + t45 * p.m_left_wheel * t12 * t22
-        + t18 * p.m_left_wheel * p.cy_left_wheel
-        + t18 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t17 + t51
-        + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t17
-        + t45 * p.m_left_wheel * t11 * t22 + t45 * p.iyy_left_wheel * t22
-        - nalgebra::convert::<f64, T>(0.5_f64) * p.iyz_left_wheel * t17
-        + nalgebra::convert::<f64, T>(0.022899999999999997_f64) * p.m_carriage
-        + t4 * p.m_carriage * p.cx_carriage + t52 + t53 * p.m_carriage * p.cy_carriage
-        + t54;
+        - t40 * p.m_right_wheel * p.cy_right_wheel
+        - t37 * p.m_right_wheel * p.cx_right_wheel + t36 * p.m_right_wheel
+        + t32 * p.m_right_wheel * t9 * t44
+        - t40 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
+        + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
+            * t41 + t32 * p.m_right_wheel * t8 * t44 + t32 * p.iyy_right_wheel * t44
+        + t4 * p.iyz_right_wheel * t41 + t36 * p.m_left_wheel * t12 * t44
+        + t35 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
+        + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t41
+        + t36 * p.m_left_wheel * t11 * t44 + t36 * p.iyy_left_wheel * t44
+        - nalgebra::convert::<f64, T>(0.5_f64) * p.iyz_left_wheel * t41;
     out0[6] = p.m_carriage;
-    out0[7] = t20 + t21;
-    out0[8] = t7 + t10 + t15 - t16 - t40 + t41 + t42 + t55 - t56 - t57 + t58 - t59 - t60;
-    out0[9] = t13 - t31 + t32 + t34 + t35 + t36 + t37
-        - t1 * p.m_right_wheel * p.cz_right_wheel * t17
-        + t2 * p.m_left_wheel * p.cz_left_wheel * t17;
-    out0[10] = t20 + t21 + t23 + t25 + t26 + t27 + t29 + t30;
-    out0[11] = p.ixy_right_wheel * t22 + p.ixy_left_wheel * t22;
-    out0[12] = t55 - t56 - t57 + t58 - t59 - t60 - t1 * p.ixy_right_wheel * t22
-        + t2 * p.ixy_left_wheel * t22;
-    out0[13] = t3 * p.m_right_wheel * p.cz_right_wheel * t17
-        - t6 * p.m_left_wheel * p.cz_left_wheel * t17 + t38 + t39
-        + t3 * p.m_right_wheel * t9 * t22 - t63 + t3 * p.m_right_wheel * t8 * t22
-        + t3 * p.iyy_right_wheel * t22 - t6 * p.m_left_wheel * t12 * t22 - t64
-        - t6 * p.m_left_wheel * t11 * t22 - t6 * p.iyy_left_wheel * t22;
-    out0[14] = t61 + t62 + t3 * p.ixy_right_wheel * t22 - t6 * p.ixy_left_wheel * t22;
-    out0[15] = t48 * p.ixy_right_wheel * t22 + t3 * p.ixz_right_wheel * t17
-        + t45 * p.ixy_left_wheel * t22 - t6 * p.ixz_left_wheel * t17;
-    out0[16] = t14 * p.m_right_wheel * p.cx_right_wheel * t17
-        + t14 * p.m_left_wheel * p.cx_left_wheel * t17;
+    out0[7] = t42 + t43;
+    out0[8] = t7 + t10 + t15 + t25 + t29 - t33 - t38 + t55 - t56 - t57 + t58 - t59 - t60;
+    out0[9] = t13 + t19 + t22 + t26 + t30 + t34 - t39
+        - t1 * p.m_right_wheel * p.cz_right_wheel * t41
+        + t2 * p.m_left_wheel * p.cz_left_wheel * t41;
+    out0[10] = t42 + t43 + t45 + t47 + t48 + t49 + t51 + t52;
+    out0[11] = p.ixy_right_wheel * t44 + p.ixy_left_wheel * t44;
+    out0[12] = t55 - t56 - t57 + t58 - t59 - t60 - t1 * p.ixy_right_wheel * t44
+        + t2 * p.ixy_left_wheel * t44;
+    out0[13] = t3 * p.m_right_wheel * p.cz_right_wheel * t41
+        - t6 * p.m_left_wheel * p.cz_left_wheel * t41 + t53 + t54
+        + t3 * p.m_right_wheel * t9 * t44 - t63 + t3 * p.m_right_wheel * t8 * t44
+        + t3 * p.iyy_right_wheel * t44 - t6 * p.m_left_wheel * t12 * t44 - t64
+        - t6 * p.m_left_wheel * t11 * t44 - t6 * p.iyy_left_wheel * t44;
+    out0[14] = t61 + t62 + t3 * p.ixy_right_wheel * t44 - t6 * p.ixy_left_wheel * t44;
+    out0[15] = t32 * p.ixy_right_wheel * t44 + t3 * p.ixz_right_wheel * t41
+        + t36 * p.ixy_left_wheel * t44 - t6 * p.ixz_left_wheel * t41;
+    out0[16] = t14 * p.m_right_wheel * p.cx_right_wheel * t41
+        + t14 * p.m_left_wheel * p.cx_left_wheel * t41;
     out0[17] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
-        * p.cx_right_wheel * t17
+        * p.cx_right_wheel * t41
         - nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
-            * t17;
+            * t41;
     out0[18] = t14 * p.m_carriage;
-    out0[19] = t17;
-    out0[20] = t3 * t17;
-    out0[21] = t2 * t17;
-    out0[22] = t38 - p.m_base_link * p.cy_base_link + t39 - t40 - t63 - t64
-        + nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link + t5 * p.m_right_wheel
-        + t5 * p.m_right_wheel * t9 * t22 - p.m_right_wheel * p.cy_right_wheel
-        + t65 * p.m_right_wheel * p.cz_right_wheel * t17
-        + t5 * p.m_right_wheel * t8 * t22 + t5 * p.iyy_right_wheel * t22
-        - t0 * p.m_left_wheel * t12 * t22 - p.m_left_wheel * p.cy_left_wheel
-        - t46 * p.m_left_wheel * p.cz_left_wheel * t17 - t0 * p.m_left_wheel * t11 * t22
-        - t0 * p.iyy_left_wheel * t22
+    out0[19] = t41;
+    out0[20] = t3 * t41;
+    out0[21] = t2 * t41;
+    out0[22] = t53 - p.m_base_link * p.cy_base_link - p.m_left_wheel * p.cy_left_wheel
+        - t33 + t54 - t63 - t64 + nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link
+        + t5 * p.m_right_wheel + t5 * p.m_right_wheel * t9 * t44
+        - p.m_right_wheel * p.cy_right_wheel
+        + t65 * p.m_right_wheel * p.cz_right_wheel * t41
+        + t5 * p.m_right_wheel * t8 * t44 + t5 * p.iyy_right_wheel * t44
+        - t0 * p.m_left_wheel * t12 * t44 - t37 * p.m_left_wheel * p.cz_left_wheel * t41
+        - t0 * p.m_left_wheel * t11 * t44 - t0 * p.iyy_left_wheel * t44
         + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage
         - p.m_carriage * p.cy_carriage;
     out0[23] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
-        + t43 + t44 + t47 + t49 + t50 + t51 + t52 + t54
+        + t17 + t18 + t20 + t21 + t23 + t24 + t27 + t28
         + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
         + t65 * p.m_base_link * p.cx_base_link
         - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
-        + t53 * p.m_right_wheel + t53 * p.m_right_wheel * t9 * t22
-        - t46 * p.m_right_wheel * p.cy_right_wheel
-        - t46 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t17
-        + t66 * p.m_right_wheel * p.cz_right_wheel * t17
-        + t53 * p.m_right_wheel * t8 * t22 + t53 * p.iyy_right_wheel * t22
-        + t65 * p.iyz_right_wheel * t17 + t53 * p.m_left_wheel
-        + t53 * p.m_left_wheel * t12 * t22 + t65 * p.m_left_wheel * p.cy_left_wheel
-        + t65 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t17
-        + t66 * p.m_left_wheel * p.cz_left_wheel * t17 + t53 * p.m_left_wheel * t11 * t22
-        + t53 * p.iyy_left_wheel * t22 - t46 * p.iyz_left_wheel * t17
+        + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
+        + t31 * p.m_right_wheel * t9 * t44 - t37 * p.m_right_wheel * p.cy_right_wheel
+        - t37 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
+        + t66 * p.m_right_wheel * p.cz_right_wheel * t41
+        + t31 * p.m_right_wheel * t8 * t44 + t31 * p.iyy_right_wheel * t44
+        + t65 * p.iyz_right_wheel * t41 + t31 * p.m_left_wheel
+        + t31 * p.m_left_wheel * t12 * t44 + t65 * p.m_left_wheel * p.cy_left_wheel
+        + t65 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
+        + t66 * p.m_left_wheel * p.cz_left_wheel * t41 + t31 * p.m_left_wheel * t11 * t44
+        + t31 * p.iyy_left_wheel * t44 - t37 * p.iyz_left_wheel * t41
         + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
         + nalgebra::convert::<f64, T>(0.7_f64) * p.m_carriage * p.cx_carriage
         - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
             * p.cy_carriage;
-    out0[24] = t7 + t10 + t15 + t42 + t55 - t57 + t58 - t60 + t67 + t68;
-    out0[25] = t7 + t10 + t15 + t42 + t55 - t57 + t58 - t60 + t67 + t68
-        - t0 * p.ixy_right_wheel * t22 + t5 * p.ixy_left_wheel * t22;
-    out0[26] = t61 + t62 + t5 * p.ixy_right_wheel * t22 - t0 * p.ixy_left_wheel * t22;
-    out0[27] = t53 * p.ixy_right_wheel * t22 + t5 * p.ixz_right_wheel * t17
-        + t53 * p.ixy_left_wheel * t22 - t0 * p.ixz_left_wheel * t17;
+    out0[24] = t7 + t10 + t15 + t25 + t55 - t57 + t58 - t60 + t67 + t68;
+    out0[25] = t7 + t10 + t15 + t25 + t55 - t57 + t58 - t60 + t67 + t68
+        - t0 * p.ixy_right_wheel * t44 + t5 * p.ixy_left_wheel * t44;
+    out0[26] = t61 + t62 + t5 * p.ixy_right_wheel * t44 - t0 * p.ixy_left_wheel * t44;
+    out0[27] = t31 * p.ixy_right_wheel * t44 + t5 * p.ixz_right_wheel * t41
+        + t31 * p.ixy_left_wheel * t44 - t0 * p.ixz_left_wheel * t41;
     out0[28] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
-        * p.cx_right_wheel * t17
+        * p.cx_right_wheel * t41
         - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
-            * t17;
-    out0[29] = t5 * t17;
+            * t41;
+    out0[29] = t5 * t41;
     out0
 }

@@ -1350,88 +1350,88 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t10 = nalgebra::convert::<f64, T>(9.81_f64);
         let t11 = p.m_wheel_r * p.cx_wheel_r;
         let t12 = p.m_wheel_l * p.cx_wheel_l;
-        let t13 = t0 * p.m_wheel_r;
-        let t14 = t0 * p.m_wheel_l;
-        let t15 = T::one() / p.r;
-        let t16 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t17 = p.m_wheel_r * p.cz_wheel_r * t15;
+        let t13 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t14 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        let t15 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t16 = p.m_wheel_r * p.cy_wheel_r;
+        let t17 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
         (t9, t10, t11, t12, t13, t14, t15, t16, t17)
     };
     let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
-        let t18 = p.m_wheel_l * p.cz_wheel_l * t15;
-        let t19 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t20 = T::one() / (p.r * p.r);
-        let t21 = p.m_wheel_r * t6 * t20;
-        let t22 = t16 * p.m_wheel_r * p.cz_wheel_r * t15;
-        let t23 = p.m_wheel_r * t5 * t20;
-        let t24 = p.iyy_wheel_r * t20;
-        let t25 = p.m_wheel_l * t8 * t20;
-        let t26 = t16 * p.m_wheel_l * p.cz_wheel_l * t15;
+        let t18 = p.m_wheel_r * t6;
+        let t19 = p.m_wheel_l * p.cy_wheel_l;
+        let t20 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
+        let t21 = p.m_wheel_l * t8;
+        let t22 = p.m_link1 * p.cy_link1 * p.cy_link1;
+        let t23 = p.m_link1 * p.cx_link1 * p.cx_link1;
+        let t24 = p.cz_link2 * p.cz_link2;
+        let t25 = p.m_link2 * t24;
+        let t26 = p.m_link2 * p.cy_link2 * p.cy_link2;
         (t18, t19, t20, t21, t22, t23, t24, t25, t26)
     };
     let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
-        let t27 = p.m_wheel_l * t7 * t20;
-        let t28 = p.iyy_wheel_l * t20;
-        let t29 = t1 * p.m_wheel_r;
-        let t30 = p.m_wheel_r * p.cy_wheel_r;
-        let t31 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t32 = t2 * p.m_wheel_l;
-        let t33 = p.m_wheel_l * p.cy_wheel_l;
-        let t34 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t35 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t27 = p.m_link2 * p.cx_link2 * p.cx_link2;
+        let t28 = t0 * p.m_wheel_l;
+        let t29 = t2 * p.m_wheel_l;
+        let t30 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t31 = t30 * p.m_wheel_l * p.cy_wheel_l;
+        let t32 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t34 = nalgebra::convert::<f64, T>(1e-6_f64);
+        let t35 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
         (t27, t28, t29, t30, t31, t32, t33, t34, t35)
     };
     let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
-        let t36 = p.m_base_link * p.cy_base_link * p.cy_base_link;
-        let t37 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
-        let t38 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t39 = p.m_wheel_r * t6;
-        let t40 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t41 = t40 * p.m_wheel_r * t6 * t20;
-        let t42 = t31 * p.m_wheel_r * p.cy_wheel_r;
-        let t43 = t31 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t15;
-        let t44 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
+        let t36 = t0 * p.m_wheel_r;
+        let t37 = t1 * p.m_wheel_r;
+        let t38 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t39 = t38 * p.m_wheel_r * p.cy_wheel_r;
+        let t40 = T::one() / p.r;
+        let t41 = p.m_wheel_r * p.cz_wheel_r * t40;
+        let t42 = p.m_wheel_l * p.cz_wheel_l * t40;
+        let t43 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t44 = T::one() / (p.r * p.r);
         (t36, t37, t38, t39, t40, t41, t42, t43, t44)
     };
     let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
-        let t45 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        let t46 = t45 * p.m_wheel_r * p.cz_wheel_r * t15;
-        let t47 = t40 * p.m_wheel_r * t5 * t20;
-        let t48 = t40 * p.iyy_wheel_r * t20;
-        let t49 = t34 * p.iyz_wheel_r * t15;
-        let t50 = p.m_wheel_l * t8;
-        let t51 = t40 * p.m_wheel_l * t8 * t20;
-        let t52 = t34 * p.m_wheel_l * p.cy_wheel_l;
-        let t53 = t34 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t15;
+        let t45 = p.m_wheel_r * t6 * t44;
+        let t46 = t13 * p.m_wheel_r * p.cz_wheel_r * t40;
+        let t47 = p.m_wheel_r * t5 * t44;
+        let t48 = p.iyy_wheel_r * t44;
+        let t49 = p.m_wheel_l * t8 * t44;
+        let t50 = t13 * p.m_wheel_l * p.cz_wheel_l * t40;
+        let t51 = p.m_wheel_l * t7 * t44;
+        let t52 = p.iyy_wheel_l * t44;
+        let t53 = t32 * p.m_wheel_r * t6 * t44;
         (t45, t46, t47, t48, t49, t50, t51, t52, t53)
     };
     let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
-        let t54 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
-        let t55 = t45 * p.m_wheel_l * p.cz_wheel_l * t15;
-        let t56 = t40 * p.m_wheel_l * t7 * t20;
-        let t57 = t40 * p.iyy_wheel_l * t20;
-        let t58 = t31 * p.iyz_wheel_l * t15;
-        let t59 = p.m_link1 * p.cx_link1 * p.cx_link1;
-        let t60 = p.m_link1 * p.cy_link1 * p.cy_link1;
-        let t61 = p.m_link2 * p.cy_link2 * p.cy_link2;
-        let t62 = p.cz_link2 * p.cz_link2;
+        let t54 = t38 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t40;
+        let t55 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t56 = t55 * p.m_wheel_r * p.cz_wheel_r * t40;
+        let t57 = t32 * p.m_wheel_r * t5 * t44;
+        let t58 = t32 * p.iyy_wheel_r * t44;
+        let t59 = t30 * p.iyz_wheel_r * t40;
+        let t60 = t32 * p.m_wheel_l * t8 * t44;
+        let t61 = t30 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t40;
+        let t62 = t55 * p.m_wheel_l * p.cz_wheel_l * t40;
         (t54, t55, t56, t57, t58, t59, t60, t61, t62)
     };
     let (t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
-        let t63 = p.m_link2 * t62;
-        let t64 = p.m_link2 * p.cx_link2 * p.cx_link2;
-        let t65 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t15;
-        let t66 = t0 * p.m_wheel_r * p.cz_wheel_r * t15;
-        let t67 = p.ixz_wheel_r * t15;
-        let t68 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t15;
-        let t69 = t0 * p.m_wheel_l * p.cz_wheel_l * t15;
-        let t70 = p.ixz_wheel_l * t15;
-        let t71 = t1 * p.ixy_wheel_r * t20;
+        let t63 = t32 * p.m_wheel_l * t7 * t44;
+        let t64 = t32 * p.iyy_wheel_l * t44;
+        let t65 = t38 * p.iyz_wheel_l * t40;
+        let t66 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t40;
+        let t67 = t0 * p.m_wheel_r * p.cz_wheel_r * t40;
+        let t68 = p.ixz_wheel_r * t40;
+        let t69 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t40;
+        let t70 = t0 * p.m_wheel_l * p.cz_wheel_l * t40;
+        let t71 = p.ixz_wheel_l * t40;
         (t63, t64, t65, t66, t67, t68, t69, t70, t71)
     };
     let (t72, t73, t74, t75, t76) = {
-        let t72 = t2 * p.ixy_wheel_l * t20;
-        let t73 = nalgebra::convert::<f64, T>(1e-6_f64);
+        let t72 = t1 * p.ixy_wheel_r * t44;
+        let t73 = t2 * p.ixy_wheel_l * t44;
         let t74 = t3 * p.m_base_link;
         let t75 = t3 * p.m_link1;
         let t76 = t3 * p.m_link2;
@@ -1439,76 +1439,75 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     };
     let mut out0 = nalgebra::SVector::<T, 43>::zeros();
     out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
-    out0[1] = t21 + t22 + t23 + t24 + t25 + t26 + t27 + t28;
-    out0[2] = t9 - t29 - t1 * p.m_wheel_r * t6 * t20 + t30
-        + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t15
-        - t31 * p.m_wheel_r * p.cz_wheel_r * t15 - t1 * p.m_wheel_r * t5 * t20
-        - t1 * p.iyy_wheel_r * t20 - p.iyz_wheel_r * t15 + t32
-        + t2 * p.m_wheel_l * t8 * t20 + t33
-        + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t15
-        + t34 * p.m_wheel_l * p.cz_wheel_l * t15 + t2 * p.m_wheel_l * t7 * t20
-        + t2 * p.iyy_wheel_l * t20 - p.iyz_wheel_l * t15;
+    out0[1] = t45 + t46 + t47 + t48 + t49 + t50 + t51 + t52;
+    out0[2] = t9 + t16 + t19 + t29 - t37 - t1 * p.m_wheel_r * t6 * t44
+        + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t40
+        - t38 * p.m_wheel_r * p.cz_wheel_r * t40 - t1 * p.m_wheel_r * t5 * t44
+        - t1 * p.iyy_wheel_r * t44 - p.iyz_wheel_r * t40 + t2 * p.m_wheel_l * t8 * t44
+        + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t40
+        + t30 * p.m_wheel_l * p.cz_wheel_l * t40 + t2 * p.m_wheel_l * t7 * t44
+        + t2 * p.iyy_wheel_l * t44 - p.iyz_wheel_l * t40;
     out0[3] = p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2;
     out0[4] = p.m_link2 * p.cx_link2;
     out0[5] = p.m_link1 * p.cx_link1;
     out0[6] = p.m_link2 * p.cz_link2;
-    out0[7] = t4 + t11 + t12 - t13 - t14;
-    out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t21
-        + t22 + t23 + t24 + t25 + t26 + t27 + t28;
+    out0[7] = t4 + t11 + t12 - t28 - t36;
+    out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t45
+        + t46 + t47 + t48 + t49 + t50 + t51 + t52;
     out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1 + p.ixx_link2
-        + t35 + t36 + t37 * p.m_wheel_r - t38 * p.m_wheel_r * p.cx_wheel_r + t39 + t41
-        - t42 - t43 + t44 + t46 + t47 + t48 + t49 + t37 * p.m_wheel_l
-        - t38 * p.m_wheel_l * p.cx_wheel_l + t50 + t51 + t52 + t53 + t54 + t55 + t56
-        + t57 - t58 + t59 + t60 + t61 + t63;
-    out0[10] = t16 * p.m_link2 * p.cx_link2 * p.cz_link2
+        + t14 + t15 + t17 + t18 + t20 + t21 + t22 + t23 + t25 + t26 + t31
+        - t33 * p.m_wheel_l * p.cx_wheel_l + t35 * p.m_wheel_l - t39
+        - t33 * p.m_wheel_r * p.cx_wheel_r + t35 * p.m_wheel_r + t53 - t54 + t56 + t57
+        + t58 + t59 + t60 + t61 + t62 + t63 + t64 - t65;
+    out0[10] = t13 * p.m_link2 * p.cx_link2 * p.cz_link2
         - nalgebra::convert::<f64, T>(2.0_f64) * p.ixz_link2;
-    out0[11] = p.izz_link2 + t64 - p.m_link2 * t62 - p.ixx_link2;
-    out0[12] = p.izz_link1 + p.ixx_link2 + t59 + t60 + t61 + t63;
+    out0[11] = p.izz_link2 + t27 - p.m_link2 * t24 - p.ixx_link2;
+    out0[12] = p.izz_link1 + p.ixx_link2 + t22 + t23 + t25 + t26;
     out0[13] = p.m_link2 * p.cy_link2 * p.cz_link2 - p.iyz_link2;
     out0[14] = p.m_link2 * p.cx_link2 * p.cy_link2 - p.ixy_link2;
-    out0[15] = p.iyy_link2 + t63 + t64;
-    out0[16] = t17 + t18;
-    out0[17] = t4 + t11 + t12 - t13 - t14 + t65 - t66 - t67 + t68 - t69 - t70;
-    out0[18] = t9 - t29 + t30 + t32 + t33 - t1 * p.m_wheel_r * p.cz_wheel_r * t15
-        + t2 * p.m_wheel_l * p.cz_wheel_l * t15;
-    out0[19] = t17 + t18 + t21 + t23 + t24 + t25 + t27 + t28;
-    out0[20] = p.ixy_wheel_r * t20 + p.ixy_wheel_l * t20;
-    out0[21] = t65 - t66 - t67 + t68 - t69 - t70 - t71 + t72;
-    out0[22] = t2 * p.m_wheel_r * p.cz_wheel_r * t15
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t15 + p.iyz_wheel_r * t15
-        + p.iyz_wheel_l * t15 + t2 * p.m_wheel_r * t6 * t20
-        - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t15 + t2 * p.m_wheel_r * t5 * t20
-        + t2 * p.iyy_wheel_r * t20 - t1 * p.m_wheel_l * t8 * t20
-        - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t15 - t1 * p.m_wheel_l * t7 * t20
-        - t1 * p.iyy_wheel_l * t20;
-    out0[23] = p.ixz_wheel_r * t15 + p.ixz_wheel_l * t15 + t2 * p.ixy_wheel_r * t20
-        - t1 * p.ixy_wheel_l * t20;
-    out0[24] = t40 * p.ixy_wheel_r * t20 + t2 * p.ixz_wheel_r * t15
-        + t40 * p.ixy_wheel_l * t20 - t1 * p.ixz_wheel_l * t15;
+    out0[15] = p.iyy_link2 + t25 + t27;
+    out0[16] = t41 + t42;
+    out0[17] = t4 + t11 + t12 - t28 - t36 + t66 - t67 - t68 + t69 - t70 - t71;
+    out0[18] = t9 + t16 + t19 + t29 - t37 - t1 * p.m_wheel_r * p.cz_wheel_r * t40
+        + t2 * p.m_wheel_l * p.cz_wheel_l * t40;
+    out0[19] = t41 + t42 + t45 + t47 + t48 + t49 + t51 + t52;
+    out0[20] = p.ixy_wheel_r * t44 + p.ixy_wheel_l * t44;
+    out0[21] = t66 - t67 - t68 + t69 - t70 - t71 - t72 + t73;
+    out0[22] = t2 * p.m_wheel_r * p.cz_wheel_r * t40
+        - t1 * p.m_wheel_l * p.cz_wheel_l * t40 + p.iyz_wheel_r * t40
+        + p.iyz_wheel_l * t40 + t2 * p.m_wheel_r * t6 * t44
+        - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t40 + t2 * p.m_wheel_r * t5 * t44
+        + t2 * p.iyy_wheel_r * t44 - t1 * p.m_wheel_l * t8 * t44
+        - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t40 - t1 * p.m_wheel_l * t7 * t44
+        - t1 * p.iyy_wheel_l * t44;
+    out0[23] = p.ixz_wheel_r * t40 + p.ixz_wheel_l * t40 + t2 * p.ixy_wheel_r * t44
+        - t1 * p.ixy_wheel_l * t44;
+    out0[24] = t32 * p.ixy_wheel_r * t44 + t2 * p.ixz_wheel_r * t40
+        + t32 * p.ixy_wheel_l * t44 - t1 * p.ixz_wheel_l * t40;
     out0[25] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
-    out0[26] = t10 * p.m_wheel_r * p.cx_wheel_r * t15
-        + t10 * p.m_wheel_l * p.cx_wheel_l * t15;
+    out0[26] = t10 * p.m_wheel_r * p.cx_wheel_r * t40
+        + t10 * p.m_wheel_l * p.cx_wheel_l * t40;
     out0[27] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
-        * t15
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t15;
+        * t40
+        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t40;
     out0[28] = t10 * p.m_link2 * p.cx_link2;
     out0[29] = t10 * p.m_link2 * p.cz_link2;
-    out0[30] = t15;
-    out0[31] = t2 * t15;
+    out0[30] = t40;
+    out0[31] = t2 * t40;
     out0[32] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
-        + p.ixx_link2 + t35 + t36 + t39 + t41 - t42 - t43 + t44 + t46 + t47 + t48 + t49
-        + t50 + t51 + t52 + t53 + t54 + t55 + t56 + t57 - t58 + t59 + t60 + t61 + t63
-        + t73 * p.m_base_link + t19 * p.m_base_link * p.cx_base_link + t40 * p.m_wheel_r
-        + t40 * p.m_wheel_l + t73 * p.m_link1 + t73 * p.m_link2;
-    out0[33] = t19 * p.m_link1 * p.cx_link1;
-    out0[34] = t19 * p.m_link2 * p.cx_link2;
-    out0[35] = t19 * p.m_link2 * p.cz_link2;
-    out0[36] = t19 * p.m_link1 * p.cy_link1 + t19 * p.m_link2 * p.cy_link2;
+        + p.ixx_link2 + t14 + t15 + t17 + t18 + t20 + t21 + t22 + t23 + t25 + t26 + t31
+        + t32 * p.m_wheel_l - t39 + t32 * p.m_wheel_r + t53 - t54 + t56 + t57 + t58 + t59
+        + t60 + t61 + t62 + t63 + t64 - t65 + t34 * p.m_base_link
+        + t43 * p.m_base_link * p.cx_base_link + t34 * p.m_link1 + t34 * p.m_link2;
+    out0[33] = t43 * p.m_link1 * p.cx_link1;
+    out0[34] = t43 * p.m_link2 * p.cx_link2;
+    out0[35] = t43 * p.m_link2 * p.cz_link2;
+    out0[36] = t43 * p.m_link1 * p.cy_link1 + t43 * p.m_link2 * p.cy_link2;
     out0[37] = t3 * p.m_link1 * p.cx_link1;
     out0[38] = t3 * p.m_link2 * p.cx_link2;
     out0[39] = t3 * p.m_link2 * p.cz_link2;
     out0[40] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
-    out0[41] = t4 + t11 + t12 + t65 - t67 + t68 - t70 + t74 + t75 + t76;
-    out0[42] = t4 + t11 + t12 + t65 - t67 + t68 - t70 - t71 + t72 + t74 + t75 + t76;
+    out0[41] = t4 + t11 + t12 + t66 - t68 + t69 - t71 + t74 + t75 + t76;
+    out0[42] = t4 + t11 + t12 + t66 - t68 + t69 - t71 - t72 + t73 + t74 + t75 + t76;
     out0
 }

@@ -1,128 +1,414 @@
-//! The full-tree mass matrix M_f by the composite-rigid-body algorithm, in the base frame.
+//! M_f and G_f by the composite-rigid-body recursion in joint frames (Featherstone's CRBA).
 //!
-//! Spatial vectors are (angular; linear) at the base origin in base-frame coordinates. Body k
-//! with mass m, centre of mass c (base frame) and rotation R has the spatial inertia about the
-//! origin given by (m, h = m c, Ibar = R I_c R^T + m [c]x^T [c]x). A joint's motion vector is
-//! S = (z; o x z) for a revolute joint with unit axis z through o, (0; z) for a prismatic one,
-//! and theta is (e_z; 0). With the composite inertia I^C_i of every body the joint moves,
-//! F_i = I^C_i S_i = (Ibar a + h x b; m b - h x a) for S_i = (a; b), and
-//! M_f[i][j] = M_f[j][i] = S_j . F_i for every joint j on the path to joint i (0 across branches).
-//! The world (x, y) rows: M_f[x|y][i] = R_2(theta) (F_i linear x, y), M_f[x][x] = M_f[y][y] = the
-//! total mass, M_f[x][y] = 0. This costs one 6-vector dot product per joint pair instead of the
-//! per-body Jacobian products of [`super::lagrange`] (kept as a cross-check).
+//! Every link L gets a frame F(L) at its origin whose z axis is the axis of the joint that moves
+//! it: F(L) = link frame rotated by a constant Q_L with Q_L e_z = axis (the base's frame is its
+//! link frame, z being theta's axis). Joint i from parent P to child C then maps F(C) into F(P) by
+//! x_P = E x_C + r with E = K Rz(q_i), K = Q_P^T R_o Q_C (constant) and r = Q_P^T p_o (plus
+//! K e_z q_i for a prismatic joint), and its motion subspace in F(C) is S = (e_z; 0) (revolute) or
+//! (0; e_z) (prismatic). A spatial inertia about a frame's origin is (m, h = m c, Ibar).
+//!
+//! - Backward pass: I^C_C = I_C + sum over child joints of X^T I^C X, with
+//!   h' = E h + m r and Ibar' = E Ibar E^T + 2 (r . E h) 1 - (E h r^T + r (E h)^T) + m (|r|^2 1 - r r^T).
+//! - Columns: F_i = I^C_i S_i, so M_f[i][i] = Ibar^C_zz (revolute) or m^C (prismatic); F moves up
+//!   as a force, n' = E n + r x (E f), f' = E f, and M_f[j][i] = S_j . F in F(C_j) for each
+//!   ancestor j. In the base frame theta takes n_z and the world (x, y) rows R_2(theta) (f_x, f_y);
+//!   M_f[x][x] = M_f[y][y] = total mass.
+//! - Gravity from the same composites: with g_C = E^T g_P the gravity vector in F(C) (g in the base
+//!   frame is (0, 0, -g0): the base only yaws), G_f[i] = -g_C . (e_z x h^C) = g_x h_y - g_y h_x
+//!   (revolute) and -m^C g_z (prismatic); G_f is 0 for x, y and theta.
+//!
+//! Everything an entry needs is built once per joint (composites, forces, gravity directions) and
+//! shared through the arena, so M_f costs O(n) inertia transforms plus one force transform per
+//! (ancestor, joint) pair, and rotations about z cost 4 products per vector. The Lagrangian route
+//! ([`super::lagrange`], base frame, per-body Jacobians) is kept as an independent cross-check.
 
-use super::kinematics::{TreeKin, V3, cross, dot, mat_vec, yaw_rotate};
+use super::kinematics::{ARM0, V3, joint_coords};
 use super::params::ParamSet;
+use crate::Error;
+use crate::description::{JointKind, Robot};
 use crate::expr::{Arena, Id, Matrix};
+use nalgebra::{Matrix3, Vector3};
 
-/// A body's spatial inertia about the base origin: mass, first moment h, rotational Ibar (3 x 3).
-struct SpatialInertia {
-    m: Vec<Id>,
-    h: [Vec<Id>; 3],
-    ibar: Vec<Vec<Id>>,
+/// Index of the symmetric 3 x 3 entry (r, s) in the order xx, yy, zz, xy, xz, yz.
+fn sym(r: usize, s: usize) -> usize {
+    match (r.min(s), r.max(s)) {
+        (0, 0) => 0,
+        (1, 1) => 1,
+        (2, 2) => 2,
+        (0, 1) => 3,
+        (0, 2) => 4,
+        _ => 5,
+    }
 }
 
-/// M_f (NF x NF, symmetric by construction), NF = NQ + 2.
-pub fn mass_matrix(a: &mut Arena, kin: &TreeKin, p: &ParamSet, theta: Id, nf: usize) -> Matrix {
+/// `x - y` with sums kept whole (see [`Arena::add_grouped`]).
+fn gsub(a: &mut Arena, x: Id, y: Id) -> Id {
+    let ny = a.neg(y);
+    a.add_grouped(&[x, ny])
+}
+
+/// A spatial inertia about a frame's origin in that frame's axes.
+#[derive(Clone, Copy, Debug)]
+struct Inertia {
+    m: Id,
+    h: V3,
+    /// Ibar as xx, yy, zz, xy, xz, yz.
+    i: [Id; 6],
+}
+
+/// A rotation about z by an angle with cosine c and sine s, and the double angle's (c2, s2).
+#[derive(Clone, Copy, Debug)]
+struct ZRot {
+    c: Id,
+    s: Id,
+    c2: Id,
+    s2: Id,
+}
+
+impl ZRot {
+    fn new(a: &mut Arena, q: Id) -> Self {
+        let (c, s) = (a.cos(q), a.sin(q));
+        let (cc, ss) = (a.mul(&[c, c]), a.mul(&[s, s]));
+        let c2 = gsub(a, cc, ss);
+        let two = a.num(2.0);
+        let s2 = a.mul(&[two, c, s]);
+        ZRot { c, s, c2, s2 }
+    }
+
+    /// Rz v = (c v_x - s v_y, s v_x + c v_y, v_z).
+    fn apply(&self, a: &mut Arena, v: &V3) -> V3 {
+        let (cx, sy, sx, cy) = (
+            a.mul(&[self.c, v[0]]),
+            a.mul(&[self.s, v[1]]),
+            a.mul(&[self.s, v[0]]),
+            a.mul(&[self.c, v[1]]),
+        );
+        [gsub(a, cx, sy), a.add_grouped(&[sx, cy]), v[2]]
+    }
+
+    /// Rz^T v = (c v_x + s v_y, -s v_x + c v_y, v_z).
+    fn apply_t(&self, a: &mut Arena, v: &V3) -> V3 {
+        let (cx, sy, sx, cy) = (
+            a.mul(&[self.c, v[0]]),
+            a.mul(&[self.s, v[1]]),
+            a.mul(&[self.s, v[0]]),
+            a.mul(&[self.c, v[1]]),
+        );
+        [a.add_grouped(&[cx, sy]), gsub(a, cy, sx), v[2]]
+    }
+
+    /// Rz Ibar Rz^T through the double angle: with A = (xx + yy) / 2, B = (xx - yy) / 2 and
+    /// D = B c2 - xy s2, xx' = A + D, yy' = A - D, xy' = B s2 + xy c2; (xz, yz) rotate as a vector.
+    fn inertia(&self, a: &mut Arena, x: &Inertia) -> Inertia {
+        let [xx, yy, zz, xy, xz, yz] = x.i;
+        let half = a.num(0.5);
+        let sum = a.add_grouped(&[xx, yy]);
+        let diff = gsub(a, xx, yy);
+        let (am, bm) = (a.mul(&[half, sum]), a.mul(&[half, diff]));
+        let (bc, xys) = (a.mul(&[bm, self.c2]), a.mul(&[xy, self.s2]));
+        let d = gsub(a, bc, xys);
+        let (bs, xyc) = (a.mul(&[bm, self.s2]), a.mul(&[xy, self.c2]));
+        let v = self.apply(a, &[xz, yz, zz]);
+        Inertia {
+            m: x.m,
+            h: self.apply(a, &x.h),
+            i: [
+                a.add_grouped(&[am, d]),
+                gsub(a, am, d),
+                zz,
+                a.add_grouped(&[bs, xyc]),
+                v[0],
+                v[1],
+            ],
+        }
+    }
+}
+
+/// `k v` for a numeric 3 x 3 matrix, skipping zero coefficients.
+fn const_mul(a: &mut Arena, k: &Matrix3<f64>, v: &V3) -> V3 {
+    [0, 1, 2].map(|r| {
+        let terms: Vec<Id> = (0..3)
+            .filter(|&c| k[(r, c)] != 0.0)
+            .map(|c| {
+                let kc = a.num(k[(r, c)]);
+                a.mul(&[kc, v[c]])
+            })
+            .collect();
+        a.add_grouped(&terms)
+    })
+}
+
+/// `k Ibar k^T` and `k h` for a numeric rotation k (signed permutations cost nothing).
+fn const_rotate(a: &mut Arena, k: &Matrix3<f64>, x: &Inertia) -> Inertia {
+    let mut i = [x.m; 6];
+    for (r, s) in [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)] {
+        let mut terms = Vec::new();
+        for u in 0..3 {
+            for w in u..3 {
+                // Ibar is symmetric: (u, w) and (w, u) share one entry.
+                let coef = if u == w {
+                    k[(r, u)] * k[(s, u)]
+                } else {
+                    k[(r, u)] * k[(s, w)] + k[(r, w)] * k[(s, u)]
+                };
+                if coef != 0.0 {
+                    let kc = a.num(coef);
+                    terms.push(a.mul(&[kc, x.i[sym(u, w)]]));
+                }
+            }
+        }
+        i[sym(r, s)] = a.add_grouped(&terms);
+    }
+    Inertia {
+        m: x.m,
+        h: const_mul(a, k, &x.h),
+        i,
+    }
+}
+
+/// The inertia moved to a frame whose origin sits at -r in the current one (x' = x + r):
+/// h' = h + m r, Ibar' = Ibar + 2 (r . h) 1 - (h r^T + r h^T) + m (|r|^2 1 - r r^T).
+fn shift(a: &mut Arena, r: &V3, x: &Inertia) -> Inertia {
+    let is_zero = |a: &Arena, v: Id| a.as_num(v) == Some(0.0);
+    if r.iter().all(|&v| is_zero(a, v)) {
+        return *x;
+    }
+    let h: V3 = [0, 1, 2].map(|k| {
+        let mr = a.mul(&[x.m, r[k]]);
+        a.add_grouped(&[x.h[k], mr])
+    });
+    let mut i = x.i;
+    let (two, m1) = (a.num(2.0), a.num(-1.0));
+    for (p, q) in [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)] {
+        let mut terms = vec![x.i[sym(p, q)]];
+        if p == q {
+            for k in (0..3).filter(|&k| k != p) {
+                terms.push(a.mul(&[two, r[k], x.h[k]]));
+                terms.push(a.mul(&[x.m, r[k], r[k]]));
+            }
+        } else {
+            terms.push(a.mul(&[m1, x.h[p], r[q]]));
+            terms.push(a.mul(&[m1, r[p], x.h[q]]));
+            terms.push(a.mul(&[m1, x.m, r[p], r[q]]));
+        }
+        i[sym(p, q)] = a.add_grouped(&terms);
+    }
+    Inertia { m: x.m, h, i }
+}
+
+/// A constant rotation Q whose third column is the unit axis k: exact signed permutations for
+/// axes along +-x, +-y, +-z (the first column is the basis vector least aligned with k, made
+/// orthogonal to it; the second is k x that).
+fn axis_frame(k: &Vector3<f64>) -> Matrix3<f64> {
+    let j = (0..3)
+        .min_by(|&u, &v| k[u].abs().total_cmp(&k[v].abs()))
+        .unwrap_or(0);
+    let mut e = Vector3::zeros();
+    e[j] = 1.0;
+    let u = (e - k * k[j]).normalize();
+    let v = k.cross(&u);
+    Matrix3::from_columns(&[u, v, *k])
+}
+
+/// How joint i maps its child's frame into its parent's: x_P = K Rz(q) x_C + r.
+struct Link {
+    parent: usize,
+    child: usize,
+    coord: usize,
+    revolute: bool,
+    /// Rz(q_i) for a revolute arm joint; None when the rotation is fixed (wheels at phi = 0,
+    /// prismatic joints).
+    rot: Option<ZRot>,
+    k: Matrix3<f64>,
+    r: V3,
+}
+
+/// M_f (NF x NF, symmetric by construction) and G_f (NF x 1), NF = NQ + 2; `q_arm` holds the
+/// symbols of q_f[5..], `theta` the yaw, `gravity` the magnitude g0 along world -z.
+pub fn mass_and_gravity(
+    a: &mut Arena,
+    robot: &Robot,
+    p: &ParamSet,
+    q_arm: &[Id],
+    theta: Id,
+    nf: usize,
+) -> Result<(Matrix, Matrix), Error> {
+    let coords = joint_coords(robot)?;
     let zero = a.num(0.0);
-    // Composite inertia of every joint, as lists of terms summed once at the end.
-    let mut comp: Vec<SpatialInertia> = (0..kin.joints.len())
-        .map(|_| SpatialInertia {
-            m: Vec::new(),
-            h: [Vec::new(), Vec::new(), Vec::new()],
-            ibar: vec![Vec::new(); 9],
+    let nl = robot.links.len();
+    let mut frame = vec![Matrix3::identity(); nl];
+    for j in &robot.joints {
+        frame[j.child] = axis_frame(&j.axis.normalize());
+    }
+    // Joint transforms, in the robot's topological order.
+    let links: Vec<Link> = robot
+        .joints
+        .iter()
+        .zip(&coords)
+        .map(|(j, &coord)| {
+            let qp = frame[j.parent].transpose();
+            let k = qp * j.origin_rotation * frame[j.child];
+            let revolute = j.kind != JointKind::Prismatic;
+            let arm = coord >= ARM0;
+            let r0 = qp * j.origin_translation;
+            let mut r = [0, 1, 2].map(|c| a.num(r0[c]));
+            if arm && !revolute {
+                let q = q_arm[coord - ARM0];
+                for (c, rc) in r.iter_mut().enumerate() {
+                    let kq = a.num(k[(c, 2)]);
+                    let t = a.mul(&[kq, q]);
+                    *rc = a.add_grouped(&[*rc, t]);
+                }
+            }
+            let rot = (arm && revolute).then(|| ZRot::new(a, q_arm[coord - ARM0]));
+            Link {
+                parent: j.parent,
+                child: j.child,
+                coord,
+                revolute,
+                rot,
+                k,
+                r,
+            }
         })
         .collect();
-    for body in &kin.bodies {
-        let bp = &p.bodies[body.link];
-        let m = bp.mass;
-        if bp.is_void(a) {
-            continue;
-        }
-        let c = body.com;
-        let h: V3 = [0, 1, 2].map(|k| a.mul(&[m, c[k]]));
-        // R I_c R^T + m ((c . c) 1 - c c^T), symmetric: the upper triangle, mirrored.
-        let ri = body.rot.mul(a, &bp.inertia);
-        let rirt = ri.mul(a, &body.rot.transpose());
-        let cc = dot(a, &c, &c);
-        let mut ibar = [zero; 9];
-        for r in 0..3 {
-            for s in r..3 {
-                let ccs = a.mul(&[c[r], c[s]]);
-                let par = if r == s { a.sub(cc, ccs) } else { a.neg(ccs) };
-                let mpar = a.mul(&[m, par]);
-                let v = a.add(&[rirt.get(r, s), mpar]);
-                ibar[3 * r + s] = v;
-                ibar[3 * s + r] = v;
-            }
-        }
-        for &j in &body.path {
-            let cj = &mut comp[j];
-            cj.m.push(m);
-            for (terms, &hk) in cj.h.iter_mut().zip(&h) {
-                terms.push(hk);
-            }
-            for (x, &v) in ibar.iter().enumerate() {
-                cj.ibar[x].push(v);
-            }
-        }
-    }
-    // Motion vectors S = (a; b) and F = I^C S per joint.
-    let mut s_vec: Vec<(V3, V3)> = Vec::with_capacity(kin.joints.len());
-    let mut f_vec: Vec<(V3, V3)> = Vec::with_capacity(kin.joints.len());
-    for (j, joint) in kin.joints.iter().enumerate() {
-        let (ang, lin) = if joint.revolute {
-            (joint.axis, cross(a, &joint.origin, &joint.axis))
-        } else {
-            ([zero; 3], joint.axis)
+    // Each body's own inertia in its frame F(L): c_F = Q^T c, I_F = Q^T I_c Q, about the origin.
+    let mut parts: Vec<Vec<Inertia>> = (0..nl)
+        .map(|l| {
+            let bp = &p.bodies[l];
+            let qt = frame[l].transpose();
+            let c = const_mul(a, &qt, &bp.com);
+            let ic = Inertia {
+                m: bp.mass,
+                h: [zero; 3],
+                i: [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
+                    .map(|(r, s)| bp.inertia.get(r, s)),
+            };
+            let rotated = const_rotate(a, &qt, &ic);
+            // About the origin: the centre of mass sits at c, so shift by r = c from a zero h.
+            vec![shift(a, &c, &rotated)]
+        })
+        .collect();
+    // Backward pass: children are finished before their parent joint is reached.
+    let mut comp: Vec<Option<Inertia>> = vec![None; nl];
+    let total = |a: &mut Arena, xs: &[Inertia]| Inertia {
+        m: a.add_grouped(&xs.iter().map(|x| x.m).collect::<Vec<_>>()),
+        h: [0, 1, 2].map(|k| a.add_grouped(&xs.iter().map(|x| x.h[k]).collect::<Vec<_>>())),
+        i: [0, 1, 2, 3, 4, 5]
+            .map(|k| a.add_grouped(&xs.iter().map(|x| x.i[k]).collect::<Vec<_>>())),
+    };
+    for l in links.iter().rev() {
+        let ic = total(a, &parts[l.child]);
+        comp[l.child] = Some(ic);
+        let rotated = match &l.rot {
+            Some(z) => z.inertia(a, &ic),
+            None => ic,
         };
-        let cj = &comp[j];
-        let mc = a.add(&cj.m);
-        let hc: V3 = [0, 1, 2].map(|k| a.add(&cj.h[k]));
-        let mut ic = Matrix::filled(3, 3, zero);
-        for (x, terms) in cj.ibar.iter().enumerate() {
-            let v = a.add(terms);
-            ic.data[x] = v;
-        }
-        let ia = mat_vec(a, &ic, &ang);
-        let hb = cross(a, &hc, &lin);
-        let n: V3 = [0, 1, 2].map(|k| a.add(&[ia[k], hb[k]]));
-        let ha = cross(a, &hc, &ang);
-        let f: V3 = [0, 1, 2].map(|k| {
-            let mb = a.mul(&[mc, lin[k]]);
-            a.sub(mb, ha[k])
-        });
-        s_vec.push((ang, lin));
-        f_vec.push((n, f));
+        let moved = const_rotate(a, &l.k, &rotated);
+        let shifted = shift(a, &l.r, &moved);
+        parts[l.parent].push(shifted);
     }
+    let b = robot.base_link;
+    let base = total(a, &parts[b]);
     let mut mf = Matrix::filled(nf, nf, zero);
-    let masses: Vec<Id> = kin.bodies.iter().map(|b| p.bodies[b.link].mass).collect();
-    let total = a.add(&masses);
-    mf.set(0, 0, total);
-    mf.set(1, 1, total);
+    mf.set(0, 0, base.m);
+    mf.set(1, 1, base.m);
     let (cs, sn) = (a.cos(theta), a.sin(theta));
-    // Each body's path lists the joints from theta to it, so the pairs (ancestor, joint) are the
-    // prefixes of the paths; a joint is visited once, as the last entry of its child's path.
-    for body in &kin.bodies {
-        let Some((&i, ancestors)) = body.path.split_last() else {
-            continue;
+    let yaw = |a: &mut Arena, f: &V3| {
+        let (cx, sy, sx, cy) = (
+            a.mul(&[cs, f[0]]),
+            a.mul(&[sn, f[1]]),
+            a.mul(&[sn, f[0]]),
+            a.mul(&[cs, f[1]]),
+        );
+        (gsub(a, cx, sy), a.add_grouped(&[sx, cy]))
+    };
+    let set_sym = |mf: &mut Matrix, r: usize, c: usize, v: Id| {
+        mf.set(r, c, v);
+        mf.set(c, r, v);
+    };
+    // Theta's column: S = (e_z; 0) at the base origin.
+    let theta_force = revolute_force(a, &base);
+    set_sym(&mut mf, 2, 2, base.i[2]);
+    let (mx, my) = yaw(a, &theta_force.1);
+    set_sym(&mut mf, 0, 2, mx);
+    set_sym(&mut mf, 1, 2, my);
+    // The joint moving each link, to walk from a joint to its ancestors.
+    let mut parent_joint: Vec<Option<usize>> = vec![None; nl];
+    for (i, l) in links.iter().enumerate() {
+        parent_joint[l.child] = Some(i);
+    }
+    for (i, l) in links.iter().enumerate() {
+        let ic = comp[l.child].expect("every child's composite is built in the backward pass");
+        let (mut n, mut f) = if l.revolute {
+            revolute_force(a, &ic)
+        } else {
+            // F = I^C (0; e_z) = (h x e_z; m e_z).
+            let mhx = a.neg(ic.h[0]);
+            ([ic.h[1], mhx, zero], [zero, zero, ic.m])
         };
-        let ci = kin.joints[i].coord;
-        let (n, f) = f_vec[i];
-        let (m0, m1) = yaw_rotate(a, cs, sn, f[0], f[1]);
-        for (r, v) in [(0, m0), (1, m1)] {
-            mf.set(r, ci, v);
-            mf.set(ci, r, v);
-        }
-        for &j in ancestors.iter().chain(std::iter::once(&i)) {
-            let cj = kin.joints[j].coord;
-            let (sa, sb) = s_vec[j];
-            let t0 = dot(a, &sa, &n);
-            let t1 = dot(a, &sb, &f);
-            let v = a.add(&[t0, t1]);
-            mf.set(ci, cj, v);
-            mf.set(cj, ci, v);
+        set_sym(
+            &mut mf,
+            l.coord,
+            l.coord,
+            if l.revolute { n[2] } else { f[2] },
+        );
+        let mut at = i;
+        loop {
+            let lk = &links[at];
+            if let Some(z) = &lk.rot {
+                n = z.apply(a, &n);
+                f = z.apply(a, &f);
+            }
+            f = const_mul(a, &lk.k, &f);
+            n = const_mul(a, &lk.k, &n);
+            let rf = super::kinematics::cross(a, &lk.r, &f);
+            n = [0, 1, 2].map(|k| a.add_grouped(&[n[k], rf[k]]));
+            match parent_joint[lk.parent] {
+                Some(j) => {
+                    let lj = &links[j];
+                    let v = if lj.revolute { n[2] } else { f[2] };
+                    set_sym(&mut mf, lj.coord, l.coord, v);
+                    at = j;
+                }
+                None => {
+                    set_sym(&mut mf, 2, l.coord, n[2]);
+                    let (mx, my) = yaw(a, &f);
+                    set_sym(&mut mf, 0, l.coord, mx);
+                    set_sym(&mut mf, 1, l.coord, my);
+                    break;
+                }
+            }
         }
     }
-    mf
+    // Gravity: g in each frame, forward; G_f from the composites' first moments.
+    let g0 = a.num(-robot.gravity);
+    let mut g_in: Vec<V3> = vec![[zero, zero, g0]; nl];
+    let mut gf = Matrix::zeros(a, nf, 1);
+    for l in &links {
+        let kt = l.k.transpose();
+        let gk = const_mul(a, &kt, &g_in[l.parent]);
+        let g = match &l.rot {
+            Some(z) => z.apply_t(a, &gk),
+            None => gk,
+        };
+        g_in[l.child] = g;
+        let ic = comp[l.child].expect("every child's composite is built in the backward pass");
+        let v = if l.revolute {
+            let (gxhy, gyhx) = (a.mul(&[g[0], ic.h[1]]), a.mul(&[g[1], ic.h[0]]));
+            gsub(a, gxhy, gyhx)
+        } else {
+            let mg = a.mul(&[ic.m, g[2]]);
+            a.neg(mg)
+        };
+        gf.set(l.coord, 0, v);
+    }
+    Ok((mf, gf))
+}
+
+/// F = I^C (e_z; 0) = (Ibar e_z; -h x e_z) = ((xz, yz, zz); (-h_y, h_x, 0)).
+fn revolute_force(a: &mut Arena, ic: &Inertia) -> (V3, V3) {
+    let zero = a.num(0.0);
+    let mhy = a.neg(ic.h[1]);
+    ([ic.i[4], ic.i[5], ic.i[2]], [mhy, ic.h[0], zero])
 }

@@ -174,6 +174,7 @@ struct FullTree {
     p: params::ParamSet,
     /// M_f from the kinetic energy (the cross-check route) and G_f.
     mf_energy: Matrix,
+    gf_energy: Matrix,
     gf: Matrix,
     /// M_f by composite rigid bodies.
     mf: Matrix,
@@ -198,8 +199,9 @@ fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
     let nf = 5 + robot.arm_joints.len();
     let p = params::build(&mut a, robot);
     let kin = kinematics::tree(&mut a, robot, &p, &q[3..])?;
-    let (mf_energy, gf) = lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
-    let mf = crba::mass_matrix(&mut a, &kin, &p, q[2], nf);
+    let (mf_energy, gf_energy) =
+        lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
+    let (mf, gf) = crba::mass_and_gravity(&mut a, robot, &p, &q[3..], q[2], nf)?;
     let cons = constraints::derive(&mut a, robot, &kin, q[2], p.wheel_radius)?;
     let qd_f = cons.t.mul(&mut a, &Matrix::column(qd.clone())).data;
     let rates: BTreeMap<Id, Id> = q.iter().copied().zip(qd.iter().copied()).collect();
@@ -215,6 +217,7 @@ fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
         nu,
         p,
         mf_energy,
+        gf_energy,
         gf,
         mf,
         cons,
@@ -301,10 +304,14 @@ pub struct Routes {
     pub q: Vec<Id>,
     /// Symbols of qd.
     pub qd: Vec<Id>,
-    /// M_f by the composite-rigid-body algorithm.
+    /// M_f by the composite-rigid-body algorithm (joint frames).
     pub mass_crba: Matrix,
     /// M_f from the kinetic energy.
     pub mass_lagrange: Matrix,
+    /// G_f from the composites' first moments (joint frames).
+    pub gravity_crba: Matrix,
+    /// G_f from the potential energy.
+    pub gravity_lagrange: Matrix,
     /// C_f from the body Jacobians.
     pub coriolis_jacobian: Matrix,
     /// C_f from the Christoffel symbols of M_f (the energy route's).
@@ -321,7 +328,9 @@ pub fn routes(robot: &Robot) -> Result<Routes, Error> {
         qd,
         p,
         mf_energy,
+        gf_energy,
         mf,
+        gf,
         qd_f,
         cf,
         ..
@@ -338,6 +347,8 @@ pub fn routes(robot: &Robot) -> Result<Routes, Error> {
         qd,
         mass_crba,
         mass_lagrange,
+        gravity_crba: gf,
+        gravity_lagrange: gf_energy,
         coriolis_jacobian,
         coriolis_christoffel,
         params: p.params,

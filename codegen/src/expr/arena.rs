@@ -42,7 +42,8 @@ pub enum Node {
     Num(u64),
     /// A named symbol.
     Sym(SymId),
-    /// Sum of at least two terms, sorted by id, at most one `Num` (first).
+    /// Sum of at least two terms, sorted by id, at most one `Num` (first); a term is itself a
+    /// sum only when built by [`Arena::add_grouped`].
     Add(Span),
     /// Product of at least two factors, sorted by id, at most one `Num` (first).
     Mul(Span),

@@ -44,11 +44,24 @@ impl Arena {
 
     /// Canonical n-ary sum `t_1 + ... + t_n` (0 for no terms).
     pub fn add(&mut self, terms: &[Id]) -> Id {
+        self.sum(terms, true)
+    }
+
+    /// The sum `t_1 + ... + t_n` with the operands that are sums kept whole instead of flattened
+    /// into it: the value is that of [`Arena::add`], but a partial sum that several expressions
+    /// share (a composite inertia, a propagated force) stays one node the emitter computes once.
+    /// A later [`Arena::add`] over the result flattens it completely, so canonical forms built
+    /// from it do not depend on the grouping.
+    pub fn add_grouped(&mut self, terms: &[Id]) -> Id {
+        self.sum(terms, false)
+    }
+
+    fn sum(&mut self, terms: &[Id], flatten: bool) -> Id {
         let (mut constant, mut constant_mag) = (0.0, 0.0);
         let mut parts: Vec<(Id, f64)> = Vec::with_capacity(terms.len());
         let mut stack: Vec<Id> = terms.iter().rev().copied().collect();
         while let Some(t) = stack.pop() {
-            if let Node::Add(s) = self.node(t) {
+            if let (true, Node::Add(s)) = (flatten, self.node(t)) {
                 stack.extend(self.span(s).iter().rev());
                 continue;
             }
