@@ -419,8 +419,10 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
             params: &param_syms,
             state: &state,
             sin_cos: &sin_cos,
+            // A normal form with more terms in one polynomial than the DAG has operations in
+            // all its entries cannot be cheaper, so the attempt stops there.
             limits: NfLimits {
-                max_terms: POLY_MAX_TERMS,
+                max_terms: POLY_MAX_TERMS.min(stats.ops_after.total as usize),
             },
         };
         let nonzero: BTreeSet<Id> = entries
