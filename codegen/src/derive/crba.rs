@@ -2,9 +2,10 @@
 //!
 //! Every link L gets a frame F(L) at its origin whose z axis is the axis of the joint that moves
 //! it: F(L) = link frame rotated by a constant Q_L with Q_L e_z = axis (the base's frame is its
-//! link frame, z being theta's axis). Joint i from parent P to child C then maps F(C) into F(P) by
-//! x_P = E x_C + r with E = K Rz(q_i), K = Q_P^T R_o Q_C (constant) and r = Q_P^T p_o (plus
-//! K e_z q_i for a prismatic joint), and its motion subspace in F(C) is S = (e_z; 0) (revolute) or
+//! link frame, z being theta's axis; [`super::frames`] picks the Q_L). Joint i from parent P to
+//! child C then maps F(C) into F(P) by x_P = E x_C + r with E = K Rz(q_i + delta_i) (K constant,
+//! a twist about x or a signed permutation where the frames allow, delta_i a constant offset) and
+//! r = Q_P^T p_o (plus K e_z q_i for a prismatic joint), and its motion subspace in F(C) is S = (e_z; 0) (revolute) or
 //! (0; e_z) (prismatic). A spatial inertia about a frame's origin is (m, h = m c, Ibar).
 //!
 //! - Backward pass: I^C_C = I_C + sum over child joints of X^T I^C X, with
@@ -22,12 +23,13 @@
 //! (ancestor, joint) pair, and rotations about z cost 4 products per vector. The Lagrangian route
 //! ([`super::lagrange`], base frame, per-body Jacobians) is kept as an independent cross-check.
 
+use super::frames::joint_frames;
 use super::kinematics::{ARM0, V3, joint_coords};
 use super::params::ParamSet;
 use crate::Error;
 use crate::description::{JointKind, Robot};
 use crate::expr::{Arena, Id, Matrix};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Matrix3;
 
 /// Index of the symmetric 3 x 3 entry (r, s) in the order xx, yy, zz, xy, xz, yz.
 fn sym(r: usize, s: usize) -> usize {
@@ -66,8 +68,16 @@ struct ZRot {
 }
 
 impl ZRot {
-    fn new(a: &mut Arena, q: Id) -> Self {
-        let (c, s) = (a.cos(q), a.sin(q));
+    /// Rz(q + offset), the offset given by its cosine and sine.
+    fn new(a: &mut Arena, q: Id, offset: Option<(f64, f64)>) -> Self {
+        let (mut c, mut s) = (a.cos(q), a.sin(q));
+        if let Some((co, so)) = offset {
+            // cos(q + d) = c cos d - s sin d, sin(q + d) = s cos d + c sin d.
+            let (co, so) = (a.num(co), a.num(so));
+            let (cc, ss) = (a.mul(&[c, co]), a.mul(&[s, so]));
+            let (sc, cs) = (a.mul(&[s, co]), a.mul(&[c, so]));
+            (c, s) = (gsub(a, cc, ss), a.add_grouped(&[sc, cs]));
+        }
         let (cc, ss) = (a.mul(&[c, c]), a.mul(&[s, s]));
         let c2 = gsub(a, cc, ss);
         let two = a.num(2.0);
@@ -196,20 +206,6 @@ fn shift(a: &mut Arena, r: &V3, x: &Inertia) -> Inertia {
     Inertia { m: x.m, h, i }
 }
 
-/// A constant rotation Q whose third column is the unit axis k: exact signed permutations for
-/// axes along +-x, +-y, +-z (the first column is the basis vector least aligned with k, made
-/// orthogonal to it; the second is k x that).
-fn axis_frame(k: &Vector3<f64>) -> Matrix3<f64> {
-    let j = (0..3)
-        .min_by(|&u, &v| k[u].abs().total_cmp(&k[v].abs()))
-        .unwrap_or(0);
-    let mut e = Vector3::zeros();
-    e[j] = 1.0;
-    let u = (e - k * k[j]).normalize();
-    let v = k.cross(&u);
-    Matrix3::from_columns(&[u, v, *k])
-}
-
 /// How joint i maps its child's frame into its parent's: x_P = K Rz(q) x_C + r.
 struct Link {
     parent: usize,
@@ -236,18 +232,16 @@ pub fn mass_and_gravity(
     let coords = joint_coords(robot)?;
     let zero = a.num(0.0);
     let nl = robot.links.len();
-    let mut frame = vec![Matrix3::identity(); nl];
-    for j in &robot.joints {
-        frame[j.child] = axis_frame(&j.axis.normalize());
-    }
+    let (frame, jframes) = joint_frames(robot, &coords);
     // Joint transforms, in the robot's topological order.
     let links: Vec<Link> = robot
         .joints
         .iter()
         .zip(&coords)
-        .map(|(j, &coord)| {
+        .zip(&jframes)
+        .map(|((j, &coord), jf)| {
             let qp = frame[j.parent].transpose();
-            let k = qp * j.origin_rotation * frame[j.child];
+            let k = jf.k;
             let revolute = j.kind != JointKind::Prismatic;
             let arm = coord >= ARM0;
             let r0 = qp * j.origin_translation;
@@ -260,7 +254,7 @@ pub fn mass_and_gravity(
                     *rc = a.add_grouped(&[*rc, t]);
                 }
             }
-            let rot = (arm && revolute).then(|| ZRot::new(a, q_arm[coord - ARM0]));
+            let rot = (arm && revolute).then(|| ZRot::new(a, q_arm[coord - ARM0], jf.offset));
             Link {
                 parent: j.parent,
                 child: j.child,

@@ -1,9 +1,9 @@
 //! Symbolic derivation of the constrained dynamics M, C, G, A, S, B and the reduced model.
 //!
 //! Pipeline (one algorithm per file): [`params`] (symbols or numbers) ->
-//! [`kinematics`] (forward kinematics and Jacobians of the full tree
-//! q_f = (x, y, theta, phi_R, phi_L, q_r)) -> [`crba`] (M_f; [`lagrange`] gives G_f and, as a
-//! cross-check, M_f from the energy) ->
+//! [`crba`] (M_f and G_f by the composite-rigid-body recursion in joint frames of the full
+//! tree q_f = (x, y, theta, phi_R, phi_L, q_r)) -> [`kinematics`] (base-frame forward kinematics
+//! and Jacobians; [`lagrange`] gives M_f and G_f from the energies as a cross-check) ->
 //! [`coriolis`] (C_f from the body Jacobians; [`christoffel`] is the
 //! textbook definition, kept as a cross-check) -> [`constraints`] (T, A, S from the wheel geometry) ->
 //! [`fold`] (M, C, G, B) -> [`reduce`] (Mbar, Cbar, Gbar, Bbar); [`verify`] checks
@@ -14,6 +14,7 @@ pub mod constraints;
 pub mod coriolis;
 pub mod crba;
 pub mod fold;
+pub mod frames;
 pub mod kinematics;
 pub mod lagrange;
 pub mod params;
@@ -290,9 +291,9 @@ pub fn derive(robot: &Robot) -> Result<Derived, Error> {
     })
 }
 
-/// Two independent routes to each of the full tree's M_f and C_f, for cross-checks: M_f by the
-/// composite-rigid-body algorithm ([`crba`], what [`derive`] uses) and from the kinetic energy
-/// through the body Jacobians ([`lagrange`]); C_f from the body Jacobians ([`coriolis`], what
+/// Two independent routes to each of the full tree's M_f, G_f and C_f, for cross-checks: M_f and
+/// G_f by the composite-rigid-body recursion in joint frames ([`crba`], what [`derive`] uses) and
+/// from the kinetic and potential energies through the base-frame body Jacobians ([`lagrange`]); C_f from the body Jacobians ([`coriolis`], what
 /// [`derive`] uses) and from the Christoffel symbols of M_f ([`christoffel`], the textbook
 /// definition). Each is NF x NF in the symbols `q` and `qd` (NQ each; the wheel rates are
 /// eliminated through qd_f = T qd).
