@@ -44,19 +44,22 @@ fn sym(r: usize, s: usize) -> usize {
 }
 
 /// `x - y` with sums kept whole (see [`Arena::add_grouped`]).
-fn gsub(a: &mut Arena, x: Id, y: Id) -> Id {
+pub(super) fn gsub(a: &mut Arena, x: Id, y: Id) -> Id {
     let ny = a.neg(y);
     a.add_grouped(&[x, ny])
 }
 
 /// A spatial inertia about a frame's origin in that frame's axes.
 #[derive(Clone, Copy, Debug)]
-struct Inertia {
-    m: Id,
-    h: V3,
+pub(super) struct Inertia {
+    pub(super) m: Id,
+    pub(super) h: V3,
     /// Ibar as xx, yy, zz, xy, xz, yz.
-    i: [Id; 6],
+    pub(super) i: [Id; 6],
 }
+
+/// A spatial vector (angular; linear) of expressions: a motion or a force.
+pub(super) type Spatial = (V3, V3);
 
 /// A rotation about z by an angle with cosine c and sine s, and the double angle's (c2, s2).
 #[derive(Clone, Copy, Debug)]
@@ -206,34 +209,111 @@ fn shift(a: &mut Arena, r: &V3, x: &Inertia) -> Inertia {
     Inertia { m: x.m, h, i }
 }
 
-/// How joint i maps its child's frame into its parent's: x_P = K Rz(q) x_C + r.
-struct Link {
-    parent: usize,
-    child: usize,
-    coord: usize,
-    revolute: bool,
-    /// Rz(q_i) for a revolute arm joint; None when the rotation is fixed (wheels at phi = 0,
-    /// prismatic joints).
+/// How joint i maps its child's frame into its parent's: x_P = K Rz(q + delta) x_C + r.
+pub(super) struct Link {
+    pub(super) parent: usize,
+    pub(super) child: usize,
+    pub(super) coord: usize,
+    pub(super) revolute: bool,
+    /// Rz(q_i + delta_i) for a revolute arm joint; None when the rotation is fixed (wheels at
+    /// phi = 0, prismatic joints).
     rot: Option<ZRot>,
     k: Matrix3<f64>,
     r: V3,
 }
 
-/// M_f (NF x NF, symmetric by construction) and G_f (NF x 1), NF = NQ + 2; `q_arm` holds the
-/// symbols of q_f[5..], `theta` the yaw, `gravity` the magnitude g0 along world -z.
-pub fn mass_and_gravity(
+impl Link {
+    /// The joint's motion subspace in the child's frame: (e_z; 0) or (0; e_z).
+    pub(super) fn subspace(&self, a: &mut Arena) -> Spatial {
+        let (zero, one) = (a.num(0.0), a.num(1.0));
+        let ez = [zero, zero, one];
+        if self.revolute {
+            (ez, [zero; 3])
+        } else {
+            ([zero; 3], ez)
+        }
+    }
+
+    /// A force in the child's frame expressed in the parent's: n' = E n + r x (E f), f' = E f.
+    pub(super) fn force_up(&self, a: &mut Arena, (n, f): &Spatial) -> Spatial {
+        let (mut n, mut f) = (*n, *f);
+        if let Some(z) = &self.rot {
+            n = z.apply(a, &n);
+            f = z.apply(a, &f);
+        }
+        f = const_mul(a, &self.k, &f);
+        n = const_mul(a, &self.k, &n);
+        let rf = cross(a, &self.r, &f);
+        n = [0, 1, 2].map(|k| a.add_grouped(&[n[k], rf[k]]));
+        (n, f)
+    }
+
+    /// A motion in the parent's frame expressed in the child's: w' = E^T w, v' = E^T (v + w x r).
+    pub(super) fn motion_down(&self, a: &mut Arena, (w, v): &Spatial) -> Spatial {
+        let wr = cross(a, w, &self.r);
+        let v = [0, 1, 2].map(|k| a.add_grouped(&[v[k], wr[k]]));
+        let kt = self.k.transpose();
+        let (mut w, mut v) = (const_mul(a, &kt, w), const_mul(a, &kt, &v));
+        if let Some(z) = &self.rot {
+            w = z.apply_t(a, &w);
+            v = z.apply_t(a, &v);
+        }
+        (w, v)
+    }
+}
+
+/// `u x v` with the difference kept whole (see [`Arena::add_grouped`]).
+pub(super) fn cross(a: &mut Arena, u: &V3, v: &V3) -> V3 {
+    let term = |a: &mut Arena, i: usize, j: usize| {
+        let p = a.mul(&[u[i], v[j]]);
+        let q = a.mul(&[u[j], v[i]]);
+        gsub(a, p, q)
+    };
+    [term(a, 1, 2), term(a, 2, 0), term(a, 0, 1)]
+}
+
+/// The spatial force I (w; v) = (Ibar w + h x v; m v - h x w) of an inertia moving with (w; v).
+pub(super) fn inertia_times(a: &mut Arena, x: &Inertia, (w, v): &Spatial) -> Spatial {
+    let ib = |r: usize, c: usize| x.i[sym(r, c)];
+    let iw: V3 = [0, 1, 2].map(|r| {
+        let t: Vec<Id> = (0..3).map(|c| a.mul(&[ib(r, c), w[c]])).collect();
+        a.add_grouped(&t)
+    });
+    let (hv, hw) = (cross(a, &x.h, v), cross(a, &x.h, w));
+    let n = [0, 1, 2].map(|k| a.add_grouped(&[iw[k], hv[k]]));
+    let f = [0, 1, 2].map(|k| {
+        let mv = a.mul(&[x.m, v[k]]);
+        gsub(a, mv, hw[k])
+    });
+    (n, f)
+}
+
+/// The recursion's constant model: joint transforms, each link's own inertia and the composites.
+pub(super) struct Recursion {
+    /// Joint transforms in [`Robot::joints`] order (parents before children).
+    pub(super) links: Vec<Link>,
+    /// Each link's own inertia in its frame.
+    pub(super) body: Vec<Inertia>,
+    /// Each link's composite inertia (its subtree) in its frame; the base's is the whole robot.
+    pub(super) comp: Vec<Inertia>,
+    /// The joint moving each link (None for the base).
+    pub(super) parent_joint: Vec<Option<usize>>,
+    /// The base link.
+    pub(super) base: usize,
+}
+
+/// Builds the frames, transforms and composite inertias of `robot` (the backward pass of the
+/// CRBA); `q_arm` holds the symbols of q_f[5..].
+pub(super) fn recursion(
     a: &mut Arena,
     robot: &Robot,
     p: &ParamSet,
     q_arm: &[Id],
-    theta: Id,
-    nf: usize,
-) -> Result<(Matrix, Matrix), Error> {
+) -> Result<Recursion, Error> {
     let coords = joint_coords(robot)?;
     let zero = a.num(0.0);
     let nl = robot.links.len();
     let (frame, jframes) = joint_frames(robot, &coords);
-    // Joint transforms, in the robot's topological order.
     let links: Vec<Link> = robot
         .joints
         .iter()
@@ -267,7 +347,7 @@ pub fn mass_and_gravity(
         })
         .collect();
     // Each body's own inertia in its frame F(L): c_F = Q^T c, I_F = Q^T I_c Q, about the origin.
-    let mut parts: Vec<Vec<Inertia>> = (0..nl)
+    let body: Vec<Inertia> = (0..nl)
         .map(|l| {
             let bp = &p.bodies[l];
             let qt = frame[l].transpose();
@@ -280,11 +360,12 @@ pub fn mass_and_gravity(
             };
             let rotated = const_rotate(a, &qt, &ic);
             // About the origin: the centre of mass sits at c, so shift by r = c from a zero h.
-            vec![shift(a, &c, &rotated)]
+            shift(a, &c, &rotated)
         })
         .collect();
+    let mut parts: Vec<Vec<Inertia>> = body.iter().map(|b| vec![*b]).collect();
     // Backward pass: children are finished before their parent joint is reached.
-    let mut comp: Vec<Option<Inertia>> = vec![None; nl];
+    let mut comp: Vec<Inertia> = body.clone();
     let total = |a: &mut Arena, xs: &[Inertia]| Inertia {
         m: a.add_grouped(&xs.iter().map(|x| x.m).collect::<Vec<_>>()),
         h: [0, 1, 2].map(|k| a.add_grouped(&xs.iter().map(|x| x.h[k]).collect::<Vec<_>>())),
@@ -293,7 +374,7 @@ pub fn mass_and_gravity(
     };
     for l in links.iter().rev() {
         let ic = total(a, &parts[l.child]);
-        comp[l.child] = Some(ic);
+        comp[l.child] = ic;
         let rotated = match &l.rot {
             Some(z) => z.inertia(a, &ic),
             None => ic,
@@ -302,72 +383,76 @@ pub fn mass_and_gravity(
         let shifted = shift(a, &l.r, &moved);
         parts[l.parent].push(shifted);
     }
-    let b = robot.base_link;
-    let base = total(a, &parts[b]);
+    let base = robot.base_link;
+    comp[base] = total(a, &parts[base]);
+    let mut parent_joint: Vec<Option<usize>> = vec![None; nl];
+    for (i, l) in links.iter().enumerate() {
+        parent_joint[l.child] = Some(i);
+    }
+    Ok(Recursion {
+        links,
+        body,
+        comp,
+        parent_joint,
+        base,
+    })
+}
+
+/// (c f_x - s f_y, s f_x + c f_y): a base-frame vector's world (x, y) components.
+pub(super) fn yaw(a: &mut Arena, (cs, sn): (Id, Id), f: &V3) -> (Id, Id) {
+    let (cx, sy, sx, cy) = (
+        a.mul(&[cs, f[0]]),
+        a.mul(&[sn, f[1]]),
+        a.mul(&[sn, f[0]]),
+        a.mul(&[cs, f[1]]),
+    );
+    (gsub(a, cx, sy), a.add_grouped(&[sx, cy]))
+}
+
+/// M_f (NF x NF, symmetric by construction) and G_f (NF x 1), NF = NQ + 2, from the recursion;
+/// `theta` is the yaw, `gravity` the magnitude g0 along world -z.
+pub(super) fn mass_and_gravity(
+    a: &mut Arena,
+    rec: &Recursion,
+    gravity: f64,
+    theta: Id,
+    nf: usize,
+) -> (Matrix, Matrix) {
+    let zero = a.num(0.0);
+    let base = rec.comp[rec.base];
     let mut mf = Matrix::filled(nf, nf, zero);
     mf.set(0, 0, base.m);
     mf.set(1, 1, base.m);
-    let (cs, sn) = (a.cos(theta), a.sin(theta));
-    let yaw = |a: &mut Arena, f: &V3| {
-        let (cx, sy, sx, cy) = (
-            a.mul(&[cs, f[0]]),
-            a.mul(&[sn, f[1]]),
-            a.mul(&[sn, f[0]]),
-            a.mul(&[cs, f[1]]),
-        );
-        (gsub(a, cx, sy), a.add_grouped(&[sx, cy]))
-    };
+    let trig = (a.cos(theta), a.sin(theta));
     let set_sym = |mf: &mut Matrix, r: usize, c: usize, v: Id| {
         mf.set(r, c, v);
         mf.set(c, r, v);
     };
     // Theta's column: S = (e_z; 0) at the base origin.
-    let theta_force = revolute_force(a, &base);
-    set_sym(&mut mf, 2, 2, base.i[2]);
-    let (mx, my) = yaw(a, &theta_force.1);
+    let (theta_n, theta_f) = revolute_force(a, &base);
+    set_sym(&mut mf, 2, 2, theta_n[2]);
+    let (mx, my) = yaw(a, trig, &theta_f);
     set_sym(&mut mf, 0, 2, mx);
     set_sym(&mut mf, 1, 2, my);
-    // The joint moving each link, to walk from a joint to its ancestors.
-    let mut parent_joint: Vec<Option<usize>> = vec![None; nl];
-    for (i, l) in links.iter().enumerate() {
-        parent_joint[l.child] = Some(i);
-    }
-    for (i, l) in links.iter().enumerate() {
-        let ic = comp[l.child].expect("every child's composite is built in the backward pass");
-        let (mut n, mut f) = if l.revolute {
-            revolute_force(a, &ic)
-        } else {
-            // F = I^C (0; e_z) = (h x e_z; m e_z).
-            let mhx = a.neg(ic.h[0]);
-            ([ic.h[1], mhx, zero], [zero, zero, ic.m])
-        };
-        set_sym(
-            &mut mf,
-            l.coord,
-            l.coord,
-            if l.revolute { n[2] } else { f[2] },
-        );
+    for (i, l) in rec.links.iter().enumerate() {
+        let s = l.subspace(a);
+        let mut force = inertia_times(a, &rec.comp[l.child], &s);
+        let own = if l.revolute { force.0[2] } else { force.1[2] };
+        set_sym(&mut mf, l.coord, l.coord, own);
         let mut at = i;
         loop {
-            let lk = &links[at];
-            if let Some(z) = &lk.rot {
-                n = z.apply(a, &n);
-                f = z.apply(a, &f);
-            }
-            f = const_mul(a, &lk.k, &f);
-            n = const_mul(a, &lk.k, &n);
-            let rf = super::kinematics::cross(a, &lk.r, &f);
-            n = [0, 1, 2].map(|k| a.add_grouped(&[n[k], rf[k]]));
-            match parent_joint[lk.parent] {
+            let lk = &rec.links[at];
+            force = lk.force_up(a, &force);
+            match rec.parent_joint[lk.parent] {
                 Some(j) => {
-                    let lj = &links[j];
-                    let v = if lj.revolute { n[2] } else { f[2] };
+                    let lj = &rec.links[j];
+                    let v = if lj.revolute { force.0[2] } else { force.1[2] };
                     set_sym(&mut mf, lj.coord, l.coord, v);
                     at = j;
                 }
                 None => {
-                    set_sym(&mut mf, 2, l.coord, n[2]);
-                    let (mx, my) = yaw(a, &f);
+                    set_sym(&mut mf, 2, l.coord, force.0[2]);
+                    let (mx, my) = yaw(a, trig, &force.1);
                     set_sym(&mut mf, 0, l.coord, mx);
                     set_sym(&mut mf, 1, l.coord, my);
                     break;
@@ -376,10 +461,10 @@ pub fn mass_and_gravity(
         }
     }
     // Gravity: g in each frame, forward; G_f from the composites' first moments.
-    let g0 = a.num(-robot.gravity);
-    let mut g_in: Vec<V3> = vec![[zero, zero, g0]; nl];
+    let g0 = a.num(-gravity);
+    let mut g_in: Vec<V3> = vec![[zero, zero, g0]; rec.comp.len()];
     let mut gf = Matrix::zeros(a, nf, 1);
-    for l in &links {
+    for l in &rec.links {
         let kt = l.k.transpose();
         let gk = const_mul(a, &kt, &g_in[l.parent]);
         let g = match &l.rot {
@@ -387,7 +472,7 @@ pub fn mass_and_gravity(
             None => gk,
         };
         g_in[l.child] = g;
-        let ic = comp[l.child].expect("every child's composite is built in the backward pass");
+        let ic = rec.comp[l.child];
         let v = if l.revolute {
             let (gxhy, gyhx) = (a.mul(&[g[0], ic.h[1]]), a.mul(&[g[1], ic.h[0]]));
             gsub(a, gxhy, gyhx)
@@ -397,11 +482,11 @@ pub fn mass_and_gravity(
         };
         gf.set(l.coord, 0, v);
     }
-    Ok((mf, gf))
+    (mf, gf)
 }
 
 /// F = I^C (e_z; 0) = (Ibar e_z; -h x e_z) = ((xz, yz, zz); (-h_y, h_x, 0)).
-fn revolute_force(a: &mut Arena, ic: &Inertia) -> (V3, V3) {
+pub(super) fn revolute_force(a: &mut Arena, ic: &Inertia) -> (V3, V3) {
     let zero = a.num(0.0);
     let mhy = a.neg(ic.h[1]);
     ([ic.i[4], ic.i[5], ic.i[2]], [mhy, ic.h[0], zero])

@@ -202,7 +202,8 @@ fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
     let kin = kinematics::tree(&mut a, robot, &p, &q[3..])?;
     let (mf_energy, gf_energy) =
         lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
-    let (mf, gf) = crba::mass_and_gravity(&mut a, robot, &p, &q[3..], q[2], nf)?;
+    let rec = crba::recursion(&mut a, robot, &p, &q[3..])?;
+    let (mf, gf) = crba::mass_and_gravity(&mut a, &rec, robot.gravity, q[2], nf);
     let cons = constraints::derive(&mut a, robot, &kin, q[2], p.wheel_radius)?;
     let qd_f = cons.t.mul(&mut a, &Matrix::column(qd.clone())).data;
     let rates: BTreeMap<Id, Id> = q.iter().copied().zip(qd.iter().copied()).collect();

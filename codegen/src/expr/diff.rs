@@ -53,13 +53,20 @@ impl Arena {
                     Node::Num(_) | Node::Sym(_) => zero,
                     Node::Add(_) => {
                         terms.clear();
+                        let mut grouped = false;
                         for &t in self.operands(id) {
+                            grouped |= matches!(self.node(t), Node::Add(_));
                             let dt = d_of(&memo, t);
                             if dt != zero {
                                 terms.push(dt);
                             }
                         }
-                        self.add(&terms)
+                        // A sum built with partial sums kept whole keeps its derivative's too.
+                        if grouped {
+                            self.add_grouped(&terms)
+                        } else {
+                            self.add(&terms)
+                        }
                     }
                     Node::Mul(_) => {
                         let factors = self.operands(id).to_vec();
