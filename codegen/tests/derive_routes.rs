@@ -82,17 +82,20 @@ fn compare(rel: &str, mode: ParamMode, states: usize, exact: bool) -> (f64, f64,
     let mut r = routes(&robot).unwrap_or_else(|e| panic!("{e}"));
     let defaults: BTreeMap<Id, f64> = r.params.iter().map(|p| (p.symbol, p.default)).collect();
     let (m1, m2) = (r.mass_crba.data.clone(), r.mass_lagrange.data.clone());
-    let (c1, c2) = (
+    let (c0, c1, c2) = (
+        r.coriolis_recursive.data.clone(),
         r.coriolis_jacobian.data.clone(),
         r.coriolis_christoffel.data.clone(),
     );
     let wm = worst_difference(&r.arena, &m1, &m2, &defaults, states);
     let (g1, g2) = (r.gravity_crba.data.clone(), r.gravity_lagrange.data.clone());
-    let wc = worst_difference(&r.arena, &c1, &c2, &defaults, states);
+    let wc = worst_difference(&r.arena, &c1, &c2, &defaults, states)
+        .max(worst_difference(&r.arena, &c0, &c2, &defaults, states));
     let wg = worst_difference(&r.arena, &g1, &g2, &defaults, states);
     let proven = exact
         && proven_equal(&mut r.arena, &m1, &m2)
         && proven_equal(&mut r.arena, &c1, &c2)
+        && proven_equal(&mut r.arena, &c0, &c2)
         && proven_equal(&mut r.arena, &g1, &g2);
     (wm, wc, wg, proven)
 }

@@ -75,6 +75,12 @@ fn identities_cancel_and_parameters_move_into_coefficients() {
         .filter(|&&s| a.symbol_name(s).is_some_and(|n| n.starts_with("pair.")))
         .count();
     assert_eq!(pairs, 1);
+    // That product reads b's coefficient in the prelude: the function must not name `k` unused
+    // even when no entry reads a coefficient directly.
+    assert!(
+        table.syms.iter().any(|k| r.reads.contains(k)),
+        "the shared product's coefficient is missing from the reads"
+    );
     let expanded = expand(&mut a, &r, &table);
     let lim = NfLimits::default();
     assert!(nf::equal(&a, expanded[0], e1, &lim).unwrap());

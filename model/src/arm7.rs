@@ -1060,48 +1060,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t24,
         t25,
         t26,
-        t27,
-        t28,
-        t29,
-        t30,
-        t31,
-        t32,
-        t33,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(3.9_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.035_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.07_f64);
+        let t0 = nalgebra::convert::<f64, T>(28.299999999999997_f64);
+        let t1 = nalgebra::convert::<f64, T>(1.2_f64);
+        let t2 = nalgebra::convert::<f64, T>(3.9_f64);
         let t3 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.032_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0102446_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.0288066_f64);
-        let t11 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.0143788_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.00205065_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t21 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.039_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.00889786_f64);
-        let t29 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0341733_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t5 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t6 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t7 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t10 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t11 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.24_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t16 = crate::trig::sin_cos(q[3]);
+        let t17 = t13 * t16.1 - t14 * t16.0;
+        let t18 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t16.1
+            + t13 * t16.0;
+        let t19 = crate::trig::sin_cos(q[4]);
+        let t20 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t21 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t22 = crate::trig::sin_cos(q[5]);
+        let t23 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t25 = crate::trig::sin_cos(q[6]);
+        let t26 = nalgebra::convert::<f64, T>(0.384_f64);
         (
             t0,
             t1,
@@ -1130,16 +1117,16 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t24,
             t25,
             t26,
-            t27,
-            t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
         )
     };
     let (
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
         t34,
         t35,
         t36,
@@ -1160,56 +1147,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t51,
         t52,
         t53,
-        t54,
-        t55,
-        t56,
-        t57,
-        t58,
-        t59,
-        t60,
-        t61,
-        t62,
-        t63,
-        t64,
-        t65,
-        t66,
-        t67,
     ) = {
-        let t34 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t37 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t38 = nalgebra::convert::<f64, T>(0.051_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.0065_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t42 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t46 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.005142561902167092_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.0024799852150505274_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.013093174309363294_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t60 = crate::trig::sin_cos(q[3]);
-        let t61 = t55 * t60.1 - t56 * t60.0;
-        let t62 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t63 = t62 * t60.0 + t56 * t60.1;
-        let t64 = t57 * t60.1 + t55 * t60.0;
-        let t65 = crate::trig::sin_cos(q[4]);
-        let t66 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t67 = t66 * t61 * t65.0;
+        let t27 = crate::trig::sin_cos(q[7]);
+        let t28 = crate::trig::sin_cos(q[8]);
+        let t29 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t30 = crate::trig::sin_cos(q[9]);
+        let t31 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t32 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t33 = t19.1 * t19.1;
+        let t34 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t35 = crate::trig::sin_cos(q[2]);
+        let t36 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t37 = t19.0 * t19.0;
+        let t38 = t22.1 * t22.1;
+        let t39 = t22.0 * t22.0;
+        let t40 = t38 - t39;
+        let t41 = t25.1 * t25.1;
+        let t42 = t25.0 * t25.0;
+        let t43 = t41 - t42;
+        let t44 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t45 = t27.1 * t27.1;
+        let t46 = t27.0 * t27.0;
+        let t47 = t45 - t46;
+        let t48 = t28.1 * t28.1;
+        let t49 = t28.0 * t28.0;
+        let t50 = t48 - t49;
+        let t51 = t30.1 * t30.1;
+        let t52 = t30.0 * t30.0;
+        let t53 = t51 - t52;
         (
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
             t34,
             t35,
             t36,
@@ -1230,6 +1203,65 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t51,
             t52,
             t53,
+        )
+    };
+    let (
+        t54,
+        t55,
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+        t68,
+        t69,
+        t70,
+        t71,
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+    ) = {
+        let t54 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.0816_f64);
+        (
             t54,
             t55,
             t56,
@@ -1244,22 +1276,22 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t65,
             t66,
             t67,
+            t68,
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
         )
     };
     let (
-        t68,
-        t69,
-        t70,
-        t71,
-        t72,
-        t73,
-        t74,
-        t75,
-        t76,
-        t77,
-        t78,
-        t79,
-        t80,
         t81,
         t82,
         t83,
@@ -1281,55 +1313,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t99,
         t100,
         t101,
+        t102,
+        t103,
+        t104,
+        t105,
+        t106,
+        t107,
     ) = {
-        let t68 = t66 * t64 * t65.0;
-        let t69 = t66 * t65.1;
-        let t70 = crate::trig::sin_cos(q[5]);
-        let t71 = t61 * t65.1 * t70.1 - t63 * t70.0;
-        let t72 = t61 * t65.1 * t70.0 + t63 * t70.1;
-        let t73 = t64 * t65.1 * t70.1 + t61 * t70.0;
-        let t74 = t61 * t70.1 - t64 * t65.1 * t70.0;
-        let t75 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t76 = t75 * t71;
-        let t77 = t75 * t73;
-        let t78 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t79 = t78 * t65.0 * t70.1;
-        let t80 = crate::trig::sin_cos(q[6]);
-        let t81 = t71 * t80.1 - t61 * t65.0 * t80.0;
-        let t82 = t71 * t80.0 + t61 * t65.0 * t80.1;
-        let t83 = t73 * t80.1 - t64 * t65.0 * t80.0;
-        let t84 = t73 * t80.0 + t64 * t65.0 * t80.1;
-        let t85 = t65.0 * t70.1 * t80.1 + t65.1 * t80.0;
-        let t86 = t65.1 * t80.1 - t65.0 * t70.1 * t80.0;
-        let t87 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t88 = t78 * t81;
-        let t89 = t87 * t82;
-        let t90 = t78 * t83;
-        let t91 = t87 * t84;
-        let t92 = t78 * t85;
-        let t93 = t87 * t86;
-        let t94 = crate::trig::sin_cos(q[7]);
-        let t95 = t81 * t94.1 - t72 * t94.0;
-        let t96 = t81 * t94.0 + t72 * t94.1;
-        let t97 = t83 * t94.1 + t74 * t94.0;
-        let t98 = t74 * t94.1 - t83 * t94.0;
-        let t99 = t65.0 * t70.0 * t94.0 - t85 * t94.1;
-        let t100 = t85 * t94.0 + t65.0 * t70.0 * t94.1;
-        let t101 = t70.0 * t80.1 * t94.1 + t70.1 * t94.0;
+        let t81 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t53
+            + t100 * t30.1 * t30.0;
+        let t102 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t103 = t95 * t30.1 + t102 * t30.0;
+        let t104 = t96 * t30.1 - t95 * t30.0;
+        let t105 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t106 = t89 * t30.1 - t105 * t30.0;
+        let t107 = t89 * t30.0 + t90 * t30.1;
         (
-            t68,
-            t69,
-            t70,
-            t71,
-            t72,
-            t73,
-            t74,
-            t75,
-            t76,
-            t77,
-            t78,
-            t79,
-            t80,
             t81,
             t82,
             t83,
@@ -1351,15 +1370,15 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t99,
             t100,
             t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
         )
     };
     let (
-        t102,
-        t103,
-        t104,
-        t105,
-        t106,
-        t107,
         t108,
         t109,
         t110,
@@ -1387,49 +1406,36 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t132,
         t133,
         t134,
-        t135,
     ) = {
-        let t102 = t70.1 * t94.1 - t70.0 * t80.1 * t94.0;
-        let t103 = crate::trig::sin_cos(q[8]);
-        let t104 = t95 * t103.1 - t82 * t103.0;
-        let t105 = t95 * t103.0 + t82 * t103.1;
-        let t106 = t97 * t103.1 - t84 * t103.0;
-        let t107 = t97 * t103.0 + t84 * t103.1;
-        let t108 = t99 * t103.1 - t86 * t103.0;
-        let t109 = t99 * t103.0 + t86 * t103.1;
-        let t110 = t101 * t103.1 - t70.0 * t80.0 * t103.0;
-        let t111 = t101 * t103.0 + t70.0 * t80.0 * t103.1;
-        let t112 = t80.0 * t94.1 * t103.1 + t80.1 * t103.0;
-        let t113 = t80.1 * t103.1 - t80.0 * t94.1 * t103.0;
-        let t114 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t115 = t114 * t104;
-        let t116 = t114 * t106;
-        let t117 = t114 * t108;
-        let t118 = crate::trig::sin_cos(q[9]);
-        let t119 = t108 * t118.1 - t100 * t118.0;
-        let t120 = t108 * t118.0 + t100 * t118.1;
-        let t121 = t110 * t118.1 - t102 * t118.0;
-        let t122 = t110 * t118.0 + t102 * t118.1;
-        let t123 = t112 * t118.1 + t80.0 * t94.0 * t118.0;
-        let t124 = t112 * t118.0 - t80.0 * t94.0 * t118.1;
-        let t125 = t94.0 * t103.1 * t118.1 - t94.1 * t118.0;
-        let t126 = t94.0 * t103.1 * t118.0 + t94.1 * t118.1;
-        let t127 = t58 + t1 * t63;
-        let t128 = nalgebra::convert::<f64, T>(0.035_f64);
-        let t129 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t130 = t129 * t61 * t65.0;
-        let t131 = t4 * t63;
-        let t132 = t130 - t131;
-        let t133 = t129 * t64 * t65.0 + t4 * t61;
-        let t134 = t58 + t130 - t131;
-        let t135 = t12 * t71;
+        let t108 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t109 = t108 * t106;
+        let t110 = t80 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t106;
+        let t111 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t112 = t82 + t107;
+        let t113 = t83 + t99 + t101;
+        let t114 = t84 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t109;
+        let t115 = t85 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t99
+            - t101 + t109;
+        let t116 = t86 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t103);
+        let t117 = t87 + t29 * t107 - ((t98 * t30.1 * t30.0 - t94 * t53));
+        let t118 = t88 + t104;
+        let t119 = t113 - t114;
+        let t120 = t97 * (t113 + t114);
+        let t121 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t122 = t97 * t50 * t119 - t121 * t28.1 * t28.0 * t116;
+        let t123 = t28.1 * t117 + t28.0 * t118;
+        let t124 = t28.0 * t117 - t28.1 * t118;
+        let t125 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t126 = t28.1 * t110 - t125 * t28.0;
+        let t127 = t74 - t112;
+        let t128 = t75 + (t28.0 * t110 + t111 * t28.1);
+        let t129 = t76 + t120 + t122;
+        let t130 = t77 + t115;
+        let t131 = t78 + t120 - t122;
+        let t132 = t8 + t123;
+        let t133 = t9 + (t28.1 * t28.0 * t119 + t50 * t116);
+        let t134 = t79 - t124;
         (
-            t102,
-            t103,
-            t104,
-            t105,
-            t106,
-            t107,
             t108,
             t109,
             t110,
@@ -1457,10 +1463,10 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t132,
             t133,
             t134,
-            t135,
         )
     };
     let (
+        t135,
         t136,
         t137,
         t138,
@@ -1487,50 +1493,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t159,
         t160,
         t161,
-        t162,
-        t163,
-        t164,
-        t165,
-        t166,
-        t167,
-        t168,
-        t169,
     ) = {
-        let t136 = t13 * t72;
-        let t137 = t12 * t73;
-        let t138 = t13 * t74;
-        let t139 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t140 = t139 * t65.0 * t70.1;
-        let t141 = t13 * t65.0 * t70.0;
-        let t142 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t143 = t142 * t61 * t65.0;
-        let t144 = t58 + t135 - t136 + t143;
-        let t145 = t137 + t138 + t142 * t64 * t65.0;
-        let t146 = t142 * t65.1;
-        let t147 = t135 - t136 + t143;
-        let t148 = t141 - t140 + t146;
-        let t149 = t63 * t145 + t61 * t147;
-        let t150 = (t58 + t67);
-        let t151 = t58 + t135 - t136 + t143 - t150;
-        let t152 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
-        let t153 = t137 + t138 - t152 * t64 * t65.0;
-        let t154 = (t59 + t69);
-        let t155 = t59 - t140 + t141 + t146 - t154;
-        let t156 = t64 * t65.0 * t155 - t65.1 * t153;
-        let t157 = t65.1 * t151 - t61 * t65.0 * t155;
-        let t158 = t61 * t65.0 * t153 - t64 * t65.0 * t151;
-        let t159 = t14 * t81;
-        let t160 = t22 * t82;
-        let t161 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t162 = t161 * t72;
-        let t163 = t14 * t83;
-        let t164 = t22 * t84;
-        let t165 = t161 * t74;
-        let t166 = t14 * t85;
-        let t167 = t22 * t86;
-        let t168 = t161 * t65.0 * t70.0;
-        let t169 = t58 + t67 + t76 - t159 + t160 + t162;
+        let t135 = t129 - t130;
+        let t136 = t97 * (t129 + t130);
+        let t137 = t97 * t47 * t135 - t121 * t27.1 * t27.0 * t132;
+        let t138 = t27.1 * t133 + t27.0 * t134;
+        let t139 = t27.1 * t134 - t27.0 * t133;
+        let t140 = t27.1 * t126 - t27.0 * t127;
+        let t141 = t27.0 * t126 + t27.1 * t127;
+        let t142 = nalgebra::convert::<f64, T>(0.768_f64) * t128;
+        let t143 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t144 = t143 * t140;
+        let t145 = t140 - nalgebra::convert::<f64, T>(0.423225_f64) - t65;
+        let t146 = t128 - nalgebra::convert::<f64, T>(1.96992_f64) - t66;
+        let t147 = t141 - t67;
+        let t148 = t68 + nalgebra::convert::<f64, T>(0.75644928_f64) + t136 + t137
+            - t142;
+        let t149 = t69 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t131
+            - t144;
+        let t150 = t70 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t136 - t137
+            - t142 - t144;
+        let t151 = t138 - nalgebra::convert::<f64, T>(0.1625184_f64) + t26 * t140
+            + t24 * t128 - t71;
+        let t152 = t27.1 * t27.0 * t135 + t47 * t132 + t23 * t141 - t72;
+        let t153 = t26 * t141 - t139 - t73;
+        let t154 = t148 - t149;
+        let t155 = t97 * (t148 + t149);
+        let t156 = t97 * t43 * t154 - t121 * t25.1 * t25.0 * t151;
+        let t157 = t25.1 * t152 - t25.0 * t153;
+        let t158 = t25.0 * t152 + t25.1 * t153;
+        let t159 = t25.1 * t145 - t25.0 * t146;
+        let t160 = t25.0 * t145 + t25.1 * t146;
+        let t161 = nalgebra::convert::<f64, T>(0.165_f64);
         (
+            t135,
             t136,
             t137,
             t138,
@@ -1557,17 +1553,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t159,
             t160,
             t161,
-            t162,
-            t163,
-            t164,
-            t165,
-            t166,
-            t167,
-            t168,
-            t169,
         )
     };
     let (
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
         t170,
         t171,
         t172,
@@ -1587,57 +1583,45 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t186,
         t187,
         t188,
-        t189,
-        t190,
-        t191,
-        t192,
-        t193,
-        t194,
-        t195,
-        t196,
-        t197,
-        t198,
-        t199,
-        t200,
-        t201,
-        t202,
-        t203,
     ) = {
-        let t170 = t68 + t77 - t163 + t164 - t165;
-        let t171 = t67 + t76 - t159 + t160 + t162;
-        let t172 = t69 - t79 + t166 + t167 - t168;
-        let t173 = t63 * t170 + t61 * t171;
-        let t174 = t58 + t67 + t76 - t150 - t159 + t160 + t162;
-        let t175 = t77 - t163 + t164 - t165;
-        let t176 = t59 + t69 - t79 - t154 + t166 + t167 - t168;
-        let t177 = t64 * t65.0 * t176 - t65.1 * t175;
-        let t178 = t65.1 * t174 - t61 * t65.0 * t176;
-        let t179 = t61 * t65.0 * t175 - t64 * t65.0 * t174;
-        let t180 = (t58 + t67 + t76);
-        let t181 = t58 + t67 + t76 - t159 + t160 + t162 - t180;
-        let t182 = (t68 + t77);
-        let t183 = t68 + t77 - t163 + t164 - t165 - t182;
-        let t184 = (t59 + t69 - t79);
-        let t185 = t59 + t69 - t79 + t166 + t167 - t168 - t184;
-        let t186 = t74 * t185 - t65.0 * t70.0 * t183;
-        let t187 = t65.0 * t70.0 * t181 + t72 * t185;
-        let t188 = t72 * t183 + t74 * t181;
-        let t189 = t30 * t96;
-        let t190 = t30 * t98;
-        let t191 = t30 * t100;
-        let t192 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t193 = t192 * t82;
-        let t194 = t58 + t67 + t76 - t88 - t189 + t193;
-        let t195 = t192 * t84;
-        let t196 = t68 + t77 - t90 + t190 + t195;
-        let t197 = t192 * t86;
-        let t198 = t67 + t76 - t88 - t189 + t193;
-        let t199 = t69 - t79 + t92 + t191 + t197;
-        let t200 = t63 * t196 + t61 * t198;
-        let t201 = t58 + t67 + t76 - t88 - t150 - t189 + t193;
-        let t202 = t77 - t90 + t190 + t195;
-        let t203 = t59 + t69 - t79 + t92 - t154 + t191 + t197;
+        let t162 = t161 * t159;
+        let t163 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t164 = t56 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t159;
+        let t165 = t57 + t147;
+        let t166 = t58 + t160;
+        let t167 = t59 + t155 + t156;
+        let t168 = t60 + t163 + t150 + t162;
+        let t169 = t61 + t163 + t155 - t156 + t162;
+        let t170 = t157 - t24 * t147 - t62;
+        let t171 = t63 + t23 * t160 - ((t25.1 * t25.0 * t154 + t43 * t151));
+        let t172 = t64 - t158;
+        let t173 = t167 - t168;
+        let t174 = t97 * (t167 + t168);
+        let t175 = t97 * t40 * t173 - t121 * t22.1 * t22.0 * t170;
+        let t176 = t22.1 * t171 - t22.0 * t172;
+        let t177 = t22.1 * t164 - t22.0 * t165;
+        let t178 = t22.0 * t164 + t22.1 * t165;
+        let t179 = nalgebra::convert::<f64, T>(0.632_f64) * t166;
+        let t180 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t181 = t166 - nalgebra::convert::<f64, T>(3.20108_f64) - t32;
+        let t182 = t54 + t178;
+        let t183 = nalgebra::convert::<f64, T>(0.0508752_f64) + t180 + t174 + t175
+            - t179;
+        let t184 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t169;
+        let t185 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t180 + t174
+            - t175 - t179;
+        let t186 = nalgebra::convert::<f64, T>(0.00298574_f64) + t21 * t177 - t176;
+        let t187 = t4 + t22.1 * t22.0 * t173 + t40 * t170;
+        let t188 = t55 + t21 * t178 - ((t22.0 * t171 + t22.1 * t172));
         (
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
             t170,
             t171,
             t172,
@@ -1657,6 +1641,66 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t186,
             t187,
             t188,
+        )
+    };
+    let (
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+    ) = {
+        let t189 = t19.1 * t177 - t19.0 * t181;
+        let t190 = t182 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t191 = t17 * t189 - t18 * t190;
+        let t192 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t191 - t31;
+        let t193 = t18 * t189 + t17 * t190
+            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64);
+        let t194 = t17 * t190 + t18 * t189;
+        let t195 = t19.1 * t181 + t19.0 * t177;
+        let t196 = t22.1 * t165 + t22.0 * t164;
+        let t197 = t17 * t19.1 * t196 + t18 * t177;
+        let t198 = t17 * t177 - t18 * t19.1 * t196;
+        let t199 = t25.1 * t146 + t25.0 * t145;
+        let t200 = t150 + t23 * t159;
+        let t201 = t19.1 * t22.1 * t199 + t19.0 * t159;
+        let t202 = t18 * t22.0 * t199 - t17 * t201;
+        let t203 = t18 * t201 + t17 * t22.0 * t199;
+        let t204 = t27.1 * t127 + t27.0 * t126;
+        let t205 = t23 * t140;
+        let t206 = t138 + t44 * t140;
+        let t207 = t205 - t131;
+        let t208 = t25.1 * t206 + t25.0 * t207;
+        let t209 = t139 - t26 * t204 - t23 * t25.0 * t204;
+        let t210 = t22.1 * t25.1 * t204 + t22.0 * t140;
+        let t211 = t22.1 * t140 - t22.0 * t25.1 * t204;
+        let t212 = t19.0 * t25.0 * t204 - t19.1 * t210;
+        let t213 = t17 * t212 - t18 * t211;
+        let t214 = t18 * t212 + t17 * t211;
+        let t215 = t125 * t28.1 + t28.0 * t110;
+        (
             t189,
             t190,
             t191,
@@ -1672,21 +1716,21 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t201,
             t202,
             t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
         )
     };
     let (
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
-        t209,
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
         t216,
         t217,
         t218,
@@ -1709,54 +1753,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t235,
         t236,
         t237,
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
     ) = {
-        let t204 = t64 * t65.0 * t203 - t65.1 * t202;
-        let t205 = t65.1 * t201 - t61 * t65.0 * t203;
-        let t206 = t61 * t65.0 * t202 - t64 * t65.0 * t201;
-        let t207 = t58 + t67 + t76 - t88 - t180 - t189 + t193;
-        let t208 = t68 + t77 - t90 - t182 + t190 + t195;
-        let t209 = t59 + t69 - t79 + t92 - t184 + t191 + t197;
-        let t210 = t74 * t209 - t65.0 * t70.0 * t208;
-        let t211 = t65.0 * t70.0 * t207 + t72 * t209;
-        let t212 = t72 * t208 + t74 * t207;
-        let t213 = (t58 + t67 + t76 - t88 + t89);
-        let t214 = t58 + t67 + t76 - t88 - t189 + t193 - t213;
-        let t215 = (t68 + t77 - t90 + t91);
-        let t216 = t68 + t77 - t90 + t190 + t195 - t215;
-        let t217 = (t59 + t69 - t79 + t92 + t93);
-        let t218 = t59 + t69 - t79 + t92 + t191 + t197 - t217;
-        let t219 = t84 * t218 - t86 * t216;
-        let t220 = t86 * t214 - t82 * t218;
-        let t221 = t82 * t216 - t84 * t214;
-        let t222 = t38 * t104;
-        let t223 = t39 * t105;
-        let t224 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t225 = t224 * t96;
-        let t226 = t38 * t106;
-        let t227 = t39 * t107;
-        let t228 = t224 * t98;
-        let t229 = t38 * t108;
-        let t230 = t39 * t109;
-        let t231 = t224 * t100;
-        let t232 = t58 + t67 + t76 - t88 + t89 + t222 + t223 + t225;
-        let t233 = t68 + t77 - t90 + t91 + t226 + t227 - t228;
-        let t234 = t67 + t76 - t88 + t89 + t222 + t223 + t225;
-        let t235 = t69 - t79 + t92 + t93 + t229 + t230 - t231;
-        let t236 = t63 * t233 + t61 * t234;
-        let t237 = t58 + t67 + t76 - t88 + t89 - t150 + t222 + t223 + t225;
+        let t216 = t23 * t27.0 * t215;
+        let t217 = t27.1 * t123 - t27.0 * t115 + t44 * t27.0 * t215;
+        let t218 = t124 - t216;
+        let t219 = t25.1 * t217 - t25.0 * t218;
+        let t220 = t25.1 * t27.1 * t215 + t25.0 * t126;
+        let t221 = t25.1 * t126 - t25.0 * t27.1 * t215;
+        let t222 = t27.0 * t123 + t27.1 * t115 - (t24 * t126 + t26 * t27.1 * t215)
+            + t23 * t221;
+        let t223 = t22.0 * t27.0 * t215 - t22.1 * t220;
+        let t224 = t22.0 * t220 + t22.1 * t27.0 * t215;
+        let t225 = t19.1 * t223 - t19.0 * t221;
+        let t226 = t17 * t225 + t18 * t224;
+        let t227 = t18 * t225 - t17 * t224;
+        let t228 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t229 = t105 * t30.1 + t228 * t30.0;
+        let t230 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t231 = t93 + t29 * t106;
+        let t232 = t28.1 * t103 + t28.0 * t231;
+        let t233 = t27.0 * t106 - t27.1 * t28.1 * t229;
+        let t234 = t27.0 * t28.1 * t229 + t27.1 * t106;
+        let t235 = t23 * t234;
+        let t236 = t27.0 * t104 - t27.1 * t232 + t44 * t234;
+        let t237 = t28.1 * t231 - t28.0 * t103 - t235;
+        let t238 = t25.1 * t236 - t25.0 * t237;
+        let t239 = t25.1 * t233 + t25.0 * t28.0 * t229;
+        let t240 = t25.0 * t233 - t25.1 * t28.0 * t229;
+        let t241 = t24 * t28.0 * t229 + t26 * t233 - (t27.0 * t232 + t27.1 * t104)
+            + t23 * t240;
+        let t242 = t22.1 * t239 + t22.0 * t234;
         (
-            t204,
-            t205,
-            t206,
-            t207,
-            t208,
-            t209,
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
             t216,
             t217,
             t218,
@@ -1779,14 +1811,14 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t235,
             t236,
             t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
         )
     };
     let (
-        t238,
-        t239,
-        t240,
-        t241,
-        t242,
         t243,
         t244,
         t245,
@@ -1814,49 +1846,36 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t267,
         t268,
         t269,
-        t270,
-        t271,
     ) = {
-        let t238 = t77 - t90 + t91 + t226 + t227 - t228;
-        let t239 = t59 + t69 - t79 + t92 + t93 - t154 + t229 + t230 - t231;
-        let t240 = t64 * t65.0 * t239 - t65.1 * t238;
-        let t241 = t65.1 * t237 - t61 * t65.0 * t239;
-        let t242 = t61 * t65.0 * t238 - t64 * t65.0 * t237;
-        let t243 = t58 + t67 + t76 - t88 + t89 - t180 + t222 + t223 + t225;
-        let t244 = t68 + t77 - t90 + t91 - t182 + t226 + t227 - t228;
-        let t245 = t59 + t69 - t79 + t92 + t93 - t184 + t229 + t230 - t231;
-        let t246 = t74 * t245 - t65.0 * t70.0 * t244;
-        let t247 = t65.0 * t70.0 * t243 + t72 * t245;
-        let t248 = t72 * t244 + t74 * t243;
-        let t249 = t58 + t67 + t76 - t88 + t89 - t213 + t222 + t223 + t225;
-        let t250 = t68 + t77 - t90 + t91 - t215 + t226 + t227 - t228;
-        let t251 = t59 + t69 - t79 + t92 + t93 - t217 + t229 + t230 - t231;
-        let t252 = t84 * t251 - t86 * t250;
-        let t253 = t86 * t249 - t82 * t251;
-        let t254 = t82 * t250 - t84 * t249;
-        let t255 = t98 * t251 - t100 * t250;
-        let t256 = t100 * t249 + t96 * t251;
-        let t257 = t96 * t250 + t98 * t249;
-        let t258 = t47 * (t104 * t118.1 + t96 * t118.0);
-        let t259 = t48 * (t96 * t118.1 - t104 * t118.0);
-        let t260 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t261 = t260 * t105;
-        let t262 = t47 * (t106 * t118.1 - t98 * t118.0);
-        let t263 = t48 * (t106 * t118.0 + t98 * t118.1);
-        let t264 = t260 * t107;
-        let t265 = t47 * t119;
-        let t266 = t48 * t120;
-        let t267 = t260 * t109;
-        let t268 = t58 + t67 + t76 - t88 + t89 + t115 + t258 + t259 - t261;
-        let t269 = t68 + t77 - t90 + t91 + t116 + t262 - t263 - t264;
-        let t270 = t67 + t76 - t88 + t89 + t115 + t258 + t259 - t261;
-        let t271 = t69 - t79 + t92 + t93 + t117 + t265 - t266 - t267;
+        let t243 = t22.0 * t239 - t22.1 * t234;
+        let t244 = t19.1 * t242 - t19.0 * t240;
+        let t245 = t17 * t244 - t18 * t243;
+        let t246 = t18 * t244 + t17 * t243;
+        let t247 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * qd[3] * t16.0
+            + t14 * qd[3] * t16.1;
+        let t248 = qd[2] + qd[3];
+        let t249 = t13 * qd[3] * t16.1 - t14 * qd[3] * t16.0;
+        let t250 = qd[0] * t35.1 + qd[1] * t35.0;
+        let t251 = qd[1] * t35.1 - qd[0] * t35.0;
+        let t252 = t251 + t15 * qd[2];
+        let t253 = t17 * t250 + t18 * t252;
+        let t254 = t17 * t252 - t18 * t250;
+        let t255 = t19.1 * t253 + t21 * qd[4];
+        let t256 = t254 + t21 * t19.0 * t248;
+        let t257 = qd[4] * t22.0 - t19.0 * t22.1 * t248;
+        let t258 = qd[4] * t22.1 + t19.0 * t22.0 * t248;
+        let t259 = t22.1 * t255 + t22.0 * t256;
+        let t260 = t22.1 * t256 - t22.0 * t255;
+        let t261 = qd[5] + t19.1 * t248;
+        let t262 = t260 + t23 * t261;
+        let t263 = t19.0 * t253 - t24 * t258;
+        let t264 = t25.1 * t257 - t25.0 * t261;
+        let t265 = t25.1 * t261 + t25.0 * t257;
+        let t266 = t25.1 * t259 - t25.0 * t263;
+        let t267 = t25.1 * t263 + t25.0 * t259;
+        let t268 = qd[6] + t258;
+        let t269 = t266 + t26 * t268;
         (
-            t238,
-            t239,
-            t240,
-            t241,
-            t242,
             t243,
             t244,
             t245,
@@ -1884,11 +1903,11 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t267,
             t268,
             t269,
-            t270,
-            t271,
         )
     };
     let (
+        t270,
+        t271,
         t272,
         t273,
         t274,
@@ -1914,54 +1933,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t294,
         t295,
         t296,
-        t297,
-        t298,
-        t299,
-        t300,
-        t301,
-        t302,
-        t303,
-        t304,
-        t305,
     ) = {
-        let t272 = t63 * t269 + t61 * t270;
-        let t273 = t58 + t67 + t76 - t88 + t89 + t115 - t150 + t258 + t259 - t261;
-        let t274 = t77 - t90 + t91 + t116 + t262 - t263 - t264;
-        let t275 = t59 + t69 - t79 + t92 + t93 + t117 - t154 + t265 - t266 - t267;
-        let t276 = t64 * t65.0 * t275 - t65.1 * t274;
-        let t277 = t65.1 * t273 - t61 * t65.0 * t275;
-        let t278 = t61 * t65.0 * t274 - t64 * t65.0 * t273;
-        let t279 = t58 + t67 + t76 - t88 + t89 + t115 - t180 + t258 + t259 - t261;
-        let t280 = t68 + t77 - t90 + t91 + t116 - t182 + t262 - t263 - t264;
-        let t281 = t59 + t69 - t79 + t92 + t93 + t117 - t184 + t265 - t266 - t267;
-        let t282 = t74 * t281 - t65.0 * t70.0 * t280;
-        let t283 = t65.0 * t70.0 * t279 + t72 * t281;
-        let t284 = t72 * t280 + t74 * t279;
-        let t285 = t58 + t67 + t76 - t88 + t89 + t115 - t213 + t258 + t259 - t261;
-        let t286 = t68 + t77 - t90 + t91 + t116 - t215 + t262 - t263 - t264;
-        let t287 = t59 + t69 - t79 + t92 + t93 + t117 - t217 + t265 - t266 - t267;
-        let t288 = t84 * t287 - t86 * t286;
-        let t289 = t86 * t285 - t82 * t287;
-        let t290 = t82 * t286 - t84 * t285;
-        let t291 = t98 * t287 - t100 * t286;
-        let t292 = t100 * t285 + t96 * t287;
-        let t293 = t96 * t286 + t98 * t285;
-        let t294 = t58 + t67 + t76 - t88 + t89 + t115 + t258 + t259 - t261
-            - ((t58 + t67 + t76 - t88 + t89 + t115));
-        let t295 = t68 + t77 - t90 + t91 + t116 + t262 - t263 - t264
-            - ((t68 + t77 - t90 + t91 + t116));
-        let t296 = t59 + t69 - t79 + t92 + t93 + t117 + t265 - t266 - t267
-            - ((t59 + t69 - t79 + t92 + t93 + t117));
-        let t297 = t109 * t295 - t107 * t296;
-        let t298 = t105 * t296 - t109 * t294;
-        let t299 = t107 * t294 - t105 * t295;
-        let t300 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t301 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t302 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t303 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t304 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t305 = nalgebra::convert::<f64, T>(0.00205065_f64);
+        let t270 = t267 + t24 * t268;
+        let t271 = t262 - (t44 * t264 + t23 * t265);
+        let t272 = t27.1 * t264 + t27.0 * t268;
+        let t273 = t27.1 * t268 - t27.0 * t264;
+        let t274 = t27.1 * t269 + t27.0 * t271;
+        let t275 = t27.1 * t271 - t27.0 * t269;
+        let t276 = qd[7] + t265;
+        let t277 = t28.1 * t272 - t28.0 * t276;
+        let t278 = t28.1 * t276 + t28.0 * t272;
+        let t279 = t28.1 * t274 - t28.0 * t270;
+        let t280 = t28.1 * t270 + t28.0 * t274;
+        let t281 = qd[8] + t273;
+        let t282 = t29 * t281 - t280;
+        let t283 = t275 + t230 * t278;
+        let t284 = t30.1 * t277 - t30.0 * t281;
+        let t285 = t30.1 * t281 + t30.0 * t277;
+        let t286 = t30.1 * t279 - t30.0 * t283;
+        let t287 = t30.1 * t283 + t30.0 * t279;
+        let t288 = qd[9] - t278;
+        let t289 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t290 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t291 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t292 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t293 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t294 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t295 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t296 = nalgebra::convert::<f64, T>(0.209_f64);
         (
+            t270,
+            t271,
             t272,
             t273,
             t274,
@@ -1987,18 +1989,18 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t294,
             t295,
             t296,
-            t297,
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
-            t305,
         )
     };
     let (
+        t297,
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
+        t305,
         t306,
         t307,
         t308,
@@ -2017,58 +2019,54 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t321,
         t322,
         t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
-        t330,
-        t331,
-        t332,
-        t333,
-        t334,
-        t335,
-        t336,
-        t337,
-        t338,
-        t339,
     ) = {
-        let t306 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t307 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t308 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t309 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t310 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t311 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t312 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t313 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t314 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t315 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t316 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t317 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t318 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t319 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t320 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t321 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t322 = crate::trig::sin_cos(q[2]);
-        let t323 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t324 = t62 * qd[3] * t60.0 + t56 * qd[3] * t60.1;
-        let t325 = t57 * qd[3] * t60.0 - t62 * qd[3] * t60.1;
-        let t326 = t128 * t324;
-        let t327 = t326 + qd[2] * t127;
-        let t328 = t128 * qd[2] * t61 - t1 * t325;
-        let t329 = t326 + t128 * qd[2] * t63;
-        let t330 = t0 * t328;
-        let t331 = t128 * t61 * t327;
-        let t332 = t127 * t328;
-        let t333 = t1 * t63 * t328;
-        let t334 = t128 * t61 * t329;
-        let t335 = t55 * qd[3] * t60.1 - t56 * qd[3] * t60.0;
-        let t336 = t129 * t65.0 * t324;
-        let t337 = t129 * qd[4] * t61 * t65.1;
-        let t338 = t4 * t325;
-        let t339 = t129 * t65.0 * t335 + t129 * qd[4] * t64 * t65.1 - t4 * t324;
+        let t297 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t298 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t299 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t300 = t94 * t285;
+        let t301 = t95 * t288;
+        let t302 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t303 = t91 * t286;
+        let t304 = t228 * t282;
+        let t305 = t302 * t285;
+        let t306 = t228 * t288;
+        let t307 = t92 * t284 + t300 - t301 + t90 * t282 + t302 * t287;
+        let t308 = t96 * t288 - t94 * t284
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t285 + t303 - t304;
+        let t309 = t11 * t286 - ((t90 * t288 + t305));
+        let t310 = t11 * t287;
+        let t311 = t310 + (t91 * t284 - t306);
+        let t312 = t11 * t282 + (t89 * t285 + t105 * t284);
+        let t313 = t30.0 * t309 - t30.1 * t311;
+        let t314 = t83 * t277 - t86 * t278 + t87 * t281 - (t81 * t275 + t297 * t280)
+            + t30.1 * t307 - t30.0 * t308;
+        let t315 = t86 * t277 - t84 * t278 - t88 * t281 - (t82 * t279 + t298 * t275)
+            + t93 * t288 - t95 * t284 - t96 * t285 - (t89 * t287 + t105 * t286)
+            + t29 * t313;
+        let t316 = t10 * t279 + (t81 * t281 + t297 * t278) + t30.1 * t309 + t30.0 * t311;
+        let t317 = (t82 * t277 + t298 * t281) - t10 * t280 + t312;
+        let t318 = t76 * t272 + t8 * t273 - t9 * t276 + t295 * t270 + t296 * t275
+            + t28.1 * t314 - t28.0 * t315;
+        let t319 = t8 * t272 + t77 * t273 + t79 * t276 - t75 * t274 + t87 * t277
+            + t88 * t278 + t85 * t281 + t299 * t279 - t80 * t280 + t29 * t312
+            - ((t30.0 * t307 + t30.1 * t308));
+        let t320 = t7 * t274 - ((t74 * t276 + t296 * t273)) + t28.1 * t316
+            - t28.0 * t317;
+        let t321 = t7 * t275 + t296 * t272 + t10 * t275 - ((t299 * t277 - t80 * t278))
+            - t313;
+        let t322 = t74 * t272 + nalgebra::convert::<f64, T>(1.9_f64) * t270
+            - ((t28.0 * t316 + t28.1 * t317));
+        let t323 = t27.1 * t320 - t27.0 * t321;
         (
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
             t306,
             t307,
             t308,
@@ -2087,6 +2085,87 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t321,
             t322,
             t323,
+        )
+    };
+    let (
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+    ) = {
+        let t324 = t27.0 * t320 + t27.1 * t321;
+        let t325 = t68 * t264 + t71 * t265 - t72 * t268 - (t66 * t262 + t292 * t267)
+            + t27.1 * t318 - t27.0 * t319 - t44 * t324;
+        let t326 = t293 * t262 - t67 * t266 - (t71 * t264 + t69 * t265 + t73 * t268)
+            + t23 * t324
+            - ((t79 * t273 - t9 * t272 + t78 * t276 - t295 * t274
+                - ((t28.0 * t314 + t28.1 * t315))));
+        let t327 = t6 * t266 + (t66 * t268 + t292 * t265) + t323;
+        let t328 = t6 * t267 + (t293 * t268 - t67 * t264) + t322;
+        let t329 = t6 * t262 - ((t65 * t265 + t294 * t264)) + t324;
+        let t330 = t25.0 * t327 - t25.1 * t328;
+        let t331 = t59 * t257 - t62 * t258 + t63 * t261 + t57 * t19.0 * t253
+            + t289 * t260 + t25.1 * t325 - t25.0 * t326;
+        let t332 = t60 * t258 - t62 * t257 + t64 * t261
+            - (t58 * t259 + t290 * t19.0 * t253) + t73 * t265 - t72 * t264 + t70 * t268
+            + t65 * t267 + t294 * t266 + t27.0 * t318 + t27.1 * t319 + t23 * t322
+            + t26 * t323 + t23 * t330;
+        let t333 = t5 * t259 - ((t57 * t261 + t289 * t258)) + t25.1 * t327
+            + t25.0 * t328;
+        let t334 = t5 * t260 + (t58 * t257 + t290 * t261) + t329;
+        let t335 = t22.0 * t333 + t22.1 * t334;
+        let t336 = t3 * t19.1 * t253 - ((t54 * t19.1 * t248 - t32 * qd[4]))
+            + t22.1 * t333 - t22.0 * t334;
+        let t337 = t54 * t19.0 * t248
+            - nalgebra::convert::<f64, T>(3.6_f64) * t19.0 * t253
+            - ((t5 * t19.0 * t253 - ((t56 * t258 - t291 * t257)) - t330));
+        let t338 = t2 * t253 + nalgebra::convert::<f64, T>(0.1365_f64) * t248
+            + t19.1 * t336 - t19.0 * t337;
+        let t339 = t2 * t254
+            + nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t19.0 * t248
+            + t3 * t254 + t335;
+        let t340 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t341 = t100 * qd[9] * t51
+            - nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * qd[9] * t30.1
+                * t30.0
+            - nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * qd[9] * t52;
+        let t342 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t343 = t342 * qd[9] * t30.0 - t102 * qd[9] * t30.1;
+        let t344 = t95 * qd[9] * t30.1 + t102 * qd[9] * t30.0;
+        let t345 = t228 * qd[9] * t30.0 + t105 * qd[9] * t30.1;
+        let t346 = t89 * qd[9] * t30.1 - t105 * qd[9] * t30.0;
+        let t347 = t344;
+        let t348 = t108 * t345;
+        let t349 = t341 + t348;
+        let t350 = t29 * t346
+            - ((t98 * qd[9] * t51
+                - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * qd[9] * t52
+                + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * qd[9] * t30.1
+                    * t30.0));
+        (
             t324,
             t325,
             t326,
@@ -2103,20 +2182,20 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t337,
             t338,
             t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
         )
     };
     let (
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-        t350,
         t351,
         t352,
         t353,
@@ -2140,55 +2219,49 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t371,
         t372,
         t373,
+        t374,
+        t375,
+        t376,
+        t377,
     ) = {
-        let t340 = t339;
-        let t341 = t340 + qd[2] * t134;
-        let t342 = t337 - t336 + t338 - qd[2] * t133;
-        let t343 = t340 + qd[2] * t132;
-        let t344 = t129 * t65.1 * t324 + t2 * qd[4] * t61 * t65.0
-            + t129 * qd[2] * t63 * t65.1;
-        let t345 = t129 * qd[2] * t61 * t65.1 - t2 * t65.1 * t325
-            - t129 * qd[4] * t63 * t65.0;
-        let t346 = t3 * t342;
-        let t347 = t133 * t341;
-        let t348 = t134 * t342;
-        let t349 = t132 * t342;
-        let t350 = t2 * t63 * t65.1 * t342;
-        let t351 = t133 * t343;
-        let t352 = t133 * t344;
-        let t353 = qd[2] * t65.0 + qd[3] * t65.0;
-        let t354 = qd[2] * t65.1 + qd[3] * t65.1;
-        let t355 = t6 * t354;
-        let t356 = t9 * qd[4];
-        let t357 = t7 * t353;
-        let t358 = t301 * qd[4];
-        let t359 = t7 * t354;
-        let t360 = t6 * qd[4];
-        let t361 = t303 * t353;
-        let t362 = t302 * t354;
-        let t363 = t9 * t353;
-        let t364 = t300 * qd[4];
-        let t365 = t5 * t354;
-        let t366 = t301 * t353;
-        let t367 = t8 * qd[4];
-        let t368 = t303 * t354;
-        let t369 = nalgebra::convert::<f64, T>(0.0102446_f64) * t353;
-        let t370 = nalgebra::convert::<f64, T>(0.0288066_f64) * t354;
-        let t371 = t302 * qd[4];
-        let t372 = t10 * t353;
-        let t373 = t302 * qd[4] * t65.1;
+        let t351 = t341 + nalgebra::convert::<f64, T>(0.176_f64) * t345;
+        let t352 = t97 * (t341 - t348);
+        let t353 = t97 * t50 * t351 - t121 * qd[8] * t28.1 * t28.0 * t119
+            + t36 * qd[8] * t49 * t116 - t121 * qd[8] * t48 * t116
+            - t121 * t28.1 * t28.0 * t343;
+        let t354 = t28.1 * t350 - qd[8] * t28.0 * t117 + qd[8] * t28.1 * t118
+            - t28.0 * t344;
+        let t355 = qd[8] * t28.1 * t117 + t28.0 * t350 + qd[8] * t28.0 * t118
+            + t28.1 * t344;
+        let t356 = qd[8] * t28.0 * t110 + t28.1 * t345 + t125 * qd[8] * t28.1;
+        let t357 = qd[8] * t28.1 * t110 - t28.0 * t345 - t125 * qd[8] * t28.0;
+        let t358 = t352 + t353;
+        let t359 = t352 - t353;
+        let t360 = qd[8] * t48 * t119 - qd[8] * t49 * t119 + t28.1 * t28.0 * t351
+            - t340 * qd[8] * t28.1 * t28.0 * t116 + t50 * t343;
+        let t361 = t355;
+        let t362 = t358 + t349;
+        let t363 = t97 * (t358 - t349);
+        let t364 = t97 * t47 * t362 - t121 * qd[7] * t27.1 * t27.0 * t135
+            + t36 * qd[7] * t46 * t132 - t121 * qd[7] * t45 * t132
+            - t121 * t27.1 * t27.0 * t354;
+        let t365 = qd[7] * t27.1 * t133;
+        let t366 = t27.0 * t360;
+        let t367 = qd[7] * t27.0 * t134;
+        let t368 = t27.1 * t355;
+        let t369 = qd[7] * t27.0 * t133 - t27.1 * t360 - qd[7] * t27.1 * t134
+            + t27.0 * t355;
+        let t370 = t365 + t366 + t367 + t368;
+        let t371 = t27.0 * t346 - qd[7] * t27.0 * t126 - t27.1 * t356
+            - qd[7] * t27.1 * t127;
+        let t372 = qd[7] * t27.1 * t126 - t27.0 * t356 - qd[7] * t27.0 * t127
+            - t27.1 * t346;
+        let t373 = nalgebra::convert::<f64, T>(0.768_f64) * t357;
+        let t374 = t363 + t364 - t373;
+        let t375 = t143 * t371;
+        let t376 = t359 - t375;
+        let t377 = t363 - t364 - t373 - t375;
         (
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
             t351,
             t352,
             t353,
@@ -2212,13 +2285,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t371,
             t372,
             t373,
+            t374,
+            t375,
+            t376,
+            t377,
         )
     };
     let (
-        t374,
-        t375,
-        t376,
-        t377,
         t378,
         t379,
         t380,
@@ -2246,88 +2319,49 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t402,
         t403,
         t404,
-        t405,
-        t406,
-        t407,
     ) = {
-        let t374 = t9 * qd[4] * t65.0;
-        let t375 = t65.0
-            * (t370 - t356
-                + t323
-                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t354 - t356
-                        - ((t370 - t356))
-                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t353));
-        let t376 = t65.1
-            * (t323
-                * (t301 * t354 - ((t7 * qd[4] - t5 * t353 - t355)) - t8 * t353
-                    + (t371 + t372)) - t371 - t372);
-        let t377 = t65.0
-            * (t6 * qd[4] * t65.0 - t300 * qd[4] * t65.1
-                - t65.0 * (t360 + t362 - t323 * (t358 + t359 + (t360 + t362)))
-                - t65.1
-                    * (t323
-                        * ((t357 + t364) - t357
-                            + nalgebra::convert::<f64, T>(0.018562000000000002_f64)
-                                * qd[4] + nalgebra::convert::<f64, T>(0.0038109_f64) * t354)
-                        - t357 - t364));
-        let t378 = t65.1
-            * (t8 * qd[4] * t65.0 - t301 * qd[4] * t65.1
-                - t65.0
-                    * (t367 - t368
-                        + t323
-                            * (t5 * qd[4] - ((t9 * t354 - t357 + t10 * qd[4]))
-                                + t302 * t353 - ((t367 - t368))))
-                - t65.1 * (t363 - t358 + t323 * (t360 - t361 - ((t363 - t358)))));
-        let t379 = t65.0
-            * (t366 - t365
-                + t323
-                    * ((t6 * t353 + t8 * t354 + t356) + t303 * qd[4] - t10 * t354
-                        - ((t366 - t365))));
-        let t380 = t65.1
-            * (t369 - t355
-                + t323
-                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * qd[4] - t355
-                        - ((t369 - t355))
-                        - nalgebra::convert::<f64, T>(0.0007421999999999984_f64)
-                            * t353));
-        let t381 = t70.0 * t325 - t65.1 * t70.1 * t324 - qd[4] * t61 * t65.0 * t70.1
-            - qd[5] * t61 * t65.1 * t70.0 - qd[5] * t63 * t70.1;
-        let t382 = t65.1 * t70.0 * t324 + qd[4] * t61 * t65.0 * t70.0
-            - qd[5] * t61 * t65.1 * t70.1 + t70.1 * t325 + qd[5] * t63 * t70.0;
-        let t383 = t65.1 * t70.1 * t335 - qd[4] * t64 * t65.0 * t70.1
-            - qd[5] * t64 * t65.1 * t70.0 - t70.0 * t324 + qd[5] * t61 * t70.1;
-        let t384 = qd[4] * t64 * t65.0 * t70.0 - t65.1 * t70.0 * t335
-            - qd[5] * t64 * t65.1 * t70.1 - t70.1 * t324 - qd[5] * t61 * t70.0;
-        let t385 = t12 * t381;
-        let t386 = t13 * t382;
-        let t387 = t12 * t383;
-        let t388 = t13 * t384;
-        let t389 = t142 * t65.0 * t324;
-        let t390 = t142 * qd[4] * t61 * t65.1;
-        let t391 = t387 + t388 + t142 * t65.0 * t335 + t142 * qd[4] * t64 * t65.1;
-        let t392 = t391;
-        let t393 = t392 + qd[2] * t144;
-        let t394 = t385 + t386 - t389 + t390 - qd[2] * t145;
-        let t395 = t392 + qd[2] * t147;
-        let t396 = t139 * qd[4] * t65.1 * t70.1;
-        let t397 = t12 * qd[5] * t65.0 * t70.0;
-        let t398 = t13 * qd[4] * t65.1 * t70.0;
-        let t399 = t13 * qd[5] * t65.0 * t70.1;
-        let t400 = t397 - t396 + t398 + t399
-            - nalgebra::convert::<f64, T>(0.278_f64) * qd[4] * t65.0;
-        let t401 = t145 * t325 - t63 * t391 + t147 * t324
-            - t61 * (t385 + t386 - t389 + t390);
-        let t402 = t61 * t400 - t148 * t324 - qd[2] * t63 * t148;
-        let t403 = t63 * t400 - t148 * t325 + qd[2] * t61 * t148;
-        let t404 = t66 * t65.0 * t324;
-        let t405 = t66 * qd[4] * t61 * t65.1;
-        let t406 = nalgebra::convert::<f64, T>(0.316_f64) * qd[4] * t65.0;
-        let t407 = (t405 - t404);
+        let t378 = t26 * t371 - t369 + t23 * t357;
+        let t379 = qd[7] * t45 * t135 - qd[7] * t46 * t135 + t27.1 * t27.0 * t362
+            - t340 * qd[7] * t27.1 * t27.0 * t132 + t47 * t354 + t23 * t372;
+        let t380 = t370 + t26 * t372;
+        let t381 = t374 - t376;
+        let t382 = t97 * (t374 + t376);
+        let t383 = t97 * t43 * t381 - t121 * qd[6] * t25.1 * t25.0 * t154
+            + t36 * qd[6] * t42 * t151 - t121 * qd[6] * t41 * t151
+            - t121 * t25.1 * t25.0 * t378;
+        let t384 = t25.1 * t379 - qd[6] * t25.0 * t152 - qd[6] * t25.1 * t153
+            - t25.0 * t380;
+        let t385 = qd[6] * t25.1 * t152 + t25.0 * t379 - qd[6] * t25.0 * t153
+            + t25.1 * t380;
+        let t386 = t25.1 * t371 - qd[6] * t25.0 * t145 - qd[6] * t25.1 * t146
+            - t25.0 * t357;
+        let t387 = qd[6] * t25.1 * t145 + t25.0 * t371 - qd[6] * t25.0 * t146
+            + t25.1 * t357;
+        let t388 = t382 + t383;
+        let t389 = t385;
+        let t390 = t161 * t386;
+        let t391 = t377 + t390;
+        let t392 = t382 - t383 + t390;
+        let t393 = t384 - t24 * t372;
+        let t394 = t23 * t387
+            - ((qd[6] * t41 * t154 - qd[6] * t42 * t154 + t25.1 * t25.0 * t381
+                - t340 * qd[6] * t25.1 * t25.0 * t151 + t43 * t378));
+        let t395 = t388 - t391;
+        let t396 = t97 * (t388 + t391);
+        let t397 = t97 * t40 * t395 - t121 * qd[5] * t22.1 * t22.0 * t173
+            + t36 * qd[5] * t39 * t170 - t121 * qd[5] * t38 * t170
+            - t121 * t22.1 * t22.0 * t393;
+        let t398 = qd[5] * t22.1 * t171;
+        let t399 = t22.0 * t394;
+        let t400 = qd[5] * t22.0 * t172;
+        let t401 = t22.1 * t385;
+        let t402 = t22.1 * t394 - qd[5] * t22.0 * t171 - qd[5] * t22.1 * t172
+            + t22.0 * t385;
+        let t403 = t22.1 * t386 - qd[5] * t22.0 * t164 - qd[5] * t22.1 * t165
+            - t22.0 * t372;
+        let t404 = qd[5] * t22.1 * t164 + t22.0 * t386 - qd[5] * t22.0 * t165
+            + t22.1 * t372;
         (
-            t374,
-            t375,
-            t376,
-            t377,
             t378,
             t379,
             t380,
@@ -2355,12 +2389,12 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t402,
             t403,
             t404,
-            t405,
-            t406,
-            t407,
         )
     };
     let (
+        t405,
+        t406,
+        t407,
         t408,
         t409,
         t410,
@@ -2385,56 +2419,59 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t429,
         t430,
         t431,
-        t432,
-        t433,
-        t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
     ) = {
-        let t408 = t385 + t386 - t389 + t390 - t407;
-        let t409 = t387 + t388 - t152 * t65.0 * t335 - t152 * qd[4] * t64 * t65.1;
-        let t410 = t397 - t396 + t398 + t399
-            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * qd[4] * t65.0;
-        let t411 = qd[4] * t61 * t65.1 * t153 - t65.0 * t153 * t324 + t61 * t65.0 * t409
-            - t65.0 * t151 * t335 - qd[4] * t64 * t65.1 * t151 - t64 * t65.0 * t408;
-        let t412 = t65.0 * t155 * t335 + qd[4] * t64 * t65.1 * t155 + t64 * t65.0 * t410
-            + qd[4] * t65.0 * t153 - t65.1 * t409 - qd[2] * t157;
-        let t413 = t65.1 * t408 - qd[4] * t65.0 * t151 + t65.0 * t155 * t324
-            - qd[4] * t61 * t65.1 * t155 - t61 * t65.0 * t410 + qd[2] * t156;
-        let t414 = t11 * t394;
-        let t415 = t145 * t393;
-        let t416 = t144 * t394;
-        let t417 = t147 * t394;
-        let t418 = t63 * t148 * t394;
-        let t419 = t157 * t394;
-        let t420 = t145 * t395;
-        let t421 = t145 * t402;
-        let t422 = t145 * t412;
-        let t423 = qd[4] * t70.0 - qd[2] * t65.0 * t70.1 - qd[3] * t65.0 * t70.1;
-        let t424 = qd[2] * t65.0 * t70.0 + qd[3] * t65.0 * t70.0 + qd[4] * t70.1;
-        let t425 = qd[5] + qd[2] * t65.1 + qd[3] * t65.1;
-        let t426 = t16 * t424;
-        let t427 = t19 * t425;
-        let t428 = t17 * t423;
-        let t429 = t304 * t425;
-        let t430 = t17 * t424;
-        let t431 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t432 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t433 = t16 * t425;
-        let t434 = t432 * t423;
-        let t435 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t436 = t305 * t424;
-        let t437 = t19 * t423;
-        let t438 = nalgebra::convert::<f64, T>(0.0143788_f64) * t425;
-        let t439 = t15 * t424;
-        let t440 = t304 * t423;
-        let t441 = t18 * t425;
+        let t405 = qd[5] * t38 * t173 - qd[5] * t39 * t173 + t22.1 * t22.0 * t395
+            - t340 * qd[5] * t22.1 * t22.0 * t170 + t40 * t393;
+        let t406 = nalgebra::convert::<f64, T>(0.632_f64) * t387;
+        let t407 = t396 + t397 - t406;
+        let t408 = t21 * t404 - ((t398 + t399 - t400 - t401));
+        let t409 = t97 * (t392 + t407);
+        let t410 = t19.1 * t403 - qd[4] * t19.0 * t177 - qd[4] * t19.1 * t181
+            - t19.0 * t387;
+        let t411 = (t97 * (t33 - t37) * (t407 - t392)
+            - t121 * qd[4] * t19.1 * t19.0 * (t183 - t184) + t36 * qd[4] * t37 * t186
+            - t121 * qd[4] * t33 * t186 - t121 * t19.1 * t19.0 * (t21 * t403 - t402));
+        let t412 = t409 - t411;
+        let t413 = (qd[4] * t19.1 * t187 + t19.0 * t405 - qd[4] * t19.0 * t188
+            + t19.1 * t408);
+        let t414 = t17 * t410 - t189 * t247 - t190 * t249 - t18 * t404;
+        let t415 = t189 * t249 + t18 * t410 - t190 * t247 + t17 * t404;
+        let t416 = nalgebra::convert::<f64, T>(48.33_f64) * t251 - qd[2] * t192
+            - ((t0 * t251 - t31 * qd[2] + t18 * t338 + t17 * t339 + t5 * t251)) - t415;
+        let t417 = nalgebra::convert::<f64, T>(0.0036234897721241794_f64) * qd[2]
+            + t0 * t250 + t1 * (t12 * qd[2] + t250)
+            + t1 * (t250 - nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) + t17 * t338
+            - t18 * t339 - nalgebra::convert::<f64, T>(48.33_f64) * t250 - qd[2] * t193
+            + t414;
+        let t418 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t419 = t97 * t35.1 * t416 - t418 * t35.0 * t417;
+        let t420 = t97 * t35.0 * t416 + t97 * t35.1 * t417;
+        let t421 = nalgebra::convert::<f64, T>(17.63_f64) * t254 - t189 * t248 - t339
+            - t404;
+        let t422 = t338 + t410 - nalgebra::convert::<f64, T>(17.63_f64) * t253
+            - t190 * t248;
+        let t423 = t97
+            * (t412 - (t189 * t253 + t190 * t254) + t190 * t254 + t189 * t253);
+        let t424 = t97 * t17 * t421 - t418 * t18 * t422;
+        let t425 = t97 * t18 * t421 + t97 * t17 * t422;
+        let t426 = t423 + t15 * t425;
+        let t427 = t35.1 * t424 - t35.0 * t425;
+        let t428 = t35.0 * t424 + t35.1 * t425;
+        let t429 = nalgebra::convert::<f64, T>(13.73_f64);
+        let t430 = (t19.0 * t177 * t248 + t19.1 * t181 * t248) + t19.1 * t181 * t248
+            + t19.0 * t177 * t248;
+        let t431 = t97 * t19.0
+            * (t405 + t19.0 * t186 * t248 - t19.1 * t183 * t248 + t19.1 * t182 * t253
+                - (t19.1 * t185 * t248 + qd[4] * t188 + t177 * t254)
+                - ((t55 * qd[4] - t34 * t19.0 * t248
+                    - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t19.1
+                        * t248 + t54 * t19.1 * t253
+                    - ((t63 * t257 + t64 * t258 + t61 * t261 + t56 * t260 - t291 * t259
+                        + t23 * t329 - ((t25.0 * t325 + t25.1 * t326)))))));
         (
+            t405,
+            t406,
+            t407,
             t408,
             t409,
             t410,
@@ -2459,19 +2496,19 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t429,
             t430,
             t431,
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
         )
     };
     let (
+        t432,
+        t433,
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
         t442,
         t443,
         t444,
@@ -2489,80 +2526,60 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t456,
         t457,
         t458,
-        t459,
-        t460,
-        t461,
-        t462,
-        t463,
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
     ) = {
-        let t442 = t432 * t424;
-        let t443 = t431 * t423;
-        let t444 = t435 * t424;
-        let t445 = t305 * t425;
-        let t446 = t20 * t423;
-        let t447 = t436 - t433 + t323 * (t429 - t430 - ((t436 - t433)));
-        let t448 = t323
-            * ((t428 + t438) - t428 - nalgebra::convert::<f64, T>(0.000411502_f64) * t424
-                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t425) - t428
-            - t438;
-        let t449 = t439 + t440
-            + t323
-                * (t432 * t425 - ((t18 * t424 - t16 * t423 - t427)) + t20 * t424
-                    - ((t439 + t440)));
-        let t450 = t441 + t442
-            + t323
-                * (t15 * t425 - ((t20 * t425 - t428 - t19 * t424)) + t305 * t423
-                    - ((t441 + t442)));
-        let t451 = t429 - t437 + t323 * (t434 - t433 - ((t429 - t437)));
-        let t452 = t323
-            * ((t426 + t443) - t426
-                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t423
-                - nalgebra::convert::<f64, T>(0.0041013_f64) * t425) - t426 - t443;
-        let t453 = t323
-            * ((t427 + t444) - t427 - nalgebra::convert::<f64, T>(0.000325326_f64) * t423
-                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t424) - t427
-            - t444;
-        let t454 = t445 + t446
-            + t323
-                * (t304 * t424 - ((t15 * t423 - t426 - t17 * t425)) + t18 * t423
-                    - ((t445 + t446)));
-        let t455 = t323 * (t436 - t437 - ((t434 - t430)));
-        let t456 = qd[5] * t65.0 * t70.0 - qd[4] * t65.1 * t70.1;
-        let t457 = qd[4] * t65.1 * t70.0 + qd[5] * t65.0 * t70.1;
-        let t458 = t17 * t456;
-        let t459 = t19 * t457;
-        let t460 = t435 * qd[4] * t65.0;
-        let t461 = t65.0 * t70.1 * t453;
-        let t462 = t65.0 * t70.0 * t454;
-        let t463 = t65.1 * (t434 - t430 + t455);
-        let t464 = t15 * t456 - t16 * t457 + t305 * qd[4] * t65.0 - t65.0 * t70.1 * t447
-            + t65.0 * t70.0 * t448 + t65.1 * t449;
-        let t465 = t18 * t457 - t16 * t456 + t432 * qd[4] * t65.0 - t65.0 * t70.1 * t450
-            + t65.0 * t70.0 * t451 + t65.1 * t452;
-        let t466 = t65.0 * t70.1 * t464;
-        let t467 = t65.0 * t70.0 * t465;
-        let t468 = t65.1 * (t462 - t458 - t459 - t460 - t461 + t463);
-        let t469 = t70.0 * t464;
-        let t470 = t70.1 * t465;
-        let t471 = t17 * qd[5] * t70.1;
-        let t472 = t432 * qd[5] * t70.0;
-        let t473 = t70.0 * t453;
-        let t474 = t70.1 * t454;
-        let t475 = t15 * qd[5] * t70.1 + t304 * qd[5] * t70.0 + t70.0 * t447
-            + t70.1 * t448;
+        let t432 = t97 * t19.1
+            * (t4 * qd[4] - nalgebra::convert::<f64, T>(0.0508752_f64) * t19.0 * t248
+                - t34 * t19.1 * t248 + t54 * t19.0 * t253 - t32 * t254 + t22.1 * t331
+                - t22.0 * t332 - t20 * t335 + t408 + t19.0 * t184 * t248
+                - t19.1 * t186 * t248 - t19.0 * t182 * t253 + qd[4] * t187
+                + t19.0 * t185 * t248 - t181 * t254);
+        let t433 = t97 * t19.1
+            * (t19.0 * t182 * t248 - t429 * t19.0 * t253 - t387 - qd[4] * t177 - t337)
+            - t418 * t19.0
+                * (t336 + t403 + t19.1 * t182 * t248 - t429 * t19.1 * t253
+                    - qd[4] * t181);
+        let t434 = (t431 + t432);
+        let t435 = t17 * t433 + t418 * t18 * t430;
+        let t436 = t18 * t433 - t97 * t17 * t430;
+        let t437 = t15 * t436 - t434;
+        let t438 = t35.1 * t435 - t35.0 * t436;
+        let t439 = t35.0 * t435 + t35.1 * t436;
+        let t440 = t394 + t167 * t258 - t170 * t257 - t166 * t259 + t169 * t258
+            - t172 * t261 - t19.0 * t164 * t253 - t332;
+        let t441 = t166 * t257 + nalgebra::convert::<f64, T>(10.13_f64) * t260
+            - t164 * t261 - t334 - t372;
+        let t442 = t331 - t389 + t170 * t258 - t168 * t257 - t166 * t260 + t171 * t261
+            - t169 * t257 - t19.0 * t165 * t253;
+        let t443 = t333 + t386 + t166 * t258
+            - nalgebra::convert::<f64, T>(10.13_f64) * t259 - t165 * t261;
+        let t444 = t392 + t171 * t258 - t172 * t257 - (t164 * t259 + t165 * t260)
+            + t172 * t257 - t171 * t258 + t165 * t260 + t164 * t259;
+        let t445 = t97 * t22.0 * t440;
+        let t446 = t97 * t22.1 * t442;
+        let t447 = t97 * t22.1 * t441 - t418 * t22.0 * t443;
+        let t448 = t97 * t22.0 * t441 + t97 * t22.1 * t443;
+        let t449 = t21 * t447;
+        let t450 = t19.0 * (t97 * t22.1 * t440 - t418 * t22.0 * t442 - t20 * t448);
+        let t451 = t418 * t19.1 * t444;
+        let t452 = t19.1 * t447
+            + t97 * t19.0 * ((t164 * t257 + t165 * t258) + t165 * t258 + t164 * t257);
+        let t453 = (t450 - t451);
+        let t454 = t17 * t452 - t18 * t448;
+        let t455 = t18 * t452 + t17 * t448;
+        let t456 = t15 * t455 - t453;
+        let t457 = t35.1 * t454 - t35.0 * t455;
+        let t458 = t35.0 * t454 + t35.1 * t455;
         (
+            t432,
+            t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
             t442,
             t443,
             t444,
@@ -2580,6 +2597,72 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t456,
             t457,
             t458,
+        )
+    };
+    let (
+        t459,
+        t460,
+        t461,
+        t462,
+        t463,
+        t464,
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
+        t480,
+        t481,
+        t482,
+        t483,
+        t484,
+        t485,
+    ) = {
+        let t459 = t379 + t147 * t266 - (t148 * t265 + t151 * t264)
+            - (t150 * t265 + t153 * t268 + t145 * t262) - t326;
+        let t460 = t328 - t357
+            - (t147 * t264 + nalgebra::convert::<f64, T>(7.73_f64) * t267) - t145 * t268;
+        let t461 = t325 + t380 - (t151 * t265 + t149 * t264 + t147 * t267) + t152 * t268
+            - t150 * t264 - t146 * t262;
+        let t462 = t327 + t371 + t147 * t265
+            - nalgebra::convert::<f64, T>(7.73_f64) * t266 - t146 * t268;
+        let t463 = t145 * t264 - t146 * t265 - ((t146 * t265 - t145 * t264));
+        let t464 = t97
+            * (t377 + t146 * t267 - t145 * t266 - (t152 * t265 + t153 * t264)
+                + t153 * t264 + t152 * t265 + t145 * t266 - t146 * t267);
+        let t465 = t97 * t25.1 * t459 - t418 * t25.0 * t461;
+        let t466 = t97 * t25.1 * t460 - t418 * t25.0 * t462;
+        let t467 = t97 * t25.0 * t460 + t97 * t25.1 * t462;
+        let t468 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t469 = t464 + t23 * t467;
+        let t470 = t468 * t463 - ((t97 * t25.0 * t459 + t97 * t25.1 * t461));
+        let t471 = t22.0 * t465;
+        let t472 = t22.1 * t469;
+        let t473 = t22.1 * t466 - t418 * t22.0 * t463;
+        let t474 = t22.0 * t466 + t97 * t22.1 * t463;
+        let t475 = t21 * t473;
+        let t476 = t19.0 * (t22.1 * t465 - t22.0 * t469 - t20 * t474);
+        let t477 = t19.1 * t470;
+        let t478 = t19.1 * t473 - t19.0 * t467;
+        let t479 = (t476 - t477);
+        let t480 = t17 * t478 - t18 * t474;
+        let t481 = t18 * t478 + t17 * t474;
+        let t482 = t15 * t481 - t479;
+        let t483 = t35.1 * t480 - t35.0 * t481;
+        let t484 = t35.0 * t480 + t35.1 * t481;
+        let t485 = t129 * t273 - t132 * t272 - t128 * t274 - t360 + t131 * t273
+            - t134 * t276 - t126 * t270 - t319;
+        (
             t459,
             t460,
             t461,
@@ -2597,19 +2680,19 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t473,
             t474,
             t475,
+            t476,
+            t477,
+            t478,
+            t479,
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
         )
     };
     let (
-        t476,
-        t477,
-        t478,
-        t479,
-        t480,
-        t481,
-        t482,
-        t483,
-        t484,
-        t485,
         t486,
         t487,
         t488,
@@ -2634,61 +2717,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t507,
         t508,
         t509,
+        t510,
+        t511,
+        t512,
     ) = {
-        let t476 = t70.0 * t450 - t16 * qd[5] * t70.1 - t431 * qd[5] * t70.0
-            + t70.1 * t451;
-        let t477 = t65.0 * t70.1 * t475;
-        let t478 = t65.0 * t70.0 * t476;
-        let t479 = t65.1 * (t472 - t471 + t473 + t474);
-        let t480 = t65.0 * t70.1 * t449;
-        let t481 = t65.0 * t70.0 * t452;
-        let t482 = t66 * t65.0 * t335;
-        let t483 = t66 * qd[4] * t64 * t65.1;
-        let t484 = t75 * t381;
-        let t485 = t75 * t383;
-        let t486 = t80.1 * t381 - qd[6] * t71 * t80.0 + t65.0 * t80.0 * t324
-            - qd[4] * t61 * t65.1 * t80.0 - qd[6] * t61 * t65.0 * t80.1;
-        let t487 = t80.0 * t381 + qd[6] * t71 * t80.1 - t65.0 * t80.1 * t324
-            + qd[4] * t61 * t65.1 * t80.1 - qd[6] * t61 * t65.0 * t80.0;
-        let t488 = t80.1 * t383 - qd[6] * t73 * t80.0 - t65.0 * t80.0 * t335
-            - qd[4] * t64 * t65.1 * t80.0 - qd[6] * t64 * t65.0 * t80.1;
-        let t489 = t80.0 * t383 + qd[6] * t73 * t80.1 + t65.0 * t80.1 * t335
-            + qd[4] * t64 * t65.1 * t80.1 - qd[6] * t64 * t65.0 * t80.0;
-        let t490 = t14 * t486;
-        let t491 = t22 * t487;
-        let t492 = t161 * t382;
-        let t493 = t14 * t488;
-        let t494 = t22 * t489;
-        let t495 = t161 * t384;
-        let t496 = t482 + t483 + t485 - t493 + t494 - t495;
-        let t497 = t496;
-        let t498 = t497 + qd[2] * t169;
-        let t499 = t405 - t404 + t484 - t490 + t491 - t492 - qd[2] * t170;
-        let t500 = t497 + qd[2] * t171;
-        let t501 = t78 * qd[4] * t65.1 * t70.1;
-        let t502 = t75 * qd[5] * t65.0 * t70.0;
-        let t503 = qd[5] * t65.0 * t70.0 * t80.1 - qd[4] * t65.1 * t70.1 * t80.1
-            + qd[6] * t65.0 * t70.1 * t80.0 + qd[4] * t65.0 * t80.0
-            - qd[6] * t65.1 * t80.1;
-        let t504 = qd[5] * t65.0 * t70.0 * t80.0 - qd[4] * t65.1 * t70.1 * t80.0
-            - qd[6] * t65.0 * t70.1 * t80.1 - qd[4] * t65.0 * t80.1
-            - qd[6] * t65.1 * t80.0;
-        let t505 = t14 * t503;
-        let t506 = t22 * t504;
-        let t507 = t161 * qd[4] * t65.1 * t70.0;
-        let t508 = t161 * qd[5] * t65.0 * t70.1;
-        let t509 = t502 - t406 - t501 - t505 + t506 - t507 - t508;
+        let t486 = t346 + t128 * t272 + nalgebra::convert::<f64, T>(5.13_f64) * t275
+            - t126 * t276 - t321;
+        let t487 = t318 - t361 + t132 * t273 - t130 * t272 - t128 * t275
+            - (t133 * t276 + t131 * t272 + t127 * t270);
+        let t488 = t320 - t356 + t128 * t273
+            - nalgebra::convert::<f64, T>(5.13_f64) * t274 - t127 * t276;
+        let t489 = t359 - (t133 * t273 + t134 * t272 + t126 * t274 + t127 * t275)
+            + t134 * t272 + t133 * t273 + t127 * t275 + t126 * t274;
+        let t490 = (t126 * t272 + t127 * t273) + t127 * t273 + t126 * t272;
+        let t491 = t97 * t27.0 * t485;
+        let t492 = t97 * t27.1 * t487;
+        let t493 = t97 * t27.1 * t486 - t418 * t27.0 * t488;
+        let t494 = t97 * t27.0 * t486 + t97 * t27.1 * t488;
+        let t495 = t23 * t494;
+        let t496 = t468 * t490;
+        let t497 = t26 * t493;
+        let t498 = t97 * t27.1 * t485 - t418 * t27.0 * t487 - t44 * t494;
+        let t499 = t495 - t418 * t489;
+        let t500 = t491 + t492 + t496 + t497;
+        let t501 = t25.1 * t498 - t25.0 * t499;
+        let t502 = t25.1 * t493 + t97 * t25.0 * t490;
+        let t503 = t25.0 * t493 - t418 * t25.1 * t490;
+        let t504 = t500 + t23 * t503;
+        let t505 = t495 - ((t25.0 * t498 + t25.1 * t499));
+        let t506 = t22.0 * t501;
+        let t507 = t22.1 * t504;
+        let t508 = t22.1 * t502 - t22.0 * t494;
+        let t509 = t22.0 * t502 + t22.1 * t494;
+        let t510 = t21 * t508;
+        let t511 = t19.0 * (t22.1 * t501 - t22.0 * t504 - t20 * t509);
+        let t512 = t19.1 * t505;
         (
-            t476,
-            t477,
-            t478,
-            t479,
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
             t486,
             t487,
             t488,
@@ -2713,12 +2777,12 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t507,
             t508,
             t509,
+            t510,
+            t511,
+            t512,
         )
     };
     let (
-        t510,
-        t511,
-        t512,
         t513,
         t514,
         t515,
@@ -2746,55 +2810,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t537,
         t538,
         t539,
-        t540,
-        t541,
-        t542,
-        t543,
     ) = {
-        let t510 = t170 * t325 - t63 * t496 + t171 * t324
-            - t61 * (t405 - t404 + t484 - t490 + t491 - t492);
-        let t511 = t61 * t509 - t172 * t324 - qd[2] * t63 * t172;
-        let t512 = t63 * t509 - t172 * t325 + qd[2] * t61 * t172;
-        let t513 = t405 - t404 - t407 + t484 - t490 + t491 - t492;
-        let t514 = t485 - t493 + t494 - t495;
-        let t515 = t502 - t501 - t505 + t506 - t507 - t508;
-        let t516 = qd[4] * t61 * t65.1 * t175 - t65.0 * t175 * t324 + t61 * t65.0 * t514
-            - t65.0 * t174 * t335 - qd[4] * t64 * t65.1 * t174 - t64 * t65.0 * t513;
-        let t517 = t65.0 * t176 * t335 + qd[4] * t64 * t65.1 * t176 + t64 * t65.0 * t515
-            + qd[4] * t65.0 * t175 - t65.1 * t514 - qd[2] * t178;
-        let t518 = t65.1 * t513 - qd[4] * t65.0 * t174 + t65.0 * t176 * t324
-            - qd[4] * t61 * t65.1 * t176 - t61 * t65.0 * t515 + qd[2] * t177;
-        let t519 = (t405 - t404 + t484);
-        let t520 = t405 - t404 + t484 - t490 + t491 - t492 - t519;
-        let t521 = (t482 + t483 + t485);
-        let t522 = t482 + t483 + t485 - t493 + t494 - t495 - t521;
-        let t523 = (t502 - t406 - t501);
-        let t524 = t502 - t406 - t501 - t505 + t506 - t507 - t508 - t523;
-        let t525 = t183 * t382 - t72 * t522 - t181 * t384 - t74 * t520;
-        let t526 = t185 * t384 + t74 * t524 - qd[4] * t65.1 * t70.0 * t183
-            - qd[5] * t65.0 * t70.1 * t183 - t65.0 * t70.0 * t522 - qd[2] * t187;
-        let t527 = qd[4] * t65.1 * t70.0 * t181 + qd[5] * t65.0 * t70.1 * t181
-            + t65.0 * t70.0 * t520 - t185 * t382 + t72 * t524 + qd[2] * t186;
-        let t528 = t21 * t499;
-        let t529 = t170 * t498;
-        let t530 = t169 * t499;
-        let t531 = t171 * t499;
-        let t532 = t63 * t172 * t499;
-        let t533 = t178 * t499;
-        let t534 = t187 * t499;
-        let t535 = t170 * t500;
-        let t536 = t170 * t511;
-        let t537 = t170 * t517;
-        let t538 = t170 * t526;
-        let t539 = qd[2] * t86;
-        let t540 = qd[3] * t86;
-        let t541 = qd[4] * t70.0 * t80.0;
-        let t542 = qd[4] * t70.0 * t80.1 - qd[2] * t85 - qd[3] * t85 - qd[5] * t80.0;
-        let t543 = qd[5] * t80.1;
+        let t513 = t19.1 * t508 - t19.0 * t503;
+        let t514 = (t511 - t512);
+        let t515 = t17 * t513 - t18 * t509;
+        let t516 = t18 * t513 + t17 * t509;
+        let t517 = t15 * t516 - t514;
+        let t518 = t35.1 * t515 - t35.0 * t516;
+        let t519 = t35.0 * t515 + t35.1 * t516;
+        let t520 = t350 - (t113 * t278 + t116 * t277 + t112 * t279) + t118 * t281
+            - t115 * t278 - t110 * t275 - t315;
+        let t521 = t112 * t277 - nalgebra::convert::<f64, T>(3.23_f64) * t280
+            - t110 * t281 - t317;
+        let t522 = t314 + t347 + t112 * t280 - (t116 * t278 + t114 * t277) + t117 * t281
+            - t115 * t277 - t125 * t275;
+        let t523 = t316 - t345
+            - (nalgebra::convert::<f64, T>(3.23_f64) * t279 + t112 * t278) - t125 * t281;
+        let t524 = t118 * t277 - t117 * t278 + t125 * t280 - t110 * t279 - t349
+            + t117 * t278 - t118 * t277 + t110 * t279 - t111 * t280;
+        let t525 = t110 * t277 - t111 * t278 - ((t125 * t278 - t110 * t277));
+        let t526 = t97 * t28.0 * t520;
+        let t527 = t97 * t28.1 * t522;
+        let t528 = t97 * t28.1 * t520 - t418 * t28.0 * t522;
+        let t529 = t526 + t527;
+        let t530 = t97 * t28.1 * t521 - t418 * t28.0 * t523;
+        let t531 = t97 * t28.0 * t521 + t97 * t28.1 * t523;
+        let t532 = t27.0 * t528;
+        let t533 = t97 * t27.1 * t524;
+        let t534 = t27.1 * t530 - t418 * t27.0 * t525;
+        let t535 = t27.0 * t530 + t97 * t27.1 * t525;
+        let t536 = t23 * t535;
+        let t537 = t24 * t531;
+        let t538 = t26 * t534;
+        let t539 = t27.1 * t528 - t418 * t27.0 * t524 - t44 * t535;
         (
-            t510,
-            t511,
-            t512,
             t513,
             t514,
             t515,
@@ -2822,13 +2871,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t537,
             t538,
             t539,
-            t540,
-            t541,
-            t542,
-            t543,
         )
     };
     let (
+        t540,
+        t541,
+        t542,
+        t543,
         t544,
         t545,
         t546,
@@ -2852,72 +2901,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t564,
         t565,
         t566,
-        t567,
-        t568,
-        t569,
-        t570,
-        t571,
-        t572,
-        t573,
-        t574,
-        t575,
-        t576,
-        t577,
     ) = {
-        let t544 = t539 + t540 + t541 + t543;
-        let t545 = qd[2] * t65.0 * t70.0 + qd[3] * t65.0 * t70.0 + qd[4] * t70.1 + qd[6];
-        let t546 = t24 * t544;
-        let t547 = t27 * t545;
-        let t548 = t25 * t542;
-        let t549 = t309 * t545;
-        let t550 = t25 * t544;
-        let t551 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t552 = t24 * t545;
-        let t553 = t307 * t542;
-        let t554 = t306 * t544;
-        let t555 = t27 * t542;
-        let t556 = t308 * t545;
-        let t557 = t23 * t544;
-        let t558 = t309 * t542;
-        let t559 = t26 * t545;
-        let t560 = t307 * t544;
-        let t561 = t551 * t542;
-        let t562 = nalgebra::convert::<f64, T>(0.00889786_f64) * t544;
-        let t563 = t306 * t545;
-        let t564 = t28 * t542;
-        let t565 = t552 + t554 - t323 * (t549 + t550 + (t552 + t554));
-        let t566 = t556 - t548
-            + t323
-                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t544 - t548
-                    - ((t556 - t548))
-                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t545);
-        let t567 = t557 + t558
-            + t323
-                * (t307 * t545 - ((t26 * t544 - t24 * t542 - t547)) + t28 * t544
-                    - ((t557 + t558)));
-        let t568 = t323
-            * (t306 * t542 - ((t27 * t544 - t548 - t28 * t545)) - t23 * t545
-                + (t559 + t560)) - t559 - t560;
-        let t569 = t555 - t549 + t323 * (t552 - t553 - ((t555 - t549)));
-        let t570 = t323
-            * ((t546 + t561) - t546
-                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t542
-                + nalgebra::convert::<f64, T>(0.000619106_f64) * t545) - t546 - t561;
-        let t571 = t323
-            * ((t547 + t562) - t547 - nalgebra::convert::<f64, T>(0.000234486_f64) * t542
-                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t544) - t547
-            - t562;
-        let t572 = t564 - t563
-            + t323
-                * (t309 * t544 - ((t23 * t542 - t546 + t25 * t545)) + t26 * t542
-                    - ((t564 - t563)));
-        let t573 = t323 * (t554 + t555 + (t550 + t553));
-        let t574 = t573 - t550 - t553;
-        let t575 = qd[4] * t65.1 * t70.0 + qd[5] * t65.0 * t70.1;
-        let t576 = t65.0 * t70.0 * t574;
-        let t577 = t23 * t503 - t24 * t504 + t25 * t575 - t85 * t565 + t86 * t566
-            - t65.0 * t70.0 * t567;
+        let t540 = t529 + t536;
+        let t541 = t532 + t533 + t538 - t537;
+        let t542 = t25.1 * t539 - t25.0 * t540;
+        let t543 = t25.1 * t534 - t25.0 * t531;
+        let t544 = t25.0 * t534 + t25.1 * t531;
+        let t545 = t541 + t23 * t544;
+        let t546 = t536 - ((t25.0 * t539 + t25.1 * t540));
+        let t547 = t22.0 * t542;
+        let t548 = t22.1 * t545;
+        let t549 = t22.1 * t543 - t22.0 * t535;
+        let t550 = t22.0 * t543 + t22.1 * t535;
+        let t551 = t21 * t549;
+        let t552 = t19.0 * (t22.1 * t542 - t22.0 * t545 - t20 * t550);
+        let t553 = t19.1 * t546;
+        let t554 = t19.1 * t549 - t19.0 * t544;
+        let t555 = (t552 - t553);
+        let t556 = t17 * t554 - t18 * t550;
+        let t557 = t18 * t554 + t17 * t550;
+        let t558 = t15 * t557 - t555;
+        let t559 = t35.1 * t556 - t35.0 * t557;
+        let t560 = t35.0 * t556 + t35.1 * t557;
+        let t561 = t303 + nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t284
+            - t92 * t285 - (t304 + t93 * t285 + t102 * t288) - t308;
+        let t562 = t311 - t306 - (t310 + t302 * t284);
+        let t563 = t307 + t300
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t284 - t91 * t287
+            - (t301 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t284
+                + t105 * t282);
+        let t564 = t309 + t305 - nalgebra::convert::<f64, T>(1.63_f64) * t286
+            - t105 * t288;
+        let t565 = t89 * t284 - t90 * t285 - ((t105 * t285 - t228 * t284));
+        let t566 = t97
+            * (t95 * t285 - t102 * t284 + t105 * t287 - t228 * t286 + t96 * t284
+                - t342 * t285 + t89 * t286 - t90 * t287);
         (
+            t540,
+            t541,
+            t542,
+            t543,
             t544,
             t545,
             t546,
@@ -2941,20 +2964,20 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t564,
             t565,
             t566,
-            t567,
-            t568,
-            t569,
-            t570,
-            t571,
-            t572,
-            t573,
-            t574,
-            t575,
-            t576,
-            t577,
         )
     };
     let (
+        t567,
+        t568,
+        t569,
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
+        t576,
+        t577,
         t578,
         t579,
         t580,
@@ -2971,6 +2994,66 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t591,
         t592,
         t593,
+    ) = {
+        let t567 = t97 * t30.1 * t561 - t418 * t30.0 * t563;
+        let t568 = t97 * t30.1 * t562 - t418 * t30.0 * t564;
+        let t569 = t97 * t30.0 * t562 + t97 * t30.1 * t564;
+        let t570 = t566 + t29 * t569;
+        let t571 = nalgebra::convert::<f64, T>(0.044_f64) * t565
+            - ((t97 * t30.0 * t561 + t97 * t30.1 * t563));
+        let t572 = t28.0 * t567;
+        let t573 = t28.1 * t570;
+        let t574 = t28.1 * t567 - t28.0 * t570;
+        let t575 = t572 + t573;
+        let t576 = t28.1 * t568 - t418 * t28.0 * t565;
+        let t577 = t28.0 * t568 + t97 * t28.1 * t565;
+        let t578 = t27.0 * t574;
+        let t579 = t27.1 * t571;
+        let t580 = t27.1 * t576 + t27.0 * t569;
+        let t581 = t27.0 * t576 - t27.1 * t569;
+        let t582 = t23 * t581;
+        let t583 = t24 * t577;
+        let t584 = t26 * t580;
+        let t585 = t27.1 * t574 - t27.0 * t571 - t44 * t581;
+        let t586 = t575 + t582;
+        let t587 = t578 + t579 + t584 - t583;
+        let t588 = t25.1 * t585 - t25.0 * t586;
+        let t589 = t25.1 * t580 - t25.0 * t577;
+        let t590 = t25.0 * t580 + t25.1 * t577;
+        let t591 = t587 + t23 * t590;
+        let t592 = t582 - ((t25.0 * t585 + t25.1 * t586));
+        let t593 = t22.0 * t588;
+        (
+            t567,
+            t568,
+            t569,
+            t570,
+            t571,
+            t572,
+            t573,
+            t574,
+            t575,
+            t576,
+            t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
+            t589,
+            t590,
+            t591,
+            t592,
+            t593,
+        )
+    };
+    let (
         t594,
         t595,
         t596,
@@ -2989,68 +3072,57 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t609,
         t610,
         t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
+        t620,
     ) = {
-        let t578 = t26 * t504 - t24 * t503 - t27 * t575 - t85 * t568 + t86 * t569
-            - t65.0 * t70.0 * t570;
-        let t579 = t27 * t504 - t25 * t503 - t28 * t575 - t85 * t571 + t86 * t572
-            - t65.0 * t70.0 * t574;
-        let t580 = t85 * t577;
-        let t581 = t86 * t578;
-        let t582 = t65.0 * t70.0 * t579;
-        let t583 = t70.0 * t80.1 * t577;
-        let t584 = t70.0 * t80.0 * t578;
-        let t585 = t70.1 * t579;
-        let t586 = t80.0 * t577;
-        let t587 = t80.1 * t578;
-        let t588 = t579;
-        let t589 = qd[5] * t70.1 * t80.1 - qd[6] * t70.0 * t80.0;
-        let t590 = qd[5] * t70.1 * t80.0 + qd[6] * t70.0 * t80.1;
-        let t591 = t23 * t589 - t24 * t590 - t25 * qd[5] * t70.0 + t70.0 * t80.1 * t565
-            + t70.0 * t80.0 * t566 - t70.1 * t567;
-        let t592 = t26 * t590 - t24 * t589 + t27 * qd[5] * t70.0 + t70.0 * t80.1 * t568
-            + t70.0 * t80.0 * t569 - t70.1 * t570;
-        let t593 = t27 * t590 - t25 * t589 + t28 * qd[5] * t70.0 + t70.0 * t80.1 * t571
-            + t70.0 * t80.0 * t572 - t70.1 * t574;
-        let t594 = t85 * t591;
-        let t595 = t86 * t592;
-        let t596 = t65.0 * t70.0 * t593;
-        let t597 = t309 * qd[6] * t80.0 - t308 * qd[6] * t80.1 - t80.0 * t565
-            + t80.1 * t566;
-        let t598 = t309 * qd[6] * t80.1 - t551 * qd[6] * t80.0 - t80.0 * t568
-            + t80.1 * t569;
-        let t599 = t306 * qd[6] * t80.1 - t307 * qd[6] * t80.0 - t80.0 * t571
-            + t80.1 * t572;
-        let t600 = t85 * t597;
-        let t601 = t86 * t598;
-        let t602 = t65.0 * t70.0 * t599;
-        let t603 = t85 * t567;
-        let t604 = t86 * t570;
-        let t605 = t78 * t486;
-        let t606 = t78 * t488;
-        let t607 = t94.1 * t382 - t94.0 * t486 - qd[7] * t81 * t94.1
-            + qd[7] * t72 * t94.0;
-        let t608 = t94.1 * t384 - t94.0 * t488 - qd[7] * t83 * t94.1
-            - qd[7] * t74 * t94.0;
-        let t609 = t30 * t607;
-        let t610 = t30 * t608;
-        let t611 = t192 * t487;
+        let t594 = t22.1 * t591;
+        let t595 = t22.1 * t589 - t22.0 * t581;
+        let t596 = t22.0 * t589 + t22.1 * t581;
+        let t597 = t21 * t595;
+        let t598 = t19.0 * (t22.1 * t588 - t22.0 * t591 - t20 * t596);
+        let t599 = t19.1 * t592;
+        let t600 = t19.1 * t595 - t19.0 * t590;
+        let t601 = (t598 - t599);
+        let t602 = t17 * t600 - t18 * t596;
+        let t603 = t18 * t600 + t17 * t596;
+        let t604 = t15 * t603 - t601;
+        let t605 = t35.1 * t602 - t35.0 * t603;
+        let t606 = t35.0 * t602 + t35.1 * t603;
+        let t607 = t35.1 * t414;
+        let t608 = t35.0 * t414;
+        let t609 = t190 * t247 - t17 * t404 - t189 * t249 - t18 * t410;
+        let t610 = qd[4] * t19.0 * t181 - t19.1 * t387 - qd[4] * t19.1 * t177
+            - t19.0 * t403;
+        let t611 = qd[5] * t22.0 * t165 - t22.1 * t372 - qd[5] * t22.1 * t164
+            - t22.0 * t386;
+        let t612 = (qd[4] * t19.1 * (t176 - t20 * t177) + t19.0 * (t402 - t20 * t403)
+            + qd[4] * t19.0 * t169 - t19.1 * t392);
+        let t613 = t19.1 * t196 * t247 + qd[4] * t17 * t19.0 * t196 + t17 * t19.1 * t611
+            - t177 * t249 - t18 * t403;
+        let t614 = qd[4] * t18 * t19.0 * t196 - t19.1 * t196 * t249 + t18 * t19.1 * t611
+            - t177 * t247 + t17 * t403;
+        let t615 = qd[6] * t25.0 * t146 - t25.1 * t357 - qd[6] * t25.1 * t145
+            - t25.0 * t371;
+        let t616 = t377 + t23 * t386;
+        let t617 = qd[4] * t19.0 * t22.1 * t199 + qd[5] * t19.1 * t22.0 * t199
+            + t19.1 * t22.1 * t615 - qd[4] * t19.1 * t159 - t19.0 * t386;
+        let t618 = (qd[4] * t19.1 * (t22.1 * t157 - t22.0 * t200 + t20 * t22.0 * t199)
+            + t19.0
+                * (t22.1 * t384 - qd[5] * t22.0 * t157 - qd[5] * t22.1 * t200
+                    - t22.0 * t616 + t20 * qd[5] * t22.1 * t199 - t20 * t22.0 * t615)
+            - qd[4] * t19.0 * t158 + t19.1 * t385);
+        let t619 = t201 * t247 + t17 * t617 + t22.0 * t199 * t249
+            + qd[5] * t18 * t22.1 * t199 - t18 * t22.0 * t615;
+        let t620 = t18 * t617 - t201 * t249 + t22.0 * t199 * t247
+            - qd[5] * t17 * t22.1 * t199 + t17 * t22.0 * t615;
         (
-            t578,
-            t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-            t588,
-            t589,
-            t590,
-            t591,
-            t592,
-            t593,
             t594,
             t595,
             t596,
@@ -3069,18 +3141,18 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t609,
             t610,
             t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
+            t620,
         )
     };
     let (
-        t612,
-        t613,
-        t614,
-        t615,
-        t616,
-        t617,
-        t618,
-        t619,
-        t620,
         t621,
         t622,
         t623,
@@ -3106,58 +3178,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t643,
         t644,
         t645,
+        t646,
+        t647,
     ) = {
-        let t612 = t192 * t489;
-        let t613 = t482 + t483 + t485 - t606 + t610 + t612;
-        let t614 = t613;
-        let t615 = t614 + qd[2] * t194;
-        let t616 = t405 - t404 + t484 - t605 + t609 + t611 - qd[2] * t196;
-        let t617 = t614 + qd[2] * t198;
-        let t618 = t78 * t503;
-        let t619 = qd[7] * t85 * t94.1 - t94.0 * t503 + qd[4] * t65.1 * t70.0 * t94.1
-            + qd[5] * t65.0 * t70.1 * t94.1 - qd[7] * t65.0 * t70.0 * t94.0;
-        let t620 = t30 * t619;
-        let t621 = t192 * t504;
-        let t622 = t502 - t406 - t501 - t618 + t620 + t621;
-        let t623 = t196 * t325 - t63 * t613 + t198 * t324
-            - t61 * (t405 - t404 + t484 - t605 + t609 + t611);
-        let t624 = t61 * t622 - t199 * t324 - qd[2] * t63 * t199;
-        let t625 = t63 * t622 - t199 * t325 + qd[2] * t61 * t199;
-        let t626 = t405 - t404 - t407 + t484 - t605 + t609 + t611;
-        let t627 = t485 - t606 + t610 + t612;
-        let t628 = t502 - t501 - t618 + t620 + t621;
-        let t629 = qd[4] * t61 * t65.1 * t202 - t65.0 * t202 * t324 + t61 * t65.0 * t627
-            - t65.0 * t201 * t335 - qd[4] * t64 * t65.1 * t201 - t64 * t65.0 * t626;
-        let t630 = t65.0 * t203 * t335 + qd[4] * t64 * t65.1 * t203 + t64 * t65.0 * t628
-            + qd[4] * t65.0 * t202 - t65.1 * t627 - qd[2] * t205;
-        let t631 = t65.1 * t626 - qd[4] * t65.0 * t201 + t65.0 * t203 * t324
-            - qd[4] * t61 * t65.1 * t203 - t61 * t65.0 * t628 + qd[2] * t204;
-        let t632 = t405 - t404 + t484 - t519 - t605 + t609 + t611;
-        let t633 = t482 + t483 + t485 - t521 - t606 + t610 + t612;
-        let t634 = t502 - t406 - t501 - t523 - t618 + t620 + t621;
-        let t635 = t208 * t382 - t72 * t633 - t207 * t384 - t74 * t632;
-        let t636 = t209 * t384 + t74 * t634 - qd[4] * t65.1 * t70.0 * t208
-            - qd[5] * t65.0 * t70.1 * t208 - t65.0 * t70.0 * t633 - qd[2] * t211;
-        let t637 = qd[4] * t65.1 * t70.0 * t207 + qd[5] * t65.0 * t70.1 * t207
-            + t65.0 * t70.0 * t632 - t209 * t382 + t72 * t634 + qd[2] * t210;
-        let t638 = t87 * t487;
-        let t639 = t87 * t489;
-        let t640 = t87 * t504;
-        let t641 = (t405 - t404 + t484 - t605 + t638);
-        let t642 = t405 - t404 + t484 - t605 + t609 + t611 - t641;
-        let t643 = (t482 + t483 + t485 - t606 + t639);
-        let t644 = t482 + t483 + t485 - t606 + t610 + t612 - t643;
-        let t645 = (t502 - t406 - t501 - t618 + t640);
+        let t621 = qd[7] * t27.0 * t127 + t27.1 * t346 - qd[7] * t27.1 * t126
+            + t27.0 * t356;
+        let t622 = t23 * t371;
+        let t623 = t26 * t621;
+        let t624 = t369 - t44 * t371;
+        let t625 = t622 - t359;
+        let t626 = qd[6] * t25.0 * t206 + t25.1 * t624 - qd[6] * t25.1 * t207
+            - t25.0 * t625;
+        let t627 = (t25.0 * t624 - qd[6] * t25.1 * t206 - qd[6] * t25.0 * t207
+            + t25.1 * t625);
+        let t628 = t623 - t370 + t23 * t25.0 * t621 - t23 * qd[6] * t25.1 * t204;
+        let t629 = qd[5] * t22.0 * t25.1 * t204 + qd[6] * t22.1 * t25.0 * t204
+            + t22.1 * t25.1 * t621 - qd[5] * t22.1 * t140 - t22.0 * t371;
+        let t630 = qd[6] * t22.0 * t25.0 * t204 - qd[5] * t22.1 * t25.1 * t204
+            + t22.0 * t25.1 * t621 - qd[5] * t22.0 * t140 + t22.1 * t371;
+        let t631 = qd[4] * t19.0 * t210 + t19.1 * t629 + qd[4] * t19.1 * t25.0 * t204
+            + qd[6] * t19.0 * t25.1 * t204 - t19.0 * t25.0 * t621;
+        let t632 = (t19.0
+            * (qd[5] * t22.0 * t208 + t22.1 * t626 - qd[5] * t22.1 * t209 - t22.0 * t628
+                - t20 * t630)
+            - qd[4] * t19.1 * (t22.1 * t208 + t22.0 * t209 + t20 * t211)
+            + qd[4] * t19.0 * (t205 - ((t25.1 * t207 - t25.0 * t206)))
+            - t19.1 * (t622 - t627));
+        let t633 = t17 * t631 - t212 * t247 - t211 * t249 - t18 * t630;
+        let t634 = t212 * t249 + t18 * t631 - t211 * t247 + t17 * t630;
+        let t635 = t111 * qd[8] * t28.0 - qd[8] * t28.1 * t110 + t28.0 * t345;
+        let t636 = qd[7] * t27.1 * t123;
+        let t637 = t27.0 * t354;
+        let t638 = qd[7] * t27.0 * t115;
+        let t639 = t27.1 * t349;
+        let t640 = t23 * qd[7] * t27.1 * t215;
+        let t641 = t23 * t27.0 * t635;
+        let t642 = t24 * t356;
+        let t643 = t44 * qd[7] * t27.0 * t215;
+        let t644 = t26 * t27.1 * t635;
+        let t645 = t27.1 * t354 - qd[7] * t27.0 * t123 - qd[7] * t27.1 * t115
+            + t27.0 * t349 + t44 * qd[7] * t27.1 * t215 - t44 * t27.0 * t635;
+        let t646 = t355 + t641 - t640;
+        let t647 = t25.1 * t645 - qd[6] * t25.0 * t217 - qd[6] * t25.1 * t218
+            - t25.0 * t646;
         (
-            t612,
-            t613,
-            t614,
-            t615,
-            t616,
-            t617,
-            t618,
-            t619,
-            t620,
             t621,
             t622,
             t623,
@@ -3183,11 +3247,11 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t643,
             t644,
             t645,
+            t646,
+            t647,
         )
     };
     let (
-        t646,
-        t647,
         t648,
         t649,
         t650,
@@ -3215,51 +3279,53 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t672,
         t673,
         t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
     ) = {
-        let t646 = t502 - t406 - t501 - t618 + t620 + t621 - t645;
-        let t647 = t216 * t487 + t82 * t644 - t214 * t489 - t84 * t642;
-        let t648 = t218 * t489 + t84 * t646 - t216 * t504 - t86 * t644 - qd[2] * t220;
-        let t649 = t214 * t504 + t86 * t642 - t218 * t487 - t82 * t646 + qd[2] * t219;
-        let t650 = t29 * t616;
-        let t651 = t196 * t615;
-        let t652 = t194 * t616;
-        let t653 = t198 * t616;
-        let t654 = t63 * t199 * t616;
-        let t655 = t205 * t616;
-        let t656 = t211 * t616;
-        let t657 = t220 * t616;
-        let t658 = t196 * t617;
-        let t659 = t196 * t624;
-        let t660 = t196 * t630;
-        let t661 = t196 * t636;
-        let t662 = t196 * t648;
-        let t663 = qd[2] * t99 + qd[3] * t99 + qd[4] * t101 - qd[5] * t80.0 * t94.1
-            + qd[6] * t94.0;
-        let t664 = qd[2] * t100 + qd[3] * t100 + qd[4] * t102 + qd[5] * t80.0 * t94.0
-            + qd[6] * t94.1;
-        let t665 = qd[7] + t539 + t540 + t541 + t543;
-        let t666 = t32 * t664;
-        let t667 = t35 * t665;
-        let t668 = t33 * t663;
-        let t669 = t310 * t665;
-        let t670 = t33 * t664;
-        let t671 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t672 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t673 = t32 * t665;
-        let t674 = t672 * t663;
-        let t675 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t676 = t311 * t664;
-        let t677 = t35 * t663;
-        let t678 = nalgebra::convert::<f64, T>(0.0341733_f64) * t665;
-        let t679 = t31 * t664;
+        let t648 = qd[6] * t25.0 * t27.1 * t215 + qd[7] * t25.1 * t27.0 * t215
+            + t25.1 * t27.1 * t635 - qd[6] * t25.1 * t126 + t25.0 * t356;
+        let t649 = qd[7] * t25.0 * t27.0 * t215 - qd[6] * t25.1 * t27.1 * t215
+            + t25.0 * t27.1 * t635 - qd[6] * t25.0 * t126 - t25.1 * t356;
+        let t650 = (qd[6] * t25.1 * t217 + t25.0 * t645 - qd[6] * t25.0 * t218
+            + t25.1 * t646);
+        let t651 = t636 + t637 - t638 - t639 + t642 + t643 + t644 + t23 * t649;
+        let t652 = qd[5] * t22.0 * t220 + t22.1 * t648 + qd[5] * t22.1 * t27.0 * t215
+            + qd[7] * t22.0 * t27.1 * t215 - t22.0 * t27.0 * t635;
+        let t653 = t22.0 * t648 - qd[5] * t22.1 * t220 + qd[5] * t22.0 * t27.0 * t215
+            - qd[7] * t22.1 * t27.1 * t215 + t22.1 * t27.0 * t635;
+        let t654 = t19.1 * t652 - qd[4] * t19.0 * t223 - qd[4] * t19.1 * t221
+            - t19.0 * t649;
+        let t655 = (qd[4] * t19.1 * (t22.1 * t219 - t22.0 * t222 + t20 * t224)
+            + t19.0
+                * (t22.1 * t647 - qd[5] * t22.0 * t219 - qd[5] * t22.1 * t222
+                    - t22.0 * t651 - t20 * t653)
+            - qd[4] * t19.0 * (t216 + (t25.0 * t217 + t25.1 * t218))
+            - t19.1 * (t641 - t640 - t650));
+        let t656 = t17 * t654 - t225 * t247 + t224 * t249 - t18 * t653;
+        let t657 = t225 * t249 + t18 * t654 + t224 * t247 + t17 * t653;
+        let t658 = t90 * qd[9] * t30.0 - t228 * qd[9] * t30.1;
+        let t659 = qd[8] * t28.0 * t103 + t28.1 * t343 - qd[8] * t28.1 * t231
+            + t230 * t28.0 * t345;
+        let t660 = t28.0 * t343 - qd[8] * t28.1 * t103 - qd[8] * t28.0 * t231
+            - t29 * t28.1 * t345;
+        let t661 = qd[7] * t27.1 * t232;
+        let t662 = t27.0 * t659;
+        let t663 = qd[7] * t27.0 * t104;
+        let t664 = t27.1 * t344;
+        let t665 = qd[7] * t27.0 * t28.1 * t229 + qd[8] * t27.1 * t28.0 * t229
+            + t27.1 * t28.1 * t658 + qd[7] * t27.1 * t106 - t27.0 * t345;
+        let t666 = qd[8] * t27.0 * t28.0 * t229 - qd[7] * t27.1 * t28.1 * t229
+            + t27.0 * t28.1 * t658 + qd[7] * t27.0 * t106 + t27.1 * t345;
+        let t667 = t23 * t666;
+        let t668 = t24 * qd[8] * t28.1 * t229;
+        let t669 = t24 * t28.0 * t658;
+        let t670 = t26 * t665;
+        let t671 = qd[7] * t27.0 * t232 + t27.1 * t659 + qd[7] * t27.1 * t104
+            - t27.0 * t344 - t44 * t666;
+        let t672 = t660 + t667;
+        let t673 = t25.1 * t671 - qd[6] * t25.0 * t236 - qd[6] * t25.1 * t237
+            - t25.0 * t672;
+        let t674 = t25.1 * t665 - qd[6] * t25.0 * t233 + qd[6] * t25.1 * t28.0 * t229
+            + qd[8] * t25.0 * t28.1 * t229 - t25.0 * t28.0 * t658;
         (
-            t646,
-            t647,
             t648,
             t649,
             t650,
@@ -3287,1803 +3353,158 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t672,
             t673,
             t674,
-            t675,
-            t676,
-            t677,
-            t678,
-            t679,
         )
     };
-    let (
-        t680,
-        t681,
-        t682,
-        t683,
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
-        t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
-        t696,
-        t697,
-        t698,
-        t699,
-        t700,
-        t701,
-        t702,
-        t703,
-        t704,
-        t705,
-        t706,
-        t707,
-        t708,
-        t709,
-        t710,
-        t711,
-        t712,
-        t713,
-    ) = {
-        let t680 = t310 * t663;
-        let t681 = t34 * t665;
-        let t682 = t672 * t664;
-        let t683 = t671 * t663;
-        let t684 = t675 * t664;
-        let t685 = t311 * t665;
-        let t686 = t36 * t663;
-        let t687 = t673 + t676 - t323 * (t669 + t670 + (t673 + t676));
-        let t688 = t323
-            * ((t668 + t678) - t668 + nalgebra::convert::<f64, T>(0.00039258_f64) * t664
-                - nalgebra::convert::<f64, T>(0.02069709_f64) * t665) - t668 - t678;
-        let t689 = t679 - t680
-            + t323
-                * (t36 * t664 - ((t32 * t663 + t34 * t664 + t667)) - t672 * t665
-                    - ((t679 - t680)));
-        let t690 = t681 - t682
-            + t323
-                * (t31 * t665 - ((t35 * t664 - t668 + t36 * t665)) + t311 * t663
-                    - ((t681 - t682)));
-        let t691 = t677 - t669 + t323 * (t673 - t674 - ((t677 - t669)));
-        let t692 = t666 - t683
-            + t323
-                * (t666 - ((t666 - t683))
-                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t663
-                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t665);
-        let t693 = t667 - t684
-            + t323
-                * (t667 - ((t667 - t684))
-                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t663
-                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t664);
-        let t694 = t685 + t686
-            + t323
-                * (t34 * t663 - ((t31 * t663 + t666 - t33 * t665)) - t310 * t664
-                    - ((t685 + t686)));
-        let t695 = t323 * (t676 + t677 + (t670 + t674));
-        let t696 = t695 - t670 - t674;
-        let t697 = t94.1 * t503 + qd[7] * t85 * t94.0 + qd[4] * t65.1 * t70.0 * t94.0
-            + qd[5] * t65.0 * t70.1 * t94.0 + qd[7] * t65.0 * t70.0 * t94.1;
-        let t698 = t33 * t697;
-        let t699 = t35 * t619;
-        let t700 = t36 * t504;
-        let t701 = t99 * t693;
-        let t702 = t100 * t694;
-        let t703 = t86 * t696;
-        let t704 = t31 * t697 + t32 * t619 - t33 * t504 + t99 * t687 + t100 * t688
-            + t86 * t689;
-        let t705 = t32 * t697 + t34 * t619 + t35 * t504 + t99 * t690 + t100 * t691
-            + t86 * t692;
-        let t706 = t699 - t698 + t700 + t701 + t702 + t703;
-        let t707 = t99 * t704;
-        let t708 = t100 * t705;
-        let t709 = t86 * t706;
-        let t710 = t101 * t704;
-        let t711 = t102 * t705;
-        let t712 = t70.0 * t80.0 * t706;
-        let t713 = t80.0 * t94.1 * t704;
-        (
-            t680,
-            t681,
-            t682,
-            t683,
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
-            t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
-            t696,
-            t697,
-            t698,
-            t699,
-            t700,
-            t701,
-            t702,
-            t703,
-            t704,
-            t705,
-            t706,
-            t707,
-            t708,
-            t709,
-            t710,
-            t711,
-            t712,
-            t713,
-        )
-    };
-    let (
-        t714,
-        t715,
-        t716,
-        t717,
-        t718,
-        t719,
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
-        t725,
-        t726,
-        t727,
-        t728,
-        t729,
-        t730,
-        t731,
-        t732,
-        t733,
-        t734,
-        t735,
-        t736,
-        t737,
-        t738,
-        t739,
-        t740,
-        t741,
-        t742,
-        t743,
-        t744,
-        t745,
-        t746,
-        t747,
-    ) = {
-        let t714 = t80.0 * t94.0 * t705;
-        let t715 = t80.1 * t706;
-        let t716 = t94.0 * t704;
-        let t717 = t94.1 * t705;
-        let t718 = qd[5] * t70.1 * t80.1 * t94.1 - qd[6] * t70.0 * t80.0 * t94.1
-            - qd[7] * t70.0 * t80.1 * t94.0 - qd[5] * t70.0 * t94.0
-            + qd[7] * t70.1 * t94.1;
-        let t719 = qd[6] * t70.0 * t80.0 * t94.0 - qd[5] * t70.1 * t80.1 * t94.0
-            - qd[7] * t70.0 * t80.1 * t94.1 - qd[5] * t70.0 * t94.1
-            - qd[7] * t70.1 * t94.0;
-        let t720 = t33 * t718;
-        let t721 = t35 * t719;
-        let t722 = t36 * t590;
-        let t723 = t101 * t693;
-        let t724 = t102 * t694;
-        let t725 = t70.0 * t80.0 * t696;
-        let t726 = t31 * t718 + t32 * t719 - t33 * t590 + t101 * t687 + t102 * t688
-            + t70.0 * t80.0 * t689;
-        let t727 = t32 * t718 + t34 * t719 + t35 * t590 + t101 * t690 + t102 * t691
-            + t70.0 * t80.0 * t692;
-        let t728 = t721 - t720 + t722 + t723 + t724 + t725;
-        let t729 = t99 * t726;
-        let t730 = t100 * t727;
-        let t731 = t86 * t728;
-        let t732 = qd[7] * t80.0 * t94.0 - qd[6] * t80.1 * t94.1;
-        let t733 = qd[6] * t80.1 * t94.0 + qd[7] * t80.0 * t94.1;
-        let t734 = t33 * t732;
-        let t735 = t35 * t733;
-        let t736 = t675 * qd[6] * t80.0;
-        let t737 = t80.0 * t94.1 * t693;
-        let t738 = t80.0 * t94.0 * t694;
-        let t739 = t80.1 * t696;
-        let t740 = t31 * t732 + t32 * t733 + t311 * qd[6] * t80.0 - t80.0 * t94.1 * t687
-            + t80.0 * t94.0 * t688 + t80.1 * t689;
-        let t741 = t32 * t732 + t34 * t733 - t672 * qd[6] * t80.0 - t80.0 * t94.1 * t690
-            + t80.0 * t94.0 * t691 + t80.1 * t692;
-        let t742 = t735 - t734 - t736 - t737 + t738 + t739;
-        let t743 = t99 * t740;
-        let t744 = t100 * t741;
-        let t745 = t86 * t742;
-        let t746 = t33 * qd[7] * t94.1;
-        let t747 = t672 * qd[7] * t94.0;
-        (
-            t714,
-            t715,
-            t716,
-            t717,
-            t718,
-            t719,
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
-            t725,
-            t726,
-            t727,
-            t728,
-            t729,
-            t730,
-            t731,
-            t732,
-            t733,
-            t734,
-            t735,
-            t736,
-            t737,
-            t738,
-            t739,
-            t740,
-            t741,
-            t742,
-            t743,
-            t744,
-            t745,
-            t746,
-            t747,
-        )
-    };
-    let (
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
-        t754,
-        t755,
-        t756,
-        t757,
-        t758,
-        t759,
-        t760,
-        t761,
-        t762,
-        t763,
-        t764,
-        t765,
-        t766,
-        t767,
-        t768,
-        t769,
-        t770,
-        t771,
-        t772,
-        t773,
-        t774,
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
-        t780,
-        t781,
-    ) = {
-        let t748 = t94.0 * t693;
-        let t749 = t94.1 * t694;
-        let t750 = t31 * qd[7] * t94.1 - t310 * qd[7] * t94.0 + t94.0 * t687
-            + t94.1 * t688;
-        let t751 = t32 * qd[7] * t94.1 - t671 * qd[7] * t94.0 + t94.0 * t690
-            + t94.1 * t691;
-        let t752 = t748 - t746 - t747 + t749;
-        let t753 = t99 * t750;
-        let t754 = t100 * t751;
-        let t755 = t86 * t752;
-        let t756 = t99 * t689;
-        let t757 = t100 * t692;
-        let t758 = t94.1 * t486 - qd[7] * t81 * t94.0 + t94.0 * t382
-            - qd[7] * t72 * t94.1;
-        let t759 = t94.1 * t488 - qd[7] * t83 * t94.0 + t94.0 * t384
-            + qd[7] * t74 * t94.1;
-        let t760 = t103.1 * t758 - qd[8] * t95 * t103.0 - t103.0 * t487
-            - qd[8] * t82 * t103.1;
-        let t761 = t103.0 * t758 + qd[8] * t95 * t103.1 + t103.1 * t487
-            - qd[8] * t82 * t103.0;
-        let t762 = t103.1 * t759 - qd[8] * t97 * t103.0 - t103.0 * t489
-            - qd[8] * t84 * t103.1;
-        let t763 = t103.0 * t759 + qd[8] * t97 * t103.1 + t103.1 * t489
-            - qd[8] * t84 * t103.0;
-        let t764 = t38 * t760;
-        let t765 = t39 * t761;
-        let t766 = t224 * t607;
-        let t767 = t38 * t762;
-        let t768 = t39 * t763;
-        let t769 = t224 * t608;
-        let t770 = t482 + t483 + t485 - t606 + t639 + t767 + t768 - t769;
-        let t771 = t770;
-        let t772 = t771 + qd[2] * t232;
-        let t773 = t405 - t404 + t484 - t605 + t638 + t764 + t765 - t766 - qd[2] * t233;
-        let t774 = t771 + qd[2] * t234;
-        let t775 = t103.1 * t697 - qd[8] * t99 * t103.0 - t103.0 * t504
-            - qd[8] * t86 * t103.1;
-        let t776 = t103.0 * t697 + qd[8] * t99 * t103.1 + t103.1 * t504
-            - qd[8] * t86 * t103.0;
-        let t777 = t38 * t775;
-        let t778 = t39 * t776;
-        let t779 = t224 * t619;
-        let t780 = t502 - t406 - t501 - t618 + t640 + t777 + t778 - t779;
-        let t781 = t233 * t325 - t63 * t770 + t234 * t324
-            - t61 * (t405 - t404 + t484 - t605 + t638 + t764 + t765 - t766);
-        (
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
-            t754,
-            t755,
-            t756,
-            t757,
-            t758,
-            t759,
-            t760,
-            t761,
-            t762,
-            t763,
-            t764,
-            t765,
-            t766,
-            t767,
-            t768,
-            t769,
-            t770,
-            t771,
-            t772,
-            t773,
-            t774,
-            t775,
-            t776,
-            t777,
-            t778,
-            t779,
-            t780,
-            t781,
-        )
-    };
-    let (
-        t782,
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
-        t791,
-        t792,
-        t793,
-        t794,
-        t795,
-        t796,
-        t797,
-        t798,
-        t799,
-        t800,
-        t801,
-        t802,
-        t803,
-        t804,
-        t805,
-        t806,
-        t807,
-        t808,
-        t809,
-        t810,
-        t811,
-        t812,
-        t813,
-        t814,
-        t815,
-    ) = {
-        let t782 = t61 * t780 - t235 * t324 - qd[2] * t63 * t235;
-        let t783 = t63 * t780 - t235 * t325 + qd[2] * t61 * t235;
-        let t784 = t405 - t404 - t407 + t484 - t605 + t638 + t764 + t765 - t766;
-        let t785 = t485 - t606 + t639 + t767 + t768 - t769;
-        let t786 = t502 - t501 - t618 + t640 + t777 + t778 - t779;
-        let t787 = qd[4] * t61 * t65.1 * t238 - t65.0 * t238 * t324 + t61 * t65.0 * t785
-            - t65.0 * t237 * t335 - qd[4] * t64 * t65.1 * t237 - t64 * t65.0 * t784;
-        let t788 = t65.0 * t239 * t335 + qd[4] * t64 * t65.1 * t239 + t64 * t65.0 * t786
-            + qd[4] * t65.0 * t238 - t65.1 * t785 - qd[2] * t241;
-        let t789 = t65.1 * t784 - qd[4] * t65.0 * t237 + t65.0 * t239 * t324
-            - qd[4] * t61 * t65.1 * t239 - t61 * t65.0 * t786 + qd[2] * t240;
-        let t790 = t405 - t404 + t484 - t519 - t605 + t638 + t764 + t765 - t766;
-        let t791 = t482 + t483 + t485 - t521 - t606 + t639 + t767 + t768 - t769;
-        let t792 = t502 - t406 - t501 - t523 - t618 + t640 + t777 + t778 - t779;
-        let t793 = t244 * t382 - t72 * t791 - t243 * t384 - t74 * t790;
-        let t794 = t245 * t384 + t74 * t792 - qd[4] * t65.1 * t70.0 * t244
-            - qd[5] * t65.0 * t70.1 * t244 - t65.0 * t70.0 * t791 - qd[2] * t247;
-        let t795 = qd[4] * t65.1 * t70.0 * t243 + qd[5] * t65.0 * t70.1 * t243
-            + t65.0 * t70.0 * t790 - t245 * t382 + t72 * t792 + qd[2] * t246;
-        let t796 = t405 - t404 + t484 - t605 + t638 - t641 + t764 + t765 - t766;
-        let t797 = t482 + t483 + t485 - t606 + t639 - t643 + t767 + t768 - t769;
-        let t798 = t502 - t406 - t501 - t618 + t640 - t645 + t777 + t778 - t779;
-        let t799 = t250 * t487 + t82 * t797 - t249 * t489 - t84 * t796;
-        let t800 = t251 * t489 + t84 * t798 - t250 * t504 - t86 * t797 - qd[2] * t253;
-        let t801 = t249 * t504 + t86 * t796 - t251 * t487 - t82 * t798 + qd[2] * t252;
-        let t802 = t250 * t607 - t96 * t797 - t249 * t608 - t98 * t796;
-        let t803 = t251 * t608 + t98 * t798 - t250 * t619 - t100 * t797 - qd[2] * t256;
-        let t804 = t249 * t619 + t100 * t796 - t251 * t607 + t96 * t798 + qd[2] * t255;
-        let t805 = t37 * t773;
-        let t806 = t233 * t772;
-        let t807 = t232 * t773;
-        let t808 = t234 * t773;
-        let t809 = t63 * t235 * t773;
-        let t810 = t241 * t773;
-        let t811 = t247 * t773;
-        let t812 = t253 * t773;
-        let t813 = t256 * t773;
-        let t814 = t233 * t774;
-        let t815 = t233 * t782;
-        (
-            t782,
-            t783,
-            t784,
-            t785,
-            t786,
-            t787,
-            t788,
-            t789,
-            t790,
-            t791,
-            t792,
-            t793,
-            t794,
-            t795,
-            t796,
-            t797,
-            t798,
-            t799,
-            t800,
-            t801,
-            t802,
-            t803,
-            t804,
-            t805,
-            t806,
-            t807,
-            t808,
-            t809,
-            t810,
-            t811,
-            t812,
-            t813,
-            t814,
-            t815,
-        )
-    };
-    let (
-        t816,
-        t817,
-        t818,
-        t819,
-        t820,
-        t821,
-        t822,
-        t823,
-        t824,
-        t825,
-        t826,
-        t827,
-        t828,
-        t829,
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
-        t837,
-        t838,
-        t839,
-        t840,
-        t841,
-        t842,
-        t843,
-        t844,
-        t845,
-        t846,
-        t847,
-        t848,
-        t849,
-    ) = {
-        let t816 = t233 * t788;
-        let t817 = t233 * t794;
-        let t818 = t233 * t800;
-        let t819 = t233 * t803;
-        let t820 = qd[2] * t108 + qd[3] * t108 + qd[4] * t110 - qd[5] * t112
-            + qd[6] * t94.0 * t103.1 - qd[7] * t103.0;
-        let t821 = qd[2] * t109 + qd[3] * t109 + qd[4] * t111 + qd[5] * t113
-            + qd[6] * t94.0 * t103.0 + qd[7] * t103.1;
-        let t822 = qd[2] * t100 + qd[3] * t100 + qd[4] * t102 + qd[5] * t80.0 * t94.0
-            + qd[6] * t94.1 + qd[8];
-        let t823 = t41 * t821;
-        let t824 = t44 * t822;
-        let t825 = t42 * t820;
-        let t826 = t316 * t822;
-        let t827 = t42 * t821;
-        let t828 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t829 = t41 * t822;
-        let t830 = t313 * t820;
-        let t831 = t312 * t821;
-        let t832 = t44 * t820;
-        let t833 = t315 * t822;
-        let t834 = t40 * t821;
-        let t835 = t316 * t820;
-        let t836 = t43 * t822;
-        let t837 = t313 * t821;
-        let t838 = t828 * t820;
-        let t839 = t314 * t821;
-        let t840 = t312 * t822;
-        let t841 = t45 * t820;
-        let t842 = t829 - t831 + t323 * (t827 - t826 - ((t829 - t831)));
-        let t843 = t825 + t833
-            + t323
-                * (t825 - ((t825 + t833))
-                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t821
-                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t822);
-        let t844 = t834 + t835
-            + t323
-                * (t45 * t821 - ((t43 * t821 - t41 * t820 + t824)) - t313 * t822
-                    - ((t834 + t835)));
-        let t845 = t837 - t836
-            - t323
-                * ((t825 - t44 * t821 - t45 * t822) + t40 * t822 + t312 * t820
-                    + (t837 - t836));
-        let t846 = t323 * (t829 + t830 + (t826 + t832)) - t826 - t832;
-        let t847 = t323
-            * ((t823 + t838) - t823
-                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t820
-                - nalgebra::convert::<f64, T>(0.001177404_f64) * t822) - t823 - t838;
-        let t848 = t824 - t839
-            + t323
-                * (t824 - ((t824 - t839))
-                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t820
-                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t821);
-        let t849 = t840 + t841
-            + t323
-                * (t316 * t821 - ((t40 * t820 - t823 - t42 * t822)) + t43 * t820
-                    - ((t840 + t841)));
-        (
-            t816,
-            t817,
-            t818,
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
-            t825,
-            t826,
-            t827,
-            t828,
-            t829,
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
-            t836,
-            t837,
-            t838,
-            t839,
-            t840,
-            t841,
-            t842,
-            t843,
-            t844,
-            t845,
-            t846,
-            t847,
-            t848,
-            t849,
-        )
-    };
-    let (
-        t850,
-        t851,
-        t852,
-        t853,
-        t854,
-        t855,
-        t856,
-        t857,
-        t858,
-        t859,
-        t860,
-        t861,
-        t862,
-        t863,
-        t864,
-        t865,
-        t866,
-        t867,
-        t868,
-        t869,
-        t870,
-        t871,
-        t872,
-        t873,
-        t874,
-        t875,
-        t876,
-        t877,
-        t878,
-        t879,
-        t880,
-        t881,
-        t882,
-        t883,
-    ) = {
-        let t850 = t323 * (t831 + t832 + (t827 + t830));
-        let t851 = t827 + t830 - t850;
-        let t852 = t100 * t851;
-        let t853 = t40 * t775 - t41 * t776 - t312 * t619 + t108 * t842 + t109 * t843
-            - t100 * t844;
-        let t854 = t43 * t776 - t41 * t775 + t313 * t619 + t108 * t845 + t109 * t846
-            - t100 * t847;
-        let t855 = t42 * t775 - t44 * t776 - t314 * t619 + t108 * t848 + t109 * t849
-            - t100 * t851;
-        let t856 = t108 * t853;
-        let t857 = t109 * t854;
-        let t858 = t100 * t855;
-        let t859 = t110 * t853;
-        let t860 = t111 * t854;
-        let t861 = t102 * t855;
-        let t862 = t112 * t853;
-        let t863 = t113 * t854;
-        let t864 = t80.0 * t94.0 * t855;
-        let t865 = t94.0 * t103.1 * t853;
-        let t866 = t94.0 * t103.0 * t854;
-        let t867 = t94.1 * t855;
-        let t868 = t103.0 * t853;
-        let t869 = t103.1 * t854;
-        let t870 = t855;
-        let t871 = t103.1 * t718 - qd[8] * t101 * t103.0 - qd[5] * t70.1 * t80.0 * t103.0
-            - qd[6] * t70.0 * t80.1 * t103.0 - qd[8] * t70.0 * t80.0 * t103.1;
-        let t872 = t103.0 * t718 + qd[8] * t101 * t103.1 + qd[5] * t70.1 * t80.0 * t103.1
-            + qd[6] * t70.0 * t80.1 * t103.1 - qd[8] * t70.0 * t80.0 * t103.0;
-        let t873 = t40 * t871 - t41 * t872 - t312 * t719 + t110 * t842 + t111 * t843
-            - t102 * t844;
-        let t874 = t43 * t872 - t41 * t871 + t313 * t719 + t110 * t845 + t111 * t846
-            - t102 * t847;
-        let t875 = t42 * t871 - t44 * t872 - t314 * t719 + t110 * t848 + t111 * t849
-            - t102 * t851;
-        let t876 = t108 * t873;
-        let t877 = t109 * t874;
-        let t878 = t100 * t875;
-        let t879 = qd[7] * t80.0 * t94.0 * t103.1 - qd[6] * t80.1 * t94.1 * t103.1
-            + qd[8] * t80.0 * t94.1 * t103.0 + qd[6] * t80.0 * t103.0
-            - qd[8] * t80.1 * t103.1;
-        let t880 = qd[7] * t80.0 * t94.0 * t103.0 - qd[6] * t80.1 * t94.1 * t103.0
-            - qd[8] * t80.0 * t94.1 * t103.1 - qd[6] * t80.0 * t103.1
-            - qd[8] * t80.1 * t103.0;
-        let t881 = qd[6] * t80.1 * t94.0 + qd[7] * t80.0 * t94.1;
-        let t882 = t40 * t879 - t41 * t880 - t42 * t881 - t112 * t842 + t113 * t843
-            - t80.0 * t94.0 * t844;
-        let t883 = t43 * t880 - t41 * t879 + t44 * t881 - t112 * t845 + t113 * t846
-            - t80.0 * t94.0 * t847;
-        (
-            t850,
-            t851,
-            t852,
-            t853,
-            t854,
-            t855,
-            t856,
-            t857,
-            t858,
-            t859,
-            t860,
-            t861,
-            t862,
-            t863,
-            t864,
-            t865,
-            t866,
-            t867,
-            t868,
-            t869,
-            t870,
-            t871,
-            t872,
-            t873,
-            t874,
-            t875,
-            t876,
-            t877,
-            t878,
-            t879,
-            t880,
-            t881,
-            t882,
-            t883,
-        )
-    };
-    let (
-        t884,
-        t885,
-        t886,
-        t887,
-        t888,
-        t889,
-        t890,
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
-        t896,
-        t897,
-        t898,
-        t899,
-        t900,
-        t901,
-        t902,
-        t903,
-        t904,
-        t905,
-        t906,
-        t907,
-        t908,
-        t909,
-        t910,
-        t911,
-        t912,
-        t913,
-        t914,
-        t915,
-        t916,
-        t917,
-    ) = {
-        let t884 = t42 * t879 - t44 * t880 - t45 * t881 - t112 * t848 + t113 * t849
-            - t80.0 * t94.0 * t851;
-        let t885 = t108 * t882;
-        let t886 = t109 * t883;
-        let t887 = t100 * t884;
-        let t888 = qd[7] * t94.1 * t103.1 - qd[8] * t94.0 * t103.0;
-        let t889 = qd[7] * t94.1 * t103.0 + qd[8] * t94.0 * t103.1;
-        let t890 = t40 * t888 - t41 * t889 + t42 * qd[7] * t94.0 + t94.0 * t103.1 * t842
-            + t94.0 * t103.0 * t843 - t94.1 * t844;
-        let t891 = t43 * t889 - t41 * t888 - t44 * qd[7] * t94.0 + t94.0 * t103.1 * t845
-            + t94.0 * t103.0 * t846 - t94.1 * t847;
-        let t892 = t42 * t888 - t44 * t889 + t45 * qd[7] * t94.0 + t94.0 * t103.1 * t848
-            + t94.0 * t103.0 * t849 - t94.1 * t851;
-        let t893 = t108 * t890;
-        let t894 = t109 * t891;
-        let t895 = t100 * t892;
-        let t896 = t316 * qd[8] * t103.0 - t315 * qd[8] * t103.1 - t103.0 * t842
-            + t103.1 * t843;
-        let t897 = t316 * qd[8] * t103.1 - t828 * qd[8] * t103.0 - t103.0 * t845
-            + t103.1 * t846;
-        let t898 = t313 * qd[8] * t103.0 - t312 * qd[8] * t103.1 - t103.0 * t848
-            + t103.1 * t849;
-        let t899 = t108 * t896;
-        let t900 = t109 * t897;
-        let t901 = t100 * t898;
-        let t902 = t108 * t844;
-        let t903 = t109 * t847;
-        let t904 = t114 * t760;
-        let t905 = t114 * t762;
-        let t906 = t47
-            * (t118.1 * t760 - qd[9] * t104 * t118.0 - t118.0 * t607
-                + qd[9] * t96 * t118.1);
-        let t907 = t48
-            * (t118.0 * t760 + qd[9] * t104 * t118.1 + t118.1 * t607
-                + qd[9] * t96 * t118.0);
-        let t908 = t260 * t761;
-        let t909 = t47
-            * (t118.1 * t762 - qd[9] * t106 * t118.0 - t118.0 * t608
-                - qd[9] * t98 * t118.1);
-        let t910 = t48
-            * (qd[9] * t98 * t118.0 - t118.0 * t762 - qd[9] * t106 * t118.1
-                - t118.1 * t608);
-        let t911 = t260 * t763;
-        let t912 = t482 + t483 + t485 - t606 + t639 + t905 + t909 + t910 - t911;
-        let t913 = t912;
-        let t914 = t913 + qd[2] * t268;
-        let t915 = t405 - t404 + t484 - t605 + t638 + t904 + t906 - t907 - t908
-            - qd[2] * t269;
-        let t916 = t913 + qd[2] * t270;
-        let t917 = t114 * t775;
-        (
-            t884,
-            t885,
-            t886,
-            t887,
-            t888,
-            t889,
-            t890,
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
-            t896,
-            t897,
-            t898,
-            t899,
-            t900,
-            t901,
-            t902,
-            t903,
-            t904,
-            t905,
-            t906,
-            t907,
-            t908,
-            t909,
-            t910,
-            t911,
-            t912,
-            t913,
-            t914,
-            t915,
-            t916,
-            t917,
-        )
-    };
-    let (
-        t918,
-        t919,
-        t920,
-        t921,
-        t922,
-        t923,
-        t924,
-        t925,
-        t926,
-        t927,
-        t928,
-        t929,
-        t930,
-        t931,
-        t932,
-        t933,
-        t934,
-        t935,
-        t936,
-        t937,
-        t938,
-        t939,
-        t940,
-        t941,
-        t942,
-        t943,
-        t944,
-        t945,
-        t946,
-        t947,
-        t948,
-        t949,
-        t950,
-        t951,
-    ) = {
-        let t918 = t118.1 * t775 - qd[9] * t108 * t118.0 - t118.0 * t619
-            - qd[9] * t100 * t118.1;
-        let t919 = qd[9] * t100 * t118.0 - t118.0 * t775 - qd[9] * t108 * t118.1
-            - t118.1 * t619;
-        let t920 = t47 * t918;
-        let t921 = t48 * t919;
-        let t922 = t260 * t776;
-        let t923 = t502 - t406 - t501 - t618 + t640 + t917 + t920 + t921 - t922;
-        let t924 = t269 * t325 - t63 * t912 + t270 * t324
-            - t61 * (t405 - t404 + t484 - t605 + t638 + t904 + t906 - t907 - t908);
-        let t925 = t61 * t923 - t271 * t324 - qd[2] * t63 * t271;
-        let t926 = t63 * t923 - t271 * t325 + qd[2] * t61 * t271;
-        let t927 = t405 - t404 - t407 + t484 - t605 + t638 + t904 + t906 - t907 - t908;
-        let t928 = t485 - t606 + t639 + t905 + t909 + t910 - t911;
-        let t929 = t502 - t501 - t618 + t640 + t917 + t920 + t921 - t922;
-        let t930 = qd[4] * t61 * t65.1 * t274 - t65.0 * t274 * t324 + t61 * t65.0 * t928
-            - t65.0 * t273 * t335 - qd[4] * t64 * t65.1 * t273 - t64 * t65.0 * t927;
-        let t931 = t65.0 * t275 * t335 + qd[4] * t64 * t65.1 * t275 + t64 * t65.0 * t929
-            + qd[4] * t65.0 * t274 - t65.1 * t928 - qd[2] * t277;
-        let t932 = t65.1 * t927 - qd[4] * t65.0 * t273 + t65.0 * t275 * t324
-            - qd[4] * t61 * t65.1 * t275 - t61 * t65.0 * t929 + qd[2] * t276;
-        let t933 = t405 - t404 + t484 - t519 - t605 + t638 + t904 + t906 - t907 - t908;
-        let t934 = t482 + t483 + t485 - t521 - t606 + t639 + t905 + t909 + t910 - t911;
-        let t935 = t502 - t406 - t501 - t523 - t618 + t640 + t917 + t920 + t921 - t922;
-        let t936 = t280 * t382 - t72 * t934 - t279 * t384 - t74 * t933;
-        let t937 = t281 * t384 + t74 * t935 - qd[4] * t65.1 * t70.0 * t280
-            - qd[5] * t65.0 * t70.1 * t280 - t65.0 * t70.0 * t934 - qd[2] * t283;
-        let t938 = qd[4] * t65.1 * t70.0 * t279 + qd[5] * t65.0 * t70.1 * t279
-            + t65.0 * t70.0 * t933 - t281 * t382 + t72 * t935 + qd[2] * t282;
-        let t939 = t405 - t404 + t484 - t605 + t638 - t641 + t904 + t906 - t907 - t908;
-        let t940 = t482 + t483 + t485 - t606 + t639 - t643 + t905 + t909 + t910 - t911;
-        let t941 = t502 - t406 - t501 - t618 + t640 - t645 + t917 + t920 + t921 - t922;
-        let t942 = t286 * t487 + t82 * t940 - t285 * t489 - t84 * t939;
-        let t943 = t287 * t489 + t84 * t941 - t286 * t504 - t86 * t940 - qd[2] * t289;
-        let t944 = t285 * t504 + t86 * t939 - t287 * t487 - t82 * t941 + qd[2] * t288;
-        let t945 = t286 * t607 - t96 * t940 - t285 * t608 - t98 * t939;
-        let t946 = t287 * t608 + t98 * t941 - t286 * t619 - t100 * t940 - qd[2] * t292;
-        let t947 = t285 * t619 + t100 * t939 - t287 * t607 + t96 * t941 + qd[2] * t291;
-        let t948 = t405 - t404 + t484 - t605 + t638 + t904 + t906 - t907 - t908
-            - ((t405 - t404 + t484 - t605 + t638 + t904));
-        let t949 = t482 + t483 + t485 - t606 + t639 + t905 + t909 + t910 - t911
-            - ((t482 + t483 + t485 - t606 + t639 + t905));
-        let t950 = t502 - t406 - t501 - t618 + t640 + t917 + t920 + t921 - t922
-            - ((t502 - t406 - t501 - t618 + t640 + t917));
-        let t951 = t294 * t763 - t295 * t761 - t105 * t949 + t107 * t948;
-        (
-            t918,
-            t919,
-            t920,
-            t921,
-            t922,
-            t923,
-            t924,
-            t925,
-            t926,
-            t927,
-            t928,
-            t929,
-            t930,
-            t931,
-            t932,
-            t933,
-            t934,
-            t935,
-            t936,
-            t937,
-            t938,
-            t939,
-            t940,
-            t941,
-            t942,
-            t943,
-            t944,
-            t945,
-            t946,
-            t947,
-            t948,
-            t949,
-            t950,
-            t951,
-        )
-    };
-    let (
-        t952,
-        t953,
-        t954,
-        t955,
-        t956,
-        t957,
-        t958,
-        t959,
-        t960,
-        t961,
-        t962,
-        t963,
-        t964,
-        t965,
-        t966,
-        t967,
-        t968,
-        t969,
-        t970,
-        t971,
-        t972,
-        t973,
-        t974,
-        t975,
-        t976,
-        t977,
-        t978,
-        t979,
-        t980,
-        t981,
-        t982,
-        t983,
-        t984,
-        t985,
-    ) = {
-        let t952 = t295 * t776 - t296 * t763 - t107 * t950 + t109 * t949 - qd[2] * t298;
-        let t953 = t296 * t761 - t294 * t776 - t109 * t948 + t105 * t950 + qd[2] * t297;
-        let t954 = t46 * t915;
-        let t955 = t269 * t914;
-        let t956 = t268 * t915;
-        let t957 = t270 * t915;
-        let t958 = t63 * t271 * t915;
-        let t959 = t277 * t915;
-        let t960 = t283 * t915;
-        let t961 = t289 * t915;
-        let t962 = t292 * t915;
-        let t963 = t298 * t915;
-        let t964 = t269 * t916;
-        let t965 = t269 * t925;
-        let t966 = t269 * t931;
-        let t967 = t269 * t937;
-        let t968 = t269 * t943;
-        let t969 = t269 * t946;
-        let t970 = t269 * t952;
-        let t971 = qd[2] * t119 + qd[3] * t119 + qd[4] * t121 - qd[5] * t123
-            + qd[6] * t125 - qd[7] * t103.0 * t118.1 - qd[8] * t118.0;
-        let t972 = qd[5] * t124 - qd[2] * t120 - qd[3] * t120 - qd[4] * t122
-            - qd[6] * t126 + qd[7] * t103.0 * t118.0 - qd[8] * t118.1;
-        let t973 = qd[9] - qd[2] * t109 - qd[3] * t109 - qd[4] * t111 - qd[5] * t113
-            - qd[6] * t94.0 * t103.0 - qd[7] * t103.1;
-        let t974 = t50 * t972;
-        let t975 = t53 * t973;
-        let t976 = t51 * t971;
-        let t977 = t321 * t973;
-        let t978 = t51 * t972;
-        let t979 = t50 * t973;
-        let t980 = t318 * t971;
-        let t981 = t317 * t972;
-        let t982 = t53 * t971;
-        let t983 = t320 * t973;
-        let t984 = t49 * t972;
-        let t985 = t321 * t971;
-        (
-            t952,
-            t953,
-            t954,
-            t955,
-            t956,
-            t957,
-            t958,
-            t959,
-            t960,
-            t961,
-            t962,
-            t963,
-            t964,
-            t965,
-            t966,
-            t967,
-            t968,
-            t969,
-            t970,
-            t971,
-            t972,
-            t973,
-            t974,
-            t975,
-            t976,
-            t977,
-            t978,
-            t979,
-            t980,
-            t981,
-            t982,
-            t983,
-            t984,
-            t985,
-        )
-    };
-    let (
-        t986,
-        t987,
-        t988,
-        t989,
-        t990,
-        t991,
-        t992,
-        t993,
-        t994,
-        t995,
-        t996,
-        t997,
-        t998,
-        t999,
-        t1000,
-        t1001,
-        t1002,
-        t1003,
-        t1004,
-        t1005,
-        t1006,
-        t1007,
-        t1008,
-        t1009,
-        t1010,
-        t1011,
-        t1012,
-        t1013,
-        t1014,
-        t1015,
-        t1016,
-        t1017,
-        t1018,
-        t1019,
-    ) = {
-        let t986 = t52 * t973;
-        let t987 = t318 * t972;
-        let t988 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t971;
-        let t989 = t319 * t972;
-        let t990 = t317 * t973;
-        let t991 = t54 * t971;
-        let t992 = t981 - t979 + t323 * (t977 - t978 - ((t981 - t979)));
-        let t993 = t323
-            * ((t976 + t983) - t976
-                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t972
-                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t973) - t976
-            - t983;
-        let t994 = t984 + t985
-            + t323
-                * (t54 * t972 - ((t52 * t972 - t50 * t971 + t975)) - t318 * t973
-                    - ((t984 + t985)));
-        let t995 = t986 - t987
-            + t323
-                * (t49 * t973 - ((t53 * t972 - t976 + t54 * t973)) + t317 * t971
-                    - ((t986 - t987)));
-        let t996 = t977 + t982 - t323 * (t979 + t980 + (t977 + t982));
-        let t997 = t323
-            * ((t974 + t988) - t974
-                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t971
-                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t973) - t974
-            - t988;
-        let t998 = t975 - t989
-            + t323
-                * (t975 - ((t975 - t989))
-                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t971
-                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t972);
-        let t999 = t990 + t991
-            + t323
-                * (t321 * t972 - ((t49 * t971 - t974 - t51 * t973)) + t52 * t971
-                    - ((t990 + t991)));
-        let t1000 = t323 * (t981 + t982 + (t978 + t980));
-        let t1001 = t1000 - t978 - t980;
-        let t1002 = t51 * t918;
-        let t1003 = t53 * t919;
-        let t1004 = t319 * t776;
-        let t1005 = t119 * t998;
-        let t1006 = t120 * t999;
-        let t1007 = t109 * t1001;
-        let t1008 = t49 * t918 - t50 * t919 + t317 * t776 + t119 * t992 - t120 * t993
-            - t109 * t994;
-        let t1009 = t52 * t919 - t50 * t918 - t318 * t776 + t119 * t995 - t120 * t996
-            - t109 * t997;
-        let t1010 = t1003 - t1002 - t1004 + t1005 - t1006 - t1007;
-        let t1011 = t119 * t1008;
-        let t1012 = t120 * t1009;
-        let t1013 = t109 * t1010;
-        let t1014 = t121 * t1008;
-        let t1015 = t122 * t1009;
-        let t1016 = t111 * t1010;
-        let t1017 = t123 * t1008;
-        let t1018 = t124 * t1009;
-        let t1019 = t113 * t1010;
-        (
-            t986,
-            t987,
-            t988,
-            t989,
-            t990,
-            t991,
-            t992,
-            t993,
-            t994,
-            t995,
-            t996,
-            t997,
-            t998,
-            t999,
-            t1000,
-            t1001,
-            t1002,
-            t1003,
-            t1004,
-            t1005,
-            t1006,
-            t1007,
-            t1008,
-            t1009,
-            t1010,
-            t1011,
-            t1012,
-            t1013,
-            t1014,
-            t1015,
-            t1016,
-            t1017,
-            t1018,
-            t1019,
-        )
-    };
-    let (
-        t1020,
-        t1021,
-        t1022,
-        t1023,
-        t1024,
-        t1025,
-        t1026,
-        t1027,
-        t1028,
-        t1029,
-        t1030,
-        t1031,
-        t1032,
-        t1033,
-        t1034,
-        t1035,
-        t1036,
-        t1037,
-        t1038,
-        t1039,
-        t1040,
-        t1041,
-        t1042,
-        t1043,
-        t1044,
-        t1045,
-        t1046,
-        t1047,
-        t1048,
-        t1049,
-        t1050,
-        t1051,
-        t1052,
-        t1053,
-    ) = {
-        let t1020 = t125 * t1008;
-        let t1021 = t126 * t1009;
-        let t1022 = t94.0 * t103.0 * t1010;
-        let t1023 = t103.0 * t118.1 * t1008;
-        let t1024 = t103.0 * t118.0 * t1009;
-        let t1025 = t103.1 * t1010;
-        let t1026 = t118.0 * t1008;
-        let t1027 = t118.1 * t1009;
-        let t1028 = t118.1 * t871 - qd[9] * t110 * t118.0 - t118.0 * t719
-            - qd[9] * t102 * t118.1;
-        let t1029 = qd[9] * t102 * t118.0 - t118.0 * t871 - qd[9] * t110 * t118.1
-            - t118.1 * t719;
-        let t1030 = t51 * t1028;
-        let t1031 = t53 * t1029;
-        let t1032 = t319 * t872;
-        let t1033 = t121 * t998;
-        let t1034 = t122 * t999;
-        let t1035 = t111 * t1001;
-        let t1036 = t49 * t1028 - t50 * t1029 + t317 * t872 + t121 * t992 - t122 * t993
-            - t111 * t994;
-        let t1037 = t52 * t1029 - t50 * t1028 - t318 * t872 + t121 * t995 - t122 * t996
-            - t111 * t997;
-        let t1038 = t1031 - t1030 - t1032 + t1033 - t1034 - t1035;
-        let t1039 = t119 * t1036;
-        let t1040 = t120 * t1037;
-        let t1041 = t109 * t1038;
-        let t1042 = t118.1 * t879 + qd[9] * t112 * t118.0
-            - qd[6] * t80.1 * t94.0 * t118.0 - qd[7] * t80.0 * t94.1 * t118.0
-            - qd[9] * t80.0 * t94.0 * t118.1;
-        let t1043 = qd[9] * t112 * t118.1 - t118.0 * t879
-            - qd[6] * t80.1 * t94.0 * t118.1 - qd[7] * t80.0 * t94.1 * t118.1
-            + qd[9] * t80.0 * t94.0 * t118.0;
-        let t1044 = t51 * t1042;
-        let t1045 = t53 * t1043;
-        let t1046 = t319 * t880;
-        let t1047 = t123 * t998;
-        let t1048 = t124 * t999;
-        let t1049 = t113 * t1001;
-        let t1050 = t49 * t1042 - t50 * t1043 + t317 * t880 - t123 * t992 + t124 * t993
-            - t113 * t994;
-        let t1051 = t52 * t1043 - t50 * t1042 - t318 * t880 - t123 * t995 + t124 * t996
-            - t113 * t997;
-        let t1052 = t1045 - t1044 - t1046 - t1047 + t1048 - t1049;
-        let t1053 = t119 * t1050;
-        (
-            t1020,
-            t1021,
-            t1022,
-            t1023,
-            t1024,
-            t1025,
-            t1026,
-            t1027,
-            t1028,
-            t1029,
-            t1030,
-            t1031,
-            t1032,
-            t1033,
-            t1034,
-            t1035,
-            t1036,
-            t1037,
-            t1038,
-            t1039,
-            t1040,
-            t1041,
-            t1042,
-            t1043,
-            t1044,
-            t1045,
-            t1046,
-            t1047,
-            t1048,
-            t1049,
-            t1050,
-            t1051,
-            t1052,
-            t1053,
-        )
-    };
-    let (
-        t1054,
-        t1055,
-        t1056,
-        t1057,
-        t1058,
-        t1059,
-        t1060,
-        t1061,
-        t1062,
-        t1063,
-        t1064,
-        t1065,
-        t1066,
-        t1067,
-        t1068,
-        t1069,
-        t1070,
-        t1071,
-        t1072,
-        t1073,
-        t1074,
-        t1075,
-        t1076,
-        t1077,
-        t1078,
-        t1079,
-        t1080,
-        t1081,
-        t1082,
-        t1083,
-        t1084,
-        t1085,
-        t1086,
-        t1087,
-    ) = {
-        let t1054 = t120 * t1051;
-        let t1055 = t109 * t1052;
-        let t1056 = qd[7] * t94.1 * t103.1 * t118.1 - qd[8] * t94.0 * t103.0 * t118.1
-            - qd[9] * t94.0 * t103.1 * t118.0 + qd[7] * t94.0 * t118.0
-            - qd[9] * t94.1 * t118.1;
-        let t1057 = qd[8] * t94.0 * t103.0 * t118.0 - qd[7] * t94.1 * t103.1 * t118.0
-            - qd[9] * t94.0 * t103.1 * t118.1 + qd[7] * t94.0 * t118.1
-            + qd[9] * t94.1 * t118.0;
-        let t1058 = qd[7] * t94.1 * t103.0 + qd[8] * t94.0 * t103.1;
-        let t1059 = t51 * t1056;
-        let t1060 = t53 * t1057;
-        let t1061 = t54 * t1058;
-        let t1062 = t125 * t998;
-        let t1063 = t126 * t999;
-        let t1064 = t94.0 * t103.0 * t1001;
-        let t1065 = t49 * t1056 - t50 * t1057 + t51 * t1058 + t125 * t992 - t126 * t993
-            - t94.0 * t103.0 * t994;
-        let t1066 = t52 * t1057 - t50 * t1056 - t53 * t1058 + t125 * t995 - t126 * t996
-            - t94.0 * t103.0 * t997;
-        let t1067 = t1060 - t1059 - t1061 + t1062 - t1063 - t1064;
-        let t1068 = t119 * t1065;
-        let t1069 = t120 * t1066;
-        let t1070 = t109 * t1067;
-        let t1071 = qd[9] * t103.0 * t118.0 - qd[8] * t103.1 * t118.1;
-        let t1072 = qd[8] * t103.1 * t118.0 + qd[9] * t103.0 * t118.1;
-        let t1073 = t51 * t1071;
-        let t1074 = t53 * t1072;
-        let t1075 = t54 * qd[8] * t103.0;
-        let t1076 = t103.0 * t118.1 * t998;
-        let t1077 = t103.0 * t118.0 * t999;
-        let t1078 = t103.1 * t1001;
-        let t1079 = t49 * t1071 - t50 * t1072 - t51 * qd[8] * t103.0
-            - t103.0 * t118.1 * t992 + t103.0 * t118.0 * t993 - t103.1 * t994;
-        let t1080 = t52 * t1072 - t50 * t1071 + t53 * qd[8] * t103.0
-            - t103.0 * t118.1 * t995 + t103.0 * t118.0 * t996 - t103.1 * t997;
-        let t1081 = t1074 - t1073 + t1075 - t1076 + t1077 - t1078;
-        let t1082 = t119 * t1079;
-        let t1083 = t120 * t1080;
-        let t1084 = t109 * t1081;
-        let t1085 = t317 * qd[9] * t118.1;
-        let t1086 = t53 * qd[9] * t118.0;
-        let t1087 = t118.0 * t998;
-        (
-            t1054,
-            t1055,
-            t1056,
-            t1057,
-            t1058,
-            t1059,
-            t1060,
-            t1061,
-            t1062,
-            t1063,
-            t1064,
-            t1065,
-            t1066,
-            t1067,
-            t1068,
-            t1069,
-            t1070,
-            t1071,
-            t1072,
-            t1073,
-            t1074,
-            t1075,
-            t1076,
-            t1077,
-            t1078,
-            t1079,
-            t1080,
-            t1081,
-            t1082,
-            t1083,
-            t1084,
-            t1085,
-            t1086,
-            t1087,
-        )
-    };
-    let (
-        t1088,
-        t1089,
-        t1090,
-        t1091,
-        t1092,
-        t1093,
-        t1094,
-        t1095,
-        t1096,
-        t1097,
-        t1098,
-        t1099,
-        t1100,
-        t1101,
-        t1102,
-        t1103,
-        t1104,
-        t1105,
-        t1106,
-        t1107,
-        t1108,
-        t1109,
-        t1110,
-        t1111,
-        t1112,
-    ) = {
-        let t1088 = t118.1 * t999;
-        let t1089 = t320 * qd[9] * t118.1 + t50 * qd[9] * t118.0 + t118.0 * t992
-            + t118.1 * t993;
-        let t1090 = t321 * qd[9] * t118.1 + t52 * qd[9] * t118.0 - t118.0 * t995
-            - t118.1 * t996;
-        let t1091 = t1085 + t1086 - t1087 - t1088;
-        let t1092 = t119 * t1089;
-        let t1093 = t120 * t1090;
-        let t1094 = t109 * t1091;
-        let t1095 = t119 * t994;
-        let t1096 = t120 * t997;
-        let t1097 = nalgebra::convert::<f64, T>(0.874409393878635_f64) * qd[2]
-            - t0 * t327 - t3 * t341 - t11 * t393 - t21 * t498 - t29 * t615 - t37 * t772
-            - t46 * t914;
-        let t1098 = t330 + t346 + t414 + t528 + t650 + t805 + t954
-            + nalgebra::convert::<f64, T>(0.0036234897721241777_f64) * qd[2];
-        let t1099 = t0 * t329 + t3 * t343 + t11 * t395 + t21 * t500 + t29 * t617
-            + t37 * t774 + t46 * t916;
-        let t1100 = t330 + t346 + t414 + t528 + t650 + t805 + t954;
-        let t1101 = t11 * t402 - t3 * t344 + t21 * t511 + t29 * t624 + t37 * t782
-            + t46 * t925;
-        let t1102 = t3 * t345 + t11 * t403 + t21 * t512 + t29 * t625 + t37 * t783
-            + t46 * t926;
-        let t1103 = t11 * t412 + t21 * t517 + t29 * t630 + t37 * t788 + t46 * t931;
-        let t1104 = t11 * t413 + t21 * t518 + t29 * t631 + t37 * t789 + t46 * t932;
-        let t1105 = t21 * t526 + t29 * t636 + t37 * t794 + t46 * t937;
-        let t1106 = t21 * t527 + t29 * t637 + t37 * t795 + t46 * t938;
-        let t1107 = t29 * t648 + t37 * t800 + t46 * t943;
-        let t1108 = t29 * t649 + t37 * t801 + t46 * t944;
-        let t1109 = t37 * t803 + t46 * t946;
-        let t1110 = t37 * t804 + t46 * t947;
-        let t1111 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
-        let t1112 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
-        (
-            t1088,
-            t1089,
-            t1090,
-            t1091,
-            t1092,
-            t1093,
-            t1094,
-            t1095,
-            t1096,
-            t1097,
-            t1098,
-            t1099,
-            t1100,
-            t1101,
-            t1102,
-            t1103,
-            t1104,
-            t1105,
-            t1106,
-            t1107,
-            t1108,
-            t1109,
-            t1110,
-            t1111,
-            t1112,
-        )
+    let (t675, t676, t677, t678, t679, t680, t681, t682, t683, t684, t685) = {
+        let t675 = qd[6] * t25.1 * t233 + t25.0 * t665 + qd[6] * t25.0 * t28.0 * t229
+            - qd[8] * t25.1 * t28.1 * t229 + t25.1 * t28.0 * t658;
+        let t676 = (qd[6] * t25.1 * t236 + t25.0 * t671 - qd[6] * t25.0 * t237
+            + t25.1 * t672);
+        let t677 = t662 - t661 + t663 + t664 + t668 - t669 + t670 + t23 * t675;
+        let t678 = t22.1 * t674 - qd[5] * t22.0 * t239 + qd[5] * t22.1 * t234
+            - t22.0 * t666;
+        let t679 = qd[5] * t22.1 * t239 + t22.0 * t674 + qd[5] * t22.0 * t234
+            + t22.1 * t666;
+        let t680 = t19.1 * t678 - qd[4] * t19.0 * t242 - qd[4] * t19.1 * t240
+            - t19.0 * t675;
+        let t681 = (qd[4] * t19.1 * (t22.1 * t238 - t22.0 * t241 - t20 * t243)
+            + t19.0
+                * (t22.1 * t673 - qd[5] * t22.0 * t238 - qd[5] * t22.1 * t241
+                    - t22.0 * t677 - t20 * t679)
+            - qd[4] * t19.0 * (t235 + (t25.0 * t236 + t25.1 * t237))
+            - t19.1 * (t667 - t676));
+        let t682 = t17 * t680 - t244 * t247 - t243 * t249 - t18 * t679;
+        let t683 = t244 * t249 + t18 * t680 - t243 * t247 + t17 * t679;
+        let t684 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
+        let t685 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
+        (t675, t676, t677, t678, t679, t680, t681, t682, t683, t684, t685)
     };
     let mut out0 = nalgebra::SMatrix::<T, 10, 10>::zeros();
-    out0[(0, 0)] = -(t1112 * qd[2] * t322.1 * t322.0);
-    out0[(0, 1)] = t1111 * qd[2] * t322.1 * t322.1;
-    out0[(0, 2)] = t322.1 * t1097 - t322.0 * t1098;
-    out0[(0, 3)] = -(t322.1 * t1099 + t322.0 * t1100);
-    out0[(0, 4)] = t322.1 * t1101 - t322.0 * t1102;
-    out0[(0, 5)] = t322.1 * t1103 - t322.0 * t1104;
-    out0[(0, 6)] = t322.1 * t1105 - t322.0 * t1106;
-    out0[(0, 7)] = t322.1 * t1107 - t322.0 * t1108;
-    out0[(0, 8)] = t322.1 * t1109 - t322.0 * t1110;
-    out0[(0, 9)] = t46 * t322.1 * t952
-        - nalgebra::convert::<f64, T>(1.63_f64) * t322.0 * t953;
-    out0[(1, 0)] = -(t1112 * qd[2] * t322.0 * t322.0);
-    out0[(1, 1)] = t1111 * qd[2] * t322.1 * t322.0;
-    out0[(1, 2)] = t322.0 * t1097 + t322.1 * t1098;
-    out0[(1, 3)] = t322.1 * t1100 - t322.0 * t1099;
-    out0[(1, 4)] = t322.0 * t1101 + t322.1 * t1102;
-    out0[(1, 5)] = t322.0 * t1103 + t322.1 * t1104;
-    out0[(1, 6)] = t322.0 * t1105 + t322.1 * t1106;
-    out0[(1, 7)] = t322.0 * t1107 + t322.1 * t1108;
-    out0[(1, 8)] = t322.0 * t1109 + t322.1 * t1110;
-    out0[(1, 9)] = t46 * t322.0 * t952 + t46 * t322.1 * t953;
-    out0[(2, 2)] = t0 * (t332 - t331) + t3 * (t347 + t348) - t377 - t378
-        + t11 * (t415 + t416) - t466 + t467 + t468 + t21 * (t529 + t530) - t580 + t581
-        - t582 + t29 * (t651 + t652) + t707 + t708 + t709 + t37 * (t806 + t807) + t856
-        + t857 - t858 + t46 * (t955 + t956) + t1011 - t1012 - t1013;
-    out0[(2, 3)] = t0 * (t332 - t334) + t3 * (t348 + t351) - t377 - t378
-        + t11 * (t416 + t420) - t466 + t467 + t468 + t21 * (t530 + t535) - t580 + t581
-        - t582 + t29 * (t652 + t658) + t707 + t708 + t709 + t37 * (t807 + t814) + t856
-        + t857 - t858 + t46 * (t956 + t964) + t1011 - t1012 - t1013;
-    out0[(2, 4)] = t3 * (t352 + t134 * t345) - t379 - t380 + t11 * (t144 * t403 - t421)
-        - t477 + t478 + t479 + t21 * (t169 * t512 - t536) - t594 + t595 - t596
-        + t29 * (t194 * t625 - t659) + t729 + t730 + t731 + t37 * (t232 * t783 - t815)
-        + t876 + t877 - t878 + t46 * (t268 * t926 - t965) + t1039 - t1040 - t1041;
-    out0[(2, 5)] = t11 * (t144 * t413 - t422) + t463 - t480 + t481
-        + t21 * (t169 * t518 - t537) - t600 + t601 - t602 + t29 * (t194 * t631 - t660)
-        + t743 + t744 + t745 + t37 * (t232 * t789 - t816) + t885 + t886 - t887
-        + t46 * (t268 * t932 - t966) + t1053 - t1054 - t1055;
-    out0[(2, 6)] = t21 * (t169 * t527 - t538) + t576 + t603 - t604
-        + t29 * (t194 * t637 - t661) + t753 + t754 + t755 + t37 * (t232 * t795 - t817)
-        + t893 + t894 - t895 + t46 * (t268 * t938 - t967) + t1068 - t1069 - t1070;
-    out0[(2, 7)] = t29 * (t194 * t649 - t662) + t703 + t756 + t757
-        + t37 * (t232 * t801 - t818) + t899 + t900 - t901 + t46 * (t268 * t944 - t968)
-        + t1082 - t1083 - t1084;
-    out0[(2, 8)] = t37 * (t232 * t804 - t819) + t852 - t902 - t903
-        + t46 * (t268 * t947 - t969) - t1092 - t1093 - t1094;
-    out0[(2, 9)] = t46 * (t268 * t953 - t970) - t1007 + t1095 - t1096;
-    out0[(3, 2)] = t0 * (t333 - t331) + t3 * (t347 + t349) - t377 - t378
-        + t11 * (t415 + t417) - t466 + t467 + t468 + t21 * (t529 + t531) - t580 + t581
-        - t582 + t29 * (t651 + t653) + t707 + t708 + t709 + t37 * (t806 + t808) + t856
-        + t857 - t858 + t46 * (t955 + t957) + t1011 - t1012 - t1013;
-    out0[(3, 3)] = t0 * (t333 - t334) + t3 * (t349 + t351) - t377 - t378
-        + t11 * (t417 + t420) - t466 + t467 + t468 + t21 * (t531 + t535) - t580 + t581
-        - t582 + t29 * (t653 + t658) + t707 + t708 + t709 + t37 * (t808 + t814) + t856
-        + t857 - t858 + t46 * (t957 + t964) + t1011 - t1012 - t1013;
-    out0[(3, 4)] = t3 * (t352 + t132 * t345) - t379 - t380 + t11 * (t147 * t403 - t421)
-        - t477 + t478 + t479 + t21 * (t171 * t512 - t536) - t594 + t595 - t596
-        + t29 * (t198 * t625 - t659) + t729 + t730 + t731 + t37 * (t234 * t783 - t815)
-        + t876 + t877 - t878 + t46 * (t270 * t926 - t965) + t1039 - t1040 - t1041;
-    out0[(3, 5)] = t11 * (t147 * t413 - t422) + t463 - t480 + t481
-        + t21 * (t171 * t518 - t537) - t600 + t601 - t602 + t29 * (t198 * t631 - t660)
-        + t743 + t744 + t745 + t37 * (t234 * t789 - t816) + t885 + t886 - t887
-        + t46 * (t270 * t932 - t966) + t1053 - t1054 - t1055;
-    out0[(3, 6)] = t21 * (t171 * t527 - t538) + t576 + t603 - t604
-        + t29 * (t198 * t637 - t661) + t753 + t754 + t755 + t37 * (t234 * t795 - t817)
-        + t893 + t894 - t895 + t46 * (t270 * t938 - t967) + t1068 - t1069 - t1070;
-    out0[(3, 7)] = t29 * (t198 * t649 - t662) + t703 + t756 + t757
-        + t37 * (t234 * t801 - t818) + t899 + t900 - t901 + t46 * (t270 * t944 - t968)
-        + t1082 - t1083 - t1084;
-    out0[(3, 8)] = t37 * (t234 * t804 - t819) + t852 - t902 - t903
-        + t46 * (t270 * t947 - t969) - t1092 - t1093 - t1094;
-    out0[(3, 9)] = t46 * (t270 * t953 - t970) - t1007 + t1095 - t1096;
-    out0[(4, 2)] = t3 * (t350 - t129 * t61 * t65.1 * t341) - t373 - t374 - t375 - t376
-        + t11 * (t418 - t61 * t148 * t393) + t469 + t470
-        + t21 * (t532 - t61 * t172 * t498) + t583 + t584 - t585
-        + t29 * (t654 - t61 * t199 * t615) + t710 + t711 + t712
-        + t37 * (t809 - t61 * t235 * t772) + t859 + t860 - t861
-        + t46 * (t958 - t61 * t271 * t914) + t1014 - t1015 - t1016;
-    out0[(4, 3)] = t3 * (t350 - t129 * t61 * t65.1 * t343) - t373 - t374 - t375 - t376
-        + t11 * (t418 - t61 * t148 * t395) + t469 + t470
-        + t21 * (t532 - t61 * t172 * t500) + t583 + t584 - t585
-        + t29 * (t654 - t61 * t199 * t617) + t710 + t711 + t712
-        + t37 * (t809 - t61 * t235 * t774) + t859 + t860 - t861
-        + t46 * (t958 - t61 * t271 * t916) + t1014 - t1015 - t1016;
-    out0[(4, 4)] = t3
-        * (t2 * t63 * t65.1 * t345 - t129 * t61 * t65.1 * t344
-            - (t63 * t133 + t61 * t132)
-                * (t133 * t325 - t63 * t339 + t132 * t324 - t61 * (t337 - t336 + t338)))
-        - t359 - t361 + t323 * (t362 + t363 + (t359 + t361))
-        + t11 * (t61 * t148 * t402 + t63 * t148 * t403 - t149 * t401) + t70.0 * t475
-        + t70.1 * t476 + t21 * (t61 * t172 * t511 + t63 * t172 * t512 - t173 * t510)
-        + t70.0 * t80.1 * t591 + t70.0 * t80.0 * t592 - t70.1 * t593
-        + t29 * (t61 * t199 * t624 + t63 * t199 * t625 - t200 * t623) + t101 * t726
-        + t102 * t727 + t70.0 * t80.0 * t728
-        + t37 * (t61 * t235 * t782 + t63 * t235 * t783 - t236 * t781) + t110 * t873
-        + t111 * t874 - t102 * t875
-        + t46 * (t61 * t271 * t925 + t63 * t271 * t926 - t272 * t924) + t121 * t1036
-        - t122 * t1037 - t111 * t1038;
-    out0[(4, 5)] = t11 * (t61 * t148 * t412 + t63 * t148 * t413 - t149 * t411)
-        + t70.0 * t449 + t70.1 * t452
-        + t21 * (t61 * t172 * t517 + t63 * t172 * t518 - t173 * t516)
-        + t70.0 * t80.1 * t597 + t70.0 * t80.0 * t598 - t70.1 * t599
-        + t29 * (t61 * t199 * t630 + t63 * t199 * t631 - t200 * t629) + t101 * t740
-        + t102 * t741 + t70.0 * t80.0 * t742
-        + t37 * (t61 * t235 * t788 + t63 * t235 * t789 - t236 * t787) + t110 * t882
-        + t111 * t883 - t102 * t884
-        + t46 * (t61 * t271 * t931 + t63 * t271 * t932 - t272 * t930) + t121 * t1050
-        - t122 * t1051 - t111 * t1052;
-    out0[(4, 6)] = t21 * (t61 * t172 * t526 + t63 * t172 * t527 - t173 * t525)
-        + t70.1 * t574 - t70.0 * t80.1 * t567 - t70.0 * t80.0 * t570
-        + t29 * (t61 * t199 * t636 + t63 * t199 * t637 - t200 * t635) + t101 * t750
-        + t102 * t751 + t70.0 * t80.0 * t752
-        + t37 * (t61 * t235 * t794 + t63 * t235 * t795 - t236 * t793) + t110 * t890
-        + t111 * t891 - t102 * t892
-        + t46 * (t61 * t271 * t937 + t63 * t271 * t938 - t272 * t936) + t121 * t1065
-        - t122 * t1066 - t111 * t1067;
-    out0[(4, 7)] = t29 * (t61 * t199 * t648 + t63 * t199 * t649 - t200 * t647) + t725
-        + t101 * t689 + t102 * t692
-        + t37 * (t61 * t235 * t800 + t63 * t235 * t801 - t236 * t799) + t110 * t896
-        + t111 * t897 - t102 * t898
-        + t46 * (t61 * t271 * t943 + t63 * t271 * t944 - t272 * t942) + t121 * t1079
-        - t122 * t1080 - t111 * t1081;
-    out0[(4, 8)] = t37 * (t61 * t235 * t803 + t63 * t235 * t804 - t236 * t802)
-        + t102 * t851 - t110 * t844 - t111 * t847
-        + t46 * (t61 * t271 * t946 + t63 * t271 * t947 - t272 * t945) - t121 * t1089
-        - t122 * t1090 - t111 * t1091;
-    out0[(4, 9)] = t46 * (t61 * t271 * t952 + t63 * t271 * t953 - t272 * t951) - t1035
-        + t121 * t994 - t122 * t997;
-    out0[(5, 2)] = t11 * (t419 - t156 * t393) - t458 - t459 - t460 - t461 + t462 + t463
-        + t21 * (t533 - t177 * t498) - t586 + t587 + t29 * (t655 - t204 * t615) - t713
-        + t714 + t715 + t37 * (t810 - t240 * t772) - t862 + t863 - t864
-        + t46 * (t959 - t276 * t914) - t1017 + t1018 - t1019;
-    out0[(5, 3)] = t11 * (t419 - t156 * t395) - t458 - t459 - t460 - t461 + t462 + t463
-        + t21 * (t533 - t177 * t500) - t586 + t587 + t29 * (t655 - t204 * t617) - t713
-        + t714 + t715 + t37 * (t810 - t240 * t774) - t862 + t863 - t864
-        + t46 * (t959 - t276 * t916) - t1017 + t1018 - t1019;
-    out0[(5, 4)] = t11 * (t156 * t402 + t157 * t403 + t158 * t401) - t471 + t472 + t473
-        + t474 + t21 * (t177 * t511 + t178 * t512 + t179 * t510) - t80.0 * t591
-        + t80.1 * t592 + t29 * (t204 * t624 + t205 * t625 + t206 * t623)
-        - t80.0 * t94.1 * t726 + t80.0 * t94.0 * t727 + t80.1 * t728
-        + t37 * (t240 * t782 + t241 * t783 + t242 * t781) - t112 * t873 + t113 * t874
-        - t80.0 * t94.0 * t875 + t46 * (t276 * t925 + t277 * t926 + t278 * t924)
-        - t123 * t1036 + t124 * t1037 - t113 * t1038;
-    out0[(5, 5)] = t11 * (t156 * t412 + t157 * t413 + t158 * t411) - t430 + t434 + t455
-        + t21 * (t177 * t517 + t178 * t518 + t179 * t516) - t80.0 * t597 + t80.1 * t598
-        + t29 * (t204 * t630 + t205 * t631 + t206 * t629) - t80.0 * t94.1 * t740
-        + t80.0 * t94.0 * t741 + t80.1 * t742
-        + t37 * (t240 * t788 + t241 * t789 + t242 * t787) - t112 * t882 + t113 * t883
-        - t80.0 * t94.0 * t884 + t46 * (t276 * t931 + t277 * t932 + t278 * t930)
-        - t123 * t1050 + t124 * t1051 - t113 * t1052;
-    out0[(5, 6)] = t21 * (t177 * t526 + t178 * t527 + t179 * t525) + t80.0 * t567
-        - t80.1 * t570 + t29 * (t204 * t636 + t205 * t637 + t206 * t635)
-        - t80.0 * t94.1 * t750 + t80.0 * t94.0 * t751 + t80.1 * t752
-        + t37 * (t240 * t794 + t241 * t795 + t242 * t793) - t112 * t890 + t113 * t891
-        - t80.0 * t94.0 * t892 + t46 * (t276 * t937 + t277 * t938 + t278 * t936)
-        - t123 * t1065 + t124 * t1066 - t113 * t1067;
-    out0[(5, 7)] = t29 * (t204 * t648 + t205 * t649 + t206 * t647) + t739
-        - t80.0 * t94.1 * t689 + t80.0 * t94.0 * t692
-        + t37 * (t240 * t800 + t241 * t801 + t242 * t799) - t112 * t896 + t113 * t897
-        - t80.0 * t94.0 * t898 + t46 * (t276 * t943 + t277 * t944 + t278 * t942)
-        - t123 * t1079 + t124 * t1080 - t113 * t1081;
-    out0[(5, 8)] = t37 * (t240 * t803 + t241 * t804 + t242 * t802) + t80.0 * t94.0 * t851
-        + t112 * t844 - t113 * t847 + t46 * (t276 * t946 + t277 * t947 + t278 * t945)
-        + t123 * t1089 + t124 * t1090 - t113 * t1091;
-    out0[(5, 9)] = t46 * (t276 * t952 + t277 * t953 + t278 * t951) - t1049 - t123 * t994
-        + t124 * t997;
-    out0[(6, 2)] = t21 * (t534 - t186 * t498) - t588 + t29 * (t656 - t210 * t615) + t716
-        + t717 + t37 * (t811 - t246 * t772) + t865 + t866 - t867
-        + t46 * (t960 - t282 * t914) + t1020 - t1021 - t1022;
-    out0[(6, 3)] = t21 * (t534 - t186 * t500) - t588 + t29 * (t656 - t210 * t617) + t716
-        + t717 + t37 * (t811 - t246 * t774) + t865 + t866 - t867
-        + t46 * (t960 - t282 * t916) + t1020 - t1021 - t1022;
-    out0[(6, 4)] = t21 * (t186 * t511 + t187 * t512 - t188 * t510) - t593
-        + t29 * (t210 * t624 + t211 * t625 - t212 * t623) + t94.0 * t726 + t94.1 * t727
-        + t37 * (t246 * t782 + t247 * t783 - t248 * t781) + t94.0 * t103.1 * t873
-        + t94.0 * t103.0 * t874 - t94.1 * t875
-        + t46 * (t282 * t925 + t283 * t926 - t284 * t924) + t125 * t1036 - t126 * t1037
-        - t94.0 * t103.0 * t1038;
-    out0[(6, 5)] = t21 * (t186 * t517 + t187 * t518 - t188 * t516) - t599
-        + t29 * (t210 * t630 + t211 * t631 - t212 * t629) + t94.0 * t740 + t94.1 * t741
-        + t37 * (t246 * t788 + t247 * t789 - t248 * t787) + t94.0 * t103.1 * t882
-        + t94.0 * t103.0 * t883 - t94.1 * t884
-        + t46 * (t282 * t931 + t283 * t932 - t284 * t930) + t125 * t1050 - t126 * t1051
-        - t94.0 * t103.0 * t1052;
-    out0[(6, 6)] = t21 * (t186 * t526 + t187 * t527 - t188 * t525) - t550 - t553 + t573
-        + t29 * (t210 * t636 + t211 * t637 - t212 * t635) + t94.0 * t750 + t94.1 * t751
-        + t37 * (t246 * t794 + t247 * t795 - t248 * t793) + t94.0 * t103.1 * t890
-        + t94.0 * t103.0 * t891 - t94.1 * t892
-        + t46 * (t282 * t937 + t283 * t938 - t284 * t936) + t125 * t1065 - t126 * t1066
-        - t94.0 * t103.0 * t1067;
-    out0[(6, 7)] = t29 * (t210 * t648 + t211 * t649 - t212 * t647) + t94.0 * t689
-        + t94.1 * t692 + t37 * (t246 * t800 + t247 * t801 - t248 * t799)
-        + t94.0 * t103.1 * t896 + t94.0 * t103.0 * t897 - t94.1 * t898
-        + t46 * (t282 * t943 + t283 * t944 - t284 * t942) + t125 * t1079 - t126 * t1080
-        - t94.0 * t103.0 * t1081;
-    out0[(6, 8)] = t37 * (t246 * t803 + t247 * t804 - t248 * t802) + t94.1 * t851
-        - t94.0 * t103.1 * t844 - t94.0 * t103.0 * t847
-        + t46 * (t282 * t946 + t283 * t947 - t284 * t945) - t125 * t1089 - t126 * t1090
-        - t94.0 * t103.0 * t1091;
-    out0[(6, 9)] = t46 * (t282 * t952 + t283 * t953 - t284 * t951) - t1064 + t125 * t994
-        - t126 * t997;
-    out0[(7, 2)] = t29 * (t657 - t219 * t615) - t698 + t699 + t700 + t701 + t702 + t703
-        + t37 * (t812 - t252 * t772) - t868 + t869 + t46 * (t961 - t288 * t914) - t1023
-        + t1024 - t1025;
-    out0[(7, 3)] = t29 * (t657 - t219 * t617) - t698 + t699 + t700 + t701 + t702 + t703
-        + t37 * (t812 - t252 * t774) - t868 + t869 + t46 * (t961 - t288 * t916) - t1023
-        + t1024 - t1025;
-    out0[(7, 4)] = t29 * (t219 * t624 + t220 * t625 + t221 * t623) - t720 + t721 + t722
-        + t723 + t724 + t725 + t37 * (t252 * t782 + t253 * t783 + t254 * t781)
-        - t103.0 * t873 + t103.1 * t874 + t46 * (t288 * t925 + t289 * t926 + t290 * t924)
-        - t103.0 * t118.1 * t1036 + t103.0 * t118.0 * t1037 - t103.1 * t1038;
-    out0[(7, 5)] = t29 * (t219 * t630 + t220 * t631 + t221 * t629) - t734 + t735 - t736
-        - t737 + t738 + t739 + t37 * (t252 * t788 + t253 * t789 + t254 * t787)
-        - t103.0 * t882 + t103.1 * t883 + t46 * (t288 * t931 + t289 * t932 + t290 * t930)
-        - t103.0 * t118.1 * t1050 + t103.0 * t118.0 * t1051 - t103.1 * t1052;
-    out0[(7, 6)] = t29 * (t219 * t636 + t220 * t637 + t221 * t635) - t746 - t747 + t748
-        + t749 + t37 * (t252 * t794 + t253 * t795 + t254 * t793) - t103.0 * t890
-        + t103.1 * t891 + t46 * (t288 * t937 + t289 * t938 + t290 * t936)
-        - t103.0 * t118.1 * t1065 + t103.0 * t118.0 * t1066 - t103.1 * t1067;
-    out0[(7, 7)] = t29 * (t219 * t648 + t220 * t649 + t221 * t647) - t670 - t674 + t695
-        + t37 * (t252 * t800 + t253 * t801 + t254 * t799) - t103.0 * t896 + t103.1 * t897
-        + t46 * (t288 * t943 + t289 * t944 + t290 * t942) - t103.0 * t118.1 * t1079
-        + t103.0 * t118.0 * t1080 - t103.1 * t1081;
-    out0[(7, 8)] = t37 * (t252 * t803 + t253 * t804 + t254 * t802) + t103.0 * t844
-        - t103.1 * t847 + t46 * (t288 * t946 + t289 * t947 + t290 * t945)
-        + t103.0 * t118.1 * t1089 + t103.0 * t118.0 * t1090 - t103.1 * t1091;
-    out0[(7, 9)] = t46 * (t288 * t952 + t289 * t953 + t290 * t951) - t1078
-        - t103.0 * t118.1 * t994 + t103.0 * t118.0 * t997;
-    out0[(8, 2)] = t37 * (t813 - t255 * t772) - t870 + t46 * (t962 - t291 * t914) - t1026
-        - t1027;
-    out0[(8, 3)] = t37 * (t813 - t255 * t774) - t870 + t46 * (t962 - t291 * t916) - t1026
-        - t1027;
-    out0[(8, 4)] = t37 * (t255 * t782 + t256 * t783 - t257 * t781) - t875
-        + t46 * (t291 * t925 + t292 * t926 - t293 * t924) - t118.0 * t1036
-        - t118.1 * t1037;
-    out0[(8, 5)] = t37 * (t255 * t788 + t256 * t789 - t257 * t787) - t884
-        + t46 * (t291 * t931 + t292 * t932 - t293 * t930) - t118.0 * t1050
-        - t118.1 * t1051;
-    out0[(8, 6)] = t37 * (t255 * t794 + t256 * t795 - t257 * t793) - t892
-        + t46 * (t291 * t937 + t292 * t938 - t293 * t936) - t118.0 * t1065
-        - t118.1 * t1066;
-    out0[(8, 7)] = t37 * (t255 * t800 + t256 * t801 - t257 * t799) - t898
-        + t46 * (t291 * t943 + t292 * t944 - t293 * t942) - t118.0 * t1079
-        - t118.1 * t1080;
-    out0[(8, 8)] = t37 * (t255 * t803 + t256 * t804 - t257 * t802) + t827 + t830 - t850
-        + t46 * (t291 * t946 + t292 * t947 - t293 * t945) + t118.0 * t1089
-        - t118.1 * t1090;
-    out0[(8, 9)] = t46 * (t291 * t952 + t292 * t953 - t293 * t951) - t118.0 * t994
-        - t118.1 * t997;
-    out0[(9, 2)] = t46 * (t963 - t297 * t914) - t1002 + t1003 - t1004 + t1005 - t1006
-        - t1007;
-    out0[(9, 3)] = t46 * (t963 - t297 * t916) - t1002 + t1003 - t1004 + t1005 - t1006
-        - t1007;
-    out0[(9, 4)] = t46 * (t297 * t925 + t298 * t926 + t299 * t924) - t1030 + t1031
-        - t1032 + t1033 - t1034 - t1035;
-    out0[(9, 5)] = t46 * (t297 * t931 + t298 * t932 + t299 * t930) - t1044 + t1045
-        - t1046 - t1047 + t1048 - t1049;
-    out0[(9, 6)] = t46 * (t297 * t937 + t298 * t938 + t299 * t936) - t1059 + t1060
-        - t1061 + t1062 - t1063 - t1064;
-    out0[(9, 7)] = t46 * (t297 * t943 + t298 * t944 + t299 * t942) - t1073 + t1074
-        + t1075 - t1076 + t1077 - t1078;
-    out0[(9, 8)] = t46 * (t297 * t946 + t298 * t947 + t299 * t945) + t1085 + t1086
-        - t1087 - t1088;
-    out0[(9, 9)] = t46 * (t297 * t952 + t298 * t953 + t299 * t951) - t978 - t980 + t1000;
+    out0[(0, 0)] = -(t685 * qd[2] * t35.1 * t35.0);
+    out0[(0, 1)] = t684 * qd[2] * t35.1 * t35.1;
+    out0[(0, 2)] = t419;
+    out0[(0, 3)] = t427;
+    out0[(0, 4)] = t438;
+    out0[(0, 5)] = t457;
+    out0[(0, 6)] = t483;
+    out0[(0, 7)] = t518;
+    out0[(0, 8)] = t559;
+    out0[(0, 9)] = t605;
+    out0[(1, 0)] = -(t685 * qd[2] * t35.0 * t35.0);
+    out0[(1, 1)] = t684 * qd[2] * t35.1 * t35.0;
+    out0[(1, 2)] = t420;
+    out0[(1, 3)] = t428;
+    out0[(1, 4)] = t439;
+    out0[(1, 5)] = t458;
+    out0[(1, 6)] = t484;
+    out0[(1, 7)] = t519;
+    out0[(1, 8)] = t560;
+    out0[(1, 9)] = t606;
+    out0[(2, 0)] = qd[2] * t35.0 * t193 - t35.1 * t415 - qd[2] * t35.1 * t192 - t608
+        - t419;
+    out0[(2, 1)] = t607 - qd[2] * t35.1 * t193 - t35.0 * t415 - qd[2] * t35.0 * t192
+        - t420;
+    out0[(2, 2)] = t97
+        * (t193 * t251 + t192 * t250 - (t192 * t250 + t193 * t251) + t412 + t12 * t414);
+    out0[(2, 3)] = t426;
+    out0[(2, 4)] = t437;
+    out0[(2, 5)] = t456;
+    out0[(2, 6)] = t482;
+    out0[(2, 7)] = t517;
+    out0[(2, 8)] = t558;
+    out0[(2, 9)] = t604;
+    out0[(3, 0)] = qd[2] * t35.0 * t194 - t608 + t35.1 * t609 - qd[2] * t35.1 * t191
+        - t427;
+    out0[(3, 1)] = t607 - qd[2] * t35.1 * t194 + t35.0 * t609 - qd[2] * t35.0 * t191
+        - t428;
+    out0[(3, 2)] = t409 - t411 + t15 * t414 - t426;
+    out0[(3, 3)] = t423;
+    out0[(3, 4)] = -t434;
+    out0[(3, 5)] = -t453;
+    out0[(3, 6)] = -t479;
+    out0[(3, 7)] = -t514;
+    out0[(3, 8)] = -t555;
+    out0[(3, 9)] = -t601;
+    out0[(4, 0)] = t35.1 * t195 * t247 + qd[2] * t17 * t35.0 * t195 + t17 * t35.1 * t610
+        + t35.0 * t195 * t249 + qd[2] * t18 * t35.1 * t195 - t18 * t35.0 * t610 - t438;
+    out0[(4, 1)] = t35.0 * t195 * t247 - qd[2] * t17 * t35.1 * t195 + t17 * t35.0 * t610
+        - t35.1 * t195 * t249 + qd[2] * t18 * t35.0 * t195 + t18 * t35.1 * t610 - t439;
+    out0[(4, 2)] = t15 * t18 * t610 - t413 - t15 * t195 * t249 - t437;
+    out0[(4, 3)] = t431 - t413 + t432;
+    out0[(4, 4)] = t97
+        * (t19.0 * t188 * t248 - t19.1 * t187 * t248 + t19.0 * t181 * t253
+            - t19.1 * t177 * t253 + t19.1 * t187 * t248 - t19.0 * t188 * t248
+            + t19.1 * t177 * t253 - t19.0 * t181 * t253 + t396 - t397 - t406);
+    out0[(4, 5)] = t445 + t446 + t449;
+    out0[(4, 6)] = t471 + t472 + t475;
+    out0[(4, 7)] = t506 + t507 + t510;
+    out0[(4, 8)] = t547 + t548 + t551;
+    out0[(4, 9)] = t593 + t594 + t597;
+    out0[(5, 0)] = qd[2] * t35.0 * t197 + t35.1 * t613 - qd[2] * t35.1 * t198
+        - t35.0 * t614 - t457;
+    out0[(5, 1)] = t35.0 * t613 - qd[2] * t35.1 * t197 - qd[2] * t35.0 * t198
+        + t35.1 * t614 - t458;
+    out0[(5, 2)] = t15 * t614 - t612 - t456;
+    out0[(5, 3)] = t450 - t451 - t612;
+    out0[(5, 4)] = t398 + t399 - t400 - t401 + t21 * t611 - ((t445 + t446 + t449));
+    out0[(5, 5)] = t97 * t444;
+    out0[(5, 6)] = t470;
+    out0[(5, 7)] = t505;
+    out0[(5, 8)] = t546;
+    out0[(5, 9)] = t592;
+    out0[(6, 0)] = t35.1 * t619 - qd[2] * t35.0 * t202 + qd[2] * t35.1 * t203
+        - t35.0 * t620 - t483;
+    out0[(6, 1)] = qd[2] * t35.1 * t202 + t35.0 * t619 + qd[2] * t35.0 * t203
+        + t35.1 * t620 - t484;
+    out0[(6, 2)] = t15 * t620 - t618 - t482;
+    out0[(6, 3)] = t476 - t477 - t618;
+    out0[(6, 4)] = qd[5] * t22.1 * t157 + t22.0 * t384 - qd[5] * t22.0 * t200
+        + t22.1 * t616 + t20 * qd[5] * t22.0 * t199 + t21 * t22.1 * t615
+        - ((t471 + t472 + t475));
+    out0[(6, 5)] = -(t389 + t470);
+    out0[(6, 6)] = t464;
+    out0[(6, 7)] = t491 + t492 + t496 + t497;
+    out0[(6, 8)] = t532 + t533 - t537 + t538;
+    out0[(6, 9)] = t578 + t579 - t583 + t584;
+    out0[(7, 0)] = t35.1 * t633 - qd[2] * t35.0 * t213 - qd[2] * t35.1 * t214
+        - t35.0 * t634 - t518;
+    out0[(7, 1)] = qd[2] * t35.1 * t213 + t35.0 * t633 - qd[2] * t35.0 * t214
+        + t35.1 * t634 - t519;
+    out0[(7, 2)] = t15 * t634 - t632 - t517;
+    out0[(7, 3)] = t511 - t512 - t632;
+    out0[(7, 4)] = t22.0 * t626 - qd[5] * t22.1 * t208 - qd[5] * t22.0 * t209
+        + t22.1 * t628 + t21 * t629 - ((t506 + t507 + t510));
+    out0[(7, 5)] = t622 - t505 - t627;
+    out0[(7, 6)] = t623 - t365 - t366 - t367 - t368 - t500;
+    out0[(7, 7)] = t97 * t489;
+    out0[(7, 8)] = -t529;
+    out0[(7, 9)] = -t575;
+    out0[(8, 0)] = t35.1 * t656 - qd[2] * t35.0 * t226 - qd[2] * t35.1 * t227
+        - t35.0 * t657 - t559;
+    out0[(8, 1)] = qd[2] * t35.1 * t226 + t35.0 * t656 - qd[2] * t35.0 * t227
+        + t35.1 * t657 - t560;
+    out0[(8, 2)] = t15 * t657 - t655 - t558;
+    out0[(8, 3)] = t552 - t553 - t655;
+    out0[(8, 4)] = qd[5] * t22.1 * t219 + t22.0 * t647 - qd[5] * t22.0 * t222
+        + t22.1 * t651 + t21 * t652 - ((t547 + t548 + t551));
+    out0[(8, 5)] = t641 - t546 - t640 - t650;
+    out0[(8, 6)] = t636 + t637 - t638 - t639 + t642 + t643 + t644 - t541;
+    out0[(8, 7)] = t526 - t361 + t527;
+    out0[(8, 8)] = t97 * t524;
+    out0[(8, 9)] = t571;
+    out0[(9, 0)] = t35.1 * t682 - qd[2] * t35.0 * t245 - qd[2] * t35.1 * t246
+        - t35.0 * t683 - t605;
+    out0[(9, 1)] = qd[2] * t35.1 * t245 + t35.0 * t682 - qd[2] * t35.0 * t246
+        + t35.1 * t683 - t606;
+    out0[(9, 2)] = t15 * t683 - t681 - t604;
+    out0[(9, 3)] = t598 - t599 - t681;
+    out0[(9, 4)] = qd[5] * t22.1 * t238 + t22.0 * t673 - qd[5] * t22.0 * t241
+        + t22.1 * t677 + t21 * t678 - ((t593 + t594 + t597));
+    out0[(9, 5)] = t667 - t592 - t676;
+    out0[(9, 6)] = t662 - t661 + t663 + t664 + t668 - t669 + t670 - t587;
+    out0[(9, 7)] = t572 + t573 - t660;
+    out0[(9, 8)] = t347 - t571;
+    out0[(9, 9)] = t566;
     out0
 }
 ///  G(q), 10: G = T^T G_f, the gradient of the potential energy.
@@ -5900,47 +4321,36 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t25,
         t26,
         t27,
-        t28,
-        t29,
-        t30,
-        t31,
-        t32,
-        t33,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(3.9_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.035_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t3 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.032_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0102446_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.0288066_f64);
-        let t11 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.0143788_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.00205065_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t21 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.039_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.00889786_f64);
-        let t29 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0341733_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t0 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t1 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t2 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t6 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t10 = crate::trig::sin_cos(q[3]);
+        let t11 = t7 * t10.1 - t8 * t10.0;
+        let t12 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t10.1
+            + t7 * t10.0;
+        let t13 = crate::trig::sin_cos(q[4]);
+        let t14 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t16 = crate::trig::sin_cos(q[5]);
+        let t17 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t19 = crate::trig::sin_cos(q[6]);
+        let t20 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t21 = crate::trig::sin_cos(q[7]);
+        let t22 = crate::trig::sin_cos(q[8]);
+        let t23 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t24 = crate::trig::sin_cos(q[9]);
+        let t25 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t26 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t27 = t13.1 * t13.1;
         (
             t0,
             t1,
@@ -5970,15 +4380,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t25,
             t26,
             t27,
-            t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
         )
     };
     let (
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
         t34,
         t35,
         t36,
@@ -6001,54 +4411,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t53,
         t54,
         t55,
-        t56,
-        t57,
-        t58,
-        t59,
-        t60,
-        t61,
-        t62,
-        t63,
-        t64,
-        t65,
-        t66,
-        t67,
     ) = {
-        let t34 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t37 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t38 = nalgebra::convert::<f64, T>(0.051_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.0065_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t42 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t46 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.005142561902167092_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.0024799852150505274_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.013093174309363294_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t60 = crate::trig::sin_cos(q[3]);
-        let t61 = t55 * t60.1 - t56 * t60.0;
-        let t62 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t63 = t62 * t60.0 + t56 * t60.1;
-        let t64 = t57 * t60.1 + t55 * t60.0;
-        let t65 = crate::trig::sin_cos(q[4]);
-        let t66 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t67 = t66 * t61 * t65.0;
+        let t28 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t29 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t30 = t13.0 * t13.0;
+        let t31 = t16.1 * t16.1;
+        let t32 = t16.0 * t16.0;
+        let t33 = t31 - t32;
+        let t34 = t19.1 * t19.1;
+        let t35 = t19.0 * t19.0;
+        let t36 = t34 - t35;
+        let t37 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t38 = t21.1 * t21.1;
+        let t39 = t21.0 * t21.0;
+        let t40 = t38 - t39;
+        let t41 = t22.1 * t22.1;
+        let t42 = t22.0 * t22.0;
+        let t43 = t41 - t42;
+        let t44 = t24.1 * t24.1;
+        let t45 = t24.0 * t24.0;
+        let t46 = t44 - t45;
+        let t47 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.002802663_f64);
         (
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
             t34,
             t35,
             t36,
@@ -6071,21 +4469,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t53,
             t54,
             t55,
-            t56,
-            t57,
-            t58,
-            t59,
-            t60,
-            t61,
-            t62,
-            t63,
-            t64,
-            t65,
-            t66,
-            t67,
         )
     };
     let (
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
         t68,
         t69,
         t70,
@@ -6102,6 +4500,67 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t81,
         t82,
         t83,
+    ) = {
+        let t56 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        (
+            t56,
+            t57,
+            t58,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+            t68,
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+        )
+    };
+    let (
         t84,
         t85,
         t86,
@@ -6120,58 +4579,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t99,
         t100,
         t101,
+        t102,
+        t103,
+        t104,
+        t105,
+        t106,
+        t107,
+        t108,
+        t109,
+        t110,
+        t111,
     ) = {
-        let t68 = t66 * t64 * t65.0;
-        let t69 = t66 * t65.1;
-        let t70 = crate::trig::sin_cos(q[5]);
-        let t71 = t61 * t65.1 * t70.1 - t63 * t70.0;
-        let t72 = t61 * t65.1 * t70.0 + t63 * t70.1;
-        let t73 = t64 * t65.1 * t70.1 + t61 * t70.0;
-        let t74 = t61 * t70.1 - t64 * t65.1 * t70.0;
-        let t75 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t76 = t75 * t71;
-        let t77 = t75 * t73;
-        let t78 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t79 = t78 * t65.0 * t70.1;
-        let t80 = crate::trig::sin_cos(q[6]);
-        let t81 = t71 * t80.1 - t61 * t65.0 * t80.0;
-        let t82 = t71 * t80.0 + t61 * t65.0 * t80.1;
-        let t83 = t73 * t80.1 - t64 * t65.0 * t80.0;
-        let t84 = t73 * t80.0 + t64 * t65.0 * t80.1;
-        let t85 = t65.0 * t70.1 * t80.1 + t65.1 * t80.0;
-        let t86 = t65.1 * t80.1 - t65.0 * t70.1 * t80.0;
-        let t87 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t88 = t78 * t81;
-        let t89 = t87 * t82;
-        let t90 = t78 * t83;
-        let t91 = t87 * t84;
-        let t92 = t78 * t85;
-        let t93 = t87 * t86;
-        let t94 = crate::trig::sin_cos(q[7]);
-        let t95 = t81 * t94.1 - t72 * t94.0;
-        let t96 = t81 * t94.0 + t72 * t94.1;
-        let t97 = t83 * t94.1 + t74 * t94.0;
-        let t98 = t74 * t94.1 - t83 * t94.0;
-        let t99 = t65.0 * t70.0 * t94.0 - t85 * t94.1;
-        let t100 = t85 * t94.0 + t65.0 * t70.0 * t94.1;
-        let t101 = t70.0 * t80.1 * t94.1 + t70.1 * t94.0;
+        let t84 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t46
+            + t93 * t24.1 * t24.0;
+        let t95 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t96 = t87 * t24.1 + t95 * t24.0;
+        let t97 = t88 * t24.1 - t87 * t24.0;
+        let t98 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t99 = t82 * t24.1 - t98 * t24.0;
+        let t100 = t82 * t24.0 + t83 * t24.1;
+        let t101 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t102 = t101 * t99;
+        let t103 = t73 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t99;
+        let t104 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t105 = t75 + t100;
+        let t106 = t76 + t91 + t94;
+        let t107 = t77 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t102;
+        let t108 = t78 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t91
+            - t94 + t102;
+        let t109 = t79 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t96);
+        let t110 = t80 + t23 * t100 - ((t90 * t24.1 * t24.0 - t86 * t46));
+        let t111 = t81 + t97;
         (
-            t68,
-            t69,
-            t70,
-            t71,
-            t72,
-            t73,
-            t74,
-            t75,
-            t76,
-            t77,
-            t78,
-            t79,
-            t80,
-            t81,
-            t82,
-            t83,
             t84,
             t85,
             t86,
@@ -6190,19 +4639,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t99,
             t100,
             t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
         )
     };
     let (
-        t102,
-        t103,
-        t104,
-        t105,
-        t106,
-        t107,
-        t108,
-        t109,
-        t110,
-        t111,
         t112,
         t113,
         t114,
@@ -6227,52 +4676,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t133,
         t134,
         t135,
+        t136,
+        t137,
+        t138,
+        t139,
     ) = {
-        let t102 = t70.1 * t94.1 - t70.0 * t80.1 * t94.0;
-        let t103 = crate::trig::sin_cos(q[8]);
-        let t104 = t95 * t103.1 - t82 * t103.0;
-        let t105 = t95 * t103.0 + t82 * t103.1;
-        let t106 = t97 * t103.1 - t84 * t103.0;
-        let t107 = t97 * t103.0 + t84 * t103.1;
-        let t108 = t99 * t103.1 - t86 * t103.0;
-        let t109 = t99 * t103.0 + t86 * t103.1;
-        let t110 = t101 * t103.1 - t70.0 * t80.0 * t103.0;
-        let t111 = t101 * t103.0 + t70.0 * t80.0 * t103.1;
-        let t112 = t80.0 * t94.1 * t103.1 + t80.1 * t103.0;
-        let t113 = t80.1 * t103.1 - t80.0 * t94.1 * t103.0;
-        let t114 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t115 = t114 * t104;
-        let t116 = t114 * t106;
-        let t117 = t114 * t108;
-        let t118 = crate::trig::sin_cos(q[9]);
-        let t119 = t108 * t118.1 - t100 * t118.0;
-        let t120 = t108 * t118.0 + t100 * t118.1;
-        let t121 = t110 * t118.1 - t102 * t118.0;
-        let t122 = t110 * t118.0 + t102 * t118.1;
-        let t123 = t112 * t118.1 + t80.0 * t94.0 * t118.0;
-        let t124 = t112 * t118.0 - t80.0 * t94.0 * t118.1;
-        let t125 = t94.0 * t103.1 * t118.1 - t94.1 * t118.0;
-        let t126 = t94.0 * t103.1 * t118.0 + t94.1 * t118.1;
-        let t127 = t58 + t1 * t63;
-        let t128 = nalgebra::convert::<f64, T>(0.035_f64);
-        let t129 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t130 = t129 * t61 * t65.0;
-        let t131 = t4 * t63;
-        let t132 = t130 - t131;
-        let t133 = t129 * t64 * t65.0 + t4 * t61;
-        let t134 = t58 + t130 - t131;
-        let t135 = t12 * t71;
+        let t112 = t106 - t107;
+        let t113 = t89 * (t106 + t107);
+        let t114 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t115 = t89 * t43 * t112 - t114 * t22.1 * t22.0 * t109;
+        let t116 = t22.1 * t110 + t22.0 * t111;
+        let t117 = t22.0 * t110 - t22.1 * t111;
+        let t118 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t119 = t22.1 * t103 - t118 * t22.0;
+        let t120 = t67 - t105;
+        let t121 = t68 + (t22.0 * t103 + t104 * t22.1);
+        let t122 = t69 + t113 + t115;
+        let t123 = t70 + t108;
+        let t124 = t71 + t113 - t115;
+        let t125 = t3 + t116;
+        let t126 = t4 + (t22.1 * t22.0 * t112 + t43 * t109);
+        let t127 = t72 - t117;
+        let t128 = t122 - t123;
+        let t129 = t89 * (t122 + t123);
+        let t130 = t89 * t40 * t128 - t114 * t21.1 * t21.0 * t125;
+        let t131 = t21.1 * t126 + t21.0 * t127;
+        let t132 = t21.1 * t127 - t21.0 * t126;
+        let t133 = t21.1 * t119 - t21.0 * t120;
+        let t134 = t21.0 * t119 + t21.1 * t120;
+        let t135 = nalgebra::convert::<f64, T>(0.768_f64) * t121;
+        let t136 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t137 = t136 * t133;
+        let t138 = t133 - nalgebra::convert::<f64, T>(0.423225_f64) - t58;
+        let t139 = t121 - nalgebra::convert::<f64, T>(1.96992_f64) - t59;
         (
-            t102,
-            t103,
-            t104,
-            t105,
-            t106,
-            t107,
-            t108,
-            t109,
-            t110,
-            t111,
             t112,
             t113,
             t114,
@@ -6297,13 +4734,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t133,
             t134,
             t135,
+            t136,
+            t137,
+            t138,
+            t139,
         )
     };
     let (
-        t136,
-        t137,
-        t138,
-        t139,
         t140,
         t141,
         t142,
@@ -6332,48 +4769,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t165,
         t166,
         t167,
-        t168,
-        t169,
     ) = {
-        let t136 = t13 * t72;
-        let t137 = t12 * t73;
-        let t138 = t13 * t74;
-        let t139 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t140 = t139 * t65.0 * t70.1;
-        let t141 = t13 * t65.0 * t70.0;
-        let t142 = nalgebra::convert::<f64, T>(0.278_f64);
-        let t143 = t142 * t61 * t65.0;
-        let t144 = t58 + t135 - t136 + t143;
-        let t145 = t137 + t138 + t142 * t64 * t65.0;
-        let t146 = t142 * t65.1;
-        let t147 = t135 - t136 + t143;
-        let t148 = t141 - t140 + t146;
-        let t149 = t63 * t145 + t61 * t147;
-        let t150 = (t58 + t67);
-        let t151 = t58 + t135 - t136 + t143 - t150;
-        let t152 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
-        let t153 = t137 + t138 - t152 * t64 * t65.0;
-        let t154 = (t59 + t69);
-        let t155 = t59 - t140 + t141 + t146 - t154;
-        let t156 = t64 * t65.0 * t155 - t65.1 * t153;
-        let t157 = t65.1 * t151 - t61 * t65.0 * t155;
-        let t158 = t61 * t65.0 * t153 - t64 * t65.0 * t151;
-        let t159 = t14 * t81;
-        let t160 = t22 * t82;
-        let t161 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t162 = t161 * t72;
-        let t163 = t14 * t83;
-        let t164 = t22 * t84;
-        let t165 = t161 * t74;
-        let t166 = t14 * t85;
-        let t167 = t22 * t86;
-        let t168 = t161 * t65.0 * t70.0;
-        let t169 = t58 + t67 + t76 - t159 + t160 + t162;
+        let t140 = t134 - t60;
+        let t141 = t61 + nalgebra::convert::<f64, T>(0.75644928_f64) + t129 + t130
+            - t135;
+        let t142 = t62 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t124
+            - t137;
+        let t143 = t63 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t129 - t130
+            - t135 - t137;
+        let t144 = t131 - nalgebra::convert::<f64, T>(0.1625184_f64) + t20 * t133
+            + t18 * t121 - t64;
+        let t145 = t21.1 * t21.0 * t128 + t40 * t125 + t17 * t134 - t65;
+        let t146 = t20 * t134 - t132 - t66;
+        let t147 = t141 - t142;
+        let t148 = t89 * (t141 + t142);
+        let t149 = t89 * t36 * t147 - t114 * t19.1 * t19.0 * t144;
+        let t150 = t19.1 * t145 - t19.0 * t146;
+        let t151 = t19.0 * t145 + t19.1 * t146;
+        let t152 = t19.1 * t138 - t19.0 * t139;
+        let t153 = t19.0 * t138 + t19.1 * t139;
+        let t154 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t155 = t154 * t152;
+        let t156 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t157 = t49 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t152;
+        let t158 = t50 + t140;
+        let t159 = t51 + t153;
+        let t160 = t52 + t148 + t149;
+        let t161 = t53 + t156 + t143 + t155;
+        let t162 = t54 + t156 + t148 - t149 + t155;
+        let t163 = t150 - t18 * t140 - t55;
+        let t164 = t56 + t17 * t153 - ((t19.1 * t19.0 * t147 + t36 * t144));
+        let t165 = t57 - t151;
+        let t166 = t160 - t161;
+        let t167 = t89 * (t160 + t161);
         (
-            t136,
-            t137,
-            t138,
-            t139,
             t140,
             t141,
             t142,
@@ -6402,11 +4831,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t165,
             t166,
             t167,
-            t168,
-            t169,
         )
     };
     let (
+        t168,
+        t169,
         t170,
         t171,
         t172,
@@ -6433,50 +4862,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t193,
         t194,
         t195,
-        t196,
-        t197,
-        t198,
-        t199,
-        t200,
-        t201,
-        t202,
-        t203,
     ) = {
-        let t170 = t68 + t77 - t163 + t164 - t165;
-        let t171 = t67 + t76 - t159 + t160 + t162;
-        let t172 = t69 - t79 + t166 + t167 - t168;
-        let t173 = t63 * t170 + t61 * t171;
-        let t174 = t58 + t67 + t76 - t150 - t159 + t160 + t162;
-        let t175 = t77 - t163 + t164 - t165;
-        let t176 = t59 + t69 - t79 - t154 + t166 + t167 - t168;
-        let t177 = t64 * t65.0 * t176 - t65.1 * t175;
-        let t178 = t65.1 * t174 - t61 * t65.0 * t176;
-        let t179 = t61 * t65.0 * t175 - t64 * t65.0 * t174;
-        let t180 = (t58 + t67 + t76);
-        let t181 = t58 + t67 + t76 - t159 + t160 + t162 - t180;
-        let t182 = (t68 + t77);
-        let t183 = t68 + t77 - t163 + t164 - t165 - t182;
-        let t184 = (t59 + t69 - t79);
-        let t185 = t59 + t69 - t79 + t166 + t167 - t168 - t184;
-        let t186 = t74 * t185 - t65.0 * t70.0 * t183;
-        let t187 = t65.0 * t70.0 * t181 + t72 * t185;
-        let t188 = t72 * t183 + t74 * t181;
-        let t189 = t30 * t96;
-        let t190 = t30 * t98;
-        let t191 = t30 * t100;
-        let t192 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t193 = t192 * t82;
-        let t194 = t58 + t67 + t76 - t88 - t189 + t193;
-        let t195 = t192 * t84;
-        let t196 = t68 + t77 - t90 + t190 + t195;
-        let t197 = t192 * t86;
-        let t198 = t67 + t76 - t88 - t189 + t193;
-        let t199 = t69 - t79 + t92 + t191 + t197;
-        let t200 = t63 * t196 + t61 * t198;
-        let t201 = t58 + t67 + t76 - t88 - t150 - t189 + t193;
-        let t202 = t77 - t90 + t190 + t195;
-        let t203 = t59 + t69 - t79 + t92 - t154 + t191 + t197;
+        let t168 = t89 * t33 * t166 - t114 * t16.1 * t16.0 * t163;
+        let t169 = t16.1 * t164 - t16.0 * t165;
+        let t170 = t16.1 * t157 - t16.0 * t158;
+        let t171 = t16.0 * t157 + t16.1 * t158;
+        let t172 = nalgebra::convert::<f64, T>(0.632_f64) * t159;
+        let t173 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t174 = t159 - nalgebra::convert::<f64, T>(3.20108_f64) - t26;
+        let t175 = t47 + t171;
+        let t176 = nalgebra::convert::<f64, T>(0.0508752_f64) + t173 + t167 + t168
+            - t172;
+        let t177 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t162;
+        let t178 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t173 + t167
+            - t168 - t172;
+        let t179 = nalgebra::convert::<f64, T>(0.00298574_f64) + t15 * t170 - t169;
+        let t180 = t0 + t16.1 * t16.0 * t166 + t33 * t163;
+        let t181 = t48 + t15 * t171 - ((t16.0 * t164 + t16.1 * t165));
+        let t182 = t13.1 * t170 - t13.0 * t174;
+        let t183 = t175 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t184 = t11 * t182;
+        let t185 = t12 * t183;
+        let t186 = t13.1 * t174 + t13.0 * t170;
+        let t187 = t16.1 * t158 + t16.0 * t157;
+        let t188 = t19.1 * t139 + t19.0 * t138;
+        let t189 = t143 + t17 * t152;
+        let t190 = t13.1 * t16.1 * t188 + t13.0 * t152;
+        let t191 = t21.1 * t120 + t21.0 * t119;
+        let t192 = t17 * t133;
+        let t193 = t131 + t37 * t133;
+        let t194 = t192 - t124;
+        let t195 = t19.1 * t193 + t19.0 * t194;
         (
+            t168,
+            t169,
             t170,
             t171,
             t172,
@@ -6503,17 +4922,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t193,
             t194,
             t195,
-            t196,
-            t197,
-            t198,
-            t199,
-            t200,
-            t201,
-            t202,
-            t203,
         )
     };
     let (
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
         t204,
         t205,
         t206,
@@ -6534,56 +4953,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t221,
         t222,
         t223,
-        t224,
-        t225,
-        t226,
-        t227,
-        t228,
-        t229,
-        t230,
-        t231,
-        t232,
-        t233,
-        t234,
-        t235,
-        t236,
-        t237,
     ) = {
-        let t204 = t64 * t65.0 * t203 - t65.1 * t202;
-        let t205 = t65.1 * t201 - t61 * t65.0 * t203;
-        let t206 = t61 * t65.0 * t202 - t64 * t65.0 * t201;
-        let t207 = t58 + t67 + t76 - t88 - t180 - t189 + t193;
-        let t208 = t68 + t77 - t90 - t182 + t190 + t195;
-        let t209 = t59 + t69 - t79 + t92 - t184 + t191 + t197;
-        let t210 = t74 * t209 - t65.0 * t70.0 * t208;
-        let t211 = t65.0 * t70.0 * t207 + t72 * t209;
-        let t212 = t72 * t208 + t74 * t207;
-        let t213 = (t58 + t67 + t76 - t88 + t89);
-        let t214 = t58 + t67 + t76 - t88 - t189 + t193 - t213;
-        let t215 = (t68 + t77 - t90 + t91);
-        let t216 = t68 + t77 - t90 + t190 + t195 - t215;
-        let t217 = (t59 + t69 - t79 + t92 + t93);
-        let t218 = t59 + t69 - t79 + t92 + t191 + t197 - t217;
-        let t219 = t84 * t218 - t86 * t216;
-        let t220 = t86 * t214 - t82 * t218;
-        let t221 = t82 * t216 - t84 * t214;
-        let t222 = t38 * t104;
-        let t223 = t39 * t105;
-        let t224 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t225 = t224 * t96;
-        let t226 = t38 * t106;
-        let t227 = t39 * t107;
-        let t228 = t224 * t98;
-        let t229 = t38 * t108;
-        let t230 = t39 * t109;
-        let t231 = t224 * t100;
-        let t232 = t58 + t67 + t76 - t88 + t89 + t222 + t223 + t225;
-        let t233 = t68 + t77 - t90 + t91 + t226 + t227 - t228;
-        let t234 = t67 + t76 - t88 + t89 + t222 + t223 + t225;
-        let t235 = t69 - t79 + t92 + t93 + t229 + t230 - t231;
-        let t236 = t63 * t233 + t61 * t234;
-        let t237 = t58 + t67 + t76 - t88 + t89 - t150 + t222 + t223 + t225;
+        let t196 = t132 - t20 * t191 - t17 * t19.0 * t191;
+        let t197 = t16.1 * t19.1 * t191 + t16.0 * t133;
+        let t198 = t16.1 * t133 - t16.0 * t19.1 * t191;
+        let t199 = t13.0 * t19.0 * t191 - t13.1 * t197;
+        let t200 = t118 * t22.1 + t22.0 * t103;
+        let t201 = t17 * t21.0 * t200;
+        let t202 = t21.1 * t116 - t21.0 * t108 + t37 * t21.0 * t200;
+        let t203 = t117 - t201;
+        let t204 = t19.1 * t202 - t19.0 * t203;
+        let t205 = t19.1 * t21.1 * t200 + t19.0 * t119;
+        let t206 = t19.1 * t119 - t19.0 * t21.1 * t200;
+        let t207 = t21.0 * t116 + t21.1 * t108 - (t18 * t119 + t20 * t21.1 * t200)
+            + t17 * t206;
+        let t208 = t16.0 * t21.0 * t200 - t16.1 * t205;
+        let t209 = t16.0 * t205 + t16.1 * t21.0 * t200;
+        let t210 = t13.1 * t208 - t13.0 * t206;
+        let t211 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t212 = t98 * t24.1 + t211 * t24.0;
+        let t213 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t214 = t85 + t23 * t99;
+        let t215 = t22.1 * t96 + t22.0 * t214;
+        let t216 = t21.0 * t99 - t21.1 * t22.1 * t212;
+        let t217 = t21.0 * t22.1 * t212 + t21.1 * t99;
+        let t218 = t17 * t217;
+        let t219 = t21.0 * t97 - t21.1 * t215 + t37 * t217;
+        let t220 = t22.1 * t214 - t22.0 * t96 - t218;
+        let t221 = t19.1 * t219 - t19.0 * t220;
+        let t222 = t19.1 * t216 + t19.0 * t22.0 * t212;
+        let t223 = t19.0 * t216 - t19.1 * t22.0 * t212;
         (
+            t196,
+            t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
             t204,
             t205,
             t206,
@@ -6604,23 +5012,23 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t221,
             t222,
             t223,
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
-            t231,
-            t232,
-            t233,
-            t234,
-            t235,
-            t236,
-            t237,
         )
     };
     let (
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
         t238,
         t239,
         t240,
@@ -6635,6 +5043,69 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t249,
         t250,
         t251,
+    ) = {
+        let t224 = t18 * t22.0 * t212 + t20 * t216 - (t21.0 * t215 + t21.1 * t97)
+            + t17 * t223;
+        let t225 = t16.1 * t222 + t16.0 * t217;
+        let t226 = t16.0 * t222 - t16.1 * t217;
+        let t227 = t13.1 * t225 - t13.0 * t223;
+        let t228 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t229 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t230 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t231 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t232 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t233 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t234 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t235 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t236 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t237 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t238 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t239 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t240 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t241 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t242 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t243 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t10.0
+            + t8 * nu[2] * t10.1;
+        let t244 = nu[1] + nu[2];
+        let t245 = t7 * nu[2] * t10.1 - t8 * nu[2] * t10.0;
+        let t246 = nu[3] * t16.1;
+        let t247 = t9 * nu[1] * t11;
+        let t248 = nu[3] * t16.0 - t13.0 * t16.1 * t244;
+        let t249 = t13.0 * t16.0 * t244;
+        let t250 = t246 + t249;
+        let t251 = nu[4] + t13.1 * t244;
+        (
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+            t248,
+            t249,
+            t250,
+            t251,
+        )
+    };
+    let (
         t252,
         t253,
         t254,
@@ -6655,56 +5126,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t269,
         t270,
         t271,
+        t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
     ) = {
-        let t238 = t77 - t90 + t91 + t226 + t227 - t228;
-        let t239 = t59 + t69 - t79 + t92 + t93 - t154 + t229 + t230 - t231;
-        let t240 = t64 * t65.0 * t239 - t65.1 * t238;
-        let t241 = t65.1 * t237 - t61 * t65.0 * t239;
-        let t242 = t61 * t65.0 * t238 - t64 * t65.0 * t237;
-        let t243 = t58 + t67 + t76 - t88 + t89 - t180 + t222 + t223 + t225;
-        let t244 = t68 + t77 - t90 + t91 - t182 + t226 + t227 - t228;
-        let t245 = t59 + t69 - t79 + t92 + t93 - t184 + t229 + t230 - t231;
-        let t246 = t74 * t245 - t65.0 * t70.0 * t244;
-        let t247 = t65.0 * t70.0 * t243 + t72 * t245;
-        let t248 = t72 * t244 + t74 * t243;
-        let t249 = t58 + t67 + t76 - t88 + t89 - t213 + t222 + t223 + t225;
-        let t250 = t68 + t77 - t90 + t91 - t215 + t226 + t227 - t228;
-        let t251 = t59 + t69 - t79 + t92 + t93 - t217 + t229 + t230 - t231;
-        let t252 = t84 * t251 - t86 * t250;
-        let t253 = t86 * t249 - t82 * t251;
-        let t254 = t82 * t250 - t84 * t249;
-        let t255 = t98 * t251 - t100 * t250;
-        let t256 = t100 * t249 + t96 * t251;
-        let t257 = t96 * t250 + t98 * t249;
-        let t258 = t47 * (t104 * t118.1 + t96 * t118.0);
-        let t259 = t48 * (t96 * t118.1 - t104 * t118.0);
-        let t260 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t261 = t260 * t105;
-        let t262 = t47 * (t106 * t118.1 - t98 * t118.0);
-        let t263 = t48 * (t106 * t118.0 + t98 * t118.1);
-        let t264 = t260 * t107;
-        let t265 = t47 * t119;
-        let t266 = t48 * t120;
-        let t267 = t260 * t109;
-        let t268 = t58 + t67 + t76 - t88 + t89 + t115 + t258 + t259 - t261;
-        let t269 = t68 + t77 - t90 + t91 + t116 + t262 - t263 - t264;
-        let t270 = t67 + t76 - t88 + t89 + t115 + t258 + t259 - t261;
-        let t271 = t69 - t79 + t92 + t93 + t117 + t265 - t266 - t267;
+        let t252 = t17 * t251;
+        let t253 = t19.1 * t248 - t19.0 * t251;
+        let t254 = t19.1 * t251 + t19.0 * t248;
+        let t255 = nu[5] + t246 + t249;
+        let t256 = t21.1 * t255;
+        let t257 = t21.1 * t253 + t21.0 * t255;
+        let t258 = t21.0 * t253;
+        let t259 = t256 - t258;
+        let t260 = nu[6] + t254;
+        let t261 = t22.1 * t260;
+        let t262 = t22.1 * t257 - t22.0 * t260;
+        let t263 = t22.0 * t257;
+        let t264 = t261 + t263;
+        let t265 = nu[7] + t256 - t258;
+        let t266 = t24.1 * t262 - t24.0 * t265;
+        let t267 = t24.1 * t265 + t24.0 * t262;
+        let t268 = nu[8] - t261 - t263;
+        let t269 = nalgebra::convert::<f64, T>(0.1365_f64) * t244;
+        let t270 = (t47 * t13.1 * t244 - t26 * nu[3]);
+        let t271 = t52 * t248;
+        let t272 = t55 * t250;
+        let t273 = t56 * t251;
+        let t274 = (t50 * t251 + t228 * t250);
+        let t275 = t61 * t253;
+        let t276 = t64 * t254;
+        let t277 = t65 * t255;
+        let t278 = (t59 * t255 + t231 * t254);
+        let t279 = (t58 * t254 + t233 * t253);
         (
-            t238,
-            t239,
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
-            t246,
-            t247,
-            t248,
-            t249,
-            t250,
-            t251,
             t252,
             t253,
             t254,
@@ -6725,17 +5184,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t269,
             t270,
             t271,
+            t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
         )
     };
     let (
-        t272,
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
         t280,
         t281,
         t282,
@@ -6762,53 +5221,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t303,
         t304,
         t305,
+        t306,
+        t307,
     ) = {
-        let t272 = t63 * t269 + t61 * t270;
-        let t273 = t58 + t67 + t76 - t88 + t89 + t115 - t150 + t258 + t259 - t261;
-        let t274 = t77 - t90 + t91 + t116 + t262 - t263 - t264;
-        let t275 = t59 + t69 - t79 + t92 + t93 + t117 - t154 + t265 - t266 - t267;
-        let t276 = t64 * t65.0 * t275 - t65.1 * t274;
-        let t277 = t65.1 * t273 - t61 * t65.0 * t275;
-        let t278 = t61 * t65.0 * t274 - t64 * t65.0 * t273;
-        let t279 = t58 + t67 + t76 - t88 + t89 + t115 - t180 + t258 + t259 - t261;
-        let t280 = t68 + t77 - t90 + t91 + t116 - t182 + t262 - t263 - t264;
-        let t281 = t59 + t69 - t79 + t92 + t93 + t117 - t184 + t265 - t266 - t267;
-        let t282 = t74 * t281 - t65.0 * t70.0 * t280;
-        let t283 = t65.0 * t70.0 * t279 + t72 * t281;
-        let t284 = t72 * t280 + t74 * t279;
-        let t285 = t58 + t67 + t76 - t88 + t89 + t115 - t213 + t258 + t259 - t261;
-        let t286 = t68 + t77 - t90 + t91 + t116 - t215 + t262 - t263 - t264;
-        let t287 = t59 + t69 - t79 + t92 + t93 + t117 - t217 + t265 - t266 - t267;
-        let t288 = t84 * t287 - t86 * t286;
-        let t289 = t86 * t285 - t82 * t287;
-        let t290 = t82 * t286 - t84 * t285;
-        let t291 = t98 * t287 - t100 * t286;
-        let t292 = t100 * t285 + t96 * t287;
-        let t293 = t96 * t286 + t98 * t285;
-        let t294 = t58 + t67 + t76 - t88 + t89 + t115 + t258 + t259 - t261
-            - ((t58 + t67 + t76 - t88 + t89 + t115));
-        let t295 = t68 + t77 - t90 + t91 + t116 + t262 - t263 - t264
-            - ((t68 + t77 - t90 + t91 + t116));
-        let t296 = t59 + t69 - t79 + t92 + t93 + t117 + t265 - t266 - t267
-            - ((t59 + t69 - t79 + t92 + t93 + t117));
-        let t297 = t109 * t295 - t107 * t296;
-        let t298 = t105 * t296 - t109 * t294;
-        let t299 = t107 * t294 - t105 * t295;
-        let t300 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t301 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t302 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t303 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t304 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t305 = nalgebra::convert::<f64, T>(0.00205065_f64);
+        let t280 = t69 * t257;
+        let t281 = t3 * t259;
+        let t282 = t4 * t260;
+        let t283 = (t67 * t260 + t235 * t259);
+        let t284 = t76 * t262;
+        let t285 = t79 * t264;
+        let t286 = t80 * t265;
+        let t287 = (t74 * t265 + t236 * t264);
+        let t288 = t239 * t267;
+        let t289 = t211 * t268;
+        let t290 = (t83 * t268 + t288);
+        let t291 = (t82 * t267 + t98 * t266);
+        let t292 = nu[1]
+            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t184 - t185 - t25);
+        let t293 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t24.1
+            * t24.0;
+        let t294 = t92 * nu[8] * t45;
+        let t295 = t93 * nu[8] * t44;
+        let t296 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64) * nu[8] * t24.0
+            - t95 * nu[8] * t24.1;
+        let t297 = t87 * nu[8] * t24.1 + t95 * nu[8] * t24.0;
+        let t298 = t211 * nu[8] * t24.0;
+        let t299 = t82 * nu[8] * t24.1;
+        let t300 = t98 * nu[8] * t24.0;
+        let t301 = t98 * nu[8] * t24.1;
+        let t302 = t298 + t301;
+        let t303 = t299 - t300;
+        let t304 = (t295 - t293 - t294);
+        let t305 = (t90 * nu[8] * t44
+            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t45
+            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t24.1
+                * t24.0);
+        let t306 = t297;
+        let t307 = t101 * t302;
         (
-            t272,
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
             t280,
             t281,
             t282,
@@ -6835,11 +5285,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t303,
             t304,
             t305,
+            t306,
+            t307,
         )
     };
     let (
-        t306,
-        t307,
         t308,
         t309,
         t310,
@@ -6868,62 +5318,38 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t333,
         t334,
         t335,
-        t336,
-        t337,
-        t338,
-        t339,
     ) = {
-        let t306 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t307 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t308 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t309 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t310 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t311 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t312 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t313 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t314 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t315 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t316 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t317 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t318 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t319 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t320 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t321 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t322 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t323 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t324 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t325 = t322 * t118.1 - t324 * t118.0;
-        let t326 = nalgebra::convert::<f64, T>(0.0816_f64)
-            + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t325;
-        let t327 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t328 = t103.1 * t326 - t327 * t103.0;
-        let t329 = nalgebra::convert::<f64, T>(0.0722_f64)
-            - (nalgebra::convert::<f64, T>(0.01392_f64)
-                + (t322 * t118.0
-                    + nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t118.1));
-        let t330 = t94.1 * t328 - t94.0 * t329;
-        let t331 = t330 - nalgebra::convert::<f64, T>(0.423225_f64)
-            - nalgebra::convert::<f64, T>(0.0988_f64);
-        let t332 = (nalgebra::convert::<f64, T>(0.209_f64)
-            + (t103.0 * t326 + nalgebra::convert::<f64, T>(0.15571_f64) * t103.1))
-            - nalgebra::convert::<f64, T>(1.96992_f64)
-            - nalgebra::convert::<f64, T>(0.1014_f64);
-        let t333 = t80.1 * t331 - t80.0 * t332;
-        let t334 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
-            + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t333;
-        let t335 = nalgebra::convert::<f64, T>(0.06_f64) + t94.0 * t328 + t94.1 * t329
-            - nalgebra::convert::<f64, T>(0.065_f64);
-        let t336 = t70.1 * t334 - t70.0 * t335;
-        let t337 = (nalgebra::convert::<f64, T>(0.09119999999999999_f64)
-            + (t80.0 * t331 + t80.1 * t332)) - nalgebra::convert::<f64, T>(3.20108_f64)
-            - nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t338 = t61 * (t65.1 * t336 - t65.0 * t337);
-        let t339 = t64
-            * (nalgebra::convert::<f64, T>(0.11520000000000001_f64) + t70.0 * t334
-                + t70.1 * t335 - nalgebra::convert::<f64, T>(0.1365_f64));
+        let t308 = t304 + t307;
+        let t309 = t23 * t303;
+        let t310 = t309 - t305;
+        let t311 = t295 - t293 - t294 + nalgebra::convert::<f64, T>(0.176_f64) * t302;
+        let t312 = t89 * (t295 - t293 - t294 - t307);
+        let t313 = t114 * nu[7] * t22.1 * t22.0 * t112;
+        let t314 = t89 * t43 * t311;
+        let t315 = t29 * nu[7] * t42 * t109;
+        let t316 = t114 * nu[7] * t41 * t109;
+        let t317 = t114 * t22.1 * t22.0 * t296;
+        let t318 = nu[7] * t22.1 * t110;
+        let t319 = t22.0 * t310;
+        let t320 = nu[7] * t22.0 * t111;
+        let t321 = t22.1 * t297;
+        let t322 = t22.1 * t310 - nu[7] * t22.0 * t110 + nu[7] * t22.1 * t111
+            - t22.0 * t297;
+        let t323 = t318 + t319 + t320 + t321;
+        let t324 = nu[7] * t22.0 * t103;
+        let t325 = t22.1 * t302;
+        let t326 = t118 * nu[7] * t22.1;
+        let t327 = t324 + t325 + t326;
+        let t328 = nu[7] * t22.1 * t103 - t22.0 * t302 - t118 * nu[7] * t22.0;
+        let t329 = (t314 - t313 + t315 - t316 - t317);
+        let t330 = t312 - t329;
+        let t331 = nu[7] * t41 * t112 - nu[7] * t42 * t112 + t22.1 * t22.0 * t311
+            - t240 * nu[7] * t22.1 * t22.0 * t109 + t43 * t296;
+        let t332 = t323;
+        let t333 = t312 - t313 + t314 + t315 - t316 - t317 + t308;
+        let t334 = t89 * (t312 - t304 - t307 - t313 + t314 + t315 - t316 - t317);
+        let t335 = t114 * nu[6] * t21.1 * t21.0 * t128;
         (
-            t306,
-            t307,
             t308,
             t309,
             t310,
@@ -6952,13 +5378,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t333,
             t334,
             t335,
-            t336,
-            t337,
-            t338,
-            t339,
         )
     };
     let (
+        t336,
+        t337,
+        t338,
+        t339,
         t340,
         t341,
         t342,
@@ -6983,53 +5409,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t361,
         t362,
         t363,
-        t364,
-        t365,
-        t366,
-        t367,
-        t368,
-        t369,
-        t370,
-        t371,
-        t372,
-        t373,
     ) = {
-        let t340 = t80.1 * t332 + t80.0 * t331;
-        let t341 = t94.1 * t329 + t94.0 * t328;
-        let t342 = t327 * t103.1 + t103.0 * t326;
-        let t343 = t80.1 * t94.1 * t342 + t80.0 * t328;
-        let t344 = t324 * t118.1
-            + nalgebra::convert::<f64, T>(0.00838237590053236_f64) * t118.0;
-        let t345 = t94.0 * t325 - t94.1 * t103.1 * t344;
-        let t346 = t94.0 * t103.1 * t344 + t94.1 * t325;
-        let t347 = t80.1 * t345 + t80.0 * t103.0 * t344;
-        let t348 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t349 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t350 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t351 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t352 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t353 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t354 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t355 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t356 = t62 * nu[2] * t60.0 + t56 * nu[2] * t60.1;
-        let t357 = t57 * nu[2] * t60.0 - t62 * nu[2] * t60.1;
-        let t358 = t128 * t356;
-        let t359 = t358 + nu[1] * t127;
-        let t360 = t128 * nu[1] * t61 - t1 * t357;
-        let t361 = t358 + t128 * nu[1] * t63;
-        let t362 = t128 * t61 * t359;
-        let t363 = t127 * t360;
-        let t364 = t1 * t63 * t360;
-        let t365 = t128 * t61 * t361;
-        let t366 = t55 * nu[2] * t60.1 - t56 * nu[2] * t60.0;
-        let t367 = t129 * t65.0 * t356;
-        let t368 = t129 * nu[3] * t61 * t65.1;
-        let t369 = t4 * t357;
-        let t370 = t129 * t65.0 * t366 + t129 * nu[3] * t64 * t65.1 - t4 * t356;
-        let t371 = t370;
-        let t372 = t371 + nu[1] * t134;
-        let t373 = t368 - t367 + t369 - nu[1] * t133;
+        let t336 = t89 * t40 * t333;
+        let t337 = t29 * nu[6] * t39 * t125;
+        let t338 = t114 * nu[6] * t38 * t125;
+        let t339 = t114 * t21.1 * t21.0 * t322;
+        let t340 = nu[6] * t39 * t128;
+        let t341 = nu[6] * t38 * t128;
+        let t342 = t21.1 * t21.0 * t333;
+        let t343 = t240 * nu[6] * t21.1 * t21.0 * t125;
+        let t344 = t40 * t322;
+        let t345 = nu[6] * t21.0 * t126;
+        let t346 = t21.1 * t331;
+        let t347 = nu[6] * t21.1 * t126;
+        let t348 = t21.0 * t331;
+        let t349 = nu[6] * t21.0 * t127;
+        let t350 = t21.1 * t323;
+        let t351 = nu[6] * t21.1 * t127;
+        let t352 = t21.0 * t323;
+        let t353 = nu[6] * t21.0 * t119;
+        let t354 = t21.1 * t327;
+        let t355 = nu[6] * t21.1 * t120;
+        let t356 = t21.0 * t303;
+        let t357 = t356 - t353 - t354 - t355;
+        let t358 = nu[6] * t21.1 * t119 - t21.0 * t327 - nu[6] * t21.0 * t120
+            - t21.1 * t303;
+        let t359 = (t336 - t335 + t337 - t338 - t339);
+        let t360 = (t347 + t348 + t349 + t350);
+        let t361 = nalgebra::convert::<f64, T>(0.768_f64) * t328;
+        let t362 = t136 * t357;
+        let t363 = t20 * t357 - ((t345 - t346 - t351 + t352)) + t17 * t328;
         (
+            t336,
+            t337,
+            t338,
+            t339,
             t340,
             t341,
             t342,
@@ -7054,19 +5468,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t361,
             t362,
             t363,
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            t369,
-            t370,
-            t371,
-            t372,
-            t373,
         )
     };
     let (
+        t364,
+        t365,
+        t366,
+        t367,
+        t368,
+        t369,
+        t370,
+        t371,
+        t372,
+        t373,
         t374,
         t375,
         t376,
@@ -7085,76 +5499,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t389,
         t390,
         t391,
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
     ) = {
-        let t374 = t371 + nu[1] * t132;
-        let t375 = t129 * t65.1 * t356 + t2 * nu[3] * t61 * t65.0
-            + t129 * nu[1] * t63 * t65.1;
-        let t376 = t129 * nu[1] * t61 * t65.1 - t2 * t65.1 * t357
-            - t129 * nu[3] * t63 * t65.0;
-        let t377 = t133 * t372;
-        let t378 = t134 * t373;
-        let t379 = t132 * t373;
-        let t380 = t2 * t63 * t65.1 * t373;
-        let t381 = t133 * t374;
-        let t382 = t133 * t375;
-        let t383 = nu[1] * t65.0 + nu[2] * t65.0;
-        let t384 = nu[1] * t65.1 + nu[2] * t65.1;
-        let t385 = t6 * t384;
-        let t386 = t9 * nu[3];
-        let t387 = t7 * t383;
-        let t388 = t301 * nu[3];
-        let t389 = t7 * t384;
-        let t390 = t6 * nu[3];
-        let t391 = t303 * t383;
-        let t392 = t302 * t384;
-        let t393 = t9 * t383;
-        let t394 = t300 * nu[3];
-        let t395 = t5 * t384;
-        let t396 = t301 * t383;
-        let t397 = t8 * nu[3];
-        let t398 = t303 * t384;
-        let t399 = nalgebra::convert::<f64, T>(0.0102446_f64) * t383;
-        let t400 = nalgebra::convert::<f64, T>(0.0288066_f64) * t384;
-        let t401 = t302 * nu[3];
-        let t402 = t10 * t383;
-        let t403 = t302 * nu[3] * t65.1;
-        let t404 = t9 * nu[3] * t65.0;
-        let t405 = t65.0
-            * (t400 - t386
-                + t323
-                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t384 - t386
-                        - ((t400 - t386))
-                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t383));
-        let t406 = t65.1
-            * (t323
-                * (t301 * t384 - ((t7 * nu[3] - t5 * t383 - t385)) - t8 * t383
-                    + (t401 + t402)) - t401 - t402);
-        let t407 = t65.0
-            * (t6 * nu[3] * t65.0 - t300 * nu[3] * t65.1
-                - t65.0 * (t390 + t392 - t323 * (t388 + t389 + (t390 + t392)))
-                - t65.1
-                    * (t323
-                        * ((t387 + t394) - t387
-                            + nalgebra::convert::<f64, T>(0.018562000000000002_f64)
-                                * nu[3] + nalgebra::convert::<f64, T>(0.0038109_f64) * t384)
-                        - t387 - t394));
+        let t364 = t17 * t358;
+        let t365 = t341 - t340 + t342 - t343 + t344 + t364;
+        let t366 = t20 * t358;
+        let t367 = t360 + t366;
+        let t368 = t334 - t335 + t336 + t337 - t338 - t339 - t361
+            - ((t312 - t329 - t362));
+        let t369 = t89
+            * (t312 - t329 + t334 - t335 + t336 + t337 - t338 - t339 - t361 - t362);
+        let t370 = t114 * nu[5] * t19.1 * t19.0 * t147;
+        let t371 = t89 * t36 * t368;
+        let t372 = t29 * nu[5] * t35 * t144;
+        let t373 = t114 * nu[5] * t34 * t144;
+        let t374 = t114 * t19.1 * t19.0 * t363;
+        let t375 = nu[5] * t19.0 * t145;
+        let t376 = t19.1 * t365;
+        let t377 = nu[5] * t19.1 * t146;
+        let t378 = t19.0 * t367;
+        let t379 = t376 - t375 - t377 - t378;
+        let t380 = nu[5] * t19.1 * t145 + t19.0 * t365 - nu[5] * t19.0 * t146
+            + t19.1 * t367;
+        let t381 = nu[5] * t19.0 * t138;
+        let t382 = t19.1 * t357;
+        let t383 = nu[5] * t19.1 * t139;
+        let t384 = t19.0 * t328;
+        let t385 = t382 - t381 - t383 - t384;
+        let t386 = nu[5] * t19.1 * t138 + t19.0 * t357 - nu[5] * t19.0 * t139
+            + t19.1 * t328;
+        let t387 = (t371 - t370 + t372 - t373 - t374);
+        let t388 = (nu[5] * t34 * t147 - nu[5] * t35 * t147 + t19.1 * t19.0 * t368
+            - t240 * nu[5] * t19.1 * t19.0 * t144 + t36 * t363);
+        let t389 = t380;
+        let t390 = t154 * t385;
+        let t391 = t369 - t387 + t390;
         (
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
+            t371,
+            t372,
+            t373,
             t374,
             t375,
             t376,
@@ -7173,6 +5562,70 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t389,
             t390,
             t391,
+        )
+    };
+    let (
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+        t414,
+        t415,
+        t416,
+        t417,
+        t418,
+        t419,
+    ) = {
+        let t392 = t376 - t375 - t377 - t378 - t18 * t358;
+        let t393 = t17 * t386;
+        let t394 = t393 - t388;
+        let t395 = t369 - t370 + t371 + t372 - t373 - t374
+            - ((t334 - t359 - t361 - t362 + t390));
+        let t396 = t89
+            * (t334 - t359 - t361 - t362 + t369 - t370 + t371 + t372 - t373 - t374
+                + t390);
+        let t397 = t114 * nu[4] * t16.1 * t16.0 * t166;
+        let t398 = t89 * t33 * t395;
+        let t399 = t29 * nu[4] * t32 * t163;
+        let t400 = t114 * nu[4] * t31 * t163;
+        let t401 = t114 * t16.1 * t16.0 * t392;
+        let t402 = nu[4] * t32 * t166;
+        let t403 = nu[4] * t31 * t166;
+        let t404 = t16.1 * t16.0 * t395;
+        let t405 = t240 * nu[4] * t16.1 * t16.0 * t163;
+        let t406 = t33 * t392;
+        let t407 = nu[4] * t16.0 * t164;
+        let t408 = t16.1 * t394;
+        let t409 = nu[4] * t16.1 * t164;
+        let t410 = t16.0 * t394;
+        let t411 = nu[4] * t16.0 * t165;
+        let t412 = t16.1 * t380;
+        let t413 = nu[4] * t16.1 * t165;
+        let t414 = t16.0 * t380;
+        let t415 = nu[4] * t16.0 * t157;
+        let t416 = t16.1 * t385;
+        let t417 = nu[4] * t16.1 * t158;
+        let t418 = t16.0 * t358;
+        let t419 = t416 - t415 - t417 - t418;
+        (
             t392,
             t393,
             t394,
@@ -7189,21 +5642,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t405,
             t406,
             t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
+            t414,
+            t415,
+            t416,
+            t417,
+            t418,
+            t419,
         )
     };
     let (
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
-        t414,
-        t415,
-        t416,
-        t417,
-        t418,
-        t419,
         t420,
         t421,
         t422,
@@ -7226,79 +5679,53 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t439,
         t440,
         t441,
+        t442,
+        t443,
+        t444,
+        t445,
+        t446,
+        t447,
     ) = {
-        let t408 = t65.1
-            * (t8 * nu[3] * t65.0 - t301 * nu[3] * t65.1
-                - t65.0
-                    * (t397 - t398
-                        + t323
-                            * (t5 * nu[3] - ((t9 * t384 - t387 + t10 * nu[3]))
-                                + t302 * t383 - ((t397 - t398))))
-                - t65.1 * (t393 - t388 + t323 * (t390 - t391 - ((t393 - t388)))));
-        let t409 = t65.0
-            * (t396 - t395
-                + t323
-                    * ((t6 * t383 + t8 * t384 + t386) + t303 * nu[3] - t10 * t384
-                        - ((t396 - t395))));
-        let t410 = t65.1
-            * (t399 - t385
-                + t323
-                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * nu[3] - t385
-                        - ((t399 - t385))
-                        - nalgebra::convert::<f64, T>(0.0007421999999999984_f64)
-                            * t383));
-        let t411 = t70.0 * t357 - t65.1 * t70.1 * t356 - nu[3] * t61 * t65.0 * t70.1
-            - nu[4] * t61 * t65.1 * t70.0 - nu[4] * t63 * t70.1;
-        let t412 = t65.1 * t70.0 * t356 + nu[3] * t61 * t65.0 * t70.0
-            - nu[4] * t61 * t65.1 * t70.1 + t70.1 * t357 + nu[4] * t63 * t70.0;
-        let t413 = t65.1 * t70.1 * t366 - nu[3] * t64 * t65.0 * t70.1
-            - nu[4] * t64 * t65.1 * t70.0 - t70.0 * t356 + nu[4] * t61 * t70.1;
-        let t414 = nu[3] * t64 * t65.0 * t70.0 - t65.1 * t70.0 * t366
-            - nu[4] * t64 * t65.1 * t70.1 - t70.1 * t356 - nu[4] * t61 * t70.0;
-        let t415 = t12 * t411;
-        let t416 = t13 * t412;
-        let t417 = t12 * t413;
-        let t418 = t13 * t414;
-        let t419 = t142 * t65.0 * t356;
-        let t420 = t142 * nu[3] * t61 * t65.1;
-        let t421 = t417 + t418 + t142 * t65.0 * t366 + t142 * nu[3] * t64 * t65.1;
-        let t422 = t421;
-        let t423 = t422 + nu[1] * t144;
-        let t424 = t415 + t416 - t419 + t420 - nu[1] * t145;
-        let t425 = t422 + nu[1] * t147;
-        let t426 = t139 * nu[3] * t65.1 * t70.1;
-        let t427 = t12 * nu[4] * t65.0 * t70.0;
-        let t428 = t13 * nu[3] * t65.1 * t70.0;
-        let t429 = t13 * nu[4] * t65.0 * t70.1;
-        let t430 = t427 - t426 + t428 + t429
-            - nalgebra::convert::<f64, T>(0.278_f64) * nu[3] * t65.0;
-        let t431 = t145 * t357 - t63 * t421 + t147 * t356
-            - t61 * (t415 + t416 - t419 + t420);
-        let t432 = t61 * t430 - t148 * t356 - nu[1] * t63 * t148;
-        let t433 = t63 * t430 - t148 * t357 + nu[1] * t61 * t148;
-        let t434 = t66 * t65.0 * t356;
-        let t435 = t66 * nu[3] * t61 * t65.1;
-        let t436 = nalgebra::convert::<f64, T>(0.316_f64) * nu[3] * t65.0;
-        let t437 = (t435 - t434);
-        let t438 = t415 + t416 - t419 + t420 - t437;
-        let t439 = t417 + t418 - t152 * t65.0 * t366 - t152 * nu[3] * t64 * t65.1;
-        let t440 = t427 - t426 + t428 + t429
-            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * nu[3] * t65.0;
-        let t441 = nu[3] * t61 * t65.1 * t153 - t65.0 * t153 * t356 + t61 * t65.0 * t439
-            - t65.0 * t151 * t366 - nu[3] * t64 * t65.1 * t151 - t64 * t65.0 * t438;
+        let t420 = nu[4] * t16.1 * t157 + t16.0 * t385 - nu[4] * t16.0 * t158
+            + t16.1 * t358;
+        let t421 = (t409 + t410 - t411 - t412);
+        let t422 = nalgebra::convert::<f64, T>(0.632_f64) * t386;
+        let t423 = t15 * t420;
+        let t424 = t89
+            * (t369 - t387 + t390 + t396 - t397 + t398 + t399 - t400 - t401 - t422);
+        let t425 = nu[3] * t13.0 * t170;
+        let t426 = t13.1 * t419;
+        let t427 = nu[3] * t13.1 * t174;
+        let t428 = t13.0 * t386;
+        let t429 = t426 - t425 - t427 - t428;
+        let t430 = (t89 * (t27 - t30)
+            * (t396 - t397 + t398 + t399 - t400 - t401 - t422 - t391)
+            - t114 * nu[3] * t13.1 * t13.0 * (t176 - t177) + t29 * nu[3] * t30 * t179
+            - t114 * nu[3] * t27 * t179
+            - t114 * t13.1 * t13.0 * (t15 * t419 - ((t408 - t407 - t413 + t414))));
+        let t431 = (nu[3] * t13.1 * t180 + t13.0 * (t403 - t402 + t404 - t405 + t406)
+            - nu[3] * t13.0 * t181 + t13.1 * (t423 - t421));
+        let t432 = t11 * t429 - t182 * t243 - t183 * t245 - t12 * t420;
+        let t433 = (t182 * t245 + t12 * t429 - t183 * t243 + t11 * t420);
+        let t434 = t89 * (t424 - t430);
+        let t435 = t13.1 * t174 * t244 + (t13.0 * t170 * t244 + t13.1 * t174 * t244)
+            + t13.0 * t170 * t244;
+        let t436 = t241 * t13.1 * t391;
+        let t437 = t138 * t253 - t139 * t254 - ((t139 * t254 - t138 * t253));
+        let t438 = t89 * (t334 - t359 - t361 - t362);
+        let t439 = t120 * t259 + t119 * t257 + (t119 * t257 + t120 * t259);
+        let t440 = t242 * t439;
+        let t441 = t103 * t262 - t104 * t264 - ((t118 * t264 - t103 * t262));
+        let t442 = t89 * t21.1 * t308;
+        let t443 = t21.1 * t308;
+        let t444 = t92 * t267
+            - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t266
+            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t268;
+        let t445 = t288 - t290 - t98 * t268;
+        let t446 = t82 * t266 - t83 * t267 - ((t98 * t267 - t211 * t266));
+        let t447 = nu[3] * t13.0 * t174 - t13.1 * t386 - nu[3] * t13.1 * t170
+            - t13.0 * t419;
         (
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-            t419,
             t420,
             t421,
             t422,
@@ -7321,15 +5748,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t439,
             t440,
             t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
+            t447,
         )
     };
     let (
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
-        t447,
         t448,
         t449,
         t450,
@@ -7359,55 +5786,57 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t474,
         t475,
     ) = {
-        let t442 = t65.0 * t155 * t366 + nu[3] * t64 * t65.1 * t155 + t64 * t65.0 * t440
-            + nu[3] * t65.0 * t153 - t65.1 * t439 - nu[1] * t157;
-        let t443 = t65.1 * t438 - nu[3] * t65.0 * t151 + t65.0 * t155 * t356
-            - nu[3] * t61 * t65.1 * t155 - t61 * t65.0 * t440 + nu[1] * t156;
-        let t444 = t145 * t423;
-        let t445 = t144 * t424;
-        let t446 = t147 * t424;
-        let t447 = t63 * t148 * t424;
-        let t448 = t157 * t424;
-        let t449 = t145 * t425;
-        let t450 = t145 * t432;
-        let t451 = t145 * t442;
-        let t452 = nu[3] * t70.0 - nu[1] * t65.0 * t70.1 - nu[2] * t65.0 * t70.1;
-        let t453 = nu[1] * t65.0 * t70.0 + nu[2] * t65.0 * t70.0 + nu[3] * t70.1;
-        let t454 = nu[4] + nu[1] * t65.1 + nu[2] * t65.1;
-        let t455 = t16 * t453;
-        let t456 = t19 * t454;
-        let t457 = t17 * t452;
-        let t458 = t304 * t454;
-        let t459 = t17 * t453;
-        let t460 = t16 * t454;
-        let t461 = t349 * t452;
-        let t462 = t305 * t453;
-        let t463 = t19 * t452;
-        let t464 = nalgebra::convert::<f64, T>(0.0143788_f64) * t454;
-        let t465 = t15 * t453;
-        let t466 = t304 * t452;
-        let t467 = t18 * t454;
-        let t468 = t349 * t453;
-        let t469 = t348 * t452;
-        let t470 = t350 * t453;
-        let t471 = t305 * t454;
-        let t472 = t20 * t452;
-        let t473 = t462 - t460 + t323 * (t458 - t459 - ((t462 - t460)));
-        let t474 = t323
-            * ((t457 + t464) - t457 - nalgebra::convert::<f64, T>(0.000411502_f64) * t453
-                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t454) - t457
-            - t464;
-        let t475 = t465 + t466
-            + t323
-                * (t349 * t454 - ((t18 * t453 - t16 * t452 - t456)) + t20 * t453
-                    - ((t465 + t466)));
+        let t448 = nu[4] * t16.0 * t158 - t16.1 * t358 - nu[4] * t16.1 * t157
+            - t16.0 * t385;
+        let t449 = (nu[3] * t13.1 * (t169 - t14 * t170)
+            + t13.0 * (t408 - t407 - t413 + t414 - t14 * t419) + nu[3] * t13.0 * t162
+            - t13.1 * t391);
+        let t450 = nu[5] * t19.0 * t139 - t19.1 * t328 - nu[5] * t19.1 * t138
+            - t19.0 * t357;
+        let t451 = t334 - t359 - t361 - t362 + t17 * t385;
+        let t452 = nu[3] * t13.0 * t16.1 * t188 + nu[4] * t13.1 * t16.0 * t188
+            + t13.1 * t16.1 * t450 - nu[3] * t13.1 * t152 - t13.0 * t385;
+        let t453 = (nu[3] * t13.1 * (t16.1 * t150 - t16.0 * t189 + t14 * t16.0 * t188)
+            + t13.0
+                * (t16.1 * t379 - nu[4] * t16.0 * t150 - nu[4] * t16.1 * t189
+                    - t16.0 * t451 + t14 * nu[4] * t16.1 * t188 - t14 * t16.0 * t450)
+            - nu[3] * t13.0 * t151 + t13.1 * t380);
+        let t454 = nu[6] * t21.0 * t120 + t21.1 * t303 - nu[6] * t21.1 * t119
+            + t21.0 * t327;
+        let t455 = t17 * t357;
+        let t456 = t20 * t454;
+        let t457 = t345 - t346 - t351 + t352 - t37 * t357;
+        let t458 = t455 - t330;
+        let t459 = nu[5] * t19.0 * t193 + t19.1 * t457 - nu[5] * t19.1 * t194
+            - t19.0 * t458;
+        let t460 = (t19.0 * t457 - nu[5] * t19.1 * t193 - nu[5] * t19.0 * t194
+            + t19.1 * t458);
+        let t461 = t456 - t347 - t348 - t349 - t350 - t17 * nu[5] * t19.1 * t191
+            + t17 * t19.0 * t454;
+        let t462 = nu[4] * t16.0 * t19.1 * t191 + nu[5] * t16.1 * t19.0 * t191
+            + t16.1 * t19.1 * t454 - nu[4] * t16.1 * t133 - t16.0 * t357;
+        let t463 = nu[5] * t16.0 * t19.0 * t191 - nu[4] * t16.1 * t19.1 * t191
+            + t16.0 * t19.1 * t454 - nu[4] * t16.0 * t133 + t16.1 * t357;
+        let t464 = nu[3] * t13.0 * t197 + t13.1 * t462 + nu[3] * t13.1 * t19.0 * t191
+            + nu[5] * t13.0 * t19.1 * t191 - t13.0 * t19.0 * t454;
+        let t465 = (t13.0
+            * (nu[4] * t16.0 * t195 + t16.1 * t459 - nu[4] * t16.1 * t196 - t16.0 * t461
+                - t14 * t463)
+            - nu[3] * t13.1 * (t16.1 * t195 + t16.0 * t196 + t14 * t198)
+            + nu[3] * t13.0 * (t192 - ((t19.1 * t194 - t19.0 * t193)))
+            - t13.1 * (t455 - t460));
+        let t466 = t104 * nu[7] * t22.0 - nu[7] * t22.1 * t103 + t22.0 * t302;
+        let t467 = nu[6] * t21.1 * t116;
+        let t468 = t21.0 * t322;
+        let t469 = nu[6] * t21.0 * t108;
+        let t470 = t17 * nu[6] * t21.1 * t200;
+        let t471 = t17 * t21.0 * t466;
+        let t472 = t18 * t327;
+        let t473 = t37 * nu[6] * t21.0 * t200;
+        let t474 = t20 * t21.1 * t466;
+        let t475 = t21.1 * t322 - nu[6] * t21.0 * t116 - nu[6] * t21.1 * t108
+            + t21.0 * t308 + t37 * nu[6] * t21.1 * t200 - t37 * t21.0 * t466;
         (
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
             t448,
             t449,
             t450,
@@ -7467,63 +5896,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t501,
         t502,
         t503,
-        t504,
-        t505,
-        t506,
-        t507,
-        t508,
-        t509,
     ) = {
-        let t476 = t467 + t468
-            + t323
-                * (t15 * t454 - ((t20 * t454 - t457 - t19 * t453)) + t305 * t452
-                    - ((t467 + t468)));
-        let t477 = t458 - t463 + t323 * (t461 - t460 - ((t458 - t463)));
-        let t478 = t323
-            * ((t455 + t469) - t455
-                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t452
-                - nalgebra::convert::<f64, T>(0.0041013_f64) * t454) - t455 - t469;
-        let t479 = t323
-            * ((t456 + t470) - t456 - nalgebra::convert::<f64, T>(0.000325326_f64) * t452
-                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t453) - t456
-            - t470;
-        let t480 = t471 + t472
-            + t323
-                * (t304 * t453 - ((t15 * t452 - t455 - t17 * t454)) + t18 * t452
-                    - ((t471 + t472)));
-        let t481 = t323 * (t462 - t463 - ((t461 - t459)));
-        let t482 = nu[4] * t65.0 * t70.0 - nu[3] * t65.1 * t70.1;
-        let t483 = nu[3] * t65.1 * t70.0 + nu[4] * t65.0 * t70.1;
-        let t484 = t17 * t482;
-        let t485 = t19 * t483;
-        let t486 = t350 * nu[3] * t65.0;
-        let t487 = t65.0 * t70.1 * t479;
-        let t488 = t65.0 * t70.0 * t480;
-        let t489 = t65.1 * (t461 - t459 + t481);
-        let t490 = t15 * t482 - t16 * t483 + t305 * nu[3] * t65.0 - t65.0 * t70.1 * t473
-            + t65.0 * t70.0 * t474 + t65.1 * t475;
-        let t491 = t18 * t483 - t16 * t482 + t349 * nu[3] * t65.0 - t65.0 * t70.1 * t476
-            + t65.0 * t70.0 * t477 + t65.1 * t478;
-        let t492 = t65.0 * t70.1 * t490;
-        let t493 = t65.0 * t70.0 * t491;
-        let t494 = t65.1 * (t488 - t484 - t485 - t486 - t487 + t489);
-        let t495 = t70.0 * t490;
-        let t496 = t70.1 * t491;
-        let t497 = t17 * nu[4] * t70.1;
-        let t498 = t349 * nu[4] * t70.0;
-        let t499 = t70.0 * t479;
-        let t500 = t70.1 * t480;
-        let t501 = t15 * nu[4] * t70.1 + t304 * nu[4] * t70.0 + t70.0 * t473
-            + t70.1 * t474;
-        let t502 = t70.0 * t476 - t16 * nu[4] * t70.1 - t348 * nu[4] * t70.0
-            + t70.1 * t477;
-        let t503 = t65.0 * t70.1 * t501;
-        let t504 = t65.0 * t70.0 * t502;
-        let t505 = t65.1 * (t498 - t497 + t499 + t500);
-        let t506 = t65.0 * t70.1 * t475;
-        let t507 = t65.0 * t70.0 * t478;
-        let t508 = t66 * t65.0 * t366;
-        let t509 = t66 * nu[3] * t64 * t65.1;
+        let t476 = t318 + t319 + t320 + t321 - t470 + t471;
+        let t477 = t19.1 * t475 - nu[5] * t19.0 * t202 - nu[5] * t19.1 * t203
+            - t19.0 * t476;
+        let t478 = nu[5] * t19.0 * t21.1 * t200 + nu[6] * t19.1 * t21.0 * t200
+            + t19.1 * t21.1 * t466 - nu[5] * t19.1 * t119 + t19.0 * t327;
+        let t479 = nu[6] * t19.0 * t21.0 * t200 - nu[5] * t19.1 * t21.1 * t200
+            + t19.0 * t21.1 * t466 - nu[5] * t19.0 * t119 - t19.1 * t327;
+        let t480 = (nu[5] * t19.1 * t202 + t19.0 * t475 - nu[5] * t19.0 * t203
+            + t19.1 * t476);
+        let t481 = t467 - t443 + t468 - t469 + t472 + t473 + t474 + t17 * t479;
+        let t482 = nu[4] * t16.0 * t205 + t16.1 * t478 + nu[4] * t16.1 * t21.0 * t200
+            + nu[6] * t16.0 * t21.1 * t200 - t16.0 * t21.0 * t466;
+        let t483 = t16.0 * t478 - nu[4] * t16.1 * t205 + nu[4] * t16.0 * t21.0 * t200
+            - nu[6] * t16.1 * t21.1 * t200 + t16.1 * t21.0 * t466;
+        let t484 = t13.1 * t482 - nu[3] * t13.0 * t208 - nu[3] * t13.1 * t206
+            - t13.0 * t479;
+        let t485 = (nu[3] * t13.1 * (t16.1 * t204 - t16.0 * t207 + t14 * t209)
+            + t13.0
+                * (t16.1 * t477 - nu[4] * t16.0 * t204 - nu[4] * t16.1 * t207
+                    - t16.0 * t481 - t14 * t483)
+            - nu[3] * t13.0 * (t201 + (t19.0 * t202 + t19.1 * t203))
+            - t13.1 * (t471 - t470 - t480));
+        let t486 = t83 * nu[8] * t24.0 - t211 * nu[8] * t24.1;
+        let t487 = nu[7] * t22.1 * t96;
+        let t488 = t22.0 * t296;
+        let t489 = nu[7] * t22.0 * t214;
+        let t490 = t23 * t22.1 * t302;
+        let t491 = nu[7] * t22.0 * t96 + t22.1 * t296 - nu[7] * t22.1 * t214
+            + t213 * t22.0 * t302;
+        let t492 = nu[6] * t21.1 * t215;
+        let t493 = t21.0 * t491;
+        let t494 = nu[6] * t21.0 * t97;
+        let t495 = t21.1 * t297;
+        let t496 = nu[6] * t21.0 * t22.1 * t212 + nu[7] * t21.1 * t22.0 * t212
+            + t21.1 * t22.1 * t486 + nu[6] * t21.1 * t99 - t21.0 * t302;
+        let t497 = nu[7] * t21.0 * t22.0 * t212 - nu[6] * t21.1 * t22.1 * t212
+            + t21.0 * t22.1 * t486 + nu[6] * t21.0 * t99 + t21.1 * t302;
+        let t498 = t17 * t497;
+        let t499 = t18 * nu[7] * t22.1 * t212;
+        let t500 = t18 * t22.0 * t486;
+        let t501 = t20 * t496;
+        let t502 = nu[6] * t21.0 * t215 + t21.1 * t491 + nu[6] * t21.1 * t97
+            - t21.0 * t297 - t37 * t497;
+        let t503 = t488 - t487 - t489 - t490 + t498;
         (
             t476,
             t477,
@@ -7553,15 +5970,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t501,
             t502,
             t503,
-            t504,
-            t505,
-            t506,
-            t507,
-            t508,
-            t509,
         )
     };
     let (
+        t504,
+        t505,
+        t506,
+        t507,
+        t508,
+        t509,
         t510,
         t511,
         t512,
@@ -7584,65 +6001,54 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t529,
         t530,
         t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
-        t540,
-        t541,
-        t542,
-        t543,
     ) = {
-        let t510 = t75 * t411;
-        let t511 = t75 * t413;
-        let t512 = t80.1 * t411 - nu[5] * t71 * t80.0 + t65.0 * t80.0 * t356
-            - nu[3] * t61 * t65.1 * t80.0 - nu[5] * t61 * t65.0 * t80.1;
-        let t513 = t80.0 * t411 + nu[5] * t71 * t80.1 - t65.0 * t80.1 * t356
-            + nu[3] * t61 * t65.1 * t80.1 - nu[5] * t61 * t65.0 * t80.0;
-        let t514 = t80.1 * t413 - nu[5] * t73 * t80.0 - t65.0 * t80.0 * t366
-            - nu[3] * t64 * t65.1 * t80.0 - nu[5] * t64 * t65.0 * t80.1;
-        let t515 = t80.0 * t413 + nu[5] * t73 * t80.1 + t65.0 * t80.1 * t366
-            + nu[3] * t64 * t65.1 * t80.1 - nu[5] * t64 * t65.0 * t80.0;
-        let t516 = t14 * t512;
-        let t517 = t22 * t513;
-        let t518 = t161 * t412;
-        let t519 = t14 * t514;
-        let t520 = t22 * t515;
-        let t521 = t161 * t414;
-        let t522 = t508 + t509 + t511 - t519 + t520 - t521;
-        let t523 = t522;
-        let t524 = t523 + nu[1] * t169;
-        let t525 = t435 - t434 + t510 - t516 + t517 - t518 - nu[1] * t170;
-        let t526 = t523 + nu[1] * t171;
-        let t527 = t78 * nu[3] * t65.1 * t70.1;
-        let t528 = t75 * nu[4] * t65.0 * t70.0;
-        let t529 = nu[4] * t65.0 * t70.0 * t80.1 - nu[3] * t65.1 * t70.1 * t80.1
-            + nu[5] * t65.0 * t70.1 * t80.0 + nu[3] * t65.0 * t80.0
-            - nu[5] * t65.1 * t80.1;
-        let t530 = nu[4] * t65.0 * t70.0 * t80.0 - nu[3] * t65.1 * t70.1 * t80.0
-            - nu[5] * t65.0 * t70.1 * t80.1 - nu[3] * t65.0 * t80.1
-            - nu[5] * t65.1 * t80.0;
-        let t531 = t14 * t529;
-        let t532 = t22 * t530;
-        let t533 = t161 * nu[3] * t65.1 * t70.0;
-        let t534 = t161 * nu[4] * t65.0 * t70.1;
-        let t535 = t528 - t436 - t527 - t531 + t532 - t533 - t534;
-        let t536 = t170 * t357 - t63 * t522 + t171 * t356
-            - t61 * (t435 - t434 + t510 - t516 + t517 - t518);
-        let t537 = t61 * t535 - t172 * t356 - nu[1] * t63 * t172;
-        let t538 = t63 * t535 - t172 * t357 + nu[1] * t61 * t172;
-        let t539 = t435 - t434 - t437 + t510 - t516 + t517 - t518;
-        let t540 = t511 - t519 + t520 - t521;
-        let t541 = t528 - t527 - t531 + t532 - t533 - t534;
-        let t542 = nu[3] * t61 * t65.1 * t175 - t65.0 * t175 * t356 + t61 * t65.0 * t540
-            - t65.0 * t174 * t366 - nu[3] * t64 * t65.1 * t174 - t64 * t65.0 * t539;
-        let t543 = t65.0 * t176 * t366 + nu[3] * t64 * t65.1 * t176 + t64 * t65.0 * t541
-            + nu[3] * t65.0 * t175 - t65.1 * t540 - nu[1] * t178;
+        let t504 = t19.1 * t502 - nu[5] * t19.0 * t219 - nu[5] * t19.1 * t220
+            - t19.0 * t503;
+        let t505 = t19.1 * t496 - nu[5] * t19.0 * t216 + nu[5] * t19.1 * t22.0 * t212
+            + nu[7] * t19.0 * t22.1 * t212 - t19.0 * t22.0 * t486;
+        let t506 = nu[5] * t19.1 * t216 + t19.0 * t496 + nu[5] * t19.0 * t22.0 * t212
+            - nu[7] * t19.1 * t22.1 * t212 + t19.1 * t22.0 * t486;
+        let t507 = (nu[5] * t19.1 * t219 + t19.0 * t502 - nu[5] * t19.0 * t220
+            + t19.1 * t503);
+        let t508 = t493 - t492 + t494 + t495 + t499 - t500 + t501 + t17 * t506;
+        let t509 = t16.1 * t505 - nu[4] * t16.0 * t222 + nu[4] * t16.1 * t217
+            - t16.0 * t497;
+        let t510 = nu[4] * t16.1 * t222 + t16.0 * t505 + nu[4] * t16.0 * t217
+            + t16.1 * t497;
+        let t511 = t13.1 * t509 - nu[3] * t13.0 * t225 - nu[3] * t13.1 * t223
+            - t13.0 * t506;
+        let t512 = (nu[3] * t13.1 * (t16.1 * t221 - t16.0 * t224 - t14 * t226)
+            + t13.0
+                * (t16.1 * t504 - nu[4] * t16.0 * t221 - nu[4] * t16.1 * t224
+                    - t16.0 * t508 - t14 * t510)
+            - nu[3] * t13.0 * (t218 + (t19.0 * t219 + t19.1 * t220))
+            - t13.1 * (t498 - t507));
+        let t513 = t9 * nu[1] * t12 + nu[0] * t11;
+        let t514 = nu[0] * t12;
+        let t515 = t247 - t514;
+        let t516 = t15 * nu[3] + t13.1 * t513;
+        let t517 = t247 + t15 * t13.0 * t244 - t514;
+        let t518 = t16.1 * t517;
+        let t519 = t16.1 * t516 + t16.0 * t517;
+        let t520 = t16.0 * t516;
+        let t521 = t518 - t520;
+        let t522 = t252 + t518 - t520;
+        let t523 = t13.0 * t513 - t18 * t250;
+        let t524 = t19.1 * t519;
+        let t525 = t19.0 * t523;
+        let t526 = t19.1 * t523;
+        let t527 = t524 - t525;
+        let t528 = t19.0 * t519;
+        let t529 = t526 + t528;
+        let t530 = t20 * t255 + t524 - t525;
+        let t531 = t18 * t255 + t526 + t528;
         (
+            t504,
+            t505,
+            t506,
+            t507,
+            t508,
+            t509,
             t510,
             t511,
             t512,
@@ -7665,21 +6071,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t529,
             t530,
             t531,
-            t532,
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-            t539,
-            t540,
-            t541,
-            t542,
-            t543,
         )
     };
     let (
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
         t544,
         t545,
         t546,
@@ -7696,6 +6102,69 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t557,
         t558,
         t559,
+    ) = {
+        let t532 = t252 - t37 * t253 - t17 * t254 + t518 - t520;
+        let t533 = t21.1 * t532;
+        let t534 = t21.1 * t530 + t21.0 * t532;
+        let t535 = t21.0 * t530;
+        let t536 = t533 - t535;
+        let t537 = t22.1 * t531;
+        let t538 = t22.1 * t534 - t22.0 * t531;
+        let t539 = t22.0 * t534;
+        let t540 = t537 + t539;
+        let t541 = t23 * t265 - t537 - t539;
+        let t542 = t213 * t264 + t533 - t535;
+        let t543 = t24.1 * t538 - t24.0 * t542;
+        let t544 = t24.1 * t542 + t24.0 * t538;
+        let t545 = t50 * t13.0 * t513;
+        let t546 = t228 * t521;
+        let t547 = t59 * t522;
+        let t548 = t231 * t529;
+        let t549 = t2 * t522;
+        let t550 = t234 * t531;
+        let t551 = t235 * t536;
+        let t552 = t236 * t540;
+        let t553 = t84 * t543;
+        let t554 = t211 * t541;
+        let t555 = nalgebra::convert::<f64, T>(0.033228017_f64) * t266 + t86 * t267
+            - t87 * t268 + t83 * t541 + t239 * t544;
+        let t556 = t88 * t268 - t86 * t266
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t267 + t553 - t554;
+        let t557 = t6 * t543 - t290;
+        let t558 = t6 * t544;
+        let t559 = (t84 * t266 - t289) + t558;
+        (
+            t532,
+            t533,
+            t534,
+            t535,
+            t536,
+            t537,
+            t538,
+            t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
+            t558,
+            t559,
+        )
+    };
+    let (
         t560,
         t561,
         t562,
@@ -7714,61 +6183,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t575,
         t576,
         t577,
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
     ) = {
-        let t544 = t65.1 * t539 - nu[3] * t65.0 * t174 + t65.0 * t176 * t356
-            - nu[3] * t61 * t65.1 * t176 - t61 * t65.0 * t541 + nu[1] * t177;
-        let t545 = (t435 - t434 + t510);
-        let t546 = t435 - t434 + t510 - t516 + t517 - t518 - t545;
-        let t547 = (t508 + t509 + t511);
-        let t548 = t508 + t509 + t511 - t519 + t520 - t521 - t547;
-        let t549 = (t528 - t436 - t527);
-        let t550 = t528 - t436 - t527 - t531 + t532 - t533 - t534 - t549;
-        let t551 = t183 * t412 - t72 * t548 - t181 * t414 - t74 * t546;
-        let t552 = t185 * t414 + t74 * t550 - nu[3] * t65.1 * t70.0 * t183
-            - nu[4] * t65.0 * t70.1 * t183 - t65.0 * t70.0 * t548 - nu[1] * t187;
-        let t553 = nu[3] * t65.1 * t70.0 * t181 + nu[4] * t65.0 * t70.1 * t181
-            + t65.0 * t70.0 * t546 - t185 * t412 + t72 * t550 + nu[1] * t186;
-        let t554 = t170 * t524;
-        let t555 = t169 * t525;
-        let t556 = t171 * t525;
-        let t557 = t63 * t172 * t525;
-        let t558 = t178 * t525;
-        let t559 = t187 * t525;
-        let t560 = t170 * t526;
-        let t561 = t170 * t537;
-        let t562 = t170 * t543;
-        let t563 = t170 * t552;
-        let t564 = nu[1] * t86;
-        let t565 = nu[2] * t86;
-        let t566 = nu[3] * t70.0 * t80.0;
-        let t567 = nu[3] * t70.0 * t80.1 - nu[1] * t85 - nu[2] * t85 - nu[4] * t80.0;
-        let t568 = nu[4] * t80.1;
-        let t569 = t564 + t565 + t566 + t568;
-        let t570 = nu[1] * t65.0 * t70.0 + nu[2] * t65.0 * t70.0 + nu[3] * t70.1 + nu[5];
-        let t571 = t24 * t569;
-        let t572 = t27 * t570;
-        let t573 = t25 * t567;
-        let t574 = t309 * t570;
-        let t575 = t25 * t569;
-        let t576 = t24 * t570;
-        let t577 = t307 * t567;
+        let t560 = t6 * t541;
+        let t561 = t24.1 * t555;
+        let t562 = t24.0 * t556;
+        let t563 = t24.1 * t557;
+        let t564 = t24.0 * t559;
+        let t565 = t24.0 * t557 - t24.1 * t559;
+        let t566 = t284 - t285 + t286 - t74 * t536 - t552 + t561 - t562;
+        let t567 = t79 * t262 - t77 * t264 - t81 * t265 - t87 * t266 - t88 * t267
+            + t85 * t268 - t75 * t538 - t237 * t536 - t82 * t544 - t98 * t543
+            + t23 * t565;
+        let t568 = t287 + t5 * t538 + t563 + t564;
+        let t569 = (t75 * t262 + t237 * t265) + t291 - t5 * t540 + t560;
+        let t570 = t22.1 * t566;
+        let t571 = t22.0 * t567;
+        let t572 = t22.1 * t568;
+        let t573 = t22.0 * t569;
+        let t574 = t280 + t281 - t282 + t550 + t551 + t570 - t571;
+        let t575 = t3 * t257 + t70 * t259 + t72 * t260 + t80 * t262 + t81 * t264
+            + t78 * t265 - t68 * t534 - t73 * t540 + t238 * t538
+            - ((t24.0 * t555 + t24.1 * t556)) + t23 * (t291 + t560);
+        let t576 = nalgebra::convert::<f64, T>(1.9_f64) * t534 - t283 + t572 - t573;
+        let t577 = t235 * t257 - ((t238 * t262 - t73 * t264)) - t565
+            + nalgebra::convert::<f64, T>(3.5_f64) * t536;
+        let t578 = t67 * t257 + nalgebra::convert::<f64, T>(1.9_f64) * t531
+            - ((t22.0 * t568 + t22.1 * t569));
+        let t579 = t21.1 * t574;
+        let t580 = t21.0 * t575;
+        let t581 = t21.1 * t576;
+        let t582 = t21.0 * t576;
+        let t583 = t21.1 * t577;
+        let t584 = t21.0 * t577;
+        let t585 = t582 + t583;
+        let t586 = t37 * t585;
+        let t587 = t275 + t276 - t277 - t547 - t548 + t579 - t580 - t586;
         (
-            t544,
-            t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
-            t558,
-            t559,
             t560,
             t561,
             t562,
@@ -7787,19 +6247,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t575,
             t576,
             t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
         )
     };
     let (
-        t578,
-        t579,
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
         t588,
         t589,
         t590,
@@ -7824,73 +6284,74 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t609,
         t610,
         t611,
+        t612,
+        t613,
+        t614,
+        t615,
     ) = {
-        let t578 = t306 * t569;
-        let t579 = t27 * t567;
-        let t580 = t308 * t570;
-        let t581 = t23 * t569;
-        let t582 = t309 * t567;
-        let t583 = t26 * t570;
-        let t584 = t307 * t569;
-        let t585 = t351 * t567;
-        let t586 = nalgebra::convert::<f64, T>(0.00889786_f64) * t569;
-        let t587 = t306 * t570;
-        let t588 = t28 * t567;
-        let t589 = t576 + t578 - t323 * (t574 + t575 + (t576 + t578));
-        let t590 = t580 - t573
-            + t323
-                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t569 - t573
-                    - ((t580 - t573))
-                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t570);
-        let t591 = t581 + t582
-            + t323
-                * (t307 * t570 - ((t26 * t569 - t24 * t567 - t572)) + t28 * t569
-                    - ((t581 + t582)));
-        let t592 = t323
-            * (t306 * t567 - ((t27 * t569 - t573 - t28 * t570)) - t23 * t570
-                + (t583 + t584)) - t583 - t584;
-        let t593 = t579 - t574 + t323 * (t576 - t577 - ((t579 - t574)));
-        let t594 = t323
-            * ((t571 + t585) - t571
-                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t567
-                + nalgebra::convert::<f64, T>(0.000619106_f64) * t570) - t571 - t585;
-        let t595 = t323
-            * ((t572 + t586) - t572 - nalgebra::convert::<f64, T>(0.000234486_f64) * t567
-                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t569) - t572
-            - t586;
-        let t596 = t588 - t587
-            + t323
-                * (t309 * t569 - ((t23 * t567 - t571 + t25 * t570)) + t26 * t567
-                    - ((t588 - t587)));
-        let t597 = t323 * (t578 + t579 + (t575 + t577));
-        let t598 = t597 - t575 - t577;
-        let t599 = nu[3] * t65.1 * t70.0 + nu[4] * t65.0 * t70.1;
-        let t600 = t65.0 * t70.0 * t598;
-        let t601 = t23 * t529 - t24 * t530 + t25 * t599 - t85 * t589 + t86 * t590
-            - t65.0 * t70.0 * t591;
-        let t602 = t26 * t530 - t24 * t529 - t27 * t599 - t85 * t592 + t86 * t593
-            - t65.0 * t70.0 * t594;
-        let t603 = t27 * t530 - t25 * t529 - t28 * t599 - t85 * t595 + t86 * t596
-            - t65.0 * t70.0 * t598;
-        let t604 = t85 * t601;
-        let t605 = t86 * t602;
-        let t606 = t65.0 * t70.0 * t603;
-        let t607 = t70.0 * t80.1 * t601;
-        let t608 = t70.0 * t80.0 * t602;
-        let t609 = t70.1 * t603;
-        let t610 = t80.0 * t601;
-        let t611 = t80.1 * t602;
+        let t588 = t232 * t522 - t64 * t253 - t62 * t254 - t66 * t255 - t60 * t527
+            - ((t72 * t259 - t4 * t257 + t71 * t260 - t234 * t534
+                - ((t22.0 * t566 + t22.1 * t567)))) + t17 * t585;
+        let t589 = t278 + t2 * t527 + t581 - t584;
+        let t590 = (t232 * t255 - t60 * t253) + t2 * t529 + t578;
+        let t591 = t19.1 * t587;
+        let t592 = t19.0 * t588;
+        let t593 = t19.1 * t589;
+        let t594 = t19.0 * t590;
+        let t595 = t19.0 * t589 - t19.1 * t590;
+        let t596 = t53 * t250 - t55 * t248 + t57 * t251 - t65 * t253 + t66 * t254
+            + t63 * t255 - t51 * t519 - t229 * t13.0 * t513 + t58 * t529 + t233 * t527
+            + t21.0 * t574 + t21.1 * t575 + t17 * t578 + t20 * (t581 - t584)
+            + t17 * t595;
+        let t597 = t1 * t519 - t274 + t593 + t594;
+        let t598 = (t51 * t248 + t229 * t251) - t279 + t1 * t521 + t549 + t582 + t583;
+        let t599 = t16.1 * t597;
+        let t600 = t16.0 * t597;
+        let t601 = t16.1 * t598;
+        let t602 = t16.0 * t598;
+        let t603 = t47 * t13.0 * t244
+            - nalgebra::convert::<f64, T>(3.6_f64) * t13.0 * t513
+            - ((t1 * t13.0 * t513 - ((t49 * t250 - t230 * t248)) - t595));
+        let t604 = t13.1
+            * (nalgebra::convert::<f64, T>(3.6_f64) * t13.1 * t513 - t270 + t599 - t602);
+        let t605 = t13.0 * t603;
+        let t606 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t13.0 * t244
+            + t600 + t601 + nalgebra::convert::<f64, T>(7.5_f64) * t515;
+        let t607 = t292 + t433
+            + (t12 * (t269 + nalgebra::convert::<f64, T>(3.9_f64) * t513 + t604 - t605)
+                - t25 * nu[1] + t11 * t606);
+        let t608 = nalgebra::convert::<f64, T>(17.63_f64) * t515 - t182 * t244 - t420
+            - t606;
+        let t609 = t269 - t425 + t426 - t427 - t428 - t183 * t244 + t604 - t605
+            - nalgebra::convert::<f64, T>(13.729999999999999_f64) * t513;
+        let t610 = t89 * t11 * t608 - t241 * t12 * t609;
+        let t611 = t434 + t9 * (t89 * t12 * t608 + t89 * t11 * t609);
+        let t612 = t89 * t13.0
+            * (t403 - t402 + t404 - t405 + t406 - t13.1 * t176 * t244
+                + t13.0 * t179 * t244 - t13.1 * t178 * t244 - nu[3] * t181
+                + t13.1 * t175 * t513 - t170 * t515
+                - ((t48 * nu[3] - t28 * t13.0 * t244
+                    - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t13.1
+                        * t244 + t47 * t13.1 * t513
+                    - ((t56 * t248 + t57 * t250 + t54 * t251 + t49 * t521 - t230 * t519
+                        - ((t19.0 * t587 + t19.1 * t588))
+                        + t17 * (t549 - t279 + t582 + t583))))));
+        let t613 = t89 * t13.1
+            * (t0 * nu[3] - nalgebra::convert::<f64, T>(0.0508752_f64) * t13.0 * t244
+                - t28 * t13.1 * t244 - t421 + t423 - t13.1 * t179 * t244
+                + t13.0 * t177 * t244 + nu[3] * t180 + t13.0 * t178 * t244 - t26 * t515
+                + t47 * t13.0 * t513
+                + t16.1 * (t271 - t272 + t273 + t545 + t546 + t591 - t592) - t16.0 * t596
+                - t14 * (t600 + t601) - t13.0 * t175 * t513 - t174 * t515);
+        let t614 = t89 * t13.1
+            * (t13.0 * t175 * t244 - t386 - nu[3] * t170
+                - nalgebra::convert::<f64, T>(13.73_f64) * t13.0 * t513 - t603)
+            - t241 * t13.0
+                * (t416 - t270 - t415 - t417 - t418 + t13.1 * t175 * t244 - nu[3] * t174
+                    + t599 - t602
+                    - nalgebra::convert::<f64, T>(10.13_f64) * t13.1 * t513);
+        let t615 = (t612 + t613);
         (
-            t578,
-            t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
             t588,
             t589,
             t590,
@@ -7915,13 +6376,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t609,
             t610,
             t611,
+            t612,
+            t613,
+            t614,
+            t615,
         )
     };
     let (
-        t612,
-        t613,
-        t614,
-        t615,
         t616,
         t617,
         t618,
@@ -7950,57 +6411,47 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t641,
         t642,
         t643,
-        t644,
-        t645,
     ) = {
-        let t612 = t603;
-        let t613 = nu[4] * t70.1 * t80.1 - nu[5] * t70.0 * t80.0;
-        let t614 = nu[4] * t70.1 * t80.0 + nu[5] * t70.0 * t80.1;
-        let t615 = t23 * t613 - t24 * t614 - t25 * nu[4] * t70.0 + t70.0 * t80.1 * t589
-            + t70.0 * t80.0 * t590 - t70.1 * t591;
-        let t616 = t26 * t614 - t24 * t613 + t27 * nu[4] * t70.0 + t70.0 * t80.1 * t592
-            + t70.0 * t80.0 * t593 - t70.1 * t594;
-        let t617 = t27 * t614 - t25 * t613 + t28 * nu[4] * t70.0 + t70.0 * t80.1 * t595
-            + t70.0 * t80.0 * t596 - t70.1 * t598;
-        let t618 = t85 * t615;
-        let t619 = t86 * t616;
-        let t620 = t65.0 * t70.0 * t617;
-        let t621 = t309 * nu[5] * t80.0 - t308 * nu[5] * t80.1 - t80.0 * t589
-            + t80.1 * t590;
-        let t622 = t309 * nu[5] * t80.1 - t351 * nu[5] * t80.0 - t80.0 * t592
-            + t80.1 * t593;
-        let t623 = t306 * nu[5] * t80.1 - t307 * nu[5] * t80.0 - t80.0 * t595
-            + t80.1 * t596;
-        let t624 = t85 * t621;
-        let t625 = t86 * t622;
-        let t626 = t65.0 * t70.0 * t623;
-        let t627 = t85 * t591;
-        let t628 = t86 * t594;
-        let t629 = t78 * t512;
-        let t630 = t78 * t514;
-        let t631 = t94.1 * t412 - t94.0 * t512 - nu[6] * t81 * t94.1
-            + nu[6] * t72 * t94.0;
-        let t632 = t94.1 * t414 - t94.0 * t514 - nu[6] * t83 * t94.1
-            - nu[6] * t74 * t94.0;
-        let t633 = t30 * t631;
-        let t634 = t30 * t632;
-        let t635 = t192 * t513;
-        let t636 = t192 * t515;
-        let t637 = t508 + t509 + t511 - t630 + t634 + t636;
-        let t638 = t637;
-        let t639 = t638 + nu[1] * t194;
-        let t640 = t435 - t434 + t510 - t629 + t633 + t635 - nu[1] * t196;
-        let t641 = t638 + nu[1] * t198;
-        let t642 = t78 * t529;
-        let t643 = nu[6] * t85 * t94.1 - t94.0 * t529 + nu[3] * t65.1 * t70.0 * t94.1
-            + nu[4] * t65.0 * t70.1 * t94.1 - nu[6] * t65.0 * t70.0 * t94.0;
-        let t644 = t30 * t643;
-        let t645 = t192 * t530;
+        let t616 = t241 * t12 * t435 + t11 * t614;
+        let t617 = t9 * (t12 * t614 - t89 * t11 * t435) - t615;
+        let t618 = t393 - t388 + t160 * t250 - t163 * t248 + t162 * t250 - t165 * t251
+            - t159 * t519 - t13.0 * t157 * t513 - t596;
+        let t619 = t159 * t248 - t157 * t251 - t358
+            + nalgebra::convert::<f64, T>(10.13_f64) * t521 - t598;
+        let t620 = t271 - t272 + t273 - t389 + t163 * t250 - t161 * t248 + t164 * t251
+            - t162 * t248 + t545 + t546 + t591 - t592 - t159 * t521
+            - t13.0 * t158 * t513;
+        let t621 = t382 - t274 - t381 - t383 - t384 + t159 * t250 - t158 * t251 + t593
+            + t594 - nalgebra::convert::<f64, T>(7.73_f64) * t519;
+        let t622 = t89 * t16.1 * t619 - t241 * t16.0 * t621;
+        let t623 = t89 * t16.0 * t619 + t89 * t16.1 * t621;
+        let t624 = t89 * t16.0 * t618 + t89 * t16.1 * t620 + t15 * t622;
+        let t625 = t13.0 * (t89 * t16.1 * t618 - t241 * t16.0 * t620 - t14 * t623);
+        let t626 = t89 * t13.0
+            * (t158 * t250 + t157 * t248 + (t157 * t248 + t158 * t250)) + t13.1 * t622;
+        let t627 = (t625 - t436);
+        let t628 = t11 * t626 - t12 * t623;
+        let t629 = t9 * (t12 * t626 + t11 * t623) - t627;
+        let t630 = t341 - t340 + t342 - t343 + t344 + t364 - t141 * t254 - t144 * t253
+            - t143 * t254 - t146 * t255 + t140 * t527 - t138 * t522 - t588;
+        let t631 = t590 - t328 - t140 * t253 - t138 * t255
+            - nalgebra::convert::<f64, T>(7.73_f64) * t529;
+        let t632 = t275 + t276 - t277 + t360 + t366 - t144 * t254 - t142 * t253
+            + t145 * t255 - t143 * t253 - t547 - t548 + t579 - t580 - t586 - t140 * t529
+            - t139 * t522;
+        let t633 = t278 - t353 - t354 - t355 + t356 + t140 * t254 - t139 * t255 + t581
+            - t584 - nalgebra::convert::<f64, T>(5.130000000000001_f64) * t527;
+        let t634 = t89 * t19.1 * t630 - t241 * t19.0 * t632;
+        let t635 = t89 * t19.1 * t631 - t241 * t19.0 * t633;
+        let t636 = t89 * t19.0 * t631 + t89 * t19.1 * t633;
+        let t637 = t438 + t17 * t636;
+        let t638 = t242 * t437 - ((t89 * t19.0 * t630 + t89 * t19.1 * t632));
+        let t639 = t16.1 * t635 - t241 * t16.0 * t437;
+        let t640 = t89 * t16.1 * t437 + t16.0 * t635;
+        let t641 = t16.0 * t634 + t16.1 * t637 + t15 * t639;
+        let t642 = t13.0 * (t16.1 * t634 - t16.0 * t637 - t14 * t640);
+        let t643 = t13.1 * t638;
         (
-            t612,
-            t613,
-            t614,
-            t615,
             t616,
             t617,
             t618,
@@ -8029,11 +6480,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t641,
             t642,
             t643,
-            t644,
-            t645,
         )
     };
     let (
+        t644,
+        t645,
         t646,
         t647,
         t648,
@@ -8060,56 +6511,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t669,
         t670,
         t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
     ) = {
-        let t646 = t528 - t436 - t527 - t642 + t644 + t645;
-        let t647 = t196 * t357 - t63 * t637 + t198 * t356
-            - t61 * (t435 - t434 + t510 - t629 + t633 + t635);
-        let t648 = t61 * t646 - t199 * t356 - nu[1] * t63 * t199;
-        let t649 = t63 * t646 - t199 * t357 + nu[1] * t61 * t199;
-        let t650 = t435 - t434 - t437 + t510 - t629 + t633 + t635;
-        let t651 = t511 - t630 + t634 + t636;
-        let t652 = t528 - t527 - t642 + t644 + t645;
-        let t653 = nu[3] * t61 * t65.1 * t202 - t65.0 * t202 * t356 + t61 * t65.0 * t651
-            - t65.0 * t201 * t366 - nu[3] * t64 * t65.1 * t201 - t64 * t65.0 * t650;
-        let t654 = t65.0 * t203 * t366 + nu[3] * t64 * t65.1 * t203 + t64 * t65.0 * t652
-            + nu[3] * t65.0 * t202 - t65.1 * t651 - nu[1] * t205;
-        let t655 = t65.1 * t650 - nu[3] * t65.0 * t201 + t65.0 * t203 * t356
-            - nu[3] * t61 * t65.1 * t203 - t61 * t65.0 * t652 + nu[1] * t204;
-        let t656 = t435 - t434 + t510 - t545 - t629 + t633 + t635;
-        let t657 = t508 + t509 + t511 - t547 - t630 + t634 + t636;
-        let t658 = t528 - t436 - t527 - t549 - t642 + t644 + t645;
-        let t659 = t208 * t412 - t72 * t657 - t207 * t414 - t74 * t656;
-        let t660 = t209 * t414 + t74 * t658 - nu[3] * t65.1 * t70.0 * t208
-            - nu[4] * t65.0 * t70.1 * t208 - t65.0 * t70.0 * t657 - nu[1] * t211;
-        let t661 = nu[3] * t65.1 * t70.0 * t207 + nu[4] * t65.0 * t70.1 * t207
-            + t65.0 * t70.0 * t656 - t209 * t412 + t72 * t658 + nu[1] * t210;
-        let t662 = t87 * t513;
-        let t663 = t87 * t515;
-        let t664 = t87 * t530;
-        let t665 = (t435 - t434 + t510 - t629 + t662);
-        let t666 = t435 - t434 + t510 - t629 + t633 + t635 - t665;
-        let t667 = (t508 + t509 + t511 - t630 + t663);
-        let t668 = t508 + t509 + t511 - t630 + t634 + t636 - t667;
-        let t669 = (t528 - t436 - t527 - t642 + t664);
-        let t670 = t528 - t436 - t527 - t642 + t644 + t645 - t669;
-        let t671 = t216 * t513 + t82 * t668 - t214 * t515 - t84 * t666;
-        let t672 = t218 * t515 + t84 * t670 - t216 * t530 - t86 * t668 - nu[1] * t220;
-        let t673 = t214 * t530 + t86 * t666 - t218 * t513 - t82 * t670 + nu[1] * t219;
-        let t674 = t196 * t639;
-        let t675 = t194 * t640;
-        let t676 = t198 * t640;
-        let t677 = t63 * t199 * t640;
-        let t678 = t205 * t640;
-        let t679 = t211 * t640;
+        let t644 = t13.1 * t639 - t13.0 * t636;
+        let t645 = (t642 - t643);
+        let t646 = t11 * t644 - t12 * t640;
+        let t647 = t9 * (t12 * t644 + t11 * t640) - t645;
+        let t648 = t122 * t259 - t331 - t125 * t257 + t124 * t259 - t127 * t260
+            - t121 * t534 - t119 * t531 - t575;
+        let t649 = t299 - t300 + t121 * t257 - t119 * t260
+            + nalgebra::convert::<f64, T>(5.13_f64) * t536 - t577;
+        let t650 = t280 + t281 - t282 - t332 + t125 * t259 - t123 * t257 - t126 * t260
+            - t124 * t257 + t550 + t551 + t570 - t571 - t121 * t536 - t120 * t531;
+        let t651 = t121 * t259 - t283 - t324 - t325 - t326 - t120 * t260 + t572 - t573
+            - nalgebra::convert::<f64, T>(3.23_f64) * t534;
+        let t652 = t89 * t21.0 * t648;
+        let t653 = t89 * t21.1 * t650;
+        let t654 = t89 * t21.1 * t649 - t241 * t21.0 * t651;
+        let t655 = t89 * t21.0 * t649 + t89 * t21.1 * t651;
+        let t656 = t17 * t655;
+        let t657 = t20 * t654;
+        let t658 = t89 * t21.1 * t648 - t241 * t21.0 * t650 - t37 * t655;
+        let t659 = t656 - t241 * t330;
+        let t660 = t440 + t652 + t653 + t657;
+        let t661 = t19.1 * t658 - t19.0 * t659;
+        let t662 = t89 * t19.0 * t439 + t19.1 * t654;
+        let t663 = t19.0 * t654 - t241 * t19.1 * t439;
+        let t664 = t440 + t652 + t653 + t657 + t17 * t663;
+        let t665 = t656 - ((t19.0 * t658 + t19.1 * t659));
+        let t666 = t16.1 * t662 - t16.0 * t655;
+        let t667 = t16.0 * t662 + t16.1 * t655;
+        let t668 = t16.0 * t661 + t16.1 * t664 + t15 * t666;
+        let t669 = t13.0 * (t16.1 * t661 - t16.0 * t664 - t14 * t667);
+        let t670 = t13.1 * t665;
+        let t671 = t13.1 * t666 - t13.0 * t663;
         (
+            t644,
+            t645,
             t646,
             t647,
             t648,
@@ -8136,17 +6573,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t669,
             t670,
             t671,
-            t672,
-            t673,
-            t674,
-            t675,
-            t676,
-            t677,
-            t678,
-            t679,
         )
     };
     let (
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
         t680,
         t681,
         t682,
@@ -8167,74 +6604,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t697,
         t698,
         t699,
-        t700,
-        t701,
-        t702,
-        t703,
-        t704,
-        t705,
-        t706,
-        t707,
-        t708,
-        t709,
-        t710,
-        t711,
-        t712,
-        t713,
     ) = {
-        let t680 = t220 * t640;
-        let t681 = t196 * t641;
-        let t682 = t196 * t648;
-        let t683 = t196 * t654;
-        let t684 = t196 * t660;
-        let t685 = t196 * t672;
-        let t686 = nu[1] * t99 + nu[2] * t99 + nu[3] * t101 - nu[4] * t80.0 * t94.1
-            + nu[5] * t94.0;
-        let t687 = nu[1] * t100 + nu[2] * t100 + nu[3] * t102 + nu[4] * t80.0 * t94.0
-            + nu[5] * t94.1;
-        let t688 = nu[6] + t564 + t565 + t566 + t568;
-        let t689 = t32 * t687;
-        let t690 = t35 * t688;
-        let t691 = t33 * t686;
-        let t692 = t310 * t688;
-        let t693 = t33 * t687;
-        let t694 = t32 * t688;
-        let t695 = t353 * t686;
-        let t696 = t311 * t687;
-        let t697 = t35 * t686;
-        let t698 = nalgebra::convert::<f64, T>(0.0341733_f64) * t688;
-        let t699 = t31 * t687;
-        let t700 = t310 * t686;
-        let t701 = t34 * t688;
-        let t702 = t353 * t687;
-        let t703 = t352 * t686;
-        let t704 = t354 * t687;
-        let t705 = t311 * t688;
-        let t706 = t36 * t686;
-        let t707 = t694 + t696 - t323 * (t692 + t693 + (t694 + t696));
-        let t708 = t323
-            * ((t691 + t698) - t691 + nalgebra::convert::<f64, T>(0.00039258_f64) * t687
-                - nalgebra::convert::<f64, T>(0.02069709_f64) * t688) - t691 - t698;
-        let t709 = t699 - t700
-            + t323
-                * (t36 * t687 - ((t32 * t686 + t34 * t687 + t690)) - t353 * t688
-                    - ((t699 - t700)));
-        let t710 = t701 - t702
-            + t323
-                * (t31 * t688 - ((t35 * t687 - t691 + t36 * t688)) + t311 * t686
-                    - ((t701 - t702)));
-        let t711 = t697 - t692 + t323 * (t694 - t695 - ((t697 - t692)));
-        let t712 = t689 - t703
-            + t323
-                * (t689 - ((t689 - t703))
-                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t686
-                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t688);
-        let t713 = t690 - t704
-            + t323
-                * (t690 - ((t690 - t704))
-                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t686
-                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t687);
+        let t672 = (t669 - t670);
+        let t673 = t11 * t671 - t12 * t667;
+        let t674 = t9 * (t12 * t671 + t11 * t667) - t672;
+        let t675 = t309 - t305 - t106 * t264 - t109 * t262 - t108 * t264 + t111 * t265
+            - t105 * t538 - t103 * t536 - t567;
+        let t676 = t105 * t262 - t103 * t265
+            - nalgebra::convert::<f64, T>(3.23_f64) * t540 - t569;
+        let t677 = t284 - t285 + t286 + t306 - t109 * t264 - t107 * t262 + t110 * t265
+            - t108 * t262 - t552 + t561 - t562 + t105 * t540 - t239 * t536;
+        let t678 = t287 - t298 - t301 - t105 * t264 - t118 * t265 + t563 + t564
+            - nalgebra::convert::<f64, T>(1.63_f64) * t538;
+        let t679 = t89 * t22.0 * t675;
+        let t680 = t89 * t22.1 * t677;
+        let t681 = t89 * t22.1 * t675 - t241 * t22.0 * t677;
+        let t682 = t89 * t22.1 * t676 - t241 * t22.0 * t678;
+        let t683 = t89 * t22.0 * t676 + t89 * t22.1 * t678;
+        let t684 = t21.0 * t681;
+        let t685 = t21.1 * t682 - t241 * t21.0 * t441;
+        let t686 = t89 * t21.1 * t441 + t21.0 * t682;
+        let t687 = t17 * t686;
+        let t688 = t18 * t683;
+        let t689 = t20 * t685;
+        let t690 = t241 * t21.0 * t308 + t21.1 * t681 - t37 * t686;
+        let t691 = t679 + t680 + t687;
+        let t692 = t684 - t442 - t688 + t689;
+        let t693 = t19.1 * t690 - t19.0 * t691;
+        let t694 = t19.1 * t685 - t19.0 * t683;
+        let t695 = t19.0 * t685 + t19.1 * t683;
+        let t696 = t684 - t442 - t688 + t689 + t17 * t695;
+        let t697 = t687 - ((t19.0 * t690 + t19.1 * t691));
+        let t698 = t16.1 * t694 - t16.0 * t686;
+        let t699 = t16.0 * t694 + t16.1 * t686;
         (
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
             t680,
             t681,
             t682,
@@ -8255,23 +6666,23 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t697,
             t698,
             t699,
-            t700,
-            t701,
-            t702,
-            t703,
-            t704,
-            t705,
-            t706,
-            t707,
-            t708,
-            t709,
-            t710,
-            t711,
-            t712,
-            t713,
         )
     };
     let (
+        t700,
+        t701,
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+        t712,
+        t713,
         t714,
         t715,
         t716,
@@ -8286,74 +6697,53 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t725,
         t726,
         t727,
-        t728,
-        t729,
-        t730,
-        t731,
-        t732,
-        t733,
-        t734,
-        t735,
-        t736,
-        t737,
-        t738,
-        t739,
-        t740,
-        t741,
-        t742,
-        t743,
-        t744,
-        t745,
-        t746,
-        t747,
     ) = {
-        let t714 = t705 + t706
-            + t323
-                * (t34 * t686 - ((t31 * t686 + t689 - t33 * t688)) - t310 * t687
-                    - ((t705 + t706)));
-        let t715 = t323 * (t696 + t697 + (t693 + t695));
-        let t716 = t715 - t693 - t695;
-        let t717 = t94.1 * t529 + nu[6] * t85 * t94.0 + nu[3] * t65.1 * t70.0 * t94.0
-            + nu[4] * t65.0 * t70.1 * t94.0 + nu[6] * t65.0 * t70.0 * t94.1;
-        let t718 = t33 * t717;
-        let t719 = t35 * t643;
-        let t720 = t36 * t530;
-        let t721 = t99 * t713;
-        let t722 = t100 * t714;
-        let t723 = t86 * t716;
-        let t724 = t31 * t717 + t32 * t643 - t33 * t530 + t99 * t707 + t100 * t708
-            + t86 * t709;
-        let t725 = t32 * t717 + t34 * t643 + t35 * t530 + t99 * t710 + t100 * t711
-            + t86 * t712;
-        let t726 = t719 - t718 + t720 + t721 + t722 + t723;
-        let t727 = t99 * t724;
-        let t728 = t100 * t725;
-        let t729 = t86 * t726;
-        let t730 = t101 * t724;
-        let t731 = t102 * t725;
-        let t732 = t70.0 * t80.0 * t726;
-        let t733 = t80.0 * t94.1 * t724;
-        let t734 = t80.0 * t94.0 * t725;
-        let t735 = t80.1 * t726;
-        let t736 = t94.0 * t724;
-        let t737 = t94.1 * t725;
-        let t738 = nu[4] * t70.1 * t80.1 * t94.1 - nu[5] * t70.0 * t80.0 * t94.1
-            - nu[6] * t70.0 * t80.1 * t94.0 - nu[4] * t70.0 * t94.0
-            + nu[6] * t70.1 * t94.1;
-        let t739 = nu[5] * t70.0 * t80.0 * t94.0 - nu[4] * t70.1 * t80.1 * t94.0
-            - nu[6] * t70.0 * t80.1 * t94.1 - nu[4] * t70.0 * t94.1
-            - nu[6] * t70.1 * t94.0;
-        let t740 = t33 * t738;
-        let t741 = t35 * t739;
-        let t742 = t36 * t614;
-        let t743 = t101 * t713;
-        let t744 = t102 * t714;
-        let t745 = t70.0 * t80.0 * t716;
-        let t746 = t31 * t738 + t32 * t739 - t33 * t614 + t101 * t707 + t102 * t708
-            + t70.0 * t80.0 * t709;
-        let t747 = t32 * t738 + t34 * t739 + t35 * t614 + t101 * t710 + t102 * t711
-            + t70.0 * t80.0 * t712;
+        let t700 = t16.0 * t693 + t16.1 * t696 + t15 * t698;
+        let t701 = t13.0 * (t16.1 * t693 - t16.0 * t696 - t14 * t699);
+        let t702 = t13.1 * t697;
+        let t703 = t13.1 * t698 - t13.0 * t695;
+        let t704 = (t701 - t702);
+        let t705 = t11 * t703 - t12 * t699;
+        let t706 = t9 * (t12 * t703 + t11 * t699) - t704;
+        let t707 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t266
+            - t95 * t268 - nalgebra::convert::<f64, T>(0.041059595_f64) * t267 + t553
+            - t554 - t556;
+        let t708 = t559 - t289 - t239 * t266 - t558;
+        let t709 = t89 * t24.1 * t707 - t241 * t24.0 * t444;
+        let t710 = t89 * t24.1 * t708 - t241 * t24.0 * t445;
+        let t711 = t89 * t24.1 * t445 + t89 * t24.0 * t708;
+        let t712 = nalgebra::convert::<f64, T>(0.044_f64) * t446
+            - ((t89 * t24.1 * t444 + t89 * t24.0 * t707));
+        let t713 = t22.0 * t709;
+        let t714 = t23 * t22.1 * t711;
+        let t715 = t22.1 * t709 - t213 * t22.0 * t711;
+        let t716 = t22.1 * t710 - t241 * t22.0 * t446;
+        let t717 = t89 * t22.1 * t446 + t22.0 * t710;
+        let t718 = t21.0 * t715;
+        let t719 = t21.1 * t712;
+        let t720 = t21.1 * t716 + t21.0 * t711;
+        let t721 = t21.0 * t716 - t21.1 * t711;
+        let t722 = t17 * t721;
+        let t723 = t18 * t717;
+        let t724 = t20 * t720;
+        let t725 = t21.1 * t715 - t21.0 * t712 - t37 * t721;
+        let t726 = t713 + t714 + t722;
+        let t727 = t718 + t719 - t723 + t724;
         (
+            t700,
+            t701,
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+            t712,
+            t713,
             t714,
             t715,
             t716,
@@ -8368,6 +6758,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t725,
             t726,
             t727,
+        )
+    };
+    let (
+        t728,
+        t729,
+        t730,
+        t731,
+        t732,
+        t733,
+        t734,
+        t735,
+        t736,
+        t737,
+        t738,
+        t739,
+        t740,
+        t741,
+    ) = {
+        let t728 = t19.1 * t725 - t19.0 * t726;
+        let t729 = t19.1 * t720 - t19.0 * t717;
+        let t730 = t19.0 * t720 + t19.1 * t717;
+        let t731 = t718 + t719 - t723 + t724 + t17 * t730;
+        let t732 = t722 - ((t19.0 * t725 + t19.1 * t726));
+        let t733 = t16.1 * t729 - t16.0 * t721;
+        let t734 = t16.0 * t729 + t16.1 * t721;
+        let t735 = t16.0 * t728 + t16.1 * t731 + t15 * t733;
+        let t736 = t13.0 * (t16.1 * t728 - t16.0 * t731 - t14 * t734);
+        let t737 = t13.1 * t732;
+        let t738 = t13.1 * t733 - t13.0 * t730;
+        let t739 = (t736 - t737);
+        let t740 = t11 * t738 - t12 * t734;
+        let t741 = t9 * (t12 * t738 + t11 * t734) - t739;
+        (
             t728,
             t729,
             t730,
@@ -8382,1569 +6805,102 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t739,
             t740,
             t741,
-            t742,
-            t743,
-            t744,
-            t745,
-            t746,
-            t747,
-        )
-    };
-    let (
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
-        t754,
-        t755,
-        t756,
-        t757,
-        t758,
-        t759,
-        t760,
-        t761,
-        t762,
-        t763,
-        t764,
-        t765,
-        t766,
-        t767,
-        t768,
-        t769,
-        t770,
-        t771,
-        t772,
-        t773,
-        t774,
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
-        t780,
-        t781,
-    ) = {
-        let t748 = t741 - t740 + t742 + t743 + t744 + t745;
-        let t749 = t99 * t746;
-        let t750 = t100 * t747;
-        let t751 = t86 * t748;
-        let t752 = nu[6] * t80.0 * t94.0 - nu[5] * t80.1 * t94.1;
-        let t753 = nu[5] * t80.1 * t94.0 + nu[6] * t80.0 * t94.1;
-        let t754 = t33 * t752;
-        let t755 = t35 * t753;
-        let t756 = t354 * nu[5] * t80.0;
-        let t757 = t80.0 * t94.1 * t713;
-        let t758 = t80.0 * t94.0 * t714;
-        let t759 = t80.1 * t716;
-        let t760 = t31 * t752 + t32 * t753 + t311 * nu[5] * t80.0 - t80.0 * t94.1 * t707
-            + t80.0 * t94.0 * t708 + t80.1 * t709;
-        let t761 = t32 * t752 + t34 * t753 - t353 * nu[5] * t80.0 - t80.0 * t94.1 * t710
-            + t80.0 * t94.0 * t711 + t80.1 * t712;
-        let t762 = t755 - t754 - t756 - t757 + t758 + t759;
-        let t763 = t99 * t760;
-        let t764 = t100 * t761;
-        let t765 = t86 * t762;
-        let t766 = t33 * nu[6] * t94.1;
-        let t767 = t353 * nu[6] * t94.0;
-        let t768 = t94.0 * t713;
-        let t769 = t94.1 * t714;
-        let t770 = t31 * nu[6] * t94.1 - t310 * nu[6] * t94.0 + t94.0 * t707
-            + t94.1 * t708;
-        let t771 = t32 * nu[6] * t94.1 - t352 * nu[6] * t94.0 + t94.0 * t710
-            + t94.1 * t711;
-        let t772 = t768 - t766 - t767 + t769;
-        let t773 = t99 * t770;
-        let t774 = t100 * t771;
-        let t775 = t86 * t772;
-        let t776 = t99 * t709;
-        let t777 = t100 * t712;
-        let t778 = t94.1 * t512 - nu[6] * t81 * t94.0 + t94.0 * t412
-            - nu[6] * t72 * t94.1;
-        let t779 = t94.1 * t514 - nu[6] * t83 * t94.0 + t94.0 * t414
-            + nu[6] * t74 * t94.1;
-        let t780 = t103.1 * t778 - nu[7] * t95 * t103.0 - t103.0 * t513
-            - nu[7] * t82 * t103.1;
-        let t781 = t103.0 * t778 + nu[7] * t95 * t103.1 + t103.1 * t513
-            - nu[7] * t82 * t103.0;
-        (
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
-            t754,
-            t755,
-            t756,
-            t757,
-            t758,
-            t759,
-            t760,
-            t761,
-            t762,
-            t763,
-            t764,
-            t765,
-            t766,
-            t767,
-            t768,
-            t769,
-            t770,
-            t771,
-            t772,
-            t773,
-            t774,
-            t775,
-            t776,
-            t777,
-            t778,
-            t779,
-            t780,
-            t781,
-        )
-    };
-    let (
-        t782,
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
-        t791,
-        t792,
-        t793,
-        t794,
-        t795,
-        t796,
-        t797,
-        t798,
-        t799,
-        t800,
-        t801,
-        t802,
-        t803,
-        t804,
-        t805,
-        t806,
-        t807,
-        t808,
-        t809,
-        t810,
-        t811,
-        t812,
-        t813,
-        t814,
-        t815,
-    ) = {
-        let t782 = t103.1 * t779 - nu[7] * t97 * t103.0 - t103.0 * t515
-            - nu[7] * t84 * t103.1;
-        let t783 = t103.0 * t779 + nu[7] * t97 * t103.1 + t103.1 * t515
-            - nu[7] * t84 * t103.0;
-        let t784 = t38 * t780;
-        let t785 = t39 * t781;
-        let t786 = t224 * t631;
-        let t787 = t38 * t782;
-        let t788 = t39 * t783;
-        let t789 = t224 * t632;
-        let t790 = t508 + t509 + t511 - t630 + t663 + t787 + t788 - t789;
-        let t791 = t790;
-        let t792 = t791 + nu[1] * t232;
-        let t793 = t435 - t434 + t510 - t629 + t662 + t784 + t785 - t786 - nu[1] * t233;
-        let t794 = t791 + nu[1] * t234;
-        let t795 = t103.1 * t717 - nu[7] * t99 * t103.0 - t103.0 * t530
-            - nu[7] * t86 * t103.1;
-        let t796 = t103.0 * t717 + nu[7] * t99 * t103.1 + t103.1 * t530
-            - nu[7] * t86 * t103.0;
-        let t797 = t38 * t795;
-        let t798 = t39 * t796;
-        let t799 = t224 * t643;
-        let t800 = t528 - t436 - t527 - t642 + t664 + t797 + t798 - t799;
-        let t801 = t233 * t357 - t63 * t790 + t234 * t356
-            - t61 * (t435 - t434 + t510 - t629 + t662 + t784 + t785 - t786);
-        let t802 = t61 * t800 - t235 * t356 - nu[1] * t63 * t235;
-        let t803 = t63 * t800 - t235 * t357 + nu[1] * t61 * t235;
-        let t804 = t435 - t434 - t437 + t510 - t629 + t662 + t784 + t785 - t786;
-        let t805 = t511 - t630 + t663 + t787 + t788 - t789;
-        let t806 = t528 - t527 - t642 + t664 + t797 + t798 - t799;
-        let t807 = nu[3] * t61 * t65.1 * t238 - t65.0 * t238 * t356 + t61 * t65.0 * t805
-            - t65.0 * t237 * t366 - nu[3] * t64 * t65.1 * t237 - t64 * t65.0 * t804;
-        let t808 = t65.0 * t239 * t366 + nu[3] * t64 * t65.1 * t239 + t64 * t65.0 * t806
-            + nu[3] * t65.0 * t238 - t65.1 * t805 - nu[1] * t241;
-        let t809 = t65.1 * t804 - nu[3] * t65.0 * t237 + t65.0 * t239 * t356
-            - nu[3] * t61 * t65.1 * t239 - t61 * t65.0 * t806 + nu[1] * t240;
-        let t810 = t435 - t434 + t510 - t545 - t629 + t662 + t784 + t785 - t786;
-        let t811 = t508 + t509 + t511 - t547 - t630 + t663 + t787 + t788 - t789;
-        let t812 = t528 - t436 - t527 - t549 - t642 + t664 + t797 + t798 - t799;
-        let t813 = t244 * t412 - t72 * t811 - t243 * t414 - t74 * t810;
-        let t814 = t245 * t414 + t74 * t812 - nu[3] * t65.1 * t70.0 * t244
-            - nu[4] * t65.0 * t70.1 * t244 - t65.0 * t70.0 * t811 - nu[1] * t247;
-        let t815 = nu[3] * t65.1 * t70.0 * t243 + nu[4] * t65.0 * t70.1 * t243
-            + t65.0 * t70.0 * t810 - t245 * t412 + t72 * t812 + nu[1] * t246;
-        (
-            t782,
-            t783,
-            t784,
-            t785,
-            t786,
-            t787,
-            t788,
-            t789,
-            t790,
-            t791,
-            t792,
-            t793,
-            t794,
-            t795,
-            t796,
-            t797,
-            t798,
-            t799,
-            t800,
-            t801,
-            t802,
-            t803,
-            t804,
-            t805,
-            t806,
-            t807,
-            t808,
-            t809,
-            t810,
-            t811,
-            t812,
-            t813,
-            t814,
-            t815,
-        )
-    };
-    let (
-        t816,
-        t817,
-        t818,
-        t819,
-        t820,
-        t821,
-        t822,
-        t823,
-        t824,
-        t825,
-        t826,
-        t827,
-        t828,
-        t829,
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
-        t837,
-        t838,
-        t839,
-        t840,
-        t841,
-        t842,
-        t843,
-        t844,
-        t845,
-        t846,
-        t847,
-        t848,
-        t849,
-    ) = {
-        let t816 = t435 - t434 + t510 - t629 + t662 - t665 + t784 + t785 - t786;
-        let t817 = t508 + t509 + t511 - t630 + t663 - t667 + t787 + t788 - t789;
-        let t818 = t528 - t436 - t527 - t642 + t664 - t669 + t797 + t798 - t799;
-        let t819 = t250 * t513 + t82 * t817 - t249 * t515 - t84 * t816;
-        let t820 = t251 * t515 + t84 * t818 - t250 * t530 - t86 * t817 - nu[1] * t253;
-        let t821 = t249 * t530 + t86 * t816 - t251 * t513 - t82 * t818 + nu[1] * t252;
-        let t822 = t250 * t631 - t96 * t817 - t249 * t632 - t98 * t816;
-        let t823 = t251 * t632 + t98 * t818 - t250 * t643 - t100 * t817 - nu[1] * t256;
-        let t824 = t249 * t643 + t100 * t816 - t251 * t631 + t96 * t818 + nu[1] * t255;
-        let t825 = t233 * t792;
-        let t826 = t232 * t793;
-        let t827 = t234 * t793;
-        let t828 = t63 * t235 * t793;
-        let t829 = t241 * t793;
-        let t830 = t247 * t793;
-        let t831 = t253 * t793;
-        let t832 = t256 * t793;
-        let t833 = t233 * t794;
-        let t834 = t233 * t802;
-        let t835 = t233 * t808;
-        let t836 = t233 * t814;
-        let t837 = t233 * t820;
-        let t838 = t233 * t823;
-        let t839 = nu[1] * t108 + nu[2] * t108 + nu[3] * t110 - nu[4] * t112
-            + nu[5] * t94.0 * t103.1 - nu[6] * t103.0;
-        let t840 = nu[1] * t109 + nu[2] * t109 + nu[3] * t111 + nu[4] * t113
-            + nu[5] * t94.0 * t103.0 + nu[6] * t103.1;
-        let t841 = nu[1] * t100 + nu[2] * t100 + nu[3] * t102 + nu[4] * t80.0 * t94.0
-            + nu[5] * t94.1 + nu[7];
-        let t842 = t41 * t840;
-        let t843 = t44 * t841;
-        let t844 = t42 * t839;
-        let t845 = t316 * t841;
-        let t846 = t42 * t840;
-        let t847 = t41 * t841;
-        let t848 = t313 * t839;
-        let t849 = t312 * t840;
-        (
-            t816,
-            t817,
-            t818,
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
-            t825,
-            t826,
-            t827,
-            t828,
-            t829,
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
-            t836,
-            t837,
-            t838,
-            t839,
-            t840,
-            t841,
-            t842,
-            t843,
-            t844,
-            t845,
-            t846,
-            t847,
-            t848,
-            t849,
-        )
-    };
-    let (
-        t850,
-        t851,
-        t852,
-        t853,
-        t854,
-        t855,
-        t856,
-        t857,
-        t858,
-        t859,
-        t860,
-        t861,
-        t862,
-        t863,
-        t864,
-        t865,
-        t866,
-        t867,
-        t868,
-        t869,
-        t870,
-        t871,
-        t872,
-        t873,
-        t874,
-        t875,
-        t876,
-        t877,
-        t878,
-        t879,
-        t880,
-        t881,
-        t882,
-        t883,
-    ) = {
-        let t850 = t44 * t839;
-        let t851 = t315 * t841;
-        let t852 = t40 * t840;
-        let t853 = t316 * t839;
-        let t854 = t43 * t841;
-        let t855 = t313 * t840;
-        let t856 = t355 * t839;
-        let t857 = t314 * t840;
-        let t858 = t312 * t841;
-        let t859 = t45 * t839;
-        let t860 = t847 - t849 + t323 * (t846 - t845 - ((t847 - t849)));
-        let t861 = t844 + t851
-            + t323
-                * (t844 - ((t844 + t851))
-                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t840
-                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t841);
-        let t862 = t852 + t853
-            + t323
-                * (t45 * t840 - ((t43 * t840 - t41 * t839 + t843)) - t313 * t841
-                    - ((t852 + t853)));
-        let t863 = t855 - t854
-            - t323
-                * ((t844 - t44 * t840 - t45 * t841) + t40 * t841 + t312 * t839
-                    + (t855 - t854));
-        let t864 = t323 * (t847 + t848 + (t845 + t850)) - t845 - t850;
-        let t865 = t323
-            * ((t842 + t856) - t842
-                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t839
-                - nalgebra::convert::<f64, T>(0.001177404_f64) * t841) - t842 - t856;
-        let t866 = t843 - t857
-            + t323
-                * (t843 - ((t843 - t857))
-                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t839
-                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t840);
-        let t867 = t858 + t859
-            + t323
-                * (t316 * t840 - ((t40 * t839 - t842 - t42 * t841)) + t43 * t839
-                    - ((t858 + t859)));
-        let t868 = t323 * (t849 + t850 + (t846 + t848));
-        let t869 = t846 + t848 - t868;
-        let t870 = t100 * t869;
-        let t871 = t40 * t795 - t41 * t796 - t312 * t643 + t108 * t860 + t109 * t861
-            - t100 * t862;
-        let t872 = t43 * t796 - t41 * t795 + t313 * t643 + t108 * t863 + t109 * t864
-            - t100 * t865;
-        let t873 = t42 * t795 - t44 * t796 - t314 * t643 + t108 * t866 + t109 * t867
-            - t100 * t869;
-        let t874 = t108 * t871;
-        let t875 = t109 * t872;
-        let t876 = t100 * t873;
-        let t877 = t110 * t871;
-        let t878 = t111 * t872;
-        let t879 = t102 * t873;
-        let t880 = t112 * t871;
-        let t881 = t113 * t872;
-        let t882 = t80.0 * t94.0 * t873;
-        let t883 = t94.0 * t103.1 * t871;
-        (
-            t850,
-            t851,
-            t852,
-            t853,
-            t854,
-            t855,
-            t856,
-            t857,
-            t858,
-            t859,
-            t860,
-            t861,
-            t862,
-            t863,
-            t864,
-            t865,
-            t866,
-            t867,
-            t868,
-            t869,
-            t870,
-            t871,
-            t872,
-            t873,
-            t874,
-            t875,
-            t876,
-            t877,
-            t878,
-            t879,
-            t880,
-            t881,
-            t882,
-            t883,
-        )
-    };
-    let (
-        t884,
-        t885,
-        t886,
-        t887,
-        t888,
-        t889,
-        t890,
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
-        t896,
-        t897,
-        t898,
-        t899,
-        t900,
-        t901,
-        t902,
-        t903,
-        t904,
-        t905,
-        t906,
-        t907,
-        t908,
-        t909,
-        t910,
-        t911,
-        t912,
-        t913,
-        t914,
-        t915,
-        t916,
-        t917,
-    ) = {
-        let t884 = t94.0 * t103.0 * t872;
-        let t885 = t94.1 * t873;
-        let t886 = t103.0 * t871;
-        let t887 = t103.1 * t872;
-        let t888 = t873;
-        let t889 = t103.1 * t738 - nu[7] * t101 * t103.0 - nu[4] * t70.1 * t80.0 * t103.0
-            - nu[5] * t70.0 * t80.1 * t103.0 - nu[7] * t70.0 * t80.0 * t103.1;
-        let t890 = t103.0 * t738 + nu[7] * t101 * t103.1 + nu[4] * t70.1 * t80.0 * t103.1
-            + nu[5] * t70.0 * t80.1 * t103.1 - nu[7] * t70.0 * t80.0 * t103.0;
-        let t891 = t40 * t889 - t41 * t890 - t312 * t739 + t110 * t860 + t111 * t861
-            - t102 * t862;
-        let t892 = t43 * t890 - t41 * t889 + t313 * t739 + t110 * t863 + t111 * t864
-            - t102 * t865;
-        let t893 = t42 * t889 - t44 * t890 - t314 * t739 + t110 * t866 + t111 * t867
-            - t102 * t869;
-        let t894 = t108 * t891;
-        let t895 = t109 * t892;
-        let t896 = t100 * t893;
-        let t897 = nu[6] * t80.0 * t94.0 * t103.1 - nu[5] * t80.1 * t94.1 * t103.1
-            + nu[7] * t80.0 * t94.1 * t103.0 + nu[5] * t80.0 * t103.0
-            - nu[7] * t80.1 * t103.1;
-        let t898 = nu[6] * t80.0 * t94.0 * t103.0 - nu[5] * t80.1 * t94.1 * t103.0
-            - nu[7] * t80.0 * t94.1 * t103.1 - nu[5] * t80.0 * t103.1
-            - nu[7] * t80.1 * t103.0;
-        let t899 = nu[5] * t80.1 * t94.0 + nu[6] * t80.0 * t94.1;
-        let t900 = t40 * t897 - t41 * t898 - t42 * t899 - t112 * t860 + t113 * t861
-            - t80.0 * t94.0 * t862;
-        let t901 = t43 * t898 - t41 * t897 + t44 * t899 - t112 * t863 + t113 * t864
-            - t80.0 * t94.0 * t865;
-        let t902 = t42 * t897 - t44 * t898 - t45 * t899 - t112 * t866 + t113 * t867
-            - t80.0 * t94.0 * t869;
-        let t903 = t108 * t900;
-        let t904 = t109 * t901;
-        let t905 = t100 * t902;
-        let t906 = nu[6] * t94.1 * t103.1 - nu[7] * t94.0 * t103.0;
-        let t907 = nu[6] * t94.1 * t103.0 + nu[7] * t94.0 * t103.1;
-        let t908 = t40 * t906 - t41 * t907 + t42 * nu[6] * t94.0 + t94.0 * t103.1 * t860
-            + t94.0 * t103.0 * t861 - t94.1 * t862;
-        let t909 = t43 * t907 - t41 * t906 - t44 * nu[6] * t94.0 + t94.0 * t103.1 * t863
-            + t94.0 * t103.0 * t864 - t94.1 * t865;
-        let t910 = t42 * t906 - t44 * t907 + t45 * nu[6] * t94.0 + t94.0 * t103.1 * t866
-            + t94.0 * t103.0 * t867 - t94.1 * t869;
-        let t911 = t108 * t908;
-        let t912 = t109 * t909;
-        let t913 = t100 * t910;
-        let t914 = t316 * nu[7] * t103.0 - t315 * nu[7] * t103.1 - t103.0 * t860
-            + t103.1 * t861;
-        let t915 = t316 * nu[7] * t103.1 - t355 * nu[7] * t103.0 - t103.0 * t863
-            + t103.1 * t864;
-        let t916 = t313 * nu[7] * t103.0 - t312 * nu[7] * t103.1 - t103.0 * t866
-            + t103.1 * t867;
-        let t917 = t108 * t914;
-        (
-            t884,
-            t885,
-            t886,
-            t887,
-            t888,
-            t889,
-            t890,
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
-            t896,
-            t897,
-            t898,
-            t899,
-            t900,
-            t901,
-            t902,
-            t903,
-            t904,
-            t905,
-            t906,
-            t907,
-            t908,
-            t909,
-            t910,
-            t911,
-            t912,
-            t913,
-            t914,
-            t915,
-            t916,
-            t917,
-        )
-    };
-    let (
-        t918,
-        t919,
-        t920,
-        t921,
-        t922,
-        t923,
-        t924,
-        t925,
-        t926,
-        t927,
-        t928,
-        t929,
-        t930,
-        t931,
-        t932,
-        t933,
-        t934,
-        t935,
-        t936,
-        t937,
-        t938,
-        t939,
-        t940,
-        t941,
-        t942,
-        t943,
-        t944,
-        t945,
-        t946,
-        t947,
-        t948,
-        t949,
-        t950,
-        t951,
-    ) = {
-        let t918 = t109 * t915;
-        let t919 = t100 * t916;
-        let t920 = t108 * t862;
-        let t921 = t109 * t865;
-        let t922 = t114 * t780;
-        let t923 = t114 * t782;
-        let t924 = t47
-            * (t118.1 * t780 - nu[8] * t104 * t118.0 - t118.0 * t631
-                + nu[8] * t96 * t118.1);
-        let t925 = t48
-            * (t118.0 * t780 + nu[8] * t104 * t118.1 + t118.1 * t631
-                + nu[8] * t96 * t118.0);
-        let t926 = t260 * t781;
-        let t927 = t47
-            * (t118.1 * t782 - nu[8] * t106 * t118.0 - t118.0 * t632
-                - nu[8] * t98 * t118.1);
-        let t928 = t48
-            * (nu[8] * t98 * t118.0 - t118.0 * t782 - nu[8] * t106 * t118.1
-                - t118.1 * t632);
-        let t929 = t260 * t783;
-        let t930 = t508 + t509 + t511 - t630 + t663 + t923 + t927 + t928 - t929;
-        let t931 = t930;
-        let t932 = t931 + nu[1] * t268;
-        let t933 = t435 - t434 + t510 - t629 + t662 + t922 + t924 - t925 - t926
-            - nu[1] * t269;
-        let t934 = t931 + nu[1] * t270;
-        let t935 = t114 * t795;
-        let t936 = t118.1 * t795 - nu[8] * t108 * t118.0 - t118.0 * t643
-            - nu[8] * t100 * t118.1;
-        let t937 = nu[8] * t100 * t118.0 - t118.0 * t795 - nu[8] * t108 * t118.1
-            - t118.1 * t643;
-        let t938 = t47 * t936;
-        let t939 = t48 * t937;
-        let t940 = t260 * t796;
-        let t941 = t528 - t436 - t527 - t642 + t664 + t935 + t938 + t939 - t940;
-        let t942 = t269 * t357 - t63 * t930 + t270 * t356
-            - t61 * (t435 - t434 + t510 - t629 + t662 + t922 + t924 - t925 - t926);
-        let t943 = t61 * t941 - t271 * t356 - nu[1] * t63 * t271;
-        let t944 = t63 * t941 - t271 * t357 + nu[1] * t61 * t271;
-        let t945 = t435 - t434 - t437 + t510 - t629 + t662 + t922 + t924 - t925 - t926;
-        let t946 = t511 - t630 + t663 + t923 + t927 + t928 - t929;
-        let t947 = t528 - t527 - t642 + t664 + t935 + t938 + t939 - t940;
-        let t948 = nu[3] * t61 * t65.1 * t274 - t65.0 * t274 * t356 + t61 * t65.0 * t946
-            - t65.0 * t273 * t366 - nu[3] * t64 * t65.1 * t273 - t64 * t65.0 * t945;
-        let t949 = t65.0 * t275 * t366 + nu[3] * t64 * t65.1 * t275 + t64 * t65.0 * t947
-            + nu[3] * t65.0 * t274 - t65.1 * t946 - nu[1] * t277;
-        let t950 = t65.1 * t945 - nu[3] * t65.0 * t273 + t65.0 * t275 * t356
-            - nu[3] * t61 * t65.1 * t275 - t61 * t65.0 * t947 + nu[1] * t276;
-        let t951 = t435 - t434 + t510 - t545 - t629 + t662 + t922 + t924 - t925 - t926;
-        (
-            t918,
-            t919,
-            t920,
-            t921,
-            t922,
-            t923,
-            t924,
-            t925,
-            t926,
-            t927,
-            t928,
-            t929,
-            t930,
-            t931,
-            t932,
-            t933,
-            t934,
-            t935,
-            t936,
-            t937,
-            t938,
-            t939,
-            t940,
-            t941,
-            t942,
-            t943,
-            t944,
-            t945,
-            t946,
-            t947,
-            t948,
-            t949,
-            t950,
-            t951,
-        )
-    };
-    let (
-        t952,
-        t953,
-        t954,
-        t955,
-        t956,
-        t957,
-        t958,
-        t959,
-        t960,
-        t961,
-        t962,
-        t963,
-        t964,
-        t965,
-        t966,
-        t967,
-        t968,
-        t969,
-        t970,
-        t971,
-        t972,
-        t973,
-        t974,
-        t975,
-        t976,
-        t977,
-        t978,
-        t979,
-        t980,
-        t981,
-        t982,
-        t983,
-        t984,
-        t985,
-    ) = {
-        let t952 = t508 + t509 + t511 - t547 - t630 + t663 + t923 + t927 + t928 - t929;
-        let t953 = t528 - t436 - t527 - t549 - t642 + t664 + t935 + t938 + t939 - t940;
-        let t954 = t280 * t412 - t72 * t952 - t279 * t414 - t74 * t951;
-        let t955 = t281 * t414 + t74 * t953 - nu[3] * t65.1 * t70.0 * t280
-            - nu[4] * t65.0 * t70.1 * t280 - t65.0 * t70.0 * t952 - nu[1] * t283;
-        let t956 = nu[3] * t65.1 * t70.0 * t279 + nu[4] * t65.0 * t70.1 * t279
-            + t65.0 * t70.0 * t951 - t281 * t412 + t72 * t953 + nu[1] * t282;
-        let t957 = t435 - t434 + t510 - t629 + t662 - t665 + t922 + t924 - t925 - t926;
-        let t958 = t508 + t509 + t511 - t630 + t663 - t667 + t923 + t927 + t928 - t929;
-        let t959 = t528 - t436 - t527 - t642 + t664 - t669 + t935 + t938 + t939 - t940;
-        let t960 = t286 * t513 + t82 * t958 - t285 * t515 - t84 * t957;
-        let t961 = t287 * t515 + t84 * t959 - t286 * t530 - t86 * t958 - nu[1] * t289;
-        let t962 = t285 * t530 + t86 * t957 - t287 * t513 - t82 * t959 + nu[1] * t288;
-        let t963 = t286 * t631 - t96 * t958 - t285 * t632 - t98 * t957;
-        let t964 = t287 * t632 + t98 * t959 - t286 * t643 - t100 * t958 - nu[1] * t292;
-        let t965 = t285 * t643 + t100 * t957 - t287 * t631 + t96 * t959 + nu[1] * t291;
-        let t966 = t435 - t434 + t510 - t629 + t662 + t922 + t924 - t925 - t926
-            - ((t435 - t434 + t510 - t629 + t662 + t922));
-        let t967 = t508 + t509 + t511 - t630 + t663 + t923 + t927 + t928 - t929
-            - ((t508 + t509 + t511 - t630 + t663 + t923));
-        let t968 = t528 - t436 - t527 - t642 + t664 + t935 + t938 + t939 - t940
-            - ((t528 - t436 - t527 - t642 + t664 + t935));
-        let t969 = t294 * t783 - t295 * t781 - t105 * t967 + t107 * t966;
-        let t970 = t295 * t796 - t296 * t783 - t107 * t968 + t109 * t967 - nu[1] * t298;
-        let t971 = t296 * t781 - t294 * t796 - t109 * t966 + t105 * t968 + nu[1] * t297;
-        let t972 = t269 * t932;
-        let t973 = t268 * t933;
-        let t974 = t270 * t933;
-        let t975 = t63 * t271 * t933;
-        let t976 = t277 * t933;
-        let t977 = t283 * t933;
-        let t978 = t289 * t933;
-        let t979 = t292 * t933;
-        let t980 = t298 * t933;
-        let t981 = t269 * t934;
-        let t982 = t269 * t943;
-        let t983 = t269 * t949;
-        let t984 = t269 * t955;
-        let t985 = t269 * t961;
-        (
-            t952,
-            t953,
-            t954,
-            t955,
-            t956,
-            t957,
-            t958,
-            t959,
-            t960,
-            t961,
-            t962,
-            t963,
-            t964,
-            t965,
-            t966,
-            t967,
-            t968,
-            t969,
-            t970,
-            t971,
-            t972,
-            t973,
-            t974,
-            t975,
-            t976,
-            t977,
-            t978,
-            t979,
-            t980,
-            t981,
-            t982,
-            t983,
-            t984,
-            t985,
-        )
-    };
-    let (
-        t986,
-        t987,
-        t988,
-        t989,
-        t990,
-        t991,
-        t992,
-        t993,
-        t994,
-        t995,
-        t996,
-        t997,
-        t998,
-        t999,
-        t1000,
-        t1001,
-        t1002,
-        t1003,
-        t1004,
-        t1005,
-        t1006,
-        t1007,
-        t1008,
-        t1009,
-        t1010,
-        t1011,
-        t1012,
-        t1013,
-        t1014,
-        t1015,
-        t1016,
-        t1017,
-        t1018,
-        t1019,
-    ) = {
-        let t986 = t269 * t964;
-        let t987 = t269 * t970;
-        let t988 = nu[1] * t119 + nu[2] * t119 + nu[3] * t121 - nu[4] * t123
-            + nu[5] * t125 - nu[6] * t103.0 * t118.1 - nu[7] * t118.0;
-        let t989 = nu[4] * t124 - nu[1] * t120 - nu[2] * t120 - nu[3] * t122
-            - nu[5] * t126 + nu[6] * t103.0 * t118.0 - nu[7] * t118.1;
-        let t990 = nu[8] - nu[1] * t109 - nu[2] * t109 - nu[3] * t111 - nu[4] * t113
-            - nu[5] * t94.0 * t103.0 - nu[6] * t103.1;
-        let t991 = t50 * t989;
-        let t992 = t53 * t990;
-        let t993 = t51 * t988;
-        let t994 = t321 * t990;
-        let t995 = t51 * t989;
-        let t996 = t50 * t990;
-        let t997 = t318 * t988;
-        let t998 = t317 * t989;
-        let t999 = t53 * t988;
-        let t1000 = t320 * t990;
-        let t1001 = t49 * t989;
-        let t1002 = t321 * t988;
-        let t1003 = t52 * t990;
-        let t1004 = t318 * t989;
-        let t1005 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t988;
-        let t1006 = t319 * t989;
-        let t1007 = t317 * t990;
-        let t1008 = t54 * t988;
-        let t1009 = t998 - t996 + t323 * (t994 - t995 - ((t998 - t996)));
-        let t1010 = t323
-            * ((t993 + t1000) - t993
-                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t989
-                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t990) - t993
-            - t1000;
-        let t1011 = t1001 + t1002
-            + t323
-                * (t54 * t989 - ((t52 * t989 - t50 * t988 + t992)) - t318 * t990
-                    - ((t1001 + t1002)));
-        let t1012 = t1003 - t1004
-            + t323
-                * (t49 * t990 - ((t53 * t989 - t993 + t54 * t990)) + t317 * t988
-                    - ((t1003 - t1004)));
-        let t1013 = t994 + t999 - t323 * (t996 + t997 + (t994 + t999));
-        let t1014 = t323
-            * ((t991 + t1005) - t991
-                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t988
-                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t990) - t991
-            - t1005;
-        let t1015 = t992 - t1006
-            + t323
-                * (t992 - ((t992 - t1006))
-                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t988
-                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t989);
-        let t1016 = t1007 + t1008
-            + t323
-                * (t321 * t989 - ((t49 * t988 - t991 - t51 * t990)) + t52 * t988
-                    - ((t1007 + t1008)));
-        let t1017 = t323 * (t998 + t999 + (t995 + t997));
-        let t1018 = t1017 - t995 - t997;
-        let t1019 = t51 * t936;
-        (
-            t986,
-            t987,
-            t988,
-            t989,
-            t990,
-            t991,
-            t992,
-            t993,
-            t994,
-            t995,
-            t996,
-            t997,
-            t998,
-            t999,
-            t1000,
-            t1001,
-            t1002,
-            t1003,
-            t1004,
-            t1005,
-            t1006,
-            t1007,
-            t1008,
-            t1009,
-            t1010,
-            t1011,
-            t1012,
-            t1013,
-            t1014,
-            t1015,
-            t1016,
-            t1017,
-            t1018,
-            t1019,
-        )
-    };
-    let (
-        t1020,
-        t1021,
-        t1022,
-        t1023,
-        t1024,
-        t1025,
-        t1026,
-        t1027,
-        t1028,
-        t1029,
-        t1030,
-        t1031,
-        t1032,
-        t1033,
-        t1034,
-        t1035,
-        t1036,
-        t1037,
-        t1038,
-        t1039,
-        t1040,
-        t1041,
-        t1042,
-        t1043,
-        t1044,
-        t1045,
-        t1046,
-        t1047,
-        t1048,
-        t1049,
-        t1050,
-        t1051,
-        t1052,
-        t1053,
-    ) = {
-        let t1020 = t53 * t937;
-        let t1021 = t319 * t796;
-        let t1022 = t119 * t1015;
-        let t1023 = t120 * t1016;
-        let t1024 = t109 * t1018;
-        let t1025 = t49 * t936 - t50 * t937 + t317 * t796 + t119 * t1009 - t120 * t1010
-            - t109 * t1011;
-        let t1026 = t52 * t937 - t50 * t936 - t318 * t796 + t119 * t1012 - t120 * t1013
-            - t109 * t1014;
-        let t1027 = t1020 - t1019 - t1021 + t1022 - t1023 - t1024;
-        let t1028 = t119 * t1025;
-        let t1029 = t120 * t1026;
-        let t1030 = t109 * t1027;
-        let t1031 = t121 * t1025;
-        let t1032 = t122 * t1026;
-        let t1033 = t111 * t1027;
-        let t1034 = t123 * t1025;
-        let t1035 = t124 * t1026;
-        let t1036 = t113 * t1027;
-        let t1037 = t125 * t1025;
-        let t1038 = t126 * t1026;
-        let t1039 = t94.0 * t103.0 * t1027;
-        let t1040 = t103.0 * t118.1 * t1025;
-        let t1041 = t103.0 * t118.0 * t1026;
-        let t1042 = t103.1 * t1027;
-        let t1043 = t118.0 * t1025;
-        let t1044 = t118.1 * t1026;
-        let t1045 = t118.1 * t889 - nu[8] * t110 * t118.0 - t118.0 * t739
-            - nu[8] * t102 * t118.1;
-        let t1046 = nu[8] * t102 * t118.0 - t118.0 * t889 - nu[8] * t110 * t118.1
-            - t118.1 * t739;
-        let t1047 = t51 * t1045;
-        let t1048 = t53 * t1046;
-        let t1049 = t319 * t890;
-        let t1050 = t121 * t1015;
-        let t1051 = t122 * t1016;
-        let t1052 = t111 * t1018;
-        let t1053 = t49 * t1045 - t50 * t1046 + t317 * t890 + t121 * t1009 - t122 * t1010
-            - t111 * t1011;
-        (
-            t1020,
-            t1021,
-            t1022,
-            t1023,
-            t1024,
-            t1025,
-            t1026,
-            t1027,
-            t1028,
-            t1029,
-            t1030,
-            t1031,
-            t1032,
-            t1033,
-            t1034,
-            t1035,
-            t1036,
-            t1037,
-            t1038,
-            t1039,
-            t1040,
-            t1041,
-            t1042,
-            t1043,
-            t1044,
-            t1045,
-            t1046,
-            t1047,
-            t1048,
-            t1049,
-            t1050,
-            t1051,
-            t1052,
-            t1053,
-        )
-    };
-    let (
-        t1054,
-        t1055,
-        t1056,
-        t1057,
-        t1058,
-        t1059,
-        t1060,
-        t1061,
-        t1062,
-        t1063,
-        t1064,
-        t1065,
-        t1066,
-        t1067,
-        t1068,
-        t1069,
-        t1070,
-        t1071,
-        t1072,
-        t1073,
-        t1074,
-        t1075,
-        t1076,
-        t1077,
-        t1078,
-        t1079,
-        t1080,
-        t1081,
-        t1082,
-        t1083,
-        t1084,
-        t1085,
-        t1086,
-        t1087,
-    ) = {
-        let t1054 = t52 * t1046 - t50 * t1045 - t318 * t890 + t121 * t1012 - t122 * t1013
-            - t111 * t1014;
-        let t1055 = t1048 - t1047 - t1049 + t1050 - t1051 - t1052;
-        let t1056 = t119 * t1053;
-        let t1057 = t120 * t1054;
-        let t1058 = t109 * t1055;
-        let t1059 = t118.1 * t897 + nu[8] * t112 * t118.0
-            - nu[5] * t80.1 * t94.0 * t118.0 - nu[6] * t80.0 * t94.1 * t118.0
-            - nu[8] * t80.0 * t94.0 * t118.1;
-        let t1060 = nu[8] * t112 * t118.1 - t118.0 * t897
-            - nu[5] * t80.1 * t94.0 * t118.1 - nu[6] * t80.0 * t94.1 * t118.1
-            + nu[8] * t80.0 * t94.0 * t118.0;
-        let t1061 = t51 * t1059;
-        let t1062 = t53 * t1060;
-        let t1063 = t319 * t898;
-        let t1064 = t123 * t1015;
-        let t1065 = t124 * t1016;
-        let t1066 = t113 * t1018;
-        let t1067 = t49 * t1059 - t50 * t1060 + t317 * t898 - t123 * t1009 + t124 * t1010
-            - t113 * t1011;
-        let t1068 = t52 * t1060 - t50 * t1059 - t318 * t898 - t123 * t1012 + t124 * t1013
-            - t113 * t1014;
-        let t1069 = t1062 - t1061 - t1063 - t1064 + t1065 - t1066;
-        let t1070 = t119 * t1067;
-        let t1071 = t120 * t1068;
-        let t1072 = t109 * t1069;
-        let t1073 = nu[6] * t94.1 * t103.1 * t118.1 - nu[7] * t94.0 * t103.0 * t118.1
-            - nu[8] * t94.0 * t103.1 * t118.0 + nu[6] * t94.0 * t118.0
-            - nu[8] * t94.1 * t118.1;
-        let t1074 = nu[7] * t94.0 * t103.0 * t118.0 - nu[6] * t94.1 * t103.1 * t118.0
-            - nu[8] * t94.0 * t103.1 * t118.1 + nu[6] * t94.0 * t118.1
-            + nu[8] * t94.1 * t118.0;
-        let t1075 = nu[6] * t94.1 * t103.0 + nu[7] * t94.0 * t103.1;
-        let t1076 = t51 * t1073;
-        let t1077 = t53 * t1074;
-        let t1078 = t54 * t1075;
-        let t1079 = t125 * t1015;
-        let t1080 = t126 * t1016;
-        let t1081 = t94.0 * t103.0 * t1018;
-        let t1082 = t49 * t1073 - t50 * t1074 + t51 * t1075 + t125 * t1009 - t126 * t1010
-            - t94.0 * t103.0 * t1011;
-        let t1083 = t52 * t1074 - t50 * t1073 - t53 * t1075 + t125 * t1012 - t126 * t1013
-            - t94.0 * t103.0 * t1014;
-        let t1084 = t1077 - t1076 - t1078 + t1079 - t1080 - t1081;
-        let t1085 = t119 * t1082;
-        let t1086 = t120 * t1083;
-        let t1087 = t109 * t1084;
-        (
-            t1054,
-            t1055,
-            t1056,
-            t1057,
-            t1058,
-            t1059,
-            t1060,
-            t1061,
-            t1062,
-            t1063,
-            t1064,
-            t1065,
-            t1066,
-            t1067,
-            t1068,
-            t1069,
-            t1070,
-            t1071,
-            t1072,
-            t1073,
-            t1074,
-            t1075,
-            t1076,
-            t1077,
-            t1078,
-            t1079,
-            t1080,
-            t1081,
-            t1082,
-            t1083,
-            t1084,
-            t1085,
-            t1086,
-            t1087,
-        )
-    };
-    let (
-        t1088,
-        t1089,
-        t1090,
-        t1091,
-        t1092,
-        t1093,
-        t1094,
-        t1095,
-        t1096,
-        t1097,
-        t1098,
-        t1099,
-        t1100,
-        t1101,
-        t1102,
-        t1103,
-        t1104,
-        t1105,
-        t1106,
-        t1107,
-        t1108,
-        t1109,
-        t1110,
-        t1111,
-        t1112,
-        t1113,
-    ) = {
-        let t1088 = nu[8] * t103.0 * t118.0 - nu[7] * t103.1 * t118.1;
-        let t1089 = nu[7] * t103.1 * t118.0 + nu[8] * t103.0 * t118.1;
-        let t1090 = t51 * t1088;
-        let t1091 = t53 * t1089;
-        let t1092 = t54 * nu[7] * t103.0;
-        let t1093 = t103.0 * t118.1 * t1015;
-        let t1094 = t103.0 * t118.0 * t1016;
-        let t1095 = t103.1 * t1018;
-        let t1096 = t49 * t1088 - t50 * t1089 - t51 * nu[7] * t103.0
-            - t103.0 * t118.1 * t1009 + t103.0 * t118.0 * t1010 - t103.1 * t1011;
-        let t1097 = t52 * t1089 - t50 * t1088 + t53 * nu[7] * t103.0
-            - t103.0 * t118.1 * t1012 + t103.0 * t118.0 * t1013 - t103.1 * t1014;
-        let t1098 = t1091 - t1090 + t1092 - t1093 + t1094 - t1095;
-        let t1099 = t119 * t1096;
-        let t1100 = t120 * t1097;
-        let t1101 = t109 * t1098;
-        let t1102 = t317 * nu[8] * t118.1;
-        let t1103 = t53 * nu[8] * t118.0;
-        let t1104 = t118.0 * t1015;
-        let t1105 = t118.1 * t1016;
-        let t1106 = t320 * nu[8] * t118.1 + t50 * nu[8] * t118.0 + t118.0 * t1009
-            + t118.1 * t1010;
-        let t1107 = t321 * nu[8] * t118.1 + t52 * nu[8] * t118.0 - t118.0 * t1012
-            - t118.1 * t1013;
-        let t1108 = t1102 + t1103 - t1104 - t1105;
-        let t1109 = t119 * t1106;
-        let t1110 = t120 * t1107;
-        let t1111 = t109 * t1108;
-        let t1112 = t119 * t1011;
-        let t1113 = t120 * t1014;
-        (
-            t1088,
-            t1089,
-            t1090,
-            t1091,
-            t1092,
-            t1093,
-            t1094,
-            t1095,
-            t1096,
-            t1097,
-            t1098,
-            t1099,
-            t1100,
-            t1101,
-            t1102,
-            t1103,
-            t1104,
-            t1105,
-            t1106,
-            t1107,
-            t1108,
-            t1109,
-            t1110,
-            t1111,
-            t1112,
-            t1113,
         )
     };
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 1)] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1] - t0 * t359
-        - t3 * t372 - t11 * t423 - t21 * t524 - t29 * t639 - t37 * t792 - t46 * t932;
-    out0[(0, 2)] = -(t0 * t361 + t3 * t374 + t11 * t425 + t21 * t526 + t29 * t641
-        + t37 * t794 + t46 * t934);
-    out0[(0, 3)] = t11 * t432 - t3 * t375 + t21 * t537 + t29 * t648 + t37 * t802
-        + t46 * t943;
-    out0[(0, 4)] = t11 * t442 + t21 * t543 + t29 * t654 + t37 * t808 + t46 * t949;
-    out0[(0, 5)] = t21 * t552 + t29 * t660 + t37 * t814 + t46 * t955;
-    out0[(0, 6)] = t29 * t672 + t37 * t820 + t46 * t961;
-    out0[(0, 7)] = t37 * t823 + t46 * t964;
-    out0[(0, 8)] = t46 * t970;
-    out0[(1, 0)] = nu[1]
-        * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t338 - t339);
-    out0[(1, 1)] = t0 * (t363 - t362) + t3 * (t377 + t378) - t407 - t408
-        + t11 * (t444 + t445) - t492 + t493 + t494 + t21 * (t554 + t555) - t604 + t605
-        - t606 + t29 * (t674 + t675) + t727 + t728 + t729 + t37 * (t825 + t826) + t874
-        + t875 - t876 + t46 * (t972 + t973) + t1028 - t1029 - t1030;
-    out0[(1, 2)] = t0 * (t363 - t365) + t3 * (t378 + t381) - t407 - t408
-        + t11 * (t445 + t449) - t492 + t493 + t494 + t21 * (t555 + t560) - t604 + t605
-        - t606 + t29 * (t675 + t681) + t727 + t728 + t729 + t37 * (t826 + t833) + t874
-        + t875 - t876 + t46 * (t973 + t981) + t1028 - t1029 - t1030;
-    out0[(1, 3)] = t3 * (t382 + t134 * t376) - t409 - t410 + t11 * (t144 * t433 - t450)
-        - t503 + t504 + t505 + t21 * (t169 * t538 - t561) - t618 + t619 - t620
-        + t29 * (t194 * t649 - t682) + t749 + t750 + t751 + t37 * (t232 * t803 - t834)
-        + t894 + t895 - t896 + t46 * (t268 * t944 - t982) + t1056 - t1057 - t1058;
-    out0[(1, 4)] = t11 * (t144 * t443 - t451) + t489 - t506 + t507
-        + t21 * (t169 * t544 - t562) - t624 + t625 - t626 + t29 * (t194 * t655 - t683)
-        + t763 + t764 + t765 + t37 * (t232 * t809 - t835) + t903 + t904 - t905
-        + t46 * (t268 * t950 - t983) + t1070 - t1071 - t1072;
-    out0[(1, 5)] = t21 * (t169 * t553 - t563) + t600 + t627 - t628
-        + t29 * (t194 * t661 - t684) + t773 + t774 + t775 + t37 * (t232 * t815 - t836)
-        + t911 + t912 - t913 + t46 * (t268 * t956 - t984) + t1085 - t1086 - t1087;
-    out0[(1, 6)] = t29 * (t194 * t673 - t685) + t723 + t776 + t777
-        + t37 * (t232 * t821 - t837) + t917 + t918 - t919 + t46 * (t268 * t962 - t985)
-        + t1099 - t1100 - t1101;
-    out0[(1, 7)] = t37 * (t232 * t824 - t838) + t870 - t920 - t921
-        + t46 * (t268 * t965 - t986) - t1109 - t1110 - t1111;
-    out0[(1, 8)] = t46 * (t268 * t971 - t987) - t1024 + t1112 - t1113;
-    out0[(2, 0)] = nu[1] * (t338 - t339);
-    out0[(2, 1)] = t0 * (t364 - t362) + t3 * (t377 + t379) - t407 - t408
-        + t11 * (t444 + t446) - t492 + t493 + t494 + t21 * (t554 + t556) - t604 + t605
-        - t606 + t29 * (t674 + t676) + t727 + t728 + t729 + t37 * (t825 + t827) + t874
-        + t875 - t876 + t46 * (t972 + t974) + t1028 - t1029 - t1030;
-    out0[(2, 2)] = t0 * (t364 - t365) + t3 * (t379 + t381) - t407 - t408
-        + t11 * (t446 + t449) - t492 + t493 + t494 + t21 * (t556 + t560) - t604 + t605
-        - t606 + t29 * (t676 + t681) + t727 + t728 + t729 + t37 * (t827 + t833) + t874
-        + t875 - t876 + t46 * (t974 + t981) + t1028 - t1029 - t1030;
-    out0[(2, 3)] = t3 * (t382 + t132 * t376) - t409 - t410 + t11 * (t147 * t433 - t450)
-        - t503 + t504 + t505 + t21 * (t171 * t538 - t561) - t618 + t619 - t620
-        + t29 * (t198 * t649 - t682) + t749 + t750 + t751 + t37 * (t234 * t803 - t834)
-        + t894 + t895 - t896 + t46 * (t270 * t944 - t982) + t1056 - t1057 - t1058;
-    out0[(2, 4)] = t11 * (t147 * t443 - t451) + t489 - t506 + t507
-        + t21 * (t171 * t544 - t562) - t624 + t625 - t626 + t29 * (t198 * t655 - t683)
-        + t763 + t764 + t765 + t37 * (t234 * t809 - t835) + t903 + t904 - t905
-        + t46 * (t270 * t950 - t983) + t1070 - t1071 - t1072;
-    out0[(2, 5)] = t21 * (t171 * t553 - t563) + t600 + t627 - t628
-        + t29 * (t198 * t661 - t684) + t773 + t774 + t775 + t37 * (t234 * t815 - t836)
-        + t911 + t912 - t913 + t46 * (t270 * t956 - t984) + t1085 - t1086 - t1087;
-    out0[(2, 6)] = t29 * (t198 * t673 - t685) + t723 + t776 + t777
-        + t37 * (t234 * t821 - t837) + t917 + t918 - t919 + t46 * (t270 * t962 - t985)
-        + t1099 - t1100 - t1101;
-    out0[(2, 7)] = t37 * (t234 * t824 - t838) + t870 - t920 - t921
-        + t46 * (t270 * t965 - t986) - t1109 - t1110 - t1111;
-    out0[(2, 8)] = t46 * (t270 * t971 - t987) - t1024 + t1112 - t1113;
-    out0[(3, 0)] = -(nu[1] * t64 * (t65.1 * t337 + t65.0 * t336));
-    out0[(3, 1)] = t3 * (t380 - t129 * t61 * t65.1 * t372) - t403 - t404 - t405 - t406
-        + t11 * (t447 - t61 * t148 * t423) + t495 + t496
-        + t21 * (t557 - t61 * t172 * t524) + t607 + t608 - t609
-        + t29 * (t677 - t61 * t199 * t639) + t730 + t731 + t732
-        + t37 * (t828 - t61 * t235 * t792) + t877 + t878 - t879
-        + t46 * (t975 - t61 * t271 * t932) + t1031 - t1032 - t1033;
-    out0[(3, 2)] = t3 * (t380 - t129 * t61 * t65.1 * t374) - t403 - t404 - t405 - t406
-        + t11 * (t447 - t61 * t148 * t425) + t495 + t496
-        + t21 * (t557 - t61 * t172 * t526) + t607 + t608 - t609
-        + t29 * (t677 - t61 * t199 * t641) + t730 + t731 + t732
-        + t37 * (t828 - t61 * t235 * t794) + t877 + t878 - t879
-        + t46 * (t975 - t61 * t271 * t934) + t1031 - t1032 - t1033;
-    out0[(3, 3)] = t3
-        * (t2 * t63 * t65.1 * t376 - t129 * t61 * t65.1 * t375
-            - (t63 * t133 + t61 * t132)
-                * (t133 * t357 - t63 * t370 + t132 * t356 - t61 * (t368 - t367 + t369)))
-        - t389 - t391 + t323 * (t392 + t393 + (t389 + t391))
-        + t11 * (t61 * t148 * t432 + t63 * t148 * t433 - t149 * t431) + t70.0 * t501
-        + t70.1 * t502 + t21 * (t61 * t172 * t537 + t63 * t172 * t538 - t173 * t536)
-        + t70.0 * t80.1 * t615 + t70.0 * t80.0 * t616 - t70.1 * t617
-        + t29 * (t61 * t199 * t648 + t63 * t199 * t649 - t200 * t647) + t101 * t746
-        + t102 * t747 + t70.0 * t80.0 * t748
-        + t37 * (t61 * t235 * t802 + t63 * t235 * t803 - t236 * t801) + t110 * t891
-        + t111 * t892 - t102 * t893
-        + t46 * (t61 * t271 * t943 + t63 * t271 * t944 - t272 * t942) + t121 * t1053
-        - t122 * t1054 - t111 * t1055;
-    out0[(3, 4)] = t11 * (t61 * t148 * t442 + t63 * t148 * t443 - t149 * t441)
-        + t70.0 * t475 + t70.1 * t478
-        + t21 * (t61 * t172 * t543 + t63 * t172 * t544 - t173 * t542)
-        + t70.0 * t80.1 * t621 + t70.0 * t80.0 * t622 - t70.1 * t623
-        + t29 * (t61 * t199 * t654 + t63 * t199 * t655 - t200 * t653) + t101 * t760
-        + t102 * t761 + t70.0 * t80.0 * t762
-        + t37 * (t61 * t235 * t808 + t63 * t235 * t809 - t236 * t807) + t110 * t900
-        + t111 * t901 - t102 * t902
-        + t46 * (t61 * t271 * t949 + t63 * t271 * t950 - t272 * t948) + t121 * t1067
-        - t122 * t1068 - t111 * t1069;
-    out0[(3, 5)] = t21 * (t61 * t172 * t552 + t63 * t172 * t553 - t173 * t551)
-        + t70.1 * t598 - t70.0 * t80.1 * t591 - t70.0 * t80.0 * t594
-        + t29 * (t61 * t199 * t660 + t63 * t199 * t661 - t200 * t659) + t101 * t770
-        + t102 * t771 + t70.0 * t80.0 * t772
-        + t37 * (t61 * t235 * t814 + t63 * t235 * t815 - t236 * t813) + t110 * t908
-        + t111 * t909 - t102 * t910
-        + t46 * (t61 * t271 * t955 + t63 * t271 * t956 - t272 * t954) + t121 * t1082
-        - t122 * t1083 - t111 * t1084;
-    out0[(3, 6)] = t29 * (t61 * t199 * t672 + t63 * t199 * t673 - t200 * t671) + t745
-        + t101 * t709 + t102 * t712
-        + t37 * (t61 * t235 * t820 + t63 * t235 * t821 - t236 * t819) + t110 * t914
-        + t111 * t915 - t102 * t916
-        + t46 * (t61 * t271 * t961 + t63 * t271 * t962 - t272 * t960) + t121 * t1096
-        - t122 * t1097 - t111 * t1098;
-    out0[(3, 7)] = t37 * (t61 * t235 * t823 + t63 * t235 * t824 - t236 * t822)
-        + t102 * t869 - t110 * t862 - t111 * t865
-        + t46 * (t61 * t271 * t964 + t63 * t271 * t965 - t272 * t963) - t121 * t1106
-        - t122 * t1107 - t111 * t1108;
-    out0[(3, 8)] = t46 * (t61 * t271 * t970 + t63 * t271 * t971 - t272 * t969) - t1052
-        + t121 * t1011 - t122 * t1014;
-    out0[(4, 0)] = nu[1] * (t61 * t336 - t64 * t65.1 * (t70.1 * t335 + t70.0 * t334));
-    out0[(4, 1)] = t11 * (t448 - t156 * t423) - t484 - t485 - t486 - t487 + t488 + t489
-        + t21 * (t558 - t177 * t524) - t610 + t611 + t29 * (t678 - t204 * t639) - t733
-        + t734 + t735 + t37 * (t829 - t240 * t792) - t880 + t881 - t882
-        + t46 * (t976 - t276 * t932) - t1034 + t1035 - t1036;
-    out0[(4, 2)] = t11 * (t448 - t156 * t425) - t484 - t485 - t486 - t487 + t488 + t489
-        + t21 * (t558 - t177 * t526) - t610 + t611 + t29 * (t678 - t204 * t641) - t733
-        + t734 + t735 + t37 * (t829 - t240 * t794) - t880 + t881 - t882
-        + t46 * (t976 - t276 * t934) - t1034 + t1035 - t1036;
-    out0[(4, 3)] = t11 * (t156 * t432 + t157 * t433 + t158 * t431) - t497 + t498 + t499
-        + t500 + t21 * (t177 * t537 + t178 * t538 + t179 * t536) - t80.0 * t615
-        + t80.1 * t616 + t29 * (t204 * t648 + t205 * t649 + t206 * t647)
-        - t80.0 * t94.1 * t746 + t80.0 * t94.0 * t747 + t80.1 * t748
-        + t37 * (t240 * t802 + t241 * t803 + t242 * t801) - t112 * t891 + t113 * t892
-        - t80.0 * t94.0 * t893 + t46 * (t276 * t943 + t277 * t944 + t278 * t942)
-        - t123 * t1053 + t124 * t1054 - t113 * t1055;
-    out0[(4, 4)] = t11 * (t156 * t442 + t157 * t443 + t158 * t441) - t459 + t461 + t481
-        + t21 * (t177 * t543 + t178 * t544 + t179 * t542) - t80.0 * t621 + t80.1 * t622
-        + t29 * (t204 * t654 + t205 * t655 + t206 * t653) - t80.0 * t94.1 * t760
-        + t80.0 * t94.0 * t761 + t80.1 * t762
-        + t37 * (t240 * t808 + t241 * t809 + t242 * t807) - t112 * t900 + t113 * t901
-        - t80.0 * t94.0 * t902 + t46 * (t276 * t949 + t277 * t950 + t278 * t948)
-        - t123 * t1067 + t124 * t1068 - t113 * t1069;
-    out0[(4, 5)] = t21 * (t177 * t552 + t178 * t553 + t179 * t551) + t80.0 * t591
-        - t80.1 * t594 + t29 * (t204 * t660 + t205 * t661 + t206 * t659)
-        - t80.0 * t94.1 * t770 + t80.0 * t94.0 * t771 + t80.1 * t772
-        + t37 * (t240 * t814 + t241 * t815 + t242 * t813) - t112 * t908 + t113 * t909
-        - t80.0 * t94.0 * t910 + t46 * (t276 * t955 + t277 * t956 + t278 * t954)
-        - t123 * t1082 + t124 * t1083 - t113 * t1084;
-    out0[(4, 6)] = t29 * (t204 * t672 + t205 * t673 + t206 * t671) + t759
-        - t80.0 * t94.1 * t709 + t80.0 * t94.0 * t712
-        + t37 * (t240 * t820 + t241 * t821 + t242 * t819) - t112 * t914 + t113 * t915
-        - t80.0 * t94.0 * t916 + t46 * (t276 * t961 + t277 * t962 + t278 * t960)
-        - t123 * t1096 + t124 * t1097 - t113 * t1098;
-    out0[(4, 7)] = t37 * (t240 * t823 + t241 * t824 + t242 * t822) + t80.0 * t94.0 * t869
-        + t112 * t862 - t113 * t865 + t46 * (t276 * t964 + t277 * t965 + t278 * t963)
-        + t123 * t1106 + t124 * t1107 - t113 * t1108;
-    out0[(4, 8)] = t46 * (t276 * t970 + t277 * t971 + t278 * t969) - t1066 - t123 * t1011
-        + t124 * t1014;
-    out0[(5, 0)] = -(nu[1]
-        * (t64 * (t65.1 * t70.1 * t340 + t65.0 * t333) + t61 * t70.0 * t340));
-    out0[(5, 1)] = t21 * (t559 - t186 * t524) - t612 + t29 * (t679 - t210 * t639) + t736
-        + t737 + t37 * (t830 - t246 * t792) + t883 + t884 - t885
-        + t46 * (t977 - t282 * t932) + t1037 - t1038 - t1039;
-    out0[(5, 2)] = t21 * (t559 - t186 * t526) - t612 + t29 * (t679 - t210 * t641) + t736
-        + t737 + t37 * (t830 - t246 * t794) + t883 + t884 - t885
-        + t46 * (t977 - t282 * t934) + t1037 - t1038 - t1039;
-    out0[(5, 3)] = t21 * (t186 * t537 + t187 * t538 - t188 * t536) - t617
-        + t29 * (t210 * t648 + t211 * t649 - t212 * t647) + t94.0 * t746 + t94.1 * t747
-        + t37 * (t246 * t802 + t247 * t803 - t248 * t801) + t94.0 * t103.1 * t891
-        + t94.0 * t103.0 * t892 - t94.1 * t893
-        + t46 * (t282 * t943 + t283 * t944 - t284 * t942) + t125 * t1053 - t126 * t1054
-        - t94.0 * t103.0 * t1055;
-    out0[(5, 4)] = t21 * (t186 * t543 + t187 * t544 - t188 * t542) - t623
-        + t29 * (t210 * t654 + t211 * t655 - t212 * t653) + t94.0 * t760 + t94.1 * t761
-        + t37 * (t246 * t808 + t247 * t809 - t248 * t807) + t94.0 * t103.1 * t900
-        + t94.0 * t103.0 * t901 - t94.1 * t902
-        + t46 * (t282 * t949 + t283 * t950 - t284 * t948) + t125 * t1067 - t126 * t1068
-        - t94.0 * t103.0 * t1069;
-    out0[(5, 5)] = t21 * (t186 * t552 + t187 * t553 - t188 * t551) - t575 - t577 + t597
-        + t29 * (t210 * t660 + t211 * t661 - t212 * t659) + t94.0 * t770 + t94.1 * t771
-        + t37 * (t246 * t814 + t247 * t815 - t248 * t813) + t94.0 * t103.1 * t908
-        + t94.0 * t103.0 * t909 - t94.1 * t910
-        + t46 * (t282 * t955 + t283 * t956 - t284 * t954) + t125 * t1082 - t126 * t1083
-        - t94.0 * t103.0 * t1084;
-    out0[(5, 6)] = t29 * (t210 * t672 + t211 * t673 - t212 * t671) + t94.0 * t709
-        + t94.1 * t712 + t37 * (t246 * t820 + t247 * t821 - t248 * t819)
-        + t94.0 * t103.1 * t914 + t94.0 * t103.0 * t915 - t94.1 * t916
-        + t46 * (t282 * t961 + t283 * t962 - t284 * t960) + t125 * t1096 - t126 * t1097
-        - t94.0 * t103.0 * t1098;
-    out0[(5, 7)] = t37 * (t246 * t823 + t247 * t824 - t248 * t822) + t94.1 * t869
-        - t94.0 * t103.1 * t862 - t94.0 * t103.0 * t865
-        + t46 * (t282 * t964 + t283 * t965 - t284 * t963) - t125 * t1106 - t126 * t1107
-        - t94.0 * t103.0 * t1108;
-    out0[(5, 8)] = t46 * (t282 * t970 + t283 * t971 - t284 * t969) - t1081 + t125 * t1011
-        - t126 * t1014;
-    out0[(6, 0)] = nu[1]
-        * (t64 * (t65.0 * t80.0 * t341 - t65.1 * (t70.1 * t80.1 * t341 + t70.0 * t330))
-            + t61 * (t70.1 * t330 - t70.0 * t80.1 * t341));
-    out0[(6, 1)] = t29 * (t680 - t219 * t639) - t718 + t719 + t720 + t721 + t722 + t723
-        + t37 * (t831 - t252 * t792) - t886 + t887 + t46 * (t978 - t288 * t932) - t1040
-        + t1041 - t1042;
-    out0[(6, 2)] = t29 * (t680 - t219 * t641) - t718 + t719 + t720 + t721 + t722 + t723
-        + t37 * (t831 - t252 * t794) - t886 + t887 + t46 * (t978 - t288 * t934) - t1040
-        + t1041 - t1042;
-    out0[(6, 3)] = t29 * (t219 * t648 + t220 * t649 + t221 * t647) - t740 + t741 + t742
-        + t743 + t744 + t745 + t37 * (t252 * t802 + t253 * t803 + t254 * t801)
-        - t103.0 * t891 + t103.1 * t892 + t46 * (t288 * t943 + t289 * t944 + t290 * t942)
-        - t103.0 * t118.1 * t1053 + t103.0 * t118.0 * t1054 - t103.1 * t1055;
-    out0[(6, 4)] = t29 * (t219 * t654 + t220 * t655 + t221 * t653) - t754 + t755 - t756
-        - t757 + t758 + t759 + t37 * (t252 * t808 + t253 * t809 + t254 * t807)
-        - t103.0 * t900 + t103.1 * t901 + t46 * (t288 * t949 + t289 * t950 + t290 * t948)
-        - t103.0 * t118.1 * t1067 + t103.0 * t118.0 * t1068 - t103.1 * t1069;
-    out0[(6, 5)] = t29 * (t219 * t660 + t220 * t661 + t221 * t659) - t766 - t767 + t768
-        + t769 + t37 * (t252 * t814 + t253 * t815 + t254 * t813) - t103.0 * t908
-        + t103.1 * t909 + t46 * (t288 * t955 + t289 * t956 + t290 * t954)
-        - t103.0 * t118.1 * t1082 + t103.0 * t118.0 * t1083 - t103.1 * t1084;
-    out0[(6, 6)] = t29 * (t219 * t672 + t220 * t673 + t221 * t671) - t693 - t695 + t715
-        + t37 * (t252 * t820 + t253 * t821 + t254 * t819) - t103.0 * t914 + t103.1 * t915
-        + t46 * (t288 * t961 + t289 * t962 + t290 * t960) - t103.0 * t118.1 * t1096
-        + t103.0 * t118.0 * t1097 - t103.1 * t1098;
-    out0[(6, 7)] = t37 * (t252 * t823 + t253 * t824 + t254 * t822) + t103.0 * t862
-        - t103.1 * t865 + t46 * (t288 * t964 + t289 * t965 + t290 * t963)
-        + t103.0 * t118.1 * t1106 + t103.0 * t118.0 * t1107 - t103.1 * t1108;
-    out0[(6, 8)] = t46 * (t288 * t970 + t289 * t971 + t290 * t969) - t1095
-        - t103.0 * t118.1 * t1011 + t103.0 * t118.0 * t1014;
-    out0[(7, 0)] = nu[1]
-        * (t64
-            * (t65.1 * (t70.0 * t94.0 * t342 - t70.1 * t343)
-                - t65.0 * (t80.1 * t328 - t80.0 * t94.1 * t342))
-            - t61 * (t70.0 * t343 + t70.1 * t94.0 * t342));
-    out0[(7, 1)] = t37 * (t832 - t255 * t792) - t888 + t46 * (t979 - t291 * t932) - t1043
-        - t1044;
-    out0[(7, 2)] = t37 * (t832 - t255 * t794) - t888 + t46 * (t979 - t291 * t934) - t1043
-        - t1044;
-    out0[(7, 3)] = t37 * (t255 * t802 + t256 * t803 - t257 * t801) - t893
-        + t46 * (t291 * t943 + t292 * t944 - t293 * t942) - t118.0 * t1053
-        - t118.1 * t1054;
-    out0[(7, 4)] = t37 * (t255 * t808 + t256 * t809 - t257 * t807) - t902
-        + t46 * (t291 * t949 + t292 * t950 - t293 * t948) - t118.0 * t1067
-        - t118.1 * t1068;
-    out0[(7, 5)] = t37 * (t255 * t814 + t256 * t815 - t257 * t813) - t910
-        + t46 * (t291 * t955 + t292 * t956 - t293 * t954) - t118.0 * t1082
-        - t118.1 * t1083;
-    out0[(7, 6)] = t37 * (t255 * t820 + t256 * t821 - t257 * t819) - t916
-        + t46 * (t291 * t961 + t292 * t962 - t293 * t960) - t118.0 * t1096
-        - t118.1 * t1097;
-    out0[(7, 7)] = t37 * (t255 * t823 + t256 * t824 - t257 * t822) + t846 + t848 - t868
-        + t46 * (t291 * t964 + t292 * t965 - t293 * t963) + t118.0 * t1106
-        - t118.1 * t1107;
-    out0[(7, 8)] = t46 * (t291 * t970 + t292 * t971 - t293 * t969) - t118.0 * t1011
-        - t118.1 * t1014;
-    out0[(8, 0)] = nu[1]
-        * (t64
-            * (t65.1 * (t70.1 * t347 + t70.0 * t346)
-                - t65.0 * (t80.0 * t345 - t80.1 * t103.0 * t344))
-            + t61 * (t70.0 * t347 - t70.1 * t346));
-    out0[(8, 1)] = t46 * (t980 - t297 * t932) - t1019 + t1020 - t1021 + t1022 - t1023
-        - t1024;
-    out0[(8, 2)] = t46 * (t980 - t297 * t934) - t1019 + t1020 - t1021 + t1022 - t1023
-        - t1024;
-    out0[(8, 3)] = t46 * (t297 * t943 + t298 * t944 + t299 * t942) - t1047 + t1048
-        - t1049 + t1050 - t1051 - t1052;
-    out0[(8, 4)] = t46 * (t297 * t949 + t298 * t950 + t299 * t948) - t1061 + t1062
-        - t1063 - t1064 + t1065 - t1066;
-    out0[(8, 5)] = t46 * (t297 * t955 + t298 * t956 + t299 * t954) - t1076 + t1077
-        - t1078 + t1079 - t1080 - t1081;
-    out0[(8, 6)] = t46 * (t297 * t961 + t298 * t962 + t299 * t960) - t1090 + t1091
-        + t1092 - t1093 + t1094 - t1095;
-    out0[(8, 7)] = t46 * (t297 * t964 + t298 * t965 + t299 * t963) + t1102 + t1103
-        - t1104 - t1105;
-    out0[(8, 8)] = t46 * (t297 * t970 + t298 * t971 + t299 * t969) - t995 - t997 + t1017;
+    out0[(0, 1)] = -(t89 * t607);
+    out0[(0, 2)] = t610;
+    out0[(0, 3)] = t616;
+    out0[(0, 4)] = t628;
+    out0[(0, 5)] = t646;
+    out0[(0, 6)] = t673;
+    out0[(0, 7)] = t705;
+    out0[(0, 8)] = t740;
+    out0[(1, 0)] = t241 * t607 - t292 - t433
+        + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t184 - t185);
+    out0[(1, 1)] = t89 * (t424 - t430 + nalgebra::convert::<f64, T>(0.24_f64) * t432);
+    out0[(1, 2)] = t611;
+    out0[(1, 3)] = t617;
+    out0[(1, 4)] = t629;
+    out0[(1, 5)] = t647;
+    out0[(1, 6)] = t674;
+    out0[(1, 7)] = t706;
+    out0[(1, 8)] = t741;
+    out0[(2, 0)] = t183 * t243 - t11 * t420 - t182 * t245 - t12 * t429 - t610;
+    out0[(2, 1)] = t424 - t430 + t9 * t432 - t611;
+    out0[(2, 2)] = t434;
+    out0[(2, 3)] = -t615;
+    out0[(2, 4)] = -t627;
+    out0[(2, 5)] = -t645;
+    out0[(2, 6)] = -t672;
+    out0[(2, 7)] = -t704;
+    out0[(2, 8)] = -t739;
+    out0[(3, 0)] = t186 * t243 + t11 * t447 - t616;
+    out0[(3, 1)] = t9 * t12 * t447 - t431 - t9 * t186 * t245 - t617;
+    out0[(3, 2)] = t612 - t431 + t613;
+    out0[(3, 3)] = t89 * (t396 - t422 - ((t398 - t397 + t399 - t400 - t401)));
+    out0[(3, 4)] = t624;
+    out0[(3, 5)] = t641;
+    out0[(3, 6)] = t668;
+    out0[(3, 7)] = t700;
+    out0[(3, 8)] = t735;
+    out0[(4, 0)] = t13.1 * t187 * t243 + nu[3] * t11 * t13.0 * t187 + t11 * t13.1 * t448
+        - t170 * t245 - t12 * t419 - t628;
+    out0[(4, 1)] = t9
+        * (nu[3] * t12 * t13.0 * t187 - t13.1 * t187 * t245 + t12 * t13.1 * t448
+            - t170 * t243 + t11 * t419) - t449 - t629;
+    out0[(4, 2)] = t625 - t436 - t449;
+    out0[(4, 3)] = t409 + t410 - t411 - t412 + t15 * t448 - t624;
+    out0[(4, 4)] = t89 * t391;
+    out0[(4, 5)] = t638;
+    out0[(4, 6)] = t665;
+    out0[(4, 7)] = t697;
+    out0[(4, 8)] = t732;
+    out0[(5, 0)] = t190 * t243 + t11 * t452 + t16.0 * t188 * t245
+        + nu[4] * t12 * t16.1 * t188 - t12 * t16.0 * t450 - t646;
+    out0[(5, 1)] = t9
+        * (t12 * t452 - t190 * t245 + t16.0 * t188 * t243 - nu[4] * t11 * t16.1 * t188
+            + t11 * t16.0 * t450) - t453 - t647;
+    out0[(5, 2)] = t642 - t453 - t643;
+    out0[(5, 3)] = nu[4] * t16.1 * t150 + t16.0 * t379 - nu[4] * t16.0 * t189
+        + t16.1 * t451 + t14 * nu[4] * t16.0 * t188 + t15 * t16.1 * t450 - t641;
+    out0[(5, 4)] = -(t389 + t638);
+    out0[(5, 5)] = t438;
+    out0[(5, 6)] = t660;
+    out0[(5, 7)] = t692;
+    out0[(5, 8)] = t727;
+    out0[(6, 0)] = t11 * t464 - t199 * t243 - t198 * t245 - t12 * t463 - t673;
+    out0[(6, 1)] = t9 * (t199 * t245 + t12 * t464 - t198 * t243 + t11 * t463) - t465
+        - t674;
+    out0[(6, 2)] = t669 - t465 - t670;
+    out0[(6, 3)] = t16.0 * t459 - nu[4] * t16.1 * t195 - nu[4] * t16.0 * t196
+        + t16.1 * t461 + t15 * t462 - t668;
+    out0[(6, 4)] = t455 - t460 - t665;
+    out0[(6, 5)] = t456 - t347 - t348 - t349 - t350 - t660;
+    out0[(6, 6)] = t89 * t330;
+    out0[(6, 7)] = -((t679 + t680));
+    out0[(6, 8)] = -((t713 + t714));
+    out0[(7, 0)] = t11 * t484 - t210 * t243 + t209 * t245 - t12 * t483 - t705;
+    out0[(7, 1)] = t9 * (t210 * t245 + t12 * t484 + t209 * t243 + t11 * t483) - t485
+        - t706;
+    out0[(7, 2)] = t701 - t485 - t702;
+    out0[(7, 3)] = nu[4] * t16.1 * t204 + t16.0 * t477 - nu[4] * t16.0 * t207
+        + t16.1 * t481 + t15 * t482 - t700;
+    out0[(7, 4)] = t471 - t470 - t480 - t697;
+    out0[(7, 5)] = t467 - t443 + t468 - t469 + t472 + t473 + t474 - t692;
+    out0[(7, 6)] = t679 - t332 + t680;
+    out0[(7, 7)] = -(t89 * t308);
+    out0[(7, 8)] = t712;
+    out0[(8, 0)] = t11 * t511 - t227 * t243 - t226 * t245 - t12 * t510 - t740;
+    out0[(8, 1)] = t9 * (t227 * t245 + t12 * t511 - t226 * t243 + t11 * t510) - t512
+        - t741;
+    out0[(8, 2)] = t736 - t512 - t737;
+    out0[(8, 3)] = nu[4] * t16.1 * t221 + t16.0 * t504 - nu[4] * t16.0 * t224
+        + t16.1 * t508 + t15 * t509 - t735;
+    out0[(8, 4)] = t498 - t507 - t732;
+    out0[(8, 5)] = t493 - t492 + t494 + t495 + t499 - t500 + t501 - t727;
+    out0[(8, 6)] = t713 - ((t488 - t487 - t489 - t490)) + t714;
+    out0[(8, 7)] = t306 - t712;
     out0
 }
 ///  Gbar(q) = S^T G, 9.
@@ -10106,50 +7062,37 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t26,
         t27,
         t28,
-        t29,
-        t30,
-        t31,
-        t32,
-        t33,
-        t34,
-        t35,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(3.9_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.035_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t3 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.032_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0102446_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.0288066_f64);
-        let t11 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.0143788_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.00205065_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t21 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.039_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.00889786_f64);
-        let t29 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.038_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0341733_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.00019629_f64);
+        let t0 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t1 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t2 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t6 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.24_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t11 = crate::trig::sin_cos(q[3]);
+        let t12 = t8 * t11.1 - t9 * t11.0;
+        let t13 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t11.1
+            + t8 * t11.0;
+        let t14 = crate::trig::sin_cos(q[4]);
+        let t15 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t16 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t17 = crate::trig::sin_cos(q[5]);
+        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t20 = crate::trig::sin_cos(q[6]);
+        let t21 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t22 = crate::trig::sin_cos(q[7]);
+        let t23 = crate::trig::sin_cos(q[8]);
+        let t24 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t25 = crate::trig::sin_cos(q[9]);
+        let t26 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t28 = t14.1 * t14.1;
         (
             t0,
             t1,
@@ -10180,16 +7123,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t26,
             t27,
             t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
-            t34,
-            t35,
         )
     };
     let (
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
         t36,
         t37,
         t38,
@@ -10212,58 +7155,44 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t55,
         t56,
         t57,
-        t58,
-        t59,
-        t60,
-        t61,
-        t62,
-        t63,
-        t64,
-        t65,
-        t66,
-        t67,
-        t68,
-        t69,
-        t70,
-        t71,
     ) = {
-        let t36 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t37 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t38 = nalgebra::convert::<f64, T>(0.051_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.0065_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t42 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t46 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.005142561902167092_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.0024799852150505274_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.013093174309363294_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.433_f64);
-        let t60 = crate::trig::sin_cos(q[3]);
-        let t61 = t55 * t60.1 - t56 * t60.0;
-        let t62 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t63 = t62 * t60.0 + t56 * t60.1;
-        let t64 = t57 * t60.1 + t55 * t60.0;
-        let t65 = crate::trig::sin_cos(q[4]);
-        let t66 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t68 = t67 * t61 * t65.0;
-        let t69 = t67 * t64 * t65.0;
-        let t70 = t67 * t65.1;
-        let t71 = crate::trig::sin_cos(q[5]);
+        let t29 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t30 = crate::trig::sin_cos(q[2]);
+        let t31 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t33 = t14.0 * t14.0;
+        let t34 = t28 - t33;
+        let t35 = t17.1 * t17.1;
+        let t36 = t17.0 * t17.0;
+        let t37 = t35 - t36;
+        let t38 = t20.1 * t20.1;
+        let t39 = t20.0 * t20.0;
+        let t40 = t38 - t39;
+        let t41 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t42 = t22.1 * t22.1;
+        let t43 = t22.0 * t22.0;
+        let t44 = t42 - t43;
+        let t45 = t23.1 * t23.1;
+        let t46 = t23.0 * t23.0;
+        let t47 = t45 - t46;
+        let t48 = t25.1 * t25.1;
+        let t49 = t25.0 * t25.0;
+        let t50 = t48 - t49;
+        let t51 = nalgebra::convert::<f64, T>(0.0164298_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.0193444_f64);
         (
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
             t36,
             t37,
             t38,
@@ -10286,23 +7215,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t55,
             t56,
             t57,
-            t58,
-            t59,
-            t60,
-            t61,
-            t62,
-            t63,
-            t64,
-            t65,
-            t66,
-            t67,
-            t68,
-            t69,
-            t70,
-            t71,
         )
     };
     let (
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+        t68,
+        t69,
+        t70,
+        t71,
         t72,
         t73,
         t74,
@@ -10318,6 +7247,69 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t84,
         t85,
         t86,
+    ) = {
+        let t58 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        (
+            t58,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+            t68,
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+        )
+    };
+    let (
         t87,
         t88,
         t89,
@@ -10339,59 +7331,47 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t105,
         t106,
         t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
     ) = {
-        let t72 = t61 * t65.1 * t71.1 - t63 * t71.0;
-        let t73 = t61 * t65.1 * t71.0 + t63 * t71.1;
-        let t74 = t64 * t65.1 * t71.1 + t61 * t71.0;
-        let t75 = t61 * t71.1 - t64 * t65.1 * t71.0;
-        let t76 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t77 = t76 * t72;
-        let t78 = t76 * t74;
-        let t79 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t80 = t79 * t65.0 * t71.1;
-        let t81 = crate::trig::sin_cos(q[6]);
-        let t82 = t72 * t81.1 - t61 * t65.0 * t81.0;
-        let t83 = t72 * t81.0 + t61 * t65.0 * t81.1;
-        let t84 = t74 * t81.1 - t64 * t65.0 * t81.0;
-        let t85 = t74 * t81.0 + t64 * t65.0 * t81.1;
-        let t86 = t65.0 * t71.1 * t81.1 + t65.1 * t81.0;
-        let t87 = t65.1 * t81.1 - t65.0 * t71.1 * t81.0;
-        let t88 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t89 = t79 * t82;
-        let t90 = t88 * t83;
-        let t91 = t79 * t84;
-        let t92 = t88 * t85;
-        let t93 = t79 * t86;
-        let t94 = t88 * t87;
-        let t95 = crate::trig::sin_cos(q[7]);
-        let t96 = t82 * t95.1 - t73 * t95.0;
-        let t97 = t82 * t95.0 + t73 * t95.1;
-        let t98 = t84 * t95.1 + t75 * t95.0;
-        let t99 = t75 * t95.1 - t84 * t95.0;
-        let t100 = t65.0 * t71.0 * t95.0 - t86 * t95.1;
-        let t101 = t86 * t95.0 + t65.0 * t71.0 * t95.1;
-        let t102 = t71.0 * t81.1 * t95.1 + t71.1 * t95.0;
-        let t103 = t71.1 * t95.1 - t71.0 * t81.1 * t95.0;
-        let t104 = crate::trig::sin_cos(q[8]);
-        let t105 = t96 * t104.1 - t83 * t104.0;
-        let t106 = t96 * t104.0 + t83 * t104.1;
-        let t107 = t98 * t104.1 - t85 * t104.0;
+        let t87 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t50
+            + t98 * t25.1 * t25.0;
+        let t100 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t101 = t92 * t25.1 + t100 * t25.0;
+        let t102 = t93 * t25.1 - t92 * t25.0;
+        let t103 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t104 = t87 * t25.1 - t103 * t25.0;
+        let t105 = t87 * t25.0 + t88 * t25.1;
+        let t106 = t99;
+        let t107 = t102;
+        let t108 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t109 = t108 * t104;
+        let t110 = t78 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t104;
+        let t111 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t112 = t80 + t105;
+        let t113 = t81 + t96 + t99;
+        let t114 = t82 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t109;
+        let t115 = t83 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t96
+            - t106 + t109;
         (
-            t72,
-            t73,
-            t74,
-            t75,
-            t76,
-            t77,
-            t78,
-            t79,
-            t80,
-            t81,
-            t82,
-            t83,
-            t84,
-            t85,
-            t86,
             t87,
             t88,
             t89,
@@ -10413,17 +7393,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t105,
             t106,
             t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
         )
     };
     let (
-        t108,
-        t109,
-        t110,
-        t111,
-        t112,
-        t113,
-        t114,
-        t115,
         t116,
         t117,
         t118,
@@ -10452,52 +7432,38 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t141,
         t142,
         t143,
+        t144,
     ) = {
-        let t108 = t98 * t104.0 + t85 * t104.1;
-        let t109 = t100 * t104.1 - t87 * t104.0;
-        let t110 = t100 * t104.0 + t87 * t104.1;
-        let t111 = t102 * t104.1 - t71.0 * t81.0 * t104.0;
-        let t112 = t102 * t104.0 + t71.0 * t81.0 * t104.1;
-        let t113 = t81.0 * t95.1 * t104.1 + t81.1 * t104.0;
-        let t114 = t81.1 * t104.1 - t81.0 * t95.1 * t104.0;
-        let t115 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t116 = t115 * t105;
-        let t117 = t115 * t107;
-        let t118 = t115 * t109;
-        let t119 = crate::trig::sin_cos(q[9]);
-        let t120 = t109 * t119.1 - t101 * t119.0;
-        let t121 = t109 * t119.0 + t101 * t119.1;
-        let t122 = t111 * t119.1 - t103 * t119.0;
-        let t123 = t111 * t119.0 + t103 * t119.1;
-        let t124 = t113 * t119.1 + t81.0 * t95.0 * t119.0;
-        let t125 = t113 * t119.0 - t81.0 * t95.0 * t119.1;
-        let t126 = t95.0 * t104.1 * t119.1 - t95.1 * t119.0;
-        let t127 = t95.0 * t104.1 * t119.0 + t95.1 * t119.1;
-        let t128 = t58 + t1 * t63;
-        let t129 = nalgebra::convert::<f64, T>(0.035_f64);
-        let t130 = nalgebra::convert::<f64, T>(0.07_f64);
-        let t131 = t130 * t61 * t65.0;
-        let t132 = t4 * t63;
-        let t133 = t131 - t132;
-        let t134 = t130 * t64 * t65.0 + t4 * t61;
-        let t135 = t58 + t131 - t132;
-        let t136 = t12 * t72;
-        let t137 = t13 * t73;
-        let t138 = t12 * t74;
-        let t139 = t13 * t75;
-        let t140 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t141 = t140 * t65.0 * t71.1;
-        let t142 = t13 * t65.0 * t71.0;
-        let t143 = nalgebra::convert::<f64, T>(0.278_f64);
+        let t116 = t84 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t101);
+        let t117 = t85 + t24 * t105 - ((t95 * t25.1 * t25.0 - t91 * t50));
+        let t118 = t86 + t107;
+        let t119 = t113 - t114;
+        let t120 = t94 * (t113 + t114);
+        let t121 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t122 = t94 * t47 * t119 - t121 * t23.1 * t23.0 * t116;
+        let t123 = t23.1 * t117 + t23.0 * t118;
+        let t124 = t23.0 * t117 - t23.1 * t118;
+        let t125 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t126 = t23.1 * t110 - t125 * t23.0;
+        let t127 = t122;
+        let t128 = t124;
+        let t129 = t72 - t112;
+        let t130 = t73 + (t23.0 * t110 + t111 * t23.1);
+        let t131 = t74 + t120 + t122;
+        let t132 = t75 + t115;
+        let t133 = t76 + t120 - t127;
+        let t134 = t3 + t123;
+        let t135 = t4 + (t23.1 * t23.0 * t119 + t47 * t116);
+        let t136 = t77 - t128;
+        let t137 = t131 - t132;
+        let t138 = t94 * (t131 + t132);
+        let t139 = t94 * t44 * t137 - t121 * t22.1 * t22.0 * t134;
+        let t140 = t22.0 * t135;
+        let t141 = t22.1 * t136;
+        let t142 = t22.1 * t135 + t22.0 * t136;
+        let t143 = t141 - t140;
+        let t144 = t22.1 * t126 - t22.0 * t129;
         (
-            t108,
-            t109,
-            t110,
-            t111,
-            t112,
-            t113,
-            t114,
-            t115,
             t116,
             t117,
             t118,
@@ -10526,10 +7492,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t141,
             t142,
             t143,
+            t144,
         )
     };
     let (
-        t144,
         t145,
         t146,
         t147,
@@ -10559,51 +7525,41 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t171,
         t172,
         t173,
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
     ) = {
-        let t144 = t143 * t61 * t65.0;
-        let t145 = t58 + t136 - t137 + t144;
-        let t146 = t138 + t139 + t143 * t64 * t65.0;
-        let t147 = t143 * t65.1;
-        let t148 = t136 - t137 + t144;
-        let t149 = t142 - t141 + t147;
-        let t150 = t63 * t146 + t61 * t148;
-        let t151 = (t58 + t68);
-        let t152 = t58 + t136 - t137 + t144 - t151;
-        let t153 = nalgebra::convert::<f64, T>(0.03799999999999998_f64);
-        let t154 = t138 + t139 - t153 * t64 * t65.0;
-        let t155 = (t59 + t70);
-        let t156 = t59 - t141 + t142 + t147 - t155;
-        let t157 = t64 * t65.0 * t156 - t65.1 * t154;
-        let t158 = t65.1 * t152 - t61 * t65.0 * t156;
-        let t159 = t61 * t65.0 * t154 - t64 * t65.0 * t152;
-        let t160 = t14 * t82;
-        let t161 = t22 * t83;
-        let t162 = nalgebra::convert::<f64, T>(0.025_f64);
-        let t163 = t162 * t73;
-        let t164 = t14 * t84;
-        let t165 = t22 * t85;
-        let t166 = t162 * t75;
-        let t167 = t14 * t86;
-        let t168 = t22 * t87;
-        let t169 = t162 * t65.0 * t71.0;
-        let t170 = t58 + t68 + t77 - t160 + t161 + t163;
-        let t171 = t69 + t78 - t164 + t165 - t166;
-        let t172 = t68 + t77 - t160 + t161 + t163;
-        let t173 = t70 - t80 + t167 + t168 - t169;
-        let t174 = t63 * t171 + t61 * t172;
-        let t175 = t58 + t68 + t77 - t151 - t160 + t161 + t163;
-        let t176 = t78 - t164 + t165 - t166;
-        let t177 = t59 + t70 - t80 - t155 + t167 + t168 - t169;
-        let t178 = t64 * t65.0 * t177 - t65.1 * t176;
-        let t179 = t65.1 * t175 - t61 * t65.0 * t177;
+        let t145 = t22.0 * t126 + t22.1 * t129;
+        let t146 = t139;
+        let t147 = nalgebra::convert::<f64, T>(0.768_f64) * t130;
+        let t148 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t149 = t148 * t144;
+        let t150 = t144 - nalgebra::convert::<f64, T>(0.423225_f64) - t63;
+        let t151 = t130 - nalgebra::convert::<f64, T>(1.96992_f64) - t64;
+        let t152 = t145 - t65;
+        let t153 = t66 + nalgebra::convert::<f64, T>(0.75644928_f64) + t138 + t139
+            - t147;
+        let t154 = t67 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t133
+            - t149;
+        let t155 = t68 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t138 - t146
+            - t147 - t149;
+        let t156 = t142 - nalgebra::convert::<f64, T>(0.1625184_f64) + t21 * t144
+            + t19 * t130 - t69;
+        let t157 = t22.1 * t22.0 * t137 + t44 * t134 + t18 * t145 - t70;
+        let t158 = t21 * t145 - t143 - t71;
+        let t159 = t153 - t154;
+        let t160 = t94 * (t153 + t154);
+        let t161 = t94 * t40 * t159 - t121 * t20.1 * t20.0 * t156;
+        let t162 = t20.1 * t157 - t20.0 * t158;
+        let t163 = t20.0 * t157 + t20.1 * t158;
+        let t164 = t20.1 * t150 - t20.0 * t151;
+        let t165 = t20.0 * t150 + t20.1 * t151;
+        let t166 = t161;
+        let t167 = t163;
+        let t168 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t169 = t168 * t164;
+        let t170 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t171 = t54 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t164;
+        let t172 = t55 + t152;
+        let t173 = t56 + t165;
         (
-            t144,
             t145,
             t146,
             t147,
@@ -10633,15 +7589,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t171,
             t172,
             t173,
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
         )
     };
     let (
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
         t180,
         t181,
         t182,
@@ -10665,57 +7621,45 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t200,
         t201,
         t202,
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
-        t209,
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
     ) = {
-        let t180 = t61 * t65.0 * t176 - t64 * t65.0 * t175;
-        let t181 = (t58 + t68 + t77);
-        let t182 = t58 + t68 + t77 - t160 + t161 + t163 - t181;
-        let t183 = (t69 + t78);
-        let t184 = t69 + t78 - t164 + t165 - t166 - t183;
-        let t185 = (t59 + t70 - t80);
-        let t186 = t59 + t70 - t80 + t167 + t168 - t169 - t185;
-        let t187 = t75 * t186 - t65.0 * t71.0 * t184;
-        let t188 = t65.0 * t71.0 * t182 + t73 * t186;
-        let t189 = t73 * t184 + t75 * t182;
-        let t190 = t30 * t97;
-        let t191 = t30 * t99;
-        let t192 = t30 * t101;
-        let t193 = nalgebra::convert::<f64, T>(0.274_f64);
-        let t194 = t193 * t83;
-        let t195 = t58 + t68 + t77 - t89 - t190 + t194;
-        let t196 = t193 * t85;
-        let t197 = t69 + t78 - t91 + t191 + t196;
-        let t198 = t193 * t87;
-        let t199 = t68 + t77 - t89 - t190 + t194;
-        let t200 = t70 - t80 + t93 + t192 + t198;
-        let t201 = t63 * t197 + t61 * t199;
-        let t202 = t58 + t68 + t77 - t89 - t151 - t190 + t194;
-        let t203 = t78 - t91 + t191 + t196;
-        let t204 = t59 + t70 - t80 + t93 - t155 + t192 + t198;
-        let t205 = t64 * t65.0 * t204 - t65.1 * t203;
-        let t206 = t65.1 * t202 - t61 * t65.0 * t204;
-        let t207 = t61 * t65.0 * t203 - t64 * t65.0 * t202;
-        let t208 = t58 + t68 + t77 - t89 - t181 - t190 + t194;
-        let t209 = t69 + t78 - t91 - t183 + t191 + t196;
-        let t210 = t59 + t70 - t80 + t93 - t185 + t192 + t198;
-        let t211 = t75 * t210 - t65.0 * t71.0 * t209;
-        let t212 = t65.0 * t71.0 * t208 + t73 * t210;
-        let t213 = t73 * t209 + t75 * t208;
-        let t214 = (t58 + t68 + t77 - t89 + t90);
-        let t215 = t58 + t68 + t77 - t89 - t190 + t194 - t214;
+        let t174 = t57 + t160 + t161;
+        let t175 = t58 + t170 + t155 + t169;
+        let t176 = t59 + t170 + t160 - t166 + t169;
+        let t177 = t162 - t19 * t152 - t60;
+        let t178 = t61 + t18 * t165 - ((t20.1 * t20.0 * t159 + t40 * t156));
+        let t179 = t62 - t167;
+        let t180 = t174 - t175;
+        let t181 = t94 * (t174 + t175);
+        let t182 = t94 * t37 * t180 - t121 * t17.1 * t17.0 * t177;
+        let t183 = t17.0 * t178;
+        let t184 = t17.1 * t179;
+        let t185 = t17.1 * t178 - t17.0 * t179;
+        let t186 = t17.1 * t171 - t17.0 * t172;
+        let t187 = t17.0 * t171 + t17.1 * t172;
+        let t188 = t182;
+        let t189 = nalgebra::convert::<f64, T>(0.632_f64) * t173;
+        let t190 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t191 = t173 - nalgebra::convert::<f64, T>(3.20108_f64) - t27;
+        let t192 = t52 + t187;
+        let t193 = nalgebra::convert::<f64, T>(0.0508752_f64) + t190 + t181 + t182
+            - t189;
+        let t194 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t176;
+        let t195 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t190 + t181
+            - t188 - t189;
+        let t196 = nalgebra::convert::<f64, T>(0.00298574_f64) + t16 * t186 - t185;
+        let t197 = t0 + t17.1 * t17.0 * t180 + t37 * t177;
+        let t198 = t53 + t16 * t187 - ((t183 + t184));
+        let t199 = t193 - t194;
+        let t200 = t94 * (t193 + t194);
+        let t201 = t14.1 * t186 - t14.0 * t191;
+        let t202 = (t94 * t34 * t199 - t121 * t14.1 * t14.0 * t196);
         (
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
             t180,
             t181,
             t182,
@@ -10739,22 +7683,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t200,
             t201,
             t202,
-            t203,
-            t204,
-            t205,
-            t206,
-            t207,
-            t208,
-            t209,
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
         )
     };
     let (
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
         t216,
         t217,
         t218,
@@ -10771,6 +7715,70 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t229,
         t230,
         t231,
+    ) = {
+        let t203 = (t14.0 * t197 + t14.1 * t198);
+        let t204 = t192 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t205 = t12 * t201;
+        let t206 = t13 * t204;
+        let t207 = t205 - t206;
+        let t208 = (t13 * t201 + t12 * t204
+            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
+        let t209 = t12 * t204 + t13 * t201;
+        let t210 = t14.1 * t191 + t14.0 * t186;
+        let t211 = t12 * t210;
+        let t212 = t203 + t10 * t13 * t210;
+        let t213 = t17.1 * t172 + t17.0 * t171;
+        let t214 = t185 - t15 * t186;
+        let t215 = (t14.0 * t214 - t14.1 * t176);
+        let t216 = t12 * t14.1 * t213 + t13 * t186;
+        let t217 = t10 * (t12 * t186 - t13 * t14.1 * t213) - t215;
+        let t218 = t20.1 * t151 + t20.0 * t150;
+        let t219 = t155 + t18 * t164;
+        let t220 = t17.1 * t162 - t17.0 * t219 + t15 * t17.0 * t218;
+        let t221 = t14.1 * t17.1 * t218 + t14.0 * t164;
+        let t222 = (t14.0 * t220 + t14.1 * t163);
+        let t223 = t13 * t17.0 * t218 - t12 * t221;
+        let t224 = t222 + t10 * (t13 * t221 + t12 * t17.0 * t218);
+        let t225 = t22.1 * t129 + t22.0 * t126;
+        let t226 = t18 * t144;
+        let t227 = t21 * t225;
+        let t228 = t142 + t41 * t144;
+        let t229 = t226 - t133;
+        let t230 = t20.1 * t228 + t20.0 * t229;
+        let t231 = t143 - t227 - t18 * t20.0 * t225;
+        (
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
+        )
+    };
+    let (
         t232,
         t233,
         t234,
@@ -10791,60 +7799,46 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t249,
         t250,
         t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
     ) = {
-        let t216 = (t69 + t78 - t91 + t92);
-        let t217 = t69 + t78 - t91 + t191 + t196 - t216;
-        let t218 = (t59 + t70 - t80 + t93 + t94);
-        let t219 = t59 + t70 - t80 + t93 + t192 + t198 - t218;
-        let t220 = t85 * t219 - t87 * t217;
-        let t221 = t87 * t215 - t83 * t219;
-        let t222 = t83 * t217 - t85 * t215;
-        let t223 = t38 * t105;
-        let t224 = t39 * t106;
-        let t225 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t226 = t225 * t97;
-        let t227 = t38 * t107;
-        let t228 = t39 * t108;
-        let t229 = t225 * t99;
-        let t230 = t38 * t109;
-        let t231 = t39 * t110;
-        let t232 = t225 * t101;
-        let t233 = t58 + t68 + t77 - t89 + t90 + t223 + t224 + t226;
-        let t234 = t69 + t78 - t91 + t92 + t227 + t228 - t229;
-        let t235 = t68 + t77 - t89 + t90 + t223 + t224 + t226;
-        let t236 = t70 - t80 + t93 + t94 + t230 + t231 - t232;
-        let t237 = t63 * t234 + t61 * t235;
-        let t238 = t58 + t68 + t77 - t89 + t90 - t151 + t223 + t224 + t226;
-        let t239 = t78 - t91 + t92 + t227 + t228 - t229;
-        let t240 = t59 + t70 - t80 + t93 + t94 - t155 + t230 + t231 - t232;
-        let t241 = t64 * t65.0 * t240 - t65.1 * t239;
-        let t242 = t65.1 * t238 - t61 * t65.0 * t240;
-        let t243 = t61 * t65.0 * t239 - t64 * t65.0 * t238;
-        let t244 = t58 + t68 + t77 - t89 + t90 - t181 + t223 + t224 + t226;
-        let t245 = t69 + t78 - t91 + t92 - t183 + t227 + t228 - t229;
-        let t246 = t59 + t70 - t80 + t93 + t94 - t185 + t230 + t231 - t232;
-        let t247 = t75 * t246 - t65.0 * t71.0 * t245;
-        let t248 = t65.0 * t71.0 * t244 + t73 * t246;
-        let t249 = t73 * t245 + t75 * t244;
-        let t250 = t58 + t68 + t77 - t89 + t90 - t214 + t223 + t224 + t226;
-        let t251 = t69 + t78 - t91 + t92 - t216 + t227 + t228 - t229;
+        let t232 = t226 - ((t20.1 * t229 - t20.0 * t228));
+        let t233 = t17.1 * t20.1 * t225 + t17.0 * t144;
+        let t234 = t17.1 * t144 - t17.0 * t20.1 * t225;
+        let t235 = t17.1 * t230 + t17.0 * t231 + t15 * t234;
+        let t236 = t14.0 * t20.0 * t225 - t14.1 * t233;
+        let t237 = (t14.0 * t235 + t14.1 * t232);
+        let t238 = t12 * t236 - t13 * t234;
+        let t239 = t237 + t10 * (t13 * t236 + t12 * t234);
+        let t240 = t125 * t23.1 + t23.0 * t110;
+        let t241 = t22.0 * t123;
+        let t242 = t22.1 * t115;
+        let t243 = t18 * t22.0 * t240;
+        let t244 = t19 * t126;
+        let t245 = t21 * t22.1 * t240;
+        let t246 = t22.1 * t123 - t22.0 * t115 + t41 * t22.0 * t240;
+        let t247 = t124 - t243;
+        let t248 = t20.1 * t246 - t20.0 * t247;
+        let t249 = t20.1 * t22.1 * t240 + t20.0 * t126;
+        let t250 = t20.1 * t126 - t20.0 * t22.1 * t240;
+        let t251 = t241 + t242 - (t244 + t245) + t18 * t250;
+        let t252 = t243 + (t20.0 * t246 + t20.1 * t247);
+        let t253 = t17.0 * t22.0 * t240 - t17.1 * t249;
+        let t254 = t17.0 * t249 + t17.1 * t22.0 * t240;
+        let t255 = t17.1 * t248 - t17.0 * t251 + t15 * t254;
+        let t256 = t14.1 * t253 - t14.0 * t250;
+        let t257 = (t14.0 * t255 + t14.1 * t252);
+        let t258 = t12 * t256 + t13 * t254;
+        let t259 = t10 * (t13 * t256 - t12 * t254) - t257;
+        let t260 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
         (
-            t216,
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
-            t231,
             t232,
             t233,
             t234,
@@ -10865,18 +7859,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t249,
             t250,
             t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
         )
     };
     let (
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
         t261,
         t262,
         t263,
@@ -10904,53 +7898,39 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t285,
         t286,
         t287,
+        t288,
+        t289,
     ) = {
-        let t252 = t59 + t70 - t80 + t93 + t94 - t218 + t230 + t231 - t232;
-        let t253 = t85 * t252 - t87 * t251;
-        let t254 = t87 * t250 - t83 * t252;
-        let t255 = t83 * t251 - t85 * t250;
-        let t256 = t99 * t252 - t101 * t251;
-        let t257 = t101 * t250 + t97 * t252;
-        let t258 = t97 * t251 + t99 * t250;
-        let t259 = t47 * (t105 * t119.1 + t97 * t119.0);
-        let t260 = t48 * (t97 * t119.1 - t105 * t119.0);
-        let t261 = nalgebra::convert::<f64, T>(0.10190797546012269_f64);
-        let t262 = t261 * t106;
-        let t263 = t47 * (t107 * t119.1 - t99 * t119.0);
-        let t264 = t48 * (t107 * t119.0 + t99 * t119.1);
-        let t265 = t261 * t108;
-        let t266 = t47 * t120;
-        let t267 = t48 * t121;
-        let t268 = t261 * t110;
-        let t269 = t58 + t68 + t77 - t89 + t90 + t116 + t259 + t260 - t262;
-        let t270 = t69 + t78 - t91 + t92 + t117 + t263 - t264 - t265;
-        let t271 = t68 + t77 - t89 + t90 + t116 + t259 + t260 - t262;
-        let t272 = t70 - t80 + t93 + t94 + t118 + t266 - t267 - t268;
-        let t273 = t63 * t270 + t61 * t271;
-        let t274 = t58 + t68 + t77 - t89 + t90 + t116 - t151 + t259 + t260 - t262;
-        let t275 = t78 - t91 + t92 + t117 + t263 - t264 - t265;
-        let t276 = t59 + t70 - t80 + t93 + t94 + t118 - t155 + t266 - t267 - t268;
-        let t277 = t64 * t65.0 * t276 - t65.1 * t275;
-        let t278 = t65.1 * t274 - t61 * t65.0 * t276;
-        let t279 = t61 * t65.0 * t275 - t64 * t65.0 * t274;
-        let t280 = t58 + t68 + t77 - t89 + t90 + t116 - t181 + t259 + t260 - t262;
-        let t281 = t69 + t78 - t91 + t92 + t117 - t183 + t263 - t264 - t265;
-        let t282 = t59 + t70 - t80 + t93 + t94 + t118 - t185 + t266 - t267 - t268;
-        let t283 = t75 * t282 - t65.0 * t71.0 * t281;
-        let t284 = t65.0 * t71.0 * t280 + t73 * t282;
-        let t285 = t73 * t281 + t75 * t280;
-        let t286 = t58 + t68 + t77 - t89 + t90 + t116 - t214 + t259 + t260 - t262;
-        let t287 = t69 + t78 - t91 + t92 + t117 - t216 + t263 - t264 - t265;
+        let t261 = t103 * t25.1 + t260 * t25.0;
+        let t262 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t263 = t90 + t24 * t104;
+        let t264 = t23.1 * t101 + t23.0 * t263;
+        let t265 = t23.1 * t263 - t23.0 * t101;
+        let t266 = t265;
+        let t267 = t22.0 * t264;
+        let t268 = t22.1 * t102;
+        let t269 = t22.0 * t104 - t22.1 * t23.1 * t261;
+        let t270 = t22.0 * t23.1 * t261 + t22.1 * t104;
+        let t271 = t18 * t270;
+        let t272 = t19 * t23.0 * t261;
+        let t273 = t21 * t269;
+        let t274 = t22.0 * t102 - t22.1 * t264 + t41 * t270;
+        let t275 = t265 - t271;
+        let t276 = t20.1 * t274 - t20.0 * t275;
+        let t277 = t20.1 * t269 + t20.0 * t23.0 * t261;
+        let t278 = t20.0 * t269 - t20.1 * t23.0 * t261;
+        let t279 = t272 + t273 - (t267 + t268) + t18 * t278;
+        let t280 = t271 + (t20.0 * t274 + t20.1 * t275);
+        let t281 = t17.1 * t277 + t17.0 * t270;
+        let t282 = t17.0 * t277 - t17.1 * t270;
+        let t283 = t17.1 * t276 - t17.0 * t279 - t15 * t282;
+        let t284 = t14.1 * t281 - t14.0 * t278;
+        let t285 = (t14.0 * t283 + t14.1 * t280);
+        let t286 = t12 * t284 - t13 * t282;
+        let t287 = t10 * (t13 * t284 + t12 * t282) - t285;
+        let t288 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t289 = t31 * t14.0 * t17.1 * t20.1 + t31 * t14.1 * t20.0;
         (
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
             t261,
             t262,
             t263,
@@ -10978,11 +7958,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t285,
             t286,
             t287,
+            t288,
+            t289,
         )
     };
     let (
-        t288,
-        t289,
         t290,
         t291,
         t292,
@@ -11012,54 +7992,37 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t316,
         t317,
         t318,
-        t319,
-        t320,
-        t321,
-        t322,
-        t323,
     ) = {
-        let t288 = t59 + t70 - t80 + t93 + t94 + t118 - t218 + t266 - t267 - t268;
-        let t289 = t85 * t288 - t87 * t287;
-        let t290 = t87 * t286 - t83 * t288;
-        let t291 = t83 * t287 - t85 * t286;
-        let t292 = t99 * t288 - t101 * t287;
-        let t293 = t101 * t286 + t97 * t288;
-        let t294 = t97 * t287 + t99 * t286;
-        let t295 = t58 + t68 + t77 - t89 + t90 + t116 + t259 + t260 - t262
-            - ((t58 + t68 + t77 - t89 + t90 + t116));
-        let t296 = t69 + t78 - t91 + t92 + t117 + t263 - t264 - t265
-            - ((t69 + t78 - t91 + t92 + t117));
-        let t297 = t59 + t70 - t80 + t93 + t94 + t118 + t266 - t267 - t268
-            - ((t59 + t70 - t80 + t93 + t94 + t118));
-        let t298 = t110 * t296 - t108 * t297;
-        let t299 = t106 * t297 - t110 * t295;
-        let t300 = t108 * t295 - t106 * t296;
-        let t301 = nalgebra::convert::<f64, T>(0.0295488_f64);
-        let t302 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t303 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t304 = nalgebra::convert::<f64, T>(0.00190545_f64);
-        let t305 = nalgebra::convert::<f64, T>(0.000162663_f64);
-        let t306 = nalgebra::convert::<f64, T>(0.00205065_f64);
-        let t307 = nalgebra::convert::<f64, T>(0.000309553_f64);
-        let t308 = nalgebra::convert::<f64, T>(0.00152707_f64);
-        let t309 = nalgebra::convert::<f64, T>(0.0140238_f64);
-        let t310 = nalgebra::convert::<f64, T>(0.000117243_f64);
-        let t311 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t312 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t313 = nalgebra::convert::<f64, T>(0.000588702_f64);
-        let t314 = nalgebra::convert::<f64, T>(0.000135591_f64);
-        let t315 = nalgebra::convert::<f64, T>(0.00472287_f64);
-        let t316 = nalgebra::convert::<f64, T>(0.00204617_f64);
-        let t317 = nalgebra::convert::<f64, T>(0.000261499_f64);
-        let t318 = nalgebra::convert::<f64, T>(0.0016125645408039573_f64);
-        let t319 = nalgebra::convert::<f64, T>(0.0007527088456991097_f64);
-        let t320 = nalgebra::convert::<f64, T>(0.0077784460805772815_f64);
-        let t321 = nalgebra::convert::<f64, T>(0.01629005816385202_f64);
-        let t322 = nalgebra::convert::<f64, T>(0.0005376038316996836_f64);
-        let t323 = crate::trig::sin_cos(q[2]);
+        let t290 = t31 * t14.1 * t20.1 - t288 * t14.0 * t17.1 * t20.0;
+        let t291 = t22.1 * t289 - t288 * t14.0 * t17.0 * t22.0;
+        let t292 = t288 * t14.0 * t17.0 * t22.1 + t22.0 * t289;
+        let t293 = t23.1 * t291 + t23.0 * t290;
+        let t294 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+        let t295 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t296 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t297 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t298 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t299 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t300 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t301 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t302 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t303 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t304 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t305 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t306 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t307 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t308 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t309 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t310 = t51 + t200 - t202 + t10 * t207;
+        let t311 = t183 + t184 - t16 * t213;
+        let t312 = t17.0 * t162 + t17.1 * t219 - t16 * t17.1 * t218;
+        let t313 = t17.1 * t231 - t17.0 * t230 - t16 * t233;
+        let t314 = t17.0 * t248 + t17.1 * t251 + t16 * t253;
+        let t315 = t17.0 * t276 + t17.1 * t279 + t16 * t281;
+        let t316 = t141 - t140 - t227;
+        let t317 = t241 + t242 - t244 - t245;
+        let t318 = t272 - t267 - t268 + t273;
         (
-            t288,
-            t289,
             t290,
             t291,
             t292,
@@ -11089,14 +8052,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t316,
             t317,
             t318,
-            t319,
-            t320,
-            t321,
-            t322,
-            t323,
         )
     };
     let (
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
         t324,
         t325,
         t326,
@@ -11121,65 +8084,43 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t345,
         t346,
         t347,
-        t348,
-        t349,
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
     ) = {
-        let t324 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t325 = t71.1 * t71.1 - t71.0 * t71.0;
-        let t326 = t81.1 * t81.1 - t81.0 * t81.0;
-        let t327 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t328 = t95.1 * t95.1 - t95.0 * t95.0;
-        let t329 = t104.1 * t104.1 - t104.0 * t104.0;
-        let t330 = t119.1 * t119.1 - t119.0 * t119.0;
-        let t331 = nalgebra::convert::<f64, T>(0.0164298_f64);
-        let t332 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t333 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t334 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t335 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t336 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t337 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t338 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t339 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t330
-            + nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * t119.1 * t119.0;
-        let t340 = t336 * t119.1
-            + nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t119.0;
-        let t341 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t119.1
-            - t336 * t119.0;
-        let t342 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t343 = t333 * t119.1 - t342 * t119.0;
-        let t344 = t333 * t119.0 + t334 * t119.1;
-        let t345 = t339;
-        let t346 = t341;
-        let t347 = nalgebra::convert::<f64, T>(0.176_f64) * t343;
-        let t348 = nalgebra::convert::<f64, T>(0.0816_f64)
-            + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t343;
-        let t349 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t350 = nalgebra::convert::<f64, T>(0.002234874_f64) + t338 + t339;
-        let t351 = nalgebra::convert::<f64, T>(0.008513664_f64)
-            + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t347;
-        let t352 = nalgebra::convert::<f64, T>(0.008952069999999998_f64)
-            + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t338 - t345 + t347;
-        let t353 = nalgebra::convert::<f64, T>(0.000791899_f64)
-            - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t340);
-        let t354 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64) + t115 * t344
-            - ((nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * t119.1 * t119.0
-                - nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t330));
-        let t355 = nalgebra::convert::<f64, T>(0.000226071_f64) + t346;
-        let t356 = t350 - t351;
-        let t357 = t337 * (t350 + t351);
-        let t358 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t359 = t337 * t329 * t356 - t358 * t104.1 * t104.0 * t353;
+        let t319 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t11.0
+            + t9 * nu[2] * t11.1;
+        let t320 = nu[1] + nu[2];
+        let t321 = t8 * nu[2] * t11.1 - t9 * nu[2] * t11.0;
+        let t322 = nu[3] * t17.1;
+        let t323 = t10 * nu[1] * t12;
+        let t324 = nu[3] * t17.0 - t14.0 * t17.1 * t320;
+        let t325 = t14.0 * t17.0 * t320;
+        let t326 = t322 + t325;
+        let t327 = nu[4] + t14.1 * t320;
+        let t328 = t18 * t327;
+        let t329 = t20.1 * t324 - t20.0 * t327;
+        let t330 = t20.1 * t327 + t20.0 * t324;
+        let t331 = nu[5] + t322 + t325;
+        let t332 = t22.1 * t331;
+        let t333 = t22.1 * t329 + t22.0 * t331;
+        let t334 = t22.0 * t329;
+        let t335 = t332 - t334;
+        let t336 = nu[6] + t330;
+        let t337 = t23.1 * t336;
+        let t338 = t23.1 * t333 - t23.0 * t336;
+        let t339 = t23.0 * t333;
+        let t340 = t337 + t339;
+        let t341 = nu[7] + t332 - t334;
+        let t342 = t25.1 * t338 - t25.0 * t341;
+        let t343 = t25.1 * t341 + t25.0 * t338;
+        let t344 = nu[8] - t337 - t339;
+        let t345 = nalgebra::convert::<f64, T>(0.1365_f64) * t320;
+        let t346 = (t52 * t14.1 * t320 - t27 * nu[3]);
+        let t347 = t57 * t324;
         (
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
             t324,
             t325,
             t326,
@@ -11204,21 +8145,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t345,
             t346,
             t347,
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
         )
     };
     let (
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
         t360,
         t361,
         t362,
@@ -11236,6 +8177,72 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t374,
         t375,
         t376,
+    ) = {
+        let t348 = t60 * t326;
+        let t349 = t61 * t327;
+        let t350 = (t55 * t327 + t295 * t326);
+        let t351 = t66 * t329;
+        let t352 = t69 * t330;
+        let t353 = t70 * t331;
+        let t354 = (t64 * t331 + t298 * t330);
+        let t355 = (t63 * t330 + t300 * t329);
+        let t356 = t74 * t333;
+        let t357 = t3 * t335;
+        let t358 = t4 * t336;
+        let t359 = (t72 * t336 + t302 * t335);
+        let t360 = t81 * t338;
+        let t361 = t84 * t340;
+        let t362 = t85 * t341;
+        let t363 = (t79 * t341 + t303 * t340);
+        let t364 = t306 * t343;
+        let t365 = t260 * t344;
+        let t366 = (t88 * t344 + t364);
+        let t367 = (t87 * t343 + t103 * t342);
+        let t368 = nu[1]
+            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t207 - t26);
+        let t369 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t25.1
+            * t25.0;
+        let t370 = t97 * nu[8] * t49;
+        let t371 = t98 * nu[8] * t48;
+        let t372 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64) * nu[8] * t25.0
+            - t100 * nu[8] * t25.1;
+        let t373 = t92 * nu[8] * t25.1 + t100 * nu[8] * t25.0;
+        let t374 = t260 * nu[8] * t25.0;
+        let t375 = t87 * nu[8] * t25.1;
+        let t376 = t103 * nu[8] * t25.0;
+        (
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
+            t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+        )
+    };
+    let (
         t377,
         t378,
         t379,
@@ -11255,71 +8262,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t393,
         t394,
         t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
     ) = {
-        let t360 = t104.1 * t354 + t104.0 * t355;
-        let t361 = t104.0 * t354 - t104.1 * t355;
-        let t362 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t363 = t104.1 * t348 - t362 * t104.0;
-        let t364 = t359;
-        let t365 = t361;
-        let t366 = nalgebra::convert::<f64, T>(0.0722_f64)
-            - (nalgebra::convert::<f64, T>(0.01392_f64) + t344);
-        let t367 = nalgebra::convert::<f64, T>(0.209_f64)
-            + (t104.0 * t348 + t349 * t104.1);
-        let t368 = nalgebra::convert::<f64, T>(0.0599069_f64) + t357 + t359;
-        let t369 = nalgebra::convert::<f64, T>(0.052501900000000004_f64) + t352;
-        let t370 = t332 + t357 - t364;
-        let t371 = t32 + t360;
-        let t372 = t33 + (t104.1 * t104.0 * t356 + t329 * t353);
-        let t373 = nalgebra::convert::<f64, T>(0.00813829_f64) - t365;
-        let t374 = t368 - t369;
-        let t375 = t337 * (t368 + t369);
-        let t376 = t337 * t328 * t374 - t358 * t95.1 * t95.0 * t371;
-        let t377 = t95.0 * t372;
-        let t378 = t95.1 * t373;
-        let t379 = t95.1 * t372 + t95.0 * t373;
-        let t380 = t378 - t377;
-        let t381 = t95.1 * t363 - t95.0 * t366;
-        let t382 = t95.0 * t363 + t95.1 * t366;
-        let t383 = t376;
-        let t384 = nalgebra::convert::<f64, T>(0.768_f64) * t367;
-        let t385 = nalgebra::convert::<f64, T>(0.165_f64) * t381;
-        let t386 = t381 - nalgebra::convert::<f64, T>(0.423225_f64)
-            - nalgebra::convert::<f64, T>(0.0988_f64);
-        let t387 = t367 - nalgebra::convert::<f64, T>(1.96992_f64)
-            - nalgebra::convert::<f64, T>(0.1014_f64);
-        let t388 = t382 - nalgebra::convert::<f64, T>(0.065_f64);
-        let t389 = nalgebra::convert::<f64, T>(0.0196034_f64)
-            + nalgebra::convert::<f64, T>(0.75644928_f64) + t375 + t376 - t384;
-        let t390 = nalgebra::convert::<f64, T>(0.0199578_f64)
-            + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t370 - t385;
-        let t391 = nalgebra::convert::<f64, T>(0.01660686_f64)
-            + nalgebra::convert::<f64, T>(0.7913653425_f64) + t375 - t383 - t384 - t385;
-        let t392 = t379 - nalgebra::convert::<f64, T>(0.1625184_f64) + t88 * t381
-            + t79 * t367 - nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t393 = t95.1 * t95.0 * t374 + t328 * t371 + t76 * t382
-            - nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t394 = t88 * t382 - t380
-            - nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t395 = t389 - t390;
+        let t377 = t103 * nu[8] * t25.1;
+        let t378 = t374 + t377;
+        let t379 = t375 - t376;
+        let t380 = (t371 - t369 - t370);
+        let t381 = (t95 * nu[8] * t48
+            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t49
+            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t25.1
+                * t25.0);
+        let t382 = t373;
+        let t383 = t108 * t378;
+        let t384 = t380 + t383;
+        let t385 = t24 * t379;
+        let t386 = t385 - t381;
+        let t387 = t371 - t369 - t370 + nalgebra::convert::<f64, T>(0.176_f64) * t378;
+        let t388 = t94 * (t371 - t369 - t370 - t383);
+        let t389 = t121 * nu[7] * t23.1 * t23.0 * t119;
+        let t390 = t94 * t47 * t387;
+        let t391 = t32 * nu[7] * t46 * t116;
+        let t392 = t121 * nu[7] * t45 * t116;
+        let t393 = t121 * t23.1 * t23.0 * t372;
+        let t394 = nu[7] * t23.1 * t117;
+        let t395 = t23.0 * t386;
+        let t396 = nu[7] * t23.0 * t118;
+        let t397 = t23.1 * t373;
+        let t398 = t23.1 * t386 - nu[7] * t23.0 * t117 + nu[7] * t23.1 * t118
+            - t23.0 * t373;
+        let t399 = t394 + t395 + t396 + t397;
+        let t400 = nu[7] * t23.0 * t110;
+        let t401 = t23.1 * t378;
+        let t402 = t125 * nu[7] * t23.1;
+        let t403 = t400 + t401 + t402;
+        let t404 = nu[7] * t23.1 * t110 - t23.0 * t378 - t125 * nu[7] * t23.0;
+        let t405 = (t390 - t389 + t391 - t392 - t393);
         (
-            t360,
-            t361,
-            t362,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            t369,
-            t370,
-            t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
             t377,
             t378,
             t379,
@@ -11339,19 +8326,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t393,
             t394,
             t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+            t402,
+            t403,
+            t404,
+            t405,
         )
     };
     let (
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
         t406,
         t407,
         t408,
@@ -11378,65 +8365,42 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t429,
         t430,
         t431,
+        t432,
+        t433,
+        t434,
     ) = {
-        let t396 = t337 * (t389 + t390);
-        let t397 = t337 * t326 * t395 - t358 * t81.1 * t81.0 * t392;
-        let t398 = t81.1 * t393 - t81.0 * t394;
-        let t399 = t81.0 * t393 + t81.1 * t394;
-        let t400 = t81.1 * t386 - t81.0 * t387;
-        let t401 = t81.0 * t386 + t81.1 * t387;
-        let t402 = t397;
-        let t403 = t399;
-        let t404 = nalgebra::convert::<f64, T>(0.165_f64) * t400;
-        let t405 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t406 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
-            + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t400;
-        let t407 = nalgebra::convert::<f64, T>(0.06_f64) + t388;
-        let t408 = nalgebra::convert::<f64, T>(0.09119999999999999_f64) + t401;
-        let t409 = nalgebra::convert::<f64, T>(0.0193444_f64) + t396 + t397;
-        let t410 = nalgebra::convert::<f64, T>(0.024095699999999998_f64) + t405 + t391
-            + t404;
-        let t411 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) + t405 + t396
-            - t402 + t404;
-        let t412 = t398 - t79 * t388 - nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t413 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64) + t76 * t401
-            - ((t81.1 * t81.0 * t395 + t326 * t392));
-        let t414 = nalgebra::convert::<f64, T>(0.002074249_f64) - t403;
-        let t415 = t409 - t410;
-        let t416 = t337 * (t409 + t410);
-        let t417 = t337 * t325 * t415 - t358 * t71.1 * t71.0 * t412;
-        let t418 = t71.0 * t413;
-        let t419 = t71.1 * t414;
-        let t420 = t71.1 * t413 - t71.0 * t414;
-        let t421 = t71.1 * t406 - t71.0 * t407;
-        let t422 = t71.0 * t406 + t71.1 * t407;
-        let t423 = nalgebra::convert::<f64, T>(0.632_f64) * t408;
-        let t424 = t408 - nalgebra::convert::<f64, T>(3.20108_f64)
-            - nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t425 = nalgebra::convert::<f64, T>(0.0508752_f64)
-            + nalgebra::convert::<f64, T>(1.01154128_f64) + t416 + t417 - t423;
-        let t426 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t411;
-        let t427 = t337 * (t425 + t426);
-        let t428 = t65.1 * t421 - t65.0 * t424;
-        let t429 = (t337 * (t65.1 * t65.1 - t65.0 * t65.0) * (t425 - t426)
-            - t358 * t65.1 * t65.0 * (t6 + t67 * t421 - t420));
-        let t430 = (t65.0 * (t7 + t71.1 * t71.0 * t415 + t325 * t412)
-            + t65.1
-                * (nalgebra::convert::<f64, T>(0.006158550000000002_f64) + t67 * t422
-                    - ((t418 + t419))));
-        let t431 = nalgebra::convert::<f64, T>(0.11520000000000001_f64) + t422
-            - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t406 = t388 - t405;
+        let t407 = nu[7] * t45 * t119 - nu[7] * t46 * t119 + t23.1 * t23.0 * t387
+            - t307 * nu[7] * t23.1 * t23.0 * t116 + t47 * t372;
+        let t408 = t399;
+        let t409 = t388 - t389 + t390 + t391 - t392 - t393 + t384;
+        let t410 = t94 * (t388 - t380 - t383 - t389 + t390 + t391 - t392 - t393);
+        let t411 = t121 * nu[6] * t22.1 * t22.0 * t137;
+        let t412 = t94 * t44 * t409;
+        let t413 = t32 * nu[6] * t43 * t134;
+        let t414 = t121 * nu[6] * t42 * t134;
+        let t415 = t121 * t22.1 * t22.0 * t398;
+        let t416 = nu[6] * t43 * t137;
+        let t417 = nu[6] * t42 * t137;
+        let t418 = t22.1 * t22.0 * t409;
+        let t419 = t307 * nu[6] * t22.1 * t22.0 * t134;
+        let t420 = t44 * t398;
+        let t421 = nu[6] * t22.0 * t135;
+        let t422 = t22.1 * t407;
+        let t423 = nu[6] * t22.1 * t135;
+        let t424 = t22.0 * t407;
+        let t425 = nu[6] * t22.0 * t136;
+        let t426 = t22.1 * t399;
+        let t427 = nu[6] * t22.1 * t136;
+        let t428 = t22.0 * t399;
+        let t429 = nu[6] * t22.0 * t126;
+        let t430 = t22.1 * t403;
+        let t431 = nu[6] * t22.1 * t129;
+        let t432 = t22.0 * t379;
+        let t433 = t432 - t429 - t430 - t431;
+        let t434 = nu[6] * t22.1 * t126 - t22.0 * t403 - nu[6] * t22.0 * t129
+            - t22.1 * t379;
         (
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
             t406,
             t407,
             t408,
@@ -11463,12 +8427,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t429,
             t430,
             t431,
+            t432,
+            t433,
+            t434,
         )
     };
     let (
-        t432,
-        t433,
-        t434,
         t435,
         t436,
         t437,
@@ -11498,53 +8462,41 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t461,
         t462,
         t463,
-        t464,
-        t465,
-        t466,
-        t467,
     ) = {
-        let t432 = t61 * t428;
-        let t433 = t64 * t431;
-        let t434 = t432 - t433;
-        let t435 = (t64 * t428 + t61 * t431
-            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
-        let t436 = t61 * t431 + t64 * t428;
-        let t437 = t65.1 * t424 + t65.0 * t421;
-        let t438 = t61 * t437;
-        let t439 = t430 + t58 * t64 * t437;
-        let t440 = t71.1 * t407 + t71.0 * t406;
-        let t441 = (t65.0 * (t420 - t66 * t421) - t65.1 * t411);
-        let t442 = t61 * t65.1 * t440 + t64 * t421;
-        let t443 = t61 * t421 - t64 * t65.1 * t440;
-        let t444 = t58 * t443 - t441;
-        let t445 = t81.1 * t387 + t81.0 * t386;
-        let t446 = t391 + t76 * t400;
-        let t447 = t65.1 * t71.1 * t445 + t65.0 * t400;
-        let t448 = (t65.0 * (t71.1 * t398 - t71.0 * t446 + t66 * t71.0 * t445)
-            + t65.1 * t399);
-        let t449 = t64 * t71.0 * t445 - t61 * t447;
-        let t450 = t64 * t447 + t61 * t71.0 * t445;
-        let t451 = t448 + t58 * t450;
-        let t452 = t95.1 * t366 + t95.0 * t363;
-        let t453 = t76 * t381;
-        let t454 = t88 * t452;
-        let t455 = t379 + t327 * t381;
-        let t456 = t453 - t370;
-        let t457 = t81.1 * t455 + t81.0 * t456;
-        let t458 = t380 - t454 - t76 * t81.0 * t452;
-        let t459 = t453 - ((t81.1 * t456 - t81.0 * t455));
-        let t460 = t71.1 * t81.1 * t452 + t71.0 * t381;
-        let t461 = t71.1 * t381 - t71.0 * t81.1 * t452;
-        let t462 = t65.0 * t81.0 * t452 - t65.1 * t460;
-        let t463 = (t65.0 * (t71.1 * t457 + t71.0 * t458 + t66 * t461) + t65.1 * t459);
-        let t464 = t61 * t462 - t64 * t461;
-        let t465 = t64 * t462 + t61 * t461;
-        let t466 = t463 + t58 * t465;
-        let t467 = t362 * t104.1 + t104.0 * t348;
+        let t435 = (t412 - t411 + t413 - t414 - t415);
+        let t436 = (t423 + t424 + t425 + t426);
+        let t437 = nalgebra::convert::<f64, T>(0.768_f64) * t404;
+        let t438 = t148 * t433;
+        let t439 = t21 * t433 - ((t421 - t422 - t427 + t428)) + t18 * t404;
+        let t440 = t18 * t434;
+        let t441 = t417 - t416 + t418 - t419 + t420 + t440;
+        let t442 = t21 * t434;
+        let t443 = t436 + t442;
+        let t444 = t410 - t411 + t412 + t413 - t414 - t415 - t437
+            - ((t388 - t405 - t438));
+        let t445 = t94
+            * (t388 - t405 + t410 - t411 + t412 + t413 - t414 - t415 - t437 - t438);
+        let t446 = t121 * nu[5] * t20.1 * t20.0 * t159;
+        let t447 = t94 * t40 * t444;
+        let t448 = t32 * nu[5] * t39 * t156;
+        let t449 = t121 * nu[5] * t38 * t156;
+        let t450 = t121 * t20.1 * t20.0 * t439;
+        let t451 = nu[5] * t20.0 * t157;
+        let t452 = t20.1 * t441;
+        let t453 = nu[5] * t20.1 * t158;
+        let t454 = t20.0 * t443;
+        let t455 = t452 - t451 - t453 - t454;
+        let t456 = nu[5] * t20.1 * t157 + t20.0 * t441 - nu[5] * t20.0 * t158
+            + t20.1 * t443;
+        let t457 = nu[5] * t20.0 * t150;
+        let t458 = t20.1 * t433;
+        let t459 = nu[5] * t20.1 * t151;
+        let t460 = t20.0 * t404;
+        let t461 = t458 - t457 - t459 - t460;
+        let t462 = nu[5] * t20.1 * t150 + t20.0 * t433 - nu[5] * t20.0 * t151
+            + t20.1 * t404;
+        let t463 = (t447 - t446 + t448 - t449 - t450);
         (
-            t432,
-            t433,
-            t434,
             t435,
             t436,
             t437,
@@ -11574,13 +8526,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t461,
             t462,
             t463,
-            t464,
-            t465,
-            t466,
-            t467,
         )
     };
     let (
+        t464,
+        t465,
+        t466,
+        t467,
         t468,
         t469,
         t470,
@@ -11606,55 +8558,45 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t490,
         t491,
         t492,
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
     ) = {
-        let t468 = t95.0 * t360;
-        let t469 = t95.1 * t352;
-        let t470 = t76 * t95.0 * t467;
-        let t471 = t79 * t363;
-        let t472 = t88 * t95.1 * t467;
-        let t473 = t95.1 * t360 - t95.0 * t352 + t327 * t95.0 * t467;
-        let t474 = t361 - t470;
-        let t475 = t81.1 * t473 - t81.0 * t474;
-        let t476 = t81.1 * t95.1 * t467 + t81.0 * t363;
-        let t477 = t81.1 * t363 - t81.0 * t95.1 * t467;
-        let t478 = t468 + t469 - (t471 + t472) + t76 * t477;
-        let t479 = t470 + (t81.0 * t473 + t81.1 * t474);
-        let t480 = t71.0 * t95.0 * t467 - t71.1 * t476;
-        let t481 = t71.0 * t476 + t71.1 * t95.0 * t467;
-        let t482 = t65.1 * t480 - t65.0 * t477;
-        let t483 = (t65.0 * (t71.1 * t475 - t71.0 * t478 + t66 * t481) + t65.1 * t479);
-        let t484 = t61 * t482 + t64 * t481;
-        let t485 = t64 * t482 - t61 * t481;
-        let t486 = t58 * t485 - t483;
-        let t487 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t488 = t342 * t119.1 + t487 * t119.0;
-        let t489 = t335 + t115 * t343;
-        let t490 = t104.1 * t340 + t104.0 * t489;
-        let t491 = t104.1 * t489 - t104.0 * t340;
-        let t492 = t491;
-        let t493 = t95.0 * t490;
-        let t494 = t95.1 * t341;
-        let t495 = t95.0 * t343 - t95.1 * t104.1 * t488;
-        let t496 = t95.0 * t104.1 * t488 + t95.1 * t343;
-        let t497 = t76 * t496;
-        let t498 = t79 * t104.0 * t488;
-        let t499 = t88 * t495;
-        let t500 = t95.0 * t341 - t95.1 * t490 + t327 * t496;
-        let t501 = t491 - t497;
-        let t502 = t81.1 * t500 - t81.0 * t501;
-        let t503 = t81.1 * t495 + t81.0 * t104.0 * t488;
+        let t464 = (nu[5] * t38 * t159 - nu[5] * t39 * t159 + t20.1 * t20.0 * t444
+            - t307 * nu[5] * t20.1 * t20.0 * t156 + t40 * t439);
+        let t465 = t456;
+        let t466 = t168 * t461;
+        let t467 = t445 - t463 + t466;
+        let t468 = t452 - t451 - t453 - t454 - t19 * t434;
+        let t469 = t18 * t462;
+        let t470 = t469 - t464;
+        let t471 = t445 - t446 + t447 + t448 - t449 - t450
+            - ((t410 - t435 - t437 - t438 + t466));
+        let t472 = t94
+            * (t410 - t435 - t437 - t438 + t445 - t446 + t447 + t448 - t449 - t450
+                + t466);
+        let t473 = t121 * nu[4] * t17.1 * t17.0 * t180;
+        let t474 = t94 * t37 * t471;
+        let t475 = t32 * nu[4] * t36 * t177;
+        let t476 = t121 * nu[4] * t35 * t177;
+        let t477 = t121 * t17.1 * t17.0 * t468;
+        let t478 = nu[4] * t36 * t180;
+        let t479 = nu[4] * t35 * t180;
+        let t480 = t17.1 * t17.0 * t471;
+        let t481 = t307 * nu[4] * t17.1 * t17.0 * t177;
+        let t482 = t37 * t468;
+        let t483 = nu[4] * t17.0 * t178;
+        let t484 = t17.1 * t470;
+        let t485 = nu[4] * t17.1 * t178;
+        let t486 = t17.0 * t470;
+        let t487 = nu[4] * t17.0 * t179;
+        let t488 = t17.1 * t456;
+        let t489 = nu[4] * t17.1 * t179;
+        let t490 = t17.0 * t456;
+        let t491 = nu[4] * t17.0 * t171;
+        let t492 = t17.1 * t461;
         (
+            t464,
+            t465,
+            t466,
+            t467,
             t468,
             t469,
             t470,
@@ -11680,20 +8622,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t490,
             t491,
             t492,
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
         )
     };
     let (
+        t493,
+        t494,
+        t495,
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
         t504,
         t505,
         t506,
@@ -11712,62 +8654,57 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t519,
         t520,
         t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
     ) = {
-        let t504 = t81.0 * t495 - t81.1 * t104.0 * t488;
-        let t505 = t498 + t499 - (t493 + t494) + t76 * t504;
-        let t506 = t497 + (t81.0 * t500 + t81.1 * t501);
-        let t507 = t71.1 * t503 + t71.0 * t496;
-        let t508 = t71.0 * t503 - t71.1 * t496;
-        let t509 = t65.1 * t507 - t65.0 * t504;
-        let t510 = (t65.0 * (t71.1 * t502 - t71.0 * t505 - t66 * t508) + t65.1 * t506);
-        let t511 = t61 * t509 - t64 * t508;
-        let t512 = t64 * t509 + t61 * t508;
-        let t513 = t58 * t512 - t510;
-        let t514 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t515 = t324 * t65.0 * t71.1 * t81.1 + t324 * t65.1 * t81.0;
-        let t516 = t324 * t65.1 * t81.1 - t514 * t65.0 * t71.1 * t81.0;
-        let t517 = t95.1 * t515 - t514 * t65.0 * t71.0 * t95.0;
-        let t518 = t514 * t65.0 * t71.0 * t95.1 + t95.0 * t515;
-        let t519 = t104.1 * t517 + t104.0 * t516;
-        let t520 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
-        let t521 = nalgebra::convert::<f64, T>(0.0159837_f64);
-        let t522 = nalgebra::convert::<f64, T>(0.000205751_f64);
-        let t523 = nalgebra::convert::<f64, T>(0.00833753_f64);
-        let t524 = nalgebra::convert::<f64, T>(0.0145784_f64);
-        let t525 = nalgebra::convert::<f64, T>(0.0295119_f64);
-        let t526 = nalgebra::convert::<f64, T>(0.00019629_f64);
-        let t527 = nalgebra::convert::<f64, T>(0.00881481_f64);
-        let t528 = nalgebra::convert::<f64, T>(0.00423096_f64);
-        let t529 = t331 + t427 - t429 + t58 * t434;
-        let t530 = t418 + t419 - t67 * t440;
-        let t531 = t71.0 * t398 + t71.1 * t446 - t67 * t71.1 * t445;
-        let t532 = t71.1 * t458 - t71.0 * t457 - t67 * t460;
-        let t533 = t71.0 * t475 + t71.1 * t478 + t67 * t480;
-        let t534 = t71.0 * t502 + t71.1 * t505 + t67 * t507;
-        let t535 = t378 - t377 - t454;
-        let t536 = t468 + t469 - t471 - t472;
-        let t537 = t498 - t493 - t494 + t499;
-        let t538 = t62 * nu[2] * t60.0 + t56 * nu[2] * t60.1;
-        let t539 = t57 * nu[2] * t60.0 - t62 * nu[2] * t60.1;
+        let t493 = nu[4] * t17.1 * t172;
+        let t494 = t17.0 * t434;
+        let t495 = t492 - t491 - t493 - t494;
+        let t496 = nu[4] * t17.1 * t171 + t17.0 * t461 - nu[4] * t17.0 * t172
+            + t17.1 * t434;
+        let t497 = (t485 + t486 - t487 - t488);
+        let t498 = nalgebra::convert::<f64, T>(0.632_f64) * t462;
+        let t499 = t16 * t496;
+        let t500 = t94
+            * (t445 - t463 + t466 + t472 - t473 + t474 + t475 - t476 - t477 - t498);
+        let t501 = nu[3] * t14.0 * t186;
+        let t502 = t14.1 * t495;
+        let t503 = nu[3] * t14.1 * t191;
+        let t504 = t14.0 * t462;
+        let t505 = t502 - t501 - t503 - t504;
+        let t506 = (t94 * t34 * (t472 - t473 + t474 + t475 - t476 - t477 - t498 - t467)
+            - t121 * nu[3] * t14.1 * t14.0 * t199 + t32 * nu[3] * t33 * t196
+            - t121 * nu[3] * t28 * t196
+            - t121 * t14.1 * t14.0 * (t16 * t495 - ((t484 - t483 - t489 + t490))));
+        let t507 = (nu[3] * t14.1 * t197 + t14.0 * (t479 - t478 + t480 - t481 + t482)
+            - nu[3] * t14.0 * t198 + t14.1 * (t499 - t497));
+        let t508 = t12 * t505 - t201 * t319 - t204 * t321 - t13 * t496;
+        let t509 = (t201 * t321 + t13 * t505 - t204 * t319 + t12 * t496);
+        let t510 = t94 * (t500 - t506);
+        let t511 = t14.1 * t191 * t320 + (t14.0 * t186 * t320 + t14.1 * t191 * t320)
+            + t14.0 * t186 * t320;
+        let t512 = t308 * t14.1 * t467;
+        let t513 = t150 * t329 - t151 * t330 - ((t151 * t330 - t150 * t329));
+        let t514 = t94 * (t410 - t435 - t437 - t438);
+        let t515 = t129 * t335 + t126 * t333 + (t126 * t333 + t129 * t335);
+        let t516 = t309 * t515;
+        let t517 = t110 * t338 - t111 * t340 - ((t125 * t340 - t110 * t338));
+        let t518 = t94 * t22.1 * t384;
+        let t519 = t22.1 * t384;
+        let t520 = t97 * t343
+            - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t342
+            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t344;
+        let t521 = t364 - t366 - t103 * t344;
         (
+            t493,
+            t494,
+            t495,
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
             t504,
             t505,
             t506,
@@ -11786,6 +8723,89 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t519,
             t520,
             t521,
+        )
+    };
+    let (
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+    ) = {
+        let t522 = t87 * t342 - t88 * t343 - ((t103 * t343 - t260 * t342));
+        let t523 = nu[3] * t14.0 * t191 - t14.1 * t462 - nu[3] * t14.1 * t186
+            - t14.0 * t495;
+        let t524 = nu[4] * t17.0 * t172 - t17.1 * t434 - nu[4] * t17.1 * t171
+            - t17.0 * t461;
+        let t525 = (nu[3] * t14.1 * t214
+            + t14.0 * (t484 - t483 - t489 + t490 - t15 * t495) + nu[3] * t14.0 * t176
+            - t14.1 * t467);
+        let t526 = nu[5] * t20.0 * t151 - t20.1 * t404 - nu[5] * t20.1 * t150
+            - t20.0 * t433;
+        let t527 = t410 - t435 - t437 - t438 + t18 * t461;
+        let t528 = nu[3] * t14.0 * t17.1 * t218 + nu[4] * t14.1 * t17.0 * t218
+            + t14.1 * t17.1 * t526 - nu[3] * t14.1 * t164 - t14.0 * t461;
+        let t529 = (nu[3] * t14.1 * t220
+            + t14.0
+                * (t17.1 * t455 - nu[4] * t17.0 * t162 - nu[4] * t17.1 * t219
+                    - t17.0 * t527 + t15 * nu[4] * t17.1 * t218 - t15 * t17.0 * t526)
+            - nu[3] * t14.0 * t163 + t14.1 * t456);
+        let t530 = nu[6] * t22.0 * t129 + t22.1 * t379 - nu[6] * t22.1 * t126
+            + t22.0 * t403;
+        let t531 = t18 * t433;
+        let t532 = t21 * t530;
+        let t533 = t421 - t422 - t427 + t428 - t41 * t433;
+        let t534 = t531 - t406;
+        let t535 = nu[5] * t20.0 * t228 + t20.1 * t533 - nu[5] * t20.1 * t229
+            - t20.0 * t534;
+        let t536 = (t20.0 * t533 - nu[5] * t20.1 * t228 - nu[5] * t20.0 * t229
+            + t20.1 * t534);
+        let t537 = t532 - t423 - t424 - t425 - t426 - t18 * nu[5] * t20.1 * t225
+            + t18 * t20.0 * t530;
+        let t538 = nu[4] * t17.0 * t20.1 * t225 + nu[5] * t17.1 * t20.0 * t225
+            + t17.1 * t20.1 * t530 - nu[4] * t17.1 * t144 - t17.0 * t433;
+        let t539 = nu[5] * t17.0 * t20.0 * t225 - nu[4] * t17.1 * t20.1 * t225
+            + t17.0 * t20.1 * t530 - nu[4] * t17.0 * t144 + t17.1 * t433;
+        let t540 = nu[3] * t14.0 * t233 + t14.1 * t538 + nu[3] * t14.1 * t20.0 * t225
+            + nu[5] * t14.0 * t20.1 * t225 - t14.0 * t20.0 * t530;
+        let t541 = (t14.0
+            * (nu[4] * t17.0 * t230 + t17.1 * t535 - nu[4] * t17.1 * t231 - t17.0 * t537
+                - t15 * t539) - nu[3] * t14.1 * t235 + nu[3] * t14.0 * t232
+            - t14.1 * (t531 - t536));
+        let t542 = t111 * nu[7] * t23.0 - nu[7] * t23.1 * t110 + t23.0 * t378;
+        let t543 = nu[6] * t22.1 * t123;
+        let t544 = t22.0 * t398;
+        let t545 = nu[6] * t22.0 * t115;
+        let t546 = t18 * nu[6] * t22.1 * t240;
+        let t547 = t18 * t22.0 * t542;
+        let t548 = t19 * t403;
+        let t549 = t41 * nu[6] * t22.0 * t240;
+        let t550 = t21 * t22.1 * t542;
+        (
             t522,
             t523,
             t524,
@@ -11804,20 +8824,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t537,
             t538,
             t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
         )
     };
     let (
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
         t551,
         t552,
         t553,
@@ -11843,57 +8863,57 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t573,
         t574,
         t575,
+        t576,
+        t577,
+        t578,
+        t579,
     ) = {
-        let t540 = t129 * t538;
-        let t541 = t540 + nu[1] * t128;
-        let t542 = t129 * nu[1] * t61 - t1 * t539;
-        let t543 = t540 + t129 * nu[1] * t63;
-        let t544 = t129 * t61 * t541;
-        let t545 = t128 * t542;
-        let t546 = t1 * t63 * t542;
-        let t547 = t129 * t61 * t543;
-        let t548 = t55 * nu[2] * t60.1 - t56 * nu[2] * t60.0;
-        let t549 = t130 * t65.0 * t538;
-        let t550 = t130 * nu[3] * t61 * t65.1;
-        let t551 = t4 * t539;
-        let t552 = t130 * t65.0 * t548 + t130 * nu[3] * t64 * t65.1 - t4 * t538;
-        let t553 = t552;
-        let t554 = t553 + nu[1] * t135;
-        let t555 = t550 - t549 + t551 - nu[1] * t134;
-        let t556 = t553 + nu[1] * t133;
-        let t557 = t130 * t65.1 * t538 + t2 * nu[3] * t61 * t65.0
-            + t130 * nu[1] * t63 * t65.1;
-        let t558 = t130 * nu[1] * t61 * t65.1 - t2 * t65.1 * t539
-            - t130 * nu[3] * t63 * t65.0;
-        let t559 = t134 * t554;
-        let t560 = t135 * t555;
-        let t561 = t133 * t555;
-        let t562 = t2 * t63 * t65.1 * t555;
-        let t563 = t134 * t556;
-        let t564 = t134 * t557;
-        let t565 = nu[1] * t65.0 + nu[2] * t65.0;
-        let t566 = nu[1] * t65.1 + nu[2] * t65.1;
-        let t567 = t6 * t566;
-        let t568 = t9 * nu[3];
-        let t569 = t7 * t565;
-        let t570 = t302 * nu[3];
-        let t571 = t7 * t566;
-        let t572 = t6 * nu[3];
-        let t573 = t304 * t565;
-        let t574 = t303 * t566;
-        let t575 = t9 * t565;
+        let t551 = t22.1 * t398 - nu[6] * t22.0 * t123 - nu[6] * t22.1 * t115
+            + t22.0 * t384 + t41 * nu[6] * t22.1 * t240 - t41 * t22.0 * t542;
+        let t552 = t394 + t395 + t396 + t397 - t546 + t547;
+        let t553 = t20.1 * t551 - nu[5] * t20.0 * t246 - nu[5] * t20.1 * t247
+            - t20.0 * t552;
+        let t554 = nu[5] * t20.0 * t22.1 * t240 + nu[6] * t20.1 * t22.0 * t240
+            + t20.1 * t22.1 * t542 - nu[5] * t20.1 * t126 + t20.0 * t403;
+        let t555 = nu[6] * t20.0 * t22.0 * t240 - nu[5] * t20.1 * t22.1 * t240
+            + t20.0 * t22.1 * t542 - nu[5] * t20.0 * t126 - t20.1 * t403;
+        let t556 = (nu[5] * t20.1 * t246 + t20.0 * t551 - nu[5] * t20.0 * t247
+            + t20.1 * t552);
+        let t557 = t543 - t519 + t544 - t545 + t548 + t549 + t550 + t18 * t555;
+        let t558 = nu[4] * t17.0 * t249 + t17.1 * t554 + nu[4] * t17.1 * t22.0 * t240
+            + nu[6] * t17.0 * t22.1 * t240 - t17.0 * t22.0 * t542;
+        let t559 = t17.0 * t554 - nu[4] * t17.1 * t249 + nu[4] * t17.0 * t22.0 * t240
+            - nu[6] * t17.1 * t22.1 * t240 + t17.1 * t22.0 * t542;
+        let t560 = t14.1 * t558 - nu[3] * t14.0 * t253 - nu[3] * t14.1 * t250
+            - t14.0 * t555;
+        let t561 = (nu[3] * t14.1 * t255
+            + t14.0
+                * (t17.1 * t553 - nu[4] * t17.0 * t248 - nu[4] * t17.1 * t251
+                    - t17.0 * t557 - t15 * t559) - nu[3] * t14.0 * t252
+            - t14.1 * (t547 - t546 - t556));
+        let t562 = t88 * nu[8] * t25.0 - t260 * nu[8] * t25.1;
+        let t563 = nu[7] * t23.1 * t101;
+        let t564 = t23.0 * t372;
+        let t565 = nu[7] * t23.0 * t263;
+        let t566 = t24 * t23.1 * t378;
+        let t567 = nu[7] * t23.0 * t101 + t23.1 * t372 - nu[7] * t23.1 * t263
+            + t262 * t23.0 * t378;
+        let t568 = nu[6] * t22.1 * t264;
+        let t569 = t22.0 * t567;
+        let t570 = nu[6] * t22.0 * t102;
+        let t571 = t22.1 * t373;
+        let t572 = nu[6] * t22.0 * t23.1 * t261 + nu[7] * t22.1 * t23.0 * t261
+            + t22.1 * t23.1 * t562 + nu[6] * t22.1 * t104 - t22.0 * t378;
+        let t573 = nu[7] * t22.0 * t23.0 * t261 - nu[6] * t22.1 * t23.1 * t261
+            + t22.0 * t23.1 * t562 + nu[6] * t22.0 * t104 + t22.1 * t378;
+        let t574 = t18 * t573;
+        let t575 = t19 * nu[7] * t23.1 * t261;
+        let t576 = t19 * t23.0 * t562;
+        let t577 = t21 * t572;
+        let t578 = nu[6] * t22.0 * t264 + t22.1 * t567 + nu[6] * t22.1 * t102
+            - t22.0 * t373 - t41 * t573;
+        let t579 = t564 - t563 - t565 - t566 + t574;
         (
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
             t551,
             t552,
             t553,
@@ -11919,13 +8939,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t573,
             t574,
             t575,
+            t576,
+            t577,
+            t578,
+            t579,
         )
     };
     let (
-        t576,
-        t577,
-        t578,
-        t579,
         t580,
         t581,
         t582,
@@ -11955,88 +8975,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t606,
         t607,
         t608,
-        t609,
-        t610,
-        t611,
     ) = {
-        let t576 = t301 * nu[3];
-        let t577 = t5 * t566;
-        let t578 = t302 * t565;
-        let t579 = t8 * nu[3];
-        let t580 = t304 * t566;
-        let t581 = nalgebra::convert::<f64, T>(0.0102446_f64) * t565;
-        let t582 = nalgebra::convert::<f64, T>(0.0288066_f64) * t566;
-        let t583 = t303 * nu[3];
-        let t584 = t10 * t565;
-        let t585 = t303 * nu[3] * t65.1;
-        let t586 = t9 * nu[3] * t65.0;
-        let t587 = t65.0
-            * (t582 - t568
-                + t337
-                    * (nalgebra::convert::<f64, T>(0.0193042_f64) * t566 - t568
-                        - ((t582 - t568))
-                        - nalgebra::convert::<f64, T>(0.00597148_f64) * t565));
-        let t588 = t65.1
-            * (t337
-                * (t302 * t566 - ((t7 * nu[3] - t5 * t565 - t567)) - t8 * t565
-                    + (t583 + t584)) - t583 - t584);
-        let t589 = t65.0
-            * (t6 * nu[3] * t65.0 - t301 * nu[3] * t65.1
-                - t65.0 * (t572 + t574 - t337 * (t570 + t571 + (t572 + t574)))
-                - t65.1
-                    * (t337
-                        * ((t569 + t576) - t569
-                            + nalgebra::convert::<f64, T>(0.018562000000000002_f64)
-                                * nu[3] + nalgebra::convert::<f64, T>(0.0038109_f64) * t566)
-                        - t569 - t576));
-        let t590 = t65.1
-            * (t8 * nu[3] * t65.0 - t302 * nu[3] * t65.1
-                - t65.0
-                    * (t579 - t580
-                        + t337
-                            * (t5 * nu[3] - ((t9 * t566 - t569 + t10 * nu[3]))
-                                + t303 * t565 - ((t579 - t580))))
-                - t65.1 * (t575 - t570 + t337 * (t572 - t573 - ((t575 - t570)))));
-        let t591 = t65.0
-            * (t578 - t577
-                + t337
-                    * ((t6 * t565 + t8 * t566 + t568) + t304 * nu[3] - t10 * t566
-                        - ((t578 - t577))));
-        let t592 = t65.1
-            * (t581 - t567
-                + t337
-                    * (nalgebra::convert::<f64, T>(0.000575962_f64) * nu[3] - t567
-                        - ((t581 - t567))
-                        - nalgebra::convert::<f64, T>(0.0007421999999999984_f64)
-                            * t565));
-        let t593 = t71.0 * t539 - t65.1 * t71.1 * t538 - nu[3] * t61 * t65.0 * t71.1
-            - nu[4] * t61 * t65.1 * t71.0 - nu[4] * t63 * t71.1;
-        let t594 = t65.1 * t71.0 * t538 + nu[3] * t61 * t65.0 * t71.0
-            - nu[4] * t61 * t65.1 * t71.1 + t71.1 * t539 + nu[4] * t63 * t71.0;
-        let t595 = t65.1 * t71.1 * t548 - nu[3] * t64 * t65.0 * t71.1
-            - nu[4] * t64 * t65.1 * t71.0 - t71.0 * t538 + nu[4] * t61 * t71.1;
-        let t596 = nu[3] * t64 * t65.0 * t71.0 - t65.1 * t71.0 * t548
-            - nu[4] * t64 * t65.1 * t71.1 - t71.1 * t538 - nu[4] * t61 * t71.0;
-        let t597 = t12 * t593;
-        let t598 = t13 * t594;
-        let t599 = t12 * t595;
-        let t600 = t13 * t596;
-        let t601 = t143 * t65.0 * t538;
-        let t602 = t143 * nu[3] * t61 * t65.1;
-        let t603 = t599 + t600 + t143 * t65.0 * t548 + t143 * nu[3] * t64 * t65.1;
-        let t604 = t603;
-        let t605 = t604 + nu[1] * t145;
-        let t606 = t597 + t598 - t601 + t602 - nu[1] * t146;
-        let t607 = t604 + nu[1] * t148;
-        let t608 = t140 * nu[3] * t65.1 * t71.1;
-        let t609 = t12 * nu[4] * t65.0 * t71.0;
-        let t610 = t13 * nu[3] * t65.1 * t71.0;
-        let t611 = t13 * nu[4] * t65.0 * t71.1;
+        let t580 = t20.1 * t578 - nu[5] * t20.0 * t274 - nu[5] * t20.1 * t275
+            - t20.0 * t579;
+        let t581 = t20.1 * t572 - nu[5] * t20.0 * t269 + nu[5] * t20.1 * t23.0 * t261
+            + nu[7] * t20.0 * t23.1 * t261 - t20.0 * t23.0 * t562;
+        let t582 = nu[5] * t20.1 * t269 + t20.0 * t572 + nu[5] * t20.0 * t23.0 * t261
+            - nu[7] * t20.1 * t23.1 * t261 + t20.1 * t23.0 * t562;
+        let t583 = (nu[5] * t20.1 * t274 + t20.0 * t578 - nu[5] * t20.0 * t275
+            + t20.1 * t579);
+        let t584 = t569 - t568 + t570 + t571 + t575 - t576 + t577 + t18 * t582;
+        let t585 = t17.1 * t581 - nu[4] * t17.0 * t277 + nu[4] * t17.1 * t270
+            - t17.0 * t573;
+        let t586 = nu[4] * t17.1 * t277 + t17.0 * t581 + nu[4] * t17.0 * t270
+            + t17.1 * t573;
+        let t587 = t14.1 * t585 - nu[3] * t14.0 * t281 - nu[3] * t14.1 * t278
+            - t14.0 * t582;
+        let t588 = (nu[3] * t14.1 * t283
+            + t14.0
+                * (t17.1 * t580 - nu[4] * t17.0 * t276 - nu[4] * t17.1 * t279
+                    - t17.0 * t584 - t15 * t586) - nu[3] * t14.0 * t280
+            - t14.1 * (t574 - t583));
+        let t589 = t10 * nu[1] * t13 + nu[0] * t12;
+        let t590 = nu[0] * t13;
+        let t591 = t323 - t590;
+        let t592 = t16 * nu[3] + t14.1 * t589;
+        let t593 = t323 + t16 * t14.0 * t320 - t590;
+        let t594 = t17.1 * t593;
+        let t595 = t17.1 * t592 + t17.0 * t593;
+        let t596 = t17.0 * t592;
+        let t597 = t594 - t596;
+        let t598 = t328 + t594 - t596;
+        let t599 = t14.0 * t589 - t19 * t326;
+        let t600 = t20.1 * t595;
+        let t601 = t20.0 * t599;
+        let t602 = t20.1 * t599;
+        let t603 = t600 - t601;
+        let t604 = t20.0 * t595;
+        let t605 = t602 + t604;
+        let t606 = t21 * t331 + t600 - t601;
+        let t607 = t19 * t331 + t602 + t604;
+        let t608 = t328 - t41 * t329 - t18 * t330 + t594 - t596;
         (
-            t576,
-            t577,
-            t578,
-            t579,
             t580,
             t581,
             t582,
@@ -12066,12 +9046,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t606,
             t607,
             t608,
-            t609,
-            t610,
-            t611,
         )
     };
     let (
+        t609,
+        t610,
+        t611,
         t612,
         t613,
         t614,
@@ -12098,60 +9078,42 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t635,
         t636,
         t637,
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
-        t644,
-        t645,
-        t646,
-        t647,
     ) = {
-        let t612 = t609 - t608 + t610 + t611
-            - nalgebra::convert::<f64, T>(0.278_f64) * nu[3] * t65.0;
-        let t613 = t146 * t539 - t63 * t603 + t148 * t538
-            - t61 * (t597 + t598 - t601 + t602);
-        let t614 = t61 * t612 - t149 * t538 - nu[1] * t63 * t149;
-        let t615 = t63 * t612 - t149 * t539 + nu[1] * t61 * t149;
-        let t616 = t67 * t65.0 * t538;
-        let t617 = t67 * nu[3] * t61 * t65.1;
-        let t618 = t66 * nu[3] * t65.0;
-        let t619 = (t617 - t616);
-        let t620 = t597 + t598 - t601 + t602 - t619;
-        let t621 = t599 + t600 - t153 * t65.0 * t548 - t153 * nu[3] * t64 * t65.1;
-        let t622 = t609 - t608 + t610 + t611
-            + nalgebra::convert::<f64, T>(0.03799999999999998_f64) * nu[3] * t65.0;
-        let t623 = nu[3] * t61 * t65.1 * t154 - t65.0 * t154 * t538 + t61 * t65.0 * t621
-            - t65.0 * t152 * t548 - nu[3] * t64 * t65.1 * t152 - t64 * t65.0 * t620;
-        let t624 = t65.0 * t156 * t548 + nu[3] * t64 * t65.1 * t156 + t64 * t65.0 * t622
-            + nu[3] * t65.0 * t154 - t65.1 * t621 - nu[1] * t158;
-        let t625 = t65.1 * t620 - nu[3] * t65.0 * t152 + t65.0 * t156 * t538
-            - nu[3] * t61 * t65.1 * t156 - t61 * t65.0 * t622 + nu[1] * t157;
-        let t626 = t146 * t605;
-        let t627 = t145 * t606;
-        let t628 = t148 * t606;
-        let t629 = t63 * t149 * t606;
-        let t630 = t158 * t606;
-        let t631 = t146 * t607;
-        let t632 = t146 * t614;
-        let t633 = t146 * t624;
-        let t634 = nu[3] * t71.0 - nu[1] * t65.0 * t71.1 - nu[2] * t65.0 * t71.1;
-        let t635 = nu[1] * t65.0 * t71.0 + nu[2] * t65.0 * t71.0 + nu[3] * t71.1;
-        let t636 = nu[4] + nu[1] * t65.1 + nu[2] * t65.1;
-        let t637 = t16 * t635;
-        let t638 = t19 * t636;
-        let t639 = t17 * t634;
-        let t640 = t305 * t636;
-        let t641 = t17 * t635;
-        let t642 = t16 * t636;
-        let t643 = t522 * t634;
-        let t644 = t306 * t635;
-        let t645 = t19 * t634;
-        let t646 = nalgebra::convert::<f64, T>(0.0143788_f64) * t636;
-        let t647 = t15 * t635;
+        let t609 = t22.1 * t608;
+        let t610 = t22.1 * t606 + t22.0 * t608;
+        let t611 = t22.0 * t606;
+        let t612 = t609 - t611;
+        let t613 = t23.1 * t607;
+        let t614 = t23.1 * t610 - t23.0 * t607;
+        let t615 = t23.0 * t610;
+        let t616 = t613 + t615;
+        let t617 = t24 * t341 - t613 - t615;
+        let t618 = t262 * t340 + t609 - t611;
+        let t619 = t25.1 * t614 - t25.0 * t618;
+        let t620 = t25.1 * t618 + t25.0 * t614;
+        let t621 = t55 * t14.0 * t589;
+        let t622 = t295 * t597;
+        let t623 = t64 * t598;
+        let t624 = t298 * t605;
+        let t625 = t2 * t598;
+        let t626 = t301 * t607;
+        let t627 = t302 * t612;
+        let t628 = t303 * t616;
+        let t629 = t89 * t619;
+        let t630 = t260 * t617;
+        let t631 = nalgebra::convert::<f64, T>(0.033228017_f64) * t342 + t91 * t343
+            - t92 * t344 + t88 * t617 + t306 * t620;
+        let t632 = t93 * t344 - t91 * t342
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t343 + t629 - t630;
+        let t633 = t6 * t619 - t366;
+        let t634 = t6 * t620;
+        let t635 = (t89 * t342 - t365) + t634;
+        let t636 = t6 * t617;
+        let t637 = t25.1 * t631;
         (
+            t609,
+            t610,
+            t611,
             t612,
             t613,
             t614,
@@ -12178,19 +9140,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t635,
             t636,
             t637,
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
-            t644,
-            t645,
-            t646,
-            t647,
         )
     };
     let (
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
         t648,
         t649,
         t650,
@@ -12210,82 +9172,55 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t664,
         t665,
         t666,
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
-        t680,
-        t681,
-        t682,
-        t683,
     ) = {
-        let t648 = t305 * t634;
-        let t649 = t18 * t636;
-        let t650 = t522 * t635;
-        let t651 = t521 * t634;
-        let t652 = t523 * t635;
-        let t653 = t306 * t636;
-        let t654 = t20 * t634;
-        let t655 = t644 - t642 + t337 * (t640 - t641 - ((t644 - t642)));
-        let t656 = t337
-            * ((t639 + t646) - t639 - nalgebra::convert::<f64, T>(0.000411502_f64) * t635
-                - nalgebra::convert::<f64, T>(0.007646170000000001_f64) * t636) - t639
-            - t646;
-        let t657 = t647 + t648
-            + t337
-                * (t522 * t636 - ((t18 * t635 - t16 * t634 - t638)) + t20 * t635
-                    - ((t647 + t648)));
-        let t658 = t649 + t650
-            + t337
-                * (t15 * t636 - ((t20 * t636 - t639 - t19 * t635)) + t306 * t634
-                    - ((t649 + t650)));
-        let t659 = t640 - t645 + t337 * (t643 - t642 - ((t640 - t645)));
-        let t660 = t337
-            * ((t637 + t651) - t637
-                + nalgebra::convert::<f64, T>(0.006041270000000001_f64) * t634
-                - nalgebra::convert::<f64, T>(0.0041013_f64) * t636) - t637 - t651;
-        let t661 = t337
-            * ((t638 + t652) - t638 - nalgebra::convert::<f64, T>(0.000325326_f64) * t634
-                + nalgebra::convert::<f64, T>(0.0016048999999999994_f64) * t635) - t638
-            - t652;
-        let t662 = t653 + t654
-            + t337
-                * (t305 * t635 - ((t15 * t634 - t637 - t17 * t636)) + t18 * t634
-                    - ((t653 + t654)));
-        let t663 = t337 * (t644 - t645 - ((t643 - t641)));
-        let t664 = nu[4] * t65.0 * t71.0 - nu[3] * t65.1 * t71.1;
-        let t665 = nu[3] * t65.1 * t71.0 + nu[4] * t65.0 * t71.1;
-        let t666 = t17 * t664;
-        let t667 = t19 * t665;
-        let t668 = t523 * nu[3] * t65.0;
-        let t669 = t65.0 * t71.1 * t661;
-        let t670 = t65.0 * t71.0 * t662;
-        let t671 = t65.1 * (t643 - t641 + t663);
-        let t672 = t15 * t664 - t16 * t665 + t306 * nu[3] * t65.0 - t65.0 * t71.1 * t655
-            + t65.0 * t71.0 * t656 + t65.1 * t657;
-        let t673 = t18 * t665 - t16 * t664 + t522 * nu[3] * t65.0 - t65.0 * t71.1 * t658
-            + t65.0 * t71.0 * t659 + t65.1 * t660;
-        let t674 = t65.0 * t71.1 * t672;
-        let t675 = t65.0 * t71.0 * t673;
-        let t676 = t65.1 * (t670 - t666 - t667 - t668 - t669 + t671);
-        let t677 = t71.0 * t672;
-        let t678 = t71.1 * t673;
-        let t679 = t17 * nu[4] * t71.1;
-        let t680 = t522 * nu[4] * t71.0;
-        let t681 = t71.0 * t661;
-        let t682 = t71.1 * t662;
-        let t683 = t15 * nu[4] * t71.1 + t305 * nu[4] * t71.0 + t71.0 * t655
-            + t71.1 * t656;
+        let t638 = t25.0 * t632;
+        let t639 = t25.1 * t633;
+        let t640 = t25.0 * t635;
+        let t641 = t25.0 * t633 - t25.1 * t635;
+        let t642 = t360 - t361 + t362 - t79 * t612 - t628 + t637 - t638;
+        let t643 = t84 * t338 - t82 * t340 - t86 * t341 - t92 * t342 - t93 * t343
+            + t90 * t344 - t80 * t614 - t304 * t612 - t87 * t620 - t103 * t619
+            + t24 * t641;
+        let t644 = t363 + t5 * t614 + t639 + t640;
+        let t645 = (t80 * t338 + t304 * t341) + t367 - t5 * t616 + t636;
+        let t646 = t23.1 * t642;
+        let t647 = t23.0 * t643;
+        let t648 = t23.1 * t644;
+        let t649 = t23.0 * t645;
+        let t650 = t356 + t357 - t358 + t626 + t627 + t646 - t647;
+        let t651 = t3 * t333 + t75 * t335 + t77 * t336 + t85 * t338 + t86 * t340
+            + t83 * t341 - t73 * t610 - t78 * t616 + t305 * t614
+            - ((t25.0 * t631 + t25.1 * t632)) + t24 * (t367 + t636);
+        let t652 = nalgebra::convert::<f64, T>(1.9_f64) * t610 - t359 + t648 - t649;
+        let t653 = t302 * t333 - ((t305 * t338 - t78 * t340)) - t641
+            + nalgebra::convert::<f64, T>(3.5_f64) * t612;
+        let t654 = t72 * t333 + nalgebra::convert::<f64, T>(1.9_f64) * t607
+            - ((t23.0 * t644 + t23.1 * t645));
+        let t655 = t22.1 * t650;
+        let t656 = t22.0 * t651;
+        let t657 = t22.1 * t652;
+        let t658 = t22.0 * t652;
+        let t659 = t22.1 * t653;
+        let t660 = t22.0 * t653;
+        let t661 = t658 + t659;
+        let t662 = t41 * t661;
+        let t663 = t351 + t352 - t353 - t623 - t624 + t655 - t656 - t662;
+        let t664 = t299 * t598 - t69 * t329 - t67 * t330 - t71 * t331 - t65 * t603
+            - ((t77 * t335 - t4 * t333 + t76 * t336 - t301 * t610
+                - ((t23.0 * t642 + t23.1 * t643)))) + t18 * t661;
+        let t665 = t354 + t2 * t603 + t657 - t660;
+        let t666 = (t299 * t331 - t65 * t329) + t2 * t605 + t654;
         (
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
             t648,
             t649,
             t650,
@@ -12305,6 +9240,103 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t664,
             t665,
             t666,
+        )
+    };
+    let (
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+    ) = {
+        let t667 = t20.1 * t663;
+        let t668 = t20.0 * t664;
+        let t669 = t20.1 * t665;
+        let t670 = t20.0 * t666;
+        let t671 = t20.0 * t665 - t20.1 * t666;
+        let t672 = t58 * t326 - t60 * t324 + t62 * t327 - t70 * t329 + t71 * t330
+            + t68 * t331 - t56 * t595 - t296 * t14.0 * t589 + t63 * t605 + t300 * t603
+            + t22.0 * t650 + t22.1 * t651 + t18 * t654 + t21 * (t657 - t660)
+            + t18 * t671;
+        let t673 = t1 * t595 - t350 + t669 + t670;
+        let t674 = (t56 * t324 + t296 * t327) - t355 + t1 * t597 + t625 + t658 + t659;
+        let t675 = t17.1 * t673;
+        let t676 = t17.0 * t673;
+        let t677 = t17.1 * t674;
+        let t678 = t17.0 * t674;
+        let t679 = t52 * t14.0 * t320
+            - nalgebra::convert::<f64, T>(3.6_f64) * t14.0 * t589
+            - ((t1 * t14.0 * t589 - ((t54 * t326 - t297 * t324)) - t671));
+        let t680 = t14.1
+            * (nalgebra::convert::<f64, T>(3.6_f64) * t14.1 * t589 - t346 + t675 - t678);
+        let t681 = t14.0 * t679;
+        let t682 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t14.0 * t320
+            + t676 + t677 + nalgebra::convert::<f64, T>(7.5_f64) * t591;
+        let t683 = t368 + t509
+            + (t13 * (t345 + nalgebra::convert::<f64, T>(3.9_f64) * t589 + t680 - t681)
+                - t26 * nu[1] + t12 * t682);
+        let t684 = nalgebra::convert::<f64, T>(17.63_f64) * t591 - t201 * t320 - t496
+            - t682;
+        let t685 = t345 - t501 + t502 - t503 - t504 - t204 * t320 + t680 - t681
+            - nalgebra::convert::<f64, T>(13.729999999999999_f64) * t589;
+        let t686 = t94 * t12 * t684 - t308 * t13 * t685;
+        let t687 = t510 + t10 * (t94 * t13 * t684 + t94 * t12 * t685);
+        let t688 = t94 * t14.0
+            * (t479 - t478 + t480 - t481 + t482 - t14.1 * t193 * t320
+                + t14.0 * t196 * t320 - t14.1 * t195 * t320 - nu[3] * t198
+                + t14.1 * t192 * t589 - t186 * t591
+                - ((t53 * nu[3] - t29 * t14.0 * t320
+                    - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t14.1
+                        * t320 + t52 * t14.1 * t589
+                    - ((t61 * t324 + t62 * t326 + t59 * t327 + t54 * t597 - t297 * t595
+                        - ((t20.0 * t663 + t20.1 * t664))
+                        + t18 * (t625 - t355 + t658 + t659))))));
+        let t689 = t94 * t14.1
+            * (t0 * nu[3] - nalgebra::convert::<f64, T>(0.0508752_f64) * t14.0 * t320
+                - t29 * t14.1 * t320 - t497 + t499 - t14.1 * t196 * t320
+                + t14.0 * t194 * t320 + nu[3] * t197 + t14.0 * t195 * t320 - t27 * t591
+                + t52 * t14.0 * t589
+                + t17.1 * (t347 - t348 + t349 + t621 + t622 + t667 - t668) - t17.0 * t672
+                - t15 * (t676 + t677) - t14.0 * t192 * t589 - t191 * t591);
+        let t690 = t94 * t14.1
+            * (t14.0 * t192 * t320 - t462 - nu[3] * t186
+                - nalgebra::convert::<f64, T>(13.73_f64) * t14.0 * t589 - t679)
+            - t308 * t14.0
+                * (t492 - t346 - t491 - t493 - t494 + t14.1 * t192 * t320 - nu[3] * t191
+                    + t675 - t678
+                    - nalgebra::convert::<f64, T>(10.13_f64) * t14.1 * t589);
+        let t691 = (t688 + t689);
+        let t692 = t308 * t13 * t511 + t12 * t690;
+        let t693 = t10 * (t13 * t690 - t94 * t12 * t511) - t691;
+        let t694 = t469 - t464 + t174 * t326 - t177 * t324 + t176 * t326 - t179 * t327
+            - t173 * t595 - t14.0 * t171 * t589 - t672;
+        let t695 = t173 * t324 - t171 * t327 - t434
+            + nalgebra::convert::<f64, T>(10.13_f64) * t597 - t674;
+        (
             t667,
             t668,
             t669,
@@ -12322,21 +9354,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t681,
             t682,
             t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
         )
     };
     let (
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
-        t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
         t696,
         t697,
         t698,
@@ -12361,66 +9393,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t717,
         t718,
         t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
     ) = {
-        let t684 = t71.0 * t658 - t16 * nu[4] * t71.1 - t521 * nu[4] * t71.0
-            + t71.1 * t659;
-        let t685 = t65.0 * t71.1 * t683;
-        let t686 = t65.0 * t71.0 * t684;
-        let t687 = t65.1 * (t680 - t679 + t681 + t682);
-        let t688 = t65.0 * t71.1 * t657;
-        let t689 = t65.0 * t71.0 * t660;
-        let t690 = t67 * t65.0 * t548;
-        let t691 = t67 * nu[3] * t64 * t65.1;
-        let t692 = t76 * t593;
-        let t693 = t76 * t595;
-        let t694 = t81.1 * t593 - nu[5] * t72 * t81.0 + t65.0 * t81.0 * t538
-            - nu[3] * t61 * t65.1 * t81.0 - nu[5] * t61 * t65.0 * t81.1;
-        let t695 = t81.0 * t593 + nu[5] * t72 * t81.1 - t65.0 * t81.1 * t538
-            + nu[3] * t61 * t65.1 * t81.1 - nu[5] * t61 * t65.0 * t81.0;
-        let t696 = t81.1 * t595 - nu[5] * t74 * t81.0 - t65.0 * t81.0 * t548
-            - nu[3] * t64 * t65.1 * t81.0 - nu[5] * t64 * t65.0 * t81.1;
-        let t697 = t81.0 * t595 + nu[5] * t74 * t81.1 + t65.0 * t81.1 * t548
-            + nu[3] * t64 * t65.1 * t81.1 - nu[5] * t64 * t65.0 * t81.0;
-        let t698 = t14 * t694;
-        let t699 = t22 * t695;
-        let t700 = t162 * t594;
-        let t701 = t14 * t696;
-        let t702 = t22 * t697;
-        let t703 = t162 * t596;
-        let t704 = t690 + t691 + t693 - t701 + t702 - t703;
-        let t705 = t704;
-        let t706 = t705 + nu[1] * t170;
-        let t707 = t617 - t616 + t692 - t698 + t699 - t700 - nu[1] * t171;
-        let t708 = t705 + nu[1] * t172;
-        let t709 = t79 * nu[3] * t65.1 * t71.1;
-        let t710 = t76 * nu[4] * t65.0 * t71.0;
-        let t711 = nu[4] * t65.0 * t71.0 * t81.1 - nu[3] * t65.1 * t71.1 * t81.1
-            + nu[5] * t65.0 * t71.1 * t81.0 + nu[3] * t65.0 * t81.0
-            - nu[5] * t65.1 * t81.1;
-        let t712 = nu[4] * t65.0 * t71.0 * t81.0 - nu[3] * t65.1 * t71.1 * t81.0
-            - nu[5] * t65.0 * t71.1 * t81.1 - nu[3] * t65.0 * t81.1
-            - nu[5] * t65.1 * t81.0;
-        let t713 = t14 * t711;
-        let t714 = t22 * t712;
-        let t715 = t162 * nu[3] * t65.1 * t71.0;
-        let t716 = t162 * nu[4] * t65.0 * t71.1;
-        let t717 = t710 - t618 - t709 - t713 + t714 - t715 - t716;
-        let t718 = t171 * t539 - t63 * t704 + t172 * t538
-            - t61 * (t617 - t616 + t692 - t698 + t699 - t700);
-        let t719 = t61 * t717 - t173 * t538 - nu[1] * t63 * t173;
+        let t696 = t347 - t348 + t349 - t465 + t177 * t326 - t175 * t324 + t178 * t327
+            - t176 * t324 + t621 + t622 + t667 - t668 - t173 * t597
+            - t14.0 * t172 * t589;
+        let t697 = t458 - t350 - t457 - t459 - t460 + t173 * t326 - t172 * t327 + t669
+            + t670 - nalgebra::convert::<f64, T>(7.73_f64) * t595;
+        let t698 = t94 * t17.1 * t695 - t308 * t17.0 * t697;
+        let t699 = t94 * t17.0 * t695 + t94 * t17.1 * t697;
+        let t700 = t94 * t17.0 * t694 + t94 * t17.1 * t696 + t16 * t698;
+        let t701 = t14.0 * (t94 * t17.1 * t694 - t308 * t17.0 * t696 - t15 * t699);
+        let t702 = t94 * t14.0
+            * (t172 * t326 + t171 * t324 + (t171 * t324 + t172 * t326)) + t14.1 * t698;
+        let t703 = (t701 - t512);
+        let t704 = t12 * t702 - t13 * t699;
+        let t705 = t10 * (t13 * t702 + t12 * t699) - t703;
+        let t706 = t417 - t416 + t418 - t419 + t420 + t440 - t153 * t330 - t156 * t329
+            - t155 * t330 - t158 * t331 + t152 * t603 - t150 * t598 - t664;
+        let t707 = t666 - t404 - t152 * t329 - t150 * t331
+            - nalgebra::convert::<f64, T>(7.73_f64) * t605;
+        let t708 = t351 + t352 - t353 + t436 + t442 - t156 * t330 - t154 * t329
+            + t157 * t331 - t155 * t329 - t623 - t624 + t655 - t656 - t662 - t152 * t605
+            - t151 * t598;
+        let t709 = t354 - t429 - t430 - t431 + t432 + t152 * t330 - t151 * t331 + t657
+            - t660 - nalgebra::convert::<f64, T>(5.130000000000001_f64) * t603;
+        let t710 = t94 * t20.1 * t706 - t308 * t20.0 * t708;
+        let t711 = t94 * t20.1 * t707 - t308 * t20.0 * t709;
+        let t712 = t94 * t20.0 * t707 + t94 * t20.1 * t709;
+        let t713 = t514 + t18 * t712;
+        let t714 = t309 * t513 - ((t94 * t20.0 * t706 + t94 * t20.1 * t708));
+        let t715 = t17.1 * t711 - t308 * t17.0 * t513;
+        let t716 = t94 * t17.1 * t513 + t17.0 * t711;
+        let t717 = t17.0 * t710 + t17.1 * t713 + t16 * t715;
+        let t718 = t14.0 * (t17.1 * t710 - t17.0 * t713 - t15 * t716);
+        let t719 = t14.1 * t714;
+        let t720 = t14.1 * t715 - t14.0 * t712;
+        let t721 = (t718 - t719);
+        let t722 = t12 * t720 - t13 * t716;
+        let t723 = t10 * (t13 * t720 + t12 * t716) - t721;
+        let t724 = t131 * t335 - t407 - t134 * t333 + t133 * t335 - t136 * t336
+            - t130 * t610 - t126 * t607 - t651;
         (
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
-            t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
             t696,
             t697,
             t698,
@@ -12445,14 +9463,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t717,
             t718,
             t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
         )
     };
     let (
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
         t725,
         t726,
         t727,
@@ -12482,56 +9500,43 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t751,
         t752,
         t753,
-        t754,
-        t755,
     ) = {
-        let t720 = t63 * t717 - t173 * t539 + nu[1] * t61 * t173;
-        let t721 = t617 - t616 - t619 + t692 - t698 + t699 - t700;
-        let t722 = t693 - t701 + t702 - t703;
-        let t723 = t710 - t709 - t713 + t714 - t715 - t716;
-        let t724 = nu[3] * t61 * t65.1 * t176 - t65.0 * t176 * t538 + t61 * t65.0 * t722
-            - t65.0 * t175 * t548 - nu[3] * t64 * t65.1 * t175 - t64 * t65.0 * t721;
-        let t725 = t65.0 * t177 * t548 + nu[3] * t64 * t65.1 * t177 + t64 * t65.0 * t723
-            + nu[3] * t65.0 * t176 - t65.1 * t722 - nu[1] * t179;
-        let t726 = t65.1 * t721 - nu[3] * t65.0 * t175 + t65.0 * t177 * t538
-            - nu[3] * t61 * t65.1 * t177 - t61 * t65.0 * t723 + nu[1] * t178;
-        let t727 = (t617 - t616 + t692);
-        let t728 = t617 - t616 + t692 - t698 + t699 - t700 - t727;
-        let t729 = (t690 + t691 + t693);
-        let t730 = t690 + t691 + t693 - t701 + t702 - t703 - t729;
-        let t731 = (t710 - t618 - t709);
-        let t732 = t710 - t618 - t709 - t713 + t714 - t715 - t716 - t731;
-        let t733 = t184 * t594 - t73 * t730 - t182 * t596 - t75 * t728;
-        let t734 = t186 * t596 + t75 * t732 - nu[3] * t65.1 * t71.0 * t184
-            - nu[4] * t65.0 * t71.1 * t184 - t65.0 * t71.0 * t730 - nu[1] * t188;
-        let t735 = nu[3] * t65.1 * t71.0 * t182 + nu[4] * t65.0 * t71.1 * t182
-            + t65.0 * t71.0 * t728 - t186 * t594 + t73 * t732 + nu[1] * t187;
-        let t736 = t171 * t706;
-        let t737 = t170 * t707;
-        let t738 = t172 * t707;
-        let t739 = t63 * t173 * t707;
-        let t740 = t179 * t707;
-        let t741 = t188 * t707;
-        let t742 = t171 * t708;
-        let t743 = t171 * t719;
-        let t744 = t171 * t725;
-        let t745 = t171 * t734;
-        let t746 = nu[1] * t87;
-        let t747 = nu[2] * t87;
-        let t748 = nu[3] * t71.0 * t81.0;
-        let t749 = nu[3] * t71.0 * t81.1 - nu[1] * t86 - nu[2] * t86 - nu[4] * t81.0;
-        let t750 = nu[4] * t81.1;
-        let t751 = t746 + t747 + t748 + t750;
-        let t752 = nu[1] * t65.0 * t71.0 + nu[2] * t65.0 * t71.0 + nu[3] * t71.1 + nu[5];
-        let t753 = t24 * t751;
-        let t754 = t27 * t752;
-        let t755 = t25 * t749;
+        let t725 = t375 - t376 + t130 * t333 - t126 * t336
+            + nalgebra::convert::<f64, T>(5.13_f64) * t612 - t653;
+        let t726 = t356 + t357 - t358 - t408 + t134 * t335 - t132 * t333 - t135 * t336
+            - t133 * t333 + t626 + t627 + t646 - t647 - t130 * t612 - t129 * t607;
+        let t727 = t130 * t335 - t359 - t400 - t401 - t402 - t129 * t336 + t648 - t649
+            - nalgebra::convert::<f64, T>(3.23_f64) * t610;
+        let t728 = t94 * t22.0 * t724;
+        let t729 = t94 * t22.1 * t726;
+        let t730 = t94 * t22.1 * t725 - t308 * t22.0 * t727;
+        let t731 = t94 * t22.0 * t725 + t94 * t22.1 * t727;
+        let t732 = t18 * t731;
+        let t733 = t21 * t730;
+        let t734 = t94 * t22.1 * t724 - t308 * t22.0 * t726 - t41 * t731;
+        let t735 = t732 - t308 * t406;
+        let t736 = t516 + t728 + t729 + t733;
+        let t737 = t20.1 * t734 - t20.0 * t735;
+        let t738 = t94 * t20.0 * t515 + t20.1 * t730;
+        let t739 = t20.0 * t730 - t308 * t20.1 * t515;
+        let t740 = t516 + t728 + t729 + t733 + t18 * t739;
+        let t741 = t732 - ((t20.0 * t734 + t20.1 * t735));
+        let t742 = t17.1 * t738 - t17.0 * t731;
+        let t743 = t17.0 * t738 + t17.1 * t731;
+        let t744 = t17.0 * t737 + t17.1 * t740 + t16 * t742;
+        let t745 = t14.0 * (t17.1 * t737 - t17.0 * t740 - t15 * t743);
+        let t746 = t14.1 * t741;
+        let t747 = t14.1 * t742 - t14.0 * t739;
+        let t748 = (t745 - t746);
+        let t749 = t12 * t747 - t13 * t743;
+        let t750 = t10 * (t13 * t747 + t12 * t743) - t748;
+        let t751 = t385 - t381 - t113 * t340 - t116 * t338 - t115 * t340 + t118 * t341
+            - t112 * t614 - t110 * t612 - t643;
+        let t752 = t112 * t338 - t110 * t341
+            - nalgebra::convert::<f64, T>(3.23_f64) * t616 - t645;
+        let t753 = t360 - t361 + t362 + t382 - t116 * t340 - t114 * t338 + t117 * t341
+            - t115 * t338 - t628 + t637 - t638 + t112 * t616 - t306 * t612;
         (
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
             t725,
             t726,
             t727,
@@ -12561,11 +9566,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t751,
             t752,
             t753,
-            t754,
-            t755,
         )
     };
     let (
+        t754,
+        t755,
         t756,
         t757,
         t758,
@@ -12593,74 +9598,40 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t780,
         t781,
         t782,
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
-        t791,
     ) = {
-        let t756 = t310 * t752;
-        let t757 = t25 * t751;
-        let t758 = t24 * t752;
-        let t759 = t308 * t749;
-        let t760 = t307 * t751;
-        let t761 = t27 * t749;
-        let t762 = t309 * t752;
-        let t763 = t23 * t751;
-        let t764 = t310 * t749;
-        let t765 = t26 * t752;
-        let t766 = t308 * t751;
-        let t767 = t524 * t749;
-        let t768 = nalgebra::convert::<f64, T>(0.00889786_f64) * t751;
-        let t769 = t307 * t752;
-        let t770 = t28 * t749;
-        let t771 = t758 + t760 - t337 * (t756 + t757 + (t758 + t760));
-        let t772 = t762 - t755
-            + t337
-                * (nalgebra::convert::<f64, T>(0.00305414_f64) * t751 - t755
-                    - ((t762 - t755))
-                    + nalgebra::convert::<f64, T>(0.0056805399999999995_f64) * t752);
-        let t773 = t763 + t764
-            + t337
-                * (t308 * t752 - ((t26 * t751 - t24 * t749 - t754)) + t28 * t751
-                    - ((t763 + t764)));
-        let t774 = t337
-            * (t307 * t749 - ((t27 * t751 - t755 - t28 * t752)) - t23 * t752
-                + (t765 + t766)) - t765 - t766;
-        let t775 = t761 - t756 + t337 * (t758 - t759 - ((t761 - t756)));
-        let t776 = t337
-            * ((t753 + t767) - t753
-                + nalgebra::convert::<f64, T>(0.005125939999999999_f64) * t749
-                + nalgebra::convert::<f64, T>(0.000619106_f64) * t752) - t753 - t767;
-        let t777 = t337
-            * ((t754 + t768) - t754 - nalgebra::convert::<f64, T>(0.000234486_f64) * t749
-                + nalgebra::convert::<f64, T>(0.0005546000000000006_f64) * t751) - t754
-            - t768;
-        let t778 = t770 - t769
-            + t337
-                * (t310 * t751 - ((t23 * t749 - t753 + t25 * t752)) + t26 * t749
-                    - ((t770 - t769)));
-        let t779 = t337 * (t760 + t761 + (t757 + t759));
-        let t780 = t779 - t757 - t759;
-        let t781 = nu[3] * t65.1 * t71.0 + nu[4] * t65.0 * t71.1;
-        let t782 = t65.0 * t71.0 * t780;
-        let t783 = t23 * t711 - t24 * t712 + t25 * t781 - t86 * t771 + t87 * t772
-            - t65.0 * t71.0 * t773;
-        let t784 = t26 * t712 - t24 * t711 - t27 * t781 - t86 * t774 + t87 * t775
-            - t65.0 * t71.0 * t776;
-        let t785 = t27 * t712 - t25 * t711 - t28 * t781 - t86 * t777 + t87 * t778
-            - t65.0 * t71.0 * t780;
-        let t786 = t86 * t783;
-        let t787 = t87 * t784;
-        let t788 = t65.0 * t71.0 * t785;
-        let t789 = t71.0 * t81.1 * t783;
-        let t790 = t71.0 * t81.0 * t784;
-        let t791 = t71.1 * t785;
+        let t754 = t363 - t374 - t377 - t112 * t340 - t125 * t341 + t639 + t640
+            - nalgebra::convert::<f64, T>(1.63_f64) * t614;
+        let t755 = t94 * t23.0 * t751;
+        let t756 = t94 * t23.1 * t753;
+        let t757 = t94 * t23.1 * t751 - t308 * t23.0 * t753;
+        let t758 = t94 * t23.1 * t752 - t308 * t23.0 * t754;
+        let t759 = t94 * t23.0 * t752 + t94 * t23.1 * t754;
+        let t760 = t22.0 * t757;
+        let t761 = t22.1 * t758 - t308 * t22.0 * t517;
+        let t762 = t94 * t22.1 * t517 + t22.0 * t758;
+        let t763 = t18 * t762;
+        let t764 = t19 * t759;
+        let t765 = t21 * t761;
+        let t766 = t308 * t22.0 * t384 + t22.1 * t757 - t41 * t762;
+        let t767 = t755 + t756 + t763;
+        let t768 = t760 - t518 - t764 + t765;
+        let t769 = t20.1 * t766 - t20.0 * t767;
+        let t770 = t20.1 * t761 - t20.0 * t759;
+        let t771 = t20.0 * t761 + t20.1 * t759;
+        let t772 = t760 - t518 - t764 + t765 + t18 * t771;
+        let t773 = t763 - ((t20.0 * t766 + t20.1 * t767));
+        let t774 = t17.1 * t770 - t17.0 * t762;
+        let t775 = t17.0 * t770 + t17.1 * t762;
+        let t776 = t17.0 * t769 + t17.1 * t772 + t16 * t774;
+        let t777 = t14.0 * (t17.1 * t769 - t17.0 * t772 - t15 * t775);
+        let t778 = t14.1 * t773;
+        let t779 = t14.1 * t774 - t14.0 * t771;
+        let t780 = (t777 - t778);
+        let t781 = t12 * t779 - t13 * t775;
+        let t782 = t10 * (t13 * t779 + t12 * t775) - t780;
         (
+            t754,
+            t755,
             t756,
             t757,
             t758,
@@ -12688,18 +9659,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t780,
             t781,
             t782,
-            t783,
-            t784,
-            t785,
-            t786,
-            t787,
-            t788,
-            t789,
-            t790,
-            t791,
         )
     };
     let (
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
         t792,
         t793,
         t794,
@@ -12720,69 +9691,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t809,
         t810,
         t811,
-        t812,
-        t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
-        t819,
-        t820,
-        t821,
-        t822,
-        t823,
-        t824,
-        t825,
-        t826,
-        t827,
     ) = {
-        let t792 = t81.0 * t783;
-        let t793 = t81.1 * t784;
-        let t794 = t785;
-        let t795 = nu[4] * t71.1 * t81.1 - nu[5] * t71.0 * t81.0;
-        let t796 = nu[4] * t71.1 * t81.0 + nu[5] * t71.0 * t81.1;
-        let t797 = t23 * t795 - t24 * t796 - t25 * nu[4] * t71.0 + t71.0 * t81.1 * t771
-            + t71.0 * t81.0 * t772 - t71.1 * t773;
-        let t798 = t26 * t796 - t24 * t795 + t27 * nu[4] * t71.0 + t71.0 * t81.1 * t774
-            + t71.0 * t81.0 * t775 - t71.1 * t776;
-        let t799 = t27 * t796 - t25 * t795 + t28 * nu[4] * t71.0 + t71.0 * t81.1 * t777
-            + t71.0 * t81.0 * t778 - t71.1 * t780;
-        let t800 = t86 * t797;
-        let t801 = t87 * t798;
-        let t802 = t65.0 * t71.0 * t799;
-        let t803 = t310 * nu[5] * t81.0 - t309 * nu[5] * t81.1 - t81.0 * t771
-            + t81.1 * t772;
-        let t804 = t310 * nu[5] * t81.1 - t524 * nu[5] * t81.0 - t81.0 * t774
-            + t81.1 * t775;
-        let t805 = t307 * nu[5] * t81.1 - t308 * nu[5] * t81.0 - t81.0 * t777
-            + t81.1 * t778;
-        let t806 = t86 * t803;
-        let t807 = t87 * t804;
-        let t808 = t65.0 * t71.0 * t805;
-        let t809 = t86 * t773;
-        let t810 = t87 * t776;
-        let t811 = t79 * t694;
-        let t812 = t79 * t696;
-        let t813 = t95.1 * t594 - t95.0 * t694 - nu[6] * t82 * t95.1
-            + nu[6] * t73 * t95.0;
-        let t814 = t95.1 * t596 - t95.0 * t696 - nu[6] * t84 * t95.1
-            - nu[6] * t75 * t95.0;
-        let t815 = t30 * t813;
-        let t816 = t30 * t814;
-        let t817 = t193 * t695;
-        let t818 = t193 * t697;
-        let t819 = t690 + t691 + t693 - t812 + t816 + t818;
-        let t820 = t819;
-        let t821 = t820 + nu[1] * t195;
-        let t822 = t617 - t616 + t692 - t811 + t815 + t817 - nu[1] * t197;
-        let t823 = t820 + nu[1] * t199;
-        let t824 = t79 * t711;
-        let t825 = nu[6] * t86 * t95.1 - t95.0 * t711 + nu[3] * t65.1 * t71.0 * t95.1
-            + nu[4] * t65.0 * t71.1 * t95.1 - nu[6] * t65.0 * t71.0 * t95.0;
-        let t826 = t30 * t825;
-        let t827 = t193 * t712;
+        let t783 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t342
+            - t100 * t344 - nalgebra::convert::<f64, T>(0.041059595_f64) * t343 + t629
+            - t630 - t632;
+        let t784 = t635 - t365 - t306 * t342 - t634;
+        let t785 = t94 * t25.1 * t783 - t308 * t25.0 * t520;
+        let t786 = t94 * t25.1 * t784 - t308 * t25.0 * t521;
+        let t787 = t94 * t25.1 * t521 + t94 * t25.0 * t784;
+        let t788 = nalgebra::convert::<f64, T>(0.044_f64) * t522
+            - ((t94 * t25.1 * t520 + t94 * t25.0 * t783));
+        let t789 = t23.0 * t785;
+        let t790 = t24 * t23.1 * t787;
+        let t791 = t23.1 * t785 - t262 * t23.0 * t787;
+        let t792 = t23.1 * t786 - t308 * t23.0 * t522;
+        let t793 = t94 * t23.1 * t522 + t23.0 * t786;
+        let t794 = t22.0 * t791;
+        let t795 = t22.1 * t788;
+        let t796 = t22.1 * t792 + t22.0 * t787;
+        let t797 = t22.0 * t792 - t22.1 * t787;
+        let t798 = t18 * t797;
+        let t799 = t19 * t793;
+        let t800 = t21 * t796;
+        let t801 = t22.1 * t791 - t22.0 * t788 - t41 * t797;
+        let t802 = t789 + t790 + t798;
+        let t803 = t794 + t795 - t799 + t800;
+        let t804 = t20.1 * t801 - t20.0 * t802;
+        let t805 = t20.1 * t796 - t20.0 * t793;
+        let t806 = t20.0 * t796 + t20.1 * t793;
+        let t807 = t794 + t795 - t799 + t800 + t18 * t806;
+        let t808 = t798 - ((t20.0 * t801 + t20.1 * t802));
+        let t809 = t17.1 * t805 - t17.0 * t797;
+        let t810 = t17.0 * t805 + t17.1 * t797;
+        let t811 = t17.0 * t804 + t17.1 * t807 + t16 * t809;
         (
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
             t792,
             t793,
             t794,
@@ -12803,2035 +9754,206 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t809,
             t810,
             t811,
-            t812,
-            t813,
-            t814,
-            t815,
-            t816,
-            t817,
-            t818,
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
-            t825,
-            t826,
-            t827,
         )
     };
-    let (
-        t828,
-        t829,
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
-        t837,
-        t838,
-        t839,
-        t840,
-        t841,
-        t842,
-        t843,
-        t844,
-        t845,
-        t846,
-        t847,
-        t848,
-        t849,
-        t850,
-        t851,
-        t852,
-        t853,
-        t854,
-        t855,
-        t856,
-        t857,
-        t858,
-        t859,
-        t860,
-        t861,
-        t862,
-        t863,
-    ) = {
-        let t828 = t710 - t618 - t709 - t824 + t826 + t827;
-        let t829 = t197 * t539 - t63 * t819 + t199 * t538
-            - t61 * (t617 - t616 + t692 - t811 + t815 + t817);
-        let t830 = t61 * t828 - t200 * t538 - nu[1] * t63 * t200;
-        let t831 = t63 * t828 - t200 * t539 + nu[1] * t61 * t200;
-        let t832 = t617 - t616 - t619 + t692 - t811 + t815 + t817;
-        let t833 = t693 - t812 + t816 + t818;
-        let t834 = t710 - t709 - t824 + t826 + t827;
-        let t835 = nu[3] * t61 * t65.1 * t203 - t65.0 * t203 * t538 + t61 * t65.0 * t833
-            - t65.0 * t202 * t548 - nu[3] * t64 * t65.1 * t202 - t64 * t65.0 * t832;
-        let t836 = t65.0 * t204 * t548 + nu[3] * t64 * t65.1 * t204 + t64 * t65.0 * t834
-            + nu[3] * t65.0 * t203 - t65.1 * t833 - nu[1] * t206;
-        let t837 = t65.1 * t832 - nu[3] * t65.0 * t202 + t65.0 * t204 * t538
-            - nu[3] * t61 * t65.1 * t204 - t61 * t65.0 * t834 + nu[1] * t205;
-        let t838 = t617 - t616 + t692 - t727 - t811 + t815 + t817;
-        let t839 = t690 + t691 + t693 - t729 - t812 + t816 + t818;
-        let t840 = t710 - t618 - t709 - t731 - t824 + t826 + t827;
-        let t841 = t209 * t594 - t73 * t839 - t208 * t596 - t75 * t838;
-        let t842 = t210 * t596 + t75 * t840 - nu[3] * t65.1 * t71.0 * t209
-            - nu[4] * t65.0 * t71.1 * t209 - t65.0 * t71.0 * t839 - nu[1] * t212;
-        let t843 = nu[3] * t65.1 * t71.0 * t208 + nu[4] * t65.0 * t71.1 * t208
-            + t65.0 * t71.0 * t838 - t210 * t594 + t73 * t840 + nu[1] * t211;
-        let t844 = t88 * t695;
-        let t845 = t88 * t697;
-        let t846 = t88 * t712;
-        let t847 = (t617 - t616 + t692 - t811 + t844);
-        let t848 = t617 - t616 + t692 - t811 + t815 + t817 - t847;
-        let t849 = (t690 + t691 + t693 - t812 + t845);
-        let t850 = t690 + t691 + t693 - t812 + t816 + t818 - t849;
-        let t851 = (t710 - t618 - t709 - t824 + t846);
-        let t852 = t710 - t618 - t709 - t824 + t826 + t827 - t851;
-        let t853 = t217 * t695 + t83 * t850 - t215 * t697 - t85 * t848;
-        let t854 = t219 * t697 + t85 * t852 - t217 * t712 - t87 * t850 - nu[1] * t221;
-        let t855 = t215 * t712 + t87 * t848 - t219 * t695 - t83 * t852 + nu[1] * t220;
-        let t856 = t197 * t821;
-        let t857 = t195 * t822;
-        let t858 = t199 * t822;
-        let t859 = t63 * t200 * t822;
-        let t860 = t206 * t822;
-        let t861 = t212 * t822;
-        let t862 = t221 * t822;
-        let t863 = t197 * t823;
-        (
-            t828,
-            t829,
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
-            t836,
-            t837,
-            t838,
-            t839,
-            t840,
-            t841,
-            t842,
-            t843,
-            t844,
-            t845,
-            t846,
-            t847,
-            t848,
-            t849,
-            t850,
-            t851,
-            t852,
-            t853,
-            t854,
-            t855,
-            t856,
-            t857,
-            t858,
-            t859,
-            t860,
-            t861,
-            t862,
-            t863,
-        )
-    };
-    let (
-        t864,
-        t865,
-        t866,
-        t867,
-        t868,
-        t869,
-        t870,
-        t871,
-        t872,
-        t873,
-        t874,
-        t875,
-        t876,
-        t877,
-        t878,
-        t879,
-        t880,
-        t881,
-        t882,
-        t883,
-        t884,
-        t885,
-        t886,
-        t887,
-        t888,
-        t889,
-        t890,
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
-        t896,
-        t897,
-        t898,
-        t899,
-    ) = {
-        let t864 = t197 * t830;
-        let t865 = t197 * t836;
-        let t866 = t197 * t842;
-        let t867 = t197 * t854;
-        let t868 = nu[1] * t100 + nu[2] * t100 + nu[3] * t102 - nu[4] * t81.0 * t95.1
-            + nu[5] * t95.0;
-        let t869 = nu[1] * t101 + nu[2] * t101 + nu[3] * t103 + nu[4] * t81.0 * t95.0
-            + nu[5] * t95.1;
-        let t870 = nu[6] + t746 + t747 + t748 + t750;
-        let t871 = t32 * t869;
-        let t872 = t35 * t870;
-        let t873 = t33 * t868;
-        let t874 = t311 * t870;
-        let t875 = t33 * t869;
-        let t876 = t32 * t870;
-        let t877 = t526 * t868;
-        let t878 = t312 * t869;
-        let t879 = t35 * t868;
-        let t880 = nalgebra::convert::<f64, T>(0.0341733_f64) * t870;
-        let t881 = t31 * t869;
-        let t882 = t311 * t868;
-        let t883 = t34 * t870;
-        let t884 = t526 * t869;
-        let t885 = t525 * t868;
-        let t886 = t527 * t869;
-        let t887 = t312 * t870;
-        let t888 = t36 * t868;
-        let t889 = t876 + t878 - t337 * (t874 + t875 + (t876 + t878));
-        let t890 = t337
-            * ((t873 + t880) - t873 + nalgebra::convert::<f64, T>(0.00039258_f64) * t869
-                - nalgebra::convert::<f64, T>(0.02069709_f64) * t870) - t873 - t880;
-        let t891 = t881 - t882
-            + t337
-                * (t36 * t869 - ((t32 * t868 + t34 * t869 + t872)) - t526 * t870
-                    - ((t881 - t882)));
-        let t892 = t883 - t884
-            + t337
-                * (t31 * t870 - ((t35 * t869 - t873 + t36 * t870)) + t312 * t868
-                    - ((t883 - t884)));
-        let t893 = t879 - t874 + t337 * (t876 - t877 - ((t879 - t874)));
-        let t894 = t871 - t885
-            + t337
-                * (t871 - ((t871 - t885))
-                    + nalgebra::convert::<f64, T>(0.025358489999999997_f64) * t868
-                    - nalgebra::convert::<f64, T>(0.00562166_f64) * t870);
-        let t895 = t872 - t886
-            + t337
-                * (t872 - ((t872 - t886))
-                    + nalgebra::convert::<f64, T>(0.00343656_f64) * t868
-                    - nalgebra::convert::<f64, T>(0.004661399999999996_f64) * t869);
-        let t896 = t887 + t888
-            + t337
-                * (t34 * t868 - ((t31 * t868 + t871 - t33 * t870)) - t311 * t869
-                    - ((t887 + t888)));
-        let t897 = t337 * (t878 + t879 + (t875 + t877));
-        let t898 = t897 - t875 - t877;
-        let t899 = t95.1 * t711 + nu[6] * t86 * t95.0 + nu[3] * t65.1 * t71.0 * t95.0
-            + nu[4] * t65.0 * t71.1 * t95.0 + nu[6] * t65.0 * t71.0 * t95.1;
-        (
-            t864,
-            t865,
-            t866,
-            t867,
-            t868,
-            t869,
-            t870,
-            t871,
-            t872,
-            t873,
-            t874,
-            t875,
-            t876,
-            t877,
-            t878,
-            t879,
-            t880,
-            t881,
-            t882,
-            t883,
-            t884,
-            t885,
-            t886,
-            t887,
-            t888,
-            t889,
-            t890,
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
-            t896,
-            t897,
-            t898,
-            t899,
-        )
-    };
-    let (
-        t900,
-        t901,
-        t902,
-        t903,
-        t904,
-        t905,
-        t906,
-        t907,
-        t908,
-        t909,
-        t910,
-        t911,
-        t912,
-        t913,
-        t914,
-        t915,
-        t916,
-        t917,
-        t918,
-        t919,
-        t920,
-        t921,
-        t922,
-        t923,
-        t924,
-        t925,
-        t926,
-        t927,
-        t928,
-        t929,
-        t930,
-        t931,
-        t932,
-        t933,
-        t934,
-        t935,
-    ) = {
-        let t900 = t33 * t899;
-        let t901 = t35 * t825;
-        let t902 = t36 * t712;
-        let t903 = t100 * t895;
-        let t904 = t101 * t896;
-        let t905 = t87 * t898;
-        let t906 = t31 * t899 + t32 * t825 - t33 * t712 + t100 * t889 + t101 * t890
-            + t87 * t891;
-        let t907 = t32 * t899 + t34 * t825 + t35 * t712 + t100 * t892 + t101 * t893
-            + t87 * t894;
-        let t908 = t901 - t900 + t902 + t903 + t904 + t905;
-        let t909 = t100 * t906;
-        let t910 = t101 * t907;
-        let t911 = t87 * t908;
-        let t912 = t102 * t906;
-        let t913 = t103 * t907;
-        let t914 = t71.0 * t81.0 * t908;
-        let t915 = t81.0 * t95.1 * t906;
-        let t916 = t81.0 * t95.0 * t907;
-        let t917 = t81.1 * t908;
-        let t918 = t95.0 * t906;
-        let t919 = t95.1 * t907;
-        let t920 = nu[4] * t71.1 * t81.1 * t95.1 - nu[5] * t71.0 * t81.0 * t95.1
-            - nu[6] * t71.0 * t81.1 * t95.0 - nu[4] * t71.0 * t95.0
-            + nu[6] * t71.1 * t95.1;
-        let t921 = nu[5] * t71.0 * t81.0 * t95.0 - nu[4] * t71.1 * t81.1 * t95.0
-            - nu[6] * t71.0 * t81.1 * t95.1 - nu[4] * t71.0 * t95.1
-            - nu[6] * t71.1 * t95.0;
-        let t922 = t33 * t920;
-        let t923 = t35 * t921;
-        let t924 = t36 * t796;
-        let t925 = t102 * t895;
-        let t926 = t103 * t896;
-        let t927 = t71.0 * t81.0 * t898;
-        let t928 = t31 * t920 + t32 * t921 - t33 * t796 + t102 * t889 + t103 * t890
-            + t71.0 * t81.0 * t891;
-        let t929 = t32 * t920 + t34 * t921 + t35 * t796 + t102 * t892 + t103 * t893
-            + t71.0 * t81.0 * t894;
-        let t930 = t923 - t922 + t924 + t925 + t926 + t927;
-        let t931 = t100 * t928;
-        let t932 = t101 * t929;
-        let t933 = t87 * t930;
-        let t934 = nu[6] * t81.0 * t95.0 - nu[5] * t81.1 * t95.1;
-        let t935 = nu[5] * t81.1 * t95.0 + nu[6] * t81.0 * t95.1;
-        (
-            t900,
-            t901,
-            t902,
-            t903,
-            t904,
-            t905,
-            t906,
-            t907,
-            t908,
-            t909,
-            t910,
-            t911,
-            t912,
-            t913,
-            t914,
-            t915,
-            t916,
-            t917,
-            t918,
-            t919,
-            t920,
-            t921,
-            t922,
-            t923,
-            t924,
-            t925,
-            t926,
-            t927,
-            t928,
-            t929,
-            t930,
-            t931,
-            t932,
-            t933,
-            t934,
-            t935,
-        )
-    };
-    let (
-        t936,
-        t937,
-        t938,
-        t939,
-        t940,
-        t941,
-        t942,
-        t943,
-        t944,
-        t945,
-        t946,
-        t947,
-        t948,
-        t949,
-        t950,
-        t951,
-        t952,
-        t953,
-        t954,
-        t955,
-        t956,
-        t957,
-        t958,
-        t959,
-        t960,
-        t961,
-        t962,
-        t963,
-        t964,
-        t965,
-        t966,
-        t967,
-        t968,
-        t969,
-        t970,
-        t971,
-    ) = {
-        let t936 = t33 * t934;
-        let t937 = t35 * t935;
-        let t938 = t527 * nu[5] * t81.0;
-        let t939 = t81.0 * t95.1 * t895;
-        let t940 = t81.0 * t95.0 * t896;
-        let t941 = t81.1 * t898;
-        let t942 = t31 * t934 + t32 * t935 + t312 * nu[5] * t81.0 - t81.0 * t95.1 * t889
-            + t81.0 * t95.0 * t890 + t81.1 * t891;
-        let t943 = t32 * t934 + t34 * t935 - t526 * nu[5] * t81.0 - t81.0 * t95.1 * t892
-            + t81.0 * t95.0 * t893 + t81.1 * t894;
-        let t944 = t937 - t936 - t938 - t939 + t940 + t941;
-        let t945 = t100 * t942;
-        let t946 = t101 * t943;
-        let t947 = t87 * t944;
-        let t948 = t33 * nu[6] * t95.1;
-        let t949 = t526 * nu[6] * t95.0;
-        let t950 = t95.0 * t895;
-        let t951 = t95.1 * t896;
-        let t952 = t31 * nu[6] * t95.1 - t311 * nu[6] * t95.0 + t95.0 * t889
-            + t95.1 * t890;
-        let t953 = t32 * nu[6] * t95.1 - t525 * nu[6] * t95.0 + t95.0 * t892
-            + t95.1 * t893;
-        let t954 = t950 - t948 - t949 + t951;
-        let t955 = t100 * t952;
-        let t956 = t101 * t953;
-        let t957 = t87 * t954;
-        let t958 = t100 * t891;
-        let t959 = t101 * t894;
-        let t960 = t95.1 * t694 - nu[6] * t82 * t95.0 + t95.0 * t594
-            - nu[6] * t73 * t95.1;
-        let t961 = t95.1 * t696 - nu[6] * t84 * t95.0 + t95.0 * t596
-            + nu[6] * t75 * t95.1;
-        let t962 = t104.1 * t960 - nu[7] * t96 * t104.0 - t104.0 * t695
-            - nu[7] * t83 * t104.1;
-        let t963 = t104.0 * t960 + nu[7] * t96 * t104.1 + t104.1 * t695
-            - nu[7] * t83 * t104.0;
-        let t964 = t104.1 * t961 - nu[7] * t98 * t104.0 - t104.0 * t697
-            - nu[7] * t85 * t104.1;
-        let t965 = t104.0 * t961 + nu[7] * t98 * t104.1 + t104.1 * t697
-            - nu[7] * t85 * t104.0;
-        let t966 = t38 * t962;
-        let t967 = t39 * t963;
-        let t968 = t225 * t813;
-        let t969 = t38 * t964;
-        let t970 = t39 * t965;
-        let t971 = t225 * t814;
-        (
-            t936,
-            t937,
-            t938,
-            t939,
-            t940,
-            t941,
-            t942,
-            t943,
-            t944,
-            t945,
-            t946,
-            t947,
-            t948,
-            t949,
-            t950,
-            t951,
-            t952,
-            t953,
-            t954,
-            t955,
-            t956,
-            t957,
-            t958,
-            t959,
-            t960,
-            t961,
-            t962,
-            t963,
-            t964,
-            t965,
-            t966,
-            t967,
-            t968,
-            t969,
-            t970,
-            t971,
-        )
-    };
-    let (
-        t972,
-        t973,
-        t974,
-        t975,
-        t976,
-        t977,
-        t978,
-        t979,
-        t980,
-        t981,
-        t982,
-        t983,
-        t984,
-        t985,
-        t986,
-        t987,
-        t988,
-        t989,
-        t990,
-        t991,
-        t992,
-        t993,
-        t994,
-        t995,
-        t996,
-        t997,
-        t998,
-        t999,
-        t1000,
-        t1001,
-        t1002,
-        t1003,
-        t1004,
-        t1005,
-        t1006,
-        t1007,
-    ) = {
-        let t972 = t690 + t691 + t693 - t812 + t845 + t969 + t970 - t971;
-        let t973 = t972;
-        let t974 = t973 + nu[1] * t233;
-        let t975 = t617 - t616 + t692 - t811 + t844 + t966 + t967 - t968 - nu[1] * t234;
-        let t976 = t973 + nu[1] * t235;
-        let t977 = t104.1 * t899 - nu[7] * t100 * t104.0 - t104.0 * t712
-            - nu[7] * t87 * t104.1;
-        let t978 = t104.0 * t899 + nu[7] * t100 * t104.1 + t104.1 * t712
-            - nu[7] * t87 * t104.0;
-        let t979 = t38 * t977;
-        let t980 = t39 * t978;
-        let t981 = t225 * t825;
-        let t982 = t710 - t618 - t709 - t824 + t846 + t979 + t980 - t981;
-        let t983 = t234 * t539 - t63 * t972 + t235 * t538
-            - t61 * (t617 - t616 + t692 - t811 + t844 + t966 + t967 - t968);
-        let t984 = t61 * t982 - t236 * t538 - nu[1] * t63 * t236;
-        let t985 = t63 * t982 - t236 * t539 + nu[1] * t61 * t236;
-        let t986 = t617 - t616 - t619 + t692 - t811 + t844 + t966 + t967 - t968;
-        let t987 = t693 - t812 + t845 + t969 + t970 - t971;
-        let t988 = t710 - t709 - t824 + t846 + t979 + t980 - t981;
-        let t989 = nu[3] * t61 * t65.1 * t239 - t65.0 * t239 * t538 + t61 * t65.0 * t987
-            - t65.0 * t238 * t548 - nu[3] * t64 * t65.1 * t238 - t64 * t65.0 * t986;
-        let t990 = t65.0 * t240 * t548 + nu[3] * t64 * t65.1 * t240 + t64 * t65.0 * t988
-            + nu[3] * t65.0 * t239 - t65.1 * t987 - nu[1] * t242;
-        let t991 = t65.1 * t986 - nu[3] * t65.0 * t238 + t65.0 * t240 * t538
-            - nu[3] * t61 * t65.1 * t240 - t61 * t65.0 * t988 + nu[1] * t241;
-        let t992 = t617 - t616 + t692 - t727 - t811 + t844 + t966 + t967 - t968;
-        let t993 = t690 + t691 + t693 - t729 - t812 + t845 + t969 + t970 - t971;
-        let t994 = t710 - t618 - t709 - t731 - t824 + t846 + t979 + t980 - t981;
-        let t995 = t245 * t594 - t73 * t993 - t244 * t596 - t75 * t992;
-        let t996 = t246 * t596 + t75 * t994 - nu[3] * t65.1 * t71.0 * t245
-            - nu[4] * t65.0 * t71.1 * t245 - t65.0 * t71.0 * t993 - nu[1] * t248;
-        let t997 = nu[3] * t65.1 * t71.0 * t244 + nu[4] * t65.0 * t71.1 * t244
-            + t65.0 * t71.0 * t992 - t246 * t594 + t73 * t994 + nu[1] * t247;
-        let t998 = t617 - t616 + t692 - t811 + t844 - t847 + t966 + t967 - t968;
-        let t999 = t690 + t691 + t693 - t812 + t845 - t849 + t969 + t970 - t971;
-        let t1000 = t710 - t618 - t709 - t824 + t846 - t851 + t979 + t980 - t981;
-        let t1001 = t251 * t695 + t83 * t999 - t250 * t697 - t85 * t998;
-        let t1002 = t252 * t697 + t85 * t1000 - t251 * t712 - t87 * t999 - nu[1] * t254;
-        let t1003 = t250 * t712 + t87 * t998 - t252 * t695 - t83 * t1000 + nu[1] * t253;
-        let t1004 = t251 * t813 - t97 * t999 - t250 * t814 - t99 * t998;
-        let t1005 = t252 * t814 + t99 * t1000 - t251 * t825 - t101 * t999 - nu[1] * t257;
-        let t1006 = t250 * t825 + t101 * t998 - t252 * t813 + t97 * t1000 + nu[1] * t256;
-        let t1007 = t234 * t974;
-        (
-            t972,
-            t973,
-            t974,
-            t975,
-            t976,
-            t977,
-            t978,
-            t979,
-            t980,
-            t981,
-            t982,
-            t983,
-            t984,
-            t985,
-            t986,
-            t987,
-            t988,
-            t989,
-            t990,
-            t991,
-            t992,
-            t993,
-            t994,
-            t995,
-            t996,
-            t997,
-            t998,
-            t999,
-            t1000,
-            t1001,
-            t1002,
-            t1003,
-            t1004,
-            t1005,
-            t1006,
-            t1007,
-        )
-    };
-    let (
-        t1008,
-        t1009,
-        t1010,
-        t1011,
-        t1012,
-        t1013,
-        t1014,
-        t1015,
-        t1016,
-        t1017,
-        t1018,
-        t1019,
-        t1020,
-        t1021,
-        t1022,
-        t1023,
-        t1024,
-        t1025,
-        t1026,
-        t1027,
-        t1028,
-        t1029,
-        t1030,
-        t1031,
-        t1032,
-        t1033,
-        t1034,
-        t1035,
-        t1036,
-        t1037,
-        t1038,
-        t1039,
-        t1040,
-        t1041,
-        t1042,
-        t1043,
-    ) = {
-        let t1008 = t233 * t975;
-        let t1009 = t235 * t975;
-        let t1010 = t63 * t236 * t975;
-        let t1011 = t242 * t975;
-        let t1012 = t248 * t975;
-        let t1013 = t254 * t975;
-        let t1014 = t257 * t975;
-        let t1015 = t234 * t976;
-        let t1016 = t234 * t984;
-        let t1017 = t234 * t990;
-        let t1018 = t234 * t996;
-        let t1019 = t234 * t1002;
-        let t1020 = t234 * t1005;
-        let t1021 = nu[1] * t109 + nu[2] * t109 + nu[3] * t111 - nu[4] * t113
-            + nu[5] * t95.0 * t104.1 - nu[6] * t104.0;
-        let t1022 = nu[1] * t110 + nu[2] * t110 + nu[3] * t112 + nu[4] * t114
-            + nu[5] * t95.0 * t104.0 + nu[6] * t104.1;
-        let t1023 = nu[1] * t101 + nu[2] * t101 + nu[3] * t103 + nu[4] * t81.0 * t95.0
-            + nu[5] * t95.1 + nu[7];
-        let t1024 = t41 * t1022;
-        let t1025 = t44 * t1023;
-        let t1026 = t42 * t1021;
-        let t1027 = t317 * t1023;
-        let t1028 = t42 * t1022;
-        let t1029 = t41 * t1023;
-        let t1030 = t314 * t1021;
-        let t1031 = t313 * t1022;
-        let t1032 = t44 * t1021;
-        let t1033 = t316 * t1023;
-        let t1034 = t40 * t1022;
-        let t1035 = t317 * t1021;
-        let t1036 = t43 * t1023;
-        let t1037 = t314 * t1022;
-        let t1038 = t528 * t1021;
-        let t1039 = t315 * t1022;
-        let t1040 = t313 * t1023;
-        let t1041 = t45 * t1021;
-        let t1042 = t1029 - t1031 + t337 * (t1028 - t1027 - ((t1029 - t1031)));
-        let t1043 = t1026 + t1033
-            + t337
-                * (t1026 - ((t1026 + t1033))
-                    - nalgebra::convert::<f64, T>(0.000271182_f64) * t1022
-                    - nalgebra::convert::<f64, T>(0.0004919099999999999_f64) * t1023);
-        (
-            t1008,
-            t1009,
-            t1010,
-            t1011,
-            t1012,
-            t1013,
-            t1014,
-            t1015,
-            t1016,
-            t1017,
-            t1018,
-            t1019,
-            t1020,
-            t1021,
-            t1022,
-            t1023,
-            t1024,
-            t1025,
-            t1026,
-            t1027,
-            t1028,
-            t1029,
-            t1030,
-            t1031,
-            t1032,
-            t1033,
-            t1034,
-            t1035,
-            t1036,
-            t1037,
-            t1038,
-            t1039,
-            t1040,
-            t1041,
-            t1042,
-            t1043,
-        )
-    };
-    let (
-        t1044,
-        t1045,
-        t1046,
-        t1047,
-        t1048,
-        t1049,
-        t1050,
-        t1051,
-        t1052,
-        t1053,
-        t1054,
-        t1055,
-        t1056,
-        t1057,
-        t1058,
-        t1059,
-        t1060,
-        t1061,
-        t1062,
-        t1063,
-        t1064,
-        t1065,
-        t1066,
-        t1067,
-        t1068,
-        t1069,
-        t1070,
-        t1071,
-        t1072,
-        t1073,
-        t1074,
-        t1075,
-        t1076,
-        t1077,
-        t1078,
-        t1079,
-    ) = {
-        let t1044 = t1034 + t1035
-            + t337
-                * (t45 * t1022 - ((t43 * t1022 - t41 * t1021 + t1025)) - t314 * t1023
-                    - ((t1034 + t1035)));
-        let t1045 = t1037 - t1036
-            - t337
-                * ((t1026 - t44 * t1022 - t45 * t1023) + t40 * t1023 + t313 * t1021
-                    + (t1037 - t1036));
-        let t1046 = t337 * (t1029 + t1030 + (t1027 + t1032)) - t1027 - t1032;
-        let t1047 = t337
-            * ((t1024 + t1038) - t1024
-                - nalgebra::convert::<f64, T>(0.0026766999999999997_f64) * t1021
-                - nalgebra::convert::<f64, T>(0.001177404_f64) * t1023) - t1024 - t1038;
-        let t1048 = t1025 - t1039
-            + t337
-                * (t1025 - ((t1025 - t1039))
-                    - nalgebra::convert::<f64, T>(0.000522998_f64) * t1021
-                    + nalgebra::convert::<f64, T>(0.00218479_f64) * t1022);
-        let t1049 = t1040 + t1041
-            + t337
-                * (t317 * t1022 - ((t40 * t1021 - t1024 - t42 * t1023)) + t43 * t1021
-                    - ((t1040 + t1041)));
-        let t1050 = t337 * (t1031 + t1032 + (t1028 + t1030));
-        let t1051 = t1028 + t1030 - t1050;
-        let t1052 = t101 * t1051;
-        let t1053 = t40 * t977 - t41 * t978 - t313 * t825 + t109 * t1042 + t110 * t1043
-            - t101 * t1044;
-        let t1054 = t43 * t978 - t41 * t977 + t314 * t825 + t109 * t1045 + t110 * t1046
-            - t101 * t1047;
-        let t1055 = t42 * t977 - t44 * t978 - t315 * t825 + t109 * t1048 + t110 * t1049
-            - t101 * t1051;
-        let t1056 = t109 * t1053;
-        let t1057 = t110 * t1054;
-        let t1058 = t101 * t1055;
-        let t1059 = t111 * t1053;
-        let t1060 = t112 * t1054;
-        let t1061 = t103 * t1055;
-        let t1062 = t113 * t1053;
-        let t1063 = t114 * t1054;
-        let t1064 = t81.0 * t95.0 * t1055;
-        let t1065 = t95.0 * t104.1 * t1053;
-        let t1066 = t95.0 * t104.0 * t1054;
-        let t1067 = t95.1 * t1055;
-        let t1068 = t104.0 * t1053;
-        let t1069 = t104.1 * t1054;
-        let t1070 = t1055;
-        let t1071 = t104.1 * t920 - nu[7] * t102 * t104.0
-            - nu[4] * t71.1 * t81.0 * t104.0 - nu[5] * t71.0 * t81.1 * t104.0
-            - nu[7] * t71.0 * t81.0 * t104.1;
-        let t1072 = t104.0 * t920 + nu[7] * t102 * t104.1
-            + nu[4] * t71.1 * t81.0 * t104.1 + nu[5] * t71.0 * t81.1 * t104.1
-            - nu[7] * t71.0 * t81.0 * t104.0;
-        let t1073 = t40 * t1071 - t41 * t1072 - t313 * t921 + t111 * t1042 + t112 * t1043
-            - t103 * t1044;
-        let t1074 = t43 * t1072 - t41 * t1071 + t314 * t921 + t111 * t1045 + t112 * t1046
-            - t103 * t1047;
-        let t1075 = t42 * t1071 - t44 * t1072 - t315 * t921 + t111 * t1048 + t112 * t1049
-            - t103 * t1051;
-        let t1076 = t109 * t1073;
-        let t1077 = t110 * t1074;
-        let t1078 = t101 * t1075;
-        let t1079 = nu[6] * t81.0 * t95.0 * t104.1 - nu[5] * t81.1 * t95.1 * t104.1
-            + nu[7] * t81.0 * t95.1 * t104.0 + nu[5] * t81.0 * t104.0
-            - nu[7] * t81.1 * t104.1;
-        (
-            t1044,
-            t1045,
-            t1046,
-            t1047,
-            t1048,
-            t1049,
-            t1050,
-            t1051,
-            t1052,
-            t1053,
-            t1054,
-            t1055,
-            t1056,
-            t1057,
-            t1058,
-            t1059,
-            t1060,
-            t1061,
-            t1062,
-            t1063,
-            t1064,
-            t1065,
-            t1066,
-            t1067,
-            t1068,
-            t1069,
-            t1070,
-            t1071,
-            t1072,
-            t1073,
-            t1074,
-            t1075,
-            t1076,
-            t1077,
-            t1078,
-            t1079,
-        )
-    };
-    let (
-        t1080,
-        t1081,
-        t1082,
-        t1083,
-        t1084,
-        t1085,
-        t1086,
-        t1087,
-        t1088,
-        t1089,
-        t1090,
-        t1091,
-        t1092,
-        t1093,
-        t1094,
-        t1095,
-        t1096,
-        t1097,
-        t1098,
-        t1099,
-        t1100,
-        t1101,
-        t1102,
-        t1103,
-        t1104,
-        t1105,
-        t1106,
-        t1107,
-        t1108,
-        t1109,
-        t1110,
-        t1111,
-        t1112,
-        t1113,
-        t1114,
-        t1115,
-    ) = {
-        let t1080 = nu[6] * t81.0 * t95.0 * t104.0 - nu[5] * t81.1 * t95.1 * t104.0
-            - nu[7] * t81.0 * t95.1 * t104.1 - nu[5] * t81.0 * t104.1
-            - nu[7] * t81.1 * t104.0;
-        let t1081 = nu[5] * t81.1 * t95.0 + nu[6] * t81.0 * t95.1;
-        let t1082 = t40 * t1079 - t41 * t1080 - t42 * t1081 - t113 * t1042 + t114 * t1043
-            - t81.0 * t95.0 * t1044;
-        let t1083 = t43 * t1080 - t41 * t1079 + t44 * t1081 - t113 * t1045 + t114 * t1046
-            - t81.0 * t95.0 * t1047;
-        let t1084 = t42 * t1079 - t44 * t1080 - t45 * t1081 - t113 * t1048 + t114 * t1049
-            - t81.0 * t95.0 * t1051;
-        let t1085 = t109 * t1082;
-        let t1086 = t110 * t1083;
-        let t1087 = t101 * t1084;
-        let t1088 = nu[6] * t95.1 * t104.1 - nu[7] * t95.0 * t104.0;
-        let t1089 = nu[6] * t95.1 * t104.0 + nu[7] * t95.0 * t104.1;
-        let t1090 = t40 * t1088 - t41 * t1089 + t42 * nu[6] * t95.0
-            + t95.0 * t104.1 * t1042 + t95.0 * t104.0 * t1043 - t95.1 * t1044;
-        let t1091 = t43 * t1089 - t41 * t1088 - t44 * nu[6] * t95.0
-            + t95.0 * t104.1 * t1045 + t95.0 * t104.0 * t1046 - t95.1 * t1047;
-        let t1092 = t42 * t1088 - t44 * t1089 + t45 * nu[6] * t95.0
-            + t95.0 * t104.1 * t1048 + t95.0 * t104.0 * t1049 - t95.1 * t1051;
-        let t1093 = t109 * t1090;
-        let t1094 = t110 * t1091;
-        let t1095 = t101 * t1092;
-        let t1096 = t317 * nu[7] * t104.0 - t316 * nu[7] * t104.1 - t104.0 * t1042
-            + t104.1 * t1043;
-        let t1097 = t317 * nu[7] * t104.1 - t528 * nu[7] * t104.0 - t104.0 * t1045
-            + t104.1 * t1046;
-        let t1098 = t314 * nu[7] * t104.0 - t313 * nu[7] * t104.1 - t104.0 * t1048
-            + t104.1 * t1049;
-        let t1099 = t109 * t1096;
-        let t1100 = t110 * t1097;
-        let t1101 = t101 * t1098;
-        let t1102 = t109 * t1044;
-        let t1103 = t110 * t1047;
-        let t1104 = t115 * t962;
-        let t1105 = t115 * t964;
-        let t1106 = t47
-            * (t119.1 * t962 - nu[8] * t105 * t119.0 - t119.0 * t813
-                + nu[8] * t97 * t119.1);
-        let t1107 = t48
-            * (t119.0 * t962 + nu[8] * t105 * t119.1 + t119.1 * t813
-                + nu[8] * t97 * t119.0);
-        let t1108 = t261 * t963;
-        let t1109 = t47
-            * (t119.1 * t964 - nu[8] * t107 * t119.0 - t119.0 * t814
-                - nu[8] * t99 * t119.1);
-        let t1110 = t48
-            * (nu[8] * t99 * t119.0 - t119.0 * t964 - nu[8] * t107 * t119.1
-                - t119.1 * t814);
-        let t1111 = t261 * t965;
-        let t1112 = t690 + t691 + t693 - t812 + t845 + t1105 + t1109 + t1110 - t1111;
-        let t1113 = t1112;
-        let t1114 = t1113 + nu[1] * t269;
-        let t1115 = t617 - t616 + t692 - t811 + t844 + t1104 + t1106 - t1107 - t1108
-            - nu[1] * t270;
-        (
-            t1080,
-            t1081,
-            t1082,
-            t1083,
-            t1084,
-            t1085,
-            t1086,
-            t1087,
-            t1088,
-            t1089,
-            t1090,
-            t1091,
-            t1092,
-            t1093,
-            t1094,
-            t1095,
-            t1096,
-            t1097,
-            t1098,
-            t1099,
-            t1100,
-            t1101,
-            t1102,
-            t1103,
-            t1104,
-            t1105,
-            t1106,
-            t1107,
-            t1108,
-            t1109,
-            t1110,
-            t1111,
-            t1112,
-            t1113,
-            t1114,
-            t1115,
-        )
-    };
-    let (
-        t1116,
-        t1117,
-        t1118,
-        t1119,
-        t1120,
-        t1121,
-        t1122,
-        t1123,
-        t1124,
-        t1125,
-        t1126,
-        t1127,
-        t1128,
-        t1129,
-        t1130,
-        t1131,
-        t1132,
-        t1133,
-        t1134,
-        t1135,
-        t1136,
-        t1137,
-        t1138,
-        t1139,
-        t1140,
-        t1141,
-        t1142,
-        t1143,
-        t1144,
-        t1145,
-        t1146,
-        t1147,
-        t1148,
-        t1149,
-        t1150,
-        t1151,
-    ) = {
-        let t1116 = t1113 + nu[1] * t271;
-        let t1117 = t115 * t977;
-        let t1118 = t119.1 * t977 - nu[8] * t109 * t119.0 - t119.0 * t825
-            - nu[8] * t101 * t119.1;
-        let t1119 = nu[8] * t101 * t119.0 - t119.0 * t977 - nu[8] * t109 * t119.1
-            - t119.1 * t825;
-        let t1120 = t47 * t1118;
-        let t1121 = t48 * t1119;
-        let t1122 = t261 * t978;
-        let t1123 = t710 - t618 - t709 - t824 + t846 + t1117 + t1120 + t1121 - t1122;
-        let t1124 = t270 * t539 - t63 * t1112 + t271 * t538
-            - t61 * (t617 - t616 + t692 - t811 + t844 + t1104 + t1106 - t1107 - t1108);
-        let t1125 = t61 * t1123 - t272 * t538 - nu[1] * t63 * t272;
-        let t1126 = t63 * t1123 - t272 * t539 + nu[1] * t61 * t272;
-        let t1127 = t617 - t616 - t619 + t692 - t811 + t844 + t1104 + t1106 - t1107
-            - t1108;
-        let t1128 = t693 - t812 + t845 + t1105 + t1109 + t1110 - t1111;
-        let t1129 = t710 - t709 - t824 + t846 + t1117 + t1120 + t1121 - t1122;
-        let t1130 = nu[3] * t61 * t65.1 * t275 - t65.0 * t275 * t538
-            + t61 * t65.0 * t1128 - t65.0 * t274 * t548 - nu[3] * t64 * t65.1 * t274
-            - t64 * t65.0 * t1127;
-        let t1131 = t65.0 * t276 * t548 + nu[3] * t64 * t65.1 * t276
-            + t64 * t65.0 * t1129 + nu[3] * t65.0 * t275 - t65.1 * t1128 - nu[1] * t278;
-        let t1132 = t65.1 * t1127 - nu[3] * t65.0 * t274 + t65.0 * t276 * t538
-            - nu[3] * t61 * t65.1 * t276 - t61 * t65.0 * t1129 + nu[1] * t277;
-        let t1133 = t617 - t616 + t692 - t727 - t811 + t844 + t1104 + t1106 - t1107
-            - t1108;
-        let t1134 = t690 + t691 + t693 - t729 - t812 + t845 + t1105 + t1109 + t1110
-            - t1111;
-        let t1135 = t710 - t618 - t709 - t731 - t824 + t846 + t1117 + t1120 + t1121
-            - t1122;
-        let t1136 = t281 * t594 - t73 * t1134 - t280 * t596 - t75 * t1133;
-        let t1137 = t282 * t596 + t75 * t1135 - nu[3] * t65.1 * t71.0 * t281
-            - nu[4] * t65.0 * t71.1 * t281 - t65.0 * t71.0 * t1134 - nu[1] * t284;
-        let t1138 = nu[3] * t65.1 * t71.0 * t280 + nu[4] * t65.0 * t71.1 * t280
-            + t65.0 * t71.0 * t1133 - t282 * t594 + t73 * t1135 + nu[1] * t283;
-        let t1139 = t617 - t616 + t692 - t811 + t844 - t847 + t1104 + t1106 - t1107
-            - t1108;
-        let t1140 = t690 + t691 + t693 - t812 + t845 - t849 + t1105 + t1109 + t1110
-            - t1111;
-        let t1141 = t710 - t618 - t709 - t824 + t846 - t851 + t1117 + t1120 + t1121
-            - t1122;
-        let t1142 = t287 * t695 + t83 * t1140 - t286 * t697 - t85 * t1139;
-        let t1143 = t288 * t697 + t85 * t1141 - t287 * t712 - t87 * t1140 - nu[1] * t290;
-        let t1144 = t286 * t712 + t87 * t1139 - t288 * t695 - t83 * t1141 + nu[1] * t289;
-        let t1145 = t287 * t813 - t97 * t1140 - t286 * t814 - t99 * t1139;
-        let t1146 = t288 * t814 + t99 * t1141 - t287 * t825 - t101 * t1140
-            - nu[1] * t293;
-        let t1147 = t286 * t825 + t101 * t1139 - t288 * t813 + t97 * t1141
-            + nu[1] * t292;
-        let t1148 = t617 - t616 + t692 - t811 + t844 + t1104 + t1106 - t1107 - t1108
-            - ((t617 - t616 + t692 - t811 + t844 + t1104));
-        let t1149 = t690 + t691 + t693 - t812 + t845 + t1105 + t1109 + t1110 - t1111
-            - ((t690 + t691 + t693 - t812 + t845 + t1105));
-        let t1150 = t710 - t618 - t709 - t824 + t846 + t1117 + t1120 + t1121 - t1122
-            - ((t710 - t618 - t709 - t824 + t846 + t1117));
-        let t1151 = t295 * t965 - t296 * t963 - t106 * t1149 + t108 * t1148;
-        (
-            t1116,
-            t1117,
-            t1118,
-            t1119,
-            t1120,
-            t1121,
-            t1122,
-            t1123,
-            t1124,
-            t1125,
-            t1126,
-            t1127,
-            t1128,
-            t1129,
-            t1130,
-            t1131,
-            t1132,
-            t1133,
-            t1134,
-            t1135,
-            t1136,
-            t1137,
-            t1138,
-            t1139,
-            t1140,
-            t1141,
-            t1142,
-            t1143,
-            t1144,
-            t1145,
-            t1146,
-            t1147,
-            t1148,
-            t1149,
-            t1150,
-            t1151,
-        )
-    };
-    let (
-        t1152,
-        t1153,
-        t1154,
-        t1155,
-        t1156,
-        t1157,
-        t1158,
-        t1159,
-        t1160,
-        t1161,
-        t1162,
-        t1163,
-        t1164,
-        t1165,
-        t1166,
-        t1167,
-        t1168,
-        t1169,
-        t1170,
-        t1171,
-        t1172,
-        t1173,
-        t1174,
-        t1175,
-        t1176,
-        t1177,
-        t1178,
-        t1179,
-        t1180,
-        t1181,
-        t1182,
-        t1183,
-        t1184,
-        t1185,
-        t1186,
-        t1187,
-    ) = {
-        let t1152 = t296 * t978 - t297 * t965 - t108 * t1150 + t110 * t1149
-            - nu[1] * t299;
-        let t1153 = t297 * t963 - t295 * t978 - t110 * t1148 + t106 * t1150
-            + nu[1] * t298;
-        let t1154 = t270 * t1114;
-        let t1155 = t269 * t1115;
-        let t1156 = t271 * t1115;
-        let t1157 = t63 * t272 * t1115;
-        let t1158 = t278 * t1115;
-        let t1159 = t284 * t1115;
-        let t1160 = t290 * t1115;
-        let t1161 = t293 * t1115;
-        let t1162 = t299 * t1115;
-        let t1163 = t270 * t1116;
-        let t1164 = t270 * t1125;
-        let t1165 = t270 * t1131;
-        let t1166 = t270 * t1137;
-        let t1167 = t270 * t1143;
-        let t1168 = t270 * t1146;
-        let t1169 = t270 * t1152;
-        let t1170 = nu[1] * t120 + nu[2] * t120 + nu[3] * t122 - nu[4] * t124
-            + nu[5] * t126 - nu[6] * t104.0 * t119.1 - nu[7] * t119.0;
-        let t1171 = nu[4] * t125 - nu[1] * t121 - nu[2] * t121 - nu[3] * t123
-            - nu[5] * t127 + nu[6] * t104.0 * t119.0 - nu[7] * t119.1;
-        let t1172 = nu[8] - nu[1] * t110 - nu[2] * t110 - nu[3] * t112 - nu[4] * t114
-            - nu[5] * t95.0 * t104.0 - nu[6] * t104.1;
-        let t1173 = t50 * t1171;
-        let t1174 = t53 * t1172;
-        let t1175 = t51 * t1170;
-        let t1176 = t322 * t1172;
-        let t1177 = t51 * t1171;
-        let t1178 = t50 * t1172;
-        let t1179 = t319 * t1170;
-        let t1180 = t318 * t1171;
-        let t1181 = t53 * t1170;
-        let t1182 = t321 * t1172;
-        let t1183 = t49 * t1171;
-        let t1184 = t322 * t1170;
-        let t1185 = t52 * t1172;
-        let t1186 = t319 * t1171;
-        let t1187 = nalgebra::convert::<f64, T>(0.013093174309363294_f64) * t1170;
-        (
-            t1152,
-            t1153,
-            t1154,
-            t1155,
-            t1156,
-            t1157,
-            t1158,
-            t1159,
-            t1160,
-            t1161,
-            t1162,
-            t1163,
-            t1164,
-            t1165,
-            t1166,
-            t1167,
-            t1168,
-            t1169,
-            t1170,
-            t1171,
-            t1172,
-            t1173,
-            t1174,
-            t1175,
-            t1176,
-            t1177,
-            t1178,
-            t1179,
-            t1180,
-            t1181,
-            t1182,
-            t1183,
-            t1184,
-            t1185,
-            t1186,
-            t1187,
-        )
-    };
-    let (
-        t1188,
-        t1189,
-        t1190,
-        t1191,
-        t1192,
-        t1193,
-        t1194,
-        t1195,
-        t1196,
-        t1197,
-        t1198,
-        t1199,
-        t1200,
-        t1201,
-        t1202,
-        t1203,
-        t1204,
-        t1205,
-        t1206,
-        t1207,
-        t1208,
-        t1209,
-        t1210,
-        t1211,
-        t1212,
-        t1213,
-        t1214,
-        t1215,
-        t1216,
-        t1217,
-        t1218,
-        t1219,
-        t1220,
-        t1221,
-        t1222,
-        t1223,
-    ) = {
-        let t1188 = t320 * t1171;
-        let t1189 = t318 * t1172;
-        let t1190 = t54 * t1170;
-        let t1191 = t1180 - t1178 + t337 * (t1176 - t1177 - ((t1180 - t1178)));
-        let t1192 = t337
-            * ((t1175 + t1182) - t1175
-                + nalgebra::convert::<f64, T>(0.0015054176913982195_f64) * t1171
-                - nalgebra::convert::<f64, T>(0.005314728228786013_f64) * t1172) - t1175
-            - t1182;
-        let t1193 = t1183 + t1184
-            + t337
-                * (t54 * t1171 - ((t52 * t1171 - t50 * t1170 + t1174)) - t319 * t1172
-                    - ((t1183 + t1184)));
-        let t1194 = t1185 - t1186
-            + t337
-                * (t49 * t1172 - ((t53 * t1171 - t1175 + t54 * t1172)) + t318 * t1170
-                    - ((t1185 - t1186)));
-        let t1195 = t1176 + t1181 - t337 * (t1178 + t1179 + (t1176 + t1181));
-        let t1196 = t337
-            * ((t1173 + t1187) - t1173
-                + nalgebra::convert::<f64, T>(0.008511612083274736_f64) * t1170
-                - nalgebra::convert::<f64, T>(0.0032251290816079146_f64) * t1172) - t1173
-            - t1187;
-        let t1197 = t1174 - t1188
-            + t337
-                * (t1174 - ((t1174 - t1188))
-                    - nalgebra::convert::<f64, T>(0.0010752076633993672_f64) * t1170
-                    - nalgebra::convert::<f64, T>(0.003196883854488724_f64) * t1171);
-        let t1198 = t1189 + t1190
-            + t337
-                * (t322 * t1171 - ((t49 * t1170 - t1173 - t51 * t1172)) + t52 * t1170
-                    - ((t1189 + t1190)));
-        let t1199 = t337 * (t1180 + t1181 + (t1177 + t1179));
-        let t1200 = t1199 - t1177 - t1179;
-        let t1201 = t51 * t1118;
-        let t1202 = t53 * t1119;
-        let t1203 = t320 * t978;
-        let t1204 = t120 * t1197;
-        let t1205 = t121 * t1198;
-        let t1206 = t110 * t1200;
-        let t1207 = t49 * t1118 - t50 * t1119 + t318 * t978 + t120 * t1191 - t121 * t1192
-            - t110 * t1193;
-        let t1208 = t52 * t1119 - t50 * t1118 - t319 * t978 + t120 * t1194 - t121 * t1195
-            - t110 * t1196;
-        let t1209 = t1202 - t1201 - t1203 + t1204 - t1205 - t1206;
-        let t1210 = t120 * t1207;
-        let t1211 = t121 * t1208;
-        let t1212 = t110 * t1209;
-        let t1213 = t122 * t1207;
-        let t1214 = t123 * t1208;
-        let t1215 = t112 * t1209;
-        let t1216 = t124 * t1207;
-        let t1217 = t125 * t1208;
-        let t1218 = t114 * t1209;
-        let t1219 = t126 * t1207;
-        let t1220 = t127 * t1208;
-        let t1221 = t95.0 * t104.0 * t1209;
-        let t1222 = t104.0 * t119.1 * t1207;
-        let t1223 = t104.0 * t119.0 * t1208;
-        (
-            t1188,
-            t1189,
-            t1190,
-            t1191,
-            t1192,
-            t1193,
-            t1194,
-            t1195,
-            t1196,
-            t1197,
-            t1198,
-            t1199,
-            t1200,
-            t1201,
-            t1202,
-            t1203,
-            t1204,
-            t1205,
-            t1206,
-            t1207,
-            t1208,
-            t1209,
-            t1210,
-            t1211,
-            t1212,
-            t1213,
-            t1214,
-            t1215,
-            t1216,
-            t1217,
-            t1218,
-            t1219,
-            t1220,
-            t1221,
-            t1222,
-            t1223,
-        )
-    };
-    let (
-        t1224,
-        t1225,
-        t1226,
-        t1227,
-        t1228,
-        t1229,
-        t1230,
-        t1231,
-        t1232,
-        t1233,
-        t1234,
-        t1235,
-        t1236,
-        t1237,
-        t1238,
-        t1239,
-        t1240,
-        t1241,
-        t1242,
-        t1243,
-        t1244,
-        t1245,
-        t1246,
-        t1247,
-        t1248,
-        t1249,
-        t1250,
-        t1251,
-        t1252,
-        t1253,
-        t1254,
-        t1255,
-        t1256,
-        t1257,
-        t1258,
-        t1259,
-    ) = {
-        let t1224 = t104.1 * t1209;
-        let t1225 = t119.0 * t1207;
-        let t1226 = t119.1 * t1208;
-        let t1227 = t119.1 * t1071 - nu[8] * t111 * t119.0 - t119.0 * t921
-            - nu[8] * t103 * t119.1;
-        let t1228 = nu[8] * t103 * t119.0 - t119.0 * t1071 - nu[8] * t111 * t119.1
-            - t119.1 * t921;
-        let t1229 = t51 * t1227;
-        let t1230 = t53 * t1228;
-        let t1231 = t320 * t1072;
-        let t1232 = t122 * t1197;
-        let t1233 = t123 * t1198;
-        let t1234 = t112 * t1200;
-        let t1235 = t49 * t1227 - t50 * t1228 + t318 * t1072 + t122 * t1191
-            - t123 * t1192 - t112 * t1193;
-        let t1236 = t52 * t1228 - t50 * t1227 - t319 * t1072 + t122 * t1194
-            - t123 * t1195 - t112 * t1196;
-        let t1237 = t1230 - t1229 - t1231 + t1232 - t1233 - t1234;
-        let t1238 = t120 * t1235;
-        let t1239 = t121 * t1236;
-        let t1240 = t110 * t1237;
-        let t1241 = t119.1 * t1079 + nu[8] * t113 * t119.0
-            - nu[5] * t81.1 * t95.0 * t119.0 - nu[6] * t81.0 * t95.1 * t119.0
-            - nu[8] * t81.0 * t95.0 * t119.1;
-        let t1242 = nu[8] * t113 * t119.1 - t119.0 * t1079
-            - nu[5] * t81.1 * t95.0 * t119.1 - nu[6] * t81.0 * t95.1 * t119.1
-            + nu[8] * t81.0 * t95.0 * t119.0;
-        let t1243 = t51 * t1241;
-        let t1244 = t53 * t1242;
-        let t1245 = t320 * t1080;
-        let t1246 = t124 * t1197;
-        let t1247 = t125 * t1198;
-        let t1248 = t114 * t1200;
-        let t1249 = t49 * t1241 - t50 * t1242 + t318 * t1080 - t124 * t1191
-            + t125 * t1192 - t114 * t1193;
-        let t1250 = t52 * t1242 - t50 * t1241 - t319 * t1080 - t124 * t1194
-            + t125 * t1195 - t114 * t1196;
-        let t1251 = t1244 - t1243 - t1245 - t1246 + t1247 - t1248;
-        let t1252 = t120 * t1249;
-        let t1253 = t121 * t1250;
-        let t1254 = t110 * t1251;
-        let t1255 = nu[6] * t95.1 * t104.1 * t119.1 - nu[7] * t95.0 * t104.0 * t119.1
-            - nu[8] * t95.0 * t104.1 * t119.0 + nu[6] * t95.0 * t119.0
-            - nu[8] * t95.1 * t119.1;
-        let t1256 = nu[7] * t95.0 * t104.0 * t119.0 - nu[6] * t95.1 * t104.1 * t119.0
-            - nu[8] * t95.0 * t104.1 * t119.1 + nu[6] * t95.0 * t119.1
-            + nu[8] * t95.1 * t119.0;
-        let t1257 = nu[6] * t95.1 * t104.0 + nu[7] * t95.0 * t104.1;
-        let t1258 = t51 * t1255;
-        let t1259 = t53 * t1256;
-        (
-            t1224,
-            t1225,
-            t1226,
-            t1227,
-            t1228,
-            t1229,
-            t1230,
-            t1231,
-            t1232,
-            t1233,
-            t1234,
-            t1235,
-            t1236,
-            t1237,
-            t1238,
-            t1239,
-            t1240,
-            t1241,
-            t1242,
-            t1243,
-            t1244,
-            t1245,
-            t1246,
-            t1247,
-            t1248,
-            t1249,
-            t1250,
-            t1251,
-            t1252,
-            t1253,
-            t1254,
-            t1255,
-            t1256,
-            t1257,
-            t1258,
-            t1259,
-        )
-    };
-    let (
-        t1260,
-        t1261,
-        t1262,
-        t1263,
-        t1264,
-        t1265,
-        t1266,
-        t1267,
-        t1268,
-        t1269,
-        t1270,
-        t1271,
-        t1272,
-        t1273,
-        t1274,
-        t1275,
-        t1276,
-        t1277,
-        t1278,
-        t1279,
-        t1280,
-        t1281,
-        t1282,
-        t1283,
-        t1284,
-        t1285,
-        t1286,
-        t1287,
-        t1288,
-        t1289,
-        t1290,
-        t1291,
-        t1292,
-        t1293,
-        t1294,
-        t1295,
-    ) = {
-        let t1260 = t54 * t1257;
-        let t1261 = t126 * t1197;
-        let t1262 = t127 * t1198;
-        let t1263 = t95.0 * t104.0 * t1200;
-        let t1264 = t49 * t1255 - t50 * t1256 + t51 * t1257 + t126 * t1191 - t127 * t1192
-            - t95.0 * t104.0 * t1193;
-        let t1265 = t52 * t1256 - t50 * t1255 - t53 * t1257 + t126 * t1194 - t127 * t1195
-            - t95.0 * t104.0 * t1196;
-        let t1266 = t1259 - t1258 - t1260 + t1261 - t1262 - t1263;
-        let t1267 = t120 * t1264;
-        let t1268 = t121 * t1265;
-        let t1269 = t110 * t1266;
-        let t1270 = nu[8] * t104.0 * t119.0 - nu[7] * t104.1 * t119.1;
-        let t1271 = nu[7] * t104.1 * t119.0 + nu[8] * t104.0 * t119.1;
-        let t1272 = t51 * t1270;
-        let t1273 = t53 * t1271;
-        let t1274 = t54 * nu[7] * t104.0;
-        let t1275 = t104.0 * t119.1 * t1197;
-        let t1276 = t104.0 * t119.0 * t1198;
-        let t1277 = t104.1 * t1200;
-        let t1278 = t49 * t1270 - t50 * t1271 - t51 * nu[7] * t104.0
-            - t104.0 * t119.1 * t1191 + t104.0 * t119.0 * t1192 - t104.1 * t1193;
-        let t1279 = t52 * t1271 - t50 * t1270 + t53 * nu[7] * t104.0
-            - t104.0 * t119.1 * t1194 + t104.0 * t119.0 * t1195 - t104.1 * t1196;
-        let t1280 = t1273 - t1272 + t1274 - t1275 + t1276 - t1277;
-        let t1281 = t120 * t1278;
-        let t1282 = t121 * t1279;
-        let t1283 = t110 * t1280;
-        let t1284 = t318 * nu[8] * t119.1;
-        let t1285 = t53 * nu[8] * t119.0;
-        let t1286 = t119.0 * t1197;
-        let t1287 = t119.1 * t1198;
-        let t1288 = t321 * nu[8] * t119.1 + t50 * nu[8] * t119.0 + t119.0 * t1191
-            + t119.1 * t1192;
-        let t1289 = t322 * nu[8] * t119.1 + t52 * nu[8] * t119.0 - t119.0 * t1194
-            - t119.1 * t1195;
-        let t1290 = t1284 + t1285 - t1286 - t1287;
-        let t1291 = t120 * t1288;
-        let t1292 = t121 * t1289;
-        let t1293 = t110 * t1290;
-        let t1294 = t120 * t1193;
-        let t1295 = t121 * t1196;
-        (
-            t1260,
-            t1261,
-            t1262,
-            t1263,
-            t1264,
-            t1265,
-            t1266,
-            t1267,
-            t1268,
-            t1269,
-            t1270,
-            t1271,
-            t1272,
-            t1273,
-            t1274,
-            t1275,
-            t1276,
-            t1277,
-            t1278,
-            t1279,
-            t1280,
-            t1281,
-            t1282,
-            t1283,
-            t1284,
-            t1285,
-            t1286,
-            t1287,
-            t1288,
-            t1289,
-            t1290,
-            t1291,
-            t1292,
-            t1293,
-            t1294,
-            t1295,
-        )
+    let (t812, t813, t814, t815, t816, t817) = {
+        let t812 = t14.0 * (t17.1 * t804 - t17.0 * t807 - t15 * t810);
+        let t813 = t14.1 * t808;
+        let t814 = t14.1 * t809 - t14.0 * t806;
+        let t815 = (t812 - t813);
+        let t816 = t12 * t814 - t13 * t810;
+        let t817 = t10 * (t13 * t814 + t12 * t810) - t815;
+        (t812, t813, t814, t815, t816, t817)
     };
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
     out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
-    out0[(0, 1)] = -t435;
-    out0[(0, 2)] = -t436;
-    out0[(0, 3)] = -t438;
-    out0[(0, 4)] = -t442;
-    out0[(0, 5)] = t449;
-    out0[(0, 6)] = t464;
-    out0[(0, 7)] = t484;
-    out0[(0, 8)] = t511;
-    out0[(1, 0)] = -t435;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t427 - t429
-        + nalgebra::convert::<f64, T>(0.24_f64) * t434;
-    out0[(1, 2)] = t529;
-    out0[(1, 3)] = -t439;
-    out0[(1, 4)] = t444;
-    out0[(1, 5)] = -t451;
-    out0[(1, 6)] = t466;
-    out0[(1, 7)] = t486;
-    out0[(1, 8)] = t513;
-    out0[(2, 0)] = -t436;
-    out0[(2, 1)] = t529;
-    out0[(2, 2)] = t331 + t427 - t429;
-    out0[(2, 3)] = -t430;
-    out0[(2, 4)] = -t441;
-    out0[(2, 5)] = -t448;
-    out0[(2, 6)] = t463;
-    out0[(2, 7)] = -t483;
-    out0[(2, 8)] = -t510;
-    out0[(3, 0)] = -t438;
-    out0[(3, 1)] = -t439;
-    out0[(3, 2)] = -t430;
-    out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t416 - t417
-        - t423;
-    out0[(3, 4)] = t530;
-    out0[(3, 5)] = t531;
-    out0[(3, 6)] = t532;
-    out0[(3, 7)] = t533;
-    out0[(3, 8)] = t534;
-    out0[(4, 0)] = -t442;
-    out0[(4, 1)] = t444;
-    out0[(4, 2)] = -t441;
-    out0[(4, 3)] = t530;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t396 - t402 + t404;
-    out0[(4, 5)] = -t403;
-    out0[(4, 6)] = t459;
-    out0[(4, 7)] = -t479;
-    out0[(4, 8)] = -t506;
-    out0[(5, 0)] = t449;
-    out0[(5, 1)] = -t451;
-    out0[(5, 2)] = -t448;
-    out0[(5, 3)] = t531;
-    out0[(5, 4)] = -t403;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t375 - t383 - t384
-        - t385;
-    out0[(5, 6)] = t535;
-    out0[(5, 7)] = t536;
-    out0[(5, 8)] = t537;
-    out0[(6, 0)] = t464;
-    out0[(6, 1)] = t466;
-    out0[(6, 2)] = t463;
-    out0[(6, 3)] = t532;
-    out0[(6, 4)] = t459;
-    out0[(6, 5)] = t535;
-    out0[(6, 6)] = t332 + t357 - t364;
-    out0[(6, 7)] = -t365;
-    out0[(6, 8)] = -t492;
-    out0[(7, 0)] = t484;
-    out0[(7, 1)] = t486;
-    out0[(7, 2)] = -t483;
-    out0[(7, 3)] = t533;
-    out0[(7, 4)] = -t479;
-    out0[(7, 5)] = t536;
-    out0[(7, 6)] = -t365;
-    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t345 + t347;
-    out0[(7, 8)] = -t346;
-    out0[(8, 0)] = t511;
-    out0[(8, 1)] = t513;
-    out0[(8, 2)] = -t510;
-    out0[(8, 3)] = t534;
-    out0[(8, 4)] = -t506;
-    out0[(8, 5)] = t537;
-    out0[(8, 6)] = -t492;
-    out0[(8, 7)] = -t346;
-    out0[(8, 8)] = t335;
+    out0[(0, 1)] = -t208;
+    out0[(0, 2)] = -t209;
+    out0[(0, 3)] = -t211;
+    out0[(0, 4)] = -t216;
+    out0[(0, 5)] = t223;
+    out0[(0, 6)] = t238;
+    out0[(0, 7)] = t258;
+    out0[(0, 8)] = t286;
+    out0[(1, 0)] = -t208;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t200 - t202
+        + t7 * t207;
+    out0[(1, 2)] = t310;
+    out0[(1, 3)] = -t212;
+    out0[(1, 4)] = t217;
+    out0[(1, 5)] = -t224;
+    out0[(1, 6)] = t239;
+    out0[(1, 7)] = t259;
+    out0[(1, 8)] = t287;
+    out0[(2, 0)] = -t209;
+    out0[(2, 1)] = t310;
+    out0[(2, 2)] = t51 + t200 - t202;
+    out0[(2, 3)] = -t203;
+    out0[(2, 4)] = -t215;
+    out0[(2, 5)] = -t222;
+    out0[(2, 6)] = t237;
+    out0[(2, 7)] = -t257;
+    out0[(2, 8)] = -t285;
+    out0[(3, 0)] = -t211;
+    out0[(3, 1)] = -t212;
+    out0[(3, 2)] = -t203;
+    out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t181 - t188
+        - t189;
+    out0[(3, 4)] = t311;
+    out0[(3, 5)] = t312;
+    out0[(3, 6)] = t313;
+    out0[(3, 7)] = t314;
+    out0[(3, 8)] = t315;
+    out0[(4, 0)] = -t216;
+    out0[(4, 1)] = t217;
+    out0[(4, 2)] = -t215;
+    out0[(4, 3)] = t311;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t160 - t166 + t169;
+    out0[(4, 5)] = -t167;
+    out0[(4, 6)] = t232;
+    out0[(4, 7)] = -t252;
+    out0[(4, 8)] = -t280;
+    out0[(5, 0)] = t223;
+    out0[(5, 1)] = -t224;
+    out0[(5, 2)] = -t222;
+    out0[(5, 3)] = t312;
+    out0[(5, 4)] = -t167;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t138 - t146 - t147
+        - t149;
+    out0[(5, 6)] = t316;
+    out0[(5, 7)] = t317;
+    out0[(5, 8)] = t318;
+    out0[(6, 0)] = t238;
+    out0[(6, 1)] = t239;
+    out0[(6, 2)] = t237;
+    out0[(6, 3)] = t313;
+    out0[(6, 4)] = t232;
+    out0[(6, 5)] = t316;
+    out0[(6, 6)] = t76 + t120 - t127;
+    out0[(6, 7)] = -t128;
+    out0[(6, 8)] = -t266;
+    out0[(7, 0)] = t258;
+    out0[(7, 1)] = t259;
+    out0[(7, 2)] = -t257;
+    out0[(7, 3)] = t314;
+    out0[(7, 4)] = -t252;
+    out0[(7, 5)] = t317;
+    out0[(7, 6)] = -t128;
+    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t106 + t109;
+    out0[(7, 8)] = -t107;
+    out0[(8, 0)] = t286;
+    out0[(8, 1)] = t287;
+    out0[(8, 2)] = -t285;
+    out0[(8, 3)] = t315;
+    out0[(8, 4)] = -t280;
+    out0[(8, 5)] = t318;
+    out0[(8, 6)] = -t266;
+    out0[(8, 7)] = -t107;
+    out0[(8, 8)] = t90;
     let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out1[(0, 1)] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1] - t0 * t541
-        - t3 * t554 - t11 * t605 - t21 * t706 - t29 * t821 - t37 * t974 - t46 * t1114;
-    out1[(0, 2)] = -(t0 * t543 + t3 * t556 + t11 * t607 + t21 * t708 + t29 * t823
-        + t37 * t976 + t46 * t1116);
-    out1[(0, 3)] = t11 * t614 - t3 * t557 + t21 * t719 + t29 * t830 + t37 * t984
-        + t46 * t1125;
-    out1[(0, 4)] = t11 * t624 + t21 * t725 + t29 * t836 + t37 * t990 + t46 * t1131;
-    out1[(0, 5)] = t21 * t734 + t29 * t842 + t37 * t996 + t46 * t1137;
-    out1[(0, 6)] = t29 * t854 + t37 * t1002 + t46 * t1143;
-    out1[(0, 7)] = t37 * t1005 + t46 * t1146;
-    out1[(0, 8)] = t46 * t1152;
-    out1[(1, 0)] = nu[1]
-        * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t432 - t433);
-    out1[(1, 1)] = t0 * (t545 - t544) + t3 * (t559 + t560) - t589 - t590
-        + t11 * (t626 + t627) - t674 + t675 + t676 + t21 * (t736 + t737) - t786 + t787
-        - t788 + t29 * (t856 + t857) + t909 + t910 + t911 + t37 * (t1007 + t1008) + t1056
-        + t1057 - t1058 + t46 * (t1154 + t1155) + t1210 - t1211 - t1212;
-    out1[(1, 2)] = t0 * (t545 - t547) + t3 * (t560 + t563) - t589 - t590
-        + t11 * (t627 + t631) - t674 + t675 + t676 + t21 * (t737 + t742) - t786 + t787
-        - t788 + t29 * (t857 + t863) + t909 + t910 + t911 + t37 * (t1008 + t1015) + t1056
-        + t1057 - t1058 + t46 * (t1155 + t1163) + t1210 - t1211 - t1212;
-    out1[(1, 3)] = t3 * (t564 + t135 * t558) - t591 - t592 + t11 * (t145 * t615 - t632)
-        - t685 + t686 + t687 + t21 * (t170 * t720 - t743) - t800 + t801 - t802
-        + t29 * (t195 * t831 - t864) + t931 + t932 + t933 + t37 * (t233 * t985 - t1016)
-        + t1076 + t1077 - t1078 + t46 * (t269 * t1126 - t1164) + t1238 - t1239 - t1240;
-    out1[(1, 4)] = t11 * (t145 * t625 - t633) + t671 - t688 + t689
-        + t21 * (t170 * t726 - t744) - t806 + t807 - t808 + t29 * (t195 * t837 - t865)
-        + t945 + t946 + t947 + t37 * (t233 * t991 - t1017) + t1085 + t1086 - t1087
-        + t46 * (t269 * t1132 - t1165) + t1252 - t1253 - t1254;
-    out1[(1, 5)] = t21 * (t170 * t735 - t745) + t782 + t809 - t810
-        + t29 * (t195 * t843 - t866) + t955 + t956 + t957 + t37 * (t233 * t997 - t1018)
-        + t1093 + t1094 - t1095 + t46 * (t269 * t1138 - t1166) + t1267 - t1268 - t1269;
-    out1[(1, 6)] = t29 * (t195 * t855 - t867) + t905 + t958 + t959
-        + t37 * (t233 * t1003 - t1019) + t1099 + t1100 - t1101
-        + t46 * (t269 * t1144 - t1167) + t1281 - t1282 - t1283;
-    out1[(1, 7)] = t37 * (t233 * t1006 - t1020) + t1052 - t1102 - t1103
-        + t46 * (t269 * t1147 - t1168) - t1291 - t1292 - t1293;
-    out1[(1, 8)] = t46 * (t269 * t1153 - t1169) - t1206 + t1294 - t1295;
-    out1[(2, 0)] = nu[1] * t434;
-    out1[(2, 1)] = t0 * (t546 - t544) + t3 * (t559 + t561) - t589 - t590
-        + t11 * (t626 + t628) - t674 + t675 + t676 + t21 * (t736 + t738) - t786 + t787
-        - t788 + t29 * (t856 + t858) + t909 + t910 + t911 + t37 * (t1007 + t1009) + t1056
-        + t1057 - t1058 + t46 * (t1154 + t1156) + t1210 - t1211 - t1212;
-    out1[(2, 2)] = t0 * (t546 - t547) + t3 * (t561 + t563) - t589 - t590
-        + t11 * (t628 + t631) - t674 + t675 + t676 + t21 * (t738 + t742) - t786 + t787
-        - t788 + t29 * (t858 + t863) + t909 + t910 + t911 + t37 * (t1009 + t1015) + t1056
-        + t1057 - t1058 + t46 * (t1156 + t1163) + t1210 - t1211 - t1212;
-    out1[(2, 3)] = t3 * (t564 + t133 * t558) - t591 - t592 + t11 * (t148 * t615 - t632)
-        - t685 + t686 + t687 + t21 * (t172 * t720 - t743) - t800 + t801 - t802
-        + t29 * (t199 * t831 - t864) + t931 + t932 + t933 + t37 * (t235 * t985 - t1016)
-        + t1076 + t1077 - t1078 + t46 * (t271 * t1126 - t1164) + t1238 - t1239 - t1240;
-    out1[(2, 4)] = t11 * (t148 * t625 - t633) + t671 - t688 + t689
-        + t21 * (t172 * t726 - t744) - t806 + t807 - t808 + t29 * (t199 * t837 - t865)
-        + t945 + t946 + t947 + t37 * (t235 * t991 - t1017) + t1085 + t1086 - t1087
-        + t46 * (t271 * t1132 - t1165) + t1252 - t1253 - t1254;
-    out1[(2, 5)] = t21 * (t172 * t735 - t745) + t782 + t809 - t810
-        + t29 * (t199 * t843 - t866) + t955 + t956 + t957 + t37 * (t235 * t997 - t1018)
-        + t1093 + t1094 - t1095 + t46 * (t271 * t1138 - t1166) + t1267 - t1268 - t1269;
-    out1[(2, 6)] = t29 * (t199 * t855 - t867) + t905 + t958 + t959
-        + t37 * (t235 * t1003 - t1019) + t1099 + t1100 - t1101
-        + t46 * (t271 * t1144 - t1167) + t1281 - t1282 - t1283;
-    out1[(2, 7)] = t37 * (t235 * t1006 - t1020) + t1052 - t1102 - t1103
-        + t46 * (t271 * t1147 - t1168) - t1291 - t1292 - t1293;
-    out1[(2, 8)] = t46 * (t271 * t1153 - t1169) - t1206 + t1294 - t1295;
-    out1[(3, 0)] = -(nu[1] * t64 * t437);
-    out1[(3, 1)] = t3 * (t562 - t130 * t61 * t65.1 * t554) - t585 - t586 - t587 - t588
-        + t11 * (t629 - t61 * t149 * t605) + t677 + t678
-        + t21 * (t739 - t61 * t173 * t706) + t789 + t790 - t791
-        + t29 * (t859 - t61 * t200 * t821) + t912 + t913 + t914
-        + t37 * (t1010 - t61 * t236 * t974) + t1059 + t1060 - t1061
-        + t46 * (t1157 - t61 * t272 * t1114) + t1213 - t1214 - t1215;
-    out1[(3, 2)] = t3 * (t562 - t130 * t61 * t65.1 * t556) - t585 - t586 - t587 - t588
-        + t11 * (t629 - t61 * t149 * t607) + t677 + t678
-        + t21 * (t739 - t61 * t173 * t708) + t789 + t790 - t791
-        + t29 * (t859 - t61 * t200 * t823) + t912 + t913 + t914
-        + t37 * (t1010 - t61 * t236 * t976) + t1059 + t1060 - t1061
-        + t46 * (t1157 - t61 * t272 * t1116) + t1213 - t1214 - t1215;
-    out1[(3, 3)] = t3
-        * (t2 * t63 * t65.1 * t558 - t130 * t61 * t65.1 * t557
-            - (t63 * t134 + t61 * t133)
-                * (t134 * t539 - t63 * t552 + t133 * t538 - t61 * (t550 - t549 + t551)))
-        - t571 - t573 + t337 * (t574 + t575 + (t571 + t573))
-        + t11 * (t61 * t149 * t614 + t63 * t149 * t615 - t150 * t613) + t71.0 * t683
-        + t71.1 * t684 + t21 * (t61 * t173 * t719 + t63 * t173 * t720 - t174 * t718)
-        + t71.0 * t81.1 * t797 + t71.0 * t81.0 * t798 - t71.1 * t799
-        + t29 * (t61 * t200 * t830 + t63 * t200 * t831 - t201 * t829) + t102 * t928
-        + t103 * t929 + t71.0 * t81.0 * t930
-        + t37 * (t61 * t236 * t984 + t63 * t236 * t985 - t237 * t983) + t111 * t1073
-        + t112 * t1074 - t103 * t1075
-        + t46 * (t61 * t272 * t1125 + t63 * t272 * t1126 - t273 * t1124) + t122 * t1235
-        - t123 * t1236 - t112 * t1237;
-    out1[(3, 4)] = t11 * (t61 * t149 * t624 + t63 * t149 * t625 - t150 * t623)
-        + t71.0 * t657 + t71.1 * t660
-        + t21 * (t61 * t173 * t725 + t63 * t173 * t726 - t174 * t724)
-        + t71.0 * t81.1 * t803 + t71.0 * t81.0 * t804 - t71.1 * t805
-        + t29 * (t61 * t200 * t836 + t63 * t200 * t837 - t201 * t835) + t102 * t942
-        + t103 * t943 + t71.0 * t81.0 * t944
-        + t37 * (t61 * t236 * t990 + t63 * t236 * t991 - t237 * t989) + t111 * t1082
-        + t112 * t1083 - t103 * t1084
-        + t46 * (t61 * t272 * t1131 + t63 * t272 * t1132 - t273 * t1130) + t122 * t1249
-        - t123 * t1250 - t112 * t1251;
-    out1[(3, 5)] = t21 * (t61 * t173 * t734 + t63 * t173 * t735 - t174 * t733)
-        + t71.1 * t780 - t71.0 * t81.1 * t773 - t71.0 * t81.0 * t776
-        + t29 * (t61 * t200 * t842 + t63 * t200 * t843 - t201 * t841) + t102 * t952
-        + t103 * t953 + t71.0 * t81.0 * t954
-        + t37 * (t61 * t236 * t996 + t63 * t236 * t997 - t237 * t995) + t111 * t1090
-        + t112 * t1091 - t103 * t1092
-        + t46 * (t61 * t272 * t1137 + t63 * t272 * t1138 - t273 * t1136) + t122 * t1264
-        - t123 * t1265 - t112 * t1266;
-    out1[(3, 6)] = t29 * (t61 * t200 * t854 + t63 * t200 * t855 - t201 * t853) + t927
-        + t102 * t891 + t103 * t894
-        + t37 * (t61 * t236 * t1002 + t63 * t236 * t1003 - t237 * t1001) + t111 * t1096
-        + t112 * t1097 - t103 * t1098
-        + t46 * (t61 * t272 * t1143 + t63 * t272 * t1144 - t273 * t1142) + t122 * t1278
-        - t123 * t1279 - t112 * t1280;
-    out1[(3, 7)] = t37 * (t61 * t236 * t1005 + t63 * t236 * t1006 - t237 * t1004)
-        + t103 * t1051 - t111 * t1044 - t112 * t1047
-        + t46 * (t61 * t272 * t1146 + t63 * t272 * t1147 - t273 * t1145) - t122 * t1288
-        - t123 * t1289 - t112 * t1290;
-    out1[(3, 8)] = t46 * (t61 * t272 * t1152 + t63 * t272 * t1153 - t273 * t1151) - t1234
-        + t122 * t1193 - t123 * t1196;
-    out1[(4, 0)] = nu[1] * t443;
-    out1[(4, 1)] = t11 * (t630 - t157 * t605) - t666 - t667 - t668 - t669 + t670 + t671
-        + t21 * (t740 - t178 * t706) - t792 + t793 + t29 * (t860 - t205 * t821) - t915
-        + t916 + t917 + t37 * (t1011 - t241 * t974) - t1062 + t1063 - t1064
-        + t46 * (t1158 - t277 * t1114) - t1216 + t1217 - t1218;
-    out1[(4, 2)] = t11 * (t630 - t157 * t607) - t666 - t667 - t668 - t669 + t670 + t671
-        + t21 * (t740 - t178 * t708) - t792 + t793 + t29 * (t860 - t205 * t823) - t915
-        + t916 + t917 + t37 * (t1011 - t241 * t976) - t1062 + t1063 - t1064
-        + t46 * (t1158 - t277 * t1116) - t1216 + t1217 - t1218;
-    out1[(4, 3)] = t11 * (t157 * t614 + t158 * t615 + t159 * t613) - t679 + t680 + t681
-        + t682 + t21 * (t178 * t719 + t179 * t720 + t180 * t718) - t81.0 * t797
-        + t81.1 * t798 + t29 * (t205 * t830 + t206 * t831 + t207 * t829)
-        - t81.0 * t95.1 * t928 + t81.0 * t95.0 * t929 + t81.1 * t930
-        + t37 * (t241 * t984 + t242 * t985 + t243 * t983) - t113 * t1073 + t114 * t1074
-        - t81.0 * t95.0 * t1075 + t46 * (t277 * t1125 + t278 * t1126 + t279 * t1124)
-        - t124 * t1235 + t125 * t1236 - t114 * t1237;
-    out1[(4, 4)] = t11 * (t157 * t624 + t158 * t625 + t159 * t623) - t641 + t643 + t663
-        + t21 * (t178 * t725 + t179 * t726 + t180 * t724) - t81.0 * t803 + t81.1 * t804
-        + t29 * (t205 * t836 + t206 * t837 + t207 * t835) - t81.0 * t95.1 * t942
-        + t81.0 * t95.0 * t943 + t81.1 * t944
-        + t37 * (t241 * t990 + t242 * t991 + t243 * t989) - t113 * t1082 + t114 * t1083
-        - t81.0 * t95.0 * t1084 + t46 * (t277 * t1131 + t278 * t1132 + t279 * t1130)
-        - t124 * t1249 + t125 * t1250 - t114 * t1251;
-    out1[(4, 5)] = t21 * (t178 * t734 + t179 * t735 + t180 * t733) + t81.0 * t773
-        - t81.1 * t776 + t29 * (t205 * t842 + t206 * t843 + t207 * t841)
-        - t81.0 * t95.1 * t952 + t81.0 * t95.0 * t953 + t81.1 * t954
-        + t37 * (t241 * t996 + t242 * t997 + t243 * t995) - t113 * t1090 + t114 * t1091
-        - t81.0 * t95.0 * t1092 + t46 * (t277 * t1137 + t278 * t1138 + t279 * t1136)
-        - t124 * t1264 + t125 * t1265 - t114 * t1266;
-    out1[(4, 6)] = t29 * (t205 * t854 + t206 * t855 + t207 * t853) + t941
-        - t81.0 * t95.1 * t891 + t81.0 * t95.0 * t894
-        + t37 * (t241 * t1002 + t242 * t1003 + t243 * t1001) - t113 * t1096
-        + t114 * t1097 - t81.0 * t95.0 * t1098
-        + t46 * (t277 * t1143 + t278 * t1144 + t279 * t1142) - t124 * t1278
-        + t125 * t1279 - t114 * t1280;
-    out1[(4, 7)] = t37 * (t241 * t1005 + t242 * t1006 + t243 * t1004)
-        + t81.0 * t95.0 * t1051 + t113 * t1044 - t114 * t1047
-        + t46 * (t277 * t1146 + t278 * t1147 + t279 * t1145) + t124 * t1288
-        + t125 * t1289 - t114 * t1290;
-    out1[(4, 8)] = t46 * (t277 * t1152 + t278 * t1153 + t279 * t1151) - t1248
-        - t124 * t1193 + t125 * t1196;
-    out1[(5, 0)] = -(nu[1] * t450);
-    out1[(5, 1)] = t21 * (t741 - t187 * t706) - t794 + t29 * (t861 - t211 * t821) + t918
-        + t919 + t37 * (t1012 - t247 * t974) + t1065 + t1066 - t1067
-        + t46 * (t1159 - t283 * t1114) + t1219 - t1220 - t1221;
-    out1[(5, 2)] = t21 * (t741 - t187 * t708) - t794 + t29 * (t861 - t211 * t823) + t918
-        + t919 + t37 * (t1012 - t247 * t976) + t1065 + t1066 - t1067
-        + t46 * (t1159 - t283 * t1116) + t1219 - t1220 - t1221;
-    out1[(5, 3)] = t21 * (t187 * t719 + t188 * t720 - t189 * t718) - t799
-        + t29 * (t211 * t830 + t212 * t831 - t213 * t829) + t95.0 * t928 + t95.1 * t929
-        + t37 * (t247 * t984 + t248 * t985 - t249 * t983) + t95.0 * t104.1 * t1073
-        + t95.0 * t104.0 * t1074 - t95.1 * t1075
-        + t46 * (t283 * t1125 + t284 * t1126 - t285 * t1124) + t126 * t1235
-        - t127 * t1236 - t95.0 * t104.0 * t1237;
-    out1[(5, 4)] = t21 * (t187 * t725 + t188 * t726 - t189 * t724) - t805
-        + t29 * (t211 * t836 + t212 * t837 - t213 * t835) + t95.0 * t942 + t95.1 * t943
-        + t37 * (t247 * t990 + t248 * t991 - t249 * t989) + t95.0 * t104.1 * t1082
-        + t95.0 * t104.0 * t1083 - t95.1 * t1084
-        + t46 * (t283 * t1131 + t284 * t1132 - t285 * t1130) + t126 * t1249
-        - t127 * t1250 - t95.0 * t104.0 * t1251;
-    out1[(5, 5)] = t21 * (t187 * t734 + t188 * t735 - t189 * t733) - t757 - t759 + t779
-        + t29 * (t211 * t842 + t212 * t843 - t213 * t841) + t95.0 * t952 + t95.1 * t953
-        + t37 * (t247 * t996 + t248 * t997 - t249 * t995) + t95.0 * t104.1 * t1090
-        + t95.0 * t104.0 * t1091 - t95.1 * t1092
-        + t46 * (t283 * t1137 + t284 * t1138 - t285 * t1136) + t126 * t1264
-        - t127 * t1265 - t95.0 * t104.0 * t1266;
-    out1[(5, 6)] = t29 * (t211 * t854 + t212 * t855 - t213 * t853) + t95.0 * t891
-        + t95.1 * t894 + t37 * (t247 * t1002 + t248 * t1003 - t249 * t1001)
-        + t95.0 * t104.1 * t1096 + t95.0 * t104.0 * t1097 - t95.1 * t1098
-        + t46 * (t283 * t1143 + t284 * t1144 - t285 * t1142) + t126 * t1278
-        - t127 * t1279 - t95.0 * t104.0 * t1280;
-    out1[(5, 7)] = t37 * (t247 * t1005 + t248 * t1006 - t249 * t1004) + t95.1 * t1051
-        - t95.0 * t104.1 * t1044 - t95.0 * t104.0 * t1047
-        + t46 * (t283 * t1146 + t284 * t1147 - t285 * t1145) - t126 * t1288
-        - t127 * t1289 - t95.0 * t104.0 * t1290;
-    out1[(5, 8)] = t46 * (t283 * t1152 + t284 * t1153 - t285 * t1151) - t1263
-        + t126 * t1193 - t127 * t1196;
-    out1[(6, 0)] = nu[1] * t465;
-    out1[(6, 1)] = t29 * (t862 - t220 * t821) - t900 + t901 + t902 + t903 + t904 + t905
-        + t37 * (t1013 - t253 * t974) - t1068 + t1069 + t46 * (t1160 - t289 * t1114)
-        - t1222 + t1223 - t1224;
-    out1[(6, 2)] = t29 * (t862 - t220 * t823) - t900 + t901 + t902 + t903 + t904 + t905
-        + t37 * (t1013 - t253 * t976) - t1068 + t1069 + t46 * (t1160 - t289 * t1116)
-        - t1222 + t1223 - t1224;
-    out1[(6, 3)] = t29 * (t220 * t830 + t221 * t831 + t222 * t829) - t922 + t923 + t924
-        + t925 + t926 + t927 + t37 * (t253 * t984 + t254 * t985 + t255 * t983)
-        - t104.0 * t1073 + t104.1 * t1074
-        + t46 * (t289 * t1125 + t290 * t1126 + t291 * t1124) - t104.0 * t119.1 * t1235
-        + t104.0 * t119.0 * t1236 - t104.1 * t1237;
-    out1[(6, 4)] = t29 * (t220 * t836 + t221 * t837 + t222 * t835) - t936 + t937 - t938
-        - t939 + t940 + t941 + t37 * (t253 * t990 + t254 * t991 + t255 * t989)
-        - t104.0 * t1082 + t104.1 * t1083
-        + t46 * (t289 * t1131 + t290 * t1132 + t291 * t1130) - t104.0 * t119.1 * t1249
-        + t104.0 * t119.0 * t1250 - t104.1 * t1251;
-    out1[(6, 5)] = t29 * (t220 * t842 + t221 * t843 + t222 * t841) - t948 - t949 + t950
-        + t951 + t37 * (t253 * t996 + t254 * t997 + t255 * t995) - t104.0 * t1090
-        + t104.1 * t1091 + t46 * (t289 * t1137 + t290 * t1138 + t291 * t1136)
-        - t104.0 * t119.1 * t1264 + t104.0 * t119.0 * t1265 - t104.1 * t1266;
-    out1[(6, 6)] = t29 * (t220 * t854 + t221 * t855 + t222 * t853) - t875 - t877 + t897
-        + t37 * (t253 * t1002 + t254 * t1003 + t255 * t1001) - t104.0 * t1096
-        + t104.1 * t1097 + t46 * (t289 * t1143 + t290 * t1144 + t291 * t1142)
-        - t104.0 * t119.1 * t1278 + t104.0 * t119.0 * t1279 - t104.1 * t1280;
-    out1[(6, 7)] = t37 * (t253 * t1005 + t254 * t1006 + t255 * t1004) + t104.0 * t1044
-        - t104.1 * t1047 + t46 * (t289 * t1146 + t290 * t1147 + t291 * t1145)
-        + t104.0 * t119.1 * t1288 + t104.0 * t119.0 * t1289 - t104.1 * t1290;
-    out1[(6, 8)] = t46 * (t289 * t1152 + t290 * t1153 + t291 * t1151) - t1277
-        - t104.0 * t119.1 * t1193 + t104.0 * t119.0 * t1196;
-    out1[(7, 0)] = nu[1] * t485;
-    out1[(7, 1)] = t37 * (t1014 - t256 * t974) - t1070 + t46 * (t1161 - t292 * t1114)
-        - t1225 - t1226;
-    out1[(7, 2)] = t37 * (t1014 - t256 * t976) - t1070 + t46 * (t1161 - t292 * t1116)
-        - t1225 - t1226;
-    out1[(7, 3)] = t37 * (t256 * t984 + t257 * t985 - t258 * t983) - t1075
-        + t46 * (t292 * t1125 + t293 * t1126 - t294 * t1124) - t119.0 * t1235
-        - t119.1 * t1236;
-    out1[(7, 4)] = t37 * (t256 * t990 + t257 * t991 - t258 * t989) - t1084
-        + t46 * (t292 * t1131 + t293 * t1132 - t294 * t1130) - t119.0 * t1249
-        - t119.1 * t1250;
-    out1[(7, 5)] = t37 * (t256 * t996 + t257 * t997 - t258 * t995) - t1092
-        + t46 * (t292 * t1137 + t293 * t1138 - t294 * t1136) - t119.0 * t1264
-        - t119.1 * t1265;
-    out1[(7, 6)] = t37 * (t256 * t1002 + t257 * t1003 - t258 * t1001) - t1098
-        + t46 * (t292 * t1143 + t293 * t1144 - t294 * t1142) - t119.0 * t1278
-        - t119.1 * t1279;
-    out1[(7, 7)] = t37 * (t256 * t1005 + t257 * t1006 - t258 * t1004) + t1028 + t1030
-        - t1050 + t46 * (t292 * t1146 + t293 * t1147 - t294 * t1145) + t119.0 * t1288
-        - t119.1 * t1289;
-    out1[(7, 8)] = t46 * (t292 * t1152 + t293 * t1153 - t294 * t1151) - t119.0 * t1193
-        - t119.1 * t1196;
-    out1[(8, 0)] = nu[1] * t512;
-    out1[(8, 1)] = t46 * (t1162 - t298 * t1114) - t1201 + t1202 - t1203 + t1204 - t1205
-        - t1206;
-    out1[(8, 2)] = t46 * (t1162 - t298 * t1116) - t1201 + t1202 - t1203 + t1204 - t1205
-        - t1206;
-    out1[(8, 3)] = t46 * (t298 * t1125 + t299 * t1126 + t300 * t1124) - t1229 + t1230
-        - t1231 + t1232 - t1233 - t1234;
-    out1[(8, 4)] = t46 * (t298 * t1131 + t299 * t1132 + t300 * t1130) - t1243 + t1244
-        - t1245 - t1246 + t1247 - t1248;
-    out1[(8, 5)] = t46 * (t298 * t1137 + t299 * t1138 + t300 * t1136) - t1258 + t1259
-        - t1260 + t1261 - t1262 - t1263;
-    out1[(8, 6)] = t46 * (t298 * t1143 + t299 * t1144 + t300 * t1142) - t1272 + t1273
-        + t1274 - t1275 + t1276 - t1277;
-    out1[(8, 7)] = t46 * (t298 * t1146 + t299 * t1147 + t300 * t1145) + t1284 + t1285
-        - t1286 - t1287;
-    out1[(8, 8)] = t46 * (t298 * t1152 + t299 * t1153 + t300 * t1151) - t1177 - t1179
-        + t1199;
+    out1[(0, 1)] = -(t94 * t683);
+    out1[(0, 2)] = t686;
+    out1[(0, 3)] = t692;
+    out1[(0, 4)] = t704;
+    out1[(0, 5)] = t722;
+    out1[(0, 6)] = t749;
+    out1[(0, 7)] = t781;
+    out1[(0, 8)] = t816;
+    out1[(1, 0)] = t308 * t683 - t368 - t509
+        + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t205 - t206);
+    out1[(1, 1)] = t94 * (t500 - t506 + t7 * t508);
+    out1[(1, 2)] = t687;
+    out1[(1, 3)] = t693;
+    out1[(1, 4)] = t705;
+    out1[(1, 5)] = t723;
+    out1[(1, 6)] = t750;
+    out1[(1, 7)] = t782;
+    out1[(1, 8)] = t817;
+    out1[(2, 0)] = t204 * t319 - t12 * t496 - t201 * t321 - t13 * t505 - t686;
+    out1[(2, 1)] = t500 - t506 + t10 * t508 - t687;
+    out1[(2, 2)] = t510;
+    out1[(2, 3)] = -t691;
+    out1[(2, 4)] = -t703;
+    out1[(2, 5)] = -t721;
+    out1[(2, 6)] = -t748;
+    out1[(2, 7)] = -t780;
+    out1[(2, 8)] = -t815;
+    out1[(3, 0)] = t210 * t319 + t12 * t523 - t692;
+    out1[(3, 1)] = t10 * t13 * t523 - t507 - t10 * t210 * t321 - t693;
+    out1[(3, 2)] = t688 - t507 + t689;
+    out1[(3, 3)] = t94 * (t472 - t498 - ((t474 - t473 + t475 - t476 - t477)));
+    out1[(3, 4)] = t700;
+    out1[(3, 5)] = t717;
+    out1[(3, 6)] = t744;
+    out1[(3, 7)] = t776;
+    out1[(3, 8)] = t811;
+    out1[(4, 0)] = t14.1 * t213 * t319 + nu[3] * t12 * t14.0 * t213 + t12 * t14.1 * t524
+        - t186 * t321 - t13 * t495 - t704;
+    out1[(4, 1)] = t10
+        * (nu[3] * t13 * t14.0 * t213 - t14.1 * t213 * t321 + t13 * t14.1 * t524
+            - t186 * t319 + t12 * t495) - t525 - t705;
+    out1[(4, 2)] = t701 - t512 - t525;
+    out1[(4, 3)] = t485 + t486 - t487 - t488 + t16 * t524 - t700;
+    out1[(4, 4)] = t94 * t467;
+    out1[(4, 5)] = t714;
+    out1[(4, 6)] = t741;
+    out1[(4, 7)] = t773;
+    out1[(4, 8)] = t808;
+    out1[(5, 0)] = t221 * t319 + t12 * t528 + t17.0 * t218 * t321
+        + nu[4] * t13 * t17.1 * t218 - t13 * t17.0 * t526 - t722;
+    out1[(5, 1)] = t10
+        * (t13 * t528 - t221 * t321 + t17.0 * t218 * t319 - nu[4] * t12 * t17.1 * t218
+            + t12 * t17.0 * t526) - t529 - t723;
+    out1[(5, 2)] = t718 - t529 - t719;
+    out1[(5, 3)] = nu[4] * t17.1 * t162 + t17.0 * t455 - nu[4] * t17.0 * t219
+        + t17.1 * t527 + t15 * nu[4] * t17.0 * t218 + t16 * t17.1 * t526 - t717;
+    out1[(5, 4)] = -(t465 + t714);
+    out1[(5, 5)] = t514;
+    out1[(5, 6)] = t736;
+    out1[(5, 7)] = t768;
+    out1[(5, 8)] = t803;
+    out1[(6, 0)] = t12 * t540 - t236 * t319 - t234 * t321 - t13 * t539 - t749;
+    out1[(6, 1)] = t10 * (t236 * t321 + t13 * t540 - t234 * t319 + t12 * t539) - t541
+        - t750;
+    out1[(6, 2)] = t745 - t541 - t746;
+    out1[(6, 3)] = t17.0 * t535 - nu[4] * t17.1 * t230 - nu[4] * t17.0 * t231
+        + t17.1 * t537 + t16 * t538 - t744;
+    out1[(6, 4)] = t531 - t536 - t741;
+    out1[(6, 5)] = t532 - t423 - t424 - t425 - t426 - t736;
+    out1[(6, 6)] = t94 * t406;
+    out1[(6, 7)] = -((t755 + t756));
+    out1[(6, 8)] = -((t789 + t790));
+    out1[(7, 0)] = t12 * t560 - t256 * t319 + t254 * t321 - t13 * t559 - t781;
+    out1[(7, 1)] = t10 * (t256 * t321 + t13 * t560 + t254 * t319 + t12 * t559) - t561
+        - t782;
+    out1[(7, 2)] = t777 - t561 - t778;
+    out1[(7, 3)] = nu[4] * t17.1 * t248 + t17.0 * t553 - nu[4] * t17.0 * t251
+        + t17.1 * t557 + t16 * t558 - t776;
+    out1[(7, 4)] = t547 - t546 - t556 - t773;
+    out1[(7, 5)] = t543 - t519 + t544 - t545 + t548 + t549 + t550 - t768;
+    out1[(7, 6)] = t755 - t408 + t756;
+    out1[(7, 7)] = -(t94 * t384);
+    out1[(7, 8)] = t788;
+    out1[(8, 0)] = t12 * t587 - t284 * t319 - t282 * t321 - t13 * t586 - t816;
+    out1[(8, 1)] = t10 * (t284 * t321 + t13 * t587 - t282 * t319 + t12 * t586) - t588
+        - t817;
+    out1[(8, 2)] = t812 - t588 - t813;
+    out1[(8, 3)] = nu[4] * t17.1 * t276 + t17.0 * t580 - nu[4] * t17.0 * t279
+        + t17.1 * t584 + t16 * t585 - t811;
+    out1[(8, 4)] = t574 - t583 - t808;
+    out1[(8, 5)] = t569 - t568 + t570 + t571 + t575 - t576 + t577 - t803;
+    out1[(8, 6)] = t789 - ((t564 - t563 - t565 - t566)) + t790;
+    out1[(8, 7)] = t382 - t788;
     let mut out2 = nalgebra::SVector::<T, 9>::zeros();
-    out2[3] = t324 * t65.0 * t424 - t514 * t65.1 * t421;
-    out2[4] = t324 * t65.0 * t71.1 * t407 + t324 * t65.0 * t71.0 * t406;
-    out2[5] = t387 * t515 - t386 * t516;
-    out2[6] = t366 * t517 + t363 * t518;
-    out2[7] = t349 * t519 - t348 * (t104.1 * t516 - t104.0 * t517);
-    out2[8] = t334 * (t119.1 * t519 + t119.0 * t518)
-        - t487 * (t119.1 * t518 - t119.0 * t519);
+    out2[3] = t31 * t14.0 * t191 - t288 * t14.1 * t186;
+    out2[4] = t31 * t14.0 * t17.1 * t172 + t31 * t14.0 * t17.0 * t171;
+    out2[5] = t151 * t289 - t150 * t290;
+    out2[6] = t129 * t291 + t126 * t292;
+    out2[7] = t111 * t293 - t110 * (t23.1 * t290 - t23.0 * t291);
+    out2[8] = t88 * (t25.1 * t293 + t25.0 * t292) - t260 * (t25.1 * t292 - t25.0 * t293);
     let mut out3 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out3[(0, 0)] = t520;
-    out3[(0, 1)] = t520;
+    out3[(0, 0)] = t294;
+    out3[(0, 1)] = t294;
     out3[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out3[(2, 2)] = T::one();
@@ -14842,8 +9964,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out3[(7, 7)] = T::one();
     out3[(8, 8)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 10, 9>::zeros();
-    out4[(0, 0)] = t323.1;
-    out4[(1, 0)] = t323.0;
+    out4[(0, 0)] = t30.1;
+    out4[(1, 0)] = t30.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

@@ -1174,51 +1174,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t25,
         t26,
         t27,
-        t28,
-        t29,
-        t30,
-        t31,
-        t32,
-        t33,
-        t34,
-        t35,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.0078_f64);
-        let t1 = nalgebra::convert::<f64, T>(4.97_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.0039_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.0021_f64);
+        let t0 = nalgebra::convert::<f64, T>(38.67_f64);
+        let t1 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t2 = nalgebra::convert::<f64, T>(10.13_f64);
+        let t3 = nalgebra::convert::<f64, T>(4.97_f64);
         let t4 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.0281_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t12 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.0393_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.0372_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t21 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.0532_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.1045_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.0283_f64);
-        let t28 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.0119_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.0416_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.0021_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.004_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.0294_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.0023_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.0001_f64);
+        let t6 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t7 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t8 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t9 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t10 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t13 = nalgebra::convert::<f64, T>(1.05_f64);
+        let t14 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.062_f64);
+        let t16 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t17 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t18 = crate::trig::sin_cos(q[4]);
+        let t19 = crate::trig::sin_cos(q[5]);
+        let t20 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t21 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t22 = crate::trig::sin_cos(q[6]);
+        let t23 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t25 = crate::trig::sin_cos(q[7]);
+        let t26 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t27 = crate::trig::sin_cos(q[8]);
         (
             t0,
             t1,
@@ -1248,17 +1232,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t25,
             t26,
             t27,
-            t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
-            t34,
-            t35,
         )
     };
     let (
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
         t36,
         t37,
         t38,
@@ -1279,60 +1263,44 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t53,
         t54,
         t55,
-        t56,
-        t57,
-        t58,
-        t59,
-        t60,
-        t61,
-        t62,
-        t63,
-        t64,
-        t65,
-        t66,
-        t67,
-        t68,
-        t69,
-        t70,
-        t71,
     ) = {
-        let t36 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t37 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t38 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.0141_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.0012_f64);
-        let t42 = nalgebra::convert::<f64, T>(0.004_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t45 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.005267918088737202_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0021573378839590445_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.016099998100682595_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.01_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.0012_f64);
-        let t57 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64);
-        let t63 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
-        let t67 = crate::trig::sin_cos(q[4]);
-        let t68 = crate::trig::sin_cos(q[5]);
-        let t69 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t71 = t70 * t67.1 * t68.0;
+        let t28 = crate::trig::sin_cos(q[9]);
+        let t29 = crate::trig::sin_cos(q[10]);
+        let t30 = nalgebra::convert::<f64, T>(0.02_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t32 = crate::trig::sin_cos(q[11]);
+        let t33 = crate::trig::sin_cos(q[12]);
+        let t34 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t35 = nalgebra::convert::<f64, T>(1.486_f64);
+        let t36 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t37 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t38 = crate::trig::sin_cos(q[2]);
+        let t39 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t40 = t19.1 * t19.1;
+        let t41 = t19.0 * t19.0;
+        let t42 = t22.1 * t22.1;
+        let t43 = t22.0 * t22.0;
+        let t44 = t42 - t43;
+        let t45 = t25.1 * t25.1;
+        let t46 = t25.0 * t25.0;
+        let t47 = t45 - t46;
+        let t48 = t27.1 * t27.1;
+        let t49 = t27.0 * t27.0;
+        let t50 = t48 - t49;
+        let t51 = t28.1 * t28.1;
+        let t52 = t28.0 * t28.0;
+        let t53 = t51 - t52;
+        let t54 = t29.1 * t29.1;
+        let t55 = t29.0 * t29.0;
         (
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
             t36,
             t37,
             t38,
@@ -1353,6 +1321,67 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t53,
             t54,
             t55,
+        )
+    };
+    let (
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+        t68,
+        t69,
+        t70,
+        t71,
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+    ) = {
+        let t56 = t54 - t55;
+        let t57 = nalgebra::convert::<f64, T>(0.01625_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.125195_f64);
+        (
             t56,
             t57,
             t58,
@@ -1369,21 +1398,21 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t69,
             t70,
             t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
         )
     };
     let (
-        t72,
-        t73,
-        t74,
-        t75,
-        t76,
-        t77,
-        t78,
-        t79,
-        t80,
-        t81,
-        t82,
-        t83,
         t84,
         t85,
         t86,
@@ -1408,56 +1437,41 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t105,
         t106,
         t107,
+        t108,
+        t109,
+        t110,
+        t111,
     ) = {
-        let t72 = t70 * t67.0 * t68.0;
-        let t73 = t70 * t68.1;
-        let t74 = crate::trig::sin_cos(q[6]);
-        let t75 = t67.1 * t68.1 * t74.1 - t67.0 * t74.0;
-        let t76 = t67.1 * t68.1 * t74.0 + t67.0 * t74.1;
-        let t77 = t67.0 * t68.1 * t74.1 + t67.1 * t74.0;
-        let t78 = t67.1 * t74.1 - t67.0 * t68.1 * t74.0;
-        let t79 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t80 = t79 * t75;
-        let t81 = t79 * t77;
-        let t82 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t83 = t82 * t68.0 * t74.1;
-        let t84 = crate::trig::sin_cos(q[7]);
-        let t85 = t75 * t84.1 + t67.1 * t68.0 * t84.0;
-        let t86 = t67.1 * t68.0 * t84.1 - t75 * t84.0;
-        let t87 = t77 * t84.1 + t67.0 * t68.0 * t84.0;
-        let t88 = t67.0 * t68.0 * t84.1 - t77 * t84.0;
-        let t89 = t68.1 * t84.0 - t68.0 * t74.1 * t84.1;
-        let t90 = t68.0 * t74.1 * t84.0 + t68.1 * t84.1;
-        let t91 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t92 = t82 * t85;
-        let t93 = t91 * t86;
-        let t94 = t82 * t87;
-        let t95 = t91 * t88;
-        let t96 = t82 * t89;
-        let t97 = t91 * t90;
-        let t98 = crate::trig::sin_cos(q[8]);
-        let t99 = t85 * t98.1 - t76 * t98.0;
-        let t100 = t85 * t98.0 + t76 * t98.1;
-        let t101 = t87 * t98.1 + t78 * t98.0;
-        let t102 = t78 * t98.1 - t87 * t98.0;
-        let t103 = t89 * t98.1 + t68.0 * t74.0 * t98.0;
-        let t104 = t68.0 * t74.0 * t98.1 - t89 * t98.0;
-        let t105 = t74.0 * t84.1 * t98.1 + t74.1 * t98.0;
-        let t106 = t74.1 * t98.1 - t74.0 * t84.1 * t98.0;
-        let t107 = crate::trig::sin_cos(q[9]);
+        let t84 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.00136681475_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t105 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t106 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t107 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t108 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t109 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t110 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t111 = t37 + nalgebra::convert::<f64, T>(0.084_f64) + t107 * t33.1
+            + t110 * t33.0;
         (
-            t72,
-            t73,
-            t74,
-            t75,
-            t76,
-            t77,
-            t78,
-            t79,
-            t80,
-            t81,
-            t82,
-            t83,
             t84,
             t85,
             t86,
@@ -1482,13 +1496,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t105,
             t106,
             t107,
+            t108,
+            t109,
+            t110,
+            t111,
         )
     };
     let (
-        t108,
-        t109,
-        t110,
-        t111,
         t112,
         t113,
         t114,
@@ -1517,52 +1531,38 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t137,
         t138,
         t139,
-        t140,
-        t141,
-        t142,
-        t143,
     ) = {
-        let t108 = t99 * t107.1 + t86 * t107.0;
-        let t109 = t86 * t107.1 - t99 * t107.0;
-        let t110 = t101 * t107.1 + t88 * t107.0;
-        let t111 = t88 * t107.1 - t101 * t107.0;
-        let t112 = t103 * t107.1 + t90 * t107.0;
-        let t113 = t90 * t107.1 - t103 * t107.0;
-        let t114 = t105 * t107.1 - t74.0 * t84.0 * t107.0;
-        let t115 = t105 * t107.0 + t74.0 * t84.0 * t107.1;
-        let t116 = t84.0 * t98.1 * t107.1 + t84.1 * t107.0;
-        let t117 = t84.1 * t107.1 - t84.0 * t98.1 * t107.0;
-        let t118 = t65 * t108;
-        let t119 = t65 * t110;
-        let t120 = t65 * t112;
-        let t121 = crate::trig::sin_cos(q[10]);
-        let t122 = t112 * t121.1 - t104 * t121.0;
-        let t123 = t112 * t121.0 + t104 * t121.1;
-        let t124 = t114 * t121.1 - t106 * t121.0;
-        let t125 = t114 * t121.0 + t106 * t121.1;
-        let t126 = t116 * t121.1 + t84.0 * t98.0 * t121.0;
-        let t127 = t84.0 * t98.0 * t121.1 - t116 * t121.0;
-        let t128 = t98.1 * t121.0 - t98.0 * t107.1 * t121.1;
-        let t129 = t98.0 * t107.1 * t121.0 + t98.1 * t121.1;
-        let t130 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t131 = crate::trig::sin_cos(q[11]);
-        let t132 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t133 = t132 * t131.1;
-        let t134 = nalgebra::convert::<f64, T>(0.87_f64);
-        let t135 = crate::trig::sin_cos(q[12]);
-        let t136 = t2 * t67.1;
-        let t137 = t32 * t67.0;
-        let t138 = t136 - t137;
-        let t139 = t2 * t67.0 + t3 * t67.1;
-        let t140 = t65 + t136 - t137;
-        let t141 = (t66 + q[3]);
-        let t142 = t5 * t67.1 * t68.1;
-        let t143 = nalgebra::convert::<f64, T>(0.0287_f64);
+        let t112 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t113 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t114 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
+        let t115 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t116 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t56
+            + t115 * t29.1 * t29.0;
+        let t117 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t118 = t117 * t29.0 - t104 * t29.1;
+        let t119 = t104 * t29.0 + t105 * t29.1;
+        let t120 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t121 = t98 * t29.1 + t120 * t29.0;
+        let t122 = t98 * t29.0 - t99 * t29.1;
+        let t123 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t124 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t125 = t124 * t121;
+        let t126 = t90 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t121;
+        let t127 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t128 = t122 - t91;
+        let t129 = t92 + t114 + t116;
+        let t130 = t93 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t125;
+        let t131 = t94 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t114
+            - t116 + t125;
+        let t132 = t95 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t118;
+        let t133 = t113 * t29.1 * t29.0 - t103 * t56 - t34 * t122 - t96;
+        let t134 = t119 - t97;
+        let t135 = t129 - t130;
+        let t136 = t109 * (t129 + t130);
+        let t137 = t109 * t53 * t135 - t112 * t28.1 * t28.0 * t132;
+        let t138 = t28.1 * t133 - t28.0 * t134;
+        let t139 = t28.0 * t133 + t28.1 * t134;
         (
-            t108,
-            t109,
-            t110,
-            t111,
             t112,
             t113,
             t114,
@@ -1591,13 +1591,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t137,
             t138,
             t139,
-            t140,
-            t141,
-            t142,
-            t143,
         )
     };
     let (
+        t140,
+        t141,
+        t142,
+        t143,
         t144,
         t145,
         t146,
@@ -1622,57 +1622,41 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t165,
         t166,
         t167,
-        t168,
-        t169,
-        t170,
-        t171,
-        t172,
-        t173,
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
     ) = {
-        let t144 = t143 * t67.1 * t68.0;
-        let t145 = nalgebra::convert::<f64, T>(0.0027_f64);
-        let t146 = t145 * t67.0;
-        let t147 = t144 - t142 - t146;
-        let t148 = t143 * t67.0 * t68.0 - t5 * t67.0 * t68.1
-            + nalgebra::convert::<f64, T>(0.0027_f64) * t67.1;
-        let t149 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t150 = t65 - t142 + t144 - t146;
-        let t151 = t66 + q[3] - t141 + t149 * t68.0 + t143 * t68.1;
-        let t152 = t13 * t75;
-        let t153 = t14 * t76;
-        let t154 = t13 * t77;
-        let t155 = t14 * t78;
-        let t156 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t157 = t156 * t68.0 * t74.1;
-        let t158 = t14 * t68.0 * t74.0;
-        let t159 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t160 = t159 * t67.1 * t68.0;
-        let t161 = t65 + t152 - t153 + t160;
-        let t162 = t154 + t155 + t159 * t67.0 * t68.0;
-        let t163 = t159 * t68.1;
-        let t164 = t152 - t153 + t160;
-        let t165 = t66 + q[3] - t141 - t157 + t158 + t163;
-        let t166 = t67.0 * t162 + t67.1 * t164;
-        let t167 = (t65 + t71);
-        let t168 = t65 + t152 - t153 + t160 - t167;
-        let t169 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
-        let t170 = t154 + t155 - t169 * t67.0 * t68.0;
-        let t171 = (t66 + q[3] + t73);
-        let t172 = t66 + q[3] - t157 + t158 + t163 - t171;
-        let t173 = t67.0 * t68.0 * t172 - t68.1 * t170;
-        let t174 = t68.1 * t168 - t67.1 * t68.0 * t172;
-        let t175 = t67.1 * t68.0 * t170 - t67.0 * t68.0 * t168;
-        let t176 = t22 * t85;
-        let t177 = t23 * t86;
-        let t178 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t179 = t178 * t76;
+        let t140 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t141 = t28.1 * t126 + t140 * t28.0;
+        let t142 = t141 - t81;
+        let t143 = t82 - t128;
+        let t144 = t28.0 * t126 - t127 * t28.1 - t83;
+        let t145 = t84 + t136 + t137;
+        let t146 = t85 + t131;
+        let t147 = t86 + t136 - t137;
+        let t148 = t87 + t138;
+        let t149 = t28.1 * t28.0 * t135 + t53 * t132 - t88;
+        let t150 = t89 - t139;
+        let t151 = t145 - t146;
+        let t152 = t109 * (t145 + t146);
+        let t153 = t109 * t50 * t151 + t112 * t27.1 * t27.0 * t148;
+        let t154 = t27.1 * t149 - t27.0 * t150;
+        let t155 = t27.1 * t142 - t27.0 * t143;
+        let t156 = t27.0 * t142 + t27.1 * t143;
+        let t157 = (t27.0 * t149 + t27.1 * t150);
+        let t158 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t159 = t158 * t144;
+        let t160 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t161 = t160 * t155;
+        let t162 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t163 = t162 * t155;
+        let t164 = t155 - nalgebra::convert::<f64, T>(0.35937_f64) - t72;
+        let t165 = t73 + nalgebra::convert::<f64, T>(1.672704_f64) + t144;
+        let t166 = t74 - t156;
+        let t167 = t75 + nalgebra::convert::<f64, T>(0.642318336_f64) + t152 + t153
+            + t159;
         (
+            t140,
+            t141,
+            t142,
+            t143,
             t144,
             t145,
             t146,
@@ -1697,21 +1681,21 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t165,
             t166,
             t167,
-            t168,
-            t169,
-            t170,
-            t171,
-            t172,
-            t173,
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
         )
     };
     let (
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
         t180,
         t181,
         t182,
@@ -1728,6 +1712,70 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t193,
         t194,
         t195,
+    ) = {
+        let t168 = t76 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t147
+            - t161;
+        let t169 = t77 + nalgebra::convert::<f64, T>(0.671966361_f64) + t152 - t153
+            + t159 - t161;
+        let t170 = t78 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t154
+            - t163 + t23 * t144;
+        let t171 = t79 - ((t27.1 * t27.0 * t151 - t50 * t148) + t24 * t156);
+        let t172 = t26 * t156 - t157 - t80;
+        let t173 = t167 - t168;
+        let t174 = t109 * (t167 + t168);
+        let t175 = t109 * t47 * t173 - t112 * t25.1 * t25.0 * t170;
+        let t176 = t25.1 * t171 - t25.0 * t172;
+        let t177 = t25.0 * t171 + t25.1 * t172;
+        let t178 = t25.1 * t164 - t25.0 * t165;
+        let t179 = t25.0 * t164 + t25.1 * t165;
+        let t180 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t181 = t180 * t178;
+        let t182 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t183 = t63 + nalgebra::convert::<f64, T>(0.6552975_f64) + t178;
+        let t184 = t64 - t166;
+        let t185 = t179 - t65;
+        let t186 = t66 + t174 + t175;
+        let t187 = t67 + t182 + t169 + t181;
+        let t188 = t68 + t182 + t174 - t175 + t181;
+        let t189 = t23 * t166 - t176 - t69;
+        let t190 = t25.1 * t25.0 * t173 + t47 * t170 - t24 * t179 - t70;
+        let t191 = t71 + t177;
+        let t192 = t186 - t187;
+        let t193 = t109 * (t186 + t187);
+        let t194 = t109 * t44 * t192 - t112 * t22.1 * t22.0 * t189;
+        let t195 = t22.1 * t190 + t22.0 * t191;
+        (
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+            t195,
+        )
+    };
+    let (
         t196,
         t197,
         t198,
@@ -1748,60 +1796,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t213,
         t214,
         t215,
+        t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
     ) = {
-        let t180 = t22 * t87;
-        let t181 = t23 * t88;
-        let t182 = t178 * t78;
-        let t183 = t22 * t89;
-        let t184 = t23 * t90;
-        let t185 = t178 * t68.0 * t74.0;
-        let t186 = t65 + t71 + t80 - t176 + t177 + t179;
-        let t187 = t72 + t81 - t180 + t181 - t182;
-        let t188 = t71 + t80 - t176 + t177 + t179;
-        let t189 = t66 + q[3] + t73 - t83 - t141 - t183 + t184 - t185;
-        let t190 = t67.0 * t187 + t67.1 * t188;
-        let t191 = t65 + t71 + t80 - t167 - t176 + t177 + t179;
-        let t192 = t81 - t180 + t181 - t182;
-        let t193 = t66 + q[3] + t73 - t83 - t171 - t183 + t184 - t185;
-        let t194 = t67.0 * t68.0 * t193 - t68.1 * t192;
-        let t195 = t68.1 * t191 - t67.1 * t68.0 * t193;
-        let t196 = t67.1 * t68.0 * t192 - t67.0 * t68.0 * t191;
-        let t197 = (t65 + t71 + t80);
-        let t198 = t65 + t71 + t80 - t176 + t177 + t179 - t197;
-        let t199 = (t72 + t81);
-        let t200 = t72 + t81 - t180 + t181 - t182 - t199;
-        let t201 = (t66 + q[3] + t73 - t83);
-        let t202 = t66 + q[3] + t73 - t83 - t183 + t184 - t185 - t201;
-        let t203 = t68.0 * t74.0 * t200 - t78 * t202;
-        let t204 = t68.0 * t74.0 * t198 + t76 * t202;
-        let t205 = t76 * t200 + t78 * t198;
-        let t206 = t29 * t99;
-        let t207 = t30 * t100;
-        let t208 = t29 * t101;
-        let t209 = t30 * t102;
-        let t210 = t29 * t103;
-        let t211 = t30 * t104;
-        let t212 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t213 = t212 * t86;
-        let t214 = t65 + t71 + t80 - t92 - t206 - t207 + t213;
-        let t215 = t212 * t88;
+        let t196 = t22.1 * t183 - t22.0 * t184;
+        let t197 = t22.0 * t183 + t22.1 * t184;
+        let t198 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t199 = t198 * t185;
+        let t200 = nalgebra::convert::<f64, T>(1.115491376_f64);
+        let t201 = t196 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t202 = t59 + nalgebra::convert::<f64, T>(3.530036_f64) + t185;
+        let t203 = t60 + t197;
+        let t204 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t200 + t193
+            + t194 + t199;
+        let t205 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t188;
+        let t206 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t200 + t193 - t194
+            + t199;
+        let t207 = t21 * t196 - t195 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t208 = t61 + t22.1 * t22.0 * t192 + t44 * t189;
+        let t209 = t62 + t21 * t197 - ((t22.0 * t190 - t22.1 * t191));
+        let t210 = t58 + t19.1 * t201 + t19.0 * t202;
+        let t211 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t203;
+        let t212 = t18.1 * t210 - t18.0 * t211;
+        let t213 = nalgebra::convert::<f64, T>(0.0334_f64) + t32.1 * t111 - t57
+            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t212
+            - nalgebra::convert::<f64, T>(1.772394_f64) - t35;
+        let t214 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t32.0 * t111 + t18.0 * t210
+            + t18.1 * t211;
+        let t215 = t18.1 * t211 + t18.0 * t210;
+        let t216 = t19.1 * t202 - t19.0 * t201;
+        let t217 = t22.1 * t184 + t22.0 * t183;
+        let t218 = t18.1 * t19.1 * t217 + t18.0 * t196;
+        let t219 = t18.1 * t196 - t18.0 * t19.1 * t217;
+        let t220 = t25.1 * t165 + t25.0 * t164;
+        let t221 = t169 + t24 * t178;
+        let t222 = t19.0 * t178 - t19.1 * t22.1 * t220;
+        let t223 = t18.1 * t222 + t18.0 * t22.0 * t220;
         (
-            t180,
-            t181,
-            t182,
-            t183,
-            t184,
-            t185,
-            t186,
-            t187,
-            t188,
-            t189,
-            t190,
-            t191,
-            t192,
-            t193,
-            t194,
-            t195,
             t196,
             t197,
             t198,
@@ -1822,17 +1860,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t213,
             t214,
             t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
         )
     };
     let (
-        t216,
-        t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
         t224,
         t225,
         t226,
@@ -1862,51 +1900,36 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t250,
         t251,
     ) = {
-        let t216 = t72 + t81 - t94 - t208 + t209 + t215;
-        let t217 = t212 * t90;
-        let t218 = t71 + t80 - t92 - t206 - t207 + t213;
-        let t219 = t66 + q[3] + t73 - t83 - t96 - t141 - t210 + t211 + t217;
-        let t220 = t67.0 * t216 + t67.1 * t218;
-        let t221 = t65 + t71 + t80 - t92 - t167 - t206 - t207 + t213;
-        let t222 = t81 - t94 - t208 + t209 + t215;
-        let t223 = t66 + q[3] + t73 - t83 - t96 - t171 - t210 + t211 + t217;
-        let t224 = t67.0 * t68.0 * t223 - t68.1 * t222;
-        let t225 = t68.1 * t221 - t67.1 * t68.0 * t223;
-        let t226 = t67.1 * t68.0 * t222 - t67.0 * t68.0 * t221;
-        let t227 = t65 + t71 + t80 - t92 - t197 - t206 - t207 + t213;
-        let t228 = t72 + t81 - t94 - t199 - t208 + t209 + t215;
-        let t229 = t66 + q[3] + t73 - t83 - t96 - t201 - t210 + t211 + t217;
-        let t230 = t68.0 * t74.0 * t228 - t78 * t229;
-        let t231 = t68.0 * t74.0 * t227 + t76 * t229;
-        let t232 = t76 * t228 + t78 * t227;
-        let t233 = (t65 + t71 + t80 - t92 + t93);
-        let t234 = t65 + t71 + t80 - t92 - t206 - t207 + t213 - t233;
-        let t235 = (t72 + t81 - t94 + t95);
-        let t236 = t72 + t81 - t94 - t208 + t209 + t215 - t235;
-        let t237 = (t66 + q[3] + t73 - t83 - t96 + t97);
-        let t238 = t66 + q[3] + t73 - t83 - t96 - t210 + t211 + t217 - t237;
-        let t239 = t88 * t238 - t90 * t236;
-        let t240 = t90 * t234 - t86 * t238;
-        let t241 = t86 * t236 - t88 * t234;
-        let t242 = t38 * t108;
-        let t243 = t39 * t109;
-        let t244 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t245 = t244 * t100;
-        let t246 = t38 * t110;
-        let t247 = t39 * t111;
-        let t248 = t244 * t102;
-        let t249 = t38 * t112;
-        let t250 = t39 * t113;
-        let t251 = t244 * t104;
+        let t224 = t18.0 * t222 - t18.1 * t22.0 * t220;
+        let t225 = t27.1 * t143 + t27.0 * t142;
+        let t226 = t154 - t163;
+        let t227 = t147 - t24 * t155;
+        let t228 = t25.1 * t226 - t25.0 * t227;
+        let t229 = t24 * t25.0 * t225 - ((t162 * t225 - t157));
+        let t230 = t22.1 * t25.1 * t225 + t22.0 * t155;
+        let t231 = t22.1 * t155 - t22.0 * t25.1 * t225;
+        let t232 = t19.1 * t230 + t19.0 * t25.0 * t225;
+        let t233 = t18.1 * t232 + t18.0 * t231;
+        let t234 = t18.1 * t231 - t18.0 * t232;
+        let t235 = t140 * t28.1 - t28.0 * t126;
+        let t236 = t27.1 * t138 + t27.0 * t131 - t162 * t27.0 * t235;
+        let t237 = t139 - t24 * t27.0 * t235;
+        let t238 = t25.1 * t236 - t25.0 * t237;
+        let t239 = t25.1 * t27.1 * t235 - t25.0 * t141;
+        let t240 = t25.0 * t27.1 * t235 + t25.1 * t141;
+        let t241 = ((t27.0 * t138 - t27.1 * t131) + t24 * t141 + t162 * t27.1 * t235)
+            - t24 * t240;
+        let t242 = t22.1 * t239 - t22.0 * t27.0 * t235;
+        let t243 = t22.0 * t239 + t22.1 * t27.0 * t235;
+        let t244 = t19.1 * t242 + t19.0 * t240;
+        let t245 = t18.1 * t244 - t18.0 * t243;
+        let t246 = t18.0 * t244 + t18.1 * t243;
+        let t247 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t248 = t120 * t29.1 - t247 * t29.0;
+        let t249 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t250 = t249 + t34 * t121;
+        let t251 = t28.1 * t118 + t28.0 * t250;
         (
-            t216,
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
             t224,
             t225,
             t226,
@@ -1966,51 +1989,36 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t277,
         t278,
         t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
     ) = {
-        let t252 = t65 + t71 + t80 - t92 + t93 + t242 - t243 - t245;
-        let t253 = t72 + t81 - t94 + t95 + t246 - t247 + t248;
-        let t254 = t71 + t80 - t92 + t93 + t242 - t243 - t245;
-        let t255 = t66 + q[3] + t73 - t83 - t96 + t97 - t141 + t249 - t250 + t251;
-        let t256 = t67.0 * t253 + t67.1 * t254;
-        let t257 = t65 + t71 + t80 - t92 + t93 - t167 + t242 - t243 - t245;
-        let t258 = t81 - t94 + t95 + t246 - t247 + t248;
-        let t259 = t66 + q[3] + t73 - t83 - t96 + t97 - t171 + t249 - t250 + t251;
-        let t260 = t67.0 * t68.0 * t259 - t68.1 * t258;
-        let t261 = t68.1 * t257 - t67.1 * t68.0 * t259;
-        let t262 = t67.1 * t68.0 * t258 - t67.0 * t68.0 * t257;
-        let t263 = t65 + t71 + t80 - t92 + t93 - t197 + t242 - t243 - t245;
-        let t264 = t72 + t81 - t94 + t95 - t199 + t246 - t247 + t248;
-        let t265 = t66 + q[3] + t73 - t83 - t96 + t97 - t201 + t249 - t250 + t251;
-        let t266 = t68.0 * t74.0 * t264 - t78 * t265;
-        let t267 = t68.0 * t74.0 * t263 + t76 * t265;
-        let t268 = t76 * t264 + t78 * t263;
-        let t269 = t65 + t71 + t80 - t92 + t93 - t233 + t242 - t243 - t245;
-        let t270 = t72 + t81 - t94 + t95 - t235 + t246 - t247 + t248;
-        let t271 = t66 + q[3] + t73 - t83 - t96 + t97 - t237 + t249 - t250 + t251;
-        let t272 = t88 * t271 - t90 * t270;
-        let t273 = t90 * t269 - t86 * t271;
-        let t274 = t86 * t270 - t88 * t269;
-        let t275 = t104 * t270 - t102 * t271;
-        let t276 = t104 * t269 + t100 * t271;
-        let t277 = t100 * t270 + t102 * t269;
-        let t278 = t46 * (t108 * t121.1 + t100 * t121.0);
-        let t279 = t47 * (t100 * t121.1 - t108 * t121.0);
-        let t280 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t281 = t280 * t109;
-        let t282 = t46 * (t110 * t121.1 - t102 * t121.0);
-        let t283 = t47 * (t110 * t121.0 + t102 * t121.1);
-        let t284 = t280 * t111;
-        let t285 = t46 * t122;
-        let t286 = t47 * t123;
-        let t287 = t280 * t113;
+        let t252 = t27.1 * t28.1 * t248 + t27.0 * t121;
+        let t253 = t27.0 * t28.1 * t248 - t27.1 * t121;
+        let t254 = t27.1 * t251 - t27.0 * t119 - t162 * t253;
+        let t255 = t28.0 * t118 - t28.1 * t250 - t24 * t253;
+        let t256 = t25.1 * t254 - t25.0 * t255;
+        let t257 = t25.1 * t252 - t25.0 * t28.0 * t248;
+        let t258 = t25.0 * t252 + t25.1 * t28.0 * t248;
+        let t259 = ((t27.0 * t251 + t27.1 * t119) + t24 * t28.0 * t248 + t162 * t252)
+            - t24 * t258;
+        let t260 = t22.1 * t257 - t22.0 * t253;
+        let t261 = t22.0 * t257 + t22.1 * t253;
+        let t262 = t19.1 * t260 + t19.0 * t258;
+        let t263 = t18.1 * t262 - t18.0 * t261;
+        let t264 = t18.0 * t262 + t18.1 * t261;
+        let t265 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t266 = t110 * t33.1 - t265 * t33.0;
+        let t267 = qd[2] + qd[4];
+        let t268 = qd[2] + qd[11];
+        let t269 = t5 * qd[12];
+        let t270 = qd[0] * t38.1 + qd[1] * t38.0;
+        let t271 = qd[1] * t38.1 - qd[0] * t38.0;
+        let t272 = t271 - t15 * qd[2];
+        let t273 = t272 + t16 * qd[2];
+        let t274 = t18.1 * t270 + t18.0 * t273;
+        let t275 = t18.1 * t273 - t18.0 * t270;
+        let t276 = t19.1 * t274 - qd[3] * t19.0;
+        let t277 = qd[3] * t19.1 + t19.0 * t274;
+        let t278 = t276 + t21 * qd[5];
+        let t279 = t275 + t21 * t19.0 * t267;
         (
             t252,
             t253,
@@ -2040,17 +2048,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t277,
             t278,
             t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
         )
     };
     let (
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
         t288,
         t289,
         t290,
@@ -2071,63 +2079,44 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t305,
         t306,
         t307,
-        t308,
-        t309,
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
-        t320,
-        t321,
-        t322,
-        t323,
     ) = {
-        let t288 = t65 + t71 + t80 - t92 + t93 + t118 + t278 - t279 - t281;
-        let t289 = t72 + t81 - t94 + t95 + t119 + t282 + t283 - t284;
-        let t290 = t71 + t80 - t92 + t93 + t118 + t278 - t279 - t281;
-        let t291 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t141 + t285 + t286 - t287;
-        let t292 = t67.0 * t289 + t67.1 * t290;
-        let t293 = t65 + t71 + t80 - t92 + t93 + t118 - t167 + t278 - t279 - t281;
-        let t294 = t81 - t94 + t95 + t119 + t282 + t283 - t284;
-        let t295 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t171 + t285 + t286 - t287;
-        let t296 = t67.0 * t68.0 * t295 - t68.1 * t294;
-        let t297 = t68.1 * t293 - t67.1 * t68.0 * t295;
-        let t298 = t67.1 * t68.0 * t294 - t67.0 * t68.0 * t293;
-        let t299 = t65 + t71 + t80 - t92 + t93 + t118 - t197 + t278 - t279 - t281;
-        let t300 = t72 + t81 - t94 + t95 + t119 - t199 + t282 + t283 - t284;
-        let t301 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t201 + t285 + t286 - t287;
-        let t302 = t68.0 * t74.0 * t300 - t78 * t301;
-        let t303 = t68.0 * t74.0 * t299 + t76 * t301;
-        let t304 = t76 * t300 + t78 * t299;
-        let t305 = t65 + t71 + t80 - t92 + t93 + t118 - t233 + t278 - t279 - t281;
-        let t306 = t72 + t81 - t94 + t95 + t119 - t235 + t282 + t283 - t284;
-        let t307 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t237 + t285 + t286 - t287;
-        let t308 = t88 * t307 - t90 * t306;
-        let t309 = t90 * t305 - t86 * t307;
-        let t310 = t86 * t306 - t88 * t305;
-        let t311 = t104 * t306 - t102 * t307;
-        let t312 = t104 * t305 + t100 * t307;
-        let t313 = t100 * t306 + t102 * t305;
-        let t314 = t65 + t71 + t80 - t92 + t93 + t118 + t278 - t279 - t281
-            - ((t65 + t71 + t80 - t92 + t93 + t118));
-        let t315 = t72 + t81 - t94 + t95 + t119 + t282 + t283 - t284
-            - ((t72 + t81 - t94 + t95 + t119));
-        let t316 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 + t285 + t286 - t287
-            - ((t66 + q[3] + t73 - t83 - t96 + t97 + t120));
-        let t317 = t113 * t315 - t111 * t316;
-        let t318 = t109 * t316 - t113 * t314;
-        let t319 = t111 * t314 - t109 * t315;
-        let t320 = t55 * t131.1 - t130;
-        let t321 = nalgebra::convert::<f64, T>(0.01_f64);
-        let t322 = t58 * t131.1 * t135.1;
-        let t323 = t59 * t131.1 * t135.0;
+        let t280 = qd[5] * t22.0 - t19.0 * t22.1 * t267;
+        let t281 = qd[5] * t22.1 + t19.0 * t22.0 * t267;
+        let t282 = t22.1 * t278 + t22.0 * t279;
+        let t283 = t22.1 * t279 - t22.0 * t278;
+        let t284 = qd[6] + t19.1 * t267;
+        let t285 = t283 + t23 * t284;
+        let t286 = t277 - t24 * t281;
+        let t287 = t25.1 * t280 + t25.0 * t284;
+        let t288 = t25.1 * t284 - t25.0 * t280;
+        let t289 = t25.1 * t282 + t25.0 * t286;
+        let t290 = t25.1 * t286 - t25.0 * t282;
+        let t291 = qd[7] - t281;
+        let t292 = t289 - t162 * t291;
+        let t293 = t290 - t24 * t291;
+        let t294 = t26 * t287 + t23 * t288 - t285;
+        let t295 = t27.1 * t287 - t27.0 * t291;
+        let t296 = t27.1 * t291 + t27.0 * t287;
+        let t297 = t27.1 * t292 - t27.0 * t294;
+        let t298 = t27.1 * t294 + t27.0 * t292;
+        let t299 = qd[8] + t288;
+        let t300 = t28.1 * t295 + t28.0 * t299;
+        let t301 = t28.1 * t299 - t28.0 * t295;
+        let t302 = t28.1 * t297 + t28.0 * t293;
+        let t303 = t28.1 * t293 - t28.0 * t297;
+        let t304 = qd[9] + t296;
+        let t305 = t303 + t17 * t304;
+        let t306 = t298 - t34 * t301;
+        let t307 = t29.1 * t300 + t29.0 * t304;
         (
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
             t288,
             t289,
             t290,
@@ -2148,6 +2137,67 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t305,
             t306,
             t307,
+        )
+    };
+    let (
+        t308,
+        t309,
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+        t335,
+    ) = {
+        let t308 = t29.1 * t304 - t29.0 * t300;
+        let t309 = t29.1 * t302 + t29.0 * t306;
+        let t310 = t29.1 * t306 - t29.0 * t302;
+        let t311 = qd[10] - t301;
+        let t312 = t272 + t30 * qd[2];
+        let t313 = t32.1 * t270 + t32.0 * t312;
+        let t314 = t32.1 * t312 - t32.0 * t270;
+        let t315 = t314 + nalgebra::convert::<f64, T>(0.08_f64) * t268;
+        let t316 = t33.1 * t313 - qd[3] * t33.0;
+        let t317 = qd[3] * t33.1 + t33.0 * t313;
+        let t318 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t319 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t320 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t321 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t322 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t323 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t324 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t325 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t326 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t327 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t328 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t329 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t330 = t103 * t308;
+        let t331 = t104 * t311;
+        let t332 = t100 * t309;
+        let t333 = t98 * t305;
+        let t334 = t123 * t308;
+        let t335 = t247 * t311;
+        (
             t308,
             t309,
             t310,
@@ -2164,21 +2214,21 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t321,
             t322,
             t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+            t330,
+            t331,
+            t332,
+            t333,
+            t334,
+            t335,
         )
     };
     let (
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
-        t330,
-        t331,
-        t332,
-        t333,
-        t334,
-        t335,
         t336,
         t337,
         t338,
@@ -2203,56 +2253,56 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t357,
         t358,
         t359,
+        t360,
+        t361,
+        t362,
+        t363,
     ) = {
-        let t324 = t58 * t131.0 * t135.1;
-        let t325 = t59 * t131.0 * t135.0;
-        let t326 = t324 + t325;
-        let t327 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t328 = t133 - t130 + t322 + t323;
-        let t329 = t132 * t131.0 + t324 + t325;
-        let t330 = t133 + t322 + t323;
-        let t331 = t133 - t130 + t322 + t323 - ((t133 - t130));
-        let t332 = t134 + q[3] - t327 * t135.0 + t59 * t135.1 - ((t134 + q[3]));
-        let t333 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t334 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t335 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t336 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t337 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t338 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t339 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t340 = nalgebra::convert::<f64, T>(0.0078_f64);
-        let t341 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t342 = nalgebra::convert::<f64, T>(0.0023_f64);
-        let t343 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t344 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t345 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t346 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t347 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t348 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t349 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t350 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t351 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t352 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t353 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t354 = crate::trig::sin_cos(q[2]);
-        let t355 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t356 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t357 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t358 = (t2 * qd[4] * t67.1 - t32 * qd[4] * t67.0);
-        let t359 = t358 + qd[2] * t140;
+        let t336 = t101 * t307 - t330 - t331 + t120 * t305 - t123 * t310;
+        let t337 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t308
+            - t103 * t307 - t105 * t311 + t332 + t333;
+        let t338 = t10 * t309 + (t99 * t311 + t334);
+        let t339 = t10 * t310;
+        let t340 = t339 - ((t100 * t307 - t335));
+        let t341 = t36 * t305 + (t98 * t308 + t120 * t307);
+        let t342 = nalgebra::convert::<f64, T>(0.002645_f64);
+        let t343 = nalgebra::convert::<f64, T>(0.001145_f64);
+        let t344 = t343 * t33.1 * t268;
+        let t345 = t265 * t315;
+        let t346 = t110 * qd[12];
+        let t347 = t13 * t316 + t346;
+        let t348 = t13 * t317;
+        let t349 = t107 * qd[12] - t348;
+        let t350 = t11 * t313 + t33.1 * t347 - t33.0 * t349;
+        let t351 = t37 * t268 + t11 * t314 + t13 * t315
+            + (t265 * t33.1 * t268 + t108 * t33.0 * t268);
+        let t352 = t29.0 * t338 + t29.1 * t340;
+        let t353 = t92 * t300 + t95 * t301 - t96 * t304 + t329 * t303 - t328 * t298
+            + t29.1 * t336 - t29.0 * t337;
+        let t354 = t95 * t300 + t93 * t301 - t97 * t304 - (t91 * t302 + t90 * t298)
+            - ((t102 * t311 - t104 * t307 - t105 * t308 + t98 * t310 + t120 * t309)
+                + t34 * t352);
+        let t355 = t9 * t302
+            - ((t329 * t301
+                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t304))
+            + t29.1 * t338 - t29.0 * t340;
+        let t356 = t9 * t303
+            + (t91 * t300 + nalgebra::convert::<f64, T>(0.09996_f64) * t304) + t341;
+        let t357 = t84 * t295 + t87 * t296 - t88 * t299 + t82 * t293 - t325 * t298
+            + t28.1 * t353 - t28.0 * t354;
+        let t358 = t89 * t299 - t87 * t295 - t85 * t296 + t326 * t293 - t83 * t297
+            - ((t94 * t304 - t96 * t300 - t97 * t301 + t90 * t303 + t328 * t302
+                + t29.0 * t336 + t29.1 * t337 + t34 * t341));
+        let t359 = t8 * t297 - ((t82 * t299 - t325 * t296)) + t28.1 * t355
+            - t28.0 * t356;
+        let t360 = t8 * t298 + (t326 * t299 - t83 * t295)
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t298
+                - ((t90 * t301 + t328 * t300)) + t352);
+        let t361 = t8 * t293 - ((t81 * t296 - t327 * t295)) + t28.0 * t355
+            + t28.1 * t356;
+        let t362 = t27.1 * t359 + t27.0 * t360;
+        let t363 = t27.0 * t359 - t27.1 * t360;
         (
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
-            t330,
-            t331,
-            t332,
-            t333,
-            t334,
-            t335,
             t336,
             t337,
             t338,
@@ -2277,13 +2327,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t357,
             t358,
             t359,
+            t360,
+            t361,
+            t362,
+            t363,
         )
     };
     let (
-        t360,
-        t361,
-        t362,
-        t363,
         t364,
         t365,
         t366,
@@ -2312,56 +2362,58 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t389,
         t390,
         t391,
-        t392,
-        t393,
-        t394,
-        t395,
     ) = {
-        let t360 = nalgebra::convert::<f64, T>(0.0039_f64) * qd[4] * t67.0
-            + t32 * qd[4] * t67.1 + qd[2] * t139;
-        let t361 = t358 + qd[2] * t138;
-        let t362 = t1 * t360;
-        let t363 = t139 * t359;
-        let t364 = t140 * t360;
-        let t365 = t138 * t360;
-        let t366 = t139 * t361;
-        let t367 = t149 * qd[4] * t67.0 * t68.1;
-        let t368 = t149 * qd[5] * t67.1 * t68.0;
-        let t369 = t6 * qd[4] * t67.0 * t68.0;
-        let t370 = t143 * qd[5] * t67.1 * t68.1;
-        let t371 = t145 * qd[4] * t67.1;
-        let t372 = t149 * qd[5] * t67.0 * t68.0 - t5 * qd[4] * t67.1 * t68.1
-            + t143 * qd[4] * t67.1 * t68.0 + t143 * qd[5] * t67.0 * t68.1
-            - t145 * qd[4] * t67.0;
-        let t373 = t372;
-        let t374 = t373 + qd[2] * t150;
-        let t375 = t367 + t368 - t369 + t370 - t371 - qd[2] * t148;
-        let t376 = t373 + qd[2] * t147;
-        let t377 = t149 * qd[5] * t68.1;
-        let t378 = t377 - t6 * qd[5] * t68.0;
-        let t379 = qd[4] * t67.0 * t147 - qd[4] * t67.1 * t148 - t67.0 * t372
-            - t67.1 * (t367 + t368 - t369 + t370 - t371);
-        let t380 = t67.1 * t378 - qd[4] * t67.0 * t151 - qd[2] * t67.0 * t151;
-        let t381 = qd[4] * t67.1 * t151 + t67.0 * t378 + qd[2] * t67.1 * t151;
-        let t382 = t4 * t375;
-        let t383 = t148 * t374;
-        let t384 = t150 * t375;
-        let t385 = t147 * t375;
-        let t386 = t67.0 * t151 * t375;
-        let t387 = t148 * t376;
-        let t388 = t148 * t380;
-        let t389 = qd[2] * t68.0 + qd[4] * t68.0;
-        let t390 = qd[2] * t68.1 + qd[4] * t68.1;
-        let t391 = t5 * t390;
-        let t392 = t10 * qd[5];
-        let t393 = t8 * t389;
-        let t394 = t149 * qd[5];
-        let t395 = t8 * t390;
+        let t364 = t75 * t287 + t78 * t288 + t79 * t291 - (t323 * t285 + t324 * t290)
+            + t27.1 * t357 - t27.0 * t358 - t162 * t363;
+        let t365 = t78 * t287 + t76 * t288 - t80 * t291 + t74 * t289 - t72 * t285
+            + t86 * t299 - t88 * t295 - t89 * t296 + t81 * t298 - t327 * t297
+            + t28.0 * t353 + t28.1 * t354 - t24 * t363;
+        let t366 = t7 * t289 - ((t73 * t291 - t324 * t288)) + t362;
+        let t367 = t7 * t290
+            - ((t74 * t287 + nalgebra::convert::<f64, T>(0.1908284_f64) * t291)) + t361;
+        let t368 = (t72 * t288 + t323 * t287)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t285 - t363;
+        let t369 = t25.0 * t366 + t25.1 * t367;
+        let t370 = t66 * t280 - t69 * t281 - t70 * t284 + t321 * t277 + t322 * t283
+            + t25.1 * t364 - t25.0 * t365;
+        let t371 = t67 * t281 - t69 * t280 - t71 * t284 - (t65 * t282 + t63 * t277)
+            - ((t79 * t287 - t80 * t288 + t77 * t291 - (t72 * t290 + t323 * t289)
+                - ((t27.0 * t357 + t27.1 * t358) + t24 * t361 + t162 * t362))
+                + t24 * t369);
+        let t372 = t6 * t282 - ((t64 * t284 + t322 * t281)) + t25.1 * t366
+            - t25.0 * t367;
+        let t373 = t6 * t283
+            + (t65 * t280 + nalgebra::convert::<f64, T>(0.08877_f64) * t284) - t368;
+        let t374 = t22.0 * t372 + t22.1 * t373;
+        let t375 = t4 * t276 - ((t60 * t19.1 * t267 - t59 * qd[5])) + t22.1 * t372
+            - t22.0 * t373;
+        let t376 = t4 * t277 + (t320 * qd[5] - t319 * t19.0 * t267)
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t277
+                - ((t63 * t281 - t321 * t280)) + t369);
+        let t377 = t3 * t274
+            - nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t267 + t19.1 * t375
+            + t19.0 * t376;
+        let t378 = t58 * t267 + t3 * t275 + t4 * t275
+            - ((t320 * t19.1 * t267 - t59 * t19.0 * t267)) + t374;
+        let t379 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t380 = t110 * qd[12] * t33.1 - t265 * qd[12] * t33.0;
+        let t381 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * qd[12]
+            * t33.1 * t33.0
+            + nalgebra::convert::<f64, T>(0.00229_f64) * qd[12] * t33.0 * t33.0
+            - nalgebra::convert::<f64, T>(0.00229_f64) * qd[12] * t33.1 * t33.1);
+        let t382 = nalgebra::convert::<f64, T>(0.16_f64) * t380;
+        let t383 = t382 - t381;
+        let t384 = t115 * qd[10] * t54
+            - nalgebra::convert::<f64, T>(0.004865112800000002_f64) * qd[10] * t29.1
+                * t29.0 - nalgebra::convert::<f64, T>(0.0027336295_f64) * qd[10] * t55;
+        let t385 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t386 = t104 * qd[10] * t29.1;
+        let t387 = t117 * qd[10] * t29.0;
+        let t388 = t385 * qd[10] * t29.0 + t117 * qd[10] * t29.1;
+        let t389 = t387 - t386;
+        let t390 = t120 * qd[10] * t29.1 - t247 * qd[10] * t29.0;
+        let t391 = t98 * qd[10] * t29.1 + t120 * qd[10] * t29.0;
         (
-            t360,
-            t361,
-            t362,
-            t363,
             t364,
             t365,
             t366,
@@ -2390,13 +2442,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t389,
             t390,
             t391,
-            t392,
-            t393,
-            t394,
-            t395,
         )
     };
     let (
+        t392,
+        t393,
+        t394,
+        t395,
         t396,
         t397,
         t398,
@@ -2421,95 +2473,53 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t417,
         t418,
         t419,
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
-        t429,
-        t430,
-        t431,
     ) = {
-        let t396 = t5 * qd[5];
-        let t397 = t335 * t389;
-        let t398 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t399 = t334 * t390;
-        let t400 = t10 * t389;
-        let t401 = t333 * qd[5];
-        let t402 = t7 * t390;
-        let t403 = t149 * t389;
-        let t404 = t9 * qd[5];
-        let t405 = t335 * t390;
-        let t406 = nalgebra::convert::<f64, T>(0.0281_f64) * t389;
-        let t407 = t398 * t390;
-        let t408 = t334 * qd[5];
-        let t409 = t11 * t389;
-        let t410 = nalgebra::convert::<f64, T>(0.0002_f64);
-        let t411 = t334 * qd[5] * t68.1;
-        let t412 = t10 * qd[5] * t68.0;
-        let t413 = t68.0
-            * (t392 + t407
-                + t357
-                    * (t392 - ((t392 + t407))
-                        + nalgebra::convert::<f64, T>(0.0062_f64) * t389
-                        - nalgebra::convert::<f64, T>(0.0202_f64) * t390));
-        let t414 = t68.1
-            * (t357
-                * ((t408 + t409) - ((t391 - t7 * t389 + t8 * qd[5])) - t149 * t390
-                    - t9 * t389) - t408 - t409);
-        let t415 = t68.0
-            * (t333 * qd[5] * t68.1 + t5 * qd[5] * t68.0
-                + t68.0 * (t399 - t396 + t357 * (t394 - t395 - ((t399 - t396))))
-                + t68.1
-                    * (t357
-                        * ((t393 + t401) - t393
-                            - nalgebra::convert::<f64, T>(0.0022000000000000006_f64)
-                                * qd[5] - nalgebra::convert::<f64, T>(0.0014_f64) * t390)
-                        - t393 - t401));
-        let t416 = t68.1
-            * (t377 + t9 * qd[5] * t68.0
-                - t68.0
-                    * (t404 + t405
-                        + t357
-                            * (t7 * qd[5] - ((t11 * qd[5] - t393 - t10 * t390))
-                                + t334 * t389 - ((t404 + t405))))
-                - t68.1 * (t394 - t400 + t357 * (t397 - t396 - ((t394 - t400)))));
-        let t417 = t68.0
-            * (t357
-                * ((t402 + t403) - ((t5 * t389 - t9 * t390 + t392)) - t335 * qd[5]
-                    - t11 * t390) - t402 - t403);
-        let t418 = t68.1
-            * (t391 + t406
-                + t357
-                    * (t391 - ((t391 + t406)) + t410 * qd[5]
-                        + nalgebra::convert::<f64, T>(0.018_f64) * t389));
-        let t419 = qd[4] * t67.0 * t68.1 * t74.1 + qd[5] * t67.1 * t68.0 * t74.1
-            + qd[6] * t67.1 * t68.1 * t74.0 + qd[4] * t67.1 * t74.0
-            + qd[6] * t67.0 * t74.1;
-        let t420 = qd[4] * t67.0 * t68.1 * t74.0 + qd[5] * t67.1 * t68.0 * t74.0
-            - qd[6] * t67.1 * t68.1 * t74.1 - qd[4] * t67.1 * t74.1
-            + qd[6] * t67.0 * t74.0;
-        let t421 = qd[4] * t67.1 * t68.1 * t74.1 - qd[5] * t67.0 * t68.0 * t74.1
-            - qd[6] * t67.0 * t68.1 * t74.0 - qd[4] * t67.0 * t74.0
-            + qd[6] * t67.1 * t74.1;
-        let t422 = qd[5] * t67.0 * t68.0 * t74.0 - qd[4] * t67.1 * t68.1 * t74.0
-            - qd[6] * t67.0 * t68.1 * t74.1 - qd[4] * t67.0 * t74.1
-            - qd[6] * t67.1 * t74.0;
-        let t423 = t13 * t419;
-        let t424 = t14 * t420;
-        let t425 = t13 * t421;
-        let t426 = t14 * t422;
-        let t427 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t428 = t427 * qd[4] * t67.0 * t68.0;
-        let t429 = t159 * qd[5] * t67.1 * t68.1;
-        let t430 = t425 + t426 + t159 * qd[4] * t67.1 * t68.0
-            + t159 * qd[5] * t67.0 * t68.1;
-        let t431 = t430;
+        let t392 = t124 * t390;
+        let t393 = t392 - t384;
+        let t394 = t113 * qd[10] * t54
+            - nalgebra::convert::<f64, T>(0.002432556400000001_f64) * qd[10] * t55
+            + nalgebra::convert::<f64, T>(0.005467259_f64) * qd[10] * t29.1 * t29.0
+            - t34 * t391;
+        let t395 = t384 - nalgebra::convert::<f64, T>(0.176_f64) * t390;
+        let t396 = t109 * (t384 + t392);
+        let t397 = t109 * t53 * t395 - t112 * qd[9] * t28.1 * t28.0 * t135
+            + t39 * qd[9] * t52 * t132 - t112 * qd[9] * t51 * t132
+            + t39 * t28.1 * t28.0 * t388;
+        let t398 = qd[9] * t28.1 * t133;
+        let t399 = t28.0 * t394;
+        let t400 = qd[9] * t28.0 * t134;
+        let t401 = t28.1 * t389;
+        let t402 = t28.1 * t394 - qd[9] * t28.0 * t133 - qd[9] * t28.1 * t134
+            + t28.0 * t389;
+        let t403 = t398 + t399 - t400 - t401;
+        let t404 = t28.1 * t390 - qd[9] * t28.0 * t126 + t140 * qd[9] * t28.1;
+        let t405 = qd[9] * t28.1 * t126 + t28.0 * t390 + t140 * qd[9] * t28.0;
+        let t406 = t396 + t397;
+        let t407 = t396 - t397;
+        let t408 = qd[9] * t51 * t135 - qd[9] * t52 * t135 + t28.1 * t28.0 * t395
+            - t379 * qd[9] * t28.1 * t28.0 * t132 - t53 * t388;
+        let t409 = t406 - t393;
+        let t410 = t109 * (t393 + t406);
+        let t411 = t109 * t50 * t409 - t112 * qd[8] * t27.1 * t27.0 * t151
+            - t39 * qd[8] * t49 * t148 + t112 * qd[8] * t48 * t148
+            + t39 * t27.1 * t27.0 * t402;
+        let t412 = t27.1 * t408 - qd[8] * t27.0 * t149 - qd[8] * t27.1 * t150
+            + t27.0 * t403;
+        let t413 = t27.1 * t404 - qd[8] * t27.0 * t142 - qd[8] * t27.1 * t143
+            + t27.0 * t391;
+        let t414 = qd[8] * t27.1 * t142 + t27.0 * t404 - qd[8] * t27.0 * t143
+            - t27.1 * t391;
+        let t415 = (qd[8] * t27.1 * t149 + t27.0 * t408 - qd[8] * t27.0 * t150
+            - t27.1 * t403);
+        let t416 = t158 * t405;
+        let t417 = t410 + t411 + t416;
+        let t418 = t160 * t413;
+        let t419 = t407 - t418;
         (
+            t392,
+            t393,
+            t394,
+            t395,
             t396,
             t397,
             t398,
@@ -2534,21 +2544,21 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t417,
             t418,
             t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            t430,
-            t431,
         )
     };
     let (
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
+        t425,
+        t426,
+        t427,
+        t428,
+        t429,
+        t430,
+        t431,
         t432,
         t433,
         t434,
@@ -2565,6 +2575,76 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t445,
         t446,
         t447,
+    ) = {
+        let t420 = t410 - t411 + t416 - t418;
+        let t421 = t162 * t413;
+        let t422 = t412 - t421 + t23 * t405;
+        let t423 = t24 * t414;
+        let t424 = (qd[8] * t48 * t151 - qd[8] * t49 * t151 + t27.1 * t27.0 * t409
+            + t379 * qd[8] * t27.1 * t27.0 * t148 - t50 * t402) + t423;
+        let t425 = t26 * t414 - t415;
+        let t426 = t417 - t419;
+        let t427 = t109 * (t417 + t419);
+        let t428 = t109 * t47 * t426 - t112 * qd[7] * t25.1 * t25.0 * t173
+            + t39 * qd[7] * t46 * t170 - t112 * qd[7] * t45 * t170
+            - t112 * t25.1 * t25.0 * t422;
+        let t429 = qd[7] * t25.1 * t171;
+        let t430 = t25.0 * t424;
+        let t431 = qd[7] * t25.0 * t172;
+        let t432 = t25.1 * t425;
+        let t433 = qd[7] * t25.0 * t171 + t25.1 * t424 + qd[7] * t25.1 * t172
+            + t25.0 * t425;
+        let t434 = t429 - t430 - t431 + t432;
+        let t435 = t25.1 * t413 - qd[7] * t25.0 * t164 - qd[7] * t25.1 * t165
+            - t25.0 * t405;
+        let t436 = qd[7] * t25.1 * t164 + t25.0 * t413 - qd[7] * t25.0 * t165
+            + t25.1 * t405;
+        let t437 = t427 + t428;
+        let t438 = t180 * t435;
+        let t439 = t420 + t438;
+        let t440 = t427 - t428 + t438;
+        let t441 = t433 - t423;
+        let t442 = qd[7] * t45 * t173 - qd[7] * t46 * t173 + t25.1 * t25.0 * t426
+            - t379 * qd[7] * t25.1 * t25.0 * t170 + t47 * t422 - t24 * t436;
+        let t443 = t437 - t439;
+        let t444 = t109 * (t437 + t439);
+        let t445 = t109 * t44 * t443 - t112 * qd[6] * t22.1 * t22.0 * t192
+            + t39 * qd[6] * t43 * t189 - t112 * qd[6] * t42 * t189
+            - t112 * t22.1 * t22.0 * t441;
+        let t446 = qd[6] * t22.1 * t190;
+        let t447 = t22.0 * t442;
+        (
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
+            t447,
+        )
+    };
+    let (
         t448,
         t449,
         t450,
@@ -2585,66 +2665,65 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t465,
         t466,
         t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
     ) = {
-        let t432 = t431 + qd[2] * t161;
-        let t433 = t424 - t423 - t428 + t429 - qd[2] * t162;
-        let t434 = t431 + qd[2] * t164;
-        let t435 = t156 * qd[5] * t68.1 * t74.1;
-        let t436 = t13 * qd[6] * t68.0 * t74.0;
-        let t437 = t14 * qd[5] * t68.1 * t74.0;
-        let t438 = t14 * qd[6] * t68.0 * t74.1;
-        let t439 = t427 * qd[5] * t68.0;
-        let t440 = t436 - t435 + t437 + t438 - t439;
-        let t441 = qd[4] * t67.0 * t164 - qd[4] * t67.1 * t162 - t67.0 * t430
-            - t67.1 * (t424 - t423 - t428 + t429);
-        let t442 = t67.1 * t440 - qd[4] * t67.0 * t165 - qd[2] * t67.0 * t165;
-        let t443 = qd[4] * t67.1 * t165 + t67.0 * t440 + qd[2] * t67.1 * t165;
-        let t444 = t69 * qd[4] * t67.0 * t68.0;
-        let t445 = t70 * qd[5] * t67.1 * t68.1;
-        let t446 = t69 * qd[5] * t68.0;
-        let t447 = (t445 - t444);
-        let t448 = t424 - t423 - t428 + t429 - t447;
-        let t449 = t425 + t426 - t169 * qd[4] * t67.1 * t68.0
-            - t169 * qd[5] * t67.0 * t68.1;
-        let t450 = (qd[3] - t446);
-        let t451 = qd[3] - t435 + t436 + t437 + t438 - t439 - t450;
-        let t452 = qd[5] * t67.1 * t68.1 * t170 - qd[4] * t67.0 * t68.0 * t170
-            + t67.1 * t68.0 * t449 - qd[4] * t67.1 * t68.0 * t168
-            - qd[5] * t67.0 * t68.1 * t168 - t67.0 * t68.0 * t448;
-        let t453 = qd[4] * t67.1 * t68.0 * t172 + qd[5] * t67.0 * t68.1 * t172
-            + t67.0 * t68.0 * t451 + qd[5] * t68.0 * t170 - t68.1 * t449 - qd[2] * t174;
-        let t454 = t68.1 * t448 - qd[5] * t68.0 * t168 + qd[4] * t67.0 * t68.0 * t172
-            - qd[5] * t67.1 * t68.1 * t172 - t67.1 * t68.0 * t451 + qd[2] * t173;
-        let t455 = t12 * t433;
-        let t456 = t162 * t432;
-        let t457 = t161 * t433;
-        let t458 = t164 * t433;
-        let t459 = t67.0 * t165 * t433;
-        let t460 = t174 * t433;
-        let t461 = t162 * t434;
-        let t462 = t162 * t442;
-        let t463 = t162 * t453;
-        let t464 = qd[5] * t74.0 - qd[2] * t68.0 * t74.1 - qd[4] * t68.0 * t74.1;
-        let t465 = qd[2] * t68.0 * t74.0 + qd[4] * t68.0 * t74.0 + qd[5] * t74.1;
-        let t466 = qd[6] + qd[2] * t68.1 + qd[4] * t68.1;
-        let t467 = t16 * t465;
+        let t448 = qd[6] * t22.0 * t191;
+        let t449 = t22.1 * t434;
+        let t450 = t22.1 * t442 - qd[6] * t22.0 * t190 + qd[6] * t22.1 * t191
+            + t22.0 * t434;
+        let t451 = t22.1 * t435 - qd[6] * t22.0 * t183 - qd[6] * t22.1 * t184
+            - t22.0 * t414;
+        let t452 = qd[6] * t22.1 * t183 + t22.0 * t435 - qd[6] * t22.0 * t184
+            + t22.1 * t414;
+        let t453 = qd[6] * t42 * t192 - qd[6] * t43 * t192 + t22.1 * t22.0 * t443
+            - t379 * qd[6] * t22.1 * t22.0 * t189 + t44 * t441;
+        let t454 = t198 * t436;
+        let t455 = t444 + t445 + t454;
+        let t456 = t21 * t452 - ((t446 + t447 + t448 - t449));
+        let t457 = t109 * (t440 + t455);
+        let t458 = t19.1 * t451 - qd[5] * t19.0 * t201 + qd[5] * t19.1 * t202
+            + t19.0 * t436;
+        let t459 = (t109 * (t40 - t41) * (t455 - t440)
+            - t112 * qd[5] * t19.1 * t19.0 * (t204 - t205) + t39 * qd[5] * t41 * t207
+            - t112 * qd[5] * t40 * t207 - t112 * t19.1 * t19.0 * (t21 * t451 - t450));
+        let t460 = t457 - t459;
+        let t461 = (qd[5] * t19.1 * t208 + t19.0 * t453 - qd[5] * t19.0 * t209
+            + t19.1 * t456);
+        let t462 = t18.1 * t458 - qd[4] * t18.0 * t210 - qd[4] * t18.1 * t211
+            - t18.0 * t452;
+        let t463 = t32.1 * t380 - qd[11] * t32.0 * t111 + t462;
+        let t464 = qd[11] * t32.1 * t111 + t32.0 * t380 + qd[4] * t18.1 * t210
+            + t18.0 * t458 - qd[4] * t18.0 * t211 + t18.1 * t452;
+        let t465 = nalgebra::convert::<f64, T>(70.457_f64) * t271 - qd[2] * t213
+            - ((t0 * t271 - t35 * qd[2] + t2 * t272 - t57 * qd[2] + t32.0 * t350
+                + t32.1 * t351 + t18.0 * t377 + t18.1 * t378
+                + nalgebra::convert::<f64, T>(3.2_f64) * t271)) - t464;
+        let t466 = t0 * t270 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2]
+            + t1 * (nalgebra::convert::<f64, T>(0.2022_f64) * qd[2] + t270)
+            + t1 * (t270 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) + t2 * t270
+            - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2] + t32.1 * t350
+            - t32.0 * t351 + t18.1 * t377 - t18.0 * t378
+            - nalgebra::convert::<f64, T>(70.457_f64) * t270 - qd[2] * t214 + t463;
+        let t467 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t468 = t109 * t38.1 * t465 - t467 * t38.0 * t466;
+        let t469 = t109 * t38.0 * t465 + t109 * t38.1 * t466;
+        let t470 = nalgebra::convert::<f64, T>(16.787_f64) * t275 - t210 * t267 - t378
+            - t452;
+        let t471 = t377 + t458 - nalgebra::convert::<f64, T>(16.787_f64) * t274
+            - t211 * t267;
+        let t472 = t109
+            * (t460 - (t210 * t274 + t211 * t275) + t211 * t275 + t210 * t274);
+        let t473 = t109 * t18.1 * t470 - t467 * t18.0 * t471;
+        let t474 = t109 * t18.0 * t470 + t109 * t18.1 * t471;
+        let t475 = t38.1 * t473 - t38.0 * t474;
         (
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
             t448,
             t449,
             t450,
@@ -2665,17 +2744,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t465,
             t466,
             t467,
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
         )
     };
     let (
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
         t476,
         t477,
         t478,
@@ -2705,68 +2784,56 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t502,
         t503,
     ) = {
-        let t468 = t19 * t466;
-        let t469 = t17 * t464;
-        let t470 = t336 * t466;
-        let t471 = t17 * t465;
-        let t472 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t473 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t474 = t16 * t466;
-        let t475 = t473 * t464;
-        let t476 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t477 = t337 * t465;
-        let t478 = t19 * t464;
-        let t479 = nalgebra::convert::<f64, T>(0.0372_f64) * t466;
-        let t480 = t15 * t465;
-        let t481 = t336 * t464;
-        let t482 = t18 * t466;
-        let t483 = t473 * t465;
-        let t484 = t472 * t464;
-        let t485 = t476 * t465;
-        let t486 = t337 * t466;
-        let t487 = t20 * t464;
-        let t488 = t477 - t474 + t357 * (t470 - t471 - ((t477 - t474)));
-        let t489 = t357
-            * ((t469 + t479) - t469 - nalgebra::convert::<f64, T>(0.0256_f64) * t465
-                - nalgebra::convert::<f64, T>(0.0253_f64) * t466) - t469 - t479;
-        let t490 = t480 + t481
-            + t357
-                * (t473 * t466 - ((t18 * t465 - t16 * t464 - t468)) + t20 * t465
-                    - ((t480 + t481)));
-        let t491 = t482 + t483
-            + t357
-                * (t15 * t466 - ((t20 * t466 - t469 - t19 * t465)) + t337 * t464
-                    - ((t482 + t483)));
-        let t492 = t470 - t478 + t357 * (t475 - t474 - ((t470 - t478)));
-        let t493 = t357
-            * ((t467 + t484) - t467
-                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t464
-                - nalgebra::convert::<f64, T>(0.0228_f64) * t466) - t467 - t484;
-        let t494 = t357
-            * ((t468 + t485) - t468 - nalgebra::convert::<f64, T>(0.0096_f64) * t464
-                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t465) - t468
-            - t485;
-        let t495 = t486 + t487
-            + t357
-                * (t336 * t465 - ((t15 * t464 - t467 - t17 * t466)) + t18 * t464
-                    - ((t486 + t487)));
-        let t496 = t357 * (t477 - t478 - ((t475 - t471)));
-        let t497 = qd[6] * t68.0 * t74.0 - qd[5] * t68.1 * t74.1;
-        let t498 = qd[5] * t68.1 * t74.0 + qd[6] * t68.0 * t74.1;
-        let t499 = t17 * t497;
-        let t500 = t19 * t498;
-        let t501 = t476 * qd[5] * t68.0;
-        let t502 = t68.0 * t74.1 * t494;
-        let t503 = t68.0 * t74.0 * t495;
+        let t476 = t38.0 * t473 + t38.1 * t474;
+        let t477 = t436 + t19.0 * t203 * t267
+            - nalgebra::convert::<f64, T>(11.817_f64) * t277 - qd[5] * t201 + t376;
+        let t478 = t375 + t451 + t19.1 * t203 * t267
+            - nalgebra::convert::<f64, T>(11.817_f64) * t276 + qd[5] * t202;
+        let t479 = t19.1 * t202 * t267 - t19.0 * t201 * t267
+            - ((t19.0 * t201 * t267 - t19.1 * t202 * t267));
+        let t480 = t109 * t19.0
+            * (t453 + t19.0 * t207 * t267 - t19.1 * t204 * t267 + t203 * t276
+                - (t19.1 * t206 * t267 + qd[5] * t209 + t201 * t275)
+                - ((t318 * t19.0 * t267
+                    - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t19.1
+                        * t267 + t62 * qd[5] + t60 * t276 + t320 * t275
+                    - ((t68 * t284 - t70 * t280 - t71 * t281 + t63 * t283 - t321 * t282
+                        + t25.0 * t364 + t25.1 * t365 - t24 * t368)))));
+        let t481 = t109 * t19.1
+            * (t318 * t19.1 * t267
+                - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t19.0 * t267
+                + t61 * qd[5] + t319 * t277 - t59 * t275 + t22.1 * t370 - t22.0 * t371
+                - t20 * t374 + t456 + t19.0 * t205 * t267 - t19.1 * t207 * t267
+                - t203 * t277 + qd[5] * t208 + t19.0 * t206 * t267 + t202 * t275);
+        let t482 = t109 * t19.0 * t477;
+        let t483 = t109 * t19.1 * t478;
+        let t484 = t109 * t19.1 * t477 - t467 * t19.0 * t478;
+        let t485 = (t480 + t481);
+        let t486 = t18.1 * t484 - t467 * t18.0 * t479;
+        let t487 = t18.0 * t484 + t109 * t18.1 * t479;
+        let t488 = t38.1 * t486 - t38.0 * t487;
+        let t489 = t38.0 * t486 + t38.1 * t487;
+        let t490 = t442 + t186 * t281 - t189 * t280 + t185 * t282 + t188 * t281
+            + t191 * t284 - t183 * t277 - t371;
+        let t491 = nalgebra::convert::<f64, T>(11.171_f64) * t283 - t185 * t280 - t414
+            - t183 * t284 - t373;
+        let t492 = t370 - t434 + t189 * t281 - t187 * t280 + t185 * t283 + t190 * t284
+            - t188 * t280 - t184 * t277;
+        let t493 = t372 + t435
+            - (nalgebra::convert::<f64, T>(11.171_f64) * t282 + t185 * t281)
+            - t184 * t284;
+        let t494 = t440 + t190 * t281 + t191 * t280 - (t183 * t282 + t184 * t283)
+            + t184 * t283 + t183 * t282 - (t191 * t280 + t190 * t281);
+        let t495 = (t183 * t280 + t184 * t281) + t184 * t281 + t183 * t280;
+        let t496 = t109 * t22.0 * t490;
+        let t497 = t109 * t22.1 * t492;
+        let t498 = t109 * t22.1 * t491 - t467 * t22.0 * t493;
+        let t499 = t109 * t22.0 * t491 + t109 * t22.1 * t493;
+        let t500 = t21 * t498;
+        let t501 = t19.0 * (t109 * t22.1 * t490 - t467 * t22.0 * t492 - t20 * t499);
+        let t502 = t467 * t19.1 * t494;
+        let t503 = t19.0 * t498;
         (
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
             t476,
             t477,
             t478,
@@ -2826,59 +2893,41 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t529,
         t530,
         t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
     ) = {
-        let t504 = t68.1 * (t475 - t471 + t496);
-        let t505 = t15 * t497 - t16 * t498 + t337 * qd[5] * t68.0 - t68.0 * t74.1 * t488
-            + t68.0 * t74.0 * t489 + t68.1 * t490;
-        let t506 = t18 * t498 - t16 * t497 + t473 * qd[5] * t68.0 - t68.0 * t74.1 * t491
-            + t68.0 * t74.0 * t492 + t68.1 * t493;
-        let t507 = t68.0 * t74.1 * t505;
-        let t508 = t68.0 * t74.0 * t506;
-        let t509 = t68.1 * (t503 - t499 - t500 - t501 - t502 + t504);
-        let t510 = t74.0 * t505;
-        let t511 = t74.1 * t506;
-        let t512 = t17 * qd[6] * t74.1;
-        let t513 = t473 * qd[6] * t74.0;
-        let t514 = t74.0 * t494;
-        let t515 = t74.1 * t495;
-        let t516 = t15 * qd[6] * t74.1 + t336 * qd[6] * t74.0 + t74.0 * t488
-            + t74.1 * t489;
-        let t517 = t74.0 * t491 - t16 * qd[6] * t74.1 - t472 * qd[6] * t74.0
-            + t74.1 * t492;
-        let t518 = t68.0 * t74.1 * t516;
-        let t519 = t68.0 * t74.0 * t517;
-        let t520 = t68.1 * (t513 - t512 + t514 + t515);
-        let t521 = t68.0 * t74.1 * t490;
-        let t522 = t68.0 * t74.0 * t493;
-        let t523 = t70 * qd[4] * t67.1 * t68.0;
-        let t524 = t70 * qd[5] * t67.0 * t68.1;
-        let t525 = t79 * t419;
-        let t526 = t79 * t421;
-        let t527 = qd[5] * t67.1 * t68.1 * t84.0 - t84.1 * t419 - qd[7] * t75 * t84.0
-            - qd[4] * t67.0 * t68.0 * t84.0 + qd[7] * t67.1 * t68.0 * t84.1;
-        let t528 = t84.0 * t419 - qd[7] * t75 * t84.1 - qd[4] * t67.0 * t68.0 * t84.1
-            + qd[5] * t67.1 * t68.1 * t84.1 - qd[7] * t67.1 * t68.0 * t84.0;
-        let t529 = t84.1 * t421 - qd[7] * t77 * t84.0 + qd[4] * t67.1 * t68.0 * t84.0
-            + qd[5] * t67.0 * t68.1 * t84.0 + qd[7] * t67.0 * t68.0 * t84.1;
-        let t530 = qd[4] * t67.1 * t68.0 * t84.1 - t84.0 * t421 - qd[7] * t77 * t84.1
-            + qd[5] * t67.0 * t68.1 * t84.1 - qd[7] * t67.0 * t68.0 * t84.0;
-        let t531 = t22 * t527;
-        let t532 = t23 * t528;
-        let t533 = t178 * t420;
-        let t534 = t22 * t529;
-        let t535 = t23 * t530;
-        let t536 = t178 * t422;
-        let t537 = t523 + t524 + t526 - t534 + t535 - t536;
-        let t538 = t537;
-        let t539 = t538 + qd[2] * t186;
+        let t504 = t467 * t19.1 * t495;
+        let t505 = t19.1 * t498 + t109 * t19.0 * t495;
+        let t506 = (t501 - t502);
+        let t507 = t18.1 * t505 - t18.0 * t499;
+        let t508 = t18.0 * t505 + t18.1 * t499;
+        let t509 = t38.1 * t507 - t38.0 * t508;
+        let t510 = t38.0 * t507 + t38.1 * t508;
+        let t511 = t167 * t288 - t170 * t287 + t166 * t289 - t424 + t169 * t288
+            - t172 * t291 + t164 * t285 - t365;
+        let t512 = nalgebra::convert::<f64, T>(7.943_f64) * t290 - t166 * t287
+            - t164 * t291 - t367 - t405;
+        let t513 = t364 + t425 + t170 * t288 - t168 * t287 + t166 * t290 + t171 * t291
+            - t169 * t287 + t165 * t285;
+        let t514 = t366 + t413
+            - (nalgebra::convert::<f64, T>(7.943_f64) * t289 + t166 * t288)
+            - t165 * t291;
+        let t515 = t420 + t171 * t288 - t172 * t287 - (t164 * t289 + t165 * t290)
+            + t172 * t287 - t171 * t288 + t165 * t290 + t164 * t289;
+        let t516 = (t164 * t287 + t165 * t288) + t165 * t288 + t164 * t287;
+        let t517 = t109 * t25.0 * t511;
+        let t518 = t109 * t25.1 * t513;
+        let t519 = t109 * t25.1 * t511 - t467 * t25.0 * t513;
+        let t520 = t109 * t25.1 * t512 - t467 * t25.0 * t514;
+        let t521 = t109 * t25.0 * t512 + t109 * t25.1 * t514;
+        let t522 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t523 = t522 * t516;
+        let t524 = t467 * t515 + t24 * t521;
+        let t525 = t517 + t518 - t523;
+        let t526 = t22.0 * t519;
+        let t527 = t22.1 * t524;
+        let t528 = t22.1 * t520 + t109 * t22.0 * t516;
+        let t529 = t22.0 * t520 - t467 * t22.1 * t516;
+        let t530 = t21 * t528;
+        let t531 = t19.0 * (t22.1 * t519 + t22.0 * t524 - t20 * t529);
         (
             t504,
             t505,
@@ -2908,17 +2957,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t529,
             t530,
             t531,
-            t532,
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-            t539,
         )
     };
     let (
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
         t540,
         t541,
         t542,
@@ -2939,72 +2988,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t557,
         t558,
         t559,
-        t560,
-        t561,
-        t562,
-        t563,
-        t564,
-        t565,
-        t566,
-        t567,
-        t568,
-        t569,
-        t570,
-        t571,
-        t572,
-        t573,
-        t574,
-        t575,
     ) = {
-        let t540 = t445 - t444 - t525 - t531 + t532 - t533 - qd[2] * t187;
-        let t541 = t538 + qd[2] * t188;
-        let t542 = t82 * qd[5] * t68.1 * t74.1;
-        let t543 = t79 * qd[6] * t68.0 * t74.0;
-        let t544 = qd[6] * t68.0 * t74.0 * t84.1 - qd[5] * t68.1 * t74.1 * t84.1
-            + qd[7] * t68.0 * t74.1 * t84.0 - qd[5] * t68.0 * t84.0
-            + qd[7] * t68.1 * t84.1;
-        let t545 = qd[5] * t68.1 * t74.1 * t84.0 - qd[6] * t68.0 * t74.0 * t84.0
-            + qd[7] * t68.0 * t74.1 * t84.1 - qd[5] * t68.0 * t84.1
-            - qd[7] * t68.1 * t84.0;
-        let t546 = t22 * t544;
-        let t547 = t23 * t545;
-        let t548 = t178 * qd[5] * t68.1 * t74.0;
-        let t549 = t178 * qd[6] * t68.0 * t74.1;
-        let t550 = t543 - t446 - t542 - t546 + t547 - t548 - t549;
-        let t551 = qd[4] * t67.0 * t188 - qd[4] * t67.1 * t187 - t67.0 * t537
-            - t67.1 * (t445 - t444 - t525 - t531 + t532 - t533);
-        let t552 = t67.1 * t550 - qd[4] * t67.0 * t189 - qd[2] * t67.0 * t189;
-        let t553 = qd[4] * t67.1 * t189 + t67.0 * t550 + qd[2] * t67.1 * t189;
-        let t554 = t445 - t444 - t447 - t525 - t531 + t532 - t533;
-        let t555 = t526 - t534 + t535 - t536;
-        let t556 = qd[3] - t446 - t450 - t542 + t543 - t546 + t547 - t548 - t549;
-        let t557 = qd[5] * t67.1 * t68.1 * t192 - qd[4] * t67.0 * t68.0 * t192
-            + t67.1 * t68.0 * t555 - qd[4] * t67.1 * t68.0 * t191
-            - qd[5] * t67.0 * t68.1 * t191 - t67.0 * t68.0 * t554;
-        let t558 = qd[4] * t67.1 * t68.0 * t193 + qd[5] * t67.0 * t68.1 * t193
-            + t67.0 * t68.0 * t556 + qd[5] * t68.0 * t192 - t68.1 * t555 - qd[2] * t195;
-        let t559 = t68.1 * t554 - qd[5] * t68.0 * t191 + qd[4] * t67.0 * t68.0 * t193
-            - qd[5] * t67.1 * t68.1 * t193 - t67.1 * t68.0 * t556 + qd[2] * t194;
-        let t560 = (t445 - t444 - t525);
-        let t561 = t445 - t444 - t525 - t531 + t532 - t533 - t560;
-        let t562 = (t523 + t524 + t526);
-        let t563 = t523 + t524 + t526 - t534 + t535 - t536 - t562;
-        let t564 = (qd[3] - t446 - t542 + t543);
-        let t565 = qd[3] - t446 - t542 + t543 - t546 + t547 - t548 - t549 - t564;
-        let t566 = t76 * t563 - t200 * t420 + t198 * t422 + t78 * t561;
-        let t567 = qd[5] * t68.1 * t74.0 * t200 - t202 * t422 - t78 * t565
-            + qd[6] * t68.0 * t74.1 * t200 + t68.0 * t74.0 * t563 + qd[2] * t204;
-        let t568 = t202 * t420 - qd[5] * t68.1 * t74.0 * t198
-            - qd[6] * t68.0 * t74.1 * t198 - t68.0 * t74.0 * t561 - t76 * t565
-            + qd[2] * t203;
-        let t569 = t21 * t540;
-        let t570 = t187 * t539;
-        let t571 = t186 * t540;
-        let t572 = t188 * t540;
-        let t573 = t67.0 * t189 * t540;
-        let t574 = t195 * t540;
-        let t575 = t204 * t540;
+        let t532 = t19.1 * t525;
+        let t533 = t19.0 * t528;
+        let t534 = t19.1 * t521;
+        let t535 = t19.1 * t528 + t19.0 * t521;
+        let t536 = (t531 - t532);
+        let t537 = t18.1 * t535 - t18.0 * t529;
+        let t538 = t18.0 * t535 + t18.1 * t529;
+        let t539 = t38.1 * t537 - t38.0 * t538;
+        let t540 = t38.0 * t537 + t38.1 * t538;
+        let t541 = t408 + t148 * t295 - t145 * t296 + t144 * t297
+            - (t147 * t296 + t150 * t299 + t142 * t293) - t358;
+        let t542 = t391 - (t144 * t295 + nalgebra::convert::<f64, T>(4.356_f64) * t298)
+            - t142 * t299 + t360;
+        let t543 = t357 - t403 + t148 * t296 - t146 * t295 - t144 * t298 + t149 * t299
+            - t147 * t295 - t143 * t293;
+        let t544 = t359 + t404 + t144 * t296
+            - nalgebra::convert::<f64, T>(4.356_f64) * t297 - t143 * t299;
+        let t545 = t142 * t295 - t143 * t296 - ((t143 * t296 - t142 * t295));
+        let t546 = t109
+            * (t407 + t143 * t298 - t142 * t297 - (t149 * t296 + t150 * t295)
+                + t150 * t295 + t149 * t296 + t142 * t297 - t143 * t298);
+        let t547 = t109 * t27.1 * t542 - t467 * t27.0 * t544;
+        let t548 = t109 * t27.0 * t542 + t109 * t27.1 * t544;
+        let t549 = (t109 * t27.0 * t541 + t109 * t27.1 * t543);
+        let t550 = t23 * t548;
+        let t551 = t522 * t545;
+        let t552 = t162 * t547;
+        let t553 = t109 * t27.1 * t541 - t467 * t27.0 * t543 - t162 * t548;
+        let t554 = t546 - t24 * t548;
+        let t555 = t25.0 * t553;
+        let t556 = t25.1 * t554;
+        let t557 = t25.1 * t553 - t25.0 * t554;
+        let t558 = t25.1 * t547 - t467 * t25.0 * t545;
+        let t559 = t25.0 * t547 + t109 * t25.1 * t545;
         (
+            t532,
+            t533,
+            t534,
+            t535,
+            t536,
+            t537,
+            t538,
+            t539,
             t540,
             t541,
             t542,
@@ -3025,6 +3052,73 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t557,
             t558,
             t559,
+        )
+    };
+    let (
+        t560,
+        t561,
+        t562,
+        t563,
+        t564,
+        t565,
+        t566,
+        t567,
+        t568,
+        t569,
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
+        t576,
+        t577,
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+    ) = {
+        let t560 = (t549 + t551 + t552);
+        let t561 = t560 - t24 * t559;
+        let t562 = t550 + t555 + t556;
+        let t563 = t22.0 * t557;
+        let t564 = t22.1 * t561;
+        let t565 = t22.1 * t558 - t22.0 * t548;
+        let t566 = t22.0 * t558 + t22.1 * t548;
+        let t567 = t21 * t565;
+        let t568 = t19.0 * (t22.1 * t557 - t22.0 * t561 - t20 * t566);
+        let t569 = t19.1 * t562;
+        let t570 = t19.0 * t565;
+        let t571 = t19.1 * t559;
+        let t572 = t19.1 * t565 + t19.0 * t559;
+        let t573 = (t568 - t569);
+        let t574 = t18.1 * t572 - t18.0 * t566;
+        let t575 = t18.0 * t572 + t18.1 * t566;
+        let t576 = t38.1 * t574 - t38.0 * t575;
+        let t577 = t38.0 * t574 + t38.1 * t575;
+        let t578 = t394 + t129 * t301 - t132 * t300 + t128 * t302 + t131 * t301
+            - t134 * t304 - t126 * t298 - t354;
+        let t579 = nalgebra::convert::<f64, T>(3.131_f64) * t303 - t128 * t300
+            - t126 * t304 - t356;
+        let t580 = t353 - t389 + t132 * t301 - t130 * t300 + t128 * t303 + t133 * t304
+            - t131 * t300 + t127 * t298;
+        let t581 = t355 + t390
+            - (nalgebra::convert::<f64, T>(3.131_f64) * t302 + t128 * t301)
+            + t140 * t304;
+        let t582 = t393 + t133 * t301 - t134 * t300 + t140 * t303 - t126 * t302
+            + t134 * t300 - t133 * t301 + t126 * t302 - t127 * t303;
+        let t583 = t126 * t300 - t127 * t301 - ((t140 * t301 - t126 * t300));
+        let t584 = t109 * t28.1 * t578 - t467 * t28.0 * t580;
+        let t585 = t109 * t28.0 * t578 + t109 * t28.1 * t580;
+        let t586 = t109 * t28.1 * t579 - t467 * t28.0 * t581;
+        let t587 = t109 * t28.0 * t579 + t109 * t28.1 * t581;
+        (
             t560,
             t561,
             t562,
@@ -3041,21 +3135,21 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t573,
             t574,
             t575,
+            t576,
+            t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
         )
     };
     let (
-        t576,
-        t577,
-        t578,
-        t579,
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
         t588,
         t589,
         t590,
@@ -3080,72 +3174,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t609,
         t610,
         t611,
+        t612,
+        t613,
+        t614,
+        t615,
     ) = {
-        let t576 = t187 * t541;
-        let t577 = t187 * t552;
-        let t578 = t187 * t558;
-        let t579 = t187 * t567;
-        let t580 = qd[2] * t90;
-        let t581 = qd[4] * t90;
-        let t582 = qd[5] * t74.0 * t84.0;
-        let t583 = qd[2] * t89 + qd[4] * t89 + qd[5] * t74.0 * t84.1 + qd[6] * t84.0;
-        let t584 = qd[6] * t84.1;
-        let t585 = t580 + t581 - t582 + t584;
-        let t586 = qd[7] - qd[2] * t68.0 * t74.0 - qd[4] * t68.0 * t74.0 - qd[5] * t74.1;
-        let t587 = t0 * t585;
-        let t588 = t26 * t586;
-        let t589 = t24 * t583;
-        let t590 = t340 * t586;
-        let t591 = t24 * t585;
-        let t592 = t0 * t586;
-        let t593 = t339 * t583;
-        let t594 = t338 * t585;
-        let t595 = t26 * t583;
-        let t596 = t398 * t586;
-        let t597 = t11 * t585;
-        let t598 = t340 * t583;
-        let t599 = t25 * t586;
-        let t600 = t339 * t585;
-        let t601 = t341 * t583;
-        let t602 = nalgebra::convert::<f64, T>(0.0283_f64) * t585;
-        let t603 = t338 * t586;
-        let t604 = t27 * t583;
-        let t605 = t592 + t594 - t357 * (t590 + t591 + (t592 + t594));
-        let t606 = t357
-            * ((t589 + t596) - t589 + nalgebra::convert::<f64, T>(0.0172_f64) * t585
-                + t36 * t586) - t589 - t596;
-        let t607 = t597 - t598
-            + t357
-                * (t27 * t585 - ((t0 * t583 + t25 * t585 + t588)) - t339 * t586
-                    - ((t597 - t598)));
-        let t608 = t599 - t600
-            + t357
-                * (t11 * t586 - ((t26 * t585 - t589 + t27 * t586)) + t338 * t583
-                    - ((t599 - t600)));
-        let t609 = t595 - t590 + t357 * (t592 - t593 - ((t595 - t590)));
-        let t610 = t587 - t601
-            + t357
-                * (t587 - ((t587 - t601))
-                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t583
-                    - nalgebra::convert::<f64, T>(0.0026_f64) * t586);
-        let t611 = t588 - t602
-            + t357
-                * (t588 - ((t588 - t602))
-                    + nalgebra::convert::<f64, T>(0.0156_f64) * t583
-                    - nalgebra::convert::<f64, T>(0.0063_f64) * t585);
+        let t588 = t27.1 * t586 + t109 * t27.0 * t583;
+        let t589 = t27.0 * t586 - t467 * t27.1 * t583;
+        let t590 = (t27.0 * t584 - t467 * t27.1 * t582);
+        let t591 = t23 * t589;
+        let t592 = t24 * t587;
+        let t593 = t162 * t588;
+        let t594 = t27.1 * t584 + t109 * t27.0 * t582 - t162 * t589;
+        let t595 = t585 - t24 * t589;
+        let t596 = t25.0 * t594;
+        let t597 = t25.1 * t595;
+        let t598 = t25.1 * t594 - t25.0 * t595;
+        let t599 = t25.1 * t588 - t25.0 * t587;
+        let t600 = t25.0 * t588 + t25.1 * t587;
+        let t601 = (t590 + t592 + t593);
+        let t602 = t601 - t24 * t600;
+        let t603 = t591 + t596 + t597;
+        let t604 = t22.0 * t598;
+        let t605 = t22.1 * t602;
+        let t606 = t22.1 * t599 - t22.0 * t589;
+        let t607 = t22.0 * t599 + t22.1 * t589;
+        let t608 = t21 * t606;
+        let t609 = t19.0 * (t22.1 * t598 - t22.0 * t602 - t20 * t607);
+        let t610 = t19.1 * t603;
+        let t611 = t19.0 * t606;
+        let t612 = t19.1 * t600;
+        let t613 = t19.1 * t606 + t19.0 * t600;
+        let t614 = (t609 - t610);
+        let t615 = t18.1 * t613 - t18.0 * t607;
         (
-            t576,
-            t577,
-            t578,
-            t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
             t588,
             t589,
             t590,
@@ -3170,13 +3232,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t609,
             t610,
             t611,
+            t612,
+            t613,
+            t614,
+            t615,
         )
     };
     let (
-        t612,
-        t613,
-        t614,
-        t615,
         t616,
         t617,
         t618,
@@ -3205,59 +3267,41 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t641,
         t642,
         t643,
-        t644,
-        t645,
-        t646,
-        t647,
     ) = {
-        let t612 = t603 + t604
-            + t357
-                * (t25 * t583 - ((t11 * t583 + t587 - t24 * t586)) - t340 * t585
-                    - ((t603 + t604)));
-        let t613 = t357 * (t594 + t595 + (t591 + t593));
-        let t614 = t613 - t591 - t593;
-        let t615 = qd[5] * t68.1 * t74.0 + qd[6] * t68.0 * t74.1;
-        let t616 = t24 * t544;
-        let t617 = t26 * t545;
-        let t618 = t27 * t615;
-        let t619 = t89 * t611;
-        let t620 = t90 * t612;
-        let t621 = t68.0 * t74.0 * t614;
-        let t622 = t11 * t544 + t0 * t545 + t24 * t615 + t89 * t605 + t90 * t606
-            - t68.0 * t74.0 * t607;
-        let t623 = t0 * t544 + t25 * t545 - t26 * t615 + t89 * t608 + t90 * t609
-            - t68.0 * t74.0 * t610;
-        let t624 = t617 - t616 - t618 + t619 + t620 - t621;
-        let t625 = t89 * t622;
-        let t626 = t90 * t623;
-        let t627 = t68.0 * t74.0 * t624;
-        let t628 = t74.0 * t84.1 * t622;
-        let t629 = t74.0 * t84.0 * t623;
-        let t630 = t74.1 * t624;
-        let t631 = t84.0 * t622;
-        let t632 = t84.1 * t623;
-        let t633 = qd[6] * t74.1 * t84.1 - qd[7] * t74.0 * t84.0;
-        let t634 = qd[6] * t74.1 * t84.0 + qd[7] * t74.0 * t84.1;
-        let t635 = t24 * t633;
-        let t636 = t26 * t634;
-        let t637 = t27 * qd[6] * t74.0;
-        let t638 = t74.0 * t84.1 * t611;
-        let t639 = t74.0 * t84.0 * t612;
-        let t640 = t74.1 * t614;
-        let t641 = t11 * t633 - t0 * t634 - t24 * qd[6] * t74.0 + t74.0 * t84.1 * t605
-            - t74.0 * t84.0 * t606 - t74.1 * t607;
-        let t642 = t0 * t633 - t25 * t634 + t26 * qd[6] * t74.0 + t74.0 * t84.1 * t608
-            - t74.0 * t84.0 * t609 - t74.1 * t610;
-        let t643 = t637 - t635 - t636 + t638 - t639 - t640;
-        let t644 = t89 * t641;
-        let t645 = t90 * t642;
-        let t646 = t68.0 * t74.0 * t643;
-        let t647 = t24 * qd[7] * t84.1;
+        let t616 = t18.0 * t613 + t18.1 * t607;
+        let t617 = t38.1 * t615 - t38.0 * t616;
+        let t618 = t38.0 * t615 + t38.1 * t616;
+        let t619 = t332 + t101 * t308
+            + nalgebra::convert::<f64, T>(0.00136681475_f64) * t307 + t333 + t102 * t308
+            + t117 * t311 - t337;
+        let t620 = t339 - t123 * t307 - t335 - t340;
+        let t621 = t336 + t100 * t310
+            - (t330 + nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t307)
+            - (t331 + t249 * t307 + t99 * t305);
+        let t622 = t338 - (t334 + t36 * t309) + t120 * t311;
+        let t623 = t117 * t307 - t104 * t308 + t120 * t310 - t247 * t309 + t385 * t308
+            - t105 * t307 + t98 * t309 - t99 * t310;
+        let t624 = t98 * t307 - t99 * t308 - ((t120 * t308 - t247 * t307));
+        let t625 = t109 * t29.0 * t619;
+        let t626 = t109 * t29.1 * t621;
+        let t627 = t109 * t29.1 * t619 - t467 * t29.0 * t621;
+        let t628 = t109 * t29.1 * t620 - t467 * t29.0 * t622;
+        let t629 = t109 * t29.0 * t620 + t109 * t29.1 * t622;
+        let t630 = nalgebra::convert::<f64, T>(0.044_f64) * t624;
+        let t631 = t467 * t623 + t34 * t629;
+        let t632 = t625 + t626 - t630;
+        let t633 = t28.1 * t627 + t28.0 * t631;
+        let t634 = t28.0 * t627 - t28.1 * t631;
+        let t635 = t28.1 * t628 + t109 * t28.0 * t624;
+        let t636 = t28.0 * t628 - t467 * t28.1 * t624;
+        let t637 = t27.1 * t635 + t27.0 * t629;
+        let t638 = t27.0 * t635 - t27.1 * t629;
+        let t639 = (t27.0 * t633 - t27.1 * t632);
+        let t640 = t23 * t638;
+        let t641 = t24 * t636;
+        let t642 = t162 * t637;
+        let t643 = t27.1 * t633 + t27.0 * t632 - t162 * t638;
         (
-            t612,
-            t613,
-            t614,
-            t615,
             t616,
             t617,
             t618,
@@ -3286,13 +3330,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t641,
             t642,
             t643,
-            t644,
-            t645,
-            t646,
-            t647,
         )
     };
     let (
+        t644,
+        t645,
+        t646,
+        t647,
         t648,
         t649,
         t650,
@@ -3317,65 +3361,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t669,
         t670,
         t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
-        t680,
-        t681,
-        t682,
-        t683,
     ) = {
-        let t648 = t339 * qd[7] * t84.0;
-        let t649 = t84.0 * t611;
-        let t650 = t84.1 * t612;
-        let t651 = t11 * qd[7] * t84.1 - t340 * qd[7] * t84.0 + t84.0 * t605
-            + t84.1 * t606;
-        let t652 = t0 * qd[7] * t84.1 - t341 * qd[7] * t84.0 + t84.0 * t608
-            + t84.1 * t609;
-        let t653 = t649 - t647 - t648 + t650;
-        let t654 = t89 * t651;
-        let t655 = t90 * t652;
-        let t656 = t68.0 * t74.0 * t653;
-        let t657 = t89 * t607;
-        let t658 = t90 * t610;
-        let t659 = t82 * t527;
-        let t660 = t82 * t529;
-        let t661 = t98.1 * t527 - qd[8] * t85 * t98.0 + t98.0 * t420
-            - qd[8] * t76 * t98.1;
-        let t662 = t98.1 * t420 - t98.0 * t527 - qd[8] * t85 * t98.1
-            + qd[8] * t76 * t98.0;
-        let t663 = t98.1 * t529 - qd[8] * t87 * t98.0 + t98.0 * t422
-            + qd[8] * t78 * t98.1;
-        let t664 = t98.1 * t422 - t98.0 * t529 - qd[8] * t87 * t98.1
-            - qd[8] * t78 * t98.0;
-        let t665 = t29 * t661;
-        let t666 = t30 * t662;
-        let t667 = t29 * t663;
-        let t668 = t30 * t664;
-        let t669 = t212 * t528;
-        let t670 = t212 * t530;
-        let t671 = t523 + t524 + t526 - t660 - t667 + t668 + t670;
-        let t672 = t671;
-        let t673 = t672 + qd[2] * t214;
-        let t674 = t445 - t444 - t525 - t659 - t665 + t666 + t669 - qd[2] * t216;
-        let t675 = t672 + qd[2] * t218;
-        let t676 = t82 * t544;
-        let t677 = t98.1 * t544 - qd[8] * t89 * t98.0 + qd[5] * t68.1 * t74.0 * t98.0
-            + qd[6] * t68.0 * t74.1 * t98.0 + qd[8] * t68.0 * t74.0 * t98.1;
-        let t678 = qd[5] * t68.1 * t74.0 * t98.1 - t98.0 * t544 - qd[8] * t89 * t98.1
-            + qd[6] * t68.0 * t74.1 * t98.1 - qd[8] * t68.0 * t74.0 * t98.0;
-        let t679 = t29 * t677;
-        let t680 = t30 * t678;
-        let t681 = t212 * t545;
-        let t682 = t543 - t446 - t542 - t676 - t679 + t680 + t681;
-        let t683 = qd[4] * t67.0 * t218 - qd[4] * t67.1 * t216 - t67.0 * t671
-            - t67.1 * (t445 - t444 - t525 - t659 - t665 + t666 + t669);
+        let t644 = t634 - t24 * t638;
+        let t645 = t25.0 * t643;
+        let t646 = t25.1 * t644;
+        let t647 = t25.1 * t643 - t25.0 * t644;
+        let t648 = t25.1 * t637 - t25.0 * t636;
+        let t649 = t25.0 * t637 + t25.1 * t636;
+        let t650 = (t639 + t641 + t642);
+        let t651 = t650 - t24 * t649;
+        let t652 = t640 + t645 + t646;
+        let t653 = t22.0 * t647;
+        let t654 = t22.1 * t651;
+        let t655 = t22.1 * t648 - t22.0 * t638;
+        let t656 = t22.0 * t648 + t22.1 * t638;
+        let t657 = t21 * t655;
+        let t658 = t19.0 * (t22.1 * t647 - t22.0 * t651 - t20 * t656);
+        let t659 = t19.1 * t652;
+        let t660 = t19.0 * t655;
+        let t661 = t19.1 * t649;
+        let t662 = t19.1 * t655 + t19.0 * t649;
+        let t663 = (t658 - t659);
+        let t664 = t18.1 * t662 - t18.0 * t656;
+        let t665 = t18.0 * t662 + t18.1 * t656;
+        let t666 = t38.1 * t664 - t38.0 * t665;
+        let t667 = t38.0 * t664 + t38.1 * t665;
+        let t668 = (t5 * qd[12] * t33.1 + t14 * qd[12] * t33.0);
+        let t669 = nalgebra::convert::<f64, T>(1.67_f64) * t314 - t111 * t268 - t351;
+        let t670 = t350 + t380 - nalgebra::convert::<f64, T>(1.67_f64) * t313;
+        let t671 = t109 * t383;
         (
+            t644,
+            t645,
+            t646,
+            t647,
             t648,
             t649,
             t650,
@@ -3400,21 +3419,21 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t669,
             t670,
             t671,
-            t672,
-            t673,
-            t674,
-            t675,
-            t676,
-            t677,
-            t678,
-            t679,
-            t680,
-            t681,
-            t682,
-            t683,
         )
     };
     let (
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
+        t682,
+        t683,
         t684,
         t685,
         t686,
@@ -3431,6 +3450,94 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t697,
         t698,
         t699,
+    ) = {
+        let t672 = t109 * t32.1 * t669 - t467 * t32.0 * t670;
+        let t673 = t109 * t32.0 * t669 + t109 * t32.1 * t670;
+        let t674 = t38.1 * t672 - t38.0 * t673;
+        let t675 = t38.0 * t672 + t38.1 * t673;
+        let t676 = t265 * qd[12] + t348 + t349;
+        let t677 = t346 + t347 - nalgebra::convert::<f64, T>(1.05_f64) * t316;
+        let t678 = t110 * t33.1 * t268 - t265 * t33.0 * t268
+            - ((t107 * t33.0 * t268 - t108 * t33.1 * t268));
+        let t679 = t109 * t33.0 * t676;
+        let t680 = t109 * t33.1 * t677;
+        let t681 = t109 * t33.1 * t676 + t467 * t33.0 * t677;
+        let t682 = (t109 * t33.0
+            * (nalgebra::convert::<f64, T>(0.001145_f64) * t33.0 * t268
+                - t342 * t33.1 * t268 + t14 * qd[12]
+                - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t33.1 * t268
+                - t345
+                + (t106 * qd[12] + t343 * t33.0 * t268
+                    + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t33.1
+                        * t268 + t345))
+            + t109 * t33.1
+                * (t269 - t342 * t33.0 * t268 - t344 - t108 * t315
+                    + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t33.0
+                        * t268 - t344 + t269
+                    + nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t33.0
+                        * t268 + t110 * t315));
+        let t683 = t12 * t678;
+        let t684 = t683 - t682;
+        let t685 = t32.1 * t681 + t467 * t32.0 * t678;
+        let t686 = t109 * t32.1 * t678 - t32.0 * t681;
+        let t687 = t38.1 * t685 + t38.0 * t686;
+        let t688 = t38.1 * t686 - t38.0 * t685;
+        let t689 = qd[4] * t18.0 * t211 - t18.1 * t452 - qd[4] * t18.1 * t210
+            - t18.0 * t458;
+        let t690 = t19.1 * t436 - qd[5] * t19.0 * t202 - qd[5] * t19.1 * t201
+            - t19.0 * t451;
+        let t691 = qd[6] * t22.0 * t184 - t22.1 * t414 - qd[6] * t22.1 * t183
+            - t22.0 * t435;
+        let t692 = (qd[5] * t19.1 * (t195 - t20 * t196) + t19.0 * (t450 - t20 * t451)
+            + qd[5] * t19.0 * t188 - t19.1 * t440);
+        let t693 = qd[4] * t18.0 * t19.1 * t217 + qd[5] * t18.1 * t19.0 * t217
+            + t18.1 * t19.1 * t691 - qd[4] * t18.1 * t196 - t18.0 * t451;
+        let t694 = qd[5] * t18.0 * t19.0 * t217 - qd[4] * t18.1 * t19.1 * t217
+            + t18.0 * t19.1 * t691 - qd[4] * t18.0 * t196 + t18.1 * t451;
+        let t695 = qd[7] * t25.0 * t165 - t25.1 * t405 - qd[7] * t25.1 * t164
+            - t25.0 * t413;
+        let t696 = t420 + t24 * t435;
+        let t697 = qd[5] * t19.0 * t22.1 * t220 + qd[6] * t19.1 * t22.0 * t220
+            + t19.1 * t22.1 * t695 + qd[5] * t19.1 * t178 + t19.0 * t435;
+        let t698 = (qd[5] * t19.1 * (t22.1 * t176 + t22.0 * t221 + t20 * t22.0 * t220)
+            + t19.0
+                * (qd[6] * t22.1 * t221 - qd[6] * t22.0 * t176 - t22.1 * t433
+                    + t22.0 * t696 + t20 * qd[6] * t22.1 * t220 - t20 * t22.0 * t695)
+            + qd[5] * t19.0 * t177 - t19.1 * t434);
+        let t699 = t18.1 * t697 - qd[4] * t18.0 * t222 + qd[4] * t18.1 * t22.0 * t220
+            + qd[6] * t18.0 * t22.1 * t220 - t18.0 * t22.0 * t695;
+        (
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+        )
+    };
+    let (
         t700,
         t701,
         t702,
@@ -3451,67 +3558,59 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t717,
         t718,
         t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
+        t725,
+        t726,
+        t727,
     ) = {
-        let t684 = t67.1 * t682 - qd[4] * t67.0 * t219 - qd[2] * t67.0 * t219;
-        let t685 = qd[4] * t67.1 * t219 + t67.0 * t682 + qd[2] * t67.1 * t219;
-        let t686 = t445 - t444 - t447 - t525 - t659 - t665 + t666 + t669;
-        let t687 = t526 - t660 - t667 + t668 + t670;
-        let t688 = qd[3] - t446 - t450 - t542 + t543 - t676 - t679 + t680 + t681;
-        let t689 = qd[5] * t67.1 * t68.1 * t222 - qd[4] * t67.0 * t68.0 * t222
-            + t67.1 * t68.0 * t687 - qd[4] * t67.1 * t68.0 * t221
-            - qd[5] * t67.0 * t68.1 * t221 - t67.0 * t68.0 * t686;
-        let t690 = qd[4] * t67.1 * t68.0 * t223 + qd[5] * t67.0 * t68.1 * t223
-            + t67.0 * t68.0 * t688 + qd[5] * t68.0 * t222 - t68.1 * t687 - qd[2] * t225;
-        let t691 = t68.1 * t686 - qd[5] * t68.0 * t221 + qd[4] * t67.0 * t68.0 * t223
-            - qd[5] * t67.1 * t68.1 * t223 - t67.1 * t68.0 * t688 + qd[2] * t224;
-        let t692 = t445 - t444 - t525 - t560 - t659 - t665 + t666 + t669;
-        let t693 = t523 + t524 + t526 - t562 - t660 - t667 + t668 + t670;
-        let t694 = qd[3] - t446 - t542 + t543 - t564 - t676 - t679 + t680 + t681;
-        let t695 = t76 * t693 - t228 * t420 + t227 * t422 + t78 * t692;
-        let t696 = qd[5] * t68.1 * t74.0 * t228 - t229 * t422 - t78 * t694
-            + qd[6] * t68.0 * t74.1 * t228 + t68.0 * t74.0 * t693 + qd[2] * t231;
-        let t697 = t229 * t420 - qd[5] * t68.1 * t74.0 * t227
-            - qd[6] * t68.0 * t74.1 * t227 - t68.0 * t74.0 * t692 - t76 * t694
-            + qd[2] * t230;
-        let t698 = t91 * t528;
-        let t699 = t91 * t530;
-        let t700 = t91 * t545;
-        let t701 = (t445 - t444 - t525 - t659 + t698);
-        let t702 = t445 - t444 - t525 - t659 - t665 + t666 + t669 - t701;
-        let t703 = (t523 + t524 + t526 - t660 + t699);
-        let t704 = t523 + t524 + t526 - t660 - t667 + t668 + t670 - t703;
-        let t705 = (qd[3] - t446 - t542 + t543 - t676 + t700);
-        let t706 = qd[3] - t446 - t542 + t543 - t676 - t679 + t680 + t681 - t705;
-        let t707 = t236 * t528 + t86 * t704 - t234 * t530 - t88 * t702;
-        let t708 = t238 * t530 + t88 * t706 - t236 * t545 - t90 * t704 - qd[2] * t240;
-        let t709 = t234 * t545 + t90 * t702 - t238 * t528 - t86 * t706 + qd[2] * t239;
-        let t710 = t28 * t674;
-        let t711 = t216 * t673;
-        let t712 = t214 * t674;
-        let t713 = t218 * t674;
-        let t714 = t67.0 * t219 * t674;
-        let t715 = t225 * t674;
-        let t716 = t231 * t674;
-        let t717 = t240 * t674;
-        let t718 = t216 * t675;
-        let t719 = t216 * t684;
+        let t700 = qd[4] * t18.1 * t222 + t18.0 * t697 + qd[4] * t18.0 * t22.0 * t220
+            - qd[6] * t18.1 * t22.1 * t220 + t18.1 * t22.0 * t695;
+        let t701 = qd[8] * t27.0 * t143 + t27.1 * t391 - qd[8] * t27.1 * t142
+            - t27.0 * t404;
+        let t702 = t23 * t413;
+        let t703 = t162 * t701;
+        let t704 = t412 - t421;
+        let t705 = t407 - t24 * t413;
+        let t706 = qd[7] * t25.1 * t226;
+        let t707 = t25.0 * t704;
+        let t708 = qd[7] * t25.0 * t227;
+        let t709 = t25.1 * t705;
+        let t710 = t25.1 * t704 - qd[7] * t25.0 * t226 - qd[7] * t25.1 * t227
+            - t25.0 * t705;
+        let t711 = (t415 + t703) + t24 * qd[7] * t25.1 * t225 - t24 * t25.0 * t701;
+        let t712 = qd[6] * t22.0 * t25.1 * t225 + qd[7] * t22.1 * t25.0 * t225
+            + t22.1 * t25.1 * t701 - qd[6] * t22.1 * t155 - t22.0 * t413;
+        let t713 = qd[7] * t22.0 * t25.0 * t225 - qd[6] * t22.1 * t25.1 * t225
+            + t22.0 * t25.1 * t701 - qd[6] * t22.0 * t155 + t22.1 * t413;
+        let t714 = qd[5] * t19.0 * t230 + t19.1 * t712 - qd[5] * t19.1 * t25.0 * t225
+            - qd[7] * t19.0 * t25.1 * t225 + t19.0 * t25.0 * t701;
+        let t715 = (qd[5] * t19.1 * (t22.1 * t228 - t22.0 * t229 - t20 * t231)
+            + t19.0
+                * (t22.1 * t710 - qd[6] * t22.0 * t228 - qd[6] * t22.1 * t229
+                    - t22.0 * t711 - t20 * t713)
+            + qd[5] * t19.0 * (t23 * t155 + t25.0 * t226 + t25.1 * t227)
+            - t19.1 * (t702 + t706 + t707 - t708 + t709));
+        let t716 = qd[4] * t18.0 * t232 + t18.1 * t714 - qd[4] * t18.1 * t231
+            - t18.0 * t713;
+        let t717 = t18.0 * t714 - qd[4] * t18.1 * t232 - qd[4] * t18.0 * t231
+            + t18.1 * t713;
+        let t718 = t127 * qd[9] * t28.0 + qd[9] * t28.1 * t126 + t28.0 * t390;
+        let t719 = (qd[8] * t27.1 * t138 + t27.0 * t402 + qd[8] * t27.0 * t131
+            - t27.1 * t393);
+        let t720 = t23 * qd[8] * t27.1 * t235;
+        let t721 = t23 * t27.0 * t718;
+        let t722 = t24 * t404;
+        let t723 = t26 * qd[8] * t27.0 * t235;
+        let t724 = t162 * t27.1 * t718;
+        let t725 = t27.1 * t402 - qd[8] * t27.0 * t138 + qd[8] * t27.1 * t131
+            + t27.0 * t393 + t162 * t27.0 * t718 - t162 * qd[8] * t27.1 * t235;
+        let t726 = t403 + t24 * t27.0 * t718 - t24 * qd[8] * t27.1 * t235;
+        let t727 = qd[7] * t25.1 * t236;
         (
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
-            t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
-            t696,
-            t697,
-            t698,
-            t699,
             t700,
             t701,
             t702,
@@ -3532,17 +3631,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t717,
             t718,
             t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
+            t725,
+            t726,
+            t727,
         )
     };
     let (
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
-        t725,
-        t726,
-        t727,
         t728,
         t729,
         t730,
@@ -3572,71 +3671,53 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t754,
         t755,
     ) = {
-        let t720 = t216 * t690;
-        let t721 = t216 * t696;
-        let t722 = t216 * t708;
-        let t723 = qd[2] * t103 + qd[4] * t103 + qd[5] * t105 + qd[6] * t84.0 * t98.1
-            - qd[7] * t98.0;
-        let t724 = qd[2] * t104 + qd[4] * t104 + qd[5] * t106 - qd[6] * t84.0 * t98.0
-            - qd[7] * t98.1;
-        let t725 = qd[8] + t580 + t581 - t582 + t584;
-        let t726 = t32 * t724;
-        let t727 = t35 * t725;
-        let t728 = t33 * t723;
-        let t729 = t3 * t725;
-        let t730 = t33 * t724;
-        let t731 = t32 * t725;
-        let t732 = t342 * t723;
-        let t733 = t42 * t724;
-        let t734 = t35 * t723;
-        let t735 = t344 * t725;
-        let t736 = t31 * t724;
-        let t737 = t3 * t723;
-        let t738 = t34 * t725;
-        let t739 = t342 * t724;
-        let t740 = nalgebra::convert::<f64, T>(0.0294_f64) * t723;
-        let t741 = t343 * t724;
-        let t742 = t42 * t725;
-        let t743 = t36 * t723;
-        let t744 = t733 - t731 + t357 * (t729 - t730 - ((t733 - t731)));
-        let t745 = t357
-            * ((t728 + t735) - t728 + nalgebra::convert::<f64, T>(0.0046_f64) * t724
-                - nalgebra::convert::<f64, T>(0.0207_f64) * t725) - t728 - t735;
-        let t746 = t736 + t737
-            + t357
-                * (t36 * t724 - ((t34 * t724 - t32 * t723 + t727)) - t342 * t725
-                    - ((t736 + t737)));
-        let t747 = t738 - t739
-            + t357
-                * (t31 * t725 - ((t35 * t724 - t728 + t36 * t725)) + t42 * t723
-                    - ((t738 - t739)));
-        let t748 = t729 + t734 - t357 * (t731 + t732 + (t729 + t734));
-        let t749 = t357
-            * ((t726 + t740) - t726
-                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t723
-                - nalgebra::convert::<f64, T>(0.008_f64) * t725) - t726 - t740;
-        let t750 = t727 - t741
-            + t357
-                * (t727 - ((t727 - t741))
-                    - nalgebra::convert::<f64, T>(0.0042_f64) * t723
-                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t724);
-        let t751 = t742 + t743
-            + t357
-                * (t3 * t724 - ((t31 * t723 - t726 - t33 * t725)) + t34 * t723
-                    - ((t742 + t743)));
-        let t752 = t357 * (t733 + t734 + (t730 + t732));
-        let t753 = t752 - t730 - t732;
-        let t754 = t33 * t677;
-        let t755 = t35 * t678;
+        let t728 = t25.0 * t725;
+        let t729 = qd[7] * t25.0 * t237;
+        let t730 = t25.1 * t726;
+        let t731 = t25.1 * t725 - qd[7] * t25.0 * t236 - qd[7] * t25.1 * t237
+            - t25.0 * t726;
+        let t732 = qd[7] * t25.0 * t27.1 * t235 + qd[8] * t25.1 * t27.0 * t235
+            + t25.1 * t27.1 * t718 + qd[7] * t25.1 * t141 + t25.0 * t404;
+        let t733 = qd[7] * t25.1 * t27.1 * t235 - qd[8] * t25.0 * t27.0 * t235
+            - t25.0 * t27.1 * t718 - qd[7] * t25.0 * t141 + t25.1 * t404;
+        let t734 = (t723 - t722 + t724 - t719) + t24 * t733;
+        let t735 = t22.0 * t27.0 * t718 - qd[6] * t22.0 * t239 - t22.1 * t732
+            - qd[6] * t22.1 * t27.0 * t235 - qd[8] * t22.0 * t27.1 * t235;
+        let t736 = qd[6] * t22.1 * t239 - t22.0 * t732 - qd[6] * t22.0 * t27.0 * t235
+            + qd[8] * t22.1 * t27.1 * t235 - t22.1 * t27.0 * t718;
+        let t737 = t19.1 * t735 - qd[5] * t19.0 * t242 + qd[5] * t19.1 * t240
+            + t19.0 * t733;
+        let t738 = (qd[5] * t19.1 * (t22.1 * t238 - t22.0 * t241 - t20 * t243)
+            + t19.0
+                * (t22.1 * t731 - qd[6] * t22.0 * t238 - qd[6] * t22.1 * t241
+                    + t22.0 * t734 - t20 * t736)
+            + qd[5] * t19.0 * (t23 * t27.0 * t235 + t25.0 * t236 + t25.1 * t237)
+            - t19.1 * (t720 - t721 + t727 + t728 - t729 + t730));
+        let t739 = t18.1 * t737 - qd[4] * t18.0 * t244 - qd[4] * t18.1 * t243
+            - t18.0 * t736;
+        let t740 = qd[4] * t18.1 * t244 + t18.0 * t737 - qd[4] * t18.0 * t243
+            + t18.1 * t736;
+        let t741 = t99 * qd[10] * t29.0 + t247 * qd[10] * t29.1;
+        let t742 = qd[9] * t28.1 * t118;
+        let t743 = t28.0 * t388;
+        let t744 = qd[9] * t28.0 * t250;
+        let t745 = t34 * t28.1 * t390;
+        let t746 = t28.1 * t388 - qd[9] * t28.0 * t118 + qd[9] * t28.1 * t250
+            + t17 * t28.0 * t390;
+        let t747 = qd[8] * t27.1 * t121 - qd[8] * t27.0 * t28.1 * t248
+            - qd[9] * t27.1 * t28.0 * t248 - t27.1 * t28.1 * t741 + t27.0 * t390;
+        let t748 = qd[8] * t27.1 * t28.1 * t248 - qd[9] * t27.0 * t28.0 * t248
+            - t27.0 * t28.1 * t741 + qd[8] * t27.0 * t121 - t27.1 * t390;
+        let t749 = (qd[8] * t27.1 * t251 + t27.0 * t746 - qd[8] * t27.0 * t119
+            - t27.1 * t389);
+        let t750 = t23 * t748;
+        let t751 = t24 * qd[9] * t28.1 * t248;
+        let t752 = t24 * t28.0 * t741;
+        let t753 = t162 * t747;
+        let t754 = t27.1 * t746 - qd[8] * t27.0 * t251 - qd[8] * t27.1 * t119
+            + t27.0 * t389 - t162 * t748;
+        let t755 = t742 + t743 + t744 - t745 - t24 * t748;
         (
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
-            t725,
-            t726,
-            t727,
             t728,
             t729,
             t730,
@@ -3685,70 +3766,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t770,
         t771,
         t772,
-        t773,
-        t774,
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
-        t780,
-        t781,
-        t782,
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
-        t791,
     ) = {
-        let t756 = t36 * t545;
-        let t757 = t103 * t750;
-        let t758 = t104 * t751;
-        let t759 = t90 * t753;
-        let t760 = t31 * t677 - t32 * t678 - t33 * t545 + t103 * t744 + t104 * t745
-            + t90 * t746;
-        let t761 = t34 * t678 - t32 * t677 + t35 * t545 + t103 * t747 + t104 * t748
-            + t90 * t749;
-        let t762 = t755 - t754 + t756 + t757 + t758 + t759;
-        let t763 = t103 * t760;
-        let t764 = t104 * t761;
-        let t765 = t90 * t762;
-        let t766 = t105 * t760;
-        let t767 = t106 * t761;
-        let t768 = t74.0 * t84.0 * t762;
-        let t769 = t84.0 * t98.1 * t760;
-        let t770 = t84.0 * t98.0 * t761;
-        let t771 = t84.1 * t762;
-        let t772 = t98.0 * t760;
-        let t773 = t98.1 * t761;
-        let t774 = qd[6] * t74.1 * t84.1 * t98.1 - qd[7] * t74.0 * t84.0 * t98.1
-            - qd[8] * t74.0 * t84.1 * t98.0 - qd[6] * t74.0 * t98.0
-            + qd[8] * t74.1 * t98.1;
-        let t775 = qd[7] * t74.0 * t84.0 * t98.0 - qd[6] * t74.1 * t84.1 * t98.0
-            - qd[8] * t74.0 * t84.1 * t98.1 - qd[6] * t74.0 * t98.1
-            - qd[8] * t74.1 * t98.0;
-        let t776 = t33 * t774;
-        let t777 = t35 * t775;
-        let t778 = t36 * t634;
-        let t779 = t105 * t750;
-        let t780 = t106 * t751;
-        let t781 = t74.0 * t84.0 * t753;
-        let t782 = t31 * t774 - t32 * t775 + t33 * t634 + t105 * t744 + t106 * t745
-            - t74.0 * t84.0 * t746;
-        let t783 = t34 * t775 - t32 * t774 - t35 * t634 + t105 * t747 + t106 * t748
-            - t74.0 * t84.0 * t749;
-        let t784 = t777 - t776 - t778 + t779 + t780 - t781;
-        let t785 = t103 * t782;
-        let t786 = t104 * t783;
-        let t787 = t90 * t784;
-        let t788 = qd[7] * t84.1 * t98.1 - qd[8] * t84.0 * t98.0;
-        let t789 = qd[7] * t84.1 * t98.0 + qd[8] * t84.0 * t98.1;
-        let t790 = t33 * t788;
-        let t791 = t35 * t789;
+        let t756 = qd[7] * t25.1 * t254;
+        let t757 = t25.0 * t754;
+        let t758 = qd[7] * t25.0 * t255;
+        let t759 = t25.1 * t755;
+        let t760 = t25.1 * t754 - qd[7] * t25.0 * t254 - qd[7] * t25.1 * t255
+            - t25.0 * t755;
+        let t761 = t25.1 * t747 - qd[7] * t25.0 * t252 - qd[7] * t25.1 * t28.0 * t248
+            - qd[9] * t25.0 * t28.1 * t248 + t25.0 * t28.0 * t741;
+        let t762 = qd[7] * t25.1 * t252 + t25.0 * t747 - qd[7] * t25.0 * t28.0 * t248
+            + qd[9] * t25.1 * t28.1 * t248 - t25.1 * t28.0 * t741;
+        let t763 = (t752 - t751 - t753 - t749) + t24 * t762;
+        let t764 = t22.1 * t761 - qd[6] * t22.0 * t257 - qd[6] * t22.1 * t253
+            - t22.0 * t748;
+        let t765 = qd[6] * t22.1 * t257 + t22.0 * t761 - qd[6] * t22.0 * t253
+            + t22.1 * t748;
+        let t766 = t19.1 * t764 - qd[5] * t19.0 * t260 + qd[5] * t19.1 * t258
+            + t19.0 * t762;
+        let t767 = (qd[5] * t19.1 * (t22.1 * t256 - t22.0 * t259 - t20 * t261)
+            + t19.0
+                * (t22.1 * t760 - qd[6] * t22.0 * t256 - qd[6] * t22.1 * t259
+                    + t22.0 * t763 - t20 * t765)
+            + qd[5] * t19.0 * (t23 * t253 + t25.0 * t254 + t25.1 * t255)
+            - t19.1 * (t750 + t756 + t757 - t758 + t759));
+        let t768 = t18.1 * t766 - qd[4] * t18.0 * t262 - qd[4] * t18.1 * t261
+            - t18.0 * t765;
+        let t769 = qd[4] * t18.1 * t262 + t18.0 * t766 - qd[4] * t18.0 * t261
+            + t18.1 * t765;
+        let t770 = t108 * qd[12] * t33.0 + t265 * qd[12] * t33.1;
+        let t771 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t772 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
         (
             t756,
             t757,
@@ -3767,1946 +3815,190 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t770,
             t771,
             t772,
-            t773,
-            t774,
-            t775,
-            t776,
-            t777,
-            t778,
-            t779,
-            t780,
-            t781,
-            t782,
-            t783,
-            t784,
-            t785,
-            t786,
-            t787,
-            t788,
-            t789,
-            t790,
-            t791,
-        )
-    };
-    let (
-        t792,
-        t793,
-        t794,
-        t795,
-        t796,
-        t797,
-        t798,
-        t799,
-        t800,
-        t801,
-        t802,
-        t803,
-        t804,
-        t805,
-        t806,
-        t807,
-        t808,
-        t809,
-        t810,
-        t811,
-        t812,
-        t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
-        t819,
-        t820,
-        t821,
-        t822,
-        t823,
-        t824,
-        t825,
-        t826,
-        t827,
-    ) = {
-        let t792 = t343 * qd[7] * t84.0;
-        let t793 = t84.0 * t98.1 * t750;
-        let t794 = t84.0 * t98.0 * t751;
-        let t795 = t84.1 * t753;
-        let t796 = t31 * t788 + t32 * t789 + t42 * qd[7] * t84.0 + t84.0 * t98.1 * t744
-            - t84.0 * t98.0 * t745 + t84.1 * t746;
-        let t797 = t84.0 * t98.1 * t747 - t32 * t788 - t34 * t789 - t342 * qd[7] * t84.0
-            - t84.0 * t98.0 * t748 + t84.1 * t749;
-        let t798 = t793 - t790 - t791 - t792 - t794 + t795;
-        let t799 = t103 * t796;
-        let t800 = t104 * t797;
-        let t801 = t90 * t798;
-        let t802 = t42 * qd[8] * t98.1;
-        let t803 = t35 * qd[8] * t98.0;
-        let t804 = t98.0 * t750;
-        let t805 = t98.1 * t751;
-        let t806 = t344 * qd[8] * t98.1 + t32 * qd[8] * t98.0 + t98.0 * t744
-            + t98.1 * t745;
-        let t807 = t3 * qd[8] * t98.1 + t34 * qd[8] * t98.0 - t98.0 * t747
-            - t98.1 * t748;
-        let t808 = t802 + t803 - t804 - t805;
-        let t809 = t103 * t806;
-        let t810 = t104 * t807;
-        let t811 = t90 * t808;
-        let t812 = t103 * t746;
-        let t813 = t104 * t749;
-        let t814 = t107.1 * t661 - qd[9] * t99 * t107.0 + t107.0 * t528
-            + qd[9] * t86 * t107.1;
-        let t815 = t107.1 * t528 - t107.0 * t661 - qd[9] * t99 * t107.1
-            - qd[9] * t86 * t107.0;
-        let t816 = t107.1 * t663 - qd[9] * t101 * t107.0 + t107.0 * t530
-            + qd[9] * t88 * t107.1;
-        let t817 = t107.1 * t530 - t107.0 * t663 - qd[9] * t101 * t107.1
-            - qd[9] * t88 * t107.0;
-        let t818 = t38 * t814;
-        let t819 = t39 * t815;
-        let t820 = t244 * t662;
-        let t821 = t38 * t816;
-        let t822 = t39 * t817;
-        let t823 = t244 * t664;
-        let t824 = t523 + t524 + t526 - t660 + t699 + t821 - t822 + t823;
-        let t825 = t824;
-        let t826 = t825 + qd[2] * t252;
-        let t827 = t445 - t444 - t525 - t659 + t698 + t818 - t819 + t820 - qd[2] * t253;
-        (
-            t792,
-            t793,
-            t794,
-            t795,
-            t796,
-            t797,
-            t798,
-            t799,
-            t800,
-            t801,
-            t802,
-            t803,
-            t804,
-            t805,
-            t806,
-            t807,
-            t808,
-            t809,
-            t810,
-            t811,
-            t812,
-            t813,
-            t814,
-            t815,
-            t816,
-            t817,
-            t818,
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
-            t825,
-            t826,
-            t827,
-        )
-    };
-    let (
-        t828,
-        t829,
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
-        t837,
-        t838,
-        t839,
-        t840,
-        t841,
-        t842,
-        t843,
-        t844,
-        t845,
-        t846,
-        t847,
-        t848,
-        t849,
-        t850,
-        t851,
-        t852,
-        t853,
-        t854,
-        t855,
-        t856,
-        t857,
-        t858,
-        t859,
-        t860,
-        t861,
-        t862,
-        t863,
-    ) = {
-        let t828 = t825 + qd[2] * t254;
-        let t829 = t107.1 * t677 - qd[9] * t103 * t107.0 + t107.0 * t545
-            + qd[9] * t90 * t107.1;
-        let t830 = t107.1 * t545 - t107.0 * t677 - qd[9] * t103 * t107.1
-            - qd[9] * t90 * t107.0;
-        let t831 = t38 * t829;
-        let t832 = t39 * t830;
-        let t833 = t244 * t678;
-        let t834 = t543 - t446 - t542 - t676 + t700 + t831 - t832 + t833;
-        let t835 = qd[4] * t67.0 * t254 - qd[4] * t67.1 * t253 - t67.0 * t824
-            - t67.1 * (t445 - t444 - t525 - t659 + t698 + t818 - t819 + t820);
-        let t836 = t67.1 * t834 - qd[4] * t67.0 * t255 - qd[2] * t67.0 * t255;
-        let t837 = qd[4] * t67.1 * t255 + t67.0 * t834 + qd[2] * t67.1 * t255;
-        let t838 = t445 - t444 - t447 - t525 - t659 + t698 + t818 - t819 + t820;
-        let t839 = t526 - t660 + t699 + t821 - t822 + t823;
-        let t840 = qd[3] - t446 - t450 - t542 + t543 - t676 + t700 + t831 - t832 + t833;
-        let t841 = qd[5] * t67.1 * t68.1 * t258 - qd[4] * t67.0 * t68.0 * t258
-            + t67.1 * t68.0 * t839 - qd[4] * t67.1 * t68.0 * t257
-            - qd[5] * t67.0 * t68.1 * t257 - t67.0 * t68.0 * t838;
-        let t842 = qd[4] * t67.1 * t68.0 * t259 + qd[5] * t67.0 * t68.1 * t259
-            + t67.0 * t68.0 * t840 + qd[5] * t68.0 * t258 - t68.1 * t839 - qd[2] * t261;
-        let t843 = t68.1 * t838 - qd[5] * t68.0 * t257 + qd[4] * t67.0 * t68.0 * t259
-            - qd[5] * t67.1 * t68.1 * t259 - t67.1 * t68.0 * t840 + qd[2] * t260;
-        let t844 = t445 - t444 - t525 - t560 - t659 + t698 + t818 - t819 + t820;
-        let t845 = t523 + t524 + t526 - t562 - t660 + t699 + t821 - t822 + t823;
-        let t846 = qd[3] - t446 - t542 + t543 - t564 - t676 + t700 + t831 - t832 + t833;
-        let t847 = t76 * t845 - t264 * t420 + t263 * t422 + t78 * t844;
-        let t848 = qd[5] * t68.1 * t74.0 * t264 - t265 * t422 - t78 * t846
-            + qd[6] * t68.0 * t74.1 * t264 + t68.0 * t74.0 * t845 + qd[2] * t267;
-        let t849 = t265 * t420 - qd[5] * t68.1 * t74.0 * t263
-            - qd[6] * t68.0 * t74.1 * t263 - t68.0 * t74.0 * t844 - t76 * t846
-            + qd[2] * t266;
-        let t850 = t445 - t444 - t525 - t659 + t698 - t701 + t818 - t819 + t820;
-        let t851 = t523 + t524 + t526 - t660 + t699 - t703 + t821 - t822 + t823;
-        let t852 = qd[3] - t446 - t542 + t543 - t676 + t700 - t705 + t831 - t832 + t833;
-        let t853 = t270 * t528 + t86 * t851 - t269 * t530 - t88 * t850;
-        let t854 = t271 * t530 + t88 * t852 - t270 * t545 - t90 * t851 - qd[2] * t273;
-        let t855 = t269 * t545 + t90 * t850 - t271 * t528 - t86 * t852 + qd[2] * t272;
-        let t856 = t100 * t851 - t270 * t662 + t269 * t664 + t102 * t850;
-        let t857 = t270 * t678 - t271 * t664 - t102 * t852 + t104 * t851 + qd[2] * t276;
-        let t858 = t271 * t662 - t269 * t678 - t104 * t850 - t100 * t852 + qd[2] * t275;
-        let t859 = t37 * t827;
-        let t860 = t253 * t826;
-        let t861 = t252 * t827;
-        let t862 = t254 * t827;
-        let t863 = t67.0 * t255 * t827;
-        (
-            t828,
-            t829,
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
-            t836,
-            t837,
-            t838,
-            t839,
-            t840,
-            t841,
-            t842,
-            t843,
-            t844,
-            t845,
-            t846,
-            t847,
-            t848,
-            t849,
-            t850,
-            t851,
-            t852,
-            t853,
-            t854,
-            t855,
-            t856,
-            t857,
-            t858,
-            t859,
-            t860,
-            t861,
-            t862,
-            t863,
-        )
-    };
-    let (
-        t864,
-        t865,
-        t866,
-        t867,
-        t868,
-        t869,
-        t870,
-        t871,
-        t872,
-        t873,
-        t874,
-        t875,
-        t876,
-        t877,
-        t878,
-        t879,
-        t880,
-        t881,
-        t882,
-        t883,
-        t884,
-        t885,
-        t886,
-        t887,
-        t888,
-        t889,
-        t890,
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
-        t896,
-        t897,
-        t898,
-        t899,
-    ) = {
-        let t864 = t261 * t827;
-        let t865 = t267 * t827;
-        let t866 = t273 * t827;
-        let t867 = t276 * t827;
-        let t868 = t253 * t828;
-        let t869 = t253 * t836;
-        let t870 = t253 * t842;
-        let t871 = t253 * t848;
-        let t872 = t253 * t854;
-        let t873 = t253 * t857;
-        let t874 = qd[2] * t112 + qd[4] * t112 + qd[5] * t114 + qd[6] * t116
-            - qd[7] * t98.0 * t107.1 + qd[8] * t107.0;
-        let t875 = qd[2] * t113 + qd[4] * t113 - qd[5] * t115 + qd[6] * t117
-            + qd[7] * t98.0 * t107.0 + qd[8] * t107.1;
-        let t876 = qd[9] + qd[6] * t84.0 * t98.0 + qd[7] * t98.1 - qd[2] * t104
-            - qd[4] * t104 - qd[5] * t106;
-        let t877 = t8 * t875;
-        let t878 = t43 * t876;
-        let t879 = t41 * t874;
-        let t880 = t334 * t876;
-        let t881 = t41 * t875;
-        let t882 = t8 * t876;
-        let t883 = t345 * t874;
-        let t884 = t56 * t875;
-        let t885 = t43 * t874;
-        let t886 = nalgebra::convert::<f64, T>(0.002_f64) * t876;
-        let t887 = t40 * t875;
-        let t888 = t334 * t874;
-        let t889 = t42 * t876;
-        let t890 = t345 * t875;
-        let t891 = t33 * t874;
-        let t892 = t346 * t875;
-        let t893 = t56 * t876;
-        let t894 = t44 * t874;
-        let t895 = t882 + t884 - t357 * (t880 + t881 + (t882 + t884));
-        let t896 = t357
-            * ((t879 + t886) - t879 - nalgebra::convert::<f64, T>(0.0006_f64) * t875
-                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t876) - t879
-            - t886;
-        let t897 = t887 - t888
-            + t357
-                * (t345 * t876 - ((t8 * t874 + t42 * t875 - t878)) + t44 * t875
-                    - ((t887 - t888)));
-        let t898 = t889 + t890
-            + t357
-                * (t40 * t876 - ((t44 * t876 - t879 - t43 * t875)) + t56 * t874
-                    - ((t889 + t890)));
-        let t899 = t357 * (t882 + t883 + (t880 + t885)) - t880 - t885;
-        (
-            t864,
-            t865,
-            t866,
-            t867,
-            t868,
-            t869,
-            t870,
-            t871,
-            t872,
-            t873,
-            t874,
-            t875,
-            t876,
-            t877,
-            t878,
-            t879,
-            t880,
-            t881,
-            t882,
-            t883,
-            t884,
-            t885,
-            t886,
-            t887,
-            t888,
-            t889,
-            t890,
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
-            t896,
-            t897,
-            t898,
-            t899,
-        )
-    };
-    let (
-        t900,
-        t901,
-        t902,
-        t903,
-        t904,
-        t905,
-        t906,
-        t907,
-        t908,
-        t909,
-        t910,
-        t911,
-        t912,
-        t913,
-        t914,
-        t915,
-        t916,
-        t917,
-        t918,
-        t919,
-        t920,
-        t921,
-        t922,
-        t923,
-        t924,
-        t925,
-        t926,
-        t927,
-        t928,
-        t929,
-        t930,
-        t931,
-        t932,
-        t933,
-        t934,
-        t935,
-    ) = {
-        let t900 = t877 - t891
-            + t357
-                * (t877 - ((t877 - t891))
-                    - nalgebra::convert::<f64, T>(0.0029_f64) * t874
-                    - nalgebra::convert::<f64, T>(0.0024_f64) * t876);
-        let t901 = t357 * (t887 - t878 + (t878 + t892) + t410 * t874) - t878 - t892;
-        let t902 = t893 + t894
-            + t357
-                * (t42 * t874 - ((t40 * t874 + t877 - t41 * t876)) - t334 * t875
-                    - ((t893 + t894)));
-        let t903 = t357 * (t884 - t885 - ((t883 - t881)));
-        let t904 = t883 - t881 + t903;
-        let t905 = t41 * t829;
-        let t906 = t43 * t830;
-        let t907 = t346 * t678;
-        let t908 = t112 * t901;
-        let t909 = t113 * t902;
-        let t910 = t104 * t904;
-        let t911 = t40 * t829 + t8 * t830 + t56 * t678 + t112 * t895 + t113 * t896
-            - t104 * t897;
-        let t912 = t8 * t829 + t42 * t830 + t345 * t678 + t112 * t898 + t113 * t899
-            - t104 * t900;
-        let t913 = t908 - t905 - t906 - t907 + t909 - t910;
-        let t914 = t112 * t911;
-        let t915 = t113 * t912;
-        let t916 = t104 * t913;
-        let t917 = t114 * t911;
-        let t918 = t115 * t912;
-        let t919 = t106 * t913;
-        let t920 = t116 * t911;
-        let t921 = t117 * t912;
-        let t922 = t84.0 * t98.0 * t913;
-        let t923 = t98.0 * t107.1 * t911;
-        let t924 = t98.0 * t107.0 * t912;
-        let t925 = t98.1 * t913;
-        let t926 = t107.0 * t911;
-        let t927 = t107.1 * t912;
-        let t928 = t107.1 * t774 - qd[9] * t105 * t107.0 - qd[6] * t74.1 * t84.0 * t107.0
-            - qd[7] * t74.0 * t84.1 * t107.0 - qd[9] * t74.0 * t84.0 * t107.1;
-        let t929 = qd[9] * t74.0 * t84.0 * t107.0 - t107.0 * t774 - qd[9] * t105 * t107.1
-            - qd[6] * t74.1 * t84.0 * t107.1 - qd[7] * t74.0 * t84.1 * t107.1;
-        let t930 = t41 * t928;
-        let t931 = t43 * t929;
-        let t932 = t346 * t775;
-        let t933 = t114 * t901;
-        let t934 = t115 * t902;
-        let t935 = t106 * t904;
-        (
-            t900,
-            t901,
-            t902,
-            t903,
-            t904,
-            t905,
-            t906,
-            t907,
-            t908,
-            t909,
-            t910,
-            t911,
-            t912,
-            t913,
-            t914,
-            t915,
-            t916,
-            t917,
-            t918,
-            t919,
-            t920,
-            t921,
-            t922,
-            t923,
-            t924,
-            t925,
-            t926,
-            t927,
-            t928,
-            t929,
-            t930,
-            t931,
-            t932,
-            t933,
-            t934,
-            t935,
-        )
-    };
-    let (
-        t936,
-        t937,
-        t938,
-        t939,
-        t940,
-        t941,
-        t942,
-        t943,
-        t944,
-        t945,
-        t946,
-        t947,
-        t948,
-        t949,
-        t950,
-        t951,
-        t952,
-        t953,
-        t954,
-        t955,
-        t956,
-        t957,
-        t958,
-        t959,
-        t960,
-        t961,
-        t962,
-        t963,
-        t964,
-        t965,
-        t966,
-        t967,
-        t968,
-        t969,
-        t970,
-        t971,
-    ) = {
-        let t936 = t40 * t928 + t8 * t929 + t56 * t775 + t114 * t895 - t115 * t896
-            - t106 * t897;
-        let t937 = t8 * t928 + t42 * t929 + t345 * t775 + t114 * t898 - t115 * t899
-            - t106 * t900;
-        let t938 = t933 - t930 - t931 - t932 - t934 - t935;
-        let t939 = t112 * t936;
-        let t940 = t113 * t937;
-        let t941 = t104 * t938;
-        let t942 = qd[7] * t84.1 * t98.0 + qd[8] * t84.0 * t98.1;
-        let t943 = qd[7] * t84.1 * t98.1 * t107.1 - qd[8] * t84.0 * t98.0 * t107.1
-            - qd[9] * t84.0 * t98.1 * t107.0 - qd[7] * t84.0 * t107.0
-            + qd[9] * t84.1 * t107.1;
-        let t944 = qd[8] * t84.0 * t98.0 * t107.0 - qd[7] * t84.1 * t98.1 * t107.0
-            - qd[9] * t84.0 * t98.1 * t107.1 - qd[7] * t84.0 * t107.1
-            - qd[9] * t84.1 * t107.0;
-        let t945 = t41 * t943;
-        let t946 = t43 * t944;
-        let t947 = t44 * t942;
-        let t948 = t116 * t901;
-        let t949 = t117 * t902;
-        let t950 = t84.0 * t98.0 * t904;
-        let t951 = t40 * t943 + t8 * t944 - t41 * t942 + t116 * t895 + t117 * t896
-            + t84.0 * t98.0 * t897;
-        let t952 = t8 * t943 + t42 * t944 - t43 * t942 + t116 * t898 + t117 * t899
-            + t84.0 * t98.0 * t900;
-        let t953 = t947 - t945 - t946 + t948 + t949 + t950;
-        let t954 = t112 * t951;
-        let t955 = t113 * t952;
-        let t956 = t104 * t953;
-        let t957 = qd[9] * t98.0 * t107.0 - qd[8] * t98.1 * t107.1;
-        let t958 = qd[8] * t98.1 * t107.0 + qd[9] * t98.0 * t107.1;
-        let t959 = t41 * t957;
-        let t960 = t43 * t958;
-        let t961 = t346 * qd[8] * t98.0;
-        let t962 = t98.0 * t107.1 * t901;
-        let t963 = t98.0 * t107.0 * t902;
-        let t964 = t98.1 * t904;
-        let t965 = t40 * t957 + t8 * t958 + t56 * qd[8] * t98.0 - t98.0 * t107.1 * t895
-            + t98.0 * t107.0 * t896 + t98.1 * t897;
-        let t966 = t8 * t957 + t42 * t958 + t345 * qd[8] * t98.0 - t98.0 * t107.1 * t898
-            + t98.0 * t107.0 * t899 + t98.1 * t900;
-        let t967 = t963 - t959 - t960 - t961 - t962 + t964;
-        let t968 = t112 * t965;
-        let t969 = t113 * t966;
-        let t970 = t104 * t967;
-        let t971 = t41 * qd[9] * t107.1;
-        (
-            t936,
-            t937,
-            t938,
-            t939,
-            t940,
-            t941,
-            t942,
-            t943,
-            t944,
-            t945,
-            t946,
-            t947,
-            t948,
-            t949,
-            t950,
-            t951,
-            t952,
-            t953,
-            t954,
-            t955,
-            t956,
-            t957,
-            t958,
-            t959,
-            t960,
-            t961,
-            t962,
-            t963,
-            t964,
-            t965,
-            t966,
-            t967,
-            t968,
-            t969,
-            t970,
-            t971,
-        )
-    };
-    let (
-        t972,
-        t973,
-        t974,
-        t975,
-        t976,
-        t977,
-        t978,
-        t979,
-        t980,
-        t981,
-        t982,
-        t983,
-        t984,
-        t985,
-        t986,
-        t987,
-        t988,
-        t989,
-        t990,
-        t991,
-        t992,
-        t993,
-        t994,
-        t995,
-        t996,
-        t997,
-        t998,
-        t999,
-        t1000,
-        t1001,
-        t1002,
-        t1003,
-        t1004,
-        t1005,
-        t1006,
-        t1007,
-    ) = {
-        let t972 = t345 * qd[9] * t107.0;
-        let t973 = t107.0 * t901;
-        let t974 = t107.1 * t902;
-        let t975 = t40 * qd[9] * t107.1 - t334 * qd[9] * t107.0 + t107.0 * t895
-            + t107.1 * t896;
-        let t976 = t8 * qd[9] * t107.1 - t33 * qd[9] * t107.0 + t107.0 * t898
-            + t107.1 * t899;
-        let t977 = t972 - t971 + t973 + t974;
-        let t978 = t112 * t975;
-        let t979 = t113 * t976;
-        let t980 = t104 * t977;
-        let t981 = t112 * t897;
-        let t982 = t113 * t900;
-        let t983 = t65 * t814;
-        let t984 = t65 * t816;
-        let t985 = t46
-            * (t121.1 * t814 - qd[10] * t108 * t121.0 - t121.0 * t662
-                + qd[10] * t100 * t121.1);
-        let t986 = t47
-            * (t121.0 * t814 + qd[10] * t108 * t121.1 + t121.1 * t662
-                + qd[10] * t100 * t121.0);
-        let t987 = t280 * t815;
-        let t988 = t46
-            * (t121.1 * t816 - qd[10] * t110 * t121.0 - t121.0 * t664
-                - qd[10] * t102 * t121.1);
-        let t989 = t47
-            * (qd[10] * t102 * t121.0 - t121.0 * t816 - qd[10] * t110 * t121.1
-                - t121.1 * t664);
-        let t990 = t280 * t817;
-        let t991 = t523 + t524 + t526 - t660 + t699 + t984 + t988 - t989 - t990;
-        let t992 = t991;
-        let t993 = t992 + qd[2] * t288;
-        let t994 = t445 - t444 - t525 - t659 + t698 + t983 + t985 + t986 - t987
-            - qd[2] * t289;
-        let t995 = t992 + qd[2] * t290;
-        let t996 = t65 * t829;
-        let t997 = t121.1 * t829 - qd[10] * t112 * t121.0 - t121.0 * t678
-            - qd[10] * t104 * t121.1;
-        let t998 = qd[10] * t104 * t121.0 - t121.0 * t829 - qd[10] * t112 * t121.1
-            - t121.1 * t678;
-        let t999 = t46 * t997;
-        let t1000 = t47 * t998;
-        let t1001 = t280 * t830;
-        let t1002 = t543 - t446 - t542 - t676 + t700 + t996 + t999 - t1000 - t1001;
-        let t1003 = qd[4] * t67.0 * t290 - qd[4] * t67.1 * t289 - t67.0 * t991
-            - t67.1 * (t445 - t444 - t525 - t659 + t698 + t983 + t985 + t986 - t987);
-        let t1004 = t67.1 * t1002 - qd[4] * t67.0 * t291 - qd[2] * t67.0 * t291;
-        let t1005 = qd[4] * t67.1 * t291 + t67.0 * t1002 + qd[2] * t67.1 * t291;
-        let t1006 = t445 - t444 - t447 - t525 - t659 + t698 + t983 + t985 + t986 - t987;
-        let t1007 = t526 - t660 + t699 + t984 + t988 - t989 - t990;
-        (
-            t972,
-            t973,
-            t974,
-            t975,
-            t976,
-            t977,
-            t978,
-            t979,
-            t980,
-            t981,
-            t982,
-            t983,
-            t984,
-            t985,
-            t986,
-            t987,
-            t988,
-            t989,
-            t990,
-            t991,
-            t992,
-            t993,
-            t994,
-            t995,
-            t996,
-            t997,
-            t998,
-            t999,
-            t1000,
-            t1001,
-            t1002,
-            t1003,
-            t1004,
-            t1005,
-            t1006,
-            t1007,
-        )
-    };
-    let (
-        t1008,
-        t1009,
-        t1010,
-        t1011,
-        t1012,
-        t1013,
-        t1014,
-        t1015,
-        t1016,
-        t1017,
-        t1018,
-        t1019,
-        t1020,
-        t1021,
-        t1022,
-        t1023,
-        t1024,
-        t1025,
-        t1026,
-        t1027,
-        t1028,
-        t1029,
-        t1030,
-        t1031,
-        t1032,
-        t1033,
-        t1034,
-        t1035,
-        t1036,
-        t1037,
-        t1038,
-        t1039,
-        t1040,
-        t1041,
-        t1042,
-        t1043,
-    ) = {
-        let t1008 = qd[3] - t446 - t450 - t542 + t543 - t676 + t700 + t996 + t999 - t1000
-            - t1001;
-        let t1009 = qd[5] * t67.1 * t68.1 * t294 - qd[4] * t67.0 * t68.0 * t294
-            + t67.1 * t68.0 * t1007 - qd[4] * t67.1 * t68.0 * t293
-            - qd[5] * t67.0 * t68.1 * t293 - t67.0 * t68.0 * t1006;
-        let t1010 = qd[4] * t67.1 * t68.0 * t295 + qd[5] * t67.0 * t68.1 * t295
-            + t67.0 * t68.0 * t1008 + qd[5] * t68.0 * t294 - t68.1 * t1007
-            - qd[2] * t297;
-        let t1011 = t68.1 * t1006 - qd[5] * t68.0 * t293 + qd[4] * t67.0 * t68.0 * t295
-            - qd[5] * t67.1 * t68.1 * t295 - t67.1 * t68.0 * t1008 + qd[2] * t296;
-        let t1012 = t445 - t444 - t525 - t560 - t659 + t698 + t983 + t985 + t986 - t987;
-        let t1013 = t523 + t524 + t526 - t562 - t660 + t699 + t984 + t988 - t989 - t990;
-        let t1014 = qd[3] - t446 - t542 + t543 - t564 - t676 + t700 + t996 + t999 - t1000
-            - t1001;
-        let t1015 = t76 * t1013 - t300 * t420 + t299 * t422 + t78 * t1012;
-        let t1016 = qd[5] * t68.1 * t74.0 * t300 - t301 * t422 - t78 * t1014
-            + qd[6] * t68.0 * t74.1 * t300 + t68.0 * t74.0 * t1013 + qd[2] * t303;
-        let t1017 = t301 * t420 - qd[5] * t68.1 * t74.0 * t299
-            - qd[6] * t68.0 * t74.1 * t299 - t68.0 * t74.0 * t1012 - t76 * t1014
-            + qd[2] * t302;
-        let t1018 = t445 - t444 - t525 - t659 + t698 - t701 + t983 + t985 + t986 - t987;
-        let t1019 = t523 + t524 + t526 - t660 + t699 - t703 + t984 + t988 - t989 - t990;
-        let t1020 = qd[3] - t446 - t542 + t543 - t676 + t700 - t705 + t996 + t999 - t1000
-            - t1001;
-        let t1021 = t306 * t528 + t86 * t1019 - t305 * t530 - t88 * t1018;
-        let t1022 = t307 * t530 + t88 * t1020 - t306 * t545 - t90 * t1019 - qd[2] * t309;
-        let t1023 = t305 * t545 + t90 * t1018 - t307 * t528 - t86 * t1020 + qd[2] * t308;
-        let t1024 = t100 * t1019 - t306 * t662 + t305 * t664 + t102 * t1018;
-        let t1025 = t306 * t678 - t307 * t664 - t102 * t1020 + t104 * t1019
-            + qd[2] * t312;
-        let t1026 = t307 * t662 - t305 * t678 - t104 * t1018 - t100 * t1020
-            + qd[2] * t311;
-        let t1027 = t445 - t444 - t525 - t659 + t698 + t983 + t985 + t986 - t987
-            - ((t445 - t444 - t525 - t659 + t698 + t983));
-        let t1028 = t523 + t524 + t526 - t660 + t699 + t984 + t988 - t989 - t990
-            - ((t523 + t524 + t526 - t660 + t699 + t984));
-        let t1029 = qd[3] - t446 - t542 + t543 - t676 + t700 + t996 + t999 - t1000
-            - t1001 - ((qd[3] - t446 - t542 + t543 - t676 + t700 + t996));
-        let t1030 = t314 * t817 - t315 * t815 - t109 * t1028 + t111 * t1027;
-        let t1031 = t315 * t830 - t316 * t817 - t111 * t1029 + t113 * t1028
-            - qd[2] * t318;
-        let t1032 = t316 * t815 - t314 * t830 - t113 * t1027 + t109 * t1029
-            + qd[2] * t317;
-        let t1033 = t45 * t994;
-        let t1034 = t289 * t993;
-        let t1035 = t288 * t994;
-        let t1036 = t290 * t994;
-        let t1037 = t67.0 * t291 * t994;
-        let t1038 = t297 * t994;
-        let t1039 = t303 * t994;
-        let t1040 = t309 * t994;
-        let t1041 = t312 * t994;
-        let t1042 = t318 * t994;
-        let t1043 = t289 * t995;
-        (
-            t1008,
-            t1009,
-            t1010,
-            t1011,
-            t1012,
-            t1013,
-            t1014,
-            t1015,
-            t1016,
-            t1017,
-            t1018,
-            t1019,
-            t1020,
-            t1021,
-            t1022,
-            t1023,
-            t1024,
-            t1025,
-            t1026,
-            t1027,
-            t1028,
-            t1029,
-            t1030,
-            t1031,
-            t1032,
-            t1033,
-            t1034,
-            t1035,
-            t1036,
-            t1037,
-            t1038,
-            t1039,
-            t1040,
-            t1041,
-            t1042,
-            t1043,
-        )
-    };
-    let (
-        t1044,
-        t1045,
-        t1046,
-        t1047,
-        t1048,
-        t1049,
-        t1050,
-        t1051,
-        t1052,
-        t1053,
-        t1054,
-        t1055,
-        t1056,
-        t1057,
-        t1058,
-        t1059,
-        t1060,
-        t1061,
-        t1062,
-        t1063,
-        t1064,
-        t1065,
-        t1066,
-        t1067,
-        t1068,
-        t1069,
-        t1070,
-        t1071,
-        t1072,
-        t1073,
-        t1074,
-        t1075,
-        t1076,
-        t1077,
-        t1078,
-        t1079,
-    ) = {
-        let t1044 = t289 * t1004;
-        let t1045 = t289 * t1010;
-        let t1046 = t289 * t1016;
-        let t1047 = t289 * t1022;
-        let t1048 = t289 * t1025;
-        let t1049 = t289 * t1031;
-        let t1050 = qd[2] * t122 + qd[4] * t122 + qd[5] * t124 + qd[6] * t126
-            + qd[7] * t128 + qd[8] * t107.0 * t121.1 + qd[9] * t121.0;
-        let t1051 = qd[6] * t127 - qd[2] * t123 - qd[4] * t123 - qd[5] * t125
-            + qd[7] * t129 - qd[8] * t107.0 * t121.0 + qd[9] * t121.1;
-        let t1052 = qd[10] - qd[2] * t113 - qd[4] * t113 + qd[5] * t115 - qd[6] * t117
-            - qd[7] * t98.0 * t107.0 - qd[8] * t107.1;
-        let t1053 = t49 * t1051;
-        let t1054 = t52 * t1052;
-        let t1055 = t50 * t1050;
-        let t1056 = t350 * t1052;
-        let t1057 = t50 * t1051;
-        let t1058 = t49 * t1052;
-        let t1059 = t348 * t1050;
-        let t1060 = t347 * t1051;
-        let t1061 = t52 * t1050;
-        let t1062 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1052;
-        let t1063 = t48 * t1051;
-        let t1064 = t350 * t1050;
-        let t1065 = t51 * t1052;
-        let t1066 = t348 * t1051;
-        let t1067 = t351 * t1050;
-        let t1068 = t349 * t1051;
-        let t1069 = t347 * t1052;
-        let t1070 = t53 * t1050;
-        let t1071 = t1060 - t1058 + t357 * (t1056 - t1057 - ((t1060 - t1058)));
-        let t1072 = t357
-            * ((t1055 + t1062) - t1055
-                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1051
-                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1052) - t1055
-            - t1062;
-        let t1073 = t1063 + t1064
-            + t357
-                * (t348 * t1052 - ((t51 * t1051 - t49 * t1050 - t1054)) + t53 * t1051
-                    - ((t1063 + t1064)));
-        let t1074 = t1065 + t1066
-            + t357
-                * (t48 * t1052 - ((t53 * t1052 - t1055 - t52 * t1051)) + t347 * t1050
-                    - ((t1065 + t1066)));
-        let t1075 = t1056 - t1061 + t357 * (t1059 - t1058 - ((t1056 - t1061)));
-        let t1076 = t357
-            * ((t1053 + t1067) - t1053
-                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1050
-                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1052) - t1053
-            - t1067;
-        let t1077 = t357
-            * ((t1054 + t1068) - t1054
-                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1050
-                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1051) - t1054
-            - t1068;
-        let t1078 = t1069 + t1070
-            + t357
-                * (t350 * t1051 - ((t48 * t1050 - t1053 - t50 * t1052)) + t51 * t1050
-                    - ((t1069 + t1070)));
-        let t1079 = t357 * (t1060 - t1061 - ((t1059 - t1057)));
-        (
-            t1044,
-            t1045,
-            t1046,
-            t1047,
-            t1048,
-            t1049,
-            t1050,
-            t1051,
-            t1052,
-            t1053,
-            t1054,
-            t1055,
-            t1056,
-            t1057,
-            t1058,
-            t1059,
-            t1060,
-            t1061,
-            t1062,
-            t1063,
-            t1064,
-            t1065,
-            t1066,
-            t1067,
-            t1068,
-            t1069,
-            t1070,
-            t1071,
-            t1072,
-            t1073,
-            t1074,
-            t1075,
-            t1076,
-            t1077,
-            t1078,
-            t1079,
-        )
-    };
-    let (
-        t1080,
-        t1081,
-        t1082,
-        t1083,
-        t1084,
-        t1085,
-        t1086,
-        t1087,
-        t1088,
-        t1089,
-        t1090,
-        t1091,
-        t1092,
-        t1093,
-        t1094,
-        t1095,
-        t1096,
-        t1097,
-        t1098,
-        t1099,
-        t1100,
-        t1101,
-        t1102,
-        t1103,
-        t1104,
-        t1105,
-        t1106,
-        t1107,
-        t1108,
-        t1109,
-        t1110,
-        t1111,
-        t1112,
-        t1113,
-        t1114,
-        t1115,
-    ) = {
-        let t1080 = t1059 - t1057 + t1079;
-        let t1081 = t50 * t997;
-        let t1082 = t52 * t998;
-        let t1083 = t349 * t830;
-        let t1084 = t122 * t1077;
-        let t1085 = t123 * t1078;
-        let t1086 = t113 * t1080;
-        let t1087 = t48 * t997 - t49 * t998 + t347 * t830 + t122 * t1071 - t123 * t1072
-            - t113 * t1073;
-        let t1088 = t51 * t998 - t49 * t997 + t348 * t830 + t122 * t1074 - t123 * t1075
-            - t113 * t1076;
-        let t1089 = t1084 - t1081 - t1082 - t1083 - t1085 - t1086;
-        let t1090 = t122 * t1087;
-        let t1091 = t123 * t1088;
-        let t1092 = t113 * t1089;
-        let t1093 = t124 * t1087;
-        let t1094 = t125 * t1088;
-        let t1095 = t115 * t1089;
-        let t1096 = t126 * t1087;
-        let t1097 = t127 * t1088;
-        let t1098 = t117 * t1089;
-        let t1099 = t128 * t1087;
-        let t1100 = t129 * t1088;
-        let t1101 = t98.0 * t107.0 * t1089;
-        let t1102 = t107.0 * t121.1 * t1087;
-        let t1103 = t107.0 * t121.0 * t1088;
-        let t1104 = t107.1 * t1089;
-        let t1105 = t121.0 * t1087;
-        let t1106 = t121.1 * t1088;
-        let t1107 = t121.1 * t928 - qd[10] * t114 * t121.0 - t121.0 * t775
-            - qd[10] * t106 * t121.1;
-        let t1108 = qd[10] * t106 * t121.0 - t121.0 * t928 - qd[10] * t114 * t121.1
-            - t121.1 * t775;
-        let t1109 = t50 * t1107;
-        let t1110 = t52 * t1108;
-        let t1111 = t349 * t929;
-        let t1112 = t124 * t1077;
-        let t1113 = t125 * t1078;
-        let t1114 = t115 * t1080;
-        let t1115 = t48 * t1107 - t49 * t1108 + t347 * t929 + t124 * t1071 - t125 * t1072
-            + t115 * t1073;
-        (
-            t1080,
-            t1081,
-            t1082,
-            t1083,
-            t1084,
-            t1085,
-            t1086,
-            t1087,
-            t1088,
-            t1089,
-            t1090,
-            t1091,
-            t1092,
-            t1093,
-            t1094,
-            t1095,
-            t1096,
-            t1097,
-            t1098,
-            t1099,
-            t1100,
-            t1101,
-            t1102,
-            t1103,
-            t1104,
-            t1105,
-            t1106,
-            t1107,
-            t1108,
-            t1109,
-            t1110,
-            t1111,
-            t1112,
-            t1113,
-            t1114,
-            t1115,
-        )
-    };
-    let (
-        t1116,
-        t1117,
-        t1118,
-        t1119,
-        t1120,
-        t1121,
-        t1122,
-        t1123,
-        t1124,
-        t1125,
-        t1126,
-        t1127,
-        t1128,
-        t1129,
-        t1130,
-        t1131,
-        t1132,
-        t1133,
-        t1134,
-        t1135,
-        t1136,
-        t1137,
-        t1138,
-        t1139,
-        t1140,
-        t1141,
-        t1142,
-        t1143,
-        t1144,
-        t1145,
-        t1146,
-        t1147,
-        t1148,
-        t1149,
-        t1150,
-        t1151,
-    ) = {
-        let t1116 = t51 * t1108 - t49 * t1107 + t348 * t929 + t124 * t1074 - t125 * t1075
-            + t115 * t1076;
-        let t1117 = t1112 - t1109 - t1110 - t1111 - t1113 + t1114;
-        let t1118 = t122 * t1115;
-        let t1119 = t123 * t1116;
-        let t1120 = t113 * t1117;
-        let t1121 = t121.1 * t943 - qd[10] * t116 * t121.0
-            + qd[7] * t84.1 * t98.0 * t121.0 + qd[8] * t84.0 * t98.1 * t121.0
-            + qd[10] * t84.0 * t98.0 * t121.1;
-        let t1122 = qd[7] * t84.1 * t98.0 * t121.1 - t121.0 * t943
-            - qd[10] * t116 * t121.1 + qd[8] * t84.0 * t98.1 * t121.1
-            - qd[10] * t84.0 * t98.0 * t121.0;
-        let t1123 = t50 * t1121;
-        let t1124 = t52 * t1122;
-        let t1125 = t349 * t944;
-        let t1126 = t126 * t1077;
-        let t1127 = t127 * t1078;
-        let t1128 = t117 * t1080;
-        let t1129 = t48 * t1121 - t49 * t1122 + t347 * t944 + t126 * t1071 + t127 * t1072
-            - t117 * t1073;
-        let t1130 = t51 * t1122 - t49 * t1121 + t348 * t944 + t126 * t1074 + t127 * t1075
-            - t117 * t1076;
-        let t1131 = t1126 - t1123 - t1124 - t1125 + t1127 - t1128;
-        let t1132 = t122 * t1129;
-        let t1133 = t123 * t1130;
-        let t1134 = t113 * t1131;
-        let t1135 = qd[9] * t98.0 * t107.0 * t121.1 - qd[8] * t98.1 * t107.1 * t121.1
-            + qd[10] * t98.0 * t107.1 * t121.0 - qd[8] * t98.0 * t121.0
-            + qd[10] * t98.1 * t121.1;
-        let t1136 = qd[8] * t98.1 * t107.1 * t121.0 - qd[9] * t98.0 * t107.0 * t121.0
-            + qd[10] * t98.0 * t107.1 * t121.1 - qd[8] * t98.0 * t121.1
-            - qd[10] * t98.1 * t121.0;
-        let t1137 = qd[8] * t98.1 * t107.0 + qd[9] * t98.0 * t107.1;
-        let t1138 = t50 * t1135;
-        let t1139 = t52 * t1136;
-        let t1140 = t53 * t1137;
-        let t1141 = t128 * t1077;
-        let t1142 = t129 * t1078;
-        let t1143 = t98.0 * t107.0 * t1080;
-        let t1144 = t48 * t1135 - t49 * t1136 + t50 * t1137 + t128 * t1071 + t129 * t1072
-            - t98.0 * t107.0 * t1073;
-        let t1145 = t51 * t1136 - t49 * t1135 + t52 * t1137 + t128 * t1074 + t129 * t1075
-            - t98.0 * t107.0 * t1076;
-        let t1146 = t1141 - t1138 - t1139 - t1140 + t1142 - t1143;
-        let t1147 = t122 * t1144;
-        let t1148 = t123 * t1145;
-        let t1149 = t113 * t1146;
-        let t1150 = qd[9] * t107.1 * t121.1 - qd[10] * t107.0 * t121.0;
-        let t1151 = qd[9] * t107.1 * t121.0 + qd[10] * t107.0 * t121.1;
-        (
-            t1116,
-            t1117,
-            t1118,
-            t1119,
-            t1120,
-            t1121,
-            t1122,
-            t1123,
-            t1124,
-            t1125,
-            t1126,
-            t1127,
-            t1128,
-            t1129,
-            t1130,
-            t1131,
-            t1132,
-            t1133,
-            t1134,
-            t1135,
-            t1136,
-            t1137,
-            t1138,
-            t1139,
-            t1140,
-            t1141,
-            t1142,
-            t1143,
-            t1144,
-            t1145,
-            t1146,
-            t1147,
-            t1148,
-            t1149,
-            t1150,
-            t1151,
-        )
-    };
-    let (
-        t1152,
-        t1153,
-        t1154,
-        t1155,
-        t1156,
-        t1157,
-        t1158,
-        t1159,
-        t1160,
-        t1161,
-        t1162,
-        t1163,
-        t1164,
-        t1165,
-        t1166,
-        t1167,
-        t1168,
-        t1169,
-        t1170,
-        t1171,
-        t1172,
-        t1173,
-        t1174,
-        t1175,
-        t1176,
-        t1177,
-        t1178,
-        t1179,
-        t1180,
-        t1181,
-        t1182,
-        t1183,
-        t1184,
-        t1185,
-        t1186,
-        t1187,
-    ) = {
-        let t1152 = t50 * t1150;
-        let t1153 = t52 * t1151;
-        let t1154 = t53 * qd[9] * t107.0;
-        let t1155 = t107.0 * t121.1 * t1077;
-        let t1156 = t107.0 * t121.0 * t1078;
-        let t1157 = t107.1 * t1080;
-        let t1158 = t48 * t1150 + t49 * t1151 - t50 * qd[9] * t107.0
-            + t107.0 * t121.1 * t1071 - t107.0 * t121.0 * t1072 - t107.1 * t1073;
-        let t1159 = t107.0 * t121.1 * t1074 - t49 * t1150 - t51 * t1151
-            - t52 * qd[9] * t107.0 - t107.0 * t121.0 * t1075 - t107.1 * t1076;
-        let t1160 = t1153 - t1152 + t1154 + t1155 - t1156 - t1157;
-        let t1161 = t122 * t1158;
-        let t1162 = t123 * t1159;
-        let t1163 = t113 * t1160;
-        let t1164 = t50 * qd[10] * t121.1;
-        let t1165 = t348 * qd[10] * t121.0;
-        let t1166 = t121.0 * t1077;
-        let t1167 = t121.1 * t1078;
-        let t1168 = t48 * qd[10] * t121.1 + t350 * qd[10] * t121.0 + t121.0 * t1071
-            + t121.1 * t1072;
-        let t1169 = t121.0 * t1074 - t49 * qd[10] * t121.1 - t351 * qd[10] * t121.0
-            + t121.1 * t1075;
-        let t1170 = t1165 - t1164 + t1166 + t1167;
-        let t1171 = t122 * t1168;
-        let t1172 = t123 * t1169;
-        let t1173 = t113 * t1170;
-        let t1174 = t122 * t1073;
-        let t1175 = t123 * t1076;
-        let t1176 = t321 * qd[11] * t131.1;
-        let t1177 = t1176 + qd[2] * t320;
-        let t1178 = t321 * qd[11] * t131.0 + t321 * qd[2] * t131.0;
-        let t1179 = t1176 + t321 * qd[2] * t131.1;
-        let t1180 = t54 * t1178;
-        let t1181 = t321 * t131.0 * t1177;
-        let t1182 = t320 * t1178;
-        let t1183 = t55 * t131.1 * t1178;
-        let t1184 = t321 * t131.0 * t1179;
-        let t1185 = t327 * qd[11] * t131.0 * t135.1;
-        let t1186 = t327 * qd[12] * t131.1 * t135.0;
-        let t1187 = t355 * qd[11] * t131.0 * t135.0;
-        (
-            t1152,
-            t1153,
-            t1154,
-            t1155,
-            t1156,
-            t1157,
-            t1158,
-            t1159,
-            t1160,
-            t1161,
-            t1162,
-            t1163,
-            t1164,
-            t1165,
-            t1166,
-            t1167,
-            t1168,
-            t1169,
-            t1170,
-            t1171,
-            t1172,
-            t1173,
-            t1174,
-            t1175,
-            t1176,
-            t1177,
-            t1178,
-            t1179,
-            t1180,
-            t1181,
-            t1182,
-            t1183,
-            t1184,
-            t1185,
-            t1186,
-            t1187,
-        )
-    };
-    let (
-        t1188,
-        t1189,
-        t1190,
-        t1191,
-        t1192,
-        t1193,
-        t1194,
-        t1195,
-        t1196,
-        t1197,
-        t1198,
-        t1199,
-        t1200,
-        t1201,
-        t1202,
-        t1203,
-        t1204,
-        t1205,
-        t1206,
-        t1207,
-        t1208,
-        t1209,
-        t1210,
-        t1211,
-        t1212,
-        t1213,
-        t1214,
-        t1215,
-        t1216,
-        t1217,
-        t1218,
-        t1219,
-        t1220,
-        t1221,
-        t1222,
-        t1223,
-    ) = {
-        let t1188 = t59 * qd[12] * t131.1 * t135.1;
-        let t1189 = t58 * qd[11] * t131.1 * t135.1;
-        let t1190 = t327 * qd[12] * t131.0 * t135.0;
-        let t1191 = t59 * qd[11] * t131.1 * t135.0;
-        let t1192 = t59 * qd[12] * t131.0 * t135.1;
-        let t1193 = (t132 * qd[11] * t131.1 + t1189 - t1190 + t1191 + t1192);
-        let t1194 = t1193 + qd[2] * t328;
-        let t1195 = t1188 - nalgebra::convert::<f64, T>(0.08_f64) * qd[11] * t131.0
-            - t1185 - t1186 - t1187 - qd[2] * t329;
-        let t1196 = t1193 + qd[2] * t330;
-        let t1197 = t327 * qd[12] * t135.1 + t355 * qd[12] * t135.0;
-        let t1198 = qd[11] * t131.0 * t331 - qd[11] * t131.1 * t326
-            - t131.0 * (t1189 - t1190 + t1191 + t1192)
-            - t131.1 * (t1188 - t1185 - t1186 - t1187);
-        let t1199 = qd[11] * t131.0 * t332 + t131.1 * t1197 + qd[2] * t131.0 * t332;
-        let t1200 = qd[11] * t131.1 * t332 - t131.0 * t1197 + qd[2] * t131.1 * t332;
-        let t1201 = t57 * t1195;
-        let t1202 = t329 * t1194;
-        let t1203 = t328 * t1195;
-        let t1204 = t330 * t1195;
-        let t1205 = t131.0 * t332 * t1195;
-        let t1206 = t329 * t1196;
-        let t1207 = t329 * t1199;
-        let t1208 = qd[2] * t135.0 + qd[11] * t135.0;
-        let t1209 = qd[2] * t135.1 + qd[11] * t135.1;
-        let t1210 = t8 * qd[12];
-        let t1211 = t63 * t1209;
-        let t1212 = t61 * t1208;
-        let t1213 = t334 * t1209;
-        let t1214 = t61 * qd[12];
-        let t1215 = t8 * t1209;
-        let t1216 = t356 * t1208;
-        let t1217 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t1218 = t353 * qd[12];
-        let t1219 = t63 * t1208;
-        let t1220 = t352 * t1209;
-        let t1221 = t60 * qd[12];
-        let t1222 = t334 * t1208;
-        let t1223 = t62 * t1209;
-        (
-            t1188,
-            t1189,
-            t1190,
-            t1191,
-            t1192,
-            t1193,
-            t1194,
-            t1195,
-            t1196,
-            t1197,
-            t1198,
-            t1199,
-            t1200,
-            t1201,
-            t1202,
-            t1203,
-            t1204,
-            t1205,
-            t1206,
-            t1207,
-            t1208,
-            t1209,
-            t1210,
-            t1211,
-            t1212,
-            t1213,
-            t1214,
-            t1215,
-            t1216,
-            t1217,
-            t1218,
-            t1219,
-            t1220,
-            t1221,
-            t1222,
-            t1223,
-        )
-    };
-    let (
-        t1224,
-        t1225,
-        t1226,
-        t1227,
-        t1228,
-        t1229,
-        t1230,
-        t1231,
-        t1232,
-        t1233,
-        t1234,
-        t1235,
-        t1236,
-        t1237,
-        t1238,
-        t1239,
-        t1240,
-        t1241,
-        t1242,
-        t1243,
-        t1244,
-        t1245,
-        t1246,
-        t1247,
-        t1248,
-        t1249,
-        t1250,
-        t1251,
-        t1252,
-        t1253,
-        t1254,
-    ) = {
-        let t1224 = t356 * qd[12];
-        let t1225 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t1208;
-        let t1226 = t1217 * qd[12];
-        let t1227 = t353 * t1209;
-        let t1228 = t64 * t1208;
-        let t1229 = t334 * qd[12] * t135.1;
-        let t1230 = t356 * qd[12] * t135.0;
-        let t1231 = t135.0
-            * (t1223 - t1224
-                + t357
-                    * (t60 * t1209 - ((t1212 + t63 * qd[12] + t64 * t1209))
-                        - t353 * t1208 - ((t1223 - t1224))));
-        let t1232 = t135.1
-            * (t1210 + t1225
-                + t357
-                    * (t1210 - ((t1210 + t1225))
-                        + nalgebra::convert::<f64, T>(0.0002999999999999999_f64) * t1208
-                        - nalgebra::convert::<f64, T>(0.0004257142857142857_f64)
-                            * t1209));
-        let t1233 = t135.0
-            * (t353 * qd[12] * t135.0 - t352 * qd[12] * t135.1
-                - t135.0 * (t1215 + t1218 - t357 * (t1213 + t1214 + (t1215 + t1218)))
-                + t135.1
-                    * (t1221 + t1222
-                        + t357
-                            * (t64 * qd[12] - ((t62 * qd[12] - t8 * t1208 + t1211))
-                                - t356 * t1209 - ((t1221 + t1222)))));
-        let t1234 = t135.1
-            * (t353 * qd[12] * t135.1 - t1217 * qd[12] * t135.0
-                - t135.0
-                    * (t1211 - t1226
-                        + t357
-                            * (t1211 - ((t1211 - t1226))
-                                - nalgebra::convert::<f64, T>(0.00028714285714285756_f64)
-                                    * qd[12] - t410 * t1208))
-                + t135.1 * (t1216 - t1214 + t357 * (t1218 - t1219 - ((t1216 - t1214)))));
-        let t1235 = t135.0
-            * (t1212 - t1220
-                + t357
-                    * (t1210 + t1212 - ((t1212 - t1220))
-                        + nalgebra::convert::<f64, T>(0.0005871428571428575_f64)
-                            * t1209));
-        let t1236 = t135.1
-            * (t1227 - t1228
-                - t357
-                    * ((t1210 - t60 * t1208 - t61 * t1209) + t334 * qd[12] + t62 * t1208
-                        + (t1227 - t1228)));
-        let t1237 = nalgebra::convert::<f64, T>(2.13031_f64) * qd[2] - t1 * t359
-            - t4 * t374 - t12 * t432 - t21 * t539 - t28 * t673 - t37 * t826 - t45 * t993
-            - t54 * t1177 - t57 * t1194;
-        let t1238 = t382 - t362 + t455 + t569 + t710 + t859 + t1033 - t1180 + t1201
-            - nalgebra::convert::<f64, T>(0.0855_f64) * qd[2];
-        let t1239 = t1 * t361 + t4 * t376 + t12 * t434 + t21 * t541 + t28 * t675
-            + t37 * t828 + t45 * t995;
-        let t1240 = t382 - t362 + t455 + t569 + t710 + t859 + t1033;
-        let t1241 = t4 * t380 + t12 * t442 + t21 * t552 + t28 * t684 + t37 * t836
-            + t45 * t1004;
-        let t1242 = t4 * t381 + t12 * t443 + t21 * t553 + t28 * t685 + t37 * t837
-            + t45 * t1005;
-        let t1243 = t12 * t453 + t21 * t558 + t28 * t690 + t37 * t842 + t45 * t1010;
-        let t1244 = t12 * t454 + t21 * t559 + t28 * t691 + t37 * t843 + t45 * t1011;
-        let t1245 = t21 * t567 + t28 * t696 + t37 * t848 + t45 * t1016;
-        let t1246 = t21 * t568 + t28 * t697 + t37 * t849 + t45 * t1017;
-        let t1247 = t28 * t708 + t37 * t854 + t45 * t1022;
-        let t1248 = t28 * t709 + t37 * t855 + t45 * t1023;
-        let t1249 = t37 * t857 + t45 * t1025;
-        let t1250 = t37 * t858 + t45 * t1026;
-        let t1251 = t54 * t1179 + t57 * t1196;
-        let t1252 = t1201 - t1180;
-        let t1253 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t1254 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        (
-            t1224,
-            t1225,
-            t1226,
-            t1227,
-            t1228,
-            t1229,
-            t1230,
-            t1231,
-            t1232,
-            t1233,
-            t1234,
-            t1235,
-            t1236,
-            t1237,
-            t1238,
-            t1239,
-            t1240,
-            t1241,
-            t1242,
-            t1243,
-            t1244,
-            t1245,
-            t1246,
-            t1247,
-            t1248,
-            t1249,
-            t1250,
-            t1251,
-            t1252,
-            t1253,
-            t1254,
         )
     };
     let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
-    out0[(0, 0)] = -(t1254 * qd[2] * t354.1 * t354.0);
-    out0[(0, 1)] = t1253 * qd[2] * t354.1 * t354.1;
-    out0[(0, 2)] = t354.1 * t1237 - t354.0 * t1238;
-    out0[(0, 4)] = -(t354.1 * t1239 + t354.0 * t1240);
-    out0[(0, 5)] = t354.1 * t1241 - t354.0 * t1242;
-    out0[(0, 6)] = t354.1 * t1243 - t354.0 * t1244;
-    out0[(0, 7)] = t354.1 * t1245 - t354.0 * t1246;
-    out0[(0, 8)] = t354.1 * t1247 - t354.0 * t1248;
-    out0[(0, 9)] = t354.1 * t1249 - t354.0 * t1250;
-    out0[(0, 10)] = t45 * t354.1 * t1031
-        - nalgebra::convert::<f64, T>(1.4649999999999999_f64) * t354.0 * t1032;
-    out0[(0, 11)] = -(t354.1 * t1251 + t354.0 * t1252);
-    out0[(0, 12)] = -(t57 * t354.1 * t1199
-        + nalgebra::convert::<f64, T>(1.05_f64) * t354.0 * t1200);
-    out0[(1, 0)] = -(t1254 * qd[2] * t354.0 * t354.0);
-    out0[(1, 1)] = t1253 * qd[2] * t354.1 * t354.0;
-    out0[(1, 2)] = t354.0 * t1237 + t354.1 * t1238;
-    out0[(1, 4)] = t354.1 * t1240 - t354.0 * t1239;
-    out0[(1, 5)] = t354.0 * t1241 + t354.1 * t1242;
-    out0[(1, 6)] = t354.0 * t1243 + t354.1 * t1244;
-    out0[(1, 7)] = t354.0 * t1245 + t354.1 * t1246;
-    out0[(1, 8)] = t354.0 * t1247 + t354.1 * t1248;
-    out0[(1, 9)] = t354.0 * t1249 + t354.1 * t1250;
-    out0[(1, 10)] = t45 * t354.0 * t1031 + t45 * t354.1 * t1032;
-    out0[(1, 11)] = t354.1 * t1252 - t354.0 * t1251;
-    out0[(1, 12)] = t57 * t354.1 * t1200 - t57 * t354.0 * t1199;
-    out0[(2, 2)] = t1 * (t363 - t364) + t4 * (t383 + t384) + t415 - t416
-        + t12 * (t456 + t457) - t507 + t508 + t509 + t21 * (t570 + t571) + t625 + t626
-        - t627 + t28 * (t711 + t712) + t763 + t764 + t765 + t37 * (t860 + t861) + t914
-        + t915 - t916 + t45 * (t1034 + t1035) + t1090 - t1091 - t1092
-        + t54 * (t1181 - t1182) + t57 * (t1202 + t1203) - t1233 + t1234;
-    out0[(2, 4)] = t1 * (t366 - t364) + t4 * (t384 + t387) + t415 - t416
-        + t12 * (t457 + t461) - t507 + t508 + t509 + t21 * (t571 + t576) + t625 + t626
-        - t627 + t28 * (t712 + t718) + t763 + t764 + t765 + t37 * (t861 + t868) + t914
-        + t915 - t916 + t45 * (t1035 + t1043) + t1090 - t1091 - t1092;
-    out0[(2, 5)] = t4 * (t150 * t381 - t388) - t417 - t418 + t12 * (t161 * t443 - t462)
-        - t518 + t519 + t520 + t21 * (t186 * t553 - t577) + t644 + t645 - t646
-        + t28 * (t214 * t685 - t719) + t785 + t786 + t787 + t37 * (t252 * t837 - t869)
-        + t939 + t940 - t941 + t45 * (t288 * t1005 - t1044) + t1118 - t1119 - t1120;
-    out0[(2, 6)] = t12 * (t161 * t454 - t463) + t504 - t521 + t522
-        + t21 * (t186 * t559 - t578) + t654 + t655 - t656 + t28 * (t214 * t691 - t720)
-        + t799 + t800 + t801 + t37 * (t252 * t843 - t870) + t954 + t955 - t956
-        + t45 * (t288 * t1011 - t1045) + t1132 - t1133 - t1134;
-    out0[(2, 7)] = t21 * (t186 * t568 - t579) - t621 + t657 + t658
-        + t28 * (t214 * t697 - t721) - t809 + t810 + t811 + t37 * (t252 * t849 - t871)
-        + t968 + t969 - t970 + t45 * (t288 * t1017 - t1046) + t1147 - t1148 - t1149;
-    out0[(2, 8)] = t28 * (t214 * t709 - t722) + t759 + t812 + t813
-        + t37 * (t252 * t855 - t872) + t978 + t979 - t980 + t45 * (t288 * t1023 - t1047)
-        + t1161 - t1162 - t1163;
-    out0[(2, 9)] = t37 * (t252 * t858 - t873) - t910 + t981 + t982
-        + t45 * (t288 * t1026 - t1048) + t1171 - t1172 - t1173;
-    out0[(2, 10)] = t45 * (t288 * t1032 - t1049) - t1086 + t1174 - t1175;
-    out0[(2, 11)] = t54 * (t1184 - t1182) + t57 * (t1203 + t1206) - t1233 + t1234;
-    out0[(2, 12)] = t57 * (t1207 + t328 * t1200) - t1235 + t1236;
-    out0[(3, 5)] = t4 * t379 + t12 * t441 + t21 * t551 + t28 * t683 + t37 * t835
-        + t45 * t1003;
-    out0[(3, 6)] = t12 * t452 + t21 * t557 + t28 * t689 + t37 * t841 + t45 * t1009;
-    out0[(3, 7)] = t21 * t566 + t28 * t695 + t37 * t847 + t45 * t1015;
-    out0[(3, 8)] = t28 * t707 + t37 * t853 + t45 * t1021;
-    out0[(3, 9)] = t37 * t856 + t45 * t1024;
-    out0[(3, 10)] = t45 * t1030;
-    out0[(3, 12)] = t57 * t1198;
-    out0[(4, 2)] = t1 * (t363 - t365) + t4 * (t383 + t385) + t415 - t416
-        + t12 * (t456 + t458) - t507 + t508 + t509 + t21 * (t570 + t572) + t625 + t626
-        - t627 + t28 * (t711 + t713) + t763 + t764 + t765 + t37 * (t860 + t862) + t914
-        + t915 - t916 + t45 * (t1034 + t1036) + t1090 - t1091 - t1092;
-    out0[(4, 4)] = t1 * (t366 - t365) + t4 * (t385 + t387) + t415 - t416
-        + t12 * (t458 + t461) - t507 + t508 + t509 + t21 * (t572 + t576) + t625 + t626
-        - t627 + t28 * (t713 + t718) + t763 + t764 + t765 + t37 * (t862 + t868) + t914
-        + t915 - t916 + t45 * (t1036 + t1043) + t1090 - t1091 - t1092;
-    out0[(4, 5)] = t4 * (t147 * t381 - t388) - t417 - t418 + t12 * (t164 * t443 - t462)
-        - t518 + t519 + t520 + t21 * (t188 * t553 - t577) + t644 + t645 - t646
-        + t28 * (t218 * t685 - t719) + t785 + t786 + t787 + t37 * (t254 * t837 - t869)
-        + t939 + t940 - t941 + t45 * (t290 * t1005 - t1044) + t1118 - t1119 - t1120;
-    out0[(4, 6)] = t12 * (t164 * t454 - t463) + t504 - t521 + t522
-        + t21 * (t188 * t559 - t578) + t654 + t655 - t656 + t28 * (t218 * t691 - t720)
-        + t799 + t800 + t801 + t37 * (t254 * t843 - t870) + t954 + t955 - t956
-        + t45 * (t290 * t1011 - t1045) + t1132 - t1133 - t1134;
-    out0[(4, 7)] = t21 * (t188 * t568 - t579) - t621 + t657 + t658
-        + t28 * (t218 * t697 - t721) - t809 + t810 + t811 + t37 * (t254 * t849 - t871)
-        + t968 + t969 - t970 + t45 * (t290 * t1017 - t1046) + t1147 - t1148 - t1149;
-    out0[(4, 8)] = t28 * (t218 * t709 - t722) + t759 + t812 + t813
-        + t37 * (t254 * t855 - t872) + t978 + t979 - t980 + t45 * (t290 * t1023 - t1047)
-        + t1161 - t1162 - t1163;
-    out0[(4, 9)] = t37 * (t254 * t858 - t873) - t910 + t981 + t982
-        + t45 * (t290 * t1026 - t1048) + t1171 - t1172 - t1173;
-    out0[(4, 10)] = t45 * (t290 * t1032 - t1049) - t1086 + t1174 - t1175;
-    out0[(5, 2)] = t4 * (t386 - t67.1 * t151 * t374) - t411 + t412 - t413 - t414
-        + t12 * (t459 - t67.1 * t165 * t432) + t510 + t511
-        + t21 * (t573 - t67.1 * t189 * t539) + t628 - t629 - t630
-        + t28 * (t714 - t67.1 * t219 * t673) + t766 + t767 - t768
-        + t37 * (t863 - t67.1 * t255 * t826) + t917 - t918 - t919
-        + t45 * (t1037 - t67.1 * t291 * t993) + t1093 - t1094 + t1095;
-    out0[(5, 4)] = t4 * (t386 - t67.1 * t151 * t376) - t411 + t412 - t413 - t414
-        + t12 * (t459 - t67.1 * t165 * t434) + t510 + t511
-        + t21 * (t573 - t67.1 * t189 * t541) + t628 - t629 - t630
-        + t28 * (t714 - t67.1 * t219 * t675) + t766 + t767 - t768
-        + t37 * (t863 - t67.1 * t255 * t828) + t917 - t918 - t919
-        + t45 * (t1037 - t67.1 * t291 * t995) + t1093 - t1094 + t1095;
-    out0[(5, 5)] = t4
-        * (t67.1 * t151 * t380 + t67.0 * t151 * t381
-            - (t67.0 * t148 + t67.1 * t147) * t379) - t395 + t397
-        + t357 * (t399 - t400 - ((t397 - t395)))
-        + t12 * (t67.1 * t165 * t442 + t67.0 * t165 * t443 - t166 * t441) + t74.0 * t516
-        + t74.1 * t517 + t21 * (t67.1 * t189 * t552 + t67.0 * t189 * t553 - t190 * t551)
-        + t74.0 * t84.1 * t641 - t74.0 * t84.0 * t642 - t74.1 * t643
-        + t28 * (t67.1 * t219 * t684 + t67.0 * t219 * t685 - t220 * t683) + t105 * t782
-        + t106 * t783 - t74.0 * t84.0 * t784
-        + t37 * (t67.1 * t255 * t836 + t67.0 * t255 * t837 - t256 * t835) + t114 * t936
-        - t115 * t937 - t106 * t938
-        + t45 * (t67.1 * t291 * t1004 + t67.0 * t291 * t1005 - t292 * t1003)
-        + t124 * t1115 - t125 * t1116 + t115 * t1117;
-    out0[(5, 6)] = t12 * (t67.1 * t165 * t453 + t67.0 * t165 * t454 - t166 * t452)
-        + t74.0 * t490 + t74.1 * t493
-        + t21 * (t67.1 * t189 * t558 + t67.0 * t189 * t559 - t190 * t557)
-        + t74.0 * t84.1 * t651 - t74.0 * t84.0 * t652 - t74.1 * t653
-        + t28 * (t67.1 * t219 * t690 + t67.0 * t219 * t691 - t220 * t689) + t105 * t796
-        + t106 * t797 - t74.0 * t84.0 * t798
-        + t37 * (t67.1 * t255 * t842 + t67.0 * t255 * t843 - t256 * t841) + t114 * t951
-        - t115 * t952 - t106 * t953
-        + t45 * (t67.1 * t291 * t1010 + t67.0 * t291 * t1011 - t292 * t1009)
-        + t124 * t1129 - t125 * t1130 + t115 * t1131;
-    out0[(5, 7)] = t21 * (t67.1 * t189 * t567 + t67.0 * t189 * t568 - t190 * t566) - t640
-        + t74.0 * t84.1 * t607 - t74.0 * t84.0 * t610
-        + t28 * (t67.1 * t219 * t696 + t67.0 * t219 * t697 - t220 * t695) - t105 * t806
-        + t106 * t807 - t74.0 * t84.0 * t808
-        + t37 * (t67.1 * t255 * t848 + t67.0 * t255 * t849 - t256 * t847) + t114 * t965
-        - t115 * t966 - t106 * t967
-        + t45 * (t67.1 * t291 * t1016 + t67.0 * t291 * t1017 - t292 * t1015)
-        + t124 * t1144 - t125 * t1145 + t115 * t1146;
-    out0[(5, 8)] = t28 * (t67.1 * t219 * t708 + t67.0 * t219 * t709 - t220 * t707) - t781
-        + t105 * t746 + t106 * t749
-        + t37 * (t67.1 * t255 * t854 + t67.0 * t255 * t855 - t256 * t853) + t114 * t975
-        - t115 * t976 - t106 * t977
-        + t45 * (t67.1 * t291 * t1022 + t67.0 * t291 * t1023 - t292 * t1021)
-        + t124 * t1158 - t125 * t1159 + t115 * t1160;
-    out0[(5, 9)] = t37 * (t67.1 * t255 * t857 + t67.0 * t255 * t858 - t256 * t856) - t935
-        + t114 * t897 - t115 * t900
-        + t45 * (t67.1 * t291 * t1025 + t67.0 * t291 * t1026 - t292 * t1024)
-        + t124 * t1168 - t125 * t1169 + t115 * t1170;
-    out0[(5, 10)] = t45 * (t67.1 * t291 * t1031 + t67.0 * t291 * t1032 - t292 * t1030)
-        + t1114 + t124 * t1073 - t125 * t1076;
-    out0[(6, 2)] = t12 * (t460 - t173 * t432) - t499 - t500 - t501 - t502 + t503 + t504
-        + t21 * (t574 - t194 * t539) + t631 + t632 + t28 * (t715 - t224 * t673) + t769
-        - t770 + t771 + t37 * (t864 - t260 * t826) + t920 + t921 + t922
-        + t45 * (t1038 - t296 * t993) + t1096 + t1097 - t1098;
-    out0[(6, 4)] = t12 * (t460 - t173 * t434) - t499 - t500 - t501 - t502 + t503 + t504
-        + t21 * (t574 - t194 * t541) + t631 + t632 + t28 * (t715 - t224 * t675) + t769
-        - t770 + t771 + t37 * (t864 - t260 * t828) + t920 + t921 + t922
-        + t45 * (t1038 - t296 * t995) + t1096 + t1097 - t1098;
-    out0[(6, 5)] = t12 * (t173 * t442 + t174 * t443 + t175 * t441) - t512 + t513 + t514
-        + t515 + t21 * (t194 * t552 + t195 * t553 + t196 * t551) + t84.0 * t641
-        + t84.1 * t642 + t28 * (t224 * t684 + t225 * t685 + t226 * t683)
-        + t84.0 * t98.1 * t782 - t84.0 * t98.0 * t783 + t84.1 * t784
-        + t37 * (t260 * t836 + t261 * t837 + t262 * t835) + t116 * t936 + t117 * t937
-        + t84.0 * t98.0 * t938 + t45 * (t296 * t1004 + t297 * t1005 + t298 * t1003)
-        + t126 * t1115 + t127 * t1116 - t117 * t1117;
-    out0[(6, 6)] = t12 * (t173 * t453 + t174 * t454 + t175 * t452) - t471 + t475 + t496
-        + t21 * (t194 * t558 + t195 * t559 + t196 * t557) + t84.0 * t651 + t84.1 * t652
-        + t28 * (t224 * t690 + t225 * t691 + t226 * t689) + t84.0 * t98.1 * t796
-        - t84.0 * t98.0 * t797 + t84.1 * t798
-        + t37 * (t260 * t842 + t261 * t843 + t262 * t841) + t116 * t951 + t117 * t952
-        + t84.0 * t98.0 * t953 + t45 * (t296 * t1010 + t297 * t1011 + t298 * t1009)
-        + t126 * t1129 + t127 * t1130 - t117 * t1131;
-    out0[(6, 7)] = t21 * (t194 * t567 + t195 * t568 + t196 * t566) + t84.0 * t607
-        + t84.1 * t610 + t28 * (t224 * t696 + t225 * t697 + t226 * t695)
-        - t84.0 * t98.1 * t806 - t84.0 * t98.0 * t807 + t84.1 * t808
-        + t37 * (t260 * t848 + t261 * t849 + t262 * t847) + t116 * t965 + t117 * t966
-        + t84.0 * t98.0 * t967 + t45 * (t296 * t1016 + t297 * t1017 + t298 * t1015)
-        + t126 * t1144 + t127 * t1145 - t117 * t1146;
-    out0[(6, 8)] = t28 * (t224 * t708 + t225 * t709 + t226 * t707) + t795
-        + t84.0 * t98.1 * t746 - t84.0 * t98.0 * t749
-        + t37 * (t260 * t854 + t261 * t855 + t262 * t853) + t116 * t975 + t117 * t976
-        + t84.0 * t98.0 * t977 + t45 * (t296 * t1022 + t297 * t1023 + t298 * t1021)
-        + t126 * t1158 + t127 * t1159 - t117 * t1160;
-    out0[(6, 9)] = t37 * (t260 * t857 + t261 * t858 + t262 * t856) + t950 + t116 * t897
-        + t117 * t900 + t45 * (t296 * t1025 + t297 * t1026 + t298 * t1024) + t126 * t1168
-        + t127 * t1169 - t117 * t1170;
-    out0[(6, 10)] = t45 * (t296 * t1031 + t297 * t1032 + t298 * t1030) - t1128
-        + t126 * t1073 + t127 * t1076;
-    out0[(7, 2)] = t617 - t21 * (t203 * t539 + t575) - t616 - t618 + t619 + t620 - t621
-        - t28 * (t230 * t673 + t716) - t772 - t773 - t37 * (t266 * t826 + t865) - t923
-        + t924 + t925 - t45 * (t302 * t993 + t1039) + t1099 + t1100 - t1101;
-    out0[(7, 4)] = t617 - t21 * (t575 + t203 * t541) - t616 - t618 + t619 + t620 - t621
-        - t28 * (t716 + t230 * t675) - t772 - t773 - t37 * (t865 + t266 * t828) - t923
-        + t924 + t925 - t45 * (t1039 + t302 * t995) + t1099 + t1100 - t1101;
-    out0[(7, 5)] = t21 * (t203 * t552 - t204 * t553 + t205 * t551) - t635 - t636 + t637
-        + t638 - t639 - t640 + t28 * (t230 * t684 - t231 * t685 + t232 * t683)
-        - t98.0 * t782 - t98.1 * t783 + t37 * (t266 * t836 - t267 * t837 + t268 * t835)
-        - t98.0 * t107.1 * t936 + t98.0 * t107.0 * t937 + t98.1 * t938
-        + t45 * (t302 * t1004 - t303 * t1005 + t304 * t1003) + t128 * t1115
-        + t129 * t1116 - t98.0 * t107.0 * t1117;
-    out0[(7, 6)] = t21 * (t203 * t558 - t204 * t559 + t205 * t557) - t647 - t648 + t649
-        + t650 + t28 * (t230 * t690 - t231 * t691 + t232 * t689) - t98.0 * t796
-        - t98.1 * t797 + t37 * (t266 * t842 - t267 * t843 + t268 * t841)
-        - t98.0 * t107.1 * t951 + t98.0 * t107.0 * t952 + t98.1 * t953
-        + t45 * (t302 * t1010 - t303 * t1011 + t304 * t1009) + t128 * t1129
-        + t129 * t1130 - t98.0 * t107.0 * t1131;
-    out0[(7, 7)] = t21 * (t203 * t567 - t204 * t568 + t205 * t566) - t591 - t593 + t613
-        + t28 * (t230 * t696 - t231 * t697 + t232 * t695) + t98.0 * t806 - t98.1 * t807
-        + t37 * (t266 * t848 - t267 * t849 + t268 * t847) - t98.0 * t107.1 * t965
-        + t98.0 * t107.0 * t966 + t98.1 * t967
-        + t45 * (t302 * t1016 - t303 * t1017 + t304 * t1015) + t128 * t1144
-        + t129 * t1145 - t98.0 * t107.0 * t1146;
-    out0[(7, 8)] = t28 * (t230 * t708 - t231 * t709 + t232 * t707) - t98.0 * t746
-        - t98.1 * t749 + t37 * (t266 * t854 - t267 * t855 + t268 * t853)
-        - t98.0 * t107.1 * t975 + t98.0 * t107.0 * t976 + t98.1 * t977
-        + t45 * (t302 * t1022 - t303 * t1023 + t304 * t1021) + t128 * t1158
-        + t129 * t1159 - t98.0 * t107.0 * t1160;
-    out0[(7, 9)] = t37 * (t266 * t857 - t267 * t858 + t268 * t856) + t964
-        - t98.0 * t107.1 * t897 + t98.0 * t107.0 * t900
-        + t45 * (t302 * t1025 - t303 * t1026 + t304 * t1024) + t128 * t1168
-        + t129 * t1169 - t98.0 * t107.0 * t1170;
-    out0[(7, 10)] = t45 * (t302 * t1031 - t303 * t1032 + t304 * t1030) - t1143
-        + t128 * t1073 + t129 * t1076;
-    out0[(8, 2)] = t28 * (t717 - t239 * t673) - t754 + t755 + t756 + t757 + t758 + t759
-        + t37 * (t866 - t272 * t826) + t926 + t927 + t45 * (t1040 - t308 * t993) + t1102
-        - t1103 - t1104;
-    out0[(8, 4)] = t28 * (t717 - t239 * t675) - t754 + t755 + t756 + t757 + t758 + t759
-        + t37 * (t866 - t272 * t828) + t926 + t927 + t45 * (t1040 - t308 * t995) + t1102
-        - t1103 - t1104;
-    out0[(8, 5)] = t28 * (t239 * t684 + t240 * t685 + t241 * t683) - t776 + t777 - t778
-        + t779 + t780 - t781 + t37 * (t272 * t836 + t273 * t837 + t274 * t835)
-        + t107.0 * t936 + t107.1 * t937
-        + t45 * (t308 * t1004 + t309 * t1005 + t310 * t1003) + t107.0 * t121.1 * t1115
-        - t107.0 * t121.0 * t1116 - t107.1 * t1117;
-    out0[(8, 6)] = t28 * (t239 * t690 + t240 * t691 + t241 * t689) - t790 - t791 - t792
-        + t793 - t794 + t795 + t37 * (t272 * t842 + t273 * t843 + t274 * t841)
-        + t107.0 * t951 + t107.1 * t952
-        + t45 * (t308 * t1010 + t309 * t1011 + t310 * t1009) + t107.0 * t121.1 * t1129
-        - t107.0 * t121.0 * t1130 - t107.1 * t1131;
-    out0[(8, 7)] = t28 * (t239 * t696 + t240 * t697 + t241 * t695) + t802 + t803 - t804
-        - t805 + t37 * (t272 * t848 + t273 * t849 + t274 * t847) + t107.0 * t965
-        + t107.1 * t966 + t45 * (t308 * t1016 + t309 * t1017 + t310 * t1015)
-        + t107.0 * t121.1 * t1144 - t107.0 * t121.0 * t1145 - t107.1 * t1146;
-    out0[(8, 8)] = t28 * (t239 * t708 + t240 * t709 + t241 * t707) - t730 - t732 + t752
-        + t37 * (t272 * t854 + t273 * t855 + t274 * t853) + t107.0 * t975 + t107.1 * t976
-        + t45 * (t308 * t1022 + t309 * t1023 + t310 * t1021) + t107.0 * t121.1 * t1158
-        - t107.0 * t121.0 * t1159 - t107.1 * t1160;
-    out0[(8, 9)] = t37 * (t272 * t857 + t273 * t858 + t274 * t856) + t107.0 * t897
-        + t107.1 * t900 + t45 * (t308 * t1025 + t309 * t1026 + t310 * t1024)
-        + t107.0 * t121.1 * t1168 - t107.0 * t121.0 * t1169 - t107.1 * t1170;
-    out0[(8, 10)] = t45 * (t308 * t1031 + t309 * t1032 + t310 * t1030) - t1157
-        + t107.0 * t121.1 * t1073 - t107.0 * t121.0 * t1076;
-    out0[(9, 2)] = t908 - t37 * (t275 * t826 + t867) - t905 - t906 - t907 + t909 - t910
-        - t45 * (t311 * t993 + t1041) + t1105 + t1106;
-    out0[(9, 4)] = t908 - t37 * (t867 + t275 * t828) - t905 - t906 - t907 + t909 - t910
-        - t45 * (t1041 + t311 * t995) + t1105 + t1106;
-    out0[(9, 5)] = t37 * (t275 * t836 - t276 * t837 + t277 * t835) - t930 - t931 - t932
-        + t933 - t934 - t935 + t45 * (t311 * t1004 - t312 * t1005 + t313 * t1003)
-        + t121.0 * t1115 + t121.1 * t1116;
-    out0[(9, 6)] = t37 * (t275 * t842 - t276 * t843 + t277 * t841) - t945 - t946 + t947
-        + t948 + t949 + t950 + t45 * (t311 * t1010 - t312 * t1011 + t313 * t1009)
-        + t121.0 * t1129 + t121.1 * t1130;
-    out0[(9, 7)] = t37 * (t275 * t848 - t276 * t849 + t277 * t847) - t959 - t960 - t961
-        - t962 + t963 + t964 + t45 * (t311 * t1016 - t312 * t1017 + t313 * t1015)
-        + t121.0 * t1144 + t121.1 * t1145;
-    out0[(9, 8)] = t37 * (t275 * t854 - t276 * t855 + t277 * t853) - t971 + t972 + t973
-        + t974 + t45 * (t311 * t1022 - t312 * t1023 + t313 * t1021) + t121.0 * t1158
-        + t121.1 * t1159;
-    out0[(9, 9)] = t37 * (t275 * t857 - t276 * t858 + t277 * t856) - t881 + t883 + t903
-        + t45 * (t311 * t1025 - t312 * t1026 + t313 * t1024) + t121.0 * t1168
-        + t121.1 * t1169;
-    out0[(9, 10)] = t45 * (t311 * t1031 - t312 * t1032 + t313 * t1030) + t121.0 * t1073
-        + t121.1 * t1076;
-    out0[(10, 2)] = t45 * (t1042 - t317 * t993) - t1081 - t1082 - t1083 + t1084 - t1085
-        - t1086;
-    out0[(10, 4)] = t45 * (t1042 - t317 * t995) - t1081 - t1082 - t1083 + t1084 - t1085
-        - t1086;
-    out0[(10, 5)] = t45 * (t317 * t1004 + t318 * t1005 + t319 * t1003) - t1109 - t1110
-        - t1111 + t1112 - t1113 + t1114;
-    out0[(10, 6)] = t45 * (t317 * t1010 + t318 * t1011 + t319 * t1009) - t1123 - t1124
-        - t1125 + t1126 + t1127 - t1128;
-    out0[(10, 7)] = t45 * (t317 * t1016 + t318 * t1017 + t319 * t1015) - t1138 - t1139
-        - t1140 + t1141 + t1142 - t1143;
-    out0[(10, 8)] = t45 * (t317 * t1022 + t318 * t1023 + t319 * t1021) - t1152 + t1153
-        + t1154 + t1155 - t1156 - t1157;
-    out0[(10, 9)] = t45 * (t317 * t1025 + t318 * t1026 + t319 * t1024) - t1164 + t1165
-        + t1166 + t1167;
-    out0[(10, 10)] = t45 * (t317 * t1031 + t318 * t1032 + t319 * t1030) - t1057 + t1059
-        + t1079;
-    out0[(11, 2)] = t54 * (t1181 - t1183) + t57 * (t1202 + t1204) - t1233 + t1234;
-    out0[(11, 11)] = t54 * (t1184 - t1183) + t57 * (t1204 + t1206) - t1233 + t1234;
-    out0[(11, 12)] = t57 * (t1207 + t330 * t1200) - t1235 + t1236;
-    out0[(12, 2)] = t57 * (t1205 - t131.1 * t332 * t1194) - t1229 - t1230 - t1231
-        + t1232;
-    out0[(12, 11)] = t57 * (t1205 - t131.1 * t332 * t1196) - t1229 - t1230 - t1231
-        + t1232;
-    out0[(12, 12)] = t57
-        * (t131.0 * t332 * t1200 - t131.1 * t332 * t1199
-            - (t131.0 * t326 + t131.1 * t331) * t1198) - t1213 - t1219
-        + t357 * (t1215 + t1216 + (t1213 + t1219));
+    out0[(0, 0)] = -(t772 * qd[2] * t38.1 * t38.0);
+    out0[(0, 1)] = t771 * qd[2] * t38.1 * t38.1;
+    out0[(0, 2)] = t468;
+    out0[(0, 4)] = t475;
+    out0[(0, 5)] = t488;
+    out0[(0, 6)] = t509;
+    out0[(0, 7)] = t539;
+    out0[(0, 8)] = t576;
+    out0[(0, 9)] = t617;
+    out0[(0, 10)] = t666;
+    out0[(0, 11)] = t674;
+    out0[(0, 12)] = -t687;
+    out0[(1, 0)] = -(t772 * qd[2] * t38.0 * t38.0);
+    out0[(1, 1)] = t771 * qd[2] * t38.1 * t38.0;
+    out0[(1, 2)] = t469;
+    out0[(1, 4)] = t476;
+    out0[(1, 5)] = t489;
+    out0[(1, 6)] = t510;
+    out0[(1, 7)] = t540;
+    out0[(1, 8)] = t577;
+    out0[(1, 9)] = t618;
+    out0[(1, 10)] = t667;
+    out0[(1, 11)] = t675;
+    out0[(1, 12)] = t688;
+    out0[(2, 0)] = qd[2] * t38.0 * t214 - t38.1 * t464 - qd[2] * t38.1 * t213
+        - t38.0 * t463 - t468;
+    out0[(2, 1)] = t38.1 * t463 - qd[2] * t38.1 * t214 - t38.0 * t464
+        - qd[2] * t38.0 * t213 - t469;
+    out0[(2, 2)] = t109
+        * (t214 * t271 + t213 * t270 - (t213 * t270 + t214 * t271) + t383
+            + t12 * t32.1 * t380
+            - nalgebra::convert::<f64, T>(0.04_f64) * qd[11] * t32.0 * t111 + t460
+            + nalgebra::convert::<f64, T>(0.3_f64) * t462
+            - nalgebra::convert::<f64, T>(0.124_f64) * t463);
+    out0[(2, 4)] = t472 + t17 * t474;
+    out0[(2, 5)] = t17 * t487 - t485;
+    out0[(2, 6)] = t17 * t508 - t506;
+    out0[(2, 7)] = t17 * t538 - t536;
+    out0[(2, 8)] = t17 * t575 - t573;
+    out0[(2, 9)] = t17 * t616 - t614;
+    out0[(2, 10)] = t17 * t665 - t663;
+    out0[(2, 11)] = t671 - t31 * t673;
+    out0[(2, 12)] = t683 - t682 - t31 * t686;
+    out0[(3, 5)] = -((t482 + t483));
+    out0[(3, 6)] = -((t503 - t504));
+    out0[(3, 7)] = -((t533 - t534));
+    out0[(3, 8)] = -((t570 - t571));
+    out0[(3, 9)] = -((t611 - t612));
+    out0[(3, 10)] = -((t660 - t661));
+    out0[(3, 12)] = -((t680 - t679));
+    out0[(4, 0)] = qd[2] * t38.0 * t215 + t38.1 * t689 - qd[2] * t38.1 * t212
+        - t38.0 * t462 - t475;
+    out0[(4, 1)] = t38.0 * t689 - qd[2] * t38.1 * t215 - qd[2] * t38.0 * t212
+        + t38.1 * t462 - t476;
+    out0[(4, 2)] = t457 - t459 - ((t472 + t16 * t474 - t15 * t474)) + t17 * t462;
+    out0[(4, 4)] = t472;
+    out0[(4, 5)] = -t485;
+    out0[(4, 6)] = -t506;
+    out0[(4, 7)] = -t536;
+    out0[(4, 8)] = -t573;
+    out0[(4, 9)] = -t614;
+    out0[(4, 10)] = -t663;
+    out0[(5, 0)] = t18.1 * t38.1 * t690 - qd[4] * t18.0 * t38.1 * t216
+        - qd[2] * t18.1 * t38.0 * t216 - qd[4] * t18.1 * t38.0 * t216
+        - qd[2] * t18.0 * t38.1 * t216 - t18.0 * t38.0 * t690 - t488;
+    out0[(5, 1)] = qd[2] * t18.1 * t38.1 * t216 - qd[4] * t18.0 * t38.0 * t216
+        + t18.1 * t38.0 * t690 + qd[4] * t18.1 * t38.1 * t216
+        - qd[2] * t18.0 * t38.0 * t216 + t18.0 * t38.1 * t690 - t489;
+    out0[(5, 2)] = t17 * qd[4] * t18.1 * t216 - t461 - ((t16 * t487 - t485 - t15 * t487))
+        + t17 * t18.0 * t690;
+    out0[(5, 3)] = t482 + t483 - t458;
+    out0[(5, 4)] = t480 - t461 + t481;
+    out0[(5, 5)] = t109
+        * (t19.0 * t209 * t267 - t19.1 * t208 * t267 - (t201 * t276 + t202 * t277)
+            + t19.1 * t208 * t267 - t19.0 * t209 * t267 + t202 * t277 + t201 * t276
+            + t454 + t444 - t445);
+    out0[(5, 6)] = t496 + t497 + t500;
+    out0[(5, 7)] = t526 - t527 + t530;
+    out0[(5, 8)] = t563 + t564 + t567;
+    out0[(5, 9)] = t604 + t605 + t608;
+    out0[(5, 10)] = t653 + t654 + t657;
+    out0[(6, 0)] = qd[2] * t38.0 * t218 + t38.1 * t693 - qd[2] * t38.1 * t219
+        - t38.0 * t694 - t509;
+    out0[(6, 1)] = t38.0 * t693 - qd[2] * t38.1 * t218 - qd[2] * t38.0 * t219
+        + t38.1 * t694 - t510;
+    out0[(6, 2)] = t17 * t694 - t692 - ((t16 * t508 - t506 - t15 * t508));
+    out0[(6, 3)] = t503 - t504 + qd[5] * t19.1 * t217 - t19.0 * t691;
+    out0[(6, 4)] = t501 - t502 - t692;
+    out0[(6, 5)] = t446 + t447 + t448 - t449 + t21 * t691 - ((t496 + t497 + t500));
+    out0[(6, 6)] = t109 * t494;
+    out0[(6, 7)] = t517 + t518 - t523;
+    out0[(6, 8)] = t550 + t555 + t556;
+    out0[(6, 9)] = t591 + t596 + t597;
+    out0[(6, 10)] = t640 + t645 + t646;
+    out0[(7, 0)] = t38.1 * t699 - qd[2] * t38.0 * t223 - qd[2] * t38.1 * t224
+        - t38.0 * t700 - t539;
+    out0[(7, 1)] = qd[2] * t38.1 * t223 + t38.0 * t699 - qd[2] * t38.0 * t224
+        + t38.1 * t700 - t540;
+    out0[(7, 2)] = t17 * t700 - t698 - ((t16 * t538 - t536 - t15 * t538));
+    out0[(7, 3)] = t533 - t534
+        - ((qd[6] * t19.0 * t22.0 * t220 - qd[5] * t19.1 * t22.1 * t220
+            + t19.0 * t22.1 * t695 + qd[5] * t19.0 * t178 - t19.1 * t435));
+    out0[(7, 4)] = t531 - t532 - t698;
+    out0[(7, 5)] = qd[6] * t22.1 * t176 - t22.0 * t433 + qd[6] * t22.0 * t221
+        - t22.1 * t696 + t20 * qd[6] * t22.0 * t220 + t21 * t22.1 * t695
+        - ((t526 - t527 + t530));
+    out0[(7, 6)] = t429 - t430 - t431 + t432 - t525;
+    out0[(7, 7)] = t109 * t515;
+    out0[(7, 8)] = -(t549 + t551 + t552);
+    out0[(7, 9)] = -(t590 + t592 + t593);
+    out0[(7, 10)] = -(t639 + t641 + t642);
+    out0[(8, 0)] = qd[2] * t38.0 * t233 + t38.1 * t716 - qd[2] * t38.1 * t234
+        - t38.0 * t717 - t576;
+    out0[(8, 1)] = t38.0 * t716 - qd[2] * t38.1 * t233 - qd[2] * t38.0 * t234
+        + t38.1 * t717 - t577;
+    out0[(8, 2)] = t17 * t717 - t715 - ((t16 * t575 - t573 - t15 * t575));
+    out0[(8, 3)] = t570 - t571
+        - ((t19.0 * t712 - qd[5] * t19.1 * t230 - qd[5] * t19.0 * t25.0 * t225
+            + qd[7] * t19.1 * t25.1 * t225 - t19.1 * t25.0 * t701));
+    out0[(8, 4)] = t568 - t569 - t715;
+    out0[(8, 5)] = qd[6] * t22.1 * t228 + t22.0 * t710 - qd[6] * t22.0 * t229
+        + t22.1 * t711 + t21 * t712 - ((t563 + t564 + t567));
+    out0[(8, 6)] = t702 - t562 + t706 + t707 - t708 + t709;
+    out0[(8, 7)] = t560 - t415 - t703;
+    out0[(8, 8)] = t546;
+    out0[(8, 9)] = t585;
+    out0[(8, 10)] = t634;
+    out0[(9, 0)] = t38.1 * t739 - qd[2] * t38.0 * t245 - qd[2] * t38.1 * t246
+        - t38.0 * t740 - t617;
+    out0[(9, 1)] = qd[2] * t38.1 * t245 + t38.0 * t739 - qd[2] * t38.0 * t246
+        + t38.1 * t740 - t618;
+    out0[(9, 2)] = t17 * t740 - t738 - ((t16 * t616 - t614 - t15 * t616));
+    out0[(9, 3)] = t611 - t612
+        - ((qd[5] * t19.1 * t242 + t19.0 * t735 + qd[5] * t19.0 * t240 - t19.1 * t733));
+    out0[(9, 4)] = t609 - t610 - t738;
+    out0[(9, 5)] = qd[6] * t22.1 * t238 + t22.0 * t731 - qd[6] * t22.0 * t241
+        - t22.1 * t734 + t21 * t735 - ((t604 + t605 + t608));
+    out0[(9, 6)] = t720 - t603 - t721 + t727 + t728 - t729 + t730;
+    out0[(9, 7)] = t601 - t719 - t722 + t723 + t724;
+    out0[(9, 8)] = t398 + t399 - t400 - t401 - t585;
+    out0[(9, 9)] = t109 * t582;
+    out0[(9, 10)] = t625 + t626 - t630;
+    out0[(10, 0)] = t38.1 * t768 - qd[2] * t38.0 * t263 - qd[2] * t38.1 * t264
+        - t38.0 * t769 - t666;
+    out0[(10, 1)] = qd[2] * t38.1 * t263 + t38.0 * t768 - qd[2] * t38.0 * t264
+        + t38.1 * t769 - t667;
+    out0[(10, 2)] = t17 * t769 - t767 - ((t16 * t665 - t663 - t15 * t665));
+    out0[(10, 3)] = t660 - t661
+        - ((qd[5] * t19.1 * t260 + t19.0 * t764 + qd[5] * t19.0 * t258 - t19.1 * t762));
+    out0[(10, 4)] = t658 - t659 - t767;
+    out0[(10, 5)] = qd[6] * t22.1 * t256 + t22.0 * t760 - qd[6] * t22.0 * t259
+        - t22.1 * t763 + t21 * t764 - ((t653 + t654 + t657));
+    out0[(10, 6)] = t750 - t652 + t756 + t757 - t758 + t759;
+    out0[(10, 7)] = t650 - t749 - t751 + t752 - t753;
+    out0[(10, 8)] = t742 + t743 + t744 - t745 - t634;
+    out0[(10, 9)] = t387 - t386 - t632;
+    out0[(10, 10)] = t109 * t623;
+    out0[(11, 0)] = qd[2] * t32.0 * t38.0 * t111 - qd[11] * t32.1 * t38.1 * t111
+        - t32.0 * t38.1 * t380 + qd[11] * t32.0 * t38.0 * t111
+        - qd[2] * t32.1 * t38.1 * t111 - t32.1 * t38.0 * t380 - t674;
+    out0[(11, 1)] = t32.1 * t38.1 * t380 - qd[11] * t32.1 * t38.0 * t111
+        - qd[2] * t32.0 * t38.1 * t111 - t32.0 * t38.0 * t380
+        - qd[11] * t32.0 * t38.1 * t111 - qd[2] * t32.1 * t38.0 * t111 - t675;
+    out0[(11, 2)] = t382 - t381 - ((t671 + t30 * t673 - t15 * t673)) - t31 * t32.1 * t380
+        + nalgebra::convert::<f64, T>(0.041999999999999996_f64) * qd[11] * t32.0 * t111;
+    out0[(11, 11)] = t671;
+    out0[(11, 12)] = t684;
+    out0[(12, 0)] = t32.0 * t38.0 * t770 - qd[11] * t32.0 * t38.1 * t266
+        - qd[2] * t32.1 * t38.0 * t266 - t32.1 * t38.1 * t770
+        - qd[11] * t32.1 * t38.0 * t266 - qd[2] * t32.0 * t38.1 * t266 + t687;
+    out0[(12, 1)] = qd[2] * t32.1 * t38.1 * t266 - qd[11] * t32.0 * t38.0 * t266
+        - t32.1 * t38.0 * t770 + qd[11] * t32.1 * t38.1 * t266
+        - qd[2] * t32.0 * t38.0 * t266 - t32.0 * t38.1 * t770 - t688;
+    out0[(12, 2)] = t31 * t32.0 * t770 - t668 - ((t684 + t30 * t686 - t15 * t686))
+        - t31 * qd[11] * t32.1 * t266;
+    out0[(12, 3)] = t680 - t679 - t380;
+    out0[(12, 11)] = -(t668 + t684);
+    out0[(12, 12)] = t109
+        * (t14 * t33.0 * t268 + t5 * t33.1 * t268 + t108 * t317 + t107 * t316
+            - (nalgebra::convert::<f64, T>(0.0001_f64) * t33.1 * t268
+                + t106 * t33.0 * t268 + t265 * t316 + t110 * t317));
     out0
 }
 ///  G(q), 13: G = T^T G_f, the gradient of the potential energy.
@@ -6633,50 +4925,36 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t26,
         t27,
         t28,
-        t29,
-        t30,
-        t31,
-        t32,
-        t33,
-        t34,
-        t35,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.0078_f64);
-        let t1 = nalgebra::convert::<f64, T>(4.97_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.0039_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.0021_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.0281_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t12 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.0393_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.0372_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t21 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.0532_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.1045_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.0283_f64);
-        let t28 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.0119_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.0416_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.0021_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.004_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.0294_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.0023_f64);
+        let t0 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t1 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t2 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t3 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t4 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t8 = nalgebra::convert::<f64, T>(1.05_f64);
+        let t9 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t11 = crate::trig::sin_cos(q[4]);
+        let t12 = crate::trig::sin_cos(q[5]);
+        let t13 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t15 = crate::trig::sin_cos(q[6]);
+        let t16 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t17 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t18 = crate::trig::sin_cos(q[7]);
+        let t19 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t20 = crate::trig::sin_cos(q[8]);
+        let t21 = crate::trig::sin_cos(q[9]);
+        let t22 = crate::trig::sin_cos(q[10]);
+        let t23 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t24 = crate::trig::sin_cos(q[11]);
+        let t25 = crate::trig::sin_cos(q[12]);
+        let t26 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t27 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.0062_f64);
         (
             t0,
             t1,
@@ -6707,16 +4985,16 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t26,
             t27,
             t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
-            t34,
-            t35,
         )
     };
     let (
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
         t36,
         t37,
         t38,
@@ -6739,58 +5017,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t55,
         t56,
         t57,
-        t58,
-        t59,
-        t60,
-        t61,
-        t62,
-        t63,
-        t64,
-        t65,
-        t66,
-        t67,
-        t68,
-        t69,
-        t70,
-        t71,
     ) = {
-        let t36 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t37 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t38 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.0141_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.0012_f64);
-        let t42 = nalgebra::convert::<f64, T>(0.004_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t45 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.005267918088737202_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0021573378839590445_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.016099998100682595_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.01_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.0012_f64);
-        let t57 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64);
-        let t63 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
-        let t67 = crate::trig::sin_cos(q[4]);
-        let t68 = crate::trig::sin_cos(q[5]);
-        let t69 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t71 = t70 * t67.1 * t68.0;
+        let t29 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t30 = t12.1 * t12.1;
+        let t31 = t12.0 * t12.0;
+        let t32 = t15.1 * t15.1;
+        let t33 = t15.0 * t15.0;
+        let t34 = t32 - t33;
+        let t35 = t18.1 * t18.1;
+        let t36 = t18.0 * t18.0;
+        let t37 = t35 - t36;
+        let t38 = t20.1 * t20.1;
+        let t39 = t20.0 * t20.0;
+        let t40 = t38 - t39;
+        let t41 = t21.1 * t21.1;
+        let t42 = t21.0 * t21.0;
+        let t43 = t41 - t42;
+        let t44 = t22.1 * t22.1;
+        let t45 = t22.0 * t22.0;
+        let t46 = t44 - t45;
+        let t47 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.01822678872_f64);
         (
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
             t36,
             t37,
             t38,
@@ -6813,23 +5077,23 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t55,
             t56,
             t57,
-            t58,
-            t59,
-            t60,
-            t61,
-            t62,
-            t63,
-            t64,
-            t65,
-            t66,
-            t67,
-            t68,
-            t69,
-            t70,
-            t71,
         )
     };
     let (
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+        t68,
+        t69,
+        t70,
+        t71,
         t72,
         t73,
         t74,
@@ -6845,6 +5109,69 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t84,
         t85,
         t86,
+    ) = {
+        let t58 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        (
+            t58,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+            t68,
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+        )
+    };
+    let (
         t87,
         t88,
         t89,
@@ -6866,59 +5193,47 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t105,
         t106,
         t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
     ) = {
-        let t72 = t70 * t67.0 * t68.0;
-        let t73 = t70 * t68.1;
-        let t74 = crate::trig::sin_cos(q[6]);
-        let t75 = t67.1 * t68.1 * t74.1 - t67.0 * t74.0;
-        let t76 = t67.1 * t68.1 * t74.0 + t67.0 * t74.1;
-        let t77 = t67.0 * t68.1 * t74.1 + t67.1 * t74.0;
-        let t78 = t67.1 * t74.1 - t67.0 * t68.1 * t74.0;
-        let t79 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t80 = t79 * t75;
-        let t81 = t79 * t77;
-        let t82 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t83 = t82 * t68.0 * t74.1;
-        let t84 = crate::trig::sin_cos(q[7]);
-        let t85 = t75 * t84.1 + t67.1 * t68.0 * t84.0;
-        let t86 = t67.1 * t68.0 * t84.1 - t75 * t84.0;
-        let t87 = t77 * t84.1 + t67.0 * t68.0 * t84.0;
-        let t88 = t67.0 * t68.0 * t84.1 - t77 * t84.0;
-        let t89 = t68.1 * t84.0 - t68.0 * t74.1 * t84.1;
-        let t90 = t68.0 * t74.1 * t84.0 + t68.1 * t84.1;
-        let t91 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t92 = t82 * t85;
-        let t93 = t91 * t86;
-        let t94 = t82 * t87;
-        let t95 = t91 * t88;
-        let t96 = t82 * t89;
-        let t97 = t91 * t90;
-        let t98 = crate::trig::sin_cos(q[8]);
-        let t99 = t85 * t98.1 - t76 * t98.0;
-        let t100 = t85 * t98.0 + t76 * t98.1;
-        let t101 = t87 * t98.1 + t78 * t98.0;
-        let t102 = t78 * t98.1 - t87 * t98.0;
-        let t103 = t89 * t98.1 + t68.0 * t74.0 * t98.0;
-        let t104 = t68.0 * t74.0 * t98.1 - t89 * t98.0;
-        let t105 = t74.0 * t84.1 * t98.1 + t74.1 * t98.0;
-        let t106 = t74.1 * t98.1 - t74.0 * t84.1 * t98.0;
-        let t107 = crate::trig::sin_cos(q[9]);
+        let t87 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.00136681475_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.00229_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t98 = t28 + nalgebra::convert::<f64, T>(0.084_f64) + t93 * t25.1
+            + t97 * t25.0;
+        let t99 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t100 = t24.1 * t98;
+        let t101 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t105 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t46
+            + t104 * t22.1 * t22.0;
+        let t106 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t107 = t106 * t22.0 - t91 * t22.1;
+        let t108 = t91 * t22.0 + t92 * t22.1;
+        let t109 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t110 = t87 * t22.1 + t109 * t22.0;
+        let t111 = t87 * t22.0 - t88 * t22.1;
+        let t112 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t113 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t114 = t113 * t110;
+        let t115 = t79 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t110;
         (
-            t72,
-            t73,
-            t74,
-            t75,
-            t76,
-            t77,
-            t78,
-            t79,
-            t80,
-            t81,
-            t82,
-            t83,
-            t84,
-            t85,
-            t86,
             t87,
             t88,
             t89,
@@ -6940,17 +5255,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t105,
             t106,
             t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
         )
     };
     let (
-        t108,
-        t109,
-        t110,
-        t111,
-        t112,
-        t113,
-        t114,
-        t115,
         t116,
         t117,
         t118,
@@ -6979,52 +5294,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t141,
         t142,
         t143,
+        t144,
     ) = {
-        let t108 = t99 * t107.1 + t86 * t107.0;
-        let t109 = t86 * t107.1 - t99 * t107.0;
-        let t110 = t101 * t107.1 + t88 * t107.0;
-        let t111 = t88 * t107.1 - t101 * t107.0;
-        let t112 = t103 * t107.1 + t90 * t107.0;
-        let t113 = t90 * t107.1 - t103 * t107.0;
-        let t114 = t105 * t107.1 - t74.0 * t84.0 * t107.0;
-        let t115 = t105 * t107.0 + t74.0 * t84.0 * t107.1;
-        let t116 = t84.0 * t98.1 * t107.1 + t84.1 * t107.0;
-        let t117 = t84.1 * t107.1 - t84.0 * t98.1 * t107.0;
-        let t118 = t65 * t108;
-        let t119 = t65 * t110;
-        let t120 = t65 * t112;
-        let t121 = crate::trig::sin_cos(q[10]);
-        let t122 = t112 * t121.1 - t104 * t121.0;
-        let t123 = t112 * t121.0 + t104 * t121.1;
-        let t124 = t114 * t121.1 - t106 * t121.0;
-        let t125 = t114 * t121.0 + t106 * t121.1;
-        let t126 = t116 * t121.1 + t84.0 * t98.0 * t121.0;
-        let t127 = t84.0 * t98.0 * t121.1 - t116 * t121.0;
-        let t128 = t98.1 * t121.0 - t98.0 * t107.1 * t121.1;
-        let t129 = t98.0 * t107.1 * t121.0 + t98.1 * t121.1;
-        let t130 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t131 = crate::trig::sin_cos(q[11]);
-        let t132 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t133 = t132 * t131.1;
-        let t134 = nalgebra::convert::<f64, T>(0.87_f64);
-        let t135 = crate::trig::sin_cos(q[12]);
-        let t136 = t2 * t67.1;
-        let t137 = t32 * t67.0;
-        let t138 = t136 - t137;
-        let t139 = t2 * t67.0 + t3 * t67.1;
-        let t140 = t65 + t136 - t137;
-        let t141 = (t66 + q[3]);
-        let t142 = t5 * t67.1 * t68.1;
-        let t143 = nalgebra::convert::<f64, T>(0.0287_f64);
+        let t116 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t117 = t111 - t80;
+        let t118 = t81 + t102 + t105;
+        let t119 = t82 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t114;
+        let t120 = t83 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t102
+            - t105 + t114;
+        let t121 = t84 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t107;
+        let t122 = t101 * t22.1 * t22.0 - t90 * t46 - t26 * t111 - t85;
+        let t123 = t108 - t86;
+        let t124 = t118 - t119;
+        let t125 = t95 * (t118 + t119);
+        let t126 = t95 * t43 * t124 - t99 * t21.1 * t21.0 * t121;
+        let t127 = t21.1 * t122 - t21.0 * t123;
+        let t128 = t21.0 * t122 + t21.1 * t123;
+        let t129 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t130 = t21.1 * t115 + t129 * t21.0;
+        let t131 = t130 - t70;
+        let t132 = t71 - t117;
+        let t133 = t21.0 * t115 - t116 * t21.1 - t72;
+        let t134 = t73 + t125 + t126;
+        let t135 = t74 + t120;
+        let t136 = t75 + t125 - t126;
+        let t137 = t76 + t127;
+        let t138 = t21.1 * t21.0 * t124 + t43 * t121 - t77;
+        let t139 = t78 - t128;
+        let t140 = t134 - t135;
+        let t141 = t95 * (t134 + t135);
+        let t142 = t95 * t40 * t140 + t99 * t20.1 * t20.0 * t137;
+        let t143 = t20.1 * t138 - t20.0 * t139;
+        let t144 = t20.1 * t131 - t20.0 * t132;
         (
-            t108,
-            t109,
-            t110,
-            t111,
-            t112,
-            t113,
-            t114,
-            t115,
             t116,
             t117,
             t118,
@@ -7053,10 +5355,10 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t141,
             t142,
             t143,
+            t144,
         )
     };
     let (
-        t144,
         t145,
         t146,
         t147,
@@ -7086,52 +5388,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t171,
         t172,
         t173,
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
     ) = {
-        let t144 = t143 * t67.1 * t68.0;
-        let t145 = nalgebra::convert::<f64, T>(0.0027_f64);
-        let t146 = t145 * t67.0;
-        let t147 = t144 - t142 - t146;
-        let t148 = t143 * t67.0 * t68.0 - t5 * t67.0 * t68.1
-            + nalgebra::convert::<f64, T>(0.0027_f64) * t67.1;
-        let t149 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t150 = t65 - t142 + t144 - t146;
-        let t151 = t66 + q[3] - t141 + t149 * t68.0 + t143 * t68.1;
-        let t152 = t13 * t75;
-        let t153 = t14 * t76;
-        let t154 = t13 * t77;
-        let t155 = t14 * t78;
-        let t156 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t157 = t156 * t68.0 * t74.1;
-        let t158 = t14 * t68.0 * t74.0;
-        let t159 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t160 = t159 * t67.1 * t68.0;
-        let t161 = t65 + t152 - t153 + t160;
-        let t162 = t154 + t155 + t159 * t67.0 * t68.0;
-        let t163 = t159 * t68.1;
-        let t164 = t152 - t153 + t160;
-        let t165 = t66 + q[3] - t141 - t157 + t158 + t163;
-        let t166 = t67.0 * t162 + t67.1 * t164;
-        let t167 = (t65 + t71);
-        let t168 = t65 + t152 - t153 + t160 - t167;
-        let t169 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
-        let t170 = t154 + t155 - t169 * t67.0 * t68.0;
-        let t171 = (t66 + q[3] + t73);
-        let t172 = t66 + q[3] - t157 + t158 + t163 - t171;
-        let t173 = t67.0 * t68.0 * t172 - t68.1 * t170;
-        let t174 = t68.1 * t168 - t67.1 * t68.0 * t172;
-        let t175 = t67.1 * t68.0 * t170 - t67.0 * t68.0 * t168;
-        let t176 = t22 * t85;
-        let t177 = t23 * t86;
-        let t178 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t179 = t178 * t76;
+        let t145 = t20.0 * t131 + t20.1 * t132;
+        let t146 = (t20.0 * t138 + t20.1 * t139);
+        let t147 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t148 = t147 * t133;
+        let t149 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t150 = t149 * t144;
+        let t151 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t152 = t151 * t144;
+        let t153 = t144 - nalgebra::convert::<f64, T>(0.35937_f64) - t61;
+        let t154 = t62 + nalgebra::convert::<f64, T>(1.672704_f64) + t133;
+        let t155 = t63 - t145;
+        let t156 = t64 + nalgebra::convert::<f64, T>(0.642318336_f64) + t141 + t142
+            + t148;
+        let t157 = t65 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t136
+            - t150;
+        let t158 = t66 + nalgebra::convert::<f64, T>(0.671966361_f64) + t141 - t142
+            + t148 - t150;
+        let t159 = t67 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t143
+            - t152 + t16 * t133;
+        let t160 = t68 - ((t20.1 * t20.0 * t140 - t40 * t137) + t17 * t145);
+        let t161 = t19 * t145 - t146 - t69;
+        let t162 = t156 - t157;
+        let t163 = t95 * (t156 + t157);
+        let t164 = t95 * t37 * t162 - t99 * t18.1 * t18.0 * t159;
+        let t165 = t18.1 * t160 - t18.0 * t161;
+        let t166 = t18.0 * t160 + t18.1 * t161;
+        let t167 = t18.1 * t153 - t18.0 * t154;
+        let t168 = t18.0 * t153 + t18.1 * t154;
+        let t169 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t170 = t169 * t167;
+        let t171 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t172 = t52 + nalgebra::convert::<f64, T>(0.6552975_f64) + t167;
+        let t173 = t53 - t155;
         (
-            t144,
             t145,
             t146,
             t147,
@@ -7161,15 +5452,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t171,
             t172,
             t173,
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
         )
     };
     let (
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
         t180,
         t181,
         t182,
@@ -7193,57 +5484,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t200,
         t201,
         t202,
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
-        t209,
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
     ) = {
-        let t180 = t22 * t87;
-        let t181 = t23 * t88;
-        let t182 = t178 * t78;
-        let t183 = t22 * t89;
-        let t184 = t23 * t90;
-        let t185 = t178 * t68.0 * t74.0;
-        let t186 = t65 + t71 + t80 - t176 + t177 + t179;
-        let t187 = t72 + t81 - t180 + t181 - t182;
-        let t188 = t71 + t80 - t176 + t177 + t179;
-        let t189 = t66 + q[3] + t73 - t83 - t141 - t183 + t184 - t185;
-        let t190 = t67.0 * t187 + t67.1 * t188;
-        let t191 = t65 + t71 + t80 - t167 - t176 + t177 + t179;
-        let t192 = t81 - t180 + t181 - t182;
-        let t193 = t66 + q[3] + t73 - t83 - t171 - t183 + t184 - t185;
-        let t194 = t67.0 * t68.0 * t193 - t68.1 * t192;
-        let t195 = t68.1 * t191 - t67.1 * t68.0 * t193;
-        let t196 = t67.1 * t68.0 * t192 - t67.0 * t68.0 * t191;
-        let t197 = (t65 + t71 + t80);
-        let t198 = t65 + t71 + t80 - t176 + t177 + t179 - t197;
-        let t199 = (t72 + t81);
-        let t200 = t72 + t81 - t180 + t181 - t182 - t199;
-        let t201 = (t66 + q[3] + t73 - t83);
-        let t202 = t66 + q[3] + t73 - t83 - t183 + t184 - t185 - t201;
-        let t203 = t68.0 * t74.0 * t200 - t78 * t202;
-        let t204 = t68.0 * t74.0 * t198 + t76 * t202;
-        let t205 = t76 * t200 + t78 * t198;
-        let t206 = t29 * t99;
-        let t207 = t30 * t100;
-        let t208 = t29 * t101;
-        let t209 = t30 * t102;
-        let t210 = t29 * t103;
-        let t211 = t30 * t104;
-        let t212 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t213 = t212 * t86;
-        let t214 = t65 + t71 + t80 - t92 - t206 - t207 + t213;
-        let t215 = t212 * t88;
+        let t174 = t168 - t54;
+        let t175 = t55 + t163 + t164;
+        let t176 = t56 + t171 + t158 + t170;
+        let t177 = t57 + t171 + t163 - t164 + t170;
+        let t178 = t16 * t155 - t165 - t58;
+        let t179 = t18.1 * t18.0 * t162 + t37 * t159 - t17 * t168 - t59;
+        let t180 = t60 + t166;
+        let t181 = t175 - t176;
+        let t182 = t95 * (t175 + t176);
+        let t183 = t95 * t34 * t181 - t99 * t15.1 * t15.0 * t178;
+        let t184 = t15.1 * t179 + t15.0 * t180;
+        let t185 = t15.1 * t172 - t15.0 * t173;
+        let t186 = t15.0 * t172 + t15.1 * t173;
+        let t187 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t188 = t187 * t174;
+        let t189 = nalgebra::convert::<f64, T>(1.115491376_f64);
+        let t190 = t185 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t191 = t48 + nalgebra::convert::<f64, T>(3.530036_f64) + t174;
+        let t192 = t49 + t186;
+        let t193 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t189 + t182
+            + t183 + t188;
+        let t194 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t177;
+        let t195 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t189 + t182 - t183
+            + t188;
+        let t196 = t14 * t185 - t184 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t197 = t50 + t15.1 * t15.0 * t181 + t34 * t178;
+        let t198 = t51 + t14 * t186 - ((t15.0 * t179 - t15.1 * t180));
+        let t199 = t47 + t12.1 * t190 + t12.0 * t191;
+        let t200 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t192;
+        let t201 = t11.1 * t199;
+        let t202 = t11.0 * t200;
         (
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
             t180,
             t181,
             t182,
@@ -7267,22 +5546,22 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t200,
             t201,
             t202,
-            t203,
-            t204,
-            t205,
-            t206,
-            t207,
-            t208,
-            t209,
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
         )
     };
     let (
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
         t216,
         t217,
         t218,
@@ -7299,6 +5578,70 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t229,
         t230,
         t231,
+    ) = {
+        let t203 = t12.1 * t191 - t12.0 * t190;
+        let t204 = t15.1 * t173 + t15.0 * t172;
+        let t205 = t18.1 * t154 + t18.0 * t153;
+        let t206 = t158 + t17 * t167;
+        let t207 = t12.0 * t167 - t12.1 * t15.1 * t205;
+        let t208 = t20.1 * t132 + t20.0 * t131;
+        let t209 = t143 - t152;
+        let t210 = t136 - t17 * t144;
+        let t211 = t18.1 * t209 - t18.0 * t210;
+        let t212 = t17 * t18.0 * t208 - ((t151 * t208 - t146));
+        let t213 = t15.1 * t18.1 * t208 + t15.0 * t144;
+        let t214 = t15.1 * t144 - t15.0 * t18.1 * t208;
+        let t215 = t12.1 * t213 + t12.0 * t18.0 * t208;
+        let t216 = t129 * t21.1 - t21.0 * t115;
+        let t217 = t20.1 * t127 + t20.0 * t120 - t151 * t20.0 * t216;
+        let t218 = t128 - t17 * t20.0 * t216;
+        let t219 = t18.1 * t217 - t18.0 * t218;
+        let t220 = t18.1 * t20.1 * t216 - t18.0 * t130;
+        let t221 = t18.0 * t20.1 * t216 + t18.1 * t130;
+        let t222 = ((t20.0 * t127 - t20.1 * t120) + t17 * t130 + t151 * t20.1 * t216)
+            - t17 * t221;
+        let t223 = t15.1 * t220 - t15.0 * t20.0 * t216;
+        let t224 = t15.0 * t220 + t15.1 * t20.0 * t216;
+        let t225 = t12.1 * t223 + t12.0 * t221;
+        let t226 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t227 = t109 * t22.1 - t226 * t22.0;
+        let t228 = nalgebra::convert::<f64, T>(0.0071946239_f64) + t26 * t110;
+        let t229 = t21.1 * t107 + t21.0 * t228;
+        let t230 = t20.1 * t21.1 * t227 + t20.0 * t110;
+        let t231 = t20.0 * t21.1 * t227 - t20.1 * t110;
+        (
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
+        )
+    };
+    let (
         t232,
         t233,
         t234,
@@ -7319,60 +5662,47 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t249,
         t250,
         t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
     ) = {
-        let t216 = t72 + t81 - t94 - t208 + t209 + t215;
-        let t217 = t212 * t90;
-        let t218 = t71 + t80 - t92 - t206 - t207 + t213;
-        let t219 = t66 + q[3] + t73 - t83 - t96 - t141 - t210 + t211 + t217;
-        let t220 = t67.0 * t216 + t67.1 * t218;
-        let t221 = t65 + t71 + t80 - t92 - t167 - t206 - t207 + t213;
-        let t222 = t81 - t94 - t208 + t209 + t215;
-        let t223 = t66 + q[3] + t73 - t83 - t96 - t171 - t210 + t211 + t217;
-        let t224 = t67.0 * t68.0 * t223 - t68.1 * t222;
-        let t225 = t68.1 * t221 - t67.1 * t68.0 * t223;
-        let t226 = t67.1 * t68.0 * t222 - t67.0 * t68.0 * t221;
-        let t227 = t65 + t71 + t80 - t92 - t197 - t206 - t207 + t213;
-        let t228 = t72 + t81 - t94 - t199 - t208 + t209 + t215;
-        let t229 = t66 + q[3] + t73 - t83 - t96 - t201 - t210 + t211 + t217;
-        let t230 = t68.0 * t74.0 * t228 - t78 * t229;
-        let t231 = t68.0 * t74.0 * t227 + t76 * t229;
-        let t232 = t76 * t228 + t78 * t227;
-        let t233 = (t65 + t71 + t80 - t92 + t93);
-        let t234 = t65 + t71 + t80 - t92 - t206 - t207 + t213 - t233;
-        let t235 = (t72 + t81 - t94 + t95);
-        let t236 = t72 + t81 - t94 - t208 + t209 + t215 - t235;
-        let t237 = (t66 + q[3] + t73 - t83 - t96 + t97);
-        let t238 = t66 + q[3] + t73 - t83 - t96 - t210 + t211 + t217 - t237;
-        let t239 = t88 * t238 - t90 * t236;
-        let t240 = t90 * t234 - t86 * t238;
-        let t241 = t86 * t236 - t88 * t234;
-        let t242 = t38 * t108;
-        let t243 = t39 * t109;
-        let t244 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t245 = t244 * t100;
-        let t246 = t38 * t110;
-        let t247 = t39 * t111;
-        let t248 = t244 * t102;
-        let t249 = t38 * t112;
-        let t250 = t39 * t113;
-        let t251 = t244 * t104;
+        let t232 = t20.1 * t229 - t20.0 * t108 - t151 * t231;
+        let t233 = t21.0 * t107 - t21.1 * t228 - t17 * t231;
+        let t234 = t18.1 * t232 - t18.0 * t233;
+        let t235 = t18.1 * t230 - t18.0 * t21.0 * t227;
+        let t236 = t18.0 * t230 + t18.1 * t21.0 * t227;
+        let t237 = ((t20.0 * t229 + t20.1 * t108) + t17 * t21.0 * t227 + t151 * t230)
+            - t17 * t236;
+        let t238 = t15.1 * t235 - t15.0 * t231;
+        let t239 = t15.0 * t235 + t15.1 * t231;
+        let t240 = t12.1 * t238 + t12.0 * t236;
+        let t241 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t242 = t97 * t25.1 - t241 * t25.0;
+        let t243 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t244 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t245 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t246 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t247 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t248 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t249 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t250 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t251 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t252 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t253 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t254 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t255 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t256 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t257 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t258 = nu[1] + nu[3];
+        let t259 = nu[1] + nu[10];
+        let t260 = t10 * nu[1] * t11.1;
         (
-            t216,
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
-            t231,
             t232,
             t233,
             t234,
@@ -7393,18 +5723,18 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t249,
             t250,
             t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
         )
     };
     let (
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
         t261,
         t262,
         t263,
@@ -7432,53 +5762,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t285,
         t286,
         t287,
+        t288,
+        t289,
     ) = {
-        let t252 = t65 + t71 + t80 - t92 + t93 + t242 - t243 - t245;
-        let t253 = t72 + t81 - t94 + t95 + t246 - t247 + t248;
-        let t254 = t71 + t80 - t92 + t93 + t242 - t243 - t245;
-        let t255 = t66 + q[3] + t73 - t83 - t96 + t97 - t141 + t249 - t250 + t251;
-        let t256 = t67.0 * t253 + t67.1 * t254;
-        let t257 = t65 + t71 + t80 - t92 + t93 - t167 + t242 - t243 - t245;
-        let t258 = t81 - t94 + t95 + t246 - t247 + t248;
-        let t259 = t66 + q[3] + t73 - t83 - t96 + t97 - t171 + t249 - t250 + t251;
-        let t260 = t67.0 * t68.0 * t259 - t68.1 * t258;
-        let t261 = t68.1 * t257 - t67.1 * t68.0 * t259;
-        let t262 = t67.1 * t68.0 * t258 - t67.0 * t68.0 * t257;
-        let t263 = t65 + t71 + t80 - t92 + t93 - t197 + t242 - t243 - t245;
-        let t264 = t72 + t81 - t94 + t95 - t199 + t246 - t247 + t248;
-        let t265 = t66 + q[3] + t73 - t83 - t96 + t97 - t201 + t249 - t250 + t251;
-        let t266 = t68.0 * t74.0 * t264 - t78 * t265;
-        let t267 = t68.0 * t74.0 * t263 + t76 * t265;
-        let t268 = t76 * t264 + t78 * t263;
-        let t269 = t65 + t71 + t80 - t92 + t93 - t233 + t242 - t243 - t245;
-        let t270 = t72 + t81 - t94 + t95 - t235 + t246 - t247 + t248;
-        let t271 = t66 + q[3] + t73 - t83 - t96 + t97 - t237 + t249 - t250 + t251;
-        let t272 = t88 * t271 - t90 * t270;
-        let t273 = t90 * t269 - t86 * t271;
-        let t274 = t86 * t270 - t88 * t269;
-        let t275 = t104 * t270 - t102 * t271;
-        let t276 = t104 * t269 + t100 * t271;
-        let t277 = t100 * t270 + t102 * t269;
-        let t278 = t46 * (t108 * t121.1 + t100 * t121.0);
-        let t279 = t47 * (t100 * t121.1 - t108 * t121.0);
-        let t280 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t281 = t280 * t109;
-        let t282 = t46 * (t110 * t121.1 - t102 * t121.0);
-        let t283 = t47 * (t110 * t121.0 + t102 * t121.1);
-        let t284 = t280 * t111;
-        let t285 = t46 * t122;
-        let t286 = t47 * t123;
-        let t287 = t280 * t113;
+        let t261 = nu[2] * t12.0;
+        let t262 = nu[4] * t15.0 - t12.0 * t15.1 * t258;
+        let t263 = nu[4] * t15.1 + t12.0 * t15.0 * t258;
+        let t264 = nu[5] + t12.1 * t258;
+        let t265 = t18.1 * t264;
+        let t266 = t18.1 * t262 + t18.0 * t264;
+        let t267 = t18.0 * t262;
+        let t268 = t265 - t267;
+        let t269 = nu[6] - t263;
+        let t270 = t20.1 * t266 - t20.0 * t269;
+        let t271 = t20.1 * t269 + t20.0 * t266;
+        let t272 = nu[7] + t265 - t267;
+        let t273 = t21.1 * t270 + t21.0 * t272;
+        let t274 = t21.1 * t272 - t21.0 * t270;
+        let t275 = nu[8] + t271;
+        let t276 = t22.1 * t273 + t22.0 * t275;
+        let t277 = t22.1 * t275 - t22.0 * t273;
+        let t278 = nu[9] - t274;
+        let t279 = t23 * nu[1] * t24.1;
+        let t280 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t258;
+        let t281 = (t49 * t12.1 * t258 - t48 * nu[4]);
+        let t282 = t55 * t262;
+        let t283 = t58 * t263;
+        let t284 = t59 * t264;
+        let t285 = (t53 * t264 + t247 * t263);
+        let t286 = t64 * t266;
+        let t287 = t67 * t268;
+        let t288 = t68 * t269;
+        let t289 = (t62 * t269 - t249 * t268);
         (
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
             t261,
             t262,
             t263,
@@ -7506,11 +5822,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t285,
             t286,
             t287,
+            t288,
+            t289,
         )
     };
     let (
-        t288,
-        t289,
         t290,
         t291,
         t292,
@@ -7540,54 +5856,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t316,
         t317,
         t318,
-        t319,
-        t320,
-        t321,
-        t322,
-        t323,
     ) = {
-        let t288 = t65 + t71 + t80 - t92 + t93 + t118 + t278 - t279 - t281;
-        let t289 = t72 + t81 - t94 + t95 + t119 + t282 + t283 - t284;
-        let t290 = t71 + t80 - t92 + t93 + t118 + t278 - t279 - t281;
-        let t291 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t141 + t285 + t286 - t287;
-        let t292 = t67.0 * t289 + t67.1 * t290;
-        let t293 = t65 + t71 + t80 - t92 + t93 + t118 - t167 + t278 - t279 - t281;
-        let t294 = t81 - t94 + t95 + t119 + t282 + t283 - t284;
-        let t295 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t171 + t285 + t286 - t287;
-        let t296 = t67.0 * t68.0 * t295 - t68.1 * t294;
-        let t297 = t68.1 * t293 - t67.1 * t68.0 * t295;
-        let t298 = t67.1 * t68.0 * t294 - t67.0 * t68.0 * t293;
-        let t299 = t65 + t71 + t80 - t92 + t93 + t118 - t197 + t278 - t279 - t281;
-        let t300 = t72 + t81 - t94 + t95 + t119 - t199 + t282 + t283 - t284;
-        let t301 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t201 + t285 + t286 - t287;
-        let t302 = t68.0 * t74.0 * t300 - t78 * t301;
-        let t303 = t68.0 * t74.0 * t299 + t76 * t301;
-        let t304 = t76 * t300 + t78 * t299;
-        let t305 = t65 + t71 + t80 - t92 + t93 + t118 - t233 + t278 - t279 - t281;
-        let t306 = t72 + t81 - t94 + t95 + t119 - t235 + t282 + t283 - t284;
-        let t307 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t237 + t285 + t286 - t287;
-        let t308 = t88 * t307 - t90 * t306;
-        let t309 = t90 * t305 - t86 * t307;
-        let t310 = t86 * t306 - t88 * t305;
-        let t311 = t104 * t306 - t102 * t307;
-        let t312 = t104 * t305 + t100 * t307;
-        let t313 = t100 * t306 + t102 * t305;
-        let t314 = t65 + t71 + t80 - t92 + t93 + t118 + t278 - t279 - t281
-            - ((t65 + t71 + t80 - t92 + t93 + t118));
-        let t315 = t72 + t81 - t94 + t95 + t119 + t282 + t283 - t284
-            - ((t72 + t81 - t94 + t95 + t119));
-        let t316 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 + t285 + t286 - t287
-            - ((t66 + q[3] + t73 - t83 - t96 + t97 + t120));
-        let t317 = t113 * t315 - t111 * t316;
-        let t318 = t109 * t316 - t113 * t314;
-        let t319 = t111 * t314 - t109 * t315;
-        let t320 = t55 * t131.1 - t130;
-        let t321 = nalgebra::convert::<f64, T>(0.01_f64);
-        let t322 = t58 * t131.1 * t135.1;
-        let t323 = t59 * t131.1 * t135.0;
+        let t290 = t73 * t270;
+        let t291 = t76 * t271;
+        let t292 = t77 * t272;
+        let t293 = (t71 * t272 - t250 * t271);
+        let t294 = (t70 * t271 - t252 * t270);
+        let t295 = t81 * t273;
+        let t296 = t84 * t274;
+        let t297 = t85 * t275;
+        let t298 = (t254 * t274
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t275);
+        let t299 = t112 * t277;
+        let t300 = t226 * t278;
+        let t301 = (t88 * t278 + t299);
+        let t302 = nu[1]
+            * (nalgebra::convert::<f64, T>(0.0334_f64) + t100
+                - nalgebra::convert::<f64, T>(0.01625_f64)
+                + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t201 - t202
+                - nalgebra::convert::<f64, T>(1.772394_f64)
+                - nalgebra::convert::<f64, T>(1.486_f64));
+        let t303 = t241 * nu[11] * t25.0;
+        let t304 = t97 * nu[11] * t25.1;
+        let t305 = t304 - t303;
+        let t306 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * nu[11]
+            * t25.1 * t25.0
+            + nalgebra::convert::<f64, T>(0.00229_f64) * nu[11] * t25.0 * t25.0
+            - t96 * nu[11] * t25.1 * t25.1);
+        let t307 = nalgebra::convert::<f64, T>(0.16_f64) * t305;
+        let t308 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t22.1
+            * t22.0;
+        let t309 = t103 * nu[9] * t45;
+        let t310 = t104 * nu[9] * t44;
+        let t311 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t45;
+        let t312 = t101 * nu[9] * t44;
+        let t313 = nalgebra::convert::<f64, T>(0.005467259_f64) * nu[9] * t22.1 * t22.0;
+        let t314 = t91 * nu[9] * t22.1;
+        let t315 = t106 * nu[9] * t22.0;
+        let t316 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64) * nu[9] * t22.0
+            + t106 * nu[9] * t22.1;
+        let t317 = t315 - t314;
+        let t318 = t226 * nu[9] * t22.0;
         (
-            t288,
-            t289,
             t290,
             t291,
             t292,
@@ -7617,14 +5927,14 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t316,
             t317,
             t318,
-            t319,
-            t320,
-            t321,
-            t322,
-            t323,
         )
     };
     let (
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
         t324,
         t325,
         t326,
@@ -7649,59 +5959,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t345,
         t346,
         t347,
-        t348,
-        t349,
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
     ) = {
-        let t324 = t58 * t131.0 * t135.1;
-        let t325 = t59 * t131.0 * t135.0;
-        let t326 = t324 + t325;
-        let t327 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t328 = t133 - t130 + t322 + t323;
-        let t329 = t132 * t131.0 + t324 + t325;
-        let t330 = t133 + t322 + t323;
-        let t331 = t133 - t130 + t322 + t323 - ((t133 - t130));
-        let t332 = t134 + q[3] - t327 * t135.0 + t59 * t135.1 - ((t134 + q[3]));
-        let t333 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t334 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t335 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t336 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t337 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t338 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t339 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t340 = nalgebra::convert::<f64, T>(0.0078_f64);
-        let t341 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t342 = nalgebra::convert::<f64, T>(0.0023_f64);
-        let t343 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t344 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t345 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t346 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t347 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t348 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t349 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t350 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t351 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t352 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t353 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t354 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t355 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t356 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t357 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t358 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t359 = nalgebra::convert::<f64, T>(0.0062_f64)
-            + nalgebra::convert::<f64, T>(0.084_f64)
-            + nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t135.1
-            + t358 * t135.0;
+        let t319 = t87 * nu[9] * t22.1;
+        let t320 = t109 * nu[9] * t22.0;
+        let t321 = t109 * nu[9] * t22.1;
+        let t322 = t321 - t318;
+        let t323 = t319 + t320;
+        let t324 = (t310 - t308 - t309);
+        let t325 = t113 * t322;
+        let t326 = t325 - t324;
+        let t327 = t26 * t323;
+        let t328 = t312 - t311 + t313 - t327;
+        let t329 = t310 - t308 - t309 - nalgebra::convert::<f64, T>(0.176_f64) * t322;
+        let t330 = t95 * (t310 - t308 - t309 + t325);
+        let t331 = t99 * nu[8] * t21.1 * t21.0 * t124;
+        let t332 = t95 * t43 * t329;
+        let t333 = t29 * nu[8] * t42 * t121;
+        let t334 = t99 * nu[8] * t41 * t121;
+        let t335 = t29 * t21.1 * t21.0 * t316;
+        let t336 = nu[8] * t42 * t124;
+        let t337 = nu[8] * t41 * t124;
+        let t338 = t21.1 * t21.0 * t329;
+        let t339 = t255 * nu[8] * t21.1 * t21.0 * t121;
+        let t340 = t43 * t316;
+        let t341 = nu[8] * t21.1 * t122;
+        let t342 = t21.0 * t328;
+        let t343 = nu[8] * t21.0 * t123;
+        let t344 = t21.1 * t317;
+        let t345 = t21.1 * t328 - nu[8] * t21.0 * t122 - nu[8] * t21.1 * t123
+            + t21.0 * t317;
+        let t346 = t341 + t342 - t343 - t344;
+        let t347 = nu[8] * t21.0 * t115;
         (
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
             t324,
             t325,
             t326,
@@ -7726,21 +6020,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t345,
             t346,
             t347,
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
         )
     };
     let (
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
         t360,
         t361,
         t362,
@@ -7758,6 +6052,72 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t374,
         t375,
         t376,
+    ) = {
+        let t348 = t21.1 * t322;
+        let t349 = t129 * nu[8] * t21.1;
+        let t350 = t348 - t347 + t349;
+        let t351 = nu[8] * t21.1 * t115 + t21.0 * t322 + t129 * nu[8] * t21.0;
+        let t352 = (t332 - t331 + t333 - t334 + t335);
+        let t353 = t337 - t336 + t338 - t339 - t340;
+        let t354 = t330 - t331 + t332 + t333 - t334 + t335 - t326;
+        let t355 = t95 * (t325 - t324 + t330 - t331 + t332 + t333 - t334 + t335);
+        let t356 = t99 * nu[7] * t20.1 * t20.0 * t140;
+        let t357 = t95 * t40 * t354;
+        let t358 = t29 * nu[7] * t39 * t137;
+        let t359 = t99 * nu[7] * t38 * t137;
+        let t360 = t29 * t20.1 * t20.0 * t345;
+        let t361 = nu[7] * t20.0 * t138;
+        let t362 = t20.1 * t353;
+        let t363 = nu[7] * t20.1 * t139;
+        let t364 = t20.0 * t346;
+        let t365 = nu[7] * t20.0 * t131;
+        let t366 = t20.1 * t350;
+        let t367 = nu[7] * t20.1 * t132;
+        let t368 = t20.0 * t323;
+        let t369 = t366 - t365 - t367 + t368;
+        let t370 = nu[7] * t20.1 * t131 + t20.0 * t350 - nu[7] * t20.0 * t132
+            - t20.1 * t323;
+        let t371 = (t357 - t356 - t358 + t359 + t360);
+        let t372 = (nu[7] * t38 * t140 - nu[7] * t39 * t140 + t20.1 * t20.0 * t354
+            + t255 * nu[7] * t20.1 * t20.0 * t137 - t40 * t345);
+        let t373 = (nu[7] * t20.1 * t138 + t20.0 * t353 - nu[7] * t20.0 * t139
+            - t20.1 * t346);
+        let t374 = t147 * t351;
+        let t375 = t149 * t369;
+        let t376 = t355 - t371 + t374 - t375;
+        (
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
+            t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+        )
+    };
+    let (
         t377,
         t378,
         t379,
@@ -7777,81 +6137,50 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t393,
         t394,
         t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
     ) = {
-        let t360 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t361 = t354 * t121.1 + t360 * t121.0;
-        let t362 = nalgebra::convert::<f64, T>(0.09996_f64)
-            + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t361;
-        let t363 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t364 = t107.1 * t362 + t363 * t107.0;
-        let t365 = t364 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t366 = nalgebra::convert::<f64, T>(0.05096_f64)
-            - ((t354 * t121.0
-                - nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t121.1
-                - nalgebra::convert::<f64, T>(0.0173264_f64)));
-        let t367 = t98.1 * t365 - t98.0 * t366;
-        let t368 = t367 - nalgebra::convert::<f64, T>(0.35937_f64)
-            - nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t369 = nalgebra::convert::<f64, T>(0.3748415_f64)
-            + nalgebra::convert::<f64, T>(1.672704_f64) + t107.0 * t362
-            - nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t107.1
-            - nalgebra::convert::<f64, T>(0.125195_f64);
-        let t370 = t84.1 * t368 - t84.0 * t369;
-        let t371 = nalgebra::convert::<f64, T>(0.08877_f64)
-            + nalgebra::convert::<f64, T>(0.6552975_f64) + t370;
-        let t372 = nalgebra::convert::<f64, T>(0.1268604_f64)
-            - ((nalgebra::convert::<f64, T>(0.0982838_f64)
-                - ((t98.0 * t365 + t98.1 * t366))));
-        let t373 = t74.1 * t371 - t74.0 * t372;
-        let t374 = t373 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t375 = nalgebra::convert::<f64, T>(0.0185402_f64)
-            + nalgebra::convert::<f64, T>(3.530036_f64)
-            + (t84.0 * t368 + t84.1 * t369
-                - nalgebra::convert::<f64, T>(0.21498480000000003_f64));
-        let t376 = t67.1
-            * (nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t68.1 * t374
-                + t68.0 * t375);
-        let t377 = t67.0
-            * (nalgebra::convert::<f64, T>(0.010436999999999998_f64)
-                + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t74.0 * t371
-                + t74.1 * t372);
-        let t378 = t84.1 * t369 + t84.0 * t368;
-        let t379 = t98.1 * t366 + t98.0 * t365;
-        let t380 = t363 * t107.1 - t107.0 * t362;
-        let t381 = t84.1 * t98.1 * t380 - t84.0 * t364;
-        let t382 = t360 * t121.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t121.0;
-        let t383 = t98.1 * t107.1 * t382 + t98.0 * t361;
-        let t384 = t98.0 * t107.1 * t382 - t98.1 * t361;
-        let t385 = t84.1 * t383 - t84.0 * t107.0 * t382;
-        let t386 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t387 = nalgebra::convert::<f64, T>(0.0002_f64);
-        let t388 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t389 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t390 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t391 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t392 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t393 = (t2 * nu[3] * t67.1 - t32 * nu[3] * t67.0);
-        let t394 = t393 + nu[1] * t140;
-        let t395 = nalgebra::convert::<f64, T>(0.0039_f64) * nu[3] * t67.0
-            + t32 * nu[3] * t67.1 + nu[1] * t139;
+        let t377 = t151 * t369;
+        let t378 = t362 - t361 - t363 + t364 - t377 + t16 * t351;
+        let t379 = t17 * t370;
+        let t380 = t372 + t379;
+        let t381 = t19 * t370;
+        let t382 = t381 - t373;
+        let t383 = t355 - t356 + t357 - t358 + t359 + t360 + t374
+            - ((t330 - t352 - t375));
+        let t384 = t95
+            * (t330 - t352 + t355 - t356 + t357 - t358 + t359 + t360 + t374 - t375);
+        let t385 = t99 * nu[6] * t18.1 * t18.0 * t162;
+        let t386 = t95 * t37 * t383;
+        let t387 = t29 * nu[6] * t36 * t159;
+        let t388 = t99 * nu[6] * t35 * t159;
+        let t389 = t99 * t18.1 * t18.0 * t378;
+        let t390 = nu[6] * t36 * t162;
+        let t391 = nu[6] * t35 * t162;
+        let t392 = t18.1 * t18.0 * t383;
+        let t393 = t255 * nu[6] * t18.1 * t18.0 * t159;
+        let t394 = t37 * t378;
+        let t395 = nu[6] * t18.1 * t160;
+        let t396 = t18.0 * t380;
+        let t397 = nu[6] * t18.0 * t161;
+        let t398 = t18.1 * t382;
+        let t399 = nu[6] * t18.0 * t160 + t18.1 * t380 + nu[6] * t18.1 * t161
+            + t18.0 * t382;
+        let t400 = t395 - t396 - t397 + t398;
+        let t401 = nu[6] * t18.0 * t153;
+        let t402 = t18.1 * t369;
+        let t403 = nu[6] * t18.1 * t153;
+        let t404 = t18.0 * t369;
+        let t405 = nu[6] * t18.0 * t154;
         (
-            t360,
-            t361,
-            t362,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            t369,
-            t370,
-            t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
             t377,
             t378,
             t379,
@@ -7871,19 +6200,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t393,
             t394,
             t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+            t402,
+            t403,
+            t404,
+            t405,
         )
     };
     let (
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
         t406,
         t407,
         t408,
@@ -7910,57 +6239,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t429,
         t430,
         t431,
+        t432,
+        t433,
+        t434,
     ) = {
-        let t396 = t393 + nu[1] * t138;
-        let t397 = t139 * t394;
-        let t398 = t140 * t395;
-        let t399 = t138 * t395;
-        let t400 = t139 * t396;
-        let t401 = t149 * nu[3] * t67.0 * t68.1;
-        let t402 = t149 * nu[4] * t67.1 * t68.0;
-        let t403 = t6 * nu[3] * t67.0 * t68.0;
-        let t404 = t143 * nu[4] * t67.1 * t68.1;
-        let t405 = t145 * nu[3] * t67.1;
-        let t406 = t149 * nu[4] * t67.0 * t68.0 - t5 * nu[3] * t67.1 * t68.1
-            + t143 * nu[3] * t67.1 * t68.0 + t143 * nu[4] * t67.0 * t68.1
-            - t145 * nu[3] * t67.0;
-        let t407 = t406;
-        let t408 = t407 + nu[1] * t150;
-        let t409 = t401 + t402 - t403 + t404 - t405 - nu[1] * t148;
-        let t410 = t407 + nu[1] * t147;
-        let t411 = t149 * nu[4] * t68.1;
-        let t412 = t411 - t6 * nu[4] * t68.0;
-        let t413 = nu[3] * t67.0 * t147 - nu[3] * t67.1 * t148 - t67.0 * t406
-            - t67.1 * (t401 + t402 - t403 + t404 - t405);
-        let t414 = t67.1 * t412 - nu[3] * t67.0 * t151 - nu[1] * t67.0 * t151;
-        let t415 = nu[3] * t67.1 * t151 + t67.0 * t412 + nu[1] * t67.1 * t151;
-        let t416 = t148 * t408;
-        let t417 = t150 * t409;
-        let t418 = t147 * t409;
-        let t419 = t67.0 * t151 * t409;
-        let t420 = t148 * t410;
-        let t421 = t148 * t414;
-        let t422 = nu[1] * t68.0 + nu[3] * t68.0;
-        let t423 = nu[1] * t68.1 + nu[3] * t68.1;
-        let t424 = t5 * t423;
-        let t425 = t10 * nu[4];
-        let t426 = t8 * t422;
-        let t427 = t149 * nu[4];
-        let t428 = t8 * t423;
-        let t429 = t5 * nu[4];
-        let t430 = t335 * t422;
-        let t431 = t334 * t423;
+        let t406 = t18.1 * t351;
+        let t407 = nu[6] * t18.1 * t154;
+        let t408 = t18.0 * t351;
+        let t409 = t402 - t401 - t407 - t408;
+        let t410 = t403 + t404 - t405 + t406;
+        let t411 = (t386 - t385 + t387 - t388 - t389);
+        let t412 = t169 * t409;
+        let t413 = t384 - t411 + t412;
+        let t414 = t399 - t379;
+        let t415 = t17 * t410;
+        let t416 = t391 - t390 + t392 - t393 + t394 - t415;
+        let t417 = t384 - t385 + t386 + t387 - t388 - t389
+            - ((t355 - t371 + t374 - t375 + t412));
+        let t418 = t95
+            * (t355 - t371 + t374 - t375 + t384 - t385 + t386 + t387 - t388 - t389
+                + t412);
+        let t419 = t99 * nu[5] * t15.1 * t15.0 * t181;
+        let t420 = t95 * t34 * t417;
+        let t421 = t29 * nu[5] * t33 * t178;
+        let t422 = t99 * nu[5] * t32 * t178;
+        let t423 = t99 * t15.1 * t15.0 * t414;
+        let t424 = nu[5] * t33 * t181;
+        let t425 = nu[5] * t32 * t181;
+        let t426 = t15.1 * t15.0 * t417;
+        let t427 = t255 * nu[5] * t15.1 * t15.0 * t178;
+        let t428 = t34 * t414;
+        let t429 = nu[5] * t15.0 * t179;
+        let t430 = t15.1 * t416;
+        let t431 = nu[5] * t15.1 * t179;
+        let t432 = t15.0 * t416;
+        let t433 = nu[5] * t15.0 * t180;
+        let t434 = t15.1 * t400;
         (
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
             t406,
             t407,
             t408,
@@ -7987,12 +6302,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t429,
             t430,
             t431,
+            t432,
+            t433,
+            t434,
         )
     };
     let (
-        t432,
-        t433,
-        t434,
         t435,
         t436,
         t437,
@@ -8022,90 +6337,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t461,
         t462,
         t463,
-        t464,
-        t465,
-        t466,
-        t467,
     ) = {
-        let t432 = t10 * t422;
-        let t433 = t333 * nu[4];
-        let t434 = t7 * t423;
-        let t435 = t149 * t422;
-        let t436 = t9 * nu[4];
-        let t437 = t335 * t423;
-        let t438 = nalgebra::convert::<f64, T>(0.0281_f64) * t422;
-        let t439 = t386 * t423;
-        let t440 = t334 * nu[4];
-        let t441 = t11 * t422;
-        let t442 = t334 * nu[4] * t68.1;
-        let t443 = t10 * nu[4] * t68.0;
-        let t444 = t68.0
-            * (t425 + t439
-                + t357
-                    * (t425 - ((t425 + t439))
-                        + nalgebra::convert::<f64, T>(0.0062_f64) * t422
-                        - nalgebra::convert::<f64, T>(0.0202_f64) * t423));
-        let t445 = t68.1
-            * (t357
-                * ((t440 + t441) - ((t424 - t7 * t422 + t8 * nu[4])) - t149 * t423
-                    - t9 * t422) - t440 - t441);
-        let t446 = t68.0
-            * (t333 * nu[4] * t68.1 + t5 * nu[4] * t68.0
-                + t68.0 * (t431 - t429 + t357 * (t427 - t428 - ((t431 - t429))))
-                + t68.1
-                    * (t357
-                        * ((t426 + t433) - t426
-                            - nalgebra::convert::<f64, T>(0.0022000000000000006_f64)
-                                * nu[4] - nalgebra::convert::<f64, T>(0.0014_f64) * t423)
-                        - t426 - t433));
-        let t447 = t68.1
-            * (t411 + t9 * nu[4] * t68.0
-                - t68.0
-                    * (t436 + t437
-                        + t357
-                            * (t7 * nu[4] - ((t11 * nu[4] - t426 - t10 * t423))
-                                + t334 * t422 - ((t436 + t437))))
-                - t68.1 * (t427 - t432 + t357 * (t430 - t429 - ((t427 - t432)))));
-        let t448 = t68.0
-            * (t357
-                * ((t434 + t435) - ((t5 * t422 - t9 * t423 + t425)) - t335 * nu[4]
-                    - t11 * t423) - t434 - t435);
-        let t449 = t68.1
-            * (t424 + t438
-                + t357
-                    * (t424 - ((t424 + t438)) + t387 * nu[4]
-                        + nalgebra::convert::<f64, T>(0.018_f64) * t422));
-        let t450 = nu[3] * t67.0 * t68.1 * t74.1 + nu[4] * t67.1 * t68.0 * t74.1
-            + nu[5] * t67.1 * t68.1 * t74.0 + nu[3] * t67.1 * t74.0
-            + nu[5] * t67.0 * t74.1;
-        let t451 = nu[3] * t67.0 * t68.1 * t74.0 + nu[4] * t67.1 * t68.0 * t74.0
-            - nu[5] * t67.1 * t68.1 * t74.1 - nu[3] * t67.1 * t74.1
-            + nu[5] * t67.0 * t74.0;
-        let t452 = nu[3] * t67.1 * t68.1 * t74.1 - nu[4] * t67.0 * t68.0 * t74.1
-            - nu[5] * t67.0 * t68.1 * t74.0 - nu[3] * t67.0 * t74.0
-            + nu[5] * t67.1 * t74.1;
-        let t453 = nu[4] * t67.0 * t68.0 * t74.0 - nu[3] * t67.1 * t68.1 * t74.0
-            - nu[5] * t67.0 * t68.1 * t74.1 - nu[3] * t67.0 * t74.1
-            - nu[5] * t67.1 * t74.0;
-        let t454 = t13 * t450;
-        let t455 = t14 * t451;
-        let t456 = t13 * t452;
-        let t457 = t14 * t453;
-        let t458 = t388 * nu[3] * t67.0 * t68.0;
-        let t459 = t159 * nu[4] * t67.1 * t68.1;
-        let t460 = t456 + t457 + t159 * nu[3] * t67.1 * t68.0
-            + t159 * nu[4] * t67.0 * t68.1;
-        let t461 = t460;
-        let t462 = t461 + nu[1] * t161;
-        let t463 = t455 - t454 - t458 + t459 - nu[1] * t162;
-        let t464 = t461 + nu[1] * t164;
-        let t465 = t156 * nu[4] * t68.1 * t74.1;
-        let t466 = t13 * nu[5] * t68.0 * t74.0;
-        let t467 = t14 * nu[4] * t68.1 * t74.0;
+        let t435 = nu[5] * t15.1 * t180;
+        let t436 = t15.0 * t400;
+        let t437 = nu[5] * t15.0 * t172;
+        let t438 = t15.1 * t409;
+        let t439 = nu[5] * t15.1 * t173;
+        let t440 = t15.0 * t370;
+        let t441 = t438 - t437 - t439 - t440;
+        let t442 = nu[5] * t15.1 * t172 + t15.0 * t409 - nu[5] * t15.0 * t173
+            + t15.1 * t370;
+        let t443 = (t431 + t432 + t433 - t434);
+        let t444 = t187 * t410;
+        let t445 = t14 * t442;
+        let t446 = t95
+            * (t384 - t411 + t412 + t418 - t419 + t420 + t421 - t422 - t423 + t444);
+        let t447 = nu[4] * t12.0 * t190;
+        let t448 = t12.1 * t441;
+        let t449 = nu[4] * t12.1 * t191;
+        let t450 = t12.0 * t410;
+        let t451 = t448 - t447 + t449 + t450;
+        let t452 = (t95 * (t30 - t31)
+            * (t418 - t419 + t420 + t421 - t422 - t423 + t444 - t413)
+            - t99 * nu[4] * t12.1 * t12.0 * (t193 - t194) + t29 * nu[4] * t31 * t196
+            - t99 * nu[4] * t30 * t196
+            - t99 * t12.1 * t12.0 * (t14 * t441 - ((t430 - t429 + t435 + t436))));
+        let t453 = (nu[4] * t12.1 * t197 + t12.0 * (t425 - t424 + t426 - t427 + t428)
+            - nu[4] * t12.0 * t198 + t12.1 * (t445 - t443));
+        let t454 = nu[3] * t11.0 * t199;
+        let t455 = t11.1 * t451;
+        let t456 = nu[3] * t11.1 * t200;
+        let t457 = t11.0 * t442;
+        let t458 = t455 - t454 - t456 - t457;
+        let t459 = (nu[10] * t24.1 * t98 + t24.0 * t305 + nu[3] * t11.1 * t199
+            + t11.0 * t451 - nu[3] * t11.0 * t200 + t11.1 * t442);
+        let t460 = t95 * (t446 - t452);
+        let t461 = t12.1 * t191 * t258 - ((t12.0 * t190 * t258 - t12.1 * t191 * t258))
+            - t12.0 * t190 * t258;
+        let t462 = t173 * t263 + t172 * t262 + (t172 * t262 + t173 * t263);
+        let t463 = t256 * t12.1 * t413;
         (
-            t432,
-            t433,
-            t434,
             t435,
             t436,
             t437,
@@ -8135,13 +6406,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t461,
             t462,
             t463,
-            t464,
-            t465,
-            t466,
-            t467,
         )
     };
     let (
+        t464,
+        t465,
+        t466,
+        t467,
         t468,
         t469,
         t470,
@@ -8167,61 +6438,56 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t490,
         t491,
         t492,
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
     ) = {
-        let t468 = t14 * nu[5] * t68.0 * t74.1;
-        let t469 = t388 * nu[4] * t68.0;
-        let t470 = t466 - t465 + t467 + t468 - t469;
-        let t471 = nu[3] * t67.0 * t164 - nu[3] * t67.1 * t162 - t67.0 * t460
-            - t67.1 * (t455 - t454 - t458 + t459);
-        let t472 = t67.1 * t470 - nu[3] * t67.0 * t165 - nu[1] * t67.0 * t165;
-        let t473 = nu[3] * t67.1 * t165 + t67.0 * t470 + nu[1] * t67.1 * t165;
-        let t474 = t69 * nu[3] * t67.0 * t68.0;
-        let t475 = t70 * nu[4] * t67.1 * t68.1;
-        let t476 = t69 * nu[4] * t68.0;
-        let t477 = (t475 - t474);
-        let t478 = t455 - t454 - t458 + t459 - t477;
-        let t479 = t456 + t457 - t169 * nu[3] * t67.1 * t68.0
-            - t169 * nu[4] * t67.0 * t68.1;
-        let t480 = (nu[2] - t476);
-        let t481 = nu[2] - t465 + t466 + t467 + t468 - t469 - t480;
-        let t482 = nu[4] * t67.1 * t68.1 * t170 - nu[3] * t67.0 * t68.0 * t170
-            + t67.1 * t68.0 * t479 - nu[3] * t67.1 * t68.0 * t168
-            - nu[4] * t67.0 * t68.1 * t168 - t67.0 * t68.0 * t478;
-        let t483 = nu[3] * t67.1 * t68.0 * t172 + nu[4] * t67.0 * t68.1 * t172
-            + t67.0 * t68.0 * t481 + nu[4] * t68.0 * t170 - t68.1 * t479 - nu[1] * t174;
-        let t484 = t68.1 * t478 - nu[4] * t68.0 * t168 + nu[3] * t67.0 * t68.0 * t172
-            - nu[4] * t67.1 * t68.1 * t172 - t67.1 * t68.0 * t481 + nu[1] * t173;
-        let t485 = t162 * t462;
-        let t486 = t161 * t463;
-        let t487 = t164 * t463;
-        let t488 = t67.0 * t165 * t463;
-        let t489 = t174 * t463;
-        let t490 = t162 * t464;
-        let t491 = t162 * t472;
-        let t492 = t162 * t483;
-        let t493 = nu[4] * t74.0 - nu[1] * t68.0 * t74.1 - nu[3] * t68.0 * t74.1;
-        let t494 = nu[1] * t68.0 * t74.0 + nu[3] * t68.0 * t74.0 + nu[4] * t74.1;
-        let t495 = nu[5] + nu[1] * t68.1 + nu[3] * t68.1;
-        let t496 = t16 * t494;
-        let t497 = t19 * t495;
-        let t498 = t17 * t493;
-        let t499 = t336 * t495;
-        let t500 = t17 * t494;
-        let t501 = t16 * t495;
-        let t502 = t390 * t493;
-        let t503 = t337 * t494;
+        let t464 = t256 * t12.1 * t462;
+        let t465 = t154 * t268 + t153 * t266 + (t153 * t266 + t154 * t268);
+        let t466 = t131 * t270 - t132 * t271 - ((t132 * t271 - t131 * t270));
+        let t467 = t95 * (t330 - t352);
+        let t468 = t115 * t273 - t116 * t274 - ((t129 * t274 - t115 * t273));
+        let t469 = nalgebra::convert::<f64, T>(0.004762067499999999_f64) * t276
+            + t103 * t277
+            + nalgebra::convert::<f64, T>(0.0031477090000000003_f64) * t278;
+        let t470 = t301 - t299 + t109 * t278;
+        let t471 = t87 * t276 - t88 * t277 - ((t109 * t277 - t226 * t276));
+        let t472 = (nalgebra::convert::<f64, T>(0.0001_f64) * nu[11] * t25.1
+            + t9 * nu[11] * t25.0);
+        let t473 = t95 * (t307 - t306);
+        let t474 = t97 * t25.1 * t259 - ((t93 * t25.0 * t259 - t94 * t25.1 * t259))
+            - t241 * t25.0 * t259;
+        let t475 = t94 * nu[11] * t25.0;
+        let t476 = t7 * t474;
+        let t477 = t12.1 * t410 - nu[4] * t12.0 * t191 - nu[4] * t12.1 * t190
+            - t12.0 * t441;
+        let t478 = nu[5] * t15.0 * t173 - t15.1 * t370 - nu[5] * t15.1 * t172
+            - t15.0 * t409;
+        let t479 = (nu[4] * t12.1 * (t184 - t13 * t185)
+            + t12.0 * (t430 - t429 + t435 + t436 - t13 * t441) + nu[4] * t12.0 * t177
+            - t12.1 * t413);
+        let t480 = nu[6] * t18.0 * t154 - t18.1 * t351 - nu[6] * t18.1 * t153
+            - t18.0 * t369;
+        let t481 = t376 + t17 * t409;
+        let t482 = nu[4] * t12.0 * t15.1 * t205 + nu[5] * t12.1 * t15.0 * t205
+            + t12.1 * t15.1 * t480 + nu[4] * t12.1 * t167 + t12.0 * t409;
+        let t483 = (nu[4] * t12.1 * (t15.1 * t165 + t15.0 * t206 + t13 * t15.0 * t205)
+            + t12.0
+                * (nu[5] * t15.1 * t206 - nu[5] * t15.0 * t165 - t15.1 * t399
+                    + t15.0 * t481 + t13 * nu[5] * t15.1 * t205 - t13 * t15.0 * t480)
+            + nu[4] * t12.0 * t166 - t12.1 * t400);
+        let t484 = nu[7] * t20.0 * t132 + t20.1 * t323 - nu[7] * t20.1 * t131
+            - t20.0 * t350;
+        let t485 = t16 * t369;
+        let t486 = t151 * t484;
+        let t487 = t362 - t361 - t363 + t364 - t377;
+        let t488 = t330 - t352 - t17 * t369;
+        let t489 = nu[6] * t18.1 * t209;
+        let t490 = t18.0 * t487;
+        let t491 = nu[6] * t18.0 * t210;
+        let t492 = t18.1 * t488;
         (
+            t464,
+            t465,
+            t466,
+            t467,
             t468,
             t469,
             t470,
@@ -8247,20 +6513,20 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t490,
             t491,
             t492,
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
         )
     };
     let (
+        t493,
+        t494,
+        t495,
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
         t504,
         t505,
         t506,
@@ -8279,81 +6545,71 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t519,
         t520,
         t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
     ) = {
-        let t504 = t19 * t493;
-        let t505 = nalgebra::convert::<f64, T>(0.0372_f64) * t495;
-        let t506 = t15 * t494;
-        let t507 = t336 * t493;
-        let t508 = t18 * t495;
-        let t509 = t390 * t494;
-        let t510 = t389 * t493;
-        let t511 = t391 * t494;
-        let t512 = t337 * t495;
-        let t513 = t20 * t493;
-        let t514 = t503 - t501 + t357 * (t499 - t500 - ((t503 - t501)));
-        let t515 = t357
-            * ((t498 + t505) - t498 - nalgebra::convert::<f64, T>(0.0256_f64) * t494
-                - nalgebra::convert::<f64, T>(0.0253_f64) * t495) - t498 - t505;
-        let t516 = t506 + t507
-            + t357
-                * (t390 * t495 - ((t18 * t494 - t16 * t493 - t497)) + t20 * t494
-                    - ((t506 + t507)));
-        let t517 = t508 + t509
-            + t357
-                * (t15 * t495 - ((t20 * t495 - t498 - t19 * t494)) + t337 * t493
-                    - ((t508 + t509)));
-        let t518 = t499 - t504 + t357 * (t502 - t501 - ((t499 - t504)));
-        let t519 = t357
-            * ((t496 + t510) - t496
-                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t493
-                - nalgebra::convert::<f64, T>(0.0228_f64) * t495) - t496 - t510;
-        let t520 = t357
-            * ((t497 + t511) - t497 - nalgebra::convert::<f64, T>(0.0096_f64) * t493
-                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t494) - t497
-            - t511;
-        let t521 = t512 + t513
-            + t357
-                * (t336 * t494 - ((t15 * t493 - t496 - t17 * t495)) + t18 * t493
-                    - ((t512 + t513)));
-        let t522 = t357 * (t503 - t504 - ((t502 - t500)));
-        let t523 = nu[5] * t68.0 * t74.0 - nu[4] * t68.1 * t74.1;
-        let t524 = nu[4] * t68.1 * t74.0 + nu[5] * t68.0 * t74.1;
-        let t525 = t17 * t523;
-        let t526 = t19 * t524;
-        let t527 = t391 * nu[4] * t68.0;
-        let t528 = t68.0 * t74.1 * t520;
-        let t529 = t68.0 * t74.0 * t521;
-        let t530 = t68.1 * (t502 - t500 + t522);
-        let t531 = t15 * t523 - t16 * t524 + t337 * nu[4] * t68.0 - t68.0 * t74.1 * t514
-            + t68.0 * t74.0 * t515 + t68.1 * t516;
-        let t532 = t18 * t524 - t16 * t523 + t390 * nu[4] * t68.0 - t68.0 * t74.1 * t517
-            + t68.0 * t74.0 * t518 + t68.1 * t519;
-        let t533 = t68.0 * t74.1 * t531;
-        let t534 = t68.0 * t74.0 * t532;
-        let t535 = t68.1 * (t529 - t525 - t526 - t527 - t528 + t530);
-        let t536 = t74.0 * t531;
-        let t537 = t74.1 * t532;
-        let t538 = t17 * nu[5] * t74.1;
-        let t539 = t390 * nu[5] * t74.0;
+        let t493 = t18.1 * t487 - nu[6] * t18.0 * t209 - nu[6] * t18.1 * t210
+            - t18.0 * t488;
+        let t494 = (t373 + t486) + t17 * nu[6] * t18.1 * t208 - t17 * t18.0 * t484;
+        let t495 = nu[5] * t15.0 * t18.1 * t208 + nu[6] * t15.1 * t18.0 * t208
+            + t15.1 * t18.1 * t484 - nu[5] * t15.1 * t144 - t15.0 * t369;
+        let t496 = nu[6] * t15.0 * t18.0 * t208 - nu[5] * t15.1 * t18.1 * t208
+            + t15.0 * t18.1 * t484 - nu[5] * t15.0 * t144 + t15.1 * t369;
+        let t497 = nu[4] * t12.0 * t213 + t12.1 * t495 - nu[4] * t12.1 * t18.0 * t208
+            - nu[6] * t12.0 * t18.1 * t208 + t12.0 * t18.0 * t484;
+        let t498 = (nu[4] * t12.1 * (t15.1 * t211 - t15.0 * t212 - t13 * t214)
+            + t12.0
+                * (t15.1 * t493 - nu[5] * t15.0 * t211 - nu[5] * t15.1 * t212
+                    - t15.0 * t494 - t13 * t496)
+            + nu[4] * t12.0 * (t16 * t144 + t18.0 * t209 + t18.1 * t210)
+            - t12.1 * (t485 + t489 + t490 - t491 + t492));
+        let t499 = t116 * nu[8] * t21.0 + nu[8] * t21.1 * t115 + t21.0 * t322;
+        let t500 = (nu[7] * t20.1 * t127 + t20.0 * t345 + nu[7] * t20.0 * t120
+            - t20.1 * t326);
+        let t501 = t16 * nu[7] * t20.1 * t216;
+        let t502 = t16 * t20.0 * t499;
+        let t503 = t17 * t350;
+        let t504 = t19 * nu[7] * t20.0 * t216;
+        let t505 = t151 * t20.1 * t499;
+        let t506 = t20.0 * t326 - nu[7] * t20.0 * t127 + t20.1 * t345
+            + nu[7] * t20.1 * t120 - t151 * nu[7] * t20.1 * t216 + t151 * t20.0 * t499;
+        let t507 = t341 + t342 - t343 - t344 - t17 * nu[7] * t20.1 * t216
+            + t17 * t20.0 * t499;
+        let t508 = nu[6] * t18.1 * t217;
+        let t509 = t18.0 * t506;
+        let t510 = nu[6] * t18.0 * t218;
+        let t511 = t18.1 * t507;
+        let t512 = t18.1 * t506 - nu[6] * t18.0 * t217 - nu[6] * t18.1 * t218
+            - t18.0 * t507;
+        let t513 = nu[6] * t18.0 * t20.1 * t216 + nu[7] * t18.1 * t20.0 * t216
+            + t18.1 * t20.1 * t499 + nu[6] * t18.1 * t130 + t18.0 * t350;
+        let t514 = nu[6] * t18.1 * t20.1 * t216 - nu[7] * t18.0 * t20.0 * t216
+            - t18.0 * t20.1 * t499 - nu[6] * t18.0 * t130 + t18.1 * t350;
+        let t515 = (t504 - t500 - t503 + t505) + t17 * t514;
+        let t516 = t15.0 * t20.0 * t499 - nu[5] * t15.0 * t220 - t15.1 * t513
+            - nu[5] * t15.1 * t20.0 * t216 - nu[7] * t15.0 * t20.1 * t216;
+        let t517 = nu[5] * t15.1 * t220 - t15.0 * t513 - nu[5] * t15.0 * t20.0 * t216
+            + nu[7] * t15.1 * t20.1 * t216 - t15.1 * t20.0 * t499;
+        let t518 = t12.1 * t516 - nu[4] * t12.0 * t223 + nu[4] * t12.1 * t221
+            + t12.0 * t514;
+        let t519 = (nu[4] * t12.1 * (t15.1 * t219 - t15.0 * t222 - t13 * t224)
+            + t12.0
+                * (t15.1 * t512 - nu[5] * t15.0 * t219 - nu[5] * t15.1 * t222
+                    + t15.0 * t515 - t13 * t517)
+            + nu[4] * t12.0 * (t16 * t20.0 * t216 + t18.0 * t217 + t18.1 * t218)
+            - t12.1 * (t501 - t502 + t508 + t509 - t510 + t511));
+        let t520 = t88 * nu[9] * t22.0 + t226 * nu[9] * t22.1;
+        let t521 = nu[8] * t21.1 * t107;
         (
+            t493,
+            t494,
+            t495,
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
             t504,
             t505,
             t506,
@@ -8372,6 +6628,85 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t519,
             t520,
             t521,
+        )
+    };
+    let (
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+    ) = {
+        let t522 = t21.0 * t316;
+        let t523 = nu[8] * t21.0 * t228;
+        let t524 = t26 * t21.1 * t322;
+        let t525 = t21.1 * t316 - nu[8] * t21.0 * t107 + nu[8] * t21.1 * t228
+            + t10 * t21.0 * t322;
+        let t526 = nu[7] * t20.1 * t110 - nu[7] * t20.0 * t21.1 * t227
+            - nu[8] * t20.1 * t21.0 * t227 - t20.1 * t21.1 * t520 + t20.0 * t322;
+        let t527 = nu[7] * t20.1 * t21.1 * t227 - nu[8] * t20.0 * t21.0 * t227
+            - t20.0 * t21.1 * t520 + nu[7] * t20.0 * t110 - t20.1 * t322;
+        let t528 = (nu[7] * t20.1 * t229 + t20.0 * t525 - nu[7] * t20.0 * t108
+            - t20.1 * t317);
+        let t529 = t16 * t527;
+        let t530 = t17 * nu[8] * t21.1 * t227;
+        let t531 = t17 * t21.0 * t520;
+        let t532 = t151 * t526;
+        let t533 = t20.1 * t525 - nu[7] * t20.0 * t229 - nu[7] * t20.1 * t108
+            + t20.0 * t317 - t151 * t527;
+        let t534 = t521 + t522 + t523 - t524 - t17 * t527;
+        let t535 = nu[6] * t18.1 * t232;
+        let t536 = t18.0 * t533;
+        let t537 = nu[6] * t18.0 * t233;
+        let t538 = t18.1 * t534;
+        let t539 = t18.1 * t533 - nu[6] * t18.0 * t232 - nu[6] * t18.1 * t233
+            - t18.0 * t534;
+        let t540 = t18.1 * t526 - nu[6] * t18.0 * t230 - nu[6] * t18.1 * t21.0 * t227
+            - nu[8] * t18.0 * t21.1 * t227 + t18.0 * t21.0 * t520;
+        let t541 = nu[6] * t18.1 * t230 + t18.0 * t526 - nu[6] * t18.0 * t21.0 * t227
+            + nu[8] * t18.1 * t21.1 * t227 - t18.1 * t21.0 * t520;
+        let t542 = (t531 - t528 - t530 - t532) + t17 * t541;
+        let t543 = t15.1 * t540 - nu[5] * t15.0 * t235 - nu[5] * t15.1 * t231
+            - t15.0 * t527;
+        let t544 = nu[5] * t15.1 * t235 + t15.0 * t540 - nu[5] * t15.0 * t231
+            + t15.1 * t527;
+        let t545 = t12.1 * t543 - nu[4] * t12.0 * t238 + nu[4] * t12.1 * t236
+            + t12.0 * t541;
+        let t546 = (nu[4] * t12.1 * (t15.1 * t234 - t15.0 * t237 - t13 * t239)
+            + t12.0
+                * (t15.1 * t539 - nu[5] * t15.0 * t234 - nu[5] * t15.1 * t237
+                    + t15.0 * t542 - t13 * t544)
+            + nu[4] * t12.0 * (t16 * t231 + t18.0 * t232 + t18.1 * t233)
+            - t12.1 * (t529 + t535 + t536 - t537 + t538));
+        let t547 = t475 + t241 * nu[11] * t25.1;
+        let t548 = t10 * nu[1] * t11.0 + nu[0] * t11.1;
+        let t549 = nu[0] * t11.0;
+        let t550 = t260 - t549;
+        (
             t522,
             t523,
             t524,
@@ -8390,20 +6725,20 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t537,
             t538,
             t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
         )
     };
     let (
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
         t551,
         t552,
         t553,
@@ -8429,65 +6764,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t573,
         t574,
         t575,
+        t576,
+        t577,
+        t578,
+        t579,
     ) = {
-        let t540 = t74.0 * t520;
-        let t541 = t74.1 * t521;
-        let t542 = t15 * nu[5] * t74.1 + t336 * nu[5] * t74.0 + t74.0 * t514
-            + t74.1 * t515;
-        let t543 = t74.0 * t517 - t16 * nu[5] * t74.1 - t389 * nu[5] * t74.0
-            + t74.1 * t518;
-        let t544 = t68.0 * t74.1 * t542;
-        let t545 = t68.0 * t74.0 * t543;
-        let t546 = t68.1 * (t539 - t538 + t540 + t541);
-        let t547 = t68.0 * t74.1 * t516;
-        let t548 = t68.0 * t74.0 * t519;
-        let t549 = t70 * nu[3] * t67.1 * t68.0;
-        let t550 = t70 * nu[4] * t67.0 * t68.1;
-        let t551 = t79 * t450;
-        let t552 = t79 * t452;
-        let t553 = nu[4] * t67.1 * t68.1 * t84.0 - t84.1 * t450 - nu[6] * t75 * t84.0
-            - nu[3] * t67.0 * t68.0 * t84.0 + nu[6] * t67.1 * t68.0 * t84.1;
-        let t554 = t84.0 * t450 - nu[6] * t75 * t84.1 - nu[3] * t67.0 * t68.0 * t84.1
-            + nu[4] * t67.1 * t68.1 * t84.1 - nu[6] * t67.1 * t68.0 * t84.0;
-        let t555 = t84.1 * t452 - nu[6] * t77 * t84.0 + nu[3] * t67.1 * t68.0 * t84.0
-            + nu[4] * t67.0 * t68.1 * t84.0 + nu[6] * t67.0 * t68.0 * t84.1;
-        let t556 = nu[3] * t67.1 * t68.0 * t84.1 - t84.0 * t452 - nu[6] * t77 * t84.1
-            + nu[4] * t67.0 * t68.1 * t84.1 - nu[6] * t67.0 * t68.0 * t84.0;
-        let t557 = t22 * t553;
-        let t558 = t23 * t554;
-        let t559 = t178 * t451;
-        let t560 = t22 * t555;
-        let t561 = t23 * t556;
-        let t562 = t178 * t453;
-        let t563 = t549 + t550 + t552 - t560 + t561 - t562;
-        let t564 = t563;
-        let t565 = t564 + nu[1] * t186;
-        let t566 = t475 - t474 - t551 - t557 + t558 - t559 - nu[1] * t187;
-        let t567 = t564 + nu[1] * t188;
-        let t568 = t82 * nu[4] * t68.1 * t74.1;
-        let t569 = t79 * nu[5] * t68.0 * t74.0;
-        let t570 = nu[5] * t68.0 * t74.0 * t84.1 - nu[4] * t68.1 * t74.1 * t84.1
-            + nu[6] * t68.0 * t74.1 * t84.0 - nu[4] * t68.0 * t84.0
-            + nu[6] * t68.1 * t84.1;
-        let t571 = nu[4] * t68.1 * t74.1 * t84.0 - nu[5] * t68.0 * t74.0 * t84.0
-            + nu[6] * t68.0 * t74.1 * t84.1 - nu[4] * t68.0 * t84.1
-            - nu[6] * t68.1 * t84.0;
-        let t572 = t22 * t570;
-        let t573 = t23 * t571;
-        let t574 = t178 * nu[4] * t68.1 * t74.0;
-        let t575 = t178 * nu[5] * t68.0 * t74.1;
+        let t551 = t12.1 * t548;
+        let t552 = t551 - t261;
+        let t553 = nu[2] * t12.1 + t12.0 * t548;
+        let t554 = t14 * nu[4] - t261 + t551;
+        let t555 = t260 + t14 * t12.0 * t258 - t549;
+        let t556 = t15.1 * t555;
+        let t557 = t15.1 * t554 + t15.0 * t555;
+        let t558 = t15.0 * t554;
+        let t559 = t556 - t558;
+        let t560 = t16 * t264 + t556 - t558;
+        let t561 = t553 - t17 * t263;
+        let t562 = t18.1 * t557;
+        let t563 = t18.0 * t561;
+        let t564 = t18.1 * t561;
+        let t565 = t562 + t563;
+        let t566 = t18.0 * t557;
+        let t567 = t564 - t566;
+        let t568 = t562 - t151 * t269 + t563;
+        let t569 = t564 - t17 * t269 - t566;
+        let t570 = t19 * t266 + t16 * t268 - t560;
+        let t571 = t20.1 * t568 - t20.0 * t570;
+        let t572 = t20.1 * t570 + t20.0 * t568;
+        let t573 = t21.1 * t569;
+        let t574 = t21.1 * t571 + t21.0 * t569;
+        let t575 = t21.0 * t571;
+        let t576 = t573 - t575;
+        let t577 = t10 * t275 + t573 - t575;
+        let t578 = t572 - t26 * t274;
+        let t579 = t22.1 * t574 + t22.0 * t578;
         (
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
             t551,
             t552,
             t553,
@@ -8513,13 +6824,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t573,
             t574,
             t575,
+            t576,
+            t577,
+            t578,
+            t579,
         )
     };
     let (
-        t576,
-        t577,
-        t578,
-        t579,
         t580,
         t581,
         t582,
@@ -8549,59 +6860,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t606,
         t607,
         t608,
-        t609,
-        t610,
-        t611,
     ) = {
-        let t576 = t569 - t476 - t568 - t572 + t573 - t574 - t575;
-        let t577 = nu[3] * t67.0 * t188 - nu[3] * t67.1 * t187 - t67.0 * t563
-            - t67.1 * (t475 - t474 - t551 - t557 + t558 - t559);
-        let t578 = t67.1 * t576 - nu[3] * t67.0 * t189 - nu[1] * t67.0 * t189;
-        let t579 = nu[3] * t67.1 * t189 + t67.0 * t576 + nu[1] * t67.1 * t189;
-        let t580 = t475 - t474 - t477 - t551 - t557 + t558 - t559;
-        let t581 = t552 - t560 + t561 - t562;
-        let t582 = nu[2] - t476 - t480 - t568 + t569 - t572 + t573 - t574 - t575;
-        let t583 = nu[4] * t67.1 * t68.1 * t192 - nu[3] * t67.0 * t68.0 * t192
-            + t67.1 * t68.0 * t581 - nu[3] * t67.1 * t68.0 * t191
-            - nu[4] * t67.0 * t68.1 * t191 - t67.0 * t68.0 * t580;
-        let t584 = nu[3] * t67.1 * t68.0 * t193 + nu[4] * t67.0 * t68.1 * t193
-            + t67.0 * t68.0 * t582 + nu[4] * t68.0 * t192 - t68.1 * t581 - nu[1] * t195;
-        let t585 = t68.1 * t580 - nu[4] * t68.0 * t191 + nu[3] * t67.0 * t68.0 * t193
-            - nu[4] * t67.1 * t68.1 * t193 - t67.1 * t68.0 * t582 + nu[1] * t194;
-        let t586 = (t475 - t474 - t551);
-        let t587 = t475 - t474 - t551 - t557 + t558 - t559 - t586;
-        let t588 = (t549 + t550 + t552);
-        let t589 = t549 + t550 + t552 - t560 + t561 - t562 - t588;
-        let t590 = (nu[2] - t476 - t568 + t569);
-        let t591 = nu[2] - t476 - t568 + t569 - t572 + t573 - t574 - t575 - t590;
-        let t592 = t76 * t589 - t200 * t451 + t198 * t453 + t78 * t587;
-        let t593 = nu[4] * t68.1 * t74.0 * t200 - t202 * t453 - t78 * t591
-            + nu[5] * t68.0 * t74.1 * t200 + t68.0 * t74.0 * t589 + nu[1] * t204;
-        let t594 = t202 * t451 - nu[4] * t68.1 * t74.0 * t198
-            - nu[5] * t68.0 * t74.1 * t198 - t68.0 * t74.0 * t587 - t76 * t591
-            + nu[1] * t203;
-        let t595 = t187 * t565;
-        let t596 = t186 * t566;
-        let t597 = t188 * t566;
-        let t598 = t67.0 * t189 * t566;
-        let t599 = t195 * t566;
-        let t600 = t204 * t566;
-        let t601 = t187 * t567;
-        let t602 = t187 * t578;
-        let t603 = t187 * t584;
-        let t604 = t187 * t593;
-        let t605 = nu[1] * t90;
-        let t606 = nu[3] * t90;
-        let t607 = nu[4] * t74.0 * t84.0;
-        let t608 = nu[1] * t89 + nu[3] * t89 + nu[4] * t74.0 * t84.1 + nu[5] * t84.0;
-        let t609 = nu[5] * t84.1;
-        let t610 = t605 + t606 - t607 + t609;
-        let t611 = nu[6] - nu[1] * t68.0 * t74.0 - nu[3] * t68.0 * t74.0 - nu[4] * t74.1;
+        let t580 = t22.1 * t578 - t22.0 * t574;
+        let t581 = nu[0] * t24.1 - t23 * nu[1] * t24.0;
+        let t582 = nu[0] * t24.0;
+        let t583 = t279 + t582;
+        let t584 = nalgebra::convert::<f64, T>(0.08_f64) * t259 - t279 - t582;
+        let t585 = t246 * t553;
+        let t586 = t247 * t559;
+        let t587 = t248 * t560;
+        let t588 = t249 * t567;
+        let t589 = t71 * t569;
+        let t590 = t250 * t572;
+        let t591 = t3 * t569;
+        let t592 = t254 * t576;
+        let t593 = t89 * t579;
+        let t594 = t87 * t577;
+        let t595 = nalgebra::convert::<f64, T>(0.030485880750000006_f64) * t276
+            - t90 * t277 - t91 * t278 + t109 * t577 - t112 * t580;
+        let t596 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t277
+            - t90 * t276 - t92 * t278 + t593 + t594;
+        let t597 = t301 + t5 * t579;
+        let t598 = t5 * t580;
+        let t599 = t598 - ((t89 * t276 - t300));
+        let t600 = (t87 * t277 + t109 * t276) + t27 * t577;
+        let t601 = t241 * t584;
+        let t602 = t8 * (nu[2] * t25.1 + t25.0 * t581);
+        let t603 = t93 * nu[11] - t602;
+        let t604 = t25.1 * (t97 * nu[11] + t8 * (t25.1 * t581 - nu[2] * t25.0));
+        let t605 = t25.0 * t603;
+        let t606 = t28 * t259 + (t241 * t25.1 * t259 + t94 * t25.0 * t259) - t6 * t583
+            + t8 * t584;
+        let t607 = t22.1 * t595;
+        let t608 = t22.0 * t596;
         (
-            t576,
-            t577,
-            t578,
-            t579,
             t580,
             t581,
             t582,
@@ -8631,12 +6923,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t606,
             t607,
             t608,
-            t609,
-            t610,
-            t611,
         )
     };
     let (
+        t609,
+        t610,
+        t611,
         t612,
         t613,
         t614,
@@ -8663,74 +6955,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t635,
         t636,
         t637,
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
-        t644,
-        t645,
-        t646,
-        t647,
     ) = {
-        let t612 = t0 * t610;
-        let t613 = t26 * t611;
-        let t614 = t24 * t608;
-        let t615 = t340 * t611;
-        let t616 = t24 * t610;
-        let t617 = t0 * t611;
-        let t618 = t339 * t608;
-        let t619 = t338 * t610;
-        let t620 = t26 * t608;
-        let t621 = t386 * t611;
-        let t622 = t11 * t610;
-        let t623 = t340 * t608;
-        let t624 = t25 * t611;
-        let t625 = t339 * t610;
-        let t626 = t341 * t608;
-        let t627 = nalgebra::convert::<f64, T>(0.0283_f64) * t610;
-        let t628 = t338 * t611;
-        let t629 = t27 * t608;
-        let t630 = t617 + t619 - t357 * (t615 + t616 + (t617 + t619));
-        let t631 = t357
-            * ((t614 + t621) - t614 + nalgebra::convert::<f64, T>(0.0172_f64) * t610
-                + t36 * t611) - t614 - t621;
-        let t632 = t622 - t623
-            + t357
-                * (t27 * t610 - ((t0 * t608 + t25 * t610 + t613)) - t339 * t611
-                    - ((t622 - t623)));
-        let t633 = t624 - t625
-            + t357
-                * (t11 * t611 - ((t26 * t610 - t614 + t27 * t611)) + t338 * t608
-                    - ((t624 - t625)));
-        let t634 = t620 - t615 + t357 * (t617 - t618 - ((t620 - t615)));
-        let t635 = t612 - t626
-            + t357
-                * (t612 - ((t612 - t626))
-                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t608
-                    - nalgebra::convert::<f64, T>(0.0026_f64) * t611);
-        let t636 = t613 - t627
-            + t357
-                * (t613 - ((t613 - t627))
-                    + nalgebra::convert::<f64, T>(0.0156_f64) * t608
-                    - nalgebra::convert::<f64, T>(0.0063_f64) * t610);
-        let t637 = t628 + t629
-            + t357
-                * (t25 * t608 - ((t11 * t608 + t612 - t24 * t611)) - t340 * t610
-                    - ((t628 + t629)));
-        let t638 = t357 * (t619 + t620 + (t616 + t618));
-        let t639 = t638 - t616 - t618;
-        let t640 = nu[4] * t68.1 * t74.0 + nu[5] * t68.0 * t74.1;
-        let t641 = t24 * t570;
-        let t642 = t26 * t571;
-        let t643 = t27 * t640;
-        let t644 = t89 * t636;
-        let t645 = t90 * t637;
-        let t646 = t68.0 * t74.0 * t639;
-        let t647 = t11 * t570 + t0 * t571 + t24 * t640 + t89 * t630 + t90 * t631
-            - t68.0 * t74.0 * t632;
+        let t609 = t22.1 * t597;
+        let t610 = t22.0 * t597;
+        let t611 = t22.1 * t599;
+        let t612 = t22.0 * t599;
+        let t613 = t295 + t296 - t297 - t253 * t572 + t592 + t607 - t608;
+        let t614 = t84 * t273 + t82 * t274 - t86 * t275 - t80 * t574 - t79 * t572
+            - ((nalgebra::convert::<f64, T>(0.0071946239_f64) * t278 - t91 * t276
+                - t92 * t277 + t87 * t580 + t109 * t579)) - t26 * (t610 + t611);
+        let t615 = t4 * t574 - t298 + t609 - t612;
+        let t616 = (t80 * t273 + nalgebra::convert::<f64, T>(0.09996_f64) * t275)
+            + t4 * t576 + t600;
+        let t617 = t21.1 * t613;
+        let t618 = t21.0 * t614;
+        let t619 = t21.1 * t615;
+        let t620 = t21.0 * t615;
+        let t621 = t21.1 * t616;
+        let t622 = t21.0 * t616;
+        let t623 = t290 + t291 - t292 + t589 - t590 + t617 - t618;
+        let t624 = t78 * t272 - t76 * t270 - t74 * t271 - t72 * t571 + t251 * t569
+            - ((t83 * t275 - t85 * t273 - t86 * t274 + t79 * t576 + t253 * t574
+                + t22.0 * t595 + t22.1 * t596 + t26 * t600));
+        let t625 = t3 * t571 - t293 + t619 - t622;
+        let t626 = (t251 * t272 - t72 * t270) + t3 * t572
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t572
+                - ((t79 * t274 + t253 * t273)) + t610 + t611);
+        let t627 = t20.1 * t623;
+        let t628 = t20.0 * t624;
+        let t629 = t20.1 * t625;
+        let t630 = t20.0 * t626;
+        let t631 = t20.0 * t625 - t20.1 * t626;
+        let t632 = t151 * t631;
+        let t633 = t286 + t287 + t288 - t587 - t588 + t627 - t628 - t632;
+        let t634 = t67 * t266 + t65 * t268 - t69 * t269 - t77 * t270 - t78 * t271
+            + t75 * t272 + t63 * t565 - t61 * t560 + t70 * t572 - t252 * t571
+            + t21.0 * t613 + t21.1 * t614 - t17 * t631;
+        let t635 = t2 * t565 - t289 + t629 + t630;
+        let t636 = t2 * t567
+            - ((t63 * t266 + nalgebra::convert::<f64, T>(0.1908284_f64) * t269)) - t294
+            + t591 + t620 + t621;
+        let t637 = (t61 * t268 + t248 * t266)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t560 - t631;
         (
+            t609,
+            t610,
+            t611,
             t612,
             t613,
             t614,
@@ -8757,19 +7027,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t635,
             t636,
             t637,
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
-            t644,
-            t645,
-            t646,
-            t647,
         )
     };
     let (
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
         t648,
         t649,
         t650,
@@ -8789,66 +7059,77 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t664,
         t665,
         t666,
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
-        t680,
-        t681,
-        t682,
-        t683,
     ) = {
-        let t648 = t0 * t570 + t25 * t571 - t26 * t640 + t89 * t633 + t90 * t634
-            - t68.0 * t74.0 * t635;
-        let t649 = t642 - t641 - t643 + t644 + t645 - t646;
-        let t650 = t89 * t647;
-        let t651 = t90 * t648;
-        let t652 = t68.0 * t74.0 * t649;
-        let t653 = t74.0 * t84.1 * t647;
-        let t654 = t74.0 * t84.0 * t648;
-        let t655 = t74.1 * t649;
-        let t656 = t84.0 * t647;
-        let t657 = t84.1 * t648;
-        let t658 = nu[5] * t74.1 * t84.1 - nu[6] * t74.0 * t84.0;
-        let t659 = nu[5] * t74.1 * t84.0 + nu[6] * t74.0 * t84.1;
-        let t660 = t24 * t658;
-        let t661 = t26 * t659;
-        let t662 = t27 * nu[5] * t74.0;
-        let t663 = t74.0 * t84.1 * t636;
-        let t664 = t74.0 * t84.0 * t637;
-        let t665 = t74.1 * t639;
-        let t666 = t11 * t658 - t0 * t659 - t24 * nu[5] * t74.0 + t74.0 * t84.1 * t630
-            - t74.0 * t84.0 * t631 - t74.1 * t632;
-        let t667 = t0 * t658 - t25 * t659 + t26 * nu[5] * t74.0 + t74.0 * t84.1 * t633
-            - t74.0 * t84.0 * t634 - t74.1 * t635;
-        let t668 = t662 - t660 - t661 + t663 - t664 - t665;
-        let t669 = t89 * t666;
-        let t670 = t90 * t667;
-        let t671 = t68.0 * t74.0 * t668;
-        let t672 = t24 * nu[6] * t84.1;
-        let t673 = t339 * nu[6] * t84.0;
-        let t674 = t84.0 * t636;
-        let t675 = t84.1 * t637;
-        let t676 = t11 * nu[6] * t84.1 - t340 * nu[6] * t84.0 + t84.0 * t630
-            + t84.1 * t631;
-        let t677 = t0 * nu[6] * t84.1 - t341 * nu[6] * t84.0 + t84.0 * t633
-            + t84.1 * t634;
-        let t678 = t674 - t672 - t673 + t675;
-        let t679 = t89 * t676;
-        let t680 = t90 * t677;
-        let t681 = t68.0 * t74.0 * t678;
-        let t682 = t89 * t632;
-        let t683 = t90 * t635;
+        let t638 = t18.1 * t633;
+        let t639 = t18.0 * t634;
+        let t640 = t18.1 * t635;
+        let t641 = t18.0 * t635;
+        let t642 = t18.1 * t636;
+        let t643 = t18.0 * t636;
+        let t644 = t56 * t263 - t58 * t262 - t60 * t264 - t54 * t557 - t52 * t553
+            - ((t68 * t266 - t69 * t268 + t66 * t269 - t61 * t567 - t248 * t565
+                - ((t20.0 * t623 + t20.1 * t624)) - t17 * (t591 - t294 + t620 + t621)
+                - t151 * (t629 + t630))) - t17 * (t641 + t642);
+        let t645 = t1 * t557 - t285 + t640 - t643;
+        let t646 = (t54 * t262 + nalgebra::convert::<f64, T>(0.08877_f64) * t264)
+            + t1 * t559 - t637;
+        let t647 = t15.1 * t645;
+        let t648 = t15.0 * t645;
+        let t649 = t15.1 * t646;
+        let t650 = t15.0 * t646;
+        let t651 = (t245 * nu[4] - t244 * t12.0 * t258) + t0 * t553
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t553
+                - ((t52 * t263 - t246 * t262)) + t641 + t642);
+        let t652 = t12.1 * (t0 * t552 - t281 + t647 - t650);
+        let t653 = t12.0 * t651;
+        let t654 = t47 * t258 - ((t245 * t12.1 * t258 - t48 * t12.0 * t258)) + t648
+            + t649 + nalgebra::convert::<f64, T>(5.616_f64) * t550;
+        let t655 = t302 + t459
+            + (t24.0 * (t6 * t581 + t604 - t605)
+                - nalgebra::convert::<f64, T>(2.13031_f64) * nu[1] + t24.1 * t606
+                + t11.0
+                    * (nalgebra::convert::<f64, T>(4.97_f64) * t548 - t280 + t652 + t653)
+                + t11.1 * t654);
+        let t656 = nalgebra::convert::<f64, T>(16.787_f64) * t550 - t199 * t258 - t442
+            - t654;
+        let t657 = t448 - t280 - t447 + t449 + t450 - t200 * t258 + t652 + t653
+            - nalgebra::convert::<f64, T>(11.817_f64) * t548;
+        let t658 = t95 * t11.1 * t656 - t256 * t11.0 * t657;
+        let t659 = t460 + t10 * (t95 * t11.0 * t656 + t95 * t11.1 * t657);
+        let t660 = t403 + t404 - t405 + t406 + t12.0 * t192 * t258 - nu[4] * t190
+            - nalgebra::convert::<f64, T>(11.817_f64) * t553 + t651;
+        let t661 = t438 - t281 - t437 - t439 - t440 + t12.1 * t192 * t258 + nu[4] * t191
+            + t647 - t650 - nalgebra::convert::<f64, T>(11.171_f64) * t552;
+        let t662 = t95 * t12.0
+            * (t425 - t424 + t426 - t427 + t428 - t12.1 * t193 * t258
+                + t12.0 * t196 * t258 - t12.1 * t195 * t258 - nu[4] * t198 + t192 * t552
+                - t190 * t550
+                - ((t243 * t12.0 * t258
+                    - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t12.1
+                        * t258 + t51 * nu[4] + t49 * t552 + t245 * t550
+                    - ((t57 * t264 - t59 * t262 - t60 * t263 + t52 * t559 - t246 * t557
+                        + t18.0 * t633 + t18.1 * t634 - t17 * t637)))));
+        let t663 = t95 * t12.1
+            * (t243 * t12.1 * t258
+                - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t12.0 * t258
+                + t50 * nu[4] - t443 + t445 - t12.1 * t196 * t258 + t12.0 * t194 * t258
+                + nu[4] * t197 + t12.0 * t195 * t258 - t48 * t550 + t244 * t553
+                + t15.1 * (t282 - t283 - t284 + t585 + t586 + t638 - t639) - t15.0 * t644
+                - t13 * (t648 + t649) - t192 * t553 + t191 * t550);
+        let t664 = t95 * t12.0 * t660;
+        let t665 = t95 * t12.1 * t661;
+        let t666 = t95 * t12.1 * t660 - t256 * t12.0 * t661;
         (
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
             t648,
             t649,
             t650,
@@ -8868,6 +7149,78 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t664,
             t665,
             t666,
+        )
+    };
+    let (
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+    ) = {
+        let t667 = (t662 + t663);
+        let t668 = t11.1 * t666 - t256 * t11.0 * t461;
+        let t669 = t10 * (t95 * t11.1 * t461 + t11.0 * t666) - t667;
+        let t670 = t391 - t390 + t392 - t393 + t394 - t415 + t175 * t263 - t178 * t262
+            + t177 * t263 + t180 * t264 + t174 * t557 - t172 * t553 - t644;
+        let t671 = nalgebra::convert::<f64, T>(11.171_f64) * t559 - t370 - t174 * t262
+            - t172 * t264 - t646;
+        let t672 = t282 - t283 - t284 - t400 + t178 * t263 - t176 * t262 + t179 * t264
+            - t177 * t262 + t585 + t586 + t638 - t639 + t174 * t559 - t173 * t553;
+        let t673 = t402 - t285 - t401 - t407 - t408 - t174 * t263 - t173 * t264 + t640
+            - t643 - nalgebra::convert::<f64, T>(7.943_f64) * t557;
+        let t674 = t95 * t15.1 * t671 - t256 * t15.0 * t673;
+        let t675 = t95 * t15.0 * t671 + t95 * t15.1 * t673;
+        let t676 = t95 * t15.0 * t670 + t95 * t15.1 * t672 + t14 * t674;
+        let t677 = t12.0 * (t95 * t15.1 * t670 - t256 * t15.0 * t672 - t13 * t675);
+        let t678 = t12.0 * t674;
+        let t679 = t95 * t12.0 * t462 + t12.1 * t674;
+        let t680 = (t677 - t463);
+        let t681 = t11.1 * t679 - t11.0 * t675;
+        let t682 = t10 * (t11.0 * t679 + t11.1 * t675) - t680;
+        let t683 = t156 * t268 - t372 - t379 - t159 * t266 + t158 * t268 - t161 * t269
+            + t155 * t565 + t153 * t560 - t634;
+        let t684 = nalgebra::convert::<f64, T>(7.943_f64) * t567 - t155 * t266
+            - t153 * t269 - t351 - t636;
+        let t685 = t286 + t287 + t288 - t373 + t381 + t159 * t268 - t157 * t266
+            + t160 * t269 - t158 * t266 - t587 - t588 + t627 - t628 - t632 + t155 * t567
+            + t154 * t560;
+        let t686 = t366 - t289 - t365 - t367 + t368 - t155 * t268 - t154 * t269 + t629
+            + t630 - nalgebra::convert::<f64, T>(4.356_f64) * t565;
+        let t687 = t95 * t18.1 * t683 - t256 * t18.0 * t685;
+        let t688 = t95 * t18.1 * t684 - t256 * t18.0 * t686;
+        let t689 = t95 * t18.0 * t684 + t95 * t18.1 * t686;
+        let t690 = t256 * t376 + t17 * t689;
+        let t691 = t95 * t18.0 * t683 - t257 * t465 + t95 * t18.1 * t685;
+        let t692 = t95 * t15.0 * t465 + t15.1 * t688;
+        let t693 = t15.0 * t688 - t256 * t15.1 * t465;
+        let t694 = t15.0 * t687 - t15.1 * t690 + t14 * t692;
+        let t695 = t12.0 * (t15.1 * t687 + t15.0 * t690 - t13 * t693);
+        (
             t667,
             t668,
             t669,
@@ -8885,21 +7238,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t681,
             t682,
             t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
         )
     };
     let (
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
-        t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
         t696,
         t697,
         t698,
@@ -8924,67 +7277,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t717,
         t718,
         t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
     ) = {
-        let t684 = t82 * t553;
-        let t685 = t82 * t555;
-        let t686 = t98.1 * t553 - nu[7] * t85 * t98.0 + t98.0 * t451
-            - nu[7] * t76 * t98.1;
-        let t687 = t98.1 * t451 - t98.0 * t553 - nu[7] * t85 * t98.1
-            + nu[7] * t76 * t98.0;
-        let t688 = t98.1 * t555 - nu[7] * t87 * t98.0 + t98.0 * t453
-            + nu[7] * t78 * t98.1;
-        let t689 = t98.1 * t453 - t98.0 * t555 - nu[7] * t87 * t98.1
-            - nu[7] * t78 * t98.0;
-        let t690 = t29 * t686;
-        let t691 = t30 * t687;
-        let t692 = t29 * t688;
-        let t693 = t30 * t689;
-        let t694 = t212 * t554;
-        let t695 = t212 * t556;
-        let t696 = t549 + t550 + t552 - t685 - t692 + t693 + t695;
-        let t697 = t696;
-        let t698 = t697 + nu[1] * t214;
-        let t699 = t475 - t474 - t551 - t684 - t690 + t691 + t694 - nu[1] * t216;
-        let t700 = t697 + nu[1] * t218;
-        let t701 = t82 * t570;
-        let t702 = t98.1 * t570 - nu[7] * t89 * t98.0 + nu[4] * t68.1 * t74.0 * t98.0
-            + nu[5] * t68.0 * t74.1 * t98.0 + nu[7] * t68.0 * t74.0 * t98.1;
-        let t703 = nu[4] * t68.1 * t74.0 * t98.1 - t98.0 * t570 - nu[7] * t89 * t98.1
-            + nu[5] * t68.0 * t74.1 * t98.1 - nu[7] * t68.0 * t74.0 * t98.0;
-        let t704 = t29 * t702;
-        let t705 = t30 * t703;
-        let t706 = t212 * t571;
-        let t707 = t569 - t476 - t568 - t701 - t704 + t705 + t706;
-        let t708 = nu[3] * t67.0 * t218 - nu[3] * t67.1 * t216 - t67.0 * t696
-            - t67.1 * (t475 - t474 - t551 - t684 - t690 + t691 + t694);
-        let t709 = t67.1 * t707 - nu[3] * t67.0 * t219 - nu[1] * t67.0 * t219;
-        let t710 = nu[3] * t67.1 * t219 + t67.0 * t707 + nu[1] * t67.1 * t219;
-        let t711 = t475 - t474 - t477 - t551 - t684 - t690 + t691 + t694;
-        let t712 = t552 - t685 - t692 + t693 + t695;
-        let t713 = nu[2] - t476 - t480 - t568 + t569 - t701 - t704 + t705 + t706;
-        let t714 = nu[4] * t67.1 * t68.1 * t222 - nu[3] * t67.0 * t68.0 * t222
-            + t67.1 * t68.0 * t712 - nu[3] * t67.1 * t68.0 * t221
-            - nu[4] * t67.0 * t68.1 * t221 - t67.0 * t68.0 * t711;
-        let t715 = nu[3] * t67.1 * t68.0 * t223 + nu[4] * t67.0 * t68.1 * t223
-            + t67.0 * t68.0 * t713 + nu[4] * t68.0 * t222 - t68.1 * t712 - nu[1] * t225;
-        let t716 = t68.1 * t711 - nu[4] * t68.0 * t221 + nu[3] * t67.0 * t68.0 * t223
-            - nu[4] * t67.1 * t68.1 * t223 - t67.1 * t68.0 * t713 + nu[1] * t224;
-        let t717 = t475 - t474 - t551 - t586 - t684 - t690 + t691 + t694;
-        let t718 = t549 + t550 + t552 - t588 - t685 - t692 + t693 + t695;
-        let t719 = nu[2] - t476 - t568 + t569 - t590 - t701 - t704 + t705 + t706;
+        let t696 = t12.1 * t691;
+        let t697 = t12.0 * t692;
+        let t698 = t12.1 * t689;
+        let t699 = t12.1 * t692 + t12.0 * t689;
+        let t700 = (t695 - t696);
+        let t701 = t11.1 * t699 - t11.0 * t693;
+        let t702 = t10 * (t11.0 * t699 + t11.1 * t693) - t700;
+        let t703 = t337 - t336 + t338 - t339 - t340 - t134 * t271 + t137 * t270
+            - t136 * t271 - t139 * t272 + t133 * t571 - t131 * t569 - t624;
+        let t704 = t319 + t320 - t133 * t270 - t131 * t272
+            - nalgebra::convert::<f64, T>(4.356_f64) * t572 + t626;
+        let t705 = t290 + t291 - t292 - t346 + t137 * t271 - t135 * t270 + t138 * t272
+            - t136 * t270 + t589 - t590 + t617 - t618 - t133 * t572 - t132 * t569;
+        let t706 = t348 - t293 - t347 + t349 + t133 * t271 - t132 * t272 + t619 - t622
+            - nalgebra::convert::<f64, T>(3.131_f64) * t571;
+        let t707 = t95 * t20.1 * t704 - t256 * t20.0 * t706;
+        let t708 = t95 * t20.0 * t704 + t95 * t20.1 * t706;
+        let t709 = t95 * t20.1 * t703 - t256 * t20.0 * t705 - t151 * t708;
+        let t710 = t467 - t17 * t708;
+        let t711 = t257 * t466 + (t95 * t20.0 * t703 + t95 * t20.1 * t705) + t151 * t707;
+        let t712 = t18.1 * t709 - t18.0 * t710;
+        let t713 = t18.1 * t707 - t256 * t18.0 * t466;
+        let t714 = t95 * t18.1 * t466 + t18.0 * t707;
+        let t715 = t711;
+        let t716 = t715 - t17 * t714;
+        let t717 = t16 * t708 + t18.0 * t709 + t18.1 * t710;
+        let t718 = t15.1 * t713 - t15.0 * t708;
+        let t719 = t15.0 * t713 + t15.1 * t708;
+        let t720 = t15.0 * t712 + t15.1 * t716 + t14 * t718;
+        let t721 = t12.0 * (t15.1 * t712 - t15.0 * t716 - t13 * t719);
+        let t722 = t12.1 * t717;
+        let t723 = t12.0 * t718;
+        let t724 = t12.1 * t714;
         (
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
-            t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
             t696,
             t697,
             t698,
@@ -9009,14 +7341,14 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t717,
             t718,
             t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
         )
     };
     let (
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
         t725,
         t726,
         t727,
@@ -9046,56 +7378,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t751,
         t752,
         t753,
-        t754,
-        t755,
     ) = {
-        let t720 = t76 * t718 - t228 * t451 + t227 * t453 + t78 * t717;
-        let t721 = nu[4] * t68.1 * t74.0 * t228 - t229 * t453 - t78 * t719
-            + nu[5] * t68.0 * t74.1 * t228 + t68.0 * t74.0 * t718 + nu[1] * t231;
-        let t722 = t229 * t451 - nu[4] * t68.1 * t74.0 * t227
-            - nu[5] * t68.0 * t74.1 * t227 - t68.0 * t74.0 * t717 - t76 * t719
-            + nu[1] * t230;
-        let t723 = t91 * t554;
-        let t724 = t91 * t556;
-        let t725 = t91 * t571;
-        let t726 = (t475 - t474 - t551 - t684 + t723);
-        let t727 = t475 - t474 - t551 - t684 - t690 + t691 + t694 - t726;
-        let t728 = (t549 + t550 + t552 - t685 + t724);
-        let t729 = t549 + t550 + t552 - t685 - t692 + t693 + t695 - t728;
-        let t730 = (nu[2] - t476 - t568 + t569 - t701 + t725);
-        let t731 = nu[2] - t476 - t568 + t569 - t701 - t704 + t705 + t706 - t730;
-        let t732 = t236 * t554 + t86 * t729 - t234 * t556 - t88 * t727;
-        let t733 = t238 * t556 + t88 * t731 - t236 * t571 - t90 * t729 - nu[1] * t240;
-        let t734 = t234 * t571 + t90 * t727 - t238 * t554 - t86 * t731 + nu[1] * t239;
-        let t735 = t216 * t698;
-        let t736 = t214 * t699;
-        let t737 = t218 * t699;
-        let t738 = t67.0 * t219 * t699;
-        let t739 = t225 * t699;
-        let t740 = t231 * t699;
-        let t741 = t240 * t699;
-        let t742 = t216 * t700;
-        let t743 = t216 * t709;
-        let t744 = t216 * t715;
-        let t745 = t216 * t721;
-        let t746 = t216 * t733;
-        let t747 = nu[1] * t103 + nu[3] * t103 + nu[4] * t105 + nu[5] * t84.0 * t98.1
-            - nu[6] * t98.0;
-        let t748 = nu[1] * t104 + nu[3] * t104 + nu[4] * t106 - nu[5] * t84.0 * t98.0
-            - nu[6] * t98.1;
-        let t749 = nu[7] + t605 + t606 - t607 + t609;
-        let t750 = t32 * t748;
-        let t751 = t35 * t749;
-        let t752 = t33 * t747;
-        let t753 = t3 * t749;
-        let t754 = t33 * t748;
-        let t755 = t32 * t749;
+        let t725 = t12.1 * t718 + t12.0 * t714;
+        let t726 = (t721 - t722);
+        let t727 = t11.1 * t725 - t11.0 * t719;
+        let t728 = t10 * (t11.0 * t725 + t11.1 * t719) - t726;
+        let t729 = t312 - t311 + t313 - t327 + t118 * t274 - t121 * t273 + t120 * t274
+            - t123 * t275 + t117 * t574 - t115 * t572 - t614;
+        let t730 = nalgebra::convert::<f64, T>(3.131_f64) * t576 - t117 * t273
+            - t115 * t275 - t616;
+        let t731 = t295 + t296 - t297 - t317 + t121 * t274 - t119 * t273 + t122 * t275
+            - t120 * t273 + t592 + t607 - t608 + t117 * t576 + t112 * t572;
+        let t732 = t321 - t298 - t318 - t117 * t274 + t129 * t275 + t609 - t612
+            - t27 * t574;
+        let t733 = t95 * t21.0 * t729;
+        let t734 = t95 * t21.1 * t731;
+        let t735 = t95 * t21.1 * t729 - t256 * t21.0 * t731;
+        let t736 = t733 + t734;
+        let t737 = t95 * t21.1 * t730 - t256 * t21.0 * t732;
+        let t738 = t95 * t21.0 * t730 + t95 * t21.1 * t732;
+        let t739 = t95 * t20.0 * t468 + t20.1 * t737;
+        let t740 = t20.0 * t737 - t256 * t20.1 * t468;
+        let t741 = t95 * t20.0 * t326 + t20.1 * t735 - t151 * t740;
+        let t742 = t733 + t734 - t17 * t740;
+        let t743 = (t20.0 * t735 - t256 * t20.1 * t326) + t17 * t738 + t151 * t739;
+        let t744 = t18.1 * t741 - t18.0 * t742;
+        let t745 = t18.1 * t739 - t18.0 * t738;
+        let t746 = t18.0 * t739 + t18.1 * t738;
+        let t747 = t743;
+        let t748 = t747 - t17 * t746;
+        let t749 = t16 * t740 + t18.0 * t741 + t18.1 * t742;
+        let t750 = t15.1 * t745 - t15.0 * t740;
+        let t751 = t15.0 * t745 + t15.1 * t740;
+        let t752 = t15.0 * t744 + t15.1 * t748 + t14 * t750;
+        let t753 = t12.0 * (t15.1 * t744 - t15.0 * t748 - t13 * t751);
         (
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
             t725,
             t726,
             t727,
@@ -9125,11 +7442,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t751,
             t752,
             t753,
-            t754,
-            t755,
         )
     };
     let (
+        t754,
+        t755,
         t756,
         t757,
         t758,
@@ -9157,73 +7474,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t780,
         t781,
         t782,
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
-        t791,
     ) = {
-        let t756 = t342 * t747;
-        let t757 = t42 * t748;
-        let t758 = t35 * t747;
-        let t759 = t344 * t749;
-        let t760 = t31 * t748;
-        let t761 = t3 * t747;
-        let t762 = t34 * t749;
-        let t763 = t342 * t748;
-        let t764 = nalgebra::convert::<f64, T>(0.0294_f64) * t747;
-        let t765 = t343 * t748;
-        let t766 = t42 * t749;
-        let t767 = t36 * t747;
-        let t768 = t757 - t755 + t357 * (t753 - t754 - ((t757 - t755)));
-        let t769 = t357
-            * ((t752 + t759) - t752 + nalgebra::convert::<f64, T>(0.0046_f64) * t748
-                - nalgebra::convert::<f64, T>(0.0207_f64) * t749) - t752 - t759;
-        let t770 = t760 + t761
-            + t357
-                * (t36 * t748 - ((t34 * t748 - t32 * t747 + t751)) - t342 * t749
-                    - ((t760 + t761)));
-        let t771 = t762 - t763
-            + t357
-                * (t31 * t749 - ((t35 * t748 - t752 + t36 * t749)) + t42 * t747
-                    - ((t762 - t763)));
-        let t772 = t753 + t758 - t357 * (t755 + t756 + (t753 + t758));
-        let t773 = t357
-            * ((t750 + t764) - t750
-                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t747
-                - nalgebra::convert::<f64, T>(0.008_f64) * t749) - t750 - t764;
-        let t774 = t751 - t765
-            + t357
-                * (t751 - ((t751 - t765))
-                    - nalgebra::convert::<f64, T>(0.0042_f64) * t747
-                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t748);
-        let t775 = t766 + t767
-            + t357
-                * (t3 * t748 - ((t31 * t747 - t750 - t33 * t749)) + t34 * t747
-                    - ((t766 + t767)));
-        let t776 = t357 * (t757 + t758 + (t754 + t756));
-        let t777 = t776 - t754 - t756;
-        let t778 = t33 * t702;
-        let t779 = t35 * t703;
-        let t780 = t36 * t571;
-        let t781 = t103 * t774;
-        let t782 = t104 * t775;
-        let t783 = t90 * t777;
-        let t784 = t31 * t702 - t32 * t703 - t33 * t571 + t103 * t768 + t104 * t769
-            + t90 * t770;
-        let t785 = t34 * t703 - t32 * t702 + t35 * t571 + t103 * t771 + t104 * t772
-            + t90 * t773;
-        let t786 = t779 - t778 + t780 + t781 + t782 + t783;
-        let t787 = t103 * t784;
-        let t788 = t104 * t785;
-        let t789 = t90 * t786;
-        let t790 = t105 * t784;
-        let t791 = t106 * t785;
+        let t754 = t12.1 * t749;
+        let t755 = t12.0 * t750;
+        let t756 = t12.1 * t746;
+        let t757 = t12.1 * t750 + t12.0 * t746;
+        let t758 = (t753 - t754);
+        let t759 = t11.1 * t757 - t11.0 * t751;
+        let t760 = t10 * (t11.0 * t757 + t11.1 * t751) - t758;
+        let t761 = nalgebra::convert::<f64, T>(0.00136681475_f64) * t276 + t106 * t278
+            + nalgebra::convert::<f64, T>(0.03768050465000001_f64) * t277 + t593 + t594
+            - t596;
+        let t762 = t598 - t300 - t112 * t276 - t599;
+        let t763 = t256 * t22.0 * t469 + t95 * t22.1 * t761;
+        let t764 = t95 * t22.1 * t762 - t256 * t22.0 * t470;
+        let t765 = t95 * t22.1 * t470 + t95 * t22.0 * t762;
+        let t766 = t95 * t22.0 * t761 - t95 * t22.1 * t469
+            - nalgebra::convert::<f64, T>(0.044_f64) * t471;
+        let t767 = t21.0 * t763;
+        let t768 = t26 * t21.1 * t765;
+        let t769 = t21.1 * t763 + t10 * t21.0 * t765;
+        let t770 = t767 - t768;
+        let t771 = t95 * t21.0 * t471 + t21.1 * t764;
+        let t772 = t21.0 * t764 - t256 * t21.1 * t471;
+        let t773 = t20.1 * t771 + t20.0 * t765;
+        let t774 = t20.0 * t771 - t20.1 * t765;
+        let t775 = t20.1 * t769 + t20.0 * t766 - t151 * t774;
+        let t776 = t767 - t768 - t17 * t774;
+        let t777 = (t20.0 * t769 - t20.1 * t766) + t17 * t772 + t151 * t773;
+        let t778 = t18.1 * t775 - t18.0 * t776;
+        let t779 = t18.1 * t773 - t18.0 * t772;
+        let t780 = t18.0 * t773 + t18.1 * t772;
+        let t781 = t777;
+        let t782 = t781 - t17 * t780;
         (
+            t754,
+            t755,
             t756,
             t757,
             t758,
@@ -9251,18 +7537,18 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t780,
             t781,
             t782,
-            t783,
-            t784,
-            t785,
-            t786,
-            t787,
-            t788,
-            t789,
-            t790,
-            t791,
         )
     };
     let (
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
         t792,
         t793,
         t794,
@@ -9277,74 +7563,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t803,
         t804,
         t805,
-        t806,
-        t807,
-        t808,
-        t809,
-        t810,
-        t811,
-        t812,
-        t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
-        t819,
-        t820,
-        t821,
-        t822,
-        t823,
-        t824,
-        t825,
-        t826,
-        t827,
     ) = {
-        let t792 = t74.0 * t84.0 * t786;
-        let t793 = t84.0 * t98.1 * t784;
-        let t794 = t84.0 * t98.0 * t785;
-        let t795 = t84.1 * t786;
-        let t796 = t98.0 * t784;
-        let t797 = t98.1 * t785;
-        let t798 = nu[5] * t74.1 * t84.1 * t98.1 - nu[6] * t74.0 * t84.0 * t98.1
-            - nu[7] * t74.0 * t84.1 * t98.0 - nu[5] * t74.0 * t98.0
-            + nu[7] * t74.1 * t98.1;
-        let t799 = nu[6] * t74.0 * t84.0 * t98.0 - nu[5] * t74.1 * t84.1 * t98.0
-            - nu[7] * t74.0 * t84.1 * t98.1 - nu[5] * t74.0 * t98.1
-            - nu[7] * t74.1 * t98.0;
-        let t800 = t33 * t798;
-        let t801 = t35 * t799;
-        let t802 = t36 * t659;
-        let t803 = t105 * t774;
-        let t804 = t106 * t775;
-        let t805 = t74.0 * t84.0 * t777;
-        let t806 = t31 * t798 - t32 * t799 + t33 * t659 + t105 * t768 + t106 * t769
-            - t74.0 * t84.0 * t770;
-        let t807 = t34 * t799 - t32 * t798 - t35 * t659 + t105 * t771 + t106 * t772
-            - t74.0 * t84.0 * t773;
-        let t808 = t801 - t800 - t802 + t803 + t804 - t805;
-        let t809 = t103 * t806;
-        let t810 = t104 * t807;
-        let t811 = t90 * t808;
-        let t812 = nu[6] * t84.1 * t98.1 - nu[7] * t84.0 * t98.0;
-        let t813 = nu[6] * t84.1 * t98.0 + nu[7] * t84.0 * t98.1;
-        let t814 = t33 * t812;
-        let t815 = t35 * t813;
-        let t816 = t343 * nu[6] * t84.0;
-        let t817 = t84.0 * t98.1 * t774;
-        let t818 = t84.0 * t98.0 * t775;
-        let t819 = t84.1 * t777;
-        let t820 = t31 * t812 + t32 * t813 + t42 * nu[6] * t84.0 + t84.0 * t98.1 * t768
-            - t84.0 * t98.0 * t769 + t84.1 * t770;
-        let t821 = t84.0 * t98.1 * t771 - t32 * t812 - t34 * t813 - t342 * nu[6] * t84.0
-            - t84.0 * t98.0 * t772 + t84.1 * t773;
-        let t822 = t817 - t814 - t815 - t816 - t818 + t819;
-        let t823 = t103 * t820;
-        let t824 = t104 * t821;
-        let t825 = t90 * t822;
-        let t826 = t42 * nu[7] * t98.1;
-        let t827 = t35 * nu[7] * t98.0;
+        let t783 = t16 * t774 + t18.0 * t775 + t18.1 * t776;
+        let t784 = t15.1 * t779 - t15.0 * t774;
+        let t785 = t15.0 * t779 + t15.1 * t774;
+        let t786 = t15.0 * t778 + t15.1 * t782 + t14 * t784;
+        let t787 = t12.0 * (t15.1 * t778 - t15.0 * t782 - t13 * t785);
+        let t788 = t12.1 * t783;
+        let t789 = t12.0 * t784;
+        let t790 = t12.1 * t780;
+        let t791 = t12.1 * t784 + t12.0 * t780;
+        let t792 = (t787 - t788);
+        let t793 = t11.1 * t791 - t11.0 * t785;
+        let t794 = t10 * (t11.0 * t791 + t11.1 * t785) - t792;
+        let t795 = t98 * t259 + nalgebra::convert::<f64, T>(1.67_f64) * t583 + t606;
+        let t796 = t304 - t303 + t604 - t605
+            - nalgebra::convert::<f64, T>(1.0499999999999998_f64) * t581;
+        let t797 = t95 * t24.1 * t795 + t256 * t24.0 * t796;
+        let t798 = t473 - t23 * (t95 * t24.1 * t796 - t95 * t24.0 * t795);
+        let t799 = t241 * nu[11] + t602 + t603;
+        let t800 = t95 * t25.0 * t799;
+        let t801 = t475 + t95 * t25.1 * t799;
+        let t802 = (t95 * t25.1
+            * (nalgebra::convert::<f64, T>(0.0002_f64) * nu[11]
+                + nalgebra::convert::<f64, T>(0.00578_f64) * t25.0 * t259
+                - t96 * t25.1 * t259)
+            + t95 * t25.0
+                * (t9 * nu[11] + nalgebra::convert::<f64, T>(0.001145_f64) * t25.0 * t259
+                    - nalgebra::convert::<f64, T>(0.006805_f64) * t25.1 * t259 - t601
+                    + (nalgebra::convert::<f64, T>(5e-5_f64) * nu[11]
+                        + nalgebra::convert::<f64, T>(0.001145_f64) * t25.0 * t259
+                        + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t25.1
+                            * t259 + t601)));
+        let t803 = t476 - t802;
+        let t804 = t256 * t24.0 * t474 + t24.1 * t801;
+        let t805 = t476 - t802 - t23 * (t95 * t24.1 * t474 - t24.0 * t801);
         (
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
             t792,
             t793,
             t794,
@@ -9359,1852 +7622,150 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t803,
             t804,
             t805,
-            t806,
-            t807,
-            t808,
-            t809,
-            t810,
-            t811,
-            t812,
-            t813,
-            t814,
-            t815,
-            t816,
-            t817,
-            t818,
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
-            t825,
-            t826,
-            t827,
-        )
-    };
-    let (
-        t828,
-        t829,
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
-        t837,
-        t838,
-        t839,
-        t840,
-        t841,
-        t842,
-        t843,
-        t844,
-        t845,
-        t846,
-        t847,
-        t848,
-        t849,
-        t850,
-        t851,
-        t852,
-        t853,
-        t854,
-        t855,
-        t856,
-        t857,
-        t858,
-        t859,
-        t860,
-        t861,
-        t862,
-        t863,
-    ) = {
-        let t828 = t98.0 * t774;
-        let t829 = t98.1 * t775;
-        let t830 = t344 * nu[7] * t98.1 + t32 * nu[7] * t98.0 + t98.0 * t768
-            + t98.1 * t769;
-        let t831 = t3 * nu[7] * t98.1 + t34 * nu[7] * t98.0 - t98.0 * t771
-            - t98.1 * t772;
-        let t832 = t826 + t827 - t828 - t829;
-        let t833 = t103 * t830;
-        let t834 = t104 * t831;
-        let t835 = t90 * t832;
-        let t836 = t103 * t770;
-        let t837 = t104 * t773;
-        let t838 = t107.1 * t686 - nu[8] * t99 * t107.0 + t107.0 * t554
-            + nu[8] * t86 * t107.1;
-        let t839 = t107.1 * t554 - t107.0 * t686 - nu[8] * t99 * t107.1
-            - nu[8] * t86 * t107.0;
-        let t840 = t107.1 * t688 - nu[8] * t101 * t107.0 + t107.0 * t556
-            + nu[8] * t88 * t107.1;
-        let t841 = t107.1 * t556 - t107.0 * t688 - nu[8] * t101 * t107.1
-            - nu[8] * t88 * t107.0;
-        let t842 = t38 * t838;
-        let t843 = t39 * t839;
-        let t844 = t244 * t687;
-        let t845 = t38 * t840;
-        let t846 = t39 * t841;
-        let t847 = t244 * t689;
-        let t848 = t549 + t550 + t552 - t685 + t724 + t845 - t846 + t847;
-        let t849 = t848;
-        let t850 = t849 + nu[1] * t252;
-        let t851 = t475 - t474 - t551 - t684 + t723 + t842 - t843 + t844 - nu[1] * t253;
-        let t852 = t849 + nu[1] * t254;
-        let t853 = t107.1 * t702 - nu[8] * t103 * t107.0 + t107.0 * t571
-            + nu[8] * t90 * t107.1;
-        let t854 = t107.1 * t571 - t107.0 * t702 - nu[8] * t103 * t107.1
-            - nu[8] * t90 * t107.0;
-        let t855 = t38 * t853;
-        let t856 = t39 * t854;
-        let t857 = t244 * t703;
-        let t858 = t569 - t476 - t568 - t701 + t725 + t855 - t856 + t857;
-        let t859 = nu[3] * t67.0 * t254 - nu[3] * t67.1 * t253 - t67.0 * t848
-            - t67.1 * (t475 - t474 - t551 - t684 + t723 + t842 - t843 + t844);
-        let t860 = t67.1 * t858 - nu[3] * t67.0 * t255 - nu[1] * t67.0 * t255;
-        let t861 = nu[3] * t67.1 * t255 + t67.0 * t858 + nu[1] * t67.1 * t255;
-        let t862 = t475 - t474 - t477 - t551 - t684 + t723 + t842 - t843 + t844;
-        let t863 = t552 - t685 + t724 + t845 - t846 + t847;
-        (
-            t828,
-            t829,
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
-            t836,
-            t837,
-            t838,
-            t839,
-            t840,
-            t841,
-            t842,
-            t843,
-            t844,
-            t845,
-            t846,
-            t847,
-            t848,
-            t849,
-            t850,
-            t851,
-            t852,
-            t853,
-            t854,
-            t855,
-            t856,
-            t857,
-            t858,
-            t859,
-            t860,
-            t861,
-            t862,
-            t863,
-        )
-    };
-    let (
-        t864,
-        t865,
-        t866,
-        t867,
-        t868,
-        t869,
-        t870,
-        t871,
-        t872,
-        t873,
-        t874,
-        t875,
-        t876,
-        t877,
-        t878,
-        t879,
-        t880,
-        t881,
-        t882,
-        t883,
-        t884,
-        t885,
-        t886,
-        t887,
-        t888,
-        t889,
-        t890,
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
-        t896,
-        t897,
-        t898,
-        t899,
-    ) = {
-        let t864 = nu[2] - t476 - t480 - t568 + t569 - t701 + t725 + t855 - t856 + t857;
-        let t865 = nu[4] * t67.1 * t68.1 * t258 - nu[3] * t67.0 * t68.0 * t258
-            + t67.1 * t68.0 * t863 - nu[3] * t67.1 * t68.0 * t257
-            - nu[4] * t67.0 * t68.1 * t257 - t67.0 * t68.0 * t862;
-        let t866 = nu[3] * t67.1 * t68.0 * t259 + nu[4] * t67.0 * t68.1 * t259
-            + t67.0 * t68.0 * t864 + nu[4] * t68.0 * t258 - t68.1 * t863 - nu[1] * t261;
-        let t867 = t68.1 * t862 - nu[4] * t68.0 * t257 + nu[3] * t67.0 * t68.0 * t259
-            - nu[4] * t67.1 * t68.1 * t259 - t67.1 * t68.0 * t864 + nu[1] * t260;
-        let t868 = t475 - t474 - t551 - t586 - t684 + t723 + t842 - t843 + t844;
-        let t869 = t549 + t550 + t552 - t588 - t685 + t724 + t845 - t846 + t847;
-        let t870 = nu[2] - t476 - t568 + t569 - t590 - t701 + t725 + t855 - t856 + t857;
-        let t871 = t76 * t869 - t264 * t451 + t263 * t453 + t78 * t868;
-        let t872 = nu[4] * t68.1 * t74.0 * t264 - t265 * t453 - t78 * t870
-            + nu[5] * t68.0 * t74.1 * t264 + t68.0 * t74.0 * t869 + nu[1] * t267;
-        let t873 = t265 * t451 - nu[4] * t68.1 * t74.0 * t263
-            - nu[5] * t68.0 * t74.1 * t263 - t68.0 * t74.0 * t868 - t76 * t870
-            + nu[1] * t266;
-        let t874 = t475 - t474 - t551 - t684 + t723 - t726 + t842 - t843 + t844;
-        let t875 = t549 + t550 + t552 - t685 + t724 - t728 + t845 - t846 + t847;
-        let t876 = nu[2] - t476 - t568 + t569 - t701 + t725 - t730 + t855 - t856 + t857;
-        let t877 = t270 * t554 + t86 * t875 - t269 * t556 - t88 * t874;
-        let t878 = t271 * t556 + t88 * t876 - t270 * t571 - t90 * t875 - nu[1] * t273;
-        let t879 = t269 * t571 + t90 * t874 - t271 * t554 - t86 * t876 + nu[1] * t272;
-        let t880 = t100 * t875 - t270 * t687 + t269 * t689 + t102 * t874;
-        let t881 = t270 * t703 - t271 * t689 - t102 * t876 + t104 * t875 + nu[1] * t276;
-        let t882 = t271 * t687 - t269 * t703 - t104 * t874 - t100 * t876 + nu[1] * t275;
-        let t883 = t253 * t850;
-        let t884 = t252 * t851;
-        let t885 = t254 * t851;
-        let t886 = t67.0 * t255 * t851;
-        let t887 = t261 * t851;
-        let t888 = t267 * t851;
-        let t889 = t273 * t851;
-        let t890 = t276 * t851;
-        let t891 = t253 * t852;
-        let t892 = t253 * t860;
-        let t893 = t253 * t866;
-        let t894 = t253 * t872;
-        let t895 = t253 * t878;
-        let t896 = t253 * t881;
-        let t897 = nu[1] * t112 + nu[3] * t112 + nu[4] * t114 + nu[5] * t116
-            - nu[6] * t98.0 * t107.1 + nu[7] * t107.0;
-        let t898 = nu[1] * t113 + nu[3] * t113 - nu[4] * t115 + nu[5] * t117
-            + nu[6] * t98.0 * t107.0 + nu[7] * t107.1;
-        let t899 = nu[8] + nu[5] * t84.0 * t98.0 + nu[6] * t98.1 - nu[1] * t104
-            - nu[3] * t104 - nu[4] * t106;
-        (
-            t864,
-            t865,
-            t866,
-            t867,
-            t868,
-            t869,
-            t870,
-            t871,
-            t872,
-            t873,
-            t874,
-            t875,
-            t876,
-            t877,
-            t878,
-            t879,
-            t880,
-            t881,
-            t882,
-            t883,
-            t884,
-            t885,
-            t886,
-            t887,
-            t888,
-            t889,
-            t890,
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
-            t896,
-            t897,
-            t898,
-            t899,
-        )
-    };
-    let (
-        t900,
-        t901,
-        t902,
-        t903,
-        t904,
-        t905,
-        t906,
-        t907,
-        t908,
-        t909,
-        t910,
-        t911,
-        t912,
-        t913,
-        t914,
-        t915,
-        t916,
-        t917,
-        t918,
-        t919,
-        t920,
-        t921,
-        t922,
-        t923,
-        t924,
-        t925,
-        t926,
-        t927,
-        t928,
-        t929,
-        t930,
-        t931,
-        t932,
-        t933,
-        t934,
-        t935,
-    ) = {
-        let t900 = t8 * t898;
-        let t901 = t43 * t899;
-        let t902 = t41 * t897;
-        let t903 = t334 * t899;
-        let t904 = t41 * t898;
-        let t905 = t8 * t899;
-        let t906 = t345 * t897;
-        let t907 = t56 * t898;
-        let t908 = t43 * t897;
-        let t909 = nalgebra::convert::<f64, T>(0.002_f64) * t899;
-        let t910 = t40 * t898;
-        let t911 = t334 * t897;
-        let t912 = t42 * t899;
-        let t913 = t345 * t898;
-        let t914 = t33 * t897;
-        let t915 = t346 * t898;
-        let t916 = t56 * t899;
-        let t917 = t44 * t897;
-        let t918 = t905 + t907 - t357 * (t903 + t904 + (t905 + t907));
-        let t919 = t357
-            * ((t902 + t909) - t902 - nalgebra::convert::<f64, T>(0.0006_f64) * t898
-                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t899) - t902
-            - t909;
-        let t920 = t910 - t911
-            + t357
-                * (t345 * t899 - ((t8 * t897 + t42 * t898 - t901)) + t44 * t898
-                    - ((t910 - t911)));
-        let t921 = t912 + t913
-            + t357
-                * (t40 * t899 - ((t44 * t899 - t902 - t43 * t898)) + t56 * t897
-                    - ((t912 + t913)));
-        let t922 = t357 * (t905 + t906 + (t903 + t908)) - t903 - t908;
-        let t923 = t900 - t914
-            + t357
-                * (t900 - ((t900 - t914))
-                    - nalgebra::convert::<f64, T>(0.0029_f64) * t897
-                    - nalgebra::convert::<f64, T>(0.0024_f64) * t899);
-        let t924 = t357 * (t910 - t901 + (t901 + t915) + t387 * t897) - t901 - t915;
-        let t925 = t916 + t917
-            + t357
-                * (t42 * t897 - ((t40 * t897 + t900 - t41 * t899)) - t334 * t898
-                    - ((t916 + t917)));
-        let t926 = t357 * (t907 - t908 - ((t906 - t904)));
-        let t927 = t906 - t904 + t926;
-        let t928 = t41 * t853;
-        let t929 = t43 * t854;
-        let t930 = t346 * t703;
-        let t931 = t112 * t924;
-        let t932 = t113 * t925;
-        let t933 = t104 * t927;
-        let t934 = t40 * t853 + t8 * t854 + t56 * t703 + t112 * t918 + t113 * t919
-            - t104 * t920;
-        let t935 = t8 * t853 + t42 * t854 + t345 * t703 + t112 * t921 + t113 * t922
-            - t104 * t923;
-        (
-            t900,
-            t901,
-            t902,
-            t903,
-            t904,
-            t905,
-            t906,
-            t907,
-            t908,
-            t909,
-            t910,
-            t911,
-            t912,
-            t913,
-            t914,
-            t915,
-            t916,
-            t917,
-            t918,
-            t919,
-            t920,
-            t921,
-            t922,
-            t923,
-            t924,
-            t925,
-            t926,
-            t927,
-            t928,
-            t929,
-            t930,
-            t931,
-            t932,
-            t933,
-            t934,
-            t935,
-        )
-    };
-    let (
-        t936,
-        t937,
-        t938,
-        t939,
-        t940,
-        t941,
-        t942,
-        t943,
-        t944,
-        t945,
-        t946,
-        t947,
-        t948,
-        t949,
-        t950,
-        t951,
-        t952,
-        t953,
-        t954,
-        t955,
-        t956,
-        t957,
-        t958,
-        t959,
-        t960,
-        t961,
-        t962,
-        t963,
-        t964,
-        t965,
-        t966,
-        t967,
-        t968,
-        t969,
-        t970,
-        t971,
-    ) = {
-        let t936 = t931 - t928 - t929 - t930 + t932 - t933;
-        let t937 = t112 * t934;
-        let t938 = t113 * t935;
-        let t939 = t104 * t936;
-        let t940 = t114 * t934;
-        let t941 = t115 * t935;
-        let t942 = t106 * t936;
-        let t943 = t116 * t934;
-        let t944 = t117 * t935;
-        let t945 = t84.0 * t98.0 * t936;
-        let t946 = t98.0 * t107.1 * t934;
-        let t947 = t98.0 * t107.0 * t935;
-        let t948 = t98.1 * t936;
-        let t949 = t107.0 * t934;
-        let t950 = t107.1 * t935;
-        let t951 = t107.1 * t798 - nu[8] * t105 * t107.0 - nu[5] * t74.1 * t84.0 * t107.0
-            - nu[6] * t74.0 * t84.1 * t107.0 - nu[8] * t74.0 * t84.0 * t107.1;
-        let t952 = nu[8] * t74.0 * t84.0 * t107.0 - t107.0 * t798 - nu[8] * t105 * t107.1
-            - nu[5] * t74.1 * t84.0 * t107.1 - nu[6] * t74.0 * t84.1 * t107.1;
-        let t953 = t41 * t951;
-        let t954 = t43 * t952;
-        let t955 = t346 * t799;
-        let t956 = t114 * t924;
-        let t957 = t115 * t925;
-        let t958 = t106 * t927;
-        let t959 = t40 * t951 + t8 * t952 + t56 * t799 + t114 * t918 - t115 * t919
-            - t106 * t920;
-        let t960 = t8 * t951 + t42 * t952 + t345 * t799 + t114 * t921 - t115 * t922
-            - t106 * t923;
-        let t961 = t956 - t953 - t954 - t955 - t957 - t958;
-        let t962 = t112 * t959;
-        let t963 = t113 * t960;
-        let t964 = t104 * t961;
-        let t965 = nu[6] * t84.1 * t98.0 + nu[7] * t84.0 * t98.1;
-        let t966 = nu[6] * t84.1 * t98.1 * t107.1 - nu[7] * t84.0 * t98.0 * t107.1
-            - nu[8] * t84.0 * t98.1 * t107.0 - nu[6] * t84.0 * t107.0
-            + nu[8] * t84.1 * t107.1;
-        let t967 = nu[7] * t84.0 * t98.0 * t107.0 - nu[6] * t84.1 * t98.1 * t107.0
-            - nu[8] * t84.0 * t98.1 * t107.1 - nu[6] * t84.0 * t107.1
-            - nu[8] * t84.1 * t107.0;
-        let t968 = t41 * t966;
-        let t969 = t43 * t967;
-        let t970 = t44 * t965;
-        let t971 = t116 * t924;
-        (
-            t936,
-            t937,
-            t938,
-            t939,
-            t940,
-            t941,
-            t942,
-            t943,
-            t944,
-            t945,
-            t946,
-            t947,
-            t948,
-            t949,
-            t950,
-            t951,
-            t952,
-            t953,
-            t954,
-            t955,
-            t956,
-            t957,
-            t958,
-            t959,
-            t960,
-            t961,
-            t962,
-            t963,
-            t964,
-            t965,
-            t966,
-            t967,
-            t968,
-            t969,
-            t970,
-            t971,
-        )
-    };
-    let (
-        t972,
-        t973,
-        t974,
-        t975,
-        t976,
-        t977,
-        t978,
-        t979,
-        t980,
-        t981,
-        t982,
-        t983,
-        t984,
-        t985,
-        t986,
-        t987,
-        t988,
-        t989,
-        t990,
-        t991,
-        t992,
-        t993,
-        t994,
-        t995,
-        t996,
-        t997,
-        t998,
-        t999,
-        t1000,
-        t1001,
-        t1002,
-        t1003,
-        t1004,
-        t1005,
-        t1006,
-        t1007,
-    ) = {
-        let t972 = t117 * t925;
-        let t973 = t84.0 * t98.0 * t927;
-        let t974 = t40 * t966 + t8 * t967 - t41 * t965 + t116 * t918 + t117 * t919
-            + t84.0 * t98.0 * t920;
-        let t975 = t8 * t966 + t42 * t967 - t43 * t965 + t116 * t921 + t117 * t922
-            + t84.0 * t98.0 * t923;
-        let t976 = t970 - t968 - t969 + t971 + t972 + t973;
-        let t977 = t112 * t974;
-        let t978 = t113 * t975;
-        let t979 = t104 * t976;
-        let t980 = nu[8] * t98.0 * t107.0 - nu[7] * t98.1 * t107.1;
-        let t981 = nu[7] * t98.1 * t107.0 + nu[8] * t98.0 * t107.1;
-        let t982 = t41 * t980;
-        let t983 = t43 * t981;
-        let t984 = t346 * nu[7] * t98.0;
-        let t985 = t98.0 * t107.1 * t924;
-        let t986 = t98.0 * t107.0 * t925;
-        let t987 = t98.1 * t927;
-        let t988 = t40 * t980 + t8 * t981 + t56 * nu[7] * t98.0 - t98.0 * t107.1 * t918
-            + t98.0 * t107.0 * t919 + t98.1 * t920;
-        let t989 = t8 * t980 + t42 * t981 + t345 * nu[7] * t98.0 - t98.0 * t107.1 * t921
-            + t98.0 * t107.0 * t922 + t98.1 * t923;
-        let t990 = t986 - t982 - t983 - t984 - t985 + t987;
-        let t991 = t112 * t988;
-        let t992 = t113 * t989;
-        let t993 = t104 * t990;
-        let t994 = t41 * nu[8] * t107.1;
-        let t995 = t345 * nu[8] * t107.0;
-        let t996 = t107.0 * t924;
-        let t997 = t107.1 * t925;
-        let t998 = t40 * nu[8] * t107.1 - t334 * nu[8] * t107.0 + t107.0 * t918
-            + t107.1 * t919;
-        let t999 = t8 * nu[8] * t107.1 - t33 * nu[8] * t107.0 + t107.0 * t921
-            + t107.1 * t922;
-        let t1000 = t995 - t994 + t996 + t997;
-        let t1001 = t112 * t998;
-        let t1002 = t113 * t999;
-        let t1003 = t104 * t1000;
-        let t1004 = t112 * t920;
-        let t1005 = t113 * t923;
-        let t1006 = t65 * t838;
-        let t1007 = t65 * t840;
-        (
-            t972,
-            t973,
-            t974,
-            t975,
-            t976,
-            t977,
-            t978,
-            t979,
-            t980,
-            t981,
-            t982,
-            t983,
-            t984,
-            t985,
-            t986,
-            t987,
-            t988,
-            t989,
-            t990,
-            t991,
-            t992,
-            t993,
-            t994,
-            t995,
-            t996,
-            t997,
-            t998,
-            t999,
-            t1000,
-            t1001,
-            t1002,
-            t1003,
-            t1004,
-            t1005,
-            t1006,
-            t1007,
-        )
-    };
-    let (
-        t1008,
-        t1009,
-        t1010,
-        t1011,
-        t1012,
-        t1013,
-        t1014,
-        t1015,
-        t1016,
-        t1017,
-        t1018,
-        t1019,
-        t1020,
-        t1021,
-        t1022,
-        t1023,
-        t1024,
-        t1025,
-        t1026,
-        t1027,
-        t1028,
-        t1029,
-        t1030,
-        t1031,
-        t1032,
-        t1033,
-        t1034,
-        t1035,
-        t1036,
-        t1037,
-        t1038,
-        t1039,
-        t1040,
-        t1041,
-        t1042,
-        t1043,
-    ) = {
-        let t1008 = t46
-            * (t121.1 * t838 - nu[9] * t108 * t121.0 - t121.0 * t687
-                + nu[9] * t100 * t121.1);
-        let t1009 = t47
-            * (t121.0 * t838 + nu[9] * t108 * t121.1 + t121.1 * t687
-                + nu[9] * t100 * t121.0);
-        let t1010 = t280 * t839;
-        let t1011 = t46
-            * (t121.1 * t840 - nu[9] * t110 * t121.0 - t121.0 * t689
-                - nu[9] * t102 * t121.1);
-        let t1012 = t47
-            * (nu[9] * t102 * t121.0 - t121.0 * t840 - nu[9] * t110 * t121.1
-                - t121.1 * t689);
-        let t1013 = t280 * t841;
-        let t1014 = t549 + t550 + t552 - t685 + t724 + t1007 + t1011 - t1012 - t1013;
-        let t1015 = t1014;
-        let t1016 = t1015 + nu[1] * t288;
-        let t1017 = t475 - t474 - t551 - t684 + t723 + t1006 + t1008 + t1009 - t1010
-            - nu[1] * t289;
-        let t1018 = t1015 + nu[1] * t290;
-        let t1019 = t65 * t853;
-        let t1020 = t121.1 * t853 - nu[9] * t112 * t121.0 - t121.0 * t703
-            - nu[9] * t104 * t121.1;
-        let t1021 = nu[9] * t104 * t121.0 - t121.0 * t853 - nu[9] * t112 * t121.1
-            - t121.1 * t703;
-        let t1022 = t46 * t1020;
-        let t1023 = t47 * t1021;
-        let t1024 = t280 * t854;
-        let t1025 = t569 - t476 - t568 - t701 + t725 + t1019 + t1022 - t1023 - t1024;
-        let t1026 = nu[3] * t67.0 * t290 - nu[3] * t67.1 * t289 - t67.0 * t1014
-            - t67.1 * (t475 - t474 - t551 - t684 + t723 + t1006 + t1008 + t1009 - t1010);
-        let t1027 = t67.1 * t1025 - nu[3] * t67.0 * t291 - nu[1] * t67.0 * t291;
-        let t1028 = nu[3] * t67.1 * t291 + t67.0 * t1025 + nu[1] * t67.1 * t291;
-        let t1029 = t475 - t474 - t477 - t551 - t684 + t723 + t1006 + t1008 + t1009
-            - t1010;
-        let t1030 = t552 - t685 + t724 + t1007 + t1011 - t1012 - t1013;
-        let t1031 = nu[2] - t476 - t480 - t568 + t569 - t701 + t725 + t1019 + t1022
-            - t1023 - t1024;
-        let t1032 = nu[4] * t67.1 * t68.1 * t294 - nu[3] * t67.0 * t68.0 * t294
-            + t67.1 * t68.0 * t1030 - nu[3] * t67.1 * t68.0 * t293
-            - nu[4] * t67.0 * t68.1 * t293 - t67.0 * t68.0 * t1029;
-        let t1033 = nu[3] * t67.1 * t68.0 * t295 + nu[4] * t67.0 * t68.1 * t295
-            + t67.0 * t68.0 * t1031 + nu[4] * t68.0 * t294 - t68.1 * t1030
-            - nu[1] * t297;
-        let t1034 = t68.1 * t1029 - nu[4] * t68.0 * t293 + nu[3] * t67.0 * t68.0 * t295
-            - nu[4] * t67.1 * t68.1 * t295 - t67.1 * t68.0 * t1031 + nu[1] * t296;
-        let t1035 = t475 - t474 - t551 - t586 - t684 + t723 + t1006 + t1008 + t1009
-            - t1010;
-        let t1036 = t549 + t550 + t552 - t588 - t685 + t724 + t1007 + t1011 - t1012
-            - t1013;
-        let t1037 = nu[2] - t476 - t568 + t569 - t590 - t701 + t725 + t1019 + t1022
-            - t1023 - t1024;
-        let t1038 = t76 * t1036 - t300 * t451 + t299 * t453 + t78 * t1035;
-        let t1039 = nu[4] * t68.1 * t74.0 * t300 - t301 * t453 - t78 * t1037
-            + nu[5] * t68.0 * t74.1 * t300 + t68.0 * t74.0 * t1036 + nu[1] * t303;
-        let t1040 = t301 * t451 - nu[4] * t68.1 * t74.0 * t299
-            - nu[5] * t68.0 * t74.1 * t299 - t68.0 * t74.0 * t1035 - t76 * t1037
-            + nu[1] * t302;
-        let t1041 = t475 - t474 - t551 - t684 + t723 - t726 + t1006 + t1008 + t1009
-            - t1010;
-        let t1042 = t549 + t550 + t552 - t685 + t724 - t728 + t1007 + t1011 - t1012
-            - t1013;
-        let t1043 = nu[2] - t476 - t568 + t569 - t701 + t725 - t730 + t1019 + t1022
-            - t1023 - t1024;
-        (
-            t1008,
-            t1009,
-            t1010,
-            t1011,
-            t1012,
-            t1013,
-            t1014,
-            t1015,
-            t1016,
-            t1017,
-            t1018,
-            t1019,
-            t1020,
-            t1021,
-            t1022,
-            t1023,
-            t1024,
-            t1025,
-            t1026,
-            t1027,
-            t1028,
-            t1029,
-            t1030,
-            t1031,
-            t1032,
-            t1033,
-            t1034,
-            t1035,
-            t1036,
-            t1037,
-            t1038,
-            t1039,
-            t1040,
-            t1041,
-            t1042,
-            t1043,
-        )
-    };
-    let (
-        t1044,
-        t1045,
-        t1046,
-        t1047,
-        t1048,
-        t1049,
-        t1050,
-        t1051,
-        t1052,
-        t1053,
-        t1054,
-        t1055,
-        t1056,
-        t1057,
-        t1058,
-        t1059,
-        t1060,
-        t1061,
-        t1062,
-        t1063,
-        t1064,
-        t1065,
-        t1066,
-        t1067,
-        t1068,
-        t1069,
-        t1070,
-        t1071,
-        t1072,
-        t1073,
-        t1074,
-        t1075,
-        t1076,
-        t1077,
-        t1078,
-        t1079,
-    ) = {
-        let t1044 = t306 * t554 + t86 * t1042 - t305 * t556 - t88 * t1041;
-        let t1045 = t307 * t556 + t88 * t1043 - t306 * t571 - t90 * t1042 - nu[1] * t309;
-        let t1046 = t305 * t571 + t90 * t1041 - t307 * t554 - t86 * t1043 + nu[1] * t308;
-        let t1047 = t100 * t1042 - t306 * t687 + t305 * t689 + t102 * t1041;
-        let t1048 = t306 * t703 - t307 * t689 - t102 * t1043 + t104 * t1042
-            + nu[1] * t312;
-        let t1049 = t307 * t687 - t305 * t703 - t104 * t1041 - t100 * t1043
-            + nu[1] * t311;
-        let t1050 = t475 - t474 - t551 - t684 + t723 + t1006 + t1008 + t1009 - t1010
-            - ((t475 - t474 - t551 - t684 + t723 + t1006));
-        let t1051 = t549 + t550 + t552 - t685 + t724 + t1007 + t1011 - t1012 - t1013
-            - ((t549 + t550 + t552 - t685 + t724 + t1007));
-        let t1052 = nu[2] - t476 - t568 + t569 - t701 + t725 + t1019 + t1022 - t1023
-            - t1024 - ((nu[2] - t476 - t568 + t569 - t701 + t725 + t1019));
-        let t1053 = t314 * t841 - t315 * t839 - t109 * t1051 + t111 * t1050;
-        let t1054 = t315 * t854 - t316 * t841 - t111 * t1052 + t113 * t1051
-            - nu[1] * t318;
-        let t1055 = t316 * t839 - t314 * t854 - t113 * t1050 + t109 * t1052
-            + nu[1] * t317;
-        let t1056 = t289 * t1016;
-        let t1057 = t288 * t1017;
-        let t1058 = t290 * t1017;
-        let t1059 = t67.0 * t291 * t1017;
-        let t1060 = t297 * t1017;
-        let t1061 = t303 * t1017;
-        let t1062 = t309 * t1017;
-        let t1063 = t312 * t1017;
-        let t1064 = t318 * t1017;
-        let t1065 = t289 * t1018;
-        let t1066 = t289 * t1027;
-        let t1067 = t289 * t1033;
-        let t1068 = t289 * t1039;
-        let t1069 = t289 * t1045;
-        let t1070 = t289 * t1048;
-        let t1071 = t289 * t1054;
-        let t1072 = nu[1] * t122 + nu[3] * t122 + nu[4] * t124 + nu[5] * t126
-            + nu[6] * t128 + nu[7] * t107.0 * t121.1 + nu[8] * t121.0;
-        let t1073 = nu[5] * t127 - nu[1] * t123 - nu[3] * t123 - nu[4] * t125
-            + nu[6] * t129 - nu[7] * t107.0 * t121.0 + nu[8] * t121.1;
-        let t1074 = nu[9] - nu[1] * t113 - nu[3] * t113 + nu[4] * t115 - nu[5] * t117
-            - nu[6] * t98.0 * t107.0 - nu[7] * t107.1;
-        let t1075 = t49 * t1073;
-        let t1076 = t52 * t1074;
-        let t1077 = t50 * t1072;
-        let t1078 = t350 * t1074;
-        let t1079 = t50 * t1073;
-        (
-            t1044,
-            t1045,
-            t1046,
-            t1047,
-            t1048,
-            t1049,
-            t1050,
-            t1051,
-            t1052,
-            t1053,
-            t1054,
-            t1055,
-            t1056,
-            t1057,
-            t1058,
-            t1059,
-            t1060,
-            t1061,
-            t1062,
-            t1063,
-            t1064,
-            t1065,
-            t1066,
-            t1067,
-            t1068,
-            t1069,
-            t1070,
-            t1071,
-            t1072,
-            t1073,
-            t1074,
-            t1075,
-            t1076,
-            t1077,
-            t1078,
-            t1079,
-        )
-    };
-    let (
-        t1080,
-        t1081,
-        t1082,
-        t1083,
-        t1084,
-        t1085,
-        t1086,
-        t1087,
-        t1088,
-        t1089,
-        t1090,
-        t1091,
-        t1092,
-        t1093,
-        t1094,
-        t1095,
-        t1096,
-        t1097,
-        t1098,
-        t1099,
-        t1100,
-        t1101,
-        t1102,
-        t1103,
-        t1104,
-        t1105,
-        t1106,
-        t1107,
-        t1108,
-        t1109,
-        t1110,
-        t1111,
-        t1112,
-        t1113,
-        t1114,
-        t1115,
-    ) = {
-        let t1080 = t49 * t1074;
-        let t1081 = t348 * t1072;
-        let t1082 = t347 * t1073;
-        let t1083 = t52 * t1072;
-        let t1084 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1074;
-        let t1085 = t48 * t1073;
-        let t1086 = t350 * t1072;
-        let t1087 = t51 * t1074;
-        let t1088 = t348 * t1073;
-        let t1089 = t351 * t1072;
-        let t1090 = t349 * t1073;
-        let t1091 = t347 * t1074;
-        let t1092 = t53 * t1072;
-        let t1093 = t1082 - t1080 + t357 * (t1078 - t1079 - ((t1082 - t1080)));
-        let t1094 = t357
-            * ((t1077 + t1084) - t1077
-                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1073
-                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1074) - t1077
-            - t1084;
-        let t1095 = t1085 + t1086
-            + t357
-                * (t348 * t1074 - ((t51 * t1073 - t49 * t1072 - t1076)) + t53 * t1073
-                    - ((t1085 + t1086)));
-        let t1096 = t1087 + t1088
-            + t357
-                * (t48 * t1074 - ((t53 * t1074 - t1077 - t52 * t1073)) + t347 * t1072
-                    - ((t1087 + t1088)));
-        let t1097 = t1078 - t1083 + t357 * (t1081 - t1080 - ((t1078 - t1083)));
-        let t1098 = t357
-            * ((t1075 + t1089) - t1075
-                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1072
-                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1074) - t1075
-            - t1089;
-        let t1099 = t357
-            * ((t1076 + t1090) - t1076
-                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1072
-                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1073) - t1076
-            - t1090;
-        let t1100 = t1091 + t1092
-            + t357
-                * (t350 * t1073 - ((t48 * t1072 - t1075 - t50 * t1074)) + t51 * t1072
-                    - ((t1091 + t1092)));
-        let t1101 = t357 * (t1082 - t1083 - ((t1081 - t1079)));
-        let t1102 = t1081 - t1079 + t1101;
-        let t1103 = t50 * t1020;
-        let t1104 = t52 * t1021;
-        let t1105 = t349 * t854;
-        let t1106 = t122 * t1099;
-        let t1107 = t123 * t1100;
-        let t1108 = t113 * t1102;
-        let t1109 = t48 * t1020 - t49 * t1021 + t347 * t854 + t122 * t1093 - t123 * t1094
-            - t113 * t1095;
-        let t1110 = t51 * t1021 - t49 * t1020 + t348 * t854 + t122 * t1096 - t123 * t1097
-            - t113 * t1098;
-        let t1111 = t1106 - t1103 - t1104 - t1105 - t1107 - t1108;
-        let t1112 = t122 * t1109;
-        let t1113 = t123 * t1110;
-        let t1114 = t113 * t1111;
-        let t1115 = t124 * t1109;
-        (
-            t1080,
-            t1081,
-            t1082,
-            t1083,
-            t1084,
-            t1085,
-            t1086,
-            t1087,
-            t1088,
-            t1089,
-            t1090,
-            t1091,
-            t1092,
-            t1093,
-            t1094,
-            t1095,
-            t1096,
-            t1097,
-            t1098,
-            t1099,
-            t1100,
-            t1101,
-            t1102,
-            t1103,
-            t1104,
-            t1105,
-            t1106,
-            t1107,
-            t1108,
-            t1109,
-            t1110,
-            t1111,
-            t1112,
-            t1113,
-            t1114,
-            t1115,
-        )
-    };
-    let (
-        t1116,
-        t1117,
-        t1118,
-        t1119,
-        t1120,
-        t1121,
-        t1122,
-        t1123,
-        t1124,
-        t1125,
-        t1126,
-        t1127,
-        t1128,
-        t1129,
-        t1130,
-        t1131,
-        t1132,
-        t1133,
-        t1134,
-        t1135,
-        t1136,
-        t1137,
-        t1138,
-        t1139,
-        t1140,
-        t1141,
-        t1142,
-        t1143,
-        t1144,
-        t1145,
-        t1146,
-        t1147,
-        t1148,
-        t1149,
-        t1150,
-        t1151,
-    ) = {
-        let t1116 = t125 * t1110;
-        let t1117 = t115 * t1111;
-        let t1118 = t126 * t1109;
-        let t1119 = t127 * t1110;
-        let t1120 = t117 * t1111;
-        let t1121 = t128 * t1109;
-        let t1122 = t129 * t1110;
-        let t1123 = t98.0 * t107.0 * t1111;
-        let t1124 = t107.0 * t121.1 * t1109;
-        let t1125 = t107.0 * t121.0 * t1110;
-        let t1126 = t107.1 * t1111;
-        let t1127 = t121.0 * t1109;
-        let t1128 = t121.1 * t1110;
-        let t1129 = t121.1 * t951 - nu[9] * t114 * t121.0 - t121.0 * t799
-            - nu[9] * t106 * t121.1;
-        let t1130 = nu[9] * t106 * t121.0 - t121.0 * t951 - nu[9] * t114 * t121.1
-            - t121.1 * t799;
-        let t1131 = t50 * t1129;
-        let t1132 = t52 * t1130;
-        let t1133 = t349 * t952;
-        let t1134 = t124 * t1099;
-        let t1135 = t125 * t1100;
-        let t1136 = t115 * t1102;
-        let t1137 = t48 * t1129 - t49 * t1130 + t347 * t952 + t124 * t1093 - t125 * t1094
-            + t115 * t1095;
-        let t1138 = t51 * t1130 - t49 * t1129 + t348 * t952 + t124 * t1096 - t125 * t1097
-            + t115 * t1098;
-        let t1139 = t1134 - t1131 - t1132 - t1133 - t1135 + t1136;
-        let t1140 = t122 * t1137;
-        let t1141 = t123 * t1138;
-        let t1142 = t113 * t1139;
-        let t1143 = t121.1 * t966 - nu[9] * t116 * t121.0
-            + nu[6] * t84.1 * t98.0 * t121.0 + nu[7] * t84.0 * t98.1 * t121.0
-            + nu[9] * t84.0 * t98.0 * t121.1;
-        let t1144 = nu[6] * t84.1 * t98.0 * t121.1 - t121.0 * t966
-            - nu[9] * t116 * t121.1 + nu[7] * t84.0 * t98.1 * t121.1
-            - nu[9] * t84.0 * t98.0 * t121.0;
-        let t1145 = t50 * t1143;
-        let t1146 = t52 * t1144;
-        let t1147 = t349 * t967;
-        let t1148 = t126 * t1099;
-        let t1149 = t127 * t1100;
-        let t1150 = t117 * t1102;
-        let t1151 = t48 * t1143 - t49 * t1144 + t347 * t967 + t126 * t1093 + t127 * t1094
-            - t117 * t1095;
-        (
-            t1116,
-            t1117,
-            t1118,
-            t1119,
-            t1120,
-            t1121,
-            t1122,
-            t1123,
-            t1124,
-            t1125,
-            t1126,
-            t1127,
-            t1128,
-            t1129,
-            t1130,
-            t1131,
-            t1132,
-            t1133,
-            t1134,
-            t1135,
-            t1136,
-            t1137,
-            t1138,
-            t1139,
-            t1140,
-            t1141,
-            t1142,
-            t1143,
-            t1144,
-            t1145,
-            t1146,
-            t1147,
-            t1148,
-            t1149,
-            t1150,
-            t1151,
-        )
-    };
-    let (
-        t1152,
-        t1153,
-        t1154,
-        t1155,
-        t1156,
-        t1157,
-        t1158,
-        t1159,
-        t1160,
-        t1161,
-        t1162,
-        t1163,
-        t1164,
-        t1165,
-        t1166,
-        t1167,
-        t1168,
-        t1169,
-        t1170,
-        t1171,
-        t1172,
-        t1173,
-        t1174,
-        t1175,
-        t1176,
-        t1177,
-        t1178,
-        t1179,
-        t1180,
-        t1181,
-        t1182,
-        t1183,
-        t1184,
-        t1185,
-        t1186,
-        t1187,
-    ) = {
-        let t1152 = t51 * t1144 - t49 * t1143 + t348 * t967 + t126 * t1096 + t127 * t1097
-            - t117 * t1098;
-        let t1153 = t1148 - t1145 - t1146 - t1147 + t1149 - t1150;
-        let t1154 = t122 * t1151;
-        let t1155 = t123 * t1152;
-        let t1156 = t113 * t1153;
-        let t1157 = nu[8] * t98.0 * t107.0 * t121.1 - nu[7] * t98.1 * t107.1 * t121.1
-            + nu[9] * t98.0 * t107.1 * t121.0 - nu[7] * t98.0 * t121.0
-            + nu[9] * t98.1 * t121.1;
-        let t1158 = nu[7] * t98.1 * t107.1 * t121.0 - nu[8] * t98.0 * t107.0 * t121.0
-            + nu[9] * t98.0 * t107.1 * t121.1 - nu[7] * t98.0 * t121.1
-            - nu[9] * t98.1 * t121.0;
-        let t1159 = nu[7] * t98.1 * t107.0 + nu[8] * t98.0 * t107.1;
-        let t1160 = t50 * t1157;
-        let t1161 = t52 * t1158;
-        let t1162 = t53 * t1159;
-        let t1163 = t128 * t1099;
-        let t1164 = t129 * t1100;
-        let t1165 = t98.0 * t107.0 * t1102;
-        let t1166 = t48 * t1157 - t49 * t1158 + t50 * t1159 + t128 * t1093 + t129 * t1094
-            - t98.0 * t107.0 * t1095;
-        let t1167 = t51 * t1158 - t49 * t1157 + t52 * t1159 + t128 * t1096 + t129 * t1097
-            - t98.0 * t107.0 * t1098;
-        let t1168 = t1163 - t1160 - t1161 - t1162 + t1164 - t1165;
-        let t1169 = t122 * t1166;
-        let t1170 = t123 * t1167;
-        let t1171 = t113 * t1168;
-        let t1172 = nu[8] * t107.1 * t121.1 - nu[9] * t107.0 * t121.0;
-        let t1173 = nu[8] * t107.1 * t121.0 + nu[9] * t107.0 * t121.1;
-        let t1174 = t50 * t1172;
-        let t1175 = t52 * t1173;
-        let t1176 = t53 * nu[8] * t107.0;
-        let t1177 = t107.0 * t121.1 * t1099;
-        let t1178 = t107.0 * t121.0 * t1100;
-        let t1179 = t107.1 * t1102;
-        let t1180 = t48 * t1172 + t49 * t1173 - t50 * nu[8] * t107.0
-            + t107.0 * t121.1 * t1093 - t107.0 * t121.0 * t1094 - t107.1 * t1095;
-        let t1181 = t107.0 * t121.1 * t1096 - t49 * t1172 - t51 * t1173
-            - t52 * nu[8] * t107.0 - t107.0 * t121.0 * t1097 - t107.1 * t1098;
-        let t1182 = t1175 - t1174 + t1176 + t1177 - t1178 - t1179;
-        let t1183 = t122 * t1180;
-        let t1184 = t123 * t1181;
-        let t1185 = t113 * t1182;
-        let t1186 = t50 * nu[9] * t121.1;
-        let t1187 = t348 * nu[9] * t121.0;
-        (
-            t1152,
-            t1153,
-            t1154,
-            t1155,
-            t1156,
-            t1157,
-            t1158,
-            t1159,
-            t1160,
-            t1161,
-            t1162,
-            t1163,
-            t1164,
-            t1165,
-            t1166,
-            t1167,
-            t1168,
-            t1169,
-            t1170,
-            t1171,
-            t1172,
-            t1173,
-            t1174,
-            t1175,
-            t1176,
-            t1177,
-            t1178,
-            t1179,
-            t1180,
-            t1181,
-            t1182,
-            t1183,
-            t1184,
-            t1185,
-            t1186,
-            t1187,
-        )
-    };
-    let (
-        t1188,
-        t1189,
-        t1190,
-        t1191,
-        t1192,
-        t1193,
-        t1194,
-        t1195,
-        t1196,
-        t1197,
-        t1198,
-        t1199,
-        t1200,
-        t1201,
-        t1202,
-        t1203,
-        t1204,
-        t1205,
-        t1206,
-        t1207,
-        t1208,
-        t1209,
-        t1210,
-        t1211,
-        t1212,
-        t1213,
-        t1214,
-        t1215,
-        t1216,
-        t1217,
-        t1218,
-        t1219,
-        t1220,
-        t1221,
-        t1222,
-        t1223,
-    ) = {
-        let t1188 = t121.0 * t1099;
-        let t1189 = t121.1 * t1100;
-        let t1190 = t48 * nu[9] * t121.1 + t350 * nu[9] * t121.0 + t121.0 * t1093
-            + t121.1 * t1094;
-        let t1191 = t121.0 * t1096 - t49 * nu[9] * t121.1 - t351 * nu[9] * t121.0
-            + t121.1 * t1097;
-        let t1192 = t1187 - t1186 + t1188 + t1189;
-        let t1193 = t122 * t1190;
-        let t1194 = t123 * t1191;
-        let t1195 = t113 * t1192;
-        let t1196 = t122 * t1095;
-        let t1197 = t123 * t1098;
-        let t1198 = t321 * nu[10] * t131.1;
-        let t1199 = t1198 + nu[1] * t320;
-        let t1200 = t321 * nu[10] * t131.0 + t321 * nu[1] * t131.0;
-        let t1201 = t1198 + t321 * nu[1] * t131.1;
-        let t1202 = t321 * t131.0 * t1199;
-        let t1203 = t320 * t1200;
-        let t1204 = t55 * t131.1 * t1200;
-        let t1205 = t321 * t131.0 * t1201;
-        let t1206 = t327 * nu[10] * t131.0 * t135.1;
-        let t1207 = t327 * nu[11] * t131.1 * t135.0;
-        let t1208 = t355 * nu[10] * t131.0 * t135.0;
-        let t1209 = t59 * nu[11] * t131.1 * t135.1;
-        let t1210 = t58 * nu[10] * t131.1 * t135.1;
-        let t1211 = t327 * nu[11] * t131.0 * t135.0;
-        let t1212 = t59 * nu[10] * t131.1 * t135.0;
-        let t1213 = t59 * nu[11] * t131.0 * t135.1;
-        let t1214 = (t132 * nu[10] * t131.1 + t1210 - t1211 + t1212 + t1213);
-        let t1215 = t1214 + nu[1] * t328;
-        let t1216 = t1209 - nalgebra::convert::<f64, T>(0.08_f64) * nu[10] * t131.0
-            - t1206 - t1207 - t1208 - nu[1] * t329;
-        let t1217 = t1214 + nu[1] * t330;
-        let t1218 = t327 * nu[11] * t135.1 + t355 * nu[11] * t135.0;
-        let t1219 = nu[10] * t131.0 * t331 - nu[10] * t131.1 * t326
-            - t131.0 * (t1210 - t1211 + t1212 + t1213)
-            - t131.1 * (t1209 - t1206 - t1207 - t1208);
-        let t1220 = nu[10] * t131.0 * t332 + t131.1 * t1218 + nu[1] * t131.0 * t332;
-        let t1221 = nu[10] * t131.1 * t332 - t131.0 * t1218 + nu[1] * t131.1 * t332;
-        let t1222 = t329 * t1215;
-        let t1223 = t328 * t1216;
-        (
-            t1188,
-            t1189,
-            t1190,
-            t1191,
-            t1192,
-            t1193,
-            t1194,
-            t1195,
-            t1196,
-            t1197,
-            t1198,
-            t1199,
-            t1200,
-            t1201,
-            t1202,
-            t1203,
-            t1204,
-            t1205,
-            t1206,
-            t1207,
-            t1208,
-            t1209,
-            t1210,
-            t1211,
-            t1212,
-            t1213,
-            t1214,
-            t1215,
-            t1216,
-            t1217,
-            t1218,
-            t1219,
-            t1220,
-            t1221,
-            t1222,
-            t1223,
-        )
-    };
-    let (
-        t1224,
-        t1225,
-        t1226,
-        t1227,
-        t1228,
-        t1229,
-        t1230,
-        t1231,
-        t1232,
-        t1233,
-        t1234,
-        t1235,
-        t1236,
-        t1237,
-        t1238,
-        t1239,
-        t1240,
-        t1241,
-        t1242,
-        t1243,
-        t1244,
-        t1245,
-        t1246,
-        t1247,
-        t1248,
-        t1249,
-        t1250,
-        t1251,
-        t1252,
-        t1253,
-        t1254,
-        t1255,
-    ) = {
-        let t1224 = t330 * t1216;
-        let t1225 = t131.0 * t332 * t1216;
-        let t1226 = t329 * t1217;
-        let t1227 = t329 * t1220;
-        let t1228 = nu[1] * t135.0 + nu[10] * t135.0;
-        let t1229 = nu[1] * t135.1 + nu[10] * t135.1;
-        let t1230 = t8 * nu[11];
-        let t1231 = t63 * t1229;
-        let t1232 = t61 * t1228;
-        let t1233 = t334 * t1229;
-        let t1234 = t61 * nu[11];
-        let t1235 = t8 * t1229;
-        let t1236 = t356 * t1228;
-        let t1237 = t353 * nu[11];
-        let t1238 = t63 * t1228;
-        let t1239 = t352 * t1229;
-        let t1240 = t60 * nu[11];
-        let t1241 = t334 * t1228;
-        let t1242 = t62 * t1229;
-        let t1243 = t356 * nu[11];
-        let t1244 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t1228;
-        let t1245 = t392 * nu[11];
-        let t1246 = t353 * t1229;
-        let t1247 = t64 * t1228;
-        let t1248 = t334 * nu[11] * t135.1;
-        let t1249 = t356 * nu[11] * t135.0;
-        let t1250 = t135.0
-            * (t1242 - t1243
-                + t357
-                    * (t60 * t1229 - ((t1232 + t63 * nu[11] + t64 * t1229))
-                        - t353 * t1228 - ((t1242 - t1243))));
-        let t1251 = t135.1
-            * (t1230 + t1244
-                + t357
-                    * (t1230 - ((t1230 + t1244))
-                        + nalgebra::convert::<f64, T>(0.0002999999999999999_f64) * t1228
-                        - nalgebra::convert::<f64, T>(0.0004257142857142857_f64)
-                            * t1229));
-        let t1252 = t135.0
-            * (t353 * nu[11] * t135.0 - t352 * nu[11] * t135.1
-                - t135.0 * (t1235 + t1237 - t357 * (t1233 + t1234 + (t1235 + t1237)))
-                + t135.1
-                    * (t1240 + t1241
-                        + t357
-                            * (t64 * nu[11] - ((t62 * nu[11] - t8 * t1228 + t1231))
-                                - t356 * t1229 - ((t1240 + t1241)))));
-        let t1253 = t135.1
-            * (t353 * nu[11] * t135.1 - t392 * nu[11] * t135.0
-                - t135.0
-                    * (t1231 - t1245
-                        + t357
-                            * (t1231 - ((t1231 - t1245))
-                                - nalgebra::convert::<f64, T>(0.00028714285714285756_f64)
-                                    * nu[11] - t387 * t1228))
-                + t135.1 * (t1236 - t1234 + t357 * (t1237 - t1238 - ((t1236 - t1234)))));
-        let t1254 = t135.0
-            * (t1232 - t1239
-                + t357
-                    * (t1230 + t1232 - ((t1232 - t1239))
-                        + nalgebra::convert::<f64, T>(0.0005871428571428575_f64)
-                            * t1229));
-        let t1255 = t135.1
-            * (t1246 - t1247
-                - t357
-                    * ((t1230 - t60 * t1228 - t61 * t1229) + t334 * nu[11] + t62 * t1228
-                        + (t1246 - t1247)));
-        (
-            t1224,
-            t1225,
-            t1226,
-            t1227,
-            t1228,
-            t1229,
-            t1230,
-            t1231,
-            t1232,
-            t1233,
-            t1234,
-            t1235,
-            t1236,
-            t1237,
-            t1238,
-            t1239,
-            t1240,
-            t1241,
-            t1242,
-            t1243,
-            t1244,
-            t1245,
-            t1246,
-            t1247,
-            t1248,
-            t1249,
-            t1250,
-            t1251,
-            t1252,
-            t1253,
-            t1254,
-            t1255,
         )
     };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 1)] = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1] - t1 * t394
-        - t4 * t408 - t12 * t462 - t21 * t565 - t28 * t698 - t37 * t850 - t45 * t1016
-        - t54 * t1199 - t57 * t1215;
-    out0[(0, 3)] = -(t1 * t396 + t4 * t410 + t12 * t464 + t21 * t567 + t28 * t700
-        + t37 * t852 + t45 * t1018);
-    out0[(0, 4)] = t4 * t414 + t12 * t472 + t21 * t578 + t28 * t709 + t37 * t860
-        + t45 * t1027;
-    out0[(0, 5)] = t12 * t483 + t21 * t584 + t28 * t715 + t37 * t866 + t45 * t1033;
-    out0[(0, 6)] = t21 * t593 + t28 * t721 + t37 * t872 + t45 * t1039;
-    out0[(0, 7)] = t28 * t733 + t37 * t878 + t45 * t1045;
-    out0[(0, 8)] = t37 * t881 + t45 * t1048;
-    out0[(0, 9)] = t45 * t1054;
-    out0[(0, 10)] = -(t54 * t1201 + t57 * t1217);
-    out0[(0, 11)] = -(t57 * t1220);
-    out0[(1, 0)] = nu[1]
-        * (t131.1 * t359 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t376
-            - t377);
-    out0[(1, 1)] = t1 * (t397 - t398) + t4 * (t416 + t417) + t446 - t447
-        + t12 * (t485 + t486) - t533 + t534 + t535 + t21 * (t595 + t596) + t650 + t651
-        - t652 + t28 * (t735 + t736) + t787 + t788 + t789 + t37 * (t883 + t884) + t937
-        + t938 - t939 + t45 * (t1056 + t1057) + t1112 - t1113 - t1114
-        + t54 * (t1202 - t1203) + t57 * (t1222 + t1223) - t1252 + t1253;
-    out0[(1, 3)] = t1 * (t400 - t398) + t4 * (t417 + t420) + t446 - t447
-        + t12 * (t486 + t490) - t533 + t534 + t535 + t21 * (t596 + t601) + t650 + t651
-        - t652 + t28 * (t736 + t742) + t787 + t788 + t789 + t37 * (t884 + t891) + t937
-        + t938 - t939 + t45 * (t1057 + t1065) + t1112 - t1113 - t1114;
-    out0[(1, 4)] = t4 * (t150 * t415 - t421) - t448 - t449 + t12 * (t161 * t473 - t491)
-        - t544 + t545 + t546 + t21 * (t186 * t579 - t602) + t669 + t670 - t671
-        + t28 * (t214 * t710 - t743) + t809 + t810 + t811 + t37 * (t252 * t861 - t892)
-        + t962 + t963 - t964 + t45 * (t288 * t1028 - t1066) + t1140 - t1141 - t1142;
-    out0[(1, 5)] = t12 * (t161 * t484 - t492) + t530 - t547 + t548
-        + t21 * (t186 * t585 - t603) + t679 + t680 - t681 + t28 * (t214 * t716 - t744)
-        + t823 + t824 + t825 + t37 * (t252 * t867 - t893) + t977 + t978 - t979
-        + t45 * (t288 * t1034 - t1067) + t1154 - t1155 - t1156;
-    out0[(1, 6)] = t21 * (t186 * t594 - t604) - t646 + t682 + t683
-        + t28 * (t214 * t722 - t745) - t833 + t834 + t835 + t37 * (t252 * t873 - t894)
-        + t991 + t992 - t993 + t45 * (t288 * t1040 - t1068) + t1169 - t1170 - t1171;
-    out0[(1, 7)] = t28 * (t214 * t734 - t746) + t783 + t836 + t837
-        + t37 * (t252 * t879 - t895) + t1001 + t1002 - t1003
-        + t45 * (t288 * t1046 - t1069) + t1183 - t1184 - t1185;
-    out0[(1, 8)] = t37 * (t252 * t882 - t896) - t933 + t1004 + t1005
-        + t45 * (t288 * t1049 - t1070) + t1193 - t1194 - t1195;
-    out0[(1, 9)] = t45 * (t288 * t1055 - t1071) - t1108 + t1196 - t1197;
-    out0[(1, 10)] = t54 * (t1205 - t1203) + t57 * (t1223 + t1226) - t1252 + t1253;
-    out0[(1, 11)] = t57 * (t1227 + t328 * t1221) - t1254 + t1255;
-    out0[(2, 4)] = t4 * t413 + t12 * t471 + t21 * t577 + t28 * t708 + t37 * t859
-        + t45 * t1026;
-    out0[(2, 5)] = t12 * t482 + t21 * t583 + t28 * t714 + t37 * t865 + t45 * t1032;
-    out0[(2, 6)] = t21 * t592 + t28 * t720 + t37 * t871 + t45 * t1038;
-    out0[(2, 7)] = t28 * t732 + t37 * t877 + t45 * t1044;
-    out0[(2, 8)] = t37 * t880 + t45 * t1047;
-    out0[(2, 9)] = t45 * t1053;
-    out0[(2, 11)] = t57 * t1219;
-    out0[(3, 0)] = nu[1] * (t376 - t377);
-    out0[(3, 1)] = t1 * (t397 - t399) + t4 * (t416 + t418) + t446 - t447
-        + t12 * (t485 + t487) - t533 + t534 + t535 + t21 * (t595 + t597) + t650 + t651
-        - t652 + t28 * (t735 + t737) + t787 + t788 + t789 + t37 * (t883 + t885) + t937
-        + t938 - t939 + t45 * (t1056 + t1058) + t1112 - t1113 - t1114;
-    out0[(3, 3)] = t1 * (t400 - t399) + t4 * (t418 + t420) + t446 - t447
-        + t12 * (t487 + t490) - t533 + t534 + t535 + t21 * (t597 + t601) + t650 + t651
-        - t652 + t28 * (t737 + t742) + t787 + t788 + t789 + t37 * (t885 + t891) + t937
-        + t938 - t939 + t45 * (t1058 + t1065) + t1112 - t1113 - t1114;
-    out0[(3, 4)] = t4 * (t147 * t415 - t421) - t448 - t449 + t12 * (t164 * t473 - t491)
-        - t544 + t545 + t546 + t21 * (t188 * t579 - t602) + t669 + t670 - t671
-        + t28 * (t218 * t710 - t743) + t809 + t810 + t811 + t37 * (t254 * t861 - t892)
-        + t962 + t963 - t964 + t45 * (t290 * t1028 - t1066) + t1140 - t1141 - t1142;
-    out0[(3, 5)] = t12 * (t164 * t484 - t492) + t530 - t547 + t548
-        + t21 * (t188 * t585 - t603) + t679 + t680 - t681 + t28 * (t218 * t716 - t744)
-        + t823 + t824 + t825 + t37 * (t254 * t867 - t893) + t977 + t978 - t979
-        + t45 * (t290 * t1034 - t1067) + t1154 - t1155 - t1156;
-    out0[(3, 6)] = t21 * (t188 * t594 - t604) - t646 + t682 + t683
-        + t28 * (t218 * t722 - t745) - t833 + t834 + t835 + t37 * (t254 * t873 - t894)
-        + t991 + t992 - t993 + t45 * (t290 * t1040 - t1068) + t1169 - t1170 - t1171;
-    out0[(3, 7)] = t28 * (t218 * t734 - t746) + t783 + t836 + t837
-        + t37 * (t254 * t879 - t895) + t1001 + t1002 - t1003
-        + t45 * (t290 * t1046 - t1069) + t1183 - t1184 - t1185;
-    out0[(3, 8)] = t37 * (t254 * t882 - t896) - t933 + t1004 + t1005
-        + t45 * (t290 * t1049 - t1070) + t1193 - t1194 - t1195;
-    out0[(3, 9)] = t45 * (t290 * t1055 - t1071) - t1108 + t1196 - t1197;
-    out0[(4, 0)] = nu[1] * t67.0 * (t68.1 * t375 - t68.0 * t374);
-    out0[(4, 1)] = t4 * (t419 - t67.1 * t151 * t408) - t442 + t443 - t444 - t445
-        + t12 * (t488 - t67.1 * t165 * t462) + t536 + t537
-        + t21 * (t598 - t67.1 * t189 * t565) + t653 - t654 - t655
-        + t28 * (t738 - t67.1 * t219 * t698) + t790 + t791 - t792
-        + t37 * (t886 - t67.1 * t255 * t850) + t940 - t941 - t942
-        + t45 * (t1059 - t67.1 * t291 * t1016) + t1115 - t1116 + t1117;
-    out0[(4, 3)] = t4 * (t419 - t67.1 * t151 * t410) - t442 + t443 - t444 - t445
-        + t12 * (t488 - t67.1 * t165 * t464) + t536 + t537
-        + t21 * (t598 - t67.1 * t189 * t567) + t653 - t654 - t655
-        + t28 * (t738 - t67.1 * t219 * t700) + t790 + t791 - t792
-        + t37 * (t886 - t67.1 * t255 * t852) + t940 - t941 - t942
-        + t45 * (t1059 - t67.1 * t291 * t1018) + t1115 - t1116 + t1117;
-    out0[(4, 4)] = t4
-        * (t67.1 * t151 * t414 + t67.0 * t151 * t415
-            - (t67.0 * t148 + t67.1 * t147) * t413) - t428 + t430
-        + t357 * (t431 - t432 - ((t430 - t428)))
-        + t12 * (t67.1 * t165 * t472 + t67.0 * t165 * t473 - t166 * t471) + t74.0 * t542
-        + t74.1 * t543 + t21 * (t67.1 * t189 * t578 + t67.0 * t189 * t579 - t190 * t577)
-        + t74.0 * t84.1 * t666 - t74.0 * t84.0 * t667 - t74.1 * t668
-        + t28 * (t67.1 * t219 * t709 + t67.0 * t219 * t710 - t220 * t708) + t105 * t806
-        + t106 * t807 - t74.0 * t84.0 * t808
-        + t37 * (t67.1 * t255 * t860 + t67.0 * t255 * t861 - t256 * t859) + t114 * t959
-        - t115 * t960 - t106 * t961
-        + t45 * (t67.1 * t291 * t1027 + t67.0 * t291 * t1028 - t292 * t1026)
-        + t124 * t1137 - t125 * t1138 + t115 * t1139;
-    out0[(4, 5)] = t12 * (t67.1 * t165 * t483 + t67.0 * t165 * t484 - t166 * t482)
-        + t74.0 * t516 + t74.1 * t519
-        + t21 * (t67.1 * t189 * t584 + t67.0 * t189 * t585 - t190 * t583)
-        + t74.0 * t84.1 * t676 - t74.0 * t84.0 * t677 - t74.1 * t678
-        + t28 * (t67.1 * t219 * t715 + t67.0 * t219 * t716 - t220 * t714) + t105 * t820
-        + t106 * t821 - t74.0 * t84.0 * t822
-        + t37 * (t67.1 * t255 * t866 + t67.0 * t255 * t867 - t256 * t865) + t114 * t974
-        - t115 * t975 - t106 * t976
-        + t45 * (t67.1 * t291 * t1033 + t67.0 * t291 * t1034 - t292 * t1032)
-        + t124 * t1151 - t125 * t1152 + t115 * t1153;
-    out0[(4, 6)] = t21 * (t67.1 * t189 * t593 + t67.0 * t189 * t594 - t190 * t592) - t665
-        + t74.0 * t84.1 * t632 - t74.0 * t84.0 * t635
-        + t28 * (t67.1 * t219 * t721 + t67.0 * t219 * t722 - t220 * t720) - t105 * t830
-        + t106 * t831 - t74.0 * t84.0 * t832
-        + t37 * (t67.1 * t255 * t872 + t67.0 * t255 * t873 - t256 * t871) + t114 * t988
-        - t115 * t989 - t106 * t990
-        + t45 * (t67.1 * t291 * t1039 + t67.0 * t291 * t1040 - t292 * t1038)
-        + t124 * t1166 - t125 * t1167 + t115 * t1168;
-    out0[(4, 7)] = t28 * (t67.1 * t219 * t733 + t67.0 * t219 * t734 - t220 * t732) - t805
-        + t105 * t770 + t106 * t773
-        + t37 * (t67.1 * t255 * t878 + t67.0 * t255 * t879 - t256 * t877) + t114 * t998
-        - t115 * t999 - t106 * t1000
-        + t45 * (t67.1 * t291 * t1045 + t67.0 * t291 * t1046 - t292 * t1044)
-        + t124 * t1180 - t125 * t1181 + t115 * t1182;
-    out0[(4, 8)] = t37 * (t67.1 * t255 * t881 + t67.0 * t255 * t882 - t256 * t880) - t958
-        + t114 * t920 - t115 * t923
-        + t45 * (t67.1 * t291 * t1048 + t67.0 * t291 * t1049 - t292 * t1047)
-        + t124 * t1190 - t125 * t1191 + t115 * t1192;
-    out0[(4, 9)] = t45 * (t67.1 * t291 * t1054 + t67.0 * t291 * t1055 - t292 * t1053)
-        + t1136 + t124 * t1095 - t125 * t1098;
-    out0[(5, 0)] = nu[1]
-        * (t67.1 * t373 - t67.0 * t68.1 * (t74.1 * t372 + t74.0 * t371));
-    out0[(5, 1)] = t12 * (t489 - t173 * t462) - t525 - t526 - t527 - t528 + t529 + t530
-        + t21 * (t599 - t194 * t565) + t656 + t657 + t28 * (t739 - t224 * t698) + t793
-        - t794 + t795 + t37 * (t887 - t260 * t850) + t943 + t944 + t945
-        + t45 * (t1060 - t296 * t1016) + t1118 + t1119 - t1120;
-    out0[(5, 3)] = t12 * (t489 - t173 * t464) - t525 - t526 - t527 - t528 + t529 + t530
-        + t21 * (t599 - t194 * t567) + t656 + t657 + t28 * (t739 - t224 * t700) + t793
-        - t794 + t795 + t37 * (t887 - t260 * t852) + t943 + t944 + t945
-        + t45 * (t1060 - t296 * t1018) + t1118 + t1119 - t1120;
-    out0[(5, 4)] = t12 * (t173 * t472 + t174 * t473 + t175 * t471) - t538 + t539 + t540
-        + t541 + t21 * (t194 * t578 + t195 * t579 + t196 * t577) + t84.0 * t666
-        + t84.1 * t667 + t28 * (t224 * t709 + t225 * t710 + t226 * t708)
-        + t84.0 * t98.1 * t806 - t84.0 * t98.0 * t807 + t84.1 * t808
-        + t37 * (t260 * t860 + t261 * t861 + t262 * t859) + t116 * t959 + t117 * t960
-        + t84.0 * t98.0 * t961 + t45 * (t296 * t1027 + t297 * t1028 + t298 * t1026)
-        + t126 * t1137 + t127 * t1138 - t117 * t1139;
-    out0[(5, 5)] = t12 * (t173 * t483 + t174 * t484 + t175 * t482) - t500 + t502 + t522
-        + t21 * (t194 * t584 + t195 * t585 + t196 * t583) + t84.0 * t676 + t84.1 * t677
-        + t28 * (t224 * t715 + t225 * t716 + t226 * t714) + t84.0 * t98.1 * t820
-        - t84.0 * t98.0 * t821 + t84.1 * t822
-        + t37 * (t260 * t866 + t261 * t867 + t262 * t865) + t116 * t974 + t117 * t975
-        + t84.0 * t98.0 * t976 + t45 * (t296 * t1033 + t297 * t1034 + t298 * t1032)
-        + t126 * t1151 + t127 * t1152 - t117 * t1153;
-    out0[(5, 6)] = t21 * (t194 * t593 + t195 * t594 + t196 * t592) + t84.0 * t632
-        + t84.1 * t635 + t28 * (t224 * t721 + t225 * t722 + t226 * t720)
-        - t84.0 * t98.1 * t830 - t84.0 * t98.0 * t831 + t84.1 * t832
-        + t37 * (t260 * t872 + t261 * t873 + t262 * t871) + t116 * t988 + t117 * t989
-        + t84.0 * t98.0 * t990 + t45 * (t296 * t1039 + t297 * t1040 + t298 * t1038)
-        + t126 * t1166 + t127 * t1167 - t117 * t1168;
-    out0[(5, 7)] = t28 * (t224 * t733 + t225 * t734 + t226 * t732) + t819
-        + t84.0 * t98.1 * t770 - t84.0 * t98.0 * t773
-        + t37 * (t260 * t878 + t261 * t879 + t262 * t877) + t116 * t998 + t117 * t999
-        + t84.0 * t98.0 * t1000 + t45 * (t296 * t1045 + t297 * t1046 + t298 * t1044)
-        + t126 * t1180 + t127 * t1181 - t117 * t1182;
-    out0[(5, 8)] = t37 * (t260 * t881 + t261 * t882 + t262 * t880) + t973 + t116 * t920
-        + t117 * t923 + t45 * (t296 * t1048 + t297 * t1049 + t298 * t1047) + t126 * t1190
-        + t127 * t1191 - t117 * t1192;
-    out0[(5, 9)] = t45 * (t296 * t1054 + t297 * t1055 + t298 * t1053) - t1150
-        + t126 * t1095 + t127 * t1098;
-    out0[(6, 0)] = nu[1]
-        * (t67.0 * (t68.0 * t370 - t68.1 * t74.1 * t378) - t67.1 * t74.0 * t378);
-    out0[(6, 1)] = t642 - t21 * (t203 * t565 + t600) - t641 - t643 + t644 + t645 - t646
-        - t28 * (t230 * t698 + t740) - t796 - t797 - t37 * (t266 * t850 + t888) - t946
-        + t947 + t948 - t45 * (t302 * t1016 + t1061) + t1121 + t1122 - t1123;
-    out0[(6, 3)] = t642 - t21 * (t600 + t203 * t567) - t641 - t643 + t644 + t645 - t646
-        - t28 * (t740 + t230 * t700) - t796 - t797 - t37 * (t888 + t266 * t852) - t946
-        + t947 + t948 - t45 * (t1061 + t302 * t1018) + t1121 + t1122 - t1123;
-    out0[(6, 4)] = t21 * (t203 * t578 - t204 * t579 + t205 * t577) - t660 - t661 + t662
-        + t663 - t664 - t665 + t28 * (t230 * t709 - t231 * t710 + t232 * t708)
-        - t98.0 * t806 - t98.1 * t807 + t37 * (t266 * t860 - t267 * t861 + t268 * t859)
-        - t98.0 * t107.1 * t959 + t98.0 * t107.0 * t960 + t98.1 * t961
-        + t45 * (t302 * t1027 - t303 * t1028 + t304 * t1026) + t128 * t1137
-        + t129 * t1138 - t98.0 * t107.0 * t1139;
-    out0[(6, 5)] = t21 * (t203 * t584 - t204 * t585 + t205 * t583) - t672 - t673 + t674
-        + t675 + t28 * (t230 * t715 - t231 * t716 + t232 * t714) - t98.0 * t820
-        - t98.1 * t821 + t37 * (t266 * t866 - t267 * t867 + t268 * t865)
-        - t98.0 * t107.1 * t974 + t98.0 * t107.0 * t975 + t98.1 * t976
-        + t45 * (t302 * t1033 - t303 * t1034 + t304 * t1032) + t128 * t1151
-        + t129 * t1152 - t98.0 * t107.0 * t1153;
-    out0[(6, 6)] = t21 * (t203 * t593 - t204 * t594 + t205 * t592) - t616 - t618 + t638
-        + t28 * (t230 * t721 - t231 * t722 + t232 * t720) + t98.0 * t830 - t98.1 * t831
-        + t37 * (t266 * t872 - t267 * t873 + t268 * t871) - t98.0 * t107.1 * t988
-        + t98.0 * t107.0 * t989 + t98.1 * t990
-        + t45 * (t302 * t1039 - t303 * t1040 + t304 * t1038) + t128 * t1166
-        + t129 * t1167 - t98.0 * t107.0 * t1168;
-    out0[(6, 7)] = t28 * (t230 * t733 - t231 * t734 + t232 * t732) - t98.0 * t770
-        - t98.1 * t773 + t37 * (t266 * t878 - t267 * t879 + t268 * t877)
-        - t98.0 * t107.1 * t998 + t98.0 * t107.0 * t999 + t98.1 * t1000
-        + t45 * (t302 * t1045 - t303 * t1046 + t304 * t1044) + t128 * t1180
-        + t129 * t1181 - t98.0 * t107.0 * t1182;
-    out0[(6, 8)] = t37 * (t266 * t881 - t267 * t882 + t268 * t880) + t987
-        - t98.0 * t107.1 * t920 + t98.0 * t107.0 * t923
-        + t45 * (t302 * t1048 - t303 * t1049 + t304 * t1047) + t128 * t1190
-        + t129 * t1191 - t98.0 * t107.0 * t1192;
-    out0[(6, 9)] = t45 * (t302 * t1054 - t303 * t1055 + t304 * t1053) - t1165
-        + t128 * t1095 + t129 * t1098;
-    out0[(7, 0)] = nu[1]
-        * (t67.1 * (t74.1 * t367 - t74.0 * t84.1 * t379)
-            - t67.0
-                * (t68.1 * (t74.1 * t84.1 * t379 + t74.0 * t367)
-                    + t68.0 * t84.0 * t379));
-    out0[(7, 1)] = t28 * (t741 - t239 * t698) - t778 + t779 + t780 + t781 + t782 + t783
-        + t37 * (t889 - t272 * t850) + t949 + t950 + t45 * (t1062 - t308 * t1016) + t1124
-        - t1125 - t1126;
-    out0[(7, 3)] = t28 * (t741 - t239 * t700) - t778 + t779 + t780 + t781 + t782 + t783
-        + t37 * (t889 - t272 * t852) + t949 + t950 + t45 * (t1062 - t308 * t1018) + t1124
-        - t1125 - t1126;
-    out0[(7, 4)] = t28 * (t239 * t709 + t240 * t710 + t241 * t708) - t800 + t801 - t802
-        + t803 + t804 - t805 + t37 * (t272 * t860 + t273 * t861 + t274 * t859)
-        + t107.0 * t959 + t107.1 * t960
-        + t45 * (t308 * t1027 + t309 * t1028 + t310 * t1026) + t107.0 * t121.1 * t1137
-        - t107.0 * t121.0 * t1138 - t107.1 * t1139;
-    out0[(7, 5)] = t28 * (t239 * t715 + t240 * t716 + t241 * t714) - t814 - t815 - t816
-        + t817 - t818 + t819 + t37 * (t272 * t866 + t273 * t867 + t274 * t865)
-        + t107.0 * t974 + t107.1 * t975
-        + t45 * (t308 * t1033 + t309 * t1034 + t310 * t1032) + t107.0 * t121.1 * t1151
-        - t107.0 * t121.0 * t1152 - t107.1 * t1153;
-    out0[(7, 6)] = t28 * (t239 * t721 + t240 * t722 + t241 * t720) + t826 + t827 - t828
-        - t829 + t37 * (t272 * t872 + t273 * t873 + t274 * t871) + t107.0 * t988
-        + t107.1 * t989 + t45 * (t308 * t1039 + t309 * t1040 + t310 * t1038)
-        + t107.0 * t121.1 * t1166 - t107.0 * t121.0 * t1167 - t107.1 * t1168;
-    out0[(7, 7)] = t28 * (t239 * t733 + t240 * t734 + t241 * t732) - t754 - t756 + t776
-        + t37 * (t272 * t878 + t273 * t879 + t274 * t877) + t107.0 * t998 + t107.1 * t999
-        + t45 * (t308 * t1045 + t309 * t1046 + t310 * t1044) + t107.0 * t121.1 * t1180
-        - t107.0 * t121.0 * t1181 - t107.1 * t1182;
-    out0[(7, 8)] = t37 * (t272 * t881 + t273 * t882 + t274 * t880) + t107.0 * t920
-        + t107.1 * t923 + t45 * (t308 * t1048 + t309 * t1049 + t310 * t1047)
-        + t107.0 * t121.1 * t1190 - t107.0 * t121.0 * t1191 - t107.1 * t1192;
-    out0[(7, 9)] = t45 * (t308 * t1054 + t309 * t1055 + t310 * t1053) - t1179
-        + t107.0 * t121.1 * t1095 - t107.0 * t121.0 * t1098;
-    out0[(8, 0)] = nu[1]
-        * (t67.0
-            * (t68.1 * (t74.1 * t381 - t74.0 * t98.0 * t380)
-                + t68.0 * (t84.0 * t98.1 * t380 + t84.1 * t364))
-            + t67.1 * (t74.0 * t381 + t74.1 * t98.0 * t380));
-    out0[(8, 1)] = t931 - t37 * (t275 * t850 + t890) - t928 - t929 - t930 + t932 - t933
-        - t45 * (t311 * t1016 + t1063) + t1127 + t1128;
-    out0[(8, 3)] = t931 - t37 * (t890 + t275 * t852) - t928 - t929 - t930 + t932 - t933
-        - t45 * (t1063 + t311 * t1018) + t1127 + t1128;
-    out0[(8, 4)] = t37 * (t275 * t860 - t276 * t861 + t277 * t859) - t953 - t954 - t955
-        + t956 - t957 - t958 + t45 * (t311 * t1027 - t312 * t1028 + t313 * t1026)
-        + t121.0 * t1137 + t121.1 * t1138;
-    out0[(8, 5)] = t37 * (t275 * t866 - t276 * t867 + t277 * t865) - t968 - t969 + t970
-        + t971 + t972 + t973 + t45 * (t311 * t1033 - t312 * t1034 + t313 * t1032)
-        + t121.0 * t1151 + t121.1 * t1152;
-    out0[(8, 6)] = t37 * (t275 * t872 - t276 * t873 + t277 * t871) - t982 - t983 - t984
-        - t985 + t986 + t987 + t45 * (t311 * t1039 - t312 * t1040 + t313 * t1038)
-        + t121.0 * t1166 + t121.1 * t1167;
-    out0[(8, 7)] = t37 * (t275 * t878 - t276 * t879 + t277 * t877) - t994 + t995 + t996
-        + t997 + t45 * (t311 * t1045 - t312 * t1046 + t313 * t1044) + t121.0 * t1180
-        + t121.1 * t1181;
-    out0[(8, 8)] = t37 * (t275 * t881 - t276 * t882 + t277 * t880) - t904 + t906 + t926
-        + t45 * (t311 * t1048 - t312 * t1049 + t313 * t1047) + t121.0 * t1190
-        + t121.1 * t1191;
-    out0[(8, 9)] = t45 * (t311 * t1054 - t312 * t1055 + t313 * t1053) + t121.0 * t1095
-        + t121.1 * t1098;
-    out0[(9, 0)] = nu[1]
-        * (t67.0
-            * (t68.1 * (t74.1 * t385 - t74.0 * t384)
-                + t68.0 * (t84.0 * t383 + t84.1 * t107.0 * t382))
-            + t67.1 * (t74.0 * t385 + t74.1 * t384));
-    out0[(9, 1)] = t45 * (t1064 - t317 * t1016) - t1103 - t1104 - t1105 + t1106 - t1107
-        - t1108;
-    out0[(9, 3)] = t45 * (t1064 - t317 * t1018) - t1103 - t1104 - t1105 + t1106 - t1107
-        - t1108;
-    out0[(9, 4)] = t45 * (t317 * t1027 + t318 * t1028 + t319 * t1026) - t1131 - t1132
-        - t1133 + t1134 - t1135 + t1136;
-    out0[(9, 5)] = t45 * (t317 * t1033 + t318 * t1034 + t319 * t1032) - t1145 - t1146
-        - t1147 + t1148 + t1149 - t1150;
-    out0[(9, 6)] = t45 * (t317 * t1039 + t318 * t1040 + t319 * t1038) - t1160 - t1161
-        - t1162 + t1163 + t1164 - t1165;
-    out0[(9, 7)] = t45 * (t317 * t1045 + t318 * t1046 + t319 * t1044) - t1174 + t1175
-        + t1176 + t1177 - t1178 - t1179;
-    out0[(9, 8)] = t45 * (t317 * t1048 + t318 * t1049 + t319 * t1047) - t1186 + t1187
-        + t1188 + t1189;
-    out0[(9, 9)] = t45 * (t317 * t1054 + t318 * t1055 + t319 * t1053) - t1079 + t1081
-        + t1101;
-    out0[(10, 0)] = nu[1] * t131.1 * t359;
-    out0[(10, 1)] = t54 * (t1202 - t1204) + t57 * (t1222 + t1224) - t1252 + t1253;
-    out0[(10, 10)] = t54 * (t1205 - t1204) + t57 * (t1224 + t1226) - t1252 + t1253;
-    out0[(10, 11)] = t57 * (t1227 + t330 * t1221) - t1254 + t1255;
-    out0[(11, 0)] = nu[1] * t131.0
-        * (t358 * t135.1
-            - nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t135.0);
-    out0[(11, 1)] = t57 * (t1225 - t131.1 * t332 * t1215) - t1248 - t1249 - t1250
-        + t1251;
-    out0[(11, 10)] = t57 * (t1225 - t131.1 * t332 * t1217) - t1248 - t1249 - t1250
-        + t1251;
-    out0[(11, 11)] = t57
-        * (t131.0 * t332 * t1221 - t131.1 * t332 * t1220
-            - (t131.0 * t326 + t131.1 * t331) * t1219) - t1233 - t1238
-        + t357 * (t1235 + t1236 + (t1233 + t1238));
+    out0[(0, 1)] = -(t95 * t655);
+    out0[(0, 3)] = t658;
+    out0[(0, 4)] = t668;
+    out0[(0, 5)] = t681;
+    out0[(0, 6)] = t701;
+    out0[(0, 7)] = t727;
+    out0[(0, 8)] = t759;
+    out0[(0, 9)] = t793;
+    out0[(0, 10)] = -t797;
+    out0[(0, 11)] = -t804;
+    out0[(1, 0)] = t256 * t655 - t302 - t459
+        + nu[1]
+            * (t100 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t201 - t202);
+    out0[(1, 1)] = t95
+        * (t307 - t306 - nalgebra::convert::<f64, T>(0.04_f64) * nu[10] * t24.0 * t98
+            + t7 * t24.1 * t305 + t446 - t452
+            + nalgebra::convert::<f64, T>(0.3_f64) * t458
+            - nalgebra::convert::<f64, T>(0.124_f64)
+                * (t24.1 * t305 - nu[10] * t24.0 * t98 - t454 + t455 - t456 - t457));
+    out0[(1, 3)] = t659;
+    out0[(1, 4)] = t669;
+    out0[(1, 5)] = t682;
+    out0[(1, 6)] = t702;
+    out0[(1, 7)] = t728;
+    out0[(1, 8)] = t760;
+    out0[(1, 9)] = t794;
+    out0[(1, 10)] = t798;
+    out0[(1, 11)] = t805;
+    out0[(2, 4)] = -((t664 + t665));
+    out0[(2, 5)] = -((t678 - t464));
+    out0[(2, 6)] = -((t697 - t698));
+    out0[(2, 7)] = -((t723 - t724));
+    out0[(2, 8)] = -((t755 - t756));
+    out0[(2, 9)] = -((t789 - t790));
+    out0[(2, 11)] = -((t304 - t800));
+    out0[(3, 0)] = nu[3] * t11.0 * t200 - t11.1 * t442 - nu[3] * t11.1 * t199
+        - t11.0 * t451 - t658;
+    out0[(3, 1)] = t446 - t452 + t10 * t458 - t659;
+    out0[(3, 3)] = t460;
+    out0[(3, 4)] = -t667;
+    out0[(3, 5)] = -t680;
+    out0[(3, 6)] = -t700;
+    out0[(3, 7)] = -t726;
+    out0[(3, 8)] = -t758;
+    out0[(3, 9)] = -t792;
+    out0[(4, 0)] = t11.1 * t477 - nu[3] * t11.0 * t203 - t668;
+    out0[(4, 1)] = t10 * nu[3] * t11.1 * t203 - t453 + t10 * t11.0 * t477 - t669;
+    out0[(4, 2)] = t664 - t451 + t665;
+    out0[(4, 3)] = t662 - t453 + t663;
+    out0[(4, 4)] = t95 * (t418 + t444 - ((t420 - t419 + t421 - t422 - t423)));
+    out0[(4, 5)] = t676;
+    out0[(4, 6)] = t694;
+    out0[(4, 7)] = t720;
+    out0[(4, 8)] = t752;
+    out0[(4, 9)] = t786;
+    out0[(5, 0)] = nu[3] * t11.0 * t12.1 * t204 + nu[4] * t11.1 * t12.0 * t204
+        + t11.1 * t12.1 * t478 - nu[3] * t11.1 * t185 - t11.0 * t441 - t681;
+    out0[(5, 1)] = t10
+        * (nu[4] * t11.0 * t12.0 * t204 - nu[3] * t11.1 * t12.1 * t204
+            + t11.0 * t12.1 * t478 - nu[3] * t11.0 * t185 + t11.1 * t441) - t479 - t682;
+    out0[(5, 2)] = nu[4] * t12.1 * t204 - t464 - t12.0 * t478 + t678;
+    out0[(5, 3)] = t677 - t463 - t479;
+    out0[(5, 4)] = t431 + t432 + t433 - t434 + t14 * t478 - t676;
+    out0[(5, 5)] = t95 * t413;
+    out0[(5, 6)] = t691;
+    out0[(5, 7)] = t717;
+    out0[(5, 8)] = t749;
+    out0[(5, 9)] = t783;
+    out0[(6, 0)] = t11.1 * t482 - nu[3] * t11.0 * t207 + nu[3] * t11.1 * t15.0 * t205
+        + nu[5] * t11.0 * t15.1 * t205 - t11.0 * t15.0 * t480 - t701;
+    out0[(6, 1)] = t10
+        * (nu[3] * t11.1 * t207 + t11.0 * t482 + nu[3] * t11.0 * t15.0 * t205
+            - nu[5] * t11.1 * t15.1 * t205 + t11.1 * t15.0 * t480) - t483 - t702;
+    out0[(6, 2)] = t697
+        - ((nu[5] * t12.0 * t15.0 * t205 - nu[4] * t12.1 * t15.1 * t205
+            + t12.0 * t15.1 * t480 + nu[4] * t12.0 * t167 - t12.1 * t409)) - t698;
+    out0[(6, 3)] = t695 - t483 - t696;
+    out0[(6, 4)] = nu[5] * t15.1 * t165 - t15.0 * t399 + nu[5] * t15.0 * t206
+        - t15.1 * t481 + t13 * nu[5] * t15.0 * t205 + t14 * t15.1 * t480 - t694;
+    out0[(6, 5)] = t395 - t396 - t397 + t398 - t691;
+    out0[(6, 6)] = t95 * t376;
+    out0[(6, 7)] = -t711;
+    out0[(6, 8)] = -t743;
+    out0[(6, 9)] = -t777;
+    out0[(7, 0)] = nu[3] * t11.0 * t215 + t11.1 * t497 - nu[3] * t11.1 * t214
+        - t11.0 * t496 - t727;
+    out0[(7, 1)] = t10
+        * (t11.0 * t497 - nu[3] * t11.1 * t215 - nu[3] * t11.0 * t214 + t11.1 * t496)
+        - t498 - t728;
+    out0[(7, 2)] = t723
+        - ((t12.0 * t495 - nu[4] * t12.1 * t213 - nu[4] * t12.0 * t18.0 * t208
+            + nu[6] * t12.1 * t18.1 * t208 - t12.1 * t18.0 * t484)) - t724;
+    out0[(7, 3)] = t721 - t498 - t722;
+    out0[(7, 4)] = nu[5] * t15.1 * t211 + t15.0 * t493 - nu[5] * t15.0 * t212
+        + t15.1 * t494 + t14 * t495 - t720;
+    out0[(7, 5)] = t485 + t489 + t490 - t491 + t492 - t717;
+    out0[(7, 6)] = t715 - t373 - t486;
+    out0[(7, 7)] = t467;
+    out0[(7, 8)] = t736;
+    out0[(7, 9)] = t770;
+    out0[(8, 0)] = t11.1 * t518 - nu[3] * t11.0 * t225 - nu[3] * t11.1 * t224
+        - t11.0 * t517 - t759;
+    out0[(8, 1)] = t10
+        * (nu[3] * t11.1 * t225 + t11.0 * t518 - nu[3] * t11.0 * t224 + t11.1 * t517)
+        - t519 - t760;
+    out0[(8, 2)] = t755
+        - ((nu[4] * t12.1 * t223 + t12.0 * t516 + nu[4] * t12.0 * t221 - t12.1 * t514))
+        - t756;
+    out0[(8, 3)] = t753 - t519 - t754;
+    out0[(8, 4)] = nu[5] * t15.1 * t219 + t15.0 * t512 - nu[5] * t15.0 * t222
+        - t15.1 * t515 + t14 * t516 - t752;
+    out0[(8, 5)] = t501 - t502 + t508 + t509 - t510 + t511 - t749;
+    out0[(8, 6)] = t504 - t500 - t503 + t505 + t747;
+    out0[(8, 7)] = t341 + t342 - t343 - t344 - t736;
+    out0[(8, 8)] = t95 * t326;
+    out0[(8, 9)] = t766;
+    out0[(9, 0)] = t11.1 * t545 - nu[3] * t11.0 * t240 - nu[3] * t11.1 * t239
+        - t11.0 * t544 - t793;
+    out0[(9, 1)] = t10
+        * (nu[3] * t11.1 * t240 + t11.0 * t545 - nu[3] * t11.0 * t239 + t11.1 * t544)
+        - t546 - t794;
+    out0[(9, 2)] = t789
+        - ((nu[4] * t12.1 * t238 + t12.0 * t543 + nu[4] * t12.0 * t236 - t12.1 * t541))
+        - t790;
+    out0[(9, 3)] = t787 - t546 - t788;
+    out0[(9, 4)] = nu[5] * t15.1 * t234 + t15.0 * t539 - nu[5] * t15.0 * t237
+        - t15.1 * t542 + t14 * t543 - t786;
+    out0[(9, 5)] = t529 + t535 + t536 - t537 + t538 - t783;
+    out0[(9, 6)] = t531 - t528 - t530 - t532 + t781;
+    out0[(9, 7)] = t521 + t522 + t523 - t524 - t770;
+    out0[(9, 8)] = t315 - t314 - t766;
+    out0[(10, 0)] = t797 - nu[10] * t24.1 * t98 - t24.0 * t305;
+    out0[(10, 1)] = t307 - t306 - t23 * t24.1 * t305
+        + nalgebra::convert::<f64, T>(0.041999999999999996_f64) * nu[10] * t24.0 * t98
+        - t798;
+    out0[(10, 10)] = t473;
+    out0[(10, 11)] = t803;
+    out0[(11, 0)] = t804 - nu[10] * t24.0 * t242 - t24.1 * t547;
+    out0[(11, 1)] = t23 * t24.0 * t547 - t472 - t23 * nu[10] * t24.1 * t242 - t805;
+    out0[(11, 2)] = t304 - t305 - t800;
+    out0[(11, 10)] = -(t472 + t803);
     out0
 }
 ///  Gbar(q) = S^T G, 12.
@@ -11378,54 +7939,38 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t28,
         t29,
         t30,
-        t31,
-        t32,
-        t33,
-        t34,
-        t35,
-        t36,
-        t37,
-        t38,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.0078_f64);
-        let t1 = nalgebra::convert::<f64, T>(4.97_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.0039_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.0021_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.0281_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t12 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.0393_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.0372_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t21 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.0532_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.1045_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.0283_f64);
-        let t28 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.0119_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.0416_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.0021_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.004_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.0294_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.0023_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t37 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t38 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t0 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.0001_f64);
+        let t2 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t3 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t4 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t6 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t9 = nalgebra::convert::<f64, T>(1.05_f64);
+        let t10 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t12 = crate::trig::sin_cos(q[4]);
+        let t13 = crate::trig::sin_cos(q[5]);
+        let t14 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t16 = crate::trig::sin_cos(q[6]);
+        let t17 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t19 = crate::trig::sin_cos(q[7]);
+        let t20 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t21 = crate::trig::sin_cos(q[8]);
+        let t22 = crate::trig::sin_cos(q[9]);
+        let t23 = crate::trig::sin_cos(q[10]);
+        let t24 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t25 = crate::trig::sin_cos(q[11]);
+        let t26 = crate::trig::sin_cos(q[12]);
+        let t27 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t28 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t30 = crate::trig::sin_cos(q[2]);
         (
             t0,
             t1,
@@ -11458,17 +8003,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t28,
             t29,
             t30,
-            t31,
-            t32,
-            t33,
-            t34,
-            t35,
-            t36,
-            t37,
-            t38,
         )
     };
     let (
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
+        t36,
+        t37,
+        t38,
         t39,
         t40,
         t41,
@@ -11492,63 +8037,47 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t59,
         t60,
         t61,
-        t62,
-        t63,
-        t64,
-        t65,
-        t66,
-        t67,
-        t68,
-        t69,
-        t70,
-        t71,
-        t72,
-        t73,
-        t74,
-        t75,
-        t76,
-        t77,
     ) = {
-        let t39 = nalgebra::convert::<f64, T>(0.0141_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.0012_f64);
-        let t42 = nalgebra::convert::<f64, T>(0.004_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t45 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.005267918088737202_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0021573378839590445_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.016099998100682595_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.01_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.0012_f64);
-        let t57 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64);
-        let t63 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.9430000000000001_f64);
-        let t67 = crate::trig::sin_cos(q[4]);
-        let t68 = crate::trig::sin_cos(q[5]);
-        let t69 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t71 = t70 * t67.1 * t68.0;
-        let t72 = t70 * t67.0 * t68.0;
-        let t73 = t70 * t68.1;
-        let t74 = crate::trig::sin_cos(q[6]);
-        let t75 = t67.1 * t68.1 * t74.1 - t67.0 * t74.0;
-        let t76 = t67.1 * t68.1 * t74.0 + t67.0 * t74.1;
-        let t77 = t67.0 * t68.1 * t74.1 + t67.1 * t74.0;
+        let t31 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t33 = t13.1 * t13.1;
+        let t34 = t13.0 * t13.0;
+        let t35 = t33 - t34;
+        let t36 = t16.1 * t16.1;
+        let t37 = t16.0 * t16.0;
+        let t38 = t36 - t37;
+        let t39 = t19.1 * t19.1;
+        let t40 = t19.0 * t19.0;
+        let t41 = t39 - t40;
+        let t42 = t21.1 * t21.1;
+        let t43 = t21.0 * t21.0;
+        let t44 = t42 - t43;
+        let t45 = t22.1 * t22.1;
+        let t46 = t22.0 * t22.0;
+        let t47 = t45 - t46;
+        let t48 = t23.1 * t23.1;
+        let t49 = t23.0 * t23.0;
+        let t50 = t48 - t49;
+        let t51 = t26.1 * t26.1;
+        let t52 = t26.0 * t26.0;
+        let t53 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
         (
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
+            t38,
             t39,
             t40,
             t41,
@@ -11572,6 +8101,73 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t59,
             t60,
             t61,
+        )
+    };
+    let (
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+        t68,
+        t69,
+        t70,
+        t71,
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
+    ) = {
+        let t62 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        (
             t62,
             t63,
             t64,
@@ -11588,24 +8184,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t75,
             t76,
             t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+            t92,
         )
     };
     let (
-        t78,
-        t79,
-        t80,
-        t81,
-        t82,
-        t83,
-        t84,
-        t85,
-        t86,
-        t87,
-        t88,
-        t89,
-        t90,
-        t91,
-        t92,
         t93,
         t94,
         t95,
@@ -11630,62 +8226,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t114,
         t115,
         t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
     ) = {
-        let t78 = t67.1 * t74.1 - t67.0 * t68.1 * t74.0;
-        let t79 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t80 = t79 * t75;
-        let t81 = t79 * t77;
-        let t82 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t83 = t82 * t68.0 * t74.1;
-        let t84 = crate::trig::sin_cos(q[7]);
-        let t85 = t75 * t84.1 + t67.1 * t68.0 * t84.0;
-        let t86 = t67.1 * t68.0 * t84.1 - t75 * t84.0;
-        let t87 = t77 * t84.1 + t67.0 * t68.0 * t84.0;
-        let t88 = t67.0 * t68.0 * t84.1 - t77 * t84.0;
-        let t89 = t68.1 * t84.0 - t68.0 * t74.1 * t84.1;
-        let t90 = t68.0 * t74.1 * t84.0 + t68.1 * t84.1;
-        let t91 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t92 = t82 * t85;
-        let t93 = t91 * t86;
-        let t94 = t82 * t87;
-        let t95 = t91 * t88;
-        let t96 = t82 * t89;
-        let t97 = t91 * t90;
-        let t98 = crate::trig::sin_cos(q[8]);
-        let t99 = t85 * t98.1 - t76 * t98.0;
-        let t100 = t85 * t98.0 + t76 * t98.1;
-        let t101 = t87 * t98.1 + t78 * t98.0;
-        let t102 = t78 * t98.1 - t87 * t98.0;
-        let t103 = t89 * t98.1 + t68.0 * t74.0 * t98.0;
-        let t104 = t68.0 * t74.0 * t98.1 - t89 * t98.0;
-        let t105 = t74.0 * t84.1 * t98.1 + t74.1 * t98.0;
-        let t106 = t74.1 * t98.1 - t74.0 * t84.1 * t98.0;
-        let t107 = crate::trig::sin_cos(q[9]);
-        let t108 = t99 * t107.1 + t86 * t107.0;
-        let t109 = t86 * t107.1 - t99 * t107.0;
-        let t110 = t101 * t107.1 + t88 * t107.0;
-        let t111 = t88 * t107.1 - t101 * t107.0;
-        let t112 = t103 * t107.1 + t90 * t107.0;
-        let t113 = t90 * t107.1 - t103 * t107.0;
-        let t114 = t105 * t107.1 - t74.0 * t84.0 * t107.0;
-        let t115 = t105 * t107.0 + t74.0 * t84.0 * t107.1;
-        let t116 = t84.0 * t98.1 * t107.1 + t84.1 * t107.0;
+        let t93 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.00136681475_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t101 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t105 = nalgebra::convert::<f64, T>(0.00229_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t107 = t102 * t26.1 + t106 * t26.0;
+        let t108 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64) * (t51 - t52)
+            + t105 * t26.1 * t26.0);
+        let t109 = (t1 * t26.0 - t101 * t26.1);
+        let t110 = nalgebra::convert::<f64, T>(0.16_f64);
+        let t111 = t110 * t107;
+        let t112 = t29 + nalgebra::convert::<f64, T>(0.084_f64) + t107;
+        let t113 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t114 = t25.1 * t112;
+        let t115 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t116 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t118 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t119 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t50
+            + t118 * t23.1 * t23.0;
+        let t120 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t121 = t120 * t23.0 - t99 * t23.1;
+        let t122 = t99 * t23.0 + t100 * t23.1;
+        let t123 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
         (
-            t78,
-            t79,
-            t80,
-            t81,
-            t82,
-            t83,
-            t84,
-            t85,
-            t86,
-            t87,
-            t88,
-            t89,
-            t90,
-            t91,
-            t92,
             t93,
             t94,
             t95,
@@ -11710,16 +8292,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t114,
             t115,
             t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
         )
     };
     let (
-        t117,
-        t118,
-        t119,
-        t120,
-        t121,
-        t122,
-        t123,
         t124,
         t125,
         t126,
@@ -11751,56 +8333,40 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t152,
         t153,
         t154,
-        t155,
     ) = {
-        let t117 = t84.1 * t107.1 - t84.0 * t98.1 * t107.0;
-        let t118 = t65 * t108;
-        let t119 = t65 * t110;
-        let t120 = t65 * t112;
-        let t121 = crate::trig::sin_cos(q[10]);
-        let t122 = t112 * t121.1 - t104 * t121.0;
-        let t123 = t112 * t121.0 + t104 * t121.1;
-        let t124 = t114 * t121.1 - t106 * t121.0;
-        let t125 = t114 * t121.0 + t106 * t121.1;
-        let t126 = t116 * t121.1 + t84.0 * t98.0 * t121.0;
-        let t127 = t84.0 * t98.0 * t121.1 - t116 * t121.0;
-        let t128 = t98.1 * t121.0 - t98.0 * t107.1 * t121.1;
-        let t129 = t98.0 * t107.1 * t121.0 + t98.1 * t121.1;
-        let t130 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t131 = crate::trig::sin_cos(q[11]);
-        let t132 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t133 = t132 * t131.1;
-        let t134 = nalgebra::convert::<f64, T>(0.87_f64);
-        let t135 = crate::trig::sin_cos(q[12]);
-        let t136 = t2 * t67.1;
-        let t137 = t32 * t67.0;
-        let t138 = t136 - t137;
-        let t139 = t2 * t67.0 + t3 * t67.1;
-        let t140 = t65 + t136 - t137;
-        let t141 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t142 = (t66 + q[3]);
-        let t143 = t5 * t67.1 * t68.1;
-        let t144 = nalgebra::convert::<f64, T>(0.0287_f64);
-        let t145 = t144 * t67.1 * t68.0;
-        let t146 = nalgebra::convert::<f64, T>(0.0027_f64);
-        let t147 = t146 * t67.0;
-        let t148 = t145 - t143 - t147;
-        let t149 = t144 * t67.0 * t68.0 - t5 * t67.0 * t68.1
-            + nalgebra::convert::<f64, T>(0.0027_f64) * t67.1;
-        let t150 = nalgebra::convert::<f64, T>(0.0031_f64);
-        let t151 = t65 - t143 + t145 - t147;
-        let t152 = t66 + q[3] - t142 + t150 * t68.0 + t144 * t68.1;
-        let t153 = t13 * t75;
-        let t154 = t14 * t76;
-        let t155 = t13 * t77;
+        let t124 = t94 * t23.1 + t123 * t23.0;
+        let t125 = t94 * t23.0 - t95 * t23.1;
+        let t126 = t119;
+        let t127 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t128 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t129 = t128 * t124;
+        let t130 = t86 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t124;
+        let t131 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t132 = t125 - t87;
+        let t133 = t88 + t116 + t119;
+        let t134 = t89 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t129;
+        let t135 = t90 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t116
+            - t126 + t129;
+        let t136 = t91 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t121;
+        let t137 = t115 * t23.1 * t23.0 - t98 * t50 - t27 * t125 - t92;
+        let t138 = t122 - t93;
+        let t139 = t133 - t134;
+        let t140 = t104 * (t133 + t134);
+        let t141 = t104 * t47 * t139 - t113 * t22.1 * t22.0 * t136;
+        let t142 = t22.1 * t137 - t22.0 * t138;
+        let t143 = t22.0 * t137 + t22.1 * t138;
+        let t144 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t145 = t22.1 * t130 + t144 * t22.0;
+        let t146 = t141;
+        let t147 = t145 - t77;
+        let t148 = t78 - t132;
+        let t149 = t22.0 * t130 - t131 * t22.1 - t79;
+        let t150 = t80 + t140 + t141;
+        let t151 = t81 + t135;
+        let t152 = t82 + t140 - t146;
+        let t153 = t83 + t142;
+        let t154 = t22.1 * t22.0 * t139 + t47 * t136 - t84;
         (
-            t117,
-            t118,
-            t119,
-            t120,
-            t121,
-            t122,
-            t123,
             t124,
             t125,
             t126,
@@ -11832,10 +8398,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t152,
             t153,
             t154,
-            t155,
         )
     };
     let (
+        t155,
         t156,
         t157,
         t158,
@@ -11866,56 +8432,44 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t183,
         t184,
         t185,
-        t186,
-        t187,
-        t188,
-        t189,
-        t190,
-        t191,
-        t192,
-        t193,
-        t194,
     ) = {
-        let t156 = t14 * t78;
-        let t157 = nalgebra::convert::<f64, T>(0.0275_f64);
-        let t158 = t157 * t68.0 * t74.1;
-        let t159 = t14 * t68.0 * t74.0;
-        let t160 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t161 = t160 * t67.1 * t68.0;
-        let t162 = t65 + t153 - t154 + t161;
-        let t163 = t155 + t156 + t160 * t67.0 * t68.0;
-        let t164 = t160 * t68.1;
-        let t165 = t153 - t154 + t161;
-        let t166 = t66 + q[3] - t142 - t158 + t159 + t164;
-        let t167 = t67.0 * t163 + t67.1 * t165;
-        let t168 = (t65 + t71);
-        let t169 = t65 + t153 - t154 + t161 - t168;
-        let t170 = nalgebra::convert::<f64, T>(0.06659999999999999_f64);
-        let t171 = t155 + t156 - t170 * t67.0 * t68.0;
-        let t172 = (t66 + q[3] + t73);
-        let t173 = t66 + q[3] - t158 + t159 + t164 - t172;
-        let t174 = t67.0 * t68.0 * t173 - t68.1 * t171;
-        let t175 = t68.1 * t169 - t67.1 * t68.0 * t173;
-        let t176 = t67.1 * t68.0 * t171 - t67.0 * t68.0 * t169;
-        let t177 = t22 * t85;
-        let t178 = t23 * t86;
-        let t179 = nalgebra::convert::<f64, T>(0.0274_f64);
-        let t180 = t179 * t76;
-        let t181 = t22 * t87;
-        let t182 = t23 * t88;
-        let t183 = t179 * t78;
-        let t184 = t22 * t89;
-        let t185 = t23 * t90;
-        let t186 = t179 * t68.0 * t74.0;
-        let t187 = t65 + t71 + t80 - t177 + t178 + t180;
-        let t188 = t72 + t81 - t181 + t182 - t183;
-        let t189 = t71 + t80 - t177 + t178 + t180;
-        let t190 = t66 + q[3] + t73 - t83 - t142 - t184 + t185 - t186;
-        let t191 = t67.0 * t188 + t67.1 * t189;
-        let t192 = t65 + t71 + t80 - t168 - t177 + t178 + t180;
-        let t193 = t81 - t181 + t182 - t183;
-        let t194 = t66 + q[3] + t73 - t83 - t172 - t184 + t185 - t186;
+        let t155 = t85 - t143;
+        let t156 = t150 - t151;
+        let t157 = t104 * (t150 + t151);
+        let t158 = t104 * t44 * t156 + t113 * t21.1 * t21.0 * t153;
+        let t159 = t21.1 * t154 - t21.0 * t155;
+        let t160 = t21.1 * t147 - t21.0 * t148;
+        let t161 = t21.0 * t147 + t21.1 * t148;
+        let t162 = t158;
+        let t163 = (t21.0 * t154 + t21.1 * t155);
+        let t164 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t165 = t164 * t149;
+        let t166 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t167 = t166 * t160;
+        let t168 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t169 = t168 * t160;
+        let t170 = t160 - nalgebra::convert::<f64, T>(0.35937_f64) - t68;
+        let t171 = t69 + nalgebra::convert::<f64, T>(1.672704_f64) + t149;
+        let t172 = t70 - t161;
+        let t173 = t71 + nalgebra::convert::<f64, T>(0.642318336_f64) + t157 + t158
+            + t165;
+        let t174 = t72 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t152
+            - t167;
+        let t175 = t73 + nalgebra::convert::<f64, T>(0.671966361_f64) + t157 - t162
+            + t165 - t167;
+        let t176 = t74 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t159
+            - t169 + t17 * t149;
+        let t177 = t75 - ((t21.1 * t21.0 * t156 - t44 * t153) + t18 * t161);
+        let t178 = t20 * t161 - t163 - t76;
+        let t179 = t173 - t174;
+        let t180 = t104 * (t173 + t174);
+        let t181 = t104 * t41 * t179 - t113 * t19.1 * t19.0 * t176;
+        let t182 = t19.1 * t177 - t19.0 * t178;
+        let t183 = t19.0 * t177 + t19.1 * t178;
+        let t184 = t19.1 * t170 - t19.0 * t171;
+        let t185 = t19.0 * t170 + t19.1 * t171;
         (
+            t155,
             t156,
             t157,
             t158,
@@ -11946,18 +8500,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t183,
             t184,
             t185,
-            t186,
-            t187,
-            t188,
-            t189,
-            t190,
-            t191,
-            t192,
-            t193,
-            t194,
         )
     };
     let (
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
         t195,
         t196,
         t197,
@@ -11980,64 +8534,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t214,
         t215,
         t216,
-        t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
-        t224,
-        t225,
-        t226,
-        t227,
-        t228,
-        t229,
-        t230,
-        t231,
-        t232,
-        t233,
     ) = {
-        let t195 = t67.0 * t68.0 * t194 - t68.1 * t193;
-        let t196 = t68.1 * t192 - t67.1 * t68.0 * t194;
-        let t197 = t67.1 * t68.0 * t193 - t67.0 * t68.0 * t192;
-        let t198 = (t65 + t71 + t80);
-        let t199 = t65 + t71 + t80 - t177 + t178 + t180 - t198;
-        let t200 = (t72 + t81);
-        let t201 = t72 + t81 - t181 + t182 - t183 - t200;
-        let t202 = (t66 + q[3] + t73 - t83);
-        let t203 = t66 + q[3] + t73 - t83 - t184 + t185 - t186 - t202;
-        let t204 = t68.0 * t74.0 * t201 - t78 * t203;
-        let t205 = t68.0 * t74.0 * t199 + t76 * t203;
-        let t206 = t76 * t201 + t78 * t199;
-        let t207 = t29 * t99;
-        let t208 = t30 * t100;
-        let t209 = t29 * t101;
-        let t210 = t30 * t102;
-        let t211 = t29 * t103;
-        let t212 = t30 * t104;
-        let t213 = nalgebra::convert::<f64, T>(0.2818_f64);
-        let t214 = t213 * t86;
-        let t215 = t65 + t71 + t80 - t92 - t207 - t208 + t214;
-        let t216 = t213 * t88;
-        let t217 = t72 + t81 - t94 - t209 + t210 + t216;
-        let t218 = t213 * t90;
-        let t219 = t71 + t80 - t92 - t207 - t208 + t214;
-        let t220 = t66 + q[3] + t73 - t83 - t96 - t142 - t211 + t212 + t218;
-        let t221 = t67.0 * t217 + t67.1 * t219;
-        let t222 = t65 + t71 + t80 - t92 - t168 - t207 - t208 + t214;
-        let t223 = t81 - t94 - t209 + t210 + t216;
-        let t224 = t66 + q[3] + t73 - t83 - t96 - t172 - t211 + t212 + t218;
-        let t225 = t67.0 * t68.0 * t224 - t68.1 * t223;
-        let t226 = t68.1 * t222 - t67.1 * t68.0 * t224;
-        let t227 = t67.1 * t68.0 * t223 - t67.0 * t68.0 * t222;
-        let t228 = t65 + t71 + t80 - t92 - t198 - t207 - t208 + t214;
-        let t229 = t72 + t81 - t94 - t200 - t209 + t210 + t216;
-        let t230 = t66 + q[3] + t73 - t83 - t96 - t202 - t211 + t212 + t218;
-        let t231 = t68.0 * t74.0 * t229 - t78 * t230;
-        let t232 = t68.0 * t74.0 * t228 + t76 * t230;
-        let t233 = t76 * t229 + t78 * t228;
+        let t186 = t181;
+        let t187 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t188 = t187 * t184;
+        let t189 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t190 = t59 + nalgebra::convert::<f64, T>(0.6552975_f64) + t184;
+        let t191 = t60 - t172;
+        let t192 = t185 - t61;
+        let t193 = t62 + t180 + t181;
+        let t194 = t63 + t189 + t175 + t188;
+        let t195 = t64 + t189 + t180 - t186 + t188;
+        let t196 = t17 * t172 - t182 - t65;
+        let t197 = t19.1 * t19.0 * t179 + t41 * t176 - t18 * t185 - t66;
+        let t198 = t67 + t183;
+        let t199 = t193 - t194;
+        let t200 = t104 * (t193 + t194);
+        let t201 = t104 * t38 * t199 - t113 * t16.1 * t16.0 * t196;
+        let t202 = t16.0 * t197;
+        let t203 = t16.1 * t198;
+        let t204 = t16.1 * t197 + t16.0 * t198;
+        let t205 = t16.1 * t190 - t16.0 * t191;
+        let t206 = t16.0 * t190 + t16.1 * t191;
+        let t207 = t201;
+        let t208 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t209 = t208 * t192;
+        let t210 = nalgebra::convert::<f64, T>(1.115491376_f64);
+        let t211 = t205 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t212 = t55 + nalgebra::convert::<f64, T>(3.530036_f64) + t192;
+        let t213 = t56 + t206;
+        let t214 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t210 + t200
+            + t201 + t209;
+        let t215 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t195;
+        let t216 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t210 + t200 - t207
+            + t209;
         (
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
             t195,
             t196,
             t197,
@@ -12060,6 +8600,77 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t214,
             t215,
             t216,
+        )
+    };
+    let (
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+    ) = {
+        let t217 = t15 * t205 - t204 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t218 = t57 + t16.1 * t16.0 * t199 + t38 * t196;
+        let t219 = t58 + t15 * t206 - ((t202 - t203));
+        let t220 = t214 - t215;
+        let t221 = t104 * (t214 + t215);
+        let t222 = t13.1 * t211 + t13.0 * t212;
+        let t223 = (t104 * t35 * t220 - t113 * t13.1 * t13.0 * t217);
+        let t224 = (t13.0 * t218 + t13.1 * t219);
+        let t225 = t53 + t222;
+        let t226 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t213;
+        let t227 = t12.1 * t225;
+        let t228 = t12.0 * t226;
+        let t229 = t227 - t228;
+        let t230 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t231 = nalgebra::convert::<f64, T>(0.0334_f64) + t114
+            - nalgebra::convert::<f64, T>(0.01625_f64)
+            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t229;
+        let t232 = nalgebra::convert::<f64, T>(0.124_f64);
+        let t233 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t25.0 * t112 + t12.0 * t225
+            + t12.1 * t226);
+        let t234 = t12.1 * t226 + t12.0 * t225;
+        let t235 = t13.1 * t212 - t13.0 * t211;
+        let t236 = t222;
+        let t237 = t12.1 * t235;
+        let t238 = t16.1 * t191 + t16.0 * t190;
+        let t239 = t204 - t14 * t205;
+        let t240 = t13.0 * t238;
+        let t241 = (t13.0 * t239 - t13.1 * t195);
+        let t242 = t12.1 * t13.1 * t238 + t12.0 * t205;
+        let t243 = t19.1 * t171 + t19.0 * t170;
+        let t244 = t175 + t18 * t184;
+        let t245 = t16.1 * t182 + t16.0 * t244 + t14 * t16.0 * t243;
+        let t246 = t13.0 * t184 - t13.1 * t16.1 * t243;
+        let t247 = (t13.0 * t16.1 * t243 + t13.1 * t184);
+        (
             t217,
             t218,
             t219,
@@ -12077,23 +8688,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t231,
             t232,
             t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
         )
     };
     let (
-        t234,
-        t235,
-        t236,
-        t237,
-        t238,
-        t239,
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
-        t245,
-        t246,
-        t247,
         t248,
         t249,
         t250,
@@ -12119,61 +8730,45 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t270,
         t271,
         t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
     ) = {
-        let t234 = (t65 + t71 + t80 - t92 + t93);
-        let t235 = t65 + t71 + t80 - t92 - t207 - t208 + t214 - t234;
-        let t236 = (t72 + t81 - t94 + t95);
-        let t237 = t72 + t81 - t94 - t209 + t210 + t216 - t236;
-        let t238 = (t66 + q[3] + t73 - t83 - t96 + t97);
-        let t239 = t66 + q[3] + t73 - t83 - t96 - t211 + t212 + t218 - t238;
-        let t240 = t88 * t239 - t90 * t237;
-        let t241 = t90 * t235 - t86 * t239;
-        let t242 = t86 * t237 - t88 * t235;
-        let t243 = t38 * t108;
-        let t244 = t39 * t109;
-        let t245 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t246 = t245 * t100;
-        let t247 = t38 * t110;
-        let t248 = t39 * t111;
-        let t249 = t245 * t102;
-        let t250 = t38 * t112;
-        let t251 = t39 * t113;
-        let t252 = t245 * t104;
-        let t253 = t65 + t71 + t80 - t92 + t93 + t243 - t244 - t246;
-        let t254 = t72 + t81 - t94 + t95 + t247 - t248 + t249;
-        let t255 = t71 + t80 - t92 + t93 + t243 - t244 - t246;
-        let t256 = t66 + q[3] + t73 - t83 - t96 + t97 - t142 + t250 - t251 + t252;
-        let t257 = t67.0 * t254 + t67.1 * t255;
-        let t258 = t65 + t71 + t80 - t92 + t93 - t168 + t243 - t244 - t246;
-        let t259 = t81 - t94 + t95 + t247 - t248 + t249;
-        let t260 = t66 + q[3] + t73 - t83 - t96 + t97 - t172 + t250 - t251 + t252;
-        let t261 = t67.0 * t68.0 * t260 - t68.1 * t259;
-        let t262 = t68.1 * t258 - t67.1 * t68.0 * t260;
-        let t263 = t67.1 * t68.0 * t259 - t67.0 * t68.0 * t258;
-        let t264 = t65 + t71 + t80 - t92 + t93 - t198 + t243 - t244 - t246;
-        let t265 = t72 + t81 - t94 + t95 - t200 + t247 - t248 + t249;
-        let t266 = t66 + q[3] + t73 - t83 - t96 + t97 - t202 + t250 - t251 + t252;
-        let t267 = t68.0 * t74.0 * t265 - t78 * t266;
-        let t268 = t68.0 * t74.0 * t264 + t76 * t266;
-        let t269 = t76 * t265 + t78 * t264;
-        let t270 = t65 + t71 + t80 - t92 + t93 - t234 + t243 - t244 - t246;
-        let t271 = t72 + t81 - t94 + t95 - t236 + t247 - t248 + t249;
-        let t272 = t66 + q[3] + t73 - t83 - t96 + t97 - t238 + t250 - t251 + t252;
+        let t248 = (t13.0 * t245 - t13.1 * t183);
+        let t249 = t12.1 * t246 + t12.0 * t16.0 * t243;
+        let t250 = t21.1 * t148 + t21.0 * t147;
+        let t251 = t17 * t160;
+        let t252 = t159 - t169;
+        let t253 = t152 - t18 * t160;
+        let t254 = t168 * t250 - t163;
+        let t255 = t19.0 * t252;
+        let t256 = t19.1 * t253;
+        let t257 = t19.1 * t252 - t19.0 * t253;
+        let t258 = t18 * t19.0 * t250 - t254;
+        let t259 = t251 + t255 + t256;
+        let t260 = t16.1 * t19.1 * t250 + t16.0 * t160;
+        let t261 = t16.1 * t160 - t16.0 * t19.1 * t250;
+        let t262 = t16.1 * t257 - t16.0 * t258 - t14 * t261;
+        let t263 = t13.1 * t260 + t13.0 * t19.0 * t250;
+        let t264 = (t13.1 * t19.0 * t250 - t13.0 * t260);
+        let t265 = (t13.0 * t262 - t13.1 * t259);
+        let t266 = t12.1 * t263 + t12.0 * t261;
+        let t267 = t144 * t22.1 - t22.0 * t130;
+        let t268 = (t21.0 * t142 - t21.1 * t135);
+        let t269 = t17 * t21.0 * t267;
+        let t270 = t18 * t145;
+        let t271 = t168 * t21.1 * t267;
+        let t272 = t21.1 * t142 + t21.0 * t135 - t168 * t21.0 * t267;
+        let t273 = t143 - t18 * t21.0 * t267;
+        let t274 = t19.0 * t272;
+        let t275 = t19.1 * t273;
+        let t276 = t19.1 * t272 - t19.0 * t273;
+        let t277 = t19.1 * t21.1 * t267 - t19.0 * t145;
+        let t278 = t19.0 * t21.1 * t267 + t19.1 * t145;
         (
-            t234,
-            t235,
-            t236,
-            t237,
-            t238,
-            t239,
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
-            t246,
-            t247,
             t248,
             t249,
             t250,
@@ -12199,15 +8794,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t270,
             t271,
             t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
         )
     };
     let (
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
         t279,
         t280,
         t281,
@@ -12239,55 +8834,39 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t307,
         t308,
         t309,
-        t310,
-        t311,
     ) = {
-        let t273 = t88 * t272 - t90 * t271;
-        let t274 = t90 * t270 - t86 * t272;
-        let t275 = t86 * t271 - t88 * t270;
-        let t276 = t104 * t271 - t102 * t272;
-        let t277 = t104 * t270 + t100 * t272;
-        let t278 = t100 * t271 + t102 * t270;
-        let t279 = t46 * (t108 * t121.1 + t100 * t121.0);
-        let t280 = t47 * (t100 * t121.1 - t108 * t121.0);
-        let t281 = nalgebra::convert::<f64, T>(0.09907098976109217_f64);
-        let t282 = t281 * t109;
-        let t283 = t46 * (t110 * t121.1 - t102 * t121.0);
-        let t284 = t47 * (t110 * t121.0 + t102 * t121.1);
-        let t285 = t281 * t111;
-        let t286 = t46 * t122;
-        let t287 = t47 * t123;
-        let t288 = t281 * t113;
-        let t289 = t65 + t71 + t80 - t92 + t93 + t118 + t279 - t280 - t282;
-        let t290 = t72 + t81 - t94 + t95 + t119 + t283 + t284 - t285;
-        let t291 = t71 + t80 - t92 + t93 + t118 + t279 - t280 - t282;
-        let t292 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t142 + t286 + t287 - t288;
-        let t293 = t67.0 * t290 + t67.1 * t291;
-        let t294 = t65 + t71 + t80 - t92 + t93 + t118 - t168 + t279 - t280 - t282;
-        let t295 = t81 - t94 + t95 + t119 + t283 + t284 - t285;
-        let t296 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t172 + t286 + t287 - t288;
-        let t297 = t67.0 * t68.0 * t296 - t68.1 * t295;
-        let t298 = t68.1 * t294 - t67.1 * t68.0 * t296;
-        let t299 = t67.1 * t68.0 * t295 - t67.0 * t68.0 * t294;
-        let t300 = t65 + t71 + t80 - t92 + t93 + t118 - t198 + t279 - t280 - t282;
-        let t301 = t72 + t81 - t94 + t95 + t119 - t200 + t283 + t284 - t285;
-        let t302 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t202 + t286 + t287 - t288;
-        let t303 = t68.0 * t74.0 * t301 - t78 * t302;
-        let t304 = t68.0 * t74.0 * t300 + t76 * t302;
-        let t305 = t76 * t301 + t78 * t300;
-        let t306 = t65 + t71 + t80 - t92 + t93 + t118 - t234 + t279 - t280 - t282;
-        let t307 = t72 + t81 - t94 + t95 + t119 - t236 + t283 + t284 - t285;
-        let t308 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 - t238 + t286 + t287 - t288;
-        let t309 = t88 * t308 - t90 * t307;
-        let t310 = t90 * t306 - t86 * t308;
-        let t311 = t86 * t307 - t88 * t306;
+        let t279 = (t268 + t270 + t271) - t18 * t278;
+        let t280 = t269 + t274 + t275;
+        let t281 = t16.1 * t277 - t16.0 * t21.0 * t267;
+        let t282 = t16.0 * t277 + t16.1 * t21.0 * t267;
+        let t283 = t16.1 * t276 - t16.0 * t279 - t14 * t282;
+        let t284 = t13.1 * t281 + t13.0 * t278;
+        let t285 = (t13.0 * t281 - t13.1 * t278);
+        let t286 = (t13.0 * t283 - t13.1 * t280);
+        let t287 = t12.1 * t284 - t12.0 * t282;
+        let t288 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t289 = t123 * t23.1 - t288 * t23.0;
+        let t290 = nalgebra::convert::<f64, T>(0.0071946239_f64) + t27 * t124;
+        let t291 = t22.1 * t121 + t22.0 * t290;
+        let t292 = t22.0 * t121 - t22.1 * t290;
+        let t293 = t21.1 * t22.1 * t289 + t21.0 * t124;
+        let t294 = t21.0 * t22.1 * t289 - t21.1 * t124;
+        let t295 = (t21.0 * t291 + t21.1 * t122);
+        let t296 = t17 * t294;
+        let t297 = t18 * t22.0 * t289;
+        let t298 = t168 * t293;
+        let t299 = t21.1 * t291 - t21.0 * t122 - t168 * t294;
+        let t300 = t292 - t18 * t294;
+        let t301 = t19.0 * t299;
+        let t302 = t19.1 * t300;
+        let t303 = t19.1 * t299 - t19.0 * t300;
+        let t304 = t19.1 * t293 - t19.0 * t22.0 * t289;
+        let t305 = t19.0 * t293 + t19.1 * t22.0 * t289;
+        let t306 = (t295 + t297 + t298) - t18 * t305;
+        let t307 = t296 + t301 + t302;
+        let t308 = t16.1 * t304 - t16.0 * t294;
+        let t309 = t16.0 * t304 + t16.1 * t294;
         (
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
             t279,
             t280,
             t281,
@@ -12319,11 +8898,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t307,
             t308,
             t309,
-            t310,
-            t311,
         )
     };
     let (
+        t310,
+        t311,
         t312,
         t313,
         t314,
@@ -12353,60 +8932,41 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t338,
         t339,
         t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-        t350,
     ) = {
-        let t312 = t104 * t307 - t102 * t308;
-        let t313 = t104 * t306 + t100 * t308;
-        let t314 = t100 * t307 + t102 * t306;
-        let t315 = t65 + t71 + t80 - t92 + t93 + t118 + t279 - t280 - t282
-            - ((t65 + t71 + t80 - t92 + t93 + t118));
-        let t316 = t72 + t81 - t94 + t95 + t119 + t283 + t284 - t285
-            - ((t72 + t81 - t94 + t95 + t119));
-        let t317 = t66 + q[3] + t73 - t83 - t96 + t97 + t120 + t286 + t287 - t288
-            - ((t66 + q[3] + t73 - t83 - t96 + t97 + t120));
-        let t318 = t113 * t316 - t111 * t317;
-        let t319 = t109 * t317 - t113 * t315;
-        let t320 = t111 * t315 - t109 * t316;
-        let t321 = t55 * t131.1 - t130;
-        let t322 = nalgebra::convert::<f64, T>(0.01_f64);
-        let t323 = t58 * t131.1 * t135.1;
-        let t324 = t59 * t131.1 * t135.0;
-        let t325 = t58 * t131.0 * t135.1;
-        let t326 = t59 * t131.0 * t135.0;
-        let t327 = t325 + t326;
-        let t328 = nalgebra::convert::<f64, T>(0.04142857142857143_f64);
-        let t329 = t133 - t130 + t323 + t324;
-        let t330 = t132 * t131.0 + t325 + t326;
-        let t331 = t133 + t323 + t324;
-        let t332 = t133 - t130 + t323 + t324 - ((t133 - t130));
-        let t333 = t134 + q[3] - t328 * t135.0 + t59 * t135.1 - ((t134 + q[3]));
-        let t334 = nalgebra::convert::<f64, T>(0.0079_f64);
-        let t335 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t336 = nalgebra::convert::<f64, T>(0.0007_f64);
-        let t337 = nalgebra::convert::<f64, T>(0.0048_f64);
-        let t338 = nalgebra::convert::<f64, T>(0.0114_f64);
-        let t339 = nalgebra::convert::<f64, T>(0.0013_f64);
-        let t340 = nalgebra::convert::<f64, T>(0.0086_f64);
-        let t341 = nalgebra::convert::<f64, T>(0.0078_f64);
-        let t342 = nalgebra::convert::<f64, T>(0.0196_f64);
-        let t343 = nalgebra::convert::<f64, T>(0.0023_f64);
-        let t344 = nalgebra::convert::<f64, T>(0.0087_f64);
-        let t345 = nalgebra::convert::<f64, T>(0.0355_f64);
-        let t346 = nalgebra::convert::<f64, T>(0.0003_f64);
-        let t347 = nalgebra::convert::<f64, T>(0.0049_f64);
-        let t348 = nalgebra::convert::<f64, T>(0.0008092741365187713_f64);
-        let t349 = nalgebra::convert::<f64, T>(0.0008190591631399317_f64);
-        let t350 = nalgebra::convert::<f64, T>(0.007147150475767918_f64);
+        let t310 = t16.1 * t303 - t16.0 * t306 - t14 * t309;
+        let t311 = t13.1 * t308 + t13.0 * t305;
+        let t312 = (t13.0 * t308 - t13.1 * t305);
+        let t313 = (t13.0 * t310 - t13.1 * t307);
+        let t314 = t12.1 * t311 - t12.0 * t309;
+        let t315 = t25.0 * t112;
+        let t316 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t317 = t106 * t26.1 - t316 * t26.0;
+        let t318 = t107;
+        let t319 = t25.1 * t317;
+        let t320 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t321 = t31 * t13.0 * t16.1 * t19.1 - t320 * t13.1 * t19.0;
+        let t322 = t320 * t13.1 * t19.1 + t320 * t13.0 * t16.1 * t19.0;
+        let t323 = t21.1 * t321 - t320 * t13.0 * t16.0 * t21.0;
+        let t324 = t320 * t13.0 * t16.0 * t21.1 + t21.0 * t321;
+        let t325 = t22.1 * t323 - t22.0 * t322;
+        let t326 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+        let t327 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t328 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t329 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t330 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t331 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t332 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t333 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t334 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t335 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t336 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t337 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t338 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t339 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t340 = nalgebra::convert::<f64, T>(0.5_f64);
         (
+            t310,
+            t311,
             t312,
             t313,
             t314,
@@ -12436,19 +8996,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t338,
             t339,
             t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
         )
     };
     let (
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
         t351,
         t352,
         t353,
@@ -12470,73 +9030,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t369,
         t370,
         t371,
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
-        t384,
-        t385,
-        t386,
-        t387,
-        t388,
-        t389,
     ) = {
-        let t351 = nalgebra::convert::<f64, T>(0.001383464005119454_f64);
-        let t352 = nalgebra::convert::<f64, T>(0.013633604809215018_f64);
-        let t353 = nalgebra::convert::<f64, T>(0.002162857142857143_f64);
-        let t354 = nalgebra::convert::<f64, T>(0.00021285714285714286_f64);
-        let t355 = crate::trig::sin_cos(q[2]);
-        let t356 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t357 = t74.1 * t74.1 - t74.0 * t74.0;
-        let t358 = t84.1 * t84.1 - t84.0 * t84.0;
-        let t359 = t98.1 * t98.1 - t98.0 * t98.0;
-        let t360 = t107.1 * t107.1 - t107.0 * t107.0;
-        let t361 = t121.1 * t121.1 - t121.0 * t121.0;
-        let t362 = nalgebra::convert::<f64, T>(0.0091975114_f64);
-        let t363 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t364 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t365 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t366 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
-        let t367 = nalgebra::convert::<f64, T>(0.02142857142857143_f64);
-        let t368 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t369 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t370 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t371 = nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t135.1
-            + t370 * t135.0;
-        let t372 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64)
-            * (t135.1 * t135.1 - t135.0 * t135.0)
-            + nalgebra::convert::<f64, T>(0.00229_f64) * t135.1 * t135.0);
-        let t373 = (t8 * t135.0 - t368 * t135.1);
-        let t374 = nalgebra::convert::<f64, T>(0.16_f64) * t371;
-        let t375 = nalgebra::convert::<f64, T>(0.0062_f64)
-            + nalgebra::convert::<f64, T>(0.084_f64) + t371;
-        let t376 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t377 = t131.1 * t375;
-        let t378 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
-        let t379 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t361
-            + nalgebra::convert::<f64, T>(0.0027336295_f64) * t121.1 * t121.0;
-        let t380 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t121.0
-            - t366 * t121.1;
-        let t381 = t366 * t121.0
-            + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t121.1;
-        let t382 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t383 = t364 * t121.1 + t382 * t121.0;
-        let t384 = t364 * t121.0 - t365 * t121.1;
-        let t385 = t379;
-        let t386 = nalgebra::convert::<f64, T>(0.176_f64) * t383;
-        let t387 = nalgebra::convert::<f64, T>(0.09996_f64)
-            + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t383;
-        let t388 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t389 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t378 + t379;
+        let t341 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t342 = t54 + t221 - t223 + t11 * t229;
+        let t343 = t11 * t12.0 * t235 - t224;
+        let t344 = t11 * (t12.1 * t205 - t12.0 * t13.1 * t238) - t241;
+        let t345 = t11 * (t12.0 * t246 - t12.1 * t16.0 * t243) - t248;
+        let t346 = t11 * (t12.1 * t261 - t12.0 * t263) - t265;
+        let t347 = t11 * (t12.0 * t284 + t12.1 * t282) - t286;
+        let t348 = t11 * (t12.0 * t311 + t12.1 * t309) - t313;
+        let t349 = nalgebra::convert::<f64, T>(0.011137000000000001_f64);
+        let t350 = t349 + t108 + t111 - t24 * t25.1 * t112;
+        let t351 = t109 + t24 * t25.0 * t317;
+        let t352 = t202 - t203 - t15 * t238;
+        let t353 = t16.0 * t182 - t16.1 * t244 - t15 * t16.1 * t243;
+        let t354 = t16.0 * t257 + t16.1 * t258 - t15 * t260;
+        let t355 = t16.0 * t276 + t16.1 * t279 + t15 * t281;
+        let t356 = t16.0 * t303 + t16.1 * t306 + t15 * t308;
+        let t357 = t251 + t255 + t256;
+        let t358 = t269 + t274 + t275;
+        let t359 = t296 + t301 + t302;
+        let t360 = t268 + t270 + t271;
+        let t361 = t295 + t297 + t298;
+        let t362 = nu[1] + nu[3];
+        let t363 = nu[1] + nu[10];
+        let t364 = t11 * nu[1] * t12.1;
+        let t365 = nu[2] * t13.0;
+        let t366 = nu[4] * t16.0 - t13.0 * t16.1 * t362;
+        let t367 = nu[4] * t16.1 + t13.0 * t16.0 * t362;
+        let t368 = nu[5] + t13.1 * t362;
+        let t369 = t19.1 * t368;
+        let t370 = t19.1 * t366 + t19.0 * t368;
+        let t371 = t19.0 * t366;
         (
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
             t351,
             t352,
             t353,
@@ -12558,6 +9094,74 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t369,
             t370,
             t371,
+        )
+    };
+    let (
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
+        t384,
+        t385,
+        t386,
+        t387,
+        t388,
+        t389,
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+    ) = {
+        let t372 = t369 - t371;
+        let t373 = nu[6] - t367;
+        let t374 = t21.1 * t370 - t21.0 * t373;
+        let t375 = t21.1 * t373 + t21.0 * t370;
+        let t376 = nu[7] + t369 - t371;
+        let t377 = t22.1 * t374 + t22.0 * t376;
+        let t378 = t22.1 * t376 - t22.0 * t374;
+        let t379 = nu[8] + t375;
+        let t380 = t23.1 * t377 + t23.0 * t379;
+        let t381 = t23.1 * t379 - t23.0 * t377;
+        let t382 = nu[9] - t378;
+        let t383 = t24 * nu[1] * t25.1;
+        let t384 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t362;
+        let t385 = (t56 * t13.1 * t362 - t55 * nu[4]);
+        let t386 = t62 * t366;
+        let t387 = t65 * t367;
+        let t388 = t66 * t368;
+        let t389 = (t60 * t368 + t331 * t367);
+        let t390 = t71 * t370;
+        let t391 = t74 * t372;
+        let t392 = t75 * t373;
+        let t393 = (t69 * t373 - t333 * t372);
+        let t394 = t80 * t374;
+        let t395 = t83 * t375;
+        let t396 = t84 * t376;
+        let t397 = (t78 * t376 - t334 * t375);
+        let t398 = (t77 * t375 - t336 * t374);
+        let t399 = t88 * t377;
+        let t400 = t91 * t378;
+        let t401 = t92 * t379;
+        let t402 = (t338 * t378
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t379);
+        (
             t372,
             t373,
             t374,
@@ -12576,22 +9180,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t387,
             t388,
             t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+            t402,
         )
     };
     let (
-        t390,
-        t391,
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
         t403,
         t404,
         t405,
@@ -12618,72 +9222,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t426,
         t427,
         t428,
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
     ) = {
-        let t390 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
-            + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t386;
-        let t391 = nalgebra::convert::<f64, T>(0.01122881746_f64)
-            + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t378 - t385 + t386;
-        let t392 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
-            + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t380;
-        let t393 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t121.1
-            * t121.0 - nalgebra::convert::<f64, T>(0.00136681475_f64) * t361
-            - t141 * t384 - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t394 = t381 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t395 = t389 - t390;
-        let t396 = t369 * (t389 + t390);
-        let t397 = t369 * t360 * t395 - t376 * t107.1 * t107.0 * t392;
-        let t398 = t107.1 * t393 - t107.0 * t394;
-        let t399 = t107.0 * t393 + t107.1 * t394;
-        let t400 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t401 = t107.1 * t387 + t400 * t107.0;
-        let t402 = t397;
-        let t403 = t401 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t404 = nalgebra::convert::<f64, T>(0.05096_f64)
-            - ((t384 - nalgebra::convert::<f64, T>(0.0173264_f64)));
-        let t405 = t107.0 * t387 - t388 * t107.1
-            - nalgebra::convert::<f64, T>(0.125195_f64);
-        let t406 = nalgebra::convert::<f64, T>(0.050414865_f64) + t396 + t397;
-        let t407 = nalgebra::convert::<f64, T>(0.04236840125_f64) + t391;
-        let t408 = t363 + t396 - t402;
-        let t409 = nalgebra::convert::<f64, T>(0.001493576_f64) + t398;
-        let t410 = t107.1 * t107.0 * t395 + t360 * t392
-            - nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t411 = nalgebra::convert::<f64, T>(0.007508112_f64) - t399;
-        let t412 = t406 - t407;
-        let t413 = t369 * (t406 + t407);
-        let t414 = t369 * t359 * t412 + t376 * t98.1 * t98.0 * t409;
-        let t415 = t98.1 * t410 - t98.0 * t411;
-        let t416 = t98.1 * t403 - t98.0 * t404;
-        let t417 = t98.0 * t403 + t98.1 * t404;
-        let t418 = t414;
-        let t419 = (t98.0 * t410 + t98.1 * t411);
-        let t420 = nalgebra::convert::<f64, T>(0.768_f64) * t405;
-        let t421 = nalgebra::convert::<f64, T>(0.165_f64) * t416;
-        let t422 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t423 = t422 * t416;
-        let t424 = t416 - nalgebra::convert::<f64, T>(0.35937_f64)
-            - nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t425 = nalgebra::convert::<f64, T>(0.3748415_f64)
-            + nalgebra::convert::<f64, T>(1.672704_f64) + t405;
-        let t426 = nalgebra::convert::<f64, T>(0.0982838_f64) - t417;
-        let t427 = nalgebra::convert::<f64, T>(0.06776391287_f64)
-            + nalgebra::convert::<f64, T>(0.642318336_f64) + t413 + t414 + t420;
-        let t428 = nalgebra::convert::<f64, T>(0.032445047_f64)
-            + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t408 - t421;
+        let t403 = t127 * t381;
+        let t404 = t288 * t382;
+        let t405 = (t95 * t382 + t403);
+        let t406 = nu[1]
+            * (t231 - nalgebra::convert::<f64, T>(1.772394_f64)
+                - nalgebra::convert::<f64, T>(1.486_f64));
+        let t407 = t316 * nu[11] * t26.0;
+        let t408 = t106 * nu[11] * t26.1;
+        let t409 = t408 - t407;
+        let t410 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * nu[11]
+            * t26.1 * t26.0 + nalgebra::convert::<f64, T>(0.00229_f64) * nu[11] * t52
+            - t105 * nu[11] * t51);
+        let t411 = t110 * t409;
+        let t412 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t23.1
+            * t23.0;
+        let t413 = t117 * nu[9] * t49;
+        let t414 = t118 * nu[9] * t48;
+        let t415 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t49;
+        let t416 = t115 * nu[9] * t48;
+        let t417 = nalgebra::convert::<f64, T>(0.005467259_f64) * nu[9] * t23.1 * t23.0;
+        let t418 = t99 * nu[9] * t23.1;
+        let t419 = t120 * nu[9] * t23.0;
+        let t420 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64) * nu[9] * t23.0
+            + t120 * nu[9] * t23.1;
+        let t421 = t419 - t418;
+        let t422 = t288 * nu[9] * t23.0;
+        let t423 = t94 * nu[9] * t23.1;
+        let t424 = t123 * nu[9] * t23.0;
+        let t425 = t123 * nu[9] * t23.1;
+        let t426 = t425 - t422;
+        let t427 = t423 + t424;
+        let t428 = (t414 - t412 - t413);
+        let t429 = t128 * t426;
+        let t430 = t429 - t428;
+        let t431 = t27 * t427;
+        let t432 = t416 - t415 + t417 - t431;
+        let t433 = t414 - t412 - t413 - nalgebra::convert::<f64, T>(0.176_f64) * t426;
         (
-            t390,
-            t391,
-            t392,
-            t393,
-            t394,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            t401,
-            t402,
             t403,
             t404,
             t405,
@@ -12710,14 +9292,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t426,
             t427,
             t428,
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
         )
     };
     let (
-        t429,
-        t430,
-        t431,
-        t432,
-        t433,
         t434,
         t435,
         t436,
@@ -12749,67 +9331,40 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t462,
         t463,
         t464,
-        t465,
-        t466,
-        t467,
     ) = {
-        let t429 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
-            + nalgebra::convert::<f64, T>(0.671966361_f64) + t413 - t418 + t420 - t421;
-        let t430 = nalgebra::convert::<f64, T>(0.0277415678_f64)
-            + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t415 - t423
-            + t79 * t405;
-        let t431 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
-            - ((t98.1 * t98.0 * t412 - t359 * t409) + t82 * t417);
-        let t432 = t91 * t417 - t419
-            - nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t433 = t427 - t428;
-        let t434 = t369 * (t427 + t428);
-        let t435 = t369 * t358 * t433 - t376 * t84.1 * t84.0 * t430;
-        let t436 = t84.1 * t431 - t84.0 * t432;
-        let t437 = t84.0 * t431 + t84.1 * t432;
-        let t438 = t84.1 * t424 - t84.0 * t425;
-        let t439 = t84.0 * t424 + t84.1 * t425;
-        let t440 = t435;
-        let t441 = nalgebra::convert::<f64, T>(0.165_f64) * t438;
-        let t442 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t443 = nalgebra::convert::<f64, T>(0.08877_f64)
-            + nalgebra::convert::<f64, T>(0.6552975_f64) + t438;
-        let t444 = nalgebra::convert::<f64, T>(0.1268604_f64) - t426;
-        let t445 = t439 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t446 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t434 + t435;
-        let t447 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t442 + t429 + t441;
-        let t448 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t442 + t434 - t440
-            + t441;
-        let t449 = t79 * t426 - t436 - nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t450 = t84.1 * t84.0 * t433 + t358 * t430 - t82 * t439
-            - nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t451 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t437;
-        let t452 = t446 - t447;
-        let t453 = t369 * (t446 + t447);
-        let t454 = t369 * t357 * t452 - t376 * t74.1 * t74.0 * t449;
-        let t455 = t74.0 * t450;
-        let t456 = t74.1 * t451;
-        let t457 = t74.1 * t450 + t74.0 * t451;
-        let t458 = t74.1 * t443 - t74.0 * t444;
-        let t459 = t74.0 * t443 + t74.1 * t444;
-        let t460 = nalgebra::convert::<f64, T>(0.632_f64) * t445;
-        let t461 = t458 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t462 = nalgebra::convert::<f64, T>(0.0185402_f64)
-            + nalgebra::convert::<f64, T>(3.530036_f64) + t445;
-        let t463 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
-            + nalgebra::convert::<f64, T>(1.115491376_f64) + t453 + t454 + t460;
-        let t464 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t448;
-        let t465 = t369 * (t463 + t464);
-        let t466 = t68.1 * t461 + t68.0 * t462;
-        let t467 = (t369 * (t68.1 * t68.1 - t68.0 * t68.0) * (t463 - t464)
-            - t376 * t68.1 * t68.0
-                * (t70 * t458 - t457 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
+        let t434 = t104 * (t414 - t412 - t413 + t429);
+        let t435 = t113 * nu[8] * t22.1 * t22.0 * t139;
+        let t436 = t104 * t47 * t433;
+        let t437 = t32 * nu[8] * t46 * t136;
+        let t438 = t113 * nu[8] * t45 * t136;
+        let t439 = t32 * t22.1 * t22.0 * t420;
+        let t440 = nu[8] * t46 * t139;
+        let t441 = nu[8] * t45 * t139;
+        let t442 = t22.1 * t22.0 * t433;
+        let t443 = t339 * nu[8] * t22.1 * t22.0 * t136;
+        let t444 = t47 * t420;
+        let t445 = nu[8] * t22.1 * t137;
+        let t446 = t22.0 * t432;
+        let t447 = nu[8] * t22.0 * t138;
+        let t448 = t22.1 * t421;
+        let t449 = t22.1 * t432 - nu[8] * t22.0 * t137 - nu[8] * t22.1 * t138
+            + t22.0 * t421;
+        let t450 = t445 + t446 - t447 - t448;
+        let t451 = nu[8] * t22.0 * t130;
+        let t452 = t22.1 * t426;
+        let t453 = t144 * nu[8] * t22.1;
+        let t454 = t452 - t451 + t453;
+        let t455 = nu[8] * t22.1 * t130 + t22.0 * t426 + t144 * nu[8] * t22.0;
+        let t456 = (t436 - t435 + t437 - t438 + t439);
+        let t457 = t441 - t440 + t442 - t443 - t444;
+        let t458 = t434 - t435 + t436 + t437 - t438 + t439 - t430;
+        let t459 = t104 * (t429 - t428 + t434 - t435 + t436 + t437 - t438 + t439);
+        let t460 = t113 * nu[7] * t21.1 * t21.0 * t156;
+        let t461 = t104 * t44 * t458;
+        let t462 = t32 * nu[7] * t43 * t153;
+        let t463 = t113 * nu[7] * t42 * t153;
+        let t464 = t32 * t21.1 * t21.0 * t449;
         (
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
             t434,
             t435,
             t436,
@@ -12841,12 +9396,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t462,
             t463,
             t464,
-            t465,
-            t466,
-            t467,
         )
     };
     let (
+        t465,
+        t466,
+        t467,
         t468,
         t469,
         t470,
@@ -12875,68 +9430,47 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t493,
         t494,
         t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
-        t504,
-        t505,
-        t506,
     ) = {
-        let t468 = (t68.0
-            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t74.1 * t74.0 * t452
-                + t357 * t449)
-            + t68.1
-                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t70 * t459
-                    - ((t455 - t456))));
-        let t469 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t466;
-        let t470 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
-            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t459;
-        let t471 = t67.1 * t469;
-        let t472 = t67.0 * t470;
-        let t473 = t471 - t472;
-        let t474 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t131.0 * t375 + t67.0 * t469
-            + t67.1 * t470);
-        let t475 = t67.1 * t470 + t67.0 * t469;
-        let t476 = t68.1 * t462 - t68.0 * t461;
-        let t477 = t466;
-        let t478 = t67.1 * t476;
-        let t479 = t74.1 * t444 + t74.0 * t443;
-        let t480 = t68.0 * t479;
-        let t481 = (t68.0 * (t457 - t69 * t458) - t68.1 * t448);
-        let t482 = t67.1 * t68.1 * t479 + t67.0 * t458;
-        let t483 = t67.1 * t458 - t67.0 * t68.1 * t479;
-        let t484 = t84.1 * t425 + t84.0 * t424;
-        let t485 = t429 + t82 * t438;
-        let t486 = t68.0 * t438 - t68.1 * t74.1 * t484;
-        let t487 = (t68.0 * t74.1 * t484 + t68.1 * t438);
-        let t488 = (t68.0 * (t74.1 * t436 + t74.0 * t485 + t69 * t74.0 * t484)
-            - t68.1 * t437);
-        let t489 = t67.1 * t486 + t67.0 * t74.0 * t484;
-        let t490 = t67.0 * t486 - t67.1 * t74.0 * t484;
-        let t491 = t98.1 * t404 + t98.0 * t403;
-        let t492 = t79 * t416;
-        let t493 = t415 - t423;
-        let t494 = t408 - t82 * t416;
-        let t495 = t422 * t491 - t419;
-        let t496 = t84.0 * t493;
-        let t497 = t84.1 * t494;
-        let t498 = t84.1 * t493 - t84.0 * t494;
-        let t499 = t82 * t84.0 * t491 - t495;
-        let t500 = t74.1 * t84.1 * t491 + t74.0 * t416;
-        let t501 = t74.1 * t416 - t74.0 * t84.1 * t491;
-        let t502 = t68.1 * t500 + t68.0 * t84.0 * t491;
-        let t503 = (t68.1 * t84.0 * t491 - t68.0 * t500);
-        let t504 = (t68.0 * (t74.1 * t498 - t74.0 * t499 - t69 * t501)
-            - t68.1 * (t492 + t496 + t497));
-        let t505 = t67.1 * t502 + t67.0 * t501;
-        let t506 = t67.1 * t501 - t67.0 * t502;
+        let t465 = nu[7] * t21.0 * t154;
+        let t466 = t21.1 * t457;
+        let t467 = nu[7] * t21.1 * t155;
+        let t468 = t21.0 * t450;
+        let t469 = nu[7] * t21.0 * t147;
+        let t470 = t21.1 * t454;
+        let t471 = nu[7] * t21.1 * t148;
+        let t472 = t21.0 * t427;
+        let t473 = t470 - t469 - t471 + t472;
+        let t474 = nu[7] * t21.1 * t147 + t21.0 * t454 - nu[7] * t21.0 * t148
+            - t21.1 * t427;
+        let t475 = (t461 - t460 - t462 + t463 + t464);
+        let t476 = (nu[7] * t42 * t156 - nu[7] * t43 * t156 + t21.1 * t21.0 * t458
+            + t339 * nu[7] * t21.1 * t21.0 * t153 - t44 * t449);
+        let t477 = (nu[7] * t21.1 * t154 + t21.0 * t457 - nu[7] * t21.0 * t155
+            - t21.1 * t450);
+        let t478 = t164 * t455;
+        let t479 = t166 * t473;
+        let t480 = t459 - t475 + t478 - t479;
+        let t481 = t168 * t473;
+        let t482 = t466 - t465 - t467 + t468 - t481 + t17 * t455;
+        let t483 = t18 * t474;
+        let t484 = t476 + t483;
+        let t485 = t20 * t474;
+        let t486 = t485 - t477;
+        let t487 = t459 - t460 + t461 - t462 + t463 + t464 + t478
+            - ((t434 - t456 - t479));
+        let t488 = t104
+            * (t434 - t456 + t459 - t460 + t461 - t462 + t463 + t464 + t478 - t479);
+        let t489 = t113 * nu[6] * t19.1 * t19.0 * t179;
+        let t490 = t104 * t41 * t487;
+        let t491 = t32 * nu[6] * t40 * t176;
+        let t492 = t113 * nu[6] * t39 * t176;
+        let t493 = t113 * t19.1 * t19.0 * t482;
+        let t494 = nu[6] * t40 * t179;
+        let t495 = nu[6] * t39 * t179;
         (
+            t465,
+            t466,
+            t467,
             t468,
             t469,
             t470,
@@ -12965,20 +9499,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t493,
             t494,
             t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
-            t504,
-            t505,
-            t506,
         )
     };
     let (
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
+        t504,
+        t505,
+        t506,
         t507,
         t508,
         t509,
@@ -12999,67 +9533,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t524,
         t525,
         t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
     ) = {
-        let t507 = t400 * t107.1 - t107.0 * t387;
-        let t508 = (t98.0 * t398 - t98.1 * t391);
-        let t509 = t79 * t98.0 * t507;
-        let t510 = t82 * t401;
-        let t511 = t422 * t98.1 * t507;
-        let t512 = t98.1 * t398 + t98.0 * t391 - t422 * t98.0 * t507;
-        let t513 = t399 - t82 * t98.0 * t507;
-        let t514 = t84.0 * t512;
-        let t515 = t84.1 * t513;
-        let t516 = t84.1 * t512 - t84.0 * t513;
-        let t517 = t84.1 * t98.1 * t507 - t84.0 * t401;
-        let t518 = t84.0 * t98.1 * t507 + t84.1 * t401;
-        let t519 = (t508 + t510 + t511) - t82 * t518;
-        let t520 = t74.1 * t517 - t74.0 * t98.0 * t507;
-        let t521 = t74.0 * t517 + t74.1 * t98.0 * t507;
-        let t522 = t68.1 * t520 + t68.0 * t518;
-        let t523 = (t68.0 * t520 - t68.1 * t518);
-        let t524 = (t68.0 * (t74.1 * t516 - t74.0 * t519 - t69 * t521)
-            - t68.1 * (t509 + t514 + t515));
-        let t525 = t67.1 * t522 - t67.0 * t521;
-        let t526 = t67.0 * t522 + t67.1 * t521;
-        let t527 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t528 = t382 * t121.1 - t527 * t121.0;
-        let t529 = nalgebra::convert::<f64, T>(0.0071946239_f64) + t141 * t383;
-        let t530 = t107.1 * t380 + t107.0 * t529;
-        let t531 = t107.0 * t380 - t107.1 * t529;
-        let t532 = t98.1 * t107.1 * t528 + t98.0 * t383;
-        let t533 = t98.0 * t107.1 * t528 - t98.1 * t383;
-        let t534 = (t98.0 * t530 + t98.1 * t381);
-        let t535 = t79 * t533;
-        let t536 = t82 * t107.0 * t528;
-        let t537 = t422 * t532;
-        let t538 = t98.1 * t530 - t98.0 * t381 - t422 * t533;
-        let t539 = t531 - t82 * t533;
-        let t540 = t84.0 * t538;
-        let t541 = t84.1 * t539;
-        let t542 = t84.1 * t538 - t84.0 * t539;
-        let t543 = t84.1 * t532 - t84.0 * t107.0 * t528;
-        let t544 = t84.0 * t532 + t84.1 * t107.0 * t528;
-        let t545 = (t534 + t536 + t537) - t82 * t544;
+        let t496 = t19.1 * t19.0 * t487;
+        let t497 = t339 * nu[6] * t19.1 * t19.0 * t176;
+        let t498 = t41 * t482;
+        let t499 = nu[6] * t19.1 * t177;
+        let t500 = t19.0 * t484;
+        let t501 = nu[6] * t19.0 * t178;
+        let t502 = t19.1 * t486;
+        let t503 = nu[6] * t19.0 * t177 + t19.1 * t484 + nu[6] * t19.1 * t178
+            + t19.0 * t486;
+        let t504 = t499 - t500 - t501 + t502;
+        let t505 = nu[6] * t19.0 * t170;
+        let t506 = t19.1 * t473;
+        let t507 = nu[6] * t19.1 * t170;
+        let t508 = t19.0 * t473;
+        let t509 = nu[6] * t19.0 * t171;
+        let t510 = t19.1 * t455;
+        let t511 = nu[6] * t19.1 * t171;
+        let t512 = t19.0 * t455;
+        let t513 = t506 - t505 - t511 - t512;
+        let t514 = t507 + t508 - t509 + t510;
+        let t515 = (t490 - t489 + t491 - t492 - t493);
+        let t516 = t187 * t513;
+        let t517 = t488 - t515 + t516;
+        let t518 = t503 - t483;
+        let t519 = t18 * t514;
+        let t520 = t495 - t494 + t496 - t497 + t498 - t519;
+        let t521 = t488 - t489 + t490 + t491 - t492 - t493
+            - ((t459 - t475 + t478 - t479 + t516));
+        let t522 = t104
+            * (t459 - t475 + t478 - t479 + t488 - t489 + t490 + t491 - t492 - t493
+                + t516);
+        let t523 = t113 * nu[5] * t16.1 * t16.0 * t199;
+        let t524 = t104 * t38 * t521;
+        let t525 = t32 * nu[5] * t37 * t196;
+        let t526 = t113 * nu[5] * t36 * t196;
         (
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
+            t504,
+            t505,
+            t506,
             t507,
             t508,
             t509,
@@ -13080,6 +9601,79 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t524,
             t525,
             t526,
+        )
+    };
+    let (
+        t527,
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
+    ) = {
+        let t527 = t113 * t16.1 * t16.0 * t518;
+        let t528 = nu[5] * t37 * t199;
+        let t529 = nu[5] * t36 * t199;
+        let t530 = t16.1 * t16.0 * t521;
+        let t531 = t339 * nu[5] * t16.1 * t16.0 * t196;
+        let t532 = t38 * t518;
+        let t533 = nu[5] * t16.0 * t197;
+        let t534 = t16.1 * t520;
+        let t535 = nu[5] * t16.1 * t197;
+        let t536 = t16.0 * t520;
+        let t537 = nu[5] * t16.0 * t198;
+        let t538 = t16.1 * t504;
+        let t539 = nu[5] * t16.1 * t198;
+        let t540 = t16.0 * t504;
+        let t541 = nu[5] * t16.0 * t190;
+        let t542 = t16.1 * t513;
+        let t543 = nu[5] * t16.1 * t191;
+        let t544 = t16.0 * t474;
+        let t545 = t542 - t541 - t543 - t544;
+        let t546 = nu[5] * t16.1 * t190 + t16.0 * t513 - nu[5] * t16.0 * t191
+            + t16.1 * t474;
+        let t547 = (t535 + t536 + t537 - t538);
+        let t548 = t208 * t514;
+        let t549 = t15 * t546;
+        let t550 = t104
+            * (t488 - t515 + t516 + t522 - t523 + t524 + t525 - t526 - t527 + t548);
+        let t551 = nu[4] * t13.0 * t211;
+        let t552 = t13.1 * t545;
+        let t553 = nu[4] * t13.1 * t212;
+        let t554 = t13.0 * t514;
+        let t555 = t552 - t551 + t553 + t554;
+        let t556 = (t104 * t35 * (t522 - t523 + t524 + t525 - t526 - t527 + t548 - t517)
+            - t113 * nu[4] * t13.1 * t13.0 * t220 + t32 * nu[4] * t34 * t217
+            - t113 * nu[4] * t33 * t217
+            - t113 * t13.1 * t13.0 * (t15 * t545 - ((t534 - t533 + t539 + t540))));
+        let t557 = (nu[4] * t13.1 * t218 + t13.0 * (t529 - t528 + t530 - t531 + t532)
+            - nu[4] * t13.0 * t219 + t13.1 * (t549 - t547));
+        (
             t527,
             t528,
             t529,
@@ -13099,21 +9693,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t543,
             t544,
             t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
         )
     };
     let (
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
         t558,
         t559,
         t560,
@@ -13141,61 +9735,59 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t582,
         t583,
         t584,
+        t585,
+        t586,
+        t587,
+        t588,
     ) = {
-        let t546 = t74.1 * t543 - t74.0 * t533;
-        let t547 = t74.0 * t543 + t74.1 * t533;
-        let t548 = t68.1 * t546 + t68.0 * t544;
-        let t549 = (t68.0 * t546 - t68.1 * t544);
-        let t550 = (t68.0 * (t74.1 * t542 - t74.0 * t545 - t69 * t547)
-            - t68.1 * (t535 + t540 + t541));
-        let t551 = t67.1 * t548 - t67.0 * t547;
-        let t552 = t67.0 * t548 + t67.1 * t547;
-        let t553 = t131.0 * t375;
-        let t554 = t370 * t135.1
-            - nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t135.0;
-        let t555 = t371;
-        let t556 = t131.1 * t554;
-        let t557 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t558 = t356 * t68.0 * t74.1 * t84.1 - t557 * t68.1 * t84.0;
-        let t559 = t557 * t68.1 * t84.1 + t557 * t68.0 * t74.1 * t84.0;
-        let t560 = t98.1 * t558 - t557 * t68.0 * t74.0 * t98.0;
-        let t561 = t557 * t68.0 * t74.0 * t98.1 + t98.0 * t558;
-        let t562 = t107.1 * t560 - t107.0 * t559;
-        let t563 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-        let t564 = nalgebra::convert::<f64, T>(0.0259_f64);
-        let t565 = nalgebra::convert::<f64, T>(0.0002_f64);
-        let t566 = nalgebra::convert::<f64, T>(0.2494_f64);
-        let t567 = nalgebra::convert::<f64, T>(0.0361_f64);
-        let t568 = nalgebra::convert::<f64, T>(0.0128_f64);
-        let t569 = nalgebra::convert::<f64, T>(0.0108_f64);
-        let t570 = nalgebra::convert::<f64, T>(0.002462857142857143_f64);
-        let t571 = t362 + t465 - t467 + t65 * t473;
-        let t572 = t65 * t67.0 * t476 - t468;
-        let t573 = t65 * t483 - t481;
-        let t574 = t65 * t490 - t488;
-        let t575 = t65 * t506 - t504;
-        let t576 = t65 * t526 - t524;
-        let t577 = t65 * t552 - t550;
-        let t578 = nalgebra::convert::<f64, T>(0.011137000000000001_f64);
-        let t579 = t578 + t372 + t374 - t130 * t131.1 * t375;
-        let t580 = t373 + t130 * t131.0 * t554;
-        let t581 = t455 - t456 - t70 * t479;
-        let t582 = t74.0 * t436 - t74.1 * t485 - t70 * t74.1 * t484;
-        let t583 = t74.0 * t498 + t74.1 * t499 - t70 * t500;
-        let t584 = t74.0 * t516 + t74.1 * t519 + t70 * t520;
+        let t558 = nu[3] * t12.0 * t225;
+        let t559 = t12.1 * t555;
+        let t560 = nu[3] * t12.1 * t226;
+        let t561 = t12.0 * t546;
+        let t562 = t559 - t558 - t560 - t561;
+        let t563 = (nu[10] * t25.1 * t112 + t25.0 * t409 + nu[3] * t12.1 * t225
+            + t12.0 * t555 - nu[3] * t12.0 * t226 + t12.1 * t546);
+        let t564 = t104 * (t550 - t556);
+        let t565 = t13.1 * t212 * t362 - ((t13.0 * t211 * t362 - t13.1 * t212 * t362))
+            - t13.0 * t211 * t362;
+        let t566 = t191 * t367 + t190 * t366 + (t190 * t366 + t191 * t367);
+        let t567 = t340 * t13.1 * t517;
+        let t568 = t340 * t13.1 * t566;
+        let t569 = t171 * t372 + t170 * t370 + (t170 * t370 + t171 * t372);
+        let t570 = t147 * t374 - t148 * t375 - ((t148 * t375 - t147 * t374));
+        let t571 = t104 * (t434 - t456);
+        let t572 = t130 * t377 - t131 * t378 - ((t144 * t378 - t130 * t377));
+        let t573 = nalgebra::convert::<f64, T>(0.004762067499999999_f64) * t380
+            + t117 * t381
+            + nalgebra::convert::<f64, T>(0.0031477090000000003_f64) * t382;
+        let t574 = t405 - t403 + t123 * t382;
+        let t575 = t94 * t380 - t95 * t381 - ((t123 * t381 - t288 * t380));
+        let t576 = (t1 * nu[11] * t26.1 + t10 * nu[11] * t26.0);
+        let t577 = t104 * (t411 - t410);
+        let t578 = t106 * t26.1 * t363 - ((t102 * t26.0 * t363 - t103 * t26.1 * t363))
+            - t316 * t26.0 * t363;
+        let t579 = t103 * nu[11] * t26.0;
+        let t580 = t8 * t578;
+        let t581 = t13.1 * t514 - nu[4] * t13.0 * t212 - nu[4] * t13.1 * t211
+            - t13.0 * t545;
+        let t582 = nu[5] * t16.0 * t191 - t16.1 * t474 - nu[5] * t16.1 * t190
+            - t16.0 * t513;
+        let t583 = (nu[4] * t13.1 * t239
+            + t13.0 * (t534 - t533 + t539 + t540 - t14 * t545) + nu[4] * t13.0 * t195
+            - t13.1 * t517);
+        let t584 = nu[6] * t19.0 * t171 - t19.1 * t455 - nu[6] * t19.1 * t170
+            - t19.0 * t473;
+        let t585 = t480 + t18 * t513;
+        let t586 = nu[4] * t13.0 * t16.1 * t243 + nu[5] * t13.1 * t16.0 * t243
+            + t13.1 * t16.1 * t584 + nu[4] * t13.1 * t184 + t13.0 * t513;
+        let t587 = (nu[4] * t13.1 * t245
+            + t13.0
+                * (nu[5] * t16.1 * t244 - nu[5] * t16.0 * t182 - t16.1 * t503
+                    + t16.0 * t585 + t14 * nu[5] * t16.1 * t243 - t14 * t16.0 * t584)
+            + nu[4] * t13.0 * t183 - t13.1 * t504);
+        let t588 = nu[7] * t21.0 * t148 + t21.1 * t427 - nu[7] * t21.1 * t147
+            - t21.0 * t454;
         (
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
             t558,
             t559,
             t560,
@@ -13223,13 +9815,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t582,
             t583,
             t584,
+            t585,
+            t586,
+            t587,
+            t588,
         )
     };
     let (
-        t585,
-        t586,
-        t587,
-        t588,
         t589,
         t590,
         t591,
@@ -13261,59 +9853,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t617,
         t618,
         t619,
-        t620,
-        t621,
-        t622,
-        t623,
     ) = {
-        let t585 = t74.0 * t542 + t74.1 * t545 + t70 * t546;
-        let t586 = t492 + t496 + t497;
-        let t587 = t509 + t514 + t515;
-        let t588 = t535 + t540 + t541;
-        let t589 = t508 + t510 + t511;
-        let t590 = t534 + t536 + t537;
-        let t591 = (t2 * nu[3] * t67.1 - t32 * nu[3] * t67.0);
-        let t592 = t591 + nu[1] * t140;
-        let t593 = nalgebra::convert::<f64, T>(0.0039_f64) * nu[3] * t67.0
-            + t32 * nu[3] * t67.1 + nu[1] * t139;
-        let t594 = t591 + nu[1] * t138;
-        let t595 = t139 * t592;
-        let t596 = t140 * t593;
-        let t597 = t138 * t593;
-        let t598 = t139 * t594;
-        let t599 = t150 * nu[3] * t67.0 * t68.1;
-        let t600 = t150 * nu[4] * t67.1 * t68.0;
-        let t601 = t6 * nu[3] * t67.0 * t68.0;
-        let t602 = t144 * nu[4] * t67.1 * t68.1;
-        let t603 = t146 * nu[3] * t67.1;
-        let t604 = t150 * nu[4] * t67.0 * t68.0 - t5 * nu[3] * t67.1 * t68.1
-            + t144 * nu[3] * t67.1 * t68.0 + t144 * nu[4] * t67.0 * t68.1
-            - t146 * nu[3] * t67.0;
-        let t605 = t604;
-        let t606 = t605 + nu[1] * t151;
-        let t607 = t599 + t600 - t601 + t602 - t603 - nu[1] * t149;
-        let t608 = t605 + nu[1] * t148;
-        let t609 = t150 * nu[4] * t68.1;
-        let t610 = t609 - t6 * nu[4] * t68.0;
-        let t611 = nu[3] * t67.0 * t148 - nu[3] * t67.1 * t149 - t67.0 * t604
-            - t67.1 * (t599 + t600 - t601 + t602 - t603);
-        let t612 = t67.1 * t610 - nu[3] * t67.0 * t152 - nu[1] * t67.0 * t152;
-        let t613 = nu[3] * t67.1 * t152 + t67.0 * t610 + nu[1] * t67.1 * t152;
-        let t614 = t149 * t606;
-        let t615 = t151 * t607;
-        let t616 = t148 * t607;
-        let t617 = t67.0 * t152 * t607;
-        let t618 = t149 * t608;
-        let t619 = t149 * t612;
-        let t620 = nu[1] * t68.0 + nu[3] * t68.0;
-        let t621 = nu[1] * t68.1 + nu[3] * t68.1;
-        let t622 = t5 * t621;
-        let t623 = t10 * nu[4];
+        let t589 = t17 * t473;
+        let t590 = t168 * t588;
+        let t591 = t466 - t465 - t467 + t468 - t481;
+        let t592 = t434 - t456 - t18 * t473;
+        let t593 = nu[6] * t19.1 * t252;
+        let t594 = t19.0 * t591;
+        let t595 = nu[6] * t19.0 * t253;
+        let t596 = t19.1 * t592;
+        let t597 = t19.1 * t591 - nu[6] * t19.0 * t252 - nu[6] * t19.1 * t253
+            - t19.0 * t592;
+        let t598 = (t477 + t590) + t18 * nu[6] * t19.1 * t250 - t18 * t19.0 * t588;
+        let t599 = nu[5] * t16.0 * t19.1 * t250 + nu[6] * t16.1 * t19.0 * t250
+            + t16.1 * t19.1 * t588 - nu[5] * t16.1 * t160 - t16.0 * t473;
+        let t600 = nu[6] * t16.0 * t19.0 * t250 - nu[5] * t16.1 * t19.1 * t250
+            + t16.0 * t19.1 * t588 - nu[5] * t16.0 * t160 + t16.1 * t473;
+        let t601 = nu[4] * t13.0 * t260 + t13.1 * t599 - nu[4] * t13.1 * t19.0 * t250
+            - nu[6] * t13.0 * t19.1 * t250 + t13.0 * t19.0 * t588;
+        let t602 = (nu[4] * t13.1 * t262
+            + t13.0
+                * (t16.1 * t597 - nu[5] * t16.0 * t257 - nu[5] * t16.1 * t258
+                    - t16.0 * t598 - t14 * t600) + nu[4] * t13.0 * t259
+            - t13.1 * (t589 + t593 + t594 - t595 + t596));
+        let t603 = t131 * nu[8] * t22.0 + nu[8] * t22.1 * t130 + t22.0 * t426;
+        let t604 = (nu[7] * t21.1 * t142 + t21.0 * t449 + nu[7] * t21.0 * t135
+            - t21.1 * t430);
+        let t605 = t17 * nu[7] * t21.1 * t267;
+        let t606 = t17 * t21.0 * t603;
+        let t607 = t18 * t454;
+        let t608 = t20 * nu[7] * t21.0 * t267;
+        let t609 = t168 * t21.1 * t603;
+        let t610 = t21.0 * t430 - nu[7] * t21.0 * t142 + t21.1 * t449
+            + nu[7] * t21.1 * t135 - t168 * nu[7] * t21.1 * t267 + t168 * t21.0 * t603;
+        let t611 = t445 + t446 - t447 - t448 - t18 * nu[7] * t21.1 * t267
+            + t18 * t21.0 * t603;
+        let t612 = nu[6] * t19.1 * t272;
+        let t613 = t19.0 * t610;
+        let t614 = nu[6] * t19.0 * t273;
+        let t615 = t19.1 * t611;
+        let t616 = t19.1 * t610 - nu[6] * t19.0 * t272 - nu[6] * t19.1 * t273
+            - t19.0 * t611;
+        let t617 = nu[6] * t19.0 * t21.1 * t267 + nu[7] * t19.1 * t21.0 * t267
+            + t19.1 * t21.1 * t603 + nu[6] * t19.1 * t145 + t19.0 * t454;
+        let t618 = nu[6] * t19.1 * t21.1 * t267 - nu[7] * t19.0 * t21.0 * t267
+            - t19.0 * t21.1 * t603 - nu[6] * t19.0 * t145 + t19.1 * t454;
+        let t619 = (t608 - t604 - t607 + t609) + t18 * t618;
         (
-            t585,
-            t586,
-            t587,
-            t588,
             t589,
             t590,
             t591,
@@ -13345,13 +9931,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t617,
             t618,
             t619,
-            t620,
-            t621,
-            t622,
-            t623,
         )
     };
     let (
+        t620,
+        t621,
+        t622,
+        t623,
         t624,
         t625,
         t626,
@@ -13379,98 +9965,65 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t648,
         t649,
         t650,
-        t651,
-        t652,
-        t653,
-        t654,
-        t655,
-        t656,
-        t657,
-        t658,
-        t659,
-        t660,
-        t661,
-        t662,
     ) = {
-        let t624 = t8 * t620;
-        let t625 = t150 * nu[4];
-        let t626 = t8 * t621;
-        let t627 = t5 * nu[4];
-        let t628 = t336 * t620;
-        let t629 = t335 * t621;
-        let t630 = t10 * t620;
-        let t631 = t334 * nu[4];
-        let t632 = t7 * t621;
-        let t633 = t150 * t620;
-        let t634 = t9 * nu[4];
-        let t635 = t336 * t621;
-        let t636 = nalgebra::convert::<f64, T>(0.0281_f64) * t620;
-        let t637 = t564 * t621;
-        let t638 = t335 * nu[4];
-        let t639 = t11 * t620;
-        let t640 = t335 * nu[4] * t68.1;
-        let t641 = t10 * nu[4] * t68.0;
-        let t642 = t68.0
-            * (t623 + t637
-                + t369
-                    * (t623 - ((t623 + t637))
-                        + nalgebra::convert::<f64, T>(0.0062_f64) * t620
-                        - nalgebra::convert::<f64, T>(0.0202_f64) * t621));
-        let t643 = t68.1
-            * (t369
-                * ((t638 + t639) - ((t622 - t7 * t620 + t8 * nu[4])) - t150 * t621
-                    - t9 * t620) - t638 - t639);
-        let t644 = t68.0
-            * (t334 * nu[4] * t68.1 + t5 * nu[4] * t68.0
-                + t68.0 * (t629 - t627 + t369 * (t625 - t626 - ((t629 - t627))))
-                + t68.1
-                    * (t369
-                        * ((t624 + t631) - t624
-                            - nalgebra::convert::<f64, T>(0.0022000000000000006_f64)
-                                * nu[4] - nalgebra::convert::<f64, T>(0.0014_f64) * t621)
-                        - t624 - t631));
-        let t645 = t68.1
-            * (t609 + t9 * nu[4] * t68.0
-                - t68.0
-                    * (t634 + t635
-                        + t369
-                            * (t7 * nu[4] - ((t11 * nu[4] - t624 - t10 * t621))
-                                + t335 * t620 - ((t634 + t635))))
-                - t68.1 * (t625 - t630 + t369 * (t628 - t627 - ((t625 - t630)))));
-        let t646 = t68.0
-            * (t369
-                * ((t632 + t633) - ((t5 * t620 - t9 * t621 + t623)) - t336 * nu[4]
-                    - t11 * t621) - t632 - t633);
-        let t647 = t68.1
-            * (t622 + t636
-                + t369
-                    * (t622 - ((t622 + t636)) + t565 * nu[4]
-                        + nalgebra::convert::<f64, T>(0.018_f64) * t620));
-        let t648 = nu[3] * t67.0 * t68.1 * t74.1 + nu[4] * t67.1 * t68.0 * t74.1
-            + nu[5] * t67.1 * t68.1 * t74.0 + nu[3] * t67.1 * t74.0
-            + nu[5] * t67.0 * t74.1;
-        let t649 = nu[3] * t67.0 * t68.1 * t74.0 + nu[4] * t67.1 * t68.0 * t74.0
-            - nu[5] * t67.1 * t68.1 * t74.1 - nu[3] * t67.1 * t74.1
-            + nu[5] * t67.0 * t74.0;
-        let t650 = nu[3] * t67.1 * t68.1 * t74.1 - nu[4] * t67.0 * t68.0 * t74.1
-            - nu[5] * t67.0 * t68.1 * t74.0 - nu[3] * t67.0 * t74.0
-            + nu[5] * t67.1 * t74.1;
-        let t651 = nu[4] * t67.0 * t68.0 * t74.0 - nu[3] * t67.1 * t68.1 * t74.0
-            - nu[5] * t67.0 * t68.1 * t74.1 - nu[3] * t67.0 * t74.1
-            - nu[5] * t67.1 * t74.0;
-        let t652 = t13 * t648;
-        let t653 = t14 * t649;
-        let t654 = t13 * t650;
-        let t655 = t14 * t651;
-        let t656 = t566 * nu[3] * t67.0 * t68.0;
-        let t657 = t160 * nu[4] * t67.1 * t68.1;
-        let t658 = t654 + t655 + t160 * nu[3] * t67.1 * t68.0
-            + t160 * nu[4] * t67.0 * t68.1;
-        let t659 = t658;
-        let t660 = t659 + nu[1] * t162;
-        let t661 = t653 - t652 - t656 + t657 - nu[1] * t163;
-        let t662 = t659 + nu[1] * t165;
+        let t620 = t16.0 * t21.0 * t603 - nu[5] * t16.0 * t277 - t16.1 * t617
+            - nu[5] * t16.1 * t21.0 * t267 - nu[7] * t16.0 * t21.1 * t267;
+        let t621 = nu[5] * t16.1 * t277 - t16.0 * t617 - nu[5] * t16.0 * t21.0 * t267
+            + nu[7] * t16.1 * t21.1 * t267 - t16.1 * t21.0 * t603;
+        let t622 = t13.1 * t620 - nu[4] * t13.0 * t281 + nu[4] * t13.1 * t278
+            + t13.0 * t618;
+        let t623 = (nu[4] * t13.1 * t283
+            + t13.0
+                * (t16.1 * t616 - nu[5] * t16.0 * t276 - nu[5] * t16.1 * t279
+                    + t16.0 * t619 - t14 * t621) + nu[4] * t13.0 * t280
+            - t13.1 * (t605 - t606 + t612 + t613 - t614 + t615));
+        let t624 = t95 * nu[9] * t23.0 + t288 * nu[9] * t23.1;
+        let t625 = nu[8] * t22.1 * t121;
+        let t626 = t22.0 * t420;
+        let t627 = nu[8] * t22.0 * t290;
+        let t628 = t27 * t22.1 * t426;
+        let t629 = t22.1 * t420 - nu[8] * t22.0 * t121 + nu[8] * t22.1 * t290
+            + t11 * t22.0 * t426;
+        let t630 = nu[7] * t21.1 * t124 - nu[7] * t21.0 * t22.1 * t289
+            - nu[8] * t21.1 * t22.0 * t289 - t21.1 * t22.1 * t624 + t21.0 * t426;
+        let t631 = nu[7] * t21.1 * t22.1 * t289 - nu[8] * t21.0 * t22.0 * t289
+            - t21.0 * t22.1 * t624 + nu[7] * t21.0 * t124 - t21.1 * t426;
+        let t632 = (nu[7] * t21.1 * t291 + t21.0 * t629 - nu[7] * t21.0 * t122
+            - t21.1 * t421);
+        let t633 = t17 * t631;
+        let t634 = t18 * nu[8] * t22.1 * t289;
+        let t635 = t18 * t22.0 * t624;
+        let t636 = t168 * t630;
+        let t637 = t21.1 * t629 - nu[7] * t21.0 * t291 - nu[7] * t21.1 * t122
+            + t21.0 * t421 - t168 * t631;
+        let t638 = t625 + t626 + t627 - t628 - t18 * t631;
+        let t639 = nu[6] * t19.1 * t299;
+        let t640 = t19.0 * t637;
+        let t641 = nu[6] * t19.0 * t300;
+        let t642 = t19.1 * t638;
+        let t643 = t19.1 * t637 - nu[6] * t19.0 * t299 - nu[6] * t19.1 * t300
+            - t19.0 * t638;
+        let t644 = t19.1 * t630 - nu[6] * t19.0 * t293 - nu[6] * t19.1 * t22.0 * t289
+            - nu[8] * t19.0 * t22.1 * t289 + t19.0 * t22.0 * t624;
+        let t645 = nu[6] * t19.1 * t293 + t19.0 * t630 - nu[6] * t19.0 * t22.0 * t289
+            + nu[8] * t19.1 * t22.1 * t289 - t19.1 * t22.0 * t624;
+        let t646 = (t635 - t632 - t634 - t636) + t18 * t645;
+        let t647 = t16.1 * t644 - nu[5] * t16.0 * t304 - nu[5] * t16.1 * t294
+            - t16.0 * t631;
+        let t648 = nu[5] * t16.1 * t304 + t16.0 * t644 - nu[5] * t16.0 * t294
+            + t16.1 * t631;
+        let t649 = t13.1 * t647 - nu[4] * t13.0 * t308 + nu[4] * t13.1 * t305
+            + t13.0 * t645;
+        let t650 = (nu[4] * t13.1 * t310
+            + t13.0
+                * (t16.1 * t643 - nu[5] * t16.0 * t303 - nu[5] * t16.1 * t306
+                    + t16.0 * t646 - t14 * t648) + nu[4] * t13.0 * t307
+            - t13.1 * (t633 + t639 + t640 - t641 + t642));
         (
+            t620,
+            t621,
+            t622,
+            t623,
             t624,
             t625,
             t626,
@@ -13498,21 +10051,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t648,
             t649,
             t650,
-            t651,
-            t652,
-            t653,
-            t654,
-            t655,
-            t656,
-            t657,
-            t658,
-            t659,
-            t660,
-            t661,
-            t662,
         )
     };
     let (
+        t651,
+        t652,
+        t653,
+        t654,
+        t655,
+        t656,
+        t657,
+        t658,
+        t659,
+        t660,
+        t661,
+        t662,
         t663,
         t664,
         t665,
@@ -13532,6 +10085,73 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t679,
         t680,
         t681,
+    ) = {
+        let t651 = t579 + t316 * nu[11] * t26.1;
+        let t652 = t11 * nu[1] * t12.0 + nu[0] * t12.1;
+        let t653 = nu[0] * t12.0;
+        let t654 = t364 - t653;
+        let t655 = t13.1 * t652;
+        let t656 = t655 - t365;
+        let t657 = nu[2] * t13.1 + t13.0 * t652;
+        let t658 = t15 * nu[4] - t365 + t655;
+        let t659 = t364 + t15 * t13.0 * t362 - t653;
+        let t660 = t16.1 * t659;
+        let t661 = t16.1 * t658 + t16.0 * t659;
+        let t662 = t16.0 * t658;
+        let t663 = t660 - t662;
+        let t664 = t17 * t368 + t660 - t662;
+        let t665 = t657 - t18 * t367;
+        let t666 = t19.1 * t661;
+        let t667 = t19.0 * t665;
+        let t668 = t19.1 * t665;
+        let t669 = t666 + t667;
+        let t670 = t19.0 * t661;
+        let t671 = t668 - t670;
+        let t672 = t666 - t168 * t373 + t667;
+        let t673 = t668 - t18 * t373 - t670;
+        let t674 = t20 * t370 + t17 * t372 - t664;
+        let t675 = t21.1 * t672 - t21.0 * t674;
+        let t676 = t21.1 * t674 + t21.0 * t672;
+        let t677 = t22.1 * t673;
+        let t678 = t22.1 * t675 + t22.0 * t673;
+        let t679 = t22.0 * t675;
+        let t680 = t677 - t679;
+        let t681 = t11 * t379 + t677 - t679;
+        (
+            t651,
+            t652,
+            t653,
+            t654,
+            t655,
+            t656,
+            t657,
+            t658,
+            t659,
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
+        )
+    };
+    let (
         t682,
         t683,
         t684,
@@ -13552,72 +10172,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t699,
         t700,
         t701,
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+        t712,
     ) = {
-        let t663 = t157 * nu[4] * t68.1 * t74.1;
-        let t664 = t13 * nu[5] * t68.0 * t74.0;
-        let t665 = t14 * nu[4] * t68.1 * t74.0;
-        let t666 = t14 * nu[5] * t68.0 * t74.1;
-        let t667 = t566 * nu[4] * t68.0;
-        let t668 = t664 - t663 + t665 + t666 - t667;
-        let t669 = nu[3] * t67.0 * t165 - nu[3] * t67.1 * t163 - t67.0 * t658
-            - t67.1 * (t653 - t652 - t656 + t657);
-        let t670 = t67.1 * t668 - nu[3] * t67.0 * t166 - nu[1] * t67.0 * t166;
-        let t671 = nu[3] * t67.1 * t166 + t67.0 * t668 + nu[1] * t67.1 * t166;
-        let t672 = t69 * nu[3] * t67.0 * t68.0;
-        let t673 = t70 * nu[4] * t67.1 * t68.1;
-        let t674 = t69 * nu[4] * t68.0;
-        let t675 = (t673 - t672);
-        let t676 = t653 - t652 - t656 + t657 - t675;
-        let t677 = t654 + t655 - t170 * nu[3] * t67.1 * t68.0
-            - t170 * nu[4] * t67.0 * t68.1;
-        let t678 = (nu[2] - t674);
-        let t679 = nu[2] - t663 + t664 + t665 + t666 - t667 - t678;
-        let t680 = nu[4] * t67.1 * t68.1 * t171 - nu[3] * t67.0 * t68.0 * t171
-            + t67.1 * t68.0 * t677 - nu[3] * t67.1 * t68.0 * t169
-            - nu[4] * t67.0 * t68.1 * t169 - t67.0 * t68.0 * t676;
-        let t681 = nu[3] * t67.1 * t68.0 * t173 + nu[4] * t67.0 * t68.1 * t173
-            + t67.0 * t68.0 * t679 + nu[4] * t68.0 * t171 - t68.1 * t677 - nu[1] * t175;
-        let t682 = t68.1 * t676 - nu[4] * t68.0 * t169 + nu[3] * t67.0 * t68.0 * t173
-            - nu[4] * t67.1 * t68.1 * t173 - t67.1 * t68.0 * t679 + nu[1] * t174;
-        let t683 = t163 * t660;
-        let t684 = t162 * t661;
-        let t685 = t165 * t661;
-        let t686 = t67.0 * t166 * t661;
-        let t687 = t175 * t661;
-        let t688 = t163 * t662;
-        let t689 = t163 * t670;
-        let t690 = t163 * t681;
-        let t691 = nu[4] * t74.0 - nu[1] * t68.0 * t74.1 - nu[3] * t68.0 * t74.1;
-        let t692 = nu[1] * t68.0 * t74.0 + nu[3] * t68.0 * t74.0 + nu[4] * t74.1;
-        let t693 = nu[5] + nu[1] * t68.1 + nu[3] * t68.1;
-        let t694 = t16 * t692;
-        let t695 = t19 * t693;
-        let t696 = t17 * t691;
-        let t697 = t337 * t693;
-        let t698 = t17 * t692;
-        let t699 = t16 * t693;
-        let t700 = t568 * t691;
-        let t701 = t338 * t692;
+        let t682 = t676 - t27 * t378;
+        let t683 = t23.1 * t678 + t23.0 * t682;
+        let t684 = t23.1 * t682 - t23.0 * t678;
+        let t685 = nu[0] * t25.1 - t24 * nu[1] * t25.0;
+        let t686 = nu[0] * t25.0;
+        let t687 = t383 + t686;
+        let t688 = nalgebra::convert::<f64, T>(0.08_f64) * t363 - t383 - t686;
+        let t689 = t330 * t657;
+        let t690 = t331 * t663;
+        let t691 = t332 * t664;
+        let t692 = t333 * t671;
+        let t693 = t78 * t673;
+        let t694 = t334 * t676;
+        let t695 = t4 * t673;
+        let t696 = t338 * t680;
+        let t697 = t96 * t683;
+        let t698 = t94 * t681;
+        let t699 = nalgebra::convert::<f64, T>(0.030485880750000006_f64) * t380
+            - t98 * t381 - t99 * t382 + t123 * t681 - t127 * t684;
+        let t700 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t381
+            - t98 * t380 - t100 * t382 + t697 + t698;
+        let t701 = t405 + t6 * t683;
+        let t702 = t6 * t684;
+        let t703 = t702 - ((t96 * t380 - t404));
+        let t704 = (t94 * t381 + t123 * t380) + t28 * t681;
+        let t705 = t316 * t688;
+        let t706 = t9 * (nu[2] * t26.1 + t26.0 * t685);
+        let t707 = t102 * nu[11] - t706;
+        let t708 = t26.1 * (t106 * nu[11] + t9 * (t26.1 * t685 - nu[2] * t26.0));
+        let t709 = t26.0 * t707;
+        let t710 = t29 * t363 + (t316 * t26.1 * t363 + t103 * t26.0 * t363) - t7 * t687
+            + t9 * t688;
+        let t711 = t23.1 * t699;
+        let t712 = t23.0 * t700;
         (
-            t663,
-            t664,
-            t665,
-            t666,
-            t667,
-            t668,
-            t669,
-            t670,
-            t671,
-            t672,
-            t673,
-            t674,
-            t675,
-            t676,
-            t677,
-            t678,
-            t679,
-            t680,
-            t681,
             t682,
             t683,
             t684,
@@ -13638,20 +10239,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t699,
             t700,
             t701,
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+            t712,
         )
     };
     let (
-        t702,
-        t703,
-        t704,
-        t705,
-        t706,
-        t707,
-        t708,
-        t709,
-        t710,
-        t711,
-        t712,
         t713,
         t714,
         t715,
@@ -13680,78 +10281,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t738,
         t739,
         t740,
+        t741,
+        t742,
+        t743,
     ) = {
-        let t702 = t19 * t691;
-        let t703 = nalgebra::convert::<f64, T>(0.0372_f64) * t693;
-        let t704 = t15 * t692;
-        let t705 = t337 * t691;
-        let t706 = t18 * t693;
-        let t707 = t568 * t692;
-        let t708 = t567 * t691;
-        let t709 = t569 * t692;
-        let t710 = t338 * t693;
-        let t711 = t20 * t691;
-        let t712 = t701 - t699 + t369 * (t697 - t698 - ((t701 - t699)));
-        let t713 = t369
-            * ((t696 + t703) - t696 - nalgebra::convert::<f64, T>(0.0256_f64) * t692
-                - nalgebra::convert::<f64, T>(0.0253_f64) * t693) - t696 - t703;
-        let t714 = t704 + t705
-            + t369
-                * (t568 * t693 - ((t18 * t692 - t16 * t691 - t695)) + t20 * t692
-                    - ((t704 + t705)));
-        let t715 = t706 + t707
-            + t369
-                * (t15 * t693 - ((t20 * t693 - t696 - t19 * t692)) + t338 * t691
-                    - ((t706 + t707)));
-        let t716 = t697 - t702 + t369 * (t700 - t699 - ((t697 - t702)));
-        let t717 = t369
-            * ((t694 + t708) - t694
-                + nalgebra::convert::<f64, T>(0.026399999999999996_f64) * t691
-                - nalgebra::convert::<f64, T>(0.0228_f64) * t693) - t694 - t708;
-        let t718 = t369
-            * ((t695 + t709) - t695 - nalgebra::convert::<f64, T>(0.0096_f64) * t691
-                - nalgebra::convert::<f64, T>(0.0010999999999999968_f64) * t692) - t695
-            - t709;
-        let t719 = t710 + t711
-            + t369
-                * (t337 * t692 - ((t15 * t691 - t694 - t17 * t693)) + t18 * t691
-                    - ((t710 + t711)));
-        let t720 = t369 * (t701 - t702 - ((t700 - t698)));
-        let t721 = nu[5] * t68.0 * t74.0 - nu[4] * t68.1 * t74.1;
-        let t722 = nu[4] * t68.1 * t74.0 + nu[5] * t68.0 * t74.1;
-        let t723 = t17 * t721;
-        let t724 = t19 * t722;
-        let t725 = t569 * nu[4] * t68.0;
-        let t726 = t68.0 * t74.1 * t718;
-        let t727 = t68.0 * t74.0 * t719;
-        let t728 = t68.1 * (t700 - t698 + t720);
-        let t729 = t15 * t721 - t16 * t722 + t338 * nu[4] * t68.0 - t68.0 * t74.1 * t712
-            + t68.0 * t74.0 * t713 + t68.1 * t714;
-        let t730 = t18 * t722 - t16 * t721 + t568 * nu[4] * t68.0 - t68.0 * t74.1 * t715
-            + t68.0 * t74.0 * t716 + t68.1 * t717;
-        let t731 = t68.0 * t74.1 * t729;
-        let t732 = t68.0 * t74.0 * t730;
-        let t733 = t68.1 * (t727 - t723 - t724 - t725 - t726 + t728);
-        let t734 = t74.0 * t729;
-        let t735 = t74.1 * t730;
-        let t736 = t17 * nu[5] * t74.1;
-        let t737 = t568 * nu[5] * t74.0;
-        let t738 = t74.0 * t718;
-        let t739 = t74.1 * t719;
-        let t740 = t15 * nu[5] * t74.1 + t337 * nu[5] * t74.0 + t74.0 * t712
-            + t74.1 * t713;
+        let t713 = t23.1 * t701;
+        let t714 = t23.0 * t701;
+        let t715 = t23.1 * t703;
+        let t716 = t23.0 * t703;
+        let t717 = t399 + t400 - t401 - t337 * t676 + t696 + t711 - t712;
+        let t718 = t91 * t377 + t89 * t378 - t93 * t379 - t87 * t678 - t86 * t676
+            - ((t97 * t382 - t99 * t380 - t100 * t381 + t94 * t684 + t123 * t683))
+            - t27 * (t714 + t715);
+        let t719 = t5 * t678 - t402 + t713 - t716;
+        let t720 = (t87 * t377 + nalgebra::convert::<f64, T>(0.09996_f64) * t379)
+            + t5 * t680 + t704;
+        let t721 = t22.1 * t717;
+        let t722 = t22.0 * t718;
+        let t723 = t22.1 * t719;
+        let t724 = t22.0 * t719;
+        let t725 = t22.1 * t720;
+        let t726 = t22.0 * t720;
+        let t727 = t394 + t395 - t396 + t693 - t694 + t721 - t722;
+        let t728 = t85 * t376 - t83 * t374 - t81 * t375 - t79 * t675 + t335 * t673
+            - ((t90 * t379 - t92 * t377 - t93 * t378 + t86 * t680 + t337 * t678
+                + t23.0 * t699 + t23.1 * t700 + t27 * t704));
+        let t729 = t4 * t675 - t397 + t723 - t726;
+        let t730 = (t335 * t376 - t79 * t374) + t4 * t676
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t676
+                - ((t86 * t378 + t337 * t377)) + t714 + t715);
+        let t731 = t21.1 * t727;
+        let t732 = t21.0 * t728;
+        let t733 = t21.1 * t729;
+        let t734 = t21.0 * t730;
+        let t735 = t21.0 * t729 - t21.1 * t730;
+        let t736 = t168 * t735;
+        let t737 = t390 + t391 + t392 - t691 - t692 + t731 - t732 - t736;
+        let t738 = t74 * t370 + t72 * t372 - t76 * t373 - t84 * t374 - t85 * t375
+            + t82 * t376 + t70 * t669 - t68 * t664 + t77 * t676 - t336 * t675
+            + t22.0 * t717 + t22.1 * t718 - t18 * t735;
+        let t739 = t3 * t669 - t393 + t733 + t734;
+        let t740 = t3 * t671
+            - ((t70 * t370 + nalgebra::convert::<f64, T>(0.1908284_f64) * t373)) - t398
+            + t695 + t724 + t725;
+        let t741 = (t68 * t372 + t332 * t370)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t664 - t735;
+        let t742 = t19.1 * t737;
+        let t743 = t19.0 * t738;
         (
-            t702,
-            t703,
-            t704,
-            t705,
-            t706,
-            t707,
-            t708,
-            t709,
-            t710,
-            t711,
-            t712,
             t713,
             t714,
             t715,
@@ -13780,12 +10357,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t738,
             t739,
             t740,
+            t741,
+            t742,
+            t743,
         )
     };
     let (
-        t741,
-        t742,
-        t743,
         t744,
         t745,
         t746,
@@ -13817,65 +10394,70 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t772,
         t773,
         t774,
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
     ) = {
-        let t741 = t74.0 * t715 - t16 * nu[5] * t74.1 - t567 * nu[5] * t74.0
-            + t74.1 * t716;
-        let t742 = t68.0 * t74.1 * t740;
-        let t743 = t68.0 * t74.0 * t741;
-        let t744 = t68.1 * (t737 - t736 + t738 + t739);
-        let t745 = t68.0 * t74.1 * t714;
-        let t746 = t68.0 * t74.0 * t717;
-        let t747 = t70 * nu[3] * t67.1 * t68.0;
-        let t748 = t70 * nu[4] * t67.0 * t68.1;
-        let t749 = t79 * t648;
-        let t750 = t79 * t650;
-        let t751 = nu[4] * t67.1 * t68.1 * t84.0 - t84.1 * t648 - nu[6] * t75 * t84.0
-            - nu[3] * t67.0 * t68.0 * t84.0 + nu[6] * t67.1 * t68.0 * t84.1;
-        let t752 = t84.0 * t648 - nu[6] * t75 * t84.1 - nu[3] * t67.0 * t68.0 * t84.1
-            + nu[4] * t67.1 * t68.1 * t84.1 - nu[6] * t67.1 * t68.0 * t84.0;
-        let t753 = t84.1 * t650 - nu[6] * t77 * t84.0 + nu[3] * t67.1 * t68.0 * t84.0
-            + nu[4] * t67.0 * t68.1 * t84.0 + nu[6] * t67.0 * t68.0 * t84.1;
-        let t754 = nu[3] * t67.1 * t68.0 * t84.1 - t84.0 * t650 - nu[6] * t77 * t84.1
-            + nu[4] * t67.0 * t68.1 * t84.1 - nu[6] * t67.0 * t68.0 * t84.0;
-        let t755 = t22 * t751;
-        let t756 = t23 * t752;
-        let t757 = t179 * t649;
-        let t758 = t22 * t753;
-        let t759 = t23 * t754;
-        let t760 = t179 * t651;
-        let t761 = t747 + t748 + t750 - t758 + t759 - t760;
-        let t762 = t761;
-        let t763 = t762 + nu[1] * t187;
-        let t764 = t673 - t672 - t749 - t755 + t756 - t757 - nu[1] * t188;
-        let t765 = t762 + nu[1] * t189;
-        let t766 = t82 * nu[4] * t68.1 * t74.1;
-        let t767 = t79 * nu[5] * t68.0 * t74.0;
-        let t768 = nu[5] * t68.0 * t74.0 * t84.1 - nu[4] * t68.1 * t74.1 * t84.1
-            + nu[6] * t68.0 * t74.1 * t84.0 - nu[4] * t68.0 * t84.0
-            + nu[6] * t68.1 * t84.1;
-        let t769 = nu[4] * t68.1 * t74.1 * t84.0 - nu[5] * t68.0 * t74.0 * t84.0
-            + nu[6] * t68.0 * t74.1 * t84.1 - nu[4] * t68.0 * t84.1
-            - nu[6] * t68.1 * t84.0;
-        let t770 = t22 * t768;
-        let t771 = t23 * t769;
-        let t772 = t179 * nu[4] * t68.1 * t74.0;
-        let t773 = t179 * nu[5] * t68.0 * t74.1;
-        let t774 = t767 - t674 - t766 - t770 + t771 - t772 - t773;
-        let t775 = nu[3] * t67.0 * t189 - nu[3] * t67.1 * t188 - t67.0 * t761
-            - t67.1 * (t673 - t672 - t749 - t755 + t756 - t757);
-        let t776 = t67.1 * t774 - nu[3] * t67.0 * t190 - nu[1] * t67.0 * t190;
-        let t777 = nu[3] * t67.1 * t190 + t67.0 * t774 + nu[1] * t67.1 * t190;
-        let t778 = t673 - t672 - t675 - t749 - t755 + t756 - t757;
-        let t779 = t750 - t758 + t759 - t760;
+        let t744 = t19.1 * t739;
+        let t745 = t19.0 * t739;
+        let t746 = t19.1 * t740;
+        let t747 = t19.0 * t740;
+        let t748 = t63 * t367 - t65 * t366 - t67 * t368 - t61 * t661 - t59 * t657
+            - ((t75 * t370 - t76 * t372 + t73 * t373 - t68 * t671 - t332 * t669
+                - ((t21.0 * t727 + t21.1 * t728)) - t18 * (t695 - t398 + t724 + t725)
+                - t168 * (t733 + t734))) - t18 * (t745 + t746);
+        let t749 = t2 * t661 - t389 + t744 - t747;
+        let t750 = (t61 * t366 + nalgebra::convert::<f64, T>(0.08877_f64) * t368)
+            + t2 * t663 - t741;
+        let t751 = t16.1 * t749;
+        let t752 = t16.0 * t749;
+        let t753 = t16.1 * t750;
+        let t754 = t16.0 * t750;
+        let t755 = (t329 * nu[4] - t328 * t13.0 * t362) + t0 * t657
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t657
+                - ((t59 * t367 - t330 * t366)) + t745 + t746);
+        let t756 = t13.1 * (t0 * t656 - t385 + t751 - t754);
+        let t757 = t13.0 * t755;
+        let t758 = t53 * t362 - ((t329 * t13.1 * t362 - t55 * t13.0 * t362)) + t752
+            + t753 + nalgebra::convert::<f64, T>(5.616_f64) * t654;
+        let t759 = t406 + t563
+            + (t25.0 * (t7 * t685 + t708 - t709)
+                - nalgebra::convert::<f64, T>(2.13031_f64) * nu[1] + t25.1 * t710
+                + t12.0
+                    * (nalgebra::convert::<f64, T>(4.97_f64) * t652 - t384 + t756 + t757)
+                + t12.1 * t758);
+        let t760 = nalgebra::convert::<f64, T>(16.787_f64) * t654 - t225 * t362 - t546
+            - t758;
+        let t761 = t552 - t384 - t551 + t553 + t554 - t226 * t362 + t756 + t757
+            - nalgebra::convert::<f64, T>(11.817_f64) * t652;
+        let t762 = t104 * t12.1 * t760 - t340 * t12.0 * t761;
+        let t763 = t564 + t11 * (t104 * t12.0 * t760 + t104 * t12.1 * t761);
+        let t764 = t507 + t508 - t509 + t510 + t13.0 * t213 * t362 - nu[4] * t211
+            - nalgebra::convert::<f64, T>(11.817_f64) * t657 + t755;
+        let t765 = t542 - t385 - t541 - t543 - t544 + t13.1 * t213 * t362 + nu[4] * t212
+            + t751 - t754 - nalgebra::convert::<f64, T>(11.171_f64) * t656;
+        let t766 = t104 * t13.0
+            * (t529 - t528 + t530 - t531 + t532 - t13.1 * t214 * t362
+                + t13.0 * t217 * t362 - t13.1 * t216 * t362 - nu[4] * t219 + t213 * t656
+                - t211 * t654
+                - ((t327 * t13.0 * t362
+                    - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t13.1
+                        * t362 + t58 * nu[4] + t56 * t656 + t329 * t654
+                    - ((t64 * t368 - t66 * t366 - t67 * t367 + t59 * t663 - t330 * t661
+                        + t19.0 * t737 + t19.1 * t738 - t18 * t741)))));
+        let t767 = t104 * t13.1
+            * (t327 * t13.1 * t362
+                - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t13.0 * t362
+                + t57 * nu[4] - t547 + t549 - t13.1 * t217 * t362 + t13.0 * t215 * t362
+                + nu[4] * t218 + t13.0 * t216 * t362 - t55 * t654 + t328 * t657
+                + t16.1 * (t386 - t387 - t388 + t689 + t690 + t742 - t743) - t16.0 * t748
+                - t14 * (t752 + t753) - t213 * t657 + t212 * t654);
+        let t768 = t104 * t13.0 * t764;
+        let t769 = t104 * t13.1 * t765;
+        let t770 = t104 * t13.1 * t764 - t340 * t13.0 * t765;
+        let t771 = (t766 + t767);
+        let t772 = t12.1 * t770 - t340 * t12.0 * t565;
+        let t773 = t11 * (t104 * t12.1 * t565 + t12.0 * t770) - t771;
+        let t774 = t495 - t494 + t496 - t497 + t498 - t519 + t193 * t367 - t196 * t366
+            + t195 * t367 + t198 * t368 + t192 * t661 - t190 * t657 - t748;
         (
-            t741,
-            t742,
-            t743,
             t744,
             t745,
             t746,
@@ -13907,14 +10489,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t772,
             t773,
             t774,
-            t775,
-            t776,
-            t777,
-            t778,
-            t779,
         )
     };
     let (
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
         t780,
         t781,
         t782,
@@ -13941,67 +10523,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t803,
         t804,
         t805,
-        t806,
-        t807,
-        t808,
-        t809,
-        t810,
-        t811,
-        t812,
-        t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
     ) = {
-        let t780 = nu[2] - t674 - t678 - t766 + t767 - t770 + t771 - t772 - t773;
-        let t781 = nu[4] * t67.1 * t68.1 * t193 - nu[3] * t67.0 * t68.0 * t193
-            + t67.1 * t68.0 * t779 - nu[3] * t67.1 * t68.0 * t192
-            - nu[4] * t67.0 * t68.1 * t192 - t67.0 * t68.0 * t778;
-        let t782 = nu[3] * t67.1 * t68.0 * t194 + nu[4] * t67.0 * t68.1 * t194
-            + t67.0 * t68.0 * t780 + nu[4] * t68.0 * t193 - t68.1 * t779 - nu[1] * t196;
-        let t783 = t68.1 * t778 - nu[4] * t68.0 * t192 + nu[3] * t67.0 * t68.0 * t194
-            - nu[4] * t67.1 * t68.1 * t194 - t67.1 * t68.0 * t780 + nu[1] * t195;
-        let t784 = (t673 - t672 - t749);
-        let t785 = t673 - t672 - t749 - t755 + t756 - t757 - t784;
-        let t786 = (t747 + t748 + t750);
-        let t787 = t747 + t748 + t750 - t758 + t759 - t760 - t786;
-        let t788 = (nu[2] - t674 - t766 + t767);
-        let t789 = nu[2] - t674 - t766 + t767 - t770 + t771 - t772 - t773 - t788;
-        let t790 = t76 * t787 - t201 * t649 + t199 * t651 + t78 * t785;
-        let t791 = nu[4] * t68.1 * t74.0 * t201 - t203 * t651 - t78 * t789
-            + nu[5] * t68.0 * t74.1 * t201 + t68.0 * t74.0 * t787 + nu[1] * t205;
-        let t792 = t203 * t649 - nu[4] * t68.1 * t74.0 * t199
-            - nu[5] * t68.0 * t74.1 * t199 - t68.0 * t74.0 * t785 - t76 * t789
-            + nu[1] * t204;
-        let t793 = t188 * t763;
-        let t794 = t187 * t764;
-        let t795 = t189 * t764;
-        let t796 = t67.0 * t190 * t764;
-        let t797 = t196 * t764;
-        let t798 = t205 * t764;
-        let t799 = t188 * t765;
-        let t800 = t188 * t776;
-        let t801 = t188 * t782;
-        let t802 = t188 * t791;
-        let t803 = nu[1] * t90;
-        let t804 = nu[3] * t90;
-        let t805 = nu[4] * t74.0 * t84.0;
-        let t806 = nu[1] * t89 + nu[3] * t89 + nu[4] * t74.0 * t84.1 + nu[5] * t84.0;
-        let t807 = nu[5] * t84.1;
-        let t808 = t803 + t804 - t805 + t807;
-        let t809 = nu[6] - nu[1] * t68.0 * t74.0 - nu[3] * t68.0 * t74.0 - nu[4] * t74.1;
-        let t810 = t0 * t808;
-        let t811 = t26 * t809;
-        let t812 = t24 * t806;
-        let t813 = t341 * t809;
-        let t814 = t24 * t808;
-        let t815 = t0 * t809;
-        let t816 = t340 * t806;
-        let t817 = t339 * t808;
-        let t818 = t26 * t806;
+        let t775 = nalgebra::convert::<f64, T>(11.171_f64) * t663 - t474 - t192 * t366
+            - t190 * t368 - t750;
+        let t776 = t386 - t387 - t388 - t504 + t196 * t367 - t194 * t366 + t197 * t368
+            - t195 * t366 + t689 + t690 + t742 - t743 + t192 * t663 - t191 * t657;
+        let t777 = t506 - t389 - t505 - t511 - t512 - t192 * t367 - t191 * t368 + t744
+            - t747 - nalgebra::convert::<f64, T>(7.943_f64) * t661;
+        let t778 = t104 * t16.1 * t775 - t340 * t16.0 * t777;
+        let t779 = t104 * t16.0 * t775 + t104 * t16.1 * t777;
+        let t780 = t104 * t16.0 * t774 + t104 * t16.1 * t776 + t15 * t778;
+        let t781 = t13.0 * (t104 * t16.1 * t774 - t340 * t16.0 * t776 - t14 * t779);
+        let t782 = t13.0 * t778;
+        let t783 = t104 * t13.0 * t566 + t13.1 * t778;
+        let t784 = (t781 - t567);
+        let t785 = t12.1 * t783 - t12.0 * t779;
+        let t786 = t11 * (t12.0 * t783 + t12.1 * t779) - t784;
+        let t787 = t173 * t372 - t476 - t483 - t176 * t370 + t175 * t372 - t178 * t373
+            + t172 * t669 + t170 * t664 - t738;
+        let t788 = nalgebra::convert::<f64, T>(7.943_f64) * t671 - t172 * t370
+            - t170 * t373 - t455 - t740;
+        let t789 = t390 + t391 + t392 - t477 + t485 + t176 * t372 - t174 * t370
+            + t177 * t373 - t175 * t370 - t691 - t692 + t731 - t732 - t736 + t172 * t671
+            + t171 * t664;
+        let t790 = t470 - t393 - t469 - t471 + t472 - t172 * t372 - t171 * t373 + t733
+            + t734 - nalgebra::convert::<f64, T>(4.356_f64) * t669;
+        let t791 = t104 * t19.1 * t787 - t340 * t19.0 * t789;
+        let t792 = t104 * t19.1 * t788 - t340 * t19.0 * t790;
+        let t793 = t104 * t19.0 * t788 + t104 * t19.1 * t790;
+        let t794 = t340 * t480 + t18 * t793;
+        let t795 = t104 * t19.0 * t787 - t341 * t569 + t104 * t19.1 * t789;
+        let t796 = t104 * t16.0 * t569 + t16.1 * t792;
+        let t797 = t16.0 * t792 - t340 * t16.1 * t569;
+        let t798 = t16.0 * t791 - t16.1 * t794 + t15 * t796;
+        let t799 = t13.0 * (t16.1 * t791 + t16.0 * t794 - t14 * t797);
+        let t800 = t13.1 * t795;
+        let t801 = t13.0 * t796;
+        let t802 = t13.1 * t793;
+        let t803 = t13.1 * t796 + t13.0 * t793;
+        let t804 = (t799 - t800);
+        let t805 = t12.1 * t803 - t12.0 * t797;
         (
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
             t780,
             t781,
             t782,
@@ -14028,22 +10595,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t803,
             t804,
             t805,
-            t806,
-            t807,
-            t808,
-            t809,
-            t810,
-            t811,
-            t812,
-            t813,
-            t814,
-            t815,
-            t816,
-            t817,
-            t818,
         )
     };
     let (
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
         t819,
         t820,
         t821,
@@ -14062,6 +10629,82 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t834,
         t835,
         t836,
+    ) = {
+        let t806 = t11 * (t12.0 * t803 + t12.1 * t797) - t804;
+        let t807 = t441 - t440 + t442 - t443 - t444 - t150 * t375 + t153 * t374
+            - t152 * t375 - t155 * t376 + t149 * t675 - t147 * t673 - t728;
+        let t808 = t423 + t424 - t149 * t374 - t147 * t376
+            - nalgebra::convert::<f64, T>(4.356_f64) * t676 + t730;
+        let t809 = t394 + t395 - t396 - t450 + t153 * t375 - t151 * t374 + t154 * t376
+            - t152 * t374 + t693 - t694 + t721 - t722 - t149 * t676 - t148 * t673;
+        let t810 = t452 - t397 - t451 + t453 + t149 * t375 - t148 * t376 + t723 - t726
+            - nalgebra::convert::<f64, T>(3.131_f64) * t675;
+        let t811 = t104 * t21.1 * t808 - t340 * t21.0 * t810;
+        let t812 = t104 * t21.0 * t808 + t104 * t21.1 * t810;
+        let t813 = t104 * t21.1 * t807 - t340 * t21.0 * t809 - t168 * t812;
+        let t814 = t571 - t18 * t812;
+        let t815 = t341 * t570 + (t104 * t21.0 * t807 + t104 * t21.1 * t809)
+            + t168 * t811;
+        let t816 = t19.1 * t813 - t19.0 * t814;
+        let t817 = t19.1 * t811 - t340 * t19.0 * t570;
+        let t818 = t104 * t19.1 * t570 + t19.0 * t811;
+        let t819 = t815;
+        let t820 = t819 - t18 * t818;
+        let t821 = t17 * t812 + t19.0 * t813 + t19.1 * t814;
+        let t822 = t16.1 * t817 - t16.0 * t812;
+        let t823 = t16.0 * t817 + t16.1 * t812;
+        let t824 = t16.0 * t816 + t16.1 * t820 + t15 * t822;
+        let t825 = t13.0 * (t16.1 * t816 - t16.0 * t820 - t14 * t823);
+        let t826 = t13.1 * t821;
+        let t827 = t13.0 * t822;
+        let t828 = t13.1 * t818;
+        let t829 = t13.1 * t822 + t13.0 * t818;
+        let t830 = (t825 - t826);
+        let t831 = t12.1 * t829 - t12.0 * t823;
+        let t832 = t11 * (t12.0 * t829 + t12.1 * t823) - t830;
+        let t833 = t416 - t415 + t417 - t431 + t133 * t378 - t136 * t377 + t135 * t378
+            - t138 * t379 + t132 * t678 - t130 * t676 - t718;
+        let t834 = nalgebra::convert::<f64, T>(3.131_f64) * t680 - t132 * t377
+            - t130 * t379 - t720;
+        let t835 = t399 + t400 - t401 - t421 + t136 * t378 - t134 * t377 + t137 * t379
+            - t135 * t377 + t696 + t711 - t712 + t132 * t680 + t127 * t676;
+        let t836 = t425 - t402 - t422 - t132 * t378 + t144 * t379 + t713 - t716
+            - t28 * t678;
+        (
+            t806,
+            t807,
+            t808,
+            t809,
+            t810,
+            t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+            t825,
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
+        )
+    };
+    let (
         t837,
         t838,
         t839,
@@ -14083,86 +10726,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t855,
         t856,
         t857,
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
     ) = {
-        let t819 = t564 * t809;
-        let t820 = t11 * t808;
-        let t821 = t341 * t806;
-        let t822 = t25 * t809;
-        let t823 = t340 * t808;
-        let t824 = t342 * t806;
-        let t825 = nalgebra::convert::<f64, T>(0.0283_f64) * t808;
-        let t826 = t339 * t809;
-        let t827 = t27 * t806;
-        let t828 = t815 + t817 - t369 * (t813 + t814 + (t815 + t817));
-        let t829 = t369
-            * ((t812 + t819) - t812 + nalgebra::convert::<f64, T>(0.0172_f64) * t808
-                + t36 * t809) - t812 - t819;
-        let t830 = t820 - t821
-            + t369
-                * (t27 * t808 - ((t0 * t806 + t25 * t808 + t811)) - t340 * t809
-                    - ((t820 - t821)));
-        let t831 = t822 - t823
-            + t369
-                * (t11 * t809 - ((t26 * t808 - t812 + t27 * t809)) + t339 * t806
-                    - ((t822 - t823)));
-        let t832 = t818 - t813 + t369 * (t815 - t816 - ((t818 - t813)));
-        let t833 = t810 - t824
-            + t369
-                * (t810 - ((t810 - t824))
-                    - nalgebra::convert::<f64, T>(0.0023999999999999994_f64) * t806
-                    - nalgebra::convert::<f64, T>(0.0026_f64) * t809);
-        let t834 = t811 - t825
-            + t369
-                * (t811 - ((t811 - t825))
-                    + nalgebra::convert::<f64, T>(0.0156_f64) * t806
-                    - nalgebra::convert::<f64, T>(0.0063_f64) * t808);
-        let t835 = t826 + t827
-            + t369
-                * (t25 * t806 - ((t11 * t806 + t810 - t24 * t809)) - t341 * t808
-                    - ((t826 + t827)));
-        let t836 = t369 * (t817 + t818 + (t814 + t816));
-        let t837 = t836 - t814 - t816;
-        let t838 = nu[4] * t68.1 * t74.0 + nu[5] * t68.0 * t74.1;
-        let t839 = t24 * t768;
-        let t840 = t26 * t769;
-        let t841 = t27 * t838;
-        let t842 = t89 * t834;
-        let t843 = t90 * t835;
-        let t844 = t68.0 * t74.0 * t837;
-        let t845 = t11 * t768 + t0 * t769 + t24 * t838 + t89 * t828 + t90 * t829
-            - t68.0 * t74.0 * t830;
-        let t846 = t0 * t768 + t25 * t769 - t26 * t838 + t89 * t831 + t90 * t832
-            - t68.0 * t74.0 * t833;
-        let t847 = t840 - t839 - t841 + t842 + t843 - t844;
-        let t848 = t89 * t845;
-        let t849 = t90 * t846;
-        let t850 = t68.0 * t74.0 * t847;
-        let t851 = t74.0 * t84.1 * t845;
-        let t852 = t74.0 * t84.0 * t846;
-        let t853 = t74.1 * t847;
-        let t854 = t84.0 * t845;
-        let t855 = t84.1 * t846;
-        let t856 = nu[5] * t74.1 * t84.1 - nu[6] * t74.0 * t84.0;
-        let t857 = nu[5] * t74.1 * t84.0 + nu[6] * t74.0 * t84.1;
+        let t837 = t104 * t22.0 * t833;
+        let t838 = t104 * t22.1 * t835;
+        let t839 = t104 * t22.1 * t833 - t340 * t22.0 * t835;
+        let t840 = t837 + t838;
+        let t841 = t104 * t22.1 * t834 - t340 * t22.0 * t836;
+        let t842 = t104 * t22.0 * t834 + t104 * t22.1 * t836;
+        let t843 = t104 * t21.0 * t572 + t21.1 * t841;
+        let t844 = t21.0 * t841 - t340 * t21.1 * t572;
+        let t845 = t104 * t21.0 * t430 + t21.1 * t839 - t168 * t844;
+        let t846 = t837 + t838 - t18 * t844;
+        let t847 = (t21.0 * t839 - t340 * t21.1 * t430) + t18 * t842 + t168 * t843;
+        let t848 = t19.1 * t845 - t19.0 * t846;
+        let t849 = t19.1 * t843 - t19.0 * t842;
+        let t850 = t19.0 * t843 + t19.1 * t842;
+        let t851 = t847;
+        let t852 = t851 - t18 * t850;
+        let t853 = t17 * t844 + t19.0 * t845 + t19.1 * t846;
+        let t854 = t16.1 * t849 - t16.0 * t844;
+        let t855 = t16.0 * t849 + t16.1 * t844;
+        let t856 = t16.0 * t848 + t16.1 * t852 + t15 * t854;
+        let t857 = t13.0 * (t16.1 * t848 - t16.0 * t852 - t14 * t855);
+        let t858 = t13.1 * t853;
+        let t859 = t13.0 * t854;
+        let t860 = t13.1 * t850;
+        let t861 = t13.1 * t854 + t13.0 * t850;
+        let t862 = (t857 - t858);
+        let t863 = t12.1 * t861 - t12.0 * t855;
+        let t864 = t11 * (t12.0 * t861 + t12.1 * t855) - t862;
+        let t865 = nalgebra::convert::<f64, T>(0.00136681475_f64) * t380 + t120 * t382
+            + nalgebra::convert::<f64, T>(0.03768050465000001_f64) * t381 + t697 + t698
+            - t700;
+        let t866 = t702 - t404 - t127 * t380 - t703;
+        let t867 = t340 * t23.0 * t573 + t104 * t23.1 * t865;
         (
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
-            t825,
-            t826,
-            t827,
-            t828,
-            t829,
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
-            t836,
             t837,
             t838,
             t839,
@@ -14184,19 +10792,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t855,
             t856,
             t857,
+            t858,
+            t859,
+            t860,
+            t861,
+            t862,
+            t863,
+            t864,
+            t865,
+            t866,
+            t867,
         )
     };
     let (
-        t858,
-        t859,
-        t860,
-        t861,
-        t862,
-        t863,
-        t864,
-        t865,
-        t866,
-        t867,
         t868,
         t869,
         t870,
@@ -14226,65 +10834,42 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t894,
         t895,
         t896,
+        t897,
+        t898,
     ) = {
-        let t858 = t24 * t856;
-        let t859 = t26 * t857;
-        let t860 = t27 * nu[5] * t74.0;
-        let t861 = t74.0 * t84.1 * t834;
-        let t862 = t74.0 * t84.0 * t835;
-        let t863 = t74.1 * t837;
-        let t864 = t11 * t856 - t0 * t857 - t24 * nu[5] * t74.0 + t74.0 * t84.1 * t828
-            - t74.0 * t84.0 * t829 - t74.1 * t830;
-        let t865 = t0 * t856 - t25 * t857 + t26 * nu[5] * t74.0 + t74.0 * t84.1 * t831
-            - t74.0 * t84.0 * t832 - t74.1 * t833;
-        let t866 = t860 - t858 - t859 + t861 - t862 - t863;
-        let t867 = t89 * t864;
-        let t868 = t90 * t865;
-        let t869 = t68.0 * t74.0 * t866;
-        let t870 = t24 * nu[6] * t84.1;
-        let t871 = t340 * nu[6] * t84.0;
-        let t872 = t84.0 * t834;
-        let t873 = t84.1 * t835;
-        let t874 = t11 * nu[6] * t84.1 - t341 * nu[6] * t84.0 + t84.0 * t828
-            + t84.1 * t829;
-        let t875 = t0 * nu[6] * t84.1 - t342 * nu[6] * t84.0 + t84.0 * t831
-            + t84.1 * t832;
-        let t876 = t872 - t870 - t871 + t873;
-        let t877 = t89 * t874;
-        let t878 = t90 * t875;
-        let t879 = t68.0 * t74.0 * t876;
-        let t880 = t89 * t830;
-        let t881 = t90 * t833;
-        let t882 = t82 * t751;
-        let t883 = t82 * t753;
-        let t884 = t98.1 * t751 - nu[7] * t85 * t98.0 + t98.0 * t649
-            - nu[7] * t76 * t98.1;
-        let t885 = t98.1 * t649 - t98.0 * t751 - nu[7] * t85 * t98.1
-            + nu[7] * t76 * t98.0;
-        let t886 = t98.1 * t753 - nu[7] * t87 * t98.0 + t98.0 * t651
-            + nu[7] * t78 * t98.1;
-        let t887 = t98.1 * t651 - t98.0 * t753 - nu[7] * t87 * t98.1
-            - nu[7] * t78 * t98.0;
-        let t888 = t29 * t884;
-        let t889 = t30 * t885;
-        let t890 = t29 * t886;
-        let t891 = t30 * t887;
-        let t892 = t213 * t752;
-        let t893 = t213 * t754;
-        let t894 = t747 + t748 + t750 - t883 - t890 + t891 + t893;
-        let t895 = t894;
-        let t896 = t895 + nu[1] * t215;
+        let t868 = t104 * t23.1 * t866 - t340 * t23.0 * t574;
+        let t869 = t104 * t23.1 * t574 + t104 * t23.0 * t866;
+        let t870 = t104 * t23.0 * t865 - t104 * t23.1 * t573
+            - nalgebra::convert::<f64, T>(0.044_f64) * t575;
+        let t871 = t22.0 * t867;
+        let t872 = t27 * t22.1 * t869;
+        let t873 = t22.1 * t867 + t11 * t22.0 * t869;
+        let t874 = t871 - t872;
+        let t875 = t104 * t22.0 * t575 + t22.1 * t868;
+        let t876 = t22.0 * t868 - t340 * t22.1 * t575;
+        let t877 = t21.1 * t875 + t21.0 * t869;
+        let t878 = t21.0 * t875 - t21.1 * t869;
+        let t879 = t21.1 * t873 + t21.0 * t870 - t168 * t878;
+        let t880 = t871 - t872 - t18 * t878;
+        let t881 = (t21.0 * t873 - t21.1 * t870) + t18 * t876 + t168 * t877;
+        let t882 = t19.1 * t879 - t19.0 * t880;
+        let t883 = t19.1 * t877 - t19.0 * t876;
+        let t884 = t19.0 * t877 + t19.1 * t876;
+        let t885 = t881;
+        let t886 = t885 - t18 * t884;
+        let t887 = t17 * t878 + t19.0 * t879 + t19.1 * t880;
+        let t888 = t16.1 * t883 - t16.0 * t878;
+        let t889 = t16.0 * t883 + t16.1 * t878;
+        let t890 = t16.0 * t882 + t16.1 * t886 + t15 * t888;
+        let t891 = t13.0 * (t16.1 * t882 - t16.0 * t886 - t14 * t889);
+        let t892 = t13.1 * t887;
+        let t893 = t13.0 * t888;
+        let t894 = t13.1 * t884;
+        let t895 = t13.1 * t888 + t13.0 * t884;
+        let t896 = (t891 - t892);
+        let t897 = t12.1 * t895 - t12.0 * t889;
+        let t898 = t11 * (t12.0 * t895 + t12.1 * t889) - t896;
         (
-            t858,
-            t859,
-            t860,
-            t861,
-            t862,
-            t863,
-            t864,
-            t865,
-            t866,
-            t867,
             t868,
             t869,
             t870,
@@ -14314,2386 +10899,302 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t894,
             t895,
             t896,
-        )
-    };
-    let (
-        t897,
-        t898,
-        t899,
-        t900,
-        t901,
-        t902,
-        t903,
-        t904,
-        t905,
-        t906,
-        t907,
-        t908,
-        t909,
-        t910,
-        t911,
-        t912,
-        t913,
-        t914,
-        t915,
-        t916,
-        t917,
-        t918,
-        t919,
-        t920,
-        t921,
-        t922,
-        t923,
-        t924,
-        t925,
-        t926,
-        t927,
-        t928,
-        t929,
-        t930,
-        t931,
-        t932,
-        t933,
-        t934,
-        t935,
-    ) = {
-        let t897 = t673 - t672 - t749 - t882 - t888 + t889 + t892 - nu[1] * t217;
-        let t898 = t895 + nu[1] * t219;
-        let t899 = t82 * t768;
-        let t900 = t98.1 * t768 - nu[7] * t89 * t98.0 + nu[4] * t68.1 * t74.0 * t98.0
-            + nu[5] * t68.0 * t74.1 * t98.0 + nu[7] * t68.0 * t74.0 * t98.1;
-        let t901 = nu[4] * t68.1 * t74.0 * t98.1 - t98.0 * t768 - nu[7] * t89 * t98.1
-            + nu[5] * t68.0 * t74.1 * t98.1 - nu[7] * t68.0 * t74.0 * t98.0;
-        let t902 = t29 * t900;
-        let t903 = t30 * t901;
-        let t904 = t213 * t769;
-        let t905 = t767 - t674 - t766 - t899 - t902 + t903 + t904;
-        let t906 = nu[3] * t67.0 * t219 - nu[3] * t67.1 * t217 - t67.0 * t894
-            - t67.1 * (t673 - t672 - t749 - t882 - t888 + t889 + t892);
-        let t907 = t67.1 * t905 - nu[3] * t67.0 * t220 - nu[1] * t67.0 * t220;
-        let t908 = nu[3] * t67.1 * t220 + t67.0 * t905 + nu[1] * t67.1 * t220;
-        let t909 = t673 - t672 - t675 - t749 - t882 - t888 + t889 + t892;
-        let t910 = t750 - t883 - t890 + t891 + t893;
-        let t911 = nu[2] - t674 - t678 - t766 + t767 - t899 - t902 + t903 + t904;
-        let t912 = nu[4] * t67.1 * t68.1 * t223 - nu[3] * t67.0 * t68.0 * t223
-            + t67.1 * t68.0 * t910 - nu[3] * t67.1 * t68.0 * t222
-            - nu[4] * t67.0 * t68.1 * t222 - t67.0 * t68.0 * t909;
-        let t913 = nu[3] * t67.1 * t68.0 * t224 + nu[4] * t67.0 * t68.1 * t224
-            + t67.0 * t68.0 * t911 + nu[4] * t68.0 * t223 - t68.1 * t910 - nu[1] * t226;
-        let t914 = t68.1 * t909 - nu[4] * t68.0 * t222 + nu[3] * t67.0 * t68.0 * t224
-            - nu[4] * t67.1 * t68.1 * t224 - t67.1 * t68.0 * t911 + nu[1] * t225;
-        let t915 = t673 - t672 - t749 - t784 - t882 - t888 + t889 + t892;
-        let t916 = t747 + t748 + t750 - t786 - t883 - t890 + t891 + t893;
-        let t917 = nu[2] - t674 - t766 + t767 - t788 - t899 - t902 + t903 + t904;
-        let t918 = t76 * t916 - t229 * t649 + t228 * t651 + t78 * t915;
-        let t919 = nu[4] * t68.1 * t74.0 * t229 - t230 * t651 - t78 * t917
-            + nu[5] * t68.0 * t74.1 * t229 + t68.0 * t74.0 * t916 + nu[1] * t232;
-        let t920 = t230 * t649 - nu[4] * t68.1 * t74.0 * t228
-            - nu[5] * t68.0 * t74.1 * t228 - t68.0 * t74.0 * t915 - t76 * t917
-            + nu[1] * t231;
-        let t921 = t91 * t752;
-        let t922 = t91 * t754;
-        let t923 = t91 * t769;
-        let t924 = (t673 - t672 - t749 - t882 + t921);
-        let t925 = t673 - t672 - t749 - t882 - t888 + t889 + t892 - t924;
-        let t926 = (t747 + t748 + t750 - t883 + t922);
-        let t927 = t747 + t748 + t750 - t883 - t890 + t891 + t893 - t926;
-        let t928 = (nu[2] - t674 - t766 + t767 - t899 + t923);
-        let t929 = nu[2] - t674 - t766 + t767 - t899 - t902 + t903 + t904 - t928;
-        let t930 = t237 * t752 + t86 * t927 - t235 * t754 - t88 * t925;
-        let t931 = t239 * t754 + t88 * t929 - t237 * t769 - t90 * t927 - nu[1] * t241;
-        let t932 = t235 * t769 + t90 * t925 - t239 * t752 - t86 * t929 + nu[1] * t240;
-        let t933 = t217 * t896;
-        let t934 = t215 * t897;
-        let t935 = t219 * t897;
-        (
             t897,
             t898,
-            t899,
-            t900,
-            t901,
-            t902,
-            t903,
-            t904,
-            t905,
-            t906,
-            t907,
-            t908,
-            t909,
-            t910,
-            t911,
-            t912,
-            t913,
-            t914,
-            t915,
-            t916,
-            t917,
-            t918,
-            t919,
-            t920,
-            t921,
-            t922,
-            t923,
-            t924,
-            t925,
-            t926,
-            t927,
-            t928,
-            t929,
-            t930,
-            t931,
-            t932,
-            t933,
-            t934,
-            t935,
         )
     };
-    let (
-        t936,
-        t937,
-        t938,
-        t939,
-        t940,
-        t941,
-        t942,
-        t943,
-        t944,
-        t945,
-        t946,
-        t947,
-        t948,
-        t949,
-        t950,
-        t951,
-        t952,
-        t953,
-        t954,
-        t955,
-        t956,
-        t957,
-        t958,
-        t959,
-        t960,
-        t961,
-        t962,
-        t963,
-        t964,
-        t965,
-        t966,
-        t967,
-        t968,
-        t969,
-        t970,
-        t971,
-        t972,
-        t973,
-        t974,
-    ) = {
-        let t936 = t67.0 * t220 * t897;
-        let t937 = t226 * t897;
-        let t938 = t232 * t897;
-        let t939 = t241 * t897;
-        let t940 = t217 * t898;
-        let t941 = t217 * t907;
-        let t942 = t217 * t913;
-        let t943 = t217 * t919;
-        let t944 = t217 * t931;
-        let t945 = nu[1] * t103 + nu[3] * t103 + nu[4] * t105 + nu[5] * t84.0 * t98.1
-            - nu[6] * t98.0;
-        let t946 = nu[1] * t104 + nu[3] * t104 + nu[4] * t106 - nu[5] * t84.0 * t98.0
-            - nu[6] * t98.1;
-        let t947 = nu[7] + t803 + t804 - t805 + t807;
-        let t948 = t32 * t946;
-        let t949 = t35 * t947;
-        let t950 = t33 * t945;
-        let t951 = t3 * t947;
-        let t952 = t33 * t946;
-        let t953 = t32 * t947;
-        let t954 = t343 * t945;
-        let t955 = t42 * t946;
-        let t956 = t35 * t945;
-        let t957 = t345 * t947;
-        let t958 = t31 * t946;
-        let t959 = t3 * t945;
-        let t960 = t34 * t947;
-        let t961 = t343 * t946;
-        let t962 = nalgebra::convert::<f64, T>(0.0294_f64) * t945;
-        let t963 = t344 * t946;
-        let t964 = t42 * t947;
-        let t965 = t36 * t945;
-        let t966 = t955 - t953 + t369 * (t951 - t952 - ((t955 - t953)));
-        let t967 = t369
-            * ((t950 + t957) - t950 + nalgebra::convert::<f64, T>(0.0046_f64) * t946
-                - nalgebra::convert::<f64, T>(0.0207_f64) * t947) - t950 - t957;
-        let t968 = t958 + t959
-            + t369
-                * (t36 * t946 - ((t34 * t946 - t32 * t945 + t949)) - t343 * t947
-                    - ((t958 + t959)));
-        let t969 = t960 - t961
-            + t369
-                * (t31 * t947 - ((t35 * t946 - t950 + t36 * t947)) + t42 * t945
-                    - ((t960 - t961)));
-        let t970 = t951 + t956 - t369 * (t953 + t954 + (t951 + t956));
-        let t971 = t369
-            * ((t948 + t962) - t948
-                + nalgebra::convert::<f64, T>(0.026799999999999997_f64) * t945
-                - nalgebra::convert::<f64, T>(0.008_f64) * t947) - t948 - t962;
-        let t972 = t949 - t963
-            + t369
-                * (t949 - ((t949 - t963))
-                    - nalgebra::convert::<f64, T>(0.0042_f64) * t945
-                    - nalgebra::convert::<f64, T>(0.006099999999999998_f64) * t946);
-        let t973 = t964 + t965
-            + t369
-                * (t3 * t946 - ((t31 * t945 - t948 - t33 * t947)) + t34 * t945
-                    - ((t964 + t965)));
-        let t974 = t369 * (t955 + t956 + (t952 + t954));
-        (
-            t936,
-            t937,
-            t938,
-            t939,
-            t940,
-            t941,
-            t942,
-            t943,
-            t944,
-            t945,
-            t946,
-            t947,
-            t948,
-            t949,
-            t950,
-            t951,
-            t952,
-            t953,
-            t954,
-            t955,
-            t956,
-            t957,
-            t958,
-            t959,
-            t960,
-            t961,
-            t962,
-            t963,
-            t964,
-            t965,
-            t966,
-            t967,
-            t968,
-            t969,
-            t970,
-            t971,
-            t972,
-            t973,
-            t974,
-        )
-    };
-    let (
-        t975,
-        t976,
-        t977,
-        t978,
-        t979,
-        t980,
-        t981,
-        t982,
-        t983,
-        t984,
-        t985,
-        t986,
-        t987,
-        t988,
-        t989,
-        t990,
-        t991,
-        t992,
-        t993,
-        t994,
-        t995,
-        t996,
-        t997,
-        t998,
-        t999,
-        t1000,
-        t1001,
-        t1002,
-        t1003,
-        t1004,
-        t1005,
-        t1006,
-        t1007,
-        t1008,
-        t1009,
-        t1010,
-        t1011,
-        t1012,
-        t1013,
-    ) = {
-        let t975 = t974 - t952 - t954;
-        let t976 = t33 * t900;
-        let t977 = t35 * t901;
-        let t978 = t36 * t769;
-        let t979 = t103 * t972;
-        let t980 = t104 * t973;
-        let t981 = t90 * t975;
-        let t982 = t31 * t900 - t32 * t901 - t33 * t769 + t103 * t966 + t104 * t967
-            + t90 * t968;
-        let t983 = t34 * t901 - t32 * t900 + t35 * t769 + t103 * t969 + t104 * t970
-            + t90 * t971;
-        let t984 = t977 - t976 + t978 + t979 + t980 + t981;
-        let t985 = t103 * t982;
-        let t986 = t104 * t983;
-        let t987 = t90 * t984;
-        let t988 = t105 * t982;
-        let t989 = t106 * t983;
-        let t990 = t74.0 * t84.0 * t984;
-        let t991 = t84.0 * t98.1 * t982;
-        let t992 = t84.0 * t98.0 * t983;
-        let t993 = t84.1 * t984;
-        let t994 = t98.0 * t982;
-        let t995 = t98.1 * t983;
-        let t996 = nu[5] * t74.1 * t84.1 * t98.1 - nu[6] * t74.0 * t84.0 * t98.1
-            - nu[7] * t74.0 * t84.1 * t98.0 - nu[5] * t74.0 * t98.0
-            + nu[7] * t74.1 * t98.1;
-        let t997 = nu[6] * t74.0 * t84.0 * t98.0 - nu[5] * t74.1 * t84.1 * t98.0
-            - nu[7] * t74.0 * t84.1 * t98.1 - nu[5] * t74.0 * t98.1
-            - nu[7] * t74.1 * t98.0;
-        let t998 = t33 * t996;
-        let t999 = t35 * t997;
-        let t1000 = t36 * t857;
-        let t1001 = t105 * t972;
-        let t1002 = t106 * t973;
-        let t1003 = t74.0 * t84.0 * t975;
-        let t1004 = t31 * t996 - t32 * t997 + t33 * t857 + t105 * t966 + t106 * t967
-            - t74.0 * t84.0 * t968;
-        let t1005 = t34 * t997 - t32 * t996 - t35 * t857 + t105 * t969 + t106 * t970
-            - t74.0 * t84.0 * t971;
-        let t1006 = t999 - t998 - t1000 + t1001 + t1002 - t1003;
-        let t1007 = t103 * t1004;
-        let t1008 = t104 * t1005;
-        let t1009 = t90 * t1006;
-        let t1010 = nu[6] * t84.1 * t98.1 - nu[7] * t84.0 * t98.0;
-        let t1011 = nu[6] * t84.1 * t98.0 + nu[7] * t84.0 * t98.1;
-        let t1012 = t33 * t1010;
-        let t1013 = t35 * t1011;
-        (
-            t975,
-            t976,
-            t977,
-            t978,
-            t979,
-            t980,
-            t981,
-            t982,
-            t983,
-            t984,
-            t985,
-            t986,
-            t987,
-            t988,
-            t989,
-            t990,
-            t991,
-            t992,
-            t993,
-            t994,
-            t995,
-            t996,
-            t997,
-            t998,
-            t999,
-            t1000,
-            t1001,
-            t1002,
-            t1003,
-            t1004,
-            t1005,
-            t1006,
-            t1007,
-            t1008,
-            t1009,
-            t1010,
-            t1011,
-            t1012,
-            t1013,
-        )
-    };
-    let (
-        t1014,
-        t1015,
-        t1016,
-        t1017,
-        t1018,
-        t1019,
-        t1020,
-        t1021,
-        t1022,
-        t1023,
-        t1024,
-        t1025,
-        t1026,
-        t1027,
-        t1028,
-        t1029,
-        t1030,
-        t1031,
-        t1032,
-        t1033,
-        t1034,
-        t1035,
-        t1036,
-        t1037,
-        t1038,
-        t1039,
-        t1040,
-        t1041,
-        t1042,
-        t1043,
-        t1044,
-        t1045,
-        t1046,
-        t1047,
-        t1048,
-        t1049,
-        t1050,
-        t1051,
-        t1052,
-    ) = {
-        let t1014 = t344 * nu[6] * t84.0;
-        let t1015 = t84.0 * t98.1 * t972;
-        let t1016 = t84.0 * t98.0 * t973;
-        let t1017 = t84.1 * t975;
-        let t1018 = t31 * t1010 + t32 * t1011 + t42 * nu[6] * t84.0
-            + t84.0 * t98.1 * t966 - t84.0 * t98.0 * t967 + t84.1 * t968;
-        let t1019 = t84.0 * t98.1 * t969 - t32 * t1010 - t34 * t1011
-            - t343 * nu[6] * t84.0 - t84.0 * t98.0 * t970 + t84.1 * t971;
-        let t1020 = t1015 - t1012 - t1013 - t1014 - t1016 + t1017;
-        let t1021 = t103 * t1018;
-        let t1022 = t104 * t1019;
-        let t1023 = t90 * t1020;
-        let t1024 = t42 * nu[7] * t98.1;
-        let t1025 = t35 * nu[7] * t98.0;
-        let t1026 = t98.0 * t972;
-        let t1027 = t98.1 * t973;
-        let t1028 = t345 * nu[7] * t98.1 + t32 * nu[7] * t98.0 + t98.0 * t966
-            + t98.1 * t967;
-        let t1029 = t3 * nu[7] * t98.1 + t34 * nu[7] * t98.0 - t98.0 * t969
-            - t98.1 * t970;
-        let t1030 = t1024 + t1025 - t1026 - t1027;
-        let t1031 = t103 * t1028;
-        let t1032 = t104 * t1029;
-        let t1033 = t90 * t1030;
-        let t1034 = t103 * t968;
-        let t1035 = t104 * t971;
-        let t1036 = t107.1 * t884 - nu[8] * t99 * t107.0 + t107.0 * t752
-            + nu[8] * t86 * t107.1;
-        let t1037 = t107.1 * t752 - t107.0 * t884 - nu[8] * t99 * t107.1
-            - nu[8] * t86 * t107.0;
-        let t1038 = t107.1 * t886 - nu[8] * t101 * t107.0 + t107.0 * t754
-            + nu[8] * t88 * t107.1;
-        let t1039 = t107.1 * t754 - t107.0 * t886 - nu[8] * t101 * t107.1
-            - nu[8] * t88 * t107.0;
-        let t1040 = t38 * t1036;
-        let t1041 = t39 * t1037;
-        let t1042 = t245 * t885;
-        let t1043 = t38 * t1038;
-        let t1044 = t39 * t1039;
-        let t1045 = t245 * t887;
-        let t1046 = t747 + t748 + t750 - t883 + t922 + t1043 - t1044 + t1045;
-        let t1047 = t1046;
-        let t1048 = t1047 + nu[1] * t253;
-        let t1049 = t673 - t672 - t749 - t882 + t921 + t1040 - t1041 + t1042
-            - nu[1] * t254;
-        let t1050 = t1047 + nu[1] * t255;
-        let t1051 = t107.1 * t900 - nu[8] * t103 * t107.0 + t107.0 * t769
-            + nu[8] * t90 * t107.1;
-        let t1052 = t107.1 * t769 - t107.0 * t900 - nu[8] * t103 * t107.1
-            - nu[8] * t90 * t107.0;
-        (
-            t1014,
-            t1015,
-            t1016,
-            t1017,
-            t1018,
-            t1019,
-            t1020,
-            t1021,
-            t1022,
-            t1023,
-            t1024,
-            t1025,
-            t1026,
-            t1027,
-            t1028,
-            t1029,
-            t1030,
-            t1031,
-            t1032,
-            t1033,
-            t1034,
-            t1035,
-            t1036,
-            t1037,
-            t1038,
-            t1039,
-            t1040,
-            t1041,
-            t1042,
-            t1043,
-            t1044,
-            t1045,
-            t1046,
-            t1047,
-            t1048,
-            t1049,
-            t1050,
-            t1051,
-            t1052,
-        )
-    };
-    let (
-        t1053,
-        t1054,
-        t1055,
-        t1056,
-        t1057,
-        t1058,
-        t1059,
-        t1060,
-        t1061,
-        t1062,
-        t1063,
-        t1064,
-        t1065,
-        t1066,
-        t1067,
-        t1068,
-        t1069,
-        t1070,
-        t1071,
-        t1072,
-        t1073,
-        t1074,
-        t1075,
-        t1076,
-        t1077,
-        t1078,
-        t1079,
-        t1080,
-        t1081,
-        t1082,
-        t1083,
-        t1084,
-        t1085,
-        t1086,
-        t1087,
-        t1088,
-        t1089,
-        t1090,
-        t1091,
-    ) = {
-        let t1053 = t38 * t1051;
-        let t1054 = t39 * t1052;
-        let t1055 = t245 * t901;
-        let t1056 = t767 - t674 - t766 - t899 + t923 + t1053 - t1054 + t1055;
-        let t1057 = nu[3] * t67.0 * t255 - nu[3] * t67.1 * t254 - t67.0 * t1046
-            - t67.1 * (t673 - t672 - t749 - t882 + t921 + t1040 - t1041 + t1042);
-        let t1058 = t67.1 * t1056 - nu[3] * t67.0 * t256 - nu[1] * t67.0 * t256;
-        let t1059 = nu[3] * t67.1 * t256 + t67.0 * t1056 + nu[1] * t67.1 * t256;
-        let t1060 = t673 - t672 - t675 - t749 - t882 + t921 + t1040 - t1041 + t1042;
-        let t1061 = t750 - t883 + t922 + t1043 - t1044 + t1045;
-        let t1062 = nu[2] - t674 - t678 - t766 + t767 - t899 + t923 + t1053 - t1054
-            + t1055;
-        let t1063 = nu[4] * t67.1 * t68.1 * t259 - nu[3] * t67.0 * t68.0 * t259
-            + t67.1 * t68.0 * t1061 - nu[3] * t67.1 * t68.0 * t258
-            - nu[4] * t67.0 * t68.1 * t258 - t67.0 * t68.0 * t1060;
-        let t1064 = nu[3] * t67.1 * t68.0 * t260 + nu[4] * t67.0 * t68.1 * t260
-            + t67.0 * t68.0 * t1062 + nu[4] * t68.0 * t259 - t68.1 * t1061
-            - nu[1] * t262;
-        let t1065 = t68.1 * t1060 - nu[4] * t68.0 * t258 + nu[3] * t67.0 * t68.0 * t260
-            - nu[4] * t67.1 * t68.1 * t260 - t67.1 * t68.0 * t1062 + nu[1] * t261;
-        let t1066 = t673 - t672 - t749 - t784 - t882 + t921 + t1040 - t1041 + t1042;
-        let t1067 = t747 + t748 + t750 - t786 - t883 + t922 + t1043 - t1044 + t1045;
-        let t1068 = nu[2] - t674 - t766 + t767 - t788 - t899 + t923 + t1053 - t1054
-            + t1055;
-        let t1069 = t76 * t1067 - t265 * t649 + t264 * t651 + t78 * t1066;
-        let t1070 = nu[4] * t68.1 * t74.0 * t265 - t266 * t651 - t78 * t1068
-            + nu[5] * t68.0 * t74.1 * t265 + t68.0 * t74.0 * t1067 + nu[1] * t268;
-        let t1071 = t266 * t649 - nu[4] * t68.1 * t74.0 * t264
-            - nu[5] * t68.0 * t74.1 * t264 - t68.0 * t74.0 * t1066 - t76 * t1068
-            + nu[1] * t267;
-        let t1072 = t673 - t672 - t749 - t882 + t921 - t924 + t1040 - t1041 + t1042;
-        let t1073 = t747 + t748 + t750 - t883 + t922 - t926 + t1043 - t1044 + t1045;
-        let t1074 = nu[2] - t674 - t766 + t767 - t899 + t923 - t928 + t1053 - t1054
-            + t1055;
-        let t1075 = t271 * t752 + t86 * t1073 - t270 * t754 - t88 * t1072;
-        let t1076 = t272 * t754 + t88 * t1074 - t271 * t769 - t90 * t1073 - nu[1] * t274;
-        let t1077 = t270 * t769 + t90 * t1072 - t272 * t752 - t86 * t1074 + nu[1] * t273;
-        let t1078 = t100 * t1073 - t271 * t885 + t270 * t887 + t102 * t1072;
-        let t1079 = t271 * t901 - t272 * t887 - t102 * t1074 + t104 * t1073
-            + nu[1] * t277;
-        let t1080 = t272 * t885 - t270 * t901 - t104 * t1072 - t100 * t1074
-            + nu[1] * t276;
-        let t1081 = t254 * t1048;
-        let t1082 = t253 * t1049;
-        let t1083 = t255 * t1049;
-        let t1084 = t67.0 * t256 * t1049;
-        let t1085 = t262 * t1049;
-        let t1086 = t268 * t1049;
-        let t1087 = t274 * t1049;
-        let t1088 = t277 * t1049;
-        let t1089 = t254 * t1050;
-        let t1090 = t254 * t1058;
-        let t1091 = t254 * t1064;
-        (
-            t1053,
-            t1054,
-            t1055,
-            t1056,
-            t1057,
-            t1058,
-            t1059,
-            t1060,
-            t1061,
-            t1062,
-            t1063,
-            t1064,
-            t1065,
-            t1066,
-            t1067,
-            t1068,
-            t1069,
-            t1070,
-            t1071,
-            t1072,
-            t1073,
-            t1074,
-            t1075,
-            t1076,
-            t1077,
-            t1078,
-            t1079,
-            t1080,
-            t1081,
-            t1082,
-            t1083,
-            t1084,
-            t1085,
-            t1086,
-            t1087,
-            t1088,
-            t1089,
-            t1090,
-            t1091,
-        )
-    };
-    let (
-        t1092,
-        t1093,
-        t1094,
-        t1095,
-        t1096,
-        t1097,
-        t1098,
-        t1099,
-        t1100,
-        t1101,
-        t1102,
-        t1103,
-        t1104,
-        t1105,
-        t1106,
-        t1107,
-        t1108,
-        t1109,
-        t1110,
-        t1111,
-        t1112,
-        t1113,
-        t1114,
-        t1115,
-        t1116,
-        t1117,
-        t1118,
-        t1119,
-        t1120,
-        t1121,
-        t1122,
-        t1123,
-        t1124,
-        t1125,
-        t1126,
-        t1127,
-        t1128,
-        t1129,
-        t1130,
-    ) = {
-        let t1092 = t254 * t1070;
-        let t1093 = t254 * t1076;
-        let t1094 = t254 * t1079;
-        let t1095 = nu[1] * t112 + nu[3] * t112 + nu[4] * t114 + nu[5] * t116
-            - nu[6] * t98.0 * t107.1 + nu[7] * t107.0;
-        let t1096 = nu[1] * t113 + nu[3] * t113 - nu[4] * t115 + nu[5] * t117
-            + nu[6] * t98.0 * t107.0 + nu[7] * t107.1;
-        let t1097 = nu[8] + nu[5] * t84.0 * t98.0 + nu[6] * t98.1 - nu[1] * t104
-            - nu[3] * t104 - nu[4] * t106;
-        let t1098 = t8 * t1096;
-        let t1099 = t43 * t1097;
-        let t1100 = t41 * t1095;
-        let t1101 = t335 * t1097;
-        let t1102 = t41 * t1096;
-        let t1103 = t8 * t1097;
-        let t1104 = t346 * t1095;
-        let t1105 = t56 * t1096;
-        let t1106 = t43 * t1095;
-        let t1107 = nalgebra::convert::<f64, T>(0.002_f64) * t1097;
-        let t1108 = t40 * t1096;
-        let t1109 = t335 * t1095;
-        let t1110 = t42 * t1097;
-        let t1111 = t346 * t1096;
-        let t1112 = t33 * t1095;
-        let t1113 = t347 * t1096;
-        let t1114 = t56 * t1097;
-        let t1115 = t44 * t1095;
-        let t1116 = t1103 + t1105 - t369 * (t1101 + t1102 + (t1103 + t1105));
-        let t1117 = t369
-            * ((t1100 + t1107) - t1100 - nalgebra::convert::<f64, T>(0.0006_f64) * t1096
-                + nalgebra::convert::<f64, T>(0.0008999999999999998_f64) * t1097) - t1100
-            - t1107;
-        let t1118 = t1108 - t1109
-            + t369
-                * (t346 * t1097 - ((t8 * t1095 + t42 * t1096 - t1099)) + t44 * t1096
-                    - ((t1108 - t1109)));
-        let t1119 = t1110 + t1111
-            + t369
-                * (t40 * t1097 - ((t44 * t1097 - t1100 - t43 * t1096)) + t56 * t1095
-                    - ((t1110 + t1111)));
-        let t1120 = t369 * (t1103 + t1104 + (t1101 + t1106)) - t1101 - t1106;
-        let t1121 = t1098 - t1112
-            + t369
-                * (t1098 - ((t1098 - t1112))
-                    - nalgebra::convert::<f64, T>(0.0029_f64) * t1095
-                    - nalgebra::convert::<f64, T>(0.0024_f64) * t1097);
-        let t1122 = t369 * (t1108 - t1099 + (t1099 + t1113) + t565 * t1095) - t1099
-            - t1113;
-        let t1123 = t1114 + t1115
-            + t369
-                * (t42 * t1095 - ((t40 * t1095 + t1098 - t41 * t1097)) - t335 * t1096
-                    - ((t1114 + t1115)));
-        let t1124 = t369 * (t1105 - t1106 - ((t1104 - t1102)));
-        let t1125 = t1104 - t1102 + t1124;
-        let t1126 = t41 * t1051;
-        let t1127 = t43 * t1052;
-        let t1128 = t347 * t901;
-        let t1129 = t112 * t1122;
-        let t1130 = t113 * t1123;
-        (
-            t1092,
-            t1093,
-            t1094,
-            t1095,
-            t1096,
-            t1097,
-            t1098,
-            t1099,
-            t1100,
-            t1101,
-            t1102,
-            t1103,
-            t1104,
-            t1105,
-            t1106,
-            t1107,
-            t1108,
-            t1109,
-            t1110,
-            t1111,
-            t1112,
-            t1113,
-            t1114,
-            t1115,
-            t1116,
-            t1117,
-            t1118,
-            t1119,
-            t1120,
-            t1121,
-            t1122,
-            t1123,
-            t1124,
-            t1125,
-            t1126,
-            t1127,
-            t1128,
-            t1129,
-            t1130,
-        )
-    };
-    let (
-        t1131,
-        t1132,
-        t1133,
-        t1134,
-        t1135,
-        t1136,
-        t1137,
-        t1138,
-        t1139,
-        t1140,
-        t1141,
-        t1142,
-        t1143,
-        t1144,
-        t1145,
-        t1146,
-        t1147,
-        t1148,
-        t1149,
-        t1150,
-        t1151,
-        t1152,
-        t1153,
-        t1154,
-        t1155,
-        t1156,
-        t1157,
-        t1158,
-        t1159,
-        t1160,
-        t1161,
-        t1162,
-        t1163,
-        t1164,
-        t1165,
-        t1166,
-        t1167,
-        t1168,
-        t1169,
-    ) = {
-        let t1131 = t104 * t1125;
-        let t1132 = t40 * t1051 + t8 * t1052 + t56 * t901 + t112 * t1116 + t113 * t1117
-            - t104 * t1118;
-        let t1133 = t8 * t1051 + t42 * t1052 + t346 * t901 + t112 * t1119 + t113 * t1120
-            - t104 * t1121;
-        let t1134 = t1129 - t1126 - t1127 - t1128 + t1130 - t1131;
-        let t1135 = t112 * t1132;
-        let t1136 = t113 * t1133;
-        let t1137 = t104 * t1134;
-        let t1138 = t114 * t1132;
-        let t1139 = t115 * t1133;
-        let t1140 = t106 * t1134;
-        let t1141 = t116 * t1132;
-        let t1142 = t117 * t1133;
-        let t1143 = t84.0 * t98.0 * t1134;
-        let t1144 = t98.0 * t107.1 * t1132;
-        let t1145 = t98.0 * t107.0 * t1133;
-        let t1146 = t98.1 * t1134;
-        let t1147 = t107.0 * t1132;
-        let t1148 = t107.1 * t1133;
-        let t1149 = t107.1 * t996 - nu[8] * t105 * t107.0
-            - nu[5] * t74.1 * t84.0 * t107.0 - nu[6] * t74.0 * t84.1 * t107.0
-            - nu[8] * t74.0 * t84.0 * t107.1;
-        let t1150 = nu[8] * t74.0 * t84.0 * t107.0 - t107.0 * t996
-            - nu[8] * t105 * t107.1 - nu[5] * t74.1 * t84.0 * t107.1
-            - nu[6] * t74.0 * t84.1 * t107.1;
-        let t1151 = t41 * t1149;
-        let t1152 = t43 * t1150;
-        let t1153 = t347 * t997;
-        let t1154 = t114 * t1122;
-        let t1155 = t115 * t1123;
-        let t1156 = t106 * t1125;
-        let t1157 = t40 * t1149 + t8 * t1150 + t56 * t997 + t114 * t1116 - t115 * t1117
-            - t106 * t1118;
-        let t1158 = t8 * t1149 + t42 * t1150 + t346 * t997 + t114 * t1119 - t115 * t1120
-            - t106 * t1121;
-        let t1159 = t1154 - t1151 - t1152 - t1153 - t1155 - t1156;
-        let t1160 = t112 * t1157;
-        let t1161 = t113 * t1158;
-        let t1162 = t104 * t1159;
-        let t1163 = nu[6] * t84.1 * t98.0 + nu[7] * t84.0 * t98.1;
-        let t1164 = nu[6] * t84.1 * t98.1 * t107.1 - nu[7] * t84.0 * t98.0 * t107.1
-            - nu[8] * t84.0 * t98.1 * t107.0 - nu[6] * t84.0 * t107.0
-            + nu[8] * t84.1 * t107.1;
-        let t1165 = nu[7] * t84.0 * t98.0 * t107.0 - nu[6] * t84.1 * t98.1 * t107.0
-            - nu[8] * t84.0 * t98.1 * t107.1 - nu[6] * t84.0 * t107.1
-            - nu[8] * t84.1 * t107.0;
-        let t1166 = t41 * t1164;
-        let t1167 = t43 * t1165;
-        let t1168 = t44 * t1163;
-        let t1169 = t116 * t1122;
-        (
-            t1131,
-            t1132,
-            t1133,
-            t1134,
-            t1135,
-            t1136,
-            t1137,
-            t1138,
-            t1139,
-            t1140,
-            t1141,
-            t1142,
-            t1143,
-            t1144,
-            t1145,
-            t1146,
-            t1147,
-            t1148,
-            t1149,
-            t1150,
-            t1151,
-            t1152,
-            t1153,
-            t1154,
-            t1155,
-            t1156,
-            t1157,
-            t1158,
-            t1159,
-            t1160,
-            t1161,
-            t1162,
-            t1163,
-            t1164,
-            t1165,
-            t1166,
-            t1167,
-            t1168,
-            t1169,
-        )
-    };
-    let (
-        t1170,
-        t1171,
-        t1172,
-        t1173,
-        t1174,
-        t1175,
-        t1176,
-        t1177,
-        t1178,
-        t1179,
-        t1180,
-        t1181,
-        t1182,
-        t1183,
-        t1184,
-        t1185,
-        t1186,
-        t1187,
-        t1188,
-        t1189,
-        t1190,
-        t1191,
-        t1192,
-        t1193,
-        t1194,
-        t1195,
-        t1196,
-        t1197,
-        t1198,
-        t1199,
-        t1200,
-        t1201,
-        t1202,
-        t1203,
-        t1204,
-        t1205,
-        t1206,
-        t1207,
-        t1208,
-    ) = {
-        let t1170 = t117 * t1123;
-        let t1171 = t84.0 * t98.0 * t1125;
-        let t1172 = t40 * t1164 + t8 * t1165 - t41 * t1163 + t116 * t1116 + t117 * t1117
-            + t84.0 * t98.0 * t1118;
-        let t1173 = t8 * t1164 + t42 * t1165 - t43 * t1163 + t116 * t1119 + t117 * t1120
-            + t84.0 * t98.0 * t1121;
-        let t1174 = t1168 - t1166 - t1167 + t1169 + t1170 + t1171;
-        let t1175 = t112 * t1172;
-        let t1176 = t113 * t1173;
-        let t1177 = t104 * t1174;
-        let t1178 = nu[8] * t98.0 * t107.0 - nu[7] * t98.1 * t107.1;
-        let t1179 = nu[7] * t98.1 * t107.0 + nu[8] * t98.0 * t107.1;
-        let t1180 = t41 * t1178;
-        let t1181 = t43 * t1179;
-        let t1182 = t347 * nu[7] * t98.0;
-        let t1183 = t98.0 * t107.1 * t1122;
-        let t1184 = t98.0 * t107.0 * t1123;
-        let t1185 = t98.1 * t1125;
-        let t1186 = t40 * t1178 + t8 * t1179 + t56 * nu[7] * t98.0
-            - t98.0 * t107.1 * t1116 + t98.0 * t107.0 * t1117 + t98.1 * t1118;
-        let t1187 = t8 * t1178 + t42 * t1179 + t346 * nu[7] * t98.0
-            - t98.0 * t107.1 * t1119 + t98.0 * t107.0 * t1120 + t98.1 * t1121;
-        let t1188 = t1184 - t1180 - t1181 - t1182 - t1183 + t1185;
-        let t1189 = t112 * t1186;
-        let t1190 = t113 * t1187;
-        let t1191 = t104 * t1188;
-        let t1192 = t41 * nu[8] * t107.1;
-        let t1193 = t346 * nu[8] * t107.0;
-        let t1194 = t107.0 * t1122;
-        let t1195 = t107.1 * t1123;
-        let t1196 = t40 * nu[8] * t107.1 - t335 * nu[8] * t107.0 + t107.0 * t1116
-            + t107.1 * t1117;
-        let t1197 = t8 * nu[8] * t107.1 - t33 * nu[8] * t107.0 + t107.0 * t1119
-            + t107.1 * t1120;
-        let t1198 = t1193 - t1192 + t1194 + t1195;
-        let t1199 = t112 * t1196;
-        let t1200 = t113 * t1197;
-        let t1201 = t104 * t1198;
-        let t1202 = t112 * t1118;
-        let t1203 = t113 * t1121;
-        let t1204 = t65 * t1036;
-        let t1205 = t65 * t1038;
-        let t1206 = t46
-            * (t121.1 * t1036 - nu[9] * t108 * t121.0 - t121.0 * t885
-                + nu[9] * t100 * t121.1);
-        let t1207 = t47
-            * (t121.0 * t1036 + nu[9] * t108 * t121.1 + t121.1 * t885
-                + nu[9] * t100 * t121.0);
-        let t1208 = t281 * t1037;
-        (
-            t1170,
-            t1171,
-            t1172,
-            t1173,
-            t1174,
-            t1175,
-            t1176,
-            t1177,
-            t1178,
-            t1179,
-            t1180,
-            t1181,
-            t1182,
-            t1183,
-            t1184,
-            t1185,
-            t1186,
-            t1187,
-            t1188,
-            t1189,
-            t1190,
-            t1191,
-            t1192,
-            t1193,
-            t1194,
-            t1195,
-            t1196,
-            t1197,
-            t1198,
-            t1199,
-            t1200,
-            t1201,
-            t1202,
-            t1203,
-            t1204,
-            t1205,
-            t1206,
-            t1207,
-            t1208,
-        )
-    };
-    let (
-        t1209,
-        t1210,
-        t1211,
-        t1212,
-        t1213,
-        t1214,
-        t1215,
-        t1216,
-        t1217,
-        t1218,
-        t1219,
-        t1220,
-        t1221,
-        t1222,
-        t1223,
-        t1224,
-        t1225,
-        t1226,
-        t1227,
-        t1228,
-        t1229,
-        t1230,
-        t1231,
-        t1232,
-        t1233,
-        t1234,
-        t1235,
-        t1236,
-        t1237,
-        t1238,
-        t1239,
-        t1240,
-        t1241,
-        t1242,
-        t1243,
-        t1244,
-        t1245,
-        t1246,
-        t1247,
-    ) = {
-        let t1209 = t46
-            * (t121.1 * t1038 - nu[9] * t110 * t121.0 - t121.0 * t887
-                - nu[9] * t102 * t121.1);
-        let t1210 = t47
-            * (nu[9] * t102 * t121.0 - t121.0 * t1038 - nu[9] * t110 * t121.1
-                - t121.1 * t887);
-        let t1211 = t281 * t1039;
-        let t1212 = t747 + t748 + t750 - t883 + t922 + t1205 + t1209 - t1210 - t1211;
-        let t1213 = t1212;
-        let t1214 = t1213 + nu[1] * t289;
-        let t1215 = t673 - t672 - t749 - t882 + t921 + t1204 + t1206 + t1207 - t1208
-            - nu[1] * t290;
-        let t1216 = t1213 + nu[1] * t291;
-        let t1217 = t65 * t1051;
-        let t1218 = t121.1 * t1051 - nu[9] * t112 * t121.0 - t121.0 * t901
-            - nu[9] * t104 * t121.1;
-        let t1219 = nu[9] * t104 * t121.0 - t121.0 * t1051 - nu[9] * t112 * t121.1
-            - t121.1 * t901;
-        let t1220 = t46 * t1218;
-        let t1221 = t47 * t1219;
-        let t1222 = t281 * t1052;
-        let t1223 = t767 - t674 - t766 - t899 + t923 + t1217 + t1220 - t1221 - t1222;
-        let t1224 = nu[3] * t67.0 * t291 - nu[3] * t67.1 * t290 - t67.0 * t1212
-            - t67.1 * (t673 - t672 - t749 - t882 + t921 + t1204 + t1206 + t1207 - t1208);
-        let t1225 = t67.1 * t1223 - nu[3] * t67.0 * t292 - nu[1] * t67.0 * t292;
-        let t1226 = nu[3] * t67.1 * t292 + t67.0 * t1223 + nu[1] * t67.1 * t292;
-        let t1227 = t673 - t672 - t675 - t749 - t882 + t921 + t1204 + t1206 + t1207
-            - t1208;
-        let t1228 = t750 - t883 + t922 + t1205 + t1209 - t1210 - t1211;
-        let t1229 = nu[2] - t674 - t678 - t766 + t767 - t899 + t923 + t1217 + t1220
-            - t1221 - t1222;
-        let t1230 = nu[4] * t67.1 * t68.1 * t295 - nu[3] * t67.0 * t68.0 * t295
-            + t67.1 * t68.0 * t1228 - nu[3] * t67.1 * t68.0 * t294
-            - nu[4] * t67.0 * t68.1 * t294 - t67.0 * t68.0 * t1227;
-        let t1231 = nu[3] * t67.1 * t68.0 * t296 + nu[4] * t67.0 * t68.1 * t296
-            + t67.0 * t68.0 * t1229 + nu[4] * t68.0 * t295 - t68.1 * t1228
-            - nu[1] * t298;
-        let t1232 = t68.1 * t1227 - nu[4] * t68.0 * t294 + nu[3] * t67.0 * t68.0 * t296
-            - nu[4] * t67.1 * t68.1 * t296 - t67.1 * t68.0 * t1229 + nu[1] * t297;
-        let t1233 = t673 - t672 - t749 - t784 - t882 + t921 + t1204 + t1206 + t1207
-            - t1208;
-        let t1234 = t747 + t748 + t750 - t786 - t883 + t922 + t1205 + t1209 - t1210
-            - t1211;
-        let t1235 = nu[2] - t674 - t766 + t767 - t788 - t899 + t923 + t1217 + t1220
-            - t1221 - t1222;
-        let t1236 = t76 * t1234 - t301 * t649 + t300 * t651 + t78 * t1233;
-        let t1237 = nu[4] * t68.1 * t74.0 * t301 - t302 * t651 - t78 * t1235
-            + nu[5] * t68.0 * t74.1 * t301 + t68.0 * t74.0 * t1234 + nu[1] * t304;
-        let t1238 = t302 * t649 - nu[4] * t68.1 * t74.0 * t300
-            - nu[5] * t68.0 * t74.1 * t300 - t68.0 * t74.0 * t1233 - t76 * t1235
-            + nu[1] * t303;
-        let t1239 = t673 - t672 - t749 - t882 + t921 - t924 + t1204 + t1206 + t1207
-            - t1208;
-        let t1240 = t747 + t748 + t750 - t883 + t922 - t926 + t1205 + t1209 - t1210
-            - t1211;
-        let t1241 = nu[2] - t674 - t766 + t767 - t899 + t923 - t928 + t1217 + t1220
-            - t1221 - t1222;
-        let t1242 = t307 * t752 + t86 * t1240 - t306 * t754 - t88 * t1239;
-        let t1243 = t308 * t754 + t88 * t1241 - t307 * t769 - t90 * t1240 - nu[1] * t310;
-        let t1244 = t306 * t769 + t90 * t1239 - t308 * t752 - t86 * t1241 + nu[1] * t309;
-        let t1245 = t100 * t1240 - t307 * t885 + t306 * t887 + t102 * t1239;
-        let t1246 = t307 * t901 - t308 * t887 - t102 * t1241 + t104 * t1240
-            + nu[1] * t313;
-        let t1247 = t308 * t885 - t306 * t901 - t104 * t1239 - t100 * t1241
-            + nu[1] * t312;
-        (
-            t1209,
-            t1210,
-            t1211,
-            t1212,
-            t1213,
-            t1214,
-            t1215,
-            t1216,
-            t1217,
-            t1218,
-            t1219,
-            t1220,
-            t1221,
-            t1222,
-            t1223,
-            t1224,
-            t1225,
-            t1226,
-            t1227,
-            t1228,
-            t1229,
-            t1230,
-            t1231,
-            t1232,
-            t1233,
-            t1234,
-            t1235,
-            t1236,
-            t1237,
-            t1238,
-            t1239,
-            t1240,
-            t1241,
-            t1242,
-            t1243,
-            t1244,
-            t1245,
-            t1246,
-            t1247,
-        )
-    };
-    let (
-        t1248,
-        t1249,
-        t1250,
-        t1251,
-        t1252,
-        t1253,
-        t1254,
-        t1255,
-        t1256,
-        t1257,
-        t1258,
-        t1259,
-        t1260,
-        t1261,
-        t1262,
-        t1263,
-        t1264,
-        t1265,
-        t1266,
-        t1267,
-        t1268,
-        t1269,
-        t1270,
-        t1271,
-        t1272,
-        t1273,
-        t1274,
-        t1275,
-        t1276,
-        t1277,
-        t1278,
-        t1279,
-        t1280,
-        t1281,
-        t1282,
-        t1283,
-        t1284,
-        t1285,
-        t1286,
-    ) = {
-        let t1248 = t673 - t672 - t749 - t882 + t921 + t1204 + t1206 + t1207 - t1208
-            - ((t673 - t672 - t749 - t882 + t921 + t1204));
-        let t1249 = t747 + t748 + t750 - t883 + t922 + t1205 + t1209 - t1210 - t1211
-            - ((t747 + t748 + t750 - t883 + t922 + t1205));
-        let t1250 = nu[2] - t674 - t766 + t767 - t899 + t923 + t1217 + t1220 - t1221
-            - t1222 - ((nu[2] - t674 - t766 + t767 - t899 + t923 + t1217));
-        let t1251 = t315 * t1039 - t316 * t1037 - t109 * t1249 + t111 * t1248;
-        let t1252 = t316 * t1052 - t317 * t1039 - t111 * t1250 + t113 * t1249
-            - nu[1] * t319;
-        let t1253 = t317 * t1037 - t315 * t1052 - t113 * t1248 + t109 * t1250
-            + nu[1] * t318;
-        let t1254 = t290 * t1214;
-        let t1255 = t289 * t1215;
-        let t1256 = t291 * t1215;
-        let t1257 = t67.0 * t292 * t1215;
-        let t1258 = t298 * t1215;
-        let t1259 = t304 * t1215;
-        let t1260 = t310 * t1215;
-        let t1261 = t313 * t1215;
-        let t1262 = t319 * t1215;
-        let t1263 = t290 * t1216;
-        let t1264 = t290 * t1225;
-        let t1265 = t290 * t1231;
-        let t1266 = t290 * t1237;
-        let t1267 = t290 * t1243;
-        let t1268 = t290 * t1246;
-        let t1269 = t290 * t1252;
-        let t1270 = nu[1] * t122 + nu[3] * t122 + nu[4] * t124 + nu[5] * t126
-            + nu[6] * t128 + nu[7] * t107.0 * t121.1 + nu[8] * t121.0;
-        let t1271 = nu[5] * t127 - nu[1] * t123 - nu[3] * t123 - nu[4] * t125
-            + nu[6] * t129 - nu[7] * t107.0 * t121.0 + nu[8] * t121.1;
-        let t1272 = nu[9] - nu[1] * t113 - nu[3] * t113 + nu[4] * t115 - nu[5] * t117
-            - nu[6] * t98.0 * t107.0 - nu[7] * t107.1;
-        let t1273 = t49 * t1271;
-        let t1274 = t52 * t1272;
-        let t1275 = t50 * t1270;
-        let t1276 = t351 * t1272;
-        let t1277 = t50 * t1271;
-        let t1278 = t49 * t1272;
-        let t1279 = t349 * t1270;
-        let t1280 = t348 * t1271;
-        let t1281 = t52 * t1270;
-        let t1282 = nalgebra::convert::<f64, T>(0.016099998100682595_f64) * t1272;
-        let t1283 = t48 * t1271;
-        let t1284 = t351 * t1270;
-        let t1285 = t51 * t1272;
-        let t1286 = t349 * t1271;
-        (
-            t1248,
-            t1249,
-            t1250,
-            t1251,
-            t1252,
-            t1253,
-            t1254,
-            t1255,
-            t1256,
-            t1257,
-            t1258,
-            t1259,
-            t1260,
-            t1261,
-            t1262,
-            t1263,
-            t1264,
-            t1265,
-            t1266,
-            t1267,
-            t1268,
-            t1269,
-            t1270,
-            t1271,
-            t1272,
-            t1273,
-            t1274,
-            t1275,
-            t1276,
-            t1277,
-            t1278,
-            t1279,
-            t1280,
-            t1281,
-            t1282,
-            t1283,
-            t1284,
-            t1285,
-            t1286,
-        )
-    };
-    let (
-        t1287,
-        t1288,
-        t1289,
-        t1290,
-        t1291,
-        t1292,
-        t1293,
-        t1294,
-        t1295,
-        t1296,
-        t1297,
-        t1298,
-        t1299,
-        t1300,
-        t1301,
-        t1302,
-        t1303,
-        t1304,
-        t1305,
-        t1306,
-        t1307,
-        t1308,
-        t1309,
-        t1310,
-        t1311,
-        t1312,
-        t1313,
-        t1314,
-        t1315,
-        t1316,
-        t1317,
-        t1318,
-        t1319,
-        t1320,
-        t1321,
-        t1322,
-        t1323,
-        t1324,
-        t1325,
-    ) = {
-        let t1287 = t352 * t1270;
-        let t1288 = t350 * t1271;
-        let t1289 = t348 * t1272;
-        let t1290 = t53 * t1270;
-        let t1291 = t1280 - t1278 + t369 * (t1276 - t1277 - ((t1280 - t1278)));
-        let t1292 = t369
-            * ((t1275 + t1282) - t1275
-                - nalgebra::convert::<f64, T>(0.0016381183262798634_f64) * t1271
-                - nalgebra::convert::<f64, T>(0.006486454333447101_f64) * t1272) - t1275
-            - t1282;
-        let t1293 = t1283 + t1284
-            + t369
-                * (t349 * t1272 - ((t51 * t1271 - t49 * t1270 - t1274)) + t53 * t1271
-                    - ((t1283 + t1284)));
-        let t1294 = t1285 + t1286
-            + t369
-                * (t48 * t1272 - ((t53 * t1272 - t1275 - t52 * t1271)) + t348 * t1270
-                    - ((t1285 + t1286)));
-        let t1295 = t1276 - t1281 + t369 * (t1279 - t1278 - ((t1276 - t1281)));
-        let t1296 = t369
-            * ((t1273 + t1287) - t1273
-                + nalgebra::convert::<f64, T>(0.008952847624914677_f64) * t1270
-                - nalgebra::convert::<f64, T>(0.0016185482730375427_f64) * t1272) - t1273
-            - t1287;
-        let t1297 = t369
-            * ((t1274 + t1288) - t1274
-                - nalgebra::convert::<f64, T>(0.002766928010238908_f64) * t1270
-                - nalgebra::convert::<f64, T>(0.0024663932914675765_f64) * t1271) - t1274
-            - t1288;
-        let t1298 = t1289 + t1290
-            + t369
-                * (t351 * t1271 - ((t48 * t1270 - t1273 - t50 * t1272)) + t51 * t1270
-                    - ((t1289 + t1290)));
-        let t1299 = t369 * (t1280 - t1281 - ((t1279 - t1277)));
-        let t1300 = t1279 - t1277 + t1299;
-        let t1301 = t50 * t1218;
-        let t1302 = t52 * t1219;
-        let t1303 = t350 * t1052;
-        let t1304 = t122 * t1297;
-        let t1305 = t123 * t1298;
-        let t1306 = t113 * t1300;
-        let t1307 = t48 * t1218 - t49 * t1219 + t348 * t1052 + t122 * t1291
-            - t123 * t1292 - t113 * t1293;
-        let t1308 = t51 * t1219 - t49 * t1218 + t349 * t1052 + t122 * t1294
-            - t123 * t1295 - t113 * t1296;
-        let t1309 = t1304 - t1301 - t1302 - t1303 - t1305 - t1306;
-        let t1310 = t122 * t1307;
-        let t1311 = t123 * t1308;
-        let t1312 = t113 * t1309;
-        let t1313 = t124 * t1307;
-        let t1314 = t125 * t1308;
-        let t1315 = t115 * t1309;
-        let t1316 = t126 * t1307;
-        let t1317 = t127 * t1308;
-        let t1318 = t117 * t1309;
-        let t1319 = t128 * t1307;
-        let t1320 = t129 * t1308;
-        let t1321 = t98.0 * t107.0 * t1309;
-        let t1322 = t107.0 * t121.1 * t1307;
-        let t1323 = t107.0 * t121.0 * t1308;
-        let t1324 = t107.1 * t1309;
-        let t1325 = t121.0 * t1307;
-        (
-            t1287,
-            t1288,
-            t1289,
-            t1290,
-            t1291,
-            t1292,
-            t1293,
-            t1294,
-            t1295,
-            t1296,
-            t1297,
-            t1298,
-            t1299,
-            t1300,
-            t1301,
-            t1302,
-            t1303,
-            t1304,
-            t1305,
-            t1306,
-            t1307,
-            t1308,
-            t1309,
-            t1310,
-            t1311,
-            t1312,
-            t1313,
-            t1314,
-            t1315,
-            t1316,
-            t1317,
-            t1318,
-            t1319,
-            t1320,
-            t1321,
-            t1322,
-            t1323,
-            t1324,
-            t1325,
-        )
-    };
-    let (
-        t1326,
-        t1327,
-        t1328,
-        t1329,
-        t1330,
-        t1331,
-        t1332,
-        t1333,
-        t1334,
-        t1335,
-        t1336,
-        t1337,
-        t1338,
-        t1339,
-        t1340,
-        t1341,
-        t1342,
-        t1343,
-        t1344,
-        t1345,
-        t1346,
-        t1347,
-        t1348,
-        t1349,
-        t1350,
-        t1351,
-        t1352,
-        t1353,
-        t1354,
-        t1355,
-        t1356,
-        t1357,
-        t1358,
-        t1359,
-        t1360,
-        t1361,
-        t1362,
-        t1363,
-        t1364,
-    ) = {
-        let t1326 = t121.1 * t1308;
-        let t1327 = t121.1 * t1149 - nu[9] * t114 * t121.0 - t121.0 * t997
-            - nu[9] * t106 * t121.1;
-        let t1328 = nu[9] * t106 * t121.0 - t121.0 * t1149 - nu[9] * t114 * t121.1
-            - t121.1 * t997;
-        let t1329 = t50 * t1327;
-        let t1330 = t52 * t1328;
-        let t1331 = t350 * t1150;
-        let t1332 = t124 * t1297;
-        let t1333 = t125 * t1298;
-        let t1334 = t115 * t1300;
-        let t1335 = t48 * t1327 - t49 * t1328 + t348 * t1150 + t124 * t1291
-            - t125 * t1292 + t115 * t1293;
-        let t1336 = t51 * t1328 - t49 * t1327 + t349 * t1150 + t124 * t1294
-            - t125 * t1295 + t115 * t1296;
-        let t1337 = t1332 - t1329 - t1330 - t1331 - t1333 + t1334;
-        let t1338 = t122 * t1335;
-        let t1339 = t123 * t1336;
-        let t1340 = t113 * t1337;
-        let t1341 = t121.1 * t1164 - nu[9] * t116 * t121.0
-            + nu[6] * t84.1 * t98.0 * t121.0 + nu[7] * t84.0 * t98.1 * t121.0
-            + nu[9] * t84.0 * t98.0 * t121.1;
-        let t1342 = nu[6] * t84.1 * t98.0 * t121.1 - t121.0 * t1164
-            - nu[9] * t116 * t121.1 + nu[7] * t84.0 * t98.1 * t121.1
-            - nu[9] * t84.0 * t98.0 * t121.0;
-        let t1343 = t50 * t1341;
-        let t1344 = t52 * t1342;
-        let t1345 = t350 * t1165;
-        let t1346 = t126 * t1297;
-        let t1347 = t127 * t1298;
-        let t1348 = t117 * t1300;
-        let t1349 = t48 * t1341 - t49 * t1342 + t348 * t1165 + t126 * t1291
-            + t127 * t1292 - t117 * t1293;
-        let t1350 = t51 * t1342 - t49 * t1341 + t349 * t1165 + t126 * t1294
-            + t127 * t1295 - t117 * t1296;
-        let t1351 = t1346 - t1343 - t1344 - t1345 + t1347 - t1348;
-        let t1352 = t122 * t1349;
-        let t1353 = t123 * t1350;
-        let t1354 = t113 * t1351;
-        let t1355 = nu[8] * t98.0 * t107.0 * t121.1 - nu[7] * t98.1 * t107.1 * t121.1
-            + nu[9] * t98.0 * t107.1 * t121.0 - nu[7] * t98.0 * t121.0
-            + nu[9] * t98.1 * t121.1;
-        let t1356 = nu[7] * t98.1 * t107.1 * t121.0 - nu[8] * t98.0 * t107.0 * t121.0
-            + nu[9] * t98.0 * t107.1 * t121.1 - nu[7] * t98.0 * t121.1
-            - nu[9] * t98.1 * t121.0;
-        let t1357 = nu[7] * t98.1 * t107.0 + nu[8] * t98.0 * t107.1;
-        let t1358 = t50 * t1355;
-        let t1359 = t52 * t1356;
-        let t1360 = t53 * t1357;
-        let t1361 = t128 * t1297;
-        let t1362 = t129 * t1298;
-        let t1363 = t98.0 * t107.0 * t1300;
-        let t1364 = t48 * t1355 - t49 * t1356 + t50 * t1357 + t128 * t1291 + t129 * t1292
-            - t98.0 * t107.0 * t1293;
-        (
-            t1326,
-            t1327,
-            t1328,
-            t1329,
-            t1330,
-            t1331,
-            t1332,
-            t1333,
-            t1334,
-            t1335,
-            t1336,
-            t1337,
-            t1338,
-            t1339,
-            t1340,
-            t1341,
-            t1342,
-            t1343,
-            t1344,
-            t1345,
-            t1346,
-            t1347,
-            t1348,
-            t1349,
-            t1350,
-            t1351,
-            t1352,
-            t1353,
-            t1354,
-            t1355,
-            t1356,
-            t1357,
-            t1358,
-            t1359,
-            t1360,
-            t1361,
-            t1362,
-            t1363,
-            t1364,
-        )
-    };
-    let (
-        t1365,
-        t1366,
-        t1367,
-        t1368,
-        t1369,
-        t1370,
-        t1371,
-        t1372,
-        t1373,
-        t1374,
-        t1375,
-        t1376,
-        t1377,
-        t1378,
-        t1379,
-        t1380,
-        t1381,
-        t1382,
-        t1383,
-        t1384,
-        t1385,
-        t1386,
-        t1387,
-        t1388,
-        t1389,
-        t1390,
-        t1391,
-        t1392,
-        t1393,
-        t1394,
-        t1395,
-        t1396,
-        t1397,
-        t1398,
-        t1399,
-        t1400,
-        t1401,
-        t1402,
-        t1403,
-    ) = {
-        let t1365 = t51 * t1356 - t49 * t1355 + t52 * t1357 + t128 * t1294 + t129 * t1295
-            - t98.0 * t107.0 * t1296;
-        let t1366 = t1361 - t1358 - t1359 - t1360 + t1362 - t1363;
-        let t1367 = t122 * t1364;
-        let t1368 = t123 * t1365;
-        let t1369 = t113 * t1366;
-        let t1370 = nu[8] * t107.1 * t121.1 - nu[9] * t107.0 * t121.0;
-        let t1371 = nu[8] * t107.1 * t121.0 + nu[9] * t107.0 * t121.1;
-        let t1372 = t50 * t1370;
-        let t1373 = t52 * t1371;
-        let t1374 = t53 * nu[8] * t107.0;
-        let t1375 = t107.0 * t121.1 * t1297;
-        let t1376 = t107.0 * t121.0 * t1298;
-        let t1377 = t107.1 * t1300;
-        let t1378 = t48 * t1370 + t49 * t1371 - t50 * nu[8] * t107.0
-            + t107.0 * t121.1 * t1291 - t107.0 * t121.0 * t1292 - t107.1 * t1293;
-        let t1379 = t107.0 * t121.1 * t1294 - t49 * t1370 - t51 * t1371
-            - t52 * nu[8] * t107.0 - t107.0 * t121.0 * t1295 - t107.1 * t1296;
-        let t1380 = t1373 - t1372 + t1374 + t1375 - t1376 - t1377;
-        let t1381 = t122 * t1378;
-        let t1382 = t123 * t1379;
-        let t1383 = t113 * t1380;
-        let t1384 = t50 * nu[9] * t121.1;
-        let t1385 = t349 * nu[9] * t121.0;
-        let t1386 = t121.0 * t1297;
-        let t1387 = t121.1 * t1298;
-        let t1388 = t48 * nu[9] * t121.1 + t351 * nu[9] * t121.0 + t121.0 * t1291
-            + t121.1 * t1292;
-        let t1389 = t121.0 * t1294 - t49 * nu[9] * t121.1 - t352 * nu[9] * t121.0
-            + t121.1 * t1295;
-        let t1390 = t1385 - t1384 + t1386 + t1387;
-        let t1391 = t122 * t1388;
-        let t1392 = t123 * t1389;
-        let t1393 = t113 * t1390;
-        let t1394 = t122 * t1293;
-        let t1395 = t123 * t1296;
-        let t1396 = t322 * nu[10] * t131.1;
-        let t1397 = t1396 + nu[1] * t321;
-        let t1398 = t322 * nu[10] * t131.0 + t322 * nu[1] * t131.0;
-        let t1399 = t1396 + t322 * nu[1] * t131.1;
-        let t1400 = t322 * t131.0 * t1397;
-        let t1401 = t321 * t1398;
-        let t1402 = t55 * t131.1 * t1398;
-        let t1403 = t322 * t131.0 * t1399;
-        (
-            t1365,
-            t1366,
-            t1367,
-            t1368,
-            t1369,
-            t1370,
-            t1371,
-            t1372,
-            t1373,
-            t1374,
-            t1375,
-            t1376,
-            t1377,
-            t1378,
-            t1379,
-            t1380,
-            t1381,
-            t1382,
-            t1383,
-            t1384,
-            t1385,
-            t1386,
-            t1387,
-            t1388,
-            t1389,
-            t1390,
-            t1391,
-            t1392,
-            t1393,
-            t1394,
-            t1395,
-            t1396,
-            t1397,
-            t1398,
-            t1399,
-            t1400,
-            t1401,
-            t1402,
-            t1403,
-        )
-    };
-    let (
-        t1404,
-        t1405,
-        t1406,
-        t1407,
-        t1408,
-        t1409,
-        t1410,
-        t1411,
-        t1412,
-        t1413,
-        t1414,
-        t1415,
-        t1416,
-        t1417,
-        t1418,
-        t1419,
-        t1420,
-        t1421,
-        t1422,
-        t1423,
-        t1424,
-        t1425,
-        t1426,
-        t1427,
-        t1428,
-        t1429,
-        t1430,
-        t1431,
-        t1432,
-        t1433,
-        t1434,
-        t1435,
-        t1436,
-        t1437,
-        t1438,
-        t1439,
-        t1440,
-        t1441,
-        t1442,
-    ) = {
-        let t1404 = t328 * nu[10] * t131.0 * t135.1;
-        let t1405 = t328 * nu[11] * t131.1 * t135.0;
-        let t1406 = t367 * nu[10] * t131.0 * t135.0;
-        let t1407 = t59 * nu[11] * t131.1 * t135.1;
-        let t1408 = t58 * nu[10] * t131.1 * t135.1;
-        let t1409 = t328 * nu[11] * t131.0 * t135.0;
-        let t1410 = t59 * nu[10] * t131.1 * t135.0;
-        let t1411 = t59 * nu[11] * t131.0 * t135.1;
-        let t1412 = (t132 * nu[10] * t131.1 + t1408 - t1409 + t1410 + t1411);
-        let t1413 = t1412 + nu[1] * t329;
-        let t1414 = t1407 - nalgebra::convert::<f64, T>(0.08_f64) * nu[10] * t131.0
-            - t1404 - t1405 - t1406 - nu[1] * t330;
-        let t1415 = t1412 + nu[1] * t331;
-        let t1416 = t328 * nu[11] * t135.1 + t367 * nu[11] * t135.0;
-        let t1417 = nu[10] * t131.0 * t332 - nu[10] * t131.1 * t327
-            - t131.0 * (t1408 - t1409 + t1410 + t1411)
-            - t131.1 * (t1407 - t1404 - t1405 - t1406);
-        let t1418 = nu[10] * t131.0 * t333 + t131.1 * t1416 + nu[1] * t131.0 * t333;
-        let t1419 = nu[10] * t131.1 * t333 - t131.0 * t1416 + nu[1] * t131.1 * t333;
-        let t1420 = t330 * t1413;
-        let t1421 = t329 * t1414;
-        let t1422 = t331 * t1414;
-        let t1423 = t131.0 * t333 * t1414;
-        let t1424 = t330 * t1415;
-        let t1425 = t330 * t1418;
-        let t1426 = nu[1] * t135.0 + nu[10] * t135.0;
-        let t1427 = nu[1] * t135.1 + nu[10] * t135.1;
-        let t1428 = t8 * nu[11];
-        let t1429 = t63 * t1427;
-        let t1430 = t61 * t1426;
-        let t1431 = t335 * t1427;
-        let t1432 = t61 * nu[11];
-        let t1433 = t8 * t1427;
-        let t1434 = t368 * t1426;
-        let t1435 = t354 * nu[11];
-        let t1436 = t63 * t1426;
-        let t1437 = t353 * t1427;
-        let t1438 = t60 * nu[11];
-        let t1439 = t335 * t1426;
-        let t1440 = t62 * t1427;
-        let t1441 = t368 * nu[11];
-        let t1442 = nalgebra::convert::<f64, T>(0.0018757142857142855_f64) * t1426;
-        (
-            t1404,
-            t1405,
-            t1406,
-            t1407,
-            t1408,
-            t1409,
-            t1410,
-            t1411,
-            t1412,
-            t1413,
-            t1414,
-            t1415,
-            t1416,
-            t1417,
-            t1418,
-            t1419,
-            t1420,
-            t1421,
-            t1422,
-            t1423,
-            t1424,
-            t1425,
-            t1426,
-            t1427,
-            t1428,
-            t1429,
-            t1430,
-            t1431,
-            t1432,
-            t1433,
-            t1434,
-            t1435,
-            t1436,
-            t1437,
-            t1438,
-            t1439,
-            t1440,
-            t1441,
-            t1442,
-        )
-    };
-    let (t1443, t1444, t1445, t1446, t1447, t1448, t1449, t1450, t1451, t1452, t1453) = {
-        let t1443 = t570 * nu[11];
-        let t1444 = t354 * t1427;
-        let t1445 = t64 * t1426;
-        let t1446 = t335 * nu[11] * t135.1;
-        let t1447 = t368 * nu[11] * t135.0;
-        let t1448 = t135.0
-            * (t1440 - t1441
-                + t369
-                    * (t60 * t1427 - ((t1430 + t63 * nu[11] + t64 * t1427))
-                        - t354 * t1426 - ((t1440 - t1441))));
-        let t1449 = t135.1
-            * (t1428 + t1442
-                + t369
-                    * (t1428 - ((t1428 + t1442))
-                        + nalgebra::convert::<f64, T>(0.0002999999999999999_f64) * t1426
-                        - nalgebra::convert::<f64, T>(0.0004257142857142857_f64)
-                            * t1427));
-        let t1450 = t135.0
-            * (t354 * nu[11] * t135.0 - t353 * nu[11] * t135.1
-                - t135.0 * (t1433 + t1435 - t369 * (t1431 + t1432 + (t1433 + t1435)))
-                + t135.1
-                    * (t1438 + t1439
-                        + t369
-                            * (t64 * nu[11] - ((t62 * nu[11] - t8 * t1426 + t1429))
-                                - t368 * t1427 - ((t1438 + t1439)))));
-        let t1451 = t135.1
-            * (t354 * nu[11] * t135.1 - t570 * nu[11] * t135.0
-                - t135.0
-                    * (t1429 - t1443
-                        + t369
-                            * (t1429 - ((t1429 - t1443))
-                                - nalgebra::convert::<f64, T>(0.00028714285714285756_f64)
-                                    * nu[11] - t565 * t1426))
-                + t135.1 * (t1434 - t1432 + t369 * (t1435 - t1436 - ((t1434 - t1432)))));
-        let t1452 = t135.0
-            * (t1430 - t1437
-                + t369
-                    * (t1428 + t1430 - ((t1430 - t1437))
-                        + nalgebra::convert::<f64, T>(0.0005871428571428575_f64)
-                            * t1427));
-        let t1453 = t135.1
-            * (t1444 - t1445
-                - t369
-                    * ((t1428 - t60 * t1426 - t61 * t1427) + t335 * nu[11] + t62 * t1426
-                        + (t1444 - t1445)));
-        (t1443, t1444, t1445, t1446, t1447, t1448, t1449, t1450, t1451, t1452, t1453)
+    let (t899, t900, t901, t902, t903, t904, t905, t906, t907, t908, t909) = {
+        let t899 = t112 * t363 + nalgebra::convert::<f64, T>(1.67_f64) * t687 + t710;
+        let t900 = t408 - t407 + t708 - t709
+            - nalgebra::convert::<f64, T>(1.0499999999999998_f64) * t685;
+        let t901 = t104 * t25.1 * t899 + t340 * t25.0 * t900;
+        let t902 = t577 - t24 * (t104 * t25.1 * t900 - t104 * t25.0 * t899);
+        let t903 = t316 * nu[11] + t706 + t707;
+        let t904 = t104 * t26.0 * t903;
+        let t905 = t579 + t104 * t26.1 * t903;
+        let t906 = (t104 * t26.1
+            * (nalgebra::convert::<f64, T>(0.0002_f64) * nu[11]
+                + nalgebra::convert::<f64, T>(0.00578_f64) * t26.0 * t363
+                - t105 * t26.1 * t363)
+            + t104 * t26.0
+                * (t10 * nu[11]
+                    + nalgebra::convert::<f64, T>(0.001145_f64) * t26.0 * t363
+                    - nalgebra::convert::<f64, T>(0.006805_f64) * t26.1 * t363 - t705
+                    + (t101 * nu[11]
+                        + nalgebra::convert::<f64, T>(0.001145_f64) * t26.0 * t363
+                        + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t26.1
+                            * t363 + t705)));
+        let t907 = t580 - t906;
+        let t908 = t340 * t25.0 * t578 + t25.1 * t905;
+        let t909 = t580 - t906 - t24 * (t104 * t25.1 * t578 - t25.0 * t905);
+        (t899, t900, t901, t902, t903, t904, t905, t906, t907, t908, t909)
     };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
     out0[(0, 0)] = nalgebra::convert::<f64, T>(72.0648744621093_f64);
-    out0[(0, 1)] = -t474;
-    out0[(0, 3)] = -t475;
-    out0[(0, 4)] = t478;
-    out0[(0, 5)] = -t482;
-    out0[(0, 6)] = t489;
-    out0[(0, 7)] = -t505;
-    out0[(0, 8)] = t525;
-    out0[(0, 9)] = t551;
-    out0[(0, 10)] = -t553;
-    out0[(0, 11)] = t556;
-    out0[(1, 0)] = -t474;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t372 + t374
-        + nalgebra::convert::<f64, T>(0.04_f64) * t131.1 * t375 + t465 - t467
-        + nalgebra::convert::<f64, T>(0.3_f64) * t473
-        - nalgebra::convert::<f64, T>(0.124_f64)
-            * (nalgebra::convert::<f64, T>(0.0334_f64) + t377
-                - nalgebra::convert::<f64, T>(0.01625_f64)
-                + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t473);
-    out0[(1, 3)] = t571;
-    out0[(1, 4)] = t572;
-    out0[(1, 5)] = t573;
-    out0[(1, 6)] = t574;
-    out0[(1, 7)] = t575;
-    out0[(1, 8)] = t576;
-    out0[(1, 9)] = t577;
-    out0[(1, 10)] = t579;
-    out0[(1, 11)] = -t580;
+    out0[(0, 1)] = -t233;
+    out0[(0, 3)] = -t234;
+    out0[(0, 4)] = t237;
+    out0[(0, 5)] = -t242;
+    out0[(0, 6)] = t249;
+    out0[(0, 7)] = -t266;
+    out0[(0, 8)] = t287;
+    out0[(0, 9)] = t314;
+    out0[(0, 10)] = -t315;
+    out0[(0, 11)] = t319;
+    out0[(1, 0)] = -t233;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t108 + t111
+        + t8 * t25.1 * t112 + t221 - t223 + t230 * t229 - t232 * t231;
+    out0[(1, 3)] = t342;
+    out0[(1, 4)] = t343;
+    out0[(1, 5)] = t344;
+    out0[(1, 6)] = t345;
+    out0[(1, 7)] = t346;
+    out0[(1, 8)] = t347;
+    out0[(1, 9)] = t348;
+    out0[(1, 10)] = t350;
+    out0[(1, 11)] = -t351;
     out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587_f64);
-    out0[(2, 4)] = -t477;
-    out0[(2, 5)] = t480;
-    out0[(2, 6)] = t487;
-    out0[(2, 7)] = -t503;
-    out0[(2, 8)] = -t523;
-    out0[(2, 9)] = -t549;
-    out0[(2, 11)] = -t555;
-    out0[(3, 0)] = -t475;
-    out0[(3, 1)] = t571;
-    out0[(3, 3)] = t362 + t465 - t467;
-    out0[(3, 4)] = -t468;
-    out0[(3, 5)] = -t481;
-    out0[(3, 6)] = -t488;
-    out0[(3, 7)] = -t504;
-    out0[(3, 8)] = -t524;
-    out0[(3, 9)] = -t550;
-    out0[(4, 0)] = t478;
-    out0[(4, 1)] = t572;
-    out0[(4, 2)] = -t477;
-    out0[(4, 3)] = -t468;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t453 - t454 + t460;
-    out0[(4, 5)] = t581;
-    out0[(4, 6)] = t582;
-    out0[(4, 7)] = t583;
-    out0[(4, 8)] = t584;
-    out0[(4, 9)] = t585;
-    out0[(5, 0)] = -t482;
-    out0[(5, 1)] = t573;
-    out0[(5, 2)] = t480;
-    out0[(5, 3)] = -t481;
-    out0[(5, 4)] = t581;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t434 - t440
-        + t441;
-    out0[(5, 6)] = t437;
-    out0[(5, 7)] = t586;
-    out0[(5, 8)] = t587;
-    out0[(5, 9)] = t588;
-    out0[(6, 0)] = t489;
-    out0[(6, 1)] = t574;
-    out0[(6, 2)] = t487;
-    out0[(6, 3)] = -t488;
-    out0[(6, 4)] = t582;
-    out0[(6, 5)] = t437;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t413 - t418
-        + t420 - t421;
-    out0[(6, 7)] = t495;
-    out0[(6, 8)] = -t589;
-    out0[(6, 9)] = -t590;
-    out0[(7, 0)] = -t505;
-    out0[(7, 1)] = t575;
-    out0[(7, 2)] = -t503;
-    out0[(7, 3)] = -t504;
-    out0[(7, 4)] = t583;
-    out0[(7, 5)] = t586;
-    out0[(7, 6)] = t495;
-    out0[(7, 7)] = t363 + t396 - t402;
-    out0[(7, 8)] = t399;
-    out0[(7, 9)] = t531;
-    out0[(8, 0)] = t525;
-    out0[(8, 1)] = t576;
-    out0[(8, 2)] = -t523;
-    out0[(8, 3)] = -t524;
-    out0[(8, 4)] = t584;
-    out0[(8, 5)] = t587;
-    out0[(8, 6)] = -t589;
-    out0[(8, 7)] = t399;
-    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t385 + t386;
-    out0[(8, 9)] = -t381;
-    out0[(9, 0)] = t551;
-    out0[(9, 1)] = t577;
-    out0[(9, 2)] = -t549;
-    out0[(9, 3)] = -t550;
-    out0[(9, 4)] = t585;
-    out0[(9, 5)] = t588;
-    out0[(9, 6)] = -t590;
-    out0[(9, 7)] = t531;
-    out0[(9, 8)] = -t381;
-    out0[(9, 9)] = nalgebra::convert::<f64, T>(0.0071946239_f64);
-    out0[(10, 0)] = -t553;
-    out0[(10, 1)] = t579;
-    out0[(10, 10)] = t578 + t372 + t374;
-    out0[(10, 11)] = -t373;
-    out0[(11, 0)] = t556;
-    out0[(11, 1)] = -t580;
-    out0[(11, 2)] = -t555;
-    out0[(11, 10)] = -t373;
+    out0[(2, 4)] = -t236;
+    out0[(2, 5)] = t240;
+    out0[(2, 6)] = t247;
+    out0[(2, 7)] = -t264;
+    out0[(2, 8)] = -t285;
+    out0[(2, 9)] = -t312;
+    out0[(2, 11)] = -t318;
+    out0[(3, 0)] = -t234;
+    out0[(3, 1)] = t342;
+    out0[(3, 3)] = t54 + t221 - t223;
+    out0[(3, 4)] = -t224;
+    out0[(3, 5)] = -t241;
+    out0[(3, 6)] = -t248;
+    out0[(3, 7)] = -t265;
+    out0[(3, 8)] = -t286;
+    out0[(3, 9)] = -t313;
+    out0[(4, 0)] = t237;
+    out0[(4, 1)] = t343;
+    out0[(4, 2)] = -t236;
+    out0[(4, 3)] = -t224;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t200 - t207 + t209;
+    out0[(4, 5)] = t352;
+    out0[(4, 6)] = t353;
+    out0[(4, 7)] = t354;
+    out0[(4, 8)] = t355;
+    out0[(4, 9)] = t356;
+    out0[(5, 0)] = -t242;
+    out0[(5, 1)] = t344;
+    out0[(5, 2)] = t240;
+    out0[(5, 3)] = -t241;
+    out0[(5, 4)] = t352;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t180 - t186
+        + t188;
+    out0[(5, 6)] = t183;
+    out0[(5, 7)] = t357;
+    out0[(5, 8)] = t358;
+    out0[(5, 9)] = t359;
+    out0[(6, 0)] = t249;
+    out0[(6, 1)] = t345;
+    out0[(6, 2)] = t247;
+    out0[(6, 3)] = -t248;
+    out0[(6, 4)] = t353;
+    out0[(6, 5)] = t183;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t157 - t162
+        + t165 - t167;
+    out0[(6, 7)] = t254;
+    out0[(6, 8)] = -t360;
+    out0[(6, 9)] = -t361;
+    out0[(7, 0)] = -t266;
+    out0[(7, 1)] = t346;
+    out0[(7, 2)] = -t264;
+    out0[(7, 3)] = -t265;
+    out0[(7, 4)] = t354;
+    out0[(7, 5)] = t357;
+    out0[(7, 6)] = t254;
+    out0[(7, 7)] = t82 + t140 - t146;
+    out0[(7, 8)] = t143;
+    out0[(7, 9)] = t292;
+    out0[(8, 0)] = t287;
+    out0[(8, 1)] = t347;
+    out0[(8, 2)] = -t285;
+    out0[(8, 3)] = -t286;
+    out0[(8, 4)] = t355;
+    out0[(8, 5)] = t358;
+    out0[(8, 6)] = -t360;
+    out0[(8, 7)] = t143;
+    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t126 + t129;
+    out0[(8, 9)] = -t122;
+    out0[(9, 0)] = t314;
+    out0[(9, 1)] = t348;
+    out0[(9, 2)] = -t312;
+    out0[(9, 3)] = -t313;
+    out0[(9, 4)] = t356;
+    out0[(9, 5)] = t359;
+    out0[(9, 6)] = -t361;
+    out0[(9, 7)] = t292;
+    out0[(9, 8)] = -t122;
+    out0[(9, 9)] = t97;
+    out0[(10, 0)] = -t315;
+    out0[(10, 1)] = t350;
+    out0[(10, 10)] = t349 + t108 + t111;
+    out0[(10, 11)] = -t109;
+    out0[(11, 0)] = t319;
+    out0[(11, 1)] = -t351;
+    out0[(11, 2)] = -t318;
+    out0[(11, 10)] = -t109;
     out0[(11, 11)] = nalgebra::convert::<f64, T>(0.0041600000000000005_f64);
     let mut out1 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out1[(0, 1)] = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1] - t1 * t592
-        - t4 * t606 - t12 * t660 - t21 * t763 - t28 * t896 - t37 * t1048 - t45 * t1214
-        - t54 * t1397 - t57 * t1413;
-    out1[(0, 3)] = -(t1 * t594 + t4 * t608 + t12 * t662 + t21 * t765 + t28 * t898
-        + t37 * t1050 + t45 * t1216);
-    out1[(0, 4)] = t4 * t612 + t12 * t670 + t21 * t776 + t28 * t907 + t37 * t1058
-        + t45 * t1225;
-    out1[(0, 5)] = t12 * t681 + t21 * t782 + t28 * t913 + t37 * t1064 + t45 * t1231;
-    out1[(0, 6)] = t21 * t791 + t28 * t919 + t37 * t1070 + t45 * t1237;
-    out1[(0, 7)] = t28 * t931 + t37 * t1076 + t45 * t1243;
-    out1[(0, 8)] = t37 * t1079 + t45 * t1246;
-    out1[(0, 9)] = t45 * t1252;
-    out1[(0, 10)] = -(t54 * t1399 + t57 * t1415);
-    out1[(0, 11)] = -(t57 * t1418);
-    out1[(1, 0)] = nu[1]
-        * (t377 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t471 - t472);
-    out1[(1, 1)] = t1 * (t595 - t596) + t4 * (t614 + t615) + t644 - t645
-        + t12 * (t683 + t684) - t731 + t732 + t733 + t21 * (t793 + t794) + t848 + t849
-        - t850 + t28 * (t933 + t934) + t985 + t986 + t987 + t37 * (t1081 + t1082) + t1135
-        + t1136 - t1137 + t45 * (t1254 + t1255) + t1310 - t1311 - t1312
-        + t54 * (t1400 - t1401) + t57 * (t1420 + t1421) - t1450 + t1451;
-    out1[(1, 3)] = t1 * (t598 - t596) + t4 * (t615 + t618) + t644 - t645
-        + t12 * (t684 + t688) - t731 + t732 + t733 + t21 * (t794 + t799) + t848 + t849
-        - t850 + t28 * (t934 + t940) + t985 + t986 + t987 + t37 * (t1082 + t1089) + t1135
-        + t1136 - t1137 + t45 * (t1255 + t1263) + t1310 - t1311 - t1312;
-    out1[(1, 4)] = t4 * (t151 * t613 - t619) - t646 - t647 + t12 * (t162 * t671 - t689)
-        - t742 + t743 + t744 + t21 * (t187 * t777 - t800) + t867 + t868 - t869
-        + t28 * (t215 * t908 - t941) + t1007 + t1008 + t1009
-        + t37 * (t253 * t1059 - t1090) + t1160 + t1161 - t1162
-        + t45 * (t289 * t1226 - t1264) + t1338 - t1339 - t1340;
-    out1[(1, 5)] = t12 * (t162 * t682 - t690) + t728 - t745 + t746
-        + t21 * (t187 * t783 - t801) + t877 + t878 - t879 + t28 * (t215 * t914 - t942)
-        + t1021 + t1022 + t1023 + t37 * (t253 * t1065 - t1091) + t1175 + t1176 - t1177
-        + t45 * (t289 * t1232 - t1265) + t1352 - t1353 - t1354;
-    out1[(1, 6)] = t21 * (t187 * t792 - t802) - t844 + t880 + t881
-        + t28 * (t215 * t920 - t943) - t1031 + t1032 + t1033
-        + t37 * (t253 * t1071 - t1092) + t1189 + t1190 - t1191
-        + t45 * (t289 * t1238 - t1266) + t1367 - t1368 - t1369;
-    out1[(1, 7)] = t28 * (t215 * t932 - t944) + t981 + t1034 + t1035
-        + t37 * (t253 * t1077 - t1093) + t1199 + t1200 - t1201
-        + t45 * (t289 * t1244 - t1267) + t1381 - t1382 - t1383;
-    out1[(1, 8)] = t37 * (t253 * t1080 - t1094) - t1131 + t1202 + t1203
-        + t45 * (t289 * t1247 - t1268) + t1391 - t1392 - t1393;
-    out1[(1, 9)] = t45 * (t289 * t1253 - t1269) - t1306 + t1394 - t1395;
-    out1[(1, 10)] = t54 * (t1403 - t1401) + t57 * (t1421 + t1424) - t1450 + t1451;
-    out1[(1, 11)] = t57 * (t1425 + t329 * t1419) - t1452 + t1453;
-    out1[(2, 4)] = t4 * t611 + t12 * t669 + t21 * t775 + t28 * t906 + t37 * t1057
-        + t45 * t1224;
-    out1[(2, 5)] = t12 * t680 + t21 * t781 + t28 * t912 + t37 * t1063 + t45 * t1230;
-    out1[(2, 6)] = t21 * t790 + t28 * t918 + t37 * t1069 + t45 * t1236;
-    out1[(2, 7)] = t28 * t930 + t37 * t1075 + t45 * t1242;
-    out1[(2, 8)] = t37 * t1078 + t45 * t1245;
-    out1[(2, 9)] = t45 * t1251;
-    out1[(2, 11)] = t57 * t1417;
-    out1[(3, 0)] = nu[1] * t473;
-    out1[(3, 1)] = t1 * (t595 - t597) + t4 * (t614 + t616) + t644 - t645
-        + t12 * (t683 + t685) - t731 + t732 + t733 + t21 * (t793 + t795) + t848 + t849
-        - t850 + t28 * (t933 + t935) + t985 + t986 + t987 + t37 * (t1081 + t1083) + t1135
-        + t1136 - t1137 + t45 * (t1254 + t1256) + t1310 - t1311 - t1312;
-    out1[(3, 3)] = t1 * (t598 - t597) + t4 * (t616 + t618) + t644 - t645
-        + t12 * (t685 + t688) - t731 + t732 + t733 + t21 * (t795 + t799) + t848 + t849
-        - t850 + t28 * (t935 + t940) + t985 + t986 + t987 + t37 * (t1083 + t1089) + t1135
-        + t1136 - t1137 + t45 * (t1256 + t1263) + t1310 - t1311 - t1312;
-    out1[(3, 4)] = t4 * (t148 * t613 - t619) - t646 - t647 + t12 * (t165 * t671 - t689)
-        - t742 + t743 + t744 + t21 * (t189 * t777 - t800) + t867 + t868 - t869
-        + t28 * (t219 * t908 - t941) + t1007 + t1008 + t1009
-        + t37 * (t255 * t1059 - t1090) + t1160 + t1161 - t1162
-        + t45 * (t291 * t1226 - t1264) + t1338 - t1339 - t1340;
-    out1[(3, 5)] = t12 * (t165 * t682 - t690) + t728 - t745 + t746
-        + t21 * (t189 * t783 - t801) + t877 + t878 - t879 + t28 * (t219 * t914 - t942)
-        + t1021 + t1022 + t1023 + t37 * (t255 * t1065 - t1091) + t1175 + t1176 - t1177
-        + t45 * (t291 * t1232 - t1265) + t1352 - t1353 - t1354;
-    out1[(3, 6)] = t21 * (t189 * t792 - t802) - t844 + t880 + t881
-        + t28 * (t219 * t920 - t943) - t1031 + t1032 + t1033
-        + t37 * (t255 * t1071 - t1092) + t1189 + t1190 - t1191
-        + t45 * (t291 * t1238 - t1266) + t1367 - t1368 - t1369;
-    out1[(3, 7)] = t28 * (t219 * t932 - t944) + t981 + t1034 + t1035
-        + t37 * (t255 * t1077 - t1093) + t1199 + t1200 - t1201
-        + t45 * (t291 * t1244 - t1267) + t1381 - t1382 - t1383;
-    out1[(3, 8)] = t37 * (t255 * t1080 - t1094) - t1131 + t1202 + t1203
-        + t45 * (t291 * t1247 - t1268) + t1391 - t1392 - t1393;
-    out1[(3, 9)] = t45 * (t291 * t1253 - t1269) - t1306 + t1394 - t1395;
-    out1[(4, 0)] = nu[1] * t67.0 * t476;
-    out1[(4, 1)] = t4 * (t617 - t67.1 * t152 * t606) - t640 + t641 - t642 - t643
-        + t12 * (t686 - t67.1 * t166 * t660) + t734 + t735
-        + t21 * (t796 - t67.1 * t190 * t763) + t851 - t852 - t853
-        + t28 * (t936 - t67.1 * t220 * t896) + t988 + t989 - t990
-        + t37 * (t1084 - t67.1 * t256 * t1048) + t1138 - t1139 - t1140
-        + t45 * (t1257 - t67.1 * t292 * t1214) + t1313 - t1314 + t1315;
-    out1[(4, 3)] = t4 * (t617 - t67.1 * t152 * t608) - t640 + t641 - t642 - t643
-        + t12 * (t686 - t67.1 * t166 * t662) + t734 + t735
-        + t21 * (t796 - t67.1 * t190 * t765) + t851 - t852 - t853
-        + t28 * (t936 - t67.1 * t220 * t898) + t988 + t989 - t990
-        + t37 * (t1084 - t67.1 * t256 * t1050) + t1138 - t1139 - t1140
-        + t45 * (t1257 - t67.1 * t292 * t1216) + t1313 - t1314 + t1315;
-    out1[(4, 4)] = t4
-        * (t67.1 * t152 * t612 + t67.0 * t152 * t613
-            - (t67.0 * t149 + t67.1 * t148) * t611) - t626 + t628
-        + t369 * (t629 - t630 - ((t628 - t626)))
-        + t12 * (t67.1 * t166 * t670 + t67.0 * t166 * t671 - t167 * t669) + t74.0 * t740
-        + t74.1 * t741 + t21 * (t67.1 * t190 * t776 + t67.0 * t190 * t777 - t191 * t775)
-        + t74.0 * t84.1 * t864 - t74.0 * t84.0 * t865 - t74.1 * t866
-        + t28 * (t67.1 * t220 * t907 + t67.0 * t220 * t908 - t221 * t906) + t105 * t1004
-        + t106 * t1005 - t74.0 * t84.0 * t1006
-        + t37 * (t67.1 * t256 * t1058 + t67.0 * t256 * t1059 - t257 * t1057)
-        + t114 * t1157 - t115 * t1158 - t106 * t1159
-        + t45 * (t67.1 * t292 * t1225 + t67.0 * t292 * t1226 - t293 * t1224)
-        + t124 * t1335 - t125 * t1336 + t115 * t1337;
-    out1[(4, 5)] = t12 * (t67.1 * t166 * t681 + t67.0 * t166 * t682 - t167 * t680)
-        + t74.0 * t714 + t74.1 * t717
-        + t21 * (t67.1 * t190 * t782 + t67.0 * t190 * t783 - t191 * t781)
-        + t74.0 * t84.1 * t874 - t74.0 * t84.0 * t875 - t74.1 * t876
-        + t28 * (t67.1 * t220 * t913 + t67.0 * t220 * t914 - t221 * t912) + t105 * t1018
-        + t106 * t1019 - t74.0 * t84.0 * t1020
-        + t37 * (t67.1 * t256 * t1064 + t67.0 * t256 * t1065 - t257 * t1063)
-        + t114 * t1172 - t115 * t1173 - t106 * t1174
-        + t45 * (t67.1 * t292 * t1231 + t67.0 * t292 * t1232 - t293 * t1230)
-        + t124 * t1349 - t125 * t1350 + t115 * t1351;
-    out1[(4, 6)] = t21 * (t67.1 * t190 * t791 + t67.0 * t190 * t792 - t191 * t790) - t863
-        + t74.0 * t84.1 * t830 - t74.0 * t84.0 * t833
-        + t28 * (t67.1 * t220 * t919 + t67.0 * t220 * t920 - t221 * t918) - t105 * t1028
-        + t106 * t1029 - t74.0 * t84.0 * t1030
-        + t37 * (t67.1 * t256 * t1070 + t67.0 * t256 * t1071 - t257 * t1069)
-        + t114 * t1186 - t115 * t1187 - t106 * t1188
-        + t45 * (t67.1 * t292 * t1237 + t67.0 * t292 * t1238 - t293 * t1236)
-        + t124 * t1364 - t125 * t1365 + t115 * t1366;
-    out1[(4, 7)] = t28 * (t67.1 * t220 * t931 + t67.0 * t220 * t932 - t221 * t930)
-        - t1003 + t105 * t968 + t106 * t971
-        + t37 * (t67.1 * t256 * t1076 + t67.0 * t256 * t1077 - t257 * t1075)
-        + t114 * t1196 - t115 * t1197 - t106 * t1198
-        + t45 * (t67.1 * t292 * t1243 + t67.0 * t292 * t1244 - t293 * t1242)
-        + t124 * t1378 - t125 * t1379 + t115 * t1380;
-    out1[(4, 8)] = t37 * (t67.1 * t256 * t1079 + t67.0 * t256 * t1080 - t257 * t1078)
-        - t1156 + t114 * t1118 - t115 * t1121
-        + t45 * (t67.1 * t292 * t1246 + t67.0 * t292 * t1247 - t293 * t1245)
-        + t124 * t1388 - t125 * t1389 + t115 * t1390;
-    out1[(4, 9)] = t45 * (t67.1 * t292 * t1252 + t67.0 * t292 * t1253 - t293 * t1251)
-        + t1334 + t124 * t1293 - t125 * t1296;
-    out1[(5, 0)] = nu[1] * t483;
-    out1[(5, 1)] = t12 * (t687 - t174 * t660) - t723 - t724 - t725 - t726 + t727 + t728
-        + t21 * (t797 - t195 * t763) + t854 + t855 + t28 * (t937 - t225 * t896) + t991
-        - t992 + t993 + t37 * (t1085 - t261 * t1048) + t1141 + t1142 + t1143
-        + t45 * (t1258 - t297 * t1214) + t1316 + t1317 - t1318;
-    out1[(5, 3)] = t12 * (t687 - t174 * t662) - t723 - t724 - t725 - t726 + t727 + t728
-        + t21 * (t797 - t195 * t765) + t854 + t855 + t28 * (t937 - t225 * t898) + t991
-        - t992 + t993 + t37 * (t1085 - t261 * t1050) + t1141 + t1142 + t1143
-        + t45 * (t1258 - t297 * t1216) + t1316 + t1317 - t1318;
-    out1[(5, 4)] = t12 * (t174 * t670 + t175 * t671 + t176 * t669) - t736 + t737 + t738
-        + t739 + t21 * (t195 * t776 + t196 * t777 + t197 * t775) + t84.0 * t864
-        + t84.1 * t865 + t28 * (t225 * t907 + t226 * t908 + t227 * t906)
-        + t84.0 * t98.1 * t1004 - t84.0 * t98.0 * t1005 + t84.1 * t1006
-        + t37 * (t261 * t1058 + t262 * t1059 + t263 * t1057) + t116 * t1157
-        + t117 * t1158 + t84.0 * t98.0 * t1159
-        + t45 * (t297 * t1225 + t298 * t1226 + t299 * t1224) + t126 * t1335
-        + t127 * t1336 - t117 * t1337;
-    out1[(5, 5)] = t12 * (t174 * t681 + t175 * t682 + t176 * t680) - t698 + t700 + t720
-        + t21 * (t195 * t782 + t196 * t783 + t197 * t781) + t84.0 * t874 + t84.1 * t875
-        + t28 * (t225 * t913 + t226 * t914 + t227 * t912) + t84.0 * t98.1 * t1018
-        - t84.0 * t98.0 * t1019 + t84.1 * t1020
-        + t37 * (t261 * t1064 + t262 * t1065 + t263 * t1063) + t116 * t1172
-        + t117 * t1173 + t84.0 * t98.0 * t1174
-        + t45 * (t297 * t1231 + t298 * t1232 + t299 * t1230) + t126 * t1349
-        + t127 * t1350 - t117 * t1351;
-    out1[(5, 6)] = t21 * (t195 * t791 + t196 * t792 + t197 * t790) + t84.0 * t830
-        + t84.1 * t833 + t28 * (t225 * t919 + t226 * t920 + t227 * t918)
-        - t84.0 * t98.1 * t1028 - t84.0 * t98.0 * t1029 + t84.1 * t1030
-        + t37 * (t261 * t1070 + t262 * t1071 + t263 * t1069) + t116 * t1186
-        + t117 * t1187 + t84.0 * t98.0 * t1188
-        + t45 * (t297 * t1237 + t298 * t1238 + t299 * t1236) + t126 * t1364
-        + t127 * t1365 - t117 * t1366;
-    out1[(5, 7)] = t28 * (t225 * t931 + t226 * t932 + t227 * t930) + t1017
-        + t84.0 * t98.1 * t968 - t84.0 * t98.0 * t971
-        + t37 * (t261 * t1076 + t262 * t1077 + t263 * t1075) + t116 * t1196
-        + t117 * t1197 + t84.0 * t98.0 * t1198
-        + t45 * (t297 * t1243 + t298 * t1244 + t299 * t1242) + t126 * t1378
-        + t127 * t1379 - t117 * t1380;
-    out1[(5, 8)] = t37 * (t261 * t1079 + t262 * t1080 + t263 * t1078) + t1171
-        + t116 * t1118 + t117 * t1121
-        + t45 * (t297 * t1246 + t298 * t1247 + t299 * t1245) + t126 * t1388
-        + t127 * t1389 - t117 * t1390;
-    out1[(5, 9)] = t45 * (t297 * t1252 + t298 * t1253 + t299 * t1251) - t1348
-        + t126 * t1293 + t127 * t1296;
-    out1[(6, 0)] = nu[1] * t490;
-    out1[(6, 1)] = t840 - t21 * (t204 * t763 + t798) - t839 - t841 + t842 + t843 - t844
-        - t28 * (t231 * t896 + t938) - t994 - t995 - t37 * (t267 * t1048 + t1086) - t1144
-        + t1145 + t1146 - t45 * (t303 * t1214 + t1259) + t1319 + t1320 - t1321;
-    out1[(6, 3)] = t840 - t21 * (t798 + t204 * t765) - t839 - t841 + t842 + t843 - t844
-        - t28 * (t938 + t231 * t898) - t994 - t995 - t37 * (t1086 + t267 * t1050) - t1144
-        + t1145 + t1146 - t45 * (t1259 + t303 * t1216) + t1319 + t1320 - t1321;
-    out1[(6, 4)] = t21 * (t204 * t776 - t205 * t777 + t206 * t775) - t858 - t859 + t860
-        + t861 - t862 - t863 + t28 * (t231 * t907 - t232 * t908 + t233 * t906)
-        - t98.0 * t1004 - t98.1 * t1005
-        + t37 * (t267 * t1058 - t268 * t1059 + t269 * t1057) - t98.0 * t107.1 * t1157
-        + t98.0 * t107.0 * t1158 + t98.1 * t1159
-        + t45 * (t303 * t1225 - t304 * t1226 + t305 * t1224) + t128 * t1335
-        + t129 * t1336 - t98.0 * t107.0 * t1337;
-    out1[(6, 5)] = t21 * (t204 * t782 - t205 * t783 + t206 * t781) - t870 - t871 + t872
-        + t873 + t28 * (t231 * t913 - t232 * t914 + t233 * t912) - t98.0 * t1018
-        - t98.1 * t1019 + t37 * (t267 * t1064 - t268 * t1065 + t269 * t1063)
-        - t98.0 * t107.1 * t1172 + t98.0 * t107.0 * t1173 + t98.1 * t1174
-        + t45 * (t303 * t1231 - t304 * t1232 + t305 * t1230) + t128 * t1349
-        + t129 * t1350 - t98.0 * t107.0 * t1351;
-    out1[(6, 6)] = t21 * (t204 * t791 - t205 * t792 + t206 * t790) - t814 - t816 + t836
-        + t28 * (t231 * t919 - t232 * t920 + t233 * t918) + t98.0 * t1028 - t98.1 * t1029
-        + t37 * (t267 * t1070 - t268 * t1071 + t269 * t1069) - t98.0 * t107.1 * t1186
-        + t98.0 * t107.0 * t1187 + t98.1 * t1188
-        + t45 * (t303 * t1237 - t304 * t1238 + t305 * t1236) + t128 * t1364
-        + t129 * t1365 - t98.0 * t107.0 * t1366;
-    out1[(6, 7)] = t28 * (t231 * t931 - t232 * t932 + t233 * t930) - t98.0 * t968
-        - t98.1 * t971 + t37 * (t267 * t1076 - t268 * t1077 + t269 * t1075)
-        - t98.0 * t107.1 * t1196 + t98.0 * t107.0 * t1197 + t98.1 * t1198
-        + t45 * (t303 * t1243 - t304 * t1244 + t305 * t1242) + t128 * t1378
-        + t129 * t1379 - t98.0 * t107.0 * t1380;
-    out1[(6, 8)] = t37 * (t267 * t1079 - t268 * t1080 + t269 * t1078) + t1185
-        - t98.0 * t107.1 * t1118 + t98.0 * t107.0 * t1121
-        + t45 * (t303 * t1246 - t304 * t1247 + t305 * t1245) + t128 * t1388
-        + t129 * t1389 - t98.0 * t107.0 * t1390;
-    out1[(6, 9)] = t45 * (t303 * t1252 - t304 * t1253 + t305 * t1251) - t1363
-        + t128 * t1293 + t129 * t1296;
-    out1[(7, 0)] = nu[1] * t506;
-    out1[(7, 1)] = t28 * (t939 - t240 * t896) - t976 + t977 + t978 + t979 + t980 + t981
-        + t37 * (t1087 - t273 * t1048) + t1147 + t1148 + t45 * (t1260 - t309 * t1214)
-        + t1322 - t1323 - t1324;
-    out1[(7, 3)] = t28 * (t939 - t240 * t898) - t976 + t977 + t978 + t979 + t980 + t981
-        + t37 * (t1087 - t273 * t1050) + t1147 + t1148 + t45 * (t1260 - t309 * t1216)
-        + t1322 - t1323 - t1324;
-    out1[(7, 4)] = t28 * (t240 * t907 + t241 * t908 + t242 * t906) - t998 + t999 - t1000
-        + t1001 + t1002 - t1003 + t37 * (t273 * t1058 + t274 * t1059 + t275 * t1057)
-        + t107.0 * t1157 + t107.1 * t1158
-        + t45 * (t309 * t1225 + t310 * t1226 + t311 * t1224) + t107.0 * t121.1 * t1335
-        - t107.0 * t121.0 * t1336 - t107.1 * t1337;
-    out1[(7, 5)] = t28 * (t240 * t913 + t241 * t914 + t242 * t912) - t1012 - t1013
-        - t1014 + t1015 - t1016 + t1017
-        + t37 * (t273 * t1064 + t274 * t1065 + t275 * t1063) + t107.0 * t1172
-        + t107.1 * t1173 + t45 * (t309 * t1231 + t310 * t1232 + t311 * t1230)
-        + t107.0 * t121.1 * t1349 - t107.0 * t121.0 * t1350 - t107.1 * t1351;
-    out1[(7, 6)] = t28 * (t240 * t919 + t241 * t920 + t242 * t918) + t1024 + t1025
-        - t1026 - t1027 + t37 * (t273 * t1070 + t274 * t1071 + t275 * t1069)
-        + t107.0 * t1186 + t107.1 * t1187
-        + t45 * (t309 * t1237 + t310 * t1238 + t311 * t1236) + t107.0 * t121.1 * t1364
-        - t107.0 * t121.0 * t1365 - t107.1 * t1366;
-    out1[(7, 7)] = t28 * (t240 * t931 + t241 * t932 + t242 * t930) - t952 - t954 + t974
-        + t37 * (t273 * t1076 + t274 * t1077 + t275 * t1075) + t107.0 * t1196
-        + t107.1 * t1197 + t45 * (t309 * t1243 + t310 * t1244 + t311 * t1242)
-        + t107.0 * t121.1 * t1378 - t107.0 * t121.0 * t1379 - t107.1 * t1380;
-    out1[(7, 8)] = t37 * (t273 * t1079 + t274 * t1080 + t275 * t1078) + t107.0 * t1118
-        + t107.1 * t1121 + t45 * (t309 * t1246 + t310 * t1247 + t311 * t1245)
-        + t107.0 * t121.1 * t1388 - t107.0 * t121.0 * t1389 - t107.1 * t1390;
-    out1[(7, 9)] = t45 * (t309 * t1252 + t310 * t1253 + t311 * t1251) - t1377
-        + t107.0 * t121.1 * t1293 - t107.0 * t121.0 * t1296;
-    out1[(8, 0)] = nu[1] * t526;
-    out1[(8, 1)] = t1129 - t37 * (t276 * t1048 + t1088) - t1126 - t1127 - t1128 + t1130
-        - t1131 - t45 * (t312 * t1214 + t1261) + t1325 + t1326;
-    out1[(8, 3)] = t1129 - t37 * (t1088 + t276 * t1050) - t1126 - t1127 - t1128 + t1130
-        - t1131 - t45 * (t1261 + t312 * t1216) + t1325 + t1326;
-    out1[(8, 4)] = t37 * (t276 * t1058 - t277 * t1059 + t278 * t1057) - t1151 - t1152
-        - t1153 + t1154 - t1155 - t1156
-        + t45 * (t312 * t1225 - t313 * t1226 + t314 * t1224) + t121.0 * t1335
-        + t121.1 * t1336;
-    out1[(8, 5)] = t37 * (t276 * t1064 - t277 * t1065 + t278 * t1063) - t1166 - t1167
-        + t1168 + t1169 + t1170 + t1171
-        + t45 * (t312 * t1231 - t313 * t1232 + t314 * t1230) + t121.0 * t1349
-        + t121.1 * t1350;
-    out1[(8, 6)] = t37 * (t276 * t1070 - t277 * t1071 + t278 * t1069) - t1180 - t1181
-        - t1182 - t1183 + t1184 + t1185
-        + t45 * (t312 * t1237 - t313 * t1238 + t314 * t1236) + t121.0 * t1364
-        + t121.1 * t1365;
-    out1[(8, 7)] = t37 * (t276 * t1076 - t277 * t1077 + t278 * t1075) - t1192 + t1193
-        + t1194 + t1195 + t45 * (t312 * t1243 - t313 * t1244 + t314 * t1242)
-        + t121.0 * t1378 + t121.1 * t1379;
-    out1[(8, 8)] = t37 * (t276 * t1079 - t277 * t1080 + t278 * t1078) - t1102 + t1104
-        + t1124 + t45 * (t312 * t1246 - t313 * t1247 + t314 * t1245) + t121.0 * t1388
-        + t121.1 * t1389;
-    out1[(8, 9)] = t45 * (t312 * t1252 - t313 * t1253 + t314 * t1251) + t121.0 * t1293
-        + t121.1 * t1296;
-    out1[(9, 0)] = nu[1] * t552;
-    out1[(9, 1)] = t45 * (t1262 - t318 * t1214) - t1301 - t1302 - t1303 + t1304 - t1305
-        - t1306;
-    out1[(9, 3)] = t45 * (t1262 - t318 * t1216) - t1301 - t1302 - t1303 + t1304 - t1305
-        - t1306;
-    out1[(9, 4)] = t45 * (t318 * t1225 + t319 * t1226 + t320 * t1224) - t1329 - t1330
-        - t1331 + t1332 - t1333 + t1334;
-    out1[(9, 5)] = t45 * (t318 * t1231 + t319 * t1232 + t320 * t1230) - t1343 - t1344
-        - t1345 + t1346 + t1347 - t1348;
-    out1[(9, 6)] = t45 * (t318 * t1237 + t319 * t1238 + t320 * t1236) - t1358 - t1359
-        - t1360 + t1361 + t1362 - t1363;
-    out1[(9, 7)] = t45 * (t318 * t1243 + t319 * t1244 + t320 * t1242) - t1372 + t1373
-        + t1374 + t1375 - t1376 - t1377;
-    out1[(9, 8)] = t45 * (t318 * t1246 + t319 * t1247 + t320 * t1245) - t1384 + t1385
-        + t1386 + t1387;
-    out1[(9, 9)] = t45 * (t318 * t1252 + t319 * t1253 + t320 * t1251) - t1277 + t1279
-        + t1299;
-    out1[(10, 0)] = nu[1] * t131.1 * t375;
-    out1[(10, 1)] = t54 * (t1400 - t1402) + t57 * (t1420 + t1422) - t1450 + t1451;
-    out1[(10, 10)] = t54 * (t1403 - t1402) + t57 * (t1422 + t1424) - t1450 + t1451;
-    out1[(10, 11)] = t57 * (t1425 + t331 * t1419) - t1452 + t1453;
-    out1[(11, 0)] = nu[1] * t131.0 * t554;
-    out1[(11, 1)] = t57 * (t1423 - t131.1 * t333 * t1413) - t1446 - t1447 - t1448
-        + t1449;
-    out1[(11, 10)] = t57 * (t1423 - t131.1 * t333 * t1415) - t1446 - t1447 - t1448
-        + t1449;
-    out1[(11, 11)] = t57
-        * (t131.0 * t333 * t1419 - t131.1 * t333 * t1418
-            - (t131.0 * t327 + t131.1 * t332) * t1417) - t1431 - t1436
-        + t369 * (t1433 + t1434 + (t1431 + t1436));
+    out1[(0, 1)] = -(t104 * t759);
+    out1[(0, 3)] = t762;
+    out1[(0, 4)] = t772;
+    out1[(0, 5)] = t785;
+    out1[(0, 6)] = t805;
+    out1[(0, 7)] = t831;
+    out1[(0, 8)] = t863;
+    out1[(0, 9)] = t897;
+    out1[(0, 10)] = -t901;
+    out1[(0, 11)] = -t908;
+    out1[(1, 0)] = t340 * t759 - t406 - t563
+        + nu[1]
+            * (t114 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t227 - t228);
+    out1[(1, 1)] = t104
+        * (t411 - t410 - nalgebra::convert::<f64, T>(0.04_f64) * nu[10] * t25.0 * t112
+            + t8 * t25.1 * t409 + t550 - t556 + t230 * t562
+            - t232 * (t25.1 * t409 - nu[10] * t25.0 * t112 - t558 + t559 - t560 - t561));
+    out1[(1, 3)] = t763;
+    out1[(1, 4)] = t773;
+    out1[(1, 5)] = t786;
+    out1[(1, 6)] = t806;
+    out1[(1, 7)] = t832;
+    out1[(1, 8)] = t864;
+    out1[(1, 9)] = t898;
+    out1[(1, 10)] = t902;
+    out1[(1, 11)] = t909;
+    out1[(2, 4)] = -((t768 + t769));
+    out1[(2, 5)] = -((t782 - t568));
+    out1[(2, 6)] = -((t801 - t802));
+    out1[(2, 7)] = -((t827 - t828));
+    out1[(2, 8)] = -((t859 - t860));
+    out1[(2, 9)] = -((t893 - t894));
+    out1[(2, 11)] = -((t408 - t904));
+    out1[(3, 0)] = nu[3] * t12.0 * t226 - t12.1 * t546 - nu[3] * t12.1 * t225
+        - t12.0 * t555 - t762;
+    out1[(3, 1)] = t550 - t556 + t11 * t562 - t763;
+    out1[(3, 3)] = t564;
+    out1[(3, 4)] = -t771;
+    out1[(3, 5)] = -t784;
+    out1[(3, 6)] = -t804;
+    out1[(3, 7)] = -t830;
+    out1[(3, 8)] = -t862;
+    out1[(3, 9)] = -t896;
+    out1[(4, 0)] = t12.1 * t581 - nu[3] * t12.0 * t235 - t772;
+    out1[(4, 1)] = t11 * nu[3] * t12.1 * t235 - t557 + t11 * t12.0 * t581 - t773;
+    out1[(4, 2)] = t768 - t555 + t769;
+    out1[(4, 3)] = t766 - t557 + t767;
+    out1[(4, 4)] = t104 * (t522 + t548 - ((t524 - t523 + t525 - t526 - t527)));
+    out1[(4, 5)] = t780;
+    out1[(4, 6)] = t798;
+    out1[(4, 7)] = t824;
+    out1[(4, 8)] = t856;
+    out1[(4, 9)] = t890;
+    out1[(5, 0)] = nu[3] * t12.0 * t13.1 * t238 + nu[4] * t12.1 * t13.0 * t238
+        + t12.1 * t13.1 * t582 - nu[3] * t12.1 * t205 - t12.0 * t545 - t785;
+    out1[(5, 1)] = t11
+        * (nu[4] * t12.0 * t13.0 * t238 - nu[3] * t12.1 * t13.1 * t238
+            + t12.0 * t13.1 * t582 - nu[3] * t12.0 * t205 + t12.1 * t545) - t583 - t786;
+    out1[(5, 2)] = nu[4] * t13.1 * t238 - t568 - t13.0 * t582 + t782;
+    out1[(5, 3)] = t781 - t567 - t583;
+    out1[(5, 4)] = t535 + t536 + t537 - t538 + t15 * t582 - t780;
+    out1[(5, 5)] = t104 * t517;
+    out1[(5, 6)] = t795;
+    out1[(5, 7)] = t821;
+    out1[(5, 8)] = t853;
+    out1[(5, 9)] = t887;
+    out1[(6, 0)] = t12.1 * t586 - nu[3] * t12.0 * t246 + nu[3] * t12.1 * t16.0 * t243
+        + nu[5] * t12.0 * t16.1 * t243 - t12.0 * t16.0 * t584 - t805;
+    out1[(6, 1)] = t11
+        * (nu[3] * t12.1 * t246 + t12.0 * t586 + nu[3] * t12.0 * t16.0 * t243
+            - nu[5] * t12.1 * t16.1 * t243 + t12.1 * t16.0 * t584) - t587 - t806;
+    out1[(6, 2)] = t801
+        - ((nu[5] * t13.0 * t16.0 * t243 - nu[4] * t13.1 * t16.1 * t243
+            + t13.0 * t16.1 * t584 + nu[4] * t13.0 * t184 - t13.1 * t513)) - t802;
+    out1[(6, 3)] = t799 - t587 - t800;
+    out1[(6, 4)] = nu[5] * t16.1 * t182 - t16.0 * t503 + nu[5] * t16.0 * t244
+        - t16.1 * t585 + t14 * nu[5] * t16.0 * t243 + t15 * t16.1 * t584 - t798;
+    out1[(6, 5)] = t499 - t500 - t501 + t502 - t795;
+    out1[(6, 6)] = t104 * t480;
+    out1[(6, 7)] = -t815;
+    out1[(6, 8)] = -t847;
+    out1[(6, 9)] = -t881;
+    out1[(7, 0)] = nu[3] * t12.0 * t263 + t12.1 * t601 - nu[3] * t12.1 * t261
+        - t12.0 * t600 - t831;
+    out1[(7, 1)] = t11
+        * (t12.0 * t601 - nu[3] * t12.1 * t263 - nu[3] * t12.0 * t261 + t12.1 * t600)
+        - t602 - t832;
+    out1[(7, 2)] = t827
+        - ((t13.0 * t599 - nu[4] * t13.1 * t260 - nu[4] * t13.0 * t19.0 * t250
+            + nu[6] * t13.1 * t19.1 * t250 - t13.1 * t19.0 * t588)) - t828;
+    out1[(7, 3)] = t825 - t602 - t826;
+    out1[(7, 4)] = nu[5] * t16.1 * t257 + t16.0 * t597 - nu[5] * t16.0 * t258
+        + t16.1 * t598 + t15 * t599 - t824;
+    out1[(7, 5)] = t589 + t593 + t594 - t595 + t596 - t821;
+    out1[(7, 6)] = t819 - t477 - t590;
+    out1[(7, 7)] = t571;
+    out1[(7, 8)] = t840;
+    out1[(7, 9)] = t874;
+    out1[(8, 0)] = t12.1 * t622 - nu[3] * t12.0 * t284 - nu[3] * t12.1 * t282
+        - t12.0 * t621 - t863;
+    out1[(8, 1)] = t11
+        * (nu[3] * t12.1 * t284 + t12.0 * t622 - nu[3] * t12.0 * t282 + t12.1 * t621)
+        - t623 - t864;
+    out1[(8, 2)] = t859
+        - ((nu[4] * t13.1 * t281 + t13.0 * t620 + nu[4] * t13.0 * t278 - t13.1 * t618))
+        - t860;
+    out1[(8, 3)] = t857 - t623 - t858;
+    out1[(8, 4)] = nu[5] * t16.1 * t276 + t16.0 * t616 - nu[5] * t16.0 * t279
+        - t16.1 * t619 + t15 * t620 - t856;
+    out1[(8, 5)] = t605 - t606 + t612 + t613 - t614 + t615 - t853;
+    out1[(8, 6)] = t608 - t604 - t607 + t609 + t851;
+    out1[(8, 7)] = t445 + t446 - t447 - t448 - t840;
+    out1[(8, 8)] = t104 * t430;
+    out1[(8, 9)] = t870;
+    out1[(9, 0)] = t12.1 * t649 - nu[3] * t12.0 * t311 - nu[3] * t12.1 * t309
+        - t12.0 * t648 - t897;
+    out1[(9, 1)] = t11
+        * (nu[3] * t12.1 * t311 + t12.0 * t649 - nu[3] * t12.0 * t309 + t12.1 * t648)
+        - t650 - t898;
+    out1[(9, 2)] = t893
+        - ((nu[4] * t13.1 * t308 + t13.0 * t647 + nu[4] * t13.0 * t305 - t13.1 * t645))
+        - t894;
+    out1[(9, 3)] = t891 - t650 - t892;
+    out1[(9, 4)] = nu[5] * t16.1 * t303 + t16.0 * t643 - nu[5] * t16.0 * t306
+        - t16.1 * t646 + t15 * t647 - t890;
+    out1[(9, 5)] = t633 + t639 + t640 - t641 + t642 - t887;
+    out1[(9, 6)] = t635 - t632 - t634 - t636 + t885;
+    out1[(9, 7)] = t625 + t626 + t627 - t628 - t874;
+    out1[(9, 8)] = t419 - t418 - t870;
+    out1[(10, 0)] = t901 - nu[10] * t25.1 * t112 - t25.0 * t409;
+    out1[(10, 1)] = t411 - t410 - t24 * t25.1 * t409
+        + nalgebra::convert::<f64, T>(0.041999999999999996_f64) * nu[10] * t25.0 * t112
+        - t902;
+    out1[(10, 10)] = t577;
+    out1[(10, 11)] = t907;
+    out1[(11, 0)] = t908 - nu[10] * t25.0 * t317 - t25.1 * t651;
+    out1[(11, 1)] = t24 * t25.0 * t651 - t576 - t24 * nu[10] * t25.1 * t317 - t909;
+    out1[(11, 2)] = t408 - t409 - t904;
+    out1[(11, 10)] = -(t576 + t907);
     let mut out2 = nalgebra::SVector::<T, 12>::zeros();
     out2[2] = nalgebra::convert::<f64, T>(280.43847_f64);
-    out2[4] = -(t356 * t68.0 * t462 + t557 * t68.1 * t461);
-    out2[5] = t356 * t68.0 * t74.1 * t444 + t356 * t68.0 * t74.0 * t443;
-    out2[6] = t425 * t558 + t424 * t559;
-    out2[7] = t404 * t560 + t403 * t561;
-    out2[8] = t387 * (t107.1 * t559 + t107.0 * t560) - t388 * t562;
-    out2[9] = -(t365 * (t121.1 * t562 + t121.0 * t561)
-        + t527 * (t121.1 * t561 - t121.0 * t562));
-    out2[11] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t135.0
-        + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t135.1);
+    out2[4] = -(t31 * t13.0 * t212 + t320 * t13.1 * t211);
+    out2[5] = t31 * t13.0 * t16.1 * t191 + t31 * t13.0 * t16.0 * t190;
+    out2[6] = t171 * t321 + t170 * t322;
+    out2[7] = t148 * t323 + t147 * t324;
+    out2[8] = t130 * (t22.1 * t322 + t22.0 * t323) - t131 * t325;
+    out2[9] = -(t95 * (t23.1 * t325 + t23.0 * t324)
+        + t288 * (t23.1 * t324 - t23.0 * t325));
+    out2[11] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t26.0
+        + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t26.1);
     let mut out3 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out3[(0, 0)] = t563;
-    out3[(0, 1)] = t563;
+    out3[(0, 0)] = t326;
+    out3[(0, 1)] = t326;
     out3[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out3[(2, 2)] = T::one();
@@ -16707,8 +11208,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out3[(10, 10)] = T::one();
     out3[(11, 11)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 13, 12>::zeros();
-    out4[(0, 0)] = t355.1;
-    out4[(1, 0)] = t355.0;
+    out4[(0, 0)] = t30.1;
+    out4[(1, 0)] = t30.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

@@ -284,7 +284,7 @@ impl Params<f64> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 30;
+pub const NK: usize = 26;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -455,29 +455,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
     let sc0 = crate::trig::sin_cos(q[2]);
-    let w1 = qd[0] * sc0.1;
-    let w2 = qd[1] * sc0.0;
-    let w3 = qd[2] * sc0.1;
-    let w4 = qd[2] * sc0.0;
-    let w5 = w1 * sc0.0;
-    let w6 = w1 * sc0.1;
-    let w7 = w2 * sc0.1;
-    let w8 = qd[1] * sc0.1;
-    let w9 = w8 * sc0.1;
-    let w10 = w4 * sc0.1;
-    let w11 = w3 * sc0.1;
+    let w1 = qd[2] * sc0.1;
+    let w2 = qd[2] * sc0.0;
+    let w3 = qd[0] * sc0.1;
+    let w4 = w3 * sc0.0;
+    let w5 = w3 * sc0.1;
+    let w6 = qd[1] * sc0.1;
+    let w7 = w6 * sc0.0;
+    let w8 = w6 * sc0.1;
+    let w9 = w2 * sc0.1;
+    let w10 = w1 * sc0.1;
+    let w11 = k[1] * w9;
     let w12 = k[1] * w10;
-    let w13 = k[1] * w11;
+    let w13 = k[8] * w4;
+    let w14 = k[8] * w5;
+    let w15 = k[8] * qd[1];
+    let w16 = k[8] * w7;
+    let w17 = k[8] * w8;
+    let w18 = k[9] * w4;
+    let w19 = k[9] * w5;
+    let w20 = k[9] * qd[1];
+    let w21 = k[9] * w7;
+    let w22 = k[9] * w8;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = -w12;
-    out0[(0, 1)] = w13 - qd[2] * k[7];
-    out0[(0, 2)] = w4 * k[9] - w3 * k[8];
-    out0[(1, 0)] = w13 - qd[2] * k[10];
-    out0[(1, 1)] = w12;
-    out0[(1, 2)] = -(w3 * k[9] + w4 * k[8]);
-    out0[(2, 0)] = w3 * k[12] - w6 * k[11] - w7 * k[11] - w4 * k[13];
-    out0[(2, 1)] = w9 * k[11] - w5 * k[11] - qd[1] * k[11] + w3 * k[13] + w4 * k[12];
-    out0[(2, 2)] = -(w1 * k[14] + w2 * k[14] + qd[2] * k[15]);
+    out0[(0, 0)] = -w11;
+    out0[(0, 1)] = w12 - qd[2] * k[7];
+    out0[(0, 2)] = w17 - w13 - w19 - w15 - w21 - w1 * k[10] + w2 * k[11];
+    out0[(1, 0)] = w12 - qd[2] * k[12];
+    out0[(1, 1)] = w11;
+    out0[(1, 2)] = w14 + w16 + w22 - w18 - w20 - w1 * k[11] - w2 * k[10];
+    out0[(2, 0)] = w13 + w15 + w19 + w21 - w17 + w1 * k[13] - w2 * k[14];
+    out0[(2, 1)] = w18 - w16 - w14 + w20 - w22 + w1 * k[14] + w2 * k[13];
     out0
 }
 ///  G(q), 4: G = T^T G_f, the gradient of the potential energy.
@@ -502,10 +510,10 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SVector<T, 4> {
     let sc0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    out0[0] = -(sc0.1 * k[16]);
-    out0[1] = -(sc0.0 * k[16]);
-    out0[2] = -k[17];
-    out0[3] = k[18];
+    out0[0] = -(sc0.1 * k[15]);
+    out0[1] = -(sc0.0 * k[15]);
+    out0[2] = -k[16];
+    out0[3] = k[17];
     out0
 }
 ///  A(q), 1 x 4: the lateral no-slip constraint A(q) qd = 0.
@@ -587,15 +595,15 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 3> {
     let sc0 = crate::trig::sin_cos(q[2]);
-    let w1 = k[19] * sc0.1;
-    let w2 = k[19] * sc0.0;
+    let w1 = k[18] * sc0.1;
+    let w2 = k[18] * sc0.0;
     let mut out0 = nalgebra::SMatrix::<T, 4, 3>::zeros();
     out0[(0, 0)] = w1;
     out0[(0, 1)] = -w1;
     out0[(1, 0)] = w2;
     out0[(1, 1)] = -w2;
-    out0[(2, 0)] = k[20];
-    out0[(2, 1)] = k[21];
+    out0[(2, 0)] = k[19];
+    out0[(2, 1)] = k[20];
     out0[(3, 2)] = T::one();
     out0
 }
@@ -621,9 +629,9 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SMatrix<T, 3, 3> {
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = k[4];
-    out0[(0, 1)] = k[22];
-    out0[(1, 0)] = k[22];
-    out0[(1, 1)] = k[23];
+    out0[(0, 1)] = k[21];
+    out0[(1, 0)] = k[21];
+    out0[(1, 1)] = k[22];
     out0[(2, 2)] = k[6];
     out0
 }
@@ -648,10 +656,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     _q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 3, 3> {
+    let w0 = k[9] * nu[0];
+    let w1 = k[23] * nu[1];
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 1)] = -(nu[1] * k[24]);
-    out0[(1, 0)] = nu[1] * k[25] - nu[0] * k[11];
-    out0[(1, 1)] = -(nu[0] * k[26] + nu[1] * k[27]);
+    out0[(0, 1)] = -(w1 + w0);
+    out0[(1, 0)] = w0 + w1;
     out0
 }
 ///  Gbar(q) = S^T G, 3.
@@ -675,9 +684,9 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 3> {
     let mut out0 = nalgebra::SVector::<T, 3>::zeros();
-    out0[0] = -k[16];
-    out0[1] = -k[28];
-    out0[2] = k[18];
+    out0[0] = -k[15];
+    out0[1] = -k[24];
+    out0[2] = k[17];
     out0
 }
 ///  Bbar(q) = S^T B, 3 x 3; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -701,10 +710,10 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 3, 3> {
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 0)] = k[19];
-    out0[(0, 1)] = -k[19];
-    out0[(1, 0)] = k[29];
-    out0[(1, 1)] = k[29];
+    out0[(0, 0)] = k[18];
+    out0[(0, 1)] = -k[18];
+    out0[(1, 0)] = k[25];
+    out0[(1, 1)] = k[25];
     out0[(2, 2)] = T::one();
     out0
 }
@@ -737,26 +746,27 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 3>,
 ) {
     let sc0 = crate::trig::sin_cos(q[2]);
+    let w1 = k[9] * nu[0];
+    let w2 = k[23] * nu[1];
     let t0 = nalgebra::convert::<f64, T>(0.05_f64);
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = k[4];
-    out0[(0, 1)] = k[22];
-    out0[(1, 0)] = k[22];
-    out0[(1, 1)] = k[23];
+    out0[(0, 1)] = k[21];
+    out0[(1, 0)] = k[21];
+    out0[(1, 1)] = k[22];
     out0[(2, 2)] = k[6];
     let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out1[(0, 1)] = -(nu[1] * k[24]);
-    out1[(1, 0)] = nu[1] * k[25] - nu[0] * k[11];
-    out1[(1, 1)] = -(nu[0] * k[26] + nu[1] * k[27]);
+    out1[(0, 1)] = -(w2 + w1);
+    out1[(1, 0)] = w1 + w2;
     let mut out2 = nalgebra::SVector::<T, 3>::zeros();
-    out2[0] = -k[16];
-    out2[1] = -k[28];
-    out2[2] = k[18];
+    out2[0] = -k[15];
+    out2[1] = -k[24];
+    out2[2] = k[17];
     let mut out3 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out3[(0, 0)] = k[19];
-    out3[(0, 1)] = -k[19];
-    out3[(1, 0)] = k[29];
-    out3[(1, 1)] = k[29];
+    out3[(0, 0)] = k[18];
+    out3[(0, 1)] = -k[18];
+    out3[(1, 0)] = k[25];
+    out3[(1, 1)] = k[25];
     out3[(2, 2)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 4, 3>::zeros();
     out4[(0, 0)] = sc0.1;
@@ -785,7 +795,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 30> {
+) -> nalgebra::SVector<T, 26> {
     let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
         let t0 = nalgebra::convert::<f64, T>(0.2_f64);
         let t1 = nalgebra::convert::<f64, T>(0.15_f64);
@@ -855,31 +865,32 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t50 = t16 * p.m_left_wheel * p.cz_left_wheel * t41;
         let t51 = p.m_left_wheel * t11 * t44;
         let t52 = p.iyy_left_wheel * t44;
-        let t53 = p.iyz_right_wheel * t41;
+        let t53 = t35 * p.m_left_wheel * p.cz_left_wheel * t41;
         (t45, t46, t47, t48, t49, t50, t51, t52, t53)
     };
     let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
-        let t54 = p.iyz_left_wheel * t41;
-        let t55 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t41;
-        let t56 = t0 * p.m_right_wheel * p.cz_right_wheel * t41;
-        let t57 = p.ixz_right_wheel * t41;
-        let t58 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t41;
-        let t59 = t0 * p.m_left_wheel * p.cz_left_wheel * t41;
-        let t60 = p.ixz_left_wheel * t41;
-        let t61 = p.ixz_right_wheel * t41;
-        let t62 = p.ixz_left_wheel * t41;
+        let t54 = p.iyz_right_wheel * t41;
+        let t55 = p.iyz_left_wheel * t41;
+        let t56 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44;
+        let t57 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t41;
+        let t58 = t0 * p.m_right_wheel * p.cz_right_wheel * t41;
+        let t59 = t1 * p.ixy_right_wheel * t44;
+        let t60 = p.ixz_right_wheel * t41;
+        let t61 = t6 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44;
+        let t62 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t41;
         (t54, t55, t56, t57, t58, t59, t60, t61, t62)
     };
-    let (t63, t64, t65, t66, t67, t68) = {
-        let t63 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41;
-        let t64 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41;
-        let t65 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t67 = t5 * p.m_base_link;
-        let t68 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
-        (t63, t64, t65, t66, t67, t68)
+    let (t63, t64, t65, t66, t67, t68, t69) = {
+        let t63 = t0 * p.m_left_wheel * p.cz_left_wheel * t41;
+        let t64 = t2 * p.ixy_left_wheel * t44;
+        let t65 = p.ixz_left_wheel * t41;
+        let t66 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41;
+        let t67 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41;
+        let t68 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.08_f64);
+        (t63, t64, t65, t66, t67, t68, t69)
     };
-    let mut out0 = nalgebra::SVector::<T, 30>::zeros();
+    let mut out0 = nalgebra::SVector::<T, 26>::zeros();
     out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
     out0[1] = t45 + t46 + t47 + t48 + t49 + t50 + t51 + t52;
     out0[2] = t13 + t19 + t22 + t26 + t30 + t34 - t39 - t1 * p.m_right_wheel * t9 * t44
@@ -887,9 +898,9 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         - t40 * p.m_right_wheel * p.cz_right_wheel * t41
         - t1 * p.m_right_wheel * t8 * t44 - t1 * p.iyy_right_wheel * t44
         - p.iyz_right_wheel * t41 + t2 * p.m_left_wheel * t12 * t44
-        + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
-        + t35 * p.m_left_wheel * p.cz_left_wheel * t41 + t2 * p.m_left_wheel * t11 * t44
-        + t2 * p.iyy_left_wheel * t44 - p.iyz_left_wheel * t41;
+        + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41 + t53
+        + t2 * p.m_left_wheel * t11 * t44 + t2 * p.iyy_left_wheel * t44
+        - p.iyz_left_wheel * t41;
     out0[3] = t7 + t10 + t15 + t25 + t29 - t33 - t38;
     out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t45 + t46
         + t47 + t48 + t49 + t50 + t51 + t52;
@@ -912,71 +923,75 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         - nalgebra::convert::<f64, T>(0.5_f64) * p.iyz_left_wheel * t41;
     out0[6] = p.m_carriage;
     out0[7] = t42 + t43;
-    out0[8] = t7 + t10 + t15 + t25 + t29 - t33 - t38 + t55 - t56 - t57 + t58 - t59 - t60;
-    out0[9] = t13 + t19 + t22 + t26 + t30 + t34 - t39
-        - t1 * p.m_right_wheel * p.cz_right_wheel * t41
-        + t2 * p.m_left_wheel * p.cz_left_wheel * t41;
-    out0[10] = t42 + t43 + t45 + t47 + t48 + t49 + t51 + t52;
-    out0[11] = p.ixy_right_wheel * t44 + p.ixy_left_wheel * t44;
-    out0[12] = t55 - t56 - t57 + t58 - t59 - t60 - t1 * p.ixy_right_wheel * t44
-        + t2 * p.ixy_left_wheel * t44;
-    out0[13] = t3 * p.m_right_wheel * p.cz_right_wheel * t41
-        - t6 * p.m_left_wheel * p.cz_left_wheel * t41 + t53 + t54
-        + t3 * p.m_right_wheel * t9 * t44 - t63 + t3 * p.m_right_wheel * t8 * t44
-        + t3 * p.iyy_right_wheel * t44 - t6 * p.m_left_wheel * t12 * t44 - t64
+    out0[8] = t53 + t35 * p.m_right_wheel * p.cz_right_wheel * t41;
+    out0[9] = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
+        - p.ixy_right_wheel * t44
+        + p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
+        - p.ixy_left_wheel * t44;
+    out0[10] = t7 + t10 + t15 + t25 + t29 - t33 - t38 + t56 + t57 - t58 - t59 - t60 - t61
+        + t62 - t63 + t64 - t65;
+    out0[11] = t13 + t19 + t22 + t26 + t30 + t34 - t39
+        - nalgebra::convert::<f64, T>(0.22499999999999998_f64) * p.m_right_wheel
+            * p.cz_right_wheel * t41
+        + nalgebra::convert::<f64, T>(0.375_f64) * p.m_left_wheel * p.cz_left_wheel
+            * t41;
+    out0[12] = t42 + t43 + t45 + t47 + t48 + t49 + t51 + t52;
+    out0[13] = t56 + t57 - t58 - t59 - t60 - t61 + t62 - t63 + t64 - t65;
+    out0[14] = t54 + t55 + t3 * p.m_right_wheel * t9 * t44 - t66
+        + nalgebra::convert::<f64, T>(0.075_f64) * p.m_right_wheel * p.cz_right_wheel
+            * t41 + t3 * p.m_right_wheel * t8 * t44 + t3 * p.iyy_right_wheel * t44
+        - t6 * p.m_left_wheel * t12 * t44 - t67
+        - nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t41
         - t6 * p.m_left_wheel * t11 * t44 - t6 * p.iyy_left_wheel * t44;
-    out0[14] = t61 + t62 + t3 * p.ixy_right_wheel * t44 - t6 * p.ixy_left_wheel * t44;
-    out0[15] = t32 * p.ixy_right_wheel * t44 + t3 * p.ixz_right_wheel * t41
-        + t36 * p.ixy_left_wheel * t44 - t6 * p.ixz_left_wheel * t41;
-    out0[16] = t14 * p.m_right_wheel * p.cx_right_wheel * t41
+    out0[15] = t14 * p.m_right_wheel * p.cx_right_wheel * t41
         + t14 * p.m_left_wheel * p.cx_left_wheel * t41;
-    out0[17] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
+    out0[16] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
         * p.cx_right_wheel * t41
         - nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
             * t41;
-    out0[18] = t14 * p.m_carriage;
-    out0[19] = t41;
-    out0[20] = t3 * t41;
-    out0[21] = t2 * t41;
-    out0[22] = t53 - p.m_base_link * p.cy_base_link - p.m_left_wheel * p.cy_left_wheel
-        - t33 + t54 - t63 - t64 + nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link
+    out0[17] = t14 * p.m_carriage;
+    out0[18] = t41;
+    out0[19] = t3 * t41;
+    out0[20] = t2 * t41;
+    out0[21] = t54 - p.m_base_link * p.cy_base_link - p.m_left_wheel * p.cy_left_wheel
+        - t33 + t55 - t66 - t67 + nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link
         + t5 * p.m_right_wheel + t5 * p.m_right_wheel * t9 * t44
         - p.m_right_wheel * p.cy_right_wheel
-        + t65 * p.m_right_wheel * p.cz_right_wheel * t41
+        + t68 * p.m_right_wheel * p.cz_right_wheel * t41
         + t5 * p.m_right_wheel * t8 * t44 + t5 * p.iyy_right_wheel * t44
         - t0 * p.m_left_wheel * t12 * t44 - t37 * p.m_left_wheel * p.cz_left_wheel * t41
         - t0 * p.m_left_wheel * t11 * t44 - t0 * p.iyy_left_wheel * t44
         + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage
         - p.m_carriage * p.cy_carriage;
-    out0[23] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
+    out0[22] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
         + t17 + t18 + t20 + t21 + t23 + t24 + t27 + t28
         + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
-        + t65 * p.m_base_link * p.cx_base_link
+        + t68 * p.m_base_link * p.cx_base_link
         - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
         + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
         + t31 * p.m_right_wheel * t9 * t44 - t37 * p.m_right_wheel * p.cy_right_wheel
         - t37 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
-        + t66 * p.m_right_wheel * p.cz_right_wheel * t41
+        + t69 * p.m_right_wheel * p.cz_right_wheel * t41
         + t31 * p.m_right_wheel * t8 * t44 + t31 * p.iyy_right_wheel * t44
-        + t65 * p.iyz_right_wheel * t41 + t31 * p.m_left_wheel
-        + t31 * p.m_left_wheel * t12 * t44 + t65 * p.m_left_wheel * p.cy_left_wheel
-        + t65 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
-        + t66 * p.m_left_wheel * p.cz_left_wheel * t41 + t31 * p.m_left_wheel * t11 * t44
+        + t68 * p.iyz_right_wheel * t41 + t31 * p.m_left_wheel
+        + t31 * p.m_left_wheel * t12 * t44 + t68 * p.m_left_wheel * p.cy_left_wheel
+        + t68 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
+        + t69 * p.m_left_wheel * p.cz_left_wheel * t41 + t31 * p.m_left_wheel * t11 * t44
         + t31 * p.iyy_left_wheel * t44 - t37 * p.iyz_left_wheel * t41
         + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
         + nalgebra::convert::<f64, T>(0.7_f64) * p.m_carriage * p.cx_carriage
         - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
             * p.cy_carriage;
-    out0[24] = t7 + t10 + t15 + t25 + t55 - t57 + t58 - t60 + t67 + t68;
-    out0[25] = t7 + t10 + t15 + t25 + t55 - t57 + t58 - t60 + t67 + t68
-        - t0 * p.ixy_right_wheel * t44 + t5 * p.ixy_left_wheel * t44;
-    out0[26] = t61 + t62 + t5 * p.ixy_right_wheel * t44 - t0 * p.ixy_left_wheel * t44;
-    out0[27] = t31 * p.ixy_right_wheel * t44 + t5 * p.ixz_right_wheel * t41
-        + t31 * p.ixy_left_wheel * t44 - t0 * p.ixz_left_wheel * t41;
-    out0[28] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
+    out0[23] = t7 + t10 + t15 + t25 + t57 - t60 + t62 - t65 + t5 * p.m_base_link
+        + t5 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
+        - t0 * p.ixy_right_wheel * t44
+        - t0 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
+        + t5 * p.ixy_left_wheel * t44
+        + nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
+    out0[24] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
         * p.cx_right_wheel * t41
         - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
             * t41;
-    out0[29] = t5 * t41;
+    out0[25] = t5 * t41;
     out0
 }

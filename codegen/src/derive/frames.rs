@@ -137,7 +137,10 @@ mod tests {
         ];
         for k in axes.map(|v| v.normalize()) {
             let q = axis_frame(&k);
-            assert!((q.transpose() * q - Matrix3::identity()).norm() < 1e-15, "{q}");
+            assert!(
+                (q.transpose() * q - Matrix3::identity()).norm() < 1e-15,
+                "{q}"
+            );
             assert!((q.determinant() - 1.0).abs() < 1e-15);
             assert!((q.column(2) - k).norm() < 1e-15);
         }
@@ -161,7 +164,11 @@ mod tests {
     fn zxz_outer_angles_leave_a_twist_about_x() {
         let rx = |a: f64| Rotation3::from_axis_angle(&Vector3::x_axis(), a).into_inner();
         let rzf = |a: f64| rz(a.cos(), a.sin());
-        for (g, a, d) in [(0.3, 1.1, -0.7), (-2.0, 0.0, 0.4), (1.0, std::f64::consts::PI, 0.2)] {
+        for (g, a, d) in [
+            (0.3, 1.1, -0.7),
+            (-2.0, 0.0, 0.4),
+            (1.0, std::f64::consts::PI, 0.2),
+        ] {
             let k = rzf(g) * rx(a) * rzf(d);
             let ((cg, sg), (cd, sd)) = zxz_outer(&k);
             let twist = rz(cg, sg).transpose() * k * rz(cd, sd).transpose();

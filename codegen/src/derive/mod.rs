@@ -12,6 +12,7 @@
 pub mod christoffel;
 pub mod constraints;
 pub mod coriolis;
+pub mod coriolis_recursive;
 pub mod crba;
 pub mod fold;
 pub mod frames;
@@ -183,8 +184,10 @@ struct FullTree {
     /// qd_f = T qd, so C_f is evaluated on the rolling manifold.
     qd_f: Vec<Id>,
     rates: BTreeMap<Id, Id>,
-    /// C_f from the body Jacobians.
+    /// C_f by the composite recursion (what `derive` uses).
     cf: Matrix,
+    /// C_f from the body Jacobians (the cross-check route).
+    cf_jacobian: Matrix,
 }
 
 fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
@@ -211,7 +214,8 @@ fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
         (robot.joints[robot.right_wheel].child, 3),
         (robot.joints[robot.left_wheel].child, 4),
     ];
-    let cf = coriolis::coriolis(&mut a, &kin, &p, q[2], &qd_f, &rates, &wheels);
+    let cf_jacobian = coriolis::coriolis(&mut a, &kin, &p, q[2], &qd_f, &rates, &wheels);
+    let cf = coriolis_recursive::coriolis(&mut a, &rec, &mf, q[2], &qd_f, &rates);
     Ok(FullTree {
         a,
         q,
@@ -226,6 +230,7 @@ fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
         qd_f,
         rates,
         cf,
+        cf_jacobian,
     })
 }
 
@@ -314,6 +319,8 @@ pub struct Routes {
     pub gravity_crba: Matrix,
     /// G_f from the potential energy.
     pub gravity_lagrange: Matrix,
+    /// C_f by the composite recursion in joint frames.
+    pub coriolis_recursive: Matrix,
     /// C_f from the body Jacobians.
     pub coriolis_jacobian: Matrix,
     /// C_f from the Christoffel symbols of M_f (the energy route's).
@@ -335,6 +342,7 @@ pub fn routes(robot: &Robot) -> Result<Routes, Error> {
         gf,
         qd_f,
         cf,
+        cf_jacobian,
         ..
     } = full_tree(robot)?;
     let n = robot.arm_joints.len();
@@ -342,7 +350,7 @@ pub fn routes(robot: &Robot) -> Result<Routes, Error> {
         .chain((0..n).map(|k| (5 + k, q[3 + k])))
         .collect();
     let coriolis_christoffel = christoffel::coriolis(&mut a, &mf_energy, &dep, &qd_f);
-    let (mass_crba, mass_lagrange, coriolis_jacobian) = (mf, mf_energy, cf);
+    let (mass_crba, mass_lagrange) = (mf, mf_energy);
     Ok(Routes {
         arena: a,
         q,
@@ -351,7 +359,8 @@ pub fn routes(robot: &Robot) -> Result<Routes, Error> {
         mass_lagrange,
         gravity_crba: gf,
         gravity_lagrange: gf_energy,
-        coriolis_jacobian,
+        coriolis_recursive: cf,
+        coriolis_jacobian: cf_jacobian,
         coriolis_christoffel,
         params: p.params,
     })

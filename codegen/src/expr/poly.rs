@@ -104,7 +104,7 @@ pub struct Rewritten {
     pub bindings: Vec<(Id, TokenStream)>,
     /// Operations of the prelude (sin/cos and monomial products).
     pub prelude_ops: OpCount,
-    /// The state symbols the prelude reads (angles and velocities).
+    /// The symbols the prelude reads (angles, velocities and the shared products' coefficients).
     pub reads: BTreeSet<Id>,
     /// What each new monomial and product symbol stands for, as an expression in the state
     /// symbols and coefficient symbols (for checks; emission uses `prelude`).
@@ -292,13 +292,20 @@ pub fn rewrite(
     }
     bindings.extend(k_of);
     ops.total = ops.add + ops.mul + ops.trig;
-    let reads = monos
+    let mut reads: BTreeSet<Id> = monos
         .iter()
         .flat_map(|(_, m)| m.iter())
         .map(|&(v, _)| match v {
             NfVar::Sym(s) | NfVar::Cos(s) | NfVar::Sin(s) => s,
         })
         .collect();
+    // The shared products read their coefficients in the prelude, possibly the only reads of `k`.
+    reads.extend(
+        pair_sym
+            .keys()
+            .map(|&(k, _)| k)
+            .filter(|&k| arena.as_num(k).is_none()),
+    );
     Some(Rewritten {
         entries,
         prelude,

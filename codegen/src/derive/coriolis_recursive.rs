@@ -1,0 +1,184 @@
+//! C_f by Echeandia and Wensing's composite recursion in joint frames, with C + C^T = Mdot.
+//!
+//! The Christoffel-consistent C_f of a tree is sum over bodies of J_k^T (I_k Jdot_k + B_k J_k) with
+//! the body Coriolis factor B(I, v) = 1/2 (v x* I - I v x + (I v) xbar), where (f xbar) v = v x* f.
+//! For joint i and each joint j on its path to the root (j = i included), with the subtree
+//! composites I^C_i and B^C_i = sum B_k and Sdot_i = v_i x S_i:
+//!
+//! - C_f[j][i] = S_j . F1_i with F1_i = I^C_i Sdot_i + B^C_i S_i, a force carried up from the frame
+//!   of joint i to that of j as in the CRBA;
+//! - C_f[i][j] = Mdot_f[i][j] - C_f[j][i] for j above i (Property 1 gives C + C^T = Mdot), with
+//!   Mdot_f the time derivative of the recursion's own M_f; entries across branches are 0.
+//!
+//! B^C_i is never formed. Writing each body's velocity as v_k = v_i + u_k, the sum splits into
+//! composites: F1_i = 1/2 (I^C_i (v_i x S_i) + v_i x* (I^C_i S_i) + S_i x* H_i + (d/dt I^C_i) S_i),
+//! with H_i = sum I_k v_k the subtree's momentum (a backward pass of forces) and d/dt I^C_i the
+//! composite's rate of change in frame i, sum (u_k x* I_k - I_k u_k x), whose product with the
+//! constant S_i is the time derivative of the coordinates of F2_i = I^C_i S_i. The world x and y
+//! joints head the chain: C_f[x|y][i] = R_2(theta) (F1_i linear x, y), and the (x, y) block is 0
+//! (M_f does not depend on x or y, and M_f[x][x], M_f[x][y], M_f[y][y] are constant).
+
+use super::crba::{Recursion, Spatial, cross, gsub, inertia_times, yaw};
+use super::kinematics::V3;
+use crate::expr::{Arena, Id, Matrix};
+use std::collections::BTreeMap;
+
+/// v x m for motions m = (w; v) x (w2; v2) = (w x w2; w x v2 + v x w2).
+fn motion_cross(a: &mut Arena, (w, v): &Spatial, (w2, v2): &Spatial) -> Spatial {
+    let ww = cross(a, w, w2);
+    let (wv, vw) = (cross(a, w, v2), cross(a, v, w2));
+    (ww, [0, 1, 2].map(|k| a.add_grouped(&[wv[k], vw[k]])))
+}
+
+/// v x* f for a motion (w; v) and a force (n; f): (w x n + v x f; w x f).
+fn force_cross(a: &mut Arena, (w, v): &Spatial, (n, f): &Spatial) -> Spatial {
+    let (wn, vf) = (cross(a, w, n), cross(a, v, f));
+    let wf = cross(a, w, f);
+    ([0, 1, 2].map(|k| a.add_grouped(&[wn[k], vf[k]])), wf)
+}
+
+/// F1 = 1/2 (I^C (v x S) + v x* (I^C S) + S x* H + d/dt (I^C S)) for one joint, all in its frame.
+fn f1(
+    a: &mut Arena,
+    ic: &super::crba::Inertia,
+    vel: &Spatial,
+    s: &Spatial,
+    h: &Spatial,
+    rates: &BTreeMap<Id, Id>,
+) -> Spatial {
+    let sdot = motion_cross(a, vel, s);
+    let t1 = inertia_times(a, ic, &sdot);
+    let f2 = inertia_times(a, ic, s);
+    let t2 = force_cross(a, vel, &f2);
+    let t3 = force_cross(a, s, h);
+    let flat: Vec<Id> = f2.0.iter().chain(&f2.1).copied().collect();
+    let d = a.time_derivative(&flat, rates);
+    let half = a.num(0.5);
+    let mut out = [[half; 3]; 2];
+    for k in 0..3 {
+        let n = a.add_grouped(&[t1.0[k], t2.0[k], t3.0[k], d[k]]);
+        let f = a.add_grouped(&[t1.1[k], t2.1[k], t3.1[k], d[3 + k]]);
+        out[0][k] = a.mul(&[half, n]);
+        out[1][k] = a.mul(&[half, f]);
+    }
+    (out[0], out[1])
+}
+
+/// C_f (NF x NF) from the recursion and its M_f; `qd_f` are the full tree's rates (the wheel
+/// rates as expressions in qd) and `rates` maps each q symbol to its qd symbol.
+pub(super) fn coriolis(
+    a: &mut Arena,
+    rec: &Recursion,
+    mf: &Matrix,
+    theta: Id,
+    qd_f: &[Id],
+    rates: &BTreeMap<Id, Id>,
+) -> Matrix {
+    let nf = qd_f.len();
+    let zero = a.num(0.0);
+    let nl = rec.comp.len();
+    let trig = (a.cos(theta), a.sin(theta));
+    // Forward pass: each link's spatial velocity in its frame. The base's: w = (0, 0, thetadot),
+    // v = R(theta)^T (xdot, ydot, 0).
+    let mut vel: Vec<Spatial> = vec![([zero; 3], [zero; 3]); nl];
+    let (cs, sn) = trig;
+    let base_v = {
+        let (cx, sy) = (a.mul(&[cs, qd_f[0]]), a.mul(&[sn, qd_f[1]]));
+        let (sx, cy) = (a.mul(&[sn, qd_f[0]]), a.mul(&[cs, qd_f[1]]));
+        [a.add_grouped(&[cx, sy]), gsub(a, cy, sx), zero]
+    };
+    vel[rec.base] = ([zero, zero, qd_f[2]], base_v);
+    for l in &rec.links {
+        let (mut w, mut v) = l.motion_down(a, &vel[l.parent]);
+        let rate = qd_f[l.coord];
+        if l.revolute {
+            w[2] = a.add_grouped(&[w[2], rate]);
+        } else {
+            v[2] = a.add_grouped(&[v[2], rate]);
+        }
+        vel[l.child] = (w, v);
+    }
+    // Backward pass: the momentum of every subtree in the frame of its root link.
+    let mut parts: Vec<Vec<Spatial>> = (0..nl)
+        .map(|k| vec![inertia_times(a, &rec.body[k], &vel[k])])
+        .collect();
+    let sum = |a: &mut Arena, xs: &[Spatial]| -> Spatial {
+        let n: V3 =
+            [0, 1, 2].map(|k| a.add_grouped(&xs.iter().map(|x| x.0[k]).collect::<Vec<_>>()));
+        let f: V3 =
+            [0, 1, 2].map(|k| a.add_grouped(&xs.iter().map(|x| x.1[k]).collect::<Vec<_>>()));
+        (n, f)
+    };
+    let mut mom: Vec<Spatial> = vec![([zero; 3], [zero; 3]); nl];
+    for l in rec.links.iter().rev() {
+        let h = sum(a, &parts[l.child]);
+        mom[l.child] = h;
+        let up = l.force_up(a, &h);
+        parts[l.parent].push(up);
+    }
+    mom[rec.base] = sum(a, &parts[rec.base]);
+
+    let mut cf = Matrix::filled(nf, nf, zero);
+    // Entries (row, column) with the row's joint above the column's: filled from F1; the lower
+    // ones follow from Mdot.
+    let mut upper: Vec<(usize, usize)> = Vec::new();
+    let one = a.num(1.0);
+    let ez: Spatial = ([zero, zero, one], [zero; 3]);
+    // Theta: S = (e_z; 0) at the base origin, the whole robot's composite.
+    let ft = f1(
+        a,
+        &rec.comp[rec.base],
+        &vel[rec.base],
+        &ez,
+        &mom[rec.base],
+        rates,
+    );
+    cf.set(2, 2, ft.0[2]);
+    let (cx, cy) = yaw(a, trig, &ft.1);
+    cf.set(0, 2, cx);
+    cf.set(1, 2, cy);
+    upper.extend([(0, 2), (1, 2)]);
+    for (i, l) in rec.links.iter().enumerate() {
+        let s = l.subspace(a);
+        let mut force = f1(
+            a,
+            &rec.comp[l.child],
+            &vel[l.child],
+            &s,
+            &mom[l.child],
+            rates,
+        );
+        let own = if l.revolute { force.0[2] } else { force.1[2] };
+        cf.set(l.coord, l.coord, own);
+        let mut at = i;
+        loop {
+            let lk = &rec.links[at];
+            force = lk.force_up(a, &force);
+            match rec.parent_joint[lk.parent] {
+                Some(j) => {
+                    let lj = &rec.links[j];
+                    let v = if lj.revolute { force.0[2] } else { force.1[2] };
+                    cf.set(lj.coord, l.coord, v);
+                    upper.push((lj.coord, l.coord));
+                    at = j;
+                }
+                None => {
+                    cf.set(2, l.coord, force.0[2]);
+                    let (cx, cy) = yaw(a, trig, &force.1);
+                    cf.set(0, l.coord, cx);
+                    cf.set(1, l.coord, cy);
+                    upper.extend([(2, l.coord), (0, l.coord), (1, l.coord)]);
+                    break;
+                }
+            }
+        }
+    }
+    // C_f[i][j] = Mdot_f[i][j] - C_f[j][i] below the diagonal of the path order.
+    let lower: Vec<Id> = upper.iter().map(|&(r, c)| mf.get(c, r)).collect();
+    let mdot = a.time_derivative(&lower, rates);
+    for (&(r, c), &md) in upper.iter().zip(&mdot) {
+        let v = gsub(a, md, cf.get(r, c));
+        cf.set(c, r, v);
+    }
+    cf
+}
