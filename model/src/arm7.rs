@@ -1067,28 +1067,28 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t3 = nalgebra::convert::<f64, T>(3.6_f64);
         let t4 = nalgebra::convert::<f64, T>(0.000287981_f64);
         let t5 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t6 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t7 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t10 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t11 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.24_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t16 = crate::trig::sin_cos(q[3]);
-        let t17 = t13 * t16.1 - t14 * t16.0;
-        let t18 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t16.1
-            + t13 * t16.0;
-        let t19 = crate::trig::sin_cos(q[4]);
-        let t20 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t7 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t8 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t11 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t12 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.24_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t16 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t17 = crate::trig::sin_cos(q[3]);
+        let t18 = t14 * t17.1 - t15 * t17.0;
+        let t19 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t17.1
+            + t14 * t17.0;
+        let t20 = crate::trig::sin_cos(q[4]);
         let t21 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t22 = crate::trig::sin_cos(q[5]);
-        let t23 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t23 = crate::trig::sin_cos(q[5]);
         let t24 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t25 = crate::trig::sin_cos(q[6]);
-        let t26 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t26 = crate::trig::sin_cos(q[6]);
         (
             t0,
             t1,
@@ -1148,33 +1148,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t52,
         t53,
     ) = {
-        let t27 = crate::trig::sin_cos(q[7]);
-        let t28 = crate::trig::sin_cos(q[8]);
-        let t29 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t30 = crate::trig::sin_cos(q[9]);
-        let t31 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t33 = t19.1 * t19.1;
-        let t34 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t35 = crate::trig::sin_cos(q[2]);
-        let t36 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t37 = t19.0 * t19.0;
-        let t38 = t22.1 * t22.1;
-        let t39 = t22.0 * t22.0;
-        let t40 = t38 - t39;
-        let t41 = t25.1 * t25.1;
-        let t42 = t25.0 * t25.0;
-        let t43 = t41 - t42;
-        let t44 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t45 = t27.1 * t27.1;
-        let t46 = t27.0 * t27.0;
-        let t47 = t45 - t46;
-        let t48 = t28.1 * t28.1;
-        let t49 = t28.0 * t28.0;
-        let t50 = t48 - t49;
-        let t51 = t30.1 * t30.1;
-        let t52 = t30.0 * t30.0;
-        let t53 = t51 - t52;
+        let t27 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t28 = crate::trig::sin_cos(q[7]);
+        let t29 = crate::trig::sin_cos(q[8]);
+        let t30 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t31 = crate::trig::sin_cos(q[9]);
+        let t32 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t34 = t20.1 * t20.1;
+        let t35 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t36 = crate::trig::sin_cos(q[2]);
+        let t37 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t38 = t20.0 * t20.0;
+        let t39 = t23.1 * t23.1;
+        let t40 = t23.0 * t23.0;
+        let t41 = t39 - t40;
+        let t42 = t26.1 * t26.1;
+        let t43 = t26.0 * t26.0;
+        let t44 = t42 - t43;
+        let t45 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t46 = t28.1 * t28.1;
+        let t47 = t28.0 * t28.0;
+        let t48 = t46 - t47;
+        let t49 = t29.1 * t29.1;
+        let t50 = t29.0 * t29.0;
+        let t51 = t49 - t50;
+        let t52 = t31.1 * t31.1;
+        let t53 = t31.0 * t31.0;
         (
             t27,
             t28,
@@ -1234,33 +1234,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t79,
         t80,
     ) = {
-        let t54 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t54 = t52 - t53;
+        let t55 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.00813829_f64);
         (
             t54,
             t55,
@@ -1320,34 +1320,34 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t106,
         t107,
     ) = {
-        let t81 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.008513664_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t101 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t53
-            + t100 * t30.1 * t30.0;
-        let t102 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t103 = t95 * t30.1 + t102 * t30.0;
-        let t104 = t96 * t30.1 - t95 * t30.0;
-        let t105 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t106 = t89 * t30.1 - t105 * t30.0;
-        let t107 = t89 * t30.0 + t90 * t30.1;
+        let t81 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t54
+            + t101 * t31.1 * t31.0;
+        let t103 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t104 = t96 * t31.1 + t103 * t31.0;
+        let t105 = t97 * t31.1 - t96 * t31.0;
+        let t106 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t107 = t90 * t31.1 - t106 * t31.0;
         (
             t81,
             t82,
@@ -1407,34 +1407,34 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t133,
         t134,
     ) = {
-        let t108 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t109 = t108 * t106;
-        let t110 = t80 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t106;
-        let t111 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t112 = t82 + t107;
-        let t113 = t83 + t99 + t101;
-        let t114 = t84 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t109;
-        let t115 = t85 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t99
-            - t101 + t109;
-        let t116 = t86 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t103);
-        let t117 = t87 + t29 * t107 - ((t98 * t30.1 * t30.0 - t94 * t53));
-        let t118 = t88 + t104;
-        let t119 = t113 - t114;
-        let t120 = t97 * (t113 + t114);
-        let t121 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t122 = t97 * t50 * t119 - t121 * t28.1 * t28.0 * t116;
-        let t123 = t28.1 * t117 + t28.0 * t118;
-        let t124 = t28.0 * t117 - t28.1 * t118;
-        let t125 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t126 = t28.1 * t110 - t125 * t28.0;
-        let t127 = t74 - t112;
-        let t128 = t75 + (t28.0 * t110 + t111 * t28.1);
-        let t129 = t76 + t120 + t122;
-        let t130 = t77 + t115;
-        let t131 = t78 + t120 - t122;
-        let t132 = t8 + t123;
-        let t133 = t9 + (t28.1 * t28.0 * t119 + t50 * t116);
-        let t134 = t79 - t124;
+        let t108 = t90 * t31.0 + t91 * t31.1;
+        let t109 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t110 = t109 * t107;
+        let t111 = t81 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t107;
+        let t112 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t113 = t83 + t108;
+        let t114 = t84 + t100 + t102;
+        let t115 = t85 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t110;
+        let t116 = t86 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t100
+            - t102 + t110;
+        let t117 = t87 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t104);
+        let t118 = t88 + t30 * t108 - ((t99 * t31.1 * t31.0 - t95 * t54));
+        let t119 = t89 + t105;
+        let t120 = t114 - t115;
+        let t121 = t98 * (t114 + t115);
+        let t122 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t123 = t98 * t51 * t120 - t122 * t29.1 * t29.0 * t117;
+        let t124 = t29.1 * t118 + t29.0 * t119;
+        let t125 = t29.0 * t118 - t29.1 * t119;
+        let t126 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t127 = t29.1 * t111 - t126 * t29.0;
+        let t128 = t75 - t113;
+        let t129 = t76 + (t29.0 * t111 + t112 * t29.1);
+        let t130 = t77 + t121 + t123;
+        let t131 = t78 + t116;
+        let t132 = t79 + t121 - t123;
+        let t133 = t9 + t124;
+        let t134 = t10 + (t29.1 * t29.0 * t120 + t51 * t117);
         (
             t108,
             t109,
@@ -1494,37 +1494,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t160,
         t161,
     ) = {
-        let t135 = t129 - t130;
-        let t136 = t97 * (t129 + t130);
-        let t137 = t97 * t47 * t135 - t121 * t27.1 * t27.0 * t132;
-        let t138 = t27.1 * t133 + t27.0 * t134;
-        let t139 = t27.1 * t134 - t27.0 * t133;
-        let t140 = t27.1 * t126 - t27.0 * t127;
-        let t141 = t27.0 * t126 + t27.1 * t127;
-        let t142 = nalgebra::convert::<f64, T>(0.768_f64) * t128;
-        let t143 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t144 = t143 * t140;
-        let t145 = t140 - nalgebra::convert::<f64, T>(0.423225_f64) - t65;
-        let t146 = t128 - nalgebra::convert::<f64, T>(1.96992_f64) - t66;
-        let t147 = t141 - t67;
-        let t148 = t68 + nalgebra::convert::<f64, T>(0.75644928_f64) + t136 + t137
-            - t142;
-        let t149 = t69 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t131
-            - t144;
-        let t150 = t70 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t136 - t137
-            - t142 - t144;
-        let t151 = t138 - nalgebra::convert::<f64, T>(0.1625184_f64) + t26 * t140
-            + t24 * t128 - t71;
-        let t152 = t27.1 * t27.0 * t135 + t47 * t132 + t23 * t141 - t72;
-        let t153 = t26 * t141 - t139 - t73;
-        let t154 = t148 - t149;
-        let t155 = t97 * (t148 + t149);
-        let t156 = t97 * t43 * t154 - t121 * t25.1 * t25.0 * t151;
-        let t157 = t25.1 * t152 - t25.0 * t153;
-        let t158 = t25.0 * t152 + t25.1 * t153;
-        let t159 = t25.1 * t145 - t25.0 * t146;
-        let t160 = t25.0 * t145 + t25.1 * t146;
-        let t161 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t135 = t80 - t125;
+        let t136 = t130 - t131;
+        let t137 = t98 * (t130 + t131);
+        let t138 = t98 * t48 * t136 - t122 * t28.1 * t28.0 * t133;
+        let t139 = t28.1 * t134 + t28.0 * t135;
+        let t140 = t28.1 * t135 - t28.0 * t134;
+        let t141 = t28.1 * t127 - t28.0 * t128;
+        let t142 = t28.0 * t127 + t28.1 * t128;
+        let t143 = nalgebra::convert::<f64, T>(0.768_f64) * t129;
+        let t144 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t145 = t144 * t141;
+        let t146 = t141 - nalgebra::convert::<f64, T>(0.423225_f64) - t66;
+        let t147 = t129 - nalgebra::convert::<f64, T>(1.96992_f64) - t67;
+        let t148 = t142 - t68;
+        let t149 = t69 + nalgebra::convert::<f64, T>(0.75644928_f64) + t137 + t138
+            - t143;
+        let t150 = t70 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t132
+            - t145;
+        let t151 = t71 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t137 - t138
+            - t143 - t145;
+        let t152 = t139 - nalgebra::convert::<f64, T>(0.1625184_f64) + t27 * t141
+            + t25 * t129 - t72;
+        let t153 = t28.1 * t28.0 * t136 + t48 * t133 + t24 * t142 - t73;
+        let t154 = t27 * t142 - t140 - t74;
+        let t155 = t149 - t150;
+        let t156 = t98 * (t149 + t150);
+        let t157 = t98 * t44 * t155 - t122 * t26.1 * t26.0 * t152;
+        let t158 = t26.1 * t153 - t26.0 * t154;
+        let t159 = t26.0 * t153 + t26.1 * t154;
+        let t160 = t26.1 * t146 - t26.0 * t147;
+        let t161 = t26.0 * t146 + t26.1 * t147;
         (
             t135,
             t136,
@@ -1584,35 +1584,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t187,
         t188,
     ) = {
-        let t162 = t161 * t159;
-        let t163 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t164 = t56 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t159;
-        let t165 = t57 + t147;
-        let t166 = t58 + t160;
-        let t167 = t59 + t155 + t156;
-        let t168 = t60 + t163 + t150 + t162;
-        let t169 = t61 + t163 + t155 - t156 + t162;
-        let t170 = t157 - t24 * t147 - t62;
-        let t171 = t63 + t23 * t160 - ((t25.1 * t25.0 * t154 + t43 * t151));
-        let t172 = t64 - t158;
-        let t173 = t167 - t168;
-        let t174 = t97 * (t167 + t168);
-        let t175 = t97 * t40 * t173 - t121 * t22.1 * t22.0 * t170;
-        let t176 = t22.1 * t171 - t22.0 * t172;
-        let t177 = t22.1 * t164 - t22.0 * t165;
-        let t178 = t22.0 * t164 + t22.1 * t165;
-        let t179 = nalgebra::convert::<f64, T>(0.632_f64) * t166;
-        let t180 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t181 = t166 - nalgebra::convert::<f64, T>(3.20108_f64) - t32;
-        let t182 = t54 + t178;
-        let t183 = nalgebra::convert::<f64, T>(0.0508752_f64) + t180 + t174 + t175
-            - t179;
-        let t184 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t169;
-        let t185 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t180 + t174
-            - t175 - t179;
-        let t186 = nalgebra::convert::<f64, T>(0.00298574_f64) + t21 * t177 - t176;
-        let t187 = t4 + t22.1 * t22.0 * t173 + t40 * t170;
-        let t188 = t55 + t21 * t178 - ((t22.0 * t171 + t22.1 * t172));
+        let t162 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t163 = t162 * t160;
+        let t164 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t165 = t57 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t160;
+        let t166 = t58 + t148;
+        let t167 = t59 + t161;
+        let t168 = t60 + t156 + t157;
+        let t169 = t61 + t164 + t151 + t163;
+        let t170 = t62 + t164 + t156 - t157 + t163;
+        let t171 = t158 - t25 * t148 - t63;
+        let t172 = t64 + t24 * t161 - ((t26.1 * t26.0 * t155 + t44 * t152));
+        let t173 = t65 - t159;
+        let t174 = t168 - t169;
+        let t175 = t98 * (t168 + t169);
+        let t176 = t98 * t41 * t174 - t122 * t23.1 * t23.0 * t171;
+        let t177 = t23.1 * t172 - t23.0 * t173;
+        let t178 = t23.1 * t165 - t23.0 * t166;
+        let t179 = t23.0 * t165 + t23.1 * t166;
+        let t180 = nalgebra::convert::<f64, T>(0.632_f64) * t167;
+        let t181 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t182 = t167 - nalgebra::convert::<f64, T>(3.20108_f64) - t33;
+        let t183 = t55 + t179;
+        let t184 = nalgebra::convert::<f64, T>(0.0508752_f64) + t181 + t175 + t176
+            - t180;
+        let t185 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t170;
+        let t186 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t181 + t175
+            - t176 - t180;
+        let t187 = nalgebra::convert::<f64, T>(0.00298574_f64) + t22 * t178 - t177;
+        let t188 = t4 + t23.1 * t23.0 * t174 + t41 * t171;
         (
             t162,
             t163,
@@ -1672,34 +1672,34 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t214,
         t215,
     ) = {
-        let t189 = t19.1 * t177 - t19.0 * t181;
-        let t190 = t182 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t191 = t17 * t189 - t18 * t190;
-        let t192 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t191 - t31;
-        let t193 = t18 * t189 + t17 * t190
+        let t189 = t56 + t22 * t179 - ((t23.0 * t172 + t23.1 * t173));
+        let t190 = t20.1 * t178 - t20.0 * t182;
+        let t191 = t183 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t192 = t18 * t190 - t19 * t191;
+        let t193 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t192 - t32;
+        let t194 = t19 * t190 + t18 * t191
             - nalgebra::convert::<f64, T>(0.0036234897721241777_f64);
-        let t194 = t17 * t190 + t18 * t189;
-        let t195 = t19.1 * t181 + t19.0 * t177;
-        let t196 = t22.1 * t165 + t22.0 * t164;
-        let t197 = t17 * t19.1 * t196 + t18 * t177;
-        let t198 = t17 * t177 - t18 * t19.1 * t196;
-        let t199 = t25.1 * t146 + t25.0 * t145;
-        let t200 = t150 + t23 * t159;
-        let t201 = t19.1 * t22.1 * t199 + t19.0 * t159;
-        let t202 = t18 * t22.0 * t199 - t17 * t201;
-        let t203 = t18 * t201 + t17 * t22.0 * t199;
-        let t204 = t27.1 * t127 + t27.0 * t126;
-        let t205 = t23 * t140;
-        let t206 = t138 + t44 * t140;
-        let t207 = t205 - t131;
-        let t208 = t25.1 * t206 + t25.0 * t207;
-        let t209 = t139 - t26 * t204 - t23 * t25.0 * t204;
-        let t210 = t22.1 * t25.1 * t204 + t22.0 * t140;
-        let t211 = t22.1 * t140 - t22.0 * t25.1 * t204;
-        let t212 = t19.0 * t25.0 * t204 - t19.1 * t210;
-        let t213 = t17 * t212 - t18 * t211;
-        let t214 = t18 * t212 + t17 * t211;
-        let t215 = t125 * t28.1 + t28.0 * t110;
+        let t195 = t20.1 * t182 + t20.0 * t178;
+        let t196 = t23.1 * t166 + t23.0 * t165;
+        let t197 = t26.1 * t147 + t26.0 * t146;
+        let t198 = t151 + t24 * t160;
+        let t199 = t20.1 * t23.1 * t197 + t20.0 * t160;
+        let t200 = t28.1 * t128 + t28.0 * t127;
+        let t201 = t24 * t141;
+        let t202 = t139 + t45 * t141;
+        let t203 = t201 - t132;
+        let t204 = t26.1 * t202 + t26.0 * t203;
+        let t205 = t140 - t27 * t200 - t24 * t26.0 * t200;
+        let t206 = t23.1 * t26.1 * t200 + t23.0 * t141;
+        let t207 = t23.1 * t141 - t23.0 * t26.1 * t200;
+        let t208 = t20.0 * t26.0 * t200 - t20.1 * t206;
+        let t209 = t126 * t29.1 + t29.0 * t111;
+        let t210 = t24 * t28.0 * t209;
+        let t211 = t28.1 * t124 - t28.0 * t116 + t45 * t28.0 * t209;
+        let t212 = t125 - t210;
+        let t213 = t26.1 * t211 - t26.0 * t212;
+        let t214 = t26.1 * t28.1 * t209 + t26.0 * t127;
+        let t215 = t26.1 * t127 - t26.0 * t28.1 * t209;
         (
             t189,
             t190,
@@ -1759,35 +1759,36 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t241,
         t242,
     ) = {
-        let t216 = t23 * t27.0 * t215;
-        let t217 = t27.1 * t123 - t27.0 * t115 + t44 * t27.0 * t215;
-        let t218 = t124 - t216;
-        let t219 = t25.1 * t217 - t25.0 * t218;
-        let t220 = t25.1 * t27.1 * t215 + t25.0 * t126;
-        let t221 = t25.1 * t126 - t25.0 * t27.1 * t215;
-        let t222 = t27.0 * t123 + t27.1 * t115 - (t24 * t126 + t26 * t27.1 * t215)
-            + t23 * t221;
-        let t223 = t22.0 * t27.0 * t215 - t22.1 * t220;
-        let t224 = t22.0 * t220 + t22.1 * t27.0 * t215;
-        let t225 = t19.1 * t223 - t19.0 * t221;
-        let t226 = t17 * t225 + t18 * t224;
-        let t227 = t18 * t225 - t17 * t224;
-        let t228 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t229 = t105 * t30.1 + t228 * t30.0;
-        let t230 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t231 = t93 + t29 * t106;
-        let t232 = t28.1 * t103 + t28.0 * t231;
-        let t233 = t27.0 * t106 - t27.1 * t28.1 * t229;
-        let t234 = t27.0 * t28.1 * t229 + t27.1 * t106;
-        let t235 = t23 * t234;
-        let t236 = t27.0 * t104 - t27.1 * t232 + t44 * t234;
-        let t237 = t28.1 * t231 - t28.0 * t103 - t235;
-        let t238 = t25.1 * t236 - t25.0 * t237;
-        let t239 = t25.1 * t233 + t25.0 * t28.0 * t229;
-        let t240 = t25.0 * t233 - t25.1 * t28.0 * t229;
-        let t241 = t24 * t28.0 * t229 + t26 * t233 - (t27.0 * t232 + t27.1 * t104)
-            + t23 * t240;
-        let t242 = t22.1 * t239 + t22.0 * t234;
+        let t216 = t28.0 * t124 + t28.1 * t116 - (t25 * t127 + t27 * t28.1 * t209)
+            + t24 * t215;
+        let t217 = t23.0 * t28.0 * t209 - t23.1 * t214;
+        let t218 = t23.0 * t214 + t23.1 * t28.0 * t209;
+        let t219 = t20.1 * t217 - t20.0 * t215;
+        let t220 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t221 = t106 * t31.1 + t220 * t31.0;
+        let t222 = t94 + t30 * t107;
+        let t223 = t29.1 * t104 + t29.0 * t222;
+        let t224 = t28.0 * t107 - t28.1 * t29.1 * t221;
+        let t225 = t28.0 * t29.1 * t221 + t28.1 * t107;
+        let t226 = t24 * t225;
+        let t227 = t28.0 * t105 - t28.1 * t223 + t45 * t225;
+        let t228 = t29.1 * t222 - t29.0 * t104 - t226;
+        let t229 = t26.1 * t227 - t26.0 * t228;
+        let t230 = t26.1 * t224 + t26.0 * t29.0 * t221;
+        let t231 = t26.0 * t224 - t26.1 * t29.0 * t221;
+        let t232 = t25 * t29.0 * t221 + t27 * t224 - (t28.0 * t223 + t28.1 * t105)
+            + t24 * t231;
+        let t233 = t23.1 * t230 + t23.0 * t225;
+        let t234 = t23.0 * t230 - t23.1 * t225;
+        let t235 = t20.1 * t233 - t20.0 * t231;
+        let t236 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * qd[3] * t17.0
+            + t15 * qd[3] * t17.1;
+        let t237 = qd[2] + qd[3];
+        let t238 = t14 * qd[3] * t17.1 - t15 * qd[3] * t17.0;
+        let t239 = qd[0] * t36.1 + qd[1] * t36.0;
+        let t240 = qd[1] * t36.1 - qd[0] * t36.0;
+        let t241 = t240 + t16 * qd[2];
+        let t242 = t18 * t239 + t19 * t241;
         (
             t216,
             t217,
@@ -1847,34 +1848,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t268,
         t269,
     ) = {
-        let t243 = t22.0 * t239 - t22.1 * t234;
-        let t244 = t19.1 * t242 - t19.0 * t240;
-        let t245 = t17 * t244 - t18 * t243;
-        let t246 = t18 * t244 + t17 * t243;
-        let t247 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * qd[3] * t16.0
-            + t14 * qd[3] * t16.1;
-        let t248 = qd[2] + qd[3];
-        let t249 = t13 * qd[3] * t16.1 - t14 * qd[3] * t16.0;
-        let t250 = qd[0] * t35.1 + qd[1] * t35.0;
-        let t251 = qd[1] * t35.1 - qd[0] * t35.0;
-        let t252 = t251 + t15 * qd[2];
-        let t253 = t17 * t250 + t18 * t252;
-        let t254 = t17 * t252 - t18 * t250;
-        let t255 = t19.1 * t253 + t21 * qd[4];
-        let t256 = t254 + t21 * t19.0 * t248;
-        let t257 = qd[4] * t22.0 - t19.0 * t22.1 * t248;
-        let t258 = qd[4] * t22.1 + t19.0 * t22.0 * t248;
-        let t259 = t22.1 * t255 + t22.0 * t256;
-        let t260 = t22.1 * t256 - t22.0 * t255;
-        let t261 = qd[5] + t19.1 * t248;
-        let t262 = t260 + t23 * t261;
-        let t263 = t19.0 * t253 - t24 * t258;
-        let t264 = t25.1 * t257 - t25.0 * t261;
-        let t265 = t25.1 * t261 + t25.0 * t257;
-        let t266 = t25.1 * t259 - t25.0 * t263;
-        let t267 = t25.1 * t263 + t25.0 * t259;
-        let t268 = qd[6] + t258;
-        let t269 = t266 + t26 * t268;
+        let t243 = t18 * t241 - t19 * t239;
+        let t244 = t20.1 * t242 + t22 * qd[4];
+        let t245 = t243 + t22 * t20.0 * t237;
+        let t246 = qd[4] * t23.0 - t20.0 * t23.1 * t237;
+        let t247 = qd[4] * t23.1 + t20.0 * t23.0 * t237;
+        let t248 = t23.1 * t244 + t23.0 * t245;
+        let t249 = t23.1 * t245 - t23.0 * t244;
+        let t250 = qd[5] + t20.1 * t237;
+        let t251 = t249 + t24 * t250;
+        let t252 = t20.0 * t242 - t25 * t247;
+        let t253 = t26.1 * t246 - t26.0 * t250;
+        let t254 = t26.1 * t250 + t26.0 * t246;
+        let t255 = t26.1 * t248 - t26.0 * t252;
+        let t256 = t26.1 * t252 + t26.0 * t248;
+        let t257 = qd[6] + t247;
+        let t258 = t255 + t27 * t257;
+        let t259 = t256 + t25 * t257;
+        let t260 = t251 - (t45 * t253 + t24 * t254);
+        let t261 = t28.1 * t253 + t28.0 * t257;
+        let t262 = t28.1 * t257 - t28.0 * t253;
+        let t263 = t28.1 * t258 + t28.0 * t260;
+        let t264 = t28.1 * t260 - t28.0 * t258;
+        let t265 = qd[7] + t254;
+        let t266 = t29.1 * t261 - t29.0 * t265;
+        let t267 = t29.1 * t265 + t29.0 * t261;
+        let t268 = t29.1 * t263 - t29.0 * t259;
+        let t269 = t29.1 * t259 + t29.0 * t263;
         (
             t243,
             t244,
@@ -1934,33 +1934,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t295,
         t296,
     ) = {
-        let t270 = t267 + t24 * t268;
-        let t271 = t262 - (t44 * t264 + t23 * t265);
-        let t272 = t27.1 * t264 + t27.0 * t268;
-        let t273 = t27.1 * t268 - t27.0 * t264;
-        let t274 = t27.1 * t269 + t27.0 * t271;
-        let t275 = t27.1 * t271 - t27.0 * t269;
-        let t276 = qd[7] + t265;
-        let t277 = t28.1 * t272 - t28.0 * t276;
-        let t278 = t28.1 * t276 + t28.0 * t272;
-        let t279 = t28.1 * t274 - t28.0 * t270;
-        let t280 = t28.1 * t270 + t28.0 * t274;
-        let t281 = qd[8] + t273;
-        let t282 = t29 * t281 - t280;
-        let t283 = t275 + t230 * t278;
-        let t284 = t30.1 * t277 - t30.0 * t281;
-        let t285 = t30.1 * t281 + t30.0 * t277;
-        let t286 = t30.1 * t279 - t30.0 * t283;
-        let t287 = t30.1 * t283 + t30.0 * t279;
-        let t288 = qd[9] - t278;
-        let t289 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t290 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t291 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t292 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t293 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t294 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t295 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t296 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t270 = qd[8] + t262;
+        let t271 = t30 * t270 - t269;
+        let t272 = t264 + nalgebra::convert::<f64, T>(0.088_f64) * t267;
+        let t273 = t31.1 * t266 - t31.0 * t270;
+        let t274 = t31.1 * t270 + t31.0 * t266;
+        let t275 = t31.1 * t268 - t31.0 * t272;
+        let t276 = t31.1 * t272 + t31.0 * t268;
+        let t277 = qd[9] - t267;
+        let t278 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t279 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t280 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t281 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t282 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t283 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t284 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t285 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t286 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t287 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t288 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t289 = t95 * t274;
+        let t290 = t96 * t277;
+        let t291 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t292 = t92 * t275;
+        let t293 = t220 * t271;
+        let t294 = t291 * t274;
+        let t295 = t220 * t277;
+        let t296 = t93 * t273 + t289 - t290 + t91 * t271 + t291 * t276;
         (
             t270,
             t271,
@@ -2020,43 +2020,52 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t322,
         t323,
     ) = {
-        let t297 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t298 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t299 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t300 = t94 * t285;
-        let t301 = t95 * t288;
-        let t302 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t303 = t91 * t286;
-        let t304 = t228 * t282;
-        let t305 = t302 * t285;
-        let t306 = t228 * t288;
-        let t307 = t92 * t284 + t300 - t301 + t90 * t282 + t302 * t287;
-        let t308 = t96 * t288 - t94 * t284
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t285 + t303 - t304;
-        let t309 = t11 * t286 - ((t90 * t288 + t305));
-        let t310 = t11 * t287;
-        let t311 = t310 + (t91 * t284 - t306);
-        let t312 = t11 * t282 + (t89 * t285 + t105 * t284);
-        let t313 = t30.0 * t309 - t30.1 * t311;
-        let t314 = t83 * t277 - t86 * t278 + t87 * t281 - (t81 * t275 + t297 * t280)
-            + t30.1 * t307 - t30.0 * t308;
-        let t315 = t86 * t277 - t84 * t278 - t88 * t281 - (t82 * t279 + t298 * t275)
-            + t93 * t288 - t95 * t284 - t96 * t285 - (t89 * t287 + t105 * t286)
-            + t29 * t313;
-        let t316 = t10 * t279 + (t81 * t281 + t297 * t278) + t30.1 * t309 + t30.0 * t311;
-        let t317 = (t82 * t277 + t298 * t281) - t10 * t280 + t312;
-        let t318 = t76 * t272 + t8 * t273 - t9 * t276 + t295 * t270 + t296 * t275
-            + t28.1 * t314 - t28.0 * t315;
-        let t319 = t8 * t272 + t77 * t273 + t79 * t276 - t75 * t274 + t87 * t277
-            + t88 * t278 + t85 * t281 + t299 * t279 - t80 * t280 + t29 * t312
-            - ((t30.0 * t307 + t30.1 * t308));
-        let t320 = t7 * t274 - ((t74 * t276 + t296 * t273)) + t28.1 * t316
-            - t28.0 * t317;
-        let t321 = t7 * t275 + t296 * t272 + t10 * t275 - ((t299 * t277 - t80 * t278))
-            - t313;
-        let t322 = t74 * t272 + nalgebra::convert::<f64, T>(1.9_f64) * t270
-            - ((t28.0 * t316 + t28.1 * t317));
-        let t323 = t27.1 * t320 - t27.0 * t321;
+        let t297 = t97 * t277 - t95 * t273
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t274 + t292 - t293;
+        let t298 = t12 * t275 - ((t91 * t277 + t294));
+        let t299 = t12 * t276;
+        let t300 = t299 + (t92 * t273 - t295);
+        let t301 = t12 * t271 + (t90 * t274 + t106 * t273);
+        let t302 = t31.0 * t298 - t31.1 * t300;
+        let t303 = t84 * t266 - t87 * t267 + t88 * t270 - (t82 * t264 + t286 * t269)
+            + t31.1 * t296 - t31.0 * t297;
+        let t304 = t87 * t266 - t85 * t267 - t89 * t270 - (t83 * t268 + t287 * t264)
+            + t94 * t277 - t96 * t273 - t97 * t274 - (t90 * t276 + t106 * t275)
+            + t30 * t302;
+        let t305 = t11 * t268 + (t82 * t270 + t286 * t267) + t31.1 * t298 + t31.0 * t300;
+        let t306 = (t83 * t266 + t287 * t270) - t11 * t269 + t301;
+        let t307 = t77 * t261 + t9 * t262 - t10 * t265 + t284 * t259 + t285 * t264
+            + t29.1 * t303 - t29.0 * t304;
+        let t308 = t9 * t261 + t78 * t262 + t80 * t265 - t76 * t263 + t88 * t266
+            + t89 * t267 + t86 * t270 + t288 * t268 - t81 * t269 + t30 * t301
+            - ((t31.0 * t296 + t31.1 * t297));
+        let t309 = t8 * t263 - ((t75 * t265 + t285 * t262)) + t29.1 * t305
+            - t29.0 * t306;
+        let t310 = t8 * t264 + t285 * t261 + t11 * t264 - ((t288 * t266 - t81 * t267))
+            - t302;
+        let t311 = t75 * t261 + nalgebra::convert::<f64, T>(1.9_f64) * t259
+            - ((t29.0 * t305 + t29.1 * t306));
+        let t312 = t28.1 * t309 - t28.0 * t310;
+        let t313 = t28.0 * t309 + t28.1 * t310;
+        let t314 = t69 * t253 + t72 * t254 - t73 * t257 - (t67 * t251 + t281 * t256)
+            + t28.1 * t307 - t28.0 * t308 - t45 * t313;
+        let t315 = t282 * t251 - t68 * t255 - (t72 * t253 + t70 * t254 + t74 * t257)
+            + t24 * t313
+            - ((t80 * t262 - t10 * t261 + t79 * t265 - t284 * t263
+                - ((t29.0 * t303 + t29.1 * t304))));
+        let t316 = t7 * t255 + (t67 * t257 + t281 * t254) + t312;
+        let t317 = t7 * t256 + (t282 * t257 - t68 * t253) + t311;
+        let t318 = t7 * t251 - ((t66 * t254 + t283 * t253)) + t313;
+        let t319 = t26.0 * t316 - t26.1 * t317;
+        let t320 = t60 * t246 - t63 * t247 + t64 * t250 + t58 * t20.0 * t242
+            + t278 * t249 + t26.1 * t314 - t26.0 * t315;
+        let t321 = t61 * t247 - t63 * t246 + t65 * t250
+            - (t59 * t248 + t279 * t20.0 * t242) + t74 * t254 - t73 * t253 + t71 * t257
+            + t66 * t256 + t283 * t255 + t28.0 * t307 + t28.1 * t308 + t24 * t311
+            + t27 * t312 + t24 * t319;
+        let t322 = t5 * t248 - ((t58 * t250 + t278 * t247)) + t26.1 * t316
+            + t26.0 * t317;
+        let t323 = t5 * t249 + (t59 * t246 + t279 * t250) + t318;
         (
             t297,
             t298,
@@ -2116,55 +2125,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t349,
         t350,
     ) = {
-        let t324 = t27.0 * t320 + t27.1 * t321;
-        let t325 = t68 * t264 + t71 * t265 - t72 * t268 - (t66 * t262 + t292 * t267)
-            + t27.1 * t318 - t27.0 * t319 - t44 * t324;
-        let t326 = t293 * t262 - t67 * t266 - (t71 * t264 + t69 * t265 + t73 * t268)
-            + t23 * t324
-            - ((t79 * t273 - t9 * t272 + t78 * t276 - t295 * t274
-                - ((t28.0 * t314 + t28.1 * t315))));
-        let t327 = t6 * t266 + (t66 * t268 + t292 * t265) + t323;
-        let t328 = t6 * t267 + (t293 * t268 - t67 * t264) + t322;
-        let t329 = t6 * t262 - ((t65 * t265 + t294 * t264)) + t324;
-        let t330 = t25.0 * t327 - t25.1 * t328;
-        let t331 = t59 * t257 - t62 * t258 + t63 * t261 + t57 * t19.0 * t253
-            + t289 * t260 + t25.1 * t325 - t25.0 * t326;
-        let t332 = t60 * t258 - t62 * t257 + t64 * t261
-            - (t58 * t259 + t290 * t19.0 * t253) + t73 * t265 - t72 * t264 + t70 * t268
-            + t65 * t267 + t294 * t266 + t27.0 * t318 + t27.1 * t319 + t23 * t322
-            + t26 * t323 + t23 * t330;
-        let t333 = t5 * t259 - ((t57 * t261 + t289 * t258)) + t25.1 * t327
-            + t25.0 * t328;
-        let t334 = t5 * t260 + (t58 * t257 + t290 * t261) + t329;
-        let t335 = t22.0 * t333 + t22.1 * t334;
-        let t336 = t3 * t19.1 * t253 - ((t54 * t19.1 * t248 - t32 * qd[4]))
-            + t22.1 * t333 - t22.0 * t334;
-        let t337 = t54 * t19.0 * t248
-            - nalgebra::convert::<f64, T>(3.6_f64) * t19.0 * t253
-            - ((t5 * t19.0 * t253 - ((t56 * t258 - t291 * t257)) - t330));
-        let t338 = t2 * t253 + nalgebra::convert::<f64, T>(0.1365_f64) * t248
-            + t19.1 * t336 - t19.0 * t337;
-        let t339 = t2 * t254
-            + nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t19.0 * t248
-            + t3 * t254 + t335;
-        let t340 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t341 = t100 * qd[9] * t51
-            - nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * qd[9] * t30.1
-                * t30.0
-            - nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * qd[9] * t52;
-        let t342 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t343 = t342 * qd[9] * t30.0 - t102 * qd[9] * t30.1;
-        let t344 = t95 * qd[9] * t30.1 + t102 * qd[9] * t30.0;
-        let t345 = t228 * qd[9] * t30.0 + t105 * qd[9] * t30.1;
-        let t346 = t89 * qd[9] * t30.1 - t105 * qd[9] * t30.0;
-        let t347 = t344;
-        let t348 = t108 * t345;
-        let t349 = t341 + t348;
-        let t350 = t29 * t346
-            - ((t98 * qd[9] * t51
-                - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * qd[9] * t52
-                + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * qd[9] * t30.1
-                    * t30.0));
+        let t324 = t23.0 * t322 + t23.1 * t323;
+        let t325 = t3 * t20.1 * t242 - ((t55 * t20.1 * t237 - t33 * qd[4]))
+            + t23.1 * t322 - t23.0 * t323;
+        let t326 = t55 * t20.0 * t237
+            - nalgebra::convert::<f64, T>(3.6_f64) * t20.0 * t242
+            - ((t5 * t20.0 * t242 - ((t57 * t247 - t280 * t246)) - t319));
+        let t327 = t2 * t242 + nalgebra::convert::<f64, T>(0.1365_f64) * t237
+            + t20.1 * t325 - t20.0 * t326;
+        let t328 = t2 * t243
+            + nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t20.0 * t237
+            + t3 * t243 + t324;
+        let t329 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t330 = t101 * qd[9] * t52
+            - nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * qd[9] * t31.1
+                * t31.0
+            - nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * qd[9] * t53;
+        let t331 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t332 = t331 * qd[9] * t31.0 - t103 * qd[9] * t31.1;
+        let t333 = t96 * qd[9] * t31.1 + t103 * qd[9] * t31.0;
+        let t334 = t220 * qd[9] * t31.0 + t106 * qd[9] * t31.1;
+        let t335 = t90 * qd[9] * t31.1 - t106 * qd[9] * t31.0;
+        let t336 = t109 * t334;
+        let t337 = t330 + t336;
+        let t338 = t30 * t335
+            - ((t99 * qd[9] * t52
+                - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * qd[9] * t53
+                + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * qd[9] * t31.1
+                    * t31.0));
+        let t339 = t330 + nalgebra::convert::<f64, T>(0.176_f64) * t334;
+        let t340 = t98 * (t330 - t336);
+        let t341 = t98 * t51 * t339 - t122 * qd[8] * t29.1 * t29.0 * t120
+            + t37 * qd[8] * t50 * t117 - t122 * qd[8] * t49 * t117
+            - t122 * t29.1 * t29.0 * t332;
+        let t342 = t29.1 * t338 - qd[8] * t29.0 * t118 + qd[8] * t29.1 * t119
+            - t29.0 * t333;
+        let t343 = qd[8] * t29.1 * t118 + t29.0 * t338 + qd[8] * t29.0 * t119
+            + t29.1 * t333;
+        let t344 = qd[8] * t29.0 * t111 + t29.1 * t334 + t126 * qd[8] * t29.1;
+        let t345 = qd[8] * t29.1 * t111 - t29.0 * t334 - t126 * qd[8] * t29.0;
+        let t346 = t340 + t341;
+        let t347 = t340 - t341;
+        let t348 = qd[8] * t49 * t120 - qd[8] * t50 * t120 + t29.1 * t29.0 * t339
+            - t329 * qd[8] * t29.1 * t29.0 * t117 + t51 * t332;
+        let t349 = t346 + t337;
+        let t350 = t98 * (t346 - t337);
         (
             t324,
             t325,
@@ -2224,43 +2229,52 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t376,
         t377,
     ) = {
-        let t351 = t341 + nalgebra::convert::<f64, T>(0.176_f64) * t345;
-        let t352 = t97 * (t341 - t348);
-        let t353 = t97 * t50 * t351 - t121 * qd[8] * t28.1 * t28.0 * t119
-            + t36 * qd[8] * t49 * t116 - t121 * qd[8] * t48 * t116
-            - t121 * t28.1 * t28.0 * t343;
-        let t354 = t28.1 * t350 - qd[8] * t28.0 * t117 + qd[8] * t28.1 * t118
-            - t28.0 * t344;
-        let t355 = qd[8] * t28.1 * t117 + t28.0 * t350 + qd[8] * t28.0 * t118
-            + t28.1 * t344;
-        let t356 = qd[8] * t28.0 * t110 + t28.1 * t345 + t125 * qd[8] * t28.1;
-        let t357 = qd[8] * t28.1 * t110 - t28.0 * t345 - t125 * qd[8] * t28.0;
-        let t358 = t352 + t353;
-        let t359 = t352 - t353;
-        let t360 = qd[8] * t48 * t119 - qd[8] * t49 * t119 + t28.1 * t28.0 * t351
-            - t340 * qd[8] * t28.1 * t28.0 * t116 + t50 * t343;
-        let t361 = t355;
-        let t362 = t358 + t349;
-        let t363 = t97 * (t358 - t349);
-        let t364 = t97 * t47 * t362 - t121 * qd[7] * t27.1 * t27.0 * t135
-            + t36 * qd[7] * t46 * t132 - t121 * qd[7] * t45 * t132
-            - t121 * t27.1 * t27.0 * t354;
-        let t365 = qd[7] * t27.1 * t133;
-        let t366 = t27.0 * t360;
-        let t367 = qd[7] * t27.0 * t134;
-        let t368 = t27.1 * t355;
-        let t369 = qd[7] * t27.0 * t133 - t27.1 * t360 - qd[7] * t27.1 * t134
-            + t27.0 * t355;
-        let t370 = t365 + t366 + t367 + t368;
-        let t371 = t27.0 * t346 - qd[7] * t27.0 * t126 - t27.1 * t356
-            - qd[7] * t27.1 * t127;
-        let t372 = qd[7] * t27.1 * t126 - t27.0 * t356 - qd[7] * t27.0 * t127
-            - t27.1 * t346;
-        let t373 = nalgebra::convert::<f64, T>(0.768_f64) * t357;
-        let t374 = t363 + t364 - t373;
-        let t375 = t143 * t371;
-        let t376 = t359 - t375;
-        let t377 = t363 - t364 - t373 - t375;
+        let t351 = t98 * t48 * t349 - t122 * qd[7] * t28.1 * t28.0 * t136
+            + t37 * qd[7] * t47 * t133 - t122 * qd[7] * t46 * t133
+            - t122 * t28.1 * t28.0 * t342;
+        let t352 = t28.0 * t335 - qd[7] * t28.0 * t127 - t28.1 * t344
+            - qd[7] * t28.1 * t128;
+        let t353 = qd[7] * t28.1 * t127 - t28.0 * t344 - qd[7] * t28.0 * t128
+            - t28.1 * t335;
+        let t354 = nalgebra::convert::<f64, T>(0.768_f64) * t345;
+        let t355 = t350 + t351 - t354;
+        let t356 = t144 * t352;
+        let t357 = t347 - t356;
+        let t358 = t350 - t351 - t354 - t356;
+        let t359 = t27 * t352
+            - ((qd[7] * t28.0 * t134 - t28.1 * t348 - qd[7] * t28.1 * t135
+                + t28.0 * t343)) + t24 * t345;
+        let t360 = qd[7] * t46 * t136 - qd[7] * t47 * t136 + t28.1 * t28.0 * t349
+            - t329 * qd[7] * t28.1 * t28.0 * t133 + t48 * t342 + t24 * t353;
+        let t361 = (qd[7] * t28.1 * t134 + t28.0 * t348 + qd[7] * t28.0 * t135
+            + t28.1 * t343) + t27 * t353;
+        let t362 = t355 - t357;
+        let t363 = t98 * (t355 + t357);
+        let t364 = t98 * t44 * t362 - t122 * qd[6] * t26.1 * t26.0 * t155
+            + t37 * qd[6] * t43 * t152 - t122 * qd[6] * t42 * t152
+            - t122 * t26.1 * t26.0 * t359;
+        let t365 = qd[6] * t26.1 * t153 + t26.0 * t360 - qd[6] * t26.0 * t154
+            + t26.1 * t361;
+        let t366 = t26.1 * t352 - qd[6] * t26.0 * t146 - qd[6] * t26.1 * t147
+            - t26.0 * t345;
+        let t367 = qd[6] * t26.1 * t146 + t26.0 * t352 - qd[6] * t26.0 * t147
+            + t26.1 * t345;
+        let t368 = t363 + t364;
+        let t369 = t162 * t366;
+        let t370 = t358 + t369;
+        let t371 = t363 - t364 + t369;
+        let t372 = t26.1 * t360 - qd[6] * t26.0 * t153 - qd[6] * t26.1 * t154
+            - t26.0 * t361 - t25 * t353;
+        let t373 = t24 * t367
+            - ((qd[6] * t42 * t155 - qd[6] * t43 * t155 + t26.1 * t26.0 * t362
+                - t329 * qd[6] * t26.1 * t26.0 * t152 + t44 * t359));
+        let t374 = t368 - t370;
+        let t375 = t98 * (t368 + t370);
+        let t376 = t98 * t41 * t374 - t122 * qd[5] * t23.1 * t23.0 * t174
+            + t37 * qd[5] * t40 * t171 - t122 * qd[5] * t39 * t171
+            - t122 * t23.1 * t23.0 * t372;
+        let t377 = t23.1 * t366 - qd[5] * t23.0 * t165 - qd[5] * t23.1 * t166
+            - t23.0 * t353;
         (
             t351,
             t352,
@@ -2320,47 +2334,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t403,
         t404,
     ) = {
-        let t378 = t26 * t371 - t369 + t23 * t357;
-        let t379 = qd[7] * t45 * t135 - qd[7] * t46 * t135 + t27.1 * t27.0 * t362
-            - t340 * qd[7] * t27.1 * t27.0 * t132 + t47 * t354 + t23 * t372;
-        let t380 = t370 + t26 * t372;
-        let t381 = t374 - t376;
-        let t382 = t97 * (t374 + t376);
-        let t383 = t97 * t43 * t381 - t121 * qd[6] * t25.1 * t25.0 * t154
-            + t36 * qd[6] * t42 * t151 - t121 * qd[6] * t41 * t151
-            - t121 * t25.1 * t25.0 * t378;
-        let t384 = t25.1 * t379 - qd[6] * t25.0 * t152 - qd[6] * t25.1 * t153
-            - t25.0 * t380;
-        let t385 = qd[6] * t25.1 * t152 + t25.0 * t379 - qd[6] * t25.0 * t153
-            + t25.1 * t380;
-        let t386 = t25.1 * t371 - qd[6] * t25.0 * t145 - qd[6] * t25.1 * t146
-            - t25.0 * t357;
-        let t387 = qd[6] * t25.1 * t145 + t25.0 * t371 - qd[6] * t25.0 * t146
-            + t25.1 * t357;
-        let t388 = t382 + t383;
-        let t389 = t385;
-        let t390 = t161 * t386;
-        let t391 = t377 + t390;
-        let t392 = t382 - t383 + t390;
-        let t393 = t384 - t24 * t372;
-        let t394 = t23 * t387
-            - ((qd[6] * t41 * t154 - qd[6] * t42 * t154 + t25.1 * t25.0 * t381
-                - t340 * qd[6] * t25.1 * t25.0 * t151 + t43 * t378));
-        let t395 = t388 - t391;
-        let t396 = t97 * (t388 + t391);
-        let t397 = t97 * t40 * t395 - t121 * qd[5] * t22.1 * t22.0 * t173
-            + t36 * qd[5] * t39 * t170 - t121 * qd[5] * t38 * t170
-            - t121 * t22.1 * t22.0 * t393;
-        let t398 = qd[5] * t22.1 * t171;
-        let t399 = t22.0 * t394;
-        let t400 = qd[5] * t22.0 * t172;
-        let t401 = t22.1 * t385;
-        let t402 = t22.1 * t394 - qd[5] * t22.0 * t171 - qd[5] * t22.1 * t172
-            + t22.0 * t385;
-        let t403 = t22.1 * t386 - qd[5] * t22.0 * t164 - qd[5] * t22.1 * t165
-            - t22.0 * t372;
-        let t404 = qd[5] * t22.1 * t164 + t22.0 * t386 - qd[5] * t22.0 * t165
-            + t22.1 * t372;
+        let t378 = qd[5] * t23.1 * t165 + t23.0 * t366 - qd[5] * t23.0 * t166
+            + t23.1 * t353;
+        let t379 = nalgebra::convert::<f64, T>(0.632_f64) * t367;
+        let t380 = t375 + t376 - t379;
+        let t381 = t20.1 * t377 - qd[4] * t20.0 * t178 - qd[4] * t20.1 * t182
+            - t20.0 * t367;
+        let t382 = t98 * (t371 + t380)
+            - ((t98 * (t34 - t38) * (t380 - t371)
+                - t122 * qd[4] * t20.1 * t20.0 * (t184 - t185) + t37 * qd[4] * t38 * t187
+                - t122 * qd[4] * t34 * t187
+                - t122 * t20.1 * t20.0
+                    * (t22 * t377
+                        - ((t23.1 * t373 - qd[5] * t23.0 * t172 - qd[5] * t23.1 * t173
+                            + t23.0 * t365)))));
+        let t383 = t18 * t381 - t190 * t236 - t191 * t238 - t19 * t378;
+        let t384 = qd[2] * t193 + (t190 * t238 + t19 * t381 - t191 * t236 + t18 * t378);
+        let t385 = nalgebra::convert::<f64, T>(48.33_f64) * t240
+            - ((t0 * t240 - t32 * qd[2] + t19 * t327 + t18 * t328 + t5 * t240));
+        let t386 = t385 - t384;
+        let t387 = t384 + t385;
+        let t388 = t383 - qd[2] * t194;
+        let t389 = nalgebra::convert::<f64, T>(0.0036234897721241794_f64) * qd[2]
+            + t0 * t239 + t1 * (t13 * qd[2] + t239)
+            + t1 * (t239 - nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) + t18 * t327
+            - t19 * t328 - nalgebra::convert::<f64, T>(48.33_f64) * t239;
+        let t390 = t388 + t389;
+        let t391 = t388 - t389;
+        let t392 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t393 = t190 * t242 + t191 * t243;
+        let t394 = t382 + t191 * t243 + t190 * t242;
+        let t395 = t98 * (t394 - t393);
+        let t396 = t190 * t237 + t378;
+        let t397 = nalgebra::convert::<f64, T>(17.63_f64) * t243 - t328;
+        let t398 = t397 - t396;
+        let t399 = t396 + t397;
+        let t400 = t381 - t191 * t237;
+        let t401 = t327 - nalgebra::convert::<f64, T>(17.63_f64) * t242;
+        let t402 = t400 + t401;
+        let t403 = t400 - t401;
+        let t404 = t98 * t18 * t398 - t392 * t19 * t402;
         (
             t378,
             t379,
@@ -2420,54 +2433,45 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t430,
         t431,
     ) = {
-        let t405 = qd[5] * t38 * t173 - qd[5] * t39 * t173 + t22.1 * t22.0 * t395
-            - t340 * qd[5] * t22.1 * t22.0 * t170 + t40 * t393;
-        let t406 = nalgebra::convert::<f64, T>(0.632_f64) * t387;
-        let t407 = t396 + t397 - t406;
-        let t408 = t21 * t404 - ((t398 + t399 - t400 - t401));
-        let t409 = t97 * (t392 + t407);
-        let t410 = t19.1 * t403 - qd[4] * t19.0 * t177 - qd[4] * t19.1 * t181
-            - t19.0 * t387;
-        let t411 = (t97 * (t33 - t37) * (t407 - t392)
-            - t121 * qd[4] * t19.1 * t19.0 * (t183 - t184) + t36 * qd[4] * t37 * t186
-            - t121 * qd[4] * t33 * t186 - t121 * t19.1 * t19.0 * (t21 * t403 - t402));
-        let t412 = t409 - t411;
-        let t413 = (qd[4] * t19.1 * t187 + t19.0 * t405 - qd[4] * t19.0 * t188
-            + t19.1 * t408);
-        let t414 = t17 * t410 - t189 * t247 - t190 * t249 - t18 * t404;
-        let t415 = t189 * t249 + t18 * t410 - t190 * t247 + t17 * t404;
-        let t416 = nalgebra::convert::<f64, T>(48.33_f64) * t251 - qd[2] * t192
-            - ((t0 * t251 - t31 * qd[2] + t18 * t338 + t17 * t339 + t5 * t251)) - t415;
-        let t417 = nalgebra::convert::<f64, T>(0.0036234897721241794_f64) * qd[2]
-            + t0 * t250 + t1 * (t12 * qd[2] + t250)
-            + t1 * (t250 - nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) + t17 * t338
-            - t18 * t339 - nalgebra::convert::<f64, T>(48.33_f64) * t250 - qd[2] * t193
-            + t414;
-        let t418 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t419 = t97 * t35.1 * t416 - t418 * t35.0 * t417;
-        let t420 = t97 * t35.0 * t416 + t97 * t35.1 * t417;
-        let t421 = nalgebra::convert::<f64, T>(17.63_f64) * t254 - t189 * t248 - t339
-            - t404;
-        let t422 = t338 + t410 - nalgebra::convert::<f64, T>(17.63_f64) * t253
-            - t190 * t248;
-        let t423 = t97
-            * (t412 - (t189 * t253 + t190 * t254) + t190 * t254 + t189 * t253);
-        let t424 = t97 * t17 * t421 - t418 * t18 * t422;
-        let t425 = t97 * t18 * t421 + t97 * t17 * t422;
-        let t426 = t423 + t15 * t425;
-        let t427 = t35.1 * t424 - t35.0 * t425;
-        let t428 = t35.0 * t424 + t35.1 * t425;
-        let t429 = nalgebra::convert::<f64, T>(13.73_f64);
-        let t430 = (t19.0 * t177 * t248 + t19.1 * t181 * t248) + t19.1 * t181 * t248
-            + t19.0 * t177 * t248;
-        let t431 = t97 * t19.0
-            * (t405 + t19.0 * t186 * t248 - t19.1 * t183 * t248 + t19.1 * t182 * t253
-                - (t19.1 * t185 * t248 + qd[4] * t188 + t177 * t254)
-                - ((t55 * qd[4] - t34 * t19.0 * t248
-                    - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t19.1
-                        * t248 + t54 * t19.1 * t253
-                    - ((t63 * t257 + t64 * t258 + t61 * t261 + t56 * t260 - t291 * t259
-                        + t23 * t329 - ((t25.0 * t325 + t25.1 * t326)))))));
+        let t405 = t98 * t19 * t398 + t98 * t18 * t402;
+        let t406 = t98 * t18 * t399 + t392 * t19 * t403;
+        let t407 = t98 * t18 * t403 - t98 * t19 * t399;
+        let t408 = t20.0 * t178 * t237 + t20.1 * t182 * t237;
+        let t409 = nalgebra::convert::<f64, T>(13.73_f64);
+        let t410 = t20.1 * t182 * t237 + t20.0 * t178 * t237;
+        let t411 = qd[5] * t39 * t174 - qd[5] * t40 * t174 + t23.1 * t23.0 * t374
+            - t329 * qd[5] * t23.1 * t23.0 * t171 + t41 * t372
+            - (t20.1 * t186 * t237 + qd[4] * t189 + t178 * t243);
+        let t412 = t20.0 * t187 * t237 - t20.1 * t184 * t237 + t20.1 * t183 * t242
+            - ((t56 * qd[4] - t35 * t20.0 * t237
+                - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t20.1 * t237
+                + t55 * t20.1 * t242
+                - ((t64 * t246 + t65 * t247 + t62 * t250 + t57 * t249 - t280 * t248
+                    + t24 * t318 - ((t26.0 * t314 + t26.1 * t315))))));
+        let t413 = t22 * t378
+            - ((qd[5] * t23.1 * t172 + t23.0 * t373 - qd[5] * t23.0 * t173
+                - t23.1 * t365)) + qd[4] * t188 + t20.0 * t186 * t237 - t182 * t243;
+        let t414 = t4 * qd[4] - nalgebra::convert::<f64, T>(0.0508752_f64) * t20.0 * t237
+            - t35 * t20.1 * t237 + t55 * t20.0 * t242 - t33 * t243 + t23.1 * t320
+            - t23.0 * t321 - t21 * t324 + t20.0 * t185 * t237 - t20.1 * t187 * t237
+            - t20.0 * t183 * t242;
+        let t415 = t367 + qd[4] * t178;
+        let t416 = t20.0 * t183 * t237 - t409 * t20.0 * t242 - t326;
+        let t417 = t377 - qd[4] * t182;
+        let t418 = t325 + t20.1 * t183 * t237 - t409 * t20.1 * t242;
+        let t419 = t408 + t410;
+        let t420 = t408 - t410;
+        let t421 = t98 * t20.1 * (t416 - t415) - t392 * t20.0 * (t417 + t418);
+        let t422 = (t98 * t20.0 * (t411 + t412) + t98 * t20.1 * (t413 + t414));
+        let t423 = t98 * t20.1 * (t415 + t416) + t392 * t20.0 * (t417 - t418);
+        let t424 = (t98 * t20.0 * (t411 - t412) + t98 * t20.1 * (t413 - t414));
+        let t425 = t18 * t421 + t392 * t19 * t419;
+        let t426 = t19 * t421 - t98 * t18 * t419;
+        let t427 = t18 * t423 + t392 * t19 * t420;
+        let t428 = t98 * t18 * t420 - t19 * t423;
+        let t429 = t165 * t246 + t166 * t247;
+        let t430 = t172 * t247 - t173 * t246 - (t165 * t248 + t166 * t249);
+        let t431 = t166 * t247 + t165 * t246;
         (
             t405,
             t406,
@@ -2527,48 +2531,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t457,
         t458,
     ) = {
-        let t432 = t97 * t19.1
-            * (t4 * qd[4] - nalgebra::convert::<f64, T>(0.0508752_f64) * t19.0 * t248
-                - t34 * t19.1 * t248 + t54 * t19.0 * t253 - t32 * t254 + t22.1 * t331
-                - t22.0 * t332 - t20 * t335 + t408 + t19.0 * t184 * t248
-                - t19.1 * t186 * t248 - t19.0 * t182 * t253 + qd[4] * t187
-                + t19.0 * t185 * t248 - t181 * t254);
-        let t433 = t97 * t19.1
-            * (t19.0 * t182 * t248 - t429 * t19.0 * t253 - t387 - qd[4] * t177 - t337)
-            - t418 * t19.0
-                * (t336 + t403 + t19.1 * t182 * t248 - t429 * t19.1 * t253
-                    - qd[4] * t181);
-        let t434 = (t431 + t432);
-        let t435 = t17 * t433 + t418 * t18 * t430;
-        let t436 = t18 * t433 - t97 * t17 * t430;
-        let t437 = t15 * t436 - t434;
-        let t438 = t35.1 * t435 - t35.0 * t436;
-        let t439 = t35.0 * t435 + t35.1 * t436;
-        let t440 = t394 + t167 * t258 - t170 * t257 - t166 * t259 + t169 * t258
-            - t172 * t261 - t19.0 * t164 * t253 - t332;
-        let t441 = t166 * t257 + nalgebra::convert::<f64, T>(10.13_f64) * t260
-            - t164 * t261 - t334 - t372;
-        let t442 = t331 - t389 + t170 * t258 - t168 * t257 - t166 * t260 + t171 * t261
-            - t169 * t257 - t19.0 * t165 * t253;
-        let t443 = t333 + t386 + t166 * t258
-            - nalgebra::convert::<f64, T>(10.13_f64) * t259 - t165 * t261;
-        let t444 = t392 + t171 * t258 - t172 * t257 - (t164 * t259 + t165 * t260)
-            + t172 * t257 - t171 * t258 + t165 * t260 + t164 * t259;
-        let t445 = t97 * t22.0 * t440;
-        let t446 = t97 * t22.1 * t442;
-        let t447 = t97 * t22.1 * t441 - t418 * t22.0 * t443;
-        let t448 = t97 * t22.0 * t441 + t97 * t22.1 * t443;
-        let t449 = t21 * t447;
-        let t450 = t19.0 * (t97 * t22.1 * t440 - t418 * t22.0 * t442 - t20 * t448);
-        let t451 = t418 * t19.1 * t444;
-        let t452 = t19.1 * t447
-            + t97 * t19.0 * ((t164 * t257 + t165 * t258) + t165 * t258 + t164 * t257);
-        let t453 = (t450 - t451);
-        let t454 = t17 * t452 - t18 * t448;
-        let t455 = t18 * t452 + t17 * t448;
-        let t456 = t15 * t455 - t453;
-        let t457 = t35.1 * t454 - t35.0 * t455;
-        let t458 = t35.0 * t454 + t35.1 * t455;
+        let t432 = t373 + t170 * t247 - t173 * t250 - t20.0 * t165 * t242;
+        let t433 = t168 * t247 - t171 * t246 - t167 * t248 - t321;
+        let t434 = t432 + t433;
+        let t435 = t432 - t433;
+        let t436 = t172 * t250 - t170 * t246 - t20.0 * t166 * t242 - t365;
+        let t437 = t320 + t171 * t247 - t169 * t246 - t167 * t249;
+        let t438 = t436 + t437;
+        let t439 = t436 - t437;
+        let t440 = t371 + t173 * t246 - t172 * t247 + t166 * t249 + t165 * t248;
+        let t441 = t430 + t440;
+        let t442 = t165 * t250 + t353;
+        let t443 = t167 * t246 + nalgebra::convert::<f64, T>(10.13_f64) * t249 - t323;
+        let t444 = t443 - t442;
+        let t445 = t442 + t443;
+        let t446 = t366 - t166 * t250;
+        let t447 = t322 + t167 * t247 - nalgebra::convert::<f64, T>(10.13_f64) * t248;
+        let t448 = t446 + t447;
+        let t449 = t446 - t447;
+        let t450 = t98 * t23.1 * t444 - t392 * t23.0 * t448;
+        let t451 = t98 * t23.0 * t444 + t98 * t23.1 * t448;
+        let t452 = t98 * t23.1 * t445 + t392 * t23.0 * t449;
+        let t453 = t98 * t23.1 * t449 - t98 * t23.0 * t445;
+        let t454 = t20.1 * t450 + t98 * t20.0 * (t429 + t431);
+        let t455 = (t20.0 * (t98 * t23.1 * t434 - t392 * t23.0 * t438 - t21 * t451)
+            - t392 * t20.1 * t441);
+        let t456 = t98 * t20.0 * (t431 - t429) - t20.1 * t452;
+        let t457 = (t20.0 * (t98 * t23.1 * t435 - t392 * t23.0 * t439 - t21 * t453)
+            - t392 * t20.1 * (t440 - t430));
+        let t458 = t18 * t454 - t19 * t451;
         (
             t432,
             t433,
@@ -2628,40 +2619,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t484,
         t485,
     ) = {
-        let t459 = t379 + t147 * t266 - (t148 * t265 + t151 * t264)
-            - (t150 * t265 + t153 * t268 + t145 * t262) - t326;
-        let t460 = t328 - t357
-            - (t147 * t264 + nalgebra::convert::<f64, T>(7.73_f64) * t267) - t145 * t268;
-        let t461 = t325 + t380 - (t151 * t265 + t149 * t264 + t147 * t267) + t152 * t268
-            - t150 * t264 - t146 * t262;
-        let t462 = t327 + t371 + t147 * t265
-            - nalgebra::convert::<f64, T>(7.73_f64) * t266 - t146 * t268;
-        let t463 = t145 * t264 - t146 * t265 - ((t146 * t265 - t145 * t264));
-        let t464 = t97
-            * (t377 + t146 * t267 - t145 * t266 - (t152 * t265 + t153 * t264)
-                + t153 * t264 + t152 * t265 + t145 * t266 - t146 * t267);
-        let t465 = t97 * t25.1 * t459 - t418 * t25.0 * t461;
-        let t466 = t97 * t25.1 * t460 - t418 * t25.0 * t462;
-        let t467 = t97 * t25.0 * t460 + t97 * t25.1 * t462;
-        let t468 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t469 = t464 + t23 * t467;
-        let t470 = t468 * t463 - ((t97 * t25.0 * t459 + t97 * t25.1 * t461));
-        let t471 = t22.0 * t465;
-        let t472 = t22.1 * t469;
-        let t473 = t22.1 * t466 - t418 * t22.0 * t463;
-        let t474 = t22.0 * t466 + t97 * t22.1 * t463;
-        let t475 = t21 * t473;
-        let t476 = t19.0 * (t22.1 * t465 - t22.0 * t469 - t20 * t474);
-        let t477 = t19.1 * t470;
-        let t478 = t19.1 * t473 - t19.0 * t467;
-        let t479 = (t476 - t477);
-        let t480 = t17 * t478 - t18 * t474;
-        let t481 = t18 * t478 + t17 * t474;
-        let t482 = t15 * t481 - t479;
-        let t483 = t35.1 * t480 - t35.0 * t481;
-        let t484 = t35.0 * t480 + t35.1 * t481;
-        let t485 = t129 * t273 - t132 * t272 - t128 * t274 - t360 + t131 * t273
-            - t134 * t276 - t126 * t270 - t319;
+        let t459 = t19 * t454 + t18 * t451;
+        let t460 = t18 * t456 - t19 * t453;
+        let t461 = t19 * t456 + t18 * t453;
+        let t462 = t147 * t254 - t146 * t253;
+        let t463 = t147 * t256 - t146 * t255 - (t153 * t254 + t154 * t253);
+        let t464 = t146 * t253 - t147 * t254;
+        let t465 = t360 - (t151 * t254 + t154 * t257 + t146 * t251);
+        let t466 = t148 * t255 - (t149 * t254 + t152 * t253) - t315;
+        let t467 = t465 + t466;
+        let t468 = t465 - t466;
+        let t469 = t361 + t153 * t257 - t151 * t253 - t147 * t251;
+        let t470 = t314 - (t152 * t254 + t150 * t253 + t148 * t256);
+        let t471 = t469 + t470;
+        let t472 = t469 - t470;
+        let t473 = t358 + t154 * t253 + t153 * t254 + t146 * t255 - t147 * t256;
+        let t474 = t98 * (t463 + t473);
+        let t475 = t345 + t146 * t257;
+        let t476 = t317 - (t148 * t253 + nalgebra::convert::<f64, T>(7.73_f64) * t256);
+        let t477 = t476 - t475;
+        let t478 = t475 + t476;
+        let t479 = t352 - t147 * t257;
+        let t480 = t316 + t148 * t254 - nalgebra::convert::<f64, T>(7.73_f64) * t255;
+        let t481 = t479 + t480;
+        let t482 = t479 - t480;
+        let t483 = t464 - t462;
+        let t484 = t462 + t464;
+        let t485 = t98 * t26.1 * t467 - t392 * t26.0 * t471;
         (
             t459,
             t460,
@@ -2721,37 +2705,34 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t511,
         t512,
     ) = {
-        let t486 = t346 + t128 * t272 + nalgebra::convert::<f64, T>(5.13_f64) * t275
-            - t126 * t276 - t321;
-        let t487 = t318 - t361 + t132 * t273 - t130 * t272 - t128 * t275
-            - (t133 * t276 + t131 * t272 + t127 * t270);
-        let t488 = t320 - t356 + t128 * t273
-            - nalgebra::convert::<f64, T>(5.13_f64) * t274 - t127 * t276;
-        let t489 = t359 - (t133 * t273 + t134 * t272 + t126 * t274 + t127 * t275)
-            + t134 * t272 + t133 * t273 + t127 * t275 + t126 * t274;
-        let t490 = (t126 * t272 + t127 * t273) + t127 * t273 + t126 * t272;
-        let t491 = t97 * t27.0 * t485;
-        let t492 = t97 * t27.1 * t487;
-        let t493 = t97 * t27.1 * t486 - t418 * t27.0 * t488;
-        let t494 = t97 * t27.0 * t486 + t97 * t27.1 * t488;
-        let t495 = t23 * t494;
-        let t496 = t468 * t490;
-        let t497 = t26 * t493;
-        let t498 = t97 * t27.1 * t485 - t418 * t27.0 * t487 - t44 * t494;
-        let t499 = t495 - t418 * t489;
-        let t500 = t491 + t492 + t496 + t497;
-        let t501 = t25.1 * t498 - t25.0 * t499;
-        let t502 = t25.1 * t493 + t97 * t25.0 * t490;
-        let t503 = t25.0 * t493 - t418 * t25.1 * t490;
-        let t504 = t500 + t23 * t503;
-        let t505 = t495 - ((t25.0 * t498 + t25.1 * t499));
-        let t506 = t22.0 * t501;
-        let t507 = t22.1 * t504;
-        let t508 = t22.1 * t502 - t22.0 * t494;
-        let t509 = t22.0 * t502 + t22.1 * t494;
-        let t510 = t21 * t508;
-        let t511 = t19.0 * (t22.1 * t501 - t22.0 * t504 - t20 * t509);
-        let t512 = t19.1 * t505;
+        let t486 = t98 * t26.1 * t477 - t392 * t26.0 * t481;
+        let t487 = t98 * t26.0 * t477 + t98 * t26.1 * t481;
+        let t488 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t489 = t474 + t24 * t487;
+        let t490 = t488 * t483 - ((t98 * t26.0 * t467 + t98 * t26.1 * t471));
+        let t491 = t98 * t26.1 * t468 - t392 * t26.0 * t472;
+        let t492 = t98 * t26.1 * t478 + t392 * t26.0 * t482;
+        let t493 = t98 * t26.1 * t482 - t98 * t26.0 * t478;
+        let t494 = (t98 * t26.0 * t468 + t98 * t26.1 * t472);
+        let t495 = t488 * t484;
+        let t496 = t98 * (t473 - t463) + t24 * t493;
+        let t497 = t23.1 * t486 - t392 * t23.0 * t483;
+        let t498 = t23.0 * t486 + t98 * t23.1 * t483;
+        let t499 = t23.1 * t492 + t392 * t23.0 * t484;
+        let t500 = t98 * t23.1 * t484 - t23.0 * t492;
+        let t501 = t20.1 * t497 - t20.0 * t487;
+        let t502 = (t20.0 * (t23.1 * t485 - t23.0 * t489 - t21 * t498) - t20.1 * t490);
+        let t503 = t20.1 * t499 + t20.0 * t493;
+        let t504 = (t20.0 * (t23.1 * t491 - t23.0 * t496 - t21 * t500)
+            - t20.1 * (t495 - t494));
+        let t505 = t18 * t501 - t19 * t498;
+        let t506 = t19 * t501 + t18 * t498;
+        let t507 = t18 * t503 + t19 * t500;
+        let t508 = t18 * t500 - t19 * t503;
+        let t509 = t127 * t261 + t128 * t262;
+        let t510 = t134 * t262 + t135 * t261 + t127 * t263 + t128 * t264;
+        let t511 = t128 * t262 + t127 * t261;
+        let t512 = t132 * t262 - t135 * t265 - t127 * t259 - t348;
         (
             t486,
             t487,
@@ -2811,38 +2792,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t538,
         t539,
     ) = {
-        let t513 = t19.1 * t508 - t19.0 * t503;
-        let t514 = (t511 - t512);
-        let t515 = t17 * t513 - t18 * t509;
-        let t516 = t18 * t513 + t17 * t509;
-        let t517 = t15 * t516 - t514;
-        let t518 = t35.1 * t515 - t35.0 * t516;
-        let t519 = t35.0 * t515 + t35.1 * t516;
-        let t520 = t350 - (t113 * t278 + t116 * t277 + t112 * t279) + t118 * t281
-            - t115 * t278 - t110 * t275 - t315;
-        let t521 = t112 * t277 - nalgebra::convert::<f64, T>(3.23_f64) * t280
-            - t110 * t281 - t317;
-        let t522 = t314 + t347 + t112 * t280 - (t116 * t278 + t114 * t277) + t117 * t281
-            - t115 * t277 - t125 * t275;
-        let t523 = t316 - t345
-            - (nalgebra::convert::<f64, T>(3.23_f64) * t279 + t112 * t278) - t125 * t281;
-        let t524 = t118 * t277 - t117 * t278 + t125 * t280 - t110 * t279 - t349
-            + t117 * t278 - t118 * t277 + t110 * t279 - t111 * t280;
-        let t525 = t110 * t277 - t111 * t278 - ((t125 * t278 - t110 * t277));
-        let t526 = t97 * t28.0 * t520;
-        let t527 = t97 * t28.1 * t522;
-        let t528 = t97 * t28.1 * t520 - t418 * t28.0 * t522;
+        let t513 = t130 * t262 - t133 * t261 - t129 * t263 - t308;
+        let t514 = t512 + t513;
+        let t515 = t512 - t513;
+        let t516 = t343 + t134 * t265 + t132 * t261 + t128 * t259;
+        let t517 = t307 + t133 * t262 - t131 * t261 - t129 * t264;
+        let t518 = t517 - t516;
+        let t519 = t516 + t517;
+        let t520 = t347 + t135 * t261 + t134 * t262 + t128 * t264 + t127 * t263;
+        let t521 = t520 - t510;
+        let t522 = t335 - t127 * t265;
+        let t523 = t129 * t261 + nalgebra::convert::<f64, T>(5.13_f64) * t264 - t310;
+        let t524 = t522 + t523;
+        let t525 = t522 - t523;
+        let t526 = t344 + t128 * t265;
+        let t527 = t309 + t129 * t262 - nalgebra::convert::<f64, T>(5.13_f64) * t263;
+        let t528 = t527 - t526;
         let t529 = t526 + t527;
-        let t530 = t97 * t28.1 * t521 - t418 * t28.0 * t523;
-        let t531 = t97 * t28.0 * t521 + t97 * t28.1 * t523;
-        let t532 = t27.0 * t528;
-        let t533 = t97 * t27.1 * t524;
-        let t534 = t27.1 * t530 - t418 * t27.0 * t525;
-        let t535 = t27.0 * t530 + t97 * t27.1 * t525;
-        let t536 = t23 * t535;
-        let t537 = t24 * t531;
-        let t538 = t26 * t534;
-        let t539 = t27.1 * t528 - t418 * t27.0 * t524 - t44 * t535;
+        let t530 = t509 + t511;
+        let t531 = t511 - t509;
+        let t532 = t98 * t28.0 * t514;
+        let t533 = t98 * t28.1 * t518;
+        let t534 = t98 * t28.1 * t524 - t392 * t28.0 * t528;
+        let t535 = t98 * t28.0 * t524 + t98 * t28.1 * t528;
+        let t536 = t24 * t535;
+        let t537 = t488 * t530;
+        let t538 = t27 * t534;
+        let t539 = t98 * t28.1 * t514 - t392 * t28.0 * t518 - t45 * t535;
         (
             t513,
             t514,
@@ -2902,40 +2878,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t565,
         t566,
     ) = {
-        let t540 = t529 + t536;
-        let t541 = t532 + t533 + t538 - t537;
-        let t542 = t25.1 * t539 - t25.0 * t540;
-        let t543 = t25.1 * t534 - t25.0 * t531;
-        let t544 = t25.0 * t534 + t25.1 * t531;
-        let t545 = t541 + t23 * t544;
-        let t546 = t536 - ((t25.0 * t539 + t25.1 * t540));
-        let t547 = t22.0 * t542;
-        let t548 = t22.1 * t545;
-        let t549 = t22.1 * t543 - t22.0 * t535;
-        let t550 = t22.0 * t543 + t22.1 * t535;
-        let t551 = t21 * t549;
-        let t552 = t19.0 * (t22.1 * t542 - t22.0 * t545 - t20 * t550);
-        let t553 = t19.1 * t546;
-        let t554 = t19.1 * t549 - t19.0 * t544;
-        let t555 = (t552 - t553);
-        let t556 = t17 * t554 - t18 * t550;
-        let t557 = t18 * t554 + t17 * t550;
-        let t558 = t15 * t557 - t555;
-        let t559 = t35.1 * t556 - t35.0 * t557;
-        let t560 = t35.0 * t556 + t35.1 * t557;
-        let t561 = t303 + nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t284
-            - t92 * t285 - (t304 + t93 * t285 + t102 * t288) - t308;
-        let t562 = t311 - t306 - (t310 + t302 * t284);
-        let t563 = t307 + t300
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t284 - t91 * t287
-            - (t301 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t284
-                + t105 * t282);
-        let t564 = t309 + t305 - nalgebra::convert::<f64, T>(1.63_f64) * t286
-            - t105 * t288;
-        let t565 = t89 * t284 - t90 * t285 - ((t105 * t285 - t228 * t284));
-        let t566 = t97
-            * (t95 * t285 - t102 * t284 + t105 * t287 - t228 * t286 + t96 * t284
-                - t342 * t285 + t89 * t286 - t90 * t287);
+        let t540 = t536 - t392 * t521;
+        let t541 = t98 * t28.0 * t515;
+        let t542 = t98 * t28.1 * t519;
+        let t543 = t98 * t28.1 * t525 + t392 * t28.0 * t529;
+        let t544 = t98 * t28.0 * t525 - t98 * t28.1 * t529;
+        let t545 = t24 * t544;
+        let t546 = t488 * t531;
+        let t547 = t27 * t543;
+        let t548 = t98 * t28.1 * t515 + t392 * t28.0 * t519 - t45 * t544;
+        let t549 = t545 - t392 * (t520 + t510);
+        let t550 = t26.1 * t539 - t26.0 * t540;
+        let t551 = t26.1 * t534 + t98 * t26.0 * t530;
+        let t552 = t26.0 * t534 - t392 * t26.1 * t530;
+        let t553 = t532 + t533 + t537 + t538 + t24 * t552;
+        let t554 = t536 - ((t26.0 * t539 + t26.1 * t540));
+        let t555 = t26.1 * t548 - t26.0 * t549;
+        let t556 = t26.1 * t543 + t98 * t26.0 * t531;
+        let t557 = t26.0 * t543 - t392 * t26.1 * t531;
+        let t558 = (t26.0 * t548 + t26.1 * t549);
+        let t559 = t541 - t542 + t546 + t547 + t24 * t557;
+        let t560 = t23.1 * t551 - t23.0 * t535;
+        let t561 = t23.0 * t551 + t23.1 * t535;
+        let t562 = t23.1 * t556 - t23.0 * t544;
+        let t563 = t23.0 * t556 + t23.1 * t544;
+        let t564 = t20.1 * t560 - t20.0 * t552;
+        let t565 = (t20.0 * (t23.1 * t550 - t23.0 * t553 - t21 * t561) - t20.1 * t554);
+        let t566 = t20.1 * t562 - t20.0 * t557;
         (
             t540,
             t541,
@@ -2995,34 +2964,34 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t592,
         t593,
     ) = {
-        let t567 = t97 * t30.1 * t561 - t418 * t30.0 * t563;
-        let t568 = t97 * t30.1 * t562 - t418 * t30.0 * t564;
-        let t569 = t97 * t30.0 * t562 + t97 * t30.1 * t564;
-        let t570 = t566 + t29 * t569;
-        let t571 = nalgebra::convert::<f64, T>(0.044_f64) * t565
-            - ((t97 * t30.0 * t561 + t97 * t30.1 * t563));
-        let t572 = t28.0 * t567;
-        let t573 = t28.1 * t570;
-        let t574 = t28.1 * t567 - t28.0 * t570;
-        let t575 = t572 + t573;
-        let t576 = t28.1 * t568 - t418 * t28.0 * t565;
-        let t577 = t28.0 * t568 + t97 * t28.1 * t565;
-        let t578 = t27.0 * t574;
-        let t579 = t27.1 * t571;
-        let t580 = t27.1 * t576 + t27.0 * t569;
-        let t581 = t27.0 * t576 - t27.1 * t569;
-        let t582 = t23 * t581;
-        let t583 = t24 * t577;
-        let t584 = t26 * t580;
-        let t585 = t27.1 * t574 - t27.0 * t571 - t44 * t581;
-        let t586 = t575 + t582;
-        let t587 = t578 + t579 + t584 - t583;
-        let t588 = t25.1 * t585 - t25.0 * t586;
-        let t589 = t25.1 * t580 - t25.0 * t577;
-        let t590 = t25.0 * t580 + t25.1 * t577;
-        let t591 = t587 + t23 * t590;
-        let t592 = t582 - ((t25.0 * t585 + t25.1 * t586));
-        let t593 = t22.0 * t588;
+        let t567 = (t20.0 * (t23.1 * t555 - t23.0 * t559 - t21 * t563)
+            - t20.1 * (t545 - t558));
+        let t568 = t18 * t564 - t19 * t561;
+        let t569 = t19 * t564 + t18 * t561;
+        let t570 = t18 * t566 - t19 * t563;
+        let t571 = t19 * t566 + t18 * t563;
+        let t572 = t126 * t267 - t111 * t266;
+        let t573 = t119 * t266 - t118 * t267 + t126 * t269 - t111 * t268;
+        let t574 = t111 * t270;
+        let t575 = t111 * t266 - t112 * t267;
+        let t576 = t338 + t119 * t270 - t116 * t267 - t111 * t264;
+        let t577 = t114 * t267 + t117 * t266 + t113 * t268 + t304;
+        let t578 = t576 - t577;
+        let t579 = t576 + t577;
+        let t580 = t333 + t118 * t270 - t116 * t266 - t126 * t264;
+        let t581 = t303 + t113 * t269 - (t117 * t267 + t115 * t266);
+        let t582 = t580 + t581;
+        let t583 = t580 - t581;
+        let t584 = t118 * t267 - t119 * t266 + t111 * t268 - t112 * t269 - t337;
+        let t585 = t573 + t584;
+        let t586 = t584 - t573;
+        let t587 = t113 * t266 - nalgebra::convert::<f64, T>(3.23_f64) * t269 - t306;
+        let t588 = t587 - t574;
+        let t589 = t574 + t587;
+        let t590 = t334 + t126 * t270;
+        let t591 = t305 - (nalgebra::convert::<f64, T>(3.23_f64) * t268 + t113 * t267);
+        let t592 = t591 - t590;
+        let t593 = t590 + t591;
         (
             t567,
             t568,
@@ -3082,46 +3051,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t619,
         t620,
     ) = {
-        let t594 = t22.1 * t591;
-        let t595 = t22.1 * t589 - t22.0 * t581;
-        let t596 = t22.0 * t589 + t22.1 * t581;
-        let t597 = t21 * t595;
-        let t598 = t19.0 * (t22.1 * t588 - t22.0 * t591 - t20 * t596);
-        let t599 = t19.1 * t592;
-        let t600 = t19.1 * t595 - t19.0 * t590;
-        let t601 = (t598 - t599);
-        let t602 = t17 * t600 - t18 * t596;
-        let t603 = t18 * t600 + t17 * t596;
-        let t604 = t15 * t603 - t601;
-        let t605 = t35.1 * t602 - t35.0 * t603;
-        let t606 = t35.0 * t602 + t35.1 * t603;
-        let t607 = t35.1 * t414;
-        let t608 = t35.0 * t414;
-        let t609 = t190 * t247 - t17 * t404 - t189 * t249 - t18 * t410;
-        let t610 = qd[4] * t19.0 * t181 - t19.1 * t387 - qd[4] * t19.1 * t177
-            - t19.0 * t403;
-        let t611 = qd[5] * t22.0 * t165 - t22.1 * t372 - qd[5] * t22.1 * t164
-            - t22.0 * t386;
-        let t612 = (qd[4] * t19.1 * (t176 - t20 * t177) + t19.0 * (t402 - t20 * t403)
-            + qd[4] * t19.0 * t169 - t19.1 * t392);
-        let t613 = t19.1 * t196 * t247 + qd[4] * t17 * t19.0 * t196 + t17 * t19.1 * t611
-            - t177 * t249 - t18 * t403;
-        let t614 = qd[4] * t18 * t19.0 * t196 - t19.1 * t196 * t249 + t18 * t19.1 * t611
-            - t177 * t247 + t17 * t403;
-        let t615 = qd[6] * t25.0 * t146 - t25.1 * t357 - qd[6] * t25.1 * t145
-            - t25.0 * t371;
-        let t616 = t377 + t23 * t386;
-        let t617 = qd[4] * t19.0 * t22.1 * t199 + qd[5] * t19.1 * t22.0 * t199
-            + t19.1 * t22.1 * t615 - qd[4] * t19.1 * t159 - t19.0 * t386;
-        let t618 = (qd[4] * t19.1 * (t22.1 * t157 - t22.0 * t200 + t20 * t22.0 * t199)
-            + t19.0
-                * (t22.1 * t384 - qd[5] * t22.0 * t157 - qd[5] * t22.1 * t200
-                    - t22.0 * t616 + t20 * qd[5] * t22.1 * t199 - t20 * t22.0 * t615)
-            - qd[4] * t19.0 * t158 + t19.1 * t385);
-        let t619 = t201 * t247 + t17 * t617 + t22.0 * t199 * t249
-            + qd[5] * t18 * t22.1 * t199 - t18 * t22.0 * t615;
-        let t620 = t18 * t617 - t201 * t249 + t22.0 * t199 * t247
-            - qd[5] * t17 * t22.1 * t199 + t17 * t22.0 * t615;
+        let t594 = t575 - t572;
+        let t595 = t572 + t575;
+        let t596 = t98 * t29.1 * t578 - t392 * t29.0 * t582;
+        let t597 = t98 * t29.0 * t578 + t98 * t29.1 * t582;
+        let t598 = t98 * t29.1 * t588 - t392 * t29.0 * t592;
+        let t599 = t98 * t29.0 * t588 + t98 * t29.1 * t592;
+        let t600 = t98 * t29.1 * t579 - t392 * t29.0 * t583;
+        let t601 = t98 * t29.0 * t579 + t98 * t29.1 * t583;
+        let t602 = t392 * t29.0 * t593 - t98 * t29.1 * t589;
+        let t603 = t98 * t29.0 * t589 + t98 * t29.1 * t593;
+        let t604 = t28.0 * t596;
+        let t605 = t98 * t28.1 * t585;
+        let t606 = t28.1 * t598 - t392 * t28.0 * t594;
+        let t607 = t28.0 * t598 + t98 * t28.1 * t594;
+        let t608 = t24 * t607;
+        let t609 = t25 * t599;
+        let t610 = t27 * t606;
+        let t611 = t28.1 * t596 - t392 * t28.0 * t585 - t45 * t607;
+        let t612 = t597 + t608;
+        let t613 = t28.0 * t600;
+        let t614 = t98 * t28.1 * t586;
+        let t615 = t28.1 * t602 - t392 * t28.0 * t595;
+        let t616 = t28.0 * t602 + t98 * t28.1 * t595;
+        let t617 = t24 * t616;
+        let t618 = t25 * t603;
+        let t619 = t27 * t615;
+        let t620 = t28.1 * t600 - t392 * t28.0 * t586 - t45 * t616;
         (
             t594,
             t595,
@@ -3181,46 +3137,34 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t646,
         t647,
     ) = {
-        let t621 = qd[7] * t27.0 * t127 + t27.1 * t346 - qd[7] * t27.1 * t126
-            + t27.0 * t356;
-        let t622 = t23 * t371;
-        let t623 = t26 * t621;
-        let t624 = t369 - t44 * t371;
-        let t625 = t622 - t359;
-        let t626 = qd[6] * t25.0 * t206 + t25.1 * t624 - qd[6] * t25.1 * t207
-            - t25.0 * t625;
-        let t627 = (t25.0 * t624 - qd[6] * t25.1 * t206 - qd[6] * t25.0 * t207
-            + t25.1 * t625);
-        let t628 = t623 - t370 + t23 * t25.0 * t621 - t23 * qd[6] * t25.1 * t204;
-        let t629 = qd[5] * t22.0 * t25.1 * t204 + qd[6] * t22.1 * t25.0 * t204
-            + t22.1 * t25.1 * t621 - qd[5] * t22.1 * t140 - t22.0 * t371;
-        let t630 = qd[6] * t22.0 * t25.0 * t204 - qd[5] * t22.1 * t25.1 * t204
-            + t22.0 * t25.1 * t621 - qd[5] * t22.0 * t140 + t22.1 * t371;
-        let t631 = qd[4] * t19.0 * t210 + t19.1 * t629 + qd[4] * t19.1 * t25.0 * t204
-            + qd[6] * t19.0 * t25.1 * t204 - t19.0 * t25.0 * t621;
-        let t632 = (t19.0
-            * (qd[5] * t22.0 * t208 + t22.1 * t626 - qd[5] * t22.1 * t209 - t22.0 * t628
-                - t20 * t630)
-            - qd[4] * t19.1 * (t22.1 * t208 + t22.0 * t209 + t20 * t211)
-            + qd[4] * t19.0 * (t205 - ((t25.1 * t207 - t25.0 * t206)))
-            - t19.1 * (t622 - t627));
-        let t633 = t17 * t631 - t212 * t247 - t211 * t249 - t18 * t630;
-        let t634 = t212 * t249 + t18 * t631 - t211 * t247 + t17 * t630;
-        let t635 = t111 * qd[8] * t28.0 - qd[8] * t28.1 * t110 + t28.0 * t345;
-        let t636 = qd[7] * t27.1 * t123;
-        let t637 = t27.0 * t354;
-        let t638 = qd[7] * t27.0 * t115;
-        let t639 = t27.1 * t349;
-        let t640 = t23 * qd[7] * t27.1 * t215;
-        let t641 = t23 * t27.0 * t635;
-        let t642 = t24 * t356;
-        let t643 = t44 * qd[7] * t27.0 * t215;
-        let t644 = t26 * t27.1 * t635;
-        let t645 = t27.1 * t354 - qd[7] * t27.0 * t123 - qd[7] * t27.1 * t115
-            + t27.0 * t349 + t44 * qd[7] * t27.1 * t215 - t44 * t27.0 * t635;
-        let t646 = t355 + t641 - t640;
-        let t647 = t25.1 * t645 - qd[6] * t25.0 * t217 - qd[6] * t25.1 * t218
-            - t25.0 * t646;
+        let t621 = t601 + t617;
+        let t622 = t26.1 * t611 - t26.0 * t612;
+        let t623 = t26.1 * t606 - t26.0 * t599;
+        let t624 = t26.0 * t606 + t26.1 * t599;
+        let t625 = t604 + t605 + t610 - t609 + t24 * t624;
+        let t626 = t608 - ((t26.0 * t611 + t26.1 * t612));
+        let t627 = t26.1 * t620 - t26.0 * t621;
+        let t628 = t26.1 * t615 + t26.0 * t603;
+        let t629 = t26.0 * t615 - t26.1 * t603;
+        let t630 = (t26.0 * t620 + t26.1 * t621);
+        let t631 = t613 + t614 + t618 + t619 + t24 * t629;
+        let t632 = t23.1 * t623 - t23.0 * t607;
+        let t633 = t23.0 * t623 + t23.1 * t607;
+        let t634 = t23.1 * t628 - t23.0 * t616;
+        let t635 = t23.0 * t628 + t23.1 * t616;
+        let t636 = t20.1 * t632 - t20.0 * t624;
+        let t637 = (t20.0 * (t23.1 * t622 - t23.0 * t625 - t21 * t633) - t20.1 * t626);
+        let t638 = t20.1 * t634 - t20.0 * t629;
+        let t639 = (t20.0 * (t23.1 * t627 - t23.0 * t631 - t21 * t635)
+            - t20.1 * (t617 - t630));
+        let t640 = t18 * t636 - t19 * t633;
+        let t641 = t19 * t636 + t18 * t633;
+        let t642 = t18 * t638 - t19 * t635;
+        let t643 = t19 * t638 + t18 * t635;
+        let t644 = t106 * t274 - t220 * t273;
+        let t645 = t96 * t274 - t103 * t273 + t106 * t276 - t220 * t275;
+        let t646 = t106 * t277;
+        let t647 = t90 * t273 - t91 * t274;
         (
             t621,
             t622,
@@ -3280,51 +3224,36 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t673,
         t674,
     ) = {
-        let t648 = qd[6] * t25.0 * t27.1 * t215 + qd[7] * t25.1 * t27.0 * t215
-            + t25.1 * t27.1 * t635 - qd[6] * t25.1 * t126 + t25.0 * t356;
-        let t649 = qd[7] * t25.0 * t27.0 * t215 - qd[6] * t25.1 * t27.1 * t215
-            + t25.0 * t27.1 * t635 - qd[6] * t25.0 * t126 - t25.1 * t356;
-        let t650 = (qd[6] * t25.1 * t217 + t25.0 * t645 - qd[6] * t25.0 * t218
-            + t25.1 * t646);
-        let t651 = t636 + t637 - t638 - t639 + t642 + t643 + t644 + t23 * t649;
-        let t652 = qd[5] * t22.0 * t220 + t22.1 * t648 + qd[5] * t22.1 * t27.0 * t215
-            + qd[7] * t22.0 * t27.1 * t215 - t22.0 * t27.0 * t635;
-        let t653 = t22.0 * t648 - qd[5] * t22.1 * t220 + qd[5] * t22.0 * t27.0 * t215
-            - qd[7] * t22.1 * t27.1 * t215 + t22.1 * t27.0 * t635;
-        let t654 = t19.1 * t652 - qd[4] * t19.0 * t223 - qd[4] * t19.1 * t221
-            - t19.0 * t649;
-        let t655 = (qd[4] * t19.1 * (t22.1 * t219 - t22.0 * t222 + t20 * t224)
-            + t19.0
-                * (t22.1 * t647 - qd[5] * t22.0 * t219 - qd[5] * t22.1 * t222
-                    - t22.0 * t651 - t20 * t653)
-            - qd[4] * t19.0 * (t216 + (t25.0 * t217 + t25.1 * t218))
-            - t19.1 * (t641 - t640 - t650));
-        let t656 = t17 * t654 - t225 * t247 + t224 * t249 - t18 * t653;
-        let t657 = t225 * t249 + t18 * t654 + t224 * t247 + t17 * t653;
-        let t658 = t90 * qd[9] * t30.0 - t228 * qd[9] * t30.1;
-        let t659 = qd[8] * t28.0 * t103 + t28.1 * t343 - qd[8] * t28.1 * t231
-            + t230 * t28.0 * t345;
-        let t660 = t28.0 * t343 - qd[8] * t28.1 * t103 - qd[8] * t28.0 * t231
-            - t29 * t28.1 * t345;
-        let t661 = qd[7] * t27.1 * t232;
-        let t662 = t27.0 * t659;
-        let t663 = qd[7] * t27.0 * t104;
-        let t664 = t27.1 * t344;
-        let t665 = qd[7] * t27.0 * t28.1 * t229 + qd[8] * t27.1 * t28.0 * t229
-            + t27.1 * t28.1 * t658 + qd[7] * t27.1 * t106 - t27.0 * t345;
-        let t666 = qd[8] * t27.0 * t28.0 * t229 - qd[7] * t27.1 * t28.1 * t229
-            + t27.0 * t28.1 * t658 + qd[7] * t27.0 * t106 + t27.1 * t345;
-        let t667 = t23 * t666;
-        let t668 = t24 * qd[8] * t28.1 * t229;
-        let t669 = t24 * t28.0 * t658;
-        let t670 = t26 * t665;
-        let t671 = qd[7] * t27.0 * t232 + t27.1 * t659 + qd[7] * t27.1 * t104
-            - t27.0 * t344 - t44 * t666;
-        let t672 = t660 + t667;
-        let t673 = t25.1 * t671 - qd[6] * t25.0 * t236 - qd[6] * t25.1 * t237
-            - t25.0 * t672;
-        let t674 = t25.1 * t665 - qd[6] * t25.0 * t233 + qd[6] * t25.1 * t28.0 * t229
-            + qd[8] * t25.0 * t28.1 * t229 - t25.0 * t28.0 * t658;
+        let t648 = t293 + t94 * t274 + t103 * t277;
+        let t649 = t290 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t273
+            + t106 * t271;
+        let t650 = t97 * t273 - t331 * t274 + t90 * t275 - t91 * t276;
+        let t651 = t292 + nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t273
+            - t93 * t274 - t297;
+        let t652 = t651 - t648;
+        let t653 = t648 + t651;
+        let t654 = t296 + t289
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t273 - t92 * t276;
+        let t655 = t654 - t649;
+        let t656 = t649 + t654;
+        let t657 = t98 * (t645 + t650);
+        let t658 = t300 - (t299 + t291 * t273);
+        let t659 = t658 - t295;
+        let t660 = t295 + t658;
+        let t661 = t298 + t294 - nalgebra::convert::<f64, T>(1.63_f64) * t275;
+        let t662 = t661 - t646;
+        let t663 = t646 + t661;
+        let t664 = t647 - t644;
+        let t665 = t644 + t647;
+        let t666 = t98 * t31.1 * t652 - t392 * t31.0 * t655;
+        let t667 = t98 * t31.1 * t659 - t392 * t31.0 * t662;
+        let t668 = t98 * t31.0 * t659 + t98 * t31.1 * t662;
+        let t669 = t657 + t30 * t668;
+        let t670 = t6 * t664 - ((t98 * t31.0 * t652 + t98 * t31.1 * t655));
+        let t671 = t392 * t31.0 * t656 - t98 * t31.1 * t653;
+        let t672 = t392 * t31.0 * t663 - t98 * t31.1 * t660;
+        let t673 = t98 * t31.0 * t660 + t98 * t31.1 * t663;
+        let t674 = (t98 * t31.0 * t653 + t98 * t31.1 * t656);
         (
             t648,
             t649,
@@ -3355,156 +3284,301 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t674,
         )
     };
-    let (t675, t676, t677, t678, t679, t680, t681, t682, t683, t684, t685) = {
-        let t675 = qd[6] * t25.1 * t233 + t25.0 * t665 + qd[6] * t25.0 * t28.0 * t229
-            - qd[8] * t25.1 * t28.1 * t229 + t25.1 * t28.0 * t658;
-        let t676 = (qd[6] * t25.1 * t236 + t25.0 * t671 - qd[6] * t25.0 * t237
-            + t25.1 * t672);
-        let t677 = t662 - t661 + t663 + t664 + t668 - t669 + t670 + t23 * t675;
-        let t678 = t22.1 * t674 - qd[5] * t22.0 * t239 + qd[5] * t22.1 * t234
-            - t22.0 * t666;
-        let t679 = qd[5] * t22.1 * t239 + t22.0 * t674 + qd[5] * t22.0 * t234
-            + t22.1 * t666;
-        let t680 = t19.1 * t678 - qd[4] * t19.0 * t242 - qd[4] * t19.1 * t240
-            - t19.0 * t675;
-        let t681 = (qd[4] * t19.1 * (t22.1 * t238 - t22.0 * t241 - t20 * t243)
-            + t19.0
-                * (t22.1 * t673 - qd[5] * t22.0 * t238 - qd[5] * t22.1 * t241
-                    - t22.0 * t677 - t20 * t679)
-            - qd[4] * t19.0 * (t235 + (t25.0 * t236 + t25.1 * t237))
-            - t19.1 * (t667 - t676));
-        let t682 = t17 * t680 - t244 * t247 - t243 * t249 - t18 * t679;
-        let t683 = t244 * t249 + t18 * t680 - t243 * t247 + t17 * t679;
-        let t684 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
-        let t685 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
-        (t675, t676, t677, t678, t679, t680, t681, t682, t683, t684, t685)
+    let (
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
+    ) = {
+        let t675 = t6 * t665;
+        let t676 = t98 * (t650 - t645) - t30 * t673;
+        let t677 = t674 + t675;
+        let t678 = t29.1 * t666 - t29.0 * t669;
+        let t679 = t29.0 * t666 + t29.1 * t669;
+        let t680 = t29.1 * t667 - t392 * t29.0 * t664;
+        let t681 = t29.0 * t667 + t98 * t29.1 * t664;
+        let t682 = t29.1 * t671 - t29.0 * t676;
+        let t683 = t29.0 * t671 + t29.1 * t676;
+        let t684 = t29.1 * t672 - t392 * t29.0 * t665;
+        let t685 = t29.0 * t672 + t98 * t29.1 * t665;
+        let t686 = t28.0 * t678;
+        let t687 = t28.1 * t670;
+        let t688 = t28.1 * t680 + t28.0 * t668;
+        let t689 = t28.0 * t680 - t28.1 * t668;
+        let t690 = t24 * t689;
+        let t691 = t25 * t681;
+        let t692 = t27 * t688;
+        let t693 = t28.1 * t678 - t28.0 * t670 - t45 * t689;
+        let t694 = t679 + t690;
+        let t695 = t28.0 * t682;
+        let t696 = t28.1 * t677;
+        let t697 = t28.1 * t684 - t28.0 * t673;
+        let t698 = t28.0 * t684 + t28.1 * t673;
+        let t699 = t24 * t698;
+        let t700 = t25 * t685;
+        let t701 = t27 * t697;
+        (
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
+        )
+    };
+    let (
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+        t712,
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
+        t725,
+        t726,
+        t727,
+    ) = {
+        let t702 = t28.1 * t682 - t28.0 * t677 - t45 * t698;
+        let t703 = t683 + t699;
+        let t704 = t26.1 * t693 - t26.0 * t694;
+        let t705 = t26.1 * t688 - t26.0 * t681;
+        let t706 = t26.0 * t688 + t26.1 * t681;
+        let t707 = t686 + t687 + t692 - t691 + t24 * t706;
+        let t708 = t690 - ((t26.0 * t693 + t26.1 * t694));
+        let t709 = t26.1 * t702 - t26.0 * t703;
+        let t710 = t26.1 * t697 - t26.0 * t685;
+        let t711 = t26.0 * t697 + t26.1 * t685;
+        let t712 = (t26.0 * t702 + t26.1 * t703);
+        let t713 = t695 + t696 + t701 - t700 + t24 * t711;
+        let t714 = t23.1 * t705 - t23.0 * t689;
+        let t715 = t23.0 * t705 + t23.1 * t689;
+        let t716 = t23.1 * t710 - t23.0 * t698;
+        let t717 = t23.0 * t710 + t23.1 * t698;
+        let t718 = t20.1 * t714 - t20.0 * t706;
+        let t719 = (t20.0 * (t23.1 * t704 - t23.0 * t707 - t21 * t715) - t20.1 * t708);
+        let t720 = t20.1 * t716 - t20.0 * t711;
+        let t721 = (t20.0 * (t23.1 * t709 - t23.0 * t713 - t21 * t717)
+            - t20.1 * (t699 - t712));
+        let t722 = t18 * t718 - t19 * t715;
+        let t723 = t19 * t718 + t18 * t715;
+        let t724 = t18 * t720 - t19 * t717;
+        let t725 = t19 * t720 + t18 * t717;
+        let t726 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
+        let t727 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
+        (
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+            t712,
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
+            t725,
+            t726,
+            t727,
+        )
     };
     let mut out0 = nalgebra::SMatrix::<T, 10, 10>::zeros();
-    out0[(0, 0)] = -(t685 * qd[2] * t35.1 * t35.0);
-    out0[(0, 1)] = t684 * qd[2] * t35.1 * t35.1;
-    out0[(0, 2)] = t419;
-    out0[(0, 3)] = t427;
-    out0[(0, 4)] = t438;
-    out0[(0, 5)] = t457;
-    out0[(0, 6)] = t483;
-    out0[(0, 7)] = t518;
-    out0[(0, 8)] = t559;
-    out0[(0, 9)] = t605;
-    out0[(1, 0)] = -(t685 * qd[2] * t35.0 * t35.0);
-    out0[(1, 1)] = t684 * qd[2] * t35.1 * t35.0;
-    out0[(1, 2)] = t420;
-    out0[(1, 3)] = t428;
-    out0[(1, 4)] = t439;
-    out0[(1, 5)] = t458;
-    out0[(1, 6)] = t484;
-    out0[(1, 7)] = t519;
-    out0[(1, 8)] = t560;
-    out0[(1, 9)] = t606;
-    out0[(2, 0)] = qd[2] * t35.0 * t193 - t35.1 * t415 - qd[2] * t35.1 * t192 - t608
-        - t419;
-    out0[(2, 1)] = t607 - qd[2] * t35.1 * t193 - t35.0 * t415 - qd[2] * t35.0 * t192
-        - t420;
-    out0[(2, 2)] = t97
-        * (t193 * t251 + t192 * t250 - (t192 * t250 + t193 * t251) + t412 + t12 * t414);
-    out0[(2, 3)] = t426;
-    out0[(2, 4)] = t437;
-    out0[(2, 5)] = t456;
-    out0[(2, 6)] = t482;
-    out0[(2, 7)] = t517;
-    out0[(2, 8)] = t558;
-    out0[(2, 9)] = t604;
-    out0[(3, 0)] = qd[2] * t35.0 * t194 - t608 + t35.1 * t609 - qd[2] * t35.1 * t191
-        - t427;
-    out0[(3, 1)] = t607 - qd[2] * t35.1 * t194 + t35.0 * t609 - qd[2] * t35.0 * t191
-        - t428;
-    out0[(3, 2)] = t409 - t411 + t15 * t414 - t426;
-    out0[(3, 3)] = t423;
-    out0[(3, 4)] = -t434;
-    out0[(3, 5)] = -t453;
-    out0[(3, 6)] = -t479;
-    out0[(3, 7)] = -t514;
-    out0[(3, 8)] = -t555;
-    out0[(3, 9)] = -t601;
-    out0[(4, 0)] = t35.1 * t195 * t247 + qd[2] * t17 * t35.0 * t195 + t17 * t35.1 * t610
-        + t35.0 * t195 * t249 + qd[2] * t18 * t35.1 * t195 - t18 * t35.0 * t610 - t438;
-    out0[(4, 1)] = t35.0 * t195 * t247 - qd[2] * t17 * t35.1 * t195 + t17 * t35.0 * t610
-        - t35.1 * t195 * t249 + qd[2] * t18 * t35.0 * t195 + t18 * t35.1 * t610 - t439;
-    out0[(4, 2)] = t15 * t18 * t610 - t413 - t15 * t195 * t249 - t437;
-    out0[(4, 3)] = t431 - t413 + t432;
-    out0[(4, 4)] = t97
-        * (t19.0 * t188 * t248 - t19.1 * t187 * t248 + t19.0 * t181 * t253
-            - t19.1 * t177 * t253 + t19.1 * t187 * t248 - t19.0 * t188 * t248
-            + t19.1 * t177 * t253 - t19.0 * t181 * t253 + t396 - t397 - t406);
-    out0[(4, 5)] = t445 + t446 + t449;
-    out0[(4, 6)] = t471 + t472 + t475;
-    out0[(4, 7)] = t506 + t507 + t510;
-    out0[(4, 8)] = t547 + t548 + t551;
-    out0[(4, 9)] = t593 + t594 + t597;
-    out0[(5, 0)] = qd[2] * t35.0 * t197 + t35.1 * t613 - qd[2] * t35.1 * t198
-        - t35.0 * t614 - t457;
-    out0[(5, 1)] = t35.0 * t613 - qd[2] * t35.1 * t197 - qd[2] * t35.0 * t198
-        + t35.1 * t614 - t458;
-    out0[(5, 2)] = t15 * t614 - t612 - t456;
-    out0[(5, 3)] = t450 - t451 - t612;
-    out0[(5, 4)] = t398 + t399 - t400 - t401 + t21 * t611 - ((t445 + t446 + t449));
-    out0[(5, 5)] = t97 * t444;
-    out0[(5, 6)] = t470;
-    out0[(5, 7)] = t505;
-    out0[(5, 8)] = t546;
-    out0[(5, 9)] = t592;
-    out0[(6, 0)] = t35.1 * t619 - qd[2] * t35.0 * t202 + qd[2] * t35.1 * t203
-        - t35.0 * t620 - t483;
-    out0[(6, 1)] = qd[2] * t35.1 * t202 + t35.0 * t619 + qd[2] * t35.0 * t203
-        + t35.1 * t620 - t484;
-    out0[(6, 2)] = t15 * t620 - t618 - t482;
-    out0[(6, 3)] = t476 - t477 - t618;
-    out0[(6, 4)] = qd[5] * t22.1 * t157 + t22.0 * t384 - qd[5] * t22.0 * t200
-        + t22.1 * t616 + t20 * qd[5] * t22.0 * t199 + t21 * t22.1 * t615
-        - ((t471 + t472 + t475));
-    out0[(6, 5)] = -(t389 + t470);
-    out0[(6, 6)] = t464;
-    out0[(6, 7)] = t491 + t492 + t496 + t497;
-    out0[(6, 8)] = t532 + t533 - t537 + t538;
-    out0[(6, 9)] = t578 + t579 - t583 + t584;
-    out0[(7, 0)] = t35.1 * t633 - qd[2] * t35.0 * t213 - qd[2] * t35.1 * t214
-        - t35.0 * t634 - t518;
-    out0[(7, 1)] = qd[2] * t35.1 * t213 + t35.0 * t633 - qd[2] * t35.0 * t214
-        + t35.1 * t634 - t519;
-    out0[(7, 2)] = t15 * t634 - t632 - t517;
-    out0[(7, 3)] = t511 - t512 - t632;
-    out0[(7, 4)] = t22.0 * t626 - qd[5] * t22.1 * t208 - qd[5] * t22.0 * t209
-        + t22.1 * t628 + t21 * t629 - ((t506 + t507 + t510));
-    out0[(7, 5)] = t622 - t505 - t627;
-    out0[(7, 6)] = t623 - t365 - t366 - t367 - t368 - t500;
-    out0[(7, 7)] = t97 * t489;
-    out0[(7, 8)] = -t529;
-    out0[(7, 9)] = -t575;
-    out0[(8, 0)] = t35.1 * t656 - qd[2] * t35.0 * t226 - qd[2] * t35.1 * t227
-        - t35.0 * t657 - t559;
-    out0[(8, 1)] = qd[2] * t35.1 * t226 + t35.0 * t656 - qd[2] * t35.0 * t227
-        + t35.1 * t657 - t560;
-    out0[(8, 2)] = t15 * t657 - t655 - t558;
-    out0[(8, 3)] = t552 - t553 - t655;
-    out0[(8, 4)] = qd[5] * t22.1 * t219 + t22.0 * t647 - qd[5] * t22.0 * t222
-        + t22.1 * t651 + t21 * t652 - ((t547 + t548 + t551));
-    out0[(8, 5)] = t641 - t546 - t640 - t650;
-    out0[(8, 6)] = t636 + t637 - t638 - t639 + t642 + t643 + t644 - t541;
-    out0[(8, 7)] = t526 - t361 + t527;
-    out0[(8, 8)] = t97 * t524;
-    out0[(8, 9)] = t571;
-    out0[(9, 0)] = t35.1 * t682 - qd[2] * t35.0 * t245 - qd[2] * t35.1 * t246
-        - t35.0 * t683 - t605;
-    out0[(9, 1)] = qd[2] * t35.1 * t245 + t35.0 * t682 - qd[2] * t35.0 * t246
-        + t35.1 * t683 - t606;
-    out0[(9, 2)] = t15 * t683 - t681 - t604;
-    out0[(9, 3)] = t598 - t599 - t681;
-    out0[(9, 4)] = qd[5] * t22.1 * t238 + t22.0 * t673 - qd[5] * t22.0 * t241
-        + t22.1 * t677 + t21 * t678 - ((t593 + t594 + t597));
-    out0[(9, 5)] = t667 - t592 - t676;
-    out0[(9, 6)] = t662 - t661 + t663 + t664 + t668 - t669 + t670 - t587;
-    out0[(9, 7)] = t572 + t573 - t660;
-    out0[(9, 8)] = t347 - t571;
-    out0[(9, 9)] = t566;
+    out0[(0, 0)] = -(t727 * qd[2] * t36.1 * t36.0);
+    out0[(0, 1)] = t726 * qd[2] * t36.1 * t36.1;
+    out0[(0, 2)] = t98 * t36.1 * t386 - t392 * t36.0 * t390;
+    out0[(0, 3)] = t36.1 * t404 - t36.0 * t405;
+    out0[(0, 4)] = t36.1 * t425 - t36.0 * t426;
+    out0[(0, 5)] = t36.1 * t458 - t36.0 * t459;
+    out0[(0, 6)] = t36.1 * t505 - t36.0 * t506;
+    out0[(0, 7)] = t36.1 * t568 - t36.0 * t569;
+    out0[(0, 8)] = t36.1 * t640 - t36.0 * t641;
+    out0[(0, 9)] = t36.1 * t722 - t36.0 * t723;
+    out0[(1, 0)] = -(t727 * qd[2] * t36.0 * t36.0);
+    out0[(1, 1)] = t726 * qd[2] * t36.1 * t36.0;
+    out0[(1, 2)] = t98 * t36.0 * t386 + t98 * t36.1 * t390;
+    out0[(1, 3)] = t36.0 * t404 + t36.1 * t405;
+    out0[(1, 4)] = t36.0 * t425 + t36.1 * t426;
+    out0[(1, 5)] = t36.0 * t458 + t36.1 * t459;
+    out0[(1, 6)] = t36.0 * t505 + t36.1 * t506;
+    out0[(1, 7)] = t36.0 * t568 + t36.1 * t569;
+    out0[(1, 8)] = t36.0 * t640 + t36.1 * t641;
+    out0[(1, 9)] = t36.0 * t722 + t36.1 * t723;
+    out0[(2, 0)] = -(t98 * t36.1 * t387 + t392 * t36.0 * t391);
+    out0[(2, 1)] = t98 * t36.1 * t391 - t98 * t36.0 * t387;
+    out0[(2, 2)] = t98
+        * (t194 * t240 + t193 * t239 + t382 + t13 * t383 - (t193 * t239 + t194 * t240));
+    out0[(2, 3)] = t395 + t16 * t405;
+    out0[(2, 4)] = t16 * t426 - t422;
+    out0[(2, 5)] = t16 * t459 - t455;
+    out0[(2, 6)] = t16 * t506 - t502;
+    out0[(2, 7)] = t16 * t569 - t565;
+    out0[(2, 8)] = t16 * t641 - t637;
+    out0[(2, 9)] = t16 * t723 - t719;
+    out0[(3, 0)] = -(t36.1 * t406 + t36.0 * t407);
+    out0[(3, 1)] = t36.1 * t407 - t36.0 * t406;
+    out0[(3, 2)] = t98 * (t394 + t393) + t16 * t407 - (t18 * t191 + t19 * t190) * t240
+        - t192 * t239;
+    out0[(3, 3)] = t395;
+    out0[(3, 4)] = -t422;
+    out0[(3, 5)] = -t455;
+    out0[(3, 6)] = -t502;
+    out0[(3, 7)] = -t565;
+    out0[(3, 8)] = -t637;
+    out0[(3, 9)] = -t719;
+    out0[(4, 0)] = -(t36.1 * t427 + t36.0 * t428);
+    out0[(4, 1)] = t36.1 * t428 - t36.0 * t427;
+    out0[(4, 2)] = t16 * t428 - t424 - t18 * t195 * t240 + t19 * t195 * t239;
+    out0[(4, 3)] = -(t424 + t195 * t243);
+    out0[(4, 4)] = t98
+        * (t20.0 * t189 * t237 - t20.1 * t188 * t237 + t20.0 * t182 * t242
+            - t20.1 * t178 * t242 + t20.1 * t188 * t237 - t20.0 * t189 * t237
+            + t20.1 * t178 * t242 - t20.0 * t182 * t242 + t375 - t376 - t379);
+    out0[(4, 5)] = t98 * t23.0 * t434 + t98 * t23.1 * t438 + t22 * t450;
+    out0[(4, 6)] = t23.0 * t485 + t23.1 * t489 + t22 * t497;
+    out0[(4, 7)] = t23.0 * t550 + t23.1 * t553 + t22 * t560;
+    out0[(4, 8)] = t23.0 * t622 + t23.1 * t625 + t22 * t632;
+    out0[(4, 9)] = t23.0 * t704 + t23.1 * t707 + t22 * t714;
+    out0[(5, 0)] = t36.1 * t460 - t36.0 * t461;
+    out0[(5, 1)] = t36.0 * t460 + t36.1 * t461;
+    out0[(5, 2)] = t16 * t461 - t457 - (t18 * t20.1 * t196 + t19 * t178) * t240
+        - (t18 * t178 - t19 * t20.1 * t196) * t239;
+    out0[(5, 3)] = -(t457 + t20.1 * t196 * t243 + t178 * t242);
+    out0[(5, 4)] = t98 * t23.0 * t435 + t98 * t23.1 * t439 - t22 * t452
+        - t20.1 * (t177 - t21 * t178) * t237 + t20.0 * t196 * t242 - t20.0 * t170 * t237;
+    out0[(5, 5)] = t98 * t441;
+    out0[(5, 6)] = t490;
+    out0[(5, 7)] = t554;
+    out0[(5, 8)] = t626;
+    out0[(5, 9)] = t708;
+    out0[(6, 0)] = -(t36.1 * t507 + t36.0 * t508);
+    out0[(6, 1)] = t36.1 * t508 - t36.0 * t507;
+    out0[(6, 2)] = t16 * t508 - t504 + (t19 * t23.0 * t197 - t18 * t199) * t240
+        + (t19 * t199 + t18 * t23.0 * t197) * t239;
+    out0[(6, 3)] = t23.0 * t197 * t242 - t504 - t199 * t243;
+    out0[(6, 4)] = t23.0 * t491 + t23.1 * t496 - t22 * t499
+        - t20.1 * (t23.1 * t158 - t23.0 * t198 + t21 * t23.0 * t197) * t237
+        + t20.0 * t23.1 * t197 * t242 + t20.0 * t159 * t237 - t20.1 * t160 * t242;
+    out0[(6, 5)] = t495 - t494 + t158 * t247 - t197 * t249 - t198 * t246;
+    out0[(6, 6)] = t474;
+    out0[(6, 7)] = t532 + t533 + t537 + t538;
+    out0[(6, 8)] = t604 + t605 - t609 + t610;
+    out0[(6, 9)] = t686 + t687 - t691 + t692;
+    out0[(7, 0)] = t36.1 * t570 - t36.0 * t571;
+    out0[(7, 1)] = t36.0 * t570 + t36.1 * t571;
+    out0[(7, 2)] = t16 * t571 - t567 + (t18 * t208 - t19 * t207) * t240
+        - (t19 * t208 + t18 * t207) * t239;
+    out0[(7, 3)] = t208 * t243 - t567 - t207 * t242;
+    out0[(7, 4)] = t23.0 * t555 + t23.1 * t559 + t22 * t562
+        + t20.1 * (t23.1 * t204 + t23.0 * t205 + t21 * t207) * t237 + t20.0 * t206 * t242
+        - t20.0 * (t201 - ((t26.1 * t203 - t26.0 * t202))) * t237
+        + t20.1 * t26.0 * t200 * t242;
+    out0[(7, 5)] = t545 - t558 - t204 * t247 - t26.1 * t200 * t249 - t205 * t246
+        - t141 * t248;
+    out0[(7, 6)] = t541 - t542 + t546 + t547 + t202 * t254 + t200 * t256 - t203 * t253;
+    out0[(7, 7)] = t98 * t521;
+    out0[(7, 8)] = -t597;
+    out0[(7, 9)] = -t679;
+    out0[(8, 0)] = t36.1 * t642 - t36.0 * t643;
+    out0[(8, 1)] = t36.0 * t642 + t36.1 * t643;
+    out0[(8, 2)] = t16 * t643 - t639 + (t18 * t219 + t19 * t218) * t240
+        - (t19 * t219 - t18 * t218) * t239;
+    out0[(8, 3)] = t219 * t243 - t639 + t218 * t242;
+    out0[(8, 4)] = t23.0 * t627 + t23.1 * t631 + t22 * t634
+        - t20.1 * (t23.1 * t213 - t23.0 * t216 + t21 * t218) * t237 - t20.0 * t217 * t242
+        + t20.0 * (t210 + (t26.0 * t211 + t26.1 * t212)) * t237 - t20.1 * t215 * t242;
+    out0[(8, 5)] = t617 - t630 + t213 * t247 - t214 * t249 - t216 * t246
+        + t28.0 * t209 * t248;
+    out0[(8, 6)] = t613 + t614 + t618 + t619 - t211 * t254 + t28.1 * t209 * t256
+        - t212 * t253 - t127 * t255;
+    out0[(8, 7)] = t124 * t262 - t601 - t209 * t264 - t116 * t261;
+    out0[(8, 8)] = t98 * t585;
+    out0[(8, 9)] = t670;
+    out0[(9, 0)] = t36.1 * t724 - t36.0 * t725;
+    out0[(9, 1)] = t36.0 * t724 + t36.1 * t725;
+    out0[(9, 2)] = t16 * t725 - t721 + (t18 * t235 - t19 * t234) * t240
+        - (t19 * t235 + t18 * t234) * t239;
+    out0[(9, 3)] = t235 * t243 - t721 - t234 * t242;
+    out0[(9, 4)] = t23.0 * t709 + t23.1 * t713 + t22 * t716
+        - t20.1 * (t23.1 * t229 - t23.0 * t232 - t21 * t234) * t237 - t20.0 * t233 * t242
+        + t20.0 * (t226 + (t26.0 * t227 + t26.1 * t228)) * t237 - t20.1 * t231 * t242;
+    out0[(9, 5)] = t699 - t712 + t229 * t247 + t230 * t249 - t232 * t246 + t225 * t248;
+    out0[(9, 6)] = t695 + t696 - t700 + t701 - t227 * t254 - t224 * t256 - t228 * t253
+        + t29.0 * t221 * t255;
+    out0[(9, 7)] = t105 * t261 - t683 - t223 * t262 - t29.1 * t221 * t264 + t107 * t263;
+    out0[(9, 8)] = t674 + t675 + t104 * t267 + t221 * t269 - t222 * t266;
+    out0[(9, 9)] = t657;
     out0
 }
 ///  G(q), 10: G = T^T G_f, the gradient of the potential energy.
@@ -4321,6 +4395,8 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t25,
         t26,
         t27,
+        t28,
+        t29,
     ) = {
         let t0 = nalgebra::convert::<f64, T>(0.000287981_f64);
         let t1 = nalgebra::convert::<f64, T>(2.4_f64);
@@ -4351,6 +4427,8 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t25 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
         let t26 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
         let t27 = t13.1 * t13.1;
+        let t28 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t29 = nalgebra::convert::<f64, T>(2.0_f64);
         (
             t0,
             t1,
@@ -4380,11 +4458,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t25,
             t26,
             t27,
+            t28,
+            t29,
         )
     };
     let (
-        t28,
-        t29,
         t30,
         t31,
         t32,
@@ -4411,9 +4489,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t53,
         t54,
         t55,
+        t56,
+        t57,
+        t58,
+        t59,
     ) = {
-        let t28 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t29 = nalgebra::convert::<f64, T>(2.0_f64);
         let t30 = t13.0 * t13.0;
         let t31 = t16.1 * t16.1;
         let t32 = t16.0 * t16.0;
@@ -4440,9 +4520,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t53 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
         let t54 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
         let t55 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.1014_f64);
         (
-            t28,
-            t29,
             t30,
             t31,
             t32,
@@ -4469,13 +4551,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t53,
             t54,
             t55,
+            t56,
+            t57,
+            t58,
+            t59,
         )
     };
     let (
-        t56,
-        t57,
-        t58,
-        t59,
         t60,
         t61,
         t62,
@@ -4500,11 +4582,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t81,
         t82,
         t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
     ) = {
-        let t56 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.1014_f64);
         let t60 = nalgebra::convert::<f64, T>(0.065_f64);
         let t61 = nalgebra::convert::<f64, T>(0.0196034_f64);
         let t62 = nalgebra::convert::<f64, T>(0.0199578_f64);
@@ -4529,11 +4613,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t81 = nalgebra::convert::<f64, T>(0.000226071_f64);
         let t82 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
         let t83 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
         (
-            t56,
-            t57,
-            t58,
-            t59,
             t60,
             t61,
             t62,
@@ -4558,15 +4644,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t81,
             t82,
             t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
         )
     };
     let (
-        t84,
-        t85,
-        t86,
-        t87,
-        t88,
-        t89,
         t90,
         t91,
         t92,
@@ -4589,44 +4675,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t109,
         t110,
         t111,
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
     ) = {
-        let t84 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
         let t93 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t46
-            + t93 * t24.1 * t24.0;
-        let t95 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t96 = t87 * t24.1 + t95 * t24.0;
-        let t97 = t88 * t24.1 - t87 * t24.0;
-        let t98 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t99 = t82 * t24.1 - t98 * t24.0;
-        let t100 = t82 * t24.0 + t83 * t24.1;
-        let t101 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t102 = t101 * t99;
-        let t103 = t73 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t99;
-        let t104 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t105 = t75 + t100;
-        let t106 = t76 + t91 + t94;
-        let t107 = t77 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t102;
-        let t108 = t78 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t91
-            - t94 + t102;
-        let t109 = t79 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t96);
-        let t110 = t80 + t23 * t100 - ((t90 * t24.1 * t24.0 - t86 * t46));
-        let t111 = t81 + t97;
+        let t94 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t46
+            + t94 * t24.1 * t24.0;
+        let t96 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t97 = t88 * t24.1 + t96 * t24.0;
+        let t98 = t89 * t24.1 - t88 * t24.0;
+        let t99 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t100 = t82 * t24.1 - t99 * t24.0;
+        let t101 = t82 * t24.0 + t83 * t24.1;
+        let t102 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t103 = t102 * t100;
+        let t104 = t73 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t100;
+        let t105 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t106 = t75 + t101;
+        let t107 = t76 + t92 + t95;
+        let t108 = t77 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t103;
+        let t109 = t78 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t92
+            - t95 + t103;
+        let t110 = t79 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t97);
+        let t111 = t80 + t23 * t101 - ((t91 * t24.1 * t24.0 - t87 * t46));
+        let t112 = t81 + t98;
+        let t113 = t107 - t108;
+        let t114 = t90 * (t107 + t108);
+        let t115 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t116 = t90 * t43 * t113 - t115 * t22.1 * t22.0 * t110;
+        let t117 = t22.1 * t111 + t22.0 * t112;
+        let t118 = t22.0 * t111 - t22.1 * t112;
+        let t119 = nalgebra::convert::<f64, T>(0.15571_f64);
         (
-            t84,
-            t85,
-            t86,
-            t87,
-            t88,
-            t89,
             t90,
             t91,
             t92,
@@ -4649,17 +4739,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t109,
             t110,
             t111,
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
         )
     };
     let (
-        t112,
-        t113,
-        t114,
-        t115,
-        t116,
-        t117,
-        t118,
-        t119,
         t120,
         t121,
         t122,
@@ -4680,44 +4770,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t137,
         t138,
         t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
     ) = {
-        let t112 = t106 - t107;
-        let t113 = t89 * (t106 + t107);
-        let t114 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t115 = t89 * t43 * t112 - t114 * t22.1 * t22.0 * t109;
-        let t116 = t22.1 * t110 + t22.0 * t111;
-        let t117 = t22.0 * t110 - t22.1 * t111;
-        let t118 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t119 = t22.1 * t103 - t118 * t22.0;
-        let t120 = t67 - t105;
-        let t121 = t68 + (t22.0 * t103 + t104 * t22.1);
-        let t122 = t69 + t113 + t115;
-        let t123 = t70 + t108;
-        let t124 = t71 + t113 - t115;
-        let t125 = t3 + t116;
-        let t126 = t4 + (t22.1 * t22.0 * t112 + t43 * t109);
-        let t127 = t72 - t117;
-        let t128 = t122 - t123;
-        let t129 = t89 * (t122 + t123);
-        let t130 = t89 * t40 * t128 - t114 * t21.1 * t21.0 * t125;
-        let t131 = t21.1 * t126 + t21.0 * t127;
-        let t132 = t21.1 * t127 - t21.0 * t126;
-        let t133 = t21.1 * t119 - t21.0 * t120;
-        let t134 = t21.0 * t119 + t21.1 * t120;
-        let t135 = nalgebra::convert::<f64, T>(0.768_f64) * t121;
-        let t136 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t137 = t136 * t133;
-        let t138 = t133 - nalgebra::convert::<f64, T>(0.423225_f64) - t58;
-        let t139 = t121 - nalgebra::convert::<f64, T>(1.96992_f64) - t59;
+        let t120 = t22.1 * t104 - t119 * t22.0;
+        let t121 = t67 - t106;
+        let t122 = t68 + (t22.0 * t104 + t105 * t22.1);
+        let t123 = t69 + t114 + t116;
+        let t124 = t70 + t109;
+        let t125 = t71 + t114 - t116;
+        let t126 = t3 + t117;
+        let t127 = t4 + (t22.1 * t22.0 * t113 + t43 * t110);
+        let t128 = t72 - t118;
+        let t129 = t123 - t124;
+        let t130 = t90 * (t123 + t124);
+        let t131 = t90 * t40 * t129 - t115 * t21.1 * t21.0 * t126;
+        let t132 = t21.1 * t127 + t21.0 * t128;
+        let t133 = t21.1 * t128 - t21.0 * t127;
+        let t134 = t21.1 * t120 - t21.0 * t121;
+        let t135 = t21.0 * t120 + t21.1 * t121;
+        let t136 = nalgebra::convert::<f64, T>(0.768_f64) * t122;
+        let t137 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t138 = t137 * t134;
+        let t139 = t134 - nalgebra::convert::<f64, T>(0.423225_f64) - t58;
+        let t140 = t122 - nalgebra::convert::<f64, T>(1.96992_f64) - t59;
+        let t141 = t135 - t60;
+        let t142 = t61 + nalgebra::convert::<f64, T>(0.75644928_f64) + t130 + t131
+            - t136;
+        let t143 = t62 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t125
+            - t138;
+        let t144 = t63 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t130 - t131
+            - t136 - t138;
+        let t145 = t132 - nalgebra::convert::<f64, T>(0.1625184_f64) + t20 * t134
+            + t18 * t122 - t64;
+        let t146 = t21.1 * t21.0 * t129 + t40 * t126 + t17 * t135 - t65;
+        let t147 = t20 * t135 - t133 - t66;
+        let t148 = t142 - t143;
+        let t149 = t90 * (t142 + t143);
         (
-            t112,
-            t113,
-            t114,
-            t115,
-            t116,
-            t117,
-            t118,
-            t119,
             t120,
             t121,
             t122,
@@ -4738,19 +4836,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t137,
             t138,
             t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
         )
     };
     let (
-        t140,
-        t141,
-        t142,
-        t143,
-        t144,
-        t145,
-        t146,
-        t147,
-        t148,
-        t149,
         t150,
         t151,
         t152,
@@ -4769,50 +4867,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t165,
         t166,
         t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
     ) = {
-        let t140 = t134 - t60;
-        let t141 = t61 + nalgebra::convert::<f64, T>(0.75644928_f64) + t129 + t130
-            - t135;
-        let t142 = t62 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t124
-            - t137;
-        let t143 = t63 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t129 - t130
-            - t135 - t137;
-        let t144 = t131 - nalgebra::convert::<f64, T>(0.1625184_f64) + t20 * t133
-            + t18 * t121 - t64;
-        let t145 = t21.1 * t21.0 * t128 + t40 * t125 + t17 * t134 - t65;
-        let t146 = t20 * t134 - t132 - t66;
-        let t147 = t141 - t142;
-        let t148 = t89 * (t141 + t142);
-        let t149 = t89 * t36 * t147 - t114 * t19.1 * t19.0 * t144;
-        let t150 = t19.1 * t145 - t19.0 * t146;
-        let t151 = t19.0 * t145 + t19.1 * t146;
-        let t152 = t19.1 * t138 - t19.0 * t139;
-        let t153 = t19.0 * t138 + t19.1 * t139;
-        let t154 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t155 = t154 * t152;
-        let t156 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t157 = t49 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t152;
-        let t158 = t50 + t140;
-        let t159 = t51 + t153;
-        let t160 = t52 + t148 + t149;
-        let t161 = t53 + t156 + t143 + t155;
-        let t162 = t54 + t156 + t148 - t149 + t155;
-        let t163 = t150 - t18 * t140 - t55;
-        let t164 = t56 + t17 * t153 - ((t19.1 * t19.0 * t147 + t36 * t144));
-        let t165 = t57 - t151;
-        let t166 = t160 - t161;
-        let t167 = t89 * (t160 + t161);
+        let t150 = t90 * t36 * t148 - t115 * t19.1 * t19.0 * t145;
+        let t151 = t19.1 * t146 - t19.0 * t147;
+        let t152 = t19.0 * t146 + t19.1 * t147;
+        let t153 = t19.1 * t139 - t19.0 * t140;
+        let t154 = t19.0 * t139 + t19.1 * t140;
+        let t155 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t156 = t155 * t153;
+        let t157 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t158 = t49 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t153;
+        let t159 = t50 + t141;
+        let t160 = t51 + t154;
+        let t161 = t52 + t149 + t150;
+        let t162 = t53 + t157 + t144 + t156;
+        let t163 = t54 + t157 + t149 - t150 + t156;
+        let t164 = t151 - t18 * t141 - t55;
+        let t165 = t56 + t17 * t154 - ((t19.1 * t19.0 * t148 + t36 * t145));
+        let t166 = t57 - t152;
+        let t167 = t161 - t162;
+        let t168 = t90 * (t161 + t162);
+        let t169 = t90 * t33 * t167 - t115 * t16.1 * t16.0 * t164;
+        let t170 = t16.1 * t165 - t16.0 * t166;
+        let t171 = t16.1 * t158 - t16.0 * t159;
+        let t172 = t16.0 * t158 + t16.1 * t159;
+        let t173 = nalgebra::convert::<f64, T>(0.632_f64) * t160;
+        let t174 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t175 = t160 - nalgebra::convert::<f64, T>(3.20108_f64) - t26;
+        let t176 = t47 + t172;
+        let t177 = nalgebra::convert::<f64, T>(0.0508752_f64) + t174 + t168 + t169
+            - t173;
+        let t178 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t163;
+        let t179 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t174 + t168
+            - t169 - t173;
         (
-            t140,
-            t141,
-            t142,
-            t143,
-            t144,
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
             t150,
             t151,
             t152,
@@ -4831,21 +4931,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t165,
             t166,
             t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
         )
     };
     let (
-        t168,
-        t169,
-        t170,
-        t171,
-        t172,
-        t173,
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
         t180,
         t181,
         t182,
@@ -4862,50 +4962,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t193,
         t194,
         t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
     ) = {
-        let t168 = t89 * t33 * t166 - t114 * t16.1 * t16.0 * t163;
-        let t169 = t16.1 * t164 - t16.0 * t165;
-        let t170 = t16.1 * t157 - t16.0 * t158;
-        let t171 = t16.0 * t157 + t16.1 * t158;
-        let t172 = nalgebra::convert::<f64, T>(0.632_f64) * t159;
-        let t173 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t174 = t159 - nalgebra::convert::<f64, T>(3.20108_f64) - t26;
-        let t175 = t47 + t171;
-        let t176 = nalgebra::convert::<f64, T>(0.0508752_f64) + t173 + t167 + t168
-            - t172;
-        let t177 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t162;
-        let t178 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t173 + t167
-            - t168 - t172;
-        let t179 = nalgebra::convert::<f64, T>(0.00298574_f64) + t15 * t170 - t169;
-        let t180 = t0 + t16.1 * t16.0 * t166 + t33 * t163;
-        let t181 = t48 + t15 * t171 - ((t16.0 * t164 + t16.1 * t165));
-        let t182 = t13.1 * t170 - t13.0 * t174;
-        let t183 = t175 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t184 = t11 * t182;
-        let t185 = t12 * t183;
-        let t186 = t13.1 * t174 + t13.0 * t170;
-        let t187 = t16.1 * t158 + t16.0 * t157;
-        let t188 = t19.1 * t139 + t19.0 * t138;
-        let t189 = t143 + t17 * t152;
-        let t190 = t13.1 * t16.1 * t188 + t13.0 * t152;
-        let t191 = t21.1 * t120 + t21.0 * t119;
-        let t192 = t17 * t133;
-        let t193 = t131 + t37 * t133;
-        let t194 = t192 - t124;
-        let t195 = t19.1 * t193 + t19.0 * t194;
+        let t180 = nalgebra::convert::<f64, T>(0.00298574_f64) + t15 * t171 - t170;
+        let t181 = t13.1 * t171 - t13.0 * t175;
+        let t182 = t176 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t183 = t11 * t181;
+        let t184 = t12 * t182;
+        let t185 = t183 - t184;
+        let t186 = t13.1 * t175 + t13.0 * t171;
+        let t187 = t16.1 * t159 + t16.0 * t158;
+        let t188 = t11 * t171 - t12 * t13.1 * t187;
+        let t189 = t19.1 * t140 + t19.0 * t139;
+        let t190 = t144 + t17 * t153;
+        let t191 = t13.1 * t16.1 * t189 + t13.0 * t153;
+        let t192 = t12 * t191 + t11 * t16.0 * t189;
+        let t193 = t21.1 * t121 + t21.0 * t120;
+        let t194 = t17 * t134;
+        let t195 = t132 + t37 * t134;
+        let t196 = t194 - t125;
+        let t197 = t19.1 * t195 + t19.0 * t196;
+        let t198 = t133 - t20 * t193 - t17 * t19.0 * t193;
+        let t199 = t16.1 * t19.1 * t193 + t16.0 * t134;
+        let t200 = t16.1 * t134 - t16.0 * t19.1 * t193;
+        let t201 = t13.0 * t19.0 * t193 - t13.1 * t199;
+        let t202 = t12 * t201 + t11 * t200;
+        let t203 = t119 * t22.1 + t22.0 * t104;
+        let t204 = t17 * t21.0 * t203;
+        let t205 = t21.1 * t117 - t21.0 * t109 + t37 * t21.0 * t203;
+        let t206 = t118 - t204;
+        let t207 = t19.1 * t205 - t19.0 * t206;
+        let t208 = t19.1 * t21.1 * t203 + t19.0 * t120;
+        let t209 = t19.1 * t120 - t19.0 * t21.1 * t203;
         (
-            t168,
-            t169,
-            t170,
-            t171,
-            t172,
-            t173,
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
             t180,
             t181,
             t182,
@@ -4922,68 +5024,6 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t193,
             t194,
             t195,
-        )
-    };
-    let (
-        t196,
-        t197,
-        t198,
-        t199,
-        t200,
-        t201,
-        t202,
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
-        t209,
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
-        t216,
-        t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
-    ) = {
-        let t196 = t132 - t20 * t191 - t17 * t19.0 * t191;
-        let t197 = t16.1 * t19.1 * t191 + t16.0 * t133;
-        let t198 = t16.1 * t133 - t16.0 * t19.1 * t191;
-        let t199 = t13.0 * t19.0 * t191 - t13.1 * t197;
-        let t200 = t118 * t22.1 + t22.0 * t103;
-        let t201 = t17 * t21.0 * t200;
-        let t202 = t21.1 * t116 - t21.0 * t108 + t37 * t21.0 * t200;
-        let t203 = t117 - t201;
-        let t204 = t19.1 * t202 - t19.0 * t203;
-        let t205 = t19.1 * t21.1 * t200 + t19.0 * t119;
-        let t206 = t19.1 * t119 - t19.0 * t21.1 * t200;
-        let t207 = t21.0 * t116 + t21.1 * t108 - (t18 * t119 + t20 * t21.1 * t200)
-            + t17 * t206;
-        let t208 = t16.0 * t21.0 * t200 - t16.1 * t205;
-        let t209 = t16.0 * t205 + t16.1 * t21.0 * t200;
-        let t210 = t13.1 * t208 - t13.0 * t206;
-        let t211 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t212 = t98 * t24.1 + t211 * t24.0;
-        let t213 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t214 = t85 + t23 * t99;
-        let t215 = t22.1 * t96 + t22.0 * t214;
-        let t216 = t21.0 * t99 - t21.1 * t22.1 * t212;
-        let t217 = t21.0 * t22.1 * t212 + t21.1 * t99;
-        let t218 = t17 * t217;
-        let t219 = t21.0 * t97 - t21.1 * t215 + t37 * t217;
-        let t220 = t22.1 * t214 - t22.0 * t96 - t218;
-        let t221 = t19.1 * t219 - t19.0 * t220;
-        let t222 = t19.1 * t216 + t19.0 * t22.0 * t212;
-        let t223 = t19.0 * t216 - t19.1 * t22.0 * t212;
-        (
             t196,
             t197,
             t198,
@@ -4998,23 +5038,23 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t207,
             t208,
             t209,
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
-            t216,
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
         )
     };
     let (
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
         t224,
         t225,
         t226,
@@ -5031,50 +5071,54 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t237,
         t238,
         t239,
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
-        t245,
-        t246,
-        t247,
-        t248,
-        t249,
-        t250,
-        t251,
     ) = {
-        let t224 = t18 * t22.0 * t212 + t20 * t216 - (t21.0 * t215 + t21.1 * t97)
-            + t17 * t223;
-        let t225 = t16.1 * t222 + t16.0 * t217;
-        let t226 = t16.0 * t222 - t16.1 * t217;
-        let t227 = t13.1 * t225 - t13.0 * t223;
-        let t228 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t229 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t230 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t231 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t232 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t233 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t234 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t235 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t236 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t237 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t238 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t239 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t240 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t241 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t242 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t243 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t10.0
-            + t8 * nu[2] * t10.1;
-        let t244 = nu[1] + nu[2];
-        let t245 = t7 * nu[2] * t10.1 - t8 * nu[2] * t10.0;
-        let t246 = nu[3] * t16.1;
-        let t247 = t9 * nu[1] * t11;
-        let t248 = nu[3] * t16.0 - t13.0 * t16.1 * t244;
-        let t249 = t13.0 * t16.0 * t244;
-        let t250 = t246 + t249;
-        let t251 = nu[4] + t13.1 * t244;
+        let t210 = t21.0 * t117 + t21.1 * t109 - (t18 * t120 + t20 * t21.1 * t203)
+            + t17 * t209;
+        let t211 = t16.0 * t21.0 * t203 - t16.1 * t208;
+        let t212 = t16.0 * t208 + t16.1 * t21.0 * t203;
+        let t213 = t13.1 * t211 - t13.0 * t209;
+        let t214 = t12 * t213 - t11 * t212;
+        let t215 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t216 = t99 * t24.1 + t215 * t24.0;
+        let t217 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t218 = t86 + t23 * t100;
+        let t219 = t22.1 * t97 + t22.0 * t218;
+        let t220 = t21.0 * t100 - t21.1 * t22.1 * t216;
+        let t221 = t21.0 * t22.1 * t216 + t21.1 * t100;
+        let t222 = t17 * t221;
+        let t223 = t21.0 * t98 - t21.1 * t219 + t37 * t221;
+        let t224 = t22.1 * t218 - t22.0 * t97 - t222;
+        let t225 = t19.1 * t223 - t19.0 * t224;
+        let t226 = t19.1 * t220 + t19.0 * t22.0 * t216;
+        let t227 = t19.0 * t220 - t19.1 * t22.0 * t216;
+        let t228 = t18 * t22.0 * t216 + t20 * t220 - (t21.0 * t219 + t21.1 * t98)
+            + t17 * t227;
+        let t229 = t16.1 * t226 + t16.0 * t221;
+        let t230 = t16.0 * t226 - t16.1 * t221;
+        let t231 = t13.1 * t229 - t13.0 * t227;
+        let t232 = t12 * t231 + t11 * t230;
+        let t233 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t234 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t235 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t236 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t237 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t238 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t239 = nalgebra::convert::<f64, T>(0.0722_f64);
         (
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
             t224,
             t225,
             t226,
@@ -5091,21 +5135,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t237,
             t238,
             t239,
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
-            t246,
-            t247,
-            t248,
-            t249,
-            t250,
-            t251,
         )
     };
     let (
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+        t248,
+        t249,
+        t250,
+        t251,
         t252,
         t253,
         t254,
@@ -5124,46 +5168,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t267,
         t268,
         t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
     ) = {
-        let t252 = t17 * t251;
-        let t253 = t19.1 * t248 - t19.0 * t251;
-        let t254 = t19.1 * t251 + t19.0 * t248;
-        let t255 = nu[5] + t246 + t249;
-        let t256 = t21.1 * t255;
-        let t257 = t21.1 * t253 + t21.0 * t255;
-        let t258 = t21.0 * t253;
-        let t259 = t256 - t258;
-        let t260 = nu[6] + t254;
-        let t261 = t22.1 * t260;
-        let t262 = t22.1 * t257 - t22.0 * t260;
-        let t263 = t22.0 * t257;
-        let t264 = t261 + t263;
-        let t265 = nu[7] + t256 - t258;
-        let t266 = t24.1 * t262 - t24.0 * t265;
-        let t267 = t24.1 * t265 + t24.0 * t262;
-        let t268 = nu[8] - t261 - t263;
-        let t269 = nalgebra::convert::<f64, T>(0.1365_f64) * t244;
-        let t270 = (t47 * t13.1 * t244 - t26 * nu[3]);
-        let t271 = t52 * t248;
-        let t272 = t55 * t250;
-        let t273 = t56 * t251;
-        let t274 = (t50 * t251 + t228 * t250);
-        let t275 = t61 * t253;
-        let t276 = t64 * t254;
-        let t277 = t65 * t255;
-        let t278 = (t59 * t255 + t231 * t254);
-        let t279 = (t58 * t254 + t233 * t253);
+        let t240 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t241 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t242 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t243 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t244 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t245 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t246 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t247 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t248 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t249 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t10.0
+            + t8 * nu[2] * t10.1;
+        let t250 = nu[1] + nu[2];
+        let t251 = t7 * nu[2] * t10.1 - t8 * nu[2] * t10.0;
+        let t252 = t0 * nu[3];
+        let t253 = nu[3] * t16.1;
+        let t254 = t9 * nu[1] * t11;
+        let t255 = nu[3] * t16.0 - t13.0 * t16.1 * t250;
+        let t256 = t13.0 * t16.0 * t250;
+        let t257 = t253 + t256;
+        let t258 = nu[4] + t13.1 * t250;
+        let t259 = t17 * t258;
+        let t260 = t19.1 * t255 - t19.0 * t258;
+        let t261 = t19.1 * t258 + t19.0 * t255;
+        let t262 = nu[5] + t253 + t256;
+        let t263 = t21.1 * t262;
+        let t264 = t21.1 * t260 + t21.0 * t262;
+        let t265 = t21.0 * t260;
+        let t266 = t263 - t265;
+        let t267 = nu[6] + t261;
+        let t268 = t22.1 * t267;
+        let t269 = t22.1 * t264 - t22.0 * t267;
         (
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+            t248,
+            t249,
+            t250,
+            t251,
             t252,
             t253,
             t254,
@@ -5182,19 +5231,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t267,
             t268,
             t269,
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
         )
     };
     let (
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
         t280,
         t281,
         t282,
@@ -5215,50 +5264,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t297,
         t298,
         t299,
-        t300,
-        t301,
-        t302,
-        t303,
-        t304,
-        t305,
-        t306,
-        t307,
     ) = {
-        let t280 = t69 * t257;
-        let t281 = t3 * t259;
-        let t282 = t4 * t260;
-        let t283 = (t67 * t260 + t235 * t259);
-        let t284 = t76 * t262;
-        let t285 = t79 * t264;
-        let t286 = t80 * t265;
-        let t287 = (t74 * t265 + t236 * t264);
-        let t288 = t239 * t267;
-        let t289 = t211 * t268;
-        let t290 = (t83 * t268 + t288);
-        let t291 = (t82 * t267 + t98 * t266);
-        let t292 = nu[1]
-            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t184 - t185 - t25);
-        let t293 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t24.1
-            * t24.0;
-        let t294 = t92 * nu[8] * t45;
-        let t295 = t93 * nu[8] * t44;
-        let t296 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64) * nu[8] * t24.0
-            - t95 * nu[8] * t24.1;
-        let t297 = t87 * nu[8] * t24.1 + t95 * nu[8] * t24.0;
-        let t298 = t211 * nu[8] * t24.0;
-        let t299 = t82 * nu[8] * t24.1;
-        let t300 = t98 * nu[8] * t24.0;
-        let t301 = t98 * nu[8] * t24.1;
-        let t302 = t298 + t301;
-        let t303 = t299 - t300;
-        let t304 = (t295 - t293 - t294);
-        let t305 = (t90 * nu[8] * t44
-            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t45
-            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t24.1
-                * t24.0);
-        let t306 = t297;
-        let t307 = t101 * t302;
+        let t270 = t22.0 * t264;
+        let t271 = t268 + t270;
+        let t272 = nu[7] + t263 - t265;
+        let t273 = t24.1 * t269 - t24.0 * t272;
+        let t274 = t24.1 * t272 + t24.0 * t269;
+        let t275 = nu[8] - t268 - t270;
+        let t276 = t25 * nu[1];
+        let t277 = nalgebra::convert::<f64, T>(0.1365_f64) * t250;
+        let t278 = nalgebra::convert::<f64, T>(0.0508752_f64) * t13.0 * t250;
+        let t279 = t28 * t13.1 * t250;
+        let t280 = (t47 * t13.1 * t250 - t26 * nu[3]);
+        let t281 = t52 * t255;
+        let t282 = t55 * t257;
+        let t283 = t56 * t258;
+        let t284 = (t50 * t258 + t233 * t257);
+        let t285 = t61 * t260;
+        let t286 = t64 * t261;
+        let t287 = t65 * t262;
+        let t288 = (t59 * t262 + t236 * t261);
+        let t289 = (t58 * t261 + t238 * t260);
+        let t290 = t69 * t264;
+        let t291 = t3 * t266;
+        let t292 = t4 * t267;
+        let t293 = (t67 * t267 + t240 * t266);
+        let t294 = t76 * t269;
+        let t295 = t79 * t271;
+        let t296 = t80 * t272;
+        let t297 = (t74 * t272 + t241 * t271);
+        let t298 = t88 * t275;
+        let t299 = t244 * t274;
         (
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
             t280,
             t281,
             t282,
@@ -5279,17 +5326,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t297,
             t298,
             t299,
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
-            t305,
-            t306,
-            t307,
         )
     };
     let (
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
+        t305,
+        t306,
+        t307,
         t308,
         t309,
         t310,
@@ -5312,44 +5359,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t327,
         t328,
         t329,
-        t330,
-        t331,
-        t332,
-        t333,
-        t334,
-        t335,
     ) = {
-        let t308 = t304 + t307;
-        let t309 = t23 * t303;
-        let t310 = t309 - t305;
-        let t311 = t295 - t293 - t294 + nalgebra::convert::<f64, T>(0.176_f64) * t302;
-        let t312 = t89 * (t295 - t293 - t294 - t307);
-        let t313 = t114 * nu[7] * t22.1 * t22.0 * t112;
-        let t314 = t89 * t43 * t311;
-        let t315 = t29 * nu[7] * t42 * t109;
-        let t316 = t114 * nu[7] * t41 * t109;
-        let t317 = t114 * t22.1 * t22.0 * t296;
-        let t318 = nu[7] * t22.1 * t110;
-        let t319 = t22.0 * t310;
-        let t320 = nu[7] * t22.0 * t111;
-        let t321 = t22.1 * t297;
-        let t322 = t22.1 * t310 - nu[7] * t22.0 * t110 + nu[7] * t22.1 * t111
-            - t22.0 * t297;
-        let t323 = t318 + t319 + t320 + t321;
-        let t324 = nu[7] * t22.0 * t103;
-        let t325 = t22.1 * t302;
-        let t326 = t118 * nu[7] * t22.1;
-        let t327 = t324 + t325 + t326;
-        let t328 = nu[7] * t22.1 * t103 - t22.0 * t302 - t118 * nu[7] * t22.0;
-        let t329 = (t314 - t313 + t315 - t316 - t317);
-        let t330 = t312 - t329;
-        let t331 = nu[7] * t41 * t112 - nu[7] * t42 * t112 + t22.1 * t22.0 * t311
-            - t240 * nu[7] * t22.1 * t22.0 * t109 + t43 * t296;
-        let t332 = t323;
-        let t333 = t312 - t313 + t314 + t315 - t316 - t317 + t308;
-        let t334 = t89 * (t312 - t304 - t307 - t313 + t314 + t315 - t316 - t317);
-        let t335 = t114 * nu[6] * t21.1 * t21.0 * t128;
+        let t300 = t215 * t275;
+        let t301 = (t83 * t275 + t299);
+        let t302 = (t82 * t274 + t99 * t273);
+        let t303 = nu[1]
+            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t185 - t25);
+        let t304 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t24.1
+            * t24.0;
+        let t305 = t93 * nu[8] * t45;
+        let t306 = t94 * nu[8] * t44;
+        let t307 = t246 * nu[8] * t24.0 - t96 * nu[8] * t24.1;
+        let t308 = t88 * nu[8] * t24.1 + t96 * nu[8] * t24.0;
+        let t309 = t215 * nu[8] * t24.0;
+        let t310 = t82 * nu[8] * t24.1;
+        let t311 = t99 * nu[8] * t24.0;
+        let t312 = t99 * nu[8] * t24.1;
+        let t313 = t309 + t312;
+        let t314 = t310 - t311;
+        let t315 = (t306 - t304 - t305);
+        let t316 = (t91 * nu[8] * t44
+            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t45
+            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t24.1
+                * t24.0);
+        let t317 = t308;
+        let t318 = t102 * t313;
+        let t319 = t315 + t318;
+        let t320 = t23 * t314;
+        let t321 = t320 - t316;
+        let t322 = t306 - t304 - t305 + nalgebra::convert::<f64, T>(0.176_f64) * t313;
+        let t323 = t90 * (t306 - t304 - t305 - t318);
+        let t324 = t115 * nu[7] * t22.1 * t22.0 * t113;
+        let t325 = t90 * t43 * t322;
+        let t326 = t29 * nu[7] * t42 * t110;
+        let t327 = t115 * nu[7] * t41 * t110;
+        let t328 = t115 * t22.1 * t22.0 * t307;
+        let t329 = t22.1 * t321 - nu[7] * t22.0 * t111 + nu[7] * t22.1 * t112
+            - t22.0 * t308;
         (
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
+            t306,
+            t307,
             t308,
             t309,
             t310,
@@ -5372,15 +5427,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t327,
             t328,
             t329,
-            t330,
-            t331,
-            t332,
-            t333,
-            t334,
-            t335,
         )
     };
     let (
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+        t335,
         t336,
         t337,
         t338,
@@ -5405,41 +5460,47 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t357,
         t358,
         t359,
-        t360,
-        t361,
-        t362,
-        t363,
     ) = {
-        let t336 = t89 * t40 * t333;
-        let t337 = t29 * nu[6] * t39 * t125;
-        let t338 = t114 * nu[6] * t38 * t125;
-        let t339 = t114 * t21.1 * t21.0 * t322;
-        let t340 = nu[6] * t39 * t128;
-        let t341 = nu[6] * t38 * t128;
-        let t342 = t21.1 * t21.0 * t333;
-        let t343 = t240 * nu[6] * t21.1 * t21.0 * t125;
-        let t344 = t40 * t322;
-        let t345 = nu[6] * t21.0 * t126;
-        let t346 = t21.1 * t331;
-        let t347 = nu[6] * t21.1 * t126;
-        let t348 = t21.0 * t331;
-        let t349 = nu[6] * t21.0 * t127;
-        let t350 = t21.1 * t323;
-        let t351 = nu[6] * t21.1 * t127;
-        let t352 = t21.0 * t323;
-        let t353 = nu[6] * t21.0 * t119;
-        let t354 = t21.1 * t327;
-        let t355 = nu[6] * t21.1 * t120;
-        let t356 = t21.0 * t303;
-        let t357 = t356 - t353 - t354 - t355;
-        let t358 = nu[6] * t21.1 * t119 - t21.0 * t327 - nu[6] * t21.0 * t120
-            - t21.1 * t303;
-        let t359 = (t336 - t335 + t337 - t338 - t339);
-        let t360 = (t347 + t348 + t349 + t350);
-        let t361 = nalgebra::convert::<f64, T>(0.768_f64) * t328;
-        let t362 = t136 * t357;
-        let t363 = t20 * t357 - ((t345 - t346 - t351 + t352)) + t17 * t328;
+        let t330 = nu[7] * t22.1 * t111 + t22.0 * t321 + nu[7] * t22.0 * t112
+            + t22.1 * t308;
+        let t331 = nu[7] * t22.0 * t104;
+        let t332 = t22.1 * t313;
+        let t333 = t119 * nu[7] * t22.1;
+        let t334 = t331 + t332 + t333;
+        let t335 = nu[7] * t22.1 * t104 - t22.0 * t313 - t119 * nu[7] * t22.0;
+        let t336 = (t325 - t324 + t326 - t327 - t328);
+        let t337 = t323 - t336;
+        let t338 = nu[7] * t41 * t113 - nu[7] * t42 * t113 + t22.1 * t22.0 * t322
+            - t245 * nu[7] * t22.1 * t22.0 * t110 + t43 * t307;
+        let t339 = t338;
+        let t340 = t330;
+        let t341 = t335;
+        let t342 = t323 - t324 + t325 + t326 - t327 - t328 + t319;
+        let t343 = t90 * (t323 - t315 - t318 - t324 + t325 + t326 - t327 - t328);
+        let t344 = t115 * nu[6] * t21.1 * t21.0 * t129;
+        let t345 = t90 * t40 * t342;
+        let t346 = t29 * nu[6] * t39 * t126;
+        let t347 = t115 * nu[6] * t38 * t126;
+        let t348 = t115 * t21.1 * t21.0 * t329;
+        let t349 = nu[6] * t39 * t129;
+        let t350 = nu[6] * t38 * t129;
+        let t351 = t21.1 * t21.0 * t342;
+        let t352 = t245 * nu[6] * t21.1 * t21.0 * t126;
+        let t353 = t40 * t329;
+        let t354 = nu[6] * t21.0 * t120;
+        let t355 = t21.1 * t334;
+        let t356 = nu[6] * t21.1 * t121;
+        let t357 = t21.0 * t314;
+        let t358 = t357 - t354 - t355 - t356;
+        let t359 = nu[6] * t21.1 * t120 - t21.0 * t334 - nu[6] * t21.0 * t121
+            - t21.1 * t314;
         (
+            t330,
+            t331,
+            t332,
+            t333,
+            t334,
+            t335,
             t336,
             t337,
             t338,
@@ -5464,13 +5525,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t357,
             t358,
             t359,
-            t360,
-            t361,
-            t362,
-            t363,
         )
     };
     let (
+        t360,
+        t361,
+        t362,
+        t363,
         t364,
         t365,
         t366,
@@ -5497,43 +5558,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t387,
         t388,
         t389,
-        t390,
-        t391,
     ) = {
-        let t364 = t17 * t358;
-        let t365 = t341 - t340 + t342 - t343 + t344 + t364;
-        let t366 = t20 * t358;
-        let t367 = t360 + t366;
-        let t368 = t334 - t335 + t336 + t337 - t338 - t339 - t361
-            - ((t312 - t329 - t362));
-        let t369 = t89
-            * (t312 - t329 + t334 - t335 + t336 + t337 - t338 - t339 - t361 - t362);
-        let t370 = t114 * nu[5] * t19.1 * t19.0 * t147;
-        let t371 = t89 * t36 * t368;
-        let t372 = t29 * nu[5] * t35 * t144;
-        let t373 = t114 * nu[5] * t34 * t144;
-        let t374 = t114 * t19.1 * t19.0 * t363;
-        let t375 = nu[5] * t19.0 * t145;
-        let t376 = t19.1 * t365;
-        let t377 = nu[5] * t19.1 * t146;
-        let t378 = t19.0 * t367;
-        let t379 = t376 - t375 - t377 - t378;
-        let t380 = nu[5] * t19.1 * t145 + t19.0 * t365 - nu[5] * t19.0 * t146
-            + t19.1 * t367;
-        let t381 = nu[5] * t19.0 * t138;
-        let t382 = t19.1 * t357;
-        let t383 = nu[5] * t19.1 * t139;
-        let t384 = t19.0 * t328;
-        let t385 = t382 - t381 - t383 - t384;
-        let t386 = nu[5] * t19.1 * t138 + t19.0 * t357 - nu[5] * t19.0 * t139
-            + t19.1 * t328;
-        let t387 = (t371 - t370 + t372 - t373 - t374);
-        let t388 = (nu[5] * t34 * t147 - nu[5] * t35 * t147 + t19.1 * t19.0 * t368
-            - t240 * nu[5] * t19.1 * t19.0 * t144 + t36 * t363);
-        let t389 = t380;
-        let t390 = t154 * t385;
-        let t391 = t369 - t387 + t390;
+        let t360 = (t345 - t344 + t346 - t347 - t348);
+        let t361 = (nu[6] * t21.1 * t127 + t21.0 * t338 + nu[6] * t21.0 * t128
+            + t21.1 * t330);
+        let t362 = nalgebra::convert::<f64, T>(0.768_f64) * t335;
+        let t363 = t137 * t358;
+        let t364 = t20 * t358
+            - ((nu[6] * t21.0 * t127 - t21.1 * t338 - nu[6] * t21.1 * t128
+                + t21.0 * t330)) + t17 * t335;
+        let t365 = t17 * t359;
+        let t366 = t350 - t349 + t351 - t352 + t353 + t365;
+        let t367 = t20 * t359;
+        let t368 = t361 + t367;
+        let t369 = t343 - t344 + t345 + t346 - t347 - t348 - t362
+            - ((t323 - t336 - t363));
+        let t370 = t90
+            * (t323 - t336 + t343 - t344 + t345 + t346 - t347 - t348 - t362 - t363);
+        let t371 = t115 * nu[5] * t19.1 * t19.0 * t148;
+        let t372 = t90 * t36 * t369;
+        let t373 = t29 * nu[5] * t35 * t145;
+        let t374 = t115 * nu[5] * t34 * t145;
+        let t375 = t115 * t19.1 * t19.0 * t364;
+        let t376 = nu[5] * t19.1 * t146 + t19.0 * t366 - nu[5] * t19.0 * t147
+            + t19.1 * t368;
+        let t377 = nu[5] * t19.0 * t139;
+        let t378 = t19.1 * t358;
+        let t379 = nu[5] * t19.1 * t140;
+        let t380 = t19.0 * t335;
+        let t381 = t378 - t377 - t379 - t380;
+        let t382 = nu[5] * t19.1 * t139 + t19.0 * t358 - nu[5] * t19.0 * t140
+            + t19.1 * t335;
+        let t383 = (t372 - t371 + t373 - t374 - t375);
+        let t384 = (nu[5] * t34 * t148 - nu[5] * t35 * t148 + t19.1 * t19.0 * t369
+            - t245 * nu[5] * t19.1 * t19.0 * t145 + t36 * t364);
+        let t385 = t376;
+        let t386 = t382;
+        let t387 = t155 * t381;
+        let t388 = t370 - t383 + t387;
+        let t389 = t19.1 * t366 - nu[5] * t19.0 * t146 - nu[5] * t19.1 * t147
+            - t19.0 * t368 - t18 * t359;
         (
+            t360,
+            t361,
+            t362,
+            t363,
             t364,
             t365,
             t366,
@@ -5560,11 +5629,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t387,
             t388,
             t389,
-            t390,
-            t391,
         )
     };
     let (
+        t390,
+        t391,
         t392,
         t393,
         t394,
@@ -5594,38 +5663,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t418,
         t419,
     ) = {
-        let t392 = t376 - t375 - t377 - t378 - t18 * t358;
-        let t393 = t17 * t386;
-        let t394 = t393 - t388;
-        let t395 = t369 - t370 + t371 + t372 - t373 - t374
-            - ((t334 - t359 - t361 - t362 + t390));
-        let t396 = t89
-            * (t334 - t359 - t361 - t362 + t369 - t370 + t371 + t372 - t373 - t374
-                + t390);
-        let t397 = t114 * nu[4] * t16.1 * t16.0 * t166;
-        let t398 = t89 * t33 * t395;
-        let t399 = t29 * nu[4] * t32 * t163;
-        let t400 = t114 * nu[4] * t31 * t163;
-        let t401 = t114 * t16.1 * t16.0 * t392;
-        let t402 = nu[4] * t32 * t166;
-        let t403 = nu[4] * t31 * t166;
-        let t404 = t16.1 * t16.0 * t395;
-        let t405 = t240 * nu[4] * t16.1 * t16.0 * t163;
-        let t406 = t33 * t392;
-        let t407 = nu[4] * t16.0 * t164;
-        let t408 = t16.1 * t394;
-        let t409 = nu[4] * t16.1 * t164;
-        let t410 = t16.0 * t394;
-        let t411 = nu[4] * t16.0 * t165;
-        let t412 = t16.1 * t380;
-        let t413 = nu[4] * t16.1 * t165;
-        let t414 = t16.0 * t380;
-        let t415 = nu[4] * t16.0 * t157;
-        let t416 = t16.1 * t385;
-        let t417 = nu[4] * t16.1 * t158;
-        let t418 = t16.0 * t358;
-        let t419 = t416 - t415 - t417 - t418;
+        let t390 = t17 * t382;
+        let t391 = t390 - t384;
+        let t392 = t370 - t371 + t372 + t373 - t374 - t375
+            - ((t343 - t360 - t362 - t363 + t387));
+        let t393 = t90
+            * (t343 - t360 - t362 - t363 + t370 - t371 + t372 + t373 - t374 - t375
+                + t387);
+        let t394 = t115 * nu[4] * t16.1 * t16.0 * t167;
+        let t395 = t90 * t33 * t392;
+        let t396 = t29 * nu[4] * t32 * t164;
+        let t397 = t115 * nu[4] * t31 * t164;
+        let t398 = t115 * t16.1 * t16.0 * t389;
+        let t399 = nu[4] * t32 * t167;
+        let t400 = nu[4] * t31 * t167;
+        let t401 = t16.1 * t16.0 * t392;
+        let t402 = t245 * nu[4] * t16.1 * t16.0 * t164;
+        let t403 = t33 * t389;
+        let t404 = nu[4] * t16.0 * t158;
+        let t405 = t16.1 * t381;
+        let t406 = nu[4] * t16.1 * t159;
+        let t407 = t16.0 * t359;
+        let t408 = t405 - t404 - t406 - t407;
+        let t409 = nu[4] * t16.1 * t158 + t16.0 * t381 - nu[4] * t16.0 * t159
+            + t16.1 * t359;
+        let t410 = (nu[4] * t16.1 * t165 + t16.0 * t391 - nu[4] * t16.0 * t166
+            - t16.1 * t376);
+        let t411 = nalgebra::convert::<f64, T>(0.632_f64) * t382;
+        let t412 = t15 * t409;
+        let t413 = t90
+            * (t370 - t383 + t387 + t393 - t394 + t395 + t396 - t397 - t398 - t411);
+        let t414 = nu[3] * t13.0 * t171;
+        let t415 = t13.1 * t408;
+        let t416 = nu[3] * t13.1 * t175;
+        let t417 = t13.0 * t382;
+        let t418 = t415 - t414 - t416 - t417;
+        let t419 = (t90 * (t27 - t30)
+            * (t393 - t394 + t395 + t396 - t397 - t398 - t411 - t388)
+            - t115 * nu[3] * t13.1 * t13.0 * (t177 - t178) + t29 * nu[3] * t30 * t180
+            - t115 * nu[3] * t27 * t180
+            - t115 * t13.1 * t13.0
+                * (t15 * t408
+                    - ((t16.1 * t391 - nu[4] * t16.0 * t165 - nu[4] * t16.1 * t166
+                        + t16.0 * t376))));
         (
+            t390,
+            t391,
             t392,
             t393,
             t394,
@@ -5685,46 +5768,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t445,
         t446,
         t447,
+        t448,
+        t449,
     ) = {
-        let t420 = nu[4] * t16.1 * t157 + t16.0 * t385 - nu[4] * t16.0 * t158
-            + t16.1 * t358;
-        let t421 = (t409 + t410 - t411 - t412);
-        let t422 = nalgebra::convert::<f64, T>(0.632_f64) * t386;
-        let t423 = t15 * t420;
-        let t424 = t89
-            * (t369 - t387 + t390 + t396 - t397 + t398 + t399 - t400 - t401 - t422);
-        let t425 = nu[3] * t13.0 * t170;
-        let t426 = t13.1 * t419;
-        let t427 = nu[3] * t13.1 * t174;
-        let t428 = t13.0 * t386;
-        let t429 = t426 - t425 - t427 - t428;
-        let t430 = (t89 * (t27 - t30)
-            * (t396 - t397 + t398 + t399 - t400 - t401 - t422 - t391)
-            - t114 * nu[3] * t13.1 * t13.0 * (t176 - t177) + t29 * nu[3] * t30 * t179
-            - t114 * nu[3] * t27 * t179
-            - t114 * t13.1 * t13.0 * (t15 * t419 - ((t408 - t407 - t413 + t414))));
-        let t431 = (nu[3] * t13.1 * t180 + t13.0 * (t403 - t402 + t404 - t405 + t406)
-            - nu[3] * t13.0 * t181 + t13.1 * (t423 - t421));
-        let t432 = t11 * t429 - t182 * t243 - t183 * t245 - t12 * t420;
-        let t433 = (t182 * t245 + t12 * t429 - t183 * t243 + t11 * t420);
-        let t434 = t89 * (t424 - t430);
-        let t435 = t13.1 * t174 * t244 + (t13.0 * t170 * t244 + t13.1 * t174 * t244)
-            + t13.0 * t170 * t244;
-        let t436 = t241 * t13.1 * t391;
-        let t437 = t138 * t253 - t139 * t254 - ((t139 * t254 - t138 * t253));
-        let t438 = t89 * (t334 - t359 - t361 - t362);
-        let t439 = t120 * t259 + t119 * t257 + (t119 * t257 + t120 * t259);
-        let t440 = t242 * t439;
-        let t441 = t103 * t262 - t104 * t264 - ((t118 * t264 - t103 * t262));
-        let t442 = t89 * t21.1 * t308;
-        let t443 = t21.1 * t308;
-        let t444 = t92 * t267
-            - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t266
-            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t268;
-        let t445 = t288 - t290 - t98 * t268;
-        let t446 = t82 * t266 - t83 * t267 - ((t98 * t267 - t211 * t266));
-        let t447 = nu[3] * t13.0 * t174 - t13.1 * t386 - nu[3] * t13.1 * t170
-            - t13.0 * t419;
+        let t420 = (t181 * t251 + t12 * t418 - t182 * t249 + t11 * t409);
+        let t421 = t181 * t250;
+        let t422 = t182 * t250;
+        let t423 = t409;
+        let t424 = t90 * (t413 - t419);
+        let t425 = t13.1 * t177 * t250;
+        let t426 = t13.0 * t180 * t250;
+        let t427 = t13.1 * t180 * t250;
+        let t428 = t13.0 * t178 * t250;
+        let t429 = t13.0 * t176 * t250;
+        let t430 = t13.1 * t176 * t250;
+        let t431 = t13.1 * t179 * t250;
+        let t432 = nu[3] * (t48 + t15 * t172 - ((t16.0 * t165 + t16.1 * t166)));
+        let t433 = nu[3] * (t0 + t16.1 * t16.0 * t167 + t33 * t164);
+        let t434 = t13.0 * t179 * t250;
+        let t435 = nu[3] * t171;
+        let t436 = nu[3] * t175;
+        let t437 = t13.1 * t175 * t250 + (t13.0 * t171 * t250 + t13.1 * t175 * t250)
+            + t13.0 * t171 * t250;
+        let t438 = t161 * t257;
+        let t439 = t164 * t255;
+        let t440 = t164 * t257;
+        let t441 = t162 * t255;
+        let t442 = t160 * t255;
+        let t443 = t160 * t257;
+        let t444 = t163 * t257;
+        let t445 = t166 * t258;
+        let t446 = t165 * t258;
+        let t447 = t163 * t255;
+        let t448 = t158 * t258;
+        let t449 = t159 * t258;
         (
             t420,
             t421,
@@ -5754,11 +5831,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t445,
             t446,
             t447,
+            t448,
+            t449,
         )
     };
     let (
-        t448,
-        t449,
         t450,
         t451,
         t452,
@@ -5785,60 +5862,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t473,
         t474,
         t475,
+        t476,
+        t477,
+        t478,
+        t479,
     ) = {
-        let t448 = nu[4] * t16.0 * t158 - t16.1 * t358 - nu[4] * t16.1 * t157
-            - t16.0 * t385;
-        let t449 = (nu[3] * t13.1 * (t169 - t14 * t170)
-            + t13.0 * (t408 - t407 - t413 + t414 - t14 * t419) + nu[3] * t13.0 * t162
-            - t13.1 * t391);
-        let t450 = nu[5] * t19.0 * t139 - t19.1 * t328 - nu[5] * t19.1 * t138
-            - t19.0 * t357;
-        let t451 = t334 - t359 - t361 - t362 + t17 * t385;
-        let t452 = nu[3] * t13.0 * t16.1 * t188 + nu[4] * t13.1 * t16.0 * t188
-            + t13.1 * t16.1 * t450 - nu[3] * t13.1 * t152 - t13.0 * t385;
-        let t453 = (nu[3] * t13.1 * (t16.1 * t150 - t16.0 * t189 + t14 * t16.0 * t188)
-            + t13.0
-                * (t16.1 * t379 - nu[4] * t16.0 * t150 - nu[4] * t16.1 * t189
-                    - t16.0 * t451 + t14 * nu[4] * t16.1 * t188 - t14 * t16.0 * t450)
-            - nu[3] * t13.0 * t151 + t13.1 * t380);
-        let t454 = nu[6] * t21.0 * t120 + t21.1 * t303 - nu[6] * t21.1 * t119
-            + t21.0 * t327;
-        let t455 = t17 * t357;
-        let t456 = t20 * t454;
-        let t457 = t345 - t346 - t351 + t352 - t37 * t357;
-        let t458 = t455 - t330;
-        let t459 = nu[5] * t19.0 * t193 + t19.1 * t457 - nu[5] * t19.1 * t194
-            - t19.0 * t458;
-        let t460 = (t19.0 * t457 - nu[5] * t19.1 * t193 - nu[5] * t19.0 * t194
-            + t19.1 * t458);
-        let t461 = t456 - t347 - t348 - t349 - t350 - t17 * nu[5] * t19.1 * t191
-            + t17 * t19.0 * t454;
-        let t462 = nu[4] * t16.0 * t19.1 * t191 + nu[5] * t16.1 * t19.0 * t191
-            + t16.1 * t19.1 * t454 - nu[4] * t16.1 * t133 - t16.0 * t357;
-        let t463 = nu[5] * t16.0 * t19.0 * t191 - nu[4] * t16.1 * t19.1 * t191
-            + t16.0 * t19.1 * t454 - nu[4] * t16.0 * t133 + t16.1 * t357;
-        let t464 = nu[3] * t13.0 * t197 + t13.1 * t462 + nu[3] * t13.1 * t19.0 * t191
-            + nu[5] * t13.0 * t19.1 * t191 - t13.0 * t19.0 * t454;
-        let t465 = (t13.0
-            * (nu[4] * t16.0 * t195 + t16.1 * t459 - nu[4] * t16.1 * t196 - t16.0 * t461
-                - t14 * t463)
-            - nu[3] * t13.1 * (t16.1 * t195 + t16.0 * t196 + t14 * t198)
-            + nu[3] * t13.0 * (t192 - ((t19.1 * t194 - t19.0 * t193)))
-            - t13.1 * (t455 - t460));
-        let t466 = t104 * nu[7] * t22.0 - nu[7] * t22.1 * t103 + t22.0 * t302;
-        let t467 = nu[6] * t21.1 * t116;
-        let t468 = t21.0 * t322;
-        let t469 = nu[6] * t21.0 * t108;
-        let t470 = t17 * nu[6] * t21.1 * t200;
-        let t471 = t17 * t21.0 * t466;
-        let t472 = t18 * t327;
-        let t473 = t37 * nu[6] * t21.0 * t200;
-        let t474 = t20 * t21.1 * t466;
-        let t475 = t21.1 * t322 - nu[6] * t21.0 * t116 - nu[6] * t21.1 * t108
-            + t21.0 * t308 + t37 * nu[6] * t21.1 * t200 - t37 * t21.0 * t466;
+        let t450 = t359;
+        let t451 = t142 * t261;
+        let t452 = t145 * t260;
+        let t453 = t145 * t261;
+        let t454 = t143 * t260;
+        let t455 = t141 * t260;
+        let t456 = t141 * t261;
+        let t457 = t144 * t261;
+        let t458 = t147 * t262;
+        let t459 = t146 * t262;
+        let t460 = t144 * t260;
+        let t461 = t139 * t262;
+        let t462 = t140 * t262;
+        let t463 = t90 * (t343 - t360 - t362 - t363);
+        let t464 = t139 * t260 - t140 * t261 - ((t140 * t261 - t139 * t260));
+        let t465 = t123 * t266;
+        let t466 = t126 * t264;
+        let t467 = t126 * t266;
+        let t468 = t124 * t264;
+        let t469 = t122 * t264;
+        let t470 = t122 * t266;
+        let t471 = t125 * t266;
+        let t472 = t128 * t267;
+        let t473 = t127 * t267;
+        let t474 = t125 * t264;
+        let t475 = t120 * t267;
+        let t476 = t121 * t267;
+        let t477 = t121 * t266 + t120 * t264 + (t120 * t264 + t121 * t266);
+        let t478 = t248 * t477;
+        let t479 = t107 * t271;
         (
-            t448,
-            t449,
             t450,
             t451,
             t452,
@@ -5865,13 +5924,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t473,
             t474,
             t475,
+            t476,
+            t477,
+            t478,
+            t479,
         )
     };
     let (
-        t476,
-        t477,
-        t478,
-        t479,
         t480,
         t481,
         t482,
@@ -5896,56 +5955,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t501,
         t502,
         t503,
+        t504,
+        t505,
+        t506,
+        t507,
+        t508,
+        t509,
     ) = {
-        let t476 = t318 + t319 + t320 + t321 - t470 + t471;
-        let t477 = t19.1 * t475 - nu[5] * t19.0 * t202 - nu[5] * t19.1 * t203
-            - t19.0 * t476;
-        let t478 = nu[5] * t19.0 * t21.1 * t200 + nu[6] * t19.1 * t21.0 * t200
-            + t19.1 * t21.1 * t466 - nu[5] * t19.1 * t119 + t19.0 * t327;
-        let t479 = nu[6] * t19.0 * t21.0 * t200 - nu[5] * t19.1 * t21.1 * t200
-            + t19.0 * t21.1 * t466 - nu[5] * t19.0 * t119 - t19.1 * t327;
-        let t480 = (nu[5] * t19.1 * t202 + t19.0 * t475 - nu[5] * t19.0 * t203
-            + t19.1 * t476);
-        let t481 = t467 - t443 + t468 - t469 + t472 + t473 + t474 + t17 * t479;
-        let t482 = nu[4] * t16.0 * t205 + t16.1 * t478 + nu[4] * t16.1 * t21.0 * t200
-            + nu[6] * t16.0 * t21.1 * t200 - t16.0 * t21.0 * t466;
-        let t483 = t16.0 * t478 - nu[4] * t16.1 * t205 + nu[4] * t16.0 * t21.0 * t200
-            - nu[6] * t16.1 * t21.1 * t200 + t16.1 * t21.0 * t466;
-        let t484 = t13.1 * t482 - nu[3] * t13.0 * t208 - nu[3] * t13.1 * t206
-            - t13.0 * t479;
-        let t485 = (nu[3] * t13.1 * (t16.1 * t204 - t16.0 * t207 + t14 * t209)
-            + t13.0
-                * (t16.1 * t477 - nu[4] * t16.0 * t204 - nu[4] * t16.1 * t207
-                    - t16.0 * t481 - t14 * t483)
-            - nu[3] * t13.0 * (t201 + (t19.0 * t202 + t19.1 * t203))
-            - t13.1 * (t471 - t470 - t480));
-        let t486 = t83 * nu[8] * t24.0 - t211 * nu[8] * t24.1;
-        let t487 = nu[7] * t22.1 * t96;
-        let t488 = t22.0 * t296;
-        let t489 = nu[7] * t22.0 * t214;
-        let t490 = t23 * t22.1 * t302;
-        let t491 = nu[7] * t22.0 * t96 + t22.1 * t296 - nu[7] * t22.1 * t214
-            + t213 * t22.0 * t302;
-        let t492 = nu[6] * t21.1 * t215;
-        let t493 = t21.0 * t491;
-        let t494 = nu[6] * t21.0 * t97;
-        let t495 = t21.1 * t297;
-        let t496 = nu[6] * t21.0 * t22.1 * t212 + nu[7] * t21.1 * t22.0 * t212
-            + t21.1 * t22.1 * t486 + nu[6] * t21.1 * t99 - t21.0 * t302;
-        let t497 = nu[7] * t21.0 * t22.0 * t212 - nu[6] * t21.1 * t22.1 * t212
-            + t21.0 * t22.1 * t486 + nu[6] * t21.0 * t99 + t21.1 * t302;
-        let t498 = t17 * t497;
-        let t499 = t18 * nu[7] * t22.1 * t212;
-        let t500 = t18 * t22.0 * t486;
-        let t501 = t20 * t496;
-        let t502 = nu[6] * t21.0 * t215 + t21.1 * t491 + nu[6] * t21.1 * t97
-            - t21.0 * t297 - t37 * t497;
-        let t503 = t488 - t487 - t489 - t490 + t498;
+        let t480 = t110 * t269;
+        let t481 = t110 * t271;
+        let t482 = t108 * t269;
+        let t483 = t106 * t269;
+        let t484 = t106 * t271;
+        let t485 = t109 * t271;
+        let t486 = t112 * t272;
+        let t487 = t111 * t272;
+        let t488 = t109 * t269;
+        let t489 = t104 * t272;
+        let t490 = t119 * t272;
+        let t491 = t104 * t269 - t105 * t271 - ((t119 * t271 - t104 * t269));
+        let t492 = t90 * t21.1 * t319;
+        let t493 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t273;
+        let t494 = t244 * t273;
+        let t495 = t96 * t275;
+        let t496 = t99 * t275;
+        let t497 = t93 * t274;
+        let t498 = t497 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t273
+            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t275;
+        let t499 = t299 - t301 - t496;
+        let t500 = t496 + (t299 - t301);
+        let t501 = t82 * t273 - t83 * t274 - ((t99 * t274 - t215 * t273));
+        let t502 = t9 * nu[1] * t12 + nu[0] * t11;
+        let t503 = nu[0] * t12;
+        let t504 = t254 - t503;
+        let t505 = t15 * nu[3] + t13.1 * t502;
+        let t506 = t254 + t15 * t13.0 * t250 - t503;
+        let t507 = t16.1 * t506;
+        let t508 = t16.1 * t505 + t16.0 * t506;
+        let t509 = t16.0 * t505;
         (
-            t476,
-            t477,
-            t478,
-            t479,
             t480,
             t481,
             t482,
@@ -5970,15 +6018,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t501,
             t502,
             t503,
+            t504,
+            t505,
+            t506,
+            t507,
+            t508,
+            t509,
         )
     };
     let (
-        t504,
-        t505,
-        t506,
-        t507,
-        t508,
-        t509,
         t510,
         t511,
         t512,
@@ -6001,54 +6049,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t529,
         t530,
         t531,
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
     ) = {
-        let t504 = t19.1 * t502 - nu[5] * t19.0 * t219 - nu[5] * t19.1 * t220
-            - t19.0 * t503;
-        let t505 = t19.1 * t496 - nu[5] * t19.0 * t216 + nu[5] * t19.1 * t22.0 * t212
-            + nu[7] * t19.0 * t22.1 * t212 - t19.0 * t22.0 * t486;
-        let t506 = nu[5] * t19.1 * t216 + t19.0 * t496 + nu[5] * t19.0 * t22.0 * t212
-            - nu[7] * t19.1 * t22.1 * t212 + t19.1 * t22.0 * t486;
-        let t507 = (nu[5] * t19.1 * t219 + t19.0 * t502 - nu[5] * t19.0 * t220
-            + t19.1 * t503);
-        let t508 = t493 - t492 + t494 + t495 + t499 - t500 + t501 + t17 * t506;
-        let t509 = t16.1 * t505 - nu[4] * t16.0 * t222 + nu[4] * t16.1 * t217
-            - t16.0 * t497;
-        let t510 = nu[4] * t16.1 * t222 + t16.0 * t505 + nu[4] * t16.0 * t217
-            + t16.1 * t497;
-        let t511 = t13.1 * t509 - nu[3] * t13.0 * t225 - nu[3] * t13.1 * t223
-            - t13.0 * t506;
-        let t512 = (nu[3] * t13.1 * (t16.1 * t221 - t16.0 * t224 - t14 * t226)
-            + t13.0
-                * (t16.1 * t504 - nu[4] * t16.0 * t221 - nu[4] * t16.1 * t224
-                    - t16.0 * t508 - t14 * t510)
-            - nu[3] * t13.0 * (t218 + (t19.0 * t219 + t19.1 * t220))
-            - t13.1 * (t498 - t507));
-        let t513 = t9 * nu[1] * t12 + nu[0] * t11;
-        let t514 = nu[0] * t12;
-        let t515 = t247 - t514;
-        let t516 = t15 * nu[3] + t13.1 * t513;
-        let t517 = t247 + t15 * t13.0 * t244 - t514;
-        let t518 = t16.1 * t517;
-        let t519 = t16.1 * t516 + t16.0 * t517;
-        let t520 = t16.0 * t516;
-        let t521 = t518 - t520;
-        let t522 = t252 + t518 - t520;
-        let t523 = t13.0 * t513 - t18 * t250;
-        let t524 = t19.1 * t519;
-        let t525 = t19.0 * t523;
-        let t526 = t19.1 * t523;
-        let t527 = t524 - t525;
-        let t528 = t19.0 * t519;
+        let t510 = t507 - t509;
+        let t511 = t259 + t507 - t509;
+        let t512 = t13.0 * t502 - t18 * t257;
+        let t513 = t19.1 * t508;
+        let t514 = t19.0 * t512;
+        let t515 = t19.1 * t512;
+        let t516 = t513 - t514;
+        let t517 = t19.0 * t508;
+        let t518 = t515 + t517;
+        let t519 = t20 * t262 + t513 - t514;
+        let t520 = t18 * t262 + t515 + t517;
+        let t521 = t259 - t37 * t260 - t17 * t261 + t507 - t509;
+        let t522 = t21.1 * t521;
+        let t523 = t21.1 * t519 + t21.0 * t521;
+        let t524 = t21.0 * t519;
+        let t525 = t522 - t524;
+        let t526 = t22.1 * t520;
+        let t527 = t22.1 * t523 - t22.0 * t520;
+        let t528 = t22.0 * t523;
         let t529 = t526 + t528;
-        let t530 = t20 * t255 + t524 - t525;
-        let t531 = t18 * t255 + t526 + t528;
+        let t530 = t23 * t272 - t526 - t528;
+        let t531 = t217 * t271 + t522 - t524;
+        let t532 = t24.1 * t527 - t24.0 * t531;
+        let t533 = t24.1 * t531 + t24.0 * t527;
+        let t534 = t26 * t504;
+        let t535 = t47 * t13.0 * t502;
+        let t536 = t50 * t13.0 * t502;
+        let t537 = t233 * t510;
+        let t538 = t59 * t511;
+        let t539 = t236 * t518;
         (
-            t504,
-            t505,
-            t506,
-            t507,
-            t508,
-            t509,
             t510,
             t511,
             t512,
@@ -6071,17 +6111,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t529,
             t530,
             t531,
+            t532,
+            t533,
+            t534,
+            t535,
+            t536,
+            t537,
+            t538,
+            t539,
         )
     };
     let (
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
         t540,
         t541,
         t542,
@@ -6102,46 +6142,53 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t557,
         t558,
         t559,
+        t560,
+        t561,
+        t562,
+        t563,
+        t564,
+        t565,
+        t566,
+        t567,
+        t568,
+        t569,
     ) = {
-        let t532 = t252 - t37 * t253 - t17 * t254 + t518 - t520;
-        let t533 = t21.1 * t532;
-        let t534 = t21.1 * t530 + t21.0 * t532;
-        let t535 = t21.0 * t530;
-        let t536 = t533 - t535;
-        let t537 = t22.1 * t531;
-        let t538 = t22.1 * t534 - t22.0 * t531;
-        let t539 = t22.0 * t534;
-        let t540 = t537 + t539;
-        let t541 = t23 * t265 - t537 - t539;
-        let t542 = t213 * t264 + t533 - t535;
-        let t543 = t24.1 * t538 - t24.0 * t542;
-        let t544 = t24.1 * t542 + t24.0 * t538;
-        let t545 = t50 * t13.0 * t513;
-        let t546 = t228 * t521;
-        let t547 = t59 * t522;
-        let t548 = t231 * t529;
-        let t549 = t2 * t522;
-        let t550 = t234 * t531;
-        let t551 = t235 * t536;
-        let t552 = t236 * t540;
-        let t553 = t84 * t543;
-        let t554 = t211 * t541;
-        let t555 = nalgebra::convert::<f64, T>(0.033228017_f64) * t266 + t86 * t267
-            - t87 * t268 + t83 * t541 + t239 * t544;
-        let t556 = t88 * t268 - t86 * t266
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t267 + t553 - t554;
-        let t557 = t6 * t543 - t290;
-        let t558 = t6 * t544;
-        let t559 = (t84 * t266 - t289) + t558;
+        let t540 = t2 * t511;
+        let t541 = t239 * t520;
+        let t542 = t240 * t525;
+        let t543 = t74 * t525;
+        let t544 = t241 * t529;
+        let t545 = t83 * t530;
+        let t546 = t84 * t532;
+        let t547 = t215 * t530;
+        let t548 = t85 * t273 + t87 * t274 - t298 + t545 + t244 * t533;
+        let t549 = t89 * t275 - t87 * t273
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t274 + t546 - t547;
+        let t550 = t6 * t532 - t301;
+        let t551 = t6 * t533;
+        let t552 = (t84 * t273 - t300) + t551;
+        let t553 = t6 * t530;
+        let t554 = t24.1 * t548;
+        let t555 = t24.0 * t549;
+        let t556 = t24.1 * t550;
+        let t557 = t24.0 * t552;
+        let t558 = t24.0 * t550 - t24.1 * t552;
+        let t559 = t294 - t295 + t296 - t543 - t544 + t554 - t555;
+        let t560 = t79 * t269 - t77 * t271 - t81 * t272 - t88 * t273 - t89 * t274
+            + t86 * t275 - t75 * t527 - t242 * t525 - t82 * t533 - t99 * t532
+            + t23 * t558;
+        let t561 = t297 + t5 * t527 + t556 + t557;
+        let t562 = (t75 * t269 + t242 * t272) + t302 - t5 * t529 + t553;
+        let t563 = t22.1 * t559;
+        let t564 = t22.0 * t560;
+        let t565 = t22.1 * t561;
+        let t566 = t22.0 * t562;
+        let t567 = t290 + t291 - t292 + t541 + t542 + t563 - t564;
+        let t568 = t3 * t264 + t70 * t266 + t72 * t267 + t80 * t269 + t81 * t271
+            + t78 * t272 - t68 * t523 - t73 * t529 + t243 * t527
+            - ((t24.0 * t548 + t24.1 * t549)) + t23 * (t302 + t553);
+        let t569 = nalgebra::convert::<f64, T>(1.9_f64) * t523 - t293 + t565 - t566;
         (
-            t532,
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-            t539,
             t540,
             t541,
             t542,
@@ -6162,19 +6209,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t557,
             t558,
             t559,
+            t560,
+            t561,
+            t562,
+            t563,
+            t564,
+            t565,
+            t566,
+            t567,
+            t568,
+            t569,
         )
     };
     let (
-        t560,
-        t561,
-        t562,
-        t563,
-        t564,
-        t565,
-        t566,
-        t567,
-        t568,
-        t569,
         t570,
         t571,
         t572,
@@ -6193,52 +6240,59 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t585,
         t586,
         t587,
+        t588,
+        t589,
+        t590,
+        t591,
+        t592,
+        t593,
+        t594,
+        t595,
+        t596,
+        t597,
+        t598,
+        t599,
     ) = {
-        let t560 = t6 * t541;
-        let t561 = t24.1 * t555;
-        let t562 = t24.0 * t556;
-        let t563 = t24.1 * t557;
-        let t564 = t24.0 * t559;
-        let t565 = t24.0 * t557 - t24.1 * t559;
-        let t566 = t284 - t285 + t286 - t74 * t536 - t552 + t561 - t562;
-        let t567 = t79 * t262 - t77 * t264 - t81 * t265 - t87 * t266 - t88 * t267
-            + t85 * t268 - t75 * t538 - t237 * t536 - t82 * t544 - t98 * t543
-            + t23 * t565;
-        let t568 = t287 + t5 * t538 + t563 + t564;
-        let t569 = (t75 * t262 + t237 * t265) + t291 - t5 * t540 + t560;
-        let t570 = t22.1 * t566;
-        let t571 = t22.0 * t567;
-        let t572 = t22.1 * t568;
-        let t573 = t22.0 * t569;
-        let t574 = t280 + t281 - t282 + t550 + t551 + t570 - t571;
-        let t575 = t3 * t257 + t70 * t259 + t72 * t260 + t80 * t262 + t81 * t264
-            + t78 * t265 - t68 * t534 - t73 * t540 + t238 * t538
-            - ((t24.0 * t555 + t24.1 * t556)) + t23 * (t291 + t560);
-        let t576 = nalgebra::convert::<f64, T>(1.9_f64) * t534 - t283 + t572 - t573;
-        let t577 = t235 * t257 - ((t238 * t262 - t73 * t264)) - t565
-            + nalgebra::convert::<f64, T>(3.5_f64) * t536;
-        let t578 = t67 * t257 + nalgebra::convert::<f64, T>(1.9_f64) * t531
-            - ((t22.0 * t568 + t22.1 * t569));
-        let t579 = t21.1 * t574;
-        let t580 = t21.0 * t575;
-        let t581 = t21.1 * t576;
-        let t582 = t21.0 * t576;
-        let t583 = t21.1 * t577;
-        let t584 = t21.0 * t577;
-        let t585 = t582 + t583;
-        let t586 = t37 * t585;
-        let t587 = t275 + t276 - t277 - t547 - t548 + t579 - t580 - t586;
+        let t570 = t240 * t264 - ((t243 * t269 - t73 * t271)) - t558
+            + nalgebra::convert::<f64, T>(3.5_f64) * t525;
+        let t571 = t67 * t264 + nalgebra::convert::<f64, T>(1.9_f64) * t520
+            - ((t22.0 * t561 + t22.1 * t562));
+        let t572 = t21.1 * t567;
+        let t573 = t21.0 * t568;
+        let t574 = t21.1 * t569;
+        let t575 = t21.0 * t569;
+        let t576 = t21.1 * t570;
+        let t577 = t21.0 * t570;
+        let t578 = t575 + t576;
+        let t579 = t37 * t578;
+        let t580 = t285 + t286 - t287 - t538 - t539 + t572 - t573 - t579;
+        let t581 = t237 * t511 - t64 * t260 - t62 * t261 - t66 * t262 - t60 * t516
+            - ((t72 * t266 - t4 * t264 + t71 * t267 - t239 * t523
+                - ((t22.0 * t559 + t22.1 * t560)))) + t17 * t578;
+        let t582 = t288 + t2 * t516 + t574 - t577;
+        let t583 = (t237 * t262 - t60 * t260) + t2 * t518 + t571;
+        let t584 = t19.1 * t580;
+        let t585 = t19.0 * t581;
+        let t586 = t19.1 * t582;
+        let t587 = t19.0 * t583;
+        let t588 = t19.0 * t582 - t19.1 * t583;
+        let t589 = t53 * t257 - t55 * t255 + t57 * t258 - t65 * t260 + t66 * t261
+            + t63 * t262 - t51 * t508 - t234 * t13.0 * t502 + t58 * t518 + t238 * t516
+            + t21.0 * t567 + t21.1 * t568 + t17 * t571 + t20 * (t574 - t577)
+            + t17 * t588;
+        let t590 = t1 * t508 - t284 + t586 + t587;
+        let t591 = (t51 * t255 + t234 * t258) - t289 + t1 * t510 + t540 + t575 + t576;
+        let t592 = t16.1 * (t281 - t282 + t283 + t536 + t537 + t584 - t585);
+        let t593 = t16.0 * t589;
+        let t594 = t16.1 * t590;
+        let t595 = t16.0 * t590;
+        let t596 = t16.1 * t591;
+        let t597 = t16.0 * t591;
+        let t598 = t14 * (t595 + t596);
+        let t599 = t47 * t13.0 * t250
+            - nalgebra::convert::<f64, T>(3.6_f64) * t13.0 * t502
+            - ((t1 * t13.0 * t502 - ((t49 * t257 - t235 * t255)) - t588));
         (
-            t560,
-            t561,
-            t562,
-            t563,
-            t564,
-            t565,
-            t566,
-            t567,
-            t568,
-            t569,
             t570,
             t571,
             t572,
@@ -6257,21 +6311,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t585,
             t586,
             t587,
+            t588,
+            t589,
+            t590,
+            t591,
+            t592,
+            t593,
+            t594,
+            t595,
+            t596,
+            t597,
+            t598,
+            t599,
         )
     };
     let (
-        t588,
-        t589,
-        t590,
-        t591,
-        t592,
-        t593,
-        t594,
-        t595,
-        t596,
-        t597,
-        t598,
-        t599,
         t600,
         t601,
         t602,
@@ -6288,82 +6342,75 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t613,
         t614,
         t615,
+        t616,
+        t617,
+        t618,
+        t619,
+        t620,
+        t621,
+        t622,
+        t623,
+        t624,
+        t625,
+        t626,
+        t627,
+        t628,
+        t629,
     ) = {
-        let t588 = t232 * t522 - t64 * t253 - t62 * t254 - t66 * t255 - t60 * t527
-            - ((t72 * t259 - t4 * t257 + t71 * t260 - t234 * t534
-                - ((t22.0 * t566 + t22.1 * t567)))) + t17 * t585;
-        let t589 = t278 + t2 * t527 + t581 - t584;
-        let t590 = (t232 * t255 - t60 * t253) + t2 * t529 + t578;
-        let t591 = t19.1 * t587;
-        let t592 = t19.0 * t588;
-        let t593 = t19.1 * t589;
-        let t594 = t19.0 * t590;
-        let t595 = t19.0 * t589 - t19.1 * t590;
-        let t596 = t53 * t250 - t55 * t248 + t57 * t251 - t65 * t253 + t66 * t254
-            + t63 * t255 - t51 * t519 - t229 * t13.0 * t513 + t58 * t529 + t233 * t527
-            + t21.0 * t574 + t21.1 * t575 + t17 * t578 + t20 * (t581 - t584)
-            + t17 * t595;
-        let t597 = t1 * t519 - t274 + t593 + t594;
-        let t598 = (t51 * t248 + t229 * t251) - t279 + t1 * t521 + t549 + t582 + t583;
-        let t599 = t16.1 * t597;
-        let t600 = t16.0 * t597;
-        let t601 = t16.1 * t598;
-        let t602 = t16.0 * t598;
-        let t603 = t47 * t13.0 * t244
-            - nalgebra::convert::<f64, T>(3.6_f64) * t13.0 * t513
-            - ((t1 * t13.0 * t513 - ((t49 * t250 - t230 * t248)) - t595));
-        let t604 = t13.1
-            * (nalgebra::convert::<f64, T>(3.6_f64) * t13.1 * t513 - t270 + t599 - t602);
-        let t605 = t13.0 * t603;
-        let t606 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t13.0 * t244
-            + t600 + t601 + nalgebra::convert::<f64, T>(7.5_f64) * t515;
-        let t607 = t292 + t433
-            + (t12 * (t269 + nalgebra::convert::<f64, T>(3.9_f64) * t513 + t604 - t605)
-                - t25 * nu[1] + t11 * t606);
-        let t608 = nalgebra::convert::<f64, T>(17.63_f64) * t515 - t182 * t244 - t420
-            - t606;
-        let t609 = t269 - t425 + t426 - t427 - t428 - t183 * t244 + t604 - t605
-            - nalgebra::convert::<f64, T>(13.729999999999999_f64) * t513;
-        let t610 = t89 * t11 * t608 - t241 * t12 * t609;
-        let t611 = t434 + t9 * (t89 * t12 * t608 + t89 * t11 * t609);
-        let t612 = t89 * t13.0
-            * (t403 - t402 + t404 - t405 + t406 - t13.1 * t176 * t244
-                + t13.0 * t179 * t244 - t13.1 * t178 * t244 - nu[3] * t181
-                + t13.1 * t175 * t513 - t170 * t515
-                - ((t48 * nu[3] - t28 * t13.0 * t244
-                    - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t13.1
-                        * t244 + t47 * t13.1 * t513
-                    - ((t56 * t248 + t57 * t250 + t54 * t251 + t49 * t521 - t230 * t519
-                        - ((t19.0 * t587 + t19.1 * t588))
-                        + t17 * (t549 - t279 + t582 + t583))))));
-        let t613 = t89 * t13.1
-            * (t0 * nu[3] - nalgebra::convert::<f64, T>(0.0508752_f64) * t13.0 * t244
-                - t28 * t13.1 * t244 - t421 + t423 - t13.1 * t179 * t244
-                + t13.0 * t177 * t244 + nu[3] * t180 + t13.0 * t178 * t244 - t26 * t515
-                + t47 * t13.0 * t513
-                + t16.1 * (t271 - t272 + t273 + t545 + t546 + t591 - t592) - t16.0 * t596
-                - t14 * (t600 + t601) - t13.0 * t175 * t513 - t174 * t515);
-        let t614 = t89 * t13.1
-            * (t13.0 * t175 * t244 - t386 - nu[3] * t170
-                - nalgebra::convert::<f64, T>(13.73_f64) * t13.0 * t513 - t603)
-            - t241 * t13.0
-                * (t416 - t270 - t415 - t417 - t418 + t13.1 * t175 * t244 - nu[3] * t174
-                    + t599 - t602
-                    - nalgebra::convert::<f64, T>(10.13_f64) * t13.1 * t513);
-        let t615 = (t612 + t613);
+        let t600 = t13.1
+            * (nalgebra::convert::<f64, T>(3.6_f64) * t13.1 * t502 - t280 + t594 - t597);
+        let t601 = t13.0 * t599;
+        let t602 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t13.0 * t250
+            + t595 + t596 + nalgebra::convert::<f64, T>(7.5_f64) * t504;
+        let t603 = t12
+            * (t277 + nalgebra::convert::<f64, T>(3.9_f64) * t502 + t600 - t601);
+        let t604 = t11 * t602;
+        let t605 = nalgebra::convert::<f64, T>(17.63_f64) * t504;
+        let t606 = t602;
+        let t607 = t605 - t421 - t423 - t606;
+        let t608 = t421 + t423 + (t605 - t606);
+        let t609 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t502;
+        let t610 = t277 - t414 + t415 - t416 - t417 - t422 + t600 - t601 - t609;
+        let t611 = t415 - t414 - t416 - t417 - t422 - ((t277 + t600 - t601 - t609));
+        let t612 = t13.1 * t176 * t502;
+        let t613 = t13.0 * t176 * t502;
+        let t614 = nalgebra::convert::<f64, T>(13.73_f64) * t13.0 * t502;
+        let t615 = t171 * t504;
+        let t616 = t175 * t504;
+        let t617 = (t48 * nu[3] - t28 * t13.0 * t250
+            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t13.1 * t250
+            + t47 * t13.1 * t502
+            - ((t56 * t255 + t57 * t257 + t54 * t258 + t49 * t510 - t235 * t508
+                - ((t19.0 * t580 + t19.1 * t581)) + t17 * (t540 - t289 + t575 + t576))));
+        let t618 = t599;
+        let t619 = nalgebra::convert::<f64, T>(10.13_f64) * t13.1 * t502;
+        let t620 = t90 * t13.1 * (t429 - t386 - t435 - t614 - t618)
+            - t247 * t13.0
+                * (t405 - t280 - t404 - t406 - t407 + t430 - t436 + t594 - t597 - t619);
+        let t621 = (t90 * t13.0
+            * (t400 - t399 + t401 - t402 + t403 - t425 + t426 - t431 - t432 + t612 - t615
+                - t617)
+            + t90 * t13.1
+                * (t252 - t278 - t279 - t410 + t412 - t427 + t428 + t433 + t434 - t534
+                    + t535 + t592 - t593 - t598 - t613 - t616));
+        let t622 = t90 * t13.1 * (t386 + t435 + (t429 - t614 - t618))
+            + t247 * t13.0
+                * (t405 - t404 - t406 - t407 - t436
+                    - ((t430 - t280 + t594 - t597 - t619)));
+        let t623 = (t90 * t13.0
+            * (t400 - t399 + t401 - t402 + t403 - t431 - t432 - t615
+                - ((t426 - t425 + t612 - t617)))
+            + t90 * t13.1
+                * (t412 - t410 + t433 + t434 - t616
+                    - ((t252 - t278 - t279 - t427 + t428 - t534 + t535 + t592 - t593
+                        - t598 - t613))));
+        let t624 = t160 * t508;
+        let t625 = t160 * t510;
+        let t626 = nalgebra::convert::<f64, T>(10.13_f64) * t510;
+        let t627 = t13.0 * t158 * t502;
+        let t628 = t13.0 * t159 * t502;
+        let t629 = t589;
         (
-            t588,
-            t589,
-            t590,
-            t591,
-            t592,
-            t593,
-            t594,
-            t595,
-            t596,
-            t597,
-            t598,
-            t599,
             t600,
             t601,
             t602,
@@ -6380,78 +6427,6 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t613,
             t614,
             t615,
-        )
-    };
-    let (
-        t616,
-        t617,
-        t618,
-        t619,
-        t620,
-        t621,
-        t622,
-        t623,
-        t624,
-        t625,
-        t626,
-        t627,
-        t628,
-        t629,
-        t630,
-        t631,
-        t632,
-        t633,
-        t634,
-        t635,
-        t636,
-        t637,
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
-    ) = {
-        let t616 = t241 * t12 * t435 + t11 * t614;
-        let t617 = t9 * (t12 * t614 - t89 * t11 * t435) - t615;
-        let t618 = t393 - t388 + t160 * t250 - t163 * t248 + t162 * t250 - t165 * t251
-            - t159 * t519 - t13.0 * t157 * t513 - t596;
-        let t619 = t159 * t248 - t157 * t251 - t358
-            + nalgebra::convert::<f64, T>(10.13_f64) * t521 - t598;
-        let t620 = t271 - t272 + t273 - t389 + t163 * t250 - t161 * t248 + t164 * t251
-            - t162 * t248 + t545 + t546 + t591 - t592 - t159 * t521
-            - t13.0 * t158 * t513;
-        let t621 = t382 - t274 - t381 - t383 - t384 + t159 * t250 - t158 * t251 + t593
-            + t594 - nalgebra::convert::<f64, T>(7.73_f64) * t519;
-        let t622 = t89 * t16.1 * t619 - t241 * t16.0 * t621;
-        let t623 = t89 * t16.0 * t619 + t89 * t16.1 * t621;
-        let t624 = t89 * t16.0 * t618 + t89 * t16.1 * t620 + t15 * t622;
-        let t625 = t13.0 * (t89 * t16.1 * t618 - t241 * t16.0 * t620 - t14 * t623);
-        let t626 = t89 * t13.0
-            * (t158 * t250 + t157 * t248 + (t157 * t248 + t158 * t250)) + t13.1 * t622;
-        let t627 = (t625 - t436);
-        let t628 = t11 * t626 - t12 * t623;
-        let t629 = t9 * (t12 * t626 + t11 * t623) - t627;
-        let t630 = t341 - t340 + t342 - t343 + t344 + t364 - t141 * t254 - t144 * t253
-            - t143 * t254 - t146 * t255 + t140 * t527 - t138 * t522 - t588;
-        let t631 = t590 - t328 - t140 * t253 - t138 * t255
-            - nalgebra::convert::<f64, T>(7.73_f64) * t529;
-        let t632 = t275 + t276 - t277 + t360 + t366 - t144 * t254 - t142 * t253
-            + t145 * t255 - t143 * t253 - t547 - t548 + t579 - t580 - t586 - t140 * t529
-            - t139 * t522;
-        let t633 = t278 - t353 - t354 - t355 + t356 + t140 * t254 - t139 * t255 + t581
-            - t584 - nalgebra::convert::<f64, T>(5.130000000000001_f64) * t527;
-        let t634 = t89 * t19.1 * t630 - t241 * t19.0 * t632;
-        let t635 = t89 * t19.1 * t631 - t241 * t19.0 * t633;
-        let t636 = t89 * t19.0 * t631 + t89 * t19.1 * t633;
-        let t637 = t438 + t17 * t636;
-        let t638 = t242 * t437 - ((t89 * t19.0 * t630 + t89 * t19.1 * t632));
-        let t639 = t16.1 * t635 - t241 * t16.0 * t437;
-        let t640 = t89 * t16.1 * t437 + t16.0 * t635;
-        let t641 = t16.0 * t634 + t16.1 * t637 + t15 * t639;
-        let t642 = t13.0 * (t16.1 * t634 - t16.0 * t637 - t14 * t640);
-        let t643 = t13.1 * t638;
-        (
             t616,
             t617,
             t618,
@@ -6466,23 +6441,23 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t627,
             t628,
             t629,
-            t630,
-            t631,
-            t632,
-            t633,
-            t634,
-            t635,
-            t636,
-            t637,
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
         )
     };
     let (
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
+        t637,
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
         t644,
         t645,
         t646,
@@ -6499,52 +6474,66 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t657,
         t658,
         t659,
-        t660,
-        t661,
-        t662,
-        t663,
-        t664,
-        t665,
-        t666,
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
     ) = {
-        let t644 = t13.1 * t639 - t13.0 * t636;
-        let t645 = (t642 - t643);
-        let t646 = t11 * t644 - t12 * t640;
-        let t647 = t9 * (t12 * t644 + t11 * t640) - t645;
-        let t648 = t122 * t259 - t331 - t125 * t257 + t124 * t259 - t127 * t260
-            - t121 * t534 - t119 * t531 - t575;
-        let t649 = t299 - t300 + t121 * t257 - t119 * t260
-            + nalgebra::convert::<f64, T>(5.13_f64) * t536 - t577;
-        let t650 = t280 + t281 - t282 - t332 + t125 * t259 - t123 * t257 - t126 * t260
-            - t124 * t257 + t550 + t551 + t570 - t571 - t121 * t536 - t120 * t531;
-        let t651 = t121 * t259 - t283 - t324 - t325 - t326 - t120 * t260 + t572 - t573
-            - nalgebra::convert::<f64, T>(3.23_f64) * t534;
-        let t652 = t89 * t21.0 * t648;
-        let t653 = t89 * t21.1 * t650;
-        let t654 = t89 * t21.1 * t649 - t241 * t21.0 * t651;
-        let t655 = t89 * t21.0 * t649 + t89 * t21.1 * t651;
-        let t656 = t17 * t655;
-        let t657 = t20 * t654;
-        let t658 = t89 * t21.1 * t648 - t241 * t21.0 * t650 - t37 * t655;
-        let t659 = t656 - t241 * t330;
-        let t660 = t440 + t652 + t653 + t657;
-        let t661 = t19.1 * t658 - t19.0 * t659;
-        let t662 = t89 * t19.0 * t439 + t19.1 * t654;
-        let t663 = t19.0 * t654 - t241 * t19.1 * t439;
-        let t664 = t440 + t652 + t653 + t657 + t17 * t663;
-        let t665 = t656 - ((t19.0 * t658 + t19.1 * t659));
-        let t666 = t16.1 * t662 - t16.0 * t655;
-        let t667 = t16.0 * t662 + t16.1 * t655;
-        let t668 = t16.0 * t661 + t16.1 * t664 + t15 * t666;
-        let t669 = t13.0 * (t16.1 * t661 - t16.0 * t664 - t14 * t667);
-        let t670 = t13.1 * t665;
-        let t671 = t13.1 * t666 - t13.0 * t663;
+        let t630 = t591;
+        let t631 = t390 - t384 + t438 - t439 + t444 - t445 - t624 - t627 - t629;
+        let t632 = t390 - t384 + t444 - t445 - t627 - ((t438 - t439 - t624 - t629));
+        let t633 = t281 - t282 + t283 - t385 + t440 - t441 + t446 - t447 + t536 + t537
+            + t584 - t585 - t625 - t628;
+        let t634 = t446 - t385 - t447 - t628
+            - ((t281 - t282 + t283 + t440 - t441 + t536 + t537 + t584 - t585 - t625));
+        let t635 = t442 - t448 - t450 + t626 - t630;
+        let t636 = t448 + t450 + (t442 + t626 - t630);
+        let t637 = nalgebra::convert::<f64, T>(7.73_f64) * t508;
+        let t638 = t378 - t284 - t377 - t379 - t380 + t443 - t449 + t586 + t587 - t637;
+        let t639 = t378 - t377 - t379 - t380 - t449
+            - ((t443 - t284 + t586 + t587 - t637));
+        let t640 = t90 * t16.1 * t635 - t247 * t16.0 * t638;
+        let t641 = t90 * t16.0 * t635 + t90 * t16.1 * t638;
+        let t642 = t90 * t16.1 * t636 + t247 * t16.0 * t639;
+        let t643 = t90 * t16.1 * t639 - t90 * t16.0 * t636;
+        let t644 = t90 * t13.0
+            * (t159 * t257 + t158 * t255 + (t158 * t255 + t159 * t257)) + t13.1 * t640;
+        let t645 = (t13.0 * (t90 * t16.1 * t631 - t247 * t16.0 * t633 - t14 * t641)
+            - t247 * t13.1 * t388);
+        let t646 = (t13.0 * (t90 * t16.1 * t632 - t247 * t16.0 * t634 - t14 * t643)
+            - t247 * t13.1
+                * (t370 - t383 + t387 + t166 * t255 - t165 * t257 + t159 * t510
+                    + t158 * t508
+                    - ((t165 * t257 - t166 * t255 - t158 * t508 - t159 * t510))));
+        let t647 = t141 * t516;
+        let t648 = t141 * t518;
+        let t649 = nalgebra::convert::<f64, T>(7.73_f64) * t518;
+        let t650 = t139 * t511;
+        let t651 = t140 * t511;
+        let t652 = t581;
+        let t653 = t583;
+        let t654 = t350 - t349 + t351 - t352 + t353 + t365 - t451 - t452 - t457 - t458
+            + t647 - t650 - t652;
+        let t655 = t350 - t349 + t351 - t352 + t353 + t365 - t457 - t458 - t650
+            - ((t647 - t451 - t452 - t652));
+        let t656 = t285 + t286 - t287 + t361 + t367 - t453 - t454 + t459 - t460 - t538
+            - t539 + t572 - t573 - t579 - t648 - t651;
+        let t657 = t361 + t367 + t459 - t460 - t651
+            - ((t285 + t286 - t287 - t453 - t454 - t538 - t539 + t572 - t573 - t579
+                - t648));
+        let t658 = t653 - t341 - t455 - t461 - t649;
+        let t659 = t341 + t461 + (t653 - t455 - t649);
         (
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
+            t637,
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
             t644,
             t645,
             t646,
@@ -6561,21 +6550,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t657,
             t658,
             t659,
-            t660,
-            t661,
-            t662,
-            t663,
-            t664,
-            t665,
-            t666,
-            t667,
-            t668,
-            t669,
-            t670,
-            t671,
         )
     };
     let (
+        t660,
+        t661,
+        t662,
+        t663,
+        t664,
+        t665,
+        t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
         t672,
         t673,
         t674,
@@ -6594,50 +6583,58 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t687,
         t688,
         t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
-        t696,
-        t697,
-        t698,
-        t699,
     ) = {
-        let t672 = (t669 - t670);
-        let t673 = t11 * t671 - t12 * t667;
-        let t674 = t9 * (t12 * t671 + t11 * t667) - t672;
-        let t675 = t309 - t305 - t106 * t264 - t109 * t262 - t108 * t264 + t111 * t265
-            - t105 * t538 - t103 * t536 - t567;
-        let t676 = t105 * t262 - t103 * t265
-            - nalgebra::convert::<f64, T>(3.23_f64) * t540 - t569;
-        let t677 = t284 - t285 + t286 + t306 - t109 * t264 - t107 * t262 + t110 * t265
-            - t108 * t262 - t552 + t561 - t562 + t105 * t540 - t239 * t536;
-        let t678 = t287 - t298 - t301 - t105 * t264 - t118 * t265 + t563 + t564
-            - nalgebra::convert::<f64, T>(1.63_f64) * t538;
-        let t679 = t89 * t22.0 * t675;
-        let t680 = t89 * t22.1 * t677;
-        let t681 = t89 * t22.1 * t675 - t241 * t22.0 * t677;
-        let t682 = t89 * t22.1 * t676 - t241 * t22.0 * t678;
-        let t683 = t89 * t22.0 * t676 + t89 * t22.1 * t678;
-        let t684 = t21.0 * t681;
-        let t685 = t21.1 * t682 - t241 * t21.0 * t441;
-        let t686 = t89 * t21.1 * t441 + t21.0 * t682;
-        let t687 = t17 * t686;
-        let t688 = t18 * t683;
-        let t689 = t20 * t685;
-        let t690 = t241 * t21.0 * t308 + t21.1 * t681 - t37 * t686;
-        let t691 = t679 + t680 + t687;
-        let t692 = t684 - t442 - t688 + t689;
-        let t693 = t19.1 * t690 - t19.0 * t691;
-        let t694 = t19.1 * t685 - t19.0 * t683;
-        let t695 = t19.0 * t685 + t19.1 * t683;
-        let t696 = t684 - t442 - t688 + t689 + t17 * t695;
-        let t697 = t687 - ((t19.0 * t690 + t19.1 * t691));
-        let t698 = t16.1 * t694 - t16.0 * t686;
-        let t699 = t16.0 * t694 + t16.1 * t686;
+        let t660 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t516;
+        let t661 = t288 - t354 - t355 - t356 + t357 + t456 - t462 + t574 - t577 - t660;
+        let t662 = t357 - t354 - t355 - t356 - t462
+            - ((t288 + t456 + t574 - t577 - t660));
+        let t663 = t90 * t19.1 * t654 - t247 * t19.0 * t656;
+        let t664 = t90 * t19.1 * t658 - t247 * t19.0 * t661;
+        let t665 = t90 * t19.0 * t658 + t90 * t19.1 * t661;
+        let t666 = t463 + t17 * t665;
+        let t667 = t248 * t464 - ((t90 * t19.0 * t654 + t90 * t19.1 * t656));
+        let t668 = t90 * t19.1 * t655 - t247 * t19.0 * t657;
+        let t669 = t90 * t19.0 * t655 + t90 * t19.1 * t657;
+        let t670 = t90 * t19.1 * t659 + t247 * t19.0 * t662;
+        let t671 = t90 * t19.1 * t662 - t90 * t19.0 * t659;
+        let t672 = t90
+            * (t343 - t360 - t362 - t363 + t147 * t260 + t146 * t261 - t140 * t518
+                + t139 * t516
+                - ((t140 * t518 - t146 * t261 - t147 * t260 - t139 * t516)))
+            + t17 * t671;
+        let t673 = t16.1 * t664 - t247 * t16.0 * t464;
+        let t674 = t90 * t16.1 * t464 + t16.0 * t664;
+        let t675 = t13.1 * t673 - t13.0 * t665;
+        let t676 = (t13.0 * (t16.1 * t663 - t16.0 * t666 - t14 * t674) - t13.1 * t667);
+        let t677 = t13.1 * t16.1 * t670 + t13.0 * t671;
+        let t678 = (t13.0 * (t16.1 * t668 - t16.0 * t672 + t14 * t16.0 * t670)
+            + t13.1 * t669);
+        let t679 = t122 * t523;
+        let t680 = t122 * t525;
+        let t681 = nalgebra::convert::<f64, T>(5.13_f64) * t525;
+        let t682 = t120 * t520;
+        let t683 = t121 * t520;
+        let t684 = t568;
+        let t685 = t570;
+        let t686 = t465 - t339 - t466 + t471 - t472 - t679 - t682 - t684;
+        let t687 = t471 - t339 - t472 - t682 - ((t465 - t466 - t679 - t684));
+        let t688 = t290 + t291 - t292 - t340 + t467 - t468 - t473 - t474 + t541 + t542
+            + t563 - t564 - t680 - t683;
+        let t689 = t340 + t473 + t474 + t683
+            + (t290 + t291 - t292 + t467 - t468 + t541 + t542 + t563 - t564 - t680);
         (
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
             t672,
             t673,
             t674,
@@ -6656,19 +6653,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t687,
             t688,
             t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
-            t696,
-            t697,
-            t698,
-            t699,
         )
     };
     let (
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
         t700,
         t701,
         t702,
@@ -6689,47 +6686,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t717,
         t718,
         t719,
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
-        t725,
-        t726,
-        t727,
     ) = {
-        let t700 = t16.0 * t693 + t16.1 * t696 + t15 * t698;
-        let t701 = t13.0 * (t16.1 * t693 - t16.0 * t696 - t14 * t699);
-        let t702 = t13.1 * t697;
-        let t703 = t13.1 * t698 - t13.0 * t695;
-        let t704 = (t701 - t702);
-        let t705 = t11 * t703 - t12 * t699;
-        let t706 = t9 * (t12 * t703 + t11 * t699) - t704;
-        let t707 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t266
-            - t95 * t268 - nalgebra::convert::<f64, T>(0.041059595_f64) * t267 + t553
-            - t554 - t556;
-        let t708 = t559 - t289 - t239 * t266 - t558;
-        let t709 = t89 * t24.1 * t707 - t241 * t24.0 * t444;
-        let t710 = t89 * t24.1 * t708 - t241 * t24.0 * t445;
-        let t711 = t89 * t24.1 * t445 + t89 * t24.0 * t708;
-        let t712 = nalgebra::convert::<f64, T>(0.044_f64) * t446
-            - ((t89 * t24.1 * t444 + t89 * t24.0 * t707));
-        let t713 = t22.0 * t709;
-        let t714 = t23 * t22.1 * t711;
-        let t715 = t22.1 * t709 - t213 * t22.0 * t711;
-        let t716 = t22.1 * t710 - t241 * t22.0 * t446;
-        let t717 = t89 * t22.1 * t446 + t22.0 * t710;
-        let t718 = t21.0 * t715;
-        let t719 = t21.1 * t712;
-        let t720 = t21.1 * t716 + t21.0 * t711;
-        let t721 = t21.0 * t716 - t21.1 * t711;
-        let t722 = t17 * t721;
-        let t723 = t18 * t717;
-        let t724 = t20 * t720;
-        let t725 = t21.1 * t715 - t21.0 * t712 - t37 * t721;
-        let t726 = t713 + t714 + t722;
-        let t727 = t718 + t719 - t723 + t724;
+        let t690 = t310 - t311 + t469 - t475 + t681 - t685;
+        let t691 = t310 - t311 - t475 - ((t469 + t681 - t685));
+        let t692 = nalgebra::convert::<f64, T>(3.23_f64) * t523;
+        let t693 = t470 - t293 - t331 - t332 - t333 - t476 + t565 - t566 - t692;
+        let t694 = t331 + t332 + t333 + t476 + (t470 - t293 + t565 - t566 - t692);
+        let t695 = t90 * t21.0 * t686;
+        let t696 = t90 * t21.1 * t688;
+        let t697 = t90 * t21.1 * t690 - t247 * t21.0 * t693;
+        let t698 = t90 * t21.0 * t690 + t90 * t21.1 * t693;
+        let t699 = t17 * t698;
+        let t700 = t20 * t697;
+        let t701 = t90 * t21.1 * t686 - t247 * t21.0 * t688 - t37 * t698;
+        let t702 = t699 - t247 * t337;
+        let t703 = t90 * t21.0 * t687;
+        let t704 = t90 * t21.1 * t689;
+        let t705 = t90 * t21.1 * t691 + t247 * t21.0 * t694;
+        let t706 = t90 * t21.0 * t691 - t90 * t21.1 * t694;
+        let t707 = t17 * t706;
+        let t708 = t20 * t705;
+        let t709 = t90 * t21.1 * t687 + t247 * t21.0 * t689 - t37 * t706;
+        let t710 = t707
+            - t247
+                * (t323 - t336 + t128 * t264 + t127 * t266 + t121 * t525 + t120 * t523
+                    + (t127 * t266 + t128 * t264 + t120 * t523 + t121 * t525));
+        let t711 = t19.1 * t701 - t19.0 * t702;
+        let t712 = t90 * t19.0 * t477 + t19.1 * t697;
+        let t713 = t19.0 * t697 - t247 * t19.1 * t477;
+        let t714 = t478 + t695 + t696 + t700 + t17 * t713;
+        let t715 = t699 - ((t19.0 * t701 + t19.1 * t702));
+        let t716 = t19.1 * t709 - t19.0 * t710;
+        let t717 = (t19.0 * t709 + t19.1 * t710);
+        let t718 = t703 - t704 + t708 + t17 * t19.0 * t705;
+        let t719 = t16.1 * t712 - t16.0 * t698;
         (
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
             t700,
             t701,
             t702,
@@ -6750,17 +6751,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t717,
             t718,
             t719,
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
-            t725,
-            t726,
-            t727,
         )
     };
     let (
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
+        t725,
+        t726,
+        t727,
         t728,
         t729,
         t730,
@@ -6775,22 +6776,58 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t739,
         t740,
         t741,
+        t742,
+        t743,
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
     ) = {
-        let t728 = t19.1 * t725 - t19.0 * t726;
-        let t729 = t19.1 * t720 - t19.0 * t717;
-        let t730 = t19.0 * t720 + t19.1 * t717;
-        let t731 = t718 + t719 - t723 + t724 + t17 * t730;
-        let t732 = t722 - ((t19.0 * t725 + t19.1 * t726));
-        let t733 = t16.1 * t729 - t16.0 * t721;
-        let t734 = t16.0 * t729 + t16.1 * t721;
-        let t735 = t16.0 * t728 + t16.1 * t731 + t15 * t733;
-        let t736 = t13.0 * (t16.1 * t728 - t16.0 * t731 - t14 * t734);
-        let t737 = t13.1 * t732;
-        let t738 = t13.1 * t733 - t13.0 * t730;
-        let t739 = (t736 - t737);
-        let t740 = t11 * t738 - t12 * t734;
-        let t741 = t9 * (t12 * t738 + t11 * t734) - t739;
+        let t720 = t16.0 * t712 + t16.1 * t698;
+        let t721 = t16.1 * t19.1 * t705 - t16.0 * t706;
+        let t722 = t16.0 * t19.1 * t705 + t16.1 * t706;
+        let t723 = t13.1 * t719 - t13.0 * t713;
+        let t724 = (t13.0 * (t16.1 * t711 - t16.0 * t714 - t14 * t720) - t13.1 * t715);
+        let t725 = t13.1 * t721 - t13.0 * t19.0 * t705;
+        let t726 = (t13.0 * (t16.1 * t716 - t16.0 * t718 - t14 * t722)
+            - t13.1 * (t707 - t717));
+        let t727 = t106 * t527;
+        let t728 = t106 * t529;
+        let t729 = nalgebra::convert::<f64, T>(3.23_f64) * t529;
+        let t730 = t104 * t525;
+        let t731 = t560;
+        let t732 = t562;
+        let t733 = t320 - t316 - t479 - t480 - t485 + t486 - t727 - t730 - t731;
+        let t734 = t320 - t316 - t485 + t486 - t730 + (t479 + t480 + t727 + t731);
+        let t735 = t294 - t295 + t296 + t317 - t481 - t482 + t487 - t488 - t544 + t554
+            - t555 + t728 - t244 * t525;
+        let t736 = t317 + t487 - t488 - t119 * t525
+            - ((t294 - t295 + t296 - t481 - t482 - t543 - t544 + t554 - t555 + t728));
+        let t737 = t111 * t271 - t315 - t318 - t112 * t269 - t105 * t529 + t104 * t527
+            - ((t112 * t269 - t111 * t271 - t104 * t527 + t119 * t529));
+        let t738 = t483 - t489 - t729 - t732;
+        let t739 = t489 + (t483 - t729 - t732);
+        let t740 = nalgebra::convert::<f64, T>(1.63_f64) * t527;
+        let t741 = t297 - t309 - t312 - t484 - t490 + t556 + t557 - t740;
+        let t742 = t309 + t312 + t490 + (t297 - t484 + t556 + t557 - t740);
+        let t743 = t90 * t22.0 * t733;
+        let t744 = t90 * t22.1 * t735;
+        let t745 = t90 * t22.1 * t733 - t247 * t22.0 * t735;
+        let t746 = t90 * t22.1 * t738 - t247 * t22.0 * t741;
+        let t747 = t90 * t22.0 * t738 + t90 * t22.1 * t741;
+        let t748 = t90 * t22.0 * t734;
+        let t749 = t90 * t22.1 * t736;
         (
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
+            t725,
+            t726,
+            t727,
             t728,
             t729,
             t730,
@@ -6805,102 +6842,418 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t739,
             t740,
             t741,
+            t742,
+            t743,
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
         )
     };
+    let (
+        t750,
+        t751,
+        t752,
+        t753,
+        t754,
+        t755,
+        t756,
+        t757,
+        t758,
+        t759,
+        t760,
+        t761,
+        t762,
+        t763,
+        t764,
+        t765,
+        t766,
+        t767,
+        t768,
+        t769,
+        t770,
+        t771,
+        t772,
+        t773,
+        t774,
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+    ) = {
+        let t750 = t90 * t22.1 * t734 - t247 * t22.0 * t736;
+        let t751 = t247 * t22.0 * t742 - t90 * t22.1 * t739;
+        let t752 = t90 * t22.0 * t739 + t90 * t22.1 * t742;
+        let t753 = t21.0 * t745;
+        let t754 = t21.1 * t746 - t247 * t21.0 * t491;
+        let t755 = t90 * t21.1 * t491 + t21.0 * t746;
+        let t756 = t17 * t755;
+        let t757 = t18 * t747;
+        let t758 = t20 * t754;
+        let t759 = t247 * t21.0 * t319 + t21.1 * t745 - t37 * t755;
+        let t760 = t743 + t744 + t756;
+        let t761 = t21.0 * t750;
+        let t762 = t90 * t21.1 * t737;
+        let t763 = t17 * t21.0 * t751;
+        let t764 = t18 * t752;
+        let t765 = t20 * t21.1 * t751;
+        let t766 = t21.1 * t750 - t247 * t21.0 * t737 - t37 * t21.0 * t751;
+        let t767 = t748 + t749 + t763;
+        let t768 = t19.1 * t759 - t19.0 * t760;
+        let t769 = t19.1 * t754 - t19.0 * t747;
+        let t770 = t19.0 * t754 + t19.1 * t747;
+        let t771 = t753 - t492 - t757 + t758 + t17 * t770;
+        let t772 = t756 - ((t19.0 * t759 + t19.1 * t760));
+        let t773 = t19.1 * t766 - t19.0 * t767;
+        let t774 = t19.1 * t21.1 * t751 + t19.0 * t752;
+        let t775 = t19.0 * t21.1 * t751 - t19.1 * t752;
+        let t776 = (t19.0 * t766 + t19.1 * t767);
+        let t777 = t761 + t762 + t764 + t765 + t17 * t775;
+        let t778 = t16.1 * t769 - t16.0 * t755;
+        let t779 = t16.0 * t769 + t16.1 * t755;
+        (
+            t750,
+            t751,
+            t752,
+            t753,
+            t754,
+            t755,
+            t756,
+            t757,
+            t758,
+            t759,
+            t760,
+            t761,
+            t762,
+            t763,
+            t764,
+            t765,
+            t766,
+            t767,
+            t768,
+            t769,
+            t770,
+            t771,
+            t772,
+            t773,
+            t774,
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+        )
+    };
+    let (
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
+        t800,
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
+        t806,
+        t807,
+        t808,
+        t809,
+    ) = {
+        let t780 = t16.1 * t774 - t16.0 * t21.0 * t751;
+        let t781 = t16.0 * t774 + t16.1 * t21.0 * t751;
+        let t782 = t13.1 * t778 - t13.0 * t770;
+        let t783 = (t13.0 * (t16.1 * t768 - t16.0 * t771 - t14 * t779) - t13.1 * t772);
+        let t784 = t13.1 * t780 - t13.0 * t775;
+        let t785 = (t13.0 * (t16.1 * t773 - t16.0 * t777 - t14 * t781)
+            - t13.1 * (t763 - t776));
+        let t786 = t549;
+        let t787 = t552;
+        let t788 = t493 - t495 - nalgebra::convert::<f64, T>(0.041059595_f64) * t274
+            + t546 - t547 - t786;
+        let t789 = t86 * t274 + t495 + t547 + (t493 - t85 * t274 + t546 - t786);
+        let t790 = t298 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t273
+            + t99 * t530 + (t91 * t273 - t298 + t497 + t545);
+        let t791 = t787 - t300 - t494 - t551;
+        let t792 = t300 + (t787 - t494 - t551);
+        let t793 = t90 * t24.1 * t788 - t247 * t24.0 * t498;
+        let t794 = t90 * t24.1 * t791 - t247 * t24.0 * t499;
+        let t795 = t90 * t24.1 * t499 + t90 * t24.0 * t791;
+        let t796 = nalgebra::convert::<f64, T>(0.044_f64) * t501
+            - ((t90 * t24.1 * t498 + t90 * t24.0 * t788));
+        let t797 = t247 * t24.0 * t790 - t90 * t24.1 * t789;
+        let t798 = t90 * t24.0 * t789 + t90 * t24.1 * t790;
+        let t799 = t247 * t24.0 * t500 - t90 * t24.1 * t792;
+        let t800 = t90 * t24.1 * t500 + t90 * t24.0 * t792;
+        let t801 = t90
+            * (t89 * t273 - t246 * t274 - t83 * t533 + t82 * t532
+                - ((t88 * t274 - t96 * t273 - t215 * t532 + t99 * t533))) - t23 * t800;
+        let t802 = t22.0 * t793;
+        let t803 = t23 * t22.1 * t795;
+        let t804 = t22.1 * t793 - t217 * t22.0 * t795;
+        let t805 = t22.1 * t794 - t247 * t22.0 * t501;
+        let t806 = t90 * t22.1 * t501 + t22.0 * t794;
+        let t807 = t22.0 * t797;
+        let t808 = t22.1 * t801;
+        let t809 = t22.1 * t797 - t22.0 * t801;
+        (
+            t780,
+            t781,
+            t782,
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
+            t792,
+            t793,
+            t794,
+            t795,
+            t796,
+            t797,
+            t798,
+            t799,
+            t800,
+            t801,
+            t802,
+            t803,
+            t804,
+            t805,
+            t806,
+            t807,
+            t808,
+            t809,
+        )
+    };
+    let (
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
+        t825,
+        t826,
+        t827,
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+        t837,
+        t838,
+        t839,
+    ) = {
+        let t810 = t21.0 * t804;
+        let t811 = t21.1 * t796;
+        let t812 = t21.1 * t805 + t21.0 * t795;
+        let t813 = t21.0 * t805 - t21.1 * t795;
+        let t814 = t17 * t813;
+        let t815 = t18 * t806;
+        let t816 = t20 * t812;
+        let t817 = t21.1 * t804 - t21.0 * t796 - t37 * t813;
+        let t818 = t802 + t803 + t814;
+        let t819 = t21.0 * t809;
+        let t820 = t21.1 * t798;
+        let t821 = t21.1 * t22.1 * t799 - t21.0 * t800;
+        let t822 = t21.0 * t22.1 * t799 + t21.1 * t800;
+        let t823 = t17 * t822;
+        let t824 = t18 * t22.0 * t799;
+        let t825 = t20 * t821;
+        let t826 = t21.1 * t809 - t21.0 * t798 - t37 * t822;
+        let t827 = t807 + t808 + t823;
+        let t828 = t19.1 * t817 - t19.0 * t818;
+        let t829 = t19.1 * t812 - t19.0 * t806;
+        let t830 = t19.0 * t812 + t19.1 * t806;
+        let t831 = t810 + t811 - t815 + t816 + t17 * t830;
+        let t832 = t814 - ((t19.0 * t817 + t19.1 * t818));
+        let t833 = t19.1 * t826 - t19.0 * t827;
+        let t834 = t19.1 * t821 - t19.0 * t22.0 * t799;
+        let t835 = t19.0 * t821 + t19.1 * t22.0 * t799;
+        let t836 = (t19.0 * t826 + t19.1 * t827);
+        let t837 = t819 + t820 - t824 + t825 + t17 * t835;
+        let t838 = t16.1 * t829 - t16.0 * t813;
+        let t839 = t16.0 * t829 + t16.1 * t813;
+        (
+            t810,
+            t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+            t825,
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
+            t837,
+            t838,
+            t839,
+        )
+    };
+    let (t840, t841, t842, t843, t844, t845) = {
+        let t840 = t16.1 * t834 - t16.0 * t822;
+        let t841 = t16.0 * t834 + t16.1 * t822;
+        let t842 = t13.1 * t838 - t13.0 * t830;
+        let t843 = (t13.0 * (t16.1 * t828 - t16.0 * t831 - t14 * t839) - t13.1 * t832);
+        let t844 = t13.1 * t840 - t13.0 * t835;
+        let t845 = (t13.0 * (t16.1 * t833 - t16.0 * t837 - t14 * t841)
+            - t13.1 * (t823 - t836));
+        (t840, t841, t842, t843, t844, t845)
+    };
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 1)] = -(t89 * t607);
-    out0[(0, 2)] = t610;
-    out0[(0, 3)] = t616;
-    out0[(0, 4)] = t628;
-    out0[(0, 5)] = t646;
-    out0[(0, 6)] = t673;
-    out0[(0, 7)] = t705;
-    out0[(0, 8)] = t740;
-    out0[(1, 0)] = t241 * t607 - t292 - t433
-        + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t184 - t185);
-    out0[(1, 1)] = t89 * (t424 - t430 + nalgebra::convert::<f64, T>(0.24_f64) * t432);
-    out0[(1, 2)] = t611;
-    out0[(1, 3)] = t617;
-    out0[(1, 4)] = t629;
-    out0[(1, 5)] = t647;
-    out0[(1, 6)] = t674;
-    out0[(1, 7)] = t706;
-    out0[(1, 8)] = t741;
-    out0[(2, 0)] = t183 * t243 - t11 * t420 - t182 * t245 - t12 * t429 - t610;
-    out0[(2, 1)] = t424 - t430 + t9 * t432 - t611;
-    out0[(2, 2)] = t434;
-    out0[(2, 3)] = -t615;
-    out0[(2, 4)] = -t627;
-    out0[(2, 5)] = -t645;
-    out0[(2, 6)] = -t672;
-    out0[(2, 7)] = -t704;
-    out0[(2, 8)] = -t739;
-    out0[(3, 0)] = t186 * t243 + t11 * t447 - t616;
-    out0[(3, 1)] = t9 * t12 * t447 - t431 - t9 * t186 * t245 - t617;
-    out0[(3, 2)] = t612 - t431 + t613;
-    out0[(3, 3)] = t89 * (t396 - t422 - ((t398 - t397 + t399 - t400 - t401)));
-    out0[(3, 4)] = t624;
-    out0[(3, 5)] = t641;
-    out0[(3, 6)] = t668;
-    out0[(3, 7)] = t700;
-    out0[(3, 8)] = t735;
-    out0[(4, 0)] = t13.1 * t187 * t243 + nu[3] * t11 * t13.0 * t187 + t11 * t13.1 * t448
-        - t170 * t245 - t12 * t419 - t628;
-    out0[(4, 1)] = t9
-        * (nu[3] * t12 * t13.0 * t187 - t13.1 * t187 * t245 + t12 * t13.1 * t448
-            - t170 * t243 + t11 * t419) - t449 - t629;
-    out0[(4, 2)] = t625 - t436 - t449;
-    out0[(4, 3)] = t409 + t410 - t411 - t412 + t15 * t448 - t624;
-    out0[(4, 4)] = t89 * t391;
-    out0[(4, 5)] = t638;
-    out0[(4, 6)] = t665;
-    out0[(4, 7)] = t697;
-    out0[(4, 8)] = t732;
-    out0[(5, 0)] = t190 * t243 + t11 * t452 + t16.0 * t188 * t245
-        + nu[4] * t12 * t16.1 * t188 - t12 * t16.0 * t450 - t646;
-    out0[(5, 1)] = t9
-        * (t12 * t452 - t190 * t245 + t16.0 * t188 * t243 - nu[4] * t11 * t16.1 * t188
-            + t11 * t16.0 * t450) - t453 - t647;
-    out0[(5, 2)] = t642 - t453 - t643;
-    out0[(5, 3)] = nu[4] * t16.1 * t150 + t16.0 * t379 - nu[4] * t16.0 * t189
-        + t16.1 * t451 + t14 * nu[4] * t16.0 * t188 + t15 * t16.1 * t450 - t641;
-    out0[(5, 4)] = -(t389 + t638);
-    out0[(5, 5)] = t438;
-    out0[(5, 6)] = t660;
-    out0[(5, 7)] = t692;
-    out0[(5, 8)] = t727;
-    out0[(6, 0)] = t11 * t464 - t199 * t243 - t198 * t245 - t12 * t463 - t673;
-    out0[(6, 1)] = t9 * (t199 * t245 + t12 * t464 - t198 * t243 + t11 * t463) - t465
-        - t674;
-    out0[(6, 2)] = t669 - t465 - t670;
-    out0[(6, 3)] = t16.0 * t459 - nu[4] * t16.1 * t195 - nu[4] * t16.0 * t196
-        + t16.1 * t461 + t15 * t462 - t668;
-    out0[(6, 4)] = t455 - t460 - t665;
-    out0[(6, 5)] = t456 - t347 - t348 - t349 - t350 - t660;
-    out0[(6, 6)] = t89 * t330;
-    out0[(6, 7)] = -((t679 + t680));
-    out0[(6, 8)] = -((t713 + t714));
-    out0[(7, 0)] = t11 * t484 - t210 * t243 + t209 * t245 - t12 * t483 - t705;
-    out0[(7, 1)] = t9 * (t210 * t245 + t12 * t484 + t209 * t243 + t11 * t483) - t485
-        - t706;
-    out0[(7, 2)] = t701 - t485 - t702;
-    out0[(7, 3)] = nu[4] * t16.1 * t204 + t16.0 * t477 - nu[4] * t16.0 * t207
-        + t16.1 * t481 + t15 * t482 - t700;
-    out0[(7, 4)] = t471 - t470 - t480 - t697;
-    out0[(7, 5)] = t467 - t443 + t468 - t469 + t472 + t473 + t474 - t692;
-    out0[(7, 6)] = t679 - t332 + t680;
-    out0[(7, 7)] = -(t89 * t308);
-    out0[(7, 8)] = t712;
-    out0[(8, 0)] = t11 * t511 - t227 * t243 - t226 * t245 - t12 * t510 - t740;
-    out0[(8, 1)] = t9 * (t227 * t245 + t12 * t511 - t226 * t243 + t11 * t510) - t512
-        - t741;
-    out0[(8, 2)] = t736 - t512 - t737;
-    out0[(8, 3)] = nu[4] * t16.1 * t221 + t16.0 * t504 - nu[4] * t16.0 * t224
-        + t16.1 * t508 + t15 * t509 - t735;
-    out0[(8, 4)] = t498 - t507 - t732;
-    out0[(8, 5)] = t493 - t492 + t494 + t495 + t499 - t500 + t501 - t727;
-    out0[(8, 6)] = t713 - ((t488 - t487 - t489 - t490)) + t714;
-    out0[(8, 7)] = t306 - t712;
+    out0[(0, 1)] = -(t90 * (t303 + t420 + (t603 - t276 + t604)));
+    out0[(0, 2)] = t90 * t11 * t607 - t247 * t12 * t610;
+    out0[(0, 3)] = t247 * t12 * t437 + t11 * t620;
+    out0[(0, 4)] = t11 * t644 - t12 * t641;
+    out0[(0, 5)] = t11 * t675 - t12 * t674;
+    out0[(0, 6)] = t11 * t723 - t12 * t720;
+    out0[(0, 7)] = t11 * t782 - t12 * t779;
+    out0[(0, 8)] = t11 * t842 - t12 * t839;
+    out0[(1, 0)] = t90 * (t603 - t276 - t303 - t420 + t604)
+        + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t183 - t184);
+    out0[(1, 1)] = t90
+        * (t413 - t419
+            + nalgebra::convert::<f64, T>(0.24_f64)
+                * (t11 * t418 - t181 * t249 - t182 * t251 - t12 * t409));
+    out0[(1, 2)] = t424 + t9 * (t90 * t12 * t607 + t90 * t11 * t610);
+    out0[(1, 3)] = t9 * (t12 * t620 - t90 * t11 * t437) - t621;
+    out0[(1, 4)] = t9 * (t12 * t644 + t11 * t641) - t645;
+    out0[(1, 5)] = t9 * (t12 * t675 + t11 * t674) - t676;
+    out0[(1, 6)] = t9 * (t12 * t723 + t11 * t720) - t724;
+    out0[(1, 7)] = t9 * (t12 * t782 + t11 * t779) - t783;
+    out0[(1, 8)] = t9 * (t12 * t842 + t11 * t839) - t843;
+    out0[(2, 0)] = nu[1] * t185 - t90 * t11 * t608 - t247 * t12 * t611;
+    out0[(2, 1)] = t90
+        * (t413 - t419 + t182 * t504 + t181 * t502 + (t181 * t502 + t182 * t504))
+        + t9 * (t90 * t11 * t611 - t90 * t12 * t608) - nu[0] * t185;
+    out0[(2, 2)] = t424;
+    out0[(2, 3)] = -t621;
+    out0[(2, 4)] = -t645;
+    out0[(2, 5)] = -t676;
+    out0[(2, 6)] = -t724;
+    out0[(2, 7)] = -t783;
+    out0[(2, 8)] = -t843;
+    out0[(3, 0)] = -(t11 * t622 + nu[1] * t12 * t186);
+    out0[(3, 1)] = nu[0] * t12 * t186 - t623 - t9 * t12 * t622;
+    out0[(3, 2)] = -(t623 + t186 * t504);
+    out0[(3, 3)] = t90 * (t393 - t411 - ((t395 - t394 + t396 - t397 - t398)));
+    out0[(3, 4)] = t90 * t16.0 * t631 + t90 * t16.1 * t633 + t15 * t640;
+    out0[(3, 5)] = t16.0 * t663 + t16.1 * t666 + t15 * t673;
+    out0[(3, 6)] = t16.0 * t711 + t16.1 * t714 + t15 * t719;
+    out0[(3, 7)] = t16.0 * t768 + t16.1 * t771 + t15 * t778;
+    out0[(3, 8)] = t16.0 * t828 + t16.1 * t831 + t15 * t838;
+    out0[(4, 0)] = nu[1] * t188 - t11 * t13.1 * t642 - t12 * t643;
+    out0[(4, 1)] = t9 * (t11 * t643 - t12 * t13.1 * t642) - t646 - nu[0] * t188;
+    out0[(4, 2)] = -(t646 + t13.1 * t187 * t504 + t171 * t502);
+    out0[(4, 3)] = t90 * t16.0 * t632 - t13.1 * (t170 - t14 * t171) * t250
+        - t13.0 * t163 * t250 + t90 * t16.1 * t634 - t15 * t642 + t13.0 * t187 * t502;
+    out0[(4, 4)] = t90 * t388;
+    out0[(4, 5)] = t667;
+    out0[(4, 6)] = t715;
+    out0[(4, 7)] = t772;
+    out0[(4, 8)] = t832;
+    out0[(5, 0)] = t12 * t16.0 * t670 - t11 * t677 - nu[1] * t192;
+    out0[(5, 1)] = nu[0] * t192 - t678 - t9 * (t12 * t677 + t11 * t16.0 * t670);
+    out0[(5, 2)] = t16.0 * t189 * t502 - t678 - t191 * t504;
+    out0[(5, 3)] = t13.0 * t152 * t250
+        - t13.1 * (t16.1 * t151 - t16.0 * t190 + t14 * t16.0 * t189) * t250
+        + t16.0 * t668 + t16.1 * t672 - t15 * t16.1 * t670 + t13.0 * t16.1 * t189 * t502
+        - t13.1 * t153 * t502;
+    out0[(5, 4)] = t151 * t257 - t190 * t255 - t669 - t189 * t510;
+    out0[(5, 5)] = t463;
+    out0[(5, 6)] = t478 + t695 + t696 + t700;
+    out0[(5, 7)] = t753 - t492 - t757 + t758;
+    out0[(5, 8)] = t810 + t811 - t815 + t816;
+    out0[(6, 0)] = t11 * t725 - t12 * t722 + nu[1] * t202;
+    out0[(6, 1)] = t9 * (t12 * t725 + t11 * t722) - t726 - nu[0] * t202;
+    out0[(6, 2)] = t201 * t504 - t726 - t200 * t502;
+    out0[(6, 3)] = t13.1 * (t16.1 * t197 + t16.0 * t198 + t14 * t200) * t250
+        - t13.0 * (t194 - ((t19.1 * t196 - t19.0 * t195))) * t250 + t16.0 * t716
+        + t16.1 * t718 + t15 * t721 + t13.0 * t199 * t502 + t13.1 * t19.0 * t193 * t502;
+    out0[(6, 4)] = t707 - t197 * t257 - t198 * t255 - t717 - t19.1 * t193 * t510
+        - t134 * t508;
+    out0[(6, 5)] = t195 * t261 - t196 * t260 + t703 - t704 + t708 + t193 * t518;
+    out0[(6, 6)] = t90 * t337;
+    out0[(6, 7)] = -((t743 + t744));
+    out0[(6, 8)] = -((t802 + t803));
+    out0[(7, 0)] = t11 * t784 - t12 * t781 + nu[1] * t214;
+    out0[(7, 1)] = t9 * (t12 * t784 + t11 * t781) - t785 - nu[0] * t214;
+    out0[(7, 2)] = t213 * t504 - t785 + t212 * t502;
+    out0[(7, 3)] = t13.0 * (t204 + (t19.0 * t205 + t19.1 * t206)) * t250
+        - t13.1 * (t16.1 * t207 - t16.0 * t210 + t14 * t212) * t250 + t16.0 * t773
+        + t16.1 * t777 + t15 * t780 - t13.0 * t211 * t502 - t13.1 * t209 * t502;
+    out0[(7, 4)] = t207 * t257 - t210 * t255 + t763 - t776 - t208 * t510
+        + t21.0 * t203 * t508;
+    out0[(7, 5)] = t761 - t205 * t261 - t206 * t260 + t762 + t764 + t765
+        + t21.1 * t203 * t518 - t120 * t516;
+    out0[(7, 6)] = t117 * t266 - t109 * t264 - ((t748 + t749)) - t203 * t525;
+    out0[(7, 7)] = -(t90 * t319);
+    out0[(7, 8)] = t796;
+    out0[(8, 0)] = t11 * t844 - t12 * t841 + nu[1] * t232;
+    out0[(8, 1)] = t9 * (t12 * t844 + t11 * t841) - t845 - nu[0] * t232;
+    out0[(8, 2)] = t231 * t504 - t845 - t230 * t502;
+    out0[(8, 3)] = t13.0 * (t222 + (t19.0 * t223 + t19.1 * t224)) * t250
+        - t13.1 * (t16.1 * t225 - t16.0 * t228 - t14 * t230) * t250 + t16.0 * t833
+        + t16.1 * t837 + t15 * t840 - t13.0 * t229 * t502 - t13.1 * t227 * t502;
+    out0[(8, 4)] = t225 * t257 - t228 * t255 + t823 - t836 + t226 * t510 + t221 * t508;
+    out0[(8, 5)] = t819 - t223 * t261 - t224 * t260 + t820 - t824 + t825 - t220 * t518
+        + t22.0 * t216 * t516;
+    out0[(8, 6)] = t98 * t264 - t219 * t266 - ((t807 + t808)) - t22.1 * t216 * t525
+        + t100 * t523;
+    out0[(8, 7)] = t97 * t271 - t218 * t269 + t798 + t216 * t529;
     out0
 }
 ///  Gbar(q) = S^T G, 9.
@@ -7062,6 +7415,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t26,
         t27,
         t28,
+        t29,
+        t30,
     ) = {
         let t0 = nalgebra::convert::<f64, T>(0.000287981_f64);
         let t1 = nalgebra::convert::<f64, T>(2.4_f64);
@@ -7093,6 +7448,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t26 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
         let t27 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
         let t28 = t14.1 * t14.1;
+        let t29 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t30 = crate::trig::sin_cos(q[2]);
         (
             t0,
             t1,
@@ -7123,11 +7480,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t26,
             t27,
             t28,
+            t29,
+            t30,
         )
     };
     let (
-        t29,
-        t30,
         t31,
         t32,
         t33,
@@ -7155,9 +7512,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t55,
         t56,
         t57,
+        t58,
+        t59,
+        t60,
+        t61,
     ) = {
-        let t29 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t30 = crate::trig::sin_cos(q[2]);
         let t31 = nalgebra::convert::<f64, T>(9.81_f64);
         let t32 = nalgebra::convert::<f64, T>(2.0_f64);
         let t33 = t14.0 * t14.0;
@@ -7185,9 +7544,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t55 = nalgebra::convert::<f64, T>(0.06_f64);
         let t56 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
         let t57 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
         (
-            t29,
-            t30,
             t31,
             t32,
             t33,
@@ -7215,13 +7576,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t55,
             t56,
             t57,
+            t58,
+            t59,
+            t60,
+            t61,
         )
     };
     let (
-        t58,
-        t59,
-        t60,
-        t61,
         t62,
         t63,
         t64,
@@ -7247,11 +7608,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t84,
         t85,
         t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
     ) = {
-        let t58 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
         let t62 = nalgebra::convert::<f64, T>(0.002074249_f64);
         let t63 = nalgebra::convert::<f64, T>(0.0988_f64);
         let t64 = nalgebra::convert::<f64, T>(0.1014_f64);
@@ -7277,11 +7640,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t84 = nalgebra::convert::<f64, T>(0.000791899_f64);
         let t85 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
         let t86 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
         (
-            t58,
-            t59,
-            t60,
-            t61,
             t62,
             t63,
             t64,
@@ -7307,15 +7672,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t84,
             t85,
             t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+            t92,
         )
     };
     let (
-        t87,
-        t88,
-        t89,
-        t90,
-        t91,
-        t92,
         t93,
         t94,
         t95,
@@ -7339,45 +7704,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t113,
         t114,
         t115,
+        t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
     ) = {
-        let t87 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
         let t98 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t50
-            + t98 * t25.1 * t25.0;
-        let t100 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t101 = t92 * t25.1 + t100 * t25.0;
-        let t102 = t93 * t25.1 - t92 * t25.0;
-        let t103 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t104 = t87 * t25.1 - t103 * t25.0;
-        let t105 = t87 * t25.0 + t88 * t25.1;
-        let t106 = t99;
-        let t107 = t102;
-        let t108 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t109 = t108 * t104;
-        let t110 = t78 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t104;
-        let t111 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t112 = t80 + t105;
-        let t113 = t81 + t96 + t99;
-        let t114 = t82 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t109;
-        let t115 = t83 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t96
-            - t106 + t109;
+        let t99 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t50
+            + t99 * t25.1 * t25.0;
+        let t101 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t102 = t93 * t25.1 + t101 * t25.0;
+        let t103 = t94 * t25.1 - t93 * t25.0;
+        let t104 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t105 = t87 * t25.1 - t104 * t25.0;
+        let t106 = t87 * t25.0 + t88 * t25.1;
+        let t107 = t100;
+        let t108 = t103;
+        let t109 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t110 = t109 * t105;
+        let t111 = t78 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t105;
+        let t112 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t113 = t80 + t106;
+        let t114 = t81 + t97 + t100;
+        let t115 = t82 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t110;
+        let t116 = t83 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t97
+            - t107 + t110;
+        let t117 = t84 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t102);
+        let t118 = t85 + t24 * t106 - ((t96 * t25.1 * t25.0 - t92 * t50));
+        let t119 = t86 + t108;
+        let t120 = t114 - t115;
+        let t121 = t95 * (t114 + t115);
+        let t122 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t123 = t95 * t47 * t120 - t122 * t23.1 * t23.0 * t117;
         (
-            t87,
-            t88,
-            t89,
-            t90,
-            t91,
-            t92,
             t93,
             t94,
             t95,
@@ -7401,17 +7770,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t113,
             t114,
             t115,
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
         )
     };
     let (
-        t116,
-        t117,
-        t118,
-        t119,
-        t120,
-        t121,
-        t122,
-        t123,
         t124,
         t125,
         t126,
@@ -7433,45 +7802,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t142,
         t143,
         t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
     ) = {
-        let t116 = t84 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t101);
-        let t117 = t85 + t24 * t105 - ((t95 * t25.1 * t25.0 - t91 * t50));
-        let t118 = t86 + t107;
-        let t119 = t113 - t114;
-        let t120 = t94 * (t113 + t114);
-        let t121 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t122 = t94 * t47 * t119 - t121 * t23.1 * t23.0 * t116;
-        let t123 = t23.1 * t117 + t23.0 * t118;
-        let t124 = t23.0 * t117 - t23.1 * t118;
-        let t125 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t126 = t23.1 * t110 - t125 * t23.0;
-        let t127 = t122;
-        let t128 = t124;
-        let t129 = t72 - t112;
-        let t130 = t73 + (t23.0 * t110 + t111 * t23.1);
-        let t131 = t74 + t120 + t122;
-        let t132 = t75 + t115;
-        let t133 = t76 + t120 - t127;
-        let t134 = t3 + t123;
-        let t135 = t4 + (t23.1 * t23.0 * t119 + t47 * t116);
-        let t136 = t77 - t128;
-        let t137 = t131 - t132;
-        let t138 = t94 * (t131 + t132);
-        let t139 = t94 * t44 * t137 - t121 * t22.1 * t22.0 * t134;
-        let t140 = t22.0 * t135;
-        let t141 = t22.1 * t136;
-        let t142 = t22.1 * t135 + t22.0 * t136;
-        let t143 = t141 - t140;
-        let t144 = t22.1 * t126 - t22.0 * t129;
+        let t124 = t23.1 * t118 + t23.0 * t119;
+        let t125 = t23.0 * t118 - t23.1 * t119;
+        let t126 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t127 = t23.1 * t111 - t126 * t23.0;
+        let t128 = t123;
+        let t129 = t125;
+        let t130 = t72 - t113;
+        let t131 = t73 + (t23.0 * t111 + t112 * t23.1);
+        let t132 = t74 + t121 + t123;
+        let t133 = t75 + t116;
+        let t134 = t76 + t121 - t128;
+        let t135 = t3 + t124;
+        let t136 = t4 + (t23.1 * t23.0 * t120 + t47 * t117);
+        let t137 = t77 - t129;
+        let t138 = t132 - t133;
+        let t139 = t95 * (t132 + t133);
+        let t140 = t95 * t44 * t138 - t122 * t22.1 * t22.0 * t135;
+        let t141 = t22.0 * t136;
+        let t142 = t22.1 * t137;
+        let t143 = t22.1 * t136 + t22.0 * t137;
+        let t144 = t142 - t141;
+        let t145 = t22.1 * t127 - t22.0 * t130;
+        let t146 = t22.0 * t127 + t22.1 * t130;
+        let t147 = t140;
+        let t148 = nalgebra::convert::<f64, T>(0.768_f64) * t131;
+        let t149 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t150 = t149 * t145;
+        let t151 = t145 - nalgebra::convert::<f64, T>(0.423225_f64) - t63;
+        let t152 = t131 - nalgebra::convert::<f64, T>(1.96992_f64) - t64;
+        let t153 = t146 - t65;
+        let t154 = t66 + nalgebra::convert::<f64, T>(0.75644928_f64) + t139 + t140
+            - t148;
         (
-            t116,
-            t117,
-            t118,
-            t119,
-            t120,
-            t121,
-            t122,
-            t123,
             t124,
             t125,
             t126,
@@ -7493,19 +7867,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t142,
             t143,
             t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
         )
     };
     let (
-        t145,
-        t146,
-        t147,
-        t148,
-        t149,
-        t150,
-        t151,
-        t152,
-        t153,
-        t154,
         t155,
         t156,
         t157,
@@ -7525,51 +7899,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t171,
         t172,
         t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
     ) = {
-        let t145 = t22.0 * t126 + t22.1 * t129;
-        let t146 = t139;
-        let t147 = nalgebra::convert::<f64, T>(0.768_f64) * t130;
-        let t148 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t149 = t148 * t144;
-        let t150 = t144 - nalgebra::convert::<f64, T>(0.423225_f64) - t63;
-        let t151 = t130 - nalgebra::convert::<f64, T>(1.96992_f64) - t64;
-        let t152 = t145 - t65;
-        let t153 = t66 + nalgebra::convert::<f64, T>(0.75644928_f64) + t138 + t139
-            - t147;
-        let t154 = t67 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t133
-            - t149;
-        let t155 = t68 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t138 - t146
-            - t147 - t149;
-        let t156 = t142 - nalgebra::convert::<f64, T>(0.1625184_f64) + t21 * t144
-            + t19 * t130 - t69;
-        let t157 = t22.1 * t22.0 * t137 + t44 * t134 + t18 * t145 - t70;
-        let t158 = t21 * t145 - t143 - t71;
-        let t159 = t153 - t154;
-        let t160 = t94 * (t153 + t154);
-        let t161 = t94 * t40 * t159 - t121 * t20.1 * t20.0 * t156;
-        let t162 = t20.1 * t157 - t20.0 * t158;
-        let t163 = t20.0 * t157 + t20.1 * t158;
-        let t164 = t20.1 * t150 - t20.0 * t151;
-        let t165 = t20.0 * t150 + t20.1 * t151;
-        let t166 = t161;
-        let t167 = t163;
-        let t168 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t169 = t168 * t164;
-        let t170 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t171 = t54 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t164;
-        let t172 = t55 + t152;
-        let t173 = t56 + t165;
+        let t155 = t67 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t134
+            - t150;
+        let t156 = t68 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t139 - t147
+            - t148 - t150;
+        let t157 = t143 - nalgebra::convert::<f64, T>(0.1625184_f64) + t21 * t145
+            + t19 * t131 - t69;
+        let t158 = t22.1 * t22.0 * t138 + t44 * t135 + t18 * t146 - t70;
+        let t159 = t21 * t146 - t144 - t71;
+        let t160 = t154 - t155;
+        let t161 = t95 * (t154 + t155);
+        let t162 = t95 * t40 * t160 - t122 * t20.1 * t20.0 * t157;
+        let t163 = t20.1 * t158 - t20.0 * t159;
+        let t164 = t20.0 * t158 + t20.1 * t159;
+        let t165 = t20.1 * t151 - t20.0 * t152;
+        let t166 = t20.0 * t151 + t20.1 * t152;
+        let t167 = t162;
+        let t168 = t164;
+        let t169 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t170 = t169 * t165;
+        let t171 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t172 = t54 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t165;
+        let t173 = t55 + t153;
+        let t174 = t56 + t166;
+        let t175 = t57 + t161 + t162;
+        let t176 = t58 + t171 + t156 + t170;
+        let t177 = t59 + t171 + t161 - t167 + t170;
+        let t178 = t163 - t19 * t153 - t60;
+        let t179 = t61 + t18 * t166 - ((t20.1 * t20.0 * t160 + t40 * t157));
+        let t180 = t62 - t168;
+        let t181 = t175 - t176;
+        let t182 = t95 * (t175 + t176);
+        let t183 = t95 * t37 * t181 - t122 * t17.1 * t17.0 * t178;
+        let t184 = t17.0 * t179;
+        let t185 = t17.1 * t180;
         (
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
-            t150,
-            t151,
-            t152,
-            t153,
-            t154,
             t155,
             t156,
             t157,
@@ -7589,21 +7966,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t171,
             t172,
             t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
         )
     };
     let (
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
-        t180,
-        t181,
-        t182,
-        t183,
-        t184,
-        t185,
         t186,
         t187,
         t188,
@@ -7621,51 +7998,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t200,
         t201,
         t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
     ) = {
-        let t174 = t57 + t160 + t161;
-        let t175 = t58 + t170 + t155 + t169;
-        let t176 = t59 + t170 + t160 - t166 + t169;
-        let t177 = t162 - t19 * t152 - t60;
-        let t178 = t61 + t18 * t165 - ((t20.1 * t20.0 * t159 + t40 * t156));
-        let t179 = t62 - t167;
-        let t180 = t174 - t175;
-        let t181 = t94 * (t174 + t175);
-        let t182 = t94 * t37 * t180 - t121 * t17.1 * t17.0 * t177;
-        let t183 = t17.0 * t178;
-        let t184 = t17.1 * t179;
-        let t185 = t17.1 * t178 - t17.0 * t179;
-        let t186 = t17.1 * t171 - t17.0 * t172;
-        let t187 = t17.0 * t171 + t17.1 * t172;
-        let t188 = t182;
-        let t189 = nalgebra::convert::<f64, T>(0.632_f64) * t173;
-        let t190 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t191 = t173 - nalgebra::convert::<f64, T>(3.20108_f64) - t27;
-        let t192 = t52 + t187;
-        let t193 = nalgebra::convert::<f64, T>(0.0508752_f64) + t190 + t181 + t182
-            - t189;
-        let t194 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t176;
-        let t195 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t190 + t181
-            - t188 - t189;
-        let t196 = nalgebra::convert::<f64, T>(0.00298574_f64) + t16 * t186 - t185;
-        let t197 = t0 + t17.1 * t17.0 * t180 + t37 * t177;
-        let t198 = t53 + t16 * t187 - ((t183 + t184));
-        let t199 = t193 - t194;
-        let t200 = t94 * (t193 + t194);
-        let t201 = t14.1 * t186 - t14.0 * t191;
-        let t202 = (t94 * t34 * t199 - t121 * t14.1 * t14.0 * t196);
+        let t186 = t17.1 * t179 - t17.0 * t180;
+        let t187 = t17.1 * t172 - t17.0 * t173;
+        let t188 = t17.0 * t172 + t17.1 * t173;
+        let t189 = t183;
+        let t190 = nalgebra::convert::<f64, T>(0.632_f64) * t174;
+        let t191 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t192 = t174 - nalgebra::convert::<f64, T>(3.20108_f64) - t27;
+        let t193 = t52 + t188;
+        let t194 = nalgebra::convert::<f64, T>(0.0508752_f64) + t191 + t182 + t183
+            - t190;
+        let t195 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t177;
+        let t196 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t191 + t182
+            - t189 - t190;
+        let t197 = nalgebra::convert::<f64, T>(0.00298574_f64) + t16 * t187 - t186;
+        let t198 = t0 + t17.1 * t17.0 * t181 + t37 * t178;
+        let t199 = t53 + t16 * t188 - ((t184 + t185));
+        let t200 = t194 - t195;
+        let t201 = t95 * (t194 + t195);
+        let t202 = t14.1 * t187 - t14.0 * t192;
+        let t203 = (t95 * t34 * t200 - t122 * t14.1 * t14.0 * t197);
+        let t204 = (t14.0 * t198 + t14.1 * t199);
+        let t205 = t193 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t206 = t12 * t202;
+        let t207 = t13 * t205;
+        let t208 = t206 - t207;
+        let t209 = (t13 * t202 + t12 * t205
+            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
+        let t210 = t12 * t205 + t13 * t202;
+        let t211 = t14.1 * t192 + t14.0 * t187;
+        let t212 = t12 * t211;
+        let t213 = t204 + t10 * t13 * t211;
+        let t214 = t17.1 * t173 + t17.0 * t172;
+        let t215 = t186 - t15 * t187;
+        let t216 = (t14.0 * t215 - t14.1 * t177);
         (
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
-            t180,
-            t181,
-            t182,
-            t183,
-            t184,
-            t185,
             t186,
             t187,
             t188,
@@ -7683,23 +8065,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t200,
             t201,
             t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
         )
     };
     let (
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
-        t209,
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
-        t216,
         t217,
         t218,
         t219,
@@ -7715,70 +8097,6 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t229,
         t230,
         t231,
-    ) = {
-        let t203 = (t14.0 * t197 + t14.1 * t198);
-        let t204 = t192 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t205 = t12 * t201;
-        let t206 = t13 * t204;
-        let t207 = t205 - t206;
-        let t208 = (t13 * t201 + t12 * t204
-            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
-        let t209 = t12 * t204 + t13 * t201;
-        let t210 = t14.1 * t191 + t14.0 * t186;
-        let t211 = t12 * t210;
-        let t212 = t203 + t10 * t13 * t210;
-        let t213 = t17.1 * t172 + t17.0 * t171;
-        let t214 = t185 - t15 * t186;
-        let t215 = (t14.0 * t214 - t14.1 * t176);
-        let t216 = t12 * t14.1 * t213 + t13 * t186;
-        let t217 = t10 * (t12 * t186 - t13 * t14.1 * t213) - t215;
-        let t218 = t20.1 * t151 + t20.0 * t150;
-        let t219 = t155 + t18 * t164;
-        let t220 = t17.1 * t162 - t17.0 * t219 + t15 * t17.0 * t218;
-        let t221 = t14.1 * t17.1 * t218 + t14.0 * t164;
-        let t222 = (t14.0 * t220 + t14.1 * t163);
-        let t223 = t13 * t17.0 * t218 - t12 * t221;
-        let t224 = t222 + t10 * (t13 * t221 + t12 * t17.0 * t218);
-        let t225 = t22.1 * t129 + t22.0 * t126;
-        let t226 = t18 * t144;
-        let t227 = t21 * t225;
-        let t228 = t142 + t41 * t144;
-        let t229 = t226 - t133;
-        let t230 = t20.1 * t228 + t20.0 * t229;
-        let t231 = t143 - t227 - t18 * t20.0 * t225;
-        (
-            t203,
-            t204,
-            t205,
-            t206,
-            t207,
-            t208,
-            t209,
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
-            t216,
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
-            t231,
-        )
-    };
-    let (
         t232,
         t233,
         t234,
@@ -7795,50 +8113,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t245,
         t246,
         t247,
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
     ) = {
-        let t232 = t226 - ((t20.1 * t229 - t20.0 * t228));
-        let t233 = t17.1 * t20.1 * t225 + t17.0 * t144;
-        let t234 = t17.1 * t144 - t17.0 * t20.1 * t225;
-        let t235 = t17.1 * t230 + t17.0 * t231 + t15 * t234;
-        let t236 = t14.0 * t20.0 * t225 - t14.1 * t233;
-        let t237 = (t14.0 * t235 + t14.1 * t232);
-        let t238 = t12 * t236 - t13 * t234;
-        let t239 = t237 + t10 * (t13 * t236 + t12 * t234);
-        let t240 = t125 * t23.1 + t23.0 * t110;
-        let t241 = t22.0 * t123;
-        let t242 = t22.1 * t115;
-        let t243 = t18 * t22.0 * t240;
-        let t244 = t19 * t126;
-        let t245 = t21 * t22.1 * t240;
-        let t246 = t22.1 * t123 - t22.0 * t115 + t41 * t22.0 * t240;
-        let t247 = t124 - t243;
-        let t248 = t20.1 * t246 - t20.0 * t247;
-        let t249 = t20.1 * t22.1 * t240 + t20.0 * t126;
-        let t250 = t20.1 * t126 - t20.0 * t22.1 * t240;
-        let t251 = t241 + t242 - (t244 + t245) + t18 * t250;
-        let t252 = t243 + (t20.0 * t246 + t20.1 * t247);
-        let t253 = t17.0 * t22.0 * t240 - t17.1 * t249;
-        let t254 = t17.0 * t249 + t17.1 * t22.0 * t240;
-        let t255 = t17.1 * t248 - t17.0 * t251 + t15 * t254;
-        let t256 = t14.1 * t253 - t14.0 * t250;
-        let t257 = (t14.0 * t255 + t14.1 * t252);
-        let t258 = t12 * t256 + t13 * t254;
-        let t259 = t10 * (t13 * t256 - t12 * t254) - t257;
-        let t260 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t217 = t12 * t14.1 * t214 + t13 * t187;
+        let t218 = t12 * t187 - t13 * t14.1 * t214;
+        let t219 = t10 * t218 - t216;
+        let t220 = t20.1 * t152 + t20.0 * t151;
+        let t221 = t156 + t18 * t165;
+        let t222 = t17.1 * t163 - t17.0 * t221 + t15 * t17.0 * t220;
+        let t223 = t14.1 * t17.1 * t220 + t14.0 * t165;
+        let t224 = (t14.0 * t222 + t14.1 * t164);
+        let t225 = t13 * t17.0 * t220 - t12 * t223;
+        let t226 = t13 * t223 + t12 * t17.0 * t220;
+        let t227 = t224 + t10 * t226;
+        let t228 = t22.1 * t130 + t22.0 * t127;
+        let t229 = t18 * t145;
+        let t230 = t21 * t228;
+        let t231 = t143 + t41 * t145;
+        let t232 = t229 - t134;
+        let t233 = t20.1 * t231 + t20.0 * t232;
+        let t234 = t144 - t230 - t18 * t20.0 * t228;
+        let t235 = t229 - ((t20.1 * t232 - t20.0 * t231));
+        let t236 = t17.1 * t20.1 * t228 + t17.0 * t145;
+        let t237 = t17.1 * t145 - t17.0 * t20.1 * t228;
+        let t238 = t17.1 * t233 + t17.0 * t234 + t15 * t237;
+        let t239 = t14.0 * t20.0 * t228 - t14.1 * t236;
+        let t240 = (t14.0 * t238 + t14.1 * t235);
+        let t241 = t12 * t239 - t13 * t237;
+        let t242 = t13 * t239 + t12 * t237;
+        let t243 = t240 + t10 * t242;
+        let t244 = t126 * t23.1 + t23.0 * t111;
+        let t245 = t22.0 * t124;
+        let t246 = t22.1 * t116;
+        let t247 = t18 * t22.0 * t244;
         (
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
             t232,
             t233,
             t234,
@@ -7855,22 +8177,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t245,
             t246,
             t247,
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
         )
     };
     let (
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
         t261,
         t262,
         t263,
@@ -7889,48 +8211,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t276,
         t277,
         t278,
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
     ) = {
-        let t261 = t103 * t25.1 + t260 * t25.0;
-        let t262 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t263 = t90 + t24 * t104;
-        let t264 = t23.1 * t101 + t23.0 * t263;
-        let t265 = t23.1 * t263 - t23.0 * t101;
-        let t266 = t265;
-        let t267 = t22.0 * t264;
-        let t268 = t22.1 * t102;
-        let t269 = t22.0 * t104 - t22.1 * t23.1 * t261;
-        let t270 = t22.0 * t23.1 * t261 + t22.1 * t104;
-        let t271 = t18 * t270;
-        let t272 = t19 * t23.0 * t261;
-        let t273 = t21 * t269;
-        let t274 = t22.0 * t102 - t22.1 * t264 + t41 * t270;
-        let t275 = t265 - t271;
-        let t276 = t20.1 * t274 - t20.0 * t275;
-        let t277 = t20.1 * t269 + t20.0 * t23.0 * t261;
-        let t278 = t20.0 * t269 - t20.1 * t23.0 * t261;
-        let t279 = t272 + t273 - (t267 + t268) + t18 * t278;
-        let t280 = t271 + (t20.0 * t274 + t20.1 * t275);
-        let t281 = t17.1 * t277 + t17.0 * t270;
-        let t282 = t17.0 * t277 - t17.1 * t270;
-        let t283 = t17.1 * t276 - t17.0 * t279 - t15 * t282;
-        let t284 = t14.1 * t281 - t14.0 * t278;
-        let t285 = (t14.0 * t283 + t14.1 * t280);
-        let t286 = t12 * t284 - t13 * t282;
-        let t287 = t10 * (t13 * t284 + t12 * t282) - t285;
-        let t288 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t289 = t31 * t14.0 * t17.1 * t20.1 + t31 * t14.1 * t20.0;
+        let t248 = t19 * t127;
+        let t249 = t21 * t22.1 * t244;
+        let t250 = t22.1 * t124 - t22.0 * t116 + t41 * t22.0 * t244;
+        let t251 = t125 - t247;
+        let t252 = t20.1 * t250 - t20.0 * t251;
+        let t253 = t20.1 * t22.1 * t244 + t20.0 * t127;
+        let t254 = t20.1 * t127 - t20.0 * t22.1 * t244;
+        let t255 = t245 + t246 - (t248 + t249) + t18 * t254;
+        let t256 = t247 + (t20.0 * t250 + t20.1 * t251);
+        let t257 = t17.0 * t22.0 * t244 - t17.1 * t253;
+        let t258 = t17.0 * t253 + t17.1 * t22.0 * t244;
+        let t259 = t17.1 * t252 - t17.0 * t255 + t15 * t258;
+        let t260 = t14.1 * t257 - t14.0 * t254;
+        let t261 = (t14.0 * t259 + t14.1 * t256);
+        let t262 = t12 * t260 + t13 * t258;
+        let t263 = t13 * t260 - t12 * t258;
+        let t264 = t10 * t263 - t261;
+        let t265 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t266 = t104 * t25.1 + t265 * t25.0;
+        let t267 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t268 = t91 + t24 * t105;
+        let t269 = t23.1 * t102 + t23.0 * t268;
+        let t270 = t23.1 * t268 - t23.0 * t102;
+        let t271 = t270;
+        let t272 = t22.0 * t269;
+        let t273 = t22.1 * t103;
+        let t274 = t22.0 * t105 - t22.1 * t23.1 * t266;
+        let t275 = t22.0 * t23.1 * t266 + t22.1 * t105;
+        let t276 = t18 * t275;
+        let t277 = t19 * t23.0 * t266;
+        let t278 = t21 * t274;
         (
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
             t261,
             t262,
             t263,
@@ -7949,20 +8275,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t276,
             t277,
             t278,
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
         )
     };
     let (
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
         t290,
         t291,
         t292,
@@ -7983,46 +8309,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t307,
         t308,
         t309,
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
     ) = {
-        let t290 = t31 * t14.1 * t20.1 - t288 * t14.0 * t17.1 * t20.0;
-        let t291 = t22.1 * t289 - t288 * t14.0 * t17.0 * t22.0;
-        let t292 = t288 * t14.0 * t17.0 * t22.1 + t22.0 * t289;
-        let t293 = t23.1 * t291 + t23.0 * t290;
-        let t294 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
-        let t295 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t296 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t297 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t298 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t299 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t300 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t301 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t302 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t303 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t304 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t305 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t306 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t307 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t308 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t309 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t310 = t51 + t200 - t202 + t10 * t207;
-        let t311 = t183 + t184 - t16 * t213;
-        let t312 = t17.0 * t162 + t17.1 * t219 - t16 * t17.1 * t218;
-        let t313 = t17.1 * t231 - t17.0 * t230 - t16 * t233;
-        let t314 = t17.0 * t248 + t17.1 * t251 + t16 * t253;
-        let t315 = t17.0 * t276 + t17.1 * t279 + t16 * t281;
-        let t316 = t141 - t140 - t227;
-        let t317 = t241 + t242 - t244 - t245;
-        let t318 = t272 - t267 - t268 + t273;
+        let t279 = t22.0 * t103 - t22.1 * t269 + t41 * t275;
+        let t280 = t270 - t276;
+        let t281 = t20.1 * t279 - t20.0 * t280;
+        let t282 = t20.1 * t274 + t20.0 * t23.0 * t266;
+        let t283 = t20.0 * t274 - t20.1 * t23.0 * t266;
+        let t284 = t277 + t278 - (t272 + t273) + t18 * t283;
+        let t285 = t276 + (t20.0 * t279 + t20.1 * t280);
+        let t286 = t17.1 * t282 + t17.0 * t275;
+        let t287 = t17.0 * t282 - t17.1 * t275;
+        let t288 = t17.1 * t281 - t17.0 * t284 - t15 * t287;
+        let t289 = t14.1 * t286 - t14.0 * t283;
+        let t290 = (t14.0 * t288 + t14.1 * t285);
+        let t291 = t12 * t289 - t13 * t287;
+        let t292 = t13 * t289 + t12 * t287;
+        let t293 = t10 * t292 - t290;
+        let t294 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t295 = t31 * t14.0 * t17.1 * t20.1 + t31 * t14.1 * t20.0;
+        let t296 = t31 * t14.1 * t20.1 - t294 * t14.0 * t17.1 * t20.0;
+        let t297 = t22.1 * t295 - t294 * t14.0 * t17.0 * t22.0;
+        let t298 = t294 * t14.0 * t17.0 * t22.1 + t22.0 * t295;
+        let t299 = t23.1 * t297 + t23.0 * t296;
+        let t300 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+        let t301 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t302 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t303 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t304 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t305 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t306 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t307 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t308 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t309 = nalgebra::convert::<f64, T>(0.01392_f64);
         (
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
             t290,
             t291,
             t292,
@@ -8043,18 +8373,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t307,
             t308,
             t309,
-            t310,
-            t311,
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
         )
     };
     let (
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
         t319,
         t320,
         t321,
@@ -8077,45 +8407,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t338,
         t339,
         t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
     ) = {
-        let t319 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t11.0
+        let t310 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t311 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t312 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t313 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t314 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t315 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t316 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t317 = t51 + t201 - t203 + t10 * t208;
+        let t318 = t184 + t185 - t16 * t214;
+        let t319 = t17.0 * t163 + t17.1 * t221 - t16 * t17.1 * t220;
+        let t320 = t17.1 * t234 - t17.0 * t233 - t16 * t236;
+        let t321 = t17.0 * t252 + t17.1 * t255 + t16 * t257;
+        let t322 = t17.0 * t281 + t17.1 * t284 + t16 * t286;
+        let t323 = t142 - t141 - t230;
+        let t324 = t245 + t246 - t248 - t249;
+        let t325 = t277 - t272 - t273 + t278;
+        let t326 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t11.0
             + t9 * nu[2] * t11.1;
-        let t320 = nu[1] + nu[2];
-        let t321 = t8 * nu[2] * t11.1 - t9 * nu[2] * t11.0;
-        let t322 = nu[3] * t17.1;
-        let t323 = t10 * nu[1] * t12;
-        let t324 = nu[3] * t17.0 - t14.0 * t17.1 * t320;
-        let t325 = t14.0 * t17.0 * t320;
-        let t326 = t322 + t325;
-        let t327 = nu[4] + t14.1 * t320;
-        let t328 = t18 * t327;
-        let t329 = t20.1 * t324 - t20.0 * t327;
-        let t330 = t20.1 * t327 + t20.0 * t324;
-        let t331 = nu[5] + t322 + t325;
-        let t332 = t22.1 * t331;
-        let t333 = t22.1 * t329 + t22.0 * t331;
-        let t334 = t22.0 * t329;
-        let t335 = t332 - t334;
-        let t336 = nu[6] + t330;
-        let t337 = t23.1 * t336;
-        let t338 = t23.1 * t333 - t23.0 * t336;
-        let t339 = t23.0 * t333;
-        let t340 = t337 + t339;
-        let t341 = nu[7] + t332 - t334;
-        let t342 = t25.1 * t338 - t25.0 * t341;
-        let t343 = t25.1 * t341 + t25.0 * t338;
-        let t344 = nu[8] - t337 - t339;
-        let t345 = nalgebra::convert::<f64, T>(0.1365_f64) * t320;
-        let t346 = (t52 * t14.1 * t320 - t27 * nu[3]);
-        let t347 = t57 * t324;
+        let t327 = nu[1] + nu[2];
+        let t328 = t8 * nu[2] * t11.1 - t9 * nu[2] * t11.0;
+        let t329 = t0 * nu[3];
+        let t330 = nu[3] * t17.1;
+        let t331 = t10 * nu[1] * t12;
+        let t332 = nu[3] * t17.0 - t14.0 * t17.1 * t327;
+        let t333 = t14.0 * t17.0 * t327;
+        let t334 = t330 + t333;
+        let t335 = nu[4] + t14.1 * t327;
+        let t336 = t18 * t335;
+        let t337 = t20.1 * t332 - t20.0 * t335;
+        let t338 = t20.1 * t335 + t20.0 * t332;
+        let t339 = nu[5] + t330 + t333;
+        let t340 = t22.1 * t339;
         (
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
             t319,
             t320,
             t321,
@@ -8138,16 +8472,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t338,
             t339,
             t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
         )
     };
     let (
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
         t348,
         t349,
         t350,
@@ -8172,45 +8506,46 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t369,
         t370,
         t371,
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
     ) = {
-        let t348 = t60 * t326;
-        let t349 = t61 * t327;
-        let t350 = (t55 * t327 + t295 * t326);
-        let t351 = t66 * t329;
-        let t352 = t69 * t330;
-        let t353 = t70 * t331;
-        let t354 = (t64 * t331 + t298 * t330);
-        let t355 = (t63 * t330 + t300 * t329);
-        let t356 = t74 * t333;
-        let t357 = t3 * t335;
-        let t358 = t4 * t336;
-        let t359 = (t72 * t336 + t302 * t335);
-        let t360 = t81 * t338;
-        let t361 = t84 * t340;
-        let t362 = t85 * t341;
-        let t363 = (t79 * t341 + t303 * t340);
-        let t364 = t306 * t343;
-        let t365 = t260 * t344;
-        let t366 = (t88 * t344 + t364);
-        let t367 = (t87 * t343 + t103 * t342);
-        let t368 = nu[1]
-            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t207 - t26);
-        let t369 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t25.1
-            * t25.0;
-        let t370 = t97 * nu[8] * t49;
-        let t371 = t98 * nu[8] * t48;
-        let t372 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64) * nu[8] * t25.0
-            - t100 * nu[8] * t25.1;
-        let t373 = t92 * nu[8] * t25.1 + t100 * nu[8] * t25.0;
-        let t374 = t260 * nu[8] * t25.0;
-        let t375 = t87 * nu[8] * t25.1;
-        let t376 = t103 * nu[8] * t25.0;
+        let t341 = t22.1 * t337 + t22.0 * t339;
+        let t342 = t22.0 * t337;
+        let t343 = t340 - t342;
+        let t344 = nu[6] + t338;
+        let t345 = t23.1 * t344;
+        let t346 = t23.1 * t341 - t23.0 * t344;
+        let t347 = t23.0 * t341;
+        let t348 = t345 + t347;
+        let t349 = nu[7] + t340 - t342;
+        let t350 = t25.1 * t346 - t25.0 * t349;
+        let t351 = t25.1 * t349 + t25.0 * t346;
+        let t352 = nu[8] - t345 - t347;
+        let t353 = t26 * nu[1];
+        let t354 = nalgebra::convert::<f64, T>(0.1365_f64) * t327;
+        let t355 = nalgebra::convert::<f64, T>(0.0508752_f64) * t14.0 * t327;
+        let t356 = t29 * t14.1 * t327;
+        let t357 = (t52 * t14.1 * t327 - t27 * nu[3]);
+        let t358 = t57 * t332;
+        let t359 = t60 * t334;
+        let t360 = t61 * t335;
+        let t361 = (t55 * t335 + t301 * t334);
+        let t362 = t66 * t337;
+        let t363 = t69 * t338;
+        let t364 = t70 * t339;
+        let t365 = (t64 * t339 + t304 * t338);
+        let t366 = (t63 * t338 + t306 * t337);
+        let t367 = t74 * t341;
+        let t368 = t3 * t343;
+        let t369 = t4 * t344;
+        let t370 = (t72 * t344 + t308 * t343);
+        let t371 = t81 * t346;
         (
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
             t348,
             t349,
             t350,
@@ -8235,14 +8570,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t369,
             t370,
             t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
         )
     };
     let (
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
         t377,
         t378,
         t379,
@@ -8269,44 +8604,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t400,
         t401,
         t402,
-        t403,
-        t404,
-        t405,
     ) = {
-        let t377 = t103 * nu[8] * t25.1;
-        let t378 = t374 + t377;
-        let t379 = t375 - t376;
-        let t380 = (t371 - t369 - t370);
-        let t381 = (t95 * nu[8] * t48
+        let t372 = t84 * t348;
+        let t373 = t85 * t349;
+        let t374 = (t79 * t349 + t309 * t348);
+        let t375 = t93 * t352;
+        let t376 = t312 * t351;
+        let t377 = t265 * t352;
+        let t378 = (t88 * t352 + t376);
+        let t379 = (t87 * t351 + t104 * t350);
+        let t380 = nu[1]
+            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t208 - t26);
+        let t381 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t25.1
+            * t25.0;
+        let t382 = t98 * nu[8] * t49;
+        let t383 = t99 * nu[8] * t48;
+        let t384 = t314 * nu[8] * t25.0 - t101 * nu[8] * t25.1;
+        let t385 = t93 * nu[8] * t25.1 + t101 * nu[8] * t25.0;
+        let t386 = t265 * nu[8] * t25.0;
+        let t387 = t87 * nu[8] * t25.1;
+        let t388 = t104 * nu[8] * t25.0;
+        let t389 = t104 * nu[8] * t25.1;
+        let t390 = t386 + t389;
+        let t391 = t387 - t388;
+        let t392 = (t383 - t381 - t382);
+        let t393 = (t96 * nu[8] * t48
             - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t49
             + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t25.1
                 * t25.0);
-        let t382 = t373;
-        let t383 = t108 * t378;
-        let t384 = t380 + t383;
-        let t385 = t24 * t379;
-        let t386 = t385 - t381;
-        let t387 = t371 - t369 - t370 + nalgebra::convert::<f64, T>(0.176_f64) * t378;
-        let t388 = t94 * (t371 - t369 - t370 - t383);
-        let t389 = t121 * nu[7] * t23.1 * t23.0 * t119;
-        let t390 = t94 * t47 * t387;
-        let t391 = t32 * nu[7] * t46 * t116;
-        let t392 = t121 * nu[7] * t45 * t116;
-        let t393 = t121 * t23.1 * t23.0 * t372;
-        let t394 = nu[7] * t23.1 * t117;
-        let t395 = t23.0 * t386;
-        let t396 = nu[7] * t23.0 * t118;
-        let t397 = t23.1 * t373;
-        let t398 = t23.1 * t386 - nu[7] * t23.0 * t117 + nu[7] * t23.1 * t118
-            - t23.0 * t373;
-        let t399 = t394 + t395 + t396 + t397;
-        let t400 = nu[7] * t23.0 * t110;
-        let t401 = t23.1 * t378;
-        let t402 = t125 * nu[7] * t23.1;
-        let t403 = t400 + t401 + t402;
-        let t404 = nu[7] * t23.1 * t110 - t23.0 * t378 - t125 * nu[7] * t23.0;
-        let t405 = (t390 - t389 + t391 - t392 - t393);
+        let t394 = t385;
+        let t395 = t109 * t390;
+        let t396 = t392 + t395;
+        let t397 = t24 * t391;
+        let t398 = t397 - t393;
+        let t399 = t383 - t381 - t382 + nalgebra::convert::<f64, T>(0.176_f64) * t390;
+        let t400 = t95 * (t383 - t381 - t382 - t395);
+        let t401 = t122 * nu[7] * t23.1 * t23.0 * t120;
+        let t402 = t95 * t47 * t399;
         (
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
             t377,
             t378,
             t379,
@@ -8333,12 +8673,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t400,
             t401,
             t402,
-            t403,
-            t404,
-            t405,
         )
     };
     let (
+        t403,
+        t404,
+        t405,
         t406,
         t407,
         t408,
@@ -8367,40 +8707,45 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t431,
         t432,
         t433,
-        t434,
     ) = {
-        let t406 = t388 - t405;
-        let t407 = nu[7] * t45 * t119 - nu[7] * t46 * t119 + t23.1 * t23.0 * t387
-            - t307 * nu[7] * t23.1 * t23.0 * t116 + t47 * t372;
-        let t408 = t399;
-        let t409 = t388 - t389 + t390 + t391 - t392 - t393 + t384;
-        let t410 = t94 * (t388 - t380 - t383 - t389 + t390 + t391 - t392 - t393);
-        let t411 = t121 * nu[6] * t22.1 * t22.0 * t137;
-        let t412 = t94 * t44 * t409;
-        let t413 = t32 * nu[6] * t43 * t134;
-        let t414 = t121 * nu[6] * t42 * t134;
-        let t415 = t121 * t22.1 * t22.0 * t398;
-        let t416 = nu[6] * t43 * t137;
-        let t417 = nu[6] * t42 * t137;
-        let t418 = t22.1 * t22.0 * t409;
-        let t419 = t307 * nu[6] * t22.1 * t22.0 * t134;
-        let t420 = t44 * t398;
-        let t421 = nu[6] * t22.0 * t135;
-        let t422 = t22.1 * t407;
-        let t423 = nu[6] * t22.1 * t135;
-        let t424 = t22.0 * t407;
-        let t425 = nu[6] * t22.0 * t136;
-        let t426 = t22.1 * t399;
-        let t427 = nu[6] * t22.1 * t136;
-        let t428 = t22.0 * t399;
-        let t429 = nu[6] * t22.0 * t126;
-        let t430 = t22.1 * t403;
-        let t431 = nu[6] * t22.1 * t129;
-        let t432 = t22.0 * t379;
-        let t433 = t432 - t429 - t430 - t431;
-        let t434 = nu[6] * t22.1 * t126 - t22.0 * t403 - nu[6] * t22.0 * t129
-            - t22.1 * t379;
+        let t403 = t32 * nu[7] * t46 * t117;
+        let t404 = t122 * nu[7] * t45 * t117;
+        let t405 = t122 * t23.1 * t23.0 * t384;
+        let t406 = t23.1 * t398 - nu[7] * t23.0 * t118 + nu[7] * t23.1 * t119
+            - t23.0 * t385;
+        let t407 = nu[7] * t23.1 * t118 + t23.0 * t398 + nu[7] * t23.0 * t119
+            + t23.1 * t385;
+        let t408 = nu[7] * t23.0 * t111;
+        let t409 = t23.1 * t390;
+        let t410 = t126 * nu[7] * t23.1;
+        let t411 = t408 + t409 + t410;
+        let t412 = nu[7] * t23.1 * t111 - t23.0 * t390 - t126 * nu[7] * t23.0;
+        let t413 = (t402 - t401 + t403 - t404 - t405);
+        let t414 = t400 - t413;
+        let t415 = nu[7] * t45 * t120 - nu[7] * t46 * t120 + t23.1 * t23.0 * t399
+            - t313 * nu[7] * t23.1 * t23.0 * t117 + t47 * t384;
+        let t416 = t415;
+        let t417 = t407;
+        let t418 = t412;
+        let t419 = t400 - t401 + t402 + t403 - t404 - t405 + t396;
+        let t420 = t95 * (t400 - t392 - t395 - t401 + t402 + t403 - t404 - t405);
+        let t421 = t122 * nu[6] * t22.1 * t22.0 * t138;
+        let t422 = t95 * t44 * t419;
+        let t423 = t32 * nu[6] * t43 * t135;
+        let t424 = t122 * nu[6] * t42 * t135;
+        let t425 = t122 * t22.1 * t22.0 * t406;
+        let t426 = nu[6] * t43 * t138;
+        let t427 = nu[6] * t42 * t138;
+        let t428 = t22.1 * t22.0 * t419;
+        let t429 = t313 * nu[6] * t22.1 * t22.0 * t135;
+        let t430 = t44 * t406;
+        let t431 = nu[6] * t22.0 * t127;
+        let t432 = t22.1 * t411;
+        let t433 = nu[6] * t22.1 * t130;
         (
+            t403,
+            t404,
+            t405,
             t406,
             t407,
             t408,
@@ -8429,10 +8774,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t431,
             t432,
             t433,
-            t434,
         )
     };
     let (
+        t434,
         t435,
         t436,
         t437,
@@ -8462,41 +8807,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t461,
         t462,
         t463,
+        t464,
     ) = {
-        let t435 = (t412 - t411 + t413 - t414 - t415);
-        let t436 = (t423 + t424 + t425 + t426);
-        let t437 = nalgebra::convert::<f64, T>(0.768_f64) * t404;
-        let t438 = t148 * t433;
-        let t439 = t21 * t433 - ((t421 - t422 - t427 + t428)) + t18 * t404;
-        let t440 = t18 * t434;
-        let t441 = t417 - t416 + t418 - t419 + t420 + t440;
-        let t442 = t21 * t434;
-        let t443 = t436 + t442;
-        let t444 = t410 - t411 + t412 + t413 - t414 - t415 - t437
-            - ((t388 - t405 - t438));
-        let t445 = t94
-            * (t388 - t405 + t410 - t411 + t412 + t413 - t414 - t415 - t437 - t438);
-        let t446 = t121 * nu[5] * t20.1 * t20.0 * t159;
-        let t447 = t94 * t40 * t444;
-        let t448 = t32 * nu[5] * t39 * t156;
-        let t449 = t121 * nu[5] * t38 * t156;
-        let t450 = t121 * t20.1 * t20.0 * t439;
-        let t451 = nu[5] * t20.0 * t157;
-        let t452 = t20.1 * t441;
-        let t453 = nu[5] * t20.1 * t158;
-        let t454 = t20.0 * t443;
-        let t455 = t452 - t451 - t453 - t454;
-        let t456 = nu[5] * t20.1 * t157 + t20.0 * t441 - nu[5] * t20.0 * t158
-            + t20.1 * t443;
-        let t457 = nu[5] * t20.0 * t150;
-        let t458 = t20.1 * t433;
-        let t459 = nu[5] * t20.1 * t151;
-        let t460 = t20.0 * t404;
-        let t461 = t458 - t457 - t459 - t460;
-        let t462 = nu[5] * t20.1 * t150 + t20.0 * t433 - nu[5] * t20.0 * t151
-            + t20.1 * t404;
-        let t463 = (t447 - t446 + t448 - t449 - t450);
+        let t434 = t22.0 * t391;
+        let t435 = t434 - t431 - t432 - t433;
+        let t436 = nu[6] * t22.1 * t127 - t22.0 * t411 - nu[6] * t22.0 * t130
+            - t22.1 * t391;
+        let t437 = (t422 - t421 + t423 - t424 - t425);
+        let t438 = (nu[6] * t22.1 * t136 + t22.0 * t415 + nu[6] * t22.0 * t137
+            + t22.1 * t407);
+        let t439 = nalgebra::convert::<f64, T>(0.768_f64) * t412;
+        let t440 = t149 * t435;
+        let t441 = t21 * t435
+            - ((nu[6] * t22.0 * t136 - t22.1 * t415 - nu[6] * t22.1 * t137
+                + t22.0 * t407)) + t18 * t412;
+        let t442 = t18 * t436;
+        let t443 = t427 - t426 + t428 - t429 + t430 + t442;
+        let t444 = t21 * t436;
+        let t445 = t438 + t444;
+        let t446 = t420 - t421 + t422 + t423 - t424 - t425 - t439
+            - ((t400 - t413 - t440));
+        let t447 = t95
+            * (t400 - t413 + t420 - t421 + t422 + t423 - t424 - t425 - t439 - t440);
+        let t448 = t122 * nu[5] * t20.1 * t20.0 * t160;
+        let t449 = t95 * t40 * t446;
+        let t450 = t32 * nu[5] * t39 * t157;
+        let t451 = t122 * nu[5] * t38 * t157;
+        let t452 = t122 * t20.1 * t20.0 * t441;
+        let t453 = nu[5] * t20.1 * t158 + t20.0 * t443 - nu[5] * t20.0 * t159
+            + t20.1 * t445;
+        let t454 = nu[5] * t20.0 * t151;
+        let t455 = t20.1 * t435;
+        let t456 = nu[5] * t20.1 * t152;
+        let t457 = t20.0 * t412;
+        let t458 = t455 - t454 - t456 - t457;
+        let t459 = nu[5] * t20.1 * t151 + t20.0 * t435 - nu[5] * t20.0 * t152
+            + t20.1 * t412;
+        let t460 = (t449 - t448 + t450 - t451 - t452);
+        let t461 = (nu[5] * t38 * t160 - nu[5] * t39 * t160 + t20.1 * t20.0 * t446
+            - t313 * nu[5] * t20.1 * t20.0 * t157 + t40 * t441);
+        let t462 = t453;
+        let t463 = t459;
+        let t464 = t169 * t458;
         (
+            t434,
             t435,
             t436,
             t437,
@@ -8526,10 +8880,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t461,
             t462,
             t463,
+            t464,
         )
     };
     let (
-        t464,
         t465,
         t466,
         t467,
@@ -8558,42 +8912,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t490,
         t491,
         t492,
+        t493,
+        t494,
+        t495,
     ) = {
-        let t464 = (nu[5] * t38 * t159 - nu[5] * t39 * t159 + t20.1 * t20.0 * t444
-            - t307 * nu[5] * t20.1 * t20.0 * t156 + t40 * t439);
-        let t465 = t456;
-        let t466 = t168 * t461;
-        let t467 = t445 - t463 + t466;
-        let t468 = t452 - t451 - t453 - t454 - t19 * t434;
-        let t469 = t18 * t462;
-        let t470 = t469 - t464;
-        let t471 = t445 - t446 + t447 + t448 - t449 - t450
-            - ((t410 - t435 - t437 - t438 + t466));
-        let t472 = t94
-            * (t410 - t435 - t437 - t438 + t445 - t446 + t447 + t448 - t449 - t450
-                + t466);
-        let t473 = t121 * nu[4] * t17.1 * t17.0 * t180;
-        let t474 = t94 * t37 * t471;
-        let t475 = t32 * nu[4] * t36 * t177;
-        let t476 = t121 * nu[4] * t35 * t177;
-        let t477 = t121 * t17.1 * t17.0 * t468;
-        let t478 = nu[4] * t36 * t180;
-        let t479 = nu[4] * t35 * t180;
-        let t480 = t17.1 * t17.0 * t471;
-        let t481 = t307 * nu[4] * t17.1 * t17.0 * t177;
-        let t482 = t37 * t468;
-        let t483 = nu[4] * t17.0 * t178;
-        let t484 = t17.1 * t470;
-        let t485 = nu[4] * t17.1 * t178;
-        let t486 = t17.0 * t470;
-        let t487 = nu[4] * t17.0 * t179;
-        let t488 = t17.1 * t456;
-        let t489 = nu[4] * t17.1 * t179;
-        let t490 = t17.0 * t456;
-        let t491 = nu[4] * t17.0 * t171;
-        let t492 = t17.1 * t461;
+        let t465 = t447 - t460 + t464;
+        let t466 = t20.1 * t443 - nu[5] * t20.0 * t158 - nu[5] * t20.1 * t159
+            - t20.0 * t445 - t19 * t436;
+        let t467 = t18 * t459;
+        let t468 = t467 - t461;
+        let t469 = t447 - t448 + t449 + t450 - t451 - t452
+            - ((t420 - t437 - t439 - t440 + t464));
+        let t470 = t95
+            * (t420 - t437 - t439 - t440 + t447 - t448 + t449 + t450 - t451 - t452
+                + t464);
+        let t471 = t122 * nu[4] * t17.1 * t17.0 * t181;
+        let t472 = t95 * t37 * t469;
+        let t473 = t32 * nu[4] * t36 * t178;
+        let t474 = t122 * nu[4] * t35 * t178;
+        let t475 = t122 * t17.1 * t17.0 * t466;
+        let t476 = nu[4] * t36 * t181;
+        let t477 = nu[4] * t35 * t181;
+        let t478 = t17.1 * t17.0 * t469;
+        let t479 = t313 * nu[4] * t17.1 * t17.0 * t178;
+        let t480 = t37 * t466;
+        let t481 = nu[4] * t17.0 * t172;
+        let t482 = t17.1 * t458;
+        let t483 = nu[4] * t17.1 * t173;
+        let t484 = t17.0 * t436;
+        let t485 = t482 - t481 - t483 - t484;
+        let t486 = nu[4] * t17.1 * t172 + t17.0 * t458 - nu[4] * t17.0 * t173
+            + t17.1 * t436;
+        let t487 = (nu[4] * t17.1 * t179 + t17.0 * t468 - nu[4] * t17.0 * t180
+            - t17.1 * t453);
+        let t488 = nalgebra::convert::<f64, T>(0.632_f64) * t459;
+        let t489 = t16 * t486;
+        let t490 = t95
+            * (t447 - t460 + t464 + t470 - t471 + t472 + t473 - t474 - t475 - t488);
+        let t491 = nu[3] * t14.0 * t187;
+        let t492 = t14.1 * t485;
+        let t493 = nu[3] * t14.1 * t192;
+        let t494 = t14.0 * t459;
+        let t495 = t492 - t491 - t493 - t494;
         (
-            t464,
             t465,
             t466,
             t467,
@@ -8622,12 +8983,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t490,
             t491,
             t492,
+            t493,
+            t494,
+            t495,
         )
     };
     let (
-        t493,
-        t494,
-        t495,
         t496,
         t497,
         t498,
@@ -8654,49 +9015,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t519,
         t520,
         t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
     ) = {
-        let t493 = nu[4] * t17.1 * t172;
-        let t494 = t17.0 * t434;
-        let t495 = t492 - t491 - t493 - t494;
-        let t496 = nu[4] * t17.1 * t171 + t17.0 * t461 - nu[4] * t17.0 * t172
-            + t17.1 * t434;
-        let t497 = (t485 + t486 - t487 - t488);
-        let t498 = nalgebra::convert::<f64, T>(0.632_f64) * t462;
-        let t499 = t16 * t496;
-        let t500 = t94
-            * (t445 - t463 + t466 + t472 - t473 + t474 + t475 - t476 - t477 - t498);
-        let t501 = nu[3] * t14.0 * t186;
-        let t502 = t14.1 * t495;
-        let t503 = nu[3] * t14.1 * t191;
-        let t504 = t14.0 * t462;
-        let t505 = t502 - t501 - t503 - t504;
-        let t506 = (t94 * t34 * (t472 - t473 + t474 + t475 - t476 - t477 - t498 - t467)
-            - t121 * nu[3] * t14.1 * t14.0 * t199 + t32 * nu[3] * t33 * t196
-            - t121 * nu[3] * t28 * t196
-            - t121 * t14.1 * t14.0 * (t16 * t495 - ((t484 - t483 - t489 + t490))));
-        let t507 = (nu[3] * t14.1 * t197 + t14.0 * (t479 - t478 + t480 - t481 + t482)
-            - nu[3] * t14.0 * t198 + t14.1 * (t499 - t497));
-        let t508 = t12 * t505 - t201 * t319 - t204 * t321 - t13 * t496;
-        let t509 = (t201 * t321 + t13 * t505 - t204 * t319 + t12 * t496);
-        let t510 = t94 * (t500 - t506);
-        let t511 = t14.1 * t191 * t320 + (t14.0 * t186 * t320 + t14.1 * t191 * t320)
-            + t14.0 * t186 * t320;
-        let t512 = t308 * t14.1 * t467;
-        let t513 = t150 * t329 - t151 * t330 - ((t151 * t330 - t150 * t329));
-        let t514 = t94 * (t410 - t435 - t437 - t438);
-        let t515 = t129 * t335 + t126 * t333 + (t126 * t333 + t129 * t335);
-        let t516 = t309 * t515;
-        let t517 = t110 * t338 - t111 * t340 - ((t125 * t340 - t110 * t338));
-        let t518 = t94 * t22.1 * t384;
-        let t519 = t22.1 * t384;
-        let t520 = t97 * t343
-            - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t342
-            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t344;
-        let t521 = t364 - t366 - t103 * t344;
+        let t496 = (t95 * t34 * (t470 - t471 + t472 + t473 - t474 - t475 - t488 - t465)
+            - t122 * nu[3] * t14.1 * t14.0 * t200 + t32 * nu[3] * t33 * t197
+            - t122 * nu[3] * t28 * t197
+            - t122 * t14.1 * t14.0
+                * (t16 * t485
+                    - ((t17.1 * t468 - nu[4] * t17.0 * t179 - nu[4] * t17.1 * t180
+                        + t17.0 * t453))));
+        let t497 = (t202 * t328 + t13 * t495 - t205 * t326 + t12 * t486);
+        let t498 = t202 * t327;
+        let t499 = t205 * t327;
+        let t500 = t486;
+        let t501 = t95 * (t490 - t496);
+        let t502 = t14.1 * t194 * t327;
+        let t503 = t14.0 * t197 * t327;
+        let t504 = t14.1 * t197 * t327;
+        let t505 = t14.0 * t195 * t327;
+        let t506 = t14.0 * t193 * t327;
+        let t507 = t14.1 * t193 * t327;
+        let t508 = t14.1 * t196 * t327;
+        let t509 = nu[3] * t199;
+        let t510 = nu[3] * t198;
+        let t511 = t14.0 * t196 * t327;
+        let t512 = nu[3] * t187;
+        let t513 = nu[3] * t192;
+        let t514 = t14.1 * t192 * t327 + (t14.0 * t187 * t327 + t14.1 * t192 * t327)
+            + t14.0 * t187 * t327;
+        let t515 = t175 * t334;
+        let t516 = t178 * t332;
+        let t517 = t178 * t334;
+        let t518 = t176 * t332;
+        let t519 = t174 * t332;
+        let t520 = t174 * t334;
+        let t521 = t177 * t334;
+        let t522 = t180 * t335;
+        let t523 = t179 * t335;
+        let t524 = t177 * t332;
+        let t525 = t172 * t335;
+        let t526 = t173 * t335;
         (
-            t493,
-            t494,
-            t495,
             t496,
             t497,
             t498,
@@ -8723,14 +9086,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t519,
             t520,
             t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
         )
     };
     let (
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
         t527,
         t528,
         t529,
@@ -8755,62 +9118,46 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t548,
         t549,
         t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
     ) = {
-        let t522 = t87 * t342 - t88 * t343 - ((t103 * t343 - t260 * t342));
-        let t523 = nu[3] * t14.0 * t191 - t14.1 * t462 - nu[3] * t14.1 * t186
-            - t14.0 * t495;
-        let t524 = nu[4] * t17.0 * t172 - t17.1 * t434 - nu[4] * t17.1 * t171
-            - t17.0 * t461;
-        let t525 = (nu[3] * t14.1 * t214
-            + t14.0 * (t484 - t483 - t489 + t490 - t15 * t495) + nu[3] * t14.0 * t176
-            - t14.1 * t467);
-        let t526 = nu[5] * t20.0 * t151 - t20.1 * t404 - nu[5] * t20.1 * t150
-            - t20.0 * t433;
-        let t527 = t410 - t435 - t437 - t438 + t18 * t461;
-        let t528 = nu[3] * t14.0 * t17.1 * t218 + nu[4] * t14.1 * t17.0 * t218
-            + t14.1 * t17.1 * t526 - nu[3] * t14.1 * t164 - t14.0 * t461;
-        let t529 = (nu[3] * t14.1 * t220
-            + t14.0
-                * (t17.1 * t455 - nu[4] * t17.0 * t162 - nu[4] * t17.1 * t219
-                    - t17.0 * t527 + t15 * nu[4] * t17.1 * t218 - t15 * t17.0 * t526)
-            - nu[3] * t14.0 * t163 + t14.1 * t456);
-        let t530 = nu[6] * t22.0 * t129 + t22.1 * t379 - nu[6] * t22.1 * t126
-            + t22.0 * t403;
-        let t531 = t18 * t433;
-        let t532 = t21 * t530;
-        let t533 = t421 - t422 - t427 + t428 - t41 * t433;
-        let t534 = t531 - t406;
-        let t535 = nu[5] * t20.0 * t228 + t20.1 * t533 - nu[5] * t20.1 * t229
-            - t20.0 * t534;
-        let t536 = (t20.0 * t533 - nu[5] * t20.1 * t228 - nu[5] * t20.0 * t229
-            + t20.1 * t534);
-        let t537 = t532 - t423 - t424 - t425 - t426 - t18 * nu[5] * t20.1 * t225
-            + t18 * t20.0 * t530;
-        let t538 = nu[4] * t17.0 * t20.1 * t225 + nu[5] * t17.1 * t20.0 * t225
-            + t17.1 * t20.1 * t530 - nu[4] * t17.1 * t144 - t17.0 * t433;
-        let t539 = nu[5] * t17.0 * t20.0 * t225 - nu[4] * t17.1 * t20.1 * t225
-            + t17.0 * t20.1 * t530 - nu[4] * t17.0 * t144 + t17.1 * t433;
-        let t540 = nu[3] * t14.0 * t233 + t14.1 * t538 + nu[3] * t14.1 * t20.0 * t225
-            + nu[5] * t14.0 * t20.1 * t225 - t14.0 * t20.0 * t530;
-        let t541 = (t14.0
-            * (nu[4] * t17.0 * t230 + t17.1 * t535 - nu[4] * t17.1 * t231 - t17.0 * t537
-                - t15 * t539) - nu[3] * t14.1 * t235 + nu[3] * t14.0 * t232
-            - t14.1 * (t531 - t536));
-        let t542 = t111 * nu[7] * t23.0 - nu[7] * t23.1 * t110 + t23.0 * t378;
-        let t543 = nu[6] * t22.1 * t123;
-        let t544 = t22.0 * t398;
-        let t545 = nu[6] * t22.0 * t115;
-        let t546 = t18 * nu[6] * t22.1 * t240;
-        let t547 = t18 * t22.0 * t542;
-        let t548 = t19 * t403;
-        let t549 = t41 * nu[6] * t22.0 * t240;
-        let t550 = t21 * t22.1 * t542;
+        let t527 = t436;
+        let t528 = t154 * t338;
+        let t529 = t157 * t337;
+        let t530 = t157 * t338;
+        let t531 = t155 * t337;
+        let t532 = t153 * t337;
+        let t533 = t153 * t338;
+        let t534 = t156 * t338;
+        let t535 = t159 * t339;
+        let t536 = t158 * t339;
+        let t537 = t156 * t337;
+        let t538 = t151 * t339;
+        let t539 = t152 * t339;
+        let t540 = t95 * (t420 - t437 - t439 - t440);
+        let t541 = t151 * t337 - t152 * t338 - ((t152 * t338 - t151 * t337));
+        let t542 = t132 * t343;
+        let t543 = t135 * t341;
+        let t544 = t135 * t343;
+        let t545 = t133 * t341;
+        let t546 = t131 * t341;
+        let t547 = t131 * t343;
+        let t548 = t134 * t343;
+        let t549 = t137 * t344;
+        let t550 = t136 * t344;
+        let t551 = t134 * t341;
+        let t552 = t127 * t344;
+        let t553 = t130 * t344;
+        let t554 = t130 * t343 + t127 * t341 + (t127 * t341 + t130 * t343);
+        let t555 = t316 * t554;
+        let t556 = t114 * t348;
+        let t557 = t117 * t346;
         (
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
             t527,
             t528,
             t529,
@@ -8835,16 +9182,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t548,
             t549,
             t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
         )
     };
     let (
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
         t558,
         t559,
         t560,
@@ -8867,60 +9214,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t577,
         t578,
         t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
     ) = {
-        let t551 = t22.1 * t398 - nu[6] * t22.0 * t123 - nu[6] * t22.1 * t115
-            + t22.0 * t384 + t41 * nu[6] * t22.1 * t240 - t41 * t22.0 * t542;
-        let t552 = t394 + t395 + t396 + t397 - t546 + t547;
-        let t553 = t20.1 * t551 - nu[5] * t20.0 * t246 - nu[5] * t20.1 * t247
-            - t20.0 * t552;
-        let t554 = nu[5] * t20.0 * t22.1 * t240 + nu[6] * t20.1 * t22.0 * t240
-            + t20.1 * t22.1 * t542 - nu[5] * t20.1 * t126 + t20.0 * t403;
-        let t555 = nu[6] * t20.0 * t22.0 * t240 - nu[5] * t20.1 * t22.1 * t240
-            + t20.0 * t22.1 * t542 - nu[5] * t20.0 * t126 - t20.1 * t403;
-        let t556 = (nu[5] * t20.1 * t246 + t20.0 * t551 - nu[5] * t20.0 * t247
-            + t20.1 * t552);
-        let t557 = t543 - t519 + t544 - t545 + t548 + t549 + t550 + t18 * t555;
-        let t558 = nu[4] * t17.0 * t249 + t17.1 * t554 + nu[4] * t17.1 * t22.0 * t240
-            + nu[6] * t17.0 * t22.1 * t240 - t17.0 * t22.0 * t542;
-        let t559 = t17.0 * t554 - nu[4] * t17.1 * t249 + nu[4] * t17.0 * t22.0 * t240
-            - nu[6] * t17.1 * t22.1 * t240 + t17.1 * t22.0 * t542;
-        let t560 = t14.1 * t558 - nu[3] * t14.0 * t253 - nu[3] * t14.1 * t250
-            - t14.0 * t555;
-        let t561 = (nu[3] * t14.1 * t255
-            + t14.0
-                * (t17.1 * t553 - nu[4] * t17.0 * t248 - nu[4] * t17.1 * t251
-                    - t17.0 * t557 - t15 * t559) - nu[3] * t14.0 * t252
-            - t14.1 * (t547 - t546 - t556));
-        let t562 = t88 * nu[8] * t25.0 - t260 * nu[8] * t25.1;
-        let t563 = nu[7] * t23.1 * t101;
-        let t564 = t23.0 * t372;
-        let t565 = nu[7] * t23.0 * t263;
-        let t566 = t24 * t23.1 * t378;
-        let t567 = nu[7] * t23.0 * t101 + t23.1 * t372 - nu[7] * t23.1 * t263
-            + t262 * t23.0 * t378;
-        let t568 = nu[6] * t22.1 * t264;
-        let t569 = t22.0 * t567;
-        let t570 = nu[6] * t22.0 * t102;
-        let t571 = t22.1 * t373;
-        let t572 = nu[6] * t22.0 * t23.1 * t261 + nu[7] * t22.1 * t23.0 * t261
-            + t22.1 * t23.1 * t562 + nu[6] * t22.1 * t104 - t22.0 * t378;
-        let t573 = nu[7] * t22.0 * t23.0 * t261 - nu[6] * t22.1 * t23.1 * t261
-            + t22.0 * t23.1 * t562 + nu[6] * t22.0 * t104 + t22.1 * t378;
-        let t574 = t18 * t573;
-        let t575 = t19 * nu[7] * t23.1 * t261;
-        let t576 = t19 * t23.0 * t562;
-        let t577 = t21 * t572;
-        let t578 = nu[6] * t22.0 * t264 + t22.1 * t567 + nu[6] * t22.1 * t102
-            - t22.0 * t373 - t41 * t573;
-        let t579 = t564 - t563 - t565 - t566 + t574;
+        let t558 = t117 * t348;
+        let t559 = t115 * t346;
+        let t560 = t113 * t346;
+        let t561 = t113 * t348;
+        let t562 = t116 * t348;
+        let t563 = t119 * t349;
+        let t564 = t118 * t349;
+        let t565 = t116 * t346;
+        let t566 = t111 * t349;
+        let t567 = t126 * t349;
+        let t568 = t111 * t346 - t112 * t348 - ((t126 * t348 - t111 * t346));
+        let t569 = t95 * t22.1 * t396;
+        let t570 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t350;
+        let t571 = t312 * t350;
+        let t572 = t101 * t352;
+        let t573 = t104 * t352;
+        let t574 = t98 * t351;
+        let t575 = t574 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t350
+            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t352;
+        let t576 = t376 - t378 - t573;
+        let t577 = t573 + (t376 - t378);
+        let t578 = t87 * t350 - t88 * t351 - ((t104 * t351 - t265 * t350));
+        let t579 = t10 * nu[1] * t13 + nu[0] * t12;
+        let t580 = nu[0] * t13;
+        let t581 = t331 - t580;
+        let t582 = t16 * nu[3] + t14.1 * t579;
+        let t583 = t331 + t16 * t14.0 * t327 - t580;
+        let t584 = t17.1 * t583;
+        let t585 = t17.1 * t582 + t17.0 * t583;
+        let t586 = t17.0 * t582;
+        let t587 = t584 - t586;
+        let t588 = t336 + t584 - t586;
         (
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
             t558,
             t559,
             t560,
@@ -8943,18 +9279,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t577,
             t578,
             t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
         )
     };
     let (
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
-        t588,
         t589,
         t590,
         t591,
@@ -8975,57 +9311,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t606,
         t607,
         t608,
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
     ) = {
-        let t580 = t20.1 * t578 - nu[5] * t20.0 * t274 - nu[5] * t20.1 * t275
-            - t20.0 * t579;
-        let t581 = t20.1 * t572 - nu[5] * t20.0 * t269 + nu[5] * t20.1 * t23.0 * t261
-            + nu[7] * t20.0 * t23.1 * t261 - t20.0 * t23.0 * t562;
-        let t582 = nu[5] * t20.1 * t269 + t20.0 * t572 + nu[5] * t20.0 * t23.0 * t261
-            - nu[7] * t20.1 * t23.1 * t261 + t20.1 * t23.0 * t562;
-        let t583 = (nu[5] * t20.1 * t274 + t20.0 * t578 - nu[5] * t20.0 * t275
-            + t20.1 * t579);
-        let t584 = t569 - t568 + t570 + t571 + t575 - t576 + t577 + t18 * t582;
-        let t585 = t17.1 * t581 - nu[4] * t17.0 * t277 + nu[4] * t17.1 * t270
-            - t17.0 * t573;
-        let t586 = nu[4] * t17.1 * t277 + t17.0 * t581 + nu[4] * t17.0 * t270
-            + t17.1 * t573;
-        let t587 = t14.1 * t585 - nu[3] * t14.0 * t281 - nu[3] * t14.1 * t278
-            - t14.0 * t582;
-        let t588 = (nu[3] * t14.1 * t283
-            + t14.0
-                * (t17.1 * t580 - nu[4] * t17.0 * t276 - nu[4] * t17.1 * t279
-                    - t17.0 * t584 - t15 * t586) - nu[3] * t14.0 * t280
-            - t14.1 * (t574 - t583));
-        let t589 = t10 * nu[1] * t13 + nu[0] * t12;
-        let t590 = nu[0] * t13;
-        let t591 = t323 - t590;
-        let t592 = t16 * nu[3] + t14.1 * t589;
-        let t593 = t323 + t16 * t14.0 * t320 - t590;
-        let t594 = t17.1 * t593;
-        let t595 = t17.1 * t592 + t17.0 * t593;
-        let t596 = t17.0 * t592;
-        let t597 = t594 - t596;
-        let t598 = t328 + t594 - t596;
-        let t599 = t14.0 * t589 - t19 * t326;
-        let t600 = t20.1 * t595;
-        let t601 = t20.0 * t599;
-        let t602 = t20.1 * t599;
-        let t603 = t600 - t601;
-        let t604 = t20.0 * t595;
-        let t605 = t602 + t604;
-        let t606 = t21 * t331 + t600 - t601;
-        let t607 = t19 * t331 + t602 + t604;
-        let t608 = t328 - t41 * t329 - t18 * t330 + t594 - t596;
+        let t589 = t14.0 * t579 - t19 * t334;
+        let t590 = t20.1 * t585;
+        let t591 = t20.0 * t589;
+        let t592 = t20.1 * t589;
+        let t593 = t590 - t591;
+        let t594 = t20.0 * t585;
+        let t595 = t592 + t594;
+        let t596 = t21 * t339 + t590 - t591;
+        let t597 = t19 * t339 + t592 + t594;
+        let t598 = t336 - t41 * t337 - t18 * t338 + t584 - t586;
+        let t599 = t22.1 * t598;
+        let t600 = t22.1 * t596 + t22.0 * t598;
+        let t601 = t22.0 * t596;
+        let t602 = t599 - t601;
+        let t603 = t23.1 * t597;
+        let t604 = t23.1 * t600 - t23.0 * t597;
+        let t605 = t23.0 * t600;
+        let t606 = t603 + t605;
+        let t607 = t24 * t349 - t603 - t605;
+        let t608 = t267 * t348 + t599 - t601;
+        let t609 = t25.1 * t604 - t25.0 * t608;
+        let t610 = t25.1 * t608 + t25.0 * t604;
+        let t611 = t27 * t581;
+        let t612 = t52 * t14.0 * t579;
+        let t613 = t55 * t14.0 * t579;
+        let t614 = t301 * t587;
+        let t615 = t64 * t588;
+        let t616 = t304 * t595;
+        let t617 = t2 * t588;
+        let t618 = t307 * t597;
+        let t619 = t308 * t602;
         (
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-            t588,
             t589,
             t590,
             t591,
@@ -9046,20 +9375,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t606,
             t607,
             t608,
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
         )
     };
     let (
-        t609,
-        t610,
-        t611,
-        t612,
-        t613,
-        t614,
-        t615,
-        t616,
-        t617,
-        t618,
-        t619,
         t620,
         t621,
         t622,
@@ -9078,50 +9407,59 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t635,
         t636,
         t637,
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
+        t648,
+        t649,
+        t650,
     ) = {
-        let t609 = t22.1 * t608;
-        let t610 = t22.1 * t606 + t22.0 * t608;
-        let t611 = t22.0 * t606;
-        let t612 = t609 - t611;
-        let t613 = t23.1 * t607;
-        let t614 = t23.1 * t610 - t23.0 * t607;
-        let t615 = t23.0 * t610;
-        let t616 = t613 + t615;
-        let t617 = t24 * t341 - t613 - t615;
-        let t618 = t262 * t340 + t609 - t611;
-        let t619 = t25.1 * t614 - t25.0 * t618;
-        let t620 = t25.1 * t618 + t25.0 * t614;
-        let t621 = t55 * t14.0 * t589;
-        let t622 = t295 * t597;
-        let t623 = t64 * t598;
-        let t624 = t298 * t605;
-        let t625 = t2 * t598;
-        let t626 = t301 * t607;
-        let t627 = t302 * t612;
-        let t628 = t303 * t616;
-        let t629 = t89 * t619;
-        let t630 = t260 * t617;
-        let t631 = nalgebra::convert::<f64, T>(0.033228017_f64) * t342 + t91 * t343
-            - t92 * t344 + t88 * t617 + t306 * t620;
-        let t632 = t93 * t344 - t91 * t342
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t343 + t629 - t630;
-        let t633 = t6 * t619 - t366;
-        let t634 = t6 * t620;
-        let t635 = (t89 * t342 - t365) + t634;
-        let t636 = t6 * t617;
-        let t637 = t25.1 * t631;
+        let t620 = t79 * t602;
+        let t621 = t309 * t606;
+        let t622 = t88 * t607;
+        let t623 = t89 * t609;
+        let t624 = t265 * t607;
+        let t625 = t90 * t350 + t92 * t351 - t375 + t622 + t312 * t610;
+        let t626 = t94 * t352 - t92 * t350
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t351 + t623 - t624;
+        let t627 = t6 * t609 - t378;
+        let t628 = t6 * t610;
+        let t629 = (t89 * t350 - t377) + t628;
+        let t630 = t6 * t607;
+        let t631 = t25.1 * t625;
+        let t632 = t25.0 * t626;
+        let t633 = t25.1 * t627;
+        let t634 = t25.0 * t629;
+        let t635 = t25.0 * t627 - t25.1 * t629;
+        let t636 = t371 - t372 + t373 - t620 - t621 + t631 - t632;
+        let t637 = t84 * t346 - t82 * t348 - t86 * t349 - t93 * t350 - t94 * t351
+            + t91 * t352 - t80 * t604 - t310 * t602 - t87 * t610 - t104 * t609
+            + t24 * t635;
+        let t638 = t374 + t5 * t604 + t633 + t634;
+        let t639 = (t80 * t346 + t310 * t349) + t379 - t5 * t606 + t630;
+        let t640 = t23.1 * t636;
+        let t641 = t23.0 * t637;
+        let t642 = t23.1 * t638;
+        let t643 = t23.0 * t639;
+        let t644 = t367 + t368 - t369 + t618 + t619 + t640 - t641;
+        let t645 = t3 * t341 + t75 * t343 + t77 * t344 + t85 * t346 + t86 * t348
+            + t83 * t349 - t73 * t600 - t78 * t606 + t311 * t604
+            - ((t25.0 * t625 + t25.1 * t626)) + t24 * (t379 + t630);
+        let t646 = nalgebra::convert::<f64, T>(1.9_f64) * t600 - t370 + t642 - t643;
+        let t647 = t308 * t341 - ((t311 * t346 - t78 * t348)) - t635
+            + nalgebra::convert::<f64, T>(3.5_f64) * t602;
+        let t648 = t72 * t341 + nalgebra::convert::<f64, T>(1.9_f64) * t597
+            - ((t23.0 * t638 + t23.1 * t639));
+        let t649 = t22.1 * t644;
+        let t650 = t22.0 * t645;
         (
-            t609,
-            t610,
-            t611,
-            t612,
-            t613,
-            t614,
-            t615,
-            t616,
-            t617,
-            t618,
-            t619,
             t620,
             t621,
             t622,
@@ -9140,22 +9478,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t635,
             t636,
             t637,
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
+            t648,
+            t649,
+            t650,
         )
     };
     let (
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
-        t644,
-        t645,
-        t646,
-        t647,
-        t648,
-        t649,
-        t650,
         t651,
         t652,
         t653,
@@ -9172,58 +9510,64 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t664,
         t665,
         t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
     ) = {
-        let t638 = t25.0 * t632;
-        let t639 = t25.1 * t633;
-        let t640 = t25.0 * t635;
-        let t641 = t25.0 * t633 - t25.1 * t635;
-        let t642 = t360 - t361 + t362 - t79 * t612 - t628 + t637 - t638;
-        let t643 = t84 * t338 - t82 * t340 - t86 * t341 - t92 * t342 - t93 * t343
-            + t90 * t344 - t80 * t614 - t304 * t612 - t87 * t620 - t103 * t619
-            + t24 * t641;
-        let t644 = t363 + t5 * t614 + t639 + t640;
-        let t645 = (t80 * t338 + t304 * t341) + t367 - t5 * t616 + t636;
-        let t646 = t23.1 * t642;
-        let t647 = t23.0 * t643;
-        let t648 = t23.1 * t644;
-        let t649 = t23.0 * t645;
-        let t650 = t356 + t357 - t358 + t626 + t627 + t646 - t647;
-        let t651 = t3 * t333 + t75 * t335 + t77 * t336 + t85 * t338 + t86 * t340
-            + t83 * t341 - t73 * t610 - t78 * t616 + t305 * t614
-            - ((t25.0 * t631 + t25.1 * t632)) + t24 * (t367 + t636);
-        let t652 = nalgebra::convert::<f64, T>(1.9_f64) * t610 - t359 + t648 - t649;
-        let t653 = t302 * t333 - ((t305 * t338 - t78 * t340)) - t641
-            + nalgebra::convert::<f64, T>(3.5_f64) * t612;
-        let t654 = t72 * t333 + nalgebra::convert::<f64, T>(1.9_f64) * t607
-            - ((t23.0 * t644 + t23.1 * t645));
-        let t655 = t22.1 * t650;
-        let t656 = t22.0 * t651;
-        let t657 = t22.1 * t652;
-        let t658 = t22.0 * t652;
-        let t659 = t22.1 * t653;
-        let t660 = t22.0 * t653;
-        let t661 = t658 + t659;
-        let t662 = t41 * t661;
-        let t663 = t351 + t352 - t353 - t623 - t624 + t655 - t656 - t662;
-        let t664 = t299 * t598 - t69 * t329 - t67 * t330 - t71 * t331 - t65 * t603
-            - ((t77 * t335 - t4 * t333 + t76 * t336 - t301 * t610
-                - ((t23.0 * t642 + t23.1 * t643)))) + t18 * t661;
-        let t665 = t354 + t2 * t603 + t657 - t660;
-        let t666 = (t299 * t331 - t65 * t329) + t2 * t605 + t654;
+        let t651 = t22.1 * t646;
+        let t652 = t22.0 * t646;
+        let t653 = t22.1 * t647;
+        let t654 = t22.0 * t647;
+        let t655 = t652 + t653;
+        let t656 = t41 * t655;
+        let t657 = t362 + t363 - t364 - t615 - t616 + t649 - t650 - t656;
+        let t658 = t305 * t588 - t69 * t337 - t67 * t338 - t71 * t339 - t65 * t593
+            - ((t77 * t343 - t4 * t341 + t76 * t344 - t307 * t600
+                - ((t23.0 * t636 + t23.1 * t637)))) + t18 * t655;
+        let t659 = t365 + t2 * t593 + t651 - t654;
+        let t660 = (t305 * t339 - t65 * t337) + t2 * t595 + t648;
+        let t661 = t20.1 * t657;
+        let t662 = t20.0 * t658;
+        let t663 = t20.1 * t659;
+        let t664 = t20.0 * t660;
+        let t665 = t20.0 * t659 - t20.1 * t660;
+        let t666 = t58 * t334 - t60 * t332 + t62 * t335 - t70 * t337 + t71 * t338
+            + t68 * t339 - t56 * t585 - t302 * t14.0 * t579 + t63 * t595 + t306 * t593
+            + t22.0 * t644 + t22.1 * t645 + t18 * t648 + t21 * (t651 - t654)
+            + t18 * t665;
+        let t667 = t1 * t585 - t361 + t663 + t664;
+        let t668 = (t56 * t332 + t302 * t335) - t366 + t1 * t587 + t617 + t652 + t653;
+        let t669 = t17.1 * (t358 - t359 + t360 + t613 + t614 + t661 - t662);
+        let t670 = t17.0 * t666;
+        let t671 = t17.1 * t667;
+        let t672 = t17.0 * t667;
+        let t673 = t17.1 * t668;
+        let t674 = t17.0 * t668;
+        let t675 = t15 * (t672 + t673);
+        let t676 = t52 * t14.0 * t327
+            - nalgebra::convert::<f64, T>(3.6_f64) * t14.0 * t579
+            - ((t1 * t14.0 * t579 - ((t54 * t334 - t303 * t332)) - t665));
+        let t677 = t14.1
+            * (nalgebra::convert::<f64, T>(3.6_f64) * t14.1 * t579 - t357 + t671 - t674);
+        let t678 = t14.0 * t676;
+        let t679 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t14.0 * t327
+            + t672 + t673 + nalgebra::convert::<f64, T>(7.5_f64) * t581;
+        let t680 = t13
+            * (t354 + nalgebra::convert::<f64, T>(3.9_f64) * t579 + t677 - t678);
+        let t681 = t12 * t679;
         (
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
-            t644,
-            t645,
-            t646,
-            t647,
-            t648,
-            t649,
-            t650,
             t651,
             t652,
             t653,
@@ -9240,103 +9584,6 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t664,
             t665,
             t666,
-        )
-    };
-    let (
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
-        t680,
-        t681,
-        t682,
-        t683,
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
-        t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
-    ) = {
-        let t667 = t20.1 * t663;
-        let t668 = t20.0 * t664;
-        let t669 = t20.1 * t665;
-        let t670 = t20.0 * t666;
-        let t671 = t20.0 * t665 - t20.1 * t666;
-        let t672 = t58 * t326 - t60 * t324 + t62 * t327 - t70 * t329 + t71 * t330
-            + t68 * t331 - t56 * t595 - t296 * t14.0 * t589 + t63 * t605 + t300 * t603
-            + t22.0 * t650 + t22.1 * t651 + t18 * t654 + t21 * (t657 - t660)
-            + t18 * t671;
-        let t673 = t1 * t595 - t350 + t669 + t670;
-        let t674 = (t56 * t324 + t296 * t327) - t355 + t1 * t597 + t625 + t658 + t659;
-        let t675 = t17.1 * t673;
-        let t676 = t17.0 * t673;
-        let t677 = t17.1 * t674;
-        let t678 = t17.0 * t674;
-        let t679 = t52 * t14.0 * t320
-            - nalgebra::convert::<f64, T>(3.6_f64) * t14.0 * t589
-            - ((t1 * t14.0 * t589 - ((t54 * t326 - t297 * t324)) - t671));
-        let t680 = t14.1
-            * (nalgebra::convert::<f64, T>(3.6_f64) * t14.1 * t589 - t346 + t675 - t678);
-        let t681 = t14.0 * t679;
-        let t682 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t14.0 * t320
-            + t676 + t677 + nalgebra::convert::<f64, T>(7.5_f64) * t591;
-        let t683 = t368 + t509
-            + (t13 * (t345 + nalgebra::convert::<f64, T>(3.9_f64) * t589 + t680 - t681)
-                - t26 * nu[1] + t12 * t682);
-        let t684 = nalgebra::convert::<f64, T>(17.63_f64) * t591 - t201 * t320 - t496
-            - t682;
-        let t685 = t345 - t501 + t502 - t503 - t504 - t204 * t320 + t680 - t681
-            - nalgebra::convert::<f64, T>(13.729999999999999_f64) * t589;
-        let t686 = t94 * t12 * t684 - t308 * t13 * t685;
-        let t687 = t510 + t10 * (t94 * t13 * t684 + t94 * t12 * t685);
-        let t688 = t94 * t14.0
-            * (t479 - t478 + t480 - t481 + t482 - t14.1 * t193 * t320
-                + t14.0 * t196 * t320 - t14.1 * t195 * t320 - nu[3] * t198
-                + t14.1 * t192 * t589 - t186 * t591
-                - ((t53 * nu[3] - t29 * t14.0 * t320
-                    - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t14.1
-                        * t320 + t52 * t14.1 * t589
-                    - ((t61 * t324 + t62 * t326 + t59 * t327 + t54 * t597 - t297 * t595
-                        - ((t20.0 * t663 + t20.1 * t664))
-                        + t18 * (t625 - t355 + t658 + t659))))));
-        let t689 = t94 * t14.1
-            * (t0 * nu[3] - nalgebra::convert::<f64, T>(0.0508752_f64) * t14.0 * t320
-                - t29 * t14.1 * t320 - t497 + t499 - t14.1 * t196 * t320
-                + t14.0 * t194 * t320 + nu[3] * t197 + t14.0 * t195 * t320 - t27 * t591
-                + t52 * t14.0 * t589
-                + t17.1 * (t347 - t348 + t349 + t621 + t622 + t667 - t668) - t17.0 * t672
-                - t15 * (t676 + t677) - t14.0 * t192 * t589 - t191 * t591);
-        let t690 = t94 * t14.1
-            * (t14.0 * t192 * t320 - t462 - nu[3] * t186
-                - nalgebra::convert::<f64, T>(13.73_f64) * t14.0 * t589 - t679)
-            - t308 * t14.0
-                * (t492 - t346 - t491 - t493 - t494 + t14.1 * t192 * t320 - nu[3] * t191
-                    + t675 - t678
-                    - nalgebra::convert::<f64, T>(10.13_f64) * t14.1 * t589);
-        let t691 = (t688 + t689);
-        let t692 = t308 * t13 * t511 + t12 * t690;
-        let t693 = t10 * (t13 * t690 - t94 * t12 * t511) - t691;
-        let t694 = t469 - t464 + t174 * t326 - t177 * t324 + t176 * t326 - t179 * t327
-            - t173 * t595 - t14.0 * t171 * t589 - t672;
-        let t695 = t173 * t324 - t171 * t327 - t434
-            + nalgebra::convert::<f64, T>(10.13_f64) * t597 - t674;
-        (
             t667,
             t668,
             t669,
@@ -9352,23 +9599,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t679,
             t680,
             t681,
-            t682,
-            t683,
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
-            t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
         )
     };
     let (
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
         t696,
         t697,
         t698,
@@ -9386,59 +9633,75 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t710,
         t711,
         t712,
-        t713,
-        t714,
-        t715,
-        t716,
-        t717,
-        t718,
-        t719,
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
     ) = {
-        let t696 = t347 - t348 + t349 - t465 + t177 * t326 - t175 * t324 + t178 * t327
-            - t176 * t324 + t621 + t622 + t667 - t668 - t173 * t597
-            - t14.0 * t172 * t589;
-        let t697 = t458 - t350 - t457 - t459 - t460 + t173 * t326 - t172 * t327 + t669
-            + t670 - nalgebra::convert::<f64, T>(7.73_f64) * t595;
-        let t698 = t94 * t17.1 * t695 - t308 * t17.0 * t697;
-        let t699 = t94 * t17.0 * t695 + t94 * t17.1 * t697;
-        let t700 = t94 * t17.0 * t694 + t94 * t17.1 * t696 + t16 * t698;
-        let t701 = t14.0 * (t94 * t17.1 * t694 - t308 * t17.0 * t696 - t15 * t699);
-        let t702 = t94 * t14.0
-            * (t172 * t326 + t171 * t324 + (t171 * t324 + t172 * t326)) + t14.1 * t698;
-        let t703 = (t701 - t512);
-        let t704 = t12 * t702 - t13 * t699;
-        let t705 = t10 * (t13 * t702 + t12 * t699) - t703;
-        let t706 = t417 - t416 + t418 - t419 + t420 + t440 - t153 * t330 - t156 * t329
-            - t155 * t330 - t158 * t331 + t152 * t603 - t150 * t598 - t664;
-        let t707 = t666 - t404 - t152 * t329 - t150 * t331
-            - nalgebra::convert::<f64, T>(7.73_f64) * t605;
-        let t708 = t351 + t352 - t353 + t436 + t442 - t156 * t330 - t154 * t329
-            + t157 * t331 - t155 * t329 - t623 - t624 + t655 - t656 - t662 - t152 * t605
-            - t151 * t598;
-        let t709 = t354 - t429 - t430 - t431 + t432 + t152 * t330 - t151 * t331 + t657
-            - t660 - nalgebra::convert::<f64, T>(5.130000000000001_f64) * t603;
-        let t710 = t94 * t20.1 * t706 - t308 * t20.0 * t708;
-        let t711 = t94 * t20.1 * t707 - t308 * t20.0 * t709;
-        let t712 = t94 * t20.0 * t707 + t94 * t20.1 * t709;
-        let t713 = t514 + t18 * t712;
-        let t714 = t309 * t513 - ((t94 * t20.0 * t706 + t94 * t20.1 * t708));
-        let t715 = t17.1 * t711 - t308 * t17.0 * t513;
-        let t716 = t94 * t17.1 * t513 + t17.0 * t711;
-        let t717 = t17.0 * t710 + t17.1 * t713 + t16 * t715;
-        let t718 = t14.0 * (t17.1 * t710 - t17.0 * t713 - t15 * t716);
-        let t719 = t14.1 * t714;
-        let t720 = t14.1 * t715 - t14.0 * t712;
-        let t721 = (t718 - t719);
-        let t722 = t12 * t720 - t13 * t716;
-        let t723 = t10 * (t13 * t720 + t12 * t716) - t721;
-        let t724 = t131 * t335 - t407 - t134 * t333 + t133 * t335 - t136 * t336
-            - t130 * t610 - t126 * t607 - t651;
+        let t682 = nalgebra::convert::<f64, T>(17.63_f64) * t581;
+        let t683 = t679;
+        let t684 = t682 - t498 - t500 - t683;
+        let t685 = t498 + t500 + (t682 - t683);
+        let t686 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t579;
+        let t687 = t354 - t491 + t492 - t493 - t494 - t499 + t677 - t678 - t686;
+        let t688 = t492 - t491 - t493 - t494 - t499 - ((t354 + t677 - t678 - t686));
+        let t689 = t14.1 * t193 * t579;
+        let t690 = t14.0 * t193 * t579;
+        let t691 = nalgebra::convert::<f64, T>(13.73_f64) * t14.0 * t579;
+        let t692 = t187 * t581;
+        let t693 = t192 * t581;
+        let t694 = (t53 * nu[3] - t29 * t14.0 * t327
+            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t14.1 * t327
+            + t52 * t14.1 * t579
+            - ((t61 * t332 + t62 * t334 + t59 * t335 + t54 * t587 - t303 * t585
+                - ((t20.0 * t657 + t20.1 * t658)) + t18 * (t617 - t366 + t652 + t653))));
+        let t695 = t676;
+        let t696 = nalgebra::convert::<f64, T>(10.13_f64) * t14.1 * t579;
+        let t697 = t95 * t14.1 * (t506 - t463 - t512 - t691 - t695)
+            - t315 * t14.0
+                * (t482 - t357 - t481 - t483 - t484 + t507 - t513 + t671 - t674 - t696);
+        let t698 = (t95 * t14.0
+            * (t477 - t476 + t478 - t479 + t480 - t502 + t503 - t508 - t509 + t689 - t692
+                - t694)
+            + t95 * t14.1
+                * (t329 - t355 - t356 - t487 + t489 - t504 + t505 + t510 + t511 - t611
+                    + t612 + t669 - t670 - t675 - t690 - t693));
+        let t699 = t95 * t14.1 * (t463 + t512 + (t506 - t691 - t695))
+            + t315 * t14.0
+                * (t482 - t481 - t483 - t484 - t513
+                    - ((t507 - t357 + t671 - t674 - t696)));
+        let t700 = (t95 * t14.0
+            * (t477 - t476 + t478 - t479 + t480 - t508 - t509 - t692
+                - ((t503 - t502 + t689 - t694)))
+            + t95 * t14.1
+                * (t489 - t487 + t510 + t511 - t693
+                    - ((t329 - t355 - t356 - t504 + t505 - t611 + t612 + t669 - t670
+                        - t675 - t690))));
+        let t701 = t174 * t585;
+        let t702 = t174 * t587;
+        let t703 = nalgebra::convert::<f64, T>(10.13_f64) * t587;
+        let t704 = t14.0 * t172 * t579;
+        let t705 = t14.0 * t173 * t579;
+        let t706 = t666;
+        let t707 = t668;
+        let t708 = t467 - t461 + t515 - t516 + t521 - t522 - t701 - t704 - t706;
+        let t709 = t467 - t461 + t521 - t522 - t704 - ((t515 - t516 - t701 - t706));
+        let t710 = t358 - t359 + t360 - t462 + t517 - t518 + t523 - t524 + t613 + t614
+            + t661 - t662 - t702 - t705;
+        let t711 = t523 - t462 - t524 - t705
+            - ((t358 - t359 + t360 + t517 - t518 + t613 + t614 + t661 - t662 - t702));
+        let t712 = t519 - t525 - t527 + t703 - t707;
         (
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
             t696,
             t697,
             t698,
@@ -9456,21 +9719,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t710,
             t711,
             t712,
-            t713,
-            t714,
-            t715,
-            t716,
-            t717,
-            t718,
-            t719,
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
         )
     };
     let (
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
         t725,
         t726,
         t727,
@@ -9490,53 +9753,64 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t741,
         t742,
         t743,
-        t744,
-        t745,
-        t746,
-        t747,
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
     ) = {
-        let t725 = t375 - t376 + t130 * t333 - t126 * t336
-            + nalgebra::convert::<f64, T>(5.13_f64) * t612 - t653;
-        let t726 = t356 + t357 - t358 - t408 + t134 * t335 - t132 * t333 - t135 * t336
-            - t133 * t333 + t626 + t627 + t646 - t647 - t130 * t612 - t129 * t607;
-        let t727 = t130 * t335 - t359 - t400 - t401 - t402 - t129 * t336 + t648 - t649
-            - nalgebra::convert::<f64, T>(3.23_f64) * t610;
-        let t728 = t94 * t22.0 * t724;
-        let t729 = t94 * t22.1 * t726;
-        let t730 = t94 * t22.1 * t725 - t308 * t22.0 * t727;
-        let t731 = t94 * t22.0 * t725 + t94 * t22.1 * t727;
-        let t732 = t18 * t731;
-        let t733 = t21 * t730;
-        let t734 = t94 * t22.1 * t724 - t308 * t22.0 * t726 - t41 * t731;
-        let t735 = t732 - t308 * t406;
-        let t736 = t516 + t728 + t729 + t733;
-        let t737 = t20.1 * t734 - t20.0 * t735;
-        let t738 = t94 * t20.0 * t515 + t20.1 * t730;
-        let t739 = t20.0 * t730 - t308 * t20.1 * t515;
-        let t740 = t516 + t728 + t729 + t733 + t18 * t739;
-        let t741 = t732 - ((t20.0 * t734 + t20.1 * t735));
-        let t742 = t17.1 * t738 - t17.0 * t731;
-        let t743 = t17.0 * t738 + t17.1 * t731;
-        let t744 = t17.0 * t737 + t17.1 * t740 + t16 * t742;
-        let t745 = t14.0 * (t17.1 * t737 - t17.0 * t740 - t15 * t743);
-        let t746 = t14.1 * t741;
-        let t747 = t14.1 * t742 - t14.0 * t739;
-        let t748 = (t745 - t746);
-        let t749 = t12 * t747 - t13 * t743;
-        let t750 = t10 * (t13 * t747 + t12 * t743) - t748;
-        let t751 = t385 - t381 - t113 * t340 - t116 * t338 - t115 * t340 + t118 * t341
-            - t112 * t614 - t110 * t612 - t643;
-        let t752 = t112 * t338 - t110 * t341
-            - nalgebra::convert::<f64, T>(3.23_f64) * t616 - t645;
-        let t753 = t360 - t361 + t362 + t382 - t116 * t340 - t114 * t338 + t117 * t341
-            - t115 * t338 - t628 + t637 - t638 + t112 * t616 - t306 * t612;
+        let t713 = t525 + t527 + (t519 + t703 - t707);
+        let t714 = nalgebra::convert::<f64, T>(7.73_f64) * t585;
+        let t715 = t455 - t361 - t454 - t456 - t457 + t520 - t526 + t663 + t664 - t714;
+        let t716 = t455 - t454 - t456 - t457 - t526
+            - ((t520 - t361 + t663 + t664 - t714));
+        let t717 = t95 * t17.1 * t712 - t315 * t17.0 * t715;
+        let t718 = t95 * t17.0 * t712 + t95 * t17.1 * t715;
+        let t719 = t95 * t17.1 * t713 + t315 * t17.0 * t716;
+        let t720 = t95 * t17.1 * t716 - t95 * t17.0 * t713;
+        let t721 = t95 * t14.0
+            * (t173 * t334 + t172 * t332 + (t172 * t332 + t173 * t334)) + t14.1 * t717;
+        let t722 = (t14.0 * (t95 * t17.1 * t708 - t315 * t17.0 * t710 - t15 * t718)
+            - t315 * t14.1 * t465);
+        let t723 = (t14.0 * (t95 * t17.1 * t709 - t315 * t17.0 * t711 - t15 * t720)
+            - t315 * t14.1
+                * (t447 - t460 + t464 + t180 * t332 - t179 * t334 + t173 * t587
+                    + t172 * t585
+                    - ((t179 * t334 - t180 * t332 - t172 * t585 - t173 * t587))));
+        let t724 = t153 * t593;
+        let t725 = t153 * t595;
+        let t726 = nalgebra::convert::<f64, T>(7.73_f64) * t595;
+        let t727 = t151 * t588;
+        let t728 = t152 * t588;
+        let t729 = t658;
+        let t730 = t660;
+        let t731 = t427 - t426 + t428 - t429 + t430 + t442 - t528 - t529 - t534 - t535
+            + t724 - t727 - t729;
+        let t732 = t427 - t426 + t428 - t429 + t430 + t442 - t534 - t535 - t727
+            - ((t724 - t528 - t529 - t729));
+        let t733 = t362 + t363 - t364 + t438 + t444 - t530 - t531 + t536 - t537 - t615
+            - t616 + t649 - t650 - t656 - t725 - t728;
+        let t734 = t438 + t444 + t536 - t537 - t728
+            - ((t362 + t363 - t364 - t530 - t531 - t615 - t616 + t649 - t650 - t656
+                - t725));
+        let t735 = t730 - t418 - t532 - t538 - t726;
+        let t736 = t418 + t538 + (t730 - t532 - t726);
+        let t737 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t593;
+        let t738 = t365 - t431 - t432 - t433 + t434 + t533 - t539 + t651 - t654 - t737;
+        let t739 = t434 - t431 - t432 - t433 - t539
+            - ((t365 + t533 + t651 - t654 - t737));
+        let t740 = t95 * t20.1 * t731 - t315 * t20.0 * t733;
+        let t741 = t95 * t20.1 * t735 - t315 * t20.0 * t738;
+        let t742 = t95 * t20.0 * t735 + t95 * t20.1 * t738;
+        let t743 = t540 + t18 * t742;
         (
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
             t725,
             t726,
             t727,
@@ -9556,19 +9830,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t741,
             t742,
             t743,
-            t744,
-            t745,
-            t746,
-            t747,
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
         )
     };
     let (
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
         t754,
         t755,
         t756,
@@ -9590,46 +9864,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t772,
         t773,
         t774,
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
-        t780,
-        t781,
-        t782,
     ) = {
-        let t754 = t363 - t374 - t377 - t112 * t340 - t125 * t341 + t639 + t640
-            - nalgebra::convert::<f64, T>(1.63_f64) * t614;
-        let t755 = t94 * t23.0 * t751;
-        let t756 = t94 * t23.1 * t753;
-        let t757 = t94 * t23.1 * t751 - t308 * t23.0 * t753;
-        let t758 = t94 * t23.1 * t752 - t308 * t23.0 * t754;
-        let t759 = t94 * t23.0 * t752 + t94 * t23.1 * t754;
-        let t760 = t22.0 * t757;
-        let t761 = t22.1 * t758 - t308 * t22.0 * t517;
-        let t762 = t94 * t22.1 * t517 + t22.0 * t758;
-        let t763 = t18 * t762;
-        let t764 = t19 * t759;
-        let t765 = t21 * t761;
-        let t766 = t308 * t22.0 * t384 + t22.1 * t757 - t41 * t762;
-        let t767 = t755 + t756 + t763;
-        let t768 = t760 - t518 - t764 + t765;
-        let t769 = t20.1 * t766 - t20.0 * t767;
-        let t770 = t20.1 * t761 - t20.0 * t759;
-        let t771 = t20.0 * t761 + t20.1 * t759;
-        let t772 = t760 - t518 - t764 + t765 + t18 * t771;
-        let t773 = t763 - ((t20.0 * t766 + t20.1 * t767));
-        let t774 = t17.1 * t770 - t17.0 * t762;
-        let t775 = t17.0 * t770 + t17.1 * t762;
-        let t776 = t17.0 * t769 + t17.1 * t772 + t16 * t774;
-        let t777 = t14.0 * (t17.1 * t769 - t17.0 * t772 - t15 * t775);
-        let t778 = t14.1 * t773;
-        let t779 = t14.1 * t774 - t14.0 * t771;
-        let t780 = (t777 - t778);
-        let t781 = t12 * t779 - t13 * t775;
-        let t782 = t10 * (t13 * t779 + t12 * t775) - t780;
+        let t744 = t316 * t541 - ((t95 * t20.0 * t731 + t95 * t20.1 * t733));
+        let t745 = t95 * t20.1 * t732 - t315 * t20.0 * t734;
+        let t746 = t95 * t20.0 * t732 + t95 * t20.1 * t734;
+        let t747 = t95 * t20.1 * t736 + t315 * t20.0 * t739;
+        let t748 = t95 * t20.1 * t739 - t95 * t20.0 * t736;
+        let t749 = t95
+            * (t420 - t437 - t439 - t440 + t159 * t337 + t158 * t338 - t152 * t595
+                + t151 * t593
+                - ((t152 * t595 - t158 * t338 - t159 * t337 - t151 * t593)))
+            + t18 * t748;
+        let t750 = t17.1 * t741 - t315 * t17.0 * t541;
+        let t751 = t95 * t17.1 * t541 + t17.0 * t741;
+        let t752 = t14.1 * t750 - t14.0 * t742;
+        let t753 = (t14.0 * (t17.1 * t740 - t17.0 * t743 - t15 * t751) - t14.1 * t744);
+        let t754 = t14.1 * t17.1 * t747 + t14.0 * t748;
+        let t755 = (t14.0 * (t17.1 * t745 - t17.0 * t749 + t15 * t17.0 * t747)
+            + t14.1 * t746);
+        let t756 = t131 * t600;
+        let t757 = t131 * t602;
+        let t758 = nalgebra::convert::<f64, T>(5.13_f64) * t602;
+        let t759 = t127 * t597;
+        let t760 = t130 * t597;
+        let t761 = t645;
+        let t762 = t647;
+        let t763 = t542 - t416 - t543 + t548 - t549 - t756 - t759 - t761;
+        let t764 = t548 - t416 - t549 - t759 - ((t542 - t543 - t756 - t761));
+        let t765 = t367 + t368 - t369 - t417 + t544 - t545 - t550 - t551 + t618 + t619
+            + t640 - t641 - t757 - t760;
+        let t766 = t417 + t550 + t551 + t760
+            + (t367 + t368 - t369 + t544 - t545 + t618 + t619 + t640 - t641 - t757);
+        let t767 = t387 - t388 + t546 - t552 + t758 - t762;
+        let t768 = t387 - t388 - t552 - ((t546 + t758 - t762));
+        let t769 = nalgebra::convert::<f64, T>(3.23_f64) * t600;
+        let t770 = t547 - t370 - t408 - t409 - t410 - t553 + t642 - t643 - t769;
+        let t771 = t408 + t409 + t410 + t553 + (t547 - t370 + t642 - t643 - t769);
+        let t772 = t95 * t22.0 * t763;
+        let t773 = t95 * t22.1 * t765;
+        let t774 = t95 * t22.1 * t767 - t315 * t22.0 * t770;
         (
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
             t754,
             t755,
             t756,
@@ -9651,17 +9935,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t772,
             t773,
             t774,
-            t775,
-            t776,
-            t777,
-            t778,
-            t779,
-            t780,
-            t781,
-            t782,
         )
     };
     let (
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+        t780,
+        t781,
+        t782,
         t783,
         t784,
         t785,
@@ -9685,46 +9969,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t803,
         t804,
         t805,
-        t806,
-        t807,
-        t808,
-        t809,
-        t810,
-        t811,
     ) = {
-        let t783 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t342
-            - t100 * t344 - nalgebra::convert::<f64, T>(0.041059595_f64) * t343 + t629
-            - t630 - t632;
-        let t784 = t635 - t365 - t306 * t342 - t634;
-        let t785 = t94 * t25.1 * t783 - t308 * t25.0 * t520;
-        let t786 = t94 * t25.1 * t784 - t308 * t25.0 * t521;
-        let t787 = t94 * t25.1 * t521 + t94 * t25.0 * t784;
-        let t788 = nalgebra::convert::<f64, T>(0.044_f64) * t522
-            - ((t94 * t25.1 * t520 + t94 * t25.0 * t783));
-        let t789 = t23.0 * t785;
-        let t790 = t24 * t23.1 * t787;
-        let t791 = t23.1 * t785 - t262 * t23.0 * t787;
-        let t792 = t23.1 * t786 - t308 * t23.0 * t522;
-        let t793 = t94 * t23.1 * t522 + t23.0 * t786;
-        let t794 = t22.0 * t791;
-        let t795 = t22.1 * t788;
-        let t796 = t22.1 * t792 + t22.0 * t787;
-        let t797 = t22.0 * t792 - t22.1 * t787;
-        let t798 = t18 * t797;
-        let t799 = t19 * t793;
-        let t800 = t21 * t796;
-        let t801 = t22.1 * t791 - t22.0 * t788 - t41 * t797;
-        let t802 = t789 + t790 + t798;
-        let t803 = t794 + t795 - t799 + t800;
-        let t804 = t20.1 * t801 - t20.0 * t802;
-        let t805 = t20.1 * t796 - t20.0 * t793;
-        let t806 = t20.0 * t796 + t20.1 * t793;
-        let t807 = t794 + t795 - t799 + t800 + t18 * t806;
-        let t808 = t798 - ((t20.0 * t801 + t20.1 * t802));
-        let t809 = t17.1 * t805 - t17.0 * t797;
-        let t810 = t17.0 * t805 + t17.1 * t797;
-        let t811 = t17.0 * t804 + t17.1 * t807 + t16 * t809;
+        let t775 = t95 * t22.0 * t767 + t95 * t22.1 * t770;
+        let t776 = t18 * t775;
+        let t777 = t21 * t774;
+        let t778 = t95 * t22.1 * t763 - t315 * t22.0 * t765 - t41 * t775;
+        let t779 = t776 - t315 * t414;
+        let t780 = t95 * t22.0 * t764;
+        let t781 = t95 * t22.1 * t766;
+        let t782 = t95 * t22.1 * t768 + t315 * t22.0 * t771;
+        let t783 = t95 * t22.0 * t768 - t95 * t22.1 * t771;
+        let t784 = t18 * t783;
+        let t785 = t21 * t782;
+        let t786 = t95 * t22.1 * t764 + t315 * t22.0 * t766 - t41 * t783;
+        let t787 = t784
+            - t315
+                * (t400 - t413 + t137 * t341 + t136 * t343 + t130 * t602 + t127 * t600
+                    + (t136 * t343 + t137 * t341 + t127 * t600 + t130 * t602));
+        let t788 = t20.1 * t778 - t20.0 * t779;
+        let t789 = t95 * t20.0 * t554 + t20.1 * t774;
+        let t790 = t20.0 * t774 - t315 * t20.1 * t554;
+        let t791 = t555 + t772 + t773 + t777 + t18 * t790;
+        let t792 = t776 - ((t20.0 * t778 + t20.1 * t779));
+        let t793 = t20.1 * t786 - t20.0 * t787;
+        let t794 = (t20.0 * t786 + t20.1 * t787);
+        let t795 = t780 - t781 + t785 + t18 * t20.0 * t782;
+        let t796 = t17.1 * t789 - t17.0 * t775;
+        let t797 = t17.0 * t789 + t17.1 * t775;
+        let t798 = t17.1 * t20.1 * t782 - t17.0 * t783;
+        let t799 = t17.0 * t20.1 * t782 + t17.1 * t783;
+        let t800 = t14.1 * t796 - t14.0 * t790;
+        let t801 = (t14.0 * (t17.1 * t788 - t17.0 * t791 - t15 * t797) - t14.1 * t792);
+        let t802 = t14.1 * t798 - t14.0 * t20.0 * t782;
+        let t803 = (t14.0 * (t17.1 * t793 - t17.0 * t795 - t15 * t799)
+            - t14.1 * (t784 - t794));
+        let t804 = t113 * t604;
+        let t805 = t113 * t606;
         (
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+            t780,
+            t781,
+            t782,
             t783,
             t784,
             t785,
@@ -9748,212 +10037,579 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t803,
             t804,
             t805,
+        )
+    };
+    let (
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
+        t825,
+        t826,
+        t827,
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+    ) = {
+        let t806 = nalgebra::convert::<f64, T>(3.23_f64) * t606;
+        let t807 = t111 * t602;
+        let t808 = t637;
+        let t809 = t639;
+        let t810 = t397 - t393 - t556 - t557 - t562 + t563 - t804 - t807 - t808;
+        let t811 = t397 - t393 - t562 + t563 - t807 + (t556 + t557 + t804 + t808);
+        let t812 = t371 - t372 + t373 + t394 - t558 - t559 + t564 - t565 - t621 + t631
+            - t632 + t805 - t312 * t602;
+        let t813 = t394 + t564 - t565 - t126 * t602
+            - ((t371 - t372 + t373 - t558 - t559 - t620 - t621 + t631 - t632 + t805));
+        let t814 = t118 * t348 - t392 - t395 - t119 * t346 - t112 * t606 + t111 * t604
+            - ((t119 * t346 - t118 * t348 - t111 * t604 + t126 * t606));
+        let t815 = t560 - t566 - t806 - t809;
+        let t816 = t566 + (t560 - t806 - t809);
+        let t817 = nalgebra::convert::<f64, T>(1.63_f64) * t604;
+        let t818 = t374 - t386 - t389 - t561 - t567 + t633 + t634 - t817;
+        let t819 = t386 + t389 + t567 + (t374 - t561 + t633 + t634 - t817);
+        let t820 = t95 * t23.0 * t810;
+        let t821 = t95 * t23.1 * t812;
+        let t822 = t95 * t23.1 * t810 - t315 * t23.0 * t812;
+        let t823 = t95 * t23.1 * t815 - t315 * t23.0 * t818;
+        let t824 = t95 * t23.0 * t815 + t95 * t23.1 * t818;
+        let t825 = t95 * t23.0 * t811;
+        let t826 = t95 * t23.1 * t813;
+        let t827 = t95 * t23.1 * t811 - t315 * t23.0 * t813;
+        let t828 = t315 * t23.0 * t819 - t95 * t23.1 * t816;
+        let t829 = t95 * t23.0 * t816 + t95 * t23.1 * t819;
+        let t830 = t22.0 * t822;
+        let t831 = t22.1 * t823 - t315 * t22.0 * t568;
+        let t832 = t95 * t22.1 * t568 + t22.0 * t823;
+        let t833 = t18 * t832;
+        let t834 = t19 * t824;
+        let t835 = t21 * t831;
+        let t836 = t315 * t22.0 * t396 + t22.1 * t822 - t41 * t832;
+        (
             t806,
             t807,
             t808,
             t809,
             t810,
             t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+            t825,
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
         )
     };
-    let (t812, t813, t814, t815, t816, t817) = {
-        let t812 = t14.0 * (t17.1 * t804 - t17.0 * t807 - t15 * t810);
-        let t813 = t14.1 * t808;
-        let t814 = t14.1 * t809 - t14.0 * t806;
-        let t815 = (t812 - t813);
-        let t816 = t12 * t814 - t13 * t810;
-        let t817 = t10 * (t13 * t814 + t12 * t810) - t815;
-        (t812, t813, t814, t815, t816, t817)
+    let (
+        t837,
+        t838,
+        t839,
+        t840,
+        t841,
+        t842,
+        t843,
+        t844,
+        t845,
+        t846,
+        t847,
+        t848,
+        t849,
+        t850,
+        t851,
+        t852,
+        t853,
+        t854,
+        t855,
+        t856,
+        t857,
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
+    ) = {
+        let t837 = t820 + t821 + t833;
+        let t838 = t22.0 * t827;
+        let t839 = t95 * t22.1 * t814;
+        let t840 = t18 * t22.0 * t828;
+        let t841 = t19 * t829;
+        let t842 = t21 * t22.1 * t828;
+        let t843 = t22.1 * t827 - t315 * t22.0 * t814 - t41 * t22.0 * t828;
+        let t844 = t825 + t826 + t840;
+        let t845 = t20.1 * t836 - t20.0 * t837;
+        let t846 = t20.1 * t831 - t20.0 * t824;
+        let t847 = t20.0 * t831 + t20.1 * t824;
+        let t848 = t830 - t569 - t834 + t835 + t18 * t847;
+        let t849 = t833 - ((t20.0 * t836 + t20.1 * t837));
+        let t850 = t20.1 * t843 - t20.0 * t844;
+        let t851 = t20.1 * t22.1 * t828 + t20.0 * t829;
+        let t852 = t20.0 * t22.1 * t828 - t20.1 * t829;
+        let t853 = (t20.0 * t843 + t20.1 * t844);
+        let t854 = t838 + t839 + t841 + t842 + t18 * t852;
+        let t855 = t17.1 * t846 - t17.0 * t832;
+        let t856 = t17.0 * t846 + t17.1 * t832;
+        let t857 = t17.1 * t851 - t17.0 * t22.0 * t828;
+        let t858 = t17.0 * t851 + t17.1 * t22.0 * t828;
+        let t859 = t14.1 * t855 - t14.0 * t847;
+        let t860 = (t14.0 * (t17.1 * t845 - t17.0 * t848 - t15 * t856) - t14.1 * t849);
+        let t861 = t14.1 * t857 - t14.0 * t852;
+        let t862 = (t14.0 * (t17.1 * t850 - t17.0 * t854 - t15 * t858)
+            - t14.1 * (t840 - t853));
+        let t863 = t626;
+        let t864 = t629;
+        let t865 = t570 - t572 - nalgebra::convert::<f64, T>(0.041059595_f64) * t351
+            + t623 - t624 - t863;
+        let t866 = t91 * t351 + t572 + t624 + (t570 - t90 * t351 + t623 - t863);
+        let t867 = t375 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t350
+            + t104 * t607 + (t96 * t350 - t375 + t574 + t622);
+        (
+            t837,
+            t838,
+            t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
+            t846,
+            t847,
+            t848,
+            t849,
+            t850,
+            t851,
+            t852,
+            t853,
+            t854,
+            t855,
+            t856,
+            t857,
+            t858,
+            t859,
+            t860,
+            t861,
+            t862,
+            t863,
+            t864,
+            t865,
+            t866,
+            t867,
+        )
+    };
+    let (
+        t868,
+        t869,
+        t870,
+        t871,
+        t872,
+        t873,
+        t874,
+        t875,
+        t876,
+        t877,
+        t878,
+        t879,
+        t880,
+        t881,
+        t882,
+        t883,
+        t884,
+        t885,
+        t886,
+        t887,
+        t888,
+        t889,
+        t890,
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
+        t897,
+        t898,
+    ) = {
+        let t868 = t864 - t377 - t571 - t628;
+        let t869 = t377 + (t864 - t571 - t628);
+        let t870 = t95 * t25.1 * t865 - t315 * t25.0 * t575;
+        let t871 = t95 * t25.1 * t868 - t315 * t25.0 * t576;
+        let t872 = t95 * t25.1 * t576 + t95 * t25.0 * t868;
+        let t873 = nalgebra::convert::<f64, T>(0.044_f64) * t578
+            - ((t95 * t25.1 * t575 + t95 * t25.0 * t865));
+        let t874 = t315 * t25.0 * t867 - t95 * t25.1 * t866;
+        let t875 = t95 * t25.0 * t866 + t95 * t25.1 * t867;
+        let t876 = t315 * t25.0 * t577 - t95 * t25.1 * t869;
+        let t877 = t95 * t25.1 * t577 + t95 * t25.0 * t869;
+        let t878 = t95
+            * (t94 * t350 - t314 * t351 - t88 * t610 + t87 * t609
+                - ((t93 * t351 - t101 * t350 - t265 * t609 + t104 * t610))) - t24 * t877;
+        let t879 = t23.0 * t870;
+        let t880 = t24 * t23.1 * t872;
+        let t881 = t23.1 * t870 - t267 * t23.0 * t872;
+        let t882 = t23.1 * t871 - t315 * t23.0 * t578;
+        let t883 = t95 * t23.1 * t578 + t23.0 * t871;
+        let t884 = t23.0 * t874;
+        let t885 = t23.1 * t878;
+        let t886 = t23.1 * t874 - t23.0 * t878;
+        let t887 = t22.0 * t881;
+        let t888 = t22.1 * t873;
+        let t889 = t22.1 * t882 + t22.0 * t872;
+        let t890 = t22.0 * t882 - t22.1 * t872;
+        let t891 = t18 * t890;
+        let t892 = t19 * t883;
+        let t893 = t21 * t889;
+        let t894 = t22.1 * t881 - t22.0 * t873 - t41 * t890;
+        let t895 = t879 + t880 + t891;
+        let t896 = t22.0 * t886;
+        let t897 = t22.1 * t875;
+        let t898 = t22.1 * t23.1 * t876 - t22.0 * t877;
+        (
+            t868,
+            t869,
+            t870,
+            t871,
+            t872,
+            t873,
+            t874,
+            t875,
+            t876,
+            t877,
+            t878,
+            t879,
+            t880,
+            t881,
+            t882,
+            t883,
+            t884,
+            t885,
+            t886,
+            t887,
+            t888,
+            t889,
+            t890,
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
+            t897,
+            t898,
+        )
+    };
+    let (
+        t899,
+        t900,
+        t901,
+        t902,
+        t903,
+        t904,
+        t905,
+        t906,
+        t907,
+        t908,
+        t909,
+        t910,
+        t911,
+        t912,
+        t913,
+        t914,
+        t915,
+        t916,
+        t917,
+        t918,
+        t919,
+        t920,
+        t921,
+        t922,
+    ) = {
+        let t899 = t22.0 * t23.1 * t876 + t22.1 * t877;
+        let t900 = t18 * t899;
+        let t901 = t19 * t23.0 * t876;
+        let t902 = t21 * t898;
+        let t903 = t22.1 * t886 - t22.0 * t875 - t41 * t899;
+        let t904 = t884 + t885 + t900;
+        let t905 = t20.1 * t894 - t20.0 * t895;
+        let t906 = t20.1 * t889 - t20.0 * t883;
+        let t907 = t20.0 * t889 + t20.1 * t883;
+        let t908 = t887 + t888 - t892 + t893 + t18 * t907;
+        let t909 = t891 - ((t20.0 * t894 + t20.1 * t895));
+        let t910 = t20.1 * t903 - t20.0 * t904;
+        let t911 = t20.1 * t898 - t20.0 * t23.0 * t876;
+        let t912 = t20.0 * t898 + t20.1 * t23.0 * t876;
+        let t913 = (t20.0 * t903 + t20.1 * t904);
+        let t914 = t896 + t897 - t901 + t902 + t18 * t912;
+        let t915 = t17.1 * t906 - t17.0 * t890;
+        let t916 = t17.0 * t906 + t17.1 * t890;
+        let t917 = t17.1 * t911 - t17.0 * t899;
+        let t918 = t17.0 * t911 + t17.1 * t899;
+        let t919 = t14.1 * t915 - t14.0 * t907;
+        let t920 = (t14.0 * (t17.1 * t905 - t17.0 * t908 - t15 * t916) - t14.1 * t909);
+        let t921 = t14.1 * t917 - t14.0 * t912;
+        let t922 = (t14.0 * (t17.1 * t910 - t17.0 * t914 - t15 * t918)
+            - t14.1 * (t900 - t913));
+        (
+            t899,
+            t900,
+            t901,
+            t902,
+            t903,
+            t904,
+            t905,
+            t906,
+            t907,
+            t908,
+            t909,
+            t910,
+            t911,
+            t912,
+            t913,
+            t914,
+            t915,
+            t916,
+            t917,
+            t918,
+            t919,
+            t920,
+            t921,
+            t922,
+        )
     };
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
     out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
-    out0[(0, 1)] = -t208;
-    out0[(0, 2)] = -t209;
-    out0[(0, 3)] = -t211;
-    out0[(0, 4)] = -t216;
-    out0[(0, 5)] = t223;
-    out0[(0, 6)] = t238;
-    out0[(0, 7)] = t258;
-    out0[(0, 8)] = t286;
-    out0[(1, 0)] = -t208;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t200 - t202
-        + t7 * t207;
-    out0[(1, 2)] = t310;
-    out0[(1, 3)] = -t212;
-    out0[(1, 4)] = t217;
-    out0[(1, 5)] = -t224;
-    out0[(1, 6)] = t239;
-    out0[(1, 7)] = t259;
-    out0[(1, 8)] = t287;
-    out0[(2, 0)] = -t209;
-    out0[(2, 1)] = t310;
-    out0[(2, 2)] = t51 + t200 - t202;
-    out0[(2, 3)] = -t203;
-    out0[(2, 4)] = -t215;
-    out0[(2, 5)] = -t222;
-    out0[(2, 6)] = t237;
-    out0[(2, 7)] = -t257;
-    out0[(2, 8)] = -t285;
-    out0[(3, 0)] = -t211;
-    out0[(3, 1)] = -t212;
-    out0[(3, 2)] = -t203;
-    out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t181 - t188
-        - t189;
-    out0[(3, 4)] = t311;
-    out0[(3, 5)] = t312;
-    out0[(3, 6)] = t313;
-    out0[(3, 7)] = t314;
-    out0[(3, 8)] = t315;
-    out0[(4, 0)] = -t216;
-    out0[(4, 1)] = t217;
-    out0[(4, 2)] = -t215;
-    out0[(4, 3)] = t311;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t160 - t166 + t169;
-    out0[(4, 5)] = -t167;
-    out0[(4, 6)] = t232;
-    out0[(4, 7)] = -t252;
-    out0[(4, 8)] = -t280;
-    out0[(5, 0)] = t223;
-    out0[(5, 1)] = -t224;
-    out0[(5, 2)] = -t222;
-    out0[(5, 3)] = t312;
-    out0[(5, 4)] = -t167;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t138 - t146 - t147
-        - t149;
-    out0[(5, 6)] = t316;
-    out0[(5, 7)] = t317;
-    out0[(5, 8)] = t318;
-    out0[(6, 0)] = t238;
-    out0[(6, 1)] = t239;
-    out0[(6, 2)] = t237;
-    out0[(6, 3)] = t313;
-    out0[(6, 4)] = t232;
-    out0[(6, 5)] = t316;
-    out0[(6, 6)] = t76 + t120 - t127;
-    out0[(6, 7)] = -t128;
-    out0[(6, 8)] = -t266;
-    out0[(7, 0)] = t258;
-    out0[(7, 1)] = t259;
-    out0[(7, 2)] = -t257;
-    out0[(7, 3)] = t314;
-    out0[(7, 4)] = -t252;
-    out0[(7, 5)] = t317;
-    out0[(7, 6)] = -t128;
-    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t106 + t109;
-    out0[(7, 8)] = -t107;
-    out0[(8, 0)] = t286;
-    out0[(8, 1)] = t287;
-    out0[(8, 2)] = -t285;
-    out0[(8, 3)] = t315;
-    out0[(8, 4)] = -t280;
-    out0[(8, 5)] = t318;
-    out0[(8, 6)] = -t266;
-    out0[(8, 7)] = -t107;
-    out0[(8, 8)] = t90;
+    out0[(0, 1)] = -t209;
+    out0[(0, 2)] = -t210;
+    out0[(0, 3)] = -t212;
+    out0[(0, 4)] = -t217;
+    out0[(0, 5)] = t225;
+    out0[(0, 6)] = t241;
+    out0[(0, 7)] = t262;
+    out0[(0, 8)] = t291;
+    out0[(1, 0)] = -t209;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t201 - t203
+        + t7 * t208;
+    out0[(1, 2)] = t317;
+    out0[(1, 3)] = -t213;
+    out0[(1, 4)] = t219;
+    out0[(1, 5)] = -t227;
+    out0[(1, 6)] = t243;
+    out0[(1, 7)] = t264;
+    out0[(1, 8)] = t293;
+    out0[(2, 0)] = -t210;
+    out0[(2, 1)] = t317;
+    out0[(2, 2)] = t51 + t201 - t203;
+    out0[(2, 3)] = -t204;
+    out0[(2, 4)] = -t216;
+    out0[(2, 5)] = -t224;
+    out0[(2, 6)] = t240;
+    out0[(2, 7)] = -t261;
+    out0[(2, 8)] = -t290;
+    out0[(3, 0)] = -t212;
+    out0[(3, 1)] = -t213;
+    out0[(3, 2)] = -t204;
+    out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t182 - t189
+        - t190;
+    out0[(3, 4)] = t318;
+    out0[(3, 5)] = t319;
+    out0[(3, 6)] = t320;
+    out0[(3, 7)] = t321;
+    out0[(3, 8)] = t322;
+    out0[(4, 0)] = -t217;
+    out0[(4, 1)] = t219;
+    out0[(4, 2)] = -t216;
+    out0[(4, 3)] = t318;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t161 - t167 + t170;
+    out0[(4, 5)] = -t168;
+    out0[(4, 6)] = t235;
+    out0[(4, 7)] = -t256;
+    out0[(4, 8)] = -t285;
+    out0[(5, 0)] = t225;
+    out0[(5, 1)] = -t227;
+    out0[(5, 2)] = -t224;
+    out0[(5, 3)] = t319;
+    out0[(5, 4)] = -t168;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t139 - t147 - t148
+        - t150;
+    out0[(5, 6)] = t323;
+    out0[(5, 7)] = t324;
+    out0[(5, 8)] = t325;
+    out0[(6, 0)] = t241;
+    out0[(6, 1)] = t243;
+    out0[(6, 2)] = t240;
+    out0[(6, 3)] = t320;
+    out0[(6, 4)] = t235;
+    out0[(6, 5)] = t323;
+    out0[(6, 6)] = t76 + t121 - t128;
+    out0[(6, 7)] = -t129;
+    out0[(6, 8)] = -t271;
+    out0[(7, 0)] = t262;
+    out0[(7, 1)] = t264;
+    out0[(7, 2)] = -t261;
+    out0[(7, 3)] = t321;
+    out0[(7, 4)] = -t256;
+    out0[(7, 5)] = t324;
+    out0[(7, 6)] = -t129;
+    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t107 + t110;
+    out0[(7, 8)] = -t108;
+    out0[(8, 0)] = t291;
+    out0[(8, 1)] = t293;
+    out0[(8, 2)] = -t290;
+    out0[(8, 3)] = t322;
+    out0[(8, 4)] = -t285;
+    out0[(8, 5)] = t325;
+    out0[(8, 6)] = -t271;
+    out0[(8, 7)] = -t108;
+    out0[(8, 8)] = t91;
     let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out1[(0, 1)] = -(t94 * t683);
-    out1[(0, 2)] = t686;
-    out1[(0, 3)] = t692;
-    out1[(0, 4)] = t704;
-    out1[(0, 5)] = t722;
-    out1[(0, 6)] = t749;
-    out1[(0, 7)] = t781;
-    out1[(0, 8)] = t816;
-    out1[(1, 0)] = t308 * t683 - t368 - t509
-        + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t205 - t206);
-    out1[(1, 1)] = t94 * (t500 - t506 + t7 * t508);
-    out1[(1, 2)] = t687;
-    out1[(1, 3)] = t693;
-    out1[(1, 4)] = t705;
-    out1[(1, 5)] = t723;
-    out1[(1, 6)] = t750;
-    out1[(1, 7)] = t782;
-    out1[(1, 8)] = t817;
-    out1[(2, 0)] = t204 * t319 - t12 * t496 - t201 * t321 - t13 * t505 - t686;
-    out1[(2, 1)] = t500 - t506 + t10 * t508 - t687;
-    out1[(2, 2)] = t510;
-    out1[(2, 3)] = -t691;
-    out1[(2, 4)] = -t703;
-    out1[(2, 5)] = -t721;
-    out1[(2, 6)] = -t748;
-    out1[(2, 7)] = -t780;
-    out1[(2, 8)] = -t815;
-    out1[(3, 0)] = t210 * t319 + t12 * t523 - t692;
-    out1[(3, 1)] = t10 * t13 * t523 - t507 - t10 * t210 * t321 - t693;
-    out1[(3, 2)] = t688 - t507 + t689;
-    out1[(3, 3)] = t94 * (t472 - t498 - ((t474 - t473 + t475 - t476 - t477)));
-    out1[(3, 4)] = t700;
-    out1[(3, 5)] = t717;
-    out1[(3, 6)] = t744;
-    out1[(3, 7)] = t776;
-    out1[(3, 8)] = t811;
-    out1[(4, 0)] = t14.1 * t213 * t319 + nu[3] * t12 * t14.0 * t213 + t12 * t14.1 * t524
-        - t186 * t321 - t13 * t495 - t704;
-    out1[(4, 1)] = t10
-        * (nu[3] * t13 * t14.0 * t213 - t14.1 * t213 * t321 + t13 * t14.1 * t524
-            - t186 * t319 + t12 * t495) - t525 - t705;
-    out1[(4, 2)] = t701 - t512 - t525;
-    out1[(4, 3)] = t485 + t486 - t487 - t488 + t16 * t524 - t700;
-    out1[(4, 4)] = t94 * t467;
-    out1[(4, 5)] = t714;
-    out1[(4, 6)] = t741;
-    out1[(4, 7)] = t773;
-    out1[(4, 8)] = t808;
-    out1[(5, 0)] = t221 * t319 + t12 * t528 + t17.0 * t218 * t321
-        + nu[4] * t13 * t17.1 * t218 - t13 * t17.0 * t526 - t722;
-    out1[(5, 1)] = t10
-        * (t13 * t528 - t221 * t321 + t17.0 * t218 * t319 - nu[4] * t12 * t17.1 * t218
-            + t12 * t17.0 * t526) - t529 - t723;
-    out1[(5, 2)] = t718 - t529 - t719;
-    out1[(5, 3)] = nu[4] * t17.1 * t162 + t17.0 * t455 - nu[4] * t17.0 * t219
-        + t17.1 * t527 + t15 * nu[4] * t17.0 * t218 + t16 * t17.1 * t526 - t717;
-    out1[(5, 4)] = -(t465 + t714);
-    out1[(5, 5)] = t514;
-    out1[(5, 6)] = t736;
-    out1[(5, 7)] = t768;
-    out1[(5, 8)] = t803;
-    out1[(6, 0)] = t12 * t540 - t236 * t319 - t234 * t321 - t13 * t539 - t749;
-    out1[(6, 1)] = t10 * (t236 * t321 + t13 * t540 - t234 * t319 + t12 * t539) - t541
-        - t750;
-    out1[(6, 2)] = t745 - t541 - t746;
-    out1[(6, 3)] = t17.0 * t535 - nu[4] * t17.1 * t230 - nu[4] * t17.0 * t231
-        + t17.1 * t537 + t16 * t538 - t744;
-    out1[(6, 4)] = t531 - t536 - t741;
-    out1[(6, 5)] = t532 - t423 - t424 - t425 - t426 - t736;
-    out1[(6, 6)] = t94 * t406;
-    out1[(6, 7)] = -((t755 + t756));
-    out1[(6, 8)] = -((t789 + t790));
-    out1[(7, 0)] = t12 * t560 - t256 * t319 + t254 * t321 - t13 * t559 - t781;
-    out1[(7, 1)] = t10 * (t256 * t321 + t13 * t560 + t254 * t319 + t12 * t559) - t561
-        - t782;
-    out1[(7, 2)] = t777 - t561 - t778;
-    out1[(7, 3)] = nu[4] * t17.1 * t248 + t17.0 * t553 - nu[4] * t17.0 * t251
-        + t17.1 * t557 + t16 * t558 - t776;
-    out1[(7, 4)] = t547 - t546 - t556 - t773;
-    out1[(7, 5)] = t543 - t519 + t544 - t545 + t548 + t549 + t550 - t768;
-    out1[(7, 6)] = t755 - t408 + t756;
-    out1[(7, 7)] = -(t94 * t384);
-    out1[(7, 8)] = t788;
-    out1[(8, 0)] = t12 * t587 - t284 * t319 - t282 * t321 - t13 * t586 - t816;
-    out1[(8, 1)] = t10 * (t284 * t321 + t13 * t587 - t282 * t319 + t12 * t586) - t588
-        - t817;
-    out1[(8, 2)] = t812 - t588 - t813;
-    out1[(8, 3)] = nu[4] * t17.1 * t276 + t17.0 * t580 - nu[4] * t17.0 * t279
-        + t17.1 * t584 + t16 * t585 - t811;
-    out1[(8, 4)] = t574 - t583 - t808;
-    out1[(8, 5)] = t569 - t568 + t570 + t571 + t575 - t576 + t577 - t803;
-    out1[(8, 6)] = t789 - ((t564 - t563 - t565 - t566)) + t790;
-    out1[(8, 7)] = t382 - t788;
+    out1[(0, 1)] = -(t95 * (t380 + t497 + (t680 - t353 + t681)));
+    out1[(0, 2)] = t95 * t12 * t684 - t315 * t13 * t687;
+    out1[(0, 3)] = t315 * t13 * t514 + t12 * t697;
+    out1[(0, 4)] = t12 * t721 - t13 * t718;
+    out1[(0, 5)] = t12 * t752 - t13 * t751;
+    out1[(0, 6)] = t12 * t800 - t13 * t797;
+    out1[(0, 7)] = t12 * t859 - t13 * t856;
+    out1[(0, 8)] = t12 * t919 - t13 * t916;
+    out1[(1, 0)] = t95 * (t680 - t353 - t380 - t497 + t681)
+        + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t206 - t207);
+    out1[(1, 1)] = t95
+        * (t490 - t496 + t7 * (t12 * t495 - t202 * t326 - t205 * t328 - t13 * t486));
+    out1[(1, 2)] = t501 + t10 * (t95 * t13 * t684 + t95 * t12 * t687);
+    out1[(1, 3)] = t10 * (t13 * t697 - t95 * t12 * t514) - t698;
+    out1[(1, 4)] = t10 * (t13 * t721 + t12 * t718) - t722;
+    out1[(1, 5)] = t10 * (t13 * t752 + t12 * t751) - t753;
+    out1[(1, 6)] = t10 * (t13 * t800 + t12 * t797) - t801;
+    out1[(1, 7)] = t10 * (t13 * t859 + t12 * t856) - t860;
+    out1[(1, 8)] = t10 * (t13 * t919 + t12 * t916) - t920;
+    out1[(2, 0)] = nu[1] * t208 - t95 * t12 * t685 - t315 * t13 * t688;
+    out1[(2, 1)] = t95
+        * (t490 - t496 + t205 * t581 + t202 * t579 + (t202 * t579 + t205 * t581))
+        + t10 * (t95 * t12 * t688 - t95 * t13 * t685) - nu[0] * t208;
+    out1[(2, 2)] = t501;
+    out1[(2, 3)] = -t698;
+    out1[(2, 4)] = -t722;
+    out1[(2, 5)] = -t753;
+    out1[(2, 6)] = -t801;
+    out1[(2, 7)] = -t860;
+    out1[(2, 8)] = -t920;
+    out1[(3, 0)] = -(t12 * t699 + nu[1] * t13 * t211);
+    out1[(3, 1)] = nu[0] * t13 * t211 - t700 - t10 * t13 * t699;
+    out1[(3, 2)] = -(t700 + t211 * t581);
+    out1[(3, 3)] = t95 * (t470 - t488 - ((t472 - t471 + t473 - t474 - t475)));
+    out1[(3, 4)] = t95 * t17.0 * t708 + t95 * t17.1 * t710 + t16 * t717;
+    out1[(3, 5)] = t17.0 * t740 + t17.1 * t743 + t16 * t750;
+    out1[(3, 6)] = t17.0 * t788 + t17.1 * t791 + t16 * t796;
+    out1[(3, 7)] = t17.0 * t845 + t17.1 * t848 + t16 * t855;
+    out1[(3, 8)] = t17.0 * t905 + t17.1 * t908 + t16 * t915;
+    out1[(4, 0)] = nu[1] * t218 - t12 * t14.1 * t719 - t13 * t720;
+    out1[(4, 1)] = t10 * (t12 * t720 - t13 * t14.1 * t719) - t723 - nu[0] * t218;
+    out1[(4, 2)] = -(t723 + t14.1 * t214 * t581 + t187 * t579);
+    out1[(4, 3)] = t95 * t17.0 * t709 - t14.1 * t215 * t327 - t14.0 * t177 * t327
+        + t95 * t17.1 * t711 - t16 * t719 + t14.0 * t214 * t579;
+    out1[(4, 4)] = t95 * t465;
+    out1[(4, 5)] = t744;
+    out1[(4, 6)] = t792;
+    out1[(4, 7)] = t849;
+    out1[(4, 8)] = t909;
+    out1[(5, 0)] = t13 * t17.0 * t747 - t12 * t754 - nu[1] * t226;
+    out1[(5, 1)] = nu[0] * t226 - t755 - t10 * (t13 * t754 + t12 * t17.0 * t747);
+    out1[(5, 2)] = t17.0 * t220 * t579 - t755 - t223 * t581;
+    out1[(5, 3)] = t14.0 * t164 * t327 - t14.1 * t222 * t327 + t17.0 * t745
+        + t17.1 * t749 - t16 * t17.1 * t747 + t14.0 * t17.1 * t220 * t579
+        - t14.1 * t165 * t579;
+    out1[(5, 4)] = t163 * t334 - t221 * t332 - t746 - t220 * t587;
+    out1[(5, 5)] = t540;
+    out1[(5, 6)] = t555 + t772 + t773 + t777;
+    out1[(5, 7)] = t830 - t569 - t834 + t835;
+    out1[(5, 8)] = t887 + t888 - t892 + t893;
+    out1[(6, 0)] = t12 * t802 - t13 * t799 + nu[1] * t242;
+    out1[(6, 1)] = t10 * (t13 * t802 + t12 * t799) - t803 - nu[0] * t242;
+    out1[(6, 2)] = t239 * t581 - t803 - t237 * t579;
+    out1[(6, 3)] = t14.1 * t238 * t327 - t14.0 * t235 * t327 + t17.0 * t793
+        + t17.1 * t795 + t16 * t798 + t14.0 * t236 * t579 + t14.1 * t20.0 * t228 * t579;
+    out1[(6, 4)] = t784 - t233 * t334 - t234 * t332 - t794 - t20.1 * t228 * t587
+        - t145 * t585;
+    out1[(6, 5)] = t231 * t338 - t232 * t337 + t780 - t781 + t785 + t228 * t595;
+    out1[(6, 6)] = t95 * t414;
+    out1[(6, 7)] = -((t820 + t821));
+    out1[(6, 8)] = -((t879 + t880));
+    out1[(7, 0)] = t12 * t861 - t13 * t858 + nu[1] * t263;
+    out1[(7, 1)] = t10 * (t13 * t861 + t12 * t858) - t862 - nu[0] * t263;
+    out1[(7, 2)] = t260 * t581 - t862 + t258 * t579;
+    out1[(7, 3)] = t14.0 * t256 * t327 - t14.1 * t259 * t327 + t17.0 * t850
+        + t17.1 * t854 + t16 * t857 - t14.0 * t257 * t579 - t14.1 * t254 * t579;
+    out1[(7, 4)] = t252 * t334 - t255 * t332 + t840 - t853 - t253 * t587
+        + t22.0 * t244 * t585;
+    out1[(7, 5)] = t838 - t250 * t338 - t251 * t337 + t839 + t841 + t842
+        + t22.1 * t244 * t595 - t127 * t593;
+    out1[(7, 6)] = t124 * t343 - t116 * t341 - ((t825 + t826)) - t244 * t602;
+    out1[(7, 7)] = -(t95 * t396);
+    out1[(7, 8)] = t873;
+    out1[(8, 0)] = t12 * t921 - t13 * t918 + nu[1] * t292;
+    out1[(8, 1)] = t10 * (t13 * t921 + t12 * t918) - t922 - nu[0] * t292;
+    out1[(8, 2)] = t289 * t581 - t922 - t287 * t579;
+    out1[(8, 3)] = t14.0 * t285 * t327 - t14.1 * t288 * t327 + t17.0 * t910
+        + t17.1 * t914 + t16 * t917 - t14.0 * t286 * t579 - t14.1 * t283 * t579;
+    out1[(8, 4)] = t281 * t334 - t284 * t332 + t900 - t913 + t282 * t587 + t275 * t585;
+    out1[(8, 5)] = t896 - t279 * t338 - t280 * t337 + t897 - t901 + t902 - t274 * t595
+        + t23.0 * t266 * t593;
+    out1[(8, 6)] = t103 * t341 - t269 * t343 - ((t884 + t885)) - t23.1 * t266 * t602
+        + t105 * t600;
+    out1[(8, 7)] = t102 * t348 - t268 * t346 + t875 + t266 * t606;
     let mut out2 = nalgebra::SVector::<T, 9>::zeros();
-    out2[3] = t31 * t14.0 * t191 - t288 * t14.1 * t186;
-    out2[4] = t31 * t14.0 * t17.1 * t172 + t31 * t14.0 * t17.0 * t171;
-    out2[5] = t151 * t289 - t150 * t290;
-    out2[6] = t129 * t291 + t126 * t292;
-    out2[7] = t111 * t293 - t110 * (t23.1 * t290 - t23.0 * t291);
-    out2[8] = t88 * (t25.1 * t293 + t25.0 * t292) - t260 * (t25.1 * t292 - t25.0 * t293);
+    out2[3] = t31 * t14.0 * t192 - t294 * t14.1 * t187;
+    out2[4] = t31 * t14.0 * t17.1 * t173 + t31 * t14.0 * t17.0 * t172;
+    out2[5] = t152 * t295 - t151 * t296;
+    out2[6] = t130 * t297 + t127 * t298;
+    out2[7] = t112 * t299 - t111 * (t23.1 * t296 - t23.0 * t297);
+    out2[8] = t88 * (t25.1 * t299 + t25.0 * t298) - t265 * (t25.1 * t298 - t25.0 * t299);
     let mut out3 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out3[(0, 0)] = t294;
-    out3[(0, 1)] = t294;
+    out3[(0, 0)] = t300;
+    out3[(0, 1)] = t300;
     out3[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out3[(2, 2)] = T::one();

@@ -1174,6 +1174,7 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t25,
         t26,
         t27,
+        t28,
     ) = {
         let t0 = nalgebra::convert::<f64, T>(38.67_f64);
         let t1 = nalgebra::convert::<f64, T>(1.6_f64);
@@ -1190,19 +1191,20 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t12 = nalgebra::convert::<f64, T>(0.04_f64);
         let t13 = nalgebra::convert::<f64, T>(1.05_f64);
         let t14 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.062_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t18 = crate::trig::sin_cos(q[4]);
-        let t19 = crate::trig::sin_cos(q[5]);
-        let t20 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t21 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t22 = crate::trig::sin_cos(q[6]);
-        let t23 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t25 = crate::trig::sin_cos(q[7]);
-        let t26 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t27 = crate::trig::sin_cos(q[8]);
+        let t15 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t16 = crate::trig::sin_cos(q[4]);
+        let t17 = crate::trig::sin_cos(q[5]);
+        let t18 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t20 = crate::trig::sin_cos(q[6]);
+        let t21 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t23 = crate::trig::sin_cos(q[7]);
+        let t24 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t25 = crate::trig::sin_cos(q[8]);
+        let t26 = crate::trig::sin_cos(q[9]);
+        let t27 = crate::trig::sin_cos(q[10]);
+        let t28 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
         (
             t0,
             t1,
@@ -1232,10 +1234,10 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t25,
             t26,
             t27,
+            t28,
         )
     };
     let (
-        t28,
         t29,
         t30,
         t31,
@@ -1263,37 +1265,39 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t53,
         t54,
         t55,
+        t56,
+        t57,
     ) = {
-        let t28 = crate::trig::sin_cos(q[9]);
-        let t29 = crate::trig::sin_cos(q[10]);
-        let t30 = nalgebra::convert::<f64, T>(0.02_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t32 = crate::trig::sin_cos(q[11]);
-        let t33 = crate::trig::sin_cos(q[12]);
-        let t34 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t35 = nalgebra::convert::<f64, T>(1.486_f64);
-        let t36 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t38 = crate::trig::sin_cos(q[2]);
-        let t39 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t40 = t19.1 * t19.1;
-        let t41 = t19.0 * t19.0;
-        let t42 = t22.1 * t22.1;
-        let t43 = t22.0 * t22.0;
+        let t29 = crate::trig::sin_cos(q[11]);
+        let t30 = crate::trig::sin_cos(q[12]);
+        let t31 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t32 = nalgebra::convert::<f64, T>(1.486_f64);
+        let t33 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t35 = crate::trig::sin_cos(q[2]);
+        let t36 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t37 = t17.1 * t17.1;
+        let t38 = t17.0 * t17.0;
+        let t39 = t20.1 * t20.1;
+        let t40 = t20.0 * t20.0;
+        let t41 = t39 - t40;
+        let t42 = t23.1 * t23.1;
+        let t43 = t23.0 * t23.0;
         let t44 = t42 - t43;
         let t45 = t25.1 * t25.1;
         let t46 = t25.0 * t25.0;
         let t47 = t45 - t46;
-        let t48 = t27.1 * t27.1;
-        let t49 = t27.0 * t27.0;
+        let t48 = t26.1 * t26.1;
+        let t49 = t26.0 * t26.0;
         let t50 = t48 - t49;
-        let t51 = t28.1 * t28.1;
-        let t52 = t28.0 * t28.0;
+        let t51 = t27.1 * t27.1;
+        let t52 = t27.0 * t27.0;
         let t53 = t51 - t52;
-        let t54 = t29.1 * t29.1;
-        let t55 = t29.0 * t29.0;
+        let t54 = nalgebra::convert::<f64, T>(0.01625_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
         (
-            t28,
             t29,
             t30,
             t31,
@@ -1321,11 +1325,11 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t53,
             t54,
             t55,
+            t56,
+            t57,
         )
     };
     let (
-        t56,
-        t57,
         t58,
         t59,
         t60,
@@ -1352,38 +1356,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t81,
         t82,
         t83,
+        t84,
+        t85,
+        t86,
     ) = {
-        let t56 = t54 - t55;
-        let t57 = nalgebra::convert::<f64, T>(0.01625_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.007508112_f64);
         (
-            t56,
-            t57,
             t58,
             t59,
             t60,
@@ -1410,12 +1416,12 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t81,
             t82,
             t83,
+            t84,
+            t85,
+            t86,
         )
     };
     let (
-        t84,
-        t85,
-        t86,
         t87,
         t88,
         t89,
@@ -1441,40 +1447,43 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t109,
         t110,
         t111,
+        t112,
+        t113,
+        t114,
+        t115,
     ) = {
-        let t84 = nalgebra::convert::<f64, T>(0.050414865_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.04236840125_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.001493576_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.007508112_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t101 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
-        let t102 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t103 = nalgebra::convert::<f64, T>(0.00136681475_f64);
-        let t104 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
-        let t105 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t106 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t107 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t108 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t109 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t110 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t111 = t37 + nalgebra::convert::<f64, T>(0.084_f64) + t107 * t33.1
-            + t110 * t33.0;
+        let t87 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.00136681475_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t103 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t105 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t107 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t108 = t34 + nalgebra::convert::<f64, T>(0.084_f64) + t104 * t30.1
+            + t107 * t30.0;
+        let t109 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t110 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t111 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
+        let t112 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t113 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t53
+            + t112 * t27.1 * t27.0;
+        let t114 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t115 = t114 * t27.0 - t101 * t27.1;
         (
-            t84,
-            t85,
-            t86,
             t87,
             t88,
             t89,
@@ -1500,13 +1509,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t109,
             t110,
             t111,
+            t112,
+            t113,
+            t114,
+            t115,
         )
     };
     let (
-        t112,
-        t113,
-        t114,
-        t115,
         t116,
         t117,
         t118,
@@ -1531,42 +1540,43 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t137,
         t138,
         t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
     ) = {
-        let t112 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t113 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t114 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
-        let t115 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t116 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t56
-            + t115 * t29.1 * t29.0;
-        let t117 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t118 = t117 * t29.0 - t104 * t29.1;
-        let t119 = t104 * t29.0 + t105 * t29.1;
-        let t120 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t121 = t98 * t29.1 + t120 * t29.0;
-        let t122 = t98 * t29.0 - t99 * t29.1;
-        let t123 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t124 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t125 = t124 * t121;
-        let t126 = t90 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t121;
-        let t127 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t128 = t122 - t91;
-        let t129 = t92 + t114 + t116;
-        let t130 = t93 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t125;
-        let t131 = t94 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t114
-            - t116 + t125;
-        let t132 = t95 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t118;
-        let t133 = t113 * t29.1 * t29.0 - t103 * t56 - t34 * t122 - t96;
-        let t134 = t119 - t97;
-        let t135 = t129 - t130;
-        let t136 = t109 * (t129 + t130);
-        let t137 = t109 * t53 * t135 - t112 * t28.1 * t28.0 * t132;
-        let t138 = t28.1 * t133 - t28.0 * t134;
-        let t139 = t28.0 * t133 + t28.1 * t134;
+        let t116 = t101 * t27.0 + t102 * t27.1;
+        let t117 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t118 = t95 * t27.1 + t117 * t27.0;
+        let t119 = t95 * t27.0 - t96 * t27.1;
+        let t120 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t121 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t122 = t121 * t118;
+        let t123 = t87 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t118;
+        let t124 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t125 = t119 - t88;
+        let t126 = t89 + t111 + t113;
+        let t127 = t90 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t122;
+        let t128 = t91 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t111
+            - t113 + t122;
+        let t129 = t92 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t115;
+        let t130 = t110 * t27.1 * t27.0 - t100 * t53 - t31 * t119 - t93;
+        let t131 = t116 - t94;
+        let t132 = t126 - t127;
+        let t133 = t106 * (t126 + t127);
+        let t134 = t106 * t50 * t132 - t109 * t26.1 * t26.0 * t129;
+        let t135 = t26.1 * t130 - t26.0 * t131;
+        let t136 = t26.0 * t130 + t26.1 * t131;
+        let t137 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t138 = t26.1 * t123 + t137 * t26.0;
+        let t139 = t138 - t78;
+        let t140 = t79 - t125;
+        let t141 = t26.0 * t123 - t124 * t26.1 - t80;
+        let t142 = t81 + t133 + t134;
+        let t143 = t82 + t128;
+        let t144 = t83 + t133 - t134;
         (
-            t112,
-            t113,
-            t114,
-            t115,
             t116,
             t117,
             t118,
@@ -1591,14 +1601,14 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t137,
             t138,
             t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
         )
     };
     let (
-        t140,
-        t141,
-        t142,
-        t143,
-        t144,
         t145,
         t146,
         t147,
@@ -1622,42 +1632,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t165,
         t166,
         t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
     ) = {
-        let t140 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t141 = t28.1 * t126 + t140 * t28.0;
-        let t142 = t141 - t81;
-        let t143 = t82 - t128;
-        let t144 = t28.0 * t126 - t127 * t28.1 - t83;
-        let t145 = t84 + t136 + t137;
-        let t146 = t85 + t131;
-        let t147 = t86 + t136 - t137;
-        let t148 = t87 + t138;
-        let t149 = t28.1 * t28.0 * t135 + t53 * t132 - t88;
-        let t150 = t89 - t139;
-        let t151 = t145 - t146;
-        let t152 = t109 * (t145 + t146);
-        let t153 = t109 * t50 * t151 + t112 * t27.1 * t27.0 * t148;
-        let t154 = t27.1 * t149 - t27.0 * t150;
-        let t155 = t27.1 * t142 - t27.0 * t143;
-        let t156 = t27.0 * t142 + t27.1 * t143;
-        let t157 = (t27.0 * t149 + t27.1 * t150);
-        let t158 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t159 = t158 * t144;
-        let t160 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t161 = t160 * t155;
-        let t162 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t163 = t162 * t155;
-        let t164 = t155 - nalgebra::convert::<f64, T>(0.35937_f64) - t72;
-        let t165 = t73 + nalgebra::convert::<f64, T>(1.672704_f64) + t144;
-        let t166 = t74 - t156;
-        let t167 = t75 + nalgebra::convert::<f64, T>(0.642318336_f64) + t152 + t153
-            + t159;
+        let t145 = t84 + t135;
+        let t146 = t26.1 * t26.0 * t132 + t50 * t129 - t85;
+        let t147 = t86 - t136;
+        let t148 = t142 - t143;
+        let t149 = t106 * (t142 + t143);
+        let t150 = t106 * t47 * t148 + t109 * t25.1 * t25.0 * t145;
+        let t151 = t25.1 * t146 - t25.0 * t147;
+        let t152 = t25.1 * t139 - t25.0 * t140;
+        let t153 = t25.0 * t139 + t25.1 * t140;
+        let t154 = (t25.0 * t146 + t25.1 * t147);
+        let t155 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t156 = t155 * t141;
+        let t157 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t158 = t157 * t152;
+        let t159 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t160 = t159 * t152;
+        let t161 = t152 - nalgebra::convert::<f64, T>(0.35937_f64) - t69;
+        let t162 = t70 + nalgebra::convert::<f64, T>(1.672704_f64) + t141;
+        let t163 = t71 - t153;
+        let t164 = t72 + nalgebra::convert::<f64, T>(0.642318336_f64) + t149 + t150
+            + t156;
+        let t165 = t73 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t144
+            - t158;
+        let t166 = t74 + nalgebra::convert::<f64, T>(0.671966361_f64) + t149 - t150
+            + t156 - t158;
+        let t167 = t75 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t151
+            - t160 + t21 * t141;
+        let t168 = t76 - ((t25.1 * t25.0 * t148 - t47 * t145) + t22 * t153);
+        let t169 = t24 * t153 - t154 - t77;
+        let t170 = t164 - t165;
+        let t171 = t106 * (t164 + t165);
+        let t172 = t106 * t44 * t170 - t109 * t23.1 * t23.0 * t167;
+        let t173 = t23.1 * t168 - t23.0 * t169;
         (
-            t140,
-            t141,
-            t142,
-            t143,
-            t144,
             t145,
             t146,
             t147,
@@ -1681,15 +1696,15 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t165,
             t166,
             t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
         )
     };
     let (
-        t168,
-        t169,
-        t170,
-        t171,
-        t172,
-        t173,
         t174,
         t175,
         t176,
@@ -1712,45 +1727,45 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t193,
         t194,
         t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
     ) = {
-        let t168 = t76 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t147
-            - t161;
-        let t169 = t77 + nalgebra::convert::<f64, T>(0.671966361_f64) + t152 - t153
-            + t159 - t161;
-        let t170 = t78 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t154
-            - t163 + t23 * t144;
-        let t171 = t79 - ((t27.1 * t27.0 * t151 - t50 * t148) + t24 * t156);
-        let t172 = t26 * t156 - t157 - t80;
-        let t173 = t167 - t168;
-        let t174 = t109 * (t167 + t168);
-        let t175 = t109 * t47 * t173 - t112 * t25.1 * t25.0 * t170;
-        let t176 = t25.1 * t171 - t25.0 * t172;
-        let t177 = t25.0 * t171 + t25.1 * t172;
-        let t178 = t25.1 * t164 - t25.0 * t165;
-        let t179 = t25.0 * t164 + t25.1 * t165;
-        let t180 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t181 = t180 * t178;
-        let t182 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t183 = t63 + nalgebra::convert::<f64, T>(0.6552975_f64) + t178;
-        let t184 = t64 - t166;
-        let t185 = t179 - t65;
-        let t186 = t66 + t174 + t175;
-        let t187 = t67 + t182 + t169 + t181;
-        let t188 = t68 + t182 + t174 - t175 + t181;
-        let t189 = t23 * t166 - t176 - t69;
-        let t190 = t25.1 * t25.0 * t173 + t47 * t170 - t24 * t179 - t70;
-        let t191 = t71 + t177;
-        let t192 = t186 - t187;
-        let t193 = t109 * (t186 + t187);
-        let t194 = t109 * t44 * t192 - t112 * t22.1 * t22.0 * t189;
-        let t195 = t22.1 * t190 + t22.0 * t191;
+        let t174 = t23.0 * t168 + t23.1 * t169;
+        let t175 = t23.1 * t161 - t23.0 * t162;
+        let t176 = t23.0 * t161 + t23.1 * t162;
+        let t177 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t178 = t177 * t175;
+        let t179 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t180 = t60 + nalgebra::convert::<f64, T>(0.6552975_f64) + t175;
+        let t181 = t61 - t163;
+        let t182 = t176 - t62;
+        let t183 = t63 + t171 + t172;
+        let t184 = t64 + t179 + t166 + t178;
+        let t185 = t65 + t179 + t171 - t172 + t178;
+        let t186 = t21 * t163 - t173 - t66;
+        let t187 = t23.1 * t23.0 * t170 + t44 * t167 - t22 * t176 - t67;
+        let t188 = t68 + t174;
+        let t189 = t183 - t184;
+        let t190 = t106 * (t183 + t184);
+        let t191 = t106 * t41 * t189 - t109 * t20.1 * t20.0 * t186;
+        let t192 = t20.1 * t187 + t20.0 * t188;
+        let t193 = t20.1 * t180 - t20.0 * t181;
+        let t194 = t20.0 * t180 + t20.1 * t181;
+        let t195 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t196 = t195 * t182;
+        let t197 = nalgebra::convert::<f64, T>(1.115491376_f64);
+        let t198 = t193 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t199 = t56 + nalgebra::convert::<f64, T>(3.530036_f64) + t182;
+        let t200 = t57 + t194;
+        let t201 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t197 + t190
+            + t191 + t196;
+        let t202 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t185;
         (
-            t168,
-            t169,
-            t170,
-            t171,
-            t172,
-            t173,
             t174,
             t175,
             t176,
@@ -1773,16 +1788,16 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t193,
             t194,
             t195,
+            t196,
+            t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
         )
     };
     let (
-        t196,
-        t197,
-        t198,
-        t199,
-        t200,
-        t201,
-        t202,
         t203,
         t204,
         t205,
@@ -1804,49 +1819,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t221,
         t222,
         t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
     ) = {
-        let t196 = t22.1 * t183 - t22.0 * t184;
-        let t197 = t22.0 * t183 + t22.1 * t184;
-        let t198 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t199 = t198 * t185;
-        let t200 = nalgebra::convert::<f64, T>(1.115491376_f64);
-        let t201 = t196 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t202 = t59 + nalgebra::convert::<f64, T>(3.530036_f64) + t185;
-        let t203 = t60 + t197;
-        let t204 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t200 + t193
-            + t194 + t199;
-        let t205 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t188;
-        let t206 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t200 + t193 - t194
-            + t199;
-        let t207 = t21 * t196 - t195 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t208 = t61 + t22.1 * t22.0 * t192 + t44 * t189;
-        let t209 = t62 + t21 * t197 - ((t22.0 * t190 - t22.1 * t191));
-        let t210 = t58 + t19.1 * t201 + t19.0 * t202;
-        let t211 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t203;
-        let t212 = t18.1 * t210 - t18.0 * t211;
-        let t213 = nalgebra::convert::<f64, T>(0.0334_f64) + t32.1 * t111 - t57
-            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t212
-            - nalgebra::convert::<f64, T>(1.772394_f64) - t35;
-        let t214 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t32.0 * t111 + t18.0 * t210
-            + t18.1 * t211;
-        let t215 = t18.1 * t211 + t18.0 * t210;
-        let t216 = t19.1 * t202 - t19.0 * t201;
-        let t217 = t22.1 * t184 + t22.0 * t183;
-        let t218 = t18.1 * t19.1 * t217 + t18.0 * t196;
-        let t219 = t18.1 * t196 - t18.0 * t19.1 * t217;
-        let t220 = t25.1 * t165 + t25.0 * t164;
-        let t221 = t169 + t24 * t178;
-        let t222 = t19.0 * t178 - t19.1 * t22.1 * t220;
-        let t223 = t18.1 * t222 + t18.0 * t22.0 * t220;
+        let t203 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t197 + t190 - t191
+            + t196;
+        let t204 = t19 * t193 - t192 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t205 = t58 + t20.1 * t20.0 * t189 + t41 * t186;
+        let t206 = t59 + t19 * t194 - ((t20.0 * t187 - t20.1 * t188));
+        let t207 = t55 + t17.1 * t198 + t17.0 * t199;
+        let t208 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t200;
+        let t209 = t16.1 * t207 - t16.0 * t208;
+        let t210 = nalgebra::convert::<f64, T>(0.0334_f64) + t29.1 * t108 - t54
+            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t209
+            - nalgebra::convert::<f64, T>(1.772394_f64) - t32;
+        let t211 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t29.0 * t108 + t16.0 * t207
+            + t16.1 * t208;
+        let t212 = t17.1 * t199 - t17.0 * t198;
+        let t213 = t20.1 * t181 + t20.0 * t180;
+        let t214 = t23.1 * t162 + t23.0 * t161;
+        let t215 = t166 + t22 * t175;
+        let t216 = t17.0 * t175 - t17.1 * t20.1 * t214;
+        let t217 = t25.1 * t140 + t25.0 * t139;
+        let t218 = t151 - t160;
+        let t219 = t144 - t22 * t152;
+        let t220 = t23.1 * t218 - t23.0 * t219;
+        let t221 = t22 * t23.0 * t217 - ((t159 * t217 - t154));
+        let t222 = t20.1 * t23.1 * t217 + t20.0 * t152;
+        let t223 = t20.1 * t152 - t20.0 * t23.1 * t217;
+        let t224 = t17.1 * t222 + t17.0 * t23.0 * t217;
+        let t225 = t137 * t26.1 - t26.0 * t123;
+        let t226 = t25.1 * t135 + t25.0 * t128 - t159 * t25.0 * t225;
+        let t227 = t136 - t22 * t25.0 * t225;
+        let t228 = t23.1 * t226 - t23.0 * t227;
+        let t229 = t23.1 * t25.1 * t225 - t23.0 * t138;
+        let t230 = t23.0 * t25.1 * t225 + t23.1 * t138;
+        let t231 = ((t25.0 * t135 - t25.1 * t128) + t22 * t138 + t159 * t25.1 * t225)
+            - t22 * t230;
         (
-            t196,
-            t197,
-            t198,
-            t199,
-            t200,
-            t201,
-            t202,
             t203,
             t204,
             t205,
@@ -1868,17 +1885,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t221,
             t222,
             t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
         )
     };
     let (
-        t224,
-        t225,
-        t226,
-        t227,
-        t228,
-        t229,
-        t230,
-        t231,
         t232,
         t233,
         t234,
@@ -1899,45 +1916,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t249,
         t250,
         t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
     ) = {
-        let t224 = t18.0 * t222 - t18.1 * t22.0 * t220;
-        let t225 = t27.1 * t143 + t27.0 * t142;
-        let t226 = t154 - t163;
-        let t227 = t147 - t24 * t155;
-        let t228 = t25.1 * t226 - t25.0 * t227;
-        let t229 = t24 * t25.0 * t225 - ((t162 * t225 - t157));
-        let t230 = t22.1 * t25.1 * t225 + t22.0 * t155;
-        let t231 = t22.1 * t155 - t22.0 * t25.1 * t225;
-        let t232 = t19.1 * t230 + t19.0 * t25.0 * t225;
-        let t233 = t18.1 * t232 + t18.0 * t231;
-        let t234 = t18.1 * t231 - t18.0 * t232;
-        let t235 = t140 * t28.1 - t28.0 * t126;
-        let t236 = t27.1 * t138 + t27.0 * t131 - t162 * t27.0 * t235;
-        let t237 = t139 - t24 * t27.0 * t235;
-        let t238 = t25.1 * t236 - t25.0 * t237;
-        let t239 = t25.1 * t27.1 * t235 - t25.0 * t141;
-        let t240 = t25.0 * t27.1 * t235 + t25.1 * t141;
-        let t241 = ((t27.0 * t138 - t27.1 * t131) + t24 * t141 + t162 * t27.1 * t235)
-            - t24 * t240;
-        let t242 = t22.1 * t239 - t22.0 * t27.0 * t235;
-        let t243 = t22.0 * t239 + t22.1 * t27.0 * t235;
-        let t244 = t19.1 * t242 + t19.0 * t240;
-        let t245 = t18.1 * t244 - t18.0 * t243;
-        let t246 = t18.0 * t244 + t18.1 * t243;
-        let t247 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t248 = t120 * t29.1 - t247 * t29.0;
-        let t249 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t250 = t249 + t34 * t121;
-        let t251 = t28.1 * t118 + t28.0 * t250;
+        let t232 = t20.1 * t229 - t20.0 * t25.0 * t225;
+        let t233 = t20.0 * t229 + t20.1 * t25.0 * t225;
+        let t234 = t17.1 * t232 + t17.0 * t230;
+        let t235 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t236 = t117 * t27.1 - t235 * t27.0;
+        let t237 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t238 = t237 + t31 * t118;
+        let t239 = t26.1 * t115 + t26.0 * t238;
+        let t240 = t25.1 * t26.1 * t236 + t25.0 * t118;
+        let t241 = t25.0 * t26.1 * t236 - t25.1 * t118;
+        let t242 = t25.1 * t239 - t25.0 * t116 - t159 * t241;
+        let t243 = t26.0 * t115 - t26.1 * t238 - t22 * t241;
+        let t244 = t23.1 * t242 - t23.0 * t243;
+        let t245 = t23.1 * t240 - t23.0 * t26.0 * t236;
+        let t246 = t23.0 * t240 + t23.1 * t26.0 * t236;
+        let t247 = ((t25.0 * t239 + t25.1 * t116) + t22 * t26.0 * t236 + t159 * t240)
+            - t22 * t246;
+        let t248 = t20.1 * t245 - t20.0 * t241;
+        let t249 = t20.0 * t245 + t20.1 * t241;
+        let t250 = t17.1 * t248 + t17.0 * t246;
+        let t251 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t252 = t107 * t30.1 - t251 * t30.0;
+        let t253 = qd[2] + qd[4];
+        let t254 = qd[2] + qd[11];
+        let t255 = t5 * qd[12];
+        let t256 = qd[0] * t35.1 + qd[1] * t35.0;
+        let t257 = qd[1] * t35.1 - qd[0] * t35.0;
+        let t258 = t257 - nalgebra::convert::<f64, T>(0.062_f64) * qd[2];
+        let t259 = t258 + nalgebra::convert::<f64, T>(0.15_f64) * qd[2];
+        let t260 = t16.1 * t256 + t16.0 * t259;
         (
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
-            t231,
             t232,
             t233,
             t234,
@@ -1958,18 +1977,18 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t249,
             t250,
             t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
         )
     };
     let (
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
         t261,
         t262,
         t263,
@@ -1989,46 +2008,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t277,
         t278,
         t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
     ) = {
-        let t252 = t27.1 * t28.1 * t248 + t27.0 * t121;
-        let t253 = t27.0 * t28.1 * t248 - t27.1 * t121;
-        let t254 = t27.1 * t251 - t27.0 * t119 - t162 * t253;
-        let t255 = t28.0 * t118 - t28.1 * t250 - t24 * t253;
-        let t256 = t25.1 * t254 - t25.0 * t255;
-        let t257 = t25.1 * t252 - t25.0 * t28.0 * t248;
-        let t258 = t25.0 * t252 + t25.1 * t28.0 * t248;
-        let t259 = ((t27.0 * t251 + t27.1 * t119) + t24 * t28.0 * t248 + t162 * t252)
-            - t24 * t258;
-        let t260 = t22.1 * t257 - t22.0 * t253;
-        let t261 = t22.0 * t257 + t22.1 * t253;
-        let t262 = t19.1 * t260 + t19.0 * t258;
-        let t263 = t18.1 * t262 - t18.0 * t261;
-        let t264 = t18.0 * t262 + t18.1 * t261;
-        let t265 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t266 = t110 * t33.1 - t265 * t33.0;
-        let t267 = qd[2] + qd[4];
-        let t268 = qd[2] + qd[11];
-        let t269 = t5 * qd[12];
-        let t270 = qd[0] * t38.1 + qd[1] * t38.0;
-        let t271 = qd[1] * t38.1 - qd[0] * t38.0;
-        let t272 = t271 - t15 * qd[2];
-        let t273 = t272 + t16 * qd[2];
-        let t274 = t18.1 * t270 + t18.0 * t273;
-        let t275 = t18.1 * t273 - t18.0 * t270;
-        let t276 = t19.1 * t274 - qd[3] * t19.0;
-        let t277 = qd[3] * t19.1 + t19.0 * t274;
-        let t278 = t276 + t21 * qd[5];
-        let t279 = t275 + t21 * t19.0 * t267;
+        let t261 = t16.1 * t259 - t16.0 * t256;
+        let t262 = t17.1 * t260 - qd[3] * t17.0;
+        let t263 = qd[3] * t17.1 + t17.0 * t260;
+        let t264 = t262 + t19 * qd[5];
+        let t265 = t261 + t19 * t17.0 * t253;
+        let t266 = qd[5] * t20.0 - t17.0 * t20.1 * t253;
+        let t267 = qd[5] * t20.1 + t17.0 * t20.0 * t253;
+        let t268 = t20.1 * t264 + t20.0 * t265;
+        let t269 = t20.1 * t265 - t20.0 * t264;
+        let t270 = qd[6] + t17.1 * t253;
+        let t271 = t269 + t21 * t270;
+        let t272 = t263 - t22 * t267;
+        let t273 = t23.1 * t266 + t23.0 * t270;
+        let t274 = t23.1 * t270 - t23.0 * t266;
+        let t275 = t23.1 * t268 + t23.0 * t272;
+        let t276 = t23.1 * t272 - t23.0 * t268;
+        let t277 = qd[7] - t267;
+        let t278 = t275 - t159 * t277;
+        let t279 = t276 - t22 * t277;
+        let t280 = t24 * t273 + t21 * t274 - t271;
+        let t281 = t25.1 * t273 - t25.0 * t277;
+        let t282 = t25.1 * t277 + t25.0 * t273;
+        let t283 = t25.1 * t278 - t25.0 * t280;
+        let t284 = t25.1 * t280 + t25.0 * t278;
+        let t285 = qd[8] + t274;
+        let t286 = t26.1 * t281 + t26.0 * t285;
+        let t287 = t26.1 * t285 - t26.0 * t281;
+        let t288 = t26.1 * t283 + t26.0 * t279;
+        let t289 = t26.1 * t279 - t26.0 * t283;
         (
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
             t261,
             t262,
             t263,
@@ -2048,19 +2068,19 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t277,
             t278,
             t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
         )
     };
     let (
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
         t290,
         t291,
         t292,
@@ -2079,46 +2099,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t305,
         t306,
         t307,
+        t308,
+        t309,
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
     ) = {
-        let t280 = qd[5] * t22.0 - t19.0 * t22.1 * t267;
-        let t281 = qd[5] * t22.1 + t19.0 * t22.0 * t267;
-        let t282 = t22.1 * t278 + t22.0 * t279;
-        let t283 = t22.1 * t279 - t22.0 * t278;
-        let t284 = qd[6] + t19.1 * t267;
-        let t285 = t283 + t23 * t284;
-        let t286 = t277 - t24 * t281;
-        let t287 = t25.1 * t280 + t25.0 * t284;
-        let t288 = t25.1 * t284 - t25.0 * t280;
-        let t289 = t25.1 * t282 + t25.0 * t286;
-        let t290 = t25.1 * t286 - t25.0 * t282;
-        let t291 = qd[7] - t281;
-        let t292 = t289 - t162 * t291;
-        let t293 = t290 - t24 * t291;
-        let t294 = t26 * t287 + t23 * t288 - t285;
-        let t295 = t27.1 * t287 - t27.0 * t291;
-        let t296 = t27.1 * t291 + t27.0 * t287;
-        let t297 = t27.1 * t292 - t27.0 * t294;
-        let t298 = t27.1 * t294 + t27.0 * t292;
-        let t299 = qd[8] + t288;
-        let t300 = t28.1 * t295 + t28.0 * t299;
-        let t301 = t28.1 * t299 - t28.0 * t295;
-        let t302 = t28.1 * t297 + t28.0 * t293;
-        let t303 = t28.1 * t293 - t28.0 * t297;
-        let t304 = qd[9] + t296;
-        let t305 = t303 + t17 * t304;
-        let t306 = t298 - t34 * t301;
-        let t307 = t29.1 * t300 + t29.0 * t304;
+        let t290 = qd[9] + t282;
+        let t291 = t289 + t15 * t290;
+        let t292 = t284 - t31 * t287;
+        let t293 = t27.1 * t286 + t27.0 * t290;
+        let t294 = t27.1 * t290 - t27.0 * t286;
+        let t295 = t27.1 * t288 + t27.0 * t292;
+        let t296 = t27.1 * t292 - t27.0 * t288;
+        let t297 = qd[10] - t287;
+        let t298 = t258 + nalgebra::convert::<f64, T>(0.02_f64) * qd[2];
+        let t299 = t29.1 * t256 + t29.0 * t298;
+        let t300 = t29.1 * t298 - t29.0 * t256;
+        let t301 = t300 + nalgebra::convert::<f64, T>(0.08_f64) * t254;
+        let t302 = t30.1 * t299 - qd[3] * t30.0;
+        let t303 = qd[3] * t30.1 + t30.0 * t299;
+        let t304 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t305 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t306 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t307 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t308 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t309 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t310 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t311 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t312 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t313 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t314 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t315 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t316 = t100 * t294;
+        let t317 = t101 * t297;
+        let t318 = t97 * t295;
         (
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
             t290,
             t291,
             t292,
@@ -2137,20 +2159,20 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t305,
             t306,
             t307,
+            t308,
+            t309,
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
         )
     };
     let (
-        t308,
-        t309,
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
         t319,
         t320,
         t321,
@@ -2168,47 +2190,64 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t333,
         t334,
         t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
     ) = {
-        let t308 = t29.1 * t304 - t29.0 * t300;
-        let t309 = t29.1 * t302 + t29.0 * t306;
-        let t310 = t29.1 * t306 - t29.0 * t302;
-        let t311 = qd[10] - t301;
-        let t312 = t272 + t30 * qd[2];
-        let t313 = t32.1 * t270 + t32.0 * t312;
-        let t314 = t32.1 * t312 - t32.0 * t270;
-        let t315 = t314 + nalgebra::convert::<f64, T>(0.08_f64) * t268;
-        let t316 = t33.1 * t313 - qd[3] * t33.0;
-        let t317 = qd[3] * t33.1 + t33.0 * t313;
-        let t318 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t319 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t320 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t321 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t322 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t323 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t324 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t325 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t326 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t327 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t328 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t329 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t330 = t103 * t308;
-        let t331 = t104 * t311;
-        let t332 = t100 * t309;
-        let t333 = t98 * t305;
-        let t334 = t123 * t308;
-        let t335 = t247 * t311;
+        let t319 = t95 * t291;
+        let t320 = t120 * t294;
+        let t321 = t235 * t297;
+        let t322 = t98 * t293 - t316 - t317 + t117 * t291 - t120 * t296;
+        let t323 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t294
+            - t100 * t293 - t102 * t297 + t318 + t319;
+        let t324 = t10 * t295 + (t96 * t297 + t320);
+        let t325 = t10 * t296;
+        let t326 = t325 - ((t97 * t293 - t321));
+        let t327 = t33 * t291 + (t95 * t294 + t117 * t293);
+        let t328 = nalgebra::convert::<f64, T>(0.002645_f64);
+        let t329 = nalgebra::convert::<f64, T>(0.001145_f64);
+        let t330 = t329 * t30.1 * t254;
+        let t331 = t251 * t301;
+        let t332 = t251 * qd[12];
+        let t333 = t107 * qd[12];
+        let t334 = t13 * t302 + t333;
+        let t335 = t13 * t303;
+        let t336 = t104 * qd[12] - t335;
+        let t337 = t11 * t299 + t30.1 * t334 - t30.0 * t336;
+        let t338 = t34 * t254 + t11 * t300 + t13 * t301
+            + (t251 * t30.1 * t254 + t105 * t30.0 * t254);
+        let t339 = t27.0 * t324 + t27.1 * t326;
+        let t340 = t89 * t286 + t92 * t287 - t93 * t290 + t315 * t289 - t314 * t284
+            + t27.1 * t322 - t27.0 * t323;
+        let t341 = t92 * t286 + t90 * t287 - t94 * t290 - (t88 * t288 + t87 * t284)
+            - ((t99 * t297 - t101 * t293 - t102 * t294 + t95 * t296 + t117 * t295)
+                + t31 * t339);
+        let t342 = t9 * t288
+            - ((t315 * t287
+                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t290))
+            + t27.1 * t324 - t27.0 * t326;
+        let t343 = t9 * t289
+            + (t88 * t286 + nalgebra::convert::<f64, T>(0.09996_f64) * t290) + t327;
+        let t344 = t81 * t281 + t84 * t282 - t85 * t285 + t79 * t279 - t311 * t284
+            + t26.1 * t340 - t26.0 * t341;
+        let t345 = t86 * t285 - t84 * t281 - t82 * t282 + t312 * t279 - t80 * t283
+            - ((t91 * t290 - t93 * t286 - t94 * t287 + t87 * t289 + t314 * t288
+                + t27.0 * t322 + t27.1 * t323 + t31 * t327));
+        let t346 = t8 * t283 - ((t79 * t285 - t311 * t282)) + t26.1 * t342
+            - t26.0 * t343;
+        let t347 = t8 * t284 + (t312 * t285 - t80 * t281)
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t284
+                - ((t87 * t287 + t314 * t286)) + t339);
         (
-            t308,
-            t309,
-            t310,
-            t311,
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
             t319,
             t320,
             t321,
@@ -2226,21 +2265,21 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t333,
             t334,
             t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
         )
     };
     let (
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
         t348,
         t349,
         t350,
@@ -2257,64 +2296,74 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t361,
         t362,
         t363,
+        t364,
+        t365,
+        t366,
+        t367,
+        t368,
+        t369,
+        t370,
+        t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
     ) = {
-        let t336 = t101 * t307 - t330 - t331 + t120 * t305 - t123 * t310;
-        let t337 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t308
-            - t103 * t307 - t105 * t311 + t332 + t333;
-        let t338 = t10 * t309 + (t99 * t311 + t334);
-        let t339 = t10 * t310;
-        let t340 = t339 - ((t100 * t307 - t335));
-        let t341 = t36 * t305 + (t98 * t308 + t120 * t307);
-        let t342 = nalgebra::convert::<f64, T>(0.002645_f64);
-        let t343 = nalgebra::convert::<f64, T>(0.001145_f64);
-        let t344 = t343 * t33.1 * t268;
-        let t345 = t265 * t315;
-        let t346 = t110 * qd[12];
-        let t347 = t13 * t316 + t346;
-        let t348 = t13 * t317;
-        let t349 = t107 * qd[12] - t348;
-        let t350 = t11 * t313 + t33.1 * t347 - t33.0 * t349;
-        let t351 = t37 * t268 + t11 * t314 + t13 * t315
-            + (t265 * t33.1 * t268 + t108 * t33.0 * t268);
-        let t352 = t29.0 * t338 + t29.1 * t340;
-        let t353 = t92 * t300 + t95 * t301 - t96 * t304 + t329 * t303 - t328 * t298
-            + t29.1 * t336 - t29.0 * t337;
-        let t354 = t95 * t300 + t93 * t301 - t97 * t304 - (t91 * t302 + t90 * t298)
-            - ((t102 * t311 - t104 * t307 - t105 * t308 + t98 * t310 + t120 * t309)
-                + t34 * t352);
-        let t355 = t9 * t302
-            - ((t329 * t301
-                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t304))
-            + t29.1 * t338 - t29.0 * t340;
-        let t356 = t9 * t303
-            + (t91 * t300 + nalgebra::convert::<f64, T>(0.09996_f64) * t304) + t341;
-        let t357 = t84 * t295 + t87 * t296 - t88 * t299 + t82 * t293 - t325 * t298
-            + t28.1 * t353 - t28.0 * t354;
-        let t358 = t89 * t299 - t87 * t295 - t85 * t296 + t326 * t293 - t83 * t297
-            - ((t94 * t304 - t96 * t300 - t97 * t301 + t90 * t303 + t328 * t302
-                + t29.0 * t336 + t29.1 * t337 + t34 * t341));
-        let t359 = t8 * t297 - ((t82 * t299 - t325 * t296)) + t28.1 * t355
-            - t28.0 * t356;
-        let t360 = t8 * t298 + (t326 * t299 - t83 * t295)
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t298
-                - ((t90 * t301 + t328 * t300)) + t352);
-        let t361 = t8 * t293 - ((t81 * t296 - t327 * t295)) + t28.0 * t355
-            + t28.1 * t356;
-        let t362 = t27.1 * t359 + t27.0 * t360;
-        let t363 = t27.0 * t359 - t27.1 * t360;
+        let t348 = t8 * t279 - ((t78 * t282 - t313 * t281)) + t26.0 * t342
+            + t26.1 * t343;
+        let t349 = t25.1 * t346 + t25.0 * t347;
+        let t350 = t25.0 * t346 - t25.1 * t347;
+        let t351 = t72 * t273 + t75 * t274 + t76 * t277 - (t309 * t271 + t310 * t276)
+            + t25.1 * t344 - t25.0 * t345 - t159 * t350;
+        let t352 = t75 * t273 + t73 * t274 - t77 * t277 + t71 * t275 - t69 * t271
+            + t83 * t285 - t85 * t281 - t86 * t282 + t78 * t284 - t313 * t283
+            + t26.0 * t340 + t26.1 * t341 - t22 * t350;
+        let t353 = t7 * t275 - ((t70 * t277 - t310 * t274)) + t349;
+        let t354 = t7 * t276
+            - ((t71 * t273 + nalgebra::convert::<f64, T>(0.1908284_f64) * t277)) + t348;
+        let t355 = (t69 * t274 + t309 * t273)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t271 - t350;
+        let t356 = t23.0 * t353 + t23.1 * t354;
+        let t357 = t63 * t266 - t66 * t267 - t67 * t270 + t307 * t263 + t308 * t269
+            + t23.1 * t351 - t23.0 * t352;
+        let t358 = t64 * t267 - t66 * t266 - t68 * t270 - (t62 * t268 + t60 * t263)
+            - ((t76 * t273 - t77 * t274 + t74 * t277 - (t69 * t276 + t309 * t275)
+                - ((t25.0 * t344 + t25.1 * t345) + t22 * t348 + t159 * t349))
+                + t22 * t356);
+        let t359 = t6 * t268 - ((t61 * t270 + t308 * t267)) + t23.1 * t353
+            - t23.0 * t354;
+        let t360 = t6 * t269
+            + (t62 * t266 + nalgebra::convert::<f64, T>(0.08877_f64) * t270) - t355;
+        let t361 = t20.0 * t359 + t20.1 * t360;
+        let t362 = t4 * t262 - ((t57 * t17.1 * t253 - t56 * qd[5])) + t20.1 * t359
+            - t20.0 * t360;
+        let t363 = t4 * t263 + (t306 * qd[5] - t305 * t17.0 * t253)
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t263
+                - ((t60 * t267 - t307 * t266)) + t356);
+        let t364 = t3 * t260
+            - nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t253 + t17.1 * t362
+            + t17.0 * t363;
+        let t365 = t55 * t253 + t3 * t261 + t4 * t261
+            - ((t306 * t17.1 * t253 - t56 * t17.0 * t253)) + t361;
+        let t366 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t367 = t107 * qd[12] * t30.1 - t251 * qd[12] * t30.0;
+        let t368 = nalgebra::convert::<f64, T>(0.16_f64) * t367
+            - ((nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * qd[12] * t30.1
+                * t30.0
+                + nalgebra::convert::<f64, T>(0.00229_f64) * qd[12] * t30.0 * t30.0
+                - nalgebra::convert::<f64, T>(0.00229_f64) * qd[12] * t30.1 * t30.1));
+        let t369 = t112 * qd[10] * t51
+            - nalgebra::convert::<f64, T>(0.004865112800000002_f64) * qd[10] * t27.1
+                * t27.0 - nalgebra::convert::<f64, T>(0.0027336295_f64) * qd[10] * t52;
+        let t370 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t371 = t370 * qd[10] * t27.0 + t114 * qd[10] * t27.1;
+        let t372 = t114 * qd[10] * t27.0 - t101 * qd[10] * t27.1;
+        let t373 = t117 * qd[10] * t27.1 - t235 * qd[10] * t27.0;
+        let t374 = t95 * qd[10] * t27.1 + t117 * qd[10] * t27.0;
+        let t375 = t121 * t373;
+        let t376 = t375 - t369;
         (
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
             t348,
             t349,
             t350,
@@ -2331,22 +2380,22 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t361,
             t362,
             t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
+            t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
         )
     };
     let (
-        t364,
-        t365,
-        t366,
-        t367,
-        t368,
-        t369,
-        t370,
-        t371,
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
         t377,
         t378,
         t379,
@@ -2362,71 +2411,70 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t389,
         t390,
         t391,
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
     ) = {
-        let t364 = t75 * t287 + t78 * t288 + t79 * t291 - (t323 * t285 + t324 * t290)
-            + t27.1 * t357 - t27.0 * t358 - t162 * t363;
-        let t365 = t78 * t287 + t76 * t288 - t80 * t291 + t74 * t289 - t72 * t285
-            + t86 * t299 - t88 * t295 - t89 * t296 + t81 * t298 - t327 * t297
-            + t28.0 * t353 + t28.1 * t354 - t24 * t363;
-        let t366 = t7 * t289 - ((t73 * t291 - t324 * t288)) + t362;
-        let t367 = t7 * t290
-            - ((t74 * t287 + nalgebra::convert::<f64, T>(0.1908284_f64) * t291)) + t361;
-        let t368 = (t72 * t288 + t323 * t287)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t285 - t363;
-        let t369 = t25.0 * t366 + t25.1 * t367;
-        let t370 = t66 * t280 - t69 * t281 - t70 * t284 + t321 * t277 + t322 * t283
-            + t25.1 * t364 - t25.0 * t365;
-        let t371 = t67 * t281 - t69 * t280 - t71 * t284 - (t65 * t282 + t63 * t277)
-            - ((t79 * t287 - t80 * t288 + t77 * t291 - (t72 * t290 + t323 * t289)
-                - ((t27.0 * t357 + t27.1 * t358) + t24 * t361 + t162 * t362))
-                + t24 * t369);
-        let t372 = t6 * t282 - ((t64 * t284 + t322 * t281)) + t25.1 * t366
-            - t25.0 * t367;
-        let t373 = t6 * t283
-            + (t65 * t280 + nalgebra::convert::<f64, T>(0.08877_f64) * t284) - t368;
-        let t374 = t22.0 * t372 + t22.1 * t373;
-        let t375 = t4 * t276 - ((t60 * t19.1 * t267 - t59 * qd[5])) + t22.1 * t372
-            - t22.0 * t373;
-        let t376 = t4 * t277 + (t320 * qd[5] - t319 * t19.0 * t267)
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t277
-                - ((t63 * t281 - t321 * t280)) + t369);
-        let t377 = t3 * t274
-            - nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t267 + t19.1 * t375
-            + t19.0 * t376;
-        let t378 = t58 * t267 + t3 * t275 + t4 * t275
-            - ((t320 * t19.1 * t267 - t59 * t19.0 * t267)) + t374;
-        let t379 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t380 = t110 * qd[12] * t33.1 - t265 * qd[12] * t33.0;
-        let t381 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * qd[12]
-            * t33.1 * t33.0
-            + nalgebra::convert::<f64, T>(0.00229_f64) * qd[12] * t33.0 * t33.0
-            - nalgebra::convert::<f64, T>(0.00229_f64) * qd[12] * t33.1 * t33.1);
-        let t382 = nalgebra::convert::<f64, T>(0.16_f64) * t380;
-        let t383 = t382 - t381;
-        let t384 = t115 * qd[10] * t54
-            - nalgebra::convert::<f64, T>(0.004865112800000002_f64) * qd[10] * t29.1
-                * t29.0 - nalgebra::convert::<f64, T>(0.0027336295_f64) * qd[10] * t55;
-        let t385 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
-        let t386 = t104 * qd[10] * t29.1;
-        let t387 = t117 * qd[10] * t29.0;
-        let t388 = t385 * qd[10] * t29.0 + t117 * qd[10] * t29.1;
-        let t389 = t387 - t386;
-        let t390 = t120 * qd[10] * t29.1 - t247 * qd[10] * t29.0;
-        let t391 = t98 * qd[10] * t29.1 + t120 * qd[10] * t29.0;
+        let t377 = t110 * qd[10] * t51
+            - nalgebra::convert::<f64, T>(0.002432556400000001_f64) * qd[10] * t52
+            + nalgebra::convert::<f64, T>(0.005467259_f64) * qd[10] * t27.1 * t27.0
+            - t31 * t374;
+        let t378 = t369 - nalgebra::convert::<f64, T>(0.176_f64) * t373;
+        let t379 = t106 * (t369 + t375);
+        let t380 = t106 * t50 * t378 - t109 * qd[9] * t26.1 * t26.0 * t132
+            + t36 * qd[9] * t49 * t129 - t109 * qd[9] * t48 * t129
+            + t36 * t26.1 * t26.0 * t371;
+        let t381 = t26.1 * t377 - qd[9] * t26.0 * t130 - qd[9] * t26.1 * t131
+            + t26.0 * t372;
+        let t382 = qd[9] * t26.1 * t130 + t26.0 * t377 - qd[9] * t26.0 * t131
+            - t26.1 * t372;
+        let t383 = t26.1 * t373 - qd[9] * t26.0 * t123 + t137 * qd[9] * t26.1;
+        let t384 = qd[9] * t26.1 * t123 + t26.0 * t373 + t137 * qd[9] * t26.0;
+        let t385 = t379 + t380;
+        let t386 = t379 - t380;
+        let t387 = qd[9] * t48 * t132 - qd[9] * t49 * t132 + t26.1 * t26.0 * t378
+            - t366 * qd[9] * t26.1 * t26.0 * t129 - t50 * t371;
+        let t388 = t385 - t376;
+        let t389 = t106 * (t376 + t385);
+        let t390 = t106 * t47 * t388 - t109 * qd[8] * t25.1 * t25.0 * t148
+            - t36 * qd[8] * t46 * t145 + t109 * qd[8] * t45 * t145
+            + t36 * t25.1 * t25.0 * t381;
+        let t391 = t25.1 * t383 - qd[8] * t25.0 * t139 - qd[8] * t25.1 * t140
+            + t25.0 * t374;
+        let t392 = qd[8] * t25.1 * t139 + t25.0 * t383 - qd[8] * t25.0 * t140
+            - t25.1 * t374;
+        let t393 = t155 * t384;
+        let t394 = t389 + t390 + t393;
+        let t395 = t157 * t391;
+        let t396 = t386 - t395;
+        let t397 = t389 - t390 + t393 - t395;
+        let t398 = t25.1 * t387 - qd[8] * t25.0 * t146 - qd[8] * t25.1 * t147
+            + t25.0 * t382 - t159 * t391 + t21 * t384;
+        let t399 = t22 * t392;
+        let t400 = (qd[8] * t45 * t148 - qd[8] * t46 * t148 + t25.1 * t25.0 * t388
+            + t366 * qd[8] * t25.1 * t25.0 * t145 - t47 * t381) + t399;
+        let t401 = t24 * t392
+            - ((qd[8] * t25.1 * t146 + t25.0 * t387 - qd[8] * t25.0 * t147
+                - t25.1 * t382));
+        let t402 = t394 - t396;
+        let t403 = t106 * (t394 + t396);
+        let t404 = t106 * t44 * t402 - t109 * qd[7] * t23.1 * t23.0 * t170
+            + t36 * qd[7] * t43 * t167 - t109 * qd[7] * t42 * t167
+            - t109 * t23.1 * t23.0 * t398;
+        let t405 = qd[7] * t23.1 * t168 - t23.0 * t400 - qd[7] * t23.0 * t169
+            + t23.1 * t401;
         (
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            t369,
-            t370,
-            t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
             t377,
             t378,
             t379,
@@ -2442,80 +2490,6 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t389,
             t390,
             t391,
-        )
-    };
-    let (
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
-        t414,
-        t415,
-        t416,
-        t417,
-        t418,
-        t419,
-    ) = {
-        let t392 = t124 * t390;
-        let t393 = t392 - t384;
-        let t394 = t113 * qd[10] * t54
-            - nalgebra::convert::<f64, T>(0.002432556400000001_f64) * qd[10] * t55
-            + nalgebra::convert::<f64, T>(0.005467259_f64) * qd[10] * t29.1 * t29.0
-            - t34 * t391;
-        let t395 = t384 - nalgebra::convert::<f64, T>(0.176_f64) * t390;
-        let t396 = t109 * (t384 + t392);
-        let t397 = t109 * t53 * t395 - t112 * qd[9] * t28.1 * t28.0 * t135
-            + t39 * qd[9] * t52 * t132 - t112 * qd[9] * t51 * t132
-            + t39 * t28.1 * t28.0 * t388;
-        let t398 = qd[9] * t28.1 * t133;
-        let t399 = t28.0 * t394;
-        let t400 = qd[9] * t28.0 * t134;
-        let t401 = t28.1 * t389;
-        let t402 = t28.1 * t394 - qd[9] * t28.0 * t133 - qd[9] * t28.1 * t134
-            + t28.0 * t389;
-        let t403 = t398 + t399 - t400 - t401;
-        let t404 = t28.1 * t390 - qd[9] * t28.0 * t126 + t140 * qd[9] * t28.1;
-        let t405 = qd[9] * t28.1 * t126 + t28.0 * t390 + t140 * qd[9] * t28.0;
-        let t406 = t396 + t397;
-        let t407 = t396 - t397;
-        let t408 = qd[9] * t51 * t135 - qd[9] * t52 * t135 + t28.1 * t28.0 * t395
-            - t379 * qd[9] * t28.1 * t28.0 * t132 - t53 * t388;
-        let t409 = t406 - t393;
-        let t410 = t109 * (t393 + t406);
-        let t411 = t109 * t50 * t409 - t112 * qd[8] * t27.1 * t27.0 * t151
-            - t39 * qd[8] * t49 * t148 + t112 * qd[8] * t48 * t148
-            + t39 * t27.1 * t27.0 * t402;
-        let t412 = t27.1 * t408 - qd[8] * t27.0 * t149 - qd[8] * t27.1 * t150
-            + t27.0 * t403;
-        let t413 = t27.1 * t404 - qd[8] * t27.0 * t142 - qd[8] * t27.1 * t143
-            + t27.0 * t391;
-        let t414 = qd[8] * t27.1 * t142 + t27.0 * t404 - qd[8] * t27.0 * t143
-            - t27.1 * t391;
-        let t415 = (qd[8] * t27.1 * t149 + t27.0 * t408 - qd[8] * t27.0 * t150
-            - t27.1 * t403);
-        let t416 = t158 * t405;
-        let t417 = t410 + t411 + t416;
-        let t418 = t160 * t413;
-        let t419 = t407 - t418;
-        (
             t392,
             t393,
             t394,
@@ -2530,23 +2504,23 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t403,
             t404,
             t405,
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-            t419,
         )
     };
     let (
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+        t414,
+        t415,
+        t416,
+        t417,
+        t418,
+        t419,
         t420,
         t421,
         t422,
@@ -2562,58 +2536,78 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t432,
         t433,
         t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
-        t447,
     ) = {
-        let t420 = t410 - t411 + t416 - t418;
-        let t421 = t162 * t413;
-        let t422 = t412 - t421 + t23 * t405;
-        let t423 = t24 * t414;
-        let t424 = (qd[8] * t48 * t151 - qd[8] * t49 * t151 + t27.1 * t27.0 * t409
-            + t379 * qd[8] * t27.1 * t27.0 * t148 - t50 * t402) + t423;
-        let t425 = t26 * t414 - t415;
-        let t426 = t417 - t419;
-        let t427 = t109 * (t417 + t419);
-        let t428 = t109 * t47 * t426 - t112 * qd[7] * t25.1 * t25.0 * t173
-            + t39 * qd[7] * t46 * t170 - t112 * qd[7] * t45 * t170
-            - t112 * t25.1 * t25.0 * t422;
-        let t429 = qd[7] * t25.1 * t171;
-        let t430 = t25.0 * t424;
-        let t431 = qd[7] * t25.0 * t172;
-        let t432 = t25.1 * t425;
-        let t433 = qd[7] * t25.0 * t171 + t25.1 * t424 + qd[7] * t25.1 * t172
-            + t25.0 * t425;
-        let t434 = t429 - t430 - t431 + t432;
-        let t435 = t25.1 * t413 - qd[7] * t25.0 * t164 - qd[7] * t25.1 * t165
-            - t25.0 * t405;
-        let t436 = qd[7] * t25.1 * t164 + t25.0 * t413 - qd[7] * t25.0 * t165
-            + t25.1 * t405;
-        let t437 = t427 + t428;
-        let t438 = t180 * t435;
-        let t439 = t420 + t438;
-        let t440 = t427 - t428 + t438;
-        let t441 = t433 - t423;
-        let t442 = qd[7] * t45 * t173 - qd[7] * t46 * t173 + t25.1 * t25.0 * t426
-            - t379 * qd[7] * t25.1 * t25.0 * t170 + t47 * t422 - t24 * t436;
-        let t443 = t437 - t439;
-        let t444 = t109 * (t437 + t439);
-        let t445 = t109 * t44 * t443 - t112 * qd[6] * t22.1 * t22.0 * t192
-            + t39 * qd[6] * t43 * t189 - t112 * qd[6] * t42 * t189
-            - t112 * t22.1 * t22.0 * t441;
-        let t446 = qd[6] * t22.1 * t190;
-        let t447 = t22.0 * t442;
+        let t406 = t23.1 * t391 - qd[7] * t23.0 * t161 - qd[7] * t23.1 * t162
+            - t23.0 * t384;
+        let t407 = qd[7] * t23.1 * t161 + t23.0 * t391 - qd[7] * t23.0 * t162
+            + t23.1 * t384;
+        let t408 = t403 + t404;
+        let t409 = t177 * t406;
+        let t410 = t397 + t409;
+        let t411 = t403 - t404 + t409;
+        let t412 = (qd[7] * t23.0 * t168 + t23.1 * t400 + qd[7] * t23.1 * t169
+            + t23.0 * t401) - t399;
+        let t413 = qd[7] * t42 * t170 - qd[7] * t43 * t170 + t23.1 * t23.0 * t402
+            - t366 * qd[7] * t23.1 * t23.0 * t167 + t44 * t398 - t22 * t407;
+        let t414 = t408 - t410;
+        let t415 = t106 * (t408 + t410);
+        let t416 = t106 * t41 * t414 - t109 * qd[6] * t20.1 * t20.0 * t189
+            + t36 * qd[6] * t40 * t186 - t109 * qd[6] * t39 * t186
+            - t109 * t20.1 * t20.0 * t412;
+        let t417 = t20.1 * t406 - qd[6] * t20.0 * t180 - qd[6] * t20.1 * t181
+            - t20.0 * t392;
+        let t418 = qd[6] * t20.1 * t180 + t20.0 * t406 - qd[6] * t20.0 * t181
+            + t20.1 * t392;
+        let t419 = t195 * t407;
+        let t420 = t415 + t416 + t419;
+        let t421 = t17.1 * t417 - qd[5] * t17.0 * t198 + qd[5] * t17.1 * t199
+            + t17.0 * t407;
+        let t422 = t106 * (t411 + t420)
+            - ((t106 * (t37 - t38) * (t420 - t411)
+                - t109 * qd[5] * t17.1 * t17.0 * (t201 - t202) + t36 * qd[5] * t38 * t204
+                - t109 * qd[5] * t37 * t204
+                - t109 * t17.1 * t17.0
+                    * (t19 * t417
+                        - ((t20.1 * t413 - qd[6] * t20.0 * t187 + qd[6] * t20.1 * t188
+                            + t20.0 * t405)))));
+        let t423 = t16.1 * t421 - qd[4] * t16.0 * t207 - qd[4] * t16.1 * t208
+            - t16.0 * t418;
+        let t424 = t29.1 * t367 - qd[11] * t29.0 * t108 + t423;
+        let t425 = qd[2] * t210
+            + (qd[11] * t29.1 * t108 + t29.0 * t367 + qd[4] * t16.1 * t207 + t16.0 * t421
+                - qd[4] * t16.0 * t208 + t16.1 * t418);
+        let t426 = nalgebra::convert::<f64, T>(70.457_f64) * t257
+            - ((t0 * t257 - t32 * qd[2] + t2 * t258 - t54 * qd[2] + t29.0 * t337
+                + t29.1 * t338 + t16.0 * t364 + t16.1 * t365
+                + nalgebra::convert::<f64, T>(3.2_f64) * t257));
+        let t427 = t426 - t425;
+        let t428 = t425 + t426;
+        let t429 = t424 - qd[2] * t211;
+        let t430 = t0 * t256 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2]
+            + t1 * (nalgebra::convert::<f64, T>(0.2022_f64) * qd[2] + t256)
+            + t1 * (t256 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) + t2 * t256
+            - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2] + t29.1 * t337
+            - t29.0 * t338 + t16.1 * t364 - t16.0 * t365
+            - nalgebra::convert::<f64, T>(70.457_f64) * t256;
+        let t431 = t429 + t430;
+        let t432 = t429 - t430;
+        let t433 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t434 = t207 * t260 + t208 * t261;
         (
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
+            t414,
+            t415,
+            t416,
+            t417,
+            t418,
+            t419,
             t420,
             t421,
             t422,
@@ -2629,22 +2623,22 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t432,
             t433,
             t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
         )
     };
     let (
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
+        t444,
+        t445,
+        t446,
+        t447,
         t448,
         t449,
         t450,
@@ -2661,69 +2655,64 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t461,
         t462,
         t463,
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
     ) = {
-        let t448 = qd[6] * t22.0 * t191;
-        let t449 = t22.1 * t434;
-        let t450 = t22.1 * t442 - qd[6] * t22.0 * t190 + qd[6] * t22.1 * t191
-            + t22.0 * t434;
-        let t451 = t22.1 * t435 - qd[6] * t22.0 * t183 - qd[6] * t22.1 * t184
-            - t22.0 * t414;
-        let t452 = qd[6] * t22.1 * t183 + t22.0 * t435 - qd[6] * t22.0 * t184
-            + t22.1 * t414;
-        let t453 = qd[6] * t42 * t192 - qd[6] * t43 * t192 + t22.1 * t22.0 * t443
-            - t379 * qd[6] * t22.1 * t22.0 * t189 + t44 * t441;
-        let t454 = t198 * t436;
-        let t455 = t444 + t445 + t454;
-        let t456 = t21 * t452 - ((t446 + t447 + t448 - t449));
-        let t457 = t109 * (t440 + t455);
-        let t458 = t19.1 * t451 - qd[5] * t19.0 * t201 + qd[5] * t19.1 * t202
-            + t19.0 * t436;
-        let t459 = (t109 * (t40 - t41) * (t455 - t440)
-            - t112 * qd[5] * t19.1 * t19.0 * (t204 - t205) + t39 * qd[5] * t41 * t207
-            - t112 * qd[5] * t40 * t207 - t112 * t19.1 * t19.0 * (t21 * t451 - t450));
-        let t460 = t457 - t459;
-        let t461 = (qd[5] * t19.1 * t208 + t19.0 * t453 - qd[5] * t19.0 * t209
-            + t19.1 * t456);
-        let t462 = t18.1 * t458 - qd[4] * t18.0 * t210 - qd[4] * t18.1 * t211
-            - t18.0 * t452;
-        let t463 = t32.1 * t380 - qd[11] * t32.0 * t111 + t462;
-        let t464 = qd[11] * t32.1 * t111 + t32.0 * t380 + qd[4] * t18.1 * t210
-            + t18.0 * t458 - qd[4] * t18.0 * t211 + t18.1 * t452;
-        let t465 = nalgebra::convert::<f64, T>(70.457_f64) * t271 - qd[2] * t213
-            - ((t0 * t271 - t35 * qd[2] + t2 * t272 - t57 * qd[2] + t32.0 * t350
-                + t32.1 * t351 + t18.0 * t377 + t18.1 * t378
-                + nalgebra::convert::<f64, T>(3.2_f64) * t271)) - t464;
-        let t466 = t0 * t270 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2]
-            + t1 * (nalgebra::convert::<f64, T>(0.2022_f64) * qd[2] + t270)
-            + t1 * (t270 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) + t2 * t270
-            - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2] + t32.1 * t350
-            - t32.0 * t351 + t18.1 * t377 - t18.0 * t378
-            - nalgebra::convert::<f64, T>(70.457_f64) * t270 - qd[2] * t214 + t463;
-        let t467 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t468 = t109 * t38.1 * t465 - t467 * t38.0 * t466;
-        let t469 = t109 * t38.0 * t465 + t109 * t38.1 * t466;
-        let t470 = nalgebra::convert::<f64, T>(16.787_f64) * t275 - t210 * t267 - t378
-            - t452;
-        let t471 = t377 + t458 - nalgebra::convert::<f64, T>(16.787_f64) * t274
-            - t211 * t267;
-        let t472 = t109
-            * (t460 - (t210 * t274 + t211 * t275) + t211 * t275 + t210 * t274);
-        let t473 = t109 * t18.1 * t470 - t467 * t18.0 * t471;
-        let t474 = t109 * t18.0 * t470 + t109 * t18.1 * t471;
-        let t475 = t38.1 * t473 - t38.0 * t474;
+        let t435 = t422 + t208 * t261 + t207 * t260;
+        let t436 = t106 * (t435 - t434);
+        let t437 = t207 * t253 + t418;
+        let t438 = nalgebra::convert::<f64, T>(16.787_f64) * t261 - t365;
+        let t439 = t438 - t437;
+        let t440 = t437 + t438;
+        let t441 = t421 - t208 * t253;
+        let t442 = t364 - nalgebra::convert::<f64, T>(16.787_f64) * t260;
+        let t443 = t441 + t442;
+        let t444 = t441 - t442;
+        let t445 = t106 * t16.1 * t439 - t433 * t16.0 * t443;
+        let t446 = t106 * t16.0 * t439 + t106 * t16.1 * t443;
+        let t447 = t106 * t16.1 * t440 + t433 * t16.0 * t444;
+        let t448 = t106 * t16.1 * t444 - t106 * t16.0 * t440;
+        let t449 = t17.0 * t198 * t253 - t17.1 * t199 * t253;
+        let t450 = t17.1 * t199 * t253 - t17.0 * t198 * t253;
+        let t451 = qd[6] * t39 * t189 - qd[6] * t40 * t189 + t20.1 * t20.0 * t414
+            - t366 * qd[6] * t20.1 * t20.0 * t186 + t41 * t412
+            - (t17.1 * t203 * t253 + qd[5] * t206 + t198 * t261);
+        let t452 = t17.0 * t204 * t253 - t17.1 * t201 * t253 + t200 * t262
+            - ((t304 * t17.0 * t253
+                - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t17.1 * t253
+                + t59 * qd[5] + t57 * t262 + t306 * t261
+                - ((t65 * t270 - t67 * t266 - t68 * t267 + t60 * t269 - t307 * t268
+                    + t23.0 * t351 + t23.1 * t352 - t22 * t355))));
+        let t453 = t19 * t418
+            - ((qd[6] * t20.1 * t187 + t20.0 * t413 + qd[6] * t20.0 * t188
+                - t20.1 * t405)) + qd[5] * t205 + t17.0 * t203 * t253 + t199 * t261;
+        let t454 = t304 * t17.1 * t253
+            - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t17.0 * t253
+            + t58 * qd[5] + t305 * t263 - t56 * t261 + t20.1 * t357 - t20.0 * t358
+            - t18 * t361 + t17.0 * t202 * t253 - t17.1 * t204 * t253 - t200 * t263;
+        let t455 = t407 - qd[5] * t198;
+        let t456 = t17.0 * t200 * t253 - nalgebra::convert::<f64, T>(11.817_f64) * t263
+            + t363;
+        let t457 = t455 + t456;
+        let t458 = t455 - t456;
+        let t459 = t417 + qd[5] * t199;
+        let t460 = t362 + t17.1 * t200 * t253
+            - nalgebra::convert::<f64, T>(11.817_f64) * t262;
+        let t461 = t459 + t460;
+        let t462 = t459 - t460;
+        let t463 = t450 - t449;
         (
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
+            t447,
             t448,
             t449,
             t450,
@@ -2740,21 +2729,21 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t461,
             t462,
             t463,
-            t464,
-            t465,
-            t466,
-            t467,
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
         )
     };
     let (
+        t464,
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
         t476,
         t477,
         t478,
@@ -2772,68 +2761,49 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t490,
         t491,
         t492,
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
     ) = {
-        let t476 = t38.0 * t473 + t38.1 * t474;
-        let t477 = t436 + t19.0 * t203 * t267
-            - nalgebra::convert::<f64, T>(11.817_f64) * t277 - qd[5] * t201 + t376;
-        let t478 = t375 + t451 + t19.1 * t203 * t267
-            - nalgebra::convert::<f64, T>(11.817_f64) * t276 + qd[5] * t202;
-        let t479 = t19.1 * t202 * t267 - t19.0 * t201 * t267
-            - ((t19.0 * t201 * t267 - t19.1 * t202 * t267));
-        let t480 = t109 * t19.0
-            * (t453 + t19.0 * t207 * t267 - t19.1 * t204 * t267 + t203 * t276
-                - (t19.1 * t206 * t267 + qd[5] * t209 + t201 * t275)
-                - ((t318 * t19.0 * t267
-                    - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t19.1
-                        * t267 + t62 * qd[5] + t60 * t276 + t320 * t275
-                    - ((t68 * t284 - t70 * t280 - t71 * t281 + t63 * t283 - t321 * t282
-                        + t25.0 * t364 + t25.1 * t365 - t24 * t368)))));
-        let t481 = t109 * t19.1
-            * (t318 * t19.1 * t267
-                - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t19.0 * t267
-                + t61 * qd[5] + t319 * t277 - t59 * t275 + t22.1 * t370 - t22.0 * t371
-                - t20 * t374 + t456 + t19.0 * t205 * t267 - t19.1 * t207 * t267
-                - t203 * t277 + qd[5] * t208 + t19.0 * t206 * t267 + t202 * t275);
-        let t482 = t109 * t19.0 * t477;
-        let t483 = t109 * t19.1 * t478;
-        let t484 = t109 * t19.1 * t477 - t467 * t19.0 * t478;
-        let t485 = (t480 + t481);
-        let t486 = t18.1 * t484 - t467 * t18.0 * t479;
-        let t487 = t18.0 * t484 + t109 * t18.1 * t479;
-        let t488 = t38.1 * t486 - t38.0 * t487;
-        let t489 = t38.0 * t486 + t38.1 * t487;
-        let t490 = t442 + t186 * t281 - t189 * t280 + t185 * t282 + t188 * t281
-            + t191 * t284 - t183 * t277 - t371;
-        let t491 = nalgebra::convert::<f64, T>(11.171_f64) * t283 - t185 * t280 - t414
-            - t183 * t284 - t373;
-        let t492 = t370 - t434 + t189 * t281 - t187 * t280 + t185 * t283 + t190 * t284
-            - t188 * t280 - t184 * t277;
-        let t493 = t372 + t435
-            - (nalgebra::convert::<f64, T>(11.171_f64) * t282 + t185 * t281)
-            - t184 * t284;
-        let t494 = t440 + t190 * t281 + t191 * t280 - (t183 * t282 + t184 * t283)
-            + t184 * t283 + t183 * t282 - (t191 * t280 + t190 * t281);
-        let t495 = (t183 * t280 + t184 * t281) + t184 * t281 + t183 * t280;
-        let t496 = t109 * t22.0 * t490;
-        let t497 = t109 * t22.1 * t492;
-        let t498 = t109 * t22.1 * t491 - t467 * t22.0 * t493;
-        let t499 = t109 * t22.0 * t491 + t109 * t22.1 * t493;
-        let t500 = t21 * t498;
-        let t501 = t19.0 * (t109 * t22.1 * t490 - t467 * t22.0 * t492 - t20 * t499);
-        let t502 = t467 * t19.1 * t494;
-        let t503 = t19.0 * t498;
+        let t464 = t449 + t450;
+        let t465 = t106 * t17.1 * t457 - t433 * t17.0 * t461;
+        let t466 = (t106 * t17.0 * (t451 + t452) + t106 * t17.1 * (t453 + t454));
+        let t467 = t106 * t17.1 * t458 - t433 * t17.0 * t462;
+        let t468 = (t106 * t17.0 * (t451 - t452) + t106 * t17.1 * (t453 - t454));
+        let t469 = t16.1 * t465 - t433 * t16.0 * t463;
+        let t470 = t16.0 * t465 + t106 * t16.1 * t463;
+        let t471 = t16.1 * t467 - t433 * t16.0 * t464;
+        let t472 = t16.0 * t467 + t106 * t16.1 * t464;
+        let t473 = t180 * t266 + t181 * t267;
+        let t474 = t187 * t267 + t188 * t266 - (t180 * t268 + t181 * t269);
+        let t475 = t181 * t267 + t180 * t266;
+        let t476 = t413 + t185 * t267 + t188 * t270 - t180 * t263;
+        let t477 = t183 * t267 - t186 * t266 + t182 * t268 - t358;
+        let t478 = t476 + t477;
+        let t479 = t476 - t477;
+        let t480 = t187 * t270 - t185 * t266 - t181 * t263 - t405;
+        let t481 = t357 + t186 * t267 - t184 * t266 + t182 * t269;
+        let t482 = t480 + t481;
+        let t483 = t480 - t481;
+        let t484 = t411 + t181 * t269 + t180 * t268 - (t188 * t266 + t187 * t267);
+        let t485 = t474 + t484;
+        let t486 = t392 + t180 * t270;
+        let t487 = nalgebra::convert::<f64, T>(11.171_f64) * t269 - t182 * t266 - t360;
+        let t488 = t487 - t486;
+        let t489 = t486 + t487;
+        let t490 = t406 - t181 * t270;
+        let t491 = t359 - (nalgebra::convert::<f64, T>(11.171_f64) * t268 + t182 * t267);
+        let t492 = t490 + t491;
         (
+            t464,
+            t465,
+            t466,
+            t467,
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
             t476,
             t477,
             t478,
@@ -2851,20 +2821,20 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t490,
             t491,
             t492,
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
         )
     };
     let (
+        t493,
+        t494,
+        t495,
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
         t504,
         t505,
         t506,
@@ -2883,52 +2853,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t519,
         t520,
         t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
     ) = {
-        let t504 = t467 * t19.1 * t495;
-        let t505 = t19.1 * t498 + t109 * t19.0 * t495;
-        let t506 = (t501 - t502);
-        let t507 = t18.1 * t505 - t18.0 * t499;
-        let t508 = t18.0 * t505 + t18.1 * t499;
-        let t509 = t38.1 * t507 - t38.0 * t508;
-        let t510 = t38.0 * t507 + t38.1 * t508;
-        let t511 = t167 * t288 - t170 * t287 + t166 * t289 - t424 + t169 * t288
-            - t172 * t291 + t164 * t285 - t365;
-        let t512 = nalgebra::convert::<f64, T>(7.943_f64) * t290 - t166 * t287
-            - t164 * t291 - t367 - t405;
-        let t513 = t364 + t425 + t170 * t288 - t168 * t287 + t166 * t290 + t171 * t291
-            - t169 * t287 + t165 * t285;
-        let t514 = t366 + t413
-            - (nalgebra::convert::<f64, T>(7.943_f64) * t289 + t166 * t288)
-            - t165 * t291;
-        let t515 = t420 + t171 * t288 - t172 * t287 - (t164 * t289 + t165 * t290)
-            + t172 * t287 - t171 * t288 + t165 * t290 + t164 * t289;
-        let t516 = (t164 * t287 + t165 * t288) + t165 * t288 + t164 * t287;
-        let t517 = t109 * t25.0 * t511;
-        let t518 = t109 * t25.1 * t513;
-        let t519 = t109 * t25.1 * t511 - t467 * t25.0 * t513;
-        let t520 = t109 * t25.1 * t512 - t467 * t25.0 * t514;
-        let t521 = t109 * t25.0 * t512 + t109 * t25.1 * t514;
-        let t522 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t523 = t522 * t516;
-        let t524 = t467 * t515 + t24 * t521;
-        let t525 = t517 + t518 - t523;
-        let t526 = t22.0 * t519;
-        let t527 = t22.1 * t524;
-        let t528 = t22.1 * t520 + t109 * t22.0 * t516;
-        let t529 = t22.0 * t520 - t467 * t22.1 * t516;
-        let t530 = t21 * t528;
-        let t531 = t19.0 * (t22.1 * t519 + t22.0 * t524 - t20 * t529);
+        let t493 = t490 - t491;
+        let t494 = t473 + t475;
+        let t495 = t475 - t473;
+        let t496 = t106 * t20.1 * t488 - t433 * t20.0 * t492;
+        let t497 = t106 * t20.0 * t488 + t106 * t20.1 * t492;
+        let t498 = t106 * t20.1 * t489 + t433 * t20.0 * t493;
+        let t499 = t106 * t20.1 * t493 - t106 * t20.0 * t489;
+        let t500 = t17.1 * t496 + t106 * t17.0 * t494;
+        let t501 = (t17.0 * (t106 * t20.1 * t478 - t433 * t20.0 * t482 - t18 * t497)
+            - t433 * t17.1 * t485);
+        let t502 = t106 * t17.0 * t495 - t17.1 * t498;
+        let t503 = (t17.0 * (t106 * t20.1 * t479 - t433 * t20.0 * t483 - t18 * t499)
+            - t433 * t17.1 * (t484 - t474));
+        let t504 = t16.1 * t500 - t16.0 * t497;
+        let t505 = t16.0 * t500 + t16.1 * t497;
+        let t506 = t16.1 * t502 - t16.0 * t499;
+        let t507 = t16.0 * t502 + t16.1 * t499;
+        let t508 = t161 * t273 + t162 * t274;
+        let t509 = t168 * t274 - t169 * t273 - (t161 * t275 + t162 * t276);
+        let t510 = t162 * t274 + t161 * t273;
+        let t511 = t166 * t274 - t169 * t277 + t161 * t271 - t400;
+        let t512 = t164 * t274 - t167 * t273 + t163 * t275 - t352;
+        let t513 = t511 + t512;
+        let t514 = t511 - t512;
+        let t515 = t401 + t168 * t277 - t166 * t273 + t162 * t271;
+        let t516 = t351 + t167 * t274 - t165 * t273 + t163 * t276;
+        let t517 = t515 + t516;
+        let t518 = t515 - t516;
+        let t519 = t397 + t169 * t273 - t168 * t274 + t162 * t276 + t161 * t275;
+        let t520 = t509 + t519;
+        let t521 = t161 * t277 + t384;
         (
+            t493,
+            t494,
+            t495,
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
             t504,
             t505,
             t506,
@@ -2947,19 +2915,19 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t519,
             t520,
             t521,
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
-            t527,
-            t528,
-            t529,
-            t530,
-            t531,
         )
     };
     let (
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
+        t528,
+        t529,
+        t530,
+        t531,
         t532,
         t533,
         t534,
@@ -2979,51 +2947,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t548,
         t549,
         t550,
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
-        t558,
-        t559,
     ) = {
-        let t532 = t19.1 * t525;
-        let t533 = t19.0 * t528;
-        let t534 = t19.1 * t521;
-        let t535 = t19.1 * t528 + t19.0 * t521;
-        let t536 = (t531 - t532);
-        let t537 = t18.1 * t535 - t18.0 * t529;
-        let t538 = t18.0 * t535 + t18.1 * t529;
-        let t539 = t38.1 * t537 - t38.0 * t538;
-        let t540 = t38.0 * t537 + t38.1 * t538;
-        let t541 = t408 + t148 * t295 - t145 * t296 + t144 * t297
-            - (t147 * t296 + t150 * t299 + t142 * t293) - t358;
-        let t542 = t391 - (t144 * t295 + nalgebra::convert::<f64, T>(4.356_f64) * t298)
-            - t142 * t299 + t360;
-        let t543 = t357 - t403 + t148 * t296 - t146 * t295 - t144 * t298 + t149 * t299
-            - t147 * t295 - t143 * t293;
-        let t544 = t359 + t404 + t144 * t296
-            - nalgebra::convert::<f64, T>(4.356_f64) * t297 - t143 * t299;
-        let t545 = t142 * t295 - t143 * t296 - ((t143 * t296 - t142 * t295));
-        let t546 = t109
-            * (t407 + t143 * t298 - t142 * t297 - (t149 * t296 + t150 * t295)
-                + t150 * t295 + t149 * t296 + t142 * t297 - t143 * t298);
-        let t547 = t109 * t27.1 * t542 - t467 * t27.0 * t544;
-        let t548 = t109 * t27.0 * t542 + t109 * t27.1 * t544;
-        let t549 = (t109 * t27.0 * t541 + t109 * t27.1 * t543);
-        let t550 = t23 * t548;
-        let t551 = t522 * t545;
-        let t552 = t162 * t547;
-        let t553 = t109 * t27.1 * t541 - t467 * t27.0 * t543 - t162 * t548;
-        let t554 = t546 - t24 * t548;
-        let t555 = t25.0 * t553;
-        let t556 = t25.1 * t554;
-        let t557 = t25.1 * t553 - t25.0 * t554;
-        let t558 = t25.1 * t547 - t467 * t25.0 * t545;
-        let t559 = t25.0 * t547 + t109 * t25.1 * t545;
+        let t522 = nalgebra::convert::<f64, T>(7.943_f64) * t276 - t163 * t273 - t354;
+        let t523 = t522 - t521;
+        let t524 = t521 + t522;
+        let t525 = t391 - t162 * t277;
+        let t526 = t353 - (nalgebra::convert::<f64, T>(7.943_f64) * t275 + t163 * t274);
+        let t527 = t525 + t526;
+        let t528 = t525 - t526;
+        let t529 = t508 + t510;
+        let t530 = t510 - t508;
+        let t531 = t106 * t23.0 * t513;
+        let t532 = t106 * t23.1 * t517;
+        let t533 = t106 * t23.1 * t513 - t433 * t23.0 * t517;
+        let t534 = t106 * t23.1 * t523 - t433 * t23.0 * t527;
+        let t535 = t106 * t23.0 * t523 + t106 * t23.1 * t527;
+        let t536 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t537 = t536 * t529;
+        let t538 = t433 * t520 + t22 * t535;
+        let t539 = t106 * t23.0 * t514;
+        let t540 = t106 * t23.1 * t518;
+        let t541 = t106 * t23.1 * t514 - t433 * t23.0 * t518;
+        let t542 = t106 * t23.1 * t524 + t433 * t23.0 * t528;
+        let t543 = t106 * t23.1 * t528 - t106 * t23.0 * t524;
+        let t544 = t536 * t530;
+        let t545 = t433 * (t519 - t509) + t22 * t543;
+        let t546 = t20.1 * t534 + t106 * t20.0 * t529;
+        let t547 = t20.0 * t534 - t433 * t20.1 * t529;
+        let t548 = t106 * t20.0 * t530 - t20.1 * t542;
+        let t549 = t20.0 * t542 + t433 * t20.1 * t530;
+        let t550 = t17.1 * t546 + t17.0 * t535;
         (
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
+            t527,
+            t528,
+            t529,
+            t530,
+            t531,
             t532,
             t533,
             t534,
@@ -3043,18 +3007,18 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t548,
             t549,
             t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
-            t558,
-            t559,
         )
     };
     let (
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
+        t558,
+        t559,
         t560,
         t561,
         t562,
@@ -3075,50 +3039,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t577,
         t578,
         t579,
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
     ) = {
-        let t560 = (t549 + t551 + t552);
-        let t561 = t560 - t24 * t559;
-        let t562 = t550 + t555 + t556;
-        let t563 = t22.0 * t557;
-        let t564 = t22.1 * t561;
-        let t565 = t22.1 * t558 - t22.0 * t548;
-        let t566 = t22.0 * t558 + t22.1 * t548;
-        let t567 = t21 * t565;
-        let t568 = t19.0 * (t22.1 * t557 - t22.0 * t561 - t20 * t566);
-        let t569 = t19.1 * t562;
-        let t570 = t19.0 * t565;
-        let t571 = t19.1 * t559;
-        let t572 = t19.1 * t565 + t19.0 * t559;
-        let t573 = (t568 - t569);
-        let t574 = t18.1 * t572 - t18.0 * t566;
-        let t575 = t18.0 * t572 + t18.1 * t566;
-        let t576 = t38.1 * t574 - t38.0 * t575;
-        let t577 = t38.0 * t574 + t38.1 * t575;
-        let t578 = t394 + t129 * t301 - t132 * t300 + t128 * t302 + t131 * t301
-            - t134 * t304 - t126 * t298 - t354;
-        let t579 = nalgebra::convert::<f64, T>(3.131_f64) * t303 - t128 * t300
-            - t126 * t304 - t356;
-        let t580 = t353 - t389 + t132 * t301 - t130 * t300 + t128 * t303 + t133 * t304
-            - t131 * t300 + t127 * t298;
-        let t581 = t355 + t390
-            - (nalgebra::convert::<f64, T>(3.131_f64) * t302 + t128 * t301)
-            + t140 * t304;
-        let t582 = t393 + t133 * t301 - t134 * t300 + t140 * t303 - t126 * t302
-            + t134 * t300 - t133 * t301 + t126 * t302 - t127 * t303;
-        let t583 = t126 * t300 - t127 * t301 - ((t140 * t301 - t126 * t300));
-        let t584 = t109 * t28.1 * t578 - t467 * t28.0 * t580;
-        let t585 = t109 * t28.0 * t578 + t109 * t28.1 * t580;
-        let t586 = t109 * t28.1 * t579 - t467 * t28.0 * t581;
-        let t587 = t109 * t28.0 * t579 + t109 * t28.1 * t581;
+        let t551 = (t17.0 * (t20.1 * t533 + t20.0 * t538 - t18 * t547)
+            - t17.1 * (t531 + t532 - t537));
+        let t552 = t17.1 * t548 + t17.0 * t543;
+        let t553 = (t17.0 * (t20.1 * t541 + t20.0 * t545 + t18 * t549)
+            - t17.1 * (t539 + t540 - t544));
+        let t554 = t16.1 * t550 - t16.0 * t547;
+        let t555 = t16.0 * t550 + t16.1 * t547;
+        let t556 = t16.1 * t552 + t16.0 * t549;
+        let t557 = t16.0 * t552 - t16.1 * t549;
+        let t558 = t140 * t282 - t139 * t281;
+        let t559 = t140 * t284 - t139 * t283 - (t146 * t282 + t147 * t281);
+        let t560 = t139 * t281 - t140 * t282;
+        let t561 = t387 - (t144 * t282 + t147 * t285 + t139 * t279);
+        let t562 = t145 * t281 - t142 * t282 + t141 * t283 - t345;
+        let t563 = t561 + t562;
+        let t564 = t561 - t562;
+        let t565 = t146 * t285 - t144 * t281 - t140 * t279 - t382;
+        let t566 = t344 + t145 * t282 - t143 * t281 - t141 * t284;
+        let t567 = t565 + t566;
+        let t568 = t565 - t566;
+        let t569 = t386 + t147 * t281 + t146 * t282 + t139 * t283 - t140 * t284;
+        let t570 = t106 * (t559 + t569);
+        let t571 = t374 - t139 * t285;
+        let t572 = t347 - (t141 * t281 + nalgebra::convert::<f64, T>(4.356_f64) * t284);
+        let t573 = t571 + t572;
+        let t574 = t571 - t572;
+        let t575 = t383 - t140 * t285;
+        let t576 = t346 + t141 * t282 - nalgebra::convert::<f64, T>(4.356_f64) * t283;
+        let t577 = t575 + t576;
+        let t578 = t575 - t576;
+        let t579 = t560 - t558;
         (
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
+            t558,
+            t559,
             t560,
             t561,
             t562,
@@ -3139,17 +3101,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t577,
             t578,
             t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
         )
     };
     let (
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
         t588,
         t589,
         t590,
@@ -3171,43 +3133,45 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t606,
         t607,
         t608,
-        t609,
-        t610,
-        t611,
-        t612,
-        t613,
-        t614,
-        t615,
     ) = {
-        let t588 = t27.1 * t586 + t109 * t27.0 * t583;
-        let t589 = t27.0 * t586 - t467 * t27.1 * t583;
-        let t590 = (t27.0 * t584 - t467 * t27.1 * t582);
-        let t591 = t23 * t589;
-        let t592 = t24 * t587;
-        let t593 = t162 * t588;
-        let t594 = t27.1 * t584 + t109 * t27.0 * t582 - t162 * t589;
-        let t595 = t585 - t24 * t589;
-        let t596 = t25.0 * t594;
-        let t597 = t25.1 * t595;
-        let t598 = t25.1 * t594 - t25.0 * t595;
-        let t599 = t25.1 * t588 - t25.0 * t587;
-        let t600 = t25.0 * t588 + t25.1 * t587;
-        let t601 = (t590 + t592 + t593);
-        let t602 = t601 - t24 * t600;
-        let t603 = t591 + t596 + t597;
-        let t604 = t22.0 * t598;
-        let t605 = t22.1 * t602;
-        let t606 = t22.1 * t599 - t22.0 * t589;
-        let t607 = t22.0 * t599 + t22.1 * t589;
-        let t608 = t21 * t606;
-        let t609 = t19.0 * (t22.1 * t598 - t22.0 * t602 - t20 * t607);
-        let t610 = t19.1 * t603;
-        let t611 = t19.0 * t606;
-        let t612 = t19.1 * t600;
-        let t613 = t19.1 * t606 + t19.0 * t600;
-        let t614 = (t609 - t610);
-        let t615 = t18.1 * t613 - t18.0 * t607;
+        let t580 = t558 + t560;
+        let t581 = t106 * t25.1 * t573 - t433 * t25.0 * t577;
+        let t582 = t106 * t25.0 * t573 + t106 * t25.1 * t577;
+        let t583 = (t106 * t25.0 * t563 + t106 * t25.1 * t567);
+        let t584 = t21 * t582;
+        let t585 = t536 * t579;
+        let t586 = t159 * t581;
+        let t587 = t106 * t25.1 * t563 - t433 * t25.0 * t567 - t159 * t582;
+        let t588 = t570 - t22 * t582;
+        let t589 = t106 * t25.1 * t574 - t433 * t25.0 * t578;
+        let t590 = t106 * t25.0 * t574 + t106 * t25.1 * t578;
+        let t591 = (t106 * t25.0 * t564 + t106 * t25.1 * t568);
+        let t592 = t21 * t590;
+        let t593 = t536 * t580;
+        let t594 = t159 * t589;
+        let t595 = t106 * t25.1 * t564 - t433 * t25.0 * t568 - t159 * t590;
+        let t596 = t106 * (t569 - t559) - t22 * t590;
+        let t597 = t23.0 * t587;
+        let t598 = t23.1 * t588;
+        let t599 = t23.1 * t587 - t23.0 * t588;
+        let t600 = t23.1 * t581 - t433 * t23.0 * t579;
+        let t601 = t23.0 * t581 + t106 * t23.1 * t579;
+        let t602 = (t583 + t585 + t586) - t22 * t601;
+        let t603 = t23.0 * t595;
+        let t604 = t23.1 * t596;
+        let t605 = t23.1 * t595 - t23.0 * t596;
+        let t606 = t23.1 * t589 - t433 * t23.0 * t580;
+        let t607 = t23.0 * t589 + t106 * t23.1 * t580;
+        let t608 = (t591 + t593 + t594) - t22 * t607;
         (
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
             t588,
             t589,
             t590,
@@ -3229,16 +3193,16 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t606,
             t607,
             t608,
-            t609,
-            t610,
-            t611,
-            t612,
-            t613,
-            t614,
-            t615,
         )
     };
     let (
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
         t616,
         t617,
         t618,
@@ -3261,47 +3225,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t635,
         t636,
         t637,
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
     ) = {
-        let t616 = t18.0 * t613 + t18.1 * t607;
-        let t617 = t38.1 * t615 - t38.0 * t616;
-        let t618 = t38.0 * t615 + t38.1 * t616;
-        let t619 = t332 + t101 * t308
-            + nalgebra::convert::<f64, T>(0.00136681475_f64) * t307 + t333 + t102 * t308
-            + t117 * t311 - t337;
-        let t620 = t339 - t123 * t307 - t335 - t340;
-        let t621 = t336 + t100 * t310
-            - (t330 + nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t307)
-            - (t331 + t249 * t307 + t99 * t305);
-        let t622 = t338 - (t334 + t36 * t309) + t120 * t311;
-        let t623 = t117 * t307 - t104 * t308 + t120 * t310 - t247 * t309 + t385 * t308
-            - t105 * t307 + t98 * t309 - t99 * t310;
-        let t624 = t98 * t307 - t99 * t308 - ((t120 * t308 - t247 * t307));
-        let t625 = t109 * t29.0 * t619;
-        let t626 = t109 * t29.1 * t621;
-        let t627 = t109 * t29.1 * t619 - t467 * t29.0 * t621;
-        let t628 = t109 * t29.1 * t620 - t467 * t29.0 * t622;
-        let t629 = t109 * t29.0 * t620 + t109 * t29.1 * t622;
-        let t630 = nalgebra::convert::<f64, T>(0.044_f64) * t624;
-        let t631 = t467 * t623 + t34 * t629;
-        let t632 = t625 + t626 - t630;
-        let t633 = t28.1 * t627 + t28.0 * t631;
-        let t634 = t28.0 * t627 - t28.1 * t631;
-        let t635 = t28.1 * t628 + t109 * t28.0 * t624;
-        let t636 = t28.0 * t628 - t467 * t28.1 * t624;
-        let t637 = t27.1 * t635 + t27.0 * t629;
-        let t638 = t27.0 * t635 - t27.1 * t629;
-        let t639 = (t27.0 * t633 - t27.1 * t632);
-        let t640 = t23 * t638;
-        let t641 = t24 * t636;
-        let t642 = t162 * t637;
-        let t643 = t27.1 * t633 + t27.0 * t632 - t162 * t638;
+        let t609 = t20.1 * t600 - t20.0 * t582;
+        let t610 = t20.0 * t600 + t20.1 * t582;
+        let t611 = t20.1 * t606 - t20.0 * t590;
+        let t612 = t20.0 * t606 + t20.1 * t590;
+        let t613 = t17.1 * t609 + t17.0 * t601;
+        let t614 = (t17.0 * (t20.1 * t599 - t20.0 * t602 - t18 * t610)
+            - t17.1 * (t584 + t597 + t598));
+        let t615 = t17.1 * t611 + t17.0 * t607;
+        let t616 = (t17.0 * (t20.1 * t605 - t20.0 * t608 - t18 * t612)
+            - t17.1 * (t592 + t603 + t604));
+        let t617 = t16.1 * t613 - t16.0 * t610;
+        let t618 = t16.0 * t613 + t16.1 * t610;
+        let t619 = t16.1 * t615 - t16.0 * t612;
+        let t620 = t16.0 * t615 + t16.1 * t612;
+        let t621 = t137 * t287 - t123 * t286;
+        let t622 = t130 * t287 - t131 * t286 + t137 * t289 - t123 * t288;
+        let t623 = t123 * t290;
+        let t624 = t123 * t286 - t124 * t287;
+        let t625 = t377 + t128 * t287 - t131 * t290 - t123 * t284;
+        let t626 = t126 * t287 - t129 * t286 + t125 * t288 - t341;
+        let t627 = t625 + t626;
+        let t628 = t625 - t626;
+        let t629 = t130 * t290 - t128 * t286 + t124 * t284 - t372;
+        let t630 = t340 + t129 * t287 - t127 * t286 + t125 * t289;
+        let t631 = t629 + t630;
+        let t632 = t629 - t630;
+        let t633 = t376 + t131 * t286 - t130 * t287 + t123 * t288 - t124 * t289;
+        let t634 = t622 + t633;
+        let t635 = t633 - t622;
+        let t636 = nalgebra::convert::<f64, T>(3.131_f64) * t289 - t125 * t286 - t343;
+        let t637 = t636 - t623;
         (
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
             t616,
             t617,
             t618,
@@ -3324,15 +3287,15 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t635,
             t636,
             t637,
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
         )
     };
     let (
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
         t644,
         t645,
         t646,
@@ -3356,41 +3319,43 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t664,
         t665,
         t666,
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
     ) = {
-        let t644 = t634 - t24 * t638;
-        let t645 = t25.0 * t643;
-        let t646 = t25.1 * t644;
-        let t647 = t25.1 * t643 - t25.0 * t644;
-        let t648 = t25.1 * t637 - t25.0 * t636;
-        let t649 = t25.0 * t637 + t25.1 * t636;
-        let t650 = (t639 + t641 + t642);
-        let t651 = t650 - t24 * t649;
-        let t652 = t640 + t645 + t646;
-        let t653 = t22.0 * t647;
-        let t654 = t22.1 * t651;
-        let t655 = t22.1 * t648 - t22.0 * t638;
-        let t656 = t22.0 * t648 + t22.1 * t638;
+        let t638 = t623 + t636;
+        let t639 = t373 + t137 * t290;
+        let t640 = t342 - (nalgebra::convert::<f64, T>(3.131_f64) * t288 + t125 * t287);
+        let t641 = t639 + t640;
+        let t642 = t639 - t640;
+        let t643 = t624 - t621;
+        let t644 = t621 + t624;
+        let t645 = t106 * t26.1 * t627 - t433 * t26.0 * t631;
+        let t646 = t106 * t26.0 * t627 + t106 * t26.1 * t631;
+        let t647 = t106 * t26.1 * t637 - t433 * t26.0 * t641;
+        let t648 = t106 * t26.0 * t637 + t106 * t26.1 * t641;
+        let t649 = t106 * t26.0 * t628;
+        let t650 = t106 * t26.1 * t632;
+        let t651 = t106 * t26.1 * t628 - t433 * t26.0 * t632;
+        let t652 = t106 * t26.1 * t638 + t433 * t26.0 * t642;
+        let t653 = t106 * t26.1 * t642 - t106 * t26.0 * t638;
+        let t654 = t25.1 * t647 + t106 * t25.0 * t643;
+        let t655 = t25.0 * t647 - t433 * t25.1 * t643;
+        let t656 = (t25.0 * t645 - t433 * t25.1 * t634);
         let t657 = t21 * t655;
-        let t658 = t19.0 * (t22.1 * t647 - t22.0 * t651 - t20 * t656);
-        let t659 = t19.1 * t652;
-        let t660 = t19.0 * t655;
-        let t661 = t19.1 * t649;
-        let t662 = t19.1 * t655 + t19.0 * t649;
-        let t663 = (t658 - t659);
-        let t664 = t18.1 * t662 - t18.0 * t656;
-        let t665 = t18.0 * t662 + t18.1 * t656;
-        let t666 = t38.1 * t664 - t38.0 * t665;
-        let t667 = t38.0 * t664 + t38.1 * t665;
-        let t668 = (t5 * qd[12] * t33.1 + t14 * qd[12] * t33.0);
-        let t669 = nalgebra::convert::<f64, T>(1.67_f64) * t314 - t111 * t268 - t351;
-        let t670 = t350 + t380 - nalgebra::convert::<f64, T>(1.67_f64) * t313;
-        let t671 = t109 * t383;
+        let t658 = t22 * t648;
+        let t659 = t159 * t654;
+        let t660 = t25.1 * t645 + t106 * t25.0 * t634 - t159 * t655;
+        let t661 = t646 - t22 * t655;
+        let t662 = t106 * t25.0 * t644 - t25.1 * t652;
+        let t663 = t25.0 * t652 + t433 * t25.1 * t644;
+        let t664 = (t25.0 * t651 - t433 * t25.1 * t635);
+        let t665 = t21 * t663;
+        let t666 = t22 * t653;
         (
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
             t644,
             t645,
             t646,
@@ -3414,14 +3379,14 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t664,
             t665,
             t666,
-            t667,
-            t668,
-            t669,
-            t670,
-            t671,
         )
     };
     let (
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
         t672,
         t673,
         t674,
@@ -3446,67 +3411,44 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t693,
         t694,
         t695,
-        t696,
-        t697,
-        t698,
-        t699,
     ) = {
-        let t672 = t109 * t32.1 * t669 - t467 * t32.0 * t670;
-        let t673 = t109 * t32.0 * t669 + t109 * t32.1 * t670;
-        let t674 = t38.1 * t672 - t38.0 * t673;
-        let t675 = t38.0 * t672 + t38.1 * t673;
-        let t676 = t265 * qd[12] + t348 + t349;
-        let t677 = t346 + t347 - nalgebra::convert::<f64, T>(1.05_f64) * t316;
-        let t678 = t110 * t33.1 * t268 - t265 * t33.0 * t268
-            - ((t107 * t33.0 * t268 - t108 * t33.1 * t268));
-        let t679 = t109 * t33.0 * t676;
-        let t680 = t109 * t33.1 * t677;
-        let t681 = t109 * t33.1 * t676 + t467 * t33.0 * t677;
-        let t682 = (t109 * t33.0
-            * (nalgebra::convert::<f64, T>(0.001145_f64) * t33.0 * t268
-                - t342 * t33.1 * t268 + t14 * qd[12]
-                - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t33.1 * t268
-                - t345
-                + (t106 * qd[12] + t343 * t33.0 * t268
-                    + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t33.1
-                        * t268 + t345))
-            + t109 * t33.1
-                * (t269 - t342 * t33.0 * t268 - t344 - t108 * t315
-                    + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t33.0
-                        * t268 - t344 + t269
-                    + nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t33.0
-                        * t268 + t110 * t315));
-        let t683 = t12 * t678;
-        let t684 = t683 - t682;
-        let t685 = t32.1 * t681 + t467 * t32.0 * t678;
-        let t686 = t109 * t32.1 * t678 - t32.0 * t681;
-        let t687 = t38.1 * t685 + t38.0 * t686;
-        let t688 = t38.1 * t686 - t38.0 * t685;
-        let t689 = qd[4] * t18.0 * t211 - t18.1 * t452 - qd[4] * t18.1 * t210
-            - t18.0 * t458;
-        let t690 = t19.1 * t436 - qd[5] * t19.0 * t202 - qd[5] * t19.1 * t201
-            - t19.0 * t451;
-        let t691 = qd[6] * t22.0 * t184 - t22.1 * t414 - qd[6] * t22.1 * t183
-            - t22.0 * t435;
-        let t692 = (qd[5] * t19.1 * (t195 - t20 * t196) + t19.0 * (t450 - t20 * t451)
-            + qd[5] * t19.0 * t188 - t19.1 * t440);
-        let t693 = qd[4] * t18.0 * t19.1 * t217 + qd[5] * t18.1 * t19.0 * t217
-            + t18.1 * t19.1 * t691 - qd[4] * t18.1 * t196 - t18.0 * t451;
-        let t694 = qd[5] * t18.0 * t19.0 * t217 - qd[4] * t18.1 * t19.1 * t217
-            + t18.0 * t19.1 * t691 - qd[4] * t18.0 * t196 + t18.1 * t451;
-        let t695 = qd[7] * t25.0 * t165 - t25.1 * t405 - qd[7] * t25.1 * t164
-            - t25.0 * t413;
-        let t696 = t420 + t24 * t435;
-        let t697 = qd[5] * t19.0 * t22.1 * t220 + qd[6] * t19.1 * t22.0 * t220
-            + t19.1 * t22.1 * t695 + qd[5] * t19.1 * t178 + t19.0 * t435;
-        let t698 = (qd[5] * t19.1 * (t22.1 * t176 + t22.0 * t221 + t20 * t22.0 * t220)
-            + t19.0
-                * (qd[6] * t22.1 * t221 - qd[6] * t22.0 * t176 - t22.1 * t433
-                    + t22.0 * t696 + t20 * qd[6] * t22.1 * t220 - t20 * t22.0 * t695)
-            + qd[5] * t19.0 * t177 - t19.1 * t434);
-        let t699 = t18.1 * t697 - qd[4] * t18.0 * t222 + qd[4] * t18.1 * t22.0 * t220
-            + qd[6] * t18.0 * t22.1 * t220 - t18.0 * t22.0 * t695;
+        let t667 = t159 * t662;
+        let t668 = t25.1 * t651 + t106 * t25.0 * t635 + t159 * t663;
+        let t669 = t649 + t650 + t22 * t663;
+        let t670 = t23.0 * t660;
+        let t671 = t23.1 * t661;
+        let t672 = t23.1 * t660 - t23.0 * t661;
+        let t673 = t23.1 * t654 - t23.0 * t648;
+        let t674 = t23.0 * t654 + t23.1 * t648;
+        let t675 = (t656 + t658 + t659) - t22 * t674;
+        let t676 = t23.0 * t668;
+        let t677 = t23.1 * t669;
+        let t678 = t23.1 * t668 - t23.0 * t669;
+        let t679 = t23.1 * t662 - t23.0 * t653;
+        let t680 = t23.0 * t662 + t23.1 * t653;
+        let t681 = (t664 + t666 + t667) - t22 * t680;
+        let t682 = t20.1 * t673 - t20.0 * t655;
+        let t683 = t20.0 * t673 + t20.1 * t655;
+        let t684 = t20.1 * t679 + t20.0 * t663;
+        let t685 = t20.0 * t679 - t20.1 * t663;
+        let t686 = t17.1 * t682 + t17.0 * t674;
+        let t687 = (t17.0 * (t20.1 * t672 - t20.0 * t675 - t18 * t683)
+            - t17.1 * (t657 + t670 + t671));
+        let t688 = t17.1 * t684 + t17.0 * t680;
+        let t689 = (t17.0 * (t20.1 * t678 - t20.0 * t681 - t18 * t685)
+            - t17.1 * (t676 + t677 - t665));
+        let t690 = t16.1 * t686 - t16.0 * t683;
+        let t691 = t16.0 * t686 + t16.1 * t683;
+        let t692 = t16.1 * t688 - t16.0 * t685;
+        let t693 = t16.0 * t688 + t16.1 * t685;
+        let t694 = t117 * t294 - t235 * t293;
+        let t695 = t114 * t293 - t101 * t294 + t117 * t296 - t235 * t295;
         (
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
             t672,
             t673,
             t674,
@@ -3531,13 +3473,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t693,
             t694,
             t695,
-            t696,
-            t697,
-            t698,
-            t699,
         )
     };
     let (
+        t696,
+        t697,
+        t698,
+        t699,
         t700,
         t701,
         t702,
@@ -3563,54 +3505,43 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t722,
         t723,
         t724,
-        t725,
-        t726,
-        t727,
     ) = {
-        let t700 = qd[4] * t18.1 * t222 + t18.0 * t697 + qd[4] * t18.0 * t22.0 * t220
-            - qd[6] * t18.1 * t22.1 * t220 + t18.1 * t22.0 * t695;
-        let t701 = qd[8] * t27.0 * t143 + t27.1 * t391 - qd[8] * t27.1 * t142
-            - t27.0 * t404;
-        let t702 = t23 * t413;
-        let t703 = t162 * t701;
-        let t704 = t412 - t421;
-        let t705 = t407 - t24 * t413;
-        let t706 = qd[7] * t25.1 * t226;
-        let t707 = t25.0 * t704;
-        let t708 = qd[7] * t25.0 * t227;
-        let t709 = t25.1 * t705;
-        let t710 = t25.1 * t704 - qd[7] * t25.0 * t226 - qd[7] * t25.1 * t227
-            - t25.0 * t705;
-        let t711 = (t415 + t703) + t24 * qd[7] * t25.1 * t225 - t24 * t25.0 * t701;
-        let t712 = qd[6] * t22.0 * t25.1 * t225 + qd[7] * t22.1 * t25.0 * t225
-            + t22.1 * t25.1 * t701 - qd[6] * t22.1 * t155 - t22.0 * t413;
-        let t713 = qd[7] * t22.0 * t25.0 * t225 - qd[6] * t22.1 * t25.1 * t225
-            + t22.0 * t25.1 * t701 - qd[6] * t22.0 * t155 + t22.1 * t413;
-        let t714 = qd[5] * t19.0 * t230 + t19.1 * t712 - qd[5] * t19.1 * t25.0 * t225
-            - qd[7] * t19.0 * t25.1 * t225 + t19.0 * t25.0 * t701;
-        let t715 = (qd[5] * t19.1 * (t22.1 * t228 - t22.0 * t229 - t20 * t231)
-            + t19.0
-                * (t22.1 * t710 - qd[6] * t22.0 * t228 - qd[6] * t22.1 * t229
-                    - t22.0 * t711 - t20 * t713)
-            + qd[5] * t19.0 * (t23 * t155 + t25.0 * t226 + t25.1 * t227)
-            - t19.1 * (t702 + t706 + t707 - t708 + t709));
-        let t716 = qd[4] * t18.0 * t232 + t18.1 * t714 - qd[4] * t18.1 * t231
-            - t18.0 * t713;
-        let t717 = t18.0 * t714 - qd[4] * t18.1 * t232 - qd[4] * t18.0 * t231
-            + t18.1 * t713;
-        let t718 = t127 * qd[9] * t28.0 + qd[9] * t28.1 * t126 + t28.0 * t390;
-        let t719 = (qd[8] * t27.1 * t138 + t27.0 * t402 + qd[8] * t27.0 * t131
-            - t27.1 * t393);
-        let t720 = t23 * qd[8] * t27.1 * t235;
-        let t721 = t23 * t27.0 * t718;
-        let t722 = t24 * t404;
-        let t723 = t26 * qd[8] * t27.0 * t235;
-        let t724 = t162 * t27.1 * t718;
-        let t725 = t27.1 * t402 - qd[8] * t27.0 * t138 + qd[8] * t27.1 * t131
-            + t27.0 * t393 + t162 * t27.0 * t718 - t162 * qd[8] * t27.1 * t235;
-        let t726 = t403 + t24 * t27.0 * t718 - t24 * qd[8] * t27.1 * t235;
-        let t727 = qd[7] * t25.1 * t236;
+        let t696 = t117 * t297;
+        let t697 = t95 * t293 - t96 * t294;
+        let t698 = t319 + t99 * t294 + t114 * t297;
+        let t699 = t317 + t237 * t293 + t96 * t291;
+        let t700 = t370 * t294 - t102 * t293 + t95 * t295 - t96 * t296;
+        let t701 = t318 + t98 * t294
+            + nalgebra::convert::<f64, T>(0.00136681475_f64) * t293 - t323;
+        let t702 = t698 + t701;
+        let t703 = t698 - t701;
+        let t704 = t322 + t97 * t296
+            - (t316 + nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t293);
+        let t705 = t704 - t699;
+        let t706 = t699 + t704;
+        let t707 = t695 + t700;
+        let t708 = t325 - t120 * t293 - t326;
+        let t709 = t708 - t321;
+        let t710 = t321 + t708;
+        let t711 = t324 - (t320 + t33 * t295);
+        let t712 = t696 + t711;
+        let t713 = t696 - t711;
+        let t714 = t697 - t694;
+        let t715 = t694 + t697;
+        let t716 = t106 * t27.0 * t702;
+        let t717 = t106 * t27.1 * t705;
+        let t718 = t106 * t27.1 * t702 - t433 * t27.0 * t705;
+        let t719 = t106 * t27.1 * t709 - t433 * t27.0 * t712;
+        let t720 = t106 * t27.0 * t709 + t106 * t27.1 * t712;
+        let t721 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t722 = t721 * t714;
+        let t723 = t433 * t707 + t31 * t720;
+        let t724 = t716 + t717 - t722;
         (
+            t696,
+            t697,
+            t698,
+            t699,
             t700,
             t701,
             t702,
@@ -3636,12 +3567,12 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t722,
             t723,
             t724,
-            t725,
-            t726,
-            t727,
         )
     };
     let (
+        t725,
+        t726,
+        t727,
         t728,
         t729,
         t730,
@@ -3668,56 +3599,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t751,
         t752,
         t753,
-        t754,
-        t755,
     ) = {
-        let t728 = t25.0 * t725;
-        let t729 = qd[7] * t25.0 * t237;
-        let t730 = t25.1 * t726;
-        let t731 = t25.1 * t725 - qd[7] * t25.0 * t236 - qd[7] * t25.1 * t237
-            - t25.0 * t726;
-        let t732 = qd[7] * t25.0 * t27.1 * t235 + qd[8] * t25.1 * t27.0 * t235
-            + t25.1 * t27.1 * t718 + qd[7] * t25.1 * t141 + t25.0 * t404;
-        let t733 = qd[7] * t25.1 * t27.1 * t235 - qd[8] * t25.0 * t27.0 * t235
-            - t25.0 * t27.1 * t718 - qd[7] * t25.0 * t141 + t25.1 * t404;
-        let t734 = (t723 - t722 + t724 - t719) + t24 * t733;
-        let t735 = t22.0 * t27.0 * t718 - qd[6] * t22.0 * t239 - t22.1 * t732
-            - qd[6] * t22.1 * t27.0 * t235 - qd[8] * t22.0 * t27.1 * t235;
-        let t736 = qd[6] * t22.1 * t239 - t22.0 * t732 - qd[6] * t22.0 * t27.0 * t235
-            + qd[8] * t22.1 * t27.1 * t235 - t22.1 * t27.0 * t718;
-        let t737 = t19.1 * t735 - qd[5] * t19.0 * t242 + qd[5] * t19.1 * t240
-            + t19.0 * t733;
-        let t738 = (qd[5] * t19.1 * (t22.1 * t238 - t22.0 * t241 - t20 * t243)
-            + t19.0
-                * (t22.1 * t731 - qd[6] * t22.0 * t238 - qd[6] * t22.1 * t241
-                    + t22.0 * t734 - t20 * t736)
-            + qd[5] * t19.0 * (t23 * t27.0 * t235 + t25.0 * t236 + t25.1 * t237)
-            - t19.1 * (t720 - t721 + t727 + t728 - t729 + t730));
-        let t739 = t18.1 * t737 - qd[4] * t18.0 * t244 - qd[4] * t18.1 * t243
-            - t18.0 * t736;
-        let t740 = qd[4] * t18.1 * t244 + t18.0 * t737 - qd[4] * t18.0 * t243
-            + t18.1 * t736;
-        let t741 = t99 * qd[10] * t29.0 + t247 * qd[10] * t29.1;
-        let t742 = qd[9] * t28.1 * t118;
-        let t743 = t28.0 * t388;
-        let t744 = qd[9] * t28.0 * t250;
-        let t745 = t34 * t28.1 * t390;
-        let t746 = t28.1 * t388 - qd[9] * t28.0 * t118 + qd[9] * t28.1 * t250
-            + t17 * t28.0 * t390;
-        let t747 = qd[8] * t27.1 * t121 - qd[8] * t27.0 * t28.1 * t248
-            - qd[9] * t27.1 * t28.0 * t248 - t27.1 * t28.1 * t741 + t27.0 * t390;
-        let t748 = qd[8] * t27.1 * t28.1 * t248 - qd[9] * t27.0 * t28.0 * t248
-            - t27.0 * t28.1 * t741 + qd[8] * t27.0 * t121 - t27.1 * t390;
-        let t749 = (qd[8] * t27.1 * t251 + t27.0 * t746 - qd[8] * t27.0 * t119
-            - t27.1 * t389);
-        let t750 = t23 * t748;
-        let t751 = t24 * qd[9] * t28.1 * t248;
-        let t752 = t24 * t28.0 * t741;
-        let t753 = t162 * t747;
-        let t754 = t27.1 * t746 - qd[8] * t27.0 * t251 - qd[8] * t27.1 * t119
-            + t27.0 * t389 - t162 * t748;
-        let t755 = t742 + t743 + t744 - t745 - t24 * t748;
+        let t725 = t106 * t27.0 * t703;
+        let t726 = t106 * t27.1 * t706;
+        let t727 = t106 * t27.1 * t703 + t433 * t27.0 * t706;
+        let t728 = t106 * t27.1 * t710 + t433 * t27.0 * t713;
+        let t729 = t106 * t27.1 * t713 - t106 * t27.0 * t710;
+        let t730 = t721 * t715;
+        let t731 = t433 * (t700 - t695) + t31 * t729;
+        let t732 = t725 - t726 - t730;
+        let t733 = t26.1 * t718 + t26.0 * t723;
+        let t734 = t26.0 * t718 - t26.1 * t723;
+        let t735 = t26.1 * t719 + t106 * t26.0 * t714;
+        let t736 = t26.0 * t719 - t433 * t26.1 * t714;
+        let t737 = t26.0 * t727;
+        let t738 = t26.1 * t731;
+        let t739 = t26.1 * t727 + t26.0 * t731;
+        let t740 = t106 * t26.0 * t715 - t26.1 * t728;
+        let t741 = t26.0 * t728 + t433 * t26.1 * t715;
+        let t742 = t25.1 * t735 + t25.0 * t720;
+        let t743 = t25.0 * t735 - t25.1 * t720;
+        let t744 = (t25.0 * t733 - t25.1 * t724);
+        let t745 = t21 * t743;
+        let t746 = t22 * t736;
+        let t747 = t159 * t742;
+        let t748 = t25.1 * t733 + t25.0 * t724 - t159 * t743;
+        let t749 = t734 - t22 * t743;
+        let t750 = t25.1 * t740 + t25.0 * t729;
+        let t751 = t25.0 * t740 - t25.1 * t729;
+        let t752 = (t25.0 * t739 - t25.1 * t732);
+        let t753 = t21 * t751;
         (
+            t725,
+            t726,
+            t727,
             t728,
             t729,
             t730,
@@ -3744,11 +3659,11 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t751,
             t752,
             t753,
-            t754,
-            t755,
         )
     };
     let (
+        t754,
+        t755,
         t756,
         t757,
         t758,
@@ -3766,38 +3681,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t770,
         t771,
         t772,
+        t773,
+        t774,
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+        t780,
+        t781,
+        t782,
     ) = {
-        let t756 = qd[7] * t25.1 * t254;
-        let t757 = t25.0 * t754;
-        let t758 = qd[7] * t25.0 * t255;
-        let t759 = t25.1 * t755;
-        let t760 = t25.1 * t754 - qd[7] * t25.0 * t254 - qd[7] * t25.1 * t255
-            - t25.0 * t755;
-        let t761 = t25.1 * t747 - qd[7] * t25.0 * t252 - qd[7] * t25.1 * t28.0 * t248
-            - qd[9] * t25.0 * t28.1 * t248 + t25.0 * t28.0 * t741;
-        let t762 = qd[7] * t25.1 * t252 + t25.0 * t747 - qd[7] * t25.0 * t28.0 * t248
-            + qd[9] * t25.1 * t28.1 * t248 - t25.1 * t28.0 * t741;
-        let t763 = (t752 - t751 - t753 - t749) + t24 * t762;
-        let t764 = t22.1 * t761 - qd[6] * t22.0 * t257 - qd[6] * t22.1 * t253
-            - t22.0 * t748;
-        let t765 = qd[6] * t22.1 * t257 + t22.0 * t761 - qd[6] * t22.0 * t253
-            + t22.1 * t748;
-        let t766 = t19.1 * t764 - qd[5] * t19.0 * t260 + qd[5] * t19.1 * t258
-            + t19.0 * t762;
-        let t767 = (qd[5] * t19.1 * (t22.1 * t256 - t22.0 * t259 - t20 * t261)
-            + t19.0
-                * (t22.1 * t760 - qd[6] * t22.0 * t256 - qd[6] * t22.1 * t259
-                    + t22.0 * t763 - t20 * t765)
-            + qd[5] * t19.0 * (t23 * t253 + t25.0 * t254 + t25.1 * t255)
-            - t19.1 * (t750 + t756 + t757 - t758 + t759));
-        let t768 = t18.1 * t766 - qd[4] * t18.0 * t262 - qd[4] * t18.1 * t261
-            - t18.0 * t765;
-        let t769 = qd[4] * t18.1 * t262 + t18.0 * t766 - qd[4] * t18.0 * t261
-            + t18.1 * t765;
-        let t770 = t108 * qd[12] * t33.0 + t265 * qd[12] * t33.1;
-        let t771 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t772 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t754 = t22 * t741;
+        let t755 = t159 * t750;
+        let t756 = t25.1 * t739 + t25.0 * t732 - t159 * t751;
+        let t757 = t737 - t738 - t22 * t751;
+        let t758 = t23.0 * t748;
+        let t759 = t23.1 * t749;
+        let t760 = t23.1 * t748 - t23.0 * t749;
+        let t761 = t23.1 * t742 - t23.0 * t736;
+        let t762 = t23.0 * t742 + t23.1 * t736;
+        let t763 = (t744 + t746 + t747) - t22 * t762;
+        let t764 = t23.0 * t756;
+        let t765 = t23.1 * t757;
+        let t766 = t23.1 * t756 - t23.0 * t757;
+        let t767 = t23.1 * t750 + t23.0 * t741;
+        let t768 = t23.0 * t750 - t23.1 * t741;
+        let t769 = (t754 - t755 - t752) + t22 * t768;
+        let t770 = t20.1 * t761 - t20.0 * t743;
+        let t771 = t20.0 * t761 + t20.1 * t743;
+        let t772 = t20.1 * t767 - t20.0 * t751;
+        let t773 = t20.0 * t767 + t20.1 * t751;
+        let t774 = t17.1 * t770 + t17.0 * t762;
+        let t775 = (t17.0 * (t20.1 * t760 - t20.0 * t763 - t18 * t771)
+            - t17.1 * (t745 + t758 + t759));
+        let t776 = t17.1 * t772 + t17.0 * t768;
+        let t777 = (t17.0 * (t20.1 * t766 + t20.0 * t769 - t18 * t773)
+            - t17.1 * (t753 + t764 + t765));
+        let t778 = t16.1 * t774 - t16.0 * t771;
+        let t779 = t16.0 * t774 + t16.1 * t771;
+        let t780 = t16.1 * t776 - t16.0 * t773;
+        let t781 = t16.0 * t776 + t16.1 * t773;
+        let t782 = t108 * t299;
         (
+            t754,
+            t755,
             t756,
             t757,
             t758,
@@ -3815,190 +3743,299 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t770,
             t771,
             t772,
+            t773,
+            t774,
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+            t780,
+            t781,
+            t782,
         )
     };
+    let (
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
+        t800,
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+    ) = {
+        let t783 = t108 * t254;
+        let t784 = t368 + t782;
+        let t785 = t106 * (t784 - t108 * t299);
+        let t786 = nalgebra::convert::<f64, T>(1.67_f64) * t300 - t338;
+        let t787 = t786 - t783;
+        let t788 = t783 + t786;
+        let t789 = t337 - nalgebra::convert::<f64, T>(1.67_f64) * t299;
+        let t790 = t367 + t789;
+        let t791 = t367 - t789;
+        let t792 = t106 * t29.1 * t787 - t433 * t29.0 * t790;
+        let t793 = t106 * t29.0 * t787 + t106 * t29.1 * t790;
+        let t794 = t106 * t29.1 * t788 + t433 * t29.0 * t791;
+        let t795 = t106 * t29.1 * t791 - t106 * t29.0 * t788;
+        let t796 = t104 * t30.0 * t254 - t105 * t30.1 * t254;
+        let t797 = t107 * t30.1 * t254 - t251 * t30.0 * t254;
+        let t798 = t14 * qd[12]
+            - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t30.1 * t254
+            - t331;
+        let t799 = t255
+            + nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t30.0 * t254
+            + t107 * t301;
+        let t800 = nalgebra::convert::<f64, T>(0.001145_f64) * t30.0 * t254
+            - t328 * t30.1 * t254
+            + (t103 * qd[12] + t329 * t30.0 * t254
+                + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t30.1 * t254
+                + t331);
+        let t801 = t255 - t328 * t30.0 * t254 - t330 - t105 * t301
+            + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t30.0 * t254
+            - t330;
+        let t802 = t335 + t336;
+        let t803 = t332 + t802;
+        let t804 = t802 - t332;
+        let t805 = t334 - nalgebra::convert::<f64, T>(1.05_f64) * t302;
+        let t806 = t333 + t805;
+        let t807 = t333 - t805;
+        let t808 = t797 - t796;
+        let t809 = t796 + t797;
+        let t810 = t106 * t30.1 * t803 + t433 * t30.0 * t806;
+        let t811 = (t106 * t30.0 * (t798 + t800) + t106 * t30.1 * (t799 + t801));
+        (
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
+            t792,
+            t793,
+            t794,
+            t795,
+            t796,
+            t797,
+            t798,
+            t799,
+            t800,
+            t801,
+            t802,
+            t803,
+            t804,
+            t805,
+            t806,
+            t807,
+            t808,
+            t809,
+            t810,
+            t811,
+        )
+    };
+    let (t812, t813, t814, t815, t816, t817, t818, t819, t820, t821) = {
+        let t812 = t12 * t808;
+        let t813 = t106 * t30.1 * t804 - t433 * t30.0 * t807;
+        let t814 = (t106 * t30.0 * (t798 - t800) + t106 * t30.1 * (t799 - t801));
+        let t815 = t12 * t809;
+        let t816 = t29.1 * t810 + t433 * t29.0 * t808;
+        let t817 = t106 * t29.1 * t808 - t29.0 * t810;
+        let t818 = t29.1 * t813 - t433 * t29.0 * t809;
+        let t819 = t29.0 * t813 + t106 * t29.1 * t809;
+        let t820 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t821 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        (t812, t813, t814, t815, t816, t817, t818, t819, t820, t821)
+    };
     let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
-    out0[(0, 0)] = -(t772 * qd[2] * t38.1 * t38.0);
-    out0[(0, 1)] = t771 * qd[2] * t38.1 * t38.1;
-    out0[(0, 2)] = t468;
-    out0[(0, 4)] = t475;
-    out0[(0, 5)] = t488;
-    out0[(0, 6)] = t509;
-    out0[(0, 7)] = t539;
-    out0[(0, 8)] = t576;
-    out0[(0, 9)] = t617;
-    out0[(0, 10)] = t666;
-    out0[(0, 11)] = t674;
-    out0[(0, 12)] = -t687;
-    out0[(1, 0)] = -(t772 * qd[2] * t38.0 * t38.0);
-    out0[(1, 1)] = t771 * qd[2] * t38.1 * t38.0;
-    out0[(1, 2)] = t469;
-    out0[(1, 4)] = t476;
-    out0[(1, 5)] = t489;
-    out0[(1, 6)] = t510;
-    out0[(1, 7)] = t540;
-    out0[(1, 8)] = t577;
-    out0[(1, 9)] = t618;
-    out0[(1, 10)] = t667;
-    out0[(1, 11)] = t675;
-    out0[(1, 12)] = t688;
-    out0[(2, 0)] = qd[2] * t38.0 * t214 - t38.1 * t464 - qd[2] * t38.1 * t213
-        - t38.0 * t463 - t468;
-    out0[(2, 1)] = t38.1 * t463 - qd[2] * t38.1 * t214 - t38.0 * t464
-        - qd[2] * t38.0 * t213 - t469;
-    out0[(2, 2)] = t109
-        * (t214 * t271 + t213 * t270 - (t213 * t270 + t214 * t271) + t383
-            + t12 * t32.1 * t380
-            - nalgebra::convert::<f64, T>(0.04_f64) * qd[11] * t32.0 * t111 + t460
-            + nalgebra::convert::<f64, T>(0.3_f64) * t462
-            - nalgebra::convert::<f64, T>(0.124_f64) * t463);
-    out0[(2, 4)] = t472 + t17 * t474;
-    out0[(2, 5)] = t17 * t487 - t485;
-    out0[(2, 6)] = t17 * t508 - t506;
-    out0[(2, 7)] = t17 * t538 - t536;
-    out0[(2, 8)] = t17 * t575 - t573;
-    out0[(2, 9)] = t17 * t616 - t614;
-    out0[(2, 10)] = t17 * t665 - t663;
-    out0[(2, 11)] = t671 - t31 * t673;
-    out0[(2, 12)] = t683 - t682 - t31 * t686;
-    out0[(3, 5)] = -((t482 + t483));
-    out0[(3, 6)] = -((t503 - t504));
-    out0[(3, 7)] = -((t533 - t534));
-    out0[(3, 8)] = -((t570 - t571));
-    out0[(3, 9)] = -((t611 - t612));
-    out0[(3, 10)] = -((t660 - t661));
-    out0[(3, 12)] = -((t680 - t679));
-    out0[(4, 0)] = qd[2] * t38.0 * t215 + t38.1 * t689 - qd[2] * t38.1 * t212
-        - t38.0 * t462 - t475;
-    out0[(4, 1)] = t38.0 * t689 - qd[2] * t38.1 * t215 - qd[2] * t38.0 * t212
-        + t38.1 * t462 - t476;
-    out0[(4, 2)] = t457 - t459 - ((t472 + t16 * t474 - t15 * t474)) + t17 * t462;
-    out0[(4, 4)] = t472;
-    out0[(4, 5)] = -t485;
-    out0[(4, 6)] = -t506;
-    out0[(4, 7)] = -t536;
-    out0[(4, 8)] = -t573;
-    out0[(4, 9)] = -t614;
-    out0[(4, 10)] = -t663;
-    out0[(5, 0)] = t18.1 * t38.1 * t690 - qd[4] * t18.0 * t38.1 * t216
-        - qd[2] * t18.1 * t38.0 * t216 - qd[4] * t18.1 * t38.0 * t216
-        - qd[2] * t18.0 * t38.1 * t216 - t18.0 * t38.0 * t690 - t488;
-    out0[(5, 1)] = qd[2] * t18.1 * t38.1 * t216 - qd[4] * t18.0 * t38.0 * t216
-        + t18.1 * t38.0 * t690 + qd[4] * t18.1 * t38.1 * t216
-        - qd[2] * t18.0 * t38.0 * t216 + t18.0 * t38.1 * t690 - t489;
-    out0[(5, 2)] = t17 * qd[4] * t18.1 * t216 - t461 - ((t16 * t487 - t485 - t15 * t487))
-        + t17 * t18.0 * t690;
-    out0[(5, 3)] = t482 + t483 - t458;
-    out0[(5, 4)] = t480 - t461 + t481;
-    out0[(5, 5)] = t109
-        * (t19.0 * t209 * t267 - t19.1 * t208 * t267 - (t201 * t276 + t202 * t277)
-            + t19.1 * t208 * t267 - t19.0 * t209 * t267 + t202 * t277 + t201 * t276
-            + t454 + t444 - t445);
-    out0[(5, 6)] = t496 + t497 + t500;
-    out0[(5, 7)] = t526 - t527 + t530;
-    out0[(5, 8)] = t563 + t564 + t567;
-    out0[(5, 9)] = t604 + t605 + t608;
-    out0[(5, 10)] = t653 + t654 + t657;
-    out0[(6, 0)] = qd[2] * t38.0 * t218 + t38.1 * t693 - qd[2] * t38.1 * t219
-        - t38.0 * t694 - t509;
-    out0[(6, 1)] = t38.0 * t693 - qd[2] * t38.1 * t218 - qd[2] * t38.0 * t219
-        + t38.1 * t694 - t510;
-    out0[(6, 2)] = t17 * t694 - t692 - ((t16 * t508 - t506 - t15 * t508));
-    out0[(6, 3)] = t503 - t504 + qd[5] * t19.1 * t217 - t19.0 * t691;
-    out0[(6, 4)] = t501 - t502 - t692;
-    out0[(6, 5)] = t446 + t447 + t448 - t449 + t21 * t691 - ((t496 + t497 + t500));
-    out0[(6, 6)] = t109 * t494;
-    out0[(6, 7)] = t517 + t518 - t523;
-    out0[(6, 8)] = t550 + t555 + t556;
-    out0[(6, 9)] = t591 + t596 + t597;
-    out0[(6, 10)] = t640 + t645 + t646;
-    out0[(7, 0)] = t38.1 * t699 - qd[2] * t38.0 * t223 - qd[2] * t38.1 * t224
-        - t38.0 * t700 - t539;
-    out0[(7, 1)] = qd[2] * t38.1 * t223 + t38.0 * t699 - qd[2] * t38.0 * t224
-        + t38.1 * t700 - t540;
-    out0[(7, 2)] = t17 * t700 - t698 - ((t16 * t538 - t536 - t15 * t538));
-    out0[(7, 3)] = t533 - t534
-        - ((qd[6] * t19.0 * t22.0 * t220 - qd[5] * t19.1 * t22.1 * t220
-            + t19.0 * t22.1 * t695 + qd[5] * t19.0 * t178 - t19.1 * t435));
-    out0[(7, 4)] = t531 - t532 - t698;
-    out0[(7, 5)] = qd[6] * t22.1 * t176 - t22.0 * t433 + qd[6] * t22.0 * t221
-        - t22.1 * t696 + t20 * qd[6] * t22.0 * t220 + t21 * t22.1 * t695
-        - ((t526 - t527 + t530));
-    out0[(7, 6)] = t429 - t430 - t431 + t432 - t525;
-    out0[(7, 7)] = t109 * t515;
-    out0[(7, 8)] = -(t549 + t551 + t552);
-    out0[(7, 9)] = -(t590 + t592 + t593);
-    out0[(7, 10)] = -(t639 + t641 + t642);
-    out0[(8, 0)] = qd[2] * t38.0 * t233 + t38.1 * t716 - qd[2] * t38.1 * t234
-        - t38.0 * t717 - t576;
-    out0[(8, 1)] = t38.0 * t716 - qd[2] * t38.1 * t233 - qd[2] * t38.0 * t234
-        + t38.1 * t717 - t577;
-    out0[(8, 2)] = t17 * t717 - t715 - ((t16 * t575 - t573 - t15 * t575));
-    out0[(8, 3)] = t570 - t571
-        - ((t19.0 * t712 - qd[5] * t19.1 * t230 - qd[5] * t19.0 * t25.0 * t225
-            + qd[7] * t19.1 * t25.1 * t225 - t19.1 * t25.0 * t701));
-    out0[(8, 4)] = t568 - t569 - t715;
-    out0[(8, 5)] = qd[6] * t22.1 * t228 + t22.0 * t710 - qd[6] * t22.0 * t229
-        + t22.1 * t711 + t21 * t712 - ((t563 + t564 + t567));
-    out0[(8, 6)] = t702 - t562 + t706 + t707 - t708 + t709;
-    out0[(8, 7)] = t560 - t415 - t703;
-    out0[(8, 8)] = t546;
-    out0[(8, 9)] = t585;
-    out0[(8, 10)] = t634;
-    out0[(9, 0)] = t38.1 * t739 - qd[2] * t38.0 * t245 - qd[2] * t38.1 * t246
-        - t38.0 * t740 - t617;
-    out0[(9, 1)] = qd[2] * t38.1 * t245 + t38.0 * t739 - qd[2] * t38.0 * t246
-        + t38.1 * t740 - t618;
-    out0[(9, 2)] = t17 * t740 - t738 - ((t16 * t616 - t614 - t15 * t616));
-    out0[(9, 3)] = t611 - t612
-        - ((qd[5] * t19.1 * t242 + t19.0 * t735 + qd[5] * t19.0 * t240 - t19.1 * t733));
-    out0[(9, 4)] = t609 - t610 - t738;
-    out0[(9, 5)] = qd[6] * t22.1 * t238 + t22.0 * t731 - qd[6] * t22.0 * t241
-        - t22.1 * t734 + t21 * t735 - ((t604 + t605 + t608));
-    out0[(9, 6)] = t720 - t603 - t721 + t727 + t728 - t729 + t730;
-    out0[(9, 7)] = t601 - t719 - t722 + t723 + t724;
-    out0[(9, 8)] = t398 + t399 - t400 - t401 - t585;
-    out0[(9, 9)] = t109 * t582;
-    out0[(9, 10)] = t625 + t626 - t630;
-    out0[(10, 0)] = t38.1 * t768 - qd[2] * t38.0 * t263 - qd[2] * t38.1 * t264
-        - t38.0 * t769 - t666;
-    out0[(10, 1)] = qd[2] * t38.1 * t263 + t38.0 * t768 - qd[2] * t38.0 * t264
-        + t38.1 * t769 - t667;
-    out0[(10, 2)] = t17 * t769 - t767 - ((t16 * t665 - t663 - t15 * t665));
-    out0[(10, 3)] = t660 - t661
-        - ((qd[5] * t19.1 * t260 + t19.0 * t764 + qd[5] * t19.0 * t258 - t19.1 * t762));
-    out0[(10, 4)] = t658 - t659 - t767;
-    out0[(10, 5)] = qd[6] * t22.1 * t256 + t22.0 * t760 - qd[6] * t22.0 * t259
-        - t22.1 * t763 + t21 * t764 - ((t653 + t654 + t657));
-    out0[(10, 6)] = t750 - t652 + t756 + t757 - t758 + t759;
-    out0[(10, 7)] = t650 - t749 - t751 + t752 - t753;
-    out0[(10, 8)] = t742 + t743 + t744 - t745 - t634;
-    out0[(10, 9)] = t387 - t386 - t632;
-    out0[(10, 10)] = t109 * t623;
-    out0[(11, 0)] = qd[2] * t32.0 * t38.0 * t111 - qd[11] * t32.1 * t38.1 * t111
-        - t32.0 * t38.1 * t380 + qd[11] * t32.0 * t38.0 * t111
-        - qd[2] * t32.1 * t38.1 * t111 - t32.1 * t38.0 * t380 - t674;
-    out0[(11, 1)] = t32.1 * t38.1 * t380 - qd[11] * t32.1 * t38.0 * t111
-        - qd[2] * t32.0 * t38.1 * t111 - t32.0 * t38.0 * t380
-        - qd[11] * t32.0 * t38.1 * t111 - qd[2] * t32.1 * t38.0 * t111 - t675;
-    out0[(11, 2)] = t382 - t381 - ((t671 + t30 * t673 - t15 * t673)) - t31 * t32.1 * t380
-        + nalgebra::convert::<f64, T>(0.041999999999999996_f64) * qd[11] * t32.0 * t111;
-    out0[(11, 11)] = t671;
-    out0[(11, 12)] = t684;
-    out0[(12, 0)] = t32.0 * t38.0 * t770 - qd[11] * t32.0 * t38.1 * t266
-        - qd[2] * t32.1 * t38.0 * t266 - t32.1 * t38.1 * t770
-        - qd[11] * t32.1 * t38.0 * t266 - qd[2] * t32.0 * t38.1 * t266 + t687;
-    out0[(12, 1)] = qd[2] * t32.1 * t38.1 * t266 - qd[11] * t32.0 * t38.0 * t266
-        - t32.1 * t38.0 * t770 + qd[11] * t32.1 * t38.1 * t266
-        - qd[2] * t32.0 * t38.0 * t266 - t32.0 * t38.1 * t770 - t688;
-    out0[(12, 2)] = t31 * t32.0 * t770 - t668 - ((t684 + t30 * t686 - t15 * t686))
-        - t31 * qd[11] * t32.1 * t266;
-    out0[(12, 3)] = t680 - t679 - t380;
-    out0[(12, 11)] = -(t668 + t684);
-    out0[(12, 12)] = t109
-        * (t14 * t33.0 * t268 + t5 * t33.1 * t268 + t108 * t317 + t107 * t316
-            - (nalgebra::convert::<f64, T>(0.0001_f64) * t33.1 * t268
-                + t106 * t33.0 * t268 + t265 * t316 + t110 * t317));
+    out0[(0, 0)] = -(t821 * qd[2] * t35.1 * t35.0);
+    out0[(0, 1)] = t820 * qd[2] * t35.1 * t35.1;
+    out0[(0, 2)] = t106 * t35.1 * t427 - t433 * t35.0 * t431;
+    out0[(0, 4)] = t35.1 * t445 - t35.0 * t446;
+    out0[(0, 5)] = t35.1 * t469 - t35.0 * t470;
+    out0[(0, 6)] = t35.1 * t504 - t35.0 * t505;
+    out0[(0, 7)] = t35.1 * t554 - t35.0 * t555;
+    out0[(0, 8)] = t35.1 * t617 - t35.0 * t618;
+    out0[(0, 9)] = t35.1 * t690 - t35.0 * t691;
+    out0[(0, 10)] = t35.1 * t778 - t35.0 * t779;
+    out0[(0, 11)] = t35.1 * t792 - t35.0 * t793;
+    out0[(0, 12)] = -(t35.1 * t816 + t35.0 * t817);
+    out0[(1, 0)] = -(t821 * qd[2] * t35.0 * t35.0);
+    out0[(1, 1)] = t820 * qd[2] * t35.1 * t35.0;
+    out0[(1, 2)] = t106 * t35.0 * t427 + t106 * t35.1 * t431;
+    out0[(1, 4)] = t35.0 * t445 + t35.1 * t446;
+    out0[(1, 5)] = t35.0 * t469 + t35.1 * t470;
+    out0[(1, 6)] = t35.0 * t504 + t35.1 * t505;
+    out0[(1, 7)] = t35.0 * t554 + t35.1 * t555;
+    out0[(1, 8)] = t35.0 * t617 + t35.1 * t618;
+    out0[(1, 9)] = t35.0 * t690 + t35.1 * t691;
+    out0[(1, 10)] = t35.0 * t778 + t35.1 * t779;
+    out0[(1, 11)] = t35.0 * t792 + t35.1 * t793;
+    out0[(1, 12)] = t35.1 * t817 - t35.0 * t816;
+    out0[(2, 0)] = -(t106 * t35.1 * t428 + t433 * t35.0 * t432);
+    out0[(2, 1)] = t106 * t35.1 * t432 - t106 * t35.0 * t428;
+    out0[(2, 2)] = t106
+        * (t211 * t257 + t210 * t256 + t368 + t12 * t29.1 * t367
+            - nalgebra::convert::<f64, T>(0.04_f64) * qd[11] * t29.0 * t108 + t422
+            + nalgebra::convert::<f64, T>(0.3_f64) * t423
+            - nalgebra::convert::<f64, T>(0.124_f64) * t424
+            - (t210 * t256 + t211 * t257));
+    out0[(2, 4)] = t436 + t15 * t446;
+    out0[(2, 5)] = t15 * t470 - t466;
+    out0[(2, 6)] = t15 * t505 - t501;
+    out0[(2, 7)] = t15 * t555 - t551;
+    out0[(2, 8)] = t15 * t618 - t614;
+    out0[(2, 9)] = t15 * t691 - t687;
+    out0[(2, 10)] = t15 * t779 - t775;
+    out0[(2, 11)] = t785 - t28 * t793;
+    out0[(2, 12)] = t812 - t811 - t28 * t817;
+    out0[(3, 5)] = -((t106 * t17.0 * t457 + t106 * t17.1 * t461));
+    out0[(3, 6)] = -((t17.0 * t496 - t433 * t17.1 * t494));
+    out0[(3, 7)] = -((t17.0 * t546 - t17.1 * t535));
+    out0[(3, 8)] = -((t17.0 * t609 - t17.1 * t601));
+    out0[(3, 9)] = -((t17.0 * t682 - t17.1 * t674));
+    out0[(3, 10)] = -((t17.0 * t770 - t17.1 * t762));
+    out0[(3, 12)] = -((t106 * t30.1 * t806 - t106 * t30.0 * t803));
+    out0[(4, 0)] = -(t35.1 * t447 + t35.0 * t448);
+    out0[(4, 1)] = t35.1 * t448 - t35.0 * t447;
+    out0[(4, 2)] = t106 * (t435 + t434) - (t16.1 * t208 + t16.0 * t207) * t257
+        - t209 * t256 + t15 * t448;
+    out0[(4, 4)] = t436;
+    out0[(4, 5)] = -t466;
+    out0[(4, 6)] = -t501;
+    out0[(4, 7)] = -t551;
+    out0[(4, 8)] = -t614;
+    out0[(4, 9)] = -t687;
+    out0[(4, 10)] = -t775;
+    out0[(5, 0)] = t35.1 * t471 - t35.0 * t472;
+    out0[(5, 1)] = t35.0 * t471 + t35.1 * t472;
+    out0[(5, 2)] = t16.1 * t212 * t257 - t468 - t16.0 * t212 * t256 + t15 * t472;
+    out0[(5, 3)] = -((t106 * t17.0 * t458 + t106 * t17.1 * t462));
+    out0[(5, 4)] = t212 * t261 - t468;
+    out0[(5, 5)] = t106
+        * (t17.0 * t206 * t253 - t17.1 * t205 * t253 - (t198 * t262 + t199 * t263)
+            + t17.1 * t205 * t253 - t17.0 * t206 * t253 + t199 * t263 + t198 * t262
+            + t419 + t415 - t416);
+    out0[(5, 6)] = t106 * t20.0 * t478 + t106 * t20.1 * t482 + t19 * t496;
+    out0[(5, 7)] = t20.0 * t533 - t20.1 * t538 + t19 * t546;
+    out0[(5, 8)] = t20.0 * t599 + t20.1 * t602 + t19 * t609;
+    out0[(5, 9)] = t20.0 * t672 + t20.1 * t675 + t19 * t682;
+    out0[(5, 10)] = t20.0 * t760 + t20.1 * t763 + t19 * t770;
+    out0[(6, 0)] = t35.1 * t506 - t35.0 * t507;
+    out0[(6, 1)] = t35.0 * t506 + t35.1 * t507;
+    out0[(6, 2)] = t15 * t507 - t503 - (t16.1 * t17.1 * t213 + t16.0 * t193) * t257
+        - (t16.1 * t193 - t16.0 * t17.1 * t213) * t256;
+    out0[(6, 3)] = (t17.0 * t498 + t433 * t17.1 * t495);
+    out0[(6, 4)] = -(t503 + t17.1 * t213 * t261 + t193 * t260);
+    out0[(6, 5)] = t106 * t20.0 * t479 + t106 * t20.1 * t483 - t19 * t498
+        - t17.1 * (t192 - t18 * t193) * t253 + t213 * t263 - t17.0 * t185 * t253;
+    out0[(6, 6)] = t106 * t485;
+    out0[(6, 7)] = t531 + t532 - t537;
+    out0[(6, 8)] = t584 + t597 + t598;
+    out0[(6, 9)] = t657 + t670 + t671;
+    out0[(6, 10)] = t745 + t758 + t759;
+    out0[(7, 0)] = t35.1 * t556 - t35.0 * t557;
+    out0[(7, 1)] = t35.0 * t556 + t35.1 * t557;
+    out0[(7, 2)] = (t16.1 * t216 + t16.0 * t20.0 * t214) * t257 - t553
+        - (t16.0 * t216 - t16.1 * t20.0 * t214) * t256 + t15 * t557;
+    out0[(7, 3)] = -((t17.0 * t548 - t17.1 * t543));
+    out0[(7, 4)] = t216 * t261 - t553 + t20.0 * t214 * t260;
+    out0[(7, 5)] = t20.0 * t541 - t20.1 * t545 + t19 * t548
+        - t17.1 * (t20.1 * t173 + t20.0 * t215 + t18 * t20.0 * t214) * t253
+        + t20.1 * t214 * t263 - t17.0 * t174 * t253 + t175 * t262;
+    out0[(7, 6)] = t539 + t540 - t544 + t173 * t267 - t214 * t269 + t215 * t266;
+    out0[(7, 7)] = t106 * t520;
+    out0[(7, 8)] = -(t583 + t585 + t586);
+    out0[(7, 9)] = -(t656 + t658 + t659);
+    out0[(7, 10)] = -(t744 + t746 + t747);
+    out0[(8, 0)] = t35.1 * t619 - t35.0 * t620;
+    out0[(8, 1)] = t35.0 * t619 + t35.1 * t620;
+    out0[(8, 2)] = t15 * t620 - t616 - (t16.1 * t224 + t16.0 * t223) * t257
+        - (t16.1 * t223 - t16.0 * t224) * t256;
+    out0[(8, 3)] = -((t17.0 * t611 - t17.1 * t607));
+    out0[(8, 4)] = -(t616 + t224 * t261 + t223 * t260);
+    out0[(8, 5)] = t20.0 * t605 + t20.1 * t608 + t19 * t611
+        - t17.1 * (t20.1 * t220 - t20.0 * t221 - t18 * t223) * t253 + t222 * t263
+        - t17.0 * (t21 * t152 + t23.0 * t218 + t23.1 * t219) * t253
+        - t23.0 * t217 * t262;
+    out0[(8, 6)] = t592 + t603 + t604 + t220 * t267 - t23.1 * t217 * t269 - t221 * t266
+        - t152 * t268;
+    out0[(8, 7)] = t218 * t274 - t591 - t593 - t594 - t217 * t276 - t219 * t273;
+    out0[(8, 8)] = t570;
+    out0[(8, 9)] = t646;
+    out0[(8, 10)] = t734;
+    out0[(9, 0)] = t35.1 * t692 - t35.0 * t693;
+    out0[(9, 1)] = t35.0 * t692 + t35.1 * t693;
+    out0[(9, 2)] = (t16.1 * t234 - t16.0 * t233) * t257 - t689
+        - (t16.0 * t234 + t16.1 * t233) * t256 + t15 * t693;
+    out0[(9, 3)] = -((t17.0 * t684 - t17.1 * t680));
+    out0[(9, 4)] = t234 * t261 - t689 - t233 * t260;
+    out0[(9, 5)] = t20.0 * t678 + t20.1 * t681 + t19 * t684
+        - t17.1 * (t20.1 * t228 - t20.0 * t231 - t18 * t233) * t253 - t232 * t263
+        - t17.0 * (t21 * t25.0 * t225 + t23.0 * t226 + t23.1 * t227) * t253
+        + t230 * t262;
+    out0[(9, 6)] = t676 - t665 + t677 + t228 * t267 + t229 * t269 - t231 * t266
+        - t25.0 * t225 * t268;
+    out0[(9, 7)] = t226 * t274 - t664 - t666 - t667 + t25.1 * t225 * t276 - t227 * t273
+        - t138 * t275;
+    out0[(9, 8)] = t649 + t650 - t135 * t282 - t225 * t284 + t128 * t281;
+    out0[(9, 9)] = t106 * t634;
+    out0[(9, 10)] = t716 + t717 - t722;
+    out0[(10, 0)] = t35.1 * t780 - t35.0 * t781;
+    out0[(10, 1)] = t35.0 * t780 + t35.1 * t781;
+    out0[(10, 2)] = (t16.1 * t250 - t16.0 * t249) * t257 - t777
+        - (t16.0 * t250 + t16.1 * t249) * t256 + t15 * t781;
+    out0[(10, 3)] = -((t17.0 * t772 - t17.1 * t768));
+    out0[(10, 4)] = t250 * t261 - t777 - t249 * t260;
+    out0[(10, 5)] = t20.0 * t766 - t20.1 * t769 + t19 * t772
+        - t17.1 * (t20.1 * t244 - t20.0 * t247 - t18 * t249) * t253 - t248 * t263
+        - t17.0 * (t21 * t241 + t23.0 * t242 + t23.1 * t243) * t253 + t246 * t262;
+    out0[(10, 6)] = t753 + t764 + t765 + t244 * t267 + t245 * t269 - t247 * t266
+        - t241 * t268;
+    out0[(10, 7)] = t754 - t752 - t755 + t242 * t274 + t240 * t276 - t243 * t273
+        - t26.0 * t236 * t275;
+    out0[(10, 8)] = t737 - t738 - t239 * t282 - t26.1 * t236 * t284 - t116 * t281
+        + t118 * t283;
+    out0[(10, 9)] = t725 - t726 - t730 + t115 * t287 + t236 * t289 + t238 * t286;
+    out0[(10, 10)] = t106 * t707;
+    out0[(11, 0)] = -(t35.1 * t794 + t35.0 * t795);
+    out0[(11, 1)] = t35.1 * t795 - t35.0 * t794;
+    out0[(11, 2)] = t106 * (t782 + t784) - t29.0 * t108 * t257 - t29.1 * t108 * t256
+        - t28 * t795;
+    out0[(11, 11)] = t785;
+    out0[(11, 12)] = t812 - t811;
+    out0[(12, 0)] = t35.1 * t818 - t35.0 * t819;
+    out0[(12, 1)] = t35.0 * t818 + t35.1 * t819;
+    out0[(12, 2)] = t815 - t814 + t29.1 * t252 * t257 - t29.0 * t252 * t256 - t28 * t819;
+    out0[(12, 3)] = -((t106 * t30.0 * t804 + t106 * t30.1 * t807));
+    out0[(12, 11)] = t815 - t814 + t252 * t300;
+    out0[(12, 12)] = t106
+        * (t14 * t30.0 * t254 + t5 * t30.1 * t254 + t105 * t303 + t104 * t302
+            - (nalgebra::convert::<f64, T>(0.0001_f64) * t30.1 * t254
+                + t103 * t30.0 * t254 + t251 * t302 + t107 * t303));
     out0
 }
 ///  G(q), 13: G = T^T G_f, the gradient of the potential energy.
@@ -4925,6 +4962,8 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t26,
         t27,
         t28,
+        t29,
+        t30,
     ) = {
         let t0 = nalgebra::convert::<f64, T>(0.646_f64);
         let t1 = nalgebra::convert::<f64, T>(3.228_f64);
@@ -4935,26 +4974,28 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t6 = nalgebra::convert::<f64, T>(0.62_f64);
         let t7 = nalgebra::convert::<f64, T>(0.04_f64);
         let t8 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t9 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t11 = crate::trig::sin_cos(q[4]);
-        let t12 = crate::trig::sin_cos(q[5]);
+        let t9 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t10 = crate::trig::sin_cos(q[4]);
+        let t11 = crate::trig::sin_cos(q[5]);
+        let t12 = nalgebra::convert::<f64, T>(0.316_f64);
         let t13 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t15 = crate::trig::sin_cos(q[6]);
+        let t14 = crate::trig::sin_cos(q[6]);
+        let t15 = nalgebra::convert::<f64, T>(0.0825_f64);
         let t16 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t18 = crate::trig::sin_cos(q[7]);
-        let t19 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t20 = crate::trig::sin_cos(q[8]);
-        let t21 = crate::trig::sin_cos(q[9]);
-        let t22 = crate::trig::sin_cos(q[10]);
-        let t23 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t24 = crate::trig::sin_cos(q[11]);
-        let t25 = crate::trig::sin_cos(q[12]);
-        let t26 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t27 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t17 = crate::trig::sin_cos(q[7]);
+        let t18 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t19 = crate::trig::sin_cos(q[8]);
+        let t20 = crate::trig::sin_cos(q[9]);
+        let t21 = crate::trig::sin_cos(q[10]);
+        let t22 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t23 = crate::trig::sin_cos(q[11]);
+        let t24 = crate::trig::sin_cos(q[12]);
+        let t25 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t26 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t28 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t29 = t11.1 * t11.1;
+        let t30 = t11.0 * t11.0;
         (
             t0,
             t1,
@@ -4985,11 +5026,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t26,
             t27,
             t28,
+            t29,
+            t30,
         )
     };
     let (
-        t29,
-        t30,
         t31,
         t32,
         t33,
@@ -5017,39 +5058,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t55,
         t56,
         t57,
+        t58,
+        t59,
+        t60,
+        t61,
     ) = {
-        let t29 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t30 = t12.1 * t12.1;
-        let t31 = t12.0 * t12.0;
-        let t32 = t15.1 * t15.1;
-        let t33 = t15.0 * t15.0;
-        let t34 = t32 - t33;
-        let t35 = t18.1 * t18.1;
-        let t36 = t18.0 * t18.0;
-        let t37 = t35 - t36;
-        let t38 = t20.1 * t20.1;
-        let t39 = t20.0 * t20.0;
-        let t40 = t38 - t39;
-        let t41 = t21.1 * t21.1;
-        let t42 = t21.0 * t21.0;
-        let t43 = t41 - t42;
-        let t44 = t22.1 * t22.1;
-        let t45 = t22.0 * t22.0;
-        let t46 = t44 - t45;
-        let t47 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t31 = t14.1 * t14.1;
+        let t32 = t14.0 * t14.0;
+        let t33 = t31 - t32;
+        let t34 = t17.1 * t17.1;
+        let t35 = t17.0 * t17.0;
+        let t36 = t34 - t35;
+        let t37 = t19.1 * t19.1;
+        let t38 = t19.0 * t19.0;
+        let t39 = t37 - t38;
+        let t40 = t20.1 * t20.1;
+        let t41 = t20.0 * t20.0;
+        let t42 = t40 - t41;
+        let t43 = t21.1 * t21.1;
+        let t44 = t21.0 * t21.0;
+        let t45 = t43 - t44;
+        let t46 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.3748415_f64);
         (
-            t29,
-            t30,
             t31,
             t32,
             t33,
@@ -5077,13 +5122,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t55,
             t56,
             t57,
+            t58,
+            t59,
+            t60,
+            t61,
         )
     };
     let (
-        t58,
-        t59,
-        t60,
-        t61,
         t62,
         t63,
         t64,
@@ -5109,41 +5154,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t84,
         t85,
         t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
     ) = {
-        let t58 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.050414865_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.04236840125_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.001493576_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.007508112_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.00136681475_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
         (
-            t58,
-            t59,
-            t60,
-            t61,
             t62,
             t63,
             t64,
@@ -5169,15 +5218,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t84,
             t85,
             t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+            t92,
         )
     };
     let (
-        t87,
-        t88,
-        t89,
-        t90,
-        t91,
-        t92,
         t93,
         t94,
         t95,
@@ -5201,45 +5250,50 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t113,
         t114,
         t115,
+        t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
     ) = {
-        let t87 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.00136681475_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.00229_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t98 = t28 + nalgebra::convert::<f64, T>(0.084_f64) + t93 * t25.1
-            + t97 * t25.0;
-        let t99 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t100 = t24.1 * t98;
-        let t101 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t102 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
-        let t103 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.00229_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t99 = t27 + nalgebra::convert::<f64, T>(0.084_f64) + t94 * t24.1
+            + t98 * t24.0;
+        let t100 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t101 = t23.1 * t99;
+        let t102 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
         let t104 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t105 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t46
-            + t104 * t22.1 * t22.0;
-        let t106 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t107 = t106 * t22.0 - t91 * t22.1;
-        let t108 = t91 * t22.0 + t92 * t22.1;
-        let t109 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t110 = t87 * t22.1 + t109 * t22.0;
-        let t111 = t87 * t22.0 - t88 * t22.1;
-        let t112 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t113 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t114 = t113 * t110;
-        let t115 = t79 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t110;
+        let t105 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t45
+            + t105 * t21.1 * t21.0;
+        let t107 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t108 = t107 * t21.0 - t92 * t21.1;
+        let t109 = t92 * t21.0 + t93 * t21.1;
+        let t110 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t111 = t86 * t21.1 + t110 * t21.0;
+        let t112 = t86 * t21.0 - t87 * t21.1;
+        let t113 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t114 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t115 = t114 * t111;
+        let t116 = t78 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t111;
+        let t117 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t118 = t112 - t79;
+        let t119 = t80 + t103 + t106;
+        let t120 = t81 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t115;
+        let t121 = t82 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t103
+            - t106 + t115;
+        let t122 = t83 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t108;
+        let t123 = t102 * t21.1 * t21.0 - t91 * t45 - t25 * t112 - t84;
         (
-            t87,
-            t88,
-            t89,
-            t90,
-            t91,
-            t92,
             t93,
             t94,
             t95,
@@ -5263,17 +5317,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t113,
             t114,
             t115,
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
         )
     };
     let (
-        t116,
-        t117,
-        t118,
-        t119,
-        t120,
-        t121,
-        t122,
-        t123,
         t124,
         t125,
         t126,
@@ -5295,46 +5349,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t142,
         t143,
         t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
     ) = {
-        let t116 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t117 = t111 - t80;
-        let t118 = t81 + t102 + t105;
-        let t119 = t82 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t114;
-        let t120 = t83 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t102
-            - t105 + t114;
-        let t121 = t84 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t107;
-        let t122 = t101 * t22.1 * t22.0 - t90 * t46 - t26 * t111 - t85;
-        let t123 = t108 - t86;
-        let t124 = t118 - t119;
-        let t125 = t95 * (t118 + t119);
-        let t126 = t95 * t43 * t124 - t99 * t21.1 * t21.0 * t121;
-        let t127 = t21.1 * t122 - t21.0 * t123;
-        let t128 = t21.0 * t122 + t21.1 * t123;
-        let t129 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t130 = t21.1 * t115 + t129 * t21.0;
-        let t131 = t130 - t70;
-        let t132 = t71 - t117;
-        let t133 = t21.0 * t115 - t116 * t21.1 - t72;
-        let t134 = t73 + t125 + t126;
-        let t135 = t74 + t120;
-        let t136 = t75 + t125 - t126;
-        let t137 = t76 + t127;
-        let t138 = t21.1 * t21.0 * t124 + t43 * t121 - t77;
-        let t139 = t78 - t128;
-        let t140 = t134 - t135;
-        let t141 = t95 * (t134 + t135);
-        let t142 = t95 * t40 * t140 + t99 * t20.1 * t20.0 * t137;
-        let t143 = t20.1 * t138 - t20.0 * t139;
-        let t144 = t20.1 * t131 - t20.0 * t132;
+        let t124 = t109 - t85;
+        let t125 = t119 - t120;
+        let t126 = t96 * (t119 + t120);
+        let t127 = t96 * t42 * t125 - t100 * t20.1 * t20.0 * t122;
+        let t128 = t20.1 * t123 - t20.0 * t124;
+        let t129 = t20.0 * t123 + t20.1 * t124;
+        let t130 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t131 = t20.1 * t116 + t130 * t20.0;
+        let t132 = t131 - t69;
+        let t133 = t70 - t118;
+        let t134 = t20.0 * t116 - t117 * t20.1 - t71;
+        let t135 = t72 + t126 + t127;
+        let t136 = t73 + t121;
+        let t137 = t74 + t126 - t127;
+        let t138 = t75 + t128;
+        let t139 = t20.1 * t20.0 * t125 + t42 * t122 - t76;
+        let t140 = t77 - t129;
+        let t141 = t135 - t136;
+        let t142 = t96 * (t135 + t136);
+        let t143 = t96 * t39 * t141 + t100 * t19.1 * t19.0 * t138;
+        let t144 = t19.1 * t139 - t19.0 * t140;
+        let t145 = t19.1 * t132 - t19.0 * t133;
+        let t146 = t19.0 * t132 + t19.1 * t133;
+        let t147 = (t19.0 * t139 + t19.1 * t140);
+        let t148 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t149 = t148 * t134;
+        let t150 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t151 = t150 * t145;
+        let t152 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t153 = t152 * t145;
+        let t154 = t145 - nalgebra::convert::<f64, T>(0.35937_f64) - t60;
         (
-            t116,
-            t117,
-            t118,
-            t119,
-            t120,
-            t121,
-            t122,
-            t123,
             t124,
             t125,
             t126,
@@ -5356,19 +5413,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t142,
             t143,
             t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
         )
     };
     let (
-        t145,
-        t146,
-        t147,
-        t148,
-        t149,
-        t150,
-        t151,
-        t152,
-        t153,
-        t154,
         t155,
         t156,
         t157,
@@ -5388,51 +5445,55 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t171,
         t172,
         t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
     ) = {
-        let t145 = t20.0 * t131 + t20.1 * t132;
-        let t146 = (t20.0 * t138 + t20.1 * t139);
-        let t147 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t148 = t147 * t133;
-        let t149 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t150 = t149 * t144;
-        let t151 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t152 = t151 * t144;
-        let t153 = t144 - nalgebra::convert::<f64, T>(0.35937_f64) - t61;
-        let t154 = t62 + nalgebra::convert::<f64, T>(1.672704_f64) + t133;
-        let t155 = t63 - t145;
-        let t156 = t64 + nalgebra::convert::<f64, T>(0.642318336_f64) + t141 + t142
-            + t148;
-        let t157 = t65 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t136
-            - t150;
-        let t158 = t66 + nalgebra::convert::<f64, T>(0.671966361_f64) + t141 - t142
-            + t148 - t150;
-        let t159 = t67 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t143
-            - t152 + t16 * t133;
-        let t160 = t68 - ((t20.1 * t20.0 * t140 - t40 * t137) + t17 * t145);
-        let t161 = t19 * t145 - t146 - t69;
-        let t162 = t156 - t157;
-        let t163 = t95 * (t156 + t157);
-        let t164 = t95 * t37 * t162 - t99 * t18.1 * t18.0 * t159;
-        let t165 = t18.1 * t160 - t18.0 * t161;
-        let t166 = t18.0 * t160 + t18.1 * t161;
-        let t167 = t18.1 * t153 - t18.0 * t154;
-        let t168 = t18.0 * t153 + t18.1 * t154;
-        let t169 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t170 = t169 * t167;
-        let t171 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t172 = t52 + nalgebra::convert::<f64, T>(0.6552975_f64) + t167;
-        let t173 = t53 - t155;
+        let t155 = t61 + nalgebra::convert::<f64, T>(1.672704_f64) + t134;
+        let t156 = t62 - t146;
+        let t157 = t63 + nalgebra::convert::<f64, T>(0.642318336_f64) + t142 + t143
+            + t149;
+        let t158 = t64 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t137
+            - t151;
+        let t159 = t65 + nalgebra::convert::<f64, T>(0.671966361_f64) + t142 - t143
+            + t149 - t151;
+        let t160 = t66 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t144
+            - t153 + t15 * t134;
+        let t161 = t67 - ((t19.1 * t19.0 * t141 - t39 * t138) + t16 * t146);
+        let t162 = t18 * t146 - t147 - t68;
+        let t163 = t157 - t158;
+        let t164 = t96 * (t157 + t158);
+        let t165 = t96 * t36 * t163 - t100 * t17.1 * t17.0 * t160;
+        let t166 = t17.1 * t161 - t17.0 * t162;
+        let t167 = t17.0 * t161 + t17.1 * t162;
+        let t168 = t17.1 * t154 - t17.0 * t155;
+        let t169 = t17.0 * t154 + t17.1 * t155;
+        let t170 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t171 = t170 * t168;
+        let t172 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t173 = t51 + nalgebra::convert::<f64, T>(0.6552975_f64) + t168;
+        let t174 = t52 - t156;
+        let t175 = t169 - t53;
+        let t176 = t54 + t164 + t165;
+        let t177 = t55 + t172 + t159 + t171;
+        let t178 = t56 + t172 + t164 - t165 + t171;
+        let t179 = t15 * t156 - t166 - t57;
+        let t180 = t17.1 * t17.0 * t163 + t36 * t160 - t16 * t169 - t58;
+        let t181 = t59 + t167;
+        let t182 = t176 - t177;
+        let t183 = t96 * (t176 + t177);
+        let t184 = t96 * t33 * t182 - t100 * t14.1 * t14.0 * t179;
+        let t185 = t14.1 * t180 + t14.0 * t181;
         (
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
-            t150,
-            t151,
-            t152,
-            t153,
-            t154,
             t155,
             t156,
             t157,
@@ -5452,21 +5513,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t171,
             t172,
             t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
         )
     };
     let (
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
-        t180,
-        t181,
-        t182,
-        t183,
-        t184,
-        t185,
         t186,
         t187,
         t188,
@@ -5484,51 +5545,55 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t200,
         t201,
         t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
     ) = {
-        let t174 = t168 - t54;
-        let t175 = t55 + t163 + t164;
-        let t176 = t56 + t171 + t158 + t170;
-        let t177 = t57 + t171 + t163 - t164 + t170;
-        let t178 = t16 * t155 - t165 - t58;
-        let t179 = t18.1 * t18.0 * t162 + t37 * t159 - t17 * t168 - t59;
-        let t180 = t60 + t166;
-        let t181 = t175 - t176;
-        let t182 = t95 * (t175 + t176);
-        let t183 = t95 * t34 * t181 - t99 * t15.1 * t15.0 * t178;
-        let t184 = t15.1 * t179 + t15.0 * t180;
-        let t185 = t15.1 * t172 - t15.0 * t173;
-        let t186 = t15.0 * t172 + t15.1 * t173;
-        let t187 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t188 = t187 * t174;
-        let t189 = nalgebra::convert::<f64, T>(1.115491376_f64);
-        let t190 = t185 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t191 = t48 + nalgebra::convert::<f64, T>(3.530036_f64) + t174;
-        let t192 = t49 + t186;
-        let t193 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t189 + t182
-            + t183 + t188;
-        let t194 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t177;
-        let t195 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t189 + t182 - t183
-            + t188;
-        let t196 = t14 * t185 - t184 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t197 = t50 + t15.1 * t15.0 * t181 + t34 * t178;
-        let t198 = t51 + t14 * t186 - ((t15.0 * t179 - t15.1 * t180));
-        let t199 = t47 + t12.1 * t190 + t12.0 * t191;
-        let t200 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t192;
-        let t201 = t11.1 * t199;
-        let t202 = t11.0 * t200;
+        let t186 = t14.1 * t173 - t14.0 * t174;
+        let t187 = t14.0 * t173 + t14.1 * t174;
+        let t188 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t189 = t188 * t175;
+        let t190 = nalgebra::convert::<f64, T>(1.115491376_f64);
+        let t191 = t186 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t192 = t47 + nalgebra::convert::<f64, T>(3.530036_f64) + t175;
+        let t193 = t48 + t187;
+        let t194 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t190 + t183
+            + t184 + t189;
+        let t195 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t178;
+        let t196 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t190 + t183 - t184
+            + t189;
+        let t197 = t13 * t186 - t185 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t198 = t46 + t11.1 * t191 + t11.0 * t192;
+        let t199 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t193;
+        let t200 = t10.1 * t198;
+        let t201 = t10.0 * t199;
+        let t202 = t200 - t201;
+        let t203 = t11.1 * t192 - t11.0 * t191;
+        let t204 = t14.1 * t174 + t14.0 * t173;
+        let t205 = t10.1 * t186 - t10.0 * t11.1 * t204;
+        let t206 = t17.1 * t155 + t17.0 * t154;
+        let t207 = t159 + t16 * t168;
+        let t208 = t11.0 * t168 - t11.1 * t14.1 * t206;
+        let t209 = t10.0 * t208 - t10.1 * t14.0 * t206;
+        let t210 = t19.1 * t133 + t19.0 * t132;
+        let t211 = t144 - t153;
+        let t212 = t137 - t16 * t145;
+        let t213 = t17.1 * t211 - t17.0 * t212;
+        let t214 = t16 * t17.0 * t210 - ((t152 * t210 - t147));
+        let t215 = t14.1 * t17.1 * t210 + t14.0 * t145;
+        let t216 = t14.1 * t145 - t14.0 * t17.1 * t210;
         (
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
-            t180,
-            t181,
-            t182,
-            t183,
-            t184,
-            t185,
             t186,
             t187,
             t188,
@@ -5546,23 +5611,23 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t200,
             t201,
             t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
         )
     };
     let (
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
-        t209,
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
-        t216,
         t217,
         t218,
         t219,
@@ -5578,70 +5643,6 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t229,
         t230,
         t231,
-    ) = {
-        let t203 = t12.1 * t191 - t12.0 * t190;
-        let t204 = t15.1 * t173 + t15.0 * t172;
-        let t205 = t18.1 * t154 + t18.0 * t153;
-        let t206 = t158 + t17 * t167;
-        let t207 = t12.0 * t167 - t12.1 * t15.1 * t205;
-        let t208 = t20.1 * t132 + t20.0 * t131;
-        let t209 = t143 - t152;
-        let t210 = t136 - t17 * t144;
-        let t211 = t18.1 * t209 - t18.0 * t210;
-        let t212 = t17 * t18.0 * t208 - ((t151 * t208 - t146));
-        let t213 = t15.1 * t18.1 * t208 + t15.0 * t144;
-        let t214 = t15.1 * t144 - t15.0 * t18.1 * t208;
-        let t215 = t12.1 * t213 + t12.0 * t18.0 * t208;
-        let t216 = t129 * t21.1 - t21.0 * t115;
-        let t217 = t20.1 * t127 + t20.0 * t120 - t151 * t20.0 * t216;
-        let t218 = t128 - t17 * t20.0 * t216;
-        let t219 = t18.1 * t217 - t18.0 * t218;
-        let t220 = t18.1 * t20.1 * t216 - t18.0 * t130;
-        let t221 = t18.0 * t20.1 * t216 + t18.1 * t130;
-        let t222 = ((t20.0 * t127 - t20.1 * t120) + t17 * t130 + t151 * t20.1 * t216)
-            - t17 * t221;
-        let t223 = t15.1 * t220 - t15.0 * t20.0 * t216;
-        let t224 = t15.0 * t220 + t15.1 * t20.0 * t216;
-        let t225 = t12.1 * t223 + t12.0 * t221;
-        let t226 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t227 = t109 * t22.1 - t226 * t22.0;
-        let t228 = nalgebra::convert::<f64, T>(0.0071946239_f64) + t26 * t110;
-        let t229 = t21.1 * t107 + t21.0 * t228;
-        let t230 = t20.1 * t21.1 * t227 + t20.0 * t110;
-        let t231 = t20.0 * t21.1 * t227 - t20.1 * t110;
-        (
-            t203,
-            t204,
-            t205,
-            t206,
-            t207,
-            t208,
-            t209,
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
-            t216,
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
-            t231,
-        )
-    };
-    let (
         t232,
         t233,
         t234,
@@ -5658,51 +5659,56 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t245,
         t246,
         t247,
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
     ) = {
-        let t232 = t20.1 * t229 - t20.0 * t108 - t151 * t231;
-        let t233 = t21.0 * t107 - t21.1 * t228 - t17 * t231;
-        let t234 = t18.1 * t232 - t18.0 * t233;
-        let t235 = t18.1 * t230 - t18.0 * t21.0 * t227;
-        let t236 = t18.0 * t230 + t18.1 * t21.0 * t227;
-        let t237 = ((t20.0 * t229 + t20.1 * t108) + t17 * t21.0 * t227 + t151 * t230)
-            - t17 * t236;
-        let t238 = t15.1 * t235 - t15.0 * t231;
-        let t239 = t15.0 * t235 + t15.1 * t231;
-        let t240 = t12.1 * t238 + t12.0 * t236;
-        let t241 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t242 = t97 * t25.1 - t241 * t25.0;
-        let t243 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t244 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t245 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t246 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t247 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t248 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t249 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t250 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t251 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t252 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t253 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t254 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t255 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t256 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t257 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t258 = nu[1] + nu[3];
-        let t259 = nu[1] + nu[10];
-        let t260 = t10 * nu[1] * t11.1;
+        let t217 = t11.1 * t215 + t11.0 * t17.0 * t210;
+        let t218 = t10.1 * t216 - t10.0 * t217;
+        let t219 = t130 * t20.1 - t20.0 * t116;
+        let t220 = t19.1 * t128 + t19.0 * t121 - t152 * t19.0 * t219;
+        let t221 = t129 - t16 * t19.0 * t219;
+        let t222 = t17.1 * t220 - t17.0 * t221;
+        let t223 = t17.1 * t19.1 * t219 - t17.0 * t131;
+        let t224 = t17.0 * t19.1 * t219 + t17.1 * t131;
+        let t225 = ((t19.0 * t128 - t19.1 * t121) + t16 * t131 + t152 * t19.1 * t219)
+            - t16 * t224;
+        let t226 = t14.1 * t223 - t14.0 * t19.0 * t219;
+        let t227 = t14.0 * t223 + t14.1 * t19.0 * t219;
+        let t228 = t11.1 * t226 + t11.0 * t224;
+        let t229 = t10.0 * t228 + t10.1 * t227;
+        let t230 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t231 = t110 * t21.1 - t230 * t21.0;
+        let t232 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t233 = t232 + t25 * t111;
+        let t234 = t20.1 * t108 + t20.0 * t233;
+        let t235 = t19.1 * t20.1 * t231 + t19.0 * t111;
+        let t236 = t19.0 * t20.1 * t231 - t19.1 * t111;
+        let t237 = t19.1 * t234 - t19.0 * t109 - t152 * t236;
+        let t238 = t20.0 * t108 - t20.1 * t233 - t16 * t236;
+        let t239 = t17.1 * t237 - t17.0 * t238;
+        let t240 = t17.1 * t235 - t17.0 * t20.0 * t231;
+        let t241 = t17.0 * t235 + t17.1 * t20.0 * t231;
+        let t242 = ((t19.0 * t234 + t19.1 * t109) + t16 * t20.0 * t231 + t152 * t235)
+            - t16 * t241;
+        let t243 = t14.1 * t240 - t14.0 * t236;
+        let t244 = t14.0 * t240 + t14.1 * t236;
+        let t245 = t11.1 * t243 + t11.0 * t241;
+        let t246 = t10.0 * t245 + t10.1 * t244;
+        let t247 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
         (
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
             t232,
             t233,
             t234,
@@ -5719,22 +5725,22 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t245,
             t246,
             t247,
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
         )
     };
     let (
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
         t261,
         t262,
         t263,
@@ -5753,48 +5759,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t276,
         t277,
         t278,
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
     ) = {
-        let t261 = nu[2] * t12.0;
-        let t262 = nu[4] * t15.0 - t12.0 * t15.1 * t258;
-        let t263 = nu[4] * t15.1 + t12.0 * t15.0 * t258;
-        let t264 = nu[5] + t12.1 * t258;
-        let t265 = t18.1 * t264;
-        let t266 = t18.1 * t262 + t18.0 * t264;
-        let t267 = t18.0 * t262;
-        let t268 = t265 - t267;
-        let t269 = nu[6] - t263;
-        let t270 = t20.1 * t266 - t20.0 * t269;
-        let t271 = t20.1 * t269 + t20.0 * t266;
-        let t272 = nu[7] + t265 - t267;
-        let t273 = t21.1 * t270 + t21.0 * t272;
-        let t274 = t21.1 * t272 - t21.0 * t270;
-        let t275 = nu[8] + t271;
-        let t276 = t22.1 * t273 + t22.0 * t275;
-        let t277 = t22.1 * t275 - t22.0 * t273;
-        let t278 = nu[9] - t274;
-        let t279 = t23 * nu[1] * t24.1;
-        let t280 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t258;
-        let t281 = (t49 * t12.1 * t258 - t48 * nu[4]);
-        let t282 = t55 * t262;
-        let t283 = t58 * t263;
-        let t284 = t59 * t264;
-        let t285 = (t53 * t264 + t247 * t263);
-        let t286 = t64 * t266;
-        let t287 = t67 * t268;
-        let t288 = t68 * t269;
-        let t289 = (t62 * t269 - t249 * t268);
+        let t248 = t98 * t24.1 - t247 * t24.0;
+        let t249 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t250 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t251 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t252 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t253 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t254 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t255 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t256 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t257 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t258 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t259 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t260 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t261 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t262 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t263 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t264 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t265 = nu[1] + nu[3];
+        let t266 = nu[1] + nu[10];
+        let t267 = nalgebra::convert::<f64, T>(0.0001_f64) * nu[11];
+        let t268 = nalgebra::convert::<f64, T>(5e-5_f64) * nu[11];
+        let t269 = t9 * nu[1] * t10.1;
+        let t270 = nu[2] * t11.0;
+        let t271 = nu[4] * t14.0 - t11.0 * t14.1 * t265;
+        let t272 = nu[4] * t14.1 + t11.0 * t14.0 * t265;
+        let t273 = nu[5] + t11.1 * t265;
+        let t274 = t17.1 * t273;
+        let t275 = t17.1 * t271 + t17.0 * t273;
+        let t276 = t17.0 * t271;
+        let t277 = t274 - t276;
+        let t278 = nu[6] - t272;
         (
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
             t261,
             t262,
             t263,
@@ -5813,20 +5823,20 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t276,
             t277,
             t278,
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
         )
     };
     let (
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
         t290,
         t291,
         t292,
@@ -5847,57 +5857,50 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t307,
         t308,
         t309,
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
     ) = {
-        let t290 = t73 * t270;
-        let t291 = t76 * t271;
-        let t292 = t77 * t272;
-        let t293 = (t71 * t272 - t250 * t271);
-        let t294 = (t70 * t271 - t252 * t270);
-        let t295 = t81 * t273;
-        let t296 = t84 * t274;
-        let t297 = t85 * t275;
-        let t298 = (t254 * t274
-            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t275);
-        let t299 = t112 * t277;
-        let t300 = t226 * t278;
-        let t301 = (t88 * t278 + t299);
-        let t302 = nu[1]
-            * (nalgebra::convert::<f64, T>(0.0334_f64) + t100
-                - nalgebra::convert::<f64, T>(0.01625_f64)
-                + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t201 - t202
-                - nalgebra::convert::<f64, T>(1.772394_f64)
-                - nalgebra::convert::<f64, T>(1.486_f64));
-        let t303 = t241 * nu[11] * t25.0;
-        let t304 = t97 * nu[11] * t25.1;
-        let t305 = t304 - t303;
-        let t306 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * nu[11]
-            * t25.1 * t25.0
-            + nalgebra::convert::<f64, T>(0.00229_f64) * nu[11] * t25.0 * t25.0
-            - t96 * nu[11] * t25.1 * t25.1);
-        let t307 = nalgebra::convert::<f64, T>(0.16_f64) * t305;
-        let t308 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t22.1
-            * t22.0;
-        let t309 = t103 * nu[9] * t45;
-        let t310 = t104 * nu[9] * t44;
-        let t311 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t45;
-        let t312 = t101 * nu[9] * t44;
-        let t313 = nalgebra::convert::<f64, T>(0.005467259_f64) * nu[9] * t22.1 * t22.0;
-        let t314 = t91 * nu[9] * t22.1;
-        let t315 = t106 * nu[9] * t22.0;
-        let t316 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64) * nu[9] * t22.0
-            + t106 * nu[9] * t22.1;
-        let t317 = t315 - t314;
-        let t318 = t226 * nu[9] * t22.0;
+        let t279 = t19.1 * t275 - t19.0 * t278;
+        let t280 = t19.1 * t278 + t19.0 * t275;
+        let t281 = nu[7] + t274 - t276;
+        let t282 = t20.1 * t279 + t20.0 * t281;
+        let t283 = t20.1 * t281 - t20.0 * t279;
+        let t284 = nu[8] + t280;
+        let t285 = t21.1 * t282 + t21.0 * t284;
+        let t286 = t21.1 * t284 - t21.0 * t282;
+        let t287 = nu[9] - t283;
+        let t288 = t22 * nu[1] * t23.1;
+        let t289 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t265;
+        let t290 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t11.0 * t265;
+        let t291 = t249 * t11.1 * t265;
+        let t292 = t49 * nu[4];
+        let t293 = (t48 * t11.1 * t265 - t47 * nu[4]);
+        let t294 = t54 * t271;
+        let t295 = t57 * t272;
+        let t296 = t58 * t273;
+        let t297 = (t52 * t273 + t253 * t272);
+        let t298 = t63 * t275;
+        let t299 = t66 * t277;
+        let t300 = t67 * t278;
+        let t301 = (t61 * t278 - t255 * t277);
+        let t302 = t72 * t279;
+        let t303 = t75 * t280;
+        let t304 = t76 * t281;
+        let t305 = (t70 * t281 - t256 * t280);
+        let t306 = (t69 * t280 - t258 * t279);
+        let t307 = t80 * t282;
+        let t308 = t83 * t283;
+        let t309 = t84 * t284;
         (
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
             t290,
             t291,
             t292,
@@ -5918,18 +5921,18 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t307,
             t308,
             t309,
-            t310,
-            t311,
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
         )
     };
     let (
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
         t319,
         t320,
         t321,
@@ -5952,45 +5955,58 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t338,
         t339,
         t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
     ) = {
-        let t319 = t87 * nu[9] * t22.1;
-        let t320 = t109 * nu[9] * t22.0;
-        let t321 = t109 * nu[9] * t22.1;
-        let t322 = t321 - t318;
-        let t323 = t319 + t320;
-        let t324 = (t310 - t308 - t309);
-        let t325 = t113 * t322;
-        let t326 = t325 - t324;
-        let t327 = t26 * t323;
-        let t328 = t312 - t311 + t313 - t327;
-        let t329 = t310 - t308 - t309 - nalgebra::convert::<f64, T>(0.176_f64) * t322;
-        let t330 = t95 * (t310 - t308 - t309 + t325);
-        let t331 = t99 * nu[8] * t21.1 * t21.0 * t124;
-        let t332 = t95 * t43 * t329;
-        let t333 = t29 * nu[8] * t42 * t121;
-        let t334 = t99 * nu[8] * t41 * t121;
-        let t335 = t29 * t21.1 * t21.0 * t316;
-        let t336 = nu[8] * t42 * t124;
-        let t337 = nu[8] * t41 * t124;
-        let t338 = t21.1 * t21.0 * t329;
-        let t339 = t255 * nu[8] * t21.1 * t21.0 * t121;
-        let t340 = t43 * t316;
-        let t341 = nu[8] * t21.1 * t122;
-        let t342 = t21.0 * t328;
-        let t343 = nu[8] * t21.0 * t123;
-        let t344 = t21.1 * t317;
-        let t345 = t21.1 * t328 - nu[8] * t21.0 * t122 - nu[8] * t21.1 * t123
-            + t21.0 * t317;
-        let t346 = t341 + t342 - t343 - t344;
-        let t347 = nu[8] * t21.0 * t115;
+        let t310 = (t260 * t283
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t284);
+        let t311 = t92 * t287;
+        let t312 = t113 * t286;
+        let t313 = t230 * t287;
+        let t314 = (t87 * t287 + t312);
+        let t315 = t247 * nu[11];
+        let t316 = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1];
+        let t317 = nu[1]
+            * (nalgebra::convert::<f64, T>(0.0334_f64) + t101
+                - nalgebra::convert::<f64, T>(0.01625_f64)
+                + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t202
+                - nalgebra::convert::<f64, T>(1.772394_f64)
+                - nalgebra::convert::<f64, T>(1.486_f64));
+        let t318 = t247 * nu[11] * t24.0;
+        let t319 = t98 * nu[11] * t24.1;
+        let t320 = t319 - t318;
+        let t321 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * nu[11]
+            * t24.1 * t24.0
+            + nalgebra::convert::<f64, T>(0.00229_f64) * nu[11] * t24.0 * t24.0
+            - t97 * nu[11] * t24.1 * t24.1);
+        let t322 = nalgebra::convert::<f64, T>(0.16_f64) * t320;
+        let t323 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t21.1
+            * t21.0;
+        let t324 = t104 * nu[9] * t44;
+        let t325 = t105 * nu[9] * t43;
+        let t326 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t44;
+        let t327 = t102 * nu[9] * t43;
+        let t328 = nalgebra::convert::<f64, T>(0.005467259_f64) * nu[9] * t21.1 * t21.0;
+        let t329 = t262 * nu[9] * t21.0 + t107 * nu[9] * t21.1;
+        let t330 = t107 * nu[9] * t21.0 - t92 * nu[9] * t21.1;
+        let t331 = t230 * nu[9] * t21.0;
+        let t332 = t86 * nu[9] * t21.1;
+        let t333 = t110 * nu[9] * t21.0;
+        let t334 = t110 * nu[9] * t21.1;
+        let t335 = t334 - t331;
+        let t336 = t332 + t333;
+        let t337 = (t325 - t323 - t324);
+        let t338 = t330;
+        let t339 = t114 * t335;
+        let t340 = t339 - t337;
         (
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
             t319,
             t320,
             t321,
@@ -6013,16 +6029,16 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t338,
             t339,
             t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
         )
     };
     let (
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
         t348,
         t349,
         t350,
@@ -6047,45 +6063,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t369,
         t370,
         t371,
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
     ) = {
-        let t348 = t21.1 * t322;
-        let t349 = t129 * nu[8] * t21.1;
-        let t350 = t348 - t347 + t349;
-        let t351 = nu[8] * t21.1 * t115 + t21.0 * t322 + t129 * nu[8] * t21.0;
-        let t352 = (t332 - t331 + t333 - t334 + t335);
-        let t353 = t337 - t336 + t338 - t339 - t340;
-        let t354 = t330 - t331 + t332 + t333 - t334 + t335 - t326;
-        let t355 = t95 * (t325 - t324 + t330 - t331 + t332 + t333 - t334 + t335);
-        let t356 = t99 * nu[7] * t20.1 * t20.0 * t140;
-        let t357 = t95 * t40 * t354;
-        let t358 = t29 * nu[7] * t39 * t137;
-        let t359 = t99 * nu[7] * t38 * t137;
-        let t360 = t29 * t20.1 * t20.0 * t345;
-        let t361 = nu[7] * t20.0 * t138;
-        let t362 = t20.1 * t353;
-        let t363 = nu[7] * t20.1 * t139;
-        let t364 = t20.0 * t346;
-        let t365 = nu[7] * t20.0 * t131;
-        let t366 = t20.1 * t350;
-        let t367 = nu[7] * t20.1 * t132;
-        let t368 = t20.0 * t323;
-        let t369 = t366 - t365 - t367 + t368;
-        let t370 = nu[7] * t20.1 * t131 + t20.0 * t350 - nu[7] * t20.0 * t132
-            - t20.1 * t323;
-        let t371 = (t357 - t356 - t358 + t359 + t360);
-        let t372 = (nu[7] * t38 * t140 - nu[7] * t39 * t140 + t20.1 * t20.0 * t354
-            + t255 * nu[7] * t20.1 * t20.0 * t137 - t40 * t345);
-        let t373 = (nu[7] * t20.1 * t138 + t20.0 * t353 - nu[7] * t20.0 * t139
-            - t20.1 * t346);
-        let t374 = t147 * t351;
-        let t375 = t149 * t369;
-        let t376 = t355 - t371 + t374 - t375;
+        let t341 = t25 * t336;
+        let t342 = t327 - t326 + t328 - t341;
+        let t343 = t325 - t323 - t324 - nalgebra::convert::<f64, T>(0.176_f64) * t335;
+        let t344 = t96 * (t325 - t323 - t324 + t339);
+        let t345 = t100 * nu[8] * t20.1 * t20.0 * t125;
+        let t346 = t96 * t42 * t343;
+        let t347 = t28 * nu[8] * t41 * t122;
+        let t348 = t100 * nu[8] * t40 * t122;
+        let t349 = t28 * t20.1 * t20.0 * t329;
+        let t350 = nu[8] * t41 * t125;
+        let t351 = nu[8] * t40 * t125;
+        let t352 = t20.1 * t20.0 * t343;
+        let t353 = t261 * nu[8] * t20.1 * t20.0 * t122;
+        let t354 = t42 * t329;
+        let t355 = t20.1 * t342 - nu[8] * t20.0 * t123 - nu[8] * t20.1 * t124
+            + t20.0 * t330;
+        let t356 = nu[8] * t20.1 * t123 + t20.0 * t342 - nu[8] * t20.0 * t124
+            - t20.1 * t330;
+        let t357 = nu[8] * t20.0 * t116;
+        let t358 = t20.1 * t335;
+        let t359 = t130 * nu[8] * t20.1;
+        let t360 = t358 - t357 + t359;
+        let t361 = nu[8] * t20.1 * t116 + t20.0 * t335 + t130 * nu[8] * t20.0;
+        let t362 = (t346 - t345 + t347 - t348 + t349);
+        let t363 = t351 - t350 + t352 - t353 - t354;
+        let t364 = t356;
+        let t365 = t344 - t345 + t346 + t347 - t348 + t349 - t340;
+        let t366 = t96 * (t339 - t337 + t344 - t345 + t346 + t347 - t348 + t349);
+        let t367 = t100 * nu[7] * t19.1 * t19.0 * t141;
+        let t368 = t96 * t39 * t365;
+        let t369 = t28 * nu[7] * t38 * t138;
+        let t370 = t100 * nu[7] * t37 * t138;
+        let t371 = t28 * t19.1 * t19.0 * t355;
         (
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
             t348,
             t349,
             t350,
@@ -6110,14 +6129,14 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t369,
             t370,
             t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
         )
     };
     let (
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
         t377,
         t378,
         t379,
@@ -6144,43 +6163,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t400,
         t401,
         t402,
-        t403,
-        t404,
-        t405,
     ) = {
-        let t377 = t151 * t369;
-        let t378 = t362 - t361 - t363 + t364 - t377 + t16 * t351;
-        let t379 = t17 * t370;
-        let t380 = t372 + t379;
-        let t381 = t19 * t370;
-        let t382 = t381 - t373;
-        let t383 = t355 - t356 + t357 - t358 + t359 + t360 + t374
-            - ((t330 - t352 - t375));
-        let t384 = t95
-            * (t330 - t352 + t355 - t356 + t357 - t358 + t359 + t360 + t374 - t375);
-        let t385 = t99 * nu[6] * t18.1 * t18.0 * t162;
-        let t386 = t95 * t37 * t383;
-        let t387 = t29 * nu[6] * t36 * t159;
-        let t388 = t99 * nu[6] * t35 * t159;
-        let t389 = t99 * t18.1 * t18.0 * t378;
-        let t390 = nu[6] * t36 * t162;
-        let t391 = nu[6] * t35 * t162;
-        let t392 = t18.1 * t18.0 * t383;
-        let t393 = t255 * nu[6] * t18.1 * t18.0 * t159;
-        let t394 = t37 * t378;
-        let t395 = nu[6] * t18.1 * t160;
-        let t396 = t18.0 * t380;
-        let t397 = nu[6] * t18.0 * t161;
-        let t398 = t18.1 * t382;
-        let t399 = nu[6] * t18.0 * t160 + t18.1 * t380 + nu[6] * t18.1 * t161
-            + t18.0 * t382;
-        let t400 = t395 - t396 - t397 + t398;
-        let t401 = nu[6] * t18.0 * t153;
-        let t402 = t18.1 * t369;
-        let t403 = nu[6] * t18.1 * t153;
-        let t404 = t18.0 * t369;
-        let t405 = nu[6] * t18.0 * t154;
+        let t372 = nu[7] * t19.0 * t132;
+        let t373 = t19.1 * t360;
+        let t374 = nu[7] * t19.1 * t133;
+        let t375 = t19.0 * t336;
+        let t376 = t373 - t372 - t374 + t375;
+        let t377 = nu[7] * t19.1 * t132 + t19.0 * t360 - nu[7] * t19.0 * t133
+            - t19.1 * t336;
+        let t378 = (t368 - t367 - t369 + t370 + t371);
+        let t379 = (nu[7] * t37 * t141 - nu[7] * t38 * t141 + t19.1 * t19.0 * t365
+            + t261 * nu[7] * t19.1 * t19.0 * t138 - t39 * t355);
+        let t380 = (nu[7] * t19.1 * t139 + t19.0 * t363 - nu[7] * t19.0 * t140
+            - t19.1 * t356);
+        let t381 = t377;
+        let t382 = t148 * t361;
+        let t383 = t150 * t376;
+        let t384 = t366 - t378 + t382 - t383;
+        let t385 = t19.1 * t363 - nu[7] * t19.0 * t139 - nu[7] * t19.1 * t140
+            + t19.0 * t356 - t152 * t376 + t15 * t361;
+        let t386 = t16 * t377;
+        let t387 = t379 + t386;
+        let t388 = t18 * t377;
+        let t389 = t388 - t380;
+        let t390 = t366 - t367 + t368 - t369 + t370 + t371 + t382
+            - ((t344 - t362 - t383));
+        let t391 = t96
+            * (t344 - t362 + t366 - t367 + t368 - t369 + t370 + t371 + t382 - t383);
+        let t392 = t100 * nu[6] * t17.1 * t17.0 * t163;
+        let t393 = t96 * t36 * t390;
+        let t394 = t28 * nu[6] * t35 * t160;
+        let t395 = t100 * nu[6] * t34 * t160;
+        let t396 = t100 * t17.1 * t17.0 * t385;
+        let t397 = nu[6] * t35 * t163;
+        let t398 = nu[6] * t34 * t163;
+        let t399 = t17.1 * t17.0 * t390;
+        let t400 = t261 * nu[6] * t17.1 * t17.0 * t160;
+        let t401 = t36 * t385;
+        let t402 = nu[6] * t17.1 * t161 - t17.0 * t387 - nu[6] * t17.0 * t162
+            + t17.1 * t389;
         (
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
             t377,
             t378,
             t379,
@@ -6207,12 +6234,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t400,
             t401,
             t402,
-            t403,
-            t404,
-            t405,
         )
     };
     let (
+        t403,
+        t404,
+        t405,
         t406,
         t407,
         t408,
@@ -6241,41 +6268,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t431,
         t432,
         t433,
-        t434,
     ) = {
-        let t406 = t18.1 * t351;
-        let t407 = nu[6] * t18.1 * t154;
-        let t408 = t18.0 * t351;
-        let t409 = t402 - t401 - t407 - t408;
-        let t410 = t403 + t404 - t405 + t406;
-        let t411 = (t386 - t385 + t387 - t388 - t389);
-        let t412 = t169 * t409;
-        let t413 = t384 - t411 + t412;
-        let t414 = t399 - t379;
-        let t415 = t17 * t410;
-        let t416 = t391 - t390 + t392 - t393 + t394 - t415;
-        let t417 = t384 - t385 + t386 + t387 - t388 - t389
-            - ((t355 - t371 + t374 - t375 + t412));
-        let t418 = t95
-            * (t355 - t371 + t374 - t375 + t384 - t385 + t386 + t387 - t388 - t389
-                + t412);
-        let t419 = t99 * nu[5] * t15.1 * t15.0 * t181;
-        let t420 = t95 * t34 * t417;
-        let t421 = t29 * nu[5] * t33 * t178;
-        let t422 = t99 * nu[5] * t32 * t178;
-        let t423 = t99 * t15.1 * t15.0 * t414;
-        let t424 = nu[5] * t33 * t181;
-        let t425 = nu[5] * t32 * t181;
-        let t426 = t15.1 * t15.0 * t417;
-        let t427 = t255 * nu[5] * t15.1 * t15.0 * t178;
-        let t428 = t34 * t414;
-        let t429 = nu[5] * t15.0 * t179;
-        let t430 = t15.1 * t416;
-        let t431 = nu[5] * t15.1 * t179;
-        let t432 = t15.0 * t416;
-        let t433 = nu[5] * t15.0 * t180;
-        let t434 = t15.1 * t400;
+        let t403 = nu[6] * t17.0 * t154;
+        let t404 = t17.1 * t376;
+        let t405 = nu[6] * t17.1 * t154;
+        let t406 = t17.0 * t376;
+        let t407 = nu[6] * t17.0 * t155;
+        let t408 = t17.1 * t361;
+        let t409 = nu[6] * t17.1 * t155;
+        let t410 = t17.0 * t361;
+        let t411 = t404 - t403 - t409 - t410;
+        let t412 = t405 + t406 - t407 + t408;
+        let t413 = (t393 - t392 + t394 - t395 - t396);
+        let t414 = t402;
+        let t415 = t170 * t411;
+        let t416 = t391 - t413 + t415;
+        let t417 = (nu[6] * t17.0 * t161 + t17.1 * t387 + nu[6] * t17.1 * t162
+            + t17.0 * t389) - t386;
+        let t418 = t16 * t412;
+        let t419 = t398 - t397 + t399 - t400 + t401 - t418;
+        let t420 = t391 - t392 + t393 + t394 - t395 - t396
+            - ((t366 - t378 + t382 - t383 + t415));
+        let t421 = t96
+            * (t366 - t378 + t382 - t383 + t391 - t392 + t393 + t394 - t395 - t396
+                + t415);
+        let t422 = t100 * nu[5] * t14.1 * t14.0 * t182;
+        let t423 = t96 * t33 * t420;
+        let t424 = t28 * nu[5] * t32 * t179;
+        let t425 = t100 * nu[5] * t31 * t179;
+        let t426 = t100 * t14.1 * t14.0 * t417;
+        let t427 = nu[5] * t32 * t182;
+        let t428 = nu[5] * t31 * t182;
+        let t429 = t14.1 * t14.0 * t420;
+        let t430 = t261 * nu[5] * t14.1 * t14.0 * t179;
+        let t431 = t33 * t417;
+        let t432 = nu[5] * t14.0 * t173;
+        let t433 = t14.1 * t411;
         (
+            t403,
+            t404,
+            t405,
             t406,
             t407,
             t408,
@@ -6304,10 +6336,10 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t431,
             t432,
             t433,
-            t434,
         )
     };
     let (
+        t434,
         t435,
         t436,
         t437,
@@ -6337,46 +6369,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t461,
         t462,
         t463,
+        t464,
     ) = {
-        let t435 = nu[5] * t15.1 * t180;
-        let t436 = t15.0 * t400;
-        let t437 = nu[5] * t15.0 * t172;
-        let t438 = t15.1 * t409;
-        let t439 = nu[5] * t15.1 * t173;
-        let t440 = t15.0 * t370;
-        let t441 = t438 - t437 - t439 - t440;
-        let t442 = nu[5] * t15.1 * t172 + t15.0 * t409 - nu[5] * t15.0 * t173
-            + t15.1 * t370;
-        let t443 = (t431 + t432 + t433 - t434);
-        let t444 = t187 * t410;
-        let t445 = t14 * t442;
-        let t446 = t95
-            * (t384 - t411 + t412 + t418 - t419 + t420 + t421 - t422 - t423 + t444);
-        let t447 = nu[4] * t12.0 * t190;
-        let t448 = t12.1 * t441;
-        let t449 = nu[4] * t12.1 * t191;
-        let t450 = t12.0 * t410;
-        let t451 = t448 - t447 + t449 + t450;
-        let t452 = (t95 * (t30 - t31)
-            * (t418 - t419 + t420 + t421 - t422 - t423 + t444 - t413)
-            - t99 * nu[4] * t12.1 * t12.0 * (t193 - t194) + t29 * nu[4] * t31 * t196
-            - t99 * nu[4] * t30 * t196
-            - t99 * t12.1 * t12.0 * (t14 * t441 - ((t430 - t429 + t435 + t436))));
-        let t453 = (nu[4] * t12.1 * t197 + t12.0 * (t425 - t424 + t426 - t427 + t428)
-            - nu[4] * t12.0 * t198 + t12.1 * (t445 - t443));
-        let t454 = nu[3] * t11.0 * t199;
-        let t455 = t11.1 * t451;
-        let t456 = nu[3] * t11.1 * t200;
-        let t457 = t11.0 * t442;
-        let t458 = t455 - t454 - t456 - t457;
-        let t459 = (nu[10] * t24.1 * t98 + t24.0 * t305 + nu[3] * t11.1 * t199
-            + t11.0 * t451 - nu[3] * t11.0 * t200 + t11.1 * t442);
-        let t460 = t95 * (t446 - t452);
-        let t461 = t12.1 * t191 * t258 - ((t12.0 * t190 * t258 - t12.1 * t191 * t258))
-            - t12.0 * t190 * t258;
-        let t462 = t173 * t263 + t172 * t262 + (t172 * t262 + t173 * t263);
-        let t463 = t256 * t12.1 * t413;
+        let t434 = nu[5] * t14.1 * t174;
+        let t435 = t14.0 * t377;
+        let t436 = t433 - t432 - t434 - t435;
+        let t437 = nu[5] * t14.1 * t173 + t14.0 * t411 - nu[5] * t14.0 * t174
+            + t14.1 * t377;
+        let t438 = (nu[5] * t14.1 * t180 + t14.0 * t419 + nu[5] * t14.0 * t181
+            - t14.1 * t402);
+        let t439 = t188 * t412;
+        let t440 = t13 * t437;
+        let t441 = t96
+            * (t391 - t413 + t415 + t421 - t422 + t423 + t424 - t425 - t426 + t439);
+        let t442 = nu[4] * t11.0 * t191;
+        let t443 = t11.1 * t436;
+        let t444 = nu[4] * t11.1 * t192;
+        let t445 = t11.0 * t412;
+        let t446 = t443 - t442 + t444 + t445;
+        let t447 = (t96 * (t29 - t30)
+            * (t421 - t422 + t423 + t424 - t425 - t426 + t439 - t416)
+            - t100 * nu[4] * t11.1 * t11.0 * (t194 - t195) + t28 * nu[4] * t30 * t197
+            - t100 * nu[4] * t29 * t197
+            - t100 * t11.1 * t11.0
+                * (t13 * t436
+                    - ((t14.1 * t419 - nu[5] * t14.0 * t180 + nu[5] * t14.1 * t181
+                        + t14.0 * t402))));
+        let t448 = nu[3] * t10.0 * t198;
+        let t449 = t10.1 * t446;
+        let t450 = nu[3] * t10.1 * t199;
+        let t451 = t10.0 * t437;
+        let t452 = (nu[10] * t23.1 * t99 + t23.0 * t320 + nu[3] * t10.1 * t198
+            + t10.0 * t446 - nu[3] * t10.0 * t199 + t10.1 * t437);
+        let t453 = t198 * t265;
+        let t454 = t199 * t265;
+        let t455 = t437;
+        let t456 = t96 * (t441 - t447);
+        let t457 = t11.1 * t194 * t265;
+        let t458 = t11.0 * t197 * t265;
+        let t459 = t11.1 * t197 * t265;
+        let t460 = t11.0 * t195 * t265;
+        let t461 = t11.0 * t193 * t265;
+        let t462 = t11.1 * t193 * t265;
+        let t463 = t11.1 * t196 * t265;
+        let t464 = nu[4] * (t50 + t13 * t187 - ((t14.0 * t180 - t14.1 * t181)));
         (
+            t434,
             t435,
             t436,
             t437,
@@ -6406,10 +6444,10 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t461,
             t462,
             t463,
+            t464,
         )
     };
     let (
-        t464,
         t465,
         t466,
         t467,
@@ -6438,53 +6476,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t490,
         t491,
         t492,
+        t493,
+        t494,
+        t495,
     ) = {
-        let t464 = t256 * t12.1 * t462;
-        let t465 = t154 * t268 + t153 * t266 + (t153 * t266 + t154 * t268);
-        let t466 = t131 * t270 - t132 * t271 - ((t132 * t271 - t131 * t270));
-        let t467 = t95 * (t330 - t352);
-        let t468 = t115 * t273 - t116 * t274 - ((t129 * t274 - t115 * t273));
-        let t469 = nalgebra::convert::<f64, T>(0.004762067499999999_f64) * t276
-            + t103 * t277
-            + nalgebra::convert::<f64, T>(0.0031477090000000003_f64) * t278;
-        let t470 = t301 - t299 + t109 * t278;
-        let t471 = t87 * t276 - t88 * t277 - ((t109 * t277 - t226 * t276));
-        let t472 = (nalgebra::convert::<f64, T>(0.0001_f64) * nu[11] * t25.1
-            + t9 * nu[11] * t25.0);
-        let t473 = t95 * (t307 - t306);
-        let t474 = t97 * t25.1 * t259 - ((t93 * t25.0 * t259 - t94 * t25.1 * t259))
-            - t241 * t25.0 * t259;
-        let t475 = t94 * nu[11] * t25.0;
-        let t476 = t7 * t474;
-        let t477 = t12.1 * t410 - nu[4] * t12.0 * t191 - nu[4] * t12.1 * t190
-            - t12.0 * t441;
-        let t478 = nu[5] * t15.0 * t173 - t15.1 * t370 - nu[5] * t15.1 * t172
-            - t15.0 * t409;
-        let t479 = (nu[4] * t12.1 * (t184 - t13 * t185)
-            + t12.0 * (t430 - t429 + t435 + t436 - t13 * t441) + nu[4] * t12.0 * t177
-            - t12.1 * t413);
-        let t480 = nu[6] * t18.0 * t154 - t18.1 * t351 - nu[6] * t18.1 * t153
-            - t18.0 * t369;
-        let t481 = t376 + t17 * t409;
-        let t482 = nu[4] * t12.0 * t15.1 * t205 + nu[5] * t12.1 * t15.0 * t205
-            + t12.1 * t15.1 * t480 + nu[4] * t12.1 * t167 + t12.0 * t409;
-        let t483 = (nu[4] * t12.1 * (t15.1 * t165 + t15.0 * t206 + t13 * t15.0 * t205)
-            + t12.0
-                * (nu[5] * t15.1 * t206 - nu[5] * t15.0 * t165 - t15.1 * t399
-                    + t15.0 * t481 + t13 * nu[5] * t15.1 * t205 - t13 * t15.0 * t480)
-            + nu[4] * t12.0 * t166 - t12.1 * t400);
-        let t484 = nu[7] * t20.0 * t132 + t20.1 * t323 - nu[7] * t20.1 * t131
-            - t20.0 * t350;
-        let t485 = t16 * t369;
-        let t486 = t151 * t484;
-        let t487 = t362 - t361 - t363 + t364 - t377;
-        let t488 = t330 - t352 - t17 * t369;
-        let t489 = nu[6] * t18.1 * t209;
-        let t490 = t18.0 * t487;
-        let t491 = nu[6] * t18.0 * t210;
-        let t492 = t18.1 * t488;
+        let t465 = nu[4] * (t49 + t14.1 * t14.0 * t182 + t33 * t179);
+        let t466 = t11.0 * t196 * t265;
+        let t467 = nu[4] * t191;
+        let t468 = nu[4] * t192;
+        let t469 = t11.1 * t192 * t265 - ((t11.0 * t191 * t265 - t11.1 * t192 * t265))
+            - t11.0 * t191 * t265;
+        let t470 = t176 * t272;
+        let t471 = t179 * t271;
+        let t472 = t179 * t272;
+        let t473 = t177 * t271;
+        let t474 = t175 * t271;
+        let t475 = t175 * t272;
+        let t476 = t178 * t272;
+        let t477 = t181 * t273;
+        let t478 = t180 * t273;
+        let t479 = t178 * t271;
+        let t480 = t173 * t273;
+        let t481 = t174 * t273;
+        let t482 = t174 * t272 + t173 * t271 + (t173 * t271 + t174 * t272);
+        let t483 = t157 * t277;
+        let t484 = t160 * t275;
+        let t485 = t160 * t277;
+        let t486 = t158 * t275;
+        let t487 = t156 * t275;
+        let t488 = t156 * t277;
+        let t489 = t159 * t277;
+        let t490 = t162 * t278;
+        let t491 = t161 * t278;
+        let t492 = t159 * t275;
+        let t493 = t154 * t278;
+        let t494 = t155 * t278;
+        let t495 = t361;
         (
-            t464,
             t465,
             t466,
             t467,
@@ -6513,12 +6541,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t490,
             t491,
             t492,
+            t493,
+            t494,
+            t495,
         )
     };
     let (
-        t493,
-        t494,
-        t495,
         t496,
         t497,
         t498,
@@ -6545,63 +6573,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t519,
         t520,
         t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
     ) = {
-        let t493 = t18.1 * t487 - nu[6] * t18.0 * t209 - nu[6] * t18.1 * t210
-            - t18.0 * t488;
-        let t494 = (t373 + t486) + t17 * nu[6] * t18.1 * t208 - t17 * t18.0 * t484;
-        let t495 = nu[5] * t15.0 * t18.1 * t208 + nu[6] * t15.1 * t18.0 * t208
-            + t15.1 * t18.1 * t484 - nu[5] * t15.1 * t144 - t15.0 * t369;
-        let t496 = nu[6] * t15.0 * t18.0 * t208 - nu[5] * t15.1 * t18.1 * t208
-            + t15.0 * t18.1 * t484 - nu[5] * t15.0 * t144 + t15.1 * t369;
-        let t497 = nu[4] * t12.0 * t213 + t12.1 * t495 - nu[4] * t12.1 * t18.0 * t208
-            - nu[6] * t12.0 * t18.1 * t208 + t12.0 * t18.0 * t484;
-        let t498 = (nu[4] * t12.1 * (t15.1 * t211 - t15.0 * t212 - t13 * t214)
-            + t12.0
-                * (t15.1 * t493 - nu[5] * t15.0 * t211 - nu[5] * t15.1 * t212
-                    - t15.0 * t494 - t13 * t496)
-            + nu[4] * t12.0 * (t16 * t144 + t18.0 * t209 + t18.1 * t210)
-            - t12.1 * (t485 + t489 + t490 - t491 + t492));
-        let t499 = t116 * nu[8] * t21.0 + nu[8] * t21.1 * t115 + t21.0 * t322;
-        let t500 = (nu[7] * t20.1 * t127 + t20.0 * t345 + nu[7] * t20.0 * t120
-            - t20.1 * t326);
-        let t501 = t16 * nu[7] * t20.1 * t216;
-        let t502 = t16 * t20.0 * t499;
-        let t503 = t17 * t350;
-        let t504 = t19 * nu[7] * t20.0 * t216;
-        let t505 = t151 * t20.1 * t499;
-        let t506 = t20.0 * t326 - nu[7] * t20.0 * t127 + t20.1 * t345
-            + nu[7] * t20.1 * t120 - t151 * nu[7] * t20.1 * t216 + t151 * t20.0 * t499;
-        let t507 = t341 + t342 - t343 - t344 - t17 * nu[7] * t20.1 * t216
-            + t17 * t20.0 * t499;
-        let t508 = nu[6] * t18.1 * t217;
-        let t509 = t18.0 * t506;
-        let t510 = nu[6] * t18.0 * t218;
-        let t511 = t18.1 * t507;
-        let t512 = t18.1 * t506 - nu[6] * t18.0 * t217 - nu[6] * t18.1 * t218
-            - t18.0 * t507;
-        let t513 = nu[6] * t18.0 * t20.1 * t216 + nu[7] * t18.1 * t20.0 * t216
-            + t18.1 * t20.1 * t499 + nu[6] * t18.1 * t130 + t18.0 * t350;
-        let t514 = nu[6] * t18.1 * t20.1 * t216 - nu[7] * t18.0 * t20.0 * t216
-            - t18.0 * t20.1 * t499 - nu[6] * t18.0 * t130 + t18.1 * t350;
-        let t515 = (t504 - t500 - t503 + t505) + t17 * t514;
-        let t516 = t15.0 * t20.0 * t499 - nu[5] * t15.0 * t220 - t15.1 * t513
-            - nu[5] * t15.1 * t20.0 * t216 - nu[7] * t15.0 * t20.1 * t216;
-        let t517 = nu[5] * t15.1 * t220 - t15.0 * t513 - nu[5] * t15.0 * t20.0 * t216
-            + nu[7] * t15.1 * t20.1 * t216 - t15.1 * t20.0 * t499;
-        let t518 = t12.1 * t516 - nu[4] * t12.0 * t223 + nu[4] * t12.1 * t221
-            + t12.0 * t514;
-        let t519 = (nu[4] * t12.1 * (t15.1 * t219 - t15.0 * t222 - t13 * t224)
-            + t12.0
-                * (t15.1 * t512 - nu[5] * t15.0 * t219 - nu[5] * t15.1 * t222
-                    + t15.0 * t515 - t13 * t517)
-            + nu[4] * t12.0 * (t16 * t20.0 * t216 + t18.0 * t217 + t18.1 * t218)
-            - t12.1 * (t501 - t502 + t508 + t509 - t510 + t511));
-        let t520 = t88 * nu[9] * t22.0 + t226 * nu[9] * t22.1;
-        let t521 = nu[8] * t21.1 * t107;
+        let t496 = t155 * t277 + t154 * t275 + (t154 * t275 + t155 * t277);
+        let t497 = t135 * t280;
+        let t498 = t138 * t279;
+        let t499 = t138 * t280;
+        let t500 = t136 * t279;
+        let t501 = t134 * t279;
+        let t502 = t134 * t280;
+        let t503 = t137 * t280;
+        let t504 = t140 * t281;
+        let t505 = t139 * t281;
+        let t506 = t137 * t279;
+        let t507 = t132 * t281;
+        let t508 = t133 * t281;
+        let t509 = t96 * (t344 - t362);
+        let t510 = t132 * t279 - t133 * t280 - ((t133 * t280 - t132 * t279));
+        let t511 = t119 * t283;
+        let t512 = t122 * t282;
+        let t513 = t122 * t283;
+        let t514 = t120 * t282;
+        let t515 = t118 * t282;
+        let t516 = t118 * t283;
+        let t517 = t121 * t283;
+        let t518 = t124 * t284;
+        let t519 = t123 * t284;
+        let t520 = t121 * t282;
+        let t521 = t116 * t284;
+        let t522 = t130 * t284;
+        let t523 = t116 * t282 - t117 * t283 - ((t130 * t283 - t116 * t282));
+        let t524 = nalgebra::convert::<f64, T>(0.00136681475_f64) * t285;
+        let t525 = t113 * t285;
+        let t526 = t107 * t287;
         (
-            t493,
-            t494,
-            t495,
             t496,
             t497,
             t498,
@@ -6628,14 +6637,14 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t519,
             t520,
             t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
         )
     };
     let (
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
         t527,
         t528,
         t529,
@@ -6660,58 +6669,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t548,
         t549,
         t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
     ) = {
-        let t522 = t21.0 * t316;
-        let t523 = nu[8] * t21.0 * t228;
-        let t524 = t26 * t21.1 * t322;
-        let t525 = t21.1 * t316 - nu[8] * t21.0 * t107 + nu[8] * t21.1 * t228
-            + t10 * t21.0 * t322;
-        let t526 = nu[7] * t20.1 * t110 - nu[7] * t20.0 * t21.1 * t227
-            - nu[8] * t20.1 * t21.0 * t227 - t20.1 * t21.1 * t520 + t20.0 * t322;
-        let t527 = nu[7] * t20.1 * t21.1 * t227 - nu[8] * t20.0 * t21.0 * t227
-            - t20.0 * t21.1 * t520 + nu[7] * t20.0 * t110 - t20.1 * t322;
-        let t528 = (nu[7] * t20.1 * t229 + t20.0 * t525 - nu[7] * t20.0 * t108
-            - t20.1 * t317);
-        let t529 = t16 * t527;
-        let t530 = t17 * nu[8] * t21.1 * t227;
-        let t531 = t17 * t21.0 * t520;
-        let t532 = t151 * t526;
-        let t533 = t20.1 * t525 - nu[7] * t20.0 * t229 - nu[7] * t20.1 * t108
-            + t20.0 * t317 - t151 * t527;
-        let t534 = t521 + t522 + t523 - t524 - t17 * t527;
-        let t535 = nu[6] * t18.1 * t232;
-        let t536 = t18.0 * t533;
-        let t537 = nu[6] * t18.0 * t233;
-        let t538 = t18.1 * t534;
-        let t539 = t18.1 * t533 - nu[6] * t18.0 * t232 - nu[6] * t18.1 * t233
-            - t18.0 * t534;
-        let t540 = t18.1 * t526 - nu[6] * t18.0 * t230 - nu[6] * t18.1 * t21.0 * t227
-            - nu[8] * t18.0 * t21.1 * t227 + t18.0 * t21.0 * t520;
-        let t541 = nu[6] * t18.1 * t230 + t18.0 * t526 - nu[6] * t18.0 * t21.0 * t227
-            + nu[8] * t18.1 * t21.1 * t227 - t18.1 * t21.0 * t520;
-        let t542 = (t531 - t528 - t530 - t532) + t17 * t541;
-        let t543 = t15.1 * t540 - nu[5] * t15.0 * t235 - nu[5] * t15.1 * t231
-            - t15.0 * t527;
-        let t544 = nu[5] * t15.1 * t235 + t15.0 * t540 - nu[5] * t15.0 * t231
-            + t15.1 * t527;
-        let t545 = t12.1 * t543 - nu[4] * t12.0 * t238 + nu[4] * t12.1 * t236
-            + t12.0 * t541;
-        let t546 = (nu[4] * t12.1 * (t15.1 * t234 - t15.0 * t237 - t13 * t239)
-            + t12.0
-                * (t15.1 * t539 - nu[5] * t15.0 * t234 - nu[5] * t15.1 * t237
-                    + t15.0 * t542 - t13 * t544)
-            + nu[4] * t12.0 * (t16 * t231 + t18.0 * t232 + t18.1 * t233)
-            - t12.1 * (t529 + t535 + t536 - t537 + t538));
-        let t547 = t475 + t241 * nu[11] * t25.1;
-        let t548 = t10 * nu[1] * t11.0 + nu[0] * t11.1;
-        let t549 = nu[0] * t11.0;
-        let t550 = t260 - t549;
+        let t527 = t110 * t287;
+        let t528 = t104 * t286;
+        let t529 = t528 + nalgebra::convert::<f64, T>(0.004762067499999999_f64) * t285
+            + nalgebra::convert::<f64, T>(0.0031477090000000003_f64) * t287;
+        let t530 = t314 - t312 + t527;
+        let t531 = t527 - ((t314 - t312));
+        let t532 = t86 * t285 - t87 * t286 - ((t110 * t286 - t230 * t285));
+        let t533 = t99 * t266;
+        let t534 = t96 * (t322 - t321);
+        let t535 = nalgebra::convert::<f64, T>(0.001145_f64) * t24.0 * t266;
+        let t536 = t97 * t24.1 * t266;
+        let t537 = t98 * t24.1 * t266 - ((t94 * t24.0 * t266 - t95 * t24.1 * t266))
+            - t247 * t24.0 * t266;
+        let t538 = t7 * t537;
+        let t539 = t9 * nu[1] * t10.0 + nu[0] * t10.1;
+        let t540 = nu[0] * t10.0;
+        let t541 = t269 - t540;
+        let t542 = t11.1 * t539;
+        let t543 = t542 - t270;
+        let t544 = nu[2] * t11.1 + t11.0 * t539;
+        let t545 = t13 * nu[4] - t270 + t542;
+        let t546 = t269 + t13 * t11.0 * t265 - t540;
+        let t547 = t14.1 * t546;
+        let t548 = t14.1 * t545 + t14.0 * t546;
+        let t549 = t14.0 * t545;
+        let t550 = t547 - t549;
+        let t551 = t15 * t273 + t547 - t549;
+        let t552 = t544 - t16 * t272;
+        let t553 = t17.1 * t548;
+        let t554 = t17.0 * t552;
+        let t555 = t17.1 * t552;
+        let t556 = t553 + t554;
+        let t557 = t17.0 * t548;
         (
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
             t527,
             t528,
             t529,
@@ -6736,16 +6735,16 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t548,
             t549,
             t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
         )
     };
     let (
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
         t558,
         t559,
         t560,
@@ -6768,44 +6767,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t577,
         t578,
         t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
     ) = {
-        let t551 = t12.1 * t548;
-        let t552 = t551 - t261;
-        let t553 = nu[2] * t12.1 + t12.0 * t548;
-        let t554 = t14 * nu[4] - t261 + t551;
-        let t555 = t260 + t14 * t12.0 * t258 - t549;
-        let t556 = t15.1 * t555;
-        let t557 = t15.1 * t554 + t15.0 * t555;
-        let t558 = t15.0 * t554;
-        let t559 = t556 - t558;
-        let t560 = t16 * t264 + t556 - t558;
-        let t561 = t553 - t17 * t263;
-        let t562 = t18.1 * t557;
-        let t563 = t18.0 * t561;
-        let t564 = t18.1 * t561;
-        let t565 = t562 + t563;
-        let t566 = t18.0 * t557;
+        let t558 = t555 - t557;
+        let t559 = t553 - t152 * t278 + t554;
+        let t560 = t555 - t16 * t278 - t557;
+        let t561 = t18 * t275 + t15 * t277 - t551;
+        let t562 = t19.1 * t559 - t19.0 * t561;
+        let t563 = t19.1 * t561 + t19.0 * t559;
+        let t564 = t20.1 * t560;
+        let t565 = t20.1 * t562 + t20.0 * t560;
+        let t566 = t20.0 * t562;
         let t567 = t564 - t566;
-        let t568 = t562 - t151 * t269 + t563;
-        let t569 = t564 - t17 * t269 - t566;
-        let t570 = t19 * t266 + t16 * t268 - t560;
-        let t571 = t20.1 * t568 - t20.0 * t570;
-        let t572 = t20.1 * t570 + t20.0 * t568;
-        let t573 = t21.1 * t569;
-        let t574 = t21.1 * t571 + t21.0 * t569;
-        let t575 = t21.0 * t571;
-        let t576 = t573 - t575;
-        let t577 = t10 * t275 + t573 - t575;
-        let t578 = t572 - t26 * t274;
-        let t579 = t22.1 * t574 + t22.0 * t578;
+        let t568 = t9 * t284 + t564 - t566;
+        let t569 = t563 - t25 * t283;
+        let t570 = t21.1 * t565 + t21.0 * t569;
+        let t571 = t21.1 * t569 - t21.0 * t565;
+        let t572 = nu[0] * t23.1 - t22 * nu[1] * t23.0;
+        let t573 = nu[0] * t23.0;
+        let t574 = t288 + t573;
+        let t575 = nalgebra::convert::<f64, T>(0.08_f64) * t266 - t288 - t573;
+        let t576 = t47 * t541;
+        let t577 = t250 * t544;
+        let t578 = t252 * t544;
+        let t579 = t253 * t550;
+        let t580 = t254 * t551;
+        let t581 = t255 * t558;
+        let t582 = t70 * t560;
+        let t583 = t256 * t563;
+        let t584 = t3 * t560;
+        let t585 = t259 * t563;
+        let t586 = t260 * t567;
+        let t587 = t110 * t568;
+        let t588 = t88 * t570;
         (
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
             t558,
             t559,
             t560,
@@ -6828,18 +6831,18 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t577,
             t578,
             t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
         )
     };
     let (
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
-        t588,
         t589,
         t590,
         t591,
@@ -6860,49 +6863,55 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t606,
         t607,
         t608,
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
     ) = {
-        let t580 = t22.1 * t578 - t22.0 * t574;
-        let t581 = nu[0] * t24.1 - t23 * nu[1] * t24.0;
-        let t582 = nu[0] * t24.0;
-        let t583 = t279 + t582;
-        let t584 = nalgebra::convert::<f64, T>(0.08_f64) * t259 - t279 - t582;
-        let t585 = t246 * t553;
-        let t586 = t247 * t559;
-        let t587 = t248 * t560;
-        let t588 = t249 * t567;
-        let t589 = t71 * t569;
-        let t590 = t250 * t572;
-        let t591 = t3 * t569;
-        let t592 = t254 * t576;
-        let t593 = t89 * t579;
-        let t594 = t87 * t577;
-        let t595 = nalgebra::convert::<f64, T>(0.030485880750000006_f64) * t276
-            - t90 * t277 - t91 * t278 + t109 * t577 - t112 * t580;
-        let t596 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t277
-            - t90 * t276 - t92 * t278 + t593 + t594;
-        let t597 = t301 + t5 * t579;
-        let t598 = t5 * t580;
-        let t599 = t598 - ((t89 * t276 - t300));
-        let t600 = (t87 * t277 + t109 * t276) + t27 * t577;
-        let t601 = t241 * t584;
-        let t602 = t8 * (nu[2] * t25.1 + t25.0 * t581);
-        let t603 = t93 * nu[11] - t602;
-        let t604 = t25.1 * (t97 * nu[11] + t8 * (t25.1 * t581 - nu[2] * t25.0));
-        let t605 = t25.0 * t603;
-        let t606 = t28 * t259 + (t241 * t25.1 * t259 + t94 * t25.0 * t259) - t6 * t583
-            + t8 * t584;
-        let t607 = t22.1 * t595;
-        let t608 = t22.0 * t596;
+        let t589 = t86 * t568;
+        let t590 = t89 * t285 - t91 * t286 - t311 + t587 - t113 * t571;
+        let t591 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t286
+            - t91 * t285 - t93 * t287 + t588 + t589;
+        let t592 = t314 + t5 * t570;
+        let t593 = t5 * t571;
+        let t594 = t593 - ((t88 * t285 - t313));
+        let t595 = (t86 * t286 + t110 * t285) + t26 * t568;
+        let t596 = t247 * t575;
+        let t597 = t8 * (nu[2] * t24.1 + t24.0 * t572);
+        let t598 = t94 * nu[11] - t597;
+        let t599 = t24.1 * (t98 * nu[11] + t8 * (t24.1 * t572 - nu[2] * t24.0));
+        let t600 = t24.0 * t598;
+        let t601 = t27 * t266 + (t247 * t24.1 * t266 + t95 * t24.0 * t266) - t6 * t574
+            + t8 * t575;
+        let t602 = t23.0 * (t6 * t572 + t599 - t600);
+        let t603 = t23.1 * t601;
+        let t604 = t21.1 * t590;
+        let t605 = t21.0 * t591;
+        let t606 = t21.1 * t592;
+        let t607 = t21.0 * t592;
+        let t608 = t21.1 * t594;
+        let t609 = t21.0 * t594;
+        let t610 = t307 + t308 - t309 - t585 + t586 + t604 - t605;
+        let t611 = t83 * t282 + t81 * t283 - t85 * t284 - t79 * t565 - t78 * t563
+            - ((t90 * t287 - t92 * t285 - t93 * t286 + t86 * t571 + t110 * t570))
+            - t25 * (t607 + t608);
+        let t612 = t4 * t565 - t310 + t606 - t609;
+        let t613 = (t79 * t282 + nalgebra::convert::<f64, T>(0.09996_f64) * t284)
+            + t4 * t567 + t595;
+        let t614 = t20.1 * t610;
+        let t615 = t20.0 * t611;
+        let t616 = t20.1 * t612;
+        let t617 = t20.0 * t612;
+        let t618 = t20.1 * t613;
+        let t619 = t20.0 * t613;
         (
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-            t588,
             t589,
             t590,
             t591,
@@ -6923,20 +6932,20 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t606,
             t607,
             t608,
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
         )
     };
     let (
-        t609,
-        t610,
-        t611,
-        t612,
-        t613,
-        t614,
-        t615,
-        t616,
-        t617,
-        t618,
-        t619,
         t620,
         t621,
         t622,
@@ -6955,60 +6964,65 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t635,
         t636,
         t637,
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
+        t648,
+        t649,
+        t650,
     ) = {
-        let t609 = t22.1 * t597;
-        let t610 = t22.0 * t597;
-        let t611 = t22.1 * t599;
-        let t612 = t22.0 * t599;
-        let t613 = t295 + t296 - t297 - t253 * t572 + t592 + t607 - t608;
-        let t614 = t84 * t273 + t82 * t274 - t86 * t275 - t80 * t574 - t79 * t572
-            - ((nalgebra::convert::<f64, T>(0.0071946239_f64) * t278 - t91 * t276
-                - t92 * t277 + t87 * t580 + t109 * t579)) - t26 * (t610 + t611);
-        let t615 = t4 * t574 - t298 + t609 - t612;
-        let t616 = (t80 * t273 + nalgebra::convert::<f64, T>(0.09996_f64) * t275)
-            + t4 * t576 + t600;
-        let t617 = t21.1 * t613;
-        let t618 = t21.0 * t614;
-        let t619 = t21.1 * t615;
-        let t620 = t21.0 * t615;
-        let t621 = t21.1 * t616;
-        let t622 = t21.0 * t616;
-        let t623 = t290 + t291 - t292 + t589 - t590 + t617 - t618;
-        let t624 = t78 * t272 - t76 * t270 - t74 * t271 - t72 * t571 + t251 * t569
-            - ((t83 * t275 - t85 * t273 - t86 * t274 + t79 * t576 + t253 * t574
-                + t22.0 * t595 + t22.1 * t596 + t26 * t600));
-        let t625 = t3 * t571 - t293 + t619 - t622;
-        let t626 = (t251 * t272 - t72 * t270) + t3 * t572
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t572
-                - ((t79 * t274 + t253 * t273)) + t610 + t611);
-        let t627 = t20.1 * t623;
-        let t628 = t20.0 * t624;
-        let t629 = t20.1 * t625;
-        let t630 = t20.0 * t626;
-        let t631 = t20.0 * t625 - t20.1 * t626;
-        let t632 = t151 * t631;
-        let t633 = t286 + t287 + t288 - t587 - t588 + t627 - t628 - t632;
-        let t634 = t67 * t266 + t65 * t268 - t69 * t269 - t77 * t270 - t78 * t271
-            + t75 * t272 + t63 * t565 - t61 * t560 + t70 * t572 - t252 * t571
-            + t21.0 * t613 + t21.1 * t614 - t17 * t631;
-        let t635 = t2 * t565 - t289 + t629 + t630;
-        let t636 = t2 * t567
-            - ((t63 * t266 + nalgebra::convert::<f64, T>(0.1908284_f64) * t269)) - t294
-            + t591 + t620 + t621;
-        let t637 = (t61 * t268 + t248 * t266)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t560 - t631;
+        let t620 = t302 + t303 - t304 + t582 - t583 + t614 - t615;
+        let t621 = t77 * t281 - t75 * t279 - t73 * t280 - t71 * t562 + t257 * t560
+            - ((t82 * t284 - t84 * t282 - t85 * t283 + t78 * t567 + t259 * t565
+                + t21.0 * t590 + t21.1 * t591 + t25 * t595));
+        let t622 = t3 * t562 - t305 + t616 - t619;
+        let t623 = (t257 * t281 - t71 * t279) + t3 * t563
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t563
+                - ((t78 * t283 + t259 * t282)) + t607 + t608);
+        let t624 = t19.1 * t620;
+        let t625 = t19.0 * t621;
+        let t626 = t19.1 * t622;
+        let t627 = t19.0 * t623;
+        let t628 = t19.0 * t622 - t19.1 * t623;
+        let t629 = t152 * t628;
+        let t630 = t298 + t299 + t300 - t580 - t581 + t624 - t625 - t629;
+        let t631 = t66 * t275 + t64 * t277 - t68 * t278 - t76 * t279 - t77 * t280
+            + t74 * t281 + t62 * t556 - t60 * t551 + t69 * t563 - t258 * t562
+            + t20.0 * t610 + t20.1 * t611 - t16 * t628;
+        let t632 = t2 * t556 - t301 + t626 + t627;
+        let t633 = t2 * t558
+            - ((t62 * t275 + nalgebra::convert::<f64, T>(0.1908284_f64) * t278)) - t306
+            + t584 + t617 + t618;
+        let t634 = (t60 * t277 + t254 * t275)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t551 - t628;
+        let t635 = t17.1 * t630;
+        let t636 = t17.0 * t631;
+        let t637 = t17.1 * t632;
+        let t638 = t17.0 * t632;
+        let t639 = t17.1 * t633;
+        let t640 = t17.0 * t633;
+        let t641 = t55 * t272 - t57 * t271 - t59 * t273 - t53 * t548 - t51 * t544
+            - ((t67 * t275 - t68 * t277 + t65 * t278 - t60 * t558 - t254 * t556
+                - ((t19.0 * t620 + t19.1 * t621)) - t16 * (t584 - t306 + t617 + t618)
+                - t152 * (t626 + t627))) - t16 * (t638 + t639);
+        let t642 = t1 * t548 - t297 + t637 - t640;
+        let t643 = (t53 * t271 + nalgebra::convert::<f64, T>(0.08877_f64) * t273)
+            + t1 * t550 - t634;
+        let t644 = t14.1 * (t294 - t295 - t296 + t578 + t579 + t635 - t636);
+        let t645 = t14.0 * t641;
+        let t646 = t14.1 * t642;
+        let t647 = t14.0 * t642;
+        let t648 = t14.1 * t643;
+        let t649 = t14.0 * t643;
+        let t650 = t12 * (t647 + t648);
         (
-            t609,
-            t610,
-            t611,
-            t612,
-            t613,
-            t614,
-            t615,
-            t616,
-            t617,
-            t618,
-            t619,
             t620,
             t621,
             t622,
@@ -7027,22 +7041,22 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t635,
             t636,
             t637,
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
+            t648,
+            t649,
+            t650,
         )
     };
     let (
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
-        t644,
-        t645,
-        t646,
-        t647,
-        t648,
-        t649,
-        t650,
         t651,
         t652,
         t653,
@@ -7059,80 +7073,74 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t664,
         t665,
         t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
     ) = {
-        let t638 = t18.1 * t633;
-        let t639 = t18.0 * t634;
-        let t640 = t18.1 * t635;
-        let t641 = t18.0 * t635;
-        let t642 = t18.1 * t636;
-        let t643 = t18.0 * t636;
-        let t644 = t56 * t263 - t58 * t262 - t60 * t264 - t54 * t557 - t52 * t553
-            - ((t68 * t266 - t69 * t268 + t66 * t269 - t61 * t567 - t248 * t565
-                - ((t20.0 * t623 + t20.1 * t624)) - t17 * (t591 - t294 + t620 + t621)
-                - t151 * (t629 + t630))) - t17 * (t641 + t642);
-        let t645 = t1 * t557 - t285 + t640 - t643;
-        let t646 = (t54 * t262 + nalgebra::convert::<f64, T>(0.08877_f64) * t264)
-            + t1 * t559 - t637;
-        let t647 = t15.1 * t645;
-        let t648 = t15.0 * t645;
-        let t649 = t15.1 * t646;
-        let t650 = t15.0 * t646;
-        let t651 = (t245 * nu[4] - t244 * t12.0 * t258) + t0 * t553
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t553
-                - ((t52 * t263 - t246 * t262)) + t641 + t642);
-        let t652 = t12.1 * (t0 * t552 - t281 + t647 - t650);
-        let t653 = t12.0 * t651;
-        let t654 = t47 * t258 - ((t245 * t12.1 * t258 - t48 * t12.0 * t258)) + t648
-            + t649 + nalgebra::convert::<f64, T>(5.616_f64) * t550;
-        let t655 = t302 + t459
-            + (t24.0 * (t6 * t581 + t604 - t605)
-                - nalgebra::convert::<f64, T>(2.13031_f64) * nu[1] + t24.1 * t606
-                + t11.0
-                    * (nalgebra::convert::<f64, T>(4.97_f64) * t548 - t280 + t652 + t653)
-                + t11.1 * t654);
-        let t656 = nalgebra::convert::<f64, T>(16.787_f64) * t550 - t199 * t258 - t442
-            - t654;
-        let t657 = t448 - t280 - t447 + t449 + t450 - t200 * t258 + t652 + t653
-            - nalgebra::convert::<f64, T>(11.817_f64) * t548;
-        let t658 = t95 * t11.1 * t656 - t256 * t11.0 * t657;
-        let t659 = t460 + t10 * (t95 * t11.0 * t656 + t95 * t11.1 * t657);
-        let t660 = t403 + t404 - t405 + t406 + t12.0 * t192 * t258 - nu[4] * t190
-            - nalgebra::convert::<f64, T>(11.817_f64) * t553 + t651;
-        let t661 = t438 - t281 - t437 - t439 - t440 + t12.1 * t192 * t258 + nu[4] * t191
-            + t647 - t650 - nalgebra::convert::<f64, T>(11.171_f64) * t552;
-        let t662 = t95 * t12.0
-            * (t425 - t424 + t426 - t427 + t428 - t12.1 * t193 * t258
-                + t12.0 * t196 * t258 - t12.1 * t195 * t258 - nu[4] * t198 + t192 * t552
-                - t190 * t550
-                - ((t243 * t12.0 * t258
-                    - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t12.1
-                        * t258 + t51 * nu[4] + t49 * t552 + t245 * t550
-                    - ((t57 * t264 - t59 * t262 - t60 * t263 + t52 * t559 - t246 * t557
-                        + t18.0 * t633 + t18.1 * t634 - t17 * t637)))));
-        let t663 = t95 * t12.1
-            * (t243 * t12.1 * t258
-                - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t12.0 * t258
-                + t50 * nu[4] - t443 + t445 - t12.1 * t196 * t258 + t12.0 * t194 * t258
-                + nu[4] * t197 + t12.0 * t195 * t258 - t48 * t550 + t244 * t553
-                + t15.1 * (t282 - t283 - t284 + t585 + t586 + t638 - t639) - t15.0 * t644
-                - t13 * (t648 + t649) - t192 * t553 + t191 * t550);
-        let t664 = t95 * t12.0 * t660;
-        let t665 = t95 * t12.1 * t661;
-        let t666 = t95 * t12.1 * t660 - t256 * t12.0 * t661;
+        let t651 = (t251 * nu[4] - t250 * t11.0 * t265) + t0 * t544
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t544
+                - ((t51 * t272 - t252 * t271)) + t638 + t639);
+        let t652 = t11.1 * (t0 * t543 - t293 + t646 - t649);
+        let t653 = t11.0 * t651;
+        let t654 = t46 * t265 - ((t251 * t11.1 * t265 - t47 * t11.0 * t265)) + t647
+            + t648 + nalgebra::convert::<f64, T>(5.616_f64) * t541;
+        let t655 = t10.0
+            * (nalgebra::convert::<f64, T>(4.97_f64) * t539 - t289 + t652 + t653);
+        let t656 = t10.1 * t654;
+        let t657 = nalgebra::convert::<f64, T>(16.787_f64) * t541;
+        let t658 = t654;
+        let t659 = t657 - t453 - t455 - t658;
+        let t660 = t453 + t455 + (t657 - t658);
+        let t661 = nalgebra::convert::<f64, T>(11.817_f64) * t539;
+        let t662 = t443 - t289 - t442 + t444 + t445 - t454 + t652 + t653 - t661;
+        let t663 = t443 - t442 + t444 + t445 - t454 - ((t652 - t289 + t653 - t661));
+        let t664 = t193 * t543;
+        let t665 = t193 * t544;
+        let t666 = nalgebra::convert::<f64, T>(11.817_f64) * t544;
+        let t667 = t191 * t541;
+        let t668 = t192 * t541;
+        let t669 = (t249 * t11.0 * t265
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t11.1 * t265
+            + t50 * nu[4] + t48 * t543 + t251 * t541
+            - ((t56 * t273 - t58 * t271 - t59 * t272 + t51 * t550 - t252 * t548
+                + t17.0 * t630 + t17.1 * t631 - t16 * t634)));
+        let t670 = t651;
+        let t671 = t405 + t406 - t407 + t408 + t461 - t467 - t666 + t670;
+        let t672 = t405 + t406 - t407 + t408 - t467 - ((t461 - t666 + t670));
+        let t673 = nalgebra::convert::<f64, T>(11.171_f64) * t543;
+        let t674 = t433 - t293 - t432 - t434 - t435 + t462 + t468 + t646 - t649 - t673;
+        let t675 = t433 - t432 - t434 - t435 + t468
+            - ((t462 - t293 + t646 - t649 - t673));
+        let t676 = t96 * t11.1 * t671 - t263 * t11.0 * t674;
+        let t677 = (t96 * t11.0
+            * (t428 - t427 + t429 - t430 + t431 - t457 + t458 - t463 - t464 + t664 - t667
+                - t669)
+            + t96 * t11.1
+                * (t291 - t290 + t292 - t438 + t440 - t459 + t460 + t465 + t466 - t576
+                    + t577 + t644 - t645 - t650 - t665 + t668));
+        let t678 = t96 * t11.1 * t672 - t263 * t11.0 * t675;
+        let t679 = (t96 * t11.0
+            * (t428 - t427 + t429 - t430 + t431 - t463 - t464 - t667
+                - ((t458 - t457 + t664 - t669)))
+            + t96 * t11.1
+                * (t440 - t438 + t465 + t466 + t668
+                    - ((t291 - t290 + t292 - t459 + t460 - t576 + t577 + t644 - t645
+                        - t650 - t665))));
+        let t680 = t175 * t548;
+        let t681 = t175 * t550;
         (
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
-            t644,
-            t645,
-            t646,
-            t647,
-            t648,
-            t649,
-            t650,
             t651,
             t652,
             t653,
@@ -7149,78 +7157,6 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t664,
             t665,
             t666,
-        )
-    };
-    let (
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
-        t680,
-        t681,
-        t682,
-        t683,
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
-        t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
-    ) = {
-        let t667 = (t662 + t663);
-        let t668 = t11.1 * t666 - t256 * t11.0 * t461;
-        let t669 = t10 * (t95 * t11.1 * t461 + t11.0 * t666) - t667;
-        let t670 = t391 - t390 + t392 - t393 + t394 - t415 + t175 * t263 - t178 * t262
-            + t177 * t263 + t180 * t264 + t174 * t557 - t172 * t553 - t644;
-        let t671 = nalgebra::convert::<f64, T>(11.171_f64) * t559 - t370 - t174 * t262
-            - t172 * t264 - t646;
-        let t672 = t282 - t283 - t284 - t400 + t178 * t263 - t176 * t262 + t179 * t264
-            - t177 * t262 + t585 + t586 + t638 - t639 + t174 * t559 - t173 * t553;
-        let t673 = t402 - t285 - t401 - t407 - t408 - t174 * t263 - t173 * t264 + t640
-            - t643 - nalgebra::convert::<f64, T>(7.943_f64) * t557;
-        let t674 = t95 * t15.1 * t671 - t256 * t15.0 * t673;
-        let t675 = t95 * t15.0 * t671 + t95 * t15.1 * t673;
-        let t676 = t95 * t15.0 * t670 + t95 * t15.1 * t672 + t14 * t674;
-        let t677 = t12.0 * (t95 * t15.1 * t670 - t256 * t15.0 * t672 - t13 * t675);
-        let t678 = t12.0 * t674;
-        let t679 = t95 * t12.0 * t462 + t12.1 * t674;
-        let t680 = (t677 - t463);
-        let t681 = t11.1 * t679 - t11.0 * t675;
-        let t682 = t10 * (t11.0 * t679 + t11.1 * t675) - t680;
-        let t683 = t156 * t268 - t372 - t379 - t159 * t266 + t158 * t268 - t161 * t269
-            + t155 * t565 + t153 * t560 - t634;
-        let t684 = nalgebra::convert::<f64, T>(7.943_f64) * t567 - t155 * t266
-            - t153 * t269 - t351 - t636;
-        let t685 = t286 + t287 + t288 - t373 + t381 + t159 * t268 - t157 * t266
-            + t160 * t269 - t158 * t266 - t587 - t588 + t627 - t628 - t632 + t155 * t567
-            + t154 * t560;
-        let t686 = t366 - t289 - t365 - t367 + t368 - t155 * t268 - t154 * t269 + t629
-            + t630 - nalgebra::convert::<f64, T>(4.356_f64) * t565;
-        let t687 = t95 * t18.1 * t683 - t256 * t18.0 * t685;
-        let t688 = t95 * t18.1 * t684 - t256 * t18.0 * t686;
-        let t689 = t95 * t18.0 * t684 + t95 * t18.1 * t686;
-        let t690 = t256 * t376 + t17 * t689;
-        let t691 = t95 * t18.0 * t683 - t257 * t465 + t95 * t18.1 * t685;
-        let t692 = t95 * t15.0 * t465 + t15.1 * t688;
-        let t693 = t15.0 * t688 - t256 * t15.1 * t465;
-        let t694 = t15.0 * t687 - t15.1 * t690 + t14 * t692;
-        let t695 = t12.0 * (t15.1 * t687 + t15.0 * t690 - t13 * t693);
-        (
             t667,
             t668,
             t669,
@@ -7236,23 +7172,23 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t679,
             t680,
             t681,
-            t682,
-            t683,
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
-            t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
         )
     };
     let (
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
         t696,
         t697,
         t698,
@@ -7270,53 +7206,64 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t710,
         t711,
         t712,
-        t713,
-        t714,
-        t715,
-        t716,
-        t717,
-        t718,
-        t719,
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
     ) = {
-        let t696 = t12.1 * t691;
-        let t697 = t12.0 * t692;
-        let t698 = t12.1 * t689;
-        let t699 = t12.1 * t692 + t12.0 * t689;
-        let t700 = (t695 - t696);
-        let t701 = t11.1 * t699 - t11.0 * t693;
-        let t702 = t10 * (t11.0 * t699 + t11.1 * t693) - t700;
-        let t703 = t337 - t336 + t338 - t339 - t340 - t134 * t271 + t137 * t270
-            - t136 * t271 - t139 * t272 + t133 * t571 - t131 * t569 - t624;
-        let t704 = t319 + t320 - t133 * t270 - t131 * t272
-            - nalgebra::convert::<f64, T>(4.356_f64) * t572 + t626;
-        let t705 = t290 + t291 - t292 - t346 + t137 * t271 - t135 * t270 + t138 * t272
-            - t136 * t270 + t589 - t590 + t617 - t618 - t133 * t572 - t132 * t569;
-        let t706 = t348 - t293 - t347 + t349 + t133 * t271 - t132 * t272 + t619 - t622
-            - nalgebra::convert::<f64, T>(3.131_f64) * t571;
-        let t707 = t95 * t20.1 * t704 - t256 * t20.0 * t706;
-        let t708 = t95 * t20.0 * t704 + t95 * t20.1 * t706;
-        let t709 = t95 * t20.1 * t703 - t256 * t20.0 * t705 - t151 * t708;
-        let t710 = t467 - t17 * t708;
-        let t711 = t257 * t466 + (t95 * t20.0 * t703 + t95 * t20.1 * t705) + t151 * t707;
-        let t712 = t18.1 * t709 - t18.0 * t710;
-        let t713 = t18.1 * t707 - t256 * t18.0 * t466;
-        let t714 = t95 * t18.1 * t466 + t18.0 * t707;
-        let t715 = t711;
-        let t716 = t715 - t17 * t714;
-        let t717 = t16 * t708 + t18.0 * t709 + t18.1 * t710;
-        let t718 = t15.1 * t713 - t15.0 * t708;
-        let t719 = t15.0 * t713 + t15.1 * t708;
-        let t720 = t15.0 * t712 + t15.1 * t716 + t14 * t718;
-        let t721 = t12.0 * (t15.1 * t712 - t15.0 * t716 - t13 * t719);
-        let t722 = t12.1 * t717;
-        let t723 = t12.0 * t718;
-        let t724 = t12.1 * t714;
+        let t682 = nalgebra::convert::<f64, T>(11.171_f64) * t550;
+        let t683 = t173 * t544;
+        let t684 = t174 * t544;
+        let t685 = t641;
+        let t686 = t643;
+        let t687 = t398 - t397 + t399 - t400 + t401 - t418 + t470 - t471 + t476 + t477
+            + t680 - t683 - t685;
+        let t688 = t398 - t397 + t399 - t400 + t401 - t418 + t476 + t477 - t683
+            - ((t470 - t471 + t680 - t685));
+        let t689 = t294 - t295 - t296 - t414 + t472 - t473 + t478 - t479 + t578 + t579
+            + t635 - t636 + t681 - t684;
+        let t690 = t478 - t414 - t479 - t684
+            - ((t294 - t295 - t296 + t472 - t473 + t578 + t579 + t635 - t636 + t681));
+        let t691 = t682 - t381 - t474 - t480 - t686;
+        let t692 = t381 + t480 + (t682 - t474 - t686);
+        let t693 = nalgebra::convert::<f64, T>(7.943_f64) * t548;
+        let t694 = t404 - t297 - t403 - t409 - t410 - t475 - t481 + t637 - t640 - t693;
+        let t695 = t404 - t403 - t409 - t410 - t481
+            - ((t637 - t297 - t475 - t640 - t693));
+        let t696 = t96 * t14.1 * t691 - t263 * t14.0 * t694;
+        let t697 = t96 * t14.0 * t691 + t96 * t14.1 * t694;
+        let t698 = t96 * t14.1 * t692 + t263 * t14.0 * t695;
+        let t699 = t96 * t14.1 * t695 - t96 * t14.0 * t692;
+        let t700 = t96 * t11.0 * t482 + t11.1 * t696;
+        let t701 = (t11.0 * (t96 * t14.1 * t687 - t263 * t14.0 * t689 - t12 * t697)
+            - t263 * t11.1 * t416);
+        let t702 = (t11.0 * (t96 * t14.1 * t688 - t263 * t14.0 * t690 - t12 * t699)
+            - t263 * t11.1
+                * (t391 - t413 + t415 - t181 * t271 - t180 * t272 + t174 * t550
+                    + t173 * t548
+                    - ((t180 * t272 + t181 * t271 - t173 * t548 - t174 * t550))));
+        let t703 = t156 * t556;
+        let t704 = t156 * t558;
+        let t705 = nalgebra::convert::<f64, T>(7.943_f64) * t558;
+        let t706 = t154 * t551;
+        let t707 = t155 * t551;
+        let t708 = t631;
+        let t709 = t633;
+        let t710 = t483 - t379 - t386 - t484 + t489 - t490 + t703 + t706 - t708;
+        let t711 = t489 - t379 - t386 - t490 + t706 - ((t483 - t484 + t703 - t708));
+        let t712 = t298 + t299 + t300 - t380 + t388 + t485 - t486 + t491 - t492 - t580
+            - t581 + t624 - t625 - t629 + t704 + t707;
         (
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
             t696,
             t697,
             t698,
@@ -7334,21 +7281,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t710,
             t711,
             t712,
-            t713,
-            t714,
-            t715,
-            t716,
-            t717,
-            t718,
-            t719,
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
         )
     };
     let (
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
         t725,
         t726,
         t727,
@@ -7368,51 +7315,60 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t741,
         t742,
         t743,
-        t744,
-        t745,
-        t746,
-        t747,
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
     ) = {
-        let t725 = t12.1 * t718 + t12.0 * t714;
-        let t726 = (t721 - t722);
-        let t727 = t11.1 * t725 - t11.0 * t719;
-        let t728 = t10 * (t11.0 * t725 + t11.1 * t719) - t726;
-        let t729 = t312 - t311 + t313 - t327 + t118 * t274 - t121 * t273 + t120 * t274
-            - t123 * t275 + t117 * t574 - t115 * t572 - t614;
-        let t730 = nalgebra::convert::<f64, T>(3.131_f64) * t576 - t117 * t273
-            - t115 * t275 - t616;
-        let t731 = t295 + t296 - t297 - t317 + t121 * t274 - t119 * t273 + t122 * t275
-            - t120 * t273 + t592 + t607 - t608 + t117 * t576 + t112 * t572;
-        let t732 = t321 - t298 - t318 - t117 * t274 + t129 * t275 + t609 - t612
-            - t27 * t574;
-        let t733 = t95 * t21.0 * t729;
-        let t734 = t95 * t21.1 * t731;
-        let t735 = t95 * t21.1 * t729 - t256 * t21.0 * t731;
-        let t736 = t733 + t734;
-        let t737 = t95 * t21.1 * t730 - t256 * t21.0 * t732;
-        let t738 = t95 * t21.0 * t730 + t95 * t21.1 * t732;
-        let t739 = t95 * t20.0 * t468 + t20.1 * t737;
-        let t740 = t20.0 * t737 - t256 * t20.1 * t468;
-        let t741 = t95 * t20.0 * t326 + t20.1 * t735 - t151 * t740;
-        let t742 = t733 + t734 - t17 * t740;
-        let t743 = (t20.0 * t735 - t256 * t20.1 * t326) + t17 * t738 + t151 * t739;
-        let t744 = t18.1 * t741 - t18.0 * t742;
-        let t745 = t18.1 * t739 - t18.0 * t738;
-        let t746 = t18.0 * t739 + t18.1 * t738;
-        let t747 = t743;
-        let t748 = t747 - t17 * t746;
-        let t749 = t16 * t740 + t18.0 * t741 + t18.1 * t742;
-        let t750 = t15.1 * t745 - t15.0 * t740;
-        let t751 = t15.0 * t745 + t15.1 * t740;
-        let t752 = t15.0 * t744 + t15.1 * t748 + t14 * t750;
-        let t753 = t12.0 * (t15.1 * t744 - t15.0 * t748 - t13 * t751);
+        let t713 = t388 - t380 + t491 - t492 + t707
+            - ((t298 + t299 + t300 + t485 - t486 - t580 - t581 + t624 - t625 - t629
+                + t704));
+        let t714 = t705 - t487 - t493 - t495 - t709;
+        let t715 = t493 + t495 + (t705 - t487 - t709);
+        let t716 = nalgebra::convert::<f64, T>(4.356_f64) * t556;
+        let t717 = t373 - t301 - t372 - t374 + t375 - t488 - t494 + t626 + t627 - t716;
+        let t718 = t373 - t372 - t374 + t375 - t494
+            - ((t626 - t301 - t488 + t627 - t716));
+        let t719 = t96 * t17.1 * t710 - t263 * t17.0 * t712;
+        let t720 = t96 * t17.1 * t714 - t263 * t17.0 * t717;
+        let t721 = t96 * t17.0 * t714 + t96 * t17.1 * t717;
+        let t722 = t263 * t384 + t16 * t721;
+        let t723 = t96 * t17.0 * t710 - t264 * t496 + t96 * t17.1 * t712;
+        let t724 = t96 * t17.0 * t711;
+        let t725 = t96 * t17.1 * t713;
+        let t726 = t96 * t17.1 * t711 - t263 * t17.0 * t713;
+        let t727 = t96 * t17.1 * t715 + t263 * t17.0 * t718;
+        let t728 = t96 * t17.1 * t718 - t96 * t17.0 * t715;
+        let t729 = t263
+            * (t366 - t378 + t382 - t383 + t162 * t275 - t161 * t277 + t155 * t558
+                + t154 * t556
+                - ((t161 * t277 - t162 * t275 - t154 * t556 - t155 * t558)))
+            + t16 * t728;
+        let t730 = t96 * t14.0 * t496 + t14.1 * t720;
+        let t731 = t14.0 * t720 - t263 * t14.1 * t496;
+        let t732 = t11.1 * t730 + t11.0 * t721;
+        let t733 = (t11.0 * (t14.1 * t719 + t14.0 * t722 - t12 * t731) - t11.1 * t723);
+        let t734 = t11.0 * t728 - t11.1 * t14.1 * t727;
+        let t735 = (t11.0 * (t14.1 * t726 + t14.0 * t729 + t12 * t14.0 * t727)
+            - t11.1 * (t724 + t725));
+        let t736 = t134 * t562;
+        let t737 = t134 * t563;
+        let t738 = nalgebra::convert::<f64, T>(4.356_f64) * t563;
+        let t739 = t132 * t560;
+        let t740 = t133 * t560;
+        let t741 = t621;
+        let t742 = t623;
+        let t743 = t351 - t350 + t352 - t353 - t354 - t497 + t498 - t503 - t504 + t736
+            - t739 - t741;
         (
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
             t725,
             t726,
             t727,
@@ -7432,19 +7388,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t741,
             t742,
             t743,
-            t744,
-            t745,
-            t746,
-            t747,
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
         )
     };
     let (
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
         t754,
         t755,
         t756,
@@ -7466,48 +7422,55 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t772,
         t773,
         t774,
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
-        t780,
-        t781,
-        t782,
     ) = {
-        let t754 = t12.1 * t749;
-        let t755 = t12.0 * t750;
-        let t756 = t12.1 * t746;
-        let t757 = t12.1 * t750 + t12.0 * t746;
-        let t758 = (t753 - t754);
-        let t759 = t11.1 * t757 - t11.0 * t751;
-        let t760 = t10 * (t11.0 * t757 + t11.1 * t751) - t758;
-        let t761 = nalgebra::convert::<f64, T>(0.00136681475_f64) * t276 + t106 * t278
-            + nalgebra::convert::<f64, T>(0.03768050465000001_f64) * t277 + t593 + t594
-            - t596;
-        let t762 = t598 - t300 - t112 * t276 - t599;
-        let t763 = t256 * t22.0 * t469 + t95 * t22.1 * t761;
-        let t764 = t95 * t22.1 * t762 - t256 * t22.0 * t470;
-        let t765 = t95 * t22.1 * t470 + t95 * t22.0 * t762;
-        let t766 = t95 * t22.0 * t761 - t95 * t22.1 * t469
-            - nalgebra::convert::<f64, T>(0.044_f64) * t471;
-        let t767 = t21.0 * t763;
-        let t768 = t26 * t21.1 * t765;
-        let t769 = t21.1 * t763 + t10 * t21.0 * t765;
-        let t770 = t767 - t768;
-        let t771 = t95 * t21.0 * t471 + t21.1 * t764;
-        let t772 = t21.0 * t764 - t256 * t21.1 * t471;
-        let t773 = t20.1 * t771 + t20.0 * t765;
-        let t774 = t20.0 * t771 - t20.1 * t765;
-        let t775 = t20.1 * t769 + t20.0 * t766 - t151 * t774;
-        let t776 = t767 - t768 - t17 * t774;
-        let t777 = (t20.0 * t769 - t20.1 * t766) + t17 * t772 + t151 * t773;
-        let t778 = t18.1 * t775 - t18.0 * t776;
-        let t779 = t18.1 * t773 - t18.0 * t772;
-        let t780 = t18.0 * t773 + t18.1 * t772;
-        let t781 = t777;
-        let t782 = t781 - t17 * t780;
+        let t744 = t351 - t350 + t352 - t353 - t354 - t503 - t504 - t739
+            - ((t498 - t497 + t736 - t741));
+        let t745 = t302 + t303 - t304 - t364 + t499 - t500 + t505 - t506 + t582 - t583
+            + t614 - t615 - t737 - t740;
+        let t746 = t505 - t364 - t506 - t740
+            - ((t302 + t303 - t304 + t499 - t500 + t582 - t583 + t614 - t615 - t737));
+        let t747 = t332 + t333 - t501 - t507 - t738 + t742;
+        let t748 = t332 + t333 - t507 - ((t742 - t501 - t738));
+        let t749 = nalgebra::convert::<f64, T>(3.131_f64) * t562;
+        let t750 = t358 - t305 - t357 + t359 + t502 - t508 + t616 - t619 - t749;
+        let t751 = t358 - t357 + t359 - t508 - ((t502 - t305 + t616 - t619 - t749));
+        let t752 = t96 * t19.1 * t747 - t263 * t19.0 * t750;
+        let t753 = t96 * t19.0 * t747 + t96 * t19.1 * t750;
+        let t754 = t96 * t19.1 * t743 - t263 * t19.0 * t745 - t152 * t753;
+        let t755 = t509 - t16 * t753;
+        let t756 = t264 * t510 + (t96 * t19.0 * t743 + t96 * t19.1 * t745) + t152 * t752;
+        let t757 = t96 * t19.1 * t748 - t263 * t19.0 * t751;
+        let t758 = t96 * t19.0 * t748 + t96 * t19.1 * t751;
+        let t759 = (t96 * t19.0 * t744 + t96 * t19.1 * t746);
+        let t760 = t15 * t758;
+        let t761 = t152 * t757;
+        let t762 = t96 * t19.1 * t744 - t263 * t19.0 * t746 - t152 * t758;
+        let t763 = t96
+            * (t344 - t362 + t140 * t279 + t139 * t280 - t133 * t563 + t132 * t562
+                - ((t133 * t563 - t139 * t280 - t140 * t279 - t132 * t562)))
+            - t16 * t758;
+        let t764 = t17.1 * t754 - t17.0 * t755;
+        let t765 = t17.1 * t752 - t263 * t17.0 * t510;
+        let t766 = t96 * t17.1 * t510 + t17.0 * t752;
+        let t767 = t756 - t16 * t766;
+        let t768 = t15 * t753 + t17.0 * t754 + t17.1 * t755;
+        let t769 = t17.0 * t762;
+        let t770 = t17.1 * t763;
+        let t771 = t17.1 * t762 - t17.0 * t763;
+        let t772 = (t759 + t761) - t16 * t17.0 * t757;
+        let t773 = t14.1 * t765 - t14.0 * t753;
+        let t774 = t14.0 * t765 + t14.1 * t753;
         (
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
             t754,
             t755,
             t756,
@@ -7529,17 +7492,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t772,
             t773,
             t774,
-            t775,
-            t776,
-            t777,
-            t778,
-            t779,
-            t780,
-            t781,
-            t782,
         )
     };
     let (
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+        t780,
+        t781,
+        t782,
         t783,
         t784,
         t785,
@@ -7564,41 +7527,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t804,
         t805,
     ) = {
-        let t783 = t16 * t774 + t18.0 * t775 + t18.1 * t776;
-        let t784 = t15.1 * t779 - t15.0 * t774;
-        let t785 = t15.0 * t779 + t15.1 * t774;
-        let t786 = t15.0 * t778 + t15.1 * t782 + t14 * t784;
-        let t787 = t12.0 * (t15.1 * t778 - t15.0 * t782 - t13 * t785);
-        let t788 = t12.1 * t783;
-        let t789 = t12.0 * t784;
-        let t790 = t12.1 * t780;
-        let t791 = t12.1 * t784 + t12.0 * t780;
-        let t792 = (t787 - t788);
-        let t793 = t11.1 * t791 - t11.0 * t785;
-        let t794 = t10 * (t11.0 * t791 + t11.1 * t785) - t792;
-        let t795 = t98 * t259 + nalgebra::convert::<f64, T>(1.67_f64) * t583 + t606;
-        let t796 = t304 - t303 + t604 - t605
-            - nalgebra::convert::<f64, T>(1.0499999999999998_f64) * t581;
-        let t797 = t95 * t24.1 * t795 + t256 * t24.0 * t796;
-        let t798 = t473 - t23 * (t95 * t24.1 * t796 - t95 * t24.0 * t795);
-        let t799 = t241 * nu[11] + t602 + t603;
-        let t800 = t95 * t25.0 * t799;
-        let t801 = t475 + t95 * t25.1 * t799;
-        let t802 = (t95 * t25.1
-            * (nalgebra::convert::<f64, T>(0.0002_f64) * nu[11]
-                + nalgebra::convert::<f64, T>(0.00578_f64) * t25.0 * t259
-                - t96 * t25.1 * t259)
-            + t95 * t25.0
-                * (t9 * nu[11] + nalgebra::convert::<f64, T>(0.001145_f64) * t25.0 * t259
-                    - nalgebra::convert::<f64, T>(0.006805_f64) * t25.1 * t259 - t601
-                    + (nalgebra::convert::<f64, T>(5e-5_f64) * nu[11]
-                        + nalgebra::convert::<f64, T>(0.001145_f64) * t25.0 * t259
-                        + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t25.1
-                            * t259 + t601)));
-        let t803 = t476 - t802;
-        let t804 = t256 * t24.0 * t474 + t24.1 * t801;
-        let t805 = t476 - t802 - t23 * (t95 * t24.1 * t474 - t24.0 * t801);
+        let t775 = t14.1 * t17.1 * t757 - t14.0 * t758;
+        let t776 = t14.0 * t17.1 * t757 + t14.1 * t758;
+        let t777 = t11.1 * t773 + t11.0 * t766;
+        let t778 = (t11.0 * (t14.1 * t764 - t14.0 * t767 - t12 * t774) - t11.1 * t768);
+        let t779 = t11.1 * t775 + t11.0 * t17.0 * t757;
+        let t780 = (t11.0 * (t14.1 * t771 - t14.0 * t772 - t12 * t776)
+            - t11.1 * (t760 + t769 + t770));
+        let t781 = t118 * t565;
+        let t782 = t118 * t567;
+        let t783 = nalgebra::convert::<f64, T>(3.131_f64) * t567;
+        let t784 = t116 * t563;
+        let t785 = t611;
+        let t786 = t613;
+        let t787 = t327 - t326 + t328 - t341 + t511 - t512 + t517 - t518 + t781 - t784
+            - t785;
+        let t788 = t327 - t326 + t328 - t341 + t517 - t518 - t784
+            - ((t511 - t512 + t781 - t785));
+        let t789 = t307 + t308 - t309 - t338 + t513 - t514 + t519 - t520 + t586 + t604
+            - t605 + t782 + t113 * t563;
+        let t790 = t519 - t338 - t520 + t117 * t563
+            - ((t307 + t308 - t309 + t513 - t514 - t585 + t586 + t604 - t605 + t782));
+        let t791 = t339 - t337 + t124 * t282 - t123 * t283 - t117 * t567 + t116 * t565
+            - ((t123 * t283 - t124 * t282 - t116 * t565 + t130 * t567));
+        let t792 = t783 - t515 - t521 - t786;
+        let t793 = t521 + (t783 - t515 - t786);
+        let t794 = t26 * t565;
+        let t795 = t334 - t310 - t331 - t516 + t522 + t606 - t609 - t794;
+        let t796 = t334 - t331 + t522 - ((t606 - t310 - t516 - t609 - t794));
+        let t797 = t96 * t20.0 * t787;
+        let t798 = t96 * t20.1 * t789;
+        let t799 = t96 * t20.1 * t787 - t263 * t20.0 * t789;
+        let t800 = t96 * t20.1 * t792 - t263 * t20.0 * t795;
+        let t801 = t96 * t20.0 * t792 + t96 * t20.1 * t795;
+        let t802 = t96 * t20.0 * t788;
+        let t803 = t96 * t20.1 * t790;
+        let t804 = t96 * t20.1 * t788 - t263 * t20.0 * t790;
+        let t805 = t96 * t20.1 * t793 + t263 * t20.0 * t796;
         (
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+            t780,
+            t781,
+            t782,
             t783,
             t784,
             t785,
@@ -7624,148 +7598,475 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t805,
         )
     };
+    let (
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
+        t825,
+        t826,
+        t827,
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+    ) = {
+        let t806 = t96 * t20.1 * t796 - t96 * t20.0 * t793;
+        let t807 = t96 * t19.0 * t523 + t19.1 * t800;
+        let t808 = t19.0 * t800 - t263 * t19.1 * t523;
+        let t809 = t96 * t19.0 * t340 + t19.1 * t799 - t152 * t808;
+        let t810 = t797 + t798 - t16 * t808;
+        let t811 = (t19.0 * t799 - t263 * t19.1 * t340) + t16 * t801 + t152 * t807;
+        let t812 = (t19.0 * t804 - t263 * t19.1 * t791);
+        let t813 = t15 * t19.0 * t805;
+        let t814 = t16 * t806;
+        let t815 = t152 * t19.1 * t805;
+        let t816 = t19.1 * t804 + t96 * t19.0 * t791 + t152 * t19.0 * t805;
+        let t817 = t802 + t803 + t16 * t19.0 * t805;
+        let t818 = t17.1 * t809 - t17.0 * t810;
+        let t819 = t17.1 * t807 - t17.0 * t801;
+        let t820 = t17.0 * t807 + t17.1 * t801;
+        let t821 = t811 - t16 * t820;
+        let t822 = t15 * t808 + t17.0 * t809 + t17.1 * t810;
+        let t823 = t17.0 * t816;
+        let t824 = t17.1 * t817;
+        let t825 = t17.1 * t816 - t17.0 * t817;
+        let t826 = t17.1 * t19.1 * t805 + t17.0 * t806;
+        let t827 = t17.1 * t806 - t17.0 * t19.1 * t805;
+        let t828 = (t815 - t812 - t814) + t16 * t827;
+        let t829 = t14.1 * t819 - t14.0 * t808;
+        let t830 = t14.0 * t819 + t14.1 * t808;
+        let t831 = t14.0 * t19.0 * t805 - t14.1 * t826;
+        let t832 = t14.0 * t826 + t14.1 * t19.0 * t805;
+        let t833 = t11.1 * t829 + t11.0 * t820;
+        let t834 = (t11.0 * (t14.1 * t818 - t14.0 * t821 - t12 * t830) - t11.1 * t822);
+        let t835 = t11.1 * t831 + t11.0 * t827;
+        let t836 = (t11.0 * (t14.1 * t825 + t14.0 * t828 + t12 * t832)
+            - t11.1 * (t823 - t813 + t824));
+        (
+            t806,
+            t807,
+            t808,
+            t809,
+            t810,
+            t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+            t825,
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
+        )
+    };
+    let (
+        t837,
+        t838,
+        t839,
+        t840,
+        t841,
+        t842,
+        t843,
+        t844,
+        t845,
+        t846,
+        t847,
+        t848,
+        t849,
+        t850,
+        t851,
+        t852,
+        t853,
+        t854,
+        t855,
+        t856,
+        t857,
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
+    ) = {
+        let t837 = t591;
+        let t838 = t594;
+        let t839 = t524 + t526
+            + nalgebra::convert::<f64, T>(0.03768050465000001_f64) * t286 + t588 + t589
+            - t837;
+        let t840 = t90 * t286 + t526 + t589 - ((t89 * t286 + t524 + t588 - t837));
+        let t841 = t311 + t232 * t285 + t87 * t568 + (t102 * t285 - t311 - t528 + t587);
+        let t842 = t593 - t313 - t525 - t838;
+        let t843 = t313 + (t593 - t525 - t838);
+        let t844 = t263 * t21.0 * t529 + t96 * t21.1 * t839;
+        let t845 = t96 * t21.1 * t842 - t263 * t21.0 * t530;
+        let t846 = t96 * t21.1 * t530 + t96 * t21.0 * t842;
+        let t847 = t96 * t21.0 * t839 - t96 * t21.1 * t529
+            - nalgebra::convert::<f64, T>(0.044_f64) * t532;
+        let t848 = t96 * t21.0 * t840;
+        let t849 = t96 * t21.1 * t841;
+        let t850 = t96 * t21.1 * t840 + t263 * t21.0 * t841;
+        let t851 = t848 - t849;
+        let t852 = t263 * t21.0 * t531 + t96 * t21.1 * t843;
+        let t853 = t96 * t21.1 * t531 - t96 * t21.0 * t843;
+        let t854 = t263
+            * (t262 * t286 - t93 * t285 - t87 * t571 + t86 * t570
+                - ((t107 * t285 - t92 * t286 - t230 * t570 + t110 * t571))) + t25 * t853;
+        let t855 = t20.0 * t844;
+        let t856 = t25 * t20.1 * t846;
+        let t857 = t20.1 * t844 + t9 * t20.0 * t846;
+        let t858 = t96 * t20.0 * t532 + t20.1 * t845;
+        let t859 = t20.0 * t845 - t263 * t20.1 * t532;
+        let t860 = t20.0 * t850;
+        let t861 = t20.1 * t854;
+        let t862 = t20.1 * t850 + t20.0 * t854;
+        let t863 = t19.1 * t858 + t19.0 * t846;
+        let t864 = t19.0 * t858 - t19.1 * t846;
+        let t865 = t19.1 * t857 + t19.0 * t847 - t152 * t864;
+        let t866 = t855 - t856 - t16 * t864;
+        let t867 = (t19.0 * t857 - t19.1 * t847) + t16 * t859 + t152 * t863;
+        (
+            t837,
+            t838,
+            t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
+            t846,
+            t847,
+            t848,
+            t849,
+            t850,
+            t851,
+            t852,
+            t853,
+            t854,
+            t855,
+            t856,
+            t857,
+            t858,
+            t859,
+            t860,
+            t861,
+            t862,
+            t863,
+            t864,
+            t865,
+            t866,
+            t867,
+        )
+    };
+    let (
+        t868,
+        t869,
+        t870,
+        t871,
+        t872,
+        t873,
+        t874,
+        t875,
+        t876,
+        t877,
+        t878,
+        t879,
+        t880,
+        t881,
+        t882,
+        t883,
+        t884,
+        t885,
+        t886,
+        t887,
+        t888,
+        t889,
+        t890,
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
+        t897,
+        t898,
+    ) = {
+        let t868 = t19.0 * t853 - t19.1 * t20.1 * t852;
+        let t869 = t19.0 * t20.1 * t852 + t19.1 * t853;
+        let t870 = (t19.0 * t862 - t19.1 * t851);
+        let t871 = t15 * t869;
+        let t872 = t16 * t20.0 * t852;
+        let t873 = t152 * t868;
+        let t874 = t19.1 * t862 + t19.0 * t851 + t152 * t869;
+        let t875 = t860 - t861 + t16 * t869;
+        let t876 = t17.1 * t865 - t17.0 * t866;
+        let t877 = t17.1 * t863 - t17.0 * t859;
+        let t878 = t17.0 * t863 + t17.1 * t859;
+        let t879 = t867 - t16 * t878;
+        let t880 = t15 * t864 + t17.0 * t865 + t17.1 * t866;
+        let t881 = t17.0 * t874;
+        let t882 = t17.1 * t875;
+        let t883 = t17.1 * t874 - t17.0 * t875;
+        let t884 = t17.1 * t868 + t17.0 * t20.0 * t852;
+        let t885 = t17.0 * t868 - t17.1 * t20.0 * t852;
+        let t886 = (t872 - t870 - t873) + t16 * t885;
+        let t887 = t14.1 * t877 - t14.0 * t864;
+        let t888 = t14.0 * t877 + t14.1 * t864;
+        let t889 = t14.1 * t884 + t14.0 * t869;
+        let t890 = t14.0 * t884 - t14.1 * t869;
+        let t891 = t11.1 * t887 + t11.0 * t878;
+        let t892 = (t11.0 * (t14.1 * t876 - t14.0 * t879 - t12 * t888) - t11.1 * t880);
+        let t893 = t11.1 * t889 + t11.0 * t885;
+        let t894 = (t11.0 * (t14.1 * t883 + t14.0 * t886 - t12 * t890)
+            - t11.1 * (t881 - t871 + t882));
+        let t895 = nalgebra::convert::<f64, T>(1.67_f64) * t574;
+        let t896 = t601;
+        let t897 = t533 + t895 + t896;
+        let t898 = (t895 + t896) - t533;
+        (
+            t868,
+            t869,
+            t870,
+            t871,
+            t872,
+            t873,
+            t874,
+            t875,
+            t876,
+            t877,
+            t878,
+            t879,
+            t880,
+            t881,
+            t882,
+            t883,
+            t884,
+            t885,
+            t886,
+            t887,
+            t888,
+            t889,
+            t890,
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
+            t897,
+            t898,
+        )
+    };
+    let (t899, t900, t901, t902, t903, t904, t905, t906, t907, t908) = {
+        let t899 = nalgebra::convert::<f64, T>(1.0499999999999998_f64) * t572;
+        let t900 = t319 - t318 + t599 - t600 - t899;
+        let t901 = t319 - t318 - ((t599 - t600 - t899));
+        let t902 = (nalgebra::convert::<f64, T>(5e-5_f64) * nu[11]
+            + nalgebra::convert::<f64, T>(0.001145_f64) * t24.0 * t266
+            + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t24.1 * t266
+            + t596);
+        let t903 = t598;
+        let t904 = t315 + t597 + t903;
+        let t905 = (t597 + t903) - t315;
+        let t906 = t95 * nu[11] * t24.0 + t96 * t24.1 * t904;
+        let t907 = (t96 * t24.1
+            * (nalgebra::convert::<f64, T>(0.0002_f64) * nu[11] - t536
+                + nalgebra::convert::<f64, T>(0.00578_f64) * t24.0 * t266)
+            + t96 * t24.0
+                * (t268 + t535 - nalgebra::convert::<f64, T>(0.006805_f64) * t24.1 * t266
+                    - t596 + t902));
+        let t908 = (t96 * t24.0
+            * (t268
+                - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t24.1 * t266
+                - t596
+                - ((t535 - nalgebra::convert::<f64, T>(0.002645_f64) * t24.1 * t266
+                    + t902)))
+            + t96 * t24.1
+                * (t267
+                    + nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t24.0
+                        * t266 + t98 * t575
+                    - ((t267
+                        + nalgebra::convert::<f64, T>(0.0016200000000000003_f64) * t24.0
+                            * t266 - t536 - t95 * t575))));
+        (t899, t900, t901, t902, t903, t904, t905, t906, t907, t908)
+    };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 1)] = -(t95 * t655);
-    out0[(0, 3)] = t658;
-    out0[(0, 4)] = t668;
-    out0[(0, 5)] = t681;
-    out0[(0, 6)] = t701;
-    out0[(0, 7)] = t727;
-    out0[(0, 8)] = t759;
-    out0[(0, 9)] = t793;
-    out0[(0, 10)] = -t797;
-    out0[(0, 11)] = -t804;
-    out0[(1, 0)] = t256 * t655 - t302 - t459
+    out0[(0, 1)] = -(t96 * (t317 + t452 + (t602 - t316 + t603 + t655 + t656)));
+    out0[(0, 3)] = t96 * t10.1 * t659 - t263 * t10.0 * t662;
+    out0[(0, 4)] = t10.1 * t676 - t263 * t10.0 * t469;
+    out0[(0, 5)] = t10.1 * t700 - t10.0 * t697;
+    out0[(0, 6)] = t10.1 * t732 - t10.0 * t731;
+    out0[(0, 7)] = t10.1 * t777 - t10.0 * t774;
+    out0[(0, 8)] = t10.1 * t833 - t10.0 * t830;
+    out0[(0, 9)] = t10.1 * t891 - t10.0 * t888;
+    out0[(0, 10)] = -(t96 * t23.1 * t897 + t263 * t23.0 * t900);
+    out0[(0, 11)] = -(t263 * t23.0 * t537 + t23.1 * t906);
+    out0[(1, 0)] = t96 * (t602 - t316 - t317 - t452 + t603 + t655 + t656)
         + nu[1]
-            * (t100 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t201 - t202);
-    out0[(1, 1)] = t95
-        * (t307 - t306 - nalgebra::convert::<f64, T>(0.04_f64) * nu[10] * t24.0 * t98
-            + t7 * t24.1 * t305 + t446 - t452
-            + nalgebra::convert::<f64, T>(0.3_f64) * t458
+            * (t101 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t200 - t201);
+    out0[(1, 1)] = t96
+        * (t322 - t321 - nalgebra::convert::<f64, T>(0.04_f64) * nu[10] * t23.0 * t99
+            + t7 * t23.1 * t320 + t441 - t447
+            + nalgebra::convert::<f64, T>(0.3_f64) * (t449 - t448 - t450 - t451)
             - nalgebra::convert::<f64, T>(0.124_f64)
-                * (t24.1 * t305 - nu[10] * t24.0 * t98 - t454 + t455 - t456 - t457));
-    out0[(1, 3)] = t659;
-    out0[(1, 4)] = t669;
-    out0[(1, 5)] = t682;
-    out0[(1, 6)] = t702;
-    out0[(1, 7)] = t728;
-    out0[(1, 8)] = t760;
-    out0[(1, 9)] = t794;
-    out0[(1, 10)] = t798;
-    out0[(1, 11)] = t805;
-    out0[(2, 4)] = -((t664 + t665));
-    out0[(2, 5)] = -((t678 - t464));
-    out0[(2, 6)] = -((t697 - t698));
-    out0[(2, 7)] = -((t723 - t724));
-    out0[(2, 8)] = -((t755 - t756));
-    out0[(2, 9)] = -((t789 - t790));
-    out0[(2, 11)] = -((t304 - t800));
-    out0[(3, 0)] = nu[3] * t11.0 * t200 - t11.1 * t442 - nu[3] * t11.1 * t199
-        - t11.0 * t451 - t658;
-    out0[(3, 1)] = t446 - t452 + t10 * t458 - t659;
-    out0[(3, 3)] = t460;
-    out0[(3, 4)] = -t667;
-    out0[(3, 5)] = -t680;
-    out0[(3, 6)] = -t700;
-    out0[(3, 7)] = -t726;
-    out0[(3, 8)] = -t758;
-    out0[(3, 9)] = -t792;
-    out0[(4, 0)] = t11.1 * t477 - nu[3] * t11.0 * t203 - t668;
-    out0[(4, 1)] = t10 * nu[3] * t11.1 * t203 - t453 + t10 * t11.0 * t477 - t669;
-    out0[(4, 2)] = t664 - t451 + t665;
-    out0[(4, 3)] = t662 - t453 + t663;
-    out0[(4, 4)] = t95 * (t418 + t444 - ((t420 - t419 + t421 - t422 - t423)));
-    out0[(4, 5)] = t676;
-    out0[(4, 6)] = t694;
-    out0[(4, 7)] = t720;
-    out0[(4, 8)] = t752;
-    out0[(4, 9)] = t786;
-    out0[(5, 0)] = nu[3] * t11.0 * t12.1 * t204 + nu[4] * t11.1 * t12.0 * t204
-        + t11.1 * t12.1 * t478 - nu[3] * t11.1 * t185 - t11.0 * t441 - t681;
-    out0[(5, 1)] = t10
-        * (nu[4] * t11.0 * t12.0 * t204 - nu[3] * t11.1 * t12.1 * t204
-            + t11.0 * t12.1 * t478 - nu[3] * t11.0 * t185 + t11.1 * t441) - t479 - t682;
-    out0[(5, 2)] = nu[4] * t12.1 * t204 - t464 - t12.0 * t478 + t678;
-    out0[(5, 3)] = t677 - t463 - t479;
-    out0[(5, 4)] = t431 + t432 + t433 - t434 + t14 * t478 - t676;
-    out0[(5, 5)] = t95 * t413;
-    out0[(5, 6)] = t691;
-    out0[(5, 7)] = t717;
-    out0[(5, 8)] = t749;
-    out0[(5, 9)] = t783;
-    out0[(6, 0)] = t11.1 * t482 - nu[3] * t11.0 * t207 + nu[3] * t11.1 * t15.0 * t205
-        + nu[5] * t11.0 * t15.1 * t205 - t11.0 * t15.0 * t480 - t701;
-    out0[(6, 1)] = t10
-        * (nu[3] * t11.1 * t207 + t11.0 * t482 + nu[3] * t11.0 * t15.0 * t205
-            - nu[5] * t11.1 * t15.1 * t205 + t11.1 * t15.0 * t480) - t483 - t702;
-    out0[(6, 2)] = t697
-        - ((nu[5] * t12.0 * t15.0 * t205 - nu[4] * t12.1 * t15.1 * t205
-            + t12.0 * t15.1 * t480 + nu[4] * t12.0 * t167 - t12.1 * t409)) - t698;
-    out0[(6, 3)] = t695 - t483 - t696;
-    out0[(6, 4)] = nu[5] * t15.1 * t165 - t15.0 * t399 + nu[5] * t15.0 * t206
-        - t15.1 * t481 + t13 * nu[5] * t15.0 * t205 + t14 * t15.1 * t480 - t694;
-    out0[(6, 5)] = t395 - t396 - t397 + t398 - t691;
-    out0[(6, 6)] = t95 * t376;
-    out0[(6, 7)] = -t711;
-    out0[(6, 8)] = -t743;
-    out0[(6, 9)] = -t777;
-    out0[(7, 0)] = nu[3] * t11.0 * t215 + t11.1 * t497 - nu[3] * t11.1 * t214
-        - t11.0 * t496 - t727;
-    out0[(7, 1)] = t10
-        * (t11.0 * t497 - nu[3] * t11.1 * t215 - nu[3] * t11.0 * t214 + t11.1 * t496)
-        - t498 - t728;
-    out0[(7, 2)] = t723
-        - ((t12.0 * t495 - nu[4] * t12.1 * t213 - nu[4] * t12.0 * t18.0 * t208
-            + nu[6] * t12.1 * t18.1 * t208 - t12.1 * t18.0 * t484)) - t724;
-    out0[(7, 3)] = t721 - t498 - t722;
-    out0[(7, 4)] = nu[5] * t15.1 * t211 + t15.0 * t493 - nu[5] * t15.0 * t212
-        + t15.1 * t494 + t14 * t495 - t720;
-    out0[(7, 5)] = t485 + t489 + t490 - t491 + t492 - t717;
-    out0[(7, 6)] = t715 - t373 - t486;
-    out0[(7, 7)] = t467;
-    out0[(7, 8)] = t736;
-    out0[(7, 9)] = t770;
-    out0[(8, 0)] = t11.1 * t518 - nu[3] * t11.0 * t225 - nu[3] * t11.1 * t224
-        - t11.0 * t517 - t759;
-    out0[(8, 1)] = t10
-        * (nu[3] * t11.1 * t225 + t11.0 * t518 - nu[3] * t11.0 * t224 + t11.1 * t517)
-        - t519 - t760;
-    out0[(8, 2)] = t755
-        - ((nu[4] * t12.1 * t223 + t12.0 * t516 + nu[4] * t12.0 * t221 - t12.1 * t514))
-        - t756;
-    out0[(8, 3)] = t753 - t519 - t754;
-    out0[(8, 4)] = nu[5] * t15.1 * t219 + t15.0 * t512 - nu[5] * t15.0 * t222
-        - t15.1 * t515 + t14 * t516 - t752;
-    out0[(8, 5)] = t501 - t502 + t508 + t509 - t510 + t511 - t749;
-    out0[(8, 6)] = t504 - t500 - t503 + t505 + t747;
-    out0[(8, 7)] = t341 + t342 - t343 - t344 - t736;
-    out0[(8, 8)] = t95 * t326;
-    out0[(8, 9)] = t766;
-    out0[(9, 0)] = t11.1 * t545 - nu[3] * t11.0 * t240 - nu[3] * t11.1 * t239
-        - t11.0 * t544 - t793;
-    out0[(9, 1)] = t10
-        * (nu[3] * t11.1 * t240 + t11.0 * t545 - nu[3] * t11.0 * t239 + t11.1 * t544)
-        - t546 - t794;
-    out0[(9, 2)] = t789
-        - ((nu[4] * t12.1 * t238 + t12.0 * t543 + nu[4] * t12.0 * t236 - t12.1 * t541))
-        - t790;
-    out0[(9, 3)] = t787 - t546 - t788;
-    out0[(9, 4)] = nu[5] * t15.1 * t234 + t15.0 * t539 - nu[5] * t15.0 * t237
-        - t15.1 * t542 + t14 * t543 - t786;
-    out0[(9, 5)] = t529 + t535 + t536 - t537 + t538 - t783;
-    out0[(9, 6)] = t531 - t528 - t530 - t532 + t781;
-    out0[(9, 7)] = t521 + t522 + t523 - t524 - t770;
-    out0[(9, 8)] = t315 - t314 - t766;
-    out0[(10, 0)] = t797 - nu[10] * t24.1 * t98 - t24.0 * t305;
-    out0[(10, 1)] = t307 - t306 - t23 * t24.1 * t305
-        + nalgebra::convert::<f64, T>(0.041999999999999996_f64) * nu[10] * t24.0 * t98
-        - t798;
-    out0[(10, 10)] = t473;
-    out0[(10, 11)] = t803;
-    out0[(11, 0)] = t804 - nu[10] * t24.0 * t242 - t24.1 * t547;
-    out0[(11, 1)] = t23 * t24.0 * t547 - t472 - t23 * nu[10] * t24.1 * t242 - t805;
-    out0[(11, 2)] = t304 - t305 - t800;
-    out0[(11, 10)] = -(t472 + t803);
+                * (t23.1 * t320 - nu[10] * t23.0 * t99 - t448 + t449 - t450 - t451));
+    out0[(1, 3)] = t456 + t9 * (t96 * t10.0 * t659 + t96 * t10.1 * t662);
+    out0[(1, 4)] = t9 * (t96 * t10.1 * t469 + t10.0 * t676) - t677;
+    out0[(1, 5)] = t9 * (t10.0 * t700 + t10.1 * t697) - t701;
+    out0[(1, 6)] = t9 * (t10.0 * t732 + t10.1 * t731) - t733;
+    out0[(1, 7)] = t9 * (t10.0 * t777 + t10.1 * t774) - t778;
+    out0[(1, 8)] = t9 * (t10.0 * t833 + t10.1 * t830) - t834;
+    out0[(1, 9)] = t9 * (t10.0 * t891 + t10.1 * t888) - t892;
+    out0[(1, 10)] = t534 - t22 * (t96 * t23.1 * t900 - t96 * t23.0 * t897);
+    out0[(1, 11)] = t538 - t907 - t22 * (t96 * t23.1 * t537 - t23.0 * t906);
+    out0[(2, 4)] = -((t96 * t11.0 * t671 + t96 * t11.1 * t674));
+    out0[(2, 5)] = -((t11.0 * t696 - t263 * t11.1 * t482));
+    out0[(2, 6)] = -((t11.0 * t730 - t11.1 * t721));
+    out0[(2, 7)] = -((t11.0 * t773 - t11.1 * t766));
+    out0[(2, 8)] = -((t11.0 * t829 - t11.1 * t820));
+    out0[(2, 9)] = -((t11.0 * t887 - t11.1 * t878));
+    out0[(2, 11)] = -((t319 - t96 * t24.0 * t904));
+    out0[(3, 0)] = nu[1] * t202 - t96 * t10.1 * t660 - t263 * t10.0 * t663;
+    out0[(3, 1)] = t96
+        * (t441 - t447 + t199 * t541 + t198 * t539 + (t198 * t539 + t199 * t541))
+        - nu[0] * t202 + t9 * (t96 * t10.1 * t663 - t96 * t10.0 * t660);
+    out0[(3, 3)] = t456;
+    out0[(3, 4)] = -t677;
+    out0[(3, 5)] = -t701;
+    out0[(3, 6)] = -t733;
+    out0[(3, 7)] = -t778;
+    out0[(3, 8)] = -t834;
+    out0[(3, 9)] = -t892;
+    out0[(4, 0)] = t10.1 * t678 + nu[1] * t10.0 * t203;
+    out0[(4, 1)] = t9 * t10.0 * t678 - t679 - nu[0] * t10.0 * t203;
+    out0[(4, 2)] = -((t96 * t11.0 * t672 + t96 * t11.1 * t675));
+    out0[(4, 3)] = t203 * t541 - t679;
+    out0[(4, 4)] = t96 * (t421 + t439 - ((t423 - t422 + t424 - t425 - t426)));
+    out0[(4, 5)] = t96 * t14.0 * t687 + t96 * t14.1 * t689 + t13 * t696;
+    out0[(4, 6)] = t14.0 * t719 - t14.1 * t722 + t13 * t730;
+    out0[(4, 7)] = t14.0 * t764 + t14.1 * t767 + t13 * t773;
+    out0[(4, 8)] = t14.0 * t818 + t14.1 * t821 + t13 * t829;
+    out0[(4, 9)] = t14.0 * t876 + t14.1 * t879 + t13 * t887;
+    out0[(5, 0)] = nu[1] * t205 - t10.1 * t11.1 * t698 - t10.0 * t699;
+    out0[(5, 1)] = t9 * (t10.1 * t699 - t10.0 * t11.1 * t698) - t702 - nu[0] * t205;
+    out0[(5, 2)] = t11.0 * t698;
+    out0[(5, 3)] = -(t702 + t11.1 * t204 * t541 + t186 * t539);
+    out0[(5, 4)] = t96 * t14.0 * t688 - t11.1 * (t185 - t12 * t186) * t265
+        - t11.0 * t178 * t265 + t96 * t14.1 * t690 - t13 * t698 + t204 * t544;
+    out0[(5, 5)] = t96 * t416;
+    out0[(5, 6)] = t723;
+    out0[(5, 7)] = t768;
+    out0[(5, 8)] = t822;
+    out0[(5, 9)] = t880;
+    out0[(6, 0)] = t10.1 * t734 + t10.0 * t14.0 * t727 + nu[1] * t209;
+    out0[(6, 1)] = t9 * (t10.0 * t734 - t10.1 * t14.0 * t727) - t735 - nu[0] * t209;
+    out0[(6, 2)] = (t11.0 * t14.1 * t727 + t11.1 * t728);
+    out0[(6, 3)] = t208 * t541 - t735 + t14.0 * t206 * t539;
+    out0[(6, 4)] = t14.0 * t726
+        - t11.1 * (t14.1 * t166 + t14.0 * t207 + t12 * t14.0 * t206) * t265
+        - t11.0 * t167 * t265 - t14.1 * t729 - t13 * t14.1 * t727 + t14.1 * t206 * t544
+        + t168 * t543;
+    out0[(6, 5)] = t166 * t272 + t207 * t271 + t724 + t725 - t206 * t550;
+    out0[(6, 6)] = t96 * t384;
+    out0[(6, 7)] = -t756;
+    out0[(6, 8)] = -t811;
+    out0[(6, 9)] = -t867;
+    out0[(7, 0)] = t10.1 * t779 - t10.0 * t776 + nu[1] * t218;
+    out0[(7, 1)] = t9 * (t10.0 * t779 + t10.1 * t776) - t780 - nu[0] * t218;
+    out0[(7, 2)] = -((t11.0 * t775 - t11.1 * t17.0 * t757));
+    out0[(7, 3)] = -(t780 + t217 * t541 + t216 * t539);
+    out0[(7, 4)] = t14.0 * t771
+        - t11.1 * (t14.1 * t213 - t14.0 * t214 - t12 * t216) * t265
+        - t11.0 * (t15 * t145 + t17.0 * t211 + t17.1 * t212) * t265 + t14.1 * t772
+        + t13 * t775 + t215 * t544 - t17.0 * t210 * t543;
+    out0[(7, 5)] = t213 * t272 - t214 * t271 + t760 + t769 + t770 - t17.1 * t210 * t550
+        - t145 * t548;
+    out0[(7, 6)] = t211 * t277 - t212 * t275 - t759 - t761 - t210 * t558;
+    out0[(7, 7)] = t509;
+    out0[(7, 8)] = t797 + t798;
+    out0[(7, 9)] = t855 - t856;
+    out0[(8, 0)] = t10.1 * t835 + t10.0 * t832 + nu[1] * t229;
+    out0[(8, 1)] = t9 * (t10.0 * t835 - t10.1 * t832) - t836 - nu[0] * t229;
+    out0[(8, 2)] = -((t11.0 * t831 - t11.1 * t827));
+    out0[(8, 3)] = t228 * t541 - t836 - t227 * t539;
+    out0[(8, 4)] = t14.0 * t825
+        - t11.1 * (t14.1 * t222 - t14.0 * t225 - t12 * t227) * t265
+        - t11.0 * (t15 * t19.0 * t219 + t17.0 * t220 + t17.1 * t221) * t265
+        - t14.1 * t828 + t13 * t831 - t226 * t544 + t224 * t543;
+    out0[(8, 5)] = t222 * t272 - t225 * t271 - t813 + t823 + t824 + t223 * t550
+        - t19.0 * t219 * t548;
+    out0[(8, 6)] = t220 * t277 - t221 * t275 - t812 - t814 + t815 + t19.1 * t219 * t558
+        - t131 * t556;
+    out0[(8, 7)] = t121 * t279 - t128 * t280 + t802 + t803 - t219 * t563;
+    out0[(8, 8)] = t96 * t340;
+    out0[(8, 9)] = t847;
+    out0[(9, 0)] = t10.1 * t893 - t10.0 * t890 + nu[1] * t246;
+    out0[(9, 1)] = t9 * (t10.0 * t893 + t10.1 * t890) - t894 - nu[0] * t246;
+    out0[(9, 2)] = -((t11.0 * t889 - t11.1 * t885));
+    out0[(9, 3)] = t245 * t541 - t894 - t244 * t539;
+    out0[(9, 4)] = t14.0 * t883
+        - t11.1 * (t14.1 * t239 - t14.0 * t242 - t12 * t244) * t265
+        - t11.0 * (t15 * t236 + t17.0 * t237 + t17.1 * t238) * t265 - t14.1 * t886
+        + t13 * t889 - t243 * t544 + t241 * t543;
+    out0[(9, 5)] = t239 * t272 - t242 * t271 - t871 + t881 + t882 + t240 * t550
+        - t236 * t548;
+    out0[(9, 6)] = t237 * t277 - t238 * t275 - t870 + t872 - t873 + t235 * t558
+        - t20.0 * t231 * t556;
+    out0[(9, 7)] = t860 - t234 * t280 - t109 * t279 - t861 - t20.1 * t231 * t563
+        + t111 * t562;
+    out0[(9, 8)] = t108 * t283 + t233 * t282 + t848 - t849 + t231 * t567;
+    out0[(10, 0)] = t96 * t23.1 * t898 - t263 * t23.0 * t901 + nu[1] * t23.1 * t99;
+    out0[(10, 1)] = t96 * (t322 - t321 + t28 * t99 * t572) - nu[0] * t23.1 * t99
+        - t22 * (t96 * t23.0 * t898 + t96 * t23.1 * t901);
+    out0[(10, 10)] = t534;
+    out0[(10, 11)] = t538 - t907;
+    out0[(11, 0)] = t96 * t23.1 * t24.1 * t905 + nu[1] * t23.0 * t248;
+    out0[(11, 1)] = -(t908 + nu[0] * t23.0 * t248
+        + nalgebra::convert::<f64, T>(0.020999999999999998_f64) * t23.0 * t24.1 * t905);
+    out0[(11, 2)] = -(t263 * t24.0 * t905);
+    out0[(11, 10)] = -(t908 + t248 * t574);
     out0
 }
 ///  Gbar(q) = S^T G, 12.
@@ -7939,6 +8240,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t28,
         t29,
         t30,
+        t31,
     ) = {
         let t0 = nalgebra::convert::<f64, T>(0.646_f64);
         let t1 = nalgebra::convert::<f64, T>(0.0001_f64);
@@ -7950,27 +8252,28 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t7 = nalgebra::convert::<f64, T>(0.62_f64);
         let t8 = nalgebra::convert::<f64, T>(0.04_f64);
         let t9 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t10 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t12 = crate::trig::sin_cos(q[4]);
-        let t13 = crate::trig::sin_cos(q[5]);
+        let t10 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t11 = crate::trig::sin_cos(q[4]);
+        let t12 = crate::trig::sin_cos(q[5]);
+        let t13 = nalgebra::convert::<f64, T>(0.316_f64);
         let t14 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t16 = crate::trig::sin_cos(q[6]);
+        let t15 = crate::trig::sin_cos(q[6]);
+        let t16 = nalgebra::convert::<f64, T>(0.0825_f64);
         let t17 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t19 = crate::trig::sin_cos(q[7]);
-        let t20 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t21 = crate::trig::sin_cos(q[8]);
-        let t22 = crate::trig::sin_cos(q[9]);
-        let t23 = crate::trig::sin_cos(q[10]);
-        let t24 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t25 = crate::trig::sin_cos(q[11]);
-        let t26 = crate::trig::sin_cos(q[12]);
-        let t27 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t28 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t30 = crate::trig::sin_cos(q[2]);
+        let t18 = crate::trig::sin_cos(q[7]);
+        let t19 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t20 = crate::trig::sin_cos(q[8]);
+        let t21 = crate::trig::sin_cos(q[9]);
+        let t22 = crate::trig::sin_cos(q[10]);
+        let t23 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t24 = crate::trig::sin_cos(q[11]);
+        let t25 = crate::trig::sin_cos(q[12]);
+        let t26 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t27 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t29 = crate::trig::sin_cos(q[2]);
+        let t30 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t31 = nalgebra::convert::<f64, T>(2.0_f64);
         (
             t0,
             t1,
@@ -8003,10 +8306,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t28,
             t29,
             t30,
+            t31,
         )
     };
     let (
-        t31,
         t32,
         t33,
         t34,
@@ -8037,40 +8340,42 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t59,
         t60,
         t61,
+        t62,
+        t63,
     ) = {
-        let t31 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t33 = t13.1 * t13.1;
-        let t34 = t13.0 * t13.0;
-        let t35 = t33 - t34;
-        let t36 = t16.1 * t16.1;
-        let t37 = t16.0 * t16.0;
-        let t38 = t36 - t37;
-        let t39 = t19.1 * t19.1;
-        let t40 = t19.0 * t19.0;
-        let t41 = t39 - t40;
-        let t42 = t21.1 * t21.1;
-        let t43 = t21.0 * t21.0;
-        let t44 = t42 - t43;
-        let t45 = t22.1 * t22.1;
-        let t46 = t22.0 * t22.0;
-        let t47 = t45 - t46;
-        let t48 = t23.1 * t23.1;
-        let t49 = t23.0 * t23.0;
-        let t50 = t48 - t49;
-        let t51 = t26.1 * t26.1;
-        let t52 = t26.0 * t26.0;
-        let t53 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.0091975114_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t32 = t12.1 * t12.1;
+        let t33 = t12.0 * t12.0;
+        let t34 = t32 - t33;
+        let t35 = t15.1 * t15.1;
+        let t36 = t15.0 * t15.0;
+        let t37 = t35 - t36;
+        let t38 = t18.1 * t18.1;
+        let t39 = t18.0 * t18.0;
+        let t40 = t38 - t39;
+        let t41 = t20.1 * t20.1;
+        let t42 = t20.0 * t20.0;
+        let t43 = t41 - t42;
+        let t44 = t21.1 * t21.1;
+        let t45 = t21.0 * t21.0;
+        let t46 = t44 - t45;
+        let t47 = t22.1 * t22.1;
+        let t48 = t22.0 * t22.0;
+        let t49 = t47 - t48;
+        let t50 = t25.1 * t25.1;
+        let t51 = t25.0 * t25.0;
+        let t52 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.01822678872_f64);
         (
-            t31,
             t32,
             t33,
             t34,
@@ -8101,11 +8406,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t59,
             t60,
             t61,
+            t62,
+            t63,
         )
     };
     let (
-        t62,
-        t63,
         t64,
         t65,
         t66,
@@ -8135,41 +8440,43 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t90,
         t91,
         t92,
+        t93,
+        t94,
+        t95,
     ) = {
-        let t62 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.050414865_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.04236840125_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.001493576_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.007508112_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
         (
-            t62,
-            t63,
             t64,
             t65,
             t66,
@@ -8199,12 +8506,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t90,
             t91,
             t92,
+            t93,
+            t94,
+            t95,
         )
     };
     let (
-        t93,
-        t94,
-        t95,
         t96,
         t97,
         t98,
@@ -8233,11 +8540,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t121,
         t122,
         t123,
+        t124,
+        t125,
+        t126,
+        t127,
     ) = {
-        let t93 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
         let t97 = nalgebra::convert::<f64, T>(0.0071946239_f64);
         let t98 = nalgebra::convert::<f64, T>(0.00136681475_f64);
         let t99 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
@@ -8245,32 +8553,33 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t101 = nalgebra::convert::<f64, T>(5e-5_f64);
         let t102 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
         let t103 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t104 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t105 = nalgebra::convert::<f64, T>(0.00229_f64);
-        let t106 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t107 = t102 * t26.1 + t106 * t26.0;
-        let t108 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64) * (t51 - t52)
-            + t105 * t26.1 * t26.0);
-        let t109 = (t1 * t26.0 - t101 * t26.1);
-        let t110 = nalgebra::convert::<f64, T>(0.16_f64);
-        let t111 = t110 * t107;
-        let t112 = t29 + nalgebra::convert::<f64, T>(0.084_f64) + t107;
-        let t113 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t114 = t25.1 * t112;
-        let t115 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t116 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
-        let t117 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.0041600000000000005_f64);
+        let t105 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.00229_f64);
+        let t107 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t108 = t102 * t25.1 + t107 * t25.0;
+        let t109 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64) * (t50 - t51)
+            + t106 * t25.1 * t25.0);
+        let t110 = (t1 * t25.0 - t101 * t25.1);
+        let t111 = nalgebra::convert::<f64, T>(0.16_f64);
+        let t112 = t111 * t108;
+        let t113 = t28 + nalgebra::convert::<f64, T>(0.084_f64) + t108;
+        let t114 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t115 = t24.1 * t113;
+        let t116 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
         let t118 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t119 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t50
-            + t118 * t23.1 * t23.0;
-        let t120 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t121 = t120 * t23.0 - t99 * t23.1;
-        let t122 = t99 * t23.0 + t100 * t23.1;
-        let t123 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t119 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t120 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t49
+            + t119 * t22.1 * t22.0;
+        let t121 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t122 = t121 * t22.0 - t99 * t22.1;
+        let t123 = t99 * t22.0 + t100 * t22.1;
+        let t124 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t125 = t93 * t22.1 + t124 * t22.0;
+        let t126 = t93 * t22.0 - t94 * t22.1;
+        let t127 = t120;
         (
-            t93,
-            t94,
-            t95,
             t96,
             t97,
             t98,
@@ -8299,13 +8608,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t121,
             t122,
             t123,
+            t124,
+            t125,
+            t126,
+            t127,
         )
     };
     let (
-        t124,
-        t125,
-        t126,
-        t127,
         t128,
         t129,
         t130,
@@ -8333,44 +8642,46 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t152,
         t153,
         t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
     ) = {
-        let t124 = t94 * t23.1 + t123 * t23.0;
-        let t125 = t94 * t23.0 - t95 * t23.1;
-        let t126 = t119;
-        let t127 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t128 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t129 = t128 * t124;
-        let t130 = t86 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t124;
-        let t131 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t132 = t125 - t87;
-        let t133 = t88 + t116 + t119;
-        let t134 = t89 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t129;
-        let t135 = t90 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t116
-            - t126 + t129;
-        let t136 = t91 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t121;
-        let t137 = t115 * t23.1 * t23.0 - t98 * t50 - t27 * t125 - t92;
-        let t138 = t122 - t93;
-        let t139 = t133 - t134;
-        let t140 = t104 * (t133 + t134);
-        let t141 = t104 * t47 * t139 - t113 * t22.1 * t22.0 * t136;
-        let t142 = t22.1 * t137 - t22.0 * t138;
-        let t143 = t22.0 * t137 + t22.1 * t138;
-        let t144 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t145 = t22.1 * t130 + t144 * t22.0;
-        let t146 = t141;
-        let t147 = t145 - t77;
-        let t148 = t78 - t132;
-        let t149 = t22.0 * t130 - t131 * t22.1 - t79;
-        let t150 = t80 + t140 + t141;
-        let t151 = t81 + t135;
-        let t152 = t82 + t140 - t146;
-        let t153 = t83 + t142;
-        let t154 = t22.1 * t22.0 * t139 + t47 * t136 - t84;
+        let t128 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t129 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t130 = t129 * t125;
+        let t131 = t85 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t125;
+        let t132 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t133 = t126 - t86;
+        let t134 = t87 + t117 + t120;
+        let t135 = t88 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t130;
+        let t136 = t89 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t117
+            - t127 + t130;
+        let t137 = t90 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t122;
+        let t138 = t116 * t22.1 * t22.0 - t98 * t49 - t26 * t126 - t91;
+        let t139 = t123 - t92;
+        let t140 = t134 - t135;
+        let t141 = t105 * (t134 + t135);
+        let t142 = t105 * t46 * t140 - t114 * t21.1 * t21.0 * t137;
+        let t143 = t21.1 * t138 - t21.0 * t139;
+        let t144 = t21.0 * t138 + t21.1 * t139;
+        let t145 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t146 = t21.1 * t131 + t145 * t21.0;
+        let t147 = t142;
+        let t148 = t146 - t76;
+        let t149 = t77 - t133;
+        let t150 = t21.0 * t131 - t132 * t21.1 - t78;
+        let t151 = t79 + t141 + t142;
+        let t152 = t80 + t136;
+        let t153 = t81 + t141 - t147;
+        let t154 = t82 + t143;
+        let t155 = t21.1 * t21.0 * t140 + t46 * t137 - t83;
+        let t156 = t84 - t144;
+        let t157 = t151 - t152;
+        let t158 = t105 * (t151 + t152);
+        let t159 = t105 * t43 * t157 + t114 * t20.1 * t20.0 * t154;
         (
-            t124,
-            t125,
-            t126,
-            t127,
             t128,
             t129,
             t130,
@@ -8398,14 +8709,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t152,
             t153,
             t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
         )
     };
     let (
-        t155,
-        t156,
-        t157,
-        t158,
-        t159,
         t160,
         t161,
         t162,
@@ -8432,48 +8743,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t183,
         t184,
         t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
     ) = {
-        let t155 = t85 - t143;
-        let t156 = t150 - t151;
-        let t157 = t104 * (t150 + t151);
-        let t158 = t104 * t44 * t156 + t113 * t21.1 * t21.0 * t153;
-        let t159 = t21.1 * t154 - t21.0 * t155;
-        let t160 = t21.1 * t147 - t21.0 * t148;
-        let t161 = t21.0 * t147 + t21.1 * t148;
-        let t162 = t158;
-        let t163 = (t21.0 * t154 + t21.1 * t155);
-        let t164 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t165 = t164 * t149;
-        let t166 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t167 = t166 * t160;
-        let t168 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t169 = t168 * t160;
-        let t170 = t160 - nalgebra::convert::<f64, T>(0.35937_f64) - t68;
-        let t171 = t69 + nalgebra::convert::<f64, T>(1.672704_f64) + t149;
-        let t172 = t70 - t161;
-        let t173 = t71 + nalgebra::convert::<f64, T>(0.642318336_f64) + t157 + t158
-            + t165;
-        let t174 = t72 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t152
-            - t167;
-        let t175 = t73 + nalgebra::convert::<f64, T>(0.671966361_f64) + t157 - t162
-            + t165 - t167;
-        let t176 = t74 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t159
-            - t169 + t17 * t149;
-        let t177 = t75 - ((t21.1 * t21.0 * t156 - t44 * t153) + t18 * t161);
-        let t178 = t20 * t161 - t163 - t76;
-        let t179 = t173 - t174;
-        let t180 = t104 * (t173 + t174);
-        let t181 = t104 * t41 * t179 - t113 * t19.1 * t19.0 * t176;
-        let t182 = t19.1 * t177 - t19.0 * t178;
-        let t183 = t19.0 * t177 + t19.1 * t178;
-        let t184 = t19.1 * t170 - t19.0 * t171;
-        let t185 = t19.0 * t170 + t19.1 * t171;
+        let t160 = t20.1 * t155 - t20.0 * t156;
+        let t161 = t20.1 * t148 - t20.0 * t149;
+        let t162 = t20.0 * t148 + t20.1 * t149;
+        let t163 = t159;
+        let t164 = (t20.0 * t155 + t20.1 * t156);
+        let t165 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t166 = t165 * t150;
+        let t167 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t168 = t167 * t161;
+        let t169 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t170 = t169 * t161;
+        let t171 = t161 - nalgebra::convert::<f64, T>(0.35937_f64) - t67;
+        let t172 = t68 + nalgebra::convert::<f64, T>(1.672704_f64) + t150;
+        let t173 = t69 - t162;
+        let t174 = t70 + nalgebra::convert::<f64, T>(0.642318336_f64) + t158 + t159
+            + t166;
+        let t175 = t71 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t153
+            - t168;
+        let t176 = t72 + nalgebra::convert::<f64, T>(0.671966361_f64) + t158 - t163
+            + t166 - t168;
+        let t177 = t73 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t160
+            - t170 + t16 * t150;
+        let t178 = t74 - ((t20.1 * t20.0 * t157 - t43 * t154) + t17 * t162);
+        let t179 = t19 * t162 - t164 - t75;
+        let t180 = t174 - t175;
+        let t181 = t105 * (t174 + t175);
+        let t182 = t105 * t40 * t180 - t114 * t18.1 * t18.0 * t177;
+        let t183 = t18.1 * t178 - t18.0 * t179;
+        let t184 = t18.0 * t178 + t18.1 * t179;
+        let t185 = t18.1 * t171 - t18.0 * t172;
+        let t186 = t18.0 * t171 + t18.1 * t172;
+        let t187 = t182;
+        let t188 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t189 = t188 * t185;
+        let t190 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t191 = t58 + nalgebra::convert::<f64, T>(0.6552975_f64) + t185;
         (
-            t155,
-            t156,
-            t157,
-            t158,
-            t159,
             t160,
             t161,
             t162,
@@ -8500,15 +8813,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t183,
             t184,
             t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
         )
     };
     let (
-        t186,
-        t187,
-        t188,
-        t189,
-        t190,
-        t191,
         t192,
         t193,
         t194,
@@ -8534,47 +8847,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t214,
         t215,
         t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
     ) = {
-        let t186 = t181;
-        let t187 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t188 = t187 * t184;
-        let t189 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t190 = t59 + nalgebra::convert::<f64, T>(0.6552975_f64) + t184;
-        let t191 = t60 - t172;
-        let t192 = t185 - t61;
-        let t193 = t62 + t180 + t181;
-        let t194 = t63 + t189 + t175 + t188;
-        let t195 = t64 + t189 + t180 - t186 + t188;
-        let t196 = t17 * t172 - t182 - t65;
-        let t197 = t19.1 * t19.0 * t179 + t41 * t176 - t18 * t185 - t66;
-        let t198 = t67 + t183;
-        let t199 = t193 - t194;
-        let t200 = t104 * (t193 + t194);
-        let t201 = t104 * t38 * t199 - t113 * t16.1 * t16.0 * t196;
-        let t202 = t16.0 * t197;
-        let t203 = t16.1 * t198;
-        let t204 = t16.1 * t197 + t16.0 * t198;
-        let t205 = t16.1 * t190 - t16.0 * t191;
-        let t206 = t16.0 * t190 + t16.1 * t191;
-        let t207 = t201;
-        let t208 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t209 = t208 * t192;
-        let t210 = nalgebra::convert::<f64, T>(1.115491376_f64);
-        let t211 = t205 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t212 = t55 + nalgebra::convert::<f64, T>(3.530036_f64) + t192;
-        let t213 = t56 + t206;
-        let t214 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t210 + t200
-            + t201 + t209;
-        let t215 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t195;
-        let t216 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t210 + t200 - t207
-            + t209;
+        let t192 = t59 - t173;
+        let t193 = t186 - t60;
+        let t194 = t61 + t181 + t182;
+        let t195 = t62 + t190 + t176 + t189;
+        let t196 = t63 + t190 + t181 - t187 + t189;
+        let t197 = t16 * t173 - t183 - t64;
+        let t198 = t18.1 * t18.0 * t180 + t40 * t177 - t17 * t186 - t65;
+        let t199 = t66 + t184;
+        let t200 = t194 - t195;
+        let t201 = t105 * (t194 + t195);
+        let t202 = t105 * t37 * t200 - t114 * t15.1 * t15.0 * t197;
+        let t203 = t15.0 * t198;
+        let t204 = t15.1 * t199;
+        let t205 = t15.1 * t198 + t15.0 * t199;
+        let t206 = t15.1 * t191 - t15.0 * t192;
+        let t207 = t15.0 * t191 + t15.1 * t192;
+        let t208 = t202;
+        let t209 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t210 = t209 * t193;
+        let t211 = nalgebra::convert::<f64, T>(1.115491376_f64);
+        let t212 = t206 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t213 = t54 + nalgebra::convert::<f64, T>(3.530036_f64) + t193;
+        let t214 = t55 + t207;
+        let t215 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t211 + t201
+            + t202 + t210;
+        let t216 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t196;
+        let t217 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t211 + t201 - t208
+            + t210;
+        let t218 = t14 * t206 - t205 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t219 = t56 + t15.1 * t15.0 * t200 + t37 * t197;
+        let t220 = t57 + t14 * t207 - ((t203 - t204));
+        let t221 = t215 - t216;
+        let t222 = t105 * (t215 + t216);
+        let t223 = t12.1 * t212 + t12.0 * t213;
         (
-            t186,
-            t187,
-            t188,
-            t189,
-            t190,
-            t191,
             t192,
             t193,
             t194,
@@ -8600,16 +8915,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t214,
             t215,
             t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
         )
     };
     let (
-        t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
         t224,
         t225,
         t226,
@@ -8634,50 +8949,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t245,
         t246,
         t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
     ) = {
-        let t217 = t15 * t205 - t204 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t218 = t57 + t16.1 * t16.0 * t199 + t38 * t196;
-        let t219 = t58 + t15 * t206 - ((t202 - t203));
-        let t220 = t214 - t215;
-        let t221 = t104 * (t214 + t215);
-        let t222 = t13.1 * t211 + t13.0 * t212;
-        let t223 = (t104 * t35 * t220 - t113 * t13.1 * t13.0 * t217);
-        let t224 = (t13.0 * t218 + t13.1 * t219);
-        let t225 = t53 + t222;
-        let t226 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t213;
-        let t227 = t12.1 * t225;
-        let t228 = t12.0 * t226;
-        let t229 = t227 - t228;
-        let t230 = nalgebra::convert::<f64, T>(0.3_f64);
-        let t231 = nalgebra::convert::<f64, T>(0.0334_f64) + t114
+        let t224 = (t105 * t34 * t221 - t114 * t12.1 * t12.0 * t218);
+        let t225 = (t12.0 * t219 + t12.1 * t220);
+        let t226 = t52 + t223;
+        let t227 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t214;
+        let t228 = t11.1 * t226;
+        let t229 = t11.0 * t227;
+        let t230 = t228 - t229;
+        let t231 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t232 = nalgebra::convert::<f64, T>(0.0334_f64) + t115
             - nalgebra::convert::<f64, T>(0.01625_f64)
-            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t229;
-        let t232 = nalgebra::convert::<f64, T>(0.124_f64);
-        let t233 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t25.0 * t112 + t12.0 * t225
-            + t12.1 * t226);
-        let t234 = t12.1 * t226 + t12.0 * t225;
-        let t235 = t13.1 * t212 - t13.0 * t211;
-        let t236 = t222;
-        let t237 = t12.1 * t235;
-        let t238 = t16.1 * t191 + t16.0 * t190;
-        let t239 = t204 - t14 * t205;
-        let t240 = t13.0 * t238;
-        let t241 = (t13.0 * t239 - t13.1 * t195);
-        let t242 = t12.1 * t13.1 * t238 + t12.0 * t205;
-        let t243 = t19.1 * t171 + t19.0 * t170;
-        let t244 = t175 + t18 * t184;
-        let t245 = t16.1 * t182 + t16.0 * t244 + t14 * t16.0 * t243;
-        let t246 = t13.0 * t184 - t13.1 * t16.1 * t243;
-        let t247 = (t13.0 * t16.1 * t243 + t13.1 * t184);
+            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t230;
+        let t233 = nalgebra::convert::<f64, T>(0.124_f64);
+        let t234 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t24.0 * t113 + t11.0 * t226
+            + t11.1 * t227);
+        let t235 = t11.1 * t227 + t11.0 * t226;
+        let t236 = t12.1 * t213 - t12.0 * t212;
+        let t237 = t223;
+        let t238 = t11.1 * t236;
+        let t239 = t15.1 * t192 + t15.0 * t191;
+        let t240 = t205 - t13 * t206;
+        let t241 = t12.0 * t239;
+        let t242 = (t12.0 * t240 - t12.1 * t196);
+        let t243 = t11.1 * t12.1 * t239 + t11.0 * t206;
+        let t244 = t11.1 * t206 - t11.0 * t12.1 * t239;
+        let t245 = t18.1 * t172 + t18.0 * t171;
+        let t246 = t176 + t17 * t185;
+        let t247 = t15.1 * t183 + t15.0 * t246 + t13 * t15.0 * t245;
+        let t248 = t12.0 * t185 - t12.1 * t15.1 * t245;
+        let t249 = (t12.0 * t15.1 * t245 + t12.1 * t185);
+        let t250 = (t12.0 * t247 - t12.1 * t184);
+        let t251 = t11.1 * t248 + t11.0 * t15.0 * t245;
+        let t252 = t11.0 * t248 - t11.1 * t15.0 * t245;
+        let t253 = t20.1 * t149 + t20.0 * t148;
+        let t254 = t16 * t161;
+        let t255 = t160 - t170;
         (
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
             t224,
             t225,
             t226,
@@ -8702,17 +9019,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t245,
             t246,
             t247,
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
         )
     };
     let (
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
-        t255,
         t256,
         t257,
         t258,
@@ -8736,47 +9053,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t276,
         t277,
         t278,
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
     ) = {
-        let t248 = (t13.0 * t245 - t13.1 * t183);
-        let t249 = t12.1 * t246 + t12.0 * t16.0 * t243;
-        let t250 = t21.1 * t148 + t21.0 * t147;
-        let t251 = t17 * t160;
-        let t252 = t159 - t169;
-        let t253 = t152 - t18 * t160;
-        let t254 = t168 * t250 - t163;
-        let t255 = t19.0 * t252;
-        let t256 = t19.1 * t253;
-        let t257 = t19.1 * t252 - t19.0 * t253;
-        let t258 = t18 * t19.0 * t250 - t254;
-        let t259 = t251 + t255 + t256;
-        let t260 = t16.1 * t19.1 * t250 + t16.0 * t160;
-        let t261 = t16.1 * t160 - t16.0 * t19.1 * t250;
-        let t262 = t16.1 * t257 - t16.0 * t258 - t14 * t261;
-        let t263 = t13.1 * t260 + t13.0 * t19.0 * t250;
-        let t264 = (t13.1 * t19.0 * t250 - t13.0 * t260);
-        let t265 = (t13.0 * t262 - t13.1 * t259);
-        let t266 = t12.1 * t263 + t12.0 * t261;
-        let t267 = t144 * t22.1 - t22.0 * t130;
-        let t268 = (t21.0 * t142 - t21.1 * t135);
-        let t269 = t17 * t21.0 * t267;
-        let t270 = t18 * t145;
-        let t271 = t168 * t21.1 * t267;
-        let t272 = t21.1 * t142 + t21.0 * t135 - t168 * t21.0 * t267;
-        let t273 = t143 - t18 * t21.0 * t267;
-        let t274 = t19.0 * t272;
-        let t275 = t19.1 * t273;
-        let t276 = t19.1 * t272 - t19.0 * t273;
-        let t277 = t19.1 * t21.1 * t267 - t19.0 * t145;
-        let t278 = t19.0 * t21.1 * t267 + t19.1 * t145;
+        let t256 = t153 - t17 * t161;
+        let t257 = t169 * t253 - t164;
+        let t258 = t18.0 * t255;
+        let t259 = t18.1 * t256;
+        let t260 = t18.1 * t255 - t18.0 * t256;
+        let t261 = t17 * t18.0 * t253 - t257;
+        let t262 = t254 + t258 + t259;
+        let t263 = t15.1 * t18.1 * t253 + t15.0 * t161;
+        let t264 = t15.1 * t161 - t15.0 * t18.1 * t253;
+        let t265 = t15.1 * t260 - t15.0 * t261 - t13 * t264;
+        let t266 = t12.1 * t263 + t12.0 * t18.0 * t253;
+        let t267 = (t12.1 * t18.0 * t253 - t12.0 * t263);
+        let t268 = (t12.0 * t265 - t12.1 * t262);
+        let t269 = t11.1 * t266 + t11.0 * t264;
+        let t270 = t11.1 * t264 - t11.0 * t266;
+        let t271 = t145 * t21.1 - t21.0 * t131;
+        let t272 = (t20.0 * t143 - t20.1 * t136);
+        let t273 = t16 * t20.0 * t271;
+        let t274 = t17 * t146;
+        let t275 = t169 * t20.1 * t271;
+        let t276 = t20.1 * t143 + t20.0 * t136 - t169 * t20.0 * t271;
+        let t277 = t144 - t17 * t20.0 * t271;
+        let t278 = t18.0 * t276;
+        let t279 = t18.1 * t277;
+        let t280 = t18.1 * t276 - t18.0 * t277;
+        let t281 = t18.1 * t20.1 * t271 - t18.0 * t146;
+        let t282 = t18.0 * t20.1 * t271 + t18.1 * t146;
+        let t283 = (t272 + t274 + t275) - t17 * t282;
+        let t284 = t273 + t278 + t279;
+        let t285 = t15.1 * t281 - t15.0 * t20.0 * t271;
+        let t286 = t15.0 * t281 + t15.1 * t20.0 * t271;
+        let t287 = t15.1 * t280 - t15.0 * t283 - t13 * t286;
         (
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
-            t253,
-            t254,
-            t255,
             t256,
             t257,
             t258,
@@ -8800,18 +9119,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t276,
             t277,
             t278,
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
         )
     };
     let (
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
         t288,
         t289,
         t290,
@@ -8834,48 +9153,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t307,
         t308,
         t309,
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
     ) = {
-        let t279 = (t268 + t270 + t271) - t18 * t278;
-        let t280 = t269 + t274 + t275;
-        let t281 = t16.1 * t277 - t16.0 * t21.0 * t267;
-        let t282 = t16.0 * t277 + t16.1 * t21.0 * t267;
-        let t283 = t16.1 * t276 - t16.0 * t279 - t14 * t282;
-        let t284 = t13.1 * t281 + t13.0 * t278;
-        let t285 = (t13.0 * t281 - t13.1 * t278);
-        let t286 = (t13.0 * t283 - t13.1 * t280);
-        let t287 = t12.1 * t284 - t12.0 * t282;
-        let t288 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t289 = t123 * t23.1 - t288 * t23.0;
-        let t290 = nalgebra::convert::<f64, T>(0.0071946239_f64) + t27 * t124;
-        let t291 = t22.1 * t121 + t22.0 * t290;
-        let t292 = t22.0 * t121 - t22.1 * t290;
-        let t293 = t21.1 * t22.1 * t289 + t21.0 * t124;
-        let t294 = t21.0 * t22.1 * t289 - t21.1 * t124;
-        let t295 = (t21.0 * t291 + t21.1 * t122);
-        let t296 = t17 * t294;
-        let t297 = t18 * t22.0 * t289;
-        let t298 = t168 * t293;
-        let t299 = t21.1 * t291 - t21.0 * t122 - t168 * t294;
-        let t300 = t292 - t18 * t294;
-        let t301 = t19.0 * t299;
-        let t302 = t19.1 * t300;
-        let t303 = t19.1 * t299 - t19.0 * t300;
-        let t304 = t19.1 * t293 - t19.0 * t22.0 * t289;
-        let t305 = t19.0 * t293 + t19.1 * t22.0 * t289;
-        let t306 = (t295 + t297 + t298) - t18 * t305;
-        let t307 = t296 + t301 + t302;
-        let t308 = t16.1 * t304 - t16.0 * t294;
-        let t309 = t16.0 * t304 + t16.1 * t294;
+        let t288 = t12.1 * t285 + t12.0 * t282;
+        let t289 = (t12.0 * t285 - t12.1 * t282);
+        let t290 = (t12.0 * t287 - t12.1 * t284);
+        let t291 = t11.1 * t288 - t11.0 * t286;
+        let t292 = t11.0 * t288 + t11.1 * t286;
+        let t293 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t294 = t124 * t22.1 - t293 * t22.0;
+        let t295 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t296 = t295 + t26 * t125;
+        let t297 = t21.1 * t122 + t21.0 * t296;
+        let t298 = t21.0 * t122 - t21.1 * t296;
+        let t299 = t20.1 * t21.1 * t294 + t20.0 * t125;
+        let t300 = t20.0 * t21.1 * t294 - t20.1 * t125;
+        let t301 = (t20.0 * t297 + t20.1 * t123);
+        let t302 = t16 * t300;
+        let t303 = t17 * t21.0 * t294;
+        let t304 = t169 * t299;
+        let t305 = t20.1 * t297 - t20.0 * t123 - t169 * t300;
+        let t306 = t298 - t17 * t300;
+        let t307 = t18.0 * t305;
+        let t308 = t18.1 * t306;
+        let t309 = t18.1 * t305 - t18.0 * t306;
+        let t310 = t18.1 * t299 - t18.0 * t21.0 * t294;
+        let t311 = t18.0 * t299 + t18.1 * t21.0 * t294;
+        let t312 = (t301 + t303 + t304) - t17 * t311;
+        let t313 = t302 + t307 + t308;
+        let t314 = t15.1 * t310 - t15.0 * t300;
+        let t315 = t15.0 * t310 + t15.1 * t300;
+        let t316 = t15.1 * t309 - t15.0 * t312 - t13 * t315;
+        let t317 = t12.1 * t314 + t12.0 * t311;
+        let t318 = (t12.0 * t314 - t12.1 * t311);
+        let t319 = (t12.0 * t316 - t12.1 * t313);
         (
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
             t288,
             t289,
             t290,
@@ -8898,19 +9219,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t307,
             t308,
             t309,
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
         )
     };
     let (
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
         t320,
         t321,
         t322,
@@ -8932,49 +9253,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t338,
         t339,
         t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
     ) = {
-        let t310 = t16.1 * t303 - t16.0 * t306 - t14 * t309;
-        let t311 = t13.1 * t308 + t13.0 * t305;
-        let t312 = (t13.0 * t308 - t13.1 * t305);
-        let t313 = (t13.0 * t310 - t13.1 * t307);
-        let t314 = t12.1 * t311 - t12.0 * t309;
-        let t315 = t25.0 * t112;
-        let t316 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t317 = t106 * t26.1 - t316 * t26.0;
-        let t318 = t107;
-        let t319 = t25.1 * t317;
-        let t320 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t321 = t31 * t13.0 * t16.1 * t19.1 - t320 * t13.1 * t19.0;
-        let t322 = t320 * t13.1 * t19.1 + t320 * t13.0 * t16.1 * t19.0;
-        let t323 = t21.1 * t321 - t320 * t13.0 * t16.0 * t21.0;
-        let t324 = t320 * t13.0 * t16.0 * t21.1 + t21.0 * t321;
-        let t325 = t22.1 * t323 - t22.0 * t322;
-        let t326 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-        let t327 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t328 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t329 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t330 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t331 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t332 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t333 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t334 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t335 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t336 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t337 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t338 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t339 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t340 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t320 = t11.1 * t317 - t11.0 * t315;
+        let t321 = t11.0 * t317 + t11.1 * t315;
+        let t322 = t24.0 * t113;
+        let t323 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t324 = t107 * t25.1 - t323 * t25.0;
+        let t325 = t108;
+        let t326 = t24.1 * t324;
+        let t327 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t328 = t30 * t12.0 * t15.1 * t18.1 - t327 * t12.1 * t18.0;
+        let t329 = t327 * t12.1 * t18.1 + t327 * t12.0 * t15.1 * t18.0;
+        let t330 = t20.1 * t328 - t327 * t12.0 * t15.0 * t20.0;
+        let t331 = t327 * t12.0 * t15.0 * t20.1 + t20.0 * t328;
+        let t332 = t21.1 * t330 - t21.0 * t329;
+        let t333 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+        let t334 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t335 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t336 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t337 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t338 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t339 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t340 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t341 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t342 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t343 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t344 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t345 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t346 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t347 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t348 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t349 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t350 = t53 + t222 - t224 + t10 * t230;
+        let t351 = t10 * t11.0 * t236 - t225;
         (
-            t310,
-            t311,
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
             t320,
             t321,
             t322,
@@ -8996,20 +9319,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t338,
             t339,
             t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
         )
     };
     let (
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-        t350,
-        t351,
         t352,
         t353,
         t354,
@@ -9030,50 +9353,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t369,
         t370,
         t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
     ) = {
-        let t341 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t342 = t54 + t221 - t223 + t11 * t229;
-        let t343 = t11 * t12.0 * t235 - t224;
-        let t344 = t11 * (t12.1 * t205 - t12.0 * t13.1 * t238) - t241;
-        let t345 = t11 * (t12.0 * t246 - t12.1 * t16.0 * t243) - t248;
-        let t346 = t11 * (t12.1 * t261 - t12.0 * t263) - t265;
-        let t347 = t11 * (t12.0 * t284 + t12.1 * t282) - t286;
-        let t348 = t11 * (t12.0 * t311 + t12.1 * t309) - t313;
-        let t349 = nalgebra::convert::<f64, T>(0.011137000000000001_f64);
-        let t350 = t349 + t108 + t111 - t24 * t25.1 * t112;
-        let t351 = t109 + t24 * t25.0 * t317;
-        let t352 = t202 - t203 - t15 * t238;
-        let t353 = t16.0 * t182 - t16.1 * t244 - t15 * t16.1 * t243;
-        let t354 = t16.0 * t257 + t16.1 * t258 - t15 * t260;
-        let t355 = t16.0 * t276 + t16.1 * t279 + t15 * t281;
-        let t356 = t16.0 * t303 + t16.1 * t306 + t15 * t308;
-        let t357 = t251 + t255 + t256;
-        let t358 = t269 + t274 + t275;
-        let t359 = t296 + t301 + t302;
-        let t360 = t268 + t270 + t271;
-        let t361 = t295 + t297 + t298;
-        let t362 = nu[1] + nu[3];
-        let t363 = nu[1] + nu[10];
-        let t364 = t11 * nu[1] * t12.1;
-        let t365 = nu[2] * t13.0;
-        let t366 = nu[4] * t16.0 - t13.0 * t16.1 * t362;
-        let t367 = nu[4] * t16.1 + t13.0 * t16.0 * t362;
-        let t368 = nu[5] + t13.1 * t362;
-        let t369 = t19.1 * t368;
-        let t370 = t19.1 * t366 + t19.0 * t368;
-        let t371 = t19.0 * t366;
+        let t352 = t10 * t244 - t242;
+        let t353 = t10 * t252 - t250;
+        let t354 = t10 * t270 - t268;
+        let t355 = t10 * t292 - t290;
+        let t356 = t10 * t321 - t319;
+        let t357 = nalgebra::convert::<f64, T>(0.011137000000000001_f64);
+        let t358 = t357 + t109 + t112 - t23 * t24.1 * t113;
+        let t359 = t110 + t23 * t24.0 * t324;
+        let t360 = t203 - t204 - t14 * t239;
+        let t361 = t15.0 * t183 - t15.1 * t246 - t14 * t15.1 * t245;
+        let t362 = t15.0 * t260 + t15.1 * t261 - t14 * t263;
+        let t363 = t15.0 * t280 + t15.1 * t283 + t14 * t285;
+        let t364 = t15.0 * t309 + t15.1 * t312 + t14 * t314;
+        let t365 = t254 + t258 + t259;
+        let t366 = t273 + t278 + t279;
+        let t367 = t302 + t307 + t308;
+        let t368 = t272 + t274 + t275;
+        let t369 = t301 + t303 + t304;
+        let t370 = nu[1] + nu[3];
+        let t371 = nu[1] + nu[10];
+        let t372 = t1 * nu[11];
+        let t373 = nalgebra::convert::<f64, T>(5e-5_f64) * nu[11];
+        let t374 = t10 * nu[1] * t11.1;
+        let t375 = nu[2] * t12.0;
+        let t376 = nu[4] * t15.0 - t12.0 * t15.1 * t370;
+        let t377 = nu[4] * t15.1 + t12.0 * t15.0 * t370;
+        let t378 = nu[5] + t12.1 * t370;
+        let t379 = t18.1 * t378;
+        let t380 = t18.1 * t376 + t18.0 * t378;
+        let t381 = t18.0 * t376;
+        let t382 = t379 - t381;
+        let t383 = nu[6] - t377;
         (
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
-            t351,
             t352,
             t353,
             t354,
@@ -9094,21 +9419,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t369,
             t370,
             t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
         )
     };
     let (
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
         t384,
         t385,
         t386,
@@ -9128,52 +9453,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t400,
         t401,
         t402,
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+        t414,
+        t415,
     ) = {
-        let t372 = t369 - t371;
-        let t373 = nu[6] - t367;
-        let t374 = t21.1 * t370 - t21.0 * t373;
-        let t375 = t21.1 * t373 + t21.0 * t370;
-        let t376 = nu[7] + t369 - t371;
-        let t377 = t22.1 * t374 + t22.0 * t376;
-        let t378 = t22.1 * t376 - t22.0 * t374;
-        let t379 = nu[8] + t375;
-        let t380 = t23.1 * t377 + t23.0 * t379;
-        let t381 = t23.1 * t379 - t23.0 * t377;
-        let t382 = nu[9] - t378;
-        let t383 = t24 * nu[1] * t25.1;
-        let t384 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t362;
-        let t385 = (t56 * t13.1 * t362 - t55 * nu[4]);
-        let t386 = t62 * t366;
-        let t387 = t65 * t367;
-        let t388 = t66 * t368;
-        let t389 = (t60 * t368 + t331 * t367);
-        let t390 = t71 * t370;
-        let t391 = t74 * t372;
-        let t392 = t75 * t373;
-        let t393 = (t69 * t373 - t333 * t372);
-        let t394 = t80 * t374;
-        let t395 = t83 * t375;
-        let t396 = t84 * t376;
-        let t397 = (t78 * t376 - t334 * t375);
-        let t398 = (t77 * t375 - t336 * t374);
-        let t399 = t88 * t377;
-        let t400 = t91 * t378;
-        let t401 = t92 * t379;
-        let t402 = (t338 * t378
-            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t379);
+        let t384 = t20.1 * t380 - t20.0 * t383;
+        let t385 = t20.1 * t383 + t20.0 * t380;
+        let t386 = nu[7] + t379 - t381;
+        let t387 = t21.1 * t384 + t21.0 * t386;
+        let t388 = t21.1 * t386 - t21.0 * t384;
+        let t389 = nu[8] + t385;
+        let t390 = t22.1 * t387 + t22.0 * t389;
+        let t391 = t22.1 * t389 - t22.0 * t387;
+        let t392 = nu[9] - t388;
+        let t393 = t23 * nu[1] * t24.1;
+        let t394 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t370;
+        let t395 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t12.0 * t370;
+        let t396 = t334 * t12.1 * t370;
+        let t397 = t56 * nu[4];
+        let t398 = (t55 * t12.1 * t370 - t54 * nu[4]);
+        let t399 = t61 * t376;
+        let t400 = t64 * t377;
+        let t401 = t65 * t378;
+        let t402 = (t59 * t378 + t338 * t377);
+        let t403 = t70 * t380;
+        let t404 = t73 * t382;
+        let t405 = t74 * t383;
+        let t406 = (t68 * t383 - t340 * t382);
+        let t407 = t79 * t384;
+        let t408 = t82 * t385;
+        let t409 = t83 * t386;
+        let t410 = (t77 * t386 - t341 * t385);
+        let t411 = (t76 * t385 - t343 * t384);
+        let t412 = t87 * t387;
+        let t413 = t90 * t388;
+        let t414 = t91 * t389;
+        let t415 = (t345 * t388
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t389);
         (
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
-            t377,
-            t378,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
             t384,
             t385,
             t386,
@@ -9193,22 +9520,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t400,
             t401,
             t402,
+            t403,
+            t404,
+            t405,
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
+            t414,
+            t415,
         )
     };
     let (
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
-        t414,
-        t415,
         t416,
         t417,
         t418,
@@ -9227,58 +9554,59 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t431,
         t432,
         t433,
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
+        t444,
+        t445,
+        t446,
+        t447,
     ) = {
-        let t403 = t127 * t381;
-        let t404 = t288 * t382;
-        let t405 = (t95 * t382 + t403);
-        let t406 = nu[1]
-            * (t231 - nalgebra::convert::<f64, T>(1.772394_f64)
+        let t416 = t99 * t392;
+        let t417 = t128 * t391;
+        let t418 = t293 * t392;
+        let t419 = (t94 * t392 + t417);
+        let t420 = t323 * nu[11];
+        let t421 = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1];
+        let t422 = nu[1]
+            * (t232 - nalgebra::convert::<f64, T>(1.772394_f64)
                 - nalgebra::convert::<f64, T>(1.486_f64));
-        let t407 = t316 * nu[11] * t26.0;
-        let t408 = t106 * nu[11] * t26.1;
-        let t409 = t408 - t407;
-        let t410 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * nu[11]
-            * t26.1 * t26.0 + nalgebra::convert::<f64, T>(0.00229_f64) * nu[11] * t52
-            - t105 * nu[11] * t51);
-        let t411 = t110 * t409;
-        let t412 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t23.1
-            * t23.0;
-        let t413 = t117 * nu[9] * t49;
-        let t414 = t118 * nu[9] * t48;
-        let t415 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t49;
-        let t416 = t115 * nu[9] * t48;
-        let t417 = nalgebra::convert::<f64, T>(0.005467259_f64) * nu[9] * t23.1 * t23.0;
-        let t418 = t99 * nu[9] * t23.1;
-        let t419 = t120 * nu[9] * t23.0;
-        let t420 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64) * nu[9] * t23.0
-            + t120 * nu[9] * t23.1;
-        let t421 = t419 - t418;
-        let t422 = t288 * nu[9] * t23.0;
-        let t423 = t94 * nu[9] * t23.1;
-        let t424 = t123 * nu[9] * t23.0;
-        let t425 = t123 * nu[9] * t23.1;
-        let t426 = t425 - t422;
-        let t427 = t423 + t424;
-        let t428 = (t414 - t412 - t413);
-        let t429 = t128 * t426;
-        let t430 = t429 - t428;
-        let t431 = t27 * t427;
-        let t432 = t416 - t415 + t417 - t431;
-        let t433 = t414 - t412 - t413 - nalgebra::convert::<f64, T>(0.176_f64) * t426;
+        let t423 = t323 * nu[11] * t25.0;
+        let t424 = t107 * nu[11] * t25.1;
+        let t425 = t424 - t423;
+        let t426 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * nu[11]
+            * t25.1 * t25.0 + nalgebra::convert::<f64, T>(0.00229_f64) * nu[11] * t51
+            - t106 * nu[11] * t50);
+        let t427 = t111 * t425;
+        let t428 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t22.1
+            * t22.0;
+        let t429 = t118 * nu[9] * t48;
+        let t430 = t119 * nu[9] * t47;
+        let t431 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t48;
+        let t432 = t116 * nu[9] * t47;
+        let t433 = nalgebra::convert::<f64, T>(0.005467259_f64) * nu[9] * t22.1 * t22.0;
+        let t434 = t347 * nu[9] * t22.0 + t121 * nu[9] * t22.1;
+        let t435 = t121 * nu[9] * t22.0 - t99 * nu[9] * t22.1;
+        let t436 = t293 * nu[9] * t22.0;
+        let t437 = t93 * nu[9] * t22.1;
+        let t438 = t124 * nu[9] * t22.0;
+        let t439 = t124 * nu[9] * t22.1;
+        let t440 = t439 - t436;
+        let t441 = t437 + t438;
+        let t442 = (t430 - t428 - t429);
+        let t443 = t435;
+        let t444 = t129 * t440;
+        let t445 = t444 - t442;
+        let t446 = t26 * t441;
+        let t447 = t432 - t431 + t433 - t446;
         (
-            t403,
-            t404,
-            t405,
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
-            t414,
-            t415,
             t416,
             t417,
             t418,
@@ -9297,23 +9625,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t431,
             t432,
             t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
+            t447,
         )
     };
     let (
-        t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
-        t447,
         t448,
         t449,
         t450,
@@ -9331,54 +9659,57 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t462,
         t463,
         t464,
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
     ) = {
-        let t434 = t104 * (t414 - t412 - t413 + t429);
-        let t435 = t113 * nu[8] * t22.1 * t22.0 * t139;
-        let t436 = t104 * t47 * t433;
-        let t437 = t32 * nu[8] * t46 * t136;
-        let t438 = t113 * nu[8] * t45 * t136;
-        let t439 = t32 * t22.1 * t22.0 * t420;
-        let t440 = nu[8] * t46 * t139;
-        let t441 = nu[8] * t45 * t139;
-        let t442 = t22.1 * t22.0 * t433;
-        let t443 = t339 * nu[8] * t22.1 * t22.0 * t136;
-        let t444 = t47 * t420;
-        let t445 = nu[8] * t22.1 * t137;
-        let t446 = t22.0 * t432;
-        let t447 = nu[8] * t22.0 * t138;
-        let t448 = t22.1 * t421;
-        let t449 = t22.1 * t432 - nu[8] * t22.0 * t137 - nu[8] * t22.1 * t138
-            + t22.0 * t421;
-        let t450 = t445 + t446 - t447 - t448;
-        let t451 = nu[8] * t22.0 * t130;
-        let t452 = t22.1 * t426;
-        let t453 = t144 * nu[8] * t22.1;
-        let t454 = t452 - t451 + t453;
-        let t455 = nu[8] * t22.1 * t130 + t22.0 * t426 + t144 * nu[8] * t22.0;
-        let t456 = (t436 - t435 + t437 - t438 + t439);
-        let t457 = t441 - t440 + t442 - t443 - t444;
-        let t458 = t434 - t435 + t436 + t437 - t438 + t439 - t430;
-        let t459 = t104 * (t429 - t428 + t434 - t435 + t436 + t437 - t438 + t439);
-        let t460 = t113 * nu[7] * t21.1 * t21.0 * t156;
-        let t461 = t104 * t44 * t458;
-        let t462 = t32 * nu[7] * t43 * t153;
-        let t463 = t113 * nu[7] * t42 * t153;
-        let t464 = t32 * t21.1 * t21.0 * t449;
+        let t448 = t430 - t428 - t429 - nalgebra::convert::<f64, T>(0.176_f64) * t440;
+        let t449 = t105 * (t430 - t428 - t429 + t444);
+        let t450 = t114 * nu[8] * t21.1 * t21.0 * t140;
+        let t451 = t105 * t46 * t448;
+        let t452 = t31 * nu[8] * t45 * t137;
+        let t453 = t114 * nu[8] * t44 * t137;
+        let t454 = t31 * t21.1 * t21.0 * t434;
+        let t455 = nu[8] * t45 * t140;
+        let t456 = nu[8] * t44 * t140;
+        let t457 = t21.1 * t21.0 * t448;
+        let t458 = t346 * nu[8] * t21.1 * t21.0 * t137;
+        let t459 = t46 * t434;
+        let t460 = t21.1 * t447 - nu[8] * t21.0 * t138 - nu[8] * t21.1 * t139
+            + t21.0 * t435;
+        let t461 = nu[8] * t21.1 * t138 + t21.0 * t447 - nu[8] * t21.0 * t139
+            - t21.1 * t435;
+        let t462 = nu[8] * t21.0 * t131;
+        let t463 = t21.1 * t440;
+        let t464 = t145 * nu[8] * t21.1;
+        let t465 = t463 - t462 + t464;
+        let t466 = nu[8] * t21.1 * t131 + t21.0 * t440 + t145 * nu[8] * t21.0;
+        let t467 = (t451 - t450 + t452 - t453 + t454);
+        let t468 = t456 - t455 + t457 - t458 - t459;
+        let t469 = t461;
+        let t470 = t449 - t450 + t451 + t452 - t453 + t454 - t445;
+        let t471 = t105 * (t444 - t442 + t449 - t450 + t451 + t452 - t453 + t454);
+        let t472 = t114 * nu[7] * t20.1 * t20.0 * t157;
+        let t473 = t105 * t43 * t470;
+        let t474 = t31 * nu[7] * t42 * t154;
+        let t475 = t114 * nu[7] * t41 * t154;
+        let t476 = t31 * t20.1 * t20.0 * t460;
+        let t477 = nu[7] * t20.0 * t148;
+        let t478 = t20.1 * t465;
+        let t479 = nu[7] * t20.1 * t149;
         (
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
             t448,
             t449,
             t450,
@@ -9396,24 +9727,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t462,
             t463,
             t464,
+            t465,
+            t466,
+            t467,
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
         )
     };
     let (
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
-        t476,
-        t477,
-        t478,
-        t479,
         t480,
         t481,
         t482,
@@ -9430,78 +9761,6 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t493,
         t494,
         t495,
-    ) = {
-        let t465 = nu[7] * t21.0 * t154;
-        let t466 = t21.1 * t457;
-        let t467 = nu[7] * t21.1 * t155;
-        let t468 = t21.0 * t450;
-        let t469 = nu[7] * t21.0 * t147;
-        let t470 = t21.1 * t454;
-        let t471 = nu[7] * t21.1 * t148;
-        let t472 = t21.0 * t427;
-        let t473 = t470 - t469 - t471 + t472;
-        let t474 = nu[7] * t21.1 * t147 + t21.0 * t454 - nu[7] * t21.0 * t148
-            - t21.1 * t427;
-        let t475 = (t461 - t460 - t462 + t463 + t464);
-        let t476 = (nu[7] * t42 * t156 - nu[7] * t43 * t156 + t21.1 * t21.0 * t458
-            + t339 * nu[7] * t21.1 * t21.0 * t153 - t44 * t449);
-        let t477 = (nu[7] * t21.1 * t154 + t21.0 * t457 - nu[7] * t21.0 * t155
-            - t21.1 * t450);
-        let t478 = t164 * t455;
-        let t479 = t166 * t473;
-        let t480 = t459 - t475 + t478 - t479;
-        let t481 = t168 * t473;
-        let t482 = t466 - t465 - t467 + t468 - t481 + t17 * t455;
-        let t483 = t18 * t474;
-        let t484 = t476 + t483;
-        let t485 = t20 * t474;
-        let t486 = t485 - t477;
-        let t487 = t459 - t460 + t461 - t462 + t463 + t464 + t478
-            - ((t434 - t456 - t479));
-        let t488 = t104
-            * (t434 - t456 + t459 - t460 + t461 - t462 + t463 + t464 + t478 - t479);
-        let t489 = t113 * nu[6] * t19.1 * t19.0 * t179;
-        let t490 = t104 * t41 * t487;
-        let t491 = t32 * nu[6] * t40 * t176;
-        let t492 = t113 * nu[6] * t39 * t176;
-        let t493 = t113 * t19.1 * t19.0 * t482;
-        let t494 = nu[6] * t40 * t179;
-        let t495 = nu[6] * t39 * t179;
-        (
-            t465,
-            t466,
-            t467,
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
-            t476,
-            t477,
-            t478,
-            t479,
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
-            t495,
-        )
-    };
-    let (
         t496,
         t497,
         t498,
@@ -9518,58 +9777,63 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t509,
         t510,
         t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
     ) = {
-        let t496 = t19.1 * t19.0 * t487;
-        let t497 = t339 * nu[6] * t19.1 * t19.0 * t176;
-        let t498 = t41 * t482;
-        let t499 = nu[6] * t19.1 * t177;
-        let t500 = t19.0 * t484;
-        let t501 = nu[6] * t19.0 * t178;
-        let t502 = t19.1 * t486;
-        let t503 = nu[6] * t19.0 * t177 + t19.1 * t484 + nu[6] * t19.1 * t178
-            + t19.0 * t486;
-        let t504 = t499 - t500 - t501 + t502;
-        let t505 = nu[6] * t19.0 * t170;
-        let t506 = t19.1 * t473;
-        let t507 = nu[6] * t19.1 * t170;
-        let t508 = t19.0 * t473;
-        let t509 = nu[6] * t19.0 * t171;
-        let t510 = t19.1 * t455;
-        let t511 = nu[6] * t19.1 * t171;
-        let t512 = t19.0 * t455;
-        let t513 = t506 - t505 - t511 - t512;
-        let t514 = t507 + t508 - t509 + t510;
-        let t515 = (t490 - t489 + t491 - t492 - t493);
-        let t516 = t187 * t513;
-        let t517 = t488 - t515 + t516;
-        let t518 = t503 - t483;
-        let t519 = t18 * t514;
-        let t520 = t495 - t494 + t496 - t497 + t498 - t519;
-        let t521 = t488 - t489 + t490 + t491 - t492 - t493
-            - ((t459 - t475 + t478 - t479 + t516));
-        let t522 = t104
-            * (t459 - t475 + t478 - t479 + t488 - t489 + t490 + t491 - t492 - t493
-                + t516);
-        let t523 = t113 * nu[5] * t16.1 * t16.0 * t199;
-        let t524 = t104 * t38 * t521;
-        let t525 = t32 * nu[5] * t37 * t196;
-        let t526 = t113 * nu[5] * t36 * t196;
+        let t480 = t20.0 * t441;
+        let t481 = t478 - t477 - t479 + t480;
+        let t482 = nu[7] * t20.1 * t148 + t20.0 * t465 - nu[7] * t20.0 * t149
+            - t20.1 * t441;
+        let t483 = (t473 - t472 - t474 + t475 + t476);
+        let t484 = (nu[7] * t41 * t157 - nu[7] * t42 * t157 + t20.1 * t20.0 * t470
+            + t346 * nu[7] * t20.1 * t20.0 * t154 - t43 * t460);
+        let t485 = (nu[7] * t20.1 * t155 + t20.0 * t468 - nu[7] * t20.0 * t156
+            - t20.1 * t461);
+        let t486 = t482;
+        let t487 = t165 * t466;
+        let t488 = t167 * t481;
+        let t489 = t471 - t483 + t487 - t488;
+        let t490 = t20.1 * t468 - nu[7] * t20.0 * t155 - nu[7] * t20.1 * t156
+            + t20.0 * t461 - t169 * t481 + t16 * t466;
+        let t491 = t17 * t482;
+        let t492 = t484 + t491;
+        let t493 = t19 * t482;
+        let t494 = t493 - t485;
+        let t495 = t471 - t472 + t473 - t474 + t475 + t476 + t487
+            - ((t449 - t467 - t488));
+        let t496 = t105
+            * (t449 - t467 + t471 - t472 + t473 - t474 + t475 + t476 + t487 - t488);
+        let t497 = t114 * nu[6] * t18.1 * t18.0 * t180;
+        let t498 = t105 * t40 * t495;
+        let t499 = t31 * nu[6] * t39 * t177;
+        let t500 = t114 * nu[6] * t38 * t177;
+        let t501 = t114 * t18.1 * t18.0 * t490;
+        let t502 = nu[6] * t39 * t180;
+        let t503 = nu[6] * t38 * t180;
+        let t504 = t18.1 * t18.0 * t495;
+        let t505 = t346 * nu[6] * t18.1 * t18.0 * t177;
+        let t506 = t40 * t490;
+        let t507 = nu[6] * t18.1 * t178 - t18.0 * t492 - nu[6] * t18.0 * t179
+            + t18.1 * t494;
+        let t508 = nu[6] * t18.0 * t171;
+        let t509 = t18.1 * t481;
+        let t510 = nu[6] * t18.1 * t171;
+        let t511 = t18.0 * t481;
         (
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
+            t495,
             t496,
             t497,
             t498,
@@ -9586,24 +9850,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t509,
             t510,
             t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
         )
     };
     let (
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
         t527,
         t528,
         t529,
@@ -9621,59 +9885,61 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t541,
         t542,
         t543,
-        t544,
-        t545,
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
     ) = {
-        let t527 = t113 * t16.1 * t16.0 * t518;
-        let t528 = nu[5] * t37 * t199;
-        let t529 = nu[5] * t36 * t199;
-        let t530 = t16.1 * t16.0 * t521;
-        let t531 = t339 * nu[5] * t16.1 * t16.0 * t196;
-        let t532 = t38 * t518;
-        let t533 = nu[5] * t16.0 * t197;
-        let t534 = t16.1 * t520;
-        let t535 = nu[5] * t16.1 * t197;
-        let t536 = t16.0 * t520;
-        let t537 = nu[5] * t16.0 * t198;
-        let t538 = t16.1 * t504;
-        let t539 = nu[5] * t16.1 * t198;
-        let t540 = t16.0 * t504;
-        let t541 = nu[5] * t16.0 * t190;
-        let t542 = t16.1 * t513;
-        let t543 = nu[5] * t16.1 * t191;
-        let t544 = t16.0 * t474;
-        let t545 = t542 - t541 - t543 - t544;
-        let t546 = nu[5] * t16.1 * t190 + t16.0 * t513 - nu[5] * t16.0 * t191
-            + t16.1 * t474;
-        let t547 = (t535 + t536 + t537 - t538);
-        let t548 = t208 * t514;
-        let t549 = t15 * t546;
-        let t550 = t104
-            * (t488 - t515 + t516 + t522 - t523 + t524 + t525 - t526 - t527 + t548);
-        let t551 = nu[4] * t13.0 * t211;
-        let t552 = t13.1 * t545;
-        let t553 = nu[4] * t13.1 * t212;
-        let t554 = t13.0 * t514;
-        let t555 = t552 - t551 + t553 + t554;
-        let t556 = (t104 * t35 * (t522 - t523 + t524 + t525 - t526 - t527 + t548 - t517)
-            - t113 * nu[4] * t13.1 * t13.0 * t220 + t32 * nu[4] * t34 * t217
-            - t113 * nu[4] * t33 * t217
-            - t113 * t13.1 * t13.0 * (t15 * t545 - ((t534 - t533 + t539 + t540))));
-        let t557 = (nu[4] * t13.1 * t218 + t13.0 * (t529 - t528 + t530 - t531 + t532)
-            - nu[4] * t13.0 * t219 + t13.1 * (t549 - t547));
+        let t512 = nu[6] * t18.0 * t172;
+        let t513 = t18.1 * t466;
+        let t514 = nu[6] * t18.1 * t172;
+        let t515 = t18.0 * t466;
+        let t516 = t509 - t508 - t514 - t515;
+        let t517 = t510 + t511 - t512 + t513;
+        let t518 = (t498 - t497 + t499 - t500 - t501);
+        let t519 = t507;
+        let t520 = t188 * t516;
+        let t521 = t496 - t518 + t520;
+        let t522 = (nu[6] * t18.0 * t178 + t18.1 * t492 + nu[6] * t18.1 * t179
+            + t18.0 * t494) - t491;
+        let t523 = t17 * t517;
+        let t524 = t503 - t502 + t504 - t505 + t506 - t523;
+        let t525 = t496 - t497 + t498 + t499 - t500 - t501
+            - ((t471 - t483 + t487 - t488 + t520));
+        let t526 = t105
+            * (t471 - t483 + t487 - t488 + t496 - t497 + t498 + t499 - t500 - t501
+                + t520);
+        let t527 = t114 * nu[5] * t15.1 * t15.0 * t200;
+        let t528 = t105 * t37 * t525;
+        let t529 = t31 * nu[5] * t36 * t197;
+        let t530 = t114 * nu[5] * t35 * t197;
+        let t531 = t114 * t15.1 * t15.0 * t522;
+        let t532 = nu[5] * t36 * t200;
+        let t533 = nu[5] * t35 * t200;
+        let t534 = t15.1 * t15.0 * t525;
+        let t535 = t346 * nu[5] * t15.1 * t15.0 * t197;
+        let t536 = t37 * t522;
+        let t537 = nu[5] * t15.0 * t191;
+        let t538 = t15.1 * t516;
+        let t539 = nu[5] * t15.1 * t192;
+        let t540 = t15.0 * t482;
+        let t541 = t538 - t537 - t539 - t540;
+        let t542 = nu[5] * t15.1 * t191 + t15.0 * t516 - nu[5] * t15.0 * t192
+            + t15.1 * t482;
+        let t543 = (nu[5] * t15.1 * t198 + t15.0 * t524 + nu[5] * t15.0 * t199
+            - t15.1 * t507);
         (
+            t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
+            t518,
+            t519,
+            t520,
+            t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
             t527,
             t528,
             t529,
@@ -9691,23 +9957,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t541,
             t542,
             t543,
-            t544,
-            t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
         )
     };
     let (
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
         t558,
         t559,
         t560,
@@ -9726,68 +9992,63 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t573,
         t574,
         t575,
-        t576,
-        t577,
-        t578,
-        t579,
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
-        t588,
     ) = {
-        let t558 = nu[3] * t12.0 * t225;
-        let t559 = t12.1 * t555;
-        let t560 = nu[3] * t12.1 * t226;
-        let t561 = t12.0 * t546;
-        let t562 = t559 - t558 - t560 - t561;
-        let t563 = (nu[10] * t25.1 * t112 + t25.0 * t409 + nu[3] * t12.1 * t225
-            + t12.0 * t555 - nu[3] * t12.0 * t226 + t12.1 * t546);
-        let t564 = t104 * (t550 - t556);
-        let t565 = t13.1 * t212 * t362 - ((t13.0 * t211 * t362 - t13.1 * t212 * t362))
-            - t13.0 * t211 * t362;
-        let t566 = t191 * t367 + t190 * t366 + (t190 * t366 + t191 * t367);
-        let t567 = t340 * t13.1 * t517;
-        let t568 = t340 * t13.1 * t566;
-        let t569 = t171 * t372 + t170 * t370 + (t170 * t370 + t171 * t372);
-        let t570 = t147 * t374 - t148 * t375 - ((t148 * t375 - t147 * t374));
-        let t571 = t104 * (t434 - t456);
-        let t572 = t130 * t377 - t131 * t378 - ((t144 * t378 - t130 * t377));
-        let t573 = nalgebra::convert::<f64, T>(0.004762067499999999_f64) * t380
-            + t117 * t381
-            + nalgebra::convert::<f64, T>(0.0031477090000000003_f64) * t382;
-        let t574 = t405 - t403 + t123 * t382;
-        let t575 = t94 * t380 - t95 * t381 - ((t123 * t381 - t288 * t380));
-        let t576 = (t1 * nu[11] * t26.1 + t10 * nu[11] * t26.0);
-        let t577 = t104 * (t411 - t410);
-        let t578 = t106 * t26.1 * t363 - ((t102 * t26.0 * t363 - t103 * t26.1 * t363))
-            - t316 * t26.0 * t363;
-        let t579 = t103 * nu[11] * t26.0;
-        let t580 = t8 * t578;
-        let t581 = t13.1 * t514 - nu[4] * t13.0 * t212 - nu[4] * t13.1 * t211
-            - t13.0 * t545;
-        let t582 = nu[5] * t16.0 * t191 - t16.1 * t474 - nu[5] * t16.1 * t190
-            - t16.0 * t513;
-        let t583 = (nu[4] * t13.1 * t239
-            + t13.0 * (t534 - t533 + t539 + t540 - t14 * t545) + nu[4] * t13.0 * t195
-            - t13.1 * t517);
-        let t584 = nu[6] * t19.0 * t171 - t19.1 * t455 - nu[6] * t19.1 * t170
-            - t19.0 * t473;
-        let t585 = t480 + t18 * t513;
-        let t586 = nu[4] * t13.0 * t16.1 * t243 + nu[5] * t13.1 * t16.0 * t243
-            + t13.1 * t16.1 * t584 + nu[4] * t13.1 * t184 + t13.0 * t513;
-        let t587 = (nu[4] * t13.1 * t245
-            + t13.0
-                * (nu[5] * t16.1 * t244 - nu[5] * t16.0 * t182 - t16.1 * t503
-                    + t16.0 * t585 + t14 * nu[5] * t16.1 * t243 - t14 * t16.0 * t584)
-            + nu[4] * t13.0 * t183 - t13.1 * t504);
-        let t588 = nu[7] * t21.0 * t148 + t21.1 * t427 - nu[7] * t21.1 * t147
-            - t21.0 * t454;
+        let t544 = t209 * t517;
+        let t545 = t14 * t542;
+        let t546 = t105
+            * (t496 - t518 + t520 + t526 - t527 + t528 + t529 - t530 - t531 + t544);
+        let t547 = nu[4] * t12.0 * t212;
+        let t548 = t12.1 * t541;
+        let t549 = nu[4] * t12.1 * t213;
+        let t550 = t12.0 * t517;
+        let t551 = t548 - t547 + t549 + t550;
+        let t552 = (t105 * t34 * (t526 - t527 + t528 + t529 - t530 - t531 + t544 - t521)
+            - t114 * nu[4] * t12.1 * t12.0 * t221 + t31 * nu[4] * t33 * t218
+            - t114 * nu[4] * t32 * t218
+            - t114 * t12.1 * t12.0
+                * (t14 * t541
+                    - ((t15.1 * t524 - nu[5] * t15.0 * t198 + nu[5] * t15.1 * t199
+                        + t15.0 * t507))));
+        let t553 = nu[3] * t11.0 * t226;
+        let t554 = t11.1 * t551;
+        let t555 = nu[3] * t11.1 * t227;
+        let t556 = t11.0 * t542;
+        let t557 = (nu[10] * t24.1 * t113 + t24.0 * t425 + nu[3] * t11.1 * t226
+            + t11.0 * t551 - nu[3] * t11.0 * t227 + t11.1 * t542);
+        let t558 = t226 * t370;
+        let t559 = t227 * t370;
+        let t560 = t542;
+        let t561 = t105 * (t546 - t552);
+        let t562 = t12.1 * t215 * t370;
+        let t563 = t12.0 * t218 * t370;
+        let t564 = t12.1 * t218 * t370;
+        let t565 = t12.0 * t216 * t370;
+        let t566 = t12.0 * t214 * t370;
+        let t567 = t12.1 * t214 * t370;
+        let t568 = t12.1 * t217 * t370;
+        let t569 = nu[4] * t220;
+        let t570 = nu[4] * t219;
+        let t571 = t12.0 * t217 * t370;
+        let t572 = nu[4] * t212;
+        let t573 = nu[4] * t213;
+        let t574 = t12.1 * t213 * t370 - ((t12.0 * t212 * t370 - t12.1 * t213 * t370))
+            - t12.0 * t212 * t370;
+        let t575 = t194 * t377;
         (
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
             t558,
             t559,
             t560,
@@ -9806,22 +10067,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t573,
             t574,
             t575,
-            t576,
-            t577,
-            t578,
-            t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-            t588,
         )
     };
     let (
+        t576,
+        t577,
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
         t589,
         t590,
         t591,
@@ -9841,65 +10102,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t605,
         t606,
         t607,
-        t608,
-        t609,
-        t610,
-        t611,
-        t612,
-        t613,
-        t614,
-        t615,
-        t616,
-        t617,
-        t618,
-        t619,
     ) = {
-        let t589 = t17 * t473;
-        let t590 = t168 * t588;
-        let t591 = t466 - t465 - t467 + t468 - t481;
-        let t592 = t434 - t456 - t18 * t473;
-        let t593 = nu[6] * t19.1 * t252;
-        let t594 = t19.0 * t591;
-        let t595 = nu[6] * t19.0 * t253;
-        let t596 = t19.1 * t592;
-        let t597 = t19.1 * t591 - nu[6] * t19.0 * t252 - nu[6] * t19.1 * t253
-            - t19.0 * t592;
-        let t598 = (t477 + t590) + t18 * nu[6] * t19.1 * t250 - t18 * t19.0 * t588;
-        let t599 = nu[5] * t16.0 * t19.1 * t250 + nu[6] * t16.1 * t19.0 * t250
-            + t16.1 * t19.1 * t588 - nu[5] * t16.1 * t160 - t16.0 * t473;
-        let t600 = nu[6] * t16.0 * t19.0 * t250 - nu[5] * t16.1 * t19.1 * t250
-            + t16.0 * t19.1 * t588 - nu[5] * t16.0 * t160 + t16.1 * t473;
-        let t601 = nu[4] * t13.0 * t260 + t13.1 * t599 - nu[4] * t13.1 * t19.0 * t250
-            - nu[6] * t13.0 * t19.1 * t250 + t13.0 * t19.0 * t588;
-        let t602 = (nu[4] * t13.1 * t262
-            + t13.0
-                * (t16.1 * t597 - nu[5] * t16.0 * t257 - nu[5] * t16.1 * t258
-                    - t16.0 * t598 - t14 * t600) + nu[4] * t13.0 * t259
-            - t13.1 * (t589 + t593 + t594 - t595 + t596));
-        let t603 = t131 * nu[8] * t22.0 + nu[8] * t22.1 * t130 + t22.0 * t426;
-        let t604 = (nu[7] * t21.1 * t142 + t21.0 * t449 + nu[7] * t21.0 * t135
-            - t21.1 * t430);
-        let t605 = t17 * nu[7] * t21.1 * t267;
-        let t606 = t17 * t21.0 * t603;
-        let t607 = t18 * t454;
-        let t608 = t20 * nu[7] * t21.0 * t267;
-        let t609 = t168 * t21.1 * t603;
-        let t610 = t21.0 * t430 - nu[7] * t21.0 * t142 + t21.1 * t449
-            + nu[7] * t21.1 * t135 - t168 * nu[7] * t21.1 * t267 + t168 * t21.0 * t603;
-        let t611 = t445 + t446 - t447 - t448 - t18 * nu[7] * t21.1 * t267
-            + t18 * t21.0 * t603;
-        let t612 = nu[6] * t19.1 * t272;
-        let t613 = t19.0 * t610;
-        let t614 = nu[6] * t19.0 * t273;
-        let t615 = t19.1 * t611;
-        let t616 = t19.1 * t610 - nu[6] * t19.0 * t272 - nu[6] * t19.1 * t273
-            - t19.0 * t611;
-        let t617 = nu[6] * t19.0 * t21.1 * t267 + nu[7] * t19.1 * t21.0 * t267
-            + t19.1 * t21.1 * t603 + nu[6] * t19.1 * t145 + t19.0 * t454;
-        let t618 = nu[6] * t19.1 * t21.1 * t267 - nu[7] * t19.0 * t21.0 * t267
-            - t19.0 * t21.1 * t603 - nu[6] * t19.0 * t145 + t19.1 * t454;
-        let t619 = (t608 - t604 - t607 + t609) + t18 * t618;
+        let t576 = t197 * t376;
+        let t577 = t197 * t377;
+        let t578 = t195 * t376;
+        let t579 = t193 * t376;
+        let t580 = t193 * t377;
+        let t581 = t196 * t377;
+        let t582 = t199 * t378;
+        let t583 = t198 * t378;
+        let t584 = t196 * t376;
+        let t585 = t191 * t378;
+        let t586 = t192 * t378;
+        let t587 = t192 * t377 + t191 * t376 + (t191 * t376 + t192 * t377);
+        let t588 = t174 * t382;
+        let t589 = t177 * t380;
+        let t590 = t177 * t382;
+        let t591 = t175 * t380;
+        let t592 = t173 * t380;
+        let t593 = t173 * t382;
+        let t594 = t176 * t382;
+        let t595 = t179 * t383;
+        let t596 = t178 * t383;
+        let t597 = t176 * t380;
+        let t598 = t171 * t383;
+        let t599 = t172 * t383;
+        let t600 = t466;
+        let t601 = t172 * t382 + t171 * t380 + (t171 * t380 + t172 * t382);
+        let t602 = t151 * t385;
+        let t603 = t154 * t384;
+        let t604 = t154 * t385;
+        let t605 = t152 * t384;
+        let t606 = t150 * t384;
+        let t607 = t150 * t385;
         (
+            t576,
+            t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
             t589,
             t590,
             t591,
@@ -9919,21 +10168,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t605,
             t606,
             t607,
-            t608,
-            t609,
-            t610,
-            t611,
-            t612,
-            t613,
-            t614,
-            t615,
-            t616,
-            t617,
-            t618,
-            t619,
         )
     };
     let (
+        t608,
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
         t620,
         t621,
         t622,
@@ -9954,72 +10203,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t637,
         t638,
         t639,
-        t640,
-        t641,
-        t642,
-        t643,
-        t644,
-        t645,
-        t646,
-        t647,
-        t648,
-        t649,
-        t650,
     ) = {
-        let t620 = t16.0 * t21.0 * t603 - nu[5] * t16.0 * t277 - t16.1 * t617
-            - nu[5] * t16.1 * t21.0 * t267 - nu[7] * t16.0 * t21.1 * t267;
-        let t621 = nu[5] * t16.1 * t277 - t16.0 * t617 - nu[5] * t16.0 * t21.0 * t267
-            + nu[7] * t16.1 * t21.1 * t267 - t16.1 * t21.0 * t603;
-        let t622 = t13.1 * t620 - nu[4] * t13.0 * t281 + nu[4] * t13.1 * t278
-            + t13.0 * t618;
-        let t623 = (nu[4] * t13.1 * t283
-            + t13.0
-                * (t16.1 * t616 - nu[5] * t16.0 * t276 - nu[5] * t16.1 * t279
-                    + t16.0 * t619 - t14 * t621) + nu[4] * t13.0 * t280
-            - t13.1 * (t605 - t606 + t612 + t613 - t614 + t615));
-        let t624 = t95 * nu[9] * t23.0 + t288 * nu[9] * t23.1;
-        let t625 = nu[8] * t22.1 * t121;
-        let t626 = t22.0 * t420;
-        let t627 = nu[8] * t22.0 * t290;
-        let t628 = t27 * t22.1 * t426;
-        let t629 = t22.1 * t420 - nu[8] * t22.0 * t121 + nu[8] * t22.1 * t290
-            + t11 * t22.0 * t426;
-        let t630 = nu[7] * t21.1 * t124 - nu[7] * t21.0 * t22.1 * t289
-            - nu[8] * t21.1 * t22.0 * t289 - t21.1 * t22.1 * t624 + t21.0 * t426;
-        let t631 = nu[7] * t21.1 * t22.1 * t289 - nu[8] * t21.0 * t22.0 * t289
-            - t21.0 * t22.1 * t624 + nu[7] * t21.0 * t124 - t21.1 * t426;
-        let t632 = (nu[7] * t21.1 * t291 + t21.0 * t629 - nu[7] * t21.0 * t122
-            - t21.1 * t421);
-        let t633 = t17 * t631;
-        let t634 = t18 * nu[8] * t22.1 * t289;
-        let t635 = t18 * t22.0 * t624;
-        let t636 = t168 * t630;
-        let t637 = t21.1 * t629 - nu[7] * t21.0 * t291 - nu[7] * t21.1 * t122
-            + t21.0 * t421 - t168 * t631;
-        let t638 = t625 + t626 + t627 - t628 - t18 * t631;
-        let t639 = nu[6] * t19.1 * t299;
-        let t640 = t19.0 * t637;
-        let t641 = nu[6] * t19.0 * t300;
-        let t642 = t19.1 * t638;
-        let t643 = t19.1 * t637 - nu[6] * t19.0 * t299 - nu[6] * t19.1 * t300
-            - t19.0 * t638;
-        let t644 = t19.1 * t630 - nu[6] * t19.0 * t293 - nu[6] * t19.1 * t22.0 * t289
-            - nu[8] * t19.0 * t22.1 * t289 + t19.0 * t22.0 * t624;
-        let t645 = nu[6] * t19.1 * t293 + t19.0 * t630 - nu[6] * t19.0 * t22.0 * t289
-            + nu[8] * t19.1 * t22.1 * t289 - t19.1 * t22.0 * t624;
-        let t646 = (t635 - t632 - t634 - t636) + t18 * t645;
-        let t647 = t16.1 * t644 - nu[5] * t16.0 * t304 - nu[5] * t16.1 * t294
-            - t16.0 * t631;
-        let t648 = nu[5] * t16.1 * t304 + t16.0 * t644 - nu[5] * t16.0 * t294
-            + t16.1 * t631;
-        let t649 = t13.1 * t647 - nu[4] * t13.0 * t308 + nu[4] * t13.1 * t305
-            + t13.0 * t645;
-        let t650 = (nu[4] * t13.1 * t310
-            + t13.0
-                * (t16.1 * t643 - nu[5] * t16.0 * t303 - nu[5] * t16.1 * t306
-                    + t16.0 * t646 - t14 * t648) + nu[4] * t13.0 * t307
-            - t13.1 * (t633 + t639 + t640 - t641 + t642));
+        let t608 = t153 * t385;
+        let t609 = t156 * t386;
+        let t610 = t155 * t386;
+        let t611 = t153 * t384;
+        let t612 = t148 * t386;
+        let t613 = t149 * t386;
+        let t614 = t105 * (t449 - t467);
+        let t615 = t148 * t384 - t149 * t385 - ((t149 * t385 - t148 * t384));
+        let t616 = t134 * t388;
+        let t617 = t137 * t387;
+        let t618 = t137 * t388;
+        let t619 = t135 * t387;
+        let t620 = t133 * t387;
+        let t621 = t133 * t388;
+        let t622 = t136 * t388;
+        let t623 = t139 * t389;
+        let t624 = t138 * t389;
+        let t625 = t136 * t387;
+        let t626 = t131 * t389;
+        let t627 = t145 * t389;
+        let t628 = t131 * t387 - t132 * t388 - ((t145 * t388 - t131 * t387));
+        let t629 = nalgebra::convert::<f64, T>(0.00136681475_f64) * t390;
+        let t630 = t128 * t390;
+        let t631 = t121 * t392;
+        let t632 = t124 * t392;
+        let t633 = t118 * t391;
+        let t634 = t633 + nalgebra::convert::<f64, T>(0.004762067499999999_f64) * t390
+            + nalgebra::convert::<f64, T>(0.0031477090000000003_f64) * t392;
+        let t635 = t419 - t417 + t632;
+        let t636 = t632 - ((t419 - t417));
+        let t637 = t93 * t390 - t94 * t391 - ((t124 * t391 - t293 * t390));
+        let t638 = t113 * t371;
+        let t639 = t105 * (t427 - t426);
         (
+            t608,
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
             t620,
             t621,
             t622,
@@ -10040,20 +10270,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t637,
             t638,
             t639,
-            t640,
-            t641,
-            t642,
-            t643,
-            t644,
-            t645,
-            t646,
-            t647,
-            t648,
-            t649,
-            t650,
         )
     };
     let (
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
+        t648,
+        t649,
+        t650,
         t651,
         t652,
         t653,
@@ -10075,49 +10305,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t669,
         t670,
         t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
-        t680,
-        t681,
     ) = {
-        let t651 = t579 + t316 * nu[11] * t26.1;
-        let t652 = t11 * nu[1] * t12.0 + nu[0] * t12.1;
-        let t653 = nu[0] * t12.0;
-        let t654 = t364 - t653;
-        let t655 = t13.1 * t652;
-        let t656 = t655 - t365;
-        let t657 = nu[2] * t13.1 + t13.0 * t652;
-        let t658 = t15 * nu[4] - t365 + t655;
-        let t659 = t364 + t15 * t13.0 * t362 - t653;
-        let t660 = t16.1 * t659;
-        let t661 = t16.1 * t658 + t16.0 * t659;
-        let t662 = t16.0 * t658;
+        let t640 = nalgebra::convert::<f64, T>(0.001145_f64) * t25.0 * t371;
+        let t641 = t106 * t25.1 * t371;
+        let t642 = t107 * t25.1 * t371 - ((t102 * t25.0 * t371 - t103 * t25.1 * t371))
+            - t323 * t25.0 * t371;
+        let t643 = t8 * t642;
+        let t644 = t10 * nu[1] * t11.0 + nu[0] * t11.1;
+        let t645 = nu[0] * t11.0;
+        let t646 = t374 - t645;
+        let t647 = t12.1 * t644;
+        let t648 = t647 - t375;
+        let t649 = nu[2] * t12.1 + t12.0 * t644;
+        let t650 = t14 * nu[4] - t375 + t647;
+        let t651 = t374 + t14 * t12.0 * t370 - t645;
+        let t652 = t15.1 * t651;
+        let t653 = t15.1 * t650 + t15.0 * t651;
+        let t654 = t15.0 * t650;
+        let t655 = t652 - t654;
+        let t656 = t16 * t378 + t652 - t654;
+        let t657 = t649 - t17 * t377;
+        let t658 = t18.1 * t653;
+        let t659 = t18.0 * t657;
+        let t660 = t18.1 * t657;
+        let t661 = t658 + t659;
+        let t662 = t18.0 * t653;
         let t663 = t660 - t662;
-        let t664 = t17 * t368 + t660 - t662;
-        let t665 = t657 - t18 * t367;
-        let t666 = t19.1 * t661;
-        let t667 = t19.0 * t665;
-        let t668 = t19.1 * t665;
-        let t669 = t666 + t667;
-        let t670 = t19.0 * t661;
-        let t671 = t668 - t670;
-        let t672 = t666 - t168 * t373 + t667;
-        let t673 = t668 - t18 * t373 - t670;
-        let t674 = t20 * t370 + t17 * t372 - t664;
-        let t675 = t21.1 * t672 - t21.0 * t674;
-        let t676 = t21.1 * t674 + t21.0 * t672;
-        let t677 = t22.1 * t673;
-        let t678 = t22.1 * t675 + t22.0 * t673;
-        let t679 = t22.0 * t675;
-        let t680 = t677 - t679;
-        let t681 = t11 * t379 + t677 - t679;
+        let t664 = t658 - t169 * t383 + t659;
+        let t665 = t660 - t17 * t383 - t662;
+        let t666 = t19 * t380 + t16 * t382 - t656;
+        let t667 = t20.1 * t664 - t20.0 * t666;
+        let t668 = t20.1 * t666 + t20.0 * t664;
+        let t669 = t21.1 * t665;
+        let t670 = t21.1 * t667 + t21.0 * t665;
+        let t671 = t21.0 * t667;
         (
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
+            t648,
+            t649,
+            t650,
             t651,
             t652,
             t653,
@@ -10139,19 +10372,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t669,
             t670,
             t671,
-            t672,
-            t673,
-            t674,
-            t675,
-            t676,
-            t677,
-            t678,
-            t679,
-            t680,
-            t681,
         )
     };
     let (
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
         t682,
         t683,
         t684,
@@ -10174,51 +10407,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t701,
         t702,
         t703,
-        t704,
-        t705,
-        t706,
-        t707,
-        t708,
-        t709,
-        t710,
-        t711,
-        t712,
     ) = {
-        let t682 = t676 - t27 * t378;
-        let t683 = t23.1 * t678 + t23.0 * t682;
-        let t684 = t23.1 * t682 - t23.0 * t678;
-        let t685 = nu[0] * t25.1 - t24 * nu[1] * t25.0;
-        let t686 = nu[0] * t25.0;
-        let t687 = t383 + t686;
-        let t688 = nalgebra::convert::<f64, T>(0.08_f64) * t363 - t383 - t686;
-        let t689 = t330 * t657;
-        let t690 = t331 * t663;
-        let t691 = t332 * t664;
-        let t692 = t333 * t671;
-        let t693 = t78 * t673;
-        let t694 = t334 * t676;
-        let t695 = t4 * t673;
-        let t696 = t338 * t680;
-        let t697 = t96 * t683;
-        let t698 = t94 * t681;
-        let t699 = nalgebra::convert::<f64, T>(0.030485880750000006_f64) * t380
-            - t98 * t381 - t99 * t382 + t123 * t681 - t127 * t684;
-        let t700 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t381
-            - t98 * t380 - t100 * t382 + t697 + t698;
-        let t701 = t405 + t6 * t683;
-        let t702 = t6 * t684;
-        let t703 = t702 - ((t96 * t380 - t404));
-        let t704 = (t94 * t381 + t123 * t380) + t28 * t681;
-        let t705 = t316 * t688;
-        let t706 = t9 * (nu[2] * t26.1 + t26.0 * t685);
-        let t707 = t102 * nu[11] - t706;
-        let t708 = t26.1 * (t106 * nu[11] + t9 * (t26.1 * t685 - nu[2] * t26.0));
-        let t709 = t26.0 * t707;
-        let t710 = t29 * t363 + (t316 * t26.1 * t363 + t103 * t26.0 * t363) - t7 * t687
-            + t9 * t688;
-        let t711 = t23.1 * t699;
-        let t712 = t23.0 * t700;
+        let t672 = t669 - t671;
+        let t673 = t10 * t389 + t669 - t671;
+        let t674 = t668 - t26 * t388;
+        let t675 = t22.1 * t670 + t22.0 * t674;
+        let t676 = t22.1 * t674 - t22.0 * t670;
+        let t677 = nu[0] * t24.1 - t23 * nu[1] * t24.0;
+        let t678 = nu[0] * t24.0;
+        let t679 = t393 + t678;
+        let t680 = nalgebra::convert::<f64, T>(0.08_f64) * t371 - t393 - t678;
+        let t681 = t54 * t646;
+        let t682 = t335 * t649;
+        let t683 = t337 * t649;
+        let t684 = t338 * t655;
+        let t685 = t339 * t656;
+        let t686 = t340 * t663;
+        let t687 = t77 * t665;
+        let t688 = t341 * t668;
+        let t689 = t4 * t665;
+        let t690 = t344 * t668;
+        let t691 = t345 * t672;
+        let t692 = t124 * t673;
+        let t693 = t95 * t675;
+        let t694 = t93 * t673;
+        let t695 = t96 * t390 - t98 * t391 - t416 + t692 - t128 * t676;
+        let t696 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t391
+            - t98 * t390 - t100 * t392 + t693 + t694;
+        let t697 = t419 + t6 * t675;
+        let t698 = t6 * t676;
+        let t699 = t698 - ((t95 * t390 - t418));
+        let t700 = (t93 * t391 + t124 * t390) + t27 * t673;
+        let t701 = t323 * t680;
+        let t702 = t9 * (nu[2] * t25.1 + t25.0 * t677);
+        let t703 = t102 * nu[11] - t702;
         (
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
             t682,
             t683,
             t684,
@@ -10241,18 +10474,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t701,
             t702,
             t703,
-            t704,
-            t705,
-            t706,
-            t707,
-            t708,
-            t709,
-            t710,
-            t711,
-            t712,
         )
     };
     let (
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+        t712,
         t713,
         t714,
         t715,
@@ -10276,59 +10509,57 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t733,
         t734,
         t735,
-        t736,
-        t737,
-        t738,
-        t739,
-        t740,
-        t741,
-        t742,
-        t743,
     ) = {
-        let t713 = t23.1 * t701;
-        let t714 = t23.0 * t701;
-        let t715 = t23.1 * t703;
-        let t716 = t23.0 * t703;
-        let t717 = t399 + t400 - t401 - t337 * t676 + t696 + t711 - t712;
-        let t718 = t91 * t377 + t89 * t378 - t93 * t379 - t87 * t678 - t86 * t676
-            - ((t97 * t382 - t99 * t380 - t100 * t381 + t94 * t684 + t123 * t683))
-            - t27 * (t714 + t715);
-        let t719 = t5 * t678 - t402 + t713 - t716;
-        let t720 = (t87 * t377 + nalgebra::convert::<f64, T>(0.09996_f64) * t379)
-            + t5 * t680 + t704;
-        let t721 = t22.1 * t717;
-        let t722 = t22.0 * t718;
-        let t723 = t22.1 * t719;
-        let t724 = t22.0 * t719;
-        let t725 = t22.1 * t720;
-        let t726 = t22.0 * t720;
-        let t727 = t394 + t395 - t396 + t693 - t694 + t721 - t722;
-        let t728 = t85 * t376 - t83 * t374 - t81 * t375 - t79 * t675 + t335 * t673
-            - ((t90 * t379 - t92 * t377 - t93 * t378 + t86 * t680 + t337 * t678
-                + t23.0 * t699 + t23.1 * t700 + t27 * t704));
-        let t729 = t4 * t675 - t397 + t723 - t726;
-        let t730 = (t335 * t376 - t79 * t374) + t4 * t676
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t676
-                - ((t86 * t378 + t337 * t377)) + t714 + t715);
-        let t731 = t21.1 * t727;
-        let t732 = t21.0 * t728;
-        let t733 = t21.1 * t729;
-        let t734 = t21.0 * t730;
-        let t735 = t21.0 * t729 - t21.1 * t730;
-        let t736 = t168 * t735;
-        let t737 = t390 + t391 + t392 - t691 - t692 + t731 - t732 - t736;
-        let t738 = t74 * t370 + t72 * t372 - t76 * t373 - t84 * t374 - t85 * t375
-            + t82 * t376 + t70 * t669 - t68 * t664 + t77 * t676 - t336 * t675
-            + t22.0 * t717 + t22.1 * t718 - t18 * t735;
-        let t739 = t3 * t669 - t393 + t733 + t734;
-        let t740 = t3 * t671
-            - ((t70 * t370 + nalgebra::convert::<f64, T>(0.1908284_f64) * t373)) - t398
-            + t695 + t724 + t725;
-        let t741 = (t68 * t372 + t332 * t370)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t664 - t735;
-        let t742 = t19.1 * t737;
-        let t743 = t19.0 * t738;
+        let t704 = t25.1 * (t107 * nu[11] + t9 * (t25.1 * t677 - nu[2] * t25.0));
+        let t705 = t25.0 * t703;
+        let t706 = t28 * t371 + (t323 * t25.1 * t371 + t103 * t25.0 * t371) - t7 * t679
+            + t9 * t680;
+        let t707 = t24.0 * (t7 * t677 + t704 - t705);
+        let t708 = t24.1 * t706;
+        let t709 = t22.1 * t695;
+        let t710 = t22.0 * t696;
+        let t711 = t22.1 * t697;
+        let t712 = t22.0 * t697;
+        let t713 = t22.1 * t699;
+        let t714 = t22.0 * t699;
+        let t715 = t412 + t413 - t414 - t690 + t691 + t709 - t710;
+        let t716 = t90 * t387 + t88 * t388 - t92 * t389 - t86 * t670 - t85 * t668
+            - ((t97 * t392 - t99 * t390 - t100 * t391 + t93 * t676 + t124 * t675))
+            - t26 * (t712 + t713);
+        let t717 = t5 * t670 - t415 + t711 - t714;
+        let t718 = (t86 * t387 + nalgebra::convert::<f64, T>(0.09996_f64) * t389)
+            + t5 * t672 + t700;
+        let t719 = t21.1 * t715;
+        let t720 = t21.0 * t716;
+        let t721 = t21.1 * t717;
+        let t722 = t21.0 * t717;
+        let t723 = t21.1 * t718;
+        let t724 = t21.0 * t718;
+        let t725 = t407 + t408 - t409 + t687 - t688 + t719 - t720;
+        let t726 = t84 * t386 - t82 * t384 - t80 * t385 - t78 * t667 + t342 * t665
+            - ((t89 * t389 - t91 * t387 - t92 * t388 + t85 * t672 + t344 * t670
+                + t22.0 * t695 + t22.1 * t696 + t26 * t700));
+        let t727 = t4 * t667 - t410 + t721 - t724;
+        let t728 = (t342 * t386 - t78 * t384) + t4 * t668
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t668
+                - ((t85 * t388 + t344 * t387)) + t712 + t713);
+        let t729 = t20.1 * t725;
+        let t730 = t20.0 * t726;
+        let t731 = t20.1 * t727;
+        let t732 = t20.0 * t728;
+        let t733 = t20.0 * t727 - t20.1 * t728;
+        let t734 = t169 * t733;
+        let t735 = t403 + t404 + t405 - t685 - t686 + t729 - t730 - t734;
         (
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+            t712,
             t713,
             t714,
             t715,
@@ -10352,17 +10583,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t733,
             t734,
             t735,
-            t736,
-            t737,
-            t738,
-            t739,
-            t740,
-            t741,
-            t742,
-            t743,
         )
     };
     let (
+        t736,
+        t737,
+        t738,
+        t739,
+        t740,
+        t741,
+        t742,
+        t743,
         t744,
         t745,
         t746,
@@ -10387,77 +10618,61 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t765,
         t766,
         t767,
-        t768,
-        t769,
-        t770,
-        t771,
-        t772,
-        t773,
-        t774,
     ) = {
-        let t744 = t19.1 * t739;
-        let t745 = t19.0 * t739;
-        let t746 = t19.1 * t740;
-        let t747 = t19.0 * t740;
-        let t748 = t63 * t367 - t65 * t366 - t67 * t368 - t61 * t661 - t59 * t657
-            - ((t75 * t370 - t76 * t372 + t73 * t373 - t68 * t671 - t332 * t669
-                - ((t21.0 * t727 + t21.1 * t728)) - t18 * (t695 - t398 + t724 + t725)
-                - t168 * (t733 + t734))) - t18 * (t745 + t746);
-        let t749 = t2 * t661 - t389 + t744 - t747;
-        let t750 = (t61 * t366 + nalgebra::convert::<f64, T>(0.08877_f64) * t368)
-            + t2 * t663 - t741;
-        let t751 = t16.1 * t749;
-        let t752 = t16.0 * t749;
-        let t753 = t16.1 * t750;
-        let t754 = t16.0 * t750;
-        let t755 = (t329 * nu[4] - t328 * t13.0 * t362) + t0 * t657
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t657
-                - ((t59 * t367 - t330 * t366)) + t745 + t746);
-        let t756 = t13.1 * (t0 * t656 - t385 + t751 - t754);
-        let t757 = t13.0 * t755;
-        let t758 = t53 * t362 - ((t329 * t13.1 * t362 - t55 * t13.0 * t362)) + t752
-            + t753 + nalgebra::convert::<f64, T>(5.616_f64) * t654;
-        let t759 = t406 + t563
-            + (t25.0 * (t7 * t685 + t708 - t709)
-                - nalgebra::convert::<f64, T>(2.13031_f64) * nu[1] + t25.1 * t710
-                + t12.0
-                    * (nalgebra::convert::<f64, T>(4.97_f64) * t652 - t384 + t756 + t757)
-                + t12.1 * t758);
-        let t760 = nalgebra::convert::<f64, T>(16.787_f64) * t654 - t225 * t362 - t546
-            - t758;
-        let t761 = t552 - t384 - t551 + t553 + t554 - t226 * t362 + t756 + t757
-            - nalgebra::convert::<f64, T>(11.817_f64) * t652;
-        let t762 = t104 * t12.1 * t760 - t340 * t12.0 * t761;
-        let t763 = t564 + t11 * (t104 * t12.0 * t760 + t104 * t12.1 * t761);
-        let t764 = t507 + t508 - t509 + t510 + t13.0 * t213 * t362 - nu[4] * t211
-            - nalgebra::convert::<f64, T>(11.817_f64) * t657 + t755;
-        let t765 = t542 - t385 - t541 - t543 - t544 + t13.1 * t213 * t362 + nu[4] * t212
-            + t751 - t754 - nalgebra::convert::<f64, T>(11.171_f64) * t656;
-        let t766 = t104 * t13.0
-            * (t529 - t528 + t530 - t531 + t532 - t13.1 * t214 * t362
-                + t13.0 * t217 * t362 - t13.1 * t216 * t362 - nu[4] * t219 + t213 * t656
-                - t211 * t654
-                - ((t327 * t13.0 * t362
-                    - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t13.1
-                        * t362 + t58 * nu[4] + t56 * t656 + t329 * t654
-                    - ((t64 * t368 - t66 * t366 - t67 * t367 + t59 * t663 - t330 * t661
-                        + t19.0 * t737 + t19.1 * t738 - t18 * t741)))));
-        let t767 = t104 * t13.1
-            * (t327 * t13.1 * t362
-                - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t13.0 * t362
-                + t57 * nu[4] - t547 + t549 - t13.1 * t217 * t362 + t13.0 * t215 * t362
-                + nu[4] * t218 + t13.0 * t216 * t362 - t55 * t654 + t328 * t657
-                + t16.1 * (t386 - t387 - t388 + t689 + t690 + t742 - t743) - t16.0 * t748
-                - t14 * (t752 + t753) - t213 * t657 + t212 * t654);
-        let t768 = t104 * t13.0 * t764;
-        let t769 = t104 * t13.1 * t765;
-        let t770 = t104 * t13.1 * t764 - t340 * t13.0 * t765;
-        let t771 = (t766 + t767);
-        let t772 = t12.1 * t770 - t340 * t12.0 * t565;
-        let t773 = t11 * (t104 * t12.1 * t565 + t12.0 * t770) - t771;
-        let t774 = t495 - t494 + t496 - t497 + t498 - t519 + t193 * t367 - t196 * t366
-            + t195 * t367 + t198 * t368 + t192 * t661 - t190 * t657 - t748;
+        let t736 = t73 * t380 + t71 * t382 - t75 * t383 - t83 * t384 - t84 * t385
+            + t81 * t386 + t69 * t661 - t67 * t656 + t76 * t668 - t343 * t667
+            + t21.0 * t715 + t21.1 * t716 - t17 * t733;
+        let t737 = t3 * t661 - t406 + t731 + t732;
+        let t738 = t3 * t663
+            - ((t69 * t380 + nalgebra::convert::<f64, T>(0.1908284_f64) * t383)) - t411
+            + t689 + t722 + t723;
+        let t739 = (t67 * t382 + t339 * t380)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t656 - t733;
+        let t740 = t18.1 * t735;
+        let t741 = t18.0 * t736;
+        let t742 = t18.1 * t737;
+        let t743 = t18.0 * t737;
+        let t744 = t18.1 * t738;
+        let t745 = t18.0 * t738;
+        let t746 = t62 * t377 - t64 * t376 - t66 * t378 - t60 * t653 - t58 * t649
+            - ((t74 * t380 - t75 * t382 + t72 * t383 - t67 * t663 - t339 * t661
+                - ((t20.0 * t725 + t20.1 * t726)) - t17 * (t689 - t411 + t722 + t723)
+                - t169 * (t731 + t732))) - t17 * (t743 + t744);
+        let t747 = t2 * t653 - t402 + t742 - t745;
+        let t748 = (t60 * t376 + nalgebra::convert::<f64, T>(0.08877_f64) * t378)
+            + t2 * t655 - t739;
+        let t749 = t15.1 * (t399 - t400 - t401 + t683 + t684 + t740 - t741);
+        let t750 = t15.0 * t746;
+        let t751 = t15.1 * t747;
+        let t752 = t15.0 * t747;
+        let t753 = t15.1 * t748;
+        let t754 = t15.0 * t748;
+        let t755 = t13 * (t752 + t753);
+        let t756 = (t336 * nu[4] - t335 * t12.0 * t370) + t0 * t649
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t649
+                - ((t58 * t377 - t337 * t376)) + t743 + t744);
+        let t757 = t12.1 * (t0 * t648 - t398 + t751 - t754);
+        let t758 = t12.0 * t756;
+        let t759 = t52 * t370 - ((t336 * t12.1 * t370 - t54 * t12.0 * t370)) + t752
+            + t753 + nalgebra::convert::<f64, T>(5.616_f64) * t646;
+        let t760 = t11.0
+            * (nalgebra::convert::<f64, T>(4.97_f64) * t644 - t394 + t757 + t758);
+        let t761 = t11.1 * t759;
+        let t762 = nalgebra::convert::<f64, T>(16.787_f64) * t646;
+        let t763 = t759;
+        let t764 = t762 - t558 - t560 - t763;
+        let t765 = t558 + t560 + (t762 - t763);
+        let t766 = nalgebra::convert::<f64, T>(11.817_f64) * t644;
+        let t767 = t548 - t394 - t547 + t549 + t550 - t559 + t757 + t758 - t766;
         (
+            t736,
+            t737,
+            t738,
+            t739,
+            t740,
+            t741,
+            t742,
+            t743,
             t744,
             t745,
             t746,
@@ -10482,16 +10697,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t765,
             t766,
             t767,
-            t768,
-            t769,
-            t770,
-            t771,
-            t772,
-            t773,
-            t774,
         )
     };
     let (
+        t768,
+        t769,
+        t770,
+        t771,
+        t772,
+        t773,
+        t774,
         t775,
         t776,
         t777,
@@ -10517,53 +10732,67 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t797,
         t798,
         t799,
-        t800,
-        t801,
-        t802,
-        t803,
-        t804,
-        t805,
     ) = {
-        let t775 = nalgebra::convert::<f64, T>(11.171_f64) * t663 - t474 - t192 * t366
-            - t190 * t368 - t750;
-        let t776 = t386 - t387 - t388 - t504 + t196 * t367 - t194 * t366 + t197 * t368
-            - t195 * t366 + t689 + t690 + t742 - t743 + t192 * t663 - t191 * t657;
-        let t777 = t506 - t389 - t505 - t511 - t512 - t192 * t367 - t191 * t368 + t744
-            - t747 - nalgebra::convert::<f64, T>(7.943_f64) * t661;
-        let t778 = t104 * t16.1 * t775 - t340 * t16.0 * t777;
-        let t779 = t104 * t16.0 * t775 + t104 * t16.1 * t777;
-        let t780 = t104 * t16.0 * t774 + t104 * t16.1 * t776 + t15 * t778;
-        let t781 = t13.0 * (t104 * t16.1 * t774 - t340 * t16.0 * t776 - t14 * t779);
-        let t782 = t13.0 * t778;
-        let t783 = t104 * t13.0 * t566 + t13.1 * t778;
-        let t784 = (t781 - t567);
-        let t785 = t12.1 * t783 - t12.0 * t779;
-        let t786 = t11 * (t12.0 * t783 + t12.1 * t779) - t784;
-        let t787 = t173 * t372 - t476 - t483 - t176 * t370 + t175 * t372 - t178 * t373
-            + t172 * t669 + t170 * t664 - t738;
-        let t788 = nalgebra::convert::<f64, T>(7.943_f64) * t671 - t172 * t370
-            - t170 * t373 - t455 - t740;
-        let t789 = t390 + t391 + t392 - t477 + t485 + t176 * t372 - t174 * t370
-            + t177 * t373 - t175 * t370 - t691 - t692 + t731 - t732 - t736 + t172 * t671
-            + t171 * t664;
-        let t790 = t470 - t393 - t469 - t471 + t472 - t172 * t372 - t171 * t373 + t733
-            + t734 - nalgebra::convert::<f64, T>(4.356_f64) * t669;
-        let t791 = t104 * t19.1 * t787 - t340 * t19.0 * t789;
-        let t792 = t104 * t19.1 * t788 - t340 * t19.0 * t790;
-        let t793 = t104 * t19.0 * t788 + t104 * t19.1 * t790;
-        let t794 = t340 * t480 + t18 * t793;
-        let t795 = t104 * t19.0 * t787 - t341 * t569 + t104 * t19.1 * t789;
-        let t796 = t104 * t16.0 * t569 + t16.1 * t792;
-        let t797 = t16.0 * t792 - t340 * t16.1 * t569;
-        let t798 = t16.0 * t791 - t16.1 * t794 + t15 * t796;
-        let t799 = t13.0 * (t16.1 * t791 + t16.0 * t794 - t14 * t797);
-        let t800 = t13.1 * t795;
-        let t801 = t13.0 * t796;
-        let t802 = t13.1 * t793;
-        let t803 = t13.1 * t796 + t13.0 * t793;
-        let t804 = (t799 - t800);
-        let t805 = t12.1 * t803 - t12.0 * t797;
+        let t768 = t548 - t547 + t549 + t550 - t559 - ((t757 - t394 + t758 - t766));
+        let t769 = t214 * t648;
+        let t770 = t214 * t649;
+        let t771 = nalgebra::convert::<f64, T>(11.817_f64) * t649;
+        let t772 = t212 * t646;
+        let t773 = t213 * t646;
+        let t774 = (t334 * t12.0 * t370
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t12.1 * t370
+            + t57 * nu[4] + t55 * t648 + t336 * t646
+            - ((t63 * t378 - t65 * t376 - t66 * t377 + t58 * t655 - t337 * t653
+                + t18.0 * t735 + t18.1 * t736 - t17 * t739)));
+        let t775 = t756;
+        let t776 = t510 + t511 - t512 + t513 + t566 - t572 - t771 + t775;
+        let t777 = t510 + t511 - t512 + t513 - t572 - ((t566 - t771 + t775));
+        let t778 = nalgebra::convert::<f64, T>(11.171_f64) * t648;
+        let t779 = t538 - t398 - t537 - t539 - t540 + t567 + t573 + t751 - t754 - t778;
+        let t780 = t538 - t537 - t539 - t540 + t573
+            - ((t567 - t398 + t751 - t754 - t778));
+        let t781 = t105 * t12.1 * t776 - t348 * t12.0 * t779;
+        let t782 = (t105 * t12.0
+            * (t533 - t532 + t534 - t535 + t536 - t562 + t563 - t568 - t569 + t769 - t772
+                - t774)
+            + t105 * t12.1
+                * (t396 - t395 + t397 - t543 + t545 - t564 + t565 + t570 + t571 - t681
+                    + t682 + t749 - t750 - t755 - t770 + t773));
+        let t783 = t105 * t12.1 * t777 - t348 * t12.0 * t780;
+        let t784 = (t105 * t12.0
+            * (t533 - t532 + t534 - t535 + t536 - t568 - t569 - t772
+                - ((t563 - t562 + t769 - t774)))
+            + t105 * t12.1
+                * (t545 - t543 + t570 + t571 + t773
+                    - ((t396 - t395 + t397 - t564 + t565 - t681 + t682 + t749 - t750
+                        - t755 - t770))));
+        let t785 = t193 * t653;
+        let t786 = t193 * t655;
+        let t787 = nalgebra::convert::<f64, T>(11.171_f64) * t655;
+        let t788 = t191 * t649;
+        let t789 = t192 * t649;
+        let t790 = t746;
+        let t791 = t748;
+        let t792 = t503 - t502 + t504 - t505 + t506 - t523 + t575 - t576 + t581 + t582
+            + t785 - t788 - t790;
+        let t793 = t503 - t502 + t504 - t505 + t506 - t523 + t581 + t582 - t788
+            - ((t575 - t576 + t785 - t790));
+        let t794 = t399 - t400 - t401 - t519 + t577 - t578 + t583 - t584 + t683 + t684
+            + t740 - t741 + t786 - t789;
+        let t795 = t583 - t519 - t584 - t789
+            - ((t399 - t400 - t401 + t577 - t578 + t683 + t684 + t740 - t741 + t786));
+        let t796 = t787 - t486 - t579 - t585 - t791;
+        let t797 = t486 + t585 + (t787 - t579 - t791);
+        let t798 = nalgebra::convert::<f64, T>(7.943_f64) * t653;
+        let t799 = t509 - t402 - t508 - t514 - t515 - t580 - t586 + t742 - t745 - t798;
         (
+            t768,
+            t769,
+            t770,
+            t771,
+            t772,
+            t773,
+            t774,
             t775,
             t776,
             t777,
@@ -10589,15 +10818,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t797,
             t798,
             t799,
-            t800,
-            t801,
-            t802,
-            t803,
-            t804,
-            t805,
         )
     };
     let (
+        t800,
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
         t806,
         t807,
         t808,
@@ -10624,53 +10853,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t829,
         t830,
         t831,
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
     ) = {
-        let t806 = t11 * (t12.0 * t803 + t12.1 * t797) - t804;
-        let t807 = t441 - t440 + t442 - t443 - t444 - t150 * t375 + t153 * t374
-            - t152 * t375 - t155 * t376 + t149 * t675 - t147 * t673 - t728;
-        let t808 = t423 + t424 - t149 * t374 - t147 * t376
-            - nalgebra::convert::<f64, T>(4.356_f64) * t676 + t730;
-        let t809 = t394 + t395 - t396 - t450 + t153 * t375 - t151 * t374 + t154 * t376
-            - t152 * t374 + t693 - t694 + t721 - t722 - t149 * t676 - t148 * t673;
-        let t810 = t452 - t397 - t451 + t453 + t149 * t375 - t148 * t376 + t723 - t726
-            - nalgebra::convert::<f64, T>(3.131_f64) * t675;
-        let t811 = t104 * t21.1 * t808 - t340 * t21.0 * t810;
-        let t812 = t104 * t21.0 * t808 + t104 * t21.1 * t810;
-        let t813 = t104 * t21.1 * t807 - t340 * t21.0 * t809 - t168 * t812;
-        let t814 = t571 - t18 * t812;
-        let t815 = t341 * t570 + (t104 * t21.0 * t807 + t104 * t21.1 * t809)
-            + t168 * t811;
-        let t816 = t19.1 * t813 - t19.0 * t814;
-        let t817 = t19.1 * t811 - t340 * t19.0 * t570;
-        let t818 = t104 * t19.1 * t570 + t19.0 * t811;
-        let t819 = t815;
-        let t820 = t819 - t18 * t818;
-        let t821 = t17 * t812 + t19.0 * t813 + t19.1 * t814;
-        let t822 = t16.1 * t817 - t16.0 * t812;
-        let t823 = t16.0 * t817 + t16.1 * t812;
-        let t824 = t16.0 * t816 + t16.1 * t820 + t15 * t822;
-        let t825 = t13.0 * (t16.1 * t816 - t16.0 * t820 - t14 * t823);
-        let t826 = t13.1 * t821;
-        let t827 = t13.0 * t822;
-        let t828 = t13.1 * t818;
-        let t829 = t13.1 * t822 + t13.0 * t818;
-        let t830 = (t825 - t826);
-        let t831 = t12.1 * t829 - t12.0 * t823;
-        let t832 = t11 * (t12.0 * t829 + t12.1 * t823) - t830;
-        let t833 = t416 - t415 + t417 - t431 + t133 * t378 - t136 * t377 + t135 * t378
-            - t138 * t379 + t132 * t678 - t130 * t676 - t718;
-        let t834 = nalgebra::convert::<f64, T>(3.131_f64) * t680 - t132 * t377
-            - t130 * t379 - t720;
-        let t835 = t399 + t400 - t401 - t421 + t136 * t378 - t134 * t377 + t137 * t379
-            - t135 * t377 + t696 + t711 - t712 + t132 * t680 + t127 * t676;
-        let t836 = t425 - t402 - t422 - t132 * t378 + t144 * t379 + t713 - t716
-            - t28 * t678;
+        let t800 = t509 - t508 - t514 - t515 - t586
+            - ((t742 - t402 - t580 - t745 - t798));
+        let t801 = t105 * t15.1 * t796 - t348 * t15.0 * t799;
+        let t802 = t105 * t15.0 * t796 + t105 * t15.1 * t799;
+        let t803 = t105 * t15.1 * t797 + t348 * t15.0 * t800;
+        let t804 = t105 * t15.1 * t800 - t105 * t15.0 * t797;
+        let t805 = t105 * t12.0 * t587 + t12.1 * t801;
+        let t806 = (t12.0 * (t105 * t15.1 * t792 - t348 * t15.0 * t794 - t13 * t802)
+            - t348 * t12.1 * t521);
+        let t807 = (t12.0 * (t105 * t15.1 * t793 - t348 * t15.0 * t795 - t13 * t804)
+            - t348 * t12.1
+                * (t496 - t518 + t520 - t199 * t376 - t198 * t377 + t192 * t655
+                    + t191 * t653
+                    - ((t198 * t377 + t199 * t376 - t191 * t653 - t192 * t655))));
+        let t808 = t173 * t661;
+        let t809 = t173 * t663;
+        let t810 = nalgebra::convert::<f64, T>(7.943_f64) * t663;
+        let t811 = t171 * t656;
+        let t812 = t172 * t656;
+        let t813 = t736;
+        let t814 = t738;
+        let t815 = t588 - t484 - t491 - t589 + t594 - t595 + t808 + t811 - t813;
+        let t816 = t594 - t484 - t491 - t595 + t811 - ((t588 - t589 + t808 - t813));
+        let t817 = t403 + t404 + t405 - t485 + t493 + t590 - t591 + t596 - t597 - t685
+            - t686 + t729 - t730 - t734 + t809 + t812;
+        let t818 = t493 - t485 + t596 - t597 + t812
+            - ((t403 + t404 + t405 + t590 - t591 - t685 - t686 + t729 - t730 - t734
+                + t809));
+        let t819 = t810 - t592 - t598 - t600 - t814;
+        let t820 = t598 + t600 + (t810 - t592 - t814);
+        let t821 = nalgebra::convert::<f64, T>(4.356_f64) * t661;
+        let t822 = t478 - t406 - t477 - t479 + t480 - t593 - t599 + t731 + t732 - t821;
+        let t823 = t478 - t477 - t479 + t480 - t599
+            - ((t731 - t406 - t593 + t732 - t821));
+        let t824 = t105 * t18.1 * t815 - t348 * t18.0 * t817;
+        let t825 = t105 * t18.1 * t819 - t348 * t18.0 * t822;
+        let t826 = t105 * t18.0 * t819 + t105 * t18.1 * t822;
+        let t827 = t348 * t489 + t17 * t826;
+        let t828 = t105 * t18.0 * t815 - t349 * t601 + t105 * t18.1 * t817;
+        let t829 = t105 * t18.0 * t816;
+        let t830 = t105 * t18.1 * t818;
+        let t831 = t105 * t18.1 * t816 - t348 * t18.0 * t818;
         (
+            t800,
+            t801,
+            t802,
+            t803,
+            t804,
+            t805,
             t806,
             t807,
             t808,
@@ -10697,14 +10929,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t829,
             t830,
             t831,
-            t832,
-            t833,
-            t834,
-            t835,
-            t836,
         )
     };
     let (
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
         t837,
         t838,
         t839,
@@ -10732,45 +10964,55 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t861,
         t862,
         t863,
-        t864,
-        t865,
-        t866,
-        t867,
     ) = {
-        let t837 = t104 * t22.0 * t833;
-        let t838 = t104 * t22.1 * t835;
-        let t839 = t104 * t22.1 * t833 - t340 * t22.0 * t835;
-        let t840 = t837 + t838;
-        let t841 = t104 * t22.1 * t834 - t340 * t22.0 * t836;
-        let t842 = t104 * t22.0 * t834 + t104 * t22.1 * t836;
-        let t843 = t104 * t21.0 * t572 + t21.1 * t841;
-        let t844 = t21.0 * t841 - t340 * t21.1 * t572;
-        let t845 = t104 * t21.0 * t430 + t21.1 * t839 - t168 * t844;
-        let t846 = t837 + t838 - t18 * t844;
-        let t847 = (t21.0 * t839 - t340 * t21.1 * t430) + t18 * t842 + t168 * t843;
-        let t848 = t19.1 * t845 - t19.0 * t846;
-        let t849 = t19.1 * t843 - t19.0 * t842;
-        let t850 = t19.0 * t843 + t19.1 * t842;
-        let t851 = t847;
-        let t852 = t851 - t18 * t850;
-        let t853 = t17 * t844 + t19.0 * t845 + t19.1 * t846;
-        let t854 = t16.1 * t849 - t16.0 * t844;
-        let t855 = t16.0 * t849 + t16.1 * t844;
-        let t856 = t16.0 * t848 + t16.1 * t852 + t15 * t854;
-        let t857 = t13.0 * (t16.1 * t848 - t16.0 * t852 - t14 * t855);
-        let t858 = t13.1 * t853;
-        let t859 = t13.0 * t854;
-        let t860 = t13.1 * t850;
-        let t861 = t13.1 * t854 + t13.0 * t850;
-        let t862 = (t857 - t858);
-        let t863 = t12.1 * t861 - t12.0 * t855;
-        let t864 = t11 * (t12.0 * t861 + t12.1 * t855) - t862;
-        let t865 = nalgebra::convert::<f64, T>(0.00136681475_f64) * t380 + t120 * t382
-            + nalgebra::convert::<f64, T>(0.03768050465000001_f64) * t381 + t697 + t698
-            - t700;
-        let t866 = t702 - t404 - t127 * t380 - t703;
-        let t867 = t340 * t23.0 * t573 + t104 * t23.1 * t865;
+        let t832 = t105 * t18.1 * t820 + t348 * t18.0 * t823;
+        let t833 = t105 * t18.1 * t823 - t105 * t18.0 * t820;
+        let t834 = t348
+            * (t471 - t483 + t487 - t488 + t179 * t380 - t178 * t382 + t172 * t663
+                + t171 * t661
+                - ((t178 * t382 - t179 * t380 - t171 * t661 - t172 * t663)))
+            + t17 * t833;
+        let t835 = t105 * t15.0 * t601 + t15.1 * t825;
+        let t836 = t15.0 * t825 - t348 * t15.1 * t601;
+        let t837 = t12.1 * t835 + t12.0 * t826;
+        let t838 = (t12.0 * (t15.1 * t824 + t15.0 * t827 - t13 * t836) - t12.1 * t828);
+        let t839 = t12.0 * t833 - t12.1 * t15.1 * t832;
+        let t840 = (t12.0 * (t15.1 * t831 + t15.0 * t834 + t13 * t15.0 * t832)
+            - t12.1 * (t829 + t830));
+        let t841 = t150 * t667;
+        let t842 = t150 * t668;
+        let t843 = nalgebra::convert::<f64, T>(4.356_f64) * t668;
+        let t844 = t148 * t665;
+        let t845 = t149 * t665;
+        let t846 = t726;
+        let t847 = t728;
+        let t848 = t456 - t455 + t457 - t458 - t459 - t602 + t603 - t608 - t609 + t841
+            - t844 - t846;
+        let t849 = t456 - t455 + t457 - t458 - t459 - t608 - t609 - t844
+            - ((t603 - t602 + t841 - t846));
+        let t850 = t407 + t408 - t409 - t469 + t604 - t605 + t610 - t611 + t687 - t688
+            + t719 - t720 - t842 - t845;
+        let t851 = t610 - t469 - t611 - t845
+            - ((t407 + t408 - t409 + t604 - t605 + t687 - t688 + t719 - t720 - t842));
+        let t852 = t437 + t438 - t606 - t612 - t843 + t847;
+        let t853 = t437 + t438 - t612 - ((t847 - t606 - t843));
+        let t854 = nalgebra::convert::<f64, T>(3.131_f64) * t667;
+        let t855 = t463 - t410 - t462 + t464 + t607 - t613 + t721 - t724 - t854;
+        let t856 = t463 - t462 + t464 - t613 - ((t607 - t410 + t721 - t724 - t854));
+        let t857 = t105 * t20.1 * t852 - t348 * t20.0 * t855;
+        let t858 = t105 * t20.0 * t852 + t105 * t20.1 * t855;
+        let t859 = t105 * t20.1 * t848 - t348 * t20.0 * t850 - t169 * t858;
+        let t860 = t614 - t17 * t858;
+        let t861 = t349 * t615 + (t105 * t20.0 * t848 + t105 * t20.1 * t850)
+            + t169 * t857;
+        let t862 = t105 * t20.1 * t853 - t348 * t20.0 * t856;
+        let t863 = t105 * t20.0 * t853 + t105 * t20.1 * t856;
         (
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
             t837,
             t838,
             t839,
@@ -10798,13 +11040,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t861,
             t862,
             t863,
-            t864,
-            t865,
-            t866,
-            t867,
         )
     };
     let (
+        t864,
+        t865,
+        t866,
+        t867,
         t868,
         t869,
         t870,
@@ -10833,43 +11075,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t893,
         t894,
         t895,
-        t896,
-        t897,
-        t898,
     ) = {
-        let t868 = t104 * t23.1 * t866 - t340 * t23.0 * t574;
-        let t869 = t104 * t23.1 * t574 + t104 * t23.0 * t866;
-        let t870 = t104 * t23.0 * t865 - t104 * t23.1 * t573
-            - nalgebra::convert::<f64, T>(0.044_f64) * t575;
-        let t871 = t22.0 * t867;
-        let t872 = t27 * t22.1 * t869;
-        let t873 = t22.1 * t867 + t11 * t22.0 * t869;
-        let t874 = t871 - t872;
-        let t875 = t104 * t22.0 * t575 + t22.1 * t868;
-        let t876 = t22.0 * t868 - t340 * t22.1 * t575;
-        let t877 = t21.1 * t875 + t21.0 * t869;
-        let t878 = t21.0 * t875 - t21.1 * t869;
-        let t879 = t21.1 * t873 + t21.0 * t870 - t168 * t878;
-        let t880 = t871 - t872 - t18 * t878;
-        let t881 = (t21.0 * t873 - t21.1 * t870) + t18 * t876 + t168 * t877;
-        let t882 = t19.1 * t879 - t19.0 * t880;
-        let t883 = t19.1 * t877 - t19.0 * t876;
-        let t884 = t19.0 * t877 + t19.1 * t876;
-        let t885 = t881;
-        let t886 = t885 - t18 * t884;
-        let t887 = t17 * t878 + t19.0 * t879 + t19.1 * t880;
-        let t888 = t16.1 * t883 - t16.0 * t878;
-        let t889 = t16.0 * t883 + t16.1 * t878;
-        let t890 = t16.0 * t882 + t16.1 * t886 + t15 * t888;
-        let t891 = t13.0 * (t16.1 * t882 - t16.0 * t886 - t14 * t889);
-        let t892 = t13.1 * t887;
-        let t893 = t13.0 * t888;
-        let t894 = t13.1 * t884;
-        let t895 = t13.1 * t888 + t13.0 * t884;
-        let t896 = (t891 - t892);
-        let t897 = t12.1 * t895 - t12.0 * t889;
-        let t898 = t11 * (t12.0 * t895 + t12.1 * t889) - t896;
+        let t864 = (t105 * t20.0 * t849 + t105 * t20.1 * t851);
+        let t865 = t16 * t863;
+        let t866 = t169 * t862;
+        let t867 = t105 * t20.1 * t849 - t348 * t20.0 * t851 - t169 * t863;
+        let t868 = t105
+            * (t449 - t467 + t156 * t384 + t155 * t385 - t149 * t668 + t148 * t667
+                - ((t149 * t668 - t155 * t385 - t156 * t384 - t148 * t667)))
+            - t17 * t863;
+        let t869 = t18.1 * t859 - t18.0 * t860;
+        let t870 = t18.1 * t857 - t348 * t18.0 * t615;
+        let t871 = t105 * t18.1 * t615 + t18.0 * t857;
+        let t872 = t861 - t17 * t871;
+        let t873 = t16 * t858 + t18.0 * t859 + t18.1 * t860;
+        let t874 = t18.0 * t867;
+        let t875 = t18.1 * t868;
+        let t876 = t18.1 * t867 - t18.0 * t868;
+        let t877 = (t864 + t866) - t17 * t18.0 * t862;
+        let t878 = t15.1 * t870 - t15.0 * t858;
+        let t879 = t15.0 * t870 + t15.1 * t858;
+        let t880 = t15.1 * t18.1 * t862 - t15.0 * t863;
+        let t881 = t15.0 * t18.1 * t862 + t15.1 * t863;
+        let t882 = t12.1 * t878 + t12.0 * t871;
+        let t883 = (t12.0 * (t15.1 * t869 - t15.0 * t872 - t13 * t879) - t12.1 * t873);
+        let t884 = t12.1 * t880 + t12.0 * t18.0 * t862;
+        let t885 = (t12.0 * (t15.1 * t876 - t15.0 * t877 - t13 * t881)
+            - t12.1 * (t865 + t874 + t875));
+        let t886 = t133 * t670;
+        let t887 = t133 * t672;
+        let t888 = nalgebra::convert::<f64, T>(3.131_f64) * t672;
+        let t889 = t131 * t668;
+        let t890 = t716;
+        let t891 = t718;
+        let t892 = t432 - t431 + t433 - t446 + t616 - t617 + t622 - t623 + t886 - t889
+            - t890;
+        let t893 = t432 - t431 + t433 - t446 + t622 - t623 - t889
+            - ((t616 - t617 + t886 - t890));
+        let t894 = t412 + t413 - t414 - t443 + t618 - t619 + t624 - t625 + t691 + t709
+            - t710 + t887 + t128 * t668;
+        let t895 = t624 - t443 - t625 + t132 * t668
+            - ((t412 + t413 - t414 + t618 - t619 - t690 + t691 + t709 - t710 + t887));
         (
+            t864,
+            t865,
+            t866,
+            t867,
             t868,
             t869,
             t870,
@@ -10898,303 +11149,659 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t893,
             t894,
             t895,
+        )
+    };
+    let (
+        t896,
+        t897,
+        t898,
+        t899,
+        t900,
+        t901,
+        t902,
+        t903,
+        t904,
+        t905,
+        t906,
+        t907,
+        t908,
+        t909,
+        t910,
+        t911,
+        t912,
+        t913,
+        t914,
+        t915,
+        t916,
+        t917,
+        t918,
+        t919,
+        t920,
+        t921,
+        t922,
+        t923,
+        t924,
+        t925,
+        t926,
+        t927,
+    ) = {
+        let t896 = t444 - t442 + t139 * t387 - t138 * t388 - t132 * t672 + t131 * t670
+            - ((t138 * t388 - t139 * t387 - t131 * t670 + t145 * t672));
+        let t897 = t888 - t620 - t626 - t891;
+        let t898 = t626 + (t888 - t620 - t891);
+        let t899 = t27 * t670;
+        let t900 = t439 - t415 - t436 - t621 + t627 + t711 - t714 - t899;
+        let t901 = t439 - t436 + t627 - ((t711 - t415 - t621 - t714 - t899));
+        let t902 = t105 * t21.0 * t892;
+        let t903 = t105 * t21.1 * t894;
+        let t904 = t105 * t21.1 * t892 - t348 * t21.0 * t894;
+        let t905 = t105 * t21.1 * t897 - t348 * t21.0 * t900;
+        let t906 = t105 * t21.0 * t897 + t105 * t21.1 * t900;
+        let t907 = t105 * t21.0 * t893;
+        let t908 = t105 * t21.1 * t895;
+        let t909 = t105 * t21.1 * t893 - t348 * t21.0 * t895;
+        let t910 = t105 * t21.1 * t898 + t348 * t21.0 * t901;
+        let t911 = t105 * t21.1 * t901 - t105 * t21.0 * t898;
+        let t912 = t105 * t20.0 * t628 + t20.1 * t905;
+        let t913 = t20.0 * t905 - t348 * t20.1 * t628;
+        let t914 = t105 * t20.0 * t445 + t20.1 * t904 - t169 * t913;
+        let t915 = t902 + t903 - t17 * t913;
+        let t916 = (t20.0 * t904 - t348 * t20.1 * t445) + t17 * t906 + t169 * t912;
+        let t917 = (t20.0 * t909 - t348 * t20.1 * t896);
+        let t918 = t16 * t20.0 * t910;
+        let t919 = t17 * t911;
+        let t920 = t169 * t20.1 * t910;
+        let t921 = t20.1 * t909 + t105 * t20.0 * t896 + t169 * t20.0 * t910;
+        let t922 = t907 + t908 + t17 * t20.0 * t910;
+        let t923 = t18.1 * t914 - t18.0 * t915;
+        let t924 = t18.1 * t912 - t18.0 * t906;
+        let t925 = t18.0 * t912 + t18.1 * t906;
+        let t926 = t916 - t17 * t925;
+        let t927 = t16 * t913 + t18.0 * t914 + t18.1 * t915;
+        (
             t896,
             t897,
             t898,
+            t899,
+            t900,
+            t901,
+            t902,
+            t903,
+            t904,
+            t905,
+            t906,
+            t907,
+            t908,
+            t909,
+            t910,
+            t911,
+            t912,
+            t913,
+            t914,
+            t915,
+            t916,
+            t917,
+            t918,
+            t919,
+            t920,
+            t921,
+            t922,
+            t923,
+            t924,
+            t925,
+            t926,
+            t927,
         )
     };
-    let (t899, t900, t901, t902, t903, t904, t905, t906, t907, t908, t909) = {
-        let t899 = t112 * t363 + nalgebra::convert::<f64, T>(1.67_f64) * t687 + t710;
-        let t900 = t408 - t407 + t708 - t709
-            - nalgebra::convert::<f64, T>(1.0499999999999998_f64) * t685;
-        let t901 = t104 * t25.1 * t899 + t340 * t25.0 * t900;
-        let t902 = t577 - t24 * (t104 * t25.1 * t900 - t104 * t25.0 * t899);
-        let t903 = t316 * nu[11] + t706 + t707;
-        let t904 = t104 * t26.0 * t903;
-        let t905 = t579 + t104 * t26.1 * t903;
-        let t906 = (t104 * t26.1
-            * (nalgebra::convert::<f64, T>(0.0002_f64) * nu[11]
-                + nalgebra::convert::<f64, T>(0.00578_f64) * t26.0 * t363
-                - t105 * t26.1 * t363)
-            + t104 * t26.0
-                * (t10 * nu[11]
-                    + nalgebra::convert::<f64, T>(0.001145_f64) * t26.0 * t363
-                    - nalgebra::convert::<f64, T>(0.006805_f64) * t26.1 * t363 - t705
-                    + (t101 * nu[11]
-                        + nalgebra::convert::<f64, T>(0.001145_f64) * t26.0 * t363
-                        + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t26.1
-                            * t363 + t705)));
-        let t907 = t580 - t906;
-        let t908 = t340 * t25.0 * t578 + t25.1 * t905;
-        let t909 = t580 - t906 - t24 * (t104 * t25.1 * t578 - t25.0 * t905);
-        (t899, t900, t901, t902, t903, t904, t905, t906, t907, t908, t909)
+    let (
+        t928,
+        t929,
+        t930,
+        t931,
+        t932,
+        t933,
+        t934,
+        t935,
+        t936,
+        t937,
+        t938,
+        t939,
+        t940,
+        t941,
+        t942,
+        t943,
+        t944,
+        t945,
+        t946,
+        t947,
+        t948,
+        t949,
+        t950,
+        t951,
+        t952,
+        t953,
+        t954,
+        t955,
+        t956,
+        t957,
+        t958,
+        t959,
+    ) = {
+        let t928 = t18.0 * t921;
+        let t929 = t18.1 * t922;
+        let t930 = t18.1 * t921 - t18.0 * t922;
+        let t931 = t18.1 * t20.1 * t910 + t18.0 * t911;
+        let t932 = t18.1 * t911 - t18.0 * t20.1 * t910;
+        let t933 = (t920 - t917 - t919) + t17 * t932;
+        let t934 = t15.1 * t924 - t15.0 * t913;
+        let t935 = t15.0 * t924 + t15.1 * t913;
+        let t936 = t15.0 * t20.0 * t910 - t15.1 * t931;
+        let t937 = t15.0 * t931 + t15.1 * t20.0 * t910;
+        let t938 = t12.1 * t934 + t12.0 * t925;
+        let t939 = (t12.0 * (t15.1 * t923 - t15.0 * t926 - t13 * t935) - t12.1 * t927);
+        let t940 = t12.1 * t936 + t12.0 * t932;
+        let t941 = (t12.0 * (t15.1 * t930 + t15.0 * t933 + t13 * t937)
+            - t12.1 * (t928 - t918 + t929));
+        let t942 = t696;
+        let t943 = t699;
+        let t944 = t629 + t631
+            + nalgebra::convert::<f64, T>(0.03768050465000001_f64) * t391 + t693 + t694
+            - t942;
+        let t945 = t97 * t391 + t631 + t694 - ((t96 * t391 + t629 + t693 - t942));
+        let t946 = t416 + t295 * t390 + t94 * t673 + (t116 * t390 - t416 - t633 + t692);
+        let t947 = t698 - t418 - t630 - t943;
+        let t948 = t418 + (t698 - t630 - t943);
+        let t949 = t348 * t22.0 * t634 + t105 * t22.1 * t944;
+        let t950 = t105 * t22.1 * t947 - t348 * t22.0 * t635;
+        let t951 = t105 * t22.1 * t635 + t105 * t22.0 * t947;
+        let t952 = t105 * t22.0 * t944 - t105 * t22.1 * t634
+            - nalgebra::convert::<f64, T>(0.044_f64) * t637;
+        let t953 = t105 * t22.0 * t945;
+        let t954 = t105 * t22.1 * t946;
+        let t955 = t105 * t22.1 * t945 + t348 * t22.0 * t946;
+        let t956 = t953 - t954;
+        let t957 = t348 * t22.0 * t636 + t105 * t22.1 * t948;
+        let t958 = t105 * t22.1 * t636 - t105 * t22.0 * t948;
+        let t959 = t348
+            * (t347 * t391 - t100 * t390 - t94 * t676 + t93 * t675
+                - ((t121 * t390 - t99 * t391 - t293 * t675 + t124 * t676))) + t26 * t958;
+        (
+            t928,
+            t929,
+            t930,
+            t931,
+            t932,
+            t933,
+            t934,
+            t935,
+            t936,
+            t937,
+            t938,
+            t939,
+            t940,
+            t941,
+            t942,
+            t943,
+            t944,
+            t945,
+            t946,
+            t947,
+            t948,
+            t949,
+            t950,
+            t951,
+            t952,
+            t953,
+            t954,
+            t955,
+            t956,
+            t957,
+            t958,
+            t959,
+        )
+    };
+    let (
+        t960,
+        t961,
+        t962,
+        t963,
+        t964,
+        t965,
+        t966,
+        t967,
+        t968,
+        t969,
+        t970,
+        t971,
+        t972,
+        t973,
+        t974,
+        t975,
+        t976,
+        t977,
+        t978,
+        t979,
+        t980,
+        t981,
+        t982,
+        t983,
+        t984,
+        t985,
+        t986,
+        t987,
+        t988,
+        t989,
+        t990,
+        t991,
+    ) = {
+        let t960 = t21.0 * t949;
+        let t961 = t26 * t21.1 * t951;
+        let t962 = t21.1 * t949 + t10 * t21.0 * t951;
+        let t963 = t105 * t21.0 * t637 + t21.1 * t950;
+        let t964 = t21.0 * t950 - t348 * t21.1 * t637;
+        let t965 = t21.0 * t955;
+        let t966 = t21.1 * t959;
+        let t967 = t21.1 * t955 + t21.0 * t959;
+        let t968 = t20.1 * t963 + t20.0 * t951;
+        let t969 = t20.0 * t963 - t20.1 * t951;
+        let t970 = t20.1 * t962 + t20.0 * t952 - t169 * t969;
+        let t971 = t960 - t961 - t17 * t969;
+        let t972 = (t20.0 * t962 - t20.1 * t952) + t17 * t964 + t169 * t968;
+        let t973 = t20.0 * t958 - t20.1 * t21.1 * t957;
+        let t974 = t20.0 * t21.1 * t957 + t20.1 * t958;
+        let t975 = (t20.0 * t967 - t20.1 * t956);
+        let t976 = t16 * t974;
+        let t977 = t17 * t21.0 * t957;
+        let t978 = t169 * t973;
+        let t979 = t20.1 * t967 + t20.0 * t956 + t169 * t974;
+        let t980 = t965 - t966 + t17 * t974;
+        let t981 = t18.1 * t970 - t18.0 * t971;
+        let t982 = t18.1 * t968 - t18.0 * t964;
+        let t983 = t18.0 * t968 + t18.1 * t964;
+        let t984 = t972 - t17 * t983;
+        let t985 = t16 * t969 + t18.0 * t970 + t18.1 * t971;
+        let t986 = t18.0 * t979;
+        let t987 = t18.1 * t980;
+        let t988 = t18.1 * t979 - t18.0 * t980;
+        let t989 = t18.1 * t973 + t18.0 * t21.0 * t957;
+        let t990 = t18.0 * t973 - t18.1 * t21.0 * t957;
+        let t991 = (t977 - t975 - t978) + t17 * t990;
+        (
+            t960,
+            t961,
+            t962,
+            t963,
+            t964,
+            t965,
+            t966,
+            t967,
+            t968,
+            t969,
+            t970,
+            t971,
+            t972,
+            t973,
+            t974,
+            t975,
+            t976,
+            t977,
+            t978,
+            t979,
+            t980,
+            t981,
+            t982,
+            t983,
+            t984,
+            t985,
+            t986,
+            t987,
+            t988,
+            t989,
+            t990,
+            t991,
+        )
+    };
+    let (
+        t992,
+        t993,
+        t994,
+        t995,
+        t996,
+        t997,
+        t998,
+        t999,
+        t1000,
+        t1001,
+        t1002,
+        t1003,
+        t1004,
+        t1005,
+        t1006,
+        t1007,
+        t1008,
+        t1009,
+        t1010,
+        t1011,
+        t1012,
+        t1013,
+    ) = {
+        let t992 = t15.1 * t982 - t15.0 * t969;
+        let t993 = t15.0 * t982 + t15.1 * t969;
+        let t994 = t15.1 * t989 + t15.0 * t974;
+        let t995 = t15.0 * t989 - t15.1 * t974;
+        let t996 = t12.1 * t992 + t12.0 * t983;
+        let t997 = (t12.0 * (t15.1 * t981 - t15.0 * t984 - t13 * t993) - t12.1 * t985);
+        let t998 = t12.1 * t994 + t12.0 * t990;
+        let t999 = (t12.0 * (t15.1 * t988 + t15.0 * t991 - t13 * t995)
+            - t12.1 * (t986 - t976 + t987));
+        let t1000 = nalgebra::convert::<f64, T>(1.67_f64) * t679;
+        let t1001 = t706;
+        let t1002 = t638 + t1000 + t1001;
+        let t1003 = (t1000 + t1001) - t638;
+        let t1004 = nalgebra::convert::<f64, T>(1.0499999999999998_f64) * t677;
+        let t1005 = t424 - t423 + t704 - t705 - t1004;
+        let t1006 = t424 - t423 - ((t704 - t705 - t1004));
+        let t1007 = (t101 * nu[11]
+            + nalgebra::convert::<f64, T>(0.001145_f64) * t25.0 * t371
+            + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t25.1 * t371
+            + t701);
+        let t1008 = t703;
+        let t1009 = t420 + t702 + t1008;
+        let t1010 = (t702 + t1008) - t420;
+        let t1011 = t103 * nu[11] * t25.0 + t105 * t25.1 * t1009;
+        let t1012 = (t105 * t25.1
+            * (nalgebra::convert::<f64, T>(0.0002_f64) * nu[11] - t641
+                + nalgebra::convert::<f64, T>(0.00578_f64) * t25.0 * t371)
+            + t105 * t25.0
+                * (t373 + t640 - nalgebra::convert::<f64, T>(0.006805_f64) * t25.1 * t371
+                    - t701 + t1007));
+        let t1013 = (t105 * t25.0
+            * (t373
+                - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t25.1 * t371
+                - t701
+                - ((t640 - nalgebra::convert::<f64, T>(0.002645_f64) * t25.1 * t371
+                    + t1007)))
+            + t105 * t25.1
+                * (t372 + t104 * t25.0 * t371 + t107 * t680
+                    - ((t372
+                        + nalgebra::convert::<f64, T>(0.0016200000000000003_f64) * t25.0
+                            * t371 - t641 - t103 * t680))));
+        (
+            t992,
+            t993,
+            t994,
+            t995,
+            t996,
+            t997,
+            t998,
+            t999,
+            t1000,
+            t1001,
+            t1002,
+            t1003,
+            t1004,
+            t1005,
+            t1006,
+            t1007,
+            t1008,
+            t1009,
+            t1010,
+            t1011,
+            t1012,
+            t1013,
+        )
     };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
     out0[(0, 0)] = nalgebra::convert::<f64, T>(72.0648744621093_f64);
-    out0[(0, 1)] = -t233;
-    out0[(0, 3)] = -t234;
-    out0[(0, 4)] = t237;
-    out0[(0, 5)] = -t242;
-    out0[(0, 6)] = t249;
-    out0[(0, 7)] = -t266;
-    out0[(0, 8)] = t287;
-    out0[(0, 9)] = t314;
-    out0[(0, 10)] = -t315;
-    out0[(0, 11)] = t319;
-    out0[(1, 0)] = -t233;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t108 + t111
-        + t8 * t25.1 * t112 + t221 - t223 + t230 * t229 - t232 * t231;
-    out0[(1, 3)] = t342;
-    out0[(1, 4)] = t343;
-    out0[(1, 5)] = t344;
-    out0[(1, 6)] = t345;
-    out0[(1, 7)] = t346;
-    out0[(1, 8)] = t347;
-    out0[(1, 9)] = t348;
-    out0[(1, 10)] = t350;
-    out0[(1, 11)] = -t351;
+    out0[(0, 1)] = -t234;
+    out0[(0, 3)] = -t235;
+    out0[(0, 4)] = t238;
+    out0[(0, 5)] = -t243;
+    out0[(0, 6)] = t251;
+    out0[(0, 7)] = -t269;
+    out0[(0, 8)] = t291;
+    out0[(0, 9)] = t320;
+    out0[(0, 10)] = -t322;
+    out0[(0, 11)] = t326;
+    out0[(1, 0)] = -t234;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t109 + t112
+        + t8 * t24.1 * t113 + t222 - t224 + t231 * t230 - t233 * t232;
+    out0[(1, 3)] = t350;
+    out0[(1, 4)] = t351;
+    out0[(1, 5)] = t352;
+    out0[(1, 6)] = t353;
+    out0[(1, 7)] = t354;
+    out0[(1, 8)] = t355;
+    out0[(1, 9)] = t356;
+    out0[(1, 10)] = t358;
+    out0[(1, 11)] = -t359;
     out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587_f64);
-    out0[(2, 4)] = -t236;
-    out0[(2, 5)] = t240;
-    out0[(2, 6)] = t247;
-    out0[(2, 7)] = -t264;
-    out0[(2, 8)] = -t285;
-    out0[(2, 9)] = -t312;
-    out0[(2, 11)] = -t318;
-    out0[(3, 0)] = -t234;
-    out0[(3, 1)] = t342;
-    out0[(3, 3)] = t54 + t221 - t223;
-    out0[(3, 4)] = -t224;
-    out0[(3, 5)] = -t241;
-    out0[(3, 6)] = -t248;
-    out0[(3, 7)] = -t265;
-    out0[(3, 8)] = -t286;
-    out0[(3, 9)] = -t313;
-    out0[(4, 0)] = t237;
-    out0[(4, 1)] = t343;
-    out0[(4, 2)] = -t236;
-    out0[(4, 3)] = -t224;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t200 - t207 + t209;
-    out0[(4, 5)] = t352;
-    out0[(4, 6)] = t353;
-    out0[(4, 7)] = t354;
-    out0[(4, 8)] = t355;
-    out0[(4, 9)] = t356;
-    out0[(5, 0)] = -t242;
-    out0[(5, 1)] = t344;
-    out0[(5, 2)] = t240;
-    out0[(5, 3)] = -t241;
-    out0[(5, 4)] = t352;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t180 - t186
-        + t188;
-    out0[(5, 6)] = t183;
-    out0[(5, 7)] = t357;
-    out0[(5, 8)] = t358;
-    out0[(5, 9)] = t359;
-    out0[(6, 0)] = t249;
-    out0[(6, 1)] = t345;
-    out0[(6, 2)] = t247;
-    out0[(6, 3)] = -t248;
-    out0[(6, 4)] = t353;
-    out0[(6, 5)] = t183;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t157 - t162
-        + t165 - t167;
-    out0[(6, 7)] = t254;
-    out0[(6, 8)] = -t360;
-    out0[(6, 9)] = -t361;
-    out0[(7, 0)] = -t266;
-    out0[(7, 1)] = t346;
-    out0[(7, 2)] = -t264;
-    out0[(7, 3)] = -t265;
-    out0[(7, 4)] = t354;
-    out0[(7, 5)] = t357;
-    out0[(7, 6)] = t254;
-    out0[(7, 7)] = t82 + t140 - t146;
-    out0[(7, 8)] = t143;
-    out0[(7, 9)] = t292;
-    out0[(8, 0)] = t287;
-    out0[(8, 1)] = t347;
-    out0[(8, 2)] = -t285;
-    out0[(8, 3)] = -t286;
-    out0[(8, 4)] = t355;
-    out0[(8, 5)] = t358;
-    out0[(8, 6)] = -t360;
-    out0[(8, 7)] = t143;
-    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t126 + t129;
-    out0[(8, 9)] = -t122;
-    out0[(9, 0)] = t314;
-    out0[(9, 1)] = t348;
-    out0[(9, 2)] = -t312;
-    out0[(9, 3)] = -t313;
-    out0[(9, 4)] = t356;
-    out0[(9, 5)] = t359;
-    out0[(9, 6)] = -t361;
-    out0[(9, 7)] = t292;
-    out0[(9, 8)] = -t122;
+    out0[(2, 4)] = -t237;
+    out0[(2, 5)] = t241;
+    out0[(2, 6)] = t249;
+    out0[(2, 7)] = -t267;
+    out0[(2, 8)] = -t289;
+    out0[(2, 9)] = -t318;
+    out0[(2, 11)] = -t325;
+    out0[(3, 0)] = -t235;
+    out0[(3, 1)] = t350;
+    out0[(3, 3)] = t53 + t222 - t224;
+    out0[(3, 4)] = -t225;
+    out0[(3, 5)] = -t242;
+    out0[(3, 6)] = -t250;
+    out0[(3, 7)] = -t268;
+    out0[(3, 8)] = -t290;
+    out0[(3, 9)] = -t319;
+    out0[(4, 0)] = t238;
+    out0[(4, 1)] = t351;
+    out0[(4, 2)] = -t237;
+    out0[(4, 3)] = -t225;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t201 - t208 + t210;
+    out0[(4, 5)] = t360;
+    out0[(4, 6)] = t361;
+    out0[(4, 7)] = t362;
+    out0[(4, 8)] = t363;
+    out0[(4, 9)] = t364;
+    out0[(5, 0)] = -t243;
+    out0[(5, 1)] = t352;
+    out0[(5, 2)] = t241;
+    out0[(5, 3)] = -t242;
+    out0[(5, 4)] = t360;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t181 - t187
+        + t189;
+    out0[(5, 6)] = t184;
+    out0[(5, 7)] = t365;
+    out0[(5, 8)] = t366;
+    out0[(5, 9)] = t367;
+    out0[(6, 0)] = t251;
+    out0[(6, 1)] = t353;
+    out0[(6, 2)] = t249;
+    out0[(6, 3)] = -t250;
+    out0[(6, 4)] = t361;
+    out0[(6, 5)] = t184;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t158 - t163
+        + t166 - t168;
+    out0[(6, 7)] = t257;
+    out0[(6, 8)] = -t368;
+    out0[(6, 9)] = -t369;
+    out0[(7, 0)] = -t269;
+    out0[(7, 1)] = t354;
+    out0[(7, 2)] = -t267;
+    out0[(7, 3)] = -t268;
+    out0[(7, 4)] = t362;
+    out0[(7, 5)] = t365;
+    out0[(7, 6)] = t257;
+    out0[(7, 7)] = t81 + t141 - t147;
+    out0[(7, 8)] = t144;
+    out0[(7, 9)] = t298;
+    out0[(8, 0)] = t291;
+    out0[(8, 1)] = t355;
+    out0[(8, 2)] = -t289;
+    out0[(8, 3)] = -t290;
+    out0[(8, 4)] = t363;
+    out0[(8, 5)] = t366;
+    out0[(8, 6)] = -t368;
+    out0[(8, 7)] = t144;
+    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t127 + t130;
+    out0[(8, 9)] = -t123;
+    out0[(9, 0)] = t320;
+    out0[(9, 1)] = t356;
+    out0[(9, 2)] = -t318;
+    out0[(9, 3)] = -t319;
+    out0[(9, 4)] = t364;
+    out0[(9, 5)] = t367;
+    out0[(9, 6)] = -t369;
+    out0[(9, 7)] = t298;
+    out0[(9, 8)] = -t123;
     out0[(9, 9)] = t97;
-    out0[(10, 0)] = -t315;
-    out0[(10, 1)] = t350;
-    out0[(10, 10)] = t349 + t108 + t111;
-    out0[(10, 11)] = -t109;
-    out0[(11, 0)] = t319;
-    out0[(11, 1)] = -t351;
-    out0[(11, 2)] = -t318;
-    out0[(11, 10)] = -t109;
-    out0[(11, 11)] = nalgebra::convert::<f64, T>(0.0041600000000000005_f64);
+    out0[(10, 0)] = -t322;
+    out0[(10, 1)] = t358;
+    out0[(10, 10)] = t357 + t109 + t112;
+    out0[(10, 11)] = -t110;
+    out0[(11, 0)] = t326;
+    out0[(11, 1)] = -t359;
+    out0[(11, 2)] = -t325;
+    out0[(11, 10)] = -t110;
+    out0[(11, 11)] = t104;
     let mut out1 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out1[(0, 1)] = -(t104 * t759);
-    out1[(0, 3)] = t762;
-    out1[(0, 4)] = t772;
-    out1[(0, 5)] = t785;
-    out1[(0, 6)] = t805;
-    out1[(0, 7)] = t831;
-    out1[(0, 8)] = t863;
-    out1[(0, 9)] = t897;
-    out1[(0, 10)] = -t901;
-    out1[(0, 11)] = -t908;
-    out1[(1, 0)] = t340 * t759 - t406 - t563
+    out1[(0, 1)] = -(t105 * (t422 + t557 + (t707 - t421 + t708 + t760 + t761)));
+    out1[(0, 3)] = t105 * t11.1 * t764 - t348 * t11.0 * t767;
+    out1[(0, 4)] = t11.1 * t781 - t348 * t11.0 * t574;
+    out1[(0, 5)] = t11.1 * t805 - t11.0 * t802;
+    out1[(0, 6)] = t11.1 * t837 - t11.0 * t836;
+    out1[(0, 7)] = t11.1 * t882 - t11.0 * t879;
+    out1[(0, 8)] = t11.1 * t938 - t11.0 * t935;
+    out1[(0, 9)] = t11.1 * t996 - t11.0 * t993;
+    out1[(0, 10)] = -(t105 * t24.1 * t1002 + t348 * t24.0 * t1005);
+    out1[(0, 11)] = -(t348 * t24.0 * t642 + t24.1 * t1011);
+    out1[(1, 0)] = t105 * (t707 - t421 - t422 - t557 + t708 + t760 + t761)
         + nu[1]
-            * (t114 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t227 - t228);
-    out1[(1, 1)] = t104
-        * (t411 - t410 - nalgebra::convert::<f64, T>(0.04_f64) * nu[10] * t25.0 * t112
-            + t8 * t25.1 * t409 + t550 - t556 + t230 * t562
-            - t232 * (t25.1 * t409 - nu[10] * t25.0 * t112 - t558 + t559 - t560 - t561));
-    out1[(1, 3)] = t763;
-    out1[(1, 4)] = t773;
-    out1[(1, 5)] = t786;
-    out1[(1, 6)] = t806;
-    out1[(1, 7)] = t832;
-    out1[(1, 8)] = t864;
-    out1[(1, 9)] = t898;
-    out1[(1, 10)] = t902;
-    out1[(1, 11)] = t909;
-    out1[(2, 4)] = -((t768 + t769));
-    out1[(2, 5)] = -((t782 - t568));
-    out1[(2, 6)] = -((t801 - t802));
-    out1[(2, 7)] = -((t827 - t828));
-    out1[(2, 8)] = -((t859 - t860));
-    out1[(2, 9)] = -((t893 - t894));
-    out1[(2, 11)] = -((t408 - t904));
-    out1[(3, 0)] = nu[3] * t12.0 * t226 - t12.1 * t546 - nu[3] * t12.1 * t225
-        - t12.0 * t555 - t762;
-    out1[(3, 1)] = t550 - t556 + t11 * t562 - t763;
-    out1[(3, 3)] = t564;
-    out1[(3, 4)] = -t771;
-    out1[(3, 5)] = -t784;
-    out1[(3, 6)] = -t804;
-    out1[(3, 7)] = -t830;
-    out1[(3, 8)] = -t862;
-    out1[(3, 9)] = -t896;
-    out1[(4, 0)] = t12.1 * t581 - nu[3] * t12.0 * t235 - t772;
-    out1[(4, 1)] = t11 * nu[3] * t12.1 * t235 - t557 + t11 * t12.0 * t581 - t773;
-    out1[(4, 2)] = t768 - t555 + t769;
-    out1[(4, 3)] = t766 - t557 + t767;
-    out1[(4, 4)] = t104 * (t522 + t548 - ((t524 - t523 + t525 - t526 - t527)));
-    out1[(4, 5)] = t780;
-    out1[(4, 6)] = t798;
-    out1[(4, 7)] = t824;
-    out1[(4, 8)] = t856;
-    out1[(4, 9)] = t890;
-    out1[(5, 0)] = nu[3] * t12.0 * t13.1 * t238 + nu[4] * t12.1 * t13.0 * t238
-        + t12.1 * t13.1 * t582 - nu[3] * t12.1 * t205 - t12.0 * t545 - t785;
-    out1[(5, 1)] = t11
-        * (nu[4] * t12.0 * t13.0 * t238 - nu[3] * t12.1 * t13.1 * t238
-            + t12.0 * t13.1 * t582 - nu[3] * t12.0 * t205 + t12.1 * t545) - t583 - t786;
-    out1[(5, 2)] = nu[4] * t13.1 * t238 - t568 - t13.0 * t582 + t782;
-    out1[(5, 3)] = t781 - t567 - t583;
-    out1[(5, 4)] = t535 + t536 + t537 - t538 + t15 * t582 - t780;
-    out1[(5, 5)] = t104 * t517;
-    out1[(5, 6)] = t795;
-    out1[(5, 7)] = t821;
-    out1[(5, 8)] = t853;
-    out1[(5, 9)] = t887;
-    out1[(6, 0)] = t12.1 * t586 - nu[3] * t12.0 * t246 + nu[3] * t12.1 * t16.0 * t243
-        + nu[5] * t12.0 * t16.1 * t243 - t12.0 * t16.0 * t584 - t805;
-    out1[(6, 1)] = t11
-        * (nu[3] * t12.1 * t246 + t12.0 * t586 + nu[3] * t12.0 * t16.0 * t243
-            - nu[5] * t12.1 * t16.1 * t243 + t12.1 * t16.0 * t584) - t587 - t806;
-    out1[(6, 2)] = t801
-        - ((nu[5] * t13.0 * t16.0 * t243 - nu[4] * t13.1 * t16.1 * t243
-            + t13.0 * t16.1 * t584 + nu[4] * t13.0 * t184 - t13.1 * t513)) - t802;
-    out1[(6, 3)] = t799 - t587 - t800;
-    out1[(6, 4)] = nu[5] * t16.1 * t182 - t16.0 * t503 + nu[5] * t16.0 * t244
-        - t16.1 * t585 + t14 * nu[5] * t16.0 * t243 + t15 * t16.1 * t584 - t798;
-    out1[(6, 5)] = t499 - t500 - t501 + t502 - t795;
-    out1[(6, 6)] = t104 * t480;
-    out1[(6, 7)] = -t815;
-    out1[(6, 8)] = -t847;
-    out1[(6, 9)] = -t881;
-    out1[(7, 0)] = nu[3] * t12.0 * t263 + t12.1 * t601 - nu[3] * t12.1 * t261
-        - t12.0 * t600 - t831;
-    out1[(7, 1)] = t11
-        * (t12.0 * t601 - nu[3] * t12.1 * t263 - nu[3] * t12.0 * t261 + t12.1 * t600)
-        - t602 - t832;
-    out1[(7, 2)] = t827
-        - ((t13.0 * t599 - nu[4] * t13.1 * t260 - nu[4] * t13.0 * t19.0 * t250
-            + nu[6] * t13.1 * t19.1 * t250 - t13.1 * t19.0 * t588)) - t828;
-    out1[(7, 3)] = t825 - t602 - t826;
-    out1[(7, 4)] = nu[5] * t16.1 * t257 + t16.0 * t597 - nu[5] * t16.0 * t258
-        + t16.1 * t598 + t15 * t599 - t824;
-    out1[(7, 5)] = t589 + t593 + t594 - t595 + t596 - t821;
-    out1[(7, 6)] = t819 - t477 - t590;
-    out1[(7, 7)] = t571;
-    out1[(7, 8)] = t840;
-    out1[(7, 9)] = t874;
-    out1[(8, 0)] = t12.1 * t622 - nu[3] * t12.0 * t284 - nu[3] * t12.1 * t282
-        - t12.0 * t621 - t863;
-    out1[(8, 1)] = t11
-        * (nu[3] * t12.1 * t284 + t12.0 * t622 - nu[3] * t12.0 * t282 + t12.1 * t621)
-        - t623 - t864;
-    out1[(8, 2)] = t859
-        - ((nu[4] * t13.1 * t281 + t13.0 * t620 + nu[4] * t13.0 * t278 - t13.1 * t618))
-        - t860;
-    out1[(8, 3)] = t857 - t623 - t858;
-    out1[(8, 4)] = nu[5] * t16.1 * t276 + t16.0 * t616 - nu[5] * t16.0 * t279
-        - t16.1 * t619 + t15 * t620 - t856;
-    out1[(8, 5)] = t605 - t606 + t612 + t613 - t614 + t615 - t853;
-    out1[(8, 6)] = t608 - t604 - t607 + t609 + t851;
-    out1[(8, 7)] = t445 + t446 - t447 - t448 - t840;
-    out1[(8, 8)] = t104 * t430;
-    out1[(8, 9)] = t870;
-    out1[(9, 0)] = t12.1 * t649 - nu[3] * t12.0 * t311 - nu[3] * t12.1 * t309
-        - t12.0 * t648 - t897;
-    out1[(9, 1)] = t11
-        * (nu[3] * t12.1 * t311 + t12.0 * t649 - nu[3] * t12.0 * t309 + t12.1 * t648)
-        - t650 - t898;
-    out1[(9, 2)] = t893
-        - ((nu[4] * t13.1 * t308 + t13.0 * t647 + nu[4] * t13.0 * t305 - t13.1 * t645))
-        - t894;
-    out1[(9, 3)] = t891 - t650 - t892;
-    out1[(9, 4)] = nu[5] * t16.1 * t303 + t16.0 * t643 - nu[5] * t16.0 * t306
-        - t16.1 * t646 + t15 * t647 - t890;
-    out1[(9, 5)] = t633 + t639 + t640 - t641 + t642 - t887;
-    out1[(9, 6)] = t635 - t632 - t634 - t636 + t885;
-    out1[(9, 7)] = t625 + t626 + t627 - t628 - t874;
-    out1[(9, 8)] = t419 - t418 - t870;
-    out1[(10, 0)] = t901 - nu[10] * t25.1 * t112 - t25.0 * t409;
-    out1[(10, 1)] = t411 - t410 - t24 * t25.1 * t409
-        + nalgebra::convert::<f64, T>(0.041999999999999996_f64) * nu[10] * t25.0 * t112
-        - t902;
-    out1[(10, 10)] = t577;
-    out1[(10, 11)] = t907;
-    out1[(11, 0)] = t908 - nu[10] * t25.0 * t317 - t25.1 * t651;
-    out1[(11, 1)] = t24 * t25.0 * t651 - t576 - t24 * nu[10] * t25.1 * t317 - t909;
-    out1[(11, 2)] = t408 - t409 - t904;
-    out1[(11, 10)] = -(t576 + t907);
+            * (t115 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t228 - t229);
+    out1[(1, 1)] = t105
+        * (t427 - t426 - nalgebra::convert::<f64, T>(0.04_f64) * nu[10] * t24.0 * t113
+            + t8 * t24.1 * t425 + t546 - t552 + t231 * (t554 - t553 - t555 - t556)
+            - t233 * (t24.1 * t425 - nu[10] * t24.0 * t113 - t553 + t554 - t555 - t556));
+    out1[(1, 3)] = t561 + t10 * (t105 * t11.0 * t764 + t105 * t11.1 * t767);
+    out1[(1, 4)] = t10 * (t105 * t11.1 * t574 + t11.0 * t781) - t782;
+    out1[(1, 5)] = t10 * (t11.0 * t805 + t11.1 * t802) - t806;
+    out1[(1, 6)] = t10 * (t11.0 * t837 + t11.1 * t836) - t838;
+    out1[(1, 7)] = t10 * (t11.0 * t882 + t11.1 * t879) - t883;
+    out1[(1, 8)] = t10 * (t11.0 * t938 + t11.1 * t935) - t939;
+    out1[(1, 9)] = t10 * (t11.0 * t996 + t11.1 * t993) - t997;
+    out1[(1, 10)] = t639 - t23 * (t105 * t24.1 * t1005 - t105 * t24.0 * t1002);
+    out1[(1, 11)] = t643 - t1012 - t23 * (t105 * t24.1 * t642 - t24.0 * t1011);
+    out1[(2, 4)] = -((t105 * t12.0 * t776 + t105 * t12.1 * t779));
+    out1[(2, 5)] = -((t12.0 * t801 - t348 * t12.1 * t587));
+    out1[(2, 6)] = -((t12.0 * t835 - t12.1 * t826));
+    out1[(2, 7)] = -((t12.0 * t878 - t12.1 * t871));
+    out1[(2, 8)] = -((t12.0 * t934 - t12.1 * t925));
+    out1[(2, 9)] = -((t12.0 * t992 - t12.1 * t983));
+    out1[(2, 11)] = -((t424 - t105 * t25.0 * t1009));
+    out1[(3, 0)] = nu[1] * t230 - t105 * t11.1 * t765 - t348 * t11.0 * t768;
+    out1[(3, 1)] = t105
+        * (t546 - t552 + t227 * t646 + t226 * t644 + (t226 * t644 + t227 * t646))
+        - nu[0] * t230 + t10 * (t105 * t11.1 * t768 - t105 * t11.0 * t765);
+    out1[(3, 3)] = t561;
+    out1[(3, 4)] = -t782;
+    out1[(3, 5)] = -t806;
+    out1[(3, 6)] = -t838;
+    out1[(3, 7)] = -t883;
+    out1[(3, 8)] = -t939;
+    out1[(3, 9)] = -t997;
+    out1[(4, 0)] = t11.1 * t783 + nu[1] * t11.0 * t236;
+    out1[(4, 1)] = t10 * t11.0 * t783 - t784 - nu[0] * t11.0 * t236;
+    out1[(4, 2)] = -((t105 * t12.0 * t777 + t105 * t12.1 * t780));
+    out1[(4, 3)] = t236 * t646 - t784;
+    out1[(4, 4)] = t105 * (t526 + t544 - ((t528 - t527 + t529 - t530 - t531)));
+    out1[(4, 5)] = t105 * t15.0 * t792 + t105 * t15.1 * t794 + t14 * t801;
+    out1[(4, 6)] = t15.0 * t824 - t15.1 * t827 + t14 * t835;
+    out1[(4, 7)] = t15.0 * t869 + t15.1 * t872 + t14 * t878;
+    out1[(4, 8)] = t15.0 * t923 + t15.1 * t926 + t14 * t934;
+    out1[(4, 9)] = t15.0 * t981 + t15.1 * t984 + t14 * t992;
+    out1[(5, 0)] = nu[1] * t244 - t11.1 * t12.1 * t803 - t11.0 * t804;
+    out1[(5, 1)] = t10 * (t11.1 * t804 - t11.0 * t12.1 * t803) - t807 - nu[0] * t244;
+    out1[(5, 2)] = t12.0 * t803;
+    out1[(5, 3)] = -(t807 + t12.1 * t239 * t646 + t206 * t644);
+    out1[(5, 4)] = t105 * t15.0 * t793 - t12.1 * t240 * t370 - t12.0 * t196 * t370
+        + t105 * t15.1 * t795 - t14 * t803 + t239 * t649;
+    out1[(5, 5)] = t105 * t521;
+    out1[(5, 6)] = t828;
+    out1[(5, 7)] = t873;
+    out1[(5, 8)] = t927;
+    out1[(5, 9)] = t985;
+    out1[(6, 0)] = t11.1 * t839 + t11.0 * t15.0 * t832 + nu[1] * t252;
+    out1[(6, 1)] = t10 * (t11.0 * t839 - t11.1 * t15.0 * t832) - t840 - nu[0] * t252;
+    out1[(6, 2)] = (t12.0 * t15.1 * t832 + t12.1 * t833);
+    out1[(6, 3)] = t248 * t646 - t840 + t15.0 * t245 * t644;
+    out1[(6, 4)] = t15.0 * t831 - t12.1 * t247 * t370 - t12.0 * t184 * t370
+        - t15.1 * t834 - t14 * t15.1 * t832 + t15.1 * t245 * t649 + t185 * t648;
+    out1[(6, 5)] = t183 * t377 + t246 * t376 + t829 + t830 - t245 * t655;
+    out1[(6, 6)] = t105 * t489;
+    out1[(6, 7)] = -t861;
+    out1[(6, 8)] = -t916;
+    out1[(6, 9)] = -t972;
+    out1[(7, 0)] = t11.1 * t884 - t11.0 * t881 + nu[1] * t270;
+    out1[(7, 1)] = t10 * (t11.0 * t884 + t11.1 * t881) - t885 - nu[0] * t270;
+    out1[(7, 2)] = -((t12.0 * t880 - t12.1 * t18.0 * t862));
+    out1[(7, 3)] = -(t885 + t266 * t646 + t264 * t644);
+    out1[(7, 4)] = t15.0 * t876 - t12.1 * t265 * t370 - t12.0 * t262 * t370
+        + t15.1 * t877 + t14 * t880 + t263 * t649 - t18.0 * t253 * t648;
+    out1[(7, 5)] = t260 * t377 - t261 * t376 + t865 + t874 + t875 - t18.1 * t253 * t655
+        - t161 * t653;
+    out1[(7, 6)] = t255 * t382 - t256 * t380 - t864 - t866 - t253 * t663;
+    out1[(7, 7)] = t614;
+    out1[(7, 8)] = t902 + t903;
+    out1[(7, 9)] = t960 - t961;
+    out1[(8, 0)] = t11.1 * t940 + t11.0 * t937 + nu[1] * t292;
+    out1[(8, 1)] = t10 * (t11.0 * t940 - t11.1 * t937) - t941 - nu[0] * t292;
+    out1[(8, 2)] = -((t12.0 * t936 - t12.1 * t932));
+    out1[(8, 3)] = t288 * t646 - t941 - t286 * t644;
+    out1[(8, 4)] = t15.0 * t930 - t12.1 * t287 * t370 - t12.0 * t284 * t370
+        - t15.1 * t933 + t14 * t936 - t285 * t649 + t282 * t648;
+    out1[(8, 5)] = t280 * t377 - t283 * t376 - t918 + t928 + t929 + t281 * t655
+        - t20.0 * t271 * t653;
+    out1[(8, 6)] = t276 * t382 - t277 * t380 - t917 - t919 + t920 + t20.1 * t271 * t663
+        - t146 * t661;
+    out1[(8, 7)] = t136 * t384 - t143 * t385 + t907 + t908 - t271 * t668;
+    out1[(8, 8)] = t105 * t445;
+    out1[(8, 9)] = t952;
+    out1[(9, 0)] = t11.1 * t998 - t11.0 * t995 + nu[1] * t321;
+    out1[(9, 1)] = t10 * (t11.0 * t998 + t11.1 * t995) - t999 - nu[0] * t321;
+    out1[(9, 2)] = -((t12.0 * t994 - t12.1 * t990));
+    out1[(9, 3)] = t317 * t646 - t999 - t315 * t644;
+    out1[(9, 4)] = t15.0 * t988 - t12.1 * t316 * t370 - t12.0 * t313 * t370
+        - t15.1 * t991 + t14 * t994 - t314 * t649 + t311 * t648;
+    out1[(9, 5)] = t309 * t377 - t312 * t376 - t976 + t986 + t987 + t310 * t655
+        - t300 * t653;
+    out1[(9, 6)] = t305 * t382 - t306 * t380 - t975 + t977 - t978 + t299 * t663
+        - t21.0 * t294 * t661;
+    out1[(9, 7)] = t965 - t297 * t385 - t123 * t384 - t966 - t21.1 * t294 * t668
+        + t125 * t667;
+    out1[(9, 8)] = t122 * t388 + t296 * t387 + t953 - t954 + t294 * t672;
+    out1[(10, 0)] = t105 * t24.1 * t1003 - t348 * t24.0 * t1006 + nu[1] * t24.1 * t113;
+    out1[(10, 1)] = t105 * (t427 - t426 + t31 * t113 * t677) - nu[0] * t24.1 * t113
+        - t23 * (t105 * t24.0 * t1003 + t105 * t24.1 * t1006);
+    out1[(10, 10)] = t639;
+    out1[(10, 11)] = t643 - t1012;
+    out1[(11, 0)] = t105 * t24.1 * t25.1 * t1010 + nu[1] * t24.0 * t324;
+    out1[(11, 1)] = -(t1013 + nu[0] * t24.0 * t324
+        + nalgebra::convert::<f64, T>(0.020999999999999998_f64) * t24.0 * t25.1 * t1010);
+    out1[(11, 2)] = -(t348 * t25.0 * t1010);
+    out1[(11, 10)] = -(t1013 + t324 * t679);
     let mut out2 = nalgebra::SVector::<T, 12>::zeros();
     out2[2] = nalgebra::convert::<f64, T>(280.43847_f64);
-    out2[4] = -(t31 * t13.0 * t212 + t320 * t13.1 * t211);
-    out2[5] = t31 * t13.0 * t16.1 * t191 + t31 * t13.0 * t16.0 * t190;
-    out2[6] = t171 * t321 + t170 * t322;
-    out2[7] = t148 * t323 + t147 * t324;
-    out2[8] = t130 * (t22.1 * t322 + t22.0 * t323) - t131 * t325;
-    out2[9] = -(t95 * (t23.1 * t325 + t23.0 * t324)
-        + t288 * (t23.1 * t324 - t23.0 * t325));
-    out2[11] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t26.0
-        + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t26.1);
+    out2[4] = -(t30 * t12.0 * t213 + t327 * t12.1 * t212);
+    out2[5] = t30 * t12.0 * t15.1 * t192 + t30 * t12.0 * t15.0 * t191;
+    out2[6] = t172 * t328 + t171 * t329;
+    out2[7] = t149 * t330 + t148 * t331;
+    out2[8] = t131 * (t21.1 * t329 + t21.0 * t330) - t132 * t332;
+    out2[9] = -(t94 * (t22.1 * t332 + t22.0 * t331)
+        + t293 * (t22.1 * t331 - t22.0 * t332));
+    out2[11] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t25.0
+        + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t25.1);
     let mut out3 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out3[(0, 0)] = t326;
-    out3[(0, 1)] = t326;
+    out3[(0, 0)] = t333;
+    out3[(0, 1)] = t333;
     out3[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out3[(2, 2)] = T::one();
@@ -11208,8 +11815,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out3[(10, 10)] = T::one();
     out3[(11, 11)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 13, 12>::zeros();
-    out4[(0, 0)] = t30.1;
-    out4[(1, 0)] = t30.0;
+    out4[(0, 0)] = t29.1;
+    out4[(1, 0)] = t29.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

@@ -284,7 +284,7 @@ impl Params<f64> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 26;
+pub const NK: usize = 35;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -455,37 +455,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
     let sc0 = crate::trig::sin_cos(q[2]);
-    let w1 = qd[2] * sc0.1;
-    let w2 = qd[2] * sc0.0;
-    let w3 = qd[0] * sc0.1;
-    let w4 = w3 * sc0.0;
-    let w5 = w3 * sc0.1;
-    let w6 = qd[1] * sc0.1;
-    let w7 = w6 * sc0.0;
-    let w8 = w6 * sc0.1;
+    let w1 = qd[0] * sc0.1;
+    let w2 = qd[1] * sc0.1;
+    let w3 = qd[1] * sc0.0;
+    let w4 = qd[2] * sc0.1;
+    let w5 = qd[2] * sc0.0;
+    let w6 = w1 * sc0.0;
+    let w7 = w1 * sc0.1;
+    let w8 = w3 * sc0.1;
     let w9 = w2 * sc0.1;
-    let w10 = w1 * sc0.1;
-    let w11 = k[1] * w9;
-    let w12 = k[1] * w10;
-    let w13 = k[8] * w4;
-    let w14 = k[8] * w5;
-    let w15 = k[8] * qd[1];
-    let w16 = k[8] * w7;
-    let w17 = k[8] * w8;
-    let w18 = k[9] * w4;
-    let w19 = k[9] * w5;
-    let w20 = k[9] * qd[1];
-    let w21 = k[9] * w7;
-    let w22 = k[9] * w8;
+    let w10 = w5 * sc0.1;
+    let w11 = w4 * sc0.1;
+    let w12 = w6 * sc0.1;
+    let w13 = w7 * sc0.1;
+    let w14 = w8 * sc0.1;
+    let w15 = w9 * sc0.1;
+    let w16 = k[1] * w10;
+    let w17 = k[1] * w11;
+    let w18 = k[7] * w12;
+    let w19 = k[7] * w13;
+    let w20 = k[7] * w2;
+    let w21 = k[7] * w14;
+    let w22 = k[7] * w15;
+    let w23 = k[8] * w10;
+    let w24 = k[8] * w11;
+    let w25 = k[10] * w6;
+    let w26 = k[10] * w7;
+    let w27 = k[10] * qd[1];
+    let w28 = k[10] * w8;
+    let w29 = k[10] * w9;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = -w11;
-    out0[(0, 1)] = w12 - qd[2] * k[7];
-    out0[(0, 2)] = w17 - w13 - w19 - w15 - w21 - w1 * k[10] + w2 * k[11];
-    out0[(1, 0)] = w12 - qd[2] * k[12];
-    out0[(1, 1)] = w11;
-    out0[(1, 2)] = w14 + w16 + w22 - w18 - w20 - w1 * k[11] - w2 * k[10];
-    out0[(2, 0)] = w13 + w15 + w19 + w21 - w17 + w1 * k[13] - w2 * k[14];
-    out0[(2, 1)] = w18 - w16 - w14 + w20 - w22 + w1 * k[14] + w2 * k[13];
+    out0[(0, 0)] = -(w21 + w19 + w16 + w24);
+    out0[(0, 1)] = w17 - w18 + w22 - w20 - qd[2] * k[9] - w23;
+    out0[(0, 2)] = w29 - w25 - w7 * k[8] - w27 - w8 * k[8] - w4 * k[11] + w5 * k[12];
+    out0[(1, 0)] = w17 - w18 + w22 - w20 - w23 - qd[2] * k[13];
+    out0[(1, 1)] = w16 + w19 + w21 + w24 - w1 * k[7] - w3 * k[7] - qd[2] * k[8];
+    out0[(1, 2)] = w26 + w28 - w6 * k[8] - qd[1] * k[8] + w9 * k[8] - w4 * k[12]
+        - w5 * k[11];
+    out0[(2, 0)] = w25 + w27 + w7 * k[14] + w8 * k[14] - w29 + w4 * k[15] - w5 * k[16];
+    out0[(2, 1)] = w6 * k[14] - w26 + qd[1] * k[14] - w28 - w9 * k[14] + w4 * k[16]
+        + w5 * k[15];
+    out0[(2, 2)] = w1 * k[17] + w3 * k[17] + qd[2] * k[18];
     out0
 }
 ///  G(q), 4: G = T^T G_f, the gradient of the potential energy.
@@ -510,10 +520,10 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SVector<T, 4> {
     let sc0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    out0[0] = -(sc0.1 * k[15]);
-    out0[1] = -(sc0.0 * k[15]);
-    out0[2] = -k[16];
-    out0[3] = k[17];
+    out0[0] = -(sc0.1 * k[19]);
+    out0[1] = -(sc0.0 * k[19]);
+    out0[2] = -k[20];
+    out0[3] = k[21];
     out0
 }
 ///  A(q), 1 x 4: the lateral no-slip constraint A(q) qd = 0.
@@ -595,15 +605,15 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 3> {
     let sc0 = crate::trig::sin_cos(q[2]);
-    let w1 = k[18] * sc0.1;
-    let w2 = k[18] * sc0.0;
+    let w1 = k[22] * sc0.1;
+    let w2 = k[22] * sc0.0;
     let mut out0 = nalgebra::SMatrix::<T, 4, 3>::zeros();
     out0[(0, 0)] = w1;
     out0[(0, 1)] = -w1;
     out0[(1, 0)] = w2;
     out0[(1, 1)] = -w2;
-    out0[(2, 0)] = k[19];
-    out0[(2, 1)] = k[20];
+    out0[(2, 0)] = k[23];
+    out0[(2, 1)] = k[24];
     out0[(3, 2)] = T::one();
     out0
 }
@@ -629,9 +639,9 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SMatrix<T, 3, 3> {
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = k[4];
-    out0[(0, 1)] = k[21];
-    out0[(1, 0)] = k[21];
-    out0[(1, 1)] = k[22];
+    out0[(0, 1)] = k[25];
+    out0[(1, 0)] = k[25];
+    out0[(1, 1)] = k[26];
     out0[(2, 2)] = k[6];
     out0
 }
@@ -656,11 +666,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     _q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 3, 3> {
-    let w0 = k[9] * nu[0];
-    let w1 = k[23] * nu[1];
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 1)] = -(w1 + w0);
-    out0[(1, 0)] = w0 + w1;
+    out0[(0, 0)] = -(nu[0] * k[7] + nu[1] * k[27]);
+    out0[(0, 1)] = -(nu[0] * k[27] + nu[1] * k[28]);
+    out0[(1, 0)] = nu[0] * k[29] + nu[1] * k[30];
+    out0[(1, 1)] = nu[0] * k[31] + nu[1] * k[32];
     out0
 }
 ///  Gbar(q) = S^T G, 3.
@@ -684,9 +694,9 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 3> {
     let mut out0 = nalgebra::SVector::<T, 3>::zeros();
-    out0[0] = -k[15];
-    out0[1] = -k[24];
-    out0[2] = k[17];
+    out0[0] = -k[19];
+    out0[1] = -k[33];
+    out0[2] = k[21];
     out0
 }
 ///  Bbar(q) = S^T B, 3 x 3; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -710,10 +720,10 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 3, 3> {
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out0[(0, 0)] = k[18];
-    out0[(0, 1)] = -k[18];
-    out0[(1, 0)] = k[25];
-    out0[(1, 1)] = k[25];
+    out0[(0, 0)] = k[22];
+    out0[(0, 1)] = -k[22];
+    out0[(1, 0)] = k[34];
+    out0[(1, 1)] = k[34];
     out0[(2, 2)] = T::one();
     out0
 }
@@ -746,27 +756,27 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 3>,
 ) {
     let sc0 = crate::trig::sin_cos(q[2]);
-    let w1 = k[9] * nu[0];
-    let w2 = k[23] * nu[1];
     let t0 = nalgebra::convert::<f64, T>(0.05_f64);
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = k[4];
-    out0[(0, 1)] = k[21];
-    out0[(1, 0)] = k[21];
-    out0[(1, 1)] = k[22];
+    out0[(0, 1)] = k[25];
+    out0[(1, 0)] = k[25];
+    out0[(1, 1)] = k[26];
     out0[(2, 2)] = k[6];
     let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out1[(0, 1)] = -(w2 + w1);
-    out1[(1, 0)] = w1 + w2;
+    out1[(0, 0)] = -(nu[0] * k[7] + nu[1] * k[27]);
+    out1[(0, 1)] = -(nu[0] * k[27] + nu[1] * k[28]);
+    out1[(1, 0)] = nu[0] * k[29] + nu[1] * k[30];
+    out1[(1, 1)] = nu[0] * k[31] + nu[1] * k[32];
     let mut out2 = nalgebra::SVector::<T, 3>::zeros();
-    out2[0] = -k[15];
-    out2[1] = -k[24];
-    out2[2] = k[17];
+    out2[0] = -k[19];
+    out2[1] = -k[33];
+    out2[2] = k[21];
     let mut out3 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out3[(0, 0)] = k[18];
-    out3[(0, 1)] = -k[18];
-    out3[(1, 0)] = k[25];
-    out3[(1, 1)] = k[25];
+    out3[(0, 0)] = k[22];
+    out3[(0, 1)] = -k[22];
+    out3[(1, 0)] = k[34];
+    out3[(1, 1)] = k[34];
     out3[(2, 2)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 4, 3>::zeros();
     out4[(0, 0)] = sc0.1;
@@ -795,8 +805,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 26> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
+) -> nalgebra::SVector<T, 35> {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
         let t0 = nalgebra::convert::<f64, T>(0.2_f64);
         let t1 = nalgebra::convert::<f64, T>(0.15_f64);
         let t2 = nalgebra::convert::<f64, T>(0.25_f64);
@@ -806,10 +816,10 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t6 = nalgebra::convert::<f64, T>(0.25_f64);
         let t7 = p.m_base_link * p.cx_base_link;
         let t8 = p.cz_right_wheel * p.cz_right_wheel;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8)
-    };
-    let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
         let t9 = p.cx_right_wheel * p.cx_right_wheel;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
+    };
+    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
         let t10 = p.m_left_wheel * p.cx_left_wheel;
         let t11 = p.cz_left_wheel * p.cz_left_wheel;
         let t12 = p.cx_left_wheel * p.cx_left_wheel;
@@ -818,11 +828,11 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t15 = p.m_right_wheel * p.cx_right_wheel;
         let t16 = nalgebra::convert::<f64, T>(2.0_f64);
         let t17 = p.m_base_link * p.cy_base_link * p.cy_base_link;
-        (t9, t10, t11, t12, t13, t14, t15, t16, t17)
-    };
-    let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
         let t18 = p.m_base_link * p.cx_base_link * p.cx_base_link;
         let t19 = p.m_right_wheel * p.cy_right_wheel;
+        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
+    };
+    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
         let t20 = p.m_right_wheel * p.cy_right_wheel * p.cy_right_wheel;
         let t21 = p.m_right_wheel * t9;
         let t22 = p.m_left_wheel * p.cy_left_wheel;
@@ -830,67 +840,87 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t24 = p.m_left_wheel * t12;
         let t25 = p.m_carriage * p.cx_carriage;
         let t26 = p.m_carriage * p.cy_carriage;
-        (t18, t19, t20, t21, t22, t23, t24, t25, t26)
-    };
-    let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
         let t27 = p.m_carriage * p.cy_carriage * p.cy_carriage;
         let t28 = p.m_carriage * p.cx_carriage * p.cx_carriage;
         let t29 = t3 * p.m_carriage;
+        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    };
+    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
         let t30 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
         let t31 = nalgebra::convert::<f64, T>(0.04_f64);
         let t32 = nalgebra::convert::<f64, T>(0.0225_f64);
         let t33 = t0 * p.m_left_wheel;
         let t34 = t2 * p.m_left_wheel;
         let t35 = nalgebra::convert::<f64, T>(0.5_f64);
-        (t27, t28, t29, t30, t31, t32, t33, t34, t35)
-    };
-    let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
         let t36 = nalgebra::convert::<f64, T>(0.0625_f64);
         let t37 = nalgebra::convert::<f64, T>(0.4_f64);
         let t38 = t0 * p.m_right_wheel;
         let t39 = t1 * p.m_right_wheel;
+        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
+    };
+    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
         let t40 = nalgebra::convert::<f64, T>(0.3_f64);
         let t41 = T::one() / p.r;
         let t42 = p.m_right_wheel * p.cz_right_wheel * t41;
         let t43 = p.m_left_wheel * p.cz_left_wheel * t41;
         let t44 = T::one() / (p.r * p.r);
-        (t36, t37, t38, t39, t40, t41, t42, t43, t44)
-    };
-    let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
         let t45 = p.m_right_wheel * t9 * t44;
         let t46 = t16 * p.m_right_wheel * p.cz_right_wheel * t41;
         let t47 = p.m_right_wheel * t8 * t44;
         let t48 = p.iyy_right_wheel * t44;
         let t49 = p.m_left_wheel * t12 * t44;
+        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
+    };
+    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
         let t50 = t16 * p.m_left_wheel * p.cz_left_wheel * t41;
         let t51 = p.m_left_wheel * t11 * t44;
         let t52 = p.iyy_left_wheel * t44;
         let t53 = t35 * p.m_left_wheel * p.cz_left_wheel * t41;
-        (t45, t46, t47, t48, t49, t50, t51, t52, t53)
-    };
-    let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
         let t54 = p.iyz_right_wheel * t41;
         let t55 = p.iyz_left_wheel * t41;
-        let t56 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44;
-        let t57 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t41;
-        let t58 = t0 * p.m_right_wheel * p.cz_right_wheel * t41;
-        let t59 = t1 * p.ixy_right_wheel * t44;
-        let t60 = p.ixz_right_wheel * t41;
-        let t61 = t6 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44;
-        let t62 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t41;
-        (t54, t55, t56, t57, t58, t59, t60, t61, t62)
+        let t56 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t41;
+        let t57 = t0 * p.m_right_wheel * p.cz_right_wheel * t41;
+        let t58 = p.ixz_right_wheel * t41;
+        let t59 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t41;
+        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
-    let (t63, t64, t65, t66, t67, t68, t69) = {
-        let t63 = t0 * p.m_left_wheel * p.cz_left_wheel * t41;
-        let t64 = t2 * p.ixy_left_wheel * t44;
-        let t65 = p.ixz_left_wheel * t41;
-        let t66 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41;
-        let t67 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41;
-        let t68 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.08_f64);
-        (t63, t64, t65, t66, t67, t68, t69)
+    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
+        let t60 = t0 * p.m_left_wheel * p.cz_left_wheel * t41;
+        let t61 = p.ixz_left_wheel * t41;
+        let t62 = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44;
+        let t63 = p.ixy_right_wheel * t44;
+        let t64 = p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44;
+        let t65 = p.ixy_left_wheel * t44;
+        let t66 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44;
+        let t67 = nalgebra::convert::<f64, T>(0.0225_f64);
+        let t68 = t67 * p.m_right_wheel * p.cx_right_wheel * t44;
+        let t69 = t1 * p.ixy_right_wheel * t44;
+        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
-    let mut out0 = nalgebra::SVector::<T, 26>::zeros();
+    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
+        let t70 = t6 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44;
+        let t71 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t72 = t71 * p.m_left_wheel * p.cx_left_wheel * t44;
+        let t73 = t2 * p.ixy_left_wheel * t44;
+        let t74 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41;
+        let t75 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41;
+        let t76 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t78 = t5 * p.m_base_link;
+        let t79 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
+        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    };
+    let (t80, t81, t82, t83, t84, t85, t86) = {
+        let t80 = t5 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44;
+        let t81 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t82 = t81 * p.m_right_wheel * p.cx_right_wheel * t44;
+        let t83 = t0 * p.ixy_right_wheel * t44;
+        let t84 = t0 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44;
+        let t85 = t81 * p.m_left_wheel * p.cx_left_wheel * t44;
+        let t86 = t5 * p.ixy_left_wheel * t44;
+        (t80, t81, t82, t83, t84, t85, t86)
+    };
+    let mut out0 = nalgebra::SVector::<T, 35>::zeros();
     out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
     out0[1] = t45 + t46 + t47 + t48 + t49 + t50 + t51 + t52;
     out0[2] = t13 + t19 + t22 + t26 + t30 + t34 - t39 - t1 * p.m_right_wheel * t9 * t44
@@ -922,76 +952,96 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         + t36 * p.m_left_wheel * t11 * t44 + t36 * p.iyy_left_wheel * t44
         - nalgebra::convert::<f64, T>(0.5_f64) * p.iyz_left_wheel * t41;
     out0[6] = p.m_carriage;
-    out0[7] = t42 + t43;
-    out0[8] = t53 + t35 * p.m_right_wheel * p.cz_right_wheel * t41;
-    out0[9] = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
-        - p.ixy_right_wheel * t44
-        + p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
-        - p.ixy_left_wheel * t44;
-    out0[10] = t7 + t10 + t15 + t25 + t29 - t33 - t38 + t56 + t57 - t58 - t59 - t60 - t61
-        + t62 - t63 + t64 - t65;
-    out0[11] = t13 + t19 + t22 + t26 + t30 + t34 - t39
+    out0[7] = p.m_right_wheel * p.cx_right_wheel * t44
+        + p.m_left_wheel * p.cx_left_wheel * t44;
+    out0[8] = t3 * p.m_right_wheel * p.cx_right_wheel * t44
+        - t6 * p.m_left_wheel * p.cx_left_wheel * t44;
+    out0[9] = t42 + t43;
+    out0[10] = t53 + t35 * p.m_right_wheel * p.cz_right_wheel * t41;
+    out0[11] = t7 + t10 + t15 + t25 + t29 - t33 - t38 + t56
+        + t32 * p.m_right_wheel * p.cx_right_wheel * t44 - t57 - t58 + t59
+        + t36 * p.m_left_wheel * p.cx_left_wheel * t44 - t60 - t61;
+    out0[12] = t13 + t19 + t22 + t26 + t30 + t34 - t39
         - nalgebra::convert::<f64, T>(0.22499999999999998_f64) * p.m_right_wheel
             * p.cz_right_wheel * t41
         + nalgebra::convert::<f64, T>(0.375_f64) * p.m_left_wheel * p.cz_left_wheel
             * t41;
-    out0[12] = t42 + t43 + t45 + t47 + t48 + t49 + t51 + t52;
-    out0[13] = t56 + t57 - t58 - t59 - t60 - t61 + t62 - t63 + t64 - t65;
-    out0[14] = t54 + t55 + t3 * p.m_right_wheel * t9 * t44 - t66
+    out0[13] = t42 + t43 + t45 + t47 + t48 + t49 + t51 + t52;
+    out0[14] = t62 - t1 * p.m_right_wheel * p.cx_right_wheel * t44 - t63 + t64
+        + t2 * p.m_left_wheel * p.cx_left_wheel * t44 - t65;
+    out0[15] = t56 - t57 - t58 + t59 - t60 - t61 + t66 - t68 - t69 - t70 - t72 + t73;
+    out0[16] = t54 + t55 + t3 * p.m_right_wheel * t9 * t44 - t74
         + nalgebra::convert::<f64, T>(0.075_f64) * p.m_right_wheel * p.cz_right_wheel
             * t41 + t3 * p.m_right_wheel * t8 * t44 + t3 * p.iyy_right_wheel * t44
-        - t6 * p.m_left_wheel * t12 * t44 - t67
+        - t6 * p.m_left_wheel * t12 * t44 - t75
         - nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t41
         - t6 * p.m_left_wheel * t11 * t44 - t6 * p.iyy_left_wheel * t44;
-    out0[15] = t14 * p.m_right_wheel * p.cx_right_wheel * t41
+    out0[17] = t66 - t68 - t69 - t70 - t72 + t73;
+    out0[18] = t32 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
+        - nalgebra::convert::<f64, T>(0.0033749999999999995_f64) * p.m_right_wheel
+            * p.cx_right_wheel * t44 - t67 * p.ixy_right_wheel * t44
+        + t36 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
+        + nalgebra::convert::<f64, T>(0.015625_f64) * p.m_left_wheel * p.cx_left_wheel
+            * t44 - t71 * p.ixy_left_wheel * t44;
+    out0[19] = t14 * p.m_right_wheel * p.cx_right_wheel * t41
         + t14 * p.m_left_wheel * p.cx_left_wheel * t41;
-    out0[16] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
+    out0[20] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
         * p.cx_right_wheel * t41
         - nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
             * t41;
-    out0[17] = t14 * p.m_carriage;
-    out0[18] = t41;
-    out0[19] = t3 * t41;
-    out0[20] = t2 * t41;
-    out0[21] = t54 - p.m_base_link * p.cy_base_link - p.m_left_wheel * p.cy_left_wheel
-        - t33 + t55 - t66 - t67 + nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link
+    out0[21] = t14 * p.m_carriage;
+    out0[22] = t41;
+    out0[23] = t3 * t41;
+    out0[24] = t2 * t41;
+    out0[25] = t54 - p.m_base_link * p.cy_base_link - p.m_left_wheel * p.cy_left_wheel
+        - t33 + t55 - t74 - t75 + nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link
         + t5 * p.m_right_wheel + t5 * p.m_right_wheel * t9 * t44
         - p.m_right_wheel * p.cy_right_wheel
-        + t68 * p.m_right_wheel * p.cz_right_wheel * t41
+        + t76 * p.m_right_wheel * p.cz_right_wheel * t41
         + t5 * p.m_right_wheel * t8 * t44 + t5 * p.iyy_right_wheel * t44
         - t0 * p.m_left_wheel * t12 * t44 - t37 * p.m_left_wheel * p.cz_left_wheel * t41
         - t0 * p.m_left_wheel * t11 * t44 - t0 * p.iyy_left_wheel * t44
         + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage
         - p.m_carriage * p.cy_carriage;
-    out0[22] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
+    out0[26] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
         + t17 + t18 + t20 + t21 + t23 + t24 + t27 + t28
         + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
-        + t68 * p.m_base_link * p.cx_base_link
+        + t76 * p.m_base_link * p.cx_base_link
         - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
         + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
         + t31 * p.m_right_wheel * t9 * t44 - t37 * p.m_right_wheel * p.cy_right_wheel
         - t37 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
-        + t69 * p.m_right_wheel * p.cz_right_wheel * t41
+        + t77 * p.m_right_wheel * p.cz_right_wheel * t41
         + t31 * p.m_right_wheel * t8 * t44 + t31 * p.iyy_right_wheel * t44
-        + t68 * p.iyz_right_wheel * t41 + t31 * p.m_left_wheel
-        + t31 * p.m_left_wheel * t12 * t44 + t68 * p.m_left_wheel * p.cy_left_wheel
-        + t68 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
-        + t69 * p.m_left_wheel * p.cz_left_wheel * t41 + t31 * p.m_left_wheel * t11 * t44
+        + t76 * p.iyz_right_wheel * t41 + t31 * p.m_left_wheel
+        + t31 * p.m_left_wheel * t12 * t44 + t76 * p.m_left_wheel * p.cy_left_wheel
+        + t76 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
+        + t77 * p.m_left_wheel * p.cz_left_wheel * t41 + t31 * p.m_left_wheel * t11 * t44
         + t31 * p.iyy_left_wheel * t44 - t37 * p.iyz_left_wheel * t41
         + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
         + nalgebra::convert::<f64, T>(0.7_f64) * p.m_carriage * p.cx_carriage
         - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
             * p.cy_carriage;
-    out0[23] = t7 + t10 + t15 + t25 + t57 - t60 + t62 - t65 + t5 * p.m_base_link
-        + t5 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
-        - t0 * p.ixy_right_wheel * t44
-        - t0 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
-        + t5 * p.ixy_left_wheel * t44
-        + nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
-    out0[24] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
+    out0[27] = t5 * p.m_right_wheel * p.cx_right_wheel * t44
+        - t0 * p.m_left_wheel * p.cx_left_wheel * t44;
+    out0[28] = t7 + t10 + t15 + t25 + t56 - t58 + t59 - t61 + t78
+        + t31 * p.m_right_wheel * p.cx_right_wheel * t44
+        + t31 * p.m_left_wheel * p.cx_left_wheel * t44 + t79;
+    out0[29] = t62 - t63 + t64 - t65 - t0 * p.m_right_wheel * p.cx_right_wheel * t44
+        + t5 * p.m_left_wheel * p.cx_left_wheel * t44;
+    out0[30] = t7 + t10 + t15 + t25 + t56 - t58 + t59 - t61 + t78 + t79 + t80 - t82 - t83
+        - t84 - t85 + t86;
+    out0[31] = t80 - t82 - t83 - t84 - t85 + t86;
+    out0[32] = t31 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
+        - nalgebra::convert::<f64, T>(0.008_f64) * p.m_right_wheel * p.cx_right_wheel
+            * t44 - t81 * p.ixy_right_wheel * t44
+        + t31 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
+        + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel * t44
+        - t81 * p.ixy_left_wheel * t44;
+    out0[33] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
         * p.cx_right_wheel * t41
         - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
             * t41;
-    out0[25] = t5 * t41;
+    out0[34] = t5 * t41;
     out0
 }

@@ -334,7 +334,7 @@ impl Params<f64> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 41;
+pub const NK: usize = 46;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -573,196 +573,205 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let sc0 = crate::trig::sin_cos(q[2]);
         let sc1 = crate::trig::sin_cos(q[4]);
         let sc2 = crate::trig::sin_cos(q[3]);
-        let w3 = qd[2] * sc0.1;
-        let w4 = qd[2] * sc0.0;
-        let w5 = qd[4] * sc1.1;
-        let w6 = qd[4] * sc1.0;
-        let w7 = qd[0] * sc0.1;
-        let w8 = w7 * sc0.0;
-        let w9 = w7 * sc0.1;
-        let w10 = qd[1] * sc0.1;
-        let w11 = w10 * sc0.0;
+        let w3 = qd[0] * sc0.1;
+        let w4 = qd[1] * sc0.1;
+        let w5 = qd[1] * sc0.0;
+        let w6 = qd[2] * sc0.1;
+        let w7 = qd[2] * sc0.0;
+        let w8 = qd[4] * sc1.1;
+        let w9 = qd[4] * sc1.0;
+        let w10 = w3 * sc0.0;
+        let w11 = w3 * sc0.1;
         (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11)
     };
     let (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23) = {
-        let w12 = w10 * sc0.1;
-        let w13 = w3 * sc2.1;
-        let w14 = w4 * sc0.1;
-        let w15 = w3 * sc2.0;
-        let w16 = w3 * sc0.1;
-        let w17 = w4 * sc2.1;
-        let w18 = qd[2] * sc1.1;
-        let w19 = w18 * sc1.0;
-        let w20 = w18 * sc1.1;
-        let w21 = w4 * sc2.0;
-        let w22 = qd[3] * sc0.1;
-        let w23 = w22 * sc2.1;
+        let w12 = w5 * sc0.1;
+        let w13 = w4 * sc0.1;
+        let w14 = w6 * sc2.1;
+        let w15 = w7 * sc0.1;
+        let w16 = w6 * sc2.0;
+        let w17 = w6 * sc0.1;
+        let w18 = w7 * sc2.1;
+        let w19 = qd[2] * sc1.1;
+        let w20 = w19 * sc1.0;
+        let w21 = w19 * sc1.1;
+        let w22 = w7 * sc2.0;
+        let w23 = qd[3] * sc0.1;
         (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23)
     };
     let (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
-        let w24 = w22 * sc2.0;
-        let w25 = qd[3] * sc2.1;
-        let w26 = w25 * sc0.0;
-        let w27 = qd[3] * sc1.1;
-        let w28 = w27 * sc1.0;
-        let w29 = w27 * sc1.1;
-        let w30 = qd[3] * sc0.0;
-        let w31 = w30 * sc2.0;
-        let w32 = w6 * sc1.1;
-        let w33 = w5 * sc1.1;
-        let w34 = w13 * sc1.1;
-        let w35 = w13 * sc1.0;
+        let w24 = w23 * sc2.1;
+        let w25 = w23 * sc2.0;
+        let w26 = qd[3] * sc2.1;
+        let w27 = w26 * sc0.0;
+        let w28 = qd[3] * sc1.1;
+        let w29 = w28 * sc1.0;
+        let w30 = w28 * sc1.1;
+        let w31 = qd[3] * sc0.0;
+        let w32 = w31 * sc2.0;
+        let w33 = w9 * sc1.1;
+        let w34 = w8 * sc1.1;
+        let w35 = w10 * sc0.1;
         (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35)
     };
     let (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47) = {
-        let w36 = w15 * sc1.1;
-        let w37 = w15 * sc1.0;
-        let w38 = w17 * sc1.1;
-        let w39 = w17 * sc1.0;
-        let w40 = w21 * sc1.1;
-        let w41 = w21 * sc1.0;
-        let w42 = w23 * sc1.1;
-        let w43 = w23 * sc1.0;
-        let w44 = w24 * sc1.1;
-        let w45 = w24 * sc1.0;
-        let w46 = w26 * sc1.1;
-        let w47 = w26 * sc1.0;
+        let w36 = w11 * sc0.1;
+        let w37 = w12 * sc0.1;
+        let w38 = w13 * sc0.1;
+        let w39 = w14 * sc1.1;
+        let w40 = w14 * sc1.0;
+        let w41 = w16 * sc1.1;
+        let w42 = w16 * sc1.0;
+        let w43 = w18 * sc1.1;
+        let w44 = w18 * sc1.0;
+        let w45 = w22 * sc1.1;
+        let w46 = w22 * sc1.0;
+        let w47 = w24 * sc1.1;
         (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47)
     };
     let (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
-        let w48 = w31 * sc1.1;
-        let w49 = w31 * sc1.0;
-        let w50 = qd[4] * sc0.1;
-        let w51 = w50 * sc2.1;
-        let w52 = w51 * sc1.1;
-        let w53 = w51 * sc1.0;
-        let w54 = w5 * sc0.1;
-        let w55 = w54 * sc2.0;
-        let w56 = w50 * sc2.0;
-        let w57 = w56 * sc1.0;
-        let w58 = w5 * sc2.1;
-        let w59 = w58 * sc0.0;
+        let w48 = w24 * sc1.0;
+        let w49 = w25 * sc1.1;
+        let w50 = w25 * sc1.0;
+        let w51 = w27 * sc1.1;
+        let w52 = w27 * sc1.0;
+        let w53 = w32 * sc1.1;
+        let w54 = w32 * sc1.0;
+        let w55 = qd[4] * sc0.1;
+        let w56 = w55 * sc2.1;
+        let w57 = w56 * sc1.1;
+        let w58 = w56 * sc1.0;
+        let w59 = w8 * sc0.1;
         (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
     };
     let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
-        let w60 = qd[4] * sc2.1;
-        let w61 = w60 * sc0.0;
+        let w60 = w59 * sc2.0;
+        let w61 = w55 * sc2.0;
         let w62 = w61 * sc1.0;
-        let w63 = w5 * sc0.0;
-        let w64 = w63 * sc2.0;
-        let w65 = qd[4] * sc0.0;
-        let w66 = w65 * sc2.0;
+        let w63 = w8 * sc2.1;
+        let w64 = w63 * sc0.0;
+        let w65 = qd[4] * sc2.1;
+        let w66 = w65 * sc0.0;
         let w67 = w66 * sc1.0;
-        let w68 = k[1] * w14;
-        let w69 = k[1] * w16;
-        let w70 = k[3] * w13;
-        let w71 = k[3] * w15;
+        let w68 = w8 * sc0.0;
+        let w69 = w68 * sc2.0;
+        let w70 = qd[4] * sc0.0;
+        let w71 = w70 * sc2.0;
         (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71)
     };
     let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
-        let w72 = k[3] * w17;
-        let w73 = k[3] * w21;
-        let w74 = k[3] * w23;
-        let w75 = k[3] * w24;
-        let w76 = k[3] * w26;
-        let w77 = k[3] * w31;
-        let w78 = k[4] * w34;
-        let w79 = k[4] * w36;
-        let w80 = k[4] * w38;
-        let w81 = k[4] * w40;
-        let w82 = k[4] * w42;
-        let w83 = k[4] * w44;
+        let w72 = w71 * sc1.0;
+        let w73 = k[1] * w15;
+        let w74 = k[1] * w17;
+        let w75 = k[3] * w14;
+        let w76 = k[3] * w16;
+        let w77 = k[3] * w18;
+        let w78 = k[3] * w22;
+        let w79 = k[3] * w24;
+        let w80 = k[3] * w25;
+        let w81 = k[3] * w27;
+        let w82 = k[3] * w32;
+        let w83 = k[4] * w39;
         (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
     };
     let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95) = {
-        let w84 = k[4] * w46;
-        let w85 = k[4] * w48;
-        let w86 = k[4] * w53;
-        let w87 = k[4] * w57;
-        let w88 = k[4] * w62;
-        let w89 = k[4] * w67;
-        let w90 = k[5] * w13;
-        let w91 = k[5] * w15;
-        let w92 = k[5] * w17;
-        let w93 = k[5] * w21;
-        let w94 = k[5] * w23;
-        let w95 = k[5] * w24;
+        let w84 = k[4] * w41;
+        let w85 = k[4] * w43;
+        let w86 = k[4] * w45;
+        let w87 = k[4] * w47;
+        let w88 = k[4] * w49;
+        let w89 = k[4] * w51;
+        let w90 = k[4] * w53;
+        let w91 = k[4] * w58;
+        let w92 = k[4] * w62;
+        let w93 = k[4] * w67;
+        let w94 = k[4] * w72;
+        let w95 = k[5] * w14;
         (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95)
     };
     let (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107) = {
-        let w96 = k[5] * w26;
-        let w97 = k[5] * w31;
-        let w98 = k[6] * w35;
-        let w99 = k[6] * w37;
-        let w100 = k[6] * w39;
-        let w101 = k[6] * w41;
-        let w102 = k[6] * w43;
-        let w103 = k[6] * w45;
-        let w104 = k[6] * w47;
-        let w105 = k[6] * w49;
-        let w106 = k[6] * w52;
-        let w107 = k[6] * w55;
+        let w96 = k[5] * w16;
+        let w97 = k[5] * w18;
+        let w98 = k[5] * w22;
+        let w99 = k[5] * w24;
+        let w100 = k[5] * w25;
+        let w101 = k[5] * w27;
+        let w102 = k[5] * w32;
+        let w103 = k[6] * w40;
+        let w104 = k[6] * w42;
+        let w105 = k[6] * w44;
+        let w106 = k[6] * w46;
+        let w107 = k[6] * w48;
         (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107)
     };
     let (w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119) = {
-        let w108 = k[6] * w59;
-        let w109 = k[6] * w64;
-        let w110 = k[10] * w20;
-        let w111 = k[10] * w29;
-        let w112 = k[10] * w33;
-        let w113 = k[11] * w19;
-        let w114 = k[11] * w28;
-        let w115 = k[11] * w32;
-        let w116 = k[13] * w6;
-        let w117 = k[14] * w5;
-        let w118 = k[17] * w8;
-        let w119 = k[17] * w9;
+        let w108 = k[6] * w50;
+        let w109 = k[6] * w52;
+        let w110 = k[6] * w54;
+        let w111 = k[6] * w57;
+        let w112 = k[6] * w60;
+        let w113 = k[6] * w64;
+        let w114 = k[6] * w69;
+        let w115 = k[10] * w21;
+        let w116 = k[10] * w30;
+        let w117 = k[10] * w34;
+        let w118 = k[11] * w20;
+        let w119 = k[11] * w29;
         (w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119)
     };
-    let (w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, t0) = {
-        let w120 = k[17] * qd[1];
-        let w121 = k[17] * w11;
-        let w122 = k[17] * w12;
-        let w123 = k[18] * w8;
-        let w124 = k[18] * w9;
-        let w125 = k[18] * qd[1];
-        let w126 = k[18] * w11;
-        let w127 = k[18] * w12;
-        let w128 = k[24] * qd[2];
-        let w129 = k[24] * qd[3];
-        let w130 = k[24] * qd[4];
-        let t0 = w112 - w130 - w115;
-        (w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, t0)
+    let (w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, w131) = {
+        let w120 = k[11] * w33;
+        let w121 = k[13] * w9;
+        let w122 = k[14] * w8;
+        let w123 = k[16] * w35;
+        let w124 = k[16] * w36;
+        let w125 = k[16] * w4;
+        let w126 = k[16] * w37;
+        let w127 = k[16] * w38;
+        let w128 = k[17] * w15;
+        let w129 = k[17] * w17;
+        let w130 = k[19] * w10;
+        let w131 = k[19] * w11;
+        (w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, w131)
     };
-    let (t1, t2) = {
-        let t1 = w110 + w111 + w116 + w117 - w128 - w113 - w129 - w114;
-        let t2 = w113 + w114 + w128 + w129 - w110 - w111;
-        (t1, t2)
+    let (w132, w133, w134, w135, w136, w137, t0, t1, t2) = {
+        let w132 = k[19] * qd[1];
+        let w133 = k[19] * w12;
+        let w134 = k[19] * w13;
+        let w135 = k[28] * qd[2];
+        let w136 = k[28] * qd[3];
+        let w137 = k[28] * qd[4];
+        let t0 = w117 - w137 - w120;
+        let t1 = w115 + w116 + w121 + w122 - w135 - w118 - w136 - w119;
+        let t2 = w118 + w119 + w135 + w136 - w115 - w116;
+        (w132, w133, w134, w135, w136, w137, t0, t1, t2)
     };
     let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
-    out0[(0, 0)] = -w68;
-    out0[(0, 1)] = w69 - qd[2] * k[16];
-    out0[(0, 2)] = w71 + w72 + w75 + w76 + w81 + w85 + w87 + w88 + w93 + w97 + w101 - w78
-        - w94 - w82 + w105 + w122 - w118 - w124 - w120 - w126 - w3 * k[19] - w90 - w98
-        + w4 * k[20] - w102 - w107 - w108;
-    out0[(0, 3)] = w71 + w72 + w75 + w76 + w81 + w85 + w87 + w88 + w93 + w97 + w101 - w78
-        - w94 - w82 + w105 - w90 - w98 - w102 - w107 - w108;
-    out0[(0, 4)] = w37 * k[4] - w36 * k[6] - w38 * k[6] + k[4] * w39 - k[6] * w44
-        + k[4] * w45 - k[6] * w46 + k[4] * w47 - k[4] * w52 - k[6] * w53 + k[4] * w64
-        + k[6] * w67;
-    out0[(1, 0)] = w69 - qd[2] * k[21];
-    out0[(1, 1)] = w68;
-    out0[(1, 2)] = w73 + w77 + w89 - w70 - w91 - w80 - w86 - w74 - w95 - w79 - w100
-        + w106 + w119 + w121 + w127 - w123 - w125 - w3 * k[20] - w99 - w92 - w4 * k[19]
-        - w83 - w103 - w84 - w96 - w104 - w109;
-    out0[(1, 3)] = w73 + w77 + w89 - w70 - w91 - w80 - w86 - w74 - w95 - w79 - w100
-        + w106 - w99 - w92 - w83 - w103 - w84 - w96 - w104 - w109;
-    out0[(1, 4)] = w34 * k[6] - w35 * k[4] - k[6] * w40 + k[4] * w41 + k[6] * w42
-        - k[4] * w43 - k[6] * w48 + k[4] * w49 - k[4] * w55 - k[6] * w57 - k[4] * w59
-        - k[6] * w62;
-    out0[(2, 0)] = w118 + w120 + w124 + w126 - w122 + w3 * k[22] - w4 * k[23];
-    out0[(2, 1)] = w123 + w125 - w119 - w121 - w127 + w3 * k[23] + w4 * k[22];
-    out0[(2, 2)] = t0;
+    out0[(0, 0)] = -(w124 + w126 + w73 + w129);
+    out0[(0, 1)] = w74 + w127 - w123 - w125 - qd[2] * k[18] - w128;
+    out0[(0, 2)] = w76 + w77 + w80 + w81 + w86 + w90 + w92 + w93 + w98 + w102 + w106
+        - w83 - w99 - w87 + w110 + w134 - w130 - w11 * k[17] - w132 - w12 * k[17]
+        - w6 * k[20] - w95 - w103 + w7 * k[21] - w107 - w112 - w113;
+    out0[(0, 3)] = w76 + w77 + w80 + w81 + w86 + w90 + w92 + w93 + w98 + w102 + w106
+        - w83 - w99 - w87 + w110 - w95 - w103 - w107 - w112 - w113;
+    out0[(0, 4)] = k[4] * w42 - w41 * k[6] - k[6] * w43 + k[4] * w44 - k[6] * w49
+        + k[4] * w50 - k[6] * w51 + k[4] * w52 - k[4] * w57 - k[6] * w58 + k[4] * w69
+        + k[6] * w72;
+    out0[(1, 0)] = w74 + w127 - w123 - w125 - w128 - qd[2] * k[22];
+    out0[(1, 1)] = w73 + w124 + w126 + w129 - w3 * k[16] - w5 * k[16] - qd[2] * k[17];
+    out0[(1, 2)] = w78 + w82 + w94 - w75 - w96 - w85 - w91 - w79 - w100 - w84 - w105
+        + w111 + w131 + w133 - w10 * k[17] - qd[1] * k[17] + w13 * k[17] - w6 * k[21]
+        - w104 - w97 - w7 * k[20] - w88 - w108 - w89 - w101 - w109 - w114;
+    out0[(1, 3)] = w78 + w82 + w94 - w75 - w96 - w85 - w91 - w79 - w100 - w84 - w105
+        + w111 - w104 - w97 - w88 - w108 - w89 - w101 - w109 - w114;
+    out0[(1, 4)] = w39 * k[6] - w40 * k[4] - k[6] * w45 + k[4] * w46 + k[6] * w47
+        - k[4] * w48 - k[6] * w53 + k[4] * w54 - k[4] * w60 - k[6] * w62 - k[4] * w64
+        - k[6] * w67;
+    out0[(2, 0)] = w130 + w132 + w11 * k[23] + w12 * k[23] - w134 + w6 * k[24]
+        - w7 * k[25];
+    out0[(2, 1)] = w10 * k[23] - w131 + qd[1] * k[23] - w133 - w13 * k[23] + w6 * k[25]
+        + w7 * k[24];
+    out0[(2, 2)] = w117 + w3 * k[26] + w5 * k[26] + qd[2] * k[27] - w137 - w120;
     out0[(2, 3)] = t0;
     out0[(2, 4)] = t1;
     out0[(3, 2)] = t0;
@@ -795,10 +804,10 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     let sc0 = crate::trig::sin_cos(q[2]);
     let sc1 = crate::trig::sin_cos(q[4]);
     let mut out0 = nalgebra::SVector::<T, 5>::zeros();
-    out0[0] = -(sc0.1 * k[25]);
-    out0[1] = -(sc0.0 * k[25]);
-    out0[2] = -k[26];
-    out0[4] = -(sc1.1 * k[27] + sc1.0 * k[28]);
+    out0[0] = -(sc0.1 * k[29]);
+    out0[1] = -(sc0.0 * k[29]);
+    out0[2] = -k[30];
+    out0[4] = -(sc1.1 * k[31] + sc1.0 * k[32]);
     out0
 }
 ///  A(q), 1 x 5: the lateral no-slip constraint A(q) qd = 0.
@@ -880,15 +889,15 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 4> {
     let sc0 = crate::trig::sin_cos(q[2]);
-    let w1 = k[29] * sc0.1;
-    let w2 = k[29] * sc0.0;
+    let w1 = k[33] * sc0.1;
+    let w2 = k[33] * sc0.0;
     let mut out0 = nalgebra::SMatrix::<T, 5, 4>::zeros();
     out0[(0, 0)] = w1;
     out0[(0, 1)] = w1;
     out0[(1, 0)] = w2;
     out0[(1, 1)] = w2;
-    out0[(2, 0)] = k[30];
-    out0[(2, 1)] = -k[30];
+    out0[(2, 0)] = k[34];
+    out0[(2, 1)] = -k[34];
     out0[(3, 2)] = T::one();
     out0[(4, 3)] = T::one();
     out0
@@ -931,12 +940,12 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     let w15 = k[11] * w6;
     let w16 = k[13] * sc1.1;
     let w17 = k[14] * sc1.0;
-    let w18 = k[36] * sc0.1;
-    let w19 = k[37] * w2;
-    let w20 = k[37] * w7;
-    let w21 = k[38] * w3;
-    let w22 = k[38] * w4;
-    let w23 = k[39] * sc0.0;
+    let w18 = k[40] * sc0.1;
+    let w19 = k[41] * w2;
+    let w20 = k[41] * w7;
+    let w21 = k[42] * w3;
+    let w22 = k[42] * w4;
+    let w23 = k[43] * sc0.0;
     let t0 = w10 + w13 + w11 + w8 + k[2];
     let t1 = w10 + w13 + w11 + w8;
     let t2 = w12 - w9;
@@ -949,8 +958,8 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(0, 2)] = -t1;
     out0[(0, 3)] = t2;
     out0[(1, 0)] = -t0;
-    out0[(1, 1)] = w14 + w15 + k[31] + sc0.1 * k[32] + w2 * k[33] + w3 * k[34]
-        - sc0.0 * k[35];
+    out0[(1, 1)] = w14 + w15 + k[35] + sc0.1 * k[36] + w2 * k[37] + w3 * k[38]
+        - sc0.0 * k[39];
     out0[(1, 2)] = t3;
     out0[(1, 3)] = t4;
     out0[(2, 0)] = -t1;
@@ -984,112 +993,89 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let (sc0, sc1, w2, w3, w4, w5, w6, w7, w8) = {
-        let sc0 = crate::trig::sin_cos(q[3]);
-        let sc1 = crate::trig::sin_cos(q[4]);
-        let w2 = nu[1] * sc0.1;
-        let w3 = nu[1] * sc0.0;
-        let w4 = nu[2] * sc0.1;
-        let w5 = nu[2] * sc0.0;
-        let w6 = nu[3] * sc1.1;
-        let w7 = nu[3] * sc1.0;
-        let w8 = w2 * sc1.1;
-        (sc0, sc1, w2, w3, w4, w5, w6, w7, w8)
-    };
-    let (w9, w10, w11, w12, w13, w14, w15, w16, w17) = {
-        let w9 = w2 * sc1.0;
-        let w10 = w3 * sc1.1;
-        let w11 = nu[1] * sc1.1;
-        let w12 = w11 * sc1.0;
-        let w13 = w11 * sc1.1;
-        let w14 = w3 * sc1.0;
-        let w15 = w4 * sc1.1;
-        let w16 = w4 * sc1.0;
-        let w17 = w5 * sc1.1;
-        (w9, w10, w11, w12, w13, w14, w15, w16, w17)
-    };
-    let (w18, w19, w20, w21, w22, w23, w24, w25, w26) = {
-        let w18 = nu[2] * sc1.1;
-        let w19 = w18 * sc1.0;
-        let w20 = w18 * sc1.1;
-        let w21 = w5 * sc1.0;
-        let w22 = w6 * sc0.1;
-        let w23 = w7 * sc0.1;
-        let w24 = w6 * sc0.0;
-        let w25 = w7 * sc1.1;
-        let w26 = w6 * sc1.1;
-        (w18, w19, w20, w21, w22, w23, w24, w25, w26)
-    };
-    let (w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
-        let w27 = w7 * sc0.0;
-        let w28 = k[3] * w3;
-        let w29 = k[3] * w5;
-        let w30 = k[4] * w8;
-        let w31 = k[4] * w14;
-        let w32 = k[4] * w15;
-        let w33 = k[4] * w27;
-        let w34 = k[5] * w2;
-        let w35 = k[5] * w4;
-        (w27, w28, w29, w30, w31, w32, w33, w34, w35)
-    };
-    let (w36, w37, w38, w39, w40, w41, w42, w43, w44) = {
-        let w36 = k[6] * w9;
-        let w37 = k[6] * w10;
-        let w38 = k[6] * w16;
-        let w39 = k[6] * w24;
-        let w40 = k[10] * w13;
-        let w41 = k[10] * w20;
-        let w42 = k[10] * w26;
-        let w43 = k[11] * w12;
-        let w44 = k[11] * w19;
-        (w36, w37, w38, w39, w40, w41, w42, w43, w44)
-    };
-    let (w45, w46, w47, w48, w49, w50, w51, w52, w53) = {
-        let w45 = k[11] * w25;
-        let w46 = k[13] * w7;
-        let w47 = k[14] * w6;
-        let w48 = k[18] * nu[0];
-        let w49 = k[24] * nu[1];
-        let w50 = k[24] * nu[2];
-        let w51 = k[24] * nu[3];
-        let w52 = k[36] * w3;
-        let w53 = k[36] * w5;
-        (w45, w46, w47, w48, w49, w50, w51, w52, w53)
-    };
-    let (w54, w55, w56, w57, w58, w59, w60, w61, w62) = {
-        let w54 = k[37] * w9;
-        let w55 = k[37] * w10;
-        let w56 = k[37] * w17;
-        let w57 = k[37] * w23;
-        let w58 = k[38] * w8;
-        let w59 = k[38] * w14;
-        let w60 = k[38] * w21;
-        let w61 = k[38] * w22;
-        let w62 = k[39] * w2;
-        (w54, w55, w56, w57, w58, w59, w60, w61, w62)
-    };
-    let (w63, w64) = {
-        let w63 = k[39] * w4;
-        let w64 = k[40] * nu[1];
-        (w63, w64)
-    };
+    let sc0 = crate::trig::sin_cos(q[3]);
+    let sc1 = crate::trig::sin_cos(q[4]);
+    let w2 = nu[1] * sc0.1;
+    let w3 = nu[1] * sc0.0;
+    let w4 = nu[2] * sc0.1;
+    let w5 = nu[2] * sc0.0;
+    let w6 = nu[3] * sc1.1;
+    let w7 = nu[3] * sc1.0;
+    let w8 = w2 * sc1.1;
+    let w9 = w2 * sc1.0;
+    let w10 = w3 * sc1.1;
+    let w11 = nu[1] * sc1.1;
+    let w12 = w11 * sc1.0;
+    let w13 = w11 * sc1.1;
+    let w14 = w3 * sc1.0;
+    let w15 = w4 * sc1.1;
+    let w16 = w4 * sc1.0;
+    let w17 = w5 * sc1.1;
+    let w18 = nu[2] * sc1.1;
+    let w19 = w18 * sc1.0;
+    let w20 = w18 * sc1.1;
+    let w21 = w5 * sc1.0;
+    let w22 = w6 * sc0.1;
+    let w23 = w7 * sc0.1;
+    let w24 = w6 * sc0.0;
+    let w25 = w7 * sc1.1;
+    let w26 = w6 * sc1.1;
+    let w27 = w7 * sc0.0;
+    let w28 = k[3] * w3;
+    let w29 = k[3] * w5;
+    let w30 = k[4] * w8;
+    let w31 = k[4] * w14;
+    let w32 = k[4] * w15;
+    let w33 = k[4] * w27;
+    let w34 = k[5] * w2;
+    let w35 = k[5] * w4;
+    let w36 = k[6] * w9;
+    let w37 = k[6] * w10;
+    let w38 = k[6] * w16;
+    let w39 = k[6] * w24;
+    let w40 = k[10] * w13;
+    let w41 = k[10] * w20;
+    let w42 = k[10] * w26;
+    let w43 = k[11] * w12;
+    let w44 = k[11] * w19;
+    let w45 = k[11] * w25;
+    let w46 = k[13] * w7;
+    let w47 = k[14] * w6;
+    let w48 = k[28] * nu[1];
+    let w49 = k[28] * nu[2];
+    let w50 = k[28] * nu[3];
+    let w51 = k[40] * w3;
+    let w52 = k[40] * w5;
+    let w53 = k[41] * w9;
+    let w54 = k[41] * w10;
+    let w55 = k[41] * w17;
+    let w56 = k[41] * w23;
+    let w57 = k[42] * w8;
+    let w58 = k[42] * w14;
+    let w59 = k[42] * w21;
+    let w60 = k[42] * w22;
+    let w61 = k[43] * w2;
+    let w62 = k[43] * w4;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 1)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w64 - w36 - w48 - w35;
+    out0[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
+    out0[(0, 1)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36 - nu[0] * k[17]
+        - nu[1] * k[44] - w35;
     out0[(0, 2)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36 - w35;
-    out0[(0, 3)] = w31 - w37 + k[4] * w21 - w17 * k[6] - k[4] * w22 - k[6] * w23;
-    out0[(1, 0)] = w30 + w34 + w36 + w48 + w64 - w28;
-    out0[(1, 1)] = w42 + w61 - w45 - w51 - w53 - w57 - w60 - w63 - w56;
-    out0[(1, 2)] = w42 + w61 - w45 - w51 - w53 - w57 - w55 - w60 - w62 - w59 - w52 - w63
-        - w56;
-    out0[(1, 3)] = w40 + w41 + w46 + w47 + w58 - w54 - w50 - w43 - w44 - w49
-        + w15 * k[38] - w16 * k[37] - w24 * k[37] - w27 * k[38];
+    out0[(0, 3)] = w31 - w37 - k[6] * w23 - w17 * k[6] + k[4] * w21 - k[4] * w22;
+    out0[(1, 0)] = w30 + w34 + w36 - w28 + nu[0] * k[23] + nu[1] * k[45];
+    out0[(1, 1)] = w42 + w60 - w45 - w55 - w50 - w62 - w59 - w52 - w56 + nu[0] * k[26]
+        + nu[1] * k[27];
+    out0[(1, 2)] = w42 + w60 - w45 - w51 - w54 - w55 - w50 - w58 - w62 - w59 - w52 - w56
+        - w61;
+    out0[(1, 3)] = w40 + w41 + w46 + w47 + w57 - w53 - w43 - w44 - w48 - w49
+        + w15 * k[42] - w16 * k[41] - w24 * k[41] - w27 * k[42];
     out0[(2, 0)] = w30 + w34 + w36 - w28;
-    out0[(2, 1)] = w42 + w52 + w55 + w59 - w45 - w51 + w62;
-    out0[(2, 2)] = w42 - w45 - w51;
-    out0[(2, 3)] = w40 + w41 + w46 + w47 - w50 - w43 - w44 - w49;
+    out0[(2, 1)] = w42 + w51 + w54 + w58 + w61 - w45 - w50;
+    out0[(2, 2)] = w42 - w45 - w50;
+    out0[(2, 3)] = w40 + w41 + w46 + w47 - w43 - w44 - w48 - w49;
     out0[(3, 0)] = w37 - w31;
-    out0[(3, 1)] = w43 + w44 + w49 + w50 + w54 - w40 - w41 - w58;
-    out0[(3, 2)] = w43 + w44 + w49 + w50 - w40 - w41;
+    out0[(3, 1)] = w43 + w44 + w48 + w49 + w53 - w40 - w57 - w41;
+    out0[(3, 2)] = w43 + w44 + w48 + w49 - w40 - w41;
     out0
 }
 ///  Gbar(q) = S^T G, 4.
@@ -1114,9 +1100,9 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SVector<T, 4> {
     let sc0 = crate::trig::sin_cos(q[4]);
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    out0[0] = -k[25];
-    out0[1] = -k[26];
-    out0[3] = -(sc0.1 * k[27] + sc0.0 * k[28]);
+    out0[0] = -k[29];
+    out0[1] = -k[30];
+    out0[3] = -(sc0.1 * k[31] + sc0.0 * k[32]);
     out0
 }
 ///  Bbar(q) = S^T B, 4 x 4; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -1140,10 +1126,10 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = k[29];
-    out0[(0, 1)] = k[29];
-    out0[(1, 0)] = k[30];
-    out0[(1, 1)] = -k[30];
+    out0[(0, 0)] = k[33];
+    out0[(0, 1)] = k[33];
+    out0[(1, 0)] = k[34];
+    out0[(1, 1)] = -k[34];
     out0[(2, 2)] = T::one();
     out0[(3, 3)] = T::one();
     out0
@@ -1258,45 +1244,40 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w60 = k[13] * sc2.1;
         let w61 = k[14] * w7;
         let w62 = k[14] * sc2.0;
-        let w63 = k[18] * nu[0];
-        let w64 = k[24] * nu[1];
-        let w65 = k[24] * nu[2];
-        let w66 = k[24] * nu[3];
-        let w67 = k[36] * w4;
-        let w68 = k[36] * w6;
-        let w69 = k[36] * sc1.1;
+        let w63 = k[28] * nu[1];
+        let w64 = k[28] * nu[2];
+        let w65 = k[28] * nu[3];
+        let w66 = k[40] * w4;
+        let w67 = k[40] * w6;
+        let w68 = k[40] * sc1.1;
+        let w69 = k[41] * w16;
         (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
     };
     let (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79) = {
-        let w70 = k[37] * w16;
-        let w71 = k[37] * w17;
-        let w72 = k[37] * w23;
-        let w73 = k[37] * w28;
-        let w74 = k[37] * w9;
-        let w75 = k[37] * w14;
-        let w76 = k[38] * w15;
-        let w77 = k[38] * w20;
-        let w78 = k[38] * w26;
-        let w79 = k[38] * w27;
+        let w70 = k[41] * w17;
+        let w71 = k[41] * w23;
+        let w72 = k[41] * w28;
+        let w73 = k[41] * w9;
+        let w74 = k[41] * w14;
+        let w75 = k[42] * w15;
+        let w76 = k[42] * w20;
+        let w77 = k[42] * w26;
+        let w78 = k[42] * w27;
+        let w79 = k[42] * w10;
         (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79)
     };
-    let (w80, w81, w82, w83, w84, w85, t0, t1, t2, t3) = {
-        let w80 = k[38] * w10;
-        let w81 = k[38] * w11;
-        let w82 = k[39] * w3;
-        let w83 = k[39] * w5;
-        let w84 = k[39] * sc1.0;
-        let w85 = k[40] * nu[1];
+    let (w80, w81, w82, w83, t0, t1, t2, t3, t4, t5) = {
+        let w80 = k[42] * w11;
+        let w81 = k[43] * w3;
+        let w82 = k[43] * w5;
+        let w83 = k[43] * sc1.0;
         let t0 = w35 + w50 + w44 + k[2] + w41;
         let t1 = w35 + w50 + w44 + w41;
         let t2 = w49 - w40;
-        let t3 = k[12] + w54 + w58 + w69 + w74 + w80 - w84;
-        (w80, w81, w82, w83, w84, w85, t0, t1, t2, t3)
-    };
-    let (t4, t5) = {
-        let t4 = w62 - w60 + w81 - w75;
+        let t3 = k[12] + w54 + w58 + w68 + w73 + w79 - w83;
+        let t4 = w62 - w60 + w80 - w74;
         let t5 = w62 - w60;
-        (t4, t5)
+        (w80, w81, w82, w83, t0, t1, t2, t3, t4, t5)
     };
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out0[(0, 0)] = k[8];
@@ -1304,8 +1285,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out0[(0, 2)] = -t1;
     out0[(0, 3)] = t2;
     out0[(1, 0)] = -t0;
-    out0[(1, 1)] = w54 + w58 + k[31] + sc1.1 * k[32] + w9 * k[33] + w10 * k[34]
-        - sc1.0 * k[35];
+    out0[(1, 1)] = w54 + w58 + k[35] + sc1.1 * k[36] + w9 * k[37] + w10 * k[38]
+        - sc1.0 * k[39];
     out0[(1, 2)] = t3;
     out0[(1, 3)] = t4;
     out0[(2, 0)] = -t1;
@@ -1317,31 +1298,34 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out0[(3, 2)] = t5;
     out0[(3, 3)] = k[15];
     let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out1[(0, 1)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w85 - w63 - w48;
+    out1[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
+    out1[(0, 1)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48
+        - nu[0] * k[17] - nu[1] * k[44];
     out1[(0, 2)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48;
     out1[(0, 3)] = w37 - w46 - w23 * k[6] + w26 * k[4] - k[4] * w27 - k[6] * w28;
-    out1[(1, 0)] = w36 + w42 + w45 + w63 + w85 - w33;
-    out1[(1, 1)] = w53 + w79 - w83 - w72 - w73 - w57 - w68 - w78 - w66;
-    out1[(1, 2)] = w53 + w79 - w83 - w67 - w72 - w73 - w57 - w68 - w78 - w66 - w82 - w71
-        - w77;
-    out1[(1, 3)] = w51 + w52 + w59 + w61 - w56 - w65 + w76 - w55 - w64 - w70
-        + w21 * k[38] - w22 * k[37] - w29 * k[37] - w32 * k[38];
+    out1[(1, 0)] = w36 + w42 + w45 - w33 + nu[0] * k[23] + nu[1] * k[45];
+    out1[(1, 1)] = w53 - w65 + w78 - w67 - w72 - w57 + nu[0] * k[26] + nu[1] * k[27]
+        - w82 - w71 - w77;
+    out1[(1, 2)] = w53 - w65 + w78 - w67 - w72 - w57 - w76 - w66 - w82 - w71 - w77 - w81
+        - w70;
+    out1[(1, 3)] = w51 + w52 + w59 + w61 - w56 + w75 - w55 - w63 - w64 - w69
+        + w21 * k[42] - w22 * k[41] - w29 * k[41] - w32 * k[42];
     out1[(2, 0)] = w36 + w42 + w45 - w33;
-    out1[(2, 1)] = w53 + w67 + w71 + w77 + w82 - w57 - w66;
-    out1[(2, 2)] = w53 - w57 - w66;
-    out1[(2, 3)] = w51 + w52 + w59 + w61 - w56 - w65 - w55 - w64;
+    out1[(2, 1)] = w53 + w66 - w65 + w70 + w76 + w81 - w57;
+    out1[(2, 2)] = w53 - w65 - w57;
+    out1[(2, 3)] = w51 + w52 + w59 + w61 - w56 - w55 - w63 - w64;
     out1[(3, 0)] = w46 - w37;
-    out1[(3, 1)] = w55 + w56 + w64 + w65 - w51 - w52 + w70 - w76;
-    out1[(3, 2)] = w55 + w56 + w64 + w65 - w51 - w52;
+    out1[(3, 1)] = w55 + w56 + w63 + w64 - w51 - w52 + w69 - w75;
+    out1[(3, 2)] = w55 + w56 + w63 + w64 - w51 - w52;
     let mut out2 = nalgebra::SVector::<T, 4>::zeros();
-    out2[0] = -k[25];
-    out2[1] = -k[26];
-    out2[3] = -(sc2.1 * k[27] + sc2.0 * k[28]);
+    out2[0] = -k[29];
+    out2[1] = -k[30];
+    out2[3] = -(sc2.1 * k[31] + sc2.0 * k[32]);
     let mut out3 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out3[(0, 0)] = k[29];
-    out3[(0, 1)] = k[29];
-    out3[(1, 0)] = k[30];
-    out3[(1, 1)] = -k[30];
+    out3[(0, 0)] = k[33];
+    out3[(0, 1)] = k[33];
+    out3[(1, 0)] = k[34];
+    out3[(1, 1)] = -k[34];
     out3[(2, 2)] = T::one();
     out3[(3, 3)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 5, 4>::zeros();
@@ -1372,8 +1356,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 41> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8) = {
+) -> nalgebra::SVector<T, 46> {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
@@ -1383,10 +1367,10 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t6 = p.cx_wheel_r * p.cx_wheel_r;
         let t7 = p.cz_wheel_l * p.cz_wheel_l;
         let t8 = p.cx_wheel_l * p.cx_wheel_l;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8)
-    };
-    let (t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
         let t9 = p.m_base_link * p.cy_base_link;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
+    };
+    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
         let t10 = nalgebra::convert::<f64, T>(9.81_f64);
         let t11 = p.m_wheel_r * p.cx_wheel_r;
         let t12 = p.m_wheel_l * p.cx_wheel_l;
@@ -1395,11 +1379,11 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t15 = p.m_base_link * p.cx_base_link * p.cx_base_link;
         let t16 = p.m_wheel_r * p.cy_wheel_r;
         let t17 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
-        (t9, t10, t11, t12, t13, t14, t15, t16, t17)
-    };
-    let (t18, t19, t20, t21, t22, t23, t24, t25, t26) = {
         let t18 = p.m_wheel_r * t6;
         let t19 = p.m_wheel_l * p.cy_wheel_l;
+        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
+    };
+    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
         let t20 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
         let t21 = p.m_wheel_l * t8;
         let t22 = p.m_link1 * p.cy_link1 * p.cy_link1;
@@ -1407,77 +1391,85 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t24 = p.cz_link2 * p.cz_link2;
         let t25 = p.m_link2 * t24;
         let t26 = p.m_link2 * p.cy_link2 * p.cy_link2;
-        (t18, t19, t20, t21, t22, t23, t24, t25, t26)
-    };
-    let (t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
         let t27 = p.m_link2 * p.cx_link2 * p.cx_link2;
         let t28 = nalgebra::convert::<f64, T>(0.5_f64);
         let t29 = t0 * p.m_wheel_l;
+        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    };
+    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
         let t30 = t2 * p.m_wheel_l;
         let t31 = nalgebra::convert::<f64, T>(0.35_f64);
         let t32 = t31 * p.m_wheel_l * p.cy_wheel_l;
         let t33 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
         let t34 = nalgebra::convert::<f64, T>(0.002_f64);
         let t35 = nalgebra::convert::<f64, T>(1e-6_f64);
-        (t27, t28, t29, t30, t31, t32, t33, t34, t35)
-    };
-    let (t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
         let t36 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
         let t37 = t0 * p.m_wheel_r;
         let t38 = t1 * p.m_wheel_r;
         let t39 = nalgebra::convert::<f64, T>(0.35_f64);
+        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
+    };
+    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
         let t40 = t39 * p.m_wheel_r * p.cy_wheel_r;
         let t41 = T::one() / p.r;
         let t42 = p.m_wheel_r * p.cz_wheel_r * t41;
         let t43 = p.m_wheel_l * p.cz_wheel_l * t41;
         let t44 = nalgebra::convert::<f64, T>(0.002_f64);
-        (t36, t37, t38, t39, t40, t41, t42, t43, t44)
-    };
-    let (t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
         let t45 = T::one() / (p.r * p.r);
         let t46 = p.m_wheel_r * t6 * t45;
         let t47 = t13 * p.m_wheel_r * p.cz_wheel_r * t41;
         let t48 = p.m_wheel_r * t5 * t45;
         let t49 = p.iyy_wheel_r * t45;
+        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
+    };
+    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
         let t50 = p.m_wheel_l * t8 * t45;
         let t51 = t13 * p.m_wheel_l * p.cz_wheel_l * t41;
         let t52 = p.m_wheel_l * t7 * t45;
         let t53 = p.iyy_wheel_l * t45;
-        (t45, t46, t47, t48, t49, t50, t51, t52, t53)
-    };
-    let (t54, t55, t56, t57, t58, t59, t60, t61, t62) = {
         let t54 = t33 * p.m_wheel_r * t6 * t45;
         let t55 = t39 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t41;
         let t56 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
         let t57 = t56 * p.m_wheel_r * p.cz_wheel_r * t41;
         let t58 = t33 * p.m_wheel_r * t5 * t45;
         let t59 = t33 * p.iyy_wheel_r * t45;
+        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    };
+    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
         let t60 = t31 * p.iyz_wheel_r * t41;
         let t61 = t33 * p.m_wheel_l * t8 * t45;
         let t62 = t31 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t41;
-        (t54, t55, t56, t57, t58, t59, t60, t61, t62)
-    };
-    let (t63, t64, t65, t66, t67, t68, t69, t70, t71) = {
         let t63 = t56 * p.m_wheel_l * p.cz_wheel_l * t41;
         let t64 = t33 * p.m_wheel_l * t7 * t45;
         let t65 = t33 * p.iyy_wheel_l * t45;
         let t66 = t39 * p.iyz_wheel_l * t41;
-        let t67 = t2 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t45;
-        let t68 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t41;
+        let t67 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t41;
+        let t68 = t33 * p.m_wheel_r * p.cx_wheel_r * t45;
         let t69 = t0 * p.m_wheel_r * p.cz_wheel_r * t41;
-        let t70 = t1 * p.ixy_wheel_r * t45;
-        let t71 = p.ixz_wheel_r * t41;
-        (t63, t64, t65, t66, t67, t68, t69, t70, t71)
+        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
-    let (t72, t73, t74, t75, t76) = {
-        let t72 = t1 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t45;
-        let t73 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t41;
-        let t74 = t0 * p.m_wheel_l * p.cz_wheel_l * t41;
-        let t75 = t2 * p.ixy_wheel_l * t45;
-        let t76 = p.ixz_wheel_l * t41;
-        (t72, t73, t74, t75, t76)
+    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
+        let t70 = p.ixz_wheel_r * t41;
+        let t71 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t41;
+        let t72 = t33 * p.m_wheel_l * p.cx_wheel_l * t45;
+        let t73 = t0 * p.m_wheel_l * p.cz_wheel_l * t41;
+        let t74 = p.ixz_wheel_l * t41;
+        let t75 = t2 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t45;
+        let t76 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t77 = t76 * p.m_wheel_r * p.cx_wheel_r * t45;
+        let t78 = t1 * p.ixy_wheel_r * t45;
+        let t79 = t1 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t45;
+        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
-    let mut out0 = nalgebra::SVector::<T, 41>::zeros();
+    let (t80, t81, t82, t83, t84) = {
+        let t80 = t76 * p.m_wheel_l * p.cx_wheel_l * t45;
+        let t81 = t2 * p.ixy_wheel_l * t45;
+        let t82 = t3 * p.m_base_link;
+        let t83 = t3 * p.m_link1;
+        let t84 = t3 * p.m_link2;
+        (t80, t81, t82, t83, t84)
+    };
+    let mut out0 = nalgebra::SVector::<T, 46>::zeros();
     out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
     out0[1] = t46 + t47 + t48 + t49 + t50 + t51 + t52 + t53;
     out0[2] = t9 + t16 + t19 + t30 - t38 - t1 * p.m_wheel_r * t6 * t45
@@ -1506,51 +1498,64 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     out0[13] = p.m_link2 * p.cy_link2 * p.cz_link2 - p.iyz_link2;
     out0[14] = p.m_link2 * p.cx_link2 * p.cy_link2 - p.ixy_link2;
     out0[15] = p.iyy_link2 + t25 + t27;
-    out0[16] = t42 + t43;
-    out0[17] = t28 * p.m_wheel_r * p.cz_wheel_r * t41
+    out0[16] = p.m_wheel_r * p.cx_wheel_r * t45 + p.m_wheel_l * p.cx_wheel_l * t45;
+    out0[17] = t2 * p.m_wheel_r * p.cx_wheel_r * t45
+        - t1 * p.m_wheel_l * p.cx_wheel_l * t45;
+    out0[18] = t42 + t43;
+    out0[19] = t28 * p.m_wheel_r * p.cz_wheel_r * t41
         + t28 * p.m_wheel_l * p.cz_wheel_l * t41;
-    out0[18] = p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t45 - p.ixy_wheel_r * t45
-        + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t45 - p.ixy_wheel_l * t45;
-    out0[19] = t4 + t11 + t12 - t29 - t37 + t67 + t68 - t69 - t70 - t71 - t72 + t73 - t74
-        + t75 - t76;
-    out0[20] = t9 + t16 + t19 + t30 - t38
+    out0[20] = t4 + t11 + t12 - t29 - t37 + t67 + t68 - t69 - t70 + t71 + t72 - t73
+        - t74;
+    out0[21] = t9 + t16 + t19 + t30 - t38
         - nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_r
             * p.cz_wheel_r * t41
         + nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_l
             * p.cz_wheel_l * t41;
-    out0[21] = t42 + t43 + t46 + t48 + t49 + t50 + t52 + t53;
-    out0[22] = t67 + t68 - t69 - t70 - t71 - t72 + t73 - t74 + t75 - t76;
-    out0[23] = p.iyz_wheel_r * t41 + p.iyz_wheel_l * t41 + t2 * p.m_wheel_r * t6 * t45
+    out0[22] = t42 + t43 + t46 + t48 + t49 + t50 + t52 + t53;
+    out0[23] = p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t45
+        - t1 * p.m_wheel_r * p.cx_wheel_r * t45 - p.ixy_wheel_r * t45
+        + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t45
+        + t2 * p.m_wheel_l * p.cx_wheel_l * t45 - p.ixy_wheel_l * t45;
+    out0[24] = t67 - t69 - t70 + t71 - t73 - t74 + t75 - t77 - t78 - t79 - t80 + t81;
+    out0[25] = p.iyz_wheel_r * t41 + p.iyz_wheel_l * t41 + t2 * p.m_wheel_r * t6 * t45
         - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t41
         + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t41
         + t2 * p.m_wheel_r * t5 * t45 + t2 * p.iyy_wheel_r * t45
         - t1 * p.m_wheel_l * t8 * t45 - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t41
         - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t41
         - t1 * p.m_wheel_l * t7 * t45 - t1 * p.iyy_wheel_l * t45;
-    out0[24] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
-    out0[25] = t10 * p.m_wheel_r * p.cx_wheel_r * t41
+    out0[26] = t75 - t77 - t78 - t79 - t80 + t81;
+    out0[27] = t33 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t45
+        - nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
+            * p.cx_wheel_r * t45 - t76 * p.ixy_wheel_r * t45
+        + t33 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t45
+        + nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
+            * p.cx_wheel_l * t45 - t76 * p.ixy_wheel_l * t45;
+    out0[28] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
+    out0[29] = t10 * p.m_wheel_r * p.cx_wheel_r * t41
         + t10 * p.m_wheel_l * p.cx_wheel_l * t41;
-    out0[26] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
+    out0[30] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
         * t41
         - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t41;
-    out0[27] = t10 * p.m_link2 * p.cx_link2;
-    out0[28] = t10 * p.m_link2 * p.cz_link2;
-    out0[29] = t41;
-    out0[30] = t2 * t41;
-    out0[31] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
+    out0[31] = t10 * p.m_link2 * p.cx_link2;
+    out0[32] = t10 * p.m_link2 * p.cz_link2;
+    out0[33] = t41;
+    out0[34] = t2 * t41;
+    out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
         + p.ixx_link2 + t14 + t15 + t17 + t18 + t20 + t21 + t22 + t23 + t25 + t26 + t32
         + t33 * p.m_wheel_l - t40 + t33 * p.m_wheel_r + t54 - t55 + t57 + t58 + t59 + t60
         + t61 + t62 + t63 + t64 + t65 - t66 + t35 * p.m_base_link
         + t44 * p.m_base_link * p.cx_base_link + t35 * p.m_link1 + t35 * p.m_link2;
-    out0[32] = t44 * p.m_link1 * p.cx_link1;
-    out0[33] = t44 * p.m_link2 * p.cx_link2;
-    out0[34] = t44 * p.m_link2 * p.cz_link2;
-    out0[35] = t44 * p.m_link1 * p.cy_link1 + t44 * p.m_link2 * p.cy_link2;
-    out0[36] = t3 * p.m_link1 * p.cx_link1;
-    out0[37] = t3 * p.m_link2 * p.cx_link2;
-    out0[38] = t3 * p.m_link2 * p.cz_link2;
-    out0[39] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
-    out0[40] = t4 + t11 + t12 + t67 + t68 - t70 - t71 - t72 + t73 + t75 - t76
-        + t3 * p.m_base_link + t3 * p.m_link1 + t3 * p.m_link2;
+    out0[36] = t44 * p.m_link1 * p.cx_link1;
+    out0[37] = t44 * p.m_link2 * p.cx_link2;
+    out0[38] = t44 * p.m_link2 * p.cz_link2;
+    out0[39] = t44 * p.m_link1 * p.cy_link1 + t44 * p.m_link2 * p.cy_link2;
+    out0[40] = t3 * p.m_link1 * p.cx_link1;
+    out0[41] = t3 * p.m_link2 * p.cx_link2;
+    out0[42] = t3 * p.m_link2 * p.cz_link2;
+    out0[43] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
+    out0[44] = t4 + t11 + t12 + t67 + t68 - t70 + t71 + t72 - t74 + t82 + t83 + t84;
+    out0[45] = t4 + t11 + t12 + t67 - t70 + t71 - t74 + t75 - t77 - t78 - t79 - t80 + t81
+        + t82 + t83 + t84;
     out0
 }

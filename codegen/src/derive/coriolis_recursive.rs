@@ -1,4 +1,4 @@
-//! C_f by Echeandia and Wensing's composite recursion in joint frames, with C + C^T = Mdot.
+//! C_f by Echeandia and Wensing's composite recursion, in joint frames.
 //!
 //! The Christoffel-consistent C_f of a tree is sum over bodies of J_k^T (I_k Jdot_k + B_k J_k) with
 //! the body Coriolis factor B(I, v) = 1/2 (v x* I - I v x + (I v) xbar), where (f xbar) v = v x* f.
@@ -7,8 +7,8 @@
 //!
 //! - C_f[j][i] = S_j . F1_i with F1_i = I^C_i Sdot_i + B^C_i S_i, a force carried up from the frame
 //!   of joint i to that of j as in the CRBA;
-//! - C_f[i][j] = Mdot_f[i][j] - C_f[j][i] for j above i (Property 1 gives C + C^T = Mdot), with
-//!   Mdot_f the time derivative of the recursion's own M_f; entries across branches are 0.
+//! - C_f[i][j] = Sdot_j . F2_i + S_j . F3_i for j above i, with F2_i = I^C_i S_i (the CRBA's
+//!   force) and F3_i = (B^C_i)^T S_i, both carried up the same way; entries across branches are 0.
 //!
 //! B^C_i is never formed. Writing each body's velocity as v_k = v_i + u_k, the sum splits into
 //! composites: F1_i = 1/2 (I^C_i (v_i x S_i) + v_i x* (I^C_i S_i) + S_i x* H_i + (d/dt I^C_i) S_i),
@@ -37,15 +37,17 @@ fn force_cross(a: &mut Arena, (w, v): &Spatial, (n, f): &Spatial) -> Spatial {
     ([0, 1, 2].map(|k| a.add_grouped(&[wn[k], vf[k]])), wf)
 }
 
-/// F1 = 1/2 (I^C (v x S) + v x* (I^C S) + S x* H + d/dt (I^C S)) for one joint, all in its frame.
-fn f1(
+/// (F1, F2, F3) for one joint, all in its frame: with t1 = I^C (v x S), t2 = v x* (I^C S),
+/// t3 = S x* H and d = d/dt (I^C S), F1 = 1/2 (t2 + d + t1 + t3), F2 = I^C S and
+/// F3 = (B^C)^T S = 1/2 (t2 + d - t1 - t3) (B^T S = B S - S x* (I v) for each body).
+fn forces(
     a: &mut Arena,
     ic: &super::crba::Inertia,
     vel: &Spatial,
     s: &Spatial,
     h: &Spatial,
     rates: &BTreeMap<Id, Id>,
-) -> Spatial {
+) -> [Spatial; 3] {
     let sdot = motion_cross(a, vel, s);
     let t1 = inertia_times(a, ic, &sdot);
     let f2 = inertia_times(a, ic, s);
@@ -54,22 +56,44 @@ fn f1(
     let flat: Vec<Id> = f2.0.iter().chain(&f2.1).copied().collect();
     let d = a.time_derivative(&flat, rates);
     let half = a.num(0.5);
-    let mut out = [[half; 3]; 2];
-    for k in 0..3 {
-        let n = a.add_grouped(&[t1.0[k], t2.0[k], t3.0[k], d[k]]);
-        let f = a.add_grouped(&[t1.1[k], t2.1[k], t3.1[k], d[3 + k]]);
-        out[0][k] = a.mul(&[half, n]);
-        out[1][k] = a.mul(&[half, f]);
+    let flat = |x: &Spatial| [x.0[0], x.0[1], x.0[2], x.1[0], x.1[1], x.1[2]];
+    let (t1, t2, t3) = (flat(&t1), flat(&t2), flat(&t3));
+    let mut pairs = [(half, half); 6];
+    for (k, pair) in pairs.iter_mut().enumerate() {
+        let p = a.add_grouped(&[t2[k], d[k]]);
+        let q = a.add_grouped(&[t1[k], t3[k]]);
+        let (sum, diff) = (a.add_grouped(&[p, q]), gsub(a, p, q));
+        *pair = (a.mul(&[half, sum]), a.mul(&[half, diff]));
     }
-    (out[0], out[1])
+    let f1 = (
+        [pairs[0].0, pairs[1].0, pairs[2].0],
+        [pairs[3].0, pairs[4].0, pairs[5].0],
+    );
+    let f3 = (
+        [pairs[0].1, pairs[1].1, pairs[2].1],
+        [pairs[3].1, pairs[4].1, pairs[5].1],
+    );
+    [f1, f2, f3]
 }
 
-/// C_f (NF x NF) from the recursion and its M_f; `qd_f` are the full tree's rates (the wheel
+/// Sdot . F2 + S . F3 for a joint with motion subspace S and link velocity v (Sdot = v x S).
+fn lower_entry(a: &mut Arena, vel: &Spatial, s: &Spatial, f2: &Spatial, f3: &Spatial) -> Id {
+    let sdot = motion_cross(a, vel, s);
+    let mut terms = Vec::with_capacity(12);
+    for k in 0..3 {
+        terms.push(a.mul(&[sdot.0[k], f2.0[k]]));
+        terms.push(a.mul(&[sdot.1[k], f2.1[k]]));
+        terms.push(a.mul(&[s.0[k], f3.0[k]]));
+        terms.push(a.mul(&[s.1[k], f3.1[k]]));
+    }
+    a.add_grouped(&terms)
+}
+
+/// C_f (NF x NF) from the recursion; `qd_f` are the full tree's rates (the wheel
 /// rates as expressions in qd) and `rates` maps each q symbol to its qd symbol.
 pub(super) fn coriolis(
     a: &mut Arena,
     rec: &Recursion,
-    mf: &Matrix,
     theta: Id,
     qd_f: &[Id],
     rates: &BTreeMap<Id, Id>,
@@ -119,28 +143,22 @@ pub(super) fn coriolis(
     mom[rec.base] = sum(a, &parts[rec.base]);
 
     let mut cf = Matrix::filled(nf, nf, zero);
-    // Entries (row, column) with the row's joint above the column's: filled from F1; the lower
-    // ones follow from Mdot.
-    let mut upper: Vec<(usize, usize)> = Vec::new();
     let one = a.num(1.0);
     let ez: Spatial = ([zero, zero, one], [zero; 3]);
-    // Theta: S = (e_z; 0) at the base origin, the whole robot's composite.
-    let ft = f1(
-        a,
-        &rec.comp[rec.base],
-        &vel[rec.base],
-        &ez,
-        &mom[rec.base],
-        rates,
-    );
-    cf.set(2, 2, ft.0[2]);
-    let (cx, cy) = yaw(a, trig, &ft.1);
-    cf.set(0, 2, cx);
-    cf.set(1, 2, cy);
-    upper.extend([(0, 2), (1, 2)]);
+    // Theta: S = (e_z; 0) at the base origin, the whole robot's composite. The world x and y
+    // joints above it have Sdot = 0 (translations), so their lower entries are S . F3 alone.
+    let base = rec.base;
+    let [t1, _, t3] = forces(a, &rec.comp[base], &vel[base], &ez, &mom[base], rates);
+    cf.set(2, 2, t1.0[2]);
+    let (ux, uy) = yaw(a, trig, &t1.1);
+    let (lx, ly) = yaw(a, trig, &t3.1);
+    cf.set(0, 2, ux);
+    cf.set(1, 2, uy);
+    cf.set(2, 0, lx);
+    cf.set(2, 1, ly);
     for (i, l) in rec.links.iter().enumerate() {
         let s = l.subspace(a);
-        let mut force = f1(
+        let [mut f1, mut f2, mut f3] = forces(
             a,
             &rec.comp[l.child],
             &vel[l.child],
@@ -148,37 +166,38 @@ pub(super) fn coriolis(
             &mom[l.child],
             rates,
         );
-        let own = if l.revolute { force.0[2] } else { force.1[2] };
+        let own = if l.revolute { f1.0[2] } else { f1.1[2] };
         cf.set(l.coord, l.coord, own);
         let mut at = i;
         loop {
             let lk = &rec.links[at];
-            force = lk.force_up(a, &force);
+            f1 = lk.force_up(a, &f1);
+            f2 = lk.force_up(a, &f2);
+            f3 = lk.force_up(a, &f3);
             match rec.parent_joint[lk.parent] {
                 Some(j) => {
                     let lj = &rec.links[j];
-                    let v = if lj.revolute { force.0[2] } else { force.1[2] };
-                    cf.set(lj.coord, l.coord, v);
-                    upper.push((lj.coord, l.coord));
+                    let sj = lj.subspace(a);
+                    let up = if lj.revolute { f1.0[2] } else { f1.1[2] };
+                    cf.set(lj.coord, l.coord, up);
+                    let low = lower_entry(a, &vel[lj.child], &sj, &f2, &f3);
+                    cf.set(l.coord, lj.coord, low);
                     at = j;
                 }
                 None => {
-                    cf.set(2, l.coord, force.0[2]);
-                    let (cx, cy) = yaw(a, trig, &force.1);
-                    cf.set(0, l.coord, cx);
-                    cf.set(1, l.coord, cy);
-                    upper.extend([(2, l.coord), (0, l.coord), (1, l.coord)]);
+                    cf.set(2, l.coord, f1.0[2]);
+                    let low = lower_entry(a, &vel[base], &ez, &f2, &f3);
+                    cf.set(l.coord, 2, low);
+                    let (ux, uy) = yaw(a, trig, &f1.1);
+                    let (lx, ly) = yaw(a, trig, &f3.1);
+                    cf.set(0, l.coord, ux);
+                    cf.set(1, l.coord, uy);
+                    cf.set(l.coord, 0, lx);
+                    cf.set(l.coord, 1, ly);
                     break;
                 }
             }
         }
-    }
-    // C_f[i][j] = Mdot_f[i][j] - C_f[j][i] below the diagonal of the path order.
-    let lower: Vec<Id> = upper.iter().map(|&(r, c)| mf.get(c, r)).collect();
-    let mdot = a.time_derivative(&lower, rates);
-    for (&(r, c), &md) in upper.iter().zip(&mdot) {
-        let v = gsub(a, md, cf.get(r, c));
-        cf.set(c, r, v);
     }
     cf
 }

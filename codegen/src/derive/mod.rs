@@ -215,7 +215,7 @@ fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
         (robot.joints[robot.left_wheel].child, 4),
     ];
     let cf_jacobian = coriolis::coriolis(&mut a, &kin, &p, q[2], &qd_f, &rates, &wheels);
-    let cf = coriolis_recursive::coriolis(&mut a, &rec, &mf, q[2], &qd_f, &rates);
+    let cf = coriolis_recursive::coriolis(&mut a, &rec, q[2], &qd_f, &rates);
     Ok(FullTree {
         a,
         q,
