@@ -32,6 +32,10 @@ pub struct Args {
     /// Target duration of one sample, microseconds.
     #[arg(long, default_value_t = 1000)]
     sample_us: u64,
+    /// Complete timing runs, interleaved over all robots; each figure is the median over them (this
+    /// VM's speed drifts within seconds, and a slow phase then touches one run, not every figure).
+    #[arg(long, default_value_t = 3)]
+    rounds: usize,
     /// Do not rewrite the "Benchmarks and scaling" section of BENCHMARKS.md.
     #[arg(long)]
     no_write: bool,
@@ -188,7 +192,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     h.write(&entries)?;
     let build_times = h.build(&entries, &progress)?;
     progress("timing");
-    let evals = h.run(args.samples, args.sample_us)?;
+    let evals = h.run_rounds(args.rounds.max(1), args.samples, args.sample_us, &progress)?;
     let rows = report::rows(&list, costs, build_times, evals)?;
     // Every number of the run, machine-readable, for later comparison.
     let all: Vec<serde_json::Value> = rows.iter().map(report::json).collect();
@@ -199,7 +203,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{}", report::json(&rows[0]));
         return Ok(());
     }
-    let text = report::render(&rows, &args_line(&args), args.samples);
+    let text = report::render(&rows, &args_line(&args), args.samples, args.rounds.max(1));
     println!("{text}");
     if args.robot.is_none() && !args.no_write {
         let path = root.join("BENCHMARKS.md");
@@ -221,6 +225,9 @@ fn args_line(args: &Args) -> String {
     }
     if args.sample_us != 1000 {
         s.push_str(&format!(" --sample-us {}", args.sample_us));
+    }
+    if args.rounds != 3 {
+        s.push_str(&format!(" --rounds {}", args.rounds));
     }
     s
 }

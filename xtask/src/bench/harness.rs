@@ -250,7 +250,24 @@ impl Harness {
         Ok(times)
     }
 
-    /// Runs the runner; one JSON object per robot, in entry order.
+    /// Runs the runner `rounds` times; one JSON object per robot, in entry order, each number the
+    /// median over the rounds (the other fields from the first round).
+    pub fn run_rounds(
+        &self,
+        rounds: usize,
+        samples: usize,
+        sample_us: u64,
+        progress: &dyn Fn(&str),
+    ) -> anyhow::Result<Vec<serde_json::Value>> {
+        let mut runs = Vec::with_capacity(rounds);
+        for r in 0..rounds {
+            progress(&format!("timing, round {} of {rounds}", r + 1));
+            runs.push(self.run(samples, sample_us)?);
+        }
+        Ok(median_of_runs(&runs))
+    }
+
+    /// Runs the runner once; one JSON object per robot, in entry order.
     pub fn run(&self, samples: usize, sample_us: u64) -> anyhow::Result<Vec<serde_json::Value>> {
         let exe = self.target_dir.join("release/bench_runner");
         let out = Command::new(&exe)
@@ -276,5 +293,54 @@ impl Harness {
                     .with_context(|| format!("harness printed a line that is not JSON: {l}"))
             })
             .collect()
+    }
+}
+
+/// Per robot and per numeric field, the median over `runs` (an even count takes the lower middle);
+/// the first run supplies everything else.
+fn median_of_runs(runs: &[Vec<serde_json::Value>]) -> Vec<serde_json::Value> {
+    let Some(first) = runs.first() else {
+        return Vec::new();
+    };
+    first
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let serde_json::Value::Object(obj) = v else {
+                return v.clone();
+            };
+            let mut out = obj.clone();
+            for (key, val) in out.iter_mut() {
+                if !val.is_f64() {
+                    continue;
+                }
+                let mut xs: Vec<f64> = runs
+                    .iter()
+                    .filter_map(|r| r.get(i)?.get(key)?.as_f64())
+                    .collect();
+                xs.sort_by(f64::total_cmp);
+                if let Some(&m) = xs.get((xs.len() - 1) / 2) {
+                    *val = serde_json::json!(m);
+                }
+            }
+            serde_json::Value::Object(out)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::median_of_runs;
+    use serde_json::json;
+
+    #[test]
+    fn numbers_take_the_median_over_runs_and_the_rest_the_first_run() {
+        let runs = vec![
+            vec![json!({"robot": "a", "nq": 5, "m_ns": 30.0})],
+            vec![json!({"robot": "b", "nq": 5, "m_ns": 10.0})],
+            vec![json!({"robot": "c", "nq": 5, "m_ns": 20.0})],
+        ];
+        let out = median_of_runs(&runs);
+        assert_eq!(out, vec![json!({"robot": "a", "nq": 5, "m_ns": 20.0})]);
     }
 }

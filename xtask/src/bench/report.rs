@@ -294,7 +294,7 @@ fn targets(rows: &[Row]) -> Vec<(String, String, String, bool)> {
 }
 
 /// Renders the whole section (heading included) as Markdown.
-pub fn render(rows: &[Row], command: &str, samples: usize) -> String {
+pub fn render(rows: &[Row], command: &str, samples: usize, rounds: usize) -> String {
     let mut s = String::new();
     let date = command_line("date", &["-u", "+%Y-%m-%d %H:%M UTC"]);
     let _ = writeln!(s, "{HEADING}\n");
@@ -312,7 +312,7 @@ pub fn render(rows: &[Row], command: &str, samples: usize) -> String {
          profile, fat LTO with one codegen unit, so this \"build s\" is the crate's front end and bitcode while \
          its optimisation runs when the timing binary links; BENCHMARKS.md gives the module's full compile \
          without LTO separately); evaluation times are medians over {samples} samples \
-         of a `black_box`ed loop, f64, numeric parameters (`Params::default()`), inputs varied per sample from a \
+         of a `black_box`ed loop (then the median of {rounds} complete timing runs, one after the other), f64, numeric parameters (`Params::default()`), inputs varied per sample from a \
          seeded generator. Times in ns unless marked. Baseline: the independent numeric oracle \
          (`tests::oracle`, nalgebra dynamic matrices, preallocated workspace) on the full tree of NQ + 2 \
          coordinates: CRBA for M_f, RNEA with qdd = 0 for C_f qd_f + G_f, RNEA with qd = qdd = 0 for G_f. The \
