@@ -36,6 +36,10 @@ pub struct Args {
     /// VM's speed drifts within seconds, and a slow phase then touches one run, not every figure).
     #[arg(long, default_value_t = 3)]
     rounds: usize,
+    /// Compile the timing harness for this machine's CPU (`-C target-cpu=native`, in a target
+    /// directory of its own) and write the "Benchmarks and scaling, native CPU" section instead.
+    #[arg(long)]
+    native: bool,
     /// Do not rewrite the "Benchmarks and scaling" section of BENCHMARKS.md.
     #[arg(long)]
     no_write: bool,
@@ -187,7 +191,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let h = harness::Harness {
         dir: bench_dir.join("harness"),
         root: root.clone(),
-        target_dir: target_dir()?,
+        target_dir: if args.native {
+            target_dir()?.join("bench-native")
+        } else {
+            target_dir()?
+        },
+        rustflags: args.native.then(|| "-C target-cpu=native".to_owned()),
     };
     h.write(&entries)?;
     let build_times = h.build(&entries, &progress)?;
@@ -203,11 +212,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{}", report::json(&rows[0]));
         return Ok(());
     }
-    let text = report::render(&rows, &args_line(&args), args.samples, args.rounds.max(1));
+    let text = report::render(
+        &rows,
+        &args_line(&args),
+        args.samples,
+        args.rounds.max(1),
+        args.native,
+    );
     println!("{text}");
     if args.robot.is_none() && !args.no_write {
         let path = root.join("BENCHMARKS.md");
-        report::write_section(&path, &text)?;
+        report::write_section(&path, report::heading(args.native), &text)?;
         progress(&format!("wrote {}", path.display()));
     }
     progress("done");
@@ -225,6 +240,9 @@ fn args_line(args: &Args) -> String {
     }
     if args.sample_us != 1000 {
         s.push_str(&format!(" --sample-us {}", args.sample_us));
+    }
+    if args.native {
+        s.push_str(" --native");
     }
     if args.rounds != 3 {
         s.push_str(&format!(" --rounds {}", args.rounds));

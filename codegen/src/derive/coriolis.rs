@@ -1,4 +1,5 @@
-//! The Christoffel-consistent Coriolis matrix C_f from the body Jacobians, in O(bodies x depth^2).
+//! The Christoffel-consistent Coriolis matrix C_f from the body Jacobians, in O(bodies x depth^2)
+//! (the cross-check of [`super::coriolis_recursive`], which the derivation uses).
 //!
 //! The Christoffel symbols are linear in M_f, so C_f is the sum of the Christoffel matrices of
 //! each body's translational and rotational kinetic energy, and each has a closed form in the

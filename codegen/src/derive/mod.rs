@@ -4,8 +4,9 @@
 //! [`crba`] (M_f and G_f by the composite-rigid-body recursion in joint frames of the full
 //! tree q_f = (x, y, theta, phi_R, phi_L, q_r)) -> [`kinematics`] (base-frame forward kinematics
 //! and Jacobians; [`lagrange`] gives M_f and G_f from the energies as a cross-check) ->
-//! [`coriolis`] (C_f from the body Jacobians; [`christoffel`] is the
-//! textbook definition, kept as a cross-check) -> [`constraints`] (T, A, S from the wheel geometry) ->
+//! [`coriolis_recursive`] (C_f by Echeandia and Wensing's composite recursion in the same joint
+//! frames; [`coriolis`] builds it from the body Jacobians and [`christoffel`] by the textbook
+//! definition, both kept as cross-checks) -> [`constraints`] (T, A, S from the wheel geometry) ->
 //! [`fold`] (M, C, G, B) -> [`reduce`] (Mbar, Cbar, Gbar, Bbar); [`verify`] checks
 //! the structural properties before anything is emitted.
 
@@ -297,10 +298,11 @@ pub fn derive(robot: &Robot) -> Result<Derived, Error> {
     })
 }
 
-/// Two independent routes to each of the full tree's M_f, G_f and C_f, for cross-checks: M_f and
+/// Independent routes to each of the full tree's M_f, G_f and C_f, for cross-checks: M_f and
 /// G_f by the composite-rigid-body recursion in joint frames ([`crba`], what [`derive`] uses) and
-/// from the kinetic and potential energies through the base-frame body Jacobians ([`lagrange`]); C_f from the body Jacobians ([`coriolis`], what
-/// [`derive`] uses) and from the Christoffel symbols of M_f ([`christoffel`], the textbook
+/// from the kinetic and potential energies through the base-frame body Jacobians ([`lagrange`]);
+/// C_f by the composite recursion ([`coriolis_recursive`], what [`derive`] uses), from the body
+/// Jacobians ([`coriolis`]) and from the Christoffel symbols of M_f ([`christoffel`], the textbook
 /// definition). Each is NF x NF in the symbols `q` and `qd` (NQ each; the wheel rates are
 /// eliminated through qd_f = T qd).
 #[derive(Clone, Debug)]

@@ -37,8 +37,10 @@ pub struct Harness {
     pub dir: PathBuf,
     /// The project's workspace root (path dependencies on `model`, `tests`, `codegen`).
     pub root: PathBuf,
-    /// The Cargo target directory shared with the project.
+    /// The Cargo target directory (the project's, or one of its own for `--native`).
     pub target_dir: PathBuf,
+    /// RUSTFLAGS for the harness build (`-C target-cpu=native` for `--native`), or none.
+    pub rustflags: Option<String>,
 }
 
 fn write(path: &Path, text: &str) -> anyhow::Result<()> {
@@ -214,6 +216,7 @@ impl Harness {
             ])
             .arg(self.dir.join("Cargo.toml"))
             .env("CARGO_TARGET_DIR", &self.target_dir)
+            .envs(self.rustflags.iter().map(|f| ("RUSTFLAGS", f)))
             .output()
             .with_context(|| format!("cannot run cargo to build harness package {package}"))?;
         let elapsed = t.elapsed();

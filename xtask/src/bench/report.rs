@@ -10,6 +10,13 @@ use std::time::Duration;
 
 /// The heading of the section this tool owns in BENCHMARKS.md.
 pub const HEADING: &str = "## Benchmarks and scaling";
+/// The section `cargo xtask bench --native` writes.
+pub const HEADING_NATIVE: &str = "## Benchmarks and scaling, native CPU";
+
+/// The section heading of a portable (`native = false`) or a `--native` run.
+pub fn heading(native: bool) -> &'static str {
+    if native { HEADING_NATIVE } else { HEADING }
+}
 
 /// Everything measured for one robot.
 #[derive(Clone, Debug)]
@@ -294,10 +301,19 @@ fn targets(rows: &[Row]) -> Vec<(String, String, String, bool)> {
 }
 
 /// Renders the whole section (heading included) as Markdown.
-pub fn render(rows: &[Row], command: &str, samples: usize, rounds: usize) -> String {
+pub fn render(rows: &[Row], command: &str, samples: usize, rounds: usize, native: bool) -> String {
     let mut s = String::new();
     let date = command_line("date", &["-u", "+%Y-%m-%d %H:%M UTC"]);
-    let _ = writeln!(s, "{HEADING}\n");
+    let _ = writeln!(s, "{}\n", heading(native));
+    if native {
+        let _ = writeln!(
+            s,
+            "The same bench with the harness compiled for this machine's CPU \
+             (`RUSTFLAGS=\"-C target-cpu=native\"`, its own target directory): the generated code is \
+             unchanged, the compiler may use every instruction set extension the host has. Not \
+             portable to other x86-64 machines; the table above is the portable build.\n"
+        );
+    }
     let _ = writeln!(
         s,
         "Produced by `{command}` (written by it; CI does not run it) on {date}; machine: {}.\n",
@@ -410,22 +426,22 @@ pub fn render(rows: &[Row], command: &str, samples: usize, rounds: usize) -> Str
     s
 }
 
-/// Replaces (or appends) the section starting at [`HEADING`] up to the next `## ` heading in `path`.
-pub fn write_section(path: &Path, section: &str) -> anyhow::Result<()> {
+/// Replaces (or appends) the section starting at `heading` up to the next `## ` heading in `path`.
+pub fn write_section(path: &Path, heading: &str, section: &str) -> anyhow::Result<()> {
     let old = match std::fs::read_to_string(path) {
         Ok(s) => s,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => "# Benchmarks\n".to_owned(),
         Err(e) => return Err(e).with_context(|| format!("{}: cannot read", path.display())),
     };
-    let new = replace_section(&old, section);
+    let new = replace_section(&old, heading, section);
     std::fs::write(path, new).with_context(|| format!("{}: cannot write", path.display()))
 }
 
-/// The text of `doc` with its [`HEADING`] section replaced by `section` (appended when absent).
-fn replace_section(doc: &str, section: &str) -> String {
+/// The text of `doc` with its `heading` section replaced by `section` (appended when absent).
+fn replace_section(doc: &str, heading: &str, section: &str) -> String {
     let section = format!("{}\n", section.trim_end());
     let lines: Vec<&str> = doc.lines().collect();
-    let Some(start) = lines.iter().position(|l| l.trim_end() == HEADING) else {
+    let Some(start) = lines.iter().position(|l| l.trim_end() == heading) else {
         return format!("{}\n\n{section}", doc.trim_end());
     };
     let end = lines[start + 1..]
@@ -452,24 +468,32 @@ mod tests {
     #[test]
     fn section_is_replaced_between_headings_only() {
         let doc = "# Benchmarks\n\n## Engine\nfast\n\n## Benchmarks and scaling\nold\nold\n\n## Controller\nstep\n";
-        let new = replace_section(doc, "## Benchmarks and scaling\nnew");
+        let new = replace_section(doc, HEADING, "## Benchmarks and scaling\nnew");
         assert_eq!(
             new,
             "# Benchmarks\n\n## Engine\nfast\n\n## Benchmarks and scaling\nnew\n\n## Controller\nstep\n"
         );
         // Replacing again is idempotent.
-        assert_eq!(replace_section(&new, "## Benchmarks and scaling\nnew"), new);
+        assert_eq!(
+            replace_section(&new, HEADING, "## Benchmarks and scaling\nnew"),
+            new
+        );
     }
 
     #[test]
     fn section_is_appended_when_absent_or_last() {
         assert_eq!(
-            replace_section("# B\n\n## Engine\nx\n", "## Benchmarks and scaling\ny"),
+            replace_section(
+                "# B\n\n## Engine\nx\n",
+                HEADING,
+                "## Benchmarks and scaling\ny"
+            ),
             "# B\n\n## Engine\nx\n\n## Benchmarks and scaling\ny\n"
         );
         assert_eq!(
             replace_section(
                 "## Benchmarks and scaling\nold\n",
+                HEADING,
                 "## Benchmarks and scaling\ny"
             ),
             "## Benchmarks and scaling\ny\n"
