@@ -274,21 +274,23 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t31,
     ) = {
         let t16 = crate::trig::sin_cos(q[9]);
-        let t17 = nalgebra::convert::<f64, T>(48.33_f64);
-        let t18 = crate::trig::sin_cos(q[2]);
-        let t19 = t8.1 * t8.1 - t8.0 * t8.0;
-        let t20 = t11.1 * t11.1 - t11.0 * t11.0;
-        let t21 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t22 = t13.1 * t13.1 - t13.0 * t13.0;
-        let t23 = t14.1 * t14.1 - t14.0 * t14.0;
-        let t24 = t16.1 * t16.1 - t16.0 * t16.0;
-        let t25 = nalgebra::convert::<f64, T>(0.0164298_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t17 = t8.1 * t8.1 - t8.0 * t8.0;
+        let t18 = t11.1 * t11.1 - t11.0 * t11.0;
+        let t19 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t20 = t13.1 * t13.1 - t13.0 * t13.0;
+        let t21 = t14.1 * t14.1 - t14.0 * t14.0;
+        let t22 = t16.1 * t16.1 - t16.0 * t16.0;
+        let t23 = nalgebra::convert::<f64, T>(0.0164298_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t26 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t30 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t22
+            + nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * t16.1 * t16.0;
+        let t31 = t27 * t16.1
+            + nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t16.0;
         (t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29, t30, t31)
     };
     let (
@@ -309,32 +311,30 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t46,
         t47,
     ) = {
-        let t32 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t24
-            + nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * t16.1 * t16.0;
-        let t33 = t29 * t16.1
-            + nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t16.0;
-        let t34 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t16.1
-            - t29 * t16.0;
-        let t35 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t36 = t27 * t16.1 - t35 * t16.0;
-        let t37 = t27 * t16.0
+        let t32 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t16.1
+            - t27 * t16.0;
+        let t33 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t34 = t25 * t16.1 - t33 * t16.0;
+        let t35 = t25 * t16.0
             + nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t16.1;
-        let t38 = t32;
-        let t39 = t34;
-        let t40 = nalgebra::convert::<f64, T>(0.176_f64) * t36;
-        let t41 = nalgebra::convert::<f64, T>(0.0816_f64)
-            + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t36;
-        let t42 = nalgebra::convert::<f64, T>(0.002234874_f64) + t31 + t32;
-        let t43 = nalgebra::convert::<f64, T>(0.008513664_f64)
-            + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t40;
-        let t44 = nalgebra::convert::<f64, T>(0.008952069999999998_f64)
-            + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t31 - t38 + t40;
-        let t45 = nalgebra::convert::<f64, T>(0.000791899_f64)
-            - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t33);
-        let t46 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64) + t15 * t37
+        let t36 = t30;
+        let t37 = t32;
+        let t38 = nalgebra::convert::<f64, T>(0.176_f64) * t34;
+        let t39 = nalgebra::convert::<f64, T>(0.0816_f64)
+            + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t34;
+        let t40 = nalgebra::convert::<f64, T>(0.002234874_f64) + t29 + t30;
+        let t41 = nalgebra::convert::<f64, T>(0.008513664_f64)
+            + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t38;
+        let t42 = nalgebra::convert::<f64, T>(0.008952069999999998_f64)
+            + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t29 - t36 + t38;
+        let t43 = nalgebra::convert::<f64, T>(0.000791899_f64)
+            - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t31);
+        let t44 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64) + t15 * t35
             - ((nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * t16.1 * t16.0
-                - nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t24));
-        let t47 = nalgebra::convert::<f64, T>(0.000226071_f64) + t39;
+                - nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t22));
+        let t45 = nalgebra::convert::<f64, T>(0.000226071_f64) + t37;
+        let t46 = t40 - t41;
+        let t47 = t28 * (t40 + t41);
         (t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
     };
     let (
@@ -355,24 +355,25 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t62,
         t63,
     ) = {
-        let t48 = t42 - t43;
-        let t49 = t30 * (t42 + t43);
-        let t50 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t51 = t30 * t23 * t48 - t50 * t14.1 * t14.0 * t45;
-        let t52 = t14.1 * t46 + t14.0 * t47;
-        let t53 = t14.0 * t46 - t14.1 * t47;
-        let t54 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t55 = t14.1 * t41 - t54 * t14.0;
-        let t56 = t51;
-        let t57 = t53;
-        let t58 = nalgebra::convert::<f64, T>(0.0722_f64)
-            - (nalgebra::convert::<f64, T>(0.01392_f64) + t37);
-        let t59 = nalgebra::convert::<f64, T>(0.209_f64)
-            + (t14.0 * t41 + nalgebra::convert::<f64, T>(0.15571_f64) * t14.1);
-        let t60 = nalgebra::convert::<f64, T>(0.0599069_f64) + t49 + t51;
-        let t61 = nalgebra::convert::<f64, T>(0.052501900000000004_f64) + t44;
-        let t62 = t26 + t49 - t56;
-        let t63 = nalgebra::convert::<f64, T>(0.00171828_f64) + t52;
+        let t48 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t49 = t28 * t21 * t46 - t48 * t14.1 * t14.0 * t43;
+        let t50 = t14.1 * t44 + t14.0 * t45;
+        let t51 = t14.0 * t44 - t14.1 * t45;
+        let t52 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t53 = t14.1 * t39 - t52 * t14.0;
+        let t54 = t49;
+        let t55 = t51;
+        let t56 = nalgebra::convert::<f64, T>(0.0722_f64)
+            - (nalgebra::convert::<f64, T>(0.01392_f64) + t35);
+        let t57 = nalgebra::convert::<f64, T>(0.209_f64)
+            + (t14.0 * t39 + nalgebra::convert::<f64, T>(0.15571_f64) * t14.1);
+        let t58 = nalgebra::convert::<f64, T>(0.0599069_f64) + t47 + t49;
+        let t59 = nalgebra::convert::<f64, T>(0.052501900000000004_f64) + t42;
+        let t60 = t24 + t47 - t54;
+        let t61 = nalgebra::convert::<f64, T>(0.00171828_f64) + t50;
+        let t62 = nalgebra::convert::<f64, T>(0.00281083_f64)
+            + (t14.1 * t14.0 * t46 + t21 * t43);
+        let t63 = nalgebra::convert::<f64, T>(0.00813829_f64) - t55;
         (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
     };
     let (
@@ -393,25 +394,25 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t78,
         t79,
     ) = {
-        let t64 = nalgebra::convert::<f64, T>(0.00281083_f64)
-            + (t14.1 * t14.0 * t48 + t23 * t45);
-        let t65 = nalgebra::convert::<f64, T>(0.00813829_f64) - t57;
-        let t66 = t60 - t61;
-        let t67 = t30 * (t60 + t61);
-        let t68 = t30 * t22 * t66 - t50 * t13.1 * t13.0 * t63;
-        let t69 = t13.0 * t64;
-        let t70 = t13.1 * t65;
-        let t71 = t13.1 * t64 + t13.0 * t65;
-        let t72 = t70 - t69;
-        let t73 = t13.1 * t55 - t13.0 * t58;
-        let t74 = t13.0 * t55 + t13.1 * t58;
-        let t75 = t68;
-        let t76 = nalgebra::convert::<f64, T>(0.768_f64) * t59;
-        let t77 = nalgebra::convert::<f64, T>(0.165_f64) * t73;
-        let t78 = t73 - nalgebra::convert::<f64, T>(0.423225_f64)
+        let t64 = t58 - t59;
+        let t65 = t28 * (t58 + t59);
+        let t66 = t28 * t20 * t64 - t48 * t13.1 * t13.0 * t61;
+        let t67 = t13.0 * t62;
+        let t68 = t13.1 * t63;
+        let t69 = t13.1 * t62 + t13.0 * t63;
+        let t70 = t68 - t67;
+        let t71 = t13.1 * t53 - t13.0 * t56;
+        let t72 = t13.0 * t53 + t13.1 * t56;
+        let t73 = t66;
+        let t74 = nalgebra::convert::<f64, T>(0.768_f64) * t57;
+        let t75 = nalgebra::convert::<f64, T>(0.165_f64) * t71;
+        let t76 = t71 - nalgebra::convert::<f64, T>(0.423225_f64)
             - nalgebra::convert::<f64, T>(0.0988_f64);
-        let t79 = t59 - nalgebra::convert::<f64, T>(1.96992_f64)
+        let t77 = t57 - nalgebra::convert::<f64, T>(1.96992_f64)
             - nalgebra::convert::<f64, T>(0.1014_f64);
+        let t78 = t72 - nalgebra::convert::<f64, T>(0.065_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.0196034_f64)
+            + nalgebra::convert::<f64, T>(0.75644928_f64) + t65 + t66 - t74;
         (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
     let (
@@ -432,28 +433,27 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t94,
         t95,
     ) = {
-        let t80 = t74 - nalgebra::convert::<f64, T>(0.065_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.0196034_f64)
-            + nalgebra::convert::<f64, T>(0.75644928_f64) + t67 + t68 - t76;
-        let t82 = nalgebra::convert::<f64, T>(0.0199578_f64)
-            + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t62 - t77;
-        let t83 = nalgebra::convert::<f64, T>(0.01660686_f64)
-            + nalgebra::convert::<f64, T>(0.7913653425_f64) + t67 - t75 - t76 - t77;
-        let t84 = t71 - nalgebra::convert::<f64, T>(0.1625184_f64) + t12 * t73
-            + t10 * t59 - nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t85 = t13.1 * t13.0 * t66 + t22 * t63 + t9 * t74
+        let t80 = nalgebra::convert::<f64, T>(0.0199578_f64)
+            + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t60 - t75;
+        let t81 = nalgebra::convert::<f64, T>(0.01660686_f64)
+            + nalgebra::convert::<f64, T>(0.7913653425_f64) + t65 - t73 - t74 - t75;
+        let t82 = t69 - nalgebra::convert::<f64, T>(0.1625184_f64) + t12 * t71
+            + t10 * t57 - nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t83 = t13.1 * t13.0 * t64 + t20 * t61 + t9 * t72
             - nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t86 = t12 * t74 - t72
+        let t84 = t12 * t72 - t70
             - nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t87 = t81 - t82;
-        let t88 = t30 * (t81 + t82);
-        let t89 = t30 * t20 * t87 - t50 * t11.1 * t11.0 * t84;
-        let t90 = t11.1 * t85 - t11.0 * t86;
-        let t91 = t11.0 * t85 + t11.1 * t86;
-        let t92 = t11.1 * t78 - t11.0 * t79;
-        let t93 = t11.0 * t78 + t11.1 * t79;
-        let t94 = t89;
-        let t95 = t91;
+        let t85 = t79 - t80;
+        let t86 = t28 * (t79 + t80);
+        let t87 = t28 * t18 * t85 - t48 * t11.1 * t11.0 * t82;
+        let t88 = t11.1 * t83 - t11.0 * t84;
+        let t89 = t11.0 * t83 + t11.1 * t84;
+        let t90 = t11.1 * t76 - t11.0 * t77;
+        let t91 = t11.0 * t76 + t11.1 * t77;
+        let t92 = t87;
+        let t93 = t89;
+        let t94 = nalgebra::convert::<f64, T>(0.165_f64) * t90;
+        let t95 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
         (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
     };
     let (
@@ -474,26 +474,26 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t110,
         t111,
     ) = {
-        let t96 = nalgebra::convert::<f64, T>(0.165_f64) * t92;
-        let t97 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
-            + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t92;
-        let t99 = nalgebra::convert::<f64, T>(0.06_f64) + t80;
-        let t100 = nalgebra::convert::<f64, T>(0.09119999999999999_f64) + t93;
-        let t101 = nalgebra::convert::<f64, T>(0.0193444_f64) + t88 + t89;
-        let t102 = nalgebra::convert::<f64, T>(0.024095699999999998_f64) + t97 + t83
-            + t96;
-        let t103 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) + t97 + t88
-            - t94 + t96;
-        let t104 = t90 - t10 * t80 - nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t105 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64) + t9 * t93
-            - ((t11.1 * t11.0 * t87 + t20 * t84));
-        let t106 = nalgebra::convert::<f64, T>(0.002074249_f64) - t95;
-        let t107 = t101 - t102;
-        let t108 = t30 * (t101 + t102);
-        let t109 = t30 * t19 * t107 - t50 * t8.1 * t8.0 * t104;
-        let t110 = t8.0 * t105;
-        let t111 = t8.1 * t106;
+        let t96 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+            + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t90;
+        let t97 = nalgebra::convert::<f64, T>(0.06_f64) + t78;
+        let t98 = nalgebra::convert::<f64, T>(0.09119999999999999_f64) + t91;
+        let t99 = nalgebra::convert::<f64, T>(0.0193444_f64) + t86 + t87;
+        let t100 = nalgebra::convert::<f64, T>(0.024095699999999998_f64) + t95 + t81
+            + t94;
+        let t101 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) + t95 + t86
+            - t92 + t94;
+        let t102 = t88 - t10 * t78 - nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64) + t9 * t91
+            - ((t11.1 * t11.0 * t85 + t18 * t82));
+        let t104 = nalgebra::convert::<f64, T>(0.002074249_f64) - t93;
+        let t105 = t99 - t100;
+        let t106 = t28 * (t99 + t100);
+        let t107 = t28 * t17 * t105 - t48 * t8.1 * t8.0 * t102;
+        let t108 = t8.0 * t103;
+        let t109 = t8.1 * t104;
+        let t110 = t8.1 * t103 - t8.0 * t104;
+        let t111 = t8.1 * t96 - t8.0 * t97;
         (
             t96,
             t97,
@@ -531,34 +531,34 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t126,
         t127,
     ) = {
-        let t112 = t8.1 * t105 - t8.0 * t106;
-        let t113 = t8.1 * t98 - t8.0 * t99;
-        let t114 = t8.0 * t98 + t8.1 * t99;
-        let t115 = nalgebra::convert::<f64, T>(0.632_f64) * t100;
-        let t116 = t100 - nalgebra::convert::<f64, T>(3.20108_f64)
+        let t112 = t8.0 * t96 + t8.1 * t97;
+        let t113 = nalgebra::convert::<f64, T>(0.632_f64) * t98;
+        let t114 = t98 - nalgebra::convert::<f64, T>(3.20108_f64)
             - nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t117 = nalgebra::convert::<f64, T>(0.0508752_f64)
-            + nalgebra::convert::<f64, T>(1.01154128_f64) + t108 + t109 - t115;
-        let t118 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t103;
-        let t119 = t30 * (t117 + t118);
-        let t120 = t5.1 * t113 - t5.0 * t116;
-        let t121 = (t30 * (t5.1 * t5.1 - t5.0 * t5.0) * (t117 - t118)
-            - t50 * t5.1 * t5.0
-                * (nalgebra::convert::<f64, T>(0.00298574_f64) + t7 * t113 - t112));
-        let t122 = (t5.0
-            * (nalgebra::convert::<f64, T>(0.000287981_f64) + t8.1 * t8.0 * t107
-                + t19 * t104)
+        let t115 = nalgebra::convert::<f64, T>(0.0508752_f64)
+            + nalgebra::convert::<f64, T>(1.01154128_f64) + t106 + t107 - t113;
+        let t116 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t101;
+        let t117 = t28 * (t115 + t116);
+        let t118 = t5.1 * t111 - t5.0 * t114;
+        let t119 = (t28 * (t5.1 * t5.1 - t5.0 * t5.0) * (t115 - t116)
+            - t48 * t5.1 * t5.0
+                * (nalgebra::convert::<f64, T>(0.00298574_f64) + t7 * t111 - t110));
+        let t120 = (t5.0
+            * (nalgebra::convert::<f64, T>(0.000287981_f64) + t8.1 * t8.0 * t105
+                + t17 * t102)
             + t5.1
-                * (nalgebra::convert::<f64, T>(0.006158550000000002_f64) + t7 * t114
-                    - ((t110 + t111))));
-        let t123 = nalgebra::convert::<f64, T>(0.11520000000000001_f64) + t114
+                * (nalgebra::convert::<f64, T>(0.006158550000000002_f64) + t7 * t112
+                    - ((t108 + t109))));
+        let t121 = nalgebra::convert::<f64, T>(0.11520000000000001_f64) + t112
             - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t124 = t3 * t120 - t4 * t123;
-        let t125 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t124
+        let t122 = t3 * t118 - t4 * t121;
+        let t123 = nalgebra::convert::<f64, T>(48.33_f64);
+        let t124 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t122
             - nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t126 = t4 * t120 + t3 * t123
+        let t125 = t4 * t118 + t3 * t121
             - nalgebra::convert::<f64, T>(0.0036234897721241777_f64);
-        let t127 = t18.1 * t126 + t18.0 * t125;
+        let t126 = crate::trig::sin_cos(q[2]);
+        let t127 = t125 * t126.1 + t124 * t126.0;
         (
             t112,
             t113,
@@ -596,22 +596,22 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t142,
         t143,
     ) = {
-        let t128 = t18.1 * t125 - t18.0 * t126;
-        let t129 = t3 * t123 + t4 * t120;
-        let t130 = t18.1 * t129 + t18.0 * t124;
-        let t131 = t18.1 * t124 - t18.0 * t129;
-        let t132 = t5.1 * t116 + t5.0 * t113;
-        let t133 = t122 + t1 * t4 * t132;
-        let t134 = t4 * t18.0 * t132 - t3 * t18.1 * t132;
-        let t135 = t3 * t18.0 * t132 + t4 * t18.1 * t132;
-        let t136 = t8.1 * t99 + t8.0 * t98;
-        let t137 = (t5.0 * (t112 - t6 * t113) - t5.1 * t103);
-        let t138 = t3 * t5.1 * t136 + t4 * t113;
-        let t139 = t3 * t113 - t4 * t5.1 * t136;
+        let t128 = t124 * t126.1 - t125 * t126.0;
+        let t129 = t3 * t121 + t4 * t118;
+        let t130 = t126.1 * t129 + t122 * t126.0;
+        let t131 = t122 * t126.1 - t126.0 * t129;
+        let t132 = t5.1 * t114 + t5.0 * t111;
+        let t133 = t120 + t1 * t4 * t132;
+        let t134 = t4 * t126.0 * t132 - t3 * t126.1 * t132;
+        let t135 = t3 * t126.0 * t132 + t4 * t126.1 * t132;
+        let t136 = t8.1 * t97 + t8.0 * t96;
+        let t137 = (t5.0 * (t110 - t6 * t111) - t5.1 * t101);
+        let t138 = t3 * t5.1 * t136 + t4 * t111;
+        let t139 = t3 * t111 - t4 * t5.1 * t136;
         let t140 = t1 * t139 - t137;
-        let t141 = t18.1 * t138 + t18.0 * t139;
-        let t142 = t18.1 * t139 - t18.0 * t138;
-        let t143 = t11.1 * t79 + t11.0 * t78;
+        let t141 = t126.1 * t138 + t126.0 * t139;
+        let t142 = t126.1 * t139 - t126.0 * t138;
+        let t143 = t11.1 * t77 + t11.0 * t76;
         (
             t128,
             t129,
@@ -649,21 +649,21 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t158,
         t159,
     ) = {
-        let t144 = t83 + t9 * t92;
-        let t145 = t5.1 * t8.1 * t143 + t5.0 * t92;
-        let t146 = (t5.0 * (t8.1 * t90 - t8.0 * t144 + t6 * t8.0 * t143) + t5.1 * t91);
+        let t144 = t81 + t9 * t90;
+        let t145 = t5.1 * t8.1 * t143 + t5.0 * t90;
+        let t146 = (t5.0 * (t8.1 * t88 - t8.0 * t144 + t6 * t8.0 * t143) + t5.1 * t89);
         let t147 = t4 * t8.0 * t143 - t3 * t145;
         let t148 = t4 * t145 + t3 * t8.0 * t143;
         let t149 = t146 + t1 * t148;
-        let t150 = t18.1 * t147 + t18.0 * t148;
-        let t151 = t18.0 * t147 - t18.1 * t148;
-        let t152 = t13.1 * t58 + t13.0 * t55;
-        let t153 = t9 * t73;
+        let t150 = t126.1 * t147 + t126.0 * t148;
+        let t151 = t126.0 * t147 - t126.1 * t148;
+        let t152 = t13.1 * t56 + t13.0 * t53;
+        let t153 = t9 * t71;
         let t154 = t12 * t152;
-        let t155 = t71 + t21 * t73;
-        let t156 = t153 - t62;
+        let t155 = t69 + t19 * t71;
+        let t156 = t153 - t60;
         let t157 = t11.1 * t155 + t11.0 * t156;
-        let t158 = t72 - t154 - t9 * t11.0 * t152;
+        let t158 = t70 - t154 - t9 * t11.0 * t152;
         let t159 = t153 - ((t11.1 * t156 - t11.0 * t155));
         (
             t144,
@@ -702,22 +702,22 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t174,
         t175,
     ) = {
-        let t160 = t8.1 * t11.1 * t152 + t8.0 * t73;
-        let t161 = t8.1 * t73 - t8.0 * t11.1 * t152;
+        let t160 = t8.1 * t11.1 * t152 + t8.0 * t71;
+        let t161 = t8.1 * t71 - t8.0 * t11.1 * t152;
         let t162 = t5.0 * t11.0 * t152 - t5.1 * t160;
         let t163 = (t5.0 * (t8.1 * t157 + t8.0 * t158 + t6 * t161) + t5.1 * t159);
         let t164 = t3 * t162 - t4 * t161;
         let t165 = t4 * t162 + t3 * t161;
         let t166 = t163 + t1 * t165;
-        let t167 = t18.1 * t164 - t18.0 * t165;
-        let t168 = t18.0 * t164 + t18.1 * t165;
-        let t169 = t54 * t14.1 + t14.0 * t41;
-        let t170 = t13.0 * t52;
-        let t171 = t13.1 * t44;
+        let t167 = t126.1 * t164 - t126.0 * t165;
+        let t168 = t126.0 * t164 + t126.1 * t165;
+        let t169 = t52 * t14.1 + t14.0 * t39;
+        let t170 = t13.0 * t50;
+        let t171 = t13.1 * t42;
         let t172 = t9 * t13.0 * t169;
-        let t173 = t10 * t55;
+        let t173 = t10 * t53;
         let t174 = t12 * t13.1 * t169;
-        let t175 = t13.1 * t52 - t13.0 * t44 + t21 * t13.0 * t169;
+        let t175 = t13.1 * t50 - t13.0 * t42 + t19 * t13.0 * t169;
         (
             t160,
             t161,
@@ -755,10 +755,10 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t190,
         t191,
     ) = {
-        let t176 = t53 - t172;
+        let t176 = t51 - t172;
         let t177 = t11.1 * t175 - t11.0 * t176;
-        let t178 = t11.1 * t13.1 * t169 + t11.0 * t55;
-        let t179 = t11.1 * t55 - t11.0 * t13.1 * t169;
+        let t178 = t11.1 * t13.1 * t169 + t11.0 * t53;
+        let t179 = t11.1 * t53 - t11.0 * t13.1 * t169;
         let t180 = t170 + t171 - (t173 + t174) + t9 * t179;
         let t181 = t172 + (t11.0 * t175 + t11.1 * t176);
         let t182 = t8.0 * t13.0 * t169 - t8.1 * t178;
@@ -768,9 +768,9 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         let t186 = t3 * t184 + t4 * t183;
         let t187 = t4 * t184 - t3 * t183;
         let t188 = t1 * t187 - t185;
-        let t189 = t18.1 * t186 - t18.0 * t187;
-        let t190 = t18.0 * t186 + t18.1 * t187;
-        let t191 = t35 * t16.1
+        let t189 = t126.1 * t186 - t126.0 * t187;
+        let t190 = t126.0 * t186 + t126.1 * t187;
+        let t191 = t33 * t16.1
             + nalgebra::convert::<f64, T>(0.00838237590053236_f64) * t16.0;
         (
             t176,
@@ -809,18 +809,18 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t206,
         t207,
     ) = {
-        let t192 = t28 + t15 * t36;
-        let t193 = t14.1 * t33 + t14.0 * t192;
-        let t194 = t14.1 * t192 - t14.0 * t33;
+        let t192 = t26 + t15 * t34;
+        let t193 = t14.1 * t31 + t14.0 * t192;
+        let t194 = t14.1 * t192 - t14.0 * t31;
         let t195 = t194;
         let t196 = t13.0 * t193;
-        let t197 = t13.1 * t34;
-        let t198 = t13.0 * t36 - t13.1 * t14.1 * t191;
-        let t199 = t13.0 * t14.1 * t191 + t13.1 * t36;
+        let t197 = t13.1 * t32;
+        let t198 = t13.0 * t34 - t13.1 * t14.1 * t191;
+        let t199 = t13.0 * t14.1 * t191 + t13.1 * t34;
         let t200 = t9 * t199;
         let t201 = t10 * t14.0 * t191;
         let t202 = t12 * t198;
-        let t203 = t13.0 * t34 - t13.1 * t193 + t21 * t199;
+        let t203 = t13.0 * t32 - t13.1 * t193 + t19 * t199;
         let t204 = t194 - t200;
         let t205 = t11.1 * t203 - t11.0 * t204;
         let t206 = t11.1 * t198 + t11.0 * t14.0 * t191;
@@ -871,11 +871,11 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         let t214 = t3 * t212 - t4 * t211;
         let t215 = t4 * t212 + t3 * t211;
         let t216 = t1 * t215 - t213;
-        let t217 = t18.1 * t214 - t18.0 * t215;
-        let t218 = t18.0 * t214 + t18.1 * t215;
-        let t219 = t25 + t119 - t121 + t1 * t124;
-        let t220 = t110 + t111 - t7 * t136;
-        let t221 = t8.0 * t90 + t8.1 * t144 - t7 * t8.1 * t143;
+        let t217 = t126.1 * t214 - t126.0 * t215;
+        let t218 = t126.0 * t214 + t126.1 * t215;
+        let t219 = t23 + t117 - t119 + t1 * t122;
+        let t220 = t108 + t109 - t7 * t136;
+        let t221 = t8.0 * t88 + t8.1 * t144 - t7 * t8.1 * t143;
         let t222 = t8.1 * t158 - t8.0 * t157 - t7 * t160;
         let t223 = t8.0 * t177 + t8.1 * t180 + t7 * t182;
         (
@@ -899,15 +899,15 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     };
     let (t224, t225, t226, t227, t228, t229) = {
         let t224 = t8.0 * t205 + t8.1 * t208 + t7 * t210;
-        let t225 = t70 - t69 - t154;
+        let t225 = t68 - t67 - t154;
         let t226 = t170 + t171 - t173 - t174;
         let t227 = t201 - t196 - t197 + t202;
         let t228 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
-        let t229 = t228 * t18.1 * t18.0;
+        let t229 = t228 * t126.1 * t126.0;
         (t224, t225, t226, t227, t228, t229)
     };
     let mut out0 = nalgebra::SMatrix::<T, 10, 10>::zeros();
-    out0[(0, 0)] = t17 + t228 * t18.1 * t18.1;
+    out0[(0, 0)] = t123 + t228 * t126.1 * t126.1;
     out0[(0, 1)] = t229;
     out0[(0, 2)] = -t127;
     out0[(0, 3)] = -t130;
@@ -918,7 +918,7 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(0, 8)] = t189;
     out0[(0, 9)] = t217;
     out0[(1, 0)] = t229;
-    out0[(1, 1)] = t17 + t228 * t18.0 * t18.0;
+    out0[(1, 1)] = t123 + t228 * t126.0 * t126.0;
     out0[(1, 2)] = t128;
     out0[(1, 3)] = t131;
     out0[(1, 4)] = -t135;
@@ -929,8 +929,8 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(1, 9)] = t218;
     out0[(2, 0)] = -t127;
     out0[(2, 1)] = t128;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t119 - t121
-        + nalgebra::convert::<f64, T>(0.24_f64) * t124;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t117 - t119
+        + nalgebra::convert::<f64, T>(0.24_f64) * t122;
     out0[(2, 3)] = t219;
     out0[(2, 4)] = -t133;
     out0[(2, 5)] = t140;
@@ -941,8 +941,8 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(3, 0)] = -t130;
     out0[(3, 1)] = t131;
     out0[(3, 2)] = t219;
-    out0[(3, 3)] = t25 + t119 - t121;
-    out0[(3, 4)] = -t122;
+    out0[(3, 3)] = t23 + t117 - t119;
+    out0[(3, 4)] = -t120;
     out0[(3, 5)] = -t137;
     out0[(3, 6)] = -t146;
     out0[(3, 7)] = t163;
@@ -951,9 +951,9 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(4, 0)] = t134;
     out0[(4, 1)] = -t135;
     out0[(4, 2)] = -t133;
-    out0[(4, 3)] = -t122;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t108 - t109
-        - t115;
+    out0[(4, 3)] = -t120;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t106 - t107
+        - t113;
     out0[(4, 5)] = t220;
     out0[(4, 6)] = t221;
     out0[(4, 7)] = t222;
@@ -964,8 +964,8 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(5, 2)] = t140;
     out0[(5, 3)] = -t137;
     out0[(5, 4)] = t220;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t88 - t94 + t96;
-    out0[(5, 6)] = -t95;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t86 - t92 + t94;
+    out0[(5, 6)] = -t93;
     out0[(5, 7)] = t159;
     out0[(5, 8)] = -t181;
     out0[(5, 9)] = -t209;
@@ -974,8 +974,8 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(6, 2)] = -t149;
     out0[(6, 3)] = -t146;
     out0[(6, 4)] = t221;
-    out0[(6, 5)] = -t95;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t67 - t75 - t76 - t77;
+    out0[(6, 5)] = -t93;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t65 - t73 - t74 - t75;
     out0[(6, 7)] = t225;
     out0[(6, 8)] = t226;
     out0[(6, 9)] = t227;
@@ -986,8 +986,8 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(7, 4)] = t222;
     out0[(7, 5)] = t159;
     out0[(7, 6)] = t225;
-    out0[(7, 7)] = t26 + t49 - t56;
-    out0[(7, 8)] = -t57;
+    out0[(7, 7)] = t24 + t47 - t54;
+    out0[(7, 8)] = -t55;
     out0[(7, 9)] = -t195;
     out0[(8, 0)] = t189;
     out0[(8, 1)] = t190;
@@ -996,9 +996,9 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(8, 4)] = t223;
     out0[(8, 5)] = -t181;
     out0[(8, 6)] = t226;
-    out0[(8, 7)] = -t57;
-    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t38 + t40;
-    out0[(8, 9)] = -t39;
+    out0[(8, 7)] = -t55;
+    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t36 + t38;
+    out0[(8, 9)] = -t37;
     out0[(9, 0)] = t217;
     out0[(9, 1)] = t218;
     out0[(9, 2)] = t216;
@@ -1007,8 +1007,8 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(9, 5)] = -t209;
     out0[(9, 6)] = t227;
     out0[(9, 7)] = -t195;
-    out0[(9, 8)] = -t39;
-    out0[(9, 9)] = t28;
+    out0[(9, 8)] = -t37;
+    out0[(9, 9)] = t26;
     out0
 }
 ///  C(q, qd), 10 x 10: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -1153,28 +1153,28 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t29 = crate::trig::sin_cos(q[8]);
         let t30 = nalgebra::convert::<f64, T>(0.088_f64);
         let t31 = crate::trig::sin_cos(q[9]);
-        let t32 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t34 = t20.1 * t20.1;
-        let t35 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t36 = crate::trig::sin_cos(q[2]);
-        let t37 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t38 = t20.0 * t20.0;
-        let t39 = t23.1 * t23.1;
-        let t40 = t23.0 * t23.0;
-        let t41 = t39 - t40;
-        let t42 = t26.1 * t26.1;
-        let t43 = t26.0 * t26.0;
+        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t33 = t20.1 * t20.1;
+        let t34 = t20.0 * t20.0;
+        let t35 = t23.1 * t23.1;
+        let t36 = t23.0 * t23.0;
+        let t37 = t35 - t36;
+        let t38 = t26.1 * t26.1;
+        let t39 = t26.0 * t26.0;
+        let t40 = t38 - t39;
+        let t41 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t42 = t28.1 * t28.1;
+        let t43 = t28.0 * t28.0;
         let t44 = t42 - t43;
-        let t45 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t46 = t28.1 * t28.1;
-        let t47 = t28.0 * t28.0;
-        let t48 = t46 - t47;
-        let t49 = t29.1 * t29.1;
-        let t50 = t29.0 * t29.0;
-        let t51 = t49 - t50;
-        let t52 = t31.1 * t31.1;
-        let t53 = t31.0 * t31.0;
+        let t45 = t29.1 * t29.1;
+        let t46 = t29.0 * t29.0;
+        let t47 = t45 - t46;
+        let t48 = t31.1 * t31.1;
+        let t49 = t31.0 * t31.0;
+        let t50 = t48 - t49;
+        let t51 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
         (
             t27,
             t28,
@@ -1234,33 +1234,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t79,
         t80,
     ) = {
-        let t54 = t52 - t53;
-        let t55 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.0104_f64);
         (
             t54,
             t55,
@@ -1320,34 +1320,34 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t106,
         t107,
     ) = {
-        let t81 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.008513664_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t101 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t102 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t54
-            + t101 * t31.1 * t31.0;
-        let t103 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t104 = t96 * t31.1 + t103 * t31.0;
-        let t105 = t97 * t31.1 - t96 * t31.0;
-        let t106 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t107 = t90 * t31.1 - t106 * t31.0;
+        let t81 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t50
+            + t99 * t31.1 * t31.0;
+        let t101 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t102 = t94 * t31.1 + t101 * t31.0;
+        let t103 = t95 * t31.1 - t94 * t31.0;
+        let t104 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t105 = t88 * t31.1 - t104 * t31.0;
+        let t106 = t88 * t31.0 + t89 * t31.1;
+        let t107 = nalgebra::convert::<f64, T>(0.176_f64);
         (
             t81,
             t82,
@@ -1407,34 +1407,34 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t133,
         t134,
     ) = {
-        let t108 = t90 * t31.0 + t91 * t31.1;
-        let t109 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t110 = t109 * t107;
-        let t111 = t81 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t107;
-        let t112 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t113 = t83 + t108;
-        let t114 = t84 + t100 + t102;
-        let t115 = t85 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t110;
-        let t116 = t86 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t100
-            - t102 + t110;
-        let t117 = t87 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t104);
-        let t118 = t88 + t30 * t108 - ((t99 * t31.1 * t31.0 - t95 * t54));
-        let t119 = t89 + t105;
-        let t120 = t114 - t115;
-        let t121 = t98 * (t114 + t115);
-        let t122 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t123 = t98 * t51 * t120 - t122 * t29.1 * t29.0 * t117;
-        let t124 = t29.1 * t118 + t29.0 * t119;
-        let t125 = t29.0 * t118 - t29.1 * t119;
-        let t126 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t127 = t29.1 * t111 - t126 * t29.0;
-        let t128 = t75 - t113;
-        let t129 = t76 + (t29.0 * t111 + t112 * t29.1);
-        let t130 = t77 + t121 + t123;
-        let t131 = t78 + t116;
-        let t132 = t79 + t121 - t123;
-        let t133 = t9 + t124;
-        let t134 = t10 + (t29.1 * t29.0 * t120 + t51 * t117);
+        let t108 = t107 * t105;
+        let t109 = t79 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t105;
+        let t110 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t111 = t81 + t106;
+        let t112 = t82 + t98 + t100;
+        let t113 = t83 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t108;
+        let t114 = t84 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t98
+            - t100 + t108;
+        let t115 = t85 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t102);
+        let t116 = t86 + t30 * t106 - ((t97 * t31.1 * t31.0 - t93 * t50));
+        let t117 = t87 + t103;
+        let t118 = t112 - t113;
+        let t119 = t96 * (t112 + t113);
+        let t120 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t121 = t96 * t47 * t118 - t120 * t29.1 * t29.0 * t115;
+        let t122 = t29.1 * t116 + t29.0 * t117;
+        let t123 = t29.0 * t116 - t29.1 * t117;
+        let t124 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t125 = t29.1 * t109 - t124 * t29.0;
+        let t126 = t73 - t111;
+        let t127 = t74 + (t29.0 * t109 + t110 * t29.1);
+        let t128 = t75 + t119 + t121;
+        let t129 = t76 + t114;
+        let t130 = t77 + t119 - t121;
+        let t131 = t9 + t122;
+        let t132 = t10 + (t29.1 * t29.0 * t118 + t47 * t115);
+        let t133 = t78 - t123;
+        let t134 = t128 - t129;
         (
             t108,
             t109,
@@ -1494,37 +1494,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t160,
         t161,
     ) = {
-        let t135 = t80 - t125;
-        let t136 = t130 - t131;
-        let t137 = t98 * (t130 + t131);
-        let t138 = t98 * t48 * t136 - t122 * t28.1 * t28.0 * t133;
-        let t139 = t28.1 * t134 + t28.0 * t135;
-        let t140 = t28.1 * t135 - t28.0 * t134;
-        let t141 = t28.1 * t127 - t28.0 * t128;
-        let t142 = t28.0 * t127 + t28.1 * t128;
-        let t143 = nalgebra::convert::<f64, T>(0.768_f64) * t129;
-        let t144 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t145 = t144 * t141;
-        let t146 = t141 - nalgebra::convert::<f64, T>(0.423225_f64) - t66;
-        let t147 = t129 - nalgebra::convert::<f64, T>(1.96992_f64) - t67;
-        let t148 = t142 - t68;
-        let t149 = t69 + nalgebra::convert::<f64, T>(0.75644928_f64) + t137 + t138
+        let t135 = t96 * (t128 + t129);
+        let t136 = t96 * t44 * t134 - t120 * t28.1 * t28.0 * t131;
+        let t137 = t28.1 * t132 + t28.0 * t133;
+        let t138 = t28.1 * t133 - t28.0 * t132;
+        let t139 = t28.1 * t125 - t28.0 * t126;
+        let t140 = t28.0 * t125 + t28.1 * t126;
+        let t141 = nalgebra::convert::<f64, T>(0.768_f64) * t127;
+        let t142 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t143 = t142 * t139;
+        let t144 = t139 - nalgebra::convert::<f64, T>(0.423225_f64) - t64;
+        let t145 = t127 - nalgebra::convert::<f64, T>(1.96992_f64) - t65;
+        let t146 = t140 - t66;
+        let t147 = t67 + nalgebra::convert::<f64, T>(0.75644928_f64) + t135 + t136
+            - t141;
+        let t148 = t68 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t130
             - t143;
-        let t150 = t70 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t132
-            - t145;
-        let t151 = t71 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t137 - t138
-            - t143 - t145;
-        let t152 = t139 - nalgebra::convert::<f64, T>(0.1625184_f64) + t27 * t141
-            + t25 * t129 - t72;
-        let t153 = t28.1 * t28.0 * t136 + t48 * t133 + t24 * t142 - t73;
-        let t154 = t27 * t142 - t140 - t74;
-        let t155 = t149 - t150;
-        let t156 = t98 * (t149 + t150);
-        let t157 = t98 * t44 * t155 - t122 * t26.1 * t26.0 * t152;
-        let t158 = t26.1 * t153 - t26.0 * t154;
-        let t159 = t26.0 * t153 + t26.1 * t154;
-        let t160 = t26.1 * t146 - t26.0 * t147;
-        let t161 = t26.0 * t146 + t26.1 * t147;
+        let t149 = t69 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t135 - t136
+            - t141 - t143;
+        let t150 = t137 - nalgebra::convert::<f64, T>(0.1625184_f64) + t27 * t139
+            + t25 * t127 - t70;
+        let t151 = t28.1 * t28.0 * t134 + t44 * t131 + t24 * t140 - t71;
+        let t152 = t27 * t140 - t138 - t72;
+        let t153 = t147 - t148;
+        let t154 = t96 * (t147 + t148);
+        let t155 = t96 * t40 * t153 - t120 * t26.1 * t26.0 * t150;
+        let t156 = t26.1 * t151 - t26.0 * t152;
+        let t157 = t26.0 * t151 + t26.1 * t152;
+        let t158 = t26.1 * t144 - t26.0 * t145;
+        let t159 = t26.0 * t144 + t26.1 * t145;
+        let t160 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t161 = t160 * t158;
         (
             t135,
             t136,
@@ -1584,35 +1584,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t187,
         t188,
     ) = {
-        let t162 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t163 = t162 * t160;
-        let t164 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t165 = t57 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t160;
-        let t166 = t58 + t148;
-        let t167 = t59 + t161;
-        let t168 = t60 + t156 + t157;
-        let t169 = t61 + t164 + t151 + t163;
-        let t170 = t62 + t164 + t156 - t157 + t163;
-        let t171 = t158 - t25 * t148 - t63;
-        let t172 = t64 + t24 * t161 - ((t26.1 * t26.0 * t155 + t44 * t152));
-        let t173 = t65 - t159;
-        let t174 = t168 - t169;
-        let t175 = t98 * (t168 + t169);
-        let t176 = t98 * t41 * t174 - t122 * t23.1 * t23.0 * t171;
-        let t177 = t23.1 * t172 - t23.0 * t173;
-        let t178 = t23.1 * t165 - t23.0 * t166;
-        let t179 = t23.0 * t165 + t23.1 * t166;
-        let t180 = nalgebra::convert::<f64, T>(0.632_f64) * t167;
-        let t181 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t182 = t167 - nalgebra::convert::<f64, T>(3.20108_f64) - t33;
-        let t183 = t55 + t179;
-        let t184 = nalgebra::convert::<f64, T>(0.0508752_f64) + t181 + t175 + t176
-            - t180;
-        let t185 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t170;
-        let t186 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t181 + t175
-            - t176 - t180;
-        let t187 = nalgebra::convert::<f64, T>(0.00298574_f64) + t22 * t178 - t177;
-        let t188 = t4 + t23.1 * t23.0 * t174 + t41 * t171;
+        let t162 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t163 = t55 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t158;
+        let t164 = t56 + t146;
+        let t165 = t57 + t159;
+        let t166 = t58 + t154 + t155;
+        let t167 = t59 + t162 + t149 + t161;
+        let t168 = t60 + t162 + t154 - t155 + t161;
+        let t169 = t156 - t25 * t146 - t61;
+        let t170 = t62 + t24 * t159 - ((t26.1 * t26.0 * t153 + t40 * t150));
+        let t171 = t63 - t157;
+        let t172 = t166 - t167;
+        let t173 = t96 * (t166 + t167);
+        let t174 = t96 * t37 * t172 - t120 * t23.1 * t23.0 * t169;
+        let t175 = t23.1 * t170 - t23.0 * t171;
+        let t176 = t23.1 * t163 - t23.0 * t164;
+        let t177 = t23.0 * t163 + t23.1 * t164;
+        let t178 = nalgebra::convert::<f64, T>(0.632_f64) * t165;
+        let t179 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t180 = t165 - nalgebra::convert::<f64, T>(3.20108_f64) - t52;
+        let t181 = t53 + t177;
+        let t182 = nalgebra::convert::<f64, T>(0.0508752_f64) + t179 + t173 + t174
+            - t178;
+        let t183 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t168;
+        let t184 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t179 + t173
+            - t174 - t178;
+        let t185 = nalgebra::convert::<f64, T>(0.00298574_f64) + t22 * t176 - t175;
+        let t186 = t4 + t23.1 * t23.0 * t172 + t37 * t169;
+        let t187 = t54 + t22 * t177 - ((t23.0 * t170 + t23.1 * t171));
+        let t188 = t20.1 * t176 - t20.0 * t180;
         (
             t162,
             t163,
@@ -1672,34 +1672,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t214,
         t215,
     ) = {
-        let t189 = t56 + t22 * t179 - ((t23.0 * t172 + t23.1 * t173));
-        let t190 = t20.1 * t178 - t20.0 * t182;
-        let t191 = t183 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t192 = t18 * t190 - t19 * t191;
-        let t193 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t192 - t32;
-        let t194 = t19 * t190 + t18 * t191
+        let t189 = t181 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t190 = t18 * t188 - t19 * t189;
+        let t191 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t190 - t51;
+        let t192 = t19 * t188 + t18 * t189
             - nalgebra::convert::<f64, T>(0.0036234897721241777_f64);
-        let t195 = t20.1 * t182 + t20.0 * t178;
-        let t196 = t23.1 * t166 + t23.0 * t165;
-        let t197 = t26.1 * t147 + t26.0 * t146;
-        let t198 = t151 + t24 * t160;
-        let t199 = t20.1 * t23.1 * t197 + t20.0 * t160;
-        let t200 = t28.1 * t128 + t28.0 * t127;
-        let t201 = t24 * t141;
-        let t202 = t139 + t45 * t141;
-        let t203 = t201 - t132;
-        let t204 = t26.1 * t202 + t26.0 * t203;
-        let t205 = t140 - t27 * t200 - t24 * t26.0 * t200;
-        let t206 = t23.1 * t26.1 * t200 + t23.0 * t141;
-        let t207 = t23.1 * t141 - t23.0 * t26.1 * t200;
-        let t208 = t20.0 * t26.0 * t200 - t20.1 * t206;
-        let t209 = t126 * t29.1 + t29.0 * t111;
-        let t210 = t24 * t28.0 * t209;
-        let t211 = t28.1 * t124 - t28.0 * t116 + t45 * t28.0 * t209;
-        let t212 = t125 - t210;
-        let t213 = t26.1 * t211 - t26.0 * t212;
-        let t214 = t26.1 * t28.1 * t209 + t26.0 * t127;
-        let t215 = t26.1 * t127 - t26.0 * t28.1 * t209;
+        let t193 = crate::trig::sin_cos(q[2]);
+        let t194 = t20.1 * t180 + t20.0 * t176;
+        let t195 = t23.1 * t164 + t23.0 * t163;
+        let t196 = t26.1 * t145 + t26.0 * t144;
+        let t197 = t149 + t24 * t158;
+        let t198 = t20.1 * t23.1 * t196 + t20.0 * t158;
+        let t199 = t28.1 * t126 + t28.0 * t125;
+        let t200 = t24 * t139;
+        let t201 = t137 + t41 * t139;
+        let t202 = t200 - t130;
+        let t203 = t26.1 * t201 + t26.0 * t202;
+        let t204 = t138 - t27 * t199 - t24 * t26.0 * t199;
+        let t205 = t23.1 * t26.1 * t199 + t23.0 * t139;
+        let t206 = t23.1 * t139 - t23.0 * t26.1 * t199;
+        let t207 = t20.0 * t26.0 * t199 - t20.1 * t205;
+        let t208 = t124 * t29.1 + t29.0 * t109;
+        let t209 = t24 * t28.0 * t208;
+        let t210 = t28.1 * t122 - t28.0 * t114 + t41 * t28.0 * t208;
+        let t211 = t123 - t209;
+        let t212 = t26.1 * t210 - t26.0 * t211;
+        let t213 = t26.1 * t28.1 * t208 + t26.0 * t125;
+        let t214 = t26.1 * t125 - t26.0 * t28.1 * t208;
+        let t215 = t28.0 * t122 + t28.1 * t114 - (t25 * t125 + t27 * t28.1 * t208)
+            + t24 * t214;
         (
             t189,
             t190,
@@ -1759,36 +1760,34 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t241,
         t242,
     ) = {
-        let t216 = t28.0 * t124 + t28.1 * t116 - (t25 * t127 + t27 * t28.1 * t209)
-            + t24 * t215;
-        let t217 = t23.0 * t28.0 * t209 - t23.1 * t214;
-        let t218 = t23.0 * t214 + t23.1 * t28.0 * t209;
-        let t219 = t20.1 * t217 - t20.0 * t215;
-        let t220 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t221 = t106 * t31.1 + t220 * t31.0;
-        let t222 = t94 + t30 * t107;
-        let t223 = t29.1 * t104 + t29.0 * t222;
-        let t224 = t28.0 * t107 - t28.1 * t29.1 * t221;
-        let t225 = t28.0 * t29.1 * t221 + t28.1 * t107;
-        let t226 = t24 * t225;
-        let t227 = t28.0 * t105 - t28.1 * t223 + t45 * t225;
-        let t228 = t29.1 * t222 - t29.0 * t104 - t226;
-        let t229 = t26.1 * t227 - t26.0 * t228;
-        let t230 = t26.1 * t224 + t26.0 * t29.0 * t221;
-        let t231 = t26.0 * t224 - t26.1 * t29.0 * t221;
-        let t232 = t25 * t29.0 * t221 + t27 * t224 - (t28.0 * t223 + t28.1 * t105)
-            + t24 * t231;
-        let t233 = t23.1 * t230 + t23.0 * t225;
-        let t234 = t23.0 * t230 - t23.1 * t225;
-        let t235 = t20.1 * t233 - t20.0 * t231;
-        let t236 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * qd[3] * t17.0
-            + t15 * qd[3] * t17.1;
-        let t237 = qd[2] + qd[3];
-        let t238 = t14 * qd[3] * t17.1 - t15 * qd[3] * t17.0;
-        let t239 = qd[0] * t36.1 + qd[1] * t36.0;
-        let t240 = qd[1] * t36.1 - qd[0] * t36.0;
-        let t241 = t240 + t16 * qd[2];
-        let t242 = t18 * t239 + t19 * t241;
+        let t216 = t23.0 * t28.0 * t208 - t23.1 * t213;
+        let t217 = t23.0 * t213 + t23.1 * t28.0 * t208;
+        let t218 = t20.1 * t216 - t20.0 * t214;
+        let t219 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t220 = t104 * t31.1 + t219 * t31.0;
+        let t221 = t92 + t30 * t105;
+        let t222 = t29.1 * t102 + t29.0 * t221;
+        let t223 = t28.0 * t105 - t28.1 * t29.1 * t220;
+        let t224 = t28.0 * t29.1 * t220 + t28.1 * t105;
+        let t225 = t24 * t224;
+        let t226 = t28.0 * t103 - t28.1 * t222 + t41 * t224;
+        let t227 = t29.1 * t221 - t29.0 * t102 - t225;
+        let t228 = t26.1 * t226 - t26.0 * t227;
+        let t229 = t26.1 * t223 + t26.0 * t29.0 * t220;
+        let t230 = t26.0 * t223 - t26.1 * t29.0 * t220;
+        let t231 = t25 * t29.0 * t220 + t27 * t223 - (t28.0 * t222 + t28.1 * t103)
+            + t24 * t230;
+        let t232 = t23.1 * t229 + t23.0 * t224;
+        let t233 = t23.0 * t229 - t23.1 * t224;
+        let t234 = t20.1 * t232 - t20.0 * t230;
+        let t235 = qd[0] * t193.1 + qd[1] * t193.0;
+        let t236 = qd[1] * t193.1 - qd[0] * t193.0;
+        let t237 = t236 + t16 * qd[2];
+        let t238 = t18 * t235 + t19 * t237;
+        let t239 = t18 * t237 - t19 * t235;
+        let t240 = qd[2] + qd[3];
+        let t241 = t20.1 * t238 + t22 * qd[4];
+        let t242 = t239 + t22 * t20.0 * t240;
         (
             t216,
             t217,
@@ -1848,33 +1847,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t268,
         t269,
     ) = {
-        let t243 = t18 * t241 - t19 * t239;
-        let t244 = t20.1 * t242 + t22 * qd[4];
-        let t245 = t243 + t22 * t20.0 * t237;
-        let t246 = qd[4] * t23.0 - t20.0 * t23.1 * t237;
-        let t247 = qd[4] * t23.1 + t20.0 * t23.0 * t237;
-        let t248 = t23.1 * t244 + t23.0 * t245;
-        let t249 = t23.1 * t245 - t23.0 * t244;
-        let t250 = qd[5] + t20.1 * t237;
-        let t251 = t249 + t24 * t250;
-        let t252 = t20.0 * t242 - t25 * t247;
-        let t253 = t26.1 * t246 - t26.0 * t250;
-        let t254 = t26.1 * t250 + t26.0 * t246;
-        let t255 = t26.1 * t248 - t26.0 * t252;
-        let t256 = t26.1 * t252 + t26.0 * t248;
-        let t257 = qd[6] + t247;
-        let t258 = t255 + t27 * t257;
-        let t259 = t256 + t25 * t257;
-        let t260 = t251 - (t45 * t253 + t24 * t254);
-        let t261 = t28.1 * t253 + t28.0 * t257;
-        let t262 = t28.1 * t257 - t28.0 * t253;
-        let t263 = t28.1 * t258 + t28.0 * t260;
-        let t264 = t28.1 * t260 - t28.0 * t258;
-        let t265 = qd[7] + t254;
-        let t266 = t29.1 * t261 - t29.0 * t265;
-        let t267 = t29.1 * t265 + t29.0 * t261;
-        let t268 = t29.1 * t263 - t29.0 * t259;
-        let t269 = t29.1 * t259 + t29.0 * t263;
+        let t243 = qd[4] * t23.0 - t20.0 * t23.1 * t240;
+        let t244 = qd[4] * t23.1 + t20.0 * t23.0 * t240;
+        let t245 = t23.1 * t241 + t23.0 * t242;
+        let t246 = t23.1 * t242 - t23.0 * t241;
+        let t247 = qd[5] + t20.1 * t240;
+        let t248 = t246 + t24 * t247;
+        let t249 = t20.0 * t238 - t25 * t244;
+        let t250 = t26.1 * t243 - t26.0 * t247;
+        let t251 = t26.1 * t247 + t26.0 * t243;
+        let t252 = t26.1 * t245 - t26.0 * t249;
+        let t253 = t26.1 * t249 + t26.0 * t245;
+        let t254 = qd[6] + t244;
+        let t255 = t252 + t27 * t254;
+        let t256 = t253 + t25 * t254;
+        let t257 = t248 - (t41 * t250 + t24 * t251);
+        let t258 = t28.1 * t250 + t28.0 * t254;
+        let t259 = t28.1 * t254 - t28.0 * t250;
+        let t260 = t28.1 * t255 + t28.0 * t257;
+        let t261 = t28.1 * t257 - t28.0 * t255;
+        let t262 = qd[7] + t251;
+        let t263 = t29.1 * t258 - t29.0 * t262;
+        let t264 = t29.1 * t262 + t29.0 * t258;
+        let t265 = t29.1 * t260 - t29.0 * t256;
+        let t266 = t29.1 * t256 + t29.0 * t260;
+        let t267 = qd[8] + t259;
+        let t268 = t30 * t267 - t266;
+        let t269 = t261 + nalgebra::convert::<f64, T>(0.088_f64) * t264;
         (
             t243,
             t244,
@@ -1934,33 +1933,34 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t295,
         t296,
     ) = {
-        let t270 = qd[8] + t262;
-        let t271 = t30 * t270 - t269;
-        let t272 = t264 + nalgebra::convert::<f64, T>(0.088_f64) * t267;
-        let t273 = t31.1 * t266 - t31.0 * t270;
-        let t274 = t31.1 * t270 + t31.0 * t266;
-        let t275 = t31.1 * t268 - t31.0 * t272;
-        let t276 = t31.1 * t272 + t31.0 * t268;
-        let t277 = qd[9] - t267;
-        let t278 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t279 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t280 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t281 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t282 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t283 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t284 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t285 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t286 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t287 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t288 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t289 = t95 * t274;
-        let t290 = t96 * t277;
-        let t291 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t292 = t92 * t275;
-        let t293 = t220 * t271;
-        let t294 = t291 * t274;
-        let t295 = t220 * t277;
-        let t296 = t93 * t273 + t289 - t290 + t91 * t271 + t291 * t276;
+        let t270 = t31.1 * t263 - t31.0 * t267;
+        let t271 = t31.1 * t267 + t31.0 * t263;
+        let t272 = t31.1 * t265 - t31.0 * t269;
+        let t273 = t31.1 * t269 + t31.0 * t265;
+        let t274 = qd[9] - t264;
+        let t275 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t276 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t277 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t278 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t279 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t280 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t281 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t282 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t283 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t284 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t285 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t286 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t287 = t93 * t271;
+        let t288 = t94 * t274;
+        let t289 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t290 = t90 * t272;
+        let t291 = t219 * t268;
+        let t292 = t289 * t271;
+        let t293 = t219 * t274;
+        let t294 = t91 * t270 + t287 - t288 + t89 * t268 + t289 * t273;
+        let t295 = t95 * t274 - t93 * t270
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t271 + t290 - t291;
+        let t296 = t12 * t272 - ((t89 * t274 + t292));
         (
             t270,
             t271,
@@ -2020,52 +2020,52 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t322,
         t323,
     ) = {
-        let t297 = t97 * t277 - t95 * t273
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t274 + t292 - t293;
-        let t298 = t12 * t275 - ((t91 * t277 + t294));
-        let t299 = t12 * t276;
-        let t300 = t299 + (t92 * t273 - t295);
-        let t301 = t12 * t271 + (t90 * t274 + t106 * t273);
-        let t302 = t31.0 * t298 - t31.1 * t300;
-        let t303 = t84 * t266 - t87 * t267 + t88 * t270 - (t82 * t264 + t286 * t269)
-            + t31.1 * t296 - t31.0 * t297;
-        let t304 = t87 * t266 - t85 * t267 - t89 * t270 - (t83 * t268 + t287 * t264)
-            + t94 * t277 - t96 * t273 - t97 * t274 - (t90 * t276 + t106 * t275)
-            + t30 * t302;
-        let t305 = t11 * t268 + (t82 * t270 + t286 * t267) + t31.1 * t298 + t31.0 * t300;
-        let t306 = (t83 * t266 + t287 * t270) - t11 * t269 + t301;
-        let t307 = t77 * t261 + t9 * t262 - t10 * t265 + t284 * t259 + t285 * t264
-            + t29.1 * t303 - t29.0 * t304;
-        let t308 = t9 * t261 + t78 * t262 + t80 * t265 - t76 * t263 + t88 * t266
-            + t89 * t267 + t86 * t270 + t288 * t268 - t81 * t269 + t30 * t301
-            - ((t31.0 * t296 + t31.1 * t297));
-        let t309 = t8 * t263 - ((t75 * t265 + t285 * t262)) + t29.1 * t305
-            - t29.0 * t306;
-        let t310 = t8 * t264 + t285 * t261 + t11 * t264 - ((t288 * t266 - t81 * t267))
-            - t302;
-        let t311 = t75 * t261 + nalgebra::convert::<f64, T>(1.9_f64) * t259
-            - ((t29.0 * t305 + t29.1 * t306));
-        let t312 = t28.1 * t309 - t28.0 * t310;
-        let t313 = t28.0 * t309 + t28.1 * t310;
-        let t314 = t69 * t253 + t72 * t254 - t73 * t257 - (t67 * t251 + t281 * t256)
-            + t28.1 * t307 - t28.0 * t308 - t45 * t313;
-        let t315 = t282 * t251 - t68 * t255 - (t72 * t253 + t70 * t254 + t74 * t257)
-            + t24 * t313
-            - ((t80 * t262 - t10 * t261 + t79 * t265 - t284 * t263
-                - ((t29.0 * t303 + t29.1 * t304))));
-        let t316 = t7 * t255 + (t67 * t257 + t281 * t254) + t312;
-        let t317 = t7 * t256 + (t282 * t257 - t68 * t253) + t311;
-        let t318 = t7 * t251 - ((t66 * t254 + t283 * t253)) + t313;
-        let t319 = t26.0 * t316 - t26.1 * t317;
-        let t320 = t60 * t246 - t63 * t247 + t64 * t250 + t58 * t20.0 * t242
-            + t278 * t249 + t26.1 * t314 - t26.0 * t315;
-        let t321 = t61 * t247 - t63 * t246 + t65 * t250
-            - (t59 * t248 + t279 * t20.0 * t242) + t74 * t254 - t73 * t253 + t71 * t257
-            + t66 * t256 + t283 * t255 + t28.0 * t307 + t28.1 * t308 + t24 * t311
-            + t27 * t312 + t24 * t319;
-        let t322 = t5 * t248 - ((t58 * t250 + t278 * t247)) + t26.1 * t316
-            + t26.0 * t317;
-        let t323 = t5 * t249 + (t59 * t246 + t279 * t250) + t318;
+        let t297 = t12 * t273;
+        let t298 = t297 + (t90 * t270 - t293);
+        let t299 = t12 * t268 + (t88 * t271 + t104 * t270);
+        let t300 = t31.0 * t296 - t31.1 * t298;
+        let t301 = t82 * t263 - t85 * t264 + t86 * t267 - (t80 * t261 + t284 * t266)
+            + t31.1 * t294 - t31.0 * t295;
+        let t302 = t85 * t263 - t83 * t264 - t87 * t267 - (t81 * t265 + t285 * t261)
+            + t92 * t274 - t94 * t270 - t95 * t271 - (t88 * t273 + t104 * t272)
+            + t30 * t300;
+        let t303 = t11 * t265 + (t80 * t267 + t284 * t264) + t31.1 * t296 + t31.0 * t298;
+        let t304 = (t81 * t263 + t285 * t267) - t11 * t266 + t299;
+        let t305 = t75 * t258 + t9 * t259 - t10 * t262 + t282 * t256 + t283 * t261
+            + t29.1 * t301 - t29.0 * t302;
+        let t306 = t9 * t258 + t76 * t259 + t78 * t262 - t74 * t260 + t86 * t263
+            + t87 * t264 + t84 * t267 + t286 * t265 - t79 * t266 + t30 * t299
+            - ((t31.0 * t294 + t31.1 * t295));
+        let t307 = t8 * t260 - ((t73 * t262 + t283 * t259)) + t29.1 * t303
+            - t29.0 * t304;
+        let t308 = t8 * t261 + t283 * t258 + t11 * t261 - ((t286 * t263 - t79 * t264))
+            - t300;
+        let t309 = t73 * t258 + nalgebra::convert::<f64, T>(1.9_f64) * t256
+            - ((t29.0 * t303 + t29.1 * t304));
+        let t310 = t28.1 * t307 - t28.0 * t308;
+        let t311 = t28.0 * t307 + t28.1 * t308;
+        let t312 = t67 * t250 + t70 * t251 - t71 * t254 - (t65 * t248 + t279 * t253)
+            + t28.1 * t305 - t28.0 * t306 - t41 * t311;
+        let t313 = t280 * t248 - t66 * t252 - (t70 * t250 + t68 * t251 + t72 * t254)
+            + t24 * t311
+            - ((t78 * t259 - t10 * t258 + t77 * t262 - t282 * t260
+                - ((t29.0 * t301 + t29.1 * t302))));
+        let t314 = t7 * t252 + (t65 * t254 + t279 * t251) + t310;
+        let t315 = t7 * t253 + (t280 * t254 - t66 * t250) + t309;
+        let t316 = t7 * t248 - ((t64 * t251 + t281 * t250)) + t311;
+        let t317 = t26.0 * t314 - t26.1 * t315;
+        let t318 = t58 * t243 - t61 * t244 + t62 * t247 + t56 * t20.0 * t238
+            + t276 * t246 + t26.1 * t312 - t26.0 * t313;
+        let t319 = t59 * t244 - t61 * t243 + t63 * t247
+            - (t57 * t245 + t277 * t20.0 * t238) + t72 * t251 - t71 * t250 + t69 * t254
+            + t64 * t253 + t281 * t252 + t28.0 * t305 + t28.1 * t306 + t24 * t309
+            + t27 * t310 + t24 * t317;
+        let t320 = t5 * t245 - ((t56 * t247 + t276 * t244)) + t26.1 * t314
+            + t26.0 * t315;
+        let t321 = t5 * t246 + (t57 * t243 + t277 * t247) + t316;
+        let t322 = t23.0 * t320 + t23.1 * t321;
+        let t323 = t3 * t20.1 * t238 - ((t53 * t20.1 * t240 - t52 * qd[4]))
+            + t23.1 * t320 - t23.0 * t321;
         (
             t297,
             t298,
@@ -2125,51 +2125,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t349,
         t350,
     ) = {
-        let t324 = t23.0 * t322 + t23.1 * t323;
-        let t325 = t3 * t20.1 * t242 - ((t55 * t20.1 * t237 - t33 * qd[4]))
-            + t23.1 * t322 - t23.0 * t323;
-        let t326 = t55 * t20.0 * t237
-            - nalgebra::convert::<f64, T>(3.6_f64) * t20.0 * t242
-            - ((t5 * t20.0 * t242 - ((t57 * t247 - t280 * t246)) - t319));
-        let t327 = t2 * t242 + nalgebra::convert::<f64, T>(0.1365_f64) * t237
-            + t20.1 * t325 - t20.0 * t326;
-        let t328 = t2 * t243
-            + nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t20.0 * t237
-            + t3 * t243 + t324;
+        let t324 = t53 * t20.0 * t240
+            - nalgebra::convert::<f64, T>(3.6_f64) * t20.0 * t238
+            - ((t5 * t20.0 * t238 - ((t55 * t244 - t278 * t243)) - t317));
+        let t325 = t2 * t238 + nalgebra::convert::<f64, T>(0.1365_f64) * t240
+            + t20.1 * t323 - t20.0 * t324;
+        let t326 = t2 * t239
+            + nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t20.0 * t240
+            + t3 * t239 + t322;
+        let t327 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * qd[3] * t17.0
+            + t15 * qd[3] * t17.1;
+        let t328 = t14 * qd[3] * t17.1 - t15 * qd[3] * t17.0;
         let t329 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t330 = t101 * qd[9] * t52
+        let t330 = t99 * qd[9] * t48
             - nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * qd[9] * t31.1
                 * t31.0
-            - nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * qd[9] * t53;
+            - nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * qd[9] * t49;
         let t331 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t332 = t331 * qd[9] * t31.0 - t103 * qd[9] * t31.1;
-        let t333 = t96 * qd[9] * t31.1 + t103 * qd[9] * t31.0;
-        let t334 = t220 * qd[9] * t31.0 + t106 * qd[9] * t31.1;
-        let t335 = t90 * qd[9] * t31.1 - t106 * qd[9] * t31.0;
-        let t336 = t109 * t334;
+        let t332 = t331 * qd[9] * t31.0 - t101 * qd[9] * t31.1;
+        let t333 = t94 * qd[9] * t31.1 + t101 * qd[9] * t31.0;
+        let t334 = t219 * qd[9] * t31.0 + t104 * qd[9] * t31.1;
+        let t335 = t88 * qd[9] * t31.1 - t104 * qd[9] * t31.0;
+        let t336 = t107 * t334;
         let t337 = t330 + t336;
         let t338 = t30 * t335
-            - ((t99 * qd[9] * t52
-                - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * qd[9] * t53
+            - ((t97 * qd[9] * t48
+                - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * qd[9] * t49
                 + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * qd[9] * t31.1
                     * t31.0));
         let t339 = t330 + nalgebra::convert::<f64, T>(0.176_f64) * t334;
-        let t340 = t98 * (t330 - t336);
-        let t341 = t98 * t51 * t339 - t122 * qd[8] * t29.1 * t29.0 * t120
-            + t37 * qd[8] * t50 * t117 - t122 * qd[8] * t49 * t117
-            - t122 * t29.1 * t29.0 * t332;
-        let t342 = t29.1 * t338 - qd[8] * t29.0 * t118 + qd[8] * t29.1 * t119
+        let t340 = t96 * (t330 - t336);
+        let t341 = t96 * t47 * t339 - t120 * qd[8] * t29.1 * t29.0 * t118
+            + t32 * qd[8] * t46 * t115 - t120 * qd[8] * t45 * t115
+            - t120 * t29.1 * t29.0 * t332;
+        let t342 = t29.1 * t338 - qd[8] * t29.0 * t116 + qd[8] * t29.1 * t117
             - t29.0 * t333;
-        let t343 = qd[8] * t29.1 * t118 + t29.0 * t338 + qd[8] * t29.0 * t119
+        let t343 = qd[8] * t29.1 * t116 + t29.0 * t338 + qd[8] * t29.0 * t117
             + t29.1 * t333;
-        let t344 = qd[8] * t29.0 * t111 + t29.1 * t334 + t126 * qd[8] * t29.1;
-        let t345 = qd[8] * t29.1 * t111 - t29.0 * t334 - t126 * qd[8] * t29.0;
+        let t344 = qd[8] * t29.0 * t109 + t29.1 * t334 + t124 * qd[8] * t29.1;
+        let t345 = qd[8] * t29.1 * t109 - t29.0 * t334 - t124 * qd[8] * t29.0;
         let t346 = t340 + t341;
         let t347 = t340 - t341;
-        let t348 = qd[8] * t49 * t120 - qd[8] * t50 * t120 + t29.1 * t29.0 * t339
-            - t329 * qd[8] * t29.1 * t29.0 * t117 + t51 * t332;
+        let t348 = qd[8] * t45 * t118 - qd[8] * t46 * t118 + t29.1 * t29.0 * t339
+            - t329 * qd[8] * t29.1 * t29.0 * t115 + t47 * t332;
         let t349 = t346 + t337;
-        let t350 = t98 * (t346 - t337);
+        let t350 = t96 * (t346 - t337);
         (
             t324,
             t325,
@@ -2229,51 +2229,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t376,
         t377,
     ) = {
-        let t351 = t98 * t48 * t349 - t122 * qd[7] * t28.1 * t28.0 * t136
-            + t37 * qd[7] * t47 * t133 - t122 * qd[7] * t46 * t133
-            - t122 * t28.1 * t28.0 * t342;
-        let t352 = t28.0 * t335 - qd[7] * t28.0 * t127 - t28.1 * t344
-            - qd[7] * t28.1 * t128;
-        let t353 = qd[7] * t28.1 * t127 - t28.0 * t344 - qd[7] * t28.0 * t128
+        let t351 = t96 * t44 * t349 - t120 * qd[7] * t28.1 * t28.0 * t134
+            + t32 * qd[7] * t43 * t131 - t120 * qd[7] * t42 * t131
+            - t120 * t28.1 * t28.0 * t342;
+        let t352 = t28.0 * t335 - qd[7] * t28.0 * t125 - t28.1 * t344
+            - qd[7] * t28.1 * t126;
+        let t353 = qd[7] * t28.1 * t125 - t28.0 * t344 - qd[7] * t28.0 * t126
             - t28.1 * t335;
         let t354 = nalgebra::convert::<f64, T>(0.768_f64) * t345;
         let t355 = t350 + t351 - t354;
-        let t356 = t144 * t352;
+        let t356 = t142 * t352;
         let t357 = t347 - t356;
         let t358 = t350 - t351 - t354 - t356;
         let t359 = t27 * t352
-            - ((qd[7] * t28.0 * t134 - t28.1 * t348 - qd[7] * t28.1 * t135
+            - ((qd[7] * t28.0 * t132 - t28.1 * t348 - qd[7] * t28.1 * t133
                 + t28.0 * t343)) + t24 * t345;
-        let t360 = qd[7] * t46 * t136 - qd[7] * t47 * t136 + t28.1 * t28.0 * t349
-            - t329 * qd[7] * t28.1 * t28.0 * t133 + t48 * t342 + t24 * t353;
-        let t361 = (qd[7] * t28.1 * t134 + t28.0 * t348 + qd[7] * t28.0 * t135
+        let t360 = qd[7] * t42 * t134 - qd[7] * t43 * t134 + t28.1 * t28.0 * t349
+            - t329 * qd[7] * t28.1 * t28.0 * t131 + t44 * t342 + t24 * t353;
+        let t361 = (qd[7] * t28.1 * t132 + t28.0 * t348 + qd[7] * t28.0 * t133
             + t28.1 * t343) + t27 * t353;
         let t362 = t355 - t357;
-        let t363 = t98 * (t355 + t357);
-        let t364 = t98 * t44 * t362 - t122 * qd[6] * t26.1 * t26.0 * t155
-            + t37 * qd[6] * t43 * t152 - t122 * qd[6] * t42 * t152
-            - t122 * t26.1 * t26.0 * t359;
-        let t365 = qd[6] * t26.1 * t153 + t26.0 * t360 - qd[6] * t26.0 * t154
+        let t363 = t96 * (t355 + t357);
+        let t364 = t96 * t40 * t362 - t120 * qd[6] * t26.1 * t26.0 * t153
+            + t32 * qd[6] * t39 * t150 - t120 * qd[6] * t38 * t150
+            - t120 * t26.1 * t26.0 * t359;
+        let t365 = qd[6] * t26.1 * t151 + t26.0 * t360 - qd[6] * t26.0 * t152
             + t26.1 * t361;
-        let t366 = t26.1 * t352 - qd[6] * t26.0 * t146 - qd[6] * t26.1 * t147
+        let t366 = t26.1 * t352 - qd[6] * t26.0 * t144 - qd[6] * t26.1 * t145
             - t26.0 * t345;
-        let t367 = qd[6] * t26.1 * t146 + t26.0 * t352 - qd[6] * t26.0 * t147
+        let t367 = qd[6] * t26.1 * t144 + t26.0 * t352 - qd[6] * t26.0 * t145
             + t26.1 * t345;
         let t368 = t363 + t364;
-        let t369 = t162 * t366;
+        let t369 = t160 * t366;
         let t370 = t358 + t369;
         let t371 = t363 - t364 + t369;
-        let t372 = t26.1 * t360 - qd[6] * t26.0 * t153 - qd[6] * t26.1 * t154
+        let t372 = t26.1 * t360 - qd[6] * t26.0 * t151 - qd[6] * t26.1 * t152
             - t26.0 * t361 - t25 * t353;
         let t373 = t24 * t367
-            - ((qd[6] * t42 * t155 - qd[6] * t43 * t155 + t26.1 * t26.0 * t362
-                - t329 * qd[6] * t26.1 * t26.0 * t152 + t44 * t359));
+            - ((qd[6] * t38 * t153 - qd[6] * t39 * t153 + t26.1 * t26.0 * t362
+                - t329 * qd[6] * t26.1 * t26.0 * t150 + t40 * t359));
         let t374 = t368 - t370;
-        let t375 = t98 * (t368 + t370);
-        let t376 = t98 * t41 * t374 - t122 * qd[5] * t23.1 * t23.0 * t174
-            + t37 * qd[5] * t40 * t171 - t122 * qd[5] * t39 * t171
-            - t122 * t23.1 * t23.0 * t372;
-        let t377 = t23.1 * t366 - qd[5] * t23.0 * t165 - qd[5] * t23.1 * t166
+        let t375 = t96 * (t368 + t370);
+        let t376 = t96 * t37 * t374 - t120 * qd[5] * t23.1 * t23.0 * t172
+            + t32 * qd[5] * t36 * t169 - t120 * qd[5] * t35 * t169
+            - t120 * t23.1 * t23.0 * t372;
+        let t377 = t23.1 * t366 - qd[5] * t23.0 * t163 - qd[5] * t23.1 * t164
             - t23.0 * t353;
         (
             t351,
@@ -2334,46 +2334,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t403,
         t404,
     ) = {
-        let t378 = qd[5] * t23.1 * t165 + t23.0 * t366 - qd[5] * t23.0 * t166
+        let t378 = qd[5] * t23.1 * t163 + t23.0 * t366 - qd[5] * t23.0 * t164
             + t23.1 * t353;
         let t379 = nalgebra::convert::<f64, T>(0.632_f64) * t367;
         let t380 = t375 + t376 - t379;
-        let t381 = t20.1 * t377 - qd[4] * t20.0 * t178 - qd[4] * t20.1 * t182
+        let t381 = t20.1 * t377 - qd[4] * t20.0 * t176 - qd[4] * t20.1 * t180
             - t20.0 * t367;
-        let t382 = t98 * (t371 + t380)
-            - ((t98 * (t34 - t38) * (t380 - t371)
-                - t122 * qd[4] * t20.1 * t20.0 * (t184 - t185) + t37 * qd[4] * t38 * t187
-                - t122 * qd[4] * t34 * t187
-                - t122 * t20.1 * t20.0
+        let t382 = t96 * (t371 + t380)
+            - ((t96 * (t33 - t34) * (t380 - t371)
+                - t120 * qd[4] * t20.1 * t20.0 * (t182 - t183) + t32 * qd[4] * t34 * t185
+                - t120 * qd[4] * t33 * t185
+                - t120 * t20.1 * t20.0
                     * (t22 * t377
-                        - ((t23.1 * t373 - qd[5] * t23.0 * t172 - qd[5] * t23.1 * t173
+                        - ((t23.1 * t373 - qd[5] * t23.0 * t170 - qd[5] * t23.1 * t171
                             + t23.0 * t365)))));
-        let t383 = t18 * t381 - t190 * t236 - t191 * t238 - t19 * t378;
-        let t384 = qd[2] * t193 + (t190 * t238 + t19 * t381 - t191 * t236 + t18 * t378);
-        let t385 = nalgebra::convert::<f64, T>(48.33_f64) * t240
-            - ((t0 * t240 - t32 * qd[2] + t19 * t327 + t18 * t328 + t5 * t240));
+        let t383 = t18 * t381 - t188 * t327 - t189 * t328 - t19 * t378;
+        let t384 = qd[2] * t191 + (t188 * t328 + t19 * t381 - t189 * t327 + t18 * t378);
+        let t385 = nalgebra::convert::<f64, T>(48.33_f64) * t236
+            - ((t0 * t236 - t51 * qd[2] + t19 * t325 + t18 * t326 + t5 * t236));
         let t386 = t385 - t384;
         let t387 = t384 + t385;
-        let t388 = t383 - qd[2] * t194;
-        let t389 = nalgebra::convert::<f64, T>(0.0036234897721241794_f64) * qd[2]
-            + t0 * t239 + t1 * (t13 * qd[2] + t239)
-            + t1 * (t239 - nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) + t18 * t327
-            - t19 * t328 - nalgebra::convert::<f64, T>(48.33_f64) * t239;
+        let t388 = t383 - qd[2] * t192;
+        let t389 = t0 * t235
+            + nalgebra::convert::<f64, T>(0.0036234897721241794_f64) * qd[2]
+            + t1 * (t235 + t13 * qd[2])
+            + t1 * (t235 - nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) + t18 * t325
+            - t19 * t326 - nalgebra::convert::<f64, T>(48.33_f64) * t235;
         let t390 = t388 + t389;
         let t391 = t388 - t389;
         let t392 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t393 = t190 * t242 + t191 * t243;
-        let t394 = t382 + t191 * t243 + t190 * t242;
-        let t395 = t98 * (t394 - t393);
-        let t396 = t190 * t237 + t378;
-        let t397 = nalgebra::convert::<f64, T>(17.63_f64) * t243 - t328;
+        let t393 = t188 * t238 + t189 * t239;
+        let t394 = t382 + t189 * t239 + t188 * t238;
+        let t395 = t96 * (t394 - t393);
+        let t396 = t188 * t240 + t378;
+        let t397 = nalgebra::convert::<f64, T>(17.63_f64) * t239 - t326;
         let t398 = t397 - t396;
         let t399 = t396 + t397;
-        let t400 = t381 - t191 * t237;
-        let t401 = t327 - nalgebra::convert::<f64, T>(17.63_f64) * t242;
+        let t400 = t381 - t189 * t240;
+        let t401 = t325 - nalgebra::convert::<f64, T>(17.63_f64) * t238;
         let t402 = t400 + t401;
         let t403 = t400 - t401;
-        let t404 = t98 * t18 * t398 - t392 * t19 * t402;
+        let t404 = t96 * t18 * t398 - t392 * t19 * t402;
         (
             t378,
             t379,
@@ -2433,45 +2434,45 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t430,
         t431,
     ) = {
-        let t405 = t98 * t19 * t398 + t98 * t18 * t402;
-        let t406 = t98 * t18 * t399 + t392 * t19 * t403;
-        let t407 = t98 * t18 * t403 - t98 * t19 * t399;
-        let t408 = t20.0 * t178 * t237 + t20.1 * t182 * t237;
+        let t405 = t96 * t19 * t398 + t96 * t18 * t402;
+        let t406 = t96 * t18 * t399 + t392 * t19 * t403;
+        let t407 = t96 * t18 * t403 - t96 * t19 * t399;
+        let t408 = t20.0 * t176 * t240 + t20.1 * t180 * t240;
         let t409 = nalgebra::convert::<f64, T>(13.73_f64);
-        let t410 = t20.1 * t182 * t237 + t20.0 * t178 * t237;
-        let t411 = qd[5] * t39 * t174 - qd[5] * t40 * t174 + t23.1 * t23.0 * t374
-            - t329 * qd[5] * t23.1 * t23.0 * t171 + t41 * t372
-            - (t20.1 * t186 * t237 + qd[4] * t189 + t178 * t243);
-        let t412 = t20.0 * t187 * t237 - t20.1 * t184 * t237 + t20.1 * t183 * t242
-            - ((t56 * qd[4] - t35 * t20.0 * t237
-                - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t20.1 * t237
-                + t55 * t20.1 * t242
-                - ((t64 * t246 + t65 * t247 + t62 * t250 + t57 * t249 - t280 * t248
-                    + t24 * t318 - ((t26.0 * t314 + t26.1 * t315))))));
+        let t410 = t20.1 * t180 * t240 + t20.0 * t176 * t240;
+        let t411 = qd[5] * t35 * t172 - qd[5] * t36 * t172 + t23.1 * t23.0 * t374
+            - t329 * qd[5] * t23.1 * t23.0 * t169 + t37 * t372
+            - (t20.1 * t184 * t240 + qd[4] * t187 + t176 * t239);
+        let t412 = t20.0 * t185 * t240 - t20.1 * t182 * t240 + t20.1 * t181 * t238
+            - ((t54 * qd[4] - t275 * t20.0 * t240
+                - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t20.1 * t240
+                + t53 * t20.1 * t238
+                - ((t62 * t243 + t63 * t244 + t60 * t247 + t55 * t246 - t278 * t245
+                    + t24 * t316 - ((t26.0 * t312 + t26.1 * t313))))));
         let t413 = t22 * t378
-            - ((qd[5] * t23.1 * t172 + t23.0 * t373 - qd[5] * t23.0 * t173
-                - t23.1 * t365)) + qd[4] * t188 + t20.0 * t186 * t237 - t182 * t243;
-        let t414 = t4 * qd[4] - nalgebra::convert::<f64, T>(0.0508752_f64) * t20.0 * t237
-            - t35 * t20.1 * t237 + t55 * t20.0 * t242 - t33 * t243 + t23.1 * t320
-            - t23.0 * t321 - t21 * t324 + t20.0 * t185 * t237 - t20.1 * t187 * t237
-            - t20.0 * t183 * t242;
-        let t415 = t367 + qd[4] * t178;
-        let t416 = t20.0 * t183 * t237 - t409 * t20.0 * t242 - t326;
-        let t417 = t377 - qd[4] * t182;
-        let t418 = t325 + t20.1 * t183 * t237 - t409 * t20.1 * t242;
+            - ((qd[5] * t23.1 * t170 + t23.0 * t373 - qd[5] * t23.0 * t171
+                - t23.1 * t365)) + qd[4] * t186 + t20.0 * t184 * t240 - t180 * t239;
+        let t414 = t4 * qd[4] - nalgebra::convert::<f64, T>(0.0508752_f64) * t20.0 * t240
+            - t275 * t20.1 * t240 + t53 * t20.0 * t238 - t52 * t239 + t23.1 * t318
+            - t23.0 * t319 - t21 * t322 + t20.0 * t183 * t240 - t20.1 * t185 * t240
+            - t20.0 * t181 * t238;
+        let t415 = t367 + qd[4] * t176;
+        let t416 = t20.0 * t181 * t240 - t409 * t20.0 * t238 - t324;
+        let t417 = t377 - qd[4] * t180;
+        let t418 = t323 + t20.1 * t181 * t240 - t409 * t20.1 * t238;
         let t419 = t408 + t410;
         let t420 = t408 - t410;
-        let t421 = t98 * t20.1 * (t416 - t415) - t392 * t20.0 * (t417 + t418);
-        let t422 = (t98 * t20.0 * (t411 + t412) + t98 * t20.1 * (t413 + t414));
-        let t423 = t98 * t20.1 * (t415 + t416) + t392 * t20.0 * (t417 - t418);
-        let t424 = (t98 * t20.0 * (t411 - t412) + t98 * t20.1 * (t413 - t414));
+        let t421 = t96 * t20.1 * (t416 - t415) - t392 * t20.0 * (t417 + t418);
+        let t422 = (t96 * t20.0 * (t411 + t412) + t96 * t20.1 * (t413 + t414));
+        let t423 = t96 * t20.1 * (t415 + t416) + t392 * t20.0 * (t417 - t418);
+        let t424 = (t96 * t20.0 * (t411 - t412) + t96 * t20.1 * (t413 - t414));
         let t425 = t18 * t421 + t392 * t19 * t419;
-        let t426 = t19 * t421 - t98 * t18 * t419;
+        let t426 = t19 * t421 - t96 * t18 * t419;
         let t427 = t18 * t423 + t392 * t19 * t420;
-        let t428 = t98 * t18 * t420 - t19 * t423;
-        let t429 = t165 * t246 + t166 * t247;
-        let t430 = t172 * t247 - t173 * t246 - (t165 * t248 + t166 * t249);
-        let t431 = t166 * t247 + t165 * t246;
+        let t428 = t96 * t18 * t420 - t19 * t423;
+        let t429 = t163 * t243 + t164 * t244;
+        let t430 = t170 * t244 - t171 * t243 - (t163 * t245 + t164 * t246);
+        let t431 = t164 * t244 + t163 * t243;
         (
             t405,
             t406,
@@ -2531,33 +2532,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t457,
         t458,
     ) = {
-        let t432 = t373 + t170 * t247 - t173 * t250 - t20.0 * t165 * t242;
-        let t433 = t168 * t247 - t171 * t246 - t167 * t248 - t321;
+        let t432 = t373 + t168 * t244 - t171 * t247 - t20.0 * t163 * t238;
+        let t433 = t166 * t244 - t169 * t243 - t165 * t245 - t319;
         let t434 = t432 + t433;
         let t435 = t432 - t433;
-        let t436 = t172 * t250 - t170 * t246 - t20.0 * t166 * t242 - t365;
-        let t437 = t320 + t171 * t247 - t169 * t246 - t167 * t249;
+        let t436 = t170 * t247 - t168 * t243 - t20.0 * t164 * t238 - t365;
+        let t437 = t318 + t169 * t244 - t167 * t243 - t165 * t246;
         let t438 = t436 + t437;
         let t439 = t436 - t437;
-        let t440 = t371 + t173 * t246 - t172 * t247 + t166 * t249 + t165 * t248;
+        let t440 = t371 + t171 * t243 - t170 * t244 + t164 * t246 + t163 * t245;
         let t441 = t430 + t440;
-        let t442 = t165 * t250 + t353;
-        let t443 = t167 * t246 + nalgebra::convert::<f64, T>(10.13_f64) * t249 - t323;
+        let t442 = t163 * t247 + t353;
+        let t443 = t165 * t243 + nalgebra::convert::<f64, T>(10.13_f64) * t246 - t321;
         let t444 = t443 - t442;
         let t445 = t442 + t443;
-        let t446 = t366 - t166 * t250;
-        let t447 = t322 + t167 * t247 - nalgebra::convert::<f64, T>(10.13_f64) * t248;
+        let t446 = t366 - t164 * t247;
+        let t447 = t320 + t165 * t244 - nalgebra::convert::<f64, T>(10.13_f64) * t245;
         let t448 = t446 + t447;
         let t449 = t446 - t447;
-        let t450 = t98 * t23.1 * t444 - t392 * t23.0 * t448;
-        let t451 = t98 * t23.0 * t444 + t98 * t23.1 * t448;
-        let t452 = t98 * t23.1 * t445 + t392 * t23.0 * t449;
-        let t453 = t98 * t23.1 * t449 - t98 * t23.0 * t445;
-        let t454 = t20.1 * t450 + t98 * t20.0 * (t429 + t431);
-        let t455 = (t20.0 * (t98 * t23.1 * t434 - t392 * t23.0 * t438 - t21 * t451)
+        let t450 = t96 * t23.1 * t444 - t392 * t23.0 * t448;
+        let t451 = t96 * t23.0 * t444 + t96 * t23.1 * t448;
+        let t452 = t96 * t23.1 * t445 + t392 * t23.0 * t449;
+        let t453 = t96 * t23.1 * t449 - t96 * t23.0 * t445;
+        let t454 = t20.1 * t450 + t96 * t20.0 * (t429 + t431);
+        let t455 = (t20.0 * (t96 * t23.1 * t434 - t392 * t23.0 * t438 - t21 * t451)
             - t392 * t20.1 * t441);
-        let t456 = t98 * t20.0 * (t431 - t429) - t20.1 * t452;
-        let t457 = (t20.0 * (t98 * t23.1 * t435 - t392 * t23.0 * t439 - t21 * t453)
+        let t456 = t96 * t20.0 * (t431 - t429) - t20.1 * t452;
+        let t457 = (t20.0 * (t96 * t23.1 * t435 - t392 * t23.0 * t439 - t21 * t453)
             - t392 * t20.1 * (t440 - t430));
         let t458 = t18 * t454 - t19 * t451;
         (
@@ -2622,30 +2623,30 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t459 = t19 * t454 + t18 * t451;
         let t460 = t18 * t456 - t19 * t453;
         let t461 = t19 * t456 + t18 * t453;
-        let t462 = t147 * t254 - t146 * t253;
-        let t463 = t147 * t256 - t146 * t255 - (t153 * t254 + t154 * t253);
-        let t464 = t146 * t253 - t147 * t254;
-        let t465 = t360 - (t151 * t254 + t154 * t257 + t146 * t251);
-        let t466 = t148 * t255 - (t149 * t254 + t152 * t253) - t315;
+        let t462 = t145 * t251 - t144 * t250;
+        let t463 = t145 * t253 - t144 * t252 - (t151 * t251 + t152 * t250);
+        let t464 = t144 * t250 - t145 * t251;
+        let t465 = t360 - (t149 * t251 + t152 * t254 + t144 * t248);
+        let t466 = t146 * t252 - (t147 * t251 + t150 * t250) - t313;
         let t467 = t465 + t466;
         let t468 = t465 - t466;
-        let t469 = t361 + t153 * t257 - t151 * t253 - t147 * t251;
-        let t470 = t314 - (t152 * t254 + t150 * t253 + t148 * t256);
+        let t469 = t361 + t151 * t254 - t149 * t250 - t145 * t248;
+        let t470 = t312 - (t150 * t251 + t148 * t250 + t146 * t253);
         let t471 = t469 + t470;
         let t472 = t469 - t470;
-        let t473 = t358 + t154 * t253 + t153 * t254 + t146 * t255 - t147 * t256;
-        let t474 = t98 * (t463 + t473);
-        let t475 = t345 + t146 * t257;
-        let t476 = t317 - (t148 * t253 + nalgebra::convert::<f64, T>(7.73_f64) * t256);
+        let t473 = t358 + t152 * t250 + t151 * t251 + t144 * t252 - t145 * t253;
+        let t474 = t96 * (t463 + t473);
+        let t475 = t345 + t144 * t254;
+        let t476 = t315 - (t146 * t250 + nalgebra::convert::<f64, T>(7.73_f64) * t253);
         let t477 = t476 - t475;
         let t478 = t475 + t476;
-        let t479 = t352 - t147 * t257;
-        let t480 = t316 + t148 * t254 - nalgebra::convert::<f64, T>(7.73_f64) * t255;
+        let t479 = t352 - t145 * t254;
+        let t480 = t314 + t146 * t251 - nalgebra::convert::<f64, T>(7.73_f64) * t252;
         let t481 = t479 + t480;
         let t482 = t479 - t480;
         let t483 = t464 - t462;
         let t484 = t462 + t464;
-        let t485 = t98 * t26.1 * t467 - t392 * t26.0 * t471;
+        let t485 = t96 * t26.1 * t467 - t392 * t26.0 * t471;
         (
             t459,
             t460,
@@ -2705,21 +2706,21 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t511,
         t512,
     ) = {
-        let t486 = t98 * t26.1 * t477 - t392 * t26.0 * t481;
-        let t487 = t98 * t26.0 * t477 + t98 * t26.1 * t481;
+        let t486 = t96 * t26.1 * t477 - t392 * t26.0 * t481;
+        let t487 = t96 * t26.0 * t477 + t96 * t26.1 * t481;
         let t488 = nalgebra::convert::<f64, T>(0.04125_f64);
         let t489 = t474 + t24 * t487;
-        let t490 = t488 * t483 - ((t98 * t26.0 * t467 + t98 * t26.1 * t471));
-        let t491 = t98 * t26.1 * t468 - t392 * t26.0 * t472;
-        let t492 = t98 * t26.1 * t478 + t392 * t26.0 * t482;
-        let t493 = t98 * t26.1 * t482 - t98 * t26.0 * t478;
-        let t494 = (t98 * t26.0 * t468 + t98 * t26.1 * t472);
+        let t490 = t488 * t483 - ((t96 * t26.0 * t467 + t96 * t26.1 * t471));
+        let t491 = t96 * t26.1 * t468 - t392 * t26.0 * t472;
+        let t492 = t96 * t26.1 * t478 + t392 * t26.0 * t482;
+        let t493 = t96 * t26.1 * t482 - t96 * t26.0 * t478;
+        let t494 = (t96 * t26.0 * t468 + t96 * t26.1 * t472);
         let t495 = t488 * t484;
-        let t496 = t98 * (t473 - t463) + t24 * t493;
+        let t496 = t96 * (t473 - t463) + t24 * t493;
         let t497 = t23.1 * t486 - t392 * t23.0 * t483;
-        let t498 = t23.0 * t486 + t98 * t23.1 * t483;
+        let t498 = t23.0 * t486 + t96 * t23.1 * t483;
         let t499 = t23.1 * t492 + t392 * t23.0 * t484;
-        let t500 = t98 * t23.1 * t484 - t23.0 * t492;
+        let t500 = t96 * t23.1 * t484 - t23.0 * t492;
         let t501 = t20.1 * t497 - t20.0 * t487;
         let t502 = (t20.0 * (t23.1 * t485 - t23.0 * t489 - t21 * t498) - t20.1 * t490);
         let t503 = t20.1 * t499 + t20.0 * t493;
@@ -2729,10 +2730,10 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t506 = t19 * t501 + t18 * t498;
         let t507 = t18 * t503 + t19 * t500;
         let t508 = t18 * t500 - t19 * t503;
-        let t509 = t127 * t261 + t128 * t262;
-        let t510 = t134 * t262 + t135 * t261 + t127 * t263 + t128 * t264;
-        let t511 = t128 * t262 + t127 * t261;
-        let t512 = t132 * t262 - t135 * t265 - t127 * t259 - t348;
+        let t509 = t125 * t258 + t126 * t259;
+        let t510 = t132 * t259 + t133 * t258 + t125 * t260 + t126 * t261;
+        let t511 = t126 * t259 + t125 * t258;
+        let t512 = t130 * t259 - t133 * t262 - t125 * t256 - t348;
         (
             t486,
             t487,
@@ -2792,33 +2793,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t538,
         t539,
     ) = {
-        let t513 = t130 * t262 - t133 * t261 - t129 * t263 - t308;
+        let t513 = t128 * t259 - t131 * t258 - t127 * t260 - t306;
         let t514 = t512 + t513;
         let t515 = t512 - t513;
-        let t516 = t343 + t134 * t265 + t132 * t261 + t128 * t259;
-        let t517 = t307 + t133 * t262 - t131 * t261 - t129 * t264;
+        let t516 = t343 + t132 * t262 + t130 * t258 + t126 * t256;
+        let t517 = t305 + t131 * t259 - t129 * t258 - t127 * t261;
         let t518 = t517 - t516;
         let t519 = t516 + t517;
-        let t520 = t347 + t135 * t261 + t134 * t262 + t128 * t264 + t127 * t263;
+        let t520 = t347 + t133 * t258 + t132 * t259 + t126 * t261 + t125 * t260;
         let t521 = t520 - t510;
-        let t522 = t335 - t127 * t265;
-        let t523 = t129 * t261 + nalgebra::convert::<f64, T>(5.13_f64) * t264 - t310;
+        let t522 = t335 - t125 * t262;
+        let t523 = t127 * t258 + nalgebra::convert::<f64, T>(5.13_f64) * t261 - t308;
         let t524 = t522 + t523;
         let t525 = t522 - t523;
-        let t526 = t344 + t128 * t265;
-        let t527 = t309 + t129 * t262 - nalgebra::convert::<f64, T>(5.13_f64) * t263;
+        let t526 = t344 + t126 * t262;
+        let t527 = t307 + t127 * t259 - nalgebra::convert::<f64, T>(5.13_f64) * t260;
         let t528 = t527 - t526;
         let t529 = t526 + t527;
         let t530 = t509 + t511;
         let t531 = t511 - t509;
-        let t532 = t98 * t28.0 * t514;
-        let t533 = t98 * t28.1 * t518;
-        let t534 = t98 * t28.1 * t524 - t392 * t28.0 * t528;
-        let t535 = t98 * t28.0 * t524 + t98 * t28.1 * t528;
+        let t532 = t96 * t28.0 * t514;
+        let t533 = t96 * t28.1 * t518;
+        let t534 = t96 * t28.1 * t524 - t392 * t28.0 * t528;
+        let t535 = t96 * t28.0 * t524 + t96 * t28.1 * t528;
         let t536 = t24 * t535;
         let t537 = t488 * t530;
         let t538 = t27 * t534;
-        let t539 = t98 * t28.1 * t514 - t392 * t28.0 * t518 - t45 * t535;
+        let t539 = t96 * t28.1 * t514 - t392 * t28.0 * t518 - t41 * t535;
         (
             t513,
             t514,
@@ -2879,22 +2880,22 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t566,
     ) = {
         let t540 = t536 - t392 * t521;
-        let t541 = t98 * t28.0 * t515;
-        let t542 = t98 * t28.1 * t519;
-        let t543 = t98 * t28.1 * t525 + t392 * t28.0 * t529;
-        let t544 = t98 * t28.0 * t525 - t98 * t28.1 * t529;
+        let t541 = t96 * t28.0 * t515;
+        let t542 = t96 * t28.1 * t519;
+        let t543 = t96 * t28.1 * t525 + t392 * t28.0 * t529;
+        let t544 = t96 * t28.0 * t525 - t96 * t28.1 * t529;
         let t545 = t24 * t544;
         let t546 = t488 * t531;
         let t547 = t27 * t543;
-        let t548 = t98 * t28.1 * t515 + t392 * t28.0 * t519 - t45 * t544;
+        let t548 = t96 * t28.1 * t515 + t392 * t28.0 * t519 - t41 * t544;
         let t549 = t545 - t392 * (t520 + t510);
         let t550 = t26.1 * t539 - t26.0 * t540;
-        let t551 = t26.1 * t534 + t98 * t26.0 * t530;
+        let t551 = t26.1 * t534 + t96 * t26.0 * t530;
         let t552 = t26.0 * t534 - t392 * t26.1 * t530;
         let t553 = t532 + t533 + t537 + t538 + t24 * t552;
         let t554 = t536 - ((t26.0 * t539 + t26.1 * t540));
         let t555 = t26.1 * t548 - t26.0 * t549;
-        let t556 = t26.1 * t543 + t98 * t26.0 * t531;
+        let t556 = t26.1 * t543 + t96 * t26.0 * t531;
         let t557 = t26.0 * t543 - t392 * t26.1 * t531;
         let t558 = (t26.0 * t548 + t26.1 * t549);
         let t559 = t541 - t542 + t546 + t547 + t24 * t557;
@@ -2970,26 +2971,26 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t569 = t19 * t564 + t18 * t561;
         let t570 = t18 * t566 - t19 * t563;
         let t571 = t19 * t566 + t18 * t563;
-        let t572 = t126 * t267 - t111 * t266;
-        let t573 = t119 * t266 - t118 * t267 + t126 * t269 - t111 * t268;
-        let t574 = t111 * t270;
-        let t575 = t111 * t266 - t112 * t267;
-        let t576 = t338 + t119 * t270 - t116 * t267 - t111 * t264;
-        let t577 = t114 * t267 + t117 * t266 + t113 * t268 + t304;
+        let t572 = t124 * t264 - t109 * t263;
+        let t573 = t117 * t263 - t116 * t264 + t124 * t266 - t109 * t265;
+        let t574 = t109 * t267;
+        let t575 = t109 * t263 - t110 * t264;
+        let t576 = t338 + t117 * t267 - t114 * t264 - t109 * t261;
+        let t577 = t112 * t264 + t115 * t263 + t111 * t265 + t302;
         let t578 = t576 - t577;
         let t579 = t576 + t577;
-        let t580 = t333 + t118 * t270 - t116 * t266 - t126 * t264;
-        let t581 = t303 + t113 * t269 - (t117 * t267 + t115 * t266);
+        let t580 = t333 + t116 * t267 - t114 * t263 - t124 * t261;
+        let t581 = t301 + t111 * t266 - (t115 * t264 + t113 * t263);
         let t582 = t580 + t581;
         let t583 = t580 - t581;
-        let t584 = t118 * t267 - t119 * t266 + t111 * t268 - t112 * t269 - t337;
+        let t584 = t116 * t264 - t117 * t263 + t109 * t265 - t110 * t266 - t337;
         let t585 = t573 + t584;
         let t586 = t584 - t573;
-        let t587 = t113 * t266 - nalgebra::convert::<f64, T>(3.23_f64) * t269 - t306;
+        let t587 = t111 * t263 - nalgebra::convert::<f64, T>(3.23_f64) * t266 - t304;
         let t588 = t587 - t574;
         let t589 = t574 + t587;
-        let t590 = t334 + t126 * t270;
-        let t591 = t305 - (nalgebra::convert::<f64, T>(3.23_f64) * t268 + t113 * t267);
+        let t590 = t334 + t124 * t267;
+        let t591 = t303 - (nalgebra::convert::<f64, T>(3.23_f64) * t265 + t111 * t264);
         let t592 = t591 - t590;
         let t593 = t590 + t591;
         (
@@ -3053,31 +3054,31 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     ) = {
         let t594 = t575 - t572;
         let t595 = t572 + t575;
-        let t596 = t98 * t29.1 * t578 - t392 * t29.0 * t582;
-        let t597 = t98 * t29.0 * t578 + t98 * t29.1 * t582;
-        let t598 = t98 * t29.1 * t588 - t392 * t29.0 * t592;
-        let t599 = t98 * t29.0 * t588 + t98 * t29.1 * t592;
-        let t600 = t98 * t29.1 * t579 - t392 * t29.0 * t583;
-        let t601 = t98 * t29.0 * t579 + t98 * t29.1 * t583;
-        let t602 = t392 * t29.0 * t593 - t98 * t29.1 * t589;
-        let t603 = t98 * t29.0 * t589 + t98 * t29.1 * t593;
+        let t596 = t96 * t29.1 * t578 - t392 * t29.0 * t582;
+        let t597 = t96 * t29.0 * t578 + t96 * t29.1 * t582;
+        let t598 = t96 * t29.1 * t588 - t392 * t29.0 * t592;
+        let t599 = t96 * t29.0 * t588 + t96 * t29.1 * t592;
+        let t600 = t96 * t29.1 * t579 - t392 * t29.0 * t583;
+        let t601 = t96 * t29.0 * t579 + t96 * t29.1 * t583;
+        let t602 = t392 * t29.0 * t593 - t96 * t29.1 * t589;
+        let t603 = t96 * t29.0 * t589 + t96 * t29.1 * t593;
         let t604 = t28.0 * t596;
-        let t605 = t98 * t28.1 * t585;
+        let t605 = t96 * t28.1 * t585;
         let t606 = t28.1 * t598 - t392 * t28.0 * t594;
-        let t607 = t28.0 * t598 + t98 * t28.1 * t594;
+        let t607 = t28.0 * t598 + t96 * t28.1 * t594;
         let t608 = t24 * t607;
         let t609 = t25 * t599;
         let t610 = t27 * t606;
-        let t611 = t28.1 * t596 - t392 * t28.0 * t585 - t45 * t607;
+        let t611 = t28.1 * t596 - t392 * t28.0 * t585 - t41 * t607;
         let t612 = t597 + t608;
         let t613 = t28.0 * t600;
-        let t614 = t98 * t28.1 * t586;
+        let t614 = t96 * t28.1 * t586;
         let t615 = t28.1 * t602 - t392 * t28.0 * t595;
-        let t616 = t28.0 * t602 + t98 * t28.1 * t595;
+        let t616 = t28.0 * t602 + t96 * t28.1 * t595;
         let t617 = t24 * t616;
         let t618 = t25 * t603;
         let t619 = t27 * t615;
-        let t620 = t28.1 * t600 - t392 * t28.0 * t586 - t45 * t616;
+        let t620 = t28.1 * t600 - t392 * t28.0 * t586 - t41 * t616;
         (
             t594,
             t595,
@@ -3161,10 +3162,10 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t641 = t19 * t636 + t18 * t633;
         let t642 = t18 * t638 - t19 * t635;
         let t643 = t19 * t638 + t18 * t635;
-        let t644 = t106 * t274 - t220 * t273;
-        let t645 = t96 * t274 - t103 * t273 + t106 * t276 - t220 * t275;
-        let t646 = t106 * t277;
-        let t647 = t90 * t273 - t91 * t274;
+        let t644 = t104 * t271 - t219 * t270;
+        let t645 = t94 * t271 - t101 * t270 + t104 * t273 - t219 * t272;
+        let t646 = t104 * t274;
+        let t647 = t88 * t270 - t89 * t271;
         (
             t621,
             t622,
@@ -3224,36 +3225,36 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t673,
         t674,
     ) = {
-        let t648 = t293 + t94 * t274 + t103 * t277;
-        let t649 = t290 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t273
-            + t106 * t271;
-        let t650 = t97 * t273 - t331 * t274 + t90 * t275 - t91 * t276;
-        let t651 = t292 + nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t273
-            - t93 * t274 - t297;
+        let t648 = t291 + t92 * t271 + t101 * t274;
+        let t649 = t288 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t270
+            + t104 * t268;
+        let t650 = t95 * t270 - t331 * t271 + t88 * t272 - t89 * t273;
+        let t651 = t290 + nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t270
+            - t91 * t271 - t295;
         let t652 = t651 - t648;
         let t653 = t648 + t651;
-        let t654 = t296 + t289
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t273 - t92 * t276;
+        let t654 = t294 + t287
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t270 - t90 * t273;
         let t655 = t654 - t649;
         let t656 = t649 + t654;
-        let t657 = t98 * (t645 + t650);
-        let t658 = t300 - (t299 + t291 * t273);
-        let t659 = t658 - t295;
-        let t660 = t295 + t658;
-        let t661 = t298 + t294 - nalgebra::convert::<f64, T>(1.63_f64) * t275;
+        let t657 = t96 * (t645 + t650);
+        let t658 = t298 - (t297 + t289 * t270);
+        let t659 = t658 - t293;
+        let t660 = t293 + t658;
+        let t661 = t296 + t292 - nalgebra::convert::<f64, T>(1.63_f64) * t272;
         let t662 = t661 - t646;
         let t663 = t646 + t661;
         let t664 = t647 - t644;
         let t665 = t644 + t647;
-        let t666 = t98 * t31.1 * t652 - t392 * t31.0 * t655;
-        let t667 = t98 * t31.1 * t659 - t392 * t31.0 * t662;
-        let t668 = t98 * t31.0 * t659 + t98 * t31.1 * t662;
+        let t666 = t96 * t31.1 * t652 - t392 * t31.0 * t655;
+        let t667 = t96 * t31.1 * t659 - t392 * t31.0 * t662;
+        let t668 = t96 * t31.0 * t659 + t96 * t31.1 * t662;
         let t669 = t657 + t30 * t668;
-        let t670 = t6 * t664 - ((t98 * t31.0 * t652 + t98 * t31.1 * t655));
-        let t671 = t392 * t31.0 * t656 - t98 * t31.1 * t653;
-        let t672 = t392 * t31.0 * t663 - t98 * t31.1 * t660;
-        let t673 = t98 * t31.0 * t660 + t98 * t31.1 * t663;
-        let t674 = (t98 * t31.0 * t653 + t98 * t31.1 * t656);
+        let t670 = t6 * t664 - ((t96 * t31.0 * t652 + t96 * t31.1 * t655));
+        let t671 = t392 * t31.0 * t656 - t96 * t31.1 * t653;
+        let t672 = t392 * t31.0 * t663 - t96 * t31.1 * t660;
+        let t673 = t96 * t31.0 * t660 + t96 * t31.1 * t663;
+        let t674 = (t96 * t31.0 * t653 + t96 * t31.1 * t656);
         (
             t648,
             t649,
@@ -3314,16 +3315,16 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t701,
     ) = {
         let t675 = t6 * t665;
-        let t676 = t98 * (t650 - t645) - t30 * t673;
+        let t676 = t96 * (t650 - t645) - t30 * t673;
         let t677 = t674 + t675;
         let t678 = t29.1 * t666 - t29.0 * t669;
         let t679 = t29.0 * t666 + t29.1 * t669;
         let t680 = t29.1 * t667 - t392 * t29.0 * t664;
-        let t681 = t29.0 * t667 + t98 * t29.1 * t664;
+        let t681 = t29.0 * t667 + t96 * t29.1 * t664;
         let t682 = t29.1 * t671 - t29.0 * t676;
         let t683 = t29.0 * t671 + t29.1 * t676;
         let t684 = t29.1 * t672 - t392 * t29.0 * t665;
-        let t685 = t29.0 * t672 + t98 * t29.1 * t665;
+        let t685 = t29.0 * t672 + t96 * t29.1 * t665;
         let t686 = t28.0 * t678;
         let t687 = t28.1 * t670;
         let t688 = t28.1 * t680 + t28.0 * t668;
@@ -3331,7 +3332,7 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t690 = t24 * t689;
         let t691 = t25 * t681;
         let t692 = t27 * t688;
-        let t693 = t28.1 * t678 - t28.0 * t670 - t45 * t689;
+        let t693 = t28.1 * t678 - t28.0 * t670 - t41 * t689;
         let t694 = t679 + t690;
         let t695 = t28.0 * t682;
         let t696 = t28.1 * t677;
@@ -3398,7 +3399,7 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t726,
         t727,
     ) = {
-        let t702 = t28.1 * t682 - t28.0 * t677 - t45 * t698;
+        let t702 = t28.1 * t682 - t28.0 * t677 - t41 * t698;
         let t703 = t683 + t699;
         let t704 = t26.1 * t693 - t26.0 * t694;
         let t705 = t26.1 * t688 - t26.0 * t681;
@@ -3455,30 +3456,30 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         )
     };
     let mut out0 = nalgebra::SMatrix::<T, 10, 10>::zeros();
-    out0[(0, 0)] = -(t727 * qd[2] * t36.1 * t36.0);
-    out0[(0, 1)] = t726 * qd[2] * t36.1 * t36.1;
-    out0[(0, 2)] = t98 * t36.1 * t386 - t392 * t36.0 * t390;
-    out0[(0, 3)] = t36.1 * t404 - t36.0 * t405;
-    out0[(0, 4)] = t36.1 * t425 - t36.0 * t426;
-    out0[(0, 5)] = t36.1 * t458 - t36.0 * t459;
-    out0[(0, 6)] = t36.1 * t505 - t36.0 * t506;
-    out0[(0, 7)] = t36.1 * t568 - t36.0 * t569;
-    out0[(0, 8)] = t36.1 * t640 - t36.0 * t641;
-    out0[(0, 9)] = t36.1 * t722 - t36.0 * t723;
-    out0[(1, 0)] = -(t727 * qd[2] * t36.0 * t36.0);
-    out0[(1, 1)] = t726 * qd[2] * t36.1 * t36.0;
-    out0[(1, 2)] = t98 * t36.0 * t386 + t98 * t36.1 * t390;
-    out0[(1, 3)] = t36.0 * t404 + t36.1 * t405;
-    out0[(1, 4)] = t36.0 * t425 + t36.1 * t426;
-    out0[(1, 5)] = t36.0 * t458 + t36.1 * t459;
-    out0[(1, 6)] = t36.0 * t505 + t36.1 * t506;
-    out0[(1, 7)] = t36.0 * t568 + t36.1 * t569;
-    out0[(1, 8)] = t36.0 * t640 + t36.1 * t641;
-    out0[(1, 9)] = t36.0 * t722 + t36.1 * t723;
-    out0[(2, 0)] = -(t98 * t36.1 * t387 + t392 * t36.0 * t391);
-    out0[(2, 1)] = t98 * t36.1 * t391 - t98 * t36.0 * t387;
-    out0[(2, 2)] = t98
-        * (t194 * t240 + t193 * t239 + t382 + t13 * t383 - (t193 * t239 + t194 * t240));
+    out0[(0, 0)] = -(t727 * qd[2] * t193.1 * t193.0);
+    out0[(0, 1)] = t726 * qd[2] * t193.1 * t193.1;
+    out0[(0, 2)] = t96 * t193.1 * t386 - t392 * t193.0 * t390;
+    out0[(0, 3)] = t193.1 * t404 - t193.0 * t405;
+    out0[(0, 4)] = t193.1 * t425 - t193.0 * t426;
+    out0[(0, 5)] = t193.1 * t458 - t193.0 * t459;
+    out0[(0, 6)] = t193.1 * t505 - t193.0 * t506;
+    out0[(0, 7)] = t193.1 * t568 - t193.0 * t569;
+    out0[(0, 8)] = t193.1 * t640 - t193.0 * t641;
+    out0[(0, 9)] = t193.1 * t722 - t193.0 * t723;
+    out0[(1, 0)] = -(t727 * qd[2] * t193.0 * t193.0);
+    out0[(1, 1)] = t726 * qd[2] * t193.1 * t193.0;
+    out0[(1, 2)] = t96 * t193.0 * t386 + t96 * t193.1 * t390;
+    out0[(1, 3)] = t193.0 * t404 + t193.1 * t405;
+    out0[(1, 4)] = t193.0 * t425 + t193.1 * t426;
+    out0[(1, 5)] = t193.0 * t458 + t193.1 * t459;
+    out0[(1, 6)] = t193.0 * t505 + t193.1 * t506;
+    out0[(1, 7)] = t193.0 * t568 + t193.1 * t569;
+    out0[(1, 8)] = t193.0 * t640 + t193.1 * t641;
+    out0[(1, 9)] = t193.0 * t722 + t193.1 * t723;
+    out0[(2, 0)] = -(t96 * t193.1 * t387 + t392 * t193.0 * t391);
+    out0[(2, 1)] = t96 * t193.1 * t391 - t96 * t193.0 * t387;
+    out0[(2, 2)] = t96
+        * (t192 * t236 + t191 * t235 + t382 + t13 * t383 - (t191 * t235 + t192 * t236));
     out0[(2, 3)] = t395 + t16 * t405;
     out0[(2, 4)] = t16 * t426 - t422;
     out0[(2, 5)] = t16 * t459 - t455;
@@ -3486,10 +3487,10 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     out0[(2, 7)] = t16 * t569 - t565;
     out0[(2, 8)] = t16 * t641 - t637;
     out0[(2, 9)] = t16 * t723 - t719;
-    out0[(3, 0)] = -(t36.1 * t406 + t36.0 * t407);
-    out0[(3, 1)] = t36.1 * t407 - t36.0 * t406;
-    out0[(3, 2)] = t98 * (t394 + t393) + t16 * t407 - (t18 * t191 + t19 * t190) * t240
-        - t192 * t239;
+    out0[(3, 0)] = -(t193.1 * t406 + t193.0 * t407);
+    out0[(3, 1)] = t193.1 * t407 - t193.0 * t406;
+    out0[(3, 2)] = t96 * (t394 + t393) + t16 * t407 - (t18 * t189 + t19 * t188) * t236
+        - t190 * t235;
     out0[(3, 3)] = t395;
     out0[(3, 4)] = -t422;
     out0[(3, 5)] = -t455;
@@ -3497,87 +3498,87 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     out0[(3, 7)] = -t565;
     out0[(3, 8)] = -t637;
     out0[(3, 9)] = -t719;
-    out0[(4, 0)] = -(t36.1 * t427 + t36.0 * t428);
-    out0[(4, 1)] = t36.1 * t428 - t36.0 * t427;
-    out0[(4, 2)] = t16 * t428 - t424 - t18 * t195 * t240 + t19 * t195 * t239;
-    out0[(4, 3)] = -(t424 + t195 * t243);
-    out0[(4, 4)] = t98
-        * (t20.0 * t189 * t237 - t20.1 * t188 * t237 + t20.0 * t182 * t242
-            - t20.1 * t178 * t242 + t20.1 * t188 * t237 - t20.0 * t189 * t237
-            + t20.1 * t178 * t242 - t20.0 * t182 * t242 + t375 - t376 - t379);
-    out0[(4, 5)] = t98 * t23.0 * t434 + t98 * t23.1 * t438 + t22 * t450;
+    out0[(4, 0)] = -(t193.1 * t427 + t193.0 * t428);
+    out0[(4, 1)] = t193.1 * t428 - t193.0 * t427;
+    out0[(4, 2)] = t16 * t428 - t424 - t18 * t194 * t236 + t19 * t194 * t235;
+    out0[(4, 3)] = -(t424 + t194 * t239);
+    out0[(4, 4)] = t96
+        * (t20.0 * t187 * t240 - t20.1 * t186 * t240 + t20.0 * t180 * t238
+            - t20.1 * t176 * t238 + t20.1 * t186 * t240 - t20.0 * t187 * t240
+            + t20.1 * t176 * t238 - t20.0 * t180 * t238 + t375 - t376 - t379);
+    out0[(4, 5)] = t96 * t23.0 * t434 + t96 * t23.1 * t438 + t22 * t450;
     out0[(4, 6)] = t23.0 * t485 + t23.1 * t489 + t22 * t497;
     out0[(4, 7)] = t23.0 * t550 + t23.1 * t553 + t22 * t560;
     out0[(4, 8)] = t23.0 * t622 + t23.1 * t625 + t22 * t632;
     out0[(4, 9)] = t23.0 * t704 + t23.1 * t707 + t22 * t714;
-    out0[(5, 0)] = t36.1 * t460 - t36.0 * t461;
-    out0[(5, 1)] = t36.0 * t460 + t36.1 * t461;
-    out0[(5, 2)] = t16 * t461 - t457 - (t18 * t20.1 * t196 + t19 * t178) * t240
-        - (t18 * t178 - t19 * t20.1 * t196) * t239;
-    out0[(5, 3)] = -(t457 + t20.1 * t196 * t243 + t178 * t242);
-    out0[(5, 4)] = t98 * t23.0 * t435 + t98 * t23.1 * t439 - t22 * t452
-        - t20.1 * (t177 - t21 * t178) * t237 + t20.0 * t196 * t242 - t20.0 * t170 * t237;
-    out0[(5, 5)] = t98 * t441;
+    out0[(5, 0)] = t193.1 * t460 - t193.0 * t461;
+    out0[(5, 1)] = t193.0 * t460 + t193.1 * t461;
+    out0[(5, 2)] = t16 * t461 - t457 - (t18 * t20.1 * t195 + t19 * t176) * t236
+        - (t18 * t176 - t19 * t20.1 * t195) * t235;
+    out0[(5, 3)] = -(t457 + t20.1 * t195 * t239 + t176 * t238);
+    out0[(5, 4)] = t96 * t23.0 * t435 + t96 * t23.1 * t439 - t22 * t452
+        - t20.1 * (t175 - t21 * t176) * t240 + t20.0 * t195 * t238 - t20.0 * t168 * t240;
+    out0[(5, 5)] = t96 * t441;
     out0[(5, 6)] = t490;
     out0[(5, 7)] = t554;
     out0[(5, 8)] = t626;
     out0[(5, 9)] = t708;
-    out0[(6, 0)] = -(t36.1 * t507 + t36.0 * t508);
-    out0[(6, 1)] = t36.1 * t508 - t36.0 * t507;
-    out0[(6, 2)] = t16 * t508 - t504 + (t19 * t23.0 * t197 - t18 * t199) * t240
-        + (t19 * t199 + t18 * t23.0 * t197) * t239;
-    out0[(6, 3)] = t23.0 * t197 * t242 - t504 - t199 * t243;
+    out0[(6, 0)] = -(t193.1 * t507 + t193.0 * t508);
+    out0[(6, 1)] = t193.1 * t508 - t193.0 * t507;
+    out0[(6, 2)] = t16 * t508 - t504 + (t19 * t23.0 * t196 - t18 * t198) * t236
+        + (t19 * t198 + t18 * t23.0 * t196) * t235;
+    out0[(6, 3)] = t23.0 * t196 * t238 - t504 - t198 * t239;
     out0[(6, 4)] = t23.0 * t491 + t23.1 * t496 - t22 * t499
-        - t20.1 * (t23.1 * t158 - t23.0 * t198 + t21 * t23.0 * t197) * t237
-        + t20.0 * t23.1 * t197 * t242 + t20.0 * t159 * t237 - t20.1 * t160 * t242;
-    out0[(6, 5)] = t495 - t494 + t158 * t247 - t197 * t249 - t198 * t246;
+        - t20.1 * (t23.1 * t156 - t23.0 * t197 + t21 * t23.0 * t196) * t240
+        + t20.0 * t23.1 * t196 * t238 + t20.0 * t157 * t240 - t20.1 * t158 * t238;
+    out0[(6, 5)] = t495 - t494 + t156 * t244 - t196 * t246 - t197 * t243;
     out0[(6, 6)] = t474;
     out0[(6, 7)] = t532 + t533 + t537 + t538;
     out0[(6, 8)] = t604 + t605 - t609 + t610;
     out0[(6, 9)] = t686 + t687 - t691 + t692;
-    out0[(7, 0)] = t36.1 * t570 - t36.0 * t571;
-    out0[(7, 1)] = t36.0 * t570 + t36.1 * t571;
-    out0[(7, 2)] = t16 * t571 - t567 + (t18 * t208 - t19 * t207) * t240
-        - (t19 * t208 + t18 * t207) * t239;
-    out0[(7, 3)] = t208 * t243 - t567 - t207 * t242;
+    out0[(7, 0)] = t193.1 * t570 - t193.0 * t571;
+    out0[(7, 1)] = t193.0 * t570 + t193.1 * t571;
+    out0[(7, 2)] = t16 * t571 - t567 + (t18 * t207 - t19 * t206) * t236
+        - (t19 * t207 + t18 * t206) * t235;
+    out0[(7, 3)] = t207 * t239 - t567 - t206 * t238;
     out0[(7, 4)] = t23.0 * t555 + t23.1 * t559 + t22 * t562
-        + t20.1 * (t23.1 * t204 + t23.0 * t205 + t21 * t207) * t237 + t20.0 * t206 * t242
-        - t20.0 * (t201 - ((t26.1 * t203 - t26.0 * t202))) * t237
-        + t20.1 * t26.0 * t200 * t242;
-    out0[(7, 5)] = t545 - t558 - t204 * t247 - t26.1 * t200 * t249 - t205 * t246
-        - t141 * t248;
-    out0[(7, 6)] = t541 - t542 + t546 + t547 + t202 * t254 + t200 * t256 - t203 * t253;
-    out0[(7, 7)] = t98 * t521;
+        + t20.1 * (t23.1 * t203 + t23.0 * t204 + t21 * t206) * t240 + t20.0 * t205 * t238
+        - t20.0 * (t200 - ((t26.1 * t202 - t26.0 * t201))) * t240
+        + t20.1 * t26.0 * t199 * t238;
+    out0[(7, 5)] = t545 - t558 - t203 * t244 - t26.1 * t199 * t246 - t204 * t243
+        - t139 * t245;
+    out0[(7, 6)] = t541 - t542 + t546 + t547 + t201 * t251 + t199 * t253 - t202 * t250;
+    out0[(7, 7)] = t96 * t521;
     out0[(7, 8)] = -t597;
     out0[(7, 9)] = -t679;
-    out0[(8, 0)] = t36.1 * t642 - t36.0 * t643;
-    out0[(8, 1)] = t36.0 * t642 + t36.1 * t643;
-    out0[(8, 2)] = t16 * t643 - t639 + (t18 * t219 + t19 * t218) * t240
-        - (t19 * t219 - t18 * t218) * t239;
-    out0[(8, 3)] = t219 * t243 - t639 + t218 * t242;
+    out0[(8, 0)] = t193.1 * t642 - t193.0 * t643;
+    out0[(8, 1)] = t193.0 * t642 + t193.1 * t643;
+    out0[(8, 2)] = t16 * t643 - t639 + (t18 * t218 + t19 * t217) * t236
+        - (t19 * t218 - t18 * t217) * t235;
+    out0[(8, 3)] = t218 * t239 - t639 + t217 * t238;
     out0[(8, 4)] = t23.0 * t627 + t23.1 * t631 + t22 * t634
-        - t20.1 * (t23.1 * t213 - t23.0 * t216 + t21 * t218) * t237 - t20.0 * t217 * t242
-        + t20.0 * (t210 + (t26.0 * t211 + t26.1 * t212)) * t237 - t20.1 * t215 * t242;
-    out0[(8, 5)] = t617 - t630 + t213 * t247 - t214 * t249 - t216 * t246
-        + t28.0 * t209 * t248;
-    out0[(8, 6)] = t613 + t614 + t618 + t619 - t211 * t254 + t28.1 * t209 * t256
-        - t212 * t253 - t127 * t255;
-    out0[(8, 7)] = t124 * t262 - t601 - t209 * t264 - t116 * t261;
-    out0[(8, 8)] = t98 * t585;
+        - t20.1 * (t23.1 * t212 - t23.0 * t215 + t21 * t217) * t240 - t20.0 * t216 * t238
+        + t20.0 * (t209 + (t26.0 * t210 + t26.1 * t211)) * t240 - t20.1 * t214 * t238;
+    out0[(8, 5)] = t617 - t630 + t212 * t244 - t213 * t246 - t215 * t243
+        + t28.0 * t208 * t245;
+    out0[(8, 6)] = t613 + t614 + t618 + t619 - t210 * t251 + t28.1 * t208 * t253
+        - t211 * t250 - t125 * t252;
+    out0[(8, 7)] = t122 * t259 - t601 - t208 * t261 - t114 * t258;
+    out0[(8, 8)] = t96 * t585;
     out0[(8, 9)] = t670;
-    out0[(9, 0)] = t36.1 * t724 - t36.0 * t725;
-    out0[(9, 1)] = t36.0 * t724 + t36.1 * t725;
-    out0[(9, 2)] = t16 * t725 - t721 + (t18 * t235 - t19 * t234) * t240
-        - (t19 * t235 + t18 * t234) * t239;
-    out0[(9, 3)] = t235 * t243 - t721 - t234 * t242;
+    out0[(9, 0)] = t193.1 * t724 - t193.0 * t725;
+    out0[(9, 1)] = t193.0 * t724 + t193.1 * t725;
+    out0[(9, 2)] = t16 * t725 - t721 + (t18 * t234 - t19 * t233) * t236
+        - (t19 * t234 + t18 * t233) * t235;
+    out0[(9, 3)] = t234 * t239 - t721 - t233 * t238;
     out0[(9, 4)] = t23.0 * t709 + t23.1 * t713 + t22 * t716
-        - t20.1 * (t23.1 * t229 - t23.0 * t232 - t21 * t234) * t237 - t20.0 * t233 * t242
-        + t20.0 * (t226 + (t26.0 * t227 + t26.1 * t228)) * t237 - t20.1 * t231 * t242;
-    out0[(9, 5)] = t699 - t712 + t229 * t247 + t230 * t249 - t232 * t246 + t225 * t248;
-    out0[(9, 6)] = t695 + t696 - t700 + t701 - t227 * t254 - t224 * t256 - t228 * t253
-        + t29.0 * t221 * t255;
-    out0[(9, 7)] = t105 * t261 - t683 - t223 * t262 - t29.1 * t221 * t264 + t107 * t263;
-    out0[(9, 8)] = t674 + t675 + t104 * t267 + t221 * t269 - t222 * t266;
+        - t20.1 * (t23.1 * t228 - t23.0 * t231 - t21 * t233) * t240 - t20.0 * t232 * t238
+        + t20.0 * (t225 + (t26.0 * t226 + t26.1 * t227)) * t240 - t20.1 * t230 * t238;
+    out0[(9, 5)] = t699 - t712 + t228 * t244 + t229 * t246 - t231 * t243 + t224 * t245;
+    out0[(9, 6)] = t695 + t696 - t700 + t701 - t226 * t251 - t223 * t253 - t227 * t250
+        + t29.0 * t220 * t252;
+    out0[(9, 7)] = t103 * t258 - t683 - t222 * t259 - t29.1 * t220 * t261 + t105 * t260;
+    out0[(9, 8)] = t674 + t675 + t102 * t264 + t220 * t266 - t221 * t263;
     out0[(9, 9)] = t657;
     out0
 }
@@ -3607,42 +3608,42 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     let t3 = crate::trig::sin_cos(q[7]);
     let t4 = crate::trig::sin_cos(q[8]);
     let t5 = crate::trig::sin_cos(q[9]);
-    let t6 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t7 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-    let t8 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-    let t9 = nalgebra::convert::<f64, T>(0.0816_f64)
-        + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t7 * t5.1
+    let t6 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+    let t7 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+    let t8 = nalgebra::convert::<f64, T>(0.0816_f64)
+        + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t6 * t5.1
         - nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t5.0;
-    let t10 = nalgebra::convert::<f64, T>(0.15571_f64);
-    let t11 = t4.1 * t9 - nalgebra::convert::<f64, T>(0.15571_f64) * t4.0;
-    let t12 = nalgebra::convert::<f64, T>(0.0722_f64)
-        - (nalgebra::convert::<f64, T>(0.01392_f64) + (t7 * t5.0 + t8 * t5.1));
-    let t13 = t3.1 * t11 - t3.0 * t12 - nalgebra::convert::<f64, T>(0.423225_f64)
+    let t9 = nalgebra::convert::<f64, T>(0.15571_f64);
+    let t10 = t4.1 * t8 - nalgebra::convert::<f64, T>(0.15571_f64) * t4.0;
+    let t11 = nalgebra::convert::<f64, T>(0.0722_f64)
+        - (nalgebra::convert::<f64, T>(0.01392_f64) + (t6 * t5.0 + t7 * t5.1));
+    let t12 = t3.1 * t10 - t3.0 * t11 - nalgebra::convert::<f64, T>(0.423225_f64)
         - nalgebra::convert::<f64, T>(0.0988_f64);
-    let t14 = (nalgebra::convert::<f64, T>(0.209_f64) + (t4.0 * t9 + t10 * t4.1))
+    let t13 = (nalgebra::convert::<f64, T>(0.209_f64) + (t4.0 * t8 + t9 * t4.1))
         - nalgebra::convert::<f64, T>(1.96992_f64)
         - nalgebra::convert::<f64, T>(0.1014_f64);
-    let t15 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
-        + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t2.1 * t13 - t2.0 * t14;
-    let t16 = nalgebra::convert::<f64, T>(0.06_f64) + t3.0 * t11 + t3.1 * t12
+    let t14 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+        + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t2.1 * t12 - t2.0 * t13;
+    let t15 = nalgebra::convert::<f64, T>(0.06_f64) + t3.0 * t10 + t3.1 * t11
         - nalgebra::convert::<f64, T>(0.065_f64);
+    let t16 = nalgebra::convert::<f64, T>(9.81_f64);
     let t17 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t18 = t6 * t0.0 * t1.1 * t2.1 + t6 * t0.1 * t2.0;
-    let t19 = t6 * t0.1 * t2.1 - t17 * t0.0 * t1.1 * t2.0;
-    let t20 = t3.1 * t18 - t17 * t0.0 * t1.0 * t3.0;
-    let t21 = t17 * t0.0 * t1.0 * t3.1 + t3.0 * t18;
+    let t18 = t17 * t0.0 * t1.1 * t2.1 + t17 * t0.1 * t2.0;
+    let t19 = t17 * t0.1 * t2.1 - t16 * t0.0 * t1.1 * t2.0;
+    let t20 = t3.1 * t18 - t16 * t0.0 * t1.0 * t3.0;
+    let t21 = t16 * t0.0 * t1.0 * t3.1 + t3.0 * t18;
     let t22 = t4.1 * t20 + t4.0 * t19;
     let mut out0 = nalgebra::SVector::<T, 10>::zeros();
-    out0[4] = t6 * t0.0
+    out0[4] = t17 * t0.0
         * ((nalgebra::convert::<f64, T>(0.09119999999999999_f64)
-            + (t2.0 * t13 + t2.1 * t14)) - nalgebra::convert::<f64, T>(3.20108_f64)
+            + (t2.0 * t12 + t2.1 * t13)) - nalgebra::convert::<f64, T>(3.20108_f64)
             - nalgebra::convert::<f64, T>(0.25200000000000006_f64))
-        - t17 * t0.1 * (t1.1 * t15 - t1.0 * t16);
-    out0[5] = t6 * t0.0 * t1.1 * t16 + t6 * t0.0 * t1.0 * t15;
-    out0[6] = t14 * t18 - t13 * t19;
-    out0[7] = t12 * t20 + t11 * t21;
-    out0[8] = t10 * t22 - t9 * (t4.1 * t19 - t4.0 * t20);
-    out0[9] = t8 * (t5.1 * t22 + t5.0 * t21)
+        - t16 * t0.1 * (t1.1 * t14 - t1.0 * t15);
+    out0[5] = t17 * t0.0 * t1.1 * t15 + t17 * t0.0 * t1.0 * t14;
+    out0[6] = t13 * t18 - t12 * t19;
+    out0[7] = t11 * t20 + t10 * t21;
+    out0[8] = t9 * t22 - t8 * (t4.1 * t19 - t4.0 * t20);
+    out0[9] = t7 * (t5.1 * t22 + t5.0 * t21)
         - nalgebra::convert::<f64, T>(0.00838237590053236_f64)
             * (t5.1 * t21 - t5.0 * t22);
     out0
@@ -4424,11 +4425,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t22 = crate::trig::sin_cos(q[8]);
         let t23 = nalgebra::convert::<f64, T>(0.088_f64);
         let t24 = crate::trig::sin_cos(q[9]);
-        let t25 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t27 = t13.1 * t13.1;
-        let t28 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t29 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t25 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t26 = t13.1 * t13.1;
+        let t27 = t13.0 * t13.0;
+        let t28 = t16.1 * t16.1;
+        let t29 = t16.0 * t16.0;
         (
             t0,
             t1,
@@ -4494,36 +4495,36 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t58,
         t59,
     ) = {
-        let t30 = t13.0 * t13.0;
-        let t31 = t16.1 * t16.1;
-        let t32 = t16.0 * t16.0;
+        let t30 = t28 - t29;
+        let t31 = t19.1 * t19.1;
+        let t32 = t19.0 * t19.0;
         let t33 = t31 - t32;
-        let t34 = t19.1 * t19.1;
-        let t35 = t19.0 * t19.0;
-        let t36 = t34 - t35;
-        let t37 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t38 = t21.1 * t21.1;
-        let t39 = t21.0 * t21.0;
+        let t34 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t35 = t21.1 * t21.1;
+        let t36 = t21.0 * t21.0;
+        let t37 = t35 - t36;
+        let t38 = t22.1 * t22.1;
+        let t39 = t22.0 * t22.0;
         let t40 = t38 - t39;
-        let t41 = t22.1 * t22.1;
-        let t42 = t22.0 * t22.0;
+        let t41 = t24.1 * t24.1;
+        let t42 = t24.0 * t24.0;
         let t43 = t41 - t42;
-        let t44 = t24.1 * t24.1;
-        let t45 = t24.0 * t24.0;
-        let t46 = t44 - t45;
-        let t47 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t44 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.065_f64);
         (
             t30,
             t31,
@@ -4589,36 +4590,36 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t88,
         t89,
     ) = {
-        let t60 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.008513664_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.5_f64);
         (
             t60,
             t61,
@@ -4684,38 +4685,38 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t118,
         t119,
     ) = {
-        let t90 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
         let t93 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t46
-            + t94 * t24.1 * t24.0;
-        let t96 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t97 = t88 * t24.1 + t96 * t24.0;
-        let t98 = t89 * t24.1 - t88 * t24.0;
-        let t99 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t100 = t82 * t24.1 - t99 * t24.0;
-        let t101 = t82 * t24.0 + t83 * t24.1;
-        let t102 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t103 = t102 * t100;
-        let t104 = t73 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t100;
-        let t105 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t106 = t75 + t101;
-        let t107 = t76 + t92 + t95;
-        let t108 = t77 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t103;
-        let t109 = t78 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t92
-            - t95 + t103;
-        let t110 = t79 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t97);
-        let t111 = t80 + t23 * t101 - ((t91 * t24.1 * t24.0 - t87 * t46));
-        let t112 = t81 + t98;
-        let t113 = t107 - t108;
-        let t114 = t90 * (t107 + t108);
-        let t115 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t116 = t90 * t43 * t113 - t115 * t22.1 * t22.0 * t110;
-        let t117 = t22.1 * t111 + t22.0 * t112;
-        let t118 = t22.0 * t111 - t22.1 * t112;
-        let t119 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t43
+            + t93 * t24.1 * t24.0;
+        let t95 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t96 = t87 * t24.1 + t95 * t24.0;
+        let t97 = t88 * t24.1 - t87 * t24.0;
+        let t98 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t99 = t81 * t24.1 - t98 * t24.0;
+        let t100 = t81 * t24.0 + t82 * t24.1;
+        let t101 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t102 = t101 * t99;
+        let t103 = t72 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t99;
+        let t104 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t105 = t74 + t100;
+        let t106 = t75 + t91 + t94;
+        let t107 = t76 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t102;
+        let t108 = t77 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t91
+            - t94 + t102;
+        let t109 = t78 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t96);
+        let t110 = t79 + t23 * t100 - ((t90 * t24.1 * t24.0 - t86 * t43));
+        let t111 = t80 + t97;
+        let t112 = t106 - t107;
+        let t113 = t89 * (t106 + t107);
+        let t114 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t115 = t89 * t40 * t112 - t114 * t22.1 * t22.0 * t109;
+        let t116 = t22.1 * t110 + t22.0 * t111;
+        let t117 = t22.0 * t110 - t22.1 * t111;
+        let t118 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t119 = t22.1 * t103 - t118 * t22.0;
         (
             t90,
             t91,
@@ -4781,40 +4782,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t148,
         t149,
     ) = {
-        let t120 = t22.1 * t104 - t119 * t22.0;
-        let t121 = t67 - t106;
-        let t122 = t68 + (t22.0 * t104 + t105 * t22.1);
-        let t123 = t69 + t114 + t116;
-        let t124 = t70 + t109;
-        let t125 = t71 + t114 - t116;
-        let t126 = t3 + t117;
-        let t127 = t4 + (t22.1 * t22.0 * t113 + t43 * t110);
-        let t128 = t72 - t118;
-        let t129 = t123 - t124;
-        let t130 = t90 * (t123 + t124);
-        let t131 = t90 * t40 * t129 - t115 * t21.1 * t21.0 * t126;
-        let t132 = t21.1 * t127 + t21.0 * t128;
-        let t133 = t21.1 * t128 - t21.0 * t127;
-        let t134 = t21.1 * t120 - t21.0 * t121;
-        let t135 = t21.0 * t120 + t21.1 * t121;
-        let t136 = nalgebra::convert::<f64, T>(0.768_f64) * t122;
-        let t137 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t138 = t137 * t134;
-        let t139 = t134 - nalgebra::convert::<f64, T>(0.423225_f64) - t58;
-        let t140 = t122 - nalgebra::convert::<f64, T>(1.96992_f64) - t59;
-        let t141 = t135 - t60;
-        let t142 = t61 + nalgebra::convert::<f64, T>(0.75644928_f64) + t130 + t131
-            - t136;
-        let t143 = t62 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t125
-            - t138;
-        let t144 = t63 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t130 - t131
-            - t136 - t138;
-        let t145 = t132 - nalgebra::convert::<f64, T>(0.1625184_f64) + t20 * t134
-            + t18 * t122 - t64;
-        let t146 = t21.1 * t21.0 * t129 + t40 * t126 + t17 * t135 - t65;
-        let t147 = t20 * t135 - t133 - t66;
-        let t148 = t142 - t143;
-        let t149 = t90 * (t142 + t143);
+        let t120 = t66 - t105;
+        let t121 = t67 + (t22.0 * t103 + t104 * t22.1);
+        let t122 = t68 + t113 + t115;
+        let t123 = t69 + t108;
+        let t124 = t70 + t113 - t115;
+        let t125 = t3 + t116;
+        let t126 = t4 + (t22.1 * t22.0 * t112 + t40 * t109);
+        let t127 = t71 - t117;
+        let t128 = t122 - t123;
+        let t129 = t89 * (t122 + t123);
+        let t130 = t89 * t37 * t128 - t114 * t21.1 * t21.0 * t125;
+        let t131 = t21.1 * t126 + t21.0 * t127;
+        let t132 = t21.1 * t127 - t21.0 * t126;
+        let t133 = t21.1 * t119 - t21.0 * t120;
+        let t134 = t21.0 * t119 + t21.1 * t120;
+        let t135 = nalgebra::convert::<f64, T>(0.768_f64) * t121;
+        let t136 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t137 = t136 * t133;
+        let t138 = t133 - nalgebra::convert::<f64, T>(0.423225_f64) - t57;
+        let t139 = t121 - nalgebra::convert::<f64, T>(1.96992_f64) - t58;
+        let t140 = t134 - t59;
+        let t141 = t60 + nalgebra::convert::<f64, T>(0.75644928_f64) + t129 + t130
+            - t135;
+        let t142 = t61 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t124
+            - t137;
+        let t143 = t62 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t129 - t130
+            - t135 - t137;
+        let t144 = t131 - nalgebra::convert::<f64, T>(0.1625184_f64) + t20 * t133
+            + t18 * t121 - t63;
+        let t145 = t21.1 * t21.0 * t128 + t37 * t125 + t17 * t134 - t64;
+        let t146 = t20 * t134 - t132 - t65;
+        let t147 = t141 - t142;
+        let t148 = t89 * (t141 + t142);
+        let t149 = t89 * t33 * t147 - t114 * t19.1 * t19.0 * t144;
         (
             t120,
             t121,
@@ -4880,38 +4881,38 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t178,
         t179,
     ) = {
-        let t150 = t90 * t36 * t148 - t115 * t19.1 * t19.0 * t145;
-        let t151 = t19.1 * t146 - t19.0 * t147;
-        let t152 = t19.0 * t146 + t19.1 * t147;
-        let t153 = t19.1 * t139 - t19.0 * t140;
-        let t154 = t19.0 * t139 + t19.1 * t140;
-        let t155 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t156 = t155 * t153;
-        let t157 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t158 = t49 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t153;
-        let t159 = t50 + t141;
-        let t160 = t51 + t154;
-        let t161 = t52 + t149 + t150;
-        let t162 = t53 + t157 + t144 + t156;
-        let t163 = t54 + t157 + t149 - t150 + t156;
-        let t164 = t151 - t18 * t141 - t55;
-        let t165 = t56 + t17 * t154 - ((t19.1 * t19.0 * t148 + t36 * t145));
-        let t166 = t57 - t152;
-        let t167 = t161 - t162;
-        let t168 = t90 * (t161 + t162);
-        let t169 = t90 * t33 * t167 - t115 * t16.1 * t16.0 * t164;
-        let t170 = t16.1 * t165 - t16.0 * t166;
-        let t171 = t16.1 * t158 - t16.0 * t159;
-        let t172 = t16.0 * t158 + t16.1 * t159;
-        let t173 = nalgebra::convert::<f64, T>(0.632_f64) * t160;
-        let t174 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t175 = t160 - nalgebra::convert::<f64, T>(3.20108_f64) - t26;
-        let t176 = t47 + t172;
-        let t177 = nalgebra::convert::<f64, T>(0.0508752_f64) + t174 + t168 + t169
-            - t173;
-        let t178 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t163;
-        let t179 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t174 + t168
-            - t169 - t173;
+        let t150 = t19.1 * t145 - t19.0 * t146;
+        let t151 = t19.0 * t145 + t19.1 * t146;
+        let t152 = t19.1 * t138 - t19.0 * t139;
+        let t153 = t19.0 * t138 + t19.1 * t139;
+        let t154 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t155 = t154 * t152;
+        let t156 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t157 = t48 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t152;
+        let t158 = t49 + t140;
+        let t159 = t50 + t153;
+        let t160 = t51 + t148 + t149;
+        let t161 = t52 + t156 + t143 + t155;
+        let t162 = t53 + t156 + t148 - t149 + t155;
+        let t163 = t150 - t18 * t140 - t54;
+        let t164 = t55 + t17 * t153 - ((t19.1 * t19.0 * t147 + t33 * t144));
+        let t165 = t56 - t151;
+        let t166 = t160 - t161;
+        let t167 = t89 * (t160 + t161);
+        let t168 = t89 * t30 * t166 - t114 * t16.1 * t16.0 * t163;
+        let t169 = t16.1 * t164 - t16.0 * t165;
+        let t170 = t16.1 * t157 - t16.0 * t158;
+        let t171 = t16.0 * t157 + t16.1 * t158;
+        let t172 = nalgebra::convert::<f64, T>(0.632_f64) * t159;
+        let t173 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t174 = t159 - nalgebra::convert::<f64, T>(3.20108_f64) - t45;
+        let t175 = t46 + t171;
+        let t176 = nalgebra::convert::<f64, T>(0.0508752_f64) + t173 + t167 + t168
+            - t172;
+        let t177 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t162;
+        let t178 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t173 + t167
+            - t168 - t172;
+        let t179 = nalgebra::convert::<f64, T>(0.00298574_f64) + t15 * t170 - t169;
         (
             t150,
             t151,
@@ -4977,36 +4978,37 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t208,
         t209,
     ) = {
-        let t180 = nalgebra::convert::<f64, T>(0.00298574_f64) + t15 * t171 - t170;
-        let t181 = t13.1 * t171 - t13.0 * t175;
-        let t182 = t176 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t183 = t11 * t181;
-        let t184 = t12 * t182;
-        let t185 = t183 - t184;
-        let t186 = t13.1 * t175 + t13.0 * t171;
-        let t187 = t16.1 * t159 + t16.0 * t158;
-        let t188 = t11 * t171 - t12 * t13.1 * t187;
-        let t189 = t19.1 * t140 + t19.0 * t139;
-        let t190 = t144 + t17 * t153;
-        let t191 = t13.1 * t16.1 * t189 + t13.0 * t153;
-        let t192 = t12 * t191 + t11 * t16.0 * t189;
-        let t193 = t21.1 * t121 + t21.0 * t120;
-        let t194 = t17 * t134;
-        let t195 = t132 + t37 * t134;
-        let t196 = t194 - t125;
-        let t197 = t19.1 * t195 + t19.0 * t196;
-        let t198 = t133 - t20 * t193 - t17 * t19.0 * t193;
-        let t199 = t16.1 * t19.1 * t193 + t16.0 * t134;
-        let t200 = t16.1 * t134 - t16.0 * t19.1 * t193;
-        let t201 = t13.0 * t19.0 * t193 - t13.1 * t199;
-        let t202 = t12 * t201 + t11 * t200;
-        let t203 = t119 * t22.1 + t22.0 * t104;
-        let t204 = t17 * t21.0 * t203;
-        let t205 = t21.1 * t117 - t21.0 * t109 + t37 * t21.0 * t203;
-        let t206 = t118 - t204;
-        let t207 = t19.1 * t205 - t19.0 * t206;
-        let t208 = t19.1 * t21.1 * t203 + t19.0 * t120;
-        let t209 = t19.1 * t120 - t19.0 * t21.1 * t203;
+        let t180 = t13.1 * t170 - t13.0 * t174;
+        let t181 = t175 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t182 = t11 * t180;
+        let t183 = t12 * t181;
+        let t184 = t182 - t183;
+        let t185 = t13.1 * t174 + t13.0 * t170;
+        let t186 = t16.1 * t158 + t16.0 * t157;
+        let t187 = t11 * t170 - t12 * t13.1 * t186;
+        let t188 = t19.1 * t139 + t19.0 * t138;
+        let t189 = t143 + t17 * t152;
+        let t190 = t13.1 * t16.1 * t188 + t13.0 * t152;
+        let t191 = t12 * t190 + t11 * t16.0 * t188;
+        let t192 = t21.1 * t120 + t21.0 * t119;
+        let t193 = t17 * t133;
+        let t194 = t131 + t34 * t133;
+        let t195 = t193 - t124;
+        let t196 = t19.1 * t194 + t19.0 * t195;
+        let t197 = t132 - t20 * t192 - t17 * t19.0 * t192;
+        let t198 = t16.1 * t19.1 * t192 + t16.0 * t133;
+        let t199 = t16.1 * t133 - t16.0 * t19.1 * t192;
+        let t200 = t13.0 * t19.0 * t192 - t13.1 * t198;
+        let t201 = t12 * t200 + t11 * t199;
+        let t202 = t118 * t22.1 + t22.0 * t103;
+        let t203 = t17 * t21.0 * t202;
+        let t204 = t21.1 * t116 - t21.0 * t108 + t34 * t21.0 * t202;
+        let t205 = t117 - t203;
+        let t206 = t19.1 * t204 - t19.0 * t205;
+        let t207 = t19.1 * t21.1 * t202 + t19.0 * t119;
+        let t208 = t19.1 * t119 - t19.0 * t21.1 * t202;
+        let t209 = t21.0 * t116 + t21.1 * t108 - (t18 * t119 + t20 * t21.1 * t202)
+            + t17 * t208;
         (
             t180,
             t181,
@@ -5072,31 +5074,30 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t238,
         t239,
     ) = {
-        let t210 = t21.0 * t117 + t21.1 * t109 - (t18 * t120 + t20 * t21.1 * t203)
-            + t17 * t209;
-        let t211 = t16.0 * t21.0 * t203 - t16.1 * t208;
-        let t212 = t16.0 * t208 + t16.1 * t21.0 * t203;
-        let t213 = t13.1 * t211 - t13.0 * t209;
-        let t214 = t12 * t213 - t11 * t212;
-        let t215 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t216 = t99 * t24.1 + t215 * t24.0;
-        let t217 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t218 = t86 + t23 * t100;
-        let t219 = t22.1 * t97 + t22.0 * t218;
-        let t220 = t21.0 * t100 - t21.1 * t22.1 * t216;
-        let t221 = t21.0 * t22.1 * t216 + t21.1 * t100;
-        let t222 = t17 * t221;
-        let t223 = t21.0 * t98 - t21.1 * t219 + t37 * t221;
-        let t224 = t22.1 * t218 - t22.0 * t97 - t222;
-        let t225 = t19.1 * t223 - t19.0 * t224;
-        let t226 = t19.1 * t220 + t19.0 * t22.0 * t216;
-        let t227 = t19.0 * t220 - t19.1 * t22.0 * t216;
-        let t228 = t18 * t22.0 * t216 + t20 * t220 - (t21.0 * t219 + t21.1 * t98)
-            + t17 * t227;
-        let t229 = t16.1 * t226 + t16.0 * t221;
-        let t230 = t16.0 * t226 - t16.1 * t221;
-        let t231 = t13.1 * t229 - t13.0 * t227;
-        let t232 = t12 * t231 + t11 * t230;
+        let t210 = t16.0 * t21.0 * t202 - t16.1 * t207;
+        let t211 = t16.0 * t207 + t16.1 * t21.0 * t202;
+        let t212 = t13.1 * t210 - t13.0 * t208;
+        let t213 = t12 * t212 - t11 * t211;
+        let t214 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t215 = t98 * t24.1 + t214 * t24.0;
+        let t216 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t217 = t85 + t23 * t99;
+        let t218 = t22.1 * t96 + t22.0 * t217;
+        let t219 = t21.0 * t99 - t21.1 * t22.1 * t215;
+        let t220 = t21.0 * t22.1 * t215 + t21.1 * t99;
+        let t221 = t17 * t220;
+        let t222 = t21.0 * t97 - t21.1 * t218 + t34 * t220;
+        let t223 = t22.1 * t217 - t22.0 * t96 - t221;
+        let t224 = t19.1 * t222 - t19.0 * t223;
+        let t225 = t19.1 * t219 + t19.0 * t22.0 * t215;
+        let t226 = t19.0 * t219 - t19.1 * t22.0 * t215;
+        let t227 = t18 * t22.0 * t215 + t20 * t219 - (t21.0 * t218 + t21.1 * t97)
+            + t17 * t226;
+        let t228 = t16.1 * t225 + t16.0 * t220;
+        let t229 = t16.0 * t225 - t16.1 * t220;
+        let t230 = t13.1 * t228 - t13.0 * t226;
+        let t231 = t12 * t230 + t11 * t229;
+        let t232 = nalgebra::convert::<f64, T>(0.00298574_f64);
         let t233 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
         let t234 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
         let t235 = nalgebra::convert::<f64, T>(0.06_f64);
@@ -5178,28 +5179,27 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t246 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
         let t247 = nalgebra::convert::<f64, T>(0.5_f64);
         let t248 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t249 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t10.0
-            + t8 * nu[2] * t10.1;
+        let t249 = t9 * nu[1] * t11;
         let t250 = nu[1] + nu[2];
-        let t251 = t7 * nu[2] * t10.1 - t8 * nu[2] * t10.0;
-        let t252 = t0 * nu[3];
-        let t253 = nu[3] * t16.1;
-        let t254 = t9 * nu[1] * t11;
-        let t255 = nu[3] * t16.0 - t13.0 * t16.1 * t250;
-        let t256 = t13.0 * t16.0 * t250;
-        let t257 = t253 + t256;
-        let t258 = nu[4] + t13.1 * t250;
-        let t259 = t17 * t258;
-        let t260 = t19.1 * t255 - t19.0 * t258;
-        let t261 = t19.1 * t258 + t19.0 * t255;
-        let t262 = nu[5] + t253 + t256;
-        let t263 = t21.1 * t262;
-        let t264 = t21.1 * t260 + t21.0 * t262;
-        let t265 = t21.0 * t260;
-        let t266 = t263 - t265;
-        let t267 = nu[6] + t261;
-        let t268 = t22.1 * t267;
-        let t269 = t22.1 * t264 - t22.0 * t267;
+        let t251 = nu[3] * t16.1;
+        let t252 = nu[3] * t16.0 - t13.0 * t16.1 * t250;
+        let t253 = t13.0 * t16.0 * t250;
+        let t254 = t251 + t253;
+        let t255 = nu[4] + t13.1 * t250;
+        let t256 = t17 * t255;
+        let t257 = t19.1 * t252 - t19.0 * t255;
+        let t258 = t19.1 * t255 + t19.0 * t252;
+        let t259 = nu[5] + t251 + t253;
+        let t260 = t21.1 * t259;
+        let t261 = t21.1 * t257 + t21.0 * t259;
+        let t262 = t21.0 * t257;
+        let t263 = t260 - t262;
+        let t264 = nu[6] + t258;
+        let t265 = t22.1 * t264;
+        let t266 = t22.1 * t261 - t22.0 * t264;
+        let t267 = t22.0 * t261;
+        let t268 = t265 + t267;
+        let t269 = nu[7] + t260 - t262;
         (
             t240,
             t241,
@@ -5265,36 +5265,36 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t298,
         t299,
     ) = {
-        let t270 = t22.0 * t264;
-        let t271 = t268 + t270;
-        let t272 = nu[7] + t263 - t265;
-        let t273 = t24.1 * t269 - t24.0 * t272;
-        let t274 = t24.1 * t272 + t24.0 * t269;
-        let t275 = nu[8] - t268 - t270;
-        let t276 = t25 * nu[1];
-        let t277 = nalgebra::convert::<f64, T>(0.1365_f64) * t250;
-        let t278 = nalgebra::convert::<f64, T>(0.0508752_f64) * t13.0 * t250;
-        let t279 = t28 * t13.1 * t250;
-        let t280 = (t47 * t13.1 * t250 - t26 * nu[3]);
-        let t281 = t52 * t255;
-        let t282 = t55 * t257;
-        let t283 = t56 * t258;
-        let t284 = (t50 * t258 + t233 * t257);
-        let t285 = t61 * t260;
-        let t286 = t64 * t261;
-        let t287 = t65 * t262;
-        let t288 = (t59 * t262 + t236 * t261);
-        let t289 = (t58 * t261 + t238 * t260);
-        let t290 = t69 * t264;
-        let t291 = t3 * t266;
-        let t292 = t4 * t267;
-        let t293 = (t67 * t267 + t240 * t266);
-        let t294 = t76 * t269;
-        let t295 = t79 * t271;
-        let t296 = t80 * t272;
-        let t297 = (t74 * t272 + t241 * t271);
-        let t298 = t88 * t275;
-        let t299 = t244 * t274;
+        let t270 = t24.1 * t266 - t24.0 * t269;
+        let t271 = t24.1 * t269 + t24.0 * t266;
+        let t272 = nu[8] - t265 - t267;
+        let t273 = t44 * nu[1];
+        let t274 = nalgebra::convert::<f64, T>(0.1365_f64) * t250;
+        let t275 = nalgebra::convert::<f64, T>(0.0508752_f64) * t13.0 * t250;
+        let t276 = t232 * t13.1 * t250;
+        let t277 = t0 * nu[3];
+        let t278 = (t46 * t13.1 * t250 - t45 * nu[3]);
+        let t279 = t51 * t252;
+        let t280 = t54 * t254;
+        let t281 = t55 * t255;
+        let t282 = (t49 * t255 + t233 * t254);
+        let t283 = t60 * t257;
+        let t284 = t63 * t258;
+        let t285 = t64 * t259;
+        let t286 = (t58 * t259 + t236 * t258);
+        let t287 = (t57 * t258 + t238 * t257);
+        let t288 = t68 * t261;
+        let t289 = t3 * t263;
+        let t290 = t4 * t264;
+        let t291 = (t66 * t264 + t240 * t263);
+        let t292 = t75 * t266;
+        let t293 = t78 * t268;
+        let t294 = t79 * t269;
+        let t295 = (t73 * t269 + t241 * t268);
+        let t296 = t87 * t272;
+        let t297 = t244 * t271;
+        let t298 = t214 * t272;
+        let t299 = (t82 * t272 + t297);
         (
             t270,
             t271,
@@ -5360,41 +5360,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t328,
         t329,
     ) = {
-        let t300 = t215 * t275;
-        let t301 = (t83 * t275 + t299);
-        let t302 = (t82 * t274 + t99 * t273);
-        let t303 = nu[1]
-            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t185 - t25);
+        let t300 = (t81 * t271 + t98 * t270);
+        let t301 = nu[1]
+            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t184 - t44);
+        let t302 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t10.0
+            + t8 * nu[2] * t10.1;
+        let t303 = t7 * nu[2] * t10.1 - t8 * nu[2] * t10.0;
         let t304 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t24.1
             * t24.0;
-        let t305 = t93 * nu[8] * t45;
-        let t306 = t94 * nu[8] * t44;
-        let t307 = t246 * nu[8] * t24.0 - t96 * nu[8] * t24.1;
-        let t308 = t88 * nu[8] * t24.1 + t96 * nu[8] * t24.0;
-        let t309 = t215 * nu[8] * t24.0;
-        let t310 = t82 * nu[8] * t24.1;
-        let t311 = t99 * nu[8] * t24.0;
-        let t312 = t99 * nu[8] * t24.1;
+        let t305 = t92 * nu[8] * t42;
+        let t306 = t93 * nu[8] * t41;
+        let t307 = t246 * nu[8] * t24.0 - t95 * nu[8] * t24.1;
+        let t308 = t87 * nu[8] * t24.1 + t95 * nu[8] * t24.0;
+        let t309 = t214 * nu[8] * t24.0;
+        let t310 = t81 * nu[8] * t24.1;
+        let t311 = t98 * nu[8] * t24.0;
+        let t312 = t98 * nu[8] * t24.1;
         let t313 = t309 + t312;
         let t314 = t310 - t311;
         let t315 = (t306 - t304 - t305);
-        let t316 = (t91 * nu[8] * t44
-            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t45
+        let t316 = (t90 * nu[8] * t41
+            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t42
             + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t24.1
                 * t24.0);
         let t317 = t308;
-        let t318 = t102 * t313;
+        let t318 = t101 * t313;
         let t319 = t315 + t318;
         let t320 = t23 * t314;
         let t321 = t320 - t316;
         let t322 = t306 - t304 - t305 + nalgebra::convert::<f64, T>(0.176_f64) * t313;
-        let t323 = t90 * (t306 - t304 - t305 - t318);
-        let t324 = t115 * nu[7] * t22.1 * t22.0 * t113;
-        let t325 = t90 * t43 * t322;
-        let t326 = t29 * nu[7] * t42 * t110;
-        let t327 = t115 * nu[7] * t41 * t110;
-        let t328 = t115 * t22.1 * t22.0 * t307;
-        let t329 = t22.1 * t321 - nu[7] * t22.0 * t111 + nu[7] * t22.1 * t112
+        let t323 = t89 * (t306 - t304 - t305 - t318);
+        let t324 = t114 * nu[7] * t22.1 * t22.0 * t112;
+        let t325 = t89 * t40 * t322;
+        let t326 = t25 * nu[7] * t39 * t109;
+        let t327 = t114 * nu[7] * t38 * t109;
+        let t328 = t114 * t22.1 * t22.0 * t307;
+        let t329 = t22.1 * t321 - nu[7] * t22.0 * t110 + nu[7] * t22.1 * t111
             - t22.0 * t308;
         (
             t300,
@@ -5461,38 +5462,38 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t358,
         t359,
     ) = {
-        let t330 = nu[7] * t22.1 * t111 + t22.0 * t321 + nu[7] * t22.0 * t112
+        let t330 = nu[7] * t22.1 * t110 + t22.0 * t321 + nu[7] * t22.0 * t111
             + t22.1 * t308;
-        let t331 = nu[7] * t22.0 * t104;
+        let t331 = nu[7] * t22.0 * t103;
         let t332 = t22.1 * t313;
-        let t333 = t119 * nu[7] * t22.1;
+        let t333 = t118 * nu[7] * t22.1;
         let t334 = t331 + t332 + t333;
-        let t335 = nu[7] * t22.1 * t104 - t22.0 * t313 - t119 * nu[7] * t22.0;
+        let t335 = nu[7] * t22.1 * t103 - t22.0 * t313 - t118 * nu[7] * t22.0;
         let t336 = (t325 - t324 + t326 - t327 - t328);
         let t337 = t323 - t336;
-        let t338 = nu[7] * t41 * t113 - nu[7] * t42 * t113 + t22.1 * t22.0 * t322
-            - t245 * nu[7] * t22.1 * t22.0 * t110 + t43 * t307;
+        let t338 = nu[7] * t38 * t112 - nu[7] * t39 * t112 + t22.1 * t22.0 * t322
+            - t245 * nu[7] * t22.1 * t22.0 * t109 + t40 * t307;
         let t339 = t338;
         let t340 = t330;
         let t341 = t335;
         let t342 = t323 - t324 + t325 + t326 - t327 - t328 + t319;
-        let t343 = t90 * (t323 - t315 - t318 - t324 + t325 + t326 - t327 - t328);
-        let t344 = t115 * nu[6] * t21.1 * t21.0 * t129;
-        let t345 = t90 * t40 * t342;
-        let t346 = t29 * nu[6] * t39 * t126;
-        let t347 = t115 * nu[6] * t38 * t126;
-        let t348 = t115 * t21.1 * t21.0 * t329;
-        let t349 = nu[6] * t39 * t129;
-        let t350 = nu[6] * t38 * t129;
+        let t343 = t89 * (t323 - t315 - t318 - t324 + t325 + t326 - t327 - t328);
+        let t344 = t114 * nu[6] * t21.1 * t21.0 * t128;
+        let t345 = t89 * t37 * t342;
+        let t346 = t25 * nu[6] * t36 * t125;
+        let t347 = t114 * nu[6] * t35 * t125;
+        let t348 = t114 * t21.1 * t21.0 * t329;
+        let t349 = nu[6] * t36 * t128;
+        let t350 = nu[6] * t35 * t128;
         let t351 = t21.1 * t21.0 * t342;
-        let t352 = t245 * nu[6] * t21.1 * t21.0 * t126;
-        let t353 = t40 * t329;
-        let t354 = nu[6] * t21.0 * t120;
+        let t352 = t245 * nu[6] * t21.1 * t21.0 * t125;
+        let t353 = t37 * t329;
+        let t354 = nu[6] * t21.0 * t119;
         let t355 = t21.1 * t334;
-        let t356 = nu[6] * t21.1 * t121;
+        let t356 = nu[6] * t21.1 * t120;
         let t357 = t21.0 * t314;
         let t358 = t357 - t354 - t355 - t356;
-        let t359 = nu[6] * t21.1 * t120 - t21.0 * t334 - nu[6] * t21.0 * t121
+        let t359 = nu[6] * t21.1 * t119 - t21.0 * t334 - nu[6] * t21.0 * t120
             - t21.1 * t314;
         (
             t330,
@@ -5560,12 +5561,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t389,
     ) = {
         let t360 = (t345 - t344 + t346 - t347 - t348);
-        let t361 = (nu[6] * t21.1 * t127 + t21.0 * t338 + nu[6] * t21.0 * t128
+        let t361 = (nu[6] * t21.1 * t126 + t21.0 * t338 + nu[6] * t21.0 * t127
             + t21.1 * t330);
         let t362 = nalgebra::convert::<f64, T>(0.768_f64) * t335;
-        let t363 = t137 * t358;
+        let t363 = t136 * t358;
         let t364 = t20 * t358
-            - ((nu[6] * t21.0 * t127 - t21.1 * t338 - nu[6] * t21.1 * t128
+            - ((nu[6] * t21.0 * t126 - t21.1 * t338 - nu[6] * t21.1 * t127
                 + t21.0 * t330)) + t17 * t335;
         let t365 = t17 * t359;
         let t366 = t350 - t349 + t351 - t352 + t353 + t365;
@@ -5573,30 +5574,30 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t368 = t361 + t367;
         let t369 = t343 - t344 + t345 + t346 - t347 - t348 - t362
             - ((t323 - t336 - t363));
-        let t370 = t90
+        let t370 = t89
             * (t323 - t336 + t343 - t344 + t345 + t346 - t347 - t348 - t362 - t363);
-        let t371 = t115 * nu[5] * t19.1 * t19.0 * t148;
-        let t372 = t90 * t36 * t369;
-        let t373 = t29 * nu[5] * t35 * t145;
-        let t374 = t115 * nu[5] * t34 * t145;
-        let t375 = t115 * t19.1 * t19.0 * t364;
-        let t376 = nu[5] * t19.1 * t146 + t19.0 * t366 - nu[5] * t19.0 * t147
+        let t371 = t114 * nu[5] * t19.1 * t19.0 * t147;
+        let t372 = t89 * t33 * t369;
+        let t373 = t25 * nu[5] * t32 * t144;
+        let t374 = t114 * nu[5] * t31 * t144;
+        let t375 = t114 * t19.1 * t19.0 * t364;
+        let t376 = nu[5] * t19.1 * t145 + t19.0 * t366 - nu[5] * t19.0 * t146
             + t19.1 * t368;
-        let t377 = nu[5] * t19.0 * t139;
+        let t377 = nu[5] * t19.0 * t138;
         let t378 = t19.1 * t358;
-        let t379 = nu[5] * t19.1 * t140;
+        let t379 = nu[5] * t19.1 * t139;
         let t380 = t19.0 * t335;
         let t381 = t378 - t377 - t379 - t380;
-        let t382 = nu[5] * t19.1 * t139 + t19.0 * t358 - nu[5] * t19.0 * t140
+        let t382 = nu[5] * t19.1 * t138 + t19.0 * t358 - nu[5] * t19.0 * t139
             + t19.1 * t335;
         let t383 = (t372 - t371 + t373 - t374 - t375);
-        let t384 = (nu[5] * t34 * t148 - nu[5] * t35 * t148 + t19.1 * t19.0 * t369
-            - t245 * nu[5] * t19.1 * t19.0 * t145 + t36 * t364);
+        let t384 = (nu[5] * t31 * t147 - nu[5] * t32 * t147 + t19.1 * t19.0 * t369
+            - t245 * nu[5] * t19.1 * t19.0 * t144 + t33 * t364);
         let t385 = t376;
         let t386 = t382;
-        let t387 = t155 * t381;
+        let t387 = t154 * t381;
         let t388 = t370 - t383 + t387;
-        let t389 = t19.1 * t366 - nu[5] * t19.0 * t146 - nu[5] * t19.1 * t147
+        let t389 = t19.1 * t366 - nu[5] * t19.0 * t145 - nu[5] * t19.1 * t146
             - t19.0 * t368 - t18 * t359;
         (
             t360,
@@ -5667,44 +5668,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t391 = t390 - t384;
         let t392 = t370 - t371 + t372 + t373 - t374 - t375
             - ((t343 - t360 - t362 - t363 + t387));
-        let t393 = t90
+        let t393 = t89
             * (t343 - t360 - t362 - t363 + t370 - t371 + t372 + t373 - t374 - t375
                 + t387);
-        let t394 = t115 * nu[4] * t16.1 * t16.0 * t167;
-        let t395 = t90 * t33 * t392;
-        let t396 = t29 * nu[4] * t32 * t164;
-        let t397 = t115 * nu[4] * t31 * t164;
-        let t398 = t115 * t16.1 * t16.0 * t389;
-        let t399 = nu[4] * t32 * t167;
-        let t400 = nu[4] * t31 * t167;
+        let t394 = t114 * nu[4] * t16.1 * t16.0 * t166;
+        let t395 = t89 * t30 * t392;
+        let t396 = t25 * nu[4] * t29 * t163;
+        let t397 = t114 * nu[4] * t28 * t163;
+        let t398 = t114 * t16.1 * t16.0 * t389;
+        let t399 = nu[4] * t29 * t166;
+        let t400 = nu[4] * t28 * t166;
         let t401 = t16.1 * t16.0 * t392;
-        let t402 = t245 * nu[4] * t16.1 * t16.0 * t164;
-        let t403 = t33 * t389;
-        let t404 = nu[4] * t16.0 * t158;
+        let t402 = t245 * nu[4] * t16.1 * t16.0 * t163;
+        let t403 = t30 * t389;
+        let t404 = nu[4] * t16.0 * t157;
         let t405 = t16.1 * t381;
-        let t406 = nu[4] * t16.1 * t159;
+        let t406 = nu[4] * t16.1 * t158;
         let t407 = t16.0 * t359;
         let t408 = t405 - t404 - t406 - t407;
-        let t409 = nu[4] * t16.1 * t158 + t16.0 * t381 - nu[4] * t16.0 * t159
+        let t409 = nu[4] * t16.1 * t157 + t16.0 * t381 - nu[4] * t16.0 * t158
             + t16.1 * t359;
-        let t410 = (nu[4] * t16.1 * t165 + t16.0 * t391 - nu[4] * t16.0 * t166
+        let t410 = (nu[4] * t16.1 * t164 + t16.0 * t391 - nu[4] * t16.0 * t165
             - t16.1 * t376);
         let t411 = nalgebra::convert::<f64, T>(0.632_f64) * t382;
         let t412 = t15 * t409;
-        let t413 = t90
+        let t413 = t89
             * (t370 - t383 + t387 + t393 - t394 + t395 + t396 - t397 - t398 - t411);
-        let t414 = nu[3] * t13.0 * t171;
+        let t414 = nu[3] * t13.0 * t170;
         let t415 = t13.1 * t408;
-        let t416 = nu[3] * t13.1 * t175;
+        let t416 = nu[3] * t13.1 * t174;
         let t417 = t13.0 * t382;
         let t418 = t415 - t414 - t416 - t417;
-        let t419 = (t90 * (t27 - t30)
+        let t419 = (t89 * (t26 - t27)
             * (t393 - t394 + t395 + t396 - t397 - t398 - t411 - t388)
-            - t115 * nu[3] * t13.1 * t13.0 * (t177 - t178) + t29 * nu[3] * t30 * t180
-            - t115 * nu[3] * t27 * t180
-            - t115 * t13.1 * t13.0
+            - t114 * nu[3] * t13.1 * t13.0 * (t176 - t177) + t25 * nu[3] * t27 * t179
+            - t114 * nu[3] * t26 * t179
+            - t114 * t13.1 * t13.0
                 * (t15 * t408
-                    - ((t16.1 * t391 - nu[4] * t16.0 * t165 - nu[4] * t16.1 * t166
+                    - ((t16.1 * t391 - nu[4] * t16.0 * t164 - nu[4] * t16.1 * t165
                         + t16.0 * t376))));
         (
             t390,
@@ -5771,37 +5772,37 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t448,
         t449,
     ) = {
-        let t420 = (t181 * t251 + t12 * t418 - t182 * t249 + t11 * t409);
-        let t421 = t181 * t250;
-        let t422 = t182 * t250;
+        let t420 = (t180 * t303 + t12 * t418 - t181 * t302 + t11 * t409);
+        let t421 = t180 * t250;
+        let t422 = t181 * t250;
         let t423 = t409;
-        let t424 = t90 * (t413 - t419);
-        let t425 = t13.1 * t177 * t250;
-        let t426 = t13.0 * t180 * t250;
-        let t427 = t13.1 * t180 * t250;
-        let t428 = t13.0 * t178 * t250;
-        let t429 = t13.0 * t176 * t250;
-        let t430 = t13.1 * t176 * t250;
-        let t431 = t13.1 * t179 * t250;
-        let t432 = nu[3] * (t48 + t15 * t172 - ((t16.0 * t165 + t16.1 * t166)));
-        let t433 = nu[3] * (t0 + t16.1 * t16.0 * t167 + t33 * t164);
-        let t434 = t13.0 * t179 * t250;
-        let t435 = nu[3] * t171;
-        let t436 = nu[3] * t175;
-        let t437 = t13.1 * t175 * t250 + (t13.0 * t171 * t250 + t13.1 * t175 * t250)
-            + t13.0 * t171 * t250;
-        let t438 = t161 * t257;
-        let t439 = t164 * t255;
-        let t440 = t164 * t257;
-        let t441 = t162 * t255;
-        let t442 = t160 * t255;
-        let t443 = t160 * t257;
-        let t444 = t163 * t257;
-        let t445 = t166 * t258;
-        let t446 = t165 * t258;
-        let t447 = t163 * t255;
-        let t448 = t158 * t258;
-        let t449 = t159 * t258;
+        let t424 = t89 * (t413 - t419);
+        let t425 = t13.1 * t176 * t250;
+        let t426 = t13.0 * t179 * t250;
+        let t427 = t13.1 * t179 * t250;
+        let t428 = t13.0 * t177 * t250;
+        let t429 = t13.0 * t175 * t250;
+        let t430 = t13.1 * t175 * t250;
+        let t431 = t13.1 * t178 * t250;
+        let t432 = nu[3] * (t47 + t15 * t171 - ((t16.0 * t164 + t16.1 * t165)));
+        let t433 = nu[3] * (t0 + t16.1 * t16.0 * t166 + t30 * t163);
+        let t434 = t13.0 * t178 * t250;
+        let t435 = nu[3] * t170;
+        let t436 = nu[3] * t174;
+        let t437 = t13.1 * t174 * t250 + (t13.0 * t170 * t250 + t13.1 * t174 * t250)
+            + t13.0 * t170 * t250;
+        let t438 = t160 * t254;
+        let t439 = t163 * t252;
+        let t440 = t163 * t254;
+        let t441 = t161 * t252;
+        let t442 = t159 * t252;
+        let t443 = t159 * t254;
+        let t444 = t162 * t254;
+        let t445 = t165 * t255;
+        let t446 = t164 * t255;
+        let t447 = t162 * t252;
+        let t448 = t157 * t255;
+        let t449 = t158 * t255;
         (
             t420,
             t421,
@@ -5868,35 +5869,35 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t479,
     ) = {
         let t450 = t359;
-        let t451 = t142 * t261;
-        let t452 = t145 * t260;
-        let t453 = t145 * t261;
-        let t454 = t143 * t260;
-        let t455 = t141 * t260;
-        let t456 = t141 * t261;
-        let t457 = t144 * t261;
-        let t458 = t147 * t262;
-        let t459 = t146 * t262;
-        let t460 = t144 * t260;
-        let t461 = t139 * t262;
-        let t462 = t140 * t262;
-        let t463 = t90 * (t343 - t360 - t362 - t363);
-        let t464 = t139 * t260 - t140 * t261 - ((t140 * t261 - t139 * t260));
-        let t465 = t123 * t266;
-        let t466 = t126 * t264;
-        let t467 = t126 * t266;
-        let t468 = t124 * t264;
-        let t469 = t122 * t264;
-        let t470 = t122 * t266;
-        let t471 = t125 * t266;
-        let t472 = t128 * t267;
-        let t473 = t127 * t267;
-        let t474 = t125 * t264;
-        let t475 = t120 * t267;
-        let t476 = t121 * t267;
-        let t477 = t121 * t266 + t120 * t264 + (t120 * t264 + t121 * t266);
+        let t451 = t141 * t258;
+        let t452 = t144 * t257;
+        let t453 = t144 * t258;
+        let t454 = t142 * t257;
+        let t455 = t140 * t257;
+        let t456 = t140 * t258;
+        let t457 = t143 * t258;
+        let t458 = t146 * t259;
+        let t459 = t145 * t259;
+        let t460 = t143 * t257;
+        let t461 = t138 * t259;
+        let t462 = t139 * t259;
+        let t463 = t89 * (t343 - t360 - t362 - t363);
+        let t464 = t138 * t257 - t139 * t258 - ((t139 * t258 - t138 * t257));
+        let t465 = t122 * t263;
+        let t466 = t125 * t261;
+        let t467 = t125 * t263;
+        let t468 = t123 * t261;
+        let t469 = t121 * t261;
+        let t470 = t121 * t263;
+        let t471 = t124 * t263;
+        let t472 = t127 * t264;
+        let t473 = t126 * t264;
+        let t474 = t124 * t261;
+        let t475 = t119 * t264;
+        let t476 = t120 * t264;
+        let t477 = t120 * t263 + t119 * t261 + (t119 * t261 + t120 * t263);
         let t478 = t248 * t477;
-        let t479 = t107 * t271;
+        let t479 = t106 * t268;
         (
             t450,
             t451,
@@ -5962,34 +5963,34 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t508,
         t509,
     ) = {
-        let t480 = t110 * t269;
-        let t481 = t110 * t271;
-        let t482 = t108 * t269;
-        let t483 = t106 * t269;
-        let t484 = t106 * t271;
-        let t485 = t109 * t271;
-        let t486 = t112 * t272;
-        let t487 = t111 * t272;
-        let t488 = t109 * t269;
-        let t489 = t104 * t272;
-        let t490 = t119 * t272;
-        let t491 = t104 * t269 - t105 * t271 - ((t119 * t271 - t104 * t269));
-        let t492 = t90 * t21.1 * t319;
-        let t493 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t273;
-        let t494 = t244 * t273;
-        let t495 = t96 * t275;
-        let t496 = t99 * t275;
-        let t497 = t93 * t274;
-        let t498 = t497 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t273
-            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t275;
-        let t499 = t299 - t301 - t496;
-        let t500 = t496 + (t299 - t301);
-        let t501 = t82 * t273 - t83 * t274 - ((t99 * t274 - t215 * t273));
+        let t480 = t109 * t266;
+        let t481 = t109 * t268;
+        let t482 = t107 * t266;
+        let t483 = t105 * t266;
+        let t484 = t105 * t268;
+        let t485 = t108 * t268;
+        let t486 = t111 * t269;
+        let t487 = t110 * t269;
+        let t488 = t108 * t266;
+        let t489 = t103 * t269;
+        let t490 = t118 * t269;
+        let t491 = t103 * t266 - t104 * t268 - ((t118 * t268 - t103 * t266));
+        let t492 = t89 * t21.1 * t319;
+        let t493 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t270;
+        let t494 = t244 * t270;
+        let t495 = t95 * t272;
+        let t496 = t98 * t272;
+        let t497 = t92 * t271;
+        let t498 = t497 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t270
+            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t272;
+        let t499 = t297 - t299 - t496;
+        let t500 = t496 + (t297 - t299);
+        let t501 = t81 * t270 - t82 * t271 - ((t98 * t271 - t214 * t270));
         let t502 = t9 * nu[1] * t12 + nu[0] * t11;
         let t503 = nu[0] * t12;
-        let t504 = t254 - t503;
+        let t504 = t249 - t503;
         let t505 = t15 * nu[3] + t13.1 * t502;
-        let t506 = t254 + t15 * t13.0 * t250 - t503;
+        let t506 = t249 + t15 * t13.0 * t250 - t503;
         let t507 = t16.1 * t506;
         let t508 = t16.1 * t505 + t16.0 * t506;
         let t509 = t16.0 * t505;
@@ -6059,17 +6060,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t539,
     ) = {
         let t510 = t507 - t509;
-        let t511 = t259 + t507 - t509;
-        let t512 = t13.0 * t502 - t18 * t257;
+        let t511 = t256 + t507 - t509;
+        let t512 = t13.0 * t502 - t18 * t254;
         let t513 = t19.1 * t508;
         let t514 = t19.0 * t512;
         let t515 = t19.1 * t512;
         let t516 = t513 - t514;
         let t517 = t19.0 * t508;
         let t518 = t515 + t517;
-        let t519 = t20 * t262 + t513 - t514;
-        let t520 = t18 * t262 + t515 + t517;
-        let t521 = t259 - t37 * t260 - t17 * t261 + t507 - t509;
+        let t519 = t20 * t259 + t513 - t514;
+        let t520 = t18 * t259 + t515 + t517;
+        let t521 = t256 - t34 * t257 - t17 * t258 + t507 - t509;
         let t522 = t21.1 * t521;
         let t523 = t21.1 * t519 + t21.0 * t521;
         let t524 = t21.0 * t519;
@@ -6078,15 +6079,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t527 = t22.1 * t523 - t22.0 * t520;
         let t528 = t22.0 * t523;
         let t529 = t526 + t528;
-        let t530 = t23 * t272 - t526 - t528;
-        let t531 = t217 * t271 + t522 - t524;
+        let t530 = t23 * t269 - t526 - t528;
+        let t531 = t216 * t268 + t522 - t524;
         let t532 = t24.1 * t527 - t24.0 * t531;
         let t533 = t24.1 * t531 + t24.0 * t527;
-        let t534 = t26 * t504;
-        let t535 = t47 * t13.0 * t502;
-        let t536 = t50 * t13.0 * t502;
+        let t534 = t45 * t504;
+        let t535 = t46 * t13.0 * t502;
+        let t536 = t49 * t13.0 * t502;
         let t537 = t233 * t510;
-        let t538 = t59 * t511;
+        let t538 = t58 * t511;
         let t539 = t236 * t518;
         (
             t510,
@@ -6156,38 +6157,38 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t540 = t2 * t511;
         let t541 = t239 * t520;
         let t542 = t240 * t525;
-        let t543 = t74 * t525;
+        let t543 = t73 * t525;
         let t544 = t241 * t529;
-        let t545 = t83 * t530;
-        let t546 = t84 * t532;
-        let t547 = t215 * t530;
-        let t548 = t85 * t273 + t87 * t274 - t298 + t545 + t244 * t533;
-        let t549 = t89 * t275 - t87 * t273
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t274 + t546 - t547;
-        let t550 = t6 * t532 - t301;
+        let t545 = t82 * t530;
+        let t546 = t83 * t532;
+        let t547 = t214 * t530;
+        let t548 = t84 * t270 + t86 * t271 - t296 + t545 + t244 * t533;
+        let t549 = t88 * t272 - t86 * t270
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t271 + t546 - t547;
+        let t550 = t6 * t532 - t299;
         let t551 = t6 * t533;
-        let t552 = (t84 * t273 - t300) + t551;
+        let t552 = (t83 * t270 - t298) + t551;
         let t553 = t6 * t530;
         let t554 = t24.1 * t548;
         let t555 = t24.0 * t549;
         let t556 = t24.1 * t550;
         let t557 = t24.0 * t552;
         let t558 = t24.0 * t550 - t24.1 * t552;
-        let t559 = t294 - t295 + t296 - t543 - t544 + t554 - t555;
-        let t560 = t79 * t269 - t77 * t271 - t81 * t272 - t88 * t273 - t89 * t274
-            + t86 * t275 - t75 * t527 - t242 * t525 - t82 * t533 - t99 * t532
+        let t559 = t292 - t293 + t294 - t543 - t544 + t554 - t555;
+        let t560 = t78 * t266 - t76 * t268 - t80 * t269 - t87 * t270 - t88 * t271
+            + t85 * t272 - t74 * t527 - t242 * t525 - t81 * t533 - t98 * t532
             + t23 * t558;
-        let t561 = t297 + t5 * t527 + t556 + t557;
-        let t562 = (t75 * t269 + t242 * t272) + t302 - t5 * t529 + t553;
+        let t561 = t295 + t5 * t527 + t556 + t557;
+        let t562 = (t74 * t266 + t242 * t269) + t300 - t5 * t529 + t553;
         let t563 = t22.1 * t559;
         let t564 = t22.0 * t560;
         let t565 = t22.1 * t561;
         let t566 = t22.0 * t562;
-        let t567 = t290 + t291 - t292 + t541 + t542 + t563 - t564;
-        let t568 = t3 * t264 + t70 * t266 + t72 * t267 + t80 * t269 + t81 * t271
-            + t78 * t272 - t68 * t523 - t73 * t529 + t243 * t527
-            - ((t24.0 * t548 + t24.1 * t549)) + t23 * (t302 + t553);
-        let t569 = nalgebra::convert::<f64, T>(1.9_f64) * t523 - t293 + t565 - t566;
+        let t567 = t288 + t289 - t290 + t541 + t542 + t563 - t564;
+        let t568 = t3 * t261 + t69 * t263 + t71 * t264 + t79 * t266 + t80 * t268
+            + t77 * t269 - t67 * t523 - t72 * t529 + t243 * t527
+            - ((t24.0 * t548 + t24.1 * t549)) + t23 * (t300 + t553);
+        let t569 = nalgebra::convert::<f64, T>(1.9_f64) * t523 - t291 + t565 - t566;
         (
             t540,
             t541,
@@ -6253,9 +6254,9 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t598,
         t599,
     ) = {
-        let t570 = t240 * t264 - ((t243 * t269 - t73 * t271)) - t558
+        let t570 = t240 * t261 - ((t243 * t266 - t72 * t268)) - t558
             + nalgebra::convert::<f64, T>(3.5_f64) * t525;
-        let t571 = t67 * t264 + nalgebra::convert::<f64, T>(1.9_f64) * t520
+        let t571 = t66 * t261 + nalgebra::convert::<f64, T>(1.9_f64) * t520
             - ((t22.0 * t561 + t22.1 * t562));
         let t572 = t21.1 * t567;
         let t573 = t21.0 * t568;
@@ -6264,34 +6265,34 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t576 = t21.1 * t570;
         let t577 = t21.0 * t570;
         let t578 = t575 + t576;
-        let t579 = t37 * t578;
-        let t580 = t285 + t286 - t287 - t538 - t539 + t572 - t573 - t579;
-        let t581 = t237 * t511 - t64 * t260 - t62 * t261 - t66 * t262 - t60 * t516
-            - ((t72 * t266 - t4 * t264 + t71 * t267 - t239 * t523
+        let t579 = t34 * t578;
+        let t580 = t283 + t284 - t285 - t538 - t539 + t572 - t573 - t579;
+        let t581 = t237 * t511 - t63 * t257 - t61 * t258 - t65 * t259 - t59 * t516
+            - ((t71 * t263 - t4 * t261 + t70 * t264 - t239 * t523
                 - ((t22.0 * t559 + t22.1 * t560)))) + t17 * t578;
-        let t582 = t288 + t2 * t516 + t574 - t577;
-        let t583 = (t237 * t262 - t60 * t260) + t2 * t518 + t571;
+        let t582 = t286 + t2 * t516 + t574 - t577;
+        let t583 = (t237 * t259 - t59 * t257) + t2 * t518 + t571;
         let t584 = t19.1 * t580;
         let t585 = t19.0 * t581;
         let t586 = t19.1 * t582;
         let t587 = t19.0 * t583;
         let t588 = t19.0 * t582 - t19.1 * t583;
-        let t589 = t53 * t257 - t55 * t255 + t57 * t258 - t65 * t260 + t66 * t261
-            + t63 * t262 - t51 * t508 - t234 * t13.0 * t502 + t58 * t518 + t238 * t516
+        let t589 = t52 * t254 - t54 * t252 + t56 * t255 - t64 * t257 + t65 * t258
+            + t62 * t259 - t50 * t508 - t234 * t13.0 * t502 + t57 * t518 + t238 * t516
             + t21.0 * t567 + t21.1 * t568 + t17 * t571 + t20 * (t574 - t577)
             + t17 * t588;
-        let t590 = t1 * t508 - t284 + t586 + t587;
-        let t591 = (t51 * t255 + t234 * t258) - t289 + t1 * t510 + t540 + t575 + t576;
-        let t592 = t16.1 * (t281 - t282 + t283 + t536 + t537 + t584 - t585);
+        let t590 = t1 * t508 - t282 + t586 + t587;
+        let t591 = (t50 * t252 + t234 * t255) - t287 + t1 * t510 + t540 + t575 + t576;
+        let t592 = t16.1 * (t279 - t280 + t281 + t536 + t537 + t584 - t585);
         let t593 = t16.0 * t589;
         let t594 = t16.1 * t590;
         let t595 = t16.0 * t590;
         let t596 = t16.1 * t591;
         let t597 = t16.0 * t591;
         let t598 = t14 * (t595 + t596);
-        let t599 = t47 * t13.0 * t250
+        let t599 = t46 * t13.0 * t250
             - nalgebra::convert::<f64, T>(3.6_f64) * t13.0 * t502
-            - ((t1 * t13.0 * t502 - ((t49 * t257 - t235 * t255)) - t588));
+            - ((t1 * t13.0 * t502 - ((t48 * t254 - t235 * t252)) - t588));
         (
             t570,
             t571,
@@ -6358,57 +6359,57 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t629,
     ) = {
         let t600 = t13.1
-            * (nalgebra::convert::<f64, T>(3.6_f64) * t13.1 * t502 - t280 + t594 - t597);
+            * (nalgebra::convert::<f64, T>(3.6_f64) * t13.1 * t502 - t278 + t594 - t597);
         let t601 = t13.0 * t599;
         let t602 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t13.0 * t250
             + t595 + t596 + nalgebra::convert::<f64, T>(7.5_f64) * t504;
         let t603 = t12
-            * (t277 + nalgebra::convert::<f64, T>(3.9_f64) * t502 + t600 - t601);
+            * (t274 + nalgebra::convert::<f64, T>(3.9_f64) * t502 + t600 - t601);
         let t604 = t11 * t602;
         let t605 = nalgebra::convert::<f64, T>(17.63_f64) * t504;
         let t606 = t602;
         let t607 = t605 - t421 - t423 - t606;
         let t608 = t421 + t423 + (t605 - t606);
         let t609 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t502;
-        let t610 = t277 - t414 + t415 - t416 - t417 - t422 + t600 - t601 - t609;
-        let t611 = t415 - t414 - t416 - t417 - t422 - ((t277 + t600 - t601 - t609));
-        let t612 = t13.1 * t176 * t502;
-        let t613 = t13.0 * t176 * t502;
+        let t610 = t274 - t414 + t415 - t416 - t417 - t422 + t600 - t601 - t609;
+        let t611 = t415 - t414 - t416 - t417 - t422 - ((t274 + t600 - t601 - t609));
+        let t612 = t13.1 * t175 * t502;
+        let t613 = t13.0 * t175 * t502;
         let t614 = nalgebra::convert::<f64, T>(13.73_f64) * t13.0 * t502;
-        let t615 = t171 * t504;
-        let t616 = t175 * t504;
-        let t617 = (t48 * nu[3] - t28 * t13.0 * t250
+        let t615 = t170 * t504;
+        let t616 = t174 * t504;
+        let t617 = (t47 * nu[3] - t232 * t13.0 * t250
             - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t13.1 * t250
-            + t47 * t13.1 * t502
-            - ((t56 * t255 + t57 * t257 + t54 * t258 + t49 * t510 - t235 * t508
-                - ((t19.0 * t580 + t19.1 * t581)) + t17 * (t540 - t289 + t575 + t576))));
+            + t46 * t13.1 * t502
+            - ((t55 * t252 + t56 * t254 + t53 * t255 + t48 * t510 - t235 * t508
+                - ((t19.0 * t580 + t19.1 * t581)) + t17 * (t540 - t287 + t575 + t576))));
         let t618 = t599;
         let t619 = nalgebra::convert::<f64, T>(10.13_f64) * t13.1 * t502;
-        let t620 = t90 * t13.1 * (t429 - t386 - t435 - t614 - t618)
+        let t620 = t89 * t13.1 * (t429 - t386 - t435 - t614 - t618)
             - t247 * t13.0
-                * (t405 - t280 - t404 - t406 - t407 + t430 - t436 + t594 - t597 - t619);
-        let t621 = (t90 * t13.0
+                * (t405 - t278 - t404 - t406 - t407 + t430 - t436 + t594 - t597 - t619);
+        let t621 = (t89 * t13.0
             * (t400 - t399 + t401 - t402 + t403 - t425 + t426 - t431 - t432 + t612 - t615
                 - t617)
-            + t90 * t13.1
-                * (t252 - t278 - t279 - t410 + t412 - t427 + t428 + t433 + t434 - t534
+            + t89 * t13.1
+                * (t277 - t275 - t276 - t410 + t412 - t427 + t428 + t433 + t434 - t534
                     + t535 + t592 - t593 - t598 - t613 - t616));
-        let t622 = t90 * t13.1 * (t386 + t435 + (t429 - t614 - t618))
+        let t622 = t89 * t13.1 * (t386 + t435 + (t429 - t614 - t618))
             + t247 * t13.0
                 * (t405 - t404 - t406 - t407 - t436
-                    - ((t430 - t280 + t594 - t597 - t619)));
-        let t623 = (t90 * t13.0
+                    - ((t430 - t278 + t594 - t597 - t619)));
+        let t623 = (t89 * t13.0
             * (t400 - t399 + t401 - t402 + t403 - t431 - t432 - t615
                 - ((t426 - t425 + t612 - t617)))
-            + t90 * t13.1
+            + t89 * t13.1
                 * (t412 - t410 + t433 + t434 - t616
-                    - ((t252 - t278 - t279 - t427 + t428 - t534 + t535 + t592 - t593
+                    - ((t277 - t275 - t276 - t427 + t428 - t534 + t535 + t592 - t593
                         - t598 - t613))));
-        let t624 = t160 * t508;
-        let t625 = t160 * t510;
+        let t624 = t159 * t508;
+        let t625 = t159 * t510;
         let t626 = nalgebra::convert::<f64, T>(10.13_f64) * t510;
-        let t627 = t13.0 * t158 * t502;
-        let t628 = t13.0 * t159 * t502;
+        let t627 = t13.0 * t157 * t502;
+        let t628 = t13.0 * t158 * t502;
         let t629 = t589;
         (
             t600,
@@ -6478,44 +6479,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t630 = t591;
         let t631 = t390 - t384 + t438 - t439 + t444 - t445 - t624 - t627 - t629;
         let t632 = t390 - t384 + t444 - t445 - t627 - ((t438 - t439 - t624 - t629));
-        let t633 = t281 - t282 + t283 - t385 + t440 - t441 + t446 - t447 + t536 + t537
+        let t633 = t279 - t280 + t281 - t385 + t440 - t441 + t446 - t447 + t536 + t537
             + t584 - t585 - t625 - t628;
         let t634 = t446 - t385 - t447 - t628
-            - ((t281 - t282 + t283 + t440 - t441 + t536 + t537 + t584 - t585 - t625));
+            - ((t279 - t280 + t281 + t440 - t441 + t536 + t537 + t584 - t585 - t625));
         let t635 = t442 - t448 - t450 + t626 - t630;
         let t636 = t448 + t450 + (t442 + t626 - t630);
         let t637 = nalgebra::convert::<f64, T>(7.73_f64) * t508;
-        let t638 = t378 - t284 - t377 - t379 - t380 + t443 - t449 + t586 + t587 - t637;
+        let t638 = t378 - t282 - t377 - t379 - t380 + t443 - t449 + t586 + t587 - t637;
         let t639 = t378 - t377 - t379 - t380 - t449
-            - ((t443 - t284 + t586 + t587 - t637));
-        let t640 = t90 * t16.1 * t635 - t247 * t16.0 * t638;
-        let t641 = t90 * t16.0 * t635 + t90 * t16.1 * t638;
-        let t642 = t90 * t16.1 * t636 + t247 * t16.0 * t639;
-        let t643 = t90 * t16.1 * t639 - t90 * t16.0 * t636;
-        let t644 = t90 * t13.0
-            * (t159 * t257 + t158 * t255 + (t158 * t255 + t159 * t257)) + t13.1 * t640;
-        let t645 = (t13.0 * (t90 * t16.1 * t631 - t247 * t16.0 * t633 - t14 * t641)
+            - ((t443 - t282 + t586 + t587 - t637));
+        let t640 = t89 * t16.1 * t635 - t247 * t16.0 * t638;
+        let t641 = t89 * t16.0 * t635 + t89 * t16.1 * t638;
+        let t642 = t89 * t16.1 * t636 + t247 * t16.0 * t639;
+        let t643 = t89 * t16.1 * t639 - t89 * t16.0 * t636;
+        let t644 = t89 * t13.0
+            * (t158 * t254 + t157 * t252 + (t157 * t252 + t158 * t254)) + t13.1 * t640;
+        let t645 = (t13.0 * (t89 * t16.1 * t631 - t247 * t16.0 * t633 - t14 * t641)
             - t247 * t13.1 * t388);
-        let t646 = (t13.0 * (t90 * t16.1 * t632 - t247 * t16.0 * t634 - t14 * t643)
+        let t646 = (t13.0 * (t89 * t16.1 * t632 - t247 * t16.0 * t634 - t14 * t643)
             - t247 * t13.1
-                * (t370 - t383 + t387 + t166 * t255 - t165 * t257 + t159 * t510
-                    + t158 * t508
-                    - ((t165 * t257 - t166 * t255 - t158 * t508 - t159 * t510))));
-        let t647 = t141 * t516;
-        let t648 = t141 * t518;
+                * (t370 - t383 + t387 + t165 * t252 - t164 * t254 + t158 * t510
+                    + t157 * t508
+                    - ((t164 * t254 - t165 * t252 - t157 * t508 - t158 * t510))));
+        let t647 = t140 * t516;
+        let t648 = t140 * t518;
         let t649 = nalgebra::convert::<f64, T>(7.73_f64) * t518;
-        let t650 = t139 * t511;
-        let t651 = t140 * t511;
+        let t650 = t138 * t511;
+        let t651 = t139 * t511;
         let t652 = t581;
         let t653 = t583;
         let t654 = t350 - t349 + t351 - t352 + t353 + t365 - t451 - t452 - t457 - t458
             + t647 - t650 - t652;
         let t655 = t350 - t349 + t351 - t352 + t353 + t365 - t457 - t458 - t650
             - ((t647 - t451 - t452 - t652));
-        let t656 = t285 + t286 - t287 + t361 + t367 - t453 - t454 + t459 - t460 - t538
+        let t656 = t283 + t284 - t285 + t361 + t367 - t453 - t454 + t459 - t460 - t538
             - t539 + t572 - t573 - t579 - t648 - t651;
         let t657 = t361 + t367 + t459 - t460 - t651
-            - ((t285 + t286 - t287 - t453 - t454 - t538 - t539 + t572 - t573 - t579
+            - ((t283 + t284 - t285 - t453 - t454 - t538 - t539 + t572 - t573 - t579
                 - t648));
         let t658 = t653 - t341 - t455 - t461 - t649;
         let t659 = t341 + t461 + (t653 - t455 - t649);
@@ -6585,43 +6586,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t689,
     ) = {
         let t660 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t516;
-        let t661 = t288 - t354 - t355 - t356 + t357 + t456 - t462 + t574 - t577 - t660;
+        let t661 = t286 - t354 - t355 - t356 + t357 + t456 - t462 + t574 - t577 - t660;
         let t662 = t357 - t354 - t355 - t356 - t462
-            - ((t288 + t456 + t574 - t577 - t660));
-        let t663 = t90 * t19.1 * t654 - t247 * t19.0 * t656;
-        let t664 = t90 * t19.1 * t658 - t247 * t19.0 * t661;
-        let t665 = t90 * t19.0 * t658 + t90 * t19.1 * t661;
+            - ((t286 + t456 + t574 - t577 - t660));
+        let t663 = t89 * t19.1 * t654 - t247 * t19.0 * t656;
+        let t664 = t89 * t19.1 * t658 - t247 * t19.0 * t661;
+        let t665 = t89 * t19.0 * t658 + t89 * t19.1 * t661;
         let t666 = t463 + t17 * t665;
-        let t667 = t248 * t464 - ((t90 * t19.0 * t654 + t90 * t19.1 * t656));
-        let t668 = t90 * t19.1 * t655 - t247 * t19.0 * t657;
-        let t669 = t90 * t19.0 * t655 + t90 * t19.1 * t657;
-        let t670 = t90 * t19.1 * t659 + t247 * t19.0 * t662;
-        let t671 = t90 * t19.1 * t662 - t90 * t19.0 * t659;
-        let t672 = t90
-            * (t343 - t360 - t362 - t363 + t147 * t260 + t146 * t261 - t140 * t518
-                + t139 * t516
-                - ((t140 * t518 - t146 * t261 - t147 * t260 - t139 * t516)))
+        let t667 = t248 * t464 - ((t89 * t19.0 * t654 + t89 * t19.1 * t656));
+        let t668 = t89 * t19.1 * t655 - t247 * t19.0 * t657;
+        let t669 = t89 * t19.0 * t655 + t89 * t19.1 * t657;
+        let t670 = t89 * t19.1 * t659 + t247 * t19.0 * t662;
+        let t671 = t89 * t19.1 * t662 - t89 * t19.0 * t659;
+        let t672 = t89
+            * (t343 - t360 - t362 - t363 + t146 * t257 + t145 * t258 - t139 * t518
+                + t138 * t516
+                - ((t139 * t518 - t145 * t258 - t146 * t257 - t138 * t516)))
             + t17 * t671;
         let t673 = t16.1 * t664 - t247 * t16.0 * t464;
-        let t674 = t90 * t16.1 * t464 + t16.0 * t664;
+        let t674 = t89 * t16.1 * t464 + t16.0 * t664;
         let t675 = t13.1 * t673 - t13.0 * t665;
         let t676 = (t13.0 * (t16.1 * t663 - t16.0 * t666 - t14 * t674) - t13.1 * t667);
         let t677 = t13.1 * t16.1 * t670 + t13.0 * t671;
         let t678 = (t13.0 * (t16.1 * t668 - t16.0 * t672 + t14 * t16.0 * t670)
             + t13.1 * t669);
-        let t679 = t122 * t523;
-        let t680 = t122 * t525;
+        let t679 = t121 * t523;
+        let t680 = t121 * t525;
         let t681 = nalgebra::convert::<f64, T>(5.13_f64) * t525;
-        let t682 = t120 * t520;
-        let t683 = t121 * t520;
+        let t682 = t119 * t520;
+        let t683 = t120 * t520;
         let t684 = t568;
         let t685 = t570;
         let t686 = t465 - t339 - t466 + t471 - t472 - t679 - t682 - t684;
         let t687 = t471 - t339 - t472 - t682 - ((t465 - t466 - t679 - t684));
-        let t688 = t290 + t291 - t292 - t340 + t467 - t468 - t473 - t474 + t541 + t542
+        let t688 = t288 + t289 - t290 - t340 + t467 - t468 - t473 - t474 + t541 + t542
             + t563 - t564 - t680 - t683;
         let t689 = t340 + t473 + t474 + t683
-            + (t290 + t291 - t292 + t467 - t468 + t541 + t542 + t563 - t564 - t680);
+            + (t288 + t289 - t290 + t467 - t468 + t541 + t542 + t563 - t564 - t680);
         (
             t660,
             t661,
@@ -6690,29 +6691,29 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t690 = t310 - t311 + t469 - t475 + t681 - t685;
         let t691 = t310 - t311 - t475 - ((t469 + t681 - t685));
         let t692 = nalgebra::convert::<f64, T>(3.23_f64) * t523;
-        let t693 = t470 - t293 - t331 - t332 - t333 - t476 + t565 - t566 - t692;
-        let t694 = t331 + t332 + t333 + t476 + (t470 - t293 + t565 - t566 - t692);
-        let t695 = t90 * t21.0 * t686;
-        let t696 = t90 * t21.1 * t688;
-        let t697 = t90 * t21.1 * t690 - t247 * t21.0 * t693;
-        let t698 = t90 * t21.0 * t690 + t90 * t21.1 * t693;
+        let t693 = t470 - t291 - t331 - t332 - t333 - t476 + t565 - t566 - t692;
+        let t694 = t331 + t332 + t333 + t476 + (t470 - t291 + t565 - t566 - t692);
+        let t695 = t89 * t21.0 * t686;
+        let t696 = t89 * t21.1 * t688;
+        let t697 = t89 * t21.1 * t690 - t247 * t21.0 * t693;
+        let t698 = t89 * t21.0 * t690 + t89 * t21.1 * t693;
         let t699 = t17 * t698;
         let t700 = t20 * t697;
-        let t701 = t90 * t21.1 * t686 - t247 * t21.0 * t688 - t37 * t698;
+        let t701 = t89 * t21.1 * t686 - t247 * t21.0 * t688 - t34 * t698;
         let t702 = t699 - t247 * t337;
-        let t703 = t90 * t21.0 * t687;
-        let t704 = t90 * t21.1 * t689;
-        let t705 = t90 * t21.1 * t691 + t247 * t21.0 * t694;
-        let t706 = t90 * t21.0 * t691 - t90 * t21.1 * t694;
+        let t703 = t89 * t21.0 * t687;
+        let t704 = t89 * t21.1 * t689;
+        let t705 = t89 * t21.1 * t691 + t247 * t21.0 * t694;
+        let t706 = t89 * t21.0 * t691 - t89 * t21.1 * t694;
         let t707 = t17 * t706;
         let t708 = t20 * t705;
-        let t709 = t90 * t21.1 * t687 + t247 * t21.0 * t689 - t37 * t706;
+        let t709 = t89 * t21.1 * t687 + t247 * t21.0 * t689 - t34 * t706;
         let t710 = t707
             - t247
-                * (t323 - t336 + t128 * t264 + t127 * t266 + t121 * t525 + t120 * t523
-                    + (t127 * t266 + t128 * t264 + t120 * t523 + t121 * t525));
+                * (t323 - t336 + t127 * t261 + t126 * t263 + t120 * t525 + t119 * t523
+                    + (t126 * t263 + t127 * t261 + t119 * t523 + t120 * t525));
         let t711 = t19.1 * t701 - t19.0 * t702;
-        let t712 = t90 * t19.0 * t477 + t19.1 * t697;
+        let t712 = t89 * t19.0 * t477 + t19.1 * t697;
         let t713 = t19.0 * t697 - t247 * t19.1 * t477;
         let t714 = t478 + t695 + t696 + t700 + t17 * t713;
         let t715 = t699 - ((t19.0 * t701 + t19.1 * t702));
@@ -6793,32 +6794,32 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t725 = t13.1 * t721 - t13.0 * t19.0 * t705;
         let t726 = (t13.0 * (t16.1 * t716 - t16.0 * t718 - t14 * t722)
             - t13.1 * (t707 - t717));
-        let t727 = t106 * t527;
-        let t728 = t106 * t529;
+        let t727 = t105 * t527;
+        let t728 = t105 * t529;
         let t729 = nalgebra::convert::<f64, T>(3.23_f64) * t529;
-        let t730 = t104 * t525;
+        let t730 = t103 * t525;
         let t731 = t560;
         let t732 = t562;
         let t733 = t320 - t316 - t479 - t480 - t485 + t486 - t727 - t730 - t731;
         let t734 = t320 - t316 - t485 + t486 - t730 + (t479 + t480 + t727 + t731);
-        let t735 = t294 - t295 + t296 + t317 - t481 - t482 + t487 - t488 - t544 + t554
+        let t735 = t292 - t293 + t294 + t317 - t481 - t482 + t487 - t488 - t544 + t554
             - t555 + t728 - t244 * t525;
-        let t736 = t317 + t487 - t488 - t119 * t525
-            - ((t294 - t295 + t296 - t481 - t482 - t543 - t544 + t554 - t555 + t728));
-        let t737 = t111 * t271 - t315 - t318 - t112 * t269 - t105 * t529 + t104 * t527
-            - ((t112 * t269 - t111 * t271 - t104 * t527 + t119 * t529));
+        let t736 = t317 + t487 - t488 - t118 * t525
+            - ((t292 - t293 + t294 - t481 - t482 - t543 - t544 + t554 - t555 + t728));
+        let t737 = t110 * t268 - t315 - t318 - t111 * t266 - t104 * t529 + t103 * t527
+            - ((t111 * t266 - t110 * t268 - t103 * t527 + t118 * t529));
         let t738 = t483 - t489 - t729 - t732;
         let t739 = t489 + (t483 - t729 - t732);
         let t740 = nalgebra::convert::<f64, T>(1.63_f64) * t527;
-        let t741 = t297 - t309 - t312 - t484 - t490 + t556 + t557 - t740;
-        let t742 = t309 + t312 + t490 + (t297 - t484 + t556 + t557 - t740);
-        let t743 = t90 * t22.0 * t733;
-        let t744 = t90 * t22.1 * t735;
-        let t745 = t90 * t22.1 * t733 - t247 * t22.0 * t735;
-        let t746 = t90 * t22.1 * t738 - t247 * t22.0 * t741;
-        let t747 = t90 * t22.0 * t738 + t90 * t22.1 * t741;
-        let t748 = t90 * t22.0 * t734;
-        let t749 = t90 * t22.1 * t736;
+        let t741 = t295 - t309 - t312 - t484 - t490 + t556 + t557 - t740;
+        let t742 = t309 + t312 + t490 + (t295 - t484 + t556 + t557 - t740);
+        let t743 = t89 * t22.0 * t733;
+        let t744 = t89 * t22.1 * t735;
+        let t745 = t89 * t22.1 * t733 - t247 * t22.0 * t735;
+        let t746 = t89 * t22.1 * t738 - t247 * t22.0 * t741;
+        let t747 = t89 * t22.0 * t738 + t89 * t22.1 * t741;
+        let t748 = t89 * t22.0 * t734;
+        let t749 = t89 * t22.1 * t736;
         (
             t720,
             t721,
@@ -6884,23 +6885,23 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t778,
         t779,
     ) = {
-        let t750 = t90 * t22.1 * t734 - t247 * t22.0 * t736;
-        let t751 = t247 * t22.0 * t742 - t90 * t22.1 * t739;
-        let t752 = t90 * t22.0 * t739 + t90 * t22.1 * t742;
+        let t750 = t89 * t22.1 * t734 - t247 * t22.0 * t736;
+        let t751 = t247 * t22.0 * t742 - t89 * t22.1 * t739;
+        let t752 = t89 * t22.0 * t739 + t89 * t22.1 * t742;
         let t753 = t21.0 * t745;
         let t754 = t21.1 * t746 - t247 * t21.0 * t491;
-        let t755 = t90 * t21.1 * t491 + t21.0 * t746;
+        let t755 = t89 * t21.1 * t491 + t21.0 * t746;
         let t756 = t17 * t755;
         let t757 = t18 * t747;
         let t758 = t20 * t754;
-        let t759 = t247 * t21.0 * t319 + t21.1 * t745 - t37 * t755;
+        let t759 = t247 * t21.0 * t319 + t21.1 * t745 - t34 * t755;
         let t760 = t743 + t744 + t756;
         let t761 = t21.0 * t750;
-        let t762 = t90 * t21.1 * t737;
+        let t762 = t89 * t21.1 * t737;
         let t763 = t17 * t21.0 * t751;
         let t764 = t18 * t752;
         let t765 = t20 * t21.1 * t751;
-        let t766 = t21.1 * t750 - t247 * t21.0 * t737 - t37 * t21.0 * t751;
+        let t766 = t21.1 * t750 - t247 * t21.0 * t737 - t34 * t21.0 * t751;
         let t767 = t748 + t749 + t763;
         let t768 = t19.1 * t759 - t19.0 * t760;
         let t769 = t19.1 * t754 - t19.0 * t747;
@@ -6988,30 +6989,30 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             - t13.1 * (t763 - t776));
         let t786 = t549;
         let t787 = t552;
-        let t788 = t493 - t495 - nalgebra::convert::<f64, T>(0.041059595_f64) * t274
+        let t788 = t493 - t495 - nalgebra::convert::<f64, T>(0.041059595_f64) * t271
             + t546 - t547 - t786;
-        let t789 = t86 * t274 + t495 + t547 + (t493 - t85 * t274 + t546 - t786);
-        let t790 = t298 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t273
-            + t99 * t530 + (t91 * t273 - t298 + t497 + t545);
-        let t791 = t787 - t300 - t494 - t551;
-        let t792 = t300 + (t787 - t494 - t551);
-        let t793 = t90 * t24.1 * t788 - t247 * t24.0 * t498;
-        let t794 = t90 * t24.1 * t791 - t247 * t24.0 * t499;
-        let t795 = t90 * t24.1 * t499 + t90 * t24.0 * t791;
+        let t789 = t85 * t271 + t495 + t547 + (t493 - t84 * t271 + t546 - t786);
+        let t790 = t296 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t270
+            + t98 * t530 + (t90 * t270 - t296 + t497 + t545);
+        let t791 = t787 - t298 - t494 - t551;
+        let t792 = t298 + (t787 - t494 - t551);
+        let t793 = t89 * t24.1 * t788 - t247 * t24.0 * t498;
+        let t794 = t89 * t24.1 * t791 - t247 * t24.0 * t499;
+        let t795 = t89 * t24.1 * t499 + t89 * t24.0 * t791;
         let t796 = nalgebra::convert::<f64, T>(0.044_f64) * t501
-            - ((t90 * t24.1 * t498 + t90 * t24.0 * t788));
-        let t797 = t247 * t24.0 * t790 - t90 * t24.1 * t789;
-        let t798 = t90 * t24.0 * t789 + t90 * t24.1 * t790;
-        let t799 = t247 * t24.0 * t500 - t90 * t24.1 * t792;
-        let t800 = t90 * t24.1 * t500 + t90 * t24.0 * t792;
-        let t801 = t90
-            * (t89 * t273 - t246 * t274 - t83 * t533 + t82 * t532
-                - ((t88 * t274 - t96 * t273 - t215 * t532 + t99 * t533))) - t23 * t800;
+            - ((t89 * t24.1 * t498 + t89 * t24.0 * t788));
+        let t797 = t247 * t24.0 * t790 - t89 * t24.1 * t789;
+        let t798 = t89 * t24.0 * t789 + t89 * t24.1 * t790;
+        let t799 = t247 * t24.0 * t500 - t89 * t24.1 * t792;
+        let t800 = t89 * t24.1 * t500 + t89 * t24.0 * t792;
+        let t801 = t89
+            * (t88 * t270 - t246 * t271 - t82 * t533 + t81 * t532
+                - ((t87 * t271 - t95 * t270 - t214 * t532 + t98 * t533))) - t23 * t800;
         let t802 = t22.0 * t793;
         let t803 = t23 * t22.1 * t795;
-        let t804 = t22.1 * t793 - t217 * t22.0 * t795;
+        let t804 = t22.1 * t793 - t216 * t22.0 * t795;
         let t805 = t22.1 * t794 - t247 * t22.0 * t501;
-        let t806 = t90 * t22.1 * t501 + t22.0 * t794;
+        let t806 = t89 * t22.1 * t501 + t22.0 * t794;
         let t807 = t22.0 * t797;
         let t808 = t22.1 * t801;
         let t809 = t22.1 * t797 - t22.0 * t801;
@@ -7087,7 +7088,7 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t814 = t17 * t813;
         let t815 = t18 * t806;
         let t816 = t20 * t812;
-        let t817 = t21.1 * t804 - t21.0 * t796 - t37 * t813;
+        let t817 = t21.1 * t804 - t21.0 * t796 - t34 * t813;
         let t818 = t802 + t803 + t814;
         let t819 = t21.0 * t809;
         let t820 = t21.1 * t798;
@@ -7096,7 +7097,7 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t823 = t17 * t822;
         let t824 = t18 * t22.0 * t799;
         let t825 = t20 * t821;
-        let t826 = t21.1 * t809 - t21.0 * t798 - t37 * t822;
+        let t826 = t21.1 * t809 - t21.0 * t798 - t34 * t822;
         let t827 = t807 + t808 + t823;
         let t828 = t19.1 * t817 - t19.0 * t818;
         let t829 = t19.1 * t812 - t19.0 * t806;
@@ -7154,31 +7155,31 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         (t840, t841, t842, t843, t844, t845)
     };
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 1)] = -(t90 * (t303 + t420 + (t603 - t276 + t604)));
-    out0[(0, 2)] = t90 * t11 * t607 - t247 * t12 * t610;
+    out0[(0, 1)] = -(t89 * (t301 + t420 + (t603 - t273 + t604)));
+    out0[(0, 2)] = t89 * t11 * t607 - t247 * t12 * t610;
     out0[(0, 3)] = t247 * t12 * t437 + t11 * t620;
     out0[(0, 4)] = t11 * t644 - t12 * t641;
     out0[(0, 5)] = t11 * t675 - t12 * t674;
     out0[(0, 6)] = t11 * t723 - t12 * t720;
     out0[(0, 7)] = t11 * t782 - t12 * t779;
     out0[(0, 8)] = t11 * t842 - t12 * t839;
-    out0[(1, 0)] = t90 * (t603 - t276 - t303 - t420 + t604)
-        + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t183 - t184);
-    out0[(1, 1)] = t90
+    out0[(1, 0)] = t89 * (t603 - t273 - t301 - t420 + t604)
+        + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t182 - t183);
+    out0[(1, 1)] = t89
         * (t413 - t419
             + nalgebra::convert::<f64, T>(0.24_f64)
-                * (t11 * t418 - t181 * t249 - t182 * t251 - t12 * t409));
-    out0[(1, 2)] = t424 + t9 * (t90 * t12 * t607 + t90 * t11 * t610);
-    out0[(1, 3)] = t9 * (t12 * t620 - t90 * t11 * t437) - t621;
+                * (t11 * t418 - t180 * t302 - t181 * t303 - t12 * t409));
+    out0[(1, 2)] = t424 + t9 * (t89 * t12 * t607 + t89 * t11 * t610);
+    out0[(1, 3)] = t9 * (t12 * t620 - t89 * t11 * t437) - t621;
     out0[(1, 4)] = t9 * (t12 * t644 + t11 * t641) - t645;
     out0[(1, 5)] = t9 * (t12 * t675 + t11 * t674) - t676;
     out0[(1, 6)] = t9 * (t12 * t723 + t11 * t720) - t724;
     out0[(1, 7)] = t9 * (t12 * t782 + t11 * t779) - t783;
     out0[(1, 8)] = t9 * (t12 * t842 + t11 * t839) - t843;
-    out0[(2, 0)] = nu[1] * t185 - t90 * t11 * t608 - t247 * t12 * t611;
-    out0[(2, 1)] = t90
-        * (t413 - t419 + t182 * t504 + t181 * t502 + (t181 * t502 + t182 * t504))
-        + t9 * (t90 * t11 * t611 - t90 * t12 * t608) - nu[0] * t185;
+    out0[(2, 0)] = nu[1] * t184 - t89 * t11 * t608 - t247 * t12 * t611;
+    out0[(2, 1)] = t89
+        * (t413 - t419 + t181 * t504 + t180 * t502 + (t180 * t502 + t181 * t504))
+        + t9 * (t89 * t11 * t611 - t89 * t12 * t608) - nu[0] * t184;
     out0[(2, 2)] = t424;
     out0[(2, 3)] = -t621;
     out0[(2, 4)] = -t645;
@@ -7186,74 +7187,74 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     out0[(2, 6)] = -t724;
     out0[(2, 7)] = -t783;
     out0[(2, 8)] = -t843;
-    out0[(3, 0)] = -(t11 * t622 + nu[1] * t12 * t186);
-    out0[(3, 1)] = nu[0] * t12 * t186 - t623 - t9 * t12 * t622;
-    out0[(3, 2)] = -(t623 + t186 * t504);
-    out0[(3, 3)] = t90 * (t393 - t411 - ((t395 - t394 + t396 - t397 - t398)));
-    out0[(3, 4)] = t90 * t16.0 * t631 + t90 * t16.1 * t633 + t15 * t640;
+    out0[(3, 0)] = -(t11 * t622 + nu[1] * t12 * t185);
+    out0[(3, 1)] = nu[0] * t12 * t185 - t623 - t9 * t12 * t622;
+    out0[(3, 2)] = -(t623 + t185 * t504);
+    out0[(3, 3)] = t89 * (t393 - t411 - ((t395 - t394 + t396 - t397 - t398)));
+    out0[(3, 4)] = t89 * t16.0 * t631 + t89 * t16.1 * t633 + t15 * t640;
     out0[(3, 5)] = t16.0 * t663 + t16.1 * t666 + t15 * t673;
     out0[(3, 6)] = t16.0 * t711 + t16.1 * t714 + t15 * t719;
     out0[(3, 7)] = t16.0 * t768 + t16.1 * t771 + t15 * t778;
     out0[(3, 8)] = t16.0 * t828 + t16.1 * t831 + t15 * t838;
-    out0[(4, 0)] = nu[1] * t188 - t11 * t13.1 * t642 - t12 * t643;
-    out0[(4, 1)] = t9 * (t11 * t643 - t12 * t13.1 * t642) - t646 - nu[0] * t188;
-    out0[(4, 2)] = -(t646 + t13.1 * t187 * t504 + t171 * t502);
-    out0[(4, 3)] = t90 * t16.0 * t632 - t13.1 * (t170 - t14 * t171) * t250
-        - t13.0 * t163 * t250 + t90 * t16.1 * t634 - t15 * t642 + t13.0 * t187 * t502;
-    out0[(4, 4)] = t90 * t388;
+    out0[(4, 0)] = nu[1] * t187 - t11 * t13.1 * t642 - t12 * t643;
+    out0[(4, 1)] = t9 * (t11 * t643 - t12 * t13.1 * t642) - t646 - nu[0] * t187;
+    out0[(4, 2)] = -(t646 + t13.1 * t186 * t504 + t170 * t502);
+    out0[(4, 3)] = t89 * t16.0 * t632 - t13.1 * (t169 - t14 * t170) * t250
+        - t13.0 * t162 * t250 + t89 * t16.1 * t634 - t15 * t642 + t13.0 * t186 * t502;
+    out0[(4, 4)] = t89 * t388;
     out0[(4, 5)] = t667;
     out0[(4, 6)] = t715;
     out0[(4, 7)] = t772;
     out0[(4, 8)] = t832;
-    out0[(5, 0)] = t12 * t16.0 * t670 - t11 * t677 - nu[1] * t192;
-    out0[(5, 1)] = nu[0] * t192 - t678 - t9 * (t12 * t677 + t11 * t16.0 * t670);
-    out0[(5, 2)] = t16.0 * t189 * t502 - t678 - t191 * t504;
-    out0[(5, 3)] = t13.0 * t152 * t250
-        - t13.1 * (t16.1 * t151 - t16.0 * t190 + t14 * t16.0 * t189) * t250
-        + t16.0 * t668 + t16.1 * t672 - t15 * t16.1 * t670 + t13.0 * t16.1 * t189 * t502
-        - t13.1 * t153 * t502;
-    out0[(5, 4)] = t151 * t257 - t190 * t255 - t669 - t189 * t510;
+    out0[(5, 0)] = t12 * t16.0 * t670 - t11 * t677 - nu[1] * t191;
+    out0[(5, 1)] = nu[0] * t191 - t678 - t9 * (t12 * t677 + t11 * t16.0 * t670);
+    out0[(5, 2)] = t16.0 * t188 * t502 - t678 - t190 * t504;
+    out0[(5, 3)] = t13.0 * t151 * t250
+        - t13.1 * (t16.1 * t150 - t16.0 * t189 + t14 * t16.0 * t188) * t250
+        + t16.0 * t668 + t16.1 * t672 - t15 * t16.1 * t670 + t13.0 * t16.1 * t188 * t502
+        - t13.1 * t152 * t502;
+    out0[(5, 4)] = t150 * t254 - t189 * t252 - t669 - t188 * t510;
     out0[(5, 5)] = t463;
     out0[(5, 6)] = t478 + t695 + t696 + t700;
     out0[(5, 7)] = t753 - t492 - t757 + t758;
     out0[(5, 8)] = t810 + t811 - t815 + t816;
-    out0[(6, 0)] = t11 * t725 - t12 * t722 + nu[1] * t202;
-    out0[(6, 1)] = t9 * (t12 * t725 + t11 * t722) - t726 - nu[0] * t202;
-    out0[(6, 2)] = t201 * t504 - t726 - t200 * t502;
-    out0[(6, 3)] = t13.1 * (t16.1 * t197 + t16.0 * t198 + t14 * t200) * t250
-        - t13.0 * (t194 - ((t19.1 * t196 - t19.0 * t195))) * t250 + t16.0 * t716
-        + t16.1 * t718 + t15 * t721 + t13.0 * t199 * t502 + t13.1 * t19.0 * t193 * t502;
-    out0[(6, 4)] = t707 - t197 * t257 - t198 * t255 - t717 - t19.1 * t193 * t510
-        - t134 * t508;
-    out0[(6, 5)] = t195 * t261 - t196 * t260 + t703 - t704 + t708 + t193 * t518;
-    out0[(6, 6)] = t90 * t337;
+    out0[(6, 0)] = t11 * t725 - t12 * t722 + nu[1] * t201;
+    out0[(6, 1)] = t9 * (t12 * t725 + t11 * t722) - t726 - nu[0] * t201;
+    out0[(6, 2)] = t200 * t504 - t726 - t199 * t502;
+    out0[(6, 3)] = t13.1 * (t16.1 * t196 + t16.0 * t197 + t14 * t199) * t250
+        - t13.0 * (t193 - ((t19.1 * t195 - t19.0 * t194))) * t250 + t16.0 * t716
+        + t16.1 * t718 + t15 * t721 + t13.0 * t198 * t502 + t13.1 * t19.0 * t192 * t502;
+    out0[(6, 4)] = t707 - t196 * t254 - t197 * t252 - t717 - t19.1 * t192 * t510
+        - t133 * t508;
+    out0[(6, 5)] = t194 * t258 - t195 * t257 + t703 - t704 + t708 + t192 * t518;
+    out0[(6, 6)] = t89 * t337;
     out0[(6, 7)] = -((t743 + t744));
     out0[(6, 8)] = -((t802 + t803));
-    out0[(7, 0)] = t11 * t784 - t12 * t781 + nu[1] * t214;
-    out0[(7, 1)] = t9 * (t12 * t784 + t11 * t781) - t785 - nu[0] * t214;
-    out0[(7, 2)] = t213 * t504 - t785 + t212 * t502;
-    out0[(7, 3)] = t13.0 * (t204 + (t19.0 * t205 + t19.1 * t206)) * t250
-        - t13.1 * (t16.1 * t207 - t16.0 * t210 + t14 * t212) * t250 + t16.0 * t773
-        + t16.1 * t777 + t15 * t780 - t13.0 * t211 * t502 - t13.1 * t209 * t502;
-    out0[(7, 4)] = t207 * t257 - t210 * t255 + t763 - t776 - t208 * t510
-        + t21.0 * t203 * t508;
-    out0[(7, 5)] = t761 - t205 * t261 - t206 * t260 + t762 + t764 + t765
-        + t21.1 * t203 * t518 - t120 * t516;
-    out0[(7, 6)] = t117 * t266 - t109 * t264 - ((t748 + t749)) - t203 * t525;
-    out0[(7, 7)] = -(t90 * t319);
+    out0[(7, 0)] = t11 * t784 - t12 * t781 + nu[1] * t213;
+    out0[(7, 1)] = t9 * (t12 * t784 + t11 * t781) - t785 - nu[0] * t213;
+    out0[(7, 2)] = t212 * t504 - t785 + t211 * t502;
+    out0[(7, 3)] = t13.0 * (t203 + (t19.0 * t204 + t19.1 * t205)) * t250
+        - t13.1 * (t16.1 * t206 - t16.0 * t209 + t14 * t211) * t250 + t16.0 * t773
+        + t16.1 * t777 + t15 * t780 - t13.0 * t210 * t502 - t13.1 * t208 * t502;
+    out0[(7, 4)] = t206 * t254 - t209 * t252 + t763 - t776 - t207 * t510
+        + t21.0 * t202 * t508;
+    out0[(7, 5)] = t761 - t204 * t258 - t205 * t257 + t762 + t764 + t765
+        + t21.1 * t202 * t518 - t119 * t516;
+    out0[(7, 6)] = t116 * t263 - t108 * t261 - ((t748 + t749)) - t202 * t525;
+    out0[(7, 7)] = -(t89 * t319);
     out0[(7, 8)] = t796;
-    out0[(8, 0)] = t11 * t844 - t12 * t841 + nu[1] * t232;
-    out0[(8, 1)] = t9 * (t12 * t844 + t11 * t841) - t845 - nu[0] * t232;
-    out0[(8, 2)] = t231 * t504 - t845 - t230 * t502;
-    out0[(8, 3)] = t13.0 * (t222 + (t19.0 * t223 + t19.1 * t224)) * t250
-        - t13.1 * (t16.1 * t225 - t16.0 * t228 - t14 * t230) * t250 + t16.0 * t833
-        + t16.1 * t837 + t15 * t840 - t13.0 * t229 * t502 - t13.1 * t227 * t502;
-    out0[(8, 4)] = t225 * t257 - t228 * t255 + t823 - t836 + t226 * t510 + t221 * t508;
-    out0[(8, 5)] = t819 - t223 * t261 - t224 * t260 + t820 - t824 + t825 - t220 * t518
-        + t22.0 * t216 * t516;
-    out0[(8, 6)] = t98 * t264 - t219 * t266 - ((t807 + t808)) - t22.1 * t216 * t525
-        + t100 * t523;
-    out0[(8, 7)] = t97 * t271 - t218 * t269 + t798 + t216 * t529;
+    out0[(8, 0)] = t11 * t844 - t12 * t841 + nu[1] * t231;
+    out0[(8, 1)] = t9 * (t12 * t844 + t11 * t841) - t845 - nu[0] * t231;
+    out0[(8, 2)] = t230 * t504 - t845 - t229 * t502;
+    out0[(8, 3)] = t13.0 * (t221 + (t19.0 * t222 + t19.1 * t223)) * t250
+        - t13.1 * (t16.1 * t224 - t16.0 * t227 - t14 * t229) * t250 + t16.0 * t833
+        + t16.1 * t837 + t15 * t840 - t13.0 * t228 * t502 - t13.1 * t226 * t502;
+    out0[(8, 4)] = t224 * t254 - t227 * t252 + t823 - t836 + t225 * t510 + t220 * t508;
+    out0[(8, 5)] = t819 - t222 * t258 - t223 * t257 + t820 - t824 + t825 - t219 * t518
+        + t22.0 * t215 * t516;
+    out0[(8, 6)] = t97 * t261 - t218 * t263 - ((t807 + t808)) - t22.1 * t215 * t525
+        + t99 * t523;
+    out0[(8, 7)] = t96 * t268 - t217 * t266 + t798 + t215 * t529;
     out0
 }
 ///  Gbar(q) = S^T G, 9.
@@ -7282,42 +7283,42 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     let t3 = crate::trig::sin_cos(q[7]);
     let t4 = crate::trig::sin_cos(q[8]);
     let t5 = crate::trig::sin_cos(q[9]);
-    let t6 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t7 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-    let t8 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-    let t9 = nalgebra::convert::<f64, T>(0.0816_f64)
-        + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t7 * t5.1
+    let t6 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+    let t7 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+    let t8 = nalgebra::convert::<f64, T>(0.0816_f64)
+        + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t6 * t5.1
         - nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t5.0;
-    let t10 = nalgebra::convert::<f64, T>(0.15571_f64);
-    let t11 = t4.1 * t9 - nalgebra::convert::<f64, T>(0.15571_f64) * t4.0;
-    let t12 = nalgebra::convert::<f64, T>(0.0722_f64)
-        - (nalgebra::convert::<f64, T>(0.01392_f64) + (t7 * t5.0 + t8 * t5.1));
-    let t13 = t3.1 * t11 - t3.0 * t12 - nalgebra::convert::<f64, T>(0.423225_f64)
+    let t9 = nalgebra::convert::<f64, T>(0.15571_f64);
+    let t10 = t4.1 * t8 - nalgebra::convert::<f64, T>(0.15571_f64) * t4.0;
+    let t11 = nalgebra::convert::<f64, T>(0.0722_f64)
+        - (nalgebra::convert::<f64, T>(0.01392_f64) + (t6 * t5.0 + t7 * t5.1));
+    let t12 = t3.1 * t10 - t3.0 * t11 - nalgebra::convert::<f64, T>(0.423225_f64)
         - nalgebra::convert::<f64, T>(0.0988_f64);
-    let t14 = (nalgebra::convert::<f64, T>(0.209_f64) + (t4.0 * t9 + t10 * t4.1))
+    let t13 = (nalgebra::convert::<f64, T>(0.209_f64) + (t4.0 * t8 + t9 * t4.1))
         - nalgebra::convert::<f64, T>(1.96992_f64)
         - nalgebra::convert::<f64, T>(0.1014_f64);
-    let t15 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
-        + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t2.1 * t13 - t2.0 * t14;
-    let t16 = nalgebra::convert::<f64, T>(0.06_f64) + t3.0 * t11 + t3.1 * t12
+    let t14 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+        + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t2.1 * t12 - t2.0 * t13;
+    let t15 = nalgebra::convert::<f64, T>(0.06_f64) + t3.0 * t10 + t3.1 * t11
         - nalgebra::convert::<f64, T>(0.065_f64);
+    let t16 = nalgebra::convert::<f64, T>(9.81_f64);
     let t17 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t18 = t6 * t0.0 * t1.1 * t2.1 + t6 * t0.1 * t2.0;
-    let t19 = t6 * t0.1 * t2.1 - t17 * t0.0 * t1.1 * t2.0;
-    let t20 = t3.1 * t18 - t17 * t0.0 * t1.0 * t3.0;
-    let t21 = t17 * t0.0 * t1.0 * t3.1 + t3.0 * t18;
+    let t18 = t17 * t0.0 * t1.1 * t2.1 + t17 * t0.1 * t2.0;
+    let t19 = t17 * t0.1 * t2.1 - t16 * t0.0 * t1.1 * t2.0;
+    let t20 = t3.1 * t18 - t16 * t0.0 * t1.0 * t3.0;
+    let t21 = t16 * t0.0 * t1.0 * t3.1 + t3.0 * t18;
     let t22 = t4.1 * t20 + t4.0 * t19;
     let mut out0 = nalgebra::SVector::<T, 9>::zeros();
-    out0[3] = t6 * t0.0
+    out0[3] = t17 * t0.0
         * ((nalgebra::convert::<f64, T>(0.09119999999999999_f64)
-            + (t2.0 * t13 + t2.1 * t14)) - nalgebra::convert::<f64, T>(3.20108_f64)
+            + (t2.0 * t12 + t2.1 * t13)) - nalgebra::convert::<f64, T>(3.20108_f64)
             - nalgebra::convert::<f64, T>(0.25200000000000006_f64))
-        - t17 * t0.1 * (t1.1 * t15 - t1.0 * t16);
-    out0[4] = t6 * t0.0 * t1.1 * t16 + t6 * t0.0 * t1.0 * t15;
-    out0[5] = t14 * t18 - t13 * t19;
-    out0[6] = t12 * t20 + t11 * t21;
-    out0[7] = t10 * t22 - t9 * (t4.1 * t19 - t4.0 * t20);
-    out0[8] = t8 * (t5.1 * t22 + t5.0 * t21)
+        - t16 * t0.1 * (t1.1 * t14 - t1.0 * t15);
+    out0[4] = t17 * t0.0 * t1.1 * t15 + t17 * t0.0 * t1.0 * t14;
+    out0[5] = t13 * t18 - t12 * t19;
+    out0[6] = t11 * t20 + t10 * t21;
+    out0[7] = t9 * t22 - t8 * (t4.1 * t19 - t4.0 * t20);
+    out0[8] = t7 * (t5.1 * t22 + t5.0 * t21)
         - nalgebra::convert::<f64, T>(0.00838237590053236_f64)
             * (t5.1 * t21 - t5.0 * t22);
     out0
@@ -7445,11 +7446,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t23 = crate::trig::sin_cos(q[8]);
         let t24 = nalgebra::convert::<f64, T>(0.088_f64);
         let t25 = crate::trig::sin_cos(q[9]);
-        let t26 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t28 = t14.1 * t14.1;
-        let t29 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t30 = crate::trig::sin_cos(q[2]);
+        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t27 = t14.1 * t14.1;
+        let t28 = t14.0 * t14.0;
+        let t29 = t27 - t28;
+        let t30 = t17.1 * t17.1;
         (
             t0,
             t1,
@@ -7517,37 +7518,37 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t60,
         t61,
     ) = {
-        let t31 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t33 = t14.0 * t14.0;
-        let t34 = t28 - t33;
-        let t35 = t17.1 * t17.1;
-        let t36 = t17.0 * t17.0;
-        let t37 = t35 - t36;
-        let t38 = t20.1 * t20.1;
-        let t39 = t20.0 * t20.0;
-        let t40 = t38 - t39;
-        let t41 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t42 = t22.1 * t22.1;
-        let t43 = t22.0 * t22.0;
-        let t44 = t42 - t43;
-        let t45 = t23.1 * t23.1;
-        let t46 = t23.0 * t23.0;
-        let t47 = t45 - t46;
-        let t48 = t25.1 * t25.1;
-        let t49 = t25.0 * t25.0;
-        let t50 = t48 - t49;
-        let t51 = nalgebra::convert::<f64, T>(0.0164298_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t31 = t17.0 * t17.0;
+        let t32 = t30 - t31;
+        let t33 = t20.1 * t20.1;
+        let t34 = t20.0 * t20.0;
+        let t35 = t33 - t34;
+        let t36 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t37 = t22.1 * t22.1;
+        let t38 = t22.0 * t22.0;
+        let t39 = t37 - t38;
+        let t40 = t23.1 * t23.1;
+        let t41 = t23.0 * t23.0;
+        let t42 = t40 - t41;
+        let t43 = t25.1 * t25.1;
+        let t44 = t25.0 * t25.0;
+        let t45 = t43 - t44;
+        let t46 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.0164298_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.1014_f64);
         (
             t31,
             t32,
@@ -7615,37 +7616,37 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t91,
         t92,
     ) = {
-        let t62 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.008513664_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.5_f64);
         (
             t62,
             t63,
@@ -7713,39 +7714,39 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t122,
         t123,
     ) = {
-        let t93 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t50
-            + t99 * t25.1 * t25.0;
-        let t101 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t102 = t93 * t25.1 + t101 * t25.0;
-        let t103 = t94 * t25.1 - t93 * t25.0;
-        let t104 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t105 = t87 * t25.1 - t104 * t25.0;
-        let t106 = t87 * t25.0 + t88 * t25.1;
-        let t107 = t100;
-        let t108 = t103;
-        let t109 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t110 = t109 * t105;
-        let t111 = t78 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t105;
-        let t112 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t113 = t80 + t106;
-        let t114 = t81 + t97 + t100;
-        let t115 = t82 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t110;
-        let t116 = t83 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t97
-            - t107 + t110;
-        let t117 = t84 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t102);
-        let t118 = t85 + t24 * t106 - ((t96 * t25.1 * t25.0 - t92 * t50));
-        let t119 = t86 + t108;
-        let t120 = t114 - t115;
-        let t121 = t95 * (t114 + t115);
-        let t122 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t123 = t95 * t47 * t120 - t122 * t23.1 * t23.0 * t117;
+        let t93 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t45
+            + t96 * t25.1 * t25.0;
+        let t98 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t99 = t90 * t25.1 + t98 * t25.0;
+        let t100 = t91 * t25.1 - t90 * t25.0;
+        let t101 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t102 = t84 * t25.1 - t101 * t25.0;
+        let t103 = t84 * t25.0 + t85 * t25.1;
+        let t104 = t97;
+        let t105 = t100;
+        let t106 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t107 = t106 * t102;
+        let t108 = t75 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t102;
+        let t109 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t110 = t77 + t103;
+        let t111 = t78 + t94 + t97;
+        let t112 = t79 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t107;
+        let t113 = t80 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t94
+            - t104 + t107;
+        let t114 = t81 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t99);
+        let t115 = t82 + t24 * t103 - ((t93 * t25.1 * t25.0 - t89 * t45));
+        let t116 = t83 + t105;
+        let t117 = t111 - t112;
+        let t118 = t92 * (t111 + t112);
+        let t119 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t120 = t92 * t42 * t117 - t119 * t23.1 * t23.0 * t114;
+        let t121 = t23.1 * t115 + t23.0 * t116;
+        let t122 = t23.0 * t115 - t23.1 * t116;
+        let t123 = nalgebra::convert::<f64, T>(0.15571_f64);
         (
             t93,
             t94,
@@ -7813,38 +7814,41 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t153,
         t154,
     ) = {
-        let t124 = t23.1 * t118 + t23.0 * t119;
-        let t125 = t23.0 * t118 - t23.1 * t119;
-        let t126 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t127 = t23.1 * t111 - t126 * t23.0;
-        let t128 = t123;
-        let t129 = t125;
-        let t130 = t72 - t113;
-        let t131 = t73 + (t23.0 * t111 + t112 * t23.1);
-        let t132 = t74 + t121 + t123;
-        let t133 = t75 + t116;
-        let t134 = t76 + t121 - t128;
-        let t135 = t3 + t124;
-        let t136 = t4 + (t23.1 * t23.0 * t120 + t47 * t117);
-        let t137 = t77 - t129;
-        let t138 = t132 - t133;
-        let t139 = t95 * (t132 + t133);
-        let t140 = t95 * t44 * t138 - t122 * t22.1 * t22.0 * t135;
-        let t141 = t22.0 * t136;
-        let t142 = t22.1 * t137;
-        let t143 = t22.1 * t136 + t22.0 * t137;
-        let t144 = t142 - t141;
-        let t145 = t22.1 * t127 - t22.0 * t130;
-        let t146 = t22.0 * t127 + t22.1 * t130;
-        let t147 = t140;
-        let t148 = nalgebra::convert::<f64, T>(0.768_f64) * t131;
-        let t149 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t150 = t149 * t145;
-        let t151 = t145 - nalgebra::convert::<f64, T>(0.423225_f64) - t63;
-        let t152 = t131 - nalgebra::convert::<f64, T>(1.96992_f64) - t64;
-        let t153 = t146 - t65;
-        let t154 = t66 + nalgebra::convert::<f64, T>(0.75644928_f64) + t139 + t140
-            - t148;
+        let t124 = t23.1 * t108 - t123 * t23.0;
+        let t125 = t120;
+        let t126 = t122;
+        let t127 = t69 - t110;
+        let t128 = t70 + (t23.0 * t108 + t109 * t23.1);
+        let t129 = t71 + t118 + t120;
+        let t130 = t72 + t113;
+        let t131 = t73 + t118 - t125;
+        let t132 = t3 + t121;
+        let t133 = t4 + (t23.1 * t23.0 * t117 + t42 * t114);
+        let t134 = t74 - t126;
+        let t135 = t129 - t130;
+        let t136 = t92 * (t129 + t130);
+        let t137 = t92 * t39 * t135 - t119 * t22.1 * t22.0 * t132;
+        let t138 = t22.0 * t133;
+        let t139 = t22.1 * t134;
+        let t140 = t22.1 * t133 + t22.0 * t134;
+        let t141 = t139 - t138;
+        let t142 = t22.1 * t124 - t22.0 * t127;
+        let t143 = t22.0 * t124 + t22.1 * t127;
+        let t144 = t137;
+        let t145 = nalgebra::convert::<f64, T>(0.768_f64) * t128;
+        let t146 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t147 = t146 * t142;
+        let t148 = t142 - nalgebra::convert::<f64, T>(0.423225_f64) - t60;
+        let t149 = t128 - nalgebra::convert::<f64, T>(1.96992_f64) - t61;
+        let t150 = t143 - t62;
+        let t151 = t63 + nalgebra::convert::<f64, T>(0.75644928_f64) + t136 + t137
+            - t145;
+        let t152 = t64 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t131
+            - t147;
+        let t153 = t65 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t136 - t144
+            - t145 - t147;
+        let t154 = t140 - nalgebra::convert::<f64, T>(0.1625184_f64) + t21 * t142
+            + t19 * t128 - t66;
         (
             t124,
             t125,
@@ -7912,40 +7916,37 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t184,
         t185,
     ) = {
-        let t155 = t67 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t134
-            - t150;
-        let t156 = t68 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t139 - t147
-            - t148 - t150;
-        let t157 = t143 - nalgebra::convert::<f64, T>(0.1625184_f64) + t21 * t145
-            + t19 * t131 - t69;
-        let t158 = t22.1 * t22.0 * t138 + t44 * t135 + t18 * t146 - t70;
-        let t159 = t21 * t146 - t144 - t71;
-        let t160 = t154 - t155;
-        let t161 = t95 * (t154 + t155);
-        let t162 = t95 * t40 * t160 - t122 * t20.1 * t20.0 * t157;
-        let t163 = t20.1 * t158 - t20.0 * t159;
-        let t164 = t20.0 * t158 + t20.1 * t159;
-        let t165 = t20.1 * t151 - t20.0 * t152;
-        let t166 = t20.0 * t151 + t20.1 * t152;
-        let t167 = t162;
-        let t168 = t164;
-        let t169 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t170 = t169 * t165;
-        let t171 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t172 = t54 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t165;
-        let t173 = t55 + t153;
-        let t174 = t56 + t166;
-        let t175 = t57 + t161 + t162;
-        let t176 = t58 + t171 + t156 + t170;
-        let t177 = t59 + t171 + t161 - t167 + t170;
-        let t178 = t163 - t19 * t153 - t60;
-        let t179 = t61 + t18 * t166 - ((t20.1 * t20.0 * t160 + t40 * t157));
-        let t180 = t62 - t168;
-        let t181 = t175 - t176;
-        let t182 = t95 * (t175 + t176);
-        let t183 = t95 * t37 * t181 - t122 * t17.1 * t17.0 * t178;
-        let t184 = t17.0 * t179;
-        let t185 = t17.1 * t180;
+        let t155 = t22.1 * t22.0 * t135 + t39 * t132 + t18 * t143 - t67;
+        let t156 = t21 * t143 - t141 - t68;
+        let t157 = t151 - t152;
+        let t158 = t92 * (t151 + t152);
+        let t159 = t92 * t35 * t157 - t119 * t20.1 * t20.0 * t154;
+        let t160 = t20.1 * t155 - t20.0 * t156;
+        let t161 = t20.0 * t155 + t20.1 * t156;
+        let t162 = t20.1 * t148 - t20.0 * t149;
+        let t163 = t20.0 * t148 + t20.1 * t149;
+        let t164 = t159;
+        let t165 = t161;
+        let t166 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t167 = t166 * t162;
+        let t168 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t169 = t51 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t162;
+        let t170 = t52 + t150;
+        let t171 = t53 + t163;
+        let t172 = t54 + t158 + t159;
+        let t173 = t55 + t168 + t153 + t167;
+        let t174 = t56 + t168 + t158 - t164 + t167;
+        let t175 = t160 - t19 * t150 - t57;
+        let t176 = t58 + t18 * t163 - ((t20.1 * t20.0 * t157 + t35 * t154));
+        let t177 = t59 - t165;
+        let t178 = t172 - t173;
+        let t179 = t92 * (t172 + t173);
+        let t180 = t92 * t32 * t178 - t119 * t17.1 * t17.0 * t175;
+        let t181 = t17.0 * t176;
+        let t182 = t17.1 * t177;
+        let t183 = t17.1 * t176 - t17.0 * t177;
+        let t184 = t17.1 * t169 - t17.0 * t170;
+        let t185 = t17.0 * t169 + t17.1 * t170;
         (
             t155,
             t156,
@@ -8013,40 +8014,40 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t215,
         t216,
     ) = {
-        let t186 = t17.1 * t179 - t17.0 * t180;
-        let t187 = t17.1 * t172 - t17.0 * t173;
-        let t188 = t17.0 * t172 + t17.1 * t173;
-        let t189 = t183;
-        let t190 = nalgebra::convert::<f64, T>(0.632_f64) * t174;
-        let t191 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t192 = t174 - nalgebra::convert::<f64, T>(3.20108_f64) - t27;
-        let t193 = t52 + t188;
-        let t194 = nalgebra::convert::<f64, T>(0.0508752_f64) + t191 + t182 + t183
-            - t190;
-        let t195 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t177;
-        let t196 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t191 + t182
-            - t189 - t190;
-        let t197 = nalgebra::convert::<f64, T>(0.00298574_f64) + t16 * t187 - t186;
-        let t198 = t0 + t17.1 * t17.0 * t181 + t37 * t178;
-        let t199 = t53 + t16 * t188 - ((t184 + t185));
-        let t200 = t194 - t195;
-        let t201 = t95 * (t194 + t195);
-        let t202 = t14.1 * t187 - t14.0 * t192;
-        let t203 = (t95 * t34 * t200 - t122 * t14.1 * t14.0 * t197);
-        let t204 = (t14.0 * t198 + t14.1 * t199);
-        let t205 = t193 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t206 = t12 * t202;
-        let t207 = t13 * t205;
-        let t208 = t206 - t207;
-        let t209 = (t13 * t202 + t12 * t205
+        let t186 = t180;
+        let t187 = nalgebra::convert::<f64, T>(0.632_f64) * t171;
+        let t188 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t189 = t171 - nalgebra::convert::<f64, T>(3.20108_f64) - t48;
+        let t190 = t49 + t185;
+        let t191 = nalgebra::convert::<f64, T>(0.0508752_f64) + t188 + t179 + t180
+            - t187;
+        let t192 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t174;
+        let t193 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t188 + t179
+            - t186 - t187;
+        let t194 = nalgebra::convert::<f64, T>(0.00298574_f64) + t16 * t184 - t183;
+        let t195 = t0 + t17.1 * t17.0 * t178 + t32 * t175;
+        let t196 = t50 + t16 * t185 - ((t181 + t182));
+        let t197 = t191 - t192;
+        let t198 = t92 * (t191 + t192);
+        let t199 = t14.1 * t184 - t14.0 * t189;
+        let t200 = (t92 * t29 * t197 - t119 * t14.1 * t14.0 * t194);
+        let t201 = (t14.0 * t195 + t14.1 * t196);
+        let t202 = t190 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t203 = t12 * t199;
+        let t204 = t13 * t202;
+        let t205 = t203 - t204;
+        let t206 = crate::trig::sin_cos(q[2]);
+        let t207 = (t13 * t199 + t12 * t202
             - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
-        let t210 = t12 * t205 + t13 * t202;
-        let t211 = t14.1 * t192 + t14.0 * t187;
-        let t212 = t12 * t211;
-        let t213 = t204 + t10 * t13 * t211;
-        let t214 = t17.1 * t173 + t17.0 * t172;
-        let t215 = t186 - t15 * t187;
-        let t216 = (t14.0 * t215 - t14.1 * t177);
+        let t208 = t12 * t202 + t13 * t199;
+        let t209 = t14.1 * t189 + t14.0 * t184;
+        let t210 = t12 * t209;
+        let t211 = t201 + t10 * t13 * t209;
+        let t212 = t17.1 * t170 + t17.0 * t169;
+        let t213 = t183 - t15 * t184;
+        let t214 = (t14.0 * t213 - t14.1 * t174);
+        let t215 = t12 * t14.1 * t212 + t13 * t184;
+        let t216 = t12 * t184 - t13 * t14.1 * t212;
         (
             t186,
             t187,
@@ -8114,37 +8115,37 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t246,
         t247,
     ) = {
-        let t217 = t12 * t14.1 * t214 + t13 * t187;
-        let t218 = t12 * t187 - t13 * t14.1 * t214;
-        let t219 = t10 * t218 - t216;
-        let t220 = t20.1 * t152 + t20.0 * t151;
-        let t221 = t156 + t18 * t165;
-        let t222 = t17.1 * t163 - t17.0 * t221 + t15 * t17.0 * t220;
-        let t223 = t14.1 * t17.1 * t220 + t14.0 * t165;
-        let t224 = (t14.0 * t222 + t14.1 * t164);
-        let t225 = t13 * t17.0 * t220 - t12 * t223;
-        let t226 = t13 * t223 + t12 * t17.0 * t220;
-        let t227 = t224 + t10 * t226;
-        let t228 = t22.1 * t130 + t22.0 * t127;
-        let t229 = t18 * t145;
-        let t230 = t21 * t228;
-        let t231 = t143 + t41 * t145;
-        let t232 = t229 - t134;
-        let t233 = t20.1 * t231 + t20.0 * t232;
-        let t234 = t144 - t230 - t18 * t20.0 * t228;
-        let t235 = t229 - ((t20.1 * t232 - t20.0 * t231));
-        let t236 = t17.1 * t20.1 * t228 + t17.0 * t145;
-        let t237 = t17.1 * t145 - t17.0 * t20.1 * t228;
-        let t238 = t17.1 * t233 + t17.0 * t234 + t15 * t237;
-        let t239 = t14.0 * t20.0 * t228 - t14.1 * t236;
-        let t240 = (t14.0 * t238 + t14.1 * t235);
-        let t241 = t12 * t239 - t13 * t237;
-        let t242 = t13 * t239 + t12 * t237;
-        let t243 = t240 + t10 * t242;
-        let t244 = t126 * t23.1 + t23.0 * t111;
-        let t245 = t22.0 * t124;
-        let t246 = t22.1 * t116;
-        let t247 = t18 * t22.0 * t244;
+        let t217 = t10 * t216 - t214;
+        let t218 = t20.1 * t149 + t20.0 * t148;
+        let t219 = t153 + t18 * t162;
+        let t220 = t17.1 * t160 - t17.0 * t219 + t15 * t17.0 * t218;
+        let t221 = t14.1 * t17.1 * t218 + t14.0 * t162;
+        let t222 = (t14.0 * t220 + t14.1 * t161);
+        let t223 = t13 * t17.0 * t218 - t12 * t221;
+        let t224 = t13 * t221 + t12 * t17.0 * t218;
+        let t225 = t222 + t10 * t224;
+        let t226 = t22.1 * t127 + t22.0 * t124;
+        let t227 = t18 * t142;
+        let t228 = t21 * t226;
+        let t229 = t140 + t36 * t142;
+        let t230 = t227 - t131;
+        let t231 = t20.1 * t229 + t20.0 * t230;
+        let t232 = t141 - t228 - t18 * t20.0 * t226;
+        let t233 = t227 - ((t20.1 * t230 - t20.0 * t229));
+        let t234 = t17.1 * t20.1 * t226 + t17.0 * t142;
+        let t235 = t17.1 * t142 - t17.0 * t20.1 * t226;
+        let t236 = t17.1 * t231 + t17.0 * t232 + t15 * t235;
+        let t237 = t14.0 * t20.0 * t226 - t14.1 * t234;
+        let t238 = (t14.0 * t236 + t14.1 * t233);
+        let t239 = t12 * t237 - t13 * t235;
+        let t240 = t13 * t237 + t12 * t235;
+        let t241 = t238 + t10 * t240;
+        let t242 = t123 * t23.1 + t23.0 * t108;
+        let t243 = t22.0 * t121;
+        let t244 = t22.1 * t113;
+        let t245 = t18 * t22.0 * t242;
+        let t246 = t19 * t124;
+        let t247 = t21 * t22.1 * t242;
         (
             t217,
             t218,
@@ -8212,37 +8213,37 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t277,
         t278,
     ) = {
-        let t248 = t19 * t127;
-        let t249 = t21 * t22.1 * t244;
-        let t250 = t22.1 * t124 - t22.0 * t116 + t41 * t22.0 * t244;
-        let t251 = t125 - t247;
-        let t252 = t20.1 * t250 - t20.0 * t251;
-        let t253 = t20.1 * t22.1 * t244 + t20.0 * t127;
-        let t254 = t20.1 * t127 - t20.0 * t22.1 * t244;
-        let t255 = t245 + t246 - (t248 + t249) + t18 * t254;
-        let t256 = t247 + (t20.0 * t250 + t20.1 * t251);
-        let t257 = t17.0 * t22.0 * t244 - t17.1 * t253;
-        let t258 = t17.0 * t253 + t17.1 * t22.0 * t244;
-        let t259 = t17.1 * t252 - t17.0 * t255 + t15 * t258;
-        let t260 = t14.1 * t257 - t14.0 * t254;
-        let t261 = (t14.0 * t259 + t14.1 * t256);
-        let t262 = t12 * t260 + t13 * t258;
-        let t263 = t13 * t260 - t12 * t258;
-        let t264 = t10 * t263 - t261;
-        let t265 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t266 = t104 * t25.1 + t265 * t25.0;
-        let t267 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t268 = t91 + t24 * t105;
-        let t269 = t23.1 * t102 + t23.0 * t268;
-        let t270 = t23.1 * t268 - t23.0 * t102;
-        let t271 = t270;
-        let t272 = t22.0 * t269;
-        let t273 = t22.1 * t103;
-        let t274 = t22.0 * t105 - t22.1 * t23.1 * t266;
-        let t275 = t22.0 * t23.1 * t266 + t22.1 * t105;
-        let t276 = t18 * t275;
-        let t277 = t19 * t23.0 * t266;
-        let t278 = t21 * t274;
+        let t248 = t22.1 * t121 - t22.0 * t113 + t36 * t22.0 * t242;
+        let t249 = t122 - t245;
+        let t250 = t20.1 * t248 - t20.0 * t249;
+        let t251 = t20.1 * t22.1 * t242 + t20.0 * t124;
+        let t252 = t20.1 * t124 - t20.0 * t22.1 * t242;
+        let t253 = t243 + t244 - (t246 + t247) + t18 * t252;
+        let t254 = t245 + (t20.0 * t248 + t20.1 * t249);
+        let t255 = t17.0 * t22.0 * t242 - t17.1 * t251;
+        let t256 = t17.0 * t251 + t17.1 * t22.0 * t242;
+        let t257 = t17.1 * t250 - t17.0 * t253 + t15 * t256;
+        let t258 = t14.1 * t255 - t14.0 * t252;
+        let t259 = (t14.0 * t257 + t14.1 * t254);
+        let t260 = t12 * t258 + t13 * t256;
+        let t261 = t13 * t258 - t12 * t256;
+        let t262 = t10 * t261 - t259;
+        let t263 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t264 = t101 * t25.1 + t263 * t25.0;
+        let t265 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t266 = t88 + t24 * t102;
+        let t267 = t23.1 * t99 + t23.0 * t266;
+        let t268 = t23.1 * t266 - t23.0 * t99;
+        let t269 = t268;
+        let t270 = t22.0 * t267;
+        let t271 = t22.1 * t100;
+        let t272 = t22.0 * t102 - t22.1 * t23.1 * t264;
+        let t273 = t22.0 * t23.1 * t264 + t22.1 * t102;
+        let t274 = t18 * t273;
+        let t275 = t19 * t23.0 * t264;
+        let t276 = t21 * t272;
+        let t277 = t22.0 * t100 - t22.1 * t267 + t36 * t273;
+        let t278 = t268 - t274;
         (
             t248,
             t249,
@@ -8310,28 +8311,28 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t308,
         t309,
     ) = {
-        let t279 = t22.0 * t103 - t22.1 * t269 + t41 * t275;
-        let t280 = t270 - t276;
-        let t281 = t20.1 * t279 - t20.0 * t280;
-        let t282 = t20.1 * t274 + t20.0 * t23.0 * t266;
-        let t283 = t20.0 * t274 - t20.1 * t23.0 * t266;
-        let t284 = t277 + t278 - (t272 + t273) + t18 * t283;
-        let t285 = t276 + (t20.0 * t279 + t20.1 * t280);
-        let t286 = t17.1 * t282 + t17.0 * t275;
-        let t287 = t17.0 * t282 - t17.1 * t275;
-        let t288 = t17.1 * t281 - t17.0 * t284 - t15 * t287;
-        let t289 = t14.1 * t286 - t14.0 * t283;
-        let t290 = (t14.0 * t288 + t14.1 * t285);
-        let t291 = t12 * t289 - t13 * t287;
-        let t292 = t13 * t289 + t12 * t287;
-        let t293 = t10 * t292 - t290;
-        let t294 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t295 = t31 * t14.0 * t17.1 * t20.1 + t31 * t14.1 * t20.0;
-        let t296 = t31 * t14.1 * t20.1 - t294 * t14.0 * t17.1 * t20.0;
-        let t297 = t22.1 * t295 - t294 * t14.0 * t17.0 * t22.0;
-        let t298 = t294 * t14.0 * t17.0 * t22.1 + t22.0 * t295;
-        let t299 = t23.1 * t297 + t23.0 * t296;
-        let t300 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+        let t279 = t20.1 * t277 - t20.0 * t278;
+        let t280 = t20.1 * t272 + t20.0 * t23.0 * t264;
+        let t281 = t20.0 * t272 - t20.1 * t23.0 * t264;
+        let t282 = t275 + t276 - (t270 + t271) + t18 * t281;
+        let t283 = t274 + (t20.0 * t277 + t20.1 * t278);
+        let t284 = t17.1 * t280 + t17.0 * t273;
+        let t285 = t17.0 * t280 - t17.1 * t273;
+        let t286 = t17.1 * t279 - t17.0 * t282 - t15 * t285;
+        let t287 = t14.1 * t284 - t14.0 * t281;
+        let t288 = (t14.0 * t286 + t14.1 * t283);
+        let t289 = t12 * t287 - t13 * t285;
+        let t290 = t13 * t287 + t12 * t285;
+        let t291 = t10 * t290 - t288;
+        let t292 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t293 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t294 = t293 * t14.0 * t17.1 * t20.1 + t293 * t14.1 * t20.0;
+        let t295 = t293 * t14.1 * t20.1 - t292 * t14.0 * t17.1 * t20.0;
+        let t296 = t22.1 * t294 - t292 * t14.0 * t17.0 * t22.0;
+        let t297 = t292 * t14.0 * t17.0 * t22.1 + t22.0 * t294;
+        let t298 = t23.1 * t296 + t23.0 * t295;
+        let t299 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+        let t300 = nalgebra::convert::<f64, T>(0.00298574_f64);
         let t301 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
         let t302 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
         let t303 = nalgebra::convert::<f64, T>(0.06_f64);
@@ -8415,31 +8416,30 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t314 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
         let t315 = nalgebra::convert::<f64, T>(0.5_f64);
         let t316 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t317 = t51 + t201 - t203 + t10 * t208;
-        let t318 = t184 + t185 - t16 * t214;
-        let t319 = t17.0 * t163 + t17.1 * t221 - t16 * t17.1 * t220;
-        let t320 = t17.1 * t234 - t17.0 * t233 - t16 * t236;
-        let t321 = t17.0 * t252 + t17.1 * t255 + t16 * t257;
-        let t322 = t17.0 * t281 + t17.1 * t284 + t16 * t286;
-        let t323 = t142 - t141 - t230;
-        let t324 = t245 + t246 - t248 - t249;
-        let t325 = t277 - t272 - t273 + t278;
-        let t326 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t11.0
-            + t9 * nu[2] * t11.1;
+        let t317 = t47 + t198 - t200 + t10 * t205;
+        let t318 = t181 + t182 - t16 * t212;
+        let t319 = t17.0 * t160 + t17.1 * t219 - t16 * t17.1 * t218;
+        let t320 = t17.1 * t232 - t17.0 * t231 - t16 * t234;
+        let t321 = t17.0 * t250 + t17.1 * t253 + t16 * t255;
+        let t322 = t17.0 * t279 + t17.1 * t282 + t16 * t284;
+        let t323 = t139 - t138 - t228;
+        let t324 = t243 + t244 - t246 - t247;
+        let t325 = t275 - t270 - t271 + t276;
+        let t326 = t10 * nu[1] * t12;
         let t327 = nu[1] + nu[2];
-        let t328 = t8 * nu[2] * t11.1 - t9 * nu[2] * t11.0;
-        let t329 = t0 * nu[3];
-        let t330 = nu[3] * t17.1;
-        let t331 = t10 * nu[1] * t12;
-        let t332 = nu[3] * t17.0 - t14.0 * t17.1 * t327;
-        let t333 = t14.0 * t17.0 * t327;
-        let t334 = t330 + t333;
-        let t335 = nu[4] + t14.1 * t327;
-        let t336 = t18 * t335;
-        let t337 = t20.1 * t332 - t20.0 * t335;
-        let t338 = t20.1 * t335 + t20.0 * t332;
-        let t339 = nu[5] + t330 + t333;
-        let t340 = t22.1 * t339;
+        let t328 = nu[3] * t17.1;
+        let t329 = nu[3] * t17.0 - t14.0 * t17.1 * t327;
+        let t330 = t14.0 * t17.0 * t327;
+        let t331 = t328 + t330;
+        let t332 = nu[4] + t14.1 * t327;
+        let t333 = t18 * t332;
+        let t334 = t20.1 * t329 - t20.0 * t332;
+        let t335 = t20.1 * t332 + t20.0 * t329;
+        let t336 = nu[5] + t328 + t330;
+        let t337 = t22.1 * t336;
+        let t338 = t22.1 * t334 + t22.0 * t336;
+        let t339 = t22.0 * t334;
+        let t340 = t337 - t339;
         (
             t310,
             t311,
@@ -8507,37 +8507,37 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t370,
         t371,
     ) = {
-        let t341 = t22.1 * t337 + t22.0 * t339;
-        let t342 = t22.0 * t337;
-        let t343 = t340 - t342;
-        let t344 = nu[6] + t338;
-        let t345 = t23.1 * t344;
-        let t346 = t23.1 * t341 - t23.0 * t344;
-        let t347 = t23.0 * t341;
-        let t348 = t345 + t347;
-        let t349 = nu[7] + t340 - t342;
-        let t350 = t25.1 * t346 - t25.0 * t349;
-        let t351 = t25.1 * t349 + t25.0 * t346;
-        let t352 = nu[8] - t345 - t347;
-        let t353 = t26 * nu[1];
-        let t354 = nalgebra::convert::<f64, T>(0.1365_f64) * t327;
-        let t355 = nalgebra::convert::<f64, T>(0.0508752_f64) * t14.0 * t327;
-        let t356 = t29 * t14.1 * t327;
-        let t357 = (t52 * t14.1 * t327 - t27 * nu[3]);
-        let t358 = t57 * t332;
-        let t359 = t60 * t334;
-        let t360 = t61 * t335;
-        let t361 = (t55 * t335 + t301 * t334);
-        let t362 = t66 * t337;
-        let t363 = t69 * t338;
-        let t364 = t70 * t339;
-        let t365 = (t64 * t339 + t304 * t338);
-        let t366 = (t63 * t338 + t306 * t337);
-        let t367 = t74 * t341;
-        let t368 = t3 * t343;
-        let t369 = t4 * t344;
-        let t370 = (t72 * t344 + t308 * t343);
-        let t371 = t81 * t346;
+        let t341 = nu[6] + t335;
+        let t342 = t23.1 * t341;
+        let t343 = t23.1 * t338 - t23.0 * t341;
+        let t344 = t23.0 * t338;
+        let t345 = t342 + t344;
+        let t346 = nu[7] + t337 - t339;
+        let t347 = t25.1 * t343 - t25.0 * t346;
+        let t348 = t25.1 * t346 + t25.0 * t343;
+        let t349 = nu[8] - t342 - t344;
+        let t350 = t46 * nu[1];
+        let t351 = nalgebra::convert::<f64, T>(0.1365_f64) * t327;
+        let t352 = nalgebra::convert::<f64, T>(0.0508752_f64) * t14.0 * t327;
+        let t353 = t300 * t14.1 * t327;
+        let t354 = t0 * nu[3];
+        let t355 = (t49 * t14.1 * t327 - t48 * nu[3]);
+        let t356 = t54 * t329;
+        let t357 = t57 * t331;
+        let t358 = t58 * t332;
+        let t359 = (t52 * t332 + t301 * t331);
+        let t360 = t63 * t334;
+        let t361 = t66 * t335;
+        let t362 = t67 * t336;
+        let t363 = (t61 * t336 + t304 * t335);
+        let t364 = (t60 * t335 + t306 * t334);
+        let t365 = t71 * t338;
+        let t366 = t3 * t340;
+        let t367 = t4 * t341;
+        let t368 = (t69 * t341 + t308 * t340);
+        let t369 = t78 * t343;
+        let t370 = t81 * t345;
+        let t371 = t82 * t346;
         (
             t341,
             t342,
@@ -8605,42 +8605,43 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t401,
         t402,
     ) = {
-        let t372 = t84 * t348;
-        let t373 = t85 * t349;
-        let t374 = (t79 * t349 + t309 * t348);
-        let t375 = t93 * t352;
-        let t376 = t312 * t351;
-        let t377 = t265 * t352;
-        let t378 = (t88 * t352 + t376);
-        let t379 = (t87 * t351 + t104 * t350);
-        let t380 = nu[1]
-            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t208 - t26);
+        let t372 = (t76 * t346 + t309 * t345);
+        let t373 = t90 * t349;
+        let t374 = t312 * t348;
+        let t375 = t263 * t349;
+        let t376 = (t85 * t349 + t374);
+        let t377 = (t84 * t348 + t101 * t347);
+        let t378 = nu[1]
+            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t205 - t46);
+        let t379 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t11.0
+            + t9 * nu[2] * t11.1;
+        let t380 = t8 * nu[2] * t11.1 - t9 * nu[2] * t11.0;
         let t381 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t25.1
             * t25.0;
-        let t382 = t98 * nu[8] * t49;
-        let t383 = t99 * nu[8] * t48;
-        let t384 = t314 * nu[8] * t25.0 - t101 * nu[8] * t25.1;
-        let t385 = t93 * nu[8] * t25.1 + t101 * nu[8] * t25.0;
-        let t386 = t265 * nu[8] * t25.0;
-        let t387 = t87 * nu[8] * t25.1;
-        let t388 = t104 * nu[8] * t25.0;
-        let t389 = t104 * nu[8] * t25.1;
+        let t382 = t95 * nu[8] * t44;
+        let t383 = t96 * nu[8] * t43;
+        let t384 = t314 * nu[8] * t25.0 - t98 * nu[8] * t25.1;
+        let t385 = t90 * nu[8] * t25.1 + t98 * nu[8] * t25.0;
+        let t386 = t263 * nu[8] * t25.0;
+        let t387 = t84 * nu[8] * t25.1;
+        let t388 = t101 * nu[8] * t25.0;
+        let t389 = t101 * nu[8] * t25.1;
         let t390 = t386 + t389;
         let t391 = t387 - t388;
         let t392 = (t383 - t381 - t382);
-        let t393 = (t96 * nu[8] * t48
-            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t49
+        let t393 = (t93 * nu[8] * t43
+            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t44
             + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t25.1
                 * t25.0);
         let t394 = t385;
-        let t395 = t109 * t390;
+        let t395 = t106 * t390;
         let t396 = t392 + t395;
         let t397 = t24 * t391;
         let t398 = t397 - t393;
         let t399 = t383 - t381 - t382 + nalgebra::convert::<f64, T>(0.176_f64) * t390;
-        let t400 = t95 * (t383 - t381 - t382 - t395);
-        let t401 = t122 * nu[7] * t23.1 * t23.0 * t120;
-        let t402 = t95 * t47 * t399;
+        let t400 = t92 * (t383 - t381 - t382 - t395);
+        let t401 = t119 * nu[7] * t23.1 * t23.0 * t117;
+        let t402 = t92 * t42 * t399;
         (
             t372,
             t373,
@@ -8708,40 +8709,40 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t432,
         t433,
     ) = {
-        let t403 = t32 * nu[7] * t46 * t117;
-        let t404 = t122 * nu[7] * t45 * t117;
-        let t405 = t122 * t23.1 * t23.0 * t384;
-        let t406 = t23.1 * t398 - nu[7] * t23.0 * t118 + nu[7] * t23.1 * t119
+        let t403 = t26 * nu[7] * t41 * t114;
+        let t404 = t119 * nu[7] * t40 * t114;
+        let t405 = t119 * t23.1 * t23.0 * t384;
+        let t406 = t23.1 * t398 - nu[7] * t23.0 * t115 + nu[7] * t23.1 * t116
             - t23.0 * t385;
-        let t407 = nu[7] * t23.1 * t118 + t23.0 * t398 + nu[7] * t23.0 * t119
+        let t407 = nu[7] * t23.1 * t115 + t23.0 * t398 + nu[7] * t23.0 * t116
             + t23.1 * t385;
-        let t408 = nu[7] * t23.0 * t111;
+        let t408 = nu[7] * t23.0 * t108;
         let t409 = t23.1 * t390;
-        let t410 = t126 * nu[7] * t23.1;
+        let t410 = t123 * nu[7] * t23.1;
         let t411 = t408 + t409 + t410;
-        let t412 = nu[7] * t23.1 * t111 - t23.0 * t390 - t126 * nu[7] * t23.0;
+        let t412 = nu[7] * t23.1 * t108 - t23.0 * t390 - t123 * nu[7] * t23.0;
         let t413 = (t402 - t401 + t403 - t404 - t405);
         let t414 = t400 - t413;
-        let t415 = nu[7] * t45 * t120 - nu[7] * t46 * t120 + t23.1 * t23.0 * t399
-            - t313 * nu[7] * t23.1 * t23.0 * t117 + t47 * t384;
+        let t415 = nu[7] * t40 * t117 - nu[7] * t41 * t117 + t23.1 * t23.0 * t399
+            - t313 * nu[7] * t23.1 * t23.0 * t114 + t42 * t384;
         let t416 = t415;
         let t417 = t407;
         let t418 = t412;
         let t419 = t400 - t401 + t402 + t403 - t404 - t405 + t396;
-        let t420 = t95 * (t400 - t392 - t395 - t401 + t402 + t403 - t404 - t405);
-        let t421 = t122 * nu[6] * t22.1 * t22.0 * t138;
-        let t422 = t95 * t44 * t419;
-        let t423 = t32 * nu[6] * t43 * t135;
-        let t424 = t122 * nu[6] * t42 * t135;
-        let t425 = t122 * t22.1 * t22.0 * t406;
-        let t426 = nu[6] * t43 * t138;
-        let t427 = nu[6] * t42 * t138;
+        let t420 = t92 * (t400 - t392 - t395 - t401 + t402 + t403 - t404 - t405);
+        let t421 = t119 * nu[6] * t22.1 * t22.0 * t135;
+        let t422 = t92 * t39 * t419;
+        let t423 = t26 * nu[6] * t38 * t132;
+        let t424 = t119 * nu[6] * t37 * t132;
+        let t425 = t119 * t22.1 * t22.0 * t406;
+        let t426 = nu[6] * t38 * t135;
+        let t427 = nu[6] * t37 * t135;
         let t428 = t22.1 * t22.0 * t419;
-        let t429 = t313 * nu[6] * t22.1 * t22.0 * t135;
-        let t430 = t44 * t406;
-        let t431 = nu[6] * t22.0 * t127;
+        let t429 = t313 * nu[6] * t22.1 * t22.0 * t132;
+        let t430 = t39 * t406;
+        let t431 = nu[6] * t22.0 * t124;
         let t432 = t22.1 * t411;
-        let t433 = nu[6] * t22.1 * t130;
+        let t433 = nu[6] * t22.1 * t127;
         (
             t403,
             t404,
@@ -8811,15 +8812,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     ) = {
         let t434 = t22.0 * t391;
         let t435 = t434 - t431 - t432 - t433;
-        let t436 = nu[6] * t22.1 * t127 - t22.0 * t411 - nu[6] * t22.0 * t130
+        let t436 = nu[6] * t22.1 * t124 - t22.0 * t411 - nu[6] * t22.0 * t127
             - t22.1 * t391;
         let t437 = (t422 - t421 + t423 - t424 - t425);
-        let t438 = (nu[6] * t22.1 * t136 + t22.0 * t415 + nu[6] * t22.0 * t137
+        let t438 = (nu[6] * t22.1 * t133 + t22.0 * t415 + nu[6] * t22.0 * t134
             + t22.1 * t407);
         let t439 = nalgebra::convert::<f64, T>(0.768_f64) * t412;
-        let t440 = t149 * t435;
+        let t440 = t146 * t435;
         let t441 = t21 * t435
-            - ((nu[6] * t22.0 * t136 - t22.1 * t415 - nu[6] * t22.1 * t137
+            - ((nu[6] * t22.0 * t133 - t22.1 * t415 - nu[6] * t22.1 * t134
                 + t22.0 * t407)) + t18 * t412;
         let t442 = t18 * t436;
         let t443 = t427 - t426 + t428 - t429 + t430 + t442;
@@ -8827,28 +8828,28 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t445 = t438 + t444;
         let t446 = t420 - t421 + t422 + t423 - t424 - t425 - t439
             - ((t400 - t413 - t440));
-        let t447 = t95
+        let t447 = t92
             * (t400 - t413 + t420 - t421 + t422 + t423 - t424 - t425 - t439 - t440);
-        let t448 = t122 * nu[5] * t20.1 * t20.0 * t160;
-        let t449 = t95 * t40 * t446;
-        let t450 = t32 * nu[5] * t39 * t157;
-        let t451 = t122 * nu[5] * t38 * t157;
-        let t452 = t122 * t20.1 * t20.0 * t441;
-        let t453 = nu[5] * t20.1 * t158 + t20.0 * t443 - nu[5] * t20.0 * t159
+        let t448 = t119 * nu[5] * t20.1 * t20.0 * t157;
+        let t449 = t92 * t35 * t446;
+        let t450 = t26 * nu[5] * t34 * t154;
+        let t451 = t119 * nu[5] * t33 * t154;
+        let t452 = t119 * t20.1 * t20.0 * t441;
+        let t453 = nu[5] * t20.1 * t155 + t20.0 * t443 - nu[5] * t20.0 * t156
             + t20.1 * t445;
-        let t454 = nu[5] * t20.0 * t151;
+        let t454 = nu[5] * t20.0 * t148;
         let t455 = t20.1 * t435;
-        let t456 = nu[5] * t20.1 * t152;
+        let t456 = nu[5] * t20.1 * t149;
         let t457 = t20.0 * t412;
         let t458 = t455 - t454 - t456 - t457;
-        let t459 = nu[5] * t20.1 * t151 + t20.0 * t435 - nu[5] * t20.0 * t152
+        let t459 = nu[5] * t20.1 * t148 + t20.0 * t435 - nu[5] * t20.0 * t149
             + t20.1 * t412;
         let t460 = (t449 - t448 + t450 - t451 - t452);
-        let t461 = (nu[5] * t38 * t160 - nu[5] * t39 * t160 + t20.1 * t20.0 * t446
-            - t313 * nu[5] * t20.1 * t20.0 * t157 + t40 * t441);
+        let t461 = (nu[5] * t33 * t157 - nu[5] * t34 * t157 + t20.1 * t20.0 * t446
+            - t313 * nu[5] * t20.1 * t20.0 * t154 + t35 * t441);
         let t462 = t453;
         let t463 = t459;
-        let t464 = t169 * t458;
+        let t464 = t166 * t458;
         (
             t434,
             t435,
@@ -8917,41 +8918,41 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t495,
     ) = {
         let t465 = t447 - t460 + t464;
-        let t466 = t20.1 * t443 - nu[5] * t20.0 * t158 - nu[5] * t20.1 * t159
+        let t466 = t20.1 * t443 - nu[5] * t20.0 * t155 - nu[5] * t20.1 * t156
             - t20.0 * t445 - t19 * t436;
         let t467 = t18 * t459;
         let t468 = t467 - t461;
         let t469 = t447 - t448 + t449 + t450 - t451 - t452
             - ((t420 - t437 - t439 - t440 + t464));
-        let t470 = t95
+        let t470 = t92
             * (t420 - t437 - t439 - t440 + t447 - t448 + t449 + t450 - t451 - t452
                 + t464);
-        let t471 = t122 * nu[4] * t17.1 * t17.0 * t181;
-        let t472 = t95 * t37 * t469;
-        let t473 = t32 * nu[4] * t36 * t178;
-        let t474 = t122 * nu[4] * t35 * t178;
-        let t475 = t122 * t17.1 * t17.0 * t466;
-        let t476 = nu[4] * t36 * t181;
-        let t477 = nu[4] * t35 * t181;
+        let t471 = t119 * nu[4] * t17.1 * t17.0 * t178;
+        let t472 = t92 * t32 * t469;
+        let t473 = t26 * nu[4] * t31 * t175;
+        let t474 = t119 * nu[4] * t30 * t175;
+        let t475 = t119 * t17.1 * t17.0 * t466;
+        let t476 = nu[4] * t31 * t178;
+        let t477 = nu[4] * t30 * t178;
         let t478 = t17.1 * t17.0 * t469;
-        let t479 = t313 * nu[4] * t17.1 * t17.0 * t178;
-        let t480 = t37 * t466;
-        let t481 = nu[4] * t17.0 * t172;
+        let t479 = t313 * nu[4] * t17.1 * t17.0 * t175;
+        let t480 = t32 * t466;
+        let t481 = nu[4] * t17.0 * t169;
         let t482 = t17.1 * t458;
-        let t483 = nu[4] * t17.1 * t173;
+        let t483 = nu[4] * t17.1 * t170;
         let t484 = t17.0 * t436;
         let t485 = t482 - t481 - t483 - t484;
-        let t486 = nu[4] * t17.1 * t172 + t17.0 * t458 - nu[4] * t17.0 * t173
+        let t486 = nu[4] * t17.1 * t169 + t17.0 * t458 - nu[4] * t17.0 * t170
             + t17.1 * t436;
-        let t487 = (nu[4] * t17.1 * t179 + t17.0 * t468 - nu[4] * t17.0 * t180
+        let t487 = (nu[4] * t17.1 * t176 + t17.0 * t468 - nu[4] * t17.0 * t177
             - t17.1 * t453);
         let t488 = nalgebra::convert::<f64, T>(0.632_f64) * t459;
         let t489 = t16 * t486;
-        let t490 = t95
+        let t490 = t92
             * (t447 - t460 + t464 + t470 - t471 + t472 + t473 - t474 - t475 - t488);
-        let t491 = nu[3] * t14.0 * t187;
+        let t491 = nu[3] * t14.0 * t184;
         let t492 = t14.1 * t485;
-        let t493 = nu[3] * t14.1 * t192;
+        let t493 = nu[3] * t14.1 * t189;
         let t494 = t14.0 * t459;
         let t495 = t492 - t491 - t493 - t494;
         (
@@ -9021,44 +9022,44 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t525,
         t526,
     ) = {
-        let t496 = (t95 * t34 * (t470 - t471 + t472 + t473 - t474 - t475 - t488 - t465)
-            - t122 * nu[3] * t14.1 * t14.0 * t200 + t32 * nu[3] * t33 * t197
-            - t122 * nu[3] * t28 * t197
-            - t122 * t14.1 * t14.0
+        let t496 = (t92 * t29 * (t470 - t471 + t472 + t473 - t474 - t475 - t488 - t465)
+            - t119 * nu[3] * t14.1 * t14.0 * t197 + t26 * nu[3] * t28 * t194
+            - t119 * nu[3] * t27 * t194
+            - t119 * t14.1 * t14.0
                 * (t16 * t485
-                    - ((t17.1 * t468 - nu[4] * t17.0 * t179 - nu[4] * t17.1 * t180
+                    - ((t17.1 * t468 - nu[4] * t17.0 * t176 - nu[4] * t17.1 * t177
                         + t17.0 * t453))));
-        let t497 = (t202 * t328 + t13 * t495 - t205 * t326 + t12 * t486);
-        let t498 = t202 * t327;
-        let t499 = t205 * t327;
+        let t497 = (t199 * t380 + t13 * t495 - t202 * t379 + t12 * t486);
+        let t498 = t199 * t327;
+        let t499 = t202 * t327;
         let t500 = t486;
-        let t501 = t95 * (t490 - t496);
-        let t502 = t14.1 * t194 * t327;
-        let t503 = t14.0 * t197 * t327;
-        let t504 = t14.1 * t197 * t327;
-        let t505 = t14.0 * t195 * t327;
-        let t506 = t14.0 * t193 * t327;
-        let t507 = t14.1 * t193 * t327;
-        let t508 = t14.1 * t196 * t327;
-        let t509 = nu[3] * t199;
-        let t510 = nu[3] * t198;
-        let t511 = t14.0 * t196 * t327;
-        let t512 = nu[3] * t187;
-        let t513 = nu[3] * t192;
-        let t514 = t14.1 * t192 * t327 + (t14.0 * t187 * t327 + t14.1 * t192 * t327)
-            + t14.0 * t187 * t327;
-        let t515 = t175 * t334;
-        let t516 = t178 * t332;
-        let t517 = t178 * t334;
-        let t518 = t176 * t332;
-        let t519 = t174 * t332;
-        let t520 = t174 * t334;
-        let t521 = t177 * t334;
-        let t522 = t180 * t335;
-        let t523 = t179 * t335;
-        let t524 = t177 * t332;
-        let t525 = t172 * t335;
-        let t526 = t173 * t335;
+        let t501 = t92 * (t490 - t496);
+        let t502 = t14.1 * t191 * t327;
+        let t503 = t14.0 * t194 * t327;
+        let t504 = t14.1 * t194 * t327;
+        let t505 = t14.0 * t192 * t327;
+        let t506 = t14.0 * t190 * t327;
+        let t507 = t14.1 * t190 * t327;
+        let t508 = t14.1 * t193 * t327;
+        let t509 = nu[3] * t196;
+        let t510 = nu[3] * t195;
+        let t511 = t14.0 * t193 * t327;
+        let t512 = nu[3] * t184;
+        let t513 = nu[3] * t189;
+        let t514 = t14.1 * t189 * t327 + (t14.0 * t184 * t327 + t14.1 * t189 * t327)
+            + t14.0 * t184 * t327;
+        let t515 = t172 * t331;
+        let t516 = t175 * t329;
+        let t517 = t175 * t331;
+        let t518 = t173 * t329;
+        let t519 = t171 * t329;
+        let t520 = t171 * t331;
+        let t521 = t174 * t331;
+        let t522 = t177 * t332;
+        let t523 = t176 * t332;
+        let t524 = t174 * t329;
+        let t525 = t169 * t332;
+        let t526 = t170 * t332;
         (
             t496,
             t497,
@@ -9127,36 +9128,36 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t557,
     ) = {
         let t527 = t436;
-        let t528 = t154 * t338;
-        let t529 = t157 * t337;
-        let t530 = t157 * t338;
-        let t531 = t155 * t337;
-        let t532 = t153 * t337;
-        let t533 = t153 * t338;
-        let t534 = t156 * t338;
-        let t535 = t159 * t339;
-        let t536 = t158 * t339;
-        let t537 = t156 * t337;
-        let t538 = t151 * t339;
-        let t539 = t152 * t339;
-        let t540 = t95 * (t420 - t437 - t439 - t440);
-        let t541 = t151 * t337 - t152 * t338 - ((t152 * t338 - t151 * t337));
-        let t542 = t132 * t343;
-        let t543 = t135 * t341;
-        let t544 = t135 * t343;
-        let t545 = t133 * t341;
-        let t546 = t131 * t341;
-        let t547 = t131 * t343;
-        let t548 = t134 * t343;
-        let t549 = t137 * t344;
-        let t550 = t136 * t344;
-        let t551 = t134 * t341;
-        let t552 = t127 * t344;
-        let t553 = t130 * t344;
-        let t554 = t130 * t343 + t127 * t341 + (t127 * t341 + t130 * t343);
+        let t528 = t151 * t335;
+        let t529 = t154 * t334;
+        let t530 = t154 * t335;
+        let t531 = t152 * t334;
+        let t532 = t150 * t334;
+        let t533 = t150 * t335;
+        let t534 = t153 * t335;
+        let t535 = t156 * t336;
+        let t536 = t155 * t336;
+        let t537 = t153 * t334;
+        let t538 = t148 * t336;
+        let t539 = t149 * t336;
+        let t540 = t92 * (t420 - t437 - t439 - t440);
+        let t541 = t148 * t334 - t149 * t335 - ((t149 * t335 - t148 * t334));
+        let t542 = t129 * t340;
+        let t543 = t132 * t338;
+        let t544 = t132 * t340;
+        let t545 = t130 * t338;
+        let t546 = t128 * t338;
+        let t547 = t128 * t340;
+        let t548 = t131 * t340;
+        let t549 = t134 * t341;
+        let t550 = t133 * t341;
+        let t551 = t131 * t338;
+        let t552 = t124 * t341;
+        let t553 = t127 * t341;
+        let t554 = t127 * t340 + t124 * t338 + (t124 * t338 + t127 * t340);
         let t555 = t316 * t554;
-        let t556 = t114 * t348;
-        let t557 = t117 * t346;
+        let t556 = t111 * t345;
+        let t557 = t114 * t343;
         (
             t527,
             t528,
@@ -9224,38 +9225,38 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t587,
         t588,
     ) = {
-        let t558 = t117 * t348;
-        let t559 = t115 * t346;
-        let t560 = t113 * t346;
-        let t561 = t113 * t348;
-        let t562 = t116 * t348;
-        let t563 = t119 * t349;
-        let t564 = t118 * t349;
-        let t565 = t116 * t346;
-        let t566 = t111 * t349;
-        let t567 = t126 * t349;
-        let t568 = t111 * t346 - t112 * t348 - ((t126 * t348 - t111 * t346));
-        let t569 = t95 * t22.1 * t396;
-        let t570 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t350;
-        let t571 = t312 * t350;
-        let t572 = t101 * t352;
-        let t573 = t104 * t352;
-        let t574 = t98 * t351;
-        let t575 = t574 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t350
-            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t352;
-        let t576 = t376 - t378 - t573;
-        let t577 = t573 + (t376 - t378);
-        let t578 = t87 * t350 - t88 * t351 - ((t104 * t351 - t265 * t350));
+        let t558 = t114 * t345;
+        let t559 = t112 * t343;
+        let t560 = t110 * t343;
+        let t561 = t110 * t345;
+        let t562 = t113 * t345;
+        let t563 = t116 * t346;
+        let t564 = t115 * t346;
+        let t565 = t113 * t343;
+        let t566 = t108 * t346;
+        let t567 = t123 * t346;
+        let t568 = t108 * t343 - t109 * t345 - ((t123 * t345 - t108 * t343));
+        let t569 = t92 * t22.1 * t396;
+        let t570 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t347;
+        let t571 = t312 * t347;
+        let t572 = t98 * t349;
+        let t573 = t101 * t349;
+        let t574 = t95 * t348;
+        let t575 = t574 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t347
+            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t349;
+        let t576 = t374 - t376 - t573;
+        let t577 = t573 + (t374 - t376);
+        let t578 = t84 * t347 - t85 * t348 - ((t101 * t348 - t263 * t347));
         let t579 = t10 * nu[1] * t13 + nu[0] * t12;
         let t580 = nu[0] * t13;
-        let t581 = t331 - t580;
+        let t581 = t326 - t580;
         let t582 = t16 * nu[3] + t14.1 * t579;
-        let t583 = t331 + t16 * t14.0 * t327 - t580;
+        let t583 = t326 + t16 * t14.0 * t327 - t580;
         let t584 = t17.1 * t583;
         let t585 = t17.1 * t582 + t17.0 * t583;
         let t586 = t17.0 * t582;
         let t587 = t584 - t586;
-        let t588 = t336 + t584 - t586;
+        let t588 = t333 + t584 - t586;
         (
             t558,
             t559,
@@ -9323,16 +9324,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t618,
         t619,
     ) = {
-        let t589 = t14.0 * t579 - t19 * t334;
+        let t589 = t14.0 * t579 - t19 * t331;
         let t590 = t20.1 * t585;
         let t591 = t20.0 * t589;
         let t592 = t20.1 * t589;
         let t593 = t590 - t591;
         let t594 = t20.0 * t585;
         let t595 = t592 + t594;
-        let t596 = t21 * t339 + t590 - t591;
-        let t597 = t19 * t339 + t592 + t594;
-        let t598 = t336 - t41 * t337 - t18 * t338 + t584 - t586;
+        let t596 = t21 * t336 + t590 - t591;
+        let t597 = t19 * t336 + t592 + t594;
+        let t598 = t333 - t36 * t334 - t18 * t335 + t584 - t586;
         let t599 = t22.1 * t598;
         let t600 = t22.1 * t596 + t22.0 * t598;
         let t601 = t22.0 * t596;
@@ -9341,15 +9342,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t604 = t23.1 * t600 - t23.0 * t597;
         let t605 = t23.0 * t600;
         let t606 = t603 + t605;
-        let t607 = t24 * t349 - t603 - t605;
-        let t608 = t267 * t348 + t599 - t601;
+        let t607 = t24 * t346 - t603 - t605;
+        let t608 = t265 * t345 + t599 - t601;
         let t609 = t25.1 * t604 - t25.0 * t608;
         let t610 = t25.1 * t608 + t25.0 * t604;
-        let t611 = t27 * t581;
-        let t612 = t52 * t14.0 * t579;
-        let t613 = t55 * t14.0 * t579;
+        let t611 = t48 * t581;
+        let t612 = t49 * t14.0 * t579;
+        let t613 = t52 * t14.0 * t579;
         let t614 = t301 * t587;
-        let t615 = t64 * t588;
+        let t615 = t61 * t588;
         let t616 = t304 * t595;
         let t617 = t2 * t588;
         let t618 = t307 * t597;
@@ -9421,41 +9422,41 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t649,
         t650,
     ) = {
-        let t620 = t79 * t602;
+        let t620 = t76 * t602;
         let t621 = t309 * t606;
-        let t622 = t88 * t607;
-        let t623 = t89 * t609;
-        let t624 = t265 * t607;
-        let t625 = t90 * t350 + t92 * t351 - t375 + t622 + t312 * t610;
-        let t626 = t94 * t352 - t92 * t350
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t351 + t623 - t624;
-        let t627 = t6 * t609 - t378;
+        let t622 = t85 * t607;
+        let t623 = t86 * t609;
+        let t624 = t263 * t607;
+        let t625 = t87 * t347 + t89 * t348 - t373 + t622 + t312 * t610;
+        let t626 = t91 * t349 - t89 * t347
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t348 + t623 - t624;
+        let t627 = t6 * t609 - t376;
         let t628 = t6 * t610;
-        let t629 = (t89 * t350 - t377) + t628;
+        let t629 = (t86 * t347 - t375) + t628;
         let t630 = t6 * t607;
         let t631 = t25.1 * t625;
         let t632 = t25.0 * t626;
         let t633 = t25.1 * t627;
         let t634 = t25.0 * t629;
         let t635 = t25.0 * t627 - t25.1 * t629;
-        let t636 = t371 - t372 + t373 - t620 - t621 + t631 - t632;
-        let t637 = t84 * t346 - t82 * t348 - t86 * t349 - t93 * t350 - t94 * t351
-            + t91 * t352 - t80 * t604 - t310 * t602 - t87 * t610 - t104 * t609
+        let t636 = t369 - t370 + t371 - t620 - t621 + t631 - t632;
+        let t637 = t81 * t343 - t79 * t345 - t83 * t346 - t90 * t347 - t91 * t348
+            + t88 * t349 - t77 * t604 - t310 * t602 - t84 * t610 - t101 * t609
             + t24 * t635;
-        let t638 = t374 + t5 * t604 + t633 + t634;
-        let t639 = (t80 * t346 + t310 * t349) + t379 - t5 * t606 + t630;
+        let t638 = t372 + t5 * t604 + t633 + t634;
+        let t639 = (t77 * t343 + t310 * t346) + t377 - t5 * t606 + t630;
         let t640 = t23.1 * t636;
         let t641 = t23.0 * t637;
         let t642 = t23.1 * t638;
         let t643 = t23.0 * t639;
-        let t644 = t367 + t368 - t369 + t618 + t619 + t640 - t641;
-        let t645 = t3 * t341 + t75 * t343 + t77 * t344 + t85 * t346 + t86 * t348
-            + t83 * t349 - t73 * t600 - t78 * t606 + t311 * t604
-            - ((t25.0 * t625 + t25.1 * t626)) + t24 * (t379 + t630);
-        let t646 = nalgebra::convert::<f64, T>(1.9_f64) * t600 - t370 + t642 - t643;
-        let t647 = t308 * t341 - ((t311 * t346 - t78 * t348)) - t635
+        let t644 = t365 + t366 - t367 + t618 + t619 + t640 - t641;
+        let t645 = t3 * t338 + t72 * t340 + t74 * t341 + t82 * t343 + t83 * t345
+            + t80 * t346 - t70 * t600 - t75 * t606 + t311 * t604
+            - ((t25.0 * t625 + t25.1 * t626)) + t24 * (t377 + t630);
+        let t646 = nalgebra::convert::<f64, T>(1.9_f64) * t600 - t368 + t642 - t643;
+        let t647 = t308 * t338 - ((t311 * t343 - t75 * t345)) - t635
             + nalgebra::convert::<f64, T>(3.5_f64) * t602;
-        let t648 = t72 * t341 + nalgebra::convert::<f64, T>(1.9_f64) * t597
+        let t648 = t69 * t338 + nalgebra::convert::<f64, T>(1.9_f64) * t597
             - ((t23.0 * t638 + t23.1 * t639));
         let t649 = t22.1 * t644;
         let t650 = t22.0 * t645;
@@ -9531,41 +9532,41 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t653 = t22.1 * t647;
         let t654 = t22.0 * t647;
         let t655 = t652 + t653;
-        let t656 = t41 * t655;
-        let t657 = t362 + t363 - t364 - t615 - t616 + t649 - t650 - t656;
-        let t658 = t305 * t588 - t69 * t337 - t67 * t338 - t71 * t339 - t65 * t593
-            - ((t77 * t343 - t4 * t341 + t76 * t344 - t307 * t600
+        let t656 = t36 * t655;
+        let t657 = t360 + t361 - t362 - t615 - t616 + t649 - t650 - t656;
+        let t658 = t305 * t588 - t66 * t334 - t64 * t335 - t68 * t336 - t62 * t593
+            - ((t74 * t340 - t4 * t338 + t73 * t341 - t307 * t600
                 - ((t23.0 * t636 + t23.1 * t637)))) + t18 * t655;
-        let t659 = t365 + t2 * t593 + t651 - t654;
-        let t660 = (t305 * t339 - t65 * t337) + t2 * t595 + t648;
+        let t659 = t363 + t2 * t593 + t651 - t654;
+        let t660 = (t305 * t336 - t62 * t334) + t2 * t595 + t648;
         let t661 = t20.1 * t657;
         let t662 = t20.0 * t658;
         let t663 = t20.1 * t659;
         let t664 = t20.0 * t660;
         let t665 = t20.0 * t659 - t20.1 * t660;
-        let t666 = t58 * t334 - t60 * t332 + t62 * t335 - t70 * t337 + t71 * t338
-            + t68 * t339 - t56 * t585 - t302 * t14.0 * t579 + t63 * t595 + t306 * t593
+        let t666 = t55 * t331 - t57 * t329 + t59 * t332 - t67 * t334 + t68 * t335
+            + t65 * t336 - t53 * t585 - t302 * t14.0 * t579 + t60 * t595 + t306 * t593
             + t22.0 * t644 + t22.1 * t645 + t18 * t648 + t21 * (t651 - t654)
             + t18 * t665;
-        let t667 = t1 * t585 - t361 + t663 + t664;
-        let t668 = (t56 * t332 + t302 * t335) - t366 + t1 * t587 + t617 + t652 + t653;
-        let t669 = t17.1 * (t358 - t359 + t360 + t613 + t614 + t661 - t662);
+        let t667 = t1 * t585 - t359 + t663 + t664;
+        let t668 = (t53 * t329 + t302 * t332) - t364 + t1 * t587 + t617 + t652 + t653;
+        let t669 = t17.1 * (t356 - t357 + t358 + t613 + t614 + t661 - t662);
         let t670 = t17.0 * t666;
         let t671 = t17.1 * t667;
         let t672 = t17.0 * t667;
         let t673 = t17.1 * t668;
         let t674 = t17.0 * t668;
         let t675 = t15 * (t672 + t673);
-        let t676 = t52 * t14.0 * t327
+        let t676 = t49 * t14.0 * t327
             - nalgebra::convert::<f64, T>(3.6_f64) * t14.0 * t579
-            - ((t1 * t14.0 * t579 - ((t54 * t334 - t303 * t332)) - t665));
+            - ((t1 * t14.0 * t579 - ((t51 * t331 - t303 * t329)) - t665));
         let t677 = t14.1
-            * (nalgebra::convert::<f64, T>(3.6_f64) * t14.1 * t579 - t357 + t671 - t674);
+            * (nalgebra::convert::<f64, T>(3.6_f64) * t14.1 * t579 - t355 + t671 - t674);
         let t678 = t14.0 * t676;
         let t679 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t14.0 * t327
             + t672 + t673 + nalgebra::convert::<f64, T>(7.5_f64) * t581;
         let t680 = t13
-            * (t354 + nalgebra::convert::<f64, T>(3.9_f64) * t579 + t677 - t678);
+            * (t351 + nalgebra::convert::<f64, T>(3.9_f64) * t579 + t677 - t678);
         let t681 = t12 * t679;
         (
             t651,
@@ -9639,53 +9640,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t684 = t682 - t498 - t500 - t683;
         let t685 = t498 + t500 + (t682 - t683);
         let t686 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t579;
-        let t687 = t354 - t491 + t492 - t493 - t494 - t499 + t677 - t678 - t686;
-        let t688 = t492 - t491 - t493 - t494 - t499 - ((t354 + t677 - t678 - t686));
-        let t689 = t14.1 * t193 * t579;
-        let t690 = t14.0 * t193 * t579;
+        let t687 = t351 - t491 + t492 - t493 - t494 - t499 + t677 - t678 - t686;
+        let t688 = t492 - t491 - t493 - t494 - t499 - ((t351 + t677 - t678 - t686));
+        let t689 = t14.1 * t190 * t579;
+        let t690 = t14.0 * t190 * t579;
         let t691 = nalgebra::convert::<f64, T>(13.73_f64) * t14.0 * t579;
-        let t692 = t187 * t581;
-        let t693 = t192 * t581;
-        let t694 = (t53 * nu[3] - t29 * t14.0 * t327
+        let t692 = t184 * t581;
+        let t693 = t189 * t581;
+        let t694 = (t50 * nu[3] - t300 * t14.0 * t327
             - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t14.1 * t327
-            + t52 * t14.1 * t579
-            - ((t61 * t332 + t62 * t334 + t59 * t335 + t54 * t587 - t303 * t585
-                - ((t20.0 * t657 + t20.1 * t658)) + t18 * (t617 - t366 + t652 + t653))));
+            + t49 * t14.1 * t579
+            - ((t58 * t329 + t59 * t331 + t56 * t332 + t51 * t587 - t303 * t585
+                - ((t20.0 * t657 + t20.1 * t658)) + t18 * (t617 - t364 + t652 + t653))));
         let t695 = t676;
         let t696 = nalgebra::convert::<f64, T>(10.13_f64) * t14.1 * t579;
-        let t697 = t95 * t14.1 * (t506 - t463 - t512 - t691 - t695)
+        let t697 = t92 * t14.1 * (t506 - t463 - t512 - t691 - t695)
             - t315 * t14.0
-                * (t482 - t357 - t481 - t483 - t484 + t507 - t513 + t671 - t674 - t696);
-        let t698 = (t95 * t14.0
+                * (t482 - t355 - t481 - t483 - t484 + t507 - t513 + t671 - t674 - t696);
+        let t698 = (t92 * t14.0
             * (t477 - t476 + t478 - t479 + t480 - t502 + t503 - t508 - t509 + t689 - t692
                 - t694)
-            + t95 * t14.1
-                * (t329 - t355 - t356 - t487 + t489 - t504 + t505 + t510 + t511 - t611
+            + t92 * t14.1
+                * (t354 - t352 - t353 - t487 + t489 - t504 + t505 + t510 + t511 - t611
                     + t612 + t669 - t670 - t675 - t690 - t693));
-        let t699 = t95 * t14.1 * (t463 + t512 + (t506 - t691 - t695))
+        let t699 = t92 * t14.1 * (t463 + t512 + (t506 - t691 - t695))
             + t315 * t14.0
                 * (t482 - t481 - t483 - t484 - t513
-                    - ((t507 - t357 + t671 - t674 - t696)));
-        let t700 = (t95 * t14.0
+                    - ((t507 - t355 + t671 - t674 - t696)));
+        let t700 = (t92 * t14.0
             * (t477 - t476 + t478 - t479 + t480 - t508 - t509 - t692
                 - ((t503 - t502 + t689 - t694)))
-            + t95 * t14.1
+            + t92 * t14.1
                 * (t489 - t487 + t510 + t511 - t693
-                    - ((t329 - t355 - t356 - t504 + t505 - t611 + t612 + t669 - t670
+                    - ((t354 - t352 - t353 - t504 + t505 - t611 + t612 + t669 - t670
                         - t675 - t690))));
-        let t701 = t174 * t585;
-        let t702 = t174 * t587;
+        let t701 = t171 * t585;
+        let t702 = t171 * t587;
         let t703 = nalgebra::convert::<f64, T>(10.13_f64) * t587;
-        let t704 = t14.0 * t172 * t579;
-        let t705 = t14.0 * t173 * t579;
+        let t704 = t14.0 * t169 * t579;
+        let t705 = t14.0 * t170 * t579;
         let t706 = t666;
         let t707 = t668;
         let t708 = t467 - t461 + t515 - t516 + t521 - t522 - t701 - t704 - t706;
         let t709 = t467 - t461 + t521 - t522 - t704 - ((t515 - t516 - t701 - t706));
-        let t710 = t358 - t359 + t360 - t462 + t517 - t518 + t523 - t524 + t613 + t614
+        let t710 = t356 - t357 + t358 - t462 + t517 - t518 + t523 - t524 + t613 + t614
             + t661 - t662 - t702 - t705;
         let t711 = t523 - t462 - t524 - t705
-            - ((t358 - t359 + t360 + t517 - t518 + t613 + t614 + t661 - t662 - t702));
+            - ((t356 - t357 + t358 + t517 - t518 + t613 + t614 + t661 - t662 - t702));
         let t712 = t519 - t525 - t527 + t703 - t707;
         (
             t682,
@@ -9756,47 +9757,47 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     ) = {
         let t713 = t525 + t527 + (t519 + t703 - t707);
         let t714 = nalgebra::convert::<f64, T>(7.73_f64) * t585;
-        let t715 = t455 - t361 - t454 - t456 - t457 + t520 - t526 + t663 + t664 - t714;
+        let t715 = t455 - t359 - t454 - t456 - t457 + t520 - t526 + t663 + t664 - t714;
         let t716 = t455 - t454 - t456 - t457 - t526
-            - ((t520 - t361 + t663 + t664 - t714));
-        let t717 = t95 * t17.1 * t712 - t315 * t17.0 * t715;
-        let t718 = t95 * t17.0 * t712 + t95 * t17.1 * t715;
-        let t719 = t95 * t17.1 * t713 + t315 * t17.0 * t716;
-        let t720 = t95 * t17.1 * t716 - t95 * t17.0 * t713;
-        let t721 = t95 * t14.0
-            * (t173 * t334 + t172 * t332 + (t172 * t332 + t173 * t334)) + t14.1 * t717;
-        let t722 = (t14.0 * (t95 * t17.1 * t708 - t315 * t17.0 * t710 - t15 * t718)
+            - ((t520 - t359 + t663 + t664 - t714));
+        let t717 = t92 * t17.1 * t712 - t315 * t17.0 * t715;
+        let t718 = t92 * t17.0 * t712 + t92 * t17.1 * t715;
+        let t719 = t92 * t17.1 * t713 + t315 * t17.0 * t716;
+        let t720 = t92 * t17.1 * t716 - t92 * t17.0 * t713;
+        let t721 = t92 * t14.0
+            * (t170 * t331 + t169 * t329 + (t169 * t329 + t170 * t331)) + t14.1 * t717;
+        let t722 = (t14.0 * (t92 * t17.1 * t708 - t315 * t17.0 * t710 - t15 * t718)
             - t315 * t14.1 * t465);
-        let t723 = (t14.0 * (t95 * t17.1 * t709 - t315 * t17.0 * t711 - t15 * t720)
+        let t723 = (t14.0 * (t92 * t17.1 * t709 - t315 * t17.0 * t711 - t15 * t720)
             - t315 * t14.1
-                * (t447 - t460 + t464 + t180 * t332 - t179 * t334 + t173 * t587
-                    + t172 * t585
-                    - ((t179 * t334 - t180 * t332 - t172 * t585 - t173 * t587))));
-        let t724 = t153 * t593;
-        let t725 = t153 * t595;
+                * (t447 - t460 + t464 + t177 * t329 - t176 * t331 + t170 * t587
+                    + t169 * t585
+                    - ((t176 * t331 - t177 * t329 - t169 * t585 - t170 * t587))));
+        let t724 = t150 * t593;
+        let t725 = t150 * t595;
         let t726 = nalgebra::convert::<f64, T>(7.73_f64) * t595;
-        let t727 = t151 * t588;
-        let t728 = t152 * t588;
+        let t727 = t148 * t588;
+        let t728 = t149 * t588;
         let t729 = t658;
         let t730 = t660;
         let t731 = t427 - t426 + t428 - t429 + t430 + t442 - t528 - t529 - t534 - t535
             + t724 - t727 - t729;
         let t732 = t427 - t426 + t428 - t429 + t430 + t442 - t534 - t535 - t727
             - ((t724 - t528 - t529 - t729));
-        let t733 = t362 + t363 - t364 + t438 + t444 - t530 - t531 + t536 - t537 - t615
+        let t733 = t360 + t361 - t362 + t438 + t444 - t530 - t531 + t536 - t537 - t615
             - t616 + t649 - t650 - t656 - t725 - t728;
         let t734 = t438 + t444 + t536 - t537 - t728
-            - ((t362 + t363 - t364 - t530 - t531 - t615 - t616 + t649 - t650 - t656
+            - ((t360 + t361 - t362 - t530 - t531 - t615 - t616 + t649 - t650 - t656
                 - t725));
         let t735 = t730 - t418 - t532 - t538 - t726;
         let t736 = t418 + t538 + (t730 - t532 - t726);
         let t737 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t593;
-        let t738 = t365 - t431 - t432 - t433 + t434 + t533 - t539 + t651 - t654 - t737;
+        let t738 = t363 - t431 - t432 - t433 + t434 + t533 - t539 + t651 - t654 - t737;
         let t739 = t434 - t431 - t432 - t433 - t539
-            - ((t365 + t533 + t651 - t654 - t737));
-        let t740 = t95 * t20.1 * t731 - t315 * t20.0 * t733;
-        let t741 = t95 * t20.1 * t735 - t315 * t20.0 * t738;
-        let t742 = t95 * t20.0 * t735 + t95 * t20.1 * t738;
+            - ((t363 + t533 + t651 - t654 - t737));
+        let t740 = t92 * t20.1 * t731 - t315 * t20.0 * t733;
+        let t741 = t92 * t20.1 * t735 - t315 * t20.0 * t738;
+        let t742 = t92 * t20.0 * t735 + t92 * t20.1 * t738;
         let t743 = t540 + t18 * t742;
         (
             t713,
@@ -9865,44 +9866,44 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t773,
         t774,
     ) = {
-        let t744 = t316 * t541 - ((t95 * t20.0 * t731 + t95 * t20.1 * t733));
-        let t745 = t95 * t20.1 * t732 - t315 * t20.0 * t734;
-        let t746 = t95 * t20.0 * t732 + t95 * t20.1 * t734;
-        let t747 = t95 * t20.1 * t736 + t315 * t20.0 * t739;
-        let t748 = t95 * t20.1 * t739 - t95 * t20.0 * t736;
-        let t749 = t95
-            * (t420 - t437 - t439 - t440 + t159 * t337 + t158 * t338 - t152 * t595
-                + t151 * t593
-                - ((t152 * t595 - t158 * t338 - t159 * t337 - t151 * t593)))
+        let t744 = t316 * t541 - ((t92 * t20.0 * t731 + t92 * t20.1 * t733));
+        let t745 = t92 * t20.1 * t732 - t315 * t20.0 * t734;
+        let t746 = t92 * t20.0 * t732 + t92 * t20.1 * t734;
+        let t747 = t92 * t20.1 * t736 + t315 * t20.0 * t739;
+        let t748 = t92 * t20.1 * t739 - t92 * t20.0 * t736;
+        let t749 = t92
+            * (t420 - t437 - t439 - t440 + t156 * t334 + t155 * t335 - t149 * t595
+                + t148 * t593
+                - ((t149 * t595 - t155 * t335 - t156 * t334 - t148 * t593)))
             + t18 * t748;
         let t750 = t17.1 * t741 - t315 * t17.0 * t541;
-        let t751 = t95 * t17.1 * t541 + t17.0 * t741;
+        let t751 = t92 * t17.1 * t541 + t17.0 * t741;
         let t752 = t14.1 * t750 - t14.0 * t742;
         let t753 = (t14.0 * (t17.1 * t740 - t17.0 * t743 - t15 * t751) - t14.1 * t744);
         let t754 = t14.1 * t17.1 * t747 + t14.0 * t748;
         let t755 = (t14.0 * (t17.1 * t745 - t17.0 * t749 + t15 * t17.0 * t747)
             + t14.1 * t746);
-        let t756 = t131 * t600;
-        let t757 = t131 * t602;
+        let t756 = t128 * t600;
+        let t757 = t128 * t602;
         let t758 = nalgebra::convert::<f64, T>(5.13_f64) * t602;
-        let t759 = t127 * t597;
-        let t760 = t130 * t597;
+        let t759 = t124 * t597;
+        let t760 = t127 * t597;
         let t761 = t645;
         let t762 = t647;
         let t763 = t542 - t416 - t543 + t548 - t549 - t756 - t759 - t761;
         let t764 = t548 - t416 - t549 - t759 - ((t542 - t543 - t756 - t761));
-        let t765 = t367 + t368 - t369 - t417 + t544 - t545 - t550 - t551 + t618 + t619
+        let t765 = t365 + t366 - t367 - t417 + t544 - t545 - t550 - t551 + t618 + t619
             + t640 - t641 - t757 - t760;
         let t766 = t417 + t550 + t551 + t760
-            + (t367 + t368 - t369 + t544 - t545 + t618 + t619 + t640 - t641 - t757);
+            + (t365 + t366 - t367 + t544 - t545 + t618 + t619 + t640 - t641 - t757);
         let t767 = t387 - t388 + t546 - t552 + t758 - t762;
         let t768 = t387 - t388 - t552 - ((t546 + t758 - t762));
         let t769 = nalgebra::convert::<f64, T>(3.23_f64) * t600;
-        let t770 = t547 - t370 - t408 - t409 - t410 - t553 + t642 - t643 - t769;
-        let t771 = t408 + t409 + t410 + t553 + (t547 - t370 + t642 - t643 - t769);
-        let t772 = t95 * t22.0 * t763;
-        let t773 = t95 * t22.1 * t765;
-        let t774 = t95 * t22.1 * t767 - t315 * t22.0 * t770;
+        let t770 = t547 - t368 - t408 - t409 - t410 - t553 + t642 - t643 - t769;
+        let t771 = t408 + t409 + t410 + t553 + (t547 - t368 + t642 - t643 - t769);
+        let t772 = t92 * t22.0 * t763;
+        let t773 = t92 * t22.1 * t765;
+        let t774 = t92 * t22.1 * t767 - t315 * t22.0 * t770;
         (
             t744,
             t745,
@@ -9970,24 +9971,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t804,
         t805,
     ) = {
-        let t775 = t95 * t22.0 * t767 + t95 * t22.1 * t770;
+        let t775 = t92 * t22.0 * t767 + t92 * t22.1 * t770;
         let t776 = t18 * t775;
         let t777 = t21 * t774;
-        let t778 = t95 * t22.1 * t763 - t315 * t22.0 * t765 - t41 * t775;
+        let t778 = t92 * t22.1 * t763 - t315 * t22.0 * t765 - t36 * t775;
         let t779 = t776 - t315 * t414;
-        let t780 = t95 * t22.0 * t764;
-        let t781 = t95 * t22.1 * t766;
-        let t782 = t95 * t22.1 * t768 + t315 * t22.0 * t771;
-        let t783 = t95 * t22.0 * t768 - t95 * t22.1 * t771;
+        let t780 = t92 * t22.0 * t764;
+        let t781 = t92 * t22.1 * t766;
+        let t782 = t92 * t22.1 * t768 + t315 * t22.0 * t771;
+        let t783 = t92 * t22.0 * t768 - t92 * t22.1 * t771;
         let t784 = t18 * t783;
         let t785 = t21 * t782;
-        let t786 = t95 * t22.1 * t764 + t315 * t22.0 * t766 - t41 * t783;
+        let t786 = t92 * t22.1 * t764 + t315 * t22.0 * t766 - t36 * t783;
         let t787 = t784
             - t315
-                * (t400 - t413 + t137 * t341 + t136 * t343 + t130 * t602 + t127 * t600
-                    + (t136 * t343 + t137 * t341 + t127 * t600 + t130 * t602));
+                * (t400 - t413 + t134 * t338 + t133 * t340 + t127 * t602 + t124 * t600
+                    + (t133 * t340 + t134 * t338 + t124 * t600 + t127 * t602));
         let t788 = t20.1 * t778 - t20.0 * t779;
-        let t789 = t95 * t20.0 * t554 + t20.1 * t774;
+        let t789 = t92 * t20.0 * t554 + t20.1 * t774;
         let t790 = t20.0 * t774 - t315 * t20.1 * t554;
         let t791 = t555 + t772 + t773 + t777 + t18 * t790;
         let t792 = t776 - ((t20.0 * t778 + t20.1 * t779));
@@ -10003,8 +10004,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t802 = t14.1 * t798 - t14.0 * t20.0 * t782;
         let t803 = (t14.0 * (t17.1 * t793 - t17.0 * t795 - t15 * t799)
             - t14.1 * (t784 - t794));
-        let t804 = t113 * t604;
-        let t805 = t113 * t606;
+        let t804 = t110 * t604;
+        let t805 = t110 * t606;
         (
             t775,
             t776,
@@ -10073,39 +10074,39 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t836,
     ) = {
         let t806 = nalgebra::convert::<f64, T>(3.23_f64) * t606;
-        let t807 = t111 * t602;
+        let t807 = t108 * t602;
         let t808 = t637;
         let t809 = t639;
         let t810 = t397 - t393 - t556 - t557 - t562 + t563 - t804 - t807 - t808;
         let t811 = t397 - t393 - t562 + t563 - t807 + (t556 + t557 + t804 + t808);
-        let t812 = t371 - t372 + t373 + t394 - t558 - t559 + t564 - t565 - t621 + t631
+        let t812 = t369 - t370 + t371 + t394 - t558 - t559 + t564 - t565 - t621 + t631
             - t632 + t805 - t312 * t602;
-        let t813 = t394 + t564 - t565 - t126 * t602
-            - ((t371 - t372 + t373 - t558 - t559 - t620 - t621 + t631 - t632 + t805));
-        let t814 = t118 * t348 - t392 - t395 - t119 * t346 - t112 * t606 + t111 * t604
-            - ((t119 * t346 - t118 * t348 - t111 * t604 + t126 * t606));
+        let t813 = t394 + t564 - t565 - t123 * t602
+            - ((t369 - t370 + t371 - t558 - t559 - t620 - t621 + t631 - t632 + t805));
+        let t814 = t115 * t345 - t392 - t395 - t116 * t343 - t109 * t606 + t108 * t604
+            - ((t116 * t343 - t115 * t345 - t108 * t604 + t123 * t606));
         let t815 = t560 - t566 - t806 - t809;
         let t816 = t566 + (t560 - t806 - t809);
         let t817 = nalgebra::convert::<f64, T>(1.63_f64) * t604;
-        let t818 = t374 - t386 - t389 - t561 - t567 + t633 + t634 - t817;
-        let t819 = t386 + t389 + t567 + (t374 - t561 + t633 + t634 - t817);
-        let t820 = t95 * t23.0 * t810;
-        let t821 = t95 * t23.1 * t812;
-        let t822 = t95 * t23.1 * t810 - t315 * t23.0 * t812;
-        let t823 = t95 * t23.1 * t815 - t315 * t23.0 * t818;
-        let t824 = t95 * t23.0 * t815 + t95 * t23.1 * t818;
-        let t825 = t95 * t23.0 * t811;
-        let t826 = t95 * t23.1 * t813;
-        let t827 = t95 * t23.1 * t811 - t315 * t23.0 * t813;
-        let t828 = t315 * t23.0 * t819 - t95 * t23.1 * t816;
-        let t829 = t95 * t23.0 * t816 + t95 * t23.1 * t819;
+        let t818 = t372 - t386 - t389 - t561 - t567 + t633 + t634 - t817;
+        let t819 = t386 + t389 + t567 + (t372 - t561 + t633 + t634 - t817);
+        let t820 = t92 * t23.0 * t810;
+        let t821 = t92 * t23.1 * t812;
+        let t822 = t92 * t23.1 * t810 - t315 * t23.0 * t812;
+        let t823 = t92 * t23.1 * t815 - t315 * t23.0 * t818;
+        let t824 = t92 * t23.0 * t815 + t92 * t23.1 * t818;
+        let t825 = t92 * t23.0 * t811;
+        let t826 = t92 * t23.1 * t813;
+        let t827 = t92 * t23.1 * t811 - t315 * t23.0 * t813;
+        let t828 = t315 * t23.0 * t819 - t92 * t23.1 * t816;
+        let t829 = t92 * t23.0 * t816 + t92 * t23.1 * t819;
         let t830 = t22.0 * t822;
         let t831 = t22.1 * t823 - t315 * t22.0 * t568;
-        let t832 = t95 * t22.1 * t568 + t22.0 * t823;
+        let t832 = t92 * t22.1 * t568 + t22.0 * t823;
         let t833 = t18 * t832;
         let t834 = t19 * t824;
         let t835 = t21 * t831;
-        let t836 = t315 * t22.0 * t396 + t22.1 * t822 - t41 * t832;
+        let t836 = t315 * t22.0 * t396 + t22.1 * t822 - t36 * t832;
         (
             t806,
             t807,
@@ -10175,11 +10176,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     ) = {
         let t837 = t820 + t821 + t833;
         let t838 = t22.0 * t827;
-        let t839 = t95 * t22.1 * t814;
+        let t839 = t92 * t22.1 * t814;
         let t840 = t18 * t22.0 * t828;
         let t841 = t19 * t829;
         let t842 = t21 * t22.1 * t828;
-        let t843 = t22.1 * t827 - t315 * t22.0 * t814 - t41 * t22.0 * t828;
+        let t843 = t22.1 * t827 - t315 * t22.0 * t814 - t36 * t22.0 * t828;
         let t844 = t825 + t826 + t840;
         let t845 = t20.1 * t836 - t20.0 * t837;
         let t846 = t20.1 * t831 - t20.0 * t824;
@@ -10202,11 +10203,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             - t14.1 * (t840 - t853));
         let t863 = t626;
         let t864 = t629;
-        let t865 = t570 - t572 - nalgebra::convert::<f64, T>(0.041059595_f64) * t351
+        let t865 = t570 - t572 - nalgebra::convert::<f64, T>(0.041059595_f64) * t348
             + t623 - t624 - t863;
-        let t866 = t91 * t351 + t572 + t624 + (t570 - t90 * t351 + t623 - t863);
-        let t867 = t375 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t350
-            + t104 * t607 + (t96 * t350 - t375 + t574 + t622);
+        let t866 = t88 * t348 + t572 + t624 + (t570 - t87 * t348 + t623 - t863);
+        let t867 = t373 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t347
+            + t101 * t607 + (t93 * t347 - t373 + t574 + t622);
         (
             t837,
             t838,
@@ -10274,25 +10275,25 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t897,
         t898,
     ) = {
-        let t868 = t864 - t377 - t571 - t628;
-        let t869 = t377 + (t864 - t571 - t628);
-        let t870 = t95 * t25.1 * t865 - t315 * t25.0 * t575;
-        let t871 = t95 * t25.1 * t868 - t315 * t25.0 * t576;
-        let t872 = t95 * t25.1 * t576 + t95 * t25.0 * t868;
+        let t868 = t864 - t375 - t571 - t628;
+        let t869 = t375 + (t864 - t571 - t628);
+        let t870 = t92 * t25.1 * t865 - t315 * t25.0 * t575;
+        let t871 = t92 * t25.1 * t868 - t315 * t25.0 * t576;
+        let t872 = t92 * t25.1 * t576 + t92 * t25.0 * t868;
         let t873 = nalgebra::convert::<f64, T>(0.044_f64) * t578
-            - ((t95 * t25.1 * t575 + t95 * t25.0 * t865));
-        let t874 = t315 * t25.0 * t867 - t95 * t25.1 * t866;
-        let t875 = t95 * t25.0 * t866 + t95 * t25.1 * t867;
-        let t876 = t315 * t25.0 * t577 - t95 * t25.1 * t869;
-        let t877 = t95 * t25.1 * t577 + t95 * t25.0 * t869;
-        let t878 = t95
-            * (t94 * t350 - t314 * t351 - t88 * t610 + t87 * t609
-                - ((t93 * t351 - t101 * t350 - t265 * t609 + t104 * t610))) - t24 * t877;
+            - ((t92 * t25.1 * t575 + t92 * t25.0 * t865));
+        let t874 = t315 * t25.0 * t867 - t92 * t25.1 * t866;
+        let t875 = t92 * t25.0 * t866 + t92 * t25.1 * t867;
+        let t876 = t315 * t25.0 * t577 - t92 * t25.1 * t869;
+        let t877 = t92 * t25.1 * t577 + t92 * t25.0 * t869;
+        let t878 = t92
+            * (t91 * t347 - t314 * t348 - t85 * t610 + t84 * t609
+                - ((t90 * t348 - t98 * t347 - t263 * t609 + t101 * t610))) - t24 * t877;
         let t879 = t23.0 * t870;
         let t880 = t24 * t23.1 * t872;
-        let t881 = t23.1 * t870 - t267 * t23.0 * t872;
+        let t881 = t23.1 * t870 - t265 * t23.0 * t872;
         let t882 = t23.1 * t871 - t315 * t23.0 * t578;
-        let t883 = t95 * t23.1 * t578 + t23.0 * t871;
+        let t883 = t92 * t23.1 * t578 + t23.0 * t871;
         let t884 = t23.0 * t874;
         let t885 = t23.1 * t878;
         let t886 = t23.1 * t874 - t23.0 * t878;
@@ -10303,7 +10304,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t891 = t18 * t890;
         let t892 = t19 * t883;
         let t893 = t21 * t889;
-        let t894 = t22.1 * t881 - t22.0 * t873 - t41 * t890;
+        let t894 = t22.1 * t881 - t22.0 * t873 - t36 * t890;
         let t895 = t879 + t880 + t891;
         let t896 = t22.0 * t886;
         let t897 = t22.1 * t875;
@@ -10372,7 +10373,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t900 = t18 * t899;
         let t901 = t19 * t23.0 * t876;
         let t902 = t21 * t898;
-        let t903 = t22.1 * t886 - t22.0 * t875 - t41 * t899;
+        let t903 = t22.1 * t886 - t22.0 * t875 - t36 * t899;
         let t904 = t884 + t885 + t900;
         let t905 = t20.1 * t894 - t20.0 * t895;
         let t906 = t20.1 * t889 - t20.0 * t883;
@@ -10422,113 +10423,113 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     };
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
     out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
-    out0[(0, 1)] = -t209;
-    out0[(0, 2)] = -t210;
-    out0[(0, 3)] = -t212;
-    out0[(0, 4)] = -t217;
-    out0[(0, 5)] = t225;
-    out0[(0, 6)] = t241;
-    out0[(0, 7)] = t262;
-    out0[(0, 8)] = t291;
-    out0[(1, 0)] = -t209;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t201 - t203
-        + t7 * t208;
+    out0[(0, 1)] = -t207;
+    out0[(0, 2)] = -t208;
+    out0[(0, 3)] = -t210;
+    out0[(0, 4)] = -t215;
+    out0[(0, 5)] = t223;
+    out0[(0, 6)] = t239;
+    out0[(0, 7)] = t260;
+    out0[(0, 8)] = t289;
+    out0[(1, 0)] = -t207;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t198 - t200
+        + t7 * t205;
     out0[(1, 2)] = t317;
-    out0[(1, 3)] = -t213;
-    out0[(1, 4)] = t219;
-    out0[(1, 5)] = -t227;
-    out0[(1, 6)] = t243;
-    out0[(1, 7)] = t264;
-    out0[(1, 8)] = t293;
-    out0[(2, 0)] = -t210;
+    out0[(1, 3)] = -t211;
+    out0[(1, 4)] = t217;
+    out0[(1, 5)] = -t225;
+    out0[(1, 6)] = t241;
+    out0[(1, 7)] = t262;
+    out0[(1, 8)] = t291;
+    out0[(2, 0)] = -t208;
     out0[(2, 1)] = t317;
-    out0[(2, 2)] = t51 + t201 - t203;
-    out0[(2, 3)] = -t204;
-    out0[(2, 4)] = -t216;
-    out0[(2, 5)] = -t224;
-    out0[(2, 6)] = t240;
-    out0[(2, 7)] = -t261;
-    out0[(2, 8)] = -t290;
-    out0[(3, 0)] = -t212;
-    out0[(3, 1)] = -t213;
-    out0[(3, 2)] = -t204;
-    out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t182 - t189
-        - t190;
+    out0[(2, 2)] = t47 + t198 - t200;
+    out0[(2, 3)] = -t201;
+    out0[(2, 4)] = -t214;
+    out0[(2, 5)] = -t222;
+    out0[(2, 6)] = t238;
+    out0[(2, 7)] = -t259;
+    out0[(2, 8)] = -t288;
+    out0[(3, 0)] = -t210;
+    out0[(3, 1)] = -t211;
+    out0[(3, 2)] = -t201;
+    out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t179 - t186
+        - t187;
     out0[(3, 4)] = t318;
     out0[(3, 5)] = t319;
     out0[(3, 6)] = t320;
     out0[(3, 7)] = t321;
     out0[(3, 8)] = t322;
-    out0[(4, 0)] = -t217;
-    out0[(4, 1)] = t219;
-    out0[(4, 2)] = -t216;
+    out0[(4, 0)] = -t215;
+    out0[(4, 1)] = t217;
+    out0[(4, 2)] = -t214;
     out0[(4, 3)] = t318;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t161 - t167 + t170;
-    out0[(4, 5)] = -t168;
-    out0[(4, 6)] = t235;
-    out0[(4, 7)] = -t256;
-    out0[(4, 8)] = -t285;
-    out0[(5, 0)] = t225;
-    out0[(5, 1)] = -t227;
-    out0[(5, 2)] = -t224;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t158 - t164 + t167;
+    out0[(4, 5)] = -t165;
+    out0[(4, 6)] = t233;
+    out0[(4, 7)] = -t254;
+    out0[(4, 8)] = -t283;
+    out0[(5, 0)] = t223;
+    out0[(5, 1)] = -t225;
+    out0[(5, 2)] = -t222;
     out0[(5, 3)] = t319;
-    out0[(5, 4)] = -t168;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t139 - t147 - t148
-        - t150;
+    out0[(5, 4)] = -t165;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t136 - t144 - t145
+        - t147;
     out0[(5, 6)] = t323;
     out0[(5, 7)] = t324;
     out0[(5, 8)] = t325;
-    out0[(6, 0)] = t241;
-    out0[(6, 1)] = t243;
-    out0[(6, 2)] = t240;
+    out0[(6, 0)] = t239;
+    out0[(6, 1)] = t241;
+    out0[(6, 2)] = t238;
     out0[(6, 3)] = t320;
-    out0[(6, 4)] = t235;
+    out0[(6, 4)] = t233;
     out0[(6, 5)] = t323;
-    out0[(6, 6)] = t76 + t121 - t128;
-    out0[(6, 7)] = -t129;
-    out0[(6, 8)] = -t271;
-    out0[(7, 0)] = t262;
-    out0[(7, 1)] = t264;
-    out0[(7, 2)] = -t261;
+    out0[(6, 6)] = t73 + t118 - t125;
+    out0[(6, 7)] = -t126;
+    out0[(6, 8)] = -t269;
+    out0[(7, 0)] = t260;
+    out0[(7, 1)] = t262;
+    out0[(7, 2)] = -t259;
     out0[(7, 3)] = t321;
-    out0[(7, 4)] = -t256;
+    out0[(7, 4)] = -t254;
     out0[(7, 5)] = t324;
-    out0[(7, 6)] = -t129;
-    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t107 + t110;
-    out0[(7, 8)] = -t108;
-    out0[(8, 0)] = t291;
-    out0[(8, 1)] = t293;
-    out0[(8, 2)] = -t290;
+    out0[(7, 6)] = -t126;
+    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t104 + t107;
+    out0[(7, 8)] = -t105;
+    out0[(8, 0)] = t289;
+    out0[(8, 1)] = t291;
+    out0[(8, 2)] = -t288;
     out0[(8, 3)] = t322;
-    out0[(8, 4)] = -t285;
+    out0[(8, 4)] = -t283;
     out0[(8, 5)] = t325;
-    out0[(8, 6)] = -t271;
-    out0[(8, 7)] = -t108;
-    out0[(8, 8)] = t91;
+    out0[(8, 6)] = -t269;
+    out0[(8, 7)] = -t105;
+    out0[(8, 8)] = t88;
     let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out1[(0, 1)] = -(t95 * (t380 + t497 + (t680 - t353 + t681)));
-    out1[(0, 2)] = t95 * t12 * t684 - t315 * t13 * t687;
+    out1[(0, 1)] = -(t92 * (t378 + t497 + (t680 - t350 + t681)));
+    out1[(0, 2)] = t92 * t12 * t684 - t315 * t13 * t687;
     out1[(0, 3)] = t315 * t13 * t514 + t12 * t697;
     out1[(0, 4)] = t12 * t721 - t13 * t718;
     out1[(0, 5)] = t12 * t752 - t13 * t751;
     out1[(0, 6)] = t12 * t800 - t13 * t797;
     out1[(0, 7)] = t12 * t859 - t13 * t856;
     out1[(0, 8)] = t12 * t919 - t13 * t916;
-    out1[(1, 0)] = t95 * (t680 - t353 - t380 - t497 + t681)
-        + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t206 - t207);
-    out1[(1, 1)] = t95
-        * (t490 - t496 + t7 * (t12 * t495 - t202 * t326 - t205 * t328 - t13 * t486));
-    out1[(1, 2)] = t501 + t10 * (t95 * t13 * t684 + t95 * t12 * t687);
-    out1[(1, 3)] = t10 * (t13 * t697 - t95 * t12 * t514) - t698;
+    out1[(1, 0)] = t92 * (t680 - t350 - t378 - t497 + t681)
+        + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t203 - t204);
+    out1[(1, 1)] = t92
+        * (t490 - t496 + t7 * (t12 * t495 - t199 * t379 - t202 * t380 - t13 * t486));
+    out1[(1, 2)] = t501 + t10 * (t92 * t13 * t684 + t92 * t12 * t687);
+    out1[(1, 3)] = t10 * (t13 * t697 - t92 * t12 * t514) - t698;
     out1[(1, 4)] = t10 * (t13 * t721 + t12 * t718) - t722;
     out1[(1, 5)] = t10 * (t13 * t752 + t12 * t751) - t753;
     out1[(1, 6)] = t10 * (t13 * t800 + t12 * t797) - t801;
     out1[(1, 7)] = t10 * (t13 * t859 + t12 * t856) - t860;
     out1[(1, 8)] = t10 * (t13 * t919 + t12 * t916) - t920;
-    out1[(2, 0)] = nu[1] * t208 - t95 * t12 * t685 - t315 * t13 * t688;
-    out1[(2, 1)] = t95
-        * (t490 - t496 + t205 * t581 + t202 * t579 + (t202 * t579 + t205 * t581))
-        + t10 * (t95 * t12 * t688 - t95 * t13 * t685) - nu[0] * t208;
+    out1[(2, 0)] = nu[1] * t205 - t92 * t12 * t685 - t315 * t13 * t688;
+    out1[(2, 1)] = t92
+        * (t490 - t496 + t202 * t581 + t199 * t579 + (t199 * t579 + t202 * t581))
+        + t10 * (t92 * t12 * t688 - t92 * t13 * t685) - nu[0] * t205;
     out1[(2, 2)] = t501;
     out1[(2, 3)] = -t698;
     out1[(2, 4)] = -t722;
@@ -10536,80 +10537,80 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out1[(2, 6)] = -t801;
     out1[(2, 7)] = -t860;
     out1[(2, 8)] = -t920;
-    out1[(3, 0)] = -(t12 * t699 + nu[1] * t13 * t211);
-    out1[(3, 1)] = nu[0] * t13 * t211 - t700 - t10 * t13 * t699;
-    out1[(3, 2)] = -(t700 + t211 * t581);
-    out1[(3, 3)] = t95 * (t470 - t488 - ((t472 - t471 + t473 - t474 - t475)));
-    out1[(3, 4)] = t95 * t17.0 * t708 + t95 * t17.1 * t710 + t16 * t717;
+    out1[(3, 0)] = -(t12 * t699 + nu[1] * t13 * t209);
+    out1[(3, 1)] = nu[0] * t13 * t209 - t700 - t10 * t13 * t699;
+    out1[(3, 2)] = -(t700 + t209 * t581);
+    out1[(3, 3)] = t92 * (t470 - t488 - ((t472 - t471 + t473 - t474 - t475)));
+    out1[(3, 4)] = t92 * t17.0 * t708 + t92 * t17.1 * t710 + t16 * t717;
     out1[(3, 5)] = t17.0 * t740 + t17.1 * t743 + t16 * t750;
     out1[(3, 6)] = t17.0 * t788 + t17.1 * t791 + t16 * t796;
     out1[(3, 7)] = t17.0 * t845 + t17.1 * t848 + t16 * t855;
     out1[(3, 8)] = t17.0 * t905 + t17.1 * t908 + t16 * t915;
-    out1[(4, 0)] = nu[1] * t218 - t12 * t14.1 * t719 - t13 * t720;
-    out1[(4, 1)] = t10 * (t12 * t720 - t13 * t14.1 * t719) - t723 - nu[0] * t218;
-    out1[(4, 2)] = -(t723 + t14.1 * t214 * t581 + t187 * t579);
-    out1[(4, 3)] = t95 * t17.0 * t709 - t14.1 * t215 * t327 - t14.0 * t177 * t327
-        + t95 * t17.1 * t711 - t16 * t719 + t14.0 * t214 * t579;
-    out1[(4, 4)] = t95 * t465;
+    out1[(4, 0)] = nu[1] * t216 - t12 * t14.1 * t719 - t13 * t720;
+    out1[(4, 1)] = t10 * (t12 * t720 - t13 * t14.1 * t719) - t723 - nu[0] * t216;
+    out1[(4, 2)] = -(t723 + t14.1 * t212 * t581 + t184 * t579);
+    out1[(4, 3)] = t92 * t17.0 * t709 - t14.1 * t213 * t327 - t14.0 * t174 * t327
+        + t92 * t17.1 * t711 - t16 * t719 + t14.0 * t212 * t579;
+    out1[(4, 4)] = t92 * t465;
     out1[(4, 5)] = t744;
     out1[(4, 6)] = t792;
     out1[(4, 7)] = t849;
     out1[(4, 8)] = t909;
-    out1[(5, 0)] = t13 * t17.0 * t747 - t12 * t754 - nu[1] * t226;
-    out1[(5, 1)] = nu[0] * t226 - t755 - t10 * (t13 * t754 + t12 * t17.0 * t747);
-    out1[(5, 2)] = t17.0 * t220 * t579 - t755 - t223 * t581;
-    out1[(5, 3)] = t14.0 * t164 * t327 - t14.1 * t222 * t327 + t17.0 * t745
-        + t17.1 * t749 - t16 * t17.1 * t747 + t14.0 * t17.1 * t220 * t579
-        - t14.1 * t165 * t579;
-    out1[(5, 4)] = t163 * t334 - t221 * t332 - t746 - t220 * t587;
+    out1[(5, 0)] = t13 * t17.0 * t747 - t12 * t754 - nu[1] * t224;
+    out1[(5, 1)] = nu[0] * t224 - t755 - t10 * (t13 * t754 + t12 * t17.0 * t747);
+    out1[(5, 2)] = t17.0 * t218 * t579 - t755 - t221 * t581;
+    out1[(5, 3)] = t14.0 * t161 * t327 - t14.1 * t220 * t327 + t17.0 * t745
+        + t17.1 * t749 - t16 * t17.1 * t747 + t14.0 * t17.1 * t218 * t579
+        - t14.1 * t162 * t579;
+    out1[(5, 4)] = t160 * t331 - t219 * t329 - t746 - t218 * t587;
     out1[(5, 5)] = t540;
     out1[(5, 6)] = t555 + t772 + t773 + t777;
     out1[(5, 7)] = t830 - t569 - t834 + t835;
     out1[(5, 8)] = t887 + t888 - t892 + t893;
-    out1[(6, 0)] = t12 * t802 - t13 * t799 + nu[1] * t242;
-    out1[(6, 1)] = t10 * (t13 * t802 + t12 * t799) - t803 - nu[0] * t242;
-    out1[(6, 2)] = t239 * t581 - t803 - t237 * t579;
-    out1[(6, 3)] = t14.1 * t238 * t327 - t14.0 * t235 * t327 + t17.0 * t793
-        + t17.1 * t795 + t16 * t798 + t14.0 * t236 * t579 + t14.1 * t20.0 * t228 * t579;
-    out1[(6, 4)] = t784 - t233 * t334 - t234 * t332 - t794 - t20.1 * t228 * t587
-        - t145 * t585;
-    out1[(6, 5)] = t231 * t338 - t232 * t337 + t780 - t781 + t785 + t228 * t595;
-    out1[(6, 6)] = t95 * t414;
+    out1[(6, 0)] = t12 * t802 - t13 * t799 + nu[1] * t240;
+    out1[(6, 1)] = t10 * (t13 * t802 + t12 * t799) - t803 - nu[0] * t240;
+    out1[(6, 2)] = t237 * t581 - t803 - t235 * t579;
+    out1[(6, 3)] = t14.1 * t236 * t327 - t14.0 * t233 * t327 + t17.0 * t793
+        + t17.1 * t795 + t16 * t798 + t14.0 * t234 * t579 + t14.1 * t20.0 * t226 * t579;
+    out1[(6, 4)] = t784 - t231 * t331 - t232 * t329 - t794 - t20.1 * t226 * t587
+        - t142 * t585;
+    out1[(6, 5)] = t229 * t335 - t230 * t334 + t780 - t781 + t785 + t226 * t595;
+    out1[(6, 6)] = t92 * t414;
     out1[(6, 7)] = -((t820 + t821));
     out1[(6, 8)] = -((t879 + t880));
-    out1[(7, 0)] = t12 * t861 - t13 * t858 + nu[1] * t263;
-    out1[(7, 1)] = t10 * (t13 * t861 + t12 * t858) - t862 - nu[0] * t263;
-    out1[(7, 2)] = t260 * t581 - t862 + t258 * t579;
-    out1[(7, 3)] = t14.0 * t256 * t327 - t14.1 * t259 * t327 + t17.0 * t850
-        + t17.1 * t854 + t16 * t857 - t14.0 * t257 * t579 - t14.1 * t254 * t579;
-    out1[(7, 4)] = t252 * t334 - t255 * t332 + t840 - t853 - t253 * t587
-        + t22.0 * t244 * t585;
-    out1[(7, 5)] = t838 - t250 * t338 - t251 * t337 + t839 + t841 + t842
-        + t22.1 * t244 * t595 - t127 * t593;
-    out1[(7, 6)] = t124 * t343 - t116 * t341 - ((t825 + t826)) - t244 * t602;
-    out1[(7, 7)] = -(t95 * t396);
+    out1[(7, 0)] = t12 * t861 - t13 * t858 + nu[1] * t261;
+    out1[(7, 1)] = t10 * (t13 * t861 + t12 * t858) - t862 - nu[0] * t261;
+    out1[(7, 2)] = t258 * t581 - t862 + t256 * t579;
+    out1[(7, 3)] = t14.0 * t254 * t327 - t14.1 * t257 * t327 + t17.0 * t850
+        + t17.1 * t854 + t16 * t857 - t14.0 * t255 * t579 - t14.1 * t252 * t579;
+    out1[(7, 4)] = t250 * t331 - t253 * t329 + t840 - t853 - t251 * t587
+        + t22.0 * t242 * t585;
+    out1[(7, 5)] = t838 - t248 * t335 - t249 * t334 + t839 + t841 + t842
+        + t22.1 * t242 * t595 - t124 * t593;
+    out1[(7, 6)] = t121 * t340 - t113 * t338 - ((t825 + t826)) - t242 * t602;
+    out1[(7, 7)] = -(t92 * t396);
     out1[(7, 8)] = t873;
-    out1[(8, 0)] = t12 * t921 - t13 * t918 + nu[1] * t292;
-    out1[(8, 1)] = t10 * (t13 * t921 + t12 * t918) - t922 - nu[0] * t292;
-    out1[(8, 2)] = t289 * t581 - t922 - t287 * t579;
-    out1[(8, 3)] = t14.0 * t285 * t327 - t14.1 * t288 * t327 + t17.0 * t910
-        + t17.1 * t914 + t16 * t917 - t14.0 * t286 * t579 - t14.1 * t283 * t579;
-    out1[(8, 4)] = t281 * t334 - t284 * t332 + t900 - t913 + t282 * t587 + t275 * t585;
-    out1[(8, 5)] = t896 - t279 * t338 - t280 * t337 + t897 - t901 + t902 - t274 * t595
-        + t23.0 * t266 * t593;
-    out1[(8, 6)] = t103 * t341 - t269 * t343 - ((t884 + t885)) - t23.1 * t266 * t602
-        + t105 * t600;
-    out1[(8, 7)] = t102 * t348 - t268 * t346 + t875 + t266 * t606;
+    out1[(8, 0)] = t12 * t921 - t13 * t918 + nu[1] * t290;
+    out1[(8, 1)] = t10 * (t13 * t921 + t12 * t918) - t922 - nu[0] * t290;
+    out1[(8, 2)] = t287 * t581 - t922 - t285 * t579;
+    out1[(8, 3)] = t14.0 * t283 * t327 - t14.1 * t286 * t327 + t17.0 * t910
+        + t17.1 * t914 + t16 * t917 - t14.0 * t284 * t579 - t14.1 * t281 * t579;
+    out1[(8, 4)] = t279 * t331 - t282 * t329 + t900 - t913 + t280 * t587 + t273 * t585;
+    out1[(8, 5)] = t896 - t277 * t335 - t278 * t334 + t897 - t901 + t902 - t272 * t595
+        + t23.0 * t264 * t593;
+    out1[(8, 6)] = t100 * t338 - t267 * t340 - ((t884 + t885)) - t23.1 * t264 * t602
+        + t102 * t600;
+    out1[(8, 7)] = t99 * t345 - t266 * t343 + t875 + t264 * t606;
     let mut out2 = nalgebra::SVector::<T, 9>::zeros();
-    out2[3] = t31 * t14.0 * t192 - t294 * t14.1 * t187;
-    out2[4] = t31 * t14.0 * t17.1 * t173 + t31 * t14.0 * t17.0 * t172;
-    out2[5] = t152 * t295 - t151 * t296;
-    out2[6] = t130 * t297 + t127 * t298;
-    out2[7] = t112 * t299 - t111 * (t23.1 * t296 - t23.0 * t297);
-    out2[8] = t88 * (t25.1 * t299 + t25.0 * t298) - t265 * (t25.1 * t298 - t25.0 * t299);
+    out2[3] = t293 * t14.0 * t189 - t292 * t14.1 * t184;
+    out2[4] = t293 * t14.0 * t17.1 * t170 + t293 * t14.0 * t17.0 * t169;
+    out2[5] = t149 * t294 - t148 * t295;
+    out2[6] = t127 * t296 + t124 * t297;
+    out2[7] = t109 * t298 - t108 * (t23.1 * t295 - t23.0 * t296);
+    out2[8] = t85 * (t25.1 * t298 + t25.0 * t297) - t263 * (t25.1 * t297 - t25.0 * t298);
     let mut out3 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out3[(0, 0)] = t300;
-    out3[(0, 1)] = t300;
+    out3[(0, 0)] = t299;
+    out3[(0, 1)] = t299;
     out3[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out3[(2, 2)] = T::one();
@@ -10620,8 +10621,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out3[(7, 7)] = T::one();
     out3[(8, 8)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 10, 9>::zeros();
-    out4[(0, 0)] = t30.1;
-    out4[(1, 0)] = t30.0;
+    out4[(0, 0)] = t206.1;
+    out4[(1, 0)] = t206.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

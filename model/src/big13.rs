@@ -282,26 +282,27 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t30,
         t31,
     ) = {
-        let t16 = crate::trig::sin_cos(q[2]);
-        let t17 = t5.1 * t5.1 - t5.0 * t5.0;
-        let t18 = t8.1 * t8.1 - t8.0 * t8.0;
-        let t19 = t9.1 * t9.1 - t9.0 * t9.0;
-        let t20 = t10.1 * t10.1 - t10.0 * t10.0;
-        let t21 = t11.1 * t11.1 - t11.0 * t11.0;
-        let t22 = nalgebra::convert::<f64, T>(0.0091975114_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t14.1
-            + t27 * t14.0;
-        let t29 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64)
+        let t16 = t5.1 * t5.1 - t5.0 * t5.0;
+        let t17 = t8.1 * t8.1 - t8.0 * t8.0;
+        let t18 = t9.1 * t9.1 - t9.0 * t9.0;
+        let t19 = t10.1 * t10.1 - t10.0 * t10.0;
+        let t20 = t11.1 * t11.1 - t11.0 * t11.0;
+        let t21 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t23 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t26 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t14.1
+            + t26 * t14.0;
+        let t28 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64)
             * (t14.1 * t14.1 - t14.0 * t14.0)
             + nalgebra::convert::<f64, T>(0.00229_f64) * t14.1 * t14.0);
-        let t30 = (nalgebra::convert::<f64, T>(0.0001_f64) * t14.0
+        let t29 = (nalgebra::convert::<f64, T>(0.0001_f64) * t14.0
             - nalgebra::convert::<f64, T>(5e-5_f64) * t14.1);
-        let t31 = nalgebra::convert::<f64, T>(0.16_f64) * t28;
+        let t30 = nalgebra::convert::<f64, T>(0.16_f64) * t27;
+        let t31 = nalgebra::convert::<f64, T>(0.0062_f64)
+            + nalgebra::convert::<f64, T>(0.084_f64) + t27;
         (t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29, t30, t31)
     };
     let (
@@ -322,31 +323,32 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t46,
         t47,
     ) = {
-        let t32 = nalgebra::convert::<f64, T>(0.0062_f64)
-            + nalgebra::convert::<f64, T>(0.084_f64) + t28;
-        let t33 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t21
+        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t20
             + nalgebra::convert::<f64, T>(0.0027336295_f64) * t11.1 * t11.0;
-        let t36 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.0
-            - t25 * t11.1;
-        let t37 = t25 * t11.0
+        let t35 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.0
+            - t24 * t11.1;
+        let t36 = t24 * t11.0
             + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.1;
-        let t38 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t39 = t24 * t11.1 + t38 * t11.0;
-        let t40 = t24 * t11.0
+        let t37 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t38 = t23 * t11.1 + t37 * t11.0;
+        let t39 = t23 * t11.0
             - nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t11.1;
-        let t41 = t35;
-        let t42 = nalgebra::convert::<f64, T>(0.176_f64) * t39;
-        let t43 = nalgebra::convert::<f64, T>(0.09996_f64)
-            + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t39;
-        let t44 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t34 + t35;
-        let t45 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
-            + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t42;
-        let t46 = nalgebra::convert::<f64, T>(0.01122881746_f64)
-            + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t34 - t41 + t42;
-        let t47 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
-            + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t36;
+        let t40 = t34;
+        let t41 = nalgebra::convert::<f64, T>(0.176_f64) * t38;
+        let t42 = nalgebra::convert::<f64, T>(0.09996_f64)
+            + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t38;
+        let t43 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t33 + t34;
+        let t44 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
+            + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t41;
+        let t45 = nalgebra::convert::<f64, T>(0.01122881746_f64)
+            + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t33 - t40 + t41;
+        let t46 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
+            + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t35;
+        let t47 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t11.1 * t11.0
+            - nalgebra::convert::<f64, T>(0.00136681475_f64) * t20 - t15 * t39
+            - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
         (t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
     };
     let (
@@ -367,27 +369,25 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t62,
         t63,
     ) = {
-        let t48 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t11.1 * t11.0
-            - nalgebra::convert::<f64, T>(0.00136681475_f64) * t21 - t15 * t40
-            - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t49 = t37 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t50 = t44 - t45;
-        let t51 = t26 * (t44 + t45);
-        let t52 = t26 * t20 * t50 - t33 * t10.1 * t10.0 * t47;
-        let t53 = t10.1 * t48 - t10.0 * t49;
-        let t54 = t10.0 * t48 + t10.1 * t49;
-        let t55 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t56 = t10.1 * t43 + t55 * t10.0;
-        let t57 = t52;
-        let t58 = t56 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.05096_f64)
-            - ((t40 - nalgebra::convert::<f64, T>(0.0173264_f64)));
-        let t60 = t10.0 * t43
+        let t48 = t36 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t49 = t43 - t44;
+        let t50 = t25 * (t43 + t44);
+        let t51 = t25 * t19 * t49 - t32 * t10.1 * t10.0 * t46;
+        let t52 = t10.1 * t47 - t10.0 * t48;
+        let t53 = t10.0 * t47 + t10.1 * t48;
+        let t54 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t55 = t10.1 * t42 + t54 * t10.0;
+        let t56 = t51;
+        let t57 = t55 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.05096_f64)
+            - ((t39 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+        let t59 = t10.0 * t42
             - nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t10.1
             - nalgebra::convert::<f64, T>(0.125195_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.050414865_f64) + t51 + t52;
-        let t62 = nalgebra::convert::<f64, T>(0.04236840125_f64) + t46;
-        let t63 = t23 + t51 - t57;
+        let t60 = nalgebra::convert::<f64, T>(0.050414865_f64) + t50 + t51;
+        let t61 = nalgebra::convert::<f64, T>(0.04236840125_f64) + t45;
+        let t62 = t22 + t50 - t56;
+        let t63 = nalgebra::convert::<f64, T>(0.001493576_f64) + t52;
         (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
     };
     let (
@@ -408,24 +408,25 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t78,
         t79,
     ) = {
-        let t64 = nalgebra::convert::<f64, T>(0.001493576_f64) + t53;
-        let t65 = t10.1 * t10.0 * t50 + t20 * t47
+        let t64 = t10.1 * t10.0 * t49 + t19 * t46
             - nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.007508112_f64) - t54;
-        let t67 = t61 - t62;
-        let t68 = t26 * (t61 + t62);
-        let t69 = t26 * t19 * t67 + t33 * t9.1 * t9.0 * t64;
-        let t70 = t9.1 * t65 - t9.0 * t66;
-        let t71 = t9.1 * t58 - t9.0 * t59;
-        let t72 = t9.0 * t58 + t9.1 * t59;
-        let t73 = t69;
-        let t74 = (t9.0 * t65 + t9.1 * t66);
-        let t75 = nalgebra::convert::<f64, T>(0.768_f64) * t60;
-        let t76 = nalgebra::convert::<f64, T>(0.165_f64) * t71;
-        let t77 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t78 = t77 * t71;
-        let t79 = t71 - nalgebra::convert::<f64, T>(0.35937_f64)
+        let t65 = nalgebra::convert::<f64, T>(0.007508112_f64) - t53;
+        let t66 = t60 - t61;
+        let t67 = t25 * (t60 + t61);
+        let t68 = t25 * t18 * t66 + t32 * t9.1 * t9.0 * t63;
+        let t69 = t9.1 * t64 - t9.0 * t65;
+        let t70 = t9.1 * t57 - t9.0 * t58;
+        let t71 = t9.0 * t57 + t9.1 * t58;
+        let t72 = t68;
+        let t73 = (t9.0 * t64 + t9.1 * t65);
+        let t74 = nalgebra::convert::<f64, T>(0.768_f64) * t59;
+        let t75 = nalgebra::convert::<f64, T>(0.165_f64) * t70;
+        let t76 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t77 = t76 * t70;
+        let t78 = t70 - nalgebra::convert::<f64, T>(0.35937_f64)
             - nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.3748415_f64)
+            + nalgebra::convert::<f64, T>(1.672704_f64) + t59;
         (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
     let (
@@ -446,30 +447,29 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t94,
         t95,
     ) = {
-        let t80 = nalgebra::convert::<f64, T>(0.3748415_f64)
-            + nalgebra::convert::<f64, T>(1.672704_f64) + t60;
-        let t81 = nalgebra::convert::<f64, T>(0.0982838_f64) - t72;
-        let t82 = nalgebra::convert::<f64, T>(0.06776391287_f64)
-            + nalgebra::convert::<f64, T>(0.642318336_f64) + t68 + t69 + t75;
-        let t83 = nalgebra::convert::<f64, T>(0.032445047_f64)
-            + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t63 - t76;
-        let t84 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
-            + nalgebra::convert::<f64, T>(0.671966361_f64) + t68 - t73 + t75 - t76;
-        let t85 = nalgebra::convert::<f64, T>(0.0277415678_f64)
-            + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t70 - t78
-            + t6 * t60;
-        let t86 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
-            - ((t9.1 * t9.0 * t67 - t19 * t64) + t7 * t72);
-        let t87 = nalgebra::convert::<f64, T>(0.384_f64) * t72 - t74
+        let t80 = nalgebra::convert::<f64, T>(0.0982838_f64) - t71;
+        let t81 = nalgebra::convert::<f64, T>(0.06776391287_f64)
+            + nalgebra::convert::<f64, T>(0.642318336_f64) + t67 + t68 + t74;
+        let t82 = nalgebra::convert::<f64, T>(0.032445047_f64)
+            + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t62 - t75;
+        let t83 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
+            + nalgebra::convert::<f64, T>(0.671966361_f64) + t67 - t72 + t74 - t75;
+        let t84 = nalgebra::convert::<f64, T>(0.0277415678_f64)
+            + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t69 - t77
+            + t6 * t59;
+        let t85 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
+            - ((t9.1 * t9.0 * t66 - t18 * t63) + t7 * t71);
+        let t86 = nalgebra::convert::<f64, T>(0.384_f64) * t71 - t73
             - nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t88 = t82 - t83;
-        let t89 = t26 * (t82 + t83);
-        let t90 = t26 * t18 * t88 - t33 * t8.1 * t8.0 * t85;
-        let t91 = t8.1 * t86 - t8.0 * t87;
-        let t92 = t8.0 * t86 + t8.1 * t87;
-        let t93 = t8.1 * t79 - t8.0 * t80;
-        let t94 = t8.0 * t79 + t8.1 * t80;
-        let t95 = t90;
+        let t87 = t81 - t82;
+        let t88 = t25 * (t81 + t82);
+        let t89 = t25 * t17 * t87 - t32 * t8.1 * t8.0 * t84;
+        let t90 = t8.1 * t85 - t8.0 * t86;
+        let t91 = t8.0 * t85 + t8.1 * t86;
+        let t92 = t8.1 * t78 - t8.0 * t79;
+        let t93 = t8.0 * t78 + t8.1 * t79;
+        let t94 = t89;
+        let t95 = nalgebra::convert::<f64, T>(0.165_f64) * t92;
         (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
     };
     let (
@@ -490,25 +490,25 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t110,
         t111,
     ) = {
-        let t96 = nalgebra::convert::<f64, T>(0.165_f64) * t93;
-        let t97 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.08877_f64)
-            + nalgebra::convert::<f64, T>(0.6552975_f64) + t93;
-        let t99 = nalgebra::convert::<f64, T>(0.1268604_f64) - t81;
-        let t100 = t94 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t101 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t89 + t90;
-        let t102 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t97 + t84 + t96;
-        let t103 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t97 + t89 - t95
-            + t96;
-        let t104 = t6 * t81 - t91 - nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t105 = t8.1 * t8.0 * t88 + t18 * t85 - t7 * t94
+        let t96 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.08877_f64)
+            + nalgebra::convert::<f64, T>(0.6552975_f64) + t92;
+        let t98 = nalgebra::convert::<f64, T>(0.1268604_f64) - t80;
+        let t99 = t93 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t88 + t89;
+        let t101 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t96 + t83 + t95;
+        let t102 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t96 + t88 - t94
+            + t95;
+        let t103 = t6 * t80 - t90 - nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t104 = t8.1 * t8.0 * t87 + t17 * t84 - t7 * t93
             - nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t106 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t92;
-        let t107 = t101 - t102;
-        let t108 = t26 * (t101 + t102);
-        let t109 = t26 * t17 * t107 - t33 * t5.1 * t5.0 * t104;
-        let t110 = t5.0 * t105;
-        let t111 = t5.1 * t106;
+        let t105 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t91;
+        let t106 = t100 - t101;
+        let t107 = t25 * (t100 + t101);
+        let t108 = t25 * t16 * t106 - t32 * t5.1 * t5.0 * t103;
+        let t109 = t5.0 * t104;
+        let t110 = t5.1 * t105;
+        let t111 = t5.1 * t104 + t5.0 * t105;
         (
             t96,
             t97,
@@ -546,34 +546,34 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t126,
         t127,
     ) = {
-        let t112 = t5.1 * t105 + t5.0 * t106;
-        let t113 = t5.1 * t98 - t5.0 * t99;
-        let t114 = t5.0 * t98 + t5.1 * t99;
-        let t115 = nalgebra::convert::<f64, T>(0.632_f64) * t100;
-        let t116 = t113 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t117 = nalgebra::convert::<f64, T>(0.0185402_f64)
-            + nalgebra::convert::<f64, T>(3.530036_f64) + t100;
-        let t118 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
-            + nalgebra::convert::<f64, T>(1.115491376_f64) + t108 + t109 + t115;
-        let t119 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t103;
-        let t120 = t26 * (t118 + t119);
-        let t121 = t2.1 * t116 + t2.0 * t117;
-        let t122 = (t26 * (t2.1 * t2.1 - t2.0 * t2.0) * (t118 - t119)
-            - t33 * t2.1 * t2.0
-                * (t4 * t113 - t112 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
-        let t123 = (t2.0
-            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t5.1 * t5.0 * t107
-                + t17 * t104)
+        let t112 = t5.1 * t97 - t5.0 * t98;
+        let t113 = t5.0 * t97 + t5.1 * t98;
+        let t114 = nalgebra::convert::<f64, T>(0.632_f64) * t99;
+        let t115 = t112 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t116 = nalgebra::convert::<f64, T>(0.0185402_f64)
+            + nalgebra::convert::<f64, T>(3.530036_f64) + t99;
+        let t117 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
+            + nalgebra::convert::<f64, T>(1.115491376_f64) + t107 + t108 + t114;
+        let t118 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t102;
+        let t119 = t25 * (t117 + t118);
+        let t120 = t2.1 * t115 + t2.0 * t116;
+        let t121 = (t25 * (t2.1 * t2.1 - t2.0 * t2.0) * (t117 - t118)
+            - t32 * t2.1 * t2.0
+                * (t4 * t112 - t111 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
+        let t122 = (t2.0
+            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t5.1 * t5.0 * t106
+                + t16 * t103)
             + t2.1
-                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t4 * t114
-                    - ((t110 - t111))));
-        let t124 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t121;
-        let t125 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
-            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t114;
-        let t126 = t1.1 * t124 - t1.0 * t125;
-        let t127 = nalgebra::convert::<f64, T>(0.0334_f64) + t13.1 * t32
+                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t4 * t113
+                    - ((t109 - t110))));
+        let t123 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t120;
+        let t124 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
+            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t113;
+        let t125 = t1.1 * t123 - t1.0 * t124;
+        let t126 = nalgebra::convert::<f64, T>(0.0334_f64) + t13.1 * t31
             - nalgebra::convert::<f64, T>(0.01625_f64)
-            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t126;
+            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t125;
+        let t127 = nalgebra::convert::<f64, T>(70.457_f64);
         (
             t112,
             t113,
@@ -611,25 +611,25 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t142,
         t143,
     ) = {
-        let t128 = nalgebra::convert::<f64, T>(70.457_f64);
-        let t129 = t127 - nalgebra::convert::<f64, T>(1.772394_f64)
+        let t128 = t126 - nalgebra::convert::<f64, T>(1.772394_f64)
             - nalgebra::convert::<f64, T>(1.486_f64);
-        let t130 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t13.0 * t32 + t1.0 * t124
-            + t1.1 * t125;
-        let t131 = t16.1 * t130 + t16.0 * t129;
-        let t132 = t16.1 * t129 - t16.0 * t130;
-        let t133 = t1.1 * t125 + t1.0 * t124;
-        let t134 = t16.1 * t133 + t16.0 * t126;
-        let t135 = t16.1 * t126 - t16.0 * t133;
-        let t136 = t2.1 * t117 - t2.0 * t116;
-        let t137 = t121;
-        let t138 = t1.1 * t16.1 * t136 - t1.0 * t16.0 * t136;
-        let t139 = t1.1 * t16.0 * t136 + t1.0 * t16.1 * t136;
-        let t140 = t5.1 * t99 + t5.0 * t98;
+        let t129 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t13.0 * t31 + t1.0 * t123
+            + t1.1 * t124;
+        let t130 = crate::trig::sin_cos(q[2]);
+        let t131 = t129 * t130.1 + t128 * t130.0;
+        let t132 = t128 * t130.1 - t129 * t130.0;
+        let t133 = t1.1 * t124 + t1.0 * t123;
+        let t134 = t130.1 * t133 + t125 * t130.0;
+        let t135 = t125 * t130.1 - t130.0 * t133;
+        let t136 = t2.1 * t116 - t2.0 * t115;
+        let t137 = t120;
+        let t138 = t1.1 * t130.1 * t136 - t1.0 * t130.0 * t136;
+        let t139 = t1.1 * t130.0 * t136 + t1.0 * t130.1 * t136;
+        let t140 = t5.1 * t98 + t5.0 * t97;
         let t141 = t2.0 * t140;
-        let t142 = (t2.0 * (t112 - t3 * t113) - t2.1 * t103);
-        let t143 = t1.1 * t2.1 * t140 + t1.0 * t113;
+        let t142 = (t2.0 * (t111 - t3 * t112) - t2.1 * t102);
+        let t143 = t1.1 * t2.1 * t140 + t1.0 * t112;
         (
             t128,
             t129,
@@ -667,22 +667,22 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t158,
         t159,
     ) = {
-        let t144 = t1.1 * t113 - t1.0 * t2.1 * t140;
-        let t145 = t16.1 * t143 + t16.0 * t144;
-        let t146 = t16.1 * t144 - t16.0 * t143;
-        let t147 = t8.1 * t80 + t8.0 * t79;
-        let t148 = t84 + t7 * t93;
-        let t149 = t2.0 * t93 - t2.1 * t5.1 * t147;
-        let t150 = (t2.0 * t5.1 * t147 + t2.1 * t93);
-        let t151 = (t2.0 * (t5.1 * t91 + t5.0 * t148 + t3 * t5.0 * t147) - t2.1 * t92);
+        let t144 = t1.1 * t112 - t1.0 * t2.1 * t140;
+        let t145 = t130.1 * t143 + t130.0 * t144;
+        let t146 = t130.1 * t144 - t130.0 * t143;
+        let t147 = t8.1 * t79 + t8.0 * t78;
+        let t148 = t83 + t7 * t92;
+        let t149 = t2.0 * t92 - t2.1 * t5.1 * t147;
+        let t150 = (t2.0 * t5.1 * t147 + t2.1 * t92);
+        let t151 = (t2.0 * (t5.1 * t90 + t5.0 * t148 + t3 * t5.0 * t147) - t2.1 * t91);
         let t152 = t1.1 * t149 + t1.0 * t5.0 * t147;
         let t153 = t1.0 * t149 - t1.1 * t5.0 * t147;
-        let t154 = t16.1 * t152 - t16.0 * t153;
-        let t155 = t16.0 * t152 + t16.1 * t153;
-        let t156 = t9.1 * t59 + t9.0 * t58;
-        let t157 = t6 * t71;
-        let t158 = t70 - t78;
-        let t159 = t63 - t7 * t71;
+        let t154 = t130.1 * t152 - t130.0 * t153;
+        let t155 = t130.0 * t152 + t130.1 * t153;
+        let t156 = t9.1 * t58 + t9.0 * t57;
+        let t157 = t6 * t70;
+        let t158 = t69 - t77;
+        let t159 = t62 - t7 * t70;
         (
             t144,
             t145,
@@ -720,23 +720,23 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t174,
         t175,
     ) = {
-        let t160 = t77 * t156 - t74;
+        let t160 = t76 * t156 - t73;
         let t161 = t8.0 * t158;
         let t162 = t8.1 * t159;
         let t163 = t8.1 * t158 - t8.0 * t159;
         let t164 = t7 * t8.0 * t156 - t160;
-        let t165 = t5.1 * t8.1 * t156 + t5.0 * t71;
-        let t166 = t5.1 * t71 - t5.0 * t8.1 * t156;
+        let t165 = t5.1 * t8.1 * t156 + t5.0 * t70;
+        let t166 = t5.1 * t70 - t5.0 * t8.1 * t156;
         let t167 = t2.1 * t165 + t2.0 * t8.0 * t156;
         let t168 = (t2.1 * t8.0 * t156 - t2.0 * t165);
         let t169 = (t2.0 * (t5.1 * t163 - t5.0 * t164 - t3 * t166)
             - t2.1 * (t157 + t161 + t162));
         let t170 = t1.1 * t167 + t1.0 * t166;
         let t171 = t1.1 * t166 - t1.0 * t167;
-        let t172 = t16.1 * t170 + t16.0 * t171;
-        let t173 = t16.1 * t171 - t16.0 * t170;
-        let t174 = t55 * t10.1 - t10.0 * t43;
-        let t175 = (t9.0 * t53 - t9.1 * t46);
+        let t172 = t130.1 * t170 + t130.0 * t171;
+        let t173 = t130.1 * t171 - t130.0 * t170;
+        let t174 = t54 * t10.1 - t10.0 * t42;
+        let t175 = (t9.0 * t52 - t9.1 * t45);
         (
             t160,
             t161,
@@ -775,15 +775,15 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t191,
     ) = {
         let t176 = t6 * t9.0 * t174;
-        let t177 = t7 * t56;
-        let t178 = t77 * t9.1 * t174;
-        let t179 = t9.1 * t53 + t9.0 * t46 - t77 * t9.0 * t174;
-        let t180 = t54 - t7 * t9.0 * t174;
+        let t177 = t7 * t55;
+        let t178 = t76 * t9.1 * t174;
+        let t179 = t9.1 * t52 + t9.0 * t45 - t76 * t9.0 * t174;
+        let t180 = t53 - t7 * t9.0 * t174;
         let t181 = t8.0 * t179;
         let t182 = t8.1 * t180;
         let t183 = t8.1 * t179 - t8.0 * t180;
-        let t184 = t8.1 * t9.1 * t174 - t8.0 * t56;
-        let t185 = t8.0 * t9.1 * t174 + t8.1 * t56;
+        let t184 = t8.1 * t9.1 * t174 - t8.0 * t55;
+        let t185 = t8.0 * t9.1 * t174 + t8.1 * t55;
         let t186 = (t175 + t177 + t178) - t7 * t185;
         let t187 = t5.1 * t184 - t5.0 * t9.0 * t174;
         let t188 = t5.0 * t184 + t5.1 * t9.0 * t174;
@@ -830,19 +830,19 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     ) = {
         let t192 = t1.1 * t189 - t1.0 * t188;
         let t193 = t1.0 * t189 + t1.1 * t188;
-        let t194 = t16.1 * t192 - t16.0 * t193;
-        let t195 = t16.0 * t192 + t16.1 * t193;
-        let t196 = t38 * t11.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t11.0;
-        let t197 = nalgebra::convert::<f64, T>(0.0071946239_f64) + t15 * t39;
-        let t198 = t10.1 * t36 + t10.0 * t197;
-        let t199 = t10.0 * t36 - t10.1 * t197;
-        let t200 = t9.1 * t10.1 * t196 + t9.0 * t39;
-        let t201 = t9.0 * t10.1 * t196 - t9.1 * t39;
-        let t202 = (t9.0 * t198 + t9.1 * t37);
+        let t194 = t130.1 * t192 - t130.0 * t193;
+        let t195 = t130.0 * t192 + t130.1 * t193;
+        let t196 = t37 * t11.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t11.0;
+        let t197 = nalgebra::convert::<f64, T>(0.0071946239_f64) + t15 * t38;
+        let t198 = t10.1 * t35 + t10.0 * t197;
+        let t199 = t10.0 * t35 - t10.1 * t197;
+        let t200 = t9.1 * t10.1 * t196 + t9.0 * t38;
+        let t201 = t9.0 * t10.1 * t196 - t9.1 * t38;
+        let t202 = (t9.0 * t198 + t9.1 * t36);
         let t203 = t6 * t201;
         let t204 = t7 * t10.0 * t196;
-        let t205 = t77 * t200;
-        let t206 = t9.1 * t198 - t9.0 * t37 - t77 * t201;
+        let t205 = t76 * t200;
+        let t206 = t9.1 * t198 - t9.0 * t36 - t76 * t201;
         let t207 = t199 - t7 * t201;
         (
             t192,
@@ -895,9 +895,9 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             - t2.1 * (t203 + t208 + t209));
         let t219 = t1.1 * t216 - t1.0 * t215;
         let t220 = t1.0 * t216 + t1.1 * t215;
-        let t221 = t16.1 * t219 - t16.0 * t220;
-        let t222 = t16.0 * t219 + t16.1 * t220;
-        let t223 = t13.0 * t16.1 * t32 + t13.1 * t16.0 * t32;
+        let t221 = t130.1 * t219 - t130.0 * t220;
+        let t222 = t130.0 * t219 + t130.1 * t220;
+        let t223 = t13.0 * t31 * t130.1 + t13.1 * t31 * t130.0;
         (
             t208,
             t209,
@@ -935,23 +935,23 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t238,
         t239,
     ) = {
-        let t224 = t13.1 * t16.1 * t32 - t13.0 * t16.0 * t32;
-        let t225 = t27 * t14.1
+        let t224 = t13.1 * t31 * t130.1 - t13.0 * t31 * t130.0;
+        let t225 = t26 * t14.1
             - nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t14.0;
-        let t226 = t28;
-        let t227 = t13.1 * t16.1 * t225 - t13.0 * t16.0 * t225;
-        let t228 = t13.1 * t16.0 * t225 + t13.0 * t16.1 * t225;
-        let t229 = t22 + t120 - t122 + t0 * t126;
-        let t230 = t0 * t1.0 * t136 - t123;
+        let t226 = t27;
+        let t227 = t13.1 * t130.1 * t225 - t13.0 * t130.0 * t225;
+        let t228 = t13.1 * t130.0 * t225 + t13.0 * t130.1 * t225;
+        let t229 = t21 + t119 - t121 + t0 * t125;
+        let t230 = t0 * t1.0 * t136 - t122;
         let t231 = t0 * t144 - t142;
         let t232 = t0 * t153 - t151;
         let t233 = t0 * t171 - t169;
         let t234 = t0 * t193 - t191;
         let t235 = t0 * t220 - t218;
         let t236 = nalgebra::convert::<f64, T>(0.011137000000000001_f64);
-        let t237 = t236 + t29 + t31 - t12 * t13.1 * t32;
-        let t238 = t30 + t12 * t13.0 * t225;
-        let t239 = t110 - t111 - t4 * t140;
+        let t237 = t236 + t28 + t30 - t12 * t13.1 * t31;
+        let t238 = t29 + t12 * t13.0 * t225;
+        let t239 = t109 - t110 - t4 * t140;
         (
             t224,
             t225,
@@ -972,7 +972,7 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         )
     };
     let (t240, t241, t242, t243, t244, t245, t246, t247, t248, t249, t250) = {
-        let t240 = t5.0 * t91 - t5.1 * t148 - t4 * t5.1 * t147;
+        let t240 = t5.0 * t90 - t5.1 * t148 - t4 * t5.1 * t147;
         let t241 = t5.0 * t163 + t5.1 * t164 - t4 * t165;
         let t242 = t5.0 * t183 + t5.1 * t186 + t4 * t187;
         let t243 = t5.0 * t210 + t5.1 * t213 + t4 * t214;
@@ -982,11 +982,11 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         let t247 = t175 + t177 + t178;
         let t248 = t202 + t204 + t205;
         let t249 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t250 = t249 * t16.1 * t16.0;
+        let t250 = t249 * t130.1 * t130.0;
         (t240, t241, t242, t243, t244, t245, t246, t247, t248, t249, t250)
     };
     let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
-    out0[(0, 0)] = t128 + t249 * t16.1 * t16.1;
+    out0[(0, 0)] = t127 + t249 * t130.1 * t130.1;
     out0[(0, 1)] = t250;
     out0[(0, 2)] = -t131;
     out0[(0, 4)] = -t134;
@@ -999,7 +999,7 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(0, 11)] = -t223;
     out0[(0, 12)] = t227;
     out0[(1, 0)] = t250;
-    out0[(1, 1)] = t128 + t249 * t16.0 * t16.0;
+    out0[(1, 1)] = t127 + t249 * t130.0 * t130.0;
     out0[(1, 2)] = t132;
     out0[(1, 4)] = t135;
     out0[(1, 5)] = t139;
@@ -1012,10 +1012,10 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(1, 12)] = t228;
     out0[(2, 0)] = -t131;
     out0[(2, 1)] = t132;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t29 + t31
-        + nalgebra::convert::<f64, T>(0.04_f64) * t13.1 * t32 + t120 - t122
-        + nalgebra::convert::<f64, T>(0.3_f64) * t126
-        - nalgebra::convert::<f64, T>(0.124_f64) * t127;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t28 + t30
+        + nalgebra::convert::<f64, T>(0.04_f64) * t13.1 * t31 + t119 - t121
+        + nalgebra::convert::<f64, T>(0.3_f64) * t125
+        - nalgebra::convert::<f64, T>(0.124_f64) * t126;
     out0[(2, 4)] = t229;
     out0[(2, 5)] = t230;
     out0[(2, 6)] = t231;
@@ -1036,8 +1036,8 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(4, 0)] = -t134;
     out0[(4, 1)] = t135;
     out0[(4, 2)] = t229;
-    out0[(4, 4)] = t22 + t120 - t122;
-    out0[(4, 5)] = -t123;
+    out0[(4, 4)] = t21 + t119 - t121;
+    out0[(4, 5)] = -t122;
     out0[(4, 6)] = -t142;
     out0[(4, 7)] = -t151;
     out0[(4, 8)] = -t169;
@@ -1047,8 +1047,8 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(5, 1)] = t139;
     out0[(5, 2)] = t230;
     out0[(5, 3)] = -t137;
-    out0[(5, 4)] = -t123;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t108 - t109 + t115;
+    out0[(5, 4)] = -t122;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t107 - t108 + t114;
     out0[(5, 6)] = t239;
     out0[(5, 7)] = t240;
     out0[(5, 8)] = t241;
@@ -1060,9 +1060,9 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(6, 3)] = t141;
     out0[(6, 4)] = -t142;
     out0[(6, 5)] = t239;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t89 - t95
-        + t96;
-    out0[(6, 7)] = t92;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t88 - t94
+        + t95;
+    out0[(6, 7)] = t91;
     out0[(6, 8)] = t244;
     out0[(6, 9)] = t245;
     out0[(6, 10)] = t246;
@@ -1072,9 +1072,9 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(7, 3)] = t150;
     out0[(7, 4)] = -t151;
     out0[(7, 5)] = t240;
-    out0[(7, 6)] = t92;
-    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t68 - t73 + t75
-        - t76;
+    out0[(7, 6)] = t91;
+    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t67 - t72 + t74
+        - t75;
     out0[(7, 8)] = t160;
     out0[(7, 9)] = -t247;
     out0[(7, 10)] = -t248;
@@ -1086,8 +1086,8 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(8, 5)] = t241;
     out0[(8, 6)] = t244;
     out0[(8, 7)] = t160;
-    out0[(8, 8)] = t23 + t51 - t57;
-    out0[(8, 9)] = t54;
+    out0[(8, 8)] = t22 + t50 - t56;
+    out0[(8, 9)] = t53;
     out0[(8, 10)] = t199;
     out0[(9, 0)] = t194;
     out0[(9, 1)] = t195;
@@ -1097,9 +1097,9 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(9, 5)] = t242;
     out0[(9, 6)] = t245;
     out0[(9, 7)] = -t247;
-    out0[(9, 8)] = t54;
-    out0[(9, 9)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t41 + t42;
-    out0[(9, 10)] = -t37;
+    out0[(9, 8)] = t53;
+    out0[(9, 9)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t40 + t41;
+    out0[(9, 10)] = -t36;
     out0[(10, 0)] = t221;
     out0[(10, 1)] = t222;
     out0[(10, 2)] = t235;
@@ -1109,18 +1109,18 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     out0[(10, 6)] = t246;
     out0[(10, 7)] = -t248;
     out0[(10, 8)] = t199;
-    out0[(10, 9)] = -t37;
+    out0[(10, 9)] = -t36;
     out0[(10, 10)] = nalgebra::convert::<f64, T>(0.0071946239_f64);
     out0[(11, 0)] = -t223;
     out0[(11, 1)] = t224;
     out0[(11, 2)] = t237;
-    out0[(11, 11)] = t236 + t29 + t31;
-    out0[(11, 12)] = -t30;
+    out0[(11, 11)] = t236 + t28 + t30;
+    out0[(11, 12)] = -t29;
     out0[(12, 0)] = t227;
     out0[(12, 1)] = t228;
     out0[(12, 2)] = -t238;
     out0[(12, 3)] = -t226;
-    out0[(12, 11)] = -t30;
+    out0[(12, 11)] = -t29;
     out0[(12, 12)] = nalgebra::convert::<f64, T>(0.0041600000000000005_f64);
     out0
 }
@@ -1271,32 +1271,32 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t29 = crate::trig::sin_cos(q[11]);
         let t30 = crate::trig::sin_cos(q[12]);
         let t31 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t32 = nalgebra::convert::<f64, T>(1.486_f64);
-        let t33 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t35 = crate::trig::sin_cos(q[2]);
-        let t36 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t37 = t17.1 * t17.1;
-        let t38 = t17.0 * t17.0;
-        let t39 = t20.1 * t20.1;
-        let t40 = t20.0 * t20.0;
-        let t41 = t39 - t40;
-        let t42 = t23.1 * t23.1;
-        let t43 = t23.0 * t23.0;
-        let t44 = t42 - t43;
-        let t45 = t25.1 * t25.1;
-        let t46 = t25.0 * t25.0;
-        let t47 = t45 - t46;
-        let t48 = t26.1 * t26.1;
-        let t49 = t26.0 * t26.0;
-        let t50 = t48 - t49;
-        let t51 = t27.1 * t27.1;
-        let t52 = t27.0 * t27.0;
-        let t53 = t51 - t52;
-        let t54 = nalgebra::convert::<f64, T>(0.01625_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t33 = t17.1 * t17.1;
+        let t34 = t17.0 * t17.0;
+        let t35 = t20.1 * t20.1;
+        let t36 = t20.0 * t20.0;
+        let t37 = t35 - t36;
+        let t38 = t23.1 * t23.1;
+        let t39 = t23.0 * t23.0;
+        let t40 = t38 - t39;
+        let t41 = t25.1 * t25.1;
+        let t42 = t25.0 * t25.0;
+        let t43 = t41 - t42;
+        let t44 = t26.1 * t26.1;
+        let t45 = t26.0 * t26.0;
+        let t46 = t44 - t45;
+        let t47 = t27.1 * t27.1;
+        let t48 = t27.0 * t27.0;
+        let t49 = t47 - t48;
+        let t50 = nalgebra::convert::<f64, T>(1.486_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.01625_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.08877_f64);
         (
             t29,
             t30,
@@ -1360,35 +1360,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t85,
         t86,
     ) = {
-        let t58 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.050414865_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.04236840125_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.001493576_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.00251141202_f64);
         (
             t58,
             t59,
@@ -1452,37 +1452,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t114,
         t115,
     ) = {
-        let t87 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.00136681475_f64);
-        let t101 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
-        let t102 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t103 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t104 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.00136681475_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t101 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.5_f64);
         let t105 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t106 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t107 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t108 = t34 + nalgebra::convert::<f64, T>(0.084_f64) + t104 * t30.1
-            + t107 * t30.0;
-        let t109 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t110 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t111 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
-        let t112 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t113 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t53
-            + t112 * t27.1 * t27.0;
-        let t114 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t115 = t114 * t27.0 - t101 * t27.1;
+        let t106 = t100 + nalgebra::convert::<f64, T>(0.084_f64) + t102 * t30.1
+            + t105 * t30.0;
+        let t107 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t108 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t109 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
+        let t110 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t111 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t49
+            + t110 * t27.1 * t27.0;
+        let t112 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t113 = t112 * t27.0 - t98 * t27.1;
+        let t114 = t98 * t27.0 + t99 * t27.1;
+        let t115 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
         (
             t87,
             t88,
@@ -1546,36 +1546,36 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t143,
         t144,
     ) = {
-        let t116 = t101 * t27.0 + t102 * t27.1;
-        let t117 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t118 = t95 * t27.1 + t117 * t27.0;
-        let t119 = t95 * t27.0 - t96 * t27.1;
-        let t120 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t121 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t122 = t121 * t118;
-        let t123 = t87 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t118;
-        let t124 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t125 = t119 - t88;
-        let t126 = t89 + t111 + t113;
-        let t127 = t90 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t122;
-        let t128 = t91 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t111
-            - t113 + t122;
-        let t129 = t92 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t115;
-        let t130 = t110 * t27.1 * t27.0 - t100 * t53 - t31 * t119 - t93;
-        let t131 = t116 - t94;
-        let t132 = t126 - t127;
-        let t133 = t106 * (t126 + t127);
-        let t134 = t106 * t50 * t132 - t109 * t26.1 * t26.0 * t129;
-        let t135 = t26.1 * t130 - t26.0 * t131;
-        let t136 = t26.0 * t130 + t26.1 * t131;
-        let t137 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t138 = t26.1 * t123 + t137 * t26.0;
-        let t139 = t138 - t78;
-        let t140 = t79 - t125;
-        let t141 = t26.0 * t123 - t124 * t26.1 - t80;
-        let t142 = t81 + t133 + t134;
-        let t143 = t82 + t128;
-        let t144 = t83 + t133 - t134;
+        let t116 = t92 * t27.1 + t115 * t27.0;
+        let t117 = t92 * t27.0 - t93 * t27.1;
+        let t118 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t119 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t120 = t119 * t116;
+        let t121 = t84 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t116;
+        let t122 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t123 = t117 - t85;
+        let t124 = t86 + t109 + t111;
+        let t125 = t87 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t120;
+        let t126 = t88 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t109
+            - t111 + t120;
+        let t127 = t89 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t113;
+        let t128 = t108 * t27.1 * t27.0 - t97 * t49 - t31 * t117 - t90;
+        let t129 = t114 - t91;
+        let t130 = t124 - t125;
+        let t131 = t104 * (t124 + t125);
+        let t132 = t104 * t46 * t130 - t107 * t26.1 * t26.0 * t127;
+        let t133 = t26.1 * t128 - t26.0 * t129;
+        let t134 = t26.0 * t128 + t26.1 * t129;
+        let t135 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t136 = t26.1 * t121 + t135 * t26.0;
+        let t137 = t136 - t75;
+        let t138 = t76 - t123;
+        let t139 = t26.0 * t121 - t122 * t26.1 - t77;
+        let t140 = t78 + t131 + t132;
+        let t141 = t79 + t126;
+        let t142 = t80 + t131 - t132;
+        let t143 = t81 + t133;
+        let t144 = t26.1 * t26.0 * t130 + t46 * t127 - t82;
         (
             t116,
             t117,
@@ -1639,39 +1639,39 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t172,
         t173,
     ) = {
-        let t145 = t84 + t135;
-        let t146 = t26.1 * t26.0 * t132 + t50 * t129 - t85;
-        let t147 = t86 - t136;
-        let t148 = t142 - t143;
-        let t149 = t106 * (t142 + t143);
-        let t150 = t106 * t47 * t148 + t109 * t25.1 * t25.0 * t145;
-        let t151 = t25.1 * t146 - t25.0 * t147;
-        let t152 = t25.1 * t139 - t25.0 * t140;
-        let t153 = t25.0 * t139 + t25.1 * t140;
-        let t154 = (t25.0 * t146 + t25.1 * t147);
-        let t155 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t156 = t155 * t141;
-        let t157 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t158 = t157 * t152;
-        let t159 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t160 = t159 * t152;
-        let t161 = t152 - nalgebra::convert::<f64, T>(0.35937_f64) - t69;
-        let t162 = t70 + nalgebra::convert::<f64, T>(1.672704_f64) + t141;
-        let t163 = t71 - t153;
-        let t164 = t72 + nalgebra::convert::<f64, T>(0.642318336_f64) + t149 + t150
-            + t156;
-        let t165 = t73 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t144
-            - t158;
-        let t166 = t74 + nalgebra::convert::<f64, T>(0.671966361_f64) + t149 - t150
-            + t156 - t158;
-        let t167 = t75 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t151
-            - t160 + t21 * t141;
-        let t168 = t76 - ((t25.1 * t25.0 * t148 - t47 * t145) + t22 * t153);
-        let t169 = t24 * t153 - t154 - t77;
-        let t170 = t164 - t165;
-        let t171 = t106 * (t164 + t165);
-        let t172 = t106 * t44 * t170 - t109 * t23.1 * t23.0 * t167;
-        let t173 = t23.1 * t168 - t23.0 * t169;
+        let t145 = t83 - t134;
+        let t146 = t140 - t141;
+        let t147 = t104 * (t140 + t141);
+        let t148 = t104 * t43 * t146 + t107 * t25.1 * t25.0 * t143;
+        let t149 = t25.1 * t144 - t25.0 * t145;
+        let t150 = t25.1 * t137 - t25.0 * t138;
+        let t151 = t25.0 * t137 + t25.1 * t138;
+        let t152 = (t25.0 * t144 + t25.1 * t145);
+        let t153 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t154 = t153 * t139;
+        let t155 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t156 = t155 * t150;
+        let t157 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t158 = t157 * t150;
+        let t159 = t150 - nalgebra::convert::<f64, T>(0.35937_f64) - t66;
+        let t160 = t67 + nalgebra::convert::<f64, T>(1.672704_f64) + t139;
+        let t161 = t68 - t151;
+        let t162 = t69 + nalgebra::convert::<f64, T>(0.642318336_f64) + t147 + t148
+            + t154;
+        let t163 = t70 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t142
+            - t156;
+        let t164 = t71 + nalgebra::convert::<f64, T>(0.671966361_f64) + t147 - t148
+            + t154 - t156;
+        let t165 = t72 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t149
+            - t158 + t21 * t139;
+        let t166 = t73 - ((t25.1 * t25.0 * t146 - t43 * t143) + t22 * t151);
+        let t167 = t24 * t151 - t152 - t74;
+        let t168 = t162 - t163;
+        let t169 = t104 * (t162 + t163);
+        let t170 = t104 * t40 * t168 - t107 * t23.1 * t23.0 * t165;
+        let t171 = t23.1 * t166 - t23.0 * t167;
+        let t172 = t23.0 * t166 + t23.1 * t167;
+        let t173 = t23.1 * t159 - t23.0 * t160;
         (
             t145,
             t146,
@@ -1735,36 +1735,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t201,
         t202,
     ) = {
-        let t174 = t23.0 * t168 + t23.1 * t169;
-        let t175 = t23.1 * t161 - t23.0 * t162;
-        let t176 = t23.0 * t161 + t23.1 * t162;
-        let t177 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t178 = t177 * t175;
-        let t179 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t180 = t60 + nalgebra::convert::<f64, T>(0.6552975_f64) + t175;
-        let t181 = t61 - t163;
-        let t182 = t176 - t62;
-        let t183 = t63 + t171 + t172;
-        let t184 = t64 + t179 + t166 + t178;
-        let t185 = t65 + t179 + t171 - t172 + t178;
-        let t186 = t21 * t163 - t173 - t66;
-        let t187 = t23.1 * t23.0 * t170 + t44 * t167 - t22 * t176 - t67;
-        let t188 = t68 + t174;
-        let t189 = t183 - t184;
-        let t190 = t106 * (t183 + t184);
-        let t191 = t106 * t41 * t189 - t109 * t20.1 * t20.0 * t186;
-        let t192 = t20.1 * t187 + t20.0 * t188;
-        let t193 = t20.1 * t180 - t20.0 * t181;
-        let t194 = t20.0 * t180 + t20.1 * t181;
-        let t195 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t196 = t195 * t182;
-        let t197 = nalgebra::convert::<f64, T>(1.115491376_f64);
-        let t198 = t193 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t199 = t56 + nalgebra::convert::<f64, T>(3.530036_f64) + t182;
-        let t200 = t57 + t194;
-        let t201 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t197 + t190
-            + t191 + t196;
-        let t202 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t185;
+        let t174 = t23.0 * t159 + t23.1 * t160;
+        let t175 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t176 = t175 * t173;
+        let t177 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t178 = t57 + nalgebra::convert::<f64, T>(0.6552975_f64) + t173;
+        let t179 = t58 - t161;
+        let t180 = t174 - t59;
+        let t181 = t60 + t169 + t170;
+        let t182 = t61 + t177 + t164 + t176;
+        let t183 = t62 + t177 + t169 - t170 + t176;
+        let t184 = t21 * t161 - t171 - t63;
+        let t185 = t23.1 * t23.0 * t168 + t40 * t165 - t22 * t174 - t64;
+        let t186 = t65 + t172;
+        let t187 = t181 - t182;
+        let t188 = t104 * (t181 + t182);
+        let t189 = t104 * t37 * t187 - t107 * t20.1 * t20.0 * t184;
+        let t190 = t20.1 * t185 + t20.0 * t186;
+        let t191 = t20.1 * t178 - t20.0 * t179;
+        let t192 = t20.0 * t178 + t20.1 * t179;
+        let t193 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t194 = t193 * t180;
+        let t195 = nalgebra::convert::<f64, T>(1.115491376_f64);
+        let t196 = t191 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t197 = t53 + nalgebra::convert::<f64, T>(3.530036_f64) + t180;
+        let t198 = t54 + t192;
+        let t199 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t195 + t188
+            + t189 + t194;
+        let t200 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t183;
+        let t201 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t195 + t188 - t189
+            + t194;
+        let t202 = t19 * t191 - t190 - nalgebra::convert::<f64, T>(0.00315747462_f64);
         (
             t174,
             t175,
@@ -1828,41 +1829,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t230,
         t231,
     ) = {
-        let t203 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t197 + t190 - t191
-            + t196;
-        let t204 = t19 * t193 - t192 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t205 = t58 + t20.1 * t20.0 * t189 + t41 * t186;
-        let t206 = t59 + t19 * t194 - ((t20.0 * t187 - t20.1 * t188));
-        let t207 = t55 + t17.1 * t198 + t17.0 * t199;
-        let t208 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t200;
-        let t209 = t16.1 * t207 - t16.0 * t208;
-        let t210 = nalgebra::convert::<f64, T>(0.0334_f64) + t29.1 * t108 - t54
-            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t209
-            - nalgebra::convert::<f64, T>(1.772394_f64) - t32;
-        let t211 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t29.0 * t108 + t16.0 * t207
-            + t16.1 * t208;
-        let t212 = t17.1 * t199 - t17.0 * t198;
-        let t213 = t20.1 * t181 + t20.0 * t180;
-        let t214 = t23.1 * t162 + t23.0 * t161;
-        let t215 = t166 + t22 * t175;
-        let t216 = t17.0 * t175 - t17.1 * t20.1 * t214;
-        let t217 = t25.1 * t140 + t25.0 * t139;
-        let t218 = t151 - t160;
-        let t219 = t144 - t22 * t152;
-        let t220 = t23.1 * t218 - t23.0 * t219;
-        let t221 = t22 * t23.0 * t217 - ((t159 * t217 - t154));
-        let t222 = t20.1 * t23.1 * t217 + t20.0 * t152;
-        let t223 = t20.1 * t152 - t20.0 * t23.1 * t217;
-        let t224 = t17.1 * t222 + t17.0 * t23.0 * t217;
-        let t225 = t137 * t26.1 - t26.0 * t123;
-        let t226 = t25.1 * t135 + t25.0 * t128 - t159 * t25.0 * t225;
-        let t227 = t136 - t22 * t25.0 * t225;
-        let t228 = t23.1 * t226 - t23.0 * t227;
-        let t229 = t23.1 * t25.1 * t225 - t23.0 * t138;
-        let t230 = t23.0 * t25.1 * t225 + t23.1 * t138;
-        let t231 = ((t25.0 * t135 - t25.1 * t128) + t22 * t138 + t159 * t25.1 * t225)
-            - t22 * t230;
+        let t203 = t55 + t20.1 * t20.0 * t187 + t37 * t184;
+        let t204 = t56 + t19 * t192 - ((t20.0 * t185 - t20.1 * t186));
+        let t205 = t52 + t17.1 * t196 + t17.0 * t197;
+        let t206 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t198;
+        let t207 = t16.1 * t205 - t16.0 * t206;
+        let t208 = nalgebra::convert::<f64, T>(0.0334_f64) + t29.1 * t106 - t51
+            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t207
+            - nalgebra::convert::<f64, T>(1.772394_f64) - t50;
+        let t209 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t29.0 * t106 + t16.0 * t205
+            + t16.1 * t206;
+        let t210 = crate::trig::sin_cos(q[2]);
+        let t211 = t17.1 * t197 - t17.0 * t196;
+        let t212 = t20.1 * t179 + t20.0 * t178;
+        let t213 = t23.1 * t160 + t23.0 * t159;
+        let t214 = t164 + t22 * t173;
+        let t215 = t17.0 * t173 - t17.1 * t20.1 * t213;
+        let t216 = t25.1 * t138 + t25.0 * t137;
+        let t217 = t149 - t158;
+        let t218 = t142 - t22 * t150;
+        let t219 = t23.1 * t217 - t23.0 * t218;
+        let t220 = t22 * t23.0 * t216 - ((t157 * t216 - t152));
+        let t221 = t20.1 * t23.1 * t216 + t20.0 * t150;
+        let t222 = t20.1 * t150 - t20.0 * t23.1 * t216;
+        let t223 = t17.1 * t221 + t17.0 * t23.0 * t216;
+        let t224 = t135 * t26.1 - t26.0 * t121;
+        let t225 = t25.1 * t133 + t25.0 * t126 - t157 * t25.0 * t224;
+        let t226 = t134 - t22 * t25.0 * t224;
+        let t227 = t23.1 * t225 - t23.0 * t226;
+        let t228 = t23.1 * t25.1 * t224 - t23.0 * t136;
+        let t229 = t23.0 * t25.1 * t224 + t23.1 * t136;
+        let t230 = ((t25.0 * t133 - t25.1 * t126) + t22 * t136 + t157 * t25.1 * t224)
+            - t22 * t229;
+        let t231 = t20.1 * t228 - t20.0 * t25.0 * t224;
         (
             t203,
             t204,
@@ -1926,36 +1926,36 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t259,
         t260,
     ) = {
-        let t232 = t20.1 * t229 - t20.0 * t25.0 * t225;
-        let t233 = t20.0 * t229 + t20.1 * t25.0 * t225;
-        let t234 = t17.1 * t232 + t17.0 * t230;
-        let t235 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t236 = t117 * t27.1 - t235 * t27.0;
-        let t237 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t238 = t237 + t31 * t118;
-        let t239 = t26.1 * t115 + t26.0 * t238;
-        let t240 = t25.1 * t26.1 * t236 + t25.0 * t118;
-        let t241 = t25.0 * t26.1 * t236 - t25.1 * t118;
-        let t242 = t25.1 * t239 - t25.0 * t116 - t159 * t241;
-        let t243 = t26.0 * t115 - t26.1 * t238 - t22 * t241;
-        let t244 = t23.1 * t242 - t23.0 * t243;
-        let t245 = t23.1 * t240 - t23.0 * t26.0 * t236;
-        let t246 = t23.0 * t240 + t23.1 * t26.0 * t236;
-        let t247 = ((t25.0 * t239 + t25.1 * t116) + t22 * t26.0 * t236 + t159 * t240)
-            - t22 * t246;
-        let t248 = t20.1 * t245 - t20.0 * t241;
-        let t249 = t20.0 * t245 + t20.1 * t241;
-        let t250 = t17.1 * t248 + t17.0 * t246;
-        let t251 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t252 = t107 * t30.1 - t251 * t30.0;
-        let t253 = qd[2] + qd[4];
-        let t254 = qd[2] + qd[11];
-        let t255 = t5 * qd[12];
-        let t256 = qd[0] * t35.1 + qd[1] * t35.0;
-        let t257 = qd[1] * t35.1 - qd[0] * t35.0;
-        let t258 = t257 - nalgebra::convert::<f64, T>(0.062_f64) * qd[2];
-        let t259 = t258 + nalgebra::convert::<f64, T>(0.15_f64) * qd[2];
-        let t260 = t16.1 * t256 + t16.0 * t259;
+        let t232 = t20.0 * t228 + t20.1 * t25.0 * t224;
+        let t233 = t17.1 * t231 + t17.0 * t229;
+        let t234 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t235 = t115 * t27.1 - t234 * t27.0;
+        let t236 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t237 = t236 + t31 * t116;
+        let t238 = t26.1 * t113 + t26.0 * t237;
+        let t239 = t25.1 * t26.1 * t235 + t25.0 * t116;
+        let t240 = t25.0 * t26.1 * t235 - t25.1 * t116;
+        let t241 = t25.1 * t238 - t25.0 * t114 - t157 * t240;
+        let t242 = t26.0 * t113 - t26.1 * t237 - t22 * t240;
+        let t243 = t23.1 * t241 - t23.0 * t242;
+        let t244 = t23.1 * t239 - t23.0 * t26.0 * t235;
+        let t245 = t23.0 * t239 + t23.1 * t26.0 * t235;
+        let t246 = ((t25.0 * t238 + t25.1 * t114) + t22 * t26.0 * t235 + t157 * t239)
+            - t22 * t245;
+        let t247 = t20.1 * t244 - t20.0 * t240;
+        let t248 = t20.0 * t244 + t20.1 * t240;
+        let t249 = t17.1 * t247 + t17.0 * t245;
+        let t250 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t251 = t105 * t30.1 - t250 * t30.0;
+        let t252 = qd[0] * t210.1 + qd[1] * t210.0;
+        let t253 = qd[1] * t210.1 - qd[0] * t210.0;
+        let t254 = t253 - nalgebra::convert::<f64, T>(0.062_f64) * qd[2];
+        let t255 = t254 + nalgebra::convert::<f64, T>(0.15_f64) * qd[2];
+        let t256 = t16.1 * t252 + t16.0 * t255;
+        let t257 = t16.1 * t255 - t16.0 * t252;
+        let t258 = qd[2] + qd[4];
+        let t259 = t17.1 * t256 - qd[3] * t17.0;
+        let t260 = qd[3] * t17.1 + t17.0 * t256;
         (
             t232,
             t233,
@@ -2019,35 +2019,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t288,
         t289,
     ) = {
-        let t261 = t16.1 * t259 - t16.0 * t256;
-        let t262 = t17.1 * t260 - qd[3] * t17.0;
-        let t263 = qd[3] * t17.1 + t17.0 * t260;
-        let t264 = t262 + t19 * qd[5];
-        let t265 = t261 + t19 * t17.0 * t253;
-        let t266 = qd[5] * t20.0 - t17.0 * t20.1 * t253;
-        let t267 = qd[5] * t20.1 + t17.0 * t20.0 * t253;
-        let t268 = t20.1 * t264 + t20.0 * t265;
-        let t269 = t20.1 * t265 - t20.0 * t264;
-        let t270 = qd[6] + t17.1 * t253;
-        let t271 = t269 + t21 * t270;
-        let t272 = t263 - t22 * t267;
-        let t273 = t23.1 * t266 + t23.0 * t270;
-        let t274 = t23.1 * t270 - t23.0 * t266;
-        let t275 = t23.1 * t268 + t23.0 * t272;
-        let t276 = t23.1 * t272 - t23.0 * t268;
-        let t277 = qd[7] - t267;
-        let t278 = t275 - t159 * t277;
-        let t279 = t276 - t22 * t277;
-        let t280 = t24 * t273 + t21 * t274 - t271;
-        let t281 = t25.1 * t273 - t25.0 * t277;
-        let t282 = t25.1 * t277 + t25.0 * t273;
-        let t283 = t25.1 * t278 - t25.0 * t280;
-        let t284 = t25.1 * t280 + t25.0 * t278;
-        let t285 = qd[8] + t274;
-        let t286 = t26.1 * t281 + t26.0 * t285;
-        let t287 = t26.1 * t285 - t26.0 * t281;
-        let t288 = t26.1 * t283 + t26.0 * t279;
-        let t289 = t26.1 * t279 - t26.0 * t283;
+        let t261 = t259 + t19 * qd[5];
+        let t262 = t257 + t19 * t17.0 * t258;
+        let t263 = qd[5] * t20.0 - t17.0 * t20.1 * t258;
+        let t264 = qd[5] * t20.1 + t17.0 * t20.0 * t258;
+        let t265 = t20.1 * t261 + t20.0 * t262;
+        let t266 = t20.1 * t262 - t20.0 * t261;
+        let t267 = qd[6] + t17.1 * t258;
+        let t268 = t266 + t21 * t267;
+        let t269 = t260 - t22 * t264;
+        let t270 = t23.1 * t263 + t23.0 * t267;
+        let t271 = t23.1 * t267 - t23.0 * t263;
+        let t272 = t23.1 * t265 + t23.0 * t269;
+        let t273 = t23.1 * t269 - t23.0 * t265;
+        let t274 = qd[7] - t264;
+        let t275 = t272 - t157 * t274;
+        let t276 = t273 - t22 * t274;
+        let t277 = t24 * t270 + t21 * t271 - t268;
+        let t278 = t25.1 * t270 - t25.0 * t274;
+        let t279 = t25.1 * t274 + t25.0 * t270;
+        let t280 = t25.1 * t275 - t25.0 * t277;
+        let t281 = t25.1 * t277 + t25.0 * t275;
+        let t282 = qd[8] + t271;
+        let t283 = t26.1 * t278 + t26.0 * t282;
+        let t284 = t26.1 * t282 - t26.0 * t278;
+        let t285 = t26.1 * t280 + t26.0 * t276;
+        let t286 = t26.1 * t276 - t26.0 * t280;
+        let t287 = qd[9] + t279;
+        let t288 = t286 + t15 * t287;
+        let t289 = t281 - t31 * t284;
         (
             t261,
             t262,
@@ -2111,35 +2111,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t317,
         t318,
     ) = {
-        let t290 = qd[9] + t282;
-        let t291 = t289 + t15 * t290;
-        let t292 = t284 - t31 * t287;
-        let t293 = t27.1 * t286 + t27.0 * t290;
-        let t294 = t27.1 * t290 - t27.0 * t286;
-        let t295 = t27.1 * t288 + t27.0 * t292;
-        let t296 = t27.1 * t292 - t27.0 * t288;
-        let t297 = qd[10] - t287;
-        let t298 = t258 + nalgebra::convert::<f64, T>(0.02_f64) * qd[2];
-        let t299 = t29.1 * t256 + t29.0 * t298;
-        let t300 = t29.1 * t298 - t29.0 * t256;
-        let t301 = t300 + nalgebra::convert::<f64, T>(0.08_f64) * t254;
-        let t302 = t30.1 * t299 - qd[3] * t30.0;
-        let t303 = qd[3] * t30.1 + t30.0 * t299;
-        let t304 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t305 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t306 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t307 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t308 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t309 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t310 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t311 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t312 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t313 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t314 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t315 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t316 = t100 * t294;
-        let t317 = t101 * t297;
-        let t318 = t97 * t295;
+        let t290 = t27.1 * t283 + t27.0 * t287;
+        let t291 = t27.1 * t287 - t27.0 * t283;
+        let t292 = t27.1 * t285 + t27.0 * t289;
+        let t293 = t27.1 * t289 - t27.0 * t285;
+        let t294 = qd[10] - t284;
+        let t295 = t254 + nalgebra::convert::<f64, T>(0.02_f64) * qd[2];
+        let t296 = t29.1 * t252 + t29.0 * t295;
+        let t297 = t29.1 * t295 - t29.0 * t252;
+        let t298 = qd[2] + qd[11];
+        let t299 = t297 + nalgebra::convert::<f64, T>(0.08_f64) * t298;
+        let t300 = t30.1 * t296 - qd[3] * t30.0;
+        let t301 = qd[3] * t30.1 + t30.0 * t296;
+        let t302 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t303 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t304 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t305 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t306 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t307 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t308 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t309 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t310 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t311 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t312 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t313 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t314 = t97 * t291;
+        let t315 = t98 * t294;
+        let t316 = t94 * t292;
+        let t317 = t92 * t288;
+        let t318 = t118 * t291;
         (
             t290,
             t291,
@@ -2203,50 +2203,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t346,
         t347,
     ) = {
-        let t319 = t95 * t291;
-        let t320 = t120 * t294;
-        let t321 = t235 * t297;
-        let t322 = t98 * t293 - t316 - t317 + t117 * t291 - t120 * t296;
-        let t323 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t294
-            - t100 * t293 - t102 * t297 + t318 + t319;
-        let t324 = t10 * t295 + (t96 * t297 + t320);
-        let t325 = t10 * t296;
-        let t326 = t325 - ((t97 * t293 - t321));
-        let t327 = t33 * t291 + (t95 * t294 + t117 * t293);
-        let t328 = nalgebra::convert::<f64, T>(0.002645_f64);
-        let t329 = nalgebra::convert::<f64, T>(0.001145_f64);
-        let t330 = t329 * t30.1 * t254;
-        let t331 = t251 * t301;
-        let t332 = t251 * qd[12];
-        let t333 = t107 * qd[12];
-        let t334 = t13 * t302 + t333;
-        let t335 = t13 * t303;
-        let t336 = t104 * qd[12] - t335;
-        let t337 = t11 * t299 + t30.1 * t334 - t30.0 * t336;
-        let t338 = t34 * t254 + t11 * t300 + t13 * t301
-            + (t251 * t30.1 * t254 + t105 * t30.0 * t254);
-        let t339 = t27.0 * t324 + t27.1 * t326;
-        let t340 = t89 * t286 + t92 * t287 - t93 * t290 + t315 * t289 - t314 * t284
-            + t27.1 * t322 - t27.0 * t323;
-        let t341 = t92 * t286 + t90 * t287 - t94 * t290 - (t88 * t288 + t87 * t284)
-            - ((t99 * t297 - t101 * t293 - t102 * t294 + t95 * t296 + t117 * t295)
+        let t319 = t234 * t294;
+        let t320 = t95 * t290 - t314 - t315 + t115 * t288 - t118 * t293;
+        let t321 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t291
+            - t97 * t290 - t99 * t294 + t316 + t317;
+        let t322 = t10 * t292 + (t93 * t294 + t318);
+        let t323 = t10 * t293;
+        let t324 = t323 - ((t94 * t290 - t319));
+        let t325 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t326 = t325 * t288 + (t92 * t291 + t115 * t290);
+        let t327 = nalgebra::convert::<f64, T>(0.002645_f64);
+        let t328 = nalgebra::convert::<f64, T>(0.001145_f64);
+        let t329 = t328 * t30.1 * t298;
+        let t330 = t5 * qd[12];
+        let t331 = t250 * t299;
+        let t332 = t250 * qd[12];
+        let t333 = t105 * qd[12];
+        let t334 = t13 * t300 + t333;
+        let t335 = t13 * t301;
+        let t336 = t102 * qd[12] - t335;
+        let t337 = t11 * t296 + t30.1 * t334 - t30.0 * t336;
+        let t338 = t100 * t298 + t11 * t297 + t13 * t299
+            + (t250 * t30.1 * t298 + t103 * t30.0 * t298);
+        let t339 = t27.0 * t322 + t27.1 * t324;
+        let t340 = t86 * t283 + t89 * t284 - t90 * t287 + t313 * t286 - t312 * t281
+            + t27.1 * t320 - t27.0 * t321;
+        let t341 = t89 * t283 + t87 * t284 - t91 * t287 - (t85 * t285 + t84 * t281)
+            - ((t96 * t294 - t98 * t290 - t99 * t291 + t92 * t293 + t115 * t292)
                 + t31 * t339);
-        let t342 = t9 * t288
-            - ((t315 * t287
-                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t290))
-            + t27.1 * t324 - t27.0 * t326;
-        let t343 = t9 * t289
-            + (t88 * t286 + nalgebra::convert::<f64, T>(0.09996_f64) * t290) + t327;
-        let t344 = t81 * t281 + t84 * t282 - t85 * t285 + t79 * t279 - t311 * t284
+        let t342 = t9 * t285
+            - ((t313 * t284
+                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t287))
+            + t27.1 * t322 - t27.0 * t324;
+        let t343 = t9 * t286
+            + (t85 * t283 + nalgebra::convert::<f64, T>(0.09996_f64) * t287) + t326;
+        let t344 = t78 * t278 + t81 * t279 - t82 * t282 + t76 * t276 - t309 * t281
             + t26.1 * t340 - t26.0 * t341;
-        let t345 = t86 * t285 - t84 * t281 - t82 * t282 + t312 * t279 - t80 * t283
-            - ((t91 * t290 - t93 * t286 - t94 * t287 + t87 * t289 + t314 * t288
-                + t27.0 * t322 + t27.1 * t323 + t31 * t327));
-        let t346 = t8 * t283 - ((t79 * t285 - t311 * t282)) + t26.1 * t342
+        let t345 = t83 * t282 - t81 * t278 - t79 * t279 + t310 * t276 - t77 * t280
+            - ((t88 * t287 - t90 * t283 - t91 * t284 + t84 * t286 + t312 * t285
+                + t27.0 * t320 + t27.1 * t321 + t31 * t326));
+        let t346 = t8 * t280 - ((t76 * t282 - t309 * t279)) + t26.1 * t342
             - t26.0 * t343;
-        let t347 = t8 * t284 + (t312 * t285 - t80 * t281)
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t284
-                - ((t87 * t287 + t314 * t286)) + t339);
+        let t347 = t8 * t281 + (t310 * t282 - t77 * t278)
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t281
+                - ((t84 * t284 + t312 * t283)) + t339);
         (
             t319,
             t320,
@@ -2310,58 +2310,58 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t375,
         t376,
     ) = {
-        let t348 = t8 * t279 - ((t78 * t282 - t313 * t281)) + t26.0 * t342
+        let t348 = t8 * t276 - ((t75 * t279 - t311 * t278)) + t26.0 * t342
             + t26.1 * t343;
         let t349 = t25.1 * t346 + t25.0 * t347;
         let t350 = t25.0 * t346 - t25.1 * t347;
-        let t351 = t72 * t273 + t75 * t274 + t76 * t277 - (t309 * t271 + t310 * t276)
-            + t25.1 * t344 - t25.0 * t345 - t159 * t350;
-        let t352 = t75 * t273 + t73 * t274 - t77 * t277 + t71 * t275 - t69 * t271
-            + t83 * t285 - t85 * t281 - t86 * t282 + t78 * t284 - t313 * t283
+        let t351 = t69 * t270 + t72 * t271 + t73 * t274 - (t307 * t268 + t308 * t273)
+            + t25.1 * t344 - t25.0 * t345 - t157 * t350;
+        let t352 = t72 * t270 + t70 * t271 - t74 * t274 + t68 * t272 - t66 * t268
+            + t80 * t282 - t82 * t278 - t83 * t279 + t75 * t281 - t311 * t280
             + t26.0 * t340 + t26.1 * t341 - t22 * t350;
-        let t353 = t7 * t275 - ((t70 * t277 - t310 * t274)) + t349;
-        let t354 = t7 * t276
-            - ((t71 * t273 + nalgebra::convert::<f64, T>(0.1908284_f64) * t277)) + t348;
-        let t355 = (t69 * t274 + t309 * t273)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t271 - t350;
+        let t353 = t7 * t272 - ((t67 * t274 - t308 * t271)) + t349;
+        let t354 = t7 * t273
+            - ((t68 * t270 + nalgebra::convert::<f64, T>(0.1908284_f64) * t274)) + t348;
+        let t355 = (t66 * t271 + t307 * t270)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t268 - t350;
         let t356 = t23.0 * t353 + t23.1 * t354;
-        let t357 = t63 * t266 - t66 * t267 - t67 * t270 + t307 * t263 + t308 * t269
+        let t357 = t60 * t263 - t63 * t264 - t64 * t267 + t305 * t260 + t306 * t266
             + t23.1 * t351 - t23.0 * t352;
-        let t358 = t64 * t267 - t66 * t266 - t68 * t270 - (t62 * t268 + t60 * t263)
-            - ((t76 * t273 - t77 * t274 + t74 * t277 - (t69 * t276 + t309 * t275)
-                - ((t25.0 * t344 + t25.1 * t345) + t22 * t348 + t159 * t349))
+        let t358 = t61 * t264 - t63 * t263 - t65 * t267 - (t59 * t265 + t57 * t260)
+            - ((t73 * t270 - t74 * t271 + t71 * t274 - (t66 * t273 + t307 * t272)
+                - ((t25.0 * t344 + t25.1 * t345) + t22 * t348 + t157 * t349))
                 + t22 * t356);
-        let t359 = t6 * t268 - ((t61 * t270 + t308 * t267)) + t23.1 * t353
+        let t359 = t6 * t265 - ((t58 * t267 + t306 * t264)) + t23.1 * t353
             - t23.0 * t354;
-        let t360 = t6 * t269
-            + (t62 * t266 + nalgebra::convert::<f64, T>(0.08877_f64) * t270) - t355;
+        let t360 = t6 * t266
+            + (t59 * t263 + nalgebra::convert::<f64, T>(0.08877_f64) * t267) - t355;
         let t361 = t20.0 * t359 + t20.1 * t360;
-        let t362 = t4 * t262 - ((t57 * t17.1 * t253 - t56 * qd[5])) + t20.1 * t359
+        let t362 = t4 * t259 - ((t54 * t17.1 * t258 - t53 * qd[5])) + t20.1 * t359
             - t20.0 * t360;
-        let t363 = t4 * t263 + (t306 * qd[5] - t305 * t17.0 * t253)
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t263
-                - ((t60 * t267 - t307 * t266)) + t356);
-        let t364 = t3 * t260
-            - nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t253 + t17.1 * t362
+        let t363 = t4 * t260 + (t304 * qd[5] - t303 * t17.0 * t258)
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t260
+                - ((t57 * t264 - t305 * t263)) + t356);
+        let t364 = t3 * t256
+            - nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t258 + t17.1 * t362
             + t17.0 * t363;
-        let t365 = t55 * t253 + t3 * t261 + t4 * t261
-            - ((t306 * t17.1 * t253 - t56 * t17.0 * t253)) + t361;
+        let t365 = t52 * t258 + t3 * t257 + t4 * t257
+            - ((t304 * t17.1 * t258 - t53 * t17.0 * t258)) + t361;
         let t366 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t367 = t107 * qd[12] * t30.1 - t251 * qd[12] * t30.0;
+        let t367 = t105 * qd[12] * t30.1 - t250 * qd[12] * t30.0;
         let t368 = nalgebra::convert::<f64, T>(0.16_f64) * t367
             - ((nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * qd[12] * t30.1
                 * t30.0
                 + nalgebra::convert::<f64, T>(0.00229_f64) * qd[12] * t30.0 * t30.0
                 - nalgebra::convert::<f64, T>(0.00229_f64) * qd[12] * t30.1 * t30.1));
-        let t369 = t112 * qd[10] * t51
+        let t369 = t110 * qd[10] * t47
             - nalgebra::convert::<f64, T>(0.004865112800000002_f64) * qd[10] * t27.1
-                * t27.0 - nalgebra::convert::<f64, T>(0.0027336295_f64) * qd[10] * t52;
+                * t27.0 - nalgebra::convert::<f64, T>(0.0027336295_f64) * qd[10] * t48;
         let t370 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
-        let t371 = t370 * qd[10] * t27.0 + t114 * qd[10] * t27.1;
-        let t372 = t114 * qd[10] * t27.0 - t101 * qd[10] * t27.1;
-        let t373 = t117 * qd[10] * t27.1 - t235 * qd[10] * t27.0;
-        let t374 = t95 * qd[10] * t27.1 + t117 * qd[10] * t27.0;
-        let t375 = t121 * t373;
+        let t371 = t370 * qd[10] * t27.0 + t112 * qd[10] * t27.1;
+        let t372 = t112 * qd[10] * t27.0 - t98 * qd[10] * t27.1;
+        let t373 = t115 * qd[10] * t27.1 - t234 * qd[10] * t27.0;
+        let t374 = t92 * qd[10] * t27.1 + t115 * qd[10] * t27.0;
+        let t375 = t119 * t373;
         let t376 = t375 - t369;
         (
             t348,
@@ -2426,53 +2426,53 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t404,
         t405,
     ) = {
-        let t377 = t110 * qd[10] * t51
-            - nalgebra::convert::<f64, T>(0.002432556400000001_f64) * qd[10] * t52
+        let t377 = t108 * qd[10] * t47
+            - nalgebra::convert::<f64, T>(0.002432556400000001_f64) * qd[10] * t48
             + nalgebra::convert::<f64, T>(0.005467259_f64) * qd[10] * t27.1 * t27.0
             - t31 * t374;
         let t378 = t369 - nalgebra::convert::<f64, T>(0.176_f64) * t373;
-        let t379 = t106 * (t369 + t375);
-        let t380 = t106 * t50 * t378 - t109 * qd[9] * t26.1 * t26.0 * t132
-            + t36 * qd[9] * t49 * t129 - t109 * qd[9] * t48 * t129
-            + t36 * t26.1 * t26.0 * t371;
-        let t381 = t26.1 * t377 - qd[9] * t26.0 * t130 - qd[9] * t26.1 * t131
+        let t379 = t104 * (t369 + t375);
+        let t380 = t104 * t46 * t378 - t107 * qd[9] * t26.1 * t26.0 * t130
+            + t32 * qd[9] * t45 * t127 - t107 * qd[9] * t44 * t127
+            + t32 * t26.1 * t26.0 * t371;
+        let t381 = t26.1 * t377 - qd[9] * t26.0 * t128 - qd[9] * t26.1 * t129
             + t26.0 * t372;
-        let t382 = qd[9] * t26.1 * t130 + t26.0 * t377 - qd[9] * t26.0 * t131
+        let t382 = qd[9] * t26.1 * t128 + t26.0 * t377 - qd[9] * t26.0 * t129
             - t26.1 * t372;
-        let t383 = t26.1 * t373 - qd[9] * t26.0 * t123 + t137 * qd[9] * t26.1;
-        let t384 = qd[9] * t26.1 * t123 + t26.0 * t373 + t137 * qd[9] * t26.0;
+        let t383 = t26.1 * t373 - qd[9] * t26.0 * t121 + t135 * qd[9] * t26.1;
+        let t384 = qd[9] * t26.1 * t121 + t26.0 * t373 + t135 * qd[9] * t26.0;
         let t385 = t379 + t380;
         let t386 = t379 - t380;
-        let t387 = qd[9] * t48 * t132 - qd[9] * t49 * t132 + t26.1 * t26.0 * t378
-            - t366 * qd[9] * t26.1 * t26.0 * t129 - t50 * t371;
+        let t387 = qd[9] * t44 * t130 - qd[9] * t45 * t130 + t26.1 * t26.0 * t378
+            - t366 * qd[9] * t26.1 * t26.0 * t127 - t46 * t371;
         let t388 = t385 - t376;
-        let t389 = t106 * (t376 + t385);
-        let t390 = t106 * t47 * t388 - t109 * qd[8] * t25.1 * t25.0 * t148
-            - t36 * qd[8] * t46 * t145 + t109 * qd[8] * t45 * t145
-            + t36 * t25.1 * t25.0 * t381;
-        let t391 = t25.1 * t383 - qd[8] * t25.0 * t139 - qd[8] * t25.1 * t140
+        let t389 = t104 * (t376 + t385);
+        let t390 = t104 * t43 * t388 - t107 * qd[8] * t25.1 * t25.0 * t146
+            - t32 * qd[8] * t42 * t143 + t107 * qd[8] * t41 * t143
+            + t32 * t25.1 * t25.0 * t381;
+        let t391 = t25.1 * t383 - qd[8] * t25.0 * t137 - qd[8] * t25.1 * t138
             + t25.0 * t374;
-        let t392 = qd[8] * t25.1 * t139 + t25.0 * t383 - qd[8] * t25.0 * t140
+        let t392 = qd[8] * t25.1 * t137 + t25.0 * t383 - qd[8] * t25.0 * t138
             - t25.1 * t374;
-        let t393 = t155 * t384;
+        let t393 = t153 * t384;
         let t394 = t389 + t390 + t393;
-        let t395 = t157 * t391;
+        let t395 = t155 * t391;
         let t396 = t386 - t395;
         let t397 = t389 - t390 + t393 - t395;
-        let t398 = t25.1 * t387 - qd[8] * t25.0 * t146 - qd[8] * t25.1 * t147
-            + t25.0 * t382 - t159 * t391 + t21 * t384;
+        let t398 = t25.1 * t387 - qd[8] * t25.0 * t144 - qd[8] * t25.1 * t145
+            + t25.0 * t382 - t157 * t391 + t21 * t384;
         let t399 = t22 * t392;
-        let t400 = (qd[8] * t45 * t148 - qd[8] * t46 * t148 + t25.1 * t25.0 * t388
-            + t366 * qd[8] * t25.1 * t25.0 * t145 - t47 * t381) + t399;
+        let t400 = (qd[8] * t41 * t146 - qd[8] * t42 * t146 + t25.1 * t25.0 * t388
+            + t366 * qd[8] * t25.1 * t25.0 * t143 - t43 * t381) + t399;
         let t401 = t24 * t392
-            - ((qd[8] * t25.1 * t146 + t25.0 * t387 - qd[8] * t25.0 * t147
+            - ((qd[8] * t25.1 * t144 + t25.0 * t387 - qd[8] * t25.0 * t145
                 - t25.1 * t382));
         let t402 = t394 - t396;
-        let t403 = t106 * (t394 + t396);
-        let t404 = t106 * t44 * t402 - t109 * qd[7] * t23.1 * t23.0 * t170
-            + t36 * qd[7] * t43 * t167 - t109 * qd[7] * t42 * t167
-            - t109 * t23.1 * t23.0 * t398;
-        let t405 = qd[7] * t23.1 * t168 - t23.0 * t400 - qd[7] * t23.0 * t169
+        let t403 = t104 * (t394 + t396);
+        let t404 = t104 * t40 * t402 - t107 * qd[7] * t23.1 * t23.0 * t168
+            + t32 * qd[7] * t39 * t165 - t107 * qd[7] * t38 * t165
+            - t107 * t23.1 * t23.0 * t398;
+        let t405 = qd[7] * t23.1 * t166 - t23.0 * t400 - qd[7] * t23.0 * t167
             + t23.1 * t401;
         (
             t377,
@@ -2537,62 +2537,62 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t433,
         t434,
     ) = {
-        let t406 = t23.1 * t391 - qd[7] * t23.0 * t161 - qd[7] * t23.1 * t162
+        let t406 = t23.1 * t391 - qd[7] * t23.0 * t159 - qd[7] * t23.1 * t160
             - t23.0 * t384;
-        let t407 = qd[7] * t23.1 * t161 + t23.0 * t391 - qd[7] * t23.0 * t162
+        let t407 = qd[7] * t23.1 * t159 + t23.0 * t391 - qd[7] * t23.0 * t160
             + t23.1 * t384;
         let t408 = t403 + t404;
-        let t409 = t177 * t406;
+        let t409 = t175 * t406;
         let t410 = t397 + t409;
         let t411 = t403 - t404 + t409;
-        let t412 = (qd[7] * t23.0 * t168 + t23.1 * t400 + qd[7] * t23.1 * t169
+        let t412 = (qd[7] * t23.0 * t166 + t23.1 * t400 + qd[7] * t23.1 * t167
             + t23.0 * t401) - t399;
-        let t413 = qd[7] * t42 * t170 - qd[7] * t43 * t170 + t23.1 * t23.0 * t402
-            - t366 * qd[7] * t23.1 * t23.0 * t167 + t44 * t398 - t22 * t407;
+        let t413 = qd[7] * t38 * t168 - qd[7] * t39 * t168 + t23.1 * t23.0 * t402
+            - t366 * qd[7] * t23.1 * t23.0 * t165 + t40 * t398 - t22 * t407;
         let t414 = t408 - t410;
-        let t415 = t106 * (t408 + t410);
-        let t416 = t106 * t41 * t414 - t109 * qd[6] * t20.1 * t20.0 * t189
-            + t36 * qd[6] * t40 * t186 - t109 * qd[6] * t39 * t186
-            - t109 * t20.1 * t20.0 * t412;
-        let t417 = t20.1 * t406 - qd[6] * t20.0 * t180 - qd[6] * t20.1 * t181
+        let t415 = t104 * (t408 + t410);
+        let t416 = t104 * t37 * t414 - t107 * qd[6] * t20.1 * t20.0 * t187
+            + t32 * qd[6] * t36 * t184 - t107 * qd[6] * t35 * t184
+            - t107 * t20.1 * t20.0 * t412;
+        let t417 = t20.1 * t406 - qd[6] * t20.0 * t178 - qd[6] * t20.1 * t179
             - t20.0 * t392;
-        let t418 = qd[6] * t20.1 * t180 + t20.0 * t406 - qd[6] * t20.0 * t181
+        let t418 = qd[6] * t20.1 * t178 + t20.0 * t406 - qd[6] * t20.0 * t179
             + t20.1 * t392;
-        let t419 = t195 * t407;
+        let t419 = t193 * t407;
         let t420 = t415 + t416 + t419;
-        let t421 = t17.1 * t417 - qd[5] * t17.0 * t198 + qd[5] * t17.1 * t199
+        let t421 = t17.1 * t417 - qd[5] * t17.0 * t196 + qd[5] * t17.1 * t197
             + t17.0 * t407;
-        let t422 = t106 * (t411 + t420)
-            - ((t106 * (t37 - t38) * (t420 - t411)
-                - t109 * qd[5] * t17.1 * t17.0 * (t201 - t202) + t36 * qd[5] * t38 * t204
-                - t109 * qd[5] * t37 * t204
-                - t109 * t17.1 * t17.0
+        let t422 = t104 * (t411 + t420)
+            - ((t104 * (t33 - t34) * (t420 - t411)
+                - t107 * qd[5] * t17.1 * t17.0 * (t199 - t200) + t32 * qd[5] * t34 * t202
+                - t107 * qd[5] * t33 * t202
+                - t107 * t17.1 * t17.0
                     * (t19 * t417
-                        - ((t20.1 * t413 - qd[6] * t20.0 * t187 + qd[6] * t20.1 * t188
+                        - ((t20.1 * t413 - qd[6] * t20.0 * t185 + qd[6] * t20.1 * t186
                             + t20.0 * t405)))));
-        let t423 = t16.1 * t421 - qd[4] * t16.0 * t207 - qd[4] * t16.1 * t208
+        let t423 = t16.1 * t421 - qd[4] * t16.0 * t205 - qd[4] * t16.1 * t206
             - t16.0 * t418;
-        let t424 = t29.1 * t367 - qd[11] * t29.0 * t108 + t423;
-        let t425 = qd[2] * t210
-            + (qd[11] * t29.1 * t108 + t29.0 * t367 + qd[4] * t16.1 * t207 + t16.0 * t421
-                - qd[4] * t16.0 * t208 + t16.1 * t418);
-        let t426 = nalgebra::convert::<f64, T>(70.457_f64) * t257
-            - ((t0 * t257 - t32 * qd[2] + t2 * t258 - t54 * qd[2] + t29.0 * t337
+        let t424 = t29.1 * t367 - qd[11] * t29.0 * t106 + t423;
+        let t425 = qd[2] * t208
+            + (qd[11] * t29.1 * t106 + t29.0 * t367 + qd[4] * t16.1 * t205 + t16.0 * t421
+                - qd[4] * t16.0 * t206 + t16.1 * t418);
+        let t426 = nalgebra::convert::<f64, T>(70.457_f64) * t253
+            - ((t0 * t253 - t50 * qd[2] + t2 * t254 - t51 * qd[2] + t29.0 * t337
                 + t29.1 * t338 + t16.0 * t364 + t16.1 * t365
-                + nalgebra::convert::<f64, T>(3.2_f64) * t257));
+                + nalgebra::convert::<f64, T>(3.2_f64) * t253));
         let t427 = t426 - t425;
         let t428 = t425 + t426;
-        let t429 = t424 - qd[2] * t211;
-        let t430 = t0 * t256 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2]
-            + t1 * (nalgebra::convert::<f64, T>(0.2022_f64) * qd[2] + t256)
-            + t1 * (t256 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) + t2 * t256
+        let t429 = t424 - qd[2] * t209;
+        let t430 = t0 * t252 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2]
+            + t1 * (t252 + nalgebra::convert::<f64, T>(0.2022_f64) * qd[2])
+            + t1 * (t252 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) + t2 * t252
             - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2] + t29.1 * t337
             - t29.0 * t338 + t16.1 * t364 - t16.0 * t365
-            - nalgebra::convert::<f64, T>(70.457_f64) * t256;
+            - nalgebra::convert::<f64, T>(70.457_f64) * t252;
         let t431 = t429 + t430;
         let t432 = t429 - t430;
         let t433 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t434 = t207 * t260 + t208 * t261;
+        let t434 = t205 * t256 + t206 * t257;
         (
             t406,
             t407,
@@ -2656,46 +2656,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t462,
         t463,
     ) = {
-        let t435 = t422 + t208 * t261 + t207 * t260;
-        let t436 = t106 * (t435 - t434);
-        let t437 = t207 * t253 + t418;
-        let t438 = nalgebra::convert::<f64, T>(16.787_f64) * t261 - t365;
+        let t435 = t422 + t206 * t257 + t205 * t256;
+        let t436 = t104 * (t435 - t434);
+        let t437 = t205 * t258 + t418;
+        let t438 = nalgebra::convert::<f64, T>(16.787_f64) * t257 - t365;
         let t439 = t438 - t437;
         let t440 = t437 + t438;
-        let t441 = t421 - t208 * t253;
-        let t442 = t364 - nalgebra::convert::<f64, T>(16.787_f64) * t260;
+        let t441 = t421 - t206 * t258;
+        let t442 = t364 - nalgebra::convert::<f64, T>(16.787_f64) * t256;
         let t443 = t441 + t442;
         let t444 = t441 - t442;
-        let t445 = t106 * t16.1 * t439 - t433 * t16.0 * t443;
-        let t446 = t106 * t16.0 * t439 + t106 * t16.1 * t443;
-        let t447 = t106 * t16.1 * t440 + t433 * t16.0 * t444;
-        let t448 = t106 * t16.1 * t444 - t106 * t16.0 * t440;
-        let t449 = t17.0 * t198 * t253 - t17.1 * t199 * t253;
-        let t450 = t17.1 * t199 * t253 - t17.0 * t198 * t253;
-        let t451 = qd[6] * t39 * t189 - qd[6] * t40 * t189 + t20.1 * t20.0 * t414
-            - t366 * qd[6] * t20.1 * t20.0 * t186 + t41 * t412
-            - (t17.1 * t203 * t253 + qd[5] * t206 + t198 * t261);
-        let t452 = t17.0 * t204 * t253 - t17.1 * t201 * t253 + t200 * t262
-            - ((t304 * t17.0 * t253
-                - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t17.1 * t253
-                + t59 * qd[5] + t57 * t262 + t306 * t261
-                - ((t65 * t270 - t67 * t266 - t68 * t267 + t60 * t269 - t307 * t268
+        let t445 = t104 * t16.1 * t439 - t433 * t16.0 * t443;
+        let t446 = t104 * t16.0 * t439 + t104 * t16.1 * t443;
+        let t447 = t104 * t16.1 * t440 + t433 * t16.0 * t444;
+        let t448 = t104 * t16.1 * t444 - t104 * t16.0 * t440;
+        let t449 = t17.0 * t196 * t258 - t17.1 * t197 * t258;
+        let t450 = t17.1 * t197 * t258 - t17.0 * t196 * t258;
+        let t451 = qd[6] * t35 * t187 - qd[6] * t36 * t187 + t20.1 * t20.0 * t414
+            - t366 * qd[6] * t20.1 * t20.0 * t184 + t37 * t412
+            - (t17.1 * t201 * t258 + qd[5] * t204 + t196 * t257);
+        let t452 = t17.0 * t202 * t258 - t17.1 * t199 * t258 + t198 * t259
+            - ((t302 * t17.0 * t258
+                - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t17.1 * t258
+                + t56 * qd[5] + t54 * t259 + t304 * t257
+                - ((t62 * t267 - t64 * t263 - t65 * t264 + t57 * t266 - t305 * t265
                     + t23.0 * t351 + t23.1 * t352 - t22 * t355))));
         let t453 = t19 * t418
-            - ((qd[6] * t20.1 * t187 + t20.0 * t413 + qd[6] * t20.0 * t188
-                - t20.1 * t405)) + qd[5] * t205 + t17.0 * t203 * t253 + t199 * t261;
-        let t454 = t304 * t17.1 * t253
-            - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t17.0 * t253
-            + t58 * qd[5] + t305 * t263 - t56 * t261 + t20.1 * t357 - t20.0 * t358
-            - t18 * t361 + t17.0 * t202 * t253 - t17.1 * t204 * t253 - t200 * t263;
-        let t455 = t407 - qd[5] * t198;
-        let t456 = t17.0 * t200 * t253 - nalgebra::convert::<f64, T>(11.817_f64) * t263
+            - ((qd[6] * t20.1 * t185 + t20.0 * t413 + qd[6] * t20.0 * t186
+                - t20.1 * t405)) + qd[5] * t203 + t17.0 * t201 * t258 + t197 * t257;
+        let t454 = t302 * t17.1 * t258
+            - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t17.0 * t258
+            + t55 * qd[5] + t303 * t260 - t53 * t257 + t20.1 * t357 - t20.0 * t358
+            - t18 * t361 + t17.0 * t200 * t258 - t17.1 * t202 * t258 - t198 * t260;
+        let t455 = t407 - qd[5] * t196;
+        let t456 = t17.0 * t198 * t258 - nalgebra::convert::<f64, T>(11.817_f64) * t260
             + t363;
         let t457 = t455 + t456;
         let t458 = t455 - t456;
-        let t459 = t417 + qd[5] * t199;
-        let t460 = t362 + t17.1 * t200 * t253
-            - nalgebra::convert::<f64, T>(11.817_f64) * t262;
+        let t459 = t417 + qd[5] * t197;
+        let t460 = t362 + t17.1 * t198 * t258
+            - nalgebra::convert::<f64, T>(11.817_f64) * t259;
         let t461 = t459 + t460;
         let t462 = t459 - t460;
         let t463 = t450 - t449;
@@ -2763,33 +2763,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t492,
     ) = {
         let t464 = t449 + t450;
-        let t465 = t106 * t17.1 * t457 - t433 * t17.0 * t461;
-        let t466 = (t106 * t17.0 * (t451 + t452) + t106 * t17.1 * (t453 + t454));
-        let t467 = t106 * t17.1 * t458 - t433 * t17.0 * t462;
-        let t468 = (t106 * t17.0 * (t451 - t452) + t106 * t17.1 * (t453 - t454));
+        let t465 = t104 * t17.1 * t457 - t433 * t17.0 * t461;
+        let t466 = (t104 * t17.0 * (t451 + t452) + t104 * t17.1 * (t453 + t454));
+        let t467 = t104 * t17.1 * t458 - t433 * t17.0 * t462;
+        let t468 = (t104 * t17.0 * (t451 - t452) + t104 * t17.1 * (t453 - t454));
         let t469 = t16.1 * t465 - t433 * t16.0 * t463;
-        let t470 = t16.0 * t465 + t106 * t16.1 * t463;
+        let t470 = t16.0 * t465 + t104 * t16.1 * t463;
         let t471 = t16.1 * t467 - t433 * t16.0 * t464;
-        let t472 = t16.0 * t467 + t106 * t16.1 * t464;
-        let t473 = t180 * t266 + t181 * t267;
-        let t474 = t187 * t267 + t188 * t266 - (t180 * t268 + t181 * t269);
-        let t475 = t181 * t267 + t180 * t266;
-        let t476 = t413 + t185 * t267 + t188 * t270 - t180 * t263;
-        let t477 = t183 * t267 - t186 * t266 + t182 * t268 - t358;
+        let t472 = t16.0 * t467 + t104 * t16.1 * t464;
+        let t473 = t178 * t263 + t179 * t264;
+        let t474 = t185 * t264 + t186 * t263 - (t178 * t265 + t179 * t266);
+        let t475 = t179 * t264 + t178 * t263;
+        let t476 = t413 + t183 * t264 + t186 * t267 - t178 * t260;
+        let t477 = t181 * t264 - t184 * t263 + t180 * t265 - t358;
         let t478 = t476 + t477;
         let t479 = t476 - t477;
-        let t480 = t187 * t270 - t185 * t266 - t181 * t263 - t405;
-        let t481 = t357 + t186 * t267 - t184 * t266 + t182 * t269;
+        let t480 = t185 * t267 - t183 * t263 - t179 * t260 - t405;
+        let t481 = t357 + t184 * t264 - t182 * t263 + t180 * t266;
         let t482 = t480 + t481;
         let t483 = t480 - t481;
-        let t484 = t411 + t181 * t269 + t180 * t268 - (t188 * t266 + t187 * t267);
+        let t484 = t411 + t179 * t266 + t178 * t265 - (t186 * t263 + t185 * t264);
         let t485 = t474 + t484;
-        let t486 = t392 + t180 * t270;
-        let t487 = nalgebra::convert::<f64, T>(11.171_f64) * t269 - t182 * t266 - t360;
+        let t486 = t392 + t178 * t267;
+        let t487 = nalgebra::convert::<f64, T>(11.171_f64) * t266 - t180 * t263 - t360;
         let t488 = t487 - t486;
         let t489 = t486 + t487;
-        let t490 = t406 - t181 * t270;
-        let t491 = t359 - (nalgebra::convert::<f64, T>(11.171_f64) * t268 + t182 * t267);
+        let t490 = t406 - t179 * t267;
+        let t491 = t359 - (nalgebra::convert::<f64, T>(11.171_f64) * t265 + t180 * t264);
         let t492 = t490 + t491;
         (
             t464,
@@ -2857,34 +2857,34 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t493 = t490 - t491;
         let t494 = t473 + t475;
         let t495 = t475 - t473;
-        let t496 = t106 * t20.1 * t488 - t433 * t20.0 * t492;
-        let t497 = t106 * t20.0 * t488 + t106 * t20.1 * t492;
-        let t498 = t106 * t20.1 * t489 + t433 * t20.0 * t493;
-        let t499 = t106 * t20.1 * t493 - t106 * t20.0 * t489;
-        let t500 = t17.1 * t496 + t106 * t17.0 * t494;
-        let t501 = (t17.0 * (t106 * t20.1 * t478 - t433 * t20.0 * t482 - t18 * t497)
+        let t496 = t104 * t20.1 * t488 - t433 * t20.0 * t492;
+        let t497 = t104 * t20.0 * t488 + t104 * t20.1 * t492;
+        let t498 = t104 * t20.1 * t489 + t433 * t20.0 * t493;
+        let t499 = t104 * t20.1 * t493 - t104 * t20.0 * t489;
+        let t500 = t17.1 * t496 + t104 * t17.0 * t494;
+        let t501 = (t17.0 * (t104 * t20.1 * t478 - t433 * t20.0 * t482 - t18 * t497)
             - t433 * t17.1 * t485);
-        let t502 = t106 * t17.0 * t495 - t17.1 * t498;
-        let t503 = (t17.0 * (t106 * t20.1 * t479 - t433 * t20.0 * t483 - t18 * t499)
+        let t502 = t104 * t17.0 * t495 - t17.1 * t498;
+        let t503 = (t17.0 * (t104 * t20.1 * t479 - t433 * t20.0 * t483 - t18 * t499)
             - t433 * t17.1 * (t484 - t474));
         let t504 = t16.1 * t500 - t16.0 * t497;
         let t505 = t16.0 * t500 + t16.1 * t497;
         let t506 = t16.1 * t502 - t16.0 * t499;
         let t507 = t16.0 * t502 + t16.1 * t499;
-        let t508 = t161 * t273 + t162 * t274;
-        let t509 = t168 * t274 - t169 * t273 - (t161 * t275 + t162 * t276);
-        let t510 = t162 * t274 + t161 * t273;
-        let t511 = t166 * t274 - t169 * t277 + t161 * t271 - t400;
-        let t512 = t164 * t274 - t167 * t273 + t163 * t275 - t352;
+        let t508 = t159 * t270 + t160 * t271;
+        let t509 = t166 * t271 - t167 * t270 - (t159 * t272 + t160 * t273);
+        let t510 = t160 * t271 + t159 * t270;
+        let t511 = t164 * t271 - t167 * t274 + t159 * t268 - t400;
+        let t512 = t162 * t271 - t165 * t270 + t161 * t272 - t352;
         let t513 = t511 + t512;
         let t514 = t511 - t512;
-        let t515 = t401 + t168 * t277 - t166 * t273 + t162 * t271;
-        let t516 = t351 + t167 * t274 - t165 * t273 + t163 * t276;
+        let t515 = t401 + t166 * t274 - t164 * t270 + t160 * t268;
+        let t516 = t351 + t165 * t271 - t163 * t270 + t161 * t273;
         let t517 = t515 + t516;
         let t518 = t515 - t516;
-        let t519 = t397 + t169 * t273 - t168 * t274 + t162 * t276 + t161 * t275;
+        let t519 = t397 + t167 * t270 - t166 * t271 + t160 * t273 + t159 * t272;
         let t520 = t509 + t519;
-        let t521 = t161 * t277 + t384;
+        let t521 = t159 * t274 + t384;
         (
             t493,
             t494,
@@ -2948,33 +2948,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t549,
         t550,
     ) = {
-        let t522 = nalgebra::convert::<f64, T>(7.943_f64) * t276 - t163 * t273 - t354;
+        let t522 = nalgebra::convert::<f64, T>(7.943_f64) * t273 - t161 * t270 - t354;
         let t523 = t522 - t521;
         let t524 = t521 + t522;
-        let t525 = t391 - t162 * t277;
-        let t526 = t353 - (nalgebra::convert::<f64, T>(7.943_f64) * t275 + t163 * t274);
+        let t525 = t391 - t160 * t274;
+        let t526 = t353 - (nalgebra::convert::<f64, T>(7.943_f64) * t272 + t161 * t271);
         let t527 = t525 + t526;
         let t528 = t525 - t526;
         let t529 = t508 + t510;
         let t530 = t510 - t508;
-        let t531 = t106 * t23.0 * t513;
-        let t532 = t106 * t23.1 * t517;
-        let t533 = t106 * t23.1 * t513 - t433 * t23.0 * t517;
-        let t534 = t106 * t23.1 * t523 - t433 * t23.0 * t527;
-        let t535 = t106 * t23.0 * t523 + t106 * t23.1 * t527;
+        let t531 = t104 * t23.0 * t513;
+        let t532 = t104 * t23.1 * t517;
+        let t533 = t104 * t23.1 * t513 - t433 * t23.0 * t517;
+        let t534 = t104 * t23.1 * t523 - t433 * t23.0 * t527;
+        let t535 = t104 * t23.0 * t523 + t104 * t23.1 * t527;
         let t536 = nalgebra::convert::<f64, T>(0.04125_f64);
         let t537 = t536 * t529;
         let t538 = t433 * t520 + t22 * t535;
-        let t539 = t106 * t23.0 * t514;
-        let t540 = t106 * t23.1 * t518;
-        let t541 = t106 * t23.1 * t514 - t433 * t23.0 * t518;
-        let t542 = t106 * t23.1 * t524 + t433 * t23.0 * t528;
-        let t543 = t106 * t23.1 * t528 - t106 * t23.0 * t524;
+        let t539 = t104 * t23.0 * t514;
+        let t540 = t104 * t23.1 * t518;
+        let t541 = t104 * t23.1 * t514 - t433 * t23.0 * t518;
+        let t542 = t104 * t23.1 * t524 + t433 * t23.0 * t528;
+        let t543 = t104 * t23.1 * t528 - t104 * t23.0 * t524;
         let t544 = t536 * t530;
         let t545 = t433 * (t519 - t509) + t22 * t543;
-        let t546 = t20.1 * t534 + t106 * t20.0 * t529;
+        let t546 = t20.1 * t534 + t104 * t20.0 * t529;
         let t547 = t20.0 * t534 - t433 * t20.1 * t529;
-        let t548 = t106 * t20.0 * t530 - t20.1 * t542;
+        let t548 = t104 * t20.0 * t530 - t20.1 * t542;
         let t549 = t20.0 * t542 + t433 * t20.1 * t530;
         let t550 = t17.1 * t546 + t17.0 * t535;
         (
@@ -3049,25 +3049,25 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t555 = t16.0 * t550 + t16.1 * t547;
         let t556 = t16.1 * t552 + t16.0 * t549;
         let t557 = t16.0 * t552 - t16.1 * t549;
-        let t558 = t140 * t282 - t139 * t281;
-        let t559 = t140 * t284 - t139 * t283 - (t146 * t282 + t147 * t281);
-        let t560 = t139 * t281 - t140 * t282;
-        let t561 = t387 - (t144 * t282 + t147 * t285 + t139 * t279);
-        let t562 = t145 * t281 - t142 * t282 + t141 * t283 - t345;
+        let t558 = t138 * t279 - t137 * t278;
+        let t559 = t138 * t281 - t137 * t280 - (t144 * t279 + t145 * t278);
+        let t560 = t137 * t278 - t138 * t279;
+        let t561 = t387 - (t142 * t279 + t145 * t282 + t137 * t276);
+        let t562 = t143 * t278 - t140 * t279 + t139 * t280 - t345;
         let t563 = t561 + t562;
         let t564 = t561 - t562;
-        let t565 = t146 * t285 - t144 * t281 - t140 * t279 - t382;
-        let t566 = t344 + t145 * t282 - t143 * t281 - t141 * t284;
+        let t565 = t144 * t282 - t142 * t278 - t138 * t276 - t382;
+        let t566 = t344 + t143 * t279 - t141 * t278 - t139 * t281;
         let t567 = t565 + t566;
         let t568 = t565 - t566;
-        let t569 = t386 + t147 * t281 + t146 * t282 + t139 * t283 - t140 * t284;
-        let t570 = t106 * (t559 + t569);
-        let t571 = t374 - t139 * t285;
-        let t572 = t347 - (t141 * t281 + nalgebra::convert::<f64, T>(4.356_f64) * t284);
+        let t569 = t386 + t145 * t278 + t144 * t279 + t137 * t280 - t138 * t281;
+        let t570 = t104 * (t559 + t569);
+        let t571 = t374 - t137 * t282;
+        let t572 = t347 - (t139 * t278 + nalgebra::convert::<f64, T>(4.356_f64) * t281);
         let t573 = t571 + t572;
         let t574 = t571 - t572;
-        let t575 = t383 - t140 * t285;
-        let t576 = t346 + t141 * t282 - nalgebra::convert::<f64, T>(4.356_f64) * t283;
+        let t575 = t383 - t138 * t282;
+        let t576 = t346 + t139 * t279 - nalgebra::convert::<f64, T>(4.356_f64) * t280;
         let t577 = t575 + t576;
         let t578 = t575 - t576;
         let t579 = t560 - t558;
@@ -3135,33 +3135,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t608,
     ) = {
         let t580 = t558 + t560;
-        let t581 = t106 * t25.1 * t573 - t433 * t25.0 * t577;
-        let t582 = t106 * t25.0 * t573 + t106 * t25.1 * t577;
-        let t583 = (t106 * t25.0 * t563 + t106 * t25.1 * t567);
+        let t581 = t104 * t25.1 * t573 - t433 * t25.0 * t577;
+        let t582 = t104 * t25.0 * t573 + t104 * t25.1 * t577;
+        let t583 = (t104 * t25.0 * t563 + t104 * t25.1 * t567);
         let t584 = t21 * t582;
         let t585 = t536 * t579;
-        let t586 = t159 * t581;
-        let t587 = t106 * t25.1 * t563 - t433 * t25.0 * t567 - t159 * t582;
+        let t586 = t157 * t581;
+        let t587 = t104 * t25.1 * t563 - t433 * t25.0 * t567 - t157 * t582;
         let t588 = t570 - t22 * t582;
-        let t589 = t106 * t25.1 * t574 - t433 * t25.0 * t578;
-        let t590 = t106 * t25.0 * t574 + t106 * t25.1 * t578;
-        let t591 = (t106 * t25.0 * t564 + t106 * t25.1 * t568);
+        let t589 = t104 * t25.1 * t574 - t433 * t25.0 * t578;
+        let t590 = t104 * t25.0 * t574 + t104 * t25.1 * t578;
+        let t591 = (t104 * t25.0 * t564 + t104 * t25.1 * t568);
         let t592 = t21 * t590;
         let t593 = t536 * t580;
-        let t594 = t159 * t589;
-        let t595 = t106 * t25.1 * t564 - t433 * t25.0 * t568 - t159 * t590;
-        let t596 = t106 * (t569 - t559) - t22 * t590;
+        let t594 = t157 * t589;
+        let t595 = t104 * t25.1 * t564 - t433 * t25.0 * t568 - t157 * t590;
+        let t596 = t104 * (t569 - t559) - t22 * t590;
         let t597 = t23.0 * t587;
         let t598 = t23.1 * t588;
         let t599 = t23.1 * t587 - t23.0 * t588;
         let t600 = t23.1 * t581 - t433 * t23.0 * t579;
-        let t601 = t23.0 * t581 + t106 * t23.1 * t579;
+        let t601 = t23.0 * t581 + t104 * t23.1 * t579;
         let t602 = (t583 + t585 + t586) - t22 * t601;
         let t603 = t23.0 * t595;
         let t604 = t23.1 * t596;
         let t605 = t23.1 * t595 - t23.0 * t596;
         let t606 = t23.1 * t589 - t433 * t23.0 * t580;
-        let t607 = t23.0 * t589 + t106 * t23.1 * t580;
+        let t607 = t23.0 * t589 + t104 * t23.1 * t580;
         let t608 = (t591 + t593 + t594) - t22 * t607;
         (
             t580,
@@ -3240,22 +3240,22 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t618 = t16.0 * t613 + t16.1 * t610;
         let t619 = t16.1 * t615 - t16.0 * t612;
         let t620 = t16.0 * t615 + t16.1 * t612;
-        let t621 = t137 * t287 - t123 * t286;
-        let t622 = t130 * t287 - t131 * t286 + t137 * t289 - t123 * t288;
-        let t623 = t123 * t290;
-        let t624 = t123 * t286 - t124 * t287;
-        let t625 = t377 + t128 * t287 - t131 * t290 - t123 * t284;
-        let t626 = t126 * t287 - t129 * t286 + t125 * t288 - t341;
+        let t621 = t135 * t284 - t121 * t283;
+        let t622 = t128 * t284 - t129 * t283 + t135 * t286 - t121 * t285;
+        let t623 = t121 * t287;
+        let t624 = t121 * t283 - t122 * t284;
+        let t625 = t377 + t126 * t284 - t129 * t287 - t121 * t281;
+        let t626 = t124 * t284 - t127 * t283 + t123 * t285 - t341;
         let t627 = t625 + t626;
         let t628 = t625 - t626;
-        let t629 = t130 * t290 - t128 * t286 + t124 * t284 - t372;
-        let t630 = t340 + t129 * t287 - t127 * t286 + t125 * t289;
+        let t629 = t128 * t287 - t126 * t283 + t122 * t281 - t372;
+        let t630 = t340 + t127 * t284 - t125 * t283 + t123 * t286;
         let t631 = t629 + t630;
         let t632 = t629 - t630;
-        let t633 = t376 + t131 * t286 - t130 * t287 + t123 * t288 - t124 * t289;
+        let t633 = t376 + t129 * t283 - t128 * t284 + t121 * t285 - t122 * t286;
         let t634 = t622 + t633;
         let t635 = t633 - t622;
-        let t636 = nalgebra::convert::<f64, T>(3.131_f64) * t289 - t125 * t286 - t343;
+        let t636 = nalgebra::convert::<f64, T>(3.131_f64) * t286 - t123 * t283 - t343;
         let t637 = t636 - t623;
         (
             t609,
@@ -3321,30 +3321,30 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t666,
     ) = {
         let t638 = t623 + t636;
-        let t639 = t373 + t137 * t290;
-        let t640 = t342 - (nalgebra::convert::<f64, T>(3.131_f64) * t288 + t125 * t287);
+        let t639 = t373 + t135 * t287;
+        let t640 = t342 - (nalgebra::convert::<f64, T>(3.131_f64) * t285 + t123 * t284);
         let t641 = t639 + t640;
         let t642 = t639 - t640;
         let t643 = t624 - t621;
         let t644 = t621 + t624;
-        let t645 = t106 * t26.1 * t627 - t433 * t26.0 * t631;
-        let t646 = t106 * t26.0 * t627 + t106 * t26.1 * t631;
-        let t647 = t106 * t26.1 * t637 - t433 * t26.0 * t641;
-        let t648 = t106 * t26.0 * t637 + t106 * t26.1 * t641;
-        let t649 = t106 * t26.0 * t628;
-        let t650 = t106 * t26.1 * t632;
-        let t651 = t106 * t26.1 * t628 - t433 * t26.0 * t632;
-        let t652 = t106 * t26.1 * t638 + t433 * t26.0 * t642;
-        let t653 = t106 * t26.1 * t642 - t106 * t26.0 * t638;
-        let t654 = t25.1 * t647 + t106 * t25.0 * t643;
+        let t645 = t104 * t26.1 * t627 - t433 * t26.0 * t631;
+        let t646 = t104 * t26.0 * t627 + t104 * t26.1 * t631;
+        let t647 = t104 * t26.1 * t637 - t433 * t26.0 * t641;
+        let t648 = t104 * t26.0 * t637 + t104 * t26.1 * t641;
+        let t649 = t104 * t26.0 * t628;
+        let t650 = t104 * t26.1 * t632;
+        let t651 = t104 * t26.1 * t628 - t433 * t26.0 * t632;
+        let t652 = t104 * t26.1 * t638 + t433 * t26.0 * t642;
+        let t653 = t104 * t26.1 * t642 - t104 * t26.0 * t638;
+        let t654 = t25.1 * t647 + t104 * t25.0 * t643;
         let t655 = t25.0 * t647 - t433 * t25.1 * t643;
         let t656 = (t25.0 * t645 - t433 * t25.1 * t634);
         let t657 = t21 * t655;
         let t658 = t22 * t648;
-        let t659 = t159 * t654;
-        let t660 = t25.1 * t645 + t106 * t25.0 * t634 - t159 * t655;
+        let t659 = t157 * t654;
+        let t660 = t25.1 * t645 + t104 * t25.0 * t634 - t157 * t655;
         let t661 = t646 - t22 * t655;
-        let t662 = t106 * t25.0 * t644 - t25.1 * t652;
+        let t662 = t104 * t25.0 * t644 - t25.1 * t652;
         let t663 = t25.0 * t652 + t433 * t25.1 * t644;
         let t664 = (t25.0 * t651 - t433 * t25.1 * t635);
         let t665 = t21 * t663;
@@ -3412,8 +3412,8 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t694,
         t695,
     ) = {
-        let t667 = t159 * t662;
-        let t668 = t25.1 * t651 + t106 * t25.0 * t635 + t159 * t663;
+        let t667 = t157 * t662;
+        let t668 = t25.1 * t651 + t104 * t25.0 * t635 + t157 * t663;
         let t669 = t649 + t650 + t22 * t663;
         let t670 = t23.0 * t660;
         let t671 = t23.1 * t661;
@@ -3441,8 +3441,8 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t691 = t16.0 * t686 + t16.1 * t683;
         let t692 = t16.1 * t688 - t16.0 * t685;
         let t693 = t16.0 * t688 + t16.1 * t685;
-        let t694 = t117 * t294 - t235 * t293;
-        let t695 = t114 * t293 - t101 * t294 + t117 * t296 - t235 * t295;
+        let t694 = t115 * t291 - t234 * t290;
+        let t695 = t112 * t290 - t98 * t291 + t115 * t293 - t234 * t292;
         (
             t667,
             t668,
@@ -3506,33 +3506,33 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t723,
         t724,
     ) = {
-        let t696 = t117 * t297;
-        let t697 = t95 * t293 - t96 * t294;
-        let t698 = t319 + t99 * t294 + t114 * t297;
-        let t699 = t317 + t237 * t293 + t96 * t291;
-        let t700 = t370 * t294 - t102 * t293 + t95 * t295 - t96 * t296;
-        let t701 = t318 + t98 * t294
-            + nalgebra::convert::<f64, T>(0.00136681475_f64) * t293 - t323;
+        let t696 = t115 * t294;
+        let t697 = t92 * t290 - t93 * t291;
+        let t698 = t317 + t96 * t291 + t112 * t294;
+        let t699 = t315 + t236 * t290 + t93 * t288;
+        let t700 = t370 * t291 - t99 * t290 + t92 * t292 - t93 * t293;
+        let t701 = t316 + t95 * t291
+            + nalgebra::convert::<f64, T>(0.00136681475_f64) * t290 - t321;
         let t702 = t698 + t701;
         let t703 = t698 - t701;
-        let t704 = t322 + t97 * t296
-            - (t316 + nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t293);
+        let t704 = t320 + t94 * t293
+            - (t314 + nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t290);
         let t705 = t704 - t699;
         let t706 = t699 + t704;
         let t707 = t695 + t700;
-        let t708 = t325 - t120 * t293 - t326;
-        let t709 = t708 - t321;
-        let t710 = t321 + t708;
-        let t711 = t324 - (t320 + t33 * t295);
+        let t708 = t323 - t118 * t290 - t324;
+        let t709 = t708 - t319;
+        let t710 = t319 + t708;
+        let t711 = t322 - (t318 + t325 * t292);
         let t712 = t696 + t711;
         let t713 = t696 - t711;
         let t714 = t697 - t694;
         let t715 = t694 + t697;
-        let t716 = t106 * t27.0 * t702;
-        let t717 = t106 * t27.1 * t705;
-        let t718 = t106 * t27.1 * t702 - t433 * t27.0 * t705;
-        let t719 = t106 * t27.1 * t709 - t433 * t27.0 * t712;
-        let t720 = t106 * t27.0 * t709 + t106 * t27.1 * t712;
+        let t716 = t104 * t27.0 * t702;
+        let t717 = t104 * t27.1 * t705;
+        let t718 = t104 * t27.1 * t702 - t433 * t27.0 * t705;
+        let t719 = t104 * t27.1 * t709 - t433 * t27.0 * t712;
+        let t720 = t104 * t27.0 * t709 + t104 * t27.1 * t712;
         let t721 = nalgebra::convert::<f64, T>(0.044_f64);
         let t722 = t721 * t714;
         let t723 = t433 * t707 + t31 * t720;
@@ -3600,30 +3600,30 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t752,
         t753,
     ) = {
-        let t725 = t106 * t27.0 * t703;
-        let t726 = t106 * t27.1 * t706;
-        let t727 = t106 * t27.1 * t703 + t433 * t27.0 * t706;
-        let t728 = t106 * t27.1 * t710 + t433 * t27.0 * t713;
-        let t729 = t106 * t27.1 * t713 - t106 * t27.0 * t710;
+        let t725 = t104 * t27.0 * t703;
+        let t726 = t104 * t27.1 * t706;
+        let t727 = t104 * t27.1 * t703 + t433 * t27.0 * t706;
+        let t728 = t104 * t27.1 * t710 + t433 * t27.0 * t713;
+        let t729 = t104 * t27.1 * t713 - t104 * t27.0 * t710;
         let t730 = t721 * t715;
         let t731 = t433 * (t700 - t695) + t31 * t729;
         let t732 = t725 - t726 - t730;
         let t733 = t26.1 * t718 + t26.0 * t723;
         let t734 = t26.0 * t718 - t26.1 * t723;
-        let t735 = t26.1 * t719 + t106 * t26.0 * t714;
+        let t735 = t26.1 * t719 + t104 * t26.0 * t714;
         let t736 = t26.0 * t719 - t433 * t26.1 * t714;
         let t737 = t26.0 * t727;
         let t738 = t26.1 * t731;
         let t739 = t26.1 * t727 + t26.0 * t731;
-        let t740 = t106 * t26.0 * t715 - t26.1 * t728;
+        let t740 = t104 * t26.0 * t715 - t26.1 * t728;
         let t741 = t26.0 * t728 + t433 * t26.1 * t715;
         let t742 = t25.1 * t735 + t25.0 * t720;
         let t743 = t25.0 * t735 - t25.1 * t720;
         let t744 = (t25.0 * t733 - t25.1 * t724);
         let t745 = t21 * t743;
         let t746 = t22 * t736;
-        let t747 = t159 * t742;
-        let t748 = t25.1 * t733 + t25.0 * t724 - t159 * t743;
+        let t747 = t157 * t742;
+        let t748 = t25.1 * t733 + t25.0 * t724 - t157 * t743;
         let t749 = t734 - t22 * t743;
         let t750 = t25.1 * t740 + t25.0 * t729;
         let t751 = t25.0 * t740 - t25.1 * t729;
@@ -3693,8 +3693,8 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t782,
     ) = {
         let t754 = t22 * t741;
-        let t755 = t159 * t750;
-        let t756 = t25.1 * t739 + t25.0 * t732 - t159 * t751;
+        let t755 = t157 * t750;
+        let t756 = t25.1 * t739 + t25.0 * t732 - t157 * t751;
         let t757 = t737 - t738 - t22 * t751;
         let t758 = t23.0 * t748;
         let t759 = t23.1 * t749;
@@ -3722,7 +3722,7 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t779 = t16.0 * t774 + t16.1 * t771;
         let t780 = t16.1 * t776 - t16.0 * t773;
         let t781 = t16.0 * t776 + t16.1 * t773;
-        let t782 = t108 * t299;
+        let t782 = t106 * t296;
         (
             t754,
             t755,
@@ -3786,45 +3786,45 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t810,
         t811,
     ) = {
-        let t783 = t108 * t254;
+        let t783 = t106 * t298;
         let t784 = t368 + t782;
-        let t785 = t106 * (t784 - t108 * t299);
-        let t786 = nalgebra::convert::<f64, T>(1.67_f64) * t300 - t338;
+        let t785 = t104 * (t784 - t106 * t296);
+        let t786 = nalgebra::convert::<f64, T>(1.67_f64) * t297 - t338;
         let t787 = t786 - t783;
         let t788 = t783 + t786;
-        let t789 = t337 - nalgebra::convert::<f64, T>(1.67_f64) * t299;
+        let t789 = t337 - nalgebra::convert::<f64, T>(1.67_f64) * t296;
         let t790 = t367 + t789;
         let t791 = t367 - t789;
-        let t792 = t106 * t29.1 * t787 - t433 * t29.0 * t790;
-        let t793 = t106 * t29.0 * t787 + t106 * t29.1 * t790;
-        let t794 = t106 * t29.1 * t788 + t433 * t29.0 * t791;
-        let t795 = t106 * t29.1 * t791 - t106 * t29.0 * t788;
-        let t796 = t104 * t30.0 * t254 - t105 * t30.1 * t254;
-        let t797 = t107 * t30.1 * t254 - t251 * t30.0 * t254;
+        let t792 = t104 * t29.1 * t787 - t433 * t29.0 * t790;
+        let t793 = t104 * t29.0 * t787 + t104 * t29.1 * t790;
+        let t794 = t104 * t29.1 * t788 + t433 * t29.0 * t791;
+        let t795 = t104 * t29.1 * t791 - t104 * t29.0 * t788;
+        let t796 = t102 * t30.0 * t298 - t103 * t30.1 * t298;
+        let t797 = t105 * t30.1 * t298 - t250 * t30.0 * t298;
         let t798 = t14 * qd[12]
-            - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t30.1 * t254
+            - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t30.1 * t298
             - t331;
-        let t799 = t255
-            + nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t30.0 * t254
-            + t107 * t301;
-        let t800 = nalgebra::convert::<f64, T>(0.001145_f64) * t30.0 * t254
-            - t328 * t30.1 * t254
-            + (t103 * qd[12] + t329 * t30.0 * t254
-                + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t30.1 * t254
-                + t331);
-        let t801 = t255 - t328 * t30.0 * t254 - t330 - t105 * t301
-            + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t30.0 * t254
-            - t330;
+        let t799 = t330
+            + nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t30.0 * t298
+            + t105 * t299;
+        let t800 = nalgebra::convert::<f64, T>(0.001145_f64) * t30.0 * t298
+            - t327 * t30.1 * t298
+            + (t328 * t30.0 * t298
+                + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t30.1 * t298
+                + t101 * qd[12] + t331);
+        let t801 = t330 - t327 * t30.0 * t298 - t329 - t103 * t299
+            + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t30.0 * t298
+            - t329;
         let t802 = t335 + t336;
         let t803 = t332 + t802;
         let t804 = t802 - t332;
-        let t805 = t334 - nalgebra::convert::<f64, T>(1.05_f64) * t302;
+        let t805 = t334 - nalgebra::convert::<f64, T>(1.05_f64) * t300;
         let t806 = t333 + t805;
         let t807 = t333 - t805;
         let t808 = t797 - t796;
         let t809 = t796 + t797;
-        let t810 = t106 * t30.1 * t803 + t433 * t30.0 * t806;
-        let t811 = (t106 * t30.0 * (t798 + t800) + t106 * t30.1 * (t799 + t801));
+        let t810 = t104 * t30.1 * t803 + t433 * t30.0 * t806;
+        let t811 = (t104 * t30.0 * (t798 + t800) + t104 * t30.1 * (t799 + t801));
         (
             t783,
             t784,
@@ -3859,50 +3859,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     };
     let (t812, t813, t814, t815, t816, t817, t818, t819, t820, t821) = {
         let t812 = t12 * t808;
-        let t813 = t106 * t30.1 * t804 - t433 * t30.0 * t807;
-        let t814 = (t106 * t30.0 * (t798 - t800) + t106 * t30.1 * (t799 - t801));
+        let t813 = t104 * t30.1 * t804 - t433 * t30.0 * t807;
+        let t814 = (t104 * t30.0 * (t798 - t800) + t104 * t30.1 * (t799 - t801));
         let t815 = t12 * t809;
         let t816 = t29.1 * t810 + t433 * t29.0 * t808;
-        let t817 = t106 * t29.1 * t808 - t29.0 * t810;
+        let t817 = t104 * t29.1 * t808 - t29.0 * t810;
         let t818 = t29.1 * t813 - t433 * t29.0 * t809;
-        let t819 = t29.0 * t813 + t106 * t29.1 * t809;
+        let t819 = t29.0 * t813 + t104 * t29.1 * t809;
         let t820 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
         let t821 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
         (t812, t813, t814, t815, t816, t817, t818, t819, t820, t821)
     };
     let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
-    out0[(0, 0)] = -(t821 * qd[2] * t35.1 * t35.0);
-    out0[(0, 1)] = t820 * qd[2] * t35.1 * t35.1;
-    out0[(0, 2)] = t106 * t35.1 * t427 - t433 * t35.0 * t431;
-    out0[(0, 4)] = t35.1 * t445 - t35.0 * t446;
-    out0[(0, 5)] = t35.1 * t469 - t35.0 * t470;
-    out0[(0, 6)] = t35.1 * t504 - t35.0 * t505;
-    out0[(0, 7)] = t35.1 * t554 - t35.0 * t555;
-    out0[(0, 8)] = t35.1 * t617 - t35.0 * t618;
-    out0[(0, 9)] = t35.1 * t690 - t35.0 * t691;
-    out0[(0, 10)] = t35.1 * t778 - t35.0 * t779;
-    out0[(0, 11)] = t35.1 * t792 - t35.0 * t793;
-    out0[(0, 12)] = -(t35.1 * t816 + t35.0 * t817);
-    out0[(1, 0)] = -(t821 * qd[2] * t35.0 * t35.0);
-    out0[(1, 1)] = t820 * qd[2] * t35.1 * t35.0;
-    out0[(1, 2)] = t106 * t35.0 * t427 + t106 * t35.1 * t431;
-    out0[(1, 4)] = t35.0 * t445 + t35.1 * t446;
-    out0[(1, 5)] = t35.0 * t469 + t35.1 * t470;
-    out0[(1, 6)] = t35.0 * t504 + t35.1 * t505;
-    out0[(1, 7)] = t35.0 * t554 + t35.1 * t555;
-    out0[(1, 8)] = t35.0 * t617 + t35.1 * t618;
-    out0[(1, 9)] = t35.0 * t690 + t35.1 * t691;
-    out0[(1, 10)] = t35.0 * t778 + t35.1 * t779;
-    out0[(1, 11)] = t35.0 * t792 + t35.1 * t793;
-    out0[(1, 12)] = t35.1 * t817 - t35.0 * t816;
-    out0[(2, 0)] = -(t106 * t35.1 * t428 + t433 * t35.0 * t432);
-    out0[(2, 1)] = t106 * t35.1 * t432 - t106 * t35.0 * t428;
-    out0[(2, 2)] = t106
-        * (t211 * t257 + t210 * t256 + t368 + t12 * t29.1 * t367
-            - nalgebra::convert::<f64, T>(0.04_f64) * qd[11] * t29.0 * t108 + t422
+    out0[(0, 0)] = -(t821 * qd[2] * t210.1 * t210.0);
+    out0[(0, 1)] = t820 * qd[2] * t210.1 * t210.1;
+    out0[(0, 2)] = t104 * t210.1 * t427 - t433 * t210.0 * t431;
+    out0[(0, 4)] = t210.1 * t445 - t210.0 * t446;
+    out0[(0, 5)] = t210.1 * t469 - t210.0 * t470;
+    out0[(0, 6)] = t210.1 * t504 - t210.0 * t505;
+    out0[(0, 7)] = t210.1 * t554 - t210.0 * t555;
+    out0[(0, 8)] = t210.1 * t617 - t210.0 * t618;
+    out0[(0, 9)] = t210.1 * t690 - t210.0 * t691;
+    out0[(0, 10)] = t210.1 * t778 - t210.0 * t779;
+    out0[(0, 11)] = t210.1 * t792 - t210.0 * t793;
+    out0[(0, 12)] = -(t210.1 * t816 + t210.0 * t817);
+    out0[(1, 0)] = -(t821 * qd[2] * t210.0 * t210.0);
+    out0[(1, 1)] = t820 * qd[2] * t210.1 * t210.0;
+    out0[(1, 2)] = t104 * t210.0 * t427 + t104 * t210.1 * t431;
+    out0[(1, 4)] = t210.0 * t445 + t210.1 * t446;
+    out0[(1, 5)] = t210.0 * t469 + t210.1 * t470;
+    out0[(1, 6)] = t210.0 * t504 + t210.1 * t505;
+    out0[(1, 7)] = t210.0 * t554 + t210.1 * t555;
+    out0[(1, 8)] = t210.0 * t617 + t210.1 * t618;
+    out0[(1, 9)] = t210.0 * t690 + t210.1 * t691;
+    out0[(1, 10)] = t210.0 * t778 + t210.1 * t779;
+    out0[(1, 11)] = t210.0 * t792 + t210.1 * t793;
+    out0[(1, 12)] = t210.1 * t817 - t210.0 * t816;
+    out0[(2, 0)] = -(t104 * t210.1 * t428 + t433 * t210.0 * t432);
+    out0[(2, 1)] = t104 * t210.1 * t432 - t104 * t210.0 * t428;
+    out0[(2, 2)] = t104
+        * (t209 * t253 + t208 * t252 + t368 + t12 * t29.1 * t367
+            - nalgebra::convert::<f64, T>(0.04_f64) * qd[11] * t29.0 * t106 + t422
             + nalgebra::convert::<f64, T>(0.3_f64) * t423
             - nalgebra::convert::<f64, T>(0.124_f64) * t424
-            - (t210 * t256 + t211 * t257));
+            - (t208 * t252 + t209 * t253));
     out0[(2, 4)] = t436 + t15 * t446;
     out0[(2, 5)] = t15 * t470 - t466;
     out0[(2, 6)] = t15 * t505 - t501;
@@ -3912,17 +3912,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     out0[(2, 10)] = t15 * t779 - t775;
     out0[(2, 11)] = t785 - t28 * t793;
     out0[(2, 12)] = t812 - t811 - t28 * t817;
-    out0[(3, 5)] = -((t106 * t17.0 * t457 + t106 * t17.1 * t461));
+    out0[(3, 5)] = -((t104 * t17.0 * t457 + t104 * t17.1 * t461));
     out0[(3, 6)] = -((t17.0 * t496 - t433 * t17.1 * t494));
     out0[(3, 7)] = -((t17.0 * t546 - t17.1 * t535));
     out0[(3, 8)] = -((t17.0 * t609 - t17.1 * t601));
     out0[(3, 9)] = -((t17.0 * t682 - t17.1 * t674));
     out0[(3, 10)] = -((t17.0 * t770 - t17.1 * t762));
-    out0[(3, 12)] = -((t106 * t30.1 * t806 - t106 * t30.0 * t803));
-    out0[(4, 0)] = -(t35.1 * t447 + t35.0 * t448);
-    out0[(4, 1)] = t35.1 * t448 - t35.0 * t447;
-    out0[(4, 2)] = t106 * (t435 + t434) - (t16.1 * t208 + t16.0 * t207) * t257
-        - t209 * t256 + t15 * t448;
+    out0[(3, 12)] = -((t104 * t30.1 * t806 - t104 * t30.0 * t803));
+    out0[(4, 0)] = -(t210.1 * t447 + t210.0 * t448);
+    out0[(4, 1)] = t210.1 * t448 - t210.0 * t447;
+    out0[(4, 2)] = t104 * (t435 + t434) - (t16.1 * t206 + t16.0 * t205) * t253
+        - t207 * t252 + t15 * t448;
     out0[(4, 4)] = t436;
     out0[(4, 5)] = -t466;
     out0[(4, 6)] = -t501;
@@ -3930,112 +3930,112 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     out0[(4, 8)] = -t614;
     out0[(4, 9)] = -t687;
     out0[(4, 10)] = -t775;
-    out0[(5, 0)] = t35.1 * t471 - t35.0 * t472;
-    out0[(5, 1)] = t35.0 * t471 + t35.1 * t472;
-    out0[(5, 2)] = t16.1 * t212 * t257 - t468 - t16.0 * t212 * t256 + t15 * t472;
-    out0[(5, 3)] = -((t106 * t17.0 * t458 + t106 * t17.1 * t462));
-    out0[(5, 4)] = t212 * t261 - t468;
-    out0[(5, 5)] = t106
-        * (t17.0 * t206 * t253 - t17.1 * t205 * t253 - (t198 * t262 + t199 * t263)
-            + t17.1 * t205 * t253 - t17.0 * t206 * t253 + t199 * t263 + t198 * t262
+    out0[(5, 0)] = t210.1 * t471 - t210.0 * t472;
+    out0[(5, 1)] = t210.0 * t471 + t210.1 * t472;
+    out0[(5, 2)] = t16.1 * t211 * t253 - t468 - t16.0 * t211 * t252 + t15 * t472;
+    out0[(5, 3)] = -((t104 * t17.0 * t458 + t104 * t17.1 * t462));
+    out0[(5, 4)] = t211 * t257 - t468;
+    out0[(5, 5)] = t104
+        * (t17.0 * t204 * t258 - t17.1 * t203 * t258 - (t196 * t259 + t197 * t260)
+            + t17.1 * t203 * t258 - t17.0 * t204 * t258 + t197 * t260 + t196 * t259
             + t419 + t415 - t416);
-    out0[(5, 6)] = t106 * t20.0 * t478 + t106 * t20.1 * t482 + t19 * t496;
+    out0[(5, 6)] = t104 * t20.0 * t478 + t104 * t20.1 * t482 + t19 * t496;
     out0[(5, 7)] = t20.0 * t533 - t20.1 * t538 + t19 * t546;
     out0[(5, 8)] = t20.0 * t599 + t20.1 * t602 + t19 * t609;
     out0[(5, 9)] = t20.0 * t672 + t20.1 * t675 + t19 * t682;
     out0[(5, 10)] = t20.0 * t760 + t20.1 * t763 + t19 * t770;
-    out0[(6, 0)] = t35.1 * t506 - t35.0 * t507;
-    out0[(6, 1)] = t35.0 * t506 + t35.1 * t507;
-    out0[(6, 2)] = t15 * t507 - t503 - (t16.1 * t17.1 * t213 + t16.0 * t193) * t257
-        - (t16.1 * t193 - t16.0 * t17.1 * t213) * t256;
+    out0[(6, 0)] = t210.1 * t506 - t210.0 * t507;
+    out0[(6, 1)] = t210.0 * t506 + t210.1 * t507;
+    out0[(6, 2)] = t15 * t507 - t503 - (t16.1 * t17.1 * t212 + t16.0 * t191) * t253
+        - (t16.1 * t191 - t16.0 * t17.1 * t212) * t252;
     out0[(6, 3)] = (t17.0 * t498 + t433 * t17.1 * t495);
-    out0[(6, 4)] = -(t503 + t17.1 * t213 * t261 + t193 * t260);
-    out0[(6, 5)] = t106 * t20.0 * t479 + t106 * t20.1 * t483 - t19 * t498
-        - t17.1 * (t192 - t18 * t193) * t253 + t213 * t263 - t17.0 * t185 * t253;
-    out0[(6, 6)] = t106 * t485;
+    out0[(6, 4)] = -(t503 + t17.1 * t212 * t257 + t191 * t256);
+    out0[(6, 5)] = t104 * t20.0 * t479 + t104 * t20.1 * t483 - t19 * t498
+        - t17.1 * (t190 - t18 * t191) * t258 + t212 * t260 - t17.0 * t183 * t258;
+    out0[(6, 6)] = t104 * t485;
     out0[(6, 7)] = t531 + t532 - t537;
     out0[(6, 8)] = t584 + t597 + t598;
     out0[(6, 9)] = t657 + t670 + t671;
     out0[(6, 10)] = t745 + t758 + t759;
-    out0[(7, 0)] = t35.1 * t556 - t35.0 * t557;
-    out0[(7, 1)] = t35.0 * t556 + t35.1 * t557;
-    out0[(7, 2)] = (t16.1 * t216 + t16.0 * t20.0 * t214) * t257 - t553
-        - (t16.0 * t216 - t16.1 * t20.0 * t214) * t256 + t15 * t557;
+    out0[(7, 0)] = t210.1 * t556 - t210.0 * t557;
+    out0[(7, 1)] = t210.0 * t556 + t210.1 * t557;
+    out0[(7, 2)] = (t16.1 * t215 + t16.0 * t20.0 * t213) * t253 - t553
+        - (t16.0 * t215 - t16.1 * t20.0 * t213) * t252 + t15 * t557;
     out0[(7, 3)] = -((t17.0 * t548 - t17.1 * t543));
-    out0[(7, 4)] = t216 * t261 - t553 + t20.0 * t214 * t260;
+    out0[(7, 4)] = t215 * t257 - t553 + t20.0 * t213 * t256;
     out0[(7, 5)] = t20.0 * t541 - t20.1 * t545 + t19 * t548
-        - t17.1 * (t20.1 * t173 + t20.0 * t215 + t18 * t20.0 * t214) * t253
-        + t20.1 * t214 * t263 - t17.0 * t174 * t253 + t175 * t262;
-    out0[(7, 6)] = t539 + t540 - t544 + t173 * t267 - t214 * t269 + t215 * t266;
-    out0[(7, 7)] = t106 * t520;
+        - t17.1 * (t20.1 * t171 + t20.0 * t214 + t18 * t20.0 * t213) * t258
+        + t20.1 * t213 * t260 - t17.0 * t172 * t258 + t173 * t259;
+    out0[(7, 6)] = t539 + t540 - t544 + t171 * t264 - t213 * t266 + t214 * t263;
+    out0[(7, 7)] = t104 * t520;
     out0[(7, 8)] = -(t583 + t585 + t586);
     out0[(7, 9)] = -(t656 + t658 + t659);
     out0[(7, 10)] = -(t744 + t746 + t747);
-    out0[(8, 0)] = t35.1 * t619 - t35.0 * t620;
-    out0[(8, 1)] = t35.0 * t619 + t35.1 * t620;
-    out0[(8, 2)] = t15 * t620 - t616 - (t16.1 * t224 + t16.0 * t223) * t257
-        - (t16.1 * t223 - t16.0 * t224) * t256;
+    out0[(8, 0)] = t210.1 * t619 - t210.0 * t620;
+    out0[(8, 1)] = t210.0 * t619 + t210.1 * t620;
+    out0[(8, 2)] = t15 * t620 - t616 - (t16.1 * t223 + t16.0 * t222) * t253
+        - (t16.1 * t222 - t16.0 * t223) * t252;
     out0[(8, 3)] = -((t17.0 * t611 - t17.1 * t607));
-    out0[(8, 4)] = -(t616 + t224 * t261 + t223 * t260);
+    out0[(8, 4)] = -(t616 + t223 * t257 + t222 * t256);
     out0[(8, 5)] = t20.0 * t605 + t20.1 * t608 + t19 * t611
-        - t17.1 * (t20.1 * t220 - t20.0 * t221 - t18 * t223) * t253 + t222 * t263
-        - t17.0 * (t21 * t152 + t23.0 * t218 + t23.1 * t219) * t253
-        - t23.0 * t217 * t262;
-    out0[(8, 6)] = t592 + t603 + t604 + t220 * t267 - t23.1 * t217 * t269 - t221 * t266
-        - t152 * t268;
-    out0[(8, 7)] = t218 * t274 - t591 - t593 - t594 - t217 * t276 - t219 * t273;
+        - t17.1 * (t20.1 * t219 - t20.0 * t220 - t18 * t222) * t258 + t221 * t260
+        - t17.0 * (t21 * t150 + t23.0 * t217 + t23.1 * t218) * t258
+        - t23.0 * t216 * t259;
+    out0[(8, 6)] = t592 + t603 + t604 + t219 * t264 - t23.1 * t216 * t266 - t220 * t263
+        - t150 * t265;
+    out0[(8, 7)] = t217 * t271 - t591 - t593 - t594 - t216 * t273 - t218 * t270;
     out0[(8, 8)] = t570;
     out0[(8, 9)] = t646;
     out0[(8, 10)] = t734;
-    out0[(9, 0)] = t35.1 * t692 - t35.0 * t693;
-    out0[(9, 1)] = t35.0 * t692 + t35.1 * t693;
-    out0[(9, 2)] = (t16.1 * t234 - t16.0 * t233) * t257 - t689
-        - (t16.0 * t234 + t16.1 * t233) * t256 + t15 * t693;
+    out0[(9, 0)] = t210.1 * t692 - t210.0 * t693;
+    out0[(9, 1)] = t210.0 * t692 + t210.1 * t693;
+    out0[(9, 2)] = (t16.1 * t233 - t16.0 * t232) * t253 - t689
+        - (t16.0 * t233 + t16.1 * t232) * t252 + t15 * t693;
     out0[(9, 3)] = -((t17.0 * t684 - t17.1 * t680));
-    out0[(9, 4)] = t234 * t261 - t689 - t233 * t260;
+    out0[(9, 4)] = t233 * t257 - t689 - t232 * t256;
     out0[(9, 5)] = t20.0 * t678 + t20.1 * t681 + t19 * t684
-        - t17.1 * (t20.1 * t228 - t20.0 * t231 - t18 * t233) * t253 - t232 * t263
-        - t17.0 * (t21 * t25.0 * t225 + t23.0 * t226 + t23.1 * t227) * t253
-        + t230 * t262;
-    out0[(9, 6)] = t676 - t665 + t677 + t228 * t267 + t229 * t269 - t231 * t266
-        - t25.0 * t225 * t268;
-    out0[(9, 7)] = t226 * t274 - t664 - t666 - t667 + t25.1 * t225 * t276 - t227 * t273
-        - t138 * t275;
-    out0[(9, 8)] = t649 + t650 - t135 * t282 - t225 * t284 + t128 * t281;
-    out0[(9, 9)] = t106 * t634;
+        - t17.1 * (t20.1 * t227 - t20.0 * t230 - t18 * t232) * t258 - t231 * t260
+        - t17.0 * (t21 * t25.0 * t224 + t23.0 * t225 + t23.1 * t226) * t258
+        + t229 * t259;
+    out0[(9, 6)] = t676 - t665 + t677 + t227 * t264 + t228 * t266 - t230 * t263
+        - t25.0 * t224 * t265;
+    out0[(9, 7)] = t225 * t271 - t664 - t666 - t667 + t25.1 * t224 * t273 - t226 * t270
+        - t136 * t272;
+    out0[(9, 8)] = t649 + t650 - t133 * t279 - t224 * t281 + t126 * t278;
+    out0[(9, 9)] = t104 * t634;
     out0[(9, 10)] = t716 + t717 - t722;
-    out0[(10, 0)] = t35.1 * t780 - t35.0 * t781;
-    out0[(10, 1)] = t35.0 * t780 + t35.1 * t781;
-    out0[(10, 2)] = (t16.1 * t250 - t16.0 * t249) * t257 - t777
-        - (t16.0 * t250 + t16.1 * t249) * t256 + t15 * t781;
+    out0[(10, 0)] = t210.1 * t780 - t210.0 * t781;
+    out0[(10, 1)] = t210.0 * t780 + t210.1 * t781;
+    out0[(10, 2)] = (t16.1 * t249 - t16.0 * t248) * t253 - t777
+        - (t16.0 * t249 + t16.1 * t248) * t252 + t15 * t781;
     out0[(10, 3)] = -((t17.0 * t772 - t17.1 * t768));
-    out0[(10, 4)] = t250 * t261 - t777 - t249 * t260;
+    out0[(10, 4)] = t249 * t257 - t777 - t248 * t256;
     out0[(10, 5)] = t20.0 * t766 - t20.1 * t769 + t19 * t772
-        - t17.1 * (t20.1 * t244 - t20.0 * t247 - t18 * t249) * t253 - t248 * t263
-        - t17.0 * (t21 * t241 + t23.0 * t242 + t23.1 * t243) * t253 + t246 * t262;
-    out0[(10, 6)] = t753 + t764 + t765 + t244 * t267 + t245 * t269 - t247 * t266
-        - t241 * t268;
-    out0[(10, 7)] = t754 - t752 - t755 + t242 * t274 + t240 * t276 - t243 * t273
-        - t26.0 * t236 * t275;
-    out0[(10, 8)] = t737 - t738 - t239 * t282 - t26.1 * t236 * t284 - t116 * t281
-        + t118 * t283;
-    out0[(10, 9)] = t725 - t726 - t730 + t115 * t287 + t236 * t289 + t238 * t286;
-    out0[(10, 10)] = t106 * t707;
-    out0[(11, 0)] = -(t35.1 * t794 + t35.0 * t795);
-    out0[(11, 1)] = t35.1 * t795 - t35.0 * t794;
-    out0[(11, 2)] = t106 * (t782 + t784) - t29.0 * t108 * t257 - t29.1 * t108 * t256
+        - t17.1 * (t20.1 * t243 - t20.0 * t246 - t18 * t248) * t258 - t247 * t260
+        - t17.0 * (t21 * t240 + t23.0 * t241 + t23.1 * t242) * t258 + t245 * t259;
+    out0[(10, 6)] = t753 + t764 + t765 + t243 * t264 + t244 * t266 - t246 * t263
+        - t240 * t265;
+    out0[(10, 7)] = t754 - t752 - t755 + t241 * t271 + t239 * t273 - t242 * t270
+        - t26.0 * t235 * t272;
+    out0[(10, 8)] = t737 - t738 - t238 * t279 - t26.1 * t235 * t281 - t114 * t278
+        + t116 * t280;
+    out0[(10, 9)] = t725 - t726 - t730 + t113 * t284 + t235 * t286 + t237 * t283;
+    out0[(10, 10)] = t104 * t707;
+    out0[(11, 0)] = -(t210.1 * t794 + t210.0 * t795);
+    out0[(11, 1)] = t210.1 * t795 - t210.0 * t794;
+    out0[(11, 2)] = t104 * (t782 + t784) - t29.0 * t106 * t253 - t29.1 * t106 * t252
         - t28 * t795;
     out0[(11, 11)] = t785;
     out0[(11, 12)] = t812 - t811;
-    out0[(12, 0)] = t35.1 * t818 - t35.0 * t819;
-    out0[(12, 1)] = t35.0 * t818 + t35.1 * t819;
-    out0[(12, 2)] = t815 - t814 + t29.1 * t252 * t257 - t29.0 * t252 * t256 - t28 * t819;
-    out0[(12, 3)] = -((t106 * t30.0 * t804 + t106 * t30.1 * t807));
-    out0[(12, 11)] = t815 - t814 + t252 * t300;
-    out0[(12, 12)] = t106
-        * (t14 * t30.0 * t254 + t5 * t30.1 * t254 + t105 * t303 + t104 * t302
-            - (nalgebra::convert::<f64, T>(0.0001_f64) * t30.1 * t254
-                + t103 * t30.0 * t254 + t251 * t302 + t107 * t303));
+    out0[(12, 0)] = t210.1 * t818 - t210.0 * t819;
+    out0[(12, 1)] = t210.0 * t818 + t210.1 * t819;
+    out0[(12, 2)] = t815 - t814 + t29.1 * t251 * t253 - t29.0 * t251 * t252 - t28 * t819;
+    out0[(12, 3)] = -((t104 * t30.0 * t804 + t104 * t30.1 * t807));
+    out0[(12, 11)] = t815 - t814 + t251 * t297;
+    out0[(12, 12)] = t104
+        * (t14 * t30.0 * t298 + t5 * t30.1 * t298 + t103 * t301 + t102 * t300
+            - (nalgebra::convert::<f64, T>(0.0001_f64) * t30.1 * t298
+                + t101 * t30.0 * t298 + t250 * t300 + t105 * t301));
     out0
 }
 ///  G(q), 13: G = T^T G_f, the gradient of the potential energy.
@@ -4065,47 +4065,47 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     let t4 = crate::trig::sin_cos(q[9]);
     let t5 = crate::trig::sin_cos(q[10]);
     let t6 = crate::trig::sin_cos(q[12]);
-    let t7 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t8 = nalgebra::convert::<f64, T>(0.0077175_f64);
-    let t9 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-    let t10 = nalgebra::convert::<f64, T>(0.09996_f64)
-        + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t8 * t5.1
+    let t7 = nalgebra::convert::<f64, T>(0.0077175_f64);
+    let t8 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+    let t9 = nalgebra::convert::<f64, T>(0.09996_f64)
+        + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t7 * t5.1
         + nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t5.0;
-    let t11 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-    let t12 = t4.1 * t10 + nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t4.0
+    let t10 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+    let t11 = t4.1 * t9 + nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t4.0
         - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-    let t13 = nalgebra::convert::<f64, T>(0.05096_f64)
-        - ((t8 * t5.0 - t9 * t5.1 - nalgebra::convert::<f64, T>(0.0173264_f64)));
-    let t14 = t3.1 * t12 - t3.0 * t13 - nalgebra::convert::<f64, T>(0.35937_f64)
+    let t12 = nalgebra::convert::<f64, T>(0.05096_f64)
+        - ((t7 * t5.0 - t8 * t5.1 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+    let t13 = t3.1 * t11 - t3.0 * t12 - nalgebra::convert::<f64, T>(0.35937_f64)
         - nalgebra::convert::<f64, T>(0.1908284_f64);
-    let t15 = nalgebra::convert::<f64, T>(0.3748415_f64)
-        + nalgebra::convert::<f64, T>(1.672704_f64) + t4.0 * t10 - t11 * t4.1
+    let t14 = nalgebra::convert::<f64, T>(0.3748415_f64)
+        + nalgebra::convert::<f64, T>(1.672704_f64) + t4.0 * t9 - t10 * t4.1
         - nalgebra::convert::<f64, T>(0.125195_f64);
-    let t16 = nalgebra::convert::<f64, T>(0.08877_f64)
-        + nalgebra::convert::<f64, T>(0.6552975_f64) + t2.1 * t14 - t2.0 * t15;
-    let t17 = nalgebra::convert::<f64, T>(0.1268604_f64)
-        - ((nalgebra::convert::<f64, T>(0.0982838_f64) - ((t3.0 * t12 + t3.1 * t13))));
+    let t15 = nalgebra::convert::<f64, T>(0.08877_f64)
+        + nalgebra::convert::<f64, T>(0.6552975_f64) + t2.1 * t13 - t2.0 * t14;
+    let t16 = nalgebra::convert::<f64, T>(0.1268604_f64)
+        - ((nalgebra::convert::<f64, T>(0.0982838_f64) - ((t3.0 * t11 + t3.1 * t12))));
+    let t17 = nalgebra::convert::<f64, T>(9.81_f64);
     let t18 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t19 = t7 * t0.0 * t1.1 * t2.1 - t18 * t0.1 * t2.0;
-    let t20 = t18 * t0.1 * t2.1 + t18 * t0.0 * t1.1 * t2.0;
-    let t21 = t3.1 * t19 - t18 * t0.0 * t1.0 * t3.0;
-    let t22 = t18 * t0.0 * t1.0 * t3.1 + t3.0 * t19;
+    let t19 = t18 * t0.0 * t1.1 * t2.1 - t17 * t0.1 * t2.0;
+    let t20 = t17 * t0.1 * t2.1 + t17 * t0.0 * t1.1 * t2.0;
+    let t21 = t3.1 * t19 - t17 * t0.0 * t1.0 * t3.0;
+    let t22 = t17 * t0.0 * t1.0 * t3.1 + t3.0 * t19;
     let t23 = t4.1 * t21 - t4.0 * t20;
     let mut out0 = nalgebra::SVector::<T, 13>::zeros();
     out0[3] = nalgebra::convert::<f64, T>(280.43847_f64);
-    out0[5] = -(t7 * t0.0
+    out0[5] = -(t18 * t0.0
         * (nalgebra::convert::<f64, T>(0.0185402_f64)
             + nalgebra::convert::<f64, T>(3.530036_f64)
-            + (t2.0 * t14 + t2.1 * t15
+            + (t2.0 * t13 + t2.1 * t14
                 - nalgebra::convert::<f64, T>(0.21498480000000003_f64)))
-        + t18 * t0.1
-            * (t1.1 * t16 - t1.0 * t17
+        + t17 * t0.1
+            * (t1.1 * t15 - t1.0 * t16
                 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64)));
-    out0[6] = t7 * t0.0 * t1.1 * t17 + t7 * t0.0 * t1.0 * t16;
-    out0[7] = t15 * t19 + t14 * t20;
-    out0[8] = t13 * t21 + t12 * t22;
-    out0[9] = t10 * (t4.1 * t20 + t4.0 * t21) - t11 * t23;
-    out0[10] = -(t9 * (t5.1 * t23 + t5.0 * t22)
+    out0[6] = t18 * t0.0 * t1.1 * t16 + t18 * t0.0 * t1.0 * t15;
+    out0[7] = t14 * t19 + t13 * t20;
+    out0[8] = t12 * t21 + t11 * t22;
+    out0[9] = t9 * (t4.1 * t20 + t4.0 * t21) - t10 * t23;
+    out0[10] = -(t8 * (t5.1 * t23 + t5.0 * t22)
         + nalgebra::convert::<f64, T>(0.0077175_f64) * (t5.1 * t22 - t5.0 * t23));
     out0[12] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t6.0
         + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t6.1);
@@ -4991,11 +4991,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t23 = crate::trig::sin_cos(q[11]);
         let t24 = crate::trig::sin_cos(q[12]);
         let t25 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t26 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t28 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t29 = t11.1 * t11.1;
-        let t30 = t11.0 * t11.0;
+        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t27 = t11.1 * t11.1;
+        let t28 = t11.0 * t11.0;
+        let t29 = t14.1 * t14.1;
+        let t30 = t14.0 * t14.0;
         (
             t0,
             t1,
@@ -5063,37 +5063,37 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t60,
         t61,
     ) = {
-        let t31 = t14.1 * t14.1;
-        let t32 = t14.0 * t14.0;
-        let t33 = t31 - t32;
-        let t34 = t17.1 * t17.1;
-        let t35 = t17.0 * t17.0;
-        let t36 = t34 - t35;
-        let t37 = t19.1 * t19.1;
-        let t38 = t19.0 * t19.0;
-        let t39 = t37 - t38;
-        let t40 = t20.1 * t20.1;
-        let t41 = t20.0 * t20.0;
-        let t42 = t40 - t41;
-        let t43 = t21.1 * t21.1;
-        let t44 = t21.0 * t21.0;
-        let t45 = t43 - t44;
-        let t46 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t31 = t29 - t30;
+        let t32 = t17.1 * t17.1;
+        let t33 = t17.0 * t17.0;
+        let t34 = t32 - t33;
+        let t35 = t19.1 * t19.1;
+        let t36 = t19.0 * t19.0;
+        let t37 = t35 - t36;
+        let t38 = t20.1 * t20.1;
+        let t39 = t20.0 * t20.0;
+        let t40 = t38 - t39;
+        let t41 = t21.1 * t21.1;
+        let t42 = t21.0 * t21.0;
+        let t43 = t41 - t42;
+        let t44 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.06776391287_f64);
         (
             t31,
             t32,
@@ -5161,37 +5161,37 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t91,
         t92,
     ) = {
-        let t62 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.050414865_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.04236840125_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.001493576_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.007508112_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.00136681475_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.00136681475_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0062_f64);
         (
             t62,
             t63,
@@ -5259,40 +5259,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t122,
         t123,
     ) = {
-        let t93 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.00229_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t99 = t27 + nalgebra::convert::<f64, T>(0.084_f64) + t94 * t24.1
-            + t98 * t24.0;
-        let t100 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t101 = t23.1 * t99;
-        let t102 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t103 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.00229_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t98 = t92 + nalgebra::convert::<f64, T>(0.084_f64) + t93 * t24.1
+            + t97 * t24.0;
+        let t99 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t100 = t23.1 * t98;
+        let t101 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.0027336295_f64);
         let t104 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t105 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t106 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t45
-            + t105 * t21.1 * t21.0;
-        let t107 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t108 = t107 * t21.0 - t92 * t21.1;
-        let t109 = t92 * t21.0 + t93 * t21.1;
-        let t110 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t111 = t86 * t21.1 + t110 * t21.0;
-        let t112 = t86 * t21.0 - t87 * t21.1;
-        let t113 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t114 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t115 = t114 * t111;
-        let t116 = t78 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t111;
-        let t117 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t118 = t112 - t79;
-        let t119 = t80 + t103 + t106;
-        let t120 = t81 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t115;
-        let t121 = t82 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t103
-            - t106 + t115;
-        let t122 = t83 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t108;
-        let t123 = t102 * t21.1 * t21.0 - t91 * t45 - t25 * t112 - t84;
+        let t105 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t43
+            + t104 * t21.1 * t21.0;
+        let t106 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t107 = t106 * t21.0 - t90 * t21.1;
+        let t108 = t90 * t21.0 + t91 * t21.1;
+        let t109 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t110 = t84 * t21.1 + t109 * t21.0;
+        let t111 = t84 * t21.0 - t85 * t21.1;
+        let t112 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t113 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t114 = t113 * t110;
+        let t115 = t76 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t110;
+        let t116 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t117 = t111 - t77;
+        let t118 = t78 + t102 + t105;
+        let t119 = t79 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t114;
+        let t120 = t80 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t102
+            - t105 + t114;
+        let t121 = t81 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t107;
+        let t122 = t101 * t21.1 * t21.0 - t89 * t43 - t25 * t111 - t82;
+        let t123 = t108 - t83;
         (
             t93,
             t94,
@@ -5360,37 +5360,37 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t153,
         t154,
     ) = {
-        let t124 = t109 - t85;
-        let t125 = t119 - t120;
-        let t126 = t96 * (t119 + t120);
-        let t127 = t96 * t42 * t125 - t100 * t20.1 * t20.0 * t122;
-        let t128 = t20.1 * t123 - t20.0 * t124;
-        let t129 = t20.0 * t123 + t20.1 * t124;
-        let t130 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t131 = t20.1 * t116 + t130 * t20.0;
-        let t132 = t131 - t69;
-        let t133 = t70 - t118;
-        let t134 = t20.0 * t116 - t117 * t20.1 - t71;
-        let t135 = t72 + t126 + t127;
-        let t136 = t73 + t121;
-        let t137 = t74 + t126 - t127;
-        let t138 = t75 + t128;
-        let t139 = t20.1 * t20.0 * t125 + t42 * t122 - t76;
-        let t140 = t77 - t129;
-        let t141 = t135 - t136;
-        let t142 = t96 * (t135 + t136);
-        let t143 = t96 * t39 * t141 + t100 * t19.1 * t19.0 * t138;
-        let t144 = t19.1 * t139 - t19.0 * t140;
-        let t145 = t19.1 * t132 - t19.0 * t133;
-        let t146 = t19.0 * t132 + t19.1 * t133;
-        let t147 = (t19.0 * t139 + t19.1 * t140);
-        let t148 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t149 = t148 * t134;
-        let t150 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t151 = t150 * t145;
-        let t152 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t153 = t152 * t145;
-        let t154 = t145 - nalgebra::convert::<f64, T>(0.35937_f64) - t60;
+        let t124 = t118 - t119;
+        let t125 = t95 * (t118 + t119);
+        let t126 = t95 * t40 * t124 - t99 * t20.1 * t20.0 * t121;
+        let t127 = t20.1 * t122 - t20.0 * t123;
+        let t128 = t20.0 * t122 + t20.1 * t123;
+        let t129 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t130 = t20.1 * t115 + t129 * t20.0;
+        let t131 = t130 - t67;
+        let t132 = t68 - t117;
+        let t133 = t20.0 * t115 - t116 * t20.1 - t69;
+        let t134 = t70 + t125 + t126;
+        let t135 = t71 + t120;
+        let t136 = t72 + t125 - t126;
+        let t137 = t73 + t127;
+        let t138 = t20.1 * t20.0 * t124 + t40 * t121 - t74;
+        let t139 = t75 - t128;
+        let t140 = t134 - t135;
+        let t141 = t95 * (t134 + t135);
+        let t142 = t95 * t37 * t140 + t99 * t19.1 * t19.0 * t137;
+        let t143 = t19.1 * t138 - t19.0 * t139;
+        let t144 = t19.1 * t131 - t19.0 * t132;
+        let t145 = t19.0 * t131 + t19.1 * t132;
+        let t146 = (t19.0 * t138 + t19.1 * t139);
+        let t147 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t148 = t147 * t133;
+        let t149 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t150 = t149 * t144;
+        let t151 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t152 = t151 * t144;
+        let t153 = t144 - nalgebra::convert::<f64, T>(0.35937_f64) - t58;
+        let t154 = t59 + nalgebra::convert::<f64, T>(1.672704_f64) + t133;
         (
             t124,
             t125,
@@ -5458,41 +5458,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t184,
         t185,
     ) = {
-        let t155 = t61 + nalgebra::convert::<f64, T>(1.672704_f64) + t134;
-        let t156 = t62 - t146;
-        let t157 = t63 + nalgebra::convert::<f64, T>(0.642318336_f64) + t142 + t143
-            + t149;
-        let t158 = t64 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t137
-            - t151;
-        let t159 = t65 + nalgebra::convert::<f64, T>(0.671966361_f64) + t142 - t143
-            + t149 - t151;
-        let t160 = t66 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t144
-            - t153 + t15 * t134;
-        let t161 = t67 - ((t19.1 * t19.0 * t141 - t39 * t138) + t16 * t146);
-        let t162 = t18 * t146 - t147 - t68;
-        let t163 = t157 - t158;
-        let t164 = t96 * (t157 + t158);
-        let t165 = t96 * t36 * t163 - t100 * t17.1 * t17.0 * t160;
-        let t166 = t17.1 * t161 - t17.0 * t162;
-        let t167 = t17.0 * t161 + t17.1 * t162;
-        let t168 = t17.1 * t154 - t17.0 * t155;
-        let t169 = t17.0 * t154 + t17.1 * t155;
-        let t170 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t171 = t170 * t168;
-        let t172 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t173 = t51 + nalgebra::convert::<f64, T>(0.6552975_f64) + t168;
-        let t174 = t52 - t156;
-        let t175 = t169 - t53;
-        let t176 = t54 + t164 + t165;
-        let t177 = t55 + t172 + t159 + t171;
-        let t178 = t56 + t172 + t164 - t165 + t171;
-        let t179 = t15 * t156 - t166 - t57;
-        let t180 = t17.1 * t17.0 * t163 + t36 * t160 - t16 * t169 - t58;
-        let t181 = t59 + t167;
-        let t182 = t176 - t177;
-        let t183 = t96 * (t176 + t177);
-        let t184 = t96 * t33 * t182 - t100 * t14.1 * t14.0 * t179;
-        let t185 = t14.1 * t180 + t14.0 * t181;
+        let t155 = t60 - t145;
+        let t156 = t61 + nalgebra::convert::<f64, T>(0.642318336_f64) + t141 + t142
+            + t148;
+        let t157 = t62 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t136
+            - t150;
+        let t158 = t63 + nalgebra::convert::<f64, T>(0.671966361_f64) + t141 - t142
+            + t148 - t150;
+        let t159 = t64 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t143
+            - t152 + t15 * t133;
+        let t160 = t65 - ((t19.1 * t19.0 * t140 - t37 * t137) + t16 * t145);
+        let t161 = t18 * t145 - t146 - t66;
+        let t162 = t156 - t157;
+        let t163 = t95 * (t156 + t157);
+        let t164 = t95 * t34 * t162 - t99 * t17.1 * t17.0 * t159;
+        let t165 = t17.1 * t160 - t17.0 * t161;
+        let t166 = t17.0 * t160 + t17.1 * t161;
+        let t167 = t17.1 * t153 - t17.0 * t154;
+        let t168 = t17.0 * t153 + t17.1 * t154;
+        let t169 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t170 = t169 * t167;
+        let t171 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t172 = t49 + nalgebra::convert::<f64, T>(0.6552975_f64) + t167;
+        let t173 = t50 - t155;
+        let t174 = t168 - t51;
+        let t175 = t52 + t163 + t164;
+        let t176 = t53 + t171 + t158 + t170;
+        let t177 = t54 + t171 + t163 - t164 + t170;
+        let t178 = t15 * t155 - t165 - t55;
+        let t179 = t17.1 * t17.0 * t162 + t34 * t159 - t16 * t168 - t56;
+        let t180 = t57 + t166;
+        let t181 = t175 - t176;
+        let t182 = t95 * (t175 + t176);
+        let t183 = t95 * t31 * t181 - t99 * t14.1 * t14.0 * t178;
+        let t184 = t14.1 * t179 + t14.0 * t180;
+        let t185 = t14.1 * t172 - t14.0 * t173;
         (
             t155,
             t156,
@@ -5560,39 +5560,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t215,
         t216,
     ) = {
-        let t186 = t14.1 * t173 - t14.0 * t174;
-        let t187 = t14.0 * t173 + t14.1 * t174;
-        let t188 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t189 = t188 * t175;
-        let t190 = nalgebra::convert::<f64, T>(1.115491376_f64);
-        let t191 = t186 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t192 = t47 + nalgebra::convert::<f64, T>(3.530036_f64) + t175;
-        let t193 = t48 + t187;
-        let t194 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t190 + t183
-            + t184 + t189;
-        let t195 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t178;
-        let t196 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t190 + t183 - t184
-            + t189;
-        let t197 = t13 * t186 - t185 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t198 = t46 + t11.1 * t191 + t11.0 * t192;
-        let t199 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t193;
-        let t200 = t10.1 * t198;
-        let t201 = t10.0 * t199;
-        let t202 = t200 - t201;
-        let t203 = t11.1 * t192 - t11.0 * t191;
-        let t204 = t14.1 * t174 + t14.0 * t173;
-        let t205 = t10.1 * t186 - t10.0 * t11.1 * t204;
-        let t206 = t17.1 * t155 + t17.0 * t154;
-        let t207 = t159 + t16 * t168;
-        let t208 = t11.0 * t168 - t11.1 * t14.1 * t206;
-        let t209 = t10.0 * t208 - t10.1 * t14.0 * t206;
-        let t210 = t19.1 * t133 + t19.0 * t132;
-        let t211 = t144 - t153;
-        let t212 = t137 - t16 * t145;
-        let t213 = t17.1 * t211 - t17.0 * t212;
-        let t214 = t16 * t17.0 * t210 - ((t152 * t210 - t147));
-        let t215 = t14.1 * t17.1 * t210 + t14.0 * t145;
-        let t216 = t14.1 * t145 - t14.0 * t17.1 * t210;
+        let t186 = t14.0 * t172 + t14.1 * t173;
+        let t187 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t188 = t187 * t174;
+        let t189 = nalgebra::convert::<f64, T>(1.115491376_f64);
+        let t190 = t185 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t191 = t45 + nalgebra::convert::<f64, T>(3.530036_f64) + t174;
+        let t192 = t46 + t186;
+        let t193 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t189 + t182
+            + t183 + t188;
+        let t194 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t177;
+        let t195 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t189 + t182 - t183
+            + t188;
+        let t196 = t13 * t185 - t184 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t197 = t44 + t11.1 * t190 + t11.0 * t191;
+        let t198 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t192;
+        let t199 = t10.1 * t197;
+        let t200 = t10.0 * t198;
+        let t201 = t199 - t200;
+        let t202 = t11.1 * t191 - t11.0 * t190;
+        let t203 = t14.1 * t173 + t14.0 * t172;
+        let t204 = t10.1 * t185 - t10.0 * t11.1 * t203;
+        let t205 = t17.1 * t154 + t17.0 * t153;
+        let t206 = t158 + t16 * t167;
+        let t207 = t11.0 * t167 - t11.1 * t14.1 * t205;
+        let t208 = t10.0 * t207 - t10.1 * t14.0 * t205;
+        let t209 = t19.1 * t132 + t19.0 * t131;
+        let t210 = t143 - t152;
+        let t211 = t136 - t16 * t144;
+        let t212 = t17.1 * t210 - t17.0 * t211;
+        let t213 = t16 * t17.0 * t209 - ((t151 * t209 - t146));
+        let t214 = t14.1 * t17.1 * t209 + t14.0 * t144;
+        let t215 = t14.1 * t144 - t14.0 * t17.1 * t209;
+        let t216 = t11.1 * t214 + t11.0 * t17.0 * t209;
         (
             t186,
             t187,
@@ -5660,39 +5660,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t246,
         t247,
     ) = {
-        let t217 = t11.1 * t215 + t11.0 * t17.0 * t210;
-        let t218 = t10.1 * t216 - t10.0 * t217;
-        let t219 = t130 * t20.1 - t20.0 * t116;
-        let t220 = t19.1 * t128 + t19.0 * t121 - t152 * t19.0 * t219;
-        let t221 = t129 - t16 * t19.0 * t219;
-        let t222 = t17.1 * t220 - t17.0 * t221;
-        let t223 = t17.1 * t19.1 * t219 - t17.0 * t131;
-        let t224 = t17.0 * t19.1 * t219 + t17.1 * t131;
-        let t225 = ((t19.0 * t128 - t19.1 * t121) + t16 * t131 + t152 * t19.1 * t219)
-            - t16 * t224;
-        let t226 = t14.1 * t223 - t14.0 * t19.0 * t219;
-        let t227 = t14.0 * t223 + t14.1 * t19.0 * t219;
-        let t228 = t11.1 * t226 + t11.0 * t224;
-        let t229 = t10.0 * t228 + t10.1 * t227;
-        let t230 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t231 = t110 * t21.1 - t230 * t21.0;
-        let t232 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t233 = t232 + t25 * t111;
-        let t234 = t20.1 * t108 + t20.0 * t233;
-        let t235 = t19.1 * t20.1 * t231 + t19.0 * t111;
-        let t236 = t19.0 * t20.1 * t231 - t19.1 * t111;
-        let t237 = t19.1 * t234 - t19.0 * t109 - t152 * t236;
-        let t238 = t20.0 * t108 - t20.1 * t233 - t16 * t236;
-        let t239 = t17.1 * t237 - t17.0 * t238;
-        let t240 = t17.1 * t235 - t17.0 * t20.0 * t231;
-        let t241 = t17.0 * t235 + t17.1 * t20.0 * t231;
-        let t242 = ((t19.0 * t234 + t19.1 * t109) + t16 * t20.0 * t231 + t152 * t235)
-            - t16 * t241;
-        let t243 = t14.1 * t240 - t14.0 * t236;
-        let t244 = t14.0 * t240 + t14.1 * t236;
-        let t245 = t11.1 * t243 + t11.0 * t241;
-        let t246 = t10.0 * t245 + t10.1 * t244;
-        let t247 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t217 = t10.1 * t215 - t10.0 * t216;
+        let t218 = t129 * t20.1 - t20.0 * t115;
+        let t219 = t19.1 * t127 + t19.0 * t120 - t151 * t19.0 * t218;
+        let t220 = t128 - t16 * t19.0 * t218;
+        let t221 = t17.1 * t219 - t17.0 * t220;
+        let t222 = t17.1 * t19.1 * t218 - t17.0 * t130;
+        let t223 = t17.0 * t19.1 * t218 + t17.1 * t130;
+        let t224 = ((t19.0 * t127 - t19.1 * t120) + t16 * t130 + t151 * t19.1 * t218)
+            - t16 * t223;
+        let t225 = t14.1 * t222 - t14.0 * t19.0 * t218;
+        let t226 = t14.0 * t222 + t14.1 * t19.0 * t218;
+        let t227 = t11.1 * t225 + t11.0 * t223;
+        let t228 = t10.0 * t227 + t10.1 * t226;
+        let t229 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t230 = t109 * t21.1 - t229 * t21.0;
+        let t231 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t232 = t231 + t25 * t110;
+        let t233 = t20.1 * t107 + t20.0 * t232;
+        let t234 = t19.1 * t20.1 * t230 + t19.0 * t110;
+        let t235 = t19.0 * t20.1 * t230 - t19.1 * t110;
+        let t236 = t19.1 * t233 - t19.0 * t108 - t151 * t235;
+        let t237 = t20.0 * t107 - t20.1 * t232 - t16 * t235;
+        let t238 = t17.1 * t236 - t17.0 * t237;
+        let t239 = t17.1 * t234 - t17.0 * t20.0 * t230;
+        let t240 = t17.0 * t234 + t17.1 * t20.0 * t230;
+        let t241 = ((t19.0 * t233 + t19.1 * t108) + t16 * t20.0 * t230 + t151 * t234)
+            - t16 * t240;
+        let t242 = t14.1 * t239 - t14.0 * t235;
+        let t243 = t14.0 * t239 + t14.1 * t235;
+        let t244 = t11.1 * t242 + t11.0 * t240;
+        let t245 = t10.0 * t244 + t10.1 * t243;
+        let t246 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t247 = t97 * t24.1 - t246 * t24.0;
         (
             t217,
             t218,
@@ -5760,37 +5760,37 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t277,
         t278,
     ) = {
-        let t248 = t98 * t24.1 - t247 * t24.0;
-        let t249 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t250 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t251 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t252 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t253 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t254 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t255 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t256 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t257 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t258 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t259 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t260 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t248 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t249 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t250 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t251 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t252 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t253 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t254 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t255 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t256 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t257 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t258 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t259 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t260 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
         let t261 = nalgebra::convert::<f64, T>(4.0_f64);
         let t262 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
         let t263 = nalgebra::convert::<f64, T>(0.5_f64);
         let t264 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t265 = nu[1] + nu[3];
-        let t266 = nu[1] + nu[10];
-        let t267 = nalgebra::convert::<f64, T>(0.0001_f64) * nu[11];
-        let t268 = nalgebra::convert::<f64, T>(5e-5_f64) * nu[11];
-        let t269 = t9 * nu[1] * t10.1;
-        let t270 = nu[2] * t11.0;
-        let t271 = nu[4] * t14.0 - t11.0 * t14.1 * t265;
-        let t272 = nu[4] * t14.1 + t11.0 * t14.0 * t265;
-        let t273 = nu[5] + t11.1 * t265;
-        let t274 = t17.1 * t273;
-        let t275 = t17.1 * t271 + t17.0 * t273;
-        let t276 = t17.0 * t271;
-        let t277 = t274 - t276;
-        let t278 = nu[6] - t272;
+        let t265 = t9 * nu[1] * t10.1;
+        let t266 = nu[1] + nu[3];
+        let t267 = nu[2] * t11.0;
+        let t268 = nu[4] * t14.0 - t11.0 * t14.1 * t266;
+        let t269 = nu[4] * t14.1 + t11.0 * t14.0 * t266;
+        let t270 = nu[5] + t11.1 * t266;
+        let t271 = t17.1 * t270;
+        let t272 = t17.1 * t268 + t17.0 * t270;
+        let t273 = t17.0 * t268;
+        let t274 = t271 - t273;
+        let t275 = nu[6] - t269;
+        let t276 = t19.1 * t272 - t19.0 * t275;
+        let t277 = t19.1 * t275 + t19.0 * t272;
+        let t278 = nu[7] + t271 - t273;
         (
             t248,
             t249,
@@ -5858,37 +5858,38 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t308,
         t309,
     ) = {
-        let t279 = t19.1 * t275 - t19.0 * t278;
-        let t280 = t19.1 * t278 + t19.0 * t275;
-        let t281 = nu[7] + t274 - t276;
-        let t282 = t20.1 * t279 + t20.0 * t281;
-        let t283 = t20.1 * t281 - t20.0 * t279;
-        let t284 = nu[8] + t280;
-        let t285 = t21.1 * t282 + t21.0 * t284;
-        let t286 = t21.1 * t284 - t21.0 * t282;
-        let t287 = nu[9] - t283;
-        let t288 = t22 * nu[1] * t23.1;
-        let t289 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t265;
-        let t290 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t11.0 * t265;
-        let t291 = t249 * t11.1 * t265;
-        let t292 = t49 * nu[4];
-        let t293 = (t48 * t11.1 * t265 - t47 * nu[4]);
-        let t294 = t54 * t271;
-        let t295 = t57 * t272;
-        let t296 = t58 * t273;
-        let t297 = (t52 * t273 + t253 * t272);
-        let t298 = t63 * t275;
-        let t299 = t66 * t277;
-        let t300 = t67 * t278;
-        let t301 = (t61 * t278 - t255 * t277);
-        let t302 = t72 * t279;
-        let t303 = t75 * t280;
-        let t304 = t76 * t281;
-        let t305 = (t70 * t281 - t256 * t280);
-        let t306 = (t69 * t280 - t258 * t279);
-        let t307 = t80 * t282;
-        let t308 = t83 * t283;
-        let t309 = t84 * t284;
+        let t279 = t20.1 * t276 + t20.0 * t278;
+        let t280 = t20.1 * t278 - t20.0 * t276;
+        let t281 = nu[8] + t277;
+        let t282 = t21.1 * t279 + t21.0 * t281;
+        let t283 = t21.1 * t281 - t21.0 * t279;
+        let t284 = nu[9] - t280;
+        let t285 = t22 * nu[1] * t23.1;
+        let t286 = nu[1] + nu[10];
+        let t287 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t266;
+        let t288 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t11.0 * t266;
+        let t289 = t248 * t11.1 * t266;
+        let t290 = t47 * nu[4];
+        let t291 = (t46 * t11.1 * t266 - t45 * nu[4]);
+        let t292 = t52 * t268;
+        let t293 = t55 * t269;
+        let t294 = t56 * t270;
+        let t295 = (t50 * t270 + t252 * t269);
+        let t296 = t61 * t272;
+        let t297 = t64 * t274;
+        let t298 = t65 * t275;
+        let t299 = (t59 * t275 - t254 * t274);
+        let t300 = t70 * t276;
+        let t301 = t73 * t277;
+        let t302 = t74 * t278;
+        let t303 = (t68 * t278 - t255 * t277);
+        let t304 = (t67 * t277 - t257 * t276);
+        let t305 = t78 * t279;
+        let t306 = t81 * t280;
+        let t307 = t82 * t281;
+        let t308 = (t259 * t280
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t281);
+        let t309 = t90 * t284;
         (
             t279,
             t280,
@@ -5956,47 +5957,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t339,
         t340,
     ) = {
-        let t310 = (t260 * t283
-            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t284);
-        let t311 = t92 * t287;
-        let t312 = t113 * t286;
-        let t313 = t230 * t287;
-        let t314 = (t87 * t287 + t312);
-        let t315 = t247 * nu[11];
-        let t316 = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1];
-        let t317 = nu[1]
-            * (nalgebra::convert::<f64, T>(0.0334_f64) + t101
+        let t310 = t112 * t283;
+        let t311 = t229 * t284;
+        let t312 = (t85 * t284 + t310);
+        let t313 = nalgebra::convert::<f64, T>(0.0001_f64) * nu[11];
+        let t314 = t246 * nu[11];
+        let t315 = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1];
+        let t316 = nu[1]
+            * (nalgebra::convert::<f64, T>(0.0334_f64) + t100
                 - nalgebra::convert::<f64, T>(0.01625_f64)
-                + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t202
+                + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t201
                 - nalgebra::convert::<f64, T>(1.772394_f64)
                 - nalgebra::convert::<f64, T>(1.486_f64));
-        let t318 = t247 * nu[11] * t24.0;
-        let t319 = t98 * nu[11] * t24.1;
-        let t320 = t319 - t318;
-        let t321 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * nu[11]
+        let t317 = t246 * nu[11] * t24.0;
+        let t318 = t97 * nu[11] * t24.1;
+        let t319 = t318 - t317;
+        let t320 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * nu[11]
             * t24.1 * t24.0
             + nalgebra::convert::<f64, T>(0.00229_f64) * nu[11] * t24.0 * t24.0
-            - t97 * nu[11] * t24.1 * t24.1);
-        let t322 = nalgebra::convert::<f64, T>(0.16_f64) * t320;
-        let t323 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t21.1
+            - t96 * nu[11] * t24.1 * t24.1);
+        let t321 = nalgebra::convert::<f64, T>(0.16_f64) * t319;
+        let t322 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t21.1
             * t21.0;
-        let t324 = t104 * nu[9] * t44;
-        let t325 = t105 * nu[9] * t43;
-        let t326 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t44;
-        let t327 = t102 * nu[9] * t43;
-        let t328 = nalgebra::convert::<f64, T>(0.005467259_f64) * nu[9] * t21.1 * t21.0;
-        let t329 = t262 * nu[9] * t21.0 + t107 * nu[9] * t21.1;
-        let t330 = t107 * nu[9] * t21.0 - t92 * nu[9] * t21.1;
-        let t331 = t230 * nu[9] * t21.0;
-        let t332 = t86 * nu[9] * t21.1;
-        let t333 = t110 * nu[9] * t21.0;
-        let t334 = t110 * nu[9] * t21.1;
-        let t335 = t334 - t331;
-        let t336 = t332 + t333;
-        let t337 = (t325 - t323 - t324);
-        let t338 = t330;
-        let t339 = t114 * t335;
-        let t340 = t339 - t337;
+        let t323 = t103 * nu[9] * t42;
+        let t324 = t104 * nu[9] * t41;
+        let t325 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t42;
+        let t326 = t101 * nu[9] * t41;
+        let t327 = nalgebra::convert::<f64, T>(0.005467259_f64) * nu[9] * t21.1 * t21.0;
+        let t328 = t262 * nu[9] * t21.0 + t106 * nu[9] * t21.1;
+        let t329 = t106 * nu[9] * t21.0 - t90 * nu[9] * t21.1;
+        let t330 = t229 * nu[9] * t21.0;
+        let t331 = t84 * nu[9] * t21.1;
+        let t332 = t109 * nu[9] * t21.0;
+        let t333 = t109 * nu[9] * t21.1;
+        let t334 = t333 - t330;
+        let t335 = t331 + t332;
+        let t336 = (t324 - t322 - t323);
+        let t337 = t329;
+        let t338 = t113 * t334;
+        let t339 = t338 - t336;
+        let t340 = t25 * t335;
         (
             t310,
             t311,
@@ -6064,39 +6064,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t370,
         t371,
     ) = {
-        let t341 = t25 * t336;
-        let t342 = t327 - t326 + t328 - t341;
-        let t343 = t325 - t323 - t324 - nalgebra::convert::<f64, T>(0.176_f64) * t335;
-        let t344 = t96 * (t325 - t323 - t324 + t339);
-        let t345 = t100 * nu[8] * t20.1 * t20.0 * t125;
-        let t346 = t96 * t42 * t343;
-        let t347 = t28 * nu[8] * t41 * t122;
-        let t348 = t100 * nu[8] * t40 * t122;
-        let t349 = t28 * t20.1 * t20.0 * t329;
-        let t350 = nu[8] * t41 * t125;
-        let t351 = nu[8] * t40 * t125;
-        let t352 = t20.1 * t20.0 * t343;
-        let t353 = t261 * nu[8] * t20.1 * t20.0 * t122;
-        let t354 = t42 * t329;
-        let t355 = t20.1 * t342 - nu[8] * t20.0 * t123 - nu[8] * t20.1 * t124
-            + t20.0 * t330;
-        let t356 = nu[8] * t20.1 * t123 + t20.0 * t342 - nu[8] * t20.0 * t124
-            - t20.1 * t330;
-        let t357 = nu[8] * t20.0 * t116;
-        let t358 = t20.1 * t335;
-        let t359 = t130 * nu[8] * t20.1;
-        let t360 = t358 - t357 + t359;
-        let t361 = nu[8] * t20.1 * t116 + t20.0 * t335 + t130 * nu[8] * t20.0;
-        let t362 = (t346 - t345 + t347 - t348 + t349);
-        let t363 = t351 - t350 + t352 - t353 - t354;
-        let t364 = t356;
-        let t365 = t344 - t345 + t346 + t347 - t348 + t349 - t340;
-        let t366 = t96 * (t339 - t337 + t344 - t345 + t346 + t347 - t348 + t349);
-        let t367 = t100 * nu[7] * t19.1 * t19.0 * t141;
-        let t368 = t96 * t39 * t365;
-        let t369 = t28 * nu[7] * t38 * t138;
-        let t370 = t100 * nu[7] * t37 * t138;
-        let t371 = t28 * t19.1 * t19.0 * t355;
+        let t341 = t326 - t325 + t327 - t340;
+        let t342 = t324 - t322 - t323 - nalgebra::convert::<f64, T>(0.176_f64) * t334;
+        let t343 = t95 * (t324 - t322 - t323 + t338);
+        let t344 = t99 * nu[8] * t20.1 * t20.0 * t124;
+        let t345 = t95 * t40 * t342;
+        let t346 = t26 * nu[8] * t39 * t121;
+        let t347 = t99 * nu[8] * t38 * t121;
+        let t348 = t26 * t20.1 * t20.0 * t328;
+        let t349 = nu[8] * t39 * t124;
+        let t350 = nu[8] * t38 * t124;
+        let t351 = t20.1 * t20.0 * t342;
+        let t352 = t261 * nu[8] * t20.1 * t20.0 * t121;
+        let t353 = t40 * t328;
+        let t354 = t20.1 * t341 - nu[8] * t20.0 * t122 - nu[8] * t20.1 * t123
+            + t20.0 * t329;
+        let t355 = nu[8] * t20.1 * t122 + t20.0 * t341 - nu[8] * t20.0 * t123
+            - t20.1 * t329;
+        let t356 = nu[8] * t20.0 * t115;
+        let t357 = t20.1 * t334;
+        let t358 = t129 * nu[8] * t20.1;
+        let t359 = t357 - t356 + t358;
+        let t360 = nu[8] * t20.1 * t115 + t20.0 * t334 + t129 * nu[8] * t20.0;
+        let t361 = (t345 - t344 + t346 - t347 + t348);
+        let t362 = t350 - t349 + t351 - t352 - t353;
+        let t363 = t355;
+        let t364 = t343 - t344 + t345 + t346 - t347 + t348 - t339;
+        let t365 = t95 * (t338 - t336 + t343 - t344 + t345 + t346 - t347 + t348);
+        let t366 = t99 * nu[7] * t19.1 * t19.0 * t140;
+        let t367 = t95 * t37 * t364;
+        let t368 = t26 * nu[7] * t36 * t137;
+        let t369 = t99 * nu[7] * t35 * t137;
+        let t370 = t26 * t19.1 * t19.0 * t354;
+        let t371 = nu[7] * t19.0 * t131;
         (
             t341,
             t342,
@@ -6164,44 +6164,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t401,
         t402,
     ) = {
-        let t372 = nu[7] * t19.0 * t132;
-        let t373 = t19.1 * t360;
-        let t374 = nu[7] * t19.1 * t133;
-        let t375 = t19.0 * t336;
-        let t376 = t373 - t372 - t374 + t375;
-        let t377 = nu[7] * t19.1 * t132 + t19.0 * t360 - nu[7] * t19.0 * t133
-            - t19.1 * t336;
-        let t378 = (t368 - t367 - t369 + t370 + t371);
-        let t379 = (nu[7] * t37 * t141 - nu[7] * t38 * t141 + t19.1 * t19.0 * t365
-            + t261 * nu[7] * t19.1 * t19.0 * t138 - t39 * t355);
-        let t380 = (nu[7] * t19.1 * t139 + t19.0 * t363 - nu[7] * t19.0 * t140
-            - t19.1 * t356);
-        let t381 = t377;
-        let t382 = t148 * t361;
-        let t383 = t150 * t376;
-        let t384 = t366 - t378 + t382 - t383;
-        let t385 = t19.1 * t363 - nu[7] * t19.0 * t139 - nu[7] * t19.1 * t140
-            + t19.0 * t356 - t152 * t376 + t15 * t361;
-        let t386 = t16 * t377;
-        let t387 = t379 + t386;
-        let t388 = t18 * t377;
-        let t389 = t388 - t380;
-        let t390 = t366 - t367 + t368 - t369 + t370 + t371 + t382
-            - ((t344 - t362 - t383));
-        let t391 = t96
-            * (t344 - t362 + t366 - t367 + t368 - t369 + t370 + t371 + t382 - t383);
-        let t392 = t100 * nu[6] * t17.1 * t17.0 * t163;
-        let t393 = t96 * t36 * t390;
-        let t394 = t28 * nu[6] * t35 * t160;
-        let t395 = t100 * nu[6] * t34 * t160;
-        let t396 = t100 * t17.1 * t17.0 * t385;
-        let t397 = nu[6] * t35 * t163;
-        let t398 = nu[6] * t34 * t163;
-        let t399 = t17.1 * t17.0 * t390;
-        let t400 = t261 * nu[6] * t17.1 * t17.0 * t160;
-        let t401 = t36 * t385;
-        let t402 = nu[6] * t17.1 * t161 - t17.0 * t387 - nu[6] * t17.0 * t162
-            + t17.1 * t389;
+        let t372 = t19.1 * t359;
+        let t373 = nu[7] * t19.1 * t132;
+        let t374 = t19.0 * t335;
+        let t375 = t372 - t371 - t373 + t374;
+        let t376 = nu[7] * t19.1 * t131 + t19.0 * t359 - nu[7] * t19.0 * t132
+            - t19.1 * t335;
+        let t377 = (t367 - t366 - t368 + t369 + t370);
+        let t378 = (nu[7] * t35 * t140 - nu[7] * t36 * t140 + t19.1 * t19.0 * t364
+            + t261 * nu[7] * t19.1 * t19.0 * t137 - t37 * t354);
+        let t379 = (nu[7] * t19.1 * t138 + t19.0 * t362 - nu[7] * t19.0 * t139
+            - t19.1 * t355);
+        let t380 = t376;
+        let t381 = t147 * t360;
+        let t382 = t149 * t375;
+        let t383 = t365 - t377 + t381 - t382;
+        let t384 = t19.1 * t362 - nu[7] * t19.0 * t138 - nu[7] * t19.1 * t139
+            + t19.0 * t355 - t151 * t375 + t15 * t360;
+        let t385 = t16 * t376;
+        let t386 = t378 + t385;
+        let t387 = t18 * t376;
+        let t388 = t387 - t379;
+        let t389 = t365 - t366 + t367 - t368 + t369 + t370 + t381
+            - ((t343 - t361 - t382));
+        let t390 = t95
+            * (t343 - t361 + t365 - t366 + t367 - t368 + t369 + t370 + t381 - t382);
+        let t391 = t99 * nu[6] * t17.1 * t17.0 * t162;
+        let t392 = t95 * t34 * t389;
+        let t393 = t26 * nu[6] * t33 * t159;
+        let t394 = t99 * nu[6] * t32 * t159;
+        let t395 = t99 * t17.1 * t17.0 * t384;
+        let t396 = nu[6] * t33 * t162;
+        let t397 = nu[6] * t32 * t162;
+        let t398 = t17.1 * t17.0 * t389;
+        let t399 = t261 * nu[6] * t17.1 * t17.0 * t159;
+        let t400 = t34 * t384;
+        let t401 = nu[6] * t17.1 * t160 - t17.0 * t386 - nu[6] * t17.0 * t161
+            + t17.1 * t388;
+        let t402 = nu[6] * t17.0 * t153;
         (
             t372,
             t373,
@@ -6269,41 +6269,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t432,
         t433,
     ) = {
-        let t403 = nu[6] * t17.0 * t154;
-        let t404 = t17.1 * t376;
-        let t405 = nu[6] * t17.1 * t154;
-        let t406 = t17.0 * t376;
-        let t407 = nu[6] * t17.0 * t155;
-        let t408 = t17.1 * t361;
-        let t409 = nu[6] * t17.1 * t155;
-        let t410 = t17.0 * t361;
-        let t411 = t404 - t403 - t409 - t410;
-        let t412 = t405 + t406 - t407 + t408;
-        let t413 = (t393 - t392 + t394 - t395 - t396);
-        let t414 = t402;
-        let t415 = t170 * t411;
-        let t416 = t391 - t413 + t415;
-        let t417 = (nu[6] * t17.0 * t161 + t17.1 * t387 + nu[6] * t17.1 * t162
-            + t17.0 * t389) - t386;
-        let t418 = t16 * t412;
-        let t419 = t398 - t397 + t399 - t400 + t401 - t418;
-        let t420 = t391 - t392 + t393 + t394 - t395 - t396
-            - ((t366 - t378 + t382 - t383 + t415));
-        let t421 = t96
-            * (t366 - t378 + t382 - t383 + t391 - t392 + t393 + t394 - t395 - t396
-                + t415);
-        let t422 = t100 * nu[5] * t14.1 * t14.0 * t182;
-        let t423 = t96 * t33 * t420;
-        let t424 = t28 * nu[5] * t32 * t179;
-        let t425 = t100 * nu[5] * t31 * t179;
-        let t426 = t100 * t14.1 * t14.0 * t417;
-        let t427 = nu[5] * t32 * t182;
-        let t428 = nu[5] * t31 * t182;
-        let t429 = t14.1 * t14.0 * t420;
-        let t430 = t261 * nu[5] * t14.1 * t14.0 * t179;
-        let t431 = t33 * t417;
-        let t432 = nu[5] * t14.0 * t173;
-        let t433 = t14.1 * t411;
+        let t403 = t17.1 * t375;
+        let t404 = nu[6] * t17.1 * t153;
+        let t405 = t17.0 * t375;
+        let t406 = nu[6] * t17.0 * t154;
+        let t407 = t17.1 * t360;
+        let t408 = nu[6] * t17.1 * t154;
+        let t409 = t17.0 * t360;
+        let t410 = t403 - t402 - t408 - t409;
+        let t411 = t404 + t405 - t406 + t407;
+        let t412 = (t392 - t391 + t393 - t394 - t395);
+        let t413 = t401;
+        let t414 = t169 * t410;
+        let t415 = t390 - t412 + t414;
+        let t416 = (nu[6] * t17.0 * t160 + t17.1 * t386 + nu[6] * t17.1 * t161
+            + t17.0 * t388) - t385;
+        let t417 = t16 * t411;
+        let t418 = t397 - t396 + t398 - t399 + t400 - t417;
+        let t419 = t390 - t391 + t392 + t393 - t394 - t395
+            - ((t365 - t377 + t381 - t382 + t414));
+        let t420 = t95
+            * (t365 - t377 + t381 - t382 + t390 - t391 + t392 + t393 - t394 - t395
+                + t414);
+        let t421 = t99 * nu[5] * t14.1 * t14.0 * t181;
+        let t422 = t95 * t31 * t419;
+        let t423 = t26 * nu[5] * t30 * t178;
+        let t424 = t99 * nu[5] * t29 * t178;
+        let t425 = t99 * t14.1 * t14.0 * t416;
+        let t426 = nu[5] * t30 * t181;
+        let t427 = nu[5] * t29 * t181;
+        let t428 = t14.1 * t14.0 * t419;
+        let t429 = t261 * nu[5] * t14.1 * t14.0 * t178;
+        let t430 = t31 * t416;
+        let t431 = nu[5] * t14.0 * t172;
+        let t432 = t14.1 * t410;
+        let t433 = nu[5] * t14.1 * t173;
         (
             t403,
             t404,
@@ -6371,48 +6371,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t463,
         t464,
     ) = {
-        let t434 = nu[5] * t14.1 * t174;
-        let t435 = t14.0 * t377;
-        let t436 = t433 - t432 - t434 - t435;
-        let t437 = nu[5] * t14.1 * t173 + t14.0 * t411 - nu[5] * t14.0 * t174
-            + t14.1 * t377;
-        let t438 = (nu[5] * t14.1 * t180 + t14.0 * t419 + nu[5] * t14.0 * t181
-            - t14.1 * t402);
-        let t439 = t188 * t412;
-        let t440 = t13 * t437;
-        let t441 = t96
-            * (t391 - t413 + t415 + t421 - t422 + t423 + t424 - t425 - t426 + t439);
-        let t442 = nu[4] * t11.0 * t191;
-        let t443 = t11.1 * t436;
-        let t444 = nu[4] * t11.1 * t192;
-        let t445 = t11.0 * t412;
-        let t446 = t443 - t442 + t444 + t445;
-        let t447 = (t96 * (t29 - t30)
-            * (t421 - t422 + t423 + t424 - t425 - t426 + t439 - t416)
-            - t100 * nu[4] * t11.1 * t11.0 * (t194 - t195) + t28 * nu[4] * t30 * t197
-            - t100 * nu[4] * t29 * t197
-            - t100 * t11.1 * t11.0
-                * (t13 * t436
-                    - ((t14.1 * t419 - nu[5] * t14.0 * t180 + nu[5] * t14.1 * t181
-                        + t14.0 * t402))));
-        let t448 = nu[3] * t10.0 * t198;
-        let t449 = t10.1 * t446;
-        let t450 = nu[3] * t10.1 * t199;
-        let t451 = t10.0 * t437;
-        let t452 = (nu[10] * t23.1 * t99 + t23.0 * t320 + nu[3] * t10.1 * t198
-            + t10.0 * t446 - nu[3] * t10.0 * t199 + t10.1 * t437);
-        let t453 = t198 * t265;
-        let t454 = t199 * t265;
-        let t455 = t437;
-        let t456 = t96 * (t441 - t447);
-        let t457 = t11.1 * t194 * t265;
-        let t458 = t11.0 * t197 * t265;
-        let t459 = t11.1 * t197 * t265;
-        let t460 = t11.0 * t195 * t265;
-        let t461 = t11.0 * t193 * t265;
-        let t462 = t11.1 * t193 * t265;
-        let t463 = t11.1 * t196 * t265;
-        let t464 = nu[4] * (t50 + t13 * t187 - ((t14.0 * t180 - t14.1 * t181)));
+        let t434 = t14.0 * t376;
+        let t435 = t432 - t431 - t433 - t434;
+        let t436 = nu[5] * t14.1 * t172 + t14.0 * t410 - nu[5] * t14.0 * t173
+            + t14.1 * t376;
+        let t437 = (nu[5] * t14.1 * t179 + t14.0 * t418 + nu[5] * t14.0 * t180
+            - t14.1 * t401);
+        let t438 = t187 * t411;
+        let t439 = t13 * t436;
+        let t440 = t95
+            * (t390 - t412 + t414 + t420 - t421 + t422 + t423 - t424 - t425 + t438);
+        let t441 = nu[4] * t11.0 * t190;
+        let t442 = t11.1 * t435;
+        let t443 = nu[4] * t11.1 * t191;
+        let t444 = t11.0 * t411;
+        let t445 = t442 - t441 + t443 + t444;
+        let t446 = (t95 * (t27 - t28)
+            * (t420 - t421 + t422 + t423 - t424 - t425 + t438 - t415)
+            - t99 * nu[4] * t11.1 * t11.0 * (t193 - t194) + t26 * nu[4] * t28 * t196
+            - t99 * nu[4] * t27 * t196
+            - t99 * t11.1 * t11.0
+                * (t13 * t435
+                    - ((t14.1 * t418 - nu[5] * t14.0 * t179 + nu[5] * t14.1 * t180
+                        + t14.0 * t401))));
+        let t447 = nu[3] * t10.0 * t197;
+        let t448 = t10.1 * t445;
+        let t449 = nu[3] * t10.1 * t198;
+        let t450 = t10.0 * t436;
+        let t451 = (nu[10] * t23.1 * t98 + t23.0 * t319 + nu[3] * t10.1 * t197
+            + t10.0 * t445 - nu[3] * t10.0 * t198 + t10.1 * t436);
+        let t452 = t197 * t266;
+        let t453 = t198 * t266;
+        let t454 = t436;
+        let t455 = t95 * (t440 - t446);
+        let t456 = t11.1 * t193 * t266;
+        let t457 = t11.0 * t196 * t266;
+        let t458 = t11.1 * t196 * t266;
+        let t459 = t11.0 * t194 * t266;
+        let t460 = t11.0 * t192 * t266;
+        let t461 = t11.1 * t192 * t266;
+        let t462 = t11.1 * t195 * t266;
+        let t463 = nu[4] * (t48 + t13 * t186 - ((t14.0 * t179 - t14.1 * t180)));
+        let t464 = nu[4] * (t47 + t14.1 * t14.0 * t181 + t31 * t178);
         (
             t434,
             t435,
@@ -6480,38 +6480,38 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t494,
         t495,
     ) = {
-        let t465 = nu[4] * (t49 + t14.1 * t14.0 * t182 + t33 * t179);
-        let t466 = t11.0 * t196 * t265;
+        let t465 = t11.0 * t195 * t266;
+        let t466 = nu[4] * t190;
         let t467 = nu[4] * t191;
-        let t468 = nu[4] * t192;
-        let t469 = t11.1 * t192 * t265 - ((t11.0 * t191 * t265 - t11.1 * t192 * t265))
-            - t11.0 * t191 * t265;
-        let t470 = t176 * t272;
-        let t471 = t179 * t271;
-        let t472 = t179 * t272;
-        let t473 = t177 * t271;
-        let t474 = t175 * t271;
-        let t475 = t175 * t272;
-        let t476 = t178 * t272;
-        let t477 = t181 * t273;
-        let t478 = t180 * t273;
-        let t479 = t178 * t271;
-        let t480 = t173 * t273;
-        let t481 = t174 * t273;
-        let t482 = t174 * t272 + t173 * t271 + (t173 * t271 + t174 * t272);
-        let t483 = t157 * t277;
-        let t484 = t160 * t275;
-        let t485 = t160 * t277;
-        let t486 = t158 * t275;
-        let t487 = t156 * t275;
-        let t488 = t156 * t277;
-        let t489 = t159 * t277;
-        let t490 = t162 * t278;
-        let t491 = t161 * t278;
-        let t492 = t159 * t275;
-        let t493 = t154 * t278;
-        let t494 = t155 * t278;
-        let t495 = t361;
+        let t468 = t11.1 * t191 * t266 - ((t11.0 * t190 * t266 - t11.1 * t191 * t266))
+            - t11.0 * t190 * t266;
+        let t469 = t175 * t269;
+        let t470 = t178 * t268;
+        let t471 = t178 * t269;
+        let t472 = t176 * t268;
+        let t473 = t174 * t268;
+        let t474 = t174 * t269;
+        let t475 = t177 * t269;
+        let t476 = t180 * t270;
+        let t477 = t179 * t270;
+        let t478 = t177 * t268;
+        let t479 = t172 * t270;
+        let t480 = t173 * t270;
+        let t481 = t173 * t269 + t172 * t268 + (t172 * t268 + t173 * t269);
+        let t482 = t156 * t274;
+        let t483 = t159 * t272;
+        let t484 = t159 * t274;
+        let t485 = t157 * t272;
+        let t486 = t155 * t272;
+        let t487 = t155 * t274;
+        let t488 = t158 * t274;
+        let t489 = t161 * t275;
+        let t490 = t160 * t275;
+        let t491 = t158 * t272;
+        let t492 = t153 * t275;
+        let t493 = t154 * t275;
+        let t494 = t360;
+        let t495 = t154 * t274 + t153 * t272 + (t153 * t272 + t154 * t274);
         (
             t465,
             t466,
@@ -6579,37 +6579,37 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t525,
         t526,
     ) = {
-        let t496 = t155 * t277 + t154 * t275 + (t154 * t275 + t155 * t277);
-        let t497 = t135 * t280;
-        let t498 = t138 * t279;
-        let t499 = t138 * t280;
-        let t500 = t136 * t279;
-        let t501 = t134 * t279;
-        let t502 = t134 * t280;
-        let t503 = t137 * t280;
-        let t504 = t140 * t281;
-        let t505 = t139 * t281;
-        let t506 = t137 * t279;
-        let t507 = t132 * t281;
-        let t508 = t133 * t281;
-        let t509 = t96 * (t344 - t362);
-        let t510 = t132 * t279 - t133 * t280 - ((t133 * t280 - t132 * t279));
-        let t511 = t119 * t283;
-        let t512 = t122 * t282;
-        let t513 = t122 * t283;
-        let t514 = t120 * t282;
-        let t515 = t118 * t282;
-        let t516 = t118 * t283;
-        let t517 = t121 * t283;
-        let t518 = t124 * t284;
-        let t519 = t123 * t284;
-        let t520 = t121 * t282;
-        let t521 = t116 * t284;
-        let t522 = t130 * t284;
-        let t523 = t116 * t282 - t117 * t283 - ((t130 * t283 - t116 * t282));
-        let t524 = nalgebra::convert::<f64, T>(0.00136681475_f64) * t285;
-        let t525 = t113 * t285;
-        let t526 = t107 * t287;
+        let t496 = t134 * t277;
+        let t497 = t137 * t276;
+        let t498 = t137 * t277;
+        let t499 = t135 * t276;
+        let t500 = t133 * t276;
+        let t501 = t133 * t277;
+        let t502 = t136 * t277;
+        let t503 = t139 * t278;
+        let t504 = t138 * t278;
+        let t505 = t136 * t276;
+        let t506 = t131 * t278;
+        let t507 = t132 * t278;
+        let t508 = t95 * (t343 - t361);
+        let t509 = t131 * t276 - t132 * t277 - ((t132 * t277 - t131 * t276));
+        let t510 = t118 * t280;
+        let t511 = t121 * t279;
+        let t512 = t121 * t280;
+        let t513 = t119 * t279;
+        let t514 = t117 * t279;
+        let t515 = t117 * t280;
+        let t516 = t120 * t280;
+        let t517 = t123 * t281;
+        let t518 = t122 * t281;
+        let t519 = t120 * t279;
+        let t520 = t115 * t281;
+        let t521 = t129 * t281;
+        let t522 = t115 * t279 - t116 * t280 - ((t129 * t280 - t115 * t279));
+        let t523 = nalgebra::convert::<f64, T>(0.00136681475_f64) * t282;
+        let t524 = t112 * t282;
+        let t525 = t106 * t284;
+        let t526 = t109 * t284;
         (
             t496,
             t497,
@@ -6677,34 +6677,34 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t556,
         t557,
     ) = {
-        let t527 = t110 * t287;
-        let t528 = t104 * t286;
-        let t529 = t528 + nalgebra::convert::<f64, T>(0.004762067499999999_f64) * t285
-            + nalgebra::convert::<f64, T>(0.0031477090000000003_f64) * t287;
-        let t530 = t314 - t312 + t527;
-        let t531 = t527 - ((t314 - t312));
-        let t532 = t86 * t285 - t87 * t286 - ((t110 * t286 - t230 * t285));
-        let t533 = t99 * t266;
-        let t534 = t96 * (t322 - t321);
-        let t535 = nalgebra::convert::<f64, T>(0.001145_f64) * t24.0 * t266;
-        let t536 = t97 * t24.1 * t266;
-        let t537 = t98 * t24.1 * t266 - ((t94 * t24.0 * t266 - t95 * t24.1 * t266))
-            - t247 * t24.0 * t266;
+        let t527 = t103 * t283;
+        let t528 = t527 + nalgebra::convert::<f64, T>(0.004762067499999999_f64) * t282
+            + nalgebra::convert::<f64, T>(0.0031477090000000003_f64) * t284;
+        let t529 = t312 - t310 + t526;
+        let t530 = t526 - ((t312 - t310));
+        let t531 = t84 * t282 - t85 * t283 - ((t109 * t283 - t229 * t282));
+        let t532 = t98 * t286;
+        let t533 = t95 * (t321 - t320);
+        let t534 = nalgebra::convert::<f64, T>(0.001145_f64) * t24.0 * t286;
+        let t535 = nalgebra::convert::<f64, T>(5e-5_f64) * nu[11];
+        let t536 = t96 * t24.1 * t286;
+        let t537 = t97 * t24.1 * t286 - ((t93 * t24.0 * t286 - t94 * t24.1 * t286))
+            - t246 * t24.0 * t286;
         let t538 = t7 * t537;
         let t539 = t9 * nu[1] * t10.0 + nu[0] * t10.1;
         let t540 = nu[0] * t10.0;
-        let t541 = t269 - t540;
+        let t541 = t265 - t540;
         let t542 = t11.1 * t539;
-        let t543 = t542 - t270;
+        let t543 = t542 - t267;
         let t544 = nu[2] * t11.1 + t11.0 * t539;
-        let t545 = t13 * nu[4] - t270 + t542;
-        let t546 = t269 + t13 * t11.0 * t265 - t540;
+        let t545 = t13 * nu[4] - t267 + t542;
+        let t546 = t265 + t13 * t11.0 * t266 - t540;
         let t547 = t14.1 * t546;
         let t548 = t14.1 * t545 + t14.0 * t546;
         let t549 = t14.0 * t545;
         let t550 = t547 - t549;
-        let t551 = t15 * t273 + t547 - t549;
-        let t552 = t544 - t16 * t272;
+        let t551 = t15 * t270 + t547 - t549;
+        let t552 = t544 - t16 * t269;
         let t553 = t17.1 * t548;
         let t554 = t17.0 * t552;
         let t555 = t17.1 * t552;
@@ -6778,36 +6778,36 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t588,
     ) = {
         let t558 = t555 - t557;
-        let t559 = t553 - t152 * t278 + t554;
-        let t560 = t555 - t16 * t278 - t557;
-        let t561 = t18 * t275 + t15 * t277 - t551;
+        let t559 = t553 - t151 * t275 + t554;
+        let t560 = t555 - t16 * t275 - t557;
+        let t561 = t18 * t272 + t15 * t274 - t551;
         let t562 = t19.1 * t559 - t19.0 * t561;
         let t563 = t19.1 * t561 + t19.0 * t559;
         let t564 = t20.1 * t560;
         let t565 = t20.1 * t562 + t20.0 * t560;
         let t566 = t20.0 * t562;
         let t567 = t564 - t566;
-        let t568 = t9 * t284 + t564 - t566;
-        let t569 = t563 - t25 * t283;
+        let t568 = t9 * t281 + t564 - t566;
+        let t569 = t563 - t25 * t280;
         let t570 = t21.1 * t565 + t21.0 * t569;
         let t571 = t21.1 * t569 - t21.0 * t565;
         let t572 = nu[0] * t23.1 - t22 * nu[1] * t23.0;
         let t573 = nu[0] * t23.0;
-        let t574 = t288 + t573;
-        let t575 = nalgebra::convert::<f64, T>(0.08_f64) * t266 - t288 - t573;
-        let t576 = t47 * t541;
-        let t577 = t250 * t544;
-        let t578 = t252 * t544;
-        let t579 = t253 * t550;
-        let t580 = t254 * t551;
-        let t581 = t255 * t558;
-        let t582 = t70 * t560;
-        let t583 = t256 * t563;
+        let t574 = t285 + t573;
+        let t575 = nalgebra::convert::<f64, T>(0.08_f64) * t286 - t285 - t573;
+        let t576 = t45 * t541;
+        let t577 = t249 * t544;
+        let t578 = t251 * t544;
+        let t579 = t252 * t550;
+        let t580 = t253 * t551;
+        let t581 = t254 * t558;
+        let t582 = t68 * t560;
+        let t583 = t255 * t563;
         let t584 = t3 * t560;
-        let t585 = t259 * t563;
-        let t586 = t260 * t567;
-        let t587 = t110 * t568;
-        let t588 = t88 * t570;
+        let t585 = t258 * t563;
+        let t586 = t259 * t567;
+        let t587 = t109 * t568;
+        let t588 = t86 * t570;
         (
             t558,
             t559,
@@ -6875,20 +6875,20 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t618,
         t619,
     ) = {
-        let t589 = t86 * t568;
-        let t590 = t89 * t285 - t91 * t286 - t311 + t587 - t113 * t571;
-        let t591 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t286
-            - t91 * t285 - t93 * t287 + t588 + t589;
-        let t592 = t314 + t5 * t570;
+        let t589 = t84 * t568;
+        let t590 = t87 * t282 - t89 * t283 - t309 + t587 - t112 * t571;
+        let t591 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t283
+            - t89 * t282 - t91 * t284 + t588 + t589;
+        let t592 = t312 + t5 * t570;
         let t593 = t5 * t571;
-        let t594 = t593 - ((t88 * t285 - t313));
-        let t595 = (t86 * t286 + t110 * t285) + t26 * t568;
-        let t596 = t247 * t575;
+        let t594 = t593 - ((t86 * t282 - t311));
+        let t595 = (t84 * t283 + t109 * t282) + t260 * t568;
+        let t596 = t246 * t575;
         let t597 = t8 * (nu[2] * t24.1 + t24.0 * t572);
-        let t598 = t94 * nu[11] - t597;
-        let t599 = t24.1 * (t98 * nu[11] + t8 * (t24.1 * t572 - nu[2] * t24.0));
+        let t598 = t93 * nu[11] - t597;
+        let t599 = t24.1 * (t97 * nu[11] + t8 * (t24.1 * t572 - nu[2] * t24.0));
         let t600 = t24.0 * t598;
-        let t601 = t27 * t266 + (t247 * t24.1 * t266 + t95 * t24.0 * t266) - t6 * t574
+        let t601 = t92 * t286 + (t246 * t24.1 * t286 + t94 * t24.0 * t286) - t6 * t574
             + t8 * t575;
         let t602 = t23.0 * (t6 * t572 + t599 - t600);
         let t603 = t23.1 * t601;
@@ -6898,12 +6898,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t607 = t21.0 * t592;
         let t608 = t21.1 * t594;
         let t609 = t21.0 * t594;
-        let t610 = t307 + t308 - t309 - t585 + t586 + t604 - t605;
-        let t611 = t83 * t282 + t81 * t283 - t85 * t284 - t79 * t565 - t78 * t563
-            - ((t90 * t287 - t92 * t285 - t93 * t286 + t86 * t571 + t110 * t570))
+        let t610 = t305 + t306 - t307 - t585 + t586 + t604 - t605;
+        let t611 = t81 * t279 + t79 * t280 - t83 * t281 - t77 * t565 - t76 * t563
+            - ((t88 * t284 - t90 * t282 - t91 * t283 + t84 * t571 + t109 * t570))
             - t25 * (t607 + t608);
-        let t612 = t4 * t565 - t310 + t606 - t609;
-        let t613 = (t79 * t282 + nalgebra::convert::<f64, T>(0.09996_f64) * t284)
+        let t612 = t4 * t565 - t308 + t606 - t609;
+        let t613 = (t77 * t279 + nalgebra::convert::<f64, T>(0.09996_f64) * t281)
             + t4 * t567 + t595;
         let t614 = t20.1 * t610;
         let t615 = t20.0 * t611;
@@ -6978,29 +6978,29 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t649,
         t650,
     ) = {
-        let t620 = t302 + t303 - t304 + t582 - t583 + t614 - t615;
-        let t621 = t77 * t281 - t75 * t279 - t73 * t280 - t71 * t562 + t257 * t560
-            - ((t82 * t284 - t84 * t282 - t85 * t283 + t78 * t567 + t259 * t565
+        let t620 = t300 + t301 - t302 + t582 - t583 + t614 - t615;
+        let t621 = t75 * t278 - t73 * t276 - t71 * t277 - t69 * t562 + t256 * t560
+            - ((t80 * t281 - t82 * t279 - t83 * t280 + t76 * t567 + t258 * t565
                 + t21.0 * t590 + t21.1 * t591 + t25 * t595));
-        let t622 = t3 * t562 - t305 + t616 - t619;
-        let t623 = (t257 * t281 - t71 * t279) + t3 * t563
+        let t622 = t3 * t562 - t303 + t616 - t619;
+        let t623 = (t256 * t278 - t69 * t276) + t3 * t563
             + (nalgebra::convert::<f64, T>(1.666_f64) * t563
-                - ((t78 * t283 + t259 * t282)) + t607 + t608);
+                - ((t76 * t280 + t258 * t279)) + t607 + t608);
         let t624 = t19.1 * t620;
         let t625 = t19.0 * t621;
         let t626 = t19.1 * t622;
         let t627 = t19.0 * t623;
         let t628 = t19.0 * t622 - t19.1 * t623;
-        let t629 = t152 * t628;
-        let t630 = t298 + t299 + t300 - t580 - t581 + t624 - t625 - t629;
-        let t631 = t66 * t275 + t64 * t277 - t68 * t278 - t76 * t279 - t77 * t280
-            + t74 * t281 + t62 * t556 - t60 * t551 + t69 * t563 - t258 * t562
+        let t629 = t151 * t628;
+        let t630 = t296 + t297 + t298 - t580 - t581 + t624 - t625 - t629;
+        let t631 = t64 * t272 + t62 * t274 - t66 * t275 - t74 * t276 - t75 * t277
+            + t72 * t278 + t60 * t556 - t58 * t551 + t67 * t563 - t257 * t562
             + t20.0 * t610 + t20.1 * t611 - t16 * t628;
-        let t632 = t2 * t556 - t301 + t626 + t627;
+        let t632 = t2 * t556 - t299 + t626 + t627;
         let t633 = t2 * t558
-            - ((t62 * t275 + nalgebra::convert::<f64, T>(0.1908284_f64) * t278)) - t306
+            - ((t60 * t272 + nalgebra::convert::<f64, T>(0.1908284_f64) * t275)) - t304
             + t584 + t617 + t618;
-        let t634 = (t60 * t277 + t254 * t275)
+        let t634 = (t58 * t274 + t253 * t272)
             - nalgebra::convert::<f64, T>(3.587_f64) * t551 - t628;
         let t635 = t17.1 * t630;
         let t636 = t17.0 * t631;
@@ -7008,14 +7008,14 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t638 = t17.0 * t632;
         let t639 = t17.1 * t633;
         let t640 = t17.0 * t633;
-        let t641 = t55 * t272 - t57 * t271 - t59 * t273 - t53 * t548 - t51 * t544
-            - ((t67 * t275 - t68 * t277 + t65 * t278 - t60 * t558 - t254 * t556
-                - ((t19.0 * t620 + t19.1 * t621)) - t16 * (t584 - t306 + t617 + t618)
-                - t152 * (t626 + t627))) - t16 * (t638 + t639);
-        let t642 = t1 * t548 - t297 + t637 - t640;
-        let t643 = (t53 * t271 + nalgebra::convert::<f64, T>(0.08877_f64) * t273)
+        let t641 = t53 * t269 - t55 * t268 - t57 * t270 - t51 * t548 - t49 * t544
+            - ((t65 * t272 - t66 * t274 + t63 * t275 - t58 * t558 - t253 * t556
+                - ((t19.0 * t620 + t19.1 * t621)) - t16 * (t584 - t304 + t617 + t618)
+                - t151 * (t626 + t627))) - t16 * (t638 + t639);
+        let t642 = t1 * t548 - t295 + t637 - t640;
+        let t643 = (t51 * t268 + nalgebra::convert::<f64, T>(0.08877_f64) * t270)
             + t1 * t550 - t634;
-        let t644 = t14.1 * (t294 - t295 - t296 + t578 + t579 + t635 - t636);
+        let t644 = t14.1 * (t292 - t293 - t294 + t578 + t579 + t635 - t636);
         let t645 = t14.0 * t641;
         let t646 = t14.1 * t642;
         let t647 = t14.0 * t642;
@@ -7089,57 +7089,57 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t680,
         t681,
     ) = {
-        let t651 = (t251 * nu[4] - t250 * t11.0 * t265) + t0 * t544
+        let t651 = (t250 * nu[4] - t249 * t11.0 * t266) + t0 * t544
             + (nalgebra::convert::<f64, T>(3.228_f64) * t544
-                - ((t51 * t272 - t252 * t271)) + t638 + t639);
-        let t652 = t11.1 * (t0 * t543 - t293 + t646 - t649);
+                - ((t49 * t269 - t251 * t268)) + t638 + t639);
+        let t652 = t11.1 * (t0 * t543 - t291 + t646 - t649);
         let t653 = t11.0 * t651;
-        let t654 = t46 * t265 - ((t251 * t11.1 * t265 - t47 * t11.0 * t265)) + t647
+        let t654 = t44 * t266 - ((t250 * t11.1 * t266 - t45 * t11.0 * t266)) + t647
             + t648 + nalgebra::convert::<f64, T>(5.616_f64) * t541;
         let t655 = t10.0
-            * (nalgebra::convert::<f64, T>(4.97_f64) * t539 - t289 + t652 + t653);
+            * (nalgebra::convert::<f64, T>(4.97_f64) * t539 - t287 + t652 + t653);
         let t656 = t10.1 * t654;
         let t657 = nalgebra::convert::<f64, T>(16.787_f64) * t541;
         let t658 = t654;
-        let t659 = t657 - t453 - t455 - t658;
-        let t660 = t453 + t455 + (t657 - t658);
+        let t659 = t657 - t452 - t454 - t658;
+        let t660 = t452 + t454 + (t657 - t658);
         let t661 = nalgebra::convert::<f64, T>(11.817_f64) * t539;
-        let t662 = t443 - t289 - t442 + t444 + t445 - t454 + t652 + t653 - t661;
-        let t663 = t443 - t442 + t444 + t445 - t454 - ((t652 - t289 + t653 - t661));
-        let t664 = t193 * t543;
-        let t665 = t193 * t544;
+        let t662 = t442 - t287 - t441 + t443 + t444 - t453 + t652 + t653 - t661;
+        let t663 = t442 - t441 + t443 + t444 - t453 - ((t652 - t287 + t653 - t661));
+        let t664 = t192 * t543;
+        let t665 = t192 * t544;
         let t666 = nalgebra::convert::<f64, T>(11.817_f64) * t544;
-        let t667 = t191 * t541;
-        let t668 = t192 * t541;
-        let t669 = (t249 * t11.0 * t265
-            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t11.1 * t265
-            + t50 * nu[4] + t48 * t543 + t251 * t541
-            - ((t56 * t273 - t58 * t271 - t59 * t272 + t51 * t550 - t252 * t548
+        let t667 = t190 * t541;
+        let t668 = t191 * t541;
+        let t669 = (t248 * t11.0 * t266
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t11.1 * t266
+            + t48 * nu[4] + t46 * t543 + t250 * t541
+            - ((t54 * t270 - t56 * t268 - t57 * t269 + t49 * t550 - t251 * t548
                 + t17.0 * t630 + t17.1 * t631 - t16 * t634)));
         let t670 = t651;
-        let t671 = t405 + t406 - t407 + t408 + t461 - t467 - t666 + t670;
-        let t672 = t405 + t406 - t407 + t408 - t467 - ((t461 - t666 + t670));
+        let t671 = t404 + t405 - t406 + t407 + t460 - t466 - t666 + t670;
+        let t672 = t404 + t405 - t406 + t407 - t466 - ((t460 - t666 + t670));
         let t673 = nalgebra::convert::<f64, T>(11.171_f64) * t543;
-        let t674 = t433 - t293 - t432 - t434 - t435 + t462 + t468 + t646 - t649 - t673;
-        let t675 = t433 - t432 - t434 - t435 + t468
-            - ((t462 - t293 + t646 - t649 - t673));
-        let t676 = t96 * t11.1 * t671 - t263 * t11.0 * t674;
-        let t677 = (t96 * t11.0
-            * (t428 - t427 + t429 - t430 + t431 - t457 + t458 - t463 - t464 + t664 - t667
+        let t674 = t432 - t291 - t431 - t433 - t434 + t461 + t467 + t646 - t649 - t673;
+        let t675 = t432 - t431 - t433 - t434 + t467
+            - ((t461 - t291 + t646 - t649 - t673));
+        let t676 = t95 * t11.1 * t671 - t263 * t11.0 * t674;
+        let t677 = (t95 * t11.0
+            * (t427 - t426 + t428 - t429 + t430 - t456 + t457 - t462 - t463 + t664 - t667
                 - t669)
-            + t96 * t11.1
-                * (t291 - t290 + t292 - t438 + t440 - t459 + t460 + t465 + t466 - t576
+            + t95 * t11.1
+                * (t289 - t288 + t290 - t437 + t439 - t458 + t459 + t464 + t465 - t576
                     + t577 + t644 - t645 - t650 - t665 + t668));
-        let t678 = t96 * t11.1 * t672 - t263 * t11.0 * t675;
-        let t679 = (t96 * t11.0
-            * (t428 - t427 + t429 - t430 + t431 - t463 - t464 - t667
-                - ((t458 - t457 + t664 - t669)))
-            + t96 * t11.1
-                * (t440 - t438 + t465 + t466 + t668
-                    - ((t291 - t290 + t292 - t459 + t460 - t576 + t577 + t644 - t645
+        let t678 = t95 * t11.1 * t672 - t263 * t11.0 * t675;
+        let t679 = (t95 * t11.0
+            * (t427 - t426 + t428 - t429 + t430 - t462 - t463 - t667
+                - ((t457 - t456 + t664 - t669)))
+            + t95 * t11.1
+                * (t439 - t437 + t464 + t465 + t668
+                    - ((t289 - t288 + t290 - t458 + t459 - t576 + t577 + t644 - t645
                         - t650 - t665))));
-        let t680 = t175 * t548;
-        let t681 = t175 * t550;
+        let t680 = t174 * t548;
+        let t681 = t174 * t550;
         (
             t651,
             t652,
@@ -7208,46 +7208,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t712,
     ) = {
         let t682 = nalgebra::convert::<f64, T>(11.171_f64) * t550;
-        let t683 = t173 * t544;
-        let t684 = t174 * t544;
+        let t683 = t172 * t544;
+        let t684 = t173 * t544;
         let t685 = t641;
         let t686 = t643;
-        let t687 = t398 - t397 + t399 - t400 + t401 - t418 + t470 - t471 + t476 + t477
+        let t687 = t397 - t396 + t398 - t399 + t400 - t417 + t469 - t470 + t475 + t476
             + t680 - t683 - t685;
-        let t688 = t398 - t397 + t399 - t400 + t401 - t418 + t476 + t477 - t683
-            - ((t470 - t471 + t680 - t685));
-        let t689 = t294 - t295 - t296 - t414 + t472 - t473 + t478 - t479 + t578 + t579
+        let t688 = t397 - t396 + t398 - t399 + t400 - t417 + t475 + t476 - t683
+            - ((t469 - t470 + t680 - t685));
+        let t689 = t292 - t293 - t294 - t413 + t471 - t472 + t477 - t478 + t578 + t579
             + t635 - t636 + t681 - t684;
-        let t690 = t478 - t414 - t479 - t684
-            - ((t294 - t295 - t296 + t472 - t473 + t578 + t579 + t635 - t636 + t681));
-        let t691 = t682 - t381 - t474 - t480 - t686;
-        let t692 = t381 + t480 + (t682 - t474 - t686);
+        let t690 = t477 - t413 - t478 - t684
+            - ((t292 - t293 - t294 + t471 - t472 + t578 + t579 + t635 - t636 + t681));
+        let t691 = t682 - t380 - t473 - t479 - t686;
+        let t692 = t380 + t479 + (t682 - t473 - t686);
         let t693 = nalgebra::convert::<f64, T>(7.943_f64) * t548;
-        let t694 = t404 - t297 - t403 - t409 - t410 - t475 - t481 + t637 - t640 - t693;
-        let t695 = t404 - t403 - t409 - t410 - t481
-            - ((t637 - t297 - t475 - t640 - t693));
-        let t696 = t96 * t14.1 * t691 - t263 * t14.0 * t694;
-        let t697 = t96 * t14.0 * t691 + t96 * t14.1 * t694;
-        let t698 = t96 * t14.1 * t692 + t263 * t14.0 * t695;
-        let t699 = t96 * t14.1 * t695 - t96 * t14.0 * t692;
-        let t700 = t96 * t11.0 * t482 + t11.1 * t696;
-        let t701 = (t11.0 * (t96 * t14.1 * t687 - t263 * t14.0 * t689 - t12 * t697)
-            - t263 * t11.1 * t416);
-        let t702 = (t11.0 * (t96 * t14.1 * t688 - t263 * t14.0 * t690 - t12 * t699)
+        let t694 = t403 - t295 - t402 - t408 - t409 - t474 - t480 + t637 - t640 - t693;
+        let t695 = t403 - t402 - t408 - t409 - t480
+            - ((t637 - t295 - t474 - t640 - t693));
+        let t696 = t95 * t14.1 * t691 - t263 * t14.0 * t694;
+        let t697 = t95 * t14.0 * t691 + t95 * t14.1 * t694;
+        let t698 = t95 * t14.1 * t692 + t263 * t14.0 * t695;
+        let t699 = t95 * t14.1 * t695 - t95 * t14.0 * t692;
+        let t700 = t95 * t11.0 * t481 + t11.1 * t696;
+        let t701 = (t11.0 * (t95 * t14.1 * t687 - t263 * t14.0 * t689 - t12 * t697)
+            - t263 * t11.1 * t415);
+        let t702 = (t11.0 * (t95 * t14.1 * t688 - t263 * t14.0 * t690 - t12 * t699)
             - t263 * t11.1
-                * (t391 - t413 + t415 - t181 * t271 - t180 * t272 + t174 * t550
-                    + t173 * t548
-                    - ((t180 * t272 + t181 * t271 - t173 * t548 - t174 * t550))));
-        let t703 = t156 * t556;
-        let t704 = t156 * t558;
+                * (t390 - t412 + t414 - t180 * t268 - t179 * t269 + t173 * t550
+                    + t172 * t548
+                    - ((t179 * t269 + t180 * t268 - t172 * t548 - t173 * t550))));
+        let t703 = t155 * t556;
+        let t704 = t155 * t558;
         let t705 = nalgebra::convert::<f64, T>(7.943_f64) * t558;
-        let t706 = t154 * t551;
-        let t707 = t155 * t551;
+        let t706 = t153 * t551;
+        let t707 = t154 * t551;
         let t708 = t631;
         let t709 = t633;
-        let t710 = t483 - t379 - t386 - t484 + t489 - t490 + t703 + t706 - t708;
-        let t711 = t489 - t379 - t386 - t490 + t706 - ((t483 - t484 + t703 - t708));
-        let t712 = t298 + t299 + t300 - t380 + t388 + t485 - t486 + t491 - t492 - t580
+        let t710 = t482 - t378 - t385 - t483 + t488 - t489 + t703 + t706 - t708;
+        let t711 = t488 - t378 - t385 - t489 + t706 - ((t482 - t483 + t703 - t708));
+        let t712 = t296 + t297 + t298 - t379 + t387 + t484 - t485 + t490 - t491 - t580
             - t581 + t624 - t625 - t629 + t704 + t707;
         (
             t682,
@@ -7316,45 +7316,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t742,
         t743,
     ) = {
-        let t713 = t388 - t380 + t491 - t492 + t707
-            - ((t298 + t299 + t300 + t485 - t486 - t580 - t581 + t624 - t625 - t629
+        let t713 = t387 - t379 + t490 - t491 + t707
+            - ((t296 + t297 + t298 + t484 - t485 - t580 - t581 + t624 - t625 - t629
                 + t704));
-        let t714 = t705 - t487 - t493 - t495 - t709;
-        let t715 = t493 + t495 + (t705 - t487 - t709);
+        let t714 = t705 - t486 - t492 - t494 - t709;
+        let t715 = t492 + t494 + (t705 - t486 - t709);
         let t716 = nalgebra::convert::<f64, T>(4.356_f64) * t556;
-        let t717 = t373 - t301 - t372 - t374 + t375 - t488 - t494 + t626 + t627 - t716;
-        let t718 = t373 - t372 - t374 + t375 - t494
-            - ((t626 - t301 - t488 + t627 - t716));
-        let t719 = t96 * t17.1 * t710 - t263 * t17.0 * t712;
-        let t720 = t96 * t17.1 * t714 - t263 * t17.0 * t717;
-        let t721 = t96 * t17.0 * t714 + t96 * t17.1 * t717;
-        let t722 = t263 * t384 + t16 * t721;
-        let t723 = t96 * t17.0 * t710 - t264 * t496 + t96 * t17.1 * t712;
-        let t724 = t96 * t17.0 * t711;
-        let t725 = t96 * t17.1 * t713;
-        let t726 = t96 * t17.1 * t711 - t263 * t17.0 * t713;
-        let t727 = t96 * t17.1 * t715 + t263 * t17.0 * t718;
-        let t728 = t96 * t17.1 * t718 - t96 * t17.0 * t715;
+        let t717 = t372 - t299 - t371 - t373 + t374 - t487 - t493 + t626 + t627 - t716;
+        let t718 = t372 - t371 - t373 + t374 - t493
+            - ((t626 - t299 - t487 + t627 - t716));
+        let t719 = t95 * t17.1 * t710 - t263 * t17.0 * t712;
+        let t720 = t95 * t17.1 * t714 - t263 * t17.0 * t717;
+        let t721 = t95 * t17.0 * t714 + t95 * t17.1 * t717;
+        let t722 = t263 * t383 + t16 * t721;
+        let t723 = t95 * t17.0 * t710 - t264 * t495 + t95 * t17.1 * t712;
+        let t724 = t95 * t17.0 * t711;
+        let t725 = t95 * t17.1 * t713;
+        let t726 = t95 * t17.1 * t711 - t263 * t17.0 * t713;
+        let t727 = t95 * t17.1 * t715 + t263 * t17.0 * t718;
+        let t728 = t95 * t17.1 * t718 - t95 * t17.0 * t715;
         let t729 = t263
-            * (t366 - t378 + t382 - t383 + t162 * t275 - t161 * t277 + t155 * t558
-                + t154 * t556
-                - ((t161 * t277 - t162 * t275 - t154 * t556 - t155 * t558)))
+            * (t365 - t377 + t381 - t382 + t161 * t272 - t160 * t274 + t154 * t558
+                + t153 * t556
+                - ((t160 * t274 - t161 * t272 - t153 * t556 - t154 * t558)))
             + t16 * t728;
-        let t730 = t96 * t14.0 * t496 + t14.1 * t720;
-        let t731 = t14.0 * t720 - t263 * t14.1 * t496;
+        let t730 = t95 * t14.0 * t495 + t14.1 * t720;
+        let t731 = t14.0 * t720 - t263 * t14.1 * t495;
         let t732 = t11.1 * t730 + t11.0 * t721;
         let t733 = (t11.0 * (t14.1 * t719 + t14.0 * t722 - t12 * t731) - t11.1 * t723);
         let t734 = t11.0 * t728 - t11.1 * t14.1 * t727;
         let t735 = (t11.0 * (t14.1 * t726 + t14.0 * t729 + t12 * t14.0 * t727)
             - t11.1 * (t724 + t725));
-        let t736 = t134 * t562;
-        let t737 = t134 * t563;
+        let t736 = t133 * t562;
+        let t737 = t133 * t563;
         let t738 = nalgebra::convert::<f64, T>(4.356_f64) * t563;
-        let t739 = t132 * t560;
-        let t740 = t133 * t560;
+        let t739 = t131 * t560;
+        let t740 = t132 * t560;
         let t741 = t621;
         let t742 = t623;
-        let t743 = t351 - t350 + t352 - t353 - t354 - t497 + t498 - t503 - t504 + t736
+        let t743 = t350 - t349 + t351 - t352 - t353 - t496 + t497 - t502 - t503 + t736
             - t739 - t741;
         (
             t713,
@@ -7423,35 +7423,35 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t773,
         t774,
     ) = {
-        let t744 = t351 - t350 + t352 - t353 - t354 - t503 - t504 - t739
-            - ((t498 - t497 + t736 - t741));
-        let t745 = t302 + t303 - t304 - t364 + t499 - t500 + t505 - t506 + t582 - t583
+        let t744 = t350 - t349 + t351 - t352 - t353 - t502 - t503 - t739
+            - ((t497 - t496 + t736 - t741));
+        let t745 = t300 + t301 - t302 - t363 + t498 - t499 + t504 - t505 + t582 - t583
             + t614 - t615 - t737 - t740;
-        let t746 = t505 - t364 - t506 - t740
-            - ((t302 + t303 - t304 + t499 - t500 + t582 - t583 + t614 - t615 - t737));
-        let t747 = t332 + t333 - t501 - t507 - t738 + t742;
-        let t748 = t332 + t333 - t507 - ((t742 - t501 - t738));
+        let t746 = t504 - t363 - t505 - t740
+            - ((t300 + t301 - t302 + t498 - t499 + t582 - t583 + t614 - t615 - t737));
+        let t747 = t331 + t332 - t500 - t506 - t738 + t742;
+        let t748 = t331 + t332 - t506 - ((t742 - t500 - t738));
         let t749 = nalgebra::convert::<f64, T>(3.131_f64) * t562;
-        let t750 = t358 - t305 - t357 + t359 + t502 - t508 + t616 - t619 - t749;
-        let t751 = t358 - t357 + t359 - t508 - ((t502 - t305 + t616 - t619 - t749));
-        let t752 = t96 * t19.1 * t747 - t263 * t19.0 * t750;
-        let t753 = t96 * t19.0 * t747 + t96 * t19.1 * t750;
-        let t754 = t96 * t19.1 * t743 - t263 * t19.0 * t745 - t152 * t753;
-        let t755 = t509 - t16 * t753;
-        let t756 = t264 * t510 + (t96 * t19.0 * t743 + t96 * t19.1 * t745) + t152 * t752;
-        let t757 = t96 * t19.1 * t748 - t263 * t19.0 * t751;
-        let t758 = t96 * t19.0 * t748 + t96 * t19.1 * t751;
-        let t759 = (t96 * t19.0 * t744 + t96 * t19.1 * t746);
+        let t750 = t357 - t303 - t356 + t358 + t501 - t507 + t616 - t619 - t749;
+        let t751 = t357 - t356 + t358 - t507 - ((t501 - t303 + t616 - t619 - t749));
+        let t752 = t95 * t19.1 * t747 - t263 * t19.0 * t750;
+        let t753 = t95 * t19.0 * t747 + t95 * t19.1 * t750;
+        let t754 = t95 * t19.1 * t743 - t263 * t19.0 * t745 - t151 * t753;
+        let t755 = t508 - t16 * t753;
+        let t756 = t264 * t509 + (t95 * t19.0 * t743 + t95 * t19.1 * t745) + t151 * t752;
+        let t757 = t95 * t19.1 * t748 - t263 * t19.0 * t751;
+        let t758 = t95 * t19.0 * t748 + t95 * t19.1 * t751;
+        let t759 = (t95 * t19.0 * t744 + t95 * t19.1 * t746);
         let t760 = t15 * t758;
-        let t761 = t152 * t757;
-        let t762 = t96 * t19.1 * t744 - t263 * t19.0 * t746 - t152 * t758;
-        let t763 = t96
-            * (t344 - t362 + t140 * t279 + t139 * t280 - t133 * t563 + t132 * t562
-                - ((t133 * t563 - t139 * t280 - t140 * t279 - t132 * t562)))
+        let t761 = t151 * t757;
+        let t762 = t95 * t19.1 * t744 - t263 * t19.0 * t746 - t151 * t758;
+        let t763 = t95
+            * (t343 - t361 + t139 * t276 + t138 * t277 - t132 * t563 + t131 * t562
+                - ((t132 * t563 - t138 * t277 - t139 * t276 - t131 * t562)))
             - t16 * t758;
         let t764 = t17.1 * t754 - t17.0 * t755;
-        let t765 = t17.1 * t752 - t263 * t17.0 * t510;
-        let t766 = t96 * t17.1 * t510 + t17.0 * t752;
+        let t765 = t17.1 * t752 - t263 * t17.0 * t509;
+        let t766 = t95 * t17.1 * t509 + t17.0 * t752;
         let t767 = t756 - t16 * t766;
         let t768 = t15 * t753 + t17.0 * t754 + t17.1 * t755;
         let t769 = t17.0 * t762;
@@ -7534,36 +7534,36 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t779 = t11.1 * t775 + t11.0 * t17.0 * t757;
         let t780 = (t11.0 * (t14.1 * t771 - t14.0 * t772 - t12 * t776)
             - t11.1 * (t760 + t769 + t770));
-        let t781 = t118 * t565;
-        let t782 = t118 * t567;
+        let t781 = t117 * t565;
+        let t782 = t117 * t567;
         let t783 = nalgebra::convert::<f64, T>(3.131_f64) * t567;
-        let t784 = t116 * t563;
+        let t784 = t115 * t563;
         let t785 = t611;
         let t786 = t613;
-        let t787 = t327 - t326 + t328 - t341 + t511 - t512 + t517 - t518 + t781 - t784
+        let t787 = t326 - t325 + t327 - t340 + t510 - t511 + t516 - t517 + t781 - t784
             - t785;
-        let t788 = t327 - t326 + t328 - t341 + t517 - t518 - t784
-            - ((t511 - t512 + t781 - t785));
-        let t789 = t307 + t308 - t309 - t338 + t513 - t514 + t519 - t520 + t586 + t604
-            - t605 + t782 + t113 * t563;
-        let t790 = t519 - t338 - t520 + t117 * t563
-            - ((t307 + t308 - t309 + t513 - t514 - t585 + t586 + t604 - t605 + t782));
-        let t791 = t339 - t337 + t124 * t282 - t123 * t283 - t117 * t567 + t116 * t565
-            - ((t123 * t283 - t124 * t282 - t116 * t565 + t130 * t567));
-        let t792 = t783 - t515 - t521 - t786;
-        let t793 = t521 + (t783 - t515 - t786);
-        let t794 = t26 * t565;
-        let t795 = t334 - t310 - t331 - t516 + t522 + t606 - t609 - t794;
-        let t796 = t334 - t331 + t522 - ((t606 - t310 - t516 - t609 - t794));
-        let t797 = t96 * t20.0 * t787;
-        let t798 = t96 * t20.1 * t789;
-        let t799 = t96 * t20.1 * t787 - t263 * t20.0 * t789;
-        let t800 = t96 * t20.1 * t792 - t263 * t20.0 * t795;
-        let t801 = t96 * t20.0 * t792 + t96 * t20.1 * t795;
-        let t802 = t96 * t20.0 * t788;
-        let t803 = t96 * t20.1 * t790;
-        let t804 = t96 * t20.1 * t788 - t263 * t20.0 * t790;
-        let t805 = t96 * t20.1 * t793 + t263 * t20.0 * t796;
+        let t788 = t326 - t325 + t327 - t340 + t516 - t517 - t784
+            - ((t510 - t511 + t781 - t785));
+        let t789 = t305 + t306 - t307 - t337 + t512 - t513 + t518 - t519 + t586 + t604
+            - t605 + t782 + t112 * t563;
+        let t790 = t518 - t337 - t519 + t116 * t563
+            - ((t305 + t306 - t307 + t512 - t513 - t585 + t586 + t604 - t605 + t782));
+        let t791 = t338 - t336 + t123 * t279 - t122 * t280 - t116 * t567 + t115 * t565
+            - ((t122 * t280 - t123 * t279 - t115 * t565 + t129 * t567));
+        let t792 = t783 - t514 - t520 - t786;
+        let t793 = t520 + (t783 - t514 - t786);
+        let t794 = t260 * t565;
+        let t795 = t333 - t308 - t330 - t515 + t521 + t606 - t609 - t794;
+        let t796 = t333 - t330 + t521 - ((t606 - t308 - t515 - t609 - t794));
+        let t797 = t95 * t20.0 * t787;
+        let t798 = t95 * t20.1 * t789;
+        let t799 = t95 * t20.1 * t787 - t263 * t20.0 * t789;
+        let t800 = t95 * t20.1 * t792 - t263 * t20.0 * t795;
+        let t801 = t95 * t20.0 * t792 + t95 * t20.1 * t795;
+        let t802 = t95 * t20.0 * t788;
+        let t803 = t95 * t20.1 * t790;
+        let t804 = t95 * t20.1 * t788 - t263 * t20.0 * t790;
+        let t805 = t95 * t20.1 * t793 + t263 * t20.0 * t796;
         (
             t775,
             t776,
@@ -7631,17 +7631,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t835,
         t836,
     ) = {
-        let t806 = t96 * t20.1 * t796 - t96 * t20.0 * t793;
-        let t807 = t96 * t19.0 * t523 + t19.1 * t800;
-        let t808 = t19.0 * t800 - t263 * t19.1 * t523;
-        let t809 = t96 * t19.0 * t340 + t19.1 * t799 - t152 * t808;
+        let t806 = t95 * t20.1 * t796 - t95 * t20.0 * t793;
+        let t807 = t95 * t19.0 * t522 + t19.1 * t800;
+        let t808 = t19.0 * t800 - t263 * t19.1 * t522;
+        let t809 = t95 * t19.0 * t339 + t19.1 * t799 - t151 * t808;
         let t810 = t797 + t798 - t16 * t808;
-        let t811 = (t19.0 * t799 - t263 * t19.1 * t340) + t16 * t801 + t152 * t807;
+        let t811 = (t19.0 * t799 - t263 * t19.1 * t339) + t16 * t801 + t151 * t807;
         let t812 = (t19.0 * t804 - t263 * t19.1 * t791);
         let t813 = t15 * t19.0 * t805;
         let t814 = t16 * t806;
-        let t815 = t152 * t19.1 * t805;
-        let t816 = t19.1 * t804 + t96 * t19.0 * t791 + t152 * t19.0 * t805;
+        let t815 = t151 * t19.1 * t805;
+        let t816 = t19.1 * t804 + t95 * t19.0 * t791 + t151 * t19.0 * t805;
         let t817 = t802 + t803 + t16 * t19.0 * t805;
         let t818 = t17.1 * t809 - t17.0 * t810;
         let t819 = t17.1 * t807 - t17.0 * t801;
@@ -7732,40 +7732,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     ) = {
         let t837 = t591;
         let t838 = t594;
-        let t839 = t524 + t526
-            + nalgebra::convert::<f64, T>(0.03768050465000001_f64) * t286 + t588 + t589
+        let t839 = t523 + t525
+            + nalgebra::convert::<f64, T>(0.03768050465000001_f64) * t283 + t588 + t589
             - t837;
-        let t840 = t90 * t286 + t526 + t589 - ((t89 * t286 + t524 + t588 - t837));
-        let t841 = t311 + t232 * t285 + t87 * t568 + (t102 * t285 - t311 - t528 + t587);
-        let t842 = t593 - t313 - t525 - t838;
-        let t843 = t313 + (t593 - t525 - t838);
-        let t844 = t263 * t21.0 * t529 + t96 * t21.1 * t839;
-        let t845 = t96 * t21.1 * t842 - t263 * t21.0 * t530;
-        let t846 = t96 * t21.1 * t530 + t96 * t21.0 * t842;
-        let t847 = t96 * t21.0 * t839 - t96 * t21.1 * t529
-            - nalgebra::convert::<f64, T>(0.044_f64) * t532;
-        let t848 = t96 * t21.0 * t840;
-        let t849 = t96 * t21.1 * t841;
-        let t850 = t96 * t21.1 * t840 + t263 * t21.0 * t841;
+        let t840 = t88 * t283 + t525 + t589 - ((t87 * t283 + t523 + t588 - t837));
+        let t841 = t309 + t231 * t282 + t85 * t568 + (t101 * t282 - t309 - t527 + t587);
+        let t842 = t593 - t311 - t524 - t838;
+        let t843 = t311 + (t593 - t524 - t838);
+        let t844 = t263 * t21.0 * t528 + t95 * t21.1 * t839;
+        let t845 = t95 * t21.1 * t842 - t263 * t21.0 * t529;
+        let t846 = t95 * t21.1 * t529 + t95 * t21.0 * t842;
+        let t847 = t95 * t21.0 * t839 - t95 * t21.1 * t528
+            - nalgebra::convert::<f64, T>(0.044_f64) * t531;
+        let t848 = t95 * t21.0 * t840;
+        let t849 = t95 * t21.1 * t841;
+        let t850 = t95 * t21.1 * t840 + t263 * t21.0 * t841;
         let t851 = t848 - t849;
-        let t852 = t263 * t21.0 * t531 + t96 * t21.1 * t843;
-        let t853 = t96 * t21.1 * t531 - t96 * t21.0 * t843;
+        let t852 = t263 * t21.0 * t530 + t95 * t21.1 * t843;
+        let t853 = t95 * t21.1 * t530 - t95 * t21.0 * t843;
         let t854 = t263
-            * (t262 * t286 - t93 * t285 - t87 * t571 + t86 * t570
-                - ((t107 * t285 - t92 * t286 - t230 * t570 + t110 * t571))) + t25 * t853;
+            * (t262 * t283 - t91 * t282 - t85 * t571 + t84 * t570
+                - ((t106 * t282 - t90 * t283 - t229 * t570 + t109 * t571))) + t25 * t853;
         let t855 = t20.0 * t844;
         let t856 = t25 * t20.1 * t846;
         let t857 = t20.1 * t844 + t9 * t20.0 * t846;
-        let t858 = t96 * t20.0 * t532 + t20.1 * t845;
-        let t859 = t20.0 * t845 - t263 * t20.1 * t532;
+        let t858 = t95 * t20.0 * t531 + t20.1 * t845;
+        let t859 = t20.0 * t845 - t263 * t20.1 * t531;
         let t860 = t20.0 * t850;
         let t861 = t20.1 * t854;
         let t862 = t20.1 * t850 + t20.0 * t854;
         let t863 = t19.1 * t858 + t19.0 * t846;
         let t864 = t19.0 * t858 - t19.1 * t846;
-        let t865 = t19.1 * t857 + t19.0 * t847 - t152 * t864;
+        let t865 = t19.1 * t857 + t19.0 * t847 - t151 * t864;
         let t866 = t855 - t856 - t16 * t864;
-        let t867 = (t19.0 * t857 - t19.1 * t847) + t16 * t859 + t152 * t863;
+        let t867 = (t19.0 * t857 - t19.1 * t847) + t16 * t859 + t151 * t863;
         (
             t837,
             t838,
@@ -7838,8 +7838,8 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t870 = (t19.0 * t862 - t19.1 * t851);
         let t871 = t15 * t869;
         let t872 = t16 * t20.0 * t852;
-        let t873 = t152 * t868;
-        let t874 = t19.1 * t862 + t19.0 * t851 + t152 * t869;
+        let t873 = t151 * t868;
+        let t874 = t19.1 * t862 + t19.0 * t851 + t151 * t869;
         let t875 = t860 - t861 + t16 * t869;
         let t876 = t17.1 * t865 - t17.0 * t866;
         let t877 = t17.1 * t863 - t17.0 * t859;
@@ -7863,8 +7863,8 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             - t11.1 * (t881 - t871 + t882));
         let t895 = nalgebra::convert::<f64, T>(1.67_f64) * t574;
         let t896 = t601;
-        let t897 = t533 + t895 + t896;
-        let t898 = (t895 + t896) - t533;
+        let t897 = t532 + t895 + t896;
+        let t898 = (t895 + t896) - t532;
         (
             t868,
             t869,
@@ -7901,172 +7901,171 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     };
     let (t899, t900, t901, t902, t903, t904, t905, t906, t907, t908) = {
         let t899 = nalgebra::convert::<f64, T>(1.0499999999999998_f64) * t572;
-        let t900 = t319 - t318 + t599 - t600 - t899;
-        let t901 = t319 - t318 - ((t599 - t600 - t899));
-        let t902 = (nalgebra::convert::<f64, T>(5e-5_f64) * nu[11]
-            + nalgebra::convert::<f64, T>(0.001145_f64) * t24.0 * t266
-            + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t24.1 * t266
-            + t596);
+        let t900 = t318 - t317 + t599 - t600 - t899;
+        let t901 = t318 - t317 - ((t599 - t600 - t899));
+        let t902 = (nalgebra::convert::<f64, T>(0.001145_f64) * t24.0 * t286
+            + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t24.1 * t286
+            + nalgebra::convert::<f64, T>(5e-5_f64) * nu[11] + t596);
         let t903 = t598;
-        let t904 = t315 + t597 + t903;
-        let t905 = (t597 + t903) - t315;
-        let t906 = t95 * nu[11] * t24.0 + t96 * t24.1 * t904;
-        let t907 = (t96 * t24.1
+        let t904 = t314 + t597 + t903;
+        let t905 = (t597 + t903) - t314;
+        let t906 = t94 * nu[11] * t24.0 + t95 * t24.1 * t904;
+        let t907 = (t95 * t24.1
             * (nalgebra::convert::<f64, T>(0.0002_f64) * nu[11] - t536
-                + nalgebra::convert::<f64, T>(0.00578_f64) * t24.0 * t266)
-            + t96 * t24.0
-                * (t268 + t535 - nalgebra::convert::<f64, T>(0.006805_f64) * t24.1 * t266
+                + nalgebra::convert::<f64, T>(0.00578_f64) * t24.0 * t286)
+            + t95 * t24.0
+                * (t534 + t535 - nalgebra::convert::<f64, T>(0.006805_f64) * t24.1 * t286
                     - t596 + t902));
-        let t908 = (t96 * t24.0
-            * (t268
-                - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t24.1 * t266
+        let t908 = (t95 * t24.0
+            * (t535
+                - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t24.1 * t286
                 - t596
-                - ((t535 - nalgebra::convert::<f64, T>(0.002645_f64) * t24.1 * t266
+                - ((t534 - nalgebra::convert::<f64, T>(0.002645_f64) * t24.1 * t286
                     + t902)))
-            + t96 * t24.1
-                * (t267
+            + t95 * t24.1
+                * (t313
                     + nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t24.0
-                        * t266 + t98 * t575
-                    - ((t267
+                        * t286 + t97 * t575
+                    - ((t313
                         + nalgebra::convert::<f64, T>(0.0016200000000000003_f64) * t24.0
-                            * t266 - t536 - t95 * t575))));
+                            * t286 - t536 - t94 * t575))));
         (t899, t900, t901, t902, t903, t904, t905, t906, t907, t908)
     };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 1)] = -(t96 * (t317 + t452 + (t602 - t316 + t603 + t655 + t656)));
-    out0[(0, 3)] = t96 * t10.1 * t659 - t263 * t10.0 * t662;
-    out0[(0, 4)] = t10.1 * t676 - t263 * t10.0 * t469;
+    out0[(0, 1)] = -(t95 * (t316 + t451 + (t602 - t315 + t603 + t655 + t656)));
+    out0[(0, 3)] = t95 * t10.1 * t659 - t263 * t10.0 * t662;
+    out0[(0, 4)] = t10.1 * t676 - t263 * t10.0 * t468;
     out0[(0, 5)] = t10.1 * t700 - t10.0 * t697;
     out0[(0, 6)] = t10.1 * t732 - t10.0 * t731;
     out0[(0, 7)] = t10.1 * t777 - t10.0 * t774;
     out0[(0, 8)] = t10.1 * t833 - t10.0 * t830;
     out0[(0, 9)] = t10.1 * t891 - t10.0 * t888;
-    out0[(0, 10)] = -(t96 * t23.1 * t897 + t263 * t23.0 * t900);
+    out0[(0, 10)] = -(t95 * t23.1 * t897 + t263 * t23.0 * t900);
     out0[(0, 11)] = -(t263 * t23.0 * t537 + t23.1 * t906);
-    out0[(1, 0)] = t96 * (t602 - t316 - t317 - t452 + t603 + t655 + t656)
+    out0[(1, 0)] = t95 * (t602 - t315 - t316 - t451 + t603 + t655 + t656)
         + nu[1]
-            * (t101 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t200 - t201);
-    out0[(1, 1)] = t96
-        * (t322 - t321 - nalgebra::convert::<f64, T>(0.04_f64) * nu[10] * t23.0 * t99
-            + t7 * t23.1 * t320 + t441 - t447
-            + nalgebra::convert::<f64, T>(0.3_f64) * (t449 - t448 - t450 - t451)
+            * (t100 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t199 - t200);
+    out0[(1, 1)] = t95
+        * (t321 - t320 - nalgebra::convert::<f64, T>(0.04_f64) * nu[10] * t23.0 * t98
+            + t7 * t23.1 * t319 + t440 - t446
+            + nalgebra::convert::<f64, T>(0.3_f64) * (t448 - t447 - t449 - t450)
             - nalgebra::convert::<f64, T>(0.124_f64)
-                * (t23.1 * t320 - nu[10] * t23.0 * t99 - t448 + t449 - t450 - t451));
-    out0[(1, 3)] = t456 + t9 * (t96 * t10.0 * t659 + t96 * t10.1 * t662);
-    out0[(1, 4)] = t9 * (t96 * t10.1 * t469 + t10.0 * t676) - t677;
+                * (t23.1 * t319 - nu[10] * t23.0 * t98 - t447 + t448 - t449 - t450));
+    out0[(1, 3)] = t455 + t9 * (t95 * t10.0 * t659 + t95 * t10.1 * t662);
+    out0[(1, 4)] = t9 * (t95 * t10.1 * t468 + t10.0 * t676) - t677;
     out0[(1, 5)] = t9 * (t10.0 * t700 + t10.1 * t697) - t701;
     out0[(1, 6)] = t9 * (t10.0 * t732 + t10.1 * t731) - t733;
     out0[(1, 7)] = t9 * (t10.0 * t777 + t10.1 * t774) - t778;
     out0[(1, 8)] = t9 * (t10.0 * t833 + t10.1 * t830) - t834;
     out0[(1, 9)] = t9 * (t10.0 * t891 + t10.1 * t888) - t892;
-    out0[(1, 10)] = t534 - t22 * (t96 * t23.1 * t900 - t96 * t23.0 * t897);
-    out0[(1, 11)] = t538 - t907 - t22 * (t96 * t23.1 * t537 - t23.0 * t906);
-    out0[(2, 4)] = -((t96 * t11.0 * t671 + t96 * t11.1 * t674));
-    out0[(2, 5)] = -((t11.0 * t696 - t263 * t11.1 * t482));
+    out0[(1, 10)] = t533 - t22 * (t95 * t23.1 * t900 - t95 * t23.0 * t897);
+    out0[(1, 11)] = t538 - t907 - t22 * (t95 * t23.1 * t537 - t23.0 * t906);
+    out0[(2, 4)] = -((t95 * t11.0 * t671 + t95 * t11.1 * t674));
+    out0[(2, 5)] = -((t11.0 * t696 - t263 * t11.1 * t481));
     out0[(2, 6)] = -((t11.0 * t730 - t11.1 * t721));
     out0[(2, 7)] = -((t11.0 * t773 - t11.1 * t766));
     out0[(2, 8)] = -((t11.0 * t829 - t11.1 * t820));
     out0[(2, 9)] = -((t11.0 * t887 - t11.1 * t878));
-    out0[(2, 11)] = -((t319 - t96 * t24.0 * t904));
-    out0[(3, 0)] = nu[1] * t202 - t96 * t10.1 * t660 - t263 * t10.0 * t663;
-    out0[(3, 1)] = t96
-        * (t441 - t447 + t199 * t541 + t198 * t539 + (t198 * t539 + t199 * t541))
-        - nu[0] * t202 + t9 * (t96 * t10.1 * t663 - t96 * t10.0 * t660);
-    out0[(3, 3)] = t456;
+    out0[(2, 11)] = -((t318 - t95 * t24.0 * t904));
+    out0[(3, 0)] = nu[1] * t201 - t95 * t10.1 * t660 - t263 * t10.0 * t663;
+    out0[(3, 1)] = t95
+        * (t440 - t446 + t198 * t541 + t197 * t539 + (t197 * t539 + t198 * t541))
+        - nu[0] * t201 + t9 * (t95 * t10.1 * t663 - t95 * t10.0 * t660);
+    out0[(3, 3)] = t455;
     out0[(3, 4)] = -t677;
     out0[(3, 5)] = -t701;
     out0[(3, 6)] = -t733;
     out0[(3, 7)] = -t778;
     out0[(3, 8)] = -t834;
     out0[(3, 9)] = -t892;
-    out0[(4, 0)] = t10.1 * t678 + nu[1] * t10.0 * t203;
-    out0[(4, 1)] = t9 * t10.0 * t678 - t679 - nu[0] * t10.0 * t203;
-    out0[(4, 2)] = -((t96 * t11.0 * t672 + t96 * t11.1 * t675));
-    out0[(4, 3)] = t203 * t541 - t679;
-    out0[(4, 4)] = t96 * (t421 + t439 - ((t423 - t422 + t424 - t425 - t426)));
-    out0[(4, 5)] = t96 * t14.0 * t687 + t96 * t14.1 * t689 + t13 * t696;
+    out0[(4, 0)] = t10.1 * t678 + nu[1] * t10.0 * t202;
+    out0[(4, 1)] = t9 * t10.0 * t678 - t679 - nu[0] * t10.0 * t202;
+    out0[(4, 2)] = -((t95 * t11.0 * t672 + t95 * t11.1 * t675));
+    out0[(4, 3)] = t202 * t541 - t679;
+    out0[(4, 4)] = t95 * (t420 + t438 - ((t422 - t421 + t423 - t424 - t425)));
+    out0[(4, 5)] = t95 * t14.0 * t687 + t95 * t14.1 * t689 + t13 * t696;
     out0[(4, 6)] = t14.0 * t719 - t14.1 * t722 + t13 * t730;
     out0[(4, 7)] = t14.0 * t764 + t14.1 * t767 + t13 * t773;
     out0[(4, 8)] = t14.0 * t818 + t14.1 * t821 + t13 * t829;
     out0[(4, 9)] = t14.0 * t876 + t14.1 * t879 + t13 * t887;
-    out0[(5, 0)] = nu[1] * t205 - t10.1 * t11.1 * t698 - t10.0 * t699;
-    out0[(5, 1)] = t9 * (t10.1 * t699 - t10.0 * t11.1 * t698) - t702 - nu[0] * t205;
+    out0[(5, 0)] = nu[1] * t204 - t10.1 * t11.1 * t698 - t10.0 * t699;
+    out0[(5, 1)] = t9 * (t10.1 * t699 - t10.0 * t11.1 * t698) - t702 - nu[0] * t204;
     out0[(5, 2)] = t11.0 * t698;
-    out0[(5, 3)] = -(t702 + t11.1 * t204 * t541 + t186 * t539);
-    out0[(5, 4)] = t96 * t14.0 * t688 - t11.1 * (t185 - t12 * t186) * t265
-        - t11.0 * t178 * t265 + t96 * t14.1 * t690 - t13 * t698 + t204 * t544;
-    out0[(5, 5)] = t96 * t416;
+    out0[(5, 3)] = -(t702 + t11.1 * t203 * t541 + t185 * t539);
+    out0[(5, 4)] = t95 * t14.0 * t688 - t11.1 * (t184 - t12 * t185) * t266
+        - t11.0 * t177 * t266 + t95 * t14.1 * t690 - t13 * t698 + t203 * t544;
+    out0[(5, 5)] = t95 * t415;
     out0[(5, 6)] = t723;
     out0[(5, 7)] = t768;
     out0[(5, 8)] = t822;
     out0[(5, 9)] = t880;
-    out0[(6, 0)] = t10.1 * t734 + t10.0 * t14.0 * t727 + nu[1] * t209;
-    out0[(6, 1)] = t9 * (t10.0 * t734 - t10.1 * t14.0 * t727) - t735 - nu[0] * t209;
+    out0[(6, 0)] = t10.1 * t734 + t10.0 * t14.0 * t727 + nu[1] * t208;
+    out0[(6, 1)] = t9 * (t10.0 * t734 - t10.1 * t14.0 * t727) - t735 - nu[0] * t208;
     out0[(6, 2)] = (t11.0 * t14.1 * t727 + t11.1 * t728);
-    out0[(6, 3)] = t208 * t541 - t735 + t14.0 * t206 * t539;
+    out0[(6, 3)] = t207 * t541 - t735 + t14.0 * t205 * t539;
     out0[(6, 4)] = t14.0 * t726
-        - t11.1 * (t14.1 * t166 + t14.0 * t207 + t12 * t14.0 * t206) * t265
-        - t11.0 * t167 * t265 - t14.1 * t729 - t13 * t14.1 * t727 + t14.1 * t206 * t544
-        + t168 * t543;
-    out0[(6, 5)] = t166 * t272 + t207 * t271 + t724 + t725 - t206 * t550;
-    out0[(6, 6)] = t96 * t384;
+        - t11.1 * (t14.1 * t165 + t14.0 * t206 + t12 * t14.0 * t205) * t266
+        - t11.0 * t166 * t266 - t14.1 * t729 - t13 * t14.1 * t727 + t14.1 * t205 * t544
+        + t167 * t543;
+    out0[(6, 5)] = t165 * t269 + t206 * t268 + t724 + t725 - t205 * t550;
+    out0[(6, 6)] = t95 * t383;
     out0[(6, 7)] = -t756;
     out0[(6, 8)] = -t811;
     out0[(6, 9)] = -t867;
-    out0[(7, 0)] = t10.1 * t779 - t10.0 * t776 + nu[1] * t218;
-    out0[(7, 1)] = t9 * (t10.0 * t779 + t10.1 * t776) - t780 - nu[0] * t218;
+    out0[(7, 0)] = t10.1 * t779 - t10.0 * t776 + nu[1] * t217;
+    out0[(7, 1)] = t9 * (t10.0 * t779 + t10.1 * t776) - t780 - nu[0] * t217;
     out0[(7, 2)] = -((t11.0 * t775 - t11.1 * t17.0 * t757));
-    out0[(7, 3)] = -(t780 + t217 * t541 + t216 * t539);
+    out0[(7, 3)] = -(t780 + t216 * t541 + t215 * t539);
     out0[(7, 4)] = t14.0 * t771
-        - t11.1 * (t14.1 * t213 - t14.0 * t214 - t12 * t216) * t265
-        - t11.0 * (t15 * t145 + t17.0 * t211 + t17.1 * t212) * t265 + t14.1 * t772
-        + t13 * t775 + t215 * t544 - t17.0 * t210 * t543;
-    out0[(7, 5)] = t213 * t272 - t214 * t271 + t760 + t769 + t770 - t17.1 * t210 * t550
-        - t145 * t548;
-    out0[(7, 6)] = t211 * t277 - t212 * t275 - t759 - t761 - t210 * t558;
-    out0[(7, 7)] = t509;
+        - t11.1 * (t14.1 * t212 - t14.0 * t213 - t12 * t215) * t266
+        - t11.0 * (t15 * t144 + t17.0 * t210 + t17.1 * t211) * t266 + t14.1 * t772
+        + t13 * t775 + t214 * t544 - t17.0 * t209 * t543;
+    out0[(7, 5)] = t212 * t269 - t213 * t268 + t760 + t769 + t770 - t17.1 * t209 * t550
+        - t144 * t548;
+    out0[(7, 6)] = t210 * t274 - t211 * t272 - t759 - t761 - t209 * t558;
+    out0[(7, 7)] = t508;
     out0[(7, 8)] = t797 + t798;
     out0[(7, 9)] = t855 - t856;
-    out0[(8, 0)] = t10.1 * t835 + t10.0 * t832 + nu[1] * t229;
-    out0[(8, 1)] = t9 * (t10.0 * t835 - t10.1 * t832) - t836 - nu[0] * t229;
+    out0[(8, 0)] = t10.1 * t835 + t10.0 * t832 + nu[1] * t228;
+    out0[(8, 1)] = t9 * (t10.0 * t835 - t10.1 * t832) - t836 - nu[0] * t228;
     out0[(8, 2)] = -((t11.0 * t831 - t11.1 * t827));
-    out0[(8, 3)] = t228 * t541 - t836 - t227 * t539;
+    out0[(8, 3)] = t227 * t541 - t836 - t226 * t539;
     out0[(8, 4)] = t14.0 * t825
-        - t11.1 * (t14.1 * t222 - t14.0 * t225 - t12 * t227) * t265
-        - t11.0 * (t15 * t19.0 * t219 + t17.0 * t220 + t17.1 * t221) * t265
-        - t14.1 * t828 + t13 * t831 - t226 * t544 + t224 * t543;
-    out0[(8, 5)] = t222 * t272 - t225 * t271 - t813 + t823 + t824 + t223 * t550
-        - t19.0 * t219 * t548;
-    out0[(8, 6)] = t220 * t277 - t221 * t275 - t812 - t814 + t815 + t19.1 * t219 * t558
-        - t131 * t556;
-    out0[(8, 7)] = t121 * t279 - t128 * t280 + t802 + t803 - t219 * t563;
-    out0[(8, 8)] = t96 * t340;
+        - t11.1 * (t14.1 * t221 - t14.0 * t224 - t12 * t226) * t266
+        - t11.0 * (t15 * t19.0 * t218 + t17.0 * t219 + t17.1 * t220) * t266
+        - t14.1 * t828 + t13 * t831 - t225 * t544 + t223 * t543;
+    out0[(8, 5)] = t221 * t269 - t224 * t268 - t813 + t823 + t824 + t222 * t550
+        - t19.0 * t218 * t548;
+    out0[(8, 6)] = t219 * t274 - t220 * t272 - t812 - t814 + t815 + t19.1 * t218 * t558
+        - t130 * t556;
+    out0[(8, 7)] = t120 * t276 - t127 * t277 + t802 + t803 - t218 * t563;
+    out0[(8, 8)] = t95 * t339;
     out0[(8, 9)] = t847;
-    out0[(9, 0)] = t10.1 * t893 - t10.0 * t890 + nu[1] * t246;
-    out0[(9, 1)] = t9 * (t10.0 * t893 + t10.1 * t890) - t894 - nu[0] * t246;
+    out0[(9, 0)] = t10.1 * t893 - t10.0 * t890 + nu[1] * t245;
+    out0[(9, 1)] = t9 * (t10.0 * t893 + t10.1 * t890) - t894 - nu[0] * t245;
     out0[(9, 2)] = -((t11.0 * t889 - t11.1 * t885));
-    out0[(9, 3)] = t245 * t541 - t894 - t244 * t539;
+    out0[(9, 3)] = t244 * t541 - t894 - t243 * t539;
     out0[(9, 4)] = t14.0 * t883
-        - t11.1 * (t14.1 * t239 - t14.0 * t242 - t12 * t244) * t265
-        - t11.0 * (t15 * t236 + t17.0 * t237 + t17.1 * t238) * t265 - t14.1 * t886
-        + t13 * t889 - t243 * t544 + t241 * t543;
-    out0[(9, 5)] = t239 * t272 - t242 * t271 - t871 + t881 + t882 + t240 * t550
-        - t236 * t548;
-    out0[(9, 6)] = t237 * t277 - t238 * t275 - t870 + t872 - t873 + t235 * t558
-        - t20.0 * t231 * t556;
-    out0[(9, 7)] = t860 - t234 * t280 - t109 * t279 - t861 - t20.1 * t231 * t563
-        + t111 * t562;
-    out0[(9, 8)] = t108 * t283 + t233 * t282 + t848 - t849 + t231 * t567;
-    out0[(10, 0)] = t96 * t23.1 * t898 - t263 * t23.0 * t901 + nu[1] * t23.1 * t99;
-    out0[(10, 1)] = t96 * (t322 - t321 + t28 * t99 * t572) - nu[0] * t23.1 * t99
-        - t22 * (t96 * t23.0 * t898 + t96 * t23.1 * t901);
-    out0[(10, 10)] = t534;
+        - t11.1 * (t14.1 * t238 - t14.0 * t241 - t12 * t243) * t266
+        - t11.0 * (t15 * t235 + t17.0 * t236 + t17.1 * t237) * t266 - t14.1 * t886
+        + t13 * t889 - t242 * t544 + t240 * t543;
+    out0[(9, 5)] = t238 * t269 - t241 * t268 - t871 + t881 + t882 + t239 * t550
+        - t235 * t548;
+    out0[(9, 6)] = t236 * t274 - t237 * t272 - t870 + t872 - t873 + t234 * t558
+        - t20.0 * t230 * t556;
+    out0[(9, 7)] = t860 - t233 * t277 - t108 * t276 - t861 - t20.1 * t230 * t563
+        + t110 * t562;
+    out0[(9, 8)] = t107 * t280 + t232 * t279 + t848 - t849 + t230 * t567;
+    out0[(10, 0)] = t95 * t23.1 * t898 - t263 * t23.0 * t901 + nu[1] * t23.1 * t98;
+    out0[(10, 1)] = t95 * (t321 - t320 + t26 * t98 * t572) - nu[0] * t23.1 * t98
+        - t22 * (t95 * t23.0 * t898 + t95 * t23.1 * t901);
+    out0[(10, 10)] = t533;
     out0[(10, 11)] = t538 - t907;
-    out0[(11, 0)] = t96 * t23.1 * t24.1 * t905 + nu[1] * t23.0 * t248;
-    out0[(11, 1)] = -(t908 + nu[0] * t23.0 * t248
+    out0[(11, 0)] = t95 * t23.1 * t24.1 * t905 + nu[1] * t23.0 * t247;
+    out0[(11, 1)] = -(t908 + nu[0] * t23.0 * t247
         + nalgebra::convert::<f64, T>(0.020999999999999998_f64) * t23.0 * t24.1 * t905);
     out0[(11, 2)] = -(t263 * t24.0 * t905);
-    out0[(11, 10)] = -(t908 + t248 * t574);
+    out0[(11, 10)] = -(t908 + t247 * t574);
     out0
 }
 ///  Gbar(q) = S^T G, 12.
@@ -8096,47 +8095,47 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     let t4 = crate::trig::sin_cos(q[9]);
     let t5 = crate::trig::sin_cos(q[10]);
     let t6 = crate::trig::sin_cos(q[12]);
-    let t7 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t8 = nalgebra::convert::<f64, T>(0.0077175_f64);
-    let t9 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-    let t10 = nalgebra::convert::<f64, T>(0.09996_f64)
-        + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t8 * t5.1
+    let t7 = nalgebra::convert::<f64, T>(0.0077175_f64);
+    let t8 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+    let t9 = nalgebra::convert::<f64, T>(0.09996_f64)
+        + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t7 * t5.1
         + nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t5.0;
-    let t11 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-    let t12 = t4.1 * t10 + nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t4.0
+    let t10 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+    let t11 = t4.1 * t9 + nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t4.0
         - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-    let t13 = nalgebra::convert::<f64, T>(0.05096_f64)
-        - ((t8 * t5.0 - t9 * t5.1 - nalgebra::convert::<f64, T>(0.0173264_f64)));
-    let t14 = t3.1 * t12 - t3.0 * t13 - nalgebra::convert::<f64, T>(0.35937_f64)
+    let t12 = nalgebra::convert::<f64, T>(0.05096_f64)
+        - ((t7 * t5.0 - t8 * t5.1 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+    let t13 = t3.1 * t11 - t3.0 * t12 - nalgebra::convert::<f64, T>(0.35937_f64)
         - nalgebra::convert::<f64, T>(0.1908284_f64);
-    let t15 = nalgebra::convert::<f64, T>(0.3748415_f64)
-        + nalgebra::convert::<f64, T>(1.672704_f64) + t4.0 * t10 - t11 * t4.1
+    let t14 = nalgebra::convert::<f64, T>(0.3748415_f64)
+        + nalgebra::convert::<f64, T>(1.672704_f64) + t4.0 * t9 - t10 * t4.1
         - nalgebra::convert::<f64, T>(0.125195_f64);
-    let t16 = nalgebra::convert::<f64, T>(0.08877_f64)
-        + nalgebra::convert::<f64, T>(0.6552975_f64) + t2.1 * t14 - t2.0 * t15;
-    let t17 = nalgebra::convert::<f64, T>(0.1268604_f64)
-        - ((nalgebra::convert::<f64, T>(0.0982838_f64) - ((t3.0 * t12 + t3.1 * t13))));
+    let t15 = nalgebra::convert::<f64, T>(0.08877_f64)
+        + nalgebra::convert::<f64, T>(0.6552975_f64) + t2.1 * t13 - t2.0 * t14;
+    let t16 = nalgebra::convert::<f64, T>(0.1268604_f64)
+        - ((nalgebra::convert::<f64, T>(0.0982838_f64) - ((t3.0 * t11 + t3.1 * t12))));
+    let t17 = nalgebra::convert::<f64, T>(9.81_f64);
     let t18 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t19 = t7 * t0.0 * t1.1 * t2.1 - t18 * t0.1 * t2.0;
-    let t20 = t18 * t0.1 * t2.1 + t18 * t0.0 * t1.1 * t2.0;
-    let t21 = t3.1 * t19 - t18 * t0.0 * t1.0 * t3.0;
-    let t22 = t18 * t0.0 * t1.0 * t3.1 + t3.0 * t19;
+    let t19 = t18 * t0.0 * t1.1 * t2.1 - t17 * t0.1 * t2.0;
+    let t20 = t17 * t0.1 * t2.1 + t17 * t0.0 * t1.1 * t2.0;
+    let t21 = t3.1 * t19 - t17 * t0.0 * t1.0 * t3.0;
+    let t22 = t17 * t0.0 * t1.0 * t3.1 + t3.0 * t19;
     let t23 = t4.1 * t21 - t4.0 * t20;
     let mut out0 = nalgebra::SVector::<T, 12>::zeros();
     out0[2] = nalgebra::convert::<f64, T>(280.43847_f64);
-    out0[4] = -(t7 * t0.0
+    out0[4] = -(t18 * t0.0
         * (nalgebra::convert::<f64, T>(0.0185402_f64)
             + nalgebra::convert::<f64, T>(3.530036_f64)
-            + (t2.0 * t14 + t2.1 * t15
+            + (t2.0 * t13 + t2.1 * t14
                 - nalgebra::convert::<f64, T>(0.21498480000000003_f64)))
-        + t18 * t0.1
-            * (t1.1 * t16 - t1.0 * t17
+        + t17 * t0.1
+            * (t1.1 * t15 - t1.0 * t16
                 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64)));
-    out0[5] = t7 * t0.0 * t1.1 * t17 + t7 * t0.0 * t1.0 * t16;
-    out0[6] = t15 * t19 + t14 * t20;
-    out0[7] = t13 * t21 + t12 * t22;
-    out0[8] = t10 * (t4.1 * t20 + t4.0 * t21) - t11 * t23;
-    out0[9] = -(t9 * (t5.1 * t23 + t5.0 * t22)
+    out0[5] = t18 * t0.0 * t1.1 * t16 + t18 * t0.0 * t1.0 * t15;
+    out0[6] = t14 * t19 + t13 * t20;
+    out0[7] = t12 * t21 + t11 * t22;
+    out0[8] = t9 * (t4.1 * t20 + t4.0 * t21) - t10 * t23;
+    out0[9] = -(t8 * (t5.1 * t23 + t5.0 * t22)
         + nalgebra::convert::<f64, T>(0.0077175_f64) * (t5.1 * t22 - t5.0 * t23));
     out0[11] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t6.0
         + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t6.1);
@@ -8269,11 +8268,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t24 = crate::trig::sin_cos(q[11]);
         let t25 = crate::trig::sin_cos(q[12]);
         let t26 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t27 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t29 = crate::trig::sin_cos(q[2]);
-        let t30 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t31 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t27 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t28 = t12.1 * t12.1;
+        let t29 = t12.0 * t12.0;
+        let t30 = t28 - t29;
+        let t31 = t15.1 * t15.1;
         (
             t0,
             t1,
@@ -8343,38 +8342,38 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t62,
         t63,
     ) = {
-        let t32 = t12.1 * t12.1;
-        let t33 = t12.0 * t12.0;
-        let t34 = t32 - t33;
-        let t35 = t15.1 * t15.1;
-        let t36 = t15.0 * t15.0;
-        let t37 = t35 - t36;
-        let t38 = t18.1 * t18.1;
-        let t39 = t18.0 * t18.0;
-        let t40 = t38 - t39;
-        let t41 = t20.1 * t20.1;
-        let t42 = t20.0 * t20.0;
-        let t43 = t41 - t42;
-        let t44 = t21.1 * t21.1;
-        let t45 = t21.0 * t21.0;
-        let t46 = t44 - t45;
-        let t47 = t22.1 * t22.1;
-        let t48 = t22.0 * t22.0;
-        let t49 = t47 - t48;
-        let t50 = t25.1 * t25.1;
-        let t51 = t25.0 * t25.0;
-        let t52 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.0091975114_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t32 = t15.0 * t15.0;
+        let t33 = t31 - t32;
+        let t34 = t18.1 * t18.1;
+        let t35 = t18.0 * t18.0;
+        let t36 = t34 - t35;
+        let t37 = t20.1 * t20.1;
+        let t38 = t20.0 * t20.0;
+        let t39 = t37 - t38;
+        let t40 = t21.1 * t21.1;
+        let t41 = t21.0 * t21.0;
+        let t42 = t40 - t41;
+        let t43 = t22.1 * t22.1;
+        let t44 = t22.0 * t22.0;
+        let t45 = t43 - t44;
+        let t46 = t25.1 * t25.1;
+        let t47 = t25.0 * t25.0;
+        let t48 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.1908284_f64);
         (
             t32,
             t33,
@@ -8444,38 +8443,38 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t94,
         t95,
     ) = {
-        let t64 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.050414865_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.04236840125_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.001493576_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.007508112_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.00136681475_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
         (
             t64,
             t65,
@@ -8545,40 +8544,40 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t126,
         t127,
     ) = {
-        let t96 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.00136681475_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t101 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t102 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t103 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t104 = nalgebra::convert::<f64, T>(0.0041600000000000005_f64);
-        let t105 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t106 = nalgebra::convert::<f64, T>(0.00229_f64);
-        let t107 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t108 = t102 * t25.1 + t107 * t25.0;
-        let t109 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64) * (t50 - t51)
-            + t106 * t25.1 * t25.0);
-        let t110 = (t1 * t25.0 - t101 * t25.1);
-        let t111 = nalgebra::convert::<f64, T>(0.16_f64);
-        let t112 = t111 * t108;
-        let t113 = t28 + nalgebra::convert::<f64, T>(0.084_f64) + t108;
-        let t114 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t115 = t24.1 * t113;
-        let t116 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t117 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
-        let t118 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t119 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t120 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t49
-            + t119 * t22.1 * t22.0;
-        let t121 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t122 = t121 * t22.0 - t99 * t22.1;
-        let t123 = t99 * t22.0 + t100 * t22.1;
-        let t124 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t125 = t93 * t22.1 + t124 * t22.0;
-        let t126 = t93 * t22.0 - t94 * t22.1;
-        let t127 = t120;
+        let t96 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t98 = nalgebra::convert::<f64, T>(5e-5_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.0041600000000000005_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.00229_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t105 = t99 * t25.1 + t104 * t25.0;
+        let t106 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64) * (t46 - t47)
+            + t103 * t25.1 * t25.0);
+        let t107 = (t1 * t25.0 - t98 * t25.1);
+        let t108 = nalgebra::convert::<f64, T>(0.16_f64);
+        let t109 = t108 * t105;
+        let t110 = t97 + nalgebra::convert::<f64, T>(0.084_f64) + t105;
+        let t111 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t112 = t24.1 * t110;
+        let t113 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t114 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
+        let t115 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t116 = nalgebra::convert::<f64, T>(0.0027336295_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t45
+            + t116 * t22.1 * t22.0;
+        let t118 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t119 = t118 * t22.0 - t95 * t22.1;
+        let t120 = t95 * t22.0 + t96 * t22.1;
+        let t121 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t122 = t89 * t22.1 + t121 * t22.0;
+        let t123 = t89 * t22.0 - t90 * t22.1;
+        let t124 = t117;
+        let t125 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
+        let t126 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t127 = t126 * t122;
         (
             t96,
             t97,
@@ -8648,39 +8647,39 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t158,
         t159,
     ) = {
-        let t128 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t129 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t130 = t129 * t125;
-        let t131 = t85 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t125;
-        let t132 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t133 = t126 - t86;
-        let t134 = t87 + t117 + t120;
-        let t135 = t88 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t130;
-        let t136 = t89 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t117
-            - t127 + t130;
-        let t137 = t90 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t122;
-        let t138 = t116 * t22.1 * t22.0 - t98 * t49 - t26 * t126 - t91;
-        let t139 = t123 - t92;
-        let t140 = t134 - t135;
-        let t141 = t105 * (t134 + t135);
-        let t142 = t105 * t46 * t140 - t114 * t21.1 * t21.0 * t137;
-        let t143 = t21.1 * t138 - t21.0 * t139;
-        let t144 = t21.0 * t138 + t21.1 * t139;
-        let t145 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t146 = t21.1 * t131 + t145 * t21.0;
-        let t147 = t142;
-        let t148 = t146 - t76;
-        let t149 = t77 - t133;
-        let t150 = t21.0 * t131 - t132 * t21.1 - t78;
-        let t151 = t79 + t141 + t142;
-        let t152 = t80 + t136;
-        let t153 = t81 + t141 - t147;
-        let t154 = t82 + t143;
-        let t155 = t21.1 * t21.0 * t140 + t46 * t137 - t83;
-        let t156 = t84 - t144;
-        let t157 = t151 - t152;
-        let t158 = t105 * (t151 + t152);
-        let t159 = t105 * t43 * t157 + t114 * t20.1 * t20.0 * t154;
+        let t128 = t81 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t122;
+        let t129 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t130 = t123 - t82;
+        let t131 = t83 + t114 + t117;
+        let t132 = t84 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t127;
+        let t133 = t85 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t114
+            - t124 + t127;
+        let t134 = t86 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t119;
+        let t135 = t113 * t22.1 * t22.0 - t94 * t45 - t26 * t123 - t87;
+        let t136 = t120 - t88;
+        let t137 = t131 - t132;
+        let t138 = t102 * (t131 + t132);
+        let t139 = t102 * t42 * t137 - t111 * t21.1 * t21.0 * t134;
+        let t140 = t21.1 * t135 - t21.0 * t136;
+        let t141 = t21.0 * t135 + t21.1 * t136;
+        let t142 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
+        let t143 = t21.1 * t128 + t142 * t21.0;
+        let t144 = t139;
+        let t145 = t143 - t72;
+        let t146 = t73 - t130;
+        let t147 = t21.0 * t128 - t129 * t21.1 - t74;
+        let t148 = t75 + t138 + t139;
+        let t149 = t76 + t133;
+        let t150 = t77 + t138 - t144;
+        let t151 = t78 + t140;
+        let t152 = t21.1 * t21.0 * t137 + t42 * t134 - t79;
+        let t153 = t80 - t141;
+        let t154 = t148 - t149;
+        let t155 = t102 * (t148 + t149);
+        let t156 = t102 * t39 * t154 + t111 * t20.1 * t20.0 * t151;
+        let t157 = t20.1 * t152 - t20.0 * t153;
+        let t158 = t20.1 * t145 - t20.0 * t146;
+        let t159 = t20.0 * t145 + t20.1 * t146;
         (
             t128,
             t129,
@@ -8750,42 +8749,42 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t190,
         t191,
     ) = {
-        let t160 = t20.1 * t155 - t20.0 * t156;
-        let t161 = t20.1 * t148 - t20.0 * t149;
-        let t162 = t20.0 * t148 + t20.1 * t149;
-        let t163 = t159;
-        let t164 = (t20.0 * t155 + t20.1 * t156);
-        let t165 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t166 = t165 * t150;
-        let t167 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t168 = t167 * t161;
-        let t169 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t170 = t169 * t161;
-        let t171 = t161 - nalgebra::convert::<f64, T>(0.35937_f64) - t67;
-        let t172 = t68 + nalgebra::convert::<f64, T>(1.672704_f64) + t150;
-        let t173 = t69 - t162;
-        let t174 = t70 + nalgebra::convert::<f64, T>(0.642318336_f64) + t158 + t159
-            + t166;
-        let t175 = t71 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t153
-            - t168;
-        let t176 = t72 + nalgebra::convert::<f64, T>(0.671966361_f64) + t158 - t163
-            + t166 - t168;
-        let t177 = t73 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t160
-            - t170 + t16 * t150;
-        let t178 = t74 - ((t20.1 * t20.0 * t157 - t43 * t154) + t17 * t162);
-        let t179 = t19 * t162 - t164 - t75;
-        let t180 = t174 - t175;
-        let t181 = t105 * (t174 + t175);
-        let t182 = t105 * t40 * t180 - t114 * t18.1 * t18.0 * t177;
-        let t183 = t18.1 * t178 - t18.0 * t179;
-        let t184 = t18.0 * t178 + t18.1 * t179;
-        let t185 = t18.1 * t171 - t18.0 * t172;
-        let t186 = t18.0 * t171 + t18.1 * t172;
-        let t187 = t182;
-        let t188 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t189 = t188 * t185;
-        let t190 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t191 = t58 + nalgebra::convert::<f64, T>(0.6552975_f64) + t185;
+        let t160 = t156;
+        let t161 = (t20.0 * t152 + t20.1 * t153);
+        let t162 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t163 = t162 * t147;
+        let t164 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t165 = t164 * t158;
+        let t166 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t167 = t166 * t158;
+        let t168 = t158 - nalgebra::convert::<f64, T>(0.35937_f64) - t63;
+        let t169 = t64 + nalgebra::convert::<f64, T>(1.672704_f64) + t147;
+        let t170 = t65 - t159;
+        let t171 = t66 + nalgebra::convert::<f64, T>(0.642318336_f64) + t155 + t156
+            + t163;
+        let t172 = t67 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t150
+            - t165;
+        let t173 = t68 + nalgebra::convert::<f64, T>(0.671966361_f64) + t155 - t160
+            + t163 - t165;
+        let t174 = t69 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t157
+            - t167 + t16 * t147;
+        let t175 = t70 - ((t20.1 * t20.0 * t154 - t39 * t151) + t17 * t159);
+        let t176 = t19 * t159 - t161 - t71;
+        let t177 = t171 - t172;
+        let t178 = t102 * (t171 + t172);
+        let t179 = t102 * t36 * t177 - t111 * t18.1 * t18.0 * t174;
+        let t180 = t18.1 * t175 - t18.0 * t176;
+        let t181 = t18.0 * t175 + t18.1 * t176;
+        let t182 = t18.1 * t168 - t18.0 * t169;
+        let t183 = t18.0 * t168 + t18.1 * t169;
+        let t184 = t179;
+        let t185 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t186 = t185 * t182;
+        let t187 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
+        let t188 = t54 + nalgebra::convert::<f64, T>(0.6552975_f64) + t182;
+        let t189 = t55 - t170;
+        let t190 = t183 - t56;
+        let t191 = t57 + t178 + t179;
         (
             t160,
             t161,
@@ -8855,40 +8854,40 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t222,
         t223,
     ) = {
-        let t192 = t59 - t173;
-        let t193 = t186 - t60;
-        let t194 = t61 + t181 + t182;
-        let t195 = t62 + t190 + t176 + t189;
-        let t196 = t63 + t190 + t181 - t187 + t189;
-        let t197 = t16 * t173 - t183 - t64;
-        let t198 = t18.1 * t18.0 * t180 + t40 * t177 - t17 * t186 - t65;
-        let t199 = t66 + t184;
-        let t200 = t194 - t195;
-        let t201 = t105 * (t194 + t195);
-        let t202 = t105 * t37 * t200 - t114 * t15.1 * t15.0 * t197;
-        let t203 = t15.0 * t198;
-        let t204 = t15.1 * t199;
-        let t205 = t15.1 * t198 + t15.0 * t199;
-        let t206 = t15.1 * t191 - t15.0 * t192;
-        let t207 = t15.0 * t191 + t15.1 * t192;
-        let t208 = t202;
-        let t209 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t210 = t209 * t193;
-        let t211 = nalgebra::convert::<f64, T>(1.115491376_f64);
-        let t212 = t206 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t213 = t54 + nalgebra::convert::<f64, T>(3.530036_f64) + t193;
-        let t214 = t55 + t207;
-        let t215 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t211 + t201
-            + t202 + t210;
-        let t216 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t196;
-        let t217 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t211 + t201 - t208
-            + t210;
-        let t218 = t14 * t206 - t205 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t219 = t56 + t15.1 * t15.0 * t200 + t37 * t197;
-        let t220 = t57 + t14 * t207 - ((t203 - t204));
-        let t221 = t215 - t216;
-        let t222 = t105 * (t215 + t216);
-        let t223 = t12.1 * t212 + t12.0 * t213;
+        let t192 = t58 + t187 + t173 + t186;
+        let t193 = t59 + t187 + t178 - t184 + t186;
+        let t194 = t16 * t170 - t180 - t60;
+        let t195 = t18.1 * t18.0 * t177 + t36 * t174 - t17 * t183 - t61;
+        let t196 = t62 + t181;
+        let t197 = t191 - t192;
+        let t198 = t102 * (t191 + t192);
+        let t199 = t102 * t33 * t197 - t111 * t15.1 * t15.0 * t194;
+        let t200 = t15.0 * t195;
+        let t201 = t15.1 * t196;
+        let t202 = t15.1 * t195 + t15.0 * t196;
+        let t203 = t15.1 * t188 - t15.0 * t189;
+        let t204 = t15.0 * t188 + t15.1 * t189;
+        let t205 = t199;
+        let t206 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t207 = t206 * t190;
+        let t208 = nalgebra::convert::<f64, T>(1.115491376_f64);
+        let t209 = t203 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t210 = t50 + nalgebra::convert::<f64, T>(3.530036_f64) + t190;
+        let t211 = t51 + t204;
+        let t212 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t208 + t198
+            + t199 + t207;
+        let t213 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t193;
+        let t214 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t208 + t198 - t205
+            + t207;
+        let t215 = t14 * t203 - t202 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t216 = t52 + t15.1 * t15.0 * t197 + t33 * t194;
+        let t217 = t53 + t14 * t204 - ((t200 - t201));
+        let t218 = t212 - t213;
+        let t219 = t102 * (t212 + t213);
+        let t220 = t12.1 * t209 + t12.0 * t210;
+        let t221 = (t102 * t30 * t218 - t111 * t12.1 * t12.0 * t215);
+        let t222 = (t12.0 * t216 + t12.1 * t217);
+        let t223 = t48 + t220;
         (
             t192,
             t193,
@@ -8958,42 +8957,42 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t254,
         t255,
     ) = {
-        let t224 = (t105 * t34 * t221 - t114 * t12.1 * t12.0 * t218);
-        let t225 = (t12.0 * t219 + t12.1 * t220);
-        let t226 = t52 + t223;
-        let t227 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t214;
-        let t228 = t11.1 * t226;
-        let t229 = t11.0 * t227;
-        let t230 = t228 - t229;
-        let t231 = nalgebra::convert::<f64, T>(0.3_f64);
-        let t232 = nalgebra::convert::<f64, T>(0.0334_f64) + t115
+        let t224 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t211;
+        let t225 = t11.1 * t223;
+        let t226 = t11.0 * t224;
+        let t227 = t225 - t226;
+        let t228 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t229 = nalgebra::convert::<f64, T>(0.0334_f64) + t112
             - nalgebra::convert::<f64, T>(0.01625_f64)
-            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t230;
-        let t233 = nalgebra::convert::<f64, T>(0.124_f64);
-        let t234 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t24.0 * t113 + t11.0 * t226
-            + t11.1 * t227);
-        let t235 = t11.1 * t227 + t11.0 * t226;
-        let t236 = t12.1 * t213 - t12.0 * t212;
-        let t237 = t223;
-        let t238 = t11.1 * t236;
-        let t239 = t15.1 * t192 + t15.0 * t191;
-        let t240 = t205 - t13 * t206;
-        let t241 = t12.0 * t239;
-        let t242 = (t12.0 * t240 - t12.1 * t196);
-        let t243 = t11.1 * t12.1 * t239 + t11.0 * t206;
-        let t244 = t11.1 * t206 - t11.0 * t12.1 * t239;
-        let t245 = t18.1 * t172 + t18.0 * t171;
-        let t246 = t176 + t17 * t185;
-        let t247 = t15.1 * t183 + t15.0 * t246 + t13 * t15.0 * t245;
-        let t248 = t12.0 * t185 - t12.1 * t15.1 * t245;
-        let t249 = (t12.0 * t15.1 * t245 + t12.1 * t185);
-        let t250 = (t12.0 * t247 - t12.1 * t184);
-        let t251 = t11.1 * t248 + t11.0 * t15.0 * t245;
-        let t252 = t11.0 * t248 - t11.1 * t15.0 * t245;
-        let t253 = t20.1 * t149 + t20.0 * t148;
-        let t254 = t16 * t161;
-        let t255 = t160 - t170;
+            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t227;
+        let t230 = nalgebra::convert::<f64, T>(0.124_f64);
+        let t231 = crate::trig::sin_cos(q[2]);
+        let t232 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t24.0 * t110 + t11.0 * t223
+            + t11.1 * t224);
+        let t233 = t11.1 * t224 + t11.0 * t223;
+        let t234 = t12.1 * t210 - t12.0 * t209;
+        let t235 = t220;
+        let t236 = t11.1 * t234;
+        let t237 = t15.1 * t189 + t15.0 * t188;
+        let t238 = t202 - t13 * t203;
+        let t239 = t12.0 * t237;
+        let t240 = (t12.0 * t238 - t12.1 * t193);
+        let t241 = t11.1 * t12.1 * t237 + t11.0 * t203;
+        let t242 = t11.1 * t203 - t11.0 * t12.1 * t237;
+        let t243 = t18.1 * t169 + t18.0 * t168;
+        let t244 = t173 + t17 * t182;
+        let t245 = t15.1 * t180 + t15.0 * t244 + t13 * t15.0 * t243;
+        let t246 = t12.0 * t182 - t12.1 * t15.1 * t243;
+        let t247 = (t12.0 * t15.1 * t243 + t12.1 * t182);
+        let t248 = (t12.0 * t245 - t12.1 * t181);
+        let t249 = t11.1 * t246 + t11.0 * t15.0 * t243;
+        let t250 = t11.0 * t246 - t11.1 * t15.0 * t243;
+        let t251 = t20.1 * t146 + t20.0 * t145;
+        let t252 = t16 * t158;
+        let t253 = t157 - t167;
+        let t254 = t150 - t17 * t158;
+        let t255 = t166 * t251 - t161;
         (
             t224,
             t225,
@@ -9063,38 +9062,38 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t286,
         t287,
     ) = {
-        let t256 = t153 - t17 * t161;
-        let t257 = t169 * t253 - t164;
-        let t258 = t18.0 * t255;
-        let t259 = t18.1 * t256;
-        let t260 = t18.1 * t255 - t18.0 * t256;
-        let t261 = t17 * t18.0 * t253 - t257;
-        let t262 = t254 + t258 + t259;
-        let t263 = t15.1 * t18.1 * t253 + t15.0 * t161;
-        let t264 = t15.1 * t161 - t15.0 * t18.1 * t253;
-        let t265 = t15.1 * t260 - t15.0 * t261 - t13 * t264;
-        let t266 = t12.1 * t263 + t12.0 * t18.0 * t253;
-        let t267 = (t12.1 * t18.0 * t253 - t12.0 * t263);
-        let t268 = (t12.0 * t265 - t12.1 * t262);
-        let t269 = t11.1 * t266 + t11.0 * t264;
-        let t270 = t11.1 * t264 - t11.0 * t266;
-        let t271 = t145 * t21.1 - t21.0 * t131;
-        let t272 = (t20.0 * t143 - t20.1 * t136);
-        let t273 = t16 * t20.0 * t271;
-        let t274 = t17 * t146;
-        let t275 = t169 * t20.1 * t271;
-        let t276 = t20.1 * t143 + t20.0 * t136 - t169 * t20.0 * t271;
-        let t277 = t144 - t17 * t20.0 * t271;
-        let t278 = t18.0 * t276;
-        let t279 = t18.1 * t277;
-        let t280 = t18.1 * t276 - t18.0 * t277;
-        let t281 = t18.1 * t20.1 * t271 - t18.0 * t146;
-        let t282 = t18.0 * t20.1 * t271 + t18.1 * t146;
-        let t283 = (t272 + t274 + t275) - t17 * t282;
-        let t284 = t273 + t278 + t279;
-        let t285 = t15.1 * t281 - t15.0 * t20.0 * t271;
-        let t286 = t15.0 * t281 + t15.1 * t20.0 * t271;
-        let t287 = t15.1 * t280 - t15.0 * t283 - t13 * t286;
+        let t256 = t18.0 * t253;
+        let t257 = t18.1 * t254;
+        let t258 = t18.1 * t253 - t18.0 * t254;
+        let t259 = t17 * t18.0 * t251 - t255;
+        let t260 = t252 + t256 + t257;
+        let t261 = t15.1 * t18.1 * t251 + t15.0 * t158;
+        let t262 = t15.1 * t158 - t15.0 * t18.1 * t251;
+        let t263 = t15.1 * t258 - t15.0 * t259 - t13 * t262;
+        let t264 = t12.1 * t261 + t12.0 * t18.0 * t251;
+        let t265 = (t12.1 * t18.0 * t251 - t12.0 * t261);
+        let t266 = (t12.0 * t263 - t12.1 * t260);
+        let t267 = t11.1 * t264 + t11.0 * t262;
+        let t268 = t11.1 * t262 - t11.0 * t264;
+        let t269 = t142 * t21.1 - t21.0 * t128;
+        let t270 = (t20.0 * t140 - t20.1 * t133);
+        let t271 = t16 * t20.0 * t269;
+        let t272 = t17 * t143;
+        let t273 = t166 * t20.1 * t269;
+        let t274 = t20.1 * t140 + t20.0 * t133 - t166 * t20.0 * t269;
+        let t275 = t141 - t17 * t20.0 * t269;
+        let t276 = t18.0 * t274;
+        let t277 = t18.1 * t275;
+        let t278 = t18.1 * t274 - t18.0 * t275;
+        let t279 = t18.1 * t20.1 * t269 - t18.0 * t143;
+        let t280 = t18.0 * t20.1 * t269 + t18.1 * t143;
+        let t281 = (t270 + t272 + t273) - t17 * t280;
+        let t282 = t271 + t276 + t277;
+        let t283 = t15.1 * t279 - t15.0 * t20.0 * t269;
+        let t284 = t15.0 * t279 + t15.1 * t20.0 * t269;
+        let t285 = t15.1 * t278 - t15.0 * t281 - t13 * t284;
+        let t286 = t12.1 * t283 + t12.0 * t280;
+        let t287 = (t12.0 * t283 - t12.1 * t280);
         (
             t256,
             t257,
@@ -9164,38 +9163,38 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t318,
         t319,
     ) = {
-        let t288 = t12.1 * t285 + t12.0 * t282;
-        let t289 = (t12.0 * t285 - t12.1 * t282);
-        let t290 = (t12.0 * t287 - t12.1 * t284);
-        let t291 = t11.1 * t288 - t11.0 * t286;
-        let t292 = t11.0 * t288 + t11.1 * t286;
-        let t293 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t294 = t124 * t22.1 - t293 * t22.0;
-        let t295 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t296 = t295 + t26 * t125;
-        let t297 = t21.1 * t122 + t21.0 * t296;
-        let t298 = t21.0 * t122 - t21.1 * t296;
-        let t299 = t20.1 * t21.1 * t294 + t20.0 * t125;
-        let t300 = t20.0 * t21.1 * t294 - t20.1 * t125;
-        let t301 = (t20.0 * t297 + t20.1 * t123);
-        let t302 = t16 * t300;
-        let t303 = t17 * t21.0 * t294;
-        let t304 = t169 * t299;
-        let t305 = t20.1 * t297 - t20.0 * t123 - t169 * t300;
-        let t306 = t298 - t17 * t300;
-        let t307 = t18.0 * t305;
-        let t308 = t18.1 * t306;
-        let t309 = t18.1 * t305 - t18.0 * t306;
-        let t310 = t18.1 * t299 - t18.0 * t21.0 * t294;
-        let t311 = t18.0 * t299 + t18.1 * t21.0 * t294;
-        let t312 = (t301 + t303 + t304) - t17 * t311;
-        let t313 = t302 + t307 + t308;
-        let t314 = t15.1 * t310 - t15.0 * t300;
-        let t315 = t15.0 * t310 + t15.1 * t300;
-        let t316 = t15.1 * t309 - t15.0 * t312 - t13 * t315;
-        let t317 = t12.1 * t314 + t12.0 * t311;
-        let t318 = (t12.0 * t314 - t12.1 * t311);
-        let t319 = (t12.0 * t316 - t12.1 * t313);
+        let t288 = (t12.0 * t285 - t12.1 * t282);
+        let t289 = t11.1 * t286 - t11.0 * t284;
+        let t290 = t11.0 * t286 + t11.1 * t284;
+        let t291 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t292 = t121 * t22.1 - t291 * t22.0;
+        let t293 = nalgebra::convert::<f64, T>(0.0071946239_f64);
+        let t294 = t293 + t26 * t122;
+        let t295 = t21.1 * t119 + t21.0 * t294;
+        let t296 = t21.0 * t119 - t21.1 * t294;
+        let t297 = t20.1 * t21.1 * t292 + t20.0 * t122;
+        let t298 = t20.0 * t21.1 * t292 - t20.1 * t122;
+        let t299 = (t20.0 * t295 + t20.1 * t120);
+        let t300 = t16 * t298;
+        let t301 = t17 * t21.0 * t292;
+        let t302 = t166 * t297;
+        let t303 = t20.1 * t295 - t20.0 * t120 - t166 * t298;
+        let t304 = t296 - t17 * t298;
+        let t305 = t18.0 * t303;
+        let t306 = t18.1 * t304;
+        let t307 = t18.1 * t303 - t18.0 * t304;
+        let t308 = t18.1 * t297 - t18.0 * t21.0 * t292;
+        let t309 = t18.0 * t297 + t18.1 * t21.0 * t292;
+        let t310 = (t299 + t301 + t302) - t17 * t309;
+        let t311 = t300 + t305 + t306;
+        let t312 = t15.1 * t308 - t15.0 * t298;
+        let t313 = t15.0 * t308 + t15.1 * t298;
+        let t314 = t15.1 * t307 - t15.0 * t310 - t13 * t313;
+        let t315 = t12.1 * t312 + t12.0 * t309;
+        let t316 = (t12.0 * t312 - t12.1 * t309);
+        let t317 = (t12.0 * t314 - t12.1 * t311);
+        let t318 = t11.1 * t315 - t11.0 * t313;
+        let t319 = t11.0 * t315 + t11.1 * t313;
         (
             t288,
             t289,
@@ -9265,38 +9264,38 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t350,
         t351,
     ) = {
-        let t320 = t11.1 * t317 - t11.0 * t315;
-        let t321 = t11.0 * t317 + t11.1 * t315;
-        let t322 = t24.0 * t113;
-        let t323 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t324 = t107 * t25.1 - t323 * t25.0;
-        let t325 = t108;
-        let t326 = t24.1 * t324;
-        let t327 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t328 = t30 * t12.0 * t15.1 * t18.1 - t327 * t12.1 * t18.0;
-        let t329 = t327 * t12.1 * t18.1 + t327 * t12.0 * t15.1 * t18.0;
-        let t330 = t20.1 * t328 - t327 * t12.0 * t15.0 * t20.0;
-        let t331 = t327 * t12.0 * t15.0 * t20.1 + t20.0 * t328;
-        let t332 = t21.1 * t330 - t21.0 * t329;
-        let t333 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-        let t334 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t335 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t336 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t337 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t338 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t339 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t340 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t341 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t342 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t343 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t344 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t345 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t320 = t24.0 * t110;
+        let t321 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
+        let t322 = t104 * t25.1 - t321 * t25.0;
+        let t323 = t105;
+        let t324 = t24.1 * t322;
+        let t325 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t326 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t327 = t326 * t12.0 * t15.1 * t18.1 - t325 * t12.1 * t18.0;
+        let t328 = t325 * t12.1 * t18.1 + t325 * t12.0 * t15.1 * t18.0;
+        let t329 = t20.1 * t327 - t325 * t12.0 * t15.0 * t20.0;
+        let t330 = t325 * t12.0 * t15.0 * t20.1 + t20.0 * t327;
+        let t331 = t21.1 * t329 - t21.0 * t328;
+        let t332 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+        let t333 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t334 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t335 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t336 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t337 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t338 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t339 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t340 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t341 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t342 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t343 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t344 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t345 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
         let t346 = nalgebra::convert::<f64, T>(4.0_f64);
         let t347 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
         let t348 = nalgebra::convert::<f64, T>(0.5_f64);
         let t349 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t350 = t53 + t222 - t224 + t10 * t230;
-        let t351 = t10 * t11.0 * t236 - t225;
+        let t350 = t49 + t219 - t221 + t10 * t227;
+        let t351 = t10 * t11.0 * t234 - t222;
         (
             t320,
             t321,
@@ -9366,38 +9365,38 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t382,
         t383,
     ) = {
-        let t352 = t10 * t244 - t242;
-        let t353 = t10 * t252 - t250;
-        let t354 = t10 * t270 - t268;
-        let t355 = t10 * t292 - t290;
-        let t356 = t10 * t321 - t319;
+        let t352 = t10 * t242 - t240;
+        let t353 = t10 * t250 - t248;
+        let t354 = t10 * t268 - t266;
+        let t355 = t10 * t290 - t288;
+        let t356 = t10 * t319 - t317;
         let t357 = nalgebra::convert::<f64, T>(0.011137000000000001_f64);
-        let t358 = t357 + t109 + t112 - t23 * t24.1 * t113;
-        let t359 = t110 + t23 * t24.0 * t324;
-        let t360 = t203 - t204 - t14 * t239;
-        let t361 = t15.0 * t183 - t15.1 * t246 - t14 * t15.1 * t245;
-        let t362 = t15.0 * t260 + t15.1 * t261 - t14 * t263;
-        let t363 = t15.0 * t280 + t15.1 * t283 + t14 * t285;
-        let t364 = t15.0 * t309 + t15.1 * t312 + t14 * t314;
-        let t365 = t254 + t258 + t259;
-        let t366 = t273 + t278 + t279;
-        let t367 = t302 + t307 + t308;
-        let t368 = t272 + t274 + t275;
-        let t369 = t301 + t303 + t304;
-        let t370 = nu[1] + nu[3];
-        let t371 = nu[1] + nu[10];
-        let t372 = t1 * nu[11];
-        let t373 = nalgebra::convert::<f64, T>(5e-5_f64) * nu[11];
-        let t374 = t10 * nu[1] * t11.1;
-        let t375 = nu[2] * t12.0;
-        let t376 = nu[4] * t15.0 - t12.0 * t15.1 * t370;
-        let t377 = nu[4] * t15.1 + t12.0 * t15.0 * t370;
-        let t378 = nu[5] + t12.1 * t370;
-        let t379 = t18.1 * t378;
-        let t380 = t18.1 * t376 + t18.0 * t378;
-        let t381 = t18.0 * t376;
-        let t382 = t379 - t381;
-        let t383 = nu[6] - t377;
+        let t358 = t357 + t106 + t109 - t23 * t24.1 * t110;
+        let t359 = t107 + t23 * t24.0 * t322;
+        let t360 = t200 - t201 - t14 * t237;
+        let t361 = t15.0 * t180 - t15.1 * t244 - t14 * t15.1 * t243;
+        let t362 = t15.0 * t258 + t15.1 * t259 - t14 * t261;
+        let t363 = t15.0 * t278 + t15.1 * t281 + t14 * t283;
+        let t364 = t15.0 * t307 + t15.1 * t310 + t14 * t312;
+        let t365 = t252 + t256 + t257;
+        let t366 = t271 + t276 + t277;
+        let t367 = t300 + t305 + t306;
+        let t368 = t270 + t272 + t273;
+        let t369 = t299 + t301 + t302;
+        let t370 = t10 * nu[1] * t11.1;
+        let t371 = nu[1] + nu[3];
+        let t372 = nu[2] * t12.0;
+        let t373 = nu[4] * t15.0 - t12.0 * t15.1 * t371;
+        let t374 = nu[4] * t15.1 + t12.0 * t15.0 * t371;
+        let t375 = nu[5] + t12.1 * t371;
+        let t376 = t18.1 * t375;
+        let t377 = t18.1 * t373 + t18.0 * t375;
+        let t378 = t18.0 * t373;
+        let t379 = t376 - t378;
+        let t380 = nu[6] - t374;
+        let t381 = t20.1 * t377 - t20.0 * t380;
+        let t382 = t20.1 * t380 + t20.0 * t377;
+        let t383 = nu[7] + t376 - t378;
         (
             t352,
             t353,
@@ -9467,39 +9466,39 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t414,
         t415,
     ) = {
-        let t384 = t20.1 * t380 - t20.0 * t383;
-        let t385 = t20.1 * t383 + t20.0 * t380;
-        let t386 = nu[7] + t379 - t381;
-        let t387 = t21.1 * t384 + t21.0 * t386;
-        let t388 = t21.1 * t386 - t21.0 * t384;
-        let t389 = nu[8] + t385;
-        let t390 = t22.1 * t387 + t22.0 * t389;
-        let t391 = t22.1 * t389 - t22.0 * t387;
-        let t392 = nu[9] - t388;
-        let t393 = t23 * nu[1] * t24.1;
-        let t394 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t370;
-        let t395 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t12.0 * t370;
-        let t396 = t334 * t12.1 * t370;
-        let t397 = t56 * nu[4];
-        let t398 = (t55 * t12.1 * t370 - t54 * nu[4]);
-        let t399 = t61 * t376;
-        let t400 = t64 * t377;
-        let t401 = t65 * t378;
-        let t402 = (t59 * t378 + t338 * t377);
+        let t384 = t21.1 * t381 + t21.0 * t383;
+        let t385 = t21.1 * t383 - t21.0 * t381;
+        let t386 = nu[8] + t382;
+        let t387 = t22.1 * t384 + t22.0 * t386;
+        let t388 = t22.1 * t386 - t22.0 * t384;
+        let t389 = nu[9] - t385;
+        let t390 = t23 * nu[1] * t24.1;
+        let t391 = nu[1] + nu[10];
+        let t392 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t371;
+        let t393 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t12.0 * t371;
+        let t394 = t333 * t12.1 * t371;
+        let t395 = t52 * nu[4];
+        let t396 = (t51 * t12.1 * t371 - t50 * nu[4]);
+        let t397 = t57 * t373;
+        let t398 = t60 * t374;
+        let t399 = t61 * t375;
+        let t400 = (t55 * t375 + t337 * t374);
+        let t401 = t66 * t377;
+        let t402 = t69 * t379;
         let t403 = t70 * t380;
-        let t404 = t73 * t382;
-        let t405 = t74 * t383;
-        let t406 = (t68 * t383 - t340 * t382);
-        let t407 = t79 * t384;
-        let t408 = t82 * t385;
-        let t409 = t83 * t386;
-        let t410 = (t77 * t386 - t341 * t385);
-        let t411 = (t76 * t385 - t343 * t384);
-        let t412 = t87 * t387;
-        let t413 = t90 * t388;
-        let t414 = t91 * t389;
-        let t415 = (t345 * t388
-            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t389);
+        let t404 = (t64 * t380 - t339 * t379);
+        let t405 = t75 * t381;
+        let t406 = t78 * t382;
+        let t407 = t79 * t383;
+        let t408 = (t73 * t383 - t340 * t382);
+        let t409 = (t72 * t382 - t342 * t381);
+        let t410 = t83 * t384;
+        let t411 = t86 * t385;
+        let t412 = t87 * t386;
+        let t413 = (t344 * t385
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t386);
+        let t414 = t95 * t389;
+        let t415 = t125 * t388;
         (
             t384,
             t385,
@@ -9569,43 +9568,43 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t446,
         t447,
     ) = {
-        let t416 = t99 * t392;
-        let t417 = t128 * t391;
-        let t418 = t293 * t392;
-        let t419 = (t94 * t392 + t417);
-        let t420 = t323 * nu[11];
-        let t421 = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1];
-        let t422 = nu[1]
-            * (t232 - nalgebra::convert::<f64, T>(1.772394_f64)
+        let t416 = t291 * t389;
+        let t417 = (t90 * t389 + t415);
+        let t418 = t1 * nu[11];
+        let t419 = t321 * nu[11];
+        let t420 = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1];
+        let t421 = nu[1]
+            * (t229 - nalgebra::convert::<f64, T>(1.772394_f64)
                 - nalgebra::convert::<f64, T>(1.486_f64));
-        let t423 = t323 * nu[11] * t25.0;
-        let t424 = t107 * nu[11] * t25.1;
-        let t425 = t424 - t423;
-        let t426 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * nu[11]
-            * t25.1 * t25.0 + nalgebra::convert::<f64, T>(0.00229_f64) * nu[11] * t51
-            - t106 * nu[11] * t50);
-        let t427 = t111 * t425;
-        let t428 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t22.1
+        let t422 = t321 * nu[11] * t25.0;
+        let t423 = t104 * nu[11] * t25.1;
+        let t424 = t423 - t422;
+        let t425 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * nu[11]
+            * t25.1 * t25.0 + nalgebra::convert::<f64, T>(0.00229_f64) * nu[11] * t47
+            - t103 * nu[11] * t46);
+        let t426 = t108 * t424;
+        let t427 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t22.1
             * t22.0;
-        let t429 = t118 * nu[9] * t48;
-        let t430 = t119 * nu[9] * t47;
-        let t431 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t48;
-        let t432 = t116 * nu[9] * t47;
-        let t433 = nalgebra::convert::<f64, T>(0.005467259_f64) * nu[9] * t22.1 * t22.0;
-        let t434 = t347 * nu[9] * t22.0 + t121 * nu[9] * t22.1;
-        let t435 = t121 * nu[9] * t22.0 - t99 * nu[9] * t22.1;
-        let t436 = t293 * nu[9] * t22.0;
-        let t437 = t93 * nu[9] * t22.1;
-        let t438 = t124 * nu[9] * t22.0;
-        let t439 = t124 * nu[9] * t22.1;
-        let t440 = t439 - t436;
-        let t441 = t437 + t438;
-        let t442 = (t430 - t428 - t429);
-        let t443 = t435;
-        let t444 = t129 * t440;
-        let t445 = t444 - t442;
-        let t446 = t26 * t441;
-        let t447 = t432 - t431 + t433 - t446;
+        let t428 = t115 * nu[9] * t44;
+        let t429 = t116 * nu[9] * t43;
+        let t430 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t44;
+        let t431 = t113 * nu[9] * t43;
+        let t432 = nalgebra::convert::<f64, T>(0.005467259_f64) * nu[9] * t22.1 * t22.0;
+        let t433 = t347 * nu[9] * t22.0 + t118 * nu[9] * t22.1;
+        let t434 = t118 * nu[9] * t22.0 - t95 * nu[9] * t22.1;
+        let t435 = t291 * nu[9] * t22.0;
+        let t436 = t89 * nu[9] * t22.1;
+        let t437 = t121 * nu[9] * t22.0;
+        let t438 = t121 * nu[9] * t22.1;
+        let t439 = t438 - t435;
+        let t440 = t436 + t437;
+        let t441 = (t429 - t427 - t428);
+        let t442 = t434;
+        let t443 = t126 * t439;
+        let t444 = t443 - t441;
+        let t445 = t26 * t440;
+        let t446 = t431 - t430 + t432 - t445;
+        let t447 = t429 - t427 - t428 - nalgebra::convert::<f64, T>(0.176_f64) * t439;
         (
             t416,
             t417,
@@ -9675,40 +9674,40 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t478,
         t479,
     ) = {
-        let t448 = t430 - t428 - t429 - nalgebra::convert::<f64, T>(0.176_f64) * t440;
-        let t449 = t105 * (t430 - t428 - t429 + t444);
-        let t450 = t114 * nu[8] * t21.1 * t21.0 * t140;
-        let t451 = t105 * t46 * t448;
-        let t452 = t31 * nu[8] * t45 * t137;
-        let t453 = t114 * nu[8] * t44 * t137;
-        let t454 = t31 * t21.1 * t21.0 * t434;
-        let t455 = nu[8] * t45 * t140;
-        let t456 = nu[8] * t44 * t140;
-        let t457 = t21.1 * t21.0 * t448;
-        let t458 = t346 * nu[8] * t21.1 * t21.0 * t137;
-        let t459 = t46 * t434;
-        let t460 = t21.1 * t447 - nu[8] * t21.0 * t138 - nu[8] * t21.1 * t139
-            + t21.0 * t435;
-        let t461 = nu[8] * t21.1 * t138 + t21.0 * t447 - nu[8] * t21.0 * t139
-            - t21.1 * t435;
-        let t462 = nu[8] * t21.0 * t131;
-        let t463 = t21.1 * t440;
-        let t464 = t145 * nu[8] * t21.1;
-        let t465 = t463 - t462 + t464;
-        let t466 = nu[8] * t21.1 * t131 + t21.0 * t440 + t145 * nu[8] * t21.0;
-        let t467 = (t451 - t450 + t452 - t453 + t454);
-        let t468 = t456 - t455 + t457 - t458 - t459;
-        let t469 = t461;
-        let t470 = t449 - t450 + t451 + t452 - t453 + t454 - t445;
-        let t471 = t105 * (t444 - t442 + t449 - t450 + t451 + t452 - t453 + t454);
-        let t472 = t114 * nu[7] * t20.1 * t20.0 * t157;
-        let t473 = t105 * t43 * t470;
-        let t474 = t31 * nu[7] * t42 * t154;
-        let t475 = t114 * nu[7] * t41 * t154;
-        let t476 = t31 * t20.1 * t20.0 * t460;
-        let t477 = nu[7] * t20.0 * t148;
-        let t478 = t20.1 * t465;
-        let t479 = nu[7] * t20.1 * t149;
+        let t448 = t102 * (t429 - t427 - t428 + t443);
+        let t449 = t111 * nu[8] * t21.1 * t21.0 * t137;
+        let t450 = t102 * t42 * t447;
+        let t451 = t27 * nu[8] * t41 * t134;
+        let t452 = t111 * nu[8] * t40 * t134;
+        let t453 = t27 * t21.1 * t21.0 * t433;
+        let t454 = nu[8] * t41 * t137;
+        let t455 = nu[8] * t40 * t137;
+        let t456 = t21.1 * t21.0 * t447;
+        let t457 = t346 * nu[8] * t21.1 * t21.0 * t134;
+        let t458 = t42 * t433;
+        let t459 = t21.1 * t446 - nu[8] * t21.0 * t135 - nu[8] * t21.1 * t136
+            + t21.0 * t434;
+        let t460 = nu[8] * t21.1 * t135 + t21.0 * t446 - nu[8] * t21.0 * t136
+            - t21.1 * t434;
+        let t461 = nu[8] * t21.0 * t128;
+        let t462 = t21.1 * t439;
+        let t463 = t142 * nu[8] * t21.1;
+        let t464 = t462 - t461 + t463;
+        let t465 = nu[8] * t21.1 * t128 + t21.0 * t439 + t142 * nu[8] * t21.0;
+        let t466 = (t450 - t449 + t451 - t452 + t453);
+        let t467 = t455 - t454 + t456 - t457 - t458;
+        let t468 = t460;
+        let t469 = t448 - t449 + t450 + t451 - t452 + t453 - t444;
+        let t470 = t102 * (t443 - t441 + t448 - t449 + t450 + t451 - t452 + t453);
+        let t471 = t111 * nu[7] * t20.1 * t20.0 * t154;
+        let t472 = t102 * t39 * t469;
+        let t473 = t27 * nu[7] * t38 * t151;
+        let t474 = t111 * nu[7] * t37 * t151;
+        let t475 = t27 * t20.1 * t20.0 * t459;
+        let t476 = nu[7] * t20.0 * t145;
+        let t477 = t20.1 * t464;
+        let t478 = nu[7] * t20.1 * t146;
+        let t479 = t20.0 * t440;
         (
             t448,
             t449,
@@ -9778,45 +9777,45 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t510,
         t511,
     ) = {
-        let t480 = t20.0 * t441;
-        let t481 = t478 - t477 - t479 + t480;
-        let t482 = nu[7] * t20.1 * t148 + t20.0 * t465 - nu[7] * t20.0 * t149
-            - t20.1 * t441;
-        let t483 = (t473 - t472 - t474 + t475 + t476);
-        let t484 = (nu[7] * t41 * t157 - nu[7] * t42 * t157 + t20.1 * t20.0 * t470
-            + t346 * nu[7] * t20.1 * t20.0 * t154 - t43 * t460);
-        let t485 = (nu[7] * t20.1 * t155 + t20.0 * t468 - nu[7] * t20.0 * t156
-            - t20.1 * t461);
-        let t486 = t482;
-        let t487 = t165 * t466;
-        let t488 = t167 * t481;
-        let t489 = t471 - t483 + t487 - t488;
-        let t490 = t20.1 * t468 - nu[7] * t20.0 * t155 - nu[7] * t20.1 * t156
-            + t20.0 * t461 - t169 * t481 + t16 * t466;
-        let t491 = t17 * t482;
-        let t492 = t484 + t491;
-        let t493 = t19 * t482;
-        let t494 = t493 - t485;
-        let t495 = t471 - t472 + t473 - t474 + t475 + t476 + t487
-            - ((t449 - t467 - t488));
-        let t496 = t105
-            * (t449 - t467 + t471 - t472 + t473 - t474 + t475 + t476 + t487 - t488);
-        let t497 = t114 * nu[6] * t18.1 * t18.0 * t180;
-        let t498 = t105 * t40 * t495;
-        let t499 = t31 * nu[6] * t39 * t177;
-        let t500 = t114 * nu[6] * t38 * t177;
-        let t501 = t114 * t18.1 * t18.0 * t490;
-        let t502 = nu[6] * t39 * t180;
-        let t503 = nu[6] * t38 * t180;
-        let t504 = t18.1 * t18.0 * t495;
-        let t505 = t346 * nu[6] * t18.1 * t18.0 * t177;
-        let t506 = t40 * t490;
-        let t507 = nu[6] * t18.1 * t178 - t18.0 * t492 - nu[6] * t18.0 * t179
-            + t18.1 * t494;
-        let t508 = nu[6] * t18.0 * t171;
-        let t509 = t18.1 * t481;
-        let t510 = nu[6] * t18.1 * t171;
-        let t511 = t18.0 * t481;
+        let t480 = t477 - t476 - t478 + t479;
+        let t481 = nu[7] * t20.1 * t145 + t20.0 * t464 - nu[7] * t20.0 * t146
+            - t20.1 * t440;
+        let t482 = (t472 - t471 - t473 + t474 + t475);
+        let t483 = (nu[7] * t37 * t154 - nu[7] * t38 * t154 + t20.1 * t20.0 * t469
+            + t346 * nu[7] * t20.1 * t20.0 * t151 - t39 * t459);
+        let t484 = (nu[7] * t20.1 * t152 + t20.0 * t467 - nu[7] * t20.0 * t153
+            - t20.1 * t460);
+        let t485 = t481;
+        let t486 = t162 * t465;
+        let t487 = t164 * t480;
+        let t488 = t470 - t482 + t486 - t487;
+        let t489 = t20.1 * t467 - nu[7] * t20.0 * t152 - nu[7] * t20.1 * t153
+            + t20.0 * t460 - t166 * t480 + t16 * t465;
+        let t490 = t17 * t481;
+        let t491 = t483 + t490;
+        let t492 = t19 * t481;
+        let t493 = t492 - t484;
+        let t494 = t470 - t471 + t472 - t473 + t474 + t475 + t486
+            - ((t448 - t466 - t487));
+        let t495 = t102
+            * (t448 - t466 + t470 - t471 + t472 - t473 + t474 + t475 + t486 - t487);
+        let t496 = t111 * nu[6] * t18.1 * t18.0 * t177;
+        let t497 = t102 * t36 * t494;
+        let t498 = t27 * nu[6] * t35 * t174;
+        let t499 = t111 * nu[6] * t34 * t174;
+        let t500 = t111 * t18.1 * t18.0 * t489;
+        let t501 = nu[6] * t35 * t177;
+        let t502 = nu[6] * t34 * t177;
+        let t503 = t18.1 * t18.0 * t494;
+        let t504 = t346 * nu[6] * t18.1 * t18.0 * t174;
+        let t505 = t36 * t489;
+        let t506 = nu[6] * t18.1 * t175 - t18.0 * t491 - nu[6] * t18.0 * t176
+            + t18.1 * t493;
+        let t507 = nu[6] * t18.0 * t168;
+        let t508 = t18.1 * t480;
+        let t509 = nu[6] * t18.1 * t168;
+        let t510 = t18.0 * t480;
+        let t511 = nu[6] * t18.0 * t169;
         (
             t480,
             t481,
@@ -9886,44 +9885,44 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t542,
         t543,
     ) = {
-        let t512 = nu[6] * t18.0 * t172;
-        let t513 = t18.1 * t466;
-        let t514 = nu[6] * t18.1 * t172;
-        let t515 = t18.0 * t466;
-        let t516 = t509 - t508 - t514 - t515;
-        let t517 = t510 + t511 - t512 + t513;
-        let t518 = (t498 - t497 + t499 - t500 - t501);
-        let t519 = t507;
-        let t520 = t188 * t516;
-        let t521 = t496 - t518 + t520;
-        let t522 = (nu[6] * t18.0 * t178 + t18.1 * t492 + nu[6] * t18.1 * t179
-            + t18.0 * t494) - t491;
-        let t523 = t17 * t517;
-        let t524 = t503 - t502 + t504 - t505 + t506 - t523;
-        let t525 = t496 - t497 + t498 + t499 - t500 - t501
-            - ((t471 - t483 + t487 - t488 + t520));
-        let t526 = t105
-            * (t471 - t483 + t487 - t488 + t496 - t497 + t498 + t499 - t500 - t501
-                + t520);
-        let t527 = t114 * nu[5] * t15.1 * t15.0 * t200;
-        let t528 = t105 * t37 * t525;
-        let t529 = t31 * nu[5] * t36 * t197;
-        let t530 = t114 * nu[5] * t35 * t197;
-        let t531 = t114 * t15.1 * t15.0 * t522;
-        let t532 = nu[5] * t36 * t200;
-        let t533 = nu[5] * t35 * t200;
-        let t534 = t15.1 * t15.0 * t525;
-        let t535 = t346 * nu[5] * t15.1 * t15.0 * t197;
-        let t536 = t37 * t522;
-        let t537 = nu[5] * t15.0 * t191;
-        let t538 = t15.1 * t516;
-        let t539 = nu[5] * t15.1 * t192;
-        let t540 = t15.0 * t482;
-        let t541 = t538 - t537 - t539 - t540;
-        let t542 = nu[5] * t15.1 * t191 + t15.0 * t516 - nu[5] * t15.0 * t192
-            + t15.1 * t482;
-        let t543 = (nu[5] * t15.1 * t198 + t15.0 * t524 + nu[5] * t15.0 * t199
-            - t15.1 * t507);
+        let t512 = t18.1 * t465;
+        let t513 = nu[6] * t18.1 * t169;
+        let t514 = t18.0 * t465;
+        let t515 = t508 - t507 - t513 - t514;
+        let t516 = t509 + t510 - t511 + t512;
+        let t517 = (t497 - t496 + t498 - t499 - t500);
+        let t518 = t506;
+        let t519 = t185 * t515;
+        let t520 = t495 - t517 + t519;
+        let t521 = (nu[6] * t18.0 * t175 + t18.1 * t491 + nu[6] * t18.1 * t176
+            + t18.0 * t493) - t490;
+        let t522 = t17 * t516;
+        let t523 = t502 - t501 + t503 - t504 + t505 - t522;
+        let t524 = t495 - t496 + t497 + t498 - t499 - t500
+            - ((t470 - t482 + t486 - t487 + t519));
+        let t525 = t102
+            * (t470 - t482 + t486 - t487 + t495 - t496 + t497 + t498 - t499 - t500
+                + t519);
+        let t526 = t111 * nu[5] * t15.1 * t15.0 * t197;
+        let t527 = t102 * t33 * t524;
+        let t528 = t27 * nu[5] * t32 * t194;
+        let t529 = t111 * nu[5] * t31 * t194;
+        let t530 = t111 * t15.1 * t15.0 * t521;
+        let t531 = nu[5] * t32 * t197;
+        let t532 = nu[5] * t31 * t197;
+        let t533 = t15.1 * t15.0 * t524;
+        let t534 = t346 * nu[5] * t15.1 * t15.0 * t194;
+        let t535 = t33 * t521;
+        let t536 = nu[5] * t15.0 * t188;
+        let t537 = t15.1 * t515;
+        let t538 = nu[5] * t15.1 * t189;
+        let t539 = t15.0 * t481;
+        let t540 = t537 - t536 - t538 - t539;
+        let t541 = nu[5] * t15.1 * t188 + t15.0 * t515 - nu[5] * t15.0 * t189
+            + t15.1 * t481;
+        let t542 = (nu[5] * t15.1 * t195 + t15.0 * t523 + nu[5] * t15.0 * t196
+            - t15.1 * t506);
+        let t543 = t206 * t516;
         (
             t512,
             t513,
@@ -9993,47 +9992,47 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t574,
         t575,
     ) = {
-        let t544 = t209 * t517;
-        let t545 = t14 * t542;
-        let t546 = t105
-            * (t496 - t518 + t520 + t526 - t527 + t528 + t529 - t530 - t531 + t544);
-        let t547 = nu[4] * t12.0 * t212;
-        let t548 = t12.1 * t541;
-        let t549 = nu[4] * t12.1 * t213;
-        let t550 = t12.0 * t517;
-        let t551 = t548 - t547 + t549 + t550;
-        let t552 = (t105 * t34 * (t526 - t527 + t528 + t529 - t530 - t531 + t544 - t521)
-            - t114 * nu[4] * t12.1 * t12.0 * t221 + t31 * nu[4] * t33 * t218
-            - t114 * nu[4] * t32 * t218
-            - t114 * t12.1 * t12.0
-                * (t14 * t541
-                    - ((t15.1 * t524 - nu[5] * t15.0 * t198 + nu[5] * t15.1 * t199
-                        + t15.0 * t507))));
-        let t553 = nu[3] * t11.0 * t226;
-        let t554 = t11.1 * t551;
-        let t555 = nu[3] * t11.1 * t227;
-        let t556 = t11.0 * t542;
-        let t557 = (nu[10] * t24.1 * t113 + t24.0 * t425 + nu[3] * t11.1 * t226
-            + t11.0 * t551 - nu[3] * t11.0 * t227 + t11.1 * t542);
-        let t558 = t226 * t370;
-        let t559 = t227 * t370;
-        let t560 = t542;
-        let t561 = t105 * (t546 - t552);
-        let t562 = t12.1 * t215 * t370;
-        let t563 = t12.0 * t218 * t370;
-        let t564 = t12.1 * t218 * t370;
-        let t565 = t12.0 * t216 * t370;
-        let t566 = t12.0 * t214 * t370;
-        let t567 = t12.1 * t214 * t370;
-        let t568 = t12.1 * t217 * t370;
-        let t569 = nu[4] * t220;
-        let t570 = nu[4] * t219;
-        let t571 = t12.0 * t217 * t370;
-        let t572 = nu[4] * t212;
-        let t573 = nu[4] * t213;
-        let t574 = t12.1 * t213 * t370 - ((t12.0 * t212 * t370 - t12.1 * t213 * t370))
-            - t12.0 * t212 * t370;
-        let t575 = t194 * t377;
+        let t544 = t14 * t541;
+        let t545 = t102
+            * (t495 - t517 + t519 + t525 - t526 + t527 + t528 - t529 - t530 + t543);
+        let t546 = nu[4] * t12.0 * t209;
+        let t547 = t12.1 * t540;
+        let t548 = nu[4] * t12.1 * t210;
+        let t549 = t12.0 * t516;
+        let t550 = t547 - t546 + t548 + t549;
+        let t551 = (t102 * t30 * (t525 - t526 + t527 + t528 - t529 - t530 + t543 - t520)
+            - t111 * nu[4] * t12.1 * t12.0 * t218 + t27 * nu[4] * t29 * t215
+            - t111 * nu[4] * t28 * t215
+            - t111 * t12.1 * t12.0
+                * (t14 * t540
+                    - ((t15.1 * t523 - nu[5] * t15.0 * t195 + nu[5] * t15.1 * t196
+                        + t15.0 * t506))));
+        let t552 = nu[3] * t11.0 * t223;
+        let t553 = t11.1 * t550;
+        let t554 = nu[3] * t11.1 * t224;
+        let t555 = t11.0 * t541;
+        let t556 = (nu[10] * t24.1 * t110 + t24.0 * t424 + nu[3] * t11.1 * t223
+            + t11.0 * t550 - nu[3] * t11.0 * t224 + t11.1 * t541);
+        let t557 = t223 * t371;
+        let t558 = t224 * t371;
+        let t559 = t541;
+        let t560 = t102 * (t545 - t551);
+        let t561 = t12.1 * t212 * t371;
+        let t562 = t12.0 * t215 * t371;
+        let t563 = t12.1 * t215 * t371;
+        let t564 = t12.0 * t213 * t371;
+        let t565 = t12.0 * t211 * t371;
+        let t566 = t12.1 * t211 * t371;
+        let t567 = t12.1 * t214 * t371;
+        let t568 = nu[4] * t217;
+        let t569 = nu[4] * t216;
+        let t570 = t12.0 * t214 * t371;
+        let t571 = nu[4] * t209;
+        let t572 = nu[4] * t210;
+        let t573 = t12.1 * t210 * t371 - ((t12.0 * t209 * t371 - t12.1 * t210 * t371))
+            - t12.0 * t209 * t371;
+        let t574 = t191 * t374;
+        let t575 = t194 * t373;
         (
             t544,
             t545,
@@ -10103,38 +10102,38 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t606,
         t607,
     ) = {
-        let t576 = t197 * t376;
-        let t577 = t197 * t377;
-        let t578 = t195 * t376;
-        let t579 = t193 * t376;
-        let t580 = t193 * t377;
-        let t581 = t196 * t377;
-        let t582 = t199 * t378;
-        let t583 = t198 * t378;
-        let t584 = t196 * t376;
-        let t585 = t191 * t378;
-        let t586 = t192 * t378;
-        let t587 = t192 * t377 + t191 * t376 + (t191 * t376 + t192 * t377);
-        let t588 = t174 * t382;
-        let t589 = t177 * t380;
-        let t590 = t177 * t382;
-        let t591 = t175 * t380;
-        let t592 = t173 * t380;
-        let t593 = t173 * t382;
-        let t594 = t176 * t382;
-        let t595 = t179 * t383;
-        let t596 = t178 * t383;
-        let t597 = t176 * t380;
-        let t598 = t171 * t383;
-        let t599 = t172 * t383;
-        let t600 = t466;
-        let t601 = t172 * t382 + t171 * t380 + (t171 * t380 + t172 * t382);
-        let t602 = t151 * t385;
-        let t603 = t154 * t384;
-        let t604 = t154 * t385;
-        let t605 = t152 * t384;
-        let t606 = t150 * t384;
-        let t607 = t150 * t385;
+        let t576 = t194 * t374;
+        let t577 = t192 * t373;
+        let t578 = t190 * t373;
+        let t579 = t190 * t374;
+        let t580 = t193 * t374;
+        let t581 = t196 * t375;
+        let t582 = t195 * t375;
+        let t583 = t193 * t373;
+        let t584 = t188 * t375;
+        let t585 = t189 * t375;
+        let t586 = t189 * t374 + t188 * t373 + (t188 * t373 + t189 * t374);
+        let t587 = t171 * t379;
+        let t588 = t174 * t377;
+        let t589 = t174 * t379;
+        let t590 = t172 * t377;
+        let t591 = t170 * t377;
+        let t592 = t170 * t379;
+        let t593 = t173 * t379;
+        let t594 = t176 * t380;
+        let t595 = t175 * t380;
+        let t596 = t173 * t377;
+        let t597 = t168 * t380;
+        let t598 = t169 * t380;
+        let t599 = t465;
+        let t600 = t169 * t379 + t168 * t377 + (t168 * t377 + t169 * t379);
+        let t601 = t148 * t382;
+        let t602 = t151 * t381;
+        let t603 = t151 * t382;
+        let t604 = t149 * t381;
+        let t605 = t147 * t381;
+        let t606 = t147 * t382;
+        let t607 = t150 * t382;
         (
             t576,
             t577,
@@ -10204,39 +10203,39 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t638,
         t639,
     ) = {
-        let t608 = t153 * t385;
-        let t609 = t156 * t386;
-        let t610 = t155 * t386;
-        let t611 = t153 * t384;
-        let t612 = t148 * t386;
-        let t613 = t149 * t386;
-        let t614 = t105 * (t449 - t467);
-        let t615 = t148 * t384 - t149 * t385 - ((t149 * t385 - t148 * t384));
-        let t616 = t134 * t388;
-        let t617 = t137 * t387;
-        let t618 = t137 * t388;
-        let t619 = t135 * t387;
-        let t620 = t133 * t387;
-        let t621 = t133 * t388;
-        let t622 = t136 * t388;
-        let t623 = t139 * t389;
-        let t624 = t138 * t389;
-        let t625 = t136 * t387;
-        let t626 = t131 * t389;
-        let t627 = t145 * t389;
-        let t628 = t131 * t387 - t132 * t388 - ((t145 * t388 - t131 * t387));
-        let t629 = nalgebra::convert::<f64, T>(0.00136681475_f64) * t390;
-        let t630 = t128 * t390;
-        let t631 = t121 * t392;
-        let t632 = t124 * t392;
-        let t633 = t118 * t391;
-        let t634 = t633 + nalgebra::convert::<f64, T>(0.004762067499999999_f64) * t390
-            + nalgebra::convert::<f64, T>(0.0031477090000000003_f64) * t392;
-        let t635 = t419 - t417 + t632;
-        let t636 = t632 - ((t419 - t417));
-        let t637 = t93 * t390 - t94 * t391 - ((t124 * t391 - t293 * t390));
-        let t638 = t113 * t371;
-        let t639 = t105 * (t427 - t426);
+        let t608 = t153 * t383;
+        let t609 = t152 * t383;
+        let t610 = t150 * t381;
+        let t611 = t145 * t383;
+        let t612 = t146 * t383;
+        let t613 = t102 * (t448 - t466);
+        let t614 = t145 * t381 - t146 * t382 - ((t146 * t382 - t145 * t381));
+        let t615 = t131 * t385;
+        let t616 = t134 * t384;
+        let t617 = t134 * t385;
+        let t618 = t132 * t384;
+        let t619 = t130 * t384;
+        let t620 = t130 * t385;
+        let t621 = t133 * t385;
+        let t622 = t136 * t386;
+        let t623 = t135 * t386;
+        let t624 = t133 * t384;
+        let t625 = t128 * t386;
+        let t626 = t142 * t386;
+        let t627 = t128 * t384 - t129 * t385 - ((t142 * t385 - t128 * t384));
+        let t628 = nalgebra::convert::<f64, T>(0.00136681475_f64) * t387;
+        let t629 = t125 * t387;
+        let t630 = t118 * t389;
+        let t631 = t121 * t389;
+        let t632 = t115 * t388;
+        let t633 = t632 + nalgebra::convert::<f64, T>(0.004762067499999999_f64) * t387
+            + nalgebra::convert::<f64, T>(0.0031477090000000003_f64) * t389;
+        let t634 = t417 - t415 + t631;
+        let t635 = t631 - ((t417 - t415));
+        let t636 = t89 * t387 - t90 * t388 - ((t121 * t388 - t291 * t387));
+        let t637 = t110 * t391;
+        let t638 = t102 * (t426 - t425);
+        let t639 = nalgebra::convert::<f64, T>(0.001145_f64) * t25.0 * t391;
         (
             t608,
             t609,
@@ -10306,34 +10305,34 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t670,
         t671,
     ) = {
-        let t640 = nalgebra::convert::<f64, T>(0.001145_f64) * t25.0 * t371;
-        let t641 = t106 * t25.1 * t371;
-        let t642 = t107 * t25.1 * t371 - ((t102 * t25.0 * t371 - t103 * t25.1 * t371))
-            - t323 * t25.0 * t371;
+        let t640 = nalgebra::convert::<f64, T>(5e-5_f64) * nu[11];
+        let t641 = t103 * t25.1 * t391;
+        let t642 = t104 * t25.1 * t391 - ((t99 * t25.0 * t391 - t100 * t25.1 * t391))
+            - t321 * t25.0 * t391;
         let t643 = t8 * t642;
         let t644 = t10 * nu[1] * t11.0 + nu[0] * t11.1;
         let t645 = nu[0] * t11.0;
-        let t646 = t374 - t645;
+        let t646 = t370 - t645;
         let t647 = t12.1 * t644;
-        let t648 = t647 - t375;
+        let t648 = t647 - t372;
         let t649 = nu[2] * t12.1 + t12.0 * t644;
-        let t650 = t14 * nu[4] - t375 + t647;
-        let t651 = t374 + t14 * t12.0 * t370 - t645;
+        let t650 = t14 * nu[4] - t372 + t647;
+        let t651 = t370 + t14 * t12.0 * t371 - t645;
         let t652 = t15.1 * t651;
         let t653 = t15.1 * t650 + t15.0 * t651;
         let t654 = t15.0 * t650;
         let t655 = t652 - t654;
-        let t656 = t16 * t378 + t652 - t654;
-        let t657 = t649 - t17 * t377;
+        let t656 = t16 * t375 + t652 - t654;
+        let t657 = t649 - t17 * t374;
         let t658 = t18.1 * t653;
         let t659 = t18.0 * t657;
         let t660 = t18.1 * t657;
         let t661 = t658 + t659;
         let t662 = t18.0 * t653;
         let t663 = t660 - t662;
-        let t664 = t658 - t169 * t383 + t659;
-        let t665 = t660 - t17 * t383 - t662;
-        let t666 = t19 * t380 + t16 * t382 - t656;
+        let t664 = t658 - t166 * t380 + t659;
+        let t665 = t660 - t17 * t380 - t662;
+        let t666 = t19 * t377 + t16 * t379 - t656;
         let t667 = t20.1 * t664 - t20.0 * t666;
         let t668 = t20.1 * t666 + t20.0 * t664;
         let t669 = t21.1 * t665;
@@ -10409,38 +10408,38 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t703,
     ) = {
         let t672 = t669 - t671;
-        let t673 = t10 * t389 + t669 - t671;
-        let t674 = t668 - t26 * t388;
+        let t673 = t10 * t386 + t669 - t671;
+        let t674 = t668 - t26 * t385;
         let t675 = t22.1 * t670 + t22.0 * t674;
         let t676 = t22.1 * t674 - t22.0 * t670;
         let t677 = nu[0] * t24.1 - t23 * nu[1] * t24.0;
         let t678 = nu[0] * t24.0;
-        let t679 = t393 + t678;
-        let t680 = nalgebra::convert::<f64, T>(0.08_f64) * t371 - t393 - t678;
-        let t681 = t54 * t646;
-        let t682 = t335 * t649;
-        let t683 = t337 * t649;
-        let t684 = t338 * t655;
-        let t685 = t339 * t656;
-        let t686 = t340 * t663;
-        let t687 = t77 * t665;
-        let t688 = t341 * t668;
+        let t679 = t390 + t678;
+        let t680 = nalgebra::convert::<f64, T>(0.08_f64) * t391 - t390 - t678;
+        let t681 = t50 * t646;
+        let t682 = t334 * t649;
+        let t683 = t336 * t649;
+        let t684 = t337 * t655;
+        let t685 = t338 * t656;
+        let t686 = t339 * t663;
+        let t687 = t73 * t665;
+        let t688 = t340 * t668;
         let t689 = t4 * t665;
-        let t690 = t344 * t668;
-        let t691 = t345 * t672;
-        let t692 = t124 * t673;
-        let t693 = t95 * t675;
-        let t694 = t93 * t673;
-        let t695 = t96 * t390 - t98 * t391 - t416 + t692 - t128 * t676;
-        let t696 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t391
-            - t98 * t390 - t100 * t392 + t693 + t694;
-        let t697 = t419 + t6 * t675;
+        let t690 = t343 * t668;
+        let t691 = t344 * t672;
+        let t692 = t121 * t673;
+        let t693 = t91 * t675;
+        let t694 = t89 * t673;
+        let t695 = t92 * t387 - t94 * t388 - t414 + t692 - t125 * t676;
+        let t696 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t388
+            - t94 * t387 - t96 * t389 + t693 + t694;
+        let t697 = t417 + t6 * t675;
         let t698 = t6 * t676;
-        let t699 = t698 - ((t95 * t390 - t418));
-        let t700 = (t93 * t391 + t124 * t390) + t27 * t673;
-        let t701 = t323 * t680;
+        let t699 = t698 - ((t91 * t387 - t416));
+        let t700 = (t89 * t388 + t121 * t387) + t345 * t673;
+        let t701 = t321 * t680;
         let t702 = t9 * (nu[2] * t25.1 + t25.0 * t677);
-        let t703 = t102 * nu[11] - t702;
+        let t703 = t99 * nu[11] - t702;
         (
             t672,
             t673,
@@ -10510,9 +10509,9 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t734,
         t735,
     ) = {
-        let t704 = t25.1 * (t107 * nu[11] + t9 * (t25.1 * t677 - nu[2] * t25.0));
+        let t704 = t25.1 * (t104 * nu[11] + t9 * (t25.1 * t677 - nu[2] * t25.0));
         let t705 = t25.0 * t703;
-        let t706 = t28 * t371 + (t323 * t25.1 * t371 + t103 * t25.0 * t371) - t7 * t679
+        let t706 = t97 * t391 + (t321 * t25.1 * t391 + t100 * t25.0 * t391) - t7 * t679
             + t9 * t680;
         let t707 = t24.0 * (t7 * t677 + t704 - t705);
         let t708 = t24.1 * t706;
@@ -10522,12 +10521,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t712 = t22.0 * t697;
         let t713 = t22.1 * t699;
         let t714 = t22.0 * t699;
-        let t715 = t412 + t413 - t414 - t690 + t691 + t709 - t710;
-        let t716 = t90 * t387 + t88 * t388 - t92 * t389 - t86 * t670 - t85 * t668
-            - ((t97 * t392 - t99 * t390 - t100 * t391 + t93 * t676 + t124 * t675))
+        let t715 = t410 + t411 - t412 - t690 + t691 + t709 - t710;
+        let t716 = t86 * t384 + t84 * t385 - t88 * t386 - t82 * t670 - t81 * t668
+            - ((t93 * t389 - t95 * t387 - t96 * t388 + t89 * t676 + t121 * t675))
             - t26 * (t712 + t713);
-        let t717 = t5 * t670 - t415 + t711 - t714;
-        let t718 = (t86 * t387 + nalgebra::convert::<f64, T>(0.09996_f64) * t389)
+        let t717 = t5 * t670 - t413 + t711 - t714;
+        let t718 = (t82 * t384 + nalgebra::convert::<f64, T>(0.09996_f64) * t386)
             + t5 * t672 + t700;
         let t719 = t21.1 * t715;
         let t720 = t21.0 * t716;
@@ -10535,21 +10534,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t722 = t21.0 * t717;
         let t723 = t21.1 * t718;
         let t724 = t21.0 * t718;
-        let t725 = t407 + t408 - t409 + t687 - t688 + t719 - t720;
-        let t726 = t84 * t386 - t82 * t384 - t80 * t385 - t78 * t667 + t342 * t665
-            - ((t89 * t389 - t91 * t387 - t92 * t388 + t85 * t672 + t344 * t670
+        let t725 = t405 + t406 - t407 + t687 - t688 + t719 - t720;
+        let t726 = t80 * t383 - t78 * t381 - t76 * t382 - t74 * t667 + t341 * t665
+            - ((t85 * t386 - t87 * t384 - t88 * t385 + t81 * t672 + t343 * t670
                 + t22.0 * t695 + t22.1 * t696 + t26 * t700));
-        let t727 = t4 * t667 - t410 + t721 - t724;
-        let t728 = (t342 * t386 - t78 * t384) + t4 * t668
+        let t727 = t4 * t667 - t408 + t721 - t724;
+        let t728 = (t341 * t383 - t74 * t381) + t4 * t668
             + (nalgebra::convert::<f64, T>(1.666_f64) * t668
-                - ((t85 * t388 + t344 * t387)) + t712 + t713);
+                - ((t81 * t385 + t343 * t384)) + t712 + t713);
         let t729 = t20.1 * t725;
         let t730 = t20.0 * t726;
         let t731 = t20.1 * t727;
         let t732 = t20.0 * t728;
         let t733 = t20.0 * t727 - t20.1 * t728;
-        let t734 = t169 * t733;
-        let t735 = t403 + t404 + t405 - t685 - t686 + t729 - t730 - t734;
+        let t734 = t166 * t733;
+        let t735 = t401 + t402 + t403 - t685 - t686 + t729 - t730 - t734;
         (
             t704,
             t705,
@@ -10619,14 +10618,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t766,
         t767,
     ) = {
-        let t736 = t73 * t380 + t71 * t382 - t75 * t383 - t83 * t384 - t84 * t385
-            + t81 * t386 + t69 * t661 - t67 * t656 + t76 * t668 - t343 * t667
+        let t736 = t69 * t377 + t67 * t379 - t71 * t380 - t79 * t381 - t80 * t382
+            + t77 * t383 + t65 * t661 - t63 * t656 + t72 * t668 - t342 * t667
             + t21.0 * t715 + t21.1 * t716 - t17 * t733;
-        let t737 = t3 * t661 - t406 + t731 + t732;
+        let t737 = t3 * t661 - t404 + t731 + t732;
         let t738 = t3 * t663
-            - ((t69 * t380 + nalgebra::convert::<f64, T>(0.1908284_f64) * t383)) - t411
+            - ((t65 * t377 + nalgebra::convert::<f64, T>(0.1908284_f64) * t380)) - t409
             + t689 + t722 + t723;
-        let t739 = (t67 * t382 + t339 * t380)
+        let t739 = (t63 * t379 + t338 * t377)
             - nalgebra::convert::<f64, T>(3.587_f64) * t656 - t733;
         let t740 = t18.1 * t735;
         let t741 = t18.0 * t736;
@@ -10634,36 +10633,36 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t743 = t18.0 * t737;
         let t744 = t18.1 * t738;
         let t745 = t18.0 * t738;
-        let t746 = t62 * t377 - t64 * t376 - t66 * t378 - t60 * t653 - t58 * t649
-            - ((t74 * t380 - t75 * t382 + t72 * t383 - t67 * t663 - t339 * t661
-                - ((t20.0 * t725 + t20.1 * t726)) - t17 * (t689 - t411 + t722 + t723)
-                - t169 * (t731 + t732))) - t17 * (t743 + t744);
-        let t747 = t2 * t653 - t402 + t742 - t745;
-        let t748 = (t60 * t376 + nalgebra::convert::<f64, T>(0.08877_f64) * t378)
+        let t746 = t58 * t374 - t60 * t373 - t62 * t375 - t56 * t653 - t54 * t649
+            - ((t70 * t377 - t71 * t379 + t68 * t380 - t63 * t663 - t338 * t661
+                - ((t20.0 * t725 + t20.1 * t726)) - t17 * (t689 - t409 + t722 + t723)
+                - t166 * (t731 + t732))) - t17 * (t743 + t744);
+        let t747 = t2 * t653 - t400 + t742 - t745;
+        let t748 = (t56 * t373 + nalgebra::convert::<f64, T>(0.08877_f64) * t375)
             + t2 * t655 - t739;
-        let t749 = t15.1 * (t399 - t400 - t401 + t683 + t684 + t740 - t741);
+        let t749 = t15.1 * (t397 - t398 - t399 + t683 + t684 + t740 - t741);
         let t750 = t15.0 * t746;
         let t751 = t15.1 * t747;
         let t752 = t15.0 * t747;
         let t753 = t15.1 * t748;
         let t754 = t15.0 * t748;
         let t755 = t13 * (t752 + t753);
-        let t756 = (t336 * nu[4] - t335 * t12.0 * t370) + t0 * t649
+        let t756 = (t335 * nu[4] - t334 * t12.0 * t371) + t0 * t649
             + (nalgebra::convert::<f64, T>(3.228_f64) * t649
-                - ((t58 * t377 - t337 * t376)) + t743 + t744);
-        let t757 = t12.1 * (t0 * t648 - t398 + t751 - t754);
+                - ((t54 * t374 - t336 * t373)) + t743 + t744);
+        let t757 = t12.1 * (t0 * t648 - t396 + t751 - t754);
         let t758 = t12.0 * t756;
-        let t759 = t52 * t370 - ((t336 * t12.1 * t370 - t54 * t12.0 * t370)) + t752
+        let t759 = t48 * t371 - ((t335 * t12.1 * t371 - t50 * t12.0 * t371)) + t752
             + t753 + nalgebra::convert::<f64, T>(5.616_f64) * t646;
         let t760 = t11.0
-            * (nalgebra::convert::<f64, T>(4.97_f64) * t644 - t394 + t757 + t758);
+            * (nalgebra::convert::<f64, T>(4.97_f64) * t644 - t392 + t757 + t758);
         let t761 = t11.1 * t759;
         let t762 = nalgebra::convert::<f64, T>(16.787_f64) * t646;
         let t763 = t759;
-        let t764 = t762 - t558 - t560 - t763;
-        let t765 = t558 + t560 + (t762 - t763);
+        let t764 = t762 - t557 - t559 - t763;
+        let t765 = t557 + t559 + (t762 - t763);
         let t766 = nalgebra::convert::<f64, T>(11.817_f64) * t644;
-        let t767 = t548 - t394 - t547 + t549 + t550 - t559 + t757 + t758 - t766;
+        let t767 = t547 - t392 - t546 + t548 + t549 - t558 + t757 + t758 - t766;
         (
             t736,
             t737,
@@ -10733,58 +10732,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t798,
         t799,
     ) = {
-        let t768 = t548 - t547 + t549 + t550 - t559 - ((t757 - t394 + t758 - t766));
-        let t769 = t214 * t648;
-        let t770 = t214 * t649;
+        let t768 = t547 - t546 + t548 + t549 - t558 - ((t757 - t392 + t758 - t766));
+        let t769 = t211 * t648;
+        let t770 = t211 * t649;
         let t771 = nalgebra::convert::<f64, T>(11.817_f64) * t649;
-        let t772 = t212 * t646;
-        let t773 = t213 * t646;
-        let t774 = (t334 * t12.0 * t370
-            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t12.1 * t370
-            + t57 * nu[4] + t55 * t648 + t336 * t646
-            - ((t63 * t378 - t65 * t376 - t66 * t377 + t58 * t655 - t337 * t653
+        let t772 = t209 * t646;
+        let t773 = t210 * t646;
+        let t774 = (t333 * t12.0 * t371
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t12.1 * t371
+            + t53 * nu[4] + t51 * t648 + t335 * t646
+            - ((t59 * t375 - t61 * t373 - t62 * t374 + t54 * t655 - t336 * t653
                 + t18.0 * t735 + t18.1 * t736 - t17 * t739)));
         let t775 = t756;
-        let t776 = t510 + t511 - t512 + t513 + t566 - t572 - t771 + t775;
-        let t777 = t510 + t511 - t512 + t513 - t572 - ((t566 - t771 + t775));
+        let t776 = t509 + t510 - t511 + t512 + t565 - t571 - t771 + t775;
+        let t777 = t509 + t510 - t511 + t512 - t571 - ((t565 - t771 + t775));
         let t778 = nalgebra::convert::<f64, T>(11.171_f64) * t648;
-        let t779 = t538 - t398 - t537 - t539 - t540 + t567 + t573 + t751 - t754 - t778;
-        let t780 = t538 - t537 - t539 - t540 + t573
-            - ((t567 - t398 + t751 - t754 - t778));
-        let t781 = t105 * t12.1 * t776 - t348 * t12.0 * t779;
-        let t782 = (t105 * t12.0
-            * (t533 - t532 + t534 - t535 + t536 - t562 + t563 - t568 - t569 + t769 - t772
+        let t779 = t537 - t396 - t536 - t538 - t539 + t566 + t572 + t751 - t754 - t778;
+        let t780 = t537 - t536 - t538 - t539 + t572
+            - ((t566 - t396 + t751 - t754 - t778));
+        let t781 = t102 * t12.1 * t776 - t348 * t12.0 * t779;
+        let t782 = (t102 * t12.0
+            * (t532 - t531 + t533 - t534 + t535 - t561 + t562 - t567 - t568 + t769 - t772
                 - t774)
-            + t105 * t12.1
-                * (t396 - t395 + t397 - t543 + t545 - t564 + t565 + t570 + t571 - t681
+            + t102 * t12.1
+                * (t394 - t393 + t395 - t542 + t544 - t563 + t564 + t569 + t570 - t681
                     + t682 + t749 - t750 - t755 - t770 + t773));
-        let t783 = t105 * t12.1 * t777 - t348 * t12.0 * t780;
-        let t784 = (t105 * t12.0
-            * (t533 - t532 + t534 - t535 + t536 - t568 - t569 - t772
-                - ((t563 - t562 + t769 - t774)))
-            + t105 * t12.1
-                * (t545 - t543 + t570 + t571 + t773
-                    - ((t396 - t395 + t397 - t564 + t565 - t681 + t682 + t749 - t750
+        let t783 = t102 * t12.1 * t777 - t348 * t12.0 * t780;
+        let t784 = (t102 * t12.0
+            * (t532 - t531 + t533 - t534 + t535 - t567 - t568 - t772
+                - ((t562 - t561 + t769 - t774)))
+            + t102 * t12.1
+                * (t544 - t542 + t569 + t570 + t773
+                    - ((t394 - t393 + t395 - t563 + t564 - t681 + t682 + t749 - t750
                         - t755 - t770))));
-        let t785 = t193 * t653;
-        let t786 = t193 * t655;
+        let t785 = t190 * t653;
+        let t786 = t190 * t655;
         let t787 = nalgebra::convert::<f64, T>(11.171_f64) * t655;
-        let t788 = t191 * t649;
-        let t789 = t192 * t649;
+        let t788 = t188 * t649;
+        let t789 = t189 * t649;
         let t790 = t746;
         let t791 = t748;
-        let t792 = t503 - t502 + t504 - t505 + t506 - t523 + t575 - t576 + t581 + t582
+        let t792 = t502 - t501 + t503 - t504 + t505 - t522 + t574 - t575 + t580 + t581
             + t785 - t788 - t790;
-        let t793 = t503 - t502 + t504 - t505 + t506 - t523 + t581 + t582 - t788
-            - ((t575 - t576 + t785 - t790));
-        let t794 = t399 - t400 - t401 - t519 + t577 - t578 + t583 - t584 + t683 + t684
+        let t793 = t502 - t501 + t503 - t504 + t505 - t522 + t580 + t581 - t788
+            - ((t574 - t575 + t785 - t790));
+        let t794 = t397 - t398 - t399 - t518 + t576 - t577 + t582 - t583 + t683 + t684
             + t740 - t741 + t786 - t789;
-        let t795 = t583 - t519 - t584 - t789
-            - ((t399 - t400 - t401 + t577 - t578 + t683 + t684 + t740 - t741 + t786));
-        let t796 = t787 - t486 - t579 - t585 - t791;
-        let t797 = t486 + t585 + (t787 - t579 - t791);
+        let t795 = t582 - t518 - t583 - t789
+            - ((t397 - t398 - t399 + t576 - t577 + t683 + t684 + t740 - t741 + t786));
+        let t796 = t787 - t485 - t578 - t584 - t791;
+        let t797 = t485 + t584 + (t787 - t578 - t791);
         let t798 = nalgebra::convert::<f64, T>(7.943_f64) * t653;
-        let t799 = t509 - t402 - t508 - t514 - t515 - t580 - t586 + t742 - t745 - t798;
+        let t799 = t508 - t400 - t507 - t513 - t514 - t579 - t585 + t742 - t745 - t798;
         (
             t768,
             t769,
@@ -10854,48 +10853,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t830,
         t831,
     ) = {
-        let t800 = t509 - t508 - t514 - t515 - t586
-            - ((t742 - t402 - t580 - t745 - t798));
-        let t801 = t105 * t15.1 * t796 - t348 * t15.0 * t799;
-        let t802 = t105 * t15.0 * t796 + t105 * t15.1 * t799;
-        let t803 = t105 * t15.1 * t797 + t348 * t15.0 * t800;
-        let t804 = t105 * t15.1 * t800 - t105 * t15.0 * t797;
-        let t805 = t105 * t12.0 * t587 + t12.1 * t801;
-        let t806 = (t12.0 * (t105 * t15.1 * t792 - t348 * t15.0 * t794 - t13 * t802)
-            - t348 * t12.1 * t521);
-        let t807 = (t12.0 * (t105 * t15.1 * t793 - t348 * t15.0 * t795 - t13 * t804)
+        let t800 = t508 - t507 - t513 - t514 - t585
+            - ((t742 - t400 - t579 - t745 - t798));
+        let t801 = t102 * t15.1 * t796 - t348 * t15.0 * t799;
+        let t802 = t102 * t15.0 * t796 + t102 * t15.1 * t799;
+        let t803 = t102 * t15.1 * t797 + t348 * t15.0 * t800;
+        let t804 = t102 * t15.1 * t800 - t102 * t15.0 * t797;
+        let t805 = t102 * t12.0 * t586 + t12.1 * t801;
+        let t806 = (t12.0 * (t102 * t15.1 * t792 - t348 * t15.0 * t794 - t13 * t802)
+            - t348 * t12.1 * t520);
+        let t807 = (t12.0 * (t102 * t15.1 * t793 - t348 * t15.0 * t795 - t13 * t804)
             - t348 * t12.1
-                * (t496 - t518 + t520 - t199 * t376 - t198 * t377 + t192 * t655
-                    + t191 * t653
-                    - ((t198 * t377 + t199 * t376 - t191 * t653 - t192 * t655))));
-        let t808 = t173 * t661;
-        let t809 = t173 * t663;
+                * (t495 - t517 + t519 - t196 * t373 - t195 * t374 + t189 * t655
+                    + t188 * t653
+                    - ((t195 * t374 + t196 * t373 - t188 * t653 - t189 * t655))));
+        let t808 = t170 * t661;
+        let t809 = t170 * t663;
         let t810 = nalgebra::convert::<f64, T>(7.943_f64) * t663;
-        let t811 = t171 * t656;
-        let t812 = t172 * t656;
+        let t811 = t168 * t656;
+        let t812 = t169 * t656;
         let t813 = t736;
         let t814 = t738;
-        let t815 = t588 - t484 - t491 - t589 + t594 - t595 + t808 + t811 - t813;
-        let t816 = t594 - t484 - t491 - t595 + t811 - ((t588 - t589 + t808 - t813));
-        let t817 = t403 + t404 + t405 - t485 + t493 + t590 - t591 + t596 - t597 - t685
+        let t815 = t587 - t483 - t490 - t588 + t593 - t594 + t808 + t811 - t813;
+        let t816 = t593 - t483 - t490 - t594 + t811 - ((t587 - t588 + t808 - t813));
+        let t817 = t401 + t402 + t403 - t484 + t492 + t589 - t590 + t595 - t596 - t685
             - t686 + t729 - t730 - t734 + t809 + t812;
-        let t818 = t493 - t485 + t596 - t597 + t812
-            - ((t403 + t404 + t405 + t590 - t591 - t685 - t686 + t729 - t730 - t734
+        let t818 = t492 - t484 + t595 - t596 + t812
+            - ((t401 + t402 + t403 + t589 - t590 - t685 - t686 + t729 - t730 - t734
                 + t809));
-        let t819 = t810 - t592 - t598 - t600 - t814;
-        let t820 = t598 + t600 + (t810 - t592 - t814);
+        let t819 = t810 - t591 - t597 - t599 - t814;
+        let t820 = t597 + t599 + (t810 - t591 - t814);
         let t821 = nalgebra::convert::<f64, T>(4.356_f64) * t661;
-        let t822 = t478 - t406 - t477 - t479 + t480 - t593 - t599 + t731 + t732 - t821;
-        let t823 = t478 - t477 - t479 + t480 - t599
-            - ((t731 - t406 - t593 + t732 - t821));
-        let t824 = t105 * t18.1 * t815 - t348 * t18.0 * t817;
-        let t825 = t105 * t18.1 * t819 - t348 * t18.0 * t822;
-        let t826 = t105 * t18.0 * t819 + t105 * t18.1 * t822;
-        let t827 = t348 * t489 + t17 * t826;
-        let t828 = t105 * t18.0 * t815 - t349 * t601 + t105 * t18.1 * t817;
-        let t829 = t105 * t18.0 * t816;
-        let t830 = t105 * t18.1 * t818;
-        let t831 = t105 * t18.1 * t816 - t348 * t18.0 * t818;
+        let t822 = t477 - t404 - t476 - t478 + t479 - t592 - t598 + t731 + t732 - t821;
+        let t823 = t477 - t476 - t478 + t479 - t598
+            - ((t731 - t404 - t592 + t732 - t821));
+        let t824 = t102 * t18.1 * t815 - t348 * t18.0 * t817;
+        let t825 = t102 * t18.1 * t819 - t348 * t18.0 * t822;
+        let t826 = t102 * t18.0 * t819 + t102 * t18.1 * t822;
+        let t827 = t348 * t488 + t17 * t826;
+        let t828 = t102 * t18.0 * t815 - t349 * t600 + t102 * t18.1 * t817;
+        let t829 = t102 * t18.0 * t816;
+        let t830 = t102 * t18.1 * t818;
+        let t831 = t102 * t18.1 * t816 - t348 * t18.0 * t818;
         (
             t800,
             t801,
@@ -10965,48 +10964,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t862,
         t863,
     ) = {
-        let t832 = t105 * t18.1 * t820 + t348 * t18.0 * t823;
-        let t833 = t105 * t18.1 * t823 - t105 * t18.0 * t820;
+        let t832 = t102 * t18.1 * t820 + t348 * t18.0 * t823;
+        let t833 = t102 * t18.1 * t823 - t102 * t18.0 * t820;
         let t834 = t348
-            * (t471 - t483 + t487 - t488 + t179 * t380 - t178 * t382 + t172 * t663
-                + t171 * t661
-                - ((t178 * t382 - t179 * t380 - t171 * t661 - t172 * t663)))
+            * (t470 - t482 + t486 - t487 + t176 * t377 - t175 * t379 + t169 * t663
+                + t168 * t661
+                - ((t175 * t379 - t176 * t377 - t168 * t661 - t169 * t663)))
             + t17 * t833;
-        let t835 = t105 * t15.0 * t601 + t15.1 * t825;
-        let t836 = t15.0 * t825 - t348 * t15.1 * t601;
+        let t835 = t102 * t15.0 * t600 + t15.1 * t825;
+        let t836 = t15.0 * t825 - t348 * t15.1 * t600;
         let t837 = t12.1 * t835 + t12.0 * t826;
         let t838 = (t12.0 * (t15.1 * t824 + t15.0 * t827 - t13 * t836) - t12.1 * t828);
         let t839 = t12.0 * t833 - t12.1 * t15.1 * t832;
         let t840 = (t12.0 * (t15.1 * t831 + t15.0 * t834 + t13 * t15.0 * t832)
             - t12.1 * (t829 + t830));
-        let t841 = t150 * t667;
-        let t842 = t150 * t668;
+        let t841 = t147 * t667;
+        let t842 = t147 * t668;
         let t843 = nalgebra::convert::<f64, T>(4.356_f64) * t668;
-        let t844 = t148 * t665;
-        let t845 = t149 * t665;
+        let t844 = t145 * t665;
+        let t845 = t146 * t665;
         let t846 = t726;
         let t847 = t728;
-        let t848 = t456 - t455 + t457 - t458 - t459 - t602 + t603 - t608 - t609 + t841
+        let t848 = t455 - t454 + t456 - t457 - t458 - t601 + t602 - t607 - t608 + t841
             - t844 - t846;
-        let t849 = t456 - t455 + t457 - t458 - t459 - t608 - t609 - t844
-            - ((t603 - t602 + t841 - t846));
-        let t850 = t407 + t408 - t409 - t469 + t604 - t605 + t610 - t611 + t687 - t688
+        let t849 = t455 - t454 + t456 - t457 - t458 - t607 - t608 - t844
+            - ((t602 - t601 + t841 - t846));
+        let t850 = t405 + t406 - t407 - t468 + t603 - t604 + t609 - t610 + t687 - t688
             + t719 - t720 - t842 - t845;
-        let t851 = t610 - t469 - t611 - t845
-            - ((t407 + t408 - t409 + t604 - t605 + t687 - t688 + t719 - t720 - t842));
-        let t852 = t437 + t438 - t606 - t612 - t843 + t847;
-        let t853 = t437 + t438 - t612 - ((t847 - t606 - t843));
+        let t851 = t609 - t468 - t610 - t845
+            - ((t405 + t406 - t407 + t603 - t604 + t687 - t688 + t719 - t720 - t842));
+        let t852 = t436 + t437 - t605 - t611 - t843 + t847;
+        let t853 = t436 + t437 - t611 - ((t847 - t605 - t843));
         let t854 = nalgebra::convert::<f64, T>(3.131_f64) * t667;
-        let t855 = t463 - t410 - t462 + t464 + t607 - t613 + t721 - t724 - t854;
-        let t856 = t463 - t462 + t464 - t613 - ((t607 - t410 + t721 - t724 - t854));
-        let t857 = t105 * t20.1 * t852 - t348 * t20.0 * t855;
-        let t858 = t105 * t20.0 * t852 + t105 * t20.1 * t855;
-        let t859 = t105 * t20.1 * t848 - t348 * t20.0 * t850 - t169 * t858;
-        let t860 = t614 - t17 * t858;
-        let t861 = t349 * t615 + (t105 * t20.0 * t848 + t105 * t20.1 * t850)
-            + t169 * t857;
-        let t862 = t105 * t20.1 * t853 - t348 * t20.0 * t856;
-        let t863 = t105 * t20.0 * t853 + t105 * t20.1 * t856;
+        let t855 = t462 - t408 - t461 + t463 + t606 - t612 + t721 - t724 - t854;
+        let t856 = t462 - t461 + t463 - t612 - ((t606 - t408 + t721 - t724 - t854));
+        let t857 = t102 * t20.1 * t852 - t348 * t20.0 * t855;
+        let t858 = t102 * t20.0 * t852 + t102 * t20.1 * t855;
+        let t859 = t102 * t20.1 * t848 - t348 * t20.0 * t850 - t166 * t858;
+        let t860 = t613 - t17 * t858;
+        let t861 = t349 * t614 + (t102 * t20.0 * t848 + t102 * t20.1 * t850)
+            + t166 * t857;
+        let t862 = t102 * t20.1 * t853 - t348 * t20.0 * t856;
+        let t863 = t102 * t20.0 * t853 + t102 * t20.1 * t856;
         (
             t832,
             t833,
@@ -11076,17 +11075,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t894,
         t895,
     ) = {
-        let t864 = (t105 * t20.0 * t849 + t105 * t20.1 * t851);
+        let t864 = (t102 * t20.0 * t849 + t102 * t20.1 * t851);
         let t865 = t16 * t863;
-        let t866 = t169 * t862;
-        let t867 = t105 * t20.1 * t849 - t348 * t20.0 * t851 - t169 * t863;
-        let t868 = t105
-            * (t449 - t467 + t156 * t384 + t155 * t385 - t149 * t668 + t148 * t667
-                - ((t149 * t668 - t155 * t385 - t156 * t384 - t148 * t667)))
+        let t866 = t166 * t862;
+        let t867 = t102 * t20.1 * t849 - t348 * t20.0 * t851 - t166 * t863;
+        let t868 = t102
+            * (t448 - t466 + t153 * t381 + t152 * t382 - t146 * t668 + t145 * t667
+                - ((t146 * t668 - t152 * t382 - t153 * t381 - t145 * t667)))
             - t17 * t863;
         let t869 = t18.1 * t859 - t18.0 * t860;
-        let t870 = t18.1 * t857 - t348 * t18.0 * t615;
-        let t871 = t105 * t18.1 * t615 + t18.0 * t857;
+        let t870 = t18.1 * t857 - t348 * t18.0 * t614;
+        let t871 = t102 * t18.1 * t614 + t18.0 * t857;
         let t872 = t861 - t17 * t871;
         let t873 = t16 * t858 + t18.0 * t859 + t18.1 * t860;
         let t874 = t18.0 * t867;
@@ -11102,20 +11101,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t884 = t12.1 * t880 + t12.0 * t18.0 * t862;
         let t885 = (t12.0 * (t15.1 * t876 - t15.0 * t877 - t13 * t881)
             - t12.1 * (t865 + t874 + t875));
-        let t886 = t133 * t670;
-        let t887 = t133 * t672;
+        let t886 = t130 * t670;
+        let t887 = t130 * t672;
         let t888 = nalgebra::convert::<f64, T>(3.131_f64) * t672;
-        let t889 = t131 * t668;
+        let t889 = t128 * t668;
         let t890 = t716;
         let t891 = t718;
-        let t892 = t432 - t431 + t433 - t446 + t616 - t617 + t622 - t623 + t886 - t889
+        let t892 = t431 - t430 + t432 - t445 + t615 - t616 + t621 - t622 + t886 - t889
             - t890;
-        let t893 = t432 - t431 + t433 - t446 + t622 - t623 - t889
-            - ((t616 - t617 + t886 - t890));
-        let t894 = t412 + t413 - t414 - t443 + t618 - t619 + t624 - t625 + t691 + t709
-            - t710 + t887 + t128 * t668;
-        let t895 = t624 - t443 - t625 + t132 * t668
-            - ((t412 + t413 - t414 + t618 - t619 - t690 + t691 + t709 - t710 + t887));
+        let t893 = t431 - t430 + t432 - t445 + t621 - t622 - t889
+            - ((t615 - t616 + t886 - t890));
+        let t894 = t410 + t411 - t412 - t442 + t617 - t618 + t623 - t624 + t691 + t709
+            - t710 + t887 + t125 * t668;
+        let t895 = t623 - t442 - t624 + t129 * t668
+            - ((t410 + t411 - t412 + t617 - t618 - t690 + t691 + t709 - t710 + t887));
         (
             t864,
             t865,
@@ -11185,33 +11184,33 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t926,
         t927,
     ) = {
-        let t896 = t444 - t442 + t139 * t387 - t138 * t388 - t132 * t672 + t131 * t670
-            - ((t138 * t388 - t139 * t387 - t131 * t670 + t145 * t672));
-        let t897 = t888 - t620 - t626 - t891;
-        let t898 = t626 + (t888 - t620 - t891);
-        let t899 = t27 * t670;
-        let t900 = t439 - t415 - t436 - t621 + t627 + t711 - t714 - t899;
-        let t901 = t439 - t436 + t627 - ((t711 - t415 - t621 - t714 - t899));
-        let t902 = t105 * t21.0 * t892;
-        let t903 = t105 * t21.1 * t894;
-        let t904 = t105 * t21.1 * t892 - t348 * t21.0 * t894;
-        let t905 = t105 * t21.1 * t897 - t348 * t21.0 * t900;
-        let t906 = t105 * t21.0 * t897 + t105 * t21.1 * t900;
-        let t907 = t105 * t21.0 * t893;
-        let t908 = t105 * t21.1 * t895;
-        let t909 = t105 * t21.1 * t893 - t348 * t21.0 * t895;
-        let t910 = t105 * t21.1 * t898 + t348 * t21.0 * t901;
-        let t911 = t105 * t21.1 * t901 - t105 * t21.0 * t898;
-        let t912 = t105 * t20.0 * t628 + t20.1 * t905;
-        let t913 = t20.0 * t905 - t348 * t20.1 * t628;
-        let t914 = t105 * t20.0 * t445 + t20.1 * t904 - t169 * t913;
+        let t896 = t443 - t441 + t136 * t384 - t135 * t385 - t129 * t672 + t128 * t670
+            - ((t135 * t385 - t136 * t384 - t128 * t670 + t142 * t672));
+        let t897 = t888 - t619 - t625 - t891;
+        let t898 = t625 + (t888 - t619 - t891);
+        let t899 = t345 * t670;
+        let t900 = t438 - t413 - t435 - t620 + t626 + t711 - t714 - t899;
+        let t901 = t438 - t435 + t626 - ((t711 - t413 - t620 - t714 - t899));
+        let t902 = t102 * t21.0 * t892;
+        let t903 = t102 * t21.1 * t894;
+        let t904 = t102 * t21.1 * t892 - t348 * t21.0 * t894;
+        let t905 = t102 * t21.1 * t897 - t348 * t21.0 * t900;
+        let t906 = t102 * t21.0 * t897 + t102 * t21.1 * t900;
+        let t907 = t102 * t21.0 * t893;
+        let t908 = t102 * t21.1 * t895;
+        let t909 = t102 * t21.1 * t893 - t348 * t21.0 * t895;
+        let t910 = t102 * t21.1 * t898 + t348 * t21.0 * t901;
+        let t911 = t102 * t21.1 * t901 - t102 * t21.0 * t898;
+        let t912 = t102 * t20.0 * t627 + t20.1 * t905;
+        let t913 = t20.0 * t905 - t348 * t20.1 * t627;
+        let t914 = t102 * t20.0 * t444 + t20.1 * t904 - t166 * t913;
         let t915 = t902 + t903 - t17 * t913;
-        let t916 = (t20.0 * t904 - t348 * t20.1 * t445) + t17 * t906 + t169 * t912;
+        let t916 = (t20.0 * t904 - t348 * t20.1 * t444) + t17 * t906 + t166 * t912;
         let t917 = (t20.0 * t909 - t348 * t20.1 * t896);
         let t918 = t16 * t20.0 * t910;
         let t919 = t17 * t911;
-        let t920 = t169 * t20.1 * t910;
-        let t921 = t20.1 * t909 + t105 * t20.0 * t896 + t169 * t20.0 * t910;
+        let t920 = t166 * t20.1 * t910;
+        let t921 = t20.1 * t909 + t102 * t20.0 * t896 + t166 * t20.0 * t910;
         let t922 = t907 + t908 + t17 * t20.0 * t910;
         let t923 = t18.1 * t914 - t18.0 * t915;
         let t924 = t18.1 * t912 - t18.0 * t906;
@@ -11304,27 +11303,27 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             - t12.1 * (t928 - t918 + t929));
         let t942 = t696;
         let t943 = t699;
-        let t944 = t629 + t631
-            + nalgebra::convert::<f64, T>(0.03768050465000001_f64) * t391 + t693 + t694
+        let t944 = t628 + t630
+            + nalgebra::convert::<f64, T>(0.03768050465000001_f64) * t388 + t693 + t694
             - t942;
-        let t945 = t97 * t391 + t631 + t694 - ((t96 * t391 + t629 + t693 - t942));
-        let t946 = t416 + t295 * t390 + t94 * t673 + (t116 * t390 - t416 - t633 + t692);
-        let t947 = t698 - t418 - t630 - t943;
-        let t948 = t418 + (t698 - t630 - t943);
-        let t949 = t348 * t22.0 * t634 + t105 * t22.1 * t944;
-        let t950 = t105 * t22.1 * t947 - t348 * t22.0 * t635;
-        let t951 = t105 * t22.1 * t635 + t105 * t22.0 * t947;
-        let t952 = t105 * t22.0 * t944 - t105 * t22.1 * t634
-            - nalgebra::convert::<f64, T>(0.044_f64) * t637;
-        let t953 = t105 * t22.0 * t945;
-        let t954 = t105 * t22.1 * t946;
-        let t955 = t105 * t22.1 * t945 + t348 * t22.0 * t946;
+        let t945 = t93 * t388 + t630 + t694 - ((t92 * t388 + t628 + t693 - t942));
+        let t946 = t414 + t293 * t387 + t90 * t673 + (t113 * t387 - t414 - t632 + t692);
+        let t947 = t698 - t416 - t629 - t943;
+        let t948 = t416 + (t698 - t629 - t943);
+        let t949 = t348 * t22.0 * t633 + t102 * t22.1 * t944;
+        let t950 = t102 * t22.1 * t947 - t348 * t22.0 * t634;
+        let t951 = t102 * t22.1 * t634 + t102 * t22.0 * t947;
+        let t952 = t102 * t22.0 * t944 - t102 * t22.1 * t633
+            - nalgebra::convert::<f64, T>(0.044_f64) * t636;
+        let t953 = t102 * t22.0 * t945;
+        let t954 = t102 * t22.1 * t946;
+        let t955 = t102 * t22.1 * t945 + t348 * t22.0 * t946;
         let t956 = t953 - t954;
-        let t957 = t348 * t22.0 * t636 + t105 * t22.1 * t948;
-        let t958 = t105 * t22.1 * t636 - t105 * t22.0 * t948;
+        let t957 = t348 * t22.0 * t635 + t102 * t22.1 * t948;
+        let t958 = t102 * t22.1 * t635 - t102 * t22.0 * t948;
         let t959 = t348
-            * (t347 * t391 - t100 * t390 - t94 * t676 + t93 * t675
-                - ((t121 * t390 - t99 * t391 - t293 * t675 + t124 * t676))) + t26 * t958;
+            * (t347 * t388 - t96 * t387 - t90 * t676 + t89 * t675
+                - ((t118 * t387 - t95 * t388 - t291 * t675 + t121 * t676))) + t26 * t958;
         (
             t928,
             t929,
@@ -11397,23 +11396,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t960 = t21.0 * t949;
         let t961 = t26 * t21.1 * t951;
         let t962 = t21.1 * t949 + t10 * t21.0 * t951;
-        let t963 = t105 * t21.0 * t637 + t21.1 * t950;
-        let t964 = t21.0 * t950 - t348 * t21.1 * t637;
+        let t963 = t102 * t21.0 * t636 + t21.1 * t950;
+        let t964 = t21.0 * t950 - t348 * t21.1 * t636;
         let t965 = t21.0 * t955;
         let t966 = t21.1 * t959;
         let t967 = t21.1 * t955 + t21.0 * t959;
         let t968 = t20.1 * t963 + t20.0 * t951;
         let t969 = t20.0 * t963 - t20.1 * t951;
-        let t970 = t20.1 * t962 + t20.0 * t952 - t169 * t969;
+        let t970 = t20.1 * t962 + t20.0 * t952 - t166 * t969;
         let t971 = t960 - t961 - t17 * t969;
-        let t972 = (t20.0 * t962 - t20.1 * t952) + t17 * t964 + t169 * t968;
+        let t972 = (t20.0 * t962 - t20.1 * t952) + t17 * t964 + t166 * t968;
         let t973 = t20.0 * t958 - t20.1 * t21.1 * t957;
         let t974 = t20.0 * t21.1 * t957 + t20.1 * t958;
         let t975 = (t20.0 * t967 - t20.1 * t956);
         let t976 = t16 * t974;
         let t977 = t17 * t21.0 * t957;
-        let t978 = t169 * t973;
-        let t979 = t20.1 * t967 + t20.0 * t956 + t169 * t974;
+        let t978 = t166 * t973;
+        let t979 = t20.1 * t967 + t20.0 * t956 + t166 * t974;
         let t980 = t965 - t966 + t17 * t974;
         let t981 = t18.1 * t970 - t18.0 * t971;
         let t982 = t18.1 * t968 - t18.0 * t964;
@@ -11496,36 +11495,35 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             - t12.1 * (t986 - t976 + t987));
         let t1000 = nalgebra::convert::<f64, T>(1.67_f64) * t679;
         let t1001 = t706;
-        let t1002 = t638 + t1000 + t1001;
-        let t1003 = (t1000 + t1001) - t638;
+        let t1002 = t637 + t1000 + t1001;
+        let t1003 = (t1000 + t1001) - t637;
         let t1004 = nalgebra::convert::<f64, T>(1.0499999999999998_f64) * t677;
-        let t1005 = t424 - t423 + t704 - t705 - t1004;
-        let t1006 = t424 - t423 - ((t704 - t705 - t1004));
-        let t1007 = (t101 * nu[11]
-            + nalgebra::convert::<f64, T>(0.001145_f64) * t25.0 * t371
-            + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t25.1 * t371
-            + t701);
+        let t1005 = t423 - t422 + t704 - t705 - t1004;
+        let t1006 = t423 - t422 - ((t704 - t705 - t1004));
+        let t1007 = (nalgebra::convert::<f64, T>(0.001145_f64) * t25.0 * t391
+            + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t25.1 * t391
+            + t98 * nu[11] + t701);
         let t1008 = t703;
-        let t1009 = t420 + t702 + t1008;
-        let t1010 = (t702 + t1008) - t420;
-        let t1011 = t103 * nu[11] * t25.0 + t105 * t25.1 * t1009;
-        let t1012 = (t105 * t25.1
+        let t1009 = t419 + t702 + t1008;
+        let t1010 = (t702 + t1008) - t419;
+        let t1011 = t100 * nu[11] * t25.0 + t102 * t25.1 * t1009;
+        let t1012 = (t102 * t25.1
             * (nalgebra::convert::<f64, T>(0.0002_f64) * nu[11] - t641
-                + nalgebra::convert::<f64, T>(0.00578_f64) * t25.0 * t371)
-            + t105 * t25.0
-                * (t373 + t640 - nalgebra::convert::<f64, T>(0.006805_f64) * t25.1 * t371
+                + nalgebra::convert::<f64, T>(0.00578_f64) * t25.0 * t391)
+            + t102 * t25.0
+                * (t639 + t640 - nalgebra::convert::<f64, T>(0.006805_f64) * t25.1 * t391
                     - t701 + t1007));
-        let t1013 = (t105 * t25.0
-            * (t373
-                - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t25.1 * t371
+        let t1013 = (t102 * t25.0
+            * (t640
+                - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t25.1 * t391
                 - t701
-                - ((t640 - nalgebra::convert::<f64, T>(0.002645_f64) * t25.1 * t371
+                - ((t639 - nalgebra::convert::<f64, T>(0.002645_f64) * t25.1 * t391
                     + t1007)))
-            + t105 * t25.1
-                * (t372 + t104 * t25.0 * t371 + t107 * t680
-                    - ((t372
+            + t102 * t25.1
+                * (t418 + t101 * t25.0 * t391 + t104 * t680
+                    - ((t418
                         + nalgebra::convert::<f64, T>(0.0016200000000000003_f64) * t25.0
-                            * t371 - t641 - t103 * t680))));
+                            * t391 - t641 - t100 * t680))));
         (
             t992,
             t993,
@@ -11553,19 +11551,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
     out0[(0, 0)] = nalgebra::convert::<f64, T>(72.0648744621093_f64);
-    out0[(0, 1)] = -t234;
-    out0[(0, 3)] = -t235;
-    out0[(0, 4)] = t238;
-    out0[(0, 5)] = -t243;
-    out0[(0, 6)] = t251;
-    out0[(0, 7)] = -t269;
-    out0[(0, 8)] = t291;
-    out0[(0, 9)] = t320;
-    out0[(0, 10)] = -t322;
-    out0[(0, 11)] = t326;
-    out0[(1, 0)] = -t234;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t109 + t112
-        + t8 * t24.1 * t113 + t222 - t224 + t231 * t230 - t233 * t232;
+    out0[(0, 1)] = -t232;
+    out0[(0, 3)] = -t233;
+    out0[(0, 4)] = t236;
+    out0[(0, 5)] = -t241;
+    out0[(0, 6)] = t249;
+    out0[(0, 7)] = -t267;
+    out0[(0, 8)] = t289;
+    out0[(0, 9)] = t318;
+    out0[(0, 10)] = -t320;
+    out0[(0, 11)] = t324;
+    out0[(1, 0)] = -t232;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t106 + t109
+        + t8 * t24.1 * t110 + t219 - t221 + t228 * t227 - t230 * t229;
     out0[(1, 3)] = t350;
     out0[(1, 4)] = t351;
     out0[(1, 5)] = t352;
@@ -11576,232 +11574,232 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out0[(1, 10)] = t358;
     out0[(1, 11)] = -t359;
     out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587_f64);
-    out0[(2, 4)] = -t237;
-    out0[(2, 5)] = t241;
-    out0[(2, 6)] = t249;
-    out0[(2, 7)] = -t267;
-    out0[(2, 8)] = -t289;
-    out0[(2, 9)] = -t318;
-    out0[(2, 11)] = -t325;
-    out0[(3, 0)] = -t235;
+    out0[(2, 4)] = -t235;
+    out0[(2, 5)] = t239;
+    out0[(2, 6)] = t247;
+    out0[(2, 7)] = -t265;
+    out0[(2, 8)] = -t287;
+    out0[(2, 9)] = -t316;
+    out0[(2, 11)] = -t323;
+    out0[(3, 0)] = -t233;
     out0[(3, 1)] = t350;
-    out0[(3, 3)] = t53 + t222 - t224;
-    out0[(3, 4)] = -t225;
-    out0[(3, 5)] = -t242;
-    out0[(3, 6)] = -t250;
-    out0[(3, 7)] = -t268;
-    out0[(3, 8)] = -t290;
-    out0[(3, 9)] = -t319;
-    out0[(4, 0)] = t238;
+    out0[(3, 3)] = t49 + t219 - t221;
+    out0[(3, 4)] = -t222;
+    out0[(3, 5)] = -t240;
+    out0[(3, 6)] = -t248;
+    out0[(3, 7)] = -t266;
+    out0[(3, 8)] = -t288;
+    out0[(3, 9)] = -t317;
+    out0[(4, 0)] = t236;
     out0[(4, 1)] = t351;
-    out0[(4, 2)] = -t237;
-    out0[(4, 3)] = -t225;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t201 - t208 + t210;
+    out0[(4, 2)] = -t235;
+    out0[(4, 3)] = -t222;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t198 - t205 + t207;
     out0[(4, 5)] = t360;
     out0[(4, 6)] = t361;
     out0[(4, 7)] = t362;
     out0[(4, 8)] = t363;
     out0[(4, 9)] = t364;
-    out0[(5, 0)] = -t243;
+    out0[(5, 0)] = -t241;
     out0[(5, 1)] = t352;
-    out0[(5, 2)] = t241;
-    out0[(5, 3)] = -t242;
+    out0[(5, 2)] = t239;
+    out0[(5, 3)] = -t240;
     out0[(5, 4)] = t360;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t181 - t187
-        + t189;
-    out0[(5, 6)] = t184;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t178 - t184
+        + t186;
+    out0[(5, 6)] = t181;
     out0[(5, 7)] = t365;
     out0[(5, 8)] = t366;
     out0[(5, 9)] = t367;
-    out0[(6, 0)] = t251;
+    out0[(6, 0)] = t249;
     out0[(6, 1)] = t353;
-    out0[(6, 2)] = t249;
-    out0[(6, 3)] = -t250;
+    out0[(6, 2)] = t247;
+    out0[(6, 3)] = -t248;
     out0[(6, 4)] = t361;
-    out0[(6, 5)] = t184;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t158 - t163
-        + t166 - t168;
-    out0[(6, 7)] = t257;
+    out0[(6, 5)] = t181;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t155 - t160
+        + t163 - t165;
+    out0[(6, 7)] = t255;
     out0[(6, 8)] = -t368;
     out0[(6, 9)] = -t369;
-    out0[(7, 0)] = -t269;
+    out0[(7, 0)] = -t267;
     out0[(7, 1)] = t354;
-    out0[(7, 2)] = -t267;
-    out0[(7, 3)] = -t268;
+    out0[(7, 2)] = -t265;
+    out0[(7, 3)] = -t266;
     out0[(7, 4)] = t362;
     out0[(7, 5)] = t365;
-    out0[(7, 6)] = t257;
-    out0[(7, 7)] = t81 + t141 - t147;
-    out0[(7, 8)] = t144;
-    out0[(7, 9)] = t298;
-    out0[(8, 0)] = t291;
+    out0[(7, 6)] = t255;
+    out0[(7, 7)] = t77 + t138 - t144;
+    out0[(7, 8)] = t141;
+    out0[(7, 9)] = t296;
+    out0[(8, 0)] = t289;
     out0[(8, 1)] = t355;
-    out0[(8, 2)] = -t289;
-    out0[(8, 3)] = -t290;
+    out0[(8, 2)] = -t287;
+    out0[(8, 3)] = -t288;
     out0[(8, 4)] = t363;
     out0[(8, 5)] = t366;
     out0[(8, 6)] = -t368;
-    out0[(8, 7)] = t144;
-    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t127 + t130;
-    out0[(8, 9)] = -t123;
-    out0[(9, 0)] = t320;
+    out0[(8, 7)] = t141;
+    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t124 + t127;
+    out0[(8, 9)] = -t120;
+    out0[(9, 0)] = t318;
     out0[(9, 1)] = t356;
-    out0[(9, 2)] = -t318;
-    out0[(9, 3)] = -t319;
+    out0[(9, 2)] = -t316;
+    out0[(9, 3)] = -t317;
     out0[(9, 4)] = t364;
     out0[(9, 5)] = t367;
     out0[(9, 6)] = -t369;
-    out0[(9, 7)] = t298;
-    out0[(9, 8)] = -t123;
-    out0[(9, 9)] = t97;
-    out0[(10, 0)] = -t322;
+    out0[(9, 7)] = t296;
+    out0[(9, 8)] = -t120;
+    out0[(9, 9)] = t93;
+    out0[(10, 0)] = -t320;
     out0[(10, 1)] = t358;
-    out0[(10, 10)] = t357 + t109 + t112;
-    out0[(10, 11)] = -t110;
-    out0[(11, 0)] = t326;
+    out0[(10, 10)] = t357 + t106 + t109;
+    out0[(10, 11)] = -t107;
+    out0[(11, 0)] = t324;
     out0[(11, 1)] = -t359;
-    out0[(11, 2)] = -t325;
-    out0[(11, 10)] = -t110;
-    out0[(11, 11)] = t104;
+    out0[(11, 2)] = -t323;
+    out0[(11, 10)] = -t107;
+    out0[(11, 11)] = t101;
     let mut out1 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out1[(0, 1)] = -(t105 * (t422 + t557 + (t707 - t421 + t708 + t760 + t761)));
-    out1[(0, 3)] = t105 * t11.1 * t764 - t348 * t11.0 * t767;
-    out1[(0, 4)] = t11.1 * t781 - t348 * t11.0 * t574;
+    out1[(0, 1)] = -(t102 * (t421 + t556 + (t707 - t420 + t708 + t760 + t761)));
+    out1[(0, 3)] = t102 * t11.1 * t764 - t348 * t11.0 * t767;
+    out1[(0, 4)] = t11.1 * t781 - t348 * t11.0 * t573;
     out1[(0, 5)] = t11.1 * t805 - t11.0 * t802;
     out1[(0, 6)] = t11.1 * t837 - t11.0 * t836;
     out1[(0, 7)] = t11.1 * t882 - t11.0 * t879;
     out1[(0, 8)] = t11.1 * t938 - t11.0 * t935;
     out1[(0, 9)] = t11.1 * t996 - t11.0 * t993;
-    out1[(0, 10)] = -(t105 * t24.1 * t1002 + t348 * t24.0 * t1005);
+    out1[(0, 10)] = -(t102 * t24.1 * t1002 + t348 * t24.0 * t1005);
     out1[(0, 11)] = -(t348 * t24.0 * t642 + t24.1 * t1011);
-    out1[(1, 0)] = t105 * (t707 - t421 - t422 - t557 + t708 + t760 + t761)
+    out1[(1, 0)] = t102 * (t707 - t420 - t421 - t556 + t708 + t760 + t761)
         + nu[1]
-            * (t115 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t228 - t229);
-    out1[(1, 1)] = t105
-        * (t427 - t426 - nalgebra::convert::<f64, T>(0.04_f64) * nu[10] * t24.0 * t113
-            + t8 * t24.1 * t425 + t546 - t552 + t231 * (t554 - t553 - t555 - t556)
-            - t233 * (t24.1 * t425 - nu[10] * t24.0 * t113 - t553 + t554 - t555 - t556));
-    out1[(1, 3)] = t561 + t10 * (t105 * t11.0 * t764 + t105 * t11.1 * t767);
-    out1[(1, 4)] = t10 * (t105 * t11.1 * t574 + t11.0 * t781) - t782;
+            * (t112 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t225 - t226);
+    out1[(1, 1)] = t102
+        * (t426 - t425 - nalgebra::convert::<f64, T>(0.04_f64) * nu[10] * t24.0 * t110
+            + t8 * t24.1 * t424 + t545 - t551 + t228 * (t553 - t552 - t554 - t555)
+            - t230 * (t24.1 * t424 - nu[10] * t24.0 * t110 - t552 + t553 - t554 - t555));
+    out1[(1, 3)] = t560 + t10 * (t102 * t11.0 * t764 + t102 * t11.1 * t767);
+    out1[(1, 4)] = t10 * (t102 * t11.1 * t573 + t11.0 * t781) - t782;
     out1[(1, 5)] = t10 * (t11.0 * t805 + t11.1 * t802) - t806;
     out1[(1, 6)] = t10 * (t11.0 * t837 + t11.1 * t836) - t838;
     out1[(1, 7)] = t10 * (t11.0 * t882 + t11.1 * t879) - t883;
     out1[(1, 8)] = t10 * (t11.0 * t938 + t11.1 * t935) - t939;
     out1[(1, 9)] = t10 * (t11.0 * t996 + t11.1 * t993) - t997;
-    out1[(1, 10)] = t639 - t23 * (t105 * t24.1 * t1005 - t105 * t24.0 * t1002);
-    out1[(1, 11)] = t643 - t1012 - t23 * (t105 * t24.1 * t642 - t24.0 * t1011);
-    out1[(2, 4)] = -((t105 * t12.0 * t776 + t105 * t12.1 * t779));
-    out1[(2, 5)] = -((t12.0 * t801 - t348 * t12.1 * t587));
+    out1[(1, 10)] = t638 - t23 * (t102 * t24.1 * t1005 - t102 * t24.0 * t1002);
+    out1[(1, 11)] = t643 - t1012 - t23 * (t102 * t24.1 * t642 - t24.0 * t1011);
+    out1[(2, 4)] = -((t102 * t12.0 * t776 + t102 * t12.1 * t779));
+    out1[(2, 5)] = -((t12.0 * t801 - t348 * t12.1 * t586));
     out1[(2, 6)] = -((t12.0 * t835 - t12.1 * t826));
     out1[(2, 7)] = -((t12.0 * t878 - t12.1 * t871));
     out1[(2, 8)] = -((t12.0 * t934 - t12.1 * t925));
     out1[(2, 9)] = -((t12.0 * t992 - t12.1 * t983));
-    out1[(2, 11)] = -((t424 - t105 * t25.0 * t1009));
-    out1[(3, 0)] = nu[1] * t230 - t105 * t11.1 * t765 - t348 * t11.0 * t768;
-    out1[(3, 1)] = t105
-        * (t546 - t552 + t227 * t646 + t226 * t644 + (t226 * t644 + t227 * t646))
-        - nu[0] * t230 + t10 * (t105 * t11.1 * t768 - t105 * t11.0 * t765);
-    out1[(3, 3)] = t561;
+    out1[(2, 11)] = -((t423 - t102 * t25.0 * t1009));
+    out1[(3, 0)] = nu[1] * t227 - t102 * t11.1 * t765 - t348 * t11.0 * t768;
+    out1[(3, 1)] = t102
+        * (t545 - t551 + t224 * t646 + t223 * t644 + (t223 * t644 + t224 * t646))
+        - nu[0] * t227 + t10 * (t102 * t11.1 * t768 - t102 * t11.0 * t765);
+    out1[(3, 3)] = t560;
     out1[(3, 4)] = -t782;
     out1[(3, 5)] = -t806;
     out1[(3, 6)] = -t838;
     out1[(3, 7)] = -t883;
     out1[(3, 8)] = -t939;
     out1[(3, 9)] = -t997;
-    out1[(4, 0)] = t11.1 * t783 + nu[1] * t11.0 * t236;
-    out1[(4, 1)] = t10 * t11.0 * t783 - t784 - nu[0] * t11.0 * t236;
-    out1[(4, 2)] = -((t105 * t12.0 * t777 + t105 * t12.1 * t780));
-    out1[(4, 3)] = t236 * t646 - t784;
-    out1[(4, 4)] = t105 * (t526 + t544 - ((t528 - t527 + t529 - t530 - t531)));
-    out1[(4, 5)] = t105 * t15.0 * t792 + t105 * t15.1 * t794 + t14 * t801;
+    out1[(4, 0)] = t11.1 * t783 + nu[1] * t11.0 * t234;
+    out1[(4, 1)] = t10 * t11.0 * t783 - t784 - nu[0] * t11.0 * t234;
+    out1[(4, 2)] = -((t102 * t12.0 * t777 + t102 * t12.1 * t780));
+    out1[(4, 3)] = t234 * t646 - t784;
+    out1[(4, 4)] = t102 * (t525 + t543 - ((t527 - t526 + t528 - t529 - t530)));
+    out1[(4, 5)] = t102 * t15.0 * t792 + t102 * t15.1 * t794 + t14 * t801;
     out1[(4, 6)] = t15.0 * t824 - t15.1 * t827 + t14 * t835;
     out1[(4, 7)] = t15.0 * t869 + t15.1 * t872 + t14 * t878;
     out1[(4, 8)] = t15.0 * t923 + t15.1 * t926 + t14 * t934;
     out1[(4, 9)] = t15.0 * t981 + t15.1 * t984 + t14 * t992;
-    out1[(5, 0)] = nu[1] * t244 - t11.1 * t12.1 * t803 - t11.0 * t804;
-    out1[(5, 1)] = t10 * (t11.1 * t804 - t11.0 * t12.1 * t803) - t807 - nu[0] * t244;
+    out1[(5, 0)] = nu[1] * t242 - t11.1 * t12.1 * t803 - t11.0 * t804;
+    out1[(5, 1)] = t10 * (t11.1 * t804 - t11.0 * t12.1 * t803) - t807 - nu[0] * t242;
     out1[(5, 2)] = t12.0 * t803;
-    out1[(5, 3)] = -(t807 + t12.1 * t239 * t646 + t206 * t644);
-    out1[(5, 4)] = t105 * t15.0 * t793 - t12.1 * t240 * t370 - t12.0 * t196 * t370
-        + t105 * t15.1 * t795 - t14 * t803 + t239 * t649;
-    out1[(5, 5)] = t105 * t521;
+    out1[(5, 3)] = -(t807 + t12.1 * t237 * t646 + t203 * t644);
+    out1[(5, 4)] = t102 * t15.0 * t793 - t12.1 * t238 * t371 - t12.0 * t193 * t371
+        + t102 * t15.1 * t795 - t14 * t803 + t237 * t649;
+    out1[(5, 5)] = t102 * t520;
     out1[(5, 6)] = t828;
     out1[(5, 7)] = t873;
     out1[(5, 8)] = t927;
     out1[(5, 9)] = t985;
-    out1[(6, 0)] = t11.1 * t839 + t11.0 * t15.0 * t832 + nu[1] * t252;
-    out1[(6, 1)] = t10 * (t11.0 * t839 - t11.1 * t15.0 * t832) - t840 - nu[0] * t252;
+    out1[(6, 0)] = t11.1 * t839 + t11.0 * t15.0 * t832 + nu[1] * t250;
+    out1[(6, 1)] = t10 * (t11.0 * t839 - t11.1 * t15.0 * t832) - t840 - nu[0] * t250;
     out1[(6, 2)] = (t12.0 * t15.1 * t832 + t12.1 * t833);
-    out1[(6, 3)] = t248 * t646 - t840 + t15.0 * t245 * t644;
-    out1[(6, 4)] = t15.0 * t831 - t12.1 * t247 * t370 - t12.0 * t184 * t370
-        - t15.1 * t834 - t14 * t15.1 * t832 + t15.1 * t245 * t649 + t185 * t648;
-    out1[(6, 5)] = t183 * t377 + t246 * t376 + t829 + t830 - t245 * t655;
-    out1[(6, 6)] = t105 * t489;
+    out1[(6, 3)] = t246 * t646 - t840 + t15.0 * t243 * t644;
+    out1[(6, 4)] = t15.0 * t831 - t12.1 * t245 * t371 - t12.0 * t181 * t371
+        - t15.1 * t834 - t14 * t15.1 * t832 + t15.1 * t243 * t649 + t182 * t648;
+    out1[(6, 5)] = t180 * t374 + t244 * t373 + t829 + t830 - t243 * t655;
+    out1[(6, 6)] = t102 * t488;
     out1[(6, 7)] = -t861;
     out1[(6, 8)] = -t916;
     out1[(6, 9)] = -t972;
-    out1[(7, 0)] = t11.1 * t884 - t11.0 * t881 + nu[1] * t270;
-    out1[(7, 1)] = t10 * (t11.0 * t884 + t11.1 * t881) - t885 - nu[0] * t270;
+    out1[(7, 0)] = t11.1 * t884 - t11.0 * t881 + nu[1] * t268;
+    out1[(7, 1)] = t10 * (t11.0 * t884 + t11.1 * t881) - t885 - nu[0] * t268;
     out1[(7, 2)] = -((t12.0 * t880 - t12.1 * t18.0 * t862));
-    out1[(7, 3)] = -(t885 + t266 * t646 + t264 * t644);
-    out1[(7, 4)] = t15.0 * t876 - t12.1 * t265 * t370 - t12.0 * t262 * t370
-        + t15.1 * t877 + t14 * t880 + t263 * t649 - t18.0 * t253 * t648;
-    out1[(7, 5)] = t260 * t377 - t261 * t376 + t865 + t874 + t875 - t18.1 * t253 * t655
-        - t161 * t653;
-    out1[(7, 6)] = t255 * t382 - t256 * t380 - t864 - t866 - t253 * t663;
-    out1[(7, 7)] = t614;
+    out1[(7, 3)] = -(t885 + t264 * t646 + t262 * t644);
+    out1[(7, 4)] = t15.0 * t876 - t12.1 * t263 * t371 - t12.0 * t260 * t371
+        + t15.1 * t877 + t14 * t880 + t261 * t649 - t18.0 * t251 * t648;
+    out1[(7, 5)] = t258 * t374 - t259 * t373 + t865 + t874 + t875 - t18.1 * t251 * t655
+        - t158 * t653;
+    out1[(7, 6)] = t253 * t379 - t254 * t377 - t864 - t866 - t251 * t663;
+    out1[(7, 7)] = t613;
     out1[(7, 8)] = t902 + t903;
     out1[(7, 9)] = t960 - t961;
-    out1[(8, 0)] = t11.1 * t940 + t11.0 * t937 + nu[1] * t292;
-    out1[(8, 1)] = t10 * (t11.0 * t940 - t11.1 * t937) - t941 - nu[0] * t292;
+    out1[(8, 0)] = t11.1 * t940 + t11.0 * t937 + nu[1] * t290;
+    out1[(8, 1)] = t10 * (t11.0 * t940 - t11.1 * t937) - t941 - nu[0] * t290;
     out1[(8, 2)] = -((t12.0 * t936 - t12.1 * t932));
-    out1[(8, 3)] = t288 * t646 - t941 - t286 * t644;
-    out1[(8, 4)] = t15.0 * t930 - t12.1 * t287 * t370 - t12.0 * t284 * t370
-        - t15.1 * t933 + t14 * t936 - t285 * t649 + t282 * t648;
-    out1[(8, 5)] = t280 * t377 - t283 * t376 - t918 + t928 + t929 + t281 * t655
-        - t20.0 * t271 * t653;
-    out1[(8, 6)] = t276 * t382 - t277 * t380 - t917 - t919 + t920 + t20.1 * t271 * t663
-        - t146 * t661;
-    out1[(8, 7)] = t136 * t384 - t143 * t385 + t907 + t908 - t271 * t668;
-    out1[(8, 8)] = t105 * t445;
+    out1[(8, 3)] = t286 * t646 - t941 - t284 * t644;
+    out1[(8, 4)] = t15.0 * t930 - t12.1 * t285 * t371 - t12.0 * t282 * t371
+        - t15.1 * t933 + t14 * t936 - t283 * t649 + t280 * t648;
+    out1[(8, 5)] = t278 * t374 - t281 * t373 - t918 + t928 + t929 + t279 * t655
+        - t20.0 * t269 * t653;
+    out1[(8, 6)] = t274 * t379 - t275 * t377 - t917 - t919 + t920 + t20.1 * t269 * t663
+        - t143 * t661;
+    out1[(8, 7)] = t133 * t381 - t140 * t382 + t907 + t908 - t269 * t668;
+    out1[(8, 8)] = t102 * t444;
     out1[(8, 9)] = t952;
-    out1[(9, 0)] = t11.1 * t998 - t11.0 * t995 + nu[1] * t321;
-    out1[(9, 1)] = t10 * (t11.0 * t998 + t11.1 * t995) - t999 - nu[0] * t321;
+    out1[(9, 0)] = t11.1 * t998 - t11.0 * t995 + nu[1] * t319;
+    out1[(9, 1)] = t10 * (t11.0 * t998 + t11.1 * t995) - t999 - nu[0] * t319;
     out1[(9, 2)] = -((t12.0 * t994 - t12.1 * t990));
-    out1[(9, 3)] = t317 * t646 - t999 - t315 * t644;
-    out1[(9, 4)] = t15.0 * t988 - t12.1 * t316 * t370 - t12.0 * t313 * t370
-        - t15.1 * t991 + t14 * t994 - t314 * t649 + t311 * t648;
-    out1[(9, 5)] = t309 * t377 - t312 * t376 - t976 + t986 + t987 + t310 * t655
-        - t300 * t653;
-    out1[(9, 6)] = t305 * t382 - t306 * t380 - t975 + t977 - t978 + t299 * t663
-        - t21.0 * t294 * t661;
-    out1[(9, 7)] = t965 - t297 * t385 - t123 * t384 - t966 - t21.1 * t294 * t668
-        + t125 * t667;
-    out1[(9, 8)] = t122 * t388 + t296 * t387 + t953 - t954 + t294 * t672;
-    out1[(10, 0)] = t105 * t24.1 * t1003 - t348 * t24.0 * t1006 + nu[1] * t24.1 * t113;
-    out1[(10, 1)] = t105 * (t427 - t426 + t31 * t113 * t677) - nu[0] * t24.1 * t113
-        - t23 * (t105 * t24.0 * t1003 + t105 * t24.1 * t1006);
-    out1[(10, 10)] = t639;
+    out1[(9, 3)] = t315 * t646 - t999 - t313 * t644;
+    out1[(9, 4)] = t15.0 * t988 - t12.1 * t314 * t371 - t12.0 * t311 * t371
+        - t15.1 * t991 + t14 * t994 - t312 * t649 + t309 * t648;
+    out1[(9, 5)] = t307 * t374 - t310 * t373 - t976 + t986 + t987 + t308 * t655
+        - t298 * t653;
+    out1[(9, 6)] = t303 * t379 - t304 * t377 - t975 + t977 - t978 + t297 * t663
+        - t21.0 * t292 * t661;
+    out1[(9, 7)] = t965 - t295 * t382 - t120 * t381 - t966 - t21.1 * t292 * t668
+        + t122 * t667;
+    out1[(9, 8)] = t119 * t385 + t294 * t384 + t953 - t954 + t292 * t672;
+    out1[(10, 0)] = t102 * t24.1 * t1003 - t348 * t24.0 * t1006 + nu[1] * t24.1 * t110;
+    out1[(10, 1)] = t102 * (t426 - t425 + t27 * t110 * t677) - nu[0] * t24.1 * t110
+        - t23 * (t102 * t24.0 * t1003 + t102 * t24.1 * t1006);
+    out1[(10, 10)] = t638;
     out1[(10, 11)] = t643 - t1012;
-    out1[(11, 0)] = t105 * t24.1 * t25.1 * t1010 + nu[1] * t24.0 * t324;
-    out1[(11, 1)] = -(t1013 + nu[0] * t24.0 * t324
+    out1[(11, 0)] = t102 * t24.1 * t25.1 * t1010 + nu[1] * t24.0 * t322;
+    out1[(11, 1)] = -(t1013 + nu[0] * t24.0 * t322
         + nalgebra::convert::<f64, T>(0.020999999999999998_f64) * t24.0 * t25.1 * t1010);
     out1[(11, 2)] = -(t348 * t25.0 * t1010);
-    out1[(11, 10)] = -(t1013 + t324 * t679);
+    out1[(11, 10)] = -(t1013 + t322 * t679);
     let mut out2 = nalgebra::SVector::<T, 12>::zeros();
     out2[2] = nalgebra::convert::<f64, T>(280.43847_f64);
-    out2[4] = -(t30 * t12.0 * t213 + t327 * t12.1 * t212);
-    out2[5] = t30 * t12.0 * t15.1 * t192 + t30 * t12.0 * t15.0 * t191;
-    out2[6] = t172 * t328 + t171 * t329;
-    out2[7] = t149 * t330 + t148 * t331;
-    out2[8] = t131 * (t21.1 * t329 + t21.0 * t330) - t132 * t332;
-    out2[9] = -(t94 * (t22.1 * t332 + t22.0 * t331)
-        + t293 * (t22.1 * t331 - t22.0 * t332));
+    out2[4] = -(t326 * t12.0 * t210 + t325 * t12.1 * t209);
+    out2[5] = t326 * t12.0 * t15.1 * t189 + t326 * t12.0 * t15.0 * t188;
+    out2[6] = t169 * t327 + t168 * t328;
+    out2[7] = t146 * t329 + t145 * t330;
+    out2[8] = t128 * (t21.1 * t328 + t21.0 * t329) - t129 * t331;
+    out2[9] = -(t90 * (t22.1 * t331 + t22.0 * t330)
+        + t291 * (t22.1 * t330 - t22.0 * t331));
     out2[11] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t25.0
         + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t25.1);
     let mut out3 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out3[(0, 0)] = t333;
-    out3[(0, 1)] = t333;
+    out3[(0, 0)] = t332;
+    out3[(0, 1)] = t332;
     out3[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out3[(2, 2)] = T::one();
@@ -11815,8 +11813,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out3[(10, 10)] = T::one();
     out3[(11, 11)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 13, 12>::zeros();
-    out4[(0, 0)] = t29.1;
-    out4[(1, 0)] = t29.0;
+    out4[(0, 0)] = t231.1;
+    out4[(1, 0)] = t231.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

@@ -573,13 +573,13 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 3> {
-    let t0 = crate::trig::sin_cos(q[2]);
-    let t1 = nalgebra::convert::<f64, T>(0.05_f64);
+    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
+    let t1 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 4, 3>::zeros();
-    out0[(0, 0)] = t0.1;
-    out0[(0, 1)] = t1 * t0.1 - nalgebra::convert::<f64, T>(0.2_f64) * t0.0;
-    out0[(1, 0)] = t0.0;
-    out0[(1, 1)] = t1 * t0.0 + nalgebra::convert::<f64, T>(0.2_f64) * t0.1;
+    out0[(0, 0)] = t1.1;
+    out0[(0, 1)] = t0 * t1.1 - nalgebra::convert::<f64, T>(0.2_f64) * t1.0;
+    out0[(1, 0)] = t1.0;
+    out0[(1, 1)] = t0 * t1.0 + nalgebra::convert::<f64, T>(0.2_f64) * t1.1;
     out0[(2, 1)] = T::one();
     out0[(3, 2)] = T::one();
     out0
@@ -815,67 +815,67 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t5 = nalgebra::convert::<f64, T>(0.2_f64);
         let t6 = nalgebra::convert::<f64, T>(0.25_f64);
         let t7 = p.m_base_link * p.cx_base_link;
-        let t8 = p.cz_right_wheel * p.cz_right_wheel;
-        let t9 = p.cx_right_wheel * p.cx_right_wheel;
+        let t8 = p.m_base_link * p.cy_base_link;
+        let t9 = nalgebra::convert::<f64, T>(2.0_f64);
         (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
     };
     let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
-        let t10 = p.m_left_wheel * p.cx_left_wheel;
-        let t11 = p.cz_left_wheel * p.cz_left_wheel;
-        let t12 = p.cx_left_wheel * p.cx_left_wheel;
-        let t13 = p.m_base_link * p.cy_base_link;
-        let t14 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t15 = p.m_right_wheel * p.cx_right_wheel;
-        let t16 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t17 = p.m_base_link * p.cy_base_link * p.cy_base_link;
-        let t18 = p.m_base_link * p.cx_base_link * p.cx_base_link;
-        let t19 = p.m_right_wheel * p.cy_right_wheel;
+        let t10 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        let t11 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t12 = p.m_right_wheel * p.cx_right_wheel;
+        let t13 = p.m_right_wheel * p.cy_right_wheel;
+        let t14 = p.cz_right_wheel * p.cz_right_wheel;
+        let t15 = p.m_right_wheel * p.cy_right_wheel * p.cy_right_wheel;
+        let t16 = p.cx_right_wheel * p.cx_right_wheel;
+        let t17 = p.m_right_wheel * t16;
+        let t18 = p.m_left_wheel * p.cx_left_wheel;
+        let t19 = p.m_left_wheel * p.cy_left_wheel;
         (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
     };
     let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t20 = p.m_right_wheel * p.cy_right_wheel * p.cy_right_wheel;
-        let t21 = p.m_right_wheel * t9;
-        let t22 = p.m_left_wheel * p.cy_left_wheel;
-        let t23 = p.m_left_wheel * p.cy_left_wheel * p.cy_left_wheel;
-        let t24 = p.m_left_wheel * t12;
-        let t25 = p.m_carriage * p.cx_carriage;
-        let t26 = p.m_carriage * p.cy_carriage;
-        let t27 = p.m_carriage * p.cy_carriage * p.cy_carriage;
-        let t28 = p.m_carriage * p.cx_carriage * p.cx_carriage;
-        let t29 = t3 * p.m_carriage;
+        let t20 = p.cz_left_wheel * p.cz_left_wheel;
+        let t21 = p.m_left_wheel * p.cy_left_wheel * p.cy_left_wheel;
+        let t22 = p.cx_left_wheel * p.cx_left_wheel;
+        let t23 = p.m_left_wheel * t22;
+        let t24 = p.m_carriage * p.cx_carriage;
+        let t25 = p.m_carriage * p.cy_carriage;
+        let t26 = p.m_carriage * p.cy_carriage * p.cy_carriage;
+        let t27 = p.m_carriage * p.cx_carriage * p.cx_carriage;
+        let t28 = t3 * p.m_carriage;
+        let t29 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
         (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
     };
     let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
-        let t30 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
-        let t31 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.0225_f64);
-        let t33 = t0 * p.m_left_wheel;
-        let t34 = t2 * p.m_left_wheel;
-        let t35 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.0625_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t38 = t0 * p.m_right_wheel;
-        let t39 = t1 * p.m_right_wheel;
+        let t30 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.0225_f64);
+        let t32 = t0 * p.m_left_wheel;
+        let t33 = t2 * p.m_left_wheel;
+        let t34 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t35 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t36 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t37 = t0 * p.m_right_wheel;
+        let t38 = t1 * p.m_right_wheel;
+        let t39 = nalgebra::convert::<f64, T>(0.3_f64);
         (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
     };
     let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t40 = nalgebra::convert::<f64, T>(9.81_f64);
         let t41 = T::one() / p.r;
         let t42 = p.m_right_wheel * p.cz_right_wheel * t41;
         let t43 = p.m_left_wheel * p.cz_left_wheel * t41;
         let t44 = T::one() / (p.r * p.r);
-        let t45 = p.m_right_wheel * t9 * t44;
-        let t46 = t16 * p.m_right_wheel * p.cz_right_wheel * t41;
-        let t47 = p.m_right_wheel * t8 * t44;
+        let t45 = p.m_right_wheel * t16 * t44;
+        let t46 = t9 * p.m_right_wheel * p.cz_right_wheel * t41;
+        let t47 = p.m_right_wheel * t14 * t44;
         let t48 = p.iyy_right_wheel * t44;
-        let t49 = p.m_left_wheel * t12 * t44;
+        let t49 = p.m_left_wheel * t22 * t44;
         (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
     };
     let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = t16 * p.m_left_wheel * p.cz_left_wheel * t41;
-        let t51 = p.m_left_wheel * t11 * t44;
+        let t50 = t9 * p.m_left_wheel * p.cz_left_wheel * t41;
+        let t51 = p.m_left_wheel * t20 * t44;
         let t52 = p.iyy_left_wheel * t44;
-        let t53 = t35 * p.m_left_wheel * p.cz_left_wheel * t41;
+        let t53 = t34 * p.m_left_wheel * p.cz_left_wheel * t41;
         let t54 = p.iyz_right_wheel * t41;
         let t55 = p.iyz_left_wheel * t41;
         let t56 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t41;
@@ -923,33 +923,33 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     let mut out0 = nalgebra::SVector::<T, 35>::zeros();
     out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
     out0[1] = t45 + t46 + t47 + t48 + t49 + t50 + t51 + t52;
-    out0[2] = t13 + t19 + t22 + t26 + t30 + t34 - t39 - t1 * p.m_right_wheel * t9 * t44
+    out0[2] = t8 + t13 + t19 + t25 + t29 + t33 - t38 - t1 * p.m_right_wheel * t16 * t44
         + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
-        - t40 * p.m_right_wheel * p.cz_right_wheel * t41
-        - t1 * p.m_right_wheel * t8 * t44 - t1 * p.iyy_right_wheel * t44
-        - p.iyz_right_wheel * t41 + t2 * p.m_left_wheel * t12 * t44
+        - t39 * p.m_right_wheel * p.cz_right_wheel * t41
+        - t1 * p.m_right_wheel * t14 * t44 - t1 * p.iyy_right_wheel * t44
+        - p.iyz_right_wheel * t41 + t2 * p.m_left_wheel * t22 * t44
         + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41 + t53
-        + t2 * p.m_left_wheel * t11 * t44 + t2 * p.iyy_left_wheel * t44
+        + t2 * p.m_left_wheel * t20 * t44 + t2 * p.iyy_left_wheel * t44
         - p.iyz_left_wheel * t41;
-    out0[3] = t7 + t10 + t15 + t25 + t29 - t33 - t38;
+    out0[3] = t7 + t12 + t18 + t24 + t28 - t32 - t37;
     out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t45 + t46
         + t47 + t48 + t49 + t50 + t51 + t52;
     out0[5] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
-        + t17 + t18 + t20 + t21 + t23 + t24 + t27 + t28
-        + t31 * p.m_carriage * p.cy_carriage + t4 * p.m_carriage * p.cx_carriage
+        + t10 + t11 + t15 + t17 + t21 + t23 + t26 + t27
+        + t30 * p.m_carriage * p.cy_carriage + t4 * p.m_carriage * p.cx_carriage
         + nalgebra::convert::<f64, T>(0.0229_f64) * p.m_carriage
-        + t35 * p.m_left_wheel * p.cy_left_wheel - t37 * p.m_left_wheel * p.cx_left_wheel
+        + t34 * p.m_left_wheel * p.cy_left_wheel - t36 * p.m_left_wheel * p.cx_left_wheel
         + nalgebra::convert::<f64, T>(0.10250000000000001_f64) * p.m_left_wheel
-        - t40 * p.m_right_wheel * p.cy_right_wheel
-        - t37 * p.m_right_wheel * p.cx_right_wheel + t36 * p.m_right_wheel
-        + t32 * p.m_right_wheel * t9 * t44
-        - t40 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
+        - t39 * p.m_right_wheel * p.cy_right_wheel
+        - t36 * p.m_right_wheel * p.cx_right_wheel + t35 * p.m_right_wheel
+        + t31 * p.m_right_wheel * t16 * t44
+        - t39 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
         + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
-            * t41 + t32 * p.m_right_wheel * t8 * t44 + t32 * p.iyy_right_wheel * t44
-        + t4 * p.iyz_right_wheel * t41 + t36 * p.m_left_wheel * t12 * t44
-        + t35 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
+            * t41 + t31 * p.m_right_wheel * t14 * t44 + t31 * p.iyy_right_wheel * t44
+        + t4 * p.iyz_right_wheel * t41 + t35 * p.m_left_wheel * t22 * t44
+        + t34 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
         + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t41
-        + t36 * p.m_left_wheel * t11 * t44 + t36 * p.iyy_left_wheel * t44
+        + t35 * p.m_left_wheel * t20 * t44 + t35 * p.iyy_left_wheel * t44
         - nalgebra::convert::<f64, T>(0.5_f64) * p.iyz_left_wheel * t41;
     out0[6] = p.m_carriage;
     out0[7] = p.m_right_wheel * p.cx_right_wheel * t44
@@ -957,11 +957,11 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     out0[8] = t3 * p.m_right_wheel * p.cx_right_wheel * t44
         - t6 * p.m_left_wheel * p.cx_left_wheel * t44;
     out0[9] = t42 + t43;
-    out0[10] = t53 + t35 * p.m_right_wheel * p.cz_right_wheel * t41;
-    out0[11] = t7 + t10 + t15 + t25 + t29 - t33 - t38 + t56
-        + t32 * p.m_right_wheel * p.cx_right_wheel * t44 - t57 - t58 + t59
-        + t36 * p.m_left_wheel * p.cx_left_wheel * t44 - t60 - t61;
-    out0[12] = t13 + t19 + t22 + t26 + t30 + t34 - t39
+    out0[10] = t53 + t34 * p.m_right_wheel * p.cz_right_wheel * t41;
+    out0[11] = t7 + t12 + t18 + t24 + t28 - t32 - t37 + t56
+        + t31 * p.m_right_wheel * p.cx_right_wheel * t44 - t57 - t58 + t59
+        + t35 * p.m_left_wheel * p.cx_left_wheel * t44 - t60 - t61;
+    out0[12] = t8 + t13 + t19 + t25 + t29 + t33 - t38
         - nalgebra::convert::<f64, T>(0.22499999999999998_f64) * p.m_right_wheel
             * p.cz_right_wheel * t41
         + nalgebra::convert::<f64, T>(0.375_f64) * p.m_left_wheel * p.cz_left_wheel
@@ -970,72 +970,72 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     out0[14] = t62 - t1 * p.m_right_wheel * p.cx_right_wheel * t44 - t63 + t64
         + t2 * p.m_left_wheel * p.cx_left_wheel * t44 - t65;
     out0[15] = t56 - t57 - t58 + t59 - t60 - t61 + t66 - t68 - t69 - t70 - t72 + t73;
-    out0[16] = t54 + t55 + t3 * p.m_right_wheel * t9 * t44 - t74
+    out0[16] = t54 + t55 + t3 * p.m_right_wheel * t16 * t44 - t74
         + nalgebra::convert::<f64, T>(0.075_f64) * p.m_right_wheel * p.cz_right_wheel
-            * t41 + t3 * p.m_right_wheel * t8 * t44 + t3 * p.iyy_right_wheel * t44
-        - t6 * p.m_left_wheel * t12 * t44 - t75
+            * t41 + t3 * p.m_right_wheel * t14 * t44 + t3 * p.iyy_right_wheel * t44
+        - t6 * p.m_left_wheel * t22 * t44 - t75
         - nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t41
-        - t6 * p.m_left_wheel * t11 * t44 - t6 * p.iyy_left_wheel * t44;
+        - t6 * p.m_left_wheel * t20 * t44 - t6 * p.iyy_left_wheel * t44;
     out0[17] = t66 - t68 - t69 - t70 - t72 + t73;
-    out0[18] = t32 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
+    out0[18] = t31 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
         - nalgebra::convert::<f64, T>(0.0033749999999999995_f64) * p.m_right_wheel
             * p.cx_right_wheel * t44 - t67 * p.ixy_right_wheel * t44
-        + t36 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
+        + t35 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
         + nalgebra::convert::<f64, T>(0.015625_f64) * p.m_left_wheel * p.cx_left_wheel
             * t44 - t71 * p.ixy_left_wheel * t44;
-    out0[19] = t14 * p.m_right_wheel * p.cx_right_wheel * t41
-        + t14 * p.m_left_wheel * p.cx_left_wheel * t41;
+    out0[19] = t40 * p.m_right_wheel * p.cx_right_wheel * t41
+        + t40 * p.m_left_wheel * p.cx_left_wheel * t41;
     out0[20] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
         * p.cx_right_wheel * t41
         - nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
             * t41;
-    out0[21] = t14 * p.m_carriage;
+    out0[21] = t40 * p.m_carriage;
     out0[22] = t41;
     out0[23] = t3 * t41;
     out0[24] = t2 * t41;
-    out0[25] = t54 - p.m_base_link * p.cy_base_link - p.m_left_wheel * p.cy_left_wheel
-        - t33 + t55 - t74 - t75 + nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link
-        + t5 * p.m_right_wheel + t5 * p.m_right_wheel * t9 * t44
-        - p.m_right_wheel * p.cy_right_wheel
+    out0[25] = t54 - p.m_left_wheel * p.cy_left_wheel - t32 + t55 - t74 - t75
+        + nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link
+        - p.m_base_link * p.cy_base_link + t5 * p.m_right_wheel
+        + t5 * p.m_right_wheel * t16 * t44 - p.m_right_wheel * p.cy_right_wheel
         + t76 * p.m_right_wheel * p.cz_right_wheel * t41
-        + t5 * p.m_right_wheel * t8 * t44 + t5 * p.iyy_right_wheel * t44
-        - t0 * p.m_left_wheel * t12 * t44 - t37 * p.m_left_wheel * p.cz_left_wheel * t41
-        - t0 * p.m_left_wheel * t11 * t44 - t0 * p.iyy_left_wheel * t44
+        + t5 * p.m_right_wheel * t14 * t44 + t5 * p.iyy_right_wheel * t44
+        - t0 * p.m_left_wheel * t22 * t44 - t36 * p.m_left_wheel * p.cz_left_wheel * t41
+        - t0 * p.m_left_wheel * t20 * t44 - t0 * p.iyy_left_wheel * t44
         + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage
         - p.m_carriage * p.cy_carriage;
     out0[26] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
-        + t17 + t18 + t20 + t21 + t23 + t24 + t27 + t28
+        + t10 + t11 + t15 + t17 + t21 + t23 + t26 + t27
         + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
         + t76 * p.m_base_link * p.cx_base_link
         - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
         + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
-        + t31 * p.m_right_wheel * t9 * t44 - t37 * p.m_right_wheel * p.cy_right_wheel
-        - t37 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
+        + t30 * p.m_right_wheel * t16 * t44 - t36 * p.m_right_wheel * p.cy_right_wheel
+        - t36 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
         + t77 * p.m_right_wheel * p.cz_right_wheel * t41
-        + t31 * p.m_right_wheel * t8 * t44 + t31 * p.iyy_right_wheel * t44
-        + t76 * p.iyz_right_wheel * t41 + t31 * p.m_left_wheel
-        + t31 * p.m_left_wheel * t12 * t44 + t76 * p.m_left_wheel * p.cy_left_wheel
+        + t30 * p.m_right_wheel * t14 * t44 + t30 * p.iyy_right_wheel * t44
+        + t76 * p.iyz_right_wheel * t41 + t30 * p.m_left_wheel
+        + t30 * p.m_left_wheel * t22 * t44 + t76 * p.m_left_wheel * p.cy_left_wheel
         + t76 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
-        + t77 * p.m_left_wheel * p.cz_left_wheel * t41 + t31 * p.m_left_wheel * t11 * t44
-        + t31 * p.iyy_left_wheel * t44 - t37 * p.iyz_left_wheel * t41
+        + t77 * p.m_left_wheel * p.cz_left_wheel * t41 + t30 * p.m_left_wheel * t20 * t44
+        + t30 * p.iyy_left_wheel * t44 - t36 * p.iyz_left_wheel * t41
         + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
         + nalgebra::convert::<f64, T>(0.7_f64) * p.m_carriage * p.cx_carriage
         - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
             * p.cy_carriage;
     out0[27] = t5 * p.m_right_wheel * p.cx_right_wheel * t44
         - t0 * p.m_left_wheel * p.cx_left_wheel * t44;
-    out0[28] = t7 + t10 + t15 + t25 + t56 - t58 + t59 - t61 + t78
-        + t31 * p.m_right_wheel * p.cx_right_wheel * t44
-        + t31 * p.m_left_wheel * p.cx_left_wheel * t44 + t79;
+    out0[28] = t7 + t12 + t18 + t24 + t56 - t58 + t59 - t61 + t78
+        + t30 * p.m_right_wheel * p.cx_right_wheel * t44
+        + t30 * p.m_left_wheel * p.cx_left_wheel * t44 + t79;
     out0[29] = t62 - t63 + t64 - t65 - t0 * p.m_right_wheel * p.cx_right_wheel * t44
         + t5 * p.m_left_wheel * p.cx_left_wheel * t44;
-    out0[30] = t7 + t10 + t15 + t25 + t56 - t58 + t59 - t61 + t78 + t79 + t80 - t82 - t83
+    out0[30] = t7 + t12 + t18 + t24 + t56 - t58 + t59 - t61 + t78 + t79 + t80 - t82 - t83
         - t84 - t85 + t86;
     out0[31] = t80 - t82 - t83 - t84 - t85 + t86;
-    out0[32] = t31 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
+    out0[32] = t30 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
         - nalgebra::convert::<f64, T>(0.008_f64) * p.m_right_wheel * p.cx_right_wheel
             * t44 - t81 * p.ixy_right_wheel * t44
-        + t31 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
+        + t30 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
         + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel * t44
         - t81 * p.ixy_left_wheel * t44;
     out0[33] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel

@@ -1362,96 +1362,96 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
         let t3 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t4 = p.m_base_link * p.cx_base_link;
-        let t5 = p.cz_wheel_r * p.cz_wheel_r;
-        let t6 = p.cx_wheel_r * p.cx_wheel_r;
-        let t7 = p.cz_wheel_l * p.cz_wheel_l;
-        let t8 = p.cx_wheel_l * p.cx_wheel_l;
-        let t9 = p.m_base_link * p.cy_base_link;
+        let t4 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t5 = p.m_base_link * p.cx_base_link;
+        let t6 = p.m_base_link * p.cy_base_link;
+        let t7 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        let t8 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t9 = p.m_wheel_r * p.cx_wheel_r;
         (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
     };
     let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
-        let t10 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t11 = p.m_wheel_r * p.cx_wheel_r;
-        let t12 = p.m_wheel_l * p.cx_wheel_l;
-        let t13 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t14 = p.m_base_link * p.cy_base_link * p.cy_base_link;
-        let t15 = p.m_base_link * p.cx_base_link * p.cx_base_link;
-        let t16 = p.m_wheel_r * p.cy_wheel_r;
-        let t17 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
-        let t18 = p.m_wheel_r * t6;
-        let t19 = p.m_wheel_l * p.cy_wheel_l;
+        let t10 = p.m_wheel_r * p.cy_wheel_r;
+        let t11 = p.cz_wheel_r * p.cz_wheel_r;
+        let t12 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
+        let t13 = p.cx_wheel_r * p.cx_wheel_r;
+        let t14 = p.m_wheel_r * t13;
+        let t15 = p.m_wheel_l * p.cx_wheel_l;
+        let t16 = p.m_wheel_l * p.cy_wheel_l;
+        let t17 = p.cz_wheel_l * p.cz_wheel_l;
+        let t18 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
+        let t19 = p.cx_wheel_l * p.cx_wheel_l;
         (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
     };
     let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t20 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
-        let t21 = p.m_wheel_l * t8;
-        let t22 = p.m_link1 * p.cy_link1 * p.cy_link1;
-        let t23 = p.m_link1 * p.cx_link1 * p.cx_link1;
-        let t24 = p.cz_link2 * p.cz_link2;
-        let t25 = p.m_link2 * t24;
-        let t26 = p.m_link2 * p.cy_link2 * p.cy_link2;
-        let t27 = p.m_link2 * p.cx_link2 * p.cx_link2;
-        let t28 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t29 = t0 * p.m_wheel_l;
+        let t20 = p.m_wheel_l * t19;
+        let t21 = p.m_link1 * p.cy_link1 * p.cy_link1;
+        let t22 = p.m_link1 * p.cx_link1 * p.cx_link1;
+        let t23 = p.cz_link2 * p.cz_link2;
+        let t24 = p.m_link2 * t23;
+        let t25 = p.m_link2 * p.cy_link2 * p.cy_link2;
+        let t26 = p.m_link2 * p.cx_link2 * p.cx_link2;
+        let t27 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t28 = t0 * p.m_wheel_l;
+        let t29 = t2 * p.m_wheel_l;
         (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
     };
     let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
-        let t30 = t2 * p.m_wheel_l;
-        let t31 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t32 = t31 * p.m_wheel_l * p.cy_wheel_l;
-        let t33 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t35 = nalgebra::convert::<f64, T>(1e-6_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
-        let t37 = t0 * p.m_wheel_r;
-        let t38 = t1 * p.m_wheel_r;
-        let t39 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t30 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t31 = t30 * p.m_wheel_l * p.cy_wheel_l;
+        let t32 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t34 = nalgebra::convert::<f64, T>(1e-6_f64);
+        let t35 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
+        let t36 = t0 * p.m_wheel_r;
+        let t37 = t1 * p.m_wheel_r;
+        let t38 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t39 = t38 * p.m_wheel_r * p.cy_wheel_r;
         (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
     };
     let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = t39 * p.m_wheel_r * p.cy_wheel_r;
+        let t40 = nalgebra::convert::<f64, T>(9.81_f64);
         let t41 = T::one() / p.r;
         let t42 = p.m_wheel_r * p.cz_wheel_r * t41;
         let t43 = p.m_wheel_l * p.cz_wheel_l * t41;
         let t44 = nalgebra::convert::<f64, T>(0.002_f64);
         let t45 = T::one() / (p.r * p.r);
-        let t46 = p.m_wheel_r * t6 * t45;
-        let t47 = t13 * p.m_wheel_r * p.cz_wheel_r * t41;
-        let t48 = p.m_wheel_r * t5 * t45;
+        let t46 = p.m_wheel_r * t13 * t45;
+        let t47 = t4 * p.m_wheel_r * p.cz_wheel_r * t41;
+        let t48 = p.m_wheel_r * t11 * t45;
         let t49 = p.iyy_wheel_r * t45;
         (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
     };
     let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = p.m_wheel_l * t8 * t45;
-        let t51 = t13 * p.m_wheel_l * p.cz_wheel_l * t41;
-        let t52 = p.m_wheel_l * t7 * t45;
+        let t50 = p.m_wheel_l * t19 * t45;
+        let t51 = t4 * p.m_wheel_l * p.cz_wheel_l * t41;
+        let t52 = p.m_wheel_l * t17 * t45;
         let t53 = p.iyy_wheel_l * t45;
-        let t54 = t33 * p.m_wheel_r * t6 * t45;
-        let t55 = t39 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t41;
+        let t54 = t32 * p.m_wheel_r * t13 * t45;
+        let t55 = t38 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t41;
         let t56 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
         let t57 = t56 * p.m_wheel_r * p.cz_wheel_r * t41;
-        let t58 = t33 * p.m_wheel_r * t5 * t45;
-        let t59 = t33 * p.iyy_wheel_r * t45;
+        let t58 = t32 * p.m_wheel_r * t11 * t45;
+        let t59 = t32 * p.iyy_wheel_r * t45;
         (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
     let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = t31 * p.iyz_wheel_r * t41;
-        let t61 = t33 * p.m_wheel_l * t8 * t45;
-        let t62 = t31 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t41;
+        let t60 = t30 * p.iyz_wheel_r * t41;
+        let t61 = t32 * p.m_wheel_l * t19 * t45;
+        let t62 = t30 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t41;
         let t63 = t56 * p.m_wheel_l * p.cz_wheel_l * t41;
-        let t64 = t33 * p.m_wheel_l * t7 * t45;
-        let t65 = t33 * p.iyy_wheel_l * t45;
-        let t66 = t39 * p.iyz_wheel_l * t41;
+        let t64 = t32 * p.m_wheel_l * t17 * t45;
+        let t65 = t32 * p.iyy_wheel_l * t45;
+        let t66 = t38 * p.iyz_wheel_l * t41;
         let t67 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t41;
-        let t68 = t33 * p.m_wheel_r * p.cx_wheel_r * t45;
+        let t68 = t32 * p.m_wheel_r * p.cx_wheel_r * t45;
         let t69 = t0 * p.m_wheel_r * p.cz_wheel_r * t41;
         (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
     let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
         let t70 = p.ixz_wheel_r * t41;
         let t71 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t41;
-        let t72 = t33 * p.m_wheel_l * p.cx_wheel_l * t45;
+        let t72 = t32 * p.m_wheel_l * p.cx_wheel_l * t45;
         let t73 = t0 * p.m_wheel_l * p.cz_wheel_l * t41;
         let t74 = p.ixz_wheel_l * t41;
         let t75 = t2 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t45;
@@ -1472,41 +1472,40 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     let mut out0 = nalgebra::SVector::<T, 46>::zeros();
     out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
     out0[1] = t46 + t47 + t48 + t49 + t50 + t51 + t52 + t53;
-    out0[2] = t9 + t16 + t19 + t30 - t38 - t1 * p.m_wheel_r * t6 * t45
+    out0[2] = t6 + t10 + t16 + t29 - t37 - t1 * p.m_wheel_r * t13 * t45
         + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t41
-        - t39 * p.m_wheel_r * p.cz_wheel_r * t41 - t1 * p.m_wheel_r * t5 * t45
-        - t1 * p.iyy_wheel_r * t45 - p.iyz_wheel_r * t41 + t2 * p.m_wheel_l * t8 * t45
+        - t38 * p.m_wheel_r * p.cz_wheel_r * t41 - t1 * p.m_wheel_r * t11 * t45
+        - t1 * p.iyy_wheel_r * t45 - p.iyz_wheel_r * t41 + t2 * p.m_wheel_l * t19 * t45
         + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t41
-        + t31 * p.m_wheel_l * p.cz_wheel_l * t41 + t2 * p.m_wheel_l * t7 * t45
+        + t30 * p.m_wheel_l * p.cz_wheel_l * t41 + t2 * p.m_wheel_l * t17 * t45
         + t2 * p.iyy_wheel_l * t45 - p.iyz_wheel_l * t41;
     out0[3] = p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2;
     out0[4] = p.m_link2 * p.cx_link2;
     out0[5] = p.m_link1 * p.cx_link1;
     out0[6] = p.m_link2 * p.cz_link2;
-    out0[7] = t4 + t11 + t12 - t29 - t37;
+    out0[7] = t5 + t9 + t15 - t28 - t36;
     out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t46
         + t47 + t48 + t49 + t50 + t51 + t52 + t53;
     out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1 + p.ixx_link2
-        + t14 + t15 + t17 + t18 + t20 + t21 + t22 + t23 + t25 + t26 + t32
-        - t34 * p.m_wheel_l * p.cx_wheel_l + t36 * p.m_wheel_l - t40
-        - t34 * p.m_wheel_r * p.cx_wheel_r + t36 * p.m_wheel_r + t54 - t55 + t57 + t58
+        + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t31
+        - t33 * p.m_wheel_l * p.cx_wheel_l + t35 * p.m_wheel_l - t39
+        - t33 * p.m_wheel_r * p.cx_wheel_r + t35 * p.m_wheel_r + t54 - t55 + t57 + t58
         + t59 + t60 + t61 + t62 + t63 + t64 + t65 - t66;
-    out0[10] = t13 * p.m_link2 * p.cx_link2 * p.cz_link2
+    out0[10] = t4 * p.m_link2 * p.cx_link2 * p.cz_link2
         - nalgebra::convert::<f64, T>(2.0_f64) * p.ixz_link2;
-    out0[11] = p.izz_link2 + t27 - p.m_link2 * t24 - p.ixx_link2;
-    out0[12] = p.izz_link1 + p.ixx_link2 + t22 + t23 + t25 + t26;
+    out0[11] = p.izz_link2 + t26 - p.m_link2 * t23 - p.ixx_link2;
+    out0[12] = p.izz_link1 + p.ixx_link2 + t21 + t22 + t24 + t25;
     out0[13] = p.m_link2 * p.cy_link2 * p.cz_link2 - p.iyz_link2;
     out0[14] = p.m_link2 * p.cx_link2 * p.cy_link2 - p.ixy_link2;
-    out0[15] = p.iyy_link2 + t25 + t27;
+    out0[15] = p.iyy_link2 + t24 + t26;
     out0[16] = p.m_wheel_r * p.cx_wheel_r * t45 + p.m_wheel_l * p.cx_wheel_l * t45;
     out0[17] = t2 * p.m_wheel_r * p.cx_wheel_r * t45
         - t1 * p.m_wheel_l * p.cx_wheel_l * t45;
     out0[18] = t42 + t43;
-    out0[19] = t28 * p.m_wheel_r * p.cz_wheel_r * t41
-        + t28 * p.m_wheel_l * p.cz_wheel_l * t41;
-    out0[20] = t4 + t11 + t12 - t29 - t37 + t67 + t68 - t69 - t70 + t71 + t72 - t73
-        - t74;
-    out0[21] = t9 + t16 + t19 + t30 - t38
+    out0[19] = t27 * p.m_wheel_r * p.cz_wheel_r * t41
+        + t27 * p.m_wheel_l * p.cz_wheel_l * t41;
+    out0[20] = t5 + t9 + t15 - t28 - t36 + t67 + t68 - t69 - t70 + t71 + t72 - t73 - t74;
+    out0[21] = t6 + t10 + t16 + t29 - t37
         - nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_r
             * p.cz_wheel_r * t41
         + nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_l
@@ -1517,35 +1516,35 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t45
         + t2 * p.m_wheel_l * p.cx_wheel_l * t45 - p.ixy_wheel_l * t45;
     out0[24] = t67 - t69 - t70 + t71 - t73 - t74 + t75 - t77 - t78 - t79 - t80 + t81;
-    out0[25] = p.iyz_wheel_r * t41 + p.iyz_wheel_l * t41 + t2 * p.m_wheel_r * t6 * t45
+    out0[25] = p.iyz_wheel_r * t41 + p.iyz_wheel_l * t41 + t2 * p.m_wheel_r * t13 * t45
         - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t41
         + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t41
-        + t2 * p.m_wheel_r * t5 * t45 + t2 * p.iyy_wheel_r * t45
-        - t1 * p.m_wheel_l * t8 * t45 - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t41
+        + t2 * p.m_wheel_r * t11 * t45 + t2 * p.iyy_wheel_r * t45
+        - t1 * p.m_wheel_l * t19 * t45 - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t41
         - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t41
-        - t1 * p.m_wheel_l * t7 * t45 - t1 * p.iyy_wheel_l * t45;
+        - t1 * p.m_wheel_l * t17 * t45 - t1 * p.iyy_wheel_l * t45;
     out0[26] = t75 - t77 - t78 - t79 - t80 + t81;
-    out0[27] = t33 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t45
+    out0[27] = t32 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t45
         - nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
             * p.cx_wheel_r * t45 - t76 * p.ixy_wheel_r * t45
-        + t33 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t45
+        + t32 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t45
         + nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
             * p.cx_wheel_l * t45 - t76 * p.ixy_wheel_l * t45;
     out0[28] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
-    out0[29] = t10 * p.m_wheel_r * p.cx_wheel_r * t41
-        + t10 * p.m_wheel_l * p.cx_wheel_l * t41;
+    out0[29] = t40 * p.m_wheel_r * p.cx_wheel_r * t41
+        + t40 * p.m_wheel_l * p.cx_wheel_l * t41;
     out0[30] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
         * t41
         - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t41;
-    out0[31] = t10 * p.m_link2 * p.cx_link2;
-    out0[32] = t10 * p.m_link2 * p.cz_link2;
+    out0[31] = t40 * p.m_link2 * p.cx_link2;
+    out0[32] = t40 * p.m_link2 * p.cz_link2;
     out0[33] = t41;
     out0[34] = t2 * t41;
     out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
-        + p.ixx_link2 + t14 + t15 + t17 + t18 + t20 + t21 + t22 + t23 + t25 + t26 + t32
-        + t33 * p.m_wheel_l - t40 + t33 * p.m_wheel_r + t54 - t55 + t57 + t58 + t59 + t60
-        + t61 + t62 + t63 + t64 + t65 - t66 + t35 * p.m_base_link
-        + t44 * p.m_base_link * p.cx_base_link + t35 * p.m_link1 + t35 * p.m_link2;
+        + p.ixx_link2 + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t31
+        + t32 * p.m_wheel_l - t39 + t32 * p.m_wheel_r + t54 - t55 + t57 + t58 + t59 + t60
+        + t61 + t62 + t63 + t64 + t65 - t66 + t34 * p.m_base_link
+        + t44 * p.m_base_link * p.cx_base_link + t34 * p.m_link1 + t34 * p.m_link2;
     out0[36] = t44 * p.m_link1 * p.cx_link1;
     out0[37] = t44 * p.m_link2 * p.cx_link2;
     out0[38] = t44 * p.m_link2 * p.cz_link2;
@@ -1554,8 +1553,8 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     out0[41] = t3 * p.m_link2 * p.cx_link2;
     out0[42] = t3 * p.m_link2 * p.cz_link2;
     out0[43] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
-    out0[44] = t4 + t11 + t12 + t67 + t68 - t70 + t71 + t72 - t74 + t82 + t83 + t84;
-    out0[45] = t4 + t11 + t12 + t67 - t70 + t71 - t74 + t75 - t77 - t78 - t79 - t80 + t81
+    out0[44] = t5 + t9 + t15 + t67 + t68 - t70 + t71 + t72 - t74 + t82 + t83 + t84;
+    out0[45] = t5 + t9 + t15 + t67 - t70 + t71 - t74 + t75 - t77 - t78 - t79 - t80 + t81
         + t82 + t83 + t84;
     out0
 }

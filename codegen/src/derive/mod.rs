@@ -175,9 +175,8 @@ struct FullTree {
     qd: Vec<Id>,
     nu: Vec<Id>,
     p: params::ParamSet,
-    /// M_f from the kinetic energy (the cross-check route) and G_f.
-    mf_energy: Matrix,
-    gf_energy: Matrix,
+    /// Base-frame kinematics (the constraints and the cross-check routes use them).
+    kin: kinematics::TreeKin,
     gf: Matrix,
     /// M_f by composite rigid bodies.
     mf: Matrix,
@@ -187,8 +186,6 @@ struct FullTree {
     rates: BTreeMap<Id, Id>,
     /// C_f by the composite recursion (what `derive` uses).
     cf: Matrix,
-    /// C_f from the body Jacobians (the cross-check route).
-    cf_jacobian: Matrix,
 }
 
 fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
@@ -204,18 +201,11 @@ fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
     let nf = 5 + robot.arm_joints.len();
     let p = params::build(&mut a, robot);
     let kin = kinematics::tree(&mut a, robot, &p, &q[3..])?;
-    let (mf_energy, gf_energy) =
-        lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
     let rec = crba::recursion(&mut a, robot, &p, &q[3..])?;
     let (mf, gf) = crba::mass_and_gravity(&mut a, &rec, robot.gravity, q[2], nf);
     let cons = constraints::derive(&mut a, robot, &kin, q[2], p.wheel_radius)?;
     let qd_f = cons.t.mul(&mut a, &Matrix::column(qd.clone())).data;
     let rates: BTreeMap<Id, Id> = q.iter().copied().zip(qd.iter().copied()).collect();
-    let wheels = [
-        (robot.joints[robot.right_wheel].child, 3),
-        (robot.joints[robot.left_wheel].child, 4),
-    ];
-    let cf_jacobian = coriolis::coriolis(&mut a, &kin, &p, q[2], &qd_f, &rates, &wheels);
     let cf = coriolis_recursive::coriolis(&mut a, &rec, q[2], &qd_f, &rates);
     Ok(FullTree {
         a,
@@ -223,15 +213,13 @@ fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
         qd,
         nu,
         p,
-        mf_energy,
-        gf_energy,
+        kin,
         gf,
         mf,
         cons,
         qd_f,
         rates,
         cf,
-        cf_jacobian,
     })
 }
 
@@ -338,15 +326,22 @@ pub fn routes(robot: &Robot) -> Result<Routes, Error> {
         q,
         qd,
         p,
-        mf_energy,
-        gf_energy,
+        kin,
         mf,
         gf,
         qd_f,
+        rates,
         cf,
-        cf_jacobian,
         ..
     } = full_tree(robot)?;
+    let nf = qd_f.len();
+    let (mf_energy, gf_energy) =
+        lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
+    let wheels = [
+        (robot.joints[robot.right_wheel].child, 3),
+        (robot.joints[robot.left_wheel].child, 4),
+    ];
+    let cf_jacobian = coriolis::coriolis(&mut a, &kin, &p, q[2], &qd_f, &rates, &wheels);
     let n = robot.arm_joints.len();
     let dep: Vec<(usize, Id)> = std::iter::once((kinematics::THETA, q[2]))
         .chain((0..n).map(|k| (5 + k, q[3 + k])))
