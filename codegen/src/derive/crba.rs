@@ -5,11 +5,12 @@
 //! link frame, z being theta's axis; [`super::frames`] picks the Q_L). Joint i from parent P to
 //! child C then maps F(C) into F(P) by x_P = E x_C + r with E = K Rz(q_i + delta_i) (K constant,
 //! a twist about x or a signed permutation where the frames allow, delta_i a constant offset) and
-//! r = Q_P^T p_o (plus K e_z q_i for a prismatic joint), and its motion subspace in F(C) is S = (e_z; 0) (revolute) or
-//! (0; e_z) (prismatic). A spatial inertia about a frame's origin is (m, h = m c, Ibar).
+//! r = Q_P^T p_o (plus K e_z q_i for a prismatic joint), and its motion subspace in F(C) is
+//! S = (e_z; 0) (revolute) or (0; e_z) (prismatic). A spatial inertia about a frame's origin is
+//! (m, h = m c, Ibar).
 //!
-//! - Backward pass: I^C_C = I_C + sum over child joints of X^T I^C X, with
-//!   h' = E h + m r and Ibar' = E Ibar E^T + 2 (r . E h) 1 - (E h r^T + r (E h)^T) + m (|r|^2 1 - r r^T).
+//! - Backward pass: I^C_C = I_C + sum over child joints of X^T I^C X, with h' = E h + m r and
+//!   Ibar' = E Ibar E^T + 2 (r . E h) 1 - (E h r^T + r (E h)^T) + m (|r|^2 1 - r r^T).
 //! - Columns: F_i = I^C_i S_i, so M_f[i][i] = Ibar^C_zz (revolute) or m^C (prismatic); F moves up
 //!   as a force, n' = E n + r x (E f), f' = E f, and M_f[j][i] = S_j . F in F(C_j) for each
 //!   ancestor j. In the base frame theta takes n_z and the world (x, y) rows R_2(theta) (f_x, f_y);
