@@ -18,8 +18,9 @@
 //! joints head the chain: C_f[x|y][i] = R_2(theta) (F1_i linear x, y), and the (x, y) block is 0
 //! (M_f does not depend on x or y, and M_f[x][x], M_f[x][y], M_f[y][y] are constant).
 
-use super::crba::{Recursion, Spatial, cross, gsub, inertia_times, yaw};
+use super::crba::{Recursion, Spatial, cross, gsub, inertia_times, z_motion};
 use super::kinematics::V3;
+use super::kinematics::yaw_rotate;
 use crate::expr::{Arena, Id, Matrix};
 use std::collections::BTreeMap;
 
@@ -101,11 +102,10 @@ pub(super) fn coriolis(
     let nf = qd_f.len();
     let zero = a.num(0.0);
     let nl = rec.comp.len();
-    let trig = (a.cos(theta), a.sin(theta));
+    let (cs, sn) = (a.cos(theta), a.sin(theta));
     // Forward pass: each link's spatial velocity in its frame. The base's: w = (0, 0, thetadot),
     // v = R(theta)^T (xdot, ydot, 0).
     let mut vel: Vec<Spatial> = vec![([zero; 3], [zero; 3]); nl];
-    let (cs, sn) = trig;
     let base_v = {
         let (cx, sy) = (a.mul(&[cs, qd_f[0]]), a.mul(&[sn, qd_f[1]]));
         let (sx, cy) = (a.mul(&[sn, qd_f[0]]), a.mul(&[cs, qd_f[1]]));
@@ -143,15 +143,15 @@ pub(super) fn coriolis(
     mom[rec.base] = sum(a, &parts[rec.base]);
 
     let mut cf = Matrix::filled(nf, nf, zero);
-    let one = a.num(1.0);
-    let ez: Spatial = ([zero, zero, one], [zero; 3]);
+    let ez = z_motion(a, true);
+    let yaw = |a: &mut Arena, f: &V3| yaw_rotate(a, cs, sn, f[0], f[1]);
     // Theta: S = (e_z; 0) at the base origin, the whole robot's composite. The world x and y
     // joints above it have Sdot = 0 (translations), so their lower entries are S . F3 alone.
     let base = rec.base;
     let [t1, _, t3] = forces(a, &rec.comp[base], &vel[base], &ez, &mom[base], rates);
     cf.set(2, 2, t1.0[2]);
-    let (ux, uy) = yaw(a, trig, &t1.1);
-    let (lx, ly) = yaw(a, trig, &t3.1);
+    let (ux, uy) = yaw(a, &t1.1);
+    let (lx, ly) = yaw(a, &t3.1);
     cf.set(0, 2, ux);
     cf.set(1, 2, uy);
     cf.set(2, 0, lx);
@@ -166,35 +166,30 @@ pub(super) fn coriolis(
             &mom[l.child],
             rates,
         );
-        let own = if l.revolute { f1.0[2] } else { f1.1[2] };
-        cf.set(l.coord, l.coord, own);
-        let mut at = i;
-        loop {
+        cf.set(l.coord, l.coord, l.along(&f1));
+        for (at, reached) in rec.walk_up(i) {
             let lk = &rec.links[at];
             f1 = lk.force_up(a, &f1);
             f2 = lk.force_up(a, &f2);
             f3 = lk.force_up(a, &f3);
-            match rec.parent_joint[lk.parent] {
+            match reached {
                 Some(j) => {
                     let lj = &rec.links[j];
                     let sj = lj.subspace(a);
-                    let up = if lj.revolute { f1.0[2] } else { f1.1[2] };
-                    cf.set(lj.coord, l.coord, up);
+                    cf.set(lj.coord, l.coord, lj.along(&f1));
                     let low = lower_entry(a, &vel[lj.child], &sj, &f2, &f3);
                     cf.set(l.coord, lj.coord, low);
-                    at = j;
                 }
                 None => {
                     cf.set(2, l.coord, f1.0[2]);
                     let low = lower_entry(a, &vel[base], &ez, &f2, &f3);
                     cf.set(l.coord, 2, low);
-                    let (ux, uy) = yaw(a, trig, &f1.1);
-                    let (lx, ly) = yaw(a, trig, &f3.1);
+                    let (ux, uy) = yaw(a, &f1.1);
+                    let (lx, ly) = yaw(a, &f3.1);
                     cf.set(0, l.coord, ux);
                     cf.set(1, l.coord, uy);
                     cf.set(l.coord, 0, lx);
                     cf.set(l.coord, 1, ly);
-                    break;
                 }
             }
         }

@@ -25,7 +25,7 @@
 //! ([`super::lagrange`], base frame, per-body Jacobians) is kept as an independent cross-check.
 
 use super::frames::joint_frames;
-use super::kinematics::{ARM0, V3, joint_coords};
+use super::kinematics::{ARM0, V3, joint_coords, yaw_rotate};
 use super::params::ParamSet;
 use crate::Error;
 use crate::description::{JointKind, Robot};
@@ -91,24 +91,27 @@ impl ZRot {
 
     /// Rz v = (c v_x - s v_y, s v_x + c v_y, v_z).
     fn apply(&self, a: &mut Arena, v: &V3) -> V3 {
-        let (cx, sy, sx, cy) = (
-            a.mul(&[self.c, v[0]]),
-            a.mul(&[self.s, v[1]]),
-            a.mul(&[self.s, v[0]]),
-            a.mul(&[self.c, v[1]]),
-        );
-        [gsub(a, cx, sy), a.add_grouped(&[sx, cy]), v[2]]
+        self.turn(a, v, false)
     }
 
     /// Rz^T v = (c v_x + s v_y, -s v_x + c v_y, v_z).
     fn apply_t(&self, a: &mut Arena, v: &V3) -> V3 {
+        self.turn(a, v, true)
+    }
+
+    /// Rz v, or Rz^T v when `inverse` (the sine terms change sign).
+    fn turn(&self, a: &mut Arena, v: &V3, inverse: bool) -> V3 {
         let (cx, sy, sx, cy) = (
             a.mul(&[self.c, v[0]]),
             a.mul(&[self.s, v[1]]),
             a.mul(&[self.s, v[0]]),
             a.mul(&[self.c, v[1]]),
         );
-        [a.add_grouped(&[cx, sy]), gsub(a, cy, sx), v[2]]
+        if inverse {
+            [a.add_grouped(&[cx, sy]), gsub(a, cy, sx), v[2]]
+        } else {
+            [gsub(a, cx, sy), a.add_grouped(&[sx, cy]), v[2]]
+        }
     }
 
     /// Rz Ibar Rz^T through the double angle: with A = (xx + yy) / 2, B = (xx - yy) / 2 and
@@ -226,13 +229,12 @@ pub(super) struct Link {
 impl Link {
     /// The joint's motion subspace in the child's frame: (e_z; 0) or (0; e_z).
     pub(super) fn subspace(&self, a: &mut Arena) -> Spatial {
-        let (zero, one) = (a.num(0.0), a.num(1.0));
-        let ez = [zero, zero, one];
-        if self.revolute {
-            (ez, [zero; 3])
-        } else {
-            ([zero; 3], ez)
-        }
+        z_motion(a, self.revolute)
+    }
+
+    /// S . F for a force F in the child's frame: its angular or linear z component.
+    pub(super) fn along(&self, f: &Spatial) -> Id {
+        if self.revolute { f.0[2] } else { f.1[2] }
     }
 
     /// A force in the child's frame expressed in the parent's: n' = E n + r x (E f), f' = E f.
@@ -260,6 +262,17 @@ impl Link {
             v = z.apply_t(a, &v);
         }
         (w, v)
+    }
+}
+
+/// The unit motion about z, (e_z; 0) when `angular`, else along it, (0; e_z).
+pub(super) fn z_motion(a: &mut Arena, angular: bool) -> Spatial {
+    let (zero, one) = (a.num(0.0), a.num(1.0));
+    let ez = [zero, zero, one];
+    if angular {
+        (ez, [zero; 3])
+    } else {
+        ([zero; 3], ez)
     }
 }
 
@@ -301,6 +314,21 @@ pub(super) struct Recursion {
     pub(super) parent_joint: Vec<Option<usize>>,
     /// The base link.
     pub(super) base: usize,
+}
+
+impl Recursion {
+    /// The path from joint `i` to the base: for each joint transform to apply in turn (its index
+    /// in `links`), the joint whose frame the result is in, or None for the base frame.
+    pub(super) fn walk_up(&self, i: usize) -> Vec<(usize, Option<usize>)> {
+        let mut path = Vec::new();
+        let mut at = Some(i);
+        while let Some(j) = at {
+            let next = self.parent_joint[self.links[j].parent];
+            path.push((j, next));
+            at = next;
+        }
+        path
+    }
 }
 
 /// Builds the frames, transforms and composite inertias of `robot` (the backward pass of the
@@ -399,17 +427,6 @@ pub(super) fn recursion(
     })
 }
 
-/// (c f_x - s f_y, s f_x + c f_y): a base-frame vector's world (x, y) components.
-pub(super) fn yaw(a: &mut Arena, (cs, sn): (Id, Id), f: &V3) -> (Id, Id) {
-    let (cx, sy, sx, cy) = (
-        a.mul(&[cs, f[0]]),
-        a.mul(&[sn, f[1]]),
-        a.mul(&[sn, f[0]]),
-        a.mul(&[cs, f[1]]),
-    );
-    (gsub(a, cx, sy), a.add_grouped(&[sx, cy]))
-}
-
 /// M_f (NF x NF, symmetric by construction) and G_f (NF x 1), NF = NQ + 2, from the recursion;
 /// `theta` is the yaw, `gravity` the magnitude g0 along world -z.
 pub(super) fn mass_and_gravity(
@@ -424,39 +441,34 @@ pub(super) fn mass_and_gravity(
     let mut mf = Matrix::filled(nf, nf, zero);
     mf.set(0, 0, base.m);
     mf.set(1, 1, base.m);
-    let trig = (a.cos(theta), a.sin(theta));
+    let (cs, sn) = (a.cos(theta), a.sin(theta));
     let set_sym = |mf: &mut Matrix, r: usize, c: usize, v: Id| {
         mf.set(r, c, v);
         mf.set(c, r, v);
     };
     // Theta's column: S = (e_z; 0) at the base origin.
-    let (theta_n, theta_f) = revolute_force(a, &base);
+    let ez = z_motion(a, true);
+    let (theta_n, theta_f) = inertia_times(a, &base, &ez);
     set_sym(&mut mf, 2, 2, theta_n[2]);
-    let (mx, my) = yaw(a, trig, &theta_f);
+    let (mx, my) = yaw_rotate(a, cs, sn, theta_f[0], theta_f[1]);
     set_sym(&mut mf, 0, 2, mx);
     set_sym(&mut mf, 1, 2, my);
     for (i, l) in rec.links.iter().enumerate() {
         let s = l.subspace(a);
         let mut force = inertia_times(a, &rec.comp[l.child], &s);
-        let own = if l.revolute { force.0[2] } else { force.1[2] };
-        set_sym(&mut mf, l.coord, l.coord, own);
-        let mut at = i;
-        loop {
-            let lk = &rec.links[at];
-            force = lk.force_up(a, &force);
-            match rec.parent_joint[lk.parent] {
+        set_sym(&mut mf, l.coord, l.coord, l.along(&force));
+        for (at, reached) in rec.walk_up(i) {
+            force = rec.links[at].force_up(a, &force);
+            match reached {
                 Some(j) => {
                     let lj = &rec.links[j];
-                    let v = if lj.revolute { force.0[2] } else { force.1[2] };
-                    set_sym(&mut mf, lj.coord, l.coord, v);
-                    at = j;
+                    set_sym(&mut mf, lj.coord, l.coord, lj.along(&force));
                 }
                 None => {
                     set_sym(&mut mf, 2, l.coord, force.0[2]);
-                    let (mx, my) = yaw(a, trig, &force.1);
+                    let (mx, my) = yaw_rotate(a, cs, sn, force.1[0], force.1[1]);
                     set_sym(&mut mf, 0, l.coord, mx);
                     set_sym(&mut mf, 1, l.coord, my);
-                    break;
                 }
             }
         }
@@ -484,11 +496,4 @@ pub(super) fn mass_and_gravity(
         gf.set(l.coord, 0, v);
     }
     (mf, gf)
-}
-
-/// F = I^C (e_z; 0) = (Ibar e_z; -h x e_z) = ((xz, yz, zz); (-h_y, h_x, 0)).
-pub(super) fn revolute_force(a: &mut Arena, ic: &Inertia) -> (V3, V3) {
-    let zero = a.num(0.0);
-    let mhy = a.neg(ic.h[1]);
-    ([ic.i[4], ic.i[5], ic.i[2]], [mhy, ic.h[0], zero])
 }
