@@ -99,6 +99,92 @@ pub const AXLE_HALF_LENGTH: f64 = 0.2022_f64;
 pub const AXLE_OFFSET: [f64; 2] = [0.0_f64, 0.0_f64];
 /// Gravitational acceleration along -z, m/s^2.
 pub const GRAVITY: f64 = 9.81_f64;
+/// Number of arm coordinates q_r (NQ - 3).
+pub const NA: usize = 10;
+/// The arm coordinates in order, with their kind and the description's limits
+/// (infinite where it gives none).
+pub const ARM_JOINTS: [crate::ArmJoint; NA] = [
+    crate::ArmJoint {
+        name: "torso_lift_joint",
+        kind: crate::JointKind::Prismatic,
+        lower: 0.0_f64,
+        upper: 0.35_f64,
+        effort: 1500.0_f64,
+        velocity: 0.07_f64,
+    },
+    crate::ArmJoint {
+        name: "arm_joint1",
+        kind: crate::JointKind::Revolute,
+        lower: -2.8973_f64,
+        upper: 2.8973_f64,
+        effort: 87.0_f64,
+        velocity: 2.175_f64,
+    },
+    crate::ArmJoint {
+        name: "arm_joint2",
+        kind: crate::JointKind::Revolute,
+        lower: -1.7628_f64,
+        upper: 1.7628_f64,
+        effort: 87.0_f64,
+        velocity: 2.175_f64,
+    },
+    crate::ArmJoint {
+        name: "arm_joint3",
+        kind: crate::JointKind::Revolute,
+        lower: -2.8973_f64,
+        upper: 2.8973_f64,
+        effort: 87.0_f64,
+        velocity: 2.175_f64,
+    },
+    crate::ArmJoint {
+        name: "arm_joint4",
+        kind: crate::JointKind::Revolute,
+        lower: -3.0718_f64,
+        upper: -0.0698_f64,
+        effort: 87.0_f64,
+        velocity: 2.175_f64,
+    },
+    crate::ArmJoint {
+        name: "arm_joint5",
+        kind: crate::JointKind::Revolute,
+        lower: -2.8973_f64,
+        upper: 2.8973_f64,
+        effort: 12.0_f64,
+        velocity: 2.61_f64,
+    },
+    crate::ArmJoint {
+        name: "arm_joint6",
+        kind: crate::JointKind::Revolute,
+        lower: -0.0175_f64,
+        upper: 3.7525_f64,
+        effort: 12.0_f64,
+        velocity: 2.61_f64,
+    },
+    crate::ArmJoint {
+        name: "arm_joint7",
+        kind: crate::JointKind::Revolute,
+        lower: -2.8973_f64,
+        upper: 2.8973_f64,
+        effort: 12.0_f64,
+        velocity: 2.61_f64,
+    },
+    crate::ArmJoint {
+        name: "head_pan_joint",
+        kind: crate::JointKind::Revolute,
+        lower: -1.24_f64,
+        upper: 1.24_f64,
+        effort: 5.0_f64,
+        velocity: 3.0_f64,
+    },
+    crate::ArmJoint {
+        name: "head_tilt_joint",
+        kind: crate::JointKind::Revolute,
+        lower: -0.98_f64,
+        upper: 0.79_f64,
+        effort: 5.0_f64,
+        velocity: 3.0_f64,
+    },
+];
 /// Parameters of the model: none, every number is baked into this numeric model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
@@ -117,6 +203,23 @@ impl Params<f64> {
         Params {
             _scalar: core::marker::PhantomData,
         }
+    }
+}
+/// Number of parameters (fields of [`Params`]); 0 for a numeric model.
+pub const NP: usize = 0;
+impl<T: Copy> Params<T> {
+    /// The parameter names, in declaration order.
+    pub const NAMES: [&'static str; NP] = [];
+    /// The parameter called `name`, or `None` if the model has no such parameter.
+    pub fn get(&self, name: &str) -> Option<T> {
+        let _ = name;
+        None
+    }
+    /// A mutable reference to the parameter called `name`, or `None` if the model has
+    /// no such parameter.
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut T> {
+        let _ = name;
+        None
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
@@ -159,6 +262,8 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
     const COORDINATES: [&'static str; NQ] = COORDINATES;
     const VELOCITIES: [&'static str; NV] = VELOCITIES;
     const INPUTS: [&'static str; NU] = INPUTS;
+    const ARM_JOINTS: &'static [crate::ArmJoint] = &ARM_JOINTS;
+    const PARAM_NAMES: &'static [&'static str] = &Params::<T>::NAMES;
     /// Wheel radius r, m (a constant of this numeric model).
     fn wheel_radius(&self) -> T {
         nalgebra::convert::<f64, T>(0.0985_f64)

@@ -8,6 +8,51 @@
 
 use nalgebra::{RealField, SMatrix, SVector};
 
+/// The kind of an arm joint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotation about the joint axis within position limits (rad, N m).
+    Revolute,
+    /// Rotation without position limits (rad, N m).
+    Continuous,
+    /// Translation along the joint axis (m, N).
+    Prismatic,
+}
+
+impl JointKind {
+    /// Whether the coordinate is a length (m) and its effort a force (N).
+    pub const fn is_linear(self) -> bool {
+        matches!(self, JointKind::Prismatic)
+    }
+}
+
+/// One arm coordinate as the robot's description gives it.
+///
+/// Units follow the kind: rad, rad/s and N m for revolute and continuous joints, m, m/s and N
+/// for prismatic ones. A bound the description does not give is infinite.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmJoint {
+    /// Joint name in the description.
+    pub name: &'static str,
+    /// Revolute, continuous or prismatic.
+    pub kind: JointKind,
+    /// Lower position bound (-inf when absent, always for a continuous joint).
+    pub lower: f64,
+    /// Upper position bound (+inf when absent, always for a continuous joint).
+    pub upper: f64,
+    /// Bound of |effort| (+inf when absent).
+    pub effort: f64,
+    /// Bound of |velocity| (+inf when absent).
+    pub velocity: f64,
+}
+
+impl ArmJoint {
+    /// Whether both position bounds are finite.
+    pub fn is_bounded(&self) -> bool {
+        self.lower.is_finite() && self.upper.is_finite()
+    }
+}
+
 /// The five reduced terms at one state, as [`Dynamics::reduced_dynamics`] returns them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ReducedTerms<T: RealField + Copy, const NQ: usize, const NV: usize, const NU: usize> {
@@ -41,6 +86,11 @@ pub trait Dynamics<
     const VELOCITIES: [&'static str; NV];
     /// Names of tau: right wheel joint, left wheel joint, then the arm joint names.
     const INPUTS: [&'static str; NU];
+    /// The arm coordinates q_r as the description gives them (NV - 2 entries): kind and limits.
+    const ARM_JOINTS: &'static [ArmJoint];
+    /// Names of the model's parameters (`m_<link>`, `cx_<link>`, ..., `wheel_radius`), in the
+    /// declaration order of its `Params`; empty for a numeric model.
+    const PARAM_NAMES: &'static [&'static str];
 
     /// Wheel radius r, m.
     fn wheel_radius(&self) -> T;

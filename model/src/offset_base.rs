@@ -101,6 +101,20 @@ pub const AXLE_HALF_LENGTH: f64 = 0.2_f64;
 pub const AXLE_OFFSET: [f64; 2] = [-0.2_f64, 0.05_f64];
 /// Gravitational acceleration along -z, m/s^2.
 pub const GRAVITY: f64 = 9.81_f64;
+/// Number of arm coordinates q_r (NQ - 3).
+pub const NA: usize = 1;
+/// The arm coordinates in order, with their kind and the description's limits
+/// (infinite where it gives none).
+pub const ARM_JOINTS: [crate::ArmJoint; NA] = [
+    crate::ArmJoint {
+        name: "lift",
+        kind: crate::JointKind::Prismatic,
+        lower: 0.0_f64,
+        upper: 0.5_f64,
+        effort: 200.0_f64,
+        velocity: 0.3_f64,
+    },
+];
 /// Physical parameters of the model; `Params::default()` holds the description's values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
@@ -283,6 +297,149 @@ impl Params<f64> {
         }
     }
 }
+/// Number of parameters (fields of [`Params`]); 0 for a numeric model.
+pub const NP: usize = 41;
+impl<T: Copy> Params<T> {
+    /// The parameter names, in declaration order.
+    pub const NAMES: [&'static str; NP] = [
+        "m_base_link",
+        "cx_base_link",
+        "cy_base_link",
+        "cz_base_link",
+        "ixx_base_link",
+        "ixy_base_link",
+        "ixz_base_link",
+        "iyy_base_link",
+        "iyz_base_link",
+        "izz_base_link",
+        "m_right_wheel",
+        "cx_right_wheel",
+        "cy_right_wheel",
+        "cz_right_wheel",
+        "ixx_right_wheel",
+        "ixy_right_wheel",
+        "ixz_right_wheel",
+        "iyy_right_wheel",
+        "iyz_right_wheel",
+        "izz_right_wheel",
+        "m_left_wheel",
+        "cx_left_wheel",
+        "cy_left_wheel",
+        "cz_left_wheel",
+        "ixx_left_wheel",
+        "ixy_left_wheel",
+        "ixz_left_wheel",
+        "iyy_left_wheel",
+        "iyz_left_wheel",
+        "izz_left_wheel",
+        "m_carriage",
+        "cx_carriage",
+        "cy_carriage",
+        "cz_carriage",
+        "ixx_carriage",
+        "ixy_carriage",
+        "ixz_carriage",
+        "iyy_carriage",
+        "iyz_carriage",
+        "izz_carriage",
+        "r",
+    ];
+    /// The parameter called `name`, or `None` if the model has no such parameter.
+    pub fn get(&self, name: &str) -> Option<T> {
+        match name {
+            "m_base_link" => Some(self.m_base_link),
+            "cx_base_link" => Some(self.cx_base_link),
+            "cy_base_link" => Some(self.cy_base_link),
+            "cz_base_link" => Some(self.cz_base_link),
+            "ixx_base_link" => Some(self.ixx_base_link),
+            "ixy_base_link" => Some(self.ixy_base_link),
+            "ixz_base_link" => Some(self.ixz_base_link),
+            "iyy_base_link" => Some(self.iyy_base_link),
+            "iyz_base_link" => Some(self.iyz_base_link),
+            "izz_base_link" => Some(self.izz_base_link),
+            "m_right_wheel" => Some(self.m_right_wheel),
+            "cx_right_wheel" => Some(self.cx_right_wheel),
+            "cy_right_wheel" => Some(self.cy_right_wheel),
+            "cz_right_wheel" => Some(self.cz_right_wheel),
+            "ixx_right_wheel" => Some(self.ixx_right_wheel),
+            "ixy_right_wheel" => Some(self.ixy_right_wheel),
+            "ixz_right_wheel" => Some(self.ixz_right_wheel),
+            "iyy_right_wheel" => Some(self.iyy_right_wheel),
+            "iyz_right_wheel" => Some(self.iyz_right_wheel),
+            "izz_right_wheel" => Some(self.izz_right_wheel),
+            "m_left_wheel" => Some(self.m_left_wheel),
+            "cx_left_wheel" => Some(self.cx_left_wheel),
+            "cy_left_wheel" => Some(self.cy_left_wheel),
+            "cz_left_wheel" => Some(self.cz_left_wheel),
+            "ixx_left_wheel" => Some(self.ixx_left_wheel),
+            "ixy_left_wheel" => Some(self.ixy_left_wheel),
+            "ixz_left_wheel" => Some(self.ixz_left_wheel),
+            "iyy_left_wheel" => Some(self.iyy_left_wheel),
+            "iyz_left_wheel" => Some(self.iyz_left_wheel),
+            "izz_left_wheel" => Some(self.izz_left_wheel),
+            "m_carriage" => Some(self.m_carriage),
+            "cx_carriage" => Some(self.cx_carriage),
+            "cy_carriage" => Some(self.cy_carriage),
+            "cz_carriage" => Some(self.cz_carriage),
+            "ixx_carriage" => Some(self.ixx_carriage),
+            "ixy_carriage" => Some(self.ixy_carriage),
+            "ixz_carriage" => Some(self.ixz_carriage),
+            "iyy_carriage" => Some(self.iyy_carriage),
+            "iyz_carriage" => Some(self.iyz_carriage),
+            "izz_carriage" => Some(self.izz_carriage),
+            "r" => Some(self.r),
+            _ => None,
+        }
+    }
+    /// A mutable reference to the parameter called `name`, or `None` if the model has
+    /// no such parameter.
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut T> {
+        match name {
+            "m_base_link" => Some(&mut self.m_base_link),
+            "cx_base_link" => Some(&mut self.cx_base_link),
+            "cy_base_link" => Some(&mut self.cy_base_link),
+            "cz_base_link" => Some(&mut self.cz_base_link),
+            "ixx_base_link" => Some(&mut self.ixx_base_link),
+            "ixy_base_link" => Some(&mut self.ixy_base_link),
+            "ixz_base_link" => Some(&mut self.ixz_base_link),
+            "iyy_base_link" => Some(&mut self.iyy_base_link),
+            "iyz_base_link" => Some(&mut self.iyz_base_link),
+            "izz_base_link" => Some(&mut self.izz_base_link),
+            "m_right_wheel" => Some(&mut self.m_right_wheel),
+            "cx_right_wheel" => Some(&mut self.cx_right_wheel),
+            "cy_right_wheel" => Some(&mut self.cy_right_wheel),
+            "cz_right_wheel" => Some(&mut self.cz_right_wheel),
+            "ixx_right_wheel" => Some(&mut self.ixx_right_wheel),
+            "ixy_right_wheel" => Some(&mut self.ixy_right_wheel),
+            "ixz_right_wheel" => Some(&mut self.ixz_right_wheel),
+            "iyy_right_wheel" => Some(&mut self.iyy_right_wheel),
+            "iyz_right_wheel" => Some(&mut self.iyz_right_wheel),
+            "izz_right_wheel" => Some(&mut self.izz_right_wheel),
+            "m_left_wheel" => Some(&mut self.m_left_wheel),
+            "cx_left_wheel" => Some(&mut self.cx_left_wheel),
+            "cy_left_wheel" => Some(&mut self.cy_left_wheel),
+            "cz_left_wheel" => Some(&mut self.cz_left_wheel),
+            "ixx_left_wheel" => Some(&mut self.ixx_left_wheel),
+            "ixy_left_wheel" => Some(&mut self.ixy_left_wheel),
+            "ixz_left_wheel" => Some(&mut self.ixz_left_wheel),
+            "iyy_left_wheel" => Some(&mut self.iyy_left_wheel),
+            "iyz_left_wheel" => Some(&mut self.iyz_left_wheel),
+            "izz_left_wheel" => Some(&mut self.izz_left_wheel),
+            "m_carriage" => Some(&mut self.m_carriage),
+            "cx_carriage" => Some(&mut self.cx_carriage),
+            "cy_carriage" => Some(&mut self.cy_carriage),
+            "cz_carriage" => Some(&mut self.cz_carriage),
+            "ixx_carriage" => Some(&mut self.ixx_carriage),
+            "ixy_carriage" => Some(&mut self.ixy_carriage),
+            "ixz_carriage" => Some(&mut self.ixz_carriage),
+            "iyy_carriage" => Some(&mut self.iyy_carriage),
+            "iyz_carriage" => Some(&mut self.iyz_carriage),
+            "izz_carriage" => Some(&mut self.izz_carriage),
+            "r" => Some(&mut self.r),
+            _ => None,
+        }
+    }
+}
 /// Number of parameter polynomials in [`Coefficients`].
 pub const NK: usize = 35;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
@@ -323,6 +480,8 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
     const COORDINATES: [&'static str; NQ] = COORDINATES;
     const VELOCITIES: [&'static str; NV] = VELOCITIES;
     const INPUTS: [&'static str; NU] = INPUTS;
+    const ARM_JOINTS: &'static [crate::ArmJoint] = &ARM_JOINTS;
+    const PARAM_NAMES: &'static [&'static str] = &Params::<T>::NAMES;
     /// Wheel radius r, m (the parameter of the same name).
     fn wheel_radius(&self) -> T {
         self.params.r

@@ -111,6 +111,28 @@ pub const AXLE_HALF_LENGTH: f64 = 0.175_f64;
 pub const AXLE_OFFSET: [f64; 2] = [-0.001_f64, 0.0_f64];
 /// Gravitational acceleration along -z, m/s^2.
 pub const GRAVITY: f64 = 9.81_f64;
+/// Number of arm coordinates q_r (NQ - 3).
+pub const NA: usize = 2;
+/// The arm coordinates in order, with their kind and the description's limits
+/// (infinite where it gives none).
+pub const ARM_JOINTS: [crate::ArmJoint; NA] = [
+    crate::ArmJoint {
+        name: "joint1",
+        kind: crate::JointKind::Revolute,
+        lower: -3.14159_f64,
+        upper: 3.14159_f64,
+        effort: 10.0_f64,
+        velocity: 5.0_f64,
+    },
+    crate::ArmJoint {
+        name: "joint2",
+        kind: crate::JointKind::Revolute,
+        lower: -3.14159_f64,
+        upper: 3.14159_f64,
+        effort: 10.0_f64,
+        velocity: 5.0_f64,
+    },
+];
 /// Physical parameters of the model; `Params::default()` holds the description's values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
@@ -333,6 +355,179 @@ impl Params<f64> {
         }
     }
 }
+/// Number of parameters (fields of [`Params`]); 0 for a numeric model.
+pub const NP: usize = 51;
+impl<T: Copy> Params<T> {
+    /// The parameter names, in declaration order.
+    pub const NAMES: [&'static str; NP] = [
+        "m_base_link",
+        "cx_base_link",
+        "cy_base_link",
+        "cz_base_link",
+        "ixx_base_link",
+        "ixy_base_link",
+        "ixz_base_link",
+        "iyy_base_link",
+        "iyz_base_link",
+        "izz_base_link",
+        "m_wheel_r",
+        "cx_wheel_r",
+        "cy_wheel_r",
+        "cz_wheel_r",
+        "ixx_wheel_r",
+        "ixy_wheel_r",
+        "ixz_wheel_r",
+        "iyy_wheel_r",
+        "iyz_wheel_r",
+        "izz_wheel_r",
+        "m_wheel_l",
+        "cx_wheel_l",
+        "cy_wheel_l",
+        "cz_wheel_l",
+        "ixx_wheel_l",
+        "ixy_wheel_l",
+        "ixz_wheel_l",
+        "iyy_wheel_l",
+        "iyz_wheel_l",
+        "izz_wheel_l",
+        "m_link1",
+        "cx_link1",
+        "cy_link1",
+        "cz_link1",
+        "ixx_link1",
+        "ixy_link1",
+        "ixz_link1",
+        "iyy_link1",
+        "iyz_link1",
+        "izz_link1",
+        "m_link2",
+        "cx_link2",
+        "cy_link2",
+        "cz_link2",
+        "ixx_link2",
+        "ixy_link2",
+        "ixz_link2",
+        "iyy_link2",
+        "iyz_link2",
+        "izz_link2",
+        "r",
+    ];
+    /// The parameter called `name`, or `None` if the model has no such parameter.
+    pub fn get(&self, name: &str) -> Option<T> {
+        match name {
+            "m_base_link" => Some(self.m_base_link),
+            "cx_base_link" => Some(self.cx_base_link),
+            "cy_base_link" => Some(self.cy_base_link),
+            "cz_base_link" => Some(self.cz_base_link),
+            "ixx_base_link" => Some(self.ixx_base_link),
+            "ixy_base_link" => Some(self.ixy_base_link),
+            "ixz_base_link" => Some(self.ixz_base_link),
+            "iyy_base_link" => Some(self.iyy_base_link),
+            "iyz_base_link" => Some(self.iyz_base_link),
+            "izz_base_link" => Some(self.izz_base_link),
+            "m_wheel_r" => Some(self.m_wheel_r),
+            "cx_wheel_r" => Some(self.cx_wheel_r),
+            "cy_wheel_r" => Some(self.cy_wheel_r),
+            "cz_wheel_r" => Some(self.cz_wheel_r),
+            "ixx_wheel_r" => Some(self.ixx_wheel_r),
+            "ixy_wheel_r" => Some(self.ixy_wheel_r),
+            "ixz_wheel_r" => Some(self.ixz_wheel_r),
+            "iyy_wheel_r" => Some(self.iyy_wheel_r),
+            "iyz_wheel_r" => Some(self.iyz_wheel_r),
+            "izz_wheel_r" => Some(self.izz_wheel_r),
+            "m_wheel_l" => Some(self.m_wheel_l),
+            "cx_wheel_l" => Some(self.cx_wheel_l),
+            "cy_wheel_l" => Some(self.cy_wheel_l),
+            "cz_wheel_l" => Some(self.cz_wheel_l),
+            "ixx_wheel_l" => Some(self.ixx_wheel_l),
+            "ixy_wheel_l" => Some(self.ixy_wheel_l),
+            "ixz_wheel_l" => Some(self.ixz_wheel_l),
+            "iyy_wheel_l" => Some(self.iyy_wheel_l),
+            "iyz_wheel_l" => Some(self.iyz_wheel_l),
+            "izz_wheel_l" => Some(self.izz_wheel_l),
+            "m_link1" => Some(self.m_link1),
+            "cx_link1" => Some(self.cx_link1),
+            "cy_link1" => Some(self.cy_link1),
+            "cz_link1" => Some(self.cz_link1),
+            "ixx_link1" => Some(self.ixx_link1),
+            "ixy_link1" => Some(self.ixy_link1),
+            "ixz_link1" => Some(self.ixz_link1),
+            "iyy_link1" => Some(self.iyy_link1),
+            "iyz_link1" => Some(self.iyz_link1),
+            "izz_link1" => Some(self.izz_link1),
+            "m_link2" => Some(self.m_link2),
+            "cx_link2" => Some(self.cx_link2),
+            "cy_link2" => Some(self.cy_link2),
+            "cz_link2" => Some(self.cz_link2),
+            "ixx_link2" => Some(self.ixx_link2),
+            "ixy_link2" => Some(self.ixy_link2),
+            "ixz_link2" => Some(self.ixz_link2),
+            "iyy_link2" => Some(self.iyy_link2),
+            "iyz_link2" => Some(self.iyz_link2),
+            "izz_link2" => Some(self.izz_link2),
+            "r" => Some(self.r),
+            _ => None,
+        }
+    }
+    /// A mutable reference to the parameter called `name`, or `None` if the model has
+    /// no such parameter.
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut T> {
+        match name {
+            "m_base_link" => Some(&mut self.m_base_link),
+            "cx_base_link" => Some(&mut self.cx_base_link),
+            "cy_base_link" => Some(&mut self.cy_base_link),
+            "cz_base_link" => Some(&mut self.cz_base_link),
+            "ixx_base_link" => Some(&mut self.ixx_base_link),
+            "ixy_base_link" => Some(&mut self.ixy_base_link),
+            "ixz_base_link" => Some(&mut self.ixz_base_link),
+            "iyy_base_link" => Some(&mut self.iyy_base_link),
+            "iyz_base_link" => Some(&mut self.iyz_base_link),
+            "izz_base_link" => Some(&mut self.izz_base_link),
+            "m_wheel_r" => Some(&mut self.m_wheel_r),
+            "cx_wheel_r" => Some(&mut self.cx_wheel_r),
+            "cy_wheel_r" => Some(&mut self.cy_wheel_r),
+            "cz_wheel_r" => Some(&mut self.cz_wheel_r),
+            "ixx_wheel_r" => Some(&mut self.ixx_wheel_r),
+            "ixy_wheel_r" => Some(&mut self.ixy_wheel_r),
+            "ixz_wheel_r" => Some(&mut self.ixz_wheel_r),
+            "iyy_wheel_r" => Some(&mut self.iyy_wheel_r),
+            "iyz_wheel_r" => Some(&mut self.iyz_wheel_r),
+            "izz_wheel_r" => Some(&mut self.izz_wheel_r),
+            "m_wheel_l" => Some(&mut self.m_wheel_l),
+            "cx_wheel_l" => Some(&mut self.cx_wheel_l),
+            "cy_wheel_l" => Some(&mut self.cy_wheel_l),
+            "cz_wheel_l" => Some(&mut self.cz_wheel_l),
+            "ixx_wheel_l" => Some(&mut self.ixx_wheel_l),
+            "ixy_wheel_l" => Some(&mut self.ixy_wheel_l),
+            "ixz_wheel_l" => Some(&mut self.ixz_wheel_l),
+            "iyy_wheel_l" => Some(&mut self.iyy_wheel_l),
+            "iyz_wheel_l" => Some(&mut self.iyz_wheel_l),
+            "izz_wheel_l" => Some(&mut self.izz_wheel_l),
+            "m_link1" => Some(&mut self.m_link1),
+            "cx_link1" => Some(&mut self.cx_link1),
+            "cy_link1" => Some(&mut self.cy_link1),
+            "cz_link1" => Some(&mut self.cz_link1),
+            "ixx_link1" => Some(&mut self.ixx_link1),
+            "ixy_link1" => Some(&mut self.ixy_link1),
+            "ixz_link1" => Some(&mut self.ixz_link1),
+            "iyy_link1" => Some(&mut self.iyy_link1),
+            "iyz_link1" => Some(&mut self.iyz_link1),
+            "izz_link1" => Some(&mut self.izz_link1),
+            "m_link2" => Some(&mut self.m_link2),
+            "cx_link2" => Some(&mut self.cx_link2),
+            "cy_link2" => Some(&mut self.cy_link2),
+            "cz_link2" => Some(&mut self.cz_link2),
+            "ixx_link2" => Some(&mut self.ixx_link2),
+            "ixy_link2" => Some(&mut self.ixy_link2),
+            "ixz_link2" => Some(&mut self.ixz_link2),
+            "iyy_link2" => Some(&mut self.iyy_link2),
+            "iyz_link2" => Some(&mut self.iyz_link2),
+            "izz_link2" => Some(&mut self.izz_link2),
+            "r" => Some(&mut self.r),
+            _ => None,
+        }
+    }
+}
 /// Number of parameter polynomials in [`Coefficients`].
 pub const NK: usize = 46;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
@@ -373,6 +568,8 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
     const COORDINATES: [&'static str; NQ] = COORDINATES;
     const VELOCITIES: [&'static str; NV] = VELOCITIES;
     const INPUTS: [&'static str; NU] = INPUTS;
+    const ARM_JOINTS: &'static [crate::ArmJoint] = &ARM_JOINTS;
+    const PARAM_NAMES: &'static [&'static str] = &Params::<T>::NAMES;
     /// Wheel radius r, m (the parameter of the same name).
     fn wheel_radius(&self) -> T {
         self.params.r

@@ -30,6 +30,8 @@ pub(crate) fn items(
     let gravity = f64_lit(d.robot.gravity);
 
     let (params_struct, params_impls) = params(d);
+    let arm_joints = super::meta::emit_arm_joints(d);
+    let params_by_name = super::meta::emit_params_by_name(d);
     let radius = match d.arena.node(g.wheel_radius) {
         Node::Num(bits) => {
             let v = f64_lit(f64::from_bits(bits));
@@ -88,9 +90,11 @@ pub(crate) fn items(
         pub const AXLE_OFFSET: [f64; 2] = [#ax, #ay];
         /// Gravitational acceleration along -z, m/s^2.
         pub const GRAVITY: f64 = #gravity;
+        #arm_joints
 
         #params_struct
         #params_impls
+        #params_by_name
 
         /// Number of parameter polynomials in [`Coefficients`].
         pub const NK: usize = #nk;
@@ -133,6 +137,8 @@ pub(crate) fn items(
             const COORDINATES: [&'static str; NQ] = COORDINATES;
             const VELOCITIES: [&'static str; NV] = VELOCITIES;
             const INPUTS: [&'static str; NU] = INPUTS;
+            const ARM_JOINTS: &'static [crate::ArmJoint] = &ARM_JOINTS;
+            const PARAM_NAMES: &'static [&'static str] = &Params::<T>::NAMES;
             #[doc = #radius_doc]
             fn wheel_radius(&self) -> T {
                 #radius

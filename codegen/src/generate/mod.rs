@@ -10,6 +10,7 @@
 //! - [`report`]: numeric evaluation of a model at one state (the `eval` JSON).
 
 mod items;
+mod meta;
 pub mod modlist;
 pub mod module;
 pub mod print;

@@ -116,6 +116,25 @@ impl<T: RealField + Copy> Dynamics<T, 5, 4, 4, 1> for Fixture<T> {
     const COORDINATES: [&'static str; 5] = ["x", "y", "theta", "q1", "q2"];
     const VELOCITIES: [&'static str; 4] = ["v", "omega", "q1", "q2"];
     const INPUTS: [&'static str; 4] = ["wheel_r", "wheel_l", "q1", "q2"];
+    const ARM_JOINTS: &'static [model::ArmJoint] = &[
+        model::ArmJoint {
+            name: "q1",
+            kind: model::JointKind::Revolute,
+            lower: -core::f64::consts::PI,
+            upper: core::f64::consts::PI,
+            effort: f64::INFINITY,
+            velocity: f64::INFINITY,
+        },
+        model::ArmJoint {
+            name: "q2",
+            kind: model::JointKind::Revolute,
+            lower: -core::f64::consts::PI,
+            upper: core::f64::consts::PI,
+            effort: f64::INFINITY,
+            velocity: f64::INFINITY,
+        },
+    ];
+    const PARAM_NAMES: &'static [&'static str] = &[];
 
     fn wheel_radius(&self) -> T {
         self.r

@@ -74,6 +74,25 @@ impl Dynamics<f64, 5, 4, 4, 1> for Rig {
     const COORDINATES: [&'static str; 5] = ["x", "y", "theta", "j1", "j2"];
     const VELOCITIES: [&'static str; 4] = ["v", "omega", "j1", "j2"];
     const INPUTS: [&'static str; 4] = ["wheel_r", "wheel_l", "j1", "j2"];
+    const ARM_JOINTS: &'static [model::ArmJoint] = &[
+        model::ArmJoint {
+            name: "j1",
+            kind: model::JointKind::Revolute,
+            lower: -core::f64::consts::PI,
+            upper: core::f64::consts::PI,
+            effort: f64::INFINITY,
+            velocity: f64::INFINITY,
+        },
+        model::ArmJoint {
+            name: "j2",
+            kind: model::JointKind::Revolute,
+            lower: -core::f64::consts::PI,
+            upper: core::f64::consts::PI,
+            effort: f64::INFINITY,
+            velocity: f64::INFINITY,
+        },
+    ];
+    const PARAM_NAMES: &'static [&'static str] = &[];
 
     fn wheel_radius(&self) -> f64 {
         self.r
