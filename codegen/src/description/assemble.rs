@@ -261,6 +261,13 @@ fn arm(
                 format!("'{name}' is a wheel joint, not an arm coordinate"),
             ));
         }
+        if tree.joints[raw].locked.is_some() {
+            return Err(Error::invalid(
+                yaml,
+                &key,
+                format!("'{name}' is locked (locked:), not an arm coordinate"),
+            ));
+        }
         if tree.joints[raw].kind == RawKind::Fixed {
             return Err(Error::invalid(
                 yaml,
@@ -277,10 +284,22 @@ fn arm(
         }
         arm.extend(lumped_of(raw));
     }
-    if let Some(&missing) = movable.iter().find(|r| !listed.contains(r)) {
+    let missing: Vec<&str> = movable
+        .iter()
+        .filter(|r| !listed.contains(r))
+        .map(|&r| tree.joints[r].name.as_str())
+        .collect();
+    if !missing.is_empty() {
+        let s = if missing.len() == 1 { "" } else { "s" };
         let problem = format!(
-            "movable joint '{}' is not listed (every movable non-wheel joint must be)",
-            tree.joints[missing].name
+            "movable joint{s} '{}' not listed (every movable non-wheel joint must be a coordinate \
+             or be locked: add to the YAML locked: {{{}}})",
+            missing.join("', '"),
+            missing
+                .iter()
+                .map(|m| format!("{m}: 0"))
+                .collect::<Vec<_>>()
+                .join(", ")
         );
         return Err(Error::invalid(yaml, "joints", problem));
     }
@@ -320,17 +339,8 @@ pub(crate) fn resolve(
     let wheel_radius = radius(yaml, tree, lumped, common, [right, left])?;
     let arm_joints = arm(yaml, tree, lumped, common, [right, left])?;
     for w in [right, left] {
-        let j = &lumped.joints[w];
-        let link = &lumped.links[j.child];
-        let (offset, asym) = wheel_asymmetry(link, &j.axis);
-        let scale = 1.0 + link.inertia.trace();
-        if offset > GEOMETRY_TOL || asym > GEOMETRY_TOL * scale {
-            warnings.push(format!(
-                "wheel link '{}' is not axisymmetric about its spin axis (centre of mass {offset:e} m off the axis, \
-                 inertia asymmetry {asym:e} kg m^2): M would depend on the wheel angle, which the model ignores",
-                link.name
-            ));
-        }
+        let element = tree.joints[lumped.raw_joint[w]].element.clone();
+        symmetrize_wheel(&tree.file, &element, lumped, w, wheel_radius, &mut warnings)?;
     }
     Ok(Resolved {
         right_wheel: right,
@@ -339,4 +349,56 @@ pub(crate) fn resolve(
         arm_joints,
         warnings,
     })
+}
+
+/// Largest deviation from axisymmetry that counts as rounding: the centre of mass's distance
+/// from the spin axis relative to the wheel radius, and the inertia asymmetry relative to the
+/// wheel's largest principal moment. Below it the wheel is symmetrized with a warning.
+pub(crate) const WHEEL_SYMMETRY_TOL: f64 = 1e-4;
+
+/// Makes wheel `w` exactly axisymmetric about its spin axis a when it nearly is: centre of
+/// mass projected onto the axis, c' = (c . a) a, and inertia I' = a a^T (a^T I a) + (1 - a a^T) beta
+/// with beta = (tr I - a^T I a) / 2 the mean transverse moment (products with the axis dropped).
+/// The reduced model assumes M independent of the wheel angles, which only an axisymmetric
+/// wheel gives; a significant asymmetry is an error naming the wheel and the numbers.
+fn symmetrize_wheel(
+    file: &Path,
+    element: &str,
+    lumped: &mut Lumped,
+    w: usize,
+    radius: f64,
+    warnings: &mut Vec<String>,
+) -> Result<(), Error> {
+    let a = lumped.joints[w].axis;
+    let link = &mut lumped.links[lumped.joints[w].child];
+    let (offset, asym) = wheel_asymmetry(link, &a);
+    let moment = super::repair::largest_moment(&link.inertia).max(f64::MIN_POSITIVE);
+    let (off_rel, asym_rel) = (offset / radius, asym / moment);
+    if offset <= GEOMETRY_TOL * radius && asym <= GEOMETRY_TOL * moment {
+        return Ok(());
+    }
+    let numbers = format!(
+        "centre of mass {offset:e} m off the spin axis ({off_rel:.1e} of the radius), inertia asymmetry {asym:e} kg m^2 \
+         ({asym_rel:.1e} of its largest moment)"
+    );
+    if off_rel > WHEEL_SYMMETRY_TOL || asym_rel > WHEEL_SYMMETRY_TOL {
+        let problem = format!(
+            "wheel link '{}' is not axisymmetric about its spin axis: {numbers}, more than the {WHEEL_SYMMETRY_TOL:e} \
+             symmetrized silently; the reduced model assumes M independent of the wheel angle. Correct the wheel's \
+             com and inertia in the YAML (links: {{{}: {{com: .., inertia: ..}}}})",
+            link.name, link.name
+        );
+        return Err(Error::invalid(file, element, problem));
+    }
+    let spin = a.dot(&(link.inertia * a));
+    let beta = (link.inertia.trace() - spin) / 2.0;
+    let aat = a * a.transpose();
+    link.inertia = aat * spin + (Matrix3::identity() - aat) * beta;
+    link.com = a * link.com.dot(&a);
+    warnings.push(format!(
+        "{element}: wheel link '{}' symmetrized about its spin axis ({numbers}): centre of mass projected onto the axis, \
+         transverse moments averaged to {beta:e} kg m^2, products with the axis dropped",
+        link.name
+    ));
+    Ok(())
 }

@@ -202,7 +202,9 @@ pub(crate) fn lump(tree: &RawTree, base: usize) -> Result<Lumped, Error> {
             let j = &tree.joints[ji];
             if j.kind == RawKind::Fixed {
                 top[c] = top[l];
-                pose[c] = pose[l].then(&Pose::from_xyz_rpy(j.xyz, j.rpy));
+                pose[c] = pose[l]
+                    .then(&Pose::from_xyz_rpy(j.xyz, j.rpy))
+                    .then(&locked_motion(j));
             } else {
                 top[c] = c;
             }
@@ -294,6 +296,27 @@ pub(crate) fn lump(tree: &RawTree, base: usize) -> Result<Lumped, Error> {
         raw_joint: ordered,
         cluster_of,
     })
+}
+
+/// The joint motion a locked joint is frozen at (identity for a joint fixed in the file):
+/// a rotation by p about the unit axis (Rodrigues), or a translation by p along it.
+fn locked_motion(j: &super::raw::RawJoint) -> Pose {
+    let Some((kind, p)) = j.locked else {
+        return Pose::identity();
+    };
+    let axis = vec3(j.axis).normalize();
+    if kind == RawKind::Prismatic {
+        Pose {
+            rot: Matrix3::identity(),
+            trans: axis * p,
+        }
+    } else {
+        let rot = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), p);
+        Pose {
+            rot: rot.into_inner(),
+            trans: Vector3::zeros(),
+        }
+    }
 }
 
 /// A raw link's body in its own frame: I_link = R_rpy I R_rpy^T about c = xyz.

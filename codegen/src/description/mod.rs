@@ -6,6 +6,7 @@
 mod assemble;
 mod lump;
 mod raw;
+mod repair;
 #[cfg(test)]
 mod tests;
 mod urdf;
@@ -124,7 +125,7 @@ pub const DEFAULT_GRAVITY: f64 = 9.81;
 /// coordinates are resolved. Every problem is an [`Error`] naming the file, the
 /// element and the problem; suspicious but usable inertias become [`Robot::warnings`].
 pub fn load(yaml_path: &Path) -> Result<Robot, Error> {
-    let (common, tree) = match yaml::parse(yaml_path)? {
+    let (common, mut tree) = match yaml::parse(yaml_path)? {
         yaml::Parsed::Urdf(common, urdf_path) => {
             if !urdf_path.is_file() {
                 return Err(Error::Io {
@@ -152,7 +153,12 @@ pub fn load(yaml_path: &Path) -> Result<Robot, Error> {
             format!("must be finite, found {gravity}"),
         ));
     }
-    let mut warnings = validate::raw(&tree)?;
+    let urdf_route = tree.file != yaml_path;
+    let mut warnings = Vec::new();
+    repair::overrides(yaml_path, &mut tree, &common, &mut warnings)?;
+    validate::raw(&tree)?;
+    repair::locks(yaml_path, &mut tree, &common, &mut warnings)?;
+    repair::inertias(&mut tree, urdf_route, &mut warnings)?;
     let base = assemble::find_link(yaml_path, &tree, "base.link", &common.base.link)?;
     let mut lumped = lump::lump(&tree, base)?;
     let resolved = assemble::resolve(yaml_path, &tree, &mut lumped, &common)?;

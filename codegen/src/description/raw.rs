@@ -71,7 +71,18 @@ pub(crate) struct RawJoint {
     pub axis: [f64; 3],
     pub limit: Option<RawLimit>,
     /// The joint this one mimics, when it has a `<mimic>` element.
-    pub mimic: Option<String>,
+    pub mimic: Option<RawMimic>,
+    /// Set by `locked:` (or by a locked mimic leader): the joint's original kind and the
+    /// position (rad or m) it is fixed at. The joint's kind is then [`RawKind::Fixed`].
+    pub locked: Option<(RawKind, f64)>,
+}
+
+/// A `<mimic joint multiplier offset>` element: q = multiplier q_leader + offset.
+#[derive(Clone, Debug)]
+pub(crate) struct RawMimic {
+    pub joint: String,
+    pub multiplier: f64,
+    pub offset: f64,
 }
 
 /// All links and joints of one description, in file order.

@@ -53,6 +53,7 @@ fn raw_joint(
         axis: [0.0, 0.0, 1.0],
         limit: None,
         mimic: None,
+        locked: None,
     }
 }
 
@@ -325,16 +326,16 @@ fn triangle_inequality_violation_warns_with_the_moments() {
 }
 
 #[test]
-fn lopsided_wheel_warns_with_offset_and_asymmetry() {
+fn lopsided_wheel_is_an_error_with_offset_and_asymmetry() {
     let yaml = format!(
         "{WARN_BASE}links:\n  - {{name: b, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1}}}}\n  - {{name: r, mass: 1, com: {{xyz: [0.01, 0, 0]}}, inertia: {{ixx: 1, iyy: 1, izz: 1.5}}}}\n  - {{name: l, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1}}}}\njoints:\n  - {{name: jr, type: continuous, parent: b, child: r, origin: {{xyz: [0, -0.2, 0]}}, axis: [0, 1, 0]}}\n  - {{name: jl, type: continuous, parent: b, child: l, origin: {{xyz: [0, 0.2, 0]}}, axis: [0, 1, 0]}}\n"
     );
-    let r = load(&write_temp("lopsided", &yaml)).unwrap();
-    assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
-    let w = &r.warnings[0];
+    let e = load(&write_temp("lopsided", &yaml))
+        .unwrap_err()
+        .to_string();
     assert!(
-        w.contains("'r'") && w.contains("1e-2 m") && w.contains("5e-1 kg m^2"),
-        "{w}"
+        e.contains("wheel link 'r'") && e.contains("1e-2 m") && e.contains("5e-1 kg m^2"),
+        "{e}"
     );
 }
 

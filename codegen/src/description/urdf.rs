@@ -6,7 +6,7 @@
 //! names, duplicates and every numeric attribute against the original text,
 //! with line numbers; urdf-rs remains the reader of record for the values.
 
-use super::raw::{RawJoint, RawKind, RawLimit, RawLink, RawTree};
+use super::raw::{RawJoint, RawKind, RawLimit, RawLink, RawMimic, RawTree};
 use super::yaml::read_text;
 use crate::Error;
 use roxmltree::{Document, Node};
@@ -19,7 +19,7 @@ struct Index {
     /// Link name -> line.
     links: BTreeMap<String, u32>,
     /// Joint name -> (line, has `<limit>`, mimicked joint).
-    joints: BTreeMap<String, (u32, bool, Option<String>)>,
+    joints: BTreeMap<String, (u32, bool, Option<RawMimic>)>,
 }
 
 /// Reads the URDF at `path` into the raw tree.
@@ -70,6 +70,7 @@ pub(crate) fn read(path: &Path) -> Result<RawTree, Error> {
                     velocity: j.limit.velocity,
                 }),
                 mimic,
+                locked: None,
             }
         })
         .collect();
@@ -134,10 +135,19 @@ fn prepass(path: &Path, text: &str) -> Result<Index, Error> {
         } else {
             check_joint(path, &element, n)?;
             let limit = n.children().any(|c| c.has_tag_name("limit"));
-            let mimic = n
-                .children()
-                .find(|c| c.has_tag_name("mimic"))
-                .map(|c| c.attribute("joint").unwrap_or("").to_owned());
+            let mimic = n.children().find(|c| c.has_tag_name("mimic")).map(|c| {
+                // URDF defaults: multiplier 1, offset 0 (check_numbers validates both).
+                let number = |attr: &str, default: f64| {
+                    c.attribute(attr)
+                        .and_then(|v| v.trim().parse::<f64>().ok())
+                        .unwrap_or(default)
+                };
+                RawMimic {
+                    joint: c.attribute("joint").unwrap_or("").to_owned(),
+                    multiplier: number("multiplier", 1.0),
+                    offset: number("offset", 0.0),
+                }
+            });
             index
                 .joints
                 .insert(name.to_owned(), (ln, limit, mimic))
@@ -201,6 +211,7 @@ fn numeric_attributes(tag: &str) -> &'static [(&'static str, usize)] {
         "limit" => &[("lower", 1), ("upper", 1), ("effort", 1), ("velocity", 1)],
         "cylinder" => &[("radius", 1), ("length", 1)],
         "sphere" => &[("radius", 1)],
+        "mimic" => &[("multiplier", 1), ("offset", 1)],
         _ => &[],
     }
 }

@@ -1,11 +1,10 @@
 //! Checks on the raw tree and on the lumped wheels: errors for what cannot be modelled,
 //! warnings (with the numbers) for what is physically suspicious.
 
-use super::lump::raw_body;
 use super::raw::{RawKind, RawTree};
 use super::{Joint, Link};
 use crate::Error;
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use nalgebra::Vector3;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -48,8 +47,9 @@ fn finite(tree: &RawTree, element: &str, what: &str, values: &[f64]) -> Result<(
     Ok(())
 }
 
-/// Per-link and per-joint checks before the tree is built; returns the warnings.
-pub(crate) fn raw(tree: &RawTree) -> Result<Vec<String>, Error> {
+/// Per-link and per-joint checks before the tree is built (the inertia policy follows in
+/// `repair::inertias`, once overrides and locks are applied).
+pub(crate) fn raw(tree: &RawTree) -> Result<(), Error> {
     let bad = |element: &str, problem: String| Error::invalid(&tree.file, element, problem);
     let mut seen = BTreeMap::new();
     for l in &tree.links {
@@ -69,8 +69,7 @@ pub(crate) fn raw(tree: &RawTree) -> Result<Vec<String>, Error> {
             ));
         }
     }
-    let mut warnings = Vec::new();
-    for (i, l) in tree.links.iter().enumerate() {
+    for l in &tree.links {
         finite(tree, &l.element, "mass", &[l.mass])?;
         finite(tree, &l.element, "centre of mass xyz", &l.com_xyz)?;
         finite(tree, &l.element, "inertial rpy", &l.com_rpy)?;
@@ -78,24 +77,9 @@ pub(crate) fn raw(tree: &RawTree) -> Result<Vec<String>, Error> {
         if l.mass < 0.0 {
             return Err(bad(&l.element, format!("negative mass {}", l.mass)));
         }
-        let body = raw_body(tree, i);
         let scale = l.inertia.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         if l.mass == 0.0 && scale > 0.0 {
             return Err(bad(&l.element, "zero mass but nonzero inertia".into()));
-        }
-        let moments = principal_moments(&body.inertia);
-        if moments[0] < -1e-12 * scale.max(1.0) {
-            let problem = format!(
-                "inertia is not positive semidefinite (eigenvalues {:e}, {:e}, {:e} kg m^2)",
-                moments[0], moments[1], moments[2]
-            );
-            return Err(bad(&l.element, problem));
-        }
-        if moments[0] + moments[1] < moments[2] * (1.0 - 1e-9) {
-            warnings.push(format!(
-                "{}: principal moments {}, {}, {} kg m^2 violate the triangle inequality ({} + {} < {})",
-                l.element, moments[0], moments[1], moments[2], moments[0], moments[1], moments[2]
-            ));
         }
         if let Some(r) = l.collision_radius {
             finite(tree, &l.element, "collision radius", &[r])?;
@@ -111,12 +95,6 @@ pub(crate) fn raw(tree: &RawTree) -> Result<Vec<String>, Error> {
                 .any(|v| v.is_nan())
         {
             return Err(bad(&j.element, "limit holds NaN".into()));
-        }
-        if let Some(target) = &j.mimic {
-            let problem = format!(
-                "mimic joints are not supported (this joint mimics '{target}'): model the coupling as one joint"
-            );
-            return Err(bad(&j.element, problem));
         }
         match j.kind {
             RawKind::Floating | RawKind::Planar | RawKind::Spherical => {
@@ -134,18 +112,7 @@ pub(crate) fn raw(tree: &RawTree) -> Result<Vec<String>, Error> {
             }
         }
     }
-    Ok(warnings)
-}
-
-/// Eigenvalues of a symmetric 3 x 3 matrix, ascending.
-pub(crate) fn principal_moments(i: &Matrix3<f64>) -> [f64; 3] {
-    let mut e: Vec<f64> = SymmetricEigen::new(*i)
-        .eigenvalues
-        .iter()
-        .copied()
-        .collect();
-    e.sort_by(f64::total_cmp);
-    [e[0], e[1], e[2]]
+    Ok(())
 }
 
 /// The wheel's spin axis in the base frame: R_origin a (unit).

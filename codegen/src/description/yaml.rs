@@ -7,6 +7,7 @@
 use super::raw::{RawJoint, RawKind, RawLimit, RawLink, RawTree};
 use crate::Error;
 use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The drive type of the mobile base.
@@ -46,6 +47,46 @@ pub(crate) struct Common {
     pub gravity: Option<f64>,
     /// Arm coordinate order (URDF route only; the inline route uses definition order).
     pub order: Option<Vec<String>>,
+    /// `links:` on the URDF route: inertial data replacing the URDF's, by link name.
+    pub overrides: BTreeMap<String, LinkOverride>,
+    /// `locked:`: joints fixed at a position (None stands for the default 0).
+    pub locked: BTreeMap<String, Option<f64>>,
+}
+
+/// One link's inertial override; every field optional, absent ones keep the URDF's value.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct LinkOverride {
+    pub mass: Option<f64>,
+    pub com: Option<PoseOverride>,
+    pub inertia: Option<InertiaOverride>,
+}
+
+/// A partial inertial frame: xyz and rpy each optional.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct PoseOverride {
+    pub xyz: Option<[f64; 3]>,
+    pub rpy: Option<[f64; 3]>,
+}
+
+/// Partial inertia entries (kg m^2, inertial-frame axes); absent ones keep the URDF's value.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct InertiaOverride {
+    pub ixx: Option<f64>,
+    pub ixy: Option<f64>,
+    pub ixz: Option<f64>,
+    pub iyy: Option<f64>,
+    pub iyz: Option<f64>,
+    pub izz: Option<f64>,
+}
+
+impl InertiaOverride {
+    /// The entries in raw order (ixx, ixy, ixz, iyy, iyz, izz).
+    pub(crate) fn entries(&self) -> [Option<f64>; 6] {
+        [self.ixx, self.ixy, self.ixz, self.iyy, self.iyz, self.izz]
+    }
 }
 
 #[derive(Deserialize)]
@@ -55,6 +96,10 @@ struct UrdfRoute {
     urdf: String,
     base: BaseYaml,
     joints: Option<Vec<String>>,
+    #[serde(default)]
+    links: BTreeMap<String, LinkOverride>,
+    #[serde(default)]
+    locked: BTreeMap<String, Option<f64>>,
     #[serde(default)]
     parameters: ParamKey,
     gravity: Option<f64>,
@@ -68,6 +113,8 @@ struct InlineRoute {
     links: Vec<LinkYaml>,
     #[serde(default)]
     joints: Vec<JointYaml>,
+    #[serde(default)]
+    locked: BTreeMap<String, Option<f64>>,
     #[serde(default)]
     parameters: ParamKey,
     gravity: Option<f64>,
@@ -202,9 +249,11 @@ pub(crate) fn parse(path: &Path) -> Result<Parsed, Error> {
         let problem = "the description must be a mapping of keys (name, base, urdf or links, ...)";
         return Err(Error::invalid(path, "yaml", problem));
     };
-    if map.contains_key("urdf") && map.contains_key("links") {
-        let problem = "give either urdf (a URDF file) or links (inline links), not both";
-        return Err(Error::invalid(path, "yaml", problem));
+    // With urdf:, links: is a mapping of overrides by link name; a list means inline links.
+    if map.contains_key("urdf") && map.get("links").is_some_and(|l| !l.is_mapping()) {
+        let problem = "with urdf, links must be a mapping of inertial overrides by link name \
+                       ({<link>: {mass, com, inertia}}); a list of inline links needs the route without urdf";
+        return Err(Error::invalid(path, "links", problem));
     }
     if map.contains_key("urdf") {
         let r: UrdfRoute = yaml_serde::from_str(&text).map_err(|e| yaml_error(path, &e))?;
@@ -215,6 +264,8 @@ pub(crate) fn parse(path: &Path) -> Result<Parsed, Error> {
             parameters: r.parameters,
             gravity: r.gravity,
             order: r.joints,
+            overrides: r.links,
+            locked: r.locked,
         };
         return Ok(Parsed::Urdf(common, dir.join(r.urdf)));
     }
@@ -237,6 +288,8 @@ pub(crate) fn parse(path: &Path) -> Result<Parsed, Error> {
         parameters: r.parameters,
         gravity: r.gravity,
         order: None,
+        overrides: BTreeMap::new(),
+        locked: r.locked,
     };
     let tree = RawTree {
         file: path.to_path_buf(),
@@ -283,6 +336,7 @@ fn raw_joint(i: usize, j: JointYaml) -> RawJoint {
             velocity: l.velocity,
         }),
         mimic: None,
+        locked: None,
         name: j.name,
     }
 }
