@@ -354,7 +354,7 @@ pub(crate) fn resolve(
 /// Largest deviation from axisymmetry that counts as rounding: the centre of mass's distance
 /// from the spin axis relative to the wheel radius, and the inertia asymmetry relative to the
 /// wheel's largest principal moment. Below it the wheel is symmetrized with a warning.
-pub(crate) const WHEEL_SYMMETRY_TOL: f64 = 1e-4;
+pub(crate) const WHEEL_SYMMETRY_TOL: f64 = 1e-3;
 
 /// Makes wheel `w` exactly axisymmetric about its spin axis a when it nearly is: centre of
 /// mass projected onto the axis, c' = (c . a) a, and inertia I' = a a^T (a^T I a) + (1 - a a^T) beta

@@ -157,6 +157,7 @@ pub fn load(yaml_path: &Path) -> Result<Robot, Error> {
     let mut warnings = Vec::new();
     repair::overrides(yaml_path, &mut tree, &common, &mut warnings)?;
     validate::raw(&tree)?;
+    repair::rounded_rpy(&mut tree, &mut warnings);
     repair::locks(yaml_path, &mut tree, &common, &mut warnings)?;
     repair::inertias(&mut tree, urdf_route, &mut warnings)?;
     let base = assemble::find_link(yaml_path, &tree, "base.link", &common.base.link)?;

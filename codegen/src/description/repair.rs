@@ -226,6 +226,37 @@ fn lock(
     Ok(())
 }
 
+/// Largest distance (rad) of a joint origin's rpy angle from a multiple of pi/2 that is taken for
+/// a rounded quarter turn ("1.5708", "3.1416") and snapped onto it. Exact quarter turns keep the
+/// symbolic model sparse (cos = 0 exactly); 1e-4 rad still rejects coarse roundings like "1.57".
+pub(crate) const RPY_SNAP_TOL: f64 = 1e-4;
+
+/// Snaps rounded quarter turns in joint origins (see [`RPY_SNAP_TOL`]), one warning per joint.
+pub(crate) fn rounded_rpy(tree: &mut RawTree, warnings: &mut Vec<String>) {
+    let quarter = std::f64::consts::FRAC_PI_2;
+    for j in &mut tree.joints {
+        let snapped = j.rpy.map(|a| {
+            let k = (a / quarter).round();
+            if (a - k * quarter).abs() <= RPY_SNAP_TOL {
+                k * quarter
+            } else {
+                a
+            }
+        });
+        // Angles already exact to f64 rounding are not worth a warning.
+        let change = (0..3)
+            .map(|k| (snapped[k] - j.rpy[k]).abs())
+            .fold(0.0, f64::max);
+        if change > 1e-12 {
+            warnings.push(format!(
+                "{}: rpy ({} {} {}) taken for rounded quarter turns and snapped to multiples of pi/2 (largest change {change:e} rad)",
+                j.element, j.rpy[0], j.rpy[1], j.rpy[2]
+            ));
+            j.rpy = snapped;
+        }
+    }
+}
+
 /// The largest principal moment of an inertia (kg m^2).
 pub(crate) fn largest_moment(i: &Matrix3<f64>) -> f64 {
     eigen(i).0[2]

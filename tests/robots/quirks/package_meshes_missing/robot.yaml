@@ -1,0 +1,9 @@
+# Vendor-style quirk: package meshes missing (see tests/tests/vendor_quirks.rs).
+name: quirk_package_meshes_missing
+urdf: robot.urdf
+base:
+  link: base_link
+  drive: differential
+  right_wheel: wheel_r_joint
+  left_wheel: wheel_l_joint
+  wheel_radius: 0.1

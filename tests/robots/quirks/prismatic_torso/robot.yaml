@@ -1,0 +1,10 @@
+# Vendor-style quirk: prismatic torso (see tests/tests/vendor_quirks.rs).
+name: quirk_prismatic_torso
+urdf: robot.urdf
+base:
+  link: base_link
+  drive: differential
+  right_wheel: wheel_r_joint
+  left_wheel: wheel_l_joint
+  wheel_radius: 0.1
+joints: [torso_lift, shoulder, elbow]

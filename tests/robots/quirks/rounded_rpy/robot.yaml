@@ -1,0 +1,9 @@
+# Vendor-style quirk: rounded rpy (see tests/tests/vendor_quirks.rs).
+name: quirk_rounded_rpy
+urdf: robot.urdf
+base:
+  link: base_link
+  drive: differential
+  right_wheel: wheel_r_joint
+  left_wheel: wheel_l_joint
+  wheel_radius: 0.1
