@@ -290,19 +290,19 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         let t21 = nalgebra::convert::<f64, T>(0.0091975114_f64);
         let t22 = nalgebra::convert::<f64, T>(0.01099340825_f64);
         let t23 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
         let t25 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t14.1
+        let t26 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t14.1
             + t26 * t14.0;
-        let t28 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64)
+        let t28 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64)
             * (t14.1 * t14.1 - t14.0 * t14.0)
-            + nalgebra::convert::<f64, T>(0.00229_f64) * t14.1 * t14.0);
-        let t29 = (nalgebra::convert::<f64, T>(0.0001_f64) * t14.0
-            - nalgebra::convert::<f64, T>(5e-5_f64) * t14.1);
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * t14.1 * t14.0);
+        let t29 = (nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * t14.0
+            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * t14.1);
         let t30 = nalgebra::convert::<f64, T>(0.16_f64) * t27;
         let t31 = nalgebra::convert::<f64, T>(0.0062_f64)
-            + nalgebra::convert::<f64, T>(0.084_f64) + t27;
+            + nalgebra::convert::<f64, T>(0.08400008_f64) + t27;
         (t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29, t30, t31)
     };
     let (
@@ -324,31 +324,27 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t47,
     ) = {
         let t32 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t20
-            + nalgebra::convert::<f64, T>(0.0027336295_f64) * t11.1 * t11.0;
-        let t35 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.0
+        let t33 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t34 = t13.1 * t31 - t33 * t13.0;
+        let t35 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t36 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t20
+            + nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * t11.1 * t11.0;
+        let t37 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.0
             - t24 * t11.1;
-        let t36 = t24 * t11.0
+        let t38 = t24 * t11.0
             + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.1;
-        let t37 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t38 = t23 * t11.1 + t37 * t11.0;
-        let t39 = t23 * t11.0
-            - nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t11.1;
-        let t40 = t34;
-        let t41 = nalgebra::convert::<f64, T>(0.176_f64) * t38;
-        let t42 = nalgebra::convert::<f64, T>(0.09996_f64)
-            + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t38;
-        let t43 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t33 + t34;
-        let t44 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
-            + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t41;
-        let t45 = nalgebra::convert::<f64, T>(0.01122881746_f64)
-            + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t33 - t40 + t41;
-        let t46 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
-            + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t35;
-        let t47 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t11.1 * t11.0
-            - nalgebra::convert::<f64, T>(0.00136681475_f64) * t20 - t15 * t39
-            - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t39 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t40 = t23 * t11.1 + t39 * t11.0;
+        let t41 = t23 * t11.0 - nalgebra::convert::<f64, T>(0.0031605_f64) * t11.1;
+        let t42 = t36;
+        let t43 = nalgebra::convert::<f64, T>(0.176_f64) * t40;
+        let t44 = nalgebra::convert::<f64, T>(0.09996_f64)
+            + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t40;
+        let t45 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t35 + t36;
+        let t46 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
+            + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t43;
+        let t47 = nalgebra::convert::<f64, T>(0.01122881746_f64)
+            + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t35 - t42 + t43;
         (t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
     };
     let (
@@ -369,25 +365,27 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t62,
         t63,
     ) = {
-        let t48 = t36 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t49 = t43 - t44;
-        let t50 = t25 * (t43 + t44);
-        let t51 = t25 * t19 * t49 - t32 * t10.1 * t10.0 * t46;
-        let t52 = t10.1 * t47 - t10.0 * t48;
-        let t53 = t10.0 * t47 + t10.1 * t48;
-        let t54 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t55 = t10.1 * t42 + t54 * t10.0;
-        let t56 = t51;
-        let t57 = t55 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.05096_f64)
-            - ((t39 - nalgebra::convert::<f64, T>(0.0173264_f64)));
-        let t59 = t10.0 * t42
-            - nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t10.1
+        let t48 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
+            + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t37;
+        let t49 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t11.1 * t11.0
+            - nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t20 - t15 * t41
+            - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t50 = t38 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t51 = t45 - t46;
+        let t52 = t25 * (t45 + t46);
+        let t53 = t25 * t19 * t51 - t32 * t10.1 * t10.0 * t48;
+        let t54 = t10.1 * t49 - t10.0 * t50;
+        let t55 = t10.0 * t49 + t10.1 * t50;
+        let t56 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t57 = t10.1 * t44 + t56 * t10.0;
+        let t58 = t53;
+        let t59 = t57 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.05096_f64)
+            - ((t41 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+        let t61 = t10.0 * t44 - nalgebra::convert::<f64, T>(0.1686299708_f64) * t10.1
             - nalgebra::convert::<f64, T>(0.125195_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.050414865_f64) + t50 + t51;
-        let t61 = nalgebra::convert::<f64, T>(0.04236840125_f64) + t45;
-        let t62 = t22 + t50 - t56;
-        let t63 = nalgebra::convert::<f64, T>(0.001493576_f64) + t52;
+        let t62 = nalgebra::convert::<f64, T>(0.050414865_f64) + t52 + t53;
+        let t63 = nalgebra::convert::<f64, T>(0.04236840125_f64) + t47;
         (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
     };
     let (
@@ -408,25 +406,23 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t78,
         t79,
     ) = {
-        let t64 = t10.1 * t10.0 * t49 + t19 * t46
+        let t64 = t22 + t52 - t58;
+        let t65 = nalgebra::convert::<f64, T>(0.001493576_f64) + t54;
+        let t66 = t10.1 * t10.0 * t51 + t19 * t48
             - nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.007508112_f64) - t53;
-        let t66 = t60 - t61;
-        let t67 = t25 * (t60 + t61);
-        let t68 = t25 * t18 * t66 + t32 * t9.1 * t9.0 * t63;
-        let t69 = t9.1 * t64 - t9.0 * t65;
-        let t70 = t9.1 * t57 - t9.0 * t58;
-        let t71 = t9.0 * t57 + t9.1 * t58;
-        let t72 = t68;
-        let t73 = (t9.0 * t64 + t9.1 * t65);
-        let t74 = nalgebra::convert::<f64, T>(0.768_f64) * t59;
-        let t75 = nalgebra::convert::<f64, T>(0.165_f64) * t70;
-        let t76 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t77 = t76 * t70;
-        let t78 = t70 - nalgebra::convert::<f64, T>(0.35937_f64)
-            - nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.3748415_f64)
-            + nalgebra::convert::<f64, T>(1.672704_f64) + t59;
+        let t67 = nalgebra::convert::<f64, T>(0.007508112_f64) - t55;
+        let t68 = t62 - t63;
+        let t69 = t25 * (t62 + t63);
+        let t70 = t25 * t18 * t68 + t32 * t9.1 * t9.0 * t65;
+        let t71 = t9.1 * t66 - t9.0 * t67;
+        let t72 = t9.1 * t59 - t9.0 * t60;
+        let t73 = t9.0 * t59 + t9.1 * t60;
+        let t74 = t70;
+        let t75 = (t9.0 * t66 + t9.1 * t67);
+        let t76 = nalgebra::convert::<f64, T>(0.768_f64) * t61;
+        let t77 = nalgebra::convert::<f64, T>(0.165_f64) * t72;
+        let t78 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t79 = t78 * t72;
         (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
     let (
@@ -447,29 +443,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t94,
         t95,
     ) = {
-        let t80 = nalgebra::convert::<f64, T>(0.0982838_f64) - t71;
-        let t81 = nalgebra::convert::<f64, T>(0.06776391287_f64)
-            + nalgebra::convert::<f64, T>(0.642318336_f64) + t67 + t68 + t74;
-        let t82 = nalgebra::convert::<f64, T>(0.032445047_f64)
-            + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t62 - t75;
-        let t83 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
-            + nalgebra::convert::<f64, T>(0.671966361_f64) + t67 - t72 + t74 - t75;
-        let t84 = nalgebra::convert::<f64, T>(0.0277415678_f64)
-            + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t69 - t77
-            + t6 * t59;
-        let t85 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
-            - ((t9.1 * t9.0 * t66 - t18 * t63) + t7 * t71);
-        let t86 = nalgebra::convert::<f64, T>(0.384_f64) * t71 - t73
+        let t80 = t72 - nalgebra::convert::<f64, T>(0.359370165_f64)
+            - nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.3748415_f64)
+            + nalgebra::convert::<f64, T>(1.672704768_f64) + t61;
+        let t82 = nalgebra::convert::<f64, T>(0.0982838_f64) - t73;
+        let t83 = nalgebra::convert::<f64, T>(0.06776391287_f64)
+            + nalgebra::convert::<f64, T>(0.642318630912_f64) + t69 + t70 + t76;
+        let t84 = nalgebra::convert::<f64, T>(0.032445047_f64)
+            + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t64 - t77;
+        let t85 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
+            + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t69 - t74 + t76 - t77;
+        let t86 = nalgebra::convert::<f64, T>(0.0277415678_f64)
+            + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t71 - t79
+            + t6 * t61;
+        let t87 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
+            - ((t9.1 * t9.0 * t68 - t18 * t65) + t7 * t73);
+        let t88 = nalgebra::convert::<f64, T>(0.384_f64) * t73 - t75
             - nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t87 = t81 - t82;
-        let t88 = t25 * (t81 + t82);
-        let t89 = t25 * t17 * t87 - t32 * t8.1 * t8.0 * t84;
-        let t90 = t8.1 * t85 - t8.0 * t86;
-        let t91 = t8.0 * t85 + t8.1 * t86;
-        let t92 = t8.1 * t78 - t8.0 * t79;
-        let t93 = t8.0 * t78 + t8.1 * t79;
-        let t94 = t89;
-        let t95 = nalgebra::convert::<f64, T>(0.165_f64) * t92;
+        let t89 = t83 - t84;
+        let t90 = t25 * (t83 + t84);
+        let t91 = t25 * t17 * t89 - t32 * t8.1 * t8.0 * t86;
+        let t92 = t8.1 * t87 - t8.0 * t88;
+        let t93 = t8.0 * t87 + t8.1 * t88;
+        let t94 = t8.1 * t80 - t8.0 * t81;
+        let t95 = t8.0 * t80 + t8.1 * t81;
         (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
     };
     let (
@@ -490,25 +488,25 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t110,
         t111,
     ) = {
-        let t96 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.08877_f64)
-            + nalgebra::convert::<f64, T>(0.6552975_f64) + t92;
-        let t98 = nalgebra::convert::<f64, T>(0.1268604_f64) - t80;
-        let t99 = t93 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t88 + t89;
-        let t101 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t96 + t83 + t95;
-        let t102 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t96 + t88 - t94
-            + t95;
-        let t103 = t6 * t80 - t90 - nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t104 = t8.1 * t8.0 * t87 + t17 * t84 - t7 * t93
+        let t96 = t91;
+        let t97 = nalgebra::convert::<f64, T>(0.165_f64) * t94;
+        let t98 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.08877_f64)
+            + nalgebra::convert::<f64, T>(0.655297665_f64) + t94;
+        let t100 = nalgebra::convert::<f64, T>(0.1268604_f64) - t82;
+        let t101 = t95 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t90 + t91;
+        let t103 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t98 + t85 + t97;
+        let t104 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t98 + t90 - t96
+            + t97;
+        let t105 = t6 * t82 - t92 - nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t106 = t8.1 * t8.0 * t89 + t17 * t86 - t7 * t95
             - nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t105 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t91;
-        let t106 = t100 - t101;
-        let t107 = t25 * (t100 + t101);
-        let t108 = t25 * t16 * t106 - t32 * t5.1 * t5.0 * t103;
-        let t109 = t5.0 * t104;
-        let t110 = t5.1 * t105;
-        let t111 = t5.1 * t104 + t5.0 * t105;
+        let t107 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t93;
+        let t108 = t102 - t103;
+        let t109 = t25 * (t102 + t103);
+        let t110 = t25 * t16 * t108 - t32 * t5.1 * t5.0 * t105;
+        let t111 = t5.0 * t106;
         (
             t96,
             t97,
@@ -546,34 +544,32 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t126,
         t127,
     ) = {
-        let t112 = t5.1 * t97 - t5.0 * t98;
-        let t113 = t5.0 * t97 + t5.1 * t98;
-        let t114 = nalgebra::convert::<f64, T>(0.632_f64) * t99;
-        let t115 = t112 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t116 = nalgebra::convert::<f64, T>(0.0185402_f64)
-            + nalgebra::convert::<f64, T>(3.530036_f64) + t99;
-        let t117 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
-            + nalgebra::convert::<f64, T>(1.115491376_f64) + t107 + t108 + t114;
-        let t118 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t102;
-        let t119 = t25 * (t117 + t118);
-        let t120 = t2.1 * t115 + t2.0 * t116;
-        let t121 = (t25 * (t2.1 * t2.1 - t2.0 * t2.0) * (t117 - t118)
+        let t112 = t5.1 * t107;
+        let t113 = t5.1 * t106 + t5.0 * t107;
+        let t114 = t5.1 * t99 - t5.0 * t100;
+        let t115 = t5.0 * t99 + t5.1 * t100;
+        let t116 = nalgebra::convert::<f64, T>(0.632_f64) * t101;
+        let t117 = t114 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t118 = nalgebra::convert::<f64, T>(0.0185402_f64)
+            + nalgebra::convert::<f64, T>(3.530036632_f64) + t101;
+        let t119 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
+            + nalgebra::convert::<f64, T>(1.1154915757119999_f64) + t109 + t110 + t116;
+        let t120 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t104;
+        let t121 = t25 * (t119 + t120);
+        let t122 = t2.1 * t117 + t2.0 * t118;
+        let t123 = (t25 * (t2.1 * t2.1 - t2.0 * t2.0) * (t119 - t120)
             - t32 * t2.1 * t2.0
-                * (t4 * t112 - t111 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
-        let t122 = (t2.0
-            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t5.1 * t5.0 * t106
-                + t16 * t103)
+                * (t4 * t114 - t113 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
+        let t124 = (t2.0
+            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t5.1 * t5.0 * t108
+                + t16 * t105)
             + t2.1
-                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t4 * t113
-                    - ((t109 - t110))));
-        let t123 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t120;
-        let t124 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
-            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t113;
-        let t125 = t1.1 * t123 - t1.0 * t124;
-        let t126 = nalgebra::convert::<f64, T>(0.0334_f64) + t13.1 * t31
-            - nalgebra::convert::<f64, T>(0.01625_f64)
-            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t125;
-        let t127 = nalgebra::convert::<f64, T>(70.457_f64);
+                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t4 * t115
+                    - ((t111 - t112))));
+        let t125 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t122;
+        let t126 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
+            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t115;
+        let t127 = t1.1 * t125 - t1.0 * t126;
         (
             t112,
             t113,
@@ -611,25 +607,28 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t142,
         t143,
     ) = {
-        let t128 = t126 - nalgebra::convert::<f64, T>(1.772394_f64)
-            - nalgebra::convert::<f64, T>(1.486_f64);
-        let t129 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t13.0 * t31 + t1.0 * t123
-            + t1.1 * t124;
-        let t130 = crate::trig::sin_cos(q[2]);
-        let t131 = t129 * t130.1 + t128 * t130.0;
-        let t132 = t128 * t130.1 - t129 * t130.0;
-        let t133 = t1.1 * t124 + t1.0 * t123;
-        let t134 = t130.1 * t133 + t125 * t130.0;
-        let t135 = t125 * t130.1 - t130.0 * t133;
-        let t136 = t2.1 * t116 - t2.0 * t115;
-        let t137 = t120;
-        let t138 = t1.1 * t130.1 * t136 - t1.0 * t130.0 * t136;
-        let t139 = t1.1 * t130.0 * t136 + t1.0 * t130.1 * t136;
-        let t140 = t5.1 * t98 + t5.0 * t97;
-        let t141 = t2.0 * t140;
-        let t142 = (t2.0 * (t111 - t3 * t112) - t2.1 * t102);
-        let t143 = t1.1 * t2.1 * t140 + t1.0 * t112;
+        let t128 = nalgebra::convert::<f64, T>(0.03340002_f64) + t34
+            - nalgebra::convert::<f64, T>(0.01625_f64)
+            + nalgebra::convert::<f64, T>(2.5180503_f64) + t127;
+        let t129 = nalgebra::convert::<f64, T>(70.45700399999998_f64);
+        let t130 = t128 - nalgebra::convert::<f64, T>(1.772394186_f64)
+            - nalgebra::convert::<f64, T>(1.4860000199999999_f64);
+        let t131 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t13.0 * t31
+            + nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64) * t13.1
+            + t1.0 * t125 + t1.1 * t126;
+        let t132 = crate::trig::sin_cos(q[2]);
+        let t133 = t131 * t132.1 + t130 * t132.0;
+        let t134 = t130 * t132.1 - t131 * t132.0;
+        let t135 = t1.1 * t126 + t1.0 * t125;
+        let t136 = t132.1 * t135 + t127 * t132.0;
+        let t137 = t127 * t132.1 - t132.0 * t135;
+        let t138 = t2.1 * t118 - t2.0 * t117;
+        let t139 = t122;
+        let t140 = t1.1 * t132.1 * t138 - t1.0 * t132.0 * t138;
+        let t141 = t1.1 * t132.0 * t138 + t1.0 * t132.1 * t138;
+        let t142 = t5.1 * t100 + t5.0 * t99;
+        let t143 = t2.0 * t142;
         (
             t128,
             t129,
@@ -667,22 +666,22 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t158,
         t159,
     ) = {
-        let t144 = t1.1 * t112 - t1.0 * t2.1 * t140;
-        let t145 = t130.1 * t143 + t130.0 * t144;
-        let t146 = t130.1 * t144 - t130.0 * t143;
-        let t147 = t8.1 * t79 + t8.0 * t78;
-        let t148 = t83 + t7 * t92;
-        let t149 = t2.0 * t92 - t2.1 * t5.1 * t147;
-        let t150 = (t2.0 * t5.1 * t147 + t2.1 * t92);
-        let t151 = (t2.0 * (t5.1 * t90 + t5.0 * t148 + t3 * t5.0 * t147) - t2.1 * t91);
-        let t152 = t1.1 * t149 + t1.0 * t5.0 * t147;
-        let t153 = t1.0 * t149 - t1.1 * t5.0 * t147;
-        let t154 = t130.1 * t152 - t130.0 * t153;
-        let t155 = t130.0 * t152 + t130.1 * t153;
-        let t156 = t9.1 * t58 + t9.0 * t57;
-        let t157 = t6 * t70;
-        let t158 = t69 - t77;
-        let t159 = t62 - t7 * t70;
+        let t144 = (t2.0 * (t113 - t3 * t114) - t2.1 * t104);
+        let t145 = t1.1 * t2.1 * t142 + t1.0 * t114;
+        let t146 = t1.1 * t114 - t1.0 * t2.1 * t142;
+        let t147 = t132.1 * t145 + t132.0 * t146;
+        let t148 = t132.1 * t146 - t132.0 * t145;
+        let t149 = t8.1 * t81 + t8.0 * t80;
+        let t150 = t85 + t7 * t94;
+        let t151 = t2.0 * t94 - t2.1 * t5.1 * t149;
+        let t152 = (t2.0 * t5.1 * t149 + t2.1 * t94);
+        let t153 = (t2.0 * (t5.1 * t92 + t5.0 * t150 + t3 * t5.0 * t149) - t2.1 * t93);
+        let t154 = t1.1 * t151 + t1.0 * t5.0 * t149;
+        let t155 = t1.0 * t151 - t1.1 * t5.0 * t149;
+        let t156 = t132.1 * t154 - t132.0 * t155;
+        let t157 = t132.0 * t154 + t132.1 * t155;
+        let t158 = t9.1 * t60 + t9.0 * t59;
+        let t159 = t6 * t72;
         (
             t144,
             t145,
@@ -720,23 +719,23 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t174,
         t175,
     ) = {
-        let t160 = t76 * t156 - t73;
-        let t161 = t8.0 * t158;
-        let t162 = t8.1 * t159;
-        let t163 = t8.1 * t158 - t8.0 * t159;
-        let t164 = t7 * t8.0 * t156 - t160;
-        let t165 = t5.1 * t8.1 * t156 + t5.0 * t70;
-        let t166 = t5.1 * t70 - t5.0 * t8.1 * t156;
-        let t167 = t2.1 * t165 + t2.0 * t8.0 * t156;
-        let t168 = (t2.1 * t8.0 * t156 - t2.0 * t165);
-        let t169 = (t2.0 * (t5.1 * t163 - t5.0 * t164 - t3 * t166)
-            - t2.1 * (t157 + t161 + t162));
-        let t170 = t1.1 * t167 + t1.0 * t166;
-        let t171 = t1.1 * t166 - t1.0 * t167;
-        let t172 = t130.1 * t170 + t130.0 * t171;
-        let t173 = t130.1 * t171 - t130.0 * t170;
-        let t174 = t54 * t10.1 - t10.0 * t42;
-        let t175 = (t9.0 * t52 - t9.1 * t45);
+        let t160 = t71 - t79;
+        let t161 = t64 - t7 * t72;
+        let t162 = t78 * t158 - t75;
+        let t163 = t8.0 * t160;
+        let t164 = t8.1 * t161;
+        let t165 = t8.1 * t160 - t8.0 * t161;
+        let t166 = t7 * t8.0 * t158 - t162;
+        let t167 = t5.1 * t8.1 * t158 + t5.0 * t72;
+        let t168 = t5.1 * t72 - t5.0 * t8.1 * t158;
+        let t169 = t2.1 * t167 + t2.0 * t8.0 * t158;
+        let t170 = (t2.1 * t8.0 * t158 - t2.0 * t167);
+        let t171 = (t2.0 * (t5.1 * t165 - t5.0 * t166 - t3 * t168)
+            - t2.1 * (t159 + t163 + t164));
+        let t172 = t1.1 * t169 + t1.0 * t168;
+        let t173 = t1.1 * t168 - t1.0 * t169;
+        let t174 = t132.1 * t172 + t132.0 * t173;
+        let t175 = t132.1 * t173 - t132.0 * t172;
         (
             t160,
             t161,
@@ -774,23 +773,22 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t190,
         t191,
     ) = {
-        let t176 = t6 * t9.0 * t174;
-        let t177 = t7 * t55;
-        let t178 = t76 * t9.1 * t174;
-        let t179 = t9.1 * t52 + t9.0 * t45 - t76 * t9.0 * t174;
-        let t180 = t53 - t7 * t9.0 * t174;
-        let t181 = t8.0 * t179;
-        let t182 = t8.1 * t180;
-        let t183 = t8.1 * t179 - t8.0 * t180;
-        let t184 = t8.1 * t9.1 * t174 - t8.0 * t55;
-        let t185 = t8.0 * t9.1 * t174 + t8.1 * t55;
-        let t186 = (t175 + t177 + t178) - t7 * t185;
-        let t187 = t5.1 * t184 - t5.0 * t9.0 * t174;
-        let t188 = t5.0 * t184 + t5.1 * t9.0 * t174;
-        let t189 = t2.1 * t187 + t2.0 * t185;
-        let t190 = (t2.0 * t187 - t2.1 * t185);
-        let t191 = (t2.0 * (t5.1 * t183 - t5.0 * t186 - t3 * t188)
-            - t2.1 * (t176 + t181 + t182));
+        let t176 = t56 * t10.1 - t10.0 * t44;
+        let t177 = (t9.0 * t54 - t9.1 * t47);
+        let t178 = t6 * t9.0 * t176;
+        let t179 = t7 * t57;
+        let t180 = t78 * t9.1 * t176;
+        let t181 = t9.1 * t54 + t9.0 * t47 - t78 * t9.0 * t176;
+        let t182 = t55 - t7 * t9.0 * t176;
+        let t183 = t8.0 * t181;
+        let t184 = t8.1 * t182;
+        let t185 = t8.1 * t181 - t8.0 * t182;
+        let t186 = t8.1 * t9.1 * t176 - t8.0 * t57;
+        let t187 = t8.0 * t9.1 * t176 + t8.1 * t57;
+        let t188 = (t177 + t179 + t180) - t7 * t187;
+        let t189 = t5.1 * t186 - t5.0 * t9.0 * t176;
+        let t190 = t5.0 * t186 + t5.1 * t9.0 * t176;
+        let t191 = t2.1 * t189 + t2.0 * t187;
         (
             t176,
             t177,
@@ -828,22 +826,23 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t206,
         t207,
     ) = {
-        let t192 = t1.1 * t189 - t1.0 * t188;
-        let t193 = t1.0 * t189 + t1.1 * t188;
-        let t194 = t130.1 * t192 - t130.0 * t193;
-        let t195 = t130.0 * t192 + t130.1 * t193;
-        let t196 = t37 * t11.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t11.0;
-        let t197 = nalgebra::convert::<f64, T>(0.0071946239_f64) + t15 * t38;
-        let t198 = t10.1 * t35 + t10.0 * t197;
-        let t199 = t10.0 * t35 - t10.1 * t197;
-        let t200 = t9.1 * t10.1 * t196 + t9.0 * t38;
-        let t201 = t9.0 * t10.1 * t196 - t9.1 * t38;
-        let t202 = (t9.0 * t198 + t9.1 * t36);
-        let t203 = t6 * t201;
-        let t204 = t7 * t10.0 * t196;
-        let t205 = t76 * t200;
-        let t206 = t9.1 * t198 - t9.0 * t36 - t76 * t201;
-        let t207 = t199 - t7 * t201;
+        let t192 = (t2.0 * t189 - t2.1 * t187);
+        let t193 = (t2.0 * (t5.1 * t185 - t5.0 * t188 - t3 * t190)
+            - t2.1 * (t178 + t183 + t184));
+        let t194 = t1.1 * t191 - t1.0 * t190;
+        let t195 = t1.0 * t191 + t1.1 * t190;
+        let t196 = t132.1 * t194 - t132.0 * t195;
+        let t197 = t132.0 * t194 + t132.1 * t195;
+        let t198 = t39 * t11.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t11.0;
+        let t199 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) + t15 * t40;
+        let t200 = t10.1 * t37 + t10.0 * t199;
+        let t201 = t10.0 * t37 - t10.1 * t199;
+        let t202 = t9.1 * t10.1 * t198 + t9.0 * t40;
+        let t203 = t9.0 * t10.1 * t198 - t9.1 * t40;
+        let t204 = (t9.0 * t200 + t9.1 * t38);
+        let t205 = t6 * t203;
+        let t206 = t7 * t10.0 * t198;
+        let t207 = t78 * t202;
         (
             t192,
             t193,
@@ -881,23 +880,23 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t222,
         t223,
     ) = {
-        let t208 = t8.0 * t206;
-        let t209 = t8.1 * t207;
-        let t210 = t8.1 * t206 - t8.0 * t207;
-        let t211 = t8.1 * t200 - t8.0 * t10.0 * t196;
-        let t212 = t8.0 * t200 + t8.1 * t10.0 * t196;
-        let t213 = (t202 + t204 + t205) - t7 * t212;
-        let t214 = t5.1 * t211 - t5.0 * t201;
-        let t215 = t5.0 * t211 + t5.1 * t201;
-        let t216 = t2.1 * t214 + t2.0 * t212;
-        let t217 = (t2.0 * t214 - t2.1 * t212);
-        let t218 = (t2.0 * (t5.1 * t210 - t5.0 * t213 - t3 * t215)
-            - t2.1 * (t203 + t208 + t209));
-        let t219 = t1.1 * t216 - t1.0 * t215;
-        let t220 = t1.0 * t216 + t1.1 * t215;
-        let t221 = t130.1 * t219 - t130.0 * t220;
-        let t222 = t130.0 * t219 + t130.1 * t220;
-        let t223 = t13.0 * t31 * t130.1 + t13.1 * t31 * t130.0;
+        let t208 = t9.1 * t200 - t9.0 * t38 - t78 * t203;
+        let t209 = t201 - t7 * t203;
+        let t210 = t8.0 * t208;
+        let t211 = t8.1 * t209;
+        let t212 = t8.1 * t208 - t8.0 * t209;
+        let t213 = t8.1 * t202 - t8.0 * t10.0 * t198;
+        let t214 = t8.0 * t202 + t8.1 * t10.0 * t198;
+        let t215 = (t204 + t206 + t207) - t7 * t214;
+        let t216 = t5.1 * t213 - t5.0 * t203;
+        let t217 = t5.0 * t213 + t5.1 * t203;
+        let t218 = t2.1 * t216 + t2.0 * t214;
+        let t219 = (t2.0 * t216 - t2.1 * t214);
+        let t220 = (t2.0 * (t5.1 * t212 - t5.0 * t215 - t3 * t217)
+            - t2.1 * (t205 + t210 + t211));
+        let t221 = t1.1 * t218 - t1.0 * t217;
+        let t222 = t1.0 * t218 + t1.1 * t217;
+        let t223 = t132.1 * t221 - t132.0 * t222;
         (
             t208,
             t209,
@@ -935,23 +934,23 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t238,
         t239,
     ) = {
-        let t224 = t13.1 * t31 * t130.1 - t13.0 * t31 * t130.0;
-        let t225 = t26 * t14.1
-            - nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t14.0;
-        let t226 = t27;
-        let t227 = t13.1 * t130.1 * t225 - t13.0 * t130.0 * t225;
-        let t228 = t13.1 * t130.0 * t225 + t13.0 * t130.1 * t225;
-        let t229 = t21 + t119 - t121 + t0 * t125;
-        let t230 = t0 * t1.0 * t136 - t122;
-        let t231 = t0 * t144 - t142;
-        let t232 = t0 * t153 - t151;
-        let t233 = t0 * t171 - t169;
-        let t234 = t0 * t193 - t191;
-        let t235 = t0 * t220 - t218;
-        let t236 = nalgebra::convert::<f64, T>(0.011137000000000001_f64);
-        let t237 = t236 + t28 + t30 - t12 * t13.1 * t31;
-        let t238 = t29 + t12 * t13.0 * t225;
-        let t239 = t109 - t110 - t4 * t140;
+        let t224 = t132.0 * t221 + t132.1 * t222;
+        let t225 = t33 * t13.1 + t13.0 * t31;
+        let t226 = t132.1 * t225 + t34 * t132.0;
+        let t227 = t34 * t132.1 - t132.0 * t225;
+        let t228 = t26 * t14.1
+            - nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t14.0;
+        let t229 = t27;
+        let t230 = t13.1 * t132.1 * t228 - t13.0 * t132.0 * t228;
+        let t231 = t13.1 * t132.0 * t228 + t13.0 * t132.1 * t228;
+        let t232 = t21 + t121 - t123 + t0 * t127;
+        let t233 = t0 * t1.0 * t138 - t124;
+        let t234 = t0 * t146 - t144;
+        let t235 = t0 * t155 - t153;
+        let t236 = t0 * t173 - t171;
+        let t237 = t0 * t195 - t193;
+        let t238 = t0 * t222 - t220;
+        let t239 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
         (
             t224,
             t225,
@@ -971,157 +970,190 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t239,
         )
     };
-    let (t240, t241, t242, t243, t244, t245, t246, t247, t248, t249, t250) = {
-        let t240 = t5.0 * t90 - t5.1 * t148 - t4 * t5.1 * t147;
-        let t241 = t5.0 * t163 + t5.1 * t164 - t4 * t165;
-        let t242 = t5.0 * t183 + t5.1 * t186 + t4 * t187;
-        let t243 = t5.0 * t210 + t5.1 * t213 + t4 * t214;
-        let t244 = t157 + t161 + t162;
-        let t245 = t176 + t181 + t182;
-        let t246 = t203 + t208 + t209;
-        let t247 = t175 + t177 + t178;
-        let t248 = t202 + t204 + t205;
-        let t249 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t250 = t249 * t130.1 * t130.0;
-        (t240, t241, t242, t243, t244, t245, t246, t247, t248, t249, t250)
+    let (
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+    ) = {
+        let t240 = t239 + t28 + t30 - t12 * t34;
+        let t241 = t29 + t12 * t13.0 * t228;
+        let t242 = t111 - t112 - t4 * t142;
+        let t243 = t5.0 * t92 - t5.1 * t150 - t4 * t5.1 * t149;
+        let t244 = t5.0 * t165 + t5.1 * t166 - t4 * t167;
+        let t245 = t5.0 * t185 + t5.1 * t188 + t4 * t189;
+        let t246 = t5.0 * t212 + t5.1 * t215 + t4 * t216;
+        let t247 = t159 + t163 + t164;
+        let t248 = t178 + t183 + t184;
+        let t249 = t205 + t210 + t211;
+        let t250 = t177 + t179 + t180;
+        let t251 = t204 + t206 + t207;
+        let t252 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t253 = t252 * t132.1 * t132.0;
+        (
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+        )
     };
     let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
-    out0[(0, 0)] = t127 + t249 * t130.1 * t130.1;
-    out0[(0, 1)] = t250;
-    out0[(0, 2)] = -t131;
-    out0[(0, 4)] = -t134;
-    out0[(0, 5)] = t138;
-    out0[(0, 6)] = -t145;
-    out0[(0, 7)] = t154;
-    out0[(0, 8)] = -t172;
-    out0[(0, 9)] = t194;
-    out0[(0, 10)] = t221;
-    out0[(0, 11)] = -t223;
-    out0[(0, 12)] = t227;
-    out0[(1, 0)] = t250;
-    out0[(1, 1)] = t127 + t249 * t130.0 * t130.0;
-    out0[(1, 2)] = t132;
-    out0[(1, 4)] = t135;
-    out0[(1, 5)] = t139;
-    out0[(1, 6)] = t146;
-    out0[(1, 7)] = t155;
-    out0[(1, 8)] = t173;
-    out0[(1, 9)] = t195;
-    out0[(1, 10)] = t222;
-    out0[(1, 11)] = t224;
-    out0[(1, 12)] = t228;
-    out0[(2, 0)] = -t131;
-    out0[(2, 1)] = t132;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t28 + t30
-        + nalgebra::convert::<f64, T>(0.04_f64) * t13.1 * t31 + t119 - t121
-        + nalgebra::convert::<f64, T>(0.3_f64) * t125
-        - nalgebra::convert::<f64, T>(0.124_f64) * t126;
-    out0[(2, 4)] = t229;
-    out0[(2, 5)] = t230;
-    out0[(2, 6)] = t231;
-    out0[(2, 7)] = t232;
-    out0[(2, 8)] = t233;
-    out0[(2, 9)] = t234;
-    out0[(2, 10)] = t235;
-    out0[(2, 11)] = t237;
-    out0[(2, 12)] = -t238;
-    out0[(3, 3)] = nalgebra::convert::<f64, T>(28.587_f64);
-    out0[(3, 5)] = -t137;
-    out0[(3, 6)] = t141;
-    out0[(3, 7)] = t150;
-    out0[(3, 8)] = -t168;
-    out0[(3, 9)] = -t190;
-    out0[(3, 10)] = -t217;
-    out0[(3, 12)] = -t226;
-    out0[(4, 0)] = -t134;
-    out0[(4, 1)] = t135;
-    out0[(4, 2)] = t229;
-    out0[(4, 4)] = t21 + t119 - t121;
-    out0[(4, 5)] = -t122;
-    out0[(4, 6)] = -t142;
-    out0[(4, 7)] = -t151;
-    out0[(4, 8)] = -t169;
-    out0[(4, 9)] = -t191;
-    out0[(4, 10)] = -t218;
-    out0[(5, 0)] = t138;
-    out0[(5, 1)] = t139;
-    out0[(5, 2)] = t230;
-    out0[(5, 3)] = -t137;
-    out0[(5, 4)] = -t122;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t107 - t108 + t114;
-    out0[(5, 6)] = t239;
-    out0[(5, 7)] = t240;
-    out0[(5, 8)] = t241;
-    out0[(5, 9)] = t242;
-    out0[(5, 10)] = t243;
-    out0[(6, 0)] = -t145;
-    out0[(6, 1)] = t146;
-    out0[(6, 2)] = t231;
-    out0[(6, 3)] = t141;
-    out0[(6, 4)] = -t142;
-    out0[(6, 5)] = t239;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t88 - t94
-        + t95;
-    out0[(6, 7)] = t91;
-    out0[(6, 8)] = t244;
-    out0[(6, 9)] = t245;
-    out0[(6, 10)] = t246;
-    out0[(7, 0)] = t154;
-    out0[(7, 1)] = t155;
-    out0[(7, 2)] = t232;
-    out0[(7, 3)] = t150;
-    out0[(7, 4)] = -t151;
-    out0[(7, 5)] = t240;
-    out0[(7, 6)] = t91;
-    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t67 - t72 + t74
-        - t75;
-    out0[(7, 8)] = t160;
-    out0[(7, 9)] = -t247;
-    out0[(7, 10)] = -t248;
-    out0[(8, 0)] = -t172;
-    out0[(8, 1)] = t173;
-    out0[(8, 2)] = t233;
-    out0[(8, 3)] = -t168;
-    out0[(8, 4)] = -t169;
-    out0[(8, 5)] = t241;
-    out0[(8, 6)] = t244;
-    out0[(8, 7)] = t160;
-    out0[(8, 8)] = t22 + t50 - t56;
-    out0[(8, 9)] = t53;
-    out0[(8, 10)] = t199;
-    out0[(9, 0)] = t194;
-    out0[(9, 1)] = t195;
-    out0[(9, 2)] = t234;
-    out0[(9, 3)] = -t190;
-    out0[(9, 4)] = -t191;
-    out0[(9, 5)] = t242;
-    out0[(9, 6)] = t245;
-    out0[(9, 7)] = -t247;
-    out0[(9, 8)] = t53;
-    out0[(9, 9)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t40 + t41;
-    out0[(9, 10)] = -t36;
-    out0[(10, 0)] = t221;
-    out0[(10, 1)] = t222;
-    out0[(10, 2)] = t235;
-    out0[(10, 3)] = -t217;
-    out0[(10, 4)] = -t218;
-    out0[(10, 5)] = t243;
-    out0[(10, 6)] = t246;
-    out0[(10, 7)] = -t248;
-    out0[(10, 8)] = t199;
-    out0[(10, 9)] = -t36;
-    out0[(10, 10)] = nalgebra::convert::<f64, T>(0.0071946239_f64);
-    out0[(11, 0)] = -t223;
-    out0[(11, 1)] = t224;
-    out0[(11, 2)] = t237;
-    out0[(11, 11)] = t236 + t28 + t30;
+    out0[(0, 0)] = t129 + t252 * t132.1 * t132.1;
+    out0[(0, 1)] = t253;
+    out0[(0, 2)] = -t133;
+    out0[(0, 4)] = -t136;
+    out0[(0, 5)] = t140;
+    out0[(0, 6)] = -t147;
+    out0[(0, 7)] = t156;
+    out0[(0, 8)] = -t174;
+    out0[(0, 9)] = t196;
+    out0[(0, 10)] = t223;
+    out0[(0, 11)] = -t226;
+    out0[(0, 12)] = t230;
+    out0[(1, 0)] = t253;
+    out0[(1, 1)] = t129 + t252 * t132.0 * t132.0;
+    out0[(1, 2)] = t134;
+    out0[(1, 4)] = t137;
+    out0[(1, 5)] = t141;
+    out0[(1, 6)] = t148;
+    out0[(1, 7)] = t157;
+    out0[(1, 8)] = t175;
+    out0[(1, 9)] = t197;
+    out0[(1, 10)] = t224;
+    out0[(1, 11)] = t227;
+    out0[(1, 12)] = t231;
+    out0[(2, 0)] = -t133;
+    out0[(2, 1)] = t134;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t28 + t30
+        + nalgebra::convert::<f64, T>(0.04_f64) * t34 + t121 - t123
+        + nalgebra::convert::<f64, T>(0.3_f64) * t127
+        - nalgebra::convert::<f64, T>(0.124_f64) * t128;
+    out0[(2, 4)] = t232;
+    out0[(2, 5)] = t233;
+    out0[(2, 6)] = t234;
+    out0[(2, 7)] = t235;
+    out0[(2, 8)] = t236;
+    out0[(2, 9)] = t237;
+    out0[(2, 10)] = t238;
+    out0[(2, 11)] = t240;
+    out0[(2, 12)] = -t241;
+    out0[(3, 3)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
+    out0[(3, 5)] = -t139;
+    out0[(3, 6)] = t143;
+    out0[(3, 7)] = t152;
+    out0[(3, 8)] = -t170;
+    out0[(3, 9)] = -t192;
+    out0[(3, 10)] = -t219;
+    out0[(3, 12)] = -t229;
+    out0[(4, 0)] = -t136;
+    out0[(4, 1)] = t137;
+    out0[(4, 2)] = t232;
+    out0[(4, 4)] = t21 + t121 - t123;
+    out0[(4, 5)] = -t124;
+    out0[(4, 6)] = -t144;
+    out0[(4, 7)] = -t153;
+    out0[(4, 8)] = -t171;
+    out0[(4, 9)] = -t193;
+    out0[(4, 10)] = -t220;
+    out0[(5, 0)] = t140;
+    out0[(5, 1)] = t141;
+    out0[(5, 2)] = t233;
+    out0[(5, 3)] = -t139;
+    out0[(5, 4)] = -t124;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t109 - t110
+        + t116;
+    out0[(5, 6)] = t242;
+    out0[(5, 7)] = t243;
+    out0[(5, 8)] = t244;
+    out0[(5, 9)] = t245;
+    out0[(5, 10)] = t246;
+    out0[(6, 0)] = -t147;
+    out0[(6, 1)] = t148;
+    out0[(6, 2)] = t234;
+    out0[(6, 3)] = t143;
+    out0[(6, 4)] = -t144;
+    out0[(6, 5)] = t242;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t90 - t96 + t97;
+    out0[(6, 7)] = t93;
+    out0[(6, 8)] = t247;
+    out0[(6, 9)] = t248;
+    out0[(6, 10)] = t249;
+    out0[(7, 0)] = t156;
+    out0[(7, 1)] = t157;
+    out0[(7, 2)] = t235;
+    out0[(7, 3)] = t152;
+    out0[(7, 4)] = -t153;
+    out0[(7, 5)] = t243;
+    out0[(7, 6)] = t93;
+    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t69 - t74 + t76
+        - t77;
+    out0[(7, 8)] = t162;
+    out0[(7, 9)] = -t250;
+    out0[(7, 10)] = -t251;
+    out0[(8, 0)] = -t174;
+    out0[(8, 1)] = t175;
+    out0[(8, 2)] = t236;
+    out0[(8, 3)] = -t170;
+    out0[(8, 4)] = -t171;
+    out0[(8, 5)] = t244;
+    out0[(8, 6)] = t247;
+    out0[(8, 7)] = t162;
+    out0[(8, 8)] = t22 + t52 - t58;
+    out0[(8, 9)] = t55;
+    out0[(8, 10)] = t201;
+    out0[(9, 0)] = t196;
+    out0[(9, 1)] = t197;
+    out0[(9, 2)] = t237;
+    out0[(9, 3)] = -t192;
+    out0[(9, 4)] = -t193;
+    out0[(9, 5)] = t245;
+    out0[(9, 6)] = t248;
+    out0[(9, 7)] = -t250;
+    out0[(9, 8)] = t55;
+    out0[(9, 9)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t42 + t43;
+    out0[(9, 10)] = -t38;
+    out0[(10, 0)] = t223;
+    out0[(10, 1)] = t224;
+    out0[(10, 2)] = t238;
+    out0[(10, 3)] = -t219;
+    out0[(10, 4)] = -t220;
+    out0[(10, 5)] = t246;
+    out0[(10, 6)] = t249;
+    out0[(10, 7)] = -t251;
+    out0[(10, 8)] = t201;
+    out0[(10, 9)] = -t38;
+    out0[(10, 10)] = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+    out0[(11, 0)] = -t226;
+    out0[(11, 1)] = t227;
+    out0[(11, 2)] = t240;
+    out0[(11, 11)] = t239 + t28 + t30;
     out0[(11, 12)] = -t29;
-    out0[(12, 0)] = t227;
-    out0[(12, 1)] = t228;
-    out0[(12, 2)] = -t238;
-    out0[(12, 3)] = -t226;
+    out0[(12, 0)] = t230;
+    out0[(12, 1)] = t231;
+    out0[(12, 2)] = -t241;
+    out0[(12, 3)] = -t229;
     out0[(12, 11)] = -t29;
-    out0[(12, 12)] = nalgebra::convert::<f64, T>(0.0041600000000000005_f64);
+    out0[(12, 12)] = nalgebra::convert::<f64, T>(0.0041600489_f64);
     out0
 }
 ///  C(q, qd), 13 x 13: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -1176,35 +1208,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t27,
         t28,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(38.67_f64);
+        let t0 = nalgebra::convert::<f64, T>(38.670001_f64);
         let t1 = nalgebra::convert::<f64, T>(1.6_f64);
         let t2 = nalgebra::convert::<f64, T>(10.13_f64);
         let t3 = nalgebra::convert::<f64, T>(4.97_f64);
         let t4 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t6 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t7 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t8 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t9 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t10 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t13 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t14 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t16 = crate::trig::sin_cos(q[4]);
-        let t17 = crate::trig::sin_cos(q[5]);
-        let t18 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t20 = crate::trig::sin_cos(q[6]);
-        let t21 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t23 = crate::trig::sin_cos(q[7]);
-        let t24 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t25 = crate::trig::sin_cos(q[8]);
-        let t26 = crate::trig::sin_cos(q[9]);
-        let t27 = crate::trig::sin_cos(q[10]);
-        let t28 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t5 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t6 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t7 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t8 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t9 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t12 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t14 = crate::trig::sin_cos(q[4]);
+        let t15 = crate::trig::sin_cos(q[5]);
+        let t16 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t17 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t18 = crate::trig::sin_cos(q[6]);
+        let t19 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t20 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t21 = crate::trig::sin_cos(q[7]);
+        let t22 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t23 = crate::trig::sin_cos(q[8]);
+        let t24 = crate::trig::sin_cos(q[9]);
+        let t25 = crate::trig::sin_cos(q[10]);
+        let t26 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t27 = crate::trig::sin_cos(q[11]);
+        let t28 = crate::trig::sin_cos(q[12]);
         (
             t0,
             t1,
@@ -1268,35 +1300,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t56,
         t57,
     ) = {
-        let t29 = crate::trig::sin_cos(q[11]);
-        let t30 = crate::trig::sin_cos(q[12]);
-        let t31 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t33 = t17.1 * t17.1;
-        let t34 = t17.0 * t17.0;
-        let t35 = t20.1 * t20.1;
-        let t36 = t20.0 * t20.0;
-        let t37 = t35 - t36;
-        let t38 = t23.1 * t23.1;
-        let t39 = t23.0 * t23.0;
-        let t40 = t38 - t39;
-        let t41 = t25.1 * t25.1;
-        let t42 = t25.0 * t25.0;
-        let t43 = t41 - t42;
-        let t44 = t26.1 * t26.1;
-        let t45 = t26.0 * t26.0;
-        let t46 = t44 - t45;
-        let t47 = t27.1 * t27.1;
-        let t48 = t27.0 * t27.0;
-        let t49 = t47 - t48;
-        let t50 = nalgebra::convert::<f64, T>(1.486_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.01625_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t30 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t31 = t15.1 * t15.1;
+        let t32 = t15.0 * t15.0;
+        let t33 = t18.1 * t18.1;
+        let t34 = t18.0 * t18.0;
+        let t35 = t33 - t34;
+        let t36 = t21.1 * t21.1;
+        let t37 = t21.0 * t21.0;
+        let t38 = t36 - t37;
+        let t39 = t23.1 * t23.1;
+        let t40 = t23.0 * t23.0;
+        let t41 = t39 - t40;
+        let t42 = t24.1 * t24.1;
+        let t43 = t24.0 * t24.0;
+        let t44 = t42 - t43;
+        let t45 = t25.1 * t25.1;
+        let t46 = t25.0 * t25.0;
+        let t47 = t45 - t46;
+        let t48 = nalgebra::convert::<f64, T>(1.4860000199999999_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.01625_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
         (
             t29,
             t30,
@@ -1360,35 +1392,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t85,
         t86,
     ) = {
-        let t58 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.050414865_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.04236840125_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.001493576_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.007508112_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.01122881746_f64);
         (
             t58,
             t59,
@@ -1452,37 +1484,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t114,
         t115,
     ) = {
-        let t87 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.00136681475_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t101 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t102 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t103 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t101 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t103 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
         let t104 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t105 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t106 = t100 + nalgebra::convert::<f64, T>(0.084_f64) + t102 * t30.1
-            + t105 * t30.0;
-        let t107 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t108 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t109 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
-        let t110 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t111 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t49
-            + t110 * t27.1 * t27.0;
-        let t112 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t113 = t112 * t27.0 - t98 * t27.1;
-        let t114 = t98 * t27.0 + t99 * t27.1;
-        let t115 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+        let t105 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t107 = t98 + nalgebra::convert::<f64, T>(0.08400008_f64) + t99 * t28.1
+            + t106 * t28.0;
+        let t108 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t109 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t110 = t27.1 * t107 - t109 * t27.0;
+        let t111 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t112 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t113 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t114 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t47
+            + t113 * t25.1 * t25.0;
+        let t115 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
         (
             t87,
             t88,
@@ -1546,36 +1578,36 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t143,
         t144,
     ) = {
-        let t116 = t92 * t27.1 + t115 * t27.0;
-        let t117 = t92 * t27.0 - t93 * t27.1;
-        let t118 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t119 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t120 = t119 * t116;
-        let t121 = t84 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t116;
-        let t122 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t123 = t117 - t85;
-        let t124 = t86 + t109 + t111;
-        let t125 = t87 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t120;
-        let t126 = t88 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t109
-            - t111 + t120;
-        let t127 = t89 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t113;
-        let t128 = t108 * t27.1 * t27.0 - t97 * t49 - t31 * t117 - t90;
-        let t129 = t114 - t91;
-        let t130 = t124 - t125;
-        let t131 = t104 * (t124 + t125);
-        let t132 = t104 * t46 * t130 - t107 * t26.1 * t26.0 * t127;
-        let t133 = t26.1 * t128 - t26.0 * t129;
-        let t134 = t26.0 * t128 + t26.1 * t129;
-        let t135 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t136 = t26.1 * t121 + t135 * t26.0;
-        let t137 = t136 - t75;
-        let t138 = t76 - t123;
-        let t139 = t26.0 * t121 - t122 * t26.1 - t77;
-        let t140 = t78 + t131 + t132;
-        let t141 = t79 + t126;
-        let t142 = t80 + t131 - t132;
-        let t143 = t81 + t133;
-        let t144 = t26.1 * t26.0 * t130 + t46 * t127 - t82;
+        let t116 = t115 * t25.0 - t96 * t25.1;
+        let t117 = t96 * t25.0 + t97 * t25.1;
+        let t118 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t119 = t90 * t25.1 + t118 * t25.0;
+        let t120 = t90 * t25.0 - t91 * t25.1;
+        let t121 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t122 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t123 = t122 * t119;
+        let t124 = t82 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t119;
+        let t125 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t126 = t120 - t83;
+        let t127 = t84 + t112 + t114;
+        let t128 = t85 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t123;
+        let t129 = t86 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t112
+            - t114 + t123;
+        let t130 = t87 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t116;
+        let t131 = t111 * t25.1 * t25.0 - t95 * t47 - t29 * t120 - t88;
+        let t132 = t117 - t89;
+        let t133 = t127 - t128;
+        let t134 = t104 * (t127 + t128);
+        let t135 = t104 * t44 * t133 - t108 * t24.1 * t24.0 * t130;
+        let t136 = t24.1 * t131 - t24.0 * t132;
+        let t137 = t24.0 * t131 + t24.1 * t132;
+        let t138 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t139 = t24.1 * t124 + t138 * t24.0;
+        let t140 = t139 - t73;
+        let t141 = t74 - t126;
+        let t142 = t24.0 * t124 - t125 * t24.1 - t75;
+        let t143 = t76 + t134 + t135;
+        let t144 = t77 + t129;
         (
             t116,
             t117,
@@ -1639,39 +1671,39 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t172,
         t173,
     ) = {
-        let t145 = t83 - t134;
-        let t146 = t140 - t141;
-        let t147 = t104 * (t140 + t141);
-        let t148 = t104 * t43 * t146 + t107 * t25.1 * t25.0 * t143;
-        let t149 = t25.1 * t144 - t25.0 * t145;
-        let t150 = t25.1 * t137 - t25.0 * t138;
-        let t151 = t25.0 * t137 + t25.1 * t138;
-        let t152 = (t25.0 * t144 + t25.1 * t145);
-        let t153 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t154 = t153 * t139;
-        let t155 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t156 = t155 * t150;
-        let t157 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t158 = t157 * t150;
-        let t159 = t150 - nalgebra::convert::<f64, T>(0.35937_f64) - t66;
-        let t160 = t67 + nalgebra::convert::<f64, T>(1.672704_f64) + t139;
-        let t161 = t68 - t151;
-        let t162 = t69 + nalgebra::convert::<f64, T>(0.642318336_f64) + t147 + t148
-            + t154;
-        let t163 = t70 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t142
-            - t156;
-        let t164 = t71 + nalgebra::convert::<f64, T>(0.671966361_f64) + t147 - t148
-            + t154 - t156;
-        let t165 = t72 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t149
-            - t158 + t21 * t139;
-        let t166 = t73 - ((t25.1 * t25.0 * t146 - t43 * t143) + t22 * t151);
-        let t167 = t24 * t151 - t152 - t74;
-        let t168 = t162 - t163;
-        let t169 = t104 * (t162 + t163);
-        let t170 = t104 * t40 * t168 - t107 * t23.1 * t23.0 * t165;
-        let t171 = t23.1 * t166 - t23.0 * t167;
-        let t172 = t23.0 * t166 + t23.1 * t167;
-        let t173 = t23.1 * t159 - t23.0 * t160;
+        let t145 = t78 + t134 - t135;
+        let t146 = t79 + t136;
+        let t147 = t24.1 * t24.0 * t133 + t44 * t130 - t80;
+        let t148 = t81 - t137;
+        let t149 = t143 - t144;
+        let t150 = t104 * (t143 + t144);
+        let t151 = t104 * t41 * t149 + t108 * t23.1 * t23.0 * t146;
+        let t152 = t23.1 * t147 - t23.0 * t148;
+        let t153 = t23.1 * t140 - t23.0 * t141;
+        let t154 = t23.0 * t140 + t23.1 * t141;
+        let t155 = (t23.0 * t147 + t23.1 * t148);
+        let t156 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t157 = t156 * t142;
+        let t158 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t159 = t158 * t153;
+        let t160 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t161 = t160 * t153;
+        let t162 = t153 - nalgebra::convert::<f64, T>(0.359370165_f64) - t64;
+        let t163 = t65 + nalgebra::convert::<f64, T>(1.672704768_f64) + t142;
+        let t164 = t66 - t154;
+        let t165 = t67 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t150 + t151
+            + t157;
+        let t166 = t68 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t145
+            - t159;
+        let t167 = t69 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t150 - t151
+            + t157 - t159;
+        let t168 = t70 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t152
+            - t161 + t19 * t142;
+        let t169 = t71 - ((t23.1 * t23.0 * t149 - t41 * t146) + t20 * t154);
+        let t170 = t22 * t154 - t155 - t72;
+        let t171 = t165 - t166;
+        let t172 = t104 * (t165 + t166);
+        let t173 = t104 * t38 * t171 - t108 * t21.1 * t21.0 * t168;
         (
             t145,
             t146,
@@ -1735,37 +1767,36 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t201,
         t202,
     ) = {
-        let t174 = t23.0 * t159 + t23.1 * t160;
-        let t175 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t176 = t175 * t173;
-        let t177 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t178 = t57 + nalgebra::convert::<f64, T>(0.6552975_f64) + t173;
-        let t179 = t58 - t161;
-        let t180 = t174 - t59;
-        let t181 = t60 + t169 + t170;
-        let t182 = t61 + t177 + t164 + t176;
-        let t183 = t62 + t177 + t169 - t170 + t176;
-        let t184 = t21 * t161 - t171 - t63;
-        let t185 = t23.1 * t23.0 * t168 + t40 * t165 - t22 * t174 - t64;
-        let t186 = t65 + t172;
-        let t187 = t181 - t182;
-        let t188 = t104 * (t181 + t182);
-        let t189 = t104 * t37 * t187 - t107 * t20.1 * t20.0 * t184;
-        let t190 = t20.1 * t185 + t20.0 * t186;
-        let t191 = t20.1 * t178 - t20.0 * t179;
-        let t192 = t20.0 * t178 + t20.1 * t179;
-        let t193 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t194 = t193 * t180;
-        let t195 = nalgebra::convert::<f64, T>(1.115491376_f64);
-        let t196 = t191 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t197 = t53 + nalgebra::convert::<f64, T>(3.530036_f64) + t180;
-        let t198 = t54 + t192;
-        let t199 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t195 + t188
-            + t189 + t194;
-        let t200 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t183;
-        let t201 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t195 + t188 - t189
-            + t194;
-        let t202 = t19 * t191 - t190 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t174 = t21.1 * t169 - t21.0 * t170;
+        let t175 = t21.0 * t169 + t21.1 * t170;
+        let t176 = t21.1 * t162 - t21.0 * t163;
+        let t177 = t21.0 * t162 + t21.1 * t163;
+        let t178 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t179 = t178 * t176;
+        let t180 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t181 = t55 + nalgebra::convert::<f64, T>(0.655297665_f64) + t176;
+        let t182 = t56 - t164;
+        let t183 = t177 - t57;
+        let t184 = t58 + t172 + t173;
+        let t185 = t59 + t180 + t167 + t179;
+        let t186 = t60 + t180 + t172 - t173 + t179;
+        let t187 = t19 * t164 - t174 - t61;
+        let t188 = t21.1 * t21.0 * t171 + t38 * t168 - t20 * t177 - t62;
+        let t189 = t63 + t175;
+        let t190 = t184 - t185;
+        let t191 = t104 * (t184 + t185);
+        let t192 = t104 * t35 * t190 - t108 * t18.1 * t18.0 * t187;
+        let t193 = t18.1 * t188 + t18.0 * t189;
+        let t194 = t18.1 * t181 - t18.0 * t182;
+        let t195 = t18.0 * t181 + t18.1 * t182;
+        let t196 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t197 = t196 * t183;
+        let t198 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
+        let t199 = t194 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t200 = t51 + nalgebra::convert::<f64, T>(3.530036632_f64) + t183;
+        let t201 = t52 + t195;
+        let t202 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t198 + t191
+            + t192 + t197;
         (
             t174,
             t175,
@@ -1829,40 +1860,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t230,
         t231,
     ) = {
-        let t203 = t55 + t20.1 * t20.0 * t187 + t37 * t184;
-        let t204 = t56 + t19 * t192 - ((t20.0 * t185 - t20.1 * t186));
-        let t205 = t52 + t17.1 * t196 + t17.0 * t197;
-        let t206 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t198;
-        let t207 = t16.1 * t205 - t16.0 * t206;
-        let t208 = nalgebra::convert::<f64, T>(0.0334_f64) + t29.1 * t106 - t51
-            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t207
-            - nalgebra::convert::<f64, T>(1.772394_f64) - t50;
-        let t209 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t29.0 * t106 + t16.0 * t205
-            + t16.1 * t206;
-        let t210 = crate::trig::sin_cos(q[2]);
-        let t211 = t17.1 * t197 - t17.0 * t196;
-        let t212 = t20.1 * t179 + t20.0 * t178;
-        let t213 = t23.1 * t160 + t23.0 * t159;
-        let t214 = t164 + t22 * t173;
-        let t215 = t17.0 * t173 - t17.1 * t20.1 * t213;
-        let t216 = t25.1 * t138 + t25.0 * t137;
-        let t217 = t149 - t158;
-        let t218 = t142 - t22 * t150;
-        let t219 = t23.1 * t217 - t23.0 * t218;
-        let t220 = t22 * t23.0 * t216 - ((t157 * t216 - t152));
-        let t221 = t20.1 * t23.1 * t216 + t20.0 * t150;
-        let t222 = t20.1 * t150 - t20.0 * t23.1 * t216;
-        let t223 = t17.1 * t221 + t17.0 * t23.0 * t216;
-        let t224 = t135 * t26.1 - t26.0 * t121;
-        let t225 = t25.1 * t133 + t25.0 * t126 - t157 * t25.0 * t224;
-        let t226 = t134 - t22 * t25.0 * t224;
-        let t227 = t23.1 * t225 - t23.0 * t226;
-        let t228 = t23.1 * t25.1 * t224 - t23.0 * t136;
-        let t229 = t23.0 * t25.1 * t224 + t23.1 * t136;
-        let t230 = ((t25.0 * t133 - t25.1 * t126) + t22 * t136 + t157 * t25.1 * t224)
-            - t22 * t229;
-        let t231 = t20.1 * t228 - t20.0 * t25.0 * t224;
+        let t203 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t186;
+        let t204 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t198 + t191 - t192
+            + t197;
+        let t205 = t17 * t194 - t193 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t206 = t53 + t18.1 * t18.0 * t190 + t35 * t187;
+        let t207 = t54 + t17 * t195 - ((t18.0 * t188 - t18.1 * t189));
+        let t208 = t50 + t15.1 * t199 + t15.0 * t200;
+        let t209 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t201;
+        let t210 = t14.1 * t208 - t14.0 * t209;
+        let t211 = nalgebra::convert::<f64, T>(0.03340002_f64) + t110 - t49
+            + nalgebra::convert::<f64, T>(2.5180503_f64) + t210
+            - nalgebra::convert::<f64, T>(1.772394186_f64) - t48;
+        let t212 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t27.0 * t107 + t101 * t27.1
+            + t14.0 * t208 + t14.1 * t209;
+        let t213 = crate::trig::sin_cos(q[2]);
+        let t214 = t15.1 * t200 - t15.0 * t199;
+        let t215 = t18.1 * t182 + t18.0 * t181;
+        let t216 = t21.1 * t163 + t21.0 * t162;
+        let t217 = t167 + t20 * t176;
+        let t218 = t15.0 * t176 - t15.1 * t18.1 * t216;
+        let t219 = t23.1 * t141 + t23.0 * t140;
+        let t220 = t152 - t161;
+        let t221 = t145 - t20 * t153;
+        let t222 = t21.1 * t220 - t21.0 * t221;
+        let t223 = t20 * t21.0 * t219 - ((t160 * t219 - t155));
+        let t224 = t18.1 * t21.1 * t219 + t18.0 * t153;
+        let t225 = t18.1 * t153 - t18.0 * t21.1 * t219;
+        let t226 = t15.1 * t224 + t15.0 * t21.0 * t219;
+        let t227 = t138 * t24.1 - t24.0 * t124;
+        let t228 = t23.1 * t136 + t23.0 * t129 - t160 * t23.0 * t227;
+        let t229 = t137 - t20 * t23.0 * t227;
+        let t230 = t21.1 * t228 - t21.0 * t229;
+        let t231 = t21.1 * t23.1 * t227 - t21.0 * t139;
         (
             t203,
             t204,
@@ -1926,36 +1957,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t259,
         t260,
     ) = {
-        let t232 = t20.0 * t228 + t20.1 * t25.0 * t224;
-        let t233 = t17.1 * t231 + t17.0 * t229;
-        let t234 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t235 = t115 * t27.1 - t234 * t27.0;
-        let t236 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t237 = t236 + t31 * t116;
-        let t238 = t26.1 * t113 + t26.0 * t237;
-        let t239 = t25.1 * t26.1 * t235 + t25.0 * t116;
-        let t240 = t25.0 * t26.1 * t235 - t25.1 * t116;
-        let t241 = t25.1 * t238 - t25.0 * t114 - t157 * t240;
-        let t242 = t26.0 * t113 - t26.1 * t237 - t22 * t240;
-        let t243 = t23.1 * t241 - t23.0 * t242;
-        let t244 = t23.1 * t239 - t23.0 * t26.0 * t235;
-        let t245 = t23.0 * t239 + t23.1 * t26.0 * t235;
-        let t246 = ((t25.0 * t238 + t25.1 * t114) + t22 * t26.0 * t235 + t157 * t239)
-            - t22 * t245;
-        let t247 = t20.1 * t244 - t20.0 * t240;
-        let t248 = t20.0 * t244 + t20.1 * t240;
-        let t249 = t17.1 * t247 + t17.0 * t245;
-        let t250 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t251 = t105 * t30.1 - t250 * t30.0;
-        let t252 = qd[0] * t210.1 + qd[1] * t210.0;
-        let t253 = qd[1] * t210.1 - qd[0] * t210.0;
-        let t254 = t253 - nalgebra::convert::<f64, T>(0.062_f64) * qd[2];
-        let t255 = t254 + nalgebra::convert::<f64, T>(0.15_f64) * qd[2];
-        let t256 = t16.1 * t252 + t16.0 * t255;
-        let t257 = t16.1 * t255 - t16.0 * t252;
-        let t258 = qd[2] + qd[4];
-        let t259 = t17.1 * t256 - qd[3] * t17.0;
-        let t260 = qd[3] * t17.1 + t17.0 * t256;
+        let t232 = t21.0 * t23.1 * t227 + t21.1 * t139;
+        let t233 = ((t23.0 * t136 - t23.1 * t129) + t20 * t139 + t160 * t23.1 * t227)
+            - t20 * t232;
+        let t234 = t18.1 * t231 - t18.0 * t23.0 * t227;
+        let t235 = t18.0 * t231 + t18.1 * t23.0 * t227;
+        let t236 = t15.1 * t234 + t15.0 * t232;
+        let t237 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t238 = t118 * t25.1 - t237 * t25.0;
+        let t239 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t240 = t239 + t29 * t119;
+        let t241 = t24.1 * t116 + t24.0 * t240;
+        let t242 = t23.1 * t24.1 * t238 + t23.0 * t119;
+        let t243 = t23.0 * t24.1 * t238 - t23.1 * t119;
+        let t244 = t23.1 * t241 - t23.0 * t117 - t160 * t243;
+        let t245 = t24.0 * t116 - t24.1 * t240 - t20 * t243;
+        let t246 = t21.1 * t244 - t21.0 * t245;
+        let t247 = t21.1 * t242 - t21.0 * t24.0 * t238;
+        let t248 = t21.0 * t242 + t21.1 * t24.0 * t238;
+        let t249 = ((t23.0 * t241 + t23.1 * t117) + t20 * t24.0 * t238 + t160 * t242)
+            - t20 * t248;
+        let t250 = t18.1 * t247 - t18.0 * t243;
+        let t251 = t18.0 * t247 + t18.1 * t243;
+        let t252 = t15.1 * t250 + t15.0 * t248;
+        let t253 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t254 = t106 * t28.1 - t253 * t28.0;
+        let t255 = qd[0] * t213.1 + qd[1] * t213.0;
+        let t256 = qd[1] * t213.1 - qd[0] * t213.0;
+        let t257 = t256 - nalgebra::convert::<f64, T>(0.062_f64) * qd[2];
+        let t258 = t257 + nalgebra::convert::<f64, T>(0.15_f64) * qd[2];
+        let t259 = t14.1 * t255 + t14.0 * t258;
+        let t260 = t14.1 * t258 - t14.0 * t255;
         (
             t232,
             t233,
@@ -2019,35 +2051,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t288,
         t289,
     ) = {
-        let t261 = t259 + t19 * qd[5];
-        let t262 = t257 + t19 * t17.0 * t258;
-        let t263 = qd[5] * t20.0 - t17.0 * t20.1 * t258;
-        let t264 = qd[5] * t20.1 + t17.0 * t20.0 * t258;
-        let t265 = t20.1 * t261 + t20.0 * t262;
-        let t266 = t20.1 * t262 - t20.0 * t261;
-        let t267 = qd[6] + t17.1 * t258;
-        let t268 = t266 + t21 * t267;
-        let t269 = t260 - t22 * t264;
-        let t270 = t23.1 * t263 + t23.0 * t267;
-        let t271 = t23.1 * t267 - t23.0 * t263;
-        let t272 = t23.1 * t265 + t23.0 * t269;
-        let t273 = t23.1 * t269 - t23.0 * t265;
-        let t274 = qd[7] - t264;
-        let t275 = t272 - t157 * t274;
-        let t276 = t273 - t22 * t274;
-        let t277 = t24 * t270 + t21 * t271 - t268;
-        let t278 = t25.1 * t270 - t25.0 * t274;
-        let t279 = t25.1 * t274 + t25.0 * t270;
-        let t280 = t25.1 * t275 - t25.0 * t277;
-        let t281 = t25.1 * t277 + t25.0 * t275;
-        let t282 = qd[8] + t271;
-        let t283 = t26.1 * t278 + t26.0 * t282;
-        let t284 = t26.1 * t282 - t26.0 * t278;
-        let t285 = t26.1 * t280 + t26.0 * t276;
-        let t286 = t26.1 * t276 - t26.0 * t280;
-        let t287 = qd[9] + t279;
-        let t288 = t286 + t15 * t287;
-        let t289 = t281 - t31 * t284;
+        let t261 = qd[2] + qd[4];
+        let t262 = t15.1 * t259 - qd[3] * t15.0;
+        let t263 = qd[3] * t15.1 + t15.0 * t259;
+        let t264 = t262 + t17 * qd[5];
+        let t265 = t260 + t17 * t15.0 * t261;
+        let t266 = qd[5] * t18.0 - t15.0 * t18.1 * t261;
+        let t267 = qd[5] * t18.1 + t15.0 * t18.0 * t261;
+        let t268 = t18.1 * t264 + t18.0 * t265;
+        let t269 = t18.1 * t265 - t18.0 * t264;
+        let t270 = qd[6] + t15.1 * t261;
+        let t271 = t269 + t19 * t270;
+        let t272 = t263 - t20 * t267;
+        let t273 = t21.1 * t266 + t21.0 * t270;
+        let t274 = t21.1 * t270 - t21.0 * t266;
+        let t275 = t21.1 * t268 + t21.0 * t272;
+        let t276 = t21.1 * t272 - t21.0 * t268;
+        let t277 = qd[7] - t267;
+        let t278 = t275 - t160 * t277;
+        let t279 = t276 - t20 * t277;
+        let t280 = t22 * t273 + t19 * t274 - t271;
+        let t281 = t23.1 * t273 - t23.0 * t277;
+        let t282 = t23.1 * t277 + t23.0 * t273;
+        let t283 = t23.1 * t278 - t23.0 * t280;
+        let t284 = t23.1 * t280 + t23.0 * t278;
+        let t285 = qd[8] + t274;
+        let t286 = t24.1 * t281 + t24.0 * t285;
+        let t287 = t24.1 * t285 - t24.0 * t281;
+        let t288 = t24.1 * t283 + t24.0 * t279;
+        let t289 = t24.1 * t279 - t24.0 * t283;
         (
             t261,
             t262,
@@ -2111,35 +2143,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t317,
         t318,
     ) = {
-        let t290 = t27.1 * t283 + t27.0 * t287;
-        let t291 = t27.1 * t287 - t27.0 * t283;
-        let t292 = t27.1 * t285 + t27.0 * t289;
-        let t293 = t27.1 * t289 - t27.0 * t285;
-        let t294 = qd[10] - t284;
-        let t295 = t254 + nalgebra::convert::<f64, T>(0.02_f64) * qd[2];
-        let t296 = t29.1 * t252 + t29.0 * t295;
-        let t297 = t29.1 * t295 - t29.0 * t252;
-        let t298 = qd[2] + qd[11];
-        let t299 = t297 + nalgebra::convert::<f64, T>(0.08_f64) * t298;
-        let t300 = t30.1 * t296 - qd[3] * t30.0;
-        let t301 = qd[3] * t30.1 + t30.0 * t296;
-        let t302 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t303 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t304 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t305 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t306 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t307 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t308 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t309 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t310 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t311 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t312 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t313 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t314 = t97 * t291;
-        let t315 = t98 * t294;
-        let t316 = t94 * t292;
-        let t317 = t92 * t288;
-        let t318 = t118 * t291;
+        let t290 = qd[9] + t282;
+        let t291 = t289 + t13 * t290;
+        let t292 = t284 - t29 * t287;
+        let t293 = t25.1 * t286 + t25.0 * t290;
+        let t294 = t25.1 * t290 - t25.0 * t286;
+        let t295 = t25.1 * t288 + t25.0 * t292;
+        let t296 = t25.1 * t292 - t25.0 * t288;
+        let t297 = qd[10] - t287;
+        let t298 = t257 + nalgebra::convert::<f64, T>(0.02_f64) * qd[2];
+        let t299 = t27.1 * t255 + t27.0 * t298;
+        let t300 = t27.1 * t298 - t27.0 * t255;
+        let t301 = qd[2] + qd[11];
+        let t302 = t300 + nalgebra::convert::<f64, T>(0.08_f64) * t301;
+        let t303 = t28.1 * t299 - qd[3] * t28.0;
+        let t304 = qd[3] * t28.1 + t28.0 * t299;
+        let t305 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t306 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t307 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t308 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t309 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t310 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t311 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t312 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t313 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t314 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t315 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t316 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t317 = t95 * t294;
+        let t318 = t96 * t297;
         (
             t290,
             t291,
@@ -2203,50 +2235,44 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t346,
         t347,
     ) = {
-        let t319 = t234 * t294;
-        let t320 = t95 * t290 - t314 - t315 + t115 * t288 - t118 * t293;
-        let t321 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t291
-            - t97 * t290 - t99 * t294 + t316 + t317;
-        let t322 = t10 * t292 + (t93 * t294 + t318);
-        let t323 = t10 * t293;
-        let t324 = t323 - ((t94 * t290 - t319));
-        let t325 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t326 = t325 * t288 + (t92 * t291 + t115 * t290);
-        let t327 = nalgebra::convert::<f64, T>(0.002645_f64);
-        let t328 = nalgebra::convert::<f64, T>(0.001145_f64);
-        let t329 = t328 * t30.1 * t298;
-        let t330 = t5 * qd[12];
-        let t331 = t250 * t299;
-        let t332 = t250 * qd[12];
-        let t333 = t105 * qd[12];
-        let t334 = t13 * t300 + t333;
-        let t335 = t13 * t301;
-        let t336 = t102 * qd[12] - t335;
-        let t337 = t11 * t296 + t30.1 * t334 - t30.0 * t336;
-        let t338 = t100 * t298 + t11 * t297 + t13 * t299
-            + (t250 * t30.1 * t298 + t103 * t30.0 * t298);
-        let t339 = t27.0 * t322 + t27.1 * t324;
-        let t340 = t86 * t283 + t89 * t284 - t90 * t287 + t313 * t286 - t312 * t281
-            + t27.1 * t320 - t27.0 * t321;
-        let t341 = t89 * t283 + t87 * t284 - t91 * t287 - (t85 * t285 + t84 * t281)
-            - ((t96 * t294 - t98 * t290 - t99 * t291 + t92 * t293 + t115 * t292)
-                + t31 * t339);
-        let t342 = t9 * t285
-            - ((t313 * t284
-                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t287))
-            + t27.1 * t322 - t27.0 * t324;
-        let t343 = t9 * t286
-            + (t85 * t283 + nalgebra::convert::<f64, T>(0.09996_f64) * t287) + t326;
-        let t344 = t78 * t278 + t81 * t279 - t82 * t282 + t76 * t276 - t309 * t281
-            + t26.1 * t340 - t26.0 * t341;
-        let t345 = t83 * t282 - t81 * t278 - t79 * t279 + t310 * t276 - t77 * t280
-            - ((t88 * t287 - t90 * t283 - t91 * t284 + t84 * t286 + t312 * t285
-                + t27.0 * t320 + t27.1 * t321 + t31 * t326));
-        let t346 = t8 * t280 - ((t76 * t282 - t309 * t279)) + t26.1 * t342
-            - t26.0 * t343;
-        let t347 = t8 * t281 + (t310 * t282 - t77 * t278)
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t281
-                - ((t84 * t284 + t312 * t283)) + t339);
+        let t319 = t92 * t295;
+        let t320 = t90 * t291;
+        let t321 = t121 * t294;
+        let t322 = t237 * t297;
+        let t323 = t93 * t293 - t317 - t318 + t118 * t291 - t121 * t296;
+        let t324 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t294 - t95 * t293
+            - t97 * t297 + t319 + t320;
+        let t325 = t9 * t295 + (t91 * t297 + t321);
+        let t326 = t9 * t296;
+        let t327 = t326 - ((t92 * t293 - t322));
+        let t328 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t329 = t328 * t291 + (t90 * t294 + t118 * t293);
+        let t330 = nalgebra::convert::<f64, T>(0.0026450467999999997_f64);
+        let t331 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
+        let t332 = t331 * t28.1 * t301;
+        let t333 = t102 * qd[12];
+        let t334 = t101 * t303;
+        let t335 = t253 * t302;
+        let t336 = t101 * t28.1 * t301;
+        let t337 = t253 * qd[12];
+        let t338 = t12 * t303 - ((t336 - t100 * qd[12]));
+        let t339 = t12 * t304;
+        let t340 = (t109 * t28.0 * t301 + t337) - t339;
+        let t341 = t10 * t299 + t28.1 * t338 - t28.0 * t340;
+        let t342 = t98 * t301 + t10 * t300 + t12 * t302
+            + (t253 * t28.1 * t301 + t100 * t28.0 * t301);
+        let t343 = t25.0 * t325 + t25.1 * t327;
+        let t344 = t84 * t286 + t87 * t287 - t88 * t290 + t316 * t289 - t315 * t284
+            + t25.1 * t323 - t25.0 * t324;
+        let t345 = t87 * t286 + t85 * t287 - t89 * t290 - (t83 * t288 + t82 * t284)
+            - ((t94 * t297 - t96 * t293 - t97 * t294 + t90 * t296 + t118 * t295)
+                + t29 * t343);
+        let t346 = t8 * t288
+            - ((t316 * t287
+                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t290))
+            + t25.1 * t325 - t25.0 * t327;
+        let t347 = t8 * t289
+            + (t83 * t286 + nalgebra::convert::<f64, T>(0.09996_f64) * t290) + t329;
         (
             t319,
             t320,
@@ -2310,59 +2336,68 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t375,
         t376,
     ) = {
-        let t348 = t8 * t276 - ((t75 * t279 - t311 * t278)) + t26.0 * t342
-            + t26.1 * t343;
-        let t349 = t25.1 * t346 + t25.0 * t347;
-        let t350 = t25.0 * t346 - t25.1 * t347;
-        let t351 = t69 * t270 + t72 * t271 + t73 * t274 - (t307 * t268 + t308 * t273)
-            + t25.1 * t344 - t25.0 * t345 - t157 * t350;
-        let t352 = t72 * t270 + t70 * t271 - t74 * t274 + t68 * t272 - t66 * t268
-            + t80 * t282 - t82 * t278 - t83 * t279 + t75 * t281 - t311 * t280
-            + t26.0 * t340 + t26.1 * t341 - t22 * t350;
-        let t353 = t7 * t272 - ((t67 * t274 - t308 * t271)) + t349;
-        let t354 = t7 * t273
-            - ((t68 * t270 + nalgebra::convert::<f64, T>(0.1908284_f64) * t274)) + t348;
-        let t355 = (t66 * t271 + t307 * t270)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t268 - t350;
-        let t356 = t23.0 * t353 + t23.1 * t354;
-        let t357 = t60 * t263 - t63 * t264 - t64 * t267 + t305 * t260 + t306 * t266
-            + t23.1 * t351 - t23.0 * t352;
-        let t358 = t61 * t264 - t63 * t263 - t65 * t267 - (t59 * t265 + t57 * t260)
-            - ((t73 * t270 - t74 * t271 + t71 * t274 - (t66 * t273 + t307 * t272)
-                - ((t25.0 * t344 + t25.1 * t345) + t22 * t348 + t157 * t349))
-                + t22 * t356);
-        let t359 = t6 * t265 - ((t58 * t267 + t306 * t264)) + t23.1 * t353
-            - t23.0 * t354;
-        let t360 = t6 * t266
-            + (t59 * t263 + nalgebra::convert::<f64, T>(0.08877_f64) * t267) - t355;
-        let t361 = t20.0 * t359 + t20.1 * t360;
-        let t362 = t4 * t259 - ((t54 * t17.1 * t258 - t53 * qd[5])) + t20.1 * t359
-            - t20.0 * t360;
-        let t363 = t4 * t260 + (t304 * qd[5] - t303 * t17.0 * t258)
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t260
-                - ((t57 * t264 - t305 * t263)) + t356);
-        let t364 = t3 * t256
-            - nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t258 + t17.1 * t362
-            + t17.0 * t363;
-        let t365 = t52 * t258 + t3 * t257 + t4 * t257
-            - ((t304 * t17.1 * t258 - t53 * t17.0 * t258)) + t361;
-        let t366 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t367 = t105 * qd[12] * t30.1 - t250 * qd[12] * t30.0;
-        let t368 = nalgebra::convert::<f64, T>(0.16_f64) * t367
-            - ((nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * qd[12] * t30.1
-                * t30.0
-                + nalgebra::convert::<f64, T>(0.00229_f64) * qd[12] * t30.0 * t30.0
-                - nalgebra::convert::<f64, T>(0.00229_f64) * qd[12] * t30.1 * t30.1));
-        let t369 = t110 * qd[10] * t47
-            - nalgebra::convert::<f64, T>(0.004865112800000002_f64) * qd[10] * t27.1
-                * t27.0 - nalgebra::convert::<f64, T>(0.0027336295_f64) * qd[10] * t48;
-        let t370 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
-        let t371 = t370 * qd[10] * t27.0 + t112 * qd[10] * t27.1;
-        let t372 = t112 * qd[10] * t27.0 - t98 * qd[10] * t27.1;
-        let t373 = t115 * qd[10] * t27.1 - t234 * qd[10] * t27.0;
-        let t374 = t92 * qd[10] * t27.1 + t115 * qd[10] * t27.0;
-        let t375 = t119 * t373;
-        let t376 = t375 - t369;
+        let t348 = t76 * t281 + t79 * t282 - t80 * t285 + t74 * t279 - t312 * t284
+            + t24.1 * t344 - t24.0 * t345;
+        let t349 = t81 * t285 - t79 * t281 - t77 * t282 + t313 * t279 - t75 * t283
+            - ((t86 * t290 - t88 * t286 - t89 * t287 + t82 * t289 + t315 * t288
+                + t25.0 * t323 + t25.1 * t324 + t29 * t329));
+        let t350 = t7 * t283 - ((t74 * t285 - t312 * t282)) + t24.1 * t346
+            - t24.0 * t347;
+        let t351 = t7 * t284 + (t313 * t285 - t75 * t281)
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t284
+                - ((t82 * t287 + t315 * t286)) + t343);
+        let t352 = t7 * t279 - ((t73 * t282 - t314 * t281)) + t24.0 * t346
+            + t24.1 * t347;
+        let t353 = t23.1 * t350 + t23.0 * t351;
+        let t354 = t23.0 * t350 - t23.1 * t351;
+        let t355 = t67 * t273 + t70 * t274 + t71 * t277 - (t310 * t271 + t311 * t276)
+            + t23.1 * t348 - t23.0 * t349 - t160 * t354;
+        let t356 = t70 * t273 + t68 * t274 - t72 * t277 + t66 * t275 - t64 * t271
+            + t78 * t285 - t80 * t281 - t81 * t282 + t73 * t284 - t314 * t283
+            + t24.0 * t344 + t24.1 * t345 - t20 * t354;
+        let t357 = t6 * t275 - ((t65 * t277 - t311 * t274)) + t353;
+        let t358 = t6 * t276
+            - ((t66 * t273 + nalgebra::convert::<f64, T>(0.1908284_f64) * t277)) + t352;
+        let t359 = (t64 * t274 + t310 * t273)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t271 - t354;
+        let t360 = t21.0 * t357 + t21.1 * t358;
+        let t361 = t58 * t266 - t61 * t267 - t62 * t270 + t308 * t263 + t309 * t269
+            + t21.1 * t355 - t21.0 * t356;
+        let t362 = t59 * t267 - t61 * t266 - t63 * t270 - (t57 * t268 + t55 * t263)
+            - ((t71 * t273 - t72 * t274 + t69 * t277 - (t64 * t276 + t310 * t275)
+                - ((t23.0 * t348 + t23.1 * t349) + t20 * t352 + t160 * t353))
+                + t20 * t360);
+        let t363 = t5 * t268 - ((t56 * t270 + t309 * t267)) + t21.1 * t357
+            - t21.0 * t358;
+        let t364 = t5 * t269
+            + (t57 * t266 + nalgebra::convert::<f64, T>(0.08877_f64) * t270) - t359;
+        let t365 = t18.0 * t363 + t18.1 * t364;
+        let t366 = t4 * t262 - ((t52 * t15.1 * t261 - t51 * qd[5])) + t18.1 * t363
+            - t18.0 * t364;
+        let t367 = t4 * t263 + (t307 * qd[5] - t306 * t15.0 * t261)
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t263
+                - ((t55 * t267 - t308 * t266)) + t360);
+        let t368 = t3 * t259
+            - nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t261 + t15.1 * t366
+            + t15.0 * t367;
+        let t369 = t50 * t261 + t3 * t260 + t4 * t260
+            - ((t307 * t15.1 * t261 - t51 * t15.0 * t261)) + t365;
+        let t370 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t371 = t106 * qd[12] * t28.1 - t253 * qd[12] * t28.0;
+        let t372 = nalgebra::convert::<f64, T>(0.16_f64) * t371
+            - ((nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * qd[12] * t28.1
+                * t28.0
+                + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * qd[12] * t28.0
+                    * t28.0
+                - nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * qd[12] * t28.1
+                    * t28.1));
+        let t373 = t27.1 * t371 - qd[11] * t27.0 * t107 - t109 * qd[11] * t27.1;
+        let t374 = t113 * qd[10] * t45
+            - nalgebra::convert::<f64, T>(0.004865112800000002_f64) * qd[10] * t25.1
+                * t25.0
+            - nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * qd[10] * t46;
+        let t375 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t376 = t375 * qd[10] * t25.0 + t115 * qd[10] * t25.1;
         (
             t348,
             t349,
@@ -2426,54 +2461,49 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t404,
         t405,
     ) = {
-        let t377 = t108 * qd[10] * t47
-            - nalgebra::convert::<f64, T>(0.002432556400000001_f64) * qd[10] * t48
-            + nalgebra::convert::<f64, T>(0.005467259_f64) * qd[10] * t27.1 * t27.0
-            - t31 * t374;
-        let t378 = t369 - nalgebra::convert::<f64, T>(0.176_f64) * t373;
-        let t379 = t104 * (t369 + t375);
-        let t380 = t104 * t46 * t378 - t107 * qd[9] * t26.1 * t26.0 * t130
-            + t32 * qd[9] * t45 * t127 - t107 * qd[9] * t44 * t127
-            + t32 * t26.1 * t26.0 * t371;
-        let t381 = t26.1 * t377 - qd[9] * t26.0 * t128 - qd[9] * t26.1 * t129
-            + t26.0 * t372;
-        let t382 = qd[9] * t26.1 * t128 + t26.0 * t377 - qd[9] * t26.0 * t129
-            - t26.1 * t372;
-        let t383 = t26.1 * t373 - qd[9] * t26.0 * t121 + t135 * qd[9] * t26.1;
-        let t384 = qd[9] * t26.1 * t121 + t26.0 * t373 + t135 * qd[9] * t26.0;
-        let t385 = t379 + t380;
-        let t386 = t379 - t380;
-        let t387 = qd[9] * t44 * t130 - qd[9] * t45 * t130 + t26.1 * t26.0 * t378
-            - t366 * qd[9] * t26.1 * t26.0 * t127 - t46 * t371;
-        let t388 = t385 - t376;
-        let t389 = t104 * (t376 + t385);
-        let t390 = t104 * t43 * t388 - t107 * qd[8] * t25.1 * t25.0 * t146
-            - t32 * qd[8] * t42 * t143 + t107 * qd[8] * t41 * t143
-            + t32 * t25.1 * t25.0 * t381;
-        let t391 = t25.1 * t383 - qd[8] * t25.0 * t137 - qd[8] * t25.1 * t138
-            + t25.0 * t374;
-        let t392 = qd[8] * t25.1 * t137 + t25.0 * t383 - qd[8] * t25.0 * t138
-            - t25.1 * t374;
-        let t393 = t153 * t384;
-        let t394 = t389 + t390 + t393;
-        let t395 = t155 * t391;
-        let t396 = t386 - t395;
-        let t397 = t389 - t390 + t393 - t395;
-        let t398 = t25.1 * t387 - qd[8] * t25.0 * t144 - qd[8] * t25.1 * t145
-            + t25.0 * t382 - t157 * t391 + t21 * t384;
-        let t399 = t22 * t392;
-        let t400 = (qd[8] * t41 * t146 - qd[8] * t42 * t146 + t25.1 * t25.0 * t388
-            + t366 * qd[8] * t25.1 * t25.0 * t143 - t43 * t381) + t399;
-        let t401 = t24 * t392
-            - ((qd[8] * t25.1 * t144 + t25.0 * t387 - qd[8] * t25.0 * t145
-                - t25.1 * t382));
-        let t402 = t394 - t396;
-        let t403 = t104 * (t394 + t396);
-        let t404 = t104 * t40 * t402 - t107 * qd[7] * t23.1 * t23.0 * t168
-            + t32 * qd[7] * t39 * t165 - t107 * qd[7] * t38 * t165
-            - t107 * t23.1 * t23.0 * t398;
-        let t405 = qd[7] * t23.1 * t166 - t23.0 * t400 - qd[7] * t23.0 * t167
-            + t23.1 * t401;
+        let t377 = t115 * qd[10] * t25.0 - t96 * qd[10] * t25.1;
+        let t378 = t118 * qd[10] * t25.1 - t237 * qd[10] * t25.0;
+        let t379 = t90 * qd[10] * t25.1 + t118 * qd[10] * t25.0;
+        let t380 = t122 * t378;
+        let t381 = t380 - t374;
+        let t382 = t111 * qd[10] * t45
+            - nalgebra::convert::<f64, T>(0.002432556400000001_f64) * qd[10] * t46
+            + nalgebra::convert::<f64, T>(0.005467262600000001_f64) * qd[10] * t25.1
+                * t25.0 - t29 * t379;
+        let t383 = t374 - nalgebra::convert::<f64, T>(0.176_f64) * t378;
+        let t384 = t104 * (t374 + t380);
+        let t385 = t104 * t44 * t383 - t108 * qd[9] * t24.1 * t24.0 * t133
+            + t30 * qd[9] * t43 * t130 - t108 * qd[9] * t42 * t130
+            + t30 * t24.1 * t24.0 * t376;
+        let t386 = t24.1 * t382 - qd[9] * t24.0 * t131 - qd[9] * t24.1 * t132
+            + t24.0 * t377;
+        let t387 = qd[9] * t24.1 * t131 + t24.0 * t382 - qd[9] * t24.0 * t132
+            - t24.1 * t377;
+        let t388 = t24.1 * t378 - qd[9] * t24.0 * t124 + t138 * qd[9] * t24.1;
+        let t389 = qd[9] * t24.1 * t124 + t24.0 * t378 + t138 * qd[9] * t24.0;
+        let t390 = t384 + t385;
+        let t391 = t384 - t385;
+        let t392 = qd[9] * t42 * t133 - qd[9] * t43 * t133 + t24.1 * t24.0 * t383
+            - t370 * qd[9] * t24.1 * t24.0 * t130 - t44 * t376;
+        let t393 = t390 - t381;
+        let t394 = t104 * (t381 + t390);
+        let t395 = t104 * t41 * t393 - t108 * qd[8] * t23.1 * t23.0 * t149
+            - t30 * qd[8] * t40 * t146 + t108 * qd[8] * t39 * t146
+            + t30 * t23.1 * t23.0 * t386;
+        let t396 = t23.1 * t388 - qd[8] * t23.0 * t140 - qd[8] * t23.1 * t141
+            + t23.0 * t379;
+        let t397 = qd[8] * t23.1 * t140 + t23.0 * t388 - qd[8] * t23.0 * t141
+            - t23.1 * t379;
+        let t398 = t156 * t389;
+        let t399 = t394 + t395 + t398;
+        let t400 = t158 * t396;
+        let t401 = t391 - t400;
+        let t402 = t394 - t395 + t398 - t400;
+        let t403 = t23.1 * t392 - qd[8] * t23.0 * t147 - qd[8] * t23.1 * t148
+            + t23.0 * t387 - t160 * t396 + t19 * t389;
+        let t404 = t20 * t397;
+        let t405 = (qd[8] * t39 * t149 - qd[8] * t40 * t149 + t23.1 * t23.0 * t393
+            + t370 * qd[8] * t23.1 * t23.0 * t146 - t41 * t386) + t404;
         (
             t377,
             t378,
@@ -2537,62 +2567,63 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t433,
         t434,
     ) = {
-        let t406 = t23.1 * t391 - qd[7] * t23.0 * t159 - qd[7] * t23.1 * t160
-            - t23.0 * t384;
-        let t407 = qd[7] * t23.1 * t159 + t23.0 * t391 - qd[7] * t23.0 * t160
-            + t23.1 * t384;
-        let t408 = t403 + t404;
-        let t409 = t175 * t406;
-        let t410 = t397 + t409;
-        let t411 = t403 - t404 + t409;
-        let t412 = (qd[7] * t23.0 * t166 + t23.1 * t400 + qd[7] * t23.1 * t167
-            + t23.0 * t401) - t399;
-        let t413 = qd[7] * t38 * t168 - qd[7] * t39 * t168 + t23.1 * t23.0 * t402
-            - t366 * qd[7] * t23.1 * t23.0 * t165 + t40 * t398 - t22 * t407;
-        let t414 = t408 - t410;
-        let t415 = t104 * (t408 + t410);
-        let t416 = t104 * t37 * t414 - t107 * qd[6] * t20.1 * t20.0 * t187
-            + t32 * qd[6] * t36 * t184 - t107 * qd[6] * t35 * t184
-            - t107 * t20.1 * t20.0 * t412;
-        let t417 = t20.1 * t406 - qd[6] * t20.0 * t178 - qd[6] * t20.1 * t179
-            - t20.0 * t392;
-        let t418 = qd[6] * t20.1 * t178 + t20.0 * t406 - qd[6] * t20.0 * t179
-            + t20.1 * t392;
-        let t419 = t193 * t407;
-        let t420 = t415 + t416 + t419;
-        let t421 = t17.1 * t417 - qd[5] * t17.0 * t196 + qd[5] * t17.1 * t197
-            + t17.0 * t407;
-        let t422 = t104 * (t411 + t420)
-            - ((t104 * (t33 - t34) * (t420 - t411)
-                - t107 * qd[5] * t17.1 * t17.0 * (t199 - t200) + t32 * qd[5] * t34 * t202
-                - t107 * qd[5] * t33 * t202
-                - t107 * t17.1 * t17.0
-                    * (t19 * t417
-                        - ((t20.1 * t413 - qd[6] * t20.0 * t185 + qd[6] * t20.1 * t186
-                            + t20.0 * t405)))));
-        let t423 = t16.1 * t421 - qd[4] * t16.0 * t205 - qd[4] * t16.1 * t206
-            - t16.0 * t418;
-        let t424 = t29.1 * t367 - qd[11] * t29.0 * t106 + t423;
-        let t425 = qd[2] * t208
-            + (qd[11] * t29.1 * t106 + t29.0 * t367 + qd[4] * t16.1 * t205 + t16.0 * t421
-                - qd[4] * t16.0 * t206 + t16.1 * t418);
-        let t426 = nalgebra::convert::<f64, T>(70.457_f64) * t253
-            - ((t0 * t253 - t50 * qd[2] + t2 * t254 - t51 * qd[2] + t29.0 * t337
-                + t29.1 * t338 + t16.0 * t364 + t16.1 * t365
-                + nalgebra::convert::<f64, T>(3.2_f64) * t253));
-        let t427 = t426 - t425;
-        let t428 = t425 + t426;
-        let t429 = t424 - qd[2] * t209;
-        let t430 = t0 * t252 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2]
-            + t1 * (t252 + nalgebra::convert::<f64, T>(0.2022_f64) * qd[2])
-            + t1 * (t252 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) + t2 * t252
-            - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2] + t29.1 * t337
-            - t29.0 * t338 + t16.1 * t364 - t16.0 * t365
-            - nalgebra::convert::<f64, T>(70.457_f64) * t252;
-        let t431 = t429 + t430;
-        let t432 = t429 - t430;
-        let t433 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t434 = t205 * t256 + t206 * t257;
+        let t406 = t22 * t397
+            - ((qd[8] * t23.1 * t147 + t23.0 * t392 - qd[8] * t23.0 * t148
+                - t23.1 * t387));
+        let t407 = t399 - t401;
+        let t408 = t104 * (t399 + t401);
+        let t409 = t104 * t38 * t407 - t108 * qd[7] * t21.1 * t21.0 * t171
+            + t30 * qd[7] * t37 * t168 - t108 * qd[7] * t36 * t168
+            - t108 * t21.1 * t21.0 * t403;
+        let t410 = qd[7] * t21.1 * t169 - t21.0 * t405 - qd[7] * t21.0 * t170
+            + t21.1 * t406;
+        let t411 = t21.1 * t396 - qd[7] * t21.0 * t162 - qd[7] * t21.1 * t163
+            - t21.0 * t389;
+        let t412 = qd[7] * t21.1 * t162 + t21.0 * t396 - qd[7] * t21.0 * t163
+            + t21.1 * t389;
+        let t413 = t408 + t409;
+        let t414 = t178 * t411;
+        let t415 = t402 + t414;
+        let t416 = t408 - t409 + t414;
+        let t417 = (qd[7] * t21.0 * t169 + t21.1 * t405 + qd[7] * t21.1 * t170
+            + t21.0 * t406) - t404;
+        let t418 = qd[7] * t36 * t171 - qd[7] * t37 * t171 + t21.1 * t21.0 * t407
+            - t370 * qd[7] * t21.1 * t21.0 * t168 + t38 * t403 - t20 * t412;
+        let t419 = t413 - t415;
+        let t420 = t104 * (t413 + t415);
+        let t421 = t104 * t35 * t419 - t108 * qd[6] * t18.1 * t18.0 * t190
+            + t30 * qd[6] * t34 * t187 - t108 * qd[6] * t33 * t187
+            - t108 * t18.1 * t18.0 * t417;
+        let t422 = t18.1 * t411 - qd[6] * t18.0 * t181 - qd[6] * t18.1 * t182
+            - t18.0 * t397;
+        let t423 = qd[6] * t18.1 * t181 + t18.0 * t411 - qd[6] * t18.0 * t182
+            + t18.1 * t397;
+        let t424 = t196 * t412;
+        let t425 = t420 + t421 + t424;
+        let t426 = t15.1 * t422 - qd[5] * t15.0 * t199 + qd[5] * t15.1 * t200
+            + t15.0 * t412;
+        let t427 = t104 * (t416 + t425)
+            - ((t104 * (t31 - t32) * (t425 - t416)
+                - t108 * qd[5] * t15.1 * t15.0 * (t202 - t203) + t30 * qd[5] * t32 * t205
+                - t108 * qd[5] * t31 * t205
+                - t108 * t15.1 * t15.0
+                    * (t17 * t422
+                        - ((t18.1 * t418 - qd[6] * t18.0 * t188 + qd[6] * t18.1 * t189
+                            + t18.0 * t410)))));
+        let t428 = t14.1 * t426 - qd[4] * t14.0 * t208 - qd[4] * t14.1 * t209
+            - t14.0 * t423;
+        let t429 = t373 + t428;
+        let t430 = qd[2] * t211
+            + (qd[11] * t27.1 * t107 + t27.0 * t371 - t109 * qd[11] * t27.0
+                + qd[4] * t14.1 * t208 + t14.0 * t426 - qd[4] * t14.0 * t209
+                + t14.1 * t423);
+        let t431 = nalgebra::convert::<f64, T>(70.45700399999998_f64) * t256
+            - ((t0 * t256 - t48 * qd[2] + t2 * t257 - t49 * qd[2] + t27.0 * t341
+                + t27.1 * t342 + t14.0 * t368 + t14.1 * t369
+                + nalgebra::convert::<f64, T>(3.2_f64) * t256));
+        let t432 = t431 - t430;
+        let t433 = t430 + t431;
+        let t434 = t429 - qd[2] * t212;
         (
             t406,
             t407,
@@ -2656,49 +2687,53 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t462,
         t463,
     ) = {
-        let t435 = t422 + t206 * t257 + t205 * t256;
-        let t436 = t104 * (t435 - t434);
-        let t437 = t205 * t258 + t418;
-        let t438 = nalgebra::convert::<f64, T>(16.787_f64) * t257 - t365;
-        let t439 = t438 - t437;
-        let t440 = t437 + t438;
-        let t441 = t421 - t206 * t258;
-        let t442 = t364 - nalgebra::convert::<f64, T>(16.787_f64) * t256;
-        let t443 = t441 + t442;
-        let t444 = t441 - t442;
-        let t445 = t104 * t16.1 * t439 - t433 * t16.0 * t443;
-        let t446 = t104 * t16.0 * t439 + t104 * t16.1 * t443;
-        let t447 = t104 * t16.1 * t440 + t433 * t16.0 * t444;
-        let t448 = t104 * t16.1 * t444 - t104 * t16.0 * t440;
-        let t449 = t17.0 * t196 * t258 - t17.1 * t197 * t258;
-        let t450 = t17.1 * t197 * t258 - t17.0 * t196 * t258;
-        let t451 = qd[6] * t35 * t187 - qd[6] * t36 * t187 + t20.1 * t20.0 * t414
-            - t366 * qd[6] * t20.1 * t20.0 * t184 + t37 * t412
-            - (t17.1 * t201 * t258 + qd[5] * t204 + t196 * t257);
-        let t452 = t17.0 * t202 * t258 - t17.1 * t199 * t258 + t198 * t259
-            - ((t302 * t17.0 * t258
-                - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t17.1 * t258
-                + t56 * qd[5] + t54 * t259 + t304 * t257
-                - ((t62 * t267 - t64 * t263 - t65 * t264 + t57 * t266 - t305 * t265
-                    + t23.0 * t351 + t23.1 * t352 - t22 * t355))));
-        let t453 = t19 * t418
-            - ((qd[6] * t20.1 * t185 + t20.0 * t413 + qd[6] * t20.0 * t186
-                - t20.1 * t405)) + qd[5] * t203 + t17.0 * t201 * t258 + t197 * t257;
-        let t454 = t302 * t17.1 * t258
-            - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t17.0 * t258
-            + t55 * qd[5] + t303 * t260 - t53 * t257 + t20.1 * t357 - t20.0 * t358
-            - t18 * t361 + t17.0 * t200 * t258 - t17.1 * t202 * t258 - t198 * t260;
-        let t455 = t407 - qd[5] * t196;
-        let t456 = t17.0 * t198 * t258 - nalgebra::convert::<f64, T>(11.817_f64) * t260
-            + t363;
-        let t457 = t455 + t456;
-        let t458 = t455 - t456;
-        let t459 = t417 + qd[5] * t197;
-        let t460 = t362 + t17.1 * t198 * t258
-            - nalgebra::convert::<f64, T>(11.817_f64) * t259;
-        let t461 = t459 + t460;
-        let t462 = t459 - t460;
-        let t463 = t450 - t449;
+        let t435 = t0 * t255 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2]
+            + t1 * (t255 + nalgebra::convert::<f64, T>(0.2022_f64) * qd[2])
+            + t1 * (t255 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) + t2 * t255
+            - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2] + t27.1 * t341
+            - t27.0 * t342 + t14.1 * t368 - t14.0 * t369
+            - nalgebra::convert::<f64, T>(70.45700399999998_f64) * t255;
+        let t436 = t434 + t435;
+        let t437 = t434 - t435;
+        let t438 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t439 = t208 * t259 + t209 * t260;
+        let t440 = t427 + t209 * t260 + t208 * t259;
+        let t441 = t104 * (t440 - t439);
+        let t442 = t208 * t261 + t423;
+        let t443 = nalgebra::convert::<f64, T>(16.787002_f64) * t260 - t369;
+        let t444 = t443 - t442;
+        let t445 = t442 + t443;
+        let t446 = t426 - t209 * t261;
+        let t447 = t368 - nalgebra::convert::<f64, T>(16.787002_f64) * t259;
+        let t448 = t446 + t447;
+        let t449 = t446 - t447;
+        let t450 = t104 * t14.1 * t444 - t438 * t14.0 * t448;
+        let t451 = t104 * t14.0 * t444 + t104 * t14.1 * t448;
+        let t452 = t104 * t14.1 * t445 + t438 * t14.0 * t449;
+        let t453 = t104 * t14.1 * t449 - t104 * t14.0 * t445;
+        let t454 = t15.0 * t199 * t261 - t15.1 * t200 * t261;
+        let t455 = t15.1 * t200 * t261 - t15.0 * t199 * t261;
+        let t456 = qd[6] * t33 * t190 - qd[6] * t34 * t190 + t18.1 * t18.0 * t419
+            - t370 * qd[6] * t18.1 * t18.0 * t187 + t35 * t417
+            - (t15.1 * t204 * t261 + qd[5] * t207 + t199 * t260);
+        let t457 = t15.0 * t205 * t261 - t15.1 * t202 * t261 + t201 * t262
+            - ((t305 * t15.0 * t261
+                - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t15.1 * t261
+                + t54 * qd[5] + t52 * t262 + t307 * t260
+                - ((t60 * t270 - t62 * t266 - t63 * t267 + t55 * t269 - t308 * t268
+                    + t21.0 * t355 + t21.1 * t356 - t20 * t359))));
+        let t458 = t17 * t423
+            - ((qd[6] * t18.1 * t188 + t18.0 * t418 + qd[6] * t18.0 * t189
+                - t18.1 * t410)) + qd[5] * t206 + t15.0 * t204 * t261 + t200 * t260;
+        let t459 = t305 * t15.1 * t261
+            - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t15.0 * t261
+            + t53 * qd[5] + t306 * t263 - t51 * t260 + t18.1 * t361 - t18.0 * t362
+            - t16 * t365 + t15.0 * t203 * t261 - t15.1 * t205 * t261 - t201 * t263;
+        let t460 = t412 - qd[5] * t199;
+        let t461 = t15.0 * t201 * t261
+            - nalgebra::convert::<f64, T>(11.817002_f64) * t263 + t367;
+        let t462 = t460 + t461;
+        let t463 = t460 - t461;
         (
             t435,
             t436,
@@ -2762,35 +2797,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t491,
         t492,
     ) = {
-        let t464 = t449 + t450;
-        let t465 = t104 * t17.1 * t457 - t433 * t17.0 * t461;
-        let t466 = (t104 * t17.0 * (t451 + t452) + t104 * t17.1 * (t453 + t454));
-        let t467 = t104 * t17.1 * t458 - t433 * t17.0 * t462;
-        let t468 = (t104 * t17.0 * (t451 - t452) + t104 * t17.1 * (t453 - t454));
-        let t469 = t16.1 * t465 - t433 * t16.0 * t463;
-        let t470 = t16.0 * t465 + t104 * t16.1 * t463;
-        let t471 = t16.1 * t467 - t433 * t16.0 * t464;
-        let t472 = t16.0 * t467 + t104 * t16.1 * t464;
-        let t473 = t178 * t263 + t179 * t264;
-        let t474 = t185 * t264 + t186 * t263 - (t178 * t265 + t179 * t266);
-        let t475 = t179 * t264 + t178 * t263;
-        let t476 = t413 + t183 * t264 + t186 * t267 - t178 * t260;
-        let t477 = t181 * t264 - t184 * t263 + t180 * t265 - t358;
-        let t478 = t476 + t477;
-        let t479 = t476 - t477;
-        let t480 = t185 * t267 - t183 * t263 - t179 * t260 - t405;
-        let t481 = t357 + t184 * t264 - t182 * t263 + t180 * t266;
-        let t482 = t480 + t481;
-        let t483 = t480 - t481;
-        let t484 = t411 + t179 * t266 + t178 * t265 - (t186 * t263 + t185 * t264);
-        let t485 = t474 + t484;
-        let t486 = t392 + t178 * t267;
-        let t487 = nalgebra::convert::<f64, T>(11.171_f64) * t266 - t180 * t263 - t360;
-        let t488 = t487 - t486;
-        let t489 = t486 + t487;
-        let t490 = t406 - t179 * t267;
-        let t491 = t359 - (nalgebra::convert::<f64, T>(11.171_f64) * t265 + t180 * t264);
-        let t492 = t490 + t491;
+        let t464 = t422 + qd[5] * t200;
+        let t465 = t366 + t15.1 * t201 * t261
+            - nalgebra::convert::<f64, T>(11.817002_f64) * t262;
+        let t466 = t464 + t465;
+        let t467 = t464 - t465;
+        let t468 = t455 - t454;
+        let t469 = t454 + t455;
+        let t470 = t104 * t15.1 * t462 - t438 * t15.0 * t466;
+        let t471 = (t104 * t15.0 * (t456 + t457) + t104 * t15.1 * (t458 + t459));
+        let t472 = t104 * t15.1 * t463 - t438 * t15.0 * t467;
+        let t473 = (t104 * t15.0 * (t456 - t457) + t104 * t15.1 * (t458 - t459));
+        let t474 = t14.1 * t470 - t438 * t14.0 * t468;
+        let t475 = t14.0 * t470 + t104 * t14.1 * t468;
+        let t476 = t14.1 * t472 - t438 * t14.0 * t469;
+        let t477 = t14.0 * t472 + t104 * t14.1 * t469;
+        let t478 = t181 * t266 + t182 * t267;
+        let t479 = t188 * t267 + t189 * t266 - (t181 * t268 + t182 * t269);
+        let t480 = t182 * t267 + t181 * t266;
+        let t481 = t418 + t186 * t267 + t189 * t270 - t181 * t263;
+        let t482 = t184 * t267 - t187 * t266 + t183 * t268 - t362;
+        let t483 = t481 + t482;
+        let t484 = t481 - t482;
+        let t485 = t188 * t270 - t186 * t266 - t182 * t263 - t410;
+        let t486 = t361 + t187 * t267 - t185 * t266 + t183 * t269;
+        let t487 = t485 + t486;
+        let t488 = t485 - t486;
+        let t489 = t416 + t182 * t269 + t181 * t268 - (t189 * t266 + t188 * t267);
+        let t490 = t479 + t489;
+        let t491 = t397 + t181 * t270;
+        let t492 = nalgebra::convert::<f64, T>(11.171002_f64) * t269 - t183 * t266
+            - t364;
         (
             t464,
             t465,
@@ -2854,37 +2891,38 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t520,
         t521,
     ) = {
-        let t493 = t490 - t491;
-        let t494 = t473 + t475;
-        let t495 = t475 - t473;
-        let t496 = t104 * t20.1 * t488 - t433 * t20.0 * t492;
-        let t497 = t104 * t20.0 * t488 + t104 * t20.1 * t492;
-        let t498 = t104 * t20.1 * t489 + t433 * t20.0 * t493;
-        let t499 = t104 * t20.1 * t493 - t104 * t20.0 * t489;
-        let t500 = t17.1 * t496 + t104 * t17.0 * t494;
-        let t501 = (t17.0 * (t104 * t20.1 * t478 - t433 * t20.0 * t482 - t18 * t497)
-            - t433 * t17.1 * t485);
-        let t502 = t104 * t17.0 * t495 - t17.1 * t498;
-        let t503 = (t17.0 * (t104 * t20.1 * t479 - t433 * t20.0 * t483 - t18 * t499)
-            - t433 * t17.1 * (t484 - t474));
-        let t504 = t16.1 * t500 - t16.0 * t497;
-        let t505 = t16.0 * t500 + t16.1 * t497;
-        let t506 = t16.1 * t502 - t16.0 * t499;
-        let t507 = t16.0 * t502 + t16.1 * t499;
-        let t508 = t159 * t270 + t160 * t271;
-        let t509 = t166 * t271 - t167 * t270 - (t159 * t272 + t160 * t273);
-        let t510 = t160 * t271 + t159 * t270;
-        let t511 = t164 * t271 - t167 * t274 + t159 * t268 - t400;
-        let t512 = t162 * t271 - t165 * t270 + t161 * t272 - t352;
-        let t513 = t511 + t512;
-        let t514 = t511 - t512;
-        let t515 = t401 + t166 * t274 - t164 * t270 + t160 * t268;
-        let t516 = t351 + t165 * t271 - t163 * t270 + t161 * t273;
-        let t517 = t515 + t516;
-        let t518 = t515 - t516;
-        let t519 = t397 + t167 * t270 - t166 * t271 + t160 * t273 + t159 * t272;
-        let t520 = t509 + t519;
-        let t521 = t159 * t274 + t384;
+        let t493 = t492 - t491;
+        let t494 = t491 + t492;
+        let t495 = t411 - t182 * t270;
+        let t496 = t363
+            - (nalgebra::convert::<f64, T>(11.171002_f64) * t268 + t183 * t267);
+        let t497 = t495 + t496;
+        let t498 = t495 - t496;
+        let t499 = t478 + t480;
+        let t500 = t480 - t478;
+        let t501 = t104 * t18.1 * t493 - t438 * t18.0 * t497;
+        let t502 = t104 * t18.0 * t493 + t104 * t18.1 * t497;
+        let t503 = t104 * t18.1 * t494 + t438 * t18.0 * t498;
+        let t504 = t104 * t18.1 * t498 - t104 * t18.0 * t494;
+        let t505 = t15.1 * t501 + t104 * t15.0 * t499;
+        let t506 = (t15.0 * (t104 * t18.1 * t483 - t438 * t18.0 * t487 - t16 * t502)
+            - t438 * t15.1 * t490);
+        let t507 = t104 * t15.0 * t500 - t15.1 * t503;
+        let t508 = (t15.0 * (t104 * t18.1 * t484 - t438 * t18.0 * t488 - t16 * t504)
+            - t438 * t15.1 * (t489 - t479));
+        let t509 = t14.1 * t505 - t14.0 * t502;
+        let t510 = t14.0 * t505 + t14.1 * t502;
+        let t511 = t14.1 * t507 - t14.0 * t504;
+        let t512 = t14.0 * t507 + t14.1 * t504;
+        let t513 = t162 * t273 + t163 * t274;
+        let t514 = t169 * t274 - t170 * t273 - (t162 * t275 + t163 * t276);
+        let t515 = t163 * t274 + t162 * t273;
+        let t516 = t167 * t274 - t170 * t277 + t162 * t271 - t405;
+        let t517 = t165 * t274 - t168 * t273 + t164 * t275 - t356;
+        let t518 = t516 + t517;
+        let t519 = t516 - t517;
+        let t520 = t406 + t169 * t277 - t167 * t273 + t163 * t271;
+        let t521 = t355 + t168 * t274 - t166 * t273 + t164 * t276;
         (
             t493,
             t494,
@@ -2948,35 +2986,36 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t549,
         t550,
     ) = {
-        let t522 = nalgebra::convert::<f64, T>(7.943_f64) * t273 - t161 * t270 - t354;
-        let t523 = t522 - t521;
-        let t524 = t521 + t522;
-        let t525 = t391 - t160 * t274;
-        let t526 = t353 - (nalgebra::convert::<f64, T>(7.943_f64) * t272 + t161 * t271);
-        let t527 = t525 + t526;
-        let t528 = t525 - t526;
-        let t529 = t508 + t510;
-        let t530 = t510 - t508;
-        let t531 = t104 * t23.0 * t513;
-        let t532 = t104 * t23.1 * t517;
-        let t533 = t104 * t23.1 * t513 - t433 * t23.0 * t517;
-        let t534 = t104 * t23.1 * t523 - t433 * t23.0 * t527;
-        let t535 = t104 * t23.0 * t523 + t104 * t23.1 * t527;
-        let t536 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t537 = t536 * t529;
-        let t538 = t433 * t520 + t22 * t535;
-        let t539 = t104 * t23.0 * t514;
-        let t540 = t104 * t23.1 * t518;
-        let t541 = t104 * t23.1 * t514 - t433 * t23.0 * t518;
-        let t542 = t104 * t23.1 * t524 + t433 * t23.0 * t528;
-        let t543 = t104 * t23.1 * t528 - t104 * t23.0 * t524;
-        let t544 = t536 * t530;
-        let t545 = t433 * (t519 - t509) + t22 * t543;
-        let t546 = t20.1 * t534 + t104 * t20.0 * t529;
-        let t547 = t20.0 * t534 - t433 * t20.1 * t529;
-        let t548 = t104 * t20.0 * t530 - t20.1 * t542;
-        let t549 = t20.0 * t542 + t433 * t20.1 * t530;
-        let t550 = t17.1 * t546 + t17.0 * t535;
+        let t522 = t520 + t521;
+        let t523 = t520 - t521;
+        let t524 = t402 + t170 * t273 - t169 * t274 + t163 * t276 + t162 * t275;
+        let t525 = t514 + t524;
+        let t526 = t162 * t277 + t389;
+        let t527 = nalgebra::convert::<f64, T>(7.943002_f64) * t276 - t164 * t273 - t358;
+        let t528 = t527 - t526;
+        let t529 = t526 + t527;
+        let t530 = t396 - t163 * t277;
+        let t531 = t357
+            - (nalgebra::convert::<f64, T>(7.943002_f64) * t275 + t164 * t274);
+        let t532 = t530 + t531;
+        let t533 = t530 - t531;
+        let t534 = t513 + t515;
+        let t535 = t515 - t513;
+        let t536 = t104 * t21.0 * t518;
+        let t537 = t104 * t21.1 * t522;
+        let t538 = t104 * t21.1 * t518 - t438 * t21.0 * t522;
+        let t539 = t104 * t21.1 * t528 - t438 * t21.0 * t532;
+        let t540 = t104 * t21.0 * t528 + t104 * t21.1 * t532;
+        let t541 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t542 = t541 * t534;
+        let t543 = t438 * t525 + t20 * t540;
+        let t544 = t104 * t21.0 * t519;
+        let t545 = t104 * t21.1 * t523;
+        let t546 = t104 * t21.1 * t519 - t438 * t21.0 * t523;
+        let t547 = t104 * t21.1 * t529 + t438 * t21.0 * t533;
+        let t548 = t104 * t21.1 * t533 - t104 * t21.0 * t529;
+        let t549 = t541 * t535;
+        let t550 = t438 * (t524 - t514) + t20 * t548;
         (
             t522,
             t523,
@@ -3040,37 +3079,38 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t578,
         t579,
     ) = {
-        let t551 = (t17.0 * (t20.1 * t533 + t20.0 * t538 - t18 * t547)
-            - t17.1 * (t531 + t532 - t537));
-        let t552 = t17.1 * t548 + t17.0 * t543;
-        let t553 = (t17.0 * (t20.1 * t541 + t20.0 * t545 + t18 * t549)
-            - t17.1 * (t539 + t540 - t544));
-        let t554 = t16.1 * t550 - t16.0 * t547;
-        let t555 = t16.0 * t550 + t16.1 * t547;
-        let t556 = t16.1 * t552 + t16.0 * t549;
-        let t557 = t16.0 * t552 - t16.1 * t549;
-        let t558 = t138 * t279 - t137 * t278;
-        let t559 = t138 * t281 - t137 * t280 - (t144 * t279 + t145 * t278);
-        let t560 = t137 * t278 - t138 * t279;
-        let t561 = t387 - (t142 * t279 + t145 * t282 + t137 * t276);
-        let t562 = t143 * t278 - t140 * t279 + t139 * t280 - t345;
-        let t563 = t561 + t562;
-        let t564 = t561 - t562;
-        let t565 = t144 * t282 - t142 * t278 - t138 * t276 - t382;
-        let t566 = t344 + t143 * t279 - t141 * t278 - t139 * t281;
-        let t567 = t565 + t566;
-        let t568 = t565 - t566;
-        let t569 = t386 + t145 * t278 + t144 * t279 + t137 * t280 - t138 * t281;
-        let t570 = t104 * (t559 + t569);
-        let t571 = t374 - t137 * t282;
-        let t572 = t347 - (t139 * t278 + nalgebra::convert::<f64, T>(4.356_f64) * t281);
-        let t573 = t571 + t572;
-        let t574 = t571 - t572;
-        let t575 = t383 - t138 * t282;
-        let t576 = t346 + t139 * t279 - nalgebra::convert::<f64, T>(4.356_f64) * t280;
-        let t577 = t575 + t576;
-        let t578 = t575 - t576;
-        let t579 = t560 - t558;
+        let t551 = t18.1 * t539 + t104 * t18.0 * t534;
+        let t552 = t18.0 * t539 - t438 * t18.1 * t534;
+        let t553 = t104 * t18.0 * t535 - t18.1 * t547;
+        let t554 = t18.0 * t547 + t438 * t18.1 * t535;
+        let t555 = t15.1 * t551 + t15.0 * t540;
+        let t556 = (t15.0 * (t18.1 * t538 + t18.0 * t543 - t16 * t552)
+            - t15.1 * (t536 + t537 - t542));
+        let t557 = t15.1 * t553 + t15.0 * t548;
+        let t558 = (t15.0 * (t18.1 * t546 + t18.0 * t550 + t16 * t554)
+            - t15.1 * (t544 + t545 - t549));
+        let t559 = t14.1 * t555 - t14.0 * t552;
+        let t560 = t14.0 * t555 + t14.1 * t552;
+        let t561 = t14.1 * t557 + t14.0 * t554;
+        let t562 = t14.0 * t557 - t14.1 * t554;
+        let t563 = t141 * t282 - t140 * t281;
+        let t564 = t141 * t284 - t140 * t283 - (t147 * t282 + t148 * t281);
+        let t565 = t140 * t281 - t141 * t282;
+        let t566 = t392 - (t145 * t282 + t148 * t285 + t140 * t279);
+        let t567 = t146 * t281 - t143 * t282 + t142 * t283 - t349;
+        let t568 = t566 + t567;
+        let t569 = t566 - t567;
+        let t570 = t147 * t285 - t145 * t281 - t141 * t279 - t387;
+        let t571 = t348 + t146 * t282 - t144 * t281 - t142 * t284;
+        let t572 = t570 + t571;
+        let t573 = t570 - t571;
+        let t574 = t391 + t148 * t281 + t147 * t282 + t140 * t283 - t141 * t284;
+        let t575 = t104 * (t564 + t574);
+        let t576 = t379 - t140 * t285;
+        let t577 = t351
+            - (t142 * t281 + nalgebra::convert::<f64, T>(4.356002_f64) * t284);
+        let t578 = t576 + t577;
+        let t579 = t576 - t577;
         (
             t551,
             t552,
@@ -3134,35 +3174,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t607,
         t608,
     ) = {
-        let t580 = t558 + t560;
-        let t581 = t104 * t25.1 * t573 - t433 * t25.0 * t577;
-        let t582 = t104 * t25.0 * t573 + t104 * t25.1 * t577;
-        let t583 = (t104 * t25.0 * t563 + t104 * t25.1 * t567);
-        let t584 = t21 * t582;
-        let t585 = t536 * t579;
-        let t586 = t157 * t581;
-        let t587 = t104 * t25.1 * t563 - t433 * t25.0 * t567 - t157 * t582;
-        let t588 = t570 - t22 * t582;
-        let t589 = t104 * t25.1 * t574 - t433 * t25.0 * t578;
-        let t590 = t104 * t25.0 * t574 + t104 * t25.1 * t578;
-        let t591 = (t104 * t25.0 * t564 + t104 * t25.1 * t568);
-        let t592 = t21 * t590;
-        let t593 = t536 * t580;
-        let t594 = t157 * t589;
-        let t595 = t104 * t25.1 * t564 - t433 * t25.0 * t568 - t157 * t590;
-        let t596 = t104 * (t569 - t559) - t22 * t590;
-        let t597 = t23.0 * t587;
-        let t598 = t23.1 * t588;
-        let t599 = t23.1 * t587 - t23.0 * t588;
-        let t600 = t23.1 * t581 - t433 * t23.0 * t579;
-        let t601 = t23.0 * t581 + t104 * t23.1 * t579;
-        let t602 = (t583 + t585 + t586) - t22 * t601;
-        let t603 = t23.0 * t595;
-        let t604 = t23.1 * t596;
-        let t605 = t23.1 * t595 - t23.0 * t596;
-        let t606 = t23.1 * t589 - t433 * t23.0 * t580;
-        let t607 = t23.0 * t589 + t104 * t23.1 * t580;
-        let t608 = (t591 + t593 + t594) - t22 * t607;
+        let t580 = t388 - t141 * t285;
+        let t581 = t350 + t142 * t282 - nalgebra::convert::<f64, T>(4.356002_f64) * t283;
+        let t582 = t580 + t581;
+        let t583 = t580 - t581;
+        let t584 = t565 - t563;
+        let t585 = t563 + t565;
+        let t586 = t104 * t23.1 * t578 - t438 * t23.0 * t582;
+        let t587 = t104 * t23.0 * t578 + t104 * t23.1 * t582;
+        let t588 = (t104 * t23.0 * t568 + t104 * t23.1 * t572);
+        let t589 = t19 * t587;
+        let t590 = t541 * t584;
+        let t591 = t160 * t586;
+        let t592 = t104 * t23.1 * t568 - t438 * t23.0 * t572 - t160 * t587;
+        let t593 = t575 - t20 * t587;
+        let t594 = t104 * t23.1 * t579 - t438 * t23.0 * t583;
+        let t595 = t104 * t23.0 * t579 + t104 * t23.1 * t583;
+        let t596 = (t104 * t23.0 * t569 + t104 * t23.1 * t573);
+        let t597 = t19 * t595;
+        let t598 = t541 * t585;
+        let t599 = t160 * t594;
+        let t600 = t104 * t23.1 * t569 - t438 * t23.0 * t573 - t160 * t595;
+        let t601 = t104 * (t574 - t564) - t20 * t595;
+        let t602 = t21.0 * t592;
+        let t603 = t21.1 * t593;
+        let t604 = t21.1 * t592 - t21.0 * t593;
+        let t605 = t21.1 * t586 - t438 * t21.0 * t584;
+        let t606 = t21.0 * t586 + t104 * t21.1 * t584;
+        let t607 = (t588 + t590 + t591) - t20 * t606;
+        let t608 = t21.0 * t600;
         (
             t580,
             t581,
@@ -3226,37 +3266,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t636,
         t637,
     ) = {
-        let t609 = t20.1 * t600 - t20.0 * t582;
-        let t610 = t20.0 * t600 + t20.1 * t582;
-        let t611 = t20.1 * t606 - t20.0 * t590;
-        let t612 = t20.0 * t606 + t20.1 * t590;
-        let t613 = t17.1 * t609 + t17.0 * t601;
-        let t614 = (t17.0 * (t20.1 * t599 - t20.0 * t602 - t18 * t610)
-            - t17.1 * (t584 + t597 + t598));
-        let t615 = t17.1 * t611 + t17.0 * t607;
-        let t616 = (t17.0 * (t20.1 * t605 - t20.0 * t608 - t18 * t612)
-            - t17.1 * (t592 + t603 + t604));
-        let t617 = t16.1 * t613 - t16.0 * t610;
-        let t618 = t16.0 * t613 + t16.1 * t610;
-        let t619 = t16.1 * t615 - t16.0 * t612;
-        let t620 = t16.0 * t615 + t16.1 * t612;
-        let t621 = t135 * t284 - t121 * t283;
-        let t622 = t128 * t284 - t129 * t283 + t135 * t286 - t121 * t285;
-        let t623 = t121 * t287;
-        let t624 = t121 * t283 - t122 * t284;
-        let t625 = t377 + t126 * t284 - t129 * t287 - t121 * t281;
-        let t626 = t124 * t284 - t127 * t283 + t123 * t285 - t341;
-        let t627 = t625 + t626;
-        let t628 = t625 - t626;
-        let t629 = t128 * t287 - t126 * t283 + t122 * t281 - t372;
-        let t630 = t340 + t127 * t284 - t125 * t283 + t123 * t286;
-        let t631 = t629 + t630;
-        let t632 = t629 - t630;
-        let t633 = t376 + t129 * t283 - t128 * t284 + t121 * t285 - t122 * t286;
-        let t634 = t622 + t633;
-        let t635 = t633 - t622;
-        let t636 = nalgebra::convert::<f64, T>(3.131_f64) * t286 - t123 * t283 - t343;
-        let t637 = t636 - t623;
+        let t609 = t21.1 * t601;
+        let t610 = t21.1 * t600 - t21.0 * t601;
+        let t611 = t21.1 * t594 - t438 * t21.0 * t585;
+        let t612 = t21.0 * t594 + t104 * t21.1 * t585;
+        let t613 = (t596 + t598 + t599) - t20 * t612;
+        let t614 = t18.1 * t605 - t18.0 * t587;
+        let t615 = t18.0 * t605 + t18.1 * t587;
+        let t616 = t18.1 * t611 - t18.0 * t595;
+        let t617 = t18.0 * t611 + t18.1 * t595;
+        let t618 = t15.1 * t614 + t15.0 * t606;
+        let t619 = (t15.0 * (t18.1 * t604 - t18.0 * t607 - t16 * t615)
+            - t15.1 * (t589 + t602 + t603));
+        let t620 = t15.1 * t616 + t15.0 * t612;
+        let t621 = (t15.0 * (t18.1 * t610 - t18.0 * t613 - t16 * t617)
+            - t15.1 * (t597 + t608 + t609));
+        let t622 = t14.1 * t618 - t14.0 * t615;
+        let t623 = t14.0 * t618 + t14.1 * t615;
+        let t624 = t14.1 * t620 - t14.0 * t617;
+        let t625 = t14.0 * t620 + t14.1 * t617;
+        let t626 = t138 * t287 - t124 * t286;
+        let t627 = t131 * t287 - t132 * t286 + t138 * t289 - t124 * t288;
+        let t628 = t124 * t290;
+        let t629 = t124 * t286 - t125 * t287;
+        let t630 = t382 + t129 * t287 - t132 * t290 - t124 * t284;
+        let t631 = t127 * t287 - t130 * t286 + t126 * t288 - t345;
+        let t632 = t630 + t631;
+        let t633 = t630 - t631;
+        let t634 = t131 * t290 - t129 * t286 + t125 * t284 - t377;
+        let t635 = t344 + t130 * t287 - t128 * t286 + t126 * t289;
+        let t636 = t634 + t635;
+        let t637 = t634 - t635;
         (
             t609,
             t610,
@@ -3320,35 +3360,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t665,
         t666,
     ) = {
-        let t638 = t623 + t636;
-        let t639 = t373 + t135 * t287;
-        let t640 = t342 - (nalgebra::convert::<f64, T>(3.131_f64) * t285 + t123 * t284);
-        let t641 = t639 + t640;
-        let t642 = t639 - t640;
-        let t643 = t624 - t621;
-        let t644 = t621 + t624;
-        let t645 = t104 * t26.1 * t627 - t433 * t26.0 * t631;
-        let t646 = t104 * t26.0 * t627 + t104 * t26.1 * t631;
-        let t647 = t104 * t26.1 * t637 - t433 * t26.0 * t641;
-        let t648 = t104 * t26.0 * t637 + t104 * t26.1 * t641;
-        let t649 = t104 * t26.0 * t628;
-        let t650 = t104 * t26.1 * t632;
-        let t651 = t104 * t26.1 * t628 - t433 * t26.0 * t632;
-        let t652 = t104 * t26.1 * t638 + t433 * t26.0 * t642;
-        let t653 = t104 * t26.1 * t642 - t104 * t26.0 * t638;
-        let t654 = t25.1 * t647 + t104 * t25.0 * t643;
-        let t655 = t25.0 * t647 - t433 * t25.1 * t643;
-        let t656 = (t25.0 * t645 - t433 * t25.1 * t634);
-        let t657 = t21 * t655;
-        let t658 = t22 * t648;
-        let t659 = t157 * t654;
-        let t660 = t25.1 * t645 + t104 * t25.0 * t634 - t157 * t655;
-        let t661 = t646 - t22 * t655;
-        let t662 = t104 * t25.0 * t644 - t25.1 * t652;
-        let t663 = t25.0 * t652 + t433 * t25.1 * t644;
-        let t664 = (t25.0 * t651 - t433 * t25.1 * t635);
-        let t665 = t21 * t663;
-        let t666 = t22 * t653;
+        let t638 = t381 + t132 * t286 - t131 * t287 + t124 * t288 - t125 * t289;
+        let t639 = t627 + t638;
+        let t640 = t638 - t627;
+        let t641 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t289
+            - t126 * t286 - t347;
+        let t642 = t641 - t628;
+        let t643 = t628 + t641;
+        let t644 = t378 + t138 * t290;
+        let t645 = t346
+            - (nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t288 + t126 * t287);
+        let t646 = t644 + t645;
+        let t647 = t644 - t645;
+        let t648 = t629 - t626;
+        let t649 = t626 + t629;
+        let t650 = t104 * t24.1 * t632 - t438 * t24.0 * t636;
+        let t651 = t104 * t24.0 * t632 + t104 * t24.1 * t636;
+        let t652 = t104 * t24.1 * t642 - t438 * t24.0 * t646;
+        let t653 = t104 * t24.0 * t642 + t104 * t24.1 * t646;
+        let t654 = t104 * t24.0 * t633;
+        let t655 = t104 * t24.1 * t637;
+        let t656 = t104 * t24.1 * t633 - t438 * t24.0 * t637;
+        let t657 = t104 * t24.1 * t643 + t438 * t24.0 * t647;
+        let t658 = t104 * t24.1 * t647 - t104 * t24.0 * t643;
+        let t659 = t23.1 * t652 + t104 * t23.0 * t648;
+        let t660 = t23.0 * t652 - t438 * t23.1 * t648;
+        let t661 = (t23.0 * t650 - t438 * t23.1 * t639);
+        let t662 = t19 * t660;
+        let t663 = t20 * t653;
+        let t664 = t160 * t659;
+        let t665 = t23.1 * t650 + t104 * t23.0 * t639 - t160 * t660;
+        let t666 = t651 - t20 * t660;
         (
             t638,
             t639,
@@ -3412,37 +3454,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t694,
         t695,
     ) = {
-        let t667 = t157 * t662;
-        let t668 = t25.1 * t651 + t104 * t25.0 * t635 + t157 * t663;
-        let t669 = t649 + t650 + t22 * t663;
-        let t670 = t23.0 * t660;
-        let t671 = t23.1 * t661;
-        let t672 = t23.1 * t660 - t23.0 * t661;
-        let t673 = t23.1 * t654 - t23.0 * t648;
-        let t674 = t23.0 * t654 + t23.1 * t648;
-        let t675 = (t656 + t658 + t659) - t22 * t674;
-        let t676 = t23.0 * t668;
-        let t677 = t23.1 * t669;
-        let t678 = t23.1 * t668 - t23.0 * t669;
-        let t679 = t23.1 * t662 - t23.0 * t653;
-        let t680 = t23.0 * t662 + t23.1 * t653;
-        let t681 = (t664 + t666 + t667) - t22 * t680;
-        let t682 = t20.1 * t673 - t20.0 * t655;
-        let t683 = t20.0 * t673 + t20.1 * t655;
-        let t684 = t20.1 * t679 + t20.0 * t663;
-        let t685 = t20.0 * t679 - t20.1 * t663;
-        let t686 = t17.1 * t682 + t17.0 * t674;
-        let t687 = (t17.0 * (t20.1 * t672 - t20.0 * t675 - t18 * t683)
-            - t17.1 * (t657 + t670 + t671));
-        let t688 = t17.1 * t684 + t17.0 * t680;
-        let t689 = (t17.0 * (t20.1 * t678 - t20.0 * t681 - t18 * t685)
-            - t17.1 * (t676 + t677 - t665));
-        let t690 = t16.1 * t686 - t16.0 * t683;
-        let t691 = t16.0 * t686 + t16.1 * t683;
-        let t692 = t16.1 * t688 - t16.0 * t685;
-        let t693 = t16.0 * t688 + t16.1 * t685;
-        let t694 = t115 * t291 - t234 * t290;
-        let t695 = t112 * t290 - t98 * t291 + t115 * t293 - t234 * t292;
+        let t667 = t104 * t23.0 * t649 - t23.1 * t657;
+        let t668 = t23.0 * t657 + t438 * t23.1 * t649;
+        let t669 = (t23.0 * t656 - t438 * t23.1 * t640);
+        let t670 = t19 * t668;
+        let t671 = t20 * t658;
+        let t672 = t160 * t667;
+        let t673 = t23.1 * t656 + t104 * t23.0 * t640 + t160 * t668;
+        let t674 = t654 + t655 + t20 * t668;
+        let t675 = t21.0 * t665;
+        let t676 = t21.1 * t666;
+        let t677 = t21.1 * t665 - t21.0 * t666;
+        let t678 = t21.1 * t659 - t21.0 * t653;
+        let t679 = t21.0 * t659 + t21.1 * t653;
+        let t680 = (t661 + t663 + t664) - t20 * t679;
+        let t681 = t21.0 * t673;
+        let t682 = t21.1 * t674;
+        let t683 = t21.1 * t673 - t21.0 * t674;
+        let t684 = t21.1 * t667 - t21.0 * t658;
+        let t685 = t21.0 * t667 + t21.1 * t658;
+        let t686 = (t669 + t671 + t672) - t20 * t685;
+        let t687 = t18.1 * t678 - t18.0 * t660;
+        let t688 = t18.0 * t678 + t18.1 * t660;
+        let t689 = t18.1 * t684 + t18.0 * t668;
+        let t690 = t18.0 * t684 - t18.1 * t668;
+        let t691 = t15.1 * t687 + t15.0 * t679;
+        let t692 = (t15.0 * (t18.1 * t677 - t18.0 * t680 - t16 * t688)
+            - t15.1 * (t662 + t675 + t676));
+        let t693 = t15.1 * t689 + t15.0 * t685;
+        let t694 = (t15.0 * (t18.1 * t683 - t18.0 * t686 - t16 * t690)
+            - t15.1 * (t681 + t682 - t670));
+        let t695 = t14.1 * t691 - t14.0 * t688;
         (
             t667,
             t668,
@@ -3506,37 +3548,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t723,
         t724,
     ) = {
-        let t696 = t115 * t294;
-        let t697 = t92 * t290 - t93 * t291;
-        let t698 = t317 + t96 * t291 + t112 * t294;
-        let t699 = t315 + t236 * t290 + t93 * t288;
-        let t700 = t370 * t291 - t99 * t290 + t92 * t292 - t93 * t293;
-        let t701 = t316 + t95 * t291
-            + nalgebra::convert::<f64, T>(0.00136681475_f64) * t290 - t321;
-        let t702 = t698 + t701;
-        let t703 = t698 - t701;
-        let t704 = t320 + t94 * t293
-            - (t314 + nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t290);
-        let t705 = t704 - t699;
-        let t706 = t699 + t704;
-        let t707 = t695 + t700;
-        let t708 = t323 - t118 * t290 - t324;
-        let t709 = t708 - t319;
-        let t710 = t319 + t708;
-        let t711 = t322 - (t318 + t325 * t292);
-        let t712 = t696 + t711;
-        let t713 = t696 - t711;
-        let t714 = t697 - t694;
-        let t715 = t694 + t697;
-        let t716 = t104 * t27.0 * t702;
-        let t717 = t104 * t27.1 * t705;
-        let t718 = t104 * t27.1 * t702 - t433 * t27.0 * t705;
-        let t719 = t104 * t27.1 * t709 - t433 * t27.0 * t712;
-        let t720 = t104 * t27.0 * t709 + t104 * t27.1 * t712;
-        let t721 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t722 = t721 * t714;
-        let t723 = t433 * t707 + t31 * t720;
-        let t724 = t716 + t717 - t722;
+        let t696 = t14.0 * t691 + t14.1 * t688;
+        let t697 = t14.1 * t693 - t14.0 * t690;
+        let t698 = t14.0 * t693 + t14.1 * t690;
+        let t699 = t118 * t294 - t237 * t293;
+        let t700 = t115 * t293 - t96 * t294 + t118 * t296 - t237 * t295;
+        let t701 = t118 * t297;
+        let t702 = t90 * t293 - t91 * t294;
+        let t703 = t320 + t94 * t294 + t115 * t297;
+        let t704 = t318 + t239 * t293 + t91 * t291;
+        let t705 = t375 * t294 - t97 * t293 + t90 * t295 - t91 * t296;
+        let t706 = t319 + t93 * t294
+            + nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t293 - t324;
+        let t707 = t703 + t706;
+        let t708 = t703 - t706;
+        let t709 = t323 + t92 * t296
+            - (t317 + nalgebra::convert::<f64, T>(0.02805339439632_f64) * t293);
+        let t710 = t709 - t704;
+        let t711 = t704 + t709;
+        let t712 = t700 + t705;
+        let t713 = t326 - t121 * t293 - t327;
+        let t714 = t713 - t322;
+        let t715 = t322 + t713;
+        let t716 = t325 - (t321 + t328 * t295);
+        let t717 = t701 + t716;
+        let t718 = t701 - t716;
+        let t719 = t702 - t699;
+        let t720 = t699 + t702;
+        let t721 = t104 * t25.0 * t707;
+        let t722 = t104 * t25.1 * t710;
+        let t723 = t104 * t25.1 * t707 - t438 * t25.0 * t710;
+        let t724 = t104 * t25.1 * t714 - t438 * t25.0 * t717;
         (
             t696,
             t697,
@@ -3600,35 +3642,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t752,
         t753,
     ) = {
-        let t725 = t104 * t27.0 * t703;
-        let t726 = t104 * t27.1 * t706;
-        let t727 = t104 * t27.1 * t703 + t433 * t27.0 * t706;
-        let t728 = t104 * t27.1 * t710 + t433 * t27.0 * t713;
-        let t729 = t104 * t27.1 * t713 - t104 * t27.0 * t710;
-        let t730 = t721 * t715;
-        let t731 = t433 * (t700 - t695) + t31 * t729;
-        let t732 = t725 - t726 - t730;
-        let t733 = t26.1 * t718 + t26.0 * t723;
-        let t734 = t26.0 * t718 - t26.1 * t723;
-        let t735 = t26.1 * t719 + t104 * t26.0 * t714;
-        let t736 = t26.0 * t719 - t433 * t26.1 * t714;
-        let t737 = t26.0 * t727;
-        let t738 = t26.1 * t731;
-        let t739 = t26.1 * t727 + t26.0 * t731;
-        let t740 = t104 * t26.0 * t715 - t26.1 * t728;
-        let t741 = t26.0 * t728 + t433 * t26.1 * t715;
-        let t742 = t25.1 * t735 + t25.0 * t720;
-        let t743 = t25.0 * t735 - t25.1 * t720;
-        let t744 = (t25.0 * t733 - t25.1 * t724);
-        let t745 = t21 * t743;
-        let t746 = t22 * t736;
-        let t747 = t157 * t742;
-        let t748 = t25.1 * t733 + t25.0 * t724 - t157 * t743;
-        let t749 = t734 - t22 * t743;
-        let t750 = t25.1 * t740 + t25.0 * t729;
-        let t751 = t25.0 * t740 - t25.1 * t729;
-        let t752 = (t25.0 * t739 - t25.1 * t732);
-        let t753 = t21 * t751;
+        let t725 = t104 * t25.0 * t714 + t104 * t25.1 * t717;
+        let t726 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t727 = t726 * t719;
+        let t728 = t438 * t712 + t29 * t725;
+        let t729 = t721 + t722 - t727;
+        let t730 = t104 * t25.0 * t708;
+        let t731 = t104 * t25.1 * t711;
+        let t732 = t104 * t25.1 * t708 + t438 * t25.0 * t711;
+        let t733 = t104 * t25.1 * t715 + t438 * t25.0 * t718;
+        let t734 = t104 * t25.1 * t718 - t104 * t25.0 * t715;
+        let t735 = t726 * t720;
+        let t736 = t438 * (t705 - t700) + t29 * t734;
+        let t737 = t730 - t731 - t735;
+        let t738 = t24.1 * t723 + t24.0 * t728;
+        let t739 = t24.0 * t723 - t24.1 * t728;
+        let t740 = t24.1 * t724 + t104 * t24.0 * t719;
+        let t741 = t24.0 * t724 - t438 * t24.1 * t719;
+        let t742 = t24.0 * t732;
+        let t743 = t24.1 * t736;
+        let t744 = t24.1 * t732 + t24.0 * t736;
+        let t745 = t104 * t24.0 * t720 - t24.1 * t733;
+        let t746 = t24.0 * t733 + t438 * t24.1 * t720;
+        let t747 = t23.1 * t740 + t23.0 * t725;
+        let t748 = t23.0 * t740 - t23.1 * t725;
+        let t749 = (t23.0 * t738 - t23.1 * t729);
+        let t750 = t19 * t748;
+        let t751 = t20 * t741;
+        let t752 = t160 * t747;
+        let t753 = t23.1 * t738 + t23.0 * t729 - t160 * t748;
         (
             t725,
             t726,
@@ -3692,37 +3734,37 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t781,
         t782,
     ) = {
-        let t754 = t22 * t741;
-        let t755 = t157 * t750;
-        let t756 = t25.1 * t739 + t25.0 * t732 - t157 * t751;
-        let t757 = t737 - t738 - t22 * t751;
-        let t758 = t23.0 * t748;
-        let t759 = t23.1 * t749;
-        let t760 = t23.1 * t748 - t23.0 * t749;
-        let t761 = t23.1 * t742 - t23.0 * t736;
-        let t762 = t23.0 * t742 + t23.1 * t736;
-        let t763 = (t744 + t746 + t747) - t22 * t762;
-        let t764 = t23.0 * t756;
-        let t765 = t23.1 * t757;
-        let t766 = t23.1 * t756 - t23.0 * t757;
-        let t767 = t23.1 * t750 + t23.0 * t741;
-        let t768 = t23.0 * t750 - t23.1 * t741;
-        let t769 = (t754 - t755 - t752) + t22 * t768;
-        let t770 = t20.1 * t761 - t20.0 * t743;
-        let t771 = t20.0 * t761 + t20.1 * t743;
-        let t772 = t20.1 * t767 - t20.0 * t751;
-        let t773 = t20.0 * t767 + t20.1 * t751;
-        let t774 = t17.1 * t770 + t17.0 * t762;
-        let t775 = (t17.0 * (t20.1 * t760 - t20.0 * t763 - t18 * t771)
-            - t17.1 * (t745 + t758 + t759));
-        let t776 = t17.1 * t772 + t17.0 * t768;
-        let t777 = (t17.0 * (t20.1 * t766 + t20.0 * t769 - t18 * t773)
-            - t17.1 * (t753 + t764 + t765));
-        let t778 = t16.1 * t774 - t16.0 * t771;
-        let t779 = t16.0 * t774 + t16.1 * t771;
-        let t780 = t16.1 * t776 - t16.0 * t773;
-        let t781 = t16.0 * t776 + t16.1 * t773;
-        let t782 = t106 * t296;
+        let t754 = t739 - t20 * t748;
+        let t755 = t23.1 * t745 + t23.0 * t734;
+        let t756 = t23.0 * t745 - t23.1 * t734;
+        let t757 = (t23.0 * t744 - t23.1 * t737);
+        let t758 = t19 * t756;
+        let t759 = t20 * t746;
+        let t760 = t160 * t755;
+        let t761 = t23.1 * t744 + t23.0 * t737 - t160 * t756;
+        let t762 = t742 - t743 - t20 * t756;
+        let t763 = t21.0 * t753;
+        let t764 = t21.1 * t754;
+        let t765 = t21.1 * t753 - t21.0 * t754;
+        let t766 = t21.1 * t747 - t21.0 * t741;
+        let t767 = t21.0 * t747 + t21.1 * t741;
+        let t768 = (t749 + t751 + t752) - t20 * t767;
+        let t769 = t21.0 * t761;
+        let t770 = t21.1 * t762;
+        let t771 = t21.1 * t761 - t21.0 * t762;
+        let t772 = t21.1 * t755 + t21.0 * t746;
+        let t773 = t21.0 * t755 - t21.1 * t746;
+        let t774 = (t759 - t760 - t757) + t20 * t773;
+        let t775 = t18.1 * t766 - t18.0 * t748;
+        let t776 = t18.0 * t766 + t18.1 * t748;
+        let t777 = t18.1 * t772 - t18.0 * t756;
+        let t778 = t18.0 * t772 + t18.1 * t756;
+        let t779 = t15.1 * t775 + t15.0 * t767;
+        let t780 = (t15.0 * (t18.1 * t765 - t18.0 * t768 - t16 * t776)
+            - t15.1 * (t750 + t763 + t764));
+        let t781 = t15.1 * t777 + t15.0 * t773;
+        let t782 = (t15.0 * (t18.1 * t771 + t18.0 * t774 - t16 * t778)
+            - t15.1 * (t758 + t769 + t770));
         (
             t754,
             t755,
@@ -3786,45 +3828,45 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t810,
         t811,
     ) = {
-        let t783 = t106 * t298;
-        let t784 = t368 + t782;
-        let t785 = t104 * (t784 - t106 * t296);
-        let t786 = nalgebra::convert::<f64, T>(1.67_f64) * t297 - t338;
-        let t787 = t786 - t783;
-        let t788 = t783 + t786;
-        let t789 = t337 - nalgebra::convert::<f64, T>(1.67_f64) * t296;
-        let t790 = t367 + t789;
-        let t791 = t367 - t789;
-        let t792 = t104 * t29.1 * t787 - t433 * t29.0 * t790;
-        let t793 = t104 * t29.0 * t787 + t104 * t29.1 * t790;
-        let t794 = t104 * t29.1 * t788 + t433 * t29.0 * t791;
-        let t795 = t104 * t29.1 * t791 - t104 * t29.0 * t788;
-        let t796 = t102 * t30.0 * t298 - t103 * t30.1 * t298;
-        let t797 = t105 * t30.1 * t298 - t250 * t30.0 * t298;
-        let t798 = t14 * qd[12]
-            - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t30.1 * t298
-            - t331;
-        let t799 = t330
-            + nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t30.0 * t298
-            + t105 * t299;
-        let t800 = nalgebra::convert::<f64, T>(0.001145_f64) * t30.0 * t298
-            - t327 * t30.1 * t298
-            + (t328 * t30.0 * t298
-                + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t30.1 * t298
-                + t101 * qd[12] + t331);
-        let t801 = t330 - t327 * t30.0 * t298 - t329 - t103 * t299
-            + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t30.0 * t298
-            - t329;
-        let t802 = t335 + t336;
-        let t803 = t332 + t802;
-        let t804 = t802 - t332;
-        let t805 = t334 - nalgebra::convert::<f64, T>(1.05_f64) * t300;
-        let t806 = t333 + t805;
-        let t807 = t333 - t805;
-        let t808 = t797 - t796;
-        let t809 = t796 + t797;
-        let t810 = t104 * t30.1 * t803 + t433 * t30.0 * t806;
-        let t811 = (t104 * t30.0 * (t798 + t800) + t104 * t30.1 * (t799 + t801));
+        let t783 = t14.1 * t779 - t14.0 * t776;
+        let t784 = t14.0 * t779 + t14.1 * t776;
+        let t785 = t14.1 * t781 - t14.0 * t778;
+        let t786 = t14.0 * t781 + t14.1 * t778;
+        let t787 = t107 * t299 + t109 * t300;
+        let t788 = t107 * t301;
+        let t789 = t372 + t101 * t300 + t107 * t299;
+        let t790 = t104 * (t789 - t787);
+        let t791 = nalgebra::convert::<f64, T>(1.670001_f64) * t300 - t342;
+        let t792 = t791 - t788;
+        let t793 = t788 + t791;
+        let t794 = t371 - t109 * t301;
+        let t795 = t341 - nalgebra::convert::<f64, T>(1.670001_f64) * t299;
+        let t796 = t794 + t795;
+        let t797 = t794 - t795;
+        let t798 = t104 * t27.1 * t792 - t438 * t27.0 * t796;
+        let t799 = t104 * t27.0 * t792 + t104 * t27.1 * t796;
+        let t800 = t104 * t27.1 * t793 + t438 * t27.0 * t797;
+        let t801 = t104 * t27.1 * t797 - t104 * t27.0 * t793;
+        let t802 = t99 * t28.0 * t301 - t100 * t28.1 * t301;
+        let t803 = t106 * qd[12];
+        let t804 = t106 * t28.1 * t301 - t253 * t28.0 * t301;
+        let t805 = t105 * qd[12]
+            - nalgebra::convert::<f64, T>(0.0041600489_f64) * t28.1 * t301 - t335;
+        let t806 = t333 + nalgebra::convert::<f64, T>(0.0041600489_f64) * t28.0 * t301
+            + t106 * t302;
+        let t807 = t334
+            + nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t28.0 * t301
+            - t330 * t28.1 * t301
+            - ((t334 - t335
+                - (t331 * t28.0 * t301
+                    + nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t28.1
+                        * t301 + t103 * qd[12])));
+        let t808 = t333 - t330 * t28.0 * t301 - t332 + t109 * t304 - t100 * t302
+            + nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t28.0 * t301 - t332
+            - t101 * t304;
+        let t809 = t101 * t28.0 * t301 - t339 - t340;
+        let t810 = t809 - t337;
+        let t811 = t337 + t809;
         (
             t783,
             t784,
@@ -3857,185 +3899,227 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t811,
         )
     };
-    let (t812, t813, t814, t815, t816, t817, t818, t819, t820, t821) = {
-        let t812 = t12 * t808;
-        let t813 = t104 * t30.1 * t804 - t433 * t30.0 * t807;
-        let t814 = (t104 * t30.0 * (t798 - t800) + t104 * t30.1 * (t799 - t801));
-        let t815 = t12 * t809;
-        let t816 = t29.1 * t810 + t433 * t29.0 * t808;
-        let t817 = t104 * t29.1 * t808 - t29.0 * t810;
-        let t818 = t29.1 * t813 - t433 * t29.0 * t809;
-        let t819 = t29.0 * t813 + t104 * t29.1 * t809;
-        let t820 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t821 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        (t812, t813, t814, t815, t816, t817, t818, t819, t820, t821)
+    let (
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
+        t825,
+        t826,
+        t827,
+        t828,
+    ) = {
+        let t812 = t338 + t336 - nalgebra::convert::<f64, T>(1.050001_f64) * t303;
+        let t813 = t803 + t812;
+        let t814 = t803 - t812;
+        let t815 = t804 - t802;
+        let t816 = t802 + t804;
+        let t817 = t104 * t28.1 * t810 - t438 * t28.0 * t813;
+        let t818 = (t104 * t28.0 * (t805 + t807) + t104 * t28.1 * (t806 + t808));
+        let t819 = t11 * t815;
+        let t820 = t104 * t28.1 * t811 + t438 * t28.0 * t814;
+        let t821 = (t104 * t28.0 * (t805 - t807) + t104 * t28.1 * (t806 - t808));
+        let t822 = t11 * t816;
+        let t823 = t27.1 * t817 - t438 * t27.0 * t815;
+        let t824 = t27.0 * t817 + t104 * t27.1 * t815;
+        let t825 = t27.1 * t820 + t438 * t27.0 * t816;
+        let t826 = t104 * t27.1 * t816 - t27.0 * t820;
+        let t827 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t828 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        (
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+            t825,
+            t826,
+            t827,
+            t828,
+        )
     };
     let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
-    out0[(0, 0)] = -(t821 * qd[2] * t210.1 * t210.0);
-    out0[(0, 1)] = t820 * qd[2] * t210.1 * t210.1;
-    out0[(0, 2)] = t104 * t210.1 * t427 - t433 * t210.0 * t431;
-    out0[(0, 4)] = t210.1 * t445 - t210.0 * t446;
-    out0[(0, 5)] = t210.1 * t469 - t210.0 * t470;
-    out0[(0, 6)] = t210.1 * t504 - t210.0 * t505;
-    out0[(0, 7)] = t210.1 * t554 - t210.0 * t555;
-    out0[(0, 8)] = t210.1 * t617 - t210.0 * t618;
-    out0[(0, 9)] = t210.1 * t690 - t210.0 * t691;
-    out0[(0, 10)] = t210.1 * t778 - t210.0 * t779;
-    out0[(0, 11)] = t210.1 * t792 - t210.0 * t793;
-    out0[(0, 12)] = -(t210.1 * t816 + t210.0 * t817);
-    out0[(1, 0)] = -(t821 * qd[2] * t210.0 * t210.0);
-    out0[(1, 1)] = t820 * qd[2] * t210.1 * t210.0;
-    out0[(1, 2)] = t104 * t210.0 * t427 + t104 * t210.1 * t431;
-    out0[(1, 4)] = t210.0 * t445 + t210.1 * t446;
-    out0[(1, 5)] = t210.0 * t469 + t210.1 * t470;
-    out0[(1, 6)] = t210.0 * t504 + t210.1 * t505;
-    out0[(1, 7)] = t210.0 * t554 + t210.1 * t555;
-    out0[(1, 8)] = t210.0 * t617 + t210.1 * t618;
-    out0[(1, 9)] = t210.0 * t690 + t210.1 * t691;
-    out0[(1, 10)] = t210.0 * t778 + t210.1 * t779;
-    out0[(1, 11)] = t210.0 * t792 + t210.1 * t793;
-    out0[(1, 12)] = t210.1 * t817 - t210.0 * t816;
-    out0[(2, 0)] = -(t104 * t210.1 * t428 + t433 * t210.0 * t432);
-    out0[(2, 1)] = t104 * t210.1 * t432 - t104 * t210.0 * t428;
+    out0[(0, 0)] = -(t828 * qd[2] * t213.1 * t213.0);
+    out0[(0, 1)] = t827 * qd[2] * t213.1 * t213.1;
+    out0[(0, 2)] = t104 * t213.1 * t432 - t438 * t213.0 * t436;
+    out0[(0, 4)] = t213.1 * t450 - t213.0 * t451;
+    out0[(0, 5)] = t213.1 * t474 - t213.0 * t475;
+    out0[(0, 6)] = t213.1 * t509 - t213.0 * t510;
+    out0[(0, 7)] = t213.1 * t559 - t213.0 * t560;
+    out0[(0, 8)] = t213.1 * t622 - t213.0 * t623;
+    out0[(0, 9)] = t213.1 * t695 - t213.0 * t696;
+    out0[(0, 10)] = t213.1 * t783 - t213.0 * t784;
+    out0[(0, 11)] = t213.1 * t798 - t213.0 * t799;
+    out0[(0, 12)] = t213.1 * t823 - t213.0 * t824;
+    out0[(1, 0)] = -(t828 * qd[2] * t213.0 * t213.0);
+    out0[(1, 1)] = t827 * qd[2] * t213.1 * t213.0;
+    out0[(1, 2)] = t104 * t213.0 * t432 + t104 * t213.1 * t436;
+    out0[(1, 4)] = t213.0 * t450 + t213.1 * t451;
+    out0[(1, 5)] = t213.0 * t474 + t213.1 * t475;
+    out0[(1, 6)] = t213.0 * t509 + t213.1 * t510;
+    out0[(1, 7)] = t213.0 * t559 + t213.1 * t560;
+    out0[(1, 8)] = t213.0 * t622 + t213.1 * t623;
+    out0[(1, 9)] = t213.0 * t695 + t213.1 * t696;
+    out0[(1, 10)] = t213.0 * t783 + t213.1 * t784;
+    out0[(1, 11)] = t213.0 * t798 + t213.1 * t799;
+    out0[(1, 12)] = t213.0 * t823 + t213.1 * t824;
+    out0[(2, 0)] = -(t104 * t213.1 * t433 + t438 * t213.0 * t437);
+    out0[(2, 1)] = t104 * t213.1 * t437 - t104 * t213.0 * t433;
     out0[(2, 2)] = t104
-        * (t209 * t253 + t208 * t252 + t368 + t12 * t29.1 * t367
-            - nalgebra::convert::<f64, T>(0.04_f64) * qd[11] * t29.0 * t106 + t422
-            + nalgebra::convert::<f64, T>(0.3_f64) * t423
-            - nalgebra::convert::<f64, T>(0.124_f64) * t424
-            - (t208 * t252 + t209 * t253));
-    out0[(2, 4)] = t436 + t15 * t446;
-    out0[(2, 5)] = t15 * t470 - t466;
-    out0[(2, 6)] = t15 * t505 - t501;
-    out0[(2, 7)] = t15 * t555 - t551;
-    out0[(2, 8)] = t15 * t618 - t614;
-    out0[(2, 9)] = t15 * t691 - t687;
-    out0[(2, 10)] = t15 * t779 - t775;
-    out0[(2, 11)] = t785 - t28 * t793;
-    out0[(2, 12)] = t812 - t811 - t28 * t817;
-    out0[(3, 5)] = -((t104 * t17.0 * t457 + t104 * t17.1 * t461));
-    out0[(3, 6)] = -((t17.0 * t496 - t433 * t17.1 * t494));
-    out0[(3, 7)] = -((t17.0 * t546 - t17.1 * t535));
-    out0[(3, 8)] = -((t17.0 * t609 - t17.1 * t601));
-    out0[(3, 9)] = -((t17.0 * t682 - t17.1 * t674));
-    out0[(3, 10)] = -((t17.0 * t770 - t17.1 * t762));
-    out0[(3, 12)] = -((t104 * t30.1 * t806 - t104 * t30.0 * t803));
-    out0[(4, 0)] = -(t210.1 * t447 + t210.0 * t448);
-    out0[(4, 1)] = t210.1 * t448 - t210.0 * t447;
-    out0[(4, 2)] = t104 * (t435 + t434) - (t16.1 * t206 + t16.0 * t205) * t253
-        - t207 * t252 + t15 * t448;
-    out0[(4, 4)] = t436;
-    out0[(4, 5)] = -t466;
-    out0[(4, 6)] = -t501;
-    out0[(4, 7)] = -t551;
-    out0[(4, 8)] = -t614;
-    out0[(4, 9)] = -t687;
-    out0[(4, 10)] = -t775;
-    out0[(5, 0)] = t210.1 * t471 - t210.0 * t472;
-    out0[(5, 1)] = t210.0 * t471 + t210.1 * t472;
-    out0[(5, 2)] = t16.1 * t211 * t253 - t468 - t16.0 * t211 * t252 + t15 * t472;
-    out0[(5, 3)] = -((t104 * t17.0 * t458 + t104 * t17.1 * t462));
-    out0[(5, 4)] = t211 * t257 - t468;
+        * (t212 * t256 + t211 * t255 + t372 + t11 * t373 + t427
+            + nalgebra::convert::<f64, T>(0.3_f64) * t428
+            - nalgebra::convert::<f64, T>(0.124_f64) * t429
+            - (t211 * t255 + t212 * t256));
+    out0[(2, 4)] = t441 + t13 * t451;
+    out0[(2, 5)] = t13 * t475 - t471;
+    out0[(2, 6)] = t13 * t510 - t506;
+    out0[(2, 7)] = t13 * t560 - t556;
+    out0[(2, 8)] = t13 * t623 - t619;
+    out0[(2, 9)] = t13 * t696 - t692;
+    out0[(2, 10)] = t13 * t784 - t780;
+    out0[(2, 11)] = t790 - t26 * t799;
+    out0[(2, 12)] = t819 - t818 - t26 * t824;
+    out0[(3, 5)] = -((t104 * t15.0 * t462 + t104 * t15.1 * t466));
+    out0[(3, 6)] = -((t15.0 * t501 - t438 * t15.1 * t499));
+    out0[(3, 7)] = -((t15.0 * t551 - t15.1 * t540));
+    out0[(3, 8)] = -((t15.0 * t614 - t15.1 * t606));
+    out0[(3, 9)] = -((t15.0 * t687 - t15.1 * t679));
+    out0[(3, 10)] = -((t15.0 * t775 - t15.1 * t767));
+    out0[(3, 12)] = -((t104 * t28.0 * t810 + t104 * t28.1 * t813));
+    out0[(4, 0)] = -(t213.1 * t452 + t213.0 * t453);
+    out0[(4, 1)] = t213.1 * t453 - t213.0 * t452;
+    out0[(4, 2)] = t104 * (t440 + t439) - (t14.1 * t209 + t14.0 * t208) * t256
+        - t210 * t255 + t13 * t453;
+    out0[(4, 4)] = t441;
+    out0[(4, 5)] = -t471;
+    out0[(4, 6)] = -t506;
+    out0[(4, 7)] = -t556;
+    out0[(4, 8)] = -t619;
+    out0[(4, 9)] = -t692;
+    out0[(4, 10)] = -t780;
+    out0[(5, 0)] = t213.1 * t476 - t213.0 * t477;
+    out0[(5, 1)] = t213.0 * t476 + t213.1 * t477;
+    out0[(5, 2)] = t14.1 * t214 * t256 - t473 - t14.0 * t214 * t255 + t13 * t477;
+    out0[(5, 3)] = -((t104 * t15.0 * t463 + t104 * t15.1 * t467));
+    out0[(5, 4)] = t214 * t260 - t473;
     out0[(5, 5)] = t104
-        * (t17.0 * t204 * t258 - t17.1 * t203 * t258 - (t196 * t259 + t197 * t260)
-            + t17.1 * t203 * t258 - t17.0 * t204 * t258 + t197 * t260 + t196 * t259
-            + t419 + t415 - t416);
-    out0[(5, 6)] = t104 * t20.0 * t478 + t104 * t20.1 * t482 + t19 * t496;
-    out0[(5, 7)] = t20.0 * t533 - t20.1 * t538 + t19 * t546;
-    out0[(5, 8)] = t20.0 * t599 + t20.1 * t602 + t19 * t609;
-    out0[(5, 9)] = t20.0 * t672 + t20.1 * t675 + t19 * t682;
-    out0[(5, 10)] = t20.0 * t760 + t20.1 * t763 + t19 * t770;
-    out0[(6, 0)] = t210.1 * t506 - t210.0 * t507;
-    out0[(6, 1)] = t210.0 * t506 + t210.1 * t507;
-    out0[(6, 2)] = t15 * t507 - t503 - (t16.1 * t17.1 * t212 + t16.0 * t191) * t253
-        - (t16.1 * t191 - t16.0 * t17.1 * t212) * t252;
-    out0[(6, 3)] = (t17.0 * t498 + t433 * t17.1 * t495);
-    out0[(6, 4)] = -(t503 + t17.1 * t212 * t257 + t191 * t256);
-    out0[(6, 5)] = t104 * t20.0 * t479 + t104 * t20.1 * t483 - t19 * t498
-        - t17.1 * (t190 - t18 * t191) * t258 + t212 * t260 - t17.0 * t183 * t258;
-    out0[(6, 6)] = t104 * t485;
-    out0[(6, 7)] = t531 + t532 - t537;
-    out0[(6, 8)] = t584 + t597 + t598;
-    out0[(6, 9)] = t657 + t670 + t671;
-    out0[(6, 10)] = t745 + t758 + t759;
-    out0[(7, 0)] = t210.1 * t556 - t210.0 * t557;
-    out0[(7, 1)] = t210.0 * t556 + t210.1 * t557;
-    out0[(7, 2)] = (t16.1 * t215 + t16.0 * t20.0 * t213) * t253 - t553
-        - (t16.0 * t215 - t16.1 * t20.0 * t213) * t252 + t15 * t557;
-    out0[(7, 3)] = -((t17.0 * t548 - t17.1 * t543));
-    out0[(7, 4)] = t215 * t257 - t553 + t20.0 * t213 * t256;
-    out0[(7, 5)] = t20.0 * t541 - t20.1 * t545 + t19 * t548
-        - t17.1 * (t20.1 * t171 + t20.0 * t214 + t18 * t20.0 * t213) * t258
-        + t20.1 * t213 * t260 - t17.0 * t172 * t258 + t173 * t259;
-    out0[(7, 6)] = t539 + t540 - t544 + t171 * t264 - t213 * t266 + t214 * t263;
-    out0[(7, 7)] = t104 * t520;
-    out0[(7, 8)] = -(t583 + t585 + t586);
-    out0[(7, 9)] = -(t656 + t658 + t659);
-    out0[(7, 10)] = -(t744 + t746 + t747);
-    out0[(8, 0)] = t210.1 * t619 - t210.0 * t620;
-    out0[(8, 1)] = t210.0 * t619 + t210.1 * t620;
-    out0[(8, 2)] = t15 * t620 - t616 - (t16.1 * t223 + t16.0 * t222) * t253
-        - (t16.1 * t222 - t16.0 * t223) * t252;
-    out0[(8, 3)] = -((t17.0 * t611 - t17.1 * t607));
-    out0[(8, 4)] = -(t616 + t223 * t257 + t222 * t256);
-    out0[(8, 5)] = t20.0 * t605 + t20.1 * t608 + t19 * t611
-        - t17.1 * (t20.1 * t219 - t20.0 * t220 - t18 * t222) * t258 + t221 * t260
-        - t17.0 * (t21 * t150 + t23.0 * t217 + t23.1 * t218) * t258
-        - t23.0 * t216 * t259;
-    out0[(8, 6)] = t592 + t603 + t604 + t219 * t264 - t23.1 * t216 * t266 - t220 * t263
-        - t150 * t265;
-    out0[(8, 7)] = t217 * t271 - t591 - t593 - t594 - t216 * t273 - t218 * t270;
-    out0[(8, 8)] = t570;
-    out0[(8, 9)] = t646;
-    out0[(8, 10)] = t734;
-    out0[(9, 0)] = t210.1 * t692 - t210.0 * t693;
-    out0[(9, 1)] = t210.0 * t692 + t210.1 * t693;
-    out0[(9, 2)] = (t16.1 * t233 - t16.0 * t232) * t253 - t689
-        - (t16.0 * t233 + t16.1 * t232) * t252 + t15 * t693;
-    out0[(9, 3)] = -((t17.0 * t684 - t17.1 * t680));
-    out0[(9, 4)] = t233 * t257 - t689 - t232 * t256;
-    out0[(9, 5)] = t20.0 * t678 + t20.1 * t681 + t19 * t684
-        - t17.1 * (t20.1 * t227 - t20.0 * t230 - t18 * t232) * t258 - t231 * t260
-        - t17.0 * (t21 * t25.0 * t224 + t23.0 * t225 + t23.1 * t226) * t258
-        + t229 * t259;
-    out0[(9, 6)] = t676 - t665 + t677 + t227 * t264 + t228 * t266 - t230 * t263
-        - t25.0 * t224 * t265;
-    out0[(9, 7)] = t225 * t271 - t664 - t666 - t667 + t25.1 * t224 * t273 - t226 * t270
-        - t136 * t272;
-    out0[(9, 8)] = t649 + t650 - t133 * t279 - t224 * t281 + t126 * t278;
-    out0[(9, 9)] = t104 * t634;
-    out0[(9, 10)] = t716 + t717 - t722;
-    out0[(10, 0)] = t210.1 * t780 - t210.0 * t781;
-    out0[(10, 1)] = t210.0 * t780 + t210.1 * t781;
-    out0[(10, 2)] = (t16.1 * t249 - t16.0 * t248) * t253 - t777
-        - (t16.0 * t249 + t16.1 * t248) * t252 + t15 * t781;
-    out0[(10, 3)] = -((t17.0 * t772 - t17.1 * t768));
-    out0[(10, 4)] = t249 * t257 - t777 - t248 * t256;
-    out0[(10, 5)] = t20.0 * t766 - t20.1 * t769 + t19 * t772
-        - t17.1 * (t20.1 * t243 - t20.0 * t246 - t18 * t248) * t258 - t247 * t260
-        - t17.0 * (t21 * t240 + t23.0 * t241 + t23.1 * t242) * t258 + t245 * t259;
-    out0[(10, 6)] = t753 + t764 + t765 + t243 * t264 + t244 * t266 - t246 * t263
-        - t240 * t265;
-    out0[(10, 7)] = t754 - t752 - t755 + t241 * t271 + t239 * t273 - t242 * t270
-        - t26.0 * t235 * t272;
-    out0[(10, 8)] = t737 - t738 - t238 * t279 - t26.1 * t235 * t281 - t114 * t278
-        + t116 * t280;
-    out0[(10, 9)] = t725 - t726 - t730 + t113 * t284 + t235 * t286 + t237 * t283;
-    out0[(10, 10)] = t104 * t707;
-    out0[(11, 0)] = -(t210.1 * t794 + t210.0 * t795);
-    out0[(11, 1)] = t210.1 * t795 - t210.0 * t794;
-    out0[(11, 2)] = t104 * (t782 + t784) - t29.0 * t106 * t253 - t29.1 * t106 * t252
-        - t28 * t795;
-    out0[(11, 11)] = t785;
-    out0[(11, 12)] = t812 - t811;
-    out0[(12, 0)] = t210.1 * t818 - t210.0 * t819;
-    out0[(12, 1)] = t210.0 * t818 + t210.1 * t819;
-    out0[(12, 2)] = t815 - t814 + t29.1 * t251 * t253 - t29.0 * t251 * t252 - t28 * t819;
-    out0[(12, 3)] = -((t104 * t30.0 * t804 + t104 * t30.1 * t807));
-    out0[(12, 11)] = t815 - t814 + t251 * t297;
+        * (t15.0 * t207 * t261 - t15.1 * t206 * t261 - (t199 * t262 + t200 * t263)
+            + t15.1 * t206 * t261 - t15.0 * t207 * t261 + t200 * t263 + t199 * t262
+            + t424 + t420 - t421);
+    out0[(5, 6)] = t104 * t18.0 * t483 + t104 * t18.1 * t487 + t17 * t501;
+    out0[(5, 7)] = t18.0 * t538 - t18.1 * t543 + t17 * t551;
+    out0[(5, 8)] = t18.0 * t604 + t18.1 * t607 + t17 * t614;
+    out0[(5, 9)] = t18.0 * t677 + t18.1 * t680 + t17 * t687;
+    out0[(5, 10)] = t18.0 * t765 + t18.1 * t768 + t17 * t775;
+    out0[(6, 0)] = t213.1 * t511 - t213.0 * t512;
+    out0[(6, 1)] = t213.0 * t511 + t213.1 * t512;
+    out0[(6, 2)] = t13 * t512 - t508 - (t14.1 * t15.1 * t215 + t14.0 * t194) * t256
+        - (t14.1 * t194 - t14.0 * t15.1 * t215) * t255;
+    out0[(6, 3)] = (t15.0 * t503 + t438 * t15.1 * t500);
+    out0[(6, 4)] = -(t508 + t15.1 * t215 * t260 + t194 * t259);
+    out0[(6, 5)] = t104 * t18.0 * t484 + t104 * t18.1 * t488 - t17 * t503
+        - t15.1 * (t193 - t16 * t194) * t261 + t215 * t263 - t15.0 * t186 * t261;
+    out0[(6, 6)] = t104 * t490;
+    out0[(6, 7)] = t536 + t537 - t542;
+    out0[(6, 8)] = t589 + t602 + t603;
+    out0[(6, 9)] = t662 + t675 + t676;
+    out0[(6, 10)] = t750 + t763 + t764;
+    out0[(7, 0)] = t213.1 * t561 - t213.0 * t562;
+    out0[(7, 1)] = t213.0 * t561 + t213.1 * t562;
+    out0[(7, 2)] = (t14.1 * t218 + t14.0 * t18.0 * t216) * t256 - t558
+        - (t14.0 * t218 - t14.1 * t18.0 * t216) * t255 + t13 * t562;
+    out0[(7, 3)] = -((t15.0 * t553 - t15.1 * t548));
+    out0[(7, 4)] = t218 * t260 - t558 + t18.0 * t216 * t259;
+    out0[(7, 5)] = t18.0 * t546 - t18.1 * t550 + t17 * t553
+        - t15.1 * (t18.1 * t174 + t18.0 * t217 + t16 * t18.0 * t216) * t261
+        + t18.1 * t216 * t263 - t15.0 * t175 * t261 + t176 * t262;
+    out0[(7, 6)] = t544 + t545 - t549 + t174 * t267 - t216 * t269 + t217 * t266;
+    out0[(7, 7)] = t104 * t525;
+    out0[(7, 8)] = -(t588 + t590 + t591);
+    out0[(7, 9)] = -(t661 + t663 + t664);
+    out0[(7, 10)] = -(t749 + t751 + t752);
+    out0[(8, 0)] = t213.1 * t624 - t213.0 * t625;
+    out0[(8, 1)] = t213.0 * t624 + t213.1 * t625;
+    out0[(8, 2)] = t13 * t625 - t621 - (t14.1 * t226 + t14.0 * t225) * t256
+        - (t14.1 * t225 - t14.0 * t226) * t255;
+    out0[(8, 3)] = -((t15.0 * t616 - t15.1 * t612));
+    out0[(8, 4)] = -(t621 + t226 * t260 + t225 * t259);
+    out0[(8, 5)] = t18.0 * t610 + t18.1 * t613 + t17 * t616
+        - t15.1 * (t18.1 * t222 - t18.0 * t223 - t16 * t225) * t261 + t224 * t263
+        - t15.0 * (t19 * t153 + t21.0 * t220 + t21.1 * t221) * t261
+        - t21.0 * t219 * t262;
+    out0[(8, 6)] = t597 + t608 + t609 + t222 * t267 - t21.1 * t219 * t269 - t223 * t266
+        - t153 * t268;
+    out0[(8, 7)] = t220 * t274 - t596 - t598 - t599 - t219 * t276 - t221 * t273;
+    out0[(8, 8)] = t575;
+    out0[(8, 9)] = t651;
+    out0[(8, 10)] = t739;
+    out0[(9, 0)] = t213.1 * t697 - t213.0 * t698;
+    out0[(9, 1)] = t213.0 * t697 + t213.1 * t698;
+    out0[(9, 2)] = (t14.1 * t236 - t14.0 * t235) * t256 - t694
+        - (t14.0 * t236 + t14.1 * t235) * t255 + t13 * t698;
+    out0[(9, 3)] = -((t15.0 * t689 - t15.1 * t685));
+    out0[(9, 4)] = t236 * t260 - t694 - t235 * t259;
+    out0[(9, 5)] = t18.0 * t683 + t18.1 * t686 + t17 * t689
+        - t15.1 * (t18.1 * t230 - t18.0 * t233 - t16 * t235) * t261 - t234 * t263
+        - t15.0 * (t19 * t23.0 * t227 + t21.0 * t228 + t21.1 * t229) * t261
+        + t232 * t262;
+    out0[(9, 6)] = t681 - t670 + t682 + t230 * t267 + t231 * t269 - t233 * t266
+        - t23.0 * t227 * t268;
+    out0[(9, 7)] = t228 * t274 - t669 - t671 - t672 + t23.1 * t227 * t276 - t229 * t273
+        - t139 * t275;
+    out0[(9, 8)] = t654 + t655 - t136 * t282 - t227 * t284 + t129 * t281;
+    out0[(9, 9)] = t104 * t639;
+    out0[(9, 10)] = t721 + t722 - t727;
+    out0[(10, 0)] = t213.1 * t785 - t213.0 * t786;
+    out0[(10, 1)] = t213.0 * t785 + t213.1 * t786;
+    out0[(10, 2)] = (t14.1 * t252 - t14.0 * t251) * t256 - t782
+        - (t14.0 * t252 + t14.1 * t251) * t255 + t13 * t786;
+    out0[(10, 3)] = -((t15.0 * t777 - t15.1 * t773));
+    out0[(10, 4)] = t252 * t260 - t782 - t251 * t259;
+    out0[(10, 5)] = t18.0 * t771 - t18.1 * t774 + t17 * t777
+        - t15.1 * (t18.1 * t246 - t18.0 * t249 - t16 * t251) * t261 - t250 * t263
+        - t15.0 * (t19 * t243 + t21.0 * t244 + t21.1 * t245) * t261 + t248 * t262;
+    out0[(10, 6)] = t758 + t769 + t770 + t246 * t267 + t247 * t269 - t249 * t266
+        - t243 * t268;
+    out0[(10, 7)] = t759 - t757 - t760 + t244 * t274 + t242 * t276 - t245 * t273
+        - t24.0 * t238 * t275;
+    out0[(10, 8)] = t742 - t743 - t241 * t282 - t24.1 * t238 * t284 - t117 * t281
+        + t119 * t283;
+    out0[(10, 9)] = t730 - t731 - t735 + t116 * t287 + t238 * t289 + t240 * t286;
+    out0[(10, 10)] = t104 * t712;
+    out0[(11, 0)] = -(t213.1 * t800 + t213.0 * t801);
+    out0[(11, 1)] = t213.1 * t801 - t213.0 * t800;
+    out0[(11, 2)] = t104 * (t789 + t787) - (t109 * t27.1 + t27.0 * t107) * t256
+        - t110 * t255 - t26 * t801;
+    out0[(11, 11)] = t790;
+    out0[(11, 12)] = t819 - t818;
+    out0[(12, 0)] = -(t213.1 * t825 + t213.0 * t826);
+    out0[(12, 1)] = t213.1 * t826 - t213.0 * t825;
+    out0[(12, 2)] = t822 - t821 + t27.1 * t254 * t256 - t27.0 * t254 * t255 - t26 * t826;
+    out0[(12, 3)] = -((t104 * t28.1 * t814 - t104 * t28.0 * t811));
+    out0[(12, 11)] = t822 - t821 + t254 * t300;
     out0[(12, 12)] = t104
-        * (t14 * t30.0 * t298 + t5 * t30.1 * t298 + t103 * t301 + t102 * t300
-            - (nalgebra::convert::<f64, T>(0.0001_f64) * t30.1 * t298
-                + t101 * t30.0 * t298 + t250 * t300 + t105 * t301));
+        * (t105 * t28.0 * t301 + t102 * t28.1 * t301 + t100 * t304 + t99 * t303
+            - (nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * t28.1 * t301
+                + t103 * t28.0 * t301 + t253 * t303 + t106 * t304));
     out0
 }
 ///  G(q), 13: G = T^T G_f, the gradient of the potential energy.
@@ -4066,22 +4150,22 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     let t5 = crate::trig::sin_cos(q[10]);
     let t6 = crate::trig::sin_cos(q[12]);
     let t7 = nalgebra::convert::<f64, T>(0.0077175_f64);
-    let t8 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+    let t8 = nalgebra::convert::<f64, T>(0.0031605_f64);
     let t9 = nalgebra::convert::<f64, T>(0.09996_f64)
-        + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t7 * t5.1
-        + nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t5.0;
-    let t10 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-    let t11 = t4.1 * t9 + nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t4.0
+        + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t7 * t5.1
+        + nalgebra::convert::<f64, T>(0.0031605_f64) * t5.0;
+    let t10 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+    let t11 = t4.1 * t9 + nalgebra::convert::<f64, T>(0.1686299708_f64) * t4.0
         - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
     let t12 = nalgebra::convert::<f64, T>(0.05096_f64)
         - ((t7 * t5.0 - t8 * t5.1 - nalgebra::convert::<f64, T>(0.0173264_f64)));
-    let t13 = t3.1 * t11 - t3.0 * t12 - nalgebra::convert::<f64, T>(0.35937_f64)
+    let t13 = t3.1 * t11 - t3.0 * t12 - nalgebra::convert::<f64, T>(0.359370165_f64)
         - nalgebra::convert::<f64, T>(0.1908284_f64);
     let t14 = nalgebra::convert::<f64, T>(0.3748415_f64)
-        + nalgebra::convert::<f64, T>(1.672704_f64) + t4.0 * t9 - t10 * t4.1
+        + nalgebra::convert::<f64, T>(1.672704768_f64) + t4.0 * t9 - t10 * t4.1
         - nalgebra::convert::<f64, T>(0.125195_f64);
     let t15 = nalgebra::convert::<f64, T>(0.08877_f64)
-        + nalgebra::convert::<f64, T>(0.6552975_f64) + t2.1 * t13 - t2.0 * t14;
+        + nalgebra::convert::<f64, T>(0.655297665_f64) + t2.1 * t13 - t2.0 * t14;
     let t16 = nalgebra::convert::<f64, T>(0.1268604_f64)
         - ((nalgebra::convert::<f64, T>(0.0982838_f64) - ((t3.0 * t11 + t3.1 * t12))));
     let t17 = nalgebra::convert::<f64, T>(9.81_f64);
@@ -4092,10 +4176,10 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     let t22 = t17 * t0.0 * t1.0 * t3.1 + t3.0 * t19;
     let t23 = t4.1 * t21 - t4.0 * t20;
     let mut out0 = nalgebra::SVector::<T, 13>::zeros();
-    out0[3] = nalgebra::convert::<f64, T>(280.43847_f64);
+    out0[3] = nalgebra::convert::<f64, T>(280.43849943000004_f64);
     out0[5] = -(t18 * t0.0
         * (nalgebra::convert::<f64, T>(0.0185402_f64)
-            + nalgebra::convert::<f64, T>(3.530036_f64)
+            + nalgebra::convert::<f64, T>(3.530036632_f64)
             + (t2.0 * t13 + t2.1 * t14
                 - nalgebra::convert::<f64, T>(0.21498480000000003_f64)))
         + t17 * t0.1
@@ -4107,8 +4191,8 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     out0[9] = t9 * (t4.1 * t20 + t4.0 * t21) - t10 * t23;
     out0[10] = -(t8 * (t5.1 * t23 + t5.0 * t22)
         + nalgebra::convert::<f64, T>(0.0077175_f64) * (t5.1 * t22 - t5.0 * t23));
-    out0[12] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t6.0
-        + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t6.1);
+    out0[12] = -(nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t6.0
+        + nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t6.1);
     out0
 }
 ///  A(q), 1 x 13: the lateral no-slip constraint A(q) qd = 0.
@@ -4265,112 +4349,110 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         let t21 = nalgebra::convert::<f64, T>(0.0091975114_f64);
         let t22 = nalgebra::convert::<f64, T>(0.01099340825_f64);
         let t23 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
         let t25 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t14.1
+        let t26 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t14.1
             + t26 * t14.0;
-        let t28 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64)
+        let t28 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64)
             * (t14.1 * t14.1 - t14.0 * t14.0)
-            + nalgebra::convert::<f64, T>(0.00229_f64) * t14.1 * t14.0);
-        let t29 = (nalgebra::convert::<f64, T>(0.0001_f64) * t14.0
-            - nalgebra::convert::<f64, T>(5e-5_f64) * t14.1);
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * t14.1 * t14.0);
+        let t29 = (nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * t14.0
+            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * t14.1);
         (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
     };
     let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
         let t30 = nalgebra::convert::<f64, T>(0.16_f64) * t27;
         let t31 = nalgebra::convert::<f64, T>(0.0062_f64)
-            + nalgebra::convert::<f64, T>(0.084_f64) + t27;
+            + nalgebra::convert::<f64, T>(0.08400008_f64) + t27;
         let t32 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t20
-            + nalgebra::convert::<f64, T>(0.0027336295_f64) * t11.1 * t11.0;
-        let t35 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.0
+        let t33 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t34 = t13.1 * t31 - t33 * t13.0;
+        let t35 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t36 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t20
+            + nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * t11.1 * t11.0;
+        let t37 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.0
             - t24 * t11.1;
-        let t36 = t24 * t11.0
+        let t38 = t24 * t11.0
             + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.1;
-        let t37 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t38 = t23 * t11.1 + t37 * t11.0;
-        let t39 = t23 * t11.0
-            - nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t11.1;
-        let t40 = t34;
-        let t41 = nalgebra::convert::<f64, T>(0.176_f64) * t38;
-        let t42 = nalgebra::convert::<f64, T>(0.09996_f64)
-            + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t38;
-        let t43 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t33 + t34;
-        let t44 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
-            + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t41;
+        let t39 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t40 = t23 * t11.1 + t39 * t11.0;
+        let t41 = t23 * t11.0 - nalgebra::convert::<f64, T>(0.0031605_f64) * t11.1;
+        let t42 = t36;
+        let t43 = nalgebra::convert::<f64, T>(0.176_f64) * t40;
+        let t44 = nalgebra::convert::<f64, T>(0.09996_f64)
+            + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t40;
         (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44)
     };
     let (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t45 = nalgebra::convert::<f64, T>(0.01122881746_f64)
-            + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t33 - t40 + t41;
-        let t46 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
-            + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t35;
-        let t47 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t11.1 * t11.0
-            - nalgebra::convert::<f64, T>(0.00136681475_f64) * t20 - t15 * t39
+        let t45 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t35 + t36;
+        let t46 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
+            + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t43;
+        let t47 = nalgebra::convert::<f64, T>(0.01122881746_f64)
+            + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t35 - t42 + t43;
+        let t48 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
+            + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t37;
+        let t49 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t11.1 * t11.0
+            - nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t20 - t15 * t41
             - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t48 = t36 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t49 = t43 - t44;
-        let t50 = t25 * (t43 + t44);
-        let t51 = t25 * t19 * t49 - t32 * t10.1 * t10.0 * t46;
-        let t52 = t10.1 * t47 - t10.0 * t48;
-        let t53 = t10.0 * t47 + t10.1 * t48;
-        let t54 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t55 = t10.1 * t42 + t54 * t10.0;
-        let t56 = t51;
-        let t57 = t55 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.05096_f64)
-            - ((t39 - nalgebra::convert::<f64, T>(0.0173264_f64)));
-        let t59 = t10.0 * t42
-            - nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t10.1
-            - nalgebra::convert::<f64, T>(0.125195_f64);
+        let t50 = t38 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t51 = t45 - t46;
+        let t52 = t25 * (t45 + t46);
+        let t53 = t25 * t19 * t51 - t32 * t10.1 * t10.0 * t48;
+        let t54 = t10.1 * t49 - t10.0 * t50;
+        let t55 = t10.0 * t49 + t10.1 * t50;
+        let t56 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t57 = t10.1 * t44 + t56 * t10.0;
+        let t58 = t53;
+        let t59 = t57 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
         (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
     let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
-        let t60 = nalgebra::convert::<f64, T>(0.050414865_f64) + t50 + t51;
-        let t61 = nalgebra::convert::<f64, T>(0.04236840125_f64) + t45;
-        let t62 = t22 + t50 - t56;
-        let t63 = nalgebra::convert::<f64, T>(0.001493576_f64) + t52;
-        let t64 = t10.1 * t10.0 * t49 + t19 * t46
+        let t60 = nalgebra::convert::<f64, T>(0.05096_f64)
+            - ((t41 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+        let t61 = t10.0 * t44 - nalgebra::convert::<f64, T>(0.1686299708_f64) * t10.1
+            - nalgebra::convert::<f64, T>(0.125195_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.050414865_f64) + t52 + t53;
+        let t63 = nalgebra::convert::<f64, T>(0.04236840125_f64) + t47;
+        let t64 = t22 + t52 - t58;
+        let t65 = nalgebra::convert::<f64, T>(0.001493576_f64) + t54;
+        let t66 = t10.1 * t10.0 * t51 + t19 * t48
             - nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.007508112_f64) - t53;
-        let t66 = t60 - t61;
-        let t67 = t25 * (t60 + t61);
-        let t68 = t25 * t18 * t66 + t32 * t9.1 * t9.0 * t63;
-        let t69 = t9.1 * t64 - t9.0 * t65;
-        let t70 = t9.1 * t57 - t9.0 * t58;
-        let t71 = t9.0 * t57 + t9.1 * t58;
-        let t72 = t68;
-        let t73 = (t9.0 * t64 + t9.1 * t65);
-        let t74 = nalgebra::convert::<f64, T>(0.768_f64) * t59;
+        let t67 = nalgebra::convert::<f64, T>(0.007508112_f64) - t55;
+        let t68 = t62 - t63;
+        let t69 = t25 * (t62 + t63);
+        let t70 = t25 * t18 * t68 + t32 * t9.1 * t9.0 * t65;
+        let t71 = t9.1 * t66 - t9.0 * t67;
+        let t72 = t9.1 * t59 - t9.0 * t60;
+        let t73 = t9.0 * t59 + t9.1 * t60;
+        let t74 = t70;
         (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74)
     };
     let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        let t75 = nalgebra::convert::<f64, T>(0.165_f64) * t70;
-        let t76 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t77 = t76 * t70;
-        let t78 = t70 - nalgebra::convert::<f64, T>(0.35937_f64)
+        let t75 = (t9.0 * t66 + t9.1 * t67);
+        let t76 = nalgebra::convert::<f64, T>(0.768_f64) * t61;
+        let t77 = nalgebra::convert::<f64, T>(0.165_f64) * t72;
+        let t78 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t79 = t78 * t72;
+        let t80 = t72 - nalgebra::convert::<f64, T>(0.359370165_f64)
             - nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.3748415_f64)
-            + nalgebra::convert::<f64, T>(1.672704_f64) + t59;
-        let t80 = nalgebra::convert::<f64, T>(0.0982838_f64) - t71;
-        let t81 = nalgebra::convert::<f64, T>(0.06776391287_f64)
-            + nalgebra::convert::<f64, T>(0.642318336_f64) + t67 + t68 + t74;
-        let t82 = nalgebra::convert::<f64, T>(0.032445047_f64)
-            + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t62 - t75;
-        let t83 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
-            + nalgebra::convert::<f64, T>(0.671966361_f64) + t67 - t72 + t74 - t75;
-        let t84 = nalgebra::convert::<f64, T>(0.0277415678_f64)
-            + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t69 - t77
-            + t6 * t59;
-        let t85 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
-            - ((t9.1 * t9.0 * t66 - t18 * t63) + t7 * t71);
-        let t86 = nalgebra::convert::<f64, T>(0.384_f64) * t71 - t73
+        let t81 = nalgebra::convert::<f64, T>(0.3748415_f64)
+            + nalgebra::convert::<f64, T>(1.672704768_f64) + t61;
+        let t82 = nalgebra::convert::<f64, T>(0.0982838_f64) - t73;
+        let t83 = nalgebra::convert::<f64, T>(0.06776391287_f64)
+            + nalgebra::convert::<f64, T>(0.642318630912_f64) + t69 + t70 + t76;
+        let t84 = nalgebra::convert::<f64, T>(0.032445047_f64)
+            + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t64 - t77;
+        let t85 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
+            + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t69 - t74 + t76 - t77;
+        let t86 = nalgebra::convert::<f64, T>(0.0277415678_f64)
+            + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t71 - t79
+            + t6 * t61;
+        let t87 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
+            - ((t9.1 * t9.0 * t68 - t18 * t65) + t7 * t73);
+        let t88 = nalgebra::convert::<f64, T>(0.384_f64) * t73 - t75
             - nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t87 = t81 - t82;
-        let t88 = t25 * (t81 + t82);
-        let t89 = t25 * t17 * t87 - t32 * t8.1 * t8.0 * t84;
+        let t89 = t83 - t84;
         (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
     };
     let (
@@ -4390,24 +4472,23 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t103,
         t104,
     ) = {
-        let t90 = t8.1 * t85 - t8.0 * t86;
-        let t91 = t8.0 * t85 + t8.1 * t86;
-        let t92 = t8.1 * t78 - t8.0 * t79;
-        let t93 = t8.0 * t78 + t8.1 * t79;
-        let t94 = t89;
-        let t95 = nalgebra::convert::<f64, T>(0.165_f64) * t92;
-        let t96 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.08877_f64)
-            + nalgebra::convert::<f64, T>(0.6552975_f64) + t92;
-        let t98 = nalgebra::convert::<f64, T>(0.1268604_f64) - t80;
-        let t99 = t93 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t88 + t89;
-        let t101 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t96 + t83 + t95;
-        let t102 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t96 + t88 - t94
-            + t95;
-        let t103 = t6 * t80 - t90 - nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t104 = t8.1 * t8.0 * t87 + t17 * t84 - t7 * t93
-            - nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t90 = t25 * (t83 + t84);
+        let t91 = t25 * t17 * t89 - t32 * t8.1 * t8.0 * t86;
+        let t92 = t8.1 * t87 - t8.0 * t88;
+        let t93 = t8.0 * t87 + t8.1 * t88;
+        let t94 = t8.1 * t80 - t8.0 * t81;
+        let t95 = t8.0 * t80 + t8.1 * t81;
+        let t96 = t91;
+        let t97 = nalgebra::convert::<f64, T>(0.165_f64) * t94;
+        let t98 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.08877_f64)
+            + nalgebra::convert::<f64, T>(0.655297665_f64) + t94;
+        let t100 = nalgebra::convert::<f64, T>(0.1268604_f64) - t82;
+        let t101 = t95 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t90 + t91;
+        let t103 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t98 + t85 + t97;
+        let t104 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t98 + t90 - t96
+            + t97;
         (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101, t102, t103, t104)
     };
     let (
@@ -4427,23 +4508,24 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t118,
         t119,
     ) = {
-        let t105 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t91;
-        let t106 = t100 - t101;
-        let t107 = t25 * (t100 + t101);
-        let t108 = t25 * t16 * t106 - t32 * t5.1 * t5.0 * t103;
-        let t109 = t5.0 * t104;
-        let t110 = t5.1 * t105;
-        let t111 = t5.1 * t104 + t5.0 * t105;
-        let t112 = t5.1 * t97 - t5.0 * t98;
-        let t113 = t5.0 * t97 + t5.1 * t98;
-        let t114 = nalgebra::convert::<f64, T>(0.632_f64) * t99;
-        let t115 = t112 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t116 = nalgebra::convert::<f64, T>(0.0185402_f64)
-            + nalgebra::convert::<f64, T>(3.530036_f64) + t99;
-        let t117 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
-            + nalgebra::convert::<f64, T>(1.115491376_f64) + t107 + t108 + t114;
-        let t118 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t102;
-        let t119 = t25 * (t117 + t118);
+        let t105 = t6 * t82 - t92 - nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t106 = t8.1 * t8.0 * t89 + t17 * t86 - t7 * t95
+            - nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t107 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t93;
+        let t108 = t102 - t103;
+        let t109 = t25 * (t102 + t103);
+        let t110 = t25 * t16 * t108 - t32 * t5.1 * t5.0 * t105;
+        let t111 = t5.0 * t106;
+        let t112 = t5.1 * t107;
+        let t113 = t5.1 * t106 + t5.0 * t107;
+        let t114 = t5.1 * t99 - t5.0 * t100;
+        let t115 = t5.0 * t99 + t5.1 * t100;
+        let t116 = nalgebra::convert::<f64, T>(0.632_f64) * t101;
+        let t117 = t114 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t118 = nalgebra::convert::<f64, T>(0.0185402_f64)
+            + nalgebra::convert::<f64, T>(3.530036632_f64) + t101;
+        let t119 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
+            + nalgebra::convert::<f64, T>(1.1154915757119999_f64) + t109 + t110 + t116;
         (
             t105,
             t106,
@@ -4479,31 +4561,32 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t133,
         t134,
     ) = {
-        let t120 = t2.1 * t115 + t2.0 * t116;
-        let t121 = (t25 * (t2.1 * t2.1 - t2.0 * t2.0) * (t117 - t118)
+        let t120 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t104;
+        let t121 = t25 * (t119 + t120);
+        let t122 = t2.1 * t117 + t2.0 * t118;
+        let t123 = (t25 * (t2.1 * t2.1 - t2.0 * t2.0) * (t119 - t120)
             - t32 * t2.1 * t2.0
-                * (t4 * t112 - t111 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
-        let t122 = (t2.0
-            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t5.1 * t5.0 * t106
-                + t16 * t103)
+                * (t4 * t114 - t113 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
+        let t124 = (t2.0
+            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t5.1 * t5.0 * t108
+                + t16 * t105)
             + t2.1
-                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t4 * t113
-                    - ((t109 - t110))));
-        let t123 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t120;
-        let t124 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
-            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t113;
-        let t125 = t1.1 * t123 - t1.0 * t124;
-        let t126 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t13.0 * t31 + t1.0 * t123
-            + t1.1 * t124);
-        let t127 = t1.1 * t124 + t1.0 * t123;
-        let t128 = t2.1 * t116 - t2.0 * t115;
-        let t129 = t120;
-        let t130 = t1.1 * t128;
-        let t131 = t5.1 * t98 + t5.0 * t97;
-        let t132 = t2.0 * t131;
-        let t133 = (t2.0 * (t111 - t3 * t112) - t2.1 * t102);
-        let t134 = t1.1 * t2.1 * t131 + t1.0 * t112;
+                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t4 * t115
+                    - ((t111 - t112))));
+        let t125 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t122;
+        let t126 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
+            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t115;
+        let t127 = t1.1 * t125 - t1.0 * t126;
+        let t128 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t13.0 * t31
+            + nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64) * t13.1
+            + t1.0 * t125 + t1.1 * t126);
+        let t129 = t1.1 * t126 + t1.0 * t125;
+        let t130 = t2.1 * t118 - t2.0 * t117;
+        let t131 = t122;
+        let t132 = t1.1 * t130;
+        let t133 = t5.1 * t100 + t5.0 * t99;
+        let t134 = t2.0 * t133;
         (
             t120,
             t121,
@@ -4539,21 +4622,21 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t148,
         t149,
     ) = {
-        let t135 = t8.1 * t79 + t8.0 * t78;
-        let t136 = t83 + t7 * t92;
-        let t137 = t2.0 * t92 - t2.1 * t5.1 * t135;
-        let t138 = (t2.0 * t5.1 * t135 + t2.1 * t92);
-        let t139 = (t2.0 * (t5.1 * t90 + t5.0 * t136 + t3 * t5.0 * t135) - t2.1 * t91);
-        let t140 = t1.1 * t137 + t1.0 * t5.0 * t135;
-        let t141 = t9.1 * t58 + t9.0 * t57;
-        let t142 = t6 * t70;
-        let t143 = t69 - t77;
-        let t144 = t62 - t7 * t70;
-        let t145 = t76 * t141 - t73;
-        let t146 = t8.0 * t143;
-        let t147 = t8.1 * t144;
-        let t148 = t8.1 * t143 - t8.0 * t144;
-        let t149 = t7 * t8.0 * t141 - t145;
+        let t135 = (t2.0 * (t113 - t3 * t114) - t2.1 * t104);
+        let t136 = t1.1 * t2.1 * t133 + t1.0 * t114;
+        let t137 = t8.1 * t81 + t8.0 * t80;
+        let t138 = t85 + t7 * t94;
+        let t139 = t2.0 * t94 - t2.1 * t5.1 * t137;
+        let t140 = (t2.0 * t5.1 * t137 + t2.1 * t94);
+        let t141 = (t2.0 * (t5.1 * t92 + t5.0 * t138 + t3 * t5.0 * t137) - t2.1 * t93);
+        let t142 = t1.1 * t139 + t1.0 * t5.0 * t137;
+        let t143 = t9.1 * t60 + t9.0 * t59;
+        let t144 = t6 * t72;
+        let t145 = t71 - t79;
+        let t146 = t64 - t7 * t72;
+        let t147 = t78 * t143 - t75;
+        let t148 = t8.0 * t145;
+        let t149 = t8.1 * t146;
         (
             t135,
             t136,
@@ -4589,22 +4672,22 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t163,
         t164,
     ) = {
-        let t150 = t5.1 * t8.1 * t141 + t5.0 * t70;
-        let t151 = t5.1 * t70 - t5.0 * t8.1 * t141;
-        let t152 = t2.1 * t150 + t2.0 * t8.0 * t141;
-        let t153 = (t2.1 * t8.0 * t141 - t2.0 * t150);
-        let t154 = (t2.0 * (t5.1 * t148 - t5.0 * t149 - t3 * t151)
-            - t2.1 * (t142 + t146 + t147));
-        let t155 = t1.1 * t152 + t1.0 * t151;
-        let t156 = t54 * t10.1 - t10.0 * t42;
-        let t157 = (t9.0 * t52 - t9.1 * t45);
-        let t158 = t6 * t9.0 * t156;
-        let t159 = t7 * t55;
-        let t160 = t76 * t9.1 * t156;
-        let t161 = t9.1 * t52 + t9.0 * t45 - t76 * t9.0 * t156;
-        let t162 = t53 - t7 * t9.0 * t156;
-        let t163 = t8.0 * t161;
-        let t164 = t8.1 * t162;
+        let t150 = t8.1 * t145 - t8.0 * t146;
+        let t151 = t7 * t8.0 * t143 - t147;
+        let t152 = t5.1 * t8.1 * t143 + t5.0 * t72;
+        let t153 = t5.1 * t72 - t5.0 * t8.1 * t143;
+        let t154 = t2.1 * t152 + t2.0 * t8.0 * t143;
+        let t155 = (t2.1 * t8.0 * t143 - t2.0 * t152);
+        let t156 = (t2.0 * (t5.1 * t150 - t5.0 * t151 - t3 * t153)
+            - t2.1 * (t144 + t148 + t149));
+        let t157 = t1.1 * t154 + t1.0 * t153;
+        let t158 = t56 * t10.1 - t10.0 * t44;
+        let t159 = (t9.0 * t54 - t9.1 * t47);
+        let t160 = t6 * t9.0 * t158;
+        let t161 = t7 * t57;
+        let t162 = t78 * t9.1 * t158;
+        let t163 = t9.1 * t54 + t9.0 * t47 - t78 * t9.0 * t158;
+        let t164 = t55 - t7 * t9.0 * t158;
         (
             t150,
             t151,
@@ -4640,22 +4723,22 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t178,
         t179,
     ) = {
-        let t165 = t8.1 * t161 - t8.0 * t162;
-        let t166 = t8.1 * t9.1 * t156 - t8.0 * t55;
-        let t167 = t8.0 * t9.1 * t156 + t8.1 * t55;
-        let t168 = (t157 + t159 + t160) - t7 * t167;
-        let t169 = t5.1 * t166 - t5.0 * t9.0 * t156;
-        let t170 = t5.0 * t166 + t5.1 * t9.0 * t156;
-        let t171 = t2.1 * t169 + t2.0 * t167;
-        let t172 = (t2.0 * t169 - t2.1 * t167);
-        let t173 = (t2.0 * (t5.1 * t165 - t5.0 * t168 - t3 * t170)
-            - t2.1 * (t158 + t163 + t164));
-        let t174 = t1.1 * t171 - t1.0 * t170;
-        let t175 = t37 * t11.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t11.0;
-        let t176 = nalgebra::convert::<f64, T>(0.0071946239_f64) + t15 * t38;
-        let t177 = t10.1 * t35 + t10.0 * t176;
-        let t178 = t10.0 * t35 - t10.1 * t176;
-        let t179 = t9.1 * t10.1 * t175 + t9.0 * t38;
+        let t165 = t8.0 * t163;
+        let t166 = t8.1 * t164;
+        let t167 = t8.1 * t163 - t8.0 * t164;
+        let t168 = t8.1 * t9.1 * t158 - t8.0 * t57;
+        let t169 = t8.0 * t9.1 * t158 + t8.1 * t57;
+        let t170 = (t159 + t161 + t162) - t7 * t169;
+        let t171 = t5.1 * t168 - t5.0 * t9.0 * t158;
+        let t172 = t5.0 * t168 + t5.1 * t9.0 * t158;
+        let t173 = t2.1 * t171 + t2.0 * t169;
+        let t174 = (t2.0 * t171 - t2.1 * t169);
+        let t175 = (t2.0 * (t5.1 * t167 - t5.0 * t170 - t3 * t172)
+            - t2.1 * (t160 + t165 + t166));
+        let t176 = t1.1 * t173 - t1.0 * t172;
+        let t177 = t39 * t11.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t11.0;
+        let t178 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) + t15 * t40;
+        let t179 = t10.1 * t37 + t10.0 * t178;
         (
             t165,
             t166,
@@ -4691,21 +4774,21 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t193,
         t194,
     ) = {
-        let t180 = t9.0 * t10.1 * t175 - t9.1 * t38;
-        let t181 = (t9.0 * t177 + t9.1 * t36);
-        let t182 = t6 * t180;
-        let t183 = t7 * t10.0 * t175;
-        let t184 = t76 * t179;
-        let t185 = t9.1 * t177 - t9.0 * t36 - t76 * t180;
-        let t186 = t178 - t7 * t180;
-        let t187 = t8.0 * t185;
-        let t188 = t8.1 * t186;
-        let t189 = t8.1 * t185 - t8.0 * t186;
-        let t190 = t8.1 * t179 - t8.0 * t10.0 * t175;
-        let t191 = t8.0 * t179 + t8.1 * t10.0 * t175;
-        let t192 = (t181 + t183 + t184) - t7 * t191;
-        let t193 = t5.1 * t190 - t5.0 * t180;
-        let t194 = t5.0 * t190 + t5.1 * t180;
+        let t180 = t10.0 * t37 - t10.1 * t178;
+        let t181 = t9.1 * t10.1 * t177 + t9.0 * t40;
+        let t182 = t9.0 * t10.1 * t177 - t9.1 * t40;
+        let t183 = (t9.0 * t179 + t9.1 * t38);
+        let t184 = t6 * t182;
+        let t185 = t7 * t10.0 * t177;
+        let t186 = t78 * t181;
+        let t187 = t9.1 * t179 - t9.0 * t38 - t78 * t182;
+        let t188 = t180 - t7 * t182;
+        let t189 = t8.0 * t187;
+        let t190 = t8.1 * t188;
+        let t191 = t8.1 * t187 - t8.0 * t188;
+        let t192 = t8.1 * t181 - t8.0 * t10.0 * t177;
+        let t193 = t8.0 * t181 + t8.1 * t10.0 * t177;
+        let t194 = (t183 + t185 + t186) - t7 * t193;
         (
             t180,
             t181,
@@ -4741,23 +4824,23 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t208,
         t209,
     ) = {
-        let t195 = t2.1 * t193 + t2.0 * t191;
-        let t196 = (t2.0 * t193 - t2.1 * t191);
-        let t197 = (t2.0 * (t5.1 * t189 - t5.0 * t192 - t3 * t194)
-            - t2.1 * (t182 + t187 + t188));
-        let t198 = t1.1 * t195 - t1.0 * t194;
-        let t199 = t13.0 * t31;
-        let t200 = t26 * t14.1
-            - nalgebra::convert::<f64, T>(0.043500000000000004_f64) * t14.0;
-        let t201 = t27;
-        let t202 = t13.1 * t200;
-        let t203 = t21 + t119 - t121 + t0 * t125;
-        let t204 = t0 * t1.0 * t128 - t122;
-        let t205 = t0 * (t1.1 * t112 - t1.0 * t2.1 * t131) - t133;
-        let t206 = t0 * (t1.0 * t137 - t1.1 * t5.0 * t135) - t139;
-        let t207 = t0 * (t1.1 * t151 - t1.0 * t152) - t154;
-        let t208 = t0 * (t1.0 * t171 + t1.1 * t170) - t173;
-        let t209 = t0 * (t1.0 * t195 + t1.1 * t194) - t197;
+        let t195 = t5.1 * t192 - t5.0 * t182;
+        let t196 = t5.0 * t192 + t5.1 * t182;
+        let t197 = t2.1 * t195 + t2.0 * t193;
+        let t198 = (t2.0 * t195 - t2.1 * t193);
+        let t199 = (t2.0 * (t5.1 * t191 - t5.0 * t194 - t3 * t196)
+            - t2.1 * (t184 + t189 + t190));
+        let t200 = t1.1 * t197 - t1.0 * t196;
+        let t201 = t33 * t13.1 + t13.0 * t31;
+        let t202 = t26 * t14.1
+            - nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t14.0;
+        let t203 = t27;
+        let t204 = t13.1 * t202;
+        let t205 = t21 + t121 - t123 + t0 * t127;
+        let t206 = t0 * t1.0 * t130 - t124;
+        let t207 = t0 * (t1.1 * t114 - t1.0 * t2.1 * t133) - t135;
+        let t208 = t0 * (t1.0 * t139 - t1.1 * t5.0 * t137) - t141;
+        let t209 = t0 * (t1.1 * t153 - t1.0 * t154) - t156;
         (
             t195,
             t196,
@@ -4776,139 +4859,173 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t209,
         )
     };
-    let (t210, t211, t212, t213, t214, t215, t216, t217, t218, t219, t220, t221, t222) = {
-        let t210 = nalgebra::convert::<f64, T>(0.011137000000000001_f64);
-        let t211 = t210 + t28 + t30 - t12 * t13.1 * t31;
-        let t212 = t29 + t12 * t13.0 * t200;
-        let t213 = t109 - t110 - t4 * t131;
-        let t214 = t5.0 * t90 - t5.1 * t136 - t4 * t5.1 * t135;
-        let t215 = t5.0 * t148 + t5.1 * t149 - t4 * t150;
-        let t216 = t5.0 * t165 + t5.1 * t168 + t4 * t169;
-        let t217 = t5.0 * t189 + t5.1 * t192 + t4 * t193;
-        let t218 = t142 + t146 + t147;
-        let t219 = t158 + t163 + t164;
-        let t220 = t182 + t187 + t188;
-        let t221 = t157 + t159 + t160;
-        let t222 = t181 + t183 + t184;
-        (t210, t211, t212, t213, t214, t215, t216, t217, t218, t219, t220, t221, t222)
+    let (
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+    ) = {
+        let t210 = t0 * (t1.0 * t173 + t1.1 * t172) - t175;
+        let t211 = t0 * (t1.0 * t197 + t1.1 * t196) - t199;
+        let t212 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
+        let t213 = t212 + t28 + t30 - t12 * t34;
+        let t214 = t29 + t12 * t13.0 * t202;
+        let t215 = t111 - t112 - t4 * t133;
+        let t216 = t5.0 * t92 - t5.1 * t138 - t4 * t5.1 * t137;
+        let t217 = t5.0 * t150 + t5.1 * t151 - t4 * t152;
+        let t218 = t5.0 * t167 + t5.1 * t170 + t4 * t171;
+        let t219 = t5.0 * t191 + t5.1 * t194 + t4 * t195;
+        let t220 = t144 + t148 + t149;
+        let t221 = t160 + t165 + t166;
+        let t222 = t184 + t189 + t190;
+        let t223 = t159 + t161 + t162;
+        let t224 = t183 + t185 + t186;
+        (
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+        )
     };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 0)] = nalgebra::convert::<f64, T>(72.0648744621093_f64);
-    out0[(0, 1)] = -t126;
-    out0[(0, 3)] = -t127;
-    out0[(0, 4)] = t130;
-    out0[(0, 5)] = -t134;
-    out0[(0, 6)] = t140;
-    out0[(0, 7)] = -t155;
-    out0[(0, 8)] = t174;
-    out0[(0, 9)] = t198;
-    out0[(0, 10)] = -t199;
-    out0[(0, 11)] = t202;
-    out0[(1, 0)] = -t126;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t28 + t30
-        + nalgebra::convert::<f64, T>(0.04_f64) * t13.1 * t31 + t119 - t121
-        + nalgebra::convert::<f64, T>(0.3_f64) * t125
+    out0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210929_f64);
+    out0[(0, 1)] = -t128;
+    out0[(0, 3)] = -t129;
+    out0[(0, 4)] = t132;
+    out0[(0, 5)] = -t136;
+    out0[(0, 6)] = t142;
+    out0[(0, 7)] = -t157;
+    out0[(0, 8)] = t176;
+    out0[(0, 9)] = t200;
+    out0[(0, 10)] = -t201;
+    out0[(0, 11)] = t204;
+    out0[(1, 0)] = -t128;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t28 + t30
+        + nalgebra::convert::<f64, T>(0.04_f64) * t34 + t121 - t123
+        + nalgebra::convert::<f64, T>(0.3_f64) * t127
         - nalgebra::convert::<f64, T>(0.124_f64)
-            * (nalgebra::convert::<f64, T>(0.0334_f64) + t13.1 * t31
+            * (nalgebra::convert::<f64, T>(0.03340002_f64) + t34
                 - nalgebra::convert::<f64, T>(0.01625_f64)
-                + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t125);
-    out0[(1, 3)] = t203;
-    out0[(1, 4)] = t204;
-    out0[(1, 5)] = t205;
-    out0[(1, 6)] = t206;
-    out0[(1, 7)] = t207;
-    out0[(1, 8)] = t208;
-    out0[(1, 9)] = t209;
-    out0[(1, 10)] = t211;
-    out0[(1, 11)] = -t212;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587_f64);
-    out0[(2, 4)] = -t129;
-    out0[(2, 5)] = t132;
-    out0[(2, 6)] = t138;
-    out0[(2, 7)] = -t153;
-    out0[(2, 8)] = -t172;
-    out0[(2, 9)] = -t196;
-    out0[(2, 11)] = -t201;
-    out0[(3, 0)] = -t127;
-    out0[(3, 1)] = t203;
-    out0[(3, 3)] = t21 + t119 - t121;
-    out0[(3, 4)] = -t122;
-    out0[(3, 5)] = -t133;
-    out0[(3, 6)] = -t139;
-    out0[(3, 7)] = -t154;
-    out0[(3, 8)] = -t173;
-    out0[(3, 9)] = -t197;
-    out0[(4, 0)] = t130;
-    out0[(4, 1)] = t204;
-    out0[(4, 2)] = -t129;
-    out0[(4, 3)] = -t122;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t107 - t108 + t114;
-    out0[(4, 5)] = t213;
-    out0[(4, 6)] = t214;
-    out0[(4, 7)] = t215;
-    out0[(4, 8)] = t216;
-    out0[(4, 9)] = t217;
-    out0[(5, 0)] = -t134;
-    out0[(5, 1)] = t205;
-    out0[(5, 2)] = t132;
-    out0[(5, 3)] = -t133;
-    out0[(5, 4)] = t213;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t88 - t94
-        + t95;
-    out0[(5, 6)] = t91;
-    out0[(5, 7)] = t218;
-    out0[(5, 8)] = t219;
-    out0[(5, 9)] = t220;
-    out0[(6, 0)] = t140;
-    out0[(6, 1)] = t206;
-    out0[(6, 2)] = t138;
-    out0[(6, 3)] = -t139;
-    out0[(6, 4)] = t214;
-    out0[(6, 5)] = t91;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t67 - t72 + t74
-        - t75;
-    out0[(6, 7)] = t145;
-    out0[(6, 8)] = -t221;
-    out0[(6, 9)] = -t222;
-    out0[(7, 0)] = -t155;
-    out0[(7, 1)] = t207;
-    out0[(7, 2)] = -t153;
-    out0[(7, 3)] = -t154;
-    out0[(7, 4)] = t215;
-    out0[(7, 5)] = t218;
-    out0[(7, 6)] = t145;
-    out0[(7, 7)] = t22 + t50 - t56;
-    out0[(7, 8)] = t53;
-    out0[(7, 9)] = t178;
-    out0[(8, 0)] = t174;
-    out0[(8, 1)] = t208;
-    out0[(8, 2)] = -t172;
-    out0[(8, 3)] = -t173;
-    out0[(8, 4)] = t216;
-    out0[(8, 5)] = t219;
-    out0[(8, 6)] = -t221;
-    out0[(8, 7)] = t53;
-    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t40 + t41;
-    out0[(8, 9)] = -t36;
-    out0[(9, 0)] = t198;
-    out0[(9, 1)] = t209;
-    out0[(9, 2)] = -t196;
-    out0[(9, 3)] = -t197;
-    out0[(9, 4)] = t217;
-    out0[(9, 5)] = t220;
-    out0[(9, 6)] = -t222;
-    out0[(9, 7)] = t178;
-    out0[(9, 8)] = -t36;
-    out0[(9, 9)] = nalgebra::convert::<f64, T>(0.0071946239_f64);
-    out0[(10, 0)] = -t199;
-    out0[(10, 1)] = t211;
-    out0[(10, 10)] = t210 + t28 + t30;
+                + nalgebra::convert::<f64, T>(2.5180503_f64) + t127);
+    out0[(1, 3)] = t205;
+    out0[(1, 4)] = t206;
+    out0[(1, 5)] = t207;
+    out0[(1, 6)] = t208;
+    out0[(1, 7)] = t209;
+    out0[(1, 8)] = t210;
+    out0[(1, 9)] = t211;
+    out0[(1, 10)] = t213;
+    out0[(1, 11)] = -t214;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
+    out0[(2, 4)] = -t131;
+    out0[(2, 5)] = t134;
+    out0[(2, 6)] = t140;
+    out0[(2, 7)] = -t155;
+    out0[(2, 8)] = -t174;
+    out0[(2, 9)] = -t198;
+    out0[(2, 11)] = -t203;
+    out0[(3, 0)] = -t129;
+    out0[(3, 1)] = t205;
+    out0[(3, 3)] = t21 + t121 - t123;
+    out0[(3, 4)] = -t124;
+    out0[(3, 5)] = -t135;
+    out0[(3, 6)] = -t141;
+    out0[(3, 7)] = -t156;
+    out0[(3, 8)] = -t175;
+    out0[(3, 9)] = -t199;
+    out0[(4, 0)] = t132;
+    out0[(4, 1)] = t206;
+    out0[(4, 2)] = -t131;
+    out0[(4, 3)] = -t124;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t109 - t110
+        + t116;
+    out0[(4, 5)] = t215;
+    out0[(4, 6)] = t216;
+    out0[(4, 7)] = t217;
+    out0[(4, 8)] = t218;
+    out0[(4, 9)] = t219;
+    out0[(5, 0)] = -t136;
+    out0[(5, 1)] = t207;
+    out0[(5, 2)] = t134;
+    out0[(5, 3)] = -t135;
+    out0[(5, 4)] = t215;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t90 - t96 + t97;
+    out0[(5, 6)] = t93;
+    out0[(5, 7)] = t220;
+    out0[(5, 8)] = t221;
+    out0[(5, 9)] = t222;
+    out0[(6, 0)] = t142;
+    out0[(6, 1)] = t208;
+    out0[(6, 2)] = t140;
+    out0[(6, 3)] = -t141;
+    out0[(6, 4)] = t216;
+    out0[(6, 5)] = t93;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t69 - t74 + t76
+        - t77;
+    out0[(6, 7)] = t147;
+    out0[(6, 8)] = -t223;
+    out0[(6, 9)] = -t224;
+    out0[(7, 0)] = -t157;
+    out0[(7, 1)] = t209;
+    out0[(7, 2)] = -t155;
+    out0[(7, 3)] = -t156;
+    out0[(7, 4)] = t217;
+    out0[(7, 5)] = t220;
+    out0[(7, 6)] = t147;
+    out0[(7, 7)] = t22 + t52 - t58;
+    out0[(7, 8)] = t55;
+    out0[(7, 9)] = t180;
+    out0[(8, 0)] = t176;
+    out0[(8, 1)] = t210;
+    out0[(8, 2)] = -t174;
+    out0[(8, 3)] = -t175;
+    out0[(8, 4)] = t218;
+    out0[(8, 5)] = t221;
+    out0[(8, 6)] = -t223;
+    out0[(8, 7)] = t55;
+    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t42 + t43;
+    out0[(8, 9)] = -t38;
+    out0[(9, 0)] = t200;
+    out0[(9, 1)] = t211;
+    out0[(9, 2)] = -t198;
+    out0[(9, 3)] = -t199;
+    out0[(9, 4)] = t219;
+    out0[(9, 5)] = t222;
+    out0[(9, 6)] = -t224;
+    out0[(9, 7)] = t180;
+    out0[(9, 8)] = -t38;
+    out0[(9, 9)] = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+    out0[(10, 0)] = -t201;
+    out0[(10, 1)] = t213;
+    out0[(10, 10)] = t212 + t28 + t30;
     out0[(10, 11)] = -t29;
-    out0[(11, 0)] = t202;
-    out0[(11, 1)] = -t212;
-    out0[(11, 2)] = -t201;
+    out0[(11, 0)] = t204;
+    out0[(11, 1)] = -t214;
+    out0[(11, 2)] = -t203;
     out0[(11, 10)] = -t29;
-    out0[(11, 11)] = nalgebra::convert::<f64, T>(0.0041600000000000005_f64);
+    out0[(11, 11)] = nalgebra::convert::<f64, T>(0.0041600489_f64);
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 12 x 12, with d/dt(Mbar) - 2 Cbar skew.
@@ -4970,10 +5087,10 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t2 = nalgebra::convert::<f64, T>(3.587_f64);
         let t3 = nalgebra::convert::<f64, T>(1.225_f64);
         let t4 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t5 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
         let t6 = nalgebra::convert::<f64, T>(0.62_f64);
         let t7 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t8 = nalgebra::convert::<f64, T>(1.05_f64);
+        let t8 = nalgebra::convert::<f64, T>(1.050001_f64);
         let t9 = nalgebra::convert::<f64, T>(0.088_f64);
         let t10 = crate::trig::sin_cos(q[4]);
         let t11 = crate::trig::sin_cos(q[5]);
@@ -5184,12 +5301,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t82 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
         let t83 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
         let t84 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.00136681475_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
         let t91 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
         let t92 = nalgebra::convert::<f64, T>(0.0062_f64);
         (
@@ -5259,40 +5376,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t122,
         t123,
     ) = {
-        let t93 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.00229_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t98 = t92 + nalgebra::convert::<f64, T>(0.084_f64) + t93 * t24.1
-            + t97 * t24.0;
-        let t99 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t100 = t23.1 * t98;
-        let t101 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t102 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
-        let t103 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t104 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t105 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t43
-            + t104 * t21.1 * t21.0;
-        let t106 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t107 = t106 * t21.0 - t90 * t21.1;
-        let t108 = t90 * t21.0 + t91 * t21.1;
-        let t109 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t110 = t84 * t21.1 + t109 * t21.0;
-        let t111 = t84 * t21.0 - t85 * t21.1;
-        let t112 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t113 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t114 = t113 * t110;
-        let t115 = t76 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t110;
-        let t116 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t117 = t111 - t77;
-        let t118 = t78 + t102 + t105;
-        let t119 = t79 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t114;
-        let t120 = t80 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t102
-            - t105 + t114;
-        let t121 = t81 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t107;
-        let t122 = t101 * t21.1 * t21.0 - t89 * t43 - t25 * t111 - t82;
-        let t123 = t108 - t83;
+        let t93 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t95 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t99 = t92 + nalgebra::convert::<f64, T>(0.08400008_f64) + t93 * t24.1
+            + t98 * t24.0;
+        let t100 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t101 = t23.1 * t99;
+        let t102 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t103 = t102 * t23.0;
+        let t104 = t101 - t103;
+        let t105 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t107 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t108 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t109 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t43
+            + t108 * t21.1 * t21.0;
+        let t110 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t111 = t110 * t21.0 - t90 * t21.1;
+        let t112 = t90 * t21.0 + t91 * t21.1;
+        let t113 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t114 = t84 * t21.1 + t113 * t21.0;
+        let t115 = t84 * t21.0 - t85 * t21.1;
+        let t116 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t118 = t117 * t114;
+        let t119 = t76 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t114;
+        let t120 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t121 = t115 - t77;
+        let t122 = t78 + t106 + t109;
+        let t123 = t79 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t118;
         (
             t93,
             t94,
@@ -5360,37 +5476,38 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t153,
         t154,
     ) = {
-        let t124 = t118 - t119;
-        let t125 = t95 * (t118 + t119);
-        let t126 = t95 * t40 * t124 - t99 * t20.1 * t20.0 * t121;
-        let t127 = t20.1 * t122 - t20.0 * t123;
-        let t128 = t20.0 * t122 + t20.1 * t123;
-        let t129 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t130 = t20.1 * t115 + t129 * t20.0;
-        let t131 = t130 - t67;
-        let t132 = t68 - t117;
-        let t133 = t20.0 * t115 - t116 * t20.1 - t69;
-        let t134 = t70 + t125 + t126;
-        let t135 = t71 + t120;
-        let t136 = t72 + t125 - t126;
-        let t137 = t73 + t127;
-        let t138 = t20.1 * t20.0 * t124 + t40 * t121 - t74;
-        let t139 = t75 - t128;
-        let t140 = t134 - t135;
-        let t141 = t95 * (t134 + t135);
-        let t142 = t95 * t37 * t140 + t99 * t19.1 * t19.0 * t137;
-        let t143 = t19.1 * t138 - t19.0 * t139;
-        let t144 = t19.1 * t131 - t19.0 * t132;
-        let t145 = t19.0 * t131 + t19.1 * t132;
-        let t146 = (t19.0 * t138 + t19.1 * t139);
-        let t147 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t148 = t147 * t133;
-        let t149 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t150 = t149 * t144;
-        let t151 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t152 = t151 * t144;
-        let t153 = t144 - nalgebra::convert::<f64, T>(0.35937_f64) - t58;
-        let t154 = t59 + nalgebra::convert::<f64, T>(1.672704_f64) + t133;
+        let t124 = t80 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t106
+            - t109 + t118;
+        let t125 = t81 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t111;
+        let t126 = t105 * t21.1 * t21.0 - t89 * t43 - t25 * t115 - t82;
+        let t127 = t112 - t83;
+        let t128 = t122 - t123;
+        let t129 = t96 * (t122 + t123);
+        let t130 = t96 * t40 * t128 - t100 * t20.1 * t20.0 * t125;
+        let t131 = t20.1 * t126 - t20.0 * t127;
+        let t132 = t20.0 * t126 + t20.1 * t127;
+        let t133 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t134 = t20.1 * t119 + t133 * t20.0;
+        let t135 = t134 - t67;
+        let t136 = t68 - t121;
+        let t137 = t20.0 * t119 - t120 * t20.1 - t69;
+        let t138 = t70 + t129 + t130;
+        let t139 = t71 + t124;
+        let t140 = t72 + t129 - t130;
+        let t141 = t73 + t131;
+        let t142 = t20.1 * t20.0 * t128 + t40 * t125 - t74;
+        let t143 = t75 - t132;
+        let t144 = t138 - t139;
+        let t145 = t96 * (t138 + t139);
+        let t146 = t96 * t37 * t144 + t100 * t19.1 * t19.0 * t141;
+        let t147 = t19.1 * t142 - t19.0 * t143;
+        let t148 = t19.1 * t135 - t19.0 * t136;
+        let t149 = t19.0 * t135 + t19.1 * t136;
+        let t150 = (t19.0 * t142 + t19.1 * t143);
+        let t151 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t152 = t151 * t137;
+        let t153 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t154 = t153 * t148;
         (
             t124,
             t125,
@@ -5458,41 +5575,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t184,
         t185,
     ) = {
-        let t155 = t60 - t145;
-        let t156 = t61 + nalgebra::convert::<f64, T>(0.642318336_f64) + t141 + t142
-            + t148;
-        let t157 = t62 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t136
-            - t150;
-        let t158 = t63 + nalgebra::convert::<f64, T>(0.671966361_f64) + t141 - t142
-            + t148 - t150;
-        let t159 = t64 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t143
-            - t152 + t15 * t133;
-        let t160 = t65 - ((t19.1 * t19.0 * t140 - t37 * t137) + t16 * t145);
-        let t161 = t18 * t145 - t146 - t66;
-        let t162 = t156 - t157;
-        let t163 = t95 * (t156 + t157);
-        let t164 = t95 * t34 * t162 - t99 * t17.1 * t17.0 * t159;
-        let t165 = t17.1 * t160 - t17.0 * t161;
-        let t166 = t17.0 * t160 + t17.1 * t161;
-        let t167 = t17.1 * t153 - t17.0 * t154;
-        let t168 = t17.0 * t153 + t17.1 * t154;
-        let t169 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t170 = t169 * t167;
-        let t171 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t172 = t49 + nalgebra::convert::<f64, T>(0.6552975_f64) + t167;
-        let t173 = t50 - t155;
-        let t174 = t168 - t51;
-        let t175 = t52 + t163 + t164;
-        let t176 = t53 + t171 + t158 + t170;
-        let t177 = t54 + t171 + t163 - t164 + t170;
-        let t178 = t15 * t155 - t165 - t55;
-        let t179 = t17.1 * t17.0 * t162 + t34 * t159 - t16 * t168 - t56;
-        let t180 = t57 + t166;
-        let t181 = t175 - t176;
-        let t182 = t95 * (t175 + t176);
-        let t183 = t95 * t31 * t181 - t99 * t14.1 * t14.0 * t178;
-        let t184 = t14.1 * t179 + t14.0 * t180;
-        let t185 = t14.1 * t172 - t14.0 * t173;
+        let t155 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t156 = t155 * t148;
+        let t157 = t148 - nalgebra::convert::<f64, T>(0.359370165_f64) - t58;
+        let t158 = t59 + nalgebra::convert::<f64, T>(1.672704768_f64) + t137;
+        let t159 = t60 - t149;
+        let t160 = t61 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t145 + t146
+            + t152;
+        let t161 = t62 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t140
+            - t154;
+        let t162 = t63 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t145 - t146
+            + t152 - t154;
+        let t163 = t64 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t147
+            - t156 + t15 * t137;
+        let t164 = t65 - ((t19.1 * t19.0 * t144 - t37 * t141) + t16 * t149);
+        let t165 = t18 * t149 - t150 - t66;
+        let t166 = t160 - t161;
+        let t167 = t96 * (t160 + t161);
+        let t168 = t96 * t34 * t166 - t100 * t17.1 * t17.0 * t163;
+        let t169 = t17.1 * t164 - t17.0 * t165;
+        let t170 = t17.0 * t164 + t17.1 * t165;
+        let t171 = t17.1 * t157 - t17.0 * t158;
+        let t172 = t17.0 * t157 + t17.1 * t158;
+        let t173 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t174 = t173 * t171;
+        let t175 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t176 = t49 + nalgebra::convert::<f64, T>(0.655297665_f64) + t171;
+        let t177 = t50 - t159;
+        let t178 = t172 - t51;
+        let t179 = t52 + t167 + t168;
+        let t180 = t53 + t175 + t162 + t174;
+        let t181 = t54 + t175 + t167 - t168 + t174;
+        let t182 = t15 * t159 - t169 - t55;
+        let t183 = t17.1 * t17.0 * t166 + t34 * t163 - t16 * t172 - t56;
+        let t184 = t57 + t170;
+        let t185 = t179 - t180;
         (
             t155,
             t156,
@@ -5560,39 +5677,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t215,
         t216,
     ) = {
-        let t186 = t14.0 * t172 + t14.1 * t173;
-        let t187 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t188 = t187 * t174;
-        let t189 = nalgebra::convert::<f64, T>(1.115491376_f64);
-        let t190 = t185 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t191 = t45 + nalgebra::convert::<f64, T>(3.530036_f64) + t174;
-        let t192 = t46 + t186;
-        let t193 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t189 + t182
-            + t183 + t188;
-        let t194 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t177;
-        let t195 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t189 + t182 - t183
-            + t188;
-        let t196 = t13 * t185 - t184 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t197 = t44 + t11.1 * t190 + t11.0 * t191;
-        let t198 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t192;
-        let t199 = t10.1 * t197;
-        let t200 = t10.0 * t198;
-        let t201 = t199 - t200;
-        let t202 = t11.1 * t191 - t11.0 * t190;
-        let t203 = t14.1 * t173 + t14.0 * t172;
-        let t204 = t10.1 * t185 - t10.0 * t11.1 * t203;
-        let t205 = t17.1 * t154 + t17.0 * t153;
-        let t206 = t158 + t16 * t167;
-        let t207 = t11.0 * t167 - t11.1 * t14.1 * t205;
-        let t208 = t10.0 * t207 - t10.1 * t14.0 * t205;
-        let t209 = t19.1 * t132 + t19.0 * t131;
-        let t210 = t143 - t152;
-        let t211 = t136 - t16 * t144;
-        let t212 = t17.1 * t210 - t17.0 * t211;
-        let t213 = t16 * t17.0 * t209 - ((t151 * t209 - t146));
-        let t214 = t14.1 * t17.1 * t209 + t14.0 * t144;
-        let t215 = t14.1 * t144 - t14.0 * t17.1 * t209;
-        let t216 = t11.1 * t214 + t11.0 * t17.0 * t209;
+        let t186 = t96 * (t179 + t180);
+        let t187 = t96 * t31 * t185 - t100 * t14.1 * t14.0 * t182;
+        let t188 = t14.1 * t183 + t14.0 * t184;
+        let t189 = t14.1 * t176 - t14.0 * t177;
+        let t190 = t14.0 * t176 + t14.1 * t177;
+        let t191 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t192 = t191 * t178;
+        let t193 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
+        let t194 = t189 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t195 = t45 + nalgebra::convert::<f64, T>(3.530036632_f64) + t178;
+        let t196 = t46 + t190;
+        let t197 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t193 + t186
+            + t187 + t192;
+        let t198 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t181;
+        let t199 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t193 + t186 - t187
+            + t192;
+        let t200 = t13 * t189 - t188 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t201 = t44 + t11.1 * t194 + t11.0 * t195;
+        let t202 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t196;
+        let t203 = t10.1 * t201;
+        let t204 = t10.0 * t202;
+        let t205 = t203 - t204;
+        let t206 = t11.1 * t195 - t11.0 * t194;
+        let t207 = t14.1 * t177 + t14.0 * t176;
+        let t208 = t10.1 * t189 - t10.0 * t11.1 * t207;
+        let t209 = t17.1 * t158 + t17.0 * t157;
+        let t210 = t162 + t16 * t171;
+        let t211 = t11.0 * t171 - t11.1 * t14.1 * t209;
+        let t212 = t10.0 * t211 - t10.1 * t14.0 * t209;
+        let t213 = t19.1 * t136 + t19.0 * t135;
+        let t214 = t147 - t156;
+        let t215 = t140 - t16 * t148;
+        let t216 = t17.1 * t214 - t17.0 * t215;
         (
             t186,
             t187,
@@ -5660,39 +5777,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t246,
         t247,
     ) = {
-        let t217 = t10.1 * t215 - t10.0 * t216;
-        let t218 = t129 * t20.1 - t20.0 * t115;
-        let t219 = t19.1 * t127 + t19.0 * t120 - t151 * t19.0 * t218;
-        let t220 = t128 - t16 * t19.0 * t218;
-        let t221 = t17.1 * t219 - t17.0 * t220;
-        let t222 = t17.1 * t19.1 * t218 - t17.0 * t130;
-        let t223 = t17.0 * t19.1 * t218 + t17.1 * t130;
-        let t224 = ((t19.0 * t127 - t19.1 * t120) + t16 * t130 + t151 * t19.1 * t218)
-            - t16 * t223;
-        let t225 = t14.1 * t222 - t14.0 * t19.0 * t218;
-        let t226 = t14.0 * t222 + t14.1 * t19.0 * t218;
-        let t227 = t11.1 * t225 + t11.0 * t223;
-        let t228 = t10.0 * t227 + t10.1 * t226;
-        let t229 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t230 = t109 * t21.1 - t229 * t21.0;
-        let t231 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t232 = t231 + t25 * t110;
-        let t233 = t20.1 * t107 + t20.0 * t232;
-        let t234 = t19.1 * t20.1 * t230 + t19.0 * t110;
-        let t235 = t19.0 * t20.1 * t230 - t19.1 * t110;
-        let t236 = t19.1 * t233 - t19.0 * t108 - t151 * t235;
-        let t237 = t20.0 * t107 - t20.1 * t232 - t16 * t235;
-        let t238 = t17.1 * t236 - t17.0 * t237;
-        let t239 = t17.1 * t234 - t17.0 * t20.0 * t230;
-        let t240 = t17.0 * t234 + t17.1 * t20.0 * t230;
-        let t241 = ((t19.0 * t233 + t19.1 * t108) + t16 * t20.0 * t230 + t151 * t234)
-            - t16 * t240;
-        let t242 = t14.1 * t239 - t14.0 * t235;
-        let t243 = t14.0 * t239 + t14.1 * t235;
-        let t244 = t11.1 * t242 + t11.0 * t240;
-        let t245 = t10.0 * t244 + t10.1 * t243;
-        let t246 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t247 = t97 * t24.1 - t246 * t24.0;
+        let t217 = t16 * t17.0 * t213 - ((t155 * t213 - t150));
+        let t218 = t14.1 * t17.1 * t213 + t14.0 * t148;
+        let t219 = t14.1 * t148 - t14.0 * t17.1 * t213;
+        let t220 = t11.1 * t218 + t11.0 * t17.0 * t213;
+        let t221 = t10.1 * t219 - t10.0 * t220;
+        let t222 = t133 * t20.1 - t20.0 * t119;
+        let t223 = t19.1 * t131 + t19.0 * t124 - t155 * t19.0 * t222;
+        let t224 = t132 - t16 * t19.0 * t222;
+        let t225 = t17.1 * t223 - t17.0 * t224;
+        let t226 = t17.1 * t19.1 * t222 - t17.0 * t134;
+        let t227 = t17.0 * t19.1 * t222 + t17.1 * t134;
+        let t228 = ((t19.0 * t131 - t19.1 * t124) + t16 * t134 + t155 * t19.1 * t222)
+            - t16 * t227;
+        let t229 = t14.1 * t226 - t14.0 * t19.0 * t222;
+        let t230 = t14.0 * t226 + t14.1 * t19.0 * t222;
+        let t231 = t11.1 * t229 + t11.0 * t227;
+        let t232 = t10.0 * t231 + t10.1 * t230;
+        let t233 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t234 = t113 * t21.1 - t233 * t21.0;
+        let t235 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t236 = t235 + t25 * t114;
+        let t237 = t20.1 * t111 + t20.0 * t236;
+        let t238 = t19.1 * t20.1 * t234 + t19.0 * t114;
+        let t239 = t19.0 * t20.1 * t234 - t19.1 * t114;
+        let t240 = t19.1 * t237 - t19.0 * t112 - t155 * t239;
+        let t241 = t20.0 * t111 - t20.1 * t236 - t16 * t239;
+        let t242 = t17.1 * t240 - t17.0 * t241;
+        let t243 = t17.1 * t238 - t17.0 * t20.0 * t234;
+        let t244 = t17.0 * t238 + t17.1 * t20.0 * t234;
+        let t245 = ((t19.0 * t237 + t19.1 * t112) + t16 * t20.0 * t234 + t155 * t238)
+            - t16 * t244;
+        let t246 = t14.1 * t243 - t14.0 * t239;
+        let t247 = t14.0 * t243 + t14.1 * t239;
         (
             t217,
             t218,
@@ -5760,37 +5877,37 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t277,
         t278,
     ) = {
-        let t248 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t249 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t250 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t251 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t252 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t253 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t254 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t255 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t256 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t257 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t258 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t259 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t260 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t261 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t262 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
-        let t263 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t264 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t265 = t9 * nu[1] * t10.1;
-        let t266 = nu[1] + nu[3];
-        let t267 = nu[2] * t11.0;
-        let t268 = nu[4] * t14.0 - t11.0 * t14.1 * t266;
-        let t269 = nu[4] * t14.1 + t11.0 * t14.0 * t266;
-        let t270 = nu[5] + t11.1 * t266;
-        let t271 = t17.1 * t270;
-        let t272 = t17.1 * t268 + t17.0 * t270;
-        let t273 = t17.0 * t268;
-        let t274 = t271 - t273;
-        let t275 = nu[6] - t269;
-        let t276 = t19.1 * t272 - t19.0 * t275;
-        let t277 = t19.1 * t275 + t19.0 * t272;
-        let t278 = nu[7] + t271 - t273;
+        let t248 = t11.1 * t246 + t11.0 * t244;
+        let t249 = t10.0 * t248 + t10.1 * t247;
+        let t250 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t251 = t98 * t24.1 - t250 * t24.0;
+        let t252 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t253 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t254 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t255 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t256 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t257 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t258 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t259 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t260 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t261 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t262 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t263 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t264 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t265 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t266 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t267 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t268 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t269 = t9 * nu[1] * t10.1;
+        let t270 = nu[1] + nu[3];
+        let t271 = nu[2] * t11.0;
+        let t272 = nu[4] * t14.0 - t11.0 * t14.1 * t270;
+        let t273 = nu[4] * t14.1 + t11.0 * t14.0 * t270;
+        let t274 = nu[5] + t11.1 * t270;
+        let t275 = t17.1 * t274;
+        let t276 = t17.1 * t272 + t17.0 * t274;
+        let t277 = t17.0 * t272;
+        let t278 = t275 - t277;
         (
             t248,
             t249,
@@ -5858,38 +5975,37 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t308,
         t309,
     ) = {
-        let t279 = t20.1 * t276 + t20.0 * t278;
-        let t280 = t20.1 * t278 - t20.0 * t276;
-        let t281 = nu[8] + t277;
-        let t282 = t21.1 * t279 + t21.0 * t281;
-        let t283 = t21.1 * t281 - t21.0 * t279;
-        let t284 = nu[9] - t280;
-        let t285 = t22 * nu[1] * t23.1;
-        let t286 = nu[1] + nu[10];
-        let t287 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t266;
-        let t288 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t11.0 * t266;
-        let t289 = t248 * t11.1 * t266;
-        let t290 = t47 * nu[4];
-        let t291 = (t46 * t11.1 * t266 - t45 * nu[4]);
-        let t292 = t52 * t268;
-        let t293 = t55 * t269;
-        let t294 = t56 * t270;
-        let t295 = (t50 * t270 + t252 * t269);
-        let t296 = t61 * t272;
-        let t297 = t64 * t274;
-        let t298 = t65 * t275;
-        let t299 = (t59 * t275 - t254 * t274);
-        let t300 = t70 * t276;
-        let t301 = t73 * t277;
-        let t302 = t74 * t278;
-        let t303 = (t68 * t278 - t255 * t277);
-        let t304 = (t67 * t277 - t257 * t276);
-        let t305 = t78 * t279;
-        let t306 = t81 * t280;
-        let t307 = t82 * t281;
-        let t308 = (t259 * t280
-            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t281);
-        let t309 = t90 * t284;
+        let t279 = nu[6] - t273;
+        let t280 = t19.1 * t276 - t19.0 * t279;
+        let t281 = t19.1 * t279 + t19.0 * t276;
+        let t282 = nu[7] + t275 - t277;
+        let t283 = t20.1 * t280 + t20.0 * t282;
+        let t284 = t20.1 * t282 - t20.0 * t280;
+        let t285 = nu[8] + t281;
+        let t286 = t21.1 * t283 + t21.0 * t285;
+        let t287 = t21.1 * t285 - t21.0 * t283;
+        let t288 = nu[9] - t284;
+        let t289 = t22 * nu[1] * t23.1;
+        let t290 = nu[1] + nu[10];
+        let t291 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t270;
+        let t292 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t11.0 * t270;
+        let t293 = t252 * t11.1 * t270;
+        let t294 = t47 * nu[4];
+        let t295 = (t46 * t11.1 * t270 - t45 * nu[4]);
+        let t296 = t52 * t272;
+        let t297 = t55 * t273;
+        let t298 = t56 * t274;
+        let t299 = (t50 * t274 + t256 * t273);
+        let t300 = t61 * t276;
+        let t301 = t64 * t278;
+        let t302 = t65 * t279;
+        let t303 = (t59 * t279 - t258 * t278);
+        let t304 = t70 * t280;
+        let t305 = t73 * t281;
+        let t306 = t74 * t282;
+        let t307 = (t68 * t282 - t259 * t281);
+        let t308 = (t67 * t281 - t261 * t280);
+        let t309 = t78 * t283;
         (
             t279,
             t280,
@@ -5957,46 +6073,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t339,
         t340,
     ) = {
-        let t310 = t112 * t283;
-        let t311 = t229 * t284;
-        let t312 = (t85 * t284 + t310);
-        let t313 = nalgebra::convert::<f64, T>(0.0001_f64) * nu[11];
-        let t314 = t246 * nu[11];
-        let t315 = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1];
-        let t316 = nu[1]
-            * (nalgebra::convert::<f64, T>(0.0334_f64) + t100
+        let t310 = t81 * t284;
+        let t311 = t82 * t285;
+        let t312 = (t263 * t284
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t285);
+        let t313 = t90 * t288;
+        let t314 = t116 * t287;
+        let t315 = t233 * t288;
+        let t316 = (t85 * t288 + t314);
+        let t317 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * nu[11];
+        let t318 = t95 * t24.1 * t290;
+        let t319 = t250 * nu[11];
+        let t320 = (t318 - t94 * nu[11]);
+        let t321 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
+        let t322 = nu[1]
+            * (nalgebra::convert::<f64, T>(0.03340002_f64) + t104
                 - nalgebra::convert::<f64, T>(0.01625_f64)
-                + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t201
-                - nalgebra::convert::<f64, T>(1.772394_f64)
-                - nalgebra::convert::<f64, T>(1.486_f64));
-        let t317 = t246 * nu[11] * t24.0;
-        let t318 = t97 * nu[11] * t24.1;
-        let t319 = t318 - t317;
-        let t320 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * nu[11]
+                + nalgebra::convert::<f64, T>(2.5180503_f64) + t205
+                - nalgebra::convert::<f64, T>(1.772394186_f64)
+                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
+        let t323 = t250 * nu[11] * t24.0;
+        let t324 = t98 * nu[11] * t24.1;
+        let t325 = t324 - t323;
+        let t326 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
             * t24.1 * t24.0
-            + nalgebra::convert::<f64, T>(0.00229_f64) * nu[11] * t24.0 * t24.0
-            - t96 * nu[11] * t24.1 * t24.1);
-        let t321 = nalgebra::convert::<f64, T>(0.16_f64) * t319;
-        let t322 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t21.1
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t24.0
+                * t24.0 - t97 * nu[11] * t24.1 * t24.1);
+        let t327 = nalgebra::convert::<f64, T>(0.16_f64) * t325;
+        let t328 = nu[10] * t23.0 * t99;
+        let t329 = t23.1 * t325;
+        let t330 = t102 * nu[10] * t23.1;
+        let t331 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t21.1
             * t21.0;
-        let t323 = t103 * nu[9] * t42;
-        let t324 = t104 * nu[9] * t41;
-        let t325 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t42;
-        let t326 = t101 * nu[9] * t41;
-        let t327 = nalgebra::convert::<f64, T>(0.005467259_f64) * nu[9] * t21.1 * t21.0;
-        let t328 = t262 * nu[9] * t21.0 + t106 * nu[9] * t21.1;
-        let t329 = t106 * nu[9] * t21.0 - t90 * nu[9] * t21.1;
-        let t330 = t229 * nu[9] * t21.0;
-        let t331 = t84 * nu[9] * t21.1;
-        let t332 = t109 * nu[9] * t21.0;
-        let t333 = t109 * nu[9] * t21.1;
-        let t334 = t333 - t330;
-        let t335 = t331 + t332;
-        let t336 = (t324 - t322 - t323);
-        let t337 = t329;
-        let t338 = t113 * t334;
-        let t339 = t338 - t336;
-        let t340 = t25 * t335;
+        let t332 = t107 * nu[9] * t42;
+        let t333 = t108 * nu[9] * t41;
+        let t334 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t42;
+        let t335 = t105 * nu[9] * t41;
+        let t336 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t21.1
+            * t21.0;
+        let t337 = t266 * nu[9] * t21.0 + t110 * nu[9] * t21.1;
+        let t338 = t110 * nu[9] * t21.0 - t90 * nu[9] * t21.1;
+        let t339 = t233 * nu[9] * t21.0;
+        let t340 = t84 * nu[9] * t21.1;
         (
             t310,
             t311,
@@ -6064,39 +6182,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t370,
         t371,
     ) = {
-        let t341 = t326 - t325 + t327 - t340;
-        let t342 = t324 - t322 - t323 - nalgebra::convert::<f64, T>(0.176_f64) * t334;
-        let t343 = t95 * (t324 - t322 - t323 + t338);
-        let t344 = t99 * nu[8] * t20.1 * t20.0 * t124;
-        let t345 = t95 * t40 * t342;
-        let t346 = t26 * nu[8] * t39 * t121;
-        let t347 = t99 * nu[8] * t38 * t121;
-        let t348 = t26 * t20.1 * t20.0 * t328;
-        let t349 = nu[8] * t39 * t124;
-        let t350 = nu[8] * t38 * t124;
-        let t351 = t20.1 * t20.0 * t342;
-        let t352 = t261 * nu[8] * t20.1 * t20.0 * t121;
-        let t353 = t40 * t328;
-        let t354 = t20.1 * t341 - nu[8] * t20.0 * t122 - nu[8] * t20.1 * t123
-            + t20.0 * t329;
-        let t355 = nu[8] * t20.1 * t122 + t20.0 * t341 - nu[8] * t20.0 * t123
-            - t20.1 * t329;
-        let t356 = nu[8] * t20.0 * t115;
-        let t357 = t20.1 * t334;
-        let t358 = t129 * nu[8] * t20.1;
-        let t359 = t357 - t356 + t358;
-        let t360 = nu[8] * t20.1 * t115 + t20.0 * t334 + t129 * nu[8] * t20.0;
-        let t361 = (t345 - t344 + t346 - t347 + t348);
-        let t362 = t350 - t349 + t351 - t352 - t353;
-        let t363 = t355;
-        let t364 = t343 - t344 + t345 + t346 - t347 + t348 - t339;
-        let t365 = t95 * (t338 - t336 + t343 - t344 + t345 + t346 - t347 + t348);
-        let t366 = t99 * nu[7] * t19.1 * t19.0 * t140;
-        let t367 = t95 * t37 * t364;
-        let t368 = t26 * nu[7] * t36 * t137;
-        let t369 = t99 * nu[7] * t35 * t137;
-        let t370 = t26 * t19.1 * t19.0 * t354;
-        let t371 = nu[7] * t19.0 * t131;
+        let t341 = t113 * nu[9] * t21.0;
+        let t342 = t113 * nu[9] * t21.1;
+        let t343 = t342 - t339;
+        let t344 = t340 + t341;
+        let t345 = (t333 - t331 - t332);
+        let t346 = t338;
+        let t347 = t117 * t343;
+        let t348 = t347 - t345;
+        let t349 = t25 * t344;
+        let t350 = t335 - t334 + t336 - t349;
+        let t351 = t333 - t331 - t332 - nalgebra::convert::<f64, T>(0.176_f64) * t343;
+        let t352 = t96 * (t333 - t331 - t332 + t347);
+        let t353 = t100 * nu[8] * t20.1 * t20.0 * t128;
+        let t354 = t96 * t40 * t351;
+        let t355 = t26 * nu[8] * t39 * t125;
+        let t356 = t100 * nu[8] * t38 * t125;
+        let t357 = t26 * t20.1 * t20.0 * t337;
+        let t358 = nu[8] * t39 * t128;
+        let t359 = nu[8] * t38 * t128;
+        let t360 = t20.1 * t20.0 * t351;
+        let t361 = t265 * nu[8] * t20.1 * t20.0 * t125;
+        let t362 = t40 * t337;
+        let t363 = t20.1 * t350 - nu[8] * t20.0 * t126 - nu[8] * t20.1 * t127
+            + t20.0 * t338;
+        let t364 = nu[8] * t20.1 * t126 + t20.0 * t350 - nu[8] * t20.0 * t127
+            - t20.1 * t338;
+        let t365 = nu[8] * t20.0 * t119;
+        let t366 = t20.1 * t343;
+        let t367 = t133 * nu[8] * t20.1;
+        let t368 = t366 - t365 + t367;
+        let t369 = nu[8] * t20.1 * t119 + t20.0 * t343 + t133 * nu[8] * t20.0;
+        let t370 = (t354 - t353 + t355 - t356 + t357);
+        let t371 = t359 - t358 + t360 - t361 - t362;
         (
             t341,
             t342,
@@ -6164,44 +6282,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t401,
         t402,
     ) = {
-        let t372 = t19.1 * t359;
-        let t373 = nu[7] * t19.1 * t132;
-        let t374 = t19.0 * t335;
-        let t375 = t372 - t371 - t373 + t374;
-        let t376 = nu[7] * t19.1 * t131 + t19.0 * t359 - nu[7] * t19.0 * t132
-            - t19.1 * t335;
-        let t377 = (t367 - t366 - t368 + t369 + t370);
-        let t378 = (nu[7] * t35 * t140 - nu[7] * t36 * t140 + t19.1 * t19.0 * t364
-            + t261 * nu[7] * t19.1 * t19.0 * t137 - t37 * t354);
-        let t379 = (nu[7] * t19.1 * t138 + t19.0 * t362 - nu[7] * t19.0 * t139
-            - t19.1 * t355);
-        let t380 = t376;
-        let t381 = t147 * t360;
-        let t382 = t149 * t375;
-        let t383 = t365 - t377 + t381 - t382;
-        let t384 = t19.1 * t362 - nu[7] * t19.0 * t138 - nu[7] * t19.1 * t139
-            + t19.0 * t355 - t151 * t375 + t15 * t360;
-        let t385 = t16 * t376;
-        let t386 = t378 + t385;
-        let t387 = t18 * t376;
-        let t388 = t387 - t379;
-        let t389 = t365 - t366 + t367 - t368 + t369 + t370 + t381
-            - ((t343 - t361 - t382));
-        let t390 = t95
-            * (t343 - t361 + t365 - t366 + t367 - t368 + t369 + t370 + t381 - t382);
-        let t391 = t99 * nu[6] * t17.1 * t17.0 * t162;
-        let t392 = t95 * t34 * t389;
-        let t393 = t26 * nu[6] * t33 * t159;
-        let t394 = t99 * nu[6] * t32 * t159;
-        let t395 = t99 * t17.1 * t17.0 * t384;
-        let t396 = nu[6] * t33 * t162;
-        let t397 = nu[6] * t32 * t162;
-        let t398 = t17.1 * t17.0 * t389;
-        let t399 = t261 * nu[6] * t17.1 * t17.0 * t159;
-        let t400 = t34 * t384;
-        let t401 = nu[6] * t17.1 * t160 - t17.0 * t386 - nu[6] * t17.0 * t161
-            + t17.1 * t388;
-        let t402 = nu[6] * t17.0 * t153;
+        let t372 = t364;
+        let t373 = t352 - t353 + t354 + t355 - t356 + t357 - t348;
+        let t374 = t96 * (t347 - t345 + t352 - t353 + t354 + t355 - t356 + t357);
+        let t375 = t100 * nu[7] * t19.1 * t19.0 * t144;
+        let t376 = t96 * t37 * t373;
+        let t377 = t26 * nu[7] * t36 * t141;
+        let t378 = t100 * nu[7] * t35 * t141;
+        let t379 = t26 * t19.1 * t19.0 * t363;
+        let t380 = nu[7] * t19.0 * t135;
+        let t381 = t19.1 * t368;
+        let t382 = nu[7] * t19.1 * t136;
+        let t383 = t19.0 * t344;
+        let t384 = t381 - t380 - t382 + t383;
+        let t385 = nu[7] * t19.1 * t135 + t19.0 * t368 - nu[7] * t19.0 * t136
+            - t19.1 * t344;
+        let t386 = (t376 - t375 - t377 + t378 + t379);
+        let t387 = (nu[7] * t35 * t144 - nu[7] * t36 * t144 + t19.1 * t19.0 * t373
+            + t265 * nu[7] * t19.1 * t19.0 * t141 - t37 * t363);
+        let t388 = (nu[7] * t19.1 * t142 + t19.0 * t371 - nu[7] * t19.0 * t143
+            - t19.1 * t364);
+        let t389 = t385;
+        let t390 = t151 * t369;
+        let t391 = t153 * t384;
+        let t392 = t374 - t386 + t390 - t391;
+        let t393 = t19.1 * t371 - nu[7] * t19.0 * t142 - nu[7] * t19.1 * t143
+            + t19.0 * t364 - t155 * t384 + t15 * t369;
+        let t394 = t16 * t385;
+        let t395 = t387 + t394;
+        let t396 = t18 * t385;
+        let t397 = t396 - t388;
+        let t398 = t374 - t375 + t376 - t377 + t378 + t379 + t390
+            - ((t352 - t370 - t391));
+        let t399 = t96
+            * (t352 - t370 + t374 - t375 + t376 - t377 + t378 + t379 + t390 - t391);
+        let t400 = t100 * nu[6] * t17.1 * t17.0 * t166;
+        let t401 = t96 * t34 * t398;
+        let t402 = t26 * nu[6] * t33 * t163;
         (
             t372,
             t373,
@@ -6269,41 +6386,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t432,
         t433,
     ) = {
-        let t403 = t17.1 * t375;
-        let t404 = nu[6] * t17.1 * t153;
-        let t405 = t17.0 * t375;
-        let t406 = nu[6] * t17.0 * t154;
-        let t407 = t17.1 * t360;
-        let t408 = nu[6] * t17.1 * t154;
-        let t409 = t17.0 * t360;
-        let t410 = t403 - t402 - t408 - t409;
-        let t411 = t404 + t405 - t406 + t407;
-        let t412 = (t392 - t391 + t393 - t394 - t395);
-        let t413 = t401;
-        let t414 = t169 * t410;
-        let t415 = t390 - t412 + t414;
-        let t416 = (nu[6] * t17.0 * t160 + t17.1 * t386 + nu[6] * t17.1 * t161
-            + t17.0 * t388) - t385;
-        let t417 = t16 * t411;
-        let t418 = t397 - t396 + t398 - t399 + t400 - t417;
-        let t419 = t390 - t391 + t392 + t393 - t394 - t395
-            - ((t365 - t377 + t381 - t382 + t414));
-        let t420 = t95
-            * (t365 - t377 + t381 - t382 + t390 - t391 + t392 + t393 - t394 - t395
-                + t414);
-        let t421 = t99 * nu[5] * t14.1 * t14.0 * t181;
-        let t422 = t95 * t31 * t419;
-        let t423 = t26 * nu[5] * t30 * t178;
-        let t424 = t99 * nu[5] * t29 * t178;
-        let t425 = t99 * t14.1 * t14.0 * t416;
-        let t426 = nu[5] * t30 * t181;
-        let t427 = nu[5] * t29 * t181;
-        let t428 = t14.1 * t14.0 * t419;
-        let t429 = t261 * nu[5] * t14.1 * t14.0 * t178;
-        let t430 = t31 * t416;
-        let t431 = nu[5] * t14.0 * t172;
-        let t432 = t14.1 * t410;
-        let t433 = nu[5] * t14.1 * t173;
+        let t403 = t100 * nu[6] * t32 * t163;
+        let t404 = t100 * t17.1 * t17.0 * t393;
+        let t405 = nu[6] * t33 * t166;
+        let t406 = nu[6] * t32 * t166;
+        let t407 = t17.1 * t17.0 * t398;
+        let t408 = t265 * nu[6] * t17.1 * t17.0 * t163;
+        let t409 = t34 * t393;
+        let t410 = nu[6] * t17.1 * t164 - t17.0 * t395 - nu[6] * t17.0 * t165
+            + t17.1 * t397;
+        let t411 = nu[6] * t17.0 * t157;
+        let t412 = t17.1 * t384;
+        let t413 = nu[6] * t17.1 * t157;
+        let t414 = t17.0 * t384;
+        let t415 = nu[6] * t17.0 * t158;
+        let t416 = t17.1 * t369;
+        let t417 = nu[6] * t17.1 * t158;
+        let t418 = t17.0 * t369;
+        let t419 = t412 - t411 - t417 - t418;
+        let t420 = t413 + t414 - t415 + t416;
+        let t421 = (t401 - t400 + t402 - t403 - t404);
+        let t422 = t410;
+        let t423 = t173 * t419;
+        let t424 = t399 - t421 + t423;
+        let t425 = (nu[6] * t17.0 * t164 + t17.1 * t395 + nu[6] * t17.1 * t165
+            + t17.0 * t397) - t394;
+        let t426 = t16 * t420;
+        let t427 = t406 - t405 + t407 - t408 + t409 - t426;
+        let t428 = t399 - t400 + t401 + t402 - t403 - t404
+            - ((t374 - t386 + t390 - t391 + t423));
+        let t429 = t96
+            * (t374 - t386 + t390 - t391 + t399 - t400 + t401 + t402 - t403 - t404
+                + t423);
+        let t430 = t100 * nu[5] * t14.1 * t14.0 * t185;
+        let t431 = t96 * t31 * t428;
+        let t432 = t26 * nu[5] * t30 * t182;
+        let t433 = t100 * nu[5] * t29 * t182;
         (
             t403,
             t404,
@@ -6371,48 +6489,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t463,
         t464,
     ) = {
-        let t434 = t14.0 * t376;
-        let t435 = t432 - t431 - t433 - t434;
-        let t436 = nu[5] * t14.1 * t172 + t14.0 * t410 - nu[5] * t14.0 * t173
-            + t14.1 * t376;
-        let t437 = (nu[5] * t14.1 * t179 + t14.0 * t418 + nu[5] * t14.0 * t180
-            - t14.1 * t401);
-        let t438 = t187 * t411;
-        let t439 = t13 * t436;
-        let t440 = t95
-            * (t390 - t412 + t414 + t420 - t421 + t422 + t423 - t424 - t425 + t438);
-        let t441 = nu[4] * t11.0 * t190;
-        let t442 = t11.1 * t435;
-        let t443 = nu[4] * t11.1 * t191;
-        let t444 = t11.0 * t411;
-        let t445 = t442 - t441 + t443 + t444;
-        let t446 = (t95 * (t27 - t28)
-            * (t420 - t421 + t422 + t423 - t424 - t425 + t438 - t415)
-            - t99 * nu[4] * t11.1 * t11.0 * (t193 - t194) + t26 * nu[4] * t28 * t196
-            - t99 * nu[4] * t27 * t196
-            - t99 * t11.1 * t11.0
-                * (t13 * t435
-                    - ((t14.1 * t418 - nu[5] * t14.0 * t179 + nu[5] * t14.1 * t180
-                        + t14.0 * t401))));
-        let t447 = nu[3] * t10.0 * t197;
-        let t448 = t10.1 * t445;
-        let t449 = nu[3] * t10.1 * t198;
-        let t450 = t10.0 * t436;
-        let t451 = (nu[10] * t23.1 * t98 + t23.0 * t319 + nu[3] * t10.1 * t197
-            + t10.0 * t445 - nu[3] * t10.0 * t198 + t10.1 * t436);
-        let t452 = t197 * t266;
-        let t453 = t198 * t266;
-        let t454 = t436;
-        let t455 = t95 * (t440 - t446);
-        let t456 = t11.1 * t193 * t266;
-        let t457 = t11.0 * t196 * t266;
-        let t458 = t11.1 * t196 * t266;
-        let t459 = t11.0 * t194 * t266;
-        let t460 = t11.0 * t192 * t266;
-        let t461 = t11.1 * t192 * t266;
-        let t462 = t11.1 * t195 * t266;
-        let t463 = nu[4] * (t48 + t13 * t186 - ((t14.0 * t179 - t14.1 * t180)));
-        let t464 = nu[4] * (t47 + t14.1 * t14.0 * t181 + t31 * t178);
+        let t434 = t100 * t14.1 * t14.0 * t425;
+        let t435 = nu[5] * t30 * t185;
+        let t436 = nu[5] * t29 * t185;
+        let t437 = t14.1 * t14.0 * t428;
+        let t438 = t265 * nu[5] * t14.1 * t14.0 * t182;
+        let t439 = t31 * t425;
+        let t440 = nu[5] * t14.0 * t176;
+        let t441 = t14.1 * t419;
+        let t442 = nu[5] * t14.1 * t177;
+        let t443 = t14.0 * t385;
+        let t444 = t441 - t440 - t442 - t443;
+        let t445 = nu[5] * t14.1 * t176 + t14.0 * t419 - nu[5] * t14.0 * t177
+            + t14.1 * t385;
+        let t446 = (nu[5] * t14.1 * t183 + t14.0 * t427 + nu[5] * t14.0 * t184
+            - t14.1 * t410);
+        let t447 = t191 * t420;
+        let t448 = t13 * t445;
+        let t449 = t96
+            * (t399 - t421 + t423 + t429 - t430 + t431 + t432 - t433 - t434 + t447);
+        let t450 = nu[4] * t11.0 * t194;
+        let t451 = t11.1 * t444;
+        let t452 = nu[4] * t11.1 * t195;
+        let t453 = t11.0 * t420;
+        let t454 = t451 - t450 + t452 + t453;
+        let t455 = (t96 * (t27 - t28)
+            * (t429 - t430 + t431 + t432 - t433 - t434 + t447 - t424)
+            - t100 * nu[4] * t11.1 * t11.0 * (t197 - t198) + t26 * nu[4] * t28 * t200
+            - t100 * nu[4] * t27 * t200
+            - t100 * t11.1 * t11.0
+                * (t13 * t444
+                    - ((t14.1 * t427 - nu[5] * t14.0 * t183 + nu[5] * t14.1 * t184
+                        + t14.0 * t410))));
+        let t456 = nu[3] * t10.0 * t201;
+        let t457 = t10.1 * t454;
+        let t458 = nu[3] * t10.1 * t202;
+        let t459 = t10.0 * t445;
+        let t460 = (nu[10] * t23.1 * t99 + t23.0 * t325 - t102 * nu[10] * t23.0
+            + nu[3] * t10.1 * t201 + t10.0 * t454 - nu[3] * t10.0 * t202 + t10.1 * t445);
+        let t461 = t201 * t270;
+        let t462 = t202 * t270;
+        let t463 = t445;
+        let t464 = t96 * (t449 - t455);
         (
             t434,
             t435,
@@ -6480,38 +6598,38 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t494,
         t495,
     ) = {
-        let t465 = t11.0 * t195 * t266;
-        let t466 = nu[4] * t190;
-        let t467 = nu[4] * t191;
-        let t468 = t11.1 * t191 * t266 - ((t11.0 * t190 * t266 - t11.1 * t191 * t266))
-            - t11.0 * t190 * t266;
-        let t469 = t175 * t269;
-        let t470 = t178 * t268;
-        let t471 = t178 * t269;
-        let t472 = t176 * t268;
-        let t473 = t174 * t268;
-        let t474 = t174 * t269;
-        let t475 = t177 * t269;
-        let t476 = t180 * t270;
-        let t477 = t179 * t270;
-        let t478 = t177 * t268;
-        let t479 = t172 * t270;
-        let t480 = t173 * t270;
-        let t481 = t173 * t269 + t172 * t268 + (t172 * t268 + t173 * t269);
-        let t482 = t156 * t274;
-        let t483 = t159 * t272;
-        let t484 = t159 * t274;
-        let t485 = t157 * t272;
-        let t486 = t155 * t272;
-        let t487 = t155 * t274;
-        let t488 = t158 * t274;
-        let t489 = t161 * t275;
-        let t490 = t160 * t275;
-        let t491 = t158 * t272;
-        let t492 = t153 * t275;
-        let t493 = t154 * t275;
-        let t494 = t360;
-        let t495 = t154 * t274 + t153 * t272 + (t153 * t272 + t154 * t274);
+        let t465 = t11.1 * t197 * t270;
+        let t466 = t11.0 * t200 * t270;
+        let t467 = t11.1 * t200 * t270;
+        let t468 = t11.0 * t198 * t270;
+        let t469 = t11.0 * t196 * t270;
+        let t470 = t11.1 * t196 * t270;
+        let t471 = t11.1 * t199 * t270;
+        let t472 = nu[4] * (t48 + t13 * t190 - ((t14.0 * t183 - t14.1 * t184)));
+        let t473 = nu[4] * (t47 + t14.1 * t14.0 * t185 + t31 * t182);
+        let t474 = t11.0 * t199 * t270;
+        let t475 = nu[4] * t194;
+        let t476 = nu[4] * t195;
+        let t477 = t11.1 * t195 * t270 - ((t11.0 * t194 * t270 - t11.1 * t195 * t270))
+            - t11.0 * t194 * t270;
+        let t478 = t179 * t273;
+        let t479 = t182 * t272;
+        let t480 = t182 * t273;
+        let t481 = t180 * t272;
+        let t482 = t178 * t272;
+        let t483 = t178 * t273;
+        let t484 = t181 * t273;
+        let t485 = t184 * t274;
+        let t486 = t183 * t274;
+        let t487 = t181 * t272;
+        let t488 = t176 * t274;
+        let t489 = t177 * t274;
+        let t490 = t177 * t273 + t176 * t272 + (t176 * t272 + t177 * t273);
+        let t491 = t160 * t278;
+        let t492 = t163 * t276;
+        let t493 = t163 * t278;
+        let t494 = t161 * t276;
+        let t495 = t159 * t276;
         (
             t465,
             t466,
@@ -6579,37 +6697,37 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t525,
         t526,
     ) = {
-        let t496 = t134 * t277;
-        let t497 = t137 * t276;
-        let t498 = t137 * t277;
-        let t499 = t135 * t276;
-        let t500 = t133 * t276;
-        let t501 = t133 * t277;
-        let t502 = t136 * t277;
-        let t503 = t139 * t278;
-        let t504 = t138 * t278;
-        let t505 = t136 * t276;
-        let t506 = t131 * t278;
-        let t507 = t132 * t278;
-        let t508 = t95 * (t343 - t361);
-        let t509 = t131 * t276 - t132 * t277 - ((t132 * t277 - t131 * t276));
-        let t510 = t118 * t280;
-        let t511 = t121 * t279;
-        let t512 = t121 * t280;
-        let t513 = t119 * t279;
-        let t514 = t117 * t279;
-        let t515 = t117 * t280;
-        let t516 = t120 * t280;
-        let t517 = t123 * t281;
-        let t518 = t122 * t281;
-        let t519 = t120 * t279;
-        let t520 = t115 * t281;
-        let t521 = t129 * t281;
-        let t522 = t115 * t279 - t116 * t280 - ((t129 * t280 - t115 * t279));
-        let t523 = nalgebra::convert::<f64, T>(0.00136681475_f64) * t282;
-        let t524 = t112 * t282;
-        let t525 = t106 * t284;
-        let t526 = t109 * t284;
+        let t496 = t159 * t278;
+        let t497 = t162 * t278;
+        let t498 = t165 * t279;
+        let t499 = t164 * t279;
+        let t500 = t162 * t276;
+        let t501 = t157 * t279;
+        let t502 = t158 * t279;
+        let t503 = t369;
+        let t504 = t158 * t278 + t157 * t276 + (t157 * t276 + t158 * t278);
+        let t505 = t138 * t281;
+        let t506 = t141 * t280;
+        let t507 = t141 * t281;
+        let t508 = t139 * t280;
+        let t509 = t137 * t280;
+        let t510 = t137 * t281;
+        let t511 = t140 * t281;
+        let t512 = t143 * t282;
+        let t513 = t142 * t282;
+        let t514 = t140 * t280;
+        let t515 = t135 * t282;
+        let t516 = t136 * t282;
+        let t517 = t96 * (t352 - t370);
+        let t518 = t135 * t280 - t136 * t281 - ((t136 * t281 - t135 * t280));
+        let t519 = t122 * t284;
+        let t520 = t125 * t283;
+        let t521 = t125 * t284;
+        let t522 = t123 * t283;
+        let t523 = t121 * t283;
+        let t524 = t121 * t284;
+        let t525 = t124 * t284;
+        let t526 = t127 * t285;
         (
             t496,
             t497,
@@ -6677,39 +6795,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t556,
         t557,
     ) = {
-        let t527 = t103 * t283;
-        let t528 = t527 + nalgebra::convert::<f64, T>(0.004762067499999999_f64) * t282
-            + nalgebra::convert::<f64, T>(0.0031477090000000003_f64) * t284;
-        let t529 = t312 - t310 + t526;
-        let t530 = t526 - ((t312 - t310));
-        let t531 = t84 * t282 - t85 * t283 - ((t109 * t283 - t229 * t282));
-        let t532 = t98 * t286;
-        let t533 = t95 * (t321 - t320);
-        let t534 = nalgebra::convert::<f64, T>(0.001145_f64) * t24.0 * t286;
-        let t535 = nalgebra::convert::<f64, T>(5e-5_f64) * nu[11];
-        let t536 = t96 * t24.1 * t286;
-        let t537 = t97 * t24.1 * t286 - ((t93 * t24.0 * t286 - t94 * t24.1 * t286))
-            - t246 * t24.0 * t286;
-        let t538 = t7 * t537;
-        let t539 = t9 * nu[1] * t10.0 + nu[0] * t10.1;
-        let t540 = nu[0] * t10.0;
-        let t541 = t265 - t540;
-        let t542 = t11.1 * t539;
-        let t543 = t542 - t267;
-        let t544 = nu[2] * t11.1 + t11.0 * t539;
-        let t545 = t13 * nu[4] - t267 + t542;
-        let t546 = t265 + t13 * t11.0 * t266 - t540;
-        let t547 = t14.1 * t546;
-        let t548 = t14.1 * t545 + t14.0 * t546;
-        let t549 = t14.0 * t545;
-        let t550 = t547 - t549;
-        let t551 = t15 * t270 + t547 - t549;
-        let t552 = t544 - t16 * t269;
-        let t553 = t17.1 * t548;
-        let t554 = t17.0 * t552;
-        let t555 = t17.1 * t552;
-        let t556 = t553 + t554;
-        let t557 = t17.0 * t548;
+        let t527 = t126 * t285;
+        let t528 = t124 * t283;
+        let t529 = t119 * t285;
+        let t530 = t133 * t285;
+        let t531 = t119 * t283 - t120 * t284 - ((t133 * t284 - t119 * t283));
+        let t532 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t286;
+        let t533 = t116 * t286;
+        let t534 = t110 * t288;
+        let t535 = t113 * t288;
+        let t536 = t107 * t287;
+        let t537 = t536 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t286
+            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t288;
+        let t538 = t316 - t314 + t535;
+        let t539 = t535 - ((t316 - t314));
+        let t540 = t84 * t286 - t85 * t287 - ((t113 * t287 - t233 * t286));
+        let t541 = t99 * t290;
+        let t542 = t102 * t290;
+        let t543 = t96 * (t327 - t326);
+        let t544 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t290;
+        let t545 = t95 * t24.0 * t290;
+        let t546 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
+        let t547 = t98 * nu[11];
+        let t548 = t97 * t24.1 * t290;
+        let t549 = t318 - t320 + t547;
+        let t550 = t547 - ((t318 - t320));
+        let t551 = t98 * t24.1 * t290 - ((t93 * t24.0 * t290 - t94 * t24.1 * t290))
+            - t250 * t24.0 * t290;
+        let t552 = t7 * t551;
+        let t553 = t9 * nu[1] * t10.0 + nu[0] * t10.1;
+        let t554 = nu[0] * t10.0;
+        let t555 = t269 - t554;
+        let t556 = t11.1 * t553;
+        let t557 = t556 - t271;
         (
             t527,
             t528,
@@ -6777,37 +6895,37 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t587,
         t588,
     ) = {
-        let t558 = t555 - t557;
-        let t559 = t553 - t151 * t275 + t554;
-        let t560 = t555 - t16 * t275 - t557;
-        let t561 = t18 * t272 + t15 * t274 - t551;
-        let t562 = t19.1 * t559 - t19.0 * t561;
-        let t563 = t19.1 * t561 + t19.0 * t559;
-        let t564 = t20.1 * t560;
-        let t565 = t20.1 * t562 + t20.0 * t560;
-        let t566 = t20.0 * t562;
-        let t567 = t564 - t566;
-        let t568 = t9 * t281 + t564 - t566;
-        let t569 = t563 - t25 * t280;
-        let t570 = t21.1 * t565 + t21.0 * t569;
-        let t571 = t21.1 * t569 - t21.0 * t565;
-        let t572 = nu[0] * t23.1 - t22 * nu[1] * t23.0;
-        let t573 = nu[0] * t23.0;
-        let t574 = t285 + t573;
-        let t575 = nalgebra::convert::<f64, T>(0.08_f64) * t286 - t285 - t573;
-        let t576 = t45 * t541;
-        let t577 = t249 * t544;
-        let t578 = t251 * t544;
-        let t579 = t252 * t550;
-        let t580 = t253 * t551;
-        let t581 = t254 * t558;
-        let t582 = t68 * t560;
-        let t583 = t255 * t563;
-        let t584 = t3 * t560;
-        let t585 = t258 * t563;
-        let t586 = t259 * t567;
-        let t587 = t109 * t568;
-        let t588 = t86 * t570;
+        let t558 = nu[2] * t11.1 + t11.0 * t553;
+        let t559 = t13 * nu[4] - t271 + t556;
+        let t560 = t269 + t13 * t11.0 * t270 - t554;
+        let t561 = t14.1 * t560;
+        let t562 = t14.1 * t559 + t14.0 * t560;
+        let t563 = t14.0 * t559;
+        let t564 = t561 - t563;
+        let t565 = t15 * t274 + t561 - t563;
+        let t566 = t558 - t16 * t273;
+        let t567 = t17.1 * t562;
+        let t568 = t17.0 * t566;
+        let t569 = t17.1 * t566;
+        let t570 = t567 + t568;
+        let t571 = t17.0 * t562;
+        let t572 = t569 - t571;
+        let t573 = t567 - t155 * t279 + t568;
+        let t574 = t569 - t16 * t279 - t571;
+        let t575 = t18 * t276 + t15 * t278 - t565;
+        let t576 = t19.1 * t573 - t19.0 * t575;
+        let t577 = t19.1 * t575 + t19.0 * t573;
+        let t578 = t20.1 * t574;
+        let t579 = t20.1 * t576 + t20.0 * t574;
+        let t580 = t20.0 * t576;
+        let t581 = t578 - t580;
+        let t582 = t9 * t285 + t578 - t580;
+        let t583 = t577 - t25 * t284;
+        let t584 = t21.1 * t579 + t21.0 * t583;
+        let t585 = t21.1 * t583 - t21.0 * t579;
+        let t586 = nu[0] * t23.1 - t22 * nu[1] * t23.0;
+        let t587 = nu[0] * t23.0;
+        let t588 = t289 + t587;
         (
             t558,
             t559,
@@ -6875,42 +6993,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t618,
         t619,
     ) = {
-        let t589 = t84 * t568;
-        let t590 = t87 * t282 - t89 * t283 - t309 + t587 - t112 * t571;
-        let t591 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t283
-            - t89 * t282 - t91 * t284 + t588 + t589;
-        let t592 = t312 + t5 * t570;
-        let t593 = t5 * t571;
-        let t594 = t593 - ((t86 * t282 - t311));
-        let t595 = (t84 * t283 + t109 * t282) + t260 * t568;
-        let t596 = t246 * t575;
-        let t597 = t8 * (nu[2] * t24.1 + t24.0 * t572);
-        let t598 = t93 * nu[11] - t597;
-        let t599 = t24.1 * (t97 * nu[11] + t8 * (t24.1 * t572 - nu[2] * t24.0));
-        let t600 = t24.0 * t598;
-        let t601 = t92 * t286 + (t246 * t24.1 * t286 + t94 * t24.0 * t286) - t6 * t574
-            + t8 * t575;
-        let t602 = t23.0 * (t6 * t572 + t599 - t600);
-        let t603 = t23.1 * t601;
-        let t604 = t21.1 * t590;
-        let t605 = t21.0 * t591;
-        let t606 = t21.1 * t592;
-        let t607 = t21.0 * t592;
-        let t608 = t21.1 * t594;
-        let t609 = t21.0 * t594;
-        let t610 = t305 + t306 - t307 - t585 + t586 + t604 - t605;
-        let t611 = t81 * t279 + t79 * t280 - t83 * t281 - t77 * t565 - t76 * t563
-            - ((t88 * t284 - t90 * t282 - t91 * t283 + t84 * t571 + t109 * t570))
-            - t25 * (t607 + t608);
-        let t612 = t4 * t565 - t308 + t606 - t609;
-        let t613 = (t77 * t279 + nalgebra::convert::<f64, T>(0.09996_f64) * t281)
-            + t4 * t567 + t595;
-        let t614 = t20.1 * t610;
-        let t615 = t20.0 * t611;
-        let t616 = t20.1 * t612;
-        let t617 = t20.0 * t612;
-        let t618 = t20.1 * t613;
-        let t619 = t20.0 * t613;
+        let t589 = nalgebra::convert::<f64, T>(0.08_f64) * t290 - t289 - t587;
+        let t590 = t24.1 * t586 - nu[2] * t24.0;
+        let t591 = t45 * t555;
+        let t592 = t253 * t558;
+        let t593 = t255 * t558;
+        let t594 = t256 * t564;
+        let t595 = t257 * t565;
+        let t596 = t258 * t572;
+        let t597 = t68 * t574;
+        let t598 = t259 * t577;
+        let t599 = t3 * t574;
+        let t600 = t262 * t577;
+        let t601 = t263 * t581;
+        let t602 = t113 * t582;
+        let t603 = t86 * t584;
+        let t604 = t84 * t582;
+        let t605 = t87 * t286 - t89 * t287 - t313 + t602 - t116 * t585;
+        let t606 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t287 - t89 * t286
+            - t91 * t288 + t603 + t604;
+        let t607 = t316 + t5 * t584;
+        let t608 = t5 * t585;
+        let t609 = t608 - ((t86 * t286 - t315));
+        let t610 = (t84 * t287 + t113 * t286) + t264 * t582;
+        let t611 = t95 * t590;
+        let t612 = t250 * t589;
+        let t613 = t8 * (nu[2] * t24.1 + t24.0 * t586);
+        let t614 = (t102 * t24.0 * t290 + t319) - t613;
+        let t615 = t24.1 * (t8 * t590 - t320);
+        let t616 = t24.0 * t614;
+        let t617 = t92 * t290 + (t250 * t24.1 * t290 + t94 * t24.0 * t290) - t6 * t588
+            + t8 * t589;
+        let t618 = t23.0 * (t6 * t586 + t615 - t616);
+        let t619 = t23.1 * t617;
         (
             t589,
             t590,
@@ -6978,50 +7093,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t649,
         t650,
     ) = {
-        let t620 = t300 + t301 - t302 + t582 - t583 + t614 - t615;
-        let t621 = t75 * t278 - t73 * t276 - t71 * t277 - t69 * t562 + t256 * t560
-            - ((t80 * t281 - t82 * t279 - t83 * t280 + t76 * t567 + t258 * t565
-                + t21.0 * t590 + t21.1 * t591 + t25 * t595));
-        let t622 = t3 * t562 - t303 + t616 - t619;
-        let t623 = (t256 * t278 - t69 * t276) + t3 * t563
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t563
-                - ((t76 * t280 + t258 * t279)) + t607 + t608);
-        let t624 = t19.1 * t620;
-        let t625 = t19.0 * t621;
-        let t626 = t19.1 * t622;
-        let t627 = t19.0 * t623;
-        let t628 = t19.0 * t622 - t19.1 * t623;
-        let t629 = t151 * t628;
-        let t630 = t296 + t297 + t298 - t580 - t581 + t624 - t625 - t629;
-        let t631 = t64 * t272 + t62 * t274 - t66 * t275 - t74 * t276 - t75 * t277
-            + t72 * t278 + t60 * t556 - t58 * t551 + t67 * t563 - t257 * t562
-            + t20.0 * t610 + t20.1 * t611 - t16 * t628;
-        let t632 = t2 * t556 - t299 + t626 + t627;
-        let t633 = t2 * t558
-            - ((t60 * t272 + nalgebra::convert::<f64, T>(0.1908284_f64) * t275)) - t304
-            + t584 + t617 + t618;
-        let t634 = (t58 * t274 + t253 * t272)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t551 - t628;
-        let t635 = t17.1 * t630;
-        let t636 = t17.0 * t631;
-        let t637 = t17.1 * t632;
-        let t638 = t17.0 * t632;
-        let t639 = t17.1 * t633;
-        let t640 = t17.0 * t633;
-        let t641 = t53 * t269 - t55 * t268 - t57 * t270 - t51 * t548 - t49 * t544
-            - ((t65 * t272 - t66 * t274 + t63 * t275 - t58 * t558 - t253 * t556
-                - ((t19.0 * t620 + t19.1 * t621)) - t16 * (t584 - t304 + t617 + t618)
-                - t151 * (t626 + t627))) - t16 * (t638 + t639);
-        let t642 = t1 * t548 - t295 + t637 - t640;
-        let t643 = (t51 * t268 + nalgebra::convert::<f64, T>(0.08877_f64) * t270)
-            + t1 * t550 - t634;
-        let t644 = t14.1 * (t292 - t293 - t294 + t578 + t579 + t635 - t636);
-        let t645 = t14.0 * t641;
-        let t646 = t14.1 * t642;
-        let t647 = t14.0 * t642;
-        let t648 = t14.1 * t643;
-        let t649 = t14.0 * t643;
-        let t650 = t12 * (t647 + t648);
+        let t620 = t21.1 * t605;
+        let t621 = t21.0 * t606;
+        let t622 = t21.1 * t607;
+        let t623 = t21.0 * t607;
+        let t624 = t21.1 * t609;
+        let t625 = t21.0 * t609;
+        let t626 = t309 + t310 - t311 - t600 + t601 + t620 - t621;
+        let t627 = t81 * t283 + t79 * t284 - t83 * t285 - t77 * t579 - t76 * t577
+            - ((t88 * t288 - t90 * t286 - t91 * t287 + t84 * t585 + t113 * t584))
+            - t25 * (t623 + t624);
+        let t628 = t4 * t579 - t312 + t622 - t625;
+        let t629 = (t77 * t283 + nalgebra::convert::<f64, T>(0.09996_f64) * t285)
+            + t4 * t581 + t610;
+        let t630 = t20.1 * t626;
+        let t631 = t20.0 * t627;
+        let t632 = t20.1 * t628;
+        let t633 = t20.0 * t628;
+        let t634 = t20.1 * t629;
+        let t635 = t20.0 * t629;
+        let t636 = t304 + t305 - t306 + t597 - t598 + t630 - t631;
+        let t637 = t75 * t282 - t73 * t280 - t71 * t281 - t69 * t576 + t260 * t574
+            - ((t80 * t285 - t82 * t283 - t83 * t284 + t76 * t581 + t262 * t579
+                + t21.0 * t605 + t21.1 * t606 + t25 * t610));
+        let t638 = t3 * t576 - t307 + t632 - t635;
+        let t639 = (t260 * t282 - t69 * t280) + t3 * t577
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t577
+                - ((t76 * t284 + t262 * t283)) + t623 + t624);
+        let t640 = t19.1 * t636;
+        let t641 = t19.0 * t637;
+        let t642 = t19.1 * t638;
+        let t643 = t19.0 * t639;
+        let t644 = t19.0 * t638 - t19.1 * t639;
+        let t645 = t155 * t644;
+        let t646 = t300 + t301 + t302 - t595 - t596 + t640 - t641 - t645;
+        let t647 = t64 * t276 + t62 * t278 - t66 * t279 - t74 * t280 - t75 * t281
+            + t72 * t282 + t60 * t570 - t58 * t565 + t67 * t577 - t261 * t576
+            + t20.0 * t626 + t20.1 * t627 - t16 * t644;
+        let t648 = t2 * t570 - t303 + t642 + t643;
+        let t649 = t2 * t572
+            - ((t60 * t276 + nalgebra::convert::<f64, T>(0.1908284_f64) * t279)) - t308
+            + t599 + t633 + t634;
+        let t650 = (t58 * t278 + t257 * t276)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t565 - t644;
         (
             t620,
             t621,
@@ -7089,57 +7203,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t680,
         t681,
     ) = {
-        let t651 = (t250 * nu[4] - t249 * t11.0 * t266) + t0 * t544
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t544
-                - ((t49 * t269 - t251 * t268)) + t638 + t639);
-        let t652 = t11.1 * (t0 * t543 - t291 + t646 - t649);
-        let t653 = t11.0 * t651;
-        let t654 = t44 * t266 - ((t250 * t11.1 * t266 - t45 * t11.0 * t266)) + t647
-            + t648 + nalgebra::convert::<f64, T>(5.616_f64) * t541;
-        let t655 = t10.0
-            * (nalgebra::convert::<f64, T>(4.97_f64) * t539 - t287 + t652 + t653);
-        let t656 = t10.1 * t654;
-        let t657 = nalgebra::convert::<f64, T>(16.787_f64) * t541;
-        let t658 = t654;
-        let t659 = t657 - t452 - t454 - t658;
-        let t660 = t452 + t454 + (t657 - t658);
-        let t661 = nalgebra::convert::<f64, T>(11.817_f64) * t539;
-        let t662 = t442 - t287 - t441 + t443 + t444 - t453 + t652 + t653 - t661;
-        let t663 = t442 - t441 + t443 + t444 - t453 - ((t652 - t287 + t653 - t661));
-        let t664 = t192 * t543;
-        let t665 = t192 * t544;
-        let t666 = nalgebra::convert::<f64, T>(11.817_f64) * t544;
-        let t667 = t190 * t541;
-        let t668 = t191 * t541;
-        let t669 = (t248 * t11.0 * t266
-            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t11.1 * t266
-            + t48 * nu[4] + t46 * t543 + t250 * t541
-            - ((t54 * t270 - t56 * t268 - t57 * t269 + t49 * t550 - t251 * t548
-                + t17.0 * t630 + t17.1 * t631 - t16 * t634)));
-        let t670 = t651;
-        let t671 = t404 + t405 - t406 + t407 + t460 - t466 - t666 + t670;
-        let t672 = t404 + t405 - t406 + t407 - t466 - ((t460 - t666 + t670));
-        let t673 = nalgebra::convert::<f64, T>(11.171_f64) * t543;
-        let t674 = t432 - t291 - t431 - t433 - t434 + t461 + t467 + t646 - t649 - t673;
-        let t675 = t432 - t431 - t433 - t434 + t467
-            - ((t461 - t291 + t646 - t649 - t673));
-        let t676 = t95 * t11.1 * t671 - t263 * t11.0 * t674;
-        let t677 = (t95 * t11.0
-            * (t427 - t426 + t428 - t429 + t430 - t456 + t457 - t462 - t463 + t664 - t667
-                - t669)
-            + t95 * t11.1
-                * (t289 - t288 + t290 - t437 + t439 - t458 + t459 + t464 + t465 - t576
-                    + t577 + t644 - t645 - t650 - t665 + t668));
-        let t678 = t95 * t11.1 * t672 - t263 * t11.0 * t675;
-        let t679 = (t95 * t11.0
-            * (t427 - t426 + t428 - t429 + t430 - t462 - t463 - t667
-                - ((t457 - t456 + t664 - t669)))
-            + t95 * t11.1
-                * (t439 - t437 + t464 + t465 + t668
-                    - ((t289 - t288 + t290 - t458 + t459 - t576 + t577 + t644 - t645
-                        - t650 - t665))));
-        let t680 = t174 * t548;
-        let t681 = t174 * t550;
+        let t651 = t17.1 * t646;
+        let t652 = t17.0 * t647;
+        let t653 = t17.1 * t648;
+        let t654 = t17.0 * t648;
+        let t655 = t17.1 * t649;
+        let t656 = t17.0 * t649;
+        let t657 = t53 * t273 - t55 * t272 - t57 * t274 - t51 * t562 - t49 * t558
+            - ((t65 * t276 - t66 * t278 + t63 * t279 - t58 * t572 - t257 * t570
+                - ((t19.0 * t636 + t19.1 * t637)) - t16 * (t599 - t308 + t633 + t634)
+                - t155 * (t642 + t643))) - t16 * (t654 + t655);
+        let t658 = t1 * t562 - t299 + t653 - t656;
+        let t659 = (t51 * t272 + nalgebra::convert::<f64, T>(0.08877_f64) * t274)
+            + t1 * t564 - t650;
+        let t660 = t14.1 * (t296 - t297 - t298 + t593 + t594 + t651 - t652);
+        let t661 = t14.0 * t657;
+        let t662 = t14.1 * t658;
+        let t663 = t14.0 * t658;
+        let t664 = t14.1 * t659;
+        let t665 = t14.0 * t659;
+        let t666 = t12 * (t663 + t664);
+        let t667 = (t254 * nu[4] - t253 * t11.0 * t270) + t0 * t558
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t558
+                - ((t49 * t273 - t255 * t272)) + t654 + t655);
+        let t668 = t11.1 * (t0 * t557 - t295 + t662 - t665);
+        let t669 = t11.0 * t667;
+        let t670 = t44 * t270 - ((t254 * t11.1 * t270 - t45 * t11.0 * t270)) + t663
+            + t664 + nalgebra::convert::<f64, T>(5.616_f64) * t555;
+        let t671 = t10.0
+            * (nalgebra::convert::<f64, T>(4.97_f64) * t553 - t291 + t668 + t669);
+        let t672 = t10.1 * t670;
+        let t673 = nalgebra::convert::<f64, T>(16.787002_f64) * t555;
+        let t674 = t670;
+        let t675 = t673 - t461 - t463 - t674;
+        let t676 = t461 + t463 + (t673 - t674);
+        let t677 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t553;
+        let t678 = t451 - t291 - t450 + t452 + t453 - t462 + t668 + t669 - t677;
+        let t679 = t451 - t450 + t452 + t453 - t462 - ((t668 - t291 + t669 - t677));
+        let t680 = t196 * t557;
+        let t681 = t196 * t558;
         (
             t651,
             t652,
@@ -7207,48 +7309,58 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t711,
         t712,
     ) = {
-        let t682 = nalgebra::convert::<f64, T>(11.171_f64) * t550;
-        let t683 = t172 * t544;
-        let t684 = t173 * t544;
-        let t685 = t641;
-        let t686 = t643;
-        let t687 = t397 - t396 + t398 - t399 + t400 - t417 + t469 - t470 + t475 + t476
-            + t680 - t683 - t685;
-        let t688 = t397 - t396 + t398 - t399 + t400 - t417 + t475 + t476 - t683
-            - ((t469 - t470 + t680 - t685));
-        let t689 = t292 - t293 - t294 - t413 + t471 - t472 + t477 - t478 + t578 + t579
-            + t635 - t636 + t681 - t684;
-        let t690 = t477 - t413 - t478 - t684
-            - ((t292 - t293 - t294 + t471 - t472 + t578 + t579 + t635 - t636 + t681));
-        let t691 = t682 - t380 - t473 - t479 - t686;
-        let t692 = t380 + t479 + (t682 - t473 - t686);
-        let t693 = nalgebra::convert::<f64, T>(7.943_f64) * t548;
-        let t694 = t403 - t295 - t402 - t408 - t409 - t474 - t480 + t637 - t640 - t693;
-        let t695 = t403 - t402 - t408 - t409 - t480
-            - ((t637 - t295 - t474 - t640 - t693));
-        let t696 = t95 * t14.1 * t691 - t263 * t14.0 * t694;
-        let t697 = t95 * t14.0 * t691 + t95 * t14.1 * t694;
-        let t698 = t95 * t14.1 * t692 + t263 * t14.0 * t695;
-        let t699 = t95 * t14.1 * t695 - t95 * t14.0 * t692;
-        let t700 = t95 * t11.0 * t481 + t11.1 * t696;
-        let t701 = (t11.0 * (t95 * t14.1 * t687 - t263 * t14.0 * t689 - t12 * t697)
-            - t263 * t11.1 * t415);
-        let t702 = (t11.0 * (t95 * t14.1 * t688 - t263 * t14.0 * t690 - t12 * t699)
-            - t263 * t11.1
-                * (t390 - t412 + t414 - t180 * t268 - t179 * t269 + t173 * t550
-                    + t172 * t548
-                    - ((t179 * t269 + t180 * t268 - t172 * t548 - t173 * t550))));
-        let t703 = t155 * t556;
-        let t704 = t155 * t558;
-        let t705 = nalgebra::convert::<f64, T>(7.943_f64) * t558;
-        let t706 = t153 * t551;
-        let t707 = t154 * t551;
-        let t708 = t631;
-        let t709 = t633;
-        let t710 = t482 - t378 - t385 - t483 + t488 - t489 + t703 + t706 - t708;
-        let t711 = t488 - t378 - t385 - t489 + t706 - ((t482 - t483 + t703 - t708));
-        let t712 = t296 + t297 + t298 - t379 + t387 + t484 - t485 + t490 - t491 - t580
-            - t581 + t624 - t625 - t629 + t704 + t707;
+        let t682 = nalgebra::convert::<f64, T>(11.817002_f64) * t558;
+        let t683 = t194 * t555;
+        let t684 = t195 * t555;
+        let t685 = (t252 * t11.0 * t270
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t11.1 * t270
+            + t48 * nu[4] + t46 * t557 + t254 * t555
+            - ((t54 * t274 - t56 * t272 - t57 * t273 + t49 * t564 - t255 * t562
+                + t17.0 * t646 + t17.1 * t647 - t16 * t650)));
+        let t686 = t667;
+        let t687 = t413 + t414 - t415 + t416 + t469 - t475 - t682 + t686;
+        let t688 = t413 + t414 - t415 + t416 - t475 - ((t469 - t682 + t686));
+        let t689 = nalgebra::convert::<f64, T>(11.171002_f64) * t557;
+        let t690 = t441 - t295 - t440 - t442 - t443 + t470 + t476 + t662 - t665 - t689;
+        let t691 = t441 - t440 - t442 - t443 + t476
+            - ((t470 - t295 + t662 - t665 - t689));
+        let t692 = t96 * t11.1 * t687 - t267 * t11.0 * t690;
+        let t693 = (t96 * t11.0
+            * (t436 - t435 + t437 - t438 + t439 - t465 + t466 - t471 - t472 + t680 - t683
+                - t685)
+            + t96 * t11.1
+                * (t293 - t292 + t294 - t446 + t448 - t467 + t468 + t473 + t474 - t591
+                    + t592 + t660 - t661 - t666 - t681 + t684));
+        let t694 = t96 * t11.1 * t688 - t267 * t11.0 * t691;
+        let t695 = (t96 * t11.0
+            * (t436 - t435 + t437 - t438 + t439 - t471 - t472 - t683
+                - ((t466 - t465 + t680 - t685)))
+            + t96 * t11.1
+                * (t448 - t446 + t473 + t474 + t684
+                    - ((t293 - t292 + t294 - t467 + t468 - t591 + t592 + t660 - t661
+                        - t666 - t681))));
+        let t696 = t178 * t562;
+        let t697 = t178 * t564;
+        let t698 = nalgebra::convert::<f64, T>(11.171002_f64) * t564;
+        let t699 = t176 * t558;
+        let t700 = t177 * t558;
+        let t701 = t657;
+        let t702 = t659;
+        let t703 = t406 - t405 + t407 - t408 + t409 - t426 + t478 - t479 + t484 + t485
+            + t696 - t699 - t701;
+        let t704 = t406 - t405 + t407 - t408 + t409 - t426 + t484 + t485 - t699
+            - ((t478 - t479 + t696 - t701));
+        let t705 = t296 - t297 - t298 - t422 + t480 - t481 + t486 - t487 + t593 + t594
+            + t651 - t652 + t697 - t700;
+        let t706 = t486 - t422 - t487 - t700
+            - ((t296 - t297 - t298 + t480 - t481 + t593 + t594 + t651 - t652 + t697));
+        let t707 = t698 - t389 - t482 - t488 - t702;
+        let t708 = t389 + t488 + (t698 - t482 - t702);
+        let t709 = nalgebra::convert::<f64, T>(7.943002_f64) * t562;
+        let t710 = t412 - t299 - t411 - t417 - t418 - t483 - t489 + t653 - t656 - t709;
+        let t711 = t412 - t411 - t417 - t418 - t489
+            - ((t653 - t299 - t483 - t656 - t709));
+        let t712 = t96 * t14.1 * t707 - t267 * t14.0 * t710;
         (
             t682,
             t683,
@@ -7316,46 +7428,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t742,
         t743,
     ) = {
-        let t713 = t387 - t379 + t490 - t491 + t707
-            - ((t296 + t297 + t298 + t484 - t485 - t580 - t581 + t624 - t625 - t629
-                + t704));
-        let t714 = t705 - t486 - t492 - t494 - t709;
-        let t715 = t492 + t494 + (t705 - t486 - t709);
-        let t716 = nalgebra::convert::<f64, T>(4.356_f64) * t556;
-        let t717 = t372 - t299 - t371 - t373 + t374 - t487 - t493 + t626 + t627 - t716;
-        let t718 = t372 - t371 - t373 + t374 - t493
-            - ((t626 - t299 - t487 + t627 - t716));
-        let t719 = t95 * t17.1 * t710 - t263 * t17.0 * t712;
-        let t720 = t95 * t17.1 * t714 - t263 * t17.0 * t717;
-        let t721 = t95 * t17.0 * t714 + t95 * t17.1 * t717;
-        let t722 = t263 * t383 + t16 * t721;
-        let t723 = t95 * t17.0 * t710 - t264 * t495 + t95 * t17.1 * t712;
-        let t724 = t95 * t17.0 * t711;
-        let t725 = t95 * t17.1 * t713;
-        let t726 = t95 * t17.1 * t711 - t263 * t17.0 * t713;
-        let t727 = t95 * t17.1 * t715 + t263 * t17.0 * t718;
-        let t728 = t95 * t17.1 * t718 - t95 * t17.0 * t715;
-        let t729 = t263
-            * (t365 - t377 + t381 - t382 + t161 * t272 - t160 * t274 + t154 * t558
-                + t153 * t556
-                - ((t160 * t274 - t161 * t272 - t153 * t556 - t154 * t558)))
-            + t16 * t728;
-        let t730 = t95 * t14.0 * t495 + t14.1 * t720;
-        let t731 = t14.0 * t720 - t263 * t14.1 * t495;
-        let t732 = t11.1 * t730 + t11.0 * t721;
-        let t733 = (t11.0 * (t14.1 * t719 + t14.0 * t722 - t12 * t731) - t11.1 * t723);
-        let t734 = t11.0 * t728 - t11.1 * t14.1 * t727;
-        let t735 = (t11.0 * (t14.1 * t726 + t14.0 * t729 + t12 * t14.0 * t727)
-            - t11.1 * (t724 + t725));
-        let t736 = t133 * t562;
-        let t737 = t133 * t563;
-        let t738 = nalgebra::convert::<f64, T>(4.356_f64) * t563;
-        let t739 = t131 * t560;
-        let t740 = t132 * t560;
-        let t741 = t621;
-        let t742 = t623;
-        let t743 = t350 - t349 + t351 - t352 - t353 - t496 + t497 - t502 - t503 + t736
-            - t739 - t741;
+        let t713 = t96 * t14.0 * t707 + t96 * t14.1 * t710;
+        let t714 = t96 * t14.1 * t708 + t267 * t14.0 * t711;
+        let t715 = t96 * t14.1 * t711 - t96 * t14.0 * t708;
+        let t716 = t96 * t11.0 * t490 + t11.1 * t712;
+        let t717 = (t11.0 * (t96 * t14.1 * t703 - t267 * t14.0 * t705 - t12 * t713)
+            - t267 * t11.1 * t424);
+        let t718 = (t11.0 * (t96 * t14.1 * t704 - t267 * t14.0 * t706 - t12 * t715)
+            - t267 * t11.1
+                * (t399 - t421 + t423 - t184 * t272 - t183 * t273 + t177 * t564
+                    + t176 * t562
+                    - ((t183 * t273 + t184 * t272 - t176 * t562 - t177 * t564))));
+        let t719 = t159 * t570;
+        let t720 = t159 * t572;
+        let t721 = nalgebra::convert::<f64, T>(7.943002_f64) * t572;
+        let t722 = t157 * t565;
+        let t723 = t158 * t565;
+        let t724 = t647;
+        let t725 = t649;
+        let t726 = t491 - t387 - t394 - t492 + t497 - t498 + t719 + t722 - t724;
+        let t727 = t497 - t387 - t394 - t498 + t722 - ((t491 - t492 + t719 - t724));
+        let t728 = t300 + t301 + t302 - t388 + t396 + t493 - t494 + t499 - t500 - t595
+            - t596 + t640 - t641 - t645 + t720 + t723;
+        let t729 = t396 - t388 + t499 - t500 + t723
+            - ((t300 + t301 + t302 + t493 - t494 - t595 - t596 + t640 - t641 - t645
+                + t720));
+        let t730 = t721 - t495 - t501 - t503 - t725;
+        let t731 = t501 + t503 + (t721 - t495 - t725);
+        let t732 = nalgebra::convert::<f64, T>(4.356002_f64) * t570;
+        let t733 = t381 - t303 - t380 - t382 + t383 - t496 - t502 + t642 + t643 - t732;
+        let t734 = t381 - t380 - t382 + t383 - t502
+            - ((t642 - t303 - t496 + t643 - t732));
+        let t735 = t96 * t17.1 * t726 - t267 * t17.0 * t728;
+        let t736 = t96 * t17.1 * t730 - t267 * t17.0 * t733;
+        let t737 = t96 * t17.0 * t730 + t96 * t17.1 * t733;
+        let t738 = t267 * t392 + t16 * t737;
+        let t739 = t96 * t17.0 * t726 - t268 * t504 + t96 * t17.1 * t728;
+        let t740 = t96 * t17.0 * t727;
+        let t741 = t96 * t17.1 * t729;
+        let t742 = t96 * t17.1 * t727 - t267 * t17.0 * t729;
+        let t743 = t96 * t17.1 * t731 + t267 * t17.0 * t734;
         (
             t713,
             t714,
@@ -7423,43 +7535,46 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t773,
         t774,
     ) = {
-        let t744 = t350 - t349 + t351 - t352 - t353 - t502 - t503 - t739
-            - ((t497 - t496 + t736 - t741));
-        let t745 = t300 + t301 - t302 - t363 + t498 - t499 + t504 - t505 + t582 - t583
-            + t614 - t615 - t737 - t740;
-        let t746 = t504 - t363 - t505 - t740
-            - ((t300 + t301 - t302 + t498 - t499 + t582 - t583 + t614 - t615 - t737));
-        let t747 = t331 + t332 - t500 - t506 - t738 + t742;
-        let t748 = t331 + t332 - t506 - ((t742 - t500 - t738));
-        let t749 = nalgebra::convert::<f64, T>(3.131_f64) * t562;
-        let t750 = t357 - t303 - t356 + t358 + t501 - t507 + t616 - t619 - t749;
-        let t751 = t357 - t356 + t358 - t507 - ((t501 - t303 + t616 - t619 - t749));
-        let t752 = t95 * t19.1 * t747 - t263 * t19.0 * t750;
-        let t753 = t95 * t19.0 * t747 + t95 * t19.1 * t750;
-        let t754 = t95 * t19.1 * t743 - t263 * t19.0 * t745 - t151 * t753;
-        let t755 = t508 - t16 * t753;
-        let t756 = t264 * t509 + (t95 * t19.0 * t743 + t95 * t19.1 * t745) + t151 * t752;
-        let t757 = t95 * t19.1 * t748 - t263 * t19.0 * t751;
-        let t758 = t95 * t19.0 * t748 + t95 * t19.1 * t751;
-        let t759 = (t95 * t19.0 * t744 + t95 * t19.1 * t746);
-        let t760 = t15 * t758;
-        let t761 = t151 * t757;
-        let t762 = t95 * t19.1 * t744 - t263 * t19.0 * t746 - t151 * t758;
-        let t763 = t95
-            * (t343 - t361 + t139 * t276 + t138 * t277 - t132 * t563 + t131 * t562
-                - ((t132 * t563 - t138 * t277 - t139 * t276 - t131 * t562)))
-            - t16 * t758;
-        let t764 = t17.1 * t754 - t17.0 * t755;
-        let t765 = t17.1 * t752 - t263 * t17.0 * t509;
-        let t766 = t95 * t17.1 * t509 + t17.0 * t752;
-        let t767 = t756 - t16 * t766;
-        let t768 = t15 * t753 + t17.0 * t754 + t17.1 * t755;
-        let t769 = t17.0 * t762;
-        let t770 = t17.1 * t763;
-        let t771 = t17.1 * t762 - t17.0 * t763;
-        let t772 = (t759 + t761) - t16 * t17.0 * t757;
-        let t773 = t14.1 * t765 - t14.0 * t753;
-        let t774 = t14.0 * t765 + t14.1 * t753;
+        let t744 = t96 * t17.1 * t734 - t96 * t17.0 * t731;
+        let t745 = t267
+            * (t374 - t386 + t390 - t391 + t165 * t276 - t164 * t278 + t158 * t572
+                + t157 * t570
+                - ((t164 * t278 - t165 * t276 - t157 * t570 - t158 * t572)))
+            + t16 * t744;
+        let t746 = t96 * t14.0 * t504 + t14.1 * t736;
+        let t747 = t14.0 * t736 - t267 * t14.1 * t504;
+        let t748 = t11.1 * t746 + t11.0 * t737;
+        let t749 = (t11.0 * (t14.1 * t735 + t14.0 * t738 - t12 * t747) - t11.1 * t739);
+        let t750 = t11.0 * t744 - t11.1 * t14.1 * t743;
+        let t751 = (t11.0 * (t14.1 * t742 + t14.0 * t745 + t12 * t14.0 * t743)
+            - t11.1 * (t740 + t741));
+        let t752 = t137 * t576;
+        let t753 = t137 * t577;
+        let t754 = nalgebra::convert::<f64, T>(4.356002_f64) * t577;
+        let t755 = t135 * t574;
+        let t756 = t136 * t574;
+        let t757 = t637;
+        let t758 = t639;
+        let t759 = t359 - t358 + t360 - t361 - t362 - t505 + t506 - t511 - t512 + t752
+            - t755 - t757;
+        let t760 = t359 - t358 + t360 - t361 - t362 - t511 - t512 - t755
+            - ((t506 - t505 + t752 - t757));
+        let t761 = t304 + t305 - t306 - t372 + t507 - t508 + t513 - t514 + t597 - t598
+            + t630 - t631 - t753 - t756;
+        let t762 = t513 - t372 - t514 - t756
+            - ((t304 + t305 - t306 + t507 - t508 + t597 - t598 + t630 - t631 - t753));
+        let t763 = t340 + t341 - t509 - t515 - t754 + t758;
+        let t764 = t340 + t341 - t515 - ((t758 - t509 - t754));
+        let t765 = nalgebra::convert::<f64, T>(3.131002_f64) * t576;
+        let t766 = t366 - t307 - t365 + t367 + t510 - t516 + t632 - t635 - t765;
+        let t767 = t366 - t365 + t367 - t516 - ((t510 - t307 + t632 - t635 - t765));
+        let t768 = t96 * t19.1 * t763 - t267 * t19.0 * t766;
+        let t769 = t96 * t19.0 * t763 + t96 * t19.1 * t766;
+        let t770 = t96 * t19.1 * t759 - t267 * t19.0 * t761 - t155 * t769;
+        let t771 = t517 - t16 * t769;
+        let t772 = t268 * t518 + (t96 * t19.0 * t759 + t96 * t19.1 * t761) + t155 * t768;
+        let t773 = t96 * t19.1 * t764 - t267 * t19.0 * t767;
+        let t774 = t96 * t19.0 * t764 + t96 * t19.1 * t767;
         (
             t744,
             t745,
@@ -7527,43 +7642,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t804,
         t805,
     ) = {
-        let t775 = t14.1 * t17.1 * t757 - t14.0 * t758;
-        let t776 = t14.0 * t17.1 * t757 + t14.1 * t758;
-        let t777 = t11.1 * t773 + t11.0 * t766;
-        let t778 = (t11.0 * (t14.1 * t764 - t14.0 * t767 - t12 * t774) - t11.1 * t768);
-        let t779 = t11.1 * t775 + t11.0 * t17.0 * t757;
-        let t780 = (t11.0 * (t14.1 * t771 - t14.0 * t772 - t12 * t776)
-            - t11.1 * (t760 + t769 + t770));
-        let t781 = t117 * t565;
-        let t782 = t117 * t567;
-        let t783 = nalgebra::convert::<f64, T>(3.131_f64) * t567;
-        let t784 = t115 * t563;
-        let t785 = t611;
-        let t786 = t613;
-        let t787 = t326 - t325 + t327 - t340 + t510 - t511 + t516 - t517 + t781 - t784
-            - t785;
-        let t788 = t326 - t325 + t327 - t340 + t516 - t517 - t784
-            - ((t510 - t511 + t781 - t785));
-        let t789 = t305 + t306 - t307 - t337 + t512 - t513 + t518 - t519 + t586 + t604
-            - t605 + t782 + t112 * t563;
-        let t790 = t518 - t337 - t519 + t116 * t563
-            - ((t305 + t306 - t307 + t512 - t513 - t585 + t586 + t604 - t605 + t782));
-        let t791 = t338 - t336 + t123 * t279 - t122 * t280 - t116 * t567 + t115 * t565
-            - ((t122 * t280 - t123 * t279 - t115 * t565 + t129 * t567));
-        let t792 = t783 - t514 - t520 - t786;
-        let t793 = t520 + (t783 - t514 - t786);
-        let t794 = t260 * t565;
-        let t795 = t333 - t308 - t330 - t515 + t521 + t606 - t609 - t794;
-        let t796 = t333 - t330 + t521 - ((t606 - t308 - t515 - t609 - t794));
-        let t797 = t95 * t20.0 * t787;
-        let t798 = t95 * t20.1 * t789;
-        let t799 = t95 * t20.1 * t787 - t263 * t20.0 * t789;
-        let t800 = t95 * t20.1 * t792 - t263 * t20.0 * t795;
-        let t801 = t95 * t20.0 * t792 + t95 * t20.1 * t795;
-        let t802 = t95 * t20.0 * t788;
-        let t803 = t95 * t20.1 * t790;
-        let t804 = t95 * t20.1 * t788 - t263 * t20.0 * t790;
-        let t805 = t95 * t20.1 * t793 + t263 * t20.0 * t796;
+        let t775 = (t96 * t19.0 * t760 + t96 * t19.1 * t762);
+        let t776 = t15 * t774;
+        let t777 = t155 * t773;
+        let t778 = t96 * t19.1 * t760 - t267 * t19.0 * t762 - t155 * t774;
+        let t779 = t96
+            * (t352 - t370 + t143 * t280 + t142 * t281 - t136 * t577 + t135 * t576
+                - ((t136 * t577 - t142 * t281 - t143 * t280 - t135 * t576)))
+            - t16 * t774;
+        let t780 = t17.1 * t770 - t17.0 * t771;
+        let t781 = t17.1 * t768 - t267 * t17.0 * t518;
+        let t782 = t96 * t17.1 * t518 + t17.0 * t768;
+        let t783 = t772 - t16 * t782;
+        let t784 = t15 * t769 + t17.0 * t770 + t17.1 * t771;
+        let t785 = t17.0 * t778;
+        let t786 = t17.1 * t779;
+        let t787 = t17.1 * t778 - t17.0 * t779;
+        let t788 = (t775 + t777) - t16 * t17.0 * t773;
+        let t789 = t14.1 * t781 - t14.0 * t769;
+        let t790 = t14.0 * t781 + t14.1 * t769;
+        let t791 = t14.1 * t17.1 * t773 - t14.0 * t774;
+        let t792 = t14.0 * t17.1 * t773 + t14.1 * t774;
+        let t793 = t11.1 * t789 + t11.0 * t782;
+        let t794 = (t11.0 * (t14.1 * t780 - t14.0 * t783 - t12 * t790) - t11.1 * t784);
+        let t795 = t11.1 * t791 + t11.0 * t17.0 * t773;
+        let t796 = (t11.0 * (t14.1 * t787 - t14.0 * t788 - t12 * t792)
+            - t11.1 * (t776 + t785 + t786));
+        let t797 = t121 * t579;
+        let t798 = t121 * t581;
+        let t799 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t581;
+        let t800 = t119 * t577;
+        let t801 = t627;
+        let t802 = t629;
+        let t803 = t335 - t334 + t336 - t349 + t519 - t520 + t525 - t526 + t797 - t800
+            - t801;
+        let t804 = t335 - t334 + t336 - t349 + t525 - t526 - t800
+            - ((t519 - t520 + t797 - t801));
+        let t805 = t309 + t310 - t311 - t346 + t521 - t522 + t527 - t528 + t601 + t620
+            - t621 + t798 + t116 * t577;
         (
             t775,
             t776,
@@ -7631,38 +7747,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t835,
         t836,
     ) = {
-        let t806 = t95 * t20.1 * t796 - t95 * t20.0 * t793;
-        let t807 = t95 * t19.0 * t522 + t19.1 * t800;
-        let t808 = t19.0 * t800 - t263 * t19.1 * t522;
-        let t809 = t95 * t19.0 * t339 + t19.1 * t799 - t151 * t808;
-        let t810 = t797 + t798 - t16 * t808;
-        let t811 = (t19.0 * t799 - t263 * t19.1 * t339) + t16 * t801 + t151 * t807;
-        let t812 = (t19.0 * t804 - t263 * t19.1 * t791);
-        let t813 = t15 * t19.0 * t805;
-        let t814 = t16 * t806;
-        let t815 = t151 * t19.1 * t805;
-        let t816 = t19.1 * t804 + t95 * t19.0 * t791 + t151 * t19.0 * t805;
-        let t817 = t802 + t803 + t16 * t19.0 * t805;
-        let t818 = t17.1 * t809 - t17.0 * t810;
-        let t819 = t17.1 * t807 - t17.0 * t801;
-        let t820 = t17.0 * t807 + t17.1 * t801;
-        let t821 = t811 - t16 * t820;
-        let t822 = t15 * t808 + t17.0 * t809 + t17.1 * t810;
-        let t823 = t17.0 * t816;
-        let t824 = t17.1 * t817;
-        let t825 = t17.1 * t816 - t17.0 * t817;
-        let t826 = t17.1 * t19.1 * t805 + t17.0 * t806;
-        let t827 = t17.1 * t806 - t17.0 * t19.1 * t805;
-        let t828 = (t815 - t812 - t814) + t16 * t827;
-        let t829 = t14.1 * t819 - t14.0 * t808;
-        let t830 = t14.0 * t819 + t14.1 * t808;
-        let t831 = t14.0 * t19.0 * t805 - t14.1 * t826;
-        let t832 = t14.0 * t826 + t14.1 * t19.0 * t805;
-        let t833 = t11.1 * t829 + t11.0 * t820;
-        let t834 = (t11.0 * (t14.1 * t818 - t14.0 * t821 - t12 * t830) - t11.1 * t822);
-        let t835 = t11.1 * t831 + t11.0 * t827;
-        let t836 = (t11.0 * (t14.1 * t825 + t14.0 * t828 + t12 * t832)
-            - t11.1 * (t823 - t813 + t824));
+        let t806 = t527 - t346 - t528 + t120 * t577
+            - ((t309 + t310 - t311 + t521 - t522 - t600 + t601 + t620 - t621 + t798));
+        let t807 = t347 - t345 + t127 * t283 - t126 * t284 - t120 * t581 + t119 * t579
+            - ((t126 * t284 - t127 * t283 - t119 * t579 + t133 * t581));
+        let t808 = t799 - t523 - t529 - t802;
+        let t809 = t529 + (t799 - t523 - t802);
+        let t810 = t264 * t579;
+        let t811 = t342 - t312 - t339 - t524 + t530 + t622 - t625 - t810;
+        let t812 = t342 - t339 + t530 - ((t622 - t312 - t524 - t625 - t810));
+        let t813 = t96 * t20.0 * t803;
+        let t814 = t96 * t20.1 * t805;
+        let t815 = t96 * t20.1 * t803 - t267 * t20.0 * t805;
+        let t816 = t96 * t20.1 * t808 - t267 * t20.0 * t811;
+        let t817 = t96 * t20.0 * t808 + t96 * t20.1 * t811;
+        let t818 = t96 * t20.0 * t804;
+        let t819 = t96 * t20.1 * t806;
+        let t820 = t96 * t20.1 * t804 - t267 * t20.0 * t806;
+        let t821 = t96 * t20.1 * t809 + t267 * t20.0 * t812;
+        let t822 = t96 * t20.1 * t812 - t96 * t20.0 * t809;
+        let t823 = t96 * t19.0 * t531 + t19.1 * t816;
+        let t824 = t19.0 * t816 - t267 * t19.1 * t531;
+        let t825 = t96 * t19.0 * t348 + t19.1 * t815 - t155 * t824;
+        let t826 = t813 + t814 - t16 * t824;
+        let t827 = (t19.0 * t815 - t267 * t19.1 * t348) + t16 * t817 + t155 * t823;
+        let t828 = (t19.0 * t820 - t267 * t19.1 * t807);
+        let t829 = t15 * t19.0 * t821;
+        let t830 = t16 * t822;
+        let t831 = t155 * t19.1 * t821;
+        let t832 = t19.1 * t820 + t96 * t19.0 * t807 + t155 * t19.0 * t821;
+        let t833 = t818 + t819 + t16 * t19.0 * t821;
+        let t834 = t17.1 * t825 - t17.0 * t826;
+        let t835 = t17.1 * t823 - t17.0 * t817;
+        let t836 = t17.0 * t823 + t17.1 * t817;
         (
             t806,
             t807,
@@ -7730,42 +7847,40 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t866,
         t867,
     ) = {
-        let t837 = t591;
-        let t838 = t594;
-        let t839 = t523 + t525
-            + nalgebra::convert::<f64, T>(0.03768050465000001_f64) * t283 + t588 + t589
-            - t837;
-        let t840 = t88 * t283 + t525 + t589 - ((t87 * t283 + t523 + t588 - t837));
-        let t841 = t309 + t231 * t282 + t85 * t568 + (t101 * t282 - t309 - t527 + t587);
-        let t842 = t593 - t311 - t524 - t838;
-        let t843 = t311 + (t593 - t524 - t838);
-        let t844 = t263 * t21.0 * t528 + t95 * t21.1 * t839;
-        let t845 = t95 * t21.1 * t842 - t263 * t21.0 * t529;
-        let t846 = t95 * t21.1 * t529 + t95 * t21.0 * t842;
-        let t847 = t95 * t21.0 * t839 - t95 * t21.1 * t528
-            - nalgebra::convert::<f64, T>(0.044_f64) * t531;
-        let t848 = t95 * t21.0 * t840;
-        let t849 = t95 * t21.1 * t841;
-        let t850 = t95 * t21.1 * t840 + t263 * t21.0 * t841;
-        let t851 = t848 - t849;
-        let t852 = t263 * t21.0 * t530 + t95 * t21.1 * t843;
-        let t853 = t95 * t21.1 * t530 - t95 * t21.0 * t843;
-        let t854 = t263
-            * (t262 * t283 - t91 * t282 - t85 * t571 + t84 * t570
-                - ((t106 * t282 - t90 * t283 - t229 * t570 + t109 * t571))) + t25 * t853;
-        let t855 = t20.0 * t844;
-        let t856 = t25 * t20.1 * t846;
-        let t857 = t20.1 * t844 + t9 * t20.0 * t846;
-        let t858 = t95 * t20.0 * t531 + t20.1 * t845;
-        let t859 = t20.0 * t845 - t263 * t20.1 * t531;
-        let t860 = t20.0 * t850;
-        let t861 = t20.1 * t854;
-        let t862 = t20.1 * t850 + t20.0 * t854;
-        let t863 = t19.1 * t858 + t19.0 * t846;
-        let t864 = t19.0 * t858 - t19.1 * t846;
-        let t865 = t19.1 * t857 + t19.0 * t847 - t151 * t864;
-        let t866 = t855 - t856 - t16 * t864;
-        let t867 = (t19.0 * t857 - t19.1 * t847) + t16 * t859 + t151 * t863;
+        let t837 = t827 - t16 * t836;
+        let t838 = t15 * t824 + t17.0 * t825 + t17.1 * t826;
+        let t839 = t17.0 * t832;
+        let t840 = t17.1 * t833;
+        let t841 = t17.1 * t832 - t17.0 * t833;
+        let t842 = t17.1 * t19.1 * t821 + t17.0 * t822;
+        let t843 = t17.1 * t822 - t17.0 * t19.1 * t821;
+        let t844 = (t831 - t828 - t830) + t16 * t843;
+        let t845 = t14.1 * t835 - t14.0 * t824;
+        let t846 = t14.0 * t835 + t14.1 * t824;
+        let t847 = t14.0 * t19.0 * t821 - t14.1 * t842;
+        let t848 = t14.0 * t842 + t14.1 * t19.0 * t821;
+        let t849 = t11.1 * t845 + t11.0 * t836;
+        let t850 = (t11.0 * (t14.1 * t834 - t14.0 * t837 - t12 * t846) - t11.1 * t838);
+        let t851 = t11.1 * t847 + t11.0 * t843;
+        let t852 = (t11.0 * (t14.1 * t841 + t14.0 * t844 + t12 * t848)
+            - t11.1 * (t839 - t829 + t840));
+        let t853 = t606;
+        let t854 = t609;
+        let t855 = t532 + t534 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t287
+            + t603 + t604 - t853;
+        let t856 = t88 * t287 + t534 + t604 - ((t87 * t287 + t532 + t603 - t853));
+        let t857 = t313 + t235 * t286 + t85 * t582 + (t105 * t286 - t313 - t536 + t602);
+        let t858 = t608 - t315 - t533 - t854;
+        let t859 = t315 + (t608 - t533 - t854);
+        let t860 = t267 * t21.0 * t537 + t96 * t21.1 * t855;
+        let t861 = t96 * t21.1 * t858 - t267 * t21.0 * t538;
+        let t862 = t96 * t21.1 * t538 + t96 * t21.0 * t858;
+        let t863 = t96 * t21.0 * t855 - t96 * t21.1 * t537
+            - nalgebra::convert::<f64, T>(0.044_f64) * t540;
+        let t864 = t96 * t21.0 * t856;
+        let t865 = t96 * t21.1 * t857;
+        let t866 = t96 * t21.1 * t856 + t267 * t21.0 * t857;
+        let t867 = t864 - t865;
         (
             t837,
             t838,
@@ -7833,38 +7948,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t897,
         t898,
     ) = {
-        let t868 = t19.0 * t853 - t19.1 * t20.1 * t852;
-        let t869 = t19.0 * t20.1 * t852 + t19.1 * t853;
-        let t870 = (t19.0 * t862 - t19.1 * t851);
-        let t871 = t15 * t869;
-        let t872 = t16 * t20.0 * t852;
-        let t873 = t151 * t868;
-        let t874 = t19.1 * t862 + t19.0 * t851 + t151 * t869;
-        let t875 = t860 - t861 + t16 * t869;
-        let t876 = t17.1 * t865 - t17.0 * t866;
-        let t877 = t17.1 * t863 - t17.0 * t859;
-        let t878 = t17.0 * t863 + t17.1 * t859;
-        let t879 = t867 - t16 * t878;
-        let t880 = t15 * t864 + t17.0 * t865 + t17.1 * t866;
-        let t881 = t17.0 * t874;
-        let t882 = t17.1 * t875;
-        let t883 = t17.1 * t874 - t17.0 * t875;
-        let t884 = t17.1 * t868 + t17.0 * t20.0 * t852;
-        let t885 = t17.0 * t868 - t17.1 * t20.0 * t852;
-        let t886 = (t872 - t870 - t873) + t16 * t885;
-        let t887 = t14.1 * t877 - t14.0 * t864;
-        let t888 = t14.0 * t877 + t14.1 * t864;
-        let t889 = t14.1 * t884 + t14.0 * t869;
-        let t890 = t14.0 * t884 - t14.1 * t869;
-        let t891 = t11.1 * t887 + t11.0 * t878;
-        let t892 = (t11.0 * (t14.1 * t876 - t14.0 * t879 - t12 * t888) - t11.1 * t880);
-        let t893 = t11.1 * t889 + t11.0 * t885;
-        let t894 = (t11.0 * (t14.1 * t883 + t14.0 * t886 - t12 * t890)
-            - t11.1 * (t881 - t871 + t882));
-        let t895 = nalgebra::convert::<f64, T>(1.67_f64) * t574;
-        let t896 = t601;
-        let t897 = t532 + t895 + t896;
-        let t898 = (t895 + t896) - t532;
+        let t868 = t267 * t21.0 * t539 + t96 * t21.1 * t859;
+        let t869 = t96 * t21.1 * t539 - t96 * t21.0 * t859;
+        let t870 = t267
+            * (t266 * t287 - t91 * t286 - t85 * t585 + t84 * t584
+                - ((t110 * t286 - t90 * t287 - t233 * t584 + t113 * t585))) + t25 * t869;
+        let t871 = t20.0 * t860;
+        let t872 = t25 * t20.1 * t862;
+        let t873 = t20.1 * t860 + t9 * t20.0 * t862;
+        let t874 = t96 * t20.0 * t540 + t20.1 * t861;
+        let t875 = t20.0 * t861 - t267 * t20.1 * t540;
+        let t876 = t20.0 * t866;
+        let t877 = t20.1 * t870;
+        let t878 = t20.1 * t866 + t20.0 * t870;
+        let t879 = t19.1 * t874 + t19.0 * t862;
+        let t880 = t19.0 * t874 - t19.1 * t862;
+        let t881 = t19.1 * t873 + t19.0 * t863 - t155 * t880;
+        let t882 = t871 - t872 - t16 * t880;
+        let t883 = (t19.0 * t873 - t19.1 * t863) + t16 * t875 + t155 * t879;
+        let t884 = t19.0 * t869 - t19.1 * t20.1 * t868;
+        let t885 = t19.0 * t20.1 * t868 + t19.1 * t869;
+        let t886 = (t19.0 * t878 - t19.1 * t867);
+        let t887 = t15 * t885;
+        let t888 = t16 * t20.0 * t868;
+        let t889 = t155 * t884;
+        let t890 = t19.1 * t878 + t19.0 * t867 + t155 * t885;
+        let t891 = t876 - t877 + t16 * t885;
+        let t892 = t17.1 * t881 - t17.0 * t882;
+        let t893 = t17.1 * t879 - t17.0 * t875;
+        let t894 = t17.0 * t879 + t17.1 * t875;
+        let t895 = t883 - t16 * t894;
+        let t896 = t15 * t880 + t17.0 * t881 + t17.1 * t882;
+        let t897 = t17.0 * t890;
+        let t898 = t17.1 * t891;
         (
             t868,
             t869,
@@ -7899,173 +8015,247 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t898,
         )
     };
-    let (t899, t900, t901, t902, t903, t904, t905, t906, t907, t908) = {
-        let t899 = nalgebra::convert::<f64, T>(1.0499999999999998_f64) * t572;
-        let t900 = t318 - t317 + t599 - t600 - t899;
-        let t901 = t318 - t317 - ((t599 - t600 - t899));
-        let t902 = (nalgebra::convert::<f64, T>(0.001145_f64) * t24.0 * t286
-            + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t24.1 * t286
-            + nalgebra::convert::<f64, T>(5e-5_f64) * nu[11] + t596);
-        let t903 = t598;
-        let t904 = t314 + t597 + t903;
-        let t905 = (t597 + t903) - t314;
-        let t906 = t94 * nu[11] * t24.0 + t95 * t24.1 * t904;
-        let t907 = (t95 * t24.1
-            * (nalgebra::convert::<f64, T>(0.0002_f64) * nu[11] - t536
-                + nalgebra::convert::<f64, T>(0.00578_f64) * t24.0 * t286)
-            + t95 * t24.0
-                * (t534 + t535 - nalgebra::convert::<f64, T>(0.006805_f64) * t24.1 * t286
-                    - t596 + t902));
-        let t908 = (t95 * t24.0
-            * (t535
-                - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t24.1 * t286
-                - t596
-                - ((t534 - nalgebra::convert::<f64, T>(0.002645_f64) * t24.1 * t286
-                    + t902)))
-            + t95 * t24.1
-                * (t313
-                    + nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t24.0
-                        * t286 + t97 * t575
-                    - ((t313
-                        + nalgebra::convert::<f64, T>(0.0016200000000000003_f64) * t24.0
-                            * t286 - t536 - t94 * t575))));
-        (t899, t900, t901, t902, t903, t904, t905, t906, t907, t908)
+    let (
+        t899,
+        t900,
+        t901,
+        t902,
+        t903,
+        t904,
+        t905,
+        t906,
+        t907,
+        t908,
+        t909,
+        t910,
+        t911,
+        t912,
+        t913,
+        t914,
+        t915,
+        t916,
+        t917,
+        t918,
+        t919,
+        t920,
+        t921,
+        t922,
+        t923,
+        t924,
+        t925,
+    ) = {
+        let t899 = t17.1 * t890 - t17.0 * t891;
+        let t900 = t17.1 * t884 + t17.0 * t20.0 * t868;
+        let t901 = t17.0 * t884 - t17.1 * t20.0 * t868;
+        let t902 = (t888 - t886 - t889) + t16 * t901;
+        let t903 = t14.1 * t893 - t14.0 * t880;
+        let t904 = t14.0 * t893 + t14.1 * t880;
+        let t905 = t14.1 * t900 + t14.0 * t885;
+        let t906 = t14.0 * t900 - t14.1 * t885;
+        let t907 = t11.1 * t903 + t11.0 * t894;
+        let t908 = (t11.0 * (t14.1 * t892 - t14.0 * t895 - t12 * t904) - t11.1 * t896);
+        let t909 = t11.1 * t905 + t11.0 * t901;
+        let t910 = (t11.0 * (t14.1 * t899 + t14.0 * t902 - t12 * t906)
+            - t11.1 * (t897 - t887 + t898));
+        let t911 = nalgebra::convert::<f64, T>(1.670001_f64) * t588;
+        let t912 = t617;
+        let t913 = t541 + t911 + t912;
+        let t914 = (t911 + t912) - t541;
+        let t915 = nalgebra::convert::<f64, T>(1.050001_f64) * t586;
+        let t916 = t324 - t323 - t542 + t615 - t616 - t915;
+        let t917 = t324 - t323 - t542 - ((t615 - t616 - t915));
+        let t918 = (t611
+            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t290
+            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t24.1 * t290
+            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11] - t612);
+        let t919 = t614;
+        let t920 = t545 - t319 - t613 - t919;
+        let t921 = t319 + (t545 - t613 - t919);
+        let t922 = t96 * t24.1 * t920 - t267 * t24.0 * t549;
+        let t923 = (t96 * t24.1
+            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t548
+                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t24.0 * t290)
+            + t96 * t24.0
+                * (t544 + t546
+                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t24.1
+                        * t290 + t611 - t612 - t918));
+        let t924 = t267 * t24.0 * t550 + t96 * t24.1 * t921;
+        let t925 = (t96 * t24.0
+            * (t546 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t24.1 * t290 - t612
+                - ((t544
+                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t24.1
+                        * t290 + t611 - t918)))
+            + t96 * t24.1
+                * (t317 + nalgebra::convert::<f64, T>(0.0041600489_f64) * t24.0 * t290
+                    + t98 * t589
+                    - ((t317
+                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t24.0
+                            * t290 - t548 - t94 * t589))));
+        (
+            t899,
+            t900,
+            t901,
+            t902,
+            t903,
+            t904,
+            t905,
+            t906,
+            t907,
+            t908,
+            t909,
+            t910,
+            t911,
+            t912,
+            t913,
+            t914,
+            t915,
+            t916,
+            t917,
+            t918,
+            t919,
+            t920,
+            t921,
+            t922,
+            t923,
+            t924,
+            t925,
+        )
     };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 1)] = -(t95 * (t316 + t451 + (t602 - t315 + t603 + t655 + t656)));
-    out0[(0, 3)] = t95 * t10.1 * t659 - t263 * t10.0 * t662;
-    out0[(0, 4)] = t10.1 * t676 - t263 * t10.0 * t468;
-    out0[(0, 5)] = t10.1 * t700 - t10.0 * t697;
-    out0[(0, 6)] = t10.1 * t732 - t10.0 * t731;
-    out0[(0, 7)] = t10.1 * t777 - t10.0 * t774;
-    out0[(0, 8)] = t10.1 * t833 - t10.0 * t830;
-    out0[(0, 9)] = t10.1 * t891 - t10.0 * t888;
-    out0[(0, 10)] = -(t95 * t23.1 * t897 + t263 * t23.0 * t900);
-    out0[(0, 11)] = -(t263 * t23.0 * t537 + t23.1 * t906);
-    out0[(1, 0)] = t95 * (t602 - t315 - t316 - t451 + t603 + t655 + t656)
+    out0[(0, 1)] = -(t96 * (t322 + t460 + (t618 - t321 + t619 + t671 + t672)));
+    out0[(0, 3)] = t96 * t10.1 * t675 - t267 * t10.0 * t678;
+    out0[(0, 4)] = t10.1 * t692 - t267 * t10.0 * t477;
+    out0[(0, 5)] = t10.1 * t716 - t10.0 * t713;
+    out0[(0, 6)] = t10.1 * t748 - t10.0 * t747;
+    out0[(0, 7)] = t10.1 * t793 - t10.0 * t790;
+    out0[(0, 8)] = t10.1 * t849 - t10.0 * t846;
+    out0[(0, 9)] = t10.1 * t907 - t10.0 * t904;
+    out0[(0, 10)] = -(t96 * t23.1 * t913 + t267 * t23.0 * t916);
+    out0[(0, 11)] = t23.1 * t922 - t267 * t23.0 * t551;
+    out0[(1, 0)] = t96 * (t618 - t321 - t322 - t460 + t619 + t671 + t672)
         + nu[1]
-            * (t100 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t199 - t200);
-    out0[(1, 1)] = t95
-        * (t321 - t320 - nalgebra::convert::<f64, T>(0.04_f64) * nu[10] * t23.0 * t98
-            + t7 * t23.1 * t319 + t440 - t446
-            + nalgebra::convert::<f64, T>(0.3_f64) * (t448 - t447 - t449 - t450)
+            * (t101 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t103 + t203
+                - t204);
+    out0[(1, 1)] = t96
+        * (t327 - t326 + t7 * (t329 - t328 - t330) + t449 - t455
+            + nalgebra::convert::<f64, T>(0.3_f64) * (t457 - t456 - t458 - t459)
             - nalgebra::convert::<f64, T>(0.124_f64)
-                * (t23.1 * t319 - nu[10] * t23.0 * t98 - t447 + t448 - t449 - t450));
-    out0[(1, 3)] = t455 + t9 * (t95 * t10.0 * t659 + t95 * t10.1 * t662);
-    out0[(1, 4)] = t9 * (t95 * t10.1 * t468 + t10.0 * t676) - t677;
-    out0[(1, 5)] = t9 * (t10.0 * t700 + t10.1 * t697) - t701;
-    out0[(1, 6)] = t9 * (t10.0 * t732 + t10.1 * t731) - t733;
-    out0[(1, 7)] = t9 * (t10.0 * t777 + t10.1 * t774) - t778;
-    out0[(1, 8)] = t9 * (t10.0 * t833 + t10.1 * t830) - t834;
-    out0[(1, 9)] = t9 * (t10.0 * t891 + t10.1 * t888) - t892;
-    out0[(1, 10)] = t533 - t22 * (t95 * t23.1 * t900 - t95 * t23.0 * t897);
-    out0[(1, 11)] = t538 - t907 - t22 * (t95 * t23.1 * t537 - t23.0 * t906);
-    out0[(2, 4)] = -((t95 * t11.0 * t671 + t95 * t11.1 * t674));
-    out0[(2, 5)] = -((t11.0 * t696 - t263 * t11.1 * t481));
-    out0[(2, 6)] = -((t11.0 * t730 - t11.1 * t721));
-    out0[(2, 7)] = -((t11.0 * t773 - t11.1 * t766));
-    out0[(2, 8)] = -((t11.0 * t829 - t11.1 * t820));
-    out0[(2, 9)] = -((t11.0 * t887 - t11.1 * t878));
-    out0[(2, 11)] = -((t318 - t95 * t24.0 * t904));
-    out0[(3, 0)] = nu[1] * t201 - t95 * t10.1 * t660 - t263 * t10.0 * t663;
-    out0[(3, 1)] = t95
-        * (t440 - t446 + t198 * t541 + t197 * t539 + (t197 * t539 + t198 * t541))
-        - nu[0] * t201 + t9 * (t95 * t10.1 * t663 - t95 * t10.0 * t660);
-    out0[(3, 3)] = t455;
-    out0[(3, 4)] = -t677;
-    out0[(3, 5)] = -t701;
-    out0[(3, 6)] = -t733;
-    out0[(3, 7)] = -t778;
-    out0[(3, 8)] = -t834;
-    out0[(3, 9)] = -t892;
-    out0[(4, 0)] = t10.1 * t678 + nu[1] * t10.0 * t202;
-    out0[(4, 1)] = t9 * t10.0 * t678 - t679 - nu[0] * t10.0 * t202;
-    out0[(4, 2)] = -((t95 * t11.0 * t672 + t95 * t11.1 * t675));
-    out0[(4, 3)] = t202 * t541 - t679;
-    out0[(4, 4)] = t95 * (t420 + t438 - ((t422 - t421 + t423 - t424 - t425)));
-    out0[(4, 5)] = t95 * t14.0 * t687 + t95 * t14.1 * t689 + t13 * t696;
-    out0[(4, 6)] = t14.0 * t719 - t14.1 * t722 + t13 * t730;
-    out0[(4, 7)] = t14.0 * t764 + t14.1 * t767 + t13 * t773;
-    out0[(4, 8)] = t14.0 * t818 + t14.1 * t821 + t13 * t829;
-    out0[(4, 9)] = t14.0 * t876 + t14.1 * t879 + t13 * t887;
-    out0[(5, 0)] = nu[1] * t204 - t10.1 * t11.1 * t698 - t10.0 * t699;
-    out0[(5, 1)] = t9 * (t10.1 * t699 - t10.0 * t11.1 * t698) - t702 - nu[0] * t204;
-    out0[(5, 2)] = t11.0 * t698;
-    out0[(5, 3)] = -(t702 + t11.1 * t203 * t541 + t185 * t539);
-    out0[(5, 4)] = t95 * t14.0 * t688 - t11.1 * (t184 - t12 * t185) * t266
-        - t11.0 * t177 * t266 + t95 * t14.1 * t690 - t13 * t698 + t203 * t544;
-    out0[(5, 5)] = t95 * t415;
-    out0[(5, 6)] = t723;
-    out0[(5, 7)] = t768;
-    out0[(5, 8)] = t822;
-    out0[(5, 9)] = t880;
-    out0[(6, 0)] = t10.1 * t734 + t10.0 * t14.0 * t727 + nu[1] * t208;
-    out0[(6, 1)] = t9 * (t10.0 * t734 - t10.1 * t14.0 * t727) - t735 - nu[0] * t208;
-    out0[(6, 2)] = (t11.0 * t14.1 * t727 + t11.1 * t728);
-    out0[(6, 3)] = t207 * t541 - t735 + t14.0 * t205 * t539;
-    out0[(6, 4)] = t14.0 * t726
-        - t11.1 * (t14.1 * t165 + t14.0 * t206 + t12 * t14.0 * t205) * t266
-        - t11.0 * t166 * t266 - t14.1 * t729 - t13 * t14.1 * t727 + t14.1 * t205 * t544
-        + t167 * t543;
-    out0[(6, 5)] = t165 * t269 + t206 * t268 + t724 + t725 - t205 * t550;
-    out0[(6, 6)] = t95 * t383;
-    out0[(6, 7)] = -t756;
-    out0[(6, 8)] = -t811;
-    out0[(6, 9)] = -t867;
-    out0[(7, 0)] = t10.1 * t779 - t10.0 * t776 + nu[1] * t217;
-    out0[(7, 1)] = t9 * (t10.0 * t779 + t10.1 * t776) - t780 - nu[0] * t217;
-    out0[(7, 2)] = -((t11.0 * t775 - t11.1 * t17.0 * t757));
-    out0[(7, 3)] = -(t780 + t216 * t541 + t215 * t539);
-    out0[(7, 4)] = t14.0 * t771
-        - t11.1 * (t14.1 * t212 - t14.0 * t213 - t12 * t215) * t266
-        - t11.0 * (t15 * t144 + t17.0 * t210 + t17.1 * t211) * t266 + t14.1 * t772
-        + t13 * t775 + t214 * t544 - t17.0 * t209 * t543;
-    out0[(7, 5)] = t212 * t269 - t213 * t268 + t760 + t769 + t770 - t17.1 * t209 * t550
-        - t144 * t548;
-    out0[(7, 6)] = t210 * t274 - t211 * t272 - t759 - t761 - t209 * t558;
-    out0[(7, 7)] = t508;
-    out0[(7, 8)] = t797 + t798;
-    out0[(7, 9)] = t855 - t856;
-    out0[(8, 0)] = t10.1 * t835 + t10.0 * t832 + nu[1] * t228;
-    out0[(8, 1)] = t9 * (t10.0 * t835 - t10.1 * t832) - t836 - nu[0] * t228;
-    out0[(8, 2)] = -((t11.0 * t831 - t11.1 * t827));
-    out0[(8, 3)] = t227 * t541 - t836 - t226 * t539;
-    out0[(8, 4)] = t14.0 * t825
-        - t11.1 * (t14.1 * t221 - t14.0 * t224 - t12 * t226) * t266
-        - t11.0 * (t15 * t19.0 * t218 + t17.0 * t219 + t17.1 * t220) * t266
-        - t14.1 * t828 + t13 * t831 - t225 * t544 + t223 * t543;
-    out0[(8, 5)] = t221 * t269 - t224 * t268 - t813 + t823 + t824 + t222 * t550
-        - t19.0 * t218 * t548;
-    out0[(8, 6)] = t219 * t274 - t220 * t272 - t812 - t814 + t815 + t19.1 * t218 * t558
-        - t130 * t556;
-    out0[(8, 7)] = t120 * t276 - t127 * t277 + t802 + t803 - t218 * t563;
-    out0[(8, 8)] = t95 * t339;
-    out0[(8, 9)] = t847;
-    out0[(9, 0)] = t10.1 * t893 - t10.0 * t890 + nu[1] * t245;
-    out0[(9, 1)] = t9 * (t10.0 * t893 + t10.1 * t890) - t894 - nu[0] * t245;
-    out0[(9, 2)] = -((t11.0 * t889 - t11.1 * t885));
-    out0[(9, 3)] = t244 * t541 - t894 - t243 * t539;
-    out0[(9, 4)] = t14.0 * t883
-        - t11.1 * (t14.1 * t238 - t14.0 * t241 - t12 * t243) * t266
-        - t11.0 * (t15 * t235 + t17.0 * t236 + t17.1 * t237) * t266 - t14.1 * t886
-        + t13 * t889 - t242 * t544 + t240 * t543;
-    out0[(9, 5)] = t238 * t269 - t241 * t268 - t871 + t881 + t882 + t239 * t550
-        - t235 * t548;
-    out0[(9, 6)] = t236 * t274 - t237 * t272 - t870 + t872 - t873 + t234 * t558
-        - t20.0 * t230 * t556;
-    out0[(9, 7)] = t860 - t233 * t277 - t108 * t276 - t861 - t20.1 * t230 * t563
-        + t110 * t562;
-    out0[(9, 8)] = t107 * t280 + t232 * t279 + t848 - t849 + t230 * t567;
-    out0[(10, 0)] = t95 * t23.1 * t898 - t263 * t23.0 * t901 + nu[1] * t23.1 * t98;
-    out0[(10, 1)] = t95 * (t321 - t320 + t26 * t98 * t572) - nu[0] * t23.1 * t98
-        - t22 * (t95 * t23.0 * t898 + t95 * t23.1 * t901);
-    out0[(10, 10)] = t533;
-    out0[(10, 11)] = t538 - t907;
-    out0[(11, 0)] = t95 * t23.1 * t24.1 * t905 + nu[1] * t23.0 * t247;
-    out0[(11, 1)] = -(t908 + nu[0] * t23.0 * t247
-        + nalgebra::convert::<f64, T>(0.020999999999999998_f64) * t23.0 * t24.1 * t905);
-    out0[(11, 2)] = -(t263 * t24.0 * t905);
-    out0[(11, 10)] = -(t908 + t247 * t574);
+                * (t329 - t328 - t330 - t456 + t457 - t458 - t459));
+    out0[(1, 3)] = t464 + t9 * (t96 * t10.0 * t675 + t96 * t10.1 * t678);
+    out0[(1, 4)] = t9 * (t96 * t10.1 * t477 + t10.0 * t692) - t693;
+    out0[(1, 5)] = t9 * (t10.0 * t716 + t10.1 * t713) - t717;
+    out0[(1, 6)] = t9 * (t10.0 * t748 + t10.1 * t747) - t749;
+    out0[(1, 7)] = t9 * (t10.0 * t793 + t10.1 * t790) - t794;
+    out0[(1, 8)] = t9 * (t10.0 * t849 + t10.1 * t846) - t850;
+    out0[(1, 9)] = t9 * (t10.0 * t907 + t10.1 * t904) - t908;
+    out0[(1, 10)] = t543 - t22 * (t96 * t23.1 * t916 - t96 * t23.0 * t913);
+    out0[(1, 11)] = t552 - t923 - t22 * (t96 * t23.1 * t551 + t23.0 * t922);
+    out0[(2, 4)] = -((t96 * t11.0 * t687 + t96 * t11.1 * t690));
+    out0[(2, 5)] = -((t11.0 * t712 - t267 * t11.1 * t490));
+    out0[(2, 6)] = -((t11.0 * t746 - t11.1 * t737));
+    out0[(2, 7)] = -((t11.0 * t789 - t11.1 * t782));
+    out0[(2, 8)] = -((t11.0 * t845 - t11.1 * t836));
+    out0[(2, 9)] = -((t11.0 * t903 - t11.1 * t894));
+    out0[(2, 11)] = -((t96 * t24.1 * t549 + t96 * t24.0 * t920));
+    out0[(3, 0)] = nu[1] * t205 - t96 * t10.1 * t676 - t267 * t10.0 * t679;
+    out0[(3, 1)] = t96
+        * (t449 - t455 + t202 * t555 + t201 * t553 + (t201 * t553 + t202 * t555))
+        - nu[0] * t205 + t9 * (t96 * t10.1 * t679 - t96 * t10.0 * t676);
+    out0[(3, 3)] = t464;
+    out0[(3, 4)] = -t693;
+    out0[(3, 5)] = -t717;
+    out0[(3, 6)] = -t749;
+    out0[(3, 7)] = -t794;
+    out0[(3, 8)] = -t850;
+    out0[(3, 9)] = -t908;
+    out0[(4, 0)] = t10.1 * t694 + nu[1] * t10.0 * t206;
+    out0[(4, 1)] = t9 * t10.0 * t694 - t695 - nu[0] * t10.0 * t206;
+    out0[(4, 2)] = -((t96 * t11.0 * t688 + t96 * t11.1 * t691));
+    out0[(4, 3)] = t206 * t555 - t695;
+    out0[(4, 4)] = t96 * (t429 + t447 - ((t431 - t430 + t432 - t433 - t434)));
+    out0[(4, 5)] = t96 * t14.0 * t703 + t96 * t14.1 * t705 + t13 * t712;
+    out0[(4, 6)] = t14.0 * t735 - t14.1 * t738 + t13 * t746;
+    out0[(4, 7)] = t14.0 * t780 + t14.1 * t783 + t13 * t789;
+    out0[(4, 8)] = t14.0 * t834 + t14.1 * t837 + t13 * t845;
+    out0[(4, 9)] = t14.0 * t892 + t14.1 * t895 + t13 * t903;
+    out0[(5, 0)] = nu[1] * t208 - t10.1 * t11.1 * t714 - t10.0 * t715;
+    out0[(5, 1)] = t9 * (t10.1 * t715 - t10.0 * t11.1 * t714) - t718 - nu[0] * t208;
+    out0[(5, 2)] = t11.0 * t714;
+    out0[(5, 3)] = -(t718 + t11.1 * t207 * t555 + t189 * t553);
+    out0[(5, 4)] = t96 * t14.0 * t704 - t11.1 * (t188 - t12 * t189) * t270
+        - t11.0 * t181 * t270 + t96 * t14.1 * t706 - t13 * t714 + t207 * t558;
+    out0[(5, 5)] = t96 * t424;
+    out0[(5, 6)] = t739;
+    out0[(5, 7)] = t784;
+    out0[(5, 8)] = t838;
+    out0[(5, 9)] = t896;
+    out0[(6, 0)] = t10.1 * t750 + t10.0 * t14.0 * t743 + nu[1] * t212;
+    out0[(6, 1)] = t9 * (t10.0 * t750 - t10.1 * t14.0 * t743) - t751 - nu[0] * t212;
+    out0[(6, 2)] = (t11.0 * t14.1 * t743 + t11.1 * t744);
+    out0[(6, 3)] = t211 * t555 - t751 + t14.0 * t209 * t553;
+    out0[(6, 4)] = t14.0 * t742
+        - t11.1 * (t14.1 * t169 + t14.0 * t210 + t12 * t14.0 * t209) * t270
+        - t11.0 * t170 * t270 - t14.1 * t745 - t13 * t14.1 * t743 + t14.1 * t209 * t558
+        + t171 * t557;
+    out0[(6, 5)] = t169 * t273 + t210 * t272 + t740 + t741 - t209 * t564;
+    out0[(6, 6)] = t96 * t392;
+    out0[(6, 7)] = -t772;
+    out0[(6, 8)] = -t827;
+    out0[(6, 9)] = -t883;
+    out0[(7, 0)] = t10.1 * t795 - t10.0 * t792 + nu[1] * t221;
+    out0[(7, 1)] = t9 * (t10.0 * t795 + t10.1 * t792) - t796 - nu[0] * t221;
+    out0[(7, 2)] = -((t11.0 * t791 - t11.1 * t17.0 * t773));
+    out0[(7, 3)] = -(t796 + t220 * t555 + t219 * t553);
+    out0[(7, 4)] = t14.0 * t787
+        - t11.1 * (t14.1 * t216 - t14.0 * t217 - t12 * t219) * t270
+        - t11.0 * (t15 * t148 + t17.0 * t214 + t17.1 * t215) * t270 + t14.1 * t788
+        + t13 * t791 + t218 * t558 - t17.0 * t213 * t557;
+    out0[(7, 5)] = t216 * t273 - t217 * t272 + t776 + t785 + t786 - t17.1 * t213 * t564
+        - t148 * t562;
+    out0[(7, 6)] = t214 * t278 - t215 * t276 - t775 - t777 - t213 * t572;
+    out0[(7, 7)] = t517;
+    out0[(7, 8)] = t813 + t814;
+    out0[(7, 9)] = t871 - t872;
+    out0[(8, 0)] = t10.1 * t851 + t10.0 * t848 + nu[1] * t232;
+    out0[(8, 1)] = t9 * (t10.0 * t851 - t10.1 * t848) - t852 - nu[0] * t232;
+    out0[(8, 2)] = -((t11.0 * t847 - t11.1 * t843));
+    out0[(8, 3)] = t231 * t555 - t852 - t230 * t553;
+    out0[(8, 4)] = t14.0 * t841
+        - t11.1 * (t14.1 * t225 - t14.0 * t228 - t12 * t230) * t270
+        - t11.0 * (t15 * t19.0 * t222 + t17.0 * t223 + t17.1 * t224) * t270
+        - t14.1 * t844 + t13 * t847 - t229 * t558 + t227 * t557;
+    out0[(8, 5)] = t225 * t273 - t228 * t272 - t829 + t839 + t840 + t226 * t564
+        - t19.0 * t222 * t562;
+    out0[(8, 6)] = t223 * t278 - t224 * t276 - t828 - t830 + t831 + t19.1 * t222 * t572
+        - t134 * t570;
+    out0[(8, 7)] = t124 * t280 - t131 * t281 + t818 + t819 - t222 * t577;
+    out0[(8, 8)] = t96 * t348;
+    out0[(8, 9)] = t863;
+    out0[(9, 0)] = t10.1 * t909 - t10.0 * t906 + nu[1] * t249;
+    out0[(9, 1)] = t9 * (t10.0 * t909 + t10.1 * t906) - t910 - nu[0] * t249;
+    out0[(9, 2)] = -((t11.0 * t905 - t11.1 * t901));
+    out0[(9, 3)] = t248 * t555 - t910 - t247 * t553;
+    out0[(9, 4)] = t14.0 * t899
+        - t11.1 * (t14.1 * t242 - t14.0 * t245 - t12 * t247) * t270
+        - t11.0 * (t15 * t239 + t17.0 * t240 + t17.1 * t241) * t270 - t14.1 * t902
+        + t13 * t905 - t246 * t558 + t244 * t557;
+    out0[(9, 5)] = t242 * t273 - t245 * t272 - t887 + t897 + t898 + t243 * t564
+        - t239 * t562;
+    out0[(9, 6)] = t240 * t278 - t241 * t276 - t886 + t888 - t889 + t238 * t572
+        - t20.0 * t234 * t570;
+    out0[(9, 7)] = t876 - t237 * t281 - t112 * t280 - t877 - t20.1 * t234 * t577
+        + t114 * t576;
+    out0[(9, 8)] = t111 * t284 + t236 * t283 + t864 - t865 + t234 * t581;
+    out0[(10, 0)] = t96 * t23.1 * t914 - t267 * t23.0 * t917 + nu[1] * t104;
+    out0[(10, 1)] = t96
+        * (t327 - t326 - t95 * t588 + t99 * t586 - ((t102 * t588 - t99 * t586)))
+        - nu[0] * t104 - t22 * (t96 * t23.0 * t914 + t96 * t23.1 * t917);
+    out0[(10, 10)] = t543;
+    out0[(10, 11)] = t552 - t923;
+    out0[(11, 0)] = nu[1] * t23.0 * t251 - t23.1 * t924;
+    out0[(11, 1)] = t22 * t23.0 * t924 - t925 - nu[0] * t23.0 * t251;
+    out0[(11, 2)] = -((t96 * t24.1 * t550 - t96 * t24.0 * t921));
+    out0[(11, 10)] = -(t925 + t251 * t588);
     out0
 }
 ///  Gbar(q) = S^T G, 12.
@@ -8096,22 +8286,22 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     let t5 = crate::trig::sin_cos(q[10]);
     let t6 = crate::trig::sin_cos(q[12]);
     let t7 = nalgebra::convert::<f64, T>(0.0077175_f64);
-    let t8 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
+    let t8 = nalgebra::convert::<f64, T>(0.0031605_f64);
     let t9 = nalgebra::convert::<f64, T>(0.09996_f64)
-        + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t7 * t5.1
-        + nalgebra::convert::<f64, T>(0.0031604999999999997_f64) * t5.0;
-    let t10 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-    let t11 = t4.1 * t9 + nalgebra::convert::<f64, T>(0.16862960000000002_f64) * t4.0
+        + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t7 * t5.1
+        + nalgebra::convert::<f64, T>(0.0031605_f64) * t5.0;
+    let t10 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+    let t11 = t4.1 * t9 + nalgebra::convert::<f64, T>(0.1686299708_f64) * t4.0
         - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
     let t12 = nalgebra::convert::<f64, T>(0.05096_f64)
         - ((t7 * t5.0 - t8 * t5.1 - nalgebra::convert::<f64, T>(0.0173264_f64)));
-    let t13 = t3.1 * t11 - t3.0 * t12 - nalgebra::convert::<f64, T>(0.35937_f64)
+    let t13 = t3.1 * t11 - t3.0 * t12 - nalgebra::convert::<f64, T>(0.359370165_f64)
         - nalgebra::convert::<f64, T>(0.1908284_f64);
     let t14 = nalgebra::convert::<f64, T>(0.3748415_f64)
-        + nalgebra::convert::<f64, T>(1.672704_f64) + t4.0 * t9 - t10 * t4.1
+        + nalgebra::convert::<f64, T>(1.672704768_f64) + t4.0 * t9 - t10 * t4.1
         - nalgebra::convert::<f64, T>(0.125195_f64);
     let t15 = nalgebra::convert::<f64, T>(0.08877_f64)
-        + nalgebra::convert::<f64, T>(0.6552975_f64) + t2.1 * t13 - t2.0 * t14;
+        + nalgebra::convert::<f64, T>(0.655297665_f64) + t2.1 * t13 - t2.0 * t14;
     let t16 = nalgebra::convert::<f64, T>(0.1268604_f64)
         - ((nalgebra::convert::<f64, T>(0.0982838_f64) - ((t3.0 * t11 + t3.1 * t12))));
     let t17 = nalgebra::convert::<f64, T>(9.81_f64);
@@ -8122,10 +8312,10 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     let t22 = t17 * t0.0 * t1.0 * t3.1 + t3.0 * t19;
     let t23 = t4.1 * t21 - t4.0 * t20;
     let mut out0 = nalgebra::SVector::<T, 12>::zeros();
-    out0[2] = nalgebra::convert::<f64, T>(280.43847_f64);
+    out0[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64);
     out0[4] = -(t18 * t0.0
         * (nalgebra::convert::<f64, T>(0.0185402_f64)
-            + nalgebra::convert::<f64, T>(3.530036_f64)
+            + nalgebra::convert::<f64, T>(3.530036632_f64)
             + (t2.0 * t13 + t2.1 * t14
                 - nalgebra::convert::<f64, T>(0.21498480000000003_f64)))
         + t17 * t0.1
@@ -8137,8 +8327,8 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     out0[8] = t9 * (t4.1 * t20 + t4.0 * t21) - t10 * t23;
     out0[9] = -(t8 * (t5.1 * t23 + t5.0 * t22)
         + nalgebra::convert::<f64, T>(0.0077175_f64) * (t5.1 * t22 - t5.0 * t23));
-    out0[11] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t6.0
-        + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t6.1);
+    out0[11] = -(nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t6.0
+        + nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t6.1);
     out0
 }
 ///  Bbar(q) = S^T B, 12 x 12; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -8240,39 +8430,41 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t29,
         t30,
         t31,
+        t32,
     ) = {
         let t0 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.0001_f64);
-        let t2 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t3 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t4 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t5 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t6 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t9 = nalgebra::convert::<f64, T>(1.05_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t11 = crate::trig::sin_cos(q[4]);
-        let t12 = crate::trig::sin_cos(q[5]);
+        let t1 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t2 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t3 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t4 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t8 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t10 = crate::trig::sin_cos(q[4]);
+        let t11 = crate::trig::sin_cos(q[5]);
+        let t12 = nalgebra::convert::<f64, T>(0.316_f64);
         let t13 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t15 = crate::trig::sin_cos(q[6]);
+        let t14 = crate::trig::sin_cos(q[6]);
+        let t15 = nalgebra::convert::<f64, T>(0.0825_f64);
         let t16 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t18 = crate::trig::sin_cos(q[7]);
-        let t19 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t20 = crate::trig::sin_cos(q[8]);
-        let t21 = crate::trig::sin_cos(q[9]);
-        let t22 = crate::trig::sin_cos(q[10]);
-        let t23 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t24 = crate::trig::sin_cos(q[11]);
-        let t25 = crate::trig::sin_cos(q[12]);
-        let t26 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t27 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t28 = t12.1 * t12.1;
-        let t29 = t12.0 * t12.0;
-        let t30 = t28 - t29;
-        let t31 = t15.1 * t15.1;
+        let t17 = crate::trig::sin_cos(q[7]);
+        let t18 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t19 = crate::trig::sin_cos(q[8]);
+        let t20 = crate::trig::sin_cos(q[9]);
+        let t21 = crate::trig::sin_cos(q[10]);
+        let t22 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t23 = crate::trig::sin_cos(q[11]);
+        let t24 = crate::trig::sin_cos(q[12]);
+        let t25 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t27 = t11.1 * t11.1;
+        let t28 = t11.0 * t11.0;
+        let t29 = t27 - t28;
+        let t30 = t14.1 * t14.1;
+        let t31 = t14.0 * t14.0;
+        let t32 = t30 - t31;
         (
             t0,
             t1,
@@ -8306,10 +8498,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t29,
             t30,
             t31,
+            t32,
         )
     };
     let (
-        t32,
         t33,
         t34,
         t35,
@@ -8341,41 +8533,43 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t61,
         t62,
         t63,
+        t64,
+        t65,
     ) = {
-        let t32 = t15.0 * t15.0;
-        let t33 = t31 - t32;
-        let t34 = t18.1 * t18.1;
-        let t35 = t18.0 * t18.0;
-        let t36 = t34 - t35;
-        let t37 = t20.1 * t20.1;
-        let t38 = t20.0 * t20.0;
-        let t39 = t37 - t38;
-        let t40 = t21.1 * t21.1;
-        let t41 = t21.0 * t21.0;
-        let t42 = t40 - t41;
-        let t43 = t22.1 * t22.1;
-        let t44 = t22.0 * t22.0;
-        let t45 = t43 - t44;
-        let t46 = t25.1 * t25.1;
-        let t47 = t25.0 * t25.0;
-        let t48 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.0091975114_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t33 = t17.1 * t17.1;
+        let t34 = t17.0 * t17.0;
+        let t35 = t33 - t34;
+        let t36 = t19.1 * t19.1;
+        let t37 = t19.0 * t19.0;
+        let t38 = t36 - t37;
+        let t39 = t20.1 * t20.1;
+        let t40 = t20.0 * t20.0;
+        let t41 = t39 - t40;
+        let t42 = t21.1 * t21.1;
+        let t43 = t21.0 * t21.0;
+        let t44 = t42 - t43;
+        let t45 = t24.1 * t24.1;
+        let t46 = t24.0 * t24.0;
+        let t47 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.06776391287_f64);
         (
-            t32,
             t33,
             t34,
             t35,
@@ -8407,11 +8601,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t61,
             t62,
             t63,
+            t64,
+            t65,
         )
     };
     let (
-        t64,
-        t65,
         t66,
         t67,
         t68,
@@ -8442,42 +8636,44 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t93,
         t94,
         t95,
+        t96,
+        t97,
+        t98,
     ) = {
-        let t64 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.050414865_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.04236840125_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.001493576_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.007508112_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.030485880750000006_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.00136681475_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
         (
-            t64,
-            t65,
             t66,
             t67,
             t68,
@@ -8508,12 +8704,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t93,
             t94,
             t95,
+            t96,
+            t97,
+            t98,
         )
     };
     let (
-        t96,
-        t97,
-        t98,
         t99,
         t100,
         t101,
@@ -8543,45 +8739,47 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t125,
         t126,
         t127,
+        t128,
+        t129,
+        t130,
+        t131,
     ) = {
-        let t96 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t98 = nalgebra::convert::<f64, T>(5e-5_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t101 = nalgebra::convert::<f64, T>(0.0041600000000000005_f64);
-        let t102 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t103 = nalgebra::convert::<f64, T>(0.00229_f64);
-        let t104 = nalgebra::convert::<f64, T>(0.022500000000000003_f64);
-        let t105 = t99 * t25.1 + t104 * t25.0;
-        let t106 = (nalgebra::convert::<f64, T>(0.0008100000000000002_f64) * (t46 - t47)
-            + t103 * t25.1 * t25.0);
-        let t107 = (t1 * t25.0 - t98 * t25.1);
-        let t108 = nalgebra::convert::<f64, T>(0.16_f64);
-        let t109 = t108 * t105;
-        let t110 = t97 + nalgebra::convert::<f64, T>(0.084_f64) + t105;
-        let t111 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t112 = t24.1 * t110;
-        let t113 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t114 = nalgebra::convert::<f64, T>(0.029269602550000006_f64);
-        let t115 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t116 = nalgebra::convert::<f64, T>(0.0027336295_f64);
-        let t117 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t45
-            + t116 * t22.1 * t22.0;
-        let t118 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t119 = t118 * t22.0 - t95 * t22.1;
-        let t120 = t95 * t22.0 + t96 * t22.1;
-        let t121 = nalgebra::convert::<f64, T>(0.0031604999999999997_f64);
-        let t122 = t89 * t22.1 + t121 * t22.0;
-        let t123 = t89 * t22.0 - t90 * t22.1;
-        let t124 = t117;
-        let t125 = nalgebra::convert::<f64, T>(0.14513900000000002_f64);
-        let t126 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t127 = t126 * t122;
+        let t99 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.0041600489_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t102 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
+        let t105 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t106 = t97 * t24.1 + t105 * t24.0;
+        let t107 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64) * (t45 - t46)
+            + t104 * t24.1 * t24.0);
+        let t108 = (t101 * t24.0 - t102 * t24.1);
+        let t109 = nalgebra::convert::<f64, T>(0.16_f64);
+        let t110 = t109 * t106;
+        let t111 = t96 + nalgebra::convert::<f64, T>(0.08400008_f64) + t106;
+        let t112 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t113 = t23.1 * t111;
+        let t114 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t115 = t114 * t23.0;
+        let t116 = t113 - t115;
+        let t117 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t118 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t119 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t120 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t121 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t44
+            + t120 * t21.1 * t21.0;
+        let t122 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t123 = t122 * t21.0 - t94 * t21.1;
+        let t124 = t94 * t21.0 + t95 * t21.1;
+        let t125 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t126 = t88 * t21.1 + t125 * t21.0;
+        let t127 = t88 * t21.0 - t89 * t21.1;
+        let t128 = t121;
+        let t129 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t130 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t131 = t130 * t126;
         (
-            t96,
-            t97,
-            t98,
             t99,
             t100,
             t101,
@@ -8611,13 +8809,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t125,
             t126,
             t127,
+            t128,
+            t129,
+            t130,
+            t131,
         )
     };
     let (
-        t128,
-        t129,
-        t130,
-        t131,
         t132,
         t133,
         t134,
@@ -8646,45 +8844,47 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t157,
         t158,
         t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
     ) = {
-        let t128 = t81 + nalgebra::convert::<f64, T>(0.12891999999999998_f64) + t122;
-        let t129 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t130 = t123 - t82;
-        let t131 = t83 + t114 + t117;
-        let t132 = t84 + nalgebra::convert::<f64, T>(0.018539583899999997_f64) + t127;
-        let t133 = t85 + nalgebra::convert::<f64, T>(0.011344959999999998_f64) + t114
-            - t124 + t127;
-        let t134 = t86 + nalgebra::convert::<f64, T>(0.012772232000000001_f64) - t119;
-        let t135 = t113 * t22.1 * t22.0 - t94 * t45 - t26 * t123 - t87;
-        let t136 = t120 - t88;
-        let t137 = t131 - t132;
-        let t138 = t102 * (t131 + t132);
-        let t139 = t102 * t42 * t137 - t111 * t21.1 * t21.0 * t134;
-        let t140 = t21.1 * t135 - t21.0 * t136;
-        let t141 = t21.0 * t135 + t21.1 * t136;
-        let t142 = nalgebra::convert::<f64, T>(0.16862960000000002_f64);
-        let t143 = t21.1 * t128 + t142 * t21.0;
-        let t144 = t139;
-        let t145 = t143 - t72;
-        let t146 = t73 - t130;
-        let t147 = t21.0 * t128 - t129 * t21.1 - t74;
-        let t148 = t75 + t138 + t139;
-        let t149 = t76 + t133;
-        let t150 = t77 + t138 - t144;
-        let t151 = t78 + t140;
-        let t152 = t21.1 * t21.0 * t137 + t42 * t134 - t79;
-        let t153 = t80 - t141;
-        let t154 = t148 - t149;
-        let t155 = t102 * (t148 + t149);
-        let t156 = t102 * t39 * t154 + t111 * t20.1 * t20.0 * t151;
-        let t157 = t20.1 * t152 - t20.0 * t153;
-        let t158 = t20.1 * t145 - t20.0 * t146;
-        let t159 = t20.0 * t145 + t20.1 * t146;
+        let t132 = t80 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t126;
+        let t133 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t134 = t127 - t81;
+        let t135 = t82 + t118 + t121;
+        let t136 = t83 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t131;
+        let t137 = t84 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t118
+            - t128 + t131;
+        let t138 = t85 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t123;
+        let t139 = t117 * t21.1 * t21.0 - t93 * t44 - t25 * t127 - t86;
+        let t140 = t124 - t87;
+        let t141 = t135 - t136;
+        let t142 = t103 * (t135 + t136);
+        let t143 = t103 * t41 * t141 - t112 * t20.1 * t20.0 * t138;
+        let t144 = t20.1 * t139 - t20.0 * t140;
+        let t145 = t20.0 * t139 + t20.1 * t140;
+        let t146 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t147 = t20.1 * t132 + t146 * t20.0;
+        let t148 = t143;
+        let t149 = t147 - t71;
+        let t150 = t72 - t134;
+        let t151 = t20.0 * t132 - t133 * t20.1 - t73;
+        let t152 = t74 + t142 + t143;
+        let t153 = t75 + t137;
+        let t154 = t76 + t142 - t148;
+        let t155 = t77 + t144;
+        let t156 = t20.1 * t20.0 * t141 + t41 * t138 - t78;
+        let t157 = t79 - t145;
+        let t158 = t152 - t153;
+        let t159 = t103 * (t152 + t153);
+        let t160 = t103 * t38 * t158 + t112 * t19.1 * t19.0 * t155;
+        let t161 = t19.1 * t156 - t19.0 * t157;
+        let t162 = t19.1 * t149 - t19.0 * t150;
+        let t163 = t19.0 * t149 + t19.1 * t150;
+        let t164 = t160;
         (
-            t128,
-            t129,
-            t130,
-            t131,
             t132,
             t133,
             t134,
@@ -8713,14 +8913,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t157,
             t158,
             t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
         )
     };
     let (
-        t160,
-        t161,
-        t162,
-        t163,
-        t164,
         t165,
         t166,
         t167,
@@ -8748,49 +8948,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t189,
         t190,
         t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
     ) = {
-        let t160 = t156;
-        let t161 = (t20.0 * t152 + t20.1 * t153);
-        let t162 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t163 = t162 * t147;
-        let t164 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t165 = t164 * t158;
-        let t166 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t167 = t166 * t158;
-        let t168 = t158 - nalgebra::convert::<f64, T>(0.35937_f64) - t63;
-        let t169 = t64 + nalgebra::convert::<f64, T>(1.672704_f64) + t147;
-        let t170 = t65 - t159;
-        let t171 = t66 + nalgebra::convert::<f64, T>(0.642318336_f64) + t155 + t156
-            + t163;
-        let t172 = t67 + nalgebra::convert::<f64, T>(0.029648025000000005_f64) + t150
-            - t165;
-        let t173 = t68 + nalgebra::convert::<f64, T>(0.671966361_f64) + t155 - t160
-            + t163 - t165;
-        let t174 = t69 + nalgebra::convert::<f64, T>(0.13799808000000002_f64) + t157
-            - t167 + t16 * t147;
-        let t175 = t70 - ((t20.1 * t20.0 * t154 - t39 * t151) + t17 * t159);
-        let t176 = t19 * t159 - t161 - t71;
-        let t177 = t171 - t172;
-        let t178 = t102 * (t171 + t172);
-        let t179 = t102 * t36 * t177 - t111 * t18.1 * t18.0 * t174;
-        let t180 = t18.1 * t175 - t18.0 * t176;
-        let t181 = t18.0 * t175 + t18.1 * t176;
-        let t182 = t18.1 * t168 - t18.0 * t169;
-        let t183 = t18.0 * t168 + t18.1 * t169;
-        let t184 = t179;
-        let t185 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t186 = t185 * t182;
-        let t187 = nalgebra::convert::<f64, T>(0.054062043750000004_f64);
-        let t188 = t54 + nalgebra::convert::<f64, T>(0.6552975_f64) + t182;
-        let t189 = t55 - t170;
-        let t190 = t183 - t56;
-        let t191 = t57 + t178 + t179;
+        let t165 = (t19.0 * t156 + t19.1 * t157);
+        let t166 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t167 = t166 * t151;
+        let t168 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t169 = t168 * t162;
+        let t170 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t171 = t170 * t162;
+        let t172 = t162 - nalgebra::convert::<f64, T>(0.359370165_f64) - t62;
+        let t173 = t63 + nalgebra::convert::<f64, T>(1.672704768_f64) + t151;
+        let t174 = t64 - t163;
+        let t175 = t65 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t159 + t160
+            + t167;
+        let t176 = t66 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t154
+            - t169;
+        let t177 = t67 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t159 - t164
+            + t167 - t169;
+        let t178 = t68 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t161
+            - t171 + t15 * t151;
+        let t179 = t69 - ((t19.1 * t19.0 * t158 - t38 * t155) + t16 * t163);
+        let t180 = t18 * t163 - t165 - t70;
+        let t181 = t175 - t176;
+        let t182 = t103 * (t175 + t176);
+        let t183 = t103 * t35 * t181 - t112 * t17.1 * t17.0 * t178;
+        let t184 = t17.1 * t179 - t17.0 * t180;
+        let t185 = t17.0 * t179 + t17.1 * t180;
+        let t186 = t17.1 * t172 - t17.0 * t173;
+        let t187 = t17.0 * t172 + t17.1 * t173;
+        let t188 = t183;
+        let t189 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t190 = t189 * t186;
+        let t191 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t192 = t53 + nalgebra::convert::<f64, T>(0.655297665_f64) + t186;
+        let t193 = t54 - t174;
+        let t194 = t187 - t55;
+        let t195 = t56 + t182 + t183;
+        let t196 = t57 + t191 + t177 + t190;
+        let t197 = t58 + t191 + t182 - t188 + t190;
         (
-            t160,
-            t161,
-            t162,
-            t163,
-            t164,
             t165,
             t166,
             t167,
@@ -8818,15 +9020,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t189,
             t190,
             t191,
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
         )
     };
     let (
-        t192,
-        t193,
-        t194,
-        t195,
-        t196,
-        t197,
         t198,
         t199,
         t200,
@@ -8853,48 +9055,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t221,
         t222,
         t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
     ) = {
-        let t192 = t58 + t187 + t173 + t186;
-        let t193 = t59 + t187 + t178 - t184 + t186;
-        let t194 = t16 * t170 - t180 - t60;
-        let t195 = t18.1 * t18.0 * t177 + t36 * t174 - t17 * t183 - t61;
-        let t196 = t62 + t181;
-        let t197 = t191 - t192;
-        let t198 = t102 * (t191 + t192);
-        let t199 = t102 * t33 * t197 - t111 * t15.1 * t15.0 * t194;
-        let t200 = t15.0 * t195;
-        let t201 = t15.1 * t196;
-        let t202 = t15.1 * t195 + t15.0 * t196;
-        let t203 = t15.1 * t188 - t15.0 * t189;
-        let t204 = t15.0 * t188 + t15.1 * t189;
-        let t205 = t199;
-        let t206 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t207 = t206 * t190;
-        let t208 = nalgebra::convert::<f64, T>(1.115491376_f64);
-        let t209 = t203 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t210 = t50 + nalgebra::convert::<f64, T>(3.530036_f64) + t190;
-        let t211 = t51 + t204;
-        let t212 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t208 + t198
-            + t199 + t207;
-        let t213 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t193;
-        let t214 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t208 + t198 - t205
-            + t207;
-        let t215 = t14 * t203 - t202 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t216 = t52 + t15.1 * t15.0 * t197 + t33 * t194;
-        let t217 = t53 + t14 * t204 - ((t200 - t201));
-        let t218 = t212 - t213;
-        let t219 = t102 * (t212 + t213);
-        let t220 = t12.1 * t209 + t12.0 * t210;
-        let t221 = (t102 * t30 * t218 - t111 * t12.1 * t12.0 * t215);
-        let t222 = (t12.0 * t216 + t12.1 * t217);
-        let t223 = t48 + t220;
+        let t198 = t15 * t174 - t184 - t59;
+        let t199 = t17.1 * t17.0 * t181 + t35 * t178 - t16 * t187 - t60;
+        let t200 = t61 + t185;
+        let t201 = t195 - t196;
+        let t202 = t103 * (t195 + t196);
+        let t203 = t103 * t32 * t201 - t112 * t14.1 * t14.0 * t198;
+        let t204 = t14.0 * t199;
+        let t205 = t14.1 * t200;
+        let t206 = t14.1 * t199 + t14.0 * t200;
+        let t207 = t14.1 * t192 - t14.0 * t193;
+        let t208 = t14.0 * t192 + t14.1 * t193;
+        let t209 = t203;
+        let t210 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t211 = t210 * t194;
+        let t212 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
+        let t213 = t207 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t214 = t49 + nalgebra::convert::<f64, T>(3.530036632_f64) + t194;
+        let t215 = t50 + t208;
+        let t216 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t212 + t202
+            + t203 + t211;
+        let t217 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t197;
+        let t218 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t212 + t202 - t209
+            + t211;
+        let t219 = t13 * t207 - t206 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t220 = t51 + t14.1 * t14.0 * t201 + t32 * t198;
+        let t221 = t52 + t13 * t208 - ((t204 - t205));
+        let t222 = t216 - t217;
+        let t223 = t103 * (t216 + t217);
+        let t224 = t11.1 * t213 + t11.0 * t214;
+        let t225 = (t103 * t29 * t222 - t112 * t11.1 * t11.0 * t219);
+        let t226 = (t11.0 * t220 + t11.1 * t221);
+        let t227 = t47 + t224;
+        let t228 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t215;
+        let t229 = t10.1 * t227;
+        let t230 = t10.0 * t228;
         (
-            t192,
-            t193,
-            t194,
-            t195,
-            t196,
-            t197,
             t198,
             t199,
             t200,
@@ -8921,16 +9125,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t221,
             t222,
             t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
         )
     };
     let (
-        t224,
-        t225,
-        t226,
-        t227,
-        t228,
-        t229,
-        t230,
         t231,
         t232,
         t233,
@@ -8956,51 +9160,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t253,
         t254,
         t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
     ) = {
-        let t224 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t211;
-        let t225 = t11.1 * t223;
-        let t226 = t11.0 * t224;
-        let t227 = t225 - t226;
-        let t228 = nalgebra::convert::<f64, T>(0.3_f64);
-        let t229 = nalgebra::convert::<f64, T>(0.0334_f64) + t112
+        let t231 = t229 - t230;
+        let t232 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t233 = nalgebra::convert::<f64, T>(0.03340002_f64) + t116
             - nalgebra::convert::<f64, T>(0.01625_f64)
-            + nalgebra::convert::<f64, T>(2.5180499999999997_f64) + t227;
-        let t230 = nalgebra::convert::<f64, T>(0.124_f64);
-        let t231 = crate::trig::sin_cos(q[2]);
-        let t232 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t24.0 * t110 + t11.0 * t223
-            + t11.1 * t224);
-        let t233 = t11.1 * t224 + t11.0 * t223;
-        let t234 = t12.1 * t210 - t12.0 * t209;
-        let t235 = t220;
-        let t236 = t11.1 * t234;
-        let t237 = t15.1 * t189 + t15.0 * t188;
-        let t238 = t202 - t13 * t203;
-        let t239 = t12.0 * t237;
-        let t240 = (t12.0 * t238 - t12.1 * t193);
-        let t241 = t11.1 * t12.1 * t237 + t11.0 * t203;
-        let t242 = t11.1 * t203 - t11.0 * t12.1 * t237;
-        let t243 = t18.1 * t169 + t18.0 * t168;
-        let t244 = t173 + t17 * t182;
-        let t245 = t15.1 * t180 + t15.0 * t244 + t13 * t15.0 * t243;
-        let t246 = t12.0 * t182 - t12.1 * t15.1 * t243;
-        let t247 = (t12.0 * t15.1 * t243 + t12.1 * t182);
-        let t248 = (t12.0 * t245 - t12.1 * t181);
-        let t249 = t11.1 * t246 + t11.0 * t15.0 * t243;
-        let t250 = t11.0 * t246 - t11.1 * t15.0 * t243;
-        let t251 = t20.1 * t146 + t20.0 * t145;
-        let t252 = t16 * t158;
-        let t253 = t157 - t167;
-        let t254 = t150 - t17 * t158;
-        let t255 = t166 * t251 - t161;
+            + nalgebra::convert::<f64, T>(2.5180503_f64) + t231;
+        let t234 = nalgebra::convert::<f64, T>(0.124_f64);
+        let t235 = crate::trig::sin_cos(q[2]);
+        let t236 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t23.0 * t111 + t99 * t23.1
+            + t10.0 * t227 + t10.1 * t228);
+        let t237 = t10.1 * t228 + t10.0 * t227;
+        let t238 = t11.1 * t214 - t11.0 * t213;
+        let t239 = t224;
+        let t240 = t10.1 * t238;
+        let t241 = t14.1 * t193 + t14.0 * t192;
+        let t242 = t206 - t12 * t207;
+        let t243 = t11.0 * t241;
+        let t244 = (t11.0 * t242 - t11.1 * t197);
+        let t245 = t10.1 * t11.1 * t241 + t10.0 * t207;
+        let t246 = t10.1 * t207 - t10.0 * t11.1 * t241;
+        let t247 = t17.1 * t173 + t17.0 * t172;
+        let t248 = t177 + t16 * t186;
+        let t249 = t14.1 * t184 + t14.0 * t248 + t12 * t14.0 * t247;
+        let t250 = t11.0 * t186 - t11.1 * t14.1 * t247;
+        let t251 = (t11.0 * t14.1 * t247 + t11.1 * t186);
+        let t252 = (t11.0 * t249 - t11.1 * t185);
+        let t253 = t10.1 * t250 + t10.0 * t14.0 * t247;
+        let t254 = t10.0 * t250 - t10.1 * t14.0 * t247;
+        let t255 = t19.1 * t150 + t19.0 * t149;
+        let t256 = t15 * t162;
+        let t257 = t161 - t171;
+        let t258 = t154 - t16 * t162;
+        let t259 = t170 * t255 - t165;
+        let t260 = t17.0 * t257;
+        let t261 = t17.1 * t258;
+        let t262 = t17.1 * t257 - t17.0 * t258;
+        let t263 = t16 * t17.0 * t255 - t259;
         (
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
             t231,
             t232,
             t233,
@@ -9026,17 +9232,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t253,
             t254,
             t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
         )
     };
     let (
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
-        t261,
-        t262,
-        t263,
         t264,
         t265,
         t266,
@@ -9061,48 +9267,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t285,
         t286,
         t287,
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
     ) = {
-        let t256 = t18.0 * t253;
-        let t257 = t18.1 * t254;
-        let t258 = t18.1 * t253 - t18.0 * t254;
-        let t259 = t17 * t18.0 * t251 - t255;
-        let t260 = t252 + t256 + t257;
-        let t261 = t15.1 * t18.1 * t251 + t15.0 * t158;
-        let t262 = t15.1 * t158 - t15.0 * t18.1 * t251;
-        let t263 = t15.1 * t258 - t15.0 * t259 - t13 * t262;
-        let t264 = t12.1 * t261 + t12.0 * t18.0 * t251;
-        let t265 = (t12.1 * t18.0 * t251 - t12.0 * t261);
-        let t266 = (t12.0 * t263 - t12.1 * t260);
-        let t267 = t11.1 * t264 + t11.0 * t262;
-        let t268 = t11.1 * t262 - t11.0 * t264;
-        let t269 = t142 * t21.1 - t21.0 * t128;
-        let t270 = (t20.0 * t140 - t20.1 * t133);
-        let t271 = t16 * t20.0 * t269;
-        let t272 = t17 * t143;
-        let t273 = t166 * t20.1 * t269;
-        let t274 = t20.1 * t140 + t20.0 * t133 - t166 * t20.0 * t269;
-        let t275 = t141 - t17 * t20.0 * t269;
-        let t276 = t18.0 * t274;
-        let t277 = t18.1 * t275;
-        let t278 = t18.1 * t274 - t18.0 * t275;
-        let t279 = t18.1 * t20.1 * t269 - t18.0 * t143;
-        let t280 = t18.0 * t20.1 * t269 + t18.1 * t143;
-        let t281 = (t270 + t272 + t273) - t17 * t280;
-        let t282 = t271 + t276 + t277;
-        let t283 = t15.1 * t279 - t15.0 * t20.0 * t269;
-        let t284 = t15.0 * t279 + t15.1 * t20.0 * t269;
-        let t285 = t15.1 * t278 - t15.0 * t281 - t13 * t284;
-        let t286 = t12.1 * t283 + t12.0 * t280;
-        let t287 = (t12.0 * t283 - t12.1 * t280);
+        let t264 = t256 + t260 + t261;
+        let t265 = t14.1 * t17.1 * t255 + t14.0 * t162;
+        let t266 = t14.1 * t162 - t14.0 * t17.1 * t255;
+        let t267 = t14.1 * t262 - t14.0 * t263 - t12 * t266;
+        let t268 = t11.1 * t265 + t11.0 * t17.0 * t255;
+        let t269 = (t11.1 * t17.0 * t255 - t11.0 * t265);
+        let t270 = (t11.0 * t267 - t11.1 * t264);
+        let t271 = t10.1 * t268 + t10.0 * t266;
+        let t272 = t10.1 * t266 - t10.0 * t268;
+        let t273 = t146 * t20.1 - t20.0 * t132;
+        let t274 = (t19.0 * t144 - t19.1 * t137);
+        let t275 = t15 * t19.0 * t273;
+        let t276 = t16 * t147;
+        let t277 = t170 * t19.1 * t273;
+        let t278 = t19.1 * t144 + t19.0 * t137 - t170 * t19.0 * t273;
+        let t279 = t145 - t16 * t19.0 * t273;
+        let t280 = t17.0 * t278;
+        let t281 = t17.1 * t279;
+        let t282 = t17.1 * t278 - t17.0 * t279;
+        let t283 = t17.1 * t19.1 * t273 - t17.0 * t147;
+        let t284 = t17.0 * t19.1 * t273 + t17.1 * t147;
+        let t285 = (t274 + t276 + t277) - t16 * t284;
+        let t286 = t275 + t280 + t281;
+        let t287 = t14.1 * t283 - t14.0 * t19.0 * t273;
+        let t288 = t14.0 * t283 + t14.1 * t19.0 * t273;
+        let t289 = t14.1 * t282 - t14.0 * t285 - t12 * t288;
+        let t290 = t11.1 * t287 + t11.0 * t284;
+        let t291 = (t11.0 * t287 - t11.1 * t284);
+        let t292 = (t11.0 * t289 - t11.1 * t286);
+        let t293 = t10.1 * t290 - t10.0 * t288;
+        let t294 = t10.0 * t290 + t10.1 * t288;
+        let t295 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t296 = t125 * t21.1 - t295 * t21.0;
         (
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
-            t261,
-            t262,
-            t263,
             t264,
             t265,
             t266,
@@ -9127,18 +9335,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t285,
             t286,
             t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
         )
     };
     let (
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
         t297,
         t298,
         t299,
@@ -9162,49 +9370,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t317,
         t318,
         t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
     ) = {
-        let t288 = (t12.0 * t285 - t12.1 * t282);
-        let t289 = t11.1 * t286 - t11.0 * t284;
-        let t290 = t11.0 * t286 + t11.1 * t284;
-        let t291 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t292 = t121 * t22.1 - t291 * t22.0;
-        let t293 = nalgebra::convert::<f64, T>(0.0071946239_f64);
-        let t294 = t293 + t26 * t122;
-        let t295 = t21.1 * t119 + t21.0 * t294;
-        let t296 = t21.0 * t119 - t21.1 * t294;
-        let t297 = t20.1 * t21.1 * t292 + t20.0 * t122;
-        let t298 = t20.0 * t21.1 * t292 - t20.1 * t122;
-        let t299 = (t20.0 * t295 + t20.1 * t120);
-        let t300 = t16 * t298;
-        let t301 = t17 * t21.0 * t292;
-        let t302 = t166 * t297;
-        let t303 = t20.1 * t295 - t20.0 * t120 - t166 * t298;
-        let t304 = t296 - t17 * t298;
-        let t305 = t18.0 * t303;
-        let t306 = t18.1 * t304;
-        let t307 = t18.1 * t303 - t18.0 * t304;
-        let t308 = t18.1 * t297 - t18.0 * t21.0 * t292;
-        let t309 = t18.0 * t297 + t18.1 * t21.0 * t292;
-        let t310 = (t299 + t301 + t302) - t17 * t309;
-        let t311 = t300 + t305 + t306;
-        let t312 = t15.1 * t308 - t15.0 * t298;
-        let t313 = t15.0 * t308 + t15.1 * t298;
-        let t314 = t15.1 * t307 - t15.0 * t310 - t13 * t313;
-        let t315 = t12.1 * t312 + t12.0 * t309;
-        let t316 = (t12.0 * t312 - t12.1 * t309);
-        let t317 = (t12.0 * t314 - t12.1 * t311);
-        let t318 = t11.1 * t315 - t11.0 * t313;
-        let t319 = t11.0 * t315 + t11.1 * t313;
+        let t297 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t298 = t297 + t25 * t126;
+        let t299 = t20.1 * t123 + t20.0 * t298;
+        let t300 = t20.0 * t123 - t20.1 * t298;
+        let t301 = t19.1 * t20.1 * t296 + t19.0 * t126;
+        let t302 = t19.0 * t20.1 * t296 - t19.1 * t126;
+        let t303 = (t19.0 * t299 + t19.1 * t124);
+        let t304 = t15 * t302;
+        let t305 = t16 * t20.0 * t296;
+        let t306 = t170 * t301;
+        let t307 = t19.1 * t299 - t19.0 * t124 - t170 * t302;
+        let t308 = t300 - t16 * t302;
+        let t309 = t17.0 * t307;
+        let t310 = t17.1 * t308;
+        let t311 = t17.1 * t307 - t17.0 * t308;
+        let t312 = t17.1 * t301 - t17.0 * t20.0 * t296;
+        let t313 = t17.0 * t301 + t17.1 * t20.0 * t296;
+        let t314 = (t303 + t305 + t306) - t16 * t313;
+        let t315 = t304 + t309 + t310;
+        let t316 = t14.1 * t312 - t14.0 * t302;
+        let t317 = t14.0 * t312 + t14.1 * t302;
+        let t318 = t14.1 * t311 - t14.0 * t314 - t12 * t317;
+        let t319 = t11.1 * t316 + t11.0 * t313;
+        let t320 = (t11.0 * t316 - t11.1 * t313);
+        let t321 = (t11.0 * t318 - t11.1 * t315);
+        let t322 = t10.1 * t319 - t10.0 * t317;
+        let t323 = t10.0 * t319 + t10.1 * t317;
+        let t324 = t114 * t23.1 + t23.0 * t111;
+        let t325 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t326 = t105 * t24.1 - t325 * t24.0;
+        let t327 = t106;
+        let t328 = t23.1 * t326;
+        let t329 = nalgebra::convert::<f64, T>(9.81_f64);
         (
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
             t297,
             t298,
             t299,
@@ -9228,19 +9438,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t317,
             t318,
             t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
         )
     };
     let (
-        t320,
-        t321,
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
         t330,
         t331,
         t332,
@@ -9263,50 +9473,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t349,
         t350,
         t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
+        t360,
+        t361,
+        t362,
     ) = {
-        let t320 = t24.0 * t110;
-        let t321 = nalgebra::convert::<f64, T>(0.043500000000000004_f64);
-        let t322 = t104 * t25.1 - t321 * t25.0;
-        let t323 = t105;
-        let t324 = t24.1 * t322;
-        let t325 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t326 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t327 = t326 * t12.0 * t15.1 * t18.1 - t325 * t12.1 * t18.0;
-        let t328 = t325 * t12.1 * t18.1 + t325 * t12.0 * t15.1 * t18.0;
-        let t329 = t20.1 * t327 - t325 * t12.0 * t15.0 * t20.0;
-        let t330 = t325 * t12.0 * t15.0 * t20.1 + t20.0 * t327;
-        let t331 = t21.1 * t329 - t21.0 * t328;
-        let t332 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-        let t333 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t334 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t335 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t336 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t337 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t338 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t339 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t340 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t341 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t342 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t343 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t344 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t345 = nalgebra::convert::<f64, T>(1.4649999999999999_f64);
-        let t346 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t347 = nalgebra::convert::<f64, T>(0.0015738545000000001_f64);
-        let t348 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t349 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t350 = t49 + t219 - t221 + t10 * t227;
-        let t351 = t10 * t11.0 * t234 - t222;
+        let t330 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t331 = t330 * t11.0 * t14.1 * t17.1 - t329 * t11.1 * t17.0;
+        let t332 = t329 * t11.1 * t17.1 + t329 * t11.0 * t14.1 * t17.0;
+        let t333 = t19.1 * t331 - t329 * t11.0 * t14.0 * t19.0;
+        let t334 = t329 * t11.0 * t14.0 * t19.1 + t19.0 * t331;
+        let t335 = t20.1 * t333 - t20.0 * t332;
+        let t336 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+        let t337 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t338 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t339 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t340 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t341 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t342 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t343 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t344 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t345 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t346 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t347 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t348 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t349 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t350 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t351 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t352 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t353 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t354 = t48 + t223 - t225 + t9 * t231;
+        let t355 = t9 * t10.0 * t238 - t226;
+        let t356 = t9 * t246 - t244;
+        let t357 = t9 * t254 - t252;
+        let t358 = t9 * t272 - t270;
+        let t359 = t9 * t294 - t292;
+        let t360 = t9 * t323 - t321;
+        let t361 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
+        let t362 = t361 + t107 + t110 - t22 * t116;
         (
-            t320,
-            t321,
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
             t330,
             t331,
             t332,
@@ -9329,20 +9541,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t349,
             t350,
             t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
         )
     };
     let (
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
-        t360,
-        t361,
-        t362,
         t363,
         t364,
         t365,
@@ -9364,51 +9576,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t381,
         t382,
         t383,
+        t384,
+        t385,
+        t386,
+        t387,
+        t388,
+        t389,
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
     ) = {
-        let t352 = t10 * t242 - t240;
-        let t353 = t10 * t250 - t248;
-        let t354 = t10 * t268 - t266;
-        let t355 = t10 * t290 - t288;
-        let t356 = t10 * t319 - t317;
-        let t357 = nalgebra::convert::<f64, T>(0.011137000000000001_f64);
-        let t358 = t357 + t106 + t109 - t23 * t24.1 * t110;
-        let t359 = t107 + t23 * t24.0 * t322;
-        let t360 = t200 - t201 - t14 * t237;
-        let t361 = t15.0 * t180 - t15.1 * t244 - t14 * t15.1 * t243;
-        let t362 = t15.0 * t258 + t15.1 * t259 - t14 * t261;
-        let t363 = t15.0 * t278 + t15.1 * t281 + t14 * t283;
-        let t364 = t15.0 * t307 + t15.1 * t310 + t14 * t312;
-        let t365 = t252 + t256 + t257;
-        let t366 = t271 + t276 + t277;
-        let t367 = t300 + t305 + t306;
-        let t368 = t270 + t272 + t273;
-        let t369 = t299 + t301 + t302;
-        let t370 = t10 * nu[1] * t11.1;
-        let t371 = nu[1] + nu[3];
-        let t372 = nu[2] * t12.0;
-        let t373 = nu[4] * t15.0 - t12.0 * t15.1 * t371;
-        let t374 = nu[4] * t15.1 + t12.0 * t15.0 * t371;
-        let t375 = nu[5] + t12.1 * t371;
-        let t376 = t18.1 * t375;
-        let t377 = t18.1 * t373 + t18.0 * t375;
-        let t378 = t18.0 * t373;
-        let t379 = t376 - t378;
-        let t380 = nu[6] - t374;
-        let t381 = t20.1 * t377 - t20.0 * t380;
-        let t382 = t20.1 * t380 + t20.0 * t377;
-        let t383 = nu[7] + t376 - t378;
+        let t363 = t108 + t22 * t23.0 * t326;
+        let t364 = t204 - t205 - t13 * t241;
+        let t365 = t14.0 * t184 - t14.1 * t248 - t13 * t14.1 * t247;
+        let t366 = t14.0 * t262 + t14.1 * t263 - t13 * t265;
+        let t367 = t14.0 * t282 + t14.1 * t285 + t13 * t287;
+        let t368 = t14.0 * t311 + t14.1 * t314 + t13 * t316;
+        let t369 = t256 + t260 + t261;
+        let t370 = t275 + t280 + t281;
+        let t371 = t304 + t309 + t310;
+        let t372 = t274 + t276 + t277;
+        let t373 = t303 + t305 + t306;
+        let t374 = t9 * nu[1] * t10.1;
+        let t375 = nu[1] + nu[3];
+        let t376 = nu[2] * t11.0;
+        let t377 = nu[4] * t14.0 - t11.0 * t14.1 * t375;
+        let t378 = nu[4] * t14.1 + t11.0 * t14.0 * t375;
+        let t379 = nu[5] + t11.1 * t375;
+        let t380 = t17.1 * t379;
+        let t381 = t17.1 * t377 + t17.0 * t379;
+        let t382 = t17.0 * t377;
+        let t383 = t380 - t382;
+        let t384 = nu[6] - t378;
+        let t385 = t19.1 * t381 - t19.0 * t384;
+        let t386 = t19.1 * t384 + t19.0 * t381;
+        let t387 = nu[7] + t380 - t382;
+        let t388 = t20.1 * t385 + t20.0 * t387;
+        let t389 = t20.1 * t387 - t20.0 * t385;
+        let t390 = nu[8] + t386;
+        let t391 = t21.1 * t388 + t21.0 * t390;
+        let t392 = t21.1 * t390 - t21.0 * t388;
+        let t393 = nu[9] - t389;
+        let t394 = t22 * nu[1] * t23.1;
+        let t395 = nu[1] + nu[10];
         (
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
-            t360,
-            t361,
-            t362,
             t363,
             t364,
             t365,
@@ -9430,21 +9644,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t381,
             t382,
             t383,
+            t384,
+            t385,
+            t386,
+            t387,
+            t388,
+            t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
         )
     };
     let (
-        t384,
-        t385,
-        t386,
-        t387,
-        t388,
-        t389,
-        t390,
-        t391,
-        t392,
-        t393,
-        t394,
-        t395,
         t396,
         t397,
         t398,
@@ -9465,53 +9679,57 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t413,
         t414,
         t415,
+        t416,
+        t417,
+        t418,
+        t419,
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
+        t425,
+        t426,
+        t427,
+        t428,
     ) = {
-        let t384 = t21.1 * t381 + t21.0 * t383;
-        let t385 = t21.1 * t383 - t21.0 * t381;
-        let t386 = nu[8] + t382;
-        let t387 = t22.1 * t384 + t22.0 * t386;
-        let t388 = t22.1 * t386 - t22.0 * t384;
-        let t389 = nu[9] - t385;
-        let t390 = t23 * nu[1] * t24.1;
-        let t391 = nu[1] + nu[10];
-        let t392 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t371;
-        let t393 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t12.0 * t371;
-        let t394 = t333 * t12.1 * t371;
-        let t395 = t52 * nu[4];
-        let t396 = (t51 * t12.1 * t371 - t50 * nu[4]);
-        let t397 = t57 * t373;
-        let t398 = t60 * t374;
-        let t399 = t61 * t375;
-        let t400 = (t55 * t375 + t337 * t374);
-        let t401 = t66 * t377;
-        let t402 = t69 * t379;
-        let t403 = t70 * t380;
-        let t404 = (t64 * t380 - t339 * t379);
-        let t405 = t75 * t381;
-        let t406 = t78 * t382;
-        let t407 = t79 * t383;
-        let t408 = (t73 * t383 - t340 * t382);
-        let t409 = (t72 * t382 - t342 * t381);
-        let t410 = t83 * t384;
-        let t411 = t86 * t385;
-        let t412 = t87 * t386;
-        let t413 = (t344 * t385
-            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t386);
-        let t414 = t95 * t389;
-        let t415 = t125 * t388;
+        let t396 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t375;
+        let t397 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t11.0 * t375;
+        let t398 = t337 * t11.1 * t375;
+        let t399 = t51 * nu[4];
+        let t400 = (t50 * t11.1 * t375 - t49 * nu[4]);
+        let t401 = t56 * t377;
+        let t402 = t59 * t378;
+        let t403 = t60 * t379;
+        let t404 = (t54 * t379 + t341 * t378);
+        let t405 = t65 * t381;
+        let t406 = t68 * t383;
+        let t407 = t69 * t384;
+        let t408 = (t63 * t384 - t343 * t383);
+        let t409 = t74 * t385;
+        let t410 = t77 * t386;
+        let t411 = t78 * t387;
+        let t412 = (t72 * t387 - t344 * t386);
+        let t413 = (t71 * t386 - t346 * t385);
+        let t414 = t82 * t388;
+        let t415 = t85 * t389;
+        let t416 = t86 * t390;
+        let t417 = (t348 * t389
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t390);
+        let t418 = t94 * t393;
+        let t419 = t129 * t392;
+        let t420 = t295 * t393;
+        let t421 = (t89 * t393 + t419);
+        let t422 = t101 * nu[11];
+        let t423 = t99 * t24.1 * t395;
+        let t424 = t325 * nu[11];
+        let t425 = (t423 - t98 * nu[11]);
+        let t426 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
+        let t427 = nu[1]
+            * (t233 - nalgebra::convert::<f64, T>(1.772394186_f64)
+                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
+        let t428 = t325 * nu[11] * t24.0;
         (
-            t384,
-            t385,
-            t386,
-            t387,
-            t388,
-            t389,
-            t390,
-            t391,
-            t392,
-            t393,
-            t394,
-            t395,
             t396,
             t397,
             t398,
@@ -9532,22 +9750,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t413,
             t414,
             t415,
+            t416,
+            t417,
+            t418,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
         )
     };
     let (
-        t416,
-        t417,
-        t418,
-        t419,
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
         t429,
         t430,
         t431,
@@ -9567,58 +9785,60 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t445,
         t446,
         t447,
+        t448,
+        t449,
+        t450,
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
+        t456,
+        t457,
+        t458,
+        t459,
+        t460,
+        t461,
     ) = {
-        let t416 = t291 * t389;
-        let t417 = (t90 * t389 + t415);
-        let t418 = t1 * nu[11];
-        let t419 = t321 * nu[11];
-        let t420 = nalgebra::convert::<f64, T>(2.13031_f64) * nu[1];
-        let t421 = nu[1]
-            * (t229 - nalgebra::convert::<f64, T>(1.772394_f64)
-                - nalgebra::convert::<f64, T>(1.486_f64));
-        let t422 = t321 * nu[11] * t25.0;
-        let t423 = t104 * nu[11] * t25.1;
-        let t424 = t423 - t422;
-        let t425 = (nalgebra::convert::<f64, T>(0.0032400000000000007_f64) * nu[11]
-            * t25.1 * t25.0 + nalgebra::convert::<f64, T>(0.00229_f64) * nu[11] * t47
-            - t103 * nu[11] * t46);
-        let t426 = t108 * t424;
-        let t427 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t22.1
-            * t22.0;
-        let t428 = t115 * nu[9] * t44;
-        let t429 = t116 * nu[9] * t43;
-        let t430 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t44;
-        let t431 = t113 * nu[9] * t43;
-        let t432 = nalgebra::convert::<f64, T>(0.005467259_f64) * nu[9] * t22.1 * t22.0;
-        let t433 = t347 * nu[9] * t22.0 + t118 * nu[9] * t22.1;
-        let t434 = t118 * nu[9] * t22.0 - t95 * nu[9] * t22.1;
-        let t435 = t291 * nu[9] * t22.0;
-        let t436 = t89 * nu[9] * t22.1;
-        let t437 = t121 * nu[9] * t22.0;
-        let t438 = t121 * nu[9] * t22.1;
-        let t439 = t438 - t435;
-        let t440 = t436 + t437;
-        let t441 = (t429 - t427 - t428);
-        let t442 = t434;
-        let t443 = t126 * t439;
-        let t444 = t443 - t441;
-        let t445 = t26 * t440;
-        let t446 = t431 - t430 + t432 - t445;
-        let t447 = t429 - t427 - t428 - nalgebra::convert::<f64, T>(0.176_f64) * t439;
+        let t429 = t105 * nu[11] * t24.1;
+        let t430 = t429 - t428;
+        let t431 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
+            * t24.1 * t24.0
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t46
+            - t104 * nu[11] * t45);
+        let t432 = t109 * t430;
+        let t433 = nu[10] * t23.0 * t111;
+        let t434 = t23.1 * t430;
+        let t435 = t114 * nu[10] * t23.1;
+        let t436 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t21.1
+            * t21.0;
+        let t437 = t119 * nu[9] * t43;
+        let t438 = t120 * nu[9] * t42;
+        let t439 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t43;
+        let t440 = t117 * nu[9] * t42;
+        let t441 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t21.1
+            * t21.0;
+        let t442 = t351 * nu[9] * t21.0 + t122 * nu[9] * t21.1;
+        let t443 = t122 * nu[9] * t21.0 - t94 * nu[9] * t21.1;
+        let t444 = t295 * nu[9] * t21.0;
+        let t445 = t88 * nu[9] * t21.1;
+        let t446 = t125 * nu[9] * t21.0;
+        let t447 = t125 * nu[9] * t21.1;
+        let t448 = t447 - t444;
+        let t449 = t445 + t446;
+        let t450 = (t438 - t436 - t437);
+        let t451 = t443;
+        let t452 = t130 * t448;
+        let t453 = t452 - t450;
+        let t454 = t25 * t449;
+        let t455 = t440 - t439 + t441 - t454;
+        let t456 = t438 - t436 - t437 - nalgebra::convert::<f64, T>(0.176_f64) * t448;
+        let t457 = t103 * (t438 - t436 - t437 + t452);
+        let t458 = t112 * nu[8] * t20.1 * t20.0 * t141;
+        let t459 = t103 * t41 * t456;
+        let t460 = t26 * nu[8] * t40 * t138;
+        let t461 = t112 * nu[8] * t39 * t138;
         (
-            t416,
-            t417,
-            t418,
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
             t429,
             t430,
             t431,
@@ -9638,23 +9858,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t445,
             t446,
             t447,
+            t448,
+            t449,
+            t450,
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
+            t456,
+            t457,
+            t458,
+            t459,
+            t460,
+            t461,
         )
     };
     let (
-        t448,
-        t449,
-        t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        t459,
-        t460,
-        t461,
         t462,
         t463,
         t464,
@@ -9673,56 +9893,61 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t477,
         t478,
         t479,
+        t480,
+        t481,
+        t482,
+        t483,
+        t484,
+        t485,
+        t486,
+        t487,
+        t488,
+        t489,
+        t490,
+        t491,
+        t492,
+        t493,
+        t494,
     ) = {
-        let t448 = t102 * (t429 - t427 - t428 + t443);
-        let t449 = t111 * nu[8] * t21.1 * t21.0 * t137;
-        let t450 = t102 * t42 * t447;
-        let t451 = t27 * nu[8] * t41 * t134;
-        let t452 = t111 * nu[8] * t40 * t134;
-        let t453 = t27 * t21.1 * t21.0 * t433;
-        let t454 = nu[8] * t41 * t137;
-        let t455 = nu[8] * t40 * t137;
-        let t456 = t21.1 * t21.0 * t447;
-        let t457 = t346 * nu[8] * t21.1 * t21.0 * t134;
-        let t458 = t42 * t433;
-        let t459 = t21.1 * t446 - nu[8] * t21.0 * t135 - nu[8] * t21.1 * t136
-            + t21.0 * t434;
-        let t460 = nu[8] * t21.1 * t135 + t21.0 * t446 - nu[8] * t21.0 * t136
-            - t21.1 * t434;
-        let t461 = nu[8] * t21.0 * t128;
-        let t462 = t21.1 * t439;
-        let t463 = t142 * nu[8] * t21.1;
-        let t464 = t462 - t461 + t463;
-        let t465 = nu[8] * t21.1 * t128 + t21.0 * t439 + t142 * nu[8] * t21.0;
-        let t466 = (t450 - t449 + t451 - t452 + t453);
-        let t467 = t455 - t454 + t456 - t457 - t458;
-        let t468 = t460;
-        let t469 = t448 - t449 + t450 + t451 - t452 + t453 - t444;
-        let t470 = t102 * (t443 - t441 + t448 - t449 + t450 + t451 - t452 + t453);
-        let t471 = t111 * nu[7] * t20.1 * t20.0 * t154;
-        let t472 = t102 * t39 * t469;
-        let t473 = t27 * nu[7] * t38 * t151;
-        let t474 = t111 * nu[7] * t37 * t151;
-        let t475 = t27 * t20.1 * t20.0 * t459;
-        let t476 = nu[7] * t20.0 * t145;
-        let t477 = t20.1 * t464;
-        let t478 = nu[7] * t20.1 * t146;
-        let t479 = t20.0 * t440;
+        let t462 = t26 * t20.1 * t20.0 * t442;
+        let t463 = nu[8] * t40 * t141;
+        let t464 = nu[8] * t39 * t141;
+        let t465 = t20.1 * t20.0 * t456;
+        let t466 = t350 * nu[8] * t20.1 * t20.0 * t138;
+        let t467 = t41 * t442;
+        let t468 = t20.1 * t455 - nu[8] * t20.0 * t139 - nu[8] * t20.1 * t140
+            + t20.0 * t443;
+        let t469 = nu[8] * t20.1 * t139 + t20.0 * t455 - nu[8] * t20.0 * t140
+            - t20.1 * t443;
+        let t470 = nu[8] * t20.0 * t132;
+        let t471 = t20.1 * t448;
+        let t472 = t146 * nu[8] * t20.1;
+        let t473 = t471 - t470 + t472;
+        let t474 = nu[8] * t20.1 * t132 + t20.0 * t448 + t146 * nu[8] * t20.0;
+        let t475 = (t459 - t458 + t460 - t461 + t462);
+        let t476 = t464 - t463 + t465 - t466 - t467;
+        let t477 = t469;
+        let t478 = t457 - t458 + t459 + t460 - t461 + t462 - t453;
+        let t479 = t103 * (t452 - t450 + t457 - t458 + t459 + t460 - t461 + t462);
+        let t480 = t112 * nu[7] * t19.1 * t19.0 * t158;
+        let t481 = t103 * t38 * t478;
+        let t482 = t26 * nu[7] * t37 * t155;
+        let t483 = t112 * nu[7] * t36 * t155;
+        let t484 = t26 * t19.1 * t19.0 * t468;
+        let t485 = nu[7] * t19.0 * t149;
+        let t486 = t19.1 * t473;
+        let t487 = nu[7] * t19.1 * t150;
+        let t488 = t19.0 * t449;
+        let t489 = t486 - t485 - t487 + t488;
+        let t490 = nu[7] * t19.1 * t149 + t19.0 * t473 - nu[7] * t19.0 * t150
+            - t19.1 * t449;
+        let t491 = (t481 - t480 - t482 + t483 + t484);
+        let t492 = (nu[7] * t36 * t158 - nu[7] * t37 * t158 + t19.1 * t19.0 * t478
+            + t350 * nu[7] * t19.1 * t19.0 * t155 - t38 * t468);
+        let t493 = (nu[7] * t19.1 * t156 + t19.0 * t476 - nu[7] * t19.0 * t157
+            - t19.1 * t469);
+        let t494 = t490;
         (
-            t448,
-            t449,
-            t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            t459,
-            t460,
-            t461,
             t462,
             t463,
             t464,
@@ -9741,24 +9966,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t477,
             t478,
             t479,
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
         )
     };
     let (
-        t480,
-        t481,
-        t482,
-        t483,
-        t484,
-        t485,
-        t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-        t493,
-        t494,
         t495,
         t496,
         t497,
@@ -9776,62 +10001,61 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t509,
         t510,
         t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
     ) = {
-        let t480 = t477 - t476 - t478 + t479;
-        let t481 = nu[7] * t20.1 * t145 + t20.0 * t464 - nu[7] * t20.0 * t146
-            - t20.1 * t440;
-        let t482 = (t472 - t471 - t473 + t474 + t475);
-        let t483 = (nu[7] * t37 * t154 - nu[7] * t38 * t154 + t20.1 * t20.0 * t469
-            + t346 * nu[7] * t20.1 * t20.0 * t151 - t39 * t459);
-        let t484 = (nu[7] * t20.1 * t152 + t20.0 * t467 - nu[7] * t20.0 * t153
-            - t20.1 * t460);
-        let t485 = t481;
-        let t486 = t162 * t465;
-        let t487 = t164 * t480;
-        let t488 = t470 - t482 + t486 - t487;
-        let t489 = t20.1 * t467 - nu[7] * t20.0 * t152 - nu[7] * t20.1 * t153
-            + t20.0 * t460 - t166 * t480 + t16 * t465;
-        let t490 = t17 * t481;
-        let t491 = t483 + t490;
-        let t492 = t19 * t481;
-        let t493 = t492 - t484;
-        let t494 = t470 - t471 + t472 - t473 + t474 + t475 + t486
-            - ((t448 - t466 - t487));
-        let t495 = t102
-            * (t448 - t466 + t470 - t471 + t472 - t473 + t474 + t475 + t486 - t487);
-        let t496 = t111 * nu[6] * t18.1 * t18.0 * t177;
-        let t497 = t102 * t36 * t494;
-        let t498 = t27 * nu[6] * t35 * t174;
-        let t499 = t111 * nu[6] * t34 * t174;
-        let t500 = t111 * t18.1 * t18.0 * t489;
-        let t501 = nu[6] * t35 * t177;
-        let t502 = nu[6] * t34 * t177;
-        let t503 = t18.1 * t18.0 * t494;
-        let t504 = t346 * nu[6] * t18.1 * t18.0 * t174;
-        let t505 = t36 * t489;
-        let t506 = nu[6] * t18.1 * t175 - t18.0 * t491 - nu[6] * t18.0 * t176
-            + t18.1 * t493;
-        let t507 = nu[6] * t18.0 * t168;
-        let t508 = t18.1 * t480;
-        let t509 = nu[6] * t18.1 * t168;
-        let t510 = t18.0 * t480;
-        let t511 = nu[6] * t18.0 * t169;
+        let t495 = t166 * t474;
+        let t496 = t168 * t489;
+        let t497 = t479 - t491 + t495 - t496;
+        let t498 = t19.1 * t476 - nu[7] * t19.0 * t156 - nu[7] * t19.1 * t157
+            + t19.0 * t469 - t170 * t489 + t15 * t474;
+        let t499 = t16 * t490;
+        let t500 = t492 + t499;
+        let t501 = t18 * t490;
+        let t502 = t501 - t493;
+        let t503 = t479 - t480 + t481 - t482 + t483 + t484 + t495
+            - ((t457 - t475 - t496));
+        let t504 = t103
+            * (t457 - t475 + t479 - t480 + t481 - t482 + t483 + t484 + t495 - t496);
+        let t505 = t112 * nu[6] * t17.1 * t17.0 * t181;
+        let t506 = t103 * t35 * t503;
+        let t507 = t26 * nu[6] * t34 * t178;
+        let t508 = t112 * nu[6] * t33 * t178;
+        let t509 = t112 * t17.1 * t17.0 * t498;
+        let t510 = nu[6] * t34 * t181;
+        let t511 = nu[6] * t33 * t181;
+        let t512 = t17.1 * t17.0 * t503;
+        let t513 = t350 * nu[6] * t17.1 * t17.0 * t178;
+        let t514 = t35 * t498;
+        let t515 = nu[6] * t17.1 * t179 - t17.0 * t500 - nu[6] * t17.0 * t180
+            + t17.1 * t502;
+        let t516 = nu[6] * t17.0 * t172;
+        let t517 = t17.1 * t489;
+        let t518 = nu[6] * t17.1 * t172;
+        let t519 = t17.0 * t489;
+        let t520 = nu[6] * t17.0 * t173;
+        let t521 = t17.1 * t474;
+        let t522 = nu[6] * t17.1 * t173;
+        let t523 = t17.0 * t474;
+        let t524 = t517 - t516 - t522 - t523;
+        let t525 = t518 + t519 - t520 + t521;
+        let t526 = (t506 - t505 + t507 - t508 - t509);
+        let t527 = t515;
         (
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
             t495,
             t496,
             t497,
@@ -9849,81 +10073,6 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t509,
             t510,
             t511,
-        )
-    };
-    let (
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
-        t540,
-        t541,
-        t542,
-        t543,
-    ) = {
-        let t512 = t18.1 * t465;
-        let t513 = nu[6] * t18.1 * t169;
-        let t514 = t18.0 * t465;
-        let t515 = t508 - t507 - t513 - t514;
-        let t516 = t509 + t510 - t511 + t512;
-        let t517 = (t497 - t496 + t498 - t499 - t500);
-        let t518 = t506;
-        let t519 = t185 * t515;
-        let t520 = t495 - t517 + t519;
-        let t521 = (nu[6] * t18.0 * t175 + t18.1 * t491 + nu[6] * t18.1 * t176
-            + t18.0 * t493) - t490;
-        let t522 = t17 * t516;
-        let t523 = t502 - t501 + t503 - t504 + t505 - t522;
-        let t524 = t495 - t496 + t497 + t498 - t499 - t500
-            - ((t470 - t482 + t486 - t487 + t519));
-        let t525 = t102
-            * (t470 - t482 + t486 - t487 + t495 - t496 + t497 + t498 - t499 - t500
-                + t519);
-        let t526 = t111 * nu[5] * t15.1 * t15.0 * t197;
-        let t527 = t102 * t33 * t524;
-        let t528 = t27 * nu[5] * t32 * t194;
-        let t529 = t111 * nu[5] * t31 * t194;
-        let t530 = t111 * t15.1 * t15.0 * t521;
-        let t531 = nu[5] * t32 * t197;
-        let t532 = nu[5] * t31 * t197;
-        let t533 = t15.1 * t15.0 * t524;
-        let t534 = t346 * nu[5] * t15.1 * t15.0 * t194;
-        let t535 = t33 * t521;
-        let t536 = nu[5] * t15.0 * t188;
-        let t537 = t15.1 * t515;
-        let t538 = nu[5] * t15.1 * t189;
-        let t539 = t15.0 * t481;
-        let t540 = t537 - t536 - t538 - t539;
-        let t541 = nu[5] * t15.1 * t188 + t15.0 * t515 - nu[5] * t15.0 * t189
-            + t15.1 * t481;
-        let t542 = (nu[5] * t15.1 * t195 + t15.0 * t523 + nu[5] * t15.0 * t196
-            - t15.1 * t506);
-        let t543 = t206 * t516;
-        (
             t512,
             t513,
             t514,
@@ -9940,25 +10089,25 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t525,
             t526,
             t527,
-            t528,
-            t529,
-            t530,
-            t531,
-            t532,
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-            t539,
-            t540,
-            t541,
-            t542,
-            t543,
         )
     };
     let (
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
         t544,
         t545,
         t546,
@@ -9976,64 +10125,70 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t558,
         t559,
         t560,
-        t561,
-        t562,
-        t563,
-        t564,
-        t565,
-        t566,
-        t567,
-        t568,
-        t569,
-        t570,
-        t571,
-        t572,
-        t573,
-        t574,
-        t575,
     ) = {
-        let t544 = t14 * t541;
-        let t545 = t102
-            * (t495 - t517 + t519 + t525 - t526 + t527 + t528 - t529 - t530 + t543);
-        let t546 = nu[4] * t12.0 * t209;
-        let t547 = t12.1 * t540;
-        let t548 = nu[4] * t12.1 * t210;
-        let t549 = t12.0 * t516;
-        let t550 = t547 - t546 + t548 + t549;
-        let t551 = (t102 * t30 * (t525 - t526 + t527 + t528 - t529 - t530 + t543 - t520)
-            - t111 * nu[4] * t12.1 * t12.0 * t218 + t27 * nu[4] * t29 * t215
-            - t111 * nu[4] * t28 * t215
-            - t111 * t12.1 * t12.0
-                * (t14 * t540
-                    - ((t15.1 * t523 - nu[5] * t15.0 * t195 + nu[5] * t15.1 * t196
-                        + t15.0 * t506))));
-        let t552 = nu[3] * t11.0 * t223;
-        let t553 = t11.1 * t550;
-        let t554 = nu[3] * t11.1 * t224;
-        let t555 = t11.0 * t541;
-        let t556 = (nu[10] * t24.1 * t110 + t24.0 * t424 + nu[3] * t11.1 * t223
-            + t11.0 * t550 - nu[3] * t11.0 * t224 + t11.1 * t541);
-        let t557 = t223 * t371;
-        let t558 = t224 * t371;
-        let t559 = t541;
-        let t560 = t102 * (t545 - t551);
-        let t561 = t12.1 * t212 * t371;
-        let t562 = t12.0 * t215 * t371;
-        let t563 = t12.1 * t215 * t371;
-        let t564 = t12.0 * t213 * t371;
-        let t565 = t12.0 * t211 * t371;
-        let t566 = t12.1 * t211 * t371;
-        let t567 = t12.1 * t214 * t371;
-        let t568 = nu[4] * t217;
-        let t569 = nu[4] * t216;
-        let t570 = t12.0 * t214 * t371;
-        let t571 = nu[4] * t209;
-        let t572 = nu[4] * t210;
-        let t573 = t12.1 * t210 * t371 - ((t12.0 * t209 * t371 - t12.1 * t210 * t371))
-            - t12.0 * t209 * t371;
-        let t574 = t191 * t374;
-        let t575 = t194 * t373;
+        let t528 = t189 * t524;
+        let t529 = t504 - t526 + t528;
+        let t530 = (nu[6] * t17.0 * t179 + t17.1 * t500 + nu[6] * t17.1 * t180
+            + t17.0 * t502) - t499;
+        let t531 = t16 * t525;
+        let t532 = t511 - t510 + t512 - t513 + t514 - t531;
+        let t533 = t504 - t505 + t506 + t507 - t508 - t509
+            - ((t479 - t491 + t495 - t496 + t528));
+        let t534 = t103
+            * (t479 - t491 + t495 - t496 + t504 - t505 + t506 + t507 - t508 - t509
+                + t528);
+        let t535 = t112 * nu[5] * t14.1 * t14.0 * t201;
+        let t536 = t103 * t32 * t533;
+        let t537 = t26 * nu[5] * t31 * t198;
+        let t538 = t112 * nu[5] * t30 * t198;
+        let t539 = t112 * t14.1 * t14.0 * t530;
+        let t540 = nu[5] * t31 * t201;
+        let t541 = nu[5] * t30 * t201;
+        let t542 = t14.1 * t14.0 * t533;
+        let t543 = t350 * nu[5] * t14.1 * t14.0 * t198;
+        let t544 = t32 * t530;
+        let t545 = nu[5] * t14.0 * t192;
+        let t546 = t14.1 * t524;
+        let t547 = nu[5] * t14.1 * t193;
+        let t548 = t14.0 * t490;
+        let t549 = t546 - t545 - t547 - t548;
+        let t550 = nu[5] * t14.1 * t192 + t14.0 * t524 - nu[5] * t14.0 * t193
+            + t14.1 * t490;
+        let t551 = (nu[5] * t14.1 * t199 + t14.0 * t532 + nu[5] * t14.0 * t200
+            - t14.1 * t515);
+        let t552 = t210 * t525;
+        let t553 = t13 * t550;
+        let t554 = t103
+            * (t504 - t526 + t528 + t534 - t535 + t536 + t537 - t538 - t539 + t552);
+        let t555 = nu[4] * t11.0 * t213;
+        let t556 = t11.1 * t549;
+        let t557 = nu[4] * t11.1 * t214;
+        let t558 = t11.0 * t525;
+        let t559 = t556 - t555 + t557 + t558;
+        let t560 = (t103 * t29 * (t534 - t535 + t536 + t537 - t538 - t539 + t552 - t529)
+            - t112 * nu[4] * t11.1 * t11.0 * t222 + t26 * nu[4] * t28 * t219
+            - t112 * nu[4] * t27 * t219
+            - t112 * t11.1 * t11.0
+                * (t13 * t549
+                    - ((t14.1 * t532 - nu[5] * t14.0 * t199 + nu[5] * t14.1 * t200
+                        + t14.0 * t515))));
         (
+            t528,
+            t529,
+            t530,
+            t531,
+            t532,
+            t533,
+            t534,
+            t535,
+            t536,
+            t537,
+            t538,
+            t539,
+            t540,
+            t541,
+            t542,
+            t543,
             t544,
             t545,
             t546,
@@ -10051,24 +10206,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t558,
             t559,
             t560,
-            t561,
-            t562,
-            t563,
-            t564,
-            t565,
-            t566,
-            t567,
-            t568,
-            t569,
-            t570,
-            t571,
-            t572,
-            t573,
-            t574,
-            t575,
         )
     };
     let (
+        t561,
+        t562,
+        t563,
+        t564,
+        t565,
+        t566,
+        t567,
+        t568,
+        t569,
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
         t576,
         t577,
         t578,
@@ -10087,54 +10242,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t591,
         t592,
         t593,
-        t594,
-        t595,
-        t596,
-        t597,
-        t598,
-        t599,
-        t600,
-        t601,
-        t602,
-        t603,
-        t604,
-        t605,
-        t606,
-        t607,
     ) = {
-        let t576 = t194 * t374;
-        let t577 = t192 * t373;
-        let t578 = t190 * t373;
-        let t579 = t190 * t374;
-        let t580 = t193 * t374;
-        let t581 = t196 * t375;
-        let t582 = t195 * t375;
-        let t583 = t193 * t373;
-        let t584 = t188 * t375;
-        let t585 = t189 * t375;
-        let t586 = t189 * t374 + t188 * t373 + (t188 * t373 + t189 * t374);
-        let t587 = t171 * t379;
-        let t588 = t174 * t377;
-        let t589 = t174 * t379;
-        let t590 = t172 * t377;
-        let t591 = t170 * t377;
-        let t592 = t170 * t379;
-        let t593 = t173 * t379;
-        let t594 = t176 * t380;
-        let t595 = t175 * t380;
-        let t596 = t173 * t377;
-        let t597 = t168 * t380;
-        let t598 = t169 * t380;
-        let t599 = t465;
-        let t600 = t169 * t379 + t168 * t377 + (t168 * t377 + t169 * t379);
-        let t601 = t148 * t382;
-        let t602 = t151 * t381;
-        let t603 = t151 * t382;
-        let t604 = t149 * t381;
-        let t605 = t147 * t381;
-        let t606 = t147 * t382;
-        let t607 = t150 * t382;
+        let t561 = nu[3] * t10.0 * t227;
+        let t562 = t10.1 * t559;
+        let t563 = nu[3] * t10.1 * t228;
+        let t564 = t10.0 * t550;
+        let t565 = (nu[10] * t23.1 * t111 + t23.0 * t430 - t114 * nu[10] * t23.0
+            + nu[3] * t10.1 * t227 + t10.0 * t559 - nu[3] * t10.0 * t228 + t10.1 * t550);
+        let t566 = t227 * t375;
+        let t567 = t228 * t375;
+        let t568 = t550;
+        let t569 = t103 * (t554 - t560);
+        let t570 = t11.1 * t216 * t375;
+        let t571 = t11.0 * t219 * t375;
+        let t572 = t11.1 * t219 * t375;
+        let t573 = t11.0 * t217 * t375;
+        let t574 = t11.0 * t215 * t375;
+        let t575 = t11.1 * t215 * t375;
+        let t576 = t11.1 * t218 * t375;
+        let t577 = nu[4] * t221;
+        let t578 = nu[4] * t220;
+        let t579 = t11.0 * t218 * t375;
+        let t580 = nu[4] * t213;
+        let t581 = nu[4] * t214;
+        let t582 = t11.1 * t214 * t375 - ((t11.0 * t213 * t375 - t11.1 * t214 * t375))
+            - t11.0 * t213 * t375;
+        let t583 = t195 * t378;
+        let t584 = t198 * t377;
+        let t585 = t198 * t378;
+        let t586 = t196 * t377;
+        let t587 = t194 * t377;
+        let t588 = t194 * t378;
+        let t589 = t197 * t378;
+        let t590 = t200 * t379;
+        let t591 = t199 * t379;
+        let t592 = t197 * t377;
+        let t593 = t192 * t379;
         (
+            t561,
+            t562,
+            t563,
+            t564,
+            t565,
+            t566,
+            t567,
+            t568,
+            t569,
+            t570,
+            t571,
+            t572,
+            t573,
+            t574,
+            t575,
             t576,
             t577,
             t578,
@@ -10153,23 +10312,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t591,
             t592,
             t593,
-            t594,
-            t595,
-            t596,
-            t597,
-            t598,
-            t599,
-            t600,
-            t601,
-            t602,
-            t603,
-            t604,
-            t605,
-            t606,
-            t607,
         )
     };
     let (
+        t594,
+        t595,
+        t596,
+        t597,
+        t598,
+        t599,
+        t600,
+        t601,
+        t602,
+        t603,
+        t604,
+        t605,
+        t606,
+        t607,
         t608,
         t609,
         t610,
@@ -10189,54 +10348,55 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t624,
         t625,
         t626,
-        t627,
-        t628,
-        t629,
-        t630,
-        t631,
-        t632,
-        t633,
-        t634,
-        t635,
-        t636,
-        t637,
-        t638,
-        t639,
     ) = {
-        let t608 = t153 * t383;
-        let t609 = t152 * t383;
-        let t610 = t150 * t381;
-        let t611 = t145 * t383;
-        let t612 = t146 * t383;
-        let t613 = t102 * (t448 - t466);
-        let t614 = t145 * t381 - t146 * t382 - ((t146 * t382 - t145 * t381));
-        let t615 = t131 * t385;
-        let t616 = t134 * t384;
-        let t617 = t134 * t385;
-        let t618 = t132 * t384;
-        let t619 = t130 * t384;
-        let t620 = t130 * t385;
-        let t621 = t133 * t385;
-        let t622 = t136 * t386;
-        let t623 = t135 * t386;
-        let t624 = t133 * t384;
-        let t625 = t128 * t386;
-        let t626 = t142 * t386;
-        let t627 = t128 * t384 - t129 * t385 - ((t142 * t385 - t128 * t384));
-        let t628 = nalgebra::convert::<f64, T>(0.00136681475_f64) * t387;
-        let t629 = t125 * t387;
-        let t630 = t118 * t389;
-        let t631 = t121 * t389;
-        let t632 = t115 * t388;
-        let t633 = t632 + nalgebra::convert::<f64, T>(0.004762067499999999_f64) * t387
-            + nalgebra::convert::<f64, T>(0.0031477090000000003_f64) * t389;
-        let t634 = t417 - t415 + t631;
-        let t635 = t631 - ((t417 - t415));
-        let t636 = t89 * t387 - t90 * t388 - ((t121 * t388 - t291 * t387));
-        let t637 = t110 * t391;
-        let t638 = t102 * (t426 - t425);
-        let t639 = nalgebra::convert::<f64, T>(0.001145_f64) * t25.0 * t391;
+        let t594 = t193 * t379;
+        let t595 = t193 * t378 + t192 * t377 + (t192 * t377 + t193 * t378);
+        let t596 = t175 * t383;
+        let t597 = t178 * t381;
+        let t598 = t178 * t383;
+        let t599 = t176 * t381;
+        let t600 = t174 * t381;
+        let t601 = t174 * t383;
+        let t602 = t177 * t383;
+        let t603 = t180 * t384;
+        let t604 = t179 * t384;
+        let t605 = t177 * t381;
+        let t606 = t172 * t384;
+        let t607 = t173 * t384;
+        let t608 = t474;
+        let t609 = t173 * t383 + t172 * t381 + (t172 * t381 + t173 * t383);
+        let t610 = t152 * t386;
+        let t611 = t155 * t385;
+        let t612 = t155 * t386;
+        let t613 = t153 * t385;
+        let t614 = t151 * t385;
+        let t615 = t151 * t386;
+        let t616 = t154 * t386;
+        let t617 = t157 * t387;
+        let t618 = t156 * t387;
+        let t619 = t154 * t385;
+        let t620 = t149 * t387;
+        let t621 = t150 * t387;
+        let t622 = t103 * (t457 - t475);
+        let t623 = t149 * t385 - t150 * t386 - ((t150 * t386 - t149 * t385));
+        let t624 = t135 * t389;
+        let t625 = t138 * t388;
+        let t626 = t138 * t389;
         (
+            t594,
+            t595,
+            t596,
+            t597,
+            t598,
+            t599,
+            t600,
+            t601,
+            t602,
+            t603,
+            t604,
+            t605,
+            t606,
+            t607,
             t608,
             t609,
             t610,
@@ -10256,22 +10416,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t624,
             t625,
             t626,
-            t627,
-            t628,
-            t629,
-            t630,
-            t631,
-            t632,
-            t633,
-            t634,
-            t635,
-            t636,
-            t637,
-            t638,
-            t639,
         )
     };
     let (
+        t627,
+        t628,
+        t629,
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
+        t637,
+        t638,
+        t639,
         t640,
         t641,
         t642,
@@ -10292,53 +10452,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t657,
         t658,
         t659,
-        t660,
-        t661,
-        t662,
-        t663,
-        t664,
-        t665,
-        t666,
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
     ) = {
-        let t640 = nalgebra::convert::<f64, T>(5e-5_f64) * nu[11];
-        let t641 = t103 * t25.1 * t391;
-        let t642 = t104 * t25.1 * t391 - ((t99 * t25.0 * t391 - t100 * t25.1 * t391))
-            - t321 * t25.0 * t391;
-        let t643 = t8 * t642;
-        let t644 = t10 * nu[1] * t11.0 + nu[0] * t11.1;
-        let t645 = nu[0] * t11.0;
-        let t646 = t370 - t645;
-        let t647 = t12.1 * t644;
-        let t648 = t647 - t372;
-        let t649 = nu[2] * t12.1 + t12.0 * t644;
-        let t650 = t14 * nu[4] - t372 + t647;
-        let t651 = t370 + t14 * t12.0 * t371 - t645;
-        let t652 = t15.1 * t651;
-        let t653 = t15.1 * t650 + t15.0 * t651;
-        let t654 = t15.0 * t650;
-        let t655 = t652 - t654;
-        let t656 = t16 * t375 + t652 - t654;
-        let t657 = t649 - t17 * t374;
-        let t658 = t18.1 * t653;
-        let t659 = t18.0 * t657;
-        let t660 = t18.1 * t657;
-        let t661 = t658 + t659;
-        let t662 = t18.0 * t653;
-        let t663 = t660 - t662;
-        let t664 = t658 - t166 * t380 + t659;
-        let t665 = t660 - t17 * t380 - t662;
-        let t666 = t19 * t377 + t16 * t379 - t656;
-        let t667 = t20.1 * t664 - t20.0 * t666;
-        let t668 = t20.1 * t666 + t20.0 * t664;
-        let t669 = t21.1 * t665;
-        let t670 = t21.1 * t667 + t21.0 * t665;
-        let t671 = t21.0 * t667;
+        let t627 = t136 * t388;
+        let t628 = t134 * t388;
+        let t629 = t134 * t389;
+        let t630 = t137 * t389;
+        let t631 = t140 * t390;
+        let t632 = t139 * t390;
+        let t633 = t137 * t388;
+        let t634 = t132 * t390;
+        let t635 = t146 * t390;
+        let t636 = t132 * t388 - t133 * t389 - ((t146 * t389 - t132 * t388));
+        let t637 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t391;
+        let t638 = t129 * t391;
+        let t639 = t122 * t393;
+        let t640 = t125 * t393;
+        let t641 = t119 * t392;
+        let t642 = t641 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t391
+            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t393;
+        let t643 = t421 - t419 + t640;
+        let t644 = t640 - ((t421 - t419));
+        let t645 = t88 * t391 - t89 * t392 - ((t125 * t392 - t295 * t391));
+        let t646 = t111 * t395;
+        let t647 = t114 * t395;
+        let t648 = t103 * (t432 - t431);
+        let t649 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t395;
+        let t650 = t99 * t24.0 * t395;
+        let t651 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
+        let t652 = t105 * nu[11];
+        let t653 = t104 * t24.1 * t395;
+        let t654 = t423 - t425 + t652;
+        let t655 = t652 - ((t423 - t425));
+        let t656 = t105 * t24.1 * t395 - ((t97 * t24.0 * t395 - t98 * t24.1 * t395))
+            - t325 * t24.0 * t395;
+        let t657 = t7 * t656;
+        let t658 = t9 * nu[1] * t10.0 + nu[0] * t10.1;
+        let t659 = nu[0] * t10.0;
         (
+            t627,
+            t628,
+            t629,
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
+            t637,
+            t638,
+            t639,
             t640,
             t641,
             t642,
@@ -10359,21 +10522,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t657,
             t658,
             t659,
-            t660,
-            t661,
-            t662,
-            t663,
-            t664,
-            t665,
-            t666,
-            t667,
-            t668,
-            t669,
-            t670,
-            t671,
         )
     };
     let (
+        t660,
+        t661,
+        t662,
+        t663,
+        t664,
+        t665,
+        t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
         t672,
         t673,
         t674,
@@ -10395,52 +10558,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t690,
         t691,
         t692,
-        t693,
-        t694,
-        t695,
-        t696,
-        t697,
-        t698,
-        t699,
-        t700,
-        t701,
-        t702,
-        t703,
     ) = {
-        let t672 = t669 - t671;
-        let t673 = t10 * t386 + t669 - t671;
-        let t674 = t668 - t26 * t385;
-        let t675 = t22.1 * t670 + t22.0 * t674;
-        let t676 = t22.1 * t674 - t22.0 * t670;
-        let t677 = nu[0] * t24.1 - t23 * nu[1] * t24.0;
-        let t678 = nu[0] * t24.0;
-        let t679 = t390 + t678;
-        let t680 = nalgebra::convert::<f64, T>(0.08_f64) * t391 - t390 - t678;
-        let t681 = t50 * t646;
-        let t682 = t334 * t649;
-        let t683 = t336 * t649;
-        let t684 = t337 * t655;
-        let t685 = t338 * t656;
-        let t686 = t339 * t663;
-        let t687 = t73 * t665;
-        let t688 = t340 * t668;
-        let t689 = t4 * t665;
-        let t690 = t343 * t668;
-        let t691 = t344 * t672;
-        let t692 = t121 * t673;
-        let t693 = t91 * t675;
-        let t694 = t89 * t673;
-        let t695 = t92 * t387 - t94 * t388 - t414 + t692 - t125 * t676;
-        let t696 = nalgebra::convert::<f64, T>(0.028053324350000006_f64) * t388
-            - t94 * t387 - t96 * t389 + t693 + t694;
-        let t697 = t417 + t6 * t675;
-        let t698 = t6 * t676;
-        let t699 = t698 - ((t91 * t387 - t416));
-        let t700 = (t89 * t388 + t121 * t387) + t345 * t673;
-        let t701 = t321 * t680;
-        let t702 = t9 * (nu[2] * t25.1 + t25.0 * t677);
-        let t703 = t99 * nu[11] - t702;
+        let t660 = t374 - t659;
+        let t661 = t11.1 * t658;
+        let t662 = t661 - t376;
+        let t663 = nu[2] * t11.1 + t11.0 * t658;
+        let t664 = t13 * nu[4] - t376 + t661;
+        let t665 = t374 + t13 * t11.0 * t375 - t659;
+        let t666 = t14.1 * t665;
+        let t667 = t14.1 * t664 + t14.0 * t665;
+        let t668 = t14.0 * t664;
+        let t669 = t666 - t668;
+        let t670 = t15 * t379 + t666 - t668;
+        let t671 = t663 - t16 * t378;
+        let t672 = t17.1 * t667;
+        let t673 = t17.0 * t671;
+        let t674 = t17.1 * t671;
+        let t675 = t672 + t673;
+        let t676 = t17.0 * t667;
+        let t677 = t674 - t676;
+        let t678 = t672 - t170 * t384 + t673;
+        let t679 = t674 - t16 * t384 - t676;
+        let t680 = t18 * t381 + t15 * t383 - t670;
+        let t681 = t19.1 * t678 - t19.0 * t680;
+        let t682 = t19.1 * t680 + t19.0 * t678;
+        let t683 = t20.1 * t679;
+        let t684 = t20.1 * t681 + t20.0 * t679;
+        let t685 = t20.0 * t681;
+        let t686 = t683 - t685;
+        let t687 = t9 * t390 + t683 - t685;
+        let t688 = t682 - t25 * t389;
+        let t689 = t21.1 * t684 + t21.0 * t688;
+        let t690 = t21.1 * t688 - t21.0 * t684;
+        let t691 = nu[0] * t23.1 - t22 * nu[1] * t23.0;
+        let t692 = nu[0] * t23.0;
         (
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
             t672,
             t673,
             t674,
@@ -10462,20 +10626,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t690,
             t691,
             t692,
-            t693,
-            t694,
-            t695,
-            t696,
-            t697,
-            t698,
-            t699,
-            t700,
-            t701,
-            t702,
-            t703,
         )
     };
     let (
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
+        t702,
+        t703,
         t704,
         t705,
         t706,
@@ -10498,58 +10662,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t723,
         t724,
         t725,
-        t726,
-        t727,
-        t728,
-        t729,
-        t730,
-        t731,
-        t732,
-        t733,
-        t734,
-        t735,
     ) = {
-        let t704 = t25.1 * (t104 * nu[11] + t9 * (t25.1 * t677 - nu[2] * t25.0));
-        let t705 = t25.0 * t703;
-        let t706 = t97 * t391 + (t321 * t25.1 * t391 + t100 * t25.0 * t391) - t7 * t679
-            + t9 * t680;
-        let t707 = t24.0 * (t7 * t677 + t704 - t705);
-        let t708 = t24.1 * t706;
-        let t709 = t22.1 * t695;
-        let t710 = t22.0 * t696;
-        let t711 = t22.1 * t697;
-        let t712 = t22.0 * t697;
-        let t713 = t22.1 * t699;
-        let t714 = t22.0 * t699;
-        let t715 = t410 + t411 - t412 - t690 + t691 + t709 - t710;
-        let t716 = t86 * t384 + t84 * t385 - t88 * t386 - t82 * t670 - t81 * t668
-            - ((t93 * t389 - t95 * t387 - t96 * t388 + t89 * t676 + t121 * t675))
-            - t26 * (t712 + t713);
-        let t717 = t5 * t670 - t413 + t711 - t714;
-        let t718 = (t82 * t384 + nalgebra::convert::<f64, T>(0.09996_f64) * t386)
-            + t5 * t672 + t700;
-        let t719 = t21.1 * t715;
-        let t720 = t21.0 * t716;
-        let t721 = t21.1 * t717;
-        let t722 = t21.0 * t717;
-        let t723 = t21.1 * t718;
-        let t724 = t21.0 * t718;
-        let t725 = t405 + t406 - t407 + t687 - t688 + t719 - t720;
-        let t726 = t80 * t383 - t78 * t381 - t76 * t382 - t74 * t667 + t341 * t665
-            - ((t85 * t386 - t87 * t384 - t88 * t385 + t81 * t672 + t343 * t670
-                + t22.0 * t695 + t22.1 * t696 + t26 * t700));
-        let t727 = t4 * t667 - t408 + t721 - t724;
-        let t728 = (t341 * t383 - t74 * t381) + t4 * t668
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t668
-                - ((t81 * t385 + t343 * t384)) + t712 + t713);
-        let t729 = t20.1 * t725;
-        let t730 = t20.0 * t726;
-        let t731 = t20.1 * t727;
-        let t732 = t20.0 * t728;
-        let t733 = t20.0 * t727 - t20.1 * t728;
-        let t734 = t166 * t733;
-        let t735 = t401 + t402 + t403 - t685 - t686 + t729 - t730 - t734;
+        let t693 = t394 + t692;
+        let t694 = nalgebra::convert::<f64, T>(0.08_f64) * t395 - t394 - t692;
+        let t695 = t24.1 * t691 - nu[2] * t24.0;
+        let t696 = t49 * t660;
+        let t697 = t338 * t663;
+        let t698 = t340 * t663;
+        let t699 = t341 * t669;
+        let t700 = t342 * t670;
+        let t701 = t343 * t677;
+        let t702 = t72 * t679;
+        let t703 = t344 * t682;
+        let t704 = t3 * t679;
+        let t705 = t347 * t682;
+        let t706 = t348 * t686;
+        let t707 = t125 * t687;
+        let t708 = t90 * t689;
+        let t709 = t88 * t687;
+        let t710 = t91 * t391 - t93 * t392 - t418 + t707 - t129 * t690;
+        let t711 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t392 - t93 * t391
+            - t95 * t393 + t708 + t709;
+        let t712 = t421 + t5 * t689;
+        let t713 = t5 * t690;
+        let t714 = t713 - ((t90 * t391 - t420));
+        let t715 = (t88 * t392 + t125 * t391) + t349 * t687;
+        let t716 = t99 * t695;
+        let t717 = t325 * t694;
+        let t718 = t8 * (nu[2] * t24.1 + t24.0 * t691);
+        let t719 = (t114 * t24.0 * t395 + t424) - t718;
+        let t720 = t24.1 * (t8 * t695 - t425);
+        let t721 = t24.0 * t719;
+        let t722 = t96 * t395 + (t325 * t24.1 * t395 + t98 * t24.0 * t395) - t6 * t693
+            + t8 * t694;
+        let t723 = t23.0 * (t6 * t691 + t720 - t721);
+        let t724 = t23.1 * t722;
+        let t725 = t21.1 * t710;
         (
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
+            t702,
+            t703,
             t704,
             t705,
             t706,
@@ -10572,19 +10732,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t723,
             t724,
             t725,
-            t726,
-            t727,
-            t728,
-            t729,
-            t730,
-            t731,
-            t732,
-            t733,
-            t734,
-            t735,
         )
     };
     let (
+        t726,
+        t727,
+        t728,
+        t729,
+        t730,
+        t731,
+        t732,
+        t733,
+        t734,
+        t735,
         t736,
         t737,
         t738,
@@ -10608,62 +10768,63 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t756,
         t757,
         t758,
-        t759,
-        t760,
-        t761,
-        t762,
-        t763,
-        t764,
-        t765,
-        t766,
-        t767,
     ) = {
-        let t736 = t69 * t377 + t67 * t379 - t71 * t380 - t79 * t381 - t80 * t382
-            + t77 * t383 + t65 * t661 - t63 * t656 + t72 * t668 - t342 * t667
-            + t21.0 * t715 + t21.1 * t716 - t17 * t733;
-        let t737 = t3 * t661 - t404 + t731 + t732;
-        let t738 = t3 * t663
-            - ((t65 * t377 + nalgebra::convert::<f64, T>(0.1908284_f64) * t380)) - t409
-            + t689 + t722 + t723;
-        let t739 = (t63 * t379 + t338 * t377)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t656 - t733;
-        let t740 = t18.1 * t735;
-        let t741 = t18.0 * t736;
-        let t742 = t18.1 * t737;
-        let t743 = t18.0 * t737;
-        let t744 = t18.1 * t738;
-        let t745 = t18.0 * t738;
-        let t746 = t58 * t374 - t60 * t373 - t62 * t375 - t56 * t653 - t54 * t649
-            - ((t70 * t377 - t71 * t379 + t68 * t380 - t63 * t663 - t338 * t661
-                - ((t20.0 * t725 + t20.1 * t726)) - t17 * (t689 - t409 + t722 + t723)
-                - t166 * (t731 + t732))) - t17 * (t743 + t744);
-        let t747 = t2 * t653 - t400 + t742 - t745;
-        let t748 = (t56 * t373 + nalgebra::convert::<f64, T>(0.08877_f64) * t375)
-            + t2 * t655 - t739;
-        let t749 = t15.1 * (t397 - t398 - t399 + t683 + t684 + t740 - t741);
-        let t750 = t15.0 * t746;
-        let t751 = t15.1 * t747;
-        let t752 = t15.0 * t747;
-        let t753 = t15.1 * t748;
-        let t754 = t15.0 * t748;
-        let t755 = t13 * (t752 + t753);
-        let t756 = (t335 * nu[4] - t334 * t12.0 * t371) + t0 * t649
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t649
-                - ((t54 * t374 - t336 * t373)) + t743 + t744);
-        let t757 = t12.1 * (t0 * t648 - t396 + t751 - t754);
-        let t758 = t12.0 * t756;
-        let t759 = t48 * t371 - ((t335 * t12.1 * t371 - t50 * t12.0 * t371)) + t752
-            + t753 + nalgebra::convert::<f64, T>(5.616_f64) * t646;
-        let t760 = t11.0
-            * (nalgebra::convert::<f64, T>(4.97_f64) * t644 - t392 + t757 + t758);
-        let t761 = t11.1 * t759;
-        let t762 = nalgebra::convert::<f64, T>(16.787_f64) * t646;
-        let t763 = t759;
-        let t764 = t762 - t557 - t559 - t763;
-        let t765 = t557 + t559 + (t762 - t763);
-        let t766 = nalgebra::convert::<f64, T>(11.817_f64) * t644;
-        let t767 = t547 - t392 - t546 + t548 + t549 - t558 + t757 + t758 - t766;
+        let t726 = t21.0 * t711;
+        let t727 = t21.1 * t712;
+        let t728 = t21.0 * t712;
+        let t729 = t21.1 * t714;
+        let t730 = t21.0 * t714;
+        let t731 = t414 + t415 - t416 - t705 + t706 + t725 - t726;
+        let t732 = t85 * t388 + t83 * t389 - t87 * t390 - t81 * t684 - t80 * t682
+            - ((t92 * t393 - t94 * t391 - t95 * t392 + t88 * t690 + t125 * t689))
+            - t25 * (t728 + t729);
+        let t733 = t4 * t684 - t417 + t727 - t730;
+        let t734 = (t81 * t388 + nalgebra::convert::<f64, T>(0.09996_f64) * t390)
+            + t4 * t686 + t715;
+        let t735 = t20.1 * t731;
+        let t736 = t20.0 * t732;
+        let t737 = t20.1 * t733;
+        let t738 = t20.0 * t733;
+        let t739 = t20.1 * t734;
+        let t740 = t20.0 * t734;
+        let t741 = t409 + t410 - t411 + t702 - t703 + t735 - t736;
+        let t742 = t79 * t387 - t77 * t385 - t75 * t386 - t73 * t681 + t345 * t679
+            - ((t84 * t390 - t86 * t388 - t87 * t389 + t80 * t686 + t347 * t684
+                + t21.0 * t710 + t21.1 * t711 + t25 * t715));
+        let t743 = t3 * t681 - t412 + t737 - t740;
+        let t744 = (t345 * t387 - t73 * t385) + t3 * t682
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t682
+                - ((t80 * t389 + t347 * t388)) + t728 + t729);
+        let t745 = t19.1 * t741;
+        let t746 = t19.0 * t742;
+        let t747 = t19.1 * t743;
+        let t748 = t19.0 * t744;
+        let t749 = t19.0 * t743 - t19.1 * t744;
+        let t750 = t170 * t749;
+        let t751 = t405 + t406 + t407 - t700 - t701 + t745 - t746 - t750;
+        let t752 = t68 * t381 + t66 * t383 - t70 * t384 - t78 * t385 - t79 * t386
+            + t76 * t387 + t64 * t675 - t62 * t670 + t71 * t682 - t346 * t681
+            + t20.0 * t731 + t20.1 * t732 - t16 * t749;
+        let t753 = t2 * t675 - t408 + t747 + t748;
+        let t754 = t2 * t677
+            - ((t64 * t381 + nalgebra::convert::<f64, T>(0.1908284_f64) * t384)) - t413
+            + t704 + t738 + t739;
+        let t755 = (t62 * t383 + t342 * t381)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t670 - t749;
+        let t756 = t17.1 * t751;
+        let t757 = t17.0 * t752;
+        let t758 = t17.1 * t753;
         (
+            t726,
+            t727,
+            t728,
+            t729,
+            t730,
+            t731,
+            t732,
+            t733,
+            t734,
+            t735,
             t736,
             t737,
             t738,
@@ -10687,18 +10848,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t756,
             t757,
             t758,
-            t759,
-            t760,
-            t761,
-            t762,
-            t763,
-            t764,
-            t765,
-            t766,
-            t767,
         )
     };
     let (
+        t759,
+        t760,
+        t761,
+        t762,
+        t763,
+        t764,
+        t765,
+        t766,
+        t767,
         t768,
         t769,
         t770,
@@ -10723,68 +10884,62 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t789,
         t790,
         t791,
-        t792,
-        t793,
-        t794,
-        t795,
-        t796,
-        t797,
-        t798,
-        t799,
     ) = {
-        let t768 = t547 - t546 + t548 + t549 - t558 - ((t757 - t392 + t758 - t766));
-        let t769 = t211 * t648;
-        let t770 = t211 * t649;
-        let t771 = nalgebra::convert::<f64, T>(11.817_f64) * t649;
-        let t772 = t209 * t646;
-        let t773 = t210 * t646;
-        let t774 = (t333 * t12.0 * t371
-            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t12.1 * t371
-            + t53 * nu[4] + t51 * t648 + t335 * t646
-            - ((t59 * t375 - t61 * t373 - t62 * t374 + t54 * t655 - t336 * t653
-                + t18.0 * t735 + t18.1 * t736 - t17 * t739)));
-        let t775 = t756;
-        let t776 = t509 + t510 - t511 + t512 + t565 - t571 - t771 + t775;
-        let t777 = t509 + t510 - t511 + t512 - t571 - ((t565 - t771 + t775));
-        let t778 = nalgebra::convert::<f64, T>(11.171_f64) * t648;
-        let t779 = t537 - t396 - t536 - t538 - t539 + t566 + t572 + t751 - t754 - t778;
-        let t780 = t537 - t536 - t538 - t539 + t572
-            - ((t566 - t396 + t751 - t754 - t778));
-        let t781 = t102 * t12.1 * t776 - t348 * t12.0 * t779;
-        let t782 = (t102 * t12.0
-            * (t532 - t531 + t533 - t534 + t535 - t561 + t562 - t567 - t568 + t769 - t772
-                - t774)
-            + t102 * t12.1
-                * (t394 - t393 + t395 - t542 + t544 - t563 + t564 + t569 + t570 - t681
-                    + t682 + t749 - t750 - t755 - t770 + t773));
-        let t783 = t102 * t12.1 * t777 - t348 * t12.0 * t780;
-        let t784 = (t102 * t12.0
-            * (t532 - t531 + t533 - t534 + t535 - t567 - t568 - t772
-                - ((t562 - t561 + t769 - t774)))
-            + t102 * t12.1
-                * (t544 - t542 + t569 + t570 + t773
-                    - ((t394 - t393 + t395 - t563 + t564 - t681 + t682 + t749 - t750
-                        - t755 - t770))));
-        let t785 = t190 * t653;
-        let t786 = t190 * t655;
-        let t787 = nalgebra::convert::<f64, T>(11.171_f64) * t655;
-        let t788 = t188 * t649;
-        let t789 = t189 * t649;
-        let t790 = t746;
-        let t791 = t748;
-        let t792 = t502 - t501 + t503 - t504 + t505 - t522 + t574 - t575 + t580 + t581
-            + t785 - t788 - t790;
-        let t793 = t502 - t501 + t503 - t504 + t505 - t522 + t580 + t581 - t788
-            - ((t574 - t575 + t785 - t790));
-        let t794 = t397 - t398 - t399 - t518 + t576 - t577 + t582 - t583 + t683 + t684
-            + t740 - t741 + t786 - t789;
-        let t795 = t582 - t518 - t583 - t789
-            - ((t397 - t398 - t399 + t576 - t577 + t683 + t684 + t740 - t741 + t786));
-        let t796 = t787 - t485 - t578 - t584 - t791;
-        let t797 = t485 + t584 + (t787 - t578 - t791);
-        let t798 = nalgebra::convert::<f64, T>(7.943_f64) * t653;
-        let t799 = t508 - t400 - t507 - t513 - t514 - t579 - t585 + t742 - t745 - t798;
+        let t759 = t17.0 * t753;
+        let t760 = t17.1 * t754;
+        let t761 = t17.0 * t754;
+        let t762 = t57 * t378 - t59 * t377 - t61 * t379 - t55 * t667 - t53 * t663
+            - ((t69 * t381 - t70 * t383 + t67 * t384 - t62 * t677 - t342 * t675
+                - ((t19.0 * t741 + t19.1 * t742)) - t16 * (t704 - t413 + t738 + t739)
+                - t170 * (t747 + t748))) - t16 * (t759 + t760);
+        let t763 = t1 * t667 - t404 + t758 - t761;
+        let t764 = (t55 * t377 + nalgebra::convert::<f64, T>(0.08877_f64) * t379)
+            + t1 * t669 - t755;
+        let t765 = t14.1 * (t401 - t402 - t403 + t698 + t699 + t756 - t757);
+        let t766 = t14.0 * t762;
+        let t767 = t14.1 * t763;
+        let t768 = t14.0 * t763;
+        let t769 = t14.1 * t764;
+        let t770 = t14.0 * t764;
+        let t771 = t12 * (t768 + t769);
+        let t772 = (t339 * nu[4] - t338 * t11.0 * t375) + t0 * t663
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t663
+                - ((t53 * t378 - t340 * t377)) + t759 + t760);
+        let t773 = t11.1 * (t0 * t662 - t400 + t767 - t770);
+        let t774 = t11.0 * t772;
+        let t775 = t47 * t375 - ((t339 * t11.1 * t375 - t49 * t11.0 * t375)) + t768
+            + t769 + nalgebra::convert::<f64, T>(5.616_f64) * t660;
+        let t776 = t10.0
+            * (nalgebra::convert::<f64, T>(4.97_f64) * t658 - t396 + t773 + t774);
+        let t777 = t10.1 * t775;
+        let t778 = nalgebra::convert::<f64, T>(16.787002_f64) * t660;
+        let t779 = t775;
+        let t780 = t778 - t566 - t568 - t779;
+        let t781 = t566 + t568 + (t778 - t779);
+        let t782 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t658;
+        let t783 = t556 - t396 - t555 + t557 + t558 - t567 + t773 + t774 - t782;
+        let t784 = t556 - t555 + t557 + t558 - t567 - ((t773 - t396 + t774 - t782));
+        let t785 = t215 * t662;
+        let t786 = t215 * t663;
+        let t787 = nalgebra::convert::<f64, T>(11.817002_f64) * t663;
+        let t788 = t213 * t660;
+        let t789 = t214 * t660;
+        let t790 = (t337 * t11.0 * t375
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t11.1 * t375
+            + t52 * nu[4] + t50 * t662 + t339 * t660
+            - ((t58 * t379 - t60 * t377 - t61 * t378 + t53 * t669 - t340 * t667
+                + t17.0 * t751 + t17.1 * t752 - t16 * t755)));
+        let t791 = t772;
         (
+            t759,
+            t760,
+            t761,
+            t762,
+            t763,
+            t764,
+            t765,
+            t766,
+            t767,
             t768,
             t769,
             t770,
@@ -10809,17 +10964,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t789,
             t790,
             t791,
-            t792,
-            t793,
-            t794,
-            t795,
-            t796,
-            t797,
-            t798,
-            t799,
         )
     };
     let (
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
         t800,
         t801,
         t802,
@@ -10845,57 +11000,71 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t822,
         t823,
         t824,
-        t825,
-        t826,
-        t827,
-        t828,
-        t829,
-        t830,
-        t831,
     ) = {
-        let t800 = t508 - t507 - t513 - t514 - t585
-            - ((t742 - t400 - t579 - t745 - t798));
-        let t801 = t102 * t15.1 * t796 - t348 * t15.0 * t799;
-        let t802 = t102 * t15.0 * t796 + t102 * t15.1 * t799;
-        let t803 = t102 * t15.1 * t797 + t348 * t15.0 * t800;
-        let t804 = t102 * t15.1 * t800 - t102 * t15.0 * t797;
-        let t805 = t102 * t12.0 * t586 + t12.1 * t801;
-        let t806 = (t12.0 * (t102 * t15.1 * t792 - t348 * t15.0 * t794 - t13 * t802)
-            - t348 * t12.1 * t520);
-        let t807 = (t12.0 * (t102 * t15.1 * t793 - t348 * t15.0 * t795 - t13 * t804)
-            - t348 * t12.1
-                * (t495 - t517 + t519 - t196 * t373 - t195 * t374 + t189 * t655
-                    + t188 * t653
-                    - ((t195 * t374 + t196 * t373 - t188 * t653 - t189 * t655))));
-        let t808 = t170 * t661;
-        let t809 = t170 * t663;
-        let t810 = nalgebra::convert::<f64, T>(7.943_f64) * t663;
-        let t811 = t168 * t656;
-        let t812 = t169 * t656;
-        let t813 = t736;
-        let t814 = t738;
-        let t815 = t587 - t483 - t490 - t588 + t593 - t594 + t808 + t811 - t813;
-        let t816 = t593 - t483 - t490 - t594 + t811 - ((t587 - t588 + t808 - t813));
-        let t817 = t401 + t402 + t403 - t484 + t492 + t589 - t590 + t595 - t596 - t685
-            - t686 + t729 - t730 - t734 + t809 + t812;
-        let t818 = t492 - t484 + t595 - t596 + t812
-            - ((t401 + t402 + t403 + t589 - t590 - t685 - t686 + t729 - t730 - t734
-                + t809));
-        let t819 = t810 - t591 - t597 - t599 - t814;
-        let t820 = t597 + t599 + (t810 - t591 - t814);
-        let t821 = nalgebra::convert::<f64, T>(4.356_f64) * t661;
-        let t822 = t477 - t404 - t476 - t478 + t479 - t592 - t598 + t731 + t732 - t821;
-        let t823 = t477 - t476 - t478 + t479 - t598
-            - ((t731 - t404 - t592 + t732 - t821));
-        let t824 = t102 * t18.1 * t815 - t348 * t18.0 * t817;
-        let t825 = t102 * t18.1 * t819 - t348 * t18.0 * t822;
-        let t826 = t102 * t18.0 * t819 + t102 * t18.1 * t822;
-        let t827 = t348 * t488 + t17 * t826;
-        let t828 = t102 * t18.0 * t815 - t349 * t600 + t102 * t18.1 * t817;
-        let t829 = t102 * t18.0 * t816;
-        let t830 = t102 * t18.1 * t818;
-        let t831 = t102 * t18.1 * t816 - t348 * t18.0 * t818;
+        let t792 = t518 + t519 - t520 + t521 + t574 - t580 - t787 + t791;
+        let t793 = t518 + t519 - t520 + t521 - t580 - ((t574 - t787 + t791));
+        let t794 = nalgebra::convert::<f64, T>(11.171002_f64) * t662;
+        let t795 = t546 - t400 - t545 - t547 - t548 + t575 + t581 + t767 - t770 - t794;
+        let t796 = t546 - t545 - t547 - t548 + t581
+            - ((t575 - t400 + t767 - t770 - t794));
+        let t797 = t103 * t11.1 * t792 - t352 * t11.0 * t795;
+        let t798 = (t103 * t11.0
+            * (t541 - t540 + t542 - t543 + t544 - t570 + t571 - t576 - t577 + t785 - t788
+                - t790)
+            + t103 * t11.1
+                * (t398 - t397 + t399 - t551 + t553 - t572 + t573 + t578 + t579 - t696
+                    + t697 + t765 - t766 - t771 - t786 + t789));
+        let t799 = t103 * t11.1 * t793 - t352 * t11.0 * t796;
+        let t800 = (t103 * t11.0
+            * (t541 - t540 + t542 - t543 + t544 - t576 - t577 - t788
+                - ((t571 - t570 + t785 - t790)))
+            + t103 * t11.1
+                * (t553 - t551 + t578 + t579 + t789
+                    - ((t398 - t397 + t399 - t572 + t573 - t696 + t697 + t765 - t766
+                        - t771 - t786))));
+        let t801 = t194 * t667;
+        let t802 = t194 * t669;
+        let t803 = nalgebra::convert::<f64, T>(11.171002_f64) * t669;
+        let t804 = t192 * t663;
+        let t805 = t193 * t663;
+        let t806 = t762;
+        let t807 = t764;
+        let t808 = t511 - t510 + t512 - t513 + t514 - t531 + t583 - t584 + t589 + t590
+            + t801 - t804 - t806;
+        let t809 = t511 - t510 + t512 - t513 + t514 - t531 + t589 + t590 - t804
+            - ((t583 - t584 + t801 - t806));
+        let t810 = t401 - t402 - t403 - t527 + t585 - t586 + t591 - t592 + t698 + t699
+            + t756 - t757 + t802 - t805;
+        let t811 = t591 - t527 - t592 - t805
+            - ((t401 - t402 - t403 + t585 - t586 + t698 + t699 + t756 - t757 + t802));
+        let t812 = t803 - t494 - t587 - t593 - t807;
+        let t813 = t494 + t593 + (t803 - t587 - t807);
+        let t814 = nalgebra::convert::<f64, T>(7.943002_f64) * t667;
+        let t815 = t517 - t404 - t516 - t522 - t523 - t588 - t594 + t758 - t761 - t814;
+        let t816 = t517 - t516 - t522 - t523 - t594
+            - ((t758 - t404 - t588 - t761 - t814));
+        let t817 = t103 * t14.1 * t812 - t352 * t14.0 * t815;
+        let t818 = t103 * t14.0 * t812 + t103 * t14.1 * t815;
+        let t819 = t103 * t14.1 * t813 + t352 * t14.0 * t816;
+        let t820 = t103 * t14.1 * t816 - t103 * t14.0 * t813;
+        let t821 = t103 * t11.0 * t595 + t11.1 * t817;
+        let t822 = (t11.0 * (t103 * t14.1 * t808 - t352 * t14.0 * t810 - t12 * t818)
+            - t352 * t11.1 * t529);
+        let t823 = (t11.0 * (t103 * t14.1 * t809 - t352 * t14.0 * t811 - t12 * t820)
+            - t352 * t11.1
+                * (t504 - t526 + t528 - t200 * t377 - t199 * t378 + t193 * t669
+                    + t192 * t667
+                    - ((t199 * t378 + t200 * t377 - t192 * t667 - t193 * t669))));
+        let t824 = t174 * t675;
         (
+            t792,
+            t793,
+            t794,
+            t795,
+            t796,
+            t797,
+            t798,
+            t799,
             t800,
             t801,
             t802,
@@ -10921,16 +11090,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t822,
             t823,
             t824,
-            t825,
-            t826,
-            t827,
-            t828,
-            t829,
-            t830,
-            t831,
         )
     };
     let (
+        t825,
+        t826,
+        t827,
+        t828,
+        t829,
+        t830,
+        t831,
         t832,
         t833,
         t834,
@@ -10957,56 +11126,57 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t855,
         t856,
         t857,
-        t858,
-        t859,
-        t860,
-        t861,
-        t862,
-        t863,
     ) = {
-        let t832 = t102 * t18.1 * t820 + t348 * t18.0 * t823;
-        let t833 = t102 * t18.1 * t823 - t102 * t18.0 * t820;
-        let t834 = t348
-            * (t470 - t482 + t486 - t487 + t176 * t377 - t175 * t379 + t169 * t663
-                + t168 * t661
-                - ((t175 * t379 - t176 * t377 - t168 * t661 - t169 * t663)))
-            + t17 * t833;
-        let t835 = t102 * t15.0 * t600 + t15.1 * t825;
-        let t836 = t15.0 * t825 - t348 * t15.1 * t600;
-        let t837 = t12.1 * t835 + t12.0 * t826;
-        let t838 = (t12.0 * (t15.1 * t824 + t15.0 * t827 - t13 * t836) - t12.1 * t828);
-        let t839 = t12.0 * t833 - t12.1 * t15.1 * t832;
-        let t840 = (t12.0 * (t15.1 * t831 + t15.0 * t834 + t13 * t15.0 * t832)
-            - t12.1 * (t829 + t830));
-        let t841 = t147 * t667;
-        let t842 = t147 * t668;
-        let t843 = nalgebra::convert::<f64, T>(4.356_f64) * t668;
-        let t844 = t145 * t665;
-        let t845 = t146 * t665;
-        let t846 = t726;
-        let t847 = t728;
-        let t848 = t455 - t454 + t456 - t457 - t458 - t601 + t602 - t607 - t608 + t841
-            - t844 - t846;
-        let t849 = t455 - t454 + t456 - t457 - t458 - t607 - t608 - t844
-            - ((t602 - t601 + t841 - t846));
-        let t850 = t405 + t406 - t407 - t468 + t603 - t604 + t609 - t610 + t687 - t688
-            + t719 - t720 - t842 - t845;
-        let t851 = t609 - t468 - t610 - t845
-            - ((t405 + t406 - t407 + t603 - t604 + t687 - t688 + t719 - t720 - t842));
-        let t852 = t436 + t437 - t605 - t611 - t843 + t847;
-        let t853 = t436 + t437 - t611 - ((t847 - t605 - t843));
-        let t854 = nalgebra::convert::<f64, T>(3.131_f64) * t667;
-        let t855 = t462 - t408 - t461 + t463 + t606 - t612 + t721 - t724 - t854;
-        let t856 = t462 - t461 + t463 - t612 - ((t606 - t408 + t721 - t724 - t854));
-        let t857 = t102 * t20.1 * t852 - t348 * t20.0 * t855;
-        let t858 = t102 * t20.0 * t852 + t102 * t20.1 * t855;
-        let t859 = t102 * t20.1 * t848 - t348 * t20.0 * t850 - t166 * t858;
-        let t860 = t613 - t17 * t858;
-        let t861 = t349 * t614 + (t102 * t20.0 * t848 + t102 * t20.1 * t850)
-            + t166 * t857;
-        let t862 = t102 * t20.1 * t853 - t348 * t20.0 * t856;
-        let t863 = t102 * t20.0 * t853 + t102 * t20.1 * t856;
+        let t825 = t174 * t677;
+        let t826 = nalgebra::convert::<f64, T>(7.943002_f64) * t677;
+        let t827 = t172 * t670;
+        let t828 = t173 * t670;
+        let t829 = t752;
+        let t830 = t754;
+        let t831 = t596 - t492 - t499 - t597 + t602 - t603 + t824 + t827 - t829;
+        let t832 = t602 - t492 - t499 - t603 + t827 - ((t596 - t597 + t824 - t829));
+        let t833 = t405 + t406 + t407 - t493 + t501 + t598 - t599 + t604 - t605 - t700
+            - t701 + t745 - t746 - t750 + t825 + t828;
+        let t834 = t501 - t493 + t604 - t605 + t828
+            - ((t405 + t406 + t407 + t598 - t599 - t700 - t701 + t745 - t746 - t750
+                + t825));
+        let t835 = t826 - t600 - t606 - t608 - t830;
+        let t836 = t606 + t608 + (t826 - t600 - t830);
+        let t837 = nalgebra::convert::<f64, T>(4.356002_f64) * t675;
+        let t838 = t486 - t408 - t485 - t487 + t488 - t601 - t607 + t747 + t748 - t837;
+        let t839 = t486 - t485 - t487 + t488 - t607
+            - ((t747 - t408 - t601 + t748 - t837));
+        let t840 = t103 * t17.1 * t831 - t352 * t17.0 * t833;
+        let t841 = t103 * t17.1 * t835 - t352 * t17.0 * t838;
+        let t842 = t103 * t17.0 * t835 + t103 * t17.1 * t838;
+        let t843 = t352 * t497 + t16 * t842;
+        let t844 = t103 * t17.0 * t831 - t353 * t609 + t103 * t17.1 * t833;
+        let t845 = t103 * t17.0 * t832;
+        let t846 = t103 * t17.1 * t834;
+        let t847 = t103 * t17.1 * t832 - t352 * t17.0 * t834;
+        let t848 = t103 * t17.1 * t836 + t352 * t17.0 * t839;
+        let t849 = t103 * t17.1 * t839 - t103 * t17.0 * t836;
+        let t850 = t352
+            * (t479 - t491 + t495 - t496 + t180 * t381 - t179 * t383 + t173 * t677
+                + t172 * t675
+                - ((t179 * t383 - t180 * t381 - t172 * t675 - t173 * t677)))
+            + t16 * t849;
+        let t851 = t103 * t14.0 * t609 + t14.1 * t841;
+        let t852 = t14.0 * t841 - t352 * t14.1 * t609;
+        let t853 = t11.1 * t851 + t11.0 * t842;
+        let t854 = (t11.0 * (t14.1 * t840 + t14.0 * t843 - t12 * t852) - t11.1 * t844);
+        let t855 = t11.0 * t849 - t11.1 * t14.1 * t848;
+        let t856 = (t11.0 * (t14.1 * t847 + t14.0 * t850 + t12 * t14.0 * t848)
+            - t11.1 * (t845 + t846));
+        let t857 = t151 * t681;
         (
+            t825,
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
             t832,
             t833,
             t834,
@@ -11033,15 +11203,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t855,
             t856,
             t857,
-            t858,
-            t859,
-            t860,
-            t861,
-            t862,
-            t863,
         )
     };
     let (
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
         t864,
         t865,
         t866,
@@ -11069,53 +11239,55 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t888,
         t889,
         t890,
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
     ) = {
-        let t864 = (t102 * t20.0 * t849 + t102 * t20.1 * t851);
-        let t865 = t16 * t863;
-        let t866 = t166 * t862;
-        let t867 = t102 * t20.1 * t849 - t348 * t20.0 * t851 - t166 * t863;
-        let t868 = t102
-            * (t448 - t466 + t153 * t381 + t152 * t382 - t146 * t668 + t145 * t667
-                - ((t146 * t668 - t152 * t382 - t153 * t381 - t145 * t667)))
-            - t17 * t863;
-        let t869 = t18.1 * t859 - t18.0 * t860;
-        let t870 = t18.1 * t857 - t348 * t18.0 * t614;
-        let t871 = t102 * t18.1 * t614 + t18.0 * t857;
-        let t872 = t861 - t17 * t871;
-        let t873 = t16 * t858 + t18.0 * t859 + t18.1 * t860;
-        let t874 = t18.0 * t867;
-        let t875 = t18.1 * t868;
-        let t876 = t18.1 * t867 - t18.0 * t868;
-        let t877 = (t864 + t866) - t17 * t18.0 * t862;
-        let t878 = t15.1 * t870 - t15.0 * t858;
-        let t879 = t15.0 * t870 + t15.1 * t858;
-        let t880 = t15.1 * t18.1 * t862 - t15.0 * t863;
-        let t881 = t15.0 * t18.1 * t862 + t15.1 * t863;
-        let t882 = t12.1 * t878 + t12.0 * t871;
-        let t883 = (t12.0 * (t15.1 * t869 - t15.0 * t872 - t13 * t879) - t12.1 * t873);
-        let t884 = t12.1 * t880 + t12.0 * t18.0 * t862;
-        let t885 = (t12.0 * (t15.1 * t876 - t15.0 * t877 - t13 * t881)
-            - t12.1 * (t865 + t874 + t875));
-        let t886 = t130 * t670;
-        let t887 = t130 * t672;
-        let t888 = nalgebra::convert::<f64, T>(3.131_f64) * t672;
-        let t889 = t128 * t668;
-        let t890 = t716;
-        let t891 = t718;
-        let t892 = t431 - t430 + t432 - t445 + t615 - t616 + t621 - t622 + t886 - t889
-            - t890;
-        let t893 = t431 - t430 + t432 - t445 + t621 - t622 - t889
-            - ((t615 - t616 + t886 - t890));
-        let t894 = t410 + t411 - t412 - t442 + t617 - t618 + t623 - t624 + t691 + t709
-            - t710 + t887 + t125 * t668;
-        let t895 = t623 - t442 - t624 + t129 * t668
-            - ((t410 + t411 - t412 + t617 - t618 - t690 + t691 + t709 - t710 + t887));
+        let t858 = t151 * t682;
+        let t859 = nalgebra::convert::<f64, T>(4.356002_f64) * t682;
+        let t860 = t149 * t679;
+        let t861 = t150 * t679;
+        let t862 = t742;
+        let t863 = t744;
+        let t864 = t464 - t463 + t465 - t466 - t467 - t610 + t611 - t616 - t617 + t857
+            - t860 - t862;
+        let t865 = t464 - t463 + t465 - t466 - t467 - t616 - t617 - t860
+            - ((t611 - t610 + t857 - t862));
+        let t866 = t409 + t410 - t411 - t477 + t612 - t613 + t618 - t619 + t702 - t703
+            + t735 - t736 - t858 - t861;
+        let t867 = t618 - t477 - t619 - t861
+            - ((t409 + t410 - t411 + t612 - t613 + t702 - t703 + t735 - t736 - t858));
+        let t868 = t445 + t446 - t614 - t620 - t859 + t863;
+        let t869 = t445 + t446 - t620 - ((t863 - t614 - t859));
+        let t870 = nalgebra::convert::<f64, T>(3.131002_f64) * t681;
+        let t871 = t471 - t412 - t470 + t472 + t615 - t621 + t737 - t740 - t870;
+        let t872 = t471 - t470 + t472 - t621 - ((t615 - t412 + t737 - t740 - t870));
+        let t873 = t103 * t19.1 * t868 - t352 * t19.0 * t871;
+        let t874 = t103 * t19.0 * t868 + t103 * t19.1 * t871;
+        let t875 = t103 * t19.1 * t864 - t352 * t19.0 * t866 - t170 * t874;
+        let t876 = t622 - t16 * t874;
+        let t877 = t353 * t623 + (t103 * t19.0 * t864 + t103 * t19.1 * t866)
+            + t170 * t873;
+        let t878 = t103 * t19.1 * t869 - t352 * t19.0 * t872;
+        let t879 = t103 * t19.0 * t869 + t103 * t19.1 * t872;
+        let t880 = (t103 * t19.0 * t865 + t103 * t19.1 * t867);
+        let t881 = t15 * t879;
+        let t882 = t170 * t878;
+        let t883 = t103 * t19.1 * t865 - t352 * t19.0 * t867 - t170 * t879;
+        let t884 = t103
+            * (t457 - t475 + t157 * t385 + t156 * t386 - t150 * t682 + t149 * t681
+                - ((t150 * t682 - t156 * t386 - t157 * t385 - t149 * t681)))
+            - t16 * t879;
+        let t885 = t17.1 * t875 - t17.0 * t876;
+        let t886 = t17.1 * t873 - t352 * t17.0 * t623;
+        let t887 = t103 * t17.1 * t623 + t17.0 * t873;
+        let t888 = t877 - t16 * t887;
+        let t889 = t15 * t874 + t17.0 * t875 + t17.1 * t876;
+        let t890 = t17.0 * t883;
         (
+            t858,
+            t859,
+            t860,
+            t861,
+            t862,
+            t863,
             t864,
             t865,
             t866,
@@ -11143,14 +11315,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t888,
             t889,
             t890,
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
         )
     };
     let (
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
         t896,
         t897,
         t898,
@@ -11179,45 +11351,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t921,
         t922,
         t923,
-        t924,
-        t925,
-        t926,
-        t927,
     ) = {
-        let t896 = t443 - t441 + t136 * t384 - t135 * t385 - t129 * t672 + t128 * t670
-            - ((t135 * t385 - t136 * t384 - t128 * t670 + t142 * t672));
-        let t897 = t888 - t619 - t625 - t891;
-        let t898 = t625 + (t888 - t619 - t891);
-        let t899 = t345 * t670;
-        let t900 = t438 - t413 - t435 - t620 + t626 + t711 - t714 - t899;
-        let t901 = t438 - t435 + t626 - ((t711 - t413 - t620 - t714 - t899));
-        let t902 = t102 * t21.0 * t892;
-        let t903 = t102 * t21.1 * t894;
-        let t904 = t102 * t21.1 * t892 - t348 * t21.0 * t894;
-        let t905 = t102 * t21.1 * t897 - t348 * t21.0 * t900;
-        let t906 = t102 * t21.0 * t897 + t102 * t21.1 * t900;
-        let t907 = t102 * t21.0 * t893;
-        let t908 = t102 * t21.1 * t895;
-        let t909 = t102 * t21.1 * t893 - t348 * t21.0 * t895;
-        let t910 = t102 * t21.1 * t898 + t348 * t21.0 * t901;
-        let t911 = t102 * t21.1 * t901 - t102 * t21.0 * t898;
-        let t912 = t102 * t20.0 * t627 + t20.1 * t905;
-        let t913 = t20.0 * t905 - t348 * t20.1 * t627;
-        let t914 = t102 * t20.0 * t444 + t20.1 * t904 - t166 * t913;
-        let t915 = t902 + t903 - t17 * t913;
-        let t916 = (t20.0 * t904 - t348 * t20.1 * t444) + t17 * t906 + t166 * t912;
-        let t917 = (t20.0 * t909 - t348 * t20.1 * t896);
-        let t918 = t16 * t20.0 * t910;
-        let t919 = t17 * t911;
-        let t920 = t166 * t20.1 * t910;
-        let t921 = t20.1 * t909 + t102 * t20.0 * t896 + t166 * t20.0 * t910;
-        let t922 = t907 + t908 + t17 * t20.0 * t910;
-        let t923 = t18.1 * t914 - t18.0 * t915;
-        let t924 = t18.1 * t912 - t18.0 * t906;
-        let t925 = t18.0 * t912 + t18.1 * t906;
-        let t926 = t916 - t17 * t925;
-        let t927 = t16 * t913 + t18.0 * t914 + t18.1 * t915;
+        let t891 = t17.1 * t884;
+        let t892 = t17.1 * t883 - t17.0 * t884;
+        let t893 = (t880 + t882) - t16 * t17.0 * t878;
+        let t894 = t14.1 * t886 - t14.0 * t874;
+        let t895 = t14.0 * t886 + t14.1 * t874;
+        let t896 = t14.1 * t17.1 * t878 - t14.0 * t879;
+        let t897 = t14.0 * t17.1 * t878 + t14.1 * t879;
+        let t898 = t11.1 * t894 + t11.0 * t887;
+        let t899 = (t11.0 * (t14.1 * t885 - t14.0 * t888 - t12 * t895) - t11.1 * t889);
+        let t900 = t11.1 * t896 + t11.0 * t17.0 * t878;
+        let t901 = (t11.0 * (t14.1 * t892 - t14.0 * t893 - t12 * t897)
+            - t11.1 * (t881 + t890 + t891));
+        let t902 = t134 * t684;
+        let t903 = t134 * t686;
+        let t904 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t686;
+        let t905 = t132 * t682;
+        let t906 = t732;
+        let t907 = t734;
+        let t908 = t440 - t439 + t441 - t454 + t624 - t625 + t630 - t631 + t902 - t905
+            - t906;
+        let t909 = t440 - t439 + t441 - t454 + t630 - t631 - t905
+            - ((t624 - t625 + t902 - t906));
+        let t910 = t414 + t415 - t416 - t451 + t626 - t627 + t632 - t633 + t706 + t725
+            - t726 + t903 + t129 * t682;
+        let t911 = t632 - t451 - t633 + t133 * t682
+            - ((t414 + t415 - t416 + t626 - t627 - t705 + t706 + t725 - t726 + t903));
+        let t912 = t452 - t450 + t140 * t388 - t139 * t389 - t133 * t686 + t132 * t684
+            - ((t139 * t389 - t140 * t388 - t132 * t684 + t146 * t686));
+        let t913 = t904 - t628 - t634 - t907;
+        let t914 = t634 + (t904 - t628 - t907);
+        let t915 = t349 * t684;
+        let t916 = t447 - t417 - t444 - t629 + t635 + t727 - t730 - t915;
+        let t917 = t447 - t444 + t635 - ((t727 - t417 - t629 - t730 - t915));
+        let t918 = t103 * t20.0 * t908;
+        let t919 = t103 * t20.1 * t910;
+        let t920 = t103 * t20.1 * t908 - t352 * t20.0 * t910;
+        let t921 = t103 * t20.1 * t913 - t352 * t20.0 * t916;
+        let t922 = t103 * t20.0 * t913 + t103 * t20.1 * t916;
+        let t923 = t103 * t20.0 * t909;
         (
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
             t896,
             t897,
             t898,
@@ -11246,13 +11425,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t921,
             t922,
             t923,
-            t924,
-            t925,
-            t926,
-            t927,
         )
     };
     let (
+        t924,
+        t925,
+        t926,
+        t927,
         t928,
         t929,
         t930,
@@ -11282,49 +11461,45 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t954,
         t955,
         t956,
-        t957,
-        t958,
-        t959,
     ) = {
-        let t928 = t18.0 * t921;
-        let t929 = t18.1 * t922;
-        let t930 = t18.1 * t921 - t18.0 * t922;
-        let t931 = t18.1 * t20.1 * t910 + t18.0 * t911;
-        let t932 = t18.1 * t911 - t18.0 * t20.1 * t910;
-        let t933 = (t920 - t917 - t919) + t17 * t932;
-        let t934 = t15.1 * t924 - t15.0 * t913;
-        let t935 = t15.0 * t924 + t15.1 * t913;
-        let t936 = t15.0 * t20.0 * t910 - t15.1 * t931;
-        let t937 = t15.0 * t931 + t15.1 * t20.0 * t910;
-        let t938 = t12.1 * t934 + t12.0 * t925;
-        let t939 = (t12.0 * (t15.1 * t923 - t15.0 * t926 - t13 * t935) - t12.1 * t927);
-        let t940 = t12.1 * t936 + t12.0 * t932;
-        let t941 = (t12.0 * (t15.1 * t930 + t15.0 * t933 + t13 * t937)
-            - t12.1 * (t928 - t918 + t929));
-        let t942 = t696;
-        let t943 = t699;
-        let t944 = t628 + t630
-            + nalgebra::convert::<f64, T>(0.03768050465000001_f64) * t388 + t693 + t694
-            - t942;
-        let t945 = t93 * t388 + t630 + t694 - ((t92 * t388 + t628 + t693 - t942));
-        let t946 = t414 + t293 * t387 + t90 * t673 + (t113 * t387 - t414 - t632 + t692);
-        let t947 = t698 - t416 - t629 - t943;
-        let t948 = t416 + (t698 - t629 - t943);
-        let t949 = t348 * t22.0 * t633 + t102 * t22.1 * t944;
-        let t950 = t102 * t22.1 * t947 - t348 * t22.0 * t634;
-        let t951 = t102 * t22.1 * t634 + t102 * t22.0 * t947;
-        let t952 = t102 * t22.0 * t944 - t102 * t22.1 * t633
-            - nalgebra::convert::<f64, T>(0.044_f64) * t636;
-        let t953 = t102 * t22.0 * t945;
-        let t954 = t102 * t22.1 * t946;
-        let t955 = t102 * t22.1 * t945 + t348 * t22.0 * t946;
-        let t956 = t953 - t954;
-        let t957 = t348 * t22.0 * t635 + t102 * t22.1 * t948;
-        let t958 = t102 * t22.1 * t635 - t102 * t22.0 * t948;
-        let t959 = t348
-            * (t347 * t388 - t96 * t387 - t90 * t676 + t89 * t675
-                - ((t118 * t387 - t95 * t388 - t291 * t675 + t121 * t676))) + t26 * t958;
+        let t924 = t103 * t20.1 * t911;
+        let t925 = t103 * t20.1 * t909 - t352 * t20.0 * t911;
+        let t926 = t103 * t20.1 * t914 + t352 * t20.0 * t917;
+        let t927 = t103 * t20.1 * t917 - t103 * t20.0 * t914;
+        let t928 = t103 * t19.0 * t636 + t19.1 * t921;
+        let t929 = t19.0 * t921 - t352 * t19.1 * t636;
+        let t930 = t103 * t19.0 * t453 + t19.1 * t920 - t170 * t929;
+        let t931 = t918 + t919 - t16 * t929;
+        let t932 = (t19.0 * t920 - t352 * t19.1 * t453) + t16 * t922 + t170 * t928;
+        let t933 = (t19.0 * t925 - t352 * t19.1 * t912);
+        let t934 = t15 * t19.0 * t926;
+        let t935 = t16 * t927;
+        let t936 = t170 * t19.1 * t926;
+        let t937 = t19.1 * t925 + t103 * t19.0 * t912 + t170 * t19.0 * t926;
+        let t938 = t923 + t924 + t16 * t19.0 * t926;
+        let t939 = t17.1 * t930 - t17.0 * t931;
+        let t940 = t17.1 * t928 - t17.0 * t922;
+        let t941 = t17.0 * t928 + t17.1 * t922;
+        let t942 = t932 - t16 * t941;
+        let t943 = t15 * t929 + t17.0 * t930 + t17.1 * t931;
+        let t944 = t17.0 * t937;
+        let t945 = t17.1 * t938;
+        let t946 = t17.1 * t937 - t17.0 * t938;
+        let t947 = t17.1 * t19.1 * t926 + t17.0 * t927;
+        let t948 = t17.1 * t927 - t17.0 * t19.1 * t926;
+        let t949 = (t936 - t933 - t935) + t16 * t948;
+        let t950 = t14.1 * t940 - t14.0 * t929;
+        let t951 = t14.0 * t940 + t14.1 * t929;
+        let t952 = t14.0 * t19.0 * t926 - t14.1 * t947;
+        let t953 = t14.0 * t947 + t14.1 * t19.0 * t926;
+        let t954 = t11.1 * t950 + t11.0 * t941;
+        let t955 = (t11.0 * (t14.1 * t939 - t14.0 * t942 - t12 * t951) - t11.1 * t943);
+        let t956 = t11.1 * t952 + t11.0 * t948;
         (
+            t924,
+            t925,
+            t926,
+            t927,
             t928,
             t929,
             t930,
@@ -11354,12 +11529,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t954,
             t955,
             t956,
-            t957,
-            t958,
-            t959,
         )
     };
     let (
+        t957,
+        t958,
+        t959,
         t960,
         t961,
         t962,
@@ -11390,42 +11565,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t987,
         t988,
         t989,
-        t990,
-        t991,
     ) = {
-        let t960 = t21.0 * t949;
-        let t961 = t26 * t21.1 * t951;
-        let t962 = t21.1 * t949 + t10 * t21.0 * t951;
-        let t963 = t102 * t21.0 * t636 + t21.1 * t950;
-        let t964 = t21.0 * t950 - t348 * t21.1 * t636;
-        let t965 = t21.0 * t955;
-        let t966 = t21.1 * t959;
-        let t967 = t21.1 * t955 + t21.0 * t959;
-        let t968 = t20.1 * t963 + t20.0 * t951;
-        let t969 = t20.0 * t963 - t20.1 * t951;
-        let t970 = t20.1 * t962 + t20.0 * t952 - t166 * t969;
-        let t971 = t960 - t961 - t17 * t969;
-        let t972 = (t20.0 * t962 - t20.1 * t952) + t17 * t964 + t166 * t968;
-        let t973 = t20.0 * t958 - t20.1 * t21.1 * t957;
-        let t974 = t20.0 * t21.1 * t957 + t20.1 * t958;
-        let t975 = (t20.0 * t967 - t20.1 * t956);
-        let t976 = t16 * t974;
-        let t977 = t17 * t21.0 * t957;
-        let t978 = t166 * t973;
-        let t979 = t20.1 * t967 + t20.0 * t956 + t166 * t974;
-        let t980 = t965 - t966 + t17 * t974;
-        let t981 = t18.1 * t970 - t18.0 * t971;
-        let t982 = t18.1 * t968 - t18.0 * t964;
-        let t983 = t18.0 * t968 + t18.1 * t964;
-        let t984 = t972 - t17 * t983;
-        let t985 = t16 * t969 + t18.0 * t970 + t18.1 * t971;
-        let t986 = t18.0 * t979;
-        let t987 = t18.1 * t980;
-        let t988 = t18.1 * t979 - t18.0 * t980;
-        let t989 = t18.1 * t973 + t18.0 * t21.0 * t957;
-        let t990 = t18.0 * t973 - t18.1 * t21.0 * t957;
-        let t991 = (t977 - t975 - t978) + t17 * t990;
+        let t957 = (t11.0 * (t14.1 * t946 + t14.0 * t949 + t12 * t953)
+            - t11.1 * (t944 - t934 + t945));
+        let t958 = t711;
+        let t959 = t714;
+        let t960 = t637 + t639 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t392
+            + t708 + t709 - t958;
+        let t961 = t92 * t392 + t639 + t709 - ((t91 * t392 + t637 + t708 - t958));
+        let t962 = t418 + t297 * t391 + t89 * t687 + (t117 * t391 - t418 - t641 + t707);
+        let t963 = t713 - t420 - t638 - t959;
+        let t964 = t420 + (t713 - t638 - t959);
+        let t965 = t352 * t21.0 * t642 + t103 * t21.1 * t960;
+        let t966 = t103 * t21.1 * t963 - t352 * t21.0 * t643;
+        let t967 = t103 * t21.1 * t643 + t103 * t21.0 * t963;
+        let t968 = t103 * t21.0 * t960 - t103 * t21.1 * t642
+            - nalgebra::convert::<f64, T>(0.044_f64) * t645;
+        let t969 = t103 * t21.0 * t961;
+        let t970 = t103 * t21.1 * t962;
+        let t971 = t103 * t21.1 * t961 + t352 * t21.0 * t962;
+        let t972 = t969 - t970;
+        let t973 = t352 * t21.0 * t644 + t103 * t21.1 * t964;
+        let t974 = t103 * t21.1 * t644 - t103 * t21.0 * t964;
+        let t975 = t352
+            * (t351 * t392 - t95 * t391 - t89 * t690 + t88 * t689
+                - ((t122 * t391 - t94 * t392 - t295 * t689 + t125 * t690))) + t25 * t974;
+        let t976 = t20.0 * t965;
+        let t977 = t25 * t20.1 * t967;
+        let t978 = t20.1 * t965 + t9 * t20.0 * t967;
+        let t979 = t103 * t20.0 * t645 + t20.1 * t966;
+        let t980 = t20.0 * t966 - t352 * t20.1 * t645;
+        let t981 = t20.0 * t971;
+        let t982 = t20.1 * t975;
+        let t983 = t20.1 * t971 + t20.0 * t975;
+        let t984 = t19.1 * t979 + t19.0 * t967;
+        let t985 = t19.0 * t979 - t19.1 * t967;
+        let t986 = t19.1 * t978 + t19.0 * t968 - t170 * t985;
+        let t987 = t976 - t977 - t16 * t985;
+        let t988 = (t19.0 * t978 - t19.1 * t968) + t16 * t980 + t170 * t984;
+        let t989 = t19.0 * t974 - t19.1 * t20.1 * t973;
         (
+            t957,
+            t958,
+            t959,
             t960,
             t961,
             t962,
@@ -11456,11 +11638,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t987,
             t988,
             t989,
-            t990,
-            t991,
         )
     };
     let (
+        t990,
+        t991,
         t992,
         t993,
         t994,
@@ -11483,48 +11665,54 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1011,
         t1012,
         t1013,
+        t1014,
+        t1015,
+        t1016,
+        t1017,
+        t1018,
+        t1019,
+        t1020,
+        t1021,
+        t1022,
     ) = {
-        let t992 = t15.1 * t982 - t15.0 * t969;
-        let t993 = t15.0 * t982 + t15.1 * t969;
-        let t994 = t15.1 * t989 + t15.0 * t974;
-        let t995 = t15.0 * t989 - t15.1 * t974;
-        let t996 = t12.1 * t992 + t12.0 * t983;
-        let t997 = (t12.0 * (t15.1 * t981 - t15.0 * t984 - t13 * t993) - t12.1 * t985);
-        let t998 = t12.1 * t994 + t12.0 * t990;
-        let t999 = (t12.0 * (t15.1 * t988 + t15.0 * t991 - t13 * t995)
-            - t12.1 * (t986 - t976 + t987));
-        let t1000 = nalgebra::convert::<f64, T>(1.67_f64) * t679;
-        let t1001 = t706;
-        let t1002 = t637 + t1000 + t1001;
-        let t1003 = (t1000 + t1001) - t637;
-        let t1004 = nalgebra::convert::<f64, T>(1.0499999999999998_f64) * t677;
-        let t1005 = t423 - t422 + t704 - t705 - t1004;
-        let t1006 = t423 - t422 - ((t704 - t705 - t1004));
-        let t1007 = (nalgebra::convert::<f64, T>(0.001145_f64) * t25.0 * t391
-            + nalgebra::convert::<f64, T>(0.0042650000000000006_f64) * t25.1 * t391
-            + t98 * nu[11] + t701);
-        let t1008 = t703;
-        let t1009 = t419 + t702 + t1008;
-        let t1010 = (t702 + t1008) - t419;
-        let t1011 = t100 * nu[11] * t25.0 + t102 * t25.1 * t1009;
-        let t1012 = (t102 * t25.1
-            * (nalgebra::convert::<f64, T>(0.0002_f64) * nu[11] - t641
-                + nalgebra::convert::<f64, T>(0.00578_f64) * t25.0 * t391)
-            + t102 * t25.0
-                * (t639 + t640 - nalgebra::convert::<f64, T>(0.006805_f64) * t25.1 * t391
-                    - t701 + t1007));
-        let t1013 = (t102 * t25.0
-            * (t640
-                - nalgebra::convert::<f64, T>(0.0041600000000000005_f64) * t25.1 * t391
-                - t701
-                - ((t639 - nalgebra::convert::<f64, T>(0.002645_f64) * t25.1 * t391
-                    + t1007)))
-            + t102 * t25.1
-                * (t418 + t101 * t25.0 * t391 + t104 * t680
-                    - ((t418
-                        + nalgebra::convert::<f64, T>(0.0016200000000000003_f64) * t25.0
-                            * t391 - t641 - t100 * t680))));
+        let t990 = t19.0 * t20.1 * t973 + t19.1 * t974;
+        let t991 = (t19.0 * t983 - t19.1 * t972);
+        let t992 = t15 * t990;
+        let t993 = t16 * t20.0 * t973;
+        let t994 = t170 * t989;
+        let t995 = t19.1 * t983 + t19.0 * t972 + t170 * t990;
+        let t996 = t981 - t982 + t16 * t990;
+        let t997 = t17.1 * t986 - t17.0 * t987;
+        let t998 = t17.1 * t984 - t17.0 * t980;
+        let t999 = t17.0 * t984 + t17.1 * t980;
+        let t1000 = t988 - t16 * t999;
+        let t1001 = t15 * t985 + t17.0 * t986 + t17.1 * t987;
+        let t1002 = t17.0 * t995;
+        let t1003 = t17.1 * t996;
+        let t1004 = t17.1 * t995 - t17.0 * t996;
+        let t1005 = t17.1 * t989 + t17.0 * t20.0 * t973;
+        let t1006 = t17.0 * t989 - t17.1 * t20.0 * t973;
+        let t1007 = (t993 - t991 - t994) + t16 * t1006;
+        let t1008 = t14.1 * t998 - t14.0 * t985;
+        let t1009 = t14.0 * t998 + t14.1 * t985;
+        let t1010 = t14.1 * t1005 + t14.0 * t990;
+        let t1011 = t14.0 * t1005 - t14.1 * t990;
+        let t1012 = t11.1 * t1008 + t11.0 * t999;
+        let t1013 = (t11.0 * (t14.1 * t997 - t14.0 * t1000 - t12 * t1009)
+            - t11.1 * t1001);
+        let t1014 = t11.1 * t1010 + t11.0 * t1006;
+        let t1015 = (t11.0 * (t14.1 * t1004 + t14.0 * t1007 - t12 * t1011)
+            - t11.1 * (t1002 - t992 + t1003));
+        let t1016 = nalgebra::convert::<f64, T>(1.670001_f64) * t693;
+        let t1017 = t722;
+        let t1018 = t646 + t1016 + t1017;
+        let t1019 = (t1016 + t1017) - t646;
+        let t1020 = nalgebra::convert::<f64, T>(1.050001_f64) * t691;
+        let t1021 = t429 - t428 - t647 + t720 - t721 - t1020;
+        let t1022 = t429 - t428 - t647 - ((t720 - t721 - t1020));
         (
+            t990,
+            t991,
             t992,
             t993,
             t994,
@@ -11547,259 +11735,298 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1011,
             t1012,
             t1013,
+            t1014,
+            t1015,
+            t1016,
+            t1017,
+            t1018,
+            t1019,
+            t1020,
+            t1021,
+            t1022,
         )
     };
+    let (t1023, t1024, t1025, t1026, t1027, t1028, t1029, t1030) = {
+        let t1023 = (t716
+            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t395
+            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t24.1 * t395
+            - t102 * nu[11] - t717);
+        let t1024 = t719;
+        let t1025 = t650 - t424 - t718 - t1024;
+        let t1026 = t424 + (t650 - t718 - t1024);
+        let t1027 = t103 * t24.1 * t1025 - t352 * t24.0 * t654;
+        let t1028 = (t103 * t24.1
+            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t653
+                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t24.0 * t395)
+            + t103 * t24.0
+                * (t649 + t651
+                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t24.1
+                        * t395 + t716 - t717 - t1023));
+        let t1029 = t352 * t24.0 * t655 + t103 * t24.1 * t1026;
+        let t1030 = (t103 * t24.0
+            * (t651 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t24.1 * t395 - t717
+                - ((t649
+                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t24.1
+                        * t395 + t716 - t1023)))
+            + t103 * t24.1
+                * (t422 + t100 * t24.0 * t395 + t105 * t694
+                    - ((t422
+                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t24.0
+                            * t395 - t653 - t98 * t694))));
+        (t1023, t1024, t1025, t1026, t1027, t1028, t1029, t1030)
+    };
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 0)] = nalgebra::convert::<f64, T>(72.0648744621093_f64);
-    out0[(0, 1)] = -t232;
-    out0[(0, 3)] = -t233;
-    out0[(0, 4)] = t236;
-    out0[(0, 5)] = -t241;
-    out0[(0, 6)] = t249;
-    out0[(0, 7)] = -t267;
-    out0[(0, 8)] = t289;
-    out0[(0, 9)] = t318;
-    out0[(0, 10)] = -t320;
-    out0[(0, 11)] = t324;
-    out0[(1, 0)] = -t232;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107628675234246_f64) + t106 + t109
-        + t8 * t24.1 * t110 + t219 - t221 + t228 * t227 - t230 * t229;
-    out0[(1, 3)] = t350;
-    out0[(1, 4)] = t351;
-    out0[(1, 5)] = t352;
-    out0[(1, 6)] = t353;
-    out0[(1, 7)] = t354;
-    out0[(1, 8)] = t355;
-    out0[(1, 9)] = t356;
-    out0[(1, 10)] = t358;
-    out0[(1, 11)] = -t359;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587_f64);
-    out0[(2, 4)] = -t235;
-    out0[(2, 5)] = t239;
-    out0[(2, 6)] = t247;
-    out0[(2, 7)] = -t265;
-    out0[(2, 8)] = -t287;
-    out0[(2, 9)] = -t316;
-    out0[(2, 11)] = -t323;
-    out0[(3, 0)] = -t233;
-    out0[(3, 1)] = t350;
-    out0[(3, 3)] = t49 + t219 - t221;
-    out0[(3, 4)] = -t222;
-    out0[(3, 5)] = -t240;
-    out0[(3, 6)] = -t248;
-    out0[(3, 7)] = -t266;
-    out0[(3, 8)] = -t288;
-    out0[(3, 9)] = -t317;
-    out0[(4, 0)] = t236;
-    out0[(4, 1)] = t351;
-    out0[(4, 2)] = -t235;
-    out0[(4, 3)] = -t222;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419296878_f64) + t198 - t205 + t207;
-    out0[(4, 5)] = t360;
-    out0[(4, 6)] = t361;
-    out0[(4, 7)] = t362;
-    out0[(4, 8)] = t363;
-    out0[(4, 9)] = t364;
-    out0[(5, 0)] = -t241;
-    out0[(5, 1)] = t352;
-    out0[(5, 2)] = t239;
-    out0[(5, 3)] = -t240;
-    out0[(5, 4)] = t360;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.07228883247000001_f64) + t178 - t184
-        + t186;
-    out0[(5, 6)] = t181;
-    out0[(5, 7)] = t365;
-    out0[(5, 8)] = t366;
-    out0[(5, 9)] = t367;
-    out0[(6, 0)] = t249;
-    out0[(6, 1)] = t353;
-    out0[(6, 2)] = t247;
-    out0[(6, 3)] = -t248;
-    out0[(6, 4)] = t361;
-    out0[(6, 5)] = t181;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495893686299999_f64) + t155 - t160
-        + t163 - t165;
-    out0[(6, 7)] = t255;
-    out0[(6, 8)] = -t368;
-    out0[(6, 9)] = -t369;
-    out0[(7, 0)] = -t267;
-    out0[(7, 1)] = t354;
-    out0[(7, 2)] = -t265;
-    out0[(7, 3)] = -t266;
-    out0[(7, 4)] = t362;
-    out0[(7, 5)] = t365;
-    out0[(7, 6)] = t255;
-    out0[(7, 7)] = t77 + t138 - t144;
-    out0[(7, 8)] = t141;
-    out0[(7, 9)] = t296;
-    out0[(8, 0)] = t289;
-    out0[(8, 1)] = t355;
-    out0[(8, 2)] = -t287;
-    out0[(8, 3)] = -t288;
-    out0[(8, 4)] = t363;
-    out0[(8, 5)] = t366;
-    out0[(8, 6)] = -t368;
-    out0[(8, 7)] = t141;
-    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184338001000001_f64) - t124 + t127;
-    out0[(8, 9)] = -t120;
-    out0[(9, 0)] = t318;
-    out0[(9, 1)] = t356;
-    out0[(9, 2)] = -t316;
-    out0[(9, 3)] = -t317;
-    out0[(9, 4)] = t364;
-    out0[(9, 5)] = t367;
-    out0[(9, 6)] = -t369;
-    out0[(9, 7)] = t296;
-    out0[(9, 8)] = -t120;
-    out0[(9, 9)] = t93;
-    out0[(10, 0)] = -t320;
-    out0[(10, 1)] = t358;
-    out0[(10, 10)] = t357 + t106 + t109;
-    out0[(10, 11)] = -t107;
-    out0[(11, 0)] = t324;
-    out0[(11, 1)] = -t359;
-    out0[(11, 2)] = -t323;
-    out0[(11, 10)] = -t107;
-    out0[(11, 11)] = t101;
+    out0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210929_f64);
+    out0[(0, 1)] = -t236;
+    out0[(0, 3)] = -t237;
+    out0[(0, 4)] = t240;
+    out0[(0, 5)] = -t245;
+    out0[(0, 6)] = t253;
+    out0[(0, 7)] = -t271;
+    out0[(0, 8)] = t293;
+    out0[(0, 9)] = t322;
+    out0[(0, 10)] = -t324;
+    out0[(0, 11)] = t328;
+    out0[(1, 0)] = -t236;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t107 + t110
+        + t7 * t116 + t223 - t225 + t232 * t231 - t234 * t233;
+    out0[(1, 3)] = t354;
+    out0[(1, 4)] = t355;
+    out0[(1, 5)] = t356;
+    out0[(1, 6)] = t357;
+    out0[(1, 7)] = t358;
+    out0[(1, 8)] = t359;
+    out0[(1, 9)] = t360;
+    out0[(1, 10)] = t362;
+    out0[(1, 11)] = -t363;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
+    out0[(2, 4)] = -t239;
+    out0[(2, 5)] = t243;
+    out0[(2, 6)] = t251;
+    out0[(2, 7)] = -t269;
+    out0[(2, 8)] = -t291;
+    out0[(2, 9)] = -t320;
+    out0[(2, 11)] = -t327;
+    out0[(3, 0)] = -t237;
+    out0[(3, 1)] = t354;
+    out0[(3, 3)] = t48 + t223 - t225;
+    out0[(3, 4)] = -t226;
+    out0[(3, 5)] = -t244;
+    out0[(3, 6)] = -t252;
+    out0[(3, 7)] = -t270;
+    out0[(3, 8)] = -t292;
+    out0[(3, 9)] = -t321;
+    out0[(4, 0)] = t240;
+    out0[(4, 1)] = t355;
+    out0[(4, 2)] = -t239;
+    out0[(4, 3)] = -t226;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t202 - t209
+        + t211;
+    out0[(4, 5)] = t364;
+    out0[(4, 6)] = t365;
+    out0[(4, 7)] = t366;
+    out0[(4, 8)] = t367;
+    out0[(4, 9)] = t368;
+    out0[(5, 0)] = -t245;
+    out0[(5, 1)] = t356;
+    out0[(5, 2)] = t243;
+    out0[(5, 3)] = -t244;
+    out0[(5, 4)] = t364;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t182 - t188 + t190;
+    out0[(5, 6)] = t185;
+    out0[(5, 7)] = t369;
+    out0[(5, 8)] = t370;
+    out0[(5, 9)] = t371;
+    out0[(6, 0)] = t253;
+    out0[(6, 1)] = t357;
+    out0[(6, 2)] = t251;
+    out0[(6, 3)] = -t252;
+    out0[(6, 4)] = t365;
+    out0[(6, 5)] = t185;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t159 - t164 + t167
+        - t169;
+    out0[(6, 7)] = t259;
+    out0[(6, 8)] = -t372;
+    out0[(6, 9)] = -t373;
+    out0[(7, 0)] = -t271;
+    out0[(7, 1)] = t358;
+    out0[(7, 2)] = -t269;
+    out0[(7, 3)] = -t270;
+    out0[(7, 4)] = t366;
+    out0[(7, 5)] = t369;
+    out0[(7, 6)] = t259;
+    out0[(7, 7)] = t76 + t142 - t148;
+    out0[(7, 8)] = t145;
+    out0[(7, 9)] = t300;
+    out0[(8, 0)] = t293;
+    out0[(8, 1)] = t359;
+    out0[(8, 2)] = -t291;
+    out0[(8, 3)] = -t292;
+    out0[(8, 4)] = t367;
+    out0[(8, 5)] = t370;
+    out0[(8, 6)] = -t372;
+    out0[(8, 7)] = t145;
+    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t128 + t131;
+    out0[(8, 9)] = -t124;
+    out0[(9, 0)] = t322;
+    out0[(9, 1)] = t360;
+    out0[(9, 2)] = -t320;
+    out0[(9, 3)] = -t321;
+    out0[(9, 4)] = t368;
+    out0[(9, 5)] = t371;
+    out0[(9, 6)] = -t373;
+    out0[(9, 7)] = t300;
+    out0[(9, 8)] = -t124;
+    out0[(9, 9)] = t92;
+    out0[(10, 0)] = -t324;
+    out0[(10, 1)] = t362;
+    out0[(10, 10)] = t361 + t107 + t110;
+    out0[(10, 11)] = -t108;
+    out0[(11, 0)] = t328;
+    out0[(11, 1)] = -t363;
+    out0[(11, 2)] = -t327;
+    out0[(11, 10)] = -t108;
+    out0[(11, 11)] = t100;
     let mut out1 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out1[(0, 1)] = -(t102 * (t421 + t556 + (t707 - t420 + t708 + t760 + t761)));
-    out1[(0, 3)] = t102 * t11.1 * t764 - t348 * t11.0 * t767;
-    out1[(0, 4)] = t11.1 * t781 - t348 * t11.0 * t573;
-    out1[(0, 5)] = t11.1 * t805 - t11.0 * t802;
-    out1[(0, 6)] = t11.1 * t837 - t11.0 * t836;
-    out1[(0, 7)] = t11.1 * t882 - t11.0 * t879;
-    out1[(0, 8)] = t11.1 * t938 - t11.0 * t935;
-    out1[(0, 9)] = t11.1 * t996 - t11.0 * t993;
-    out1[(0, 10)] = -(t102 * t24.1 * t1002 + t348 * t24.0 * t1005);
-    out1[(0, 11)] = -(t348 * t24.0 * t642 + t24.1 * t1011);
-    out1[(1, 0)] = t102 * (t707 - t420 - t421 - t556 + t708 + t760 + t761)
+    out1[(0, 1)] = -(t103 * (t427 + t565 + (t723 - t426 + t724 + t776 + t777)));
+    out1[(0, 3)] = t103 * t10.1 * t780 - t352 * t10.0 * t783;
+    out1[(0, 4)] = t10.1 * t797 - t352 * t10.0 * t582;
+    out1[(0, 5)] = t10.1 * t821 - t10.0 * t818;
+    out1[(0, 6)] = t10.1 * t853 - t10.0 * t852;
+    out1[(0, 7)] = t10.1 * t898 - t10.0 * t895;
+    out1[(0, 8)] = t10.1 * t954 - t10.0 * t951;
+    out1[(0, 9)] = t10.1 * t1012 - t10.0 * t1009;
+    out1[(0, 10)] = -(t103 * t23.1 * t1018 + t352 * t23.0 * t1021);
+    out1[(0, 11)] = t23.1 * t1027 - t352 * t23.0 * t656;
+    out1[(1, 0)] = t103 * (t723 - t426 - t427 - t565 + t724 + t776 + t777)
         + nu[1]
-            * (t112 - nalgebra::convert::<f64, T>(0.7231940000000003_f64) + t225 - t226);
-    out1[(1, 1)] = t102
-        * (t426 - t425 - nalgebra::convert::<f64, T>(0.04_f64) * nu[10] * t24.0 * t110
-            + t8 * t24.1 * t424 + t545 - t551 + t228 * (t553 - t552 - t554 - t555)
-            - t230 * (t24.1 * t424 - nu[10] * t24.0 * t110 - t552 + t553 - t554 - t555));
-    out1[(1, 3)] = t560 + t10 * (t102 * t11.0 * t764 + t102 * t11.1 * t767);
-    out1[(1, 4)] = t10 * (t102 * t11.1 * t573 + t11.0 * t781) - t782;
-    out1[(1, 5)] = t10 * (t11.0 * t805 + t11.1 * t802) - t806;
-    out1[(1, 6)] = t10 * (t11.0 * t837 + t11.1 * t836) - t838;
-    out1[(1, 7)] = t10 * (t11.0 * t882 + t11.1 * t879) - t883;
-    out1[(1, 8)] = t10 * (t11.0 * t938 + t11.1 * t935) - t939;
-    out1[(1, 9)] = t10 * (t11.0 * t996 + t11.1 * t993) - t997;
-    out1[(1, 10)] = t638 - t23 * (t102 * t24.1 * t1005 - t102 * t24.0 * t1002);
-    out1[(1, 11)] = t643 - t1012 - t23 * (t102 * t24.1 * t642 - t24.0 * t1011);
-    out1[(2, 4)] = -((t102 * t12.0 * t776 + t102 * t12.1 * t779));
-    out1[(2, 5)] = -((t12.0 * t801 - t348 * t12.1 * t586));
-    out1[(2, 6)] = -((t12.0 * t835 - t12.1 * t826));
-    out1[(2, 7)] = -((t12.0 * t878 - t12.1 * t871));
-    out1[(2, 8)] = -((t12.0 * t934 - t12.1 * t925));
-    out1[(2, 9)] = -((t12.0 * t992 - t12.1 * t983));
-    out1[(2, 11)] = -((t423 - t102 * t25.0 * t1009));
-    out1[(3, 0)] = nu[1] * t227 - t102 * t11.1 * t765 - t348 * t11.0 * t768;
-    out1[(3, 1)] = t102
-        * (t545 - t551 + t224 * t646 + t223 * t644 + (t223 * t644 + t224 * t646))
-        - nu[0] * t227 + t10 * (t102 * t11.1 * t768 - t102 * t11.0 * t765);
-    out1[(3, 3)] = t560;
-    out1[(3, 4)] = -t782;
-    out1[(3, 5)] = -t806;
-    out1[(3, 6)] = -t838;
-    out1[(3, 7)] = -t883;
-    out1[(3, 8)] = -t939;
-    out1[(3, 9)] = -t997;
-    out1[(4, 0)] = t11.1 * t783 + nu[1] * t11.0 * t234;
-    out1[(4, 1)] = t10 * t11.0 * t783 - t784 - nu[0] * t11.0 * t234;
-    out1[(4, 2)] = -((t102 * t12.0 * t777 + t102 * t12.1 * t780));
-    out1[(4, 3)] = t234 * t646 - t784;
-    out1[(4, 4)] = t102 * (t525 + t543 - ((t527 - t526 + t528 - t529 - t530)));
-    out1[(4, 5)] = t102 * t15.0 * t792 + t102 * t15.1 * t794 + t14 * t801;
-    out1[(4, 6)] = t15.0 * t824 - t15.1 * t827 + t14 * t835;
-    out1[(4, 7)] = t15.0 * t869 + t15.1 * t872 + t14 * t878;
-    out1[(4, 8)] = t15.0 * t923 + t15.1 * t926 + t14 * t934;
-    out1[(4, 9)] = t15.0 * t981 + t15.1 * t984 + t14 * t992;
-    out1[(5, 0)] = nu[1] * t242 - t11.1 * t12.1 * t803 - t11.0 * t804;
-    out1[(5, 1)] = t10 * (t11.1 * t804 - t11.0 * t12.1 * t803) - t807 - nu[0] * t242;
-    out1[(5, 2)] = t12.0 * t803;
-    out1[(5, 3)] = -(t807 + t12.1 * t237 * t646 + t203 * t644);
-    out1[(5, 4)] = t102 * t15.0 * t793 - t12.1 * t238 * t371 - t12.0 * t193 * t371
-        + t102 * t15.1 * t795 - t14 * t803 + t237 * t649;
-    out1[(5, 5)] = t102 * t520;
-    out1[(5, 6)] = t828;
-    out1[(5, 7)] = t873;
-    out1[(5, 8)] = t927;
-    out1[(5, 9)] = t985;
-    out1[(6, 0)] = t11.1 * t839 + t11.0 * t15.0 * t832 + nu[1] * t250;
-    out1[(6, 1)] = t10 * (t11.0 * t839 - t11.1 * t15.0 * t832) - t840 - nu[0] * t250;
-    out1[(6, 2)] = (t12.0 * t15.1 * t832 + t12.1 * t833);
-    out1[(6, 3)] = t246 * t646 - t840 + t15.0 * t243 * t644;
-    out1[(6, 4)] = t15.0 * t831 - t12.1 * t245 * t371 - t12.0 * t181 * t371
-        - t15.1 * t834 - t14 * t15.1 * t832 + t15.1 * t243 * t649 + t182 * t648;
-    out1[(6, 5)] = t180 * t374 + t244 * t373 + t829 + t830 - t243 * t655;
-    out1[(6, 6)] = t102 * t488;
-    out1[(6, 7)] = -t861;
-    out1[(6, 8)] = -t916;
-    out1[(6, 9)] = -t972;
-    out1[(7, 0)] = t11.1 * t884 - t11.0 * t881 + nu[1] * t268;
-    out1[(7, 1)] = t10 * (t11.0 * t884 + t11.1 * t881) - t885 - nu[0] * t268;
-    out1[(7, 2)] = -((t12.0 * t880 - t12.1 * t18.0 * t862));
-    out1[(7, 3)] = -(t885 + t264 * t646 + t262 * t644);
-    out1[(7, 4)] = t15.0 * t876 - t12.1 * t263 * t371 - t12.0 * t260 * t371
-        + t15.1 * t877 + t14 * t880 + t261 * t649 - t18.0 * t251 * t648;
-    out1[(7, 5)] = t258 * t374 - t259 * t373 + t865 + t874 + t875 - t18.1 * t251 * t655
-        - t158 * t653;
-    out1[(7, 6)] = t253 * t379 - t254 * t377 - t864 - t866 - t251 * t663;
-    out1[(7, 7)] = t613;
-    out1[(7, 8)] = t902 + t903;
-    out1[(7, 9)] = t960 - t961;
-    out1[(8, 0)] = t11.1 * t940 + t11.0 * t937 + nu[1] * t290;
-    out1[(8, 1)] = t10 * (t11.0 * t940 - t11.1 * t937) - t941 - nu[0] * t290;
-    out1[(8, 2)] = -((t12.0 * t936 - t12.1 * t932));
-    out1[(8, 3)] = t286 * t646 - t941 - t284 * t644;
-    out1[(8, 4)] = t15.0 * t930 - t12.1 * t285 * t371 - t12.0 * t282 * t371
-        - t15.1 * t933 + t14 * t936 - t283 * t649 + t280 * t648;
-    out1[(8, 5)] = t278 * t374 - t281 * t373 - t918 + t928 + t929 + t279 * t655
-        - t20.0 * t269 * t653;
-    out1[(8, 6)] = t274 * t379 - t275 * t377 - t917 - t919 + t920 + t20.1 * t269 * t663
-        - t143 * t661;
-    out1[(8, 7)] = t133 * t381 - t140 * t382 + t907 + t908 - t269 * t668;
-    out1[(8, 8)] = t102 * t444;
-    out1[(8, 9)] = t952;
-    out1[(9, 0)] = t11.1 * t998 - t11.0 * t995 + nu[1] * t319;
-    out1[(9, 1)] = t10 * (t11.0 * t998 + t11.1 * t995) - t999 - nu[0] * t319;
-    out1[(9, 2)] = -((t12.0 * t994 - t12.1 * t990));
-    out1[(9, 3)] = t315 * t646 - t999 - t313 * t644;
-    out1[(9, 4)] = t15.0 * t988 - t12.1 * t314 * t371 - t12.0 * t311 * t371
-        - t15.1 * t991 + t14 * t994 - t312 * t649 + t309 * t648;
-    out1[(9, 5)] = t307 * t374 - t310 * t373 - t976 + t986 + t987 + t308 * t655
-        - t298 * t653;
-    out1[(9, 6)] = t303 * t379 - t304 * t377 - t975 + t977 - t978 + t297 * t663
-        - t21.0 * t292 * t661;
-    out1[(9, 7)] = t965 - t295 * t382 - t120 * t381 - t966 - t21.1 * t292 * t668
-        + t122 * t667;
-    out1[(9, 8)] = t119 * t385 + t294 * t384 + t953 - t954 + t292 * t672;
-    out1[(10, 0)] = t102 * t24.1 * t1003 - t348 * t24.0 * t1006 + nu[1] * t24.1 * t110;
-    out1[(10, 1)] = t102 * (t426 - t425 + t27 * t110 * t677) - nu[0] * t24.1 * t110
-        - t23 * (t102 * t24.0 * t1003 + t102 * t24.1 * t1006);
-    out1[(10, 10)] = t638;
-    out1[(10, 11)] = t643 - t1012;
-    out1[(11, 0)] = t102 * t24.1 * t25.1 * t1010 + nu[1] * t24.0 * t322;
-    out1[(11, 1)] = -(t1013 + nu[0] * t24.0 * t322
-        + nalgebra::convert::<f64, T>(0.020999999999999998_f64) * t24.0 * t25.1 * t1010);
-    out1[(11, 2)] = -(t348 * t25.0 * t1010);
-    out1[(11, 10)] = -(t1013 + t322 * t679);
+            * (t113 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t115 + t229
+                - t230);
+    out1[(1, 1)] = t103
+        * (t432 - t431 + t7 * (t434 - t433 - t435) + t554 - t560
+            + t232 * (t562 - t561 - t563 - t564)
+            - t234 * (t434 - t433 - t435 - t561 + t562 - t563 - t564));
+    out1[(1, 3)] = t569 + t9 * (t103 * t10.0 * t780 + t103 * t10.1 * t783);
+    out1[(1, 4)] = t9 * (t103 * t10.1 * t582 + t10.0 * t797) - t798;
+    out1[(1, 5)] = t9 * (t10.0 * t821 + t10.1 * t818) - t822;
+    out1[(1, 6)] = t9 * (t10.0 * t853 + t10.1 * t852) - t854;
+    out1[(1, 7)] = t9 * (t10.0 * t898 + t10.1 * t895) - t899;
+    out1[(1, 8)] = t9 * (t10.0 * t954 + t10.1 * t951) - t955;
+    out1[(1, 9)] = t9 * (t10.0 * t1012 + t10.1 * t1009) - t1013;
+    out1[(1, 10)] = t648 - t22 * (t103 * t23.1 * t1021 - t103 * t23.0 * t1018);
+    out1[(1, 11)] = t657 - t1028 - t22 * (t103 * t23.1 * t656 + t23.0 * t1027);
+    out1[(2, 4)] = -((t103 * t11.0 * t792 + t103 * t11.1 * t795));
+    out1[(2, 5)] = -((t11.0 * t817 - t352 * t11.1 * t595));
+    out1[(2, 6)] = -((t11.0 * t851 - t11.1 * t842));
+    out1[(2, 7)] = -((t11.0 * t894 - t11.1 * t887));
+    out1[(2, 8)] = -((t11.0 * t950 - t11.1 * t941));
+    out1[(2, 9)] = -((t11.0 * t1008 - t11.1 * t999));
+    out1[(2, 11)] = -((t103 * t24.1 * t654 + t103 * t24.0 * t1025));
+    out1[(3, 0)] = nu[1] * t231 - t103 * t10.1 * t781 - t352 * t10.0 * t784;
+    out1[(3, 1)] = t103
+        * (t554 - t560 + t228 * t660 + t227 * t658 + (t227 * t658 + t228 * t660))
+        - nu[0] * t231 + t9 * (t103 * t10.1 * t784 - t103 * t10.0 * t781);
+    out1[(3, 3)] = t569;
+    out1[(3, 4)] = -t798;
+    out1[(3, 5)] = -t822;
+    out1[(3, 6)] = -t854;
+    out1[(3, 7)] = -t899;
+    out1[(3, 8)] = -t955;
+    out1[(3, 9)] = -t1013;
+    out1[(4, 0)] = t10.1 * t799 + nu[1] * t10.0 * t238;
+    out1[(4, 1)] = t9 * t10.0 * t799 - t800 - nu[0] * t10.0 * t238;
+    out1[(4, 2)] = -((t103 * t11.0 * t793 + t103 * t11.1 * t796));
+    out1[(4, 3)] = t238 * t660 - t800;
+    out1[(4, 4)] = t103 * (t534 + t552 - ((t536 - t535 + t537 - t538 - t539)));
+    out1[(4, 5)] = t103 * t14.0 * t808 + t103 * t14.1 * t810 + t13 * t817;
+    out1[(4, 6)] = t14.0 * t840 - t14.1 * t843 + t13 * t851;
+    out1[(4, 7)] = t14.0 * t885 + t14.1 * t888 + t13 * t894;
+    out1[(4, 8)] = t14.0 * t939 + t14.1 * t942 + t13 * t950;
+    out1[(4, 9)] = t14.0 * t997 + t14.1 * t1000 + t13 * t1008;
+    out1[(5, 0)] = nu[1] * t246 - t10.1 * t11.1 * t819 - t10.0 * t820;
+    out1[(5, 1)] = t9 * (t10.1 * t820 - t10.0 * t11.1 * t819) - t823 - nu[0] * t246;
+    out1[(5, 2)] = t11.0 * t819;
+    out1[(5, 3)] = -(t823 + t11.1 * t241 * t660 + t207 * t658);
+    out1[(5, 4)] = t103 * t14.0 * t809 - t11.1 * t242 * t375 - t11.0 * t197 * t375
+        + t103 * t14.1 * t811 - t13 * t819 + t241 * t663;
+    out1[(5, 5)] = t103 * t529;
+    out1[(5, 6)] = t844;
+    out1[(5, 7)] = t889;
+    out1[(5, 8)] = t943;
+    out1[(5, 9)] = t1001;
+    out1[(6, 0)] = t10.1 * t855 + t10.0 * t14.0 * t848 + nu[1] * t254;
+    out1[(6, 1)] = t9 * (t10.0 * t855 - t10.1 * t14.0 * t848) - t856 - nu[0] * t254;
+    out1[(6, 2)] = (t11.0 * t14.1 * t848 + t11.1 * t849);
+    out1[(6, 3)] = t250 * t660 - t856 + t14.0 * t247 * t658;
+    out1[(6, 4)] = t14.0 * t847 - t11.1 * t249 * t375 - t11.0 * t185 * t375
+        - t14.1 * t850 - t13 * t14.1 * t848 + t14.1 * t247 * t663 + t186 * t662;
+    out1[(6, 5)] = t184 * t378 + t248 * t377 + t845 + t846 - t247 * t669;
+    out1[(6, 6)] = t103 * t497;
+    out1[(6, 7)] = -t877;
+    out1[(6, 8)] = -t932;
+    out1[(6, 9)] = -t988;
+    out1[(7, 0)] = t10.1 * t900 - t10.0 * t897 + nu[1] * t272;
+    out1[(7, 1)] = t9 * (t10.0 * t900 + t10.1 * t897) - t901 - nu[0] * t272;
+    out1[(7, 2)] = -((t11.0 * t896 - t11.1 * t17.0 * t878));
+    out1[(7, 3)] = -(t901 + t268 * t660 + t266 * t658);
+    out1[(7, 4)] = t14.0 * t892 - t11.1 * t267 * t375 - t11.0 * t264 * t375
+        + t14.1 * t893 + t13 * t896 + t265 * t663 - t17.0 * t255 * t662;
+    out1[(7, 5)] = t262 * t378 - t263 * t377 + t881 + t890 + t891 - t17.1 * t255 * t669
+        - t162 * t667;
+    out1[(7, 6)] = t257 * t383 - t258 * t381 - t880 - t882 - t255 * t677;
+    out1[(7, 7)] = t622;
+    out1[(7, 8)] = t918 + t919;
+    out1[(7, 9)] = t976 - t977;
+    out1[(8, 0)] = t10.1 * t956 + t10.0 * t953 + nu[1] * t294;
+    out1[(8, 1)] = t9 * (t10.0 * t956 - t10.1 * t953) - t957 - nu[0] * t294;
+    out1[(8, 2)] = -((t11.0 * t952 - t11.1 * t948));
+    out1[(8, 3)] = t290 * t660 - t957 - t288 * t658;
+    out1[(8, 4)] = t14.0 * t946 - t11.1 * t289 * t375 - t11.0 * t286 * t375
+        - t14.1 * t949 + t13 * t952 - t287 * t663 + t284 * t662;
+    out1[(8, 5)] = t282 * t378 - t285 * t377 - t934 + t944 + t945 + t283 * t669
+        - t19.0 * t273 * t667;
+    out1[(8, 6)] = t278 * t383 - t279 * t381 - t933 - t935 + t936 + t19.1 * t273 * t677
+        - t147 * t675;
+    out1[(8, 7)] = t137 * t385 - t144 * t386 + t923 + t924 - t273 * t682;
+    out1[(8, 8)] = t103 * t453;
+    out1[(8, 9)] = t968;
+    out1[(9, 0)] = t10.1 * t1014 - t10.0 * t1011 + nu[1] * t323;
+    out1[(9, 1)] = t9 * (t10.0 * t1014 + t10.1 * t1011) - t1015 - nu[0] * t323;
+    out1[(9, 2)] = -((t11.0 * t1010 - t11.1 * t1006));
+    out1[(9, 3)] = t319 * t660 - t1015 - t317 * t658;
+    out1[(9, 4)] = t14.0 * t1004 - t11.1 * t318 * t375 - t11.0 * t315 * t375
+        - t14.1 * t1007 + t13 * t1010 - t316 * t663 + t313 * t662;
+    out1[(9, 5)] = t311 * t378 - t314 * t377 - t992 + t1002 + t1003 + t312 * t669
+        - t302 * t667;
+    out1[(9, 6)] = t307 * t383 - t308 * t381 - t991 + t993 - t994 + t301 * t677
+        - t20.0 * t296 * t675;
+    out1[(9, 7)] = t981 - t299 * t386 - t124 * t385 - t982 - t20.1 * t296 * t682
+        + t126 * t681;
+    out1[(9, 8)] = t123 * t389 + t298 * t388 + t969 - t970 + t296 * t686;
+    out1[(10, 0)] = t103 * t23.1 * t1019 - t352 * t23.0 * t1022 + nu[1] * t116;
+    out1[(10, 1)] = t103
+        * (t432 - t431 - t99 * t693 + t111 * t691 - ((t114 * t693 - t111 * t691)))
+        - nu[0] * t116 - t22 * (t103 * t23.0 * t1019 + t103 * t23.1 * t1022);
+    out1[(10, 10)] = t648;
+    out1[(10, 11)] = t657 - t1028;
+    out1[(11, 0)] = nu[1] * t23.0 * t326 - t23.1 * t1029;
+    out1[(11, 1)] = t22 * t23.0 * t1029 - t1030 - nu[0] * t23.0 * t326;
+    out1[(11, 2)] = -((t103 * t24.1 * t655 - t103 * t24.0 * t1026));
+    out1[(11, 10)] = -(t1030 + t326 * t693);
     let mut out2 = nalgebra::SVector::<T, 12>::zeros();
-    out2[2] = nalgebra::convert::<f64, T>(280.43847_f64);
-    out2[4] = -(t326 * t12.0 * t210 + t325 * t12.1 * t209);
-    out2[5] = t326 * t12.0 * t15.1 * t189 + t326 * t12.0 * t15.0 * t188;
-    out2[6] = t169 * t327 + t168 * t328;
-    out2[7] = t146 * t329 + t145 * t330;
-    out2[8] = t128 * (t21.1 * t328 + t21.0 * t329) - t129 * t331;
-    out2[9] = -(t90 * (t22.1 * t331 + t22.0 * t330)
-        + t291 * (t22.1 * t330 - t22.0 * t331));
-    out2[11] = -(nalgebra::convert::<f64, T>(0.22072500000000003_f64) * t25.0
-        + nalgebra::convert::<f64, T>(0.4267350000000001_f64) * t25.1);
+    out2[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64);
+    out2[4] = -(t330 * t11.0 * t214 + t329 * t11.1 * t213);
+    out2[5] = t330 * t11.0 * t14.1 * t193 + t330 * t11.0 * t14.0 * t192;
+    out2[6] = t173 * t331 + t172 * t332;
+    out2[7] = t150 * t333 + t149 * t334;
+    out2[8] = t132 * (t20.1 * t332 + t20.0 * t333) - t133 * t335;
+    out2[9] = -(t89 * (t21.1 * t335 + t21.0 * t334)
+        + t295 * (t21.1 * t334 - t21.0 * t335));
+    out2[11] = -(nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t24.0
+        + nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t24.1);
     let mut out3 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out3[(0, 0)] = t332;
-    out3[(0, 1)] = t332;
+    out3[(0, 0)] = t336;
+    out3[(0, 1)] = t336;
     out3[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out3[(2, 2)] = T::one();
@@ -11813,8 +12040,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out3[(10, 10)] = T::one();
     out3[(11, 11)] = T::one();
     let mut out4 = nalgebra::SMatrix::<T, 13, 12>::zeros();
-    out4[(0, 0)] = t231.1;
-    out4[(1, 0)] = t231.0;
+    out4[(0, 0)] = t235.1;
+    out4[(1, 0)] = t235.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     out4[(4, 3)] = T::one();

@@ -378,7 +378,7 @@ fn symmetrize_wheel(
         return Ok(());
     }
     let numbers = format!(
-        "centre of mass {offset:e} m off the spin axis ({off_rel:.1e} of the radius), inertia asymmetry {asym:e} kg m^2 \
+        "centre of mass {offset:.3e} m off the spin axis ({off_rel:.1e} of the radius), inertia asymmetry {asym:.3e} kg m^2 \
          ({asym_rel:.1e} of its largest moment)"
     );
     if off_rel > WHEEL_SYMMETRY_TOL || asym_rel > WHEEL_SYMMETRY_TOL {
@@ -397,7 +397,7 @@ fn symmetrize_wheel(
     link.com = a * link.com.dot(&a);
     warnings.push(format!(
         "{element}: wheel link '{}' symmetrized about its spin axis ({numbers}): centre of mass projected onto the axis, \
-         transverse moments averaged to {beta:e} kg m^2, products with the axis dropped",
+         transverse moments averaged to {beta:.6e} kg m^2, products with the axis dropped",
         link.name
     ));
     Ok(())

@@ -334,7 +334,7 @@ fn lopsided_wheel_is_an_error_with_offset_and_asymmetry() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("wheel link 'r'") && e.contains("1e-2 m") && e.contains("5e-1 kg m^2"),
+        e.contains("wheel link 'r'") && e.contains("1.000e-2 m") && e.contains("5.000e-1 kg m^2"),
         "{e}"
     );
 }

@@ -4,7 +4,10 @@
      Masses and inertias are plausible round values with off-diagonal terms, not vendor data.
      The wheel radius comes from the wheels' collision cylinders. The visual, material,
      transmission and gazebo elements are there because real URDFs have them; the generator
-     ignores them. -->
+     ignores them. So are the quirks of shipped vendor files, which the loader repairs with a
+     warning each: rpy rounded to "1.5708", two 1e-6 kg sensor links whose inertia is not
+     positive semidefinite, wheels axisymmetric only to ~1e-5 (products of inertia of 2e-8 to
+     4e-8 kg m^2), passive caster joints and a gripper with a mimic finger (locked in robot.yaml). -->
 <robot name="big13">
   <material name="grey"><color rgba="0.6 0.6 0.6 1"/></material>
 
@@ -24,10 +27,10 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1.6"/>
-      <inertia ixx="0.0043" ixy="0" ixz="0" iyy="0.0078" iyz="0" izz="0.0043"/>
+      <inertia ixx="0.0043" ixy="3e-8" ixz="4e-8" iyy="0.0078" iyz="-2e-8" izz="0.0043"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+      <origin xyz="0 0 0" rpy="1.5708 0 0"/>
       <geometry><cylinder radius="0.0985" length="0.04"/></geometry>
     </collision>
   </link>
@@ -35,10 +38,10 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1.6"/>
-      <inertia ixx="0.0043" ixy="0" ixz="0" iyy="0.0078" iyz="0" izz="0.0043"/>
+      <inertia ixx="0.0043" ixy="3e-8" ixz="4e-8" iyy="0.0078" iyz="-2e-8" izz="0.0043"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+      <origin xyz="0 0 0" rpy="1.5708 0 0"/>
       <geometry><cylinder radius="0.0985" length="0.04"/></geometry>
     </collision>
   </link>
@@ -61,10 +64,11 @@
       <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.0001" iyz="0" izz="0.0001"/>
     </inertial>
   </link>
-  <joint name="caster_front_joint" type="fixed">
+  <joint name="caster_front_joint" type="continuous">
     <parent link="base_link"/>
     <child link="caster_front_link"/>
     <origin xyz="0.17 0 -0.065" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
   </joint>
   <link name="caster_back_link">
     <inertial>
@@ -73,10 +77,11 @@
       <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.0001" iyz="0" izz="0.0001"/>
     </inertial>
   </link>
-  <joint name="caster_back_joint" type="fixed">
+  <joint name="caster_back_joint" type="continuous">
     <parent link="base_link"/>
     <child link="caster_back_link"/>
     <origin xyz="-0.17 0 -0.065" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
   </joint>
   <link name="laser_link">
     <inertial>
@@ -89,6 +94,21 @@
     <parent link="base_link"/>
     <child link="laser_link"/>
     <origin xyz="0.2 0 0.1" rpy="0 0 0"/>
+  </joint>
+
+  <!-- An IMU as CAD exports it: 1e-6 kg, inertia not positive semidefinite (eigenvalues
+       -3.5e-8, 3.5e-8, 9.1e-8 kg m^2); the loader projects it with a warning. -->
+  <link name="imu_link">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="1e-6"/>
+      <inertia ixx="2.8e-8" ixy="6.3e-8" ixz="0" iyy="2.8e-8" iyz="0" izz="3.5e-8"/>
+    </inertial>
+  </link>
+  <joint name="imu_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="imu_link"/>
+    <origin xyz="-0.02 0 0.21" rpy="0 0 0"/>
   </joint>
 
   <!-- Torso lift -->
@@ -149,7 +169,7 @@
   <joint name="arm_joint2" type="revolute">
     <parent link="arm_link1"/>
     <child link="arm_link2"/>
-    <origin xyz="0 0 0" rpy="-1.5707963267948966 0 0"/>
+    <origin xyz="0 0 0" rpy="-1.5708 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-1.7628" upper="1.7628" effort="87" velocity="2.175"/>
   </joint>
@@ -163,7 +183,7 @@
   <joint name="arm_joint3" type="revolute">
     <parent link="arm_link2"/>
     <child link="arm_link3"/>
-    <origin xyz="0 -0.316 0" rpy="1.5707963267948966 0 0"/>
+    <origin xyz="0 -0.316 0" rpy="1.5708 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.8973" upper="2.8973" effort="87" velocity="2.175"/>
   </joint>
@@ -177,7 +197,7 @@
   <joint name="arm_joint4" type="revolute">
     <parent link="arm_link3"/>
     <child link="arm_link4"/>
-    <origin xyz="0.0825 0 0" rpy="1.5707963267948966 0 0"/>
+    <origin xyz="0.0825 0 0" rpy="1.5708 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-3.0718" upper="-0.0698" effort="87" velocity="2.175"/>
   </joint>
@@ -191,7 +211,7 @@
   <joint name="arm_joint5" type="revolute">
     <parent link="arm_link4"/>
     <child link="arm_link5"/>
-    <origin xyz="-0.0825 0.384 0" rpy="-1.5707963267948966 0 0"/>
+    <origin xyz="-0.0825 0.384 0" rpy="-1.5708 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.8973" upper="2.8973" effort="12" velocity="2.61"/>
   </joint>
@@ -205,7 +225,7 @@
   <joint name="arm_joint6" type="revolute">
     <parent link="arm_link5"/>
     <child link="arm_link6"/>
-    <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+    <origin xyz="0 0 0" rpy="1.5708 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.0175" upper="3.7525" effort="12" velocity="2.61"/>
   </joint>
@@ -219,7 +239,7 @@
   <joint name="arm_joint7" type="revolute">
     <parent link="arm_link6"/>
     <child link="arm_link7"/>
-    <origin xyz="0.088 0 0" rpy="1.5707963267948966 0 0"/>
+    <origin xyz="0.088 0 0" rpy="1.5708 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.8973" upper="2.8973" effort="12" velocity="2.61"/>
   </joint>
@@ -275,7 +295,52 @@
   <joint name="head_camera_joint" type="fixed">
     <parent link="head_tilt_link"/>
     <child link="head_camera_link"/>
-    <origin xyz="0.05 0 0.03" rpy="-1.5707963267948966 0 -1.5707963267948966"/>
+    <origin xyz="0.05 0 0.03" rpy="-1.5708 0 -1.5708"/>
   </joint>
   <gazebo reference="base_link"><material>Gazebo/Grey</material></gazebo>
+  <!-- Gripper fingers: the second mimics the first; both are locked from robot.yaml, so they
+       add no coordinate. Their 1e-6 kg keeps the hand's lumped numbers. -->
+  <link name="arm_leftfinger">
+    <inertial>
+      <origin xyz="0 0.01 0.02" rpy="0 0 0"/>
+      <mass value="1e-6"/>
+      <inertia ixx="2e-10" ixy="0" ixz="0" iyy="2e-10" iyz="0" izz="1e-10"/>
+    </inertial>
+    <visual><geometry><mesh filename="package://big13/meshes/finger.dae"/></geometry></visual>
+  </link>
+  <link name="arm_rightfinger">
+    <inertial>
+      <origin xyz="0 -0.01 0.02" rpy="0 0 0"/>
+      <mass value="1e-6"/>
+      <inertia ixx="2e-10" ixy="0" ixz="0" iyy="2e-10" iyz="0" izz="1e-10"/>
+    </inertial>
+    <visual><geometry><mesh filename="package://big13/meshes/finger.dae"/></geometry></visual>
+  </link>
+  <joint name="arm_finger_joint1" type="prismatic">
+    <parent link="arm_hand"/>
+    <child link="arm_leftfinger"/>
+    <origin xyz="0 0 0.0584" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="0" upper="0.04" effort="20" velocity="0.2"/>
+  </joint>
+  <joint name="arm_finger_joint2" type="prismatic">
+    <parent link="arm_hand"/>
+    <child link="arm_rightfinger"/>
+    <origin xyz="0 0 0.0584" rpy="0 0 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="0" upper="0.04" effort="20" velocity="0.2"/>
+    <mimic joint="arm_finger_joint1" multiplier="1" offset="0"/>
+  </joint>
+  <link name="head_camera_depth_frame">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="1e-6"/>
+      <inertia ixx="2.8e-8" ixy="6.3e-8" ixz="0" iyy="2.8e-8" iyz="0" izz="3.5e-8"/>
+    </inertial>
+  </link>
+  <joint name="head_camera_depth_joint" type="fixed">
+    <parent link="head_tilt_link"/>
+    <child link="head_camera_depth_frame"/>
+    <origin xyz="0.05 0.02 0.03" rpy="0 0 0"/>
+  </joint>
 </robot>

@@ -20,5 +20,11 @@ joints:
   - arm_joint7
   - head_pan_joint
   - head_tilt_joint
+# The URDF is used as shipped: the passive casters and the gripper are locked (the mimic
+# finger follows its leader), so they add no coordinate.
+locked:
+  caster_front_joint: 0
+  caster_back_joint: 0
+  arm_finger_joint1: 0.02
 parameters: numeric
 gravity: 9.81
