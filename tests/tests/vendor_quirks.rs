@@ -15,7 +15,7 @@
 
 use codegen::derive::sample::Sampler;
 use codegen::derive::{derive, verify};
-use codegen::description::load;
+use codegen::description::{Robot, load};
 use codegen::expr::Id;
 use codegen::expr::eval::Evaluator;
 use nalgebra::DMatrix;
@@ -30,6 +30,11 @@ fn repo() -> PathBuf {
 /// verifies, and returns the worst relative difference from the oracle over `states` states.
 fn check(yaml: &Path, expected: &[String], states: usize) -> f64 {
     let robot = load(yaml).unwrap_or_else(|e| panic!("{e}"));
+    check_robot(yaml, &robot, expected, states)
+}
+
+/// [`check`] for an already loaded (possibly modified) robot.
+fn check_robot(yaml: &Path, robot: &Robot, expected: &[String], states: usize) -> f64 {
     if expected.is_empty() {
         assert!(
             robot.warnings.is_empty(),
@@ -46,9 +51,9 @@ fn check(yaml: &Path, expected: &[String], states: usize) -> f64 {
             robot.warnings
         );
     }
-    let mut d = derive(&robot).unwrap_or_else(|e| panic!("{e}"));
+    let mut d = derive(robot).unwrap_or_else(|e| panic!("{e}"));
     verify(&mut d).unwrap_or_else(|e| panic!("{e}"));
-    let oracle = Oracle::new(&robot);
+    let oracle = Oracle::new(robot);
     let mats = [
         &d.m, &d.c, &d.g, &d.a, &d.s, &d.b, &d.mbar, &d.cbar, &d.gbar, &d.bbar,
     ];
@@ -154,6 +159,26 @@ fn big13_generates_with_repairs_and_matches_the_oracle() {
     assert!(worst < 1e-7, "big13: {worst:e} >= 1e-7");
 }
 
+/// The verifier's tolerances are relative to each matrix's entry scale: a 100 kg base whose arm
+/// ends in a 1e-6 kg moving link verifies at the default 1e-10 and still matches the oracle.
+#[test]
+fn masses_from_1e_minus_6_to_1e2_kg_verify() {
+    let yaml = repo().join("tests/robots/quirks/tiny_non_psd/robot.yaml");
+    let mut robot = load(&yaml).unwrap_or_else(|e| panic!("{e}"));
+    let base = robot.base_link;
+    robot.links[base].mass = 100.0;
+    robot.links[base].inertia *= 100.0 / 12.0;
+    let tip = robot.joints[*robot.arm_joints.last().expect("an arm")].child;
+    let scale = 1e-6 / robot.links[tip].mass;
+    robot.links[tip].mass = 1e-6;
+    robot.links[tip].inertia *= scale;
+    let masses: Vec<f64> = robot.links.iter().map(|l| l.mass).collect();
+    let expected = expected_warnings(&repo().join("tests/robots/quirks/tiny_non_psd"));
+    let worst = check_robot(&yaml, &robot, &expected, 20);
+    eprintln!("masses {masses:?}: worst relative difference {worst:.2e}");
+    assert!(worst < 1e-9, "{worst:e}");
+}
+
 /// A repair prints one line per change, and only once.
 #[test]
 fn each_repair_is_reported_once_on_one_line() {
@@ -164,4 +189,36 @@ fn each_repair_is_reported_once_on_one_line() {
         assert!(!w.contains('\n'), "{w}");
     }
     assert_ne!(robot.warnings[0], robot.warnings[1]);
+}
+
+/// A Coriolis matrix corrupted by a term carried by one body (C[3][3] += m_link2 qd_3, so
+/// N + N^T gains -4 m_link2 qd_3 on its diagonal) fails verification, and the message names the
+/// property, the tolerance, the terms of the entry and `link2` as the body carrying the residual.
+#[test]
+fn a_verification_failure_names_the_dominant_body_and_the_tolerance() {
+    let robot = load(&repo().join("tests/robots/quirks/prismatic_torso/robot.yaml"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mut d = derive(&robot).unwrap_or_else(|e| panic!("{e}"));
+    let mass = d
+        .params
+        .iter()
+        .find(|p| p.field == "m_link2")
+        .expect("symbolic mass of link2")
+        .symbol;
+    let extra = d.arena.mul(&[mass, d.qd[3]]);
+    let entry = d.arena.add(&[d.c.get(3, 3), extra]);
+    d.c.set(3, 3, entry);
+    let e = verify(&mut d)
+        .expect_err("a corrupted C must fail")
+        .to_string();
+    eprintln!("{e}");
+    for want in [
+        "property 'Mdot - 2C skew' fails at entry (",
+        "> tolerance 1.0e-10",
+        "against the entry scale",
+        "Mdot[3][3] = ",
+        "link 'link2' carries 100% of the residual",
+    ] {
+        assert!(e.contains(want), "'{want}' missing from: {e}");
+    }
 }

@@ -105,9 +105,6 @@ struct Identity {
     residuals: Vec<((usize, usize), Id)>,
 }
 
-/// A residual matrix at one state, its scale, and the names of its rows and columns.
-type Residual<'a> = (DMatrix<f64>, f64, &'a [String], &'a [String]);
-
 fn sym_residuals(a: &mut Arena, m: &Matrix) -> Vec<((usize, usize), Id)> {
     let mut out = Vec::new();
     for i in 0..m.rows {
@@ -151,6 +148,130 @@ fn failed(d: &Derived, property: &str, entry: String, detail: String) -> Error {
         property: property.to_owned(),
         entry,
         detail,
+    }
+}
+
+/// The matrices of `mats` from one evaluation of their joint tape (row-major entries).
+fn split(vals: &[f64], mats: &[&Matrix]) -> Vec<DMatrix<f64>> {
+    let mut off = 0;
+    mats.iter()
+        .map(|m| {
+            let x = DMatrix::from_row_slice(m.rows, m.cols, &vals[off..off + m.data.len()]);
+            off += m.data.len();
+            x
+        })
+        .collect()
+}
+
+/// The largest |qd| and |nu| of a state.
+fn rate_scales(d: &Derived, env: &BTreeMap<Id, f64>) -> (f64, f64) {
+    let qd_max = d.qd.iter().map(|s| env[s].abs()).fold(0.0, f64::max);
+    let nu_max = d.nu.iter().map(|s| env[s].abs()).fold(0.0, f64::max);
+    (qd_max, nu_max)
+}
+
+/// The four identity residuals and their scales from the matrices (M, Mdot, C, Mbar, Mbar_dot,
+/// Cbar, A, S, B, Bbar): M - M^T against |M|; N + N^T with N = Mdot - 2C against
+/// max(|Mdot|, 2|C|, |M| |qd|), since velocity terms are sums of M-sized entries times rates whose
+/// rounding scales so even where they cancel; the same for Mbar; A S against |A| |S| n. Each scale
+/// is the entry scale of the matrices involved, so the tolerance holds whatever the link masses.
+fn identity_residuals(v: &[DMatrix<f64>], qd_max: f64, nu_max: f64) -> [(DMatrix<f64>, f64); 4] {
+    let (m, mdot, c, mbar, mbar_dot, cbar, am, sm) =
+        (&v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7]);
+    let n1 = mdot - c * 2.0;
+    let n2 = mbar_dot - cbar * 2.0;
+    [
+        (m - m.transpose(), m.amax()),
+        (
+            &n1 + n1.transpose(),
+            mdot.amax().max(2.0 * c.amax()).max(m.amax() * qd_max),
+        ),
+        (
+            &n2 + n2.transpose(),
+            mbar_dot
+                .amax()
+                .max(2.0 * cbar.amax())
+                .max(mbar.amax() * nu_max),
+        ),
+        (am * sm, am.amax() * sm.amax() * sm.nrows() as f64),
+    ]
+}
+
+/// The quantities that make up residual entry (i, j) of identity `k`, as text.
+fn entry_terms(v: &[DMatrix<f64>], k: usize, i: usize, j: usize) -> String {
+    let (m, mdot, c, mbar_dot, cbar) = (&v[0], &v[1], &v[2], &v[4], &v[5]);
+    match k {
+        0 => format!(
+            "M[{i}][{j}] = {:.6e}, M[{j}][{i}] = {:.6e}",
+            m[(i, j)],
+            m[(j, i)]
+        ),
+        1 => format!(
+            "Mdot[{i}][{j}] = {:.6e}, 2 C[{i}][{j}] = {:.6e}, 2 C[{j}][{i}] = {:.6e}",
+            mdot[(i, j)],
+            2.0 * c[(i, j)],
+            2.0 * c[(j, i)]
+        ),
+        2 => format!(
+            "d/dt(Mbar)[{i}][{j}] = {:.6e}, 2 Cbar[{i}][{j}] = {:.6e}, 2 Cbar[{j}][{i}] = {:.6e}",
+            mbar_dot[(i, j)],
+            2.0 * cbar[(i, j)],
+            2.0 * cbar[(j, i)]
+        ),
+        _ => "A times S, whose rows are the rolling constraints".to_owned(),
+    }
+}
+
+/// Which body dominates residual entry `at` of identity `k`. M, C and their reductions are sums
+/// of one term per body, each carrying that body's mass and inertia, so the body's share is the
+/// change of the residual when its mass and inertia parameters are set to zero. Needs symbolic
+/// parameters (numeric models have the numbers folded into every entry).
+#[allow(clippy::too_many_arguments)]
+fn dominant_body(
+    d: &Derived,
+    ev: &Evaluator,
+    mats: &[&Matrix],
+    env: &BTreeMap<Id, f64>,
+    k: usize,
+    at: (usize, usize),
+    qd_max: f64,
+    nu_max: f64,
+) -> String {
+    if k == 3 {
+        return "A S involves only the wheel geometry (radius, axle), no body".to_owned();
+    }
+    if d.params.is_empty() {
+        return "the dominant body cannot be named for a model with numeric parameters (set parameters: symbolic to see it)".to_owned();
+    }
+    let entry = |env: &BTreeMap<Id, f64>| -> Option<f64> {
+        let vals = ev.eval_map(env).ok()?;
+        let r = identity_residuals(&split(&vals, mats), qd_max, nu_max);
+        Some(r[k].0[at])
+    };
+    let Some(full) = entry(env) else {
+        return "the dominant body could not be evaluated".to_owned();
+    };
+    let mut shares: Vec<(f64, &str)> = Vec::new();
+    for link in &d.robot.links {
+        let s = super::params::sanitize(&link.name);
+        let mut cut = env.clone();
+        for p in &d.params {
+            let f = p.field.as_str();
+            if f == format!("m_{s}") || (f.starts_with('i') && f.ends_with(&format!("_{s}"))) {
+                cut.insert(p.symbol, 0.0);
+            }
+        }
+        if let Some(without) = entry(&cut) {
+            shares.push(((full - without).abs(), link.name.as_str()));
+        }
+    }
+    let total: f64 = shares.iter().map(|s| s.0).sum();
+    match shares.iter().max_by(|a, b| a.0.total_cmp(&b.0)) {
+        Some(&(share, name)) if total > 0.0 => format!(
+            "link '{name}' carries {:.0}% of the residual (its mass and inertia alone give {share:.3e})",
+            100.0 * share / total
+        ),
+        _ => "no single body carries the residual (it remains with every body removed)".to_owned(),
     }
 }
 
@@ -240,49 +361,12 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
     for _ in 0..o.states {
         let env = sampler.next_state();
         let vals = ev.eval_map(&env)?;
-        let mut off = 0;
-        let v: Vec<DMatrix<f64>> = mats
-            .iter()
-            .map(|m| {
-                let x = DMatrix::from_row_slice(m.rows, m.cols, &vals[off..off + m.data.len()]);
-                off += m.data.len();
-                x
-            })
-            .collect();
-        let (m, mdot, c, mbar, mbar_dot, cbar, am, sm, b, bbar) = (
-            &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9],
-        );
-        // Velocity-dependent terms are sums of products of M-sized entries and rates, so
-        // their rounding scales with |M| |qd| even where they cancel to zero.
-        let qd_max = d.qd.iter().map(|s| env[s].abs()).fold(0.0, f64::max);
-        let nu_max = d.nu.iter().map(|s| env[s].abs()).fold(0.0, f64::max);
-        let n1 = mdot - c * 2.0;
-        let n2 = mbar_dot - cbar * 2.0;
-        let checks: [Residual<'_>; 4] = [
-            (m - m.transpose(), m.amax(), &qn[..], &qn[..]),
-            (
-                &n1 + n1.transpose(),
-                mdot.amax().max(2.0 * c.amax()).max(m.amax() * qd_max),
-                &qn[..],
-                &qn[..],
-            ),
-            (
-                &n2 + n2.transpose(),
-                mbar_dot
-                    .amax()
-                    .max(2.0 * cbar.amax())
-                    .max(mbar.amax() * nu_max),
-                &vn[..],
-                &vn[..],
-            ),
-            (
-                am * sm,
-                am.amax() * sm.amax() * sm.nrows() as f64,
-                &vn[..],
-                &vn[..],
-            ),
-        ];
-        for (k, (res, scale, rn, cn)) in checks.iter().enumerate() {
+        let v = split(&vals, &mats);
+        let (m, mbar, b, bbar) = (&v[0], &v[3], &v[8], &v[9]);
+        let (qd_max, nu_max) = rate_scales(d, &env);
+        let checks = identity_residuals(&v, qd_max, nu_max);
+        let names: [(&[String], &[String]); 4] = [(&qn, &qn), (&qn, &qn), (&vn, &vn), (&vn, &vn)];
+        for (k, (res, scale)) in checks.iter().enumerate() {
             let scale = scale.max(f64::MIN_POSITIVE);
             let (idx, err) = res.iter().enumerate().fold((0, 0.0), |acc, (i, &x)| {
                 if x.abs() > acc.1 { (i, x.abs()) } else { acc }
@@ -290,6 +374,7 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
             let rel = err / scale;
             worst[k] = worst[k].max(rel);
             if rel > o.tolerance {
+                let (rn, cn) = names[k];
                 let (i, j) = (idx % res.nrows(), idx / res.nrows());
                 // The symmetric residuals are reported by their upper-triangle entry.
                 let (i, j) = if k < 3 { (i.min(j), i.max(j)) } else { (i, j) };
@@ -298,12 +383,14 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
                 } else {
                     rn[i].clone()
                 };
+                let terms = entry_terms(&v, k, i, j);
+                let cause = dominant_body(d, &ev, &mats, &env, k, (i, j), qd_max, nu_max);
                 return Err(failed(
                     d,
                     identities[k].property,
                     format!("({row}, {})", cn[j]),
                     format!(
-                        "relative residual {rel:.3e} > {:.1e} at {}",
+                        "relative residual {rel:.3e} > tolerance {:.1e} (residual {err:.3e} against the entry scale {scale:.3e}; {terms}); {cause}; at {}",
                         o.tolerance,
                         state_text(d, &env)
                     ),
