@@ -26,10 +26,23 @@ fn check(rel: &str, mode: ParamMode, states: usize) {
         t0.elapsed() - t_derive
     );
     assert_eq!(report.checks.len(), 9);
+    assert_eq!(report.tolerance, opts.tolerance);
     for c in &report.checks {
-        if let Method::Numeric { states: s, .. } = c.method {
-            assert_eq!(s, states, "{}", c.property);
+        match c.method {
+            Method::Numeric { states: s, .. } | Method::Sampled { states: s, .. } => {
+                assert_eq!(s, states, "{}", c.property);
+            }
+            Method::Exact => {}
         }
+    }
+    // Definiteness and rank have no residual: they can only be sampled, never proven.
+    for c in &report.checks[5..] {
+        assert!(
+            matches!(c.method, Method::Sampled { .. }),
+            "{}: {:?}",
+            c.property,
+            c.method
+        );
     }
 }
 

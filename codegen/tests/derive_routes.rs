@@ -6,7 +6,7 @@
 //! route's M_f (nothing but its derivatives). They must agree exactly in the trig normal form
 //! where that is small enough, and at random states everywhere.
 
-use codegen::derive::routes;
+use codegen::derive::check::routes;
 use codegen::description::{ParamMode, load};
 use codegen::expr::eval::Evaluator;
 use codegen::expr::nf::{self, NfLimits};

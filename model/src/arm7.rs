@@ -4,9 +4,24 @@
 //!
 //! Constrained Lagrangian dynamics M(q) qdd + C(q, qd) qd + G(q) = B(q) tau + A(q)^T lambda
 //! with A(q) qd = 0, and with qd = S(q) nu the reduced dynamics
-//! Mbar(q) nudot + Cbar(q, nu) nu + Gbar(q) = Bbar(q) tau, derived and verified symbolically
-//! from `model/robots/arm7/robot.yaml` (M symmetric positive definite, Mdot - 2C and
-//! d/dt(Mbar) - 2 Cbar skew, A S = 0, B and Bbar of full column rank).
+//! Mbar(q) nudot + Cbar(q, nu) nu + Gbar(q) = Bbar(q) tau, derived symbolically from
+//! `model/robots/arm7/robot.yaml`.
+//!
+//! ## Verification
+//!
+//! What the generator established before it wrote this module: "proven exactly" means every
+//! entry of the residual is zero in the trig-polynomial normal form (an exact test); the other
+//! properties were only checked numerically, at seeded random states.
+//!
+//! - M symmetric: proven exactly in the trig-polynomial normal form.
+//! - Mdot - 2C skew: checked numerically at 1000 random states (seed 0x5eed2023) to a relative tolerance of 1e-10 (residual over the largest entry of the terms compared).
+//! - d/dt(Mbar) - 2Cbar skew: checked numerically at 1000 random states (seed 0x5eed2023) to a relative tolerance of 1e-10 (residual over the largest entry of the terms compared).
+//! - A S = 0: proven exactly in the trig-polynomial normal form.
+//! - Mbar, Cbar, Gbar, Bbar independent of the base yaw: checked numerically at 1000 random states (seed 0x5eed2023) to a relative tolerance of 1e-10 (residual over the largest entry of the terms compared).
+//! - M positive definite: checked numerically, Cholesky factorisation succeeds at 1000 random states (seed 0x5eed2023).
+//! - Mbar positive definite: checked numerically, Cholesky factorisation succeeds at 1000 random states (seed 0x5eed2023).
+//! - B full column rank: checked numerically, every singular value above 1e-9 of the largest at 1000 random states (seed 0x5eed2023).
+//! - Bbar full column rank: checked numerically, every singular value above 1e-9 of the largest at 1000 random states (seed 0x5eed2023).
 //!
 //! ## Coordinates
 //!

@@ -1,8 +1,10 @@
-//! Snapshot tests: the generated source and the readable summary of every robot are reviewed.
+//! Snapshot tests: the readable summary of every robot is reviewed.
 //!
-//! Snapshots live in tests/snapshots/ as `generated_<name>.snap` and
-//! `summary_<name>.snap`. A change in generated code fails this test until the
-//! new snapshot is reviewed: run `cargo insta review` (install with
+//! Snapshots live in tests/snapshots/ as `summary_<name>.snap`: coordinates, parameters,
+//! what the verifier established, and for small robots every symbolic entry. The generated
+//! source itself is pinned once, by `cargo xtask codegen --check` (byte comparison with what
+//! the generator produces now). A change in a summary fails this test until the new snapshot
+//! is reviewed: run `cargo insta review` (install with
 //! `cargo install cargo-insta`), or `INSTA_UPDATE=always cargo test -p tests --test snapshots`
 //! and read the diff. CI sets `INSTA_UPDATE=no` (and `CI=true`), so it never writes snapshots.
 
@@ -12,7 +14,7 @@ use std::path::Path;
 use tests::robots;
 
 #[test]
-fn generated_source_and_summary_of_every_robot_match_their_snapshots() {
+fn summary_of_every_robot_matches_its_snapshot() {
     let robots = robots();
     assert!(!robots.is_empty(), "no robot under model/robots");
     let mut settings = insta::Settings::clone_current();
@@ -24,14 +26,10 @@ fn generated_source_and_summary_of_every_robot_match_their_snapshots() {
         for (name, yaml) in &robots {
             let g = generate(yaml).unwrap_or_else(|e| panic!("{name}: {e}"));
             // Check every robot before failing, so one review shows every change.
-            for (snap, text) in [
-                (format!("generated_{name}"), g.source),
-                (format!("summary_{name}"), g.summary),
-            ] {
-                let r = std::panic::catch_unwind(|| insta::assert_snapshot!(snap.clone(), text));
-                if r.is_err() {
-                    failures.push(snap);
-                }
+            let snap = format!("summary_{name}");
+            let r = std::panic::catch_unwind(|| insta::assert_snapshot!(snap.clone(), g.summary));
+            if r.is_err() {
+                failures.push(snap);
             }
         }
     });

@@ -3,22 +3,22 @@
 //! Pipeline (one algorithm per file): [`params`] (symbols or numbers) ->
 //! [`crba`] (M_f and G_f by the composite-rigid-body recursion in joint frames of the full
 //! tree q_f = (x, y, theta, phi_R, phi_L, q_r)) -> [`kinematics`] (base-frame forward kinematics
-//! and Jacobians; [`lagrange`] gives M_f and G_f from the energies as a cross-check) ->
-//! [`coriolis_recursive`] (C_f by Echeandia and Wensing's composite recursion in the same joint
-//! frames; [`coriolis`] builds it from the body Jacobians and [`christoffel`] by the textbook
-//! definition, both kept as cross-checks) -> [`constraints`] (T, A, S from the wheel geometry) ->
-//! [`fold`] (M, C, G, B) -> [`reduce`] (Mbar, Cbar, Gbar, Bbar); [`verify`] checks
-//! the structural properties before anything is emitted.
+//! and Jacobians) -> [`coriolis_recursive`] (C_f by Echeandia and Wensing's composite recursion
+//! in the same joint frames) -> [`constraints`] (T, A, S from the wheel geometry) -> [`fold`]
+//! (M, C, G, B) -> [`reduce`] (Mbar, Cbar, Gbar, Bbar); [`verify`] checks the structural
+//! properties before anything is emitted.
+//!
+//! [`check`] holds the independent constructions the tests compare the pipeline with (M_f and
+//! G_f from the energies, C_f from the body Jacobians and from the Christoffel symbols); the
+//! derivation never calls them.
 
-pub mod christoffel;
+pub mod check;
 pub mod constraints;
-pub mod coriolis;
 pub mod coriolis_recursive;
 pub mod crba;
 pub mod fold;
 pub mod frames;
 pub mod kinematics;
-pub mod lagrange;
 pub mod params;
 pub mod reduce;
 pub mod sample;
@@ -167,7 +167,7 @@ fn check_numbers(robot: &Robot) -> Result<(), Error> {
     Ok(())
 }
 
-/// The full tree up to C_f, shared by [`derive`] and [`routes`] (same symbols in the same order,
+/// The full tree up to C_f, shared by [`derive`] and [`check::routes`] (same symbols in the same order,
 /// so both see identical expressions).
 struct FullTree {
     a: Arena,
@@ -283,82 +283,5 @@ pub fn derive(robot: &Robot) -> Result<Derived, Error> {
         bbar,
         geometry: cons.geometry,
         reduced_with_yaw,
-    })
-}
-
-/// Independent routes to each of the full tree's M_f, G_f and C_f, for cross-checks: M_f and
-/// G_f by the composite-rigid-body recursion in joint frames ([`crba`], what [`derive`] uses) and
-/// from the kinetic and potential energies through the base-frame body Jacobians ([`lagrange`]);
-/// C_f by the composite recursion ([`coriolis_recursive`], what [`derive`] uses), from the body
-/// Jacobians ([`coriolis`]) and from the Christoffel symbols of M_f ([`christoffel`], the textbook
-/// definition). Each is NF x NF in the symbols `q` and `qd` (NQ each; the wheel rates are
-/// eliminated through qd_f = T qd).
-#[derive(Clone, Debug)]
-pub struct Routes {
-    /// The expression arena.
-    pub arena: Arena,
-    /// Symbols of q.
-    pub q: Vec<Id>,
-    /// Symbols of qd.
-    pub qd: Vec<Id>,
-    /// M_f by the composite-rigid-body algorithm (joint frames).
-    pub mass_crba: Matrix,
-    /// M_f from the kinetic energy.
-    pub mass_lagrange: Matrix,
-    /// G_f from the composites' first moments (joint frames).
-    pub gravity_crba: Matrix,
-    /// G_f from the potential energy.
-    pub gravity_lagrange: Matrix,
-    /// C_f by the composite recursion in joint frames.
-    pub coriolis_recursive: Matrix,
-    /// C_f from the body Jacobians.
-    pub coriolis_jacobian: Matrix,
-    /// C_f from the Christoffel symbols of M_f (the energy route's).
-    pub coriolis_christoffel: Matrix,
-    /// Symbolic mode: the parameters and their defaults; numeric mode: empty.
-    pub params: Vec<Param>,
-}
-
-/// Builds [`Routes`] for `robot`.
-pub fn routes(robot: &Robot) -> Result<Routes, Error> {
-    let FullTree {
-        mut a,
-        q,
-        qd,
-        p,
-        kin,
-        mf,
-        gf,
-        qd_f,
-        rates,
-        cf,
-        ..
-    } = full_tree(robot)?;
-    let nf = qd_f.len();
-    let (mf_energy, gf_energy) =
-        lagrange::mass_and_gravity(&mut a, &kin, &p, q[2], robot.gravity, nf);
-    let wheels = [
-        (robot.joints[robot.right_wheel].child, 3),
-        (robot.joints[robot.left_wheel].child, 4),
-    ];
-    let cf_jacobian = coriolis::coriolis(&mut a, &kin, &p, q[2], &qd_f, &rates, &wheels);
-    let n = robot.arm_joints.len();
-    let dep: Vec<(usize, Id)> = std::iter::once((kinematics::THETA, q[2]))
-        .chain((0..n).map(|k| (5 + k, q[3 + k])))
-        .collect();
-    let coriolis_christoffel = christoffel::coriolis(&mut a, &mf_energy, &dep, &qd_f);
-    let (mass_crba, mass_lagrange) = (mf, mf_energy);
-    Ok(Routes {
-        arena: a,
-        q,
-        qd,
-        mass_crba,
-        mass_lagrange,
-        gravity_crba: gf,
-        gravity_lagrange: gf_energy,
-        coriolis_recursive: cf,
-        coriolis_jacobian: cf_jacobian,
-        coriolis_christoffel,
-        params: p.params,
     })
 }

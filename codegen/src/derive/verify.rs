@@ -54,8 +54,15 @@ pub enum Method {
     Numeric {
         /// Number of states.
         states: usize,
-        /// Worst relative residual (0 for the definiteness and rank checks).
+        /// Worst relative residual.
         max_rel_error: f64,
+    },
+    /// A property without a residual (definiteness, rank), tested at `states` random states.
+    Sampled {
+        /// Number of states.
+        states: usize,
+        /// The test applied at each state, e.g. `Cholesky factorisation succeeds`.
+        test: &'static str,
     },
 }
 
@@ -73,6 +80,10 @@ pub struct PropertyCheck {
 pub struct VerifyReport {
     /// One entry per property, in a fixed order.
     pub checks: Vec<PropertyCheck>,
+    /// Relative tolerance the [`Method::Numeric`] checks were held to.
+    pub tolerance: f64,
+    /// Seed of the random states.
+    pub seed: u64,
 }
 
 impl fmt::Display for VerifyReport {
@@ -88,11 +99,23 @@ impl fmt::Display for VerifyReport {
                     "{}: checked at {states} random states (max relative error {max_rel_error:.1e})",
                     c.property
                 )?,
+                Method::Sampled { states, test } => {
+                    writeln!(f, "{}: {test} at {states} random states", c.property)?
+                }
             }
         }
         Ok(())
     }
 }
+
+/// The definiteness test of M and Mbar at each state.
+const CHOLESKY: &str = "Cholesky factorisation succeeds";
+
+/// The rank test of B and Bbar at each state (the threshold below).
+const RANK: &str = "every singular value above 1e-9 of the largest";
+
+/// Singular values at most this fraction of the largest count as zero in the rank test.
+const RANK_THRESHOLD: f64 = 1e-9;
 
 /// [`verify_with`] with the default options (1000 states, 1e-10 relative).
 pub fn verify(d: &mut Derived) -> Result<VerifyReport, Error> {
@@ -351,7 +374,7 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
         for (name, mat) in [("B full column rank", b), ("Bbar full column rank", bbar)] {
             let sv = mat.singular_values();
             let top = sv.max();
-            if sv.iter().filter(|&&x| x > 1e-9 * top).count() < mat.ncols() {
+            if sv.iter().filter(|&&x| x > RANK_THRESHOLD * top).count() < mat.ncols() {
                 return Err(failed(
                     d,
                     name,
@@ -388,19 +411,23 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
             }
         },
     });
-    for name in [
-        "M positive definite",
-        "Mbar positive definite",
-        "B full column rank",
-        "Bbar full column rank",
+    for (name, test) in [
+        ("M positive definite", CHOLESKY),
+        ("Mbar positive definite", CHOLESKY),
+        ("B full column rank", RANK),
+        ("Bbar full column rank", RANK),
     ] {
         checks.push(PropertyCheck {
             property: name.to_owned(),
-            method: Method::Numeric {
+            method: Method::Sampled {
                 states: o.states,
-                max_rel_error: 0.0,
+                test,
             },
         });
     }
-    Ok(VerifyReport { checks })
+    Ok(VerifyReport {
+        checks,
+        tolerance: o.tolerance,
+        seed: o.seed,
+    })
 }

@@ -190,24 +190,29 @@ impl Arena {
 
     /// Every node reachable from `roots`, in increasing id order (children first).
     ///
-    /// Iterative depth-first marking, so arbitrarily deep DAGs cannot overflow the
-    /// stack; cost is linear in the reachable part plus a sort.
-    pub fn reachable(&mut self, roots: &[Id]) -> Vec<Id> {
-        let mut memo = std::mem::take(&mut self.memo);
-        memo.begin(self.nodes.len());
+    /// The one reachability pass of the engine (evaluation, counting, CSE, the normal form,
+    /// substitution, differentiation and emission all start from it). Iterative depth-first
+    /// marking, so arbitrarily deep DAGs cannot overflow the stack; cost is linear in the
+    /// reachable part plus a sort, and the arena is not touched.
+    pub fn reachable(&self, roots: &[Id]) -> Vec<Id> {
+        let mut seen = rustc_hash::FxHashSet::default();
         let mut out = Vec::new();
         let mut stack: Vec<Id> = roots.to_vec();
         while let Some(id) = stack.pop() {
-            if memo.get(id).is_some() {
-                continue;
+            if seen.insert(id) {
+                out.push(id);
+                stack.extend_from_slice(self.operands(id));
             }
-            memo.set(id, 1);
-            out.push(id);
-            stack.extend_from_slice(self.operands(id));
         }
-        self.memo = memo;
         out.sort_unstable();
         out
+    }
+
+    /// The symbols among the nodes reachable from `roots`, in increasing id order.
+    pub fn reachable_symbols(&self, roots: &[Id]) -> Vec<Id> {
+        let mut v = self.reachable(roots);
+        v.retain(|&id| matches!(self.node(id), Node::Sym(_)));
+        v
     }
 
     /// Takes the scratch table out of the arena for a pass that also builds nodes.

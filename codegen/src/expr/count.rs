@@ -1,7 +1,6 @@
 //! Operation counts of expression sets, with sharing (DAG) and without (tree).
 
 use super::arena::{Arena, Id, Node};
-use super::eval::reachable;
 use std::fmt;
 
 /// Arithmetic operation counts: an n-ary sum is n-1 additions, an n-ary product
@@ -54,7 +53,7 @@ impl fmt::Display for OpCount {
 /// Operations of the DAG of `outputs`, each distinct node counted once.
 pub fn dag_ops(arena: &Arena, outputs: &[Id]) -> OpCount {
     let mut c = OpCount::default();
-    for id in reachable(arena, outputs) {
+    for id in arena.reachable(outputs) {
         c.add_node(arena, id, 1);
     }
     c
@@ -67,7 +66,7 @@ pub fn dag_ops(arena: &Arena, outputs: &[Id]) -> OpCount {
 /// parents to children in decreasing id order, so the cost is linear in the DAG
 /// even when the tree is exponentially large.
 pub fn tree_ops(arena: &Arena, outputs: &[Id]) -> OpCount {
-    let order = reachable(arena, outputs);
+    let order = arena.reachable(outputs);
     let pos = |id: Id| order.binary_search(&id).expect("reachable");
     let mut mult = vec![0u64; order.len()];
     for &o in outputs {

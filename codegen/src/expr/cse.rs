@@ -9,7 +9,6 @@
 //! emitted expressions, and the token trees behind them, stay shallow.
 
 use super::arena::{Arena, Id, Node};
-use super::eval::reachable;
 
 /// The deepest expression inlined into one statement before a temporary is forced.
 pub const MAX_INLINE_DEPTH: u32 = 24;
@@ -48,7 +47,7 @@ pub fn is_signed_symbol(arena: &Arena, id: Id) -> bool {
 
 /// Plans the temporaries of the expressions `outputs` (each output entry is one use).
 pub fn plan(arena: &Arena, outputs: &[Id]) -> Plan {
-    let order = reachable(arena, outputs);
+    let order = arena.reachable(outputs);
     let pos = |id: Id| order.binary_search(&id).expect("reachable");
     let mut uses = vec![0u32; order.len()];
     for &o in outputs {

@@ -115,20 +115,28 @@ fn literal(v: f64, fn_name: &str) -> Result<Form, Error> {
 }
 
 /// The tokens of a non-negative finite constant of type `T`: `T::one()`, `T::zero()`, or
-/// `nalgebra::convert::<f64, T>(lit)` with `lit` Rust's shortest round-trip form.
+/// `nalgebra::convert::<f64, T>(lit)` with `lit` from [`f64_lit`].
 pub(crate) fn magnitude_literal(a: f64) -> TokenStream {
     if a == 1.0 {
         quote!(T::one())
     } else if a == 0.0 {
         quote!(T::zero())
     } else {
-        let mut s = format!("{a:?}");
-        if !s.contains(['.', 'e', 'E']) {
-            s.push_str(".0");
-        }
-        let lit = syn::LitFloat::new(&format!("{s}_f64"), Span::call_site());
+        let lit = f64_lit(a);
         quote!(nalgebra::convert::<f64, T>(#lit))
     }
+}
+
+/// The f64 literal of a finite `v` that round-trips exactly: Rust's shortest round-trip form
+/// with an `_f64` suffix, a negative value as unary minus. The one float-literal printer of
+/// the crate (function bodies, the normal-form rewrite and the generated constants use it).
+pub(crate) fn f64_lit(v: f64) -> TokenStream {
+    let mut s = format!("{:?}", v.abs());
+    if !s.contains(['.', 'e', 'E']) {
+        s.push_str(".0");
+    }
+    let lit = syn::LitFloat::new(&format!("{s}_f64"), Span::call_site());
+    if v < 0.0 { quote!(-#lit) } else { quote!(#lit) }
 }
 
 /// Classifies a binding expression so that it is parenthesised where needed.

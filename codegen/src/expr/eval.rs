@@ -32,7 +32,7 @@ pub struct Evaluator {
 impl Evaluator {
     /// Compiles the DAG of `outputs`.
     pub fn new(arena: &Arena, outputs: &[Id]) -> Evaluator {
-        let order = reachable(arena, outputs);
+        let order = arena.reachable(outputs);
         // Slot of a node = its position in `order`, found by binary search.
         let slot = |id: Id| order.binary_search(&id).expect("reachable") as u32;
         let mut ops = Vec::with_capacity(order.len());
@@ -120,19 +120,4 @@ impl Evaluator {
         }
         Ok(self.eval(&values))
     }
-}
-
-/// Reachable nodes in increasing id order, without mutating the arena.
-pub(crate) fn reachable(arena: &Arena, roots: &[Id]) -> Vec<Id> {
-    let mut seen = rustc_hash::FxHashSet::default();
-    let mut out = Vec::new();
-    let mut stack: Vec<Id> = roots.to_vec();
-    while let Some(id) = stack.pop() {
-        if seen.insert(id) {
-            out.push(id);
-            stack.extend_from_slice(arena.operands(id));
-        }
-    }
-    out.sort_unstable();
-    out
 }

@@ -5,7 +5,8 @@
 //! - [`matrix`]: dense symbolic matrices;
 //! - `diff` / `subst`: `Arena::diff`, `diff_many`, `time_derivative`, `substitute`;
 //! - [`eval`]: the f64 interpreter; [`count`]: operation counts;
-//! - [`nf`]: the trig-polynomial normal form (exact zero tests);
+//! - [`nf`]: the trig-polynomial normal form (exact zero tests), its coefficients exact
+//!   dyadic rationals (`dyadic`);
 //! - [`poly`]: entries rewritten as coefficient x monomial sums from the normal form;
 //! - [`cse`] and [`emit`]: temporaries and Rust emission.
 
@@ -13,6 +14,7 @@ pub mod arena;
 pub mod count;
 pub mod cse;
 mod diff;
+mod dyadic;
 pub mod emit;
 pub mod eval;
 pub mod matrix;

@@ -34,9 +34,7 @@
 //! [`NfError::TooLarge`] and callers fall back to numeric checks.
 
 use super::arena::{Arena, Id, Node};
-use super::eval::reachable;
-use num_bigint::BigInt;
-use num_traits::{ToPrimitive, Zero};
+use super::dyadic::Dyadic;
 use rustc_hash::FxHashMap;
 
 /// Relative size below which a coefficient counts as cancelled rounding (see the module docs).
@@ -73,77 +71,6 @@ pub enum NfError {
     },
 }
 
-/// An exact dyadic rational `m * 2^e`, normalised to odd `m` (or `m = 0, e = 0`).
-#[derive(Clone, Debug, PartialEq, Eq)]
-struct Dyadic {
-    m: BigInt,
-    e: i64,
-}
-
-impl Dyadic {
-    fn zero() -> Self {
-        Dyadic {
-            m: BigInt::zero(),
-            e: 0,
-        }
-    }
-
-    fn norm(m: BigInt, e: i64) -> Self {
-        match m.trailing_zeros() {
-            None => Self::zero(),
-            Some(tz) => Dyadic {
-                m: m >> tz,
-                e: e + tz as i64,
-            },
-        }
-    }
-
-    /// The exact value of a finite f64.
-    fn from_f64(v: f64) -> Self {
-        let bits = v.to_bits();
-        let exp = ((bits >> 52) & 0x7ff) as i64;
-        let frac = bits & ((1u64 << 52) - 1);
-        let (mant, e) = if exp == 0 {
-            (frac, -1074)
-        } else {
-            (frac | (1u64 << 52), exp - 1075)
-        };
-        let m = BigInt::from(mant);
-        Self::norm(if v < 0.0 { -m } else { m }, e)
-    }
-
-    fn add(&self, o: &Dyadic) -> Dyadic {
-        if self.m.is_zero() {
-            return o.clone();
-        }
-        if o.m.is_zero() {
-            return self.clone();
-        }
-        let emin = self.e.min(o.e);
-        let a = &self.m << (self.e - emin) as usize;
-        let b = &o.m << (o.e - emin) as usize;
-        Self::norm(a + b, emin)
-    }
-
-    fn mul(&self, o: &Dyadic) -> Dyadic {
-        if self.m.is_zero() || o.m.is_zero() {
-            return Self::zero();
-        }
-        Dyadic {
-            m: &self.m * &o.m,
-            e: self.e + o.e,
-        }
-    }
-
-    /// A close f64 approximation (for the tolerance test only).
-    fn approx(&self) -> f64 {
-        let shift = self.m.bits().saturating_sub(62);
-        let top = (&self.m >> shift).to_f64().unwrap_or(0.0);
-        let e = (self.e + shift as i64).clamp(-4000, 4000) as i32;
-        top * 2f64.powi(e / 2) * 2f64.powi(e - e / 2)
-    }
-}
-
 /// A coefficient: the exact value and the scale of the terms summed into it.
 #[derive(Clone, Debug)]
 struct Coef {
@@ -161,7 +88,7 @@ impl Coef {
     fn mul(&self, o: &Coef, negate: bool) -> Coef {
         let mut exact = self.exact.mul(&o.exact);
         if negate {
-            exact.m = -exact.m;
+            exact = exact.neg();
         }
         Coef {
             exact,
@@ -211,10 +138,7 @@ fn neg(p: &Poly) -> Poly {
             (
                 m.clone(),
                 Coef {
-                    exact: Dyadic {
-                        m: -c.exact.m.clone(),
-                        e: c.exact.e,
-                    },
+                    exact: c.exact.clone().neg(),
                     scale: c.scale,
                 },
             )
@@ -341,7 +265,7 @@ impl Nf<'_> {
             }
             self.check(acc.len())?;
         }
-        acc.retain(|_, c| !c.exact.m.is_zero());
+        acc.retain(|_, c| !c.exact.is_zero());
         Ok(acc)
     }
 
@@ -460,7 +384,7 @@ impl Nf<'_> {
                     add_into(&mut acc, &child(k));
                     self.check(acc.len())?;
                 }
-                acc.retain(|_, c| !c.exact.m.is_zero());
+                acc.retain(|_, c| !c.exact.is_zero());
                 acc
             }
             Node::Mul(_) => {
@@ -502,7 +426,7 @@ fn normal_forms_with_vars(
     roots: &[Id],
     limits: &NfLimits,
 ) -> Result<(Vec<Poly>, Vec<NfVar>), NfError> {
-    let order = reachable(arena, roots);
+    let order = arena.reachable(roots);
     let pos = |id: Id| order.binary_search(&id).expect("reachable");
     // Remaining reads of each node, so its polynomial is freed after its last parent.
     let mut remaining = vec![0u32; order.len()];
@@ -547,7 +471,7 @@ fn normal_forms_with_vars(
 
 fn cancelled(p: &Poly, tol: f64) -> bool {
     p.values()
-        .all(|c| c.exact.m.is_zero() || c.exact.approx().abs() <= tol * c.scale)
+        .all(|c| c.exact.is_zero() || c.exact.approx().abs() <= tol * c.scale)
 }
 
 /// True when `e` is identically zero (up to cancellation at rounding level of its
@@ -603,17 +527,6 @@ pub struct NfTerm {
     pub coef: f64,
 }
 
-impl Dyadic {
-    /// The nearest f64 (ties to even); infinite beyond the f64 range.
-    fn to_f64(&self) -> f64 {
-        // num-bigint rounds a BigInt to the nearest f64; scaling by 2^e is then exact in the
-        // normal range, so the only rounding is this one.
-        let m = self.m.to_f64().unwrap_or(f64::NAN);
-        let e = self.e.clamp(-2200, 2200) as i32;
-        m * 2f64.powi(e / 2) * 2f64.powi(e - e / 2)
-    }
-}
-
 /// The normal forms of `roots` as term lists, sorted by monomial, with the coefficients that
 /// cancel to rounding level of their own terms (as in [`is_zero`]) dropped.
 ///
@@ -631,7 +544,7 @@ pub fn polynomials(
             let mut terms: Vec<NfTerm> = p
                 .iter()
                 .filter(|(_, c)| {
-                    !c.exact.m.is_zero() && c.exact.approx().abs() > CANCEL_REL_TOL * c.scale
+                    !c.exact.is_zero() && c.exact.approx().abs() > CANCEL_REL_TOL * c.scale
                 })
                 .map(|(m, c)| {
                     let mut vars: Vec<(NfVar, i32)> =

@@ -1,9 +1,11 @@
 //! The non-function items of a generated module: constants, `Params`, `Model` and its `Dynamics` impl.
 
-use super::module::{f64_lit, gen_error};
+use super::print::format_number;
+use super::shared::gen_error;
 use crate::Error;
 use crate::derive::Derived;
 use crate::expr::Node;
+use crate::expr::emit::f64_lit;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 
@@ -226,7 +228,7 @@ fn params(d: &Derived) -> (TokenStream, TokenStream) {
             format!(
                 " {} (default {}).",
                 p.doc.trim_end_matches('.'),
-                super::print::format_number(p.default)
+                format_number(p.default)
             )
         })
         .collect();

@@ -4,20 +4,25 @@
 //! property must pass before anything is emitted), and returns the module source
 //! together with a readable summary and statistics. The pieces:
 //!
-//! - [`module`]: the generated module and its ten functions; `items` the constants, `Params` and `Model`;
+//! - [`module`]: the generated module and its ten functions; `items` the constants, `Params` and
+//!   `Model`; [`doc`] the module's documentation with the verifier's report;
 //! - [`summary`] and [`print`]: the text summary a reviewer reads;
 //! - [`modlist`]: the crate root `model/src/lib.rs` listing every robot module;
-//! - [`report`]: numeric evaluation of a model at one state (the `eval` JSON).
+//! - [`report`]: numeric evaluation of a model at one state (the `eval` JSON);
+//! - `shared`: the names and the error every other part uses (a leaf, so the parts form a DAG:
+//!   `module` -> `items`, `doc`; `summary` -> `doc`; all of them -> `print`, `shared`).
 
+pub mod doc;
 mod items;
 pub mod modlist;
 pub mod module;
 pub mod print;
 pub mod report;
+mod shared;
 pub mod summary;
 
 use crate::Error;
-use crate::derive::{Derived, derive, verify};
+use crate::derive::{Derived, VerifyReport, derive, verify};
 use crate::description::{Robot, load};
 use crate::expr::count::OpCount;
 use std::path::Path;
@@ -37,6 +42,8 @@ pub struct Generated {
     pub summary: String,
     /// Non-fatal findings of the description loader, with numbers.
     pub warnings: Vec<String>,
+    /// What the verifier established, property by property (also in the module's doc).
+    pub verification: VerifyReport,
     /// Timing and size statistics (not part of the deterministic output).
     pub stats: GenStats,
 }
@@ -83,11 +90,11 @@ pub fn generate_robot(robot: &Robot) -> Result<Generated, Error> {
     let mut d = derive(robot)?;
     let derive_time = t.elapsed();
     let t = Instant::now();
-    verify(&mut d)?;
+    let verification = verify(&mut d)?;
     let verify_time = t.elapsed();
     let t = Instant::now();
-    let emitted = module::emit_module(&d)?;
-    let summary = summary::summarize(&d);
+    let emitted = module::emit_module(&d, &verification)?;
+    let summary = summary::summarize(&d, &verification);
     let emit_time = t.elapsed();
     let lines = emitted.source.lines().count();
     Ok(Generated {
@@ -95,6 +102,7 @@ pub fn generate_robot(robot: &Robot) -> Result<Generated, Error> {
         source: emitted.source,
         summary,
         warnings: d.robot.warnings.clone(),
+        verification,
         stats: GenStats {
             load: Duration::ZERO,
             derive: derive_time,

@@ -2,17 +2,20 @@
 //!
 //! Each of the ten functions is one straight-line function from the expression
 //! engine's `emit_fn`; everything around them (names, parameter struct, geometry
-//! constants, the `Dynamics` impl, the module documentation) is built here with
-//! `quote` and rendered once by `render_file`, so the bytes are deterministic.
+//! constants, the `Dynamics` impl from `items`, the module documentation from `doc`) is
+//! assembled here with `quote` and rendered once by `render_file`, so the bytes are
+//! deterministic.
 
-use super::{HEADER, add_counts};
+use super::shared::{gen_error, names};
+use super::{HEADER, add_counts, doc, items};
 use crate::Error;
 use crate::derive::Derived;
+use crate::derive::VerifyReport;
 use crate::expr::count::OpCount;
 use crate::expr::emit::{EmitStats, FnSpec, Output, emit_fn, render_file};
 use crate::expr::nf::NfLimits;
 use crate::expr::poly::{self, Coefficients, Context as PolyContext};
-use crate::expr::{Arena, Id, Matrix, Node};
+use crate::expr::{Arena, Id, Matrix};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::{BTreeMap, BTreeSet};
@@ -181,77 +184,18 @@ struct FnDef<'a> {
     extra: Extra,
 }
 
-/// A float literal of type f64 that round-trips exactly (negative values as unary minus).
-/// Printed like the engine's literals: Rust's shortest round-trip form with an `_f64` suffix.
-pub(crate) fn f64_lit(v: f64) -> TokenStream {
-    let mut s = format!("{:?}", v.abs());
-    if !s.contains(['.', 'e', 'E']) {
-        s.push_str(".0");
-    }
-    let l = syn::LitFloat::new(&format!("{s}_f64"), Span::call_site());
-    if v < 0.0 { quote!(-#l) } else { quote!(#l) }
+/// Every symbol reachable from `outputs`.
+fn used_symbols(arena: &Arena, outputs: &[Id]) -> BTreeSet<Id> {
+    arena.reachable_symbols(outputs).into_iter().collect()
 }
 
-/// Every symbol reachable from `outputs`, found by a marking pass from the highest
-/// id downward (children have smaller ids, so one descending sweep suffices).
-pub(crate) fn used_symbols(arena: &Arena, outputs: &[Id]) -> BTreeSet<Id> {
-    let mut marked = BTreeSet::new();
-    let mut pending: BTreeSet<Id> = outputs.iter().copied().collect();
-    let mut syms = BTreeSet::new();
-    while let Some(id) = pending.pop_last() {
-        if !marked.insert(id) {
-            continue;
-        }
-        if let Node::Sym(_) = arena.node(id) {
-            syms.insert(id);
-        }
-        pending.extend(arena.operands(id).iter().copied());
-    }
-    syms
-}
-
-/// The name after the `prefix.` of a contract symbol such as `q.theta`.
-fn short_name(arena: &Arena, id: Id, prefix: &str) -> String {
-    let full = arena.symbol_name(id).unwrap_or("?");
-    full.strip_prefix(prefix)
-        .and_then(|s| s.strip_prefix('.'))
-        .unwrap_or(full)
-        .to_owned()
-}
-
-pub(crate) fn gen_error(d: &Derived, element: &str, problem: String) -> Error {
-    Error::Generate {
-        path: d.robot.source.clone(),
-        element: element.to_owned(),
-        problem,
-    }
-}
-
-/// Names of q, nu and tau as the generated constants list them.
-pub(crate) fn names(d: &Derived) -> (Vec<String>, Vec<String>, Vec<String>) {
-    let coords =
-        d.q.iter()
-            .map(|&id| short_name(&d.arena, id, "q"))
-            .collect();
-    let vels =
-        d.nu.iter()
-            .map(|&id| short_name(&d.arena, id, "nu"))
-            .collect();
-    let r = &d.robot;
-    let mut inputs = vec![
-        r.joints[r.right_wheel].name.clone(),
-        r.joints[r.left_wheel].name.clone(),
-    ];
-    inputs.extend(r.arm_joints.iter().map(|&j| r.joints[j].name.clone()));
-    (coords, vels, inputs)
-}
-
-/// Emits the whole module of `d`. See the module documentation.
+/// Emits the whole module of `d`, documented with the verifier's `report` on it. See the module
+/// documentation.
 ///
 /// # Errors
 /// An emission error of the engine, or a function whose entries use a symbol
 /// that is not one of its arguments (naming the function and the symbol).
-pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
+pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, Error> {
     let nq = d.q.len();
     let nv = d.nu.len();
     let (coords, vels, inputs) = names(d);
@@ -465,7 +409,7 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
     }
     fns.push(emit_coefficients(&arena, &table, &param_bindings)?);
 
-    let docs = super::summary::module_doc(d, &coords, &vels, &inputs);
+    let docs = doc::module_doc(d, report, &coords, &vels, &inputs);
     let doc_attrs = docs.iter().map(|line| {
         let line = if line.is_empty() {
             String::new()
@@ -475,7 +419,7 @@ pub fn emit_module(d: &Derived) -> Result<EmittedModule, Error> {
         quote!(#![doc = #line])
     });
     let header = HEADER.trim_start_matches("//!").to_owned();
-    let items = super::items::items(d, &coords, &vels, &inputs, table.len())?;
+    let items = items::items(d, &coords, &vels, &inputs, table.len())?;
     let file = quote! {
         #![doc = #header]
         #![doc = ""]

@@ -1,13 +1,15 @@
-//! The readable summary of a derived model and the generated module's documentation.
+//! The readable summary of a derived model.
 //!
 //! The summary is what a reviewer reads in the `summary_<name>` snapshot: the
-//! coordinates, the parameters with their defaults, and for small robots every
-//! nonzero entry of M, C, G, A, S, B printed symbolically. Nothing in it depends on
-//! timing or on absolute paths, so it is byte-stable across machines.
+//! coordinates, the parameters with their defaults, what the verifier established, and
+//! for small robots every nonzero entry of M, C, G, A, S, B printed symbolically. Nothing
+//! in it depends on timing, on absolute paths or on floating-point results, so it is
+//! byte-stable across machines.
 
-use super::module::names;
+use super::doc::verification;
 use super::print::{Printer, format_number};
-use crate::derive::Derived;
+use super::shared::names;
+use crate::derive::{Derived, VerifyReport};
 use crate::description::ParamMode;
 use crate::expr::{Id, Matrix};
 use std::collections::BTreeMap;
@@ -19,83 +21,8 @@ pub const SMALL_ROBOT_NQ: usize = 6;
 /// Longest entry text printed; longer entries are elided with their length.
 pub const MAX_ENTRY_CHARS: usize = 4000;
 
-/// The generated module's documentation, one line per element (without `//! `).
-pub fn module_doc(
-    d: &Derived,
-    coords: &[String],
-    vels: &[String],
-    inputs: &[String],
-) -> Vec<String> {
-    let r = &d.robot;
-    let g = &d.geometry;
-    let list = |v: &[String]| {
-        v.iter()
-            .map(|s| format!("`{s}`"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let mut l = vec![
-        format!("# Robot `{}`", r.name),
-        String::new(),
-        "Constrained Lagrangian dynamics M(q) qdd + C(q, qd) qd + G(q) = B(q) tau + A(q)^T lambda"
-            .to_owned(),
-        "with A(q) qd = 0, and with qd = S(q) nu the reduced dynamics".to_owned(),
-        "Mbar(q) nudot + Cbar(q, nu) nu + Gbar(q) = Bbar(q) tau, derived and verified symbolically"
-            .to_owned(),
-        format!(
-            "from `model/robots/{}/robot.yaml` (M symmetric positive definite, Mdot - 2C and",
-            r.name
-        ),
-        "d/dt(Mbar) - 2 Cbar skew, A S = 0, B and Bbar of full column rank).".to_owned(),
-        String::new(),
-        "## Coordinates".to_owned(),
-        String::new(),
-        format!("- q, NQ = {}: {}.", coords.len(), list(coords)),
-        format!("- nu, NV = {}: {}.", vels.len(), list(vels)),
-        format!("- tau, NU = {}: {}.", inputs.len(), list(inputs)),
-        String::new(),
-        "## Parameters".to_owned(),
-        String::new(),
-    ];
-    if d.params.is_empty() {
-        l.push("None: this is a numeric model, the description's values are baked in.".to_owned());
-    } else {
-        l.push("Fields of `Params` and their defaults (`Params::default()`):".to_owned());
-        l.push(String::new());
-        for p in &d.params {
-            l.push(format!(
-                "- `{}` = {}: {}",
-                p.field,
-                format_number(p.default),
-                p.doc.trim_end_matches('.')
-            ));
-        }
-    }
-    l.extend([
-        String::new(),
-        "## Conventions".to_owned(),
-        String::new(),
-        format!("- World frame z up, gravity {} m/s^2 along -z, flat ground.", format_number(r.gravity)),
-        format!("- x, y: world position of the origin of the base link `{}`; theta: its yaw.", r.links[r.base_link].name),
-        format!(
-            "- v: forward speed of the axle midpoint a = ({}, {}) m in the base frame; omega = thetadot.",
-            format_number(g.axle_offset[0]),
-            format_number(g.axle_offset[1])
-        ),
-        format!(
-            "- Rolling without slip: phidot_R = s_R (v + l omega) / r, phidot_L = s_L (v - l omega) / r with l = {} m, (s_R, s_L) = ({}, {}).",
-            format_number(g.axle_half_length),
-            format_number(g.wheel_signs[0]),
-            format_number(g.wheel_signs[1])
-        ),
-        "- tau_R, tau_L: wheel torques about each wheel joint's own URDF axis (right first), then the arm joint efforts.".to_owned(),
-        "- Every function is generic over `T: RealField + Copy` (f64 and f32), straight-line, allocation-free and `no_std`.".to_owned(),
-    ]);
-    l
-}
-
-/// The text summary of `d`; see the module documentation.
-pub fn summarize(d: &Derived) -> String {
+/// The text summary of `d`, verified as `report` says; see the module documentation.
+pub fn summarize(d: &Derived, report: &VerifyReport) -> String {
     let (coords, vels, inputs) = names(d);
     let r = &d.robot;
     let g = &d.geometry;
@@ -153,6 +80,10 @@ pub fn summarize(d: &Derived) -> String {
                 p.doc.trim_end_matches('.')
             );
         }
+    }
+    s.push_str("\nverification:\n");
+    for line in verification(report) {
+        let _ = writeln!(s, "  {line}");
     }
     if !r.warnings.is_empty() {
         s.push_str("\nwarnings:\n");

@@ -1,5 +1,5 @@
 //! The Christoffel-consistent Coriolis matrix C_f from the body Jacobians, in O(bodies x depth^2)
-//! (the cross-check of [`super::coriolis_recursive`], which the derivation uses).
+//! (the cross-check of [`crate::derive::coriolis_recursive`], which the derivation uses).
 //!
 //! The Christoffel symbols are linear in M_f, so C_f is the sum of the Christoffel matrices of
 //! each body's translational and rotational kinetic energy, and each has a closed form in the
@@ -24,8 +24,8 @@
 //! oracle in the `tests` crate, and the exact normal form of [`super::christoffel`] on small
 //! robots).
 
-use super::kinematics::{THETA, TreeKin, V3, dot, mat_vec, yaw_rotate};
-use super::params::ParamSet;
+use crate::derive::kinematics::{THETA, TreeKin, V3, dot, mat_vec, yaw_rotate};
+use crate::derive::params::ParamSet;
 use crate::expr::{Arena, Id, Matrix};
 use std::collections::BTreeMap;
 

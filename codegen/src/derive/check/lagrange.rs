@@ -7,8 +7,8 @@
 //! M_f[xy, k] = R_2(theta) h_k with h_k = sum_i m_i J_v,i[0..2, k], and the rest is
 //! yaw-independent. The potential V = g sum_i m_i z_i gives G_f = dV/dq_f = g sum_i m_i J_v,i[2, :]^T.
 
-use super::kinematics::{THETA, TreeKin, V3, dot, mat_vec, yaw_rotate};
-use super::params::ParamSet;
+use crate::derive::kinematics::{THETA, TreeKin, V3, dot, mat_vec, yaw_rotate};
+use crate::derive::params::ParamSet;
 use crate::expr::{Arena, Id, Matrix};
 
 /// M_f (NF x NF, symmetric by construction) and G_f (NF x 1), NF = NQ + 2.
