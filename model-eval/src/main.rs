@@ -1,6 +1,6 @@
 //! The compiled-model evaluator behind `cargo xtask eval`: prints one state of a generated module as JSON.
 //!
-//! Usage: `eval <robot> --q a,b,... --nu c,d,...`. The robot is picked at run
+//! Usage: `model-eval <robot> --q a,b,... --nu c,d,...`. The robot is picked at run
 //! time through the generated `model::dispatch!` macro, so a new robot needs no
 //! edit here. The JSON has the same shape as the interpreted route's
 //! (`codegen::generate::report::EvalReport`).
@@ -86,7 +86,7 @@ where
 }
 
 fn run(args: &[String]) -> Result<String, String> {
-    let usage = "usage: eval <robot> --q a,b,... --nu c,d,...";
+    let usage = "usage: model-eval <robot> --q a,b,... --nu c,d,...";
     let name = args.first().ok_or(usage)?;
     let (mut q, mut nu) = (None, None);
     let mut rest = args[1..].iter();

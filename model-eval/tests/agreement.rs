@@ -1,4 +1,4 @@
-//! `eval`: the compiled module, the interpreted symbolic model and the independent oracle agree.
+//! `cargo xtask eval`: the compiled module, the interpreted symbolic model and the independent oracle agree.
 //!
 //! For every checked-in robot and a few deterministic pseudo-random states the
 //! compiled evaluator binary (the generated code, the route behind
@@ -36,10 +36,10 @@ fn join(v: &[f64]) -> String {
 }
 
 fn compiled(name: &str, q: &[f64], nu: &[f64]) -> Result<EvalReport, String> {
-    let out = Command::new(env!("CARGO_BIN_EXE_eval"))
+    let out = Command::new(env!("CARGO_BIN_EXE_model-eval"))
         .args([name, "--q", &join(q), "--nu", &join(nu)])
         .output()
-        .expect("eval binary runs");
+        .expect("model-eval binary runs");
     if !out.status.success() {
         return Err(String::from_utf8_lossy(&out.stderr).into_owned());
     }
@@ -175,7 +175,7 @@ fn compiled_eval_reports_bad_input_clearly() {
         e.contains(&format!("--nu: expected {} values (v, omega", d.nu.len())),
         "{e}"
     );
-    let out = Command::new(env!("CARGO_BIN_EXE_eval"))
+    let out = Command::new(env!("CARGO_BIN_EXE_model-eval"))
         .args([name.as_str(), "--q", "1,x", "--nu", "0"])
         .output()
         .expect("runs");

@@ -51,13 +51,6 @@ pub struct Args {
     child_out: Option<PathBuf>,
 }
 
-/// The project root (the workspace holding xtask).
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
-}
-
 /// The Cargo target directory this binary was built in (`<target>/<profile>/xtask`).
 fn target_dir() -> anyhow::Result<PathBuf> {
     if let Some(dir) = std::env::var_os("CARGO_TARGET_DIR") {
@@ -65,7 +58,7 @@ fn target_dir() -> anyhow::Result<PathBuf> {
         return Ok(if dir.is_absolute() {
             dir
         } else {
-            root().join(dir)
+            crate::workspace::root()?.join(dir)
         });
     }
     let exe = std::env::current_exe().context("cannot locate the running xtask binary")?;
@@ -90,7 +83,7 @@ fn reexec_in_release() -> anyhow::Result<()> {
             "xtask",
             "--manifest-path",
         ])
-        .arg(root().join("Cargo.toml"))
+        .arg(crate::workspace::root()?.join("Cargo.toml"))
         .env("CARGO_TARGET_DIR", &target)
         .status()
         .context("cannot run cargo to build xtask in release")?;
@@ -164,7 +157,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return reexec_in_release();
     }
     let start = Instant::now();
-    let root = root();
+    let root = crate::workspace::root()?;
     let bench_dir = root.join("target/bench");
     // Progress goes to stderr so that `--json` keeps stdout to the one object.
     let progress = |msg: &str| eprintln!("bench [{:>6.1} s] {msg}", start.elapsed().as_secs_f64());

@@ -34,12 +34,6 @@ pub struct Args {
     pub out: Option<PathBuf>,
 }
 
-/// The workspace root (xtask lives one level below it).
-pub fn workspace_root() -> PathBuf {
-    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
-    here.parent().unwrap_or(here).to_path_buf()
-}
-
 /// Every `<robots>/<name>/robot.yaml`, sorted by directory name.
 pub fn discover(robots: &Path) -> Result<Vec<(String, PathBuf)>> {
     let mut found = Vec::new();
@@ -68,7 +62,7 @@ pub struct Plan {
 
 /// Runs `cargo xtask codegen`.
 pub fn run(args: Args) -> Result<()> {
-    let root = workspace_root();
+    let root = crate::workspace::root()?;
     let src = root.join("model/src");
     let robots_dir = root.join("model/robots");
     let all = discover(&robots_dir)?;

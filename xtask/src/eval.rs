@@ -1,12 +1,12 @@
 //! `cargo xtask eval <name> --q a,b,... --nu c,d,... [--interpreted]`: one state as JSON.
 //!
-//! The compiled route runs the `tests` crate's `eval` binary, which links the
+//! The compiled route runs the `model-eval` binary, which links the
 //! generated `model` crate; xtask itself never depends on `model`, so a broken
 //! generated file can always be regenerated. `--interpreted` evaluates the
 //! symbolic model in-process instead (and then also accepts a path to a
 //! robot.yaml kept outside the repository).
 
-use crate::codegen::{discover, workspace_root};
+use crate::codegen::discover;
 use anyhow::{Context, Result, bail};
 use codegen::generate::{derive_only, report::evaluate};
 use std::path::PathBuf;
@@ -48,7 +48,7 @@ pub fn parse_vector(what: &str, text: &str) -> Result<Vec<f64>> {
 
 /// The robot.yaml for `name`: an in-tree robot, or (when `allow_path`) a file path.
 fn resolve(name: &str, allow_path: bool) -> Result<PathBuf> {
-    let root = workspace_root();
+    let root = crate::workspace::root()?;
     let as_path = PathBuf::from(name);
     if allow_path && (name.ends_with(".yaml") || name.ends_with(".yml") || name.contains('/')) {
         if as_path.is_file() {
@@ -77,15 +77,15 @@ pub fn run(args: Args) -> Result<()> {
     }
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let status = Command::new(cargo)
-        .current_dir(workspace_root())
-        .args(["run", "-q", "-p", "tests", "--bin", "eval", "--"])
+        .current_dir(crate::workspace::root()?)
+        .args(["run", "-q", "-p", "model-eval", "--"])
         .arg(&args.name)
         .arg("--q")
         .arg(&args.q)
         .arg("--nu")
         .arg(&args.nu)
         .status()
-        .context("cannot run the compiled evaluator (cargo run -p tests --bin eval)")?;
+        .context("cannot run the compiled evaluator (cargo run -p model-eval)")?;
     if !status.success() {
         bail!(
             "the compiled evaluator failed for robot '{}' (see its message above)",

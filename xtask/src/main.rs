@@ -4,6 +4,7 @@ mod bench;
 mod codegen;
 mod eval;
 mod sim;
+mod workspace;
 
 use clap::{Parser, Subcommand};
 

@@ -25,15 +25,9 @@ pub struct Args {
     pub no_plots: bool,
 }
 
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
-}
-
 /// Runs `cargo xtask sim`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let root = workspace_root();
+    let root = crate::workspace::root()?;
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = Command::new(cargo);
     cmd.current_dir(&root).args([

@@ -1,0 +1,59 @@
+//! The workspace root, found at run time from the current directory.
+//!
+//! A root compiled in (`env!("CARGO_MANIFEST_DIR")`) would make an xtask binary built in one
+//! clone act on another clone whenever the two share a target directory; the directory the
+//! command is run from is the one the user means.
+
+use anyhow::{Result, bail};
+use std::path::{Path, PathBuf};
+
+/// The nearest directory at or above the current one holding this workspace: a `Cargo.toml`
+/// with a `[workspace]` table next to `model/robots` and `xtask/`.
+///
+/// # Errors
+/// When the current directory cannot be read or no such directory encloses it.
+pub fn root() -> Result<PathBuf> {
+    let here = std::env::current_dir()?;
+    match enclosing_root(&here) {
+        Some(root) => Ok(root),
+        None => bail!(
+            "{}: not inside the workspace (no Cargo.toml with [workspace] next to model/robots at or above it); run cargo xtask from the repository",
+            here.display()
+        ),
+    }
+}
+
+/// The nearest ancestor of `start` (itself included) that is the workspace root.
+fn enclosing_root(start: &Path) -> Option<PathBuf> {
+    start
+        .ancestors()
+        .find(|dir| {
+            let manifest = std::fs::read_to_string(dir.join("Cargo.toml")).unwrap_or_default();
+            manifest.lines().any(|l| l.trim() == "[workspace]")
+                && dir.join("model/robots").is_dir()
+                && dir.join("xtask").is_dir()
+        })
+        .map(Path::to_path_buf)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_root_is_found_from_any_directory_below_it() {
+        let d = std::env::temp_dir().join(format!("xtask-root-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(d.join("model/robots/r")).expect("dirs");
+        std::fs::create_dir_all(d.join("xtask/src")).expect("dirs");
+        std::fs::write(d.join("Cargo.toml"), "[workspace]\nmembers = []\n").expect("manifest");
+        // A member's own manifest has no [workspace] table: the search goes past it.
+        std::fs::write(d.join("xtask/Cargo.toml"), "[package]\nname = \"x\"\n").expect("member");
+        assert_eq!(enclosing_root(&d.join("xtask/src")), Some(d.clone()));
+        assert_eq!(enclosing_root(&d.join("model/robots/r")), Some(d.clone()));
+        assert_eq!(enclosing_root(&d), Some(d.clone()));
+        // A workspace without the robots is some other project.
+        std::fs::remove_dir_all(d.join("model")).expect("rm");
+        assert_eq!(enclosing_root(&d.join("xtask/src")), None);
+    }
+}
