@@ -17,7 +17,7 @@ fn bound(x: f64) -> TokenStream {
     } else if x == f64::NEG_INFINITY {
         quote!(f64::NEG_INFINITY)
     } else {
-        super::module::f64_lit(x)
+        crate::expr::emit::f64_lit(x)
     }
 }
 
