@@ -1,5 +1,5 @@
 //! Closed forms the derivation must reproduce exactly (normal-form equality):
-//! DESIGN.md's classic differential-drive M, A, S, B, with and without the wheel-spin
+//! docs/design.md's classic differential-drive M, A, S, B, with and without the wheel-spin
 //! terms, and Spong, Hutchinson and Vidyasagar's planar two-link M, C, G (ch. 7).
 
 use codegen::derive::{Derived, derive};
@@ -56,7 +56,7 @@ fn zeros(a: &mut Arena, links: &[&str], fields: &[&str]) -> Vec<(String, Id)> {
         .collect()
 }
 
-/// The classic model for d = 0.1, l = 0.15 (DESIGN.md "Reference models"), with the wheel
+/// The classic model for d = 0.1, l = 0.15 (docs/design.md "Reference models"), with the wheel
 /// spin inertia I_w = p.iyy_wheel_r when `spin` is set (identical wheels of mass m_w, vertical
 /// moment izz_w, centres at (-d, -+l): m = m_b + 2 m_w, I = I_b + m_b d^2 + 2 izz_w + 2 m_w (d^2 + l^2)).
 fn check_diffdrive(rel: &str, spin: bool) {

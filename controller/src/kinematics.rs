@@ -1,4 +1,4 @@
-//! Kinematic tracking law of the axle midpoint (paper eq. (24)-(26), corrected as in DESIGN.md).
+//! Kinematic tracking law of the axle midpoint (paper eq. (24)-(26), corrected as in docs/design.md).
 //!
 //! Poses are (x, y, theta) of the axle midpoint in the world frame. The body-frame error is
 //! e = Gamma(theta) (p_ref - p); the velocity command v_c = v_r cos e3 + k1 e1,

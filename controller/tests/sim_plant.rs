@@ -154,7 +154,7 @@ fn disturbance_is_bounded_and_seeded() {
     assert!(peak[0] > 0.3 && peak[3] == 0.0, "peaks {peak:?}");
 }
 
-/// Sanity of the fixture itself against DESIGN.md: A S = 0 at an arbitrary configuration.
+/// Sanity of the fixture itself against docs/design.md: A S = 0 at an arbitrary configuration.
 #[test]
 fn fixture_null_space_annihilates_constraint() {
     let rig = Rig::default();

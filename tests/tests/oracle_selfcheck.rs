@@ -1,7 +1,7 @@
 //! Self-checks of the numeric oracle against closed forms and against its own independent algorithms.
 //!
 //! Closed forms (written here, not taken from the oracle): the classic differential-drive M, A, S, B_v and the
-//! wheel folding T of DESIGN.md; Spong's planar two-link M, C, G. Consistency: CRBA versus the Jacobian route,
+//! wheel folding T of docs/design.md; Spong's planar two-link M, C, G. Consistency: CRBA versus the Jacobian route,
 //! RNEA versus the Christoffel route, conservation of energy and momentum, and the reduced model versus the
 //! Lagrange-multiplier full tree. Each test prints the worst error it measured (`--nocapture`).
 
@@ -51,7 +51,7 @@ impl Rng {
     }
 }
 
-/// The classic differential-drive model of DESIGN.md (Fierro and Lewis): total mass m, inertia I about the
+/// The classic differential-drive model of docs/design.md (Fierro and Lewis): total mass m, inertia I about the
 /// reference point, and the wheel-spin terms 2 I_w / r^2 [[c^2, sc, 0], [sc, s^2, 0], [0, 0, l^2]].
 fn classic_m(p: &DiffDrive, theta: f64) -> DMatrix<f64> {
     let (s, c) = theta.sin_cos();
@@ -97,7 +97,7 @@ proptest! {
         prop_assert!(e_m < 1e-13 && e_a < 1e-14 && e_s < 1e-14 && e_b < 1e-14, "M {e_m:e} A {e_a:e} S {e_s:e} B {e_b:e}");
     }
 
-    /// T, A and S for an axle behind and beside the reference point, with the left axis along -y: DESIGN.md's
+    /// T, A and S for an axle behind and beside the reference point, with the left axis along -y: docs/design.md's
     /// phidot_R = s_R (v + l omega) / r, phidot_L = s_L (v - l omega) / r, v = xd c + yd s - a_y thetad,
     /// A = [-s, c, a_x], S_v = [[c, a_y c + a_x s], [s, a_y s - a_x c], [0, 1]]; B flips the left column.
     #[test]

@@ -163,7 +163,7 @@ fn state_text(d: &Derived, env: &BTreeMap<Id, f64>) -> String {
     parts.join(", ")
 }
 
-/// Verifies every property of DESIGN.md; the error names the property and the entry.
+/// Verifies every property of docs/design.md; the error names the property and the entry.
 pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, Error> {
     let a = &mut d.arena;
     let rates: BTreeMap<Id, Id> = d.q.iter().copied().zip(d.qd.iter().copied()).collect();

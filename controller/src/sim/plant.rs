@@ -2,7 +2,7 @@
 //!
 //! State (q, phi, nu): q the NQ coordinates, phi = (phi_R, phi_L) the wheel spin angles (integrated only
 //! for the encoders; the dynamics do not depend on them), nu the NV independent velocities. The equations
-//! (issue 6, DESIGN.md "The constrained model"):
+//! (docs/design.md, "The constrained model"):
 //!
 //! - qdot = S(q) nu, so the nonholonomic constraint A(q) qdot = A S nu = 0 holds by construction;
 //! - phidot = (w_R, w_L), the first two rows of w = Bbar(q)^T nu: by virtual work the input-joint rates are
@@ -81,7 +81,7 @@ where
     /// A plant at rest at q0 (wheel angles zero), without friction or disturbance.
     ///
     /// Fails when NU != NV (the stick-slip solve needs one friction coordinate per velocity) or
-    /// NQ != NV + 1 (one nonholonomic constraint, as DESIGN.md's S(q)).
+    /// NQ != NV + 1 (one nonholonomic constraint, as docs/design.md's S(q)).
     pub fn new(model: D, q0: SVector<f64, NQ>) -> Result<Self, Error> {
         if NU != NV || NQ != NV + 1 || NV < 2 {
             return Err(Error::Dimensions {

@@ -1,4 +1,4 @@
-//! Hand-written closed-form model for tests: the classic differential-drive base (DESIGN.md, reference
+//! Hand-written closed-form model for tests: the classic differential-drive base (docs/design.md, reference
 //! point d ahead of the axle, mass centre on the axle) carrying a decoupled planar two-link arm in a
 //! vertical plane (Spong, Hutchinson and Vidyasagar, ch. 7). C is built from the Christoffel symbols of
 //! the closed-form partial derivatives of M; the reduced quantities follow their definitions.

@@ -3,7 +3,7 @@
 //! The base's mass centre is the base frame origin, the axle lies d behind it (a = (-d, 0)), both wheel
 //! axes point along +y (s_R = s_L = +1). The arm joints are rotors of inertia j1, j2 that do not couple
 //! to the base; joint 2 carries a pendulum term G = ml g sin(q2) so that gravity work can be switched
-//! on. Full-order quantities are the textbook closed forms (DESIGN.md "Reference models"); the reduced
+//! on. Full-order quantities are the textbook closed forms (docs/design.md "Reference models"); the reduced
 //! ones are formed from them literally (Mbar = S^T M S, Cbar = S^T (M Sdot + C S)), like generated code.
 #![allow(dead_code)]
 
@@ -43,7 +43,7 @@ impl Default for Rig {
 }
 
 impl Rig {
-    /// S(q) and Sdot(q, nu) of DESIGN.md with a = (-d, 0).
+    /// S(q) and Sdot(q, nu) of docs/design.md with a = (-d, 0).
     fn s_and_sdot(
         &self,
         q: &SVector<f64, 5>,

@@ -1,5 +1,5 @@
 # The robot of the paper's section 5 (Jang 2023): a differential-drive platform with a
-# two-link arm. Values follow /work/shared/DESIGN.md, section "The paper's scenario".
+# two-link arm. Values follow docs/design.md, section "The paper's scenario".
 #
 # Numbers that are not physically consistent, kept as printed because the generated
 # model takes them as (symbolic) parameters and the simulator can swap in a consistent set:

@@ -1,5 +1,5 @@
 # Differential-drive base alone, written in YAML only (no URDF), for the closed-form test of
-# DESIGN.md "Reference models": the mass centre lies on the axle, the reference point
+# docs/design.md "Reference models": the mass centre lies on the axle, the reference point
 # (base_link's origin) d = 0.1 m ahead of it, half-track l = 0.15 m, r = 0.05 m.
 # Wheels: 0.3 kg, spin inertia I_w = 0.002 kg m^2 about their joint axis (+y), diameter
 # moments 0.001 kg m^2, so the total mass is 4.6 kg and the wheel-spin terms are present.

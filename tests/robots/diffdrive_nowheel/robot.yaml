@@ -1,5 +1,5 @@
 # Differential-drive base alone, written in YAML only (no URDF), for the closed-form test of
-# DESIGN.md "Reference models": the mass centre lies on the axle, the reference point
+# docs/design.md "Reference models": the mass centre lies on the axle, the reference point
 # (base_link's origin) d = 0.1 m ahead of it, half-track l = 0.15 m, r = 0.05 m.
 # Wheels: massless and without inertia, so the model is the classic form without
 # the wheel-spin terms (total mass 4 kg, I = 0.3 kg m^2 about the mass centre).

@@ -113,7 +113,7 @@ pub fn fold(tree: &Tree, q_f: &[f64], r: f64) -> DMatrix<f64> {
 }
 
 /// The no-slip constraints left on q after folding: an orthonormal basis of the row space of K T (NC x NQ),
-/// found by SVD. For NC = 1 it is normalised as DESIGN.md does, A = [-sin theta, cos theta, a_x, 0...]:
+/// found by SVD. For NC = 1 it is normalised as docs/design.md does, A = [-sin theta, cos theta, a_x, 0...]:
 /// unit (x, y) part, signed so that it points along the base frame's +y axis.
 pub fn no_slip(tree: &Tree, q_f: &[f64], r: f64) -> DMatrix<f64> {
     let kt = rolling(tree, q_f, r) * fold(tree, q_f, r);

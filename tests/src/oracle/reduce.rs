@@ -1,6 +1,6 @@
 //! Folding the wheels out of the full tree and projecting onto the constraint null space, numerically.
 //!
-//! With qd_f = T(q) qd (DESIGN.md): M = T^T M_f T, C = T^T C_f T + T^T M_f Tdot, G = T^T G_f, B = T^T E;
+//! With qd_f = T(q) qd (docs/design.md): M = T^T M_f T, C = T^T C_f T + T^T M_f Tdot, G = T^T G_f, B = T^T E;
 //! with qd = S(q) nu: Mbar = S^T M S, Cbar = S^T (M Sdot + C S), Gbar = S^T G, Bbar = S^T B. M_f, C_f, G_f are
 //! evaluated at phi_R = phi_L = 0, which is exact for axisymmetric wheels (M_f then does not depend on phi);
 //! for a wheel that is not axisymmetric these are the values at that wheel angle.
