@@ -158,7 +158,7 @@ fn command_line(cmd: &str, args: &[&str]) -> String {
         .unwrap_or_else(|| "unknown".to_owned())
 }
 
-/// Machine description: CPU model, nproc, rustc.
+/// Machine description: CPU model (`/proc/cpuinfo`), nproc and the rustc version.
 fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
@@ -169,14 +169,32 @@ fn machine() -> String {
         })
         .unwrap_or_else(|| "unknown CPU".to_owned());
     let nproc = std::thread::available_parallelism().map_or(0, std::num::NonZeroUsize::get);
-    // The load average says how much other work shared the cores while this ran.
-    let load = std::fs::read_to_string("/proc/loadavg")
-        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
-        .unwrap_or_else(|_| "unknown".to_owned());
     format!(
-        "{cpu}, nproc {nproc}, {}, load average at the end {load}",
+        "{cpu}, nproc {nproc}, {}",
         command_line("rustc", &["--version"])
     )
+}
+
+/// The load average (1, 5, 15 min): how much other work shared the cores while the run went on.
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "unknown".to_owned())
+}
+
+/// The commit the measured code was built from, marked when tracked files had local changes.
+fn commit() -> String {
+    let head = command_line("git", &["rev-parse", "--short=12", "HEAD"]);
+    let dirty = std::process::Command::new("git")
+        .args(["status", "--porcelain", "--untracked-files=no"])
+        .output()
+        .map(|o| !o.stdout.is_empty())
+        .unwrap_or(false);
+    if dirty {
+        format!("{head} with uncommitted changes")
+    } else {
+        head
+    }
 }
 
 /// A named cost read off a row.
@@ -259,7 +277,7 @@ fn targets(rows: &[Row]) -> Vec<(String, String, String, bool)> {
             d < 1000.0,
         ));
     }
-    // The issue's "derivation" can be read as the symbolic derivation alone; report both readings.
+    // A derivation target can be read as the symbolic derivation alone; report both readings.
     for r in rows
         .iter()
         .filter(|r| r.family_dof == Some(7) || r.name == "arm7" || r.name == "big13")
@@ -316,19 +334,25 @@ pub fn render(rows: &[Row], command: &str, samples: usize, rounds: usize, native
     }
     let _ = writeln!(
         s,
-        "Produced by `{command}` (written by it; CI does not run it) on {date}; machine: {}.\n",
-        machine()
+        "- Command: `{command}` (rewrites this section; CI does not run it)\n\
+         - Date: {date}\n\
+         - Commit: {}\n\
+         - Machine: {}\n\
+         - Load average at the end: {}\n",
+        commit(),
+        machine(),
+        load_average()
     );
     let _ = writeln!(
         s,
         "Method: each robot is generated in a child process (its own VmHWM is the peak memory; \
-         derivation + emission excludes verification, shown separately); every emitted module is compiled in \
-         release in its own crate of one harness workspace (`target/bench/harness/`, `-j2`, timed per robot: the \
-         generic functions are instantiated in f64 there; the harness inherits the workspace's release \
-         profile, fat LTO with one codegen unit, so this \"build s\" is the crate's front end and bitcode while \
-         its optimisation runs when the timing binary links; BENCHMARKS.md gives the module's full compile \
-         without LTO separately); evaluation times are medians over {samples} samples \
-         of a `black_box`ed loop (then the median of {rounds} complete timing runs, one after the other), f64, numeric parameters (`Params::default()`), inputs varied per sample from a \
+         derivation + emission excludes verification, shown separately). Every emitted module is compiled in \
+         release in its own crate of one harness workspace (`target/bench/harness/`, `-j2`, timed per robot, \
+         the generic functions instantiated in f64). The harness inherits the workspace's release \
+         profile, fat LTO with one codegen unit, so \"build s\" is the crate's front end and bitcode; \
+         its optimisation runs when the timing binary links. Evaluation times are medians over {samples} samples \
+         of a `black_box`ed loop, then the median over {rounds} complete timing runs one after the other; f64, \
+         numeric parameters (`Params::default()`), inputs varied per sample from a \
          seeded generator. Times in ns unless marked. Baseline: the independent numeric oracle \
          (`tests::oracle`, nalgebra dynamic matrices, preallocated workspace) on the full tree of NQ + 2 \
          coordinates: CRBA for M_f, RNEA with qdd = 0 for C_f qd_f + G_f, RNEA with qd = qdd = 0 for G_f. The \
@@ -413,7 +437,7 @@ pub fn render(rows: &[Row], command: &str, samples: usize, rounds: usize, native
     if !t.is_empty() {
         let _ = writeln!(
             s,
-            "\nTargets (issue 7):\n\n| target | limit | measured | met |\n|---|---|---|---|"
+            "\nTargets:\n\n| target | limit | measured | met |\n|---|---|---|---|"
         );
         for (what, limit, measured, met) in t {
             let _ = writeln!(
@@ -498,5 +522,25 @@ mod tests {
             ),
             "## Benchmarks and scaling\ny\n"
         );
+    }
+
+    #[test]
+    fn section_opens_with_command_date_commit_and_machine() {
+        let text = render(&[], "cargo xtask bench --rounds 5", 51, 5, false);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], HEADING);
+        assert_eq!(
+            lines[2],
+            "- Command: `cargo xtask bench --rounds 5` (rewrites this section; CI does not run it)"
+        );
+        for (line, key) in lines[3..7]
+            .iter()
+            .zip(["- Date: ", "- Commit: ", "- Machine: ", "- Load average at the end: "])
+        {
+            assert!(line.starts_with(key), "{line:?} should start with {key:?}");
+            assert!(line.len() > key.len(), "{line:?} has no value");
+        }
+        assert!(lines[5].contains("nproc "), "{}", lines[5]);
+        assert!(text.contains("median over 5 complete timing runs"), "{text}");
     }
 }
