@@ -533,14 +533,19 @@ mod tests {
             lines[2],
             "- Command: `cargo xtask bench --rounds 5` (rewrites this section; CI does not run it)"
         );
-        for (line, key) in lines[3..7]
-            .iter()
-            .zip(["- Date: ", "- Commit: ", "- Machine: ", "- Load average at the end: "])
-        {
+        for (line, key) in lines[3..7].iter().zip([
+            "- Date: ",
+            "- Commit: ",
+            "- Machine: ",
+            "- Load average at the end: ",
+        ]) {
             assert!(line.starts_with(key), "{line:?} should start with {key:?}");
             assert!(line.len() > key.len(), "{line:?} has no value");
         }
         assert!(lines[5].contains("nproc "), "{}", lines[5]);
-        assert!(text.contains("median over 5 complete timing runs"), "{text}");
+        assert!(
+            text.contains("median over 5 complete timing runs"),
+            "{text}"
+        );
     }
 }
