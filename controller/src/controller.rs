@@ -1,19 +1,35 @@
-//! The controller: estimator, kinematic law, dynamic law with RVFL compensation, torque mapping, limits,
-//! fault handling and the Lyapunov monitor, one call per control period.
+//! The controller, one call per control period, readable top to bottom: [`Controller::step`] checks the
+//! sample and updates the estimate, gates on the fault state, and runs the law of a healthy period:
+//! kinematic law, velocity and arm errors, networks, model feedforward, torque mapping through Bbar,
+//! actuator limits, learning and the Lyapunov monitor.
+//!
+//! The pieces it calls live in files named after them: [`estimator`] (sample checks, odometry, rate
+//! filters), [`fault_state`] (trip and recovery), [`network_input`] (the networks' input vectors),
+//! [`torque`] (wheel-torque mapping and clamps), [`safe_output`] (the command while a fault is
+//! active), and the telemetry in [`crate::telemetry`].
 
-use crate::config::{Config, SafeArm};
-use crate::faults::{self, FaultCode, LastSample};
+mod estimator;
+mod fault_state;
+mod network_input;
+mod safe_output;
+mod torque;
+
+use crate::config::{Config, SaturationPolicy};
+use crate::faults::FaultCode;
 use crate::hardware::{Commands, Hardware, Sensors};
+use crate::kinematics::kinematic_law;
 use crate::monitor;
-use crate::nn::{MAX_INPUTS, Rvfl, Signal};
-use crate::odometry::{Odometry, WheelGeometry, count_increment};
+use crate::nn::{MAX_INPUTS, Rvfl};
+use crate::odometry::WheelGeometry;
 use crate::reference::Reference;
 use crate::telemetry::{StepOutput, Telemetry};
 use crate::{Error, lit};
+use estimator::{Estimator, low_pass};
+use fault_state::FaultState;
 use model::Dynamics;
-use nalgebra::{Matrix2, RealField, SMatrix, SVector, Vector2};
-
-mod law;
+use nalgebra::{RealField, SVector};
+use network_input::{SignalValues, smooth_sign};
+use torque::{clamp_abs, head, solve_wheels, stack, wheel_block};
 
 /// The NN-compensated tracking controller for a robot model D with NA arm joints.
 ///
@@ -31,93 +47,15 @@ pub struct Controller<
     model: D,
     cfg: Config<T, NA>,
     reference: Reference<T, NA>,
-    odometry: Odometry<T>,
-    last: Option<LastSample<T, NA>>,
-    /// Filtered (v, omega), wheel joint rates and arm rates.
-    velocity: [T; 2],
-    wheel_speed: [T; 2],
-    arm_rate: [T; NA],
+    est: Estimator<T, NA>,
     /// Previous e_c and its filtered derivative.
     e_c_prev: Option<[T; 2]>,
     e_c_dot: [T; 2],
     nn_vehicle: Rvfl<T, 2>,
     nn_arm: Rvfl<T, NA>,
-    /// Fault state: the active code and the sane samples seen since it cleared.
-    fault: FaultCode,
-    sane: u32,
+    fault: FaultState,
     /// Last configuration q at which the law ran (for the holding effort).
     hold_q: SVector<T, NQ>,
-}
-
-/// The signals a network input vector is assembled from.
-struct SignalValues<T, const NA: usize> {
-    v_c: [T; 2],
-    v_c_dot: [T; 2],
-    e_c: [T; 2],
-    e_c_dot: [T; 2],
-    nu: [T; 2],
-    sgn_wheel: [T; 2],
-    e_r: [T; NA],
-    e_r_dot: [T; NA],
-    r: [T; NA],
-    qd: [T; NA],
-    qd_ref: [T; NA],
-    qdd_ref: [T; NA],
-    sgn_arm: [T; NA],
-}
-
-impl<T: RealField + Copy, const NA: usize> SignalValues<T, NA> {
-    fn get(&self, s: Signal) -> &[T] {
-        match s {
-            Signal::Vc => &self.v_c,
-            Signal::VcDot => &self.v_c_dot,
-            Signal::Ec => &self.e_c,
-            Signal::EcDot => &self.e_c_dot,
-            Signal::Nu => &self.nu,
-            Signal::SgnWheel => &self.sgn_wheel,
-            Signal::Er => &self.e_r,
-            Signal::ErDot => &self.e_r_dot,
-            Signal::R => &self.r,
-            Signal::QrDot => &self.qd,
-            Signal::QrdDot => &self.qd_ref,
-            Signal::QrdDDot => &self.qdd_ref,
-            Signal::SgnArm => &self.sgn_arm,
-        }
-    }
-
-    /// x = concat(scale_i * signal_i) into `out` (signals beyond MAX_INPUTS entries are dropped).
-    fn fill(&self, inputs: &[Option<(Signal, T)>], out: &mut [T; MAX_INPUTS]) {
-        // A fresh iterator over the free slots for every signal: one shared slot iterator zipped
-        // with each signal would lose a slot at the end of every signal (zip polls its left side
-        // first), which is the bug the tests below pin.
-        let mut at = 0;
-        for (s, scale) in inputs.iter().flatten() {
-            let mut n = 0;
-            for (d, v) in out.iter_mut().skip(at).zip(self.get(*s)) {
-                *d = *scale * *v;
-                n += 1;
-            }
-            at += n;
-        }
-    }
-}
-
-/// Smooth sign tanh(x / 0.1): the friction direction without chattering on quantised rates.
-fn smooth_sign<T: RealField + Copy>(x: T) -> T {
-    crate::nn::fast_tanh(x * lit(10.0))
-}
-
-/// First-order low-pass x += alpha (raw - x), alpha = dt / (tau + dt).
-fn low_pass<T: RealField + Copy>(x: &mut T, raw: T, dt: T, tau: T) {
-    *x += dt / (tau + dt) * (raw - *x);
-}
-
-fn clamp_abs<T: RealField + Copy>(x: T, limit: T) -> (T, bool) {
-    if !x.is_finite() {
-        return (T::zero(), true);
-    }
-    let y = x.clamp(-limit, limit);
-    (y, y != x)
 }
 
 impl<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>
@@ -178,26 +116,20 @@ where
                 });
             }
         }
-        let signs = model.wheel_signs();
         let geometry = WheelGeometry {
             radius: model.wheel_radius(),
             half_axle: model.axle_half_length(),
-            signs,
+            signs: model.wheel_signs(),
             counts_per_turn: config.estimator.counts_per_turn,
         };
         Ok(Self {
             reference: Reference::new(config.reference),
-            odometry: Odometry::new(geometry, config.estimator.initial_pose),
-            last: None,
-            velocity: [T::zero(); 2],
-            wheel_speed: [T::zero(); 2],
-            arm_rate: [T::zero(); NA],
+            est: Estimator::new(geometry, config.estimator.initial_pose),
             e_c_prev: None,
             e_c_dot: [T::zero(); 2],
             nn_vehicle: Rvfl::new(&config.nn_vehicle, config.nn_vehicle.input_len(NA)),
             nn_arm: Rvfl::new(&config.nn_arm, config.nn_arm.input_len(NA)),
-            fault: FaultCode::Starting,
-            sane: 0,
+            fault: FaultState::new(),
             hold_q: SVector::zeros(),
             model,
             cfg: config,
@@ -222,7 +154,7 @@ where
     }
     /// Estimated pose of the axle midpoint.
     pub fn pose(&self) -> [T; 3] {
-        self.odometry.pose
+        self.est.odometry.pose
     }
 
     /// Reads the hardware, steps, writes the commands: one control period.
@@ -244,283 +176,285 @@ where
         } else {
             T::zero()
         };
-        let dt = match self.ingest(sensors) {
+        let dt = match self.est.ingest(sensors, &self.cfg) {
             Ok(dt) => dt,
             Err(code) => {
-                self.fault = code;
-                self.sane = 0;
-                return self.safe_output(tel, code);
+                self.fault.trip(code);
+                return self.safe(tel, code);
             }
         };
-        if self.fault.is_fault() {
-            self.sane = self.sane.saturating_add(1);
-            if self.sane < self.cfg.faults.recovery_samples {
-                return self.safe_output(tel, FaultCode::Recovering);
-            }
-            self.fault = FaultCode::None;
+        if !self.fault.admit(self.cfg.faults.recovery_samples) {
+            return self.safe(tel, FaultCode::Recovering);
         }
         self.law(tel, sensors, dt)
     }
-}
 
-/// The 2 x 2 wheel block Bbar_v of Bbar, if it is well conditioned: |det| > 1e-9 max|entry|^2.
-fn wheel_block<T: RealField + Copy, const NV: usize, const NU: usize>(
-    b: &SMatrix<T, NV, NU>,
-) -> Option<Matrix2<T>> {
-    let at = |i: usize, j: usize| b.get((i, j)).copied();
-    let m = Matrix2::new(at(0, 0)?, at(0, 1)?, at(1, 0)?, at(1, 1)?);
-    let det = m.determinant();
-    let scale = m.amax();
-    (m.iter().all(|x| x.is_finite()) && det.abs() > lit::<T>(1e-9) * scale * scale).then_some(m)
-}
-
-/// Solves Bbar_v tau_w = taubar_v with nalgebra's LU (None when singular).
-fn solve_wheels<T: RealField + Copy>(b: &Matrix2<T>, taubar: [T; 2]) -> Option<[T; 2]> {
-    let x = b.lu().solve(&Vector2::new(taubar[0], taubar[1]))?;
-    let out = [x.x, x.y];
-    out.iter().all(|v| v.is_finite()).then_some(out)
-}
-
-impl<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>
-    Controller<T, D, NQ, NV, NU, NC, NA>
-where
-    T: RealField + Copy,
-    D: Dynamics<T, NQ, NV, NU, NC>,
-{
-    /// Checks a sample and updates the estimator; Ok(dt) when the law may run.
+    /// Runs the law for a sane sample over the period dt.
     ///
-    /// A non-finite time or a bad arm sample is dropped whole (the next sample is compared with the last
-    /// accepted one). A stalled or early clock also keeps the last sample, so the next period covers the
-    /// whole interval. A clock going backwards re-seeds the estimator without integrating. Otherwise the
-    /// sample is accepted; its encoder increments are integrated unless they are implausible (then they
-    /// are discarded: the pose estimate keeps its last value).
-    fn ingest(&mut self, s: &Sensors<T, NA>) -> Result<T, FaultCode> {
-        let f = self.cfg.faults;
-        if !s.time.is_finite() {
-            return Err(FaultCode::NonFiniteTime);
-        }
-        let arm = faults::check_arm(&s.arm_positions, &self.cfg.limits, &f);
-        if arm.is_fault() {
-            return Err(arm);
-        }
-        let sample = LastSample {
-            time: s.time,
-            counts: s.wheel_counts,
-            arm: s.arm_positions,
-        };
-        let Some(last) = self.last else {
-            self.last = Some(sample);
-            return Err(FaultCode::Starting);
-        };
-        let dt = s.time - last.time;
-        let clock = faults::check_clock(dt, self.cfg.period, &f);
-        match clock {
-            FaultCode::ClockStalled | FaultCode::ClockEarly => return Err(clock),
-            FaultCode::ClockBackwards | FaultCode::NonFiniteTime => {
-                self.last = Some(sample);
-                return Err(clock);
+    /// taubar = K E + W^T sigma(V^T x) [+ Mbar(q) nudot_d + Cbar(q, nu_d) nu_d + Gbar(q)] with
+    /// E = (e_c, r), K = blockdiag(k4, k5), nu_d = (v_c, qdot_rd + Lambda e_r) and
+    /// nudot_d = (vdot_c, qddot_rd + Lambda edot_r); wheel torques solve Bbar_v tau_w = taubar_v (LU).
+    fn law(&mut self, mut tel: Telemetry<T, NA>, s: &Sensors<T, NA>, dt: T) -> StepOutput<T, NA> {
+        // Borrowed, not copied: the configuration holds both networks' settings (about 1 kB in f64).
+        let cfg = &self.cfg;
+        let g = &cfg.gains;
+        let lim = &cfg.limits;
+        self.reference.advance(dt);
+        let rs = self.reference.sample();
+        let pose = self.est.odometry.pose;
+        let velocity = self.est.velocity;
+        let [v_r, w_r] = rs.velocity;
+        let k = [g.k1, g.k2, g.k3];
+
+        // Kinematic law, limited; a limited component has zero derivative.
+        let kin = kinematic_law(&pose, &rs.pose, velocity, [v_r, w_r], rs.acceleration, k);
+        let e = kin.e;
+        let (vc0, cl0) = clamp_abs(kin.v_c[0], lim.v_command);
+        let (vc1, cl1) = clamp_abs(kin.v_c[1], lim.omega_command);
+        let v_c = [vc0, vc1];
+        let mut v_c_dot = kin.v_c_dot;
+        for (d, clamped) in v_c_dot.iter_mut().zip([cl0, cl1]) {
+            if clamped {
+                *d = T::zero();
             }
-            _ => {}
         }
-        self.last = Some(sample);
-        let dn = [
-            count_increment(last.counts[0], s.wheel_counts[0]),
-            count_increment(last.counts[1], s.wheel_counts[1]),
-        ];
-        let max = faults::max_count_increment(
-            self.cfg.motor.max_wheel_speed(),
-            dt,
-            self.cfg.estimator.counts_per_turn,
-            f.encoder_margin,
+        let e_c = [v_c[0] - velocity[0], v_c[1] - velocity[1]];
+        if let Some(prev) = self.e_c_prev {
+            for ((d, now), before) in self.e_c_dot.iter_mut().zip(e_c).zip(prev) {
+                low_pass(d, (now - before) / dt, dt, cfg.estimator.derivative_filter);
+            }
+        }
+        self.e_c_prev = Some(e_c);
+
+        // Arm errors.
+        let q_r = s.arm_positions;
+        let e_r: [T; NA] = core::array::from_fn(|j| {
+            rs.q.get(j)
+                .zip(q_r.get(j))
+                .map_or(T::zero(), |(a, b)| *a - *b)
+        });
+        let e_r_dot: [T; NA] = core::array::from_fn(|j| {
+            rs.qd
+                .get(j)
+                .zip(self.est.arm_rate.get(j))
+                .map_or(T::zero(), |(a, b)| *a - *b)
+        });
+        let lam = |j: usize| g.lambda.get(j).copied().unwrap_or_else(T::zero);
+        let r: [T; NA] = core::array::from_fn(|j| {
+            e_r_dot
+                .get(j)
+                .zip(e_r.get(j))
+                .map_or(T::zero(), |(d, x)| *d + lam(j) * *x)
+        });
+
+        // Configuration of the base frame: the axle midpoint sits at a in the base frame.
+        let [ax, ay] = self.model.axle_offset();
+        let (sn, cs) = kin.heading;
+        let q = SVector::<T, NQ>::from_fn(|i, _| match i {
+            0 => pose[0] - (cs * ax - sn * ay),
+            1 => pose[1] - (sn * ax + cs * ay),
+            2 => pose[2],
+            _ => q_r.get(i - 3).copied().unwrap_or_else(T::zero),
+        });
+
+        // Networks.
+        let mut nn_v = [T::zero(); 2];
+        let mut nn_a = [T::zero(); NA];
+        if cfg.mode.uses_nn() {
+            let sig = SignalValues {
+                v_c,
+                v_c_dot,
+                e_c,
+                e_c_dot: self.e_c_dot,
+                nu: velocity,
+                sgn_wheel: self.est.wheel_speed.map(smooth_sign),
+                e_r,
+                e_r_dot,
+                r,
+                qd: self.est.arm_rate,
+                qd_ref: rs.qd,
+                qdd_ref: rs.qdd,
+                sgn_arm: self.est.arm_rate.map(smooth_sign),
+            };
+            let mut x = [T::zero(); MAX_INPUTS];
+            sig.fill(&cfg.nn_vehicle.inputs, &mut x);
+            nn_v = self.nn_vehicle.forward(&x);
+            sig.fill(&cfg.nn_arm.inputs, &mut x);
+            nn_a = self.nn_arm.forward(&x);
+        }
+
+        // Reduced torque, feedback + networks + optional nominal model.
+        let mut taubar = stack::<T, NV, NA>(
+            [g.k4[0] * e_c[0] + nn_v[0], g.k4[1] * e_c[1] + nn_v[1]],
+            &core::array::from_fn(|j| {
+                let k5 = g.k5.get(j).copied().unwrap_or_else(T::zero);
+                k5 * r.get(j).copied().unwrap_or_else(T::zero)
+                    + nn_a.get(j).copied().unwrap_or_else(T::zero)
+            }),
         );
-        let enc = faults::check_encoders(dn, max);
-        if enc.is_fault() {
-            return Err(enc);
-        }
-        let [ds, dth] = self.odometry.update(dn);
-        // After a long gap the filtered rates are stale: restart them from the average over the gap.
-        let tau = if clock == FaultCode::ClockJump {
-            T::zero()
-        } else {
-            self.cfg.estimator.velocity_filter
-        };
-        low_pass(&mut self.velocity[0], ds / dt, dt, tau);
-        low_pass(&mut self.velocity[1], dth / dt, dt, tau);
-        let k = T::two_pi() / self.cfg.estimator.counts_per_turn;
-        for (w, d) in self.wheel_speed.iter_mut().zip(dn) {
-            low_pass(
-                w,
-                k * nalgebra::convert::<f64, T>(f64::from(d)) / dt,
-                dt,
-                tau,
+        // Model terms at q, each evaluated once: Mbar serves the feedforward and the monitor, Bbar the torque
+        // mapping. The computed-torque modes take all of them from the model's fused call, which shares
+        // their trigonometry; the other modes need only Bbar (and Mbar when the monitor runs).
+        let mut ff = SVector::<T, NV>::zeros();
+        let (mbar, bbar) = if cfg.mode.uses_model() {
+            let nu_d = stack::<T, NV, NA>(
+                v_c,
+                &core::array::from_fn(|j| {
+                    rs.qd
+                        .get(j)
+                        .zip(e_r.get(j))
+                        .map_or(T::zero(), |(a, b)| *a + lam(j) * *b)
+                }),
             );
-        }
-        for ((w, a), b) in self
-            .arm_rate
+            let nudot_d = stack::<T, NV, NA>(
+                v_c_dot,
+                &core::array::from_fn(|j| {
+                    rs.qdd
+                        .get(j)
+                        .zip(e_r_dot.get(j))
+                        .map_or(T::zero(), |(a, b)| *a + lam(j) * *b)
+                }),
+            );
+            // Cbar is evaluated at nu_d: the fused call's velocity argument.
+            let terms = self.model.reduced_dynamics(&q, &nu_d);
+            ff = terms.mbar * nudot_d + terms.cbar * nu_d + terms.gbar;
+            if ff.iter().all(|x| x.is_finite()) {
+                taubar += ff;
+            } else {
+                ff = SVector::zeros();
+            }
+            (Some(terms.mbar), terms.bbar)
+        } else {
+            (
+                cfg.monitor
+                    .enabled
+                    .then(|| self.model.reduced_mass_matrix(&q)),
+                self.model.reduced_input_matrix(&q),
+            )
+        };
+
+        // Torque mapping through Bbar = blockdiag(Bbar_v, I) (structure checked in new).
+        let taubar_v = head(&taubar);
+        let Some(tau_w) = wheel_block::<T, NV, NU>(&bbar).and_then(|b| solve_wheels(&b, taubar_v))
+        else {
+            self.fault.trip(FaultCode::SingularInput);
+            return self.safe(tel, FaultCode::SingularInput);
+        };
+        let mut saturated = false;
+        let mut wheel_torque = [T::zero(); 2];
+        let mut wheel_duty = [T::zero(); 2];
+        for (((tq, duty), t), w) in wheel_torque
             .iter_mut()
-            .zip(last.arm.iter())
-            .zip(s.arm_positions.iter())
+            .zip(wheel_duty.iter_mut())
+            .zip(tau_w)
+            .zip(self.est.wheel_speed)
         {
-            low_pass(w, (*b - *a) / dt, dt, tau);
+            let (tc, c1) = clamp_abs(t, lim.wheel_torque);
+            let d = cfg.motor.duty_for_torque(tc, w);
+            let (dc, c2) = clamp_abs(d, lim.duty);
+            // The motor delivers less than asked when the duty clamps: report the torque it can give.
+            *tq = if c2 {
+                cfg.motor.torque_for_duty(dc, w)
+            } else {
+                tc
+            };
+            *duty = dc;
+            saturated |= c1 || c2 || (d.abs() >= T::one());
         }
-        if clock.is_fault() {
-            return Err(clock);
+        let mut arm_effort = [T::zero(); NA];
+        for ((out, tb), l) in arm_effort
+            .iter_mut()
+            .zip(taubar.iter().skip(2))
+            .zip(lim.arm_effort.iter())
+        {
+            let (v, c) = clamp_abs(*tb, *l);
+            *out = v;
+            saturated |= c;
         }
-        let arm_rate = faults::check_arm_rate(
-            &last.arm,
-            &s.arm_positions,
-            dt,
-            self.cfg.limits.arm_speed,
-            f.encoder_margin,
-        );
-        if arm_rate.is_fault() {
-            return Err(arm_rate);
+
+        // Learning with the e-modification, frozen while saturated unless configured otherwise.
+        let big_e = stack::<T, NV, NA>(e_c, &r);
+        let e_norm = big_e.norm();
+        let learning =
+            cfg.mode.uses_nn() && (!saturated || cfg.saturation == SaturationPolicy::Learn);
+        if learning {
+            self.nn_vehicle.update(&e_c, e_norm, g.k6, dt);
+            self.nn_arm.update(&r, e_norm, g.k6, dt);
         }
-        Ok(dt)
+
+        let v4 = match mbar {
+            Some(m) if cfg.monitor.enabled => {
+                monitor::v4_reduced(&m, &e, kin.heading_error.1, &big_e, g.k2)
+            }
+            _ => T::zero(),
+        };
+        tel.reference_time = rs.time;
+        tel.reference_pose = rs.pose;
+        tel.pose = pose;
+        tel.velocity = velocity;
+        tel.e = e;
+        tel.v_c = v_c;
+        tel.v_c_dot = v_c_dot;
+        tel.e_c = e_c;
+        tel.arm_reference = rs.q;
+        tel.e_r = e_r;
+        tel.r = r;
+        tel.nn_vehicle = nn_v;
+        tel.nn_arm = nn_a;
+        tel.feedforward_vehicle = head(&ff);
+        tel.feedforward_arm =
+            core::array::from_fn(|j| ff.get(j + 2).copied().unwrap_or_else(T::zero));
+        tel.taubar_v = taubar_v;
+        tel.wheel_torque = wheel_torque;
+        tel.wheel_speed = self.est.wheel_speed;
+        tel.weight_norms = [self.nn_vehicle.weight_norm(), self.nn_arm.weight_norm()];
+        tel.e_norm = e_norm;
+        tel.v4 = v4;
+        tel.e_bound = monitor::ultimate_bound(g, &cfg.monitor);
+        tel.saturated = saturated;
+        tel.learning = learning;
+
+        // Final guard: a non-finite internal value never reaches the actuators.
+        let finite = wheel_duty
+            .iter()
+            .chain(arm_effort.iter())
+            .all(|x| x.is_finite())
+            && e_norm.is_finite();
+        if !finite {
+            self.nn_vehicle.reset();
+            self.nn_arm.reset();
+            self.fault.trip(FaultCode::NonFiniteState);
+            return self.safe(tel, FaultCode::NonFiniteState);
+        }
+        self.hold_q = q;
+        tel.sanitize();
+        StepOutput {
+            commands: Commands {
+                wheel_duty,
+                arm_effort,
+            },
+            telemetry: tel,
+            fault: FaultCode::None,
+        }
     }
 
-    /// The safe command: zero duty, zero or gravity-holding arm effort at the last configuration where the
-    /// law ran, clamped to the effort limits.
-    fn safe_output(&self, mut tel: Telemetry<T, NA>, fault: FaultCode) -> StepOutput<T, NA> {
-        let mut arm_effort = [T::zero(); NA];
-        if self.cfg.faults.safe_arm == SafeArm::Hold {
-            let g = self.model.reduced_gravity_vector(&self.hold_q);
-            for ((out, lim), gi) in arm_effort
-                .iter_mut()
-                .zip(self.cfg.limits.arm_effort.iter())
-                .zip(g.iter().skip(2))
-            {
-                *out = clamp_abs(*gi, *lim).0;
-            }
-        }
-        tel.pose = self.odometry.pose;
-        tel.velocity = self.velocity;
-        tel.wheel_speed = self.wheel_speed;
+    /// The safe command of a faulted period ([`safe_output`]), with the telemetry of what the
+    /// controller still knows: the estimate, the frozen reference and the network norms.
+    fn safe(&self, mut tel: Telemetry<T, NA>, fault: FaultCode) -> StepOutput<T, NA> {
+        let arm_effort = safe_output::arm_effort::<T, D, NQ, NV, NU, NC, NA>(
+            &self.model,
+            &self.hold_q,
+            &self.cfg,
+        );
+        tel.pose = self.est.odometry.pose;
+        tel.velocity = self.est.velocity;
+        tel.wheel_speed = self.est.wheel_speed;
         let rs = self.reference.sample();
         tel.reference_time = rs.time;
         tel.reference_pose = rs.pose;
         tel.arm_reference = rs.q;
         tel.weight_norms = [self.nn_vehicle.weight_norm(), self.nn_arm.weight_norm()];
         tel.e_bound = monitor::ultimate_bound(&self.cfg.gains, &self.cfg.monitor);
-        sanitize(&mut tel);
-        StepOutput {
-            commands: Commands {
-                wheel_duty: [T::zero(); 2],
-                arm_effort,
-            },
-            telemetry: tel,
-            fault,
-        }
-    }
-}
-
-/// Replaces any non-finite telemetry value by zero, so that logs and plots never see NaN.
-///
-/// x * 0 is NaN exactly when x is infinite or NaN (and +-0 otherwise), so one pass of multiply-adds tells
-/// whether any value needs fixing; only then does the second pass test and replace values one by one.
-fn sanitize<T: RealField + Copy, const NA: usize>(t: &mut Telemetry<T, NA>) {
-    let zero = T::zero();
-    let mut probe = zero;
-    visit_values(t, |x| probe += *x * zero);
-    if probe.is_finite() {
-        return;
-    }
-    visit_values(t, |x| {
-        if !x.is_finite() {
-            *x = zero;
-        }
-    });
-}
-
-/// Calls `f` on every scalar of the telemetry, field by field (fixed-size loops the compiler unrolls).
-fn visit_values<T: RealField + Copy, const NA: usize>(
-    t: &mut Telemetry<T, NA>,
-    mut f: impl FnMut(&mut T),
-) {
-    for x in [
-        &mut t.time,
-        &mut t.reference_time,
-        &mut t.e_norm,
-        &mut t.v4,
-        &mut t.e_bound,
-    ] {
-        f(x);
-    }
-    for a in [&mut t.reference_pose, &mut t.pose, &mut t.e] {
-        a.iter_mut().for_each(&mut f);
-    }
-    for a in [
-        &mut t.velocity,
-        &mut t.v_c,
-        &mut t.v_c_dot,
-        &mut t.e_c,
-        &mut t.nn_vehicle,
-        &mut t.feedforward_vehicle,
-        &mut t.taubar_v,
-        &mut t.wheel_torque,
-        &mut t.wheel_speed,
-        &mut t.weight_norms,
-    ] {
-        a.iter_mut().for_each(&mut f);
-    }
-    for a in [
-        &mut t.arm_reference,
-        &mut t.e_r,
-        &mut t.r,
-        &mut t.nn_arm,
-        &mut t.feedforward_arm,
-    ] {
-        a.iter_mut().for_each(&mut f);
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::SignalValues;
-    use crate::nn::{MAX_INPUTS, Signal};
-
-    fn values() -> SignalValues<f64, 2> {
-        let pair = |a: f64| [a, a + 0.5];
-        SignalValues {
-            v_c: pair(1.0),
-            v_c_dot: pair(2.0),
-            e_c: pair(3.0),
-            e_c_dot: pair(4.0),
-            nu: pair(5.0),
-            sgn_wheel: pair(6.0),
-            e_r: pair(7.0),
-            e_r_dot: pair(8.0),
-            r: pair(9.0),
-            qd: pair(10.0),
-            qd_ref: pair(11.0),
-            qdd_ref: pair(12.0),
-            sgn_arm: pair(13.0),
-        }
-    }
-
-    /// The input vector is the plain concatenation of the scaled signals, with no gap between
-    /// them (an earlier version skipped one slot after every signal, so the last signals of the
-    /// paper's 18-input vectors never reached the networks).
-    #[test]
-    fn fill_concatenates_the_scaled_signals() {
-        let inputs = [
-            Some((Signal::Vc, 1.0)),
-            None,
-            Some((Signal::Ec, 2.0)),
-            Some((Signal::SgnArm, -1.0)),
-        ];
-        let mut out = [0.0; MAX_INPUTS];
-        values().fill(&inputs, &mut out);
-        assert_eq!(&out[..6], &[1.0, 1.5, 6.0, 7.0, -13.0, -13.5]);
-        assert!(out[6..].iter().all(|&x| x == 0.0));
-    }
-
-    /// Signals beyond the buffer are cut, never written out of bounds.
-    #[test]
-    fn fill_stops_at_the_buffer_end() {
-        let inputs = [Some((Signal::Nu, 1.0)); MAX_INPUTS];
-        let mut out = [0.0; MAX_INPUTS];
-        values().fill(&inputs, &mut out);
-        assert!(out.chunks(2).all(|c| c == [5.0, 5.5]));
+        safe_output::output(arm_effort, tel, fault)
     }
 }

@@ -91,6 +91,65 @@ impl<T: RealField + Copy, const NA: usize> Telemetry<T, NA> {
             learning: false,
         }
     }
+
+    /// Replaces any non-finite value by zero, so that logs and plots never see NaN.
+    ///
+    /// x * 0 is NaN exactly when x is infinite or NaN (and +-0 otherwise), so one pass of multiply-adds
+    /// tells whether any value needs fixing; only then does the second pass test and replace values one
+    /// by one.
+    pub fn sanitize(&mut self) {
+        let zero = T::zero();
+        let mut probe = zero;
+        self.visit_values(|x| probe += *x * zero);
+        if probe.is_finite() {
+            return;
+        }
+        self.visit_values(|x| {
+            if !x.is_finite() {
+                *x = zero;
+            }
+        });
+    }
+
+    /// Calls `f` on every scalar, field by field (fixed-size loops the compiler unrolls).
+    fn visit_values(&mut self, mut f: impl FnMut(&mut T)) {
+        let t = self;
+        for x in [
+            &mut t.time,
+            &mut t.reference_time,
+            &mut t.e_norm,
+            &mut t.v4,
+            &mut t.e_bound,
+        ] {
+            f(x);
+        }
+        for a in [&mut t.reference_pose, &mut t.pose, &mut t.e] {
+            a.iter_mut().for_each(&mut f);
+        }
+        for a in [
+            &mut t.velocity,
+            &mut t.v_c,
+            &mut t.v_c_dot,
+            &mut t.e_c,
+            &mut t.nn_vehicle,
+            &mut t.feedforward_vehicle,
+            &mut t.taubar_v,
+            &mut t.wheel_torque,
+            &mut t.wheel_speed,
+            &mut t.weight_norms,
+        ] {
+            a.iter_mut().for_each(&mut f);
+        }
+        for a in [
+            &mut t.arm_reference,
+            &mut t.e_r,
+            &mut t.r,
+            &mut t.nn_arm,
+            &mut t.feedforward_arm,
+        ] {
+            a.iter_mut().for_each(&mut f);
+        }
+    }
 }
 
 /// Result of one step.
