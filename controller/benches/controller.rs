@@ -11,7 +11,15 @@ use nalgebra::RealField;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-type Paper<T> = Controller<T, Model<T>, 5, 4, 4, 1, 2>;
+type Paper<T> = Controller<
+    T,
+    Model<T>,
+    { model::paper::NQ },
+    { model::paper::NV },
+    { model::paper::NU },
+    { model::paper::NC },
+    { model::paper::NA },
+>;
 
 /// A sane sample k of a slowly moving synthetic robot, so that the control law runs on every call.
 fn sample<T: RealField + Copy>(k: u64) -> Sensors<T, 2> {

@@ -4,9 +4,10 @@
 //! so time spent waiting for a core on a loaded machine is excluded); the wall-clock figure is printed
 //! once per case as well.
 
+use controller::sim::run;
 use controller::sim::scenario::Scenario;
-use controller::sim::{paper_params, run};
 use criterion::{Criterion, criterion_group, criterion_main};
+use model::paper;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -41,16 +42,17 @@ fn bench(c: &mut Criterion) {
         s.controller_rate = rate;
         s.duration = 100.0;
         let (nominal, plant) =
-            paper_params::models(&s, Path::new(name)).unwrap_or_else(|e| panic!("{e}"));
+            controller::sim_models!(paper, &s, Path::new(name)).unwrap_or_else(|e| panic!("{e}"));
         let variants = vec![variant.to_string()];
         let once = |s: &Scenario| {
-            run::run_scenario::<_, 5, 4, 4, 1, 2>(
-                s,
-                &nominal,
-                &plant,
-                Some(&variants),
-                &mut |_, _| {},
-            )
+            run::run_scenario::<
+                _,
+                { paper::NQ },
+                { paper::NV },
+                { paper::NU },
+                { paper::NC },
+                { paper::NA },
+            >(s, &nominal, &plant, Some(&variants), &mut |_, _| {})
             .unwrap_or_else(|e| panic!("{e}"))
         };
         let t0 = Instant::now();

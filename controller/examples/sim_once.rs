@@ -4,7 +4,8 @@
 //! the same binary under `valgrind --tool=callgrind` for instruction counts that do not depend on
 //! how busy the machine is.
 
-use controller::sim::{paper_params, run, scenario::Scenario};
+use controller::sim::{run, scenario::Scenario};
+use model::paper;
 use std::path::Path;
 use std::time::Instant;
 
@@ -22,7 +23,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let (nominal, plant) = match paper_params::models(&s, &path) {
+    let (nominal, plant) = match controller::sim_models!(paper, &s, &path) {
         Ok(m) => m,
         Err(e) => {
             eprintln!("error: {e}");
@@ -31,13 +32,14 @@ fn main() {
     };
     let variants = vec![variant.to_string()];
     let t0 = Instant::now();
-    let r = run::run_scenario::<_, 5, 4, 4, 1, 2>(
-        &s,
-        &nominal,
-        &plant,
-        Some(&variants),
-        &mut |_, _| {},
-    );
+    let r = run::run_scenario::<
+        _,
+        { paper::NQ },
+        { paper::NV },
+        { paper::NU },
+        { paper::NC },
+        { paper::NA },
+    >(&s, &nominal, &plant, Some(&variants), &mut |_, _| {});
     let wall = t0.elapsed().as_secs_f64();
     match r {
         Ok(r) => {

@@ -213,6 +213,12 @@ pub struct Config<T, const NA: usize> {
     pub faults: FaultConfig<T>,
     /// Monitor bounds.
     pub monitor: MonitorBounds<T>,
+    /// Gravity feedforward for the modes without the nominal model (feedback, NN): taubar += Gbar(q),
+    /// the generated model's reduced gravity vector at the estimated configuration. An arm carrying its
+    /// own weight needs it: the feedback term k5 r alone holds a load torque G only at an error r = G / k5,
+    /// and a network would have to learn the whole of G. Off in [`Config::paper`] (the paper's law has no
+    /// model term), on in [`Config::for_arm`]. The computed-torque modes include Gbar already.
+    pub gravity_feedforward: bool,
 }
 
 impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
@@ -292,7 +298,62 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 tau_d: lit(0.5),
                 enabled: true,
             },
+            gravity_feedforward: false,
         }
+    }
+
+    /// The paper's configuration sized from a robot's arm (`ARM_JOINTS` of its generated module), for a
+    /// robot other than the paper's: every gain, filter, period and fault threshold of [`Config::paper`],
+    /// with per joint j
+    /// - the effort limit |tau_j| <= `effort` of the URDF (N m, or N for a prismatic joint), the
+    ///   paper's 20 where the URDF gives none;
+    /// - the position limits (`lower`, `upper`) of the URDF, or +-1e6 for a continuous joint (none);
+    /// - the reference q_d,j(t) = c_j + a_j sin(0.698 t + j pi/2) of the paper's frequency, centred in
+    ///   the joint's range, c_j = (lower + upper) / 2 (0 when unbounded), with amplitude
+    ///   a_j = min(a_max, (upper - lower) / 4, velocity / (2 * 0.698)), a_max = 1 rad as in the paper
+    ///   (0.1 m for a prismatic joint), so the reference stays in the middle half of the range and
+    ///   below half the joint's velocity limit;
+    /// - k5_j = 10 and lambda_j = 5 as in the paper;
+    ///
+    /// and networks of the paper's input signals (10 + 4 NA and 8 + 5 NA inputs) with
+    /// L = clamp(18 + 3 (NA - 2), 18, 48) hidden units, and the gravity feedforward on.
+    pub fn for_arm(joints: &[model::ArmJoint; NA]) -> Self {
+        let mut c = Self::paper();
+        let freq = 0.698_f64;
+        for (j, a) in joints.iter().enumerate() {
+            let prismatic = a.kind == model::JointKind::Prismatic;
+            let bounded = a.lower.is_finite() && a.upper.is_finite() && a.lower < a.upper;
+            let (lo, hi) = if bounded {
+                (a.lower, a.upper)
+            } else {
+                (-1e6, 1e6)
+            };
+            let centre = if bounded { 0.5 * (lo + hi) } else { 0.0 };
+            let mut amp: f64 = if prismatic { 0.1 } else { 1.0 };
+            if bounded {
+                amp = amp.min(0.25 * (hi - lo));
+            }
+            if a.velocity.is_finite() && a.velocity > 0.0 {
+                amp = amp.min(0.5 * a.velocity / freq);
+            }
+            if let Some(lim) = c.limits.arm_position.get_mut(j) {
+                *lim = (lit(lo), lit(hi));
+            }
+            if let Some(e) = c.limits.arm_effort.get_mut(j) {
+                if a.effort.is_finite() && a.effort > 0.0 {
+                    *e = lit(a.effort);
+                }
+            }
+            if let Some(r) = c.reference.arm.get_mut(j) {
+                r.bias = lit(centre);
+                r.amp = lit(amp);
+            }
+        }
+        let hidden = (18 + 3 * NA.saturating_sub(2)).clamp(18, crate::nn::MAX_HIDDEN);
+        c.nn_vehicle.hidden = hidden;
+        c.nn_arm.hidden = hidden;
+        c.gravity_feedforward = true;
+        c
     }
 
     /// Checks every field: finite, positive where a gain or limit, ordered limits, valid network sizes.

@@ -191,7 +191,8 @@ where
 
     /// Runs the law for a sane sample over the period dt.
     ///
-    /// taubar = K E + W^T sigma(V^T x) [+ Mbar(q) nudot_d + Cbar(q, nu_d) nu_d + Gbar(q)] with
+    /// taubar = K E + W^T sigma(V^T x) [+ Mbar(q) nudot_d + Cbar(q, nu_d) nu_d + Gbar(q)] (the model
+    /// term in the computed-torque modes; Gbar(q) alone with `gravity_feedforward`) with
     /// E = (e_c, r), K = blockdiag(k4, k5), nu_d = (v_c, qdot_rd + Lambda e_r) and
     /// nudot_d = (vdot_c, qddot_rd + Lambda edot_r); wheel torques solve Bbar_v tau_w = taubar_v (LU).
     fn law(&mut self, mut tel: Telemetry<T, NA>, s: &Sensors<T, NA>, dt: T) -> StepOutput<T, NA> {
@@ -294,7 +295,8 @@ where
         );
         // Model terms at q, each evaluated once: Mbar serves the feedforward and the monitor, Bbar the torque
         // mapping. The computed-torque modes take all of them from the model's fused call, which shares
-        // their trigonometry; the other modes need only Bbar (and Mbar when the monitor runs).
+        // their trigonometry; the other modes need only Bbar (and Mbar when the monitor runs, Gbar with
+        // the gravity feedforward).
         let mut ff = SVector::<T, NV>::zeros();
         let (mbar, bbar) = if cfg.mode.uses_model() {
             let nu_d = stack::<T, NV, NA>(
@@ -325,6 +327,13 @@ where
             }
             (Some(terms.mbar), terms.bbar)
         } else {
+            if cfg.gravity_feedforward {
+                let gbar = self.model.reduced_gravity_vector(&q);
+                if gbar.iter().all(|x| x.is_finite()) {
+                    ff = gbar;
+                    taubar += ff;
+                }
+            }
             (
                 cfg.monitor
                     .enabled

@@ -9,7 +9,9 @@
 //! ([`model::Dynamics`]) and the scalar (f32, f64).
 //!
 //! ```text
-//! let mut ctl = Controller::<f64, paper::Model<f64>, 5, 4, 4, 1, 2>::new(model, Config::paper())?;
+//! use model::paper::{self, NA, NC, NQ, NU, NV};
+//! let mut ctl = Controller::<f64, paper::Model<f64>, NQ, NV, NU, NC, NA>::new(model, Config::paper())?;
+//! // Any other generated robot: Config::for_arm(&robot::ARM_JOINTS).
 //! loop { let out = ctl.run_once(&mut robot); /* every 10 ms; out.fault, out.telemetry */ }
 //! ```
 //!

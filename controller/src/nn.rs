@@ -26,10 +26,11 @@ use nalgebra::RealField;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 
-/// Largest number of network inputs (after concatenating the signals).
-pub const MAX_INPUTS: usize = 32;
+/// Largest number of network inputs (after concatenating the signals). The paper's input vectors have
+/// 10 + 4 NA (vehicle) and 8 + 5 NA (arm) entries, so 96 holds them for up to 17 arm joints.
+pub const MAX_INPUTS: usize = 96;
 /// Largest number of hidden units.
-pub const MAX_HIDDEN: usize = 32;
+pub const MAX_HIDDEN: usize = 48;
 /// Largest number of signals in an input vector.
 pub const MAX_SIGNALS: usize = 12;
 /// Hidden units per block of the first layer: six f64 lanes are three SSE2 registers, and the paper's 18
@@ -37,6 +38,8 @@ pub const MAX_SIGNALS: usize = 12;
 const LANES: usize = 6;
 /// Blocks of [`LANES`] hidden units that hold MAX_HIDDEN units.
 const BLOCKS: usize = MAX_HIDDEN.div_ceil(LANES);
+// The forward pass dispatches on up to eight blocks.
+const _: () = assert!(BLOCKS <= 8);
 
 /// A signal that can be fed to a network; the vehicle signals have 2 entries, the arm signals NA.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -148,13 +151,13 @@ impl<T: RealField + Copy> NnConfig<T> {
         if n == 0 || n > MAX_INPUTS {
             return Err(Error::Config {
                 field,
-                problem: "input vector must have 1..=32 entries",
+                problem: "input vector must have 1..=96 entries (nn::MAX_INPUTS)",
             });
         }
         if self.hidden == 0 || self.hidden > MAX_HIDDEN {
             return Err(Error::Config {
                 field,
-                problem: "hidden units must be 1..=32",
+                problem: "hidden units must be 1..=48 (nn::MAX_HIDDEN)",
             });
         }
         let ok = |x: T| x.is_finite() && x > T::zero();
@@ -306,10 +309,22 @@ impl<T: RealField + Copy, const NO: usize> Rvfl<T, NO> {
                 self.hidden::<2, 2>(x);
                 self.hidden::<4, 1>(x);
             }
+            6 => {
+                self.hidden::<0, 2>(x);
+                self.hidden::<2, 2>(x);
+                self.hidden::<4, 2>(x);
+            }
+            7 => {
+                self.hidden::<0, 2>(x);
+                self.hidden::<2, 2>(x);
+                self.hidden::<4, 2>(x);
+                self.hidden::<6, 1>(x);
+            }
             _ => {
                 self.hidden::<0, 2>(x);
                 self.hidden::<2, 2>(x);
                 self.hidden::<4, 2>(x);
+                self.hidden::<6, 2>(x);
             }
         }
         let mut y = [T::zero(); NO];
@@ -472,8 +487,10 @@ mod tests {
     /// tanh, outputs summed unit by unit) for every block count and partial last block.
     #[test]
     fn blocked_forward_equals_the_plain_loop() {
-        for hidden in [1, 5, 6, 7, 12, 13, 18, 19, 24, 25, 31, 32] {
-            for n_in in [1, 7, 18, 32] {
+        for hidden in [
+            1, 5, 6, 7, 12, 13, 18, 19, 24, 25, 31, 32, 36, 37, 42, 43, 48,
+        ] {
+            for n_in in [1, 7, 18, 32, 58, 96] {
                 let mut cfg = NnConfig::<f64>::paper_vehicle();
                 cfg.hidden = hidden;
                 cfg.seed = (hidden * 100 + n_in) as u64;

@@ -10,7 +10,15 @@ use model::Dynamics;
 use model::paper::Model;
 use nalgebra::{SVector, Vector4};
 
-type Paper<T> = Controller<T, Model<T>, 5, 4, 4, 1, 2>;
+type Paper<T> = Controller<
+    T,
+    Model<T>,
+    { model::paper::NQ },
+    { model::paper::NV },
+    { model::paper::NU },
+    { model::paper::NC },
+    { model::paper::NA },
+>;
 
 /// The paper's 1 kg m^2 wheels on 5 cm radius make 2 I_w / r^2 = 800 kg of apparent mass, far beyond
 /// what the paper's 20 mN m motors move: these tests use a gear of 30 and a modest speed. For the same

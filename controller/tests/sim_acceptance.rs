@@ -3,8 +3,9 @@
 #![cfg(feature = "sim")]
 
 use controller::sim::metrics::Metrics;
+use controller::sim::run;
 use controller::sim::scenario::Scenario;
-use controller::sim::{paper_params, run};
+use model::paper;
 use std::path::Path;
 
 fn metrics(name: &str) -> Vec<Metrics> {
@@ -12,9 +13,16 @@ fn metrics(name: &str) -> Vec<Metrics> {
         .join("../scenarios")
         .join(format!("{name}.yaml"));
     let s = Scenario::load(&p).unwrap_or_else(|e| panic!("{e}"));
-    let (nominal, plant) = paper_params::models(&s, &p).unwrap_or_else(|e| panic!("{e}"));
-    let runs = run::run_scenario::<_, 5, 4, 4, 1, 2>(&s, &nominal, &plant, None, &mut |_, _| {})
-        .unwrap_or_else(|e| panic!("{e}"));
+    let (nominal, plant) = controller::sim_models!(paper, &s, &p).unwrap_or_else(|e| panic!("{e}"));
+    let runs = run::run_scenario::<
+        _,
+        { paper::NQ },
+        { paper::NV },
+        { paper::NU },
+        { paper::NC },
+        { paper::NA },
+    >(&s, &nominal, &plant, None, &mut |_, _| {})
+    .unwrap_or_else(|e| panic!("{e}"));
     runs.into_iter().map(|r| r.metrics).collect()
 }
 

@@ -4,8 +4,9 @@
 #![cfg(feature = "sim")]
 
 use controller::sim::output;
+use controller::sim::run;
 use controller::sim::scenario::Scenario;
-use controller::sim::{paper_params, run};
+use model::paper;
 use std::path::{Path, PathBuf};
 
 fn scenarios_dir() -> PathBuf {
@@ -18,9 +19,16 @@ fn load(name: &str) -> Scenario {
 }
 
 fn run_csv(s: &Scenario) -> (String, Vec<controller::sim::metrics::Metrics>) {
-    let (nominal, plant) = paper_params::models(s, Path::new("test")).expect("models");
-    let runs = run::run_scenario::<_, 5, 4, 4, 1, 2>(s, &nominal, &plant, None, &mut |_, _| {})
-        .expect("runs");
+    let (nominal, plant) = controller::sim_models!(paper, s, Path::new("test")).expect("models");
+    let runs = run::run_scenario::<
+        _,
+        { paper::NQ },
+        { paper::NV },
+        { paper::NU },
+        { paper::NC },
+        { paper::NA },
+    >(s, &nominal, &plant, None, &mut |_, _| {})
+    .expect("runs");
     (
         output::csv(&runs),
         runs.into_iter().map(|r| r.metrics).collect(),
@@ -34,7 +42,7 @@ fn every_scenario_file_loads_and_builds_its_models() {
         let p = entry.expect("entry").path();
         if p.extension().is_some_and(|x| x == "yaml") {
             let s = Scenario::load(&p).unwrap_or_else(|e| panic!("{e}"));
-            paper_params::models(&s, &p).unwrap_or_else(|e| panic!("{e}"));
+            controller::sim_models!(paper, &s, &p).unwrap_or_else(|e| panic!("{e}"));
             n += 1;
         }
     }
@@ -59,7 +67,7 @@ fn bad_scenarios_name_file_key_and_problem() {
         assert!(e.contains(want), "{text}: {e}");
     }
     let s = Scenario::parse("params: { iyy_wheel: 1.0 }", p).expect("parses");
-    let e = paper_params::models(&s, p)
+    let e = controller::sim_models!(paper, &s, p)
         .expect_err("unknown parameter")
         .to_string();
     assert!(

@@ -10,7 +10,7 @@
 mod child;
 mod family;
 mod fit;
-mod harness;
+pub(crate) mod harness;
 mod report;
 
 use anyhow::{Context, bail};

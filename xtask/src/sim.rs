@@ -1,8 +1,16 @@
-//! `cargo xtask sim [scenario ...] [--controller ...]`: run the paper's scenarios in the simulator.
+//! `cargo xtask sim [scenario ...] [--robot NAME|PATH ...] [--controller ...]`: run scenarios in the
+//! closed-loop simulator.
 //!
 //! xtask never links the generated model: it spawns
-//! `cargo run --release -p controller --features sim --bin sim -- ...` from the workspace root, so a
-//! stale or broken model cannot break the other xtask commands. Results land in `target/sim/<scenario>/`.
+//! `cargo run --release -p controller --features sim --bin sim -- ...` from the workspace root, passing
+//! the scenario folder and the output folder explicitly, so a stale or broken model cannot break the
+//! other xtask commands. Scenario files write `target/sim/<scenario>/`; `--robot NAME` runs the
+//! default scenario of a robot under `model/robots/` into `target/sim/<NAME>/` (a robot added there
+//! but not generated yet is generated first); `--robot path/to/robot.yaml` generates a robot kept
+//! outside the repository into a harness crate under `target/sim/harness/` ([`harness`]) and runs its
+//! default scenario there.
+
+mod harness;
 
 use anyhow::{Context, bail};
 use std::path::{Path, PathBuf};
@@ -11,8 +19,13 @@ use std::process::Command;
 /// Command-line arguments of `cargo xtask sim`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Scenario names under scenarios/ (without .yaml) or paths; every scenario when none is given.
+    /// Scenario names under scenarios/ (without .yaml) or paths; every scenario when neither a
+    /// scenario nor --robot is given.
     pub scenarios: Vec<String>,
+    /// Run the default scenario of a robot: a name under model/robots/, or the path of a robot.yaml
+    /// kept anywhere (repeat for several).
+    #[arg(long = "robot", value_name = "NAME|PATH")]
+    pub robots: Vec<String>,
     /// Run these controller variants instead of each scenario's list: feedback, nn, computed_torque,
     /// computed_torque_nn (repeat the flag or separate by commas).
     #[arg(long = "controller", value_delimiter = ',')]
@@ -25,58 +38,102 @@ pub struct Args {
     pub no_plots: bool,
 }
 
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+/// Whether a `--robot` value names a description file rather than a robot under model/robots/.
+fn is_path(robot: &str) -> bool {
+    let p = Path::new(robot);
+    p.extension().is_some_and(|x| x == "yaml") || p.components().count() > 1
+}
+
+/// The simulator options every run gets: controllers, plots, output folder.
+fn common_args(args: &Args, out: &Path) -> Vec<std::ffi::OsString> {
+    let mut v: Vec<std::ffi::OsString> = Vec::new();
+    for c in &args.controllers {
+        v.push("--controller".into());
+        v.push(c.into());
+    }
+    v.push("--out".into());
+    v.push(out.into());
+    if args.no_plots {
+        v.push("--no-plots".into());
+    }
+    v
 }
 
 /// Runs `cargo xtask sim`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let root = workspace_root();
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(&root).args([
-        "run",
-        "--release",
-        "-p",
-        "controller",
-        "--features",
-        "sim",
-        "--bin",
-        "sim",
-        "--",
-    ]);
-    for s in &args.scenarios {
-        // Paths given relative to the caller's directory stay valid from the workspace root.
-        let p = Path::new(s);
-        if p.exists() {
-            let abs = std::fs::canonicalize(p)
-                .with_context(|| format!("{s}: cannot resolve scenario path"))?;
-            cmd.arg(abs);
-        } else {
-            cmd.arg(s);
+    let root = crate::codegen::workspace_root();
+    let out = match &args.out {
+        Some(o) if o.is_absolute() => o.clone(),
+        Some(o) => std::env::current_dir()?.join(o),
+        None => root.join("target").join("sim"),
+    };
+    let (paths, names): (Vec<&String>, Vec<&String>) = args.robots.iter().partition(|r| is_path(r));
+    let mut missing = false;
+    for n in &names {
+        if !root
+            .join("model/robots")
+            .join(n)
+            .join("robot.yaml")
+            .is_file()
+        {
+            let known = crate::codegen::discover(&root.join("model/robots"))?
+                .into_iter()
+                .map(|(n, _)| n)
+                .collect::<Vec<_>>()
+                .join(", ");
+            bail!("--robot {n}: no model/robots/{n}/robot.yaml (known: {known}; or give a path)");
+        }
+        missing |= !root.join("model/src").join(format!("{n}.rs")).is_file();
+    }
+    if missing {
+        // A robot added as two files under model/robots/: generate the model crate so that the
+        // simulator binary compiles it in.
+        crate::codegen::run(crate::codegen::Args {
+            check: false,
+            robot: None,
+            out: None,
+        })?;
+    }
+    if !args.scenarios.is_empty() || !names.is_empty() || paths.is_empty() {
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let mut cmd = Command::new(cargo);
+        cmd.current_dir(&root).args([
+            "run",
+            "--release",
+            "-p",
+            "controller",
+            "--features",
+            "sim",
+            "--bin",
+            "sim",
+            "--",
+        ]);
+        for s in &args.scenarios {
+            // Paths given relative to the caller's directory stay valid from the workspace root.
+            let p = Path::new(s);
+            if p.exists() {
+                let abs = std::fs::canonicalize(p)
+                    .with_context(|| format!("{s}: cannot resolve scenario path"))?;
+                cmd.arg(abs);
+            } else {
+                cmd.arg(s);
+            }
+        }
+        for n in &names {
+            cmd.arg("--robot").arg(n);
+        }
+        cmd.arg("--scenarios-dir").arg(root.join("scenarios"));
+        cmd.args(common_args(&args, &out));
+        let status = cmd
+            .status()
+            .context("cannot start cargo run for the simulator")?;
+        if !status.success() {
+            bail!("simulator failed ({status})");
         }
     }
-    for c in &args.controllers {
-        cmd.arg("--controller").arg(c);
-    }
-    if let Some(out) = &args.out {
-        let out = if out.is_absolute() {
-            out.clone()
-        } else {
-            std::env::current_dir()?.join(out)
-        };
-        cmd.arg("--out").arg(out);
-    }
-    if args.no_plots {
-        cmd.arg("--no-plots");
-    }
-    let status = cmd
-        .status()
-        .context("cannot start cargo run for the simulator")?;
-    if !status.success() {
-        bail!("simulator failed ({status})");
+    for p in paths {
+        let yaml = std::fs::canonicalize(p).with_context(|| format!("--robot {p}: cannot read"))?;
+        harness::run(&root, &yaml, &common_args(&args, &out))?;
     }
     Ok(())
 }

@@ -74,8 +74,10 @@ pub fn csv(runs: &[RunResult]) -> String {
 /// `metrics.json`: the scenario's name and description and one metrics object per run.
 #[derive(Debug, Serialize)]
 pub struct MetricsFile<'a> {
-    /// Scenario name (file stem).
+    /// Scenario name (file stem), or the robot's name for its default scenario.
     pub scenario: &'a str,
+    /// Generated robot module the scenario ran on.
+    pub robot: &'a str,
     /// Scenario description.
     pub description: &'a str,
     /// Simulated time, s.

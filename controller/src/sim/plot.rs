@@ -90,9 +90,20 @@ fn panel(
     Ok(())
 }
 
+/// Columns of the panel grid: one up to four panels, two up to twelve, then three, so that a robot
+/// with ten joints gets panels of a readable size rather than a strip of slivers.
+fn columns(panels: usize) -> usize {
+    match panels {
+        0..=4 => 1,
+        5..=12 => 2,
+        _ => 3,
+    }
+}
+
+/// Draws `panels` panels of `cell` pixels each in a grid of [`columns`] columns, row by row.
 fn figure(
     path: &Path,
-    size: (u32, u32),
+    cell: (u32, u32),
     panels: usize,
     draw: impl Fn(usize, &DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
 ) -> Result<(), Error> {
@@ -100,10 +111,13 @@ fn figure(
         path: path.to_path_buf(),
         reason,
     };
+    let cols = columns(panels);
+    let rows = panels.div_ceil(cols).max(1);
+    let size = (cell.0 * cols as u32, cell.1 * rows as u32);
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(format!("{e:?}")))?;
-    let areas = root.split_evenly((panels, 1));
-    for (i, a) in areas.iter().enumerate() {
+    let areas = root.split_evenly((rows, cols));
+    for (i, a) in areas.iter().enumerate().take(panels) {
         draw(i, a).map_err(fail)?;
     }
     root.present().map_err(|e| fail(format!("{e:?}")))
@@ -152,30 +166,25 @@ pub fn draw_all(dir: &Path, scenario: &str, runs: &[RunResult]) -> Result<(), Er
         )
     })?;
 
-    figure(
-        &dir.join("arm.png"),
-        (1000, 320 * na.max(1) as u32),
-        na.max(1),
-        |j, a| {
-            let mut s = vec![black("reference", &first.rows, |r| {
-                (r.t, r.arm_reference.get(j).copied().unwrap_or(0.0))
-            })];
-            s.extend(runs.iter().enumerate().map(|(i, run)| {
-                series(i, &name(run), &run.rows, |r| {
-                    (r.t, r.arm.get(j).copied().unwrap_or(0.0))
-                })
-            }));
-            panel(
-                a,
-                &format!("{scenario}: arm joint {}", j + 1),
-                "t (s)",
-                "angle (rad)",
-                &s,
-            )
-        },
-    )?;
+    figure(&dir.join("arm.png"), (1000, 320), na.max(1), |j, a| {
+        let mut s = vec![black("reference", &first.rows, |r| {
+            (r.t, r.arm_reference.get(j).copied().unwrap_or(0.0))
+        })];
+        s.extend(runs.iter().enumerate().map(|(i, run)| {
+            series(i, &name(run), &run.rows, |r| {
+                (r.t, r.arm.get(j).copied().unwrap_or(0.0))
+            })
+        }));
+        panel(
+            a,
+            &format!("{scenario}: arm joint {}", j + 1),
+            "t (s)",
+            "q (rad or m)",
+            &s,
+        )
+    })?;
 
-    figure(&dir.join("errors.png"), (1000, 900), 3, |k, a| {
+    figure(&dir.join("errors.png"), (1000, 300), 3, |k, a| {
         let (title, unit) = [
             ("position error |p_ref - p|", "m"),
             ("velocity error e_c (v)", "m/s"),
@@ -202,13 +211,13 @@ pub fn draw_all(dir: &Path, scenario: &str, runs: &[RunResult]) -> Result<(), Er
     let friction_source = nn_runs.first().map_or(first, |(_, r)| *r);
     figure(
         &dir.join("friction_nn.png"),
-        (1000, 260 * channels as u32),
+        (1000, 260),
         channels,
         |c, a| {
             let label = match c {
                 0 => "v (N)".to_string(),
                 1 => "omega (N m)".to_string(),
-                j => format!("arm joint {} (N m)", j - 1),
+                j => format!("arm joint {} (N m or N)", j - 1),
             };
             let mut s = vec![black("friction Bbar f", &friction_source.rows, |r| {
                 (r.t, r.friction.get(c).copied().unwrap_or(0.0))

@@ -67,7 +67,7 @@ pub struct RunResult {
 /// speed, so duty maps to torque linearly and the back-EMF term is negligible: the controller's torque
 /// reaches the wheels, as in the paper's simulation.
 pub fn motor(s: &Scenario) -> MotorModel<f64> {
-    if s.motor.kind == "ideal" {
+    if s.motor_kind() == "ideal" {
         MotorModel {
             rated_torque: 1000.0,
             rated_speed: 5e5,
@@ -82,7 +82,7 @@ pub fn motor(s: &Scenario) -> MotorModel<f64> {
 
 /// Encoder counts per wheel turn: pulses per turn x quadrature x gear (1 for the ideal motor).
 pub fn counts_per_turn(s: &Scenario) -> f64 {
-    let gear = if s.motor.kind == "ideal" {
+    let gear = if s.motor_kind() == "ideal" {
         1.0
     } else {
         s.motor.gear_ratio
@@ -90,28 +90,56 @@ pub fn counts_per_turn(s: &Scenario) -> f64 {
     s.sensors.encoder_ppr * s.sensors.quadrature * gear
 }
 
-fn arm_reference<const NA: usize>(s: &Scenario) -> [crate::config::Sinusoid<f64>; NA] {
-    let paper = Config::<f64, NA>::paper().reference.arm;
+fn arm_reference<const NA: usize>(
+    s: &Scenario,
+    base: &[crate::config::Sinusoid<f64>; NA],
+) -> [crate::config::Sinusoid<f64>; NA] {
     core::array::from_fn(|j| {
         s.reference
             .arm
             .get(j)
-            .map_or(paper[j], |a: &SinusoidSpec| a.to_sinusoid(1.0))
+            .map_or(base[j], |a: &SinusoidSpec| a.to_sinusoid(1.0))
     })
 }
 
-/// The controller configuration of a scenario for one variant: `Config::paper()` with the scenario's
+/// The configuration a scenario starts from: `Config::paper()` for the paper's robot, otherwise
+/// `Config::for_arm` of the robot's joints (`joints`, the model's `ARM_JOINTS`, must have NA entries).
+pub fn base_config<const NA: usize>(
+    s: &Scenario,
+    joints: &[model::ArmJoint],
+) -> Result<Config<f64, NA>, Error> {
+    if s.robot == "paper" {
+        return Ok(Config::paper());
+    }
+    let joints: &[model::ArmJoint; NA] = joints.try_into().map_err(|_| Error::Scenario {
+        path: "scenario".into(),
+        element: "robot".into(),
+        problem: format!(
+            "robot '{}' has {} arm joints but the controller is built for NA = {NA}",
+            s.robot,
+            joints.len()
+        ),
+    })?;
+    Ok(Config::for_arm(joints))
+}
+
+/// The controller configuration of a scenario for one variant: [`base_config`] with the scenario's
 /// rates, reference, motor, encoders, start pose, seeds and controller overrides.
-pub fn config<const NA: usize>(s: &Scenario, mode: Mode) -> Result<Config<f64, NA>, Error> {
+pub fn config<const NA: usize>(
+    s: &Scenario,
+    mode: Mode,
+    joints: &[model::ArmJoint],
+) -> Result<Config<f64, NA>, Error> {
     let deg = core::f64::consts::PI / 180.0;
-    let mut c = Config::<f64, NA>::paper();
+    let mut c = base_config::<NA>(s, joints)?;
     c.mode = mode;
     c.period = 1.0 / s.controller_rate;
     let r = &s.reference;
     c.reference.start = [r.start[0], r.start[1], r.start[2] * deg];
     c.reference.v = r.v.to_sinusoid(1.0);
     c.reference.omega = r.omega_deg.to_sinusoid(deg);
-    c.reference.arm = arm_reference::<NA>(s);
+    c.reference.arm = arm_reference::<NA>(s, &c.reference.arm);
+    c.gravity_feedforward = s.gravity_feedforward();
     c.motor = motor(s);
     c.limits.wheel_torque = c.motor.gear_ratio * c.motor.stall_torque();
     c.estimator.counts_per_turn = counts_per_turn(s);
@@ -221,10 +249,13 @@ where
 }
 
 /// Builds the plant of a scenario: q0 places the axle midpoint at the start pose
-/// (base origin = p_axle - R(theta) a), with the scenario's friction and disturbance.
+/// (base origin = p_axle - R(theta) a) and the arm at `start.arm`, joints it does not list at
+/// `arm_centre` (the centres of the controller's arm references), with the scenario's friction and
+/// disturbance.
 pub fn plant<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
     s: &Scenario,
     model: D,
+    arm_centre: &[f64],
 ) -> Result<Plant<D, NQ, NV, NU, NC>, Error>
 where
     D: Dynamics<f64, NQ, NV, NU, NC>,
@@ -236,6 +267,9 @@ where
     q0[0] = s.start.x - (cs * a[0] - sn * a[1]);
     q0[1] = s.start.y - (sn * a[0] + cs * a[1]);
     q0[2] = th;
+    for (k, v) in arm_centre.iter().enumerate().take(NQ.saturating_sub(3)) {
+        q0[3 + k] = *v;
+    }
     for (k, v) in s.start.arm.iter().enumerate().take(NQ.saturating_sub(3)) {
         q0[3 + k] = *v;
     }
@@ -284,7 +318,7 @@ where
     D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
 {
     let name = spec.label();
-    let mut cfg = config::<NA>(s, mode)?;
+    let mut cfg = config::<NA>(s, mode, D::ARM_JOINTS)?;
     if let Some(k6) = spec.k6 {
         cfg.gains.k6 = k6;
     }
@@ -303,7 +337,7 @@ where
         seed: s.seed.wrapping_add(2000),
     };
     let mut hw: SimHardware<D, NQ, NV, NU, NC, NA> = SimHardware::new(
-        plant(s, plant_model.clone())?,
+        plant(s, plant_model.clone(), &cfg.reference.arm.map(|a| a.bias))?,
         motor(s),
         sensors,
         1.0 / s.plant_rate,

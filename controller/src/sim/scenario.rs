@@ -17,7 +17,8 @@ pub struct Scenario {
     /// Short description printed with the results.
     #[serde(default)]
     pub description: String,
-    /// Generated model module (only `paper` is compiled into the simulator binary).
+    /// Generated model module (`model::ROBOTS`); the paper's robot runs `Config::paper()`, every other
+    /// robot `Config::for_arm` of its joints.
     #[serde(default = "default_robot")]
     pub robot: String,
     /// Simulated time, s.
@@ -203,9 +204,10 @@ pub struct SensorSpec {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MotorSpec {
-    /// `paper` or `ideal`.
-    #[serde(default = "motor_kind")]
-    pub kind: String,
+    /// `paper` or `ideal`; absent: `paper` for the paper's robot, `ideal` for every other robot
+    /// ([`Scenario::motor_kind`]).
+    #[serde(default)]
+    pub kind: Option<String>,
     /// Gear ratio (paper motor).
     #[serde(default = "gear")]
     pub gear_ratio: f64,
@@ -287,6 +289,10 @@ pub struct ControllerSpec {
     /// |omega_c| limit, rad/s.
     #[serde(default)]
     pub omega_command: Option<f64>,
+    /// Gravity feedforward taubar += Gbar(q) in the feedback and NN modes (`Config::gravity_feedforward`);
+    /// absent: off for the paper's robot, on for every other robot.
+    #[serde(default)]
+    pub gravity_feedforward: Option<bool>,
 }
 
 fn default_robot() -> String {
@@ -340,9 +346,6 @@ fn ppr() -> f64 {
 fn quadrature() -> f64 {
     4.0
 }
-fn motor_kind() -> String {
-    "paper".into()
-}
 fn gear() -> f64 {
     10.0
 }
@@ -392,7 +395,7 @@ impl Default for SensorSpec {
 impl Default for MotorSpec {
     fn default() -> Self {
         Self {
-            kind: motor_kind(),
+            kind: None,
             gear_ratio: gear(),
         }
     }
@@ -441,7 +444,51 @@ pub fn mode_name(mode: Mode) -> &'static str {
     }
 }
 
+/// The default scenario of a robot without a scenario file; `__ROBOT__` stands for its name.
+///
+/// The paper's vehicle reference (eq. 75: v_r = 1 m/s, omega_r = -1 + 6 sin(0.0139 t) deg/s) from the
+/// paper's start pose (-5 m, -5 m), the arm references of `Config::for_arm` (sinusoids of the paper's
+/// frequency inside the URDF limits; the arm starts at their centres), the paper's friction law on every
+/// wheel and arm joint, ideal actuators with fine encoders at 1 kHz (as the paper's consistent
+/// scenarios), the feedback and NN controllers with the NN tuning of those scenarios (k6 = 0.1, F = 10 I).
+pub const DEFAULT_SCENARIO: &str = "\
+description: \"Default scenario of __ROBOT__: eq. (75) from (-5, -5), arm sinusoids inside the URDF limits, friction\"
+robot: __ROBOT__
+runs: [feedback, nn]
+duration: 100.0
+plant_rate: 1000.0
+controller_rate: 1000.0
+start: { x: -5.0, y: -5.0, theta_deg: 0.0 }
+sensors: { encoder_ppr: 250000, quadrature: 4 }
+motor: { kind: ideal }
+friction: { a0: 0.2, a1: 0.02, a2: 0.01 }
+controller: { k6: 0.1, learning_rate: 10.0 }
+";
+
 impl Scenario {
+    /// The default scenario ([`DEFAULT_SCENARIO`]) of `robot`.
+    pub fn default_for(robot: &str) -> Result<Self, Error> {
+        let text = DEFAULT_SCENARIO.replace("__ROBOT__", robot);
+        Self::parse(&text, Path::new(&format!("<default scenario of {robot}>")))
+    }
+
+    /// The motor kind: `motor.kind`, or the robot's default (`paper` for the paper's robot, else `ideal`).
+    pub fn motor_kind(&self) -> &str {
+        match &self.motor.kind {
+            Some(k) => k,
+            None if self.robot == "paper" => "paper",
+            None => "ideal",
+        }
+    }
+
+    /// Whether the controller feeds Gbar(q) forward: `controller.gravity_feedforward`, or the robot's
+    /// default (off for the paper's robot, on otherwise).
+    pub fn gravity_feedforward(&self) -> bool {
+        self.controller
+            .gravity_feedforward
+            .unwrap_or(self.robot != "paper")
+    }
+
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self, Error> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
@@ -560,10 +607,10 @@ impl Scenario {
                 "must be finite and non-negative".into(),
             ));
         }
-        if self.motor.kind != "paper" && self.motor.kind != "ideal" {
+        if self.motor_kind() != "paper" && self.motor_kind() != "ideal" {
             return Err(bad(
                 "motor.kind",
-                format!("unknown motor '{}' (paper, ideal)", self.motor.kind),
+                format!("unknown motor '{}' (paper, ideal)", self.motor_kind()),
             ));
         }
         positive("motor.gear_ratio", self.motor.gear_ratio)?;

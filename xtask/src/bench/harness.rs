@@ -43,7 +43,7 @@ pub struct Harness {
     pub rustflags: Option<String>,
 }
 
-fn write(path: &Path, text: &str) -> anyhow::Result<()> {
+pub(crate) fn write(path: &Path, text: &str) -> anyhow::Result<()> {
     if let Some(parent) = path.parent() {
         std::fs::create_dir_all(parent)
             .with_context(|| format!("{}: cannot create directory", parent.display()))?;
@@ -69,7 +69,7 @@ fn robot_manifest(pkg: &str, up: &str) -> String {
 }
 
 /// Copies `from` to `to` recursively, skipping `target` directories.
-fn copy_tree(from: &Path, to: &Path) -> anyhow::Result<()> {
+pub(crate) fn copy_tree(from: &Path, to: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(to)
         .with_context(|| format!("{}: cannot create directory", to.display()))?;
     for entry in
@@ -90,7 +90,7 @@ fn copy_tree(from: &Path, to: &Path) -> anyhow::Result<()> {
 
 /// The project's root manifest without its `[workspace]` table: package defaults, lints,
 /// dependency versions and profiles, which the snapshot crates inherit unchanged.
-fn inherited_manifest(root_manifest: &str) -> String {
+pub(crate) fn inherited_manifest(root_manifest: &str) -> String {
     let mut out = String::new();
     let mut in_workspace_table = false;
     for line in root_manifest.lines() {
