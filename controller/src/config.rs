@@ -356,6 +356,48 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
         c
     }
 
+    /// [`Config::for_arm`] of a generated robot model (its `ARM_JOINTS`), with the arm gains scaled
+    /// to the arm's inertia: k5_j = 10 s^-1 * max(Mbar_jj(q_c), 0.3), Mbar_jj the reduced mass matrix's
+    /// diagonal (kg m^2, or kg for a prismatic joint) at the centre q_c of the arm references. The
+    /// paper's k5 = 10 on its 1 kg m^2 links is a bandwidth k5 / Mbar_jj of about 10 s^-1; a real arm's
+    /// joints differ by three orders of magnitude (a lifting torso of 30 kg, a wrist of 0.005 kg m^2),
+    /// so one k5 for all would leave the heavy joints sagging and make the light ones ring at 1 kHz.
+    /// The floor keeps the light joints' loop from losing to friction. Fails when the model's joint
+    /// count differs from NA or Mbar is not finite there.
+    pub fn for_robot<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
+        model: &D,
+    ) -> Result<Self, Error>
+    where
+        D: model::Dynamics<T, NQ, NV, NU, NC>,
+    {
+        let joints: &[model::ArmJoint; NA] =
+            D::ARM_JOINTS.try_into().map_err(|_| Error::Dimensions {
+                model: D::NAME,
+                nq: NQ,
+                nv: NV,
+                nu: NU,
+                na: NA,
+            })?;
+        let mut c = Self::for_arm(joints);
+        let q = nalgebra::SVector::<T, NQ>::from_fn(|i, _| {
+            i.checked_sub(3)
+                .and_then(|j| c.reference.arm.get(j))
+                .map_or(T::zero(), |r| r.bias)
+        });
+        let m = model.reduced_mass_matrix(&q);
+        for (j, k5) in c.gains.k5.iter_mut().enumerate() {
+            let mjj = m.get((j + 2, j + 2)).copied().unwrap_or_else(T::zero);
+            if !mjj.is_finite() {
+                return Err(Error::Config {
+                    field: "gains.k5",
+                    problem: "the model's reduced mass matrix is not finite at the arm's centre",
+                });
+            }
+            *k5 = lit::<T>(10.0) * mjj.max(lit(0.3));
+        }
+        Ok(c)
+    }
+
     /// Checks every field: finite, positive where a gain or limit, ordered limits, valid network sizes.
     pub fn validate(&self) -> Result<(), Error> {
         let pos = |field: &'static str, x: T| {

@@ -103,35 +103,54 @@ fn arm_reference<const NA: usize>(
 }
 
 /// The configuration a scenario starts from: `Config::paper()` for the paper's robot, otherwise
-/// `Config::for_arm` of the robot's joints (`joints`, the model's `ARM_JOINTS`, must have NA entries).
-pub fn base_config<const NA: usize>(
+/// `Config::for_robot` of the nominal model (its joints and inertias).
+pub fn base_config<
+    D,
+    const NQ: usize,
+    const NV: usize,
+    const NU: usize,
+    const NC: usize,
+    const NA: usize,
+>(
     s: &Scenario,
-    joints: &[model::ArmJoint],
-) -> Result<Config<f64, NA>, Error> {
+    model: &D,
+) -> Result<Config<f64, NA>, Error>
+where
+    D: Dynamics<f64, NQ, NV, NU, NC>,
+{
     if s.robot == "paper" {
         return Ok(Config::paper());
     }
-    let joints: &[model::ArmJoint; NA] = joints.try_into().map_err(|_| Error::Scenario {
+    Config::for_robot(model).map_err(|e| Error::Scenario {
         path: "scenario".into(),
         element: "robot".into(),
         problem: format!(
-            "robot '{}' has {} arm joints but the controller is built for NA = {NA}",
+            "robot '{}' ({} arm joints): {e}",
             s.robot,
-            joints.len()
+            D::ARM_JOINTS.len()
         ),
-    })?;
-    Ok(Config::for_arm(joints))
+    })
 }
 
 /// The controller configuration of a scenario for one variant: [`base_config`] with the scenario's
 /// rates, reference, motor, encoders, start pose, seeds and controller overrides.
-pub fn config<const NA: usize>(
+pub fn config<
+    D,
+    const NQ: usize,
+    const NV: usize,
+    const NU: usize,
+    const NC: usize,
+    const NA: usize,
+>(
     s: &Scenario,
     mode: Mode,
-    joints: &[model::ArmJoint],
-) -> Result<Config<f64, NA>, Error> {
+    model: &D,
+) -> Result<Config<f64, NA>, Error>
+where
+    D: Dynamics<f64, NQ, NV, NU, NC>,
+{
     let deg = core::f64::consts::PI / 180.0;
-    let mut c = base_config::<NA>(s, joints)?;
+    let mut c = base_config::<D, NQ, NV, NU, NC, NA>(s, model)?;
     c.mode = mode;
     c.period = 1.0 / s.controller_rate;
     let r = &s.reference;
@@ -318,7 +337,7 @@ where
     D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
 {
     let name = spec.label();
-    let mut cfg = config::<NA>(s, mode, D::ARM_JOINTS)?;
+    let mut cfg = config::<D, NQ, NV, NU, NC, NA>(s, mode, nominal)?;
     if let Some(k6) = spec.k6 {
         cfg.gains.k6 = k6;
     }

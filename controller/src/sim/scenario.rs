@@ -450,11 +450,14 @@ pub fn mode_name(mode: Mode) -> &'static str {
 /// paper's start pose (-5 m, -5 m), the arm references of `Config::for_arm` (sinusoids of the paper's
 /// frequency inside the URDF limits; the arm starts at their centres), the paper's friction law on every
 /// wheel and arm joint, ideal actuators with fine encoders at 1 kHz (as the paper's consistent
-/// scenarios), the feedback and NN controllers with the NN tuning of those scenarios (k6 = 0.1, F = 10 I).
+/// scenarios), the NN tuning of those scenarios (k6 = 0.1, F = 10 I), and four controllers: `feedback` and
+/// `nn` (with the gravity feedforward on every robot but the paper's), `computed_torque` and
+/// `computed_torque_nn` (the same two with the nominal model's whole feedforward
+/// Mbar nudot_d + Cbar nu_d + Gbar, which a real arm's coupling into the base needs).
 pub const DEFAULT_SCENARIO: &str = "\
 description: \"Default scenario of __ROBOT__: eq. (75) from (-5, -5), arm sinusoids inside the URDF limits, friction\"
 robot: __ROBOT__
-runs: [feedback, nn]
+runs: [feedback, nn, computed_torque, computed_torque_nn]
 duration: 100.0
 plant_rate: 1000.0
 controller_rate: 1000.0

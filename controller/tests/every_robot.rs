@@ -1,0 +1,218 @@
+//! Every generated robot in the controller and the simulator: construction from the robot's own
+//! joints, the dimension checks, the default scenario's closed loop (short horizon; the 100 s
+//! acceptance runs are `#[ignore]`d for release builds), and the parameter lookup by name.
+#![cfg(feature = "sim")]
+
+use controller::sim::metrics::Metrics;
+use controller::sim::run;
+use controller::sim::scenario::Scenario;
+use controller::{Config, Controller, Error};
+use model::{arm7, big13, offset_base, paper};
+use std::path::Path;
+
+/// The default scenario of `robot` over `duration` seconds, every run's metrics and its log rows.
+macro_rules! default_run {
+    ($m:ident, $duration:expr) => {{
+        let mut s = Scenario::default_for($m::NAME).unwrap_or_else(|e| panic!("{e}"));
+        s.duration = $duration;
+        let p = Path::new("default");
+        controller::sim_run!($m, &s, p, None, &mut |_, _| {}).unwrap_or_else(|e| panic!("{e}"))
+    }};
+}
+
+fn get<'a>(runs: &'a [run::RunResult], label: &str) -> &'a Metrics {
+    &runs
+        .iter()
+        .find(|r| r.metrics.controller == label)
+        .unwrap_or_else(|| panic!("no run {label}"))
+        .metrics
+}
+
+fn get_all(runs: &[run::RunResult]) -> impl Iterator<Item = &Metrics> {
+    runs.iter().map(|r| &r.metrics)
+}
+
+/// Reference amplitudes of `Config::for_arm`: centred in the URDF range, inside its middle half and
+/// below half the velocity limit.
+#[test]
+fn references_fit_the_urdf_limits() {
+    fn check<const NA: usize>(joints: &[model::ArmJoint; NA]) {
+        let c = Config::<f64, NA>::for_arm(joints);
+        for (j, (a, r)) in joints.iter().zip(c.reference.arm.iter()).enumerate() {
+            let lo = r.bias - r.amp;
+            let hi = r.bias + r.amp;
+            if a.lower.is_finite() {
+                let quarter = 0.25 * (a.upper - a.lower);
+                assert!(lo >= a.lower + quarter - 1e-12, "{}: {lo}", a.name);
+                assert!(hi <= a.upper - quarter + 1e-12, "{}: {hi}", a.name);
+                assert_eq!(c.limits.arm_position[j], (a.lower, a.upper));
+            }
+            if a.velocity.is_finite() {
+                assert!(r.amp * r.freq <= 0.5 * a.velocity + 1e-12, "{}", a.name);
+            }
+            if a.effort.is_finite() {
+                assert_eq!(c.limits.arm_effort[j], a.effort);
+            }
+            assert!(r.amp > 0.0);
+        }
+        assert!(c.validate().is_ok());
+        assert!(c.gravity_feedforward);
+    }
+    check(&arm7::ARM_JOINTS);
+    check(&big13::ARM_JOINTS);
+    check(&offset_base::ARM_JOINTS);
+    check(&paper::ARM_JOINTS);
+}
+
+/// Every robot builds a controller in f64 from its own joints, 10 arm joints included.
+#[test]
+fn every_robot_builds_a_controller() {
+    macro_rules! builds {
+        ($m:ident) => {{
+            let c = Config::<f64, { $m::NA }>::for_arm(&$m::ARM_JOINTS);
+            let ctl = Controller::<
+                f64,
+                $m::Model<f64>,
+                { $m::NQ },
+                { $m::NV },
+                { $m::NU },
+                { $m::NC },
+                { $m::NA },
+            >::new($m::Model::default(), c);
+            assert!(ctl.is_ok(), "{}: {:?}", $m::NAME, ctl.err());
+        }};
+    }
+    builds!(arm7);
+    builds!(big13);
+    builds!(offset_base);
+    builds!(paper);
+    assert_eq!(big13::NA, 10);
+}
+
+/// A configuration of another size than the model fails at construction, naming the dimensions.
+#[test]
+fn a_configuration_of_another_size_is_rejected() {
+    let r = Controller::<
+        f64,
+        arm7::Model<f64>,
+        { arm7::NQ },
+        { arm7::NV },
+        { arm7::NU },
+        { arm7::NC },
+        6,
+    >::new(arm7::Model::default(), Config::<f64, 6>::paper());
+    let e = r.err().expect("dimension mismatch accepted");
+    assert!(matches!(e, Error::Dimensions { na: 6, nq: 10, .. }), "{e}");
+    // A configuration sized from a model of another arm is refused too.
+    let e =
+        Config::<f64, 6>::for_robot(&arm7::Model::default()).expect_err("size mismatch accepted");
+    assert!(matches!(e, Error::Dimensions { na: 6, nq: 10, .. }), "{e}");
+    let s = Scenario::default_for("arm7").expect("default scenario");
+    let e = run::base_config::<_, { arm7::NQ }, { arm7::NV }, { arm7::NU }, { arm7::NC }, 6>(
+        &s,
+        &arm7::Model::default(),
+    )
+    .expect_err("size mismatch accepted");
+    assert!(e.to_string().contains("robot 'arm7' (7 arm joints)"), "{e}");
+}
+
+/// Parameters by name: a symbolic robot's plant is perturbed through `Params::NAMES`; a numeric
+/// robot refuses any perturbation with a clear error; an unknown name is an error naming it.
+#[test]
+fn parameters_by_name_for_symbolic_and_numeric_robots() {
+    let p = Path::new("s.yaml");
+    let s = Scenario::parse("robot: offset_base\nplant: { mass_scale: 2.0 }\n", p).expect("parses");
+    let (nominal, plant) = controller::sim_models!(offset_base, &s, p).expect("models");
+    let (pn, pp) = (nominal.params(), plant.params());
+    let mut scaled = 0;
+    for name in offset_base::Params::<f64>::NAMES {
+        let (a, b) = (pn.get(name).expect("field"), pp.get(name).expect("field"));
+        if name.starts_with("m_") {
+            assert_eq!(b, 2.0 * a, "{name}");
+            scaled += 1;
+        } else {
+            assert_eq!(a, b, "{name}");
+        }
+    }
+    assert!(scaled >= 3);
+    let s = Scenario::parse("robot: offset_base\nparams: { m_nothing: 1.0 }\n", p).expect("parses");
+    let e = controller::sim_models!(offset_base, &s, p)
+        .expect_err("unknown name")
+        .to_string();
+    assert!(
+        e.contains("s.yaml: params.m_nothing: robot 'offset_base' has no parameter"),
+        "{e}"
+    );
+    let s = Scenario::parse("robot: arm7\nplant: { inertia_scale: 0.7 }\n", p).expect("parses");
+    let e = controller::sim_models!(arm7, &s, p)
+        .expect_err("numeric robot perturbed")
+        .to_string();
+    assert!(e.contains("numeric parameters"), "{e}");
+}
+
+/// The default scenario's closed loop on every robot over a short horizon: both controllers run
+/// without a fault after the start-up (`Starting` and two `Recovering` samples), keep the rolling constraint, and the arm follows its
+/// reference to within a tenth of the largest reference amplitude by the end.
+#[test]
+fn default_scenario_runs_without_faults_on_every_robot() {
+    macro_rules! short {
+        ($m:ident, $t:expr) => {{
+            let runs = default_run!($m, $t);
+            let amp = Config::<f64, { $m::NA }>::for_arm(&$m::ARM_JOINTS)
+                .reference
+                .arm
+                .iter()
+                .fold(0.0_f64, |a, r| a.max(r.amp));
+            for label in ["feedback", "nn", "computed_torque", "computed_torque_nn"] {
+                let m = get(&runs, label);
+                assert_eq!(m.fault_steps, 3, "{} {label}: {m:?}", $m::NAME);
+                assert!(
+                    m.max_constraint_residual < 1e-6,
+                    "{} {label}: {m:?}",
+                    $m::NAME
+                );
+                assert!(
+                    m.rms_arm_second_half.is_finite()
+                        && m.rms_arm_second_half < 0.1 * amp * ($m::NA as f64).sqrt(),
+                    "{} {label}: {m:?}",
+                    $m::NAME
+                );
+            }
+        }};
+    }
+    let t = if cfg!(debug_assertions) { 3.0 } else { 20.0 };
+    short!(arm7, t);
+    short!(offset_base, t);
+    short!(big13, t);
+}
+
+/// Acceptance on the 100 s default scenario with friction: with the nominal model's feedforward in
+/// both, the NN controller's second-half RMS position error at least 5x and its arm error at least 3x
+/// smaller than the feedback controller's, with no fault step after the start-up (the `Starting`
+/// sample and the two `Recovering` samples after it).
+fn nn_beats_feedback(runs: &[run::RunResult], robot: &str) {
+    let (fb, nn) = (
+        get(runs, "computed_torque"),
+        get(runs, "computed_torque_nn"),
+    );
+    let pos = fb.rms_position_second_half / nn.rms_position_second_half;
+    let arm = fb.rms_arm_second_half / nn.rms_arm_second_half;
+    eprintln!("{robot}: position ratio {pos:.2}, arm ratio {arm:.2}");
+    assert!(pos >= 5.0, "{robot}: position ratio {pos}");
+    assert!(arm >= 3.0, "{robot}: arm ratio {arm}");
+    for m in get_all(runs) {
+        assert_eq!(m.fault_steps, 3, "{robot} {}", m.controller);
+    }
+}
+
+#[test]
+#[ignore = "100 s scenarios: run in release"]
+fn nn_beats_feedback_on_arm7() {
+    nn_beats_feedback(&default_run!(arm7, 100.0), "arm7");
+}
+
+#[test]
+#[ignore = "100 s scenarios: run in release"]
+fn nn_beats_feedback_on_big13() {
+    nn_beats_feedback(&default_run!(big13, 100.0), "big13");
+}
