@@ -180,7 +180,7 @@ fn default_scenario_runs_without_faults_on_every_robot() {
             }
         }};
     }
-    let t = if cfg!(debug_assertions) { 3.0 } else { 20.0 };
+    let t = if cfg!(debug_assertions) { 10.0 } else { 20.0 };
     short!(arm7, t);
     short!(offset_base, t);
     short!(big13, t);

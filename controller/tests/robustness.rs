@@ -127,7 +127,7 @@ fn weights_stay_bounded_under_long_random_excitation() {
     for (k6, w_max) in [(0.0, 3.0), (1.0, 1e9), (0.5, 1e9), (2.0, 1.0)] {
         let mut cfg = NnConfig::<f64>::paper_vehicle();
         cfg.w_max = w_max;
-        cfg.learning_rate = [100.0; 33];
+        cfg.learning_rate = [100.0; controller::nn::MAX_HIDDEN + 1];
         let mut net = Rvfl::<f64, 2>::new(&cfg, 18);
         let bound = net.weight_bound(k6);
         let expected = if k6 > 0.0 {
