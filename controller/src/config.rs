@@ -339,10 +339,11 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
             if let Some(lim) = c.limits.arm_position.get_mut(j) {
                 *lim = (lit(lo), lit(hi));
             }
-            if let Some(e) = c.limits.arm_effort.get_mut(j) {
-                if a.effort.is_finite() && a.effort > 0.0 {
-                    *e = lit(a.effort);
-                }
+            if let Some(e) = c.limits.arm_effort.get_mut(j)
+                && a.effort.is_finite()
+                && a.effort > 0.0
+            {
+                *e = lit(a.effort);
             }
             if let Some(r) = c.reference.arm.get_mut(j) {
                 r.bias = lit(centre);

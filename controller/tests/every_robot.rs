@@ -101,7 +101,7 @@ fn a_configuration_of_another_size_is_rejected() {
         { arm7::NC },
         6,
     >::new(arm7::Model::default(), Config::<f64, 6>::paper());
-    let e = r.err().expect("dimension mismatch accepted");
+    let e = r.expect_err("dimension mismatch accepted");
     assert!(matches!(e, Error::Dimensions { na: 6, nq: 10, .. }), "{e}");
     // A configuration sized from a model of another arm is refused too.
     let e =
