@@ -482,6 +482,9 @@ mod tests {
     }
 
     use super::*;
+    // The crate is no_std without the `std` feature; the tests use the host's allocator.
+    extern crate std;
+    use std::vec::Vec;
 
     /// The blocked forward pass gives bit for bit the plain evaluation (inputs summed in order, the same
     /// tanh, outputs summed unit by unit) for every block count and partial last block.
