@@ -2,6 +2,7 @@
 # forward inertia against 12 kg of robot. With the paper's gains neither controller can bring the robot
 # from (-5, -5) onto the reference within 100 s; this scenario shows it honestly.
 description: "As printed (I_w = 1 kg m^2): friction, feedback and NN; does not track from (-5, -5)"
+robot: paper
 runs:
   - feedback
   - nn

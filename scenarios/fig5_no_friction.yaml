@@ -1,5 +1,6 @@
 # Paper section 5, Fig. 5: no friction; both controllers track (consistent wheel inertia).
 description: "Fig. 5: no friction, feedback and NN controllers (consistent wheel inertia)"
+robot: paper
 runs: [feedback, nn]
 duration: 100.0
 plant_rate: 1000.0

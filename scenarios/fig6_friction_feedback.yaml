@@ -1,5 +1,6 @@
 # Paper section 5, Fig. 6: friction on, feedback controller only: a steady-state error remains.
 description: "Fig. 6: friction, feedback controller (consistent wheel inertia)"
+robot: paper
 runs: [feedback]
 duration: 100.0
 plant_rate: 1000.0

@@ -1,6 +1,7 @@
 # Paper section 5, Fig. 7: friction on, NN compensation against the feedback controller on the same
 # plant, plus the NN with the paper's own tuning (k6 = 1, F = I) for comparison.
 description: "Fig. 7: friction, NN compensation vs feedback (consistent wheel inertia)"
+robot: paper
 runs:
   - feedback
   - nn

@@ -2,6 +2,7 @@
 # 100 Hz control loop, 600 pulses/turn encoders (x4 quadrature) behind a 10:1 gear, PWM duty commands
 # through the paper's motor (20 mN m rated at 3000 rpm, 24 V), friction, arm sensor noise.
 description: "Fig. 9: experiment reference (77), 100 Hz, encoders and PWM (consistent wheel inertia)"
+robot: paper
 duration: 60.0
 plant_rate: 1000.0
 controller_rate: 100.0

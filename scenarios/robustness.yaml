@@ -2,6 +2,7 @@
 # model, with seeded bounded disturbances, viscous friction on top of the paper's law and arm sensor
 # noise (consistent wheel inertia otherwise).
 description: "Robustness: masses +30 %, inertias -30 %, disturbances, friction, noise"
+robot: paper
 runs: [feedback, nn]
 plant:
   mass_scale: 1.3

@@ -80,11 +80,24 @@ fn or_root(given: &Option<PathBuf>, default: &[&str]) -> Result<PathBuf, Error> 
     }
 }
 
-fn scenario_files(args: &Args, dir: &Path) -> Result<Vec<PathBuf>, Error> {
+/// Whether a scenario argument is a file path rather than a name in the scenario folder.
+fn is_path(s: &str) -> bool {
+    let p = Path::new(s);
+    p.extension().is_some_and(|x| x == "yaml") || p.components().count() > 1
+}
+
+fn scenario_files(args: &Args) -> Result<Vec<PathBuf>, Error> {
+    if args.scenarios.is_empty() && !args.robots.is_empty() {
+        return Ok(Vec::new());
+    }
+    // The scenario folder is looked up only when a scenario is named or all are run.
+    let dir = if args.scenarios.iter().all(|s| is_path(s)) && !args.scenarios.is_empty() {
+        PathBuf::new()
+    } else {
+        or_root(&args.scenarios_dir, &["scenarios"])?
+    };
+    let dir = dir.as_path();
     if args.scenarios.is_empty() {
-        if !args.robots.is_empty() {
-            return Ok(Vec::new());
-        }
         let entries = std::fs::read_dir(dir).map_err(|e| Error::Io {
             path: dir.to_path_buf(),
             reason: e.to_string(),
@@ -106,9 +119,8 @@ fn scenario_files(args: &Args, dir: &Path) -> Result<Vec<PathBuf>, Error> {
         .scenarios
         .iter()
         .map(|s| {
-            let p = PathBuf::from(s);
-            if p.extension().is_some_and(|x| x == "yaml") || p.components().count() > 1 {
-                p
+            if is_path(s) {
+                PathBuf::from(s)
             } else {
                 dir.join(format!("{s}.yaml"))
             }
@@ -181,9 +193,8 @@ pub fn main(robots: &[&str], runner: Runner<'_>) -> ExitCode {
 
 /// [`main`] on parsed arguments; Ok(false) when some scenario failed (each error is printed).
 pub fn run(args: &Args, robots: &[&str], runner: Runner<'_>) -> Result<bool, Error> {
-    let dir = or_root(&args.scenarios_dir, &["scenarios"])?;
     let out = or_root(&args.out, &["target", "sim"])?;
-    let files = scenario_files(args, &dir)?;
+    let files = scenario_files(args)?;
     let mut lines = Vec::new();
     let mut failed = false;
     let mut report = |r: Result<Vec<String>, Error>| match r {
