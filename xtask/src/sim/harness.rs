@@ -37,6 +37,25 @@ fn main() -> std::process::ExitCode {
 }
 ";
 
+/// The manifest without the profile overrides of packages the harness does not hold (`codegen`,
+/// `tests`), which cargo would warn about on every build.
+fn without_absent_packages(manifest: &str) -> String {
+    let mut out = String::new();
+    let mut skip = false;
+    for line in manifest.lines() {
+        let t = line.trim();
+        if t.starts_with('[') {
+            skip = t.starts_with("[profile.")
+                && (t.ends_with(".package.codegen]") || t.ends_with(".package.tests]"));
+        }
+        if !skip {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
 /// Generates `yaml`, writes the harness, builds it (release) and runs the robot's default scenario
 /// with the simulator options `sim_args`.
 pub fn run(root: &Path, yaml: &Path, sim_args: &[OsString]) -> anyhow::Result<()> {
@@ -49,7 +68,7 @@ pub fn run(root: &Path, yaml: &Path, sim_args: &[OsString]) -> anyhow::Result<()
         &format!(
             "# Written by cargo xtask sim; do not edit.\n[workspace]\nresolver = \"3\"\n\
              members = [\"runner\", \"model\", \"controller\"]\n\n{}",
-            inherited_manifest(&manifest)
+            without_absent_packages(&inherited_manifest(&manifest))
         ),
     )?;
     for krate in ["model", "controller"] {
