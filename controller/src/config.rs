@@ -213,6 +213,12 @@ pub struct Config<T, const NA: usize> {
     pub faults: FaultConfig<T>,
     /// Monitor bounds.
     pub monitor: MonitorBounds<T>,
+    /// Gravity feedforward for the modes without the nominal model (feedback, NN): taubar += Gbar(q),
+    /// the generated model's reduced gravity vector at the estimated configuration. An arm carrying its
+    /// own weight needs it: the feedback term k5 r alone holds a load torque G only at an error r = G / k5,
+    /// and a network would have to learn the whole of G. Off in [`Config::paper`] (the paper's law has no
+    /// model term), on in [`Config::for_arm`]. The computed-torque modes include Gbar already.
+    pub gravity_feedforward: bool,
 }
 
 impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
@@ -292,7 +298,105 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 tau_d: lit(0.5),
                 enabled: true,
             },
+            gravity_feedforward: false,
         }
+    }
+
+    /// The paper's configuration sized from a robot's arm (`ARM_JOINTS` of its generated module), for a
+    /// robot other than the paper's: every gain, filter, period and fault threshold of [`Config::paper`],
+    /// with per joint j
+    /// - the effort limit |tau_j| <= `effort` of the URDF (N m, or N for a prismatic joint), the
+    ///   paper's 20 where the URDF gives none;
+    /// - the position limits (`lower`, `upper`) of the URDF, or +-1e6 for a continuous joint (none);
+    /// - the reference q_d,j(t) = c_j + a_j sin(0.698 t + j pi/2) of the paper's frequency, centred in
+    ///   the joint's range, c_j = (lower + upper) / 2 (0 when unbounded), with amplitude
+    ///   a_j = min(a_max, (upper - lower) / 4, velocity / (2 * 0.698)), a_max = 1 rad as in the paper
+    ///   (0.1 m for a prismatic joint), so the reference stays in the middle half of the range and
+    ///   below half the joint's velocity limit;
+    /// - k5_j = 10 and lambda_j = 5 as in the paper;
+    ///
+    /// and networks of the paper's input signals (10 + 4 NA and 8 + 5 NA inputs) with
+    /// L = clamp(18 + 3 (NA - 2), 18, 48) hidden units, and the gravity feedforward on.
+    pub fn for_arm(joints: &[model::ArmJoint; NA]) -> Self {
+        let mut c = Self::paper();
+        let freq = 0.698_f64;
+        for (j, a) in joints.iter().enumerate() {
+            let prismatic = a.kind == model::JointKind::Prismatic;
+            let bounded = a.lower.is_finite() && a.upper.is_finite() && a.lower < a.upper;
+            let (lo, hi) = if bounded {
+                (a.lower, a.upper)
+            } else {
+                (-1e6, 1e6)
+            };
+            let centre = if bounded { 0.5 * (lo + hi) } else { 0.0 };
+            let mut amp: f64 = if prismatic { 0.1 } else { 1.0 };
+            if bounded {
+                amp = amp.min(0.25 * (hi - lo));
+            }
+            if a.velocity.is_finite() && a.velocity > 0.0 {
+                amp = amp.min(0.5 * a.velocity / freq);
+            }
+            if let Some(lim) = c.limits.arm_position.get_mut(j) {
+                *lim = (lit(lo), lit(hi));
+            }
+            if let Some(e) = c.limits.arm_effort.get_mut(j)
+                && a.effort.is_finite()
+                && a.effort > 0.0
+            {
+                *e = lit(a.effort);
+            }
+            if let Some(r) = c.reference.arm.get_mut(j) {
+                r.bias = lit(centre);
+                r.amp = lit(amp);
+            }
+        }
+        let hidden = (18 + 3 * NA.saturating_sub(2)).clamp(18, crate::nn::MAX_HIDDEN);
+        c.nn_vehicle.hidden = hidden;
+        c.nn_arm.hidden = hidden;
+        c.gravity_feedforward = true;
+        c
+    }
+
+    /// [`Config::for_arm`] of a generated robot model (its `ARM_JOINTS`), with the arm gains scaled
+    /// to the arm's inertia: k5_j = 10 s^-1 * max(Mbar_jj(q_c), 0.3), Mbar_jj the reduced mass matrix's
+    /// diagonal (kg m^2, or kg for a prismatic joint) at the centre q_c of the arm references. The
+    /// paper's k5 = 10 on its 1 kg m^2 links is a bandwidth k5 / Mbar_jj of about 10 s^-1; a real arm's
+    /// joints differ by three orders of magnitude (a lifting torso of 30 kg, a wrist of 0.005 kg m^2),
+    /// so one k5 for all would leave the heavy joints sagging and make the light ones ring at 1 kHz.
+    /// The floor keeps the light joints' loop from losing to friction. Fails when the model's joint
+    /// count differs from NA or Mbar is not finite there.
+    pub fn for_robot<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
+        model: &D,
+    ) -> Result<Self, Error>
+    where
+        D: model::Dynamics<T, NQ, NV, NU, NC>,
+    {
+        let joints: &[model::ArmJoint; NA] =
+            D::ARM_JOINTS.try_into().map_err(|_| Error::Dimensions {
+                model: D::NAME,
+                nq: NQ,
+                nv: NV,
+                nu: NU,
+                na: NA,
+            })?;
+        let mut c = Self::for_arm(joints);
+        let q = nalgebra::SVector::<T, NQ>::from_fn(|i, _| {
+            i.checked_sub(3)
+                .and_then(|j| c.reference.arm.get(j))
+                .map_or(T::zero(), |r| r.bias)
+        });
+        let m = model.reduced_mass_matrix(&q);
+        for (j, k5) in c.gains.k5.iter_mut().enumerate() {
+            let mjj = m.get((j + 2, j + 2)).copied().unwrap_or_else(T::zero);
+            if !mjj.is_finite() {
+                return Err(Error::Config {
+                    field: "gains.k5",
+                    problem: "the model's reduced mass matrix is not finite at the arm's centre",
+                });
+            }
+            *k5 = lit::<T>(10.0) * mjj.max(lit(0.3));
+        }
+        Ok(c)
     }
 
     /// Checks every field: finite, positive where a gain or limit, ordered limits, valid network sizes.
