@@ -425,3 +425,98 @@ fn every_checked_in_robot_loads() {
     }
     assert!(count >= 6, "only {count} robots found");
 }
+
+/// The projection of the sensor inertia (eigenvalues -3.5e-8, 3.5e-8, 9.1e-8): clip to
+/// (0, 3.5e-8, 9.1e-8), then the triangle violation v = 5.6e-8 moves each moment by v / 3.
+#[test]
+fn consistent_moments_clip_then_meet_the_triangle_inequality() {
+    let c = super::repair::consistent_moments([-3.5e-8, 3.5e-8, 9.1e-8]);
+    let v = 9.1e-8 - 3.5e-8;
+    let want = [v / 3.0, 3.5e-8 + v / 3.0, 9.1e-8 - v / 3.0];
+    for k in 0..3 {
+        assert!((c[k] - want[k]).abs() < 1e-22, "{c:?} != {want:?}");
+    }
+    assert!(c[0] + c[1] >= c[2] * (1.0 - 1e-12), "{c:?}");
+    // Consistent moments are left alone.
+    assert_eq!(
+        super::repair::consistent_moments([1.0, 2.0, 2.5]),
+        [1.0, 2.0, 2.5]
+    );
+}
+
+proptest! {
+    /// Whatever the moments, the projection is non-negative and satisfies every triangle inequality.
+    #[test]
+    fn consistent_moments_are_physical(a in -1.0..1.0_f64, b in -1.0..1.0_f64, c in -1.0..3.0_f64) {
+        let mut m = [a, b, c];
+        m.sort_by(f64::total_cmp);
+        let p = super::repair::consistent_moments(m);
+        prop_assert!(p.iter().all(|&x| x >= 0.0), "{p:?}");
+        for k in 0..3 {
+            let others: f64 = (0..3).filter(|&j| j != k).map(|j| p[j]).sum();
+            prop_assert!(others >= p[k] - 1e-12, "{p:?}");
+        }
+    }
+}
+
+const LOCK_BASE: &str = "name: lock\nbase: {link: b, drive: differential, right_wheel: jr, left_wheel: jl, wheel_radius: 0.1}\n";
+
+/// Locking a revolute joint about z at p puts a child centre of mass at (d, 0, 0) of the child
+/// frame at o + (d cos p, d sin p, 0) in the parent: the lumped base's centre of mass is the
+/// mass-weighted mean (base 1 kg at the origin, child 1 kg), so (o + R(p) d) / 2.
+#[test]
+fn a_locked_joint_is_fixed_at_its_position() {
+    let p = 0.7_f64;
+    let yaml = format!(
+        "{LOCK_BASE}links:\n  - {{name: b, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1}}}}\n  - {{name: r, mass: 1, inertia: {{ixx: 1, iyy: 2, izz: 1}}}}\n  - {{name: l, mass: 1, inertia: {{ixx: 1, iyy: 2, izz: 1}}}}\n  - {{name: head, mass: 1, com: {{xyz: [0.2, 0, 0]}}, inertia: {{ixx: 0.1, iyy: 0.1, izz: 0.1}}}}\n  - {{name: arm, mass: 1, inertia: {{ixx: 0.1, iyy: 0.1, izz: 0.1}}}}\njoints:\n  - {{name: jr, type: continuous, parent: b, child: r, origin: {{xyz: [0, -0.2, 0]}}, axis: [0, 1, 0]}}\n  - {{name: jl, type: continuous, parent: b, child: l, origin: {{xyz: [0, 0.2, 0]}}, axis: [0, 1, 0]}}\n  - {{name: pan, type: revolute, parent: b, child: head, origin: {{xyz: [0, 0, 0.5]}}, axis: [0, 0, 1], limit: {{lower: -1, upper: 1}}}}\n  - {{name: j1, type: revolute, parent: b, child: arm, axis: [0, 1, 0], limit: {{lower: -1, upper: 1}}}}\nlocked:\n  pan: {p}\n"
+    );
+    let r = load(&write_temp("lock", &yaml)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(r.arm_joints.len(), 1, "only j1 stays a coordinate");
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| w.contains("locked at 0.7 rad by locked.pan")),
+        "{:?}",
+        r.warnings
+    );
+    let base = &r.links[r.base_link];
+    let want = Vector3::new(0.2 * p.cos(), 0.2 * p.sin(), 0.5) / 2.0;
+    assert!((base.com - want).norm() < 1e-15, "{} != {want}", base.com);
+    assert!((base.mass - 2.0).abs() < 1e-15);
+}
+
+/// A partial override replaces only the fields it names and is listed among the warnings.
+#[test]
+fn a_partial_override_replaces_only_what_it_names() {
+    let dir = repo().join("tests/robots/planar2");
+    let tmp = write_temp(
+        "override",
+        &std::fs::read_to_string(dir.join("robot.yaml"))
+            .unwrap()
+            .replace(
+                "urdf: robot.urdf",
+                &format!("urdf: {}", dir.join("robot.urdf").display()),
+            ),
+    );
+    let text = std::fs::read_to_string(&tmp).unwrap()
+        + "links:\n  link2: {mass: 2.5, inertia: {izz: 0.04}}\n";
+    std::fs::write(&tmp, text).unwrap();
+    let before = load(&dir.join("robot.yaml")).unwrap();
+    let after = load(&tmp).unwrap_or_else(|e| panic!("{e}"));
+    let k = after.links.iter().position(|l| l.name == "link2").unwrap();
+    assert_eq!(after.links[k].mass, 2.5);
+    assert_eq!(after.links[k].com, before.links[k].com);
+    assert_eq!(after.links[k].inertia[(2, 2)], 0.04);
+    assert_eq!(
+        after.links[k].inertia[(0, 0)],
+        before.links[k].inertia[(0, 0)]
+    );
+    assert!(
+        after
+            .warnings
+            .iter()
+            .any(|w| w.contains("mass, inertia.izz replaced by the YAML's links.link2")),
+        "{:?}",
+        after.warnings
+    );
+}
