@@ -222,3 +222,26 @@ fn a_verification_failure_names_the_dominant_body_and_the_tolerance() {
         assert!(e.contains(want), "'{want}' missing from: {e}");
     }
 }
+
+/// A coordinate that moves nothing (the last arm link emptied behind the loader's back) leaves M
+/// singular; the failure names the coordinate that dominates the null direction.
+#[test]
+fn a_singular_mass_matrix_names_the_coordinate_that_moves_nothing() {
+    let mut robot = load(&repo().join("tests/robots/quirks/prismatic_torso/robot.yaml"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let tip = robot.joints[*robot.arm_joints.last().expect("an arm")].child;
+    robot.links[tip].mass = 0.0;
+    robot.links[tip].inertia = nalgebra::Matrix3::zeros();
+    let mut d = derive(&robot).unwrap_or_else(|e| panic!("{e}"));
+    let e = verify(&mut d)
+        .expect_err("a singular M must fail")
+        .to_string();
+    eprintln!("{e}");
+    for want in [
+        "property 'M positive definite'",
+        "smallest eigenvalue",
+        "100% along 'elbow'",
+    ] {
+        assert!(e.contains(want), "'{want}' missing from: {e}");
+    }
+}

@@ -275,6 +275,34 @@ fn dominant_body(
     }
 }
 
+/// Where a symmetric matrix that should be positive definite is not: its smallest eigenvalue
+/// against its largest entry, and the coordinate that dominates the eigenvector (the motion that
+/// costs no kinetic energy: a coordinate moving no mass, or two coordinates moving the same).
+fn weakest_direction(mat: &DMatrix<f64>, coords: &[String]) -> String {
+    let e = nalgebra::SymmetricEigen::new(mat.clone());
+    let Some((k, low)) = e
+        .eigenvalues
+        .iter()
+        .copied()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+    else {
+        return "empty matrix".to_owned();
+    };
+    let v = e.eigenvectors.column(k);
+    let (c, share) =
+        v.iter().enumerate().fold(
+            (0, 0.0),
+            |acc, (i, x)| if x * x > acc.1 { (i, x * x) } else { acc },
+        );
+    format!(
+        "smallest eigenvalue {low:.3e} against the entry scale {:.3e}, its eigenvector {:.0}% along '{}',",
+        mat.amax(),
+        100.0 * share,
+        coords.get(c).map_or("?", String::as_str)
+    )
+}
+
 /// The state's coordinates and rates by name, e.g. `q.x = 0.1, ..., nu.omega = -1.2`.
 fn state_text(d: &Derived, env: &BTreeMap<Id, f64>) -> String {
     let names = d.q.iter().chain(&d.qd).chain(&d.nu);
@@ -425,13 +453,20 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
                 ));
             }
         }
-        for (name, mat) in [("M positive definite", m), ("Mbar positive definite", mbar)] {
+        for (name, mat, coords) in [
+            ("M positive definite", m, &qn),
+            ("Mbar positive definite", mbar, &vn),
+        ] {
             if mat.clone().cholesky().is_none() {
                 return Err(failed(
                     d,
                     name,
                     "all".to_owned(),
-                    format!("cholesky fails at {mat:.6}"),
+                    format!(
+                        "cholesky fails; {} at {}",
+                        weakest_direction(mat, coords),
+                        state_text(d, &env)
+                    ),
                 ));
             }
         }
