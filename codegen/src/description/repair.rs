@@ -231,29 +231,49 @@ fn lock(
 /// symbolic model sparse (cos = 0 exactly); 1e-4 rad still rejects coarse roundings like "1.57".
 pub(crate) const RPY_SNAP_TOL: f64 = 1e-4;
 
-/// Snaps rounded quarter turns in joint origins (see [`RPY_SNAP_TOL`]), one warning per joint.
+/// Snaps rounded quarter turns (see [`RPY_SNAP_TOL`]) in joint origins and inertial frames,
+/// one warning per element.
 pub(crate) fn rounded_rpy(tree: &mut RawTree, warnings: &mut Vec<String>) {
-    let quarter = std::f64::consts::FRAC_PI_2;
-    for j in &mut tree.joints {
-        let snapped = j.rpy.map(|a| {
-            let k = (a / quarter).round();
-            if (a - k * quarter).abs() <= RPY_SNAP_TOL {
-                k * quarter
-            } else {
-                a
-            }
-        });
-        // Angles already exact to f64 rounding are not worth a warning.
-        let change = (0..3)
-            .map(|k| (snapped[k] - j.rpy[k]).abs())
-            .fold(0.0, f64::max);
-        if change > 1e-12 {
+    let frames = tree
+        .joints
+        .iter_mut()
+        .map(|j| (&j.element, &mut j.rpy, "rpy"))
+        .chain(
+            tree.links
+                .iter_mut()
+                .map(|l| (&l.element, &mut l.com_rpy, "inertial rpy")),
+        );
+    for (element, rpy, what) in frames {
+        let written = *rpy;
+        if let Some(change) = snap_quarter_turns(rpy) {
             warnings.push(format!(
-                "{}: rpy ({} {} {}) taken for rounded quarter turns and snapped to multiples of pi/2 (largest change {change:e} rad)",
-                j.element, j.rpy[0], j.rpy[1], j.rpy[2]
+                "{element}: {what} ({} {} {}) taken for rounded quarter turns and snapped to multiples of pi/2 (largest change {change:e} rad)",
+                written[0], written[1], written[2]
             ));
-            j.rpy = snapped;
         }
+    }
+}
+
+/// Replaces each angle within [`RPY_SNAP_TOL`] of a multiple of pi/2 by that multiple; returns
+/// the largest change, or None when nothing moved by more than f64 rounding (1e-12 rad).
+fn snap_quarter_turns(rpy: &mut [f64; 3]) -> Option<f64> {
+    let quarter = std::f64::consts::FRAC_PI_2;
+    let snapped = rpy.map(|a| {
+        let k = (a / quarter).round();
+        if (a - k * quarter).abs() <= RPY_SNAP_TOL {
+            k * quarter
+        } else {
+            a
+        }
+    });
+    let change = (0..3)
+        .map(|k| (snapped[k] - rpy[k]).abs())
+        .fold(0.0, f64::max);
+    if change > 1e-12 {
+        *rpy = snapped;
+        Some(change)
+    } else {
+        None
     }
 }
 

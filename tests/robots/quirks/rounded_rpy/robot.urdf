@@ -36,7 +36,7 @@
   </joint>
   <link name="link1">
     <inertial>
-      <origin xyz="0.25 0 0" rpy="0 0 0"/>
+      <origin xyz="0.25 0 0" rpy="0 1.5708 0"/>
       <mass value="2"/>
       <inertia ixx="0.002" ixy="0.0001" ixz="0" iyy="0.05" iyz="0" izz="0.05"/>
     </inertial>
