@@ -110,7 +110,8 @@ pub struct Robot {
     pub wheel_radius: f64,
     /// Indices in [`Robot::joints`] of the arm coordinates q_r, in coordinate order.
     pub arm_joints: Vec<usize>,
-    /// Non-fatal findings (triangle inequality, non-axisymmetric wheels), with numbers.
+    /// Every repair and lock the loader applied (overrides, snapped rpy, projected inertias,
+    /// symmetrized wheels, locked joints) and non-fatal findings, one line each, with numbers.
     pub warnings: Vec<String>,
 }
 
@@ -123,7 +124,8 @@ pub const DEFAULT_GRAVITY: f64 = 9.81;
 /// (m = sum m_i, c = sum m_i c_i / m, I = sum R_i I_i R_i^T + m_i (|d_i|^2 1 - d_i d_i^T)),
 /// the tree is re-rooted at `base.link`, and the wheels, wheel radius and arm
 /// coordinates are resolved. Every problem is an [`Error`] naming the file, the
-/// element and the problem; suspicious but usable inertias become [`Robot::warnings`].
+/// element and the problem. The YAML's overrides and locks are applied first; rounding artefacts
+/// of shipped URDFs are repaired; each repair and lock becomes one line of [`Robot::warnings`].
 pub fn load(yaml_path: &Path) -> Result<Robot, Error> {
     let (common, mut tree) = match yaml::parse(yaml_path)? {
         yaml::Parsed::Urdf(common, urdf_path) => {
