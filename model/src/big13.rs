@@ -408,7 +408,7 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         let t19 = t10.1 * t10.1 - t10.0 * t10.0;
         let t20 = t11.1 * t11.1 - t11.0 * t11.0;
         let t21 = nalgebra::convert::<f64, T>(0.0091975114_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.01104138325_f64);
         let t23 = nalgebra::convert::<f64, T>(0.0077175_f64);
         let t24 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
         let t25 = nalgebra::convert::<f64, T>(0.5_f64);
@@ -504,8 +504,8 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             - ((t41 - nalgebra::convert::<f64, T>(0.0173264_f64)));
         let t61 = t10.0 * t44 - nalgebra::convert::<f64, T>(0.1686299708_f64) * t10.1
             - nalgebra::convert::<f64, T>(0.125195_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.050414865_f64) + t52 + t53;
-        let t63 = nalgebra::convert::<f64, T>(0.04236840125_f64) + t47;
+        let t62 = nalgebra::convert::<f64, T>(0.050376715_f64) + t52 + t53;
+        let t63 = nalgebra::convert::<f64, T>(0.04240908125_f64) + t47;
         (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
     };
     let (
@@ -527,10 +527,10 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t79,
     ) = {
         let t64 = t22 + t52 - t58;
-        let t65 = nalgebra::convert::<f64, T>(0.001493576_f64) + t54;
+        let t65 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64) + t54;
         let t66 = t10.1 * t10.0 * t51 + t19 * t48
-            - nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.007508112_f64) - t55;
+            - nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.007503119_f64) - t55;
         let t68 = t62 - t63;
         let t69 = t25 * (t62 + t63);
         let t70 = t25 * t18 * t68 + t32 * t9.1 * t9.0 * t65;
@@ -1530,12 +1530,12 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t73 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
         let t74 = nalgebra::convert::<f64, T>(0.05096_f64);
         let t75 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.050414865_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.04236840125_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.001493576_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.007503119_f64);
         let t82 = nalgebra::convert::<f64, T>(0.09996_f64);
         let t83 = nalgebra::convert::<f64, T>(0.0173264_f64);
         let t84 = nalgebra::convert::<f64, T>(0.00251141202_f64);
@@ -4467,7 +4467,7 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         let t19 = t10.1 * t10.1 - t10.0 * t10.0;
         let t20 = t11.1 * t11.1 - t11.0 * t11.0;
         let t21 = nalgebra::convert::<f64, T>(0.0091975114_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.01104138325_f64);
         let t23 = nalgebra::convert::<f64, T>(0.0077175_f64);
         let t24 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
         let t25 = nalgebra::convert::<f64, T>(0.5_f64);
@@ -4532,13 +4532,13 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             - ((t41 - nalgebra::convert::<f64, T>(0.0173264_f64)));
         let t61 = t10.0 * t44 - nalgebra::convert::<f64, T>(0.1686299708_f64) * t10.1
             - nalgebra::convert::<f64, T>(0.125195_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.050414865_f64) + t52 + t53;
-        let t63 = nalgebra::convert::<f64, T>(0.04236840125_f64) + t47;
+        let t62 = nalgebra::convert::<f64, T>(0.050376715_f64) + t52 + t53;
+        let t63 = nalgebra::convert::<f64, T>(0.04240908125_f64) + t47;
         let t64 = t22 + t52 - t58;
-        let t65 = nalgebra::convert::<f64, T>(0.001493576_f64) + t54;
+        let t65 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64) + t54;
         let t66 = t10.1 * t10.0 * t51 + t19 * t48
-            - nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.007508112_f64) - t55;
+            - nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.007503119_f64) - t55;
         let t68 = t62 - t63;
         let t69 = t25 * (t62 + t63);
         let t70 = t25 * t18 * t68 + t32 * t9.1 * t9.0 * t65;
@@ -5406,12 +5406,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         let t67 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
         let t68 = nalgebra::convert::<f64, T>(0.05096_f64);
         let t69 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.050414865_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.04236840125_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.001493576_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.007503119_f64);
         let t76 = nalgebra::convert::<f64, T>(0.09996_f64);
         let t77 = nalgebra::convert::<f64, T>(0.0173264_f64);
         let t78 = nalgebra::convert::<f64, T>(0.00251141202_f64);
@@ -8768,12 +8768,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t71 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
         let t72 = nalgebra::convert::<f64, T>(0.05096_f64);
         let t73 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.050414865_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.04236840125_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.01099340825_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.001493576_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.0054898205_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.007503119_f64);
         let t80 = nalgebra::convert::<f64, T>(0.09996_f64);
         let t81 = nalgebra::convert::<f64, T>(0.0173264_f64);
         let t82 = nalgebra::convert::<f64, T>(0.00251141202_f64);

@@ -308,8 +308,8 @@ pub(crate) fn consistent_moments(m: [f64; 3]) -> [f64; 3] {
 /// its principal moments violate I1 + I2 >= I3 (beyond rounding, 1e-12 of the link's scale).
 /// When the projection onto [`consistent_moments`] moves no moment by more than
 /// [`INERTIA_REPAIR_TOL`] times the robot's inertia scale, it is applied with a warning;
-/// otherwise a non-PSD inertia is an error naming the YAML fix, and a triangle violation stays
-/// a warning (it is a physical oddity the dynamics can still represent).
+/// otherwise the inconsistency (either kind: no rigid body has such moments) is an error that
+/// prints the nearest consistent inertia and the YAML override that puts it in place.
 pub(crate) fn inertias(
     tree: &mut RawTree,
     urdf_route: bool,
@@ -356,7 +356,7 @@ pub(crate) fn inertias(
                 if not_psd { "not positive semidefinite" } else { "violating the triangle inequality" },
                 m[0], m[1], m[2], c[0], c[1], c[2]
             ));
-        } else if not_psd {
+        } else {
             let r = rpy_matrix(l.com_rpy);
             let fixed =
                 r.transpose() * v * Matrix3::from_diagonal(&Vector3::from(c)) * v.transpose() * r;
@@ -368,13 +368,21 @@ pub(crate) fn inertias(
             } else {
                 "correct the link's inertia".to_owned()
             };
+            let what = if not_psd {
+                format!(
+                    "inertia is not positive semidefinite (eigenvalues {:.4e}, {:.4e}, {:.4e} kg m^2)",
+                    m[0], m[1], m[2]
+                )
+            } else {
+                format!(
+                    "principal moments {:.6e}, {:.6e}, {:.6e} kg m^2 violate the triangle inequality I1 + I2 >= I3",
+                    m[0], m[1], m[2]
+                )
+            };
             let problem = format!(
-                "inertia is not positive semidefinite (eigenvalues {:.4e}, {:.4e}, {:.4e} kg m^2); the nearest consistent inertia \
+                "{what}; the nearest consistent inertia \
                  (ixx {:.6e}, ixy {:.6e}, ixz {:.6e}, iyy {:.6e}, iyz {:.6e}, izz {:.6e}) changes it by {change:.3e} kg m^2, {relative:.1e} of the \
-                 robot's largest moment, more than the {INERTIA_REPAIR_TOL:e} repaired silently: {hint}",
-                m[0],
-                m[1],
-                m[2],
+                 robot's largest moment, more than the {INERTIA_REPAIR_TOL:e} the loader repairs on its own: {hint}",
                 fixed[(0, 0)],
                 fixed[(0, 1)],
                 fixed[(0, 2)],
@@ -383,11 +391,6 @@ pub(crate) fn inertias(
                 fixed[(2, 2)],
             );
             return Err(Error::invalid(&tree.file, &l.element, problem));
-        } else {
-            warnings.push(format!(
-                "{}: principal moments {}, {}, {} kg m^2 violate the triangle inequality ({} + {} < {})",
-                l.element, m[0], m[1], m[2], m[0], m[1], m[2]
-            ));
         }
     }
     Ok(())

@@ -312,16 +312,23 @@ fn write_temp(name: &str, text: &str) -> PathBuf {
 const WARN_BASE: &str = "name: warn\nbase: {link: b, drive: differential, right_wheel: jr, left_wheel: jl, wheel_radius: 0.1}\n";
 
 #[test]
-fn triangle_inequality_violation_warns_with_the_moments() {
+fn significant_triangle_inequality_violation_is_an_error_with_the_fix() {
     let yaml = format!(
         "{WARN_BASE}links:\n  - {{name: b, mass: 1, inertia: {{ixx: 0.1, iyy: 0.2, izz: 0.5}}}}\n  - {{name: r, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1}}}}\n  - {{name: l, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1}}}}\njoints:\n  - {{name: jr, type: continuous, parent: b, child: r, origin: {{xyz: [0, -0.2, 0]}}, axis: [0, 1, 0]}}\n  - {{name: jl, type: continuous, parent: b, child: l, origin: {{xyz: [0, 0.2, 0]}}, axis: [0, 1, 0]}}\n"
     );
-    let r = load(&write_temp("triangle", &yaml)).unwrap();
-    assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
-    let w = &r.warnings[0];
+    let e = load(&write_temp("triangle", &yaml))
+        .unwrap_err()
+        .to_string();
+    // The moments, the violated inequality and the nearest consistent inertia (the
+    // violation 0.2 moves each moment by 0.2 / 3: 0.1667, 0.2667, 0.4333).
     assert!(
-        w.contains("triangle inequality") && w.contains("0.1") && w.contains("0.5"),
-        "{w}"
+        e.contains("links[0] 'b'")
+            && e.contains("violate the triangle inequality")
+            && e.contains("1.000000e-1")
+            && e.contains("5.000000e-1")
+            && e.contains("ixx 1.666667e-1")
+            && e.contains("izz 4.333333e-1"),
+        "{e}"
     );
 }
 
@@ -499,14 +506,14 @@ fn a_partial_override_replaces_only_what_it_names() {
             ),
     );
     let text = std::fs::read_to_string(&tmp).unwrap()
-        + "links:\n  link2: {mass: 2.5, inertia: {izz: 0.04}}\n";
+        + "links:\n  link2: {mass: 2.5, inertia: {izz: 0.03}}\n";
     std::fs::write(&tmp, text).unwrap();
     let before = load(&dir.join("robot.yaml")).unwrap();
     let after = load(&tmp).unwrap_or_else(|e| panic!("{e}"));
     let k = after.links.iter().position(|l| l.name == "link2").unwrap();
     assert_eq!(after.links[k].mass, 2.5);
     assert_eq!(after.links[k].com, before.links[k].com);
-    assert_eq!(after.links[k].inertia[(2, 2)], 0.04);
+    assert_eq!(after.links[k].inertia[(2, 2)], 0.03);
     assert_eq!(
         after.links[k].inertia[(0, 0)],
         before.links[k].inertia[(0, 0)]
