@@ -5,9 +5,9 @@
 //! For joint i and each joint j on its path to the root (j = i included), with the subtree
 //! composites I^C_i and B^C_i = sum B_k and Sdot_i = v_i x S_i:
 //!
-//! - C_f[j][i] = S_j . F1_i with F1_i = I^C_i Sdot_i + B^C_i S_i, a force carried up from the frame
+//! - C_f\[j\]\[i\] = S_j . F1_i with F1_i = I^C_i Sdot_i + B^C_i S_i, a force carried up from the frame
 //!   of joint i to that of j as in the CRBA;
-//! - C_f[i][j] = Sdot_j . F2_i + S_j . F3_i for j above i, with F2_i = I^C_i S_i (the CRBA's
+//! - C_f\[i\]\[j\] = Sdot_j . F2_i + S_j . F3_i for j above i, with F2_i = I^C_i S_i (the CRBA's
 //!   force) and F3_i = (B^C_i)^T S_i, both carried up the same way; entries across branches are 0.
 //!
 //! B^C_i is never formed. Writing each body's velocity as v_k = v_i + u_k, the sum splits into
@@ -15,8 +15,8 @@
 //! with H_i = sum I_k v_k the subtree's momentum (a backward pass of forces) and d/dt I^C_i the
 //! composite's rate of change in frame i, sum (u_k x* I_k - I_k u_k x), whose product with the
 //! constant S_i is the time derivative of the coordinates of F2_i = I^C_i S_i. The world x and y
-//! joints head the chain: C_f[x|y][i] = R_2(theta) (F1_i linear x, y), and the (x, y) block is 0
-//! (M_f does not depend on x or y, and M_f[x][x], M_f[x][y], M_f[y][y] are constant).
+//! joints head the chain: C_f\[x|y\]\[i\] = R_2(theta) (F1_i linear x, y), and the (x, y) block is 0
+//! (M_f does not depend on x or y, and M_f\[x\]\[x\], M_f\[x\]\[y\], M_f\[y\]\[y\] are constant).
 
 use super::crba::{Recursion, Spatial, cross, gsub, inertia_times, z_motion};
 use super::kinematics::V3;

@@ -11,18 +11,18 @@
 //!
 //! - Backward pass: I^C_C = I_C + sum over child joints of X^T I^C X, with h' = E h + m r and
 //!   Ibar' = E Ibar E^T + 2 (r . E h) 1 - (E h r^T + r (E h)^T) + m (|r|^2 1 - r r^T).
-//! - Columns: F_i = I^C_i S_i, so M_f[i][i] = Ibar^C_zz (revolute) or m^C (prismatic); F moves up
-//!   as a force, n' = E n + r x (E f), f' = E f, and M_f[j][i] = S_j . F in F(C_j) for each
+//! - Columns: F_i = I^C_i S_i, so M_f\[i\]\[i\] = Ibar^C_zz (revolute) or m^C (prismatic); F moves up
+//!   as a force, n' = E n + r x (E f), f' = E f, and M_f\[j\]\[i\] = S_j . F in F(C_j) for each
 //!   ancestor j. In the base frame theta takes n_z and the world (x, y) rows R_2(theta) (f_x, f_y);
-//!   M_f[x][x] = M_f[y][y] = total mass.
+//!   M_f\[x\]\[x\] = M_f\[y\]\[y\] = total mass.
 //! - Gravity from the same composites: with g_C = E^T g_P the gravity vector in F(C) (g in the base
-//!   frame is (0, 0, -g0): the base only yaws), G_f[i] = -g_C . (e_z x h^C) = g_x h_y - g_y h_x
+//!   frame is (0, 0, -g0): the base only yaws), G_f\[i\] = -g_C . (e_z x h^C) = g_x h_y - g_y h_x
 //!   (revolute) and -m^C g_z (prismatic); G_f is 0 for x, y and theta.
 //!
 //! Everything an entry needs is built once per joint (composites, forces, gravity directions) and
 //! shared through the arena, so M_f costs O(n) inertia transforms plus one force transform per
 //! (ancestor, joint) pair, and rotations about z cost 4 products per vector. The Lagrangian route
-//! ([`super::lagrange`], base frame, per-body Jacobians) is kept as an independent cross-check.
+//! ([`check::lagrange`](super::check::lagrange), base frame, per-body Jacobians) is kept as an independent cross-check.
 
 use super::frames::joint_frames;
 use super::kinematics::{ARM0, V3, joint_coords, yaw_rotate};

@@ -3,7 +3,7 @@
 //! Everything is expressed in the base link frame, which only yaws in the
 //! world: the mass matrix is invariant under that yaw, so the world-frame
 //! rotation R_z(theta) enters only the coupling of (x, y) with the rest (see
-//! [`super::lagrange`]). World rotations and positions are built once per link
+//! [`check::lagrange`](super::check::lagrange)). World rotations and positions are built once per link
 //! by the recursion R_C = R_P R_o Rot(axis, q), p_C = p_P + R_P p_o (+ z q for a
 //! prismatic joint), and reused by every descendant, so Jacobians never need a
 //! symbolic differentiation.
@@ -145,7 +145,7 @@ pub fn num_m3(a: &mut Arena, m: &nalgebra::Matrix3<f64>) -> Matrix {
 }
 
 /// Rodrigues' rotation about the unit axis `k` by angle `q`:
-/// R = cos q I + (1 - cos q) k k^T + sin q [k]x (3 x 3).
+/// R = cos q I + (1 - cos q) k k^T + sin q \[k\]x (3 x 3).
 pub fn axis_rotation(a: &mut Arena, k: &nalgebra::Vector3<f64>, q: Id) -> Matrix {
     let (c, s) = (a.cos(q), a.sin(q));
     let skew = nalgebra::Matrix3::new(0.0, -k.z, k.y, k.z, 0.0, -k.x, -k.y, k.x, 0.0);

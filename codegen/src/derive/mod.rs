@@ -5,7 +5,7 @@
 //! tree q_f = (x, y, theta, phi_R, phi_L, q_r)) -> [`kinematics`] (base-frame forward kinematics
 //! and Jacobians) -> [`coriolis_recursive`] (C_f by Echeandia and Wensing's composite recursion
 //! in the same joint frames) -> [`constraints`] (T, A, S from the wheel geometry) -> [`fold`]
-//! (M, C, G, B) -> [`reduce`] (Mbar, Cbar, Gbar, Bbar); [`verify`] checks the structural
+//! (M, C, G, B) -> [`reduce`] (Mbar, Cbar, Gbar, Bbar); [`verify`](mod@verify) checks the structural
 //! properties before anything is emitted.
 //!
 //! [`check`] holds the independent constructions the tests compare the pipeline with (M_f and
@@ -95,7 +95,7 @@ pub struct Derived {
     /// Axle geometry.
     pub geometry: Geometry,
     /// The entries of Mbar, Cbar, Gbar, Bbar (in that order, row-major) as derived, before the
-    /// base yaw was set to 0 in them; [`verify`] checks that this changed nothing.
+    /// base yaw was set to 0 in them; [`verify()`] checks that this changed nothing.
     pub reduced_with_yaw: Vec<Id>,
 }
 

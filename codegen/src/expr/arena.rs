@@ -29,7 +29,7 @@ pub struct SymId(pub u32);
 /// A slice of the arena's shared child list, used by the n-ary nodes.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Span {
-    /// First child in [`Arena::children`].
+    /// First child in `Arena::children`.
     pub start: u32,
     /// Number of children.
     pub len: u32,

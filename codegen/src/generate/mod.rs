@@ -6,7 +6,7 @@
 //!
 //! - [`module`]: the generated module and its ten functions; `items` the constants, `Params` and
 //!   `Model`; [`doc`] the module's documentation with the verifier's report;
-//! - [`summary`] and [`print`]: the text summary a reviewer reads;
+//! - [`summary`] and [`print`](mod@print): the text summary a reviewer reads;
 //! - [`modlist`]: the crate root `model/src/lib.rs` listing every robot module;
 //! - [`report`]: numeric evaluation of a model at one state (the `eval` JSON);
 //! - `shared`: the names and the error every other part uses (a leaf, so the parts form a DAG:

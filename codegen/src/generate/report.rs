@@ -1,7 +1,7 @@
 //! Numeric evaluation of a model at one state: the JSON object `cargo xtask eval` prints.
 //!
 //! The same [`EvalReport`] is filled by two independent routes: the compiled
-//! route (the generated module, in the `model-eval` binary of the `tests` crate) and the
+//! route (the generated module, in the `model-eval` crate's binary) and the
 //! interpreted route here (the symbolic model through the engine's `Evaluator`),
 //! so that comparing the two checks the emitted code against the expressions.
 

@@ -11,14 +11,14 @@ pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 /// Rotation matrix of angle `angle` about the unit vector `axis` (Rodrigues' formula):
-/// R = I + sin(angle) [k]x + (1 - cos(angle)) [k]x^2 (3x3), columns are the rotated frame's axes.
+/// R = I + sin(angle) \[k\]x + (1 - cos(angle)) \[k\]x^2 (3x3), columns are the rotated frame's axes.
 pub fn rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
     let k = skew(axis);
     Matrix3::identity() + k * angle.sin() + k * k * (1.0 - angle.cos())
 }
 
 /// Plücker transform of motion vectors from frame A to frame B (6x6):
-/// BX_A = [E, 0; -E [p]x, E], where `e` = E maps A coordinates to B coordinates (E = R^T when the columns of R
+/// BX_A = \[E, 0; -E \[p\]x, E\], where `e` = E maps A coordinates to B coordinates (E = R^T when the columns of R
 /// are B's axes in A) and `p` is B's origin in A coordinates.
 pub fn plucker(e: &Matrix3<f64>, p: &Vector3<f64>) -> Matrix6<f64> {
     let mut x = Matrix6::zeros();
@@ -30,7 +30,7 @@ pub fn plucker(e: &Matrix3<f64>, p: &Vector3<f64>) -> Matrix6<f64> {
 }
 
 /// Motion cross product matrix: `crm(v) m = v x m` for motion vectors (6x6):
-/// crm((w, v)) = [[w]x, 0; [v]x, [w]x].
+/// crm((w, v)) = \[\[w\]x, 0; \[v\]x, \[w\]x\].
 pub fn crm(v: &Vector6<f64>) -> Matrix6<f64> {
     let w = skew(&v.fixed_rows::<3>(0).into_owned());
     let u = skew(&v.fixed_rows::<3>(3).into_owned());
@@ -48,7 +48,7 @@ pub fn crf(v: &Vector6<f64>) -> Matrix6<f64> {
 
 /// Spatial inertia of a body about its frame origin, from mass `m`, centre of mass `c` and the rotational
 /// inertia `ic` about the centre of mass (all in the body frame), 6x6:
-/// I = [Ic + m [c]x [c]x^T, m [c]x; m [c]x^T, m 1].
+/// I = \[Ic + m \[c\]x \[c\]x^T, m \[c\]x; m \[c\]x^T, m 1\].
 pub fn spatial_inertia(m: f64, c: &Vector3<f64>, ic: &Matrix3<f64>) -> Matrix6<f64> {
     let cx = skew(c);
     let mut i = Matrix6::zeros();

@@ -1,6 +1,6 @@
 //! The Christoffel-consistent Coriolis matrix C_f of the full tree.
 //!
-//! C_f[i][j] = 1/2 sum_k (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) qd_k, which makes
+//! C_f\[i\]\[j\] = 1/2 sum_k (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) qd_k, which makes
 //! Mdot_f - 2 C_f skew. The partial derivatives dM_f/dq_k are computed once per
 //! coordinate with `diff_many` (shared memo) and reused for all three terms.
 

@@ -13,10 +13,10 @@
 //!   Jv_w' = [0, 0, R_z(theta) U] with U = thetadot e_z x J_b + J_b', so the block of the
 //!   (x, y) rows is R_2(theta) m U and the rest is m J_b^T U;
 //! - rotation, T = 1/2 w^T I w with the angular velocity w = Jw qd in a frame F where the
-//!   inertia I is constant: C = Jw^T I Jw' + Jw^T (I [w_F] + 1/2 ([w] I - I [w] - [I w])) Jw,
+//!   inertia I is constant: C = Jw^T I Jw' + Jw^T (I \[w_F\] + 1/2 (\[w\] I - I \[w\] - \[I w\])) Jw,
 //!   with w_F the angular velocity of F. This is the world-frame factorisation of Echeandia and
 //!   Wensing (2021), B = 1/2 (w x I - I w x - (I w) x), moved into F. For an ordinary body F is
-//!   the body frame (w_F = w, and the bracket is 1/2 ([w] I + I [w] - [I w])); for a wheel the
+//!   the body frame (w_F = w, and the bracket is 1/2 (\[w\] I + I \[w\] - \[I w\])); for a wheel the
 //!   kinematics freezes the spin angle, so F is the non-spinning wheel frame and
 //!   w_F = w - phidot a, which is exact because the wheel is axisymmetric about a.
 //!
