@@ -4,7 +4,7 @@
 //! big13, ...). Run with `cargo bench -p codegen --bench generate`; `cargo xtask bench` reports the
 //! same costs per robot in one table, together with peak memory and evaluation times.
 
-use codegen::derive::derive;
+use codegen::derive::{derive, verify};
 use codegen::description::load;
 use codegen::generate::{generate, module::emit_module};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -38,8 +38,13 @@ fn bench_generation(c: &mut Criterion) {
             eprintln!("skipping {name}: its description does not load");
             continue;
         };
-        let Ok(derived) = derive(&robot) else {
+        let Ok(mut derived) = derive(&robot) else {
             eprintln!("skipping {name}: its derivation fails");
+            continue;
+        };
+        // Emission documents what verification established, so it needs the report.
+        let Ok(report) = verify(&mut derived) else {
+            eprintln!("skipping {name}: its verification fails");
             continue;
         };
         let mut group = c.benchmark_group(name.as_str());
@@ -55,7 +60,7 @@ fn bench_generation(c: &mut Criterion) {
             b.iter(|| derive(black_box(&robot)).map(|d| d.m.data.len()))
         });
         group.bench_function("emit", |b| {
-            b.iter(|| emit_module(black_box(&derived)).map(|m| m.source.len()))
+            b.iter(|| emit_module(black_box(&derived), &report).map(|m| m.source.len()))
         });
         group.bench_function("generate (load, derive, verify, emit)", |b| {
             b.iter(|| generate(black_box(&yaml)).map(|g| g.source.len()))
