@@ -1,6 +1,6 @@
 //! The generated crate root `model/src/lib.rs`: the module list and a name dispatcher.
 
-use super::HEADER;
+use super::shared::HEADER;
 use std::fmt::Write as _;
 
 /// Source of `model/src/lib.rs` for the robot modules `names` (sorted here, so the

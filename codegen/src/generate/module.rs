@@ -6,8 +6,8 @@
 //! assembled here with `quote` and rendered once by `render_file`, so the bytes are
 //! deterministic.
 
-use super::shared::{gen_error, names};
-use super::{HEADER, add_counts, doc, items};
+use super::shared::{HEADER, gen_error, names};
+use super::{doc, items};
 use crate::Error;
 use crate::derive::Derived;
 use crate::derive::VerifyReport;
@@ -444,4 +444,15 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
         ops_before: before,
         ops_after: after,
     })
+}
+
+/// Adds two operation counts field by field.
+fn add_counts(a: OpCount, b: OpCount) -> OpCount {
+    OpCount {
+        add: a.add.saturating_add(b.add),
+        mul: a.mul.saturating_add(b.mul),
+        pow: a.pow.saturating_add(b.pow),
+        trig: a.trig.saturating_add(b.trig),
+        total: a.total.saturating_add(b.total),
+    }
 }
