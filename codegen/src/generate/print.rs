@@ -49,18 +49,10 @@ impl<'a> Printer<'a> {
 
     /// The infix text of `e`, or `None` when it would exceed the length cap.
     pub fn print(&mut self, e: Id) -> Option<String> {
-        // Collect the not-yet-printed nodes below `e`, then print them in id order.
-        let mut todo = Vec::new();
-        let mut stack = vec![e];
-        let mut seen = std::collections::BTreeSet::new();
-        while let Some(id) = stack.pop() {
-            if self.memo.contains_key(&id) || !seen.insert(id) {
-                continue;
-            }
-            todo.push(id);
-            stack.extend_from_slice(self.arena.operands(id));
-        }
-        todo.sort_unstable();
+        // The not-yet-printed nodes below `e`, printed in id order (children first). A printed
+        // node's operands were all printed before it, so this is exactly what is left to do.
+        let mut todo = self.arena.reachable(&[e]);
+        todo.retain(|id| !self.memo.contains_key(id));
         for id in todo {
             let text = self.render(id)?;
             if text.0.len() > self.max_len {
