@@ -431,3 +431,16 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
         seed: o.seed,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rank_test_states_the_threshold_it_applies() {
+        assert!(
+            RANK.contains(&format!("{RANK_THRESHOLD:e}")),
+            "{RANK} vs {RANK_THRESHOLD:e}"
+        );
+    }
+}

@@ -11,6 +11,7 @@ use super::print::{Printer, format_number};
 use super::shared::names;
 use crate::derive::{Derived, VerifyReport};
 use crate::description::ParamMode;
+use crate::expr::nf::CANCEL_REL_TOL;
 use crate::expr::{Id, Matrix};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -81,7 +82,10 @@ pub fn summarize(d: &Derived, report: &VerifyReport) -> String {
             );
         }
     }
-    s.push_str("\nverification:\n");
+    let _ = writeln!(
+        s,
+        "\nverification (proven: every coefficient of the residual's normal form cancels, exactly or to {CANCEL_REL_TOL:e} of its terms):"
+    );
     for line in verification(report) {
         let _ = writeln!(s, "  {line}");
     }
