@@ -32,7 +32,7 @@ fn check(rel: &str, mode: ParamMode, states: usize) {
             Method::Numeric { states: s, .. } | Method::Sampled { states: s, .. } => {
                 assert_eq!(s, states, "{}", c.property);
             }
-            Method::Exact => {}
+            Method::Exact | Method::ExactToRounding { .. } => {}
         }
     }
     // Definiteness and rank have no residual: they can only be sampled, never proven.

@@ -242,3 +242,37 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn zero_kind_tells_exact_cancellation_from_rounding_level_cancellation() {
+    let mut a = Arena::default();
+    let (x, t) = (a.sym("x"), a.sym("t"));
+    let lim = NfLimits::default();
+    // sin^2 t + cos^2 t - 1 cancels exactly in the normal form.
+    let (s, c) = (a.sin(t), a.cos(t));
+    let (s2, c2, m1) = (a.pow(s, 2), a.pow(c, 2), a.num(-1.0));
+    let pythagoras = a.add(&[s2, c2, m1]);
+    assert_eq!(
+        nf::zero_kind(&a, pythagoras, &lim),
+        Ok(Some(nf::Zero::Exact))
+    );
+    // 0.3 sin^2 t + 0.3 cos^2 t - (0.1 + 0.2): the f64 sum 0.1 + 0.2 is one ulp above 0.3, which
+    // the exact coefficient keeps and the rounding-level test accepts (the arena cannot see the
+    // cancellation, which needs sin^2 + cos^2 = 1).
+    let (k1, k2, k3) = (a.num(0.1), a.num(0.2), a.num(0.3));
+    let sum = a.add(&[k1, k2]);
+    let minus_sum = a.neg(sum);
+    let terms = [a.mul(&[k3, s2]), a.mul(&[k3, c2]), minus_sum];
+    let ulp = a.add(&terms);
+    assert_eq!(
+        nf::zero_kind(&a, ulp, &lim),
+        Ok(Some(nf::Zero::ToRounding)),
+        "{:?}",
+        a.node(ulp)
+    );
+    assert!(!nf::is_zero_exact(&a, ulp, &lim).unwrap());
+    // A genuinely small term is no cancellation.
+    let tiny = a.num(1e-20);
+    let small = a.mul(&[tiny, x]);
+    assert_eq!(nf::zero_kind(&a, small, &lim), Ok(None));
+}

@@ -9,16 +9,15 @@
 //!
 //! ## Verification
 //!
-//! What the generator established before it wrote this module. "Proven" means every
-//! coefficient of the residual's trig-polynomial normal form cancels: exactly, or to within
-//! 1e-12 of the magnitudes summed into it (rounding of the description's numbers);
-//! the other properties were checked numerically, at seeded random states, and not proven.
+//! What the generator established before it wrote this module: a property "proven" holds
+//! identically, by the residual's trig-polynomial normal form; one "checked numerically"
+//! holds at the seeded random states named, and is not proven.
 //!
-//! - M symmetric: proven in the trig-polynomial normal form.
+//! - M symmetric: proven exactly in the trig-polynomial normal form (every coefficient of the residual cancels exactly).
 //! - Mdot - 2C skew: checked numerically at 1000 random states (seed 0x5eed2023) to a relative tolerance of 1e-10 (residual over the largest entry of the terms compared).
 //! - d/dt(Mbar) - 2Cbar skew: checked numerically at 1000 random states (seed 0x5eed2023) to a relative tolerance of 1e-10 (residual over the largest entry of the terms compared).
-//! - A S = 0: proven in the trig-polynomial normal form.
-//! - Mbar, Cbar, Gbar, Bbar independent of the base yaw: proven in the trig-polynomial normal form.
+//! - A S = 0: proven exactly in the trig-polynomial normal form (every coefficient of the residual cancels exactly).
+//! - Mbar, Cbar, Gbar, Bbar independent of the base yaw: proven in the trig-polynomial normal form up to rounding (every coefficient of the residual cancels, some only to within 1e-12 of the magnitudes summed into them).
 //! - M positive definite: checked numerically, Cholesky factorisation succeeds at 1000 random states (seed 0x5eed2023).
 //! - Mbar positive definite: checked numerically, Cholesky factorisation succeeds at 1000 random states (seed 0x5eed2023).
 //! - B full column rank: checked numerically, every singular value above 1e-9 of the largest at 1000 random states (seed 0x5eed2023).

@@ -11,7 +11,7 @@ use super::{Derived, coordinate_names, reduce, velocity_names};
 use crate::Error;
 use crate::expr::count::dag_ops;
 use crate::expr::eval::Evaluator;
-use crate::expr::nf::{self, NfLimits};
+use crate::expr::nf::{self, NfLimits, Zero};
 use crate::expr::{Arena, Id, Matrix};
 use nalgebra::DMatrix;
 use std::collections::BTreeMap;
@@ -48,8 +48,14 @@ impl Default for VerifyOptions {
 /// How a property was established.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Method {
-    /// Every entry proven zero in the normal form.
+    /// Every entry proven zero in the normal form, every coefficient cancelling exactly.
     Exact,
+    /// Every entry proven zero in the normal form, some coefficients cancelling only to
+    /// `tolerance` of the magnitudes summed into them (rounding of the description's numbers).
+    ExactToRounding {
+        /// The normal form's cancellation tolerance, relative.
+        tolerance: f64,
+    },
     /// Checked at `states` random states; the worst relative error seen.
     Numeric {
         /// Number of states.
@@ -91,6 +97,11 @@ impl fmt::Display for VerifyReport {
         for c in &self.checks {
             match c.method {
                 Method::Exact => writeln!(f, "{}: proven exactly", c.property)?,
+                Method::ExactToRounding { tolerance } => writeln!(
+                    f,
+                    "{}: proven up to rounding ({tolerance:e} of the terms)",
+                    c.property
+                )?,
                 Method::Numeric {
                     states,
                     max_rel_error,
@@ -159,13 +170,35 @@ fn skew_residuals(a: &mut Arena, mdot: &Matrix, c: &Matrix) -> Vec<((usize, usiz
     out
 }
 
-/// True when every residual is proven zero in the normal form within the limits.
-fn proven(a: &Arena, id: &Identity, o: &VerifyOptions) -> bool {
-    id.residuals.iter().all(|&(_, r)| {
-        a.as_num(r) == Some(0.0)
-            || (dag_ops(a, &[r]).total <= o.exact_max_ops
-                && matches!(nf::is_zero(a, r, &o.limits), Ok(true)))
-    })
+/// Whether every residual is proven zero in the normal form within the limits, and how
+/// (`ToRounding` when any one cancels only to rounding level); `None` when one is not.
+fn proven(a: &Arena, id: &Identity, o: &VerifyOptions) -> Option<Zero> {
+    let mut kind = Zero::Exact;
+    for &(_, r) in &id.residuals {
+        if a.as_num(r) == Some(0.0) {
+            continue;
+        }
+        if dag_ops(a, &[r]).total > o.exact_max_ops {
+            return None;
+        }
+        match nf::zero_kind(a, r, &o.limits) {
+            Ok(Some(Zero::Exact)) => {}
+            Ok(Some(Zero::ToRounding)) => kind = Zero::ToRounding,
+            Ok(None) | Err(_) => return None,
+        }
+    }
+    Some(kind)
+}
+
+/// The method of an identity: proven (as `proven` found), else the numeric check's result.
+fn method_of(proof: Option<Zero>, numeric: Method) -> Method {
+    match proof {
+        Some(Zero::Exact) => Method::Exact,
+        Some(Zero::ToRounding) => Method::ExactToRounding {
+            tolerance: nf::CANCEL_REL_TOL,
+        },
+        None => numeric,
+    }
 }
 
 fn failed(d: &Derived, property: &str, entry: String, detail: String) -> Error {
@@ -243,7 +276,7 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
     };
     let mut yaw_pair = d.reduced_with_yaw.clone();
     yaw_pair.extend_from_slice(&reduced);
-    let exact: Vec<bool> = identities
+    let exact: Vec<Option<Zero>> = identities
         .iter()
         .map(|id| proven(&d.arena, id, o))
         .collect();
@@ -333,7 +366,7 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
                 ));
             }
         }
-        if !yaw_exact {
+        if yaw_exact.is_none() {
             let y = yaw_ev.eval_map(&env)?;
             let (general, at_zero) = y.split_at(y.len() / 2);
             let scale = general
@@ -390,26 +423,24 @@ pub fn verify_with(d: &mut Derived, o: &VerifyOptions) -> Result<VerifyReport, E
         .zip(worst)
         .map(|((id, ex), w)| PropertyCheck {
             property: id.property.to_owned(),
-            method: if ex {
-                Method::Exact
-            } else {
+            method: method_of(
+                ex,
                 Method::Numeric {
                     states: o.states,
                     max_rel_error: w,
-                }
-            },
+                },
+            ),
         })
         .collect();
     checks.push(PropertyCheck {
         property: yaw.property.to_owned(),
-        method: if yaw_exact {
-            Method::Exact
-        } else {
+        method: method_of(
+            yaw_exact,
             Method::Numeric {
                 states: o.states,
                 max_rel_error: yaw_worst,
-            }
-        },
+            },
+        ),
     });
     for (name, test) in [
         ("M positive definite", CHOLESKY),

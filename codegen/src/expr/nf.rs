@@ -483,6 +483,30 @@ pub fn is_zero(arena: &Arena, e: Id, limits: &NfLimits) -> Result<bool, NfError>
     ))
 }
 
+/// How an identically zero normal form cancelled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Zero {
+    /// Every coefficient is exactly 0.
+    Exact,
+    /// Some coefficients cancel only to rounding level of their own terms (`CANCEL_REL_TOL`).
+    ToRounding,
+}
+
+/// Whether `e` is identically zero in the sense of [`is_zero`], and how: `None` when it is not.
+///
+/// # Errors
+/// As the normal form: too large, or not a trig polynomial.
+pub fn zero_kind(arena: &Arena, e: Id, limits: &NfLimits) -> Result<Option<Zero>, NfError> {
+    let p = &normal_forms(arena, &[e], limits)?[0];
+    Ok(if cancelled(p, 0.0) {
+        Some(Zero::Exact)
+    } else if cancelled(p, CANCEL_REL_TOL) {
+        Some(Zero::ToRounding)
+    } else {
+        None
+    })
+}
+
 /// True when the normal form of `e` has only exactly-zero coefficients.
 pub fn is_zero_exact(arena: &Arena, e: Id, limits: &NfLimits) -> Result<bool, NfError> {
     Ok(cancelled(&normal_forms(arena, &[e], limits)?[0], 0.0))

@@ -7,7 +7,6 @@
 
 use super::print::format_number;
 use crate::derive::{Derived, Method, VerifyReport};
-use crate::expr::nf::CANCEL_REL_TOL;
 
 /// One line per verified property: the property, and how it was established (proven in the
 /// normal form, or checked at how many random states to which relative tolerance).
@@ -19,7 +18,14 @@ pub fn verification(report: &VerifyReport) -> Vec<String> {
         .checks
         .iter()
         .map(|c| match c.method {
-            Method::Exact => format!("{}: proven in the trig-polynomial normal form.", c.property),
+            Method::Exact => format!(
+                "{}: proven exactly in the trig-polynomial normal form (every coefficient of the residual cancels exactly).",
+                c.property
+            ),
+            Method::ExactToRounding { tolerance } => format!(
+                "{}: proven in the trig-polynomial normal form up to rounding (every coefficient of the residual cancels, some only to within {tolerance:e} of the magnitudes summed into them).",
+                c.property
+            ),
             Method::Numeric { states, .. } => format!(
                 "{}: checked numerically at {states} random states (seed {:#x}) to a relative tolerance of {:e} (residual over the largest entry of the terms compared).",
                 c.property, report.seed, report.tolerance
@@ -60,15 +66,11 @@ pub fn module_doc(
         String::new(),
         "## Verification".to_owned(),
         String::new(),
-        "What the generator established before it wrote this module. \"Proven\" means every"
+        "What the generator established before it wrote this module: a property \"proven\" holds"
             .to_owned(),
-        "coefficient of the residual's trig-polynomial normal form cancels: exactly, or to within"
+        "identically, by the residual's trig-polynomial normal form; one \"checked numerically\""
             .to_owned(),
-        format!(
-            "{CANCEL_REL_TOL:e} of the magnitudes summed into it (rounding of the description's numbers);"
-        ),
-        "the other properties were checked numerically, at seeded random states, and not proven."
-            .to_owned(),
+        "holds at the seeded random states named, and is not proven.".to_owned(),
         String::new(),
     ];
     l.extend(verification(report).into_iter().map(|v| format!("- {v}")));

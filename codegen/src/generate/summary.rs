@@ -11,7 +11,6 @@ use super::print::{Printer, format_number};
 use super::shared::names;
 use crate::derive::{Derived, VerifyReport};
 use crate::description::ParamMode;
-use crate::expr::nf::CANCEL_REL_TOL;
 use crate::expr::{Id, Matrix};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -82,10 +81,7 @@ pub fn summarize(d: &Derived, report: &VerifyReport) -> String {
             );
         }
     }
-    let _ = writeln!(
-        s,
-        "\nverification (proven: every coefficient of the residual's normal form cancels, exactly or to {CANCEL_REL_TOL:e} of its terms):"
-    );
+    s.push_str("\nverification:\n");
     for line in verification(report) {
         let _ = writeln!(s, "  {line}");
     }
