@@ -1,4 +1,4 @@
-//! Issue 6 acceptance on the full 100 s scenarios; slow in debug builds, so ignored by default:
+//! The paper scenarios behind the README's results, at full length (100 s); slow in debug builds, so ignored by default:
 //! `cargo test --release -p controller --features sim --test sim_acceptance -- --ignored`.
 #![cfg(feature = "sim")]
 
