@@ -17,7 +17,7 @@ echo "== host no_std build"
 # The host's precompiled libcore was built with unwinding and references rust_eh_personality, which is
 # never called with panic=abort: define it as 0. memcpy/memset come from the C library (-lc) on the host;
 # on bare-metal targets compiler_builtins provides them.
-cargo rustc --manifest-path "$manifest" --release --target-dir "$target_dir/host" -j2 -- \
+cargo rustc --locked --manifest-path "$manifest" --release --target-dir "$target_dir/host" -j2 -- \
     -C link-arg=-nostartfiles -C link-arg=-lc -C link-arg=-Wl,--defsym=rust_eh_personality=0
 bin="$target_dir/host/release/controller-nostd-check"
 test -f "$bin"
@@ -42,7 +42,7 @@ if ! rustup target list --installed 2>/dev/null | grep -q thumbv7em-none-eabihf;
     rustup target add thumbv7em-none-eabihf || echo "rustup could not install thumbv7em-none-eabihf; skipping"
 fi
 if rustup target list --installed 2>/dev/null | grep -q thumbv7em-none-eabihf; then
-    cargo build --manifest-path "$manifest" --release --target thumbv7em-none-eabihf --target-dir "$target_dir/thumb" -j2
+    cargo build --locked --manifest-path "$manifest" --release --target thumbv7em-none-eabihf --target-dir "$target_dir/thumb" -j2
     echo "thumbv7em-none-eabihf: ok"
 fi
 test "$done_any" = 1
