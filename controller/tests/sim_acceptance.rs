@@ -72,3 +72,93 @@ fn nn_tracks_the_thirty_percent_plant() {
     );
     assert!(nn.rms_arm_second_half < 0.01, "{nn:?}");
 }
+
+/// One row of the README's results table: scenario, run label and the three second-half RMS
+/// errors as printed (three significant digits).
+struct Row {
+    scenario: String,
+    label: String,
+    printed: [String; 3],
+}
+
+/// The first `backticked` word of a table cell.
+fn ticked(cell: &str) -> Option<String> {
+    let rest = cell.split_once('`')?.1;
+    Some(rest.split_once('`')?.0.to_owned())
+}
+
+/// The rows of README.md's results table: `| \`scenario\` ... | \`label\` ... | pos | hdg | arm |`.
+fn readme_rows() -> Vec<Row> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut rows = Vec::new();
+    for line in text.lines().filter(|l| l.starts_with("| `")) {
+        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
+        let (Some(scenario), Some(label)) =
+            (ticked(cells[0]), cells.get(1).and_then(|c| ticked(c)))
+        else {
+            continue;
+        };
+        if cells.len() != 5 {
+            continue;
+        }
+        let printed = [2, 3, 4].map(|k| cells[k].to_owned());
+        rows.push(Row {
+            scenario,
+            label,
+            printed,
+        });
+    }
+    rows
+}
+
+/// Both numbers rounded to three significant digits agree.
+fn same_to_three_digits(printed: &str, measured: f64) -> bool {
+    let Ok(p) = printed.parse::<f64>() else {
+        return false;
+    };
+    format!("{p:.2e}") == format!("{measured:.2e}")
+}
+
+/// Every figure of README.md's results table is what the simulator measures now, to the three
+/// significant digits printed: the README cannot drift from the code.
+#[test]
+#[ignore = "100 s scenarios: run in release"]
+fn readme_results_table_is_what_the_simulator_measures() {
+    let rows = readme_rows();
+    assert!(
+        rows.len() >= 10,
+        "README results table not found ({} rows)",
+        rows.len()
+    );
+    let mut wrong = Vec::new();
+    let mut cache: Vec<(String, Vec<Metrics>)> = Vec::new();
+    for row in &rows {
+        if !cache.iter().any(|(s, _)| *s == row.scenario) {
+            cache.push((row.scenario.clone(), metrics(&row.scenario)));
+        }
+        let (_, runs) = cache
+            .iter()
+            .find(|(s, _)| *s == row.scenario)
+            .expect("cached");
+        let m = get(runs, &row.label);
+        let measured = [
+            m.rms_position_second_half,
+            m.rms_heading_second_half,
+            m.rms_arm_second_half,
+        ];
+        for (p, v) in row.printed.iter().zip(measured) {
+            if !same_to_three_digits(p, v) {
+                wrong.push(format!(
+                    "{} / {}: README {p}, measured {v:.3e}",
+                    row.scenario, row.label
+                ));
+            }
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "README.md disagrees with the simulator:\n{}",
+        wrong.join("\n")
+    );
+}
