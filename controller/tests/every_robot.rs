@@ -165,7 +165,12 @@ fn default_scenario_runs_without_faults_on_every_robot() {
                 .fold(0.0_f64, |a, r| a.max(r.amp));
             for label in ["feedback", "nn", "computed_torque", "computed_torque_nn"] {
                 let m = get(&runs, label);
-                assert_eq!(m.fault_steps, 3, "{} {label}: {m:?}", $m::NAME);
+                assert_eq!(
+                    (m.startup_steps, m.fault_steps),
+                    (3, 0),
+                    "{} {label}: {m:?}",
+                    $m::NAME
+                );
                 assert!(
                     m.max_constraint_residual < 1e-6,
                     "{} {label}: {m:?}",
@@ -186,22 +191,25 @@ fn default_scenario_runs_without_faults_on_every_robot() {
     short!(big13, t);
 }
 
-/// Acceptance on the 100 s default scenario with friction: with the nominal model's feedforward in
-/// both, the NN controller's second-half RMS position error at least 5x and its arm error at least 3x
-/// smaller than the feedback controller's, with no fault step after the start-up (the `Starting`
-/// sample and the two `Recovering` samples after it).
+/// Acceptance on the 100 s default scenario with friction (issue's item for `cargo xtask sim --robot`):
+/// the model-free NN controller (with the gravity feedforward both runs share) has a second-half RMS
+/// position error at least 5x and an arm error at least 3x smaller than the feedback controller's, and
+/// no run has a fault step after the start-up (the `Starting` sample and the two `Recovering` samples
+/// after it, counted as `startup_steps`).
 fn nn_beats_feedback(runs: &[run::RunResult], robot: &str) {
-    let (fb, nn) = (
-        get(runs, "computed_torque"),
-        get(runs, "computed_torque_nn"),
-    );
+    let (fb, nn) = (get(runs, "feedback"), get(runs, "nn"));
     let pos = fb.rms_position_second_half / nn.rms_position_second_half;
     let arm = fb.rms_arm_second_half / nn.rms_arm_second_half;
     eprintln!("{robot}: position ratio {pos:.2}, arm ratio {arm:.2}");
     assert!(pos >= 5.0, "{robot}: position ratio {pos}");
     assert!(arm >= 3.0, "{robot}: arm ratio {arm}");
     for m in get_all(runs) {
-        assert_eq!(m.fault_steps, 3, "{robot} {}", m.controller);
+        assert_eq!(
+            (m.startup_steps, m.fault_steps),
+            (3, 0),
+            "{robot} {}",
+            m.controller
+        );
     }
 }
 

@@ -124,7 +124,7 @@ fn nn_controller_is_robust_to_thirty_percent_model_error() {
             .faults
             .recovery_samples,
     );
-    assert!(nn.fault_steps <= startup, "{nn:?}");
+    assert!(nn.fault_steps == 0 && nn.startup_steps <= startup, "{nn:?}");
     for m in &metrics {
         assert!(m.max_constraint_residual < 1e-12, "{m:?}");
         assert!(m.rms_position.is_finite() && m.peak_wheel_torque.is_finite());

@@ -66,7 +66,10 @@ pub struct Metrics {
     pub e_bound_final: f64,
     /// Control steps run.
     pub steps: u64,
-    /// Control steps with a fault code other than none (the first, `Starting`, included).
+    /// Start-up steps: the `Starting` and `Recovering` samples before the law first ran (the first
+    /// sample seeds the estimator, then `faults.recovery_samples` sane samples pass).
+    pub startup_steps: u64,
+    /// Control steps with a fault code other than none, the start-up excluded.
     pub fault_steps: u64,
     /// Largest |A(q) qdot| seen along the run.
     pub max_constraint_residual: f64,

@@ -198,6 +198,9 @@ where
         c.nn_vehicle.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
         c.nn_arm.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
     }
+    if let Some(f) = k.vehicle_learning_rate {
+        c.nn_vehicle.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
+    }
     if let Some(w) = k.w_max {
         c.nn_vehicle.w_max = w;
         c.nn_arm.w_max = w;
@@ -389,8 +392,14 @@ where
         .sqrt();
         let eh = wrap_angle(tel.reference_pose[2] - pose[2]);
         acc.m.steps += 1;
+        // The start-up is the unbroken run of `Starting` and `Recovering` samples from the first
+        // step; any other code, or one after the law first ran, is a fault.
+        let starting = acc.m.steps == acc.m.startup_steps + 1
+            && matches!(out.fault, FaultCode::Starting | FaultCode::Recovering);
         if out.fault == FaultCode::None {
             acc.add_errors(tel.time, ep, eh, arm_err);
+        } else if starting {
+            acc.m.startup_steps += 1;
         } else {
             acc.m.fault_steps += 1;
         }

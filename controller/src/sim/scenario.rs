@@ -277,6 +277,10 @@ pub struct ControllerSpec {
     /// Learning rate F = f I of both networks.
     #[serde(default)]
     pub learning_rate: Option<f64>,
+    /// Learning rate F = f I of the vehicle network alone, applied after `learning_rate`; absent: the
+    /// vehicle network keeps `learning_rate`.
+    #[serde(default)]
+    pub vehicle_learning_rate: Option<f64>,
     /// Projection radius of ||W||_F.
     #[serde(default)]
     pub w_max: Option<f64>,
@@ -465,7 +469,7 @@ start: { x: -5.0, y: -5.0, theta_deg: 0.0 }
 sensors: { encoder_ppr: 250000, quadrature: 4 }
 motor: { kind: ideal }
 friction: { a0: 0.2, a1: 0.02, a2: 0.01 }
-controller: { k6: 0.1, learning_rate: 10.0 }
+controller: { k6: 0.001, learning_rate: 10.0, vehicle_learning_rate: 50.0 }
 ";
 
 impl Scenario {
