@@ -10,11 +10,14 @@ use controller::{Config, Controller, Error};
 use model::{arm7, big13, offset_base, paper};
 use std::path::Path;
 
-/// The default scenario of `robot` over `duration` seconds, every run's metrics and its log rows.
+/// The default scenario of `robot` over `duration` seconds (with the scenario's `seed`, 1 unless
+/// given), every run's metrics and its log rows.
 macro_rules! default_run {
-    ($m:ident, $duration:expr) => {{
+    ($m:ident, $duration:expr) => {{ default_run!($m, $duration, 1) }};
+    ($m:ident, $duration:expr, $seed:expr) => {{
         let mut s = Scenario::default_for($m::NAME).unwrap_or_else(|e| panic!("{e}"));
         s.duration = $duration;
+        s.seed = $seed;
         let p = Path::new("default");
         controller::sim_run!($m, &s, p, None, &mut |_, _| {}).unwrap_or_else(|e| panic!("{e}"))
     }};
@@ -213,14 +216,28 @@ fn nn_beats_feedback(runs: &[run::RunResult], robot: &str) {
     }
 }
 
+/// The default seed and three others: the seed draws both networks' first layers, so the ratios
+/// must not rest on one lucky draw.
+const SEEDS: [u64; 4] = [1, 2, 3, 4];
+
 #[test]
 #[ignore = "100 s scenarios: run in release"]
 fn nn_beats_feedback_on_arm7() {
-    nn_beats_feedback(&default_run!(arm7, 100.0), "arm7");
+    for seed in SEEDS {
+        nn_beats_feedback(
+            &default_run!(arm7, 100.0, seed),
+            &format!("arm7 seed {seed}"),
+        );
+    }
 }
 
 #[test]
 #[ignore = "100 s scenarios: run in release"]
 fn nn_beats_feedback_on_big13() {
-    nn_beats_feedback(&default_run!(big13, 100.0), "big13");
+    for seed in SEEDS {
+        nn_beats_feedback(
+            &default_run!(big13, 100.0, seed),
+            &format!("big13 seed {seed}"),
+        );
+    }
 }

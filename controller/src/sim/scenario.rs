@@ -469,7 +469,7 @@ start: { x: -5.0, y: -5.0, theta_deg: 0.0 }
 sensors: { encoder_ppr: 250000, quadrature: 4 }
 motor: { kind: ideal }
 friction: { a0: 0.2, a1: 0.02, a2: 0.01 }
-controller: { k6: 0.001, learning_rate: 10.0, vehicle_learning_rate: 50.0 }
+controller: { k6: 0.001, learning_rate: 10.0, vehicle_learning_rate: 50.0, w_max: 100.0 }
 ";
 
 impl Scenario {
